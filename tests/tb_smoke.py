@@ -1,0 +1,34 @@
+"""cocotb test of the smoke design (tests/test_sim_smoke.py)."""
+
+import cocotb
+from cocotb.clock import Clock
+from cocotb.triggers import ReadOnly, RisingEdge, Timer
+
+from hybrid_rrt.sim import tb_args, tb_output
+
+
+@cocotb.test()
+async def comb_defined_after_reset(dut):
+    """`y` (combinational) is defined right after reset with no input change; `count` counts."""
+    expect_defined = tb_args().get("expect_defined", True)
+    await Timer(1, unit="ns")
+    await ReadOnly()
+    defined_at_start = dut.y.value.is_resolvable
+    tb_output(defined_at_start=defined_at_start, y_at_start=str(dut.y.value))
+    if expect_defined:
+        assert defined_at_start, f"y is {dut.y.value} at 1 ns"
+        assert int(dut.y.value) == 7, f"y is {int(dut.y.value)}, not 7 (state resets to 1)"
+    else:
+        assert not defined_at_start, f"y is already defined ({dut.y.value}) without the fix"
+        return
+    await Timer(1, unit="ns")
+    cocotb.start_soon(Clock(dut.clk, 10, unit="ns").start())
+    dut.rst.value = 1
+    await RisingEdge(dut.clk)
+    await RisingEdge(dut.clk)
+    dut.rst.value = 0
+    for i in range(5):
+        await RisingEdge(dut.clk)
+        await ReadOnly()
+        assert int(dut.count.value) == i + 1, f"count {int(dut.count.value)} at cycle {i}"
+    tb_output(count=int(dut.count.value))
