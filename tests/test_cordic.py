@@ -29,17 +29,16 @@ def test_atan2_within_one_lsb_over_100k_vectors():
     a, mag = C.vector(x, y)
     err = _angle_error_lsb(a, np.arctan2(y, x))
     assert err.max() <= 1.0, f"atan2 max error {err.max():.3f} LSB"
-    rel = np.abs(mag - np.hypot(x, y)) / np.hypot(x, y)
-    assert rel.max() < 2.5e-3
+    assert np.abs(mag - np.hypot(x, y)).max() <= 1.5
 
 
 @pytest.mark.parametrize("x,y", [(256, 0), (0, 256), (-256, 0), (0, -256), (256, 256),
-                                 (-181, -181), (2 ** 18 - 1, 1), (-(2 ** 18), 0), (1, 255)])
+                                 (-181, -181), (2 ** 18 - 1, 1), (-(2 ** 18) + 1, 0), (1, 255)])
 def test_atan2_named_cases(x, y):
     a, mag = C.vector(x, y)
     assert _angle_error_lsb(a, math.atan2(y, x)) <= 1.0
     assert -PI <= a <= PI
-    assert abs(mag - math.hypot(x, y)) <= max(1.0, 2.5e-3 * math.hypot(x, y))
+    assert abs(mag - math.hypot(x, y)) <= 1.5
 
 
 def test_rotation_within_one_lsb_for_steps_up_to_16_units():
@@ -74,11 +73,14 @@ def test_scalar_and_array_paths_are_one_definition():
 
 
 def test_constants():
-    assert C.atan_table[0] == round(math.pi / 4 * 2 ** 18)
+    assert C.atan_table[0] == round(math.pi / 4 * 2 ** 23)
     assert len(C.atan_table) == 16
     assert abs(C.gain - 1.6467602581) < 1e-9
     assert C.inv_gain == round(2 ** 17 / C.gain) and C.inv_gain < 2 ** 17   # 18-bit signed
-    assert C.xy_width == 22 and C.z_width == 22
+    assert C.xy_width() == 31 and C.xy_width(17) == 30 and C.z_width == 27
+    for r in (1, 256, 4096, 2 ** 14 - 1):          # r / K in guard units, constant rounded
+        bound = 0.5 + r * 2 ** 10 * 0.5 / 2 ** 17
+        assert abs(C.prescale(r) - r / C.gain * 2 ** 10) <= bound
     assert Cordic(12, 2) != C and Cordic() == C
 
 
@@ -87,11 +89,11 @@ def test_validation_messages():
             "Iterations must be an integer from 1 to 30, not 0")):
         Cordic(0)
     with pytest.raises(ValueError, match=re.escape(
-            "Guard bits must be an integer from 0 to 12, not 13")):
-        Cordic(16, 13)
+            "Guard bits must be an integer from 1 to 16, not 0")):
+        Cordic(16, 0)
     with pytest.raises(ValueError, match=re.escape(
-            "CORDIC vectoring input magnitude must be below 524288")):
-        C.vector(1 << 19, 0)
+            "CORDIC vectoring input magnitude must be below 262144")):
+        C.vector(1 << 18, 0)
     with pytest.raises(ValueError, match=re.escape(
             "CORDIC rotation input magnitude must be below 16384")):
         C.rotate(1 << 14, 0)

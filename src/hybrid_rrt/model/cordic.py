@@ -1,48 +1,50 @@
 """Fixed-point CORDIC: vectoring (atan2 and magnitude) and rotation, bit-exact definition.
 
 Both modes work on raw integers: coordinates in Q24.8 raw units, angles in Q3.13 raw units
-(:mod:`hybrid_rrt.fixed`). Parameters: ``iterations`` (n), ``guard`` (g, extra fraction bits) and
-``norm_bits`` (T, the vectoring normalisation target). Constants derived from them:
+(:mod:`hybrid_rrt.fixed`). Parameters: ``iterations`` (n) and ``guard`` (g): x, y and z carry
+``g`` extra fraction bits. Constants derived from them:
 
 * ``atan_table[i] = round(atan(2**-i) * 2**(13 + g))`` for ``i = 0 .. n-1`` (z is Q4.(13+g));
 * ``pi_internal = round(pi * 2**(13 + g))``;
-* ``inv_gain = round(2**17 / K)``, ``K = prod(sqrt(1 + 2**(-2 i)), i < n)``: an 18-bit constant, so
-  each gain correction is one DSP48E1 multiply (25 x 18).
+* ``inv_gain = round(2**17 / K)``, ``K = prod(sqrt(1 + 2**(-2 i)), i < n)``: an 18-bit constant,
+  so each gain correction is one DSP48E1 multiply (25 x 18).
 
 ``>>`` is an arithmetic (flooring) right shift and ``round_shift(v, k) = (v + 2**(k-1)) >> k``
-(round half up, identity for k = 0). One iteration is one clock cycle of the iterative gateware.
-Every intermediate value fits a signed register of ``T + 3`` bits (x, y) and ``17 + g`` bits (z).
+(round half up). One iteration is one clock cycle of the iterative gateware (two with
+``unroll=2``).
 
-**Vectoring** ``vector(x, y) -> (angle, magnitude)``, inputs ``|x|, |y| < 2**T``::
+**Vectoring** ``vector(x, y) -> (angle, magnitude)``, inputs ``|x|, |y| < 2**input_bits``::
 
     neg = x < 0                                   # rotate by pi into the right half plane
     z   = (pi_internal if y >= 0 else -pi_internal) if neg else 0
     if neg: x, y = -x, -y
-    m   = x | (y if y >= 0 else ~y)               # ones' complement magnitude of y
-    s   = max(0, T - m.bit_length())              # normalise: MSB of m to bit T-1
-    x, y = x << s, y << s
+    x, y = x << g, y << g
     for i in range(n):
         if y >= 0: x, y, z = x + (y >> i), y - (x >> i), z + atan_table[i]
         else:      x, y, z = x - (y >> i), y + (x >> i), z - atan_table[i]
     angle = round_shift(z, g); angle -= TWO_PI if angle > PI; angle += TWO_PI if angle < -PI
-    magnitude = round_shift(x * inv_gain, 17 + s)
+    magnitude = round_shift(round_shift(x, g) * inv_gain, 17)
 
-Normalisation gives every input the same relative precision, so the angle error does not grow for
-short vectors (a 1-unit vector gets the precision of a 2**T one). atan2(0, 0) is whatever the
-iterations produce from (0, 0) (every step takes the ``y >= 0`` branch), about 1.74 rad.
+atan2(0, 0) is whatever the iterations produce from (0, 0) (every step takes the ``y >= 0``
+branch): about 1.74 rad.
 
-**Rotation** ``rotate(r, theta) -> (x, y)``, ``|r| < 2**(T - g)``, theta raw Q3.13 in [-PI, PI]::
+**Rotation** ``rotate(r, theta) -> (x, y)``, ``|r| < 2**14``, theta raw Q3.13 in [-PI, PI]. The
+gain is removed *before* the iterations (``prescale``), so a constant step length needs no
+multiplier in the loop::
 
-    if theta > HALF_PI:    x0, z = -r, (theta << g) - pi_internal
-    elif theta < -HALF_PI: x0, z = -r, (theta << g) + pi_internal
-    else:                  x0, z =  r,  theta << g
-    x, y = x0 << g, 0
+    x0 = prescale(r) = round_shift(r * inv_gain, 17 - g)        # r / K with g guard bits
+    if theta > HALF_PI:    x, z = -x0, (theta << g) - pi_internal
+    elif theta < -HALF_PI: x, z = -x0, (theta << g) + pi_internal
+    else:                  x, z =  x0,  theta << g
+    y = 0
     for i in range(n):
         if z >= 0: x, y, z = x - (y >> i), y + (x >> i), z - atan_table[i]
         else:      x, y, z = x + (y >> i), y - (x >> i), z + atan_table[i]
-    out = (round_shift(x * inv_gain, 17 + g), round_shift(y * inv_gain, 17 + g))
+    out = (round_shift(x, g), round_shift(y, g))
 
-Every method accepts Python ints or NumPy int64 arrays (elementwise), with one implementation.
+Register widths that hold every intermediate value: :meth:`Cordic.xy_width` (depends on the
+input bound) and :attr:`Cordic.z_width`. Every method accepts Python ints or NumPy int64 arrays
+(elementwise), with one implementation.
 """
 
 import math
@@ -51,9 +53,11 @@ import numpy as np
 
 from ..fixed import ANGLE, HALF_PI, PI, TWO_PI
 
-__all__ = ["Cordic", "INV_GAIN_BITS"]
+__all__ = ["Cordic", "INV_GAIN_BITS", "ROTATE_INPUT_BITS"]
 
 INV_GAIN_BITS = 17
+#: Rotation inputs (step lengths) are below 2**14 raw units: 64 cells.
+ROTATE_INPUT_BITS = 14
 
 
 def _is_array(*values):
@@ -65,6 +69,10 @@ def _lt0(v):
     return (v < 0).astype(np.int64) if isinstance(v, np.ndarray) else int(v < 0)
 
 
+def _round_shift(v, bits):
+    return (v + (1 << (bits - 1))) >> bits
+
+
 class Cordic:
     """A CORDIC definition (see the module docstring for the exact algorithm).
 
@@ -73,28 +81,25 @@ class Cordic:
     iterations : int
         Micro-rotations per operation, 1 to 30 (default 16).
     guard : int
-        Extra fraction bits of z, and of x/y in rotation mode, 0 to 12 (default 5).
-    norm_bits : int
-        Vectoring normalisation target T, 8 to 24 (default 19): vectoring inputs must satisfy
-        ``|x|, |y| < 2**T`` and rotation inputs ``|r| < 2**(T - guard)``.
+        Extra fraction bits of x, y and z, 1 to 16 (default 10).
+    input_bits : int
+        Vectoring inputs must satisfy ``|x|, |y| < 2**input_bits`` (default 18: coordinate
+        differences within a 512-cell map).
     """
 
-    def __init__(self, iterations=16, guard=5, *, norm_bits=19):
+    def __init__(self, iterations=16, guard=10, *, input_bits=18):
         if isinstance(iterations, bool) or not isinstance(iterations, int) \
                 or not 1 <= iterations <= 30:
             raise ValueError(f"Iterations must be an integer from 1 to 30, not {iterations!r}")
-        if isinstance(guard, bool) or not isinstance(guard, int) or not 0 <= guard <= 12:
-            raise ValueError(f"Guard bits must be an integer from 0 to 12, not {guard!r}")
-        if isinstance(norm_bits, bool) or not isinstance(norm_bits, int) \
-                or not 8 <= norm_bits <= 24:
-            raise ValueError(f"Normalisation bits must be an integer from 8 to 24, "
-                             f"not {norm_bits!r}")
-        if guard >= norm_bits:
-            raise ValueError(f"Guard bits ({guard}) must be fewer than normalisation bits "
-                             f"({norm_bits})")
+        if isinstance(guard, bool) or not isinstance(guard, int) or not 1 <= guard <= 16:
+            raise ValueError(f"Guard bits must be an integer from 1 to 16, not {guard!r}")
+        if isinstance(input_bits, bool) or not isinstance(input_bits, int) \
+                or not ROTATE_INPUT_BITS <= input_bits <= 24:
+            raise ValueError(f"Input bits must be an integer from {ROTATE_INPUT_BITS} to 24, "
+                             f"not {input_bits!r}")
         self._iterations = iterations
         self._guard = guard
-        self._norm_bits = norm_bits
+        self._input_bits = input_bits
         zscale = 1 << (ANGLE.frac_bits + guard)
         self._atan = tuple(round(math.atan(2.0 ** -i) * zscale) for i in range(iterations))
         self._pi = round(math.pi * zscale)
@@ -114,8 +119,8 @@ class Cordic:
         return self._guard
 
     @property
-    def norm_bits(self):
-        return self._norm_bits
+    def input_bits(self):
+        return self._input_bits
 
     @property
     def atan_table(self):
@@ -136,46 +141,45 @@ class Cordic:
     @property
     def vector_limit(self):
         """Exclusive bound on ``|x|`` and ``|y|`` of :meth:`vector`."""
-        return 1 << self._norm_bits
+        return 1 << self._input_bits
 
     @property
     def rotate_limit(self):
         """Exclusive bound on ``|r|`` of :meth:`rotate`."""
-        return 1 << (self._norm_bits - self._guard)
+        return 1 << ROTATE_INPUT_BITS
 
-    @property
-    def xy_width(self):
-        """Signed width that holds every x/y intermediate."""
-        return self._norm_bits + 3
+    def xy_width(self, input_bits=None):
+        """Signed width holding every x/y intermediate for inputs below ``2**input_bits``
+        (default: this CORDIC's bound). Growth: the gain K < 1.65 times sqrt(2) < 2.33."""
+        b = self._input_bits if input_bits is None else input_bits
+        return max(b, ROTATE_INPUT_BITS) + self._guard + 3
 
     @property
     def z_width(self):
-        """Signed width that holds every z intermediate (|z| < 2*pi + sum(atan) < 16)."""
+        """Signed width holding every z intermediate (|z| < pi + sum(atan) < 8)."""
         return ANGLE.width + 1 + self._guard
 
     def __repr__(self):
-        return (f"Cordic(iterations={self._iterations}, guard={self._guard}, "
-                f"norm_bits={self._norm_bits})")
+        return f"Cordic(iterations={self._iterations}, guard={self._guard})"
 
     def __eq__(self, other):
         return (isinstance(other, Cordic) and other.iterations == self.iterations
-                and other.guard == self.guard and other.norm_bits == self.norm_bits)
+                and other.guard == self.guard and other.input_bits == self.input_bits)
 
     def __hash__(self):
-        return hash((self._iterations, self._guard, self._norm_bits))
+        return hash((self._iterations, self._guard, self._input_bits))
 
     # -- operations -----------------------------------------------------------------------------
-    @staticmethod
-    def _round_shift(v, bits):
-        if isinstance(bits, int) and bits == 0:
-            return v
-        return (v + (1 << (bits - 1))) >> bits
-
     @staticmethod
     def _check(values, limit, what):
         for v in values:
             if np.any(np.abs(v) >= limit):
                 raise ValueError(f"CORDIC {what} magnitude must be below {limit}")
+
+    def prescale(self, r):
+        """``r / K`` with ``guard`` fraction bits: the rotation's start value."""
+        self._check((r,), self.rotate_limit, "rotation input")
+        return _round_shift(r * self._inv_gain, INV_GAIN_BITS - self._guard)
 
     def vector(self, x, y):
         """atan2(y, x) as raw Q3.13 and ``|(x, y)|`` in the inputs' raw units."""
@@ -186,22 +190,18 @@ class Cordic:
         else:
             x, y = int(x), int(y)
         self._check((x, y), self.vector_limit, "vectoring input")
+        g = self._guard
         neg = _lt0(x)
         z = neg * self._pi * (1 - 2 * _lt0(y))
         sign = 1 - 2 * neg
-        x, y = x * sign, y * sign
-        m = x | (y ^ -_lt0(y))                  # y ^ -1 == ~y for negative y
-        if arr:
-            s = np.maximum(0, self._norm_bits - _bit_length(m))
-        else:
-            s = max(0, self._norm_bits - m.bit_length())
-        x, y = x << s, y << s
+        x = (x * sign) << g
+        y = (y * sign) << g
         for i, a in enumerate(self._atan):
             d = 1 - 2 * _lt0(y)                 # +1 when y >= 0
             x, y, z = x + d * (y >> i), y - d * (x >> i), z + d * a
-        ang = self._round_shift(z, self._guard)
+        ang = _round_shift(z, g)
         ang = ang - TWO_PI * (ang > PI) + TWO_PI * (ang < -PI)
-        mag = self._round_shift(x * self._inv_gain, INV_GAIN_BITS + s)
+        mag = _round_shift(_round_shift(x, g) * self._inv_gain, INV_GAIN_BITS)
         if not arr:
             return int(ang), int(mag)
         return np.asarray(ang, dtype=np.int64), mag
@@ -214,26 +214,21 @@ class Cordic:
             theta = np.asarray(theta, dtype=np.int64)
         else:
             r, theta = int(r), int(theta)
-        self._check((r,), self.rotate_limit, "rotation input")
         if np.any(theta > PI) or np.any(theta < -PI):
             raise ValueError("CORDIC rotation angle must lie in [-PI, PI] (raw Q3.13)")
+        return self.rotate_prescaled(self.prescale(r), theta)
+
+    def rotate_prescaled(self, x0, theta):
+        """:meth:`rotate` from an already prescaled start value ``x0 = prescale(r)``."""
+        g = self._guard
         hi = (theta > HALF_PI) * 1
         lo = (theta < -HALF_PI) * 1
-        x = (r * (1 - 2 * (hi + lo))) << self._guard
-        z = (theta << self._guard) - hi * self._pi + lo * self._pi
+        x = x0 * (1 - 2 * (hi + lo))
+        z = (theta << g) - hi * self._pi + lo * self._pi
         y = x * 0
         for i, a in enumerate(self._atan):
             d = 1 - 2 * _lt0(z)                 # +1 when z >= 0
             x, y, z = x - d * (y >> i), y + d * (x >> i), z - d * a
-        shift = INV_GAIN_BITS + self._guard
-        return (self._round_shift(x * self._inv_gain, shift),
-                self._round_shift(y * self._inv_gain, shift))
-
-
-def _bit_length(v):
-    """Elementwise int.bit_length of a non-negative int64 array."""
-    v = np.asarray(v, dtype=np.int64)
-    out = np.zeros(v.shape, dtype=np.int64)
-    for b in range(63):
-        out += (v >> b) != 0
-    return out
+        if isinstance(x, np.ndarray):
+            return _round_shift(x, g), _round_shift(y, g)
+        return int(_round_shift(x, g)), int(_round_shift(y, g))
