@@ -1,0 +1,185 @@
+"""``hybrid-rrt plan``: choose M for a hybrid of N modules, tag the cores, or fit models.
+
+* ``plan --n N --power-budget W [--models paper|FILE.json]``: the M maximising the paper's
+  ``J(M) = S_total(M) + 1 / P_total(M)`` with ``P_total(M) <= W`` (branch and bound,
+  :func:`hybrid_rrt.planning.solve_m`). With ``--map`` the N start nodes are placed
+  (``--starts kmeans|random``, ``--seed``) and the M cores with the largest BFS area estimate
+  ``A_comb`` are tagged combinatorial (:func:`hybrid_rrt.planning.tag_cores`); ``--alpha`` checks
+  the paper's condition on their mean ``A_comb``.
+* ``plan --fit DATA [--degree auto|D] [--out FILE.json]``: fit a model set to benchmark rows
+  (CSV or JSON, :func:`hybrid_rrt.planning.read_measurements`) and write it for ``--models``.
+"""
+
+import argparse
+import math
+
+from . import CliError
+from .common import NONNEG, POSITIVE, add_map_args, print_json, resolve_map
+
+
+def _budget(text):
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number of watts, not {text!r}") from None
+    if not (math.isfinite(v) and v > 0):
+        raise argparse.ArgumentTypeError(f"expected a positive number of watts, not {text!r}")
+    return v
+
+
+def _alpha(text):
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, not {text!r}") from None
+    if not (math.isfinite(v) and v >= 0):
+        raise argparse.ArgumentTypeError(f"expected a non-negative number, not {text!r}")
+    return v
+
+
+def _degree(text):
+    if text == "auto":
+        return None
+    try:
+        v = int(text)
+    except ValueError:
+        v = -1
+    if v < 0:
+        raise argparse.ArgumentTypeError(f"expected auto or a non-negative integer, "
+                                         f"not {text!r}")
+    return v
+
+
+_budget.__name__ = "watts"
+_alpha.__name__ = "alpha"
+_degree.__name__ = "degree"
+
+
+def register(sub):
+    p = sub.add_parser("plan", help="choose M (branch and bound), tag the cores, fit models",
+                       description="Choose the number M of combinatorial modules of an N-module "
+                                   "hybrid under a power budget, optionally tag which cores "
+                                   "of a map are combinatorial, or fit speed-up/power models "
+                                   "to benchmark data.")
+    p.add_argument("--n", type=POSITIVE, default=None, help="number of RRT modules N")
+    p.add_argument("--power-budget", type=_budget, default=None, metavar="WATTS",
+                   help="power budget omega in watts")
+    p.add_argument("--models", default="paper", metavar="paper|FILE.json",
+                   help="model set: the paper's polynomials or a file written by --fit "
+                        "(default: %(default)s)")
+    add_map_args(p, default=None)
+    p.add_argument("--starts", choices=("kmeans", "random"), default=None,
+                   help="start nodes on the map (default: kmeans)")
+    p.add_argument("--seed", type=NONNEG, default=1, help="start-node seed (default: %(default)s)")
+    p.add_argument("--alpha", type=_alpha, default=None,
+                   help="required mean A_comb of the combinatorial cores (reported, not "
+                        "enforced)")
+    p.add_argument("--fit", metavar="DATA", default=None,
+                   help="fit models to benchmark rows (CSV with arch,n,speedup,power columns, "
+                        "or JSON)")
+    p.add_argument("--degree", type=_degree, default=None, metavar="auto|D",
+                   help="polynomial degree for --fit (default: auto, by leave-one-out error)")
+    p.add_argument("--out", metavar="FILE.json", default=None,
+                   help="where --fit writes the model set")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.set_defaults(func=run)
+
+
+def run(args):
+    if args.fit is not None:
+        return _run_fit(args)
+    for flag, value in (("--out", args.out), ("--degree", args.degree)):
+        if value is not None:
+            raise CliError(f"{flag} applies to --fit only")
+    if args.n is None or args.power_budget is None:
+        raise CliError("plan needs --n and --power-budget (or --fit DATA)")
+    if args.map is None:
+        for flag, value in (("--starts", args.starts), ("--alpha", args.alpha),
+                            ("--grid", args.grid)):
+            if value is not None:
+                raise CliError(f"{flag} needs --map")
+    from ..planning import ModelSet, PAPER_MODELS, plan
+    models = PAPER_MODELS if args.models == "paper" else ModelSet.load(args.models)
+    grid = None
+    if args.map is not None:
+        spec = args.map.lower()
+        dims = 3 if spec.endswith("-3d") or spec.endswith(".npy") else 2
+        grid = resolve_map(args, dims)
+    result = plan(args.n, args.power_budget, models=models, grid=grid,
+                  starts=(args.starts or "kmeans") if grid is not None else None,
+                  alpha=args.alpha, seed=args.seed)
+    sol, tag = result.solution, result.tagging
+    if args.json:
+        out = result.as_dict()
+        if tag is not None:
+            out["map"] = grid.name
+            out["starts_method"] = args.starts or "kmeans"
+            out["seed"] = args.seed
+        print_json(out)
+        return 0
+    print(f"N={sol.n} modules, power budget {sol.power_budget:g} W, models: "
+          f"{models.source or args.models}")
+    print(f"M={sol.m} combinatorial, {sol.hierarchical} hierarchical")
+    print(f"J={sol.objective:.6g}  S_total={sol.speedup:.6g}  P_total={sol.power:.4f} W")
+    print(f"branch and bound: {sol.explored} nodes explored, {sol.pruned} pruned "
+          f"(exhaustive search evaluates {sol.n})")
+    if tag is not None:
+        print(f"map {grid.name} ({'x'.join(map(str, grid.shape))} cells, "
+              f"{tag.connectivity}-connected BFS, {tag.a_map} free cells), "
+              f"{args.starts or 'kmeans'} starts, seed {args.seed}")
+        print("combinatorial cores: " + " ".join(str(i) for i in tag.combinatorial))
+        print("A_comb by core: " + " ".join(f"{i}:{a:.5f}" for i, a in enumerate(tag.a_comb)))
+        print(f"mean A_comb of the combinatorial cores: {tag.mean_area:.5f}")
+        if any(tag.unreachable):
+            print(f"free cells unreachable from the starts: {max(tag.unreachable)}")
+        if tag.alpha is not None:
+            if tag.alpha_met:
+                print(f"alpha {tag.alpha:g}: met")
+            else:
+                print(f"alpha {tag.alpha:g}: NOT met; at most {tag.alpha_max_m} cores reach a "
+                      f"mean A_comb of {tag.alpha:g}")
+    return 0
+
+
+def _run_fit(args):
+    for flag, given in (("--n", args.n is not None),
+                        ("--power-budget", args.power_budget is not None),
+                        ("--map", args.map is not None), ("--alpha", args.alpha is not None),
+                        ("--starts", args.starts is not None),
+                        ("--models", args.models != "paper")):
+        if given:
+            raise CliError(f"--fit does not take {flag}; fit first, then plan with "
+                           f"--models FILE.json")
+    from ..planning import SERIES, fit_models
+    report = fit_models(args.fit, degree=args.degree)
+    if args.out is not None:
+        report.models.save(args.out)
+    if args.json:
+        out = report.as_dict()
+        out["out"] = args.out
+        print_json(out)
+        return 0
+    skipped = f", {report.skipped} hybrid rows skipped" if report.skipped else ""
+    print(f"fitted {report.used} rows of {args.fit}{skipped}")
+    how = "auto" if args.degree is None else "given"
+    for name in SERIES:
+        f = report.series[name]
+        print(f"{name}(N) = {_poly_text(report.models.coefficients(name))}   "
+              f"[degree {f.degree} ({how}), {f.points} points, rms {f.rms:.4g}]")
+    if args.out is not None:
+        print(f"written: {args.out}")
+    return 0
+
+
+def _poly_text(coef):
+    terms = []
+    for k in range(len(coef) - 1, -1, -1):
+        c = coef[k]
+        if c == 0 and len(coef) > 1:
+            continue
+        mono = "" if k == 0 else (" N" if k == 1 else f" N^{k}")
+        if not terms:
+            terms.append(f"{c:.6g}{mono}")
+        else:
+            terms.append(f"{'-' if c < 0 else '+'} {abs(c):.6g}{mono}")
+    return " ".join(terms)
