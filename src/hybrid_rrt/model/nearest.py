@@ -37,12 +37,15 @@ so a box's list runs from its newest node to its oldest.
         if no side is bounded: stop                   # every box has been considered
         if best_d2 < bound**2: stop                   # no unconsidered node can win
 
-``lower_bound(box)`` is the squared distance from ``s`` to the box (per axis, the gap from
-``s_a`` to ``[lo_a, hi_a]`` with ``lo_a = o_a + (b_a << shift)`` and
-``hi_a = o_a + ((b_a + 1) << shift) - 1``, unbounded outwards for edge boxes). A skipped box can
-hold no node closer than ``ring_best``; the strict ``<`` in both tests keeps ties exact. Using the
-best *at the start of the ring* (not the running best) lets the gateware compute every box's
-bound ahead of the list walks, so its reads equal the model's. The result is the exact nearest
+``lower_bound(box)`` is ``max_a(gap_a)**2``, where ``gap_a`` is the gap from ``s_a`` to the box's
+extent ``[lo_a, hi_a]`` on axis ``a`` (``lo_a = o_a + (b_a << shift)``,
+``hi_a = o_a + ((b_a + 1) << shift) - 1``; edge boxes are unbounded outwards; 0 inside). Any
+node in the box is at least the largest gap away, so a skipped box can hold no node closer than
+``ring_best``; the strict ``<`` in both tests keeps ties exact. (The sum of squared gaps is a
+tighter bound that saves about 10 % of the reads on Map 1, but needs a multiplier per axis; one
+square of the largest gap needs one DSP48E1.) Using the best *at the start of the ring* (not the
+running best) lets the gateware compute every box's bound ahead of the list walks, so its reads
+equal the model's. The result is the exact nearest
 node by squared Euclidean distance in raw units, ties to the lowest index.
 """
 
@@ -173,8 +176,9 @@ class BoxGrid:
         return best
 
     def lower_bound(self, s, box):
-        """Squared distance from ``s`` to ``box`` (edge boxes unbounded outwards)."""
-        lb = 0
+        """``max(gap)**2``: a lower bound on the squared distance from ``s`` to any node in
+        ``box`` (edge boxes unbounded outwards)."""
+        worst = 0
         for v, o, b, g in zip(s, self.origin, box, self.dims):
             rel = v - o
             if b > 0 and rel < (b << self.shift):
@@ -183,8 +187,9 @@ class BoxGrid:
                 gap = rel - (((b + 1) << self.shift) - 1)
             else:
                 continue
-            lb += gap * gap
-        return lb
+            if gap > worst:
+                worst = gap
+        return worst * worst
 
 
 @dataclass
