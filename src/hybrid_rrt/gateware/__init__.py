@@ -1,0 +1,1 @@
+"""Amaranth gateware of the accelerator: the RRT core's blocks, the write networks, the tops."""

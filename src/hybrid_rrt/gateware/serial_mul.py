@@ -1,0 +1,84 @@
+"""A radix-4 serial multiplier: an unsigned product in ``ceil(a_width / 2)`` cycles, no DSP.
+
+Used where a product is needed rarely and a DSP48E1 would be wasted (the sampler's region
+mapping, the step length's gain prescale). Two bits of ``a`` per cycle: the accumulator adds
+0, b, 2b or 3b (3b precomputed at start) shifted into place.
+"""
+
+from amaranth import Module, Mux, Signal
+from amaranth.lib import wiring
+from amaranth.lib.wiring import In, Out
+
+__all__ = ["SerialMultiplier"]
+
+
+class SerialMultiplier(wiring.Component):
+    """``p = a * b`` (unsigned), ``done`` rises ``ceil(a_width / 2) + 1`` cycles after ``start``.
+
+    Parameters
+    ----------
+    a_width, b_width : int
+        Operand widths (positive).
+
+    Members
+    -------
+    start : In(1)
+        Latch ``a`` and ``b`` and begin (ignored while busy).
+    a, b : In
+        Operands.
+    busy, done : Out(1)
+        ``done`` is high from the cycle the product is ready until the next ``start``.
+    p : Out(a_width + b_width)
+        The product, valid while ``done``.
+    """
+
+    def __init__(self, a_width, b_width):
+        for name, w in (("A width", a_width), ("B width", b_width)):
+            if isinstance(w, bool) or not isinstance(w, int) or w < 1:
+                raise TypeError(f"{name} must be a positive integer, not {w!r}")
+        self._a_width = a_width
+        self._b_width = b_width
+        super().__init__({
+            "start": In(1), "a": In(a_width), "b": In(b_width),
+            "busy": Out(1), "done": Out(1), "p": Out(a_width + b_width),
+        })
+
+    @property
+    def a_width(self):
+        return self._a_width
+
+    @property
+    def b_width(self):
+        return self._b_width
+
+    @property
+    def cycles(self):
+        """Cycles from ``start`` to ``done``."""
+        return (self._a_width + 1) // 2 + 1
+
+    def elaborate(self, platform):
+        m = Module()
+        steps = (self._a_width + 1) // 2
+        width = self._a_width + self._b_width
+        a = Signal(2 * steps)
+        b1 = Signal(width)                  # b << 2k in step k
+        b3 = Signal(width)                  # 3b << 2k
+        acc = Signal(width)
+        count = Signal(range(steps + 1))
+        digit = a[:2]
+        addend = Mux(digit[1], Mux(digit[0], b3, b1 << 1), Mux(digit[0], b1, 0))
+        m.d.comb += self.p.eq(acc)
+        with m.FSM():
+            with m.State("IDLE"):
+                with m.If(self.start):
+                    m.d.sync += [a.eq(self.a), b1.eq(self.b), b3.eq(self.b + (self.b << 1)),
+                                 acc.eq(0), count.eq(0), self.done.eq(0)]
+                    m.next = "RUN"
+            with m.State("RUN"):
+                m.d.comb += self.busy.eq(1)
+                m.d.sync += [acc.eq(acc + addend), a.eq(a >> 2), b1.eq(b1 << 2),
+                             b3.eq(b3 << 2), count.eq(count + 1)]
+                with m.If(count == steps - 1):
+                    m.d.sync += self.done.eq(1)
+                    m.next = "IDLE"
+        return m

@@ -1,0 +1,75 @@
+"""Helpers for Amaranth's own simulator (async testbenches), shared by all unit tests.
+
+* :func:`simulate` runs testbenches on a design with a 100 MHz clock, optionally writing a VCD
+  (``$HYBRID_RRT_VCD`` names a directory to write every run's waves into).
+* :func:`stream_get` / :func:`stream_put` move one payload through a ``stream.Signature``
+  interface with valid/ready handshakes, optionally with random backpressure.
+"""
+
+import os
+import random
+
+from amaranth.sim import Simulator
+
+__all__ = ["simulate", "stream_get", "stream_put", "wait_for"]
+
+
+def simulate(dut, *testbenches, vcd=None, clock=1e-8, processes=()):
+    """Run async ``testbenches`` (``async def tb(ctx)``) on ``dut`` until all finish."""
+    sim = Simulator(dut)
+    sim.add_clock(clock)
+    for tb in testbenches:
+        sim.add_testbench(tb)
+    for p in processes:
+        sim.add_process(p)
+    if vcd is None and os.environ.get("HYBRID_RRT_VCD"):
+        os.makedirs(os.environ["HYBRID_RRT_VCD"], exist_ok=True)
+        name = os.environ.get("PYTEST_CURRENT_TEST", "sim").split(" ")[0]
+        vcd = os.path.join(os.environ["HYBRID_RRT_VCD"],
+                           "".join(c if c.isalnum() else "_" for c in name) + ".vcd")
+    if vcd:
+        with sim.write_vcd(vcd):
+            sim.run()
+    else:
+        sim.run()
+
+
+async def wait_for(ctx, signal, *, timeout=100_000):
+    """Tick until ``signal`` is true (checked after each edge); returns the cycles waited."""
+    for n in range(timeout):
+        if ctx.get(signal):
+            return n
+        await ctx.tick()
+    raise TimeoutError(f"{signal!r} stayed low for {timeout} cycles")
+
+
+async def stream_get(ctx, stream, *, ready_prob=1.0, rng=None, timeout=100_000):
+    """Take one payload from ``stream`` (we drive ready); returns the payload value."""
+    rng = rng or random
+    for _ in range(timeout):
+        ready = ready_prob >= 1.0 or rng.random() < ready_prob
+        ctx.set(stream.ready, ready)
+        await ctx.delay(1e-10)          # let combinational valid/payload settle
+        if ready and ctx.get(stream.valid):
+            payload = ctx.get(stream.payload)
+            await ctx.tick()
+            ctx.set(stream.ready, 0)
+            return payload
+        await ctx.tick()
+    raise TimeoutError(f"no payload on {stream!r} in {timeout} cycles")
+
+
+async def stream_put(ctx, stream, payload, *, valid_prob=1.0, rng=None, timeout=100_000):
+    """Offer ``payload`` on ``stream`` (we drive valid) until it is taken."""
+    rng = rng or random
+    for _ in range(timeout):
+        valid = valid_prob >= 1.0 or rng.random() < valid_prob
+        ctx.set(stream.valid, valid)
+        ctx.set(stream.payload, payload)
+        await ctx.delay(1e-10)
+        if valid and ctx.get(stream.ready):
+            await ctx.tick()
+            ctx.set(stream.valid, 0)
+            return
+        await ctx.tick()
+    raise TimeoutError(f"{stream!r} never took the payload in {timeout} cycles")
