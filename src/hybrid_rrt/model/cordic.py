@@ -183,6 +183,16 @@ class Cordic:
 
     def vector(self, x, y):
         """atan2(y, x) as raw Q3.13 and ``|(x, y)|`` in the inputs' raw units."""
+        ang, xg = self.vector_raw(x, y)
+        return ang, self.gain_correct(xg)
+
+    def gain_correct(self, xg):
+        """``round_shift(xg * inv_gain, 17)``: a vectoring result's magnitude (one DSP48E1)."""
+        return _round_shift(xg * self._inv_gain, INV_GAIN_BITS)
+
+    def vector_raw(self, x, y):
+        """atan2(y, x) and ``round_shift(x_n, guard)``, the magnitude before gain correction
+        (what the CORDIC unit itself outputs)."""
         arr = _is_array(x, y)
         if arr:
             x = np.asarray(x, dtype=np.int64)
@@ -201,10 +211,10 @@ class Cordic:
             x, y, z = x + d * (y >> i), y - d * (x >> i), z + d * a
         ang = _round_shift(z, g)
         ang = ang - TWO_PI * (ang > PI) + TWO_PI * (ang < -PI)
-        mag = _round_shift(_round_shift(x, g) * self._inv_gain, INV_GAIN_BITS)
+        xg = _round_shift(x, g)
         if not arr:
-            return int(ang), int(mag)
-        return np.asarray(ang, dtype=np.int64), mag
+            return int(ang), int(xg)
+        return np.asarray(ang, dtype=np.int64), xg
 
     def rotate(self, r, theta):
         """``(r cos theta, r sin theta)`` in r's raw units, theta raw Q3.13 in [-PI, PI]."""

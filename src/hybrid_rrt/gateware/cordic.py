@@ -1,0 +1,174 @@
+"""Iterative CORDIC unit (gateware of :mod:`hybrid_rrt.model.cordic`).
+
+One unit does both modes. It performs ``unroll`` micro-rotations per clock (1 or 2), so an
+operation takes ``1 + iterations / unroll`` cycles from ``start`` to ``done``. The iteration
+shifts ``x >> i`` and ``y >> i`` are barrel shifters; the arctangent table is a ROM of
+``iterations`` constants. Iterative rather than pipelined: an RRT core needs one operation at a
+time (its next operation depends on this one's result), and a 16-stage pipeline would cost
+about 16 times the adders for a throughput nothing uses. ``unroll=2`` halves the cycles for
+about twice the adders and shifters.
+
+Rotation takes the *prescaled* start value ``x0 = prescale(r)`` (``r / K`` with the guard bits,
+see the model); the 2-D core computes it once per run for its constant step length. Vectoring
+outputs the angle and ``round_shift(x_n, guard)``; a 3-D core multiplies that by ``inv_gain``
+for the magnitude.
+"""
+
+from amaranth import Array, Const, Module, Mux, Signal, signed
+from amaranth.lib import wiring
+from amaranth.lib.wiring import In, Out
+
+from ..fixed import ANGLE, HALF_PI, PI, TWO_PI
+from ..model.cordic import Cordic
+
+__all__ = ["CordicUnit", "VECTOR", "ROTATE"]
+
+VECTOR = 0
+ROTATE = 1
+
+
+class CordicUnit(wiring.Component):
+    """A CORDIC, bit-exact with :class:`hybrid_rrt.model.Cordic`.
+
+    Parameters
+    ----------
+    cordic : Cordic
+        The model definition (iterations, guard bits).
+    input_bits : int
+        Vectoring inputs satisfy ``|x|, |y| < 2**input_bits``; sizes the datapath.
+    unroll : int
+        Micro-rotations per cycle, 1 or 2 (``iterations`` must be a multiple).
+
+    Members
+    -------
+    start : In(1)
+        Begin an operation (ignored while busy).
+    mode : In(1)
+        ``VECTOR`` (0) or ``ROTATE`` (1).
+    x_in, y_in : In(signed(input_bits + 1))
+        Vectoring operands.
+    x0_in : In(signed)
+        Rotation start value ``prescale(r)``.
+    theta_in : In(signed(16))
+        Rotation angle (raw Q3.13, in [-pi, pi]).
+    busy, done : Out(1)
+        ``done`` is high from the end of an operation until the next ``start``.
+    angle : Out(signed(16))
+        Vectoring result.
+    x_out, y_out : Out(signed)
+        ``round_shift(x_n, guard)``, ``round_shift(y_n, guard)``.
+    """
+
+    def __init__(self, cordic=None, *, input_bits=18, unroll=1):
+        cordic = cordic if cordic is not None else Cordic()
+        if not isinstance(cordic, Cordic):
+            raise TypeError(f"CORDIC must be a Cordic, not {cordic!r}")
+        if unroll not in (1, 2):
+            raise ValueError(f"Unroll must be 1 or 2, not {unroll!r}")
+        if cordic.iterations % unroll:
+            raise ValueError(f"Iterations ({cordic.iterations}) must be a multiple of the "
+                             f"unroll factor ({unroll})")
+        if isinstance(input_bits, bool) or not isinstance(input_bits, int) \
+                or not 1 <= input_bits <= cordic.input_bits:
+            raise ValueError(f"Input bits must be an integer from 1 to {cordic.input_bits}, "
+                             f"not {input_bits!r}")
+        self._cordic = cordic
+        self._input_bits = input_bits
+        self._unroll = unroll
+        xy = cordic.xy_width(input_bits)
+        self._xy_width = xy
+        super().__init__({
+            "start": In(1), "mode": In(1),
+            "x_in": In(signed(input_bits + 1)), "y_in": In(signed(input_bits + 1)),
+            "x0_in": In(signed(xy)), "theta_in": In(signed(ANGLE.width)),
+            "busy": Out(1), "done": Out(1),
+            "angle": Out(signed(ANGLE.width)),
+            "x_out": Out(signed(xy - cordic.guard + 1)),
+            "y_out": Out(signed(xy - cordic.guard + 1)),
+        })
+
+    @property
+    def cordic(self):
+        return self._cordic
+
+    @property
+    def unroll(self):
+        return self._unroll
+
+    @property
+    def latency(self):
+        """Cycles from ``start`` to ``done``."""
+        return 1 + self._cordic.iterations // self._unroll
+
+    def elaborate(self, platform):
+        m = Module()
+        c = self._cordic
+        g = c.guard
+        n = c.iterations
+        xy_w, z_w = self._xy_width, c.z_width
+        x = Signal(signed(xy_w))
+        y = Signal(signed(xy_w))
+        z = Signal(signed(z_w))
+        mode = Signal()
+        it = Signal(range(n + 1))
+        atan = Array(Const(a, signed(z_w)) for a in c.atan_table)
+        pi_g = Const(c.pi_internal, signed(z_w))
+
+        # Load (on start): pre-rotation by pi for vectoring, quadrant fold for rotation.
+        # One negator serves both modes: x starts as +-(x_in << g) or +-x0.
+        neg = self.x_in < 0
+        vz = Mux(neg, Mux(self.y_in >= 0, pi_g, -pi_g), 0)
+        hi = self.theta_in > HALF_PI
+        lo = self.theta_in < -HALF_PI
+        x_src = Mux(self.mode == VECTOR, self.x_in << g, self.x0_in)
+        flip = Mux(self.mode == VECTOR, neg, hi | lo)
+        x_load = Signal(signed(xy_w))
+        m.d.comb += x_load.eq(Mux(flip, -x_src, x_src))
+        vy = Mux(neg, -self.y_in, self.y_in) << g
+        rz = (self.theta_in << g) + Mux(hi, -pi_g, Mux(lo, pi_g, 0))
+
+        # Micro-rotations: sigma = +1 when (vector and y >= 0) or (rotate and z < 0):
+        #   x' = x + sigma (y >> i),  y' = y - sigma (x >> i),  z' = z + sigma atan[i]
+        xs, ys, zs = x, y, z
+        for u in range(self._unroll):
+            i = it + u
+            sigma = Mux(mode == VECTOR, ys >= 0, zs < 0)
+            ysh = Signal(signed(xy_w), name=f"ysh{u}")
+            xsh = Signal(signed(xy_w), name=f"xsh{u}")
+            m.d.comb += [ysh.eq(ys >> i), xsh.eq(xs >> i)]
+            nx = Signal(signed(xy_w), name=f"x{u}")
+            ny = Signal(signed(xy_w), name=f"y{u}")
+            nz = Signal(signed(z_w), name=f"z{u}")
+            # One adder-subtractor each: a - b = a + ~b + 1 (the XOR folds into the carry LUTs).
+            m.d.comb += [
+                nx.eq(xs + Mux(sigma, ysh, ~ysh) + ~sigma),
+                ny.eq(ys + Mux(sigma, ~xsh, xsh) + sigma),
+                nz.eq(zs + Mux(sigma, atan[i], ~atan[i]) + ~sigma),
+            ]
+            xs, ys, zs = nx, ny, nz
+
+        half = 1 << (g - 1)
+        ang = Signal(signed(z_w - g + 1))
+        m.d.comb += [
+            ang.eq((z + half) >> g),
+            self.angle.eq(Mux(ang > PI, ang - TWO_PI, Mux(ang < -PI, ang + TWO_PI, ang))),
+            self.x_out.eq((x + half) >> g),
+            self.y_out.eq((y + half) >> g),
+        ]
+
+        with m.FSM():
+            with m.State("IDLE"):
+                with m.If(self.start):
+                    m.d.sync += [mode.eq(self.mode), it.eq(0), self.done.eq(0), x.eq(x_load)]
+                    with m.If(self.mode == VECTOR):
+                        m.d.sync += [y.eq(vy), z.eq(vz)]
+                    with m.Else():
+                        m.d.sync += [y.eq(0), z.eq(rz)]
+                    m.next = "RUN"
+            with m.State("RUN"):
+                m.d.comb += self.busy.eq(1)
+                m.d.sync += [x.eq(xs), y.eq(ys), z.eq(zs), it.eq(it + self._unroll)]
+                with m.If(it == n - self._unroll):
+                    m.d.sync += self.done.eq(1)
+                    m.next = "IDLE"
+        return m

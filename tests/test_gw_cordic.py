@@ -1,0 +1,54 @@
+"""Gateware CORDIC against the model, both modes, both unroll factors (amaranth.sim)."""
+
+import random
+
+import pytest
+
+from hybrid_rrt.fixed import HALF_PI, PI
+from hybrid_rrt.gateware.cordic import ROTATE, VECTOR, CordicUnit
+from hybrid_rrt.model.cordic import Cordic
+from hybrid_rrt.sim.amsim import simulate, wait_for
+
+NAMED_VECTORS = [(256, 0), (0, 256), (-256, 0), (0, -256), (-256, 1), (-256, -1), (0, 0),
+                 (1, 0), (-1, 0), (2 ** 15, -2 ** 15), (-(2 ** 15), 2 ** 15 - 1), (181, 181)]
+NAMED_ROTATIONS = [(256, 0), (256, PI), (256, -PI), (4096, HALF_PI), (4096, HALF_PI + 1),
+                   (4096, -HALF_PI), (4096, -HALF_PI - 1), (0, 1234), (2 ** 14 - 1, 7)]
+
+
+@pytest.mark.parametrize("unroll", [1, 2])
+def test_cordic_unit_matches_model(unroll):
+    model = Cordic()
+    dut = CordicUnit(model, input_bits=17, unroll=unroll)
+    rng = random.Random(unroll)
+    vecs = NAMED_VECTORS + [(rng.randrange(-2 ** 16, 2 ** 16), rng.randrange(-2 ** 16, 2 ** 16))
+                            for _ in range(150)]
+    rots = NAMED_ROTATIONS + [(rng.randrange(0, 2 ** 14), rng.randrange(-PI, PI + 1))
+                              for _ in range(150)]
+
+    async def run(ctx, mode, **inputs):
+        ctx.set(dut.mode, mode)
+        for k, v in inputs.items():
+            ctx.set(getattr(dut, k), v)
+        ctx.set(dut.start, 1)
+        await ctx.tick()
+        ctx.set(dut.start, 0)
+        n = await wait_for(ctx, dut.done)
+        assert n + 1 == dut.latency
+
+    async def tb(ctx):
+        for x, y in vecs:
+            await run(ctx, VECTOR, x_in=x, y_in=y)
+            assert (ctx.get(dut.angle), ctx.get(dut.x_out)) == model.vector_raw(x, y), (x, y)
+        for r, th in rots:
+            await run(ctx, ROTATE, x0_in=model.prescale(r), theta_in=th)
+            assert (ctx.get(dut.x_out), ctx.get(dut.y_out)) == model.rotate(r, th), (r, th)
+    simulate(dut, tb)
+
+
+def test_cordic_unit_parameters():
+    with pytest.raises(ValueError, match="Unroll must be 1 or 2, not 3"):
+        CordicUnit(Cordic(), unroll=3)
+    with pytest.raises(ValueError, match=r"Iterations \(15\) must be a multiple of the unroll "
+                                         r"factor \(2\)"):
+        CordicUnit(Cordic(15), unroll=2)
+    assert CordicUnit(Cordic(), unroll=2).latency == 9
