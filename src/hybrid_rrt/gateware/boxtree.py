@@ -1,0 +1,560 @@
+"""Tree memory with per-box lists and the box-method nearest search (gateware of
+:mod:`hybrid_rrt.model.nearest`).
+
+Memories (``amaranth.lib.memory``):
+
+* ``node_mem`` (``capacity`` words): a node's position (``coord_bits`` per axis, unsigned: nodes
+  always lie inside the map) and its angles;
+* ``next_mem`` (``capacity`` words): the next node in the same box (a valid bit and an index);
+* ``head_mem`` (one word per box of the finest grid): the newest node of each box, tagged with
+  the grid level it was written at, so a rebuild at a finer level needs no clearing (entries of
+  other levels read as empty). Coarser levels address a subset of the finest layout.
+
+Operations (one at a time; ``ready`` is high between them):
+
+* **insert** a state as node ``count``: 2 cycles, then a *rebuild* when the tree reaches the
+  next level's size (3 cycles per node, as the model's ``rebuild_reads`` count);
+* **query** a sample: the search of the model, ring by ring. Within a ring a bound pipeline
+  (box iterator, gaps, one DSP48E1 squaring the largest gap, compare with the best at ring start)
+  feeds the addresses of boxes not skipped through a small FIFO to the list walker, which reads
+  one head or one node per cycle; a 3-stage pipeline (differences, DSP48E1 squares, sum) updates
+  the best. At the end of a ring the pipelines drain and the stop test squares the ring bound on
+  the bound pipeline's DSP. Reads equal the model's exactly (tests compare them);
+* **clear**: empties the tree (one cycle per head entry).
+"""
+
+from amaranth import Array, Cat, Const, Module, Mux, Signal, signed, unsigned
+from amaranth.lib import data, wiring
+from amaranth.lib.fifo import SyncFIFO
+from amaranth.lib.memory import Memory
+from amaranth.lib.wiring import In, Out
+
+from ..model.nearest import BoxGrid
+from .records import bits_for, position_layout, state_layout
+
+__all__ = ["BoxTreeUnit"]
+
+_FIFO_DEPTH = 8
+_FIFO_SLACK = 4          # boxes that can be in flight in the bound pipeline
+
+
+def _log2(n):
+    return n.bit_length() - 1
+
+
+class BoxTreeUnit(wiring.Component):
+    """The tree memory and nearest search of one core.
+
+    Parameters
+    ----------
+    kinematics : Kinematics
+        The robot (state layout: positions and angles).
+    boxes : BoxGrid
+        The finest box grid (elaboration constant).
+    capacity : int
+        Maximum nodes.
+    coord_bits : int
+        Bits of a stored coordinate: every position lies in ``[0, 2**coord_bits)``.
+    """
+
+    def __init__(self, kinematics, *, boxes, capacity, coord_bits):
+        if not isinstance(boxes, BoxGrid) or boxes.ndim != kinematics.dims:
+            raise ValueError(f"Boxes must be a {kinematics.dims}-D BoxGrid, not {boxes!r}")
+        if isinstance(capacity, bool) or not isinstance(capacity, int) or not \
+                1 <= capacity <= 1 << 16:
+            raise ValueError(f"Capacity must be an integer from 1 to 65536, not {capacity!r}")
+        if isinstance(coord_bits, bool) or not isinstance(coord_bits, int) or not \
+                8 <= coord_bits <= 17:
+            raise ValueError(f"Coordinate bits must be an integer from 8 to 17, "
+                             f"not {coord_bits!r}")
+        self._kin = kinematics
+        self._boxes = boxes
+        self._capacity = capacity
+        self._coord_bits = coord_bits
+        self._dims = kinematics.dims
+        self._idx_bits = bits_for(capacity)
+        self._levels = boxes.max_level + 1
+        self._tag_bits = bits_for(self._levels)
+        ndim = self._dims
+        d2_bits = 2 * (coord_bits + 1) + 2
+        super().__init__({
+            "clear": In(1), "ready": Out(1), "done": Out(1),
+            "count": Out(self._idx_bits + 1), "full": Out(1),
+            "level": Out(self._tag_bits),
+            "ins_start": In(1), "ins_state": In(state_layout(kinematics)),
+            "q_start": In(1), "q_sample": In(position_layout(ndim)),
+            "r_index": Out(self._idx_bits), "r_state": Out(state_layout(kinematics)),
+            "r_d2": Out(d2_bits),
+            "considered": Out(32), "box_reads": Out(32), "node_reads": Out(32),
+            "rings": Out(32), "rebuild_nodes": Out(32),
+        })
+
+    @property
+    def capacity(self):
+        return self._capacity
+
+    @property
+    def index_bits(self):
+        return self._idx_bits
+
+    @property
+    def word_layout(self):
+        fields = {}
+        for f in self._kin.fields:
+            fields[f] = signed(16) if f in self._kin.angle_fields else \
+                unsigned(self._coord_bits)
+        return data.StructLayout(fields)
+
+    def elaborate(self, platform):
+        m = Module()
+        kin = self._kin
+        ndim = self._dims
+        grid = self._boxes
+        cb_bits = self._coord_bits
+        idx_bits = self._idx_bits
+        tag_bits = self._tag_bits
+        L = self._levels - 1
+        pos_fields = kin.fields[:ndim]
+        g0 = grid.dims
+        addr_shift = [0]
+        for gd in g0[:-1]:
+            addr_shift.append(addr_shift[-1] + _log2(gd))
+        n_boxes = grid.count
+
+        # -- memories -----------------------------------------------------------------------
+        word = self.word_layout
+        ptr = data.StructLayout({"idx": unsigned(idx_bits), "valid": unsigned(1)})
+        head = data.StructLayout({"ptr": ptr, "tag": unsigned(tag_bits)})
+        m.submodules.node_mem = node_mem = Memory(shape=word, depth=self._capacity, init=[])
+        m.submodules.next_mem = next_mem = Memory(shape=ptr, depth=self._capacity, init=[])
+        m.submodules.head_mem = head_mem = Memory(shape=head, depth=n_boxes, init=[])
+        node_rd = node_mem.read_port()
+        next_rd = next_mem.read_port()
+        head_rd = head_mem.read_port()
+        node_wr = node_mem.write_port()
+        next_wr = next_mem.write_port()
+        head_wr = head_mem.write_port()
+
+        # -- state ----------------------------------------------------------------------------
+        count = Signal(idx_bits + 1)
+        level = Signal(tag_bits, init=L)
+        m.d.comb += [self.count.eq(count), self.level.eq(level),
+                     self.full.eq(count == self._capacity)]
+
+        # Per-level constants, indexed by `level`.
+        def level_table(fn, shape):
+            return Array(Const(fn(j), shape) for j in range(L + 1))
+        dim_max = [level_table(lambda j, a=a: max(1, g0[a] >> j) - 1, unsigned(11))
+                   for a in range(ndim)]
+        max_lo = [level_table(lambda j, a=a: (max(1, g0[a] >> j) - 1) << (grid.shift + j),
+                              unsigned(32)) for a in range(ndim)]
+        box_size = level_table(lambda j: 1 << (grid.shift + j), unsigned(32))
+        lo_mask = level_table(lambda j: ~((1 << (grid.shift + j)) - 1) & 0xFFFFFFFF,
+                              unsigned(32))
+        B = Signal(32)
+        m.d.comb += B.eq(box_size[level])
+
+        # -- box_of: one shared combinational unit ---------------------------------------------
+        # rel = p - origin; box = clamp(rel >> shift_j); lo edge = box << shift_j.
+        bo_in = Signal(position_layout(ndim))
+        bo_rel = [Signal(signed(34), name=f"bo_rel{a}") for a in range(ndim)]
+        bo_box = [Signal(11, name=f"bo_box{a}") for a in range(ndim)]
+        bo_lo = [Signal(32, name=f"bo_lo{a}") for a in range(ndim)]
+        bo_addr = Signal(range(n_boxes) if n_boxes > 1 else 1)
+        shifted = []
+        for a in range(ndim):
+            q = Signal(signed(34), name=f"bo_q{a}")
+            m.d.comb += [bo_rel[a].eq(bo_in[a] - grid.origin[a]),
+                         q.eq((bo_rel[a] >> grid.shift) >> level)]
+            m.d.comb += [
+                bo_box[a].eq(Mux(q < 0, 0, Mux(q > dim_max[a][level], dim_max[a][level], q))),
+                bo_lo[a].eq(Mux(q < 0, 0, Mux(q > dim_max[a][level], max_lo[a][level],
+                                              bo_rel[a] & lo_mask[level]))),
+            ]
+            shifted.append(bo_box[a] << addr_shift[a])
+        addr_sum = shifted[0]
+        for s in shifted[1:]:
+            addr_sum = addr_sum | s
+        m.d.comb += bo_addr.eq(addr_sum)
+
+        def level_for(n):
+            """The finest level with at most max(n, 1) boxes (a priority over constants)."""
+            lvl = Const(L, tag_bits)
+            for j in range(L, -1, -1):
+                c = 1
+                for gd in g0:
+                    c *= max(1, gd >> j)
+                lvl = Mux(n >= c, j, lvl)
+            return lvl
+
+        # -- query state ----------------------------------------------------------------------
+        sample = Signal(position_layout(ndim))
+        rel = [Signal(signed(34), name=f"rel{a}") for a in range(ndim)]
+        cbox = [Signal(11, name=f"cbox{a}") for a in range(ndim)]
+        clo = [Signal(32, name=f"clo{a}") for a in range(ndim)]
+        r = Signal(11)
+        rB = Signal(33)                       # r * B
+        best_valid = Signal()
+        best_d2 = Signal(len(self.r_d2))
+        best_idx = Signal(idx_bits)
+        best_word = Signal(word)
+        ring_best_valid = Signal()
+        ring_best = Signal(len(self.r_d2))
+
+        # Ring extent per axis (in-grid box range and the lo edge of its first box).
+        rlo = [Signal(signed(12), name=f"rlo{a}") for a in range(ndim)]   # cbox - r
+        rhi = [Signal(signed(13), name=f"rhi{a}") for a in range(ndim)]   # cbox + r
+        for a in range(ndim):
+            m.d.comb += [rlo[a].eq(cbox[a] - r), rhi[a].eq(cbox[a] + r)]
+
+        # -- box iterator -------------------------------------------------------------------
+        it_run = Signal()                     # iterating the current ring
+        it_box = [Signal(11, name=f"it_box{a}") for a in range(ndim)]
+        it_lo = [Signal(signed(34), name=f"it_lo{a}") for a in range(ndim)]
+        it_emit = Signal()
+        it_stall = Signal()
+
+        def first_full(a):
+            """First in-grid box of the ring on axis a, and its lo edge."""
+            return (Mux(rlo[a] < 0, 0, rlo[a]), Mux(rlo[a] < 0, 0, clo[a] - rB))
+
+        def last_full(a):
+            return Mux(rhi[a] > dim_max[a][level], dim_max[a][level], rhi[a])
+
+        # Whether the row (given its outer coordinates) is a full row of the ring shell.
+        def row_full(outer):
+            full = Const(0)
+            for a in range(1, ndim):
+                full = full | (outer[a] == rlo[a]) | (outer[a] == rhi[a])
+            return full | (r == 0)
+
+        x_lo_ok = rlo[0] >= 0
+        x_hi_ok = rhi[0] <= dim_max[0][level]
+
+        def row_start(outer):
+            """(exists, x, lo_x) of the first box of a row."""
+            fx, flo = first_full(0)
+            full = row_full(outer)
+            exists = full | x_lo_ok | x_hi_ok
+            x = Mux(full | x_lo_ok, fx, rhi[0])
+            lox = Mux(full | x_lo_ok, flo, clo[0] + rB)
+            return exists, x, lox
+
+        # Row sequencing over the outer axes (y, then z), clamped to the grid.
+        outer_first = [None] + [first_full(a) for a in range(1, ndim)]
+        outer_last = [None] + [last_full(a) for a in range(1, ndim)]
+
+        it_init = Signal()                    # load the iterator for ring r
+        it_next = Signal()
+        # Candidate next position within the row.
+        full_now = row_full([None] + it_box[1:])
+        in_row_next_x = Signal(11)
+        in_row_next_lo = Signal(signed(34))
+        in_row_has_next = Signal()
+        m.d.comb += [
+            in_row_has_next.eq(Mux(full_now, it_box[0] < last_full(0),
+                                   (it_box[0] == rlo[0]) & x_lo_ok & x_hi_ok & (r != 0))),
+            in_row_next_x.eq(Mux(full_now, it_box[0] + 1, rhi[0])),
+            in_row_next_lo.eq(Mux(full_now, it_lo[0] + B, it_lo[0] + (rB << 1))),
+        ]
+        # Next row (outer coordinates) after the current one.
+        next_outer = [None] * ndim
+        next_outer_lo = [None] * ndim
+        outer_done = Signal()
+        if ndim == 2:
+            next_outer[1] = it_box[1] + 1
+            next_outer_lo[1] = it_lo[1] + B
+            m.d.comb += outer_done.eq(it_box[1] >= outer_last[1])
+        else:
+            y_wrap = it_box[1] >= outer_last[1]
+            fy, fylo = outer_first[1]
+            next_outer[1] = Mux(y_wrap, fy, it_box[1] + 1)
+            next_outer_lo[1] = Mux(y_wrap, fylo, it_lo[1] + B)
+            next_outer[2] = Mux(y_wrap, it_box[2] + 1, it_box[2])
+            next_outer_lo[2] = Mux(y_wrap, it_lo[2] + B, it_lo[2])
+            m.d.comb += outer_done.eq(y_wrap & (it_box[2] >= outer_last[2]))
+
+        # A row may have no in-grid box (a middle row whose two x extremes are both outside):
+        # the iterator then spends one cycle on it without emitting.
+        it_valid = Signal()                   # it_box holds a box to emit
+        with m.If(it_init):
+            starts = [first_full(a) for a in range(ndim)]
+            outer = [None] + [s[0] for s in starts[1:]]
+            exists, x, lox = row_start(outer)
+            m.d.sync += [it_run.eq(1), it_valid.eq(exists), it_box[0].eq(x), it_lo[0].eq(lox)]
+            for a in range(1, ndim):
+                m.d.sync += [it_box[a].eq(starts[a][0]), it_lo[a].eq(starts[a][1])]
+        with m.Elif(it_run & ~it_stall):
+            with m.If(it_valid & in_row_has_next):
+                m.d.sync += [it_box[0].eq(in_row_next_x), it_lo[0].eq(in_row_next_lo)]
+            with m.Elif(outer_done):
+                m.d.sync += [it_run.eq(0), it_valid.eq(0)]
+            with m.Else():
+                outer = [None] + [next_outer[a] for a in range(1, ndim)]
+                exists, x, lox = row_start(outer)
+                m.d.sync += [it_valid.eq(exists), it_box[0].eq(x), it_lo[0].eq(lox)]
+                for a in range(1, ndim):
+                    m.d.sync += [it_box[a].eq(next_outer[a]), it_lo[a].eq(next_outer_lo[a])]
+        m.d.comb += it_emit.eq(it_run & it_valid & ~it_stall)
+
+        # -- bound pipeline: A (gaps), B (square on a DSP), C (skip test, push) -------------------
+        a_valid = Signal()
+        a_gap = Signal(34)
+        a_addr = Signal.like(bo_addr)
+        b_valid = Signal()
+        b_sq = Signal(2 * (cb_bits + 1))
+        b_addr = Signal.like(bo_addr)
+        sq_bits = cb_bits + 1                 # gaps and bounds lie within the map: < 2**(cb+1)
+        sq_in = Signal(sq_bits)
+        sq_sel_bound = Signal()
+        bound = Signal(34)
+        m.submodules.fifo = fifo = SyncFIFO(width=len(bo_addr), depth=_FIFO_DEPTH)
+        m.d.comb += it_stall.eq(fifo.level >= _FIFO_DEPTH - _FIFO_SLACK)
+
+        gaps = []
+        for a in range(ndim):
+            lo_e = it_lo[a]
+            hi_e = it_lo[a] + B - 1
+            gap = Signal(34, name=f"gap{a}")
+            m.d.comb += gap.eq(Mux((it_box[a] > 0) & (rel[a] < lo_e), lo_e - rel[a],
+                                   Mux((it_box[a] < dim_max[a][level]) & (rel[a] > hi_e),
+                                       rel[a] - hi_e, 0)))
+            gaps.append(gap)
+        mgap = gaps[0]
+        for gp in gaps[1:]:
+            mgap = Mux(gp > mgap, gp, mgap)
+        box_addr = it_box[0] << addr_shift[0]
+        for a in range(1, ndim):
+            box_addr = box_addr | (it_box[a] << addr_shift[a])
+        m.d.sync += [a_valid.eq(it_emit), a_gap.eq(mgap), a_addr.eq(box_addr)]
+        sq_src = Mux(sq_sel_bound, bound, a_gap)
+        m.d.comb += sq_in.eq(Mux(sq_src >> sq_bits != 0, (1 << sq_bits) - 1, sq_src))
+        m.d.sync += [b_valid.eq(a_valid), b_sq.eq(sq_in * sq_in), b_addr.eq(a_addr)]
+        skip = ring_best_valid & (ring_best < b_sq)
+        m.d.comb += [fifo.w_data.eq(b_addr), fifo.w_en.eq(b_valid & ~skip)]
+
+        # -- walker -----------------------------------------------------------------------------
+        walk_state = Signal(2)                # 0 idle, 1 head read pending, 2 node read pending
+        walk_idx = Signal(idx_bits)
+        d1_valid = Signal()
+        head_entry = Signal(head)
+        m.d.comb += head_entry.eq(head_rd.data)
+        head_ok = head_entry.ptr.valid & (head_entry.tag == level)
+        next_ok = next_rd.data.valid
+        pop = Signal()
+        m.d.comb += [pop.eq(0), fifo.r_en.eq(pop), head_rd.addr.eq(fifo.r_data),
+                     head_rd.en.eq(pop)]
+        node_issue = Signal()
+        node_addr = Signal(idx_bits)
+        # the node/next read ports are shared with insert's and rebuild's reads
+        q_node_addr = Signal(idx_bits)
+        q_node_en = Signal()
+        searching = Signal()
+        with m.If(searching):
+            with m.Switch(walk_state):
+                with m.Case(0):
+                    with m.If(fifo.r_rdy):
+                        m.d.comb += pop.eq(1)
+                        m.d.sync += walk_state.eq(1)
+                with m.Case(1):               # head data is here
+                    with m.If(head_ok):
+                        m.d.comb += [node_issue.eq(1), node_addr.eq(head_entry.ptr.idx)]
+                        m.d.sync += walk_state.eq(2)
+                    with m.Elif(fifo.r_rdy):
+                        m.d.comb += pop.eq(1)
+                    with m.Else():
+                        m.d.sync += walk_state.eq(0)
+                with m.Case(2):               # node data is here
+                    m.d.comb += d1_valid.eq(1)
+                    with m.If(next_ok):
+                        m.d.comb += [node_issue.eq(1), node_addr.eq(next_rd.data.idx)]
+                    with m.Elif(fifo.r_rdy):
+                        m.d.comb += pop.eq(1)
+                        m.d.sync += walk_state.eq(1)
+                    with m.Else():
+                        m.d.sync += walk_state.eq(0)
+        m.d.comb += [q_node_addr.eq(node_addr), q_node_en.eq(node_issue)]
+        with m.If(node_issue):
+            m.d.sync += walk_idx.eq(node_addr)
+
+        # -- distance pipeline: D1 differences, D2 squares (DSP), D3 sum, then compare -----------
+        d_word = Signal(word)
+        m.d.comb += d_word.eq(node_rd.data)
+        e1_valid, e2_valid, e3_valid = Signal(), Signal(), Signal()
+        e1_idx, e2_idx, e3_idx = Signal(idx_bits), Signal(idx_bits), Signal(idx_bits)
+        e1_word, e2_word, e3_word = Signal(word), Signal(word), Signal(word)
+        diffs = [Signal(signed(cb_bits + 2), name=f"diff{a}") for a in range(ndim)]
+        squares = [Signal(2 * (cb_bits + 2), name=f"sq{a}") for a in range(ndim)]
+        d2 = Signal(len(self.r_d2))
+        m.d.sync += [e1_valid.eq(d1_valid), e1_idx.eq(walk_idx), e1_word.eq(d_word)]
+        for a, f in enumerate(pos_fields):
+            m.d.sync += diffs[a].eq(sample[a] - getattr(d_word, f))
+        m.d.sync += [e2_valid.eq(e1_valid), e2_idx.eq(e1_idx), e2_word.eq(e1_word)]
+        for a in range(ndim):
+            m.d.sync += squares[a].eq(diffs[a] * diffs[a])
+        total = squares[0]
+        for s in squares[1:]:
+            total = total + s
+        m.d.sync += [e3_valid.eq(e2_valid), e3_idx.eq(e2_idx), e3_word.eq(e2_word), d2.eq(total)]
+        better = ~best_valid | (d2 < best_d2) | ((d2 == best_d2) & (e3_idx < best_idx))
+        with m.If(e3_valid & better):
+            m.d.sync += [best_valid.eq(1), best_d2.eq(d2), best_idx.eq(e3_idx),
+                         best_word.eq(e3_word)]
+
+        # -- outputs ------------------------------------------------------------------------------
+        m.d.comb += [self.r_index.eq(best_idx), self.r_d2.eq(best_d2)]
+        for f in kin.fields:
+            m.d.comb += getattr(self.r_state, f).eq(getattr(best_word, f))
+
+        # -- counters ---------------------------------------------------------------------------
+        with m.If(it_emit):
+            m.d.sync += self.considered.eq(self.considered + 1)
+        with m.If(pop):
+            m.d.sync += self.box_reads.eq(self.box_reads + 1)
+        with m.If(node_issue):
+            m.d.sync += self.node_reads.eq(self.node_reads + 1)
+
+        # -- insert / rebuild datapath -------------------------------------------------------
+        ins_word = Signal(word)
+        for f in kin.fields:
+            m.d.comb += getattr(ins_word, f).eq(getattr(self.ins_state, f))
+        sel_addr = Signal.like(bo_addr)
+        rb_i = Signal(idx_bits + 1)
+        rb_node_en = Signal()
+        ctl_head_addr = Signal.like(bo_addr)
+        ctl_head_en = Signal()
+        m.d.comb += [
+            node_rd.addr.eq(Mux(rb_node_en, rb_i, q_node_addr)),
+            node_rd.en.eq(rb_node_en | q_node_en),
+            next_rd.addr.eq(q_node_addr), next_rd.en.eq(q_node_en),
+        ]
+        with m.If(ctl_head_en):
+            m.d.comb += [head_rd.addr.eq(ctl_head_addr), head_rd.en.eq(1)]
+
+        # The position box_of looks at: the sample (query setup), the new node (insert) or the
+        # node being re-inserted (rebuild, from node_mem).
+        bo_src = Signal(2)
+        rb_pos = Signal(position_layout(ndim))
+        for a, f in enumerate(pos_fields):
+            m.d.comb += rb_pos[a].eq(getattr(d_word, f))
+        with m.Switch(bo_src):
+            with m.Case(0):
+                m.d.comb += bo_in.eq(self.q_sample)
+            with m.Case(1):
+                for a, f in enumerate(pos_fields):
+                    m.d.comb += bo_in[a].eq(getattr(self.ins_state, f))
+            with m.Case(2):
+                m.d.comb += bo_in.eq(rb_pos)
+
+        stored = Signal(ptr)          # the next pointer to store for the node being linked
+        m.d.comb += [stored.valid.eq(head_ok), stored.idx.eq(head_entry.ptr.idx)]
+        clear_addr = Signal.like(bo_addr)
+        ring_done = Signal()
+        m.d.comb += ring_done.eq(~it_run & ~a_valid & ~b_valid & ~fifo.r_rdy & (walk_state == 0)
+                                 & ~d1_valid & ~e1_valid & ~e2_valid & ~e3_valid)
+
+        # Stop test operands.
+        bnd = Signal(34)
+        any_bounded = Signal()
+        cand = []
+        for a in range(ndim):
+            lo_side = Signal(34, name=f"lo_side{a}")
+            hi_side = Signal(34, name=f"hi_side{a}")
+            m.d.comb += [lo_side.eq(rel[a] - (clo[a] - rB)),
+                         hi_side.eq((clo[a] + rB + B) - rel[a])]
+            cand.append((rlo[a] > 0, lo_side))
+            cand.append((rhi[a] < dim_max[a][level], hi_side))
+        bmin = Const((1 << 34) - 1, 34)
+        anyb = Const(0)
+        for ok, v in cand:
+            bmin = Mux(ok & (v < bmin), v, bmin)
+            anyb = anyb | ok
+        m.d.comb += [bnd.eq(bmin), any_bounded.eq(anyb)]
+        bound_sq = Signal.like(b_sq)
+
+        with m.FSM():
+            with m.State("CLEAR"):
+                m.d.comb += [head_wr.addr.eq(clear_addr), head_wr.en.eq(1), head_wr.data.eq(0)]
+                m.d.sync += clear_addr.eq(clear_addr + 1)
+                with m.If(clear_addr == n_boxes - 1):
+                    m.d.sync += [count.eq(0), level.eq(L), clear_addr.eq(0)]
+                    m.next = "IDLE"
+            with m.State("IDLE"):
+                m.d.comb += self.ready.eq(1)
+                with m.If(self.clear):
+                    m.d.sync += [clear_addr.eq(0), self.considered.eq(0),
+                                 self.box_reads.eq(0), self.node_reads.eq(0),
+                                 self.rings.eq(0), self.rebuild_nodes.eq(0)]
+                    m.next = "CLEAR"
+                with m.Elif(self.ins_start):
+                    m.d.comb += [bo_src.eq(1), node_wr.addr.eq(count), node_wr.en.eq(1),
+                                 node_wr.data.eq(ins_word), ctl_head_addr.eq(bo_addr),
+                                 ctl_head_en.eq(1)]
+                    m.d.sync += sel_addr.eq(bo_addr)
+                    m.next = "INS_LINK"
+                with m.Elif(self.q_start):
+                    m.d.comb += bo_src.eq(0)
+                    m.d.sync += [sample.eq(self.q_sample), r.eq(0), rB.eq(0),
+                                 best_valid.eq(0), ring_best_valid.eq(0)]
+                    for a in range(ndim):
+                        m.d.sync += [rel[a].eq(bo_rel[a]), cbox[a].eq(bo_box[a]),
+                                     clo[a].eq(bo_lo[a])]
+                    m.next = "Q_START_RING"
+            with m.State("INS_LINK"):
+                m.d.comb += [next_wr.addr.eq(count), next_wr.en.eq(1), next_wr.data.eq(stored),
+                             head_wr.addr.eq(sel_addr), head_wr.en.eq(1),
+                             head_wr.data.eq(Cat(count[:idx_bits], Const(1, 1),
+                                                 level))]
+                new_level = level_for(count + 1)
+                m.d.sync += count.eq(count + 1)
+                with m.If(new_level < level):
+                    m.d.sync += [level.eq(new_level), rb_i.eq(0)]
+                    m.next = "RB_READ"
+                with m.Else():
+                    m.d.comb += self.done.eq(1)
+                    m.next = "IDLE"
+            with m.State("RB_READ"):
+                m.d.comb += rb_node_en.eq(1)
+                m.next = "RB_HEAD"
+            with m.State("RB_HEAD"):
+                m.d.comb += [bo_src.eq(2), ctl_head_addr.eq(bo_addr), ctl_head_en.eq(1)]
+                m.d.sync += sel_addr.eq(bo_addr)
+                m.next = "RB_LINK"
+            with m.State("RB_LINK"):
+                m.d.comb += [next_wr.addr.eq(rb_i), next_wr.en.eq(1), next_wr.data.eq(stored),
+                             head_wr.addr.eq(sel_addr), head_wr.en.eq(1),
+                             head_wr.data.eq(Cat(rb_i[:idx_bits], Const(1, 1), level))]
+                m.d.sync += [rb_i.eq(rb_i + 1), self.rebuild_nodes.eq(self.rebuild_nodes + 1)]
+                with m.If(rb_i == count - 1):
+                    m.d.comb += self.done.eq(1)
+                    m.next = "IDLE"
+                with m.Else():
+                    m.next = "RB_READ"
+            with m.State("Q_START_RING"):
+                m.d.comb += it_init.eq(1)
+                m.next = "Q_RING"
+            with m.State("Q_RING"):
+                m.d.comb += searching.eq(1)
+                with m.If(ring_done):
+                    m.next = "Q_BOUND"
+            with m.State("Q_BOUND"):
+                m.d.sync += [bound.eq(bnd), sq_sel_bound.eq(1)]
+                m.d.sync += self.rings.eq(self.rings + 1)
+                with m.If(~any_bounded):
+                    m.d.comb += self.done.eq(1)
+                    m.d.sync += sq_sel_bound.eq(0)
+                    m.next = "IDLE"
+                with m.Else():
+                    m.next = "Q_SQUARE"
+            with m.State("Q_SQUARE"):            # bound is registered; squaring takes a cycle
+                m.next = "Q_DECIDE"
+            with m.State("Q_DECIDE"):
+                m.d.sync += sq_sel_bound.eq(0)
+                with m.If(best_valid & (best_d2 < b_sq)):
+                    m.d.comb += self.done.eq(1)
+                    m.next = "IDLE"
+                with m.Else():
+                    m.d.sync += [r.eq(r + 1), rB.eq(rB + B), ring_best.eq(best_d2),
+                                 ring_best_valid.eq(best_valid)]
+                    m.next = "Q_START_RING"
+        return m

@@ -1,0 +1,97 @@
+"""Gateware box tree against the model BoxTree: results and every read count (amaranth.sim)."""
+
+import random
+
+import pytest
+
+from hybrid_rrt.gateware.boxtree import BoxTreeUnit
+from hybrid_rrt.model import make_kinematics
+from hybrid_rrt.model.nearest import BoxGrid, BoxTree
+from hybrid_rrt.sim.amsim import simulate, wait_for
+
+
+async def _op(ctx, dut, start, **inputs):
+    for k, v in inputs.items():
+        ctx.set(getattr(dut, k), v)
+    ctx.set(getattr(dut, start), 1)
+    await ctx.tick()
+    ctx.set(getattr(dut, start), 0)
+    return await wait_for(ctx, dut.ready)
+
+
+def _scenario(kin, grid, capacity, nodes, queries_per_insert, rng, extent, cluster=None,
+              lattice=None):
+    model = BoxTree(grid, capacity)
+    dut = BoxTreeUnit(kin, boxes=grid, capacity=capacity, coord_bits=extent.bit_length())
+    ndim = kin.dims
+
+    def point(clustered, step=1):
+        if clustered:
+            return tuple(rng.randrange(0, cluster, step) for _ in range(ndim))
+        return tuple(rng.randrange(0, extent, step) for _ in range(ndim))
+
+    async def tb(ctx):
+        await wait_for(ctx, dut.ready, timeout=grid.count + 10)   # the reset-time clear
+        cost = [0, 0, 0, 0]
+        for k in range(nodes):
+            pos = point(cluster is not None, lattice or 1)
+            state = pos + tuple(rng.randrange(-25736, 25737) for _ in kin.angle_fields)
+            model.insert(pos)
+            await _op(ctx, dut, "ins_start", ins_state=dict(zip(kin.fields, state)))
+            assert ctx.get(dut.count) == k + 1
+            assert ctx.get(dut.level) == model.level, k
+            assert ctx.get(dut.rebuild_nodes) == model.rebuild_reads
+            for _ in range(queries_per_insert):
+                if lattice:                   # on or between lattice points: many exact ties
+                    s = point(False, lattice // 2)
+                else:
+                    s = point(False) if rng.random() < 0.7 else tuple(
+                        rng.randrange(-300, extent + 300) for _ in range(ndim))
+                i, d2, c = model.nearest(s)
+                await _op(ctx, dut, "q_start", q_sample=list(s))
+                assert (ctx.get(dut.r_index), ctx.get(dut.r_d2)) == (i, d2), (k, s)
+                got_state = ctx.get(dut.r_state)
+                assert tuple(getattr(got_state, f) for f in kin.fields[:ndim]) == \
+                    model.position(i)
+                for n, (field, delta) in enumerate(zip(
+                        ("considered", "box_reads", "node_reads", "rings"),
+                        (c.considered, c.box_reads, c.node_reads, c.rings))):
+                    cost[n] += delta
+                    assert ctx.get(getattr(dut, field)) == cost[n], (field, k, s)
+    return dut, tb
+
+
+@pytest.mark.parametrize("seed", [1, 2])
+def test_boxtree_2d_against_model(seed):
+    rng = random.Random(seed)
+    kin = make_kinematics("differential")
+    grid = BoxGrid((256 * 3, 256 * 5), 8, (16, 8))       # offset origin, non-square grid
+    dut, tb = _scenario(kin, grid, 200, 140, 2, rng, extent=40 * 256)
+    simulate(dut, tb)
+
+
+def test_boxtree_2d_clustered_sparse():
+    rng = random.Random(7)
+    kin = make_kinematics("differential")
+    grid = BoxGrid((0, 0), 8, (32, 32))
+    dut, tb = _scenario(kin, grid, 1024, 60, 3, rng, extent=32 * 256, cluster=3 * 256)
+    simulate(dut, tb)
+
+
+def test_boxtree_3d_against_model():
+    rng = random.Random(3)
+    kin = make_kinematics("fixedwing")
+    grid = BoxGrid((0, 0, 0), 8, (8, 8, 4))
+    dut, tb = _scenario(kin, grid, 128, 90, 2, rng, extent=16 * 256)
+    simulate(dut, tb)
+
+
+@pytest.mark.parametrize("kin_name,dims", [("differential", (8, 8)), ("quadcopter", (4, 4, 4))])
+def test_boxtree_exact_ties_on_a_lattice(kin_name, dims):
+    """Nodes on a 128-unit lattice, samples on a 64-unit one: equal distances (ties to the
+    lowest index) and box bounds equal to the best distance (which must not be skipped)."""
+    rng = random.Random(11)
+    kin = make_kinematics(kin_name)
+    grid = BoxGrid((0,) * len(dims), 8, dims)
+    dut, tb = _scenario(kin, grid, 64, 60, 4, rng, extent=8 * 256, lattice=128)
+    simulate(dut, tb)
