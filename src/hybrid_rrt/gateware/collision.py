@@ -1,0 +1,189 @@
+"""Edge collision checker (gateware of :mod:`hybrid_rrt.model.collision`).
+
+The traversal of the model, cell by cell: after a setup cycle, one DSP48E1 forms the initial
+cross products ``E_ab = b_a * d_b - b_b * d_a`` (two cycles in 2-D, six in 3-D, one product per
+cycle, accumulated); then each cycle steps to the next cell, checks it against the grid bounds and
+issues its map read, while the previous cell's map bit comes back. The walk stops at the first
+blocked or out-of-grid cell. ``reads`` counts the map reads whose data was examined, which is the
+model's count.
+
+The map is read through ``map_addr``/``map_en``/``map_data``: a synchronous read port of the
+core's map memory (one bit per cell at ``x + X * (y + Y * z)``, ``X, Y`` powers of two).
+"""
+
+from amaranth import Cat, Const, Module, Mux, Signal, signed, unsigned
+from amaranth.lib import wiring
+from amaranth.lib.wiring import In, Out
+
+from ..model.collision import CELL_SHIFT
+from .records import bits_for, position_layout
+
+__all__ = ["CollisionChecker"]
+
+_CELL = 1 << CELL_SHIFT
+
+
+class CollisionChecker(wiring.Component):
+    """Checks the edge ``p0 -> p1``.
+
+    Parameters
+    ----------
+    shape : tuple of int
+        Map cells per axis ``(x, y[, z])`` (bounds of the grid).
+    step_bits : int
+        ``|p1 - p0| < 2**step_bits`` per axis (the step length bound, 14 for steps < 64 cells).
+
+    Members
+    -------
+    start : In(1)
+    p0, p1 : In(position_layout(dims))
+        Raw Q24.8 positions; ``p0`` lies in a free cell.
+    busy, done : Out(1)
+        ``done`` is high from the end of a check until the next ``start``.
+    free : Out(1)
+        The edge passes through free cells only (valid while ``done``).
+    map_addr : Out, map_en : Out(1), map_data : In(1)
+        The map read port (data one cycle after the address).
+    reads : Out(32)
+        Map reads examined since reset.
+    """
+
+    def __init__(self, shape, *, step_bits=14):
+        shape = tuple(int(s) for s in shape)
+        if len(shape) not in (2, 3) or min(shape) < 1:
+            raise ValueError(f"Shape must be 2 or 3 positive sizes, not {shape!r}")
+        self._shape = shape
+        self._storage = tuple(1 << max(0, (s - 1).bit_length()) for s in shape)
+        self._step_bits = step_bits
+        dims = len(shape)
+        addr_bits = sum(max(0, (s - 1).bit_length()) for s in self._storage) or 1
+        super().__init__({
+            "start": In(1), "p0": In(position_layout(dims)), "p1": In(position_layout(dims)),
+            "busy": Out(1), "done": Out(1), "free": Out(1),
+            "map_addr": Out(addr_bits), "map_en": Out(1), "map_data": In(1),
+            "reads": Out(32),
+        })
+
+    @property
+    def storage_shape(self):
+        return self._storage
+
+    def elaborate(self, platform):
+        m = Module()
+        dims = len(self._shape)
+        sb = self._step_bits
+        cell_bits = 24 + 2                     # cell index of a Q24.8 coordinate, with sign
+        c = [Signal(signed(cell_bits), name=f"c{a}") for a in range(dims)]
+        n = [Signal(sb - CELL_SHIFT + 2, name=f"n{a}") for a in range(dims)]
+        d = [Signal(sb + 1, name=f"d{a}") for a in range(dims)]
+        up = [Signal(name=f"up{a}") for a in range(dims)]
+        b = [Signal(CELL_SHIFT + 1, name=f"b{a}") for a in range(dims)]
+        pairs = [(a, q) for a in range(dims) for q in range(a + 1, dims)]
+        e_bits = CELL_SHIFT + sb + 4
+        E = {pq: Signal(signed(e_bits), name=f"E{pq[0]}{pq[1]}") for pq in pairs}
+
+        # Setup values from the operands.
+        for a in range(dims):
+            p0, p1 = self.p0[a], self.p1[a]
+            c0 = p0 >> CELL_SHIFT
+            e0 = p1 >> CELL_SHIFT
+            frac = p0[:CELL_SHIFT]
+            diff = Signal(signed(33), name=f"diff{a}")
+            cdiff = Signal(signed(cell_bits + 1), name=f"cdiff{a}")
+            m.d.comb += [diff.eq(p1 - p0), cdiff.eq(e0 - c0)]
+            with m.If(self.start & ~self.busy):
+                m.d.sync += [
+                    c[a].eq(c0),
+                    n[a].eq(Mux(cdiff < 0, -cdiff, cdiff)),
+                    d[a].eq(Mux(diff < 0, -diff, diff)),
+                    up[a].eq(cdiff > 0),
+                    b[a].eq(Mux(cdiff > 0, _CELL - frac, frac)),
+                ]
+
+        # One multiplier, one product per cycle: E_aq = b_a*d_q - b_q*d_a, pair by pair.
+        step = Signal(range(2 * len(pairs) + 1))
+        mul_a = Signal(CELL_SHIFT + 1)
+        mul_b = Signal(sb + 1)
+        prod = Signal(e_bits)
+        m.d.comb += prod.eq(mul_a * mul_b)
+        for k, (a, q) in enumerate(pairs):
+            with m.If(step == 2 * k):
+                m.d.comb += [mul_a.eq(b[a]), mul_b.eq(d[q])]
+            with m.If(step == 2 * k + 1):
+                m.d.comb += [mul_a.eq(b[q]), mul_b.eq(d[a])]
+
+        # Axis choice: the earliest boundary among axes with steps left, ties to the lowest.
+        def earliest(a):
+            ok = n[a] != 0
+            for q in range(dims):
+                if q == a:
+                    continue
+                if q > a:
+                    ok = ok & ((n[q] == 0) | (E[(a, q)] <= 0))
+                else:
+                    ok = ok & ((n[q] == 0) | (E[(q, a)] > 0))
+            return ok
+        pick = [Signal(name=f"pick{a}") for a in range(dims)]
+        taken = Const(0)
+        for a in range(dims):
+            m.d.comb += pick[a].eq(earliest(a) & ~taken)
+            taken = taken | pick[a]
+        any_step = Signal()
+        m.d.comb += any_step.eq(taken)
+
+        # The cell after this step.
+        nc = [Signal(signed(cell_bits), name=f"nc{a}") for a in range(dims)]
+        for a in range(dims):
+            m.d.comb += nc[a].eq(Mux(pick[a], Mux(up[a], c[a] + 1, c[a] - 1), c[a]))
+        inside = Const(1)
+        for a in range(dims):
+            inside = inside & (nc[a] >= 0) & (nc[a] < self._shape[a])
+        addr_parts = []
+        for a in range(dims):
+            w = max(0, (self._storage[a] - 1).bit_length())
+            if w:
+                addr_parts.append(nc[a][:w])
+        m.d.comb += self.map_addr.eq(Cat(*addr_parts) if addr_parts else 0)
+
+        pending = Signal()                    # a read was issued last cycle
+        with m.FSM():
+            with m.State("IDLE"):
+                with m.If(self.start):
+                    m.d.sync += [step.eq(0), self.done.eq(0), pending.eq(0)]
+                    m.next = "PRODUCTS" if pairs else "WALK"
+            if pairs:
+                with m.State("PRODUCTS"):
+                    m.d.comb += self.busy.eq(1)
+                    for k, pq in enumerate(pairs):
+                        with m.If(step == 2 * k):
+                            m.d.sync += E[pq].eq(prod)
+                        with m.If(step == 2 * k + 1):
+                            m.d.sync += E[pq].eq(E[pq] - prod)
+                    m.d.sync += step.eq(step + 1)
+                    with m.If(step == 2 * len(pairs) - 1):
+                        m.next = "WALK"
+            with m.State("WALK"):
+                m.d.comb += self.busy.eq(1)
+                blocked = pending & self.map_data
+                with m.If(pending):
+                    m.d.sync += self.reads.eq(self.reads + 1)
+                with m.If(blocked):
+                    m.d.sync += [self.free.eq(0), self.done.eq(1), pending.eq(0)]
+                    m.next = "IDLE"
+                with m.Elif(~any_step):
+                    m.d.sync += [self.free.eq(1), self.done.eq(1), pending.eq(0)]
+                    m.next = "IDLE"
+                with m.Elif(~inside):
+                    m.d.sync += [self.free.eq(0), self.done.eq(1), pending.eq(0)]
+                    m.next = "IDLE"
+                with m.Else():
+                    m.d.comb += self.map_en.eq(1)
+                    m.d.sync += pending.eq(1)
+                    for a in range(dims):
+                        m.d.sync += [c[a].eq(nc[a]), n[a].eq(n[a] - pick[a])]
+                    for (a, q) in pairs:
+                        with m.If(pick[a]):
+                            m.d.sync += E[(a, q)].eq(E[(a, q)] + (d[q] << CELL_SHIFT))
+                        with m.If(pick[q]):
+                            m.d.sync += E[(a, q)].eq(E[(a, q)] - (d[a] << CELL_SHIFT))
+        return m

@@ -1,0 +1,276 @@
+"""The RRT core: sampler, box-method nearest search, kinematic extension, collision check,
+tree memory, and a stream of node records (gateware of :class:`hybrid_rrt.model.RrtCore`).
+
+Sequence per sample (the model's loop)::
+
+    SAMPLE   take the next sample (the sampler has it ready)
+    SEARCH   nearest node (box tree query)
+    EXTEND   new state (CORDIC)
+    COLLIDE  edge check on the map
+    INSERT   append the node (box tree insert, sometimes a rebuild)   -- if free
+    EMIT     offer the record on ``nodes``; the core waits while it is not taken
+
+The root is inserted and emitted first. When the tree holds ``capacity`` nodes the core stops
+with ``full``; ``stop`` ends a run between samples. ``done`` stays high until the next
+``start``. Backpressure on ``nodes`` stalls the core: no record is dropped or reordered.
+
+Configuration (``config``) is read during the whole run and must be held stable while ``busy``.
+The box grid, map, capacity and kinematics are elaboration parameters.
+"""
+
+from amaranth import Module, Mux, Signal, signed
+from amaranth.lib import data, stream, wiring
+from amaranth.lib.wiring import In, Out
+
+from ..fixed import ANGLE, COORD
+from ..model.core import CoreConfig
+from .boxtree import BoxTreeUnit
+from .collision import CollisionChecker
+from .extend import Extender
+from .mapmem import MapMemory, map_port_signature
+from .records import bits_for, position_layout, record_layout, state_layout
+from .sampler import Sampler
+
+__all__ = ["RrtCore", "config_layout", "config_value"]
+
+
+def config_layout(kinematics):
+    """Run-time configuration of a core."""
+    dims = kinematics.dims
+    return data.StructLayout({
+        "seed": 32,
+        "start": state_layout(kinematics),
+        "lo": position_layout(dims), "hi": position_layout(dims),
+        "goal": position_layout(dims), "goal_bias": 16,
+        "step": signed(COORD.width), "max_turn": signed(ANGLE.width),
+        "max_climb": signed(ANGLE.width), "max_gamma": signed(ANGLE.width),
+    })
+
+
+def config_value(cfg):
+    """The ``config`` value (a dict) of a model :class:`~hybrid_rrt.model.CoreConfig`."""
+    k = cfg.kinematics
+    p = k.params
+    dims = k.dims
+    return {
+        "seed": cfg.seed,
+        "start": dict(zip(k.fields, cfg.start)),
+        "lo": list(cfg.region.lo), "hi": list(cfg.region.hi),
+        "goal": list(cfg.goal) if cfg.goal is not None else [0] * dims,
+        "goal_bias": cfg.goal_bias,
+        "step": p["step"], "max_turn": p.get("max_turn", 0),
+        "max_climb": p.get("max_climb", 0), "max_gamma": p.get("max_gamma", 0),
+    }
+
+
+def coord_bits_for(grid):
+    """Bits of a stored coordinate for ``grid``: every position lies in [0, extent)."""
+    extent = max(grid.shape) << 8
+    return max(8, (extent - 1).bit_length())
+
+
+class RrtCore(wiring.Component):
+    """One RRT core.
+
+    Parameters
+    ----------
+    kinematics : Kinematics
+    grid : OccupancyGrid
+        The map (its contents initialise the map memory when ``map_port`` is "internal").
+    capacity : int
+        Tree capacity.
+    boxes : BoxGrid
+        The finest box grid of the nearest search.
+    core_id : int
+        Written into every record.
+    core_bits : int
+        Width of the record's ``core`` field (default: enough for ``core_id``).
+    unroll : int
+        CORDIC micro-rotations per cycle (1 or 2).
+    map_port : str
+        "internal": the core owns a map memory; "external": it exposes ``map`` (a read port
+        interface) so two cores can share one dual-port memory.
+
+    Members
+    -------
+    config : In(config_layout)
+    start : In(1), stop : In(1)
+    busy, done, full : Out(1)
+    nodes : Out(stream.Signature(record_layout))
+    samples, rejections : Out(32)
+        Counters of the current run.
+    map : Out(map_port_signature) (only with ``map_port="external"``)
+    """
+
+    def __init__(self, kinematics, grid, *, capacity, boxes, core_id=0, core_bits=None,
+                 unroll=1, map_port="internal"):
+        if map_port not in ("internal", "external"):
+            raise ValueError(f"Map port must be internal or external, not {map_port!r}")
+        if grid.ndim != kinematics.dims:
+            raise ValueError(f"{kinematics.name} kinematics needs a {kinematics.dims}-D map, "
+                             f"not {grid.ndim}-D")
+        grid.check_on_chip()
+        core_bits = core_bits if core_bits is not None else max(1, int(core_id).bit_length())
+        if not 0 <= core_id < 1 << core_bits:
+            raise ValueError(f"Core id {core_id} does not fit {core_bits} bits")
+        self._kin = kinematics
+        self._grid = grid
+        self._capacity = capacity
+        self._boxes = boxes
+        self._core_id = core_id
+        self._core_bits = core_bits
+        self._unroll = unroll
+        self._map_port = map_port
+        self._coord_bits = coord_bits_for(grid)
+        self._index_bits = bits_for(capacity)
+        self._tree = BoxTreeUnit(kinematics, boxes=boxes, capacity=capacity,
+                                 coord_bits=self._coord_bits)
+        self._ext = Extender(kinematics, input_bits=self._coord_bits + 1, unroll=unroll)
+        self._col = CollisionChecker(grid.shape)
+        self._map_addr_bits = len(self._col.map_addr)
+        members = {
+            "config": In(config_layout(kinematics)),
+            "start": In(1), "stop": In(1),
+            "busy": Out(1), "done": Out(1), "full": Out(1),
+            "nodes": Out(stream.Signature(self.record_layout)),
+            "samples": Out(32), "rejections": Out(32),
+        }
+        if map_port == "external":
+            members["map"] = Out(map_port_signature(self._map_addr_bits))
+        super().__init__(members)
+
+    @classmethod
+    def from_config(cls, cfg, **kwargs):
+        """A core for a model :class:`CoreConfig` (its map, capacity, boxes, core id)."""
+        if not isinstance(cfg, CoreConfig):
+            raise TypeError(f"Config must be a CoreConfig, not {cfg!r}")
+        kwargs.setdefault("core_id", cfg.core_id)
+        return cls(cfg.kinematics, cfg.grid, capacity=cfg.capacity, boxes=cfg.boxes, **kwargs)
+
+    @property
+    def kinematics(self):
+        return self._kin
+
+    @property
+    def capacity(self):
+        return self._capacity
+
+    @property
+    def index_bits(self):
+        return self._index_bits
+
+    @property
+    def core_bits(self):
+        return self._core_bits
+
+    @property
+    def map_addr_bits(self):
+        return self._map_addr_bits
+
+    @property
+    def record_layout(self):
+        return record_layout(self._kin, index_bits=self._index_bits, core_bits=self._core_bits)
+
+    def elaborate(self, platform):
+        m = Module()
+        kin = self._kin
+        dims = kin.dims
+        cfg = self.config
+        m.submodules.sampler = smp = Sampler(dims)
+        m.submodules.tree = tree = self._tree
+        m.submodules.ext = ext = self._ext
+        m.submodules.col = col = self._col
+        if self._map_port == "internal":
+            m.submodules.mapmem = mapmem = MapMemory(self._grid)
+            port = mapmem.port0
+            m.d.comb += [port.addr.eq(col.map_addr), port.en.eq(col.map_en),
+                         col.map_data.eq(port.data)]
+        else:
+            m.d.comb += [self.map.addr.eq(col.map_addr), self.map.en.eq(col.map_en),
+                         col.map_data.eq(self.map.data)]
+
+        m.d.comb += [
+            smp.seed.eq(cfg.seed), smp.lo.eq(cfg.lo), smp.hi.eq(cfg.hi), smp.goal.eq(cfg.goal),
+            smp.goal_bias.eq(cfg.goal_bias),
+            ext.step.eq(cfg.step), ext.max_turn.eq(cfg.max_turn),
+            ext.max_climb.eq(cfg.max_climb), ext.max_gamma.eq(cfg.max_gamma),
+        ]
+        sample = Signal(position_layout(dims))
+        node = Signal(state_layout(kin))          # the nearest node's state
+        parent = Signal(self._index_bits)
+        rec = Signal(self.record_layout)
+        m.d.comb += [
+            tree.q_sample.eq(sample),
+            ext.node.eq(node), ext.sample.eq(sample),
+            self.nodes.payload.eq(rec),
+            self.full.eq(tree.full),
+        ]
+        for a, f in enumerate(kin.fields[:dims]):
+            m.d.comb += [col.p0[a].eq(getattr(node, f)), col.p1[a].eq(getattr(ext.new, f))]
+        root = Signal()                           # inserting the root this cycle
+        m.d.comb += tree.ins_state.eq(Mux(root, cfg.start, ext.new))
+        m.d.comb += rec.core.eq(self._core_id)
+
+        with m.FSM():
+            with m.State("IDLE"):
+                with m.If(self.start):
+                    m.d.sync += [self.done.eq(0), self.samples.eq(0), self.rejections.eq(0)]
+                    m.d.comb += [smp.load.eq(1), ext.init.eq(1)]
+                    with m.If(tree.count != 0):
+                        m.d.comb += tree.clear.eq(1)
+                    m.next = "INIT"
+            with m.State("INIT"):
+                m.d.comb += self.busy.eq(1)
+                with m.If(tree.ready & ext.ready):
+                    m.d.comb += [tree.ins_start.eq(1), root.eq(1)]
+                    m.d.sync += [rec.index.eq(0), rec.parent.eq(0), rec.state.eq(cfg.start)]
+                    m.next = "INSERT"
+            with m.State("SAMPLE"):
+                m.d.comb += self.busy.eq(1)
+                with m.If(self.stop):
+                    m.d.sync += self.done.eq(1)
+                    m.next = "IDLE"
+                with m.Elif(smp.sample.valid & tree.ready):
+                    m.d.comb += smp.sample.ready.eq(1)
+                    m.d.sync += [sample.eq(smp.sample.payload), self.samples.eq(self.samples + 1)]
+                    m.next = "QUERY"
+            with m.State("QUERY"):
+                m.d.comb += [self.busy.eq(1), tree.q_start.eq(1)]
+                m.next = "SEARCH"
+            with m.State("SEARCH"):
+                m.d.comb += self.busy.eq(1)
+                with m.If(tree.ready):
+                    m.d.sync += [node.eq(tree.r_state), parent.eq(tree.r_index)]
+                    m.next = "EXTEND_START"
+            with m.State("EXTEND_START"):
+                m.d.comb += [self.busy.eq(1), ext.start.eq(1)]
+                m.next = "EXTEND"
+            with m.State("EXTEND"):
+                m.d.comb += self.busy.eq(1)
+                with m.If(ext.done & ~ext.start):
+                    m.d.comb += col.start.eq(1)
+                    m.next = "COLLIDE"
+            with m.State("COLLIDE"):
+                m.d.comb += self.busy.eq(1)
+                with m.If(col.done & ~col.start):
+                    with m.If(col.free):
+                        m.d.comb += tree.ins_start.eq(1)
+                        m.d.sync += [rec.index.eq(tree.count), rec.parent.eq(parent),
+                                     rec.state.eq(ext.new)]
+                        m.next = "INSERT"
+                    with m.Else():
+                        m.d.sync += self.rejections.eq(self.rejections + 1)
+                        m.next = "SAMPLE"
+            with m.State("INSERT"):
+                m.d.comb += self.busy.eq(1)
+                with m.If(tree.ready & ~tree.ins_start):
+                    m.next = "EMIT"
+            with m.State("EMIT"):
+                m.d.comb += [self.busy.eq(1), self.nodes.valid.eq(1)]
+                with m.If(self.nodes.ready):
+                    with m.If(tree.full):
+                        m.d.sync += self.done.eq(1)
+                        m.next = "IDLE"
+                    with m.Else():
+                        m.next = "SAMPLE"
+        return m

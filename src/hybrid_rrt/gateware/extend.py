@@ -1,0 +1,186 @@
+"""Kinematic extension (gateware of :mod:`hybrid_rrt.model.kinematics`).
+
+One :class:`~.cordic.CordicUnit` does every trigonometric step in sequence:
+
+* differential: vector (heading to the sample), turn, rotate (the step) -- 2 CORDIC operations;
+* quad-copter and fixed-wing: vector (azimuth, horizontal distance), gain correction, vector
+  (elevation), [turn and climb], rotate (vertical step), prescale, rotate (horizontal step) --
+  4 operations. Gain correction and prescale are one constant multiply (DSP48E1), used twice.
+
+The step's prescaled start value ``prescale(step)`` is computed once at ``init`` by a
+:class:`~.serial_mul.SerialMultiplier` (no DSP), so the 2-D core needs no multiplier here.
+"""
+
+from amaranth import Module, Mux, Signal, signed
+from amaranth.lib import wiring
+from amaranth.lib.wiring import In, Out
+
+from ..fixed import ANGLE, COORD, PI, TWO_PI
+from ..model.cordic import INV_GAIN_BITS, ROTATE_INPUT_BITS
+from .cordic import ROTATE, VECTOR, CordicUnit
+from .records import position_layout, state_layout
+from .serial_mul import SerialMultiplier
+
+__all__ = ["Extender"]
+
+
+def _wrap(v):
+    """wrap_angle of a 17/18-bit sum: one conditional add or subtract of 2*pi."""
+    return Mux(v > PI, v - TWO_PI, Mux(v < -PI, v + TWO_PI, v))
+
+
+def _clamp(v, a):
+    return Mux(v > a, a, Mux(v < -a, -a, v))
+
+
+class Extender(wiring.Component):
+    """Extends a node towards a sample, bit-exact with the model's ``kinematics.extend``.
+
+    Parameters
+    ----------
+    kinematics : Kinematics
+        The robot (its CORDIC definition is used).
+    input_bits : int
+        Coordinate differences satisfy ``|d| < 2**input_bits``.
+    unroll : int
+        CORDIC micro-rotations per cycle (1 or 2).
+
+    Members
+    -------
+    init : In(1)
+        Compute ``prescale(step)``; ``ready`` rises when done.
+    step, max_turn, max_climb, max_gamma : In
+        Raw parameters (held while running; unused ones ignored).
+    start : In(1), node : In(state), sample : In(position)
+    ready : Out(1)
+        Idle and initialised.
+    done : Out(1), new : Out(state)
+        ``done`` is high from the end of an extension until the next ``start``.
+    """
+
+    def __init__(self, kinematics, *, input_bits=17, unroll=1):
+        self._kin = kinematics
+        self._cordic_unit = CordicUnit(kinematics.cordic, input_bits=input_bits, unroll=unroll)
+        self._input_bits = input_bits
+        super().__init__({
+            "init": In(1), "step": In(signed(COORD.width)), "max_turn": In(signed(ANGLE.width)),
+            "max_climb": In(signed(ANGLE.width)), "max_gamma": In(signed(ANGLE.width)),
+            "start": In(1), "node": In(state_layout(kinematics)),
+            "sample": In(position_layout(kinematics.dims)),
+            "ready": Out(1), "done": Out(1), "new": Out(state_layout(kinematics)),
+        })
+
+    @property
+    def cordic_unit(self):
+        return self._cordic_unit
+
+    def elaborate(self, platform):
+        m = Module()
+        kin = self._kin
+        c = kin.cordic
+        g = c.guard
+        m.submodules.cordic = cu = self._cordic_unit
+        m.submodules.pre = pre = SerialMultiplier(ROTATE_INPUT_BITS, INV_GAIN_BITS)
+        x0 = Signal(signed(c.xy_width(self._input_bits)))       # prescale(step)
+        initialised = Signal()
+        node = self.node
+        smp = self.sample
+        three_d = kin.dims == 3
+        fixed_wing = kin.name == "fixedwing"
+
+        m.d.comb += [pre.a.eq(self.step[:ROTATE_INPUT_BITS]), pre.b.eq(c.inv_gain)]
+        pre_shift = INV_GAIN_BITS - g
+        new = self.new
+        angle = cu.angle
+
+        # Registers between CORDIC operations.
+        psi = Signal(signed(ANGLE.width))     # azimuth (3-D) / new heading
+        gam = Signal(signed(ANGLE.width))     # elevation / new flight-path angle
+        h = Signal(signed(c.xy_width(self._input_bits)))
+        v = Signal(signed(32))
+        rxy = Signal(signed(self._input_bits + 1))
+        cx = Signal(signed(32))
+
+        if three_d:
+            # One constant multiply: gain correction (17-bit shift) and prescale (7-bit shift).
+            mul_in = Signal(signed(self._input_bits + 2))
+            product = Signal(signed(len(mul_in) + INV_GAIN_BITS + 1))
+            m.d.comb += product.eq(mul_in * c.inv_gain)
+
+        def go(mode, **operands):
+            m.d.comb += [cu.start.eq(1), cu.mode.eq(mode)]
+            for k, val in operands.items():
+                m.d.comb += getattr(cu, k).eq(val)
+
+        with m.FSM():
+            with m.State("IDLE"):
+                m.d.comb += self.ready.eq(initialised & ~self.init)
+                with m.If(self.init):
+                    m.d.comb += pre.start.eq(1)
+                    m.d.sync += initialised.eq(0)
+                    m.next = "PRESCALE"
+                with m.Elif(self.start & initialised):
+                    m.d.sync += self.done.eq(0)
+                    go(VECTOR, x_in=smp[0] - node.x, y_in=smp[1] - node.y)
+                    m.next = "VEC1"
+            with m.State("PRESCALE"):
+                with m.If(pre.done):
+                    m.d.sync += [x0.eq((pre.p + (1 << (pre_shift - 1))) >> pre_shift),
+                                 initialised.eq(1)]
+                    m.next = "IDLE"
+            if not three_d:
+                with m.State("VEC1"):
+                    with m.If(cu.done & ~cu.start):
+                        turn = _clamp(_wrap(angle - node.theta), self.max_turn)
+                        m.d.sync += psi.eq(_wrap(node.theta + turn))
+                        m.next = "ROT_START"
+                with m.State("ROT_START"):
+                    go(ROTATE, x0_in=x0, theta_in=psi)
+                    m.next = "ROT"
+                with m.State("ROT"):
+                    with m.If(cu.done & ~cu.start):
+                        m.d.sync += [new.x.eq(node.x + cu.x_out), new.y.eq(node.y + cu.y_out),
+                                     new.theta.eq(psi), self.done.eq(1)]
+                        m.next = "IDLE"
+            else:
+                with m.State("VEC1"):
+                    with m.If(cu.done & ~cu.start):
+                        m.d.comb += mul_in.eq(cu.x_out)
+                        m.d.sync += [psi.eq(angle),
+                                     rxy.eq((product + (1 << (INV_GAIN_BITS - 1)))
+                                            >> INV_GAIN_BITS)]
+                        m.next = "VEC2_START"
+                with m.State("VEC2_START"):
+                    go(VECTOR, x_in=rxy, y_in=smp[2] - node.z)
+                    m.next = "VEC2"
+                with m.State("VEC2"):
+                    with m.If(cu.done & ~cu.start):
+                        if fixed_wing:
+                            turn = _clamp(_wrap(psi - node.psi), self.max_turn)
+                            target = _clamp(angle, self.max_gamma)
+                            climb = _clamp(target - node.gamma, self.max_climb)
+                            m.d.sync += [psi.eq(_wrap(node.psi + turn)),
+                                         gam.eq(node.gamma + climb)]
+                        else:
+                            m.d.sync += gam.eq(angle)
+                        m.next = "ROT1_START"
+                with m.State("ROT1_START"):
+                    go(ROTATE, x0_in=x0, theta_in=gam)
+                    m.next = "ROT1"
+                with m.State("ROT1"):
+                    with m.If(cu.done & ~cu.start):
+                        m.d.comb += mul_in.eq(cu.x_out)
+                        m.d.sync += [h.eq((product + (1 << (pre_shift - 1))) >> pre_shift),
+                                     v.eq(cu.y_out)]
+                        m.next = "ROT2_START"
+                with m.State("ROT2_START"):
+                    go(ROTATE, x0_in=h, theta_in=psi)
+                    m.next = "ROT2"
+                with m.State("ROT2"):
+                    with m.If(cu.done & ~cu.start):
+                        m.d.sync += [new.x.eq(node.x + cu.x_out), new.y.eq(node.y + cu.y_out),
+                                     new.z.eq(node.z + v), self.done.eq(1)]
+                        if fixed_wing:
+                            m.d.sync += [new.psi.eq(psi), new.gamma.eq(gam)]
+                        m.next = "IDLE"
+        return m

@@ -1,0 +1,52 @@
+"""Gateware extension unit against the model kinematics, three robots (amaranth.sim)."""
+
+import random
+
+import pytest
+
+from hybrid_rrt.fixed import PI
+from hybrid_rrt.gateware.extend import Extender
+from hybrid_rrt.model import make_kinematics
+from hybrid_rrt.sim.amsim import simulate, wait_for
+
+
+@pytest.mark.parametrize("name", ["differential", "quadcopter", "fixedwing"])
+@pytest.mark.parametrize("unroll", [1, 2])
+def test_extender_matches_model(name, unroll):
+    kin = make_kinematics(name)
+    dut = Extender(kin, input_bits=17, unroll=unroll)
+    rng = random.Random(hash((name, unroll)) & 0xFFFF)
+    cases = []
+    for k in range(60):
+        pos = tuple(rng.randrange(0, 60 * 256) for _ in range(kin.dims))
+        angles = []
+        for f in kin.angle_fields:
+            bound = kin.max_gamma if f == "gamma" else PI
+            angles.append(rng.randrange(-bound, bound + 1))
+        node = pos + tuple(angles)
+        sample = tuple(v + rng.randrange(-20 * 256, 20 * 256) for v in pos)
+        if k == 0:
+            sample = pos                                      # atan2(0, 0)
+        cases.append((node, sample))
+
+    async def tb(ctx):
+        params = kin.params
+        ctx.set(dut.step, params["step"])
+        for p in ("max_turn", "max_climb", "max_gamma"):
+            if p in params:
+                ctx.set(getattr(dut, p), params[p])
+        ctx.set(dut.init, 1)
+        await ctx.tick()
+        ctx.set(dut.init, 0)
+        await wait_for(ctx, dut.ready)
+        for node, sample in cases:
+            ctx.set(dut.node, dict(zip(kin.fields, node)))
+            ctx.set(dut.sample, list(sample))
+            ctx.set(dut.start, 1)
+            await ctx.tick()
+            ctx.set(dut.start, 0)
+            await wait_for(ctx, dut.done)
+            got = ctx.get(dut.new)
+            assert tuple(getattr(got, f) for f in kin.fields) == kin.extend(node, sample), \
+                (node, sample)
+    simulate(dut, tb)
