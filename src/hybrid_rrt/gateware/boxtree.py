@@ -55,9 +55,15 @@ class BoxTreeUnit(wiring.Component):
         Maximum nodes.
     coord_bits : int
         Bits of a stored coordinate: every position lies in ``[0, 2**coord_bits)``.
+    instrument : bool
+        Count boxes considered, box reads, node reads, rings and rebuilt nodes (the counter
+        outputs read 0 without it). The tests compare them with the model.
+
+    ``r_state`` holds the nearest node's state from the end of a query until the next
+    operation.
     """
 
-    def __init__(self, kinematics, *, boxes, capacity, coord_bits):
+    def __init__(self, kinematics, *, boxes, capacity, coord_bits, instrument=True):
         if not isinstance(boxes, BoxGrid) or boxes.ndim != kinematics.dims:
             raise ValueError(f"Boxes must be a {kinematics.dims}-D BoxGrid, not {boxes!r}")
         if isinstance(capacity, bool) or not isinstance(capacity, int) or not \
@@ -71,6 +77,7 @@ class BoxTreeUnit(wiring.Component):
         self._boxes = boxes
         self._capacity = capacity
         self._coord_bits = coord_bits
+        self._instrument = bool(instrument)
         self._dims = kinematics.dims
         self._idx_bits = bits_for(capacity)
         self._levels = boxes.max_level + 1
@@ -144,32 +151,45 @@ class BoxTreeUnit(wiring.Component):
         # Per-level constants, indexed by `level`.
         def level_table(fn, shape):
             return Array(Const(fn(j), shape) for j in range(L + 1))
-        dim_max = [level_table(lambda j, a=a: max(1, g0[a] >> j) - 1, unsigned(11))
-                   for a in range(ndim)]
-        max_lo = [level_table(lambda j, a=a: (max(1, g0[a] >> j) - 1) << (grid.shift + j),
-                              unsigned(32)) for a in range(ndim)]
-        box_size = level_table(lambda j: 1 << (grid.shift + j), unsigned(32))
-        lo_mask = level_table(lambda j: ~((1 << (grid.shift + j)) - 1) & 0xFFFFFFFF,
-                              unsigned(32))
-        B = Signal(32)
-        m.d.comb += B.eq(box_size[level])
+        # Relative coordinates (p - origin) and box edges stay within +-2**(cb+1): the map,
+        # and a power-of-two box grid over a region of it.
+        pw = cb_bits + 3
+        ew = cb_bits + 2
+        dim_max = []
+        max_lo = []
+        for a in range(ndim):
+            dmax = Signal(11, name=f"dim_max{a}")
+            mlo = Signal(ew, name=f"max_lo{a}")
+            m.d.comb += [
+                dmax.eq(level_table(lambda j, a=a: max(1, g0[a] >> j) - 1, unsigned(11))[level]),
+                mlo.eq(level_table(lambda j, a=a: (max(1, g0[a] >> j) - 1) << (grid.shift + j),
+                                   unsigned(ew))[level]),
+            ]
+            dim_max.append(dmax)
+            max_lo.append(mlo)
+        B = Signal(ew)
+        lo_mask = Signal(ew)
+        m.d.comb += [
+            B.eq(level_table(lambda j: 1 << (grid.shift + j), unsigned(ew))[level]),
+            lo_mask.eq(level_table(lambda j: ~((1 << (grid.shift + j)) - 1) & ((1 << ew) - 1),
+                                   unsigned(ew))[level]),
+        ]
 
         # -- box_of: one shared combinational unit ---------------------------------------------
         # rel = p - origin; box = clamp(rel >> shift_j); lo edge = box << shift_j.
         bo_in = Signal(position_layout(ndim))
-        bo_rel = [Signal(signed(34), name=f"bo_rel{a}") for a in range(ndim)]
+        bo_rel = [Signal(signed(pw), name=f"bo_rel{a}") for a in range(ndim)]
         bo_box = [Signal(11, name=f"bo_box{a}") for a in range(ndim)]
-        bo_lo = [Signal(32, name=f"bo_lo{a}") for a in range(ndim)]
+        bo_lo = [Signal(ew, name=f"bo_lo{a}") for a in range(ndim)]
         bo_addr = Signal(range(n_boxes) if n_boxes > 1 else 1)
         shifted = []
         for a in range(ndim):
-            q = Signal(signed(34), name=f"bo_q{a}")
-            m.d.comb += [bo_rel[a].eq(bo_in[a] - grid.origin[a]),
+            q = Signal(signed(pw), name=f"bo_q{a}")
+            m.d.comb += [bo_rel[a].eq(bo_in[a][:pw].as_signed() - grid.origin[a]),
                          q.eq((bo_rel[a] >> grid.shift) >> level)]
             m.d.comb += [
-                bo_box[a].eq(Mux(q < 0, 0, Mux(q > dim_max[a][level], dim_max[a][level], q))),
-                bo_lo[a].eq(Mux(q < 0, 0, Mux(q > dim_max[a][level], max_lo[a][level],
-                                              bo_rel[a] & lo_mask[level]))),
+                bo_box[a].eq(Mux(q < 0, 0, Mux(q > dim_max[a], dim_max[a], q))),
+                bo_lo[a].eq(Mux(q < 0, 0, Mux(q > dim_max[a], max_lo[a], bo_rel[a] & lo_mask))),
             ]
             shifted.append(bo_box[a] << addr_shift[a])
         addr_sum = shifted[0]
@@ -189,15 +209,14 @@ class BoxTreeUnit(wiring.Component):
 
         # -- query state ----------------------------------------------------------------------
         sample = Signal(position_layout(ndim))
-        rel = [Signal(signed(34), name=f"rel{a}") for a in range(ndim)]
+        rel = [Signal(signed(pw), name=f"rel{a}") for a in range(ndim)]
         cbox = [Signal(11, name=f"cbox{a}") for a in range(ndim)]
-        clo = [Signal(32, name=f"clo{a}") for a in range(ndim)]
+        clo = [Signal(ew, name=f"clo{a}") for a in range(ndim)]
         r = Signal(11)
-        rB = Signal(33)                       # r * B
+        rB = Signal(ew + 1)                   # r * B
         best_valid = Signal()
         best_d2 = Signal(len(self.r_d2))
         best_idx = Signal(idx_bits)
-        best_word = Signal(word)
         ring_best_valid = Signal()
         ring_best = Signal(len(self.r_d2))
 
@@ -210,16 +229,30 @@ class BoxTreeUnit(wiring.Component):
         # -- box iterator -------------------------------------------------------------------
         it_run = Signal()                     # iterating the current ring
         it_box = [Signal(11, name=f"it_box{a}") for a in range(ndim)]
-        it_lo = [Signal(signed(34), name=f"it_lo{a}") for a in range(ndim)]
+        it_lo = [Signal(signed(pw), name=f"it_lo{a}") for a in range(ndim)]
         it_emit = Signal()
         it_stall = Signal()
 
+        # Per ring and axis, computed once: the first in-grid box and its lo edge, the last
+        # in-grid box, and the lo edge of box cbox + r.
+        ring_first = [Signal(11, name=f"ring_first{a}") for a in range(ndim)]
+        ring_first_lo = [Signal(signed(pw), name=f"ring_first_lo{a}") for a in range(ndim)]
+        ring_last = [Signal(11, name=f"ring_last{a}") for a in range(ndim)]
+        ring_hi_lo = [Signal(signed(pw), name=f"ring_hi_lo{a}") for a in range(ndim)]
+        for a in range(ndim):
+            m.d.comb += [
+                ring_first[a].eq(Mux(rlo[a] < 0, 0, rlo[a])),
+                ring_first_lo[a].eq(Mux(rlo[a] < 0, 0, clo[a] - rB)),
+                ring_last[a].eq(Mux(rhi[a] > dim_max[a], dim_max[a], rhi[a])),
+                ring_hi_lo[a].eq(clo[a] + rB),
+            ]
+
         def first_full(a):
             """First in-grid box of the ring on axis a, and its lo edge."""
-            return (Mux(rlo[a] < 0, 0, rlo[a]), Mux(rlo[a] < 0, 0, clo[a] - rB))
+            return ring_first[a], ring_first_lo[a]
 
         def last_full(a):
-            return Mux(rhi[a] > dim_max[a][level], dim_max[a][level], rhi[a])
+            return ring_last[a]
 
         # Whether the row (given its outer coordinates) is a full row of the ring shell.
         def row_full(outer):
@@ -229,7 +262,7 @@ class BoxTreeUnit(wiring.Component):
             return full | (r == 0)
 
         x_lo_ok = rlo[0] >= 0
-        x_hi_ok = rhi[0] <= dim_max[0][level]
+        x_hi_ok = rhi[0] <= dim_max[0]
 
         def row_start(outer):
             """(exists, x, lo_x) of the first box of a row."""
@@ -237,7 +270,7 @@ class BoxTreeUnit(wiring.Component):
             full = row_full(outer)
             exists = full | x_lo_ok | x_hi_ok
             x = Mux(full | x_lo_ok, fx, rhi[0])
-            lox = Mux(full | x_lo_ok, flo, clo[0] + rB)
+            lox = Mux(full | x_lo_ok, flo, ring_hi_lo[0])
             return exists, x, lox
 
         # Row sequencing over the outer axes (y, then z), clamped to the grid.
@@ -249,13 +282,13 @@ class BoxTreeUnit(wiring.Component):
         # Candidate next position within the row.
         full_now = row_full([None] + it_box[1:])
         in_row_next_x = Signal(11)
-        in_row_next_lo = Signal(signed(34))
+        in_row_next_lo = Signal(signed(pw))
         in_row_has_next = Signal()
         m.d.comb += [
             in_row_has_next.eq(Mux(full_now, it_box[0] < last_full(0),
                                    (it_box[0] == rlo[0]) & x_lo_ok & x_hi_ok & (r != 0))),
             in_row_next_x.eq(Mux(full_now, it_box[0] + 1, rhi[0])),
-            in_row_next_lo.eq(Mux(full_now, it_lo[0] + B, it_lo[0] + (rB << 1))),
+            in_row_next_lo.eq(it_lo[0] + Mux(full_now, B, rB << 1)),
         ]
         # Next row (outer coordinates) after the current one.
         next_outer = [None] * ndim
@@ -298,27 +331,31 @@ class BoxTreeUnit(wiring.Component):
         m.d.comb += it_emit.eq(it_run & it_valid & ~it_stall)
 
         # -- bound pipeline: A (gaps), B (square on a DSP), C (skip test, push) -------------------
+        sq_bits = ew                          # gaps and bounds are below 2**(cb+2)
         a_valid = Signal()
-        a_gap = Signal(34)
+        a_gap = Signal(ew)
         a_addr = Signal.like(bo_addr)
         b_valid = Signal()
-        b_sq = Signal(2 * (cb_bits + 1))
+        b_sq = Signal(2 * sq_bits)
         b_addr = Signal.like(bo_addr)
-        sq_bits = cb_bits + 1                 # gaps and bounds lie within the map: < 2**(cb+1)
         sq_in = Signal(sq_bits)
         sq_sel_bound = Signal()
-        bound = Signal(34)
+        bound = Signal(pw + 1)
         m.submodules.fifo = fifo = SyncFIFO(width=len(bo_addr), depth=_FIFO_DEPTH)
         m.d.comb += it_stall.eq(fifo.level >= _FIFO_DEPTH - _FIFO_SLACK)
 
+        # gap to a box right of the sample: lo - rel; left of it: rel - (lo + B - 1), with
+        # rel + 1 - B a per-query constant. A positive difference is the comparison itself.
+        rel_m = [Signal(signed(pw + 1), name=f"rel_m{a}") for a in range(ndim)]
         gaps = []
         for a in range(ndim):
-            lo_e = it_lo[a]
-            hi_e = it_lo[a] + B - 1
-            gap = Signal(34, name=f"gap{a}")
-            m.d.comb += gap.eq(Mux((it_box[a] > 0) & (rel[a] < lo_e), lo_e - rel[a],
-                                   Mux((it_box[a] < dim_max[a][level]) & (rel[a] > hi_e),
-                                       rel[a] - hi_e, 0)))
+            m.d.comb += rel_m[a].eq(rel[a] + 1 - B)
+            right = Signal(signed(pw + 1), name=f"right{a}")
+            left = Signal(signed(pw + 1), name=f"left{a}")
+            m.d.comb += [right.eq(it_lo[a] - rel[a]), left.eq(rel_m[a] - it_lo[a])]
+            gap = Signal(ew, name=f"gap{a}")
+            m.d.comb += gap.eq(Mux((it_box[a] > 0) & (right > 0), right,
+                                   Mux((it_box[a] < dim_max[a]) & (left > 0), left, 0)))
             gaps.append(gap)
         mgap = gaps[0]
         for gp in gaps[1:]:
@@ -382,37 +419,37 @@ class BoxTreeUnit(wiring.Component):
         m.d.comb += d_word.eq(node_rd.data)
         e1_valid, e2_valid, e3_valid = Signal(), Signal(), Signal()
         e1_idx, e2_idx, e3_idx = Signal(idx_bits), Signal(idx_bits), Signal(idx_bits)
-        e1_word, e2_word, e3_word = Signal(word), Signal(word), Signal(word)
         diffs = [Signal(signed(cb_bits + 2), name=f"diff{a}") for a in range(ndim)]
         squares = [Signal(2 * (cb_bits + 2), name=f"sq{a}") for a in range(ndim)]
         d2 = Signal(len(self.r_d2))
-        m.d.sync += [e1_valid.eq(d1_valid), e1_idx.eq(walk_idx), e1_word.eq(d_word)]
+        m.d.sync += [e1_valid.eq(d1_valid), e1_idx.eq(walk_idx)]
         for a, f in enumerate(pos_fields):
             m.d.sync += diffs[a].eq(sample[a] - getattr(d_word, f))
-        m.d.sync += [e2_valid.eq(e1_valid), e2_idx.eq(e1_idx), e2_word.eq(e1_word)]
+        m.d.sync += [e2_valid.eq(e1_valid), e2_idx.eq(e1_idx)]
         for a in range(ndim):
             m.d.sync += squares[a].eq(diffs[a] * diffs[a])
         total = squares[0]
         for s in squares[1:]:
             total = total + s
-        m.d.sync += [e3_valid.eq(e2_valid), e3_idx.eq(e2_idx), e3_word.eq(e2_word), d2.eq(total)]
-        better = ~best_valid | (d2 < best_d2) | ((d2 == best_d2) & (e3_idx < best_idx))
+        m.d.sync += [e3_valid.eq(e2_valid), e3_idx.eq(e2_idx), d2.eq(total)]
+        better = ~best_valid | (Cat(e3_idx, d2) < Cat(best_idx, best_d2))   # (d2, index) order
         with m.If(e3_valid & better):
-            m.d.sync += [best_valid.eq(1), best_d2.eq(d2), best_idx.eq(e3_idx),
-                         best_word.eq(e3_word)]
+            m.d.sync += [best_valid.eq(1), best_d2.eq(d2), best_idx.eq(e3_idx)]
 
-        # -- outputs ------------------------------------------------------------------------------
+        # -- outputs: the best node's word is read back from node_mem after the search ---------
         m.d.comb += [self.r_index.eq(best_idx), self.r_d2.eq(best_d2)]
         for f in kin.fields:
-            m.d.comb += getattr(self.r_state, f).eq(getattr(best_word, f))
+            m.d.comb += getattr(self.r_state, f).eq(getattr(d_word, f))
 
-        # -- counters ---------------------------------------------------------------------------
-        with m.If(it_emit):
-            m.d.sync += self.considered.eq(self.considered + 1)
-        with m.If(pop):
-            m.d.sync += self.box_reads.eq(self.box_reads + 1)
-        with m.If(node_issue):
-            m.d.sync += self.node_reads.eq(self.node_reads + 1)
+        # -- counters (instrumented builds only) ------------------------------------------------
+        counters = self._instrument
+        if counters:
+            with m.If(it_emit):
+                m.d.sync += self.considered.eq(self.considered + 1)
+            with m.If(pop):
+                m.d.sync += self.box_reads.eq(self.box_reads + 1)
+            with m.If(node_issue):
+                m.d.sync += self.node_reads.eq(self.node_reads + 1)
 
         # -- insert / rebuild datapath -------------------------------------------------------
         ins_word = Signal(word)
@@ -423,9 +460,10 @@ class BoxTreeUnit(wiring.Component):
         rb_node_en = Signal()
         ctl_head_addr = Signal.like(bo_addr)
         ctl_head_en = Signal()
+        fetch = Signal()                      # read the best node back after a query
         m.d.comb += [
-            node_rd.addr.eq(Mux(rb_node_en, rb_i, q_node_addr)),
-            node_rd.en.eq(rb_node_en | q_node_en),
+            node_rd.addr.eq(Mux(rb_node_en, rb_i, Mux(fetch, best_idx, q_node_addr))),
+            node_rd.en.eq(rb_node_en | q_node_en | fetch),
             next_rd.addr.eq(q_node_addr), next_rd.en.eq(q_node_en),
         ]
         with m.If(ctl_head_en):
@@ -454,22 +492,24 @@ class BoxTreeUnit(wiring.Component):
                                  & ~d1_valid & ~e1_valid & ~e2_valid & ~e3_valid)
 
         # Stop test operands.
-        bnd = Signal(34)
+        bnd = Signal(pw + 1)
         any_bounded = Signal()
         cand = []
+        # The low side of ring r is u + rB away and the high side (B - u) + rB, with
+        # u = rel - clo the sample's offset in its box: the minimum of the bounded sides' per-query
+        # offsets, plus rB.
         for a in range(ndim):
-            lo_side = Signal(34, name=f"lo_side{a}")
-            hi_side = Signal(34, name=f"hi_side{a}")
-            m.d.comb += [lo_side.eq(rel[a] - (clo[a] - rB)),
-                         hi_side.eq((clo[a] + rB + B) - rel[a])]
-            cand.append((rlo[a] > 0, lo_side))
-            cand.append((rhi[a] < dim_max[a][level], hi_side))
-        bmin = Const((1 << 34) - 1, 34)
+            u = Signal(signed(pw + 1), name=f"u{a}")     # negative for a sample left of the grid
+            hi_u = Signal(signed(pw + 2), name=f"hi_u{a}")
+            m.d.comb += [u.eq(rel[a] - clo[a]), hi_u.eq(B - u)]
+            cand.append((rlo[a] > 0, u))
+            cand.append((rhi[a] < dim_max[a], hi_u))
+        bmin = Const((1 << (pw + 1)) - 1, signed(pw + 3))
         anyb = Const(0)
         for ok, v in cand:
             bmin = Mux(ok & (v < bmin), v, bmin)
             anyb = anyb | ok
-        m.d.comb += [bnd.eq(bmin), any_bounded.eq(anyb)]
+        m.d.comb += [bnd.eq(bmin + rB), any_bounded.eq(anyb)]
         bound_sq = Signal.like(b_sq)
 
         with m.FSM():
@@ -524,12 +564,17 @@ class BoxTreeUnit(wiring.Component):
                 m.d.comb += [next_wr.addr.eq(rb_i), next_wr.en.eq(1), next_wr.data.eq(stored),
                              head_wr.addr.eq(sel_addr), head_wr.en.eq(1),
                              head_wr.data.eq(Cat(rb_i[:idx_bits], Const(1, 1), level))]
-                m.d.sync += [rb_i.eq(rb_i + 1), self.rebuild_nodes.eq(self.rebuild_nodes + 1)]
+                m.d.sync += rb_i.eq(rb_i + 1)
+                if counters:
+                    m.d.sync += self.rebuild_nodes.eq(self.rebuild_nodes + 1)
                 with m.If(rb_i == count - 1):
                     m.d.comb += self.done.eq(1)
                     m.next = "IDLE"
                 with m.Else():
                     m.next = "RB_READ"
+            with m.State("Q_FETCH"):
+                m.d.comb += [fetch.eq(1), self.done.eq(1)]
+                m.next = "IDLE"
             with m.State("Q_START_RING"):
                 m.d.comb += it_init.eq(1)
                 m.next = "Q_RING"
@@ -539,11 +584,11 @@ class BoxTreeUnit(wiring.Component):
                     m.next = "Q_BOUND"
             with m.State("Q_BOUND"):
                 m.d.sync += [bound.eq(bnd), sq_sel_bound.eq(1)]
-                m.d.sync += self.rings.eq(self.rings + 1)
+                if counters:
+                    m.d.sync += self.rings.eq(self.rings + 1)
                 with m.If(~any_bounded):
-                    m.d.comb += self.done.eq(1)
                     m.d.sync += sq_sel_bound.eq(0)
-                    m.next = "IDLE"
+                    m.next = "Q_FETCH"
                 with m.Else():
                     m.next = "Q_SQUARE"
             with m.State("Q_SQUARE"):            # bound is registered; squaring takes a cycle
@@ -551,8 +596,7 @@ class BoxTreeUnit(wiring.Component):
             with m.State("Q_DECIDE"):
                 m.d.sync += sq_sel_bound.eq(0)
                 with m.If(best_valid & (best_d2 < b_sq)):
-                    m.d.comb += self.done.eq(1)
-                    m.next = "IDLE"
+                    m.next = "Q_FETCH"
                 with m.Else():
                     m.d.sync += [r.eq(r + 1), rB.eq(rB + B), ring_best.eq(best_d2),
                                  ring_best_valid.eq(best_valid)]

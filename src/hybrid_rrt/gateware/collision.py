@@ -72,7 +72,10 @@ class CollisionChecker(wiring.Component):
         m = Module()
         dims = len(self._shape)
         sb = self._step_bits
-        cell_bits = 24 + 2                     # cell index of a Q24.8 coordinate, with sign
+        # p0 lies in the map and |p1 - p0| < 2**sb, so every cell index of the walk lies in
+        # (-2**(sb-8), max(shape) + 2**(sb-8)): that, signed, is the datapath width.
+        reach = max(self._shape) + (1 << (sb - CELL_SHIFT)) + 1
+        cell_bits = reach.bit_length() + 1
         c = [Signal(signed(cell_bits), name=f"c{a}") for a in range(dims)]
         n = [Signal(sb - CELL_SHIFT + 2, name=f"n{a}") for a in range(dims)]
         d = [Signal(sb + 1, name=f"d{a}") for a in range(dims)]
@@ -85,12 +88,13 @@ class CollisionChecker(wiring.Component):
         # Setup values from the operands.
         for a in range(dims):
             p0, p1 = self.p0[a], self.p1[a]
-            c0 = p0 >> CELL_SHIFT
-            e0 = p1 >> CELL_SHIFT
+            c0 = Signal(signed(cell_bits), name=f"c0_{a}")
+            e0 = Signal(signed(cell_bits), name=f"e0_{a}")
             frac = p0[:CELL_SHIFT]
-            diff = Signal(signed(33), name=f"diff{a}")
+            diff = Signal(signed(sb + 2), name=f"diff{a}")     # exact modulo 2**(sb+2)
             cdiff = Signal(signed(cell_bits + 1), name=f"cdiff{a}")
-            m.d.comb += [diff.eq(p1 - p0), cdiff.eq(e0 - c0)]
+            m.d.comb += [c0.eq(p0 >> CELL_SHIFT), e0.eq(p1 >> CELL_SHIFT),
+                         diff.eq(p1[:sb + 2] - p0[:sb + 2]), cdiff.eq(e0 - c0)]
             with m.If(self.start & ~self.busy):
                 m.d.sync += [
                     c[a].eq(c0),

@@ -90,6 +90,8 @@ class RrtCore(wiring.Component):
     map_port : str
         "internal": the core owns a map memory; "external": it exposes ``map`` (a read port
         interface) so two cores can share one dual-port memory.
+    instrument : bool
+        Keep the box tree's read counters (for tests; they cost about 160 LUTs).
 
     Members
     -------
@@ -103,7 +105,7 @@ class RrtCore(wiring.Component):
     """
 
     def __init__(self, kinematics, grid, *, capacity, boxes, core_id=0, core_bits=None,
-                 unroll=1, map_port="internal"):
+                 unroll=1, map_port="internal", instrument=False):
         if map_port not in ("internal", "external"):
             raise ValueError(f"Map port must be internal or external, not {map_port!r}")
         if grid.ndim != kinematics.dims:
@@ -124,7 +126,7 @@ class RrtCore(wiring.Component):
         self._coord_bits = coord_bits_for(grid)
         self._index_bits = bits_for(capacity)
         self._tree = BoxTreeUnit(kinematics, boxes=boxes, capacity=capacity,
-                                 coord_bits=self._coord_bits)
+                                 coord_bits=self._coord_bits, instrument=instrument)
         self._ext = Extender(kinematics, input_bits=self._coord_bits + 1, unroll=unroll)
         self._col = CollisionChecker(grid.shape)
         self._map_addr_bits = len(self._col.map_addr)
@@ -176,7 +178,7 @@ class RrtCore(wiring.Component):
         kin = self._kin
         dims = kin.dims
         cfg = self.config
-        m.submodules.sampler = smp = Sampler(dims)
+        m.submodules.sampler = smp = Sampler(dims, coord_bits=self._coord_bits)
         m.submodules.tree = tree = self._tree
         m.submodules.ext = ext = self._ext
         m.submodules.col = col = self._col

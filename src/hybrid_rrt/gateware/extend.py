@@ -97,7 +97,7 @@ class Extender(wiring.Component):
         psi = Signal(signed(ANGLE.width))     # azimuth (3-D) / new heading
         gam = Signal(signed(ANGLE.width))     # elevation / new flight-path angle
         h = Signal(signed(c.xy_width(self._input_bits)))
-        v = Signal(signed(32))
+        v = Signal(signed(ROTATE_INPUT_BITS + 2))     # the vertical step, |v| <= step
         rxy = Signal(signed(self._input_bits + 1))
         cx = Signal(signed(32))
 
@@ -106,6 +106,21 @@ class Extender(wiring.Component):
             mul_in = Signal(signed(self._input_bits + 2))
             product = Signal(signed(len(mul_in) + INV_GAIN_BITS + 1))
             m.d.comb += product.eq(mul_in * c.inv_gain)
+
+        # Differences and new positions, exact modulo 2**w: |sample - node| < 2**input_bits
+        # and a new position is a map position plus a step below 2**14.
+        w = self._input_bits + 1
+        pw = max(self._input_bits, 15) + 2
+
+        def diff(a, f):
+            d = Signal(signed(w), name=f"d_{f}")
+            m.d.comb += d.eq(smp[a][:w] - getattr(node, f)[:w])
+            return d
+
+        def moved(f, delta):
+            v = Signal(signed(pw), name=f"new_{f}")
+            m.d.comb += v.eq(getattr(node, f)[:pw] + delta)
+            return v
 
         def go(mode, **operands):
             m.d.comb += [cu.start.eq(1), cu.mode.eq(mode)]
@@ -121,7 +136,7 @@ class Extender(wiring.Component):
                     m.next = "PRESCALE"
                 with m.Elif(self.start & initialised):
                     m.d.sync += self.done.eq(0)
-                    go(VECTOR, x_in=smp[0] - node.x, y_in=smp[1] - node.y)
+                    go(VECTOR, x_in=diff(0, "x"), y_in=diff(1, "y"))
                     m.next = "VEC1"
             with m.State("PRESCALE"):
                 with m.If(pre.done):
@@ -139,7 +154,8 @@ class Extender(wiring.Component):
                     m.next = "ROT"
                 with m.State("ROT"):
                     with m.If(cu.done & ~cu.start):
-                        m.d.sync += [new.x.eq(node.x + cu.x_out), new.y.eq(node.y + cu.y_out),
+                        m.d.sync += [new.x.eq(moved("x", cu.x_out)),
+                                     new.y.eq(moved("y", cu.y_out)),
                                      new.theta.eq(psi), self.done.eq(1)]
                         m.next = "IDLE"
             else:
@@ -151,7 +167,7 @@ class Extender(wiring.Component):
                                             >> INV_GAIN_BITS)]
                         m.next = "VEC2_START"
                 with m.State("VEC2_START"):
-                    go(VECTOR, x_in=rxy, y_in=smp[2] - node.z)
+                    go(VECTOR, x_in=rxy, y_in=diff(2, "z"))
                     m.next = "VEC2"
                 with m.State("VEC2"):
                     with m.If(cu.done & ~cu.start):
@@ -178,8 +194,9 @@ class Extender(wiring.Component):
                     m.next = "ROT2"
                 with m.State("ROT2"):
                     with m.If(cu.done & ~cu.start):
-                        m.d.sync += [new.x.eq(node.x + cu.x_out), new.y.eq(node.y + cu.y_out),
-                                     new.z.eq(node.z + v), self.done.eq(1)]
+                        m.d.sync += [new.x.eq(moved("x", cu.x_out)),
+                                     new.y.eq(moved("y", cu.y_out)),
+                                     new.z.eq(moved("z", v)), self.done.eq(1)]
                         if fixed_wing:
                             m.d.sync += [new.psi.eq(psi), new.gamma.eq(gam)]
                         m.next = "IDLE"

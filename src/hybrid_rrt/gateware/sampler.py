@@ -44,6 +44,9 @@ class Sampler(wiring.Component):
     ----------
     dims : int
         2 or 3 spatial axes.
+    coord_bits : int
+        Region, goal and samples lie in ``[0, 2**coord_bits)`` (inside the map); the datapath
+        is that wide.
 
     Members
     -------
@@ -59,10 +62,14 @@ class Sampler(wiring.Component):
         One sample per transfer.
     """
 
-    def __init__(self, dims):
+    def __init__(self, dims, *, coord_bits=SPAN_BITS - 1):
         if dims not in (2, 3):
             raise ValueError(f"Dims must be 2 or 3, not {dims!r}")
+        if not 8 <= coord_bits <= SPAN_BITS - 1:
+            raise ValueError(f"Coordinate bits must be from 8 to {SPAN_BITS - 1}, "
+                             f"not {coord_bits!r}")
         self._dims = dims
+        self._cb = coord_bits
         pos = position_layout(dims)
         super().__init__({
             "load": In(1), "seed": In(WIDTH), "lo": In(pos), "hi": In(pos), "goal": In(pos),
@@ -81,19 +88,20 @@ class Sampler(wiring.Component):
         new_state, value = lfsr_draw(m, state)
         u = Signal(DRAW_BITS)
         axis = Signal(range(dims))
-        coords = [Signal.like(self.sample.payload[a]) for a in range(dims)]
-        lo = Signal.like(self.lo[0])
-        hi = Signal.like(self.hi[0])
+        cb = self._cb
+        coords = [Signal(cb, name=f"coord{a}") for a in range(dims)]
+        lo = Signal(cb)
+        hi = Signal(cb + 1)
         with m.Switch(axis):
             for a in range(dims):
                 with m.Case(a):
-                    m.d.comb += [lo.eq(self.lo[a]), hi.eq(self.hi[a])]
+                    m.d.comb += [lo.eq(self.lo[a][:cb]), hi.eq(self.hi[a][:cb + 1])]
         span = Signal(SPAN_BITS)
         m.d.comb += [span.eq(hi - lo), mul.a.eq(value), mul.b.eq(span)]
         use_goal = Signal()
         m.d.comb += use_goal.eq(u < self.goal_bias)
         for a in range(dims):
-            m.d.comb += self.sample.payload[a].eq(Mux(use_goal, self.goal[a], coords[a]))
+            m.d.comb += self.sample.payload[a].eq(Mux(use_goal, self.goal[a][:cb], coords[a]))
 
         def restart():
             m.d.sync += state.eq(self.seed)

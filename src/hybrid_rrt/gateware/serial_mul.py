@@ -1,11 +1,13 @@
 """A radix-4 serial multiplier: an unsigned product in ``ceil(a_width / 2)`` cycles, no DSP.
 
 Used where a product is needed rarely and a DSP48E1 would be wasted (the sampler's region
-mapping, the step length's gain prescale). Two bits of ``a`` per cycle: the accumulator adds
-0, b, 2b or 3b (3b precomputed at start) shifted into place.
+mapping, the step length's gain prescale). Two bits of ``a`` per cycle, least significant
+first: the accumulator adds 0, b, 2b or 3b (3b precomputed at start) and shifts right by two,
+the two bits it drops shifting into the top of ``a`` (they are final: later additions land
+higher). So the adder is only ``b_width + 2`` bits wide and ``{acc, a}`` ends as the product.
 """
 
-from amaranth import Module, Mux, Signal
+from amaranth import Cat, Module, Mux, Signal
 from amaranth.lib import wiring
 from amaranth.lib.wiring import In, Out
 
@@ -59,15 +61,16 @@ class SerialMultiplier(wiring.Component):
     def elaborate(self, platform):
         m = Module()
         steps = (self._a_width + 1) // 2
-        width = self._a_width + self._b_width
-        a = Signal(2 * steps)
-        b1 = Signal(width)                  # b << 2k in step k
-        b3 = Signal(width)                  # 3b << 2k
-        acc = Signal(width)
+        a = Signal(2 * steps)               # multiplier bits, then the product's low bits
+        b1 = Signal(self._b_width)
+        b3 = Signal(self._b_width + 2)
+        acc = Signal(self._b_width + 2)     # the product's high part
         count = Signal(range(steps + 1))
         digit = a[:2]
         addend = Mux(digit[1], Mux(digit[0], b3, b1 << 1), Mux(digit[0], b1, 0))
-        m.d.comb += self.p.eq(acc)
+        total = Signal(self._b_width + 3)
+        m.d.comb += [total.eq(acc + addend),
+                     self.p.eq(Cat(a, acc)[:len(self.p)])]
         with m.FSM():
             with m.State("IDLE"):
                 with m.If(self.start):
@@ -76,8 +79,8 @@ class SerialMultiplier(wiring.Component):
                     m.next = "RUN"
             with m.State("RUN"):
                 m.d.comb += self.busy.eq(1)
-                m.d.sync += [acc.eq(acc + addend), a.eq(a >> 2), b1.eq(b1 << 2),
-                             b3.eq(b3 << 2), count.eq(count + 1)]
+                m.d.sync += [acc.eq(total >> 2), a.eq(Cat(a[2:], total[:2])),
+                             count.eq(count + 1)]
                 with m.If(count == steps - 1):
                     m.d.sync += self.done.eq(1)
                     m.next = "IDLE"
