@@ -511,6 +511,8 @@ class BoxTreeUnit(wiring.Component):
             anyb = anyb | ok
         m.d.comb += [bnd.eq(bmin + rB), any_bounded.eq(anyb)]
         bound_sq = Signal.like(b_sq)
+        bounded = Signal()
+        sq_bound_pending = Signal()           # capture the bound's square next cycle
 
         with m.FSM():
             with m.State("CLEAR"):
@@ -576,29 +578,25 @@ class BoxTreeUnit(wiring.Component):
                 m.d.comb += [fetch.eq(1), self.done.eq(1)]
                 m.next = "IDLE"
             with m.State("Q_START_RING"):
+                # The ring's bound depends on r only: square it in stage B's free slot (the
+                # iterator's first box reaches stage B two cycles later) and keep it.
                 m.d.comb += it_init.eq(1)
+                m.d.sync += [bound.eq(bnd), sq_sel_bound.eq(1), bounded.eq(any_bounded)]
                 m.next = "Q_RING"
             with m.State("Q_RING"):
                 m.d.comb += searching.eq(1)
-                with m.If(ring_done):
-                    m.next = "Q_BOUND"
-            with m.State("Q_BOUND"):
-                m.d.sync += [bound.eq(bnd), sq_sel_bound.eq(1)]
-                if counters:
-                    m.d.sync += self.rings.eq(self.rings + 1)
-                with m.If(~any_bounded):
-                    m.d.sync += sq_sel_bound.eq(0)
-                    m.next = "Q_FETCH"
-                with m.Else():
-                    m.next = "Q_SQUARE"
-            with m.State("Q_SQUARE"):            # bound is registered; squaring takes a cycle
-                m.next = "Q_DECIDE"
-            with m.State("Q_DECIDE"):
                 m.d.sync += sq_sel_bound.eq(0)
-                with m.If(best_valid & (best_d2 < b_sq)):
-                    m.next = "Q_FETCH"
-                with m.Else():
-                    m.d.sync += [r.eq(r + 1), rB.eq(rB + B), ring_best.eq(best_d2),
-                                 ring_best_valid.eq(best_valid)]
-                    m.next = "Q_START_RING"
+                with m.If(sq_sel_bound):
+                    m.d.sync += sq_bound_pending.eq(1)
+                with m.If(sq_bound_pending):
+                    m.d.sync += [bound_sq.eq(b_sq), sq_bound_pending.eq(0)]
+                with m.If(ring_done & ~sq_sel_bound & ~sq_bound_pending):
+                    if counters:
+                        m.d.sync += self.rings.eq(self.rings + 1)
+                    with m.If(~bounded | (best_valid & (best_d2 < bound_sq))):
+                        m.next = "Q_FETCH"
+                    with m.Else():
+                        m.d.sync += [r.eq(r + 1), rB.eq(rB + B), ring_best.eq(best_d2),
+                                     ring_best_valid.eq(best_valid)]
+                        m.next = "Q_START_RING"
         return m

@@ -1,0 +1,1 @@
+"""Benchmarks: cycle-accurate measurements in simulation, resources, and the paper's table."""

@@ -1,0 +1,99 @@
+"""Designs the CLI builds, and their manifests (parameters, ports, bit layouts).
+
+:func:`make_design` turns a :class:`~hybrid_rrt.scenario.Scenario` and an architecture name into
+an Amaranth component with a module name; :func:`manifest` describes it as JSON-able data: its
+parameters, every port (name, direction, width as the Verilog has them), and the bit layout of
+structured ports (``config``, node records) so software can pack and unpack them.
+"""
+
+from amaranth import Shape
+from amaranth.lib import data, wiring
+
+from .scenario import Scenario
+
+__all__ = ["ARCHITECTURES", "make_design", "manifest", "layout_fields", "port_list"]
+
+ARCHITECTURES = ("core", "hierarchical", "combinatorial", "hybrid")
+
+
+def layout_fields(layout, prefix="", offset=0):
+    """Flat ``[{name, offset, width, signed}]`` of a data layout (arrays as ``name[i]``)."""
+    out = []
+    if isinstance(layout, data.StructLayout):
+        for name, f in layout:
+            out += layout_fields(f.shape, f"{prefix}{name}" if not prefix else
+                                 f"{prefix}.{name}", offset + f.offset)
+    elif isinstance(layout, data.ArrayLayout):
+        elem = layout.elem_shape
+        size = Shape.cast(elem).width
+        for i in range(layout.length):
+            out += layout_fields(elem, f"{prefix}[{i}]", offset + i * size)
+    else:
+        shape = Shape.cast(layout)
+        out.append({"name": prefix, "offset": offset, "width": shape.width,
+                    "signed": shape.signed})
+    return out
+
+
+def port_list(component):
+    """Ports of a converted component as ``[{name, direction, width}]`` (plus clk and rst)."""
+    ports = [{"name": "clk", "direction": "input", "width": 1},
+             {"name": "rst", "direction": "input", "width": 1}]
+    for path, member in component.signature.members.flatten():
+        if not member.is_port:
+            continue
+        width = Shape.cast(member.shape).width
+        ports.append({"name": "__".join(str(p) for p in path),
+                      "direction": "input" if member.flow == wiring.In else "output",
+                      "width": width})
+    return ports
+
+
+def make_design(arch, scenario, *, m=None, unroll=1, core_bits=None, instrument=False,
+                comb_cores=None):
+    """``(component, module_name, plan)`` of architecture ``arch`` for ``scenario``."""
+    if arch not in ARCHITECTURES:
+        raise ValueError(f"Architecture must be one of {', '.join(ARCHITECTURES)}, "
+                         f"not {arch!r}")
+    if not isinstance(scenario, Scenario):
+        raise TypeError(f"Scenario must be a Scenario, not {scenario!r}")
+    plan = scenario.plan()
+    if arch == "core":
+        from .gateware.core import RrtCore
+        cfg = plan.configs[0]
+        comp = RrtCore.from_config(cfg, unroll=unroll, core_bits=core_bits,
+                                   instrument=instrument)
+        return comp, "rrt_core", plan
+    from .gateware.system import RrtSystem
+    comp = RrtSystem(plan, arch=arch, m=m, unroll=unroll, comb_cores=comb_cores)
+    return comp, f"rrt_{arch}", plan
+
+
+def manifest(comp, name, plan, arch, scenario, **extra):
+    """A JSON-able description of a generated design."""
+    from .gateware.core import config_layout
+    kin = plan.kinematics
+    out = {
+        "design": arch, "top": name, "generator": "hybrid_rrt",
+        "scenario": scenario.to_dict(),
+        "kinematics": {"name": kin.name, "fields": list(kin.fields), "dof": kin.dof,
+                       "params_raw": kin.params},
+        "map": {"name": plan.grid.name, "shape": list(plan.grid.shape),
+                "storage_shape": list(plan.grid.storage_shape),
+                "resolution_m": plan.grid.resolution, "bram": plan.grid.bram},
+        "formats": {"coordinate": "Q24.8 (32-bit two's complement, 1.0 = one cell)",
+                    "angle": "Q3.13 (16-bit two's complement, radians)"},
+        "ports": port_list(comp),
+        "config_layout": layout_fields(config_layout(kin)),
+    }
+    rec = getattr(comp, "record_layout", None)
+    if rec is not None:
+        out["record_layout"] = layout_fields(rec)
+    out["cores"] = [{"core": c.core_id, "seed": c.seed, "start": list(c.start),
+                     "region_lo": list(c.region.lo), "region_hi": list(c.region.hi),
+                     "capacity": c.capacity,
+                     "boxes": {"origin": list(c.boxes.origin), "shift": c.boxes.shift,
+                               "dims": list(c.boxes.dims)}}
+                    for c in plan.configs]
+    out.update(extra)
+    return out
