@@ -17,7 +17,16 @@ __all__ = ["simulate", "stream_get", "stream_put", "wait_for"]
 def simulate(dut, *testbenches, vcd=None, clock=1e-8, processes=()):
     """Run async ``testbenches`` (``async def tb(ctx)``) on ``dut`` until all finish."""
     sim = Simulator(dut)
-    sim.add_clock(clock)
+    try:
+        sim.add_clock(clock)
+    except NameError:
+        # A purely combinational design has no sync domain; give the testbench one to tick.
+        from amaranth import ClockDomain, Module
+        top = Module()
+        top.submodules.dut = dut
+        top.domains.sync = ClockDomain()
+        sim = Simulator(top)
+        sim.add_clock(clock)
     for tb in testbenches:
         sim.add_testbench(tb)
     for p in processes:
