@@ -25,7 +25,7 @@ def core_cycles(scenario, *, simulator="verilator", nodes=None, unroll=1, window
     if nodes > cfg.capacity:
         raise ValueError(f"{nodes} nodes exceed the tree capacity {cfg.capacity}")
     t0 = time.perf_counter()
-    b, core = core_build(cfg, sim=simulator, unroll=unroll)
+    b, core = core_build(cfg, sim=simulator, unroll=unroll, opt="fast-run")
     build_s = time.perf_counter() - t0
     t0 = time.perf_counter()
     res = sim.run(b, "hybrid_rrt.sim.tb_core",

@@ -76,15 +76,16 @@ def _sim_env():
         if path.split(os.pathsep)[:1] != [bindir]:
             os.environ["PATH"] = bindir + os.pathsep + path
         os.environ["VERILATOR_ROOT"] = str(root)
-    env = dict(os.environ)
-    if shutil.which("ccache", path=env.get("PATH")):
-        env.setdefault("OBJCACHE", "ccache")
     # The wheel's verilated.mk has an empty CFG_CXXFLAGS_PCH_I (its configure did not probe
     # the compiler), so larger models pass the precompiled header as a plain input file and
     # fail; GCC and clang read it with -include. A MAKEFLAGS definition overrides the file.
-    flags = env.get("MAKEFLAGS", "")
+    # It goes into the process environment: cocotb's runner copies os.environ over its own.
+    flags = os.environ.get("MAKEFLAGS", "")
     if "CFG_CXXFLAGS_PCH_I" not in flags:
-        env["MAKEFLAGS"] = (flags + " CFG_CXXFLAGS_PCH_I=-include").strip()
+        os.environ["MAKEFLAGS"] = (flags + " CFG_CXXFLAGS_PCH_I=-include").strip()
+    env = dict(os.environ)
+    if shutil.which("ccache", path=env.get("PATH")):
+        env.setdefault("OBJCACHE", "ccache")
     return env
 
 
@@ -138,6 +139,37 @@ def emit_verilog(top, name):
     return verilog.convert(top, name=name, emit_src=False)
 
 
+_INIT_BLOCK = re.compile(
+    r"^(?P<indent>[ \t]*)initial begin\n(?P<body>(?:[ \t]*(?:\\\S+ |[A-Za-z_][\w$]*)"
+    r"\[\d+\] = \d+'h[0-9a-fA-F]+;\n)+)[ \t]*end\n", re.MULTILINE)
+_INIT_LINE = re.compile(r"^[ \t]*(\\\S+ |[A-Za-z_][\w$]*)\[(\d+)\] = \d+'h([0-9a-fA-F]+);$",
+                        re.MULTILINE)
+
+
+def compact_inits(text, directory):
+    """Replace each memory's inline ``initial`` block by ``$readmemh`` of a data file.
+
+    Amaranth writes one assignment per word (a map copy is 16,384 lines), which makes the
+    simulators' compile time grow with every memory; both read hex files at time 0 instead.
+    Files are named by content, so identical memories (the map copies) share one.
+    """
+    directory = Path(directory)
+
+    def repl(mt):
+        words = _INIT_LINE.findall(mt.group("body"))
+        name = words[0][0]
+        if any(w[0] != name for w in words) or \
+                [int(w[1]) for w in words] != list(range(len(words))):
+            return mt.group(0)                  # not a plain 0..N-1 initialiser: keep it
+        data = "\n".join(w[2] for w in words) + "\n"
+        digest = hashlib.sha1(data.encode()).hexdigest()[:16]
+        path = directory / f"init_{digest}.hex"
+        if not path.exists():
+            path.write_text(data)
+        return f'{mt.group("indent")}initial $readmemh("{path}", {name});\n'
+    return _INIT_BLOCK.sub(repl, text)
+
+
 # -- builds -------------------------------------------------------------------------------------
 
 @dataclass(frozen=True)
@@ -157,13 +189,18 @@ def _build_args(sim):
     return []
 
 
-def build(verilog_text, toplevel, *, sim, waves=False, extra_sources=(), tag="", time0_fix=True):
+def build(verilog_text, toplevel, *, sim, waves=False, extra_sources=(), tag="", time0_fix=True,
+          opt="fast-build"):
     """Compile ``verilog_text`` (module ``toplevel``) for ``sim``, cached by content.
 
     ``extra_sources`` are Verilog file paths added to the build (their contents are hashed).
-    For Icarus the text goes through :func:`fix_time0` unless ``time0_fix`` is false.
-    Returns a :class:`Build`.
+    For Icarus the text goes through :func:`fix_time0` unless ``time0_fix`` is false. Memory
+    initialisers become ``$readmemh`` files (:func:`compact_inits`). ``opt`` picks Verilator's
+    C++ optimisation: ``"fast-build"`` (-O0: tests, about 2.5x quicker to build, 2x slower to
+    run) or ``"fast-run"`` (the makefile's -Os: benchmarks). Returns a :class:`Build`.
     """
+    if opt not in ("fast-build", "fast-run"):
+        raise ValueError(f"Optimisation must be fast-build or fast-run, not {opt!r}")
     require_ok, reason = available(sim)
     if not require_ok:
         raise SimulatorMissing(f"{sim}: {reason}")
@@ -174,7 +211,7 @@ def build(verilog_text, toplevel, *, sim, waves=False, extra_sources=(), tag="",
     for src in extra_sources:
         h.update(Path(src).read_bytes())
     h.update(json.dumps([sim, toplevel, bool(waves), _build_args(sim), TIMESCALE,
-                         sys.version_info[:2]]).encode())
+                         sys.version_info[:2], opt]).encode())
     digest = h.hexdigest()[:16]
     label = f"{toplevel}{'-' + tag if tag else ''}-{sim}{'-waves' if waves else ''}-{digest}"
     directory = build_root() / label
@@ -184,10 +221,14 @@ def build(verilog_text, toplevel, *, sim, waves=False, extra_sources=(), tag="",
     with open(directory / ".lock", "w") as lock:
         fcntl.flock(lock, fcntl.LOCK_EX)
         if not stamp.exists():
-            src.write_text(verilog_text)
+            src.write_text(compact_inits(verilog_text, directory))
             from cocotb_tools.runner import get_runner
             runner = get_runner(sim)
             runner.env = _sim_env()
+            saved = os.environ.get("MAKEFLAGS")
+            if sim == "verilator" and opt == "fast-build":
+                os.environ["MAKEFLAGS"] = (os.environ.get("MAKEFLAGS", "") +
+                                           " OPT_FAST=-O0 OPT_SLOW=-O0 OPT_GLOBAL=-O0").strip()
             log = directory / "build.log"
             try:
                 runner.build(sources=[src, *map(Path, extra_sources)], hdl_toplevel=toplevel,
@@ -197,6 +238,11 @@ def build(verilog_text, toplevel, *, sim, waves=False, extra_sources=(), tag="",
                 tail = log.read_text(errors="replace")[-2000:] if log.exists() else ""
                 raise SimulationFailed(f"{sim} build of {toplevel} failed ({exc}); "
                                        f"log {log}\n{tail}") from None
+            finally:
+                if saved is None:
+                    os.environ.pop("MAKEFLAGS", None)
+                else:
+                    os.environ["MAKEFLAGS"] = saved
             stamp.write_text(digest)
     return Build(sim, toplevel, directory, (src, *map(Path, extra_sources)), waves)
 

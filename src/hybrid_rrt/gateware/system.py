@@ -1,0 +1,256 @@
+"""Whole systems: N RRT cores, a write network, the global roadmap, counters.
+
+:class:`WriteNetwork` is the network alone (any split of its inputs into combinatorial and
+hierarchical ones): hierarchical inputs go through the POLL/FIFO tree, whose root is one more
+port of the combinatorial roadmap writer beside the combinatorial inputs. So:
+
+* ``hierarchical``: every input in the tree, the root the roadmap's only port;
+* ``combinatorial``: every input a roadmap port (N ports, all written in the same cycle);
+* ``hybrid``: M inputs combinatorial, N - M in the tree, M + 1 ports (M = 0 and M = N are the
+  other two).
+
+:class:`RrtSystem` adds the cores (configured from an exploration plan; two cores share each map
+block RAM, one port each) and the run control: ``start`` clears the roadmap and starts every
+core; a cycle counter runs until the roadmap holds ``target`` records, then ``done`` rises and
+the cores are stopped (the paper's interrupt-driven counter). If every core is full and nothing
+has been written for 64 cycles before the target is reached, ``done`` rises with ``incomplete``.
+"""
+
+from amaranth import Const, Module, Signal
+from amaranth.lib import stream, wiring
+from amaranth.lib.wiring import In, Out
+
+from ..model.explore import ExplorationPlan
+from .core import RrtCore, config_layout, config_value
+from .hierarchy import HierarchicalNetwork
+from .mapmem import MapMemory
+from .records import bits_for, record_layout
+from .roadmap import Roadmap
+
+__all__ = ["WriteNetwork", "RrtSystem", "split_cores", "ARCHS"]
+
+ARCHS = ("hierarchical", "combinatorial", "hybrid")
+_IDLE_LIMIT = 64
+
+
+def split_cores(arch, n, m=None, comb_cores=None):
+    """The sorted tuple of combinatorial input indices for ``arch``."""
+    if arch not in ARCHS:
+        raise ValueError(f"Architecture must be one of {', '.join(ARCHS)}, not {arch!r}")
+    if arch == "hierarchical":
+        if m not in (None, 0):
+            raise ValueError(f"A hierarchical system has M = 0, not {m!r}")
+        return ()
+    if arch == "combinatorial":
+        if m not in (None, n):
+            raise ValueError(f"A combinatorial system has M = N = {n}, not {m!r}")
+        return tuple(range(n))
+    if comb_cores is not None:
+        comb = tuple(sorted(set(int(c) for c in comb_cores)))
+        if any(not 0 <= c < n for c in comb):
+            raise ValueError(f"Combinatorial cores must be indices below {n}, not {comb_cores!r}")
+        if m is not None and len(comb) != m:
+            raise ValueError(f"{len(comb)} combinatorial cores given for M = {m}")
+        return comb
+    if m is None:
+        raise ValueError("A hybrid system needs M (or the list of combinatorial cores)")
+    if isinstance(m, bool) or not isinstance(m, int) or not 0 <= m <= n:
+        raise ValueError(f"M must be an integer from 0 to {n}, not {m!r}")
+    return tuple(range(m))
+
+
+class WriteNetwork(wiring.Component):
+    """``n`` record streams into the roadmap, ``comb`` of them combinatorially.
+
+    Members
+    -------
+    i : In(stream.Signature(shape)).array(n)
+    target, clear, count, full, r_addr, r_data : as :class:`~.roadmap.Roadmap`.
+    """
+
+    def __init__(self, shape, n, *, comb=(), depth, fifo_depth=16, count_bits=16):
+        comb = tuple(sorted(comb))
+        if any(not 0 <= c < n for c in comb) or len(set(comb)) != len(comb):
+            raise ValueError(f"Combinatorial inputs must be distinct indices below {n}, "
+                             f"not {comb!r}")
+        self._shape = shape
+        self._n = n
+        self._comb = comb
+        self._hier = tuple(k for k in range(n) if k not in comb)
+        self._ports = len(comb) + (1 if self._hier else 0)
+        self._fifo_depth = fifo_depth
+        self._roadmap = Roadmap(shape, ports=self._ports, depth=depth, count_bits=count_bits)
+        self._tree = (HierarchicalNetwork(shape, len(self._hier), fifo_depth=fifo_depth)
+                      if self._hier else None)
+        rm = self._roadmap
+        super().__init__({
+            "i": In(stream.Signature(shape)).array(n),
+            "target": In(count_bits), "clear": In(1),
+            "count": Out(count_bits), "full": Out(1),
+            "r_addr": In(len(rm.r_addr)), "r_data": Out(shape),
+            "writes": Out(range(self._ports + 1)),
+        })
+
+    @property
+    def ports(self):
+        return self._ports
+
+    @property
+    def comb(self):
+        return self._comb
+
+    @property
+    def hier(self):
+        return self._hier
+
+    @property
+    def roadmap(self):
+        return self._roadmap
+
+    def elaborate(self, platform):
+        m = Module()
+        m.submodules.roadmap = rm = self._roadmap
+        port = 0
+        for k in self._comb:
+            wiring.connect(m, wiring.flipped(self.i[k]), rm.i[port])
+            port += 1
+        if self._tree is not None:
+            m.submodules.tree = tree = self._tree
+            for j, k in enumerate(self._hier):
+                wiring.connect(m, wiring.flipped(self.i[k]), tree.i[j])
+            wiring.connect(m, tree.o, rm.i[port])
+        m.d.comb += [rm.target.eq(self.target), rm.clear.eq(self.clear),
+                     self.count.eq(rm.count), self.full.eq(rm.full),
+                     rm.r_addr.eq(self.r_addr), self.r_data.eq(rm.r_data),
+                     self.writes.eq(rm.arbiter.count)]
+        return m
+
+
+class RrtSystem(wiring.Component):
+    """N cores of an exploration plan with a write network.
+
+    Parameters
+    ----------
+    plan : ExplorationPlan
+    arch : str
+        "hierarchical", "combinatorial" or "hybrid".
+    m : int
+        Hybrid: the number of combinatorial cores (the first M by default; see ``comb_cores``).
+    comb_cores : sequence of int
+        Hybrid: which cores are combinatorial (e.g. from :func:`hybrid_rrt.planning.tag_cores`).
+    depth : int
+        Roadmap capacity (default: the plan's target, at least the largest ``target``).
+    fifo_depth, unroll : int
+
+    Members
+    -------
+    start : In(1), target : In(16)
+    busy, done, incomplete : Out(1)
+    cycles : Out(32), count : Out(16)
+    r_addr : In, r_data : Out(record)
+    """
+
+    def __init__(self, plan, *, arch, m=None, comb_cores=None, depth=None, fifo_depth=16,
+                 unroll=1):
+        if not isinstance(plan, ExplorationPlan):
+            raise TypeError(f"Plan must be an ExplorationPlan, not {plan!r}")
+        n = plan.n
+        self._plan = plan
+        self._arch = arch
+        self._comb = split_cores(arch, n, m, comb_cores)
+        kin = plan.kinematics
+        cap = max(c.capacity for c in plan.configs)
+        self._core_bits = bits_for(n)
+        self._index_bits = bits_for(cap)
+        self._record = record_layout(kin, index_bits=self._index_bits, core_bits=self._core_bits)
+        self._cores = [RrtCore(kin, c.grid, capacity=cap, boxes=c.boxes, core_id=c.core_id,
+                               core_bits=self._core_bits, unroll=unroll, map_port="external")
+                       for c in plan.configs]
+        targets = sum(min(c.capacity, 1 << 16) for c in plan.configs)
+        self._depth = depth or min(targets, 65535)
+        self._network = WriteNetwork(self._record, n, comb=self._comb, depth=self._depth,
+                                     fifo_depth=fifo_depth)
+        super().__init__({
+            "start": In(1), "target": In(16),
+            "busy": Out(1), "done": Out(1), "incomplete": Out(1),
+            "cycles": Out(32), "count": Out(16),
+            "r_addr": In(len(self._network.r_addr)), "r_data": Out(self._record),
+        })
+
+    @property
+    def record_layout(self):
+        return self._record
+
+    @property
+    def index_bits(self):
+        return self._index_bits
+
+    @property
+    def core_bits(self):
+        return self._core_bits
+
+    @property
+    def comb_cores(self):
+        return self._comb
+
+    @property
+    def network(self):
+        return self._network
+
+    @property
+    def depth(self):
+        return self._network.roadmap.memory.depth
+
+    def elaborate(self, platform):
+        m = Module()
+        plan = self._plan
+        n = plan.n
+        m.submodules.network = net = self._network
+        cores = self._cores
+        for k, core in enumerate(cores):
+            m.submodules[f"core{k}"] = core
+            m.d.comb += core.config.eq(config_layout(plan.kinematics).const(
+                config_value(plan.configs[k])))
+            wiring.connect(m, core.nodes, net.i[k])
+        for pair in range(0, n, 2):
+            group = cores[pair:pair + 2]
+            mem = MapMemory(plan.grid, ports=len(group))
+            m.submodules[f"map{pair // 2}"] = mem
+            for j, core in enumerate(group):
+                wiring.connect(m, core.map, getattr(mem, f"port{j}"))
+
+        running = Signal()
+        stopped = Signal()
+        idle_cycles = Signal(range(_IDLE_LIMIT + 1))
+        all_done = Signal()
+        m.d.comb += all_done.eq(Const(1) if not cores else
+                                _all([c.done for c in cores]))
+        m.d.comb += [net.target.eq(self.target), net.r_addr.eq(self.r_addr),
+                     self.r_data.eq(net.r_data), self.count.eq(net.count),
+                     self.busy.eq(running)]
+        for core in cores:
+            m.d.comb += [core.start.eq(self.start & ~running), core.stop.eq(stopped)]
+        with m.If(self.start & ~running):
+            m.d.comb += net.clear.eq(1)
+            m.d.sync += [running.eq(1), stopped.eq(0), self.done.eq(0),
+                         self.incomplete.eq(0), self.cycles.eq(0), idle_cycles.eq(0)]
+        with m.Elif(running):
+            m.d.sync += self.cycles.eq(self.cycles + 1)
+            with m.If(net.full):
+                m.d.sync += [running.eq(0), stopped.eq(1), self.done.eq(1)]
+            with m.Elif(all_done & (net.writes == 0)):
+                with m.If(idle_cycles == _IDLE_LIMIT):
+                    m.d.sync += [running.eq(0), stopped.eq(1), self.done.eq(1),
+                                 self.incomplete.eq(1)]
+                with m.Else():
+                    m.d.sync += idle_cycles.eq(idle_cycles + 1)
+            with m.Else():
+                m.d.sync += idle_cycles.eq(0)
+        return m
+
+
+def _all(signals):
+    out = signals[0]
+    for s in signals[1:]:
+        out = out & s
+    return out

@@ -1,0 +1,99 @@
+"""cocotb testbench of a write network alone, with synthetic producers.
+
+Each input gets a producer that offers tagged records ``(producer << 16) | sequence`` with a
+random valid pattern: idle gaps, bursts, and a phase in which every producer requests at once.
+The roadmap is read back at the end; the scoreboard checks that every record reached the roadmap
+exactly once, that each producer's records are a prefix of its sequence in order, and that the
+node counter equals the records stored (``target`` caps it). Arguments: ``n``, ``comb``,
+``target``, ``per_producer``, ``seed``.
+"""
+
+import random
+
+import cocotb
+from cocotb.clock import Clock
+from cocotb.triggers import ClockCycles, ReadOnly, RisingEdge
+
+from . import tb_args, tb_output
+
+
+class Producer:
+    def __init__(self, dut, k, count, rng):
+        self.valid = getattr(dut, f"i__{k}__valid")
+        self.ready = getattr(dut, f"i__{k}__ready")
+        self.payload = getattr(dut, f"i__{k}__payload")
+        self.k = k
+        self.count = count
+        self.rng = rng
+        self.sent = 0
+
+    def offer(self, cycle, all_at_once):
+        """Decide this cycle's valid (before the edge)."""
+        if self.sent >= self.count:
+            self.valid.value = 0
+            return False
+        if all_at_once:
+            want = True
+        else:
+            phase = (cycle // self.rng.choice((3, 7, 11))) % 3
+            want = self.rng.random() < (0.15, 0.6, 1.0)[phase]
+        self.valid.value = int(want)
+        self.payload.value = (self.k << 16) | self.sent
+        return want
+
+
+@cocotb.test()
+async def network(dut):
+    args = tb_args()
+    n, target, per = args["n"], args["target"], args["per_producer"]
+    rng = random.Random(args.get("seed", 1))
+    cocotb.start_soon(Clock(dut.clk, 10, unit="ns").start())
+    dut.rst.value = 1
+    dut.clear.value = 0
+    dut.r_addr.value = 0
+    dut.target.value = target
+    producers = [Producer(dut, k, per, random.Random(rng.random())) for k in range(n)]
+    for p in producers:
+        p.valid.value = 0
+    await ClockCycles(dut.clk, 3)
+    dut.rst.value = 0
+    await RisingEdge(dut.clk)
+    cycle = 0
+    limit = 50 * n * per + 2000
+    while cycle < limit:
+        everyone = 200 <= cycle < 260                     # all producers request at once
+        offered = [p.offer(cycle, everyone) for p in producers]
+        await ReadOnly()
+        if int(dut.full.value):               # nothing is granted once full
+            await RisingEdge(dut.clk)
+            break
+        for p, o in zip(producers, offered):
+            if o and p.ready.value == 1:
+                p.sent += 1
+        await RisingEdge(dut.clk)
+        cycle += 1
+        if all(p.sent >= p.count for p in producers):
+            break
+    for p in producers:
+        p.valid.value = 0
+    await ClockCycles(dut.clk, 40)                       # let the tree drain into the roadmap
+    await ReadOnly()
+    count = int(dut.count.value)
+    sent = sum(p.sent for p in producers)
+    assert count == min(target, sent), f"counter {count}, sent {sent}, target {target}"
+    await RisingEdge(dut.clk)
+    got = []
+    for a in range(count):
+        dut.r_addr.value = a
+        await RisingEdge(dut.clk)
+        await ReadOnly()
+        got.append(int(dut.r_data.value))
+        await RisingEdge(dut.clk)
+    assert len(set(got)) == count, "a record was written twice"
+    for p in producers:
+        mine = [v & 0xFFFF for v in got if v >> 16 == p.k]
+        assert mine == list(range(len(mine))), f"producer {p.k}: order or records lost"
+        if count < target:
+            assert len(mine) == p.sent, f"producer {p.k}: {p.sent} sent, {len(mine)} stored"
+    tb_output(count=count, sent=sent, cycles=cycle,
+              per_producer=[sum(1 for v in got if v >> 16 == p.k) for p in producers])

@@ -1,0 +1,55 @@
+"""Write networks with synthetic producers, and whole systems, in Verilator and Icarus."""
+
+import pytest
+
+from hybrid_rrt import sim
+from hybrid_rrt.scenario import Scenario
+from hybrid_rrt.sim.hdl import network_build, system_build
+
+NETWORKS = {
+    "hierarchical-5": (5, ()),
+    "combinatorial-6": (6, tuple(range(6))),
+    "hybrid-7-m3": (7, (1, 4, 6)),
+}
+
+
+@pytest.mark.sim
+@pytest.mark.parametrize("simulator", sim.SIMULATORS)
+@pytest.mark.parametrize("name", list(NETWORKS))
+@pytest.mark.parametrize("target", [10_000, 150])
+def test_network_synthetic_producers(simulator, name, target):
+    sim.require(simulator)
+    n, comb = NETWORKS[name]
+    b, net = network_build(n, comb, sim=simulator, depth=512, fifo_depth=4)
+    per = 60
+    res = sim.run(b, "hybrid_rrt.sim.tb_network",
+                  args={"n": n, "target": target, "per_producer": per, "seed": n})
+    want = min(target, n * per)
+    assert res.output["count"] == want
+    assert sum(res.output["per_producer"]) == want
+
+
+SYSTEMS = [("hierarchical", None), ("combinatorial", None), ("hybrid", "half")]
+CYCLES = {}          # (n, arch) -> cycles, per simulator: both must agree
+
+
+@pytest.mark.sim
+@pytest.mark.parametrize("n,target", [(4, 200), (16, 300)])
+@pytest.mark.parametrize("arch,m", SYSTEMS)
+@pytest.mark.parametrize("simulator", sim.SIMULATORS)
+def test_system_roadmap_matches_model(simulator, arch, m, n, target):
+    sim.require(simulator)
+    m = n // 4 if m == "half" else m
+    sc = Scenario(map="map1", kinematics="differential", n=n, seed=4, nodes=target,
+                  capacity=128 if n == 4 else 64)
+    plan = sc.plan()
+    b, system = system_build(plan, arch, sim=simulator, m=m)
+    res = sim.run(b, "hybrid_rrt.sim.tb_system",
+                  args={"scenario": sc.to_dict(), "arch": arch, "m": m, "target": target,
+                        "index_bits": system.index_bits, "core_bits": system.core_bits,
+                        "settle": 300})
+    out = res.output
+    assert out["match"] and out["nodes"] == target and out["cycles"] > 0
+    assert sum(out["nodes_per_core"]) == target and min(out["nodes_per_core"]) > 0
+    other = CYCLES.setdefault((n, arch), out["cycles"])
+    assert other == out["cycles"], "Verilator and Icarus disagree on the cycle count"

@@ -1,0 +1,53 @@
+"""Whole systems in amaranth.sim: N cores, each architecture, roadmap checked with the model."""
+
+import pytest
+
+from hybrid_rrt.gateware.records import record_from_const
+from hybrid_rrt.gateware.system import RrtSystem, split_cores
+from hybrid_rrt.model import check_roadmap
+from hybrid_rrt.scenario import Scenario
+from hybrid_rrt.sim.amsim import simulate, wait_for
+
+
+@pytest.mark.parametrize("arch,m", [("hierarchical", None), ("combinatorial", None),
+                                    ("hybrid", 2)])
+def test_system_roadmap_passes_check(arch, m):
+    sc = Scenario(map="map1", kinematics="differential", n=4, seed=2, nodes=120, capacity=64)
+    plan = sc.plan()
+    dut = RrtSystem(plan, arch=arch, m=m)
+    target = 120
+
+    async def tb(ctx):
+        ctx.set(dut.target, target)
+        await ctx.tick().repeat(300)              # cores clear their box tables after reset
+        ctx.set(dut.start, 1)
+        await ctx.tick()
+        ctx.set(dut.start, 0)
+        await wait_for(ctx, dut.done, timeout=200_000)
+        assert not ctx.get(dut.incomplete)
+        n = ctx.get(dut.count)
+        assert n == target
+        cycles = ctx.get(dut.cycles)
+        assert cycles > 0
+        recs = []
+        for a in range(n):
+            ctx.set(dut.r_addr, a)
+            await ctx.tick()
+            recs.append(record_from_const(ctx.get(dut.r_data), plan.kinematics))
+        res = check_roadmap(recs, plan)
+        assert res.ok, res.errors
+        assert sum(res.nodes_per_core) == target and min(res.nodes_per_core) >= 1
+    simulate(dut, tb)
+
+
+def test_split_cores():
+    assert split_cores("hierarchical", 5) == ()
+    assert split_cores("combinatorial", 3) == (0, 1, 2)
+    assert split_cores("hybrid", 6, 2) == (0, 1)
+    assert split_cores("hybrid", 6, comb_cores=[4, 1]) == (1, 4)
+    with pytest.raises(ValueError, match="A hybrid system needs M"):
+        split_cores("hybrid", 4)
+    with pytest.raises(ValueError, match="2 combinatorial cores given for M = 3"):
+        split_cores("hybrid", 4, 3, comb_cores=[0, 1])
+    with pytest.raises(ValueError, match="A combinatorial system has M = N = 4, not 2"):
+        split_cores("combinatorial", 4, 2)
