@@ -19,6 +19,8 @@ def test_system_roadmap_passes_check(arch, m):
 
     async def tb(ctx):
         ctx.set(dut.target, target)
+        for k, cfg in enumerate(plan.configs):
+            ctx.set(dut.seeds[k], cfg.seed)
         await ctx.tick().repeat(300)              # cores clear their box tables after reset
         ctx.set(dut.start, 1)
         await ctx.tick()

@@ -20,7 +20,9 @@ class Scenario:
     """Map, robot and decomposition of an N-core exploration.
 
     ``map`` is a built-in name or a file; ``grid`` resamples it; ``levels`` extrudes a 2-D
-    map for a 3-D robot; ``kinematics_params`` are float overrides (cells, radians).
+    map for a 3-D robot; ``kinematics_params`` are float overrides (cells, radians);
+    ``seed`` drives the cores' random streams and ``starts_seed`` (default: ``seed``) the
+    placement of starts and regions.
     """
     map: str = "map1"
     kinematics: str = "differential"
@@ -33,6 +35,7 @@ class Scenario:
     grid: int = None
     levels: int = 8
     kinematics_params: dict = field(default_factory=dict)
+    starts_seed: int = None
 
     def to_dict(self):
         return asdict(self)
@@ -63,7 +66,8 @@ class Scenario:
         kin = self.make_kinematics()
         grid = self.make_grid(kin.dims)
         return plan_exploration(grid, kin, self.n, seed=self.seed, starts=self.starts,
-                                regions=self.regions, capacity=self.capacity, nodes=self.nodes)
+                                regions=self.regions, capacity=self.capacity, nodes=self.nodes,
+                                starts_seed=self.starts_seed)
 
     @property
     def kinematics_defaults(self):

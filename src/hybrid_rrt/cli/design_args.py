@@ -44,6 +44,19 @@ def scenario_from(args):
     return sc
 
 
+def resolve_hybrid(args, plan):
+    """``(m, comb_cores)``: M from ``--m`` (or the planner for ``auto``), and the cores the
+    BFS-area tagging makes combinatorial. ``(None, None)`` for other architectures."""
+    m = resolve_m(args, None)
+    if m is None:
+        return None, None
+    if m in (0, plan.n):
+        return m, tuple(range(m))
+    from ..planning import tag_cores
+    cells = tuple(tuple(v >> 8 for v in c.kinematics.position(c.start)) for c in plan.configs)
+    return m, tag_cores(plan.grid, cells, m).combinatorial
+
+
 def resolve_m(args, scenario):
     """The hybrid's M: an integer, or 'auto' through the planner. None for other archs."""
     if args.arch != "hybrid":

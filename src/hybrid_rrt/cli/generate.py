@@ -6,7 +6,7 @@ import os
 from ..design import make_design, manifest
 from ..sim import emit_verilog
 from .common import print_json
-from .design_args import add_design_args, resolve_m, scenario_from
+from .design_args import add_design_args, resolve_hybrid, scenario_from
 
 
 def register(sub):
@@ -19,8 +19,8 @@ def register(sub):
 
 def run(args):
     sc = scenario_from(args)
-    m = resolve_m(args, sc)
-    comp, name, plan = make_design(args.arch, sc, m=m, unroll=args.unroll)
+    m, comb = resolve_hybrid(args, sc.plan())
+    comp, name, plan = make_design(args.arch, sc, m=m, comb_cores=comb, unroll=args.unroll)
     text = emit_verilog(comp, name)
     os.makedirs(args.out, exist_ok=True)
     vpath = os.path.join(args.out, f"{name}.v")
@@ -28,6 +28,7 @@ def run(args):
     with open(vpath, "w") as f:
         f.write(text)
     info = manifest(comp, name, plan, args.arch, sc, m=m, unroll=args.unroll,
+                    combinatorial_cores=list(comb) if comb is not None else None,
                     verilog=os.path.basename(vpath))
     with open(mpath, "w") as f:
         json.dump(info, f, indent=1)

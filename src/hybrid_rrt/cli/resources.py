@@ -3,7 +3,7 @@
 from ..design import make_design
 from ..synth import XC7Z020, synthesize
 from .common import print_json
-from .design_args import add_design_args, resolve_m, scenario_from
+from .design_args import add_design_args, resolve_hybrid, scenario_from
 
 
 def register(sub):
@@ -15,8 +15,8 @@ def register(sub):
 
 def run(args):
     sc = scenario_from(args)
-    m = resolve_m(args, sc)
-    comp, name, plan = make_design(args.arch, sc, m=m, unroll=args.unroll)
+    m, comb = resolve_hybrid(args, sc.plan())
+    comp, name, plan = make_design(args.arch, sc, m=m, comb_cores=comb, unroll=args.unroll)
     r = synthesize(comp, name)
     util = r.utilisation()
     out = {"arch": args.arch, "n": args.n, "m": m, "map": plan.grid.name,

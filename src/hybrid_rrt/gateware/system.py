@@ -145,6 +145,9 @@ class RrtSystem(wiring.Component):
     Members
     -------
     start : In(1), target : In(16)
+    seeds : In(32).array(n)
+        Each core's LFSR seed (the rest of the configuration is built in from the plan), so
+        repetitions with other seeds reuse the same design.
     busy, done, incomplete : Out(1)
     cycles : Out(32), count : Out(16)
     r_addr : In, r_data : Out(record)
@@ -171,7 +174,7 @@ class RrtSystem(wiring.Component):
         self._network = WriteNetwork(self._record, n, comb=self._comb, depth=self._depth,
                                      fifo_depth=fifo_depth)
         super().__init__({
-            "start": In(1), "target": In(16),
+            "start": In(1), "target": In(16), "seeds": In(32).array(n),
             "busy": Out(1), "done": Out(1), "incomplete": Out(1),
             "cycles": Out(32), "count": Out(16),
             "r_addr": In(len(self._network.r_addr)), "r_data": Out(self._record),
@@ -211,6 +214,7 @@ class RrtSystem(wiring.Component):
             m.submodules[f"core{k}"] = core
             m.d.comb += core.config.eq(config_layout(plan.kinematics).const(
                 config_value(plan.configs[k])))
+            m.d.comb += core.config.seed.eq(self.seeds[k])
             wiring.connect(m, core.nodes, net.i[k])
         for pair in range(0, n, 2):
             group = cores[pair:pair + 2]

@@ -60,9 +60,12 @@ class ExplorationPlan:
 
 
 def plan_exploration(grid, kinematics, n, *, seed=1, starts="kmeans", regions="voronoi",
-                     capacity=None, nodes=10000, goal=None, goal_bias=0):
-    """Configs of ``n`` cores: seeds from :func:`derive_seed`, starts and regions from
-    :func:`hybrid_rrt.maps.starts.decompose`, capacity from :func:`default_capacity`."""
+                     capacity=None, nodes=10000, goal=None, goal_bias=0, starts_seed=None):
+    """Configs of ``n`` cores: LFSR seeds from :func:`derive_seed` of ``seed``, starts and
+    regions from :func:`hybrid_rrt.maps.starts.decompose` seeded with ``starts_seed`` (default:
+    ``seed``), capacity from :func:`default_capacity`. Repetitions that keep ``starts_seed``
+    and vary ``seed`` change only the cores' random streams, which the gateware takes as inputs,
+    so one build serves them all."""
     if grid.ndim != kinematics.dims:
         from ..maps.grid import MapError
         raise MapError(f"{kinematics.name} kinematics needs a {kinematics.dims}-D map; "
@@ -70,7 +73,8 @@ def plan_exploration(grid, kinematics, n, *, seed=1, starts="kmeans", regions="v
     grid.check_on_chip()
     if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
         raise ValueError(f"Seed must be a non-negative integer, not {seed!r}")
-    dec = decompose(grid, n, seed=seed, starts=starts, regions=regions)
+    dec = decompose(grid, n, seed=seed if starts_seed is None else starts_seed, starts=starts,
+                    regions=regions)
     cap = default_capacity(nodes, n) if capacity is None else capacity
     configs = []
     for i, (cell, (lo, hi)) in enumerate(zip(dec.starts, dec.regions)):

@@ -28,6 +28,8 @@ async def system(dut):
     dut.start.value = 0
     dut.r_addr.value = 0
     dut.target.value = target
+    for k, cfg in enumerate(plan.configs):
+        getattr(dut, f"seeds__{k}").value = cfg.seed
     await ClockCycles(dut.clk, 3)
     dut.rst.value = 0
     await ClockCycles(dut.clk, args.get("settle", 20000))   # cores clear their box tables

@@ -1,0 +1,73 @@
+"""``hybrid-rrt simulate``: run a system to K roadmap nodes in Verilator or Icarus."""
+
+import time
+
+from .. import sim
+from ..sim.hdl import system_build
+from .common import print_json
+from .design_args import add_design_args, resolve_hybrid, scenario_from
+
+
+def register(sub):
+    p = sub.add_parser("simulate", help="run a system cycle-accurately to K roadmap nodes")
+    add_design_args(p, default_arch="hybrid", default_n=4)
+    p.add_argument("--sim", choices=sim.SIMULATORS, default="verilator",
+                   help="simulator (default: %(default)s)")
+    p.add_argument("--check", action="store_true",
+                   help="compare the roadmap with the golden model (exit 1 if it differs)")
+    p.add_argument("--waves", action="store_true", help="dump a waveform (VCD) of the run")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.set_defaults(func=run)
+
+
+def simulate(scenario, arch, *, m=None, comb_cores=None, simulator="verilator", check=False,
+             unroll=1, waves=False, opt="fast-run"):
+    """Run ``scenario`` (its ``nodes`` is the target) on architecture ``arch``; returns a dict."""
+    plan = scenario.plan()
+    if arch == "core":
+        arch, m, comb_cores = "hierarchical", None, None      # one core into the roadmap
+    t0 = time.perf_counter()
+    b, system = system_build(plan, arch, sim=simulator, m=m, comb_cores=comb_cores,
+                             unroll=unroll, opt=opt, waves=waves)
+    build_s = time.perf_counter() - t0
+    settle = max(c.boxes.count for c in plan.configs) + 16
+    t0 = time.perf_counter()
+    res = sim.run(b, "hybrid_rrt.sim.tb_system", check=False,
+                  args={"scenario": scenario.to_dict(), "arch": arch, "m": m,
+                        "target": scenario.nodes, "index_bits": system.index_bits,
+                        "core_bits": system.core_bits, "settle": settle, "check": check,
+                        "assert_match": False, "assert_complete": False})
+    run_s = time.perf_counter() - t0
+    out = dict(res.output)
+    if not out:
+        raise sim.SimulationFailed(f"the simulation produced no result; log {res.log}")
+    out.update({"arch": arch, "n": plan.n, "m": len(system.comb_cores),
+                "combinatorial_cores": list(system.comb_cores), "map": plan.grid.name,
+                "kinematics": plan.kinematics.name, "seed": scenario.seed, "sim": simulator,
+                "target": scenario.nodes, "capacity": plan.configs[0].capacity,
+                "seconds_at_100mhz": out["cycles"] / 100e6,
+                "build_seconds": round(build_s, 1), "run_seconds": round(run_s, 1),
+                "log": str(res.log)})
+    return out
+
+
+def run(args):
+    sc = scenario_from(args)
+    m, comb = resolve_hybrid(args, sc.plan())
+    out = simulate(sc, args.arch, m=m, comb_cores=comb, simulator=args.sim, check=args.check,
+                   unroll=args.unroll, waves=args.waves)
+    if args.json:
+        print_json(out)
+    else:
+        print(f"{out['arch']} N={out['n']} M={out['m']} ({out['kinematics']} on {out['map']}, "
+              f"{out['sim']}): {out['nodes']} of {out['target']} nodes in {out['cycles']} cycles "
+              f"({1e3 * out['seconds_at_100mhz']:.3f} ms at 100 MHz)")
+        print("nodes per core: " + " ".join(map(str, out["nodes_per_core"])))
+        if out.get("incomplete"):
+            print("every core filled its tree before the target was reached")
+        if args.check:
+            print("roadmap matches the golden model" if out["match"] else
+                  "roadmap DIFFERS from the golden model: " + "; ".join(out["errors"]))
+    if args.check and not out["match"]:
+        return 1
+    return 0
