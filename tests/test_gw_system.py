@@ -42,6 +42,33 @@ def test_system_roadmap_passes_check(arch, m):
     simulate(dut, tb)
 
 
+def test_runtime_config_all():
+    """Every field from the config inputs: the same roadmap as the built-in configuration."""
+    from hybrid_rrt.gateware.core import config_value
+    sc = Scenario(map="map1", kinematics="differential", n=2, seed=9, nodes=60, capacity=64)
+    plan = sc.plan()
+    dut = RrtSystem(plan, arch="combinatorial", runtime_config="all")
+
+    async def tb(ctx):
+        ctx.set(dut.target, 60)
+        for k, cfg in enumerate(plan.configs):
+            ctx.set(dut.config[k], config_value(cfg))
+        await ctx.tick().repeat(100)
+        ctx.set(dut.start, 1)
+        await ctx.tick()
+        ctx.set(dut.start, 0)
+        await wait_for(ctx, dut.done, timeout=100_000)
+        recs = []
+        for a in range(ctx.get(dut.count)):
+            ctx.set(dut.r_addr, a)
+            await ctx.tick()
+            recs.append(record_from_const(ctx.get(dut.r_data), plan.kinematics))
+        assert len(recs) == 60 and check_roadmap(recs, plan).ok
+    simulate(dut, tb)
+    with pytest.raises(ValueError, match="Runtime config must be seeds or all, not 'some'"):
+        RrtSystem(plan, arch="combinatorial", runtime_config="some")
+
+
 def test_split_cores():
     assert split_cores("hierarchical", 5) == ()
     assert split_cores("combinatorial", 3) == (0, 1, 2)

@@ -141,20 +141,31 @@ class RrtSystem(wiring.Component):
     depth : int
         Roadmap capacity (default: the plan's target, at least the largest ``target``).
     fifo_depth, unroll : int
+    runtime_config : str
+        "seeds" (default): each core's configuration is built in from the plan except its LFSR
+        seed (``seeds``). "all": every field of every core comes from ``config`` (for a host
+        that writes them, such as the Zedboard's AXI4-Lite registers). The box grids stay
+        elaboration parameters from the plan: the search is exact for any region, and fastest
+        for the plan's.
 
     Members
     -------
     start : In(1), target : In(16)
     seeds : In(32).array(n)
         Each core's LFSR seed (the rest of the configuration is built in from the plan), so
-        repetitions with other seeds reuse the same design.
+        repetitions with other seeds reuse the same design. (``runtime_config="seeds"``)
+    config : In(config_layout).array(n)
+        Every core's configuration. (``runtime_config="all"``)
     busy, done, incomplete : Out(1)
     cycles : Out(32), count : Out(16)
     r_addr : In, r_data : Out(record)
     """
 
     def __init__(self, plan, *, arch, m=None, comb_cores=None, depth=None, fifo_depth=16,
-                 unroll=1):
+                 unroll=1, runtime_config="seeds"):
+        if runtime_config not in ("seeds", "all"):
+            raise ValueError(f"Runtime config must be seeds or all, not {runtime_config!r}")
+        self._runtime = runtime_config
         if not isinstance(plan, ExplorationPlan):
             raise TypeError(f"Plan must be an ExplorationPlan, not {plan!r}")
         n = plan.n
@@ -173,8 +184,10 @@ class RrtSystem(wiring.Component):
         self._depth = depth or min(targets, 65535)
         self._network = WriteNetwork(self._record, n, comb=self._comb, depth=self._depth,
                                      fifo_depth=fifo_depth)
+        cfg_member = ({"seeds": In(32).array(n)} if runtime_config == "seeds" else
+                      {"config": In(config_layout(kin)).array(n)})
         super().__init__({
-            "start": In(1), "target": In(16), "seeds": In(32).array(n),
+            "start": In(1), "target": In(16), **cfg_member,
             "busy": Out(1), "done": Out(1), "incomplete": Out(1),
             "cycles": Out(32), "count": Out(16),
             "r_addr": In(len(self._network.r_addr)), "r_data": Out(self._record),
@@ -183,6 +196,14 @@ class RrtSystem(wiring.Component):
     @property
     def record_layout(self):
         return self._record
+
+    @property
+    def plan(self):
+        return self._plan
+
+    @property
+    def cores(self):
+        return tuple(self._cores)
 
     @property
     def index_bits(self):
@@ -212,9 +233,12 @@ class RrtSystem(wiring.Component):
         cores = self._cores
         for k, core in enumerate(cores):
             m.submodules[f"core{k}"] = core
-            m.d.comb += core.config.eq(config_layout(plan.kinematics).const(
-                config_value(plan.configs[k])))
-            m.d.comb += core.config.seed.eq(self.seeds[k])
+            if self._runtime == "all":
+                m.d.comb += core.config.eq(self.config[k])
+            else:
+                m.d.comb += core.config.eq(config_layout(plan.kinematics).const(
+                    config_value(plan.configs[k])))
+                m.d.comb += core.config.seed.eq(self.seeds[k])
             wiring.connect(m, core.nodes, net.i[k])
         for pair in range(0, n, 2):
             group = cores[pair:pair + 2]
