@@ -182,6 +182,28 @@ class Build:
     waves: bool
 
 
+def _runner(sim):
+    """cocotb's runner for ``sim``; for Verilator one that makes only the top's ports public.
+
+    cocotb's Verilator runner always passes ``--public-flat-rw``, which makes every internal
+    signal public and keeps Verilator from inlining and removing logic: a 64-core system then
+    simulates at about 200 cycles per second. The testbenches touch top-level ports only, so
+    ``--public-depth 1`` is enough.
+    """
+    from cocotb_tools.runner import Verilator, get_runner
+    if sim != "verilator":
+        return get_runner(sim)
+
+    class PortsOnlyVerilator(Verilator):
+        def _build_command(self):
+            cmds = super()._build_command()
+            first = [a for a in cmds[0] if a != "--public-flat-rw"]
+            at = first.index("--vpi") + 1
+            cmds[0] = first[:at] + ["--public-depth", "1"] + first[at:]
+            return cmds
+    return PortsOnlyVerilator()
+
+
 def _build_args(sim):
     if sim == "verilator":
         return ["-Wno-fatal", "-Wno-lint", "-Wno-style", "-O3", "--x-assign", "fast",
@@ -211,7 +233,7 @@ def build(verilog_text, toplevel, *, sim, waves=False, extra_sources=(), tag="",
     for src in extra_sources:
         h.update(Path(src).read_bytes())
     h.update(json.dumps([sim, toplevel, bool(waves), _build_args(sim), TIMESCALE,
-                         sys.version_info[:2], opt]).encode())
+                         sys.version_info[:2], opt, "ports-public"]).encode())
     digest = h.hexdigest()[:16]
     label = f"{toplevel}{'-' + tag if tag else ''}-{sim}{'-waves' if waves else ''}-{digest}"
     directory = build_root() / label
@@ -222,8 +244,7 @@ def build(verilog_text, toplevel, *, sim, waves=False, extra_sources=(), tag="",
         fcntl.flock(lock, fcntl.LOCK_EX)
         if not stamp.exists():
             src.write_text(compact_inits(verilog_text, directory))
-            from cocotb_tools.runner import get_runner
-            runner = get_runner(sim)
+            runner = _runner(sim)
             runner.env = _sim_env()
             saved = os.environ.get("MAKEFLAGS")
             if sim == "verilator" and opt == "fast-build":
