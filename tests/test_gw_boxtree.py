@@ -95,3 +95,31 @@ def test_boxtree_exact_ties_on_a_lattice(kin_name, dims):
     grid = BoxGrid((0,) * len(dims), 8, dims)
     dut, tb = _scenario(kin, grid, 64, 60, 4, rng, extent=8 * 256, lattice=128)
     simulate(dut, tb)
+
+
+def test_consider_adds_a_node_to_the_last_result():
+    """Query over n nodes, insert node n, consider it: the result of a query over n + 1."""
+    rng = random.Random(21)
+    kin = make_kinematics("differential")
+    grid = BoxGrid((0, 0), 8, (8, 8))
+    model = BoxTree(grid, 256)
+    dut = BoxTreeUnit(kin, boxes=grid, capacity=256, coord_bits=12)
+
+    async def tb(ctx):
+        await wait_for(ctx, dut.ready, timeout=100)
+        for k in range(120):
+            s = (rng.randrange(0, 8 * 256), rng.randrange(0, 8 * 256))
+            if k:
+                await _op(ctx, dut, "q_start", q_sample=list(s))
+            p = (rng.randrange(0, 8 * 256), rng.randrange(0, 8 * 256))
+            if k % 5 == 0:
+                p = s                               # the new node sits on the sample
+            model.insert(p)
+            await _op(ctx, dut, "ins_start", ins_state={"x": p[0], "y": p[1], "theta": 0})
+            if k:
+                await _op(ctx, dut, "c_start", c_index=k)
+                i, d2, _ = model.nearest(s)
+                assert (ctx.get(dut.r_index), ctx.get(dut.r_d2)) == (i, d2), k
+                st = ctx.get(dut.r_state)
+                assert (st.x, st.y) == model.position(i)
+    simulate(dut, tb)

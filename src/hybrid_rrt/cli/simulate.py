@@ -15,7 +15,9 @@ def register(sub):
                    help="simulator (default: %(default)s)")
     p.add_argument("--check", action="store_true",
                    help="compare the roadmap with the golden model (exit 1 if it differs)")
-    p.add_argument("--waves", action="store_true", help="dump a waveform (VCD) of the run")
+    p.add_argument("--waves", action="store_true",
+                   help="dump the run's switching activity: a VCD with Verilator (Vivado's "
+                        "read_vcd takes it for vector-based power analysis), an FST with Icarus")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=run)
 
@@ -41,6 +43,10 @@ def simulate(scenario, arch, *, m=None, comb_cores=None, simulator="verilator", 
     out = dict(res.output)
     if not out:
         raise sim.SimulationFailed(f"the simulation produced no result; log {res.log}")
+    if waves:
+        found = [p for p in (list(res.directory.glob("*.vcd")) + list(res.directory.glob("*.fst"))
+                             + list((b.directory / "sim_build").glob("*.fst")))]
+        out["waves"] = str(found[0]) if found else None
     out.update({"arch": arch, "n": plan.n, "m": len(system.comb_cores),
                 "combinatorial_cores": list(system.comb_cores), "map": plan.grid.name,
                 "kinematics": plan.kinematics.name, "seed": scenario.seed, "sim": simulator,
@@ -63,6 +69,8 @@ def run(args):
               f"{out['sim']}): {out['nodes']} of {out['target']} nodes in {out['cycles']} cycles "
               f"({1e3 * out['seconds_at_100mhz']:.3f} ms at 100 MHz)")
         print("nodes per core: " + " ".join(map(str, out["nodes_per_core"])))
+        if out.get("waves"):
+            print(f"waves: {out['waves']}")
         if out.get("incomplete"):
             print("every core filled its tree before the target was reached")
         if args.check:

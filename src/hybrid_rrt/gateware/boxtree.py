@@ -20,6 +20,10 @@ Operations (one at a time; ``ready`` is high between them):
   one head or one node per cycle; a 3-stage pipeline (differences, DSP48E1 squares, sum) updates
   the best. At the end of a ring the pipelines drain and the stop test squares the ring bound on
   the bound pipeline's DSP. Reads equal the model's exactly (tests compare them);
+* **consider** node ``c_index`` as a candidate for the last query's sample (one node read
+  through the distance pipeline and the same tie rule, then the best node is read back): a core
+  that searched for the next sample while the previous one was still being extended adds the
+  node that extension produced, which makes the result exactly the search over the grown tree;
 * **clear**: empties the tree (one cycle per head entry).
 """
 
@@ -90,6 +94,7 @@ class BoxTreeUnit(wiring.Component):
             "level": Out(self._tag_bits),
             "ins_start": In(1), "ins_state": In(state_layout(kinematics)),
             "q_start": In(1), "q_sample": In(position_layout(ndim)),
+            "c_start": In(1), "c_index": In(self._idx_bits),
             "r_index": Out(self._idx_bits), "r_state": Out(state_layout(kinematics)),
             "r_d2": Out(d2_bits),
             "considered": Out(32), "box_reads": Out(32), "node_reads": Out(32),
@@ -373,6 +378,9 @@ class BoxTreeUnit(wiring.Component):
         # -- walker -----------------------------------------------------------------------------
         walk_state = Signal(2)                # 0 idle, 1 head read pending, 2 node read pending
         walk_idx = Signal(idx_bits)
+        c_read = Signal()                     # consider: read the candidate node
+        c_data = Signal()                     # consider: the candidate's data is here
+        c_idx = Signal(idx_bits)
         d1_valid = Signal()
         head_entry = Signal(head)
         m.d.comb += head_entry.eq(head_rd.data)
@@ -422,7 +430,7 @@ class BoxTreeUnit(wiring.Component):
         diffs = [Signal(signed(cb_bits + 2), name=f"diff{a}") for a in range(ndim)]
         squares = [Signal(2 * (cb_bits + 2), name=f"sq{a}") for a in range(ndim)]
         d2 = Signal(len(self.r_d2))
-        m.d.sync += [e1_valid.eq(d1_valid), e1_idx.eq(walk_idx)]
+        m.d.sync += [e1_valid.eq(d1_valid | c_data), e1_idx.eq(Mux(c_data, c_idx, walk_idx))]
         for a, f in enumerate(pos_fields):
             m.d.sync += diffs[a].eq(sample[a] - getattr(d_word, f))
         m.d.sync += [e2_valid.eq(e1_valid), e2_idx.eq(e1_idx)]
@@ -462,8 +470,9 @@ class BoxTreeUnit(wiring.Component):
         ctl_head_en = Signal()
         fetch = Signal()                      # read the best node back after a query
         m.d.comb += [
-            node_rd.addr.eq(Mux(rb_node_en, rb_i, Mux(fetch, best_idx, q_node_addr))),
-            node_rd.en.eq(rb_node_en | q_node_en | fetch),
+            node_rd.addr.eq(Mux(rb_node_en, rb_i, Mux(fetch, best_idx,
+                                                     Mux(c_read, self.c_index, q_node_addr)))),
+            node_rd.en.eq(rb_node_en | q_node_en | fetch | c_read),
             next_rd.addr.eq(q_node_addr), next_rd.en.eq(q_node_en),
         ]
         with m.If(ctl_head_en):
@@ -534,6 +543,10 @@ class BoxTreeUnit(wiring.Component):
                                  ctl_head_en.eq(1)]
                     m.d.sync += sel_addr.eq(bo_addr)
                     m.next = "INS_LINK"
+                with m.Elif(self.c_start):
+                    m.d.comb += c_read.eq(1)
+                    m.d.sync += c_idx.eq(self.c_index)
+                    m.next = "C_DATA"
                 with m.Elif(self.q_start):
                     m.d.comb += bo_src.eq(0)
                     m.d.sync += [sample.eq(self.q_sample), r.eq(0), rB.eq(0),
@@ -574,6 +587,12 @@ class BoxTreeUnit(wiring.Component):
                     m.next = "IDLE"
                 with m.Else():
                     m.next = "RB_READ"
+            with m.State("C_DATA"):
+                m.d.comb += c_data.eq(1)
+                m.next = "C_DRAIN"
+            with m.State("C_DRAIN"):
+                with m.If(~e1_valid & ~e2_valid & ~e3_valid):
+                    m.next = "Q_FETCH"
             with m.State("Q_FETCH"):
                 m.d.comb += [fetch.eq(1), self.done.eq(1)]
                 m.next = "IDLE"

@@ -1,18 +1,20 @@
 """The RRT core: sampler, box-method nearest search, kinematic extension, collision check,
 tree memory, and a stream of node records (gateware of :class:`hybrid_rrt.model.RrtCore`).
 
-Sequence per sample (the model's loop)::
+Two sides work at once on consecutive samples (the model's loop, pipelined):
 
-    SAMPLE   take the next sample (the sampler has it ready)
-    SEARCH   nearest node (box tree query)
-    EXTEND   new state (CORDIC)
-    COLLIDE  edge check on the map
-    INSERT   append the node (box tree insert, sometimes a rebuild)   -- if free
-    EMIT     offer the record on ``nodes``; the core waits while it is not taken
+* the **search side** takes the next sample from the sampler and queries the box tree for its
+  nearest node, then holds the result;
+* the **extend side** takes a held result, extends (CORDIC), checks the edge on the map, and if
+  it is free inserts the node and emits its record on ``nodes`` (waiting while it is not taken).
 
-The root is inserted and emitted first. When the tree holds ``capacity`` nodes the core stops
-with ``full``; ``stop`` ends a run between samples. ``done`` stays high until the next
-``start``. Backpressure on ``nodes`` stalls the core: no record is dropped or reordered.
+So sample k+1 is searched while sample k is extended. When node k is inserted after the search
+for k+1 finished, the box tree *considers* node k for that result: node k has the highest index,
+so it wins only if strictly closer, and the result is exactly the model's search over the grown
+tree. The insert has priority over a new search. The root is inserted and emitted first. When
+the tree holds ``capacity`` nodes the core stops with ``full``; ``stop`` ends a run before the
+next extension. ``done`` stays high until the next ``start``. Backpressure on ``nodes`` stalls
+the core: no record is dropped or reordered.
 
 Configuration (``config``) is read during the whole run and must be held stable while ``busy``.
 The box grid, map, capacity and kinematics are elaboration parameters.
@@ -197,15 +199,21 @@ class RrtCore(wiring.Component):
             ext.step.eq(cfg.step), ext.max_turn.eq(cfg.max_turn),
             ext.max_climb.eq(cfg.max_climb), ext.max_gamma.eq(cfg.max_gamma),
         ]
+        # Search side: the held result.
+        s_sample = Signal(position_layout(dims))
+        s_node = Signal(state_layout(kin))
+        s_parent = Signal(self._index_bits)
+        # Extend side: the sample being extended, its nearest node and parent index.
         sample = Signal(position_layout(dims))
-        node = Signal(state_layout(kin))          # the nearest node's state
+        node = Signal(state_layout(kin))
         parent = Signal(self._index_bits)
         rec = Signal(self.record_layout)
         m.d.comb += [
-            tree.q_sample.eq(sample),
+            tree.q_sample.eq(smp.sample.payload),
             ext.node.eq(node), ext.sample.eq(sample),
             self.nodes.payload.eq(rec),
             self.full.eq(tree.full),
+            tree.c_index.eq(tree.count - 1),
         ]
         for a, f in enumerate(kin.fields[:dims]):
             m.d.comb += [col.p0[a].eq(getattr(node, f)), col.p1[a].eq(getattr(ext.new, f))]
@@ -213,38 +221,64 @@ class RrtCore(wiring.Component):
         m.d.comb += tree.ins_state.eq(Mux(root, cfg.start, ext.new))
         m.d.comb += rec.core.eq(self._core_id)
 
-        with m.FSM():
+        running = Signal()                        # between the root and done
+        e_wants_tree = Signal()                   # the extend side will insert next cycle
+        s_busy = Signal()                         # a query of the search side is in flight
+        s_hold = Signal()                         # the search side holds a result
+        s_refresh = Signal()                      # re-capture the result (after a consider)
+        take = Signal()                           # the extend side takes the held result
+
+        # -- search side --------------------------------------------------------------------
+        with m.FSM(name="search"):
+            with m.State("S_IDLE"):
+                # e_wants_tree covers every extend-side state that starts a tree operation
+                # (INIT's root insert happens before running).
+                with m.If(running & smp.sample.valid & tree.ready & ~e_wants_tree):
+                    m.d.comb += [smp.sample.ready.eq(1), tree.q_start.eq(1)]
+                    m.d.sync += s_sample.eq(smp.sample.payload)
+                    m.next = "S_QUERY"
+            with m.State("S_QUERY"):
+                m.d.comb += s_busy.eq(1)
+                with m.If(tree.ready & ~tree.q_start):
+                    m.d.sync += [s_node.eq(tree.r_state), s_parent.eq(tree.r_index)]
+                    m.next = "S_HOLD"
+            with m.State("S_HOLD"):
+                m.d.comb += s_hold.eq(1)
+                with m.If(s_refresh):
+                    m.d.sync += [s_node.eq(tree.r_state), s_parent.eq(tree.r_index)]
+                with m.If(take | ~running):
+                    m.next = "S_IDLE"
+        # -- extend side and run control ---------------------------------------------------------
+        with m.FSM(name="extend"):
             with m.State("IDLE"):
                 with m.If(self.start):
                     m.d.sync += [self.done.eq(0), self.samples.eq(0), self.rejections.eq(0)]
                     m.d.comb += [smp.load.eq(1), ext.init.eq(1)]
+                    m.next = "PREP"
+            with m.State("PREP"):                 # empty the tree of the previous run
+                m.d.comb += self.busy.eq(1)
+                with m.If(tree.ready):
                     with m.If(tree.count != 0):
                         m.d.comb += tree.clear.eq(1)
                     m.next = "INIT"
             with m.State("INIT"):
                 m.d.comb += self.busy.eq(1)
-                with m.If(tree.ready & ext.ready):
+                with m.If(tree.ready & ~tree.clear & ext.ready):
                     m.d.comb += [tree.ins_start.eq(1), root.eq(1)]
-                    m.d.sync += [rec.index.eq(0), rec.parent.eq(0), rec.state.eq(cfg.start)]
+                    m.d.sync += [rec.index.eq(0), rec.parent.eq(0), rec.state.eq(cfg.start),
+                                 running.eq(1)]
                     m.next = "INSERT"
-            with m.State("SAMPLE"):
+            with m.State("WAIT"):
                 m.d.comb += self.busy.eq(1)
                 with m.If(self.stop):
-                    m.d.sync += self.done.eq(1)
+                    m.d.sync += [self.done.eq(1), running.eq(0)]
                     m.next = "IDLE"
-                with m.Elif(smp.sample.valid & tree.ready):
-                    m.d.comb += smp.sample.ready.eq(1)
-                    m.d.sync += [sample.eq(smp.sample.payload), self.samples.eq(self.samples + 1)]
-                    m.next = "QUERY"
-            with m.State("QUERY"):
-                m.d.comb += [self.busy.eq(1), tree.q_start.eq(1)]
-                m.next = "SEARCH"
-            with m.State("SEARCH"):
-                m.d.comb += self.busy.eq(1)
-                with m.If(tree.ready):
-                    m.d.sync += [node.eq(tree.r_state), parent.eq(tree.r_index)]
+                with m.Elif(s_hold):
+                    m.d.comb += take.eq(1)
+                    m.d.sync += [sample.eq(s_sample), node.eq(s_node), parent.eq(s_parent),
+                                 self.samples.eq(self.samples + 1)]
                     m.next = "EXTEND_START"
-            with m.State("EXTEND_START"):
+            with m.State("EXTEND_START"):         # the operands are registered now
                 m.d.comb += [self.busy.eq(1), ext.start.eq(1)]
                 m.next = "EXTEND"
             with m.State("EXTEND"):
@@ -256,13 +290,31 @@ class RrtCore(wiring.Component):
                 m.d.comb += self.busy.eq(1)
                 with m.If(col.done & ~col.start):
                     with m.If(col.free):
-                        m.d.comb += tree.ins_start.eq(1)
-                        m.d.sync += [rec.index.eq(tree.count), rec.parent.eq(parent),
-                                     rec.state.eq(ext.new)]
-                        m.next = "INSERT"
+                        m.d.comb += e_wants_tree.eq(1)
+                        m.next = "INSERT_WAIT"
                     with m.Else():
                         m.d.sync += self.rejections.eq(self.rejections + 1)
-                        m.next = "SAMPLE"
+                        m.next = "WAIT"
+            with m.State("INSERT_WAIT"):          # the search side may be querying: wait
+                m.d.comb += [self.busy.eq(1), e_wants_tree.eq(1)]
+                with m.If(tree.ready & ~s_busy):
+                    m.d.comb += tree.ins_start.eq(1)
+                    m.d.sync += [rec.index.eq(tree.count), rec.parent.eq(parent),
+                                 rec.state.eq(ext.new)]
+                    with m.If(s_hold):
+                        m.next = "INSERT_THEN_CONSIDER"
+                    with m.Else():
+                        m.next = "INSERT"
+            with m.State("INSERT_THEN_CONSIDER"):
+                m.d.comb += [self.busy.eq(1), e_wants_tree.eq(1)]
+                with m.If(tree.ready & ~tree.ins_start):
+                    m.d.comb += tree.c_start.eq(1)
+                    m.next = "CONSIDER"
+            with m.State("CONSIDER"):
+                m.d.comb += [self.busy.eq(1), e_wants_tree.eq(1)]
+                with m.If(tree.ready & ~tree.c_start):
+                    m.d.comb += s_refresh.eq(1)
+                    m.next = "EMIT"
             with m.State("INSERT"):
                 m.d.comb += self.busy.eq(1)
                 with m.If(tree.ready & ~tree.ins_start):
@@ -271,8 +323,8 @@ class RrtCore(wiring.Component):
                 m.d.comb += [self.busy.eq(1), self.nodes.valid.eq(1)]
                 with m.If(self.nodes.ready):
                     with m.If(tree.full):
-                        m.d.sync += self.done.eq(1)
+                        m.d.sync += [self.done.eq(1), running.eq(0)]
                         m.next = "IDLE"
                     with m.Else():
-                        m.next = "SAMPLE"
+                        m.next = "WAIT"
         return m
