@@ -11,24 +11,22 @@ __all__ = ["add_map_args", "add_kinematics_args", "resolve_map", "resolve_kinema
            "print_json", "positive_int", "nonneg_int"]
 
 
-def positive_int(text):
+def _int_at_least(text, lowest, what):
     try:
         v = int(text)
     except ValueError:
-        raise CliError(f"expected a positive integer, not {text!r}") from None
-    if v < 1:
-        raise CliError(f"expected a positive integer, not {text!r}")
+        raise CliError(f"expected a {what}, not {text!r}") from None
+    if v < lowest:
+        raise CliError(f"expected a {what}, not {text!r}")
     return v
+
+
+def positive_int(text):
+    return _int_at_least(text, 1, "positive integer")
 
 
 def nonneg_int(text):
-    try:
-        v = int(text)
-    except ValueError:
-        raise CliError(f"expected a non-negative integer, not {text!r}") from None
-    if v < 0:
-        raise CliError(f"expected a non-negative integer, not {text!r}")
-    return v
+    return _int_at_least(text, 0, "non-negative integer")
 
 
 def _type(fn, what):

@@ -44,6 +44,15 @@ def scenario_from(args):
     return sc
 
 
+def design_from_args(args):
+    """``(scenario, m, comb_cores, component, module_name, plan)`` of the design options."""
+    from ..design import make_design
+    sc = scenario_from(args)
+    m, comb = resolve_hybrid(args, sc.plan())
+    comp, name, plan = make_design(args.arch, sc, m=m, comb_cores=comb, unroll=args.unroll)
+    return sc, m, comb, comp, name, plan
+
+
 def resolve_hybrid(args, plan):
     """``(m, comb_cores)``: M from ``--m`` (or the planner for ``auto``), and the cores the
     BFS-area tagging makes combinatorial. ``(None, None)`` for other architectures."""

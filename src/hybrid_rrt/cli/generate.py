@@ -3,10 +3,10 @@
 import json
 import os
 
-from ..design import make_design, manifest
+from ..design import manifest
 from ..sim import emit_verilog
 from .common import print_json
-from .design_args import add_design_args, resolve_hybrid, scenario_from
+from .design_args import add_design_args, design_from_args
 
 
 def register(sub):
@@ -18,9 +18,7 @@ def register(sub):
 
 
 def run(args):
-    sc = scenario_from(args)
-    m, comb = resolve_hybrid(args, sc.plan())
-    comp, name, plan = make_design(args.arch, sc, m=m, comb_cores=comb, unroll=args.unroll)
+    sc, m, comb, comp, name, plan = design_from_args(args)
     text = emit_verilog(comp, name)
     os.makedirs(args.out, exist_ok=True)
     vpath = os.path.join(args.out, f"{name}.v")

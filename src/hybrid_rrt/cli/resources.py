@@ -1,9 +1,8 @@
 """``hybrid-rrt resources``: Yosys synth_xilinx figures of a design, and whether it fits."""
 
-from ..design import make_design
 from ..synth import XC7Z020, synthesize
 from .common import print_json
-from .design_args import add_design_args, resolve_hybrid, scenario_from
+from .design_args import add_design_args, design_from_args
 
 
 def register(sub):
@@ -14,9 +13,7 @@ def register(sub):
 
 
 def run(args):
-    sc = scenario_from(args)
-    m, comb = resolve_hybrid(args, sc.plan())
-    comp, name, plan = make_design(args.arch, sc, m=m, comb_cores=comb, unroll=args.unroll)
+    sc, m, comb, comp, name, plan = design_from_args(args)
     r = synthesize(comp, name)
     util = r.utilisation()
     out = {"arch": args.arch, "n": args.n, "m": m, "map": plan.grid.name,
