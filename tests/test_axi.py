@@ -1,0 +1,151 @@
+"""The AXI4-Lite slave (hybrid_rrt.gateware.axi): register map, parameters, and cocotb runs of
+cocotbext-axi's AxiLiteMaster against it in Verilator and Icarus (hybrid_rrt.sim.tb_axi)."""
+
+from pathlib import Path
+
+import pytest
+
+from hybrid_rrt import sim
+from hybrid_rrt.design import layout_fields
+from hybrid_rrt.gateware import axi
+from hybrid_rrt.gateware.axi import (CFG_BASE, REGISTERS, RegisterMap, RrtAxiLite,
+                                     register_map, register_table)
+from hybrid_rrt.gateware.core import config_layout, config_value
+from hybrid_rrt.model.core import NodeRecord
+from hybrid_rrt.model.kinematics import make_kinematics
+from hybrid_rrt.scenario import Scenario
+
+DOCS = Path(__file__).resolve().parents[1] / "docs" / "zedboard.md"
+
+# The cocotb design: 4 cores (hybrid, M = 1), 64 nodes each, a roadmap of 200 records (so
+# window slots 200-255 are unmapped), 100 nodes built in; the test configures another plan.
+BUILTIN = Scenario(map="map1", kinematics="differential", n=4, seed=3, nodes=100, capacity=64)
+RUNTIME = Scenario(map="map1", kinematics="differential", n=4, seed=5, nodes=100, capacity=64)
+DEPTH = 200
+K_BUILTIN = 100
+K_RUNTIME = 120
+
+
+def test_register_table_in_docstring_and_docs():
+    table = register_table("differential")
+    assert table in axi.__doc__
+    assert table in DOCS.read_text()
+    assert table.count("\n") + 1 == 2 + len(register_map("differential"))
+
+
+@pytest.mark.parametrize("kin", ["differential", "quadcopter", "fixedwing"])
+def test_register_rows_follow_the_layouts(kin):
+    k = make_kinematics(kin)
+    rows = register_map(k)
+    names = [r["name"] for r in rows]
+    assert names[:len(REGISTERS)] == list(REGISTERS)
+    assert [int(r["offset"], 16) for r in rows[:len(REGISTERS)]] == list(REGISTERS.values())
+    cfg = layout_fields(config_layout(k))
+    cfg_rows = [r for r in rows if r["name"].startswith("CFG[k].")]
+    assert [r["name"][7:] for r in cfg_rows] == [f["name"] for f in cfg]
+    stride = 4 * (1 << (len(cfg) - 1).bit_length())
+    assert [r["offset"] for r in cfg_rows] == [f"0x1000 + 0x{stride:X}*k + 0x{4 * j:02X}"
+                                               for j in range(len(cfg))]
+    rm_rows = [r["name"][6:] for r in rows if r["name"].startswith("RM[i].")]
+    assert rm_rows == ["core", "index", "parent"] + [f"state.{f}" for f in k.fields]
+    assert len(names) == len(set(names))
+
+
+def test_register_map_geometry():
+    k = make_kinematics("differential")
+    regs = RegisterMap(k, n=4, depth=2048, index_bits=9, core_bits=2)   # the default design
+    assert (regs.cfg_stride, regs.rm_stride, regs.rm_base) == (0x40, 0x20, 0x10000)
+    assert (regs.addr_bits, regs.aperture) == (17, 0x20000)
+    assert regs.config_address(3, "max_gamma") == 0x1000 + 3 * 0x40 + 14 * 4
+    assert regs.record_address(2047, "state.theta") == 0x10000 + 2047 * 0x20 + 5 * 4
+    small = RegisterMap(k, n=2, depth=100, index_bits=6, core_bits=1)
+    assert (small.window_slots, small.rm_base, small.addr_bits) == (128, 0x2000, 14)
+    # the configuration block ends below the window, the window below the aperture's end
+    assert CFG_BASE + small.n * small.cfg_stride <= small.rm_base
+    assert small.rm_base + small.window_slots * small.rm_stride <= small.aperture
+    wing = RegisterMap(make_kinematics("fixedwing"), n=16, depth=65536, index_bits=12,
+                       core_bits=4)
+    assert (wing.cfg_stride, wing.rm_stride) == (0x80, 0x20)
+    assert (wing.rm_base, wing.aperture) == (0x200000, 0x400000)
+
+
+def test_register_map_errors():
+    k = make_kinematics("differential")
+    with pytest.raises(ValueError, match=r"^Cores must be an integer from 1 to 255, not 0$"):
+        RegisterMap(k, n=0, depth=10, index_bits=4, core_bits=1)
+    with pytest.raises(ValueError, match=r"^Depth must be an integer from 1 to 65536, "
+                                         r"not 65537$"):
+        RegisterMap(k, n=1, depth=65537, index_bits=4, core_bits=1)
+    regs = RegisterMap(k, n=4, depth=200, index_bits=6, core_bits=2)
+    with pytest.raises(ValueError, match=r"^Core must be from 0 to 3, not 4$"):
+        regs.config_address(4, "seed")
+    with pytest.raises(ValueError, match=r"^Record index must be from 0 to 199, not 200$"):
+        regs.record_address(200, "core")
+    with pytest.raises(ValueError, match=r"^No field 'speed'; fields are seed, start.x, "):
+        regs.config_address(0, "speed")
+
+
+def test_config_words_and_record_decoding():
+    plan = BUILTIN.plan()
+    kin = plan.kinematics
+    regs = RegisterMap(kin, n=4, depth=200, index_bits=6, core_bits=2)
+    cfg = plan.configs[1]
+    words = regs.config_words(config_value(cfg))
+    names = [f["name"] for f in regs.config_fields]
+    assert words[names.index("seed")] == cfg.seed
+    assert words[names.index("start.x")] == cfg.start[0]
+    assert words[names.index("hi[1]")] == cfg.region.hi[1]
+    assert words[names.index("step")] == kin.params["step"]
+    rec = NodeRecord(3, 45, 17, (1234, -5678, -25000))
+    raw = [3, 45, 17, 1234 & 0xFFFFFFFF, -5678 & 0xFFFFFFFF, -25000 & 0xFFFF]
+    assert regs.decode_record(raw) == (rec.core, rec.index, rec.parent, rec.state)
+    sign_extended = [3, 45, 17, 1234, -5678 & 0xFFFFFFFF, -25000 & 0xFFFFFFFF]
+    assert regs.decode_record(sign_extended) == (3, 45, 17, (1234, -5678, -25000))
+
+
+def test_accelerator_parameters():
+    plan = BUILTIN.plan()
+    dut = RrtAxiLite(plan, arch="hybrid", m=1, depth=DEPTH, target=K_BUILTIN)
+    assert dut.regs.depth == DEPTH and dut.target == K_BUILTIN
+    assert len(dut.s_axi_awaddr) == len(dut.s_axi_araddr) == dut.regs.addr_bits == 14
+    info = dut.info_words()
+    assert info["INFO"] == 4 | 15 << 8 | 6 << 16 | 0 << 24
+    assert info["ARCH"] == 2 | 1 << 8
+    assert RrtAxiLite(plan, arch="hierarchical").target == 256          # default: the depth
+    with pytest.raises(TypeError, match=r"^Plan must be an ExplorationPlan, not 'map1'$"):
+        RrtAxiLite("map1", arch="hybrid", m=1)
+    with pytest.raises(ValueError, match=r"^Architecture must be one of hierarchical, "
+                                         r"combinatorial, hybrid, not 'core'$"):
+        RrtAxiLite(plan, arch="core")
+    with pytest.raises(ValueError, match=r"^Target must be an integer from 0 to 65535, "
+                                         r"not -1$"):
+        RrtAxiLite(plan, arch="hybrid", m=1, target=-1)
+    with pytest.raises(ValueError, match=r"^Target must be an integer from 0 to 65535, "
+                                         r"not True$"):
+        RrtAxiLite(plan, arch="hybrid", m=1, target=True)
+
+
+CYCLES = {}
+
+
+@pytest.mark.sim
+@pytest.mark.parametrize("simulator", sim.SIMULATORS)
+def test_axi_slave_in_simulators(simulator):
+    """configure_and_run, bus_errors, handshakes, busy_refusal_soft_reset (tb_axi)."""
+    sim.require(simulator)
+    plan = BUILTIN.plan()
+    dut = RrtAxiLite(plan, arch="hybrid", m=1, depth=DEPTH, target=K_BUILTIN)
+    b = sim.build(sim.emit_verilog(dut, "rrt_axi"), "rrt_axi", sim=simulator)
+    res = sim.run(b, "hybrid_rrt.sim.tb_axi",
+                  args={"builtin": BUILTIN.to_dict(), "runtime": RUNTIME.to_dict(),
+                        "target_builtin": K_BUILTIN, "target": K_RUNTIME,
+                        "regs": dut.regs.as_dict(), "info": dut.info_words(), "settle": 100})
+    out = res.output
+    assert res.tests == 4
+    for test in ("configure_and_run", "bus_errors", "handshakes", "busy_refusal_soft_reset"):
+        assert out.get(f"{test}_ok") is True, test
+    assert sum(out["nodes_per_core"]) == K_RUNTIME
+    cycles = (out["cycles"], out["button_cycles"], out["after_reset_cycles"])
+    assert min(cycles) > 0
+    other = CYCLES.setdefault("cycles", cycles)
+    assert other == cycles, "Verilator and Icarus disagree on the cycle counts"
