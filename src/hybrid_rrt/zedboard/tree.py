@@ -1,0 +1,184 @@
+"""The ZedBoard build tree: every file Vivado needs, generated without Vivado."""
+
+import json
+import os
+import shutil
+import subprocess
+from dataclasses import dataclass, field
+
+from ..gateware.axi import RrtAxiLite
+from ..scenario import Scenario
+from .platform import ps_platform
+from .software import c_header, readme
+from .top import ACCELERATOR_NAME, TOP_NAME, ZedboardTop
+from .vivado import build_sh, build_tcl, system_bd_tcl
+
+__all__ = ["ZedboardDesign", "default_design", "combinatorial_cores", "build_files",
+           "write_tree", "run_vivado", "VivadoMissing", "DEFAULT_BASE_ADDRESS",
+           "DEFAULT_SCENARIO", "TREE_FILES"]
+
+#: Where Vivado's address editor puts the first PL peripheral on M_AXI_GP0.
+DEFAULT_BASE_ADDRESS = 0x43C0_0000
+#: The README's main job: 4 cores on Map 1, differential drive, 1000 nodes, seed 1.
+DEFAULT_SCENARIO = Scenario(map="map1", kinematics="differential", n=4, seed=1, nodes=1000)
+
+#: The tree's files, in order, and what each is.
+TREE_FILES = (
+    ("README.md", "this file"),
+    (f"{ACCELERATOR_NAME}.v", "the accelerator: RRT cores, write network, roadmap, AXI4-Lite "
+                              "slave (Amaranth)"),
+    (f"{TOP_NAME}.v", "the top level: block design wrapper, accelerator, LEDs, button "
+                      "(Amaranth)"),
+    (f"{TOP_NAME}.xdc", "pins and the GCLK clock, from boards/zedboard.py (Amaranth)"),
+    ("system_bd.tcl", "the Zynq PS block design (processing_system7, interconnect, reset)"),
+    ("build.tcl", "the Vivado project: sources, block design, synthesis to bitstream and XSA"),
+    ("build.sh", "runs build.tcl in Vivado's batch mode"),
+    (f"{ACCELERATOR_NAME}.h", "register offsets and design constants for C on the PS"),
+    (f"{ACCELERATOR_NAME}.json", "manifest: parameters, ports, layouts, register map, "
+                                 "built-in configuration"),
+)
+
+
+class VivadoMissing(ValueError):
+    """``--run`` without Vivado on PATH."""
+
+
+def combinatorial_cores(plan, m):
+    """The hybrid's combinatorial cores, as ``hybrid-rrt`` picks them: the first M when M is
+    0 or N, else the M cores with the largest BFS area (:func:`hybrid_rrt.planning.tag_cores`)."""
+    if m in (0, plan.n):
+        return tuple(range(m))
+    from ..planning import tag_cores
+    cells = tuple(tuple(v >> 8 for v in c.kinematics.position(c.start)) for c in plan.configs)
+    return tuple(tag_cores(plan.grid, cells, m).combinatorial)
+
+
+@dataclass(frozen=True)
+class ZedboardDesign:
+    """What the ZedBoard build is made of.
+
+    ``scenario`` fixes the cores (its ``nodes`` is TARGET's reset value and sizes the trees);
+    ``arch``/``m``/``comb_cores`` the write network (``comb_cores`` default: as
+    :func:`combinatorial_cores`); ``base_address`` the slave's address on M_AXI_GP0 (aligned to
+    its aperture); ``vadj`` the J18 setting (the button's bank).
+    """
+    scenario: Scenario = field(default_factory=lambda: DEFAULT_SCENARIO)
+    arch: str = "hybrid"
+    m: int = 1
+    comb_cores: tuple = None
+    unroll: int = 1
+    base_address: int = DEFAULT_BASE_ADDRESS
+    vadj: str = "1.8"
+
+    def __post_init__(self):
+        if not isinstance(self.scenario, Scenario):
+            raise TypeError(f"Scenario must be a Scenario, not {self.scenario!r}")
+        if self.arch not in ("hierarchical", "combinatorial", "hybrid"):
+            raise ValueError(f"The Zedboard design needs a system: hierarchical, "
+                             f"combinatorial or hybrid, not {self.arch!r}")
+        if not 1 <= self.scenario.nodes <= 65535:
+            raise ValueError(f"Nodes must be from 1 to 65535 (the TARGET register), "
+                             f"not {self.scenario.nodes!r}")
+        b = self.base_address
+        if isinstance(b, bool) or not isinstance(b, int) or not \
+                0x4000_0000 <= b <= 0x7FFF_FFFF or b & 0xFFF:
+            raise ValueError(f"Base address must be a 4 KiB-aligned address in M_AXI_GP0's "
+                             f"range 0x40000000 to 0x7FFFFFFF, not {b!r}")
+
+    def plan(self):
+        return self.scenario.plan()
+
+    def summary(self):
+        sc = self.scenario
+        m = f", M={self.m}" if self.arch == "hybrid" else ""
+        return (f"{self.arch} N={sc.n}{m}, {sc.kinematics} on {sc.map}, "
+                f"{sc.nodes} nodes")
+
+    def accelerator(self, plan=None):
+        """The :class:`~hybrid_rrt.gateware.axi.RrtAxiLite` (checks the address alignment)."""
+        plan = plan or self.plan()
+        m = self.m if self.arch == "hybrid" else None
+        comb = self.comb_cores
+        if self.arch == "hybrid" and comb is None:
+            comb = combinatorial_cores(plan, self.m)
+        acc = RrtAxiLite(plan, arch=self.arch, m=m, comb_cores=comb if m is not None else None,
+                         unroll=self.unroll, target=self.scenario.nodes)
+        if self.base_address % acc.regs.aperture:
+            raise ValueError(f"Base address {self.base_address:#010x} is not aligned to the "
+                             f"slave's {acc.regs.aperture:#x}-byte aperture")
+        return acc
+
+
+def default_design():
+    """The default ZedBoard design (``hybrid-rrt build zedboard`` with no options): the
+    README's main job, 4 cores on Map 1 (differential drive, 1000 nodes, seed 1), hybrid with
+    M = 1."""
+    return ZedboardDesign()
+
+
+def build_files(design):
+    """``{file name: text}`` of the build tree of ``design`` (deterministic, no Vivado)."""
+    from amaranth.back import verilog
+    from .. import design as design_mod
+    plan = design.plan()
+    acc = design.accelerator(plan)
+    regs = acc.regs
+    files = {}
+    accel_v = verilog.convert(acc, name=ACCELERATOR_NAME, emit_src=False)
+    platform = ps_platform(vadj=design.vadj)
+    note = ("# FCLK_CLK0 (the accelerator's clock) is constrained by the processing_system7 IP "
+            "from\n# PCW_FPGA0_PERIPHERAL_FREQMHZ; the PS's DDR and MIO pins are placed by it "
+            "too.\n")
+    bplan = platform.build(ZedboardTop(regs.addr_bits), name=TOP_NAME, do_build=False,
+                           emit_src=False, add_constraints=note)
+    sources = [f"{ACCELERATOR_NAME}.v", f"{TOP_NAME}.v"]
+    manifest = design_mod.manifest(
+        acc, ACCELERATOR_NAME, plan, design.arch, design.scenario,
+        board="zedboard", part=platform.part, top=TOP_NAME,
+        m=len(acc.comb_cores), combinatorial_cores=list(acc.comb_cores), unroll=design.unroll,
+        target_reset=acc.target, base_address=design.base_address, aperture=regs.aperture,
+        design_registers=acc.info_words(), register_map=regs.as_dict(),
+        register_table=regs.rows(), files=[name for name, _ in TREE_FILES])
+    manifest["design"] = design.arch
+    manifest["top"] = TOP_NAME
+    manifest["accelerator"] = ACCELERATOR_NAME
+    files["README.md"] = readme(design, acc, TREE_FILES)
+    files[f"{ACCELERATOR_NAME}.v"] = accel_v
+    files[f"{TOP_NAME}.v"] = bplan.files[f"{TOP_NAME}.v"]
+    files[f"{TOP_NAME}.xdc"] = bplan.files[f"{TOP_NAME}.xdc"]
+    files["system_bd.tcl"] = system_bd_tcl(base_address=design.base_address,
+                                           aperture=regs.aperture)
+    files["build.tcl"] = build_tcl(part=platform.part, top=TOP_NAME, sources=sources,
+                                   constraints=[f"{TOP_NAME}.xdc"])
+    files["build.sh"] = build_sh()
+    files[f"{ACCELERATOR_NAME}.h"] = c_header(design, acc)
+    files[f"{ACCELERATOR_NAME}.json"] = json.dumps(manifest, indent=1) + "\n"
+    assert list(files) == [name for name, _ in TREE_FILES]
+    return files
+
+
+def write_tree(design, out):
+    """Write the build tree of ``design`` into folder ``out``; returns the paths written."""
+    files = build_files(design)
+    os.makedirs(out, exist_ok=True)
+    paths = []
+    for name, text in files.items():
+        path = os.path.join(out, name)
+        with open(path, "w", newline="\n") as f:
+            f.write(text)
+        if name.endswith(".sh"):
+            os.chmod(path, 0o755)
+        paths.append(path)
+    return paths
+
+
+def run_vivado(out):
+    """Run ``build.tcl`` of the tree in ``out`` with Vivado; returns Vivado's exit code.
+    Raises :class:`VivadoMissing` when ``vivado`` is not on PATH."""
+    exe = shutil.which("vivado")
+    if exe is None:
+        raise VivadoMissing(f"--run needs Vivado, and vivado is not on PATH: the build tree is "
+                            f"in {out}; run its build.sh where Vivado is installed")
+    return subprocess.call([exe, "-mode", "batch", "-nojournal", "-log", "vivado.log",
+                            "-source", "build.tcl"], cwd=out)
+
