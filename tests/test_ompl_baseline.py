@@ -120,3 +120,23 @@ def test_main_prints_json(capsys):
     assert out["vertices"] == [200] and out["kinematics"] == "quadcopter"
     assert out["map"] == "map1-3d"
     assert out["compare"]["ours_seconds"] == pytest.approx(2e-4)
+
+
+def test_cli_bench_ompl(capsys):
+    pytest.importorskip("ompl")
+    import json
+    from hybrid_rrt.cli import main
+    assert main(["bench", "ompl", "--nodes", "300", "--reps", "1", "--cycles", "30000",
+                 "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["vertices"] == [300] and out["kinematics"] == "differential"
+    c = out["compare"]
+    assert c["ours_seconds"] == pytest.approx(3e-4)
+    assert c["speedup"] == pytest.approx(out["mean_seconds"] / 3e-4)
+
+
+def test_cli_bench_ompl_bad_input(capsys):
+    from hybrid_rrt.cli import main
+    assert main(["bench", "ompl", "--nodes", "1"]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("hybrid-rrt: error: ") and err.count("\n") == 1

@@ -608,37 +608,40 @@ def _grid_for(map_name, kin_name, grid_cells=None, levels=8):
     return sc.make_grid(make_kinematics(kin_name).dims)
 
 
-def main(argv=None):
-    p = argparse.ArgumentParser(
-        prog="python -m hybrid_rrt.bench.ompl_baseline",
-        description="Wall time of OMPL's geometric RRT to N tree nodes on a hybrid_rrt map.")
+def add_arguments(p):
+    """The baseline's options on parser ``p`` (``hybrid-rrt bench ompl`` and ``python -m``)."""
     p.add_argument("--map", default="map1", help="built-in map or map file (default: map1)")
     p.add_argument("--kinematics", default="differential",
                    help="differential, quadcopter or fixedwing (default: differential)")
-    p.add_argument("--nodes", type=int, default=10000)
+    p.add_argument("--nodes", type=int, default=10000, help="tree size (default: 10000)")
     p.add_argument("--step", type=float, default=1.0, help="RRT range in cells (default: 1)")
-    p.add_argument("--seed", type=int, default=1)
-    p.add_argument("--reps", type=int, default=3)
+    p.add_argument("--seed", type=int, default=1, help="OMPL's RNG seed (default: 1)")
+    p.add_argument("--reps", type=int, default=3, help="timed runs (default: 3)")
     p.add_argument("--space", default=None, help="OMPL state space (default: per robot)")
-    p.add_argument("--motion", choices=_MOTIONS, default="exact")
+    p.add_argument("--motion", choices=_MOTIONS, default="exact",
+                   help="motion validity check (default: exact)")
     p.add_argument("--resolution", type=float, default=0.5,
                    help="discrete motion check spacing in cells (default: 0.5)")
     p.add_argument("--grid", type=int, default=None, help="resample the map to this edge")
     p.add_argument("--cycles", type=float, default=None,
                    help="our cycle count to the same node count, for the ratio")
-    p.add_argument("--clock-hz", type=float, default=100e6)
+    p.add_argument("--clock-hz", type=float, default=100e6,
+                   help="accelerator clock for --cycles (default: 100e6)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
-    args = p.parse_args(argv)
-    try:
-        kin_name = _kinematics_name(args.kinematics)
-        grid = _grid_for(args.map, kin_name, args.grid)
-        res = ompl_time_to_nodes(grid, kin_name, nodes=args.nodes, step=args.step,
-                                 seed=args.seed, reps=args.reps, space=args.space,
-                                 motion=args.motion, resolution=args.resolution)
-        if args.cycles is not None:
-            res["compare"] = compare(args.cycles, res["mean_seconds"], args.clock_hz)
-    except (ValueError, TypeError, ImportError) as exc:
-        p.exit(2, f"{p.prog}: error: {exc}\n")
+
+
+def run(args):
+    """Run the baseline for parsed ``args`` and print it; returns the result dict.
+
+    Raises :class:`ValueError`/:class:`TypeError` on bad input and :class:`ImportError`
+    without ``ompl``."""
+    kin_name = _kinematics_name(args.kinematics)
+    grid = _grid_for(args.map, kin_name, args.grid)
+    res = ompl_time_to_nodes(grid, kin_name, nodes=args.nodes, step=args.step,
+                             seed=args.seed, reps=args.reps, space=args.space,
+                             motion=args.motion, resolution=args.resolution)
+    if args.cycles is not None:
+        res["compare"] = compare(args.cycles, res["mean_seconds"], args.clock_hz)
     if args.json:
         print(json.dumps(res, indent=2))
     else:
@@ -651,6 +654,19 @@ def main(argv=None):
             c = res["compare"]
             print(f"ours: {c['ours_cycles']:.0f} cycles at {c['clock_hz'] / 1e6:g} MHz = "
                   f"{c['ours_seconds']:.6f} s; speed-up {c['speedup']:.1f}x")
+    return res
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(
+        prog="python -m hybrid_rrt.bench.ompl_baseline",
+        description="Wall time of OMPL's geometric RRT to N tree nodes on a hybrid_rrt map.")
+    add_arguments(p)
+    args = p.parse_args(argv)
+    try:
+        run(args)
+    except (ValueError, TypeError, ImportError) as exc:
+        p.exit(2, f"{p.prog}: error: {exc}\n")
     return 0
 
 

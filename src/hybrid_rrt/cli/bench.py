@@ -49,6 +49,15 @@ def register(sub):
     c.add_argument("--json", action="store_true")
     c.set_defaults(func=run_core)
 
+    o = bsub.add_parser("ompl", help="OMPL's software RRT on the same map: wall time to N nodes",
+                        description="Wall time of OMPL's geometric RRT to grow a tree of N "
+                                    "nodes on a hybrid_rrt map (needs the optional 'ompl' "
+                                    "package: pip install -e '.[baseline]'); with --cycles, "
+                                    "next to our cycle count at the accelerator clock.")
+    from ..bench.ompl_baseline import add_arguments as add_ompl_arguments
+    add_ompl_arguments(o)
+    o.set_defaults(func=run_ompl)
+
     for name, helptext in (("sweep", "a user's scenario: archs x N x M x seeds"),
                            ("networks", "each architecture at N = 1, 4, 16, 32, 64 on one map"),
                            ("paper-table", "the paper's table: 3 maps x 3 robots x N x archs")):
@@ -81,6 +90,18 @@ def register(sub):
         s.add_argument("--out", required=True, metavar="DIR")
         s.add_argument("--json", action="store_true")
         s.set_defaults(func=run_sweep, preset=name)
+
+
+def run_ompl(args):
+    from ..bench import ompl_baseline
+    try:
+        ompl_baseline.run(args)
+    except ImportError as exc:
+        raise CliError(f"the OMPL baseline needs the 'ompl' package (pip install -e "
+                       f"'.[baseline]'): {exc}") from None
+    except TypeError as exc:
+        raise CliError(str(exc)) from None
+    return 0
 
 
 def run_core(args):
