@@ -84,3 +84,19 @@ def test_simulate_exit_1_on_mismatch(monkeypatch, capsys):
     assert main(["simulate", "--arch", "hierarchical", "--n", "1", "--nodes", "5",
                  "--check"]) == 1
     assert "DIFFERS" in capsys.readouterr().out
+
+
+@pytest.mark.sim
+def test_simulate_waves_dump_switching_activity(capsys):
+    """--waves leaves a VCD of the run that the power module reads (the SAIF/VCD export)."""
+    sim.require("verilator")
+    from pathlib import Path
+    from hybrid_rrt.power import activity_from_vcd
+    out = _json(capsys, ["simulate", "--arch", "core", "--map", "map1", "--kinematics",
+                         "differential", "--nodes", "40", "--seed", "2", "--sim", "verilator",
+                         "--waves", "--json"])
+    waves = Path(out["waves"])
+    assert waves.suffix == ".vcd" and waves.stat().st_size > 0
+    act = activity_from_vcd(waves)
+    assert act["cycles"] >= out["cycles"] and act["bits"] > 100
+    assert 0 < act["toggle_rate"] < 1

@@ -260,6 +260,50 @@ def _find_clock(vars_, clock):
                      "it with clock=")
 
 
+#: Verilator 5's ``$rootio`` scope (after :class:`_VcdStream`), which repeats the top module's
+#: ports under their own identifier codes.
+_VERILATOR_ROOTIO = "_rootio"
+
+
+class _VcdStream:
+    """A VCD file for pyvcd's tokenizer, with ``$`` in scope and variable names replaced by
+    ``_``: Verilator 5 writes a ``$rootio`` scope and Amaranth names like
+    ``$auto$verilog_backend...``, which pyvcd rejects as identifiers. Only the header (up to
+    ``$enddefinitions``) is rewritten; the value changes are passed through as read."""
+
+    def __init__(self, raw):
+        self._raw = raw
+        head = bytearray()
+        while b"$enddefinitions" not in head:
+            line = raw.readline()
+            if not line:
+                break
+            head += line
+        out, expect = [], None            # expect: how many tokens until the name to fix
+        for tok in bytes(head).split():
+            if expect is not None:
+                if expect == 0:
+                    tok = tok.replace(b"$", b"_")
+                    expect = None
+                else:
+                    expect -= 1
+            elif tok == b"$scope":
+                expect = 1                # $scope TYPE NAME
+            elif tok == b"$var":
+                expect = 3                # $var TYPE SIZE ID NAME
+            out.append(tok)
+        self._head = memoryview(b" ".join(out) + b"\n")
+        self._pos = 0
+
+    def readinto(self, buf):
+        if self._pos < len(self._head):
+            n = min(len(buf), len(self._head) - self._pos)
+            buf[:n] = self._head[self._pos:self._pos + n]
+            self._pos += n
+            return n
+        return self._raw.readinto(buf)
+
+
 def activity_from_vcd(path, clock=None):
     """Mean toggle rate per clock cycle of all signals of the VCD file ``path``.
 
@@ -268,7 +312,8 @@ def activity_from_vcd(path, clock=None):
     are not counted). ``clock`` names the clock variable (its last name component, e.g.
     ``"clk"``, or a full dotted name); by default the one 1-bit variable called ``clk``
     (else the one ending in ``clk``). The clock is left out of the signals. Cycles are the
-    clock's 0-to-1 edges. Parsed with pyvcd's ``vcd.reader.tokenize``.
+    clock's 0-to-1 edges. Parsed with pyvcd's ``vcd.reader.tokenize``; Verilator's
+    ``$rootio`` scope (a second copy of the top's ports) is left out, so each port counts once.
 
     Returns a dict: ``toggle_rate`` (toggles / (bits x cycles)), ``toggles``, ``bits``,
     ``signals`` (variables), ``cycles``, ``clock`` (its name).
@@ -283,7 +328,8 @@ def activity_from_vcd(path, clock=None):
     clock_id = None
     cycles = 0
     try:
-        with open(path, "rb") as f:
+        with open(path, "rb") as raw:
+            f = _VcdStream(raw)
             for tok in tokenize(f):
                 kind = tok.kind
                 if kind is TokenKind.SCOPE:
@@ -293,6 +339,8 @@ def activity_from_vcd(path, clock=None):
                         scope.pop()
                 elif kind is TokenKind.VAR:
                     v = tok.var
+                    if scope[:1] == [_VERILATOR_ROOTIO]:
+                        continue        # Verilator's copy of the top's ports: counted once
                     name = ".".join(scope + [v.reference])
                     if v.id_code in vars_:
                         vars_[v.id_code][1].append(name)
