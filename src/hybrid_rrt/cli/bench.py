@@ -69,20 +69,29 @@ def register(sub):
             s.add_argument("--n", type=_int_list, default=[4, 16])
             s.add_argument("--m", type=_m_list, default=["auto"])
         elif name == "networks":
-            s.add_argument("--map", default="map1")
-            s.add_argument("--kinematics", default="differential")
-            s.add_argument("--n", type=_int_list, default=[4, 16, 32, 64])
+            s.add_argument("--map", default="map1", help="map (default: map1)")
+            s.add_argument("--kinematics", default="differential",
+                           help="robot (default: differential)")
+            s.add_argument("--n", type=_int_list, default=[4, 16, 32, 64],
+                           help="core counts, comma-separated (default: 4,16,32,64)")
             s.add_argument("--m", type=_m_list, default=["auto"],
                            help="hybrid M values (besides 'auto')")
         else:
-            s.add_argument("--maps", default="map1,map2,map3")
-            s.add_argument("--kinematics", default="differential,quadcopter,fixedwing")
-            s.add_argument("--n", type=_int_list, default=[4, 16, 32, 64])
-        s.add_argument("--nodes", type=POSITIVE, default=10000)
-        s.add_argument("--reps", type=POSITIVE, default=1)
-        s.add_argument("--seed", type=NONNEG, default=1, help="first seed")
-        s.add_argument("--starts-seed", type=NONNEG, default=1)
-        s.add_argument("--jobs", type=POSITIVE, default=1)
+            s.add_argument("--maps", default="map1,map2,map3",
+                           help="maps, comma-separated (default: %(default)s)")
+            s.add_argument("--kinematics", default="differential,quadcopter,fixedwing",
+                           help="robots, comma-separated (default: %(default)s)")
+            s.add_argument("--n", type=_int_list, default=[4, 16, 32, 64],
+                           help="core counts, comma-separated (default: 4,16,32,64)")
+        s.add_argument("--nodes", type=POSITIVE, default=10000,
+                       help="roadmap target K of every run (default: 10000)")
+        s.add_argument("--reps", type=POSITIVE, default=1,
+                       help="seeds per design: seed, seed+1, ... (default: 1)")
+        s.add_argument("--seed", type=NONNEG, default=1, help="first seed (default: 1)")
+        s.add_argument("--starts-seed", type=NONNEG, default=1,
+                       help="seed of the K-means start placement (default: 1)")
+        s.add_argument("--jobs", type=POSITIVE, default=1,
+                       help="runs in parallel, one process each (default: 1)")
         s.add_argument("--no-check", action="store_true",
                        help="skip comparing each roadmap with the golden model")
         s.add_argument("--resources", action="store_true",
