@@ -121,7 +121,10 @@ def _cache_dir():
 
 
 def synthesize_verilog(text, top, *, cache=True, timeout=3600):
-    """Synthesise Verilog ``text`` (module ``top``) for xc7; returns :class:`Resources`."""
+    """Synthesise Verilog ``text`` (module ``top``) for xc7; returns :class:`Resources`.
+
+    Results are cached by a hash of the text. Yosys is stopped after ``timeout`` seconds and
+    :class:`subprocess.TimeoutExpired` raised."""
     key = hashlib.sha256((top + "\n" + text).encode()).hexdigest()[:24]
     path = _cache_dir() / f"{top}-{key}.json"
     if cache and path.exists():
@@ -167,7 +170,9 @@ def _parse_path(r, ltp):
             r.path_luts += 1
 
 
-def synthesize(component, name, *, cache=True):
-    """Synthesise an Amaranth component (as module ``name``)."""
+def synthesize(component, name, *, cache=True, timeout=3600):
+    """Synthesise an Amaranth component (as module ``name``); Yosys is stopped after
+    ``timeout`` seconds (:class:`subprocess.TimeoutExpired`)."""
     from .sim import emit_verilog
-    return synthesize_verilog(emit_verilog(component, name), name, cache=cache)
+    return synthesize_verilog(emit_verilog(component, name), name, cache=cache,
+                              timeout=timeout)

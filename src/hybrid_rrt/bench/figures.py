@@ -40,8 +40,12 @@ def power_of(resources_total, clock_hz=100e6):
     return float(getattr(est, "total_w", getattr(est, "total")))
 
 
-def design_resources(runs, out_dir):
-    """Synthesise every distinct design of ``runs`` (cached); returns and writes the list."""
+def design_resources(runs, out_dir, *, timeout=3600):
+    """Synthesise every distinct design of ``runs`` (cached); returns and writes the list.
+
+    A design whose synthesis (of one block) takes over ``timeout`` seconds is listed with an
+    ``error`` and no resources or power, and the others go on."""
+    import subprocess
     from .report import resources_system
     seen = {}
     for r in runs:
@@ -51,13 +55,21 @@ def design_resources(runs, out_dir):
         if key in seen:
             continue
         mp, kin, arch, n, m, comb, nodes, starts_seed = key
-        res = resources_system(mp, kin, arch if n > 1 else "hierarchical", n,
-                               m if arch == "hybrid" else None, nodes=nodes,
-                               starts_seed=starts_seed,
-                               comb_cores=comb if arch == "hybrid" else None)
+        entry = {"map": mp, "kinematics": kin, "arch": arch, "n": n, "m": m,
+                 "comb_cores": list(comb)}
+        try:
+            res = resources_system(mp, kin, arch if n > 1 else "hierarchical", n,
+                                   m if arch == "hybrid" else None, nodes=nodes,
+                                   starts_seed=starts_seed,
+                                   comb_cores=comb if arch == "hybrid" else None,
+                                   timeout=timeout)
+        except subprocess.TimeoutExpired:
+            seen[key] = {**entry, "error": f"Yosys did not finish within {timeout:g} s",
+                         "resources": None, "blocks": None, "fits_xc7z020": None,
+                         "power_w": None}
+            continue
         total = res["total"]
-        seen[key] = {"map": mp, "kinematics": kin, "arch": arch, "n": n, "m": m,
-                     "comb_cores": list(comb), "resources": total, "blocks": res["blocks"],
+        seen[key] = {**entry, "resources": total, "blocks": res["blocks"],
                      "fits_xc7z020": total["fits_xc7z020"], "power_w": power_of(total)}
     out = list(seen.values())
     with open(os.path.join(out_dir, "designs.json"), "w") as f:

@@ -68,8 +68,9 @@ def _std(v):
 
 
 def resources_system(map_name, kinematics, arch, n, m, *, nodes=10000, starts_seed=1,
-                     comb_cores=None):
-    """Per-block Yosys resources of a system and their sum (a dict)."""
+                     comb_cores=None, timeout=3600):
+    """Per-block Yosys resources of a system and their sum (a dict); each block's synthesis
+    is stopped after ``timeout`` seconds (:class:`subprocess.TimeoutExpired`)."""
     from amaranth import unsigned  # noqa: F401  (layout shapes come from the system)
     from ..gateware.core import RrtCore
     from ..gateware.mapmem import MapMemory
@@ -85,9 +86,9 @@ def resources_system(map_name, kinematics, arch, n, m, *, nodes=10000, starts_se
     core = RrtCore(plan.kinematics, cfg.grid, capacity=cfg.capacity, boxes=cfg.boxes,
                    core_bits=system.core_bits, map_port="external")
     net = WriteNetwork(system.record_layout, n, comb=system.comb_cores, depth=system.depth)
-    blocks = {"core": synthesize(core, "rrt_core_ext"),
-              "network": synthesize(net, "write_network"),
-              "map": synthesize(MapMemory(plan.grid, ports=2), "map_memory")}
+    blocks = {"core": synthesize(core, "rrt_core_ext", timeout=timeout),
+              "network": synthesize(net, "write_network", timeout=timeout),
+              "map": synthesize(MapMemory(plan.grid, ports=2), "map_memory", timeout=timeout)}
     counts = {"core": n, "network": 1, "map": -(-n // 2)}
     total = Resources()
     for name, r in blocks.items():

@@ -4,7 +4,8 @@ A :class:`RunSpec` fixes one run: map, robot, architecture, N, M, seed, target. 
 sends the runs that are not already in ``out_dir/runs.jsonl`` to a
 :class:`concurrent.futures.Executor` (a local process pool by default; a Dask distributed
 client's executor works as well) and appends one JSON line per finished run, so an interrupted
-sweep resumes where it stopped and never loses a finished run. Runs that differ only in their
+sweep resumes where it stopped and never loses a finished run (runs that failed are run again).
+Runs that differ only in their
 seed share one Verilog build: the cores' LFSR seeds are inputs of the design, and starts and
 regions come from ``starts_seed`` (fixed per sweep).
 
@@ -115,7 +116,8 @@ def load_runs(out_dir):
 def sweep(specs, out_dir, *, executor=None, jobs=1, progress=True):
     """Run every spec not yet in ``out_dir``; returns all results (old and new)."""
     os.makedirs(out_dir, exist_ok=True)
-    done = {r["key"]: r for r in load_runs(out_dir)}
+    # a failed run is recorded (with its error) but run again by the next sweep
+    done = {r["key"]: r for r in load_runs(out_dir) if "error" not in r}
     todo = [s for s in dict.fromkeys(specs) if s.key not in done]
     path = os.path.join(out_dir, "runs.jsonl")
     own = executor is None

@@ -96,6 +96,9 @@ def register(sub):
                        help="skip comparing each roadmap with the golden model")
         s.add_argument("--resources", action="store_true",
                        help="also synthesise each design (Yosys) and estimate power")
+        s.add_argument("--synth-timeout", type=POSITIVE, default=3600, metavar="SECONDS",
+                       help="give up a design whose synthesis takes longer; it is listed "
+                            "with an error (default: 3600)")
         s.add_argument("--out", required=True, metavar="DIR")
         s.add_argument("--json", action="store_true")
         s.set_defaults(func=run_sweep, preset=name)
@@ -181,7 +184,7 @@ def run_sweep(args):
     extra = {"sweep_seconds": round(seconds, 1), "runs": len(runs), "failed": len(failures)}
     if args.resources:
         from ..bench.figures import design_resources
-        extra["designs"] = design_resources(runs, args.out)
+        extra["designs"] = design_resources(runs, args.out, timeout=args.synth_timeout)
     write_outputs(runs, args.out, rows=rows, extra=extra)
     from ..bench.figures import write_report
     write_report(runs, rows, args.out, preset=args.preset, extra=extra)

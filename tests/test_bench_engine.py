@@ -1,0 +1,87 @@
+"""The benchmark engine without simulators: resuming sweeps, speed-ups, synthesis time-outs."""
+
+import json
+import subprocess
+from concurrent.futures import ThreadPoolExecutor
+
+import pytest
+
+from hybrid_rrt.bench import figures, report, sweep as sweep_mod
+from hybrid_rrt.bench.report import summarize
+from hybrid_rrt.bench.sweep import RunSpec, load_runs, sweep
+
+
+def _fake_result(spec, cycles):
+    return {"key": spec.key, "spec": spec.to_dict(), "cycles": cycles, "arch": spec.arch,
+            "n": spec.n, "m": spec.m, "match": True, "nodes": spec.nodes,
+            "combinatorial_cores": []}
+
+
+SPECS = [RunSpec("map1", "differential", "core", 1, None, seed, 100) for seed in (1, 2)] + \
+        [RunSpec("map1", "differential", arch, 4, None, seed, 100)
+         for arch in ("combinatorial", "hierarchical") for seed in (1, 2)]
+CYCLES = {("core", 1): 4000, ("core", 2): 4400, ("combinatorial", 1): 1000,
+          ("combinatorial", 2): 1100, ("hierarchical", 1): 2000, ("hierarchical", 2): 2000}
+
+
+def test_sweep_resumes_and_retries_failures(tmp_path, monkeypatch):
+    calls = []
+
+    def first(spec):
+        calls.append(spec.key)
+        if spec.arch == "hierarchical" and spec.seed == 2:
+            raise RuntimeError("simulator crashed")
+        return _fake_result(spec, CYCLES[(spec.arch, spec.seed)])
+
+    monkeypatch.setattr(sweep_mod, "run_one", first)
+    with ThreadPoolExecutor(2) as ex:
+        runs, failures = sweep(SPECS, tmp_path, executor=ex, progress=False)
+    assert len(calls) == 6 and len(failures) == 1
+    assert failures[0][0] == SPECS[-1] and "simulator crashed" in str(failures[0][1])
+    assert [r["key"] for r in runs] == [s.key for s in SPECS]
+    assert "error" in runs[-1]
+    with open(tmp_path / "runs.jsonl", "a") as f:
+        f.write('{"key": "torn')                      # an interrupted write
+    assert len(load_runs(tmp_path)) == 6
+
+    calls.clear()
+    monkeypatch.setattr(sweep_mod, "run_one", lambda spec: (
+        calls.append(spec.key), _fake_result(spec, CYCLES[(spec.arch, spec.seed)]))[1])
+    with ThreadPoolExecutor(2) as ex:
+        runs, failures = sweep(SPECS, tmp_path, executor=ex, progress=False)
+    assert calls == [SPECS[-1].key] and failures == []      # only the failed run again
+    assert all("error" not in r for r in runs)
+    assert [r["cycles"] for r in runs] == [CYCLES[(s.arch, s.seed)] for s in SPECS]
+
+
+def test_speedup_is_t1_over_tn_per_seed():
+    runs = [_fake_result(s, CYCLES[(s.arch, s.seed)]) for s in SPECS]
+    rows = {(r["arch"], r["n"]): r for r in summarize(runs) if r["arch"] != "single"}
+    comb = rows[("combinatorial", 4)]
+    assert comb["speedup_mean"] == pytest.approx(4.0)           # 4000/1000 and 4400/1100
+    assert comb["speedup_std"] == 0.0 and comb["reps"] == 2
+    hier = rows[("hierarchical", 4)]
+    assert hier["speedup_mean"] == pytest.approx((2.0 + 2.2) / 2, abs=1e-3)
+    assert hier["speedup_std"] == pytest.approx(0.1414, abs=1e-3)
+    assert hier["cycles_mean"] == 2000.0
+
+
+def test_design_resources_lists_a_timed_out_design(tmp_path, monkeypatch):
+    def fake(mp, kin, arch, n, m, **kw):
+        assert kw["timeout"] == 5
+        if arch == "combinatorial":
+            raise subprocess.TimeoutExpired("yosys", kw["timeout"])
+        total = {"lut": 1000 * n, "ff": 500 * n, "carry4": 10, "dsp": 4 * n, "bram18": n,
+                 "bram36": 0, "lutram": 0, "fits_xc7z020": True}
+        return {"blocks": {"core": {**total, "count": n}}, "total": total, "comb_cores": []}
+
+    monkeypatch.setattr(report, "resources_system", fake)
+    runs = [_fake_result(s, 1) for s in SPECS]
+    out = figures.design_resources(runs, tmp_path, timeout=5)
+    by_arch = {d["arch"]: d for d in out}
+    assert set(by_arch) == {"core", "combinatorial", "hierarchical"}   # one per design
+    assert by_arch["combinatorial"]["error"] == "Yosys did not finish within 5 s"
+    assert by_arch["combinatorial"]["power_w"] is None
+    assert by_arch["hierarchical"]["resources"]["lut"] == 4000
+    assert by_arch["hierarchical"]["power_w"] > by_arch["core"]["power_w"] > 0
+    assert json.loads((tmp_path / "designs.json").read_text()) == out
