@@ -85,3 +85,24 @@ def test_design_resources_lists_a_timed_out_design(tmp_path, monkeypatch):
     assert by_arch["hierarchical"]["resources"]["lut"] == 4000
     assert by_arch["hierarchical"]["power_w"] > by_arch["core"]["power_w"] > 0
     assert json.loads((tmp_path / "designs.json").read_text()) == out
+
+
+def test_measurements_csv_feeds_plan_fit(tmp_path):
+    from hybrid_rrt.bench.report import write_measurements
+    from hybrid_rrt.planning.models import read_measurements
+    rows = [{"map": "map1", "kinematics": "differential", "arch": a, "n": n, "m": None,
+             "speedup_mean": s, "reps": 1}
+            for a, pts in (("combinatorial", ((4, 4.1), (16, 16.3), (32, 34.3))),
+                           ("hierarchical", ((4, 4.0), (16, 16.2), (32, 34.1))))
+            for n, s in pts]
+    rows.append({"map": "map1", "kinematics": "differential", "arch": "single", "n": 1,
+                 "m": None, "speedup_mean": 1.0, "reps": 1})
+    designs = [{"map": "map1", "kinematics": "differential", "arch": r["arch"], "n": r["n"],
+                "m": None, "power_w": 0.1 * r["n"] if r["n"] != 32 else None} for r in rows]
+    written = write_measurements(rows, designs, tmp_path)
+    assert [(w["arch"], w["n"]) for w in written] == [("combinatorial", 4), ("combinatorial", 16),
+                                                      ("hierarchical", 4), ("hierarchical", 16)]
+    got = read_measurements(tmp_path / "measurements.csv")
+    assert [(g.arch, g.n, g.speedup, g.power) for g in got] == [
+        ("combinatorial", 4, 4.1, 0.4), ("combinatorial", 16, 16.3, 1.6),
+        ("hierarchical", 4, 4.0, 0.4), ("hierarchical", 16, 16.2, 1.6)]

@@ -17,7 +17,8 @@ import math
 import os
 from collections import defaultdict
 
-__all__ = ["summarize", "resources_system", "write_outputs", "paper_table_markdown"]
+__all__ = ["summarize", "resources_system", "write_outputs", "write_measurements",
+           "paper_table_markdown"]
 
 _MAP_INDEX = {"map1": 1, "map2": 2, "map3": 3}
 
@@ -141,6 +142,29 @@ def paper_table_markdown(rows, maps=("map1", "map2", "map3"), ns=(4, 16, 32, 64)
                 cells.append(", ".join(parts))
             lines.append("| power (W) | " + " | ".join(cells) + " |")
     return "\n".join(lines) + "\n"
+
+
+def write_measurements(rows, designs, out_dir):
+    """Write ``measurements.csv``: ``arch, n, m, map, kinematics, speedup, power`` of every
+    summary row whose design has a power estimate (``designs`` as
+    :func:`hybrid_rrt.bench.figures.design_resources` returns), the file ``hybrid-rrt plan
+    --fit`` reads. Returns the rows written."""
+    power = {(d["map"], d["kinematics"], d["arch"], d["n"], d["m"]): d["power_w"]
+             for d in designs if d.get("power_w") is not None}
+    out = []
+    for r in rows:
+        p = power.get((r["map"], r["kinematics"], r["arch"], r["n"], r["m"]))
+        if r["arch"] == "single" or p is None or not r["speedup_mean"]:
+            continue
+        out.append({"arch": r["arch"], "n": r["n"], "m": "" if r["m"] is None else r["m"],
+                    "map": r["map"], "kinematics": r["kinematics"],
+                    "speedup": r["speedup_mean"], "power": round(p, 4)})
+    with open(os.path.join(out_dir, "measurements.csv"), "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=["arch", "n", "m", "map", "kinematics", "speedup",
+                                          "power"])
+        w.writeheader()
+        w.writerows(out)
+    return out
 
 
 def write_outputs(runs, out_dir, *, rows=None, extra=None):

@@ -184,7 +184,9 @@ def run_sweep(args):
     extra = {"sweep_seconds": round(seconds, 1), "runs": len(runs), "failed": len(failures)}
     if args.resources:
         from ..bench.figures import design_resources
+        from ..bench.report import write_measurements
         extra["designs"] = design_resources(runs, args.out, timeout=args.synth_timeout)
+        write_measurements(rows, extra["designs"], args.out)     # for plan --fit
     write_outputs(runs, args.out, rows=rows, extra=extra)
     from ..bench.figures import write_report
     write_report(runs, rows, args.out, preset=args.preset, extra=extra)
