@@ -5,4 +5,4 @@
 set -euo pipefail
 out=${1:-bench/results/networks}
 hybrid-rrt bench networks --map map1 --kinematics differential --n 4,16,32,64 --m auto,2,8 \
-  --nodes 10000 --reps 1 --jobs "${JOBS:-2}" --resources --synth-timeout 900 --out "$out"
+  --nodes 10000 --reps 1 --jobs "${JOBS:-2}" --resources --synth-timeout 300 --out "$out"
