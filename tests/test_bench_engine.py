@@ -71,6 +71,8 @@ def test_design_resources_lists_a_timed_out_design(tmp_path, monkeypatch):
         assert kw["timeout"] == 5
         if arch == "combinatorial":
             raise subprocess.TimeoutExpired("yosys", kw["timeout"])
+        if n == 1:
+            raise RuntimeError("Yosys failed on write_network twice; last log lines:\n...")
         total = {"lut": 1000 * n, "ff": 500 * n, "carry4": 10, "dsp": 4 * n, "bram18": n,
                  "bram36": 0, "lutram": 0, "fits_xc7z020": True}
         return {"blocks": {"core": {**total, "count": n}}, "total": total, "comb_cores": []}
@@ -83,7 +85,8 @@ def test_design_resources_lists_a_timed_out_design(tmp_path, monkeypatch):
     assert by_arch["combinatorial"]["error"] == "Yosys did not finish within 5 s"
     assert by_arch["combinatorial"]["power_w"] is None
     assert by_arch["hierarchical"]["resources"]["lut"] == 4000
-    assert by_arch["hierarchical"]["power_w"] > by_arch["core"]["power_w"] > 0
+    assert by_arch["core"]["error"] == "Yosys failed on write_network twice; last log lines:"
+    assert by_arch["hierarchical"]["power_w"] > 0
     assert json.loads((tmp_path / "designs.json").read_text()) == out
 
 

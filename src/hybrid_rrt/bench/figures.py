@@ -43,8 +43,8 @@ def power_of(resources_total, clock_hz=100e6):
 def design_resources(runs, out_dir, *, timeout=3600):
     """Synthesise every distinct design of ``runs`` (cached); returns and writes the list.
 
-    A design whose synthesis (of one block) takes over ``timeout`` seconds is listed with an
-    ``error`` and no resources or power, and the others go on."""
+    A design whose synthesis (of one block) takes over ``timeout`` seconds, or fails, is listed
+    with an ``error`` and no resources or power, and the others go on."""
     import subprocess
     from .report import resources_system
     seen = {}
@@ -63,8 +63,11 @@ def design_resources(runs, out_dir, *, timeout=3600):
                                    starts_seed=starts_seed,
                                    comb_cores=comb if arch == "hybrid" else None,
                                    timeout=timeout)
-        except subprocess.TimeoutExpired:
-            seen[key] = {**entry, "error": f"Yosys did not finish within {timeout:g} s",
+        except (subprocess.TimeoutExpired, RuntimeError) as exc:
+            why = (f"Yosys did not finish within {timeout:g} s"
+                   if isinstance(exc, subprocess.TimeoutExpired)
+                   else str(exc).splitlines()[0])      # e.g. out of WebAssembly memory
+            seen[key] = {**entry, "error": why,
                          "resources": None, "blocks": None, "fits_xc7z020": None,
                          "power_w": None}
             continue
