@@ -34,7 +34,7 @@ import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
-__all__ = ["SIMULATORS", "SimulatorMissing", "SimulationFailed", "available", "require",
+__all__ = ["SIMULATORS", "SimulatorMissing", "SimulationFailed", "available", "require", "read_roadmap",
            "emit_verilog", "fix_time0", "build", "Build", "run", "RunResult", "build_root",
            "tb_args", "tb_output"]
 
@@ -282,6 +282,21 @@ class RunResult:
     @property
     def ok(self):
         return self.failed == 0 and self.tests > 0
+
+
+async def read_roadmap(dut, count):
+    """The first ``count`` words of a roadmap through its synchronous read port (``r_addr``,
+    ``r_data``; one address per cycle), for cocotb testbenches; returns a list of ints."""
+    from cocotb.triggers import ReadOnly, RisingEdge
+    await RisingEdge(dut.clk)
+    words = []
+    for a in range(count):
+        dut.r_addr.value = a
+        await RisingEdge(dut.clk)
+        await ReadOnly()
+        words.append(int(dut.r_data.value))
+        await RisingEdge(dut.clk)
+    return words
 
 
 def tb_args():

@@ -14,7 +14,7 @@ import cocotb
 from cocotb.clock import Clock
 from cocotb.triggers import ClockCycles, ReadOnly, RisingEdge
 
-from . import tb_args, tb_output
+from . import read_roadmap, tb_args, tb_output
 
 
 class Producer:
@@ -81,14 +81,7 @@ async def network(dut):
     count = int(dut.count.value)
     sent = sum(p.sent for p in producers)
     assert count == min(target, sent), f"counter {count}, sent {sent}, target {target}"
-    await RisingEdge(dut.clk)
-    got = []
-    for a in range(count):
-        dut.r_addr.value = a
-        await RisingEdge(dut.clk)
-        await ReadOnly()
-        got.append(int(dut.r_data.value))
-        await RisingEdge(dut.clk)
+    got = await read_roadmap(dut, count)
     assert len(set(got)) == count, "a record was written twice"
     for p in producers:
         mine = [v & 0xFFFF for v in got if v >> 16 == p.k]

@@ -13,7 +13,7 @@ from cocotb.triggers import ClockCycles, ReadOnly, RisingEdge, with_timeout
 from ..gateware.records import record_from_int
 from ..model import check_roadmap
 from ..scenario import Scenario
-from . import tb_args, tb_output
+from . import read_roadmap, tb_args, tb_output
 
 
 @cocotb.test()
@@ -42,15 +42,8 @@ async def system(dut):
     cycles = int(dut.cycles.value)
     count = int(dut.count.value)
     incomplete = bool(int(dut.incomplete.value))
-    await RisingEdge(dut.clk)
-    records = []
-    for a in range(count):
-        dut.r_addr.value = a
-        await RisingEdge(dut.clk)
-        await ReadOnly()
-        records.append(record_from_int(int(dut.r_data.value), kin, index_bits=index_bits,
-                                       core_bits=core_bits))
-        await RisingEdge(dut.clk)
+    records = [record_from_int(w, kin, index_bits=index_bits, core_bits=core_bits)
+               for w in await read_roadmap(dut, count)]
     per_core = [0] * plan.n
     for r in records:
         if 0 <= r.core < plan.n:
