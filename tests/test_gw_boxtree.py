@@ -116,9 +116,59 @@ def test_consider_adds_a_node_to_the_last_result():
             model.insert(p)
             await _op(ctx, dut, "ins_start", ins_state={"x": p[0], "y": p[1], "theta": 0})
             if k:
-                await _op(ctx, dut, "c_start", c_index=k)
+                await _op(ctx, dut, "c_start", c_index=k,
+                          c_state={"x": p[0], "y": p[1], "theta": 0})
                 i, d2, _ = model.nearest(s)
                 assert (ctx.get(dut.r_index), ctx.get(dut.r_d2)) == (i, d2), k
-                st = ctx.get(dut.r_state)
-                assert (st.x, st.y) == model.position(i)
     simulate(dut, tb)
+
+
+@pytest.mark.parametrize("late", [False, True])
+def test_consider_during_a_query(late):
+    """A candidate taken while a query runs: the result is the search over tree + candidate.
+
+    ``late``: ``c_start`` rises only after the query may already have ended, so some requests
+    are not taken during the query (``c_taken`` low) and are done afterwards instead."""
+    rng = stimulus_rng(22 + late, "consider during a query")
+    kin = make_kinematics("differential")
+    grid = BoxGrid((0, 0), 8, (8, 8))
+    model = BoxTree(grid, 256)
+    dut = BoxTreeUnit(kin, boxes=grid, capacity=256, coord_bits=12)
+    taken = []
+
+    async def tb(ctx):
+        await wait_for(ctx, dut.ready, timeout=100)
+        p0 = (rng.randrange(0, 8 * 256), rng.randrange(0, 8 * 256))
+        model.insert(p0)
+        await _op(ctx, dut, "ins_start", ins_state={"x": p0[0], "y": p0[1], "theta": 0})
+        for k in range(1, 100):
+            s = (rng.randrange(0, 8 * 256), rng.randrange(0, 8 * 256))
+            p = s if k % 7 == 0 else (rng.randrange(0, 8 * 256), rng.randrange(0, 8 * 256))
+            model.insert(p)
+            ctx.set(dut.q_sample, list(s))
+            ctx.set(dut.q_start, 1)
+            await ctx.tick()
+            ctx.set(dut.q_start, 0)
+            for _ in range(rng.randrange(20, 60) if late else rng.randrange(0, 12)):
+                await ctx.tick()
+            ctx.set(dut.c_index, k)
+            ctx.set(dut.c_state, {"x": p[0], "y": p[1], "theta": 0})
+            was_taken = False
+            if not ctx.get(dut.ready):
+                ctx.set(dut.c_start, 1)
+                while not ctx.get(dut.c_taken) and not ctx.get(dut.ready):
+                    await ctx.tick()
+                was_taken = bool(ctx.get(dut.c_taken))
+                await ctx.tick()
+                ctx.set(dut.c_start, 0)
+                await wait_for(ctx, dut.ready)
+            if not was_taken:                     # the query had ended: consider after it
+                await _op(ctx, dut, "c_start", c_index=k)
+            taken.append(was_taken)
+            i, d2, _ = model.nearest(s)
+            assert (ctx.get(dut.r_index), ctx.get(dut.r_d2)) == (i, d2), k
+            await _op(ctx, dut, "ins_start", ins_state={"x": p[0], "y": p[1], "theta": 0})
+    simulate(dut, tb)
+    if late:
+        assert not all(taken)
+    assert any(taken)

@@ -14,22 +14,29 @@ from .. import sim
 from ..scenario import Scenario
 from ..sim.hdl import core_build
 
-__all__ = ["core_cycles"]
+__all__ = ["core_cycles", "system_core_cycles"]
 
 
-def core_cycles(scenario, *, simulator="verilator", nodes=None, unroll=1, window=1000):
-    """Measure one core of ``scenario`` (its ``n`` is forced to 1). Returns a dict."""
-    sc = Scenario.from_dict({**scenario.to_dict(), "n": 1})
-    nodes = nodes or sc.nodes
-    cfg = sc.plan().configs[0]
+def core_cycles(scenario, *, simulator="verilator", nodes=None, unroll=1, window=1000,
+                core=0):
+    """Measure one core of ``scenario``. Returns a dict.
+
+    With ``scenario.n == 1`` the core explores the whole map; otherwise core ``core`` of the
+    ``n``-core plan grows its share of the roadmap (``ceil(nodes / n)`` nodes by default) in its
+    own region: the tree size of a system of ``n`` cores.
+    """
+    sc = scenario
+    cfg = sc.plan().configs[core]
+    if nodes is None:
+        nodes = sc.nodes if sc.n == 1 else -(-sc.nodes // sc.n)
     if nodes > cfg.capacity:
         raise ValueError(f"{nodes} nodes exceed the tree capacity {cfg.capacity}")
     t0 = time.perf_counter()
-    b, core = core_build(cfg, sim=simulator, unroll=unroll, opt="fast-run")
+    b, _ = core_build(cfg, sim=simulator, unroll=unroll, opt="fast-run")
     build_s = time.perf_counter() - t0
     t0 = time.perf_counter()
     res = sim.run(b, "hybrid_rrt.sim.tb_core",
-                  args={"scenario": sc.to_dict(), "core": 0, "mode": "cycles",
+                  args={"scenario": sc.to_dict(), "core": core, "mode": "cycles",
                         "nodes": nodes, "unroll": unroll})
     run_s = time.perf_counter() - t0
     out = res.output
@@ -47,7 +54,8 @@ def core_cycles(scenario, *, simulator="verilator", nodes=None, unroll=1, window
     total_cycles = int(stamps[-1] - start)
     return {
         "map": cfg.grid.name, "kinematics": cfg.kinematics.name, "simulator": simulator,
-        "unroll": unroll, "nodes": nodes, "capacity": cfg.capacity,
+        "unroll": unroll, "system_cores": sc.n, "core": core, "nodes": nodes,
+        "capacity": cfg.capacity,
         "cycles": total_cycles,
         "cycles_per_accepted_node": round(float(grow.mean()), 2),
         "median_cycles_per_node": float(np.median(grow)),
@@ -57,3 +65,21 @@ def core_cycles(scenario, *, simulator="verilator", nodes=None, unroll=1, window
         "build_seconds": round(build_s, 1), "run_seconds": round(run_s, 1),
         "simulated_cycles_per_second": round(total_cycles / run_s) if run_s else None,
     }
+
+
+def system_core_cycles(scenario, *, cores=8, simulator="verilator", unroll=1):
+    """Cores ``0 .. cores-1`` of ``scenario``'s plan, each at its system tree size: the per-core
+    results and their mean cycles per accepted node and per sample."""
+    runs = [core_cycles(scenario, simulator=simulator, unroll=unroll, core=k,
+                        window=1 << 16) for k in range(min(cores, scenario.n))]
+    nodes = sum(r["nodes"] - 1 for r in runs)
+    samples = sum(r["samples"] for r in runs)
+    cycles = sum(r["cycles"] for r in runs)
+    return {"map": runs[0]["map"], "kinematics": runs[0]["kinematics"],
+            "simulator": simulator, "unroll": unroll, "system_cores": scenario.n,
+            "cores_measured": len(runs), "nodes_per_core": runs[0]["nodes"],
+            "cycles_per_accepted_node": round(cycles / nodes, 2),
+            "cycles_per_sample": round(cycles / samples, 2),
+            "runs": [{k: r[k] for k in ("core", "nodes", "capacity", "cycles", "samples",
+                                        "rejections", "cycles_per_accepted_node")}
+                     for r in runs]}

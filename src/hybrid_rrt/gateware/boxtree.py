@@ -13,21 +13,32 @@ Memories (``amaranth.lib.memory``):
 Operations (one at a time; ``ready`` is high between them):
 
 * **insert** a state as node ``count``: 2 cycles, then a *rebuild* when the tree reaches the
-  next level's size (3 cycles per node, as the model's ``rebuild_reads`` count);
+  next level's size (3 cycles per node, as the model's ``rebuild_reads`` count). ``q_ready``
+  is high when a query may start: between operations, and in an insert's second cycle when it
+  needs no rebuild (the query then sees the new node);
 * **query** a sample: the search of the model, ring by ring. Within a ring a bound pipeline
   (box iterator, gaps, one DSP48E1 squaring the largest gap, compare with the best at ring start)
   feeds the addresses of boxes not skipped through a small FIFO to the list walker, which reads
   one head or one node per cycle; a 3-stage pipeline (differences, DSP48E1 squares, sum) updates
   the best. At the end of a ring the pipelines drain and the stop test squares the ring bound on
   the bound pipeline's DSP. Reads equal the model's exactly (tests compare them);
-* **consider** node ``c_index`` as a candidate for the last query's sample (one node read
-  through the distance pipeline and the same tie rule, then the best node is read back): a core
-  that searched for the next sample while the previous one was still being extended adds the
-  node that extension produced, which makes the result exactly the search over the grown tree;
+* **consider** a candidate node (``c_index``, position from ``c_state``; no memory read) for
+  the query's sample through the distance pipeline with the same tie rule: a core that searched
+  for the next sample while the previous one was still being extended adds the node that
+  extension produced, which makes the result exactly the search over the grown tree. When idle
+  after a query it takes 4 cycles (inserts may come between: they leave the result alone).
+  During a query (``c_taken`` answers ``c_start`` in the cycle it is accepted) the candidate
+  enters the distance pipeline in the first cycle no list node does, and the query ends only
+  after it: the result is the minimum over the query's nodes and the candidate, the skip and
+  stop tests stay exact (a better best only prunes boxes that cannot win), only the read
+  counts then differ from a search without the candidate. ``c_index`` and ``c_state`` must be
+  held until the query ends. ``r_index`` and ``r_d2`` then include the candidate; ``r_state``
+  is the state of the best node *in the tree* (the caller holds the candidate's state and
+  picks it when ``r_index == c_index``);
 * **clear**: empties the tree (one cycle per head entry).
 """
 
-from amaranth import Array, Cat, Const, Module, Mux, Signal, signed, unsigned
+from amaranth import Array, Cat, Const, Module, Mux, ResetInserter, Signal, signed, unsigned
 from amaranth.lib import data, wiring
 from amaranth.lib.fifo import SyncFIFO
 from amaranth.lib.memory import Memory
@@ -65,8 +76,8 @@ class BoxTreeUnit(wiring.Component):
         Count boxes considered, box reads, node reads, rings and rebuilt nodes (the counter
         outputs read 0 without it). The tests compare them with the model.
 
-    ``r_state`` holds the nearest node's state from the end of a query until the next
-    operation.
+    ``r_state`` holds the nearest node's state from the end of a query until the next insert
+    (a consider leaves it alone).
     """
 
     def __init__(self, kinematics, *, boxes, capacity, coord_bits, instrument=True):
@@ -86,12 +97,13 @@ class BoxTreeUnit(wiring.Component):
         ndim = self._dims
         d2_bits = 2 * (coord_bits + 1) + 2
         super().__init__({
-            "clear": In(1), "ready": Out(1), "done": Out(1),
+            "clear": In(1), "ready": Out(1), "q_ready": Out(1), "done": Out(1),
             "count": Out(self._idx_bits + 1), "full": Out(1),
             "level": Out(self._tag_bits),
             "ins_start": In(1), "ins_state": In(state_layout(kinematics)),
             "q_start": In(1), "q_sample": In(position_layout(ndim)),
-            "c_start": In(1), "c_index": In(self._idx_bits),
+            "c_start": In(1), "c_index": In(self._idx_bits), "c_state": In(state_layout(kinematics)),
+            "c_taken": Out(1),
             "r_index": Out(self._idx_bits), "r_state": Out(state_layout(kinematics)),
             "r_d2": Out(d2_bits),
             "considered": Out(32), "box_reads": Out(32), "node_reads": Out(32),
@@ -129,6 +141,11 @@ class BoxTreeUnit(wiring.Component):
         for gd in g0[:-1]:
             addr_shift.append(addr_shift[-1] + _log2(gd))
         n_boxes = grid.count
+        # Box coordinates are sized to the finest grid: axis a has g0[a] boxes, and the ring
+        # radius never exceeds the largest axis' last box (the search stops when no side of
+        # the ring is bounded).
+        bw = [max(1, _log2(gd)) for gd in g0]
+        rw = max(bw)
 
         # -- memories -----------------------------------------------------------------------
         word = self.word_layout
@@ -160,10 +177,10 @@ class BoxTreeUnit(wiring.Component):
         dim_max = []
         max_lo = []
         for a in range(ndim):
-            dmax = Signal(11, name=f"dim_max{a}")
+            dmax = Signal(bw[a], name=f"dim_max{a}")
             mlo = Signal(ew, name=f"max_lo{a}")
             m.d.comb += [
-                dmax.eq(level_table(lambda j, a=a: max(1, g0[a] >> j) - 1, unsigned(11))[level]),
+                dmax.eq(level_table(lambda j, a=a: max(1, g0[a] >> j) - 1, unsigned(bw[a]))[level]),
                 mlo.eq(level_table(lambda j, a=a: (max(1, g0[a] >> j) - 1) << (grid.shift + j),
                                    unsigned(ew))[level]),
             ]
@@ -181,7 +198,7 @@ class BoxTreeUnit(wiring.Component):
         # rel = p - origin; box = clamp(rel >> shift_j); lo edge = box << shift_j.
         bo_in = Signal(position_layout(ndim))
         bo_rel = [Signal(signed(pw), name=f"bo_rel{a}") for a in range(ndim)]
-        bo_box = [Signal(11, name=f"bo_box{a}") for a in range(ndim)]
+        bo_box = [Signal(bw[a], name=f"bo_box{a}") for a in range(ndim)]
         bo_lo = [Signal(ew, name=f"bo_lo{a}") for a in range(ndim)]
         bo_addr = Signal(range(n_boxes) if n_boxes > 1 else 1)
         shifted = []
@@ -212,9 +229,9 @@ class BoxTreeUnit(wiring.Component):
         # -- query state ----------------------------------------------------------------------
         sample = Signal(position_layout(ndim))
         rel = [Signal(signed(pw), name=f"rel{a}") for a in range(ndim)]
-        cbox = [Signal(11, name=f"cbox{a}") for a in range(ndim)]
+        cbox = [Signal(bw[a], name=f"cbox{a}") for a in range(ndim)]
         clo = [Signal(ew, name=f"clo{a}") for a in range(ndim)]
-        r = Signal(11)
+        r = Signal(rw)
         rB = Signal(ew + 1)                   # r * B
         best_valid = Signal()
         best_d2 = Signal(len(self.r_d2))
@@ -223,23 +240,23 @@ class BoxTreeUnit(wiring.Component):
         ring_best = Signal(len(self.r_d2))
 
         # Ring extent per axis (in-grid box range and the lo edge of its first box).
-        rlo = [Signal(signed(12), name=f"rlo{a}") for a in range(ndim)]   # cbox - r
-        rhi = [Signal(signed(13), name=f"rhi{a}") for a in range(ndim)]   # cbox + r
+        rlo = [Signal(signed(rw + 1), name=f"rlo{a}") for a in range(ndim)]   # cbox - r
+        rhi = [Signal(signed(rw + 2), name=f"rhi{a}") for a in range(ndim)]   # cbox + r
         for a in range(ndim):
             m.d.comb += [rlo[a].eq(cbox[a] - r), rhi[a].eq(cbox[a] + r)]
 
         # -- box iterator -------------------------------------------------------------------
         it_run = Signal()                     # iterating the current ring
-        it_box = [Signal(11, name=f"it_box{a}") for a in range(ndim)]
+        it_box = [Signal(bw[a], name=f"it_box{a}") for a in range(ndim)]
         it_lo = [Signal(signed(pw), name=f"it_lo{a}") for a in range(ndim)]
         it_emit = Signal()
         it_stall = Signal()
 
         # Per ring and axis, computed once: the first in-grid box and its lo edge, the last
         # in-grid box, and the lo edge of box cbox + r.
-        ring_first = [Signal(11, name=f"ring_first{a}") for a in range(ndim)]
+        ring_first = [Signal(bw[a], name=f"ring_first{a}") for a in range(ndim)]
         ring_first_lo = [Signal(signed(pw), name=f"ring_first_lo{a}") for a in range(ndim)]
-        ring_last = [Signal(11, name=f"ring_last{a}") for a in range(ndim)]
+        ring_last = [Signal(bw[a], name=f"ring_last{a}") for a in range(ndim)]
         ring_hi_lo = [Signal(signed(pw), name=f"ring_hi_lo{a}") for a in range(ndim)]
         for a in range(ndim):
             m.d.comb += [
@@ -283,7 +300,7 @@ class BoxTreeUnit(wiring.Component):
         it_next = Signal()
         # Candidate next position within the row.
         full_now = row_full([None] + it_box[1:])
-        in_row_next_x = Signal(11)
+        in_row_next_x = Signal(bw[0])
         in_row_next_lo = Signal(signed(pw))
         in_row_has_next = Signal()
         m.d.comb += [
@@ -343,8 +360,19 @@ class BoxTreeUnit(wiring.Component):
         sq_in = Signal(sq_bits)
         sq_sel_bound = Signal()
         bound = Signal(pw + 1)
-        m.submodules.fifo = fifo = SyncFIFO(width=len(bo_addr), depth=_FIFO_DEPTH)
+        # Boxes wait for the walker with their squared gap and ring parity: the skip test is
+        # made when the walker takes a box, so the next ring can be iterated ahead.
+        entry = data.StructLayout({"addr": unsigned(len(bo_addr)), "sq": unsigned(2 * sq_bits),
+                                   "par": unsigned(1)})
+        flush = Signal()
+        m.submodules.fifo = fifo = ResetInserter(flush)(
+            SyncFIFO(width=entry.size, depth=_FIFO_DEPTH))
         m.d.comb += it_stall.eq(fifo.level >= _FIFO_DEPTH - _FIFO_SLACK)
+        a_par = Signal()
+        b_par = Signal()
+        w_par = Signal()                      # parity of the ring the walker is on
+        ahead = Signal()                      # the iterator is on the walker's next ring
+        m.d.comb += ahead.eq(r[0] != w_par)
 
         # gap to a box right of the sample: lo - rel; left of it: rel - (lo + B - 1), with
         # rel + 1 - B a per-query constant. A positive difference is the comparison itself.
@@ -365,26 +393,47 @@ class BoxTreeUnit(wiring.Component):
         box_addr = it_box[0] << addr_shift[0]
         for a in range(1, ndim):
             box_addr = box_addr | (it_box[a] << addr_shift[a])
-        m.d.sync += [a_valid.eq(it_emit), a_gap.eq(mgap), a_addr.eq(box_addr)]
+        m.d.sync += [a_valid.eq(it_emit & ~flush), a_gap.eq(mgap), a_addr.eq(box_addr),
+                     a_par.eq(r[0])]
         sq_src = Mux(sq_sel_bound, bound, a_gap)
         m.d.comb += sq_in.eq(Mux(sq_src >> sq_bits != 0, (1 << sq_bits) - 1, sq_src))
-        m.d.sync += [b_valid.eq(a_valid), b_sq.eq(sq_in * sq_in), b_addr.eq(a_addr)]
-        skip = ring_best_valid & (ring_best < b_sq)
-        m.d.comb += [fifo.w_data.eq(b_addr), fifo.w_en.eq(b_valid & ~skip)]
+        m.d.sync += [b_valid.eq(a_valid & ~flush), b_sq.eq(sq_in * sq_in), b_addr.eq(a_addr),
+                     b_par.eq(a_par)]
+        # The centre box (ring 0) goes straight in at the query's start: it is never skipped.
+        direct = Signal()
+        centre_addr = cbox[0] << addr_shift[0]
+        for a in range(1, ndim):
+            centre_addr = centre_addr | (cbox[a] << addr_shift[a])
+        w_entry = Signal(entry)
+        r_entry = Signal(entry)
+        m.d.comb += [
+            w_entry.addr.eq(Mux(direct, centre_addr, b_addr)),
+            w_entry.sq.eq(Mux(direct, 0, b_sq)), w_entry.par.eq(Mux(direct, 0, b_par)),
+            fifo.w_data.eq(w_entry), fifo.w_en.eq(b_valid | direct),
+            r_entry.eq(fifo.r_data),
+        ]
+        skip = ring_best_valid & (ring_best < r_entry.sq)
+        f_mine = fifo.r_rdy & (r_entry.par == w_par)       # a box of the walker's ring waits
 
         # -- walker -----------------------------------------------------------------------------
-        walk_state = Signal(2)                # 0 idle, 1 head read pending, 2 node read pending
+        # Heads are read ahead of the list walk: a non-empty head waits in `hq` while the
+        # walker follows the current list, so consecutive lists are walked with one node read
+        # per cycle (a box costs a cycle of its own only when the walker has nothing else).
+        h_pend = Signal()                     # a head read was issued last cycle
+        hq_valid = Signal()                   # a non-empty head waits for the walker
+        hq_idx = Signal(idx_bits)
+        w_node = Signal()                     # node data (and its next pointer) is here
         walk_idx = Signal(idx_bits)
-        c_read = Signal()                     # consider: read the candidate node
-        c_data = Signal()                     # consider: the candidate's data is here
-        c_idx = Signal(idx_bits)
+        c_data = Signal()                     # consider: the candidate enters the pipeline
+        c_pending = Signal()                  # a candidate taken during a query waits
         d1_valid = Signal()
         head_entry = Signal(head)
         m.d.comb += head_entry.eq(head_rd.data)
         head_ok = head_entry.ptr.valid & (head_entry.tag == level)
         next_ok = next_rd.data.valid
         pop = Signal()
-        m.d.comb += [pop.eq(0), fifo.r_en.eq(pop), head_rd.addr.eq(fifo.r_data),
+        pop_skip = Signal()
+        m.d.comb += [fifo.r_en.eq(pop | pop_skip), head_rd.addr.eq(r_entry.addr),
                      head_rd.en.eq(pop)]
         node_issue = Signal()
         node_addr = Signal(idx_bits)
@@ -392,29 +441,28 @@ class BoxTreeUnit(wiring.Component):
         q_node_addr = Signal(idx_bits)
         q_node_en = Signal()
         searching = Signal()
+        h_arrive = Signal()                   # a non-empty head arrives this cycle
+        list_end = Signal()                   # the walker may start a list this cycle
+        hq_take = Signal()
+        bypass = Signal()                     # the arriving head starts its list at once
+        hq_next = Signal()
         with m.If(searching):
-            with m.Switch(walk_state):
-                with m.Case(0):
-                    with m.If(fifo.r_rdy):
-                        m.d.comb += pop.eq(1)
-                        m.d.sync += walk_state.eq(1)
-                with m.Case(1):               # head data is here
-                    with m.If(head_ok):
-                        m.d.comb += [node_issue.eq(1), node_addr.eq(head_entry.ptr.idx)]
-                        m.d.sync += walk_state.eq(2)
-                    with m.Elif(fifo.r_rdy):
-                        m.d.comb += pop.eq(1)
-                    with m.Else():
-                        m.d.sync += walk_state.eq(0)
-                with m.Case(2):               # node data is here
-                    m.d.comb += d1_valid.eq(1)
-                    with m.If(next_ok):
-                        m.d.comb += [node_issue.eq(1), node_addr.eq(next_rd.data.idx)]
-                    with m.Elif(fifo.r_rdy):
-                        m.d.comb += pop.eq(1)
-                        m.d.sync += walk_state.eq(1)
-                    with m.Else():
-                        m.d.sync += walk_state.eq(0)
+            m.d.comb += [
+                h_arrive.eq(h_pend & head_ok),
+                d1_valid.eq(w_node),
+                list_end.eq(~w_node | ~next_ok),
+                hq_take.eq(list_end & hq_valid),
+                bypass.eq(list_end & ~hq_valid & h_arrive),
+                node_issue.eq((w_node & next_ok) | hq_take | bypass),
+                node_addr.eq(Mux(w_node & next_ok, next_rd.data.idx,
+                                 Mux(hq_valid, hq_idx, head_entry.ptr.idx))),
+                hq_next.eq((hq_valid & ~hq_take) | (h_arrive & ~bypass)),
+                pop.eq(f_mine & ~skip & ~hq_next),
+                pop_skip.eq(f_mine & skip),
+            ]
+            m.d.sync += [h_pend.eq(pop), w_node.eq(node_issue), hq_valid.eq(hq_next)]
+            with m.If(h_arrive & ~bypass):
+                m.d.sync += hq_idx.eq(head_entry.ptr.idx)
         m.d.comb += [q_node_addr.eq(node_addr), q_node_en.eq(node_issue)]
         with m.If(node_issue):
             m.d.sync += walk_idx.eq(node_addr)
@@ -427,9 +475,10 @@ class BoxTreeUnit(wiring.Component):
         diffs = [Signal(signed(cb_bits + 2), name=f"diff{a}") for a in range(ndim)]
         squares = [Signal(2 * (cb_bits + 2), name=f"sq{a}") for a in range(ndim)]
         d2 = Signal(len(self.r_d2))
-        m.d.sync += [e1_valid.eq(d1_valid | c_data), e1_idx.eq(Mux(c_data, c_idx, walk_idx))]
+        m.d.sync += [e1_valid.eq(d1_valid | c_data), e1_idx.eq(Mux(c_data, self.c_index, walk_idx))]
         for a, f in enumerate(pos_fields):
-            m.d.sync += diffs[a].eq(sample[a] - getattr(d_word, f))
+            m.d.sync += diffs[a].eq(sample[a] - Mux(c_data, getattr(self.c_state, f),
+                                                    getattr(d_word, f)))
         m.d.sync += [e2_valid.eq(e1_valid), e2_idx.eq(e1_idx)]
         for a in range(ndim):
             m.d.sync += squares[a].eq(diffs[a] * diffs[a])
@@ -449,7 +498,7 @@ class BoxTreeUnit(wiring.Component):
         # -- counters (instrumented builds only) ------------------------------------------------
         counters = self._instrument
         if counters:
-            with m.If(it_emit):
+            with m.If(pop | pop_skip):
                 m.d.sync += self.considered.eq(self.considered + 1)
             with m.If(pop):
                 m.d.sync += self.box_reads.eq(self.box_reads + 1)
@@ -467,9 +516,8 @@ class BoxTreeUnit(wiring.Component):
         ctl_head_en = Signal()
         fetch = Signal()                      # read the best node back after a query
         m.d.comb += [
-            node_rd.addr.eq(Mux(rb_node_en, rb_i, Mux(fetch, best_idx,
-                                                     Mux(c_read, self.c_index, q_node_addr)))),
-            node_rd.en.eq(rb_node_en | q_node_en | fetch | c_read),
+            node_rd.addr.eq(Mux(rb_node_en, rb_i, Mux(fetch, best_idx, q_node_addr))),
+            node_rd.en.eq(rb_node_en | q_node_en | fetch),
             next_rd.addr.eq(q_node_addr), next_rd.en.eq(q_node_en),
         ]
         with m.If(ctl_head_en):
@@ -494,7 +542,17 @@ class BoxTreeUnit(wiring.Component):
         m.d.comb += [stored.valid.eq(head_ok), stored.idx.eq(head_entry.ptr.idx)]
         clear_addr = Signal.like(bo_addr)
         ring_done = Signal()
-        m.d.comb += ring_done.eq(~it_run & ~a_valid & ~b_valid & ~fifo.r_rdy & (walk_state == 0)
+        querying = Signal()                   # Q_START or Q_RING
+        with m.If(querying & self.c_start):
+            m.d.comb += self.c_taken.eq(1)
+            m.d.sync += c_pending.eq(1)
+        with m.Elif(querying & c_pending & ~d1_valid):
+            m.d.comb += c_data.eq(1)
+            m.d.sync += c_pending.eq(0)
+        # No box of the walker's ring is left anywhere (the iterator may be on the next ring).
+        m.d.comb += ring_done.eq((~it_run | ahead) & ~(a_valid & (a_par == w_par))
+                                 & ~(b_valid & (b_par == w_par)) & ~f_mine
+                                 & ~h_pend & ~hq_valid & ~w_node
                                  & ~d1_valid & ~e1_valid & ~e2_valid & ~e3_valid)
 
         # Stop test operands.
@@ -516,9 +574,23 @@ class BoxTreeUnit(wiring.Component):
             bmin = Mux(ok & (v < bmin), v, bmin)
             anyb = anyb | ok
         m.d.comb += [bnd.eq(bmin + rB), any_bounded.eq(anyb)]
-        bound_sq = Signal.like(b_sq)
-        bounded = Signal()
+        # Stop-test operands of the walker's ring (cur) and of the iterator's ring when it is
+        # ahead (next).
+        bsq_cur = Signal.like(b_sq)
+        bsq_next = Signal.like(b_sq)
+        bounded_cur = Signal()
+        bounded_next = Signal()
         sq_bound_pending = Signal()           # capture the bound's square next cycle
+        sq_dest = Signal()                    # ... into bsq_next
+        init_req = Signal()                   # start the iterator on ring r
+
+        def start_query():
+            m.d.comb += bo_src.eq(0)
+            m.d.sync += [sample.eq(self.q_sample), r.eq(0), rB.eq(0), w_par.eq(0),
+                         best_valid.eq(0), ring_best_valid.eq(0)]
+            for a in range(ndim):
+                m.d.sync += [rel[a].eq(bo_rel[a]), cbox[a].eq(bo_box[a]), clo[a].eq(bo_lo[a])]
+            m.next = "Q_START"
 
         with m.FSM():
             with m.State("CLEAR"):
@@ -528,7 +600,7 @@ class BoxTreeUnit(wiring.Component):
                     m.d.sync += [count.eq(0), level.eq(L), clear_addr.eq(0)]
                     m.next = "IDLE"
             with m.State("IDLE"):
-                m.d.comb += self.ready.eq(1)
+                m.d.comb += [self.ready.eq(1), self.q_ready.eq(1)]
                 with m.If(self.clear):
                     m.d.sync += [clear_addr.eq(0), self.considered.eq(0),
                                  self.box_reads.eq(0), self.node_reads.eq(0),
@@ -541,17 +613,10 @@ class BoxTreeUnit(wiring.Component):
                     m.d.sync += sel_addr.eq(bo_addr)
                     m.next = "INS_LINK"
                 with m.Elif(self.c_start):
-                    m.d.comb += c_read.eq(1)
-                    m.d.sync += c_idx.eq(self.c_index)
-                    m.next = "C_DATA"
+                    m.d.comb += [c_data.eq(1), self.c_taken.eq(1)]
+                    m.next = "C_DRAIN"
                 with m.Elif(self.q_start):
-                    m.d.comb += bo_src.eq(0)
-                    m.d.sync += [sample.eq(self.q_sample), r.eq(0), rB.eq(0),
-                                 best_valid.eq(0), ring_best_valid.eq(0)]
-                    for a in range(ndim):
-                        m.d.sync += [rel[a].eq(bo_rel[a]), cbox[a].eq(bo_box[a]),
-                                     clo[a].eq(bo_lo[a])]
-                    m.next = "Q_START_RING"
+                    start_query()
             with m.State("INS_LINK"):
                 m.d.comb += [next_wr.addr.eq(count), next_wr.en.eq(1), next_wr.data.eq(stored),
                              head_wr.addr.eq(sel_addr), head_wr.en.eq(1),
@@ -563,8 +628,13 @@ class BoxTreeUnit(wiring.Component):
                     m.d.sync += [level.eq(new_level), rb_i.eq(0)]
                     m.next = "RB_READ"
                 with m.Else():
-                    m.d.comb += self.done.eq(1)
-                    m.next = "IDLE"
+                    # No rebuild: a query may start now (its first head read comes after the
+                    # head write of this cycle).
+                    m.d.comb += [self.done.eq(1), self.q_ready.eq(1)]
+                    with m.If(self.q_start):
+                        start_query()
+                    with m.Else():
+                        m.next = "IDLE"
             with m.State("RB_READ"):
                 m.d.comb += rb_node_en.eq(1)
                 m.next = "RB_HEAD"
@@ -584,35 +654,60 @@ class BoxTreeUnit(wiring.Component):
                     m.next = "IDLE"
                 with m.Else():
                     m.next = "RB_READ"
-            with m.State("C_DATA"):
-                m.d.comb += c_data.eq(1)
-                m.next = "C_DRAIN"
             with m.State("C_DRAIN"):
                 with m.If(~e1_valid & ~e2_valid & ~e3_valid):
-                    m.next = "Q_FETCH"
+                    m.d.comb += self.done.eq(1)
+                    m.next = "IDLE"
             with m.State("Q_FETCH"):
                 m.d.comb += [fetch.eq(1), self.done.eq(1)]
                 m.next = "IDLE"
-            with m.State("Q_START_RING"):
-                # The ring's bound depends on r only: square it in stage B's free slot (the
-                # iterator's first box reaches stage B two cycles later) and keep it.
-                m.d.comb += it_init.eq(1)
-                m.d.sync += [bound.eq(bnd), sq_sel_bound.eq(1), bounded.eq(any_bounded)]
+            with m.State("Q_START"):
+                # Ring 0 is the centre box: straight into the FIFO. Its bound depends on r
+                # only: square it in stage B's free slot and keep it.
+                m.d.comb += [direct.eq(1), searching.eq(1), querying.eq(1)]
+                m.d.sync += [bound.eq(bnd), sq_sel_bound.eq(1), sq_dest.eq(0),
+                             bounded_cur.eq(any_bounded)]
                 m.next = "Q_RING"
             with m.State("Q_RING"):
-                m.d.comb += searching.eq(1)
+                m.d.comb += [searching.eq(1), querying.eq(1)]
                 m.d.sync += sq_sel_bound.eq(0)
                 with m.If(sq_sel_bound):
                     m.d.sync += sq_bound_pending.eq(1)
                 with m.If(sq_bound_pending):
-                    m.d.sync += [bound_sq.eq(b_sq), sq_bound_pending.eq(0)]
-                with m.If(ring_done & ~sq_sel_bound & ~sq_bound_pending):
+                    m.d.sync += sq_bound_pending.eq(0)
+                    with m.If(sq_dest):
+                        m.d.sync += bsq_next.eq(b_sq)
+                    with m.Else():
+                        m.d.sync += bsq_cur.eq(b_sq)
+                decide = Signal()
+                m.d.comb += decide.eq(ring_done & ~init_req & ~c_pending & ~self.c_start
+                                      & ~sq_sel_bound & ~sq_bound_pending)
+                with m.If(init_req):
+                    # The iterator starts ring r (the walker's next one when it runs ahead); the
+                    # iterator's first box reaches stage B two cycles later.
+                    m.d.comb += it_init.eq(1)
+                    m.d.sync += [init_req.eq(0), bound.eq(bnd), sq_sel_bound.eq(1),
+                                 sq_dest.eq(ahead)]
+                    with m.If(ahead):
+                        m.d.sync += bounded_next.eq(any_bounded)
+                    with m.Else():
+                        m.d.sync += bounded_cur.eq(any_bounded)
+                with m.Elif(decide):
                     if counters:
                         m.d.sync += self.rings.eq(self.rings + 1)
-                    with m.If(~bounded | (best_valid & (best_d2 < bound_sq))):
+                    with m.If(~bounded_cur | (best_valid & (best_d2 < bsq_cur))):
+                        m.d.comb += flush.eq(1)
+                        m.d.sync += it_run.eq(0)
                         m.next = "Q_FETCH"
                     with m.Else():
-                        m.d.sync += [r.eq(r + 1), rB.eq(rB + B), ring_best.eq(best_d2),
+                        m.d.sync += [w_par.eq(~w_par), ring_best.eq(best_d2),
                                      ring_best_valid.eq(best_valid)]
-                        m.next = "Q_START_RING"
+                        with m.If(ahead):
+                            m.d.sync += [bsq_cur.eq(bsq_next), bounded_cur.eq(bounded_next)]
+                        with m.Else():
+                            m.d.sync += [r.eq(r + 1), rB.eq(rB + B), init_req.eq(1)]
+                with m.Elif(~it_run & ~ahead & bounded_cur):
+                    # The iterator has finished the walker's ring and there is a next one:
+                    # iterate it while the walker finishes (its boxes wait in the FIFO).
+                    m.d.sync += [r.eq(r + 1), rB.eq(rB + B), init_req.eq(1)]
         return m

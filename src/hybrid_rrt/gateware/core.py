@@ -220,51 +220,119 @@ class RrtCore(wiring.Component):
         node = Signal(state_layout(kin))
         parent = Signal(self._index_bits)
         rec = Signal(self.record_layout)
+        # The node accepted last, until the search side has linked it into the tree.
+        pend = Signal()
+        pend_state = Signal(state_layout(kin))
+        pend_index = Signal(self._index_bits)
+        accepted = Signal(self._index_bits + 1)   # nodes of this run so far: the next index
         m.d.comb += [
             tree.q_sample.eq(smp.sample.payload),
             ext.node.eq(node), ext.sample.eq(sample),
             self.nodes.payload.eq(rec),
-            self.full.eq(tree.full),
-            tree.c_index.eq(tree.count - 1),
+            self.full.eq(accepted == self._capacity),
+            tree.ins_state.eq(pend_state), tree.c_state.eq(pend_state),
+            tree.c_index.eq(pend_index),
         ]
         for a, f in enumerate(kin.fields[:dims]):
             m.d.comb += [col.p0[a].eq(getattr(node, f)), col.p1[a].eq(getattr(ext.new, f))]
-        root = Signal()                           # inserting the root this cycle
-        m.d.comb += tree.ins_state.eq(Mux(root, cfg.start, ext.new))
         m.d.comb += rec.core.eq(self._core_id)
 
         running = Signal()                        # between the root and done
-        e_wants_tree = Signal()                   # the extend side will insert next cycle
-        s_busy = Signal()                         # a query of the search side is in flight
-        s_hold = Signal()                         # the search side holds a result
-        s_refresh = Signal()                      # re-capture the result (after a consider)
+        stale = Signal()                          # the query started before `pend` was
+                                                  # accepted: its result must consider it
+        queried = Signal()                        # a query is in flight or its result held
+        q_issue = Signal()                        # a query starts this cycle
+        s_hold = Signal()                         # the search side holds an exact result
         take = Signal()                           # the extend side takes the held result
+        accept = Signal()                         # the extend side accepts a node
+        linked = Signal()                         # `pend` is in the tree (this cycle)
 
-        # -- search side --------------------------------------------------------------------
+        # -- search side: the tree's operations (link, query, consider) -----------------------
+        # A query starts only when every accepted node is linked, so a held result lacks at
+        # most the node accepted while it was in flight (`stale`): the consider adds it, which
+        # makes it exactly the model's search over the grown tree, before the extend side may
+        # take it -- during the query when the tree takes it then (`c_sent`), else after it.
+        # The link of that node follows.
+        c_sent = Signal()
+        best_state = Signal(state_layout(kin))    # the result's state: the candidate's if it won
+        m.d.comb += best_state.eq(Mux(tree.r_index == pend_index, pend_state, tree.r_state))
+        def query():
+            m.d.comb += [smp.sample.ready.eq(1), tree.q_start.eq(1), q_issue.eq(1)]
+            m.d.sync += s_sample.eq(smp.sample.payload)
+            m.next = "S_QUERY"
+
         with m.FSM(name="search"):
             with m.State("S_IDLE"):
-                # e_wants_tree covers every extend-side state that starts a tree operation
-                # (INIT's root insert happens before running).
-                with m.If(running & smp.sample.valid & tree.ready & ~e_wants_tree):
-                    m.d.comb += [smp.sample.ready.eq(1), tree.q_start.eq(1)]
-                    m.d.sync += s_sample.eq(smp.sample.payload)
-                    m.next = "S_QUERY"
+                with m.If(running & pend & tree.ready):
+                    m.d.comb += tree.ins_start.eq(1)
+                    m.next = "S_LINK"
+                with m.Elif(running & smp.sample.valid & tree.ready & ~pend):
+                    query()
+            with m.State("S_LINK"):               # the next query starts as the link ends
+                with m.If(tree.q_ready):
+                    m.d.comb += linked.eq(1)
+                    with m.If(running & smp.sample.valid):
+                        query()
+                    with m.Else():
+                        m.next = "S_IDLE"
             with m.State("S_QUERY"):
-                m.d.comb += s_busy.eq(1)
+                m.d.comb += queried.eq(1)
                 with m.If(tree.ready & ~tree.q_start):
-                    m.d.sync += [s_node.eq(tree.r_state), s_parent.eq(tree.r_index)]
+                    m.d.sync += [s_node.eq(best_state), s_parent.eq(tree.r_index),
+                                 c_sent.eq(0)]
+                    with m.If(c_sent):
+                        m.d.sync += stale.eq(0)
                     m.next = "S_HOLD"
+                with m.Elif(stale & ~c_sent):
+                    m.d.comb += tree.c_start.eq(1)
+                    m.d.sync += c_sent.eq(tree.c_taken)
             with m.State("S_HOLD"):
-                m.d.comb += s_hold.eq(1)
-                with m.If(s_refresh):
-                    m.d.sync += [s_node.eq(tree.r_state), s_parent.eq(tree.r_index)]
-                with m.If(take | ~running):
+                m.d.comb += [queried.eq(1), s_hold.eq(~stale)]
+                with m.If(~running):
                     m.next = "S_IDLE"
+                with m.Elif(stale):
+                    m.d.comb += tree.c_start.eq(1)
+                    m.next = "S_CONSIDER"
+                with m.Elif(take):                # go on at once: link, or the next query
+                    with m.If(pend & tree.ready):
+                        m.d.comb += tree.ins_start.eq(1)
+                        m.next = "S_LINK"
+                    with m.Elif(~pend & smp.sample.valid & tree.ready):
+                        query()
+                    with m.Else():
+                        m.next = "S_IDLE"
+                with m.Elif(pend):
+                    m.d.comb += tree.ins_start.eq(1)
+                    m.next = "S_HOLD_LINK"
+            with m.State("S_CONSIDER"):
+                m.d.comb += queried.eq(1)
+                with m.If(tree.ready & ~tree.c_start):
+                    m.d.sync += [s_node.eq(best_state), s_parent.eq(tree.r_index),
+                                 stale.eq(0)]
+                    m.next = "S_HOLD"
+            with m.State("S_HOLD_LINK"):          # link while the result is held
+                m.d.comb += [queried.eq(1), s_hold.eq(1)]
+                with m.If(tree.q_ready):
+                    m.d.comb += linked.eq(1)
+                    with m.If(take | ~running):
+                        m.next = "S_IDLE"
+                    with m.Else():
+                        m.next = "S_HOLD"
+                with m.Elif(take | ~running):
+                    m.next = "S_LINK"
+        with m.If(accept):
+            m.d.sync += [pend.eq(1), stale.eq(queried | q_issue)]
+        with m.Elif(linked):
+            m.d.sync += pend.eq(0)
+
         # -- extend side and run control ---------------------------------------------------------
+        new_rec = [rec.index.eq(accepted), rec.parent.eq(parent), rec.state.eq(ext.new),
+                   pend_state.eq(ext.new), pend_index.eq(accepted), accepted.eq(accepted + 1)]
         with m.FSM(name="extend"):
             with m.State("IDLE"):
                 with m.If(self.start):
-                    m.d.sync += [self.done.eq(0), self.samples.eq(0), self.rejections.eq(0)]
+                    m.d.sync += [self.done.eq(0), self.samples.eq(0), self.rejections.eq(0),
+                                 accepted.eq(0), pend.eq(0), stale.eq(0), c_sent.eq(0)]
                     m.d.comb += [smp.load.eq(1), ext.init.eq(1)]
                     m.next = "PREP"
             with m.State("PREP"):                 # empty the tree of the previous run
@@ -273,13 +341,14 @@ class RrtCore(wiring.Component):
                     with m.If(tree.count != 0):
                         m.d.comb += tree.clear.eq(1)
                     m.next = "INIT"
-            with m.State("INIT"):
+            with m.State("INIT"):                 # the root: emitted now, linked first
                 m.d.comb += self.busy.eq(1)
                 with m.If(tree.ready & ~tree.clear & ext.ready):
-                    m.d.comb += [tree.ins_start.eq(1), root.eq(1)]
+                    m.d.comb += accept.eq(1)
                     m.d.sync += [rec.index.eq(0), rec.parent.eq(0), rec.state.eq(cfg.start),
+                                 pend_state.eq(cfg.start), pend_index.eq(0), accepted.eq(1),
                                  running.eq(1)]
-                    m.next = "INSERT"
+                    m.next = "EMIT"
             with m.State("WAIT"):
                 m.d.comb += self.busy.eq(1)
                 with m.If(self.stop):
@@ -301,40 +370,25 @@ class RrtCore(wiring.Component):
             with m.State("COLLIDE"):
                 m.d.comb += self.busy.eq(1)
                 with m.If(col.done & ~col.start):
-                    with m.If(col.free):
-                        m.d.comb += e_wants_tree.eq(1)
-                        m.next = "INSERT_WAIT"
-                    with m.Else():
+                    with m.If(~col.free):
                         m.d.sync += self.rejections.eq(self.rejections + 1)
                         m.next = "WAIT"
-            with m.State("INSERT_WAIT"):          # the search side may be querying: wait
-                m.d.comb += [self.busy.eq(1), e_wants_tree.eq(1)]
-                with m.If(tree.ready & ~s_busy):
-                    m.d.comb += tree.ins_start.eq(1)
-                    m.d.sync += [rec.index.eq(tree.count), rec.parent.eq(parent),
-                                 rec.state.eq(ext.new)]
-                    with m.If(s_hold):
-                        m.next = "INSERT_THEN_CONSIDER"
+                    with m.Elif(~pend):
+                        m.d.comb += accept.eq(1)
+                        m.d.sync += new_rec
+                        m.next = "EMIT"
                     with m.Else():
-                        m.next = "INSERT"
-            with m.State("INSERT_THEN_CONSIDER"):
-                m.d.comb += [self.busy.eq(1), e_wants_tree.eq(1)]
-                with m.If(tree.ready & ~tree.ins_start):
-                    m.d.comb += tree.c_start.eq(1)
-                    m.next = "CONSIDER"
-            with m.State("CONSIDER"):
-                m.d.comb += [self.busy.eq(1), e_wants_tree.eq(1)]
-                with m.If(tree.ready & ~tree.c_start):
-                    m.d.comb += s_refresh.eq(1)
-                    m.next = "EMIT"
-            with m.State("INSERT"):
+                        m.next = "ACCEPT"
+            with m.State("ACCEPT"):               # the previous node is still being linked
                 m.d.comb += self.busy.eq(1)
-                with m.If(tree.ready & ~tree.ins_start):
+                with m.If(~pend):
+                    m.d.comb += accept.eq(1)
+                    m.d.sync += new_rec
                     m.next = "EMIT"
             with m.State("EMIT"):
                 m.d.comb += [self.busy.eq(1), self.nodes.valid.eq(1)]
                 with m.If(self.nodes.ready):
-                    with m.If(tree.full):
+                    with m.If(self.full):
                         m.d.sync += [self.done.eq(1), running.eq(0)]
                         m.next = "IDLE"
                     with m.Else():
