@@ -60,7 +60,8 @@ def test_resources_json_of_the_n64_core(capsys):
     out = _json(capsys, ["resources", "--arch", "core", "--kinematics", "differential",
                          "--n", "64", "--json"])
     assert {"lut", "ff", "dsp", "bram18", "bram36", "fits_xc7z020"} <= set(out)
-    assert out["dsp"] == 4 and out["lut"] > 500 and out["fits_xc7z020"] is True
+    # 2-D: two distance squares and the gap square; the collision checker has no DSP48E1
+    assert out["dsp"] == 3 and out["lut"] > 500 and out["fits_xc7z020"] is True
     assert out["logic_levels"] > out["path_luts"] > 0
 
 

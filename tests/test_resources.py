@@ -78,7 +78,7 @@ def test_system_blocks_count_cores_networks_and_maps():
     names = [b[0] for b in blocks]
     assert "map" in names and "map_1port" in names       # one pair and the odd core
     assert [b[3] for b in blocks if b[0] == "network"] == [system.network]
-    synth._mark_used(system)
+    synth.mark_used(system)
 
 
 def test_synthesize_system_sums_blocks_times_counts(monkeypatch):

@@ -11,6 +11,7 @@ import itertools
 from amaranth import Shape
 from amaranth.lib import data, wiring
 
+from .gateware.cordic import DEFAULT_UNROLL
 from .planning.models import ARCHS
 from .scenario import Scenario
 
@@ -57,8 +58,8 @@ def port_list(component):
     return ports
 
 
-def make_design(arch, scenario, *, m=None, unroll=1, core_bits=None, instrument=False,
-                comb_cores=None):
+def make_design(arch, scenario, *, m=None, unroll=DEFAULT_UNROLL, core_bits=None,
+                instrument=False, comb_cores=None):
     """``(component, module_name, plan)`` of architecture ``arch`` for ``scenario``."""
     if arch not in ARCHITECTURES:
         raise ValueError(f"Architecture must be one of {', '.join(ARCHITECTURES)}, "

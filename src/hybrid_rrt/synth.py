@@ -263,7 +263,7 @@ class SystemResources:
 _SYSTEM_CORE_MEMBERS = ("start", "stop", "done", "nodes", "map")
 
 
-def _core_as_built(system, k):
+def core_as_built(system, k):
     """Core ``k`` of ``system`` alone, as the system instantiates it: only the members the
     system connects are ports; with a ``seeds`` system the configuration is built in from the
     plan except the seed (an input ``seed``), with a ``config`` system
@@ -322,7 +322,7 @@ def system_blocks(system):
         k = cores[0]
         boxes = "x".join(str(d) for d in dims)
         blocks.append((f"core{k}" if len(groups) > 1 else "core", "cores", len(cores),
-                       _core_as_built(system, k),
+                       core_as_built(system, k),
                        f"core {k} (box grid {boxes}, boxes of 2^{shift} raw units)"))
     blocks.append(("network", "network", 1, system.network,
                    f"the write network ({len(system.comb_cores)} combinatorial, "
@@ -382,12 +382,12 @@ def synthesize_system(system, *, cache=True, timeout=3600, progress=None):
     parts = {kind: _sum([(r, c) for k, c, r, _ in results.values() if k == kind])
              for kind in SYSTEM_PARTS if any(k == kind for k, *_ in results.values())}
     total = _sum([(r, 1) for r in parts.values()])
-    _mark_used(system)
+    mark_used(system)
     return SystemResources(blocks=results, parts=parts, total=total,
                            method=system_method(blocks), comb_cores=system.comb_cores)
 
 
-def _mark_used(obj, seen=None):
+def mark_used(obj, seen=None):
     """Tell Amaranth that ``obj`` and the elaboratables it holds are used: the system and the
     cores not synthesised are measured through their blocks, not elaborated, and would each
     warn ``UnusedElaboratable`` when collected."""
@@ -399,7 +399,7 @@ def _mark_used(obj, seen=None):
     if isinstance(obj, Elaboratable):
         obj._MustUse__used = True
         for v in vars(obj).values():
-            _mark_used(v, seen)
+            mark_used(v, seen)
     elif isinstance(obj, (list, tuple)):
         for v in obj:
-            _mark_used(v, seen)
+            mark_used(v, seen)

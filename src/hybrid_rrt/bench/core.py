@@ -11,14 +11,14 @@ import time
 import numpy as np
 
 from .. import sim
-from ..scenario import Scenario
+from ..gateware.cordic import DEFAULT_UNROLL
 from ..sim.hdl import core_build
 
-__all__ = ["core_cycles", "system_core_cycles"]
+__all__ = ["core_cycles", "system_core_cycles", "core_resources"]
 
 
-def core_cycles(scenario, *, simulator="verilator", nodes=None, unroll=1, window=1000,
-                core=0):
+def core_cycles(scenario, *, simulator="verilator", nodes=None, unroll=DEFAULT_UNROLL,
+                window=1000, core=0):
     """Measure one core of ``scenario``. Returns a dict.
 
     With ``scenario.n == 1`` the core explores the whole map; otherwise core ``core`` of the
@@ -67,7 +67,7 @@ def core_cycles(scenario, *, simulator="verilator", nodes=None, unroll=1, window
     }
 
 
-def system_core_cycles(scenario, *, cores=8, simulator="verilator", unroll=1):
+def system_core_cycles(scenario, *, cores=8, simulator="verilator", unroll=DEFAULT_UNROLL):
     """Cores ``0 .. cores-1`` of ``scenario``'s plan, each at its system tree size: the per-core
     results and their mean cycles per accepted node and per sample."""
     runs = [core_cycles(scenario, simulator=simulator, unroll=unroll, core=k,
@@ -83,3 +83,14 @@ def system_core_cycles(scenario, *, cores=8, simulator="verilator", unroll=1):
             "runs": [{k: r[k] for k in ("core", "nodes", "capacity", "cycles", "samples",
                                         "rejections", "cycles_per_accepted_node")}
                      for r in runs]}
+
+
+def core_resources(scenario, *, unroll=DEFAULT_UNROLL, core=0, progress=None):
+    """Yosys resources (a dict) of core ``core`` of ``scenario``'s plan as a system builds it
+    (configuration built in but the seed; :func:`hybrid_rrt.synth.core_as_built`)."""
+    from ..design import make_design
+    from ..synth import core_as_built, mark_used, synthesize
+    system, _, _ = make_design("hierarchical", scenario, unroll=unroll)
+    res = synthesize(core_as_built(system, core), "rrt_core_as_built", progress=progress)
+    mark_used(system)                         # the other cores are measured through core 0
+    return res.as_dict()

@@ -20,6 +20,8 @@ import time
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import asdict, dataclass
 
+from ..gateware.cordic import DEFAULT_UNROLL
+
 __all__ = ["RunSpec", "sweep", "load_runs", "run_one", "resolve_run_m", "check_specs"]
 
 
@@ -33,7 +35,7 @@ class RunSpec:
     seed: int = 1
     nodes: int = 10000
     starts_seed: int = 1
-    unroll: int = 1
+    unroll: int = DEFAULT_UNROLL
     power_budget: object = "mid"
     simulator: str = "verilator"
     check: bool = True

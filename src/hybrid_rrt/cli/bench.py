@@ -4,10 +4,11 @@ import json
 import os
 import time
 
+from ..gateware.cordic import DEFAULT_UNROLL
 from ..planning.models import ARCHS
 from . import CliError
-from .common import (KINEMATICS_NAME, NONNEG, OUTPUT_FOLDER, POSITIVE, SYSTEM_NODES,
-                     MAX_CAPACITY, _int_between, _type, add_kinematics_args, add_map_args,
+from .common import (CORES, KINEMATICS_NAME, MAX_CAPACITY, NONNEG, OUTPUT_FOLDER, POSITIVE,
+                     SYSTEM_NODES, _int_between, _type, add_kinematics_args, add_map_args,
                      core_count, kinematics_name, list_of, m_value, print_json, progress,
                      resolve_kinematics, resolve_map)
 
@@ -58,8 +59,17 @@ def register(sub):
                    help="tree size to grow, root included, 2 to 65536 (default: %(default)s)")
     c.add_argument("--sim", choices=("verilator", "icarus"), default="verilator",
                    help="simulator (default: %(default)s)")
-    c.add_argument("--unroll", type=int, choices=(1, 2), default=1,
+    c.add_argument("--unroll", type=int, choices=(1, 2), default=DEFAULT_UNROLL,
                    help="CORDIC micro-rotations per cycle (default: %(default)s)")
+    c.add_argument("--n", type=CORES, default=1,
+                   help="plan N cores and measure the first --cores of them, each growing its "
+                        "share ceil(nodes / N) in its region: the tree size of an N-core "
+                        "system (default: 1, one core exploring the whole map)")
+    c.add_argument("--cores", type=POSITIVE, default=8,
+                   help="with --n: how many of the plan's cores to measure (default: 8)")
+    c.add_argument("--resources", action="store_true",
+                   help="also synthesise core 0 as the N-core system builds it (Yosys) and "
+                        "report LUT x cycles per node")
     c.add_argument("--out", metavar="DIR", type=OUTPUT_FOLDER,
                    help="also write the result as JSON into this folder")
     c.add_argument("--json", action="store_true", help="print one JSON object")
@@ -143,24 +153,47 @@ def run_ompl(args):
 
 
 def run_core(args):
-    from ..bench.core import core_cycles
+    from ..bench.core import core_cycles, core_resources, system_core_cycles
     from ..scenario import Scenario
     params = {k: getattr(args, k) for k in ("step", "max_turn", "max_climb", "max_gamma")
               if getattr(args, k, None) is not None}
     kin = resolve_kinematics(args)          # every option is checked before the build
     resolve_map(args, kin.dims)
+    if args.n > 1 and args.cores > args.n:
+        raise CliError(f"--cores {args.cores} exceeds --n {args.n}")
     sc = Scenario(map=args.map, kinematics=args.kinematics, nodes=args.nodes, grid=args.grid,
-                  levels=args.levels, kinematics_params=params)
-    with progress(f"building one {kin.name} core in {args.sim} and growing {args.nodes} "
-                  f"nodes (a first build takes a minute or more)"):
-        out = core_cycles(sc, simulator=args.sim, unroll=args.unroll)
+                  levels=args.levels, kinematics_params=params, n=args.n)
+    if args.n > 1:
+        per_core = -(-args.nodes // args.n)
+        if per_core < 2:
+            raise CliError(f"--nodes {args.nodes} over --n {args.n} cores leaves "
+                           f"{per_core} node per core; a core needs a root and one node")
+        with progress(f"building {args.cores} {kin.name} cores of a {args.n}-core plan in "
+                      f"{args.sim}, each growing {per_core} nodes"):
+            out = system_core_cycles(sc, cores=args.cores, simulator=args.sim,
+                                     unroll=args.unroll)
+        name = (f"core-{out['map']}-{out['kinematics']}-{out['simulator']}-u{args.unroll}-"
+                f"n{args.n}.json")
+    else:
+        with progress(f"building one {kin.name} core in {args.sim} and growing {args.nodes} "
+                      f"nodes (a first build takes a minute or more)"):
+            out = core_cycles(sc, simulator=args.sim, unroll=args.unroll)
+        name = f"core-{out['map']}-{out['kinematics']}-{out['simulator']}-u{args.unroll}.json"
+    if args.resources:
+        res = core_resources(sc, unroll=args.unroll, progress=progress)
+        out["resources"] = res
+        out["lut_x_cycles_per_node"] = round(res["lut"] * out["cycles_per_accepted_node"])
     if args.out:
         os.makedirs(args.out, exist_ok=True)
-        with open(os.path.join(args.out, f"core-{out['map']}-{out['kinematics']}-"
-                                         f"{out['simulator']}-u{args.unroll}.json"), "w") as f:
+        with open(os.path.join(args.out, name), "w") as f:
             json.dump(out, f, indent=1)
     if args.json:
         print_json(out)
+    elif args.n > 1:
+        print(f"{out['kinematics']} on {out['map']} ({out['simulator']}, unroll {args.unroll}): "
+              f"{out['cycles_per_accepted_node']} cycles per accepted node per core at the "
+              f"{args.n}-core tree size ({out['nodes_per_core']} nodes; "
+              f"{out['cycles_per_sample']} per sample; cores 0-{out['cores_measured'] - 1})")
     else:
         print(f"{out['kinematics']} on {out['map']} ({out['simulator']}, unroll {args.unroll}): "
               f"{out['cycles_per_accepted_node']} cycles per accepted node over {out['nodes']} "
@@ -169,6 +202,11 @@ def run_core(args):
             f"{w['tree_size_from']}-{w['tree_size_to']}: {w['mean_cycles_per_node']}"
             for w in out["growth"]))
         print(f"simulator: {out['simulated_cycles_per_second']} cycles/s")
+    if args.resources and not args.json:
+        r = out["resources"]
+        print(f"core 0 as built: {r['lut']} LUT, {r['ff']} FF, {r['dsp']} DSP48E1, "
+              f"{r['bram18']} RAMB18 + {r['bram36']} RAMB36, longest path {r['logic_levels']} "
+              f"cells; LUT x cycles per node {out['lut_x_cycles_per_node']}")
     return 0
 
 

@@ -2,6 +2,7 @@
 scenario. :func:`scenario_from` checks all of them (map, robot, N, nodes, M) before any work."""
 
 from ..design import ARCHITECTURES
+from ..gateware.cordic import DEFAULT_UNROLL
 from ..scenario import Scenario
 from . import CliError
 from .common import (CAPACITY, CORES, NONNEG, POSITIVE, WATTS, add_kinematics_args,
@@ -31,7 +32,7 @@ def add_design_args(p, *, default_arch="core", default_n=1):
     p.add_argument("--seed", type=NONNEG, default=1, help="run seed (default: %(default)s)")
     p.add_argument("--starts", choices=("kmeans", "random"), default="kmeans",
                    help="how the N start nodes are placed (default: %(default)s)")
-    p.add_argument("--unroll", type=int, choices=(1, 2), default=1,
+    p.add_argument("--unroll", type=int, choices=(1, 2), default=DEFAULT_UNROLL,
                    help="CORDIC micro-rotations per cycle (default: %(default)s)")
 
 
@@ -84,7 +85,7 @@ def resolve_m(args, scenario=None):
     from ..planning import resolve_m as planning_resolve_m
     if args.arch != "hybrid":
         if args.m is not None:
-            raise CliError(f"--m applies to --arch hybrid only")
+            raise CliError("--m applies to --arch hybrid only")
         if args.power_budget is not None:
             raise CliError("--power-budget applies to --arch hybrid --m auto only")
         return None

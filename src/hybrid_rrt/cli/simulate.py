@@ -4,6 +4,7 @@ import contextlib
 import time
 
 from .. import sim
+from ..gateware.cordic import DEFAULT_UNROLL
 from ..sim.hdl import system_build
 from .common import print_json, progress as cli_progress
 from .design_args import add_design_args, resolve_hybrid, scenario_from
@@ -26,7 +27,7 @@ def register(sub):
 
 
 def simulate(scenario, arch, *, m=None, comb_cores=None, simulator="verilator", check=False,
-             unroll=1, waves=False, opt="fast-run", progress=None):
+             unroll=DEFAULT_UNROLL, waves=False, opt="fast-run", progress=None):
     """Run ``scenario`` (its ``nodes`` is the target) on architecture ``arch``; returns a dict.
 
     ``progress``: a context-manager factory taking a message (e.g.

@@ -106,6 +106,7 @@ from ..checks import check_int
 from ..design import layout_fields
 from ..maps.grid import pow2_ceil
 from ..model.explore import ExplorationPlan
+from .cordic import DEFAULT_UNROLL
 from .core import config_layout, config_value
 from .records import record_layout
 from .system import ARCHS, RrtSystem
@@ -384,7 +385,7 @@ class RrtAxiLite(wiring.Component):
         STATUS.REFUSED or STATUS.BUS_ERROR.
     """
 
-    def __init__(self, plan, *, arch, m=None, comb_cores=None, depth=None, unroll=1,
+    def __init__(self, plan, *, arch, m=None, comb_cores=None, depth=None, unroll=DEFAULT_UNROLL,
                  fifo_depth=16, target=None):
         if not isinstance(plan, ExplorationPlan):
             raise TypeError(f"Plan must be an ExplorationPlan, not {plan!r}")

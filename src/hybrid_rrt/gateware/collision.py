@@ -1,9 +1,12 @@
 """Edge collision checker (gateware of :mod:`hybrid_rrt.model.collision`).
 
-The traversal of the model, cell by cell: after a setup cycle, one DSP48E1 forms the initial
-cross products ``E_ab = b_a * d_b - b_b * d_a`` (two cycles in 2-D, six in 3-D, one product per
-cycle, accumulated); then each cycle steps to the next cell, checks it against the grid bounds and
-issues its map read, while the previous cell's map bit comes back. The walk stops at the first
+The traversal of the model, cell by cell: after a setup cycle, the initial cross products
+``E_ab = b_a * d_b - b_b * d_a`` are formed without a multiplier, two bits of ``b`` per cycle,
+most significant first (``E = 4 E + b_a[k:k+2] d_b - b_b[k:k+2] d_a`` with ``3 d`` formed once:
+two adders per axis pair, 5 cycles for the 9 bits of ``b``, every pair at once; a DSP48E1 here
+would be one of five per core, and the N = 64 system has 220 for 64 cores); then each
+cycle steps to the next cell, checks it against the grid bounds and issues its map read, while
+the previous cell's map bit comes back. The walk stops at the first
 blocked or out-of-grid cell. ``reads`` counts the map reads whose data was examined, which is the
 model's count.
 
@@ -82,7 +85,7 @@ class CollisionChecker(wiring.Component):
         n = [Signal(sb - CELL_SHIFT + 2, name=f"n{a}") for a in range(dims)]
         d = [Signal(sb + 1, name=f"d{a}") for a in range(dims)]
         up = [Signal(name=f"up{a}") for a in range(dims)]
-        b = [Signal(CELL_SHIFT + 1, name=f"b{a}") for a in range(dims)]
+        b = [Signal(CELL_SHIFT + 2, name=f"b{a}") for a in range(dims)]     # <= 256, 10 bits
         pairs = [(a, q) for a in range(dims) for q in range(a + 1, dims)]
         e_bits = CELL_SHIFT + sb + 4
         E = {pq: Signal(signed(e_bits), name=f"E{pq[0]}{pq[1]}") for pq in pairs}
@@ -106,17 +109,19 @@ class CollisionChecker(wiring.Component):
                     b[a].eq(Mux(cdiff > 0, _CELL - frac, frac)),
                 ]
 
-        # One multiplier, one product per cycle: E_aq = b_a*d_q - b_q*d_a, pair by pair.
-        step = Signal(range(2 * len(pairs) + 1))
-        mul_a = Signal(CELL_SHIFT + 1)
-        mul_b = Signal(sb + 1)
-        prod = Signal(e_bits)
-        m.d.comb += prod.eq(mul_a * mul_b)
-        for k, (a, q) in enumerate(pairs):
-            with m.If(step == 2 * k):
-                m.d.comb += [mul_a.eq(b[a]), mul_b.eq(d[q])]
-            with m.If(step == 2 * k + 1):
-                m.d.comb += [mul_a.eq(b[q]), mul_b.eq(d[a])]
+        # Radix-4 shift-and-add, most significant digit first:
+        # E_aq = 4 E_aq + digit(b_a) d_q - digit(b_q) d_a over the 5 digits of the 10-bit b;
+        # b shifts left two bits per cycle (it is not needed after the products).
+        digits = (CELL_SHIFT + 2) // 2
+        bw = 2 * digits
+        step = Signal(range(digits + 1))
+        top = [b[a][bw - 2:bw] for a in range(dims)]
+        d3 = [Signal(sb + 3, name=f"d3_{a}") for a in range(dims)]
+        for a in range(dims):
+            m.d.comb += d3[a].eq(d[a] + (d[a] << 1))
+
+        def times(digit, v, v3):
+            return Mux(digit[1], Mux(digit[0], v3, v << 1), Mux(digit[0], v, 0))
 
         # Axis choice: the earliest boundary among axes with steps left, ties to the lowest.
         def earliest(a):
@@ -156,17 +161,18 @@ class CollisionChecker(wiring.Component):
             with m.State("IDLE"):
                 with m.If(self.start):
                     m.d.sync += [step.eq(0), self.done.eq(0), pending.eq(0)]
+                    m.d.sync += [E[pq].eq(0) for pq in pairs]
                     m.next = "PRODUCTS" if pairs else "WALK"
             if pairs:
                 with m.State("PRODUCTS"):
                     m.d.comb += self.busy.eq(1)
-                    for k, pq in enumerate(pairs):
-                        with m.If(step == 2 * k):
-                            m.d.sync += E[pq].eq(prod)
-                        with m.If(step == 2 * k + 1):
-                            m.d.sync += E[pq].eq(E[pq] - prod)
+                    for (a, q) in pairs:
+                        m.d.sync += E[(a, q)].eq((E[(a, q)] << 2)
+                                                 + times(top[a], d[q], d3[q])
+                                                 - times(top[q], d[a], d3[a]))
+                    m.d.sync += [b[a].eq(b[a] << 2) for a in range(dims)]
                     m.d.sync += step.eq(step + 1)
-                    with m.If(step == 2 * len(pairs) - 1):
+                    with m.If(step == digits - 1):
                         m.next = "WALK"
             with m.State("WALK"):
                 m.d.comb += self.busy.eq(1)

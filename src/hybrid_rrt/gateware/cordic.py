@@ -1,7 +1,10 @@
 """Iterative CORDIC unit (gateware of :mod:`hybrid_rrt.model.cordic`).
 
 One unit does both modes. It performs ``unroll`` micro-rotations per clock (1 or 2), so an
-operation takes ``1 + iterations / unroll`` cycles from ``start`` to ``done``. The iteration
+operation takes ``1 + iterations / unroll`` cycles from ``start`` to ``done``. (Registering the
+rounded outputs in a cycle of their own was measured: at unroll 2 the longest path is the two
+chained micro-rotations, 27 cells either way, and the extra cycle per operation cost the N = 64
+core 1.9 cycles per node and 57 LUT.) The iteration
 shifts ``x >> i`` and ``y >> i`` are barrel shifters; the arctangent table is a ROM of
 ``iterations`` constants. Iterative rather than pipelined: an RRT core needs one operation at a
 time (its next operation depends on this one's result), and a 16-stage pipeline would cost
@@ -22,10 +25,16 @@ from ..checks import check_int
 from ..fixed import ANGLE, HALF_PI, PI, TWO_PI
 from ..model.cordic import Cordic
 
-__all__ = ["CordicUnit", "VECTOR", "ROTATE"]
+__all__ = ["CordicUnit", "VECTOR", "ROTATE", "DEFAULT_UNROLL"]
 
 VECTOR = 0
 ROTATE = 1
+
+#: Micro-rotations per clock of every design unless chosen otherwise. 2: at 1 a 2-D extension
+#: (about 40 cycles) is the core's bottleneck, at 2 the search side (about 30 cycles per sample)
+#: is, and unroll 2 measured the smaller area-time product (N = 64 core on Map 1: 3,082 LUT x
+#: 50.02 cycles per node against 2,786 x 63.21 at unroll 1; README, "Core v2").
+DEFAULT_UNROLL = 2
 
 
 class CordicUnit(wiring.Component):
@@ -60,7 +69,7 @@ class CordicUnit(wiring.Component):
         ``round_shift(x_n, guard)``, ``round_shift(y_n, guard)``.
     """
 
-    def __init__(self, cordic=None, *, input_bits=18, unroll=1):
+    def __init__(self, cordic=None, *, input_bits=18, unroll=DEFAULT_UNROLL):
         cordic = cordic if cordic is not None else Cordic()
         if not isinstance(cordic, Cordic):
             raise TypeError(f"CORDIC must be a Cordic, not {cordic!r}")
@@ -148,8 +157,8 @@ class CordicUnit(wiring.Component):
 
         half = 1 << (g - 1)
         ang = Signal(signed(z_w - g + 1))
+        m.d.comb += ang.eq((z + half) >> g)
         m.d.comb += [
-            ang.eq((z + half) >> g),
             self.angle.eq(Mux(ang > PI, ang - TWO_PI, Mux(ang < -PI, ang + TWO_PI, ang))),
             self.x_out.eq((x + half) >> g),
             self.y_out.eq((y + half) >> g),

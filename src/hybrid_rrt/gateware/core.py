@@ -3,18 +3,24 @@ tree memory, and a stream of node records (gateware of :class:`hybrid_rrt.model.
 
 Two sides work at once on consecutive samples (the model's loop, pipelined):
 
-* the **search side** takes the next sample from the sampler and queries the box tree for its
-  nearest node, then holds the result;
+* the **search side** owns the box tree: it links the node accepted last into the tree, takes
+  the next sample from the sampler and queries its nearest node, then holds the result;
 * the **extend side** takes a held result, extends (CORDIC), checks the edge on the map, and if
-  it is free inserts the node and emits its record on ``nodes`` (waiting while it is not taken).
+  it is free emits the node's record on ``nodes`` at once (waiting while it is not taken) and
+  leaves the node in a one-node *pending* register for the search side to link.
 
-So sample k+1 is searched while sample k is extended. When node k is inserted after the search
-for k+1 finished, the box tree *considers* node k for that result: node k has the highest index,
-so it wins only if strictly closer, and the result is exactly the model's search over the grown
-tree. The insert has priority over a new search. The root is inserted and emitted first. When
-the tree holds ``capacity`` nodes the core stops with ``full``; ``stop`` ends a run before the
+So sample k+1 is searched while sample k is extended. A query starts only when every accepted
+node is linked, so its result lacks at most the node accepted while it ran (node k): the box
+tree *considers* that node (during the query when it can, else right after it). Node k has the
+highest index, so it wins only if strictly closer, and the result is exactly the model's search
+over the grown tree. The root is emitted first and linked before the first query. When
+``capacity`` nodes are accepted the core stops with ``full``; ``stop`` ends a run before the
 next extension. ``done`` stays high until the next ``start``. Backpressure on ``nodes`` stalls
 the core: no record is dropped or reordered.
+
+Cycles (Map 1, differential, CORDIC unroll 2, the N = 64 tree size of 157 nodes): about 50 per
+accepted node; the search side (about 30 cycles of list reads and ring latency per sample, plus
+links and considers) is the busier of the two. ``hybrid-rrt bench core --n 64`` measures it.
 
 Configuration (``config``) is read during the whole run and must be held stable while ``busy``.
 The box grid, map, capacity and kinematics are elaboration parameters.
@@ -31,6 +37,7 @@ from ..model.core import MAX_CAPACITY, CoreConfig
 from ..model.kinematics import Kinematics
 from .boxtree import BoxTreeUnit
 from .collision import CollisionChecker
+from .cordic import DEFAULT_UNROLL
 from .extend import Extender
 from .mapmem import MapMemory, map_port_signature
 from .records import bits_for, position_layout, record_layout, state_layout
@@ -110,7 +117,7 @@ class RrtCore(wiring.Component):
     """
 
     def __init__(self, kinematics, grid, *, capacity, boxes, core_id=0, core_bits=None,
-                 unroll=1, map_port="internal", instrument=False):
+                 unroll=DEFAULT_UNROLL, map_port="internal", instrument=False):
         if not isinstance(kinematics, Kinematics):
             raise TypeError(f"Kinematics must be a Kinematics, not {kinematics!r}")
         if not isinstance(grid, OccupancyGrid):

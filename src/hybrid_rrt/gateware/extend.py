@@ -17,7 +17,7 @@ from amaranth.lib.wiring import In, Out
 
 from ..fixed import ANGLE, COORD, PI, TWO_PI
 from ..model.cordic import INV_GAIN_BITS, ROTATE_INPUT_BITS
-from .cordic import ROTATE, VECTOR, CordicUnit
+from .cordic import DEFAULT_UNROLL, ROTATE, VECTOR, CordicUnit
 from .records import position_layout, state_layout
 from .serial_mul import SerialMultiplier
 
@@ -58,7 +58,7 @@ class Extender(wiring.Component):
         ``done`` is high from the end of an extension until the next ``start``.
     """
 
-    def __init__(self, kinematics, *, input_bits=17, unroll=1):
+    def __init__(self, kinematics, *, input_bits=17, unroll=DEFAULT_UNROLL):
         self._kin = kinematics
         self._cordic_unit = CordicUnit(kinematics.cordic, input_bits=input_bits, unroll=unroll)
         self._input_bits = input_bits
@@ -95,11 +95,11 @@ class Extender(wiring.Component):
 
         # Registers between CORDIC operations.
         psi = Signal(signed(ANGLE.width))     # azimuth (3-D) / new heading
+        dth = Signal(signed(ANGLE.width))     # heading to the sample minus the heading (2-D)
         gam = Signal(signed(ANGLE.width))     # elevation / new flight-path angle
         h = Signal(signed(c.xy_width(self._input_bits)))
         v = Signal(signed(ROTATE_INPUT_BITS + 2))     # the vertical step, |v| <= step
         rxy = Signal(signed(self._input_bits + 1))
-        cx = Signal(signed(32))
 
         if three_d:
             # One constant multiply: gain correction (17-bit shift) and prescale (7-bit shift).
@@ -145,10 +145,14 @@ class Extender(wiring.Component):
                     m.next = "IDLE"
             if not three_d:
                 with m.State("VEC1"):
+                    # The heading change is split over two registered steps (wrap the
+                    # difference; clamp, add, wrap) so no path chains four adders.
                     with m.If(cu.done & ~cu.start):
-                        turn = _clamp(_wrap(angle - node.theta), self.max_turn)
-                        m.d.sync += psi.eq(_wrap(node.theta + turn))
-                        m.next = "ROT_START"
+                        m.d.sync += dth.eq(_wrap(angle - node.theta))
+                        m.next = "TURN"
+                with m.State("TURN"):
+                    m.d.sync += psi.eq(_wrap(node.theta + _clamp(dth, self.max_turn)))
+                    m.next = "ROT_START"
                 with m.State("ROT_START"):
                     go(ROTATE, x0_in=x0, theta_in=psi)
                     m.next = "ROT"

@@ -27,6 +27,7 @@ from ..checks import check_int
 from ..model.explore import ExplorationPlan
 from ..planning import DEFAULT_POWER_BUDGET, combinatorial_cores, resolve_m
 from ..planning.models import ARCHS
+from .cordic import DEFAULT_UNROLL
 from .core import RrtCore, config_layout, config_value
 from .hierarchy import HierarchicalNetwork
 from .mapmem import MapMemory
@@ -194,7 +195,7 @@ class RrtSystem(wiring.Component):
     """
 
     def __init__(self, plan, *, arch, m=None, comb_cores=None, depth=None, fifo_depth=16,
-                 unroll=1, runtime_config="seeds", power_budget=DEFAULT_POWER_BUDGET):
+                 unroll=DEFAULT_UNROLL, runtime_config="seeds", power_budget=DEFAULT_POWER_BUDGET):
         if runtime_config not in ("seeds", "all"):
             raise ValueError(f"Runtime config must be seeds or all, not {runtime_config!r}")
         self._runtime = runtime_config

@@ -1,5 +1,6 @@
 """Verilog of this project's designs for simulation, built once per configuration."""
 
+from ..gateware.cordic import DEFAULT_UNROLL
 from ..gateware.core import RrtCore
 from ..gateware.records import pack
 from . import build, emit_verilog
@@ -9,7 +10,8 @@ __all__ = ["core_build", "network_build", "system_build", "pack", "CORE_TOP"]
 CORE_TOP = "rrt_core"
 
 
-def core_build(cfg, *, sim, unroll=1, core_bits=None, waves=False, opt="fast-build"):
+def core_build(cfg, *, sim, unroll=DEFAULT_UNROLL, core_bits=None, waves=False,
+               opt="fast-build"):
     """Build the core of model config ``cfg`` for ``sim``; returns ``(Build, RrtCore)``."""
     core = RrtCore.from_config(cfg, unroll=unroll, core_bits=core_bits)
     text = emit_verilog(core, CORE_TOP)
@@ -19,6 +21,7 @@ def core_build(cfg, *, sim, unroll=1, core_bits=None, waves=False, opt="fast-bui
 def network_build(n, comb, *, sim, depth, fifo_depth=16, payload_bits=32):
     """Build a :class:`~hybrid_rrt.gateware.system.WriteNetwork` of ``payload_bits`` records."""
     from amaranth import unsigned
+
     from ..gateware.system import WriteNetwork
     net = WriteNetwork(unsigned(payload_bits), n, comb=comb, depth=depth,
                        fifo_depth=fifo_depth)
@@ -26,7 +29,7 @@ def network_build(n, comb, *, sim, depth, fifo_depth=16, payload_bits=32):
     return build(emit_verilog(net, name), name, sim=sim), net
 
 
-def system_build(plan, arch, *, sim, m=None, comb_cores=None, unroll=1, depth=None,
+def system_build(plan, arch, *, sim, m=None, comb_cores=None, unroll=DEFAULT_UNROLL, depth=None,
                  opt="fast-build", waves=False):
     """Build an :class:`~hybrid_rrt.gateware.system.RrtSystem`; returns ``(Build, system)``."""
     from ..gateware.system import RrtSystem

@@ -24,6 +24,7 @@ import cocotb
 from cocotb.clock import Clock
 from cocotb.triggers import ClockCycles, ReadOnly, RisingEdge
 
+from ..gateware.cordic import DEFAULT_UNROLL
 from ..gateware.core import RrtCore, config_layout, config_value
 from ..gateware.records import record_from_int
 from ..model import RrtCore as ModelCore
@@ -32,7 +33,8 @@ from . import tb_args, tb_output
 from .hdl import pack
 from .streams import StreamRules, cocotb_monitor
 
-ARGS = {"core": 0, "core_bits": None, "unroll": 1, "mode": "records", "nodes": 64,
+ARGS = {"core": 0, "core_bits": None, "unroll": DEFAULT_UNROLL, "mode": "records",
+        "nodes": 64,
         "ready_prob": 1.0, "seed": 1}
 
 PERIOD_NS = 10

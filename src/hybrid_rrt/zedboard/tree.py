@@ -8,6 +8,7 @@ from dataclasses import dataclass, field
 
 from ..checks import check_int
 from ..gateware.axi import RrtAxiLite
+from ..gateware.cordic import DEFAULT_UNROLL
 from ..gateware.system import ARCHS
 from ..scenario import Scenario
 from .platform import ps_platform
@@ -64,7 +65,7 @@ class ZedboardDesign:
     arch: str = "hybrid"
     m: int = 1
     comb_cores: tuple = None
-    unroll: int = 1
+    unroll: int = DEFAULT_UNROLL
     base_address: int = DEFAULT_BASE_ADDRESS
     vadj: str = "1.8"
 
@@ -114,6 +115,7 @@ def default_design():
 def build_files(design):
     """``{file name: text}`` of the build tree of ``design`` (deterministic, no Vivado)."""
     from amaranth.back import verilog
+
     from .. import design as design_mod
     plan = design.plan()
     acc = design.accelerator(plan)
