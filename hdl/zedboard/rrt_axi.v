@@ -8002,17 +8002,13 @@ module \rrt_axi.system (rst, \start$74 , busy, r_data, r_addr, \soft , target, \
   reg \$22 ;
   wire [6:0] \$23 ;
   wire [6:0] \$24 ;
-  wire [97:0] \$25 ;
+  wire [6:0] \$25 ;
   wire [6:0] \$26 ;
   wire [6:0] \$27 ;
-  wire [97:0] \$28 ;
+  wire [6:0] \$28 ;
   wire [6:0] \$29 ;
   wire \$3 ;
   wire [6:0] \$30 ;
-  wire [97:0] \$31 ;
-  wire [6:0] \$32 ;
-  wire [6:0] \$33 ;
-  wire [97:0] \$34 ;
   wire \$4 ;
   wire \$5 ;
   wire \$6 ;
@@ -8362,14 +8358,14 @@ module \rrt_axi.system (rst, \start$74 , busy, r_data, r_addr, \soft , target, \
   \rrt_axi.system.core0  core0 (
     .clk(clk),
     .\config (\config ),
-    .\done$76 (done),
+    .\done$81 (done),
     .map__en(port0__en),
     .map_data(map__data),
+    .nodes__payload(i__0__payload),
     .nodes__ready(nodes__ready),
     .nodes__valid(i__0__valid),
-    .\port$2230$0 (\$23 ),
-    .\port$2234$0 (\$24 ),
-    .\port$6805$0 (\$25 ),
+    .\port$2259$0 (\$23 ),
+    .\port$2263$0 (\$24 ),
     .rst(rst),
     .\soft (\soft ),
     .start(start),
@@ -8378,14 +8374,14 @@ module \rrt_axi.system (rst, \start$74 , busy, r_data, r_addr, \soft , target, \
   \rrt_axi.system.core1  core1 (
     .clk(clk),
     .\config (\config$8 ),
-    .\done$76 (\done$58 ),
+    .\done$81 (\done$58 ),
     .map__en(port1__en),
     .map_data(\map__data$40 ),
+    .nodes__payload(i__1__payload),
     .nodes__ready(\nodes__ready$12 ),
     .nodes__valid(i__1__valid),
-    .\port$3640$0 (\$26 ),
-    .\port$3644$0 (\$27 ),
-    .\port$7185$0 (\$28 ),
+    .\port$3698$0 (\$25 ),
+    .\port$3702$0 (\$26 ),
     .rst(rst),
     .\soft (\soft ),
     .start(\start$77 ),
@@ -8394,14 +8390,14 @@ module \rrt_axi.system (rst, \start$74 , busy, r_data, r_addr, \soft , target, \
   \rrt_axi.system.core2  core2 (
     .clk(clk),
     .\config (\config$16 ),
-    .\done$76 (\done$59 ),
+    .\done$81 (\done$59 ),
     .map__en(\port0__en$48 ),
     .map_data(\map__data$46 ),
+    .nodes__payload(i__2__payload),
     .nodes__ready(\nodes__ready$20 ),
     .nodes__valid(i__2__valid),
-    .\port$5050$0 (\$29 ),
-    .\port$5054$0 (\$30 ),
-    .\port$7565$0 (\$31 ),
+    .\port$5137$0 (\$27 ),
+    .\port$5141$0 (\$28 ),
     .rst(rst),
     .\soft (\soft ),
     .start(\start$79 ),
@@ -8410,14 +8406,14 @@ module \rrt_axi.system (rst, \start$74 , busy, r_data, r_addr, \soft , target, \
   \rrt_axi.system.core3  core3 (
     .clk(clk),
     .\config (\config$24 ),
-    .\done$76 (\done$60 ),
+    .\done$81 (\done$60 ),
     .map__en(\port1__en$54 ),
     .map_data(\map__data$52 ),
+    .nodes__payload(i__3__payload),
     .nodes__ready(\nodes__ready$28 ),
     .nodes__valid(i__3__valid),
-    .\port$6460$0 (\$32 ),
-    .\port$6464$0 (\$33 ),
-    .\port$7945$0 (\$34 ),
+    .\port$6576$0 (\$29 ),
+    .\port$6580$0 (\$30 ),
     .rst(rst),
     .\soft (\soft ),
     .start(\start$81 ),
@@ -8425,10 +8421,10 @@ module \rrt_axi.system (rst, \start$74 , busy, r_data, r_addr, \soft , target, \
   );
   \rrt_axi.system.map0  map0 (
     .clk(clk),
-    .\port$2230$0 (\$23 ),
-    .\port$2234$0 (\$24 ),
-    .\port$3640$0 (\$26 ),
-    .\port$3644$0 (\$27 ),
+    .\port$2259$0 (\$23 ),
+    .\port$2263$0 (\$24 ),
+    .\port$3698$0 (\$25 ),
+    .\port$3702$0 (\$26 ),
     .port0__data(map__data),
     .port1__data(\map__data$40 ),
     .rd__en(port0__en),
@@ -8437,10 +8433,10 @@ module \rrt_axi.system (rst, \start$74 , busy, r_data, r_addr, \soft , target, \
   );
   \rrt_axi.system.map1  map1 (
     .clk(clk),
-    .\port$5050$0 (\$29 ),
-    .\port$5054$0 (\$30 ),
-    .\port$6460$0 (\$32 ),
-    .\port$6464$0 (\$33 ),
+    .\port$5137$0 (\$27 ),
+    .\port$5141$0 (\$28 ),
+    .\port$6576$0 (\$29 ),
+    .\port$6580$0 (\$30 ),
     .port0__data(\map__data$46 ),
     .port1__data(\map__data$52 ),
     .rd__en(\port0__en$48 ),
@@ -8452,18 +8448,18 @@ module \rrt_axi.system (rst, \start$74 , busy, r_data, r_addr, \soft , target, \
     .clk(clk),
     .count(count),
     .full(full),
+    .i__0__payload(i__1__payload),
+    .\i__0__payload$6 (i__0__payload),
     .\i__0__ready$8 (nodes__ready),
     .i__0__valid(i__1__valid),
     .\i__0__valid$10 (i__0__valid),
+    .\i__1__payload$12 (i__2__payload),
     .i__1__ready(\nodes__ready$12 ),
     .\i__1__valid$16 (i__2__valid),
+    .\i__2__payload$18 (i__3__payload),
     .i__2__ready(\nodes__ready$20 ),
     .\i__2__valid$22 (i__3__valid),
     .i__3__ready(\nodes__ready$28 ),
-    .\port$6805$0 (\$25 ),
-    .\port$7185$0 (\$28 ),
-    .\port$7565$0 (\$31 ),
-    .\port$7945$0 (\$34 ),
     .r_addr(r_addr),
     .r_data(r_data),
     .rst(rst),
@@ -8628,39 +8624,35 @@ module \rrt_axi.system (rst, \start$74 , busy, r_data, r_addr, \soft , target, \
     end
   end
   assign config__0 = \config ;
-  assign i__0__payload = { \$25 , 2'h0 };
-  assign nodes__payload = { \$25 , 2'h0 };
+  assign nodes__payload = i__0__payload;
   assign i__0__ready = nodes__ready;
   assign nodes__valid = i__0__valid;
   assign config__1 = \config$8 ;
-  assign i__1__payload = { \$28 , 2'h1 };
-  assign \nodes__payload$11  = { \$28 , 2'h1 };
+  assign \nodes__payload$11  = i__1__payload;
   assign i__1__ready = \nodes__ready$12 ;
   assign \nodes__valid$15  = i__1__valid;
   assign config__2 = \config$16 ;
-  assign i__2__payload = { \$31 , 2'h2 };
-  assign \nodes__payload$19  = { \$31 , 2'h2 };
+  assign \nodes__payload$19  = i__2__payload;
   assign i__2__ready = \nodes__ready$20 ;
   assign \nodes__valid$23  = i__2__valid;
   assign config__3 = \config$24 ;
-  assign i__3__payload = { \$34 , 2'h3 };
-  assign \nodes__payload$27  = { \$34 , 2'h3 };
+  assign \nodes__payload$27  = i__3__payload;
   assign i__3__ready = \nodes__ready$28 ;
   assign \nodes__valid$31  = i__3__valid;
   assign port0__addr = { \$24 , \$23  };
   assign map__addr = { \$24 , \$23  };
   assign port0__data = map__data;
   assign map__en = port0__en;
-  assign port1__addr = { \$27 , \$26  };
-  assign \map__addr$39  = { \$27 , \$26  };
+  assign port1__addr = { \$26 , \$25  };
+  assign \map__addr$39  = { \$26 , \$25  };
   assign port1__data = \map__data$40 ;
   assign \map__en$43  = port1__en;
-  assign \port0__addr$44  = { \$30 , \$29  };
-  assign \map__addr$45  = { \$30 , \$29  };
+  assign \port0__addr$44  = { \$28 , \$27  };
+  assign \map__addr$45  = { \$28 , \$27  };
   assign \port0__data$47  = \map__data$46 ;
   assign \map__en$49  = \port0__en$48 ;
-  assign \port1__addr$50  = { \$33 , \$32  };
-  assign \map__addr$51  = { \$33 , \$32  };
+  assign \port1__addr$50  = { \$30 , \$29  };
+  assign \map__addr$51  = { \$30 , \$29  };
   assign \port1__data$53  = \map__data$52 ;
   assign \map__en$55  = \port1__en$54 ;
   assign \target$62  = target;
@@ -8710,20 +8702,20 @@ module \rrt_axi.system (rst, \start$74 , busy, r_data, r_addr, \soft , target, \
   assign \config__0.max_turn  = \config [367:352];
   assign \config__0.max_climb  = \config [383:368];
   assign \config__0.max_gamma  = \config [399:384];
-  assign \i__0__payload.core  = 2'h0;
-  assign \i__0__payload.index  = \$25 [8:0];
-  assign \i__0__payload.parent  = \$25 [17:9];
-  assign \i__0__payload.state  = \$25 [97:18];
-  assign \i__0__payload.state.x  = \$25 [49:18];
-  assign \i__0__payload.state.y  = \$25 [81:50];
-  assign \i__0__payload.state.theta  = \$25 [97:82];
-  assign \nodes__payload.core  = 2'h0;
-  assign \nodes__payload.index  = \$25 [8:0];
-  assign \nodes__payload.parent  = \$25 [17:9];
-  assign \nodes__payload.state  = \$25 [97:18];
-  assign \nodes__payload.state.x  = \$25 [49:18];
-  assign \nodes__payload.state.y  = \$25 [81:50];
-  assign \nodes__payload.state.theta  = \$25 [97:82];
+  assign \i__0__payload.core  = i__0__payload[1:0];
+  assign \i__0__payload.index  = i__0__payload[10:2];
+  assign \i__0__payload.parent  = i__0__payload[19:11];
+  assign \i__0__payload.state  = i__0__payload[99:20];
+  assign \i__0__payload.state.x  = i__0__payload[51:20];
+  assign \i__0__payload.state.y  = i__0__payload[83:52];
+  assign \i__0__payload.state.theta  = i__0__payload[99:84];
+  assign \nodes__payload.core  = i__0__payload[1:0];
+  assign \nodes__payload.index  = i__0__payload[10:2];
+  assign \nodes__payload.parent  = i__0__payload[19:11];
+  assign \nodes__payload.state  = i__0__payload[99:20];
+  assign \nodes__payload.state.x  = i__0__payload[51:20];
+  assign \nodes__payload.state.y  = i__0__payload[83:52];
+  assign \nodes__payload.state.theta  = i__0__payload[99:84];
   assign \config$8.seed  = \config$8 [31:0];
   assign \config$8.start  = \config$8 [111:32];
   assign \config$8.start.x  = \config$8 [63:32];
@@ -8762,20 +8754,20 @@ module \rrt_axi.system (rst, \start$74 , busy, r_data, r_addr, \soft , target, \
   assign \config__1.max_turn  = \config$8 [367:352];
   assign \config__1.max_climb  = \config$8 [383:368];
   assign \config__1.max_gamma  = \config$8 [399:384];
-  assign \i__1__payload.core  = 2'h1;
-  assign \i__1__payload.index  = \$28 [8:0];
-  assign \i__1__payload.parent  = \$28 [17:9];
-  assign \i__1__payload.state  = \$28 [97:18];
-  assign \i__1__payload.state.x  = \$28 [49:18];
-  assign \i__1__payload.state.y  = \$28 [81:50];
-  assign \i__1__payload.state.theta  = \$28 [97:82];
-  assign \nodes__payload$11.core  = 2'h1;
-  assign \nodes__payload$11.index  = \$28 [8:0];
-  assign \nodes__payload$11.parent  = \$28 [17:9];
-  assign \nodes__payload$11.state  = \$28 [97:18];
-  assign \nodes__payload$11.state.x  = \$28 [49:18];
-  assign \nodes__payload$11.state.y  = \$28 [81:50];
-  assign \nodes__payload$11.state.theta  = \$28 [97:82];
+  assign \i__1__payload.core  = i__1__payload[1:0];
+  assign \i__1__payload.index  = i__1__payload[10:2];
+  assign \i__1__payload.parent  = i__1__payload[19:11];
+  assign \i__1__payload.state  = i__1__payload[99:20];
+  assign \i__1__payload.state.x  = i__1__payload[51:20];
+  assign \i__1__payload.state.y  = i__1__payload[83:52];
+  assign \i__1__payload.state.theta  = i__1__payload[99:84];
+  assign \nodes__payload$11.core  = i__1__payload[1:0];
+  assign \nodes__payload$11.index  = i__1__payload[10:2];
+  assign \nodes__payload$11.parent  = i__1__payload[19:11];
+  assign \nodes__payload$11.state  = i__1__payload[99:20];
+  assign \nodes__payload$11.state.x  = i__1__payload[51:20];
+  assign \nodes__payload$11.state.y  = i__1__payload[83:52];
+  assign \nodes__payload$11.state.theta  = i__1__payload[99:84];
   assign \config$16.seed  = \config$16 [31:0];
   assign \config$16.start  = \config$16 [111:32];
   assign \config$16.start.x  = \config$16 [63:32];
@@ -8814,20 +8806,20 @@ module \rrt_axi.system (rst, \start$74 , busy, r_data, r_addr, \soft , target, \
   assign \config__2.max_turn  = \config$16 [367:352];
   assign \config__2.max_climb  = \config$16 [383:368];
   assign \config__2.max_gamma  = \config$16 [399:384];
-  assign \i__2__payload.core  = 2'h2;
-  assign \i__2__payload.index  = \$31 [8:0];
-  assign \i__2__payload.parent  = \$31 [17:9];
-  assign \i__2__payload.state  = \$31 [97:18];
-  assign \i__2__payload.state.x  = \$31 [49:18];
-  assign \i__2__payload.state.y  = \$31 [81:50];
-  assign \i__2__payload.state.theta  = \$31 [97:82];
-  assign \nodes__payload$19.core  = 2'h2;
-  assign \nodes__payload$19.index  = \$31 [8:0];
-  assign \nodes__payload$19.parent  = \$31 [17:9];
-  assign \nodes__payload$19.state  = \$31 [97:18];
-  assign \nodes__payload$19.state.x  = \$31 [49:18];
-  assign \nodes__payload$19.state.y  = \$31 [81:50];
-  assign \nodes__payload$19.state.theta  = \$31 [97:82];
+  assign \i__2__payload.core  = i__2__payload[1:0];
+  assign \i__2__payload.index  = i__2__payload[10:2];
+  assign \i__2__payload.parent  = i__2__payload[19:11];
+  assign \i__2__payload.state  = i__2__payload[99:20];
+  assign \i__2__payload.state.x  = i__2__payload[51:20];
+  assign \i__2__payload.state.y  = i__2__payload[83:52];
+  assign \i__2__payload.state.theta  = i__2__payload[99:84];
+  assign \nodes__payload$19.core  = i__2__payload[1:0];
+  assign \nodes__payload$19.index  = i__2__payload[10:2];
+  assign \nodes__payload$19.parent  = i__2__payload[19:11];
+  assign \nodes__payload$19.state  = i__2__payload[99:20];
+  assign \nodes__payload$19.state.x  = i__2__payload[51:20];
+  assign \nodes__payload$19.state.y  = i__2__payload[83:52];
+  assign \nodes__payload$19.state.theta  = i__2__payload[99:84];
   assign \config$24.seed  = \config$24 [31:0];
   assign \config$24.start  = \config$24 [111:32];
   assign \config$24.start.x  = \config$24 [63:32];
@@ -8866,20 +8858,20 @@ module \rrt_axi.system (rst, \start$74 , busy, r_data, r_addr, \soft , target, \
   assign \config__3.max_turn  = \config$24 [367:352];
   assign \config__3.max_climb  = \config$24 [383:368];
   assign \config__3.max_gamma  = \config$24 [399:384];
-  assign \i__3__payload.core  = 2'h3;
-  assign \i__3__payload.index  = \$34 [8:0];
-  assign \i__3__payload.parent  = \$34 [17:9];
-  assign \i__3__payload.state  = \$34 [97:18];
-  assign \i__3__payload.state.x  = \$34 [49:18];
-  assign \i__3__payload.state.y  = \$34 [81:50];
-  assign \i__3__payload.state.theta  = \$34 [97:82];
-  assign \nodes__payload$27.core  = 2'h3;
-  assign \nodes__payload$27.index  = \$34 [8:0];
-  assign \nodes__payload$27.parent  = \$34 [17:9];
-  assign \nodes__payload$27.state  = \$34 [97:18];
-  assign \nodes__payload$27.state.x  = \$34 [49:18];
-  assign \nodes__payload$27.state.y  = \$34 [81:50];
-  assign \nodes__payload$27.state.theta  = \$34 [97:82];
+  assign \i__3__payload.core  = i__3__payload[1:0];
+  assign \i__3__payload.index  = i__3__payload[10:2];
+  assign \i__3__payload.parent  = i__3__payload[19:11];
+  assign \i__3__payload.state  = i__3__payload[99:20];
+  assign \i__3__payload.state.x  = i__3__payload[51:20];
+  assign \i__3__payload.state.y  = i__3__payload[83:52];
+  assign \i__3__payload.state.theta  = i__3__payload[99:84];
+  assign \nodes__payload$27.core  = i__3__payload[1:0];
+  assign \nodes__payload$27.index  = i__3__payload[10:2];
+  assign \nodes__payload$27.parent  = i__3__payload[19:11];
+  assign \nodes__payload$27.state  = i__3__payload[99:20];
+  assign \nodes__payload$27.state.x  = i__3__payload[51:20];
+  assign \nodes__payload$27.state.y  = i__3__payload[83:52];
+  assign \nodes__payload$27.state.theta  = i__3__payload[99:84];
   assign \r_data.core  = r_data[1:0];
   assign \r_data.index  = r_data[10:2];
   assign \r_data.parent  = r_data[19:11];
@@ -8897,7 +8889,7 @@ module \rrt_axi.system (rst, \start$74 , busy, r_data, r_addr, \soft , target, \
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2230$0 , \port$2234$0 , map_data, \soft , \config , stop, \port$6805$0 , nodes__valid, \done$76 , map__en, clk);
+module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2259$0 , \port$2263$0 , map_data, \soft , \config , stop, nodes__payload, nodes__valid, \done$81 , map__en, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$3  = 0;
   input rst;
   wire rst;
@@ -8905,10 +8897,10 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2230$0 , \port$223
   wire start;
   input nodes__ready;
   wire nodes__ready;
-  output [6:0] \port$2230$0 ;
-  wire [6:0] \port$2230$0 ;
-  output [6:0] \port$2234$0 ;
-  wire [6:0] \port$2234$0 ;
+  output [6:0] \port$2259$0 ;
+  wire [6:0] \port$2259$0 ;
+  output [6:0] \port$2263$0 ;
+  wire [6:0] \port$2263$0 ;
   input map_data;
   wire map_data;
   input \soft ;
@@ -8917,26 +8909,38 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2230$0 , \port$223
   wire [399:0] \config ;
   input stop;
   wire stop;
-  (* init = 98'h0000000000000000000000000 *)
-  output [97:0] \port$6805$0 ;
-  wire [97:0] \port$6805$0 ;
+  output [99:0] nodes__payload;
+  wire [99:0] nodes__payload;
   output nodes__valid;
   reg nodes__valid;
-  output \done$76 ;
-  reg \done$76  = 1'h0;
+  output \done$81 ;
+  reg \done$81  = 1'h0;
   output map__en;
   wire map__en;
   input clk;
   wire clk;
   wire \$1 ;
   wire \$10 ;
-  reg \$100 ;
-  reg [63:0] \$101 ;
-  reg [79:0] \$102 ;
-  reg [8:0] \$103 ;
-  wire [6:0] \$104 ;
-  wire [6:0] \$105 ;
+  reg [8:0] \$100 ;
+  reg \$101 ;
+  reg \$102 ;
+  reg \$103 ;
+  reg \$104 ;
+  reg \$105 ;
+  reg \$106 ;
+  reg [31:0] \$107 ;
+  reg [31:0] \$108 ;
+  reg [9:0] \$109 ;
   wire \$11 ;
+  reg [3:0] \$110 ;
+  reg [8:0] \$111 ;
+  reg [79:0] \$112 ;
+  reg [8:0] \$113 ;
+  reg \$114 ;
+  reg [63:0] \$115 ;
+  reg [79:0] \$116 ;
+  wire [6:0] \$117 ;
+  wire [6:0] \$118 ;
   wire \$12 ;
   wire \$13 ;
   wire \$14 ;
@@ -9004,7 +9008,7 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2230$0 , \port$223
   wire \$70 ;
   wire \$71 ;
   wire \$72 ;
-  wire [32:0] \$73 ;
+  wire \$73 ;
   wire \$74 ;
   wire \$75 ;
   wire \$76 ;
@@ -9012,27 +9016,27 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2230$0 , \port$223
   wire \$78 ;
   wire \$79 ;
   wire \$8 ;
-  wire [32:0] \$80 ;
-  wire [10:0] \$81 ;
+  wire \$80 ;
+  wire \$81 ;
   wire \$82 ;
-  wire [10:0] \$83 ;
-  reg [97:0] \$84 ;
-  reg [97:0] \$85  = 98'h0000000000000000000000000;
-  reg [2:0] \$86 ;
-  reg [63:0] \$87 ;
-  reg [79:0] \$88 ;
-  reg [8:0] \$89 ;
+  wire \$83 ;
+  wire \$84 ;
+  wire \$85 ;
+  wire [32:0] \$86 ;
+  wire \$87 ;
+  wire \$88 ;
+  wire \$89 ;
   wire \$9 ;
-  reg \$90 ;
-  reg \$91 ;
-  reg \$92 ;
-  reg \$93 ;
-  reg [31:0] \$94 ;
-  reg [31:0] \$95 ;
-  reg [9:0] \$96 ;
-  reg [3:0] \$97 ;
-  reg [79:0] \$98 ;
-  reg [8:0] \$99 ;
+  wire \$90 ;
+  wire \$91 ;
+  wire \$92 ;
+  wire [32:0] \$93 ;
+  wire [10:0] \$94 ;
+  wire \$95 ;
+  wire [10:0] \$96 ;
+  reg [2:0] \$97 ;
+  reg [63:0] \$98 ;
+  reg [79:0] \$99 ;
   reg accept;
   reg [9:0] accepted = 10'h000;
   wire [79:0] best_state;
@@ -9071,7 +9075,7 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2230$0 , \port$223
   wire signed [31:0] \config.step ;
   wire [9:0] count;
   wire done;
-  wire \done$67 ;
+  wire \done$71 ;
   reg [3:0] extend_state = 4'h0;
   wire free;
   wire full;
@@ -9113,7 +9117,6 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2230$0 , \port$223
   wire signed [15:0] \node.theta ;
   wire signed [31:0] \node.x ;
   wire signed [31:0] \node.y ;
-  wire [99:0] nodes__payload;
   wire [1:0] \nodes__payload.core ;
   wire [8:0] \nodes__payload.index ;
   wire [8:0] \nodes__payload.parent ;
@@ -9136,6 +9139,10 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2230$0 , \port$223
   wire signed [15:0] \pend_state.theta ;
   wire signed [31:0] \pend_state.x ;
   wire signed [31:0] \pend_state.y ;
+  reg probe_go;
+  reg probe_req;
+  reg probe_wins = 1'h0;
+  reg probed = 1'h0;
   reg q_issue;
   wire q_ready;
   wire [63:0] q_sample;
@@ -9149,7 +9156,7 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2230$0 , \port$223
   wire signed [31:0] \r_state.x ;
   wire signed [31:0] \r_state.y ;
   wire ready;
-  wire \ready$61 ;
+  wire \ready$65 ;
   wire [99:0] rec;
   wire [1:0] \rec.core ;
   wire [8:0] \rec.index ;
@@ -9185,8 +9192,8 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2230$0 , \port$223
   reg [2:0] search_state = 3'h0;
   wire [31:0] seed;
   reg stale = 1'h0;
-  reg \start$64 ;
-  reg \start$66 ;
+  reg \start$68 ;
+  reg \start$70 ;
   wire signed [31:0] step;
   reg take;
   assign full = accepted == 10'h200;
@@ -9205,126 +9212,141 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2230$0 , \port$223
   assign \$12  = stale & \$11 ;
   assign \$13  = ~ stale;
   assign \$14  = ~ running;
-  assign \$15  = pend & ready;
+  assign \$15  = stale & probed;
   assign \$16  = ~ pend;
-  assign \$17  = \$16  & sample__valid;
+  assign \$17  = probe_req & \$16 ;
   assign \$18  = \$17  & ready;
-  assign \$19  = ~ running;
-  assign \$20  = take | \$19 ;
-  assign \$21  = | count;
-  assign \$22  = ~ clear;
-  assign \$23  = ready & \$22 ;
-  assign \$24  = \$23  & \ready$61 ;
-  assign \$25  = ~ \start$64 ;
-  assign \$26  = done & \$25 ;
-  assign \$27  = ~ \start$66 ;
-  assign \$28  = \done$67  & \$27 ;
-  assign \$29  = ~ free;
-  assign \$30  = ~ pend;
-  assign \$31  = ~ pend;
-  assign \$32  = ! search_state;
-  assign \$33  = search_state == 1'h1;
-  assign \$34  = search_state == 2'h2;
-  assign \$35  = search_state == 2'h3;
-  assign \$36  = search_state == 3'h4;
-  assign \$37  = search_state == 3'h5;
-  assign \$38  = ! extend_state;
-  assign \$39  = extend_state == 1'h1;
-  assign \$40  = extend_state == 2'h2;
-  assign \$41  = extend_state == 2'h3;
-  assign \$42  = extend_state == 3'h4;
-  assign \$43  = extend_state == 3'h5;
-  assign \$44  = extend_state == 3'h6;
-  assign \$45  = extend_state == 3'h7;
-  assign \$46  = extend_state == 4'h8;
-  assign \$47  = running & pend;
-  assign \$48  = \$47  & ready;
-  assign \$49  = running & sample__valid;
-  assign \$50  = \$49  & ready;
-  assign \$51  = ~ pend;
-  assign \$52  = \$50  & \$51 ;
-  assign \$53  = running & sample__valid;
-  assign \$54  = ~ q_start;
-  assign \$55  = ready & \$54 ;
-  assign \$56  = ~ c_sent;
-  assign \$57  = stale & \$56 ;
-  assign \$58  = ~ running;
-  assign \$59  = pend & ready;
-  assign \$60  = ~ pend;
-  assign \$61  = \$60  & sample__valid;
-  assign \$62  = \$61  & ready;
-  assign \$63  = ~ c_start;
-  assign \$64  = ready & \$63 ;
-  assign \$65  = ~ running;
-  assign \$66  = take | \$65 ;
-  assign \$67  = ~ running;
-  assign \$68  = take | \$67 ;
-  assign \$69  = queried | q_issue;
-  assign \$70  = ~ clear;
-  assign \$71  = ready & \$70 ;
-  assign \$72  = \$71  & \ready$61 ;
-  assign \$73  = samples + 1'h1;
-  assign \$74  = ~ \start$64 ;
-  assign \$75  = done & \$74 ;
-  assign \$76  = ~ \start$66 ;
-  assign \$77  = \done$67  & \$76 ;
-  assign \$78  = ~ free;
-  assign \$79  = ~ pend;
-  assign \$80  = rejections + 1'h1;
-  assign \$81  = accepted + 1'h1;
-  assign \$82  = ~ pend;
-  assign \$83  = accepted + 1'h1;
+  assign \$19  = pend & ready;
+  assign \$20  = ~ pend;
+  assign \$21  = \$20  & sample__valid;
+  assign \$22  = \$21  & ready;
+  assign \$23  = ~ running;
+  assign \$24  = take | \$23 ;
+  assign \$25  = | count;
+  assign \$26  = ~ clear;
+  assign \$27  = ready & \$26 ;
+  assign \$28  = \$27  & \ready$65 ;
+  assign \$29  = ~ \start$68 ;
+  assign \$30  = done & \$29 ;
+  assign \$31  = ~ \start$70 ;
+  assign \$32  = \done$71  & \$31 ;
+  assign \$33  = ~ free;
+  assign \$34  = ~ pend;
+  assign \$35  = ~ pend;
+  assign \$36  = ! search_state;
+  assign \$37  = search_state == 1'h1;
+  assign \$38  = search_state == 2'h2;
+  assign \$39  = search_state == 2'h3;
+  assign \$40  = search_state == 3'h4;
+  assign \$41  = search_state == 3'h5;
+  assign \$42  = search_state == 3'h6;
+  assign \$43  = search_state == 3'h7;
+  assign \$44  = ! extend_state;
+  assign \$45  = extend_state == 1'h1;
+  assign \$46  = extend_state == 2'h2;
+  assign \$47  = extend_state == 2'h3;
+  assign \$48  = extend_state == 3'h4;
+  assign \$49  = extend_state == 3'h5;
+  assign \$50  = extend_state == 3'h6;
+  assign \$51  = extend_state == 3'h7;
+  assign \$52  = extend_state == 4'h8;
+  assign \$53  = running & pend;
+  assign \$54  = \$53  & ready;
+  assign \$55  = running & sample__valid;
+  assign \$56  = \$55  & ready;
+  assign \$57  = ~ pend;
+  assign \$58  = \$56  & \$57 ;
+  assign \$59  = running & sample__valid;
+  assign \$60  = ~ q_start;
+  assign \$61  = ready & \$60 ;
+  assign \$62  = ~ c_sent;
+  assign \$63  = stale & \$62 ;
+  assign \$64  = ~ running;
+  assign \$65  = stale & probed;
+  assign \$66  = ~ pend;
+  assign \$67  = probe_req & \$66 ;
+  assign \$68  = \$67  & ready;
+  assign \$69  = pend & ready;
+  assign \$70  = ~ pend;
+  assign \$71  = \$70  & sample__valid;
+  assign \$72  = \$71  & ready;
+  assign \$73  = ~ c_start;
+  assign \$74  = ready & \$73 ;
+  assign \$75  = r_index == c_index;
+  assign \$76  = ~ c_start;
+  assign \$77  = ready & \$76 ;
+  assign \$78  = ~ running;
+  assign \$79  = take | \$78 ;
+  assign \$80  = ~ running;
+  assign \$81  = take | \$80 ;
+  assign \$82  = queried | q_issue;
+  assign \$83  = ~ clear;
+  assign \$84  = ready & \$83 ;
+  assign \$85  = \$84  & \ready$65 ;
+  assign \$86  = samples + 1'h1;
+  assign \$87  = ~ \start$68 ;
+  assign \$88  = done & \$87 ;
+  assign \$89  = ~ \start$70 ;
+  assign \$90  = \done$71  & \$89 ;
+  assign \$91  = ~ free;
+  assign \$92  = ~ pend;
+  assign \$93  = rejections + 1'h1;
+  assign \$94  = accepted + 1'h1;
+  assign \$95  = ~ pend;
+  assign \$96  = accepted + 1'h1;
   always @(posedge clk)
-    \$85  <= \$84 ;
+    search_state <= \$97 ;
   always @(posedge clk)
-    search_state <= \$86 ;
+    s_sample <= \$98 ;
   always @(posedge clk)
-    s_sample <= \$87 ;
+    s_node <= \$99 ;
   always @(posedge clk)
-    s_node <= \$88 ;
+    s_parent <= \$100 ;
   always @(posedge clk)
-    s_parent <= \$89 ;
+    c_sent <= \$101 ;
   always @(posedge clk)
-    c_sent <= \$90 ;
+    stale <= \$102 ;
   always @(posedge clk)
-    stale <= \$91 ;
+    probed <= \$103 ;
   always @(posedge clk)
-    pend <= \$92 ;
+    probe_wins <= \$104 ;
   always @(posedge clk)
-    \done$76  <= \$93 ;
+    pend <= \$105 ;
   always @(posedge clk)
-    samples <= \$94 ;
+    \done$81  <= \$106 ;
   always @(posedge clk)
-    rejections <= \$95 ;
+    samples <= \$107 ;
   always @(posedge clk)
-    accepted <= \$96 ;
+    rejections <= \$108 ;
   always @(posedge clk)
-    extend_state <= \$97 ;
+    accepted <= \$109 ;
   always @(posedge clk)
-    ins_state <= \$98 ;
+    extend_state <= \$110 ;
   always @(posedge clk)
-    c_index <= \$99 ;
+    parent <= \$111 ;
   always @(posedge clk)
-    running <= \$100 ;
+    ins_state <= \$112 ;
   always @(posedge clk)
-    sample <= \$101 ;
+    c_index <= \$113 ;
   always @(posedge clk)
-    node <= \$102 ;
+    running <= \$114 ;
   always @(posedge clk)
-    parent <= \$103 ;
+    sample <= \$115 ;
+  always @(posedge clk)
+    node <= \$116 ;
   \rrt_axi.system.core0.col  col (
     .clk(clk),
-    .done(\done$67 ),
+    .done(\done$71 ),
     .free(free),
     .map_data(map_data),
     .map_en(map__en),
     .p0(p0),
     .p1(p1),
-    .\port$2230$0 (\$104 ),
-    .\port$2234$0 (\$105 ),
+    .\port$2259$0 (\$117 ),
+    .\port$2263$0 (\$118 ),
     .rst(rst),
     .\soft (\soft ),
-    .start(\start$66 )
+    .start(\start$70 )
   );
   \rrt_axi.system.core0.ext  ext (
     .clk(clk),
@@ -9332,17 +9354,17 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2230$0 , \port$223
     .init(init),
     .\new (\new ),
     .node(node),
-    .\port$6676$320 (\config [367:320]),
-    .ready(\ready$61 ),
+    .\port$6792$320 (\config [367:320]),
+    .ready(\ready$65 ),
     .rst(rst),
     .sample(sample),
     .\soft (\soft ),
-    .start(\start$64 )
+    .start(\start$68 )
   );
   \rrt_axi.system.core0.sampler  sampler (
     .clk(clk),
     .load(load),
-    .\port$6676$112 (\config [319:112]),
+    .\port$6792$112 (\config [319:112]),
     .rst(rst),
     .sample__payload(q_sample),
     .sample__ready(sample__ready),
@@ -9351,6 +9373,7 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2230$0 , \port$223
     .\soft (\soft )
   );
   \rrt_axi.system.core0.tree  tree (
+    .best_idx(r_index),
     .c_index(c_index),
     .c_start(c_start),
     .c_taken(c_taken),
@@ -9362,55 +9385,11 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2230$0 , \port$223
     .q_ready(q_ready),
     .q_sample(q_sample),
     .q_start(q_start),
-    .r_index(r_index),
     .r_state(r_state),
     .ready(ready),
     .rst(rst),
     .\soft (\soft )
   );
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
-    \$84  = \$85 ;
-    casez (extend_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          if (\$72 ) begin
-            \$84 [8:0] = 9'h000;
-            \$84 [17:9] = 9'h000;
-            \$84 [97:18] = \config [111:32];
-          end
-      4'h4:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          if (\$77 ) begin
-            if (\$78 ) begin
-            end else if (\$79 ) begin
-              \$84 [8:0] = accepted[8:0];
-              \$84 [17:9] = parent;
-              \$84 [97:18] = \new ;
-            end
-          end
-      4'h8:
-          if (\$82 ) begin
-            \$84 [8:0] = accepted[8:0];
-            \$84 [17:9] = parent;
-            \$84 [97:18] = \new ;
-          end
-    endcase
-    if (\soft ) begin
-      \$84  = 98'h0000000000000000000000000;
-    end
-    if (rst) begin
-      \$84  = 98'h0000000000000000000000000;
-    end
-  end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
     ins_start = 1'h0;
@@ -9425,9 +9404,11 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2230$0 , \port$223
           /* empty */;
       3'h3:
           if (\$14 ) begin
+          end else if (\$15 ) begin
           end else if (stale) begin
+          end else if (\$18 ) begin
           end else if (take) begin
-            if (\$15 ) begin
+            if (\$19 ) begin
               ins_start = 1'h1;
             end
           end else if (pend) begin
@@ -9454,10 +9435,12 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2230$0 , \port$223
           /* empty */;
       3'h3:
           if (\$14 ) begin
+          end else if (\$15 ) begin
           end else if (stale) begin
+          end else if (\$18 ) begin
           end else if (take) begin
-            if (\$15 ) begin
-            end else if (\$18 ) begin
+            if (\$19 ) begin
+            end else if (\$22 ) begin
               sample__ready = 1'h1;
             end
           end
@@ -9482,10 +9465,12 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2230$0 , \port$223
           /* empty */;
       3'h3:
           if (\$14 ) begin
+          end else if (\$15 ) begin
           end else if (stale) begin
+          end else if (\$18 ) begin
           end else if (take) begin
-            if (\$15 ) begin
-            end else if (\$18 ) begin
+            if (\$19 ) begin
+            end else if (\$22 ) begin
               q_start = 1'h1;
             end
           end
@@ -9510,10 +9495,12 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2230$0 , \port$223
           /* empty */;
       3'h3:
           if (\$14 ) begin
+          end else if (\$15 ) begin
           end else if (stale) begin
+          end else if (\$18 ) begin
           end else if (take) begin
-            if (\$15 ) begin
-            end else if (\$18 ) begin
+            if (\$19 ) begin
+            end else if (\$22 ) begin
               q_issue = 1'h1;
             end
           end
@@ -9522,6 +9509,7 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2230$0 , \port$223
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
     linked = 1'h0;
+    (* full_case = 1 *)
     casez (search_state)
       3'h0:
           /* empty */;
@@ -9533,9 +9521,13 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2230$0 , \port$223
           /* empty */;
       3'h3:
           /* empty */;
+      3'h5:
+          /* empty */;
+      3'h7:
+          /* empty */;
       3'h4:
           /* empty */;
-      3'h5:
+      3'h6:
           if (q_ready) begin
             linked = 1'h1;
           end
@@ -9544,6 +9536,7 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2230$0 , \port$223
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
     queried = 1'h0;
+    (* full_case = 1 *)
     casez (search_state)
       3'h0:
           /* empty */;
@@ -9553,9 +9546,13 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2230$0 , \port$223
           queried = 1'h1;
       3'h3:
           queried = 1'h1;
+      3'h5:
+          queried = 1'h1;
+      3'h7:
+          queried = 1'h1;
       3'h4:
           queried = 1'h1;
-      3'h5:
+      3'h6:
           queried = 1'h1;
     endcase
   end
@@ -9574,14 +9571,18 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2230$0 , \port$223
           end
       3'h3:
           if (\$14 ) begin
+          end else if (\$15 ) begin
           end else if (stale) begin
             c_start = 1'h1;
           end
+      3'h5:
+          c_start = 1'h1;
     endcase
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
     s_hold = 1'h0;
+    (* full_case = 1 *)
     casez (search_state)
       3'h0:
           /* empty */;
@@ -9591,10 +9592,33 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2230$0 , \port$223
           /* empty */;
       3'h3:
           s_hold = \$13 ;
+      3'h5:
+          /* empty */;
+      3'h7:
+          /* empty */;
       3'h4:
           /* empty */;
-      3'h5:
+      3'h6:
           s_hold = 1'h1;
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
+    probe_go = 1'h0;
+    casez (search_state)
+      3'h0:
+          /* empty */;
+      3'h1:
+          /* empty */;
+      3'h2:
+          /* empty */;
+      3'h3:
+          if (\$14 ) begin
+          end else if (\$15 ) begin
+          end else if (stale) begin
+          end else if (\$18 ) begin
+            probe_go = 1'h1;
+          end
     endcase
   end
   always @* begin
@@ -9649,7 +9673,7 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2230$0 , \port$223
           /* empty */;
       4'h1:
           if (ready) begin
-            if (\$21 ) begin
+            if (\$25 ) begin
               clear = 1'h1;
             end
           end
@@ -9664,7 +9688,7 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2230$0 , \port$223
       4'h1:
           /* empty */;
       4'h2:
-          if (\$24 ) begin
+          if (\$28 ) begin
             accept = 1'h1;
           end
       4'h4:
@@ -9674,14 +9698,14 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2230$0 , \port$223
       4'h6:
           /* empty */;
       4'h7:
-          if (\$28 ) begin
-            if (\$29 ) begin
-            end else if (\$30 ) begin
+          if (\$32 ) begin
+            if (\$33 ) begin
+            end else if (\$34 ) begin
               accept = 1'h1;
             end
           end
       4'h8:
-          if (\$31 ) begin
+          if (\$35 ) begin
             accept = 1'h1;
           end
     endcase
@@ -9705,7 +9729,7 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2230$0 , \port$223
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
-    \start$64  = 1'h0;
+    \start$68  = 1'h0;
     casez (extend_state)
       4'h0:
           /* empty */;
@@ -9716,12 +9740,12 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2230$0 , \port$223
       4'h4:
           /* empty */;
       4'h5:
-          \start$64  = 1'h1;
+          \start$68  = 1'h1;
     endcase
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
-    \start$66  = 1'h0;
+    \start$70  = 1'h0;
     casez (extend_state)
       4'h0:
           /* empty */;
@@ -9734,8 +9758,28 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2230$0 , \port$223
       4'h5:
           /* empty */;
       4'h6:
-          if (\$26 ) begin
-            \start$66  = 1'h1;
+          if (\$30 ) begin
+            \start$70  = 1'h1;
+          end
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
+    probe_req = 1'h0;
+    casez (extend_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          /* empty */;
+      4'h4:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          if (\$30 ) begin
+            probe_req = 1'h1;
           end
     endcase
   end
@@ -9765,246 +9809,354 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2230$0 , \port$223
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
-    \$86  = search_state;
+    \$97  = search_state;
+    (* full_case = 1 *)
     casez (search_state)
       3'h0:
-          if (\$48 ) begin
-            \$86  = 3'h1;
-          end else if (\$52 ) begin
-            \$86  = 3'h2;
+          if (\$54 ) begin
+            \$97  = 3'h1;
+          end else if (\$58 ) begin
+            \$97  = 3'h2;
           end
       3'h1:
           if (q_ready) begin
             (* full_case = 1 *)
-            if (\$53 ) begin
-              \$86  = 3'h2;
+            if (\$59 ) begin
+              \$97  = 3'h2;
             end else begin
-              \$86  = 3'h0;
+              \$97  = 3'h0;
             end
           end
       3'h2:
-          if (\$55 ) begin
-            \$86  = 3'h3;
+          if (\$61 ) begin
+            \$97  = 3'h3;
           end
       3'h3:
-          if (\$58 ) begin
-            \$86  = 3'h0;
+          if (\$64 ) begin
+            \$97  = 3'h0;
+          end else if (\$65 ) begin
           end else if (stale) begin
-            \$86  = 3'h4;
+            \$97  = 3'h4;
+          end else if (\$68 ) begin
+            \$97  = 3'h5;
           end else if (take) begin
             (* full_case = 1 *)
-            if (\$59 ) begin
-              \$86  = 3'h1;
-            end else if (\$62 ) begin
-              \$86  = 3'h2;
+            if (\$69 ) begin
+              \$97  = 3'h1;
+            end else if (\$72 ) begin
+              \$97  = 3'h2;
             end else begin
-              \$86  = 3'h0;
+              \$97  = 3'h0;
             end
           end else if (pend) begin
-            \$86  = 3'h5;
-          end
-      3'h4:
-          if (\$64 ) begin
-            \$86  = 3'h3;
+            \$97  = 3'h6;
           end
       3'h5:
+          \$97  = 3'h7;
+      3'h7:
+          if (\$74 ) begin
+            \$97  = 3'h3;
+          end
+      3'h4:
+          if (\$77 ) begin
+            \$97  = 3'h3;
+          end
+      3'h6:
           if (q_ready) begin
             (* full_case = 1 *)
-            if (\$68 ) begin
-              \$86  = 3'h0;
+            if (\$81 ) begin
+              \$97  = 3'h0;
             end else begin
-              \$86  = 3'h3;
+              \$97  = 3'h3;
             end
-          end else if (\$66 ) begin
-            \$86  = 3'h1;
+          end else if (\$79 ) begin
+            \$97  = 3'h1;
           end
     endcase
     if (\soft ) begin
-      \$86  = 3'h0;
+      \$97  = 3'h0;
     end
     if (rst) begin
-      \$86  = 3'h0;
+      \$97  = 3'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
-    \$87  = s_sample;
+    \$98  = s_sample;
     casez (search_state)
       3'h0:
-          if (\$48 ) begin
-          end else if (\$52 ) begin
-            \$87  = q_sample;
+          if (\$54 ) begin
+          end else if (\$58 ) begin
+            \$98  = q_sample;
           end
       3'h1:
           if (q_ready) begin
-            if (\$53 ) begin
-              \$87  = q_sample;
-            end
-          end
-      3'h2:
-          /* empty */;
-      3'h3:
-          if (\$58 ) begin
-          end else if (stale) begin
-          end else if (take) begin
             if (\$59 ) begin
-            end else if (\$62 ) begin
-              \$87  = q_sample;
+              \$98  = q_sample;
+            end
+          end
+      3'h2:
+          /* empty */;
+      3'h3:
+          if (\$64 ) begin
+          end else if (\$65 ) begin
+          end else if (stale) begin
+          end else if (\$68 ) begin
+          end else if (take) begin
+            if (\$69 ) begin
+            end else if (\$72 ) begin
+              \$98  = q_sample;
             end
           end
     endcase
     if (\soft ) begin
-      \$87  = 64'h0000000000000000;
+      \$98  = 64'h0000000000000000;
     end
     if (rst) begin
-      \$87  = 64'h0000000000000000;
+      \$98  = 64'h0000000000000000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
-    \$88  = s_node;
+    \$99  = s_node;
     casez (search_state)
       3'h0:
           /* empty */;
       3'h1:
           /* empty */;
       3'h2:
-          if (\$55 ) begin
-            \$88  = best_state;
+          if (\$61 ) begin
+            \$99  = best_state;
           end
       3'h3:
+          if (\$64 ) begin
+          end else if (\$65 ) begin
+            if (probe_wins) begin
+              \$99  = ins_state;
+            end
+          end
+      3'h5:
+          /* empty */;
+      3'h7:
           /* empty */;
       3'h4:
-          if (\$64 ) begin
-            \$88  = best_state;
+          if (\$77 ) begin
+            \$99  = best_state;
           end
     endcase
     if (\soft ) begin
-      \$88  = 80'h00000000000000000000;
+      \$99  = 80'h00000000000000000000;
     end
     if (rst) begin
-      \$88  = 80'h00000000000000000000;
+      \$99  = 80'h00000000000000000000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
-    \$89  = s_parent;
+    \$100  = s_parent;
     casez (search_state)
       3'h0:
           /* empty */;
       3'h1:
           /* empty */;
       3'h2:
-          if (\$55 ) begin
-            \$89  = r_index;
+          if (\$61 ) begin
+            \$100  = r_index;
           end
       3'h3:
+          if (\$64 ) begin
+          end else if (\$65 ) begin
+            if (probe_wins) begin
+              \$100  = c_index;
+            end
+          end
+      3'h5:
+          /* empty */;
+      3'h7:
           /* empty */;
       3'h4:
-          if (\$64 ) begin
-            \$89  = r_index;
+          if (\$77 ) begin
+            \$100  = r_index;
           end
     endcase
     if (\soft ) begin
-      \$89  = 9'h000;
+      \$100  = 9'h000;
     end
     if (rst) begin
-      \$89  = 9'h000;
+      \$100  = 9'h000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
-    \$90  = c_sent;
+    \$101  = c_sent;
     casez (search_state)
       3'h0:
           /* empty */;
       3'h1:
           /* empty */;
       3'h2:
-          if (\$55 ) begin
-            \$90  = 1'h0;
-          end else if (\$57 ) begin
-            \$90  = c_taken;
+          if (\$61 ) begin
+            \$101  = 1'h0;
+          end else if (\$63 ) begin
+            \$101  = c_taken;
           end
     endcase
     casez (extend_state)
       4'h0:
           if (start) begin
-            \$90  = 1'h0;
+            \$101  = 1'h0;
           end
     endcase
     if (\soft ) begin
-      \$90  = 1'h0;
+      \$101  = 1'h0;
     end
     if (rst) begin
-      \$90  = 1'h0;
+      \$101  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
-    \$91  = stale;
+    \$102  = stale;
     casez (search_state)
       3'h0:
           /* empty */;
       3'h1:
           /* empty */;
       3'h2:
-          if (\$55 ) begin
+          if (\$61 ) begin
             if (c_sent) begin
-              \$91  = 1'h0;
+              \$102  = 1'h0;
             end
           end
       3'h3:
+          if (\$64 ) begin
+          end else if (\$65 ) begin
+            \$102  = 1'h0;
+          end
+      3'h5:
+          /* empty */;
+      3'h7:
           /* empty */;
       3'h4:
+          if (\$77 ) begin
+            \$102  = 1'h0;
+          end
+    endcase
+    if (accept) begin
+      \$102  = \$82 ;
+    end
+    casez (extend_state)
+      4'h0:
+          if (start) begin
+            \$102  = 1'h0;
+          end
+    endcase
+    if (\soft ) begin
+      \$102  = 1'h0;
+    end
+    if (rst) begin
+      \$102  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
+    \$103  = probed;
+    (* full_case = 1 *)
+    casez (search_state)
+      3'h0:
+          /* empty */;
+      3'h1:
+          /* empty */;
+      3'h2:
+          /* empty */;
+      3'h3:
           if (\$64 ) begin
-            \$91  = 1'h0;
+          end else if (\$65 ) begin
+          end else if (stale) begin
+          end else if (\$68 ) begin
+          end else if (take) begin
+            \$103  = 1'h0;
+          end
+      3'h5:
+          /* empty */;
+      3'h7:
+          if (\$74 ) begin
+            \$103  = 1'h1;
+          end
+      3'h4:
+          /* empty */;
+      3'h6:
+          if (take) begin
+            \$103  = 1'h0;
           end
     endcase
-    if (accept) begin
-      \$91  = \$69 ;
-    end
     casez (extend_state)
       4'h0:
           if (start) begin
-            \$91  = 1'h0;
+            \$103  = 1'h0;
           end
     endcase
     if (\soft ) begin
-      \$91  = 1'h0;
+      \$103  = 1'h0;
     end
     if (rst) begin
-      \$91  = 1'h0;
+      \$103  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
-    \$92  = pend;
+    \$104  = probe_wins;
+    casez (search_state)
+      3'h0:
+          /* empty */;
+      3'h1:
+          /* empty */;
+      3'h2:
+          /* empty */;
+      3'h3:
+          /* empty */;
+      3'h5:
+          /* empty */;
+      3'h7:
+          if (\$74 ) begin
+            \$104  = \$75 ;
+          end
+    endcase
+    if (\soft ) begin
+      \$104  = 1'h0;
+    end
+    if (rst) begin
+      \$104  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
+    \$105  = pend;
     if (accept) begin
-      \$92  = 1'h1;
+      \$105  = 1'h1;
     end else if (linked) begin
-      \$92  = 1'h0;
+      \$105  = 1'h0;
     end
     casez (extend_state)
       4'h0:
           if (start) begin
-            \$92  = 1'h0;
+            \$105  = 1'h0;
           end
     endcase
     if (\soft ) begin
-      \$92  = 1'h0;
+      \$105  = 1'h0;
     end
     if (rst) begin
-      \$92  = 1'h0;
+      \$105  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
-    \$93  = \done$76 ;
+    \$106  = \done$81 ;
     casez (extend_state)
       4'h0:
           if (start) begin
-            \$93  = 1'h0;
+            \$106  = 1'h0;
           end
       4'h1:
           /* empty */;
@@ -10012,7 +10164,7 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2230$0 , \port$223
           /* empty */;
       4'h4:
           if (stop) begin
-            \$93  = 1'h1;
+            \$106  = 1'h1;
           end
       4'h5:
           /* empty */;
@@ -10025,24 +10177,24 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2230$0 , \port$223
       4'h3:
           if (nodes__ready) begin
             if (full) begin
-              \$93  = 1'h1;
+              \$106  = 1'h1;
             end
           end
     endcase
     if (\soft ) begin
-      \$93  = 1'h0;
+      \$106  = 1'h0;
     end
     if (rst) begin
-      \$93  = 1'h0;
+      \$106  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
-    \$94  = samples;
+    \$107  = samples;
     casez (extend_state)
       4'h0:
           if (start) begin
-            \$94  = 32'd0;
+            \$107  = 32'd0;
           end
       4'h1:
           /* empty */;
@@ -10051,23 +10203,23 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2230$0 , \port$223
       4'h4:
           if (stop) begin
           end else if (s_hold) begin
-            \$94  = \$73 [31:0];
+            \$107  = \$86 [31:0];
           end
     endcase
     if (\soft ) begin
-      \$94  = 32'd0;
+      \$107  = 32'd0;
     end
     if (rst) begin
-      \$94  = 32'd0;
+      \$107  = 32'd0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
-    \$95  = rejections;
+    \$108  = rejections;
     casez (extend_state)
       4'h0:
           if (start) begin
-            \$95  = 32'd0;
+            \$108  = 32'd0;
           end
       4'h1:
           /* empty */;
@@ -10080,32 +10232,32 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2230$0 , \port$223
       4'h6:
           /* empty */;
       4'h7:
-          if (\$77 ) begin
-            if (\$78 ) begin
-              \$95  = \$80 [31:0];
+          if (\$90 ) begin
+            if (\$91 ) begin
+              \$108  = \$93 [31:0];
             end
           end
     endcase
     if (\soft ) begin
-      \$95  = 32'd0;
+      \$108  = 32'd0;
     end
     if (rst) begin
-      \$95  = 32'd0;
+      \$108  = 32'd0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
-    \$96  = accepted;
+    \$109  = accepted;
     casez (extend_state)
       4'h0:
           if (start) begin
-            \$96  = 10'h000;
+            \$109  = 10'h000;
           end
       4'h1:
           /* empty */;
       4'h2:
-          if (\$72 ) begin
-            \$96  = 10'h001;
+          if (\$85 ) begin
+            \$109  = 10'h001;
           end
       4'h4:
           /* empty */;
@@ -10114,173 +10266,206 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2230$0 , \port$223
       4'h6:
           /* empty */;
       4'h7:
-          if (\$77 ) begin
-            if (\$78 ) begin
-            end else if (\$79 ) begin
-              \$96  = \$81 [9:0];
+          if (\$90 ) begin
+            if (\$91 ) begin
+            end else if (\$92 ) begin
+              \$109  = \$94 [9:0];
             end
           end
       4'h8:
-          if (\$82 ) begin
-            \$96  = \$83 [9:0];
+          if (\$95 ) begin
+            \$109  = \$96 [9:0];
           end
     endcase
     if (\soft ) begin
-      \$96  = 10'h000;
+      \$109  = 10'h000;
     end
     if (rst) begin
-      \$96  = 10'h000;
+      \$109  = 10'h000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
-    \$97  = extend_state;
+    \$110  = extend_state;
     casez (extend_state)
       4'h0:
           if (start) begin
-            \$97  = 4'h1;
+            \$110  = 4'h1;
           end
       4'h1:
           if (ready) begin
-            \$97  = 4'h2;
+            \$110  = 4'h2;
           end
       4'h2:
-          if (\$72 ) begin
-            \$97  = 4'h3;
+          if (\$85 ) begin
+            \$110  = 4'h3;
           end
       4'h4:
           if (stop) begin
-            \$97  = 4'h0;
+            \$110  = 4'h0;
           end else if (s_hold) begin
-            \$97  = 4'h5;
+            \$110  = 4'h5;
           end
       4'h5:
-          \$97  = 4'h6;
+          \$110  = 4'h6;
       4'h6:
-          if (\$75 ) begin
-            \$97  = 4'h7;
+          if (\$88 ) begin
+            \$110  = 4'h7;
           end
       4'h7:
-          if (\$77 ) begin
+          if (\$90 ) begin
             (* full_case = 1 *)
-            if (\$78 ) begin
-              \$97  = 4'h4;
-            end else if (\$79 ) begin
-              \$97  = 4'h3;
+            if (\$91 ) begin
+              \$110  = 4'h4;
+            end else if (\$92 ) begin
+              \$110  = 4'h3;
             end else begin
-              \$97  = 4'h8;
+              \$110  = 4'h8;
             end
           end
       4'h8:
-          if (\$82 ) begin
-            \$97  = 4'h3;
+          if (\$95 ) begin
+            \$110  = 4'h3;
           end
       4'h3:
           if (nodes__ready) begin
             (* full_case = 1 *)
             if (full) begin
-              \$97  = 4'h0;
+              \$110  = 4'h0;
             end else begin
-              \$97  = 4'h4;
+              \$110  = 4'h4;
             end
           end
     endcase
     if (\soft ) begin
-      \$97  = 4'h0;
+      \$110  = 4'h0;
     end
     if (rst) begin
-      \$97  = 4'h0;
+      \$110  = 4'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
-    \$98  = ins_state;
+    \$111  = parent;
     casez (extend_state)
       4'h0:
           /* empty */;
       4'h1:
           /* empty */;
       4'h2:
-          if (\$72 ) begin
-            \$98  = \config [111:32];
-          end
-      4'h4:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          if (\$77 ) begin
-            if (\$78 ) begin
-            end else if (\$79 ) begin
-              \$98  = \new ;
-            end
-          end
-      4'h8:
-          if (\$82 ) begin
-            \$98  = \new ;
-          end
-    endcase
-    if (\soft ) begin
-      \$98  = 80'h00000000000000000000;
-    end
-    if (rst) begin
-      \$98  = 80'h00000000000000000000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
-    \$99  = c_index;
-    casez (extend_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          if (\$72 ) begin
-            \$99  = 9'h000;
-          end
-      4'h4:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          if (\$77 ) begin
-            if (\$78 ) begin
-            end else if (\$79 ) begin
-              \$99  = accepted[8:0];
-            end
-          end
-      4'h8:
-          if (\$82 ) begin
-            \$99  = accepted[8:0];
-          end
-    endcase
-    if (\soft ) begin
-      \$99  = 9'h000;
-    end
-    if (rst) begin
-      \$99  = 9'h000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
-    \$100  = running;
-    casez (extend_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          if (\$72 ) begin
-            \$100  = 1'h1;
+          if (\$85 ) begin
+            \$111  = 9'h000;
           end
       4'h4:
           if (stop) begin
-            \$100  = 1'h0;
+          end else if (s_hold) begin
+            \$111  = s_parent;
+          end
+    endcase
+    if (\soft ) begin
+      \$111  = 9'h000;
+    end
+    if (rst) begin
+      \$111  = 9'h000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
+    \$112  = ins_state;
+    casez (extend_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          if (\$85 ) begin
+            \$112  = \config [111:32];
+          end
+      4'h4:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          if (\$88 ) begin
+            if (probe_go) begin
+              \$112  = \new ;
+            end
+          end
+      4'h7:
+          if (\$90 ) begin
+            if (\$91 ) begin
+            end else if (\$92 ) begin
+              \$112  = \new ;
+            end
+          end
+      4'h8:
+          if (\$95 ) begin
+            \$112  = \new ;
+          end
+    endcase
+    if (\soft ) begin
+      \$112  = 80'h00000000000000000000;
+    end
+    if (rst) begin
+      \$112  = 80'h00000000000000000000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
+    \$113  = c_index;
+    casez (extend_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          if (\$85 ) begin
+            \$113  = 9'h000;
+          end
+      4'h4:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          if (\$88 ) begin
+            if (probe_go) begin
+              \$113  = accepted[8:0];
+            end
+          end
+      4'h7:
+          if (\$90 ) begin
+            if (\$91 ) begin
+            end else if (\$92 ) begin
+              \$113  = accepted[8:0];
+            end
+          end
+      4'h8:
+          if (\$95 ) begin
+            \$113  = accepted[8:0];
+          end
+    endcase
+    if (\soft ) begin
+      \$113  = 9'h000;
+    end
+    if (rst) begin
+      \$113  = 9'h000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
+    \$114  = running;
+    casez (extend_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          if (\$85 ) begin
+            \$114  = 1'h1;
+          end
+      4'h4:
+          if (stop) begin
+            \$114  = 1'h0;
           end
       4'h5:
           /* empty */;
@@ -10293,20 +10478,20 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2230$0 , \port$223
       4'h3:
           if (nodes__ready) begin
             if (full) begin
-              \$100  = 1'h0;
+              \$114  = 1'h0;
             end
           end
     endcase
     if (\soft ) begin
-      \$100  = 1'h0;
+      \$114  = 1'h0;
     end
     if (rst) begin
-      \$100  = 1'h0;
+      \$114  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
-    \$101  = sample;
+    \$115  = sample;
     casez (extend_state)
       4'h0:
           /* empty */;
@@ -10317,19 +10502,19 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2230$0 , \port$223
       4'h4:
           if (stop) begin
           end else if (s_hold) begin
-            \$101  = s_sample;
+            \$115  = s_sample;
           end
     endcase
     if (\soft ) begin
-      \$101  = 64'h0000000000000000;
+      \$115  = 64'h0000000000000000;
     end
     if (rst) begin
-      \$101  = 64'h0000000000000000;
+      \$115  = 64'h0000000000000000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
-    \$102  = node;
+    \$116  = node;
     casez (extend_state)
       4'h0:
           /* empty */;
@@ -10340,41 +10525,18 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2230$0 , \port$223
       4'h4:
           if (stop) begin
           end else if (s_hold) begin
-            \$102  = s_node;
+            \$116  = s_node;
           end
     endcase
     if (\soft ) begin
-      \$102  = 80'h00000000000000000000;
+      \$116  = 80'h00000000000000000000;
     end
     if (rst) begin
-      \$102  = 80'h00000000000000000000;
+      \$116  = 80'h00000000000000000000;
     end
   end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
-    \$103  = parent;
-    casez (extend_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          /* empty */;
-      4'h4:
-          if (stop) begin
-          end else if (s_hold) begin
-            \$103  = s_parent;
-          end
-    endcase
-    if (\soft ) begin
-      \$103  = 9'h000;
-    end
-    if (rst) begin
-      \$103  = 9'h000;
-    end
-  end
-  assign map__addr = { \$105 , \$104  };
-  assign map_addr = { \$105 , \$104  };
+  assign map__addr = { \$118 , \$117  };
+  assign map_addr = { \$118 , \$117  };
   assign map_en = map__en;
   assign map__data = map_data;
   assign seed = \config [31:0];
@@ -10389,14 +10551,12 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2230$0 , \port$223
   assign sample__payload = q_sample;
   assign \node$19  = node;
   assign \sample$21  = sample;
-  assign nodes__payload = { \$85 , 2'h0 };
-  assign rec = { \$85 , 2'h0 };
+  assign rec = nodes__payload;
   assign pend_state = ins_state;
   assign c_state = ins_state;
   assign pend_index = c_index;
-  assign \port$2230$0  = \$104 ;
-  assign \port$2234$0  = \$105 ;
-  assign \port$6805$0  = \$85 ;
+  assign \port$2259$0  = \$117 ;
+  assign \port$2263$0  = \$118 ;
   assign \config.seed  = \config [31:0];
   assign \config.start  = \config [111:32];
   assign \config.start.x  = \config [63:32];
@@ -10436,20 +10596,20 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2230$0 , \port$223
   assign \sample[1]  = sample[63:32];
   assign \sample$21[0]  = sample[31:0];
   assign \sample$21[1]  = sample[63:32];
-  assign \nodes__payload.core  = 2'h0;
-  assign \nodes__payload.index  = \$85 [8:0];
-  assign \nodes__payload.parent  = \$85 [17:9];
-  assign \nodes__payload.state  = \$85 [97:18];
-  assign \nodes__payload.state.x  = \$85 [49:18];
-  assign \nodes__payload.state.y  = \$85 [81:50];
-  assign \nodes__payload.state.theta  = \$85 [97:82];
-  assign \rec.core  = 2'h0;
-  assign \rec.index  = \$85 [8:0];
-  assign \rec.parent  = \$85 [17:9];
-  assign \rec.state  = \$85 [97:18];
-  assign \rec.state.x  = \$85 [49:18];
-  assign \rec.state.y  = \$85 [81:50];
-  assign \rec.state.theta  = \$85 [97:82];
+  assign \nodes__payload.core  = nodes__payload[1:0];
+  assign \nodes__payload.index  = nodes__payload[10:2];
+  assign \nodes__payload.parent  = nodes__payload[19:11];
+  assign \nodes__payload.state  = nodes__payload[99:20];
+  assign \nodes__payload.state.x  = nodes__payload[51:20];
+  assign \nodes__payload.state.y  = nodes__payload[83:52];
+  assign \nodes__payload.state.theta  = nodes__payload[99:84];
+  assign \rec.core  = nodes__payload[1:0];
+  assign \rec.index  = nodes__payload[10:2];
+  assign \rec.parent  = nodes__payload[19:11];
+  assign \rec.state  = nodes__payload[99:20];
+  assign \rec.state.x  = nodes__payload[51:20];
+  assign \rec.state.y  = nodes__payload[83:52];
+  assign \rec.state.theta  = nodes__payload[99:84];
   assign \ins_state.x  = ins_state[31:0];
   assign \ins_state.y  = ins_state[63:32];
   assign \ins_state.theta  = ins_state[79:64];
@@ -10477,6 +10637,10 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2230$0 , \port$223
   assign \s_node.x  = s_node[31:0];
   assign \s_node.y  = s_node[63:32];
   assign \s_node.theta  = s_node[79:64];
+  assign nodes__payload[99:20] = ins_state;
+  assign nodes__payload[19:11] = parent;
+  assign nodes__payload[10:2] = c_index;
+  assign nodes__payload[1:0] = 2'h0;
   assign p1[63:32] = \new [63:32];
   assign p1[31:0] = \new [31:0];
   assign p0[63:32] = node[63:32];
@@ -10484,14 +10648,14 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2230$0 , \port$223
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core0.col (rst, \port$2230$0 , \port$2234$0 , map_data, \soft , p0, p1, start, map_en, done, free, clk);
+module \rrt_axi.system.core0.col (rst, \port$2259$0 , \port$2263$0 , map_data, \soft , p0, p1, start, map_en, done, free, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$4  = 0;
   input rst;
   wire rst;
-  output [6:0] \port$2230$0 ;
-  wire [6:0] \port$2230$0 ;
-  output [6:0] \port$2234$0 ;
-  wire [6:0] \port$2234$0 ;
+  output [6:0] \port$2259$0 ;
+  wire [6:0] \port$2259$0 ;
+  output [6:0] \port$2263$0 ;
+  wire [6:0] \port$2263$0 ;
   input map_data;
   wire map_data;
   input \soft ;
@@ -11200,8 +11364,8 @@ module \rrt_axi.system.core0.col (rst, \port$2230$0 , \port$2234$0 , map_data, \
   assign nc0 = \$26 [8:0];
   assign nc1 = \$30 [8:0];
   assign map_addr = { \$30 [6:0], \$26 [6:0] };
-  assign \port$2230$0  = \$26 [6:0];
-  assign \port$2234$0  = \$30 [6:0];
+  assign \port$2259$0  = \$26 [6:0];
+  assign \port$2263$0  = \$30 [6:0];
   assign \p0[0]  = p0[31:0];
   assign \p0[1]  = p0[63:32];
   assign \p1[0]  = p1[31:0];
@@ -11228,14 +11392,14 @@ module \rrt_axi.system.core0.col (rst, \port$2230$0 , \port$2234$0 , map_data, \
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core0.ext (rst, \soft , \port$6676$320 , init, start, sample, node, ready, \done$28 , \new , clk);
+module \rrt_axi.system.core0.ext (rst, \soft , \port$6792$320 , init, start, sample, node, ready, \done$28 , \new , clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$5  = 0;
   input rst;
   wire rst;
   input \soft ;
   wire \soft ;
-  input [47:0] \port$6676$320 ;
-  wire [47:0] \port$6676$320 ;
+  input [47:0] \port$6792$320 ;
+  wire [47:0] \port$6792$320 ;
   input init;
   wire init;
   input start;
@@ -11383,44 +11547,44 @@ module \rrt_axi.system.core0.ext (rst, \soft , \port$6676$320 , init, start, sam
   assign \$29  = $signed(angle) - $signed(node[79:64]);
   assign \$30  = \$26  ? \$28  : { \$29 [16], \$29  };
   assign \$31  = \$22  ? \$24  : \$30 ;
-  assign \$32  = $signed(dth) > $signed(\port$6676$320 [47:32]);
-  assign \$33  = - $signed(\port$6676$320 [47:32]);
+  assign \$32  = $signed(dth) > $signed(\port$6792$320 [47:32]);
+  assign \$33  = - $signed(\port$6792$320 [47:32]);
   assign \$34  = $signed(dth) < $signed(\$33 );
-  assign \$35  = - $signed(\port$6676$320 [47:32]);
+  assign \$35  = - $signed(\port$6792$320 [47:32]);
   assign \$36  = \$34  ? \$35  : { dth[15], dth };
-  assign \$37  = \$32  ? { \port$6676$320 [47], \port$6676$320 [47:32] } : \$36 ;
+  assign \$37  = \$32  ? { \port$6792$320 [47], \port$6792$320 [47:32] } : \$36 ;
   assign \$38  = $signed(node[79:64]) + $signed(\$37 );
   assign \$39  = $signed(\$38 ) > $signed(16'h6488);
-  assign \$40  = $signed(dth) > $signed(\port$6676$320 [47:32]);
-  assign \$41  = - $signed(\port$6676$320 [47:32]);
+  assign \$40  = $signed(dth) > $signed(\port$6792$320 [47:32]);
+  assign \$41  = - $signed(\port$6792$320 [47:32]);
   assign \$42  = $signed(dth) < $signed(\$41 );
-  assign \$43  = - $signed(\port$6676$320 [47:32]);
+  assign \$43  = - $signed(\port$6792$320 [47:32]);
   assign \$44  = \$42  ? \$43  : { dth[15], dth };
-  assign \$45  = \$40  ? { \port$6676$320 [47], \port$6676$320 [47:32] } : \$44 ;
+  assign \$45  = \$40  ? { \port$6792$320 [47], \port$6792$320 [47:32] } : \$44 ;
   assign \$46  = $signed(node[79:64]) + $signed(\$45 );
   assign \$47  = $signed(\$46 ) - $signed(17'h0c910);
-  assign \$48  = $signed(dth) > $signed(\port$6676$320 [47:32]);
-  assign \$49  = - $signed(\port$6676$320 [47:32]);
+  assign \$48  = $signed(dth) > $signed(\port$6792$320 [47:32]);
+  assign \$49  = - $signed(\port$6792$320 [47:32]);
   assign \$50  = $signed(dth) < $signed(\$49 );
-  assign \$51  = - $signed(\port$6676$320 [47:32]);
+  assign \$51  = - $signed(\port$6792$320 [47:32]);
   assign \$52  = \$50  ? \$51  : { dth[15], dth };
-  assign \$53  = \$48  ? { \port$6676$320 [47], \port$6676$320 [47:32] } : \$52 ;
+  assign \$53  = \$48  ? { \port$6792$320 [47], \port$6792$320 [47:32] } : \$52 ;
   assign \$54  = $signed(node[79:64]) + $signed(\$53 );
   assign \$55  = $signed(\$54 ) < $signed(16'h9b78);
-  assign \$56  = $signed(dth) > $signed(\port$6676$320 [47:32]);
-  assign \$57  = - $signed(\port$6676$320 [47:32]);
+  assign \$56  = $signed(dth) > $signed(\port$6792$320 [47:32]);
+  assign \$57  = - $signed(\port$6792$320 [47:32]);
   assign \$58  = $signed(dth) < $signed(\$57 );
-  assign \$59  = - $signed(\port$6676$320 [47:32]);
+  assign \$59  = - $signed(\port$6792$320 [47:32]);
   assign \$60  = \$58  ? \$59  : { dth[15], dth };
-  assign \$61  = \$56  ? { \port$6676$320 [47], \port$6676$320 [47:32] } : \$60 ;
+  assign \$61  = \$56  ? { \port$6792$320 [47], \port$6792$320 [47:32] } : \$60 ;
   assign \$62  = $signed(node[79:64]) + $signed(\$61 );
   assign \$63  = $signed(\$62 ) + $signed(17'h0c910);
-  assign \$64  = $signed(dth) > $signed(\port$6676$320 [47:32]);
-  assign \$65  = - $signed(\port$6676$320 [47:32]);
+  assign \$64  = $signed(dth) > $signed(\port$6792$320 [47:32]);
+  assign \$65  = - $signed(\port$6792$320 [47:32]);
   assign \$66  = $signed(dth) < $signed(\$65 );
-  assign \$67  = - $signed(\port$6676$320 [47:32]);
+  assign \$67  = - $signed(\port$6792$320 [47:32]);
   assign \$68  = \$66  ? \$67  : { dth[15], dth };
-  assign \$69  = \$64  ? { \port$6676$320 [47], \port$6676$320 [47:32] } : \$68 ;
+  assign \$69  = \$64  ? { \port$6792$320 [47], \port$6792$320 [47:32] } : \$68 ;
   assign \$70  = $signed(node[79:64]) + $signed(\$69 );
   assign \$71  = \$55  ? \$63  : { \$70 [17], \$70  };
   assign \$72  = \$39  ? \$47  : \$71 ;
@@ -11473,10 +11637,10 @@ module \rrt_axi.system.core0.ext (rst, \soft , \port$6676$320 , init, start, sam
   );
   \rrt_axi.system.core0.ext.pre  pre (
     .a(\$82 ),
-    .\a$11 (\port$6676$320 [13:0]),
+    .\a$11 (\port$6792$320 [13:0]),
     .clk(clk),
     .done(\done$29 ),
-    .\port$7135$0 (\$83 ),
+    .\port$7256$0 (\$83 ),
     .rst(rst),
     .\soft (\soft ),
     .start(\start$8 )
@@ -11822,11 +11986,11 @@ module \rrt_axi.system.core0.ext (rst, \soft , \port$6676$320 , init, start, sam
       \$81  = 80'h00000000000000000000;
     end
   end
-  assign a = \port$6676$320 [13:0];
-  assign step = \port$6676$320 [31:0];
+  assign a = \port$6792$320 [13:0];
+  assign step = \port$6792$320 [31:0];
   assign b = 17'h136ea;
   assign p = { \$83 , \$82  };
-  assign max_turn = \port$6676$320 [47:32];
+  assign max_turn = \port$6792$320 [47:32];
   assign \sample[0]  = sample[31:0];
   assign \sample[1]  = sample[63:32];
   assign \node.x  = node[31:0];
@@ -12498,7 +12662,7 @@ module \rrt_axi.system.core0.ext.cordic (rst, angle, x_out, y_out, \soft , start
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core0.ext.pre (rst, \soft , \a$11 , start, a, \port$7135$0 , done, clk);
+module \rrt_axi.system.core0.ext.pre (rst, \soft , \a$11 , start, a, \port$7256$0 , done, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$7  = 0;
   input rst;
   wire rst;
@@ -12510,8 +12674,8 @@ module \rrt_axi.system.core0.ext.pre (rst, \soft , \a$11 , start, a, \port$7135$
   wire start;
   output [13:0] a;
   reg [13:0] a = 14'h0000;
-  output [16:0] \port$7135$0 ;
-  wire [16:0] \port$7135$0 ;
+  output [16:0] \port$7256$0 ;
+  wire [16:0] \port$7256$0 ;
   output done;
   reg done = 1'h0;
   input clk;
@@ -12708,7 +12872,7 @@ module \rrt_axi.system.core0.ext.pre (rst, \soft , \a$11 , start, a, \port$7135$
   end
   assign p = { acc[16:0], a };
   assign b = 17'h136ea;
-  assign \port$7135$0  = acc[16:0];
+  assign \port$7256$0  = acc[16:0];
   assign \$1  = { b1, 1'h0 };
   assign \$6  = fsm_state;
   assign \$7  = 18'h26dd4;
@@ -12717,7 +12881,7 @@ module \rrt_axi.system.core0.ext.pre (rst, \soft , \a$11 , start, a, \port$7135$
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core0.sampler (rst, \soft , seed, \port$6676$112 , sample__ready, load, sample__payload, sample__valid, clk);
+module \rrt_axi.system.core0.sampler (rst, \soft , seed, \port$6792$112 , sample__ready, load, sample__payload, sample__valid, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$8  = 0;
   input rst;
   wire rst;
@@ -12725,8 +12889,8 @@ module \rrt_axi.system.core0.sampler (rst, \soft , seed, \port$6676$112 , sample
   wire \soft ;
   input [31:0] seed;
   wire [31:0] seed;
-  input [207:0] \port$6676$112 ;
-  wire [207:0] \port$6676$112 ;
+  input [207:0] \port$6792$112 ;
+  wire [207:0] \port$6792$112 ;
   input sample__ready;
   wire sample__ready;
   input load;
@@ -12837,9 +13001,9 @@ module \rrt_axi.system.core0.sampler (rst, \soft , seed, \port$6676$112 , sample
   assign \$32  = lfsr_step14[0] ? 32'd2149580803 : 32'd0;
   assign lfsr_step15 = \$31  ^ \$32 ;
   assign \$33  = hi - lo;
-  assign use_goal = u < \port$6676$112 [207:192];
-  assign \$34  = use_goal ? \port$6676$112 [142:128] : coord0;
-  assign \$35  = use_goal ? \port$6676$112 [174:160] : coord1;
+  assign use_goal = u < \port$6792$112 [207:192];
+  assign \$34  = use_goal ? \port$6792$112 [142:128] : coord0;
+  assign \$35  = use_goal ? \port$6792$112 [174:160] : coord1;
   assign \$36  = ! fsm_state;
   assign \$37  = fsm_state == 1'h1;
   assign \$38  = fsm_state == 2'h2;
@@ -12894,24 +13058,24 @@ module \rrt_axi.system.core0.sampler (rst, \soft , seed, \port$6676$112 , sample
     .a(\$53 ),
     .clk(clk),
     .done(done),
-    .\port$1114$0 (lfsr_step0[0]),
-    .\port$1117$0 (lfsr_step1[0]),
-    .\port$1120$0 (lfsr_step2[0]),
-    .\port$1123$0 (lfsr_step3[0]),
-    .\port$1126$0 (lfsr_step4[0]),
-    .\port$1129$0 (lfsr_step5[0]),
-    .\port$1132$0 (lfsr_step6[0]),
-    .\port$1135$0 (lfsr_step7[0]),
-    .\port$1138$0 (lfsr_step8[0]),
-    .\port$1141$0 (lfsr_step9[0]),
-    .\port$1144$0 (lfsr_step10[0]),
-    .\port$1147$0 (lfsr_step11[0]),
-    .\port$1150$0 (lfsr_step12[0]),
-    .\port$1153$0 (lfsr_step13[0]),
-    .\port$1156$0 (lfsr_step14[0]),
-    .\port$1163$0 (\$33 ),
-    .\port$6867$0 (state[0]),
-    .\port$6888$0 (\$54 ),
+    .\port$1141$0 (lfsr_step0[0]),
+    .\port$1144$0 (lfsr_step1[0]),
+    .\port$1147$0 (lfsr_step2[0]),
+    .\port$1150$0 (lfsr_step3[0]),
+    .\port$1153$0 (lfsr_step4[0]),
+    .\port$1156$0 (lfsr_step5[0]),
+    .\port$1159$0 (lfsr_step6[0]),
+    .\port$1162$0 (lfsr_step7[0]),
+    .\port$1165$0 (lfsr_step8[0]),
+    .\port$1168$0 (lfsr_step9[0]),
+    .\port$1171$0 (lfsr_step10[0]),
+    .\port$1174$0 (lfsr_step11[0]),
+    .\port$1177$0 (lfsr_step12[0]),
+    .\port$1180$0 (lfsr_step13[0]),
+    .\port$1183$0 (lfsr_step14[0]),
+    .\port$1190$0 (\$33 ),
+    .\port$6988$0 (state[0]),
+    .\port$7009$0 (\$54 ),
     .rst(rst),
     .\soft (\soft ),
     .start(start)
@@ -12921,9 +13085,9 @@ module \rrt_axi.system.core0.sampler (rst, \soft , seed, \port$6676$112 , sample
     (* full_case = 1 *)
     casez (axis)
       1'h0:
-          lo = \port$6676$112 [14:0];
+          lo = \port$6792$112 [14:0];
       1'h1:
-          lo = \port$6676$112 [46:32];
+          lo = \port$6792$112 [46:32];
     endcase
   end
   always @* begin
@@ -12931,9 +13095,9 @@ module \rrt_axi.system.core0.sampler (rst, \soft , seed, \port$6676$112 , sample
     (* full_case = 1 *)
     casez (axis)
       1'h0:
-          hi = \port$6676$112 [79:64];
+          hi = \port$6792$112 [79:64];
       1'h1:
-          hi = \port$6676$112 [111:96];
+          hi = \port$6792$112 [111:96];
     endcase
   end
   always @* begin
@@ -13166,22 +13330,22 @@ module \rrt_axi.system.core0.sampler (rst, \soft , seed, \port$6676$112 , sample
       \$52  = 15'h0000;
     end
   end
-  assign \lo$19  = \port$6676$112 [63:0];
-  assign \hi$21  = \port$6676$112 [127:64];
+  assign \lo$19  = \port$6792$112 [63:0];
+  assign \hi$21  = \port$6792$112 [127:64];
   assign span = { \$33 [16], \$33  };
   assign a = { lfsr_step14[0], lfsr_step13[0], lfsr_step12[0], lfsr_step11[0], lfsr_step10[0], lfsr_step9[0], lfsr_step8[0], lfsr_step7[0], lfsr_step6[0], lfsr_step5[0], lfsr_step4[0], lfsr_step3[0], lfsr_step2[0], lfsr_step1[0], lfsr_step0[0], state[0] };
   assign b = { \$33 [16], \$33  };
-  assign goal_bias = \port$6676$112 [207:192];
-  assign goal = \port$6676$112 [191:128];
+  assign goal_bias = \port$6792$112 [207:192];
+  assign goal = \port$6792$112 [191:128];
   assign p = { \$54 , \$53  };
-  assign \lo$19[0]  = \port$6676$112 [31:0];
-  assign \lo$19[1]  = \port$6676$112 [63:32];
-  assign \hi$21[0]  = \port$6676$112 [95:64];
-  assign \hi$21[1]  = \port$6676$112 [127:96];
+  assign \lo$19[0]  = \port$6792$112 [31:0];
+  assign \lo$19[1]  = \port$6792$112 [63:32];
+  assign \hi$21[0]  = \port$6792$112 [95:64];
+  assign \hi$21[1]  = \port$6792$112 [127:96];
   assign \sample__payload[0]  = sample__payload[31:0];
   assign \sample__payload[1]  = sample__payload[63:32];
-  assign \goal[0]  = \port$6676$112 [159:128];
-  assign \goal[1]  = \port$6676$112 [191:160];
+  assign \goal[0]  = \port$6792$112 [159:128];
+  assign \goal[1]  = \port$6792$112 [191:160];
   assign sample__payload[63:32] = { 17'h00000, \$35  };
   assign sample__payload[31:0] = { 17'h00000, \$34  };
   assign \$1  = { 1'h0, state[31:1] };
@@ -13206,29 +13370,11 @@ module \rrt_axi.system.core0.sampler (rst, \soft , seed, \port$6676$112 , sample
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core0.sampler.mul (rst, \port$1114$0 , \port$1117$0 , \port$1120$0 , \port$1123$0 , \port$1126$0 , \port$1129$0 , \port$1132$0 , \port$1135$0 , \port$1138$0 , \port$1141$0 , \port$1144$0 , \port$1147$0 , \port$1150$0 , \port$1153$0 , \port$1156$0 , \port$1163$0 , \soft , start, \port$6867$0 , a
-, \port$6888$0 , done, clk);
+module \rrt_axi.system.core0.sampler.mul (rst, \port$1141$0 , \port$1144$0 , \port$1147$0 , \port$1150$0 , \port$1153$0 , \port$1156$0 , \port$1159$0 , \port$1162$0 , \port$1165$0 , \port$1168$0 , \port$1171$0 , \port$1174$0 , \port$1177$0 , \port$1180$0 , \port$1183$0 , \port$1190$0 , \soft , start, \port$6988$0 , a
+, \port$7009$0 , done, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$9  = 0;
   input rst;
   wire rst;
-  input \port$1114$0 ;
-  wire \port$1114$0 ;
-  input \port$1117$0 ;
-  wire \port$1117$0 ;
-  input \port$1120$0 ;
-  wire \port$1120$0 ;
-  input \port$1123$0 ;
-  wire \port$1123$0 ;
-  input \port$1126$0 ;
-  wire \port$1126$0 ;
-  input \port$1129$0 ;
-  wire \port$1129$0 ;
-  input \port$1132$0 ;
-  wire \port$1132$0 ;
-  input \port$1135$0 ;
-  wire \port$1135$0 ;
-  input \port$1138$0 ;
-  wire \port$1138$0 ;
   input \port$1141$0 ;
   wire \port$1141$0 ;
   input \port$1144$0 ;
@@ -13241,18 +13387,36 @@ module \rrt_axi.system.core0.sampler.mul (rst, \port$1114$0 , \port$1117$0 , \po
   wire \port$1153$0 ;
   input \port$1156$0 ;
   wire \port$1156$0 ;
-  input [16:0] \port$1163$0 ;
-  wire [16:0] \port$1163$0 ;
+  input \port$1159$0 ;
+  wire \port$1159$0 ;
+  input \port$1162$0 ;
+  wire \port$1162$0 ;
+  input \port$1165$0 ;
+  wire \port$1165$0 ;
+  input \port$1168$0 ;
+  wire \port$1168$0 ;
+  input \port$1171$0 ;
+  wire \port$1171$0 ;
+  input \port$1174$0 ;
+  wire \port$1174$0 ;
+  input \port$1177$0 ;
+  wire \port$1177$0 ;
+  input \port$1180$0 ;
+  wire \port$1180$0 ;
+  input \port$1183$0 ;
+  wire \port$1183$0 ;
+  input [16:0] \port$1190$0 ;
+  wire [16:0] \port$1190$0 ;
   input \soft ;
   wire \soft ;
   input start;
   wire start;
-  input \port$6867$0 ;
-  wire \port$6867$0 ;
+  input \port$6988$0 ;
+  wire \port$6988$0 ;
   output [15:0] a;
   reg [15:0] a = 16'h0000;
-  output [17:0] \port$6888$0 ;
-  wire [17:0] \port$6888$0 ;
+  output [17:0] \port$7009$0 ;
+  wire [17:0] \port$7009$0 ;
   output done;
   reg done = 1'h0;
   input clk;
@@ -13290,7 +13454,7 @@ module \rrt_axi.system.core0.sampler.mul (rst, \port$1114$0 , \port$1117$0 , \po
   assign \$4  = a[1] ? \$2  : { 2'h0, \$3  };
   assign total = acc + \$4 ;
   assign \$5  = ! fsm_state;
-  assign \$8  = { \port$1163$0 [16], \port$1163$0  } + \$7 ;
+  assign \$8  = { \port$1190$0 [16], \port$1190$0  } + \$7 ;
   assign \$10  = count + 1'h1;
   assign \$11  = count == 3'h7;
   always @(posedge clk)
@@ -13325,7 +13489,7 @@ module \rrt_axi.system.core0.sampler.mul (rst, \port$1114$0 , \port$1117$0 , \po
     casez (fsm_state)
       1'h0:
           if (start) begin
-            \$12  = { \port$1156$0 , \port$1153$0 , \port$1150$0 , \port$1147$0 , \port$1144$0 , \port$1141$0 , \port$1138$0 , \port$1135$0 , \port$1132$0 , \port$1129$0 , \port$1126$0 , \port$1123$0 , \port$1120$0 , \port$1117$0 , \port$1114$0 , \port$6867$0  };
+            \$12  = { \port$1183$0 , \port$1180$0 , \port$1177$0 , \port$1174$0 , \port$1171$0 , \port$1168$0 , \port$1165$0 , \port$1162$0 , \port$1159$0 , \port$1156$0 , \port$1153$0 , \port$1150$0 , \port$1147$0 , \port$1144$0 , \port$1141$0 , \port$6988$0  };
           end
       1'h1:
           \$12  = { total[1:0], a[15:2] };
@@ -13343,7 +13507,7 @@ module \rrt_axi.system.core0.sampler.mul (rst, \port$1114$0 , \port$1117$0 , \po
     casez (fsm_state)
       1'h0:
           if (start) begin
-            \$13  = { \port$1163$0 [16], \port$1163$0  };
+            \$13  = { \port$1190$0 [16], \port$1190$0  };
           end
     endcase
     if (\soft ) begin
@@ -13450,17 +13614,17 @@ module \rrt_axi.system.core0.sampler.mul (rst, \port$1114$0 , \port$1117$0 , \po
     end
   end
   assign p = { acc[17:0], a };
-  assign \a$11  = { \port$1156$0 , \port$1153$0 , \port$1150$0 , \port$1147$0 , \port$1144$0 , \port$1141$0 , \port$1138$0 , \port$1135$0 , \port$1132$0 , \port$1129$0 , \port$1126$0 , \port$1123$0 , \port$1120$0 , \port$1117$0 , \port$1114$0 , \port$6867$0  };
-  assign b = { \port$1163$0 [16], \port$1163$0  };
-  assign \port$6888$0  = acc[17:0];
+  assign \a$11  = { \port$1183$0 , \port$1180$0 , \port$1177$0 , \port$1174$0 , \port$1171$0 , \port$1168$0 , \port$1165$0 , \port$1162$0 , \port$1159$0 , \port$1156$0 , \port$1153$0 , \port$1150$0 , \port$1147$0 , \port$1144$0 , \port$1141$0 , \port$6988$0  };
+  assign b = { \port$1190$0 [16], \port$1190$0  };
+  assign \port$7009$0  = acc[17:0];
   assign \$1  = { b1, 1'h0 };
   assign \$6  = fsm_state;
-  assign \$7  = { \port$1163$0 [16], \port$1163$0 , 1'h0 };
+  assign \$7  = { \port$1190$0 [16], \port$1190$0 , 1'h0 };
   assign \$9  = { 2'h0, total[20:2] };
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, clear, ins_state, c_index, q_sample, r_state, c_taken, ready, q_ready, r_index, count, clk);
+module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, clear, ins_state, c_index, q_sample, r_state, c_taken, ready, q_ready, best_idx, count, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$10  = 0;
   input rst;
   wire rst;
@@ -13488,8 +13652,8 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
   reg ready;
   output q_ready;
   reg q_ready;
-  output [8:0] r_index;
-  reg [8:0] r_index = 9'h000;
+  output [8:0] best_idx;
+  reg [8:0] best_idx = 9'h000;
   output [9:0] count;
   reg [9:0] count = 10'h000;
   input clk;
@@ -13544,12 +13708,12 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire \$141 ;
   wire \$142 ;
   wire \$143 ;
-  wire [8:0] \$144 ;
-  wire [9:0] \$145 ;
+  wire \$144 ;
+  wire \$145 ;
   wire \$146 ;
   wire \$147 ;
-  wire \$148 ;
-  wire \$149 ;
+  wire [8:0] \$148 ;
+  wire [9:0] \$149 ;
   wire \$15 ;
   wire \$150 ;
   wire \$151 ;
@@ -13590,76 +13754,76 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire \$183 ;
   wire \$184 ;
   wire \$185 ;
-  wire [20:0] \$186 ;
+  wire \$186 ;
   wire \$187 ;
-  wire \$188 ;
+  wire [20:0] \$188 ;
   wire \$189 ;
   wire \$19 ;
   wire \$190 ;
   wire \$191 ;
-  wire [20:0] \$192 ;
-  wire [20:0] \$193 ;
-  wire \$194 ;
-  wire \$195 ;
+  wire \$192 ;
+  wire \$193 ;
+  wire [20:0] \$194 ;
+  wire [20:0] \$195 ;
   wire \$196 ;
   wire \$197 ;
   wire \$198 ;
   wire \$199 ;
   wire [17:0] \$2 ;
   wire [17:0] \$20 ;
-  wire [20:0] \$200 ;
+  wire \$200 ;
   wire \$201 ;
-  wire \$202 ;
+  wire [20:0] \$202 ;
   wire \$203 ;
   wire \$204 ;
   wire \$205 ;
-  wire [20:0] \$206 ;
-  wire [20:0] \$207 ;
+  wire \$206 ;
+  wire \$207 ;
   wire [20:0] \$208 ;
-  wire \$209 ;
+  wire [20:0] \$209 ;
   wire [17:0] \$21 ;
-  wire \$210 ;
+  wire [20:0] \$210 ;
   wire \$211 ;
   wire \$212 ;
   wire \$213 ;
   wire \$214 ;
   wire \$215 ;
-  wire [20:0] \$216 ;
+  wire \$216 ;
   wire \$217 ;
-  wire \$218 ;
+  wire [20:0] \$218 ;
   wire \$219 ;
   wire [17:0] \$22 ;
   wire \$220 ;
   wire \$221 ;
-  wire [20:0] \$222 ;
-  wire [20:0] \$223 ;
-  wire \$224 ;
-  wire \$225 ;
+  wire \$222 ;
+  wire \$223 ;
+  wire [20:0] \$224 ;
+  wire [20:0] \$225 ;
   wire \$226 ;
   wire \$227 ;
   wire \$228 ;
   wire \$229 ;
   wire [5:0] \$23 ;
-  wire [20:0] \$230 ;
+  wire \$230 ;
   wire \$231 ;
-  wire \$232 ;
+  wire [20:0] \$232 ;
   wire \$233 ;
   wire \$234 ;
   wire \$235 ;
-  wire [20:0] \$236 ;
-  wire [20:0] \$237 ;
+  wire \$236 ;
+  wire \$237 ;
   wire [20:0] \$238 ;
   wire [20:0] \$239 ;
   wire [10:0] \$24 ;
-  wire [21:0] \$240 ;
-  wire \$241 ;
-  wire \$242 ;
+  wire [20:0] \$240 ;
+  wire [20:0] \$241 ;
+  wire [21:0] \$242 ;
   wire \$243 ;
   wire \$244 ;
   wire \$245 ;
   wire \$246 ;
   wire \$247 ;
-  wire [10:0] \$248 ;
+  wire \$248 ;
   wire \$249 ;
   wire [10:0] \$25 ;
   wire [10:0] \$250 ;
@@ -13673,16 +13837,16 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire [10:0] \$258 ;
   wire \$259 ;
   wire [5:0] \$26 ;
-  wire [2:0] \$260 ;
-  wire [2:0] \$261 ;
+  wire [10:0] \$260 ;
+  wire \$261 ;
   wire [2:0] \$262 ;
   wire [2:0] \$263 ;
   wire [2:0] \$264 ;
   wire [2:0] \$265 ;
-  wire \$266 ;
-  wire [10:0] \$267 ;
+  wire [2:0] \$266 ;
+  wire [2:0] \$267 ;
   wire \$268 ;
-  wire \$269 ;
+  wire [10:0] \$269 ;
   wire [5:0] \$27 ;
   wire \$270 ;
   wire \$271 ;
@@ -13742,8 +13906,8 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire [18:0] \$32 ;
   wire \$320 ;
   wire \$321 ;
-  wire [6:0] \$322 ;
-  wire \$323 ;
+  wire \$322 ;
+  wire [6:0] \$323 ;
   wire \$324 ;
   wire \$325 ;
   wire \$326 ;
@@ -13752,13 +13916,13 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire \$329 ;
   wire \$33 ;
   wire \$330 ;
-  wire [17:0] \$331 ;
-  wire \$332 ;
-  wire [4:0] \$333 ;
-  wire \$334 ;
+  wire \$331 ;
+  wire [17:0] \$332 ;
+  wire \$333 ;
+  wire [4:0] \$334 ;
   wire \$335 ;
-  wire [4:0] \$336 ;
-  wire \$337 ;
+  wire \$336 ;
+  wire [4:0] \$337 ;
   wire \$338 ;
   wire \$339 ;
   wire [6:0] \$34 ;
@@ -13767,57 +13931,57 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire \$342 ;
   wire \$343 ;
   wire \$344 ;
-  wire [4:0] \$345 ;
-  wire \$346 ;
+  wire \$345 ;
+  wire [4:0] \$346 ;
   wire \$347 ;
-  wire [4:0] \$348 ;
-  wire \$349 ;
+  wire \$348 ;
+  wire [4:0] \$349 ;
   wire [18:0] \$35 ;
   wire \$350 ;
   wire \$351 ;
   wire \$352 ;
   wire \$353 ;
   wire \$354 ;
-  wire [6:0] \$355 ;
-  wire [4:0] \$356 ;
-  wire \$357 ;
+  wire \$355 ;
+  wire [6:0] \$356 ;
+  wire [4:0] \$357 ;
   wire \$358 ;
-  wire [4:0] \$359 ;
+  wire \$359 ;
   wire \$36 ;
-  wire \$360 ;
+  wire [4:0] \$360 ;
   wire \$361 ;
   wire \$362 ;
   wire \$363 ;
   wire \$364 ;
   wire \$365 ;
-  wire [17:0] \$366 ;
-  wire [4:0] \$367 ;
-  wire [18:0] \$368 ;
-  wire \$369 ;
+  wire \$366 ;
+  wire [17:0] \$367 ;
+  wire [4:0] \$368 ;
+  wire [18:0] \$369 ;
   wire [5:0] \$37 ;
   wire \$370 ;
   wire \$371 ;
-  wire [16:0] \$372 ;
-  wire [5:0] \$373 ;
-  wire [10:0] \$374 ;
+  wire \$372 ;
+  wire [16:0] \$373 ;
+  wire [5:0] \$374 ;
   wire [10:0] \$375 ;
-  wire \$376 ;
+  wire [10:0] \$376 ;
   wire \$377 ;
-  wire [33:0] \$378 ;
-  wire \$379 ;
+  wire \$378 ;
+  wire [33:0] \$379 ;
   wire \$38 ;
   wire \$380 ;
   wire \$381 ;
-  wire [8:0] \$382 ;
-  wire [31:0] \$383 ;
-  wire [32:0] \$384 ;
-  wire [31:0] \$385 ;
-  wire [32:0] \$386 ;
-  wire [33:0] \$387 ;
+  wire \$382 ;
+  wire [8:0] \$383 ;
+  wire [31:0] \$384 ;
+  wire [32:0] \$385 ;
+  wire [31:0] \$386 ;
+  wire [32:0] \$387 ;
   wire [33:0] \$388 ;
-  wire [34:0] \$389 ;
+  wire [33:0] \$389 ;
   wire [18:0] \$39 ;
-  wire \$390 ;
+  wire [34:0] \$390 ;
   wire \$391 ;
   wire \$392 ;
   wire \$393 ;
@@ -13825,55 +13989,55 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire \$395 ;
   wire \$396 ;
   wire \$397 ;
-  wire [9:0] \$398 ;
-  wire \$399 ;
+  wire \$398 ;
+  wire [9:0] \$399 ;
   wire \$4 ;
   wire [18:0] \$40 ;
-  wire [10:0] \$400 ;
+  wire \$400 ;
   wire [10:0] \$401 ;
-  wire \$402 ;
-  wire [10:0] \$403 ;
-  wire \$404 ;
-  wire [10:0] \$405 ;
-  wire \$406 ;
-  wire [10:0] \$407 ;
-  wire \$408 ;
-  wire [10:0] \$409 ;
+  wire [10:0] \$402 ;
+  wire \$403 ;
+  wire [10:0] \$404 ;
+  wire \$405 ;
+  wire [10:0] \$406 ;
+  wire \$407 ;
+  wire [10:0] \$408 ;
+  wire \$409 ;
   wire \$41 ;
-  wire \$410 ;
-  wire [10:0] \$411 ;
-  wire \$412 ;
-  wire [2:0] \$413 ;
+  wire [10:0] \$410 ;
+  wire \$411 ;
+  wire [10:0] \$412 ;
+  wire \$413 ;
   wire [2:0] \$414 ;
   wire [2:0] \$415 ;
   wire [2:0] \$416 ;
   wire [2:0] \$417 ;
   wire [2:0] \$418 ;
-  wire \$419 ;
+  wire [2:0] \$419 ;
   wire [6:0] \$42 ;
-  wire [10:0] \$420 ;
-  wire \$421 ;
-  wire [10:0] \$422 ;
-  wire \$423 ;
-  wire [10:0] \$424 ;
-  wire \$425 ;
-  wire [10:0] \$426 ;
-  wire \$427 ;
-  wire [10:0] \$428 ;
-  wire \$429 ;
+  wire \$420 ;
+  wire [10:0] \$421 ;
+  wire \$422 ;
+  wire [10:0] \$423 ;
+  wire \$424 ;
+  wire [10:0] \$425 ;
+  wire \$426 ;
+  wire [10:0] \$427 ;
+  wire \$428 ;
+  wire [10:0] \$429 ;
   wire [18:0] \$43 ;
-  wire [10:0] \$430 ;
-  wire \$431 ;
-  wire [2:0] \$432 ;
+  wire \$430 ;
+  wire [10:0] \$431 ;
+  wire \$432 ;
   wire [2:0] \$433 ;
   wire [2:0] \$434 ;
   wire [2:0] \$435 ;
   wire [2:0] \$436 ;
   wire [2:0] \$437 ;
-  wire [10:0] \$438 ;
+  wire [2:0] \$438 ;
   wire [10:0] \$439 ;
   wire \$44 ;
-  wire \$440 ;
+  wire [10:0] \$440 ;
   wire \$441 ;
   wire \$442 ;
   wire \$443 ;
@@ -13888,85 +14052,84 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire \$451 ;
   wire \$452 ;
   wire \$453 ;
-  wire \$454 ;
-  wire [5:0] \$455 ;
-  wire [18:0] \$456 ;
-  wire [5:0] \$457 ;
-  wire [18:0] \$458 ;
+  wire [5:0] \$454 ;
+  wire [18:0] \$455 ;
+  wire [5:0] \$456 ;
+  wire [18:0] \$457 ;
+  reg \$458 ;
   reg \$459 ;
   wire \$46 ;
-  reg \$460 ;
-  reg [4:0] \$461 ;
-  reg [17:0] \$462 ;
-  reg [3:0] \$463 ;
-  reg [17:0] \$464 ;
-  reg \$465 ;
-  reg [16:0] \$466 ;
-  reg [8:0] \$467 ;
+  reg [4:0] \$460 ;
+  reg [17:0] \$461 ;
+  reg [3:0] \$462 ;
+  reg [17:0] \$463 ;
+  reg \$464 ;
+  reg [16:0] \$465 ;
+  reg [8:0] \$466 ;
+  reg \$467 ;
   reg \$468 ;
-  reg \$469 ;
+  reg [33:0] \$469 ;
   wire \$47 ;
-  reg [33:0] \$470 ;
-  reg [8:0] \$471 ;
+  reg [8:0] \$470 ;
+  reg \$471 ;
   reg \$472 ;
   reg \$473 ;
   reg \$474 ;
-  reg \$475 ;
+  reg [8:0] \$475 ;
   reg [8:0] \$476 ;
-  reg [8:0] \$477 ;
-  reg \$478 ;
-  reg [8:0] \$479 ;
+  reg \$477 ;
+  reg [8:0] \$478 ;
+  reg [16:0] \$479 ;
   wire \$48 ;
   reg [16:0] \$480 ;
-  reg [16:0] \$481 ;
-  reg \$482 ;
-  reg [8:0] \$483 ;
+  reg \$481 ;
+  reg [8:0] \$482 ;
+  reg [33:0] \$483 ;
   reg [33:0] \$484 ;
-  reg [33:0] \$485 ;
-  reg \$486 ;
-  reg [8:0] \$487 ;
-  reg [33:0] \$488 ;
-  reg \$489 ;
+  reg \$485 ;
+  reg [8:0] \$486 ;
+  reg [33:0] \$487 ;
+  reg \$488 ;
+  reg [33:0] \$489 ;
   wire \$49 ;
-  reg [33:0] \$490 ;
-  reg [8:0] \$491 ;
-  reg \$492 ;
-  reg [8:0] \$493 ;
-  reg [9:0] \$494 ;
-  reg [2:0] \$495 ;
-  reg [3:0] \$496 ;
+  reg [8:0] \$490 ;
+  reg \$491 ;
+  reg [8:0] \$492 ;
+  reg [9:0] \$493 ;
+  reg [2:0] \$494 ;
+  reg [3:0] \$495 ;
+  reg [31:0] \$496 ;
   reg [31:0] \$497 ;
   reg [31:0] \$498 ;
   reg [31:0] \$499 ;
   wire [17:0] \$5 ;
   wire \$50 ;
   reg [31:0] \$500 ;
-  reg [31:0] \$501 ;
-  reg [8:0] \$502 ;
-  reg [63:0] \$503 ;
-  reg [4:0] \$504 ;
-  reg [17:0] \$505 ;
+  reg [8:0] \$501 ;
+  reg [63:0] \$502 ;
+  reg [4:0] \$503 ;
+  reg [17:0] \$504 ;
+  reg \$505 ;
   reg \$506 ;
-  reg \$507 ;
-  reg [17:0] \$508 ;
-  reg [4:0] \$509 ;
+  reg [17:0] \$507 ;
+  reg [4:0] \$508 ;
+  reg [16:0] \$509 ;
   wire \$51 ;
-  reg [16:0] \$510 ;
-  reg [17:0] \$511 ;
-  reg [3:0] \$512 ;
-  reg [16:0] \$513 ;
-  reg [9:0] \$514 ;
-  reg [18:0] \$515 ;
+  reg [17:0] \$510 ;
+  reg [3:0] \$511 ;
+  reg [16:0] \$512 ;
+  reg [9:0] \$513 ;
+  reg [18:0] \$514 ;
+  reg \$515 ;
   reg \$516 ;
   reg \$517 ;
   reg \$518 ;
-  reg \$519 ;
+  reg [33:0] \$519 ;
   wire \$52 ;
   reg [33:0] \$520 ;
-  reg [33:0] \$521 ;
+  reg \$521 ;
   reg \$522 ;
-  reg \$523 ;
-  reg [33:0] \$524 ;
+  reg [33:0] \$523 ;
   wire \$53 ;
   wire \$54 ;
   wire \$55 ;
@@ -14019,9 +14182,9 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire [18:0] \$98 ;
   wire [18:0] \$99 ;
   reg \$signal  = 1'h0;
-  reg \$signal$135  = 1'h0;
-  reg [8:0] \$signal$173  = 9'h000;
-  reg [8:0] \$signal$179  = 9'h000;
+  reg \$signal$141  = 1'h0;
+  reg [8:0] \$signal$177  = 9'h000;
+  reg [8:0] \$signal$183  = 9'h000;
   reg [16:0] B;
   reg [8:0] a_addr = 9'h000;
   reg [16:0] a_gap = 17'h00000;
@@ -14033,10 +14196,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
   reg b_par = 1'h0;
   reg [33:0] b_sq = 34'h000000000;
   reg b_valid = 1'h0;
-  (* init = 34'h000000000 *)
-  wire [33:0] best_d2;
-  (* init = 9'h000 *)
-  wire [8:0] best_idx;
+  reg [33:0] best_d2 = 34'h000000000;
   reg best_valid = 1'h0;
   wire [18:0] bnd;
   wire [8:0] bo_addr;
@@ -14153,6 +14313,8 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
   reg [16:0] lo_mask;
   reg [16:0] max_lo0;
   reg [16:0] max_lo1;
+  wire [33:0] nb_d2;
+  wire nb_valid;
   wire [8:0] next_rd__addr;
   wire [9:0] next_rd__data;
   wire [8:0] \next_rd__data.idx ;
@@ -14188,13 +14350,16 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
   reg querying;
   reg [4:0] r = 5'h00;
   reg [17:0] rB = 18'h00000;
-  reg [33:0] r_d2 = 34'h000000000;
+  (* init = 34'h000000000 *)
+  wire [33:0] r_d2;
   wire [43:0] r_data;
   wire r_en;
   wire [43:0] r_entry;
   wire [8:0] \r_entry.addr ;
   wire \r_entry.par ;
   wire [33:0] \r_entry.sq ;
+  (* init = 9'h000 *)
+  wire [8:0] r_index;
   wire r_rdy;
   wire signed [15:0] \r_state.theta ;
   wire signed [31:0] \r_state.x ;
@@ -15826,152 +15991,152 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
   reg [45:0] _2_;
   always @(posedge clk) begin
     if (node_rd__en) begin
-      _2_ <= node_mem[\$145 [8:0]];
+      _2_ <= node_mem[\$149 [8:0]];
     end
   end
   assign d_word = _2_;
-  assign \$449  = \$448  & bounded_cur;
-  assign \$450  = ~ bounded_cur;
-  assign \$451  = r_d2 < bsq_cur;
-  assign \$452  = best_valid & \$451 ;
-  assign \$453  = \$450  | \$452 ;
-  assign \$454  = ~ w_par;
-  assign \$455  = r + 1'h1;
-  assign \$456  = rB + B;
-  assign \$457  = r + 1'h1;
-  assign \$458  = rB + B;
+  assign \$448  = \$447  & bounded_cur;
+  assign \$449  = ~ bounded_cur;
+  assign \$450  = nb_d2 < bsq_cur;
+  assign \$451  = nb_valid & \$450 ;
+  assign \$452  = \$449  | \$451 ;
+  assign \$453  = ~ w_par;
+  assign \$454  = r + 1'h1;
+  assign \$455  = rB + B;
+  assign \$456  = r + 1'h1;
+  assign \$457  = rB + B;
   always @(posedge clk)
-    it_run <= \$459 ;
+    it_run <= \$458 ;
   always @(posedge clk)
-    it_valid <= \$460 ;
+    it_valid <= \$459 ;
   always @(posedge clk)
-    it_box0 <= \$461 ;
+    it_box0 <= \$460 ;
   always @(posedge clk)
-    it_lo0 <= \$462 ;
+    it_lo0 <= \$461 ;
   always @(posedge clk)
-    it_box1 <= \$463 ;
+    it_box1 <= \$462 ;
   always @(posedge clk)
-    it_lo1 <= \$464 ;
+    it_lo1 <= \$463 ;
   always @(posedge clk)
-    a_valid <= \$465 ;
+    a_valid <= \$464 ;
   always @(posedge clk)
-    a_gap <= \$466 ;
+    a_gap <= \$465 ;
   always @(posedge clk)
-    a_addr <= \$467 ;
+    a_addr <= \$466 ;
   always @(posedge clk)
-    a_par <= \$468 ;
+    a_par <= \$467 ;
   always @(posedge clk)
-    b_valid <= \$469 ;
+    b_valid <= \$468 ;
   always @(posedge clk)
-    b_sq <= \$470 ;
+    b_sq <= \$469 ;
   always @(posedge clk)
-    b_addr <= \$471 ;
+    b_addr <= \$470 ;
   always @(posedge clk)
-    b_par <= \$472 ;
+    b_par <= \$471 ;
   always @(posedge clk)
-    h_pend <= \$473 ;
+    h_pend <= \$472 ;
   always @(posedge clk)
-    w_node <= \$474 ;
+    w_node <= \$473 ;
   always @(posedge clk)
-    hq_valid <= \$475 ;
+    hq_valid <= \$474 ;
   always @(posedge clk)
-    hq_idx <= \$476 ;
+    hq_idx <= \$475 ;
   always @(posedge clk)
-    walk_idx <= \$477 ;
+    walk_idx <= \$476 ;
   always @(posedge clk)
-    \$signal  <= \$478 ;
+    \$signal  <= \$477 ;
   always @(posedge clk)
-    \$signal$173  <= \$479 ;
+    \$signal$177  <= \$478 ;
   always @(posedge clk)
-    diff0 <= \$480 ;
+    diff0 <= \$479 ;
   always @(posedge clk)
-    diff1 <= \$481 ;
+    diff1 <= \$480 ;
   always @(posedge clk)
-    \$signal$135  <= \$482 ;
+    \$signal$141  <= \$481 ;
   always @(posedge clk)
-    \$signal$179  <= \$483 ;
+    \$signal$183  <= \$482 ;
   always @(posedge clk)
-    sq0 <= \$484 ;
+    sq0 <= \$483 ;
   always @(posedge clk)
-    sq1 <= \$485 ;
+    sq1 <= \$484 ;
   always @(posedge clk)
-    e3_valid <= \$486 ;
+    e3_valid <= \$485 ;
   always @(posedge clk)
-    e3_idx <= \$487 ;
+    e3_idx <= \$486 ;
   always @(posedge clk)
-    d2 <= \$488 ;
+    d2 <= \$487 ;
   always @(posedge clk)
-    best_valid <= \$489 ;
+    best_valid <= \$488 ;
   always @(posedge clk)
-    r_d2 <= \$490 ;
+    best_d2 <= \$489 ;
   always @(posedge clk)
-    r_index <= \$491 ;
+    best_idx <= \$490 ;
   always @(posedge clk)
-    c_pending <= \$492 ;
+    c_pending <= \$491 ;
   always @(posedge clk)
-    clear_addr <= \$493 ;
+    clear_addr <= \$492 ;
   always @(posedge clk)
-    count <= \$494 ;
+    count <= \$493 ;
   always @(posedge clk)
-    level <= \$495 ;
+    level <= \$494 ;
   always @(posedge clk)
-    fsm_state <= \$496 ;
+    fsm_state <= \$495 ;
   always @(posedge clk)
-    considered <= \$497 ;
+    considered <= \$496 ;
   always @(posedge clk)
-    box_reads <= \$498 ;
+    box_reads <= \$497 ;
   always @(posedge clk)
-    node_reads <= \$499 ;
+    node_reads <= \$498 ;
   always @(posedge clk)
-    rings <= \$500 ;
+    rings <= \$499 ;
   always @(posedge clk)
-    rebuild_nodes <= \$501 ;
+    rebuild_nodes <= \$500 ;
   always @(posedge clk)
-    sel_addr <= \$502 ;
+    sel_addr <= \$501 ;
   always @(posedge clk)
-    sample <= \$503 ;
+    sample <= \$502 ;
   always @(posedge clk)
-    r <= \$504 ;
+    r <= \$503 ;
   always @(posedge clk)
-    rB <= \$505 ;
+    rB <= \$504 ;
   always @(posedge clk)
-    w_par <= \$506 ;
+    w_par <= \$505 ;
   always @(posedge clk)
-    ring_best_valid <= \$507 ;
+    ring_best_valid <= \$506 ;
   always @(posedge clk)
-    rel0 <= \$508 ;
+    rel0 <= \$507 ;
   always @(posedge clk)
-    cbox0 <= \$509 ;
+    cbox0 <= \$508 ;
   always @(posedge clk)
-    clo0 <= \$510 ;
+    clo0 <= \$509 ;
   always @(posedge clk)
-    rel1 <= \$511 ;
+    rel1 <= \$510 ;
   always @(posedge clk)
-    cbox1 <= \$512 ;
+    cbox1 <= \$511 ;
   always @(posedge clk)
-    clo1 <= \$513 ;
+    clo1 <= \$512 ;
   always @(posedge clk)
-    rb_i <= \$514 ;
+    rb_i <= \$513 ;
   always @(posedge clk)
-    bound <= \$515 ;
+    bound <= \$514 ;
   always @(posedge clk)
-    sq_sel_bound <= \$516 ;
+    sq_sel_bound <= \$515 ;
   always @(posedge clk)
-    sq_dest <= \$517 ;
+    sq_dest <= \$516 ;
   always @(posedge clk)
-    bounded_cur <= \$518 ;
+    bounded_cur <= \$517 ;
   always @(posedge clk)
-    sq_bound_pending <= \$519 ;
+    sq_bound_pending <= \$518 ;
   always @(posedge clk)
-    bsq_next <= \$520 ;
+    bsq_next <= \$519 ;
   always @(posedge clk)
-    bsq_cur <= \$521 ;
+    bsq_cur <= \$520 ;
   always @(posedge clk)
-    init_req <= \$522 ;
+    init_req <= \$521 ;
   always @(posedge clk)
-    bounded_next <= \$523 ;
+    bounded_next <= \$522 ;
   always @(posedge clk)
-    ring_best <= \$524 ;
+    ring_best <= \$523 ;
   assign full = count == 10'h200;
   assign \$1  = $signed(bo_in[17:0]) - $signed(16'h4100);
   assign bo_q0 = $signed(\$2 ) >>> level;
@@ -16118,140 +16283,142 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign \$141  = ring_best < r_entry[42:9];
   assign \$142  = ring_best_valid & \$141 ;
   assign \$143  = \$140  & \$142 ;
-  assign \$144  = fetch ? r_index : node_addr;
-  assign \$145  = rb_node_en ? rb_i : { 1'h0, \$144  };
-  assign \$146  = rb_node_en | node_issue;
-  assign node_rd__en = \$146  | fetch;
-  assign \$147  = head_entry[12:10] == level;
-  assign \$148  = head_entry[9] & \$147 ;
-  assign \$149  = querying & c_start;
-  assign \$150  = querying & c_pending;
-  assign \$151  = ~ d1_valid;
-  assign \$152  = \$150  & \$151 ;
-  assign \$153  = ~ it_run;
-  assign \$154  = \$153  | ahead;
-  assign \$155  = a_par == w_par;
-  assign \$156  = a_valid & \$155 ;
-  assign \$157  = ~ \$156 ;
-  assign \$158  = \$154  & \$157 ;
-  assign \$159  = b_par == w_par;
-  assign \$160  = b_valid & \$159 ;
+  assign nb_valid = best_valid | e3_valid;
+  assign \$144  = ~ best_valid;
+  assign \$145  = { d2, e3_idx } < { best_d2, best_idx };
+  assign \$146  = \$144  | \$145 ;
+  assign \$147  = e3_valid & \$146 ;
+  assign nb_d2 = \$147  ? d2 : best_d2;
+  assign \$148  = fetch ? best_idx : node_addr;
+  assign \$149  = rb_node_en ? rb_i : { 1'h0, \$148  };
+  assign \$150  = rb_node_en | node_issue;
+  assign node_rd__en = \$150  | fetch;
+  assign \$151  = head_entry[12:10] == level;
+  assign \$152  = head_entry[9] & \$151 ;
+  assign \$153  = querying & c_start;
+  assign \$154  = querying & c_pending;
+  assign \$155  = ~ d1_valid;
+  assign \$156  = \$154  & \$155 ;
+  assign \$157  = ~ it_run;
+  assign \$158  = \$157  | ahead;
+  assign \$159  = a_par == w_par;
+  assign \$160  = a_valid & \$159 ;
   assign \$161  = ~ \$160 ;
   assign \$162  = \$158  & \$161 ;
-  assign \$163  = r_entry[43] == w_par;
-  assign \$164  = r_rdy & \$163 ;
+  assign \$163  = b_par == w_par;
+  assign \$164  = b_valid & \$163 ;
   assign \$165  = ~ \$164 ;
   assign \$166  = \$162  & \$165 ;
-  assign \$167  = ~ h_pend;
-  assign \$168  = \$166  & \$167 ;
-  assign \$169  = ~ hq_valid;
-  assign \$170  = \$168  & \$169 ;
-  assign \$171  = ~ w_node;
+  assign \$167  = r_entry[43] == w_par;
+  assign \$168  = r_rdy & \$167 ;
+  assign \$169  = ~ \$168 ;
+  assign \$170  = \$166  & \$169 ;
+  assign \$171  = ~ h_pend;
   assign \$172  = \$170  & \$171 ;
-  assign \$173  = ~ d1_valid;
+  assign \$173  = ~ hq_valid;
   assign \$174  = \$172  & \$173 ;
-  assign \$175  = ~ \$signal ;
+  assign \$175  = ~ w_node;
   assign \$176  = \$174  & \$175 ;
-  assign \$177  = ~ \$signal$135 ;
+  assign \$177  = ~ d1_valid;
   assign \$178  = \$176  & \$177 ;
-  assign \$179  = ~ e3_valid;
-  assign ring_done = \$178  & \$179 ;
+  assign \$179  = ~ \$signal ;
+  assign \$180  = \$178  & \$179 ;
+  assign \$181  = ~ \$signal$141 ;
+  assign ring_done = \$180  & \$181 ;
   assign u0 = $signed(rel0) - $signed({ 1'h0, clo0 });
   assign hi_u0 = $signed({ 1'h0, B }) - $signed(u0);
   assign u1 = $signed(rel1) - $signed({ 1'h0, clo1 });
   assign hi_u1 = $signed({ 1'h0, B }) - $signed(u1);
-  assign \$180  = $signed({ 1'h0, \$27  }) < $signed({ 1'h0, dim_max1 });
-  assign \$181  = $signed(rlo1) > $signed(1'h0);
-  assign \$182  = $signed({ 1'h0, \$26  }) < $signed({ 1'h0, dim_max0 });
-  assign \$183  = $signed(rlo0) > $signed(1'h0);
-  assign \$184  = $signed(u0) < $signed(20'h7ffff);
-  assign \$185  = \$183  & \$184 ;
-  assign \$186  = \$185  ? { u0[18], u0[18], u0 } : 21'h07ffff;
-  assign \$187  = $signed(hi_u0) < $signed(\$186 );
-  assign \$188  = \$182  & \$187 ;
-  assign \$189  = $signed(rlo0) > $signed(1'h0);
-  assign \$190  = $signed(u0) < $signed(20'h7ffff);
-  assign \$191  = \$189  & \$190 ;
-  assign \$192  = \$191  ? { u0[18], u0[18], u0 } : 21'h07ffff;
-  assign \$193  = \$188  ? { hi_u0[19], hi_u0 } : \$192 ;
-  assign \$194  = $signed(u1) < $signed(\$193 );
-  assign \$195  = \$181  & \$194 ;
-  assign \$196  = $signed({ 1'h0, \$26  }) < $signed({ 1'h0, dim_max0 });
-  assign \$197  = $signed(rlo0) > $signed(1'h0);
-  assign \$198  = $signed(u0) < $signed(20'h7ffff);
-  assign \$199  = \$197  & \$198 ;
-  assign \$200  = \$199  ? { u0[18], u0[18], u0 } : 21'h07ffff;
-  assign \$201  = $signed(hi_u0) < $signed(\$200 );
-  assign \$202  = \$196  & \$201 ;
-  assign \$203  = $signed(rlo0) > $signed(1'h0);
-  assign \$204  = $signed(u0) < $signed(20'h7ffff);
-  assign \$205  = \$203  & \$204 ;
-  assign \$206  = \$205  ? { u0[18], u0[18], u0 } : 21'h07ffff;
-  assign \$207  = \$202  ? { hi_u0[19], hi_u0 } : \$206 ;
-  assign \$208  = \$195  ? { u1[18], u1[18], u1 } : \$207 ;
-  assign \$209  = $signed(hi_u1) < $signed(\$208 );
-  assign \$210  = \$180  & \$209 ;
-  assign \$211  = $signed(rlo1) > $signed(1'h0);
-  assign \$212  = $signed({ 1'h0, \$26  }) < $signed({ 1'h0, dim_max0 });
-  assign \$213  = $signed(rlo0) > $signed(1'h0);
-  assign \$214  = $signed(u0) < $signed(20'h7ffff);
-  assign \$215  = \$213  & \$214 ;
-  assign \$216  = \$215  ? { u0[18], u0[18], u0 } : 21'h07ffff;
-  assign \$217  = $signed(hi_u0) < $signed(\$216 );
-  assign \$218  = \$212  & \$217 ;
-  assign \$219  = $signed(rlo0) > $signed(1'h0);
-  assign \$220  = $signed(u0) < $signed(20'h7ffff);
-  assign \$221  = \$219  & \$220 ;
-  assign \$222  = \$221  ? { u0[18], u0[18], u0 } : 21'h07ffff;
-  assign \$223  = \$218  ? { hi_u0[19], hi_u0 } : \$222 ;
-  assign \$224  = $signed(u1) < $signed(\$223 );
-  assign \$225  = \$211  & \$224 ;
-  assign \$226  = $signed({ 1'h0, \$26  }) < $signed({ 1'h0, dim_max0 });
-  assign \$227  = $signed(rlo0) > $signed(1'h0);
-  assign \$228  = $signed(u0) < $signed(20'h7ffff);
-  assign \$229  = \$227  & \$228 ;
-  assign \$230  = \$229  ? { u0[18], u0[18], u0 } : 21'h07ffff;
-  assign \$231  = $signed(hi_u0) < $signed(\$230 );
-  assign \$232  = \$226  & \$231 ;
-  assign \$233  = $signed(rlo0) > $signed(1'h0);
-  assign \$234  = $signed(u0) < $signed(20'h7ffff);
-  assign \$235  = \$233  & \$234 ;
-  assign \$236  = \$235  ? { u0[18], u0[18], u0 } : 21'h07ffff;
-  assign \$237  = \$232  ? { hi_u0[19], hi_u0 } : \$236 ;
-  assign \$238  = \$225  ? { u1[18], u1[18], u1 } : \$237 ;
-  assign \$239  = \$210  ? { hi_u1[19], hi_u1 } : \$238 ;
-  assign \$240  = $signed(\$239 ) + $signed({ 1'h0, rB });
-  assign \$241  = $signed(rlo0) > $signed(1'h0);
-  assign \$243  = $signed({ 1'h0, \$26  }) < $signed({ 1'h0, dim_max0 });
-  assign \$244  = \$242  | \$243 ;
-  assign \$245  = $signed(rlo1) > $signed(1'h0);
+  assign \$182  = $signed({ 1'h0, \$27  }) < $signed({ 1'h0, dim_max1 });
+  assign \$183  = $signed(rlo1) > $signed(1'h0);
+  assign \$184  = $signed({ 1'h0, \$26  }) < $signed({ 1'h0, dim_max0 });
+  assign \$185  = $signed(rlo0) > $signed(1'h0);
+  assign \$186  = $signed(u0) < $signed(20'h7ffff);
+  assign \$187  = \$185  & \$186 ;
+  assign \$188  = \$187  ? { u0[18], u0[18], u0 } : 21'h07ffff;
+  assign \$189  = $signed(hi_u0) < $signed(\$188 );
+  assign \$190  = \$184  & \$189 ;
+  assign \$191  = $signed(rlo0) > $signed(1'h0);
+  assign \$192  = $signed(u0) < $signed(20'h7ffff);
+  assign \$193  = \$191  & \$192 ;
+  assign \$194  = \$193  ? { u0[18], u0[18], u0 } : 21'h07ffff;
+  assign \$195  = \$190  ? { hi_u0[19], hi_u0 } : \$194 ;
+  assign \$196  = $signed(u1) < $signed(\$195 );
+  assign \$197  = \$183  & \$196 ;
+  assign \$198  = $signed({ 1'h0, \$26  }) < $signed({ 1'h0, dim_max0 });
+  assign \$199  = $signed(rlo0) > $signed(1'h0);
+  assign \$200  = $signed(u0) < $signed(20'h7ffff);
+  assign \$201  = \$199  & \$200 ;
+  assign \$202  = \$201  ? { u0[18], u0[18], u0 } : 21'h07ffff;
+  assign \$203  = $signed(hi_u0) < $signed(\$202 );
+  assign \$204  = \$198  & \$203 ;
+  assign \$205  = $signed(rlo0) > $signed(1'h0);
+  assign \$206  = $signed(u0) < $signed(20'h7ffff);
+  assign \$207  = \$205  & \$206 ;
+  assign \$208  = \$207  ? { u0[18], u0[18], u0 } : 21'h07ffff;
+  assign \$209  = \$204  ? { hi_u0[19], hi_u0 } : \$208 ;
+  assign \$210  = \$197  ? { u1[18], u1[18], u1 } : \$209 ;
+  assign \$211  = $signed(hi_u1) < $signed(\$210 );
+  assign \$212  = \$182  & \$211 ;
+  assign \$213  = $signed(rlo1) > $signed(1'h0);
+  assign \$214  = $signed({ 1'h0, \$26  }) < $signed({ 1'h0, dim_max0 });
+  assign \$215  = $signed(rlo0) > $signed(1'h0);
+  assign \$216  = $signed(u0) < $signed(20'h7ffff);
+  assign \$217  = \$215  & \$216 ;
+  assign \$218  = \$217  ? { u0[18], u0[18], u0 } : 21'h07ffff;
+  assign \$219  = $signed(hi_u0) < $signed(\$218 );
+  assign \$220  = \$214  & \$219 ;
+  assign \$221  = $signed(rlo0) > $signed(1'h0);
+  assign \$222  = $signed(u0) < $signed(20'h7ffff);
+  assign \$223  = \$221  & \$222 ;
+  assign \$224  = \$223  ? { u0[18], u0[18], u0 } : 21'h07ffff;
+  assign \$225  = \$220  ? { hi_u0[19], hi_u0 } : \$224 ;
+  assign \$226  = $signed(u1) < $signed(\$225 );
+  assign \$227  = \$213  & \$226 ;
+  assign \$228  = $signed({ 1'h0, \$26  }) < $signed({ 1'h0, dim_max0 });
+  assign \$229  = $signed(rlo0) > $signed(1'h0);
+  assign \$230  = $signed(u0) < $signed(20'h7ffff);
+  assign \$231  = \$229  & \$230 ;
+  assign \$232  = \$231  ? { u0[18], u0[18], u0 } : 21'h07ffff;
+  assign \$233  = $signed(hi_u0) < $signed(\$232 );
+  assign \$234  = \$228  & \$233 ;
+  assign \$235  = $signed(rlo0) > $signed(1'h0);
+  assign \$236  = $signed(u0) < $signed(20'h7ffff);
+  assign \$237  = \$235  & \$236 ;
+  assign \$238  = \$237  ? { u0[18], u0[18], u0 } : 21'h07ffff;
+  assign \$239  = \$234  ? { hi_u0[19], hi_u0 } : \$238 ;
+  assign \$240  = \$227  ? { u1[18], u1[18], u1 } : \$239 ;
+  assign \$241  = \$212  ? { hi_u1[19], hi_u1 } : \$240 ;
+  assign \$242  = $signed(\$241 ) + $signed({ 1'h0, rB });
+  assign \$243  = $signed(rlo0) > $signed(1'h0);
+  assign \$245  = $signed({ 1'h0, \$26  }) < $signed({ 1'h0, dim_max0 });
   assign \$246  = \$244  | \$245 ;
-  assign \$247  = $signed({ 1'h0, \$27  }) < $signed({ 1'h0, dim_max1 });
-  assign any_bounded = \$246  | \$247 ;
-  assign \$248  = count + 1'h1;
-  assign \$249  = \$248  >= 10'h200;
+  assign \$247  = $signed(rlo1) > $signed(1'h0);
+  assign \$248  = \$246  | \$247 ;
+  assign \$249  = $signed({ 1'h0, \$27  }) < $signed({ 1'h0, dim_max1 });
+  assign any_bounded = \$248  | \$249 ;
   assign \$250  = count + 1'h1;
-  assign \$251  = \$250  >= 8'h80;
+  assign \$251  = \$250  >= 10'h200;
   assign \$252  = count + 1'h1;
-  assign \$253  = \$252  >= 6'h20;
+  assign \$253  = \$252  >= 8'h80;
   assign \$254  = count + 1'h1;
-  assign \$255  = \$254  >= 4'h8;
+  assign \$255  = \$254  >= 6'h20;
   assign \$256  = count + 1'h1;
-  assign \$257  = \$256  >= 2'h2;
+  assign \$257  = \$256  >= 4'h8;
   assign \$258  = count + 1'h1;
-  assign \$259  = \$258  >= 1'h1;
-  assign \$261  = \$257  ? 3'h4 : 3'h5;
-  assign \$262  = \$255  ? 3'h3 : \$261 ;
-  assign \$263  = \$253  ? 3'h2 : \$262 ;
-  assign \$264  = \$251  ? 3'h1 : \$263 ;
-  assign \$265  = \$249  ? 3'h0 : \$264 ;
-  assign \$266  = \$265  < level;
-  assign \$267  = count - 1'h1;
-  assign \$268  = rb_i == \$267 ;
-  assign \$269  = ~ \$signal ;
-  assign \$270  = ~ \$signal$135 ;
-  assign \$271  = \$269  & \$270 ;
-  assign \$272  = ~ e3_valid;
+  assign \$259  = \$258  >= 2'h2;
+  assign \$260  = count + 1'h1;
+  assign \$261  = \$260  >= 1'h1;
+  assign \$263  = \$259  ? 3'h4 : 3'h5;
+  assign \$264  = \$257  ? 3'h3 : \$263 ;
+  assign \$265  = \$255  ? 3'h2 : \$264 ;
+  assign \$266  = \$253  ? 3'h1 : \$265 ;
+  assign \$267  = \$251  ? 3'h0 : \$266 ;
+  assign \$268  = \$267  < level;
+  assign \$269  = count - 1'h1;
+  assign \$270  = rb_i == \$269 ;
+  assign \$271  = ~ \$signal ;
+  assign \$272  = ~ \$signal$141 ;
   assign \$273  = \$271  & \$272 ;
   assign \$274  = ~ init_req;
   assign \$275  = ring_done & \$274 ;
@@ -16268,8 +16435,8 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign \$286  = \$284  & \$285 ;
   assign \$287  = \$286  & bounded_cur;
   assign \$288  = ~ bounded_cur;
-  assign \$289  = r_d2 < bsq_cur;
-  assign \$290  = best_valid & \$289 ;
+  assign \$289  = nb_d2 < bsq_cur;
+  assign \$290  = nb_valid & \$289 ;
   assign \$291  = \$288  | \$290 ;
   assign \$292  = ! fsm_state;
   assign \$293  = fsm_state == 1'h1;
@@ -16281,143 +16448,142 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign \$299  = fsm_state == 3'h7;
   assign \$300  = fsm_state == 4'h8;
   assign \$301  = fsm_state == 4'h9;
-  assign \$302  = ~ it_stall;
-  assign \$303  = it_run & \$302 ;
-  assign \$304  = \$37 [3:0] == rlo1;
-  assign \$306  = \$37 [3:0] == \$27 ;
-  assign \$307  = \$305  | \$306 ;
-  assign \$308  = ! r;
-  assign \$309  = \$307  | \$308 ;
-  assign \$310  = $signed(rlo0) >= $signed(1'h0);
-  assign \$311  = \$309  | \$310 ;
-  assign \$312  = $signed({ 1'h0, \$26  }) <= $signed({ 1'h0, dim_max0 });
-  assign \$313  = \$311  | \$312 ;
-  assign \$314  = \$37 [3:0] == rlo1;
-  assign \$316  = \$37 [3:0] == \$27 ;
-  assign \$317  = \$315  | \$316 ;
-  assign \$318  = ! r;
-  assign \$319  = \$317  | \$318 ;
-  assign \$320  = $signed(rlo0) >= $signed(1'h0);
-  assign \$321  = \$319  | \$320 ;
-  assign \$322  = \$321  ? { 2'h0, \$29 [4:0] } : { 1'h0, \$26  };
-  assign \$323  = \$37 [3:0] == rlo1;
-  assign \$325  = \$37 [3:0] == \$27 ;
-  assign \$326  = \$324  | \$325 ;
-  assign \$327  = ! r;
-  assign \$328  = \$326  | \$327 ;
-  assign \$329  = $signed(rlo0) >= $signed(1'h0);
-  assign \$330  = \$328  | \$329 ;
-  assign \$331  = \$330  ? \$32 [17:0] : \$35 [17:0];
-  assign \$332  = it_valid & in_row_has_next;
-  assign \$333  = it_box1 + 1'h1;
-  assign \$334  = \$333  == rlo1;
-  assign \$336  = it_box1 + 1'h1;
-  assign \$337  = \$336  == \$27 ;
-  assign \$338  = \$335  | \$337 ;
-  assign \$339  = ! r;
-  assign \$340  = \$338  | \$339 ;
-  assign \$341  = $signed(rlo0) >= $signed(1'h0);
-  assign \$342  = \$340  | \$341 ;
-  assign \$343  = $signed({ 1'h0, \$26  }) <= $signed({ 1'h0, dim_max0 });
-  assign \$344  = \$342  | \$343 ;
-  assign \$345  = it_box1 + 1'h1;
-  assign \$346  = \$345  == rlo1;
-  assign \$348  = it_box1 + 1'h1;
-  assign \$349  = \$348  == \$27 ;
-  assign \$350  = \$347  | \$349 ;
-  assign \$351  = ! r;
-  assign \$352  = \$350  | \$351 ;
-  assign \$353  = $signed(rlo0) >= $signed(1'h0);
-  assign \$354  = \$352  | \$353 ;
-  assign \$355  = \$354  ? { 2'h0, \$29 [4:0] } : { 1'h0, \$26  };
-  assign \$356  = it_box1 + 1'h1;
-  assign \$357  = \$356  == rlo1;
-  assign \$359  = it_box1 + 1'h1;
-  assign \$360  = \$359  == \$27 ;
-  assign \$361  = \$358  | \$360 ;
-  assign \$362  = ! r;
-  assign \$363  = \$361  | \$362 ;
-  assign \$364  = $signed(rlo0) >= $signed(1'h0);
-  assign \$365  = \$363  | \$364 ;
-  assign \$366  = \$365  ? \$32 [17:0] : \$35 [17:0];
-  assign \$367  = it_box1 + 1'h1;
-  assign \$368  = $signed(it_lo1) + $signed({ 1'h0, B });
-  assign \$369  = ~ flush;
-  assign \$370  = it_emit & \$369 ;
-  assign \$371  = \$98 [16:0] > \$87 [16:0];
-  assign \$372  = \$371  ? \$98 [16:0] : \$87 [16:0];
-  assign \$375  = { 5'h00, \$373  } | \$374 ;
-  assign \$376  = ~ flush;
-  assign \$377  = a_valid & \$376 ;
-  assign \$378  = \$103 [16:0] * \$103 [16:0];
-  assign \$379  = ~ bypass;
-  assign \$380  = h_arrive & \$379 ;
-  assign \$381  = d1_valid | c_data;
-  assign \$382  = c_data ? c_index : walk_idx;
-  assign \$383  = c_data ? ins_state[31:0] : { 17'h00000, d_word[14:0] };
-  assign \$384  = $signed(sample[31:0]) - $signed(\$383 );
-  assign \$385  = c_data ? ins_state[63:32] : { 17'h00000, d_word[29:15] };
-  assign \$386  = $signed(sample[63:32]) - $signed(\$385 );
-  assign \$387  = $signed(diff0) * $signed(diff0);
-  assign \$388  = $signed(diff1) * $signed(diff1);
-  assign \$389  = sq0 + sq1;
-  assign \$390  = ~ best_valid;
-  assign \$391  = { d2, e3_idx } < { r_d2, r_index };
-  assign \$392  = \$390  | \$391 ;
-  assign \$393  = e3_valid & \$392 ;
-  assign \$394  = querying & c_start;
-  assign \$395  = querying & c_pending;
-  assign \$396  = ~ d1_valid;
-  assign \$397  = \$395  & \$396 ;
-  assign \$398  = clear_addr + 1'h1;
-  assign \$399  = clear_addr == 9'h1ff;
-  assign \$400  = count + 1'h1;
+  assign \$302  = fsm_state == 4'ha;
+  assign \$303  = ~ it_stall;
+  assign \$304  = it_run & \$303 ;
+  assign \$305  = \$37 [3:0] == rlo1;
+  assign \$307  = \$37 [3:0] == \$27 ;
+  assign \$308  = \$306  | \$307 ;
+  assign \$309  = ! r;
+  assign \$310  = \$308  | \$309 ;
+  assign \$311  = $signed(rlo0) >= $signed(1'h0);
+  assign \$312  = \$310  | \$311 ;
+  assign \$313  = $signed({ 1'h0, \$26  }) <= $signed({ 1'h0, dim_max0 });
+  assign \$314  = \$312  | \$313 ;
+  assign \$315  = \$37 [3:0] == rlo1;
+  assign \$317  = \$37 [3:0] == \$27 ;
+  assign \$318  = \$316  | \$317 ;
+  assign \$319  = ! r;
+  assign \$320  = \$318  | \$319 ;
+  assign \$321  = $signed(rlo0) >= $signed(1'h0);
+  assign \$322  = \$320  | \$321 ;
+  assign \$323  = \$322  ? { 2'h0, \$29 [4:0] } : { 1'h0, \$26  };
+  assign \$324  = \$37 [3:0] == rlo1;
+  assign \$326  = \$37 [3:0] == \$27 ;
+  assign \$327  = \$325  | \$326 ;
+  assign \$328  = ! r;
+  assign \$329  = \$327  | \$328 ;
+  assign \$330  = $signed(rlo0) >= $signed(1'h0);
+  assign \$331  = \$329  | \$330 ;
+  assign \$332  = \$331  ? \$32 [17:0] : \$35 [17:0];
+  assign \$333  = it_valid & in_row_has_next;
+  assign \$334  = it_box1 + 1'h1;
+  assign \$335  = \$334  == rlo1;
+  assign \$337  = it_box1 + 1'h1;
+  assign \$338  = \$337  == \$27 ;
+  assign \$339  = \$336  | \$338 ;
+  assign \$340  = ! r;
+  assign \$341  = \$339  | \$340 ;
+  assign \$342  = $signed(rlo0) >= $signed(1'h0);
+  assign \$343  = \$341  | \$342 ;
+  assign \$344  = $signed({ 1'h0, \$26  }) <= $signed({ 1'h0, dim_max0 });
+  assign \$345  = \$343  | \$344 ;
+  assign \$346  = it_box1 + 1'h1;
+  assign \$347  = \$346  == rlo1;
+  assign \$349  = it_box1 + 1'h1;
+  assign \$350  = \$349  == \$27 ;
+  assign \$351  = \$348  | \$350 ;
+  assign \$352  = ! r;
+  assign \$353  = \$351  | \$352 ;
+  assign \$354  = $signed(rlo0) >= $signed(1'h0);
+  assign \$355  = \$353  | \$354 ;
+  assign \$356  = \$355  ? { 2'h0, \$29 [4:0] } : { 1'h0, \$26  };
+  assign \$357  = it_box1 + 1'h1;
+  assign \$358  = \$357  == rlo1;
+  assign \$360  = it_box1 + 1'h1;
+  assign \$361  = \$360  == \$27 ;
+  assign \$362  = \$359  | \$361 ;
+  assign \$363  = ! r;
+  assign \$364  = \$362  | \$363 ;
+  assign \$365  = $signed(rlo0) >= $signed(1'h0);
+  assign \$366  = \$364  | \$365 ;
+  assign \$367  = \$366  ? \$32 [17:0] : \$35 [17:0];
+  assign \$368  = it_box1 + 1'h1;
+  assign \$369  = $signed(it_lo1) + $signed({ 1'h0, B });
+  assign \$370  = ~ flush;
+  assign \$371  = it_emit & \$370 ;
+  assign \$372  = \$98 [16:0] > \$87 [16:0];
+  assign \$373  = \$372  ? \$98 [16:0] : \$87 [16:0];
+  assign \$376  = { 5'h00, \$374  } | \$375 ;
+  assign \$377  = ~ flush;
+  assign \$378  = a_valid & \$377 ;
+  assign \$379  = \$103 [16:0] * \$103 [16:0];
+  assign \$380  = ~ bypass;
+  assign \$381  = h_arrive & \$380 ;
+  assign \$382  = d1_valid | c_data;
+  assign \$383  = c_data ? c_index : walk_idx;
+  assign \$384  = c_data ? ins_state[31:0] : { 17'h00000, d_word[14:0] };
+  assign \$385  = $signed(sample[31:0]) - $signed(\$384 );
+  assign \$386  = c_data ? ins_state[63:32] : { 17'h00000, d_word[29:15] };
+  assign \$387  = $signed(sample[63:32]) - $signed(\$386 );
+  assign \$388  = $signed(diff0) * $signed(diff0);
+  assign \$389  = $signed(diff1) * $signed(diff1);
+  assign \$390  = sq0 + sq1;
+  assign \$391  = ~ best_valid;
+  assign \$392  = { d2, e3_idx } < { best_d2, best_idx };
+  assign \$393  = \$391  | \$392 ;
+  assign \$394  = e3_valid & \$393 ;
+  assign \$395  = querying & c_start;
+  assign \$396  = querying & c_pending;
+  assign \$397  = ~ d1_valid;
+  assign \$398  = \$396  & \$397 ;
+  assign \$399  = clear_addr + 1'h1;
+  assign \$400  = clear_addr == 9'h1ff;
   assign \$401  = count + 1'h1;
-  assign \$402  = \$401  >= 10'h200;
-  assign \$403  = count + 1'h1;
-  assign \$404  = \$403  >= 8'h80;
-  assign \$405  = count + 1'h1;
-  assign \$406  = \$405  >= 6'h20;
-  assign \$407  = count + 1'h1;
-  assign \$408  = \$407  >= 4'h8;
-  assign \$409  = count + 1'h1;
-  assign \$410  = \$409  >= 2'h2;
-  assign \$411  = count + 1'h1;
-  assign \$412  = \$411  >= 1'h1;
-  assign \$414  = \$410  ? 3'h4 : 3'h5;
-  assign \$415  = \$408  ? 3'h3 : \$414 ;
-  assign \$416  = \$406  ? 3'h2 : \$415 ;
-  assign \$417  = \$404  ? 3'h1 : \$416 ;
-  assign \$418  = \$402  ? 3'h0 : \$417 ;
-  assign \$419  = \$418  < level;
-  assign \$420  = count + 1'h1;
-  assign \$421  = \$420  >= 10'h200;
-  assign \$422  = count + 1'h1;
-  assign \$423  = \$422  >= 8'h80;
-  assign \$424  = count + 1'h1;
-  assign \$425  = \$424  >= 6'h20;
-  assign \$426  = count + 1'h1;
-  assign \$427  = \$426  >= 4'h8;
-  assign \$428  = count + 1'h1;
-  assign \$429  = \$428  >= 2'h2;
-  assign \$430  = count + 1'h1;
-  assign \$431  = \$430  >= 1'h1;
-  assign \$433  = \$429  ? 3'h4 : 3'h5;
-  assign \$434  = \$427  ? 3'h3 : \$433 ;
-  assign \$435  = \$425  ? 3'h2 : \$434 ;
-  assign \$436  = \$423  ? 3'h1 : \$435 ;
-  assign \$437  = \$421  ? 3'h0 : \$436 ;
-  assign \$438  = rb_i + 1'h1;
-  assign \$439  = count - 1'h1;
-  assign \$440  = rb_i == \$439 ;
-  assign \$441  = ~ \$signal ;
-  assign \$442  = ~ \$signal$135 ;
-  assign \$443  = \$441  & \$442 ;
-  assign \$444  = ~ e3_valid;
-  assign \$445  = \$443  & \$444 ;
-  assign \$446  = ~ it_run;
-  assign \$447  = ~ ahead;
-  assign \$448  = \$446  & \$447 ;
+  assign \$402  = count + 1'h1;
+  assign \$403  = \$402  >= 10'h200;
+  assign \$404  = count + 1'h1;
+  assign \$405  = \$404  >= 8'h80;
+  assign \$406  = count + 1'h1;
+  assign \$407  = \$406  >= 6'h20;
+  assign \$408  = count + 1'h1;
+  assign \$409  = \$408  >= 4'h8;
+  assign \$410  = count + 1'h1;
+  assign \$411  = \$410  >= 2'h2;
+  assign \$412  = count + 1'h1;
+  assign \$413  = \$412  >= 1'h1;
+  assign \$415  = \$411  ? 3'h4 : 3'h5;
+  assign \$416  = \$409  ? 3'h3 : \$415 ;
+  assign \$417  = \$407  ? 3'h2 : \$416 ;
+  assign \$418  = \$405  ? 3'h1 : \$417 ;
+  assign \$419  = \$403  ? 3'h0 : \$418 ;
+  assign \$420  = \$419  < level;
+  assign \$421  = count + 1'h1;
+  assign \$422  = \$421  >= 10'h200;
+  assign \$423  = count + 1'h1;
+  assign \$424  = \$423  >= 8'h80;
+  assign \$425  = count + 1'h1;
+  assign \$426  = \$425  >= 6'h20;
+  assign \$427  = count + 1'h1;
+  assign \$428  = \$427  >= 4'h8;
+  assign \$429  = count + 1'h1;
+  assign \$430  = \$429  >= 2'h2;
+  assign \$431  = count + 1'h1;
+  assign \$432  = \$431  >= 1'h1;
+  assign \$434  = \$430  ? 3'h4 : 3'h5;
+  assign \$435  = \$428  ? 3'h3 : \$434 ;
+  assign \$436  = \$426  ? 3'h2 : \$435 ;
+  assign \$437  = \$424  ? 3'h1 : \$436 ;
+  assign \$438  = \$422  ? 3'h0 : \$437 ;
+  assign \$439  = rb_i + 1'h1;
+  assign \$440  = count - 1'h1;
+  assign \$441  = rb_i == \$440 ;
+  assign \$442  = ~ \$signal ;
+  assign \$443  = ~ \$signal$141 ;
+  assign \$444  = \$442  & \$443 ;
+  assign \$445  = ~ it_run;
+  assign \$446  = ~ ahead;
+  assign \$447  = \$445  & \$446 ;
   \rrt_axi.system.core0.tree.fifo  fifo (
     .clk(clk),
     .flush(flush),
@@ -16532,7 +16698,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     c_taken = 1'h0;
-    if (\$149 ) begin
+    if (\$153 ) begin
       c_taken = 1'h1;
     end
     casez (fsm_state)
@@ -16549,19 +16715,25 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     c_data = 1'h0;
-    if (\$149 ) begin
-    end else if (\$152 ) begin
+    if (\$153 ) begin
+    end else if (\$156 ) begin
       c_data = 1'h1;
     end
     casez (fsm_state)
       4'h0:
           /* empty */;
       4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-            c_data = 1'h1;
-          end
+          /* empty */;
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          c_data = 1'h1;
     endcase
   end
   always @* begin
@@ -16638,7 +16810,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
           q_ready = 1'h1;
       4'h2:
           (* full_case = 1 *)
-          if (\$266 ) begin
+          if (\$268 ) begin
           end else begin
             q_ready = 1'h1;
           end
@@ -16660,7 +16832,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
           end
       4'h2:
           (* full_case = 1 *)
-          if (\$266 ) begin
+          if (\$268 ) begin
           end else begin
             if (q_start) begin
               bo_src = 2'h0;
@@ -16813,7 +16985,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h2:
           (* full_case = 1 *)
-          if (\$266 ) begin
+          if (\$268 ) begin
           end else begin
             done = 1'h1;
           end
@@ -16822,14 +16994,16 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
       4'h6:
           /* empty */;
       4'h7:
-          if (\$268 ) begin
+          if (\$270 ) begin
             done = 1'h1;
           end
       4'h3:
+          /* empty */;
+      4'h8:
           if (\$273 ) begin
             done = 1'h1;
           end
-      4'h8:
+      4'h9:
           done = 1'h1;
     endcase
   end
@@ -16866,6 +17040,8 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
       4'h3:
           /* empty */;
       4'h8:
+          /* empty */;
+      4'h9:
           fetch = 1'h1;
     endcase
   end
@@ -16888,6 +17064,8 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
       4'h3:
           /* empty */;
       4'h8:
+          /* empty */;
+      4'h9:
           /* empty */;
       4'h4:
           direct = 1'h1;
@@ -16913,9 +17091,11 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h8:
           /* empty */;
+      4'h9:
+          /* empty */;
       4'h4:
           searching = 1'h1;
-      4'h9:
+      4'ha:
           searching = 1'h1;
     endcase
   end
@@ -16939,9 +17119,11 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h8:
           /* empty */;
+      4'h9:
+          /* empty */;
       4'h4:
           querying = 1'h1;
-      4'h9:
+      4'ha:
           querying = 1'h1;
     endcase
   end
@@ -16965,9 +17147,11 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h8:
           /* empty */;
+      4'h9:
+          /* empty */;
       4'h4:
           /* empty */;
-      4'h9:
+      4'ha:
           decide = \$283 ;
     endcase
   end
@@ -16991,9 +17175,11 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h8:
           /* empty */;
+      4'h9:
+          /* empty */;
       4'h4:
           /* empty */;
-      4'h9:
+      4'ha:
           if (init_req) begin
             it_init = 1'h1;
           end
@@ -17019,9 +17205,11 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h8:
           /* empty */;
+      4'h9:
+          /* empty */;
       4'h4:
           /* empty */;
-      4'h9:
+      4'ha:
           if (init_req) begin
           end else if (decide) begin
             if (\$291 ) begin
@@ -17032,13 +17220,13 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$459  = it_run;
+    \$458  = it_run;
     if (it_init) begin
-      \$459  = 1'h1;
-    end else if (\$303 ) begin
-      if (\$332 ) begin
+      \$458  = 1'h1;
+    end else if (\$304 ) begin
+      if (\$333 ) begin
       end else if (outer_done) begin
-        \$459  = 1'h0;
+        \$458  = 1'h0;
       end
     end
     casez (fsm_state)
@@ -17058,17 +17246,40 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h8:
           /* empty */;
+      4'h9:
+          /* empty */;
       4'h4:
           /* empty */;
-      4'h9:
+      4'ha:
           if (init_req) begin
           end else if (decide) begin
-            if (\$453 ) begin
-              \$459  = 1'h0;
+            if (\$452 ) begin
+              \$458  = 1'h0;
             end
           end
     endcase
     if (\soft ) begin
+      \$458  = 1'h0;
+    end
+    if (rst) begin
+      \$458  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$459  = it_valid;
+    if (it_init) begin
+      \$459  = \$314 ;
+    end else if (\$304 ) begin
+      (* full_case = 1 *)
+      if (\$333 ) begin
+      end else if (outer_done) begin
+        \$459  = 1'h0;
+      end else begin
+        \$459  = \$345 ;
+      end
+    end
+    if (\soft ) begin
       \$459  = 1'h0;
     end
     if (rst) begin
@@ -17077,140 +17288,129 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$460  = it_valid;
+    \$460  = it_box0;
     if (it_init) begin
-      \$460  = \$313 ;
-    end else if (\$303 ) begin
+      \$460  = \$323 [4:0];
+    end else if (\$304 ) begin
       (* full_case = 1 *)
-      if (\$332 ) begin
+      if (\$333 ) begin
+        \$460  = \$65 [4:0];
       end else if (outer_done) begin
-        \$460  = 1'h0;
       end else begin
-        \$460  = \$344 ;
+        \$460  = \$356 [4:0];
       end
     end
     if (\soft ) begin
-      \$460  = 1'h0;
+      \$460  = 5'h00;
     end
     if (rst) begin
-      \$460  = 1'h0;
+      \$460  = 5'h00;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$461  = it_box0;
+    \$461  = it_lo0;
     if (it_init) begin
-      \$461  = \$322 [4:0];
-    end else if (\$303 ) begin
+      \$461  = \$332 ;
+    end else if (\$304 ) begin
       (* full_case = 1 *)
-      if (\$332 ) begin
-        \$461  = \$65 [4:0];
+      if (\$333 ) begin
+        \$461  = \$74 [17:0];
       end else if (outer_done) begin
       end else begin
-        \$461  = \$355 [4:0];
+        \$461  = \$367 ;
       end
     end
     if (\soft ) begin
-      \$461  = 5'h00;
+      \$461  = 18'h00000;
     end
     if (rst) begin
-      \$461  = 5'h00;
+      \$461  = 18'h00000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$462  = it_lo0;
+    \$462  = it_box1;
     if (it_init) begin
-      \$462  = \$331 ;
-    end else if (\$303 ) begin
+      \$462  = \$37 [3:0];
+    end else if (\$304 ) begin
       (* full_case = 1 *)
-      if (\$332 ) begin
-        \$462  = \$74 [17:0];
+      if (\$333 ) begin
       end else if (outer_done) begin
       end else begin
-        \$462  = \$366 ;
+        \$462  = \$368 [3:0];
       end
     end
     if (\soft ) begin
-      \$462  = 18'h00000;
+      \$462  = 4'h0;
     end
     if (rst) begin
-      \$462  = 18'h00000;
+      \$462  = 4'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$463  = it_box1;
+    \$463  = it_lo1;
     if (it_init) begin
-      \$463  = \$37 [3:0];
-    end else if (\$303 ) begin
+      \$463  = \$40 [17:0];
+    end else if (\$304 ) begin
       (* full_case = 1 *)
-      if (\$332 ) begin
+      if (\$333 ) begin
       end else if (outer_done) begin
       end else begin
-        \$463  = \$367 [3:0];
+        \$463  = \$369 [17:0];
       end
     end
     if (\soft ) begin
-      \$463  = 4'h0;
+      \$463  = 18'h00000;
     end
     if (rst) begin
-      \$463  = 4'h0;
+      \$463  = 18'h00000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$464  = it_lo1;
-    if (it_init) begin
-      \$464  = \$40 [17:0];
-    end else if (\$303 ) begin
-      (* full_case = 1 *)
-      if (\$332 ) begin
-      end else if (outer_done) begin
-      end else begin
-        \$464  = \$368 [17:0];
-      end
-    end
+    \$464  = \$371 ;
     if (\soft ) begin
-      \$464  = 18'h00000;
+      \$464  = 1'h0;
     end
     if (rst) begin
-      \$464  = 18'h00000;
+      \$464  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$465  = \$370 ;
+    \$465  = \$373 ;
     if (\soft ) begin
-      \$465  = 1'h0;
+      \$465  = 17'h00000;
     end
     if (rst) begin
-      \$465  = 1'h0;
+      \$465  = 17'h00000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$466  = \$372 ;
+    \$466  = \$376 [8:0];
     if (\soft ) begin
-      \$466  = 17'h00000;
+      \$466  = 9'h000;
     end
     if (rst) begin
-      \$466  = 17'h00000;
+      \$466  = 9'h000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$467  = \$375 [8:0];
+    \$467  = r[0];
     if (\soft ) begin
-      \$467  = 9'h000;
+      \$467  = 1'h0;
     end
     if (rst) begin
-      \$467  = 9'h000;
+      \$467  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$468  = r[0];
+    \$468  = \$378 ;
     if (\soft ) begin
       \$468  = 1'h0;
     end
@@ -17220,49 +17420,52 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$469  = \$377 ;
+    \$469  = \$379 ;
     if (\soft ) begin
-      \$469  = 1'h0;
+      \$469  = 34'h000000000;
     end
     if (rst) begin
-      \$469  = 1'h0;
+      \$469  = 34'h000000000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$470  = \$378 ;
+    \$470  = a_addr;
     if (\soft ) begin
-      \$470  = 34'h000000000;
+      \$470  = 9'h000;
     end
     if (rst) begin
-      \$470  = 34'h000000000;
+      \$470  = 9'h000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$471  = a_addr;
+    \$471  = a_par;
     if (\soft ) begin
-      \$471  = 9'h000;
+      \$471  = 1'h0;
     end
     if (rst) begin
-      \$471  = 9'h000;
+      \$471  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$472  = a_par;
-    if (\soft ) begin
-      \$472  = 1'h0;
-    end
-    if (rst) begin
-      \$472  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$473  = h_pend;
+    \$472  = h_pend;
     if (searching) begin
-      \$473  = pop;
+      \$472  = pop;
+    end
+    if (\soft ) begin
+      \$472  = 1'h0;
+    end
+    if (rst) begin
+      \$472  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$473  = w_node;
+    if (searching) begin
+      \$473  = node_issue;
     end
     if (\soft ) begin
       \$473  = 1'h0;
@@ -17273,9 +17476,9 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$474  = w_node;
+    \$474  = hq_valid;
     if (searching) begin
-      \$474  = node_issue;
+      \$474  = hq_next;
     end
     if (\soft ) begin
       \$474  = 1'h0;
@@ -17286,68 +17489,65 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$475  = hq_valid;
+    \$475  = hq_idx;
     if (searching) begin
-      \$475  = hq_next;
-    end
-    if (\soft ) begin
-      \$475  = 1'h0;
-    end
-    if (rst) begin
-      \$475  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$476  = hq_idx;
-    if (searching) begin
-      if (\$380 ) begin
-        \$476  = head_entry[8:0];
+      if (\$381 ) begin
+        \$475  = head_entry[8:0];
       end
     end
     if (\soft ) begin
-      \$476  = 9'h000;
+      \$475  = 9'h000;
     end
     if (rst) begin
-      \$476  = 9'h000;
+      \$475  = 9'h000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$477  = walk_idx;
+    \$476  = walk_idx;
     if (node_issue) begin
-      \$477  = node_addr;
+      \$476  = node_addr;
     end
     if (\soft ) begin
-      \$477  = 9'h000;
+      \$476  = 9'h000;
     end
     if (rst) begin
-      \$477  = 9'h000;
+      \$476  = 9'h000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$478  = \$381 ;
+    \$477  = \$382 ;
     if (\soft ) begin
-      \$478  = 1'h0;
+      \$477  = 1'h0;
     end
     if (rst) begin
-      \$478  = 1'h0;
+      \$477  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$479  = \$382 ;
+    \$478  = \$383 ;
     if (\soft ) begin
-      \$479  = 9'h000;
+      \$478  = 9'h000;
     end
     if (rst) begin
-      \$479  = 9'h000;
+      \$478  = 9'h000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$480  = \$384 [16:0];
+    \$479  = \$385 [16:0];
+    if (\soft ) begin
+      \$479  = 17'h00000;
+    end
+    if (rst) begin
+      \$479  = 17'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$480  = \$387 [16:0];
     if (\soft ) begin
       \$480  = 17'h00000;
     end
@@ -17357,37 +17557,37 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$481  = \$386 [16:0];
+    \$481  = \$signal ;
     if (\soft ) begin
-      \$481  = 17'h00000;
+      \$481  = 1'h0;
     end
     if (rst) begin
-      \$481  = 17'h00000;
+      \$481  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$482  = \$signal ;
+    \$482  = \$signal$177 ;
     if (\soft ) begin
-      \$482  = 1'h0;
+      \$482  = 9'h000;
     end
     if (rst) begin
-      \$482  = 1'h0;
+      \$482  = 9'h000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$483  = \$signal$173 ;
+    \$483  = \$388 ;
     if (\soft ) begin
-      \$483  = 9'h000;
+      \$483  = 34'h000000000;
     end
     if (rst) begin
-      \$483  = 9'h000;
+      \$483  = 34'h000000000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$484  = \$387 ;
+    \$484  = \$389 ;
     if (\soft ) begin
       \$484  = 34'h000000000;
     end
@@ -17397,49 +17597,39 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$485  = \$388 ;
+    \$485  = \$signal$141 ;
     if (\soft ) begin
-      \$485  = 34'h000000000;
+      \$485  = 1'h0;
     end
     if (rst) begin
-      \$485  = 34'h000000000;
+      \$485  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$486  = \$signal$135 ;
+    \$486  = \$signal$183 ;
     if (\soft ) begin
-      \$486  = 1'h0;
+      \$486  = 9'h000;
     end
     if (rst) begin
-      \$486  = 1'h0;
+      \$486  = 9'h000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$487  = \$signal$179 ;
+    \$487  = \$390 [33:0];
     if (\soft ) begin
-      \$487  = 9'h000;
+      \$487  = 34'h000000000;
     end
     if (rst) begin
-      \$487  = 9'h000;
+      \$487  = 34'h000000000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$488  = \$389 [33:0];
-    if (\soft ) begin
-      \$488  = 34'h000000000;
-    end
-    if (rst) begin
-      \$488  = 34'h000000000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$489  = best_valid;
-    if (\$393 ) begin
-      \$489  = 1'h1;
+    \$488  = best_valid;
+    if (\$394 ) begin
+      \$488  = 1'h1;
     end
     casez (fsm_state)
       4'h0:
@@ -17449,197 +17639,217 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
           end else if (ins_start) begin
           end else if (c_start) begin
           end else if (q_start) begin
-            \$489  = 1'h0;
+            \$488  = 1'h0;
           end
       4'h2:
           (* full_case = 1 *)
-          if (\$419 ) begin
+          if (\$420 ) begin
           end else begin
             if (q_start) begin
-              \$489  = 1'h0;
+              \$488  = 1'h0;
             end
           end
     endcase
     if (\soft ) begin
-      \$489  = 1'h0;
+      \$488  = 1'h0;
     end
     if (rst) begin
-      \$489  = 1'h0;
+      \$488  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$490  = r_d2;
-    if (\$393 ) begin
-      \$490  = d2;
-    end
-    if (\soft ) begin
-      \$490  = 34'h000000000;
-    end
-    if (rst) begin
-      \$490  = 34'h000000000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$491  = r_index;
-    if (\$393 ) begin
-      \$491  = e3_idx;
-    end
-    if (\soft ) begin
-      \$491  = 9'h000;
-    end
-    if (rst) begin
-      \$491  = 9'h000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$492  = c_pending;
+    \$489  = best_d2;
     if (\$394 ) begin
-      \$492  = 1'h1;
-    end else if (\$397 ) begin
-      \$492  = 1'h0;
+      \$489  = d2;
     end
     if (\soft ) begin
-      \$492  = 1'h0;
+      \$489  = 34'h000000000;
     end
     if (rst) begin
-      \$492  = 1'h0;
+      \$489  = 34'h000000000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$493  = clear_addr;
+    \$490  = best_idx;
+    if (\$394 ) begin
+      \$490  = e3_idx;
+    end
+    if (\soft ) begin
+      \$490  = 9'h000;
+    end
+    if (rst) begin
+      \$490  = 9'h000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$491  = c_pending;
+    if (\$395 ) begin
+      \$491  = 1'h1;
+    end else if (\$398 ) begin
+      \$491  = 1'h0;
+    end
+    if (\soft ) begin
+      \$491  = 1'h0;
+    end
+    if (rst) begin
+      \$491  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$492  = clear_addr;
     casez (fsm_state)
       4'h0:
         begin
-          \$493  = \$398 [8:0];
-          if (\$399 ) begin
-            \$493  = 9'h000;
+          \$492  = \$399 [8:0];
+          if (\$400 ) begin
+            \$492  = 9'h000;
           end
         end
       4'h1:
           if (clear) begin
-            \$493  = 9'h000;
+            \$492  = 9'h000;
           end
     endcase
     if (\soft ) begin
-      \$493  = 9'h000;
+      \$492  = 9'h000;
     end
     if (rst) begin
-      \$493  = 9'h000;
+      \$492  = 9'h000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$494  = count;
+    \$493  = count;
     casez (fsm_state)
       4'h0:
-          if (\$399 ) begin
-            \$494  = 10'h000;
+          if (\$400 ) begin
+            \$493  = 10'h000;
           end
       4'h1:
           /* empty */;
       4'h2:
-          \$494  = \$400 [9:0];
+          \$493  = \$401 [9:0];
     endcase
     if (\soft ) begin
-      \$494  = 10'h000;
+      \$493  = 10'h000;
     end
     if (rst) begin
-      \$494  = 10'h000;
+      \$493  = 10'h000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$495  = level;
+    \$494  = level;
     casez (fsm_state)
       4'h0:
-          if (\$399 ) begin
-            \$495  = 3'h5;
+          if (\$400 ) begin
+            \$494  = 3'h5;
           end
       4'h1:
           /* empty */;
       4'h2:
-          if (\$419 ) begin
-            \$495  = \$437 ;
+          if (\$420 ) begin
+            \$494  = \$438 ;
           end
     endcase
     if (\soft ) begin
-      \$495  = 3'h5;
+      \$494  = 3'h5;
     end
     if (rst) begin
-      \$495  = 3'h5;
+      \$494  = 3'h5;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$496  = fsm_state;
+    \$495  = fsm_state;
     casez (fsm_state)
       4'h0:
-          if (\$399 ) begin
-            \$496  = 4'h1;
+          if (\$400 ) begin
+            \$495  = 4'h1;
           end
       4'h1:
           if (clear) begin
-            \$496  = 4'h0;
+            \$495  = 4'h0;
           end else if (ins_start) begin
-            \$496  = 4'h2;
+            \$495  = 4'h2;
           end else if (c_start) begin
-            \$496  = 4'h3;
+            \$495  = 4'h3;
           end else if (q_start) begin
-            \$496  = 4'h4;
+            \$495  = 4'h4;
           end
       4'h2:
           (* full_case = 1 *)
-          if (\$419 ) begin
-            \$496  = 4'h5;
+          if (\$420 ) begin
+            \$495  = 4'h5;
           end else begin
             (* full_case = 1 *)
             if (q_start) begin
-              \$496  = 4'h4;
+              \$495  = 4'h4;
             end else begin
-              \$496  = 4'h1;
+              \$495  = 4'h1;
             end
           end
       4'h5:
-          \$496  = 4'h6;
+          \$495  = 4'h6;
       4'h6:
-          \$496  = 4'h7;
+          \$495  = 4'h7;
       4'h7:
           (* full_case = 1 *)
-          if (\$440 ) begin
-            \$496  = 4'h1;
+          if (\$441 ) begin
+            \$495  = 4'h1;
           end else begin
-            \$496  = 4'h5;
+            \$495  = 4'h5;
           end
       4'h3:
-          if (\$445 ) begin
-            \$496  = 4'h1;
-          end
+          \$495  = 4'h8;
       4'h8:
-          \$496  = 4'h1;
-      4'h4:
-          \$496  = 4'h9;
+          if (\$444 ) begin
+            \$495  = 4'h1;
+          end
       4'h9:
+          \$495  = 4'h1;
+      4'h4:
+          \$495  = 4'ha;
+      4'ha:
           if (init_req) begin
           end else if (decide) begin
-            if (\$453 ) begin
-              \$496  = 4'h8;
+            if (\$452 ) begin
+              \$495  = 4'h9;
             end
           end
     endcase
     if (\soft ) begin
-      \$496  = 4'h0;
+      \$495  = 4'h0;
     end
     if (rst) begin
-      \$496  = 4'h0;
+      \$495  = 4'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$497  = considered;
+    \$496  = considered;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+            \$496  = 32'd0;
+          end
+    endcase
+    if (\soft ) begin
+      \$496  = 32'd0;
+    end
+    if (rst) begin
+      \$496  = 32'd0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$497  = box_reads;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -17657,7 +17867,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$498  = box_reads;
+    \$498  = node_reads;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -17675,7 +17885,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$499  = node_reads;
+    \$499  = rings;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -17693,7 +17903,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$500  = rings;
+    \$500  = rebuild_nodes;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -17711,50 +17921,32 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$501  = rebuild_nodes;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-            \$501  = 32'd0;
-          end
-    endcase
-    if (\soft ) begin
-      \$501  = 32'd0;
-    end
-    if (rst) begin
-      \$501  = 32'd0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$502  = sel_addr;
+    \$501  = sel_addr;
     casez (fsm_state)
       4'h0:
           /* empty */;
       4'h1:
           if (clear) begin
           end else if (ins_start) begin
-            \$502  = \$25 [8:0];
+            \$501  = \$25 [8:0];
           end
       4'h2:
           /* empty */;
       4'h5:
           /* empty */;
       4'h6:
-          \$502  = \$25 [8:0];
+          \$501  = \$25 [8:0];
     endcase
     if (\soft ) begin
-      \$502  = 9'h000;
+      \$501  = 9'h000;
     end
     if (rst) begin
-      \$502  = 9'h000;
+      \$501  = 9'h000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$503  = sample;
+    \$502  = sample;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -17763,27 +17955,27 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
           end else if (ins_start) begin
           end else if (c_start) begin
           end else if (q_start) begin
-            \$503  = q_sample;
+            \$502  = q_sample;
           end
       4'h2:
           (* full_case = 1 *)
-          if (\$419 ) begin
+          if (\$420 ) begin
           end else begin
             if (q_start) begin
-              \$503  = q_sample;
+              \$502  = q_sample;
             end
           end
     endcase
     if (\soft ) begin
-      \$503  = 64'h0000000000000000;
+      \$502  = 64'h0000000000000000;
     end
     if (rst) begin
-      \$503  = 64'h0000000000000000;
+      \$502  = 64'h0000000000000000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$504  = r;
+    \$503  = r;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -17792,14 +17984,14 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
           end else if (ins_start) begin
           end else if (c_start) begin
           end else if (q_start) begin
-            \$504  = 5'h00;
+            \$503  = 5'h00;
           end
       4'h2:
           (* full_case = 1 *)
-          if (\$419 ) begin
+          if (\$420 ) begin
           end else begin
             if (q_start) begin
-              \$504  = 5'h00;
+              \$503  = 5'h00;
             end
           end
       4'h5:
@@ -17812,34 +18004,36 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h8:
           /* empty */;
+      4'h9:
+          /* empty */;
       4'h4:
           /* empty */;
-      4'h9:
+      4'ha:
           if (init_req) begin
           end else if (decide) begin
             (* full_case = 1 *)
-            if (\$453 ) begin
+            if (\$452 ) begin
             end else begin
               (* full_case = 1 *)
               if (ahead) begin
               end else begin
-                \$504  = \$455 [4:0];
+                \$503  = \$454 [4:0];
               end
             end
-          end else if (\$449 ) begin
-            \$504  = \$457 [4:0];
+          end else if (\$448 ) begin
+            \$503  = \$456 [4:0];
           end
     endcase
     if (\soft ) begin
-      \$504  = 5'h00;
+      \$503  = 5'h00;
     end
     if (rst) begin
-      \$504  = 5'h00;
+      \$503  = 5'h00;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$505  = rB;
+    \$504  = rB;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -17848,14 +18042,14 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
           end else if (ins_start) begin
           end else if (c_start) begin
           end else if (q_start) begin
-            \$505  = 18'h00000;
+            \$504  = 18'h00000;
           end
       4'h2:
           (* full_case = 1 *)
-          if (\$419 ) begin
+          if (\$420 ) begin
           end else begin
             if (q_start) begin
-              \$505  = 18'h00000;
+              \$504  = 18'h00000;
             end
           end
       4'h5:
@@ -17868,34 +18062,88 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h8:
           /* empty */;
+      4'h9:
+          /* empty */;
       4'h4:
           /* empty */;
-      4'h9:
+      4'ha:
           if (init_req) begin
           end else if (decide) begin
             (* full_case = 1 *)
-            if (\$453 ) begin
+            if (\$452 ) begin
             end else begin
               (* full_case = 1 *)
               if (ahead) begin
               end else begin
-                \$505  = \$456 [17:0];
+                \$504  = \$455 [17:0];
               end
             end
-          end else if (\$449 ) begin
-            \$505  = \$458 [17:0];
+          end else if (\$448 ) begin
+            \$504  = \$457 [17:0];
           end
     endcase
     if (\soft ) begin
-      \$505  = 18'h00000;
+      \$504  = 18'h00000;
     end
     if (rst) begin
-      \$505  = 18'h00000;
+      \$504  = 18'h00000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$506  = w_par;
+    \$505  = w_par;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$505  = 1'h0;
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$420 ) begin
+          end else begin
+            if (q_start) begin
+              \$505  = 1'h0;
+            end
+          end
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          /* empty */;
+      4'ha:
+          if (init_req) begin
+          end else if (decide) begin
+            (* full_case = 1 *)
+            if (\$452 ) begin
+            end else begin
+              \$505  = \$453 ;
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$505  = 1'h0;
+    end
+    if (rst) begin
+      \$505  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$506  = ring_best_valid;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -17908,7 +18156,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
           end
       4'h2:
           (* full_case = 1 *)
-          if (\$419 ) begin
+          if (\$420 ) begin
           end else begin
             if (q_start) begin
               \$506  = 1'h0;
@@ -17924,15 +18172,17 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h8:
           /* empty */;
+      4'h9:
+          /* empty */;
       4'h4:
           /* empty */;
-      4'h9:
+      4'ha:
           if (init_req) begin
           end else if (decide) begin
             (* full_case = 1 *)
-            if (\$453 ) begin
+            if (\$452 ) begin
             end else begin
-              \$506  = \$454 ;
+              \$506  = nb_valid;
             end
           end
     endcase
@@ -17945,7 +18195,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$507  = ring_best_valid;
+    \$507  = rel0;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -17954,16 +18204,205 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
           end else if (ins_start) begin
           end else if (c_start) begin
           end else if (q_start) begin
-            \$507  = 1'h0;
+            \$507  = \$1 [17:0];
           end
       4'h2:
           (* full_case = 1 *)
-          if (\$419 ) begin
+          if (\$420 ) begin
           end else begin
             if (q_start) begin
-              \$507  = 1'h0;
+              \$507  = \$1 [17:0];
             end
           end
+    endcase
+    if (\soft ) begin
+      \$507  = 18'h00000;
+    end
+    if (rst) begin
+      \$507  = 18'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$508  = cbox0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$508  = \$6 [4:0];
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$420 ) begin
+          end else begin
+            if (q_start) begin
+              \$508  = \$6 [4:0];
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$508  = 5'h00;
+    end
+    if (rst) begin
+      \$508  = 5'h00;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$509  = clo0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$509  = \$11 [16:0];
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$420 ) begin
+          end else begin
+            if (q_start) begin
+              \$509  = \$11 [16:0];
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$509  = 17'h00000;
+    end
+    if (rst) begin
+      \$509  = 17'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$510  = rel1;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$510  = \$12 [17:0];
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$420 ) begin
+          end else begin
+            if (q_start) begin
+              \$510  = \$12 [17:0];
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$510  = 18'h00000;
+    end
+    if (rst) begin
+      \$510  = 18'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$511  = cbox1;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$511  = \$17 [3:0];
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$420 ) begin
+          end else begin
+            if (q_start) begin
+              \$511  = \$17 [3:0];
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$511  = 4'h0;
+    end
+    if (rst) begin
+      \$511  = 4'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$512  = clo1;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$512  = \$22 [16:0];
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$420 ) begin
+          end else begin
+            if (q_start) begin
+              \$512  = \$22 [16:0];
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$512  = 17'h00000;
+    end
+    if (rst) begin
+      \$512  = 17'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$513  = rb_i;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          if (\$420 ) begin
+            \$513  = 10'h000;
+          end
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          \$513  = \$439 [9:0];
+    endcase
+    if (\soft ) begin
+      \$513  = 10'h000;
+    end
+    if (rst) begin
+      \$513  = 10'h000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$514  = bound;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          /* empty */;
       4'h5:
           /* empty */;
       4'h6:
@@ -17974,228 +18413,25 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h8:
           /* empty */;
-      4'h4:
-          /* empty */;
       4'h9:
+          /* empty */;
+      4'h4:
+          \$514  = \$242 [18:0];
+      4'ha:
           if (init_req) begin
-          end else if (decide) begin
-            (* full_case = 1 *)
-            if (\$453 ) begin
-            end else begin
-              \$507  = best_valid;
-            end
+            \$514  = \$242 [18:0];
           end
     endcase
     if (\soft ) begin
-      \$507  = 1'h0;
+      \$514  = 19'h00000;
     end
     if (rst) begin
-      \$507  = 1'h0;
+      \$514  = 19'h00000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$508  = rel0;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$508  = \$1 [17:0];
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$419 ) begin
-          end else begin
-            if (q_start) begin
-              \$508  = \$1 [17:0];
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$508  = 18'h00000;
-    end
-    if (rst) begin
-      \$508  = 18'h00000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$509  = cbox0;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$509  = \$6 [4:0];
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$419 ) begin
-          end else begin
-            if (q_start) begin
-              \$509  = \$6 [4:0];
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$509  = 5'h00;
-    end
-    if (rst) begin
-      \$509  = 5'h00;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$510  = clo0;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$510  = \$11 [16:0];
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$419 ) begin
-          end else begin
-            if (q_start) begin
-              \$510  = \$11 [16:0];
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$510  = 17'h00000;
-    end
-    if (rst) begin
-      \$510  = 17'h00000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$511  = rel1;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$511  = \$12 [17:0];
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$419 ) begin
-          end else begin
-            if (q_start) begin
-              \$511  = \$12 [17:0];
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$511  = 18'h00000;
-    end
-    if (rst) begin
-      \$511  = 18'h00000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$512  = cbox1;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$512  = \$17 [3:0];
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$419 ) begin
-          end else begin
-            if (q_start) begin
-              \$512  = \$17 [3:0];
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$512  = 4'h0;
-    end
-    if (rst) begin
-      \$512  = 4'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$513  = clo1;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$513  = \$22 [16:0];
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$419 ) begin
-          end else begin
-            if (q_start) begin
-              \$513  = \$22 [16:0];
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$513  = 17'h00000;
-    end
-    if (rst) begin
-      \$513  = 17'h00000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$514  = rb_i;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          if (\$419 ) begin
-            \$514  = 10'h000;
-          end
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          \$514  = \$438 [9:0];
-    endcase
-    if (\soft ) begin
-      \$514  = 10'h000;
-    end
-    if (rst) begin
-      \$514  = 10'h000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$515  = bound;
+    \$515  = sq_sel_bound;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -18213,60 +18449,28 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h8:
           /* empty */;
-      4'h4:
-          \$515  = \$240 [18:0];
       4'h9:
-          if (init_req) begin
-            \$515  = \$240 [18:0];
-          end
-    endcase
-    if (\soft ) begin
-      \$515  = 19'h00000;
-    end
-    if (rst) begin
-      \$515  = 19'h00000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$516  = sq_sel_bound;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          /* empty */;
-      4'h3:
-          /* empty */;
-      4'h8:
           /* empty */;
       4'h4:
-          \$516  = 1'h1;
-      4'h9:
+          \$515  = 1'h1;
+      4'ha:
         begin
-          \$516  = 1'h0;
+          \$515  = 1'h0;
           if (init_req) begin
-            \$516  = 1'h1;
+            \$515  = 1'h1;
           end
         end
     endcase
     if (\soft ) begin
-      \$516  = 1'h0;
+      \$515  = 1'h0;
     end
     if (rst) begin
-      \$516  = 1'h0;
+      \$515  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$517  = sq_dest;
+    \$516  = sq_dest;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -18284,23 +18488,25 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h8:
           /* empty */;
-      4'h4:
-          \$517  = 1'h0;
       4'h9:
+          /* empty */;
+      4'h4:
+          \$516  = 1'h0;
+      4'ha:
           if (init_req) begin
-            \$517  = ahead;
+            \$516  = ahead;
           end
     endcase
     if (\soft ) begin
-      \$517  = 1'h0;
+      \$516  = 1'h0;
     end
     if (rst) begin
-      \$517  = 1'h0;
+      \$516  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$518  = bounded_cur;
+    \$517  = bounded_cur;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -18318,35 +18524,37 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h8:
           /* empty */;
-      4'h4:
-          \$518  = any_bounded;
       4'h9:
+          /* empty */;
+      4'h4:
+          \$517  = any_bounded;
+      4'ha:
           if (init_req) begin
             (* full_case = 1 *)
             if (ahead) begin
             end else begin
-              \$518  = any_bounded;
+              \$517  = any_bounded;
             end
           end else if (decide) begin
             (* full_case = 1 *)
-            if (\$453 ) begin
+            if (\$452 ) begin
             end else begin
               if (ahead) begin
-                \$518  = bounded_next;
+                \$517  = bounded_next;
               end
             end
           end
     endcase
     if (\soft ) begin
-      \$518  = 1'h0;
+      \$517  = 1'h0;
     end
     if (rst) begin
-      \$518  = 1'h0;
+      \$517  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$519  = sq_bound_pending;
+    \$518  = sq_bound_pending;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -18364,28 +18572,30 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h8:
           /* empty */;
+      4'h9:
+          /* empty */;
       4'h4:
           /* empty */;
-      4'h9:
+      4'ha:
         begin
           if (sq_sel_bound) begin
-            \$519  = 1'h1;
+            \$518  = 1'h1;
           end
           if (sq_bound_pending) begin
-            \$519  = 1'h0;
+            \$518  = 1'h0;
           end
         end
     endcase
     if (\soft ) begin
-      \$519  = 1'h0;
+      \$518  = 1'h0;
     end
     if (rst) begin
-      \$519  = 1'h0;
+      \$518  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$520  = bsq_next;
+    \$519  = bsq_next;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -18403,75 +18613,79 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h8:
           /* empty */;
+      4'h9:
+          /* empty */;
       4'h4:
           /* empty */;
-      4'h9:
+      4'ha:
           if (sq_bound_pending) begin
             if (sq_dest) begin
+              \$519  = b_sq;
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$519  = 34'h000000000;
+    end
+    if (rst) begin
+      \$519  = 34'h000000000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$520  = bsq_cur;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          /* empty */;
+      4'ha:
+        begin
+          if (sq_bound_pending) begin
+            (* full_case = 1 *)
+            if (sq_dest) begin
+            end else begin
               \$520  = b_sq;
             end
           end
-    endcase
-    if (\soft ) begin
-      \$520  = 34'h000000000;
-    end
-    if (rst) begin
-      \$520  = 34'h000000000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$521  = bsq_cur;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          /* empty */;
-      4'h3:
-          /* empty */;
-      4'h8:
-          /* empty */;
-      4'h4:
-          /* empty */;
-      4'h9:
-        begin
-          if (sq_bound_pending) begin
-            (* full_case = 1 *)
-            if (sq_dest) begin
-            end else begin
-              \$521  = b_sq;
-            end
-          end
           if (init_req) begin
           end else if (decide) begin
             (* full_case = 1 *)
-            if (\$453 ) begin
+            if (\$452 ) begin
             end else begin
               if (ahead) begin
-                \$521  = bsq_next;
+                \$520  = bsq_next;
               end
             end
           end
         end
     endcase
     if (\soft ) begin
-      \$521  = 34'h000000000;
+      \$520  = 34'h000000000;
     end
     if (rst) begin
-      \$521  = 34'h000000000;
+      \$520  = 34'h000000000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$522  = init_req;
+    \$521  = init_req;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -18489,35 +18703,37 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h8:
           /* empty */;
+      4'h9:
+          /* empty */;
       4'h4:
           /* empty */;
-      4'h9:
+      4'ha:
           if (init_req) begin
-            \$522  = 1'h0;
+            \$521  = 1'h0;
           end else if (decide) begin
             (* full_case = 1 *)
-            if (\$453 ) begin
+            if (\$452 ) begin
             end else begin
               (* full_case = 1 *)
               if (ahead) begin
               end else begin
-                \$522  = 1'h1;
+                \$521  = 1'h1;
               end
             end
-          end else if (\$449 ) begin
-            \$522  = 1'h1;
+          end else if (\$448 ) begin
+            \$521  = 1'h1;
           end
     endcase
     if (\soft ) begin
-      \$522  = 1'h0;
+      \$521  = 1'h0;
     end
     if (rst) begin
-      \$522  = 1'h0;
+      \$521  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$523  = bounded_next;
+    \$522  = bounded_next;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -18535,25 +18751,27 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h8:
           /* empty */;
+      4'h9:
+          /* empty */;
       4'h4:
           /* empty */;
-      4'h9:
+      4'ha:
           if (init_req) begin
             if (ahead) begin
-              \$523  = any_bounded;
+              \$522  = any_bounded;
             end
           end
     endcase
     if (\soft ) begin
-      \$523  = 1'h0;
+      \$522  = 1'h0;
     end
     if (rst) begin
-      \$523  = 1'h0;
+      \$522  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$524  = ring_best;
+    \$523  = ring_best;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -18571,23 +18789,25 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h8:
           /* empty */;
+      4'h9:
+          /* empty */;
       4'h4:
           /* empty */;
-      4'h9:
+      4'ha:
           if (init_req) begin
           end else if (decide) begin
             (* full_case = 1 *)
-            if (\$453 ) begin
+            if (\$452 ) begin
             end else begin
-              \$524  = r_d2;
+              \$523  = nb_d2;
             end
           end
     endcase
     if (\soft ) begin
-      \$524  = 34'h000000000;
+      \$523  = 34'h000000000;
     end
     if (rst) begin
-      \$524  = 34'h000000000;
+      \$523  = 34'h000000000;
     end
   end
   always @* begin
@@ -18732,12 +18952,12 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign q_node_addr = node_addr;
   assign q_node_en = node_issue;
   assign node_rd__data = d_word;
-  assign best_idx = r_index;
-  assign best_d2 = r_d2;
-  assign node_rd__addr = \$145 [8:0];
+  assign r_index = best_idx;
+  assign r_d2 = best_d2;
+  assign node_rd__addr = \$149 [8:0];
   assign next_rd__addr = node_addr;
   assign next_rd__en = node_issue;
-  assign bnd = \$240 [18:0];
+  assign bnd = \$242 [18:0];
   assign c_state = ins_state;
   assign \bo_in[0]  = bo_in[31:0];
   assign \bo_in[1]  = bo_in[63:32];
@@ -18793,7 +19013,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign \c_state.y  = ins_state[63:32];
   assign \c_state.theta  = ins_state[79:64];
   assign stored[8:0] = head_entry[8:0];
-  assign stored[9] = \$148 ;
+  assign stored[9] = \$152 ;
   assign rb_pos[63:32] = { 17'h00000, d_word[29:15] };
   assign rb_pos[31:0] = { 17'h00000, d_word[14:0] };
   assign ins_word[45:30] = ins_state[79:64];
@@ -18816,18 +19036,18 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign \$100  = { 17'h00000, \$99 [18:17] };
   assign \$104  = { 1'h0, cbox0 };
   assign \$105  = { 2'h0, cbox1, 5'h00 };
-  assign \$242  = \$241 ;
-  assign \$260  = 3'h5;
-  assign \$305  = \$304 ;
-  assign \$315  = \$314 ;
-  assign \$324  = \$323 ;
-  assign \$335  = \$334 ;
-  assign \$347  = \$346 ;
-  assign \$358  = \$357 ;
-  assign \$373  = { 1'h0, it_box0 };
-  assign \$374  = { 2'h0, it_box1, 5'h00 };
-  assign \$413  = 3'h5;
-  assign \$432  = 3'h5;
+  assign \$244  = \$243 ;
+  assign \$262  = 3'h5;
+  assign \$306  = \$305 ;
+  assign \$316  = \$315 ;
+  assign \$325  = \$324 ;
+  assign \$336  = \$335 ;
+  assign \$348  = \$347 ;
+  assign \$359  = \$358 ;
+  assign \$374  = { 1'h0, it_box0 };
+  assign \$375  = { 2'h0, it_box1, 5'h00 };
+  assign \$414  = 3'h5;
+  assign \$433  = 3'h5;
 endmodule
 
 (* generator = "Amaranth" *)
@@ -18983,7 +19203,7 @@ module \rrt_axi.system.core0.tree.fifo (rst, w_en, r_en, r_rdy, r_data, \soft , 
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3640$0 , \port$3644$0 , map_data, \soft , \config , stop, \port$7185$0 , nodes__valid, \done$76 , map__en, clk);
+module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3698$0 , \port$3702$0 , map_data, \soft , \config , stop, nodes__payload, nodes__valid, \done$81 , map__en, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$12  = 0;
   input rst;
   wire rst;
@@ -18991,10 +19211,10 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3640$0 , \port$364
   wire start;
   input nodes__ready;
   wire nodes__ready;
-  output [6:0] \port$3640$0 ;
-  wire [6:0] \port$3640$0 ;
-  output [6:0] \port$3644$0 ;
-  wire [6:0] \port$3644$0 ;
+  output [6:0] \port$3698$0 ;
+  wire [6:0] \port$3698$0 ;
+  output [6:0] \port$3702$0 ;
+  wire [6:0] \port$3702$0 ;
   input map_data;
   wire map_data;
   input \soft ;
@@ -19003,26 +19223,38 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3640$0 , \port$364
   wire [399:0] \config ;
   input stop;
   wire stop;
-  (* init = 98'h0000000000000000000000000 *)
-  output [97:0] \port$7185$0 ;
-  wire [97:0] \port$7185$0 ;
+  output [99:0] nodes__payload;
+  wire [99:0] nodes__payload;
   output nodes__valid;
   reg nodes__valid;
-  output \done$76 ;
-  reg \done$76  = 1'h0;
+  output \done$81 ;
+  reg \done$81  = 1'h0;
   output map__en;
   wire map__en;
   input clk;
   wire clk;
   wire \$1 ;
   wire \$10 ;
-  reg \$100 ;
-  reg [63:0] \$101 ;
-  reg [79:0] \$102 ;
-  reg [8:0] \$103 ;
-  wire [6:0] \$104 ;
-  wire [6:0] \$105 ;
+  reg [8:0] \$100 ;
+  reg \$101 ;
+  reg \$102 ;
+  reg \$103 ;
+  reg \$104 ;
+  reg \$105 ;
+  reg \$106 ;
+  reg [31:0] \$107 ;
+  reg [31:0] \$108 ;
+  reg [9:0] \$109 ;
   wire \$11 ;
+  reg [3:0] \$110 ;
+  reg [8:0] \$111 ;
+  reg [79:0] \$112 ;
+  reg [8:0] \$113 ;
+  reg \$114 ;
+  reg [63:0] \$115 ;
+  reg [79:0] \$116 ;
+  wire [6:0] \$117 ;
+  wire [6:0] \$118 ;
   wire \$12 ;
   wire \$13 ;
   wire \$14 ;
@@ -19090,7 +19322,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3640$0 , \port$364
   wire \$70 ;
   wire \$71 ;
   wire \$72 ;
-  wire [32:0] \$73 ;
+  wire \$73 ;
   wire \$74 ;
   wire \$75 ;
   wire \$76 ;
@@ -19098,27 +19330,27 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3640$0 , \port$364
   wire \$78 ;
   wire \$79 ;
   wire \$8 ;
-  wire [32:0] \$80 ;
-  wire [10:0] \$81 ;
+  wire \$80 ;
+  wire \$81 ;
   wire \$82 ;
-  wire [10:0] \$83 ;
-  reg [97:0] \$84 ;
-  reg [97:0] \$85  = 98'h0000000000000000000000000;
-  reg [2:0] \$86 ;
-  reg [63:0] \$87 ;
-  reg [79:0] \$88 ;
-  reg [8:0] \$89 ;
+  wire \$83 ;
+  wire \$84 ;
+  wire \$85 ;
+  wire [32:0] \$86 ;
+  wire \$87 ;
+  wire \$88 ;
+  wire \$89 ;
   wire \$9 ;
-  reg \$90 ;
-  reg \$91 ;
-  reg \$92 ;
-  reg \$93 ;
-  reg [31:0] \$94 ;
-  reg [31:0] \$95 ;
-  reg [9:0] \$96 ;
-  reg [3:0] \$97 ;
-  reg [79:0] \$98 ;
-  reg [8:0] \$99 ;
+  wire \$90 ;
+  wire \$91 ;
+  wire \$92 ;
+  wire [32:0] \$93 ;
+  wire [10:0] \$94 ;
+  wire \$95 ;
+  wire [10:0] \$96 ;
+  reg [2:0] \$97 ;
+  reg [63:0] \$98 ;
+  reg [79:0] \$99 ;
   reg accept;
   reg [9:0] accepted = 10'h000;
   wire [79:0] best_state;
@@ -19157,7 +19389,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3640$0 , \port$364
   wire signed [31:0] \config.step ;
   wire [9:0] count;
   wire done;
-  wire \done$67 ;
+  wire \done$71 ;
   reg [3:0] extend_state = 4'h0;
   wire free;
   wire full;
@@ -19199,7 +19431,6 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3640$0 , \port$364
   wire signed [15:0] \node.theta ;
   wire signed [31:0] \node.x ;
   wire signed [31:0] \node.y ;
-  wire [99:0] nodes__payload;
   wire [1:0] \nodes__payload.core ;
   wire [8:0] \nodes__payload.index ;
   wire [8:0] \nodes__payload.parent ;
@@ -19222,6 +19453,10 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3640$0 , \port$364
   wire signed [15:0] \pend_state.theta ;
   wire signed [31:0] \pend_state.x ;
   wire signed [31:0] \pend_state.y ;
+  reg probe_go;
+  reg probe_req;
+  reg probe_wins = 1'h0;
+  reg probed = 1'h0;
   reg q_issue;
   wire q_ready;
   wire [63:0] q_sample;
@@ -19235,7 +19470,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3640$0 , \port$364
   wire signed [31:0] \r_state.x ;
   wire signed [31:0] \r_state.y ;
   wire ready;
-  wire \ready$61 ;
+  wire \ready$65 ;
   wire [99:0] rec;
   wire [1:0] \rec.core ;
   wire [8:0] \rec.index ;
@@ -19271,8 +19506,8 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3640$0 , \port$364
   reg [2:0] search_state = 3'h0;
   wire [31:0] seed;
   reg stale = 1'h0;
-  reg \start$64 ;
-  reg \start$66 ;
+  reg \start$68 ;
+  reg \start$70 ;
   wire signed [31:0] step;
   reg take;
   assign full = accepted == 10'h200;
@@ -19291,126 +19526,141 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3640$0 , \port$364
   assign \$12  = stale & \$11 ;
   assign \$13  = ~ stale;
   assign \$14  = ~ running;
-  assign \$15  = pend & ready;
+  assign \$15  = stale & probed;
   assign \$16  = ~ pend;
-  assign \$17  = \$16  & sample__valid;
+  assign \$17  = probe_req & \$16 ;
   assign \$18  = \$17  & ready;
-  assign \$19  = ~ running;
-  assign \$20  = take | \$19 ;
-  assign \$21  = | count;
-  assign \$22  = ~ clear;
-  assign \$23  = ready & \$22 ;
-  assign \$24  = \$23  & \ready$61 ;
-  assign \$25  = ~ \start$64 ;
-  assign \$26  = done & \$25 ;
-  assign \$27  = ~ \start$66 ;
-  assign \$28  = \done$67  & \$27 ;
-  assign \$29  = ~ free;
-  assign \$30  = ~ pend;
-  assign \$31  = ~ pend;
-  assign \$32  = ! search_state;
-  assign \$33  = search_state == 1'h1;
-  assign \$34  = search_state == 2'h2;
-  assign \$35  = search_state == 2'h3;
-  assign \$36  = search_state == 3'h4;
-  assign \$37  = search_state == 3'h5;
-  assign \$38  = ! extend_state;
-  assign \$39  = extend_state == 1'h1;
-  assign \$40  = extend_state == 2'h2;
-  assign \$41  = extend_state == 2'h3;
-  assign \$42  = extend_state == 3'h4;
-  assign \$43  = extend_state == 3'h5;
-  assign \$44  = extend_state == 3'h6;
-  assign \$45  = extend_state == 3'h7;
-  assign \$46  = extend_state == 4'h8;
-  assign \$47  = running & pend;
-  assign \$48  = \$47  & ready;
-  assign \$49  = running & sample__valid;
-  assign \$50  = \$49  & ready;
-  assign \$51  = ~ pend;
-  assign \$52  = \$50  & \$51 ;
-  assign \$53  = running & sample__valid;
-  assign \$54  = ~ q_start;
-  assign \$55  = ready & \$54 ;
-  assign \$56  = ~ c_sent;
-  assign \$57  = stale & \$56 ;
-  assign \$58  = ~ running;
-  assign \$59  = pend & ready;
-  assign \$60  = ~ pend;
-  assign \$61  = \$60  & sample__valid;
-  assign \$62  = \$61  & ready;
-  assign \$63  = ~ c_start;
-  assign \$64  = ready & \$63 ;
-  assign \$65  = ~ running;
-  assign \$66  = take | \$65 ;
-  assign \$67  = ~ running;
-  assign \$68  = take | \$67 ;
-  assign \$69  = queried | q_issue;
-  assign \$70  = ~ clear;
-  assign \$71  = ready & \$70 ;
-  assign \$72  = \$71  & \ready$61 ;
-  assign \$73  = samples + 1'h1;
-  assign \$74  = ~ \start$64 ;
-  assign \$75  = done & \$74 ;
-  assign \$76  = ~ \start$66 ;
-  assign \$77  = \done$67  & \$76 ;
-  assign \$78  = ~ free;
-  assign \$79  = ~ pend;
-  assign \$80  = rejections + 1'h1;
-  assign \$81  = accepted + 1'h1;
-  assign \$82  = ~ pend;
-  assign \$83  = accepted + 1'h1;
+  assign \$19  = pend & ready;
+  assign \$20  = ~ pend;
+  assign \$21  = \$20  & sample__valid;
+  assign \$22  = \$21  & ready;
+  assign \$23  = ~ running;
+  assign \$24  = take | \$23 ;
+  assign \$25  = | count;
+  assign \$26  = ~ clear;
+  assign \$27  = ready & \$26 ;
+  assign \$28  = \$27  & \ready$65 ;
+  assign \$29  = ~ \start$68 ;
+  assign \$30  = done & \$29 ;
+  assign \$31  = ~ \start$70 ;
+  assign \$32  = \done$71  & \$31 ;
+  assign \$33  = ~ free;
+  assign \$34  = ~ pend;
+  assign \$35  = ~ pend;
+  assign \$36  = ! search_state;
+  assign \$37  = search_state == 1'h1;
+  assign \$38  = search_state == 2'h2;
+  assign \$39  = search_state == 2'h3;
+  assign \$40  = search_state == 3'h4;
+  assign \$41  = search_state == 3'h5;
+  assign \$42  = search_state == 3'h6;
+  assign \$43  = search_state == 3'h7;
+  assign \$44  = ! extend_state;
+  assign \$45  = extend_state == 1'h1;
+  assign \$46  = extend_state == 2'h2;
+  assign \$47  = extend_state == 2'h3;
+  assign \$48  = extend_state == 3'h4;
+  assign \$49  = extend_state == 3'h5;
+  assign \$50  = extend_state == 3'h6;
+  assign \$51  = extend_state == 3'h7;
+  assign \$52  = extend_state == 4'h8;
+  assign \$53  = running & pend;
+  assign \$54  = \$53  & ready;
+  assign \$55  = running & sample__valid;
+  assign \$56  = \$55  & ready;
+  assign \$57  = ~ pend;
+  assign \$58  = \$56  & \$57 ;
+  assign \$59  = running & sample__valid;
+  assign \$60  = ~ q_start;
+  assign \$61  = ready & \$60 ;
+  assign \$62  = ~ c_sent;
+  assign \$63  = stale & \$62 ;
+  assign \$64  = ~ running;
+  assign \$65  = stale & probed;
+  assign \$66  = ~ pend;
+  assign \$67  = probe_req & \$66 ;
+  assign \$68  = \$67  & ready;
+  assign \$69  = pend & ready;
+  assign \$70  = ~ pend;
+  assign \$71  = \$70  & sample__valid;
+  assign \$72  = \$71  & ready;
+  assign \$73  = ~ c_start;
+  assign \$74  = ready & \$73 ;
+  assign \$75  = r_index == c_index;
+  assign \$76  = ~ c_start;
+  assign \$77  = ready & \$76 ;
+  assign \$78  = ~ running;
+  assign \$79  = take | \$78 ;
+  assign \$80  = ~ running;
+  assign \$81  = take | \$80 ;
+  assign \$82  = queried | q_issue;
+  assign \$83  = ~ clear;
+  assign \$84  = ready & \$83 ;
+  assign \$85  = \$84  & \ready$65 ;
+  assign \$86  = samples + 1'h1;
+  assign \$87  = ~ \start$68 ;
+  assign \$88  = done & \$87 ;
+  assign \$89  = ~ \start$70 ;
+  assign \$90  = \done$71  & \$89 ;
+  assign \$91  = ~ free;
+  assign \$92  = ~ pend;
+  assign \$93  = rejections + 1'h1;
+  assign \$94  = accepted + 1'h1;
+  assign \$95  = ~ pend;
+  assign \$96  = accepted + 1'h1;
   always @(posedge clk)
-    \$85  <= \$84 ;
+    search_state <= \$97 ;
   always @(posedge clk)
-    search_state <= \$86 ;
+    s_sample <= \$98 ;
   always @(posedge clk)
-    s_sample <= \$87 ;
+    s_node <= \$99 ;
   always @(posedge clk)
-    s_node <= \$88 ;
+    s_parent <= \$100 ;
   always @(posedge clk)
-    s_parent <= \$89 ;
+    c_sent <= \$101 ;
   always @(posedge clk)
-    c_sent <= \$90 ;
+    stale <= \$102 ;
   always @(posedge clk)
-    stale <= \$91 ;
+    probed <= \$103 ;
   always @(posedge clk)
-    pend <= \$92 ;
+    probe_wins <= \$104 ;
   always @(posedge clk)
-    \done$76  <= \$93 ;
+    pend <= \$105 ;
   always @(posedge clk)
-    samples <= \$94 ;
+    \done$81  <= \$106 ;
   always @(posedge clk)
-    rejections <= \$95 ;
+    samples <= \$107 ;
   always @(posedge clk)
-    accepted <= \$96 ;
+    rejections <= \$108 ;
   always @(posedge clk)
-    extend_state <= \$97 ;
+    accepted <= \$109 ;
   always @(posedge clk)
-    ins_state <= \$98 ;
+    extend_state <= \$110 ;
   always @(posedge clk)
-    c_index <= \$99 ;
+    parent <= \$111 ;
   always @(posedge clk)
-    running <= \$100 ;
+    ins_state <= \$112 ;
   always @(posedge clk)
-    sample <= \$101 ;
+    c_index <= \$113 ;
   always @(posedge clk)
-    node <= \$102 ;
+    running <= \$114 ;
   always @(posedge clk)
-    parent <= \$103 ;
+    sample <= \$115 ;
+  always @(posedge clk)
+    node <= \$116 ;
   \rrt_axi.system.core1.col  col (
     .clk(clk),
-    .done(\done$67 ),
+    .done(\done$71 ),
     .free(free),
     .map_data(map_data),
     .map_en(map__en),
     .p0(p0),
     .p1(p1),
-    .\port$3640$0 (\$104 ),
-    .\port$3644$0 (\$105 ),
+    .\port$3698$0 (\$117 ),
+    .\port$3702$0 (\$118 ),
     .rst(rst),
     .\soft (\soft ),
-    .start(\start$66 )
+    .start(\start$70 )
   );
   \rrt_axi.system.core1.ext  ext (
     .clk(clk),
@@ -19418,17 +19668,17 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3640$0 , \port$364
     .init(init),
     .\new (\new ),
     .node(node),
-    .\port$6678$320 (\config [367:320]),
-    .ready(\ready$61 ),
+    .\port$6794$320 (\config [367:320]),
+    .ready(\ready$65 ),
     .rst(rst),
     .sample(sample),
     .\soft (\soft ),
-    .start(\start$64 )
+    .start(\start$68 )
   );
   \rrt_axi.system.core1.sampler  sampler (
     .clk(clk),
     .load(load),
-    .\port$6678$112 (\config [319:112]),
+    .\port$6794$112 (\config [319:112]),
     .rst(rst),
     .sample__payload(q_sample),
     .sample__ready(sample__ready),
@@ -19437,6 +19687,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3640$0 , \port$364
     .\soft (\soft )
   );
   \rrt_axi.system.core1.tree  tree (
+    .best_idx(r_index),
     .c_index(c_index),
     .c_start(c_start),
     .c_taken(c_taken),
@@ -19448,55 +19699,11 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3640$0 , \port$364
     .q_ready(q_ready),
     .q_sample(q_sample),
     .q_start(q_start),
-    .r_index(r_index),
     .r_state(r_state),
     .ready(ready),
     .rst(rst),
     .\soft (\soft )
   );
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
-    \$84  = \$85 ;
-    casez (extend_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          if (\$72 ) begin
-            \$84 [8:0] = 9'h000;
-            \$84 [17:9] = 9'h000;
-            \$84 [97:18] = \config [111:32];
-          end
-      4'h4:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          if (\$77 ) begin
-            if (\$78 ) begin
-            end else if (\$79 ) begin
-              \$84 [8:0] = accepted[8:0];
-              \$84 [17:9] = parent;
-              \$84 [97:18] = \new ;
-            end
-          end
-      4'h8:
-          if (\$82 ) begin
-            \$84 [8:0] = accepted[8:0];
-            \$84 [17:9] = parent;
-            \$84 [97:18] = \new ;
-          end
-    endcase
-    if (\soft ) begin
-      \$84  = 98'h0000000000000000000000000;
-    end
-    if (rst) begin
-      \$84  = 98'h0000000000000000000000000;
-    end
-  end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
     ins_start = 1'h0;
@@ -19511,9 +19718,11 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3640$0 , \port$364
           /* empty */;
       3'h3:
           if (\$14 ) begin
+          end else if (\$15 ) begin
           end else if (stale) begin
+          end else if (\$18 ) begin
           end else if (take) begin
-            if (\$15 ) begin
+            if (\$19 ) begin
               ins_start = 1'h1;
             end
           end else if (pend) begin
@@ -19540,10 +19749,12 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3640$0 , \port$364
           /* empty */;
       3'h3:
           if (\$14 ) begin
+          end else if (\$15 ) begin
           end else if (stale) begin
+          end else if (\$18 ) begin
           end else if (take) begin
-            if (\$15 ) begin
-            end else if (\$18 ) begin
+            if (\$19 ) begin
+            end else if (\$22 ) begin
               sample__ready = 1'h1;
             end
           end
@@ -19568,10 +19779,12 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3640$0 , \port$364
           /* empty */;
       3'h3:
           if (\$14 ) begin
+          end else if (\$15 ) begin
           end else if (stale) begin
+          end else if (\$18 ) begin
           end else if (take) begin
-            if (\$15 ) begin
-            end else if (\$18 ) begin
+            if (\$19 ) begin
+            end else if (\$22 ) begin
               q_start = 1'h1;
             end
           end
@@ -19596,10 +19809,12 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3640$0 , \port$364
           /* empty */;
       3'h3:
           if (\$14 ) begin
+          end else if (\$15 ) begin
           end else if (stale) begin
+          end else if (\$18 ) begin
           end else if (take) begin
-            if (\$15 ) begin
-            end else if (\$18 ) begin
+            if (\$19 ) begin
+            end else if (\$22 ) begin
               q_issue = 1'h1;
             end
           end
@@ -19608,6 +19823,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3640$0 , \port$364
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
     linked = 1'h0;
+    (* full_case = 1 *)
     casez (search_state)
       3'h0:
           /* empty */;
@@ -19619,9 +19835,13 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3640$0 , \port$364
           /* empty */;
       3'h3:
           /* empty */;
+      3'h5:
+          /* empty */;
+      3'h7:
+          /* empty */;
       3'h4:
           /* empty */;
-      3'h5:
+      3'h6:
           if (q_ready) begin
             linked = 1'h1;
           end
@@ -19630,6 +19850,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3640$0 , \port$364
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
     queried = 1'h0;
+    (* full_case = 1 *)
     casez (search_state)
       3'h0:
           /* empty */;
@@ -19639,9 +19860,13 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3640$0 , \port$364
           queried = 1'h1;
       3'h3:
           queried = 1'h1;
+      3'h5:
+          queried = 1'h1;
+      3'h7:
+          queried = 1'h1;
       3'h4:
           queried = 1'h1;
-      3'h5:
+      3'h6:
           queried = 1'h1;
     endcase
   end
@@ -19660,14 +19885,18 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3640$0 , \port$364
           end
       3'h3:
           if (\$14 ) begin
+          end else if (\$15 ) begin
           end else if (stale) begin
             c_start = 1'h1;
           end
+      3'h5:
+          c_start = 1'h1;
     endcase
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
     s_hold = 1'h0;
+    (* full_case = 1 *)
     casez (search_state)
       3'h0:
           /* empty */;
@@ -19677,10 +19906,33 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3640$0 , \port$364
           /* empty */;
       3'h3:
           s_hold = \$13 ;
+      3'h5:
+          /* empty */;
+      3'h7:
+          /* empty */;
       3'h4:
           /* empty */;
-      3'h5:
+      3'h6:
           s_hold = 1'h1;
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
+    probe_go = 1'h0;
+    casez (search_state)
+      3'h0:
+          /* empty */;
+      3'h1:
+          /* empty */;
+      3'h2:
+          /* empty */;
+      3'h3:
+          if (\$14 ) begin
+          end else if (\$15 ) begin
+          end else if (stale) begin
+          end else if (\$18 ) begin
+            probe_go = 1'h1;
+          end
     endcase
   end
   always @* begin
@@ -19735,7 +19987,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3640$0 , \port$364
           /* empty */;
       4'h1:
           if (ready) begin
-            if (\$21 ) begin
+            if (\$25 ) begin
               clear = 1'h1;
             end
           end
@@ -19750,7 +20002,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3640$0 , \port$364
       4'h1:
           /* empty */;
       4'h2:
-          if (\$24 ) begin
+          if (\$28 ) begin
             accept = 1'h1;
           end
       4'h4:
@@ -19760,14 +20012,14 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3640$0 , \port$364
       4'h6:
           /* empty */;
       4'h7:
-          if (\$28 ) begin
-            if (\$29 ) begin
-            end else if (\$30 ) begin
+          if (\$32 ) begin
+            if (\$33 ) begin
+            end else if (\$34 ) begin
               accept = 1'h1;
             end
           end
       4'h8:
-          if (\$31 ) begin
+          if (\$35 ) begin
             accept = 1'h1;
           end
     endcase
@@ -19791,7 +20043,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3640$0 , \port$364
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
-    \start$64  = 1'h0;
+    \start$68  = 1'h0;
     casez (extend_state)
       4'h0:
           /* empty */;
@@ -19802,12 +20054,12 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3640$0 , \port$364
       4'h4:
           /* empty */;
       4'h5:
-          \start$64  = 1'h1;
+          \start$68  = 1'h1;
     endcase
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
-    \start$66  = 1'h0;
+    \start$70  = 1'h0;
     casez (extend_state)
       4'h0:
           /* empty */;
@@ -19820,8 +20072,28 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3640$0 , \port$364
       4'h5:
           /* empty */;
       4'h6:
-          if (\$26 ) begin
-            \start$66  = 1'h1;
+          if (\$30 ) begin
+            \start$70  = 1'h1;
+          end
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
+    probe_req = 1'h0;
+    casez (extend_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          /* empty */;
+      4'h4:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          if (\$30 ) begin
+            probe_req = 1'h1;
           end
     endcase
   end
@@ -19851,246 +20123,354 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3640$0 , \port$364
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
-    \$86  = search_state;
+    \$97  = search_state;
+    (* full_case = 1 *)
     casez (search_state)
       3'h0:
-          if (\$48 ) begin
-            \$86  = 3'h1;
-          end else if (\$52 ) begin
-            \$86  = 3'h2;
+          if (\$54 ) begin
+            \$97  = 3'h1;
+          end else if (\$58 ) begin
+            \$97  = 3'h2;
           end
       3'h1:
           if (q_ready) begin
             (* full_case = 1 *)
-            if (\$53 ) begin
-              \$86  = 3'h2;
+            if (\$59 ) begin
+              \$97  = 3'h2;
             end else begin
-              \$86  = 3'h0;
+              \$97  = 3'h0;
             end
           end
       3'h2:
-          if (\$55 ) begin
-            \$86  = 3'h3;
+          if (\$61 ) begin
+            \$97  = 3'h3;
           end
       3'h3:
-          if (\$58 ) begin
-            \$86  = 3'h0;
+          if (\$64 ) begin
+            \$97  = 3'h0;
+          end else if (\$65 ) begin
           end else if (stale) begin
-            \$86  = 3'h4;
+            \$97  = 3'h4;
+          end else if (\$68 ) begin
+            \$97  = 3'h5;
           end else if (take) begin
             (* full_case = 1 *)
-            if (\$59 ) begin
-              \$86  = 3'h1;
-            end else if (\$62 ) begin
-              \$86  = 3'h2;
+            if (\$69 ) begin
+              \$97  = 3'h1;
+            end else if (\$72 ) begin
+              \$97  = 3'h2;
             end else begin
-              \$86  = 3'h0;
+              \$97  = 3'h0;
             end
           end else if (pend) begin
-            \$86  = 3'h5;
-          end
-      3'h4:
-          if (\$64 ) begin
-            \$86  = 3'h3;
+            \$97  = 3'h6;
           end
       3'h5:
+          \$97  = 3'h7;
+      3'h7:
+          if (\$74 ) begin
+            \$97  = 3'h3;
+          end
+      3'h4:
+          if (\$77 ) begin
+            \$97  = 3'h3;
+          end
+      3'h6:
           if (q_ready) begin
             (* full_case = 1 *)
-            if (\$68 ) begin
-              \$86  = 3'h0;
+            if (\$81 ) begin
+              \$97  = 3'h0;
             end else begin
-              \$86  = 3'h3;
+              \$97  = 3'h3;
             end
-          end else if (\$66 ) begin
-            \$86  = 3'h1;
+          end else if (\$79 ) begin
+            \$97  = 3'h1;
           end
     endcase
     if (\soft ) begin
-      \$86  = 3'h0;
+      \$97  = 3'h0;
     end
     if (rst) begin
-      \$86  = 3'h0;
+      \$97  = 3'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
-    \$87  = s_sample;
+    \$98  = s_sample;
     casez (search_state)
       3'h0:
-          if (\$48 ) begin
-          end else if (\$52 ) begin
-            \$87  = q_sample;
+          if (\$54 ) begin
+          end else if (\$58 ) begin
+            \$98  = q_sample;
           end
       3'h1:
           if (q_ready) begin
-            if (\$53 ) begin
-              \$87  = q_sample;
-            end
-          end
-      3'h2:
-          /* empty */;
-      3'h3:
-          if (\$58 ) begin
-          end else if (stale) begin
-          end else if (take) begin
             if (\$59 ) begin
-            end else if (\$62 ) begin
-              \$87  = q_sample;
+              \$98  = q_sample;
+            end
+          end
+      3'h2:
+          /* empty */;
+      3'h3:
+          if (\$64 ) begin
+          end else if (\$65 ) begin
+          end else if (stale) begin
+          end else if (\$68 ) begin
+          end else if (take) begin
+            if (\$69 ) begin
+            end else if (\$72 ) begin
+              \$98  = q_sample;
             end
           end
     endcase
     if (\soft ) begin
-      \$87  = 64'h0000000000000000;
+      \$98  = 64'h0000000000000000;
     end
     if (rst) begin
-      \$87  = 64'h0000000000000000;
+      \$98  = 64'h0000000000000000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
-    \$88  = s_node;
+    \$99  = s_node;
     casez (search_state)
       3'h0:
           /* empty */;
       3'h1:
           /* empty */;
       3'h2:
-          if (\$55 ) begin
-            \$88  = best_state;
+          if (\$61 ) begin
+            \$99  = best_state;
           end
       3'h3:
+          if (\$64 ) begin
+          end else if (\$65 ) begin
+            if (probe_wins) begin
+              \$99  = ins_state;
+            end
+          end
+      3'h5:
+          /* empty */;
+      3'h7:
           /* empty */;
       3'h4:
-          if (\$64 ) begin
-            \$88  = best_state;
+          if (\$77 ) begin
+            \$99  = best_state;
           end
     endcase
     if (\soft ) begin
-      \$88  = 80'h00000000000000000000;
+      \$99  = 80'h00000000000000000000;
     end
     if (rst) begin
-      \$88  = 80'h00000000000000000000;
+      \$99  = 80'h00000000000000000000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
-    \$89  = s_parent;
+    \$100  = s_parent;
     casez (search_state)
       3'h0:
           /* empty */;
       3'h1:
           /* empty */;
       3'h2:
-          if (\$55 ) begin
-            \$89  = r_index;
+          if (\$61 ) begin
+            \$100  = r_index;
           end
       3'h3:
+          if (\$64 ) begin
+          end else if (\$65 ) begin
+            if (probe_wins) begin
+              \$100  = c_index;
+            end
+          end
+      3'h5:
+          /* empty */;
+      3'h7:
           /* empty */;
       3'h4:
-          if (\$64 ) begin
-            \$89  = r_index;
+          if (\$77 ) begin
+            \$100  = r_index;
           end
     endcase
     if (\soft ) begin
-      \$89  = 9'h000;
+      \$100  = 9'h000;
     end
     if (rst) begin
-      \$89  = 9'h000;
+      \$100  = 9'h000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
-    \$90  = c_sent;
+    \$101  = c_sent;
     casez (search_state)
       3'h0:
           /* empty */;
       3'h1:
           /* empty */;
       3'h2:
-          if (\$55 ) begin
-            \$90  = 1'h0;
-          end else if (\$57 ) begin
-            \$90  = c_taken;
+          if (\$61 ) begin
+            \$101  = 1'h0;
+          end else if (\$63 ) begin
+            \$101  = c_taken;
           end
     endcase
     casez (extend_state)
       4'h0:
           if (start) begin
-            \$90  = 1'h0;
+            \$101  = 1'h0;
           end
     endcase
     if (\soft ) begin
-      \$90  = 1'h0;
+      \$101  = 1'h0;
     end
     if (rst) begin
-      \$90  = 1'h0;
+      \$101  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
-    \$91  = stale;
+    \$102  = stale;
     casez (search_state)
       3'h0:
           /* empty */;
       3'h1:
           /* empty */;
       3'h2:
-          if (\$55 ) begin
+          if (\$61 ) begin
             if (c_sent) begin
-              \$91  = 1'h0;
+              \$102  = 1'h0;
             end
           end
       3'h3:
+          if (\$64 ) begin
+          end else if (\$65 ) begin
+            \$102  = 1'h0;
+          end
+      3'h5:
+          /* empty */;
+      3'h7:
           /* empty */;
       3'h4:
+          if (\$77 ) begin
+            \$102  = 1'h0;
+          end
+    endcase
+    if (accept) begin
+      \$102  = \$82 ;
+    end
+    casez (extend_state)
+      4'h0:
+          if (start) begin
+            \$102  = 1'h0;
+          end
+    endcase
+    if (\soft ) begin
+      \$102  = 1'h0;
+    end
+    if (rst) begin
+      \$102  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
+    \$103  = probed;
+    (* full_case = 1 *)
+    casez (search_state)
+      3'h0:
+          /* empty */;
+      3'h1:
+          /* empty */;
+      3'h2:
+          /* empty */;
+      3'h3:
           if (\$64 ) begin
-            \$91  = 1'h0;
+          end else if (\$65 ) begin
+          end else if (stale) begin
+          end else if (\$68 ) begin
+          end else if (take) begin
+            \$103  = 1'h0;
+          end
+      3'h5:
+          /* empty */;
+      3'h7:
+          if (\$74 ) begin
+            \$103  = 1'h1;
+          end
+      3'h4:
+          /* empty */;
+      3'h6:
+          if (take) begin
+            \$103  = 1'h0;
           end
     endcase
-    if (accept) begin
-      \$91  = \$69 ;
-    end
     casez (extend_state)
       4'h0:
           if (start) begin
-            \$91  = 1'h0;
+            \$103  = 1'h0;
           end
     endcase
     if (\soft ) begin
-      \$91  = 1'h0;
+      \$103  = 1'h0;
     end
     if (rst) begin
-      \$91  = 1'h0;
+      \$103  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
-    \$92  = pend;
+    \$104  = probe_wins;
+    casez (search_state)
+      3'h0:
+          /* empty */;
+      3'h1:
+          /* empty */;
+      3'h2:
+          /* empty */;
+      3'h3:
+          /* empty */;
+      3'h5:
+          /* empty */;
+      3'h7:
+          if (\$74 ) begin
+            \$104  = \$75 ;
+          end
+    endcase
+    if (\soft ) begin
+      \$104  = 1'h0;
+    end
+    if (rst) begin
+      \$104  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
+    \$105  = pend;
     if (accept) begin
-      \$92  = 1'h1;
+      \$105  = 1'h1;
     end else if (linked) begin
-      \$92  = 1'h0;
+      \$105  = 1'h0;
     end
     casez (extend_state)
       4'h0:
           if (start) begin
-            \$92  = 1'h0;
+            \$105  = 1'h0;
           end
     endcase
     if (\soft ) begin
-      \$92  = 1'h0;
+      \$105  = 1'h0;
     end
     if (rst) begin
-      \$92  = 1'h0;
+      \$105  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
-    \$93  = \done$76 ;
+    \$106  = \done$81 ;
     casez (extend_state)
       4'h0:
           if (start) begin
-            \$93  = 1'h0;
+            \$106  = 1'h0;
           end
       4'h1:
           /* empty */;
@@ -20098,7 +20478,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3640$0 , \port$364
           /* empty */;
       4'h4:
           if (stop) begin
-            \$93  = 1'h1;
+            \$106  = 1'h1;
           end
       4'h5:
           /* empty */;
@@ -20111,24 +20491,24 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3640$0 , \port$364
       4'h3:
           if (nodes__ready) begin
             if (full) begin
-              \$93  = 1'h1;
+              \$106  = 1'h1;
             end
           end
     endcase
     if (\soft ) begin
-      \$93  = 1'h0;
+      \$106  = 1'h0;
     end
     if (rst) begin
-      \$93  = 1'h0;
+      \$106  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
-    \$94  = samples;
+    \$107  = samples;
     casez (extend_state)
       4'h0:
           if (start) begin
-            \$94  = 32'd0;
+            \$107  = 32'd0;
           end
       4'h1:
           /* empty */;
@@ -20137,23 +20517,23 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3640$0 , \port$364
       4'h4:
           if (stop) begin
           end else if (s_hold) begin
-            \$94  = \$73 [31:0];
+            \$107  = \$86 [31:0];
           end
     endcase
     if (\soft ) begin
-      \$94  = 32'd0;
+      \$107  = 32'd0;
     end
     if (rst) begin
-      \$94  = 32'd0;
+      \$107  = 32'd0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
-    \$95  = rejections;
+    \$108  = rejections;
     casez (extend_state)
       4'h0:
           if (start) begin
-            \$95  = 32'd0;
+            \$108  = 32'd0;
           end
       4'h1:
           /* empty */;
@@ -20166,32 +20546,32 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3640$0 , \port$364
       4'h6:
           /* empty */;
       4'h7:
-          if (\$77 ) begin
-            if (\$78 ) begin
-              \$95  = \$80 [31:0];
+          if (\$90 ) begin
+            if (\$91 ) begin
+              \$108  = \$93 [31:0];
             end
           end
     endcase
     if (\soft ) begin
-      \$95  = 32'd0;
+      \$108  = 32'd0;
     end
     if (rst) begin
-      \$95  = 32'd0;
+      \$108  = 32'd0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
-    \$96  = accepted;
+    \$109  = accepted;
     casez (extend_state)
       4'h0:
           if (start) begin
-            \$96  = 10'h000;
+            \$109  = 10'h000;
           end
       4'h1:
           /* empty */;
       4'h2:
-          if (\$72 ) begin
-            \$96  = 10'h001;
+          if (\$85 ) begin
+            \$109  = 10'h001;
           end
       4'h4:
           /* empty */;
@@ -20200,173 +20580,206 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3640$0 , \port$364
       4'h6:
           /* empty */;
       4'h7:
-          if (\$77 ) begin
-            if (\$78 ) begin
-            end else if (\$79 ) begin
-              \$96  = \$81 [9:0];
+          if (\$90 ) begin
+            if (\$91 ) begin
+            end else if (\$92 ) begin
+              \$109  = \$94 [9:0];
             end
           end
       4'h8:
-          if (\$82 ) begin
-            \$96  = \$83 [9:0];
+          if (\$95 ) begin
+            \$109  = \$96 [9:0];
           end
     endcase
     if (\soft ) begin
-      \$96  = 10'h000;
+      \$109  = 10'h000;
     end
     if (rst) begin
-      \$96  = 10'h000;
+      \$109  = 10'h000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
-    \$97  = extend_state;
+    \$110  = extend_state;
     casez (extend_state)
       4'h0:
           if (start) begin
-            \$97  = 4'h1;
+            \$110  = 4'h1;
           end
       4'h1:
           if (ready) begin
-            \$97  = 4'h2;
+            \$110  = 4'h2;
           end
       4'h2:
-          if (\$72 ) begin
-            \$97  = 4'h3;
+          if (\$85 ) begin
+            \$110  = 4'h3;
           end
       4'h4:
           if (stop) begin
-            \$97  = 4'h0;
+            \$110  = 4'h0;
           end else if (s_hold) begin
-            \$97  = 4'h5;
+            \$110  = 4'h5;
           end
       4'h5:
-          \$97  = 4'h6;
+          \$110  = 4'h6;
       4'h6:
-          if (\$75 ) begin
-            \$97  = 4'h7;
+          if (\$88 ) begin
+            \$110  = 4'h7;
           end
       4'h7:
-          if (\$77 ) begin
+          if (\$90 ) begin
             (* full_case = 1 *)
-            if (\$78 ) begin
-              \$97  = 4'h4;
-            end else if (\$79 ) begin
-              \$97  = 4'h3;
+            if (\$91 ) begin
+              \$110  = 4'h4;
+            end else if (\$92 ) begin
+              \$110  = 4'h3;
             end else begin
-              \$97  = 4'h8;
+              \$110  = 4'h8;
             end
           end
       4'h8:
-          if (\$82 ) begin
-            \$97  = 4'h3;
+          if (\$95 ) begin
+            \$110  = 4'h3;
           end
       4'h3:
           if (nodes__ready) begin
             (* full_case = 1 *)
             if (full) begin
-              \$97  = 4'h0;
+              \$110  = 4'h0;
             end else begin
-              \$97  = 4'h4;
+              \$110  = 4'h4;
             end
           end
     endcase
     if (\soft ) begin
-      \$97  = 4'h0;
+      \$110  = 4'h0;
     end
     if (rst) begin
-      \$97  = 4'h0;
+      \$110  = 4'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
-    \$98  = ins_state;
+    \$111  = parent;
     casez (extend_state)
       4'h0:
           /* empty */;
       4'h1:
           /* empty */;
       4'h2:
-          if (\$72 ) begin
-            \$98  = \config [111:32];
-          end
-      4'h4:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          if (\$77 ) begin
-            if (\$78 ) begin
-            end else if (\$79 ) begin
-              \$98  = \new ;
-            end
-          end
-      4'h8:
-          if (\$82 ) begin
-            \$98  = \new ;
-          end
-    endcase
-    if (\soft ) begin
-      \$98  = 80'h00000000000000000000;
-    end
-    if (rst) begin
-      \$98  = 80'h00000000000000000000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
-    \$99  = c_index;
-    casez (extend_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          if (\$72 ) begin
-            \$99  = 9'h000;
-          end
-      4'h4:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          if (\$77 ) begin
-            if (\$78 ) begin
-            end else if (\$79 ) begin
-              \$99  = accepted[8:0];
-            end
-          end
-      4'h8:
-          if (\$82 ) begin
-            \$99  = accepted[8:0];
-          end
-    endcase
-    if (\soft ) begin
-      \$99  = 9'h000;
-    end
-    if (rst) begin
-      \$99  = 9'h000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
-    \$100  = running;
-    casez (extend_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          if (\$72 ) begin
-            \$100  = 1'h1;
+          if (\$85 ) begin
+            \$111  = 9'h000;
           end
       4'h4:
           if (stop) begin
-            \$100  = 1'h0;
+          end else if (s_hold) begin
+            \$111  = s_parent;
+          end
+    endcase
+    if (\soft ) begin
+      \$111  = 9'h000;
+    end
+    if (rst) begin
+      \$111  = 9'h000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
+    \$112  = ins_state;
+    casez (extend_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          if (\$85 ) begin
+            \$112  = \config [111:32];
+          end
+      4'h4:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          if (\$88 ) begin
+            if (probe_go) begin
+              \$112  = \new ;
+            end
+          end
+      4'h7:
+          if (\$90 ) begin
+            if (\$91 ) begin
+            end else if (\$92 ) begin
+              \$112  = \new ;
+            end
+          end
+      4'h8:
+          if (\$95 ) begin
+            \$112  = \new ;
+          end
+    endcase
+    if (\soft ) begin
+      \$112  = 80'h00000000000000000000;
+    end
+    if (rst) begin
+      \$112  = 80'h00000000000000000000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
+    \$113  = c_index;
+    casez (extend_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          if (\$85 ) begin
+            \$113  = 9'h000;
+          end
+      4'h4:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          if (\$88 ) begin
+            if (probe_go) begin
+              \$113  = accepted[8:0];
+            end
+          end
+      4'h7:
+          if (\$90 ) begin
+            if (\$91 ) begin
+            end else if (\$92 ) begin
+              \$113  = accepted[8:0];
+            end
+          end
+      4'h8:
+          if (\$95 ) begin
+            \$113  = accepted[8:0];
+          end
+    endcase
+    if (\soft ) begin
+      \$113  = 9'h000;
+    end
+    if (rst) begin
+      \$113  = 9'h000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
+    \$114  = running;
+    casez (extend_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          if (\$85 ) begin
+            \$114  = 1'h1;
+          end
+      4'h4:
+          if (stop) begin
+            \$114  = 1'h0;
           end
       4'h5:
           /* empty */;
@@ -20379,20 +20792,20 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3640$0 , \port$364
       4'h3:
           if (nodes__ready) begin
             if (full) begin
-              \$100  = 1'h0;
+              \$114  = 1'h0;
             end
           end
     endcase
     if (\soft ) begin
-      \$100  = 1'h0;
+      \$114  = 1'h0;
     end
     if (rst) begin
-      \$100  = 1'h0;
+      \$114  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
-    \$101  = sample;
+    \$115  = sample;
     casez (extend_state)
       4'h0:
           /* empty */;
@@ -20403,19 +20816,19 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3640$0 , \port$364
       4'h4:
           if (stop) begin
           end else if (s_hold) begin
-            \$101  = s_sample;
+            \$115  = s_sample;
           end
     endcase
     if (\soft ) begin
-      \$101  = 64'h0000000000000000;
+      \$115  = 64'h0000000000000000;
     end
     if (rst) begin
-      \$101  = 64'h0000000000000000;
+      \$115  = 64'h0000000000000000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
-    \$102  = node;
+    \$116  = node;
     casez (extend_state)
       4'h0:
           /* empty */;
@@ -20426,41 +20839,18 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3640$0 , \port$364
       4'h4:
           if (stop) begin
           end else if (s_hold) begin
-            \$102  = s_node;
+            \$116  = s_node;
           end
     endcase
     if (\soft ) begin
-      \$102  = 80'h00000000000000000000;
+      \$116  = 80'h00000000000000000000;
     end
     if (rst) begin
-      \$102  = 80'h00000000000000000000;
+      \$116  = 80'h00000000000000000000;
     end
   end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
-    \$103  = parent;
-    casez (extend_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          /* empty */;
-      4'h4:
-          if (stop) begin
-          end else if (s_hold) begin
-            \$103  = s_parent;
-          end
-    endcase
-    if (\soft ) begin
-      \$103  = 9'h000;
-    end
-    if (rst) begin
-      \$103  = 9'h000;
-    end
-  end
-  assign map__addr = { \$105 , \$104  };
-  assign map_addr = { \$105 , \$104  };
+  assign map__addr = { \$118 , \$117  };
+  assign map_addr = { \$118 , \$117  };
   assign map_en = map__en;
   assign map__data = map_data;
   assign seed = \config [31:0];
@@ -20475,14 +20865,12 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3640$0 , \port$364
   assign sample__payload = q_sample;
   assign \node$19  = node;
   assign \sample$21  = sample;
-  assign nodes__payload = { \$85 , 2'h1 };
-  assign rec = { \$85 , 2'h1 };
+  assign rec = nodes__payload;
   assign pend_state = ins_state;
   assign c_state = ins_state;
   assign pend_index = c_index;
-  assign \port$3640$0  = \$104 ;
-  assign \port$3644$0  = \$105 ;
-  assign \port$7185$0  = \$85 ;
+  assign \port$3698$0  = \$117 ;
+  assign \port$3702$0  = \$118 ;
   assign \config.seed  = \config [31:0];
   assign \config.start  = \config [111:32];
   assign \config.start.x  = \config [63:32];
@@ -20522,20 +20910,20 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3640$0 , \port$364
   assign \sample[1]  = sample[63:32];
   assign \sample$21[0]  = sample[31:0];
   assign \sample$21[1]  = sample[63:32];
-  assign \nodes__payload.core  = 2'h1;
-  assign \nodes__payload.index  = \$85 [8:0];
-  assign \nodes__payload.parent  = \$85 [17:9];
-  assign \nodes__payload.state  = \$85 [97:18];
-  assign \nodes__payload.state.x  = \$85 [49:18];
-  assign \nodes__payload.state.y  = \$85 [81:50];
-  assign \nodes__payload.state.theta  = \$85 [97:82];
-  assign \rec.core  = 2'h1;
-  assign \rec.index  = \$85 [8:0];
-  assign \rec.parent  = \$85 [17:9];
-  assign \rec.state  = \$85 [97:18];
-  assign \rec.state.x  = \$85 [49:18];
-  assign \rec.state.y  = \$85 [81:50];
-  assign \rec.state.theta  = \$85 [97:82];
+  assign \nodes__payload.core  = nodes__payload[1:0];
+  assign \nodes__payload.index  = nodes__payload[10:2];
+  assign \nodes__payload.parent  = nodes__payload[19:11];
+  assign \nodes__payload.state  = nodes__payload[99:20];
+  assign \nodes__payload.state.x  = nodes__payload[51:20];
+  assign \nodes__payload.state.y  = nodes__payload[83:52];
+  assign \nodes__payload.state.theta  = nodes__payload[99:84];
+  assign \rec.core  = nodes__payload[1:0];
+  assign \rec.index  = nodes__payload[10:2];
+  assign \rec.parent  = nodes__payload[19:11];
+  assign \rec.state  = nodes__payload[99:20];
+  assign \rec.state.x  = nodes__payload[51:20];
+  assign \rec.state.y  = nodes__payload[83:52];
+  assign \rec.state.theta  = nodes__payload[99:84];
   assign \ins_state.x  = ins_state[31:0];
   assign \ins_state.y  = ins_state[63:32];
   assign \ins_state.theta  = ins_state[79:64];
@@ -20563,6 +20951,10 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3640$0 , \port$364
   assign \s_node.x  = s_node[31:0];
   assign \s_node.y  = s_node[63:32];
   assign \s_node.theta  = s_node[79:64];
+  assign nodes__payload[99:20] = ins_state;
+  assign nodes__payload[19:11] = parent;
+  assign nodes__payload[10:2] = c_index;
+  assign nodes__payload[1:0] = 2'h1;
   assign p1[63:32] = \new [63:32];
   assign p1[31:0] = \new [31:0];
   assign p0[63:32] = node[63:32];
@@ -20570,14 +20962,14 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3640$0 , \port$364
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core1.col (rst, \port$3640$0 , \port$3644$0 , map_data, \soft , p0, p1, start, map_en, done, free, clk);
+module \rrt_axi.system.core1.col (rst, \port$3698$0 , \port$3702$0 , map_data, \soft , p0, p1, start, map_en, done, free, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$13  = 0;
   input rst;
   wire rst;
-  output [6:0] \port$3640$0 ;
-  wire [6:0] \port$3640$0 ;
-  output [6:0] \port$3644$0 ;
-  wire [6:0] \port$3644$0 ;
+  output [6:0] \port$3698$0 ;
+  wire [6:0] \port$3698$0 ;
+  output [6:0] \port$3702$0 ;
+  wire [6:0] \port$3702$0 ;
   input map_data;
   wire map_data;
   input \soft ;
@@ -21286,8 +21678,8 @@ module \rrt_axi.system.core1.col (rst, \port$3640$0 , \port$3644$0 , map_data, \
   assign nc0 = \$26 [8:0];
   assign nc1 = \$30 [8:0];
   assign map_addr = { \$30 [6:0], \$26 [6:0] };
-  assign \port$3640$0  = \$26 [6:0];
-  assign \port$3644$0  = \$30 [6:0];
+  assign \port$3698$0  = \$26 [6:0];
+  assign \port$3702$0  = \$30 [6:0];
   assign \p0[0]  = p0[31:0];
   assign \p0[1]  = p0[63:32];
   assign \p1[0]  = p1[31:0];
@@ -21314,14 +21706,14 @@ module \rrt_axi.system.core1.col (rst, \port$3640$0 , \port$3644$0 , map_data, \
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core1.ext (rst, \soft , \port$6678$320 , init, start, sample, node, ready, \done$28 , \new , clk);
+module \rrt_axi.system.core1.ext (rst, \soft , \port$6794$320 , init, start, sample, node, ready, \done$28 , \new , clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$14  = 0;
   input rst;
   wire rst;
   input \soft ;
   wire \soft ;
-  input [47:0] \port$6678$320 ;
-  wire [47:0] \port$6678$320 ;
+  input [47:0] \port$6794$320 ;
+  wire [47:0] \port$6794$320 ;
   input init;
   wire init;
   input start;
@@ -21469,44 +21861,44 @@ module \rrt_axi.system.core1.ext (rst, \soft , \port$6678$320 , init, start, sam
   assign \$29  = $signed(angle) - $signed(node[79:64]);
   assign \$30  = \$26  ? \$28  : { \$29 [16], \$29  };
   assign \$31  = \$22  ? \$24  : \$30 ;
-  assign \$32  = $signed(dth) > $signed(\port$6678$320 [47:32]);
-  assign \$33  = - $signed(\port$6678$320 [47:32]);
+  assign \$32  = $signed(dth) > $signed(\port$6794$320 [47:32]);
+  assign \$33  = - $signed(\port$6794$320 [47:32]);
   assign \$34  = $signed(dth) < $signed(\$33 );
-  assign \$35  = - $signed(\port$6678$320 [47:32]);
+  assign \$35  = - $signed(\port$6794$320 [47:32]);
   assign \$36  = \$34  ? \$35  : { dth[15], dth };
-  assign \$37  = \$32  ? { \port$6678$320 [47], \port$6678$320 [47:32] } : \$36 ;
+  assign \$37  = \$32  ? { \port$6794$320 [47], \port$6794$320 [47:32] } : \$36 ;
   assign \$38  = $signed(node[79:64]) + $signed(\$37 );
   assign \$39  = $signed(\$38 ) > $signed(16'h6488);
-  assign \$40  = $signed(dth) > $signed(\port$6678$320 [47:32]);
-  assign \$41  = - $signed(\port$6678$320 [47:32]);
+  assign \$40  = $signed(dth) > $signed(\port$6794$320 [47:32]);
+  assign \$41  = - $signed(\port$6794$320 [47:32]);
   assign \$42  = $signed(dth) < $signed(\$41 );
-  assign \$43  = - $signed(\port$6678$320 [47:32]);
+  assign \$43  = - $signed(\port$6794$320 [47:32]);
   assign \$44  = \$42  ? \$43  : { dth[15], dth };
-  assign \$45  = \$40  ? { \port$6678$320 [47], \port$6678$320 [47:32] } : \$44 ;
+  assign \$45  = \$40  ? { \port$6794$320 [47], \port$6794$320 [47:32] } : \$44 ;
   assign \$46  = $signed(node[79:64]) + $signed(\$45 );
   assign \$47  = $signed(\$46 ) - $signed(17'h0c910);
-  assign \$48  = $signed(dth) > $signed(\port$6678$320 [47:32]);
-  assign \$49  = - $signed(\port$6678$320 [47:32]);
+  assign \$48  = $signed(dth) > $signed(\port$6794$320 [47:32]);
+  assign \$49  = - $signed(\port$6794$320 [47:32]);
   assign \$50  = $signed(dth) < $signed(\$49 );
-  assign \$51  = - $signed(\port$6678$320 [47:32]);
+  assign \$51  = - $signed(\port$6794$320 [47:32]);
   assign \$52  = \$50  ? \$51  : { dth[15], dth };
-  assign \$53  = \$48  ? { \port$6678$320 [47], \port$6678$320 [47:32] } : \$52 ;
+  assign \$53  = \$48  ? { \port$6794$320 [47], \port$6794$320 [47:32] } : \$52 ;
   assign \$54  = $signed(node[79:64]) + $signed(\$53 );
   assign \$55  = $signed(\$54 ) < $signed(16'h9b78);
-  assign \$56  = $signed(dth) > $signed(\port$6678$320 [47:32]);
-  assign \$57  = - $signed(\port$6678$320 [47:32]);
+  assign \$56  = $signed(dth) > $signed(\port$6794$320 [47:32]);
+  assign \$57  = - $signed(\port$6794$320 [47:32]);
   assign \$58  = $signed(dth) < $signed(\$57 );
-  assign \$59  = - $signed(\port$6678$320 [47:32]);
+  assign \$59  = - $signed(\port$6794$320 [47:32]);
   assign \$60  = \$58  ? \$59  : { dth[15], dth };
-  assign \$61  = \$56  ? { \port$6678$320 [47], \port$6678$320 [47:32] } : \$60 ;
+  assign \$61  = \$56  ? { \port$6794$320 [47], \port$6794$320 [47:32] } : \$60 ;
   assign \$62  = $signed(node[79:64]) + $signed(\$61 );
   assign \$63  = $signed(\$62 ) + $signed(17'h0c910);
-  assign \$64  = $signed(dth) > $signed(\port$6678$320 [47:32]);
-  assign \$65  = - $signed(\port$6678$320 [47:32]);
+  assign \$64  = $signed(dth) > $signed(\port$6794$320 [47:32]);
+  assign \$65  = - $signed(\port$6794$320 [47:32]);
   assign \$66  = $signed(dth) < $signed(\$65 );
-  assign \$67  = - $signed(\port$6678$320 [47:32]);
+  assign \$67  = - $signed(\port$6794$320 [47:32]);
   assign \$68  = \$66  ? \$67  : { dth[15], dth };
-  assign \$69  = \$64  ? { \port$6678$320 [47], \port$6678$320 [47:32] } : \$68 ;
+  assign \$69  = \$64  ? { \port$6794$320 [47], \port$6794$320 [47:32] } : \$68 ;
   assign \$70  = $signed(node[79:64]) + $signed(\$69 );
   assign \$71  = \$55  ? \$63  : { \$70 [17], \$70  };
   assign \$72  = \$39  ? \$47  : \$71 ;
@@ -21559,10 +21951,10 @@ module \rrt_axi.system.core1.ext (rst, \soft , \port$6678$320 , init, start, sam
   );
   \rrt_axi.system.core1.ext.pre  pre (
     .a(\$82 ),
-    .\a$11 (\port$6678$320 [13:0]),
+    .\a$11 (\port$6794$320 [13:0]),
     .clk(clk),
     .done(\done$29 ),
-    .\port$7515$0 (\$83 ),
+    .\port$7641$0 (\$83 ),
     .rst(rst),
     .\soft (\soft ),
     .start(\start$8 )
@@ -21908,11 +22300,11 @@ module \rrt_axi.system.core1.ext (rst, \soft , \port$6678$320 , init, start, sam
       \$81  = 80'h00000000000000000000;
     end
   end
-  assign a = \port$6678$320 [13:0];
-  assign step = \port$6678$320 [31:0];
+  assign a = \port$6794$320 [13:0];
+  assign step = \port$6794$320 [31:0];
   assign b = 17'h136ea;
   assign p = { \$83 , \$82  };
-  assign max_turn = \port$6678$320 [47:32];
+  assign max_turn = \port$6794$320 [47:32];
   assign \sample[0]  = sample[31:0];
   assign \sample[1]  = sample[63:32];
   assign \node.x  = node[31:0];
@@ -22584,7 +22976,7 @@ module \rrt_axi.system.core1.ext.cordic (rst, angle, x_out, y_out, \soft , start
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core1.ext.pre (rst, \soft , \a$11 , start, a, \port$7515$0 , done, clk);
+module \rrt_axi.system.core1.ext.pre (rst, \soft , \a$11 , start, a, \port$7641$0 , done, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$16  = 0;
   input rst;
   wire rst;
@@ -22596,8 +22988,8 @@ module \rrt_axi.system.core1.ext.pre (rst, \soft , \a$11 , start, a, \port$7515$
   wire start;
   output [13:0] a;
   reg [13:0] a = 14'h0000;
-  output [16:0] \port$7515$0 ;
-  wire [16:0] \port$7515$0 ;
+  output [16:0] \port$7641$0 ;
+  wire [16:0] \port$7641$0 ;
   output done;
   reg done = 1'h0;
   input clk;
@@ -22794,7 +23186,7 @@ module \rrt_axi.system.core1.ext.pre (rst, \soft , \a$11 , start, a, \port$7515$
   end
   assign p = { acc[16:0], a };
   assign b = 17'h136ea;
-  assign \port$7515$0  = acc[16:0];
+  assign \port$7641$0  = acc[16:0];
   assign \$1  = { b1, 1'h0 };
   assign \$6  = fsm_state;
   assign \$7  = 18'h26dd4;
@@ -22803,7 +23195,7 @@ module \rrt_axi.system.core1.ext.pre (rst, \soft , \a$11 , start, a, \port$7515$
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core1.sampler (rst, \soft , seed, \port$6678$112 , sample__ready, load, sample__payload, sample__valid, clk);
+module \rrt_axi.system.core1.sampler (rst, \soft , seed, \port$6794$112 , sample__ready, load, sample__payload, sample__valid, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$17  = 0;
   input rst;
   wire rst;
@@ -22811,8 +23203,8 @@ module \rrt_axi.system.core1.sampler (rst, \soft , seed, \port$6678$112 , sample
   wire \soft ;
   input [31:0] seed;
   wire [31:0] seed;
-  input [207:0] \port$6678$112 ;
-  wire [207:0] \port$6678$112 ;
+  input [207:0] \port$6794$112 ;
+  wire [207:0] \port$6794$112 ;
   input sample__ready;
   wire sample__ready;
   input load;
@@ -22923,9 +23315,9 @@ module \rrt_axi.system.core1.sampler (rst, \soft , seed, \port$6678$112 , sample
   assign \$32  = lfsr_step14[0] ? 32'd2149580803 : 32'd0;
   assign lfsr_step15 = \$31  ^ \$32 ;
   assign \$33  = hi - lo;
-  assign use_goal = u < \port$6678$112 [207:192];
-  assign \$34  = use_goal ? \port$6678$112 [142:128] : coord0;
-  assign \$35  = use_goal ? \port$6678$112 [174:160] : coord1;
+  assign use_goal = u < \port$6794$112 [207:192];
+  assign \$34  = use_goal ? \port$6794$112 [142:128] : coord0;
+  assign \$35  = use_goal ? \port$6794$112 [174:160] : coord1;
   assign \$36  = ! fsm_state;
   assign \$37  = fsm_state == 1'h1;
   assign \$38  = fsm_state == 2'h2;
@@ -22980,24 +23372,24 @@ module \rrt_axi.system.core1.sampler (rst, \soft , seed, \port$6678$112 , sample
     .a(\$53 ),
     .clk(clk),
     .done(done),
-    .\port$2524$0 (lfsr_step0[0]),
-    .\port$2527$0 (lfsr_step1[0]),
-    .\port$2530$0 (lfsr_step2[0]),
-    .\port$2533$0 (lfsr_step3[0]),
-    .\port$2536$0 (lfsr_step4[0]),
-    .\port$2539$0 (lfsr_step5[0]),
-    .\port$2542$0 (lfsr_step6[0]),
-    .\port$2545$0 (lfsr_step7[0]),
-    .\port$2548$0 (lfsr_step8[0]),
-    .\port$2551$0 (lfsr_step9[0]),
-    .\port$2554$0 (lfsr_step10[0]),
-    .\port$2557$0 (lfsr_step11[0]),
-    .\port$2560$0 (lfsr_step12[0]),
-    .\port$2563$0 (lfsr_step13[0]),
-    .\port$2566$0 (lfsr_step14[0]),
-    .\port$2573$0 (\$33 ),
-    .\port$7247$0 (state[0]),
-    .\port$7268$0 (\$54 ),
+    .\port$2580$0 (lfsr_step0[0]),
+    .\port$2583$0 (lfsr_step1[0]),
+    .\port$2586$0 (lfsr_step2[0]),
+    .\port$2589$0 (lfsr_step3[0]),
+    .\port$2592$0 (lfsr_step4[0]),
+    .\port$2595$0 (lfsr_step5[0]),
+    .\port$2598$0 (lfsr_step6[0]),
+    .\port$2601$0 (lfsr_step7[0]),
+    .\port$2604$0 (lfsr_step8[0]),
+    .\port$2607$0 (lfsr_step9[0]),
+    .\port$2610$0 (lfsr_step10[0]),
+    .\port$2613$0 (lfsr_step11[0]),
+    .\port$2616$0 (lfsr_step12[0]),
+    .\port$2619$0 (lfsr_step13[0]),
+    .\port$2622$0 (lfsr_step14[0]),
+    .\port$2629$0 (\$33 ),
+    .\port$7373$0 (state[0]),
+    .\port$7394$0 (\$54 ),
     .rst(rst),
     .\soft (\soft ),
     .start(start)
@@ -23007,9 +23399,9 @@ module \rrt_axi.system.core1.sampler (rst, \soft , seed, \port$6678$112 , sample
     (* full_case = 1 *)
     casez (axis)
       1'h0:
-          lo = \port$6678$112 [14:0];
+          lo = \port$6794$112 [14:0];
       1'h1:
-          lo = \port$6678$112 [46:32];
+          lo = \port$6794$112 [46:32];
     endcase
   end
   always @* begin
@@ -23017,9 +23409,9 @@ module \rrt_axi.system.core1.sampler (rst, \soft , seed, \port$6678$112 , sample
     (* full_case = 1 *)
     casez (axis)
       1'h0:
-          hi = \port$6678$112 [79:64];
+          hi = \port$6794$112 [79:64];
       1'h1:
-          hi = \port$6678$112 [111:96];
+          hi = \port$6794$112 [111:96];
     endcase
   end
   always @* begin
@@ -23252,22 +23644,22 @@ module \rrt_axi.system.core1.sampler (rst, \soft , seed, \port$6678$112 , sample
       \$52  = 15'h0000;
     end
   end
-  assign \lo$19  = \port$6678$112 [63:0];
-  assign \hi$21  = \port$6678$112 [127:64];
+  assign \lo$19  = \port$6794$112 [63:0];
+  assign \hi$21  = \port$6794$112 [127:64];
   assign span = { \$33 [16], \$33  };
   assign a = { lfsr_step14[0], lfsr_step13[0], lfsr_step12[0], lfsr_step11[0], lfsr_step10[0], lfsr_step9[0], lfsr_step8[0], lfsr_step7[0], lfsr_step6[0], lfsr_step5[0], lfsr_step4[0], lfsr_step3[0], lfsr_step2[0], lfsr_step1[0], lfsr_step0[0], state[0] };
   assign b = { \$33 [16], \$33  };
-  assign goal_bias = \port$6678$112 [207:192];
-  assign goal = \port$6678$112 [191:128];
+  assign goal_bias = \port$6794$112 [207:192];
+  assign goal = \port$6794$112 [191:128];
   assign p = { \$54 , \$53  };
-  assign \lo$19[0]  = \port$6678$112 [31:0];
-  assign \lo$19[1]  = \port$6678$112 [63:32];
-  assign \hi$21[0]  = \port$6678$112 [95:64];
-  assign \hi$21[1]  = \port$6678$112 [127:96];
+  assign \lo$19[0]  = \port$6794$112 [31:0];
+  assign \lo$19[1]  = \port$6794$112 [63:32];
+  assign \hi$21[0]  = \port$6794$112 [95:64];
+  assign \hi$21[1]  = \port$6794$112 [127:96];
   assign \sample__payload[0]  = sample__payload[31:0];
   assign \sample__payload[1]  = sample__payload[63:32];
-  assign \goal[0]  = \port$6678$112 [159:128];
-  assign \goal[1]  = \port$6678$112 [191:160];
+  assign \goal[0]  = \port$6794$112 [159:128];
+  assign \goal[1]  = \port$6794$112 [191:160];
   assign sample__payload[63:32] = { 17'h00000, \$35  };
   assign sample__payload[31:0] = { 17'h00000, \$34  };
   assign \$1  = { 1'h0, state[31:1] };
@@ -23292,53 +23684,53 @@ module \rrt_axi.system.core1.sampler (rst, \soft , seed, \port$6678$112 , sample
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core1.sampler.mul (rst, \port$2524$0 , \port$2527$0 , \port$2530$0 , \port$2533$0 , \port$2536$0 , \port$2539$0 , \port$2542$0 , \port$2545$0 , \port$2548$0 , \port$2551$0 , \port$2554$0 , \port$2557$0 , \port$2560$0 , \port$2563$0 , \port$2566$0 , \port$2573$0 , \soft , start, \port$7247$0 , a
-, \port$7268$0 , done, clk);
+module \rrt_axi.system.core1.sampler.mul (rst, \port$2580$0 , \port$2583$0 , \port$2586$0 , \port$2589$0 , \port$2592$0 , \port$2595$0 , \port$2598$0 , \port$2601$0 , \port$2604$0 , \port$2607$0 , \port$2610$0 , \port$2613$0 , \port$2616$0 , \port$2619$0 , \port$2622$0 , \port$2629$0 , \soft , start, \port$7373$0 , a
+, \port$7394$0 , done, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$18  = 0;
   input rst;
   wire rst;
-  input \port$2524$0 ;
-  wire \port$2524$0 ;
-  input \port$2527$0 ;
-  wire \port$2527$0 ;
-  input \port$2530$0 ;
-  wire \port$2530$0 ;
-  input \port$2533$0 ;
-  wire \port$2533$0 ;
-  input \port$2536$0 ;
-  wire \port$2536$0 ;
-  input \port$2539$0 ;
-  wire \port$2539$0 ;
-  input \port$2542$0 ;
-  wire \port$2542$0 ;
-  input \port$2545$0 ;
-  wire \port$2545$0 ;
-  input \port$2548$0 ;
-  wire \port$2548$0 ;
-  input \port$2551$0 ;
-  wire \port$2551$0 ;
-  input \port$2554$0 ;
-  wire \port$2554$0 ;
-  input \port$2557$0 ;
-  wire \port$2557$0 ;
-  input \port$2560$0 ;
-  wire \port$2560$0 ;
-  input \port$2563$0 ;
-  wire \port$2563$0 ;
-  input \port$2566$0 ;
-  wire \port$2566$0 ;
-  input [16:0] \port$2573$0 ;
-  wire [16:0] \port$2573$0 ;
+  input \port$2580$0 ;
+  wire \port$2580$0 ;
+  input \port$2583$0 ;
+  wire \port$2583$0 ;
+  input \port$2586$0 ;
+  wire \port$2586$0 ;
+  input \port$2589$0 ;
+  wire \port$2589$0 ;
+  input \port$2592$0 ;
+  wire \port$2592$0 ;
+  input \port$2595$0 ;
+  wire \port$2595$0 ;
+  input \port$2598$0 ;
+  wire \port$2598$0 ;
+  input \port$2601$0 ;
+  wire \port$2601$0 ;
+  input \port$2604$0 ;
+  wire \port$2604$0 ;
+  input \port$2607$0 ;
+  wire \port$2607$0 ;
+  input \port$2610$0 ;
+  wire \port$2610$0 ;
+  input \port$2613$0 ;
+  wire \port$2613$0 ;
+  input \port$2616$0 ;
+  wire \port$2616$0 ;
+  input \port$2619$0 ;
+  wire \port$2619$0 ;
+  input \port$2622$0 ;
+  wire \port$2622$0 ;
+  input [16:0] \port$2629$0 ;
+  wire [16:0] \port$2629$0 ;
   input \soft ;
   wire \soft ;
   input start;
   wire start;
-  input \port$7247$0 ;
-  wire \port$7247$0 ;
+  input \port$7373$0 ;
+  wire \port$7373$0 ;
   output [15:0] a;
   reg [15:0] a = 16'h0000;
-  output [17:0] \port$7268$0 ;
-  wire [17:0] \port$7268$0 ;
+  output [17:0] \port$7394$0 ;
+  wire [17:0] \port$7394$0 ;
   output done;
   reg done = 1'h0;
   input clk;
@@ -23376,7 +23768,7 @@ module \rrt_axi.system.core1.sampler.mul (rst, \port$2524$0 , \port$2527$0 , \po
   assign \$4  = a[1] ? \$2  : { 2'h0, \$3  };
   assign total = acc + \$4 ;
   assign \$5  = ! fsm_state;
-  assign \$8  = { \port$2573$0 [16], \port$2573$0  } + \$7 ;
+  assign \$8  = { \port$2629$0 [16], \port$2629$0  } + \$7 ;
   assign \$10  = count + 1'h1;
   assign \$11  = count == 3'h7;
   always @(posedge clk)
@@ -23411,7 +23803,7 @@ module \rrt_axi.system.core1.sampler.mul (rst, \port$2524$0 , \port$2527$0 , \po
     casez (fsm_state)
       1'h0:
           if (start) begin
-            \$12  = { \port$2566$0 , \port$2563$0 , \port$2560$0 , \port$2557$0 , \port$2554$0 , \port$2551$0 , \port$2548$0 , \port$2545$0 , \port$2542$0 , \port$2539$0 , \port$2536$0 , \port$2533$0 , \port$2530$0 , \port$2527$0 , \port$2524$0 , \port$7247$0  };
+            \$12  = { \port$2622$0 , \port$2619$0 , \port$2616$0 , \port$2613$0 , \port$2610$0 , \port$2607$0 , \port$2604$0 , \port$2601$0 , \port$2598$0 , \port$2595$0 , \port$2592$0 , \port$2589$0 , \port$2586$0 , \port$2583$0 , \port$2580$0 , \port$7373$0  };
           end
       1'h1:
           \$12  = { total[1:0], a[15:2] };
@@ -23429,7 +23821,7 @@ module \rrt_axi.system.core1.sampler.mul (rst, \port$2524$0 , \port$2527$0 , \po
     casez (fsm_state)
       1'h0:
           if (start) begin
-            \$13  = { \port$2573$0 [16], \port$2573$0  };
+            \$13  = { \port$2629$0 [16], \port$2629$0  };
           end
     endcase
     if (\soft ) begin
@@ -23536,17 +23928,17 @@ module \rrt_axi.system.core1.sampler.mul (rst, \port$2524$0 , \port$2527$0 , \po
     end
   end
   assign p = { acc[17:0], a };
-  assign \a$11  = { \port$2566$0 , \port$2563$0 , \port$2560$0 , \port$2557$0 , \port$2554$0 , \port$2551$0 , \port$2548$0 , \port$2545$0 , \port$2542$0 , \port$2539$0 , \port$2536$0 , \port$2533$0 , \port$2530$0 , \port$2527$0 , \port$2524$0 , \port$7247$0  };
-  assign b = { \port$2573$0 [16], \port$2573$0  };
-  assign \port$7268$0  = acc[17:0];
+  assign \a$11  = { \port$2622$0 , \port$2619$0 , \port$2616$0 , \port$2613$0 , \port$2610$0 , \port$2607$0 , \port$2604$0 , \port$2601$0 , \port$2598$0 , \port$2595$0 , \port$2592$0 , \port$2589$0 , \port$2586$0 , \port$2583$0 , \port$2580$0 , \port$7373$0  };
+  assign b = { \port$2629$0 [16], \port$2629$0  };
+  assign \port$7394$0  = acc[17:0];
   assign \$1  = { b1, 1'h0 };
   assign \$6  = fsm_state;
-  assign \$7  = { \port$2573$0 [16], \port$2573$0 , 1'h0 };
+  assign \$7  = { \port$2629$0 [16], \port$2629$0 , 1'h0 };
   assign \$9  = { 2'h0, total[20:2] };
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, clear, ins_state, c_index, q_sample, r_state, c_taken, ready, q_ready, r_index, count, clk);
+module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, clear, ins_state, c_index, q_sample, r_state, c_taken, ready, q_ready, best_idx, count, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$19  = 0;
   input rst;
   wire rst;
@@ -23574,8 +23966,8 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
   reg ready;
   output q_ready;
   reg q_ready;
-  output [8:0] r_index;
-  reg [8:0] r_index = 9'h000;
+  output [8:0] best_idx;
+  reg [8:0] best_idx = 9'h000;
   output [9:0] count;
   reg [9:0] count = 10'h000;
   input clk;
@@ -23630,12 +24022,12 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire \$141 ;
   wire \$142 ;
   wire \$143 ;
-  wire [8:0] \$144 ;
-  wire [9:0] \$145 ;
+  wire \$144 ;
+  wire \$145 ;
   wire \$146 ;
   wire \$147 ;
-  wire \$148 ;
-  wire \$149 ;
+  wire [8:0] \$148 ;
+  wire [9:0] \$149 ;
   wire \$15 ;
   wire \$150 ;
   wire \$151 ;
@@ -23676,76 +24068,76 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire \$183 ;
   wire \$184 ;
   wire \$185 ;
-  wire [20:0] \$186 ;
+  wire \$186 ;
   wire \$187 ;
-  wire \$188 ;
+  wire [20:0] \$188 ;
   wire \$189 ;
   wire \$19 ;
   wire \$190 ;
   wire \$191 ;
-  wire [20:0] \$192 ;
-  wire [20:0] \$193 ;
-  wire \$194 ;
-  wire \$195 ;
+  wire \$192 ;
+  wire \$193 ;
+  wire [20:0] \$194 ;
+  wire [20:0] \$195 ;
   wire \$196 ;
   wire \$197 ;
   wire \$198 ;
   wire \$199 ;
   wire [17:0] \$2 ;
   wire [17:0] \$20 ;
-  wire [20:0] \$200 ;
+  wire \$200 ;
   wire \$201 ;
-  wire \$202 ;
+  wire [20:0] \$202 ;
   wire \$203 ;
   wire \$204 ;
   wire \$205 ;
-  wire [20:0] \$206 ;
-  wire [20:0] \$207 ;
+  wire \$206 ;
+  wire \$207 ;
   wire [20:0] \$208 ;
-  wire \$209 ;
+  wire [20:0] \$209 ;
   wire [17:0] \$21 ;
-  wire \$210 ;
+  wire [20:0] \$210 ;
   wire \$211 ;
   wire \$212 ;
   wire \$213 ;
   wire \$214 ;
   wire \$215 ;
-  wire [20:0] \$216 ;
+  wire \$216 ;
   wire \$217 ;
-  wire \$218 ;
+  wire [20:0] \$218 ;
   wire \$219 ;
   wire [17:0] \$22 ;
   wire \$220 ;
   wire \$221 ;
-  wire [20:0] \$222 ;
-  wire [20:0] \$223 ;
-  wire \$224 ;
-  wire \$225 ;
+  wire \$222 ;
+  wire \$223 ;
+  wire [20:0] \$224 ;
+  wire [20:0] \$225 ;
   wire \$226 ;
   wire \$227 ;
   wire \$228 ;
   wire \$229 ;
   wire [5:0] \$23 ;
-  wire [20:0] \$230 ;
+  wire \$230 ;
   wire \$231 ;
-  wire \$232 ;
+  wire [20:0] \$232 ;
   wire \$233 ;
   wire \$234 ;
   wire \$235 ;
-  wire [20:0] \$236 ;
-  wire [20:0] \$237 ;
+  wire \$236 ;
+  wire \$237 ;
   wire [20:0] \$238 ;
   wire [20:0] \$239 ;
   wire [10:0] \$24 ;
-  wire [21:0] \$240 ;
-  wire \$241 ;
-  wire \$242 ;
+  wire [20:0] \$240 ;
+  wire [20:0] \$241 ;
+  wire [21:0] \$242 ;
   wire \$243 ;
   wire \$244 ;
   wire \$245 ;
   wire \$246 ;
   wire \$247 ;
-  wire [10:0] \$248 ;
+  wire \$248 ;
   wire \$249 ;
   wire [10:0] \$25 ;
   wire [10:0] \$250 ;
@@ -23759,16 +24151,16 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire [10:0] \$258 ;
   wire \$259 ;
   wire [5:0] \$26 ;
-  wire [2:0] \$260 ;
-  wire [2:0] \$261 ;
+  wire [10:0] \$260 ;
+  wire \$261 ;
   wire [2:0] \$262 ;
   wire [2:0] \$263 ;
   wire [2:0] \$264 ;
   wire [2:0] \$265 ;
-  wire \$266 ;
-  wire [10:0] \$267 ;
+  wire [2:0] \$266 ;
+  wire [2:0] \$267 ;
   wire \$268 ;
-  wire \$269 ;
+  wire [10:0] \$269 ;
   wire [5:0] \$27 ;
   wire \$270 ;
   wire \$271 ;
@@ -23828,8 +24220,8 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire [18:0] \$32 ;
   wire \$320 ;
   wire \$321 ;
-  wire [6:0] \$322 ;
-  wire \$323 ;
+  wire \$322 ;
+  wire [6:0] \$323 ;
   wire \$324 ;
   wire \$325 ;
   wire \$326 ;
@@ -23838,13 +24230,13 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire \$329 ;
   wire \$33 ;
   wire \$330 ;
-  wire [17:0] \$331 ;
-  wire \$332 ;
-  wire [4:0] \$333 ;
-  wire \$334 ;
+  wire \$331 ;
+  wire [17:0] \$332 ;
+  wire \$333 ;
+  wire [4:0] \$334 ;
   wire \$335 ;
-  wire [4:0] \$336 ;
-  wire \$337 ;
+  wire \$336 ;
+  wire [4:0] \$337 ;
   wire \$338 ;
   wire \$339 ;
   wire [6:0] \$34 ;
@@ -23853,57 +24245,57 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire \$342 ;
   wire \$343 ;
   wire \$344 ;
-  wire [4:0] \$345 ;
-  wire \$346 ;
+  wire \$345 ;
+  wire [4:0] \$346 ;
   wire \$347 ;
-  wire [4:0] \$348 ;
-  wire \$349 ;
+  wire \$348 ;
+  wire [4:0] \$349 ;
   wire [18:0] \$35 ;
   wire \$350 ;
   wire \$351 ;
   wire \$352 ;
   wire \$353 ;
   wire \$354 ;
-  wire [6:0] \$355 ;
-  wire [4:0] \$356 ;
-  wire \$357 ;
+  wire \$355 ;
+  wire [6:0] \$356 ;
+  wire [4:0] \$357 ;
   wire \$358 ;
-  wire [4:0] \$359 ;
+  wire \$359 ;
   wire \$36 ;
-  wire \$360 ;
+  wire [4:0] \$360 ;
   wire \$361 ;
   wire \$362 ;
   wire \$363 ;
   wire \$364 ;
   wire \$365 ;
-  wire [17:0] \$366 ;
-  wire [4:0] \$367 ;
-  wire [18:0] \$368 ;
-  wire \$369 ;
+  wire \$366 ;
+  wire [17:0] \$367 ;
+  wire [4:0] \$368 ;
+  wire [18:0] \$369 ;
   wire [5:0] \$37 ;
   wire \$370 ;
   wire \$371 ;
-  wire [16:0] \$372 ;
-  wire [5:0] \$373 ;
-  wire [10:0] \$374 ;
+  wire \$372 ;
+  wire [16:0] \$373 ;
+  wire [5:0] \$374 ;
   wire [10:0] \$375 ;
-  wire \$376 ;
+  wire [10:0] \$376 ;
   wire \$377 ;
-  wire [33:0] \$378 ;
-  wire \$379 ;
+  wire \$378 ;
+  wire [33:0] \$379 ;
   wire \$38 ;
   wire \$380 ;
   wire \$381 ;
-  wire [8:0] \$382 ;
-  wire [31:0] \$383 ;
-  wire [32:0] \$384 ;
-  wire [31:0] \$385 ;
-  wire [32:0] \$386 ;
-  wire [33:0] \$387 ;
+  wire \$382 ;
+  wire [8:0] \$383 ;
+  wire [31:0] \$384 ;
+  wire [32:0] \$385 ;
+  wire [31:0] \$386 ;
+  wire [32:0] \$387 ;
   wire [33:0] \$388 ;
-  wire [34:0] \$389 ;
+  wire [33:0] \$389 ;
   wire [18:0] \$39 ;
-  wire \$390 ;
+  wire [34:0] \$390 ;
   wire \$391 ;
   wire \$392 ;
   wire \$393 ;
@@ -23911,55 +24303,55 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire \$395 ;
   wire \$396 ;
   wire \$397 ;
-  wire [9:0] \$398 ;
-  wire \$399 ;
+  wire \$398 ;
+  wire [9:0] \$399 ;
   wire \$4 ;
   wire [18:0] \$40 ;
-  wire [10:0] \$400 ;
+  wire \$400 ;
   wire [10:0] \$401 ;
-  wire \$402 ;
-  wire [10:0] \$403 ;
-  wire \$404 ;
-  wire [10:0] \$405 ;
-  wire \$406 ;
-  wire [10:0] \$407 ;
-  wire \$408 ;
-  wire [10:0] \$409 ;
+  wire [10:0] \$402 ;
+  wire \$403 ;
+  wire [10:0] \$404 ;
+  wire \$405 ;
+  wire [10:0] \$406 ;
+  wire \$407 ;
+  wire [10:0] \$408 ;
+  wire \$409 ;
   wire \$41 ;
-  wire \$410 ;
-  wire [10:0] \$411 ;
-  wire \$412 ;
-  wire [2:0] \$413 ;
+  wire [10:0] \$410 ;
+  wire \$411 ;
+  wire [10:0] \$412 ;
+  wire \$413 ;
   wire [2:0] \$414 ;
   wire [2:0] \$415 ;
   wire [2:0] \$416 ;
   wire [2:0] \$417 ;
   wire [2:0] \$418 ;
-  wire \$419 ;
+  wire [2:0] \$419 ;
   wire [6:0] \$42 ;
-  wire [10:0] \$420 ;
-  wire \$421 ;
-  wire [10:0] \$422 ;
-  wire \$423 ;
-  wire [10:0] \$424 ;
-  wire \$425 ;
-  wire [10:0] \$426 ;
-  wire \$427 ;
-  wire [10:0] \$428 ;
-  wire \$429 ;
+  wire \$420 ;
+  wire [10:0] \$421 ;
+  wire \$422 ;
+  wire [10:0] \$423 ;
+  wire \$424 ;
+  wire [10:0] \$425 ;
+  wire \$426 ;
+  wire [10:0] \$427 ;
+  wire \$428 ;
+  wire [10:0] \$429 ;
   wire [18:0] \$43 ;
-  wire [10:0] \$430 ;
-  wire \$431 ;
-  wire [2:0] \$432 ;
+  wire \$430 ;
+  wire [10:0] \$431 ;
+  wire \$432 ;
   wire [2:0] \$433 ;
   wire [2:0] \$434 ;
   wire [2:0] \$435 ;
   wire [2:0] \$436 ;
   wire [2:0] \$437 ;
-  wire [10:0] \$438 ;
+  wire [2:0] \$438 ;
   wire [10:0] \$439 ;
   wire \$44 ;
-  wire \$440 ;
+  wire [10:0] \$440 ;
   wire \$441 ;
   wire \$442 ;
   wire \$443 ;
@@ -23974,85 +24366,84 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire \$451 ;
   wire \$452 ;
   wire \$453 ;
-  wire \$454 ;
-  wire [5:0] \$455 ;
-  wire [18:0] \$456 ;
-  wire [5:0] \$457 ;
-  wire [18:0] \$458 ;
+  wire [5:0] \$454 ;
+  wire [18:0] \$455 ;
+  wire [5:0] \$456 ;
+  wire [18:0] \$457 ;
+  reg \$458 ;
   reg \$459 ;
   wire \$46 ;
-  reg \$460 ;
-  reg [4:0] \$461 ;
-  reg [17:0] \$462 ;
-  reg [3:0] \$463 ;
-  reg [17:0] \$464 ;
-  reg \$465 ;
-  reg [16:0] \$466 ;
-  reg [8:0] \$467 ;
+  reg [4:0] \$460 ;
+  reg [17:0] \$461 ;
+  reg [3:0] \$462 ;
+  reg [17:0] \$463 ;
+  reg \$464 ;
+  reg [16:0] \$465 ;
+  reg [8:0] \$466 ;
+  reg \$467 ;
   reg \$468 ;
-  reg \$469 ;
+  reg [33:0] \$469 ;
   wire \$47 ;
-  reg [33:0] \$470 ;
-  reg [8:0] \$471 ;
+  reg [8:0] \$470 ;
+  reg \$471 ;
   reg \$472 ;
   reg \$473 ;
   reg \$474 ;
-  reg \$475 ;
+  reg [8:0] \$475 ;
   reg [8:0] \$476 ;
-  reg [8:0] \$477 ;
-  reg \$478 ;
-  reg [8:0] \$479 ;
+  reg \$477 ;
+  reg [8:0] \$478 ;
+  reg [16:0] \$479 ;
   wire \$48 ;
   reg [16:0] \$480 ;
-  reg [16:0] \$481 ;
-  reg \$482 ;
-  reg [8:0] \$483 ;
+  reg \$481 ;
+  reg [8:0] \$482 ;
+  reg [33:0] \$483 ;
   reg [33:0] \$484 ;
-  reg [33:0] \$485 ;
-  reg \$486 ;
-  reg [8:0] \$487 ;
-  reg [33:0] \$488 ;
-  reg \$489 ;
+  reg \$485 ;
+  reg [8:0] \$486 ;
+  reg [33:0] \$487 ;
+  reg \$488 ;
+  reg [33:0] \$489 ;
   wire \$49 ;
-  reg [33:0] \$490 ;
-  reg [8:0] \$491 ;
-  reg \$492 ;
-  reg [8:0] \$493 ;
-  reg [9:0] \$494 ;
-  reg [2:0] \$495 ;
-  reg [3:0] \$496 ;
+  reg [8:0] \$490 ;
+  reg \$491 ;
+  reg [8:0] \$492 ;
+  reg [9:0] \$493 ;
+  reg [2:0] \$494 ;
+  reg [3:0] \$495 ;
+  reg [31:0] \$496 ;
   reg [31:0] \$497 ;
   reg [31:0] \$498 ;
   reg [31:0] \$499 ;
   wire [17:0] \$5 ;
   wire \$50 ;
   reg [31:0] \$500 ;
-  reg [31:0] \$501 ;
-  reg [8:0] \$502 ;
-  reg [63:0] \$503 ;
-  reg [4:0] \$504 ;
-  reg [17:0] \$505 ;
+  reg [8:0] \$501 ;
+  reg [63:0] \$502 ;
+  reg [4:0] \$503 ;
+  reg [17:0] \$504 ;
+  reg \$505 ;
   reg \$506 ;
-  reg \$507 ;
-  reg [17:0] \$508 ;
-  reg [4:0] \$509 ;
+  reg [17:0] \$507 ;
+  reg [4:0] \$508 ;
+  reg [16:0] \$509 ;
   wire \$51 ;
-  reg [16:0] \$510 ;
-  reg [17:0] \$511 ;
-  reg [3:0] \$512 ;
-  reg [16:0] \$513 ;
-  reg [9:0] \$514 ;
-  reg [18:0] \$515 ;
+  reg [17:0] \$510 ;
+  reg [3:0] \$511 ;
+  reg [16:0] \$512 ;
+  reg [9:0] \$513 ;
+  reg [18:0] \$514 ;
+  reg \$515 ;
   reg \$516 ;
   reg \$517 ;
   reg \$518 ;
-  reg \$519 ;
+  reg [33:0] \$519 ;
   wire \$52 ;
   reg [33:0] \$520 ;
-  reg [33:0] \$521 ;
+  reg \$521 ;
   reg \$522 ;
-  reg \$523 ;
-  reg [33:0] \$524 ;
+  reg [33:0] \$523 ;
   wire \$53 ;
   wire \$54 ;
   wire \$55 ;
@@ -24105,9 +24496,9 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire [18:0] \$98 ;
   wire [18:0] \$99 ;
   reg \$signal  = 1'h0;
-  reg \$signal$135  = 1'h0;
-  reg [8:0] \$signal$173  = 9'h000;
-  reg [8:0] \$signal$179  = 9'h000;
+  reg \$signal$141  = 1'h0;
+  reg [8:0] \$signal$177  = 9'h000;
+  reg [8:0] \$signal$183  = 9'h000;
   reg [16:0] B;
   reg [8:0] a_addr = 9'h000;
   reg [16:0] a_gap = 17'h00000;
@@ -24119,10 +24510,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
   reg b_par = 1'h0;
   reg [33:0] b_sq = 34'h000000000;
   reg b_valid = 1'h0;
-  (* init = 34'h000000000 *)
-  wire [33:0] best_d2;
-  (* init = 9'h000 *)
-  wire [8:0] best_idx;
+  reg [33:0] best_d2 = 34'h000000000;
   reg best_valid = 1'h0;
   wire [18:0] bnd;
   wire [8:0] bo_addr;
@@ -24239,6 +24627,8 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
   reg [16:0] lo_mask;
   reg [16:0] max_lo0;
   reg [16:0] max_lo1;
+  wire [33:0] nb_d2;
+  wire nb_valid;
   wire [8:0] next_rd__addr;
   wire [9:0] next_rd__data;
   wire [8:0] \next_rd__data.idx ;
@@ -24274,13 +24664,16 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
   reg querying;
   reg [4:0] r = 5'h00;
   reg [17:0] rB = 18'h00000;
-  reg [33:0] r_d2 = 34'h000000000;
+  (* init = 34'h000000000 *)
+  wire [33:0] r_d2;
   wire [43:0] r_data;
   wire r_en;
   wire [43:0] r_entry;
   wire [8:0] \r_entry.addr ;
   wire \r_entry.par ;
   wire [33:0] \r_entry.sq ;
+  (* init = 9'h000 *)
+  wire [8:0] r_index;
   wire r_rdy;
   wire signed [15:0] \r_state.theta ;
   wire signed [31:0] \r_state.x ;
@@ -25912,152 +26305,152 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
   reg [45:0] _2_;
   always @(posedge clk) begin
     if (node_rd__en) begin
-      _2_ <= node_mem[\$145 [8:0]];
+      _2_ <= node_mem[\$149 [8:0]];
     end
   end
   assign d_word = _2_;
-  assign \$449  = \$448  & bounded_cur;
-  assign \$450  = ~ bounded_cur;
-  assign \$451  = r_d2 < bsq_cur;
-  assign \$452  = best_valid & \$451 ;
-  assign \$453  = \$450  | \$452 ;
-  assign \$454  = ~ w_par;
-  assign \$455  = r + 1'h1;
-  assign \$456  = rB + B;
-  assign \$457  = r + 1'h1;
-  assign \$458  = rB + B;
+  assign \$448  = \$447  & bounded_cur;
+  assign \$449  = ~ bounded_cur;
+  assign \$450  = nb_d2 < bsq_cur;
+  assign \$451  = nb_valid & \$450 ;
+  assign \$452  = \$449  | \$451 ;
+  assign \$453  = ~ w_par;
+  assign \$454  = r + 1'h1;
+  assign \$455  = rB + B;
+  assign \$456  = r + 1'h1;
+  assign \$457  = rB + B;
   always @(posedge clk)
-    it_run <= \$459 ;
+    it_run <= \$458 ;
   always @(posedge clk)
-    it_valid <= \$460 ;
+    it_valid <= \$459 ;
   always @(posedge clk)
-    it_box0 <= \$461 ;
+    it_box0 <= \$460 ;
   always @(posedge clk)
-    it_lo0 <= \$462 ;
+    it_lo0 <= \$461 ;
   always @(posedge clk)
-    it_box1 <= \$463 ;
+    it_box1 <= \$462 ;
   always @(posedge clk)
-    it_lo1 <= \$464 ;
+    it_lo1 <= \$463 ;
   always @(posedge clk)
-    a_valid <= \$465 ;
+    a_valid <= \$464 ;
   always @(posedge clk)
-    a_gap <= \$466 ;
+    a_gap <= \$465 ;
   always @(posedge clk)
-    a_addr <= \$467 ;
+    a_addr <= \$466 ;
   always @(posedge clk)
-    a_par <= \$468 ;
+    a_par <= \$467 ;
   always @(posedge clk)
-    b_valid <= \$469 ;
+    b_valid <= \$468 ;
   always @(posedge clk)
-    b_sq <= \$470 ;
+    b_sq <= \$469 ;
   always @(posedge clk)
-    b_addr <= \$471 ;
+    b_addr <= \$470 ;
   always @(posedge clk)
-    b_par <= \$472 ;
+    b_par <= \$471 ;
   always @(posedge clk)
-    h_pend <= \$473 ;
+    h_pend <= \$472 ;
   always @(posedge clk)
-    w_node <= \$474 ;
+    w_node <= \$473 ;
   always @(posedge clk)
-    hq_valid <= \$475 ;
+    hq_valid <= \$474 ;
   always @(posedge clk)
-    hq_idx <= \$476 ;
+    hq_idx <= \$475 ;
   always @(posedge clk)
-    walk_idx <= \$477 ;
+    walk_idx <= \$476 ;
   always @(posedge clk)
-    \$signal  <= \$478 ;
+    \$signal  <= \$477 ;
   always @(posedge clk)
-    \$signal$173  <= \$479 ;
+    \$signal$177  <= \$478 ;
   always @(posedge clk)
-    diff0 <= \$480 ;
+    diff0 <= \$479 ;
   always @(posedge clk)
-    diff1 <= \$481 ;
+    diff1 <= \$480 ;
   always @(posedge clk)
-    \$signal$135  <= \$482 ;
+    \$signal$141  <= \$481 ;
   always @(posedge clk)
-    \$signal$179  <= \$483 ;
+    \$signal$183  <= \$482 ;
   always @(posedge clk)
-    sq0 <= \$484 ;
+    sq0 <= \$483 ;
   always @(posedge clk)
-    sq1 <= \$485 ;
+    sq1 <= \$484 ;
   always @(posedge clk)
-    e3_valid <= \$486 ;
+    e3_valid <= \$485 ;
   always @(posedge clk)
-    e3_idx <= \$487 ;
+    e3_idx <= \$486 ;
   always @(posedge clk)
-    d2 <= \$488 ;
+    d2 <= \$487 ;
   always @(posedge clk)
-    best_valid <= \$489 ;
+    best_valid <= \$488 ;
   always @(posedge clk)
-    r_d2 <= \$490 ;
+    best_d2 <= \$489 ;
   always @(posedge clk)
-    r_index <= \$491 ;
+    best_idx <= \$490 ;
   always @(posedge clk)
-    c_pending <= \$492 ;
+    c_pending <= \$491 ;
   always @(posedge clk)
-    clear_addr <= \$493 ;
+    clear_addr <= \$492 ;
   always @(posedge clk)
-    count <= \$494 ;
+    count <= \$493 ;
   always @(posedge clk)
-    level <= \$495 ;
+    level <= \$494 ;
   always @(posedge clk)
-    fsm_state <= \$496 ;
+    fsm_state <= \$495 ;
   always @(posedge clk)
-    considered <= \$497 ;
+    considered <= \$496 ;
   always @(posedge clk)
-    box_reads <= \$498 ;
+    box_reads <= \$497 ;
   always @(posedge clk)
-    node_reads <= \$499 ;
+    node_reads <= \$498 ;
   always @(posedge clk)
-    rings <= \$500 ;
+    rings <= \$499 ;
   always @(posedge clk)
-    rebuild_nodes <= \$501 ;
+    rebuild_nodes <= \$500 ;
   always @(posedge clk)
-    sel_addr <= \$502 ;
+    sel_addr <= \$501 ;
   always @(posedge clk)
-    sample <= \$503 ;
+    sample <= \$502 ;
   always @(posedge clk)
-    r <= \$504 ;
+    r <= \$503 ;
   always @(posedge clk)
-    rB <= \$505 ;
+    rB <= \$504 ;
   always @(posedge clk)
-    w_par <= \$506 ;
+    w_par <= \$505 ;
   always @(posedge clk)
-    ring_best_valid <= \$507 ;
+    ring_best_valid <= \$506 ;
   always @(posedge clk)
-    rel0 <= \$508 ;
+    rel0 <= \$507 ;
   always @(posedge clk)
-    cbox0 <= \$509 ;
+    cbox0 <= \$508 ;
   always @(posedge clk)
-    clo0 <= \$510 ;
+    clo0 <= \$509 ;
   always @(posedge clk)
-    rel1 <= \$511 ;
+    rel1 <= \$510 ;
   always @(posedge clk)
-    cbox1 <= \$512 ;
+    cbox1 <= \$511 ;
   always @(posedge clk)
-    clo1 <= \$513 ;
+    clo1 <= \$512 ;
   always @(posedge clk)
-    rb_i <= \$514 ;
+    rb_i <= \$513 ;
   always @(posedge clk)
-    bound <= \$515 ;
+    bound <= \$514 ;
   always @(posedge clk)
-    sq_sel_bound <= \$516 ;
+    sq_sel_bound <= \$515 ;
   always @(posedge clk)
-    sq_dest <= \$517 ;
+    sq_dest <= \$516 ;
   always @(posedge clk)
-    bounded_cur <= \$518 ;
+    bounded_cur <= \$517 ;
   always @(posedge clk)
-    sq_bound_pending <= \$519 ;
+    sq_bound_pending <= \$518 ;
   always @(posedge clk)
-    bsq_next <= \$520 ;
+    bsq_next <= \$519 ;
   always @(posedge clk)
-    bsq_cur <= \$521 ;
+    bsq_cur <= \$520 ;
   always @(posedge clk)
-    init_req <= \$522 ;
+    init_req <= \$521 ;
   always @(posedge clk)
-    bounded_next <= \$523 ;
+    bounded_next <= \$522 ;
   always @(posedge clk)
-    ring_best <= \$524 ;
+    ring_best <= \$523 ;
   assign full = count == 10'h200;
   assign \$1  = $signed(bo_in[17:0]) - $signed(1'h0);
   assign bo_q0 = $signed(\$2 ) >>> level;
@@ -26204,140 +26597,142 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign \$141  = ring_best < r_entry[42:9];
   assign \$142  = ring_best_valid & \$141 ;
   assign \$143  = \$140  & \$142 ;
-  assign \$144  = fetch ? r_index : node_addr;
-  assign \$145  = rb_node_en ? rb_i : { 1'h0, \$144  };
-  assign \$146  = rb_node_en | node_issue;
-  assign node_rd__en = \$146  | fetch;
-  assign \$147  = head_entry[12:10] == level;
-  assign \$148  = head_entry[9] & \$147 ;
-  assign \$149  = querying & c_start;
-  assign \$150  = querying & c_pending;
-  assign \$151  = ~ d1_valid;
-  assign \$152  = \$150  & \$151 ;
-  assign \$153  = ~ it_run;
-  assign \$154  = \$153  | ahead;
-  assign \$155  = a_par == w_par;
-  assign \$156  = a_valid & \$155 ;
-  assign \$157  = ~ \$156 ;
-  assign \$158  = \$154  & \$157 ;
-  assign \$159  = b_par == w_par;
-  assign \$160  = b_valid & \$159 ;
+  assign nb_valid = best_valid | e3_valid;
+  assign \$144  = ~ best_valid;
+  assign \$145  = { d2, e3_idx } < { best_d2, best_idx };
+  assign \$146  = \$144  | \$145 ;
+  assign \$147  = e3_valid & \$146 ;
+  assign nb_d2 = \$147  ? d2 : best_d2;
+  assign \$148  = fetch ? best_idx : node_addr;
+  assign \$149  = rb_node_en ? rb_i : { 1'h0, \$148  };
+  assign \$150  = rb_node_en | node_issue;
+  assign node_rd__en = \$150  | fetch;
+  assign \$151  = head_entry[12:10] == level;
+  assign \$152  = head_entry[9] & \$151 ;
+  assign \$153  = querying & c_start;
+  assign \$154  = querying & c_pending;
+  assign \$155  = ~ d1_valid;
+  assign \$156  = \$154  & \$155 ;
+  assign \$157  = ~ it_run;
+  assign \$158  = \$157  | ahead;
+  assign \$159  = a_par == w_par;
+  assign \$160  = a_valid & \$159 ;
   assign \$161  = ~ \$160 ;
   assign \$162  = \$158  & \$161 ;
-  assign \$163  = r_entry[43] == w_par;
-  assign \$164  = r_rdy & \$163 ;
+  assign \$163  = b_par == w_par;
+  assign \$164  = b_valid & \$163 ;
   assign \$165  = ~ \$164 ;
   assign \$166  = \$162  & \$165 ;
-  assign \$167  = ~ h_pend;
-  assign \$168  = \$166  & \$167 ;
-  assign \$169  = ~ hq_valid;
-  assign \$170  = \$168  & \$169 ;
-  assign \$171  = ~ w_node;
+  assign \$167  = r_entry[43] == w_par;
+  assign \$168  = r_rdy & \$167 ;
+  assign \$169  = ~ \$168 ;
+  assign \$170  = \$166  & \$169 ;
+  assign \$171  = ~ h_pend;
   assign \$172  = \$170  & \$171 ;
-  assign \$173  = ~ d1_valid;
+  assign \$173  = ~ hq_valid;
   assign \$174  = \$172  & \$173 ;
-  assign \$175  = ~ \$signal ;
+  assign \$175  = ~ w_node;
   assign \$176  = \$174  & \$175 ;
-  assign \$177  = ~ \$signal$135 ;
+  assign \$177  = ~ d1_valid;
   assign \$178  = \$176  & \$177 ;
-  assign \$179  = ~ e3_valid;
-  assign ring_done = \$178  & \$179 ;
+  assign \$179  = ~ \$signal ;
+  assign \$180  = \$178  & \$179 ;
+  assign \$181  = ~ \$signal$141 ;
+  assign ring_done = \$180  & \$181 ;
   assign u0 = $signed(rel0) - $signed({ 1'h0, clo0 });
   assign hi_u0 = $signed({ 1'h0, B }) - $signed(u0);
   assign u1 = $signed(rel1) - $signed({ 1'h0, clo1 });
   assign hi_u1 = $signed({ 1'h0, B }) - $signed(u1);
-  assign \$180  = $signed({ 1'h0, \$27  }) < $signed({ 1'h0, dim_max1 });
-  assign \$181  = $signed(rlo1) > $signed(1'h0);
-  assign \$182  = $signed({ 1'h0, \$26  }) < $signed({ 1'h0, dim_max0 });
-  assign \$183  = $signed(rlo0) > $signed(1'h0);
-  assign \$184  = $signed(u0) < $signed(20'h7ffff);
-  assign \$185  = \$183  & \$184 ;
-  assign \$186  = \$185  ? { u0[18], u0[18], u0 } : 21'h07ffff;
-  assign \$187  = $signed(hi_u0) < $signed(\$186 );
-  assign \$188  = \$182  & \$187 ;
-  assign \$189  = $signed(rlo0) > $signed(1'h0);
-  assign \$190  = $signed(u0) < $signed(20'h7ffff);
-  assign \$191  = \$189  & \$190 ;
-  assign \$192  = \$191  ? { u0[18], u0[18], u0 } : 21'h07ffff;
-  assign \$193  = \$188  ? { hi_u0[19], hi_u0 } : \$192 ;
-  assign \$194  = $signed(u1) < $signed(\$193 );
-  assign \$195  = \$181  & \$194 ;
-  assign \$196  = $signed({ 1'h0, \$26  }) < $signed({ 1'h0, dim_max0 });
-  assign \$197  = $signed(rlo0) > $signed(1'h0);
-  assign \$198  = $signed(u0) < $signed(20'h7ffff);
-  assign \$199  = \$197  & \$198 ;
-  assign \$200  = \$199  ? { u0[18], u0[18], u0 } : 21'h07ffff;
-  assign \$201  = $signed(hi_u0) < $signed(\$200 );
-  assign \$202  = \$196  & \$201 ;
-  assign \$203  = $signed(rlo0) > $signed(1'h0);
-  assign \$204  = $signed(u0) < $signed(20'h7ffff);
-  assign \$205  = \$203  & \$204 ;
-  assign \$206  = \$205  ? { u0[18], u0[18], u0 } : 21'h07ffff;
-  assign \$207  = \$202  ? { hi_u0[19], hi_u0 } : \$206 ;
-  assign \$208  = \$195  ? { u1[18], u1[18], u1 } : \$207 ;
-  assign \$209  = $signed(hi_u1) < $signed(\$208 );
-  assign \$210  = \$180  & \$209 ;
-  assign \$211  = $signed(rlo1) > $signed(1'h0);
-  assign \$212  = $signed({ 1'h0, \$26  }) < $signed({ 1'h0, dim_max0 });
-  assign \$213  = $signed(rlo0) > $signed(1'h0);
-  assign \$214  = $signed(u0) < $signed(20'h7ffff);
-  assign \$215  = \$213  & \$214 ;
-  assign \$216  = \$215  ? { u0[18], u0[18], u0 } : 21'h07ffff;
-  assign \$217  = $signed(hi_u0) < $signed(\$216 );
-  assign \$218  = \$212  & \$217 ;
-  assign \$219  = $signed(rlo0) > $signed(1'h0);
-  assign \$220  = $signed(u0) < $signed(20'h7ffff);
-  assign \$221  = \$219  & \$220 ;
-  assign \$222  = \$221  ? { u0[18], u0[18], u0 } : 21'h07ffff;
-  assign \$223  = \$218  ? { hi_u0[19], hi_u0 } : \$222 ;
-  assign \$224  = $signed(u1) < $signed(\$223 );
-  assign \$225  = \$211  & \$224 ;
-  assign \$226  = $signed({ 1'h0, \$26  }) < $signed({ 1'h0, dim_max0 });
-  assign \$227  = $signed(rlo0) > $signed(1'h0);
-  assign \$228  = $signed(u0) < $signed(20'h7ffff);
-  assign \$229  = \$227  & \$228 ;
-  assign \$230  = \$229  ? { u0[18], u0[18], u0 } : 21'h07ffff;
-  assign \$231  = $signed(hi_u0) < $signed(\$230 );
-  assign \$232  = \$226  & \$231 ;
-  assign \$233  = $signed(rlo0) > $signed(1'h0);
-  assign \$234  = $signed(u0) < $signed(20'h7ffff);
-  assign \$235  = \$233  & \$234 ;
-  assign \$236  = \$235  ? { u0[18], u0[18], u0 } : 21'h07ffff;
-  assign \$237  = \$232  ? { hi_u0[19], hi_u0 } : \$236 ;
-  assign \$238  = \$225  ? { u1[18], u1[18], u1 } : \$237 ;
-  assign \$239  = \$210  ? { hi_u1[19], hi_u1 } : \$238 ;
-  assign \$240  = $signed(\$239 ) + $signed({ 1'h0, rB });
-  assign \$241  = $signed(rlo0) > $signed(1'h0);
-  assign \$243  = $signed({ 1'h0, \$26  }) < $signed({ 1'h0, dim_max0 });
-  assign \$244  = \$242  | \$243 ;
-  assign \$245  = $signed(rlo1) > $signed(1'h0);
+  assign \$182  = $signed({ 1'h0, \$27  }) < $signed({ 1'h0, dim_max1 });
+  assign \$183  = $signed(rlo1) > $signed(1'h0);
+  assign \$184  = $signed({ 1'h0, \$26  }) < $signed({ 1'h0, dim_max0 });
+  assign \$185  = $signed(rlo0) > $signed(1'h0);
+  assign \$186  = $signed(u0) < $signed(20'h7ffff);
+  assign \$187  = \$185  & \$186 ;
+  assign \$188  = \$187  ? { u0[18], u0[18], u0 } : 21'h07ffff;
+  assign \$189  = $signed(hi_u0) < $signed(\$188 );
+  assign \$190  = \$184  & \$189 ;
+  assign \$191  = $signed(rlo0) > $signed(1'h0);
+  assign \$192  = $signed(u0) < $signed(20'h7ffff);
+  assign \$193  = \$191  & \$192 ;
+  assign \$194  = \$193  ? { u0[18], u0[18], u0 } : 21'h07ffff;
+  assign \$195  = \$190  ? { hi_u0[19], hi_u0 } : \$194 ;
+  assign \$196  = $signed(u1) < $signed(\$195 );
+  assign \$197  = \$183  & \$196 ;
+  assign \$198  = $signed({ 1'h0, \$26  }) < $signed({ 1'h0, dim_max0 });
+  assign \$199  = $signed(rlo0) > $signed(1'h0);
+  assign \$200  = $signed(u0) < $signed(20'h7ffff);
+  assign \$201  = \$199  & \$200 ;
+  assign \$202  = \$201  ? { u0[18], u0[18], u0 } : 21'h07ffff;
+  assign \$203  = $signed(hi_u0) < $signed(\$202 );
+  assign \$204  = \$198  & \$203 ;
+  assign \$205  = $signed(rlo0) > $signed(1'h0);
+  assign \$206  = $signed(u0) < $signed(20'h7ffff);
+  assign \$207  = \$205  & \$206 ;
+  assign \$208  = \$207  ? { u0[18], u0[18], u0 } : 21'h07ffff;
+  assign \$209  = \$204  ? { hi_u0[19], hi_u0 } : \$208 ;
+  assign \$210  = \$197  ? { u1[18], u1[18], u1 } : \$209 ;
+  assign \$211  = $signed(hi_u1) < $signed(\$210 );
+  assign \$212  = \$182  & \$211 ;
+  assign \$213  = $signed(rlo1) > $signed(1'h0);
+  assign \$214  = $signed({ 1'h0, \$26  }) < $signed({ 1'h0, dim_max0 });
+  assign \$215  = $signed(rlo0) > $signed(1'h0);
+  assign \$216  = $signed(u0) < $signed(20'h7ffff);
+  assign \$217  = \$215  & \$216 ;
+  assign \$218  = \$217  ? { u0[18], u0[18], u0 } : 21'h07ffff;
+  assign \$219  = $signed(hi_u0) < $signed(\$218 );
+  assign \$220  = \$214  & \$219 ;
+  assign \$221  = $signed(rlo0) > $signed(1'h0);
+  assign \$222  = $signed(u0) < $signed(20'h7ffff);
+  assign \$223  = \$221  & \$222 ;
+  assign \$224  = \$223  ? { u0[18], u0[18], u0 } : 21'h07ffff;
+  assign \$225  = \$220  ? { hi_u0[19], hi_u0 } : \$224 ;
+  assign \$226  = $signed(u1) < $signed(\$225 );
+  assign \$227  = \$213  & \$226 ;
+  assign \$228  = $signed({ 1'h0, \$26  }) < $signed({ 1'h0, dim_max0 });
+  assign \$229  = $signed(rlo0) > $signed(1'h0);
+  assign \$230  = $signed(u0) < $signed(20'h7ffff);
+  assign \$231  = \$229  & \$230 ;
+  assign \$232  = \$231  ? { u0[18], u0[18], u0 } : 21'h07ffff;
+  assign \$233  = $signed(hi_u0) < $signed(\$232 );
+  assign \$234  = \$228  & \$233 ;
+  assign \$235  = $signed(rlo0) > $signed(1'h0);
+  assign \$236  = $signed(u0) < $signed(20'h7ffff);
+  assign \$237  = \$235  & \$236 ;
+  assign \$238  = \$237  ? { u0[18], u0[18], u0 } : 21'h07ffff;
+  assign \$239  = \$234  ? { hi_u0[19], hi_u0 } : \$238 ;
+  assign \$240  = \$227  ? { u1[18], u1[18], u1 } : \$239 ;
+  assign \$241  = \$212  ? { hi_u1[19], hi_u1 } : \$240 ;
+  assign \$242  = $signed(\$241 ) + $signed({ 1'h0, rB });
+  assign \$243  = $signed(rlo0) > $signed(1'h0);
+  assign \$245  = $signed({ 1'h0, \$26  }) < $signed({ 1'h0, dim_max0 });
   assign \$246  = \$244  | \$245 ;
-  assign \$247  = $signed({ 1'h0, \$27  }) < $signed({ 1'h0, dim_max1 });
-  assign any_bounded = \$246  | \$247 ;
-  assign \$248  = count + 1'h1;
-  assign \$249  = \$248  >= 10'h200;
+  assign \$247  = $signed(rlo1) > $signed(1'h0);
+  assign \$248  = \$246  | \$247 ;
+  assign \$249  = $signed({ 1'h0, \$27  }) < $signed({ 1'h0, dim_max1 });
+  assign any_bounded = \$248  | \$249 ;
   assign \$250  = count + 1'h1;
-  assign \$251  = \$250  >= 8'h80;
+  assign \$251  = \$250  >= 10'h200;
   assign \$252  = count + 1'h1;
-  assign \$253  = \$252  >= 6'h20;
+  assign \$253  = \$252  >= 8'h80;
   assign \$254  = count + 1'h1;
-  assign \$255  = \$254  >= 4'h8;
+  assign \$255  = \$254  >= 6'h20;
   assign \$256  = count + 1'h1;
-  assign \$257  = \$256  >= 2'h2;
+  assign \$257  = \$256  >= 4'h8;
   assign \$258  = count + 1'h1;
-  assign \$259  = \$258  >= 1'h1;
-  assign \$261  = \$257  ? 3'h4 : 3'h5;
-  assign \$262  = \$255  ? 3'h3 : \$261 ;
-  assign \$263  = \$253  ? 3'h2 : \$262 ;
-  assign \$264  = \$251  ? 3'h1 : \$263 ;
-  assign \$265  = \$249  ? 3'h0 : \$264 ;
-  assign \$266  = \$265  < level;
-  assign \$267  = count - 1'h1;
-  assign \$268  = rb_i == \$267 ;
-  assign \$269  = ~ \$signal ;
-  assign \$270  = ~ \$signal$135 ;
-  assign \$271  = \$269  & \$270 ;
-  assign \$272  = ~ e3_valid;
+  assign \$259  = \$258  >= 2'h2;
+  assign \$260  = count + 1'h1;
+  assign \$261  = \$260  >= 1'h1;
+  assign \$263  = \$259  ? 3'h4 : 3'h5;
+  assign \$264  = \$257  ? 3'h3 : \$263 ;
+  assign \$265  = \$255  ? 3'h2 : \$264 ;
+  assign \$266  = \$253  ? 3'h1 : \$265 ;
+  assign \$267  = \$251  ? 3'h0 : \$266 ;
+  assign \$268  = \$267  < level;
+  assign \$269  = count - 1'h1;
+  assign \$270  = rb_i == \$269 ;
+  assign \$271  = ~ \$signal ;
+  assign \$272  = ~ \$signal$141 ;
   assign \$273  = \$271  & \$272 ;
   assign \$274  = ~ init_req;
   assign \$275  = ring_done & \$274 ;
@@ -26354,8 +26749,8 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign \$286  = \$284  & \$285 ;
   assign \$287  = \$286  & bounded_cur;
   assign \$288  = ~ bounded_cur;
-  assign \$289  = r_d2 < bsq_cur;
-  assign \$290  = best_valid & \$289 ;
+  assign \$289  = nb_d2 < bsq_cur;
+  assign \$290  = nb_valid & \$289 ;
   assign \$291  = \$288  | \$290 ;
   assign \$292  = ! fsm_state;
   assign \$293  = fsm_state == 1'h1;
@@ -26367,143 +26762,142 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign \$299  = fsm_state == 3'h7;
   assign \$300  = fsm_state == 4'h8;
   assign \$301  = fsm_state == 4'h9;
-  assign \$302  = ~ it_stall;
-  assign \$303  = it_run & \$302 ;
-  assign \$304  = \$37 [3:0] == rlo1;
-  assign \$306  = \$37 [3:0] == \$27 ;
-  assign \$307  = \$305  | \$306 ;
-  assign \$308  = ! r;
-  assign \$309  = \$307  | \$308 ;
-  assign \$310  = $signed(rlo0) >= $signed(1'h0);
-  assign \$311  = \$309  | \$310 ;
-  assign \$312  = $signed({ 1'h0, \$26  }) <= $signed({ 1'h0, dim_max0 });
-  assign \$313  = \$311  | \$312 ;
-  assign \$314  = \$37 [3:0] == rlo1;
-  assign \$316  = \$37 [3:0] == \$27 ;
-  assign \$317  = \$315  | \$316 ;
-  assign \$318  = ! r;
-  assign \$319  = \$317  | \$318 ;
-  assign \$320  = $signed(rlo0) >= $signed(1'h0);
-  assign \$321  = \$319  | \$320 ;
-  assign \$322  = \$321  ? { 2'h0, \$29 [4:0] } : { 1'h0, \$26  };
-  assign \$323  = \$37 [3:0] == rlo1;
-  assign \$325  = \$37 [3:0] == \$27 ;
-  assign \$326  = \$324  | \$325 ;
-  assign \$327  = ! r;
-  assign \$328  = \$326  | \$327 ;
-  assign \$329  = $signed(rlo0) >= $signed(1'h0);
-  assign \$330  = \$328  | \$329 ;
-  assign \$331  = \$330  ? \$32 [17:0] : \$35 [17:0];
-  assign \$332  = it_valid & in_row_has_next;
-  assign \$333  = it_box1 + 1'h1;
-  assign \$334  = \$333  == rlo1;
-  assign \$336  = it_box1 + 1'h1;
-  assign \$337  = \$336  == \$27 ;
-  assign \$338  = \$335  | \$337 ;
-  assign \$339  = ! r;
-  assign \$340  = \$338  | \$339 ;
-  assign \$341  = $signed(rlo0) >= $signed(1'h0);
-  assign \$342  = \$340  | \$341 ;
-  assign \$343  = $signed({ 1'h0, \$26  }) <= $signed({ 1'h0, dim_max0 });
-  assign \$344  = \$342  | \$343 ;
-  assign \$345  = it_box1 + 1'h1;
-  assign \$346  = \$345  == rlo1;
-  assign \$348  = it_box1 + 1'h1;
-  assign \$349  = \$348  == \$27 ;
-  assign \$350  = \$347  | \$349 ;
-  assign \$351  = ! r;
-  assign \$352  = \$350  | \$351 ;
-  assign \$353  = $signed(rlo0) >= $signed(1'h0);
-  assign \$354  = \$352  | \$353 ;
-  assign \$355  = \$354  ? { 2'h0, \$29 [4:0] } : { 1'h0, \$26  };
-  assign \$356  = it_box1 + 1'h1;
-  assign \$357  = \$356  == rlo1;
-  assign \$359  = it_box1 + 1'h1;
-  assign \$360  = \$359  == \$27 ;
-  assign \$361  = \$358  | \$360 ;
-  assign \$362  = ! r;
-  assign \$363  = \$361  | \$362 ;
-  assign \$364  = $signed(rlo0) >= $signed(1'h0);
-  assign \$365  = \$363  | \$364 ;
-  assign \$366  = \$365  ? \$32 [17:0] : \$35 [17:0];
-  assign \$367  = it_box1 + 1'h1;
-  assign \$368  = $signed(it_lo1) + $signed({ 1'h0, B });
-  assign \$369  = ~ flush;
-  assign \$370  = it_emit & \$369 ;
-  assign \$371  = \$98 [16:0] > \$87 [16:0];
-  assign \$372  = \$371  ? \$98 [16:0] : \$87 [16:0];
-  assign \$375  = { 5'h00, \$373  } | \$374 ;
-  assign \$376  = ~ flush;
-  assign \$377  = a_valid & \$376 ;
-  assign \$378  = \$103 [16:0] * \$103 [16:0];
-  assign \$379  = ~ bypass;
-  assign \$380  = h_arrive & \$379 ;
-  assign \$381  = d1_valid | c_data;
-  assign \$382  = c_data ? c_index : walk_idx;
-  assign \$383  = c_data ? ins_state[31:0] : { 17'h00000, d_word[14:0] };
-  assign \$384  = $signed(sample[31:0]) - $signed(\$383 );
-  assign \$385  = c_data ? ins_state[63:32] : { 17'h00000, d_word[29:15] };
-  assign \$386  = $signed(sample[63:32]) - $signed(\$385 );
-  assign \$387  = $signed(diff0) * $signed(diff0);
-  assign \$388  = $signed(diff1) * $signed(diff1);
-  assign \$389  = sq0 + sq1;
-  assign \$390  = ~ best_valid;
-  assign \$391  = { d2, e3_idx } < { r_d2, r_index };
-  assign \$392  = \$390  | \$391 ;
-  assign \$393  = e3_valid & \$392 ;
-  assign \$394  = querying & c_start;
-  assign \$395  = querying & c_pending;
-  assign \$396  = ~ d1_valid;
-  assign \$397  = \$395  & \$396 ;
-  assign \$398  = clear_addr + 1'h1;
-  assign \$399  = clear_addr == 9'h1ff;
-  assign \$400  = count + 1'h1;
+  assign \$302  = fsm_state == 4'ha;
+  assign \$303  = ~ it_stall;
+  assign \$304  = it_run & \$303 ;
+  assign \$305  = \$37 [3:0] == rlo1;
+  assign \$307  = \$37 [3:0] == \$27 ;
+  assign \$308  = \$306  | \$307 ;
+  assign \$309  = ! r;
+  assign \$310  = \$308  | \$309 ;
+  assign \$311  = $signed(rlo0) >= $signed(1'h0);
+  assign \$312  = \$310  | \$311 ;
+  assign \$313  = $signed({ 1'h0, \$26  }) <= $signed({ 1'h0, dim_max0 });
+  assign \$314  = \$312  | \$313 ;
+  assign \$315  = \$37 [3:0] == rlo1;
+  assign \$317  = \$37 [3:0] == \$27 ;
+  assign \$318  = \$316  | \$317 ;
+  assign \$319  = ! r;
+  assign \$320  = \$318  | \$319 ;
+  assign \$321  = $signed(rlo0) >= $signed(1'h0);
+  assign \$322  = \$320  | \$321 ;
+  assign \$323  = \$322  ? { 2'h0, \$29 [4:0] } : { 1'h0, \$26  };
+  assign \$324  = \$37 [3:0] == rlo1;
+  assign \$326  = \$37 [3:0] == \$27 ;
+  assign \$327  = \$325  | \$326 ;
+  assign \$328  = ! r;
+  assign \$329  = \$327  | \$328 ;
+  assign \$330  = $signed(rlo0) >= $signed(1'h0);
+  assign \$331  = \$329  | \$330 ;
+  assign \$332  = \$331  ? \$32 [17:0] : \$35 [17:0];
+  assign \$333  = it_valid & in_row_has_next;
+  assign \$334  = it_box1 + 1'h1;
+  assign \$335  = \$334  == rlo1;
+  assign \$337  = it_box1 + 1'h1;
+  assign \$338  = \$337  == \$27 ;
+  assign \$339  = \$336  | \$338 ;
+  assign \$340  = ! r;
+  assign \$341  = \$339  | \$340 ;
+  assign \$342  = $signed(rlo0) >= $signed(1'h0);
+  assign \$343  = \$341  | \$342 ;
+  assign \$344  = $signed({ 1'h0, \$26  }) <= $signed({ 1'h0, dim_max0 });
+  assign \$345  = \$343  | \$344 ;
+  assign \$346  = it_box1 + 1'h1;
+  assign \$347  = \$346  == rlo1;
+  assign \$349  = it_box1 + 1'h1;
+  assign \$350  = \$349  == \$27 ;
+  assign \$351  = \$348  | \$350 ;
+  assign \$352  = ! r;
+  assign \$353  = \$351  | \$352 ;
+  assign \$354  = $signed(rlo0) >= $signed(1'h0);
+  assign \$355  = \$353  | \$354 ;
+  assign \$356  = \$355  ? { 2'h0, \$29 [4:0] } : { 1'h0, \$26  };
+  assign \$357  = it_box1 + 1'h1;
+  assign \$358  = \$357  == rlo1;
+  assign \$360  = it_box1 + 1'h1;
+  assign \$361  = \$360  == \$27 ;
+  assign \$362  = \$359  | \$361 ;
+  assign \$363  = ! r;
+  assign \$364  = \$362  | \$363 ;
+  assign \$365  = $signed(rlo0) >= $signed(1'h0);
+  assign \$366  = \$364  | \$365 ;
+  assign \$367  = \$366  ? \$32 [17:0] : \$35 [17:0];
+  assign \$368  = it_box1 + 1'h1;
+  assign \$369  = $signed(it_lo1) + $signed({ 1'h0, B });
+  assign \$370  = ~ flush;
+  assign \$371  = it_emit & \$370 ;
+  assign \$372  = \$98 [16:0] > \$87 [16:0];
+  assign \$373  = \$372  ? \$98 [16:0] : \$87 [16:0];
+  assign \$376  = { 5'h00, \$374  } | \$375 ;
+  assign \$377  = ~ flush;
+  assign \$378  = a_valid & \$377 ;
+  assign \$379  = \$103 [16:0] * \$103 [16:0];
+  assign \$380  = ~ bypass;
+  assign \$381  = h_arrive & \$380 ;
+  assign \$382  = d1_valid | c_data;
+  assign \$383  = c_data ? c_index : walk_idx;
+  assign \$384  = c_data ? ins_state[31:0] : { 17'h00000, d_word[14:0] };
+  assign \$385  = $signed(sample[31:0]) - $signed(\$384 );
+  assign \$386  = c_data ? ins_state[63:32] : { 17'h00000, d_word[29:15] };
+  assign \$387  = $signed(sample[63:32]) - $signed(\$386 );
+  assign \$388  = $signed(diff0) * $signed(diff0);
+  assign \$389  = $signed(diff1) * $signed(diff1);
+  assign \$390  = sq0 + sq1;
+  assign \$391  = ~ best_valid;
+  assign \$392  = { d2, e3_idx } < { best_d2, best_idx };
+  assign \$393  = \$391  | \$392 ;
+  assign \$394  = e3_valid & \$393 ;
+  assign \$395  = querying & c_start;
+  assign \$396  = querying & c_pending;
+  assign \$397  = ~ d1_valid;
+  assign \$398  = \$396  & \$397 ;
+  assign \$399  = clear_addr + 1'h1;
+  assign \$400  = clear_addr == 9'h1ff;
   assign \$401  = count + 1'h1;
-  assign \$402  = \$401  >= 10'h200;
-  assign \$403  = count + 1'h1;
-  assign \$404  = \$403  >= 8'h80;
-  assign \$405  = count + 1'h1;
-  assign \$406  = \$405  >= 6'h20;
-  assign \$407  = count + 1'h1;
-  assign \$408  = \$407  >= 4'h8;
-  assign \$409  = count + 1'h1;
-  assign \$410  = \$409  >= 2'h2;
-  assign \$411  = count + 1'h1;
-  assign \$412  = \$411  >= 1'h1;
-  assign \$414  = \$410  ? 3'h4 : 3'h5;
-  assign \$415  = \$408  ? 3'h3 : \$414 ;
-  assign \$416  = \$406  ? 3'h2 : \$415 ;
-  assign \$417  = \$404  ? 3'h1 : \$416 ;
-  assign \$418  = \$402  ? 3'h0 : \$417 ;
-  assign \$419  = \$418  < level;
-  assign \$420  = count + 1'h1;
-  assign \$421  = \$420  >= 10'h200;
-  assign \$422  = count + 1'h1;
-  assign \$423  = \$422  >= 8'h80;
-  assign \$424  = count + 1'h1;
-  assign \$425  = \$424  >= 6'h20;
-  assign \$426  = count + 1'h1;
-  assign \$427  = \$426  >= 4'h8;
-  assign \$428  = count + 1'h1;
-  assign \$429  = \$428  >= 2'h2;
-  assign \$430  = count + 1'h1;
-  assign \$431  = \$430  >= 1'h1;
-  assign \$433  = \$429  ? 3'h4 : 3'h5;
-  assign \$434  = \$427  ? 3'h3 : \$433 ;
-  assign \$435  = \$425  ? 3'h2 : \$434 ;
-  assign \$436  = \$423  ? 3'h1 : \$435 ;
-  assign \$437  = \$421  ? 3'h0 : \$436 ;
-  assign \$438  = rb_i + 1'h1;
-  assign \$439  = count - 1'h1;
-  assign \$440  = rb_i == \$439 ;
-  assign \$441  = ~ \$signal ;
-  assign \$442  = ~ \$signal$135 ;
-  assign \$443  = \$441  & \$442 ;
-  assign \$444  = ~ e3_valid;
-  assign \$445  = \$443  & \$444 ;
-  assign \$446  = ~ it_run;
-  assign \$447  = ~ ahead;
-  assign \$448  = \$446  & \$447 ;
+  assign \$402  = count + 1'h1;
+  assign \$403  = \$402  >= 10'h200;
+  assign \$404  = count + 1'h1;
+  assign \$405  = \$404  >= 8'h80;
+  assign \$406  = count + 1'h1;
+  assign \$407  = \$406  >= 6'h20;
+  assign \$408  = count + 1'h1;
+  assign \$409  = \$408  >= 4'h8;
+  assign \$410  = count + 1'h1;
+  assign \$411  = \$410  >= 2'h2;
+  assign \$412  = count + 1'h1;
+  assign \$413  = \$412  >= 1'h1;
+  assign \$415  = \$411  ? 3'h4 : 3'h5;
+  assign \$416  = \$409  ? 3'h3 : \$415 ;
+  assign \$417  = \$407  ? 3'h2 : \$416 ;
+  assign \$418  = \$405  ? 3'h1 : \$417 ;
+  assign \$419  = \$403  ? 3'h0 : \$418 ;
+  assign \$420  = \$419  < level;
+  assign \$421  = count + 1'h1;
+  assign \$422  = \$421  >= 10'h200;
+  assign \$423  = count + 1'h1;
+  assign \$424  = \$423  >= 8'h80;
+  assign \$425  = count + 1'h1;
+  assign \$426  = \$425  >= 6'h20;
+  assign \$427  = count + 1'h1;
+  assign \$428  = \$427  >= 4'h8;
+  assign \$429  = count + 1'h1;
+  assign \$430  = \$429  >= 2'h2;
+  assign \$431  = count + 1'h1;
+  assign \$432  = \$431  >= 1'h1;
+  assign \$434  = \$430  ? 3'h4 : 3'h5;
+  assign \$435  = \$428  ? 3'h3 : \$434 ;
+  assign \$436  = \$426  ? 3'h2 : \$435 ;
+  assign \$437  = \$424  ? 3'h1 : \$436 ;
+  assign \$438  = \$422  ? 3'h0 : \$437 ;
+  assign \$439  = rb_i + 1'h1;
+  assign \$440  = count - 1'h1;
+  assign \$441  = rb_i == \$440 ;
+  assign \$442  = ~ \$signal ;
+  assign \$443  = ~ \$signal$141 ;
+  assign \$444  = \$442  & \$443 ;
+  assign \$445  = ~ it_run;
+  assign \$446  = ~ ahead;
+  assign \$447  = \$445  & \$446 ;
   \rrt_axi.system.core1.tree.fifo  fifo (
     .clk(clk),
     .flush(flush),
@@ -26618,7 +27012,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
     c_taken = 1'h0;
-    if (\$149 ) begin
+    if (\$153 ) begin
       c_taken = 1'h1;
     end
     casez (fsm_state)
@@ -26635,19 +27029,25 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
     c_data = 1'h0;
-    if (\$149 ) begin
-    end else if (\$152 ) begin
+    if (\$153 ) begin
+    end else if (\$156 ) begin
       c_data = 1'h1;
     end
     casez (fsm_state)
       4'h0:
           /* empty */;
       4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-            c_data = 1'h1;
-          end
+          /* empty */;
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          c_data = 1'h1;
     endcase
   end
   always @* begin
@@ -26724,7 +27124,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
           q_ready = 1'h1;
       4'h2:
           (* full_case = 1 *)
-          if (\$266 ) begin
+          if (\$268 ) begin
           end else begin
             q_ready = 1'h1;
           end
@@ -26746,7 +27146,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
           end
       4'h2:
           (* full_case = 1 *)
-          if (\$266 ) begin
+          if (\$268 ) begin
           end else begin
             if (q_start) begin
               bo_src = 2'h0;
@@ -26899,7 +27299,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h2:
           (* full_case = 1 *)
-          if (\$266 ) begin
+          if (\$268 ) begin
           end else begin
             done = 1'h1;
           end
@@ -26908,14 +27308,16 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
       4'h6:
           /* empty */;
       4'h7:
-          if (\$268 ) begin
+          if (\$270 ) begin
             done = 1'h1;
           end
       4'h3:
+          /* empty */;
+      4'h8:
           if (\$273 ) begin
             done = 1'h1;
           end
-      4'h8:
+      4'h9:
           done = 1'h1;
     endcase
   end
@@ -26952,6 +27354,8 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
       4'h3:
           /* empty */;
       4'h8:
+          /* empty */;
+      4'h9:
           fetch = 1'h1;
     endcase
   end
@@ -26974,6 +27378,8 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
       4'h3:
           /* empty */;
       4'h8:
+          /* empty */;
+      4'h9:
           /* empty */;
       4'h4:
           direct = 1'h1;
@@ -26999,9 +27405,11 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h8:
           /* empty */;
+      4'h9:
+          /* empty */;
       4'h4:
           searching = 1'h1;
-      4'h9:
+      4'ha:
           searching = 1'h1;
     endcase
   end
@@ -27025,9 +27433,11 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h8:
           /* empty */;
+      4'h9:
+          /* empty */;
       4'h4:
           querying = 1'h1;
-      4'h9:
+      4'ha:
           querying = 1'h1;
     endcase
   end
@@ -27051,9 +27461,11 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h8:
           /* empty */;
+      4'h9:
+          /* empty */;
       4'h4:
           /* empty */;
-      4'h9:
+      4'ha:
           decide = \$283 ;
     endcase
   end
@@ -27077,9 +27489,11 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h8:
           /* empty */;
+      4'h9:
+          /* empty */;
       4'h4:
           /* empty */;
-      4'h9:
+      4'ha:
           if (init_req) begin
             it_init = 1'h1;
           end
@@ -27105,9 +27519,11 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h8:
           /* empty */;
+      4'h9:
+          /* empty */;
       4'h4:
           /* empty */;
-      4'h9:
+      4'ha:
           if (init_req) begin
           end else if (decide) begin
             if (\$291 ) begin
@@ -27118,13 +27534,13 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
-    \$459  = it_run;
+    \$458  = it_run;
     if (it_init) begin
-      \$459  = 1'h1;
-    end else if (\$303 ) begin
-      if (\$332 ) begin
+      \$458  = 1'h1;
+    end else if (\$304 ) begin
+      if (\$333 ) begin
       end else if (outer_done) begin
-        \$459  = 1'h0;
+        \$458  = 1'h0;
       end
     end
     casez (fsm_state)
@@ -27144,17 +27560,40 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h8:
           /* empty */;
+      4'h9:
+          /* empty */;
       4'h4:
           /* empty */;
-      4'h9:
+      4'ha:
           if (init_req) begin
           end else if (decide) begin
-            if (\$453 ) begin
-              \$459  = 1'h0;
+            if (\$452 ) begin
+              \$458  = 1'h0;
             end
           end
     endcase
     if (\soft ) begin
+      \$458  = 1'h0;
+    end
+    if (rst) begin
+      \$458  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    \$459  = it_valid;
+    if (it_init) begin
+      \$459  = \$314 ;
+    end else if (\$304 ) begin
+      (* full_case = 1 *)
+      if (\$333 ) begin
+      end else if (outer_done) begin
+        \$459  = 1'h0;
+      end else begin
+        \$459  = \$345 ;
+      end
+    end
+    if (\soft ) begin
       \$459  = 1'h0;
     end
     if (rst) begin
@@ -27163,140 +27602,129 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
-    \$460  = it_valid;
+    \$460  = it_box0;
     if (it_init) begin
-      \$460  = \$313 ;
-    end else if (\$303 ) begin
+      \$460  = \$323 [4:0];
+    end else if (\$304 ) begin
       (* full_case = 1 *)
-      if (\$332 ) begin
+      if (\$333 ) begin
+        \$460  = \$65 [4:0];
       end else if (outer_done) begin
-        \$460  = 1'h0;
       end else begin
-        \$460  = \$344 ;
+        \$460  = \$356 [4:0];
       end
     end
     if (\soft ) begin
-      \$460  = 1'h0;
+      \$460  = 5'h00;
     end
     if (rst) begin
-      \$460  = 1'h0;
+      \$460  = 5'h00;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
-    \$461  = it_box0;
+    \$461  = it_lo0;
     if (it_init) begin
-      \$461  = \$322 [4:0];
-    end else if (\$303 ) begin
+      \$461  = \$332 ;
+    end else if (\$304 ) begin
       (* full_case = 1 *)
-      if (\$332 ) begin
-        \$461  = \$65 [4:0];
+      if (\$333 ) begin
+        \$461  = \$74 [17:0];
       end else if (outer_done) begin
       end else begin
-        \$461  = \$355 [4:0];
+        \$461  = \$367 ;
       end
     end
     if (\soft ) begin
-      \$461  = 5'h00;
+      \$461  = 18'h00000;
     end
     if (rst) begin
-      \$461  = 5'h00;
+      \$461  = 18'h00000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
-    \$462  = it_lo0;
+    \$462  = it_box1;
     if (it_init) begin
-      \$462  = \$331 ;
-    end else if (\$303 ) begin
+      \$462  = \$37 [3:0];
+    end else if (\$304 ) begin
       (* full_case = 1 *)
-      if (\$332 ) begin
-        \$462  = \$74 [17:0];
+      if (\$333 ) begin
       end else if (outer_done) begin
       end else begin
-        \$462  = \$366 ;
+        \$462  = \$368 [3:0];
       end
     end
     if (\soft ) begin
-      \$462  = 18'h00000;
+      \$462  = 4'h0;
     end
     if (rst) begin
-      \$462  = 18'h00000;
+      \$462  = 4'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
-    \$463  = it_box1;
+    \$463  = it_lo1;
     if (it_init) begin
-      \$463  = \$37 [3:0];
-    end else if (\$303 ) begin
+      \$463  = \$40 [17:0];
+    end else if (\$304 ) begin
       (* full_case = 1 *)
-      if (\$332 ) begin
+      if (\$333 ) begin
       end else if (outer_done) begin
       end else begin
-        \$463  = \$367 [3:0];
+        \$463  = \$369 [17:0];
       end
     end
     if (\soft ) begin
-      \$463  = 4'h0;
+      \$463  = 18'h00000;
     end
     if (rst) begin
-      \$463  = 4'h0;
+      \$463  = 18'h00000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
-    \$464  = it_lo1;
-    if (it_init) begin
-      \$464  = \$40 [17:0];
-    end else if (\$303 ) begin
-      (* full_case = 1 *)
-      if (\$332 ) begin
-      end else if (outer_done) begin
-      end else begin
-        \$464  = \$368 [17:0];
-      end
-    end
+    \$464  = \$371 ;
     if (\soft ) begin
-      \$464  = 18'h00000;
+      \$464  = 1'h0;
     end
     if (rst) begin
-      \$464  = 18'h00000;
+      \$464  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
-    \$465  = \$370 ;
+    \$465  = \$373 ;
     if (\soft ) begin
-      \$465  = 1'h0;
+      \$465  = 17'h00000;
     end
     if (rst) begin
-      \$465  = 1'h0;
+      \$465  = 17'h00000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
-    \$466  = \$372 ;
+    \$466  = \$376 [8:0];
     if (\soft ) begin
-      \$466  = 17'h00000;
+      \$466  = 9'h000;
     end
     if (rst) begin
-      \$466  = 17'h00000;
+      \$466  = 9'h000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
-    \$467  = \$375 [8:0];
+    \$467  = r[0];
     if (\soft ) begin
-      \$467  = 9'h000;
+      \$467  = 1'h0;
     end
     if (rst) begin
-      \$467  = 9'h000;
+      \$467  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
-    \$468  = r[0];
+    \$468  = \$378 ;
     if (\soft ) begin
       \$468  = 1'h0;
     end
@@ -27306,49 +27734,52 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
-    \$469  = \$377 ;
+    \$469  = \$379 ;
     if (\soft ) begin
-      \$469  = 1'h0;
+      \$469  = 34'h000000000;
     end
     if (rst) begin
-      \$469  = 1'h0;
+      \$469  = 34'h000000000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
-    \$470  = \$378 ;
+    \$470  = a_addr;
     if (\soft ) begin
-      \$470  = 34'h000000000;
+      \$470  = 9'h000;
     end
     if (rst) begin
-      \$470  = 34'h000000000;
+      \$470  = 9'h000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
-    \$471  = a_addr;
+    \$471  = a_par;
     if (\soft ) begin
-      \$471  = 9'h000;
+      \$471  = 1'h0;
     end
     if (rst) begin
-      \$471  = 9'h000;
+      \$471  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
-    \$472  = a_par;
-    if (\soft ) begin
-      \$472  = 1'h0;
-    end
-    if (rst) begin
-      \$472  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
-    \$473  = h_pend;
+    \$472  = h_pend;
     if (searching) begin
-      \$473  = pop;
+      \$472  = pop;
+    end
+    if (\soft ) begin
+      \$472  = 1'h0;
+    end
+    if (rst) begin
+      \$472  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    \$473  = w_node;
+    if (searching) begin
+      \$473  = node_issue;
     end
     if (\soft ) begin
       \$473  = 1'h0;
@@ -27359,9 +27790,9 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
-    \$474  = w_node;
+    \$474  = hq_valid;
     if (searching) begin
-      \$474  = node_issue;
+      \$474  = hq_next;
     end
     if (\soft ) begin
       \$474  = 1'h0;
@@ -27372,68 +27803,65 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
-    \$475  = hq_valid;
+    \$475  = hq_idx;
     if (searching) begin
-      \$475  = hq_next;
-    end
-    if (\soft ) begin
-      \$475  = 1'h0;
-    end
-    if (rst) begin
-      \$475  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
-    \$476  = hq_idx;
-    if (searching) begin
-      if (\$380 ) begin
-        \$476  = head_entry[8:0];
+      if (\$381 ) begin
+        \$475  = head_entry[8:0];
       end
     end
     if (\soft ) begin
-      \$476  = 9'h000;
+      \$475  = 9'h000;
     end
     if (rst) begin
-      \$476  = 9'h000;
+      \$475  = 9'h000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
-    \$477  = walk_idx;
+    \$476  = walk_idx;
     if (node_issue) begin
-      \$477  = node_addr;
+      \$476  = node_addr;
     end
     if (\soft ) begin
-      \$477  = 9'h000;
+      \$476  = 9'h000;
     end
     if (rst) begin
-      \$477  = 9'h000;
+      \$476  = 9'h000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
-    \$478  = \$381 ;
+    \$477  = \$382 ;
     if (\soft ) begin
-      \$478  = 1'h0;
+      \$477  = 1'h0;
     end
     if (rst) begin
-      \$478  = 1'h0;
+      \$477  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
-    \$479  = \$382 ;
+    \$478  = \$383 ;
     if (\soft ) begin
-      \$479  = 9'h000;
+      \$478  = 9'h000;
     end
     if (rst) begin
-      \$479  = 9'h000;
+      \$478  = 9'h000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
-    \$480  = \$384 [16:0];
+    \$479  = \$385 [16:0];
+    if (\soft ) begin
+      \$479  = 17'h00000;
+    end
+    if (rst) begin
+      \$479  = 17'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    \$480  = \$387 [16:0];
     if (\soft ) begin
       \$480  = 17'h00000;
     end
@@ -27443,37 +27871,37 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
-    \$481  = \$386 [16:0];
+    \$481  = \$signal ;
     if (\soft ) begin
-      \$481  = 17'h00000;
+      \$481  = 1'h0;
     end
     if (rst) begin
-      \$481  = 17'h00000;
+      \$481  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
-    \$482  = \$signal ;
+    \$482  = \$signal$177 ;
     if (\soft ) begin
-      \$482  = 1'h0;
+      \$482  = 9'h000;
     end
     if (rst) begin
-      \$482  = 1'h0;
+      \$482  = 9'h000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
-    \$483  = \$signal$173 ;
+    \$483  = \$388 ;
     if (\soft ) begin
-      \$483  = 9'h000;
+      \$483  = 34'h000000000;
     end
     if (rst) begin
-      \$483  = 9'h000;
+      \$483  = 34'h000000000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
-    \$484  = \$387 ;
+    \$484  = \$389 ;
     if (\soft ) begin
       \$484  = 34'h000000000;
     end
@@ -27483,49 +27911,39 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
-    \$485  = \$388 ;
+    \$485  = \$signal$141 ;
     if (\soft ) begin
-      \$485  = 34'h000000000;
+      \$485  = 1'h0;
     end
     if (rst) begin
-      \$485  = 34'h000000000;
+      \$485  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
-    \$486  = \$signal$135 ;
+    \$486  = \$signal$183 ;
     if (\soft ) begin
-      \$486  = 1'h0;
+      \$486  = 9'h000;
     end
     if (rst) begin
-      \$486  = 1'h0;
+      \$486  = 9'h000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
-    \$487  = \$signal$179 ;
+    \$487  = \$390 [33:0];
     if (\soft ) begin
-      \$487  = 9'h000;
+      \$487  = 34'h000000000;
     end
     if (rst) begin
-      \$487  = 9'h000;
+      \$487  = 34'h000000000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
-    \$488  = \$389 [33:0];
-    if (\soft ) begin
-      \$488  = 34'h000000000;
-    end
-    if (rst) begin
-      \$488  = 34'h000000000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
-    \$489  = best_valid;
-    if (\$393 ) begin
-      \$489  = 1'h1;
+    \$488  = best_valid;
+    if (\$394 ) begin
+      \$488  = 1'h1;
     end
     casez (fsm_state)
       4'h0:
@@ -27535,197 +27953,217 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
           end else if (ins_start) begin
           end else if (c_start) begin
           end else if (q_start) begin
-            \$489  = 1'h0;
+            \$488  = 1'h0;
           end
       4'h2:
           (* full_case = 1 *)
-          if (\$419 ) begin
+          if (\$420 ) begin
           end else begin
             if (q_start) begin
-              \$489  = 1'h0;
+              \$488  = 1'h0;
             end
           end
     endcase
     if (\soft ) begin
-      \$489  = 1'h0;
+      \$488  = 1'h0;
     end
     if (rst) begin
-      \$489  = 1'h0;
+      \$488  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
-    \$490  = r_d2;
-    if (\$393 ) begin
-      \$490  = d2;
-    end
-    if (\soft ) begin
-      \$490  = 34'h000000000;
-    end
-    if (rst) begin
-      \$490  = 34'h000000000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
-    \$491  = r_index;
-    if (\$393 ) begin
-      \$491  = e3_idx;
-    end
-    if (\soft ) begin
-      \$491  = 9'h000;
-    end
-    if (rst) begin
-      \$491  = 9'h000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
-    \$492  = c_pending;
+    \$489  = best_d2;
     if (\$394 ) begin
-      \$492  = 1'h1;
-    end else if (\$397 ) begin
-      \$492  = 1'h0;
+      \$489  = d2;
     end
     if (\soft ) begin
-      \$492  = 1'h0;
+      \$489  = 34'h000000000;
     end
     if (rst) begin
-      \$492  = 1'h0;
+      \$489  = 34'h000000000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
-    \$493  = clear_addr;
+    \$490  = best_idx;
+    if (\$394 ) begin
+      \$490  = e3_idx;
+    end
+    if (\soft ) begin
+      \$490  = 9'h000;
+    end
+    if (rst) begin
+      \$490  = 9'h000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    \$491  = c_pending;
+    if (\$395 ) begin
+      \$491  = 1'h1;
+    end else if (\$398 ) begin
+      \$491  = 1'h0;
+    end
+    if (\soft ) begin
+      \$491  = 1'h0;
+    end
+    if (rst) begin
+      \$491  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    \$492  = clear_addr;
     casez (fsm_state)
       4'h0:
         begin
-          \$493  = \$398 [8:0];
-          if (\$399 ) begin
-            \$493  = 9'h000;
+          \$492  = \$399 [8:0];
+          if (\$400 ) begin
+            \$492  = 9'h000;
           end
         end
       4'h1:
           if (clear) begin
-            \$493  = 9'h000;
+            \$492  = 9'h000;
           end
     endcase
     if (\soft ) begin
-      \$493  = 9'h000;
+      \$492  = 9'h000;
     end
     if (rst) begin
-      \$493  = 9'h000;
+      \$492  = 9'h000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
-    \$494  = count;
+    \$493  = count;
     casez (fsm_state)
       4'h0:
-          if (\$399 ) begin
-            \$494  = 10'h000;
+          if (\$400 ) begin
+            \$493  = 10'h000;
           end
       4'h1:
           /* empty */;
       4'h2:
-          \$494  = \$400 [9:0];
+          \$493  = \$401 [9:0];
     endcase
     if (\soft ) begin
-      \$494  = 10'h000;
+      \$493  = 10'h000;
     end
     if (rst) begin
-      \$494  = 10'h000;
+      \$493  = 10'h000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
-    \$495  = level;
+    \$494  = level;
     casez (fsm_state)
       4'h0:
-          if (\$399 ) begin
-            \$495  = 3'h5;
+          if (\$400 ) begin
+            \$494  = 3'h5;
           end
       4'h1:
           /* empty */;
       4'h2:
-          if (\$419 ) begin
-            \$495  = \$437 ;
+          if (\$420 ) begin
+            \$494  = \$438 ;
           end
     endcase
     if (\soft ) begin
-      \$495  = 3'h5;
+      \$494  = 3'h5;
     end
     if (rst) begin
-      \$495  = 3'h5;
+      \$494  = 3'h5;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
-    \$496  = fsm_state;
+    \$495  = fsm_state;
     casez (fsm_state)
       4'h0:
-          if (\$399 ) begin
-            \$496  = 4'h1;
+          if (\$400 ) begin
+            \$495  = 4'h1;
           end
       4'h1:
           if (clear) begin
-            \$496  = 4'h0;
+            \$495  = 4'h0;
           end else if (ins_start) begin
-            \$496  = 4'h2;
+            \$495  = 4'h2;
           end else if (c_start) begin
-            \$496  = 4'h3;
+            \$495  = 4'h3;
           end else if (q_start) begin
-            \$496  = 4'h4;
+            \$495  = 4'h4;
           end
       4'h2:
           (* full_case = 1 *)
-          if (\$419 ) begin
-            \$496  = 4'h5;
+          if (\$420 ) begin
+            \$495  = 4'h5;
           end else begin
             (* full_case = 1 *)
             if (q_start) begin
-              \$496  = 4'h4;
+              \$495  = 4'h4;
             end else begin
-              \$496  = 4'h1;
+              \$495  = 4'h1;
             end
           end
       4'h5:
-          \$496  = 4'h6;
+          \$495  = 4'h6;
       4'h6:
-          \$496  = 4'h7;
+          \$495  = 4'h7;
       4'h7:
           (* full_case = 1 *)
-          if (\$440 ) begin
-            \$496  = 4'h1;
+          if (\$441 ) begin
+            \$495  = 4'h1;
           end else begin
-            \$496  = 4'h5;
+            \$495  = 4'h5;
           end
       4'h3:
-          if (\$445 ) begin
-            \$496  = 4'h1;
-          end
+          \$495  = 4'h8;
       4'h8:
-          \$496  = 4'h1;
-      4'h4:
-          \$496  = 4'h9;
+          if (\$444 ) begin
+            \$495  = 4'h1;
+          end
       4'h9:
+          \$495  = 4'h1;
+      4'h4:
+          \$495  = 4'ha;
+      4'ha:
           if (init_req) begin
           end else if (decide) begin
-            if (\$453 ) begin
-              \$496  = 4'h8;
+            if (\$452 ) begin
+              \$495  = 4'h9;
             end
           end
     endcase
     if (\soft ) begin
-      \$496  = 4'h0;
+      \$495  = 4'h0;
     end
     if (rst) begin
-      \$496  = 4'h0;
+      \$495  = 4'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
-    \$497  = considered;
+    \$496  = considered;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+            \$496  = 32'd0;
+          end
+    endcase
+    if (\soft ) begin
+      \$496  = 32'd0;
+    end
+    if (rst) begin
+      \$496  = 32'd0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    \$497  = box_reads;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -27743,7 +28181,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
-    \$498  = box_reads;
+    \$498  = node_reads;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -27761,7 +28199,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
-    \$499  = node_reads;
+    \$499  = rings;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -27779,7 +28217,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
-    \$500  = rings;
+    \$500  = rebuild_nodes;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -27797,50 +28235,32 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
-    \$501  = rebuild_nodes;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-            \$501  = 32'd0;
-          end
-    endcase
-    if (\soft ) begin
-      \$501  = 32'd0;
-    end
-    if (rst) begin
-      \$501  = 32'd0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
-    \$502  = sel_addr;
+    \$501  = sel_addr;
     casez (fsm_state)
       4'h0:
           /* empty */;
       4'h1:
           if (clear) begin
           end else if (ins_start) begin
-            \$502  = \$25 [8:0];
+            \$501  = \$25 [8:0];
           end
       4'h2:
           /* empty */;
       4'h5:
           /* empty */;
       4'h6:
-          \$502  = \$25 [8:0];
+          \$501  = \$25 [8:0];
     endcase
     if (\soft ) begin
-      \$502  = 9'h000;
+      \$501  = 9'h000;
     end
     if (rst) begin
-      \$502  = 9'h000;
+      \$501  = 9'h000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
-    \$503  = sample;
+    \$502  = sample;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -27849,27 +28269,27 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
           end else if (ins_start) begin
           end else if (c_start) begin
           end else if (q_start) begin
-            \$503  = q_sample;
+            \$502  = q_sample;
           end
       4'h2:
           (* full_case = 1 *)
-          if (\$419 ) begin
+          if (\$420 ) begin
           end else begin
             if (q_start) begin
-              \$503  = q_sample;
+              \$502  = q_sample;
             end
           end
     endcase
     if (\soft ) begin
-      \$503  = 64'h0000000000000000;
+      \$502  = 64'h0000000000000000;
     end
     if (rst) begin
-      \$503  = 64'h0000000000000000;
+      \$502  = 64'h0000000000000000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
-    \$504  = r;
+    \$503  = r;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -27878,14 +28298,14 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
           end else if (ins_start) begin
           end else if (c_start) begin
           end else if (q_start) begin
-            \$504  = 5'h00;
+            \$503  = 5'h00;
           end
       4'h2:
           (* full_case = 1 *)
-          if (\$419 ) begin
+          if (\$420 ) begin
           end else begin
             if (q_start) begin
-              \$504  = 5'h00;
+              \$503  = 5'h00;
             end
           end
       4'h5:
@@ -27898,34 +28318,36 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h8:
           /* empty */;
+      4'h9:
+          /* empty */;
       4'h4:
           /* empty */;
-      4'h9:
+      4'ha:
           if (init_req) begin
           end else if (decide) begin
             (* full_case = 1 *)
-            if (\$453 ) begin
+            if (\$452 ) begin
             end else begin
               (* full_case = 1 *)
               if (ahead) begin
               end else begin
-                \$504  = \$455 [4:0];
+                \$503  = \$454 [4:0];
               end
             end
-          end else if (\$449 ) begin
-            \$504  = \$457 [4:0];
+          end else if (\$448 ) begin
+            \$503  = \$456 [4:0];
           end
     endcase
     if (\soft ) begin
-      \$504  = 5'h00;
+      \$503  = 5'h00;
     end
     if (rst) begin
-      \$504  = 5'h00;
+      \$503  = 5'h00;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
-    \$505  = rB;
+    \$504  = rB;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -27934,14 +28356,14 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
           end else if (ins_start) begin
           end else if (c_start) begin
           end else if (q_start) begin
-            \$505  = 18'h00000;
+            \$504  = 18'h00000;
           end
       4'h2:
           (* full_case = 1 *)
-          if (\$419 ) begin
+          if (\$420 ) begin
           end else begin
             if (q_start) begin
-              \$505  = 18'h00000;
+              \$504  = 18'h00000;
             end
           end
       4'h5:
@@ -27954,34 +28376,88 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h8:
           /* empty */;
+      4'h9:
+          /* empty */;
       4'h4:
           /* empty */;
-      4'h9:
+      4'ha:
           if (init_req) begin
           end else if (decide) begin
             (* full_case = 1 *)
-            if (\$453 ) begin
+            if (\$452 ) begin
             end else begin
               (* full_case = 1 *)
               if (ahead) begin
               end else begin
-                \$505  = \$456 [17:0];
+                \$504  = \$455 [17:0];
               end
             end
-          end else if (\$449 ) begin
-            \$505  = \$458 [17:0];
+          end else if (\$448 ) begin
+            \$504  = \$457 [17:0];
           end
     endcase
     if (\soft ) begin
-      \$505  = 18'h00000;
+      \$504  = 18'h00000;
     end
     if (rst) begin
-      \$505  = 18'h00000;
+      \$504  = 18'h00000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
-    \$506  = w_par;
+    \$505  = w_par;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$505  = 1'h0;
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$420 ) begin
+          end else begin
+            if (q_start) begin
+              \$505  = 1'h0;
+            end
+          end
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          /* empty */;
+      4'ha:
+          if (init_req) begin
+          end else if (decide) begin
+            (* full_case = 1 *)
+            if (\$452 ) begin
+            end else begin
+              \$505  = \$453 ;
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$505  = 1'h0;
+    end
+    if (rst) begin
+      \$505  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    \$506  = ring_best_valid;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -27994,7 +28470,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
           end
       4'h2:
           (* full_case = 1 *)
-          if (\$419 ) begin
+          if (\$420 ) begin
           end else begin
             if (q_start) begin
               \$506  = 1'h0;
@@ -28010,15 +28486,17 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h8:
           /* empty */;
+      4'h9:
+          /* empty */;
       4'h4:
           /* empty */;
-      4'h9:
+      4'ha:
           if (init_req) begin
           end else if (decide) begin
             (* full_case = 1 *)
-            if (\$453 ) begin
+            if (\$452 ) begin
             end else begin
-              \$506  = \$454 ;
+              \$506  = nb_valid;
             end
           end
     endcase
@@ -28031,7 +28509,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
-    \$507  = ring_best_valid;
+    \$507  = rel0;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -28040,16 +28518,205 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
           end else if (ins_start) begin
           end else if (c_start) begin
           end else if (q_start) begin
-            \$507  = 1'h0;
+            \$507  = \$1 [17:0];
           end
       4'h2:
           (* full_case = 1 *)
-          if (\$419 ) begin
+          if (\$420 ) begin
           end else begin
             if (q_start) begin
-              \$507  = 1'h0;
+              \$507  = \$1 [17:0];
             end
           end
+    endcase
+    if (\soft ) begin
+      \$507  = 18'h00000;
+    end
+    if (rst) begin
+      \$507  = 18'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    \$508  = cbox0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$508  = \$6 [4:0];
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$420 ) begin
+          end else begin
+            if (q_start) begin
+              \$508  = \$6 [4:0];
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$508  = 5'h00;
+    end
+    if (rst) begin
+      \$508  = 5'h00;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    \$509  = clo0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$509  = \$11 [16:0];
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$420 ) begin
+          end else begin
+            if (q_start) begin
+              \$509  = \$11 [16:0];
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$509  = 17'h00000;
+    end
+    if (rst) begin
+      \$509  = 17'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    \$510  = rel1;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$510  = \$12 [17:0];
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$420 ) begin
+          end else begin
+            if (q_start) begin
+              \$510  = \$12 [17:0];
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$510  = 18'h00000;
+    end
+    if (rst) begin
+      \$510  = 18'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    \$511  = cbox1;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$511  = \$17 [3:0];
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$420 ) begin
+          end else begin
+            if (q_start) begin
+              \$511  = \$17 [3:0];
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$511  = 4'h0;
+    end
+    if (rst) begin
+      \$511  = 4'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    \$512  = clo1;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$512  = \$22 [16:0];
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$420 ) begin
+          end else begin
+            if (q_start) begin
+              \$512  = \$22 [16:0];
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$512  = 17'h00000;
+    end
+    if (rst) begin
+      \$512  = 17'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    \$513  = rb_i;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          if (\$420 ) begin
+            \$513  = 10'h000;
+          end
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          \$513  = \$439 [9:0];
+    endcase
+    if (\soft ) begin
+      \$513  = 10'h000;
+    end
+    if (rst) begin
+      \$513  = 10'h000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    \$514  = bound;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          /* empty */;
       4'h5:
           /* empty */;
       4'h6:
@@ -28060,228 +28727,25 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h8:
           /* empty */;
-      4'h4:
-          /* empty */;
       4'h9:
+          /* empty */;
+      4'h4:
+          \$514  = \$242 [18:0];
+      4'ha:
           if (init_req) begin
-          end else if (decide) begin
-            (* full_case = 1 *)
-            if (\$453 ) begin
-            end else begin
-              \$507  = best_valid;
-            end
+            \$514  = \$242 [18:0];
           end
     endcase
     if (\soft ) begin
-      \$507  = 1'h0;
+      \$514  = 19'h00000;
     end
     if (rst) begin
-      \$507  = 1'h0;
+      \$514  = 19'h00000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
-    \$508  = rel0;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$508  = \$1 [17:0];
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$419 ) begin
-          end else begin
-            if (q_start) begin
-              \$508  = \$1 [17:0];
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$508  = 18'h00000;
-    end
-    if (rst) begin
-      \$508  = 18'h00000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
-    \$509  = cbox0;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$509  = \$6 [4:0];
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$419 ) begin
-          end else begin
-            if (q_start) begin
-              \$509  = \$6 [4:0];
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$509  = 5'h00;
-    end
-    if (rst) begin
-      \$509  = 5'h00;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
-    \$510  = clo0;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$510  = \$11 [16:0];
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$419 ) begin
-          end else begin
-            if (q_start) begin
-              \$510  = \$11 [16:0];
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$510  = 17'h00000;
-    end
-    if (rst) begin
-      \$510  = 17'h00000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
-    \$511  = rel1;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$511  = \$12 [17:0];
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$419 ) begin
-          end else begin
-            if (q_start) begin
-              \$511  = \$12 [17:0];
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$511  = 18'h00000;
-    end
-    if (rst) begin
-      \$511  = 18'h00000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
-    \$512  = cbox1;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$512  = \$17 [3:0];
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$419 ) begin
-          end else begin
-            if (q_start) begin
-              \$512  = \$17 [3:0];
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$512  = 4'h0;
-    end
-    if (rst) begin
-      \$512  = 4'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
-    \$513  = clo1;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$513  = \$22 [16:0];
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$419 ) begin
-          end else begin
-            if (q_start) begin
-              \$513  = \$22 [16:0];
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$513  = 17'h00000;
-    end
-    if (rst) begin
-      \$513  = 17'h00000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
-    \$514  = rb_i;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          if (\$419 ) begin
-            \$514  = 10'h000;
-          end
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          \$514  = \$438 [9:0];
-    endcase
-    if (\soft ) begin
-      \$514  = 10'h000;
-    end
-    if (rst) begin
-      \$514  = 10'h000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
-    \$515  = bound;
+    \$515  = sq_sel_bound;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -28299,60 +28763,28 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h8:
           /* empty */;
-      4'h4:
-          \$515  = \$240 [18:0];
       4'h9:
-          if (init_req) begin
-            \$515  = \$240 [18:0];
-          end
-    endcase
-    if (\soft ) begin
-      \$515  = 19'h00000;
-    end
-    if (rst) begin
-      \$515  = 19'h00000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
-    \$516  = sq_sel_bound;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          /* empty */;
-      4'h3:
-          /* empty */;
-      4'h8:
           /* empty */;
       4'h4:
-          \$516  = 1'h1;
-      4'h9:
+          \$515  = 1'h1;
+      4'ha:
         begin
-          \$516  = 1'h0;
+          \$515  = 1'h0;
           if (init_req) begin
-            \$516  = 1'h1;
+            \$515  = 1'h1;
           end
         end
     endcase
     if (\soft ) begin
-      \$516  = 1'h0;
+      \$515  = 1'h0;
     end
     if (rst) begin
-      \$516  = 1'h0;
+      \$515  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
-    \$517  = sq_dest;
+    \$516  = sq_dest;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -28370,23 +28802,25 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h8:
           /* empty */;
-      4'h4:
-          \$517  = 1'h0;
       4'h9:
+          /* empty */;
+      4'h4:
+          \$516  = 1'h0;
+      4'ha:
           if (init_req) begin
-            \$517  = ahead;
+            \$516  = ahead;
           end
     endcase
     if (\soft ) begin
-      \$517  = 1'h0;
+      \$516  = 1'h0;
     end
     if (rst) begin
-      \$517  = 1'h0;
+      \$516  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
-    \$518  = bounded_cur;
+    \$517  = bounded_cur;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -28404,35 +28838,37 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h8:
           /* empty */;
-      4'h4:
-          \$518  = any_bounded;
       4'h9:
+          /* empty */;
+      4'h4:
+          \$517  = any_bounded;
+      4'ha:
           if (init_req) begin
             (* full_case = 1 *)
             if (ahead) begin
             end else begin
-              \$518  = any_bounded;
+              \$517  = any_bounded;
             end
           end else if (decide) begin
             (* full_case = 1 *)
-            if (\$453 ) begin
+            if (\$452 ) begin
             end else begin
               if (ahead) begin
-                \$518  = bounded_next;
+                \$517  = bounded_next;
               end
             end
           end
     endcase
     if (\soft ) begin
-      \$518  = 1'h0;
+      \$517  = 1'h0;
     end
     if (rst) begin
-      \$518  = 1'h0;
+      \$517  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
-    \$519  = sq_bound_pending;
+    \$518  = sq_bound_pending;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -28450,28 +28886,30 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h8:
           /* empty */;
+      4'h9:
+          /* empty */;
       4'h4:
           /* empty */;
-      4'h9:
+      4'ha:
         begin
           if (sq_sel_bound) begin
-            \$519  = 1'h1;
+            \$518  = 1'h1;
           end
           if (sq_bound_pending) begin
-            \$519  = 1'h0;
+            \$518  = 1'h0;
           end
         end
     endcase
     if (\soft ) begin
-      \$519  = 1'h0;
+      \$518  = 1'h0;
     end
     if (rst) begin
-      \$519  = 1'h0;
+      \$518  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
-    \$520  = bsq_next;
+    \$519  = bsq_next;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -28489,75 +28927,79 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h8:
           /* empty */;
+      4'h9:
+          /* empty */;
       4'h4:
           /* empty */;
-      4'h9:
+      4'ha:
           if (sq_bound_pending) begin
             if (sq_dest) begin
+              \$519  = b_sq;
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$519  = 34'h000000000;
+    end
+    if (rst) begin
+      \$519  = 34'h000000000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    \$520  = bsq_cur;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          /* empty */;
+      4'ha:
+        begin
+          if (sq_bound_pending) begin
+            (* full_case = 1 *)
+            if (sq_dest) begin
+            end else begin
               \$520  = b_sq;
             end
           end
-    endcase
-    if (\soft ) begin
-      \$520  = 34'h000000000;
-    end
-    if (rst) begin
-      \$520  = 34'h000000000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
-    \$521  = bsq_cur;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          /* empty */;
-      4'h3:
-          /* empty */;
-      4'h8:
-          /* empty */;
-      4'h4:
-          /* empty */;
-      4'h9:
-        begin
-          if (sq_bound_pending) begin
-            (* full_case = 1 *)
-            if (sq_dest) begin
-            end else begin
-              \$521  = b_sq;
-            end
-          end
           if (init_req) begin
           end else if (decide) begin
             (* full_case = 1 *)
-            if (\$453 ) begin
+            if (\$452 ) begin
             end else begin
               if (ahead) begin
-                \$521  = bsq_next;
+                \$520  = bsq_next;
               end
             end
           end
         end
     endcase
     if (\soft ) begin
-      \$521  = 34'h000000000;
+      \$520  = 34'h000000000;
     end
     if (rst) begin
-      \$521  = 34'h000000000;
+      \$520  = 34'h000000000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
-    \$522  = init_req;
+    \$521  = init_req;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -28575,35 +29017,37 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h8:
           /* empty */;
+      4'h9:
+          /* empty */;
       4'h4:
           /* empty */;
-      4'h9:
+      4'ha:
           if (init_req) begin
-            \$522  = 1'h0;
+            \$521  = 1'h0;
           end else if (decide) begin
             (* full_case = 1 *)
-            if (\$453 ) begin
+            if (\$452 ) begin
             end else begin
               (* full_case = 1 *)
               if (ahead) begin
               end else begin
-                \$522  = 1'h1;
+                \$521  = 1'h1;
               end
             end
-          end else if (\$449 ) begin
-            \$522  = 1'h1;
+          end else if (\$448 ) begin
+            \$521  = 1'h1;
           end
     endcase
     if (\soft ) begin
-      \$522  = 1'h0;
+      \$521  = 1'h0;
     end
     if (rst) begin
-      \$522  = 1'h0;
+      \$521  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
-    \$523  = bounded_next;
+    \$522  = bounded_next;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -28621,25 +29065,27 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h8:
           /* empty */;
+      4'h9:
+          /* empty */;
       4'h4:
           /* empty */;
-      4'h9:
+      4'ha:
           if (init_req) begin
             if (ahead) begin
-              \$523  = any_bounded;
+              \$522  = any_bounded;
             end
           end
     endcase
     if (\soft ) begin
-      \$523  = 1'h0;
+      \$522  = 1'h0;
     end
     if (rst) begin
-      \$523  = 1'h0;
+      \$522  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
-    \$524  = ring_best;
+    \$523  = ring_best;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -28657,23 +29103,25 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h8:
           /* empty */;
+      4'h9:
+          /* empty */;
       4'h4:
           /* empty */;
-      4'h9:
+      4'ha:
           if (init_req) begin
           end else if (decide) begin
             (* full_case = 1 *)
-            if (\$453 ) begin
+            if (\$452 ) begin
             end else begin
-              \$524  = r_d2;
+              \$523  = nb_d2;
             end
           end
     endcase
     if (\soft ) begin
-      \$524  = 34'h000000000;
+      \$523  = 34'h000000000;
     end
     if (rst) begin
-      \$524  = 34'h000000000;
+      \$523  = 34'h000000000;
     end
   end
   always @* begin
@@ -28818,12 +29266,12 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign q_node_addr = node_addr;
   assign q_node_en = node_issue;
   assign node_rd__data = d_word;
-  assign best_idx = r_index;
-  assign best_d2 = r_d2;
-  assign node_rd__addr = \$145 [8:0];
+  assign r_index = best_idx;
+  assign r_d2 = best_d2;
+  assign node_rd__addr = \$149 [8:0];
   assign next_rd__addr = node_addr;
   assign next_rd__en = node_issue;
-  assign bnd = \$240 [18:0];
+  assign bnd = \$242 [18:0];
   assign c_state = ins_state;
   assign \bo_in[0]  = bo_in[31:0];
   assign \bo_in[1]  = bo_in[63:32];
@@ -28879,7 +29327,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign \c_state.y  = ins_state[63:32];
   assign \c_state.theta  = ins_state[79:64];
   assign stored[8:0] = head_entry[8:0];
-  assign stored[9] = \$148 ;
+  assign stored[9] = \$152 ;
   assign rb_pos[63:32] = { 17'h00000, d_word[29:15] };
   assign rb_pos[31:0] = { 17'h00000, d_word[14:0] };
   assign ins_word[45:30] = ins_state[79:64];
@@ -28902,18 +29350,18 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign \$100  = { 17'h00000, \$99 [18:17] };
   assign \$104  = { 1'h0, cbox0 };
   assign \$105  = { 2'h0, cbox1, 5'h00 };
-  assign \$242  = \$241 ;
-  assign \$260  = 3'h5;
-  assign \$305  = \$304 ;
-  assign \$315  = \$314 ;
-  assign \$324  = \$323 ;
-  assign \$335  = \$334 ;
-  assign \$347  = \$346 ;
-  assign \$358  = \$357 ;
-  assign \$373  = { 1'h0, it_box0 };
-  assign \$374  = { 2'h0, it_box1, 5'h00 };
-  assign \$413  = 3'h5;
-  assign \$432  = 3'h5;
+  assign \$244  = \$243 ;
+  assign \$262  = 3'h5;
+  assign \$306  = \$305 ;
+  assign \$316  = \$315 ;
+  assign \$325  = \$324 ;
+  assign \$336  = \$335 ;
+  assign \$348  = \$347 ;
+  assign \$359  = \$358 ;
+  assign \$374  = { 1'h0, it_box0 };
+  assign \$375  = { 2'h0, it_box1, 5'h00 };
+  assign \$414  = 3'h5;
+  assign \$433  = 3'h5;
 endmodule
 
 (* generator = "Amaranth" *)
@@ -29069,7 +29517,7 @@ module \rrt_axi.system.core1.tree.fifo (rst, w_en, r_en, r_rdy, r_data, \soft , 
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5050$0 , \port$5054$0 , map_data, \soft , \config , stop, \port$7565$0 , nodes__valid, \done$76 , map__en, clk);
+module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5137$0 , \port$5141$0 , map_data, \soft , \config , stop, nodes__payload, nodes__valid, \done$81 , map__en, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$21  = 0;
   input rst;
   wire rst;
@@ -29077,10 +29525,10 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5050$0 , \port$505
   wire start;
   input nodes__ready;
   wire nodes__ready;
-  output [6:0] \port$5050$0 ;
-  wire [6:0] \port$5050$0 ;
-  output [6:0] \port$5054$0 ;
-  wire [6:0] \port$5054$0 ;
+  output [6:0] \port$5137$0 ;
+  wire [6:0] \port$5137$0 ;
+  output [6:0] \port$5141$0 ;
+  wire [6:0] \port$5141$0 ;
   input map_data;
   wire map_data;
   input \soft ;
@@ -29089,26 +29537,38 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5050$0 , \port$505
   wire [399:0] \config ;
   input stop;
   wire stop;
-  (* init = 98'h0000000000000000000000000 *)
-  output [97:0] \port$7565$0 ;
-  wire [97:0] \port$7565$0 ;
+  output [99:0] nodes__payload;
+  wire [99:0] nodes__payload;
   output nodes__valid;
   reg nodes__valid;
-  output \done$76 ;
-  reg \done$76  = 1'h0;
+  output \done$81 ;
+  reg \done$81  = 1'h0;
   output map__en;
   wire map__en;
   input clk;
   wire clk;
   wire \$1 ;
   wire \$10 ;
-  reg \$100 ;
-  reg [63:0] \$101 ;
-  reg [79:0] \$102 ;
-  reg [8:0] \$103 ;
-  wire [6:0] \$104 ;
-  wire [6:0] \$105 ;
+  reg [8:0] \$100 ;
+  reg \$101 ;
+  reg \$102 ;
+  reg \$103 ;
+  reg \$104 ;
+  reg \$105 ;
+  reg \$106 ;
+  reg [31:0] \$107 ;
+  reg [31:0] \$108 ;
+  reg [9:0] \$109 ;
   wire \$11 ;
+  reg [3:0] \$110 ;
+  reg [8:0] \$111 ;
+  reg [79:0] \$112 ;
+  reg [8:0] \$113 ;
+  reg \$114 ;
+  reg [63:0] \$115 ;
+  reg [79:0] \$116 ;
+  wire [6:0] \$117 ;
+  wire [6:0] \$118 ;
   wire \$12 ;
   wire \$13 ;
   wire \$14 ;
@@ -29176,7 +29636,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5050$0 , \port$505
   wire \$70 ;
   wire \$71 ;
   wire \$72 ;
-  wire [32:0] \$73 ;
+  wire \$73 ;
   wire \$74 ;
   wire \$75 ;
   wire \$76 ;
@@ -29184,27 +29644,27 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5050$0 , \port$505
   wire \$78 ;
   wire \$79 ;
   wire \$8 ;
-  wire [32:0] \$80 ;
-  wire [10:0] \$81 ;
+  wire \$80 ;
+  wire \$81 ;
   wire \$82 ;
-  wire [10:0] \$83 ;
-  reg [97:0] \$84 ;
-  reg [97:0] \$85  = 98'h0000000000000000000000000;
-  reg [2:0] \$86 ;
-  reg [63:0] \$87 ;
-  reg [79:0] \$88 ;
-  reg [8:0] \$89 ;
+  wire \$83 ;
+  wire \$84 ;
+  wire \$85 ;
+  wire [32:0] \$86 ;
+  wire \$87 ;
+  wire \$88 ;
+  wire \$89 ;
   wire \$9 ;
-  reg \$90 ;
-  reg \$91 ;
-  reg \$92 ;
-  reg \$93 ;
-  reg [31:0] \$94 ;
-  reg [31:0] \$95 ;
-  reg [9:0] \$96 ;
-  reg [3:0] \$97 ;
-  reg [79:0] \$98 ;
-  reg [8:0] \$99 ;
+  wire \$90 ;
+  wire \$91 ;
+  wire \$92 ;
+  wire [32:0] \$93 ;
+  wire [10:0] \$94 ;
+  wire \$95 ;
+  wire [10:0] \$96 ;
+  reg [2:0] \$97 ;
+  reg [63:0] \$98 ;
+  reg [79:0] \$99 ;
   reg accept;
   reg [9:0] accepted = 10'h000;
   wire [79:0] best_state;
@@ -29243,7 +29703,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5050$0 , \port$505
   wire signed [31:0] \config.step ;
   wire [9:0] count;
   wire done;
-  wire \done$67 ;
+  wire \done$71 ;
   reg [3:0] extend_state = 4'h0;
   wire free;
   wire full;
@@ -29285,7 +29745,6 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5050$0 , \port$505
   wire signed [15:0] \node.theta ;
   wire signed [31:0] \node.x ;
   wire signed [31:0] \node.y ;
-  wire [99:0] nodes__payload;
   wire [1:0] \nodes__payload.core ;
   wire [8:0] \nodes__payload.index ;
   wire [8:0] \nodes__payload.parent ;
@@ -29308,6 +29767,10 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5050$0 , \port$505
   wire signed [15:0] \pend_state.theta ;
   wire signed [31:0] \pend_state.x ;
   wire signed [31:0] \pend_state.y ;
+  reg probe_go;
+  reg probe_req;
+  reg probe_wins = 1'h0;
+  reg probed = 1'h0;
   reg q_issue;
   wire q_ready;
   wire [63:0] q_sample;
@@ -29321,7 +29784,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5050$0 , \port$505
   wire signed [31:0] \r_state.x ;
   wire signed [31:0] \r_state.y ;
   wire ready;
-  wire \ready$61 ;
+  wire \ready$65 ;
   wire [99:0] rec;
   wire [1:0] \rec.core ;
   wire [8:0] \rec.index ;
@@ -29357,8 +29820,8 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5050$0 , \port$505
   reg [2:0] search_state = 3'h0;
   wire [31:0] seed;
   reg stale = 1'h0;
-  reg \start$64 ;
-  reg \start$66 ;
+  reg \start$68 ;
+  reg \start$70 ;
   wire signed [31:0] step;
   reg take;
   assign full = accepted == 10'h200;
@@ -29377,126 +29840,141 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5050$0 , \port$505
   assign \$12  = stale & \$11 ;
   assign \$13  = ~ stale;
   assign \$14  = ~ running;
-  assign \$15  = pend & ready;
+  assign \$15  = stale & probed;
   assign \$16  = ~ pend;
-  assign \$17  = \$16  & sample__valid;
+  assign \$17  = probe_req & \$16 ;
   assign \$18  = \$17  & ready;
-  assign \$19  = ~ running;
-  assign \$20  = take | \$19 ;
-  assign \$21  = | count;
-  assign \$22  = ~ clear;
-  assign \$23  = ready & \$22 ;
-  assign \$24  = \$23  & \ready$61 ;
-  assign \$25  = ~ \start$64 ;
-  assign \$26  = done & \$25 ;
-  assign \$27  = ~ \start$66 ;
-  assign \$28  = \done$67  & \$27 ;
-  assign \$29  = ~ free;
-  assign \$30  = ~ pend;
-  assign \$31  = ~ pend;
-  assign \$32  = ! search_state;
-  assign \$33  = search_state == 1'h1;
-  assign \$34  = search_state == 2'h2;
-  assign \$35  = search_state == 2'h3;
-  assign \$36  = search_state == 3'h4;
-  assign \$37  = search_state == 3'h5;
-  assign \$38  = ! extend_state;
-  assign \$39  = extend_state == 1'h1;
-  assign \$40  = extend_state == 2'h2;
-  assign \$41  = extend_state == 2'h3;
-  assign \$42  = extend_state == 3'h4;
-  assign \$43  = extend_state == 3'h5;
-  assign \$44  = extend_state == 3'h6;
-  assign \$45  = extend_state == 3'h7;
-  assign \$46  = extend_state == 4'h8;
-  assign \$47  = running & pend;
-  assign \$48  = \$47  & ready;
-  assign \$49  = running & sample__valid;
-  assign \$50  = \$49  & ready;
-  assign \$51  = ~ pend;
-  assign \$52  = \$50  & \$51 ;
-  assign \$53  = running & sample__valid;
-  assign \$54  = ~ q_start;
-  assign \$55  = ready & \$54 ;
-  assign \$56  = ~ c_sent;
-  assign \$57  = stale & \$56 ;
-  assign \$58  = ~ running;
-  assign \$59  = pend & ready;
-  assign \$60  = ~ pend;
-  assign \$61  = \$60  & sample__valid;
-  assign \$62  = \$61  & ready;
-  assign \$63  = ~ c_start;
-  assign \$64  = ready & \$63 ;
-  assign \$65  = ~ running;
-  assign \$66  = take | \$65 ;
-  assign \$67  = ~ running;
-  assign \$68  = take | \$67 ;
-  assign \$69  = queried | q_issue;
-  assign \$70  = ~ clear;
-  assign \$71  = ready & \$70 ;
-  assign \$72  = \$71  & \ready$61 ;
-  assign \$73  = samples + 1'h1;
-  assign \$74  = ~ \start$64 ;
-  assign \$75  = done & \$74 ;
-  assign \$76  = ~ \start$66 ;
-  assign \$77  = \done$67  & \$76 ;
-  assign \$78  = ~ free;
-  assign \$79  = ~ pend;
-  assign \$80  = rejections + 1'h1;
-  assign \$81  = accepted + 1'h1;
-  assign \$82  = ~ pend;
-  assign \$83  = accepted + 1'h1;
+  assign \$19  = pend & ready;
+  assign \$20  = ~ pend;
+  assign \$21  = \$20  & sample__valid;
+  assign \$22  = \$21  & ready;
+  assign \$23  = ~ running;
+  assign \$24  = take | \$23 ;
+  assign \$25  = | count;
+  assign \$26  = ~ clear;
+  assign \$27  = ready & \$26 ;
+  assign \$28  = \$27  & \ready$65 ;
+  assign \$29  = ~ \start$68 ;
+  assign \$30  = done & \$29 ;
+  assign \$31  = ~ \start$70 ;
+  assign \$32  = \done$71  & \$31 ;
+  assign \$33  = ~ free;
+  assign \$34  = ~ pend;
+  assign \$35  = ~ pend;
+  assign \$36  = ! search_state;
+  assign \$37  = search_state == 1'h1;
+  assign \$38  = search_state == 2'h2;
+  assign \$39  = search_state == 2'h3;
+  assign \$40  = search_state == 3'h4;
+  assign \$41  = search_state == 3'h5;
+  assign \$42  = search_state == 3'h6;
+  assign \$43  = search_state == 3'h7;
+  assign \$44  = ! extend_state;
+  assign \$45  = extend_state == 1'h1;
+  assign \$46  = extend_state == 2'h2;
+  assign \$47  = extend_state == 2'h3;
+  assign \$48  = extend_state == 3'h4;
+  assign \$49  = extend_state == 3'h5;
+  assign \$50  = extend_state == 3'h6;
+  assign \$51  = extend_state == 3'h7;
+  assign \$52  = extend_state == 4'h8;
+  assign \$53  = running & pend;
+  assign \$54  = \$53  & ready;
+  assign \$55  = running & sample__valid;
+  assign \$56  = \$55  & ready;
+  assign \$57  = ~ pend;
+  assign \$58  = \$56  & \$57 ;
+  assign \$59  = running & sample__valid;
+  assign \$60  = ~ q_start;
+  assign \$61  = ready & \$60 ;
+  assign \$62  = ~ c_sent;
+  assign \$63  = stale & \$62 ;
+  assign \$64  = ~ running;
+  assign \$65  = stale & probed;
+  assign \$66  = ~ pend;
+  assign \$67  = probe_req & \$66 ;
+  assign \$68  = \$67  & ready;
+  assign \$69  = pend & ready;
+  assign \$70  = ~ pend;
+  assign \$71  = \$70  & sample__valid;
+  assign \$72  = \$71  & ready;
+  assign \$73  = ~ c_start;
+  assign \$74  = ready & \$73 ;
+  assign \$75  = r_index == c_index;
+  assign \$76  = ~ c_start;
+  assign \$77  = ready & \$76 ;
+  assign \$78  = ~ running;
+  assign \$79  = take | \$78 ;
+  assign \$80  = ~ running;
+  assign \$81  = take | \$80 ;
+  assign \$82  = queried | q_issue;
+  assign \$83  = ~ clear;
+  assign \$84  = ready & \$83 ;
+  assign \$85  = \$84  & \ready$65 ;
+  assign \$86  = samples + 1'h1;
+  assign \$87  = ~ \start$68 ;
+  assign \$88  = done & \$87 ;
+  assign \$89  = ~ \start$70 ;
+  assign \$90  = \done$71  & \$89 ;
+  assign \$91  = ~ free;
+  assign \$92  = ~ pend;
+  assign \$93  = rejections + 1'h1;
+  assign \$94  = accepted + 1'h1;
+  assign \$95  = ~ pend;
+  assign \$96  = accepted + 1'h1;
   always @(posedge clk)
-    \$85  <= \$84 ;
+    search_state <= \$97 ;
   always @(posedge clk)
-    search_state <= \$86 ;
+    s_sample <= \$98 ;
   always @(posedge clk)
-    s_sample <= \$87 ;
+    s_node <= \$99 ;
   always @(posedge clk)
-    s_node <= \$88 ;
+    s_parent <= \$100 ;
   always @(posedge clk)
-    s_parent <= \$89 ;
+    c_sent <= \$101 ;
   always @(posedge clk)
-    c_sent <= \$90 ;
+    stale <= \$102 ;
   always @(posedge clk)
-    stale <= \$91 ;
+    probed <= \$103 ;
   always @(posedge clk)
-    pend <= \$92 ;
+    probe_wins <= \$104 ;
   always @(posedge clk)
-    \done$76  <= \$93 ;
+    pend <= \$105 ;
   always @(posedge clk)
-    samples <= \$94 ;
+    \done$81  <= \$106 ;
   always @(posedge clk)
-    rejections <= \$95 ;
+    samples <= \$107 ;
   always @(posedge clk)
-    accepted <= \$96 ;
+    rejections <= \$108 ;
   always @(posedge clk)
-    extend_state <= \$97 ;
+    accepted <= \$109 ;
   always @(posedge clk)
-    ins_state <= \$98 ;
+    extend_state <= \$110 ;
   always @(posedge clk)
-    c_index <= \$99 ;
+    parent <= \$111 ;
   always @(posedge clk)
-    running <= \$100 ;
+    ins_state <= \$112 ;
   always @(posedge clk)
-    sample <= \$101 ;
+    c_index <= \$113 ;
   always @(posedge clk)
-    node <= \$102 ;
+    running <= \$114 ;
   always @(posedge clk)
-    parent <= \$103 ;
+    sample <= \$115 ;
+  always @(posedge clk)
+    node <= \$116 ;
   \rrt_axi.system.core2.col  col (
     .clk(clk),
-    .done(\done$67 ),
+    .done(\done$71 ),
     .free(free),
     .map_data(map_data),
     .map_en(map__en),
     .p0(p0),
     .p1(p1),
-    .\port$5050$0 (\$104 ),
-    .\port$5054$0 (\$105 ),
+    .\port$5137$0 (\$117 ),
+    .\port$5141$0 (\$118 ),
     .rst(rst),
     .\soft (\soft ),
-    .start(\start$66 )
+    .start(\start$70 )
   );
   \rrt_axi.system.core2.ext  ext (
     .clk(clk),
@@ -29504,17 +29982,17 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5050$0 , \port$505
     .init(init),
     .\new (\new ),
     .node(node),
-    .\port$6680$320 (\config [367:320]),
-    .ready(\ready$61 ),
+    .\port$6796$320 (\config [367:320]),
+    .ready(\ready$65 ),
     .rst(rst),
     .sample(sample),
     .\soft (\soft ),
-    .start(\start$64 )
+    .start(\start$68 )
   );
   \rrt_axi.system.core2.sampler  sampler (
     .clk(clk),
     .load(load),
-    .\port$6680$112 (\config [319:112]),
+    .\port$6796$112 (\config [319:112]),
     .rst(rst),
     .sample__payload(q_sample),
     .sample__ready(sample__ready),
@@ -29523,6 +30001,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5050$0 , \port$505
     .\soft (\soft )
   );
   \rrt_axi.system.core2.tree  tree (
+    .best_idx(r_index),
     .c_index(c_index),
     .c_start(c_start),
     .c_taken(c_taken),
@@ -29534,55 +30013,11 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5050$0 , \port$505
     .q_ready(q_ready),
     .q_sample(q_sample),
     .q_start(q_start),
-    .r_index(r_index),
     .r_state(r_state),
     .ready(ready),
     .rst(rst),
     .\soft (\soft )
   );
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
-    \$84  = \$85 ;
-    casez (extend_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          if (\$72 ) begin
-            \$84 [8:0] = 9'h000;
-            \$84 [17:9] = 9'h000;
-            \$84 [97:18] = \config [111:32];
-          end
-      4'h4:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          if (\$77 ) begin
-            if (\$78 ) begin
-            end else if (\$79 ) begin
-              \$84 [8:0] = accepted[8:0];
-              \$84 [17:9] = parent;
-              \$84 [97:18] = \new ;
-            end
-          end
-      4'h8:
-          if (\$82 ) begin
-            \$84 [8:0] = accepted[8:0];
-            \$84 [17:9] = parent;
-            \$84 [97:18] = \new ;
-          end
-    endcase
-    if (\soft ) begin
-      \$84  = 98'h0000000000000000000000000;
-    end
-    if (rst) begin
-      \$84  = 98'h0000000000000000000000000;
-    end
-  end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     ins_start = 1'h0;
@@ -29597,9 +30032,11 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5050$0 , \port$505
           /* empty */;
       3'h3:
           if (\$14 ) begin
+          end else if (\$15 ) begin
           end else if (stale) begin
+          end else if (\$18 ) begin
           end else if (take) begin
-            if (\$15 ) begin
+            if (\$19 ) begin
               ins_start = 1'h1;
             end
           end else if (pend) begin
@@ -29626,10 +30063,12 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5050$0 , \port$505
           /* empty */;
       3'h3:
           if (\$14 ) begin
+          end else if (\$15 ) begin
           end else if (stale) begin
+          end else if (\$18 ) begin
           end else if (take) begin
-            if (\$15 ) begin
-            end else if (\$18 ) begin
+            if (\$19 ) begin
+            end else if (\$22 ) begin
               sample__ready = 1'h1;
             end
           end
@@ -29654,10 +30093,12 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5050$0 , \port$505
           /* empty */;
       3'h3:
           if (\$14 ) begin
+          end else if (\$15 ) begin
           end else if (stale) begin
+          end else if (\$18 ) begin
           end else if (take) begin
-            if (\$15 ) begin
-            end else if (\$18 ) begin
+            if (\$19 ) begin
+            end else if (\$22 ) begin
               q_start = 1'h1;
             end
           end
@@ -29682,10 +30123,12 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5050$0 , \port$505
           /* empty */;
       3'h3:
           if (\$14 ) begin
+          end else if (\$15 ) begin
           end else if (stale) begin
+          end else if (\$18 ) begin
           end else if (take) begin
-            if (\$15 ) begin
-            end else if (\$18 ) begin
+            if (\$19 ) begin
+            end else if (\$22 ) begin
               q_issue = 1'h1;
             end
           end
@@ -29694,6 +30137,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5050$0 , \port$505
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     linked = 1'h0;
+    (* full_case = 1 *)
     casez (search_state)
       3'h0:
           /* empty */;
@@ -29705,9 +30149,13 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5050$0 , \port$505
           /* empty */;
       3'h3:
           /* empty */;
+      3'h5:
+          /* empty */;
+      3'h7:
+          /* empty */;
       3'h4:
           /* empty */;
-      3'h5:
+      3'h6:
           if (q_ready) begin
             linked = 1'h1;
           end
@@ -29716,6 +30164,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5050$0 , \port$505
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     queried = 1'h0;
+    (* full_case = 1 *)
     casez (search_state)
       3'h0:
           /* empty */;
@@ -29725,9 +30174,13 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5050$0 , \port$505
           queried = 1'h1;
       3'h3:
           queried = 1'h1;
+      3'h5:
+          queried = 1'h1;
+      3'h7:
+          queried = 1'h1;
       3'h4:
           queried = 1'h1;
-      3'h5:
+      3'h6:
           queried = 1'h1;
     endcase
   end
@@ -29746,14 +30199,18 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5050$0 , \port$505
           end
       3'h3:
           if (\$14 ) begin
+          end else if (\$15 ) begin
           end else if (stale) begin
             c_start = 1'h1;
           end
+      3'h5:
+          c_start = 1'h1;
     endcase
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     s_hold = 1'h0;
+    (* full_case = 1 *)
     casez (search_state)
       3'h0:
           /* empty */;
@@ -29763,10 +30220,33 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5050$0 , \port$505
           /* empty */;
       3'h3:
           s_hold = \$13 ;
+      3'h5:
+          /* empty */;
+      3'h7:
+          /* empty */;
       3'h4:
           /* empty */;
-      3'h5:
+      3'h6:
           s_hold = 1'h1;
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    probe_go = 1'h0;
+    casez (search_state)
+      3'h0:
+          /* empty */;
+      3'h1:
+          /* empty */;
+      3'h2:
+          /* empty */;
+      3'h3:
+          if (\$14 ) begin
+          end else if (\$15 ) begin
+          end else if (stale) begin
+          end else if (\$18 ) begin
+            probe_go = 1'h1;
+          end
     endcase
   end
   always @* begin
@@ -29821,7 +30301,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5050$0 , \port$505
           /* empty */;
       4'h1:
           if (ready) begin
-            if (\$21 ) begin
+            if (\$25 ) begin
               clear = 1'h1;
             end
           end
@@ -29836,7 +30316,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5050$0 , \port$505
       4'h1:
           /* empty */;
       4'h2:
-          if (\$24 ) begin
+          if (\$28 ) begin
             accept = 1'h1;
           end
       4'h4:
@@ -29846,14 +30326,14 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5050$0 , \port$505
       4'h6:
           /* empty */;
       4'h7:
-          if (\$28 ) begin
-            if (\$29 ) begin
-            end else if (\$30 ) begin
+          if (\$32 ) begin
+            if (\$33 ) begin
+            end else if (\$34 ) begin
               accept = 1'h1;
             end
           end
       4'h8:
-          if (\$31 ) begin
+          if (\$35 ) begin
             accept = 1'h1;
           end
     endcase
@@ -29877,7 +30357,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5050$0 , \port$505
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
-    \start$64  = 1'h0;
+    \start$68  = 1'h0;
     casez (extend_state)
       4'h0:
           /* empty */;
@@ -29888,12 +30368,12 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5050$0 , \port$505
       4'h4:
           /* empty */;
       4'h5:
-          \start$64  = 1'h1;
+          \start$68  = 1'h1;
     endcase
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
-    \start$66  = 1'h0;
+    \start$70  = 1'h0;
     casez (extend_state)
       4'h0:
           /* empty */;
@@ -29906,8 +30386,28 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5050$0 , \port$505
       4'h5:
           /* empty */;
       4'h6:
-          if (\$26 ) begin
-            \start$66  = 1'h1;
+          if (\$30 ) begin
+            \start$70  = 1'h1;
+          end
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    probe_req = 1'h0;
+    casez (extend_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          /* empty */;
+      4'h4:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          if (\$30 ) begin
+            probe_req = 1'h1;
           end
     endcase
   end
@@ -29937,246 +30437,354 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5050$0 , \port$505
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
-    \$86  = search_state;
+    \$97  = search_state;
+    (* full_case = 1 *)
     casez (search_state)
       3'h0:
-          if (\$48 ) begin
-            \$86  = 3'h1;
-          end else if (\$52 ) begin
-            \$86  = 3'h2;
+          if (\$54 ) begin
+            \$97  = 3'h1;
+          end else if (\$58 ) begin
+            \$97  = 3'h2;
           end
       3'h1:
           if (q_ready) begin
             (* full_case = 1 *)
-            if (\$53 ) begin
-              \$86  = 3'h2;
+            if (\$59 ) begin
+              \$97  = 3'h2;
             end else begin
-              \$86  = 3'h0;
+              \$97  = 3'h0;
             end
           end
       3'h2:
-          if (\$55 ) begin
-            \$86  = 3'h3;
+          if (\$61 ) begin
+            \$97  = 3'h3;
           end
       3'h3:
-          if (\$58 ) begin
-            \$86  = 3'h0;
+          if (\$64 ) begin
+            \$97  = 3'h0;
+          end else if (\$65 ) begin
           end else if (stale) begin
-            \$86  = 3'h4;
+            \$97  = 3'h4;
+          end else if (\$68 ) begin
+            \$97  = 3'h5;
           end else if (take) begin
             (* full_case = 1 *)
-            if (\$59 ) begin
-              \$86  = 3'h1;
-            end else if (\$62 ) begin
-              \$86  = 3'h2;
+            if (\$69 ) begin
+              \$97  = 3'h1;
+            end else if (\$72 ) begin
+              \$97  = 3'h2;
             end else begin
-              \$86  = 3'h0;
+              \$97  = 3'h0;
             end
           end else if (pend) begin
-            \$86  = 3'h5;
-          end
-      3'h4:
-          if (\$64 ) begin
-            \$86  = 3'h3;
+            \$97  = 3'h6;
           end
       3'h5:
+          \$97  = 3'h7;
+      3'h7:
+          if (\$74 ) begin
+            \$97  = 3'h3;
+          end
+      3'h4:
+          if (\$77 ) begin
+            \$97  = 3'h3;
+          end
+      3'h6:
           if (q_ready) begin
             (* full_case = 1 *)
-            if (\$68 ) begin
-              \$86  = 3'h0;
+            if (\$81 ) begin
+              \$97  = 3'h0;
             end else begin
-              \$86  = 3'h3;
+              \$97  = 3'h3;
             end
-          end else if (\$66 ) begin
-            \$86  = 3'h1;
+          end else if (\$79 ) begin
+            \$97  = 3'h1;
           end
     endcase
     if (\soft ) begin
-      \$86  = 3'h0;
+      \$97  = 3'h0;
     end
     if (rst) begin
-      \$86  = 3'h0;
+      \$97  = 3'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
-    \$87  = s_sample;
+    \$98  = s_sample;
     casez (search_state)
       3'h0:
-          if (\$48 ) begin
-          end else if (\$52 ) begin
-            \$87  = q_sample;
+          if (\$54 ) begin
+          end else if (\$58 ) begin
+            \$98  = q_sample;
           end
       3'h1:
           if (q_ready) begin
-            if (\$53 ) begin
-              \$87  = q_sample;
-            end
-          end
-      3'h2:
-          /* empty */;
-      3'h3:
-          if (\$58 ) begin
-          end else if (stale) begin
-          end else if (take) begin
             if (\$59 ) begin
-            end else if (\$62 ) begin
-              \$87  = q_sample;
+              \$98  = q_sample;
+            end
+          end
+      3'h2:
+          /* empty */;
+      3'h3:
+          if (\$64 ) begin
+          end else if (\$65 ) begin
+          end else if (stale) begin
+          end else if (\$68 ) begin
+          end else if (take) begin
+            if (\$69 ) begin
+            end else if (\$72 ) begin
+              \$98  = q_sample;
             end
           end
     endcase
     if (\soft ) begin
-      \$87  = 64'h0000000000000000;
+      \$98  = 64'h0000000000000000;
     end
     if (rst) begin
-      \$87  = 64'h0000000000000000;
+      \$98  = 64'h0000000000000000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
-    \$88  = s_node;
+    \$99  = s_node;
     casez (search_state)
       3'h0:
           /* empty */;
       3'h1:
           /* empty */;
       3'h2:
-          if (\$55 ) begin
-            \$88  = best_state;
+          if (\$61 ) begin
+            \$99  = best_state;
           end
       3'h3:
+          if (\$64 ) begin
+          end else if (\$65 ) begin
+            if (probe_wins) begin
+              \$99  = ins_state;
+            end
+          end
+      3'h5:
+          /* empty */;
+      3'h7:
           /* empty */;
       3'h4:
-          if (\$64 ) begin
-            \$88  = best_state;
+          if (\$77 ) begin
+            \$99  = best_state;
           end
     endcase
     if (\soft ) begin
-      \$88  = 80'h00000000000000000000;
+      \$99  = 80'h00000000000000000000;
     end
     if (rst) begin
-      \$88  = 80'h00000000000000000000;
+      \$99  = 80'h00000000000000000000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
-    \$89  = s_parent;
+    \$100  = s_parent;
     casez (search_state)
       3'h0:
           /* empty */;
       3'h1:
           /* empty */;
       3'h2:
-          if (\$55 ) begin
-            \$89  = r_index;
+          if (\$61 ) begin
+            \$100  = r_index;
           end
       3'h3:
+          if (\$64 ) begin
+          end else if (\$65 ) begin
+            if (probe_wins) begin
+              \$100  = c_index;
+            end
+          end
+      3'h5:
+          /* empty */;
+      3'h7:
           /* empty */;
       3'h4:
-          if (\$64 ) begin
-            \$89  = r_index;
+          if (\$77 ) begin
+            \$100  = r_index;
           end
     endcase
     if (\soft ) begin
-      \$89  = 9'h000;
+      \$100  = 9'h000;
     end
     if (rst) begin
-      \$89  = 9'h000;
+      \$100  = 9'h000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
-    \$90  = c_sent;
+    \$101  = c_sent;
     casez (search_state)
       3'h0:
           /* empty */;
       3'h1:
           /* empty */;
       3'h2:
-          if (\$55 ) begin
-            \$90  = 1'h0;
-          end else if (\$57 ) begin
-            \$90  = c_taken;
+          if (\$61 ) begin
+            \$101  = 1'h0;
+          end else if (\$63 ) begin
+            \$101  = c_taken;
           end
     endcase
     casez (extend_state)
       4'h0:
           if (start) begin
-            \$90  = 1'h0;
+            \$101  = 1'h0;
           end
     endcase
     if (\soft ) begin
-      \$90  = 1'h0;
+      \$101  = 1'h0;
     end
     if (rst) begin
-      \$90  = 1'h0;
+      \$101  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
-    \$91  = stale;
+    \$102  = stale;
     casez (search_state)
       3'h0:
           /* empty */;
       3'h1:
           /* empty */;
       3'h2:
-          if (\$55 ) begin
+          if (\$61 ) begin
             if (c_sent) begin
-              \$91  = 1'h0;
+              \$102  = 1'h0;
             end
           end
       3'h3:
+          if (\$64 ) begin
+          end else if (\$65 ) begin
+            \$102  = 1'h0;
+          end
+      3'h5:
+          /* empty */;
+      3'h7:
           /* empty */;
       3'h4:
+          if (\$77 ) begin
+            \$102  = 1'h0;
+          end
+    endcase
+    if (accept) begin
+      \$102  = \$82 ;
+    end
+    casez (extend_state)
+      4'h0:
+          if (start) begin
+            \$102  = 1'h0;
+          end
+    endcase
+    if (\soft ) begin
+      \$102  = 1'h0;
+    end
+    if (rst) begin
+      \$102  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    \$103  = probed;
+    (* full_case = 1 *)
+    casez (search_state)
+      3'h0:
+          /* empty */;
+      3'h1:
+          /* empty */;
+      3'h2:
+          /* empty */;
+      3'h3:
           if (\$64 ) begin
-            \$91  = 1'h0;
+          end else if (\$65 ) begin
+          end else if (stale) begin
+          end else if (\$68 ) begin
+          end else if (take) begin
+            \$103  = 1'h0;
+          end
+      3'h5:
+          /* empty */;
+      3'h7:
+          if (\$74 ) begin
+            \$103  = 1'h1;
+          end
+      3'h4:
+          /* empty */;
+      3'h6:
+          if (take) begin
+            \$103  = 1'h0;
           end
     endcase
-    if (accept) begin
-      \$91  = \$69 ;
-    end
     casez (extend_state)
       4'h0:
           if (start) begin
-            \$91  = 1'h0;
+            \$103  = 1'h0;
           end
     endcase
     if (\soft ) begin
-      \$91  = 1'h0;
+      \$103  = 1'h0;
     end
     if (rst) begin
-      \$91  = 1'h0;
+      \$103  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
-    \$92  = pend;
+    \$104  = probe_wins;
+    casez (search_state)
+      3'h0:
+          /* empty */;
+      3'h1:
+          /* empty */;
+      3'h2:
+          /* empty */;
+      3'h3:
+          /* empty */;
+      3'h5:
+          /* empty */;
+      3'h7:
+          if (\$74 ) begin
+            \$104  = \$75 ;
+          end
+    endcase
+    if (\soft ) begin
+      \$104  = 1'h0;
+    end
+    if (rst) begin
+      \$104  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    \$105  = pend;
     if (accept) begin
-      \$92  = 1'h1;
+      \$105  = 1'h1;
     end else if (linked) begin
-      \$92  = 1'h0;
+      \$105  = 1'h0;
     end
     casez (extend_state)
       4'h0:
           if (start) begin
-            \$92  = 1'h0;
+            \$105  = 1'h0;
           end
     endcase
     if (\soft ) begin
-      \$92  = 1'h0;
+      \$105  = 1'h0;
     end
     if (rst) begin
-      \$92  = 1'h0;
+      \$105  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
-    \$93  = \done$76 ;
+    \$106  = \done$81 ;
     casez (extend_state)
       4'h0:
           if (start) begin
-            \$93  = 1'h0;
+            \$106  = 1'h0;
           end
       4'h1:
           /* empty */;
@@ -30184,7 +30792,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5050$0 , \port$505
           /* empty */;
       4'h4:
           if (stop) begin
-            \$93  = 1'h1;
+            \$106  = 1'h1;
           end
       4'h5:
           /* empty */;
@@ -30197,24 +30805,24 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5050$0 , \port$505
       4'h3:
           if (nodes__ready) begin
             if (full) begin
-              \$93  = 1'h1;
+              \$106  = 1'h1;
             end
           end
     endcase
     if (\soft ) begin
-      \$93  = 1'h0;
+      \$106  = 1'h0;
     end
     if (rst) begin
-      \$93  = 1'h0;
+      \$106  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
-    \$94  = samples;
+    \$107  = samples;
     casez (extend_state)
       4'h0:
           if (start) begin
-            \$94  = 32'd0;
+            \$107  = 32'd0;
           end
       4'h1:
           /* empty */;
@@ -30223,23 +30831,23 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5050$0 , \port$505
       4'h4:
           if (stop) begin
           end else if (s_hold) begin
-            \$94  = \$73 [31:0];
+            \$107  = \$86 [31:0];
           end
     endcase
     if (\soft ) begin
-      \$94  = 32'd0;
+      \$107  = 32'd0;
     end
     if (rst) begin
-      \$94  = 32'd0;
+      \$107  = 32'd0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
-    \$95  = rejections;
+    \$108  = rejections;
     casez (extend_state)
       4'h0:
           if (start) begin
-            \$95  = 32'd0;
+            \$108  = 32'd0;
           end
       4'h1:
           /* empty */;
@@ -30252,32 +30860,32 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5050$0 , \port$505
       4'h6:
           /* empty */;
       4'h7:
-          if (\$77 ) begin
-            if (\$78 ) begin
-              \$95  = \$80 [31:0];
+          if (\$90 ) begin
+            if (\$91 ) begin
+              \$108  = \$93 [31:0];
             end
           end
     endcase
     if (\soft ) begin
-      \$95  = 32'd0;
+      \$108  = 32'd0;
     end
     if (rst) begin
-      \$95  = 32'd0;
+      \$108  = 32'd0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
-    \$96  = accepted;
+    \$109  = accepted;
     casez (extend_state)
       4'h0:
           if (start) begin
-            \$96  = 10'h000;
+            \$109  = 10'h000;
           end
       4'h1:
           /* empty */;
       4'h2:
-          if (\$72 ) begin
-            \$96  = 10'h001;
+          if (\$85 ) begin
+            \$109  = 10'h001;
           end
       4'h4:
           /* empty */;
@@ -30286,173 +30894,206 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5050$0 , \port$505
       4'h6:
           /* empty */;
       4'h7:
-          if (\$77 ) begin
-            if (\$78 ) begin
-            end else if (\$79 ) begin
-              \$96  = \$81 [9:0];
+          if (\$90 ) begin
+            if (\$91 ) begin
+            end else if (\$92 ) begin
+              \$109  = \$94 [9:0];
             end
           end
       4'h8:
-          if (\$82 ) begin
-            \$96  = \$83 [9:0];
+          if (\$95 ) begin
+            \$109  = \$96 [9:0];
           end
     endcase
     if (\soft ) begin
-      \$96  = 10'h000;
+      \$109  = 10'h000;
     end
     if (rst) begin
-      \$96  = 10'h000;
+      \$109  = 10'h000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
-    \$97  = extend_state;
+    \$110  = extend_state;
     casez (extend_state)
       4'h0:
           if (start) begin
-            \$97  = 4'h1;
+            \$110  = 4'h1;
           end
       4'h1:
           if (ready) begin
-            \$97  = 4'h2;
+            \$110  = 4'h2;
           end
       4'h2:
-          if (\$72 ) begin
-            \$97  = 4'h3;
+          if (\$85 ) begin
+            \$110  = 4'h3;
           end
       4'h4:
           if (stop) begin
-            \$97  = 4'h0;
+            \$110  = 4'h0;
           end else if (s_hold) begin
-            \$97  = 4'h5;
+            \$110  = 4'h5;
           end
       4'h5:
-          \$97  = 4'h6;
+          \$110  = 4'h6;
       4'h6:
-          if (\$75 ) begin
-            \$97  = 4'h7;
+          if (\$88 ) begin
+            \$110  = 4'h7;
           end
       4'h7:
-          if (\$77 ) begin
+          if (\$90 ) begin
             (* full_case = 1 *)
-            if (\$78 ) begin
-              \$97  = 4'h4;
-            end else if (\$79 ) begin
-              \$97  = 4'h3;
+            if (\$91 ) begin
+              \$110  = 4'h4;
+            end else if (\$92 ) begin
+              \$110  = 4'h3;
             end else begin
-              \$97  = 4'h8;
+              \$110  = 4'h8;
             end
           end
       4'h8:
-          if (\$82 ) begin
-            \$97  = 4'h3;
+          if (\$95 ) begin
+            \$110  = 4'h3;
           end
       4'h3:
           if (nodes__ready) begin
             (* full_case = 1 *)
             if (full) begin
-              \$97  = 4'h0;
+              \$110  = 4'h0;
             end else begin
-              \$97  = 4'h4;
+              \$110  = 4'h4;
             end
           end
     endcase
     if (\soft ) begin
-      \$97  = 4'h0;
+      \$110  = 4'h0;
     end
     if (rst) begin
-      \$97  = 4'h0;
+      \$110  = 4'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
-    \$98  = ins_state;
+    \$111  = parent;
     casez (extend_state)
       4'h0:
           /* empty */;
       4'h1:
           /* empty */;
       4'h2:
-          if (\$72 ) begin
-            \$98  = \config [111:32];
-          end
-      4'h4:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          if (\$77 ) begin
-            if (\$78 ) begin
-            end else if (\$79 ) begin
-              \$98  = \new ;
-            end
-          end
-      4'h8:
-          if (\$82 ) begin
-            \$98  = \new ;
-          end
-    endcase
-    if (\soft ) begin
-      \$98  = 80'h00000000000000000000;
-    end
-    if (rst) begin
-      \$98  = 80'h00000000000000000000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
-    \$99  = c_index;
-    casez (extend_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          if (\$72 ) begin
-            \$99  = 9'h000;
-          end
-      4'h4:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          if (\$77 ) begin
-            if (\$78 ) begin
-            end else if (\$79 ) begin
-              \$99  = accepted[8:0];
-            end
-          end
-      4'h8:
-          if (\$82 ) begin
-            \$99  = accepted[8:0];
-          end
-    endcase
-    if (\soft ) begin
-      \$99  = 9'h000;
-    end
-    if (rst) begin
-      \$99  = 9'h000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
-    \$100  = running;
-    casez (extend_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          if (\$72 ) begin
-            \$100  = 1'h1;
+          if (\$85 ) begin
+            \$111  = 9'h000;
           end
       4'h4:
           if (stop) begin
-            \$100  = 1'h0;
+          end else if (s_hold) begin
+            \$111  = s_parent;
+          end
+    endcase
+    if (\soft ) begin
+      \$111  = 9'h000;
+    end
+    if (rst) begin
+      \$111  = 9'h000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    \$112  = ins_state;
+    casez (extend_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          if (\$85 ) begin
+            \$112  = \config [111:32];
+          end
+      4'h4:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          if (\$88 ) begin
+            if (probe_go) begin
+              \$112  = \new ;
+            end
+          end
+      4'h7:
+          if (\$90 ) begin
+            if (\$91 ) begin
+            end else if (\$92 ) begin
+              \$112  = \new ;
+            end
+          end
+      4'h8:
+          if (\$95 ) begin
+            \$112  = \new ;
+          end
+    endcase
+    if (\soft ) begin
+      \$112  = 80'h00000000000000000000;
+    end
+    if (rst) begin
+      \$112  = 80'h00000000000000000000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    \$113  = c_index;
+    casez (extend_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          if (\$85 ) begin
+            \$113  = 9'h000;
+          end
+      4'h4:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          if (\$88 ) begin
+            if (probe_go) begin
+              \$113  = accepted[8:0];
+            end
+          end
+      4'h7:
+          if (\$90 ) begin
+            if (\$91 ) begin
+            end else if (\$92 ) begin
+              \$113  = accepted[8:0];
+            end
+          end
+      4'h8:
+          if (\$95 ) begin
+            \$113  = accepted[8:0];
+          end
+    endcase
+    if (\soft ) begin
+      \$113  = 9'h000;
+    end
+    if (rst) begin
+      \$113  = 9'h000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    \$114  = running;
+    casez (extend_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          if (\$85 ) begin
+            \$114  = 1'h1;
+          end
+      4'h4:
+          if (stop) begin
+            \$114  = 1'h0;
           end
       4'h5:
           /* empty */;
@@ -30465,20 +31106,20 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5050$0 , \port$505
       4'h3:
           if (nodes__ready) begin
             if (full) begin
-              \$100  = 1'h0;
+              \$114  = 1'h0;
             end
           end
     endcase
     if (\soft ) begin
-      \$100  = 1'h0;
+      \$114  = 1'h0;
     end
     if (rst) begin
-      \$100  = 1'h0;
+      \$114  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
-    \$101  = sample;
+    \$115  = sample;
     casez (extend_state)
       4'h0:
           /* empty */;
@@ -30489,19 +31130,19 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5050$0 , \port$505
       4'h4:
           if (stop) begin
           end else if (s_hold) begin
-            \$101  = s_sample;
+            \$115  = s_sample;
           end
     endcase
     if (\soft ) begin
-      \$101  = 64'h0000000000000000;
+      \$115  = 64'h0000000000000000;
     end
     if (rst) begin
-      \$101  = 64'h0000000000000000;
+      \$115  = 64'h0000000000000000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
-    \$102  = node;
+    \$116  = node;
     casez (extend_state)
       4'h0:
           /* empty */;
@@ -30512,41 +31153,18 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5050$0 , \port$505
       4'h4:
           if (stop) begin
           end else if (s_hold) begin
-            \$102  = s_node;
+            \$116  = s_node;
           end
     endcase
     if (\soft ) begin
-      \$102  = 80'h00000000000000000000;
+      \$116  = 80'h00000000000000000000;
     end
     if (rst) begin
-      \$102  = 80'h00000000000000000000;
+      \$116  = 80'h00000000000000000000;
     end
   end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
-    \$103  = parent;
-    casez (extend_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          /* empty */;
-      4'h4:
-          if (stop) begin
-          end else if (s_hold) begin
-            \$103  = s_parent;
-          end
-    endcase
-    if (\soft ) begin
-      \$103  = 9'h000;
-    end
-    if (rst) begin
-      \$103  = 9'h000;
-    end
-  end
-  assign map__addr = { \$105 , \$104  };
-  assign map_addr = { \$105 , \$104  };
+  assign map__addr = { \$118 , \$117  };
+  assign map_addr = { \$118 , \$117  };
   assign map_en = map__en;
   assign map__data = map_data;
   assign seed = \config [31:0];
@@ -30561,14 +31179,12 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5050$0 , \port$505
   assign sample__payload = q_sample;
   assign \node$19  = node;
   assign \sample$21  = sample;
-  assign nodes__payload = { \$85 , 2'h2 };
-  assign rec = { \$85 , 2'h2 };
+  assign rec = nodes__payload;
   assign pend_state = ins_state;
   assign c_state = ins_state;
   assign pend_index = c_index;
-  assign \port$5050$0  = \$104 ;
-  assign \port$5054$0  = \$105 ;
-  assign \port$7565$0  = \$85 ;
+  assign \port$5137$0  = \$117 ;
+  assign \port$5141$0  = \$118 ;
   assign \config.seed  = \config [31:0];
   assign \config.start  = \config [111:32];
   assign \config.start.x  = \config [63:32];
@@ -30608,20 +31224,20 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5050$0 , \port$505
   assign \sample[1]  = sample[63:32];
   assign \sample$21[0]  = sample[31:0];
   assign \sample$21[1]  = sample[63:32];
-  assign \nodes__payload.core  = 2'h2;
-  assign \nodes__payload.index  = \$85 [8:0];
-  assign \nodes__payload.parent  = \$85 [17:9];
-  assign \nodes__payload.state  = \$85 [97:18];
-  assign \nodes__payload.state.x  = \$85 [49:18];
-  assign \nodes__payload.state.y  = \$85 [81:50];
-  assign \nodes__payload.state.theta  = \$85 [97:82];
-  assign \rec.core  = 2'h2;
-  assign \rec.index  = \$85 [8:0];
-  assign \rec.parent  = \$85 [17:9];
-  assign \rec.state  = \$85 [97:18];
-  assign \rec.state.x  = \$85 [49:18];
-  assign \rec.state.y  = \$85 [81:50];
-  assign \rec.state.theta  = \$85 [97:82];
+  assign \nodes__payload.core  = nodes__payload[1:0];
+  assign \nodes__payload.index  = nodes__payload[10:2];
+  assign \nodes__payload.parent  = nodes__payload[19:11];
+  assign \nodes__payload.state  = nodes__payload[99:20];
+  assign \nodes__payload.state.x  = nodes__payload[51:20];
+  assign \nodes__payload.state.y  = nodes__payload[83:52];
+  assign \nodes__payload.state.theta  = nodes__payload[99:84];
+  assign \rec.core  = nodes__payload[1:0];
+  assign \rec.index  = nodes__payload[10:2];
+  assign \rec.parent  = nodes__payload[19:11];
+  assign \rec.state  = nodes__payload[99:20];
+  assign \rec.state.x  = nodes__payload[51:20];
+  assign \rec.state.y  = nodes__payload[83:52];
+  assign \rec.state.theta  = nodes__payload[99:84];
   assign \ins_state.x  = ins_state[31:0];
   assign \ins_state.y  = ins_state[63:32];
   assign \ins_state.theta  = ins_state[79:64];
@@ -30649,6 +31265,10 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5050$0 , \port$505
   assign \s_node.x  = s_node[31:0];
   assign \s_node.y  = s_node[63:32];
   assign \s_node.theta  = s_node[79:64];
+  assign nodes__payload[99:20] = ins_state;
+  assign nodes__payload[19:11] = parent;
+  assign nodes__payload[10:2] = c_index;
+  assign nodes__payload[1:0] = 2'h2;
   assign p1[63:32] = \new [63:32];
   assign p1[31:0] = \new [31:0];
   assign p0[63:32] = node[63:32];
@@ -30656,14 +31276,14 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5050$0 , \port$505
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core2.col (rst, \port$5050$0 , \port$5054$0 , map_data, \soft , p0, p1, start, map_en, done, free, clk);
+module \rrt_axi.system.core2.col (rst, \port$5137$0 , \port$5141$0 , map_data, \soft , p0, p1, start, map_en, done, free, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$22  = 0;
   input rst;
   wire rst;
-  output [6:0] \port$5050$0 ;
-  wire [6:0] \port$5050$0 ;
-  output [6:0] \port$5054$0 ;
-  wire [6:0] \port$5054$0 ;
+  output [6:0] \port$5137$0 ;
+  wire [6:0] \port$5137$0 ;
+  output [6:0] \port$5141$0 ;
+  wire [6:0] \port$5141$0 ;
   input map_data;
   wire map_data;
   input \soft ;
@@ -31372,8 +31992,8 @@ module \rrt_axi.system.core2.col (rst, \port$5050$0 , \port$5054$0 , map_data, \
   assign nc0 = \$26 [8:0];
   assign nc1 = \$30 [8:0];
   assign map_addr = { \$30 [6:0], \$26 [6:0] };
-  assign \port$5050$0  = \$26 [6:0];
-  assign \port$5054$0  = \$30 [6:0];
+  assign \port$5137$0  = \$26 [6:0];
+  assign \port$5141$0  = \$30 [6:0];
   assign \p0[0]  = p0[31:0];
   assign \p0[1]  = p0[63:32];
   assign \p1[0]  = p1[31:0];
@@ -31400,14 +32020,14 @@ module \rrt_axi.system.core2.col (rst, \port$5050$0 , \port$5054$0 , map_data, \
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core2.ext (rst, \soft , \port$6680$320 , init, start, sample, node, ready, \done$28 , \new , clk);
+module \rrt_axi.system.core2.ext (rst, \soft , \port$6796$320 , init, start, sample, node, ready, \done$28 , \new , clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$23  = 0;
   input rst;
   wire rst;
   input \soft ;
   wire \soft ;
-  input [47:0] \port$6680$320 ;
-  wire [47:0] \port$6680$320 ;
+  input [47:0] \port$6796$320 ;
+  wire [47:0] \port$6796$320 ;
   input init;
   wire init;
   input start;
@@ -31555,44 +32175,44 @@ module \rrt_axi.system.core2.ext (rst, \soft , \port$6680$320 , init, start, sam
   assign \$29  = $signed(angle) - $signed(node[79:64]);
   assign \$30  = \$26  ? \$28  : { \$29 [16], \$29  };
   assign \$31  = \$22  ? \$24  : \$30 ;
-  assign \$32  = $signed(dth) > $signed(\port$6680$320 [47:32]);
-  assign \$33  = - $signed(\port$6680$320 [47:32]);
+  assign \$32  = $signed(dth) > $signed(\port$6796$320 [47:32]);
+  assign \$33  = - $signed(\port$6796$320 [47:32]);
   assign \$34  = $signed(dth) < $signed(\$33 );
-  assign \$35  = - $signed(\port$6680$320 [47:32]);
+  assign \$35  = - $signed(\port$6796$320 [47:32]);
   assign \$36  = \$34  ? \$35  : { dth[15], dth };
-  assign \$37  = \$32  ? { \port$6680$320 [47], \port$6680$320 [47:32] } : \$36 ;
+  assign \$37  = \$32  ? { \port$6796$320 [47], \port$6796$320 [47:32] } : \$36 ;
   assign \$38  = $signed(node[79:64]) + $signed(\$37 );
   assign \$39  = $signed(\$38 ) > $signed(16'h6488);
-  assign \$40  = $signed(dth) > $signed(\port$6680$320 [47:32]);
-  assign \$41  = - $signed(\port$6680$320 [47:32]);
+  assign \$40  = $signed(dth) > $signed(\port$6796$320 [47:32]);
+  assign \$41  = - $signed(\port$6796$320 [47:32]);
   assign \$42  = $signed(dth) < $signed(\$41 );
-  assign \$43  = - $signed(\port$6680$320 [47:32]);
+  assign \$43  = - $signed(\port$6796$320 [47:32]);
   assign \$44  = \$42  ? \$43  : { dth[15], dth };
-  assign \$45  = \$40  ? { \port$6680$320 [47], \port$6680$320 [47:32] } : \$44 ;
+  assign \$45  = \$40  ? { \port$6796$320 [47], \port$6796$320 [47:32] } : \$44 ;
   assign \$46  = $signed(node[79:64]) + $signed(\$45 );
   assign \$47  = $signed(\$46 ) - $signed(17'h0c910);
-  assign \$48  = $signed(dth) > $signed(\port$6680$320 [47:32]);
-  assign \$49  = - $signed(\port$6680$320 [47:32]);
+  assign \$48  = $signed(dth) > $signed(\port$6796$320 [47:32]);
+  assign \$49  = - $signed(\port$6796$320 [47:32]);
   assign \$50  = $signed(dth) < $signed(\$49 );
-  assign \$51  = - $signed(\port$6680$320 [47:32]);
+  assign \$51  = - $signed(\port$6796$320 [47:32]);
   assign \$52  = \$50  ? \$51  : { dth[15], dth };
-  assign \$53  = \$48  ? { \port$6680$320 [47], \port$6680$320 [47:32] } : \$52 ;
+  assign \$53  = \$48  ? { \port$6796$320 [47], \port$6796$320 [47:32] } : \$52 ;
   assign \$54  = $signed(node[79:64]) + $signed(\$53 );
   assign \$55  = $signed(\$54 ) < $signed(16'h9b78);
-  assign \$56  = $signed(dth) > $signed(\port$6680$320 [47:32]);
-  assign \$57  = - $signed(\port$6680$320 [47:32]);
+  assign \$56  = $signed(dth) > $signed(\port$6796$320 [47:32]);
+  assign \$57  = - $signed(\port$6796$320 [47:32]);
   assign \$58  = $signed(dth) < $signed(\$57 );
-  assign \$59  = - $signed(\port$6680$320 [47:32]);
+  assign \$59  = - $signed(\port$6796$320 [47:32]);
   assign \$60  = \$58  ? \$59  : { dth[15], dth };
-  assign \$61  = \$56  ? { \port$6680$320 [47], \port$6680$320 [47:32] } : \$60 ;
+  assign \$61  = \$56  ? { \port$6796$320 [47], \port$6796$320 [47:32] } : \$60 ;
   assign \$62  = $signed(node[79:64]) + $signed(\$61 );
   assign \$63  = $signed(\$62 ) + $signed(17'h0c910);
-  assign \$64  = $signed(dth) > $signed(\port$6680$320 [47:32]);
-  assign \$65  = - $signed(\port$6680$320 [47:32]);
+  assign \$64  = $signed(dth) > $signed(\port$6796$320 [47:32]);
+  assign \$65  = - $signed(\port$6796$320 [47:32]);
   assign \$66  = $signed(dth) < $signed(\$65 );
-  assign \$67  = - $signed(\port$6680$320 [47:32]);
+  assign \$67  = - $signed(\port$6796$320 [47:32]);
   assign \$68  = \$66  ? \$67  : { dth[15], dth };
-  assign \$69  = \$64  ? { \port$6680$320 [47], \port$6680$320 [47:32] } : \$68 ;
+  assign \$69  = \$64  ? { \port$6796$320 [47], \port$6796$320 [47:32] } : \$68 ;
   assign \$70  = $signed(node[79:64]) + $signed(\$69 );
   assign \$71  = \$55  ? \$63  : { \$70 [17], \$70  };
   assign \$72  = \$39  ? \$47  : \$71 ;
@@ -31645,10 +32265,10 @@ module \rrt_axi.system.core2.ext (rst, \soft , \port$6680$320 , init, start, sam
   );
   \rrt_axi.system.core2.ext.pre  pre (
     .a(\$82 ),
-    .\a$11 (\port$6680$320 [13:0]),
+    .\a$11 (\port$6796$320 [13:0]),
     .clk(clk),
     .done(\done$29 ),
-    .\port$7895$0 (\$83 ),
+    .\port$8026$0 (\$83 ),
     .rst(rst),
     .\soft (\soft ),
     .start(\start$8 )
@@ -31994,11 +32614,11 @@ module \rrt_axi.system.core2.ext (rst, \soft , \port$6680$320 , init, start, sam
       \$81  = 80'h00000000000000000000;
     end
   end
-  assign a = \port$6680$320 [13:0];
-  assign step = \port$6680$320 [31:0];
+  assign a = \port$6796$320 [13:0];
+  assign step = \port$6796$320 [31:0];
   assign b = 17'h136ea;
   assign p = { \$83 , \$82  };
-  assign max_turn = \port$6680$320 [47:32];
+  assign max_turn = \port$6796$320 [47:32];
   assign \sample[0]  = sample[31:0];
   assign \sample[1]  = sample[63:32];
   assign \node.x  = node[31:0];
@@ -32670,7 +33290,7 @@ module \rrt_axi.system.core2.ext.cordic (rst, angle, x_out, y_out, \soft , start
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core2.ext.pre (rst, \soft , \a$11 , start, a, \port$7895$0 , done, clk);
+module \rrt_axi.system.core2.ext.pre (rst, \soft , \a$11 , start, a, \port$8026$0 , done, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$25  = 0;
   input rst;
   wire rst;
@@ -32682,8 +33302,8 @@ module \rrt_axi.system.core2.ext.pre (rst, \soft , \a$11 , start, a, \port$7895$
   wire start;
   output [13:0] a;
   reg [13:0] a = 14'h0000;
-  output [16:0] \port$7895$0 ;
-  wire [16:0] \port$7895$0 ;
+  output [16:0] \port$8026$0 ;
+  wire [16:0] \port$8026$0 ;
   output done;
   reg done = 1'h0;
   input clk;
@@ -32880,7 +33500,7 @@ module \rrt_axi.system.core2.ext.pre (rst, \soft , \a$11 , start, a, \port$7895$
   end
   assign p = { acc[16:0], a };
   assign b = 17'h136ea;
-  assign \port$7895$0  = acc[16:0];
+  assign \port$8026$0  = acc[16:0];
   assign \$1  = { b1, 1'h0 };
   assign \$6  = fsm_state;
   assign \$7  = 18'h26dd4;
@@ -32889,7 +33509,7 @@ module \rrt_axi.system.core2.ext.pre (rst, \soft , \a$11 , start, a, \port$7895$
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core2.sampler (rst, \soft , seed, \port$6680$112 , sample__ready, load, sample__payload, sample__valid, clk);
+module \rrt_axi.system.core2.sampler (rst, \soft , seed, \port$6796$112 , sample__ready, load, sample__payload, sample__valid, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$26  = 0;
   input rst;
   wire rst;
@@ -32897,8 +33517,8 @@ module \rrt_axi.system.core2.sampler (rst, \soft , seed, \port$6680$112 , sample
   wire \soft ;
   input [31:0] seed;
   wire [31:0] seed;
-  input [207:0] \port$6680$112 ;
-  wire [207:0] \port$6680$112 ;
+  input [207:0] \port$6796$112 ;
+  wire [207:0] \port$6796$112 ;
   input sample__ready;
   wire sample__ready;
   input load;
@@ -33009,9 +33629,9 @@ module \rrt_axi.system.core2.sampler (rst, \soft , seed, \port$6680$112 , sample
   assign \$32  = lfsr_step14[0] ? 32'd2149580803 : 32'd0;
   assign lfsr_step15 = \$31  ^ \$32 ;
   assign \$33  = hi - lo;
-  assign use_goal = u < \port$6680$112 [207:192];
-  assign \$34  = use_goal ? \port$6680$112 [142:128] : coord0;
-  assign \$35  = use_goal ? \port$6680$112 [174:160] : coord1;
+  assign use_goal = u < \port$6796$112 [207:192];
+  assign \$34  = use_goal ? \port$6796$112 [142:128] : coord0;
+  assign \$35  = use_goal ? \port$6796$112 [174:160] : coord1;
   assign \$36  = ! fsm_state;
   assign \$37  = fsm_state == 1'h1;
   assign \$38  = fsm_state == 2'h2;
@@ -33066,24 +33686,24 @@ module \rrt_axi.system.core2.sampler (rst, \soft , seed, \port$6680$112 , sample
     .a(\$53 ),
     .clk(clk),
     .done(done),
-    .\port$3934$0 (lfsr_step0[0]),
-    .\port$3937$0 (lfsr_step1[0]),
-    .\port$3940$0 (lfsr_step2[0]),
-    .\port$3943$0 (lfsr_step3[0]),
-    .\port$3946$0 (lfsr_step4[0]),
-    .\port$3949$0 (lfsr_step5[0]),
-    .\port$3952$0 (lfsr_step6[0]),
-    .\port$3955$0 (lfsr_step7[0]),
-    .\port$3958$0 (lfsr_step8[0]),
-    .\port$3961$0 (lfsr_step9[0]),
-    .\port$3964$0 (lfsr_step10[0]),
-    .\port$3967$0 (lfsr_step11[0]),
-    .\port$3970$0 (lfsr_step12[0]),
-    .\port$3973$0 (lfsr_step13[0]),
-    .\port$3976$0 (lfsr_step14[0]),
-    .\port$3983$0 (\$33 ),
-    .\port$7627$0 (state[0]),
-    .\port$7648$0 (\$54 ),
+    .\port$4019$0 (lfsr_step0[0]),
+    .\port$4022$0 (lfsr_step1[0]),
+    .\port$4025$0 (lfsr_step2[0]),
+    .\port$4028$0 (lfsr_step3[0]),
+    .\port$4031$0 (lfsr_step4[0]),
+    .\port$4034$0 (lfsr_step5[0]),
+    .\port$4037$0 (lfsr_step6[0]),
+    .\port$4040$0 (lfsr_step7[0]),
+    .\port$4043$0 (lfsr_step8[0]),
+    .\port$4046$0 (lfsr_step9[0]),
+    .\port$4049$0 (lfsr_step10[0]),
+    .\port$4052$0 (lfsr_step11[0]),
+    .\port$4055$0 (lfsr_step12[0]),
+    .\port$4058$0 (lfsr_step13[0]),
+    .\port$4061$0 (lfsr_step14[0]),
+    .\port$4068$0 (\$33 ),
+    .\port$7758$0 (state[0]),
+    .\port$7779$0 (\$54 ),
     .rst(rst),
     .\soft (\soft ),
     .start(start)
@@ -33093,9 +33713,9 @@ module \rrt_axi.system.core2.sampler (rst, \soft , seed, \port$6680$112 , sample
     (* full_case = 1 *)
     casez (axis)
       1'h0:
-          lo = \port$6680$112 [14:0];
+          lo = \port$6796$112 [14:0];
       1'h1:
-          lo = \port$6680$112 [46:32];
+          lo = \port$6796$112 [46:32];
     endcase
   end
   always @* begin
@@ -33103,9 +33723,9 @@ module \rrt_axi.system.core2.sampler (rst, \soft , seed, \port$6680$112 , sample
     (* full_case = 1 *)
     casez (axis)
       1'h0:
-          hi = \port$6680$112 [79:64];
+          hi = \port$6796$112 [79:64];
       1'h1:
-          hi = \port$6680$112 [111:96];
+          hi = \port$6796$112 [111:96];
     endcase
   end
   always @* begin
@@ -33338,22 +33958,22 @@ module \rrt_axi.system.core2.sampler (rst, \soft , seed, \port$6680$112 , sample
       \$52  = 15'h0000;
     end
   end
-  assign \lo$19  = \port$6680$112 [63:0];
-  assign \hi$21  = \port$6680$112 [127:64];
+  assign \lo$19  = \port$6796$112 [63:0];
+  assign \hi$21  = \port$6796$112 [127:64];
   assign span = { \$33 [16], \$33  };
   assign a = { lfsr_step14[0], lfsr_step13[0], lfsr_step12[0], lfsr_step11[0], lfsr_step10[0], lfsr_step9[0], lfsr_step8[0], lfsr_step7[0], lfsr_step6[0], lfsr_step5[0], lfsr_step4[0], lfsr_step3[0], lfsr_step2[0], lfsr_step1[0], lfsr_step0[0], state[0] };
   assign b = { \$33 [16], \$33  };
-  assign goal_bias = \port$6680$112 [207:192];
-  assign goal = \port$6680$112 [191:128];
+  assign goal_bias = \port$6796$112 [207:192];
+  assign goal = \port$6796$112 [191:128];
   assign p = { \$54 , \$53  };
-  assign \lo$19[0]  = \port$6680$112 [31:0];
-  assign \lo$19[1]  = \port$6680$112 [63:32];
-  assign \hi$21[0]  = \port$6680$112 [95:64];
-  assign \hi$21[1]  = \port$6680$112 [127:96];
+  assign \lo$19[0]  = \port$6796$112 [31:0];
+  assign \lo$19[1]  = \port$6796$112 [63:32];
+  assign \hi$21[0]  = \port$6796$112 [95:64];
+  assign \hi$21[1]  = \port$6796$112 [127:96];
   assign \sample__payload[0]  = sample__payload[31:0];
   assign \sample__payload[1]  = sample__payload[63:32];
-  assign \goal[0]  = \port$6680$112 [159:128];
-  assign \goal[1]  = \port$6680$112 [191:160];
+  assign \goal[0]  = \port$6796$112 [159:128];
+  assign \goal[1]  = \port$6796$112 [191:160];
   assign sample__payload[63:32] = { 17'h00000, \$35  };
   assign sample__payload[31:0] = { 17'h00000, \$34  };
   assign \$1  = { 1'h0, state[31:1] };
@@ -33378,53 +33998,53 @@ module \rrt_axi.system.core2.sampler (rst, \soft , seed, \port$6680$112 , sample
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core2.sampler.mul (rst, \port$3934$0 , \port$3937$0 , \port$3940$0 , \port$3943$0 , \port$3946$0 , \port$3949$0 , \port$3952$0 , \port$3955$0 , \port$3958$0 , \port$3961$0 , \port$3964$0 , \port$3967$0 , \port$3970$0 , \port$3973$0 , \port$3976$0 , \port$3983$0 , \soft , start, \port$7627$0 , a
-, \port$7648$0 , done, clk);
+module \rrt_axi.system.core2.sampler.mul (rst, \port$4019$0 , \port$4022$0 , \port$4025$0 , \port$4028$0 , \port$4031$0 , \port$4034$0 , \port$4037$0 , \port$4040$0 , \port$4043$0 , \port$4046$0 , \port$4049$0 , \port$4052$0 , \port$4055$0 , \port$4058$0 , \port$4061$0 , \port$4068$0 , \soft , start, \port$7758$0 , a
+, \port$7779$0 , done, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$27  = 0;
   input rst;
   wire rst;
-  input \port$3934$0 ;
-  wire \port$3934$0 ;
-  input \port$3937$0 ;
-  wire \port$3937$0 ;
-  input \port$3940$0 ;
-  wire \port$3940$0 ;
-  input \port$3943$0 ;
-  wire \port$3943$0 ;
-  input \port$3946$0 ;
-  wire \port$3946$0 ;
-  input \port$3949$0 ;
-  wire \port$3949$0 ;
-  input \port$3952$0 ;
-  wire \port$3952$0 ;
-  input \port$3955$0 ;
-  wire \port$3955$0 ;
-  input \port$3958$0 ;
-  wire \port$3958$0 ;
-  input \port$3961$0 ;
-  wire \port$3961$0 ;
-  input \port$3964$0 ;
-  wire \port$3964$0 ;
-  input \port$3967$0 ;
-  wire \port$3967$0 ;
-  input \port$3970$0 ;
-  wire \port$3970$0 ;
-  input \port$3973$0 ;
-  wire \port$3973$0 ;
-  input \port$3976$0 ;
-  wire \port$3976$0 ;
-  input [16:0] \port$3983$0 ;
-  wire [16:0] \port$3983$0 ;
+  input \port$4019$0 ;
+  wire \port$4019$0 ;
+  input \port$4022$0 ;
+  wire \port$4022$0 ;
+  input \port$4025$0 ;
+  wire \port$4025$0 ;
+  input \port$4028$0 ;
+  wire \port$4028$0 ;
+  input \port$4031$0 ;
+  wire \port$4031$0 ;
+  input \port$4034$0 ;
+  wire \port$4034$0 ;
+  input \port$4037$0 ;
+  wire \port$4037$0 ;
+  input \port$4040$0 ;
+  wire \port$4040$0 ;
+  input \port$4043$0 ;
+  wire \port$4043$0 ;
+  input \port$4046$0 ;
+  wire \port$4046$0 ;
+  input \port$4049$0 ;
+  wire \port$4049$0 ;
+  input \port$4052$0 ;
+  wire \port$4052$0 ;
+  input \port$4055$0 ;
+  wire \port$4055$0 ;
+  input \port$4058$0 ;
+  wire \port$4058$0 ;
+  input \port$4061$0 ;
+  wire \port$4061$0 ;
+  input [16:0] \port$4068$0 ;
+  wire [16:0] \port$4068$0 ;
   input \soft ;
   wire \soft ;
   input start;
   wire start;
-  input \port$7627$0 ;
-  wire \port$7627$0 ;
+  input \port$7758$0 ;
+  wire \port$7758$0 ;
   output [15:0] a;
   reg [15:0] a = 16'h0000;
-  output [17:0] \port$7648$0 ;
-  wire [17:0] \port$7648$0 ;
+  output [17:0] \port$7779$0 ;
+  wire [17:0] \port$7779$0 ;
   output done;
   reg done = 1'h0;
   input clk;
@@ -33462,7 +34082,7 @@ module \rrt_axi.system.core2.sampler.mul (rst, \port$3934$0 , \port$3937$0 , \po
   assign \$4  = a[1] ? \$2  : { 2'h0, \$3  };
   assign total = acc + \$4 ;
   assign \$5  = ! fsm_state;
-  assign \$8  = { \port$3983$0 [16], \port$3983$0  } + \$7 ;
+  assign \$8  = { \port$4068$0 [16], \port$4068$0  } + \$7 ;
   assign \$10  = count + 1'h1;
   assign \$11  = count == 3'h7;
   always @(posedge clk)
@@ -33497,7 +34117,7 @@ module \rrt_axi.system.core2.sampler.mul (rst, \port$3934$0 , \port$3937$0 , \po
     casez (fsm_state)
       1'h0:
           if (start) begin
-            \$12  = { \port$3976$0 , \port$3973$0 , \port$3970$0 , \port$3967$0 , \port$3964$0 , \port$3961$0 , \port$3958$0 , \port$3955$0 , \port$3952$0 , \port$3949$0 , \port$3946$0 , \port$3943$0 , \port$3940$0 , \port$3937$0 , \port$3934$0 , \port$7627$0  };
+            \$12  = { \port$4061$0 , \port$4058$0 , \port$4055$0 , \port$4052$0 , \port$4049$0 , \port$4046$0 , \port$4043$0 , \port$4040$0 , \port$4037$0 , \port$4034$0 , \port$4031$0 , \port$4028$0 , \port$4025$0 , \port$4022$0 , \port$4019$0 , \port$7758$0  };
           end
       1'h1:
           \$12  = { total[1:0], a[15:2] };
@@ -33515,7 +34135,7 @@ module \rrt_axi.system.core2.sampler.mul (rst, \port$3934$0 , \port$3937$0 , \po
     casez (fsm_state)
       1'h0:
           if (start) begin
-            \$13  = { \port$3983$0 [16], \port$3983$0  };
+            \$13  = { \port$4068$0 [16], \port$4068$0  };
           end
     endcase
     if (\soft ) begin
@@ -33622,17 +34242,17 @@ module \rrt_axi.system.core2.sampler.mul (rst, \port$3934$0 , \port$3937$0 , \po
     end
   end
   assign p = { acc[17:0], a };
-  assign \a$11  = { \port$3976$0 , \port$3973$0 , \port$3970$0 , \port$3967$0 , \port$3964$0 , \port$3961$0 , \port$3958$0 , \port$3955$0 , \port$3952$0 , \port$3949$0 , \port$3946$0 , \port$3943$0 , \port$3940$0 , \port$3937$0 , \port$3934$0 , \port$7627$0  };
-  assign b = { \port$3983$0 [16], \port$3983$0  };
-  assign \port$7648$0  = acc[17:0];
+  assign \a$11  = { \port$4061$0 , \port$4058$0 , \port$4055$0 , \port$4052$0 , \port$4049$0 , \port$4046$0 , \port$4043$0 , \port$4040$0 , \port$4037$0 , \port$4034$0 , \port$4031$0 , \port$4028$0 , \port$4025$0 , \port$4022$0 , \port$4019$0 , \port$7758$0  };
+  assign b = { \port$4068$0 [16], \port$4068$0  };
+  assign \port$7779$0  = acc[17:0];
   assign \$1  = { b1, 1'h0 };
   assign \$6  = fsm_state;
-  assign \$7  = { \port$3983$0 [16], \port$3983$0 , 1'h0 };
+  assign \$7  = { \port$4068$0 [16], \port$4068$0 , 1'h0 };
   assign \$9  = { 2'h0, total[20:2] };
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, clear, ins_state, c_index, q_sample, r_state, c_taken, ready, q_ready, r_index, count, clk);
+module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, clear, ins_state, c_index, q_sample, r_state, c_taken, ready, q_ready, best_idx, count, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$28  = 0;
   input rst;
   wire rst;
@@ -33660,8 +34280,8 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
   reg ready;
   output q_ready;
   reg q_ready;
-  output [8:0] r_index;
-  reg [8:0] r_index = 9'h000;
+  output [8:0] best_idx;
+  reg [8:0] best_idx = 9'h000;
   output [9:0] count;
   reg [9:0] count = 10'h000;
   input clk;
@@ -33716,12 +34336,12 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire \$141 ;
   wire \$142 ;
   wire \$143 ;
-  wire [8:0] \$144 ;
-  wire [9:0] \$145 ;
+  wire \$144 ;
+  wire \$145 ;
   wire \$146 ;
   wire \$147 ;
-  wire \$148 ;
-  wire \$149 ;
+  wire [8:0] \$148 ;
+  wire [9:0] \$149 ;
   wire \$15 ;
   wire \$150 ;
   wire \$151 ;
@@ -33762,76 +34382,76 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire \$183 ;
   wire \$184 ;
   wire \$185 ;
-  wire [20:0] \$186 ;
+  wire \$186 ;
   wire \$187 ;
-  wire \$188 ;
+  wire [20:0] \$188 ;
   wire \$189 ;
   wire \$19 ;
   wire \$190 ;
   wire \$191 ;
-  wire [20:0] \$192 ;
-  wire [20:0] \$193 ;
-  wire \$194 ;
-  wire \$195 ;
+  wire \$192 ;
+  wire \$193 ;
+  wire [20:0] \$194 ;
+  wire [20:0] \$195 ;
   wire \$196 ;
   wire \$197 ;
   wire \$198 ;
   wire \$199 ;
   wire [17:0] \$2 ;
   wire [17:0] \$20 ;
-  wire [20:0] \$200 ;
+  wire \$200 ;
   wire \$201 ;
-  wire \$202 ;
+  wire [20:0] \$202 ;
   wire \$203 ;
   wire \$204 ;
   wire \$205 ;
-  wire [20:0] \$206 ;
-  wire [20:0] \$207 ;
+  wire \$206 ;
+  wire \$207 ;
   wire [20:0] \$208 ;
-  wire \$209 ;
+  wire [20:0] \$209 ;
   wire [17:0] \$21 ;
-  wire \$210 ;
+  wire [20:0] \$210 ;
   wire \$211 ;
   wire \$212 ;
   wire \$213 ;
   wire \$214 ;
   wire \$215 ;
-  wire [20:0] \$216 ;
+  wire \$216 ;
   wire \$217 ;
-  wire \$218 ;
+  wire [20:0] \$218 ;
   wire \$219 ;
   wire [17:0] \$22 ;
   wire \$220 ;
   wire \$221 ;
-  wire [20:0] \$222 ;
-  wire [20:0] \$223 ;
-  wire \$224 ;
-  wire \$225 ;
+  wire \$222 ;
+  wire \$223 ;
+  wire [20:0] \$224 ;
+  wire [20:0] \$225 ;
   wire \$226 ;
   wire \$227 ;
   wire \$228 ;
   wire \$229 ;
   wire [5:0] \$23 ;
-  wire [20:0] \$230 ;
+  wire \$230 ;
   wire \$231 ;
-  wire \$232 ;
+  wire [20:0] \$232 ;
   wire \$233 ;
   wire \$234 ;
   wire \$235 ;
-  wire [20:0] \$236 ;
-  wire [20:0] \$237 ;
+  wire \$236 ;
+  wire \$237 ;
   wire [20:0] \$238 ;
   wire [20:0] \$239 ;
   wire [10:0] \$24 ;
-  wire [21:0] \$240 ;
-  wire \$241 ;
-  wire \$242 ;
+  wire [20:0] \$240 ;
+  wire [20:0] \$241 ;
+  wire [21:0] \$242 ;
   wire \$243 ;
   wire \$244 ;
   wire \$245 ;
   wire \$246 ;
   wire \$247 ;
-  wire [10:0] \$248 ;
+  wire \$248 ;
   wire \$249 ;
   wire [10:0] \$25 ;
   wire [10:0] \$250 ;
@@ -33845,16 +34465,16 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire [10:0] \$258 ;
   wire \$259 ;
   wire [5:0] \$26 ;
-  wire [2:0] \$260 ;
-  wire [2:0] \$261 ;
+  wire [10:0] \$260 ;
+  wire \$261 ;
   wire [2:0] \$262 ;
   wire [2:0] \$263 ;
   wire [2:0] \$264 ;
   wire [2:0] \$265 ;
-  wire \$266 ;
-  wire [10:0] \$267 ;
+  wire [2:0] \$266 ;
+  wire [2:0] \$267 ;
   wire \$268 ;
-  wire \$269 ;
+  wire [10:0] \$269 ;
   wire [5:0] \$27 ;
   wire \$270 ;
   wire \$271 ;
@@ -33914,8 +34534,8 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire [18:0] \$32 ;
   wire \$320 ;
   wire \$321 ;
-  wire [6:0] \$322 ;
-  wire \$323 ;
+  wire \$322 ;
+  wire [6:0] \$323 ;
   wire \$324 ;
   wire \$325 ;
   wire \$326 ;
@@ -33924,13 +34544,13 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire \$329 ;
   wire \$33 ;
   wire \$330 ;
-  wire [17:0] \$331 ;
-  wire \$332 ;
-  wire [4:0] \$333 ;
-  wire \$334 ;
+  wire \$331 ;
+  wire [17:0] \$332 ;
+  wire \$333 ;
+  wire [4:0] \$334 ;
   wire \$335 ;
-  wire [4:0] \$336 ;
-  wire \$337 ;
+  wire \$336 ;
+  wire [4:0] \$337 ;
   wire \$338 ;
   wire \$339 ;
   wire [6:0] \$34 ;
@@ -33939,57 +34559,57 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire \$342 ;
   wire \$343 ;
   wire \$344 ;
-  wire [4:0] \$345 ;
-  wire \$346 ;
+  wire \$345 ;
+  wire [4:0] \$346 ;
   wire \$347 ;
-  wire [4:0] \$348 ;
-  wire \$349 ;
+  wire \$348 ;
+  wire [4:0] \$349 ;
   wire [18:0] \$35 ;
   wire \$350 ;
   wire \$351 ;
   wire \$352 ;
   wire \$353 ;
   wire \$354 ;
-  wire [6:0] \$355 ;
-  wire [4:0] \$356 ;
-  wire \$357 ;
+  wire \$355 ;
+  wire [6:0] \$356 ;
+  wire [4:0] \$357 ;
   wire \$358 ;
-  wire [4:0] \$359 ;
+  wire \$359 ;
   wire \$36 ;
-  wire \$360 ;
+  wire [4:0] \$360 ;
   wire \$361 ;
   wire \$362 ;
   wire \$363 ;
   wire \$364 ;
   wire \$365 ;
-  wire [17:0] \$366 ;
-  wire [4:0] \$367 ;
-  wire [18:0] \$368 ;
-  wire \$369 ;
+  wire \$366 ;
+  wire [17:0] \$367 ;
+  wire [4:0] \$368 ;
+  wire [18:0] \$369 ;
   wire [5:0] \$37 ;
   wire \$370 ;
   wire \$371 ;
-  wire [16:0] \$372 ;
-  wire [5:0] \$373 ;
-  wire [10:0] \$374 ;
+  wire \$372 ;
+  wire [16:0] \$373 ;
+  wire [5:0] \$374 ;
   wire [10:0] \$375 ;
-  wire \$376 ;
+  wire [10:0] \$376 ;
   wire \$377 ;
-  wire [33:0] \$378 ;
-  wire \$379 ;
+  wire \$378 ;
+  wire [33:0] \$379 ;
   wire \$38 ;
   wire \$380 ;
   wire \$381 ;
-  wire [8:0] \$382 ;
-  wire [31:0] \$383 ;
-  wire [32:0] \$384 ;
-  wire [31:0] \$385 ;
-  wire [32:0] \$386 ;
-  wire [33:0] \$387 ;
+  wire \$382 ;
+  wire [8:0] \$383 ;
+  wire [31:0] \$384 ;
+  wire [32:0] \$385 ;
+  wire [31:0] \$386 ;
+  wire [32:0] \$387 ;
   wire [33:0] \$388 ;
-  wire [34:0] \$389 ;
+  wire [33:0] \$389 ;
   wire [18:0] \$39 ;
-  wire \$390 ;
+  wire [34:0] \$390 ;
   wire \$391 ;
   wire \$392 ;
   wire \$393 ;
@@ -33997,55 +34617,55 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire \$395 ;
   wire \$396 ;
   wire \$397 ;
-  wire [9:0] \$398 ;
-  wire \$399 ;
+  wire \$398 ;
+  wire [9:0] \$399 ;
   wire \$4 ;
   wire [18:0] \$40 ;
-  wire [10:0] \$400 ;
+  wire \$400 ;
   wire [10:0] \$401 ;
-  wire \$402 ;
-  wire [10:0] \$403 ;
-  wire \$404 ;
-  wire [10:0] \$405 ;
-  wire \$406 ;
-  wire [10:0] \$407 ;
-  wire \$408 ;
-  wire [10:0] \$409 ;
+  wire [10:0] \$402 ;
+  wire \$403 ;
+  wire [10:0] \$404 ;
+  wire \$405 ;
+  wire [10:0] \$406 ;
+  wire \$407 ;
+  wire [10:0] \$408 ;
+  wire \$409 ;
   wire \$41 ;
-  wire \$410 ;
-  wire [10:0] \$411 ;
-  wire \$412 ;
-  wire [2:0] \$413 ;
+  wire [10:0] \$410 ;
+  wire \$411 ;
+  wire [10:0] \$412 ;
+  wire \$413 ;
   wire [2:0] \$414 ;
   wire [2:0] \$415 ;
   wire [2:0] \$416 ;
   wire [2:0] \$417 ;
   wire [2:0] \$418 ;
-  wire \$419 ;
+  wire [2:0] \$419 ;
   wire [6:0] \$42 ;
-  wire [10:0] \$420 ;
-  wire \$421 ;
-  wire [10:0] \$422 ;
-  wire \$423 ;
-  wire [10:0] \$424 ;
-  wire \$425 ;
-  wire [10:0] \$426 ;
-  wire \$427 ;
-  wire [10:0] \$428 ;
-  wire \$429 ;
+  wire \$420 ;
+  wire [10:0] \$421 ;
+  wire \$422 ;
+  wire [10:0] \$423 ;
+  wire \$424 ;
+  wire [10:0] \$425 ;
+  wire \$426 ;
+  wire [10:0] \$427 ;
+  wire \$428 ;
+  wire [10:0] \$429 ;
   wire [18:0] \$43 ;
-  wire [10:0] \$430 ;
-  wire \$431 ;
-  wire [2:0] \$432 ;
+  wire \$430 ;
+  wire [10:0] \$431 ;
+  wire \$432 ;
   wire [2:0] \$433 ;
   wire [2:0] \$434 ;
   wire [2:0] \$435 ;
   wire [2:0] \$436 ;
   wire [2:0] \$437 ;
-  wire [10:0] \$438 ;
+  wire [2:0] \$438 ;
   wire [10:0] \$439 ;
   wire \$44 ;
-  wire \$440 ;
+  wire [10:0] \$440 ;
   wire \$441 ;
   wire \$442 ;
   wire \$443 ;
@@ -34060,85 +34680,84 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire \$451 ;
   wire \$452 ;
   wire \$453 ;
-  wire \$454 ;
-  wire [5:0] \$455 ;
-  wire [18:0] \$456 ;
-  wire [5:0] \$457 ;
-  wire [18:0] \$458 ;
+  wire [5:0] \$454 ;
+  wire [18:0] \$455 ;
+  wire [5:0] \$456 ;
+  wire [18:0] \$457 ;
+  reg \$458 ;
   reg \$459 ;
   wire \$46 ;
-  reg \$460 ;
-  reg [4:0] \$461 ;
-  reg [17:0] \$462 ;
-  reg [3:0] \$463 ;
-  reg [17:0] \$464 ;
-  reg \$465 ;
-  reg [16:0] \$466 ;
-  reg [8:0] \$467 ;
+  reg [4:0] \$460 ;
+  reg [17:0] \$461 ;
+  reg [3:0] \$462 ;
+  reg [17:0] \$463 ;
+  reg \$464 ;
+  reg [16:0] \$465 ;
+  reg [8:0] \$466 ;
+  reg \$467 ;
   reg \$468 ;
-  reg \$469 ;
+  reg [33:0] \$469 ;
   wire \$47 ;
-  reg [33:0] \$470 ;
-  reg [8:0] \$471 ;
+  reg [8:0] \$470 ;
+  reg \$471 ;
   reg \$472 ;
   reg \$473 ;
   reg \$474 ;
-  reg \$475 ;
+  reg [8:0] \$475 ;
   reg [8:0] \$476 ;
-  reg [8:0] \$477 ;
-  reg \$478 ;
-  reg [8:0] \$479 ;
+  reg \$477 ;
+  reg [8:0] \$478 ;
+  reg [16:0] \$479 ;
   wire \$48 ;
   reg [16:0] \$480 ;
-  reg [16:0] \$481 ;
-  reg \$482 ;
-  reg [8:0] \$483 ;
+  reg \$481 ;
+  reg [8:0] \$482 ;
+  reg [33:0] \$483 ;
   reg [33:0] \$484 ;
-  reg [33:0] \$485 ;
-  reg \$486 ;
-  reg [8:0] \$487 ;
-  reg [33:0] \$488 ;
-  reg \$489 ;
+  reg \$485 ;
+  reg [8:0] \$486 ;
+  reg [33:0] \$487 ;
+  reg \$488 ;
+  reg [33:0] \$489 ;
   wire \$49 ;
-  reg [33:0] \$490 ;
-  reg [8:0] \$491 ;
-  reg \$492 ;
-  reg [8:0] \$493 ;
-  reg [9:0] \$494 ;
-  reg [2:0] \$495 ;
-  reg [3:0] \$496 ;
+  reg [8:0] \$490 ;
+  reg \$491 ;
+  reg [8:0] \$492 ;
+  reg [9:0] \$493 ;
+  reg [2:0] \$494 ;
+  reg [3:0] \$495 ;
+  reg [31:0] \$496 ;
   reg [31:0] \$497 ;
   reg [31:0] \$498 ;
   reg [31:0] \$499 ;
   wire [17:0] \$5 ;
   wire \$50 ;
   reg [31:0] \$500 ;
-  reg [31:0] \$501 ;
-  reg [8:0] \$502 ;
-  reg [63:0] \$503 ;
-  reg [4:0] \$504 ;
-  reg [17:0] \$505 ;
+  reg [8:0] \$501 ;
+  reg [63:0] \$502 ;
+  reg [4:0] \$503 ;
+  reg [17:0] \$504 ;
+  reg \$505 ;
   reg \$506 ;
-  reg \$507 ;
-  reg [17:0] \$508 ;
-  reg [4:0] \$509 ;
+  reg [17:0] \$507 ;
+  reg [4:0] \$508 ;
+  reg [16:0] \$509 ;
   wire \$51 ;
-  reg [16:0] \$510 ;
-  reg [17:0] \$511 ;
-  reg [3:0] \$512 ;
-  reg [16:0] \$513 ;
-  reg [9:0] \$514 ;
-  reg [18:0] \$515 ;
+  reg [17:0] \$510 ;
+  reg [3:0] \$511 ;
+  reg [16:0] \$512 ;
+  reg [9:0] \$513 ;
+  reg [18:0] \$514 ;
+  reg \$515 ;
   reg \$516 ;
   reg \$517 ;
   reg \$518 ;
-  reg \$519 ;
+  reg [33:0] \$519 ;
   wire \$52 ;
   reg [33:0] \$520 ;
-  reg [33:0] \$521 ;
+  reg \$521 ;
   reg \$522 ;
-  reg \$523 ;
-  reg [33:0] \$524 ;
+  reg [33:0] \$523 ;
   wire \$53 ;
   wire \$54 ;
   wire \$55 ;
@@ -34191,9 +34810,9 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire [18:0] \$98 ;
   wire [18:0] \$99 ;
   reg \$signal  = 1'h0;
-  reg \$signal$135  = 1'h0;
-  reg [8:0] \$signal$173  = 9'h000;
-  reg [8:0] \$signal$179  = 9'h000;
+  reg \$signal$141  = 1'h0;
+  reg [8:0] \$signal$177  = 9'h000;
+  reg [8:0] \$signal$183  = 9'h000;
   reg [16:0] B;
   reg [8:0] a_addr = 9'h000;
   reg [16:0] a_gap = 17'h00000;
@@ -34205,10 +34824,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
   reg b_par = 1'h0;
   reg [33:0] b_sq = 34'h000000000;
   reg b_valid = 1'h0;
-  (* init = 34'h000000000 *)
-  wire [33:0] best_d2;
-  (* init = 9'h000 *)
-  wire [8:0] best_idx;
+  reg [33:0] best_d2 = 34'h000000000;
   reg best_valid = 1'h0;
   wire [18:0] bnd;
   wire [8:0] bo_addr;
@@ -34325,6 +34941,8 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
   reg [16:0] lo_mask;
   reg [16:0] max_lo0;
   reg [16:0] max_lo1;
+  wire [33:0] nb_d2;
+  wire nb_valid;
   wire [8:0] next_rd__addr;
   wire [9:0] next_rd__data;
   wire [8:0] \next_rd__data.idx ;
@@ -34360,13 +34978,16 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
   reg querying;
   reg [4:0] r = 5'h00;
   reg [17:0] rB = 18'h00000;
-  reg [33:0] r_d2 = 34'h000000000;
+  (* init = 34'h000000000 *)
+  wire [33:0] r_d2;
   wire [43:0] r_data;
   wire r_en;
   wire [43:0] r_entry;
   wire [8:0] \r_entry.addr ;
   wire \r_entry.par ;
   wire [33:0] \r_entry.sq ;
+  (* init = 9'h000 *)
+  wire [8:0] r_index;
   wire r_rdy;
   wire signed [15:0] \r_state.theta ;
   wire signed [31:0] \r_state.x ;
@@ -35998,152 +36619,152 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
   reg [45:0] _2_;
   always @(posedge clk) begin
     if (node_rd__en) begin
-      _2_ <= node_mem[\$145 [8:0]];
+      _2_ <= node_mem[\$149 [8:0]];
     end
   end
   assign d_word = _2_;
-  assign \$449  = \$448  & bounded_cur;
-  assign \$450  = ~ bounded_cur;
-  assign \$451  = r_d2 < bsq_cur;
-  assign \$452  = best_valid & \$451 ;
-  assign \$453  = \$450  | \$452 ;
-  assign \$454  = ~ w_par;
-  assign \$455  = r + 1'h1;
-  assign \$456  = rB + B;
-  assign \$457  = r + 1'h1;
-  assign \$458  = rB + B;
+  assign \$448  = \$447  & bounded_cur;
+  assign \$449  = ~ bounded_cur;
+  assign \$450  = nb_d2 < bsq_cur;
+  assign \$451  = nb_valid & \$450 ;
+  assign \$452  = \$449  | \$451 ;
+  assign \$453  = ~ w_par;
+  assign \$454  = r + 1'h1;
+  assign \$455  = rB + B;
+  assign \$456  = r + 1'h1;
+  assign \$457  = rB + B;
   always @(posedge clk)
-    it_run <= \$459 ;
+    it_run <= \$458 ;
   always @(posedge clk)
-    it_valid <= \$460 ;
+    it_valid <= \$459 ;
   always @(posedge clk)
-    it_box0 <= \$461 ;
+    it_box0 <= \$460 ;
   always @(posedge clk)
-    it_lo0 <= \$462 ;
+    it_lo0 <= \$461 ;
   always @(posedge clk)
-    it_box1 <= \$463 ;
+    it_box1 <= \$462 ;
   always @(posedge clk)
-    it_lo1 <= \$464 ;
+    it_lo1 <= \$463 ;
   always @(posedge clk)
-    a_valid <= \$465 ;
+    a_valid <= \$464 ;
   always @(posedge clk)
-    a_gap <= \$466 ;
+    a_gap <= \$465 ;
   always @(posedge clk)
-    a_addr <= \$467 ;
+    a_addr <= \$466 ;
   always @(posedge clk)
-    a_par <= \$468 ;
+    a_par <= \$467 ;
   always @(posedge clk)
-    b_valid <= \$469 ;
+    b_valid <= \$468 ;
   always @(posedge clk)
-    b_sq <= \$470 ;
+    b_sq <= \$469 ;
   always @(posedge clk)
-    b_addr <= \$471 ;
+    b_addr <= \$470 ;
   always @(posedge clk)
-    b_par <= \$472 ;
+    b_par <= \$471 ;
   always @(posedge clk)
-    h_pend <= \$473 ;
+    h_pend <= \$472 ;
   always @(posedge clk)
-    w_node <= \$474 ;
+    w_node <= \$473 ;
   always @(posedge clk)
-    hq_valid <= \$475 ;
+    hq_valid <= \$474 ;
   always @(posedge clk)
-    hq_idx <= \$476 ;
+    hq_idx <= \$475 ;
   always @(posedge clk)
-    walk_idx <= \$477 ;
+    walk_idx <= \$476 ;
   always @(posedge clk)
-    \$signal  <= \$478 ;
+    \$signal  <= \$477 ;
   always @(posedge clk)
-    \$signal$173  <= \$479 ;
+    \$signal$177  <= \$478 ;
   always @(posedge clk)
-    diff0 <= \$480 ;
+    diff0 <= \$479 ;
   always @(posedge clk)
-    diff1 <= \$481 ;
+    diff1 <= \$480 ;
   always @(posedge clk)
-    \$signal$135  <= \$482 ;
+    \$signal$141  <= \$481 ;
   always @(posedge clk)
-    \$signal$179  <= \$483 ;
+    \$signal$183  <= \$482 ;
   always @(posedge clk)
-    sq0 <= \$484 ;
+    sq0 <= \$483 ;
   always @(posedge clk)
-    sq1 <= \$485 ;
+    sq1 <= \$484 ;
   always @(posedge clk)
-    e3_valid <= \$486 ;
+    e3_valid <= \$485 ;
   always @(posedge clk)
-    e3_idx <= \$487 ;
+    e3_idx <= \$486 ;
   always @(posedge clk)
-    d2 <= \$488 ;
+    d2 <= \$487 ;
   always @(posedge clk)
-    best_valid <= \$489 ;
+    best_valid <= \$488 ;
   always @(posedge clk)
-    r_d2 <= \$490 ;
+    best_d2 <= \$489 ;
   always @(posedge clk)
-    r_index <= \$491 ;
+    best_idx <= \$490 ;
   always @(posedge clk)
-    c_pending <= \$492 ;
+    c_pending <= \$491 ;
   always @(posedge clk)
-    clear_addr <= \$493 ;
+    clear_addr <= \$492 ;
   always @(posedge clk)
-    count <= \$494 ;
+    count <= \$493 ;
   always @(posedge clk)
-    level <= \$495 ;
+    level <= \$494 ;
   always @(posedge clk)
-    fsm_state <= \$496 ;
+    fsm_state <= \$495 ;
   always @(posedge clk)
-    considered <= \$497 ;
+    considered <= \$496 ;
   always @(posedge clk)
-    box_reads <= \$498 ;
+    box_reads <= \$497 ;
   always @(posedge clk)
-    node_reads <= \$499 ;
+    node_reads <= \$498 ;
   always @(posedge clk)
-    rings <= \$500 ;
+    rings <= \$499 ;
   always @(posedge clk)
-    rebuild_nodes <= \$501 ;
+    rebuild_nodes <= \$500 ;
   always @(posedge clk)
-    sel_addr <= \$502 ;
+    sel_addr <= \$501 ;
   always @(posedge clk)
-    sample <= \$503 ;
+    sample <= \$502 ;
   always @(posedge clk)
-    r <= \$504 ;
+    r <= \$503 ;
   always @(posedge clk)
-    rB <= \$505 ;
+    rB <= \$504 ;
   always @(posedge clk)
-    w_par <= \$506 ;
+    w_par <= \$505 ;
   always @(posedge clk)
-    ring_best_valid <= \$507 ;
+    ring_best_valid <= \$506 ;
   always @(posedge clk)
-    rel0 <= \$508 ;
+    rel0 <= \$507 ;
   always @(posedge clk)
-    cbox0 <= \$509 ;
+    cbox0 <= \$508 ;
   always @(posedge clk)
-    clo0 <= \$510 ;
+    clo0 <= \$509 ;
   always @(posedge clk)
-    rel1 <= \$511 ;
+    rel1 <= \$510 ;
   always @(posedge clk)
-    cbox1 <= \$512 ;
+    cbox1 <= \$511 ;
   always @(posedge clk)
-    clo1 <= \$513 ;
+    clo1 <= \$512 ;
   always @(posedge clk)
-    rb_i <= \$514 ;
+    rb_i <= \$513 ;
   always @(posedge clk)
-    bound <= \$515 ;
+    bound <= \$514 ;
   always @(posedge clk)
-    sq_sel_bound <= \$516 ;
+    sq_sel_bound <= \$515 ;
   always @(posedge clk)
-    sq_dest <= \$517 ;
+    sq_dest <= \$516 ;
   always @(posedge clk)
-    bounded_cur <= \$518 ;
+    bounded_cur <= \$517 ;
   always @(posedge clk)
-    sq_bound_pending <= \$519 ;
+    sq_bound_pending <= \$518 ;
   always @(posedge clk)
-    bsq_next <= \$520 ;
+    bsq_next <= \$519 ;
   always @(posedge clk)
-    bsq_cur <= \$521 ;
+    bsq_cur <= \$520 ;
   always @(posedge clk)
-    init_req <= \$522 ;
+    init_req <= \$521 ;
   always @(posedge clk)
-    bounded_next <= \$523 ;
+    bounded_next <= \$522 ;
   always @(posedge clk)
-    ring_best <= \$524 ;
+    ring_best <= \$523 ;
   assign full = count == 10'h200;
   assign \$1  = $signed(bo_in[17:0]) - $signed(1'h0);
   assign bo_q0 = $signed(\$2 ) >>> level;
@@ -36290,140 +36911,142 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign \$141  = ring_best < r_entry[42:9];
   assign \$142  = ring_best_valid & \$141 ;
   assign \$143  = \$140  & \$142 ;
-  assign \$144  = fetch ? r_index : node_addr;
-  assign \$145  = rb_node_en ? rb_i : { 1'h0, \$144  };
-  assign \$146  = rb_node_en | node_issue;
-  assign node_rd__en = \$146  | fetch;
-  assign \$147  = head_entry[12:10] == level;
-  assign \$148  = head_entry[9] & \$147 ;
-  assign \$149  = querying & c_start;
-  assign \$150  = querying & c_pending;
-  assign \$151  = ~ d1_valid;
-  assign \$152  = \$150  & \$151 ;
-  assign \$153  = ~ it_run;
-  assign \$154  = \$153  | ahead;
-  assign \$155  = a_par == w_par;
-  assign \$156  = a_valid & \$155 ;
-  assign \$157  = ~ \$156 ;
-  assign \$158  = \$154  & \$157 ;
-  assign \$159  = b_par == w_par;
-  assign \$160  = b_valid & \$159 ;
+  assign nb_valid = best_valid | e3_valid;
+  assign \$144  = ~ best_valid;
+  assign \$145  = { d2, e3_idx } < { best_d2, best_idx };
+  assign \$146  = \$144  | \$145 ;
+  assign \$147  = e3_valid & \$146 ;
+  assign nb_d2 = \$147  ? d2 : best_d2;
+  assign \$148  = fetch ? best_idx : node_addr;
+  assign \$149  = rb_node_en ? rb_i : { 1'h0, \$148  };
+  assign \$150  = rb_node_en | node_issue;
+  assign node_rd__en = \$150  | fetch;
+  assign \$151  = head_entry[12:10] == level;
+  assign \$152  = head_entry[9] & \$151 ;
+  assign \$153  = querying & c_start;
+  assign \$154  = querying & c_pending;
+  assign \$155  = ~ d1_valid;
+  assign \$156  = \$154  & \$155 ;
+  assign \$157  = ~ it_run;
+  assign \$158  = \$157  | ahead;
+  assign \$159  = a_par == w_par;
+  assign \$160  = a_valid & \$159 ;
   assign \$161  = ~ \$160 ;
   assign \$162  = \$158  & \$161 ;
-  assign \$163  = r_entry[43] == w_par;
-  assign \$164  = r_rdy & \$163 ;
+  assign \$163  = b_par == w_par;
+  assign \$164  = b_valid & \$163 ;
   assign \$165  = ~ \$164 ;
   assign \$166  = \$162  & \$165 ;
-  assign \$167  = ~ h_pend;
-  assign \$168  = \$166  & \$167 ;
-  assign \$169  = ~ hq_valid;
-  assign \$170  = \$168  & \$169 ;
-  assign \$171  = ~ w_node;
+  assign \$167  = r_entry[43] == w_par;
+  assign \$168  = r_rdy & \$167 ;
+  assign \$169  = ~ \$168 ;
+  assign \$170  = \$166  & \$169 ;
+  assign \$171  = ~ h_pend;
   assign \$172  = \$170  & \$171 ;
-  assign \$173  = ~ d1_valid;
+  assign \$173  = ~ hq_valid;
   assign \$174  = \$172  & \$173 ;
-  assign \$175  = ~ \$signal ;
+  assign \$175  = ~ w_node;
   assign \$176  = \$174  & \$175 ;
-  assign \$177  = ~ \$signal$135 ;
+  assign \$177  = ~ d1_valid;
   assign \$178  = \$176  & \$177 ;
-  assign \$179  = ~ e3_valid;
-  assign ring_done = \$178  & \$179 ;
+  assign \$179  = ~ \$signal ;
+  assign \$180  = \$178  & \$179 ;
+  assign \$181  = ~ \$signal$141 ;
+  assign ring_done = \$180  & \$181 ;
   assign u0 = $signed(rel0) - $signed({ 1'h0, clo0 });
   assign hi_u0 = $signed({ 1'h0, B }) - $signed(u0);
   assign u1 = $signed(rel1) - $signed({ 1'h0, clo1 });
   assign hi_u1 = $signed({ 1'h0, B }) - $signed(u1);
-  assign \$180  = $signed({ 1'h0, \$27  }) < $signed({ 1'h0, dim_max1 });
-  assign \$181  = $signed(rlo1) > $signed(1'h0);
-  assign \$182  = $signed({ 1'h0, \$26  }) < $signed({ 1'h0, dim_max0 });
-  assign \$183  = $signed(rlo0) > $signed(1'h0);
-  assign \$184  = $signed(u0) < $signed(20'h7ffff);
-  assign \$185  = \$183  & \$184 ;
-  assign \$186  = \$185  ? { u0[18], u0[18], u0 } : 21'h07ffff;
-  assign \$187  = $signed(hi_u0) < $signed(\$186 );
-  assign \$188  = \$182  & \$187 ;
-  assign \$189  = $signed(rlo0) > $signed(1'h0);
-  assign \$190  = $signed(u0) < $signed(20'h7ffff);
-  assign \$191  = \$189  & \$190 ;
-  assign \$192  = \$191  ? { u0[18], u0[18], u0 } : 21'h07ffff;
-  assign \$193  = \$188  ? { hi_u0[19], hi_u0 } : \$192 ;
-  assign \$194  = $signed(u1) < $signed(\$193 );
-  assign \$195  = \$181  & \$194 ;
-  assign \$196  = $signed({ 1'h0, \$26  }) < $signed({ 1'h0, dim_max0 });
-  assign \$197  = $signed(rlo0) > $signed(1'h0);
-  assign \$198  = $signed(u0) < $signed(20'h7ffff);
-  assign \$199  = \$197  & \$198 ;
-  assign \$200  = \$199  ? { u0[18], u0[18], u0 } : 21'h07ffff;
-  assign \$201  = $signed(hi_u0) < $signed(\$200 );
-  assign \$202  = \$196  & \$201 ;
-  assign \$203  = $signed(rlo0) > $signed(1'h0);
-  assign \$204  = $signed(u0) < $signed(20'h7ffff);
-  assign \$205  = \$203  & \$204 ;
-  assign \$206  = \$205  ? { u0[18], u0[18], u0 } : 21'h07ffff;
-  assign \$207  = \$202  ? { hi_u0[19], hi_u0 } : \$206 ;
-  assign \$208  = \$195  ? { u1[18], u1[18], u1 } : \$207 ;
-  assign \$209  = $signed(hi_u1) < $signed(\$208 );
-  assign \$210  = \$180  & \$209 ;
-  assign \$211  = $signed(rlo1) > $signed(1'h0);
-  assign \$212  = $signed({ 1'h0, \$26  }) < $signed({ 1'h0, dim_max0 });
-  assign \$213  = $signed(rlo0) > $signed(1'h0);
-  assign \$214  = $signed(u0) < $signed(20'h7ffff);
-  assign \$215  = \$213  & \$214 ;
-  assign \$216  = \$215  ? { u0[18], u0[18], u0 } : 21'h07ffff;
-  assign \$217  = $signed(hi_u0) < $signed(\$216 );
-  assign \$218  = \$212  & \$217 ;
-  assign \$219  = $signed(rlo0) > $signed(1'h0);
-  assign \$220  = $signed(u0) < $signed(20'h7ffff);
-  assign \$221  = \$219  & \$220 ;
-  assign \$222  = \$221  ? { u0[18], u0[18], u0 } : 21'h07ffff;
-  assign \$223  = \$218  ? { hi_u0[19], hi_u0 } : \$222 ;
-  assign \$224  = $signed(u1) < $signed(\$223 );
-  assign \$225  = \$211  & \$224 ;
-  assign \$226  = $signed({ 1'h0, \$26  }) < $signed({ 1'h0, dim_max0 });
-  assign \$227  = $signed(rlo0) > $signed(1'h0);
-  assign \$228  = $signed(u0) < $signed(20'h7ffff);
-  assign \$229  = \$227  & \$228 ;
-  assign \$230  = \$229  ? { u0[18], u0[18], u0 } : 21'h07ffff;
-  assign \$231  = $signed(hi_u0) < $signed(\$230 );
-  assign \$232  = \$226  & \$231 ;
-  assign \$233  = $signed(rlo0) > $signed(1'h0);
-  assign \$234  = $signed(u0) < $signed(20'h7ffff);
-  assign \$235  = \$233  & \$234 ;
-  assign \$236  = \$235  ? { u0[18], u0[18], u0 } : 21'h07ffff;
-  assign \$237  = \$232  ? { hi_u0[19], hi_u0 } : \$236 ;
-  assign \$238  = \$225  ? { u1[18], u1[18], u1 } : \$237 ;
-  assign \$239  = \$210  ? { hi_u1[19], hi_u1 } : \$238 ;
-  assign \$240  = $signed(\$239 ) + $signed({ 1'h0, rB });
-  assign \$241  = $signed(rlo0) > $signed(1'h0);
-  assign \$243  = $signed({ 1'h0, \$26  }) < $signed({ 1'h0, dim_max0 });
-  assign \$244  = \$242  | \$243 ;
-  assign \$245  = $signed(rlo1) > $signed(1'h0);
+  assign \$182  = $signed({ 1'h0, \$27  }) < $signed({ 1'h0, dim_max1 });
+  assign \$183  = $signed(rlo1) > $signed(1'h0);
+  assign \$184  = $signed({ 1'h0, \$26  }) < $signed({ 1'h0, dim_max0 });
+  assign \$185  = $signed(rlo0) > $signed(1'h0);
+  assign \$186  = $signed(u0) < $signed(20'h7ffff);
+  assign \$187  = \$185  & \$186 ;
+  assign \$188  = \$187  ? { u0[18], u0[18], u0 } : 21'h07ffff;
+  assign \$189  = $signed(hi_u0) < $signed(\$188 );
+  assign \$190  = \$184  & \$189 ;
+  assign \$191  = $signed(rlo0) > $signed(1'h0);
+  assign \$192  = $signed(u0) < $signed(20'h7ffff);
+  assign \$193  = \$191  & \$192 ;
+  assign \$194  = \$193  ? { u0[18], u0[18], u0 } : 21'h07ffff;
+  assign \$195  = \$190  ? { hi_u0[19], hi_u0 } : \$194 ;
+  assign \$196  = $signed(u1) < $signed(\$195 );
+  assign \$197  = \$183  & \$196 ;
+  assign \$198  = $signed({ 1'h0, \$26  }) < $signed({ 1'h0, dim_max0 });
+  assign \$199  = $signed(rlo0) > $signed(1'h0);
+  assign \$200  = $signed(u0) < $signed(20'h7ffff);
+  assign \$201  = \$199  & \$200 ;
+  assign \$202  = \$201  ? { u0[18], u0[18], u0 } : 21'h07ffff;
+  assign \$203  = $signed(hi_u0) < $signed(\$202 );
+  assign \$204  = \$198  & \$203 ;
+  assign \$205  = $signed(rlo0) > $signed(1'h0);
+  assign \$206  = $signed(u0) < $signed(20'h7ffff);
+  assign \$207  = \$205  & \$206 ;
+  assign \$208  = \$207  ? { u0[18], u0[18], u0 } : 21'h07ffff;
+  assign \$209  = \$204  ? { hi_u0[19], hi_u0 } : \$208 ;
+  assign \$210  = \$197  ? { u1[18], u1[18], u1 } : \$209 ;
+  assign \$211  = $signed(hi_u1) < $signed(\$210 );
+  assign \$212  = \$182  & \$211 ;
+  assign \$213  = $signed(rlo1) > $signed(1'h0);
+  assign \$214  = $signed({ 1'h0, \$26  }) < $signed({ 1'h0, dim_max0 });
+  assign \$215  = $signed(rlo0) > $signed(1'h0);
+  assign \$216  = $signed(u0) < $signed(20'h7ffff);
+  assign \$217  = \$215  & \$216 ;
+  assign \$218  = \$217  ? { u0[18], u0[18], u0 } : 21'h07ffff;
+  assign \$219  = $signed(hi_u0) < $signed(\$218 );
+  assign \$220  = \$214  & \$219 ;
+  assign \$221  = $signed(rlo0) > $signed(1'h0);
+  assign \$222  = $signed(u0) < $signed(20'h7ffff);
+  assign \$223  = \$221  & \$222 ;
+  assign \$224  = \$223  ? { u0[18], u0[18], u0 } : 21'h07ffff;
+  assign \$225  = \$220  ? { hi_u0[19], hi_u0 } : \$224 ;
+  assign \$226  = $signed(u1) < $signed(\$225 );
+  assign \$227  = \$213  & \$226 ;
+  assign \$228  = $signed({ 1'h0, \$26  }) < $signed({ 1'h0, dim_max0 });
+  assign \$229  = $signed(rlo0) > $signed(1'h0);
+  assign \$230  = $signed(u0) < $signed(20'h7ffff);
+  assign \$231  = \$229  & \$230 ;
+  assign \$232  = \$231  ? { u0[18], u0[18], u0 } : 21'h07ffff;
+  assign \$233  = $signed(hi_u0) < $signed(\$232 );
+  assign \$234  = \$228  & \$233 ;
+  assign \$235  = $signed(rlo0) > $signed(1'h0);
+  assign \$236  = $signed(u0) < $signed(20'h7ffff);
+  assign \$237  = \$235  & \$236 ;
+  assign \$238  = \$237  ? { u0[18], u0[18], u0 } : 21'h07ffff;
+  assign \$239  = \$234  ? { hi_u0[19], hi_u0 } : \$238 ;
+  assign \$240  = \$227  ? { u1[18], u1[18], u1 } : \$239 ;
+  assign \$241  = \$212  ? { hi_u1[19], hi_u1 } : \$240 ;
+  assign \$242  = $signed(\$241 ) + $signed({ 1'h0, rB });
+  assign \$243  = $signed(rlo0) > $signed(1'h0);
+  assign \$245  = $signed({ 1'h0, \$26  }) < $signed({ 1'h0, dim_max0 });
   assign \$246  = \$244  | \$245 ;
-  assign \$247  = $signed({ 1'h0, \$27  }) < $signed({ 1'h0, dim_max1 });
-  assign any_bounded = \$246  | \$247 ;
-  assign \$248  = count + 1'h1;
-  assign \$249  = \$248  >= 10'h200;
+  assign \$247  = $signed(rlo1) > $signed(1'h0);
+  assign \$248  = \$246  | \$247 ;
+  assign \$249  = $signed({ 1'h0, \$27  }) < $signed({ 1'h0, dim_max1 });
+  assign any_bounded = \$248  | \$249 ;
   assign \$250  = count + 1'h1;
-  assign \$251  = \$250  >= 8'h80;
+  assign \$251  = \$250  >= 10'h200;
   assign \$252  = count + 1'h1;
-  assign \$253  = \$252  >= 6'h20;
+  assign \$253  = \$252  >= 8'h80;
   assign \$254  = count + 1'h1;
-  assign \$255  = \$254  >= 4'h8;
+  assign \$255  = \$254  >= 6'h20;
   assign \$256  = count + 1'h1;
-  assign \$257  = \$256  >= 2'h2;
+  assign \$257  = \$256  >= 4'h8;
   assign \$258  = count + 1'h1;
-  assign \$259  = \$258  >= 1'h1;
-  assign \$261  = \$257  ? 3'h4 : 3'h5;
-  assign \$262  = \$255  ? 3'h3 : \$261 ;
-  assign \$263  = \$253  ? 3'h2 : \$262 ;
-  assign \$264  = \$251  ? 3'h1 : \$263 ;
-  assign \$265  = \$249  ? 3'h0 : \$264 ;
-  assign \$266  = \$265  < level;
-  assign \$267  = count - 1'h1;
-  assign \$268  = rb_i == \$267 ;
-  assign \$269  = ~ \$signal ;
-  assign \$270  = ~ \$signal$135 ;
-  assign \$271  = \$269  & \$270 ;
-  assign \$272  = ~ e3_valid;
+  assign \$259  = \$258  >= 2'h2;
+  assign \$260  = count + 1'h1;
+  assign \$261  = \$260  >= 1'h1;
+  assign \$263  = \$259  ? 3'h4 : 3'h5;
+  assign \$264  = \$257  ? 3'h3 : \$263 ;
+  assign \$265  = \$255  ? 3'h2 : \$264 ;
+  assign \$266  = \$253  ? 3'h1 : \$265 ;
+  assign \$267  = \$251  ? 3'h0 : \$266 ;
+  assign \$268  = \$267  < level;
+  assign \$269  = count - 1'h1;
+  assign \$270  = rb_i == \$269 ;
+  assign \$271  = ~ \$signal ;
+  assign \$272  = ~ \$signal$141 ;
   assign \$273  = \$271  & \$272 ;
   assign \$274  = ~ init_req;
   assign \$275  = ring_done & \$274 ;
@@ -36440,8 +37063,8 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign \$286  = \$284  & \$285 ;
   assign \$287  = \$286  & bounded_cur;
   assign \$288  = ~ bounded_cur;
-  assign \$289  = r_d2 < bsq_cur;
-  assign \$290  = best_valid & \$289 ;
+  assign \$289  = nb_d2 < bsq_cur;
+  assign \$290  = nb_valid & \$289 ;
   assign \$291  = \$288  | \$290 ;
   assign \$292  = ! fsm_state;
   assign \$293  = fsm_state == 1'h1;
@@ -36453,143 +37076,142 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign \$299  = fsm_state == 3'h7;
   assign \$300  = fsm_state == 4'h8;
   assign \$301  = fsm_state == 4'h9;
-  assign \$302  = ~ it_stall;
-  assign \$303  = it_run & \$302 ;
-  assign \$304  = \$37 [3:0] == rlo1;
-  assign \$306  = \$37 [3:0] == \$27 ;
-  assign \$307  = \$305  | \$306 ;
-  assign \$308  = ! r;
-  assign \$309  = \$307  | \$308 ;
-  assign \$310  = $signed(rlo0) >= $signed(1'h0);
-  assign \$311  = \$309  | \$310 ;
-  assign \$312  = $signed({ 1'h0, \$26  }) <= $signed({ 1'h0, dim_max0 });
-  assign \$313  = \$311  | \$312 ;
-  assign \$314  = \$37 [3:0] == rlo1;
-  assign \$316  = \$37 [3:0] == \$27 ;
-  assign \$317  = \$315  | \$316 ;
-  assign \$318  = ! r;
-  assign \$319  = \$317  | \$318 ;
-  assign \$320  = $signed(rlo0) >= $signed(1'h0);
-  assign \$321  = \$319  | \$320 ;
-  assign \$322  = \$321  ? { 2'h0, \$29 [4:0] } : { 1'h0, \$26  };
-  assign \$323  = \$37 [3:0] == rlo1;
-  assign \$325  = \$37 [3:0] == \$27 ;
-  assign \$326  = \$324  | \$325 ;
-  assign \$327  = ! r;
-  assign \$328  = \$326  | \$327 ;
-  assign \$329  = $signed(rlo0) >= $signed(1'h0);
-  assign \$330  = \$328  | \$329 ;
-  assign \$331  = \$330  ? \$32 [17:0] : \$35 [17:0];
-  assign \$332  = it_valid & in_row_has_next;
-  assign \$333  = it_box1 + 1'h1;
-  assign \$334  = \$333  == rlo1;
-  assign \$336  = it_box1 + 1'h1;
-  assign \$337  = \$336  == \$27 ;
-  assign \$338  = \$335  | \$337 ;
-  assign \$339  = ! r;
-  assign \$340  = \$338  | \$339 ;
-  assign \$341  = $signed(rlo0) >= $signed(1'h0);
-  assign \$342  = \$340  | \$341 ;
-  assign \$343  = $signed({ 1'h0, \$26  }) <= $signed({ 1'h0, dim_max0 });
-  assign \$344  = \$342  | \$343 ;
-  assign \$345  = it_box1 + 1'h1;
-  assign \$346  = \$345  == rlo1;
-  assign \$348  = it_box1 + 1'h1;
-  assign \$349  = \$348  == \$27 ;
-  assign \$350  = \$347  | \$349 ;
-  assign \$351  = ! r;
-  assign \$352  = \$350  | \$351 ;
-  assign \$353  = $signed(rlo0) >= $signed(1'h0);
-  assign \$354  = \$352  | \$353 ;
-  assign \$355  = \$354  ? { 2'h0, \$29 [4:0] } : { 1'h0, \$26  };
-  assign \$356  = it_box1 + 1'h1;
-  assign \$357  = \$356  == rlo1;
-  assign \$359  = it_box1 + 1'h1;
-  assign \$360  = \$359  == \$27 ;
-  assign \$361  = \$358  | \$360 ;
-  assign \$362  = ! r;
-  assign \$363  = \$361  | \$362 ;
-  assign \$364  = $signed(rlo0) >= $signed(1'h0);
-  assign \$365  = \$363  | \$364 ;
-  assign \$366  = \$365  ? \$32 [17:0] : \$35 [17:0];
-  assign \$367  = it_box1 + 1'h1;
-  assign \$368  = $signed(it_lo1) + $signed({ 1'h0, B });
-  assign \$369  = ~ flush;
-  assign \$370  = it_emit & \$369 ;
-  assign \$371  = \$98 [16:0] > \$87 [16:0];
-  assign \$372  = \$371  ? \$98 [16:0] : \$87 [16:0];
-  assign \$375  = { 5'h00, \$373  } | \$374 ;
-  assign \$376  = ~ flush;
-  assign \$377  = a_valid & \$376 ;
-  assign \$378  = \$103 [16:0] * \$103 [16:0];
-  assign \$379  = ~ bypass;
-  assign \$380  = h_arrive & \$379 ;
-  assign \$381  = d1_valid | c_data;
-  assign \$382  = c_data ? c_index : walk_idx;
-  assign \$383  = c_data ? ins_state[31:0] : { 17'h00000, d_word[14:0] };
-  assign \$384  = $signed(sample[31:0]) - $signed(\$383 );
-  assign \$385  = c_data ? ins_state[63:32] : { 17'h00000, d_word[29:15] };
-  assign \$386  = $signed(sample[63:32]) - $signed(\$385 );
-  assign \$387  = $signed(diff0) * $signed(diff0);
-  assign \$388  = $signed(diff1) * $signed(diff1);
-  assign \$389  = sq0 + sq1;
-  assign \$390  = ~ best_valid;
-  assign \$391  = { d2, e3_idx } < { r_d2, r_index };
-  assign \$392  = \$390  | \$391 ;
-  assign \$393  = e3_valid & \$392 ;
-  assign \$394  = querying & c_start;
-  assign \$395  = querying & c_pending;
-  assign \$396  = ~ d1_valid;
-  assign \$397  = \$395  & \$396 ;
-  assign \$398  = clear_addr + 1'h1;
-  assign \$399  = clear_addr == 9'h1ff;
-  assign \$400  = count + 1'h1;
+  assign \$302  = fsm_state == 4'ha;
+  assign \$303  = ~ it_stall;
+  assign \$304  = it_run & \$303 ;
+  assign \$305  = \$37 [3:0] == rlo1;
+  assign \$307  = \$37 [3:0] == \$27 ;
+  assign \$308  = \$306  | \$307 ;
+  assign \$309  = ! r;
+  assign \$310  = \$308  | \$309 ;
+  assign \$311  = $signed(rlo0) >= $signed(1'h0);
+  assign \$312  = \$310  | \$311 ;
+  assign \$313  = $signed({ 1'h0, \$26  }) <= $signed({ 1'h0, dim_max0 });
+  assign \$314  = \$312  | \$313 ;
+  assign \$315  = \$37 [3:0] == rlo1;
+  assign \$317  = \$37 [3:0] == \$27 ;
+  assign \$318  = \$316  | \$317 ;
+  assign \$319  = ! r;
+  assign \$320  = \$318  | \$319 ;
+  assign \$321  = $signed(rlo0) >= $signed(1'h0);
+  assign \$322  = \$320  | \$321 ;
+  assign \$323  = \$322  ? { 2'h0, \$29 [4:0] } : { 1'h0, \$26  };
+  assign \$324  = \$37 [3:0] == rlo1;
+  assign \$326  = \$37 [3:0] == \$27 ;
+  assign \$327  = \$325  | \$326 ;
+  assign \$328  = ! r;
+  assign \$329  = \$327  | \$328 ;
+  assign \$330  = $signed(rlo0) >= $signed(1'h0);
+  assign \$331  = \$329  | \$330 ;
+  assign \$332  = \$331  ? \$32 [17:0] : \$35 [17:0];
+  assign \$333  = it_valid & in_row_has_next;
+  assign \$334  = it_box1 + 1'h1;
+  assign \$335  = \$334  == rlo1;
+  assign \$337  = it_box1 + 1'h1;
+  assign \$338  = \$337  == \$27 ;
+  assign \$339  = \$336  | \$338 ;
+  assign \$340  = ! r;
+  assign \$341  = \$339  | \$340 ;
+  assign \$342  = $signed(rlo0) >= $signed(1'h0);
+  assign \$343  = \$341  | \$342 ;
+  assign \$344  = $signed({ 1'h0, \$26  }) <= $signed({ 1'h0, dim_max0 });
+  assign \$345  = \$343  | \$344 ;
+  assign \$346  = it_box1 + 1'h1;
+  assign \$347  = \$346  == rlo1;
+  assign \$349  = it_box1 + 1'h1;
+  assign \$350  = \$349  == \$27 ;
+  assign \$351  = \$348  | \$350 ;
+  assign \$352  = ! r;
+  assign \$353  = \$351  | \$352 ;
+  assign \$354  = $signed(rlo0) >= $signed(1'h0);
+  assign \$355  = \$353  | \$354 ;
+  assign \$356  = \$355  ? { 2'h0, \$29 [4:0] } : { 1'h0, \$26  };
+  assign \$357  = it_box1 + 1'h1;
+  assign \$358  = \$357  == rlo1;
+  assign \$360  = it_box1 + 1'h1;
+  assign \$361  = \$360  == \$27 ;
+  assign \$362  = \$359  | \$361 ;
+  assign \$363  = ! r;
+  assign \$364  = \$362  | \$363 ;
+  assign \$365  = $signed(rlo0) >= $signed(1'h0);
+  assign \$366  = \$364  | \$365 ;
+  assign \$367  = \$366  ? \$32 [17:0] : \$35 [17:0];
+  assign \$368  = it_box1 + 1'h1;
+  assign \$369  = $signed(it_lo1) + $signed({ 1'h0, B });
+  assign \$370  = ~ flush;
+  assign \$371  = it_emit & \$370 ;
+  assign \$372  = \$98 [16:0] > \$87 [16:0];
+  assign \$373  = \$372  ? \$98 [16:0] : \$87 [16:0];
+  assign \$376  = { 5'h00, \$374  } | \$375 ;
+  assign \$377  = ~ flush;
+  assign \$378  = a_valid & \$377 ;
+  assign \$379  = \$103 [16:0] * \$103 [16:0];
+  assign \$380  = ~ bypass;
+  assign \$381  = h_arrive & \$380 ;
+  assign \$382  = d1_valid | c_data;
+  assign \$383  = c_data ? c_index : walk_idx;
+  assign \$384  = c_data ? ins_state[31:0] : { 17'h00000, d_word[14:0] };
+  assign \$385  = $signed(sample[31:0]) - $signed(\$384 );
+  assign \$386  = c_data ? ins_state[63:32] : { 17'h00000, d_word[29:15] };
+  assign \$387  = $signed(sample[63:32]) - $signed(\$386 );
+  assign \$388  = $signed(diff0) * $signed(diff0);
+  assign \$389  = $signed(diff1) * $signed(diff1);
+  assign \$390  = sq0 + sq1;
+  assign \$391  = ~ best_valid;
+  assign \$392  = { d2, e3_idx } < { best_d2, best_idx };
+  assign \$393  = \$391  | \$392 ;
+  assign \$394  = e3_valid & \$393 ;
+  assign \$395  = querying & c_start;
+  assign \$396  = querying & c_pending;
+  assign \$397  = ~ d1_valid;
+  assign \$398  = \$396  & \$397 ;
+  assign \$399  = clear_addr + 1'h1;
+  assign \$400  = clear_addr == 9'h1ff;
   assign \$401  = count + 1'h1;
-  assign \$402  = \$401  >= 10'h200;
-  assign \$403  = count + 1'h1;
-  assign \$404  = \$403  >= 8'h80;
-  assign \$405  = count + 1'h1;
-  assign \$406  = \$405  >= 6'h20;
-  assign \$407  = count + 1'h1;
-  assign \$408  = \$407  >= 4'h8;
-  assign \$409  = count + 1'h1;
-  assign \$410  = \$409  >= 2'h2;
-  assign \$411  = count + 1'h1;
-  assign \$412  = \$411  >= 1'h1;
-  assign \$414  = \$410  ? 3'h4 : 3'h5;
-  assign \$415  = \$408  ? 3'h3 : \$414 ;
-  assign \$416  = \$406  ? 3'h2 : \$415 ;
-  assign \$417  = \$404  ? 3'h1 : \$416 ;
-  assign \$418  = \$402  ? 3'h0 : \$417 ;
-  assign \$419  = \$418  < level;
-  assign \$420  = count + 1'h1;
-  assign \$421  = \$420  >= 10'h200;
-  assign \$422  = count + 1'h1;
-  assign \$423  = \$422  >= 8'h80;
-  assign \$424  = count + 1'h1;
-  assign \$425  = \$424  >= 6'h20;
-  assign \$426  = count + 1'h1;
-  assign \$427  = \$426  >= 4'h8;
-  assign \$428  = count + 1'h1;
-  assign \$429  = \$428  >= 2'h2;
-  assign \$430  = count + 1'h1;
-  assign \$431  = \$430  >= 1'h1;
-  assign \$433  = \$429  ? 3'h4 : 3'h5;
-  assign \$434  = \$427  ? 3'h3 : \$433 ;
-  assign \$435  = \$425  ? 3'h2 : \$434 ;
-  assign \$436  = \$423  ? 3'h1 : \$435 ;
-  assign \$437  = \$421  ? 3'h0 : \$436 ;
-  assign \$438  = rb_i + 1'h1;
-  assign \$439  = count - 1'h1;
-  assign \$440  = rb_i == \$439 ;
-  assign \$441  = ~ \$signal ;
-  assign \$442  = ~ \$signal$135 ;
-  assign \$443  = \$441  & \$442 ;
-  assign \$444  = ~ e3_valid;
-  assign \$445  = \$443  & \$444 ;
-  assign \$446  = ~ it_run;
-  assign \$447  = ~ ahead;
-  assign \$448  = \$446  & \$447 ;
+  assign \$402  = count + 1'h1;
+  assign \$403  = \$402  >= 10'h200;
+  assign \$404  = count + 1'h1;
+  assign \$405  = \$404  >= 8'h80;
+  assign \$406  = count + 1'h1;
+  assign \$407  = \$406  >= 6'h20;
+  assign \$408  = count + 1'h1;
+  assign \$409  = \$408  >= 4'h8;
+  assign \$410  = count + 1'h1;
+  assign \$411  = \$410  >= 2'h2;
+  assign \$412  = count + 1'h1;
+  assign \$413  = \$412  >= 1'h1;
+  assign \$415  = \$411  ? 3'h4 : 3'h5;
+  assign \$416  = \$409  ? 3'h3 : \$415 ;
+  assign \$417  = \$407  ? 3'h2 : \$416 ;
+  assign \$418  = \$405  ? 3'h1 : \$417 ;
+  assign \$419  = \$403  ? 3'h0 : \$418 ;
+  assign \$420  = \$419  < level;
+  assign \$421  = count + 1'h1;
+  assign \$422  = \$421  >= 10'h200;
+  assign \$423  = count + 1'h1;
+  assign \$424  = \$423  >= 8'h80;
+  assign \$425  = count + 1'h1;
+  assign \$426  = \$425  >= 6'h20;
+  assign \$427  = count + 1'h1;
+  assign \$428  = \$427  >= 4'h8;
+  assign \$429  = count + 1'h1;
+  assign \$430  = \$429  >= 2'h2;
+  assign \$431  = count + 1'h1;
+  assign \$432  = \$431  >= 1'h1;
+  assign \$434  = \$430  ? 3'h4 : 3'h5;
+  assign \$435  = \$428  ? 3'h3 : \$434 ;
+  assign \$436  = \$426  ? 3'h2 : \$435 ;
+  assign \$437  = \$424  ? 3'h1 : \$436 ;
+  assign \$438  = \$422  ? 3'h0 : \$437 ;
+  assign \$439  = rb_i + 1'h1;
+  assign \$440  = count - 1'h1;
+  assign \$441  = rb_i == \$440 ;
+  assign \$442  = ~ \$signal ;
+  assign \$443  = ~ \$signal$141 ;
+  assign \$444  = \$442  & \$443 ;
+  assign \$445  = ~ it_run;
+  assign \$446  = ~ ahead;
+  assign \$447  = \$445  & \$446 ;
   \rrt_axi.system.core2.tree.fifo  fifo (
     .clk(clk),
     .flush(flush),
@@ -36704,7 +37326,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
     c_taken = 1'h0;
-    if (\$149 ) begin
+    if (\$153 ) begin
       c_taken = 1'h1;
     end
     casez (fsm_state)
@@ -36721,19 +37343,25 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
     c_data = 1'h0;
-    if (\$149 ) begin
-    end else if (\$152 ) begin
+    if (\$153 ) begin
+    end else if (\$156 ) begin
       c_data = 1'h1;
     end
     casez (fsm_state)
       4'h0:
           /* empty */;
       4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-            c_data = 1'h1;
-          end
+          /* empty */;
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          c_data = 1'h1;
     endcase
   end
   always @* begin
@@ -36810,7 +37438,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
           q_ready = 1'h1;
       4'h2:
           (* full_case = 1 *)
-          if (\$266 ) begin
+          if (\$268 ) begin
           end else begin
             q_ready = 1'h1;
           end
@@ -36832,7 +37460,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
           end
       4'h2:
           (* full_case = 1 *)
-          if (\$266 ) begin
+          if (\$268 ) begin
           end else begin
             if (q_start) begin
               bo_src = 2'h0;
@@ -36985,7 +37613,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h2:
           (* full_case = 1 *)
-          if (\$266 ) begin
+          if (\$268 ) begin
           end else begin
             done = 1'h1;
           end
@@ -36994,14 +37622,16 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
       4'h6:
           /* empty */;
       4'h7:
-          if (\$268 ) begin
+          if (\$270 ) begin
             done = 1'h1;
           end
       4'h3:
+          /* empty */;
+      4'h8:
           if (\$273 ) begin
             done = 1'h1;
           end
-      4'h8:
+      4'h9:
           done = 1'h1;
     endcase
   end
@@ -37038,6 +37668,8 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
       4'h3:
           /* empty */;
       4'h8:
+          /* empty */;
+      4'h9:
           fetch = 1'h1;
     endcase
   end
@@ -37060,6 +37692,8 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
       4'h3:
           /* empty */;
       4'h8:
+          /* empty */;
+      4'h9:
           /* empty */;
       4'h4:
           direct = 1'h1;
@@ -37085,9 +37719,11 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h8:
           /* empty */;
+      4'h9:
+          /* empty */;
       4'h4:
           searching = 1'h1;
-      4'h9:
+      4'ha:
           searching = 1'h1;
     endcase
   end
@@ -37111,9 +37747,11 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h8:
           /* empty */;
+      4'h9:
+          /* empty */;
       4'h4:
           querying = 1'h1;
-      4'h9:
+      4'ha:
           querying = 1'h1;
     endcase
   end
@@ -37137,9 +37775,11 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h8:
           /* empty */;
+      4'h9:
+          /* empty */;
       4'h4:
           /* empty */;
-      4'h9:
+      4'ha:
           decide = \$283 ;
     endcase
   end
@@ -37163,9 +37803,11 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h8:
           /* empty */;
+      4'h9:
+          /* empty */;
       4'h4:
           /* empty */;
-      4'h9:
+      4'ha:
           if (init_req) begin
             it_init = 1'h1;
           end
@@ -37191,9 +37833,11 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h8:
           /* empty */;
+      4'h9:
+          /* empty */;
       4'h4:
           /* empty */;
-      4'h9:
+      4'ha:
           if (init_req) begin
           end else if (decide) begin
             if (\$291 ) begin
@@ -37204,13 +37848,13 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
-    \$459  = it_run;
+    \$458  = it_run;
     if (it_init) begin
-      \$459  = 1'h1;
-    end else if (\$303 ) begin
-      if (\$332 ) begin
+      \$458  = 1'h1;
+    end else if (\$304 ) begin
+      if (\$333 ) begin
       end else if (outer_done) begin
-        \$459  = 1'h0;
+        \$458  = 1'h0;
       end
     end
     casez (fsm_state)
@@ -37230,17 +37874,40 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h8:
           /* empty */;
+      4'h9:
+          /* empty */;
       4'h4:
           /* empty */;
-      4'h9:
+      4'ha:
           if (init_req) begin
           end else if (decide) begin
-            if (\$453 ) begin
-              \$459  = 1'h0;
+            if (\$452 ) begin
+              \$458  = 1'h0;
             end
           end
     endcase
     if (\soft ) begin
+      \$458  = 1'h0;
+    end
+    if (rst) begin
+      \$458  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    \$459  = it_valid;
+    if (it_init) begin
+      \$459  = \$314 ;
+    end else if (\$304 ) begin
+      (* full_case = 1 *)
+      if (\$333 ) begin
+      end else if (outer_done) begin
+        \$459  = 1'h0;
+      end else begin
+        \$459  = \$345 ;
+      end
+    end
+    if (\soft ) begin
       \$459  = 1'h0;
     end
     if (rst) begin
@@ -37249,140 +37916,129 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
-    \$460  = it_valid;
+    \$460  = it_box0;
     if (it_init) begin
-      \$460  = \$313 ;
-    end else if (\$303 ) begin
+      \$460  = \$323 [4:0];
+    end else if (\$304 ) begin
       (* full_case = 1 *)
-      if (\$332 ) begin
+      if (\$333 ) begin
+        \$460  = \$65 [4:0];
       end else if (outer_done) begin
-        \$460  = 1'h0;
       end else begin
-        \$460  = \$344 ;
+        \$460  = \$356 [4:0];
       end
     end
     if (\soft ) begin
-      \$460  = 1'h0;
+      \$460  = 5'h00;
     end
     if (rst) begin
-      \$460  = 1'h0;
+      \$460  = 5'h00;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
-    \$461  = it_box0;
+    \$461  = it_lo0;
     if (it_init) begin
-      \$461  = \$322 [4:0];
-    end else if (\$303 ) begin
+      \$461  = \$332 ;
+    end else if (\$304 ) begin
       (* full_case = 1 *)
-      if (\$332 ) begin
-        \$461  = \$65 [4:0];
+      if (\$333 ) begin
+        \$461  = \$74 [17:0];
       end else if (outer_done) begin
       end else begin
-        \$461  = \$355 [4:0];
+        \$461  = \$367 ;
       end
     end
     if (\soft ) begin
-      \$461  = 5'h00;
+      \$461  = 18'h00000;
     end
     if (rst) begin
-      \$461  = 5'h00;
+      \$461  = 18'h00000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
-    \$462  = it_lo0;
+    \$462  = it_box1;
     if (it_init) begin
-      \$462  = \$331 ;
-    end else if (\$303 ) begin
+      \$462  = \$37 [3:0];
+    end else if (\$304 ) begin
       (* full_case = 1 *)
-      if (\$332 ) begin
-        \$462  = \$74 [17:0];
+      if (\$333 ) begin
       end else if (outer_done) begin
       end else begin
-        \$462  = \$366 ;
+        \$462  = \$368 [3:0];
       end
     end
     if (\soft ) begin
-      \$462  = 18'h00000;
+      \$462  = 4'h0;
     end
     if (rst) begin
-      \$462  = 18'h00000;
+      \$462  = 4'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
-    \$463  = it_box1;
+    \$463  = it_lo1;
     if (it_init) begin
-      \$463  = \$37 [3:0];
-    end else if (\$303 ) begin
+      \$463  = \$40 [17:0];
+    end else if (\$304 ) begin
       (* full_case = 1 *)
-      if (\$332 ) begin
+      if (\$333 ) begin
       end else if (outer_done) begin
       end else begin
-        \$463  = \$367 [3:0];
+        \$463  = \$369 [17:0];
       end
     end
     if (\soft ) begin
-      \$463  = 4'h0;
+      \$463  = 18'h00000;
     end
     if (rst) begin
-      \$463  = 4'h0;
+      \$463  = 18'h00000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
-    \$464  = it_lo1;
-    if (it_init) begin
-      \$464  = \$40 [17:0];
-    end else if (\$303 ) begin
-      (* full_case = 1 *)
-      if (\$332 ) begin
-      end else if (outer_done) begin
-      end else begin
-        \$464  = \$368 [17:0];
-      end
-    end
+    \$464  = \$371 ;
     if (\soft ) begin
-      \$464  = 18'h00000;
+      \$464  = 1'h0;
     end
     if (rst) begin
-      \$464  = 18'h00000;
+      \$464  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
-    \$465  = \$370 ;
+    \$465  = \$373 ;
     if (\soft ) begin
-      \$465  = 1'h0;
+      \$465  = 17'h00000;
     end
     if (rst) begin
-      \$465  = 1'h0;
+      \$465  = 17'h00000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
-    \$466  = \$372 ;
+    \$466  = \$376 [8:0];
     if (\soft ) begin
-      \$466  = 17'h00000;
+      \$466  = 9'h000;
     end
     if (rst) begin
-      \$466  = 17'h00000;
+      \$466  = 9'h000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
-    \$467  = \$375 [8:0];
+    \$467  = r[0];
     if (\soft ) begin
-      \$467  = 9'h000;
+      \$467  = 1'h0;
     end
     if (rst) begin
-      \$467  = 9'h000;
+      \$467  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
-    \$468  = r[0];
+    \$468  = \$378 ;
     if (\soft ) begin
       \$468  = 1'h0;
     end
@@ -37392,49 +38048,52 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
-    \$469  = \$377 ;
+    \$469  = \$379 ;
     if (\soft ) begin
-      \$469  = 1'h0;
+      \$469  = 34'h000000000;
     end
     if (rst) begin
-      \$469  = 1'h0;
+      \$469  = 34'h000000000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
-    \$470  = \$378 ;
+    \$470  = a_addr;
     if (\soft ) begin
-      \$470  = 34'h000000000;
+      \$470  = 9'h000;
     end
     if (rst) begin
-      \$470  = 34'h000000000;
+      \$470  = 9'h000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
-    \$471  = a_addr;
+    \$471  = a_par;
     if (\soft ) begin
-      \$471  = 9'h000;
+      \$471  = 1'h0;
     end
     if (rst) begin
-      \$471  = 9'h000;
+      \$471  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
-    \$472  = a_par;
-    if (\soft ) begin
-      \$472  = 1'h0;
-    end
-    if (rst) begin
-      \$472  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
-    \$473  = h_pend;
+    \$472  = h_pend;
     if (searching) begin
-      \$473  = pop;
+      \$472  = pop;
+    end
+    if (\soft ) begin
+      \$472  = 1'h0;
+    end
+    if (rst) begin
+      \$472  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    \$473  = w_node;
+    if (searching) begin
+      \$473  = node_issue;
     end
     if (\soft ) begin
       \$473  = 1'h0;
@@ -37445,9 +38104,9 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
-    \$474  = w_node;
+    \$474  = hq_valid;
     if (searching) begin
-      \$474  = node_issue;
+      \$474  = hq_next;
     end
     if (\soft ) begin
       \$474  = 1'h0;
@@ -37458,68 +38117,65 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
-    \$475  = hq_valid;
+    \$475  = hq_idx;
     if (searching) begin
-      \$475  = hq_next;
-    end
-    if (\soft ) begin
-      \$475  = 1'h0;
-    end
-    if (rst) begin
-      \$475  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
-    \$476  = hq_idx;
-    if (searching) begin
-      if (\$380 ) begin
-        \$476  = head_entry[8:0];
+      if (\$381 ) begin
+        \$475  = head_entry[8:0];
       end
     end
     if (\soft ) begin
-      \$476  = 9'h000;
+      \$475  = 9'h000;
     end
     if (rst) begin
-      \$476  = 9'h000;
+      \$475  = 9'h000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
-    \$477  = walk_idx;
+    \$476  = walk_idx;
     if (node_issue) begin
-      \$477  = node_addr;
+      \$476  = node_addr;
     end
     if (\soft ) begin
-      \$477  = 9'h000;
+      \$476  = 9'h000;
     end
     if (rst) begin
-      \$477  = 9'h000;
+      \$476  = 9'h000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
-    \$478  = \$381 ;
+    \$477  = \$382 ;
     if (\soft ) begin
-      \$478  = 1'h0;
+      \$477  = 1'h0;
     end
     if (rst) begin
-      \$478  = 1'h0;
+      \$477  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
-    \$479  = \$382 ;
+    \$478  = \$383 ;
     if (\soft ) begin
-      \$479  = 9'h000;
+      \$478  = 9'h000;
     end
     if (rst) begin
-      \$479  = 9'h000;
+      \$478  = 9'h000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
-    \$480  = \$384 [16:0];
+    \$479  = \$385 [16:0];
+    if (\soft ) begin
+      \$479  = 17'h00000;
+    end
+    if (rst) begin
+      \$479  = 17'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    \$480  = \$387 [16:0];
     if (\soft ) begin
       \$480  = 17'h00000;
     end
@@ -37529,37 +38185,37 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
-    \$481  = \$386 [16:0];
+    \$481  = \$signal ;
     if (\soft ) begin
-      \$481  = 17'h00000;
+      \$481  = 1'h0;
     end
     if (rst) begin
-      \$481  = 17'h00000;
+      \$481  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
-    \$482  = \$signal ;
+    \$482  = \$signal$177 ;
     if (\soft ) begin
-      \$482  = 1'h0;
+      \$482  = 9'h000;
     end
     if (rst) begin
-      \$482  = 1'h0;
+      \$482  = 9'h000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
-    \$483  = \$signal$173 ;
+    \$483  = \$388 ;
     if (\soft ) begin
-      \$483  = 9'h000;
+      \$483  = 34'h000000000;
     end
     if (rst) begin
-      \$483  = 9'h000;
+      \$483  = 34'h000000000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
-    \$484  = \$387 ;
+    \$484  = \$389 ;
     if (\soft ) begin
       \$484  = 34'h000000000;
     end
@@ -37569,49 +38225,39 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
-    \$485  = \$388 ;
+    \$485  = \$signal$141 ;
     if (\soft ) begin
-      \$485  = 34'h000000000;
+      \$485  = 1'h0;
     end
     if (rst) begin
-      \$485  = 34'h000000000;
+      \$485  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
-    \$486  = \$signal$135 ;
+    \$486  = \$signal$183 ;
     if (\soft ) begin
-      \$486  = 1'h0;
+      \$486  = 9'h000;
     end
     if (rst) begin
-      \$486  = 1'h0;
+      \$486  = 9'h000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
-    \$487  = \$signal$179 ;
+    \$487  = \$390 [33:0];
     if (\soft ) begin
-      \$487  = 9'h000;
+      \$487  = 34'h000000000;
     end
     if (rst) begin
-      \$487  = 9'h000;
+      \$487  = 34'h000000000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
-    \$488  = \$389 [33:0];
-    if (\soft ) begin
-      \$488  = 34'h000000000;
-    end
-    if (rst) begin
-      \$488  = 34'h000000000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
-    \$489  = best_valid;
-    if (\$393 ) begin
-      \$489  = 1'h1;
+    \$488  = best_valid;
+    if (\$394 ) begin
+      \$488  = 1'h1;
     end
     casez (fsm_state)
       4'h0:
@@ -37621,197 +38267,217 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
           end else if (ins_start) begin
           end else if (c_start) begin
           end else if (q_start) begin
-            \$489  = 1'h0;
+            \$488  = 1'h0;
           end
       4'h2:
           (* full_case = 1 *)
-          if (\$419 ) begin
+          if (\$420 ) begin
           end else begin
             if (q_start) begin
-              \$489  = 1'h0;
+              \$488  = 1'h0;
             end
           end
     endcase
     if (\soft ) begin
-      \$489  = 1'h0;
+      \$488  = 1'h0;
     end
     if (rst) begin
-      \$489  = 1'h0;
+      \$488  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
-    \$490  = r_d2;
-    if (\$393 ) begin
-      \$490  = d2;
-    end
-    if (\soft ) begin
-      \$490  = 34'h000000000;
-    end
-    if (rst) begin
-      \$490  = 34'h000000000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
-    \$491  = r_index;
-    if (\$393 ) begin
-      \$491  = e3_idx;
-    end
-    if (\soft ) begin
-      \$491  = 9'h000;
-    end
-    if (rst) begin
-      \$491  = 9'h000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
-    \$492  = c_pending;
+    \$489  = best_d2;
     if (\$394 ) begin
-      \$492  = 1'h1;
-    end else if (\$397 ) begin
-      \$492  = 1'h0;
+      \$489  = d2;
     end
     if (\soft ) begin
-      \$492  = 1'h0;
+      \$489  = 34'h000000000;
     end
     if (rst) begin
-      \$492  = 1'h0;
+      \$489  = 34'h000000000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
-    \$493  = clear_addr;
+    \$490  = best_idx;
+    if (\$394 ) begin
+      \$490  = e3_idx;
+    end
+    if (\soft ) begin
+      \$490  = 9'h000;
+    end
+    if (rst) begin
+      \$490  = 9'h000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    \$491  = c_pending;
+    if (\$395 ) begin
+      \$491  = 1'h1;
+    end else if (\$398 ) begin
+      \$491  = 1'h0;
+    end
+    if (\soft ) begin
+      \$491  = 1'h0;
+    end
+    if (rst) begin
+      \$491  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    \$492  = clear_addr;
     casez (fsm_state)
       4'h0:
         begin
-          \$493  = \$398 [8:0];
-          if (\$399 ) begin
-            \$493  = 9'h000;
+          \$492  = \$399 [8:0];
+          if (\$400 ) begin
+            \$492  = 9'h000;
           end
         end
       4'h1:
           if (clear) begin
-            \$493  = 9'h000;
+            \$492  = 9'h000;
           end
     endcase
     if (\soft ) begin
-      \$493  = 9'h000;
+      \$492  = 9'h000;
     end
     if (rst) begin
-      \$493  = 9'h000;
+      \$492  = 9'h000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
-    \$494  = count;
+    \$493  = count;
     casez (fsm_state)
       4'h0:
-          if (\$399 ) begin
-            \$494  = 10'h000;
+          if (\$400 ) begin
+            \$493  = 10'h000;
           end
       4'h1:
           /* empty */;
       4'h2:
-          \$494  = \$400 [9:0];
+          \$493  = \$401 [9:0];
     endcase
     if (\soft ) begin
-      \$494  = 10'h000;
+      \$493  = 10'h000;
     end
     if (rst) begin
-      \$494  = 10'h000;
+      \$493  = 10'h000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
-    \$495  = level;
+    \$494  = level;
     casez (fsm_state)
       4'h0:
-          if (\$399 ) begin
-            \$495  = 3'h5;
+          if (\$400 ) begin
+            \$494  = 3'h5;
           end
       4'h1:
           /* empty */;
       4'h2:
-          if (\$419 ) begin
-            \$495  = \$437 ;
+          if (\$420 ) begin
+            \$494  = \$438 ;
           end
     endcase
     if (\soft ) begin
-      \$495  = 3'h5;
+      \$494  = 3'h5;
     end
     if (rst) begin
-      \$495  = 3'h5;
+      \$494  = 3'h5;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
-    \$496  = fsm_state;
+    \$495  = fsm_state;
     casez (fsm_state)
       4'h0:
-          if (\$399 ) begin
-            \$496  = 4'h1;
+          if (\$400 ) begin
+            \$495  = 4'h1;
           end
       4'h1:
           if (clear) begin
-            \$496  = 4'h0;
+            \$495  = 4'h0;
           end else if (ins_start) begin
-            \$496  = 4'h2;
+            \$495  = 4'h2;
           end else if (c_start) begin
-            \$496  = 4'h3;
+            \$495  = 4'h3;
           end else if (q_start) begin
-            \$496  = 4'h4;
+            \$495  = 4'h4;
           end
       4'h2:
           (* full_case = 1 *)
-          if (\$419 ) begin
-            \$496  = 4'h5;
+          if (\$420 ) begin
+            \$495  = 4'h5;
           end else begin
             (* full_case = 1 *)
             if (q_start) begin
-              \$496  = 4'h4;
+              \$495  = 4'h4;
             end else begin
-              \$496  = 4'h1;
+              \$495  = 4'h1;
             end
           end
       4'h5:
-          \$496  = 4'h6;
+          \$495  = 4'h6;
       4'h6:
-          \$496  = 4'h7;
+          \$495  = 4'h7;
       4'h7:
           (* full_case = 1 *)
-          if (\$440 ) begin
-            \$496  = 4'h1;
+          if (\$441 ) begin
+            \$495  = 4'h1;
           end else begin
-            \$496  = 4'h5;
+            \$495  = 4'h5;
           end
       4'h3:
-          if (\$445 ) begin
-            \$496  = 4'h1;
-          end
+          \$495  = 4'h8;
       4'h8:
-          \$496  = 4'h1;
-      4'h4:
-          \$496  = 4'h9;
+          if (\$444 ) begin
+            \$495  = 4'h1;
+          end
       4'h9:
+          \$495  = 4'h1;
+      4'h4:
+          \$495  = 4'ha;
+      4'ha:
           if (init_req) begin
           end else if (decide) begin
-            if (\$453 ) begin
-              \$496  = 4'h8;
+            if (\$452 ) begin
+              \$495  = 4'h9;
             end
           end
     endcase
     if (\soft ) begin
-      \$496  = 4'h0;
+      \$495  = 4'h0;
     end
     if (rst) begin
-      \$496  = 4'h0;
+      \$495  = 4'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
-    \$497  = considered;
+    \$496  = considered;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+            \$496  = 32'd0;
+          end
+    endcase
+    if (\soft ) begin
+      \$496  = 32'd0;
+    end
+    if (rst) begin
+      \$496  = 32'd0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    \$497  = box_reads;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -37829,7 +38495,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
-    \$498  = box_reads;
+    \$498  = node_reads;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -37847,7 +38513,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
-    \$499  = node_reads;
+    \$499  = rings;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -37865,7 +38531,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
-    \$500  = rings;
+    \$500  = rebuild_nodes;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -37883,50 +38549,32 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
-    \$501  = rebuild_nodes;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-            \$501  = 32'd0;
-          end
-    endcase
-    if (\soft ) begin
-      \$501  = 32'd0;
-    end
-    if (rst) begin
-      \$501  = 32'd0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
-    \$502  = sel_addr;
+    \$501  = sel_addr;
     casez (fsm_state)
       4'h0:
           /* empty */;
       4'h1:
           if (clear) begin
           end else if (ins_start) begin
-            \$502  = \$25 [8:0];
+            \$501  = \$25 [8:0];
           end
       4'h2:
           /* empty */;
       4'h5:
           /* empty */;
       4'h6:
-          \$502  = \$25 [8:0];
+          \$501  = \$25 [8:0];
     endcase
     if (\soft ) begin
-      \$502  = 9'h000;
+      \$501  = 9'h000;
     end
     if (rst) begin
-      \$502  = 9'h000;
+      \$501  = 9'h000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
-    \$503  = sample;
+    \$502  = sample;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -37935,27 +38583,27 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
           end else if (ins_start) begin
           end else if (c_start) begin
           end else if (q_start) begin
-            \$503  = q_sample;
+            \$502  = q_sample;
           end
       4'h2:
           (* full_case = 1 *)
-          if (\$419 ) begin
+          if (\$420 ) begin
           end else begin
             if (q_start) begin
-              \$503  = q_sample;
+              \$502  = q_sample;
             end
           end
     endcase
     if (\soft ) begin
-      \$503  = 64'h0000000000000000;
+      \$502  = 64'h0000000000000000;
     end
     if (rst) begin
-      \$503  = 64'h0000000000000000;
+      \$502  = 64'h0000000000000000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
-    \$504  = r;
+    \$503  = r;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -37964,14 +38612,14 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
           end else if (ins_start) begin
           end else if (c_start) begin
           end else if (q_start) begin
-            \$504  = 5'h00;
+            \$503  = 5'h00;
           end
       4'h2:
           (* full_case = 1 *)
-          if (\$419 ) begin
+          if (\$420 ) begin
           end else begin
             if (q_start) begin
-              \$504  = 5'h00;
+              \$503  = 5'h00;
             end
           end
       4'h5:
@@ -37984,34 +38632,36 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h8:
           /* empty */;
+      4'h9:
+          /* empty */;
       4'h4:
           /* empty */;
-      4'h9:
+      4'ha:
           if (init_req) begin
           end else if (decide) begin
             (* full_case = 1 *)
-            if (\$453 ) begin
+            if (\$452 ) begin
             end else begin
               (* full_case = 1 *)
               if (ahead) begin
               end else begin
-                \$504  = \$455 [4:0];
+                \$503  = \$454 [4:0];
               end
             end
-          end else if (\$449 ) begin
-            \$504  = \$457 [4:0];
+          end else if (\$448 ) begin
+            \$503  = \$456 [4:0];
           end
     endcase
     if (\soft ) begin
-      \$504  = 5'h00;
+      \$503  = 5'h00;
     end
     if (rst) begin
-      \$504  = 5'h00;
+      \$503  = 5'h00;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
-    \$505  = rB;
+    \$504  = rB;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -38020,14 +38670,14 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
           end else if (ins_start) begin
           end else if (c_start) begin
           end else if (q_start) begin
-            \$505  = 18'h00000;
+            \$504  = 18'h00000;
           end
       4'h2:
           (* full_case = 1 *)
-          if (\$419 ) begin
+          if (\$420 ) begin
           end else begin
             if (q_start) begin
-              \$505  = 18'h00000;
+              \$504  = 18'h00000;
             end
           end
       4'h5:
@@ -38040,34 +38690,88 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h8:
           /* empty */;
+      4'h9:
+          /* empty */;
       4'h4:
           /* empty */;
-      4'h9:
+      4'ha:
           if (init_req) begin
           end else if (decide) begin
             (* full_case = 1 *)
-            if (\$453 ) begin
+            if (\$452 ) begin
             end else begin
               (* full_case = 1 *)
               if (ahead) begin
               end else begin
-                \$505  = \$456 [17:0];
+                \$504  = \$455 [17:0];
               end
             end
-          end else if (\$449 ) begin
-            \$505  = \$458 [17:0];
+          end else if (\$448 ) begin
+            \$504  = \$457 [17:0];
           end
     endcase
     if (\soft ) begin
-      \$505  = 18'h00000;
+      \$504  = 18'h00000;
     end
     if (rst) begin
-      \$505  = 18'h00000;
+      \$504  = 18'h00000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
-    \$506  = w_par;
+    \$505  = w_par;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$505  = 1'h0;
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$420 ) begin
+          end else begin
+            if (q_start) begin
+              \$505  = 1'h0;
+            end
+          end
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          /* empty */;
+      4'ha:
+          if (init_req) begin
+          end else if (decide) begin
+            (* full_case = 1 *)
+            if (\$452 ) begin
+            end else begin
+              \$505  = \$453 ;
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$505  = 1'h0;
+    end
+    if (rst) begin
+      \$505  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    \$506  = ring_best_valid;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -38080,7 +38784,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
           end
       4'h2:
           (* full_case = 1 *)
-          if (\$419 ) begin
+          if (\$420 ) begin
           end else begin
             if (q_start) begin
               \$506  = 1'h0;
@@ -38096,15 +38800,17 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h8:
           /* empty */;
+      4'h9:
+          /* empty */;
       4'h4:
           /* empty */;
-      4'h9:
+      4'ha:
           if (init_req) begin
           end else if (decide) begin
             (* full_case = 1 *)
-            if (\$453 ) begin
+            if (\$452 ) begin
             end else begin
-              \$506  = \$454 ;
+              \$506  = nb_valid;
             end
           end
     endcase
@@ -38117,7 +38823,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
-    \$507  = ring_best_valid;
+    \$507  = rel0;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -38126,16 +38832,205 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
           end else if (ins_start) begin
           end else if (c_start) begin
           end else if (q_start) begin
-            \$507  = 1'h0;
+            \$507  = \$1 [17:0];
           end
       4'h2:
           (* full_case = 1 *)
-          if (\$419 ) begin
+          if (\$420 ) begin
           end else begin
             if (q_start) begin
-              \$507  = 1'h0;
+              \$507  = \$1 [17:0];
             end
           end
+    endcase
+    if (\soft ) begin
+      \$507  = 18'h00000;
+    end
+    if (rst) begin
+      \$507  = 18'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    \$508  = cbox0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$508  = \$6 [4:0];
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$420 ) begin
+          end else begin
+            if (q_start) begin
+              \$508  = \$6 [4:0];
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$508  = 5'h00;
+    end
+    if (rst) begin
+      \$508  = 5'h00;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    \$509  = clo0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$509  = \$11 [16:0];
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$420 ) begin
+          end else begin
+            if (q_start) begin
+              \$509  = \$11 [16:0];
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$509  = 17'h00000;
+    end
+    if (rst) begin
+      \$509  = 17'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    \$510  = rel1;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$510  = \$12 [17:0];
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$420 ) begin
+          end else begin
+            if (q_start) begin
+              \$510  = \$12 [17:0];
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$510  = 18'h00000;
+    end
+    if (rst) begin
+      \$510  = 18'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    \$511  = cbox1;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$511  = \$17 [3:0];
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$420 ) begin
+          end else begin
+            if (q_start) begin
+              \$511  = \$17 [3:0];
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$511  = 4'h0;
+    end
+    if (rst) begin
+      \$511  = 4'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    \$512  = clo1;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$512  = \$22 [16:0];
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$420 ) begin
+          end else begin
+            if (q_start) begin
+              \$512  = \$22 [16:0];
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$512  = 17'h00000;
+    end
+    if (rst) begin
+      \$512  = 17'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    \$513  = rb_i;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          if (\$420 ) begin
+            \$513  = 10'h000;
+          end
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          \$513  = \$439 [9:0];
+    endcase
+    if (\soft ) begin
+      \$513  = 10'h000;
+    end
+    if (rst) begin
+      \$513  = 10'h000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    \$514  = bound;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          /* empty */;
       4'h5:
           /* empty */;
       4'h6:
@@ -38146,228 +39041,25 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h8:
           /* empty */;
-      4'h4:
-          /* empty */;
       4'h9:
+          /* empty */;
+      4'h4:
+          \$514  = \$242 [18:0];
+      4'ha:
           if (init_req) begin
-          end else if (decide) begin
-            (* full_case = 1 *)
-            if (\$453 ) begin
-            end else begin
-              \$507  = best_valid;
-            end
+            \$514  = \$242 [18:0];
           end
     endcase
     if (\soft ) begin
-      \$507  = 1'h0;
+      \$514  = 19'h00000;
     end
     if (rst) begin
-      \$507  = 1'h0;
+      \$514  = 19'h00000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
-    \$508  = rel0;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$508  = \$1 [17:0];
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$419 ) begin
-          end else begin
-            if (q_start) begin
-              \$508  = \$1 [17:0];
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$508  = 18'h00000;
-    end
-    if (rst) begin
-      \$508  = 18'h00000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
-    \$509  = cbox0;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$509  = \$6 [4:0];
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$419 ) begin
-          end else begin
-            if (q_start) begin
-              \$509  = \$6 [4:0];
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$509  = 5'h00;
-    end
-    if (rst) begin
-      \$509  = 5'h00;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
-    \$510  = clo0;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$510  = \$11 [16:0];
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$419 ) begin
-          end else begin
-            if (q_start) begin
-              \$510  = \$11 [16:0];
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$510  = 17'h00000;
-    end
-    if (rst) begin
-      \$510  = 17'h00000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
-    \$511  = rel1;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$511  = \$12 [17:0];
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$419 ) begin
-          end else begin
-            if (q_start) begin
-              \$511  = \$12 [17:0];
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$511  = 18'h00000;
-    end
-    if (rst) begin
-      \$511  = 18'h00000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
-    \$512  = cbox1;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$512  = \$17 [3:0];
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$419 ) begin
-          end else begin
-            if (q_start) begin
-              \$512  = \$17 [3:0];
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$512  = 4'h0;
-    end
-    if (rst) begin
-      \$512  = 4'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
-    \$513  = clo1;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$513  = \$22 [16:0];
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$419 ) begin
-          end else begin
-            if (q_start) begin
-              \$513  = \$22 [16:0];
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$513  = 17'h00000;
-    end
-    if (rst) begin
-      \$513  = 17'h00000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
-    \$514  = rb_i;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          if (\$419 ) begin
-            \$514  = 10'h000;
-          end
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          \$514  = \$438 [9:0];
-    endcase
-    if (\soft ) begin
-      \$514  = 10'h000;
-    end
-    if (rst) begin
-      \$514  = 10'h000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
-    \$515  = bound;
+    \$515  = sq_sel_bound;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -38385,60 +39077,28 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h8:
           /* empty */;
-      4'h4:
-          \$515  = \$240 [18:0];
       4'h9:
-          if (init_req) begin
-            \$515  = \$240 [18:0];
-          end
-    endcase
-    if (\soft ) begin
-      \$515  = 19'h00000;
-    end
-    if (rst) begin
-      \$515  = 19'h00000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
-    \$516  = sq_sel_bound;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          /* empty */;
-      4'h3:
-          /* empty */;
-      4'h8:
           /* empty */;
       4'h4:
-          \$516  = 1'h1;
-      4'h9:
+          \$515  = 1'h1;
+      4'ha:
         begin
-          \$516  = 1'h0;
+          \$515  = 1'h0;
           if (init_req) begin
-            \$516  = 1'h1;
+            \$515  = 1'h1;
           end
         end
     endcase
     if (\soft ) begin
-      \$516  = 1'h0;
+      \$515  = 1'h0;
     end
     if (rst) begin
-      \$516  = 1'h0;
+      \$515  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
-    \$517  = sq_dest;
+    \$516  = sq_dest;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -38456,23 +39116,25 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h8:
           /* empty */;
-      4'h4:
-          \$517  = 1'h0;
       4'h9:
+          /* empty */;
+      4'h4:
+          \$516  = 1'h0;
+      4'ha:
           if (init_req) begin
-            \$517  = ahead;
+            \$516  = ahead;
           end
     endcase
     if (\soft ) begin
-      \$517  = 1'h0;
+      \$516  = 1'h0;
     end
     if (rst) begin
-      \$517  = 1'h0;
+      \$516  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
-    \$518  = bounded_cur;
+    \$517  = bounded_cur;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -38490,35 +39152,37 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h8:
           /* empty */;
-      4'h4:
-          \$518  = any_bounded;
       4'h9:
+          /* empty */;
+      4'h4:
+          \$517  = any_bounded;
+      4'ha:
           if (init_req) begin
             (* full_case = 1 *)
             if (ahead) begin
             end else begin
-              \$518  = any_bounded;
+              \$517  = any_bounded;
             end
           end else if (decide) begin
             (* full_case = 1 *)
-            if (\$453 ) begin
+            if (\$452 ) begin
             end else begin
               if (ahead) begin
-                \$518  = bounded_next;
+                \$517  = bounded_next;
               end
             end
           end
     endcase
     if (\soft ) begin
-      \$518  = 1'h0;
+      \$517  = 1'h0;
     end
     if (rst) begin
-      \$518  = 1'h0;
+      \$517  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
-    \$519  = sq_bound_pending;
+    \$518  = sq_bound_pending;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -38536,28 +39200,30 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h8:
           /* empty */;
+      4'h9:
+          /* empty */;
       4'h4:
           /* empty */;
-      4'h9:
+      4'ha:
         begin
           if (sq_sel_bound) begin
-            \$519  = 1'h1;
+            \$518  = 1'h1;
           end
           if (sq_bound_pending) begin
-            \$519  = 1'h0;
+            \$518  = 1'h0;
           end
         end
     endcase
     if (\soft ) begin
-      \$519  = 1'h0;
+      \$518  = 1'h0;
     end
     if (rst) begin
-      \$519  = 1'h0;
+      \$518  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
-    \$520  = bsq_next;
+    \$519  = bsq_next;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -38575,75 +39241,79 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h8:
           /* empty */;
+      4'h9:
+          /* empty */;
       4'h4:
           /* empty */;
-      4'h9:
+      4'ha:
           if (sq_bound_pending) begin
             if (sq_dest) begin
+              \$519  = b_sq;
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$519  = 34'h000000000;
+    end
+    if (rst) begin
+      \$519  = 34'h000000000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    \$520  = bsq_cur;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          /* empty */;
+      4'ha:
+        begin
+          if (sq_bound_pending) begin
+            (* full_case = 1 *)
+            if (sq_dest) begin
+            end else begin
               \$520  = b_sq;
             end
           end
-    endcase
-    if (\soft ) begin
-      \$520  = 34'h000000000;
-    end
-    if (rst) begin
-      \$520  = 34'h000000000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
-    \$521  = bsq_cur;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          /* empty */;
-      4'h3:
-          /* empty */;
-      4'h8:
-          /* empty */;
-      4'h4:
-          /* empty */;
-      4'h9:
-        begin
-          if (sq_bound_pending) begin
-            (* full_case = 1 *)
-            if (sq_dest) begin
-            end else begin
-              \$521  = b_sq;
-            end
-          end
           if (init_req) begin
           end else if (decide) begin
             (* full_case = 1 *)
-            if (\$453 ) begin
+            if (\$452 ) begin
             end else begin
               if (ahead) begin
-                \$521  = bsq_next;
+                \$520  = bsq_next;
               end
             end
           end
         end
     endcase
     if (\soft ) begin
-      \$521  = 34'h000000000;
+      \$520  = 34'h000000000;
     end
     if (rst) begin
-      \$521  = 34'h000000000;
+      \$520  = 34'h000000000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
-    \$522  = init_req;
+    \$521  = init_req;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -38661,35 +39331,37 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h8:
           /* empty */;
+      4'h9:
+          /* empty */;
       4'h4:
           /* empty */;
-      4'h9:
+      4'ha:
           if (init_req) begin
-            \$522  = 1'h0;
+            \$521  = 1'h0;
           end else if (decide) begin
             (* full_case = 1 *)
-            if (\$453 ) begin
+            if (\$452 ) begin
             end else begin
               (* full_case = 1 *)
               if (ahead) begin
               end else begin
-                \$522  = 1'h1;
+                \$521  = 1'h1;
               end
             end
-          end else if (\$449 ) begin
-            \$522  = 1'h1;
+          end else if (\$448 ) begin
+            \$521  = 1'h1;
           end
     endcase
     if (\soft ) begin
-      \$522  = 1'h0;
+      \$521  = 1'h0;
     end
     if (rst) begin
-      \$522  = 1'h0;
+      \$521  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
-    \$523  = bounded_next;
+    \$522  = bounded_next;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -38707,25 +39379,27 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h8:
           /* empty */;
+      4'h9:
+          /* empty */;
       4'h4:
           /* empty */;
-      4'h9:
+      4'ha:
           if (init_req) begin
             if (ahead) begin
-              \$523  = any_bounded;
+              \$522  = any_bounded;
             end
           end
     endcase
     if (\soft ) begin
-      \$523  = 1'h0;
+      \$522  = 1'h0;
     end
     if (rst) begin
-      \$523  = 1'h0;
+      \$522  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
-    \$524  = ring_best;
+    \$523  = ring_best;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -38743,23 +39417,25 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h8:
           /* empty */;
+      4'h9:
+          /* empty */;
       4'h4:
           /* empty */;
-      4'h9:
+      4'ha:
           if (init_req) begin
           end else if (decide) begin
             (* full_case = 1 *)
-            if (\$453 ) begin
+            if (\$452 ) begin
             end else begin
-              \$524  = r_d2;
+              \$523  = nb_d2;
             end
           end
     endcase
     if (\soft ) begin
-      \$524  = 34'h000000000;
+      \$523  = 34'h000000000;
     end
     if (rst) begin
-      \$524  = 34'h000000000;
+      \$523  = 34'h000000000;
     end
   end
   always @* begin
@@ -38904,12 +39580,12 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign q_node_addr = node_addr;
   assign q_node_en = node_issue;
   assign node_rd__data = d_word;
-  assign best_idx = r_index;
-  assign best_d2 = r_d2;
-  assign node_rd__addr = \$145 [8:0];
+  assign r_index = best_idx;
+  assign r_d2 = best_d2;
+  assign node_rd__addr = \$149 [8:0];
   assign next_rd__addr = node_addr;
   assign next_rd__en = node_issue;
-  assign bnd = \$240 [18:0];
+  assign bnd = \$242 [18:0];
   assign c_state = ins_state;
   assign \bo_in[0]  = bo_in[31:0];
   assign \bo_in[1]  = bo_in[63:32];
@@ -38965,7 +39641,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign \c_state.y  = ins_state[63:32];
   assign \c_state.theta  = ins_state[79:64];
   assign stored[8:0] = head_entry[8:0];
-  assign stored[9] = \$148 ;
+  assign stored[9] = \$152 ;
   assign rb_pos[63:32] = { 17'h00000, d_word[29:15] };
   assign rb_pos[31:0] = { 17'h00000, d_word[14:0] };
   assign ins_word[45:30] = ins_state[79:64];
@@ -38988,18 +39664,18 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign \$100  = { 17'h00000, \$99 [18:17] };
   assign \$104  = { 1'h0, cbox0 };
   assign \$105  = { 2'h0, cbox1, 5'h00 };
-  assign \$242  = \$241 ;
-  assign \$260  = 3'h5;
-  assign \$305  = \$304 ;
-  assign \$315  = \$314 ;
-  assign \$324  = \$323 ;
-  assign \$335  = \$334 ;
-  assign \$347  = \$346 ;
-  assign \$358  = \$357 ;
-  assign \$373  = { 1'h0, it_box0 };
-  assign \$374  = { 2'h0, it_box1, 5'h00 };
-  assign \$413  = 3'h5;
-  assign \$432  = 3'h5;
+  assign \$244  = \$243 ;
+  assign \$262  = 3'h5;
+  assign \$306  = \$305 ;
+  assign \$316  = \$315 ;
+  assign \$325  = \$324 ;
+  assign \$336  = \$335 ;
+  assign \$348  = \$347 ;
+  assign \$359  = \$358 ;
+  assign \$374  = { 1'h0, it_box0 };
+  assign \$375  = { 2'h0, it_box1, 5'h00 };
+  assign \$414  = 3'h5;
+  assign \$433  = 3'h5;
 endmodule
 
 (* generator = "Amaranth" *)
@@ -39155,7 +39831,7 @@ module \rrt_axi.system.core2.tree.fifo (rst, w_en, r_en, r_rdy, r_data, \soft , 
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6460$0 , \port$6464$0 , map_data, \soft , \config , stop, \port$7945$0 , nodes__valid, \done$76 , map__en, clk);
+module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6576$0 , \port$6580$0 , map_data, \soft , \config , stop, nodes__payload, nodes__valid, \done$81 , map__en, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$30  = 0;
   input rst;
   wire rst;
@@ -39163,10 +39839,10 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6460$0 , \port$646
   wire start;
   input nodes__ready;
   wire nodes__ready;
-  output [6:0] \port$6460$0 ;
-  wire [6:0] \port$6460$0 ;
-  output [6:0] \port$6464$0 ;
-  wire [6:0] \port$6464$0 ;
+  output [6:0] \port$6576$0 ;
+  wire [6:0] \port$6576$0 ;
+  output [6:0] \port$6580$0 ;
+  wire [6:0] \port$6580$0 ;
   input map_data;
   wire map_data;
   input \soft ;
@@ -39175,26 +39851,38 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6460$0 , \port$646
   wire [399:0] \config ;
   input stop;
   wire stop;
-  (* init = 98'h0000000000000000000000000 *)
-  output [97:0] \port$7945$0 ;
-  wire [97:0] \port$7945$0 ;
+  output [99:0] nodes__payload;
+  wire [99:0] nodes__payload;
   output nodes__valid;
   reg nodes__valid;
-  output \done$76 ;
-  reg \done$76  = 1'h0;
+  output \done$81 ;
+  reg \done$81  = 1'h0;
   output map__en;
   wire map__en;
   input clk;
   wire clk;
   wire \$1 ;
   wire \$10 ;
-  reg \$100 ;
-  reg [63:0] \$101 ;
-  reg [79:0] \$102 ;
-  reg [8:0] \$103 ;
-  wire [6:0] \$104 ;
-  wire [6:0] \$105 ;
+  reg [8:0] \$100 ;
+  reg \$101 ;
+  reg \$102 ;
+  reg \$103 ;
+  reg \$104 ;
+  reg \$105 ;
+  reg \$106 ;
+  reg [31:0] \$107 ;
+  reg [31:0] \$108 ;
+  reg [9:0] \$109 ;
   wire \$11 ;
+  reg [3:0] \$110 ;
+  reg [8:0] \$111 ;
+  reg [79:0] \$112 ;
+  reg [8:0] \$113 ;
+  reg \$114 ;
+  reg [63:0] \$115 ;
+  reg [79:0] \$116 ;
+  wire [6:0] \$117 ;
+  wire [6:0] \$118 ;
   wire \$12 ;
   wire \$13 ;
   wire \$14 ;
@@ -39262,7 +39950,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6460$0 , \port$646
   wire \$70 ;
   wire \$71 ;
   wire \$72 ;
-  wire [32:0] \$73 ;
+  wire \$73 ;
   wire \$74 ;
   wire \$75 ;
   wire \$76 ;
@@ -39270,27 +39958,27 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6460$0 , \port$646
   wire \$78 ;
   wire \$79 ;
   wire \$8 ;
-  wire [32:0] \$80 ;
-  wire [10:0] \$81 ;
+  wire \$80 ;
+  wire \$81 ;
   wire \$82 ;
-  wire [10:0] \$83 ;
-  reg [97:0] \$84 ;
-  reg [97:0] \$85  = 98'h0000000000000000000000000;
-  reg [2:0] \$86 ;
-  reg [63:0] \$87 ;
-  reg [79:0] \$88 ;
-  reg [8:0] \$89 ;
+  wire \$83 ;
+  wire \$84 ;
+  wire \$85 ;
+  wire [32:0] \$86 ;
+  wire \$87 ;
+  wire \$88 ;
+  wire \$89 ;
   wire \$9 ;
-  reg \$90 ;
-  reg \$91 ;
-  reg \$92 ;
-  reg \$93 ;
-  reg [31:0] \$94 ;
-  reg [31:0] \$95 ;
-  reg [9:0] \$96 ;
-  reg [3:0] \$97 ;
-  reg [79:0] \$98 ;
-  reg [8:0] \$99 ;
+  wire \$90 ;
+  wire \$91 ;
+  wire \$92 ;
+  wire [32:0] \$93 ;
+  wire [10:0] \$94 ;
+  wire \$95 ;
+  wire [10:0] \$96 ;
+  reg [2:0] \$97 ;
+  reg [63:0] \$98 ;
+  reg [79:0] \$99 ;
   reg accept;
   reg [9:0] accepted = 10'h000;
   wire [79:0] best_state;
@@ -39329,7 +40017,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6460$0 , \port$646
   wire signed [31:0] \config.step ;
   wire [9:0] count;
   wire done;
-  wire \done$67 ;
+  wire \done$71 ;
   reg [3:0] extend_state = 4'h0;
   wire free;
   wire full;
@@ -39371,7 +40059,6 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6460$0 , \port$646
   wire signed [15:0] \node.theta ;
   wire signed [31:0] \node.x ;
   wire signed [31:0] \node.y ;
-  wire [99:0] nodes__payload;
   wire [1:0] \nodes__payload.core ;
   wire [8:0] \nodes__payload.index ;
   wire [8:0] \nodes__payload.parent ;
@@ -39394,6 +40081,10 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6460$0 , \port$646
   wire signed [15:0] \pend_state.theta ;
   wire signed [31:0] \pend_state.x ;
   wire signed [31:0] \pend_state.y ;
+  reg probe_go;
+  reg probe_req;
+  reg probe_wins = 1'h0;
+  reg probed = 1'h0;
   reg q_issue;
   wire q_ready;
   wire [63:0] q_sample;
@@ -39407,7 +40098,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6460$0 , \port$646
   wire signed [31:0] \r_state.x ;
   wire signed [31:0] \r_state.y ;
   wire ready;
-  wire \ready$61 ;
+  wire \ready$65 ;
   wire [99:0] rec;
   wire [1:0] \rec.core ;
   wire [8:0] \rec.index ;
@@ -39443,8 +40134,8 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6460$0 , \port$646
   reg [2:0] search_state = 3'h0;
   wire [31:0] seed;
   reg stale = 1'h0;
-  reg \start$64 ;
-  reg \start$66 ;
+  reg \start$68 ;
+  reg \start$70 ;
   wire signed [31:0] step;
   reg take;
   assign full = accepted == 10'h200;
@@ -39463,126 +40154,141 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6460$0 , \port$646
   assign \$12  = stale & \$11 ;
   assign \$13  = ~ stale;
   assign \$14  = ~ running;
-  assign \$15  = pend & ready;
+  assign \$15  = stale & probed;
   assign \$16  = ~ pend;
-  assign \$17  = \$16  & sample__valid;
+  assign \$17  = probe_req & \$16 ;
   assign \$18  = \$17  & ready;
-  assign \$19  = ~ running;
-  assign \$20  = take | \$19 ;
-  assign \$21  = | count;
-  assign \$22  = ~ clear;
-  assign \$23  = ready & \$22 ;
-  assign \$24  = \$23  & \ready$61 ;
-  assign \$25  = ~ \start$64 ;
-  assign \$26  = done & \$25 ;
-  assign \$27  = ~ \start$66 ;
-  assign \$28  = \done$67  & \$27 ;
-  assign \$29  = ~ free;
-  assign \$30  = ~ pend;
-  assign \$31  = ~ pend;
-  assign \$32  = ! search_state;
-  assign \$33  = search_state == 1'h1;
-  assign \$34  = search_state == 2'h2;
-  assign \$35  = search_state == 2'h3;
-  assign \$36  = search_state == 3'h4;
-  assign \$37  = search_state == 3'h5;
-  assign \$38  = ! extend_state;
-  assign \$39  = extend_state == 1'h1;
-  assign \$40  = extend_state == 2'h2;
-  assign \$41  = extend_state == 2'h3;
-  assign \$42  = extend_state == 3'h4;
-  assign \$43  = extend_state == 3'h5;
-  assign \$44  = extend_state == 3'h6;
-  assign \$45  = extend_state == 3'h7;
-  assign \$46  = extend_state == 4'h8;
-  assign \$47  = running & pend;
-  assign \$48  = \$47  & ready;
-  assign \$49  = running & sample__valid;
-  assign \$50  = \$49  & ready;
-  assign \$51  = ~ pend;
-  assign \$52  = \$50  & \$51 ;
-  assign \$53  = running & sample__valid;
-  assign \$54  = ~ q_start;
-  assign \$55  = ready & \$54 ;
-  assign \$56  = ~ c_sent;
-  assign \$57  = stale & \$56 ;
-  assign \$58  = ~ running;
-  assign \$59  = pend & ready;
-  assign \$60  = ~ pend;
-  assign \$61  = \$60  & sample__valid;
-  assign \$62  = \$61  & ready;
-  assign \$63  = ~ c_start;
-  assign \$64  = ready & \$63 ;
-  assign \$65  = ~ running;
-  assign \$66  = take | \$65 ;
-  assign \$67  = ~ running;
-  assign \$68  = take | \$67 ;
-  assign \$69  = queried | q_issue;
-  assign \$70  = ~ clear;
-  assign \$71  = ready & \$70 ;
-  assign \$72  = \$71  & \ready$61 ;
-  assign \$73  = samples + 1'h1;
-  assign \$74  = ~ \start$64 ;
-  assign \$75  = done & \$74 ;
-  assign \$76  = ~ \start$66 ;
-  assign \$77  = \done$67  & \$76 ;
-  assign \$78  = ~ free;
-  assign \$79  = ~ pend;
-  assign \$80  = rejections + 1'h1;
-  assign \$81  = accepted + 1'h1;
-  assign \$82  = ~ pend;
-  assign \$83  = accepted + 1'h1;
+  assign \$19  = pend & ready;
+  assign \$20  = ~ pend;
+  assign \$21  = \$20  & sample__valid;
+  assign \$22  = \$21  & ready;
+  assign \$23  = ~ running;
+  assign \$24  = take | \$23 ;
+  assign \$25  = | count;
+  assign \$26  = ~ clear;
+  assign \$27  = ready & \$26 ;
+  assign \$28  = \$27  & \ready$65 ;
+  assign \$29  = ~ \start$68 ;
+  assign \$30  = done & \$29 ;
+  assign \$31  = ~ \start$70 ;
+  assign \$32  = \done$71  & \$31 ;
+  assign \$33  = ~ free;
+  assign \$34  = ~ pend;
+  assign \$35  = ~ pend;
+  assign \$36  = ! search_state;
+  assign \$37  = search_state == 1'h1;
+  assign \$38  = search_state == 2'h2;
+  assign \$39  = search_state == 2'h3;
+  assign \$40  = search_state == 3'h4;
+  assign \$41  = search_state == 3'h5;
+  assign \$42  = search_state == 3'h6;
+  assign \$43  = search_state == 3'h7;
+  assign \$44  = ! extend_state;
+  assign \$45  = extend_state == 1'h1;
+  assign \$46  = extend_state == 2'h2;
+  assign \$47  = extend_state == 2'h3;
+  assign \$48  = extend_state == 3'h4;
+  assign \$49  = extend_state == 3'h5;
+  assign \$50  = extend_state == 3'h6;
+  assign \$51  = extend_state == 3'h7;
+  assign \$52  = extend_state == 4'h8;
+  assign \$53  = running & pend;
+  assign \$54  = \$53  & ready;
+  assign \$55  = running & sample__valid;
+  assign \$56  = \$55  & ready;
+  assign \$57  = ~ pend;
+  assign \$58  = \$56  & \$57 ;
+  assign \$59  = running & sample__valid;
+  assign \$60  = ~ q_start;
+  assign \$61  = ready & \$60 ;
+  assign \$62  = ~ c_sent;
+  assign \$63  = stale & \$62 ;
+  assign \$64  = ~ running;
+  assign \$65  = stale & probed;
+  assign \$66  = ~ pend;
+  assign \$67  = probe_req & \$66 ;
+  assign \$68  = \$67  & ready;
+  assign \$69  = pend & ready;
+  assign \$70  = ~ pend;
+  assign \$71  = \$70  & sample__valid;
+  assign \$72  = \$71  & ready;
+  assign \$73  = ~ c_start;
+  assign \$74  = ready & \$73 ;
+  assign \$75  = r_index == c_index;
+  assign \$76  = ~ c_start;
+  assign \$77  = ready & \$76 ;
+  assign \$78  = ~ running;
+  assign \$79  = take | \$78 ;
+  assign \$80  = ~ running;
+  assign \$81  = take | \$80 ;
+  assign \$82  = queried | q_issue;
+  assign \$83  = ~ clear;
+  assign \$84  = ready & \$83 ;
+  assign \$85  = \$84  & \ready$65 ;
+  assign \$86  = samples + 1'h1;
+  assign \$87  = ~ \start$68 ;
+  assign \$88  = done & \$87 ;
+  assign \$89  = ~ \start$70 ;
+  assign \$90  = \done$71  & \$89 ;
+  assign \$91  = ~ free;
+  assign \$92  = ~ pend;
+  assign \$93  = rejections + 1'h1;
+  assign \$94  = accepted + 1'h1;
+  assign \$95  = ~ pend;
+  assign \$96  = accepted + 1'h1;
   always @(posedge clk)
-    \$85  <= \$84 ;
+    search_state <= \$97 ;
   always @(posedge clk)
-    search_state <= \$86 ;
+    s_sample <= \$98 ;
   always @(posedge clk)
-    s_sample <= \$87 ;
+    s_node <= \$99 ;
   always @(posedge clk)
-    s_node <= \$88 ;
+    s_parent <= \$100 ;
   always @(posedge clk)
-    s_parent <= \$89 ;
+    c_sent <= \$101 ;
   always @(posedge clk)
-    c_sent <= \$90 ;
+    stale <= \$102 ;
   always @(posedge clk)
-    stale <= \$91 ;
+    probed <= \$103 ;
   always @(posedge clk)
-    pend <= \$92 ;
+    probe_wins <= \$104 ;
   always @(posedge clk)
-    \done$76  <= \$93 ;
+    pend <= \$105 ;
   always @(posedge clk)
-    samples <= \$94 ;
+    \done$81  <= \$106 ;
   always @(posedge clk)
-    rejections <= \$95 ;
+    samples <= \$107 ;
   always @(posedge clk)
-    accepted <= \$96 ;
+    rejections <= \$108 ;
   always @(posedge clk)
-    extend_state <= \$97 ;
+    accepted <= \$109 ;
   always @(posedge clk)
-    ins_state <= \$98 ;
+    extend_state <= \$110 ;
   always @(posedge clk)
-    c_index <= \$99 ;
+    parent <= \$111 ;
   always @(posedge clk)
-    running <= \$100 ;
+    ins_state <= \$112 ;
   always @(posedge clk)
-    sample <= \$101 ;
+    c_index <= \$113 ;
   always @(posedge clk)
-    node <= \$102 ;
+    running <= \$114 ;
   always @(posedge clk)
-    parent <= \$103 ;
+    sample <= \$115 ;
+  always @(posedge clk)
+    node <= \$116 ;
   \rrt_axi.system.core3.col  col (
     .clk(clk),
-    .done(\done$67 ),
+    .done(\done$71 ),
     .free(free),
     .map_data(map_data),
     .map_en(map__en),
     .p0(p0),
     .p1(p1),
-    .\port$6460$0 (\$104 ),
-    .\port$6464$0 (\$105 ),
+    .\port$6576$0 (\$117 ),
+    .\port$6580$0 (\$118 ),
     .rst(rst),
     .\soft (\soft ),
-    .start(\start$66 )
+    .start(\start$70 )
   );
   \rrt_axi.system.core3.ext  ext (
     .clk(clk),
@@ -39590,17 +40296,17 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6460$0 , \port$646
     .init(init),
     .\new (\new ),
     .node(node),
-    .\port$6682$320 (\config [367:320]),
-    .ready(\ready$61 ),
+    .\port$6798$320 (\config [367:320]),
+    .ready(\ready$65 ),
     .rst(rst),
     .sample(sample),
     .\soft (\soft ),
-    .start(\start$64 )
+    .start(\start$68 )
   );
   \rrt_axi.system.core3.sampler  sampler (
     .clk(clk),
     .load(load),
-    .\port$6682$112 (\config [319:112]),
+    .\port$6798$112 (\config [319:112]),
     .rst(rst),
     .sample__payload(q_sample),
     .sample__ready(sample__ready),
@@ -39609,6 +40315,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6460$0 , \port$646
     .\soft (\soft )
   );
   \rrt_axi.system.core3.tree  tree (
+    .best_idx(r_index),
     .c_index(c_index),
     .c_start(c_start),
     .c_taken(c_taken),
@@ -39620,55 +40327,11 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6460$0 , \port$646
     .q_ready(q_ready),
     .q_sample(q_sample),
     .q_start(q_start),
-    .r_index(r_index),
     .r_state(r_state),
     .ready(ready),
     .rst(rst),
     .\soft (\soft )
   );
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
-    \$84  = \$85 ;
-    casez (extend_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          if (\$72 ) begin
-            \$84 [8:0] = 9'h000;
-            \$84 [17:9] = 9'h000;
-            \$84 [97:18] = \config [111:32];
-          end
-      4'h4:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          if (\$77 ) begin
-            if (\$78 ) begin
-            end else if (\$79 ) begin
-              \$84 [8:0] = accepted[8:0];
-              \$84 [17:9] = parent;
-              \$84 [97:18] = \new ;
-            end
-          end
-      4'h8:
-          if (\$82 ) begin
-            \$84 [8:0] = accepted[8:0];
-            \$84 [17:9] = parent;
-            \$84 [97:18] = \new ;
-          end
-    endcase
-    if (\soft ) begin
-      \$84  = 98'h0000000000000000000000000;
-    end
-    if (rst) begin
-      \$84  = 98'h0000000000000000000000000;
-    end
-  end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
     ins_start = 1'h0;
@@ -39683,9 +40346,11 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6460$0 , \port$646
           /* empty */;
       3'h3:
           if (\$14 ) begin
+          end else if (\$15 ) begin
           end else if (stale) begin
+          end else if (\$18 ) begin
           end else if (take) begin
-            if (\$15 ) begin
+            if (\$19 ) begin
               ins_start = 1'h1;
             end
           end else if (pend) begin
@@ -39712,10 +40377,12 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6460$0 , \port$646
           /* empty */;
       3'h3:
           if (\$14 ) begin
+          end else if (\$15 ) begin
           end else if (stale) begin
+          end else if (\$18 ) begin
           end else if (take) begin
-            if (\$15 ) begin
-            end else if (\$18 ) begin
+            if (\$19 ) begin
+            end else if (\$22 ) begin
               sample__ready = 1'h1;
             end
           end
@@ -39740,10 +40407,12 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6460$0 , \port$646
           /* empty */;
       3'h3:
           if (\$14 ) begin
+          end else if (\$15 ) begin
           end else if (stale) begin
+          end else if (\$18 ) begin
           end else if (take) begin
-            if (\$15 ) begin
-            end else if (\$18 ) begin
+            if (\$19 ) begin
+            end else if (\$22 ) begin
               q_start = 1'h1;
             end
           end
@@ -39768,10 +40437,12 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6460$0 , \port$646
           /* empty */;
       3'h3:
           if (\$14 ) begin
+          end else if (\$15 ) begin
           end else if (stale) begin
+          end else if (\$18 ) begin
           end else if (take) begin
-            if (\$15 ) begin
-            end else if (\$18 ) begin
+            if (\$19 ) begin
+            end else if (\$22 ) begin
               q_issue = 1'h1;
             end
           end
@@ -39780,6 +40451,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6460$0 , \port$646
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
     linked = 1'h0;
+    (* full_case = 1 *)
     casez (search_state)
       3'h0:
           /* empty */;
@@ -39791,9 +40463,13 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6460$0 , \port$646
           /* empty */;
       3'h3:
           /* empty */;
+      3'h5:
+          /* empty */;
+      3'h7:
+          /* empty */;
       3'h4:
           /* empty */;
-      3'h5:
+      3'h6:
           if (q_ready) begin
             linked = 1'h1;
           end
@@ -39802,6 +40478,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6460$0 , \port$646
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
     queried = 1'h0;
+    (* full_case = 1 *)
     casez (search_state)
       3'h0:
           /* empty */;
@@ -39811,9 +40488,13 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6460$0 , \port$646
           queried = 1'h1;
       3'h3:
           queried = 1'h1;
+      3'h5:
+          queried = 1'h1;
+      3'h7:
+          queried = 1'h1;
       3'h4:
           queried = 1'h1;
-      3'h5:
+      3'h6:
           queried = 1'h1;
     endcase
   end
@@ -39832,14 +40513,18 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6460$0 , \port$646
           end
       3'h3:
           if (\$14 ) begin
+          end else if (\$15 ) begin
           end else if (stale) begin
             c_start = 1'h1;
           end
+      3'h5:
+          c_start = 1'h1;
     endcase
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
     s_hold = 1'h0;
+    (* full_case = 1 *)
     casez (search_state)
       3'h0:
           /* empty */;
@@ -39849,10 +40534,33 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6460$0 , \port$646
           /* empty */;
       3'h3:
           s_hold = \$13 ;
+      3'h5:
+          /* empty */;
+      3'h7:
+          /* empty */;
       3'h4:
           /* empty */;
-      3'h5:
+      3'h6:
           s_hold = 1'h1;
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
+    probe_go = 1'h0;
+    casez (search_state)
+      3'h0:
+          /* empty */;
+      3'h1:
+          /* empty */;
+      3'h2:
+          /* empty */;
+      3'h3:
+          if (\$14 ) begin
+          end else if (\$15 ) begin
+          end else if (stale) begin
+          end else if (\$18 ) begin
+            probe_go = 1'h1;
+          end
     endcase
   end
   always @* begin
@@ -39907,7 +40615,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6460$0 , \port$646
           /* empty */;
       4'h1:
           if (ready) begin
-            if (\$21 ) begin
+            if (\$25 ) begin
               clear = 1'h1;
             end
           end
@@ -39922,7 +40630,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6460$0 , \port$646
       4'h1:
           /* empty */;
       4'h2:
-          if (\$24 ) begin
+          if (\$28 ) begin
             accept = 1'h1;
           end
       4'h4:
@@ -39932,14 +40640,14 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6460$0 , \port$646
       4'h6:
           /* empty */;
       4'h7:
-          if (\$28 ) begin
-            if (\$29 ) begin
-            end else if (\$30 ) begin
+          if (\$32 ) begin
+            if (\$33 ) begin
+            end else if (\$34 ) begin
               accept = 1'h1;
             end
           end
       4'h8:
-          if (\$31 ) begin
+          if (\$35 ) begin
             accept = 1'h1;
           end
     endcase
@@ -39963,7 +40671,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6460$0 , \port$646
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
-    \start$64  = 1'h0;
+    \start$68  = 1'h0;
     casez (extend_state)
       4'h0:
           /* empty */;
@@ -39974,12 +40682,12 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6460$0 , \port$646
       4'h4:
           /* empty */;
       4'h5:
-          \start$64  = 1'h1;
+          \start$68  = 1'h1;
     endcase
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
-    \start$66  = 1'h0;
+    \start$70  = 1'h0;
     casez (extend_state)
       4'h0:
           /* empty */;
@@ -39992,8 +40700,28 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6460$0 , \port$646
       4'h5:
           /* empty */;
       4'h6:
-          if (\$26 ) begin
-            \start$66  = 1'h1;
+          if (\$30 ) begin
+            \start$70  = 1'h1;
+          end
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
+    probe_req = 1'h0;
+    casez (extend_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          /* empty */;
+      4'h4:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          if (\$30 ) begin
+            probe_req = 1'h1;
           end
     endcase
   end
@@ -40023,246 +40751,354 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6460$0 , \port$646
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
-    \$86  = search_state;
+    \$97  = search_state;
+    (* full_case = 1 *)
     casez (search_state)
       3'h0:
-          if (\$48 ) begin
-            \$86  = 3'h1;
-          end else if (\$52 ) begin
-            \$86  = 3'h2;
+          if (\$54 ) begin
+            \$97  = 3'h1;
+          end else if (\$58 ) begin
+            \$97  = 3'h2;
           end
       3'h1:
           if (q_ready) begin
             (* full_case = 1 *)
-            if (\$53 ) begin
-              \$86  = 3'h2;
+            if (\$59 ) begin
+              \$97  = 3'h2;
             end else begin
-              \$86  = 3'h0;
+              \$97  = 3'h0;
             end
           end
       3'h2:
-          if (\$55 ) begin
-            \$86  = 3'h3;
+          if (\$61 ) begin
+            \$97  = 3'h3;
           end
       3'h3:
-          if (\$58 ) begin
-            \$86  = 3'h0;
+          if (\$64 ) begin
+            \$97  = 3'h0;
+          end else if (\$65 ) begin
           end else if (stale) begin
-            \$86  = 3'h4;
+            \$97  = 3'h4;
+          end else if (\$68 ) begin
+            \$97  = 3'h5;
           end else if (take) begin
             (* full_case = 1 *)
-            if (\$59 ) begin
-              \$86  = 3'h1;
-            end else if (\$62 ) begin
-              \$86  = 3'h2;
+            if (\$69 ) begin
+              \$97  = 3'h1;
+            end else if (\$72 ) begin
+              \$97  = 3'h2;
             end else begin
-              \$86  = 3'h0;
+              \$97  = 3'h0;
             end
           end else if (pend) begin
-            \$86  = 3'h5;
-          end
-      3'h4:
-          if (\$64 ) begin
-            \$86  = 3'h3;
+            \$97  = 3'h6;
           end
       3'h5:
+          \$97  = 3'h7;
+      3'h7:
+          if (\$74 ) begin
+            \$97  = 3'h3;
+          end
+      3'h4:
+          if (\$77 ) begin
+            \$97  = 3'h3;
+          end
+      3'h6:
           if (q_ready) begin
             (* full_case = 1 *)
-            if (\$68 ) begin
-              \$86  = 3'h0;
+            if (\$81 ) begin
+              \$97  = 3'h0;
             end else begin
-              \$86  = 3'h3;
+              \$97  = 3'h3;
             end
-          end else if (\$66 ) begin
-            \$86  = 3'h1;
+          end else if (\$79 ) begin
+            \$97  = 3'h1;
           end
     endcase
     if (\soft ) begin
-      \$86  = 3'h0;
+      \$97  = 3'h0;
     end
     if (rst) begin
-      \$86  = 3'h0;
+      \$97  = 3'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
-    \$87  = s_sample;
+    \$98  = s_sample;
     casez (search_state)
       3'h0:
-          if (\$48 ) begin
-          end else if (\$52 ) begin
-            \$87  = q_sample;
+          if (\$54 ) begin
+          end else if (\$58 ) begin
+            \$98  = q_sample;
           end
       3'h1:
           if (q_ready) begin
-            if (\$53 ) begin
-              \$87  = q_sample;
-            end
-          end
-      3'h2:
-          /* empty */;
-      3'h3:
-          if (\$58 ) begin
-          end else if (stale) begin
-          end else if (take) begin
             if (\$59 ) begin
-            end else if (\$62 ) begin
-              \$87  = q_sample;
+              \$98  = q_sample;
+            end
+          end
+      3'h2:
+          /* empty */;
+      3'h3:
+          if (\$64 ) begin
+          end else if (\$65 ) begin
+          end else if (stale) begin
+          end else if (\$68 ) begin
+          end else if (take) begin
+            if (\$69 ) begin
+            end else if (\$72 ) begin
+              \$98  = q_sample;
             end
           end
     endcase
     if (\soft ) begin
-      \$87  = 64'h0000000000000000;
+      \$98  = 64'h0000000000000000;
     end
     if (rst) begin
-      \$87  = 64'h0000000000000000;
+      \$98  = 64'h0000000000000000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
-    \$88  = s_node;
+    \$99  = s_node;
     casez (search_state)
       3'h0:
           /* empty */;
       3'h1:
           /* empty */;
       3'h2:
-          if (\$55 ) begin
-            \$88  = best_state;
+          if (\$61 ) begin
+            \$99  = best_state;
           end
       3'h3:
+          if (\$64 ) begin
+          end else if (\$65 ) begin
+            if (probe_wins) begin
+              \$99  = ins_state;
+            end
+          end
+      3'h5:
+          /* empty */;
+      3'h7:
           /* empty */;
       3'h4:
-          if (\$64 ) begin
-            \$88  = best_state;
+          if (\$77 ) begin
+            \$99  = best_state;
           end
     endcase
     if (\soft ) begin
-      \$88  = 80'h00000000000000000000;
+      \$99  = 80'h00000000000000000000;
     end
     if (rst) begin
-      \$88  = 80'h00000000000000000000;
+      \$99  = 80'h00000000000000000000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
-    \$89  = s_parent;
+    \$100  = s_parent;
     casez (search_state)
       3'h0:
           /* empty */;
       3'h1:
           /* empty */;
       3'h2:
-          if (\$55 ) begin
-            \$89  = r_index;
+          if (\$61 ) begin
+            \$100  = r_index;
           end
       3'h3:
+          if (\$64 ) begin
+          end else if (\$65 ) begin
+            if (probe_wins) begin
+              \$100  = c_index;
+            end
+          end
+      3'h5:
+          /* empty */;
+      3'h7:
           /* empty */;
       3'h4:
-          if (\$64 ) begin
-            \$89  = r_index;
+          if (\$77 ) begin
+            \$100  = r_index;
           end
     endcase
     if (\soft ) begin
-      \$89  = 9'h000;
+      \$100  = 9'h000;
     end
     if (rst) begin
-      \$89  = 9'h000;
+      \$100  = 9'h000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
-    \$90  = c_sent;
+    \$101  = c_sent;
     casez (search_state)
       3'h0:
           /* empty */;
       3'h1:
           /* empty */;
       3'h2:
-          if (\$55 ) begin
-            \$90  = 1'h0;
-          end else if (\$57 ) begin
-            \$90  = c_taken;
+          if (\$61 ) begin
+            \$101  = 1'h0;
+          end else if (\$63 ) begin
+            \$101  = c_taken;
           end
     endcase
     casez (extend_state)
       4'h0:
           if (start) begin
-            \$90  = 1'h0;
+            \$101  = 1'h0;
           end
     endcase
     if (\soft ) begin
-      \$90  = 1'h0;
+      \$101  = 1'h0;
     end
     if (rst) begin
-      \$90  = 1'h0;
+      \$101  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
-    \$91  = stale;
+    \$102  = stale;
     casez (search_state)
       3'h0:
           /* empty */;
       3'h1:
           /* empty */;
       3'h2:
-          if (\$55 ) begin
+          if (\$61 ) begin
             if (c_sent) begin
-              \$91  = 1'h0;
+              \$102  = 1'h0;
             end
           end
       3'h3:
+          if (\$64 ) begin
+          end else if (\$65 ) begin
+            \$102  = 1'h0;
+          end
+      3'h5:
+          /* empty */;
+      3'h7:
           /* empty */;
       3'h4:
+          if (\$77 ) begin
+            \$102  = 1'h0;
+          end
+    endcase
+    if (accept) begin
+      \$102  = \$82 ;
+    end
+    casez (extend_state)
+      4'h0:
+          if (start) begin
+            \$102  = 1'h0;
+          end
+    endcase
+    if (\soft ) begin
+      \$102  = 1'h0;
+    end
+    if (rst) begin
+      \$102  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
+    \$103  = probed;
+    (* full_case = 1 *)
+    casez (search_state)
+      3'h0:
+          /* empty */;
+      3'h1:
+          /* empty */;
+      3'h2:
+          /* empty */;
+      3'h3:
           if (\$64 ) begin
-            \$91  = 1'h0;
+          end else if (\$65 ) begin
+          end else if (stale) begin
+          end else if (\$68 ) begin
+          end else if (take) begin
+            \$103  = 1'h0;
+          end
+      3'h5:
+          /* empty */;
+      3'h7:
+          if (\$74 ) begin
+            \$103  = 1'h1;
+          end
+      3'h4:
+          /* empty */;
+      3'h6:
+          if (take) begin
+            \$103  = 1'h0;
           end
     endcase
-    if (accept) begin
-      \$91  = \$69 ;
-    end
     casez (extend_state)
       4'h0:
           if (start) begin
-            \$91  = 1'h0;
+            \$103  = 1'h0;
           end
     endcase
     if (\soft ) begin
-      \$91  = 1'h0;
+      \$103  = 1'h0;
     end
     if (rst) begin
-      \$91  = 1'h0;
+      \$103  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
-    \$92  = pend;
+    \$104  = probe_wins;
+    casez (search_state)
+      3'h0:
+          /* empty */;
+      3'h1:
+          /* empty */;
+      3'h2:
+          /* empty */;
+      3'h3:
+          /* empty */;
+      3'h5:
+          /* empty */;
+      3'h7:
+          if (\$74 ) begin
+            \$104  = \$75 ;
+          end
+    endcase
+    if (\soft ) begin
+      \$104  = 1'h0;
+    end
+    if (rst) begin
+      \$104  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
+    \$105  = pend;
     if (accept) begin
-      \$92  = 1'h1;
+      \$105  = 1'h1;
     end else if (linked) begin
-      \$92  = 1'h0;
+      \$105  = 1'h0;
     end
     casez (extend_state)
       4'h0:
           if (start) begin
-            \$92  = 1'h0;
+            \$105  = 1'h0;
           end
     endcase
     if (\soft ) begin
-      \$92  = 1'h0;
+      \$105  = 1'h0;
     end
     if (rst) begin
-      \$92  = 1'h0;
+      \$105  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
-    \$93  = \done$76 ;
+    \$106  = \done$81 ;
     casez (extend_state)
       4'h0:
           if (start) begin
-            \$93  = 1'h0;
+            \$106  = 1'h0;
           end
       4'h1:
           /* empty */;
@@ -40270,7 +41106,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6460$0 , \port$646
           /* empty */;
       4'h4:
           if (stop) begin
-            \$93  = 1'h1;
+            \$106  = 1'h1;
           end
       4'h5:
           /* empty */;
@@ -40283,24 +41119,24 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6460$0 , \port$646
       4'h3:
           if (nodes__ready) begin
             if (full) begin
-              \$93  = 1'h1;
+              \$106  = 1'h1;
             end
           end
     endcase
     if (\soft ) begin
-      \$93  = 1'h0;
+      \$106  = 1'h0;
     end
     if (rst) begin
-      \$93  = 1'h0;
+      \$106  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
-    \$94  = samples;
+    \$107  = samples;
     casez (extend_state)
       4'h0:
           if (start) begin
-            \$94  = 32'd0;
+            \$107  = 32'd0;
           end
       4'h1:
           /* empty */;
@@ -40309,23 +41145,23 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6460$0 , \port$646
       4'h4:
           if (stop) begin
           end else if (s_hold) begin
-            \$94  = \$73 [31:0];
+            \$107  = \$86 [31:0];
           end
     endcase
     if (\soft ) begin
-      \$94  = 32'd0;
+      \$107  = 32'd0;
     end
     if (rst) begin
-      \$94  = 32'd0;
+      \$107  = 32'd0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
-    \$95  = rejections;
+    \$108  = rejections;
     casez (extend_state)
       4'h0:
           if (start) begin
-            \$95  = 32'd0;
+            \$108  = 32'd0;
           end
       4'h1:
           /* empty */;
@@ -40338,32 +41174,32 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6460$0 , \port$646
       4'h6:
           /* empty */;
       4'h7:
-          if (\$77 ) begin
-            if (\$78 ) begin
-              \$95  = \$80 [31:0];
+          if (\$90 ) begin
+            if (\$91 ) begin
+              \$108  = \$93 [31:0];
             end
           end
     endcase
     if (\soft ) begin
-      \$95  = 32'd0;
+      \$108  = 32'd0;
     end
     if (rst) begin
-      \$95  = 32'd0;
+      \$108  = 32'd0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
-    \$96  = accepted;
+    \$109  = accepted;
     casez (extend_state)
       4'h0:
           if (start) begin
-            \$96  = 10'h000;
+            \$109  = 10'h000;
           end
       4'h1:
           /* empty */;
       4'h2:
-          if (\$72 ) begin
-            \$96  = 10'h001;
+          if (\$85 ) begin
+            \$109  = 10'h001;
           end
       4'h4:
           /* empty */;
@@ -40372,173 +41208,206 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6460$0 , \port$646
       4'h6:
           /* empty */;
       4'h7:
-          if (\$77 ) begin
-            if (\$78 ) begin
-            end else if (\$79 ) begin
-              \$96  = \$81 [9:0];
+          if (\$90 ) begin
+            if (\$91 ) begin
+            end else if (\$92 ) begin
+              \$109  = \$94 [9:0];
             end
           end
       4'h8:
-          if (\$82 ) begin
-            \$96  = \$83 [9:0];
+          if (\$95 ) begin
+            \$109  = \$96 [9:0];
           end
     endcase
     if (\soft ) begin
-      \$96  = 10'h000;
+      \$109  = 10'h000;
     end
     if (rst) begin
-      \$96  = 10'h000;
+      \$109  = 10'h000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
-    \$97  = extend_state;
+    \$110  = extend_state;
     casez (extend_state)
       4'h0:
           if (start) begin
-            \$97  = 4'h1;
+            \$110  = 4'h1;
           end
       4'h1:
           if (ready) begin
-            \$97  = 4'h2;
+            \$110  = 4'h2;
           end
       4'h2:
-          if (\$72 ) begin
-            \$97  = 4'h3;
+          if (\$85 ) begin
+            \$110  = 4'h3;
           end
       4'h4:
           if (stop) begin
-            \$97  = 4'h0;
+            \$110  = 4'h0;
           end else if (s_hold) begin
-            \$97  = 4'h5;
+            \$110  = 4'h5;
           end
       4'h5:
-          \$97  = 4'h6;
+          \$110  = 4'h6;
       4'h6:
-          if (\$75 ) begin
-            \$97  = 4'h7;
+          if (\$88 ) begin
+            \$110  = 4'h7;
           end
       4'h7:
-          if (\$77 ) begin
+          if (\$90 ) begin
             (* full_case = 1 *)
-            if (\$78 ) begin
-              \$97  = 4'h4;
-            end else if (\$79 ) begin
-              \$97  = 4'h3;
+            if (\$91 ) begin
+              \$110  = 4'h4;
+            end else if (\$92 ) begin
+              \$110  = 4'h3;
             end else begin
-              \$97  = 4'h8;
+              \$110  = 4'h8;
             end
           end
       4'h8:
-          if (\$82 ) begin
-            \$97  = 4'h3;
+          if (\$95 ) begin
+            \$110  = 4'h3;
           end
       4'h3:
           if (nodes__ready) begin
             (* full_case = 1 *)
             if (full) begin
-              \$97  = 4'h0;
+              \$110  = 4'h0;
             end else begin
-              \$97  = 4'h4;
+              \$110  = 4'h4;
             end
           end
     endcase
     if (\soft ) begin
-      \$97  = 4'h0;
+      \$110  = 4'h0;
     end
     if (rst) begin
-      \$97  = 4'h0;
+      \$110  = 4'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
-    \$98  = ins_state;
+    \$111  = parent;
     casez (extend_state)
       4'h0:
           /* empty */;
       4'h1:
           /* empty */;
       4'h2:
-          if (\$72 ) begin
-            \$98  = \config [111:32];
-          end
-      4'h4:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          if (\$77 ) begin
-            if (\$78 ) begin
-            end else if (\$79 ) begin
-              \$98  = \new ;
-            end
-          end
-      4'h8:
-          if (\$82 ) begin
-            \$98  = \new ;
-          end
-    endcase
-    if (\soft ) begin
-      \$98  = 80'h00000000000000000000;
-    end
-    if (rst) begin
-      \$98  = 80'h00000000000000000000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
-    \$99  = c_index;
-    casez (extend_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          if (\$72 ) begin
-            \$99  = 9'h000;
-          end
-      4'h4:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          if (\$77 ) begin
-            if (\$78 ) begin
-            end else if (\$79 ) begin
-              \$99  = accepted[8:0];
-            end
-          end
-      4'h8:
-          if (\$82 ) begin
-            \$99  = accepted[8:0];
-          end
-    endcase
-    if (\soft ) begin
-      \$99  = 9'h000;
-    end
-    if (rst) begin
-      \$99  = 9'h000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
-    \$100  = running;
-    casez (extend_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          if (\$72 ) begin
-            \$100  = 1'h1;
+          if (\$85 ) begin
+            \$111  = 9'h000;
           end
       4'h4:
           if (stop) begin
-            \$100  = 1'h0;
+          end else if (s_hold) begin
+            \$111  = s_parent;
+          end
+    endcase
+    if (\soft ) begin
+      \$111  = 9'h000;
+    end
+    if (rst) begin
+      \$111  = 9'h000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
+    \$112  = ins_state;
+    casez (extend_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          if (\$85 ) begin
+            \$112  = \config [111:32];
+          end
+      4'h4:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          if (\$88 ) begin
+            if (probe_go) begin
+              \$112  = \new ;
+            end
+          end
+      4'h7:
+          if (\$90 ) begin
+            if (\$91 ) begin
+            end else if (\$92 ) begin
+              \$112  = \new ;
+            end
+          end
+      4'h8:
+          if (\$95 ) begin
+            \$112  = \new ;
+          end
+    endcase
+    if (\soft ) begin
+      \$112  = 80'h00000000000000000000;
+    end
+    if (rst) begin
+      \$112  = 80'h00000000000000000000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
+    \$113  = c_index;
+    casez (extend_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          if (\$85 ) begin
+            \$113  = 9'h000;
+          end
+      4'h4:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          if (\$88 ) begin
+            if (probe_go) begin
+              \$113  = accepted[8:0];
+            end
+          end
+      4'h7:
+          if (\$90 ) begin
+            if (\$91 ) begin
+            end else if (\$92 ) begin
+              \$113  = accepted[8:0];
+            end
+          end
+      4'h8:
+          if (\$95 ) begin
+            \$113  = accepted[8:0];
+          end
+    endcase
+    if (\soft ) begin
+      \$113  = 9'h000;
+    end
+    if (rst) begin
+      \$113  = 9'h000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
+    \$114  = running;
+    casez (extend_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          if (\$85 ) begin
+            \$114  = 1'h1;
+          end
+      4'h4:
+          if (stop) begin
+            \$114  = 1'h0;
           end
       4'h5:
           /* empty */;
@@ -40551,20 +41420,20 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6460$0 , \port$646
       4'h3:
           if (nodes__ready) begin
             if (full) begin
-              \$100  = 1'h0;
+              \$114  = 1'h0;
             end
           end
     endcase
     if (\soft ) begin
-      \$100  = 1'h0;
+      \$114  = 1'h0;
     end
     if (rst) begin
-      \$100  = 1'h0;
+      \$114  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
-    \$101  = sample;
+    \$115  = sample;
     casez (extend_state)
       4'h0:
           /* empty */;
@@ -40575,19 +41444,19 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6460$0 , \port$646
       4'h4:
           if (stop) begin
           end else if (s_hold) begin
-            \$101  = s_sample;
+            \$115  = s_sample;
           end
     endcase
     if (\soft ) begin
-      \$101  = 64'h0000000000000000;
+      \$115  = 64'h0000000000000000;
     end
     if (rst) begin
-      \$101  = 64'h0000000000000000;
+      \$115  = 64'h0000000000000000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
-    \$102  = node;
+    \$116  = node;
     casez (extend_state)
       4'h0:
           /* empty */;
@@ -40598,41 +41467,18 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6460$0 , \port$646
       4'h4:
           if (stop) begin
           end else if (s_hold) begin
-            \$102  = s_node;
+            \$116  = s_node;
           end
     endcase
     if (\soft ) begin
-      \$102  = 80'h00000000000000000000;
+      \$116  = 80'h00000000000000000000;
     end
     if (rst) begin
-      \$102  = 80'h00000000000000000000;
+      \$116  = 80'h00000000000000000000;
     end
   end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
-    \$103  = parent;
-    casez (extend_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          /* empty */;
-      4'h4:
-          if (stop) begin
-          end else if (s_hold) begin
-            \$103  = s_parent;
-          end
-    endcase
-    if (\soft ) begin
-      \$103  = 9'h000;
-    end
-    if (rst) begin
-      \$103  = 9'h000;
-    end
-  end
-  assign map__addr = { \$105 , \$104  };
-  assign map_addr = { \$105 , \$104  };
+  assign map__addr = { \$118 , \$117  };
+  assign map_addr = { \$118 , \$117  };
   assign map_en = map__en;
   assign map__data = map_data;
   assign seed = \config [31:0];
@@ -40647,14 +41493,12 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6460$0 , \port$646
   assign sample__payload = q_sample;
   assign \node$19  = node;
   assign \sample$21  = sample;
-  assign nodes__payload = { \$85 , 2'h3 };
-  assign rec = { \$85 , 2'h3 };
+  assign rec = nodes__payload;
   assign pend_state = ins_state;
   assign c_state = ins_state;
   assign pend_index = c_index;
-  assign \port$6460$0  = \$104 ;
-  assign \port$6464$0  = \$105 ;
-  assign \port$7945$0  = \$85 ;
+  assign \port$6576$0  = \$117 ;
+  assign \port$6580$0  = \$118 ;
   assign \config.seed  = \config [31:0];
   assign \config.start  = \config [111:32];
   assign \config.start.x  = \config [63:32];
@@ -40694,20 +41538,20 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6460$0 , \port$646
   assign \sample[1]  = sample[63:32];
   assign \sample$21[0]  = sample[31:0];
   assign \sample$21[1]  = sample[63:32];
-  assign \nodes__payload.core  = 2'h3;
-  assign \nodes__payload.index  = \$85 [8:0];
-  assign \nodes__payload.parent  = \$85 [17:9];
-  assign \nodes__payload.state  = \$85 [97:18];
-  assign \nodes__payload.state.x  = \$85 [49:18];
-  assign \nodes__payload.state.y  = \$85 [81:50];
-  assign \nodes__payload.state.theta  = \$85 [97:82];
-  assign \rec.core  = 2'h3;
-  assign \rec.index  = \$85 [8:0];
-  assign \rec.parent  = \$85 [17:9];
-  assign \rec.state  = \$85 [97:18];
-  assign \rec.state.x  = \$85 [49:18];
-  assign \rec.state.y  = \$85 [81:50];
-  assign \rec.state.theta  = \$85 [97:82];
+  assign \nodes__payload.core  = nodes__payload[1:0];
+  assign \nodes__payload.index  = nodes__payload[10:2];
+  assign \nodes__payload.parent  = nodes__payload[19:11];
+  assign \nodes__payload.state  = nodes__payload[99:20];
+  assign \nodes__payload.state.x  = nodes__payload[51:20];
+  assign \nodes__payload.state.y  = nodes__payload[83:52];
+  assign \nodes__payload.state.theta  = nodes__payload[99:84];
+  assign \rec.core  = nodes__payload[1:0];
+  assign \rec.index  = nodes__payload[10:2];
+  assign \rec.parent  = nodes__payload[19:11];
+  assign \rec.state  = nodes__payload[99:20];
+  assign \rec.state.x  = nodes__payload[51:20];
+  assign \rec.state.y  = nodes__payload[83:52];
+  assign \rec.state.theta  = nodes__payload[99:84];
   assign \ins_state.x  = ins_state[31:0];
   assign \ins_state.y  = ins_state[63:32];
   assign \ins_state.theta  = ins_state[79:64];
@@ -40735,6 +41579,10 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6460$0 , \port$646
   assign \s_node.x  = s_node[31:0];
   assign \s_node.y  = s_node[63:32];
   assign \s_node.theta  = s_node[79:64];
+  assign nodes__payload[99:20] = ins_state;
+  assign nodes__payload[19:11] = parent;
+  assign nodes__payload[10:2] = c_index;
+  assign nodes__payload[1:0] = 2'h3;
   assign p1[63:32] = \new [63:32];
   assign p1[31:0] = \new [31:0];
   assign p0[63:32] = node[63:32];
@@ -40742,14 +41590,14 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6460$0 , \port$646
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core3.col (rst, \port$6460$0 , \port$6464$0 , map_data, \soft , p0, p1, start, map_en, done, free, clk);
+module \rrt_axi.system.core3.col (rst, \port$6576$0 , \port$6580$0 , map_data, \soft , p0, p1, start, map_en, done, free, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$31  = 0;
   input rst;
   wire rst;
-  output [6:0] \port$6460$0 ;
-  wire [6:0] \port$6460$0 ;
-  output [6:0] \port$6464$0 ;
-  wire [6:0] \port$6464$0 ;
+  output [6:0] \port$6576$0 ;
+  wire [6:0] \port$6576$0 ;
+  output [6:0] \port$6580$0 ;
+  wire [6:0] \port$6580$0 ;
   input map_data;
   wire map_data;
   input \soft ;
@@ -41458,8 +42306,8 @@ module \rrt_axi.system.core3.col (rst, \port$6460$0 , \port$6464$0 , map_data, \
   assign nc0 = \$26 [8:0];
   assign nc1 = \$30 [8:0];
   assign map_addr = { \$30 [6:0], \$26 [6:0] };
-  assign \port$6460$0  = \$26 [6:0];
-  assign \port$6464$0  = \$30 [6:0];
+  assign \port$6576$0  = \$26 [6:0];
+  assign \port$6580$0  = \$30 [6:0];
   assign \p0[0]  = p0[31:0];
   assign \p0[1]  = p0[63:32];
   assign \p1[0]  = p1[31:0];
@@ -41486,14 +42334,14 @@ module \rrt_axi.system.core3.col (rst, \port$6460$0 , \port$6464$0 , map_data, \
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core3.ext (rst, \soft , \port$6682$320 , init, start, sample, node, ready, \done$28 , \new , clk);
+module \rrt_axi.system.core3.ext (rst, \soft , \port$6798$320 , init, start, sample, node, ready, \done$28 , \new , clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$32  = 0;
   input rst;
   wire rst;
   input \soft ;
   wire \soft ;
-  input [47:0] \port$6682$320 ;
-  wire [47:0] \port$6682$320 ;
+  input [47:0] \port$6798$320 ;
+  wire [47:0] \port$6798$320 ;
   input init;
   wire init;
   input start;
@@ -41641,44 +42489,44 @@ module \rrt_axi.system.core3.ext (rst, \soft , \port$6682$320 , init, start, sam
   assign \$29  = $signed(angle) - $signed(node[79:64]);
   assign \$30  = \$26  ? \$28  : { \$29 [16], \$29  };
   assign \$31  = \$22  ? \$24  : \$30 ;
-  assign \$32  = $signed(dth) > $signed(\port$6682$320 [47:32]);
-  assign \$33  = - $signed(\port$6682$320 [47:32]);
+  assign \$32  = $signed(dth) > $signed(\port$6798$320 [47:32]);
+  assign \$33  = - $signed(\port$6798$320 [47:32]);
   assign \$34  = $signed(dth) < $signed(\$33 );
-  assign \$35  = - $signed(\port$6682$320 [47:32]);
+  assign \$35  = - $signed(\port$6798$320 [47:32]);
   assign \$36  = \$34  ? \$35  : { dth[15], dth };
-  assign \$37  = \$32  ? { \port$6682$320 [47], \port$6682$320 [47:32] } : \$36 ;
+  assign \$37  = \$32  ? { \port$6798$320 [47], \port$6798$320 [47:32] } : \$36 ;
   assign \$38  = $signed(node[79:64]) + $signed(\$37 );
   assign \$39  = $signed(\$38 ) > $signed(16'h6488);
-  assign \$40  = $signed(dth) > $signed(\port$6682$320 [47:32]);
-  assign \$41  = - $signed(\port$6682$320 [47:32]);
+  assign \$40  = $signed(dth) > $signed(\port$6798$320 [47:32]);
+  assign \$41  = - $signed(\port$6798$320 [47:32]);
   assign \$42  = $signed(dth) < $signed(\$41 );
-  assign \$43  = - $signed(\port$6682$320 [47:32]);
+  assign \$43  = - $signed(\port$6798$320 [47:32]);
   assign \$44  = \$42  ? \$43  : { dth[15], dth };
-  assign \$45  = \$40  ? { \port$6682$320 [47], \port$6682$320 [47:32] } : \$44 ;
+  assign \$45  = \$40  ? { \port$6798$320 [47], \port$6798$320 [47:32] } : \$44 ;
   assign \$46  = $signed(node[79:64]) + $signed(\$45 );
   assign \$47  = $signed(\$46 ) - $signed(17'h0c910);
-  assign \$48  = $signed(dth) > $signed(\port$6682$320 [47:32]);
-  assign \$49  = - $signed(\port$6682$320 [47:32]);
+  assign \$48  = $signed(dth) > $signed(\port$6798$320 [47:32]);
+  assign \$49  = - $signed(\port$6798$320 [47:32]);
   assign \$50  = $signed(dth) < $signed(\$49 );
-  assign \$51  = - $signed(\port$6682$320 [47:32]);
+  assign \$51  = - $signed(\port$6798$320 [47:32]);
   assign \$52  = \$50  ? \$51  : { dth[15], dth };
-  assign \$53  = \$48  ? { \port$6682$320 [47], \port$6682$320 [47:32] } : \$52 ;
+  assign \$53  = \$48  ? { \port$6798$320 [47], \port$6798$320 [47:32] } : \$52 ;
   assign \$54  = $signed(node[79:64]) + $signed(\$53 );
   assign \$55  = $signed(\$54 ) < $signed(16'h9b78);
-  assign \$56  = $signed(dth) > $signed(\port$6682$320 [47:32]);
-  assign \$57  = - $signed(\port$6682$320 [47:32]);
+  assign \$56  = $signed(dth) > $signed(\port$6798$320 [47:32]);
+  assign \$57  = - $signed(\port$6798$320 [47:32]);
   assign \$58  = $signed(dth) < $signed(\$57 );
-  assign \$59  = - $signed(\port$6682$320 [47:32]);
+  assign \$59  = - $signed(\port$6798$320 [47:32]);
   assign \$60  = \$58  ? \$59  : { dth[15], dth };
-  assign \$61  = \$56  ? { \port$6682$320 [47], \port$6682$320 [47:32] } : \$60 ;
+  assign \$61  = \$56  ? { \port$6798$320 [47], \port$6798$320 [47:32] } : \$60 ;
   assign \$62  = $signed(node[79:64]) + $signed(\$61 );
   assign \$63  = $signed(\$62 ) + $signed(17'h0c910);
-  assign \$64  = $signed(dth) > $signed(\port$6682$320 [47:32]);
-  assign \$65  = - $signed(\port$6682$320 [47:32]);
+  assign \$64  = $signed(dth) > $signed(\port$6798$320 [47:32]);
+  assign \$65  = - $signed(\port$6798$320 [47:32]);
   assign \$66  = $signed(dth) < $signed(\$65 );
-  assign \$67  = - $signed(\port$6682$320 [47:32]);
+  assign \$67  = - $signed(\port$6798$320 [47:32]);
   assign \$68  = \$66  ? \$67  : { dth[15], dth };
-  assign \$69  = \$64  ? { \port$6682$320 [47], \port$6682$320 [47:32] } : \$68 ;
+  assign \$69  = \$64  ? { \port$6798$320 [47], \port$6798$320 [47:32] } : \$68 ;
   assign \$70  = $signed(node[79:64]) + $signed(\$69 );
   assign \$71  = \$55  ? \$63  : { \$70 [17], \$70  };
   assign \$72  = \$39  ? \$47  : \$71 ;
@@ -41731,10 +42579,10 @@ module \rrt_axi.system.core3.ext (rst, \soft , \port$6682$320 , init, start, sam
   );
   \rrt_axi.system.core3.ext.pre  pre (
     .a(\$82 ),
-    .\a$11 (\port$6682$320 [13:0]),
+    .\a$11 (\port$6798$320 [13:0]),
     .clk(clk),
     .done(\done$29 ),
-    .\port$8275$0 (\$83 ),
+    .\port$8411$0 (\$83 ),
     .rst(rst),
     .\soft (\soft ),
     .start(\start$8 )
@@ -42080,11 +42928,11 @@ module \rrt_axi.system.core3.ext (rst, \soft , \port$6682$320 , init, start, sam
       \$81  = 80'h00000000000000000000;
     end
   end
-  assign a = \port$6682$320 [13:0];
-  assign step = \port$6682$320 [31:0];
+  assign a = \port$6798$320 [13:0];
+  assign step = \port$6798$320 [31:0];
   assign b = 17'h136ea;
   assign p = { \$83 , \$82  };
-  assign max_turn = \port$6682$320 [47:32];
+  assign max_turn = \port$6798$320 [47:32];
   assign \sample[0]  = sample[31:0];
   assign \sample[1]  = sample[63:32];
   assign \node.x  = node[31:0];
@@ -42756,7 +43604,7 @@ module \rrt_axi.system.core3.ext.cordic (rst, angle, x_out, y_out, \soft , start
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core3.ext.pre (rst, \soft , \a$11 , start, a, \port$8275$0 , done, clk);
+module \rrt_axi.system.core3.ext.pre (rst, \soft , \a$11 , start, a, \port$8411$0 , done, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$34  = 0;
   input rst;
   wire rst;
@@ -42768,8 +43616,8 @@ module \rrt_axi.system.core3.ext.pre (rst, \soft , \a$11 , start, a, \port$8275$
   wire start;
   output [13:0] a;
   reg [13:0] a = 14'h0000;
-  output [16:0] \port$8275$0 ;
-  wire [16:0] \port$8275$0 ;
+  output [16:0] \port$8411$0 ;
+  wire [16:0] \port$8411$0 ;
   output done;
   reg done = 1'h0;
   input clk;
@@ -42966,7 +43814,7 @@ module \rrt_axi.system.core3.ext.pre (rst, \soft , \a$11 , start, a, \port$8275$
   end
   assign p = { acc[16:0], a };
   assign b = 17'h136ea;
-  assign \port$8275$0  = acc[16:0];
+  assign \port$8411$0  = acc[16:0];
   assign \$1  = { b1, 1'h0 };
   assign \$6  = fsm_state;
   assign \$7  = 18'h26dd4;
@@ -42975,7 +43823,7 @@ module \rrt_axi.system.core3.ext.pre (rst, \soft , \a$11 , start, a, \port$8275$
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core3.sampler (rst, \soft , seed, \port$6682$112 , sample__ready, load, sample__payload, sample__valid, clk);
+module \rrt_axi.system.core3.sampler (rst, \soft , seed, \port$6798$112 , sample__ready, load, sample__payload, sample__valid, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$35  = 0;
   input rst;
   wire rst;
@@ -42983,8 +43831,8 @@ module \rrt_axi.system.core3.sampler (rst, \soft , seed, \port$6682$112 , sample
   wire \soft ;
   input [31:0] seed;
   wire [31:0] seed;
-  input [207:0] \port$6682$112 ;
-  wire [207:0] \port$6682$112 ;
+  input [207:0] \port$6798$112 ;
+  wire [207:0] \port$6798$112 ;
   input sample__ready;
   wire sample__ready;
   input load;
@@ -43095,9 +43943,9 @@ module \rrt_axi.system.core3.sampler (rst, \soft , seed, \port$6682$112 , sample
   assign \$32  = lfsr_step14[0] ? 32'd2149580803 : 32'd0;
   assign lfsr_step15 = \$31  ^ \$32 ;
   assign \$33  = hi - lo;
-  assign use_goal = u < \port$6682$112 [207:192];
-  assign \$34  = use_goal ? \port$6682$112 [142:128] : coord0;
-  assign \$35  = use_goal ? \port$6682$112 [174:160] : coord1;
+  assign use_goal = u < \port$6798$112 [207:192];
+  assign \$34  = use_goal ? \port$6798$112 [142:128] : coord0;
+  assign \$35  = use_goal ? \port$6798$112 [174:160] : coord1;
   assign \$36  = ! fsm_state;
   assign \$37  = fsm_state == 1'h1;
   assign \$38  = fsm_state == 2'h2;
@@ -43152,24 +44000,24 @@ module \rrt_axi.system.core3.sampler (rst, \soft , seed, \port$6682$112 , sample
     .a(\$53 ),
     .clk(clk),
     .done(done),
-    .\port$5344$0 (lfsr_step0[0]),
-    .\port$5347$0 (lfsr_step1[0]),
-    .\port$5350$0 (lfsr_step2[0]),
-    .\port$5353$0 (lfsr_step3[0]),
-    .\port$5356$0 (lfsr_step4[0]),
-    .\port$5359$0 (lfsr_step5[0]),
-    .\port$5362$0 (lfsr_step6[0]),
-    .\port$5365$0 (lfsr_step7[0]),
-    .\port$5368$0 (lfsr_step8[0]),
-    .\port$5371$0 (lfsr_step9[0]),
-    .\port$5374$0 (lfsr_step10[0]),
-    .\port$5377$0 (lfsr_step11[0]),
-    .\port$5380$0 (lfsr_step12[0]),
-    .\port$5383$0 (lfsr_step13[0]),
-    .\port$5386$0 (lfsr_step14[0]),
-    .\port$5393$0 (\$33 ),
-    .\port$8007$0 (state[0]),
-    .\port$8028$0 (\$54 ),
+    .\port$5458$0 (lfsr_step0[0]),
+    .\port$5461$0 (lfsr_step1[0]),
+    .\port$5464$0 (lfsr_step2[0]),
+    .\port$5467$0 (lfsr_step3[0]),
+    .\port$5470$0 (lfsr_step4[0]),
+    .\port$5473$0 (lfsr_step5[0]),
+    .\port$5476$0 (lfsr_step6[0]),
+    .\port$5479$0 (lfsr_step7[0]),
+    .\port$5482$0 (lfsr_step8[0]),
+    .\port$5485$0 (lfsr_step9[0]),
+    .\port$5488$0 (lfsr_step10[0]),
+    .\port$5491$0 (lfsr_step11[0]),
+    .\port$5494$0 (lfsr_step12[0]),
+    .\port$5497$0 (lfsr_step13[0]),
+    .\port$5500$0 (lfsr_step14[0]),
+    .\port$5507$0 (\$33 ),
+    .\port$8143$0 (state[0]),
+    .\port$8164$0 (\$54 ),
     .rst(rst),
     .\soft (\soft ),
     .start(start)
@@ -43179,9 +44027,9 @@ module \rrt_axi.system.core3.sampler (rst, \soft , seed, \port$6682$112 , sample
     (* full_case = 1 *)
     casez (axis)
       1'h0:
-          lo = \port$6682$112 [14:0];
+          lo = \port$6798$112 [14:0];
       1'h1:
-          lo = \port$6682$112 [46:32];
+          lo = \port$6798$112 [46:32];
     endcase
   end
   always @* begin
@@ -43189,9 +44037,9 @@ module \rrt_axi.system.core3.sampler (rst, \soft , seed, \port$6682$112 , sample
     (* full_case = 1 *)
     casez (axis)
       1'h0:
-          hi = \port$6682$112 [79:64];
+          hi = \port$6798$112 [79:64];
       1'h1:
-          hi = \port$6682$112 [111:96];
+          hi = \port$6798$112 [111:96];
     endcase
   end
   always @* begin
@@ -43424,22 +44272,22 @@ module \rrt_axi.system.core3.sampler (rst, \soft , seed, \port$6682$112 , sample
       \$52  = 15'h0000;
     end
   end
-  assign \lo$19  = \port$6682$112 [63:0];
-  assign \hi$21  = \port$6682$112 [127:64];
+  assign \lo$19  = \port$6798$112 [63:0];
+  assign \hi$21  = \port$6798$112 [127:64];
   assign span = { \$33 [16], \$33  };
   assign a = { lfsr_step14[0], lfsr_step13[0], lfsr_step12[0], lfsr_step11[0], lfsr_step10[0], lfsr_step9[0], lfsr_step8[0], lfsr_step7[0], lfsr_step6[0], lfsr_step5[0], lfsr_step4[0], lfsr_step3[0], lfsr_step2[0], lfsr_step1[0], lfsr_step0[0], state[0] };
   assign b = { \$33 [16], \$33  };
-  assign goal_bias = \port$6682$112 [207:192];
-  assign goal = \port$6682$112 [191:128];
+  assign goal_bias = \port$6798$112 [207:192];
+  assign goal = \port$6798$112 [191:128];
   assign p = { \$54 , \$53  };
-  assign \lo$19[0]  = \port$6682$112 [31:0];
-  assign \lo$19[1]  = \port$6682$112 [63:32];
-  assign \hi$21[0]  = \port$6682$112 [95:64];
-  assign \hi$21[1]  = \port$6682$112 [127:96];
+  assign \lo$19[0]  = \port$6798$112 [31:0];
+  assign \lo$19[1]  = \port$6798$112 [63:32];
+  assign \hi$21[0]  = \port$6798$112 [95:64];
+  assign \hi$21[1]  = \port$6798$112 [127:96];
   assign \sample__payload[0]  = sample__payload[31:0];
   assign \sample__payload[1]  = sample__payload[63:32];
-  assign \goal[0]  = \port$6682$112 [159:128];
-  assign \goal[1]  = \port$6682$112 [191:160];
+  assign \goal[0]  = \port$6798$112 [159:128];
+  assign \goal[1]  = \port$6798$112 [191:160];
   assign sample__payload[63:32] = { 17'h00000, \$35  };
   assign sample__payload[31:0] = { 17'h00000, \$34  };
   assign \$1  = { 1'h0, state[31:1] };
@@ -43464,53 +44312,53 @@ module \rrt_axi.system.core3.sampler (rst, \soft , seed, \port$6682$112 , sample
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core3.sampler.mul (rst, \port$5344$0 , \port$5347$0 , \port$5350$0 , \port$5353$0 , \port$5356$0 , \port$5359$0 , \port$5362$0 , \port$5365$0 , \port$5368$0 , \port$5371$0 , \port$5374$0 , \port$5377$0 , \port$5380$0 , \port$5383$0 , \port$5386$0 , \port$5393$0 , \soft , start, \port$8007$0 , a
-, \port$8028$0 , done, clk);
+module \rrt_axi.system.core3.sampler.mul (rst, \port$5458$0 , \port$5461$0 , \port$5464$0 , \port$5467$0 , \port$5470$0 , \port$5473$0 , \port$5476$0 , \port$5479$0 , \port$5482$0 , \port$5485$0 , \port$5488$0 , \port$5491$0 , \port$5494$0 , \port$5497$0 , \port$5500$0 , \port$5507$0 , \soft , start, \port$8143$0 , a
+, \port$8164$0 , done, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$36  = 0;
   input rst;
   wire rst;
-  input \port$5344$0 ;
-  wire \port$5344$0 ;
-  input \port$5347$0 ;
-  wire \port$5347$0 ;
-  input \port$5350$0 ;
-  wire \port$5350$0 ;
-  input \port$5353$0 ;
-  wire \port$5353$0 ;
-  input \port$5356$0 ;
-  wire \port$5356$0 ;
-  input \port$5359$0 ;
-  wire \port$5359$0 ;
-  input \port$5362$0 ;
-  wire \port$5362$0 ;
-  input \port$5365$0 ;
-  wire \port$5365$0 ;
-  input \port$5368$0 ;
-  wire \port$5368$0 ;
-  input \port$5371$0 ;
-  wire \port$5371$0 ;
-  input \port$5374$0 ;
-  wire \port$5374$0 ;
-  input \port$5377$0 ;
-  wire \port$5377$0 ;
-  input \port$5380$0 ;
-  wire \port$5380$0 ;
-  input \port$5383$0 ;
-  wire \port$5383$0 ;
-  input \port$5386$0 ;
-  wire \port$5386$0 ;
-  input [16:0] \port$5393$0 ;
-  wire [16:0] \port$5393$0 ;
+  input \port$5458$0 ;
+  wire \port$5458$0 ;
+  input \port$5461$0 ;
+  wire \port$5461$0 ;
+  input \port$5464$0 ;
+  wire \port$5464$0 ;
+  input \port$5467$0 ;
+  wire \port$5467$0 ;
+  input \port$5470$0 ;
+  wire \port$5470$0 ;
+  input \port$5473$0 ;
+  wire \port$5473$0 ;
+  input \port$5476$0 ;
+  wire \port$5476$0 ;
+  input \port$5479$0 ;
+  wire \port$5479$0 ;
+  input \port$5482$0 ;
+  wire \port$5482$0 ;
+  input \port$5485$0 ;
+  wire \port$5485$0 ;
+  input \port$5488$0 ;
+  wire \port$5488$0 ;
+  input \port$5491$0 ;
+  wire \port$5491$0 ;
+  input \port$5494$0 ;
+  wire \port$5494$0 ;
+  input \port$5497$0 ;
+  wire \port$5497$0 ;
+  input \port$5500$0 ;
+  wire \port$5500$0 ;
+  input [16:0] \port$5507$0 ;
+  wire [16:0] \port$5507$0 ;
   input \soft ;
   wire \soft ;
   input start;
   wire start;
-  input \port$8007$0 ;
-  wire \port$8007$0 ;
+  input \port$8143$0 ;
+  wire \port$8143$0 ;
   output [15:0] a;
   reg [15:0] a = 16'h0000;
-  output [17:0] \port$8028$0 ;
-  wire [17:0] \port$8028$0 ;
+  output [17:0] \port$8164$0 ;
+  wire [17:0] \port$8164$0 ;
   output done;
   reg done = 1'h0;
   input clk;
@@ -43548,7 +44396,7 @@ module \rrt_axi.system.core3.sampler.mul (rst, \port$5344$0 , \port$5347$0 , \po
   assign \$4  = a[1] ? \$2  : { 2'h0, \$3  };
   assign total = acc + \$4 ;
   assign \$5  = ! fsm_state;
-  assign \$8  = { \port$5393$0 [16], \port$5393$0  } + \$7 ;
+  assign \$8  = { \port$5507$0 [16], \port$5507$0  } + \$7 ;
   assign \$10  = count + 1'h1;
   assign \$11  = count == 3'h7;
   always @(posedge clk)
@@ -43583,7 +44431,7 @@ module \rrt_axi.system.core3.sampler.mul (rst, \port$5344$0 , \port$5347$0 , \po
     casez (fsm_state)
       1'h0:
           if (start) begin
-            \$12  = { \port$5386$0 , \port$5383$0 , \port$5380$0 , \port$5377$0 , \port$5374$0 , \port$5371$0 , \port$5368$0 , \port$5365$0 , \port$5362$0 , \port$5359$0 , \port$5356$0 , \port$5353$0 , \port$5350$0 , \port$5347$0 , \port$5344$0 , \port$8007$0  };
+            \$12  = { \port$5500$0 , \port$5497$0 , \port$5494$0 , \port$5491$0 , \port$5488$0 , \port$5485$0 , \port$5482$0 , \port$5479$0 , \port$5476$0 , \port$5473$0 , \port$5470$0 , \port$5467$0 , \port$5464$0 , \port$5461$0 , \port$5458$0 , \port$8143$0  };
           end
       1'h1:
           \$12  = { total[1:0], a[15:2] };
@@ -43601,7 +44449,7 @@ module \rrt_axi.system.core3.sampler.mul (rst, \port$5344$0 , \port$5347$0 , \po
     casez (fsm_state)
       1'h0:
           if (start) begin
-            \$13  = { \port$5393$0 [16], \port$5393$0  };
+            \$13  = { \port$5507$0 [16], \port$5507$0  };
           end
     endcase
     if (\soft ) begin
@@ -43708,17 +44556,17 @@ module \rrt_axi.system.core3.sampler.mul (rst, \port$5344$0 , \port$5347$0 , \po
     end
   end
   assign p = { acc[17:0], a };
-  assign \a$11  = { \port$5386$0 , \port$5383$0 , \port$5380$0 , \port$5377$0 , \port$5374$0 , \port$5371$0 , \port$5368$0 , \port$5365$0 , \port$5362$0 , \port$5359$0 , \port$5356$0 , \port$5353$0 , \port$5350$0 , \port$5347$0 , \port$5344$0 , \port$8007$0  };
-  assign b = { \port$5393$0 [16], \port$5393$0  };
-  assign \port$8028$0  = acc[17:0];
+  assign \a$11  = { \port$5500$0 , \port$5497$0 , \port$5494$0 , \port$5491$0 , \port$5488$0 , \port$5485$0 , \port$5482$0 , \port$5479$0 , \port$5476$0 , \port$5473$0 , \port$5470$0 , \port$5467$0 , \port$5464$0 , \port$5461$0 , \port$5458$0 , \port$8143$0  };
+  assign b = { \port$5507$0 [16], \port$5507$0  };
+  assign \port$8164$0  = acc[17:0];
   assign \$1  = { b1, 1'h0 };
   assign \$6  = fsm_state;
-  assign \$7  = { \port$5393$0 [16], \port$5393$0 , 1'h0 };
+  assign \$7  = { \port$5507$0 [16], \port$5507$0 , 1'h0 };
   assign \$9  = { 2'h0, total[20:2] };
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, clear, ins_state, c_index, q_sample, r_state, c_taken, ready, q_ready, r_index, count, clk);
+module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, clear, ins_state, c_index, q_sample, r_state, c_taken, ready, q_ready, best_idx, count, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$37  = 0;
   input rst;
   wire rst;
@@ -43746,8 +44594,8 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
   reg ready;
   output q_ready;
   reg q_ready;
-  output [8:0] r_index;
-  reg [8:0] r_index = 9'h000;
+  output [8:0] best_idx;
+  reg [8:0] best_idx = 9'h000;
   output [9:0] count;
   reg [9:0] count = 10'h000;
   input clk;
@@ -43802,12 +44650,12 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire \$141 ;
   wire \$142 ;
   wire \$143 ;
-  wire [8:0] \$144 ;
-  wire [9:0] \$145 ;
+  wire \$144 ;
+  wire \$145 ;
   wire \$146 ;
   wire \$147 ;
-  wire \$148 ;
-  wire \$149 ;
+  wire [8:0] \$148 ;
+  wire [9:0] \$149 ;
   wire \$15 ;
   wire \$150 ;
   wire \$151 ;
@@ -43848,76 +44696,76 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire \$183 ;
   wire \$184 ;
   wire \$185 ;
-  wire [20:0] \$186 ;
+  wire \$186 ;
   wire \$187 ;
-  wire \$188 ;
+  wire [20:0] \$188 ;
   wire \$189 ;
   wire \$19 ;
   wire \$190 ;
   wire \$191 ;
-  wire [20:0] \$192 ;
-  wire [20:0] \$193 ;
-  wire \$194 ;
-  wire \$195 ;
+  wire \$192 ;
+  wire \$193 ;
+  wire [20:0] \$194 ;
+  wire [20:0] \$195 ;
   wire \$196 ;
   wire \$197 ;
   wire \$198 ;
   wire \$199 ;
   wire [17:0] \$2 ;
   wire [17:0] \$20 ;
-  wire [20:0] \$200 ;
+  wire \$200 ;
   wire \$201 ;
-  wire \$202 ;
+  wire [20:0] \$202 ;
   wire \$203 ;
   wire \$204 ;
   wire \$205 ;
-  wire [20:0] \$206 ;
-  wire [20:0] \$207 ;
+  wire \$206 ;
+  wire \$207 ;
   wire [20:0] \$208 ;
-  wire \$209 ;
+  wire [20:0] \$209 ;
   wire [17:0] \$21 ;
-  wire \$210 ;
+  wire [20:0] \$210 ;
   wire \$211 ;
   wire \$212 ;
   wire \$213 ;
   wire \$214 ;
   wire \$215 ;
-  wire [20:0] \$216 ;
+  wire \$216 ;
   wire \$217 ;
-  wire \$218 ;
+  wire [20:0] \$218 ;
   wire \$219 ;
   wire [17:0] \$22 ;
   wire \$220 ;
   wire \$221 ;
-  wire [20:0] \$222 ;
-  wire [20:0] \$223 ;
-  wire \$224 ;
-  wire \$225 ;
+  wire \$222 ;
+  wire \$223 ;
+  wire [20:0] \$224 ;
+  wire [20:0] \$225 ;
   wire \$226 ;
   wire \$227 ;
   wire \$228 ;
   wire \$229 ;
   wire [4:0] \$23 ;
-  wire [20:0] \$230 ;
+  wire \$230 ;
   wire \$231 ;
-  wire \$232 ;
+  wire [20:0] \$232 ;
   wire \$233 ;
   wire \$234 ;
   wire \$235 ;
-  wire [20:0] \$236 ;
-  wire [20:0] \$237 ;
+  wire \$236 ;
+  wire \$237 ;
   wire [20:0] \$238 ;
   wire [20:0] \$239 ;
   wire [11:0] \$24 ;
-  wire [21:0] \$240 ;
-  wire \$241 ;
-  wire \$242 ;
+  wire [20:0] \$240 ;
+  wire [20:0] \$241 ;
+  wire [21:0] \$242 ;
   wire \$243 ;
   wire \$244 ;
   wire \$245 ;
   wire \$246 ;
   wire \$247 ;
-  wire [10:0] \$248 ;
+  wire \$248 ;
   wire \$249 ;
   wire [11:0] \$25 ;
   wire [10:0] \$250 ;
@@ -43931,16 +44779,16 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire [10:0] \$258 ;
   wire \$259 ;
   wire [5:0] \$26 ;
-  wire [2:0] \$260 ;
-  wire [2:0] \$261 ;
+  wire [10:0] \$260 ;
+  wire \$261 ;
   wire [2:0] \$262 ;
   wire [2:0] \$263 ;
   wire [2:0] \$264 ;
   wire [2:0] \$265 ;
-  wire \$266 ;
-  wire [10:0] \$267 ;
+  wire [2:0] \$266 ;
+  wire [2:0] \$267 ;
   wire \$268 ;
-  wire \$269 ;
+  wire [10:0] \$269 ;
   wire [5:0] \$27 ;
   wire \$270 ;
   wire \$271 ;
@@ -44000,8 +44848,8 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire [18:0] \$32 ;
   wire \$320 ;
   wire \$321 ;
-  wire [6:0] \$322 ;
-  wire \$323 ;
+  wire \$322 ;
+  wire [6:0] \$323 ;
   wire \$324 ;
   wire \$325 ;
   wire \$326 ;
@@ -44010,13 +44858,13 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire \$329 ;
   wire \$33 ;
   wire \$330 ;
-  wire [17:0] \$331 ;
-  wire \$332 ;
-  wire [5:0] \$333 ;
-  wire \$334 ;
+  wire \$331 ;
+  wire [17:0] \$332 ;
+  wire \$333 ;
+  wire [5:0] \$334 ;
   wire \$335 ;
-  wire [5:0] \$336 ;
-  wire \$337 ;
+  wire \$336 ;
+  wire [5:0] \$337 ;
   wire \$338 ;
   wire \$339 ;
   wire [6:0] \$34 ;
@@ -44025,57 +44873,57 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire \$342 ;
   wire \$343 ;
   wire \$344 ;
-  wire [5:0] \$345 ;
-  wire \$346 ;
+  wire \$345 ;
+  wire [5:0] \$346 ;
   wire \$347 ;
-  wire [5:0] \$348 ;
-  wire \$349 ;
+  wire \$348 ;
+  wire [5:0] \$349 ;
   wire [18:0] \$35 ;
   wire \$350 ;
   wire \$351 ;
   wire \$352 ;
   wire \$353 ;
   wire \$354 ;
-  wire [6:0] \$355 ;
-  wire [5:0] \$356 ;
-  wire \$357 ;
+  wire \$355 ;
+  wire [6:0] \$356 ;
+  wire [5:0] \$357 ;
   wire \$358 ;
-  wire [5:0] \$359 ;
+  wire \$359 ;
   wire \$36 ;
-  wire \$360 ;
+  wire [5:0] \$360 ;
   wire \$361 ;
   wire \$362 ;
   wire \$363 ;
   wire \$364 ;
   wire \$365 ;
-  wire [17:0] \$366 ;
-  wire [5:0] \$367 ;
-  wire [18:0] \$368 ;
-  wire \$369 ;
+  wire \$366 ;
+  wire [17:0] \$367 ;
+  wire [5:0] \$368 ;
+  wire [18:0] \$369 ;
   wire [5:0] \$37 ;
   wire \$370 ;
   wire \$371 ;
-  wire [16:0] \$372 ;
-  wire [4:0] \$373 ;
-  wire [11:0] \$374 ;
+  wire \$372 ;
+  wire [16:0] \$373 ;
+  wire [4:0] \$374 ;
   wire [11:0] \$375 ;
-  wire \$376 ;
+  wire [11:0] \$376 ;
   wire \$377 ;
-  wire [33:0] \$378 ;
-  wire \$379 ;
+  wire \$378 ;
+  wire [33:0] \$379 ;
   wire \$38 ;
   wire \$380 ;
   wire \$381 ;
-  wire [8:0] \$382 ;
-  wire [31:0] \$383 ;
-  wire [32:0] \$384 ;
-  wire [31:0] \$385 ;
-  wire [32:0] \$386 ;
-  wire [33:0] \$387 ;
+  wire \$382 ;
+  wire [8:0] \$383 ;
+  wire [31:0] \$384 ;
+  wire [32:0] \$385 ;
+  wire [31:0] \$386 ;
+  wire [32:0] \$387 ;
   wire [33:0] \$388 ;
-  wire [34:0] \$389 ;
+  wire [33:0] \$389 ;
   wire [18:0] \$39 ;
-  wire \$390 ;
+  wire [34:0] \$390 ;
   wire \$391 ;
   wire \$392 ;
   wire \$393 ;
@@ -44083,55 +44931,55 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire \$395 ;
   wire \$396 ;
   wire \$397 ;
-  wire [9:0] \$398 ;
-  wire \$399 ;
+  wire \$398 ;
+  wire [9:0] \$399 ;
   wire \$4 ;
   wire [18:0] \$40 ;
-  wire [10:0] \$400 ;
+  wire \$400 ;
   wire [10:0] \$401 ;
-  wire \$402 ;
-  wire [10:0] \$403 ;
-  wire \$404 ;
-  wire [10:0] \$405 ;
-  wire \$406 ;
-  wire [10:0] \$407 ;
-  wire \$408 ;
-  wire [10:0] \$409 ;
+  wire [10:0] \$402 ;
+  wire \$403 ;
+  wire [10:0] \$404 ;
+  wire \$405 ;
+  wire [10:0] \$406 ;
+  wire \$407 ;
+  wire [10:0] \$408 ;
+  wire \$409 ;
   wire \$41 ;
-  wire \$410 ;
-  wire [10:0] \$411 ;
-  wire \$412 ;
-  wire [2:0] \$413 ;
+  wire [10:0] \$410 ;
+  wire \$411 ;
+  wire [10:0] \$412 ;
+  wire \$413 ;
   wire [2:0] \$414 ;
   wire [2:0] \$415 ;
   wire [2:0] \$416 ;
   wire [2:0] \$417 ;
   wire [2:0] \$418 ;
-  wire \$419 ;
+  wire [2:0] \$419 ;
   wire [6:0] \$42 ;
-  wire [10:0] \$420 ;
-  wire \$421 ;
-  wire [10:0] \$422 ;
-  wire \$423 ;
-  wire [10:0] \$424 ;
-  wire \$425 ;
-  wire [10:0] \$426 ;
-  wire \$427 ;
-  wire [10:0] \$428 ;
-  wire \$429 ;
+  wire \$420 ;
+  wire [10:0] \$421 ;
+  wire \$422 ;
+  wire [10:0] \$423 ;
+  wire \$424 ;
+  wire [10:0] \$425 ;
+  wire \$426 ;
+  wire [10:0] \$427 ;
+  wire \$428 ;
+  wire [10:0] \$429 ;
   wire [18:0] \$43 ;
-  wire [10:0] \$430 ;
-  wire \$431 ;
-  wire [2:0] \$432 ;
+  wire \$430 ;
+  wire [10:0] \$431 ;
+  wire \$432 ;
   wire [2:0] \$433 ;
   wire [2:0] \$434 ;
   wire [2:0] \$435 ;
   wire [2:0] \$436 ;
   wire [2:0] \$437 ;
-  wire [10:0] \$438 ;
+  wire [2:0] \$438 ;
   wire [10:0] \$439 ;
   wire \$44 ;
-  wire \$440 ;
+  wire [10:0] \$440 ;
   wire \$441 ;
   wire \$442 ;
   wire \$443 ;
@@ -44146,85 +44994,84 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire \$451 ;
   wire \$452 ;
   wire \$453 ;
-  wire \$454 ;
-  wire [5:0] \$455 ;
-  wire [18:0] \$456 ;
-  wire [5:0] \$457 ;
-  wire [18:0] \$458 ;
+  wire [5:0] \$454 ;
+  wire [18:0] \$455 ;
+  wire [5:0] \$456 ;
+  wire [18:0] \$457 ;
+  reg \$458 ;
   reg \$459 ;
   wire \$46 ;
-  reg \$460 ;
-  reg [3:0] \$461 ;
-  reg [17:0] \$462 ;
-  reg [4:0] \$463 ;
-  reg [17:0] \$464 ;
-  reg \$465 ;
-  reg [16:0] \$466 ;
-  reg [8:0] \$467 ;
+  reg [3:0] \$460 ;
+  reg [17:0] \$461 ;
+  reg [4:0] \$462 ;
+  reg [17:0] \$463 ;
+  reg \$464 ;
+  reg [16:0] \$465 ;
+  reg [8:0] \$466 ;
+  reg \$467 ;
   reg \$468 ;
-  reg \$469 ;
+  reg [33:0] \$469 ;
   wire \$47 ;
-  reg [33:0] \$470 ;
-  reg [8:0] \$471 ;
+  reg [8:0] \$470 ;
+  reg \$471 ;
   reg \$472 ;
   reg \$473 ;
   reg \$474 ;
-  reg \$475 ;
+  reg [8:0] \$475 ;
   reg [8:0] \$476 ;
-  reg [8:0] \$477 ;
-  reg \$478 ;
-  reg [8:0] \$479 ;
+  reg \$477 ;
+  reg [8:0] \$478 ;
+  reg [16:0] \$479 ;
   wire \$48 ;
   reg [16:0] \$480 ;
-  reg [16:0] \$481 ;
-  reg \$482 ;
-  reg [8:0] \$483 ;
+  reg \$481 ;
+  reg [8:0] \$482 ;
+  reg [33:0] \$483 ;
   reg [33:0] \$484 ;
-  reg [33:0] \$485 ;
-  reg \$486 ;
-  reg [8:0] \$487 ;
-  reg [33:0] \$488 ;
-  reg \$489 ;
+  reg \$485 ;
+  reg [8:0] \$486 ;
+  reg [33:0] \$487 ;
+  reg \$488 ;
+  reg [33:0] \$489 ;
   wire \$49 ;
-  reg [33:0] \$490 ;
-  reg [8:0] \$491 ;
-  reg \$492 ;
-  reg [8:0] \$493 ;
-  reg [9:0] \$494 ;
-  reg [2:0] \$495 ;
-  reg [3:0] \$496 ;
+  reg [8:0] \$490 ;
+  reg \$491 ;
+  reg [8:0] \$492 ;
+  reg [9:0] \$493 ;
+  reg [2:0] \$494 ;
+  reg [3:0] \$495 ;
+  reg [31:0] \$496 ;
   reg [31:0] \$497 ;
   reg [31:0] \$498 ;
   reg [31:0] \$499 ;
   wire [17:0] \$5 ;
   wire \$50 ;
   reg [31:0] \$500 ;
-  reg [31:0] \$501 ;
-  reg [8:0] \$502 ;
-  reg [63:0] \$503 ;
-  reg [4:0] \$504 ;
-  reg [17:0] \$505 ;
+  reg [8:0] \$501 ;
+  reg [63:0] \$502 ;
+  reg [4:0] \$503 ;
+  reg [17:0] \$504 ;
+  reg \$505 ;
   reg \$506 ;
-  reg \$507 ;
-  reg [17:0] \$508 ;
-  reg [3:0] \$509 ;
+  reg [17:0] \$507 ;
+  reg [3:0] \$508 ;
+  reg [16:0] \$509 ;
   wire \$51 ;
-  reg [16:0] \$510 ;
-  reg [17:0] \$511 ;
-  reg [4:0] \$512 ;
-  reg [16:0] \$513 ;
-  reg [9:0] \$514 ;
-  reg [18:0] \$515 ;
+  reg [17:0] \$510 ;
+  reg [4:0] \$511 ;
+  reg [16:0] \$512 ;
+  reg [9:0] \$513 ;
+  reg [18:0] \$514 ;
+  reg \$515 ;
   reg \$516 ;
   reg \$517 ;
   reg \$518 ;
-  reg \$519 ;
+  reg [33:0] \$519 ;
   wire \$52 ;
   reg [33:0] \$520 ;
-  reg [33:0] \$521 ;
+  reg \$521 ;
   reg \$522 ;
-  reg \$523 ;
-  reg [33:0] \$524 ;
+  reg [33:0] \$523 ;
   wire \$53 ;
   wire \$54 ;
   wire \$55 ;
@@ -44277,9 +45124,9 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire [18:0] \$98 ;
   wire [18:0] \$99 ;
   reg \$signal  = 1'h0;
-  reg \$signal$135  = 1'h0;
-  reg [8:0] \$signal$173  = 9'h000;
-  reg [8:0] \$signal$179  = 9'h000;
+  reg \$signal$141  = 1'h0;
+  reg [8:0] \$signal$177  = 9'h000;
+  reg [8:0] \$signal$183  = 9'h000;
   reg [16:0] B;
   reg [8:0] a_addr = 9'h000;
   reg [16:0] a_gap = 17'h00000;
@@ -44291,10 +45138,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
   reg b_par = 1'h0;
   reg [33:0] b_sq = 34'h000000000;
   reg b_valid = 1'h0;
-  (* init = 34'h000000000 *)
-  wire [33:0] best_d2;
-  (* init = 9'h000 *)
-  wire [8:0] best_idx;
+  reg [33:0] best_d2 = 34'h000000000;
   reg best_valid = 1'h0;
   wire [18:0] bnd;
   wire [8:0] bo_addr;
@@ -44411,6 +45255,8 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
   reg [16:0] lo_mask;
   reg [16:0] max_lo0;
   reg [16:0] max_lo1;
+  wire [33:0] nb_d2;
+  wire nb_valid;
   wire [8:0] next_rd__addr;
   wire [9:0] next_rd__data;
   wire [8:0] \next_rd__data.idx ;
@@ -44446,13 +45292,16 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
   reg querying;
   reg [4:0] r = 5'h00;
   reg [17:0] rB = 18'h00000;
-  reg [33:0] r_d2 = 34'h000000000;
+  (* init = 34'h000000000 *)
+  wire [33:0] r_d2;
   wire [43:0] r_data;
   wire r_en;
   wire [43:0] r_entry;
   wire [8:0] \r_entry.addr ;
   wire \r_entry.par ;
   wire [33:0] \r_entry.sq ;
+  (* init = 9'h000 *)
+  wire [8:0] r_index;
   wire r_rdy;
   wire signed [15:0] \r_state.theta ;
   wire signed [31:0] \r_state.x ;
@@ -46084,152 +46933,152 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
   reg [45:0] _2_;
   always @(posedge clk) begin
     if (node_rd__en) begin
-      _2_ <= node_mem[\$145 [8:0]];
+      _2_ <= node_mem[\$149 [8:0]];
     end
   end
   assign d_word = _2_;
-  assign \$449  = \$448  & bounded_cur;
-  assign \$450  = ~ bounded_cur;
-  assign \$451  = r_d2 < bsq_cur;
-  assign \$452  = best_valid & \$451 ;
-  assign \$453  = \$450  | \$452 ;
-  assign \$454  = ~ w_par;
-  assign \$455  = r + 1'h1;
-  assign \$456  = rB + B;
-  assign \$457  = r + 1'h1;
-  assign \$458  = rB + B;
+  assign \$448  = \$447  & bounded_cur;
+  assign \$449  = ~ bounded_cur;
+  assign \$450  = nb_d2 < bsq_cur;
+  assign \$451  = nb_valid & \$450 ;
+  assign \$452  = \$449  | \$451 ;
+  assign \$453  = ~ w_par;
+  assign \$454  = r + 1'h1;
+  assign \$455  = rB + B;
+  assign \$456  = r + 1'h1;
+  assign \$457  = rB + B;
   always @(posedge clk)
-    it_run <= \$459 ;
+    it_run <= \$458 ;
   always @(posedge clk)
-    it_valid <= \$460 ;
+    it_valid <= \$459 ;
   always @(posedge clk)
-    it_box0 <= \$461 ;
+    it_box0 <= \$460 ;
   always @(posedge clk)
-    it_lo0 <= \$462 ;
+    it_lo0 <= \$461 ;
   always @(posedge clk)
-    it_box1 <= \$463 ;
+    it_box1 <= \$462 ;
   always @(posedge clk)
-    it_lo1 <= \$464 ;
+    it_lo1 <= \$463 ;
   always @(posedge clk)
-    a_valid <= \$465 ;
+    a_valid <= \$464 ;
   always @(posedge clk)
-    a_gap <= \$466 ;
+    a_gap <= \$465 ;
   always @(posedge clk)
-    a_addr <= \$467 ;
+    a_addr <= \$466 ;
   always @(posedge clk)
-    a_par <= \$468 ;
+    a_par <= \$467 ;
   always @(posedge clk)
-    b_valid <= \$469 ;
+    b_valid <= \$468 ;
   always @(posedge clk)
-    b_sq <= \$470 ;
+    b_sq <= \$469 ;
   always @(posedge clk)
-    b_addr <= \$471 ;
+    b_addr <= \$470 ;
   always @(posedge clk)
-    b_par <= \$472 ;
+    b_par <= \$471 ;
   always @(posedge clk)
-    h_pend <= \$473 ;
+    h_pend <= \$472 ;
   always @(posedge clk)
-    w_node <= \$474 ;
+    w_node <= \$473 ;
   always @(posedge clk)
-    hq_valid <= \$475 ;
+    hq_valid <= \$474 ;
   always @(posedge clk)
-    hq_idx <= \$476 ;
+    hq_idx <= \$475 ;
   always @(posedge clk)
-    walk_idx <= \$477 ;
+    walk_idx <= \$476 ;
   always @(posedge clk)
-    \$signal  <= \$478 ;
+    \$signal  <= \$477 ;
   always @(posedge clk)
-    \$signal$173  <= \$479 ;
+    \$signal$177  <= \$478 ;
   always @(posedge clk)
-    diff0 <= \$480 ;
+    diff0 <= \$479 ;
   always @(posedge clk)
-    diff1 <= \$481 ;
+    diff1 <= \$480 ;
   always @(posedge clk)
-    \$signal$135  <= \$482 ;
+    \$signal$141  <= \$481 ;
   always @(posedge clk)
-    \$signal$179  <= \$483 ;
+    \$signal$183  <= \$482 ;
   always @(posedge clk)
-    sq0 <= \$484 ;
+    sq0 <= \$483 ;
   always @(posedge clk)
-    sq1 <= \$485 ;
+    sq1 <= \$484 ;
   always @(posedge clk)
-    e3_valid <= \$486 ;
+    e3_valid <= \$485 ;
   always @(posedge clk)
-    e3_idx <= \$487 ;
+    e3_idx <= \$486 ;
   always @(posedge clk)
-    d2 <= \$488 ;
+    d2 <= \$487 ;
   always @(posedge clk)
-    best_valid <= \$489 ;
+    best_valid <= \$488 ;
   always @(posedge clk)
-    r_d2 <= \$490 ;
+    best_d2 <= \$489 ;
   always @(posedge clk)
-    r_index <= \$491 ;
+    best_idx <= \$490 ;
   always @(posedge clk)
-    c_pending <= \$492 ;
+    c_pending <= \$491 ;
   always @(posedge clk)
-    clear_addr <= \$493 ;
+    clear_addr <= \$492 ;
   always @(posedge clk)
-    count <= \$494 ;
+    count <= \$493 ;
   always @(posedge clk)
-    level <= \$495 ;
+    level <= \$494 ;
   always @(posedge clk)
-    fsm_state <= \$496 ;
+    fsm_state <= \$495 ;
   always @(posedge clk)
-    considered <= \$497 ;
+    considered <= \$496 ;
   always @(posedge clk)
-    box_reads <= \$498 ;
+    box_reads <= \$497 ;
   always @(posedge clk)
-    node_reads <= \$499 ;
+    node_reads <= \$498 ;
   always @(posedge clk)
-    rings <= \$500 ;
+    rings <= \$499 ;
   always @(posedge clk)
-    rebuild_nodes <= \$501 ;
+    rebuild_nodes <= \$500 ;
   always @(posedge clk)
-    sel_addr <= \$502 ;
+    sel_addr <= \$501 ;
   always @(posedge clk)
-    sample <= \$503 ;
+    sample <= \$502 ;
   always @(posedge clk)
-    r <= \$504 ;
+    r <= \$503 ;
   always @(posedge clk)
-    rB <= \$505 ;
+    rB <= \$504 ;
   always @(posedge clk)
-    w_par <= \$506 ;
+    w_par <= \$505 ;
   always @(posedge clk)
-    ring_best_valid <= \$507 ;
+    ring_best_valid <= \$506 ;
   always @(posedge clk)
-    rel0 <= \$508 ;
+    rel0 <= \$507 ;
   always @(posedge clk)
-    cbox0 <= \$509 ;
+    cbox0 <= \$508 ;
   always @(posedge clk)
-    clo0 <= \$510 ;
+    clo0 <= \$509 ;
   always @(posedge clk)
-    rel1 <= \$511 ;
+    rel1 <= \$510 ;
   always @(posedge clk)
-    cbox1 <= \$512 ;
+    cbox1 <= \$511 ;
   always @(posedge clk)
-    clo1 <= \$513 ;
+    clo1 <= \$512 ;
   always @(posedge clk)
-    rb_i <= \$514 ;
+    rb_i <= \$513 ;
   always @(posedge clk)
-    bound <= \$515 ;
+    bound <= \$514 ;
   always @(posedge clk)
-    sq_sel_bound <= \$516 ;
+    sq_sel_bound <= \$515 ;
   always @(posedge clk)
-    sq_dest <= \$517 ;
+    sq_dest <= \$516 ;
   always @(posedge clk)
-    bounded_cur <= \$518 ;
+    bounded_cur <= \$517 ;
   always @(posedge clk)
-    sq_bound_pending <= \$519 ;
+    sq_bound_pending <= \$518 ;
   always @(posedge clk)
-    bsq_next <= \$520 ;
+    bsq_next <= \$519 ;
   always @(posedge clk)
-    bsq_cur <= \$521 ;
+    bsq_cur <= \$520 ;
   always @(posedge clk)
-    init_req <= \$522 ;
+    init_req <= \$521 ;
   always @(posedge clk)
-    bounded_next <= \$523 ;
+    bounded_next <= \$522 ;
   always @(posedge clk)
-    ring_best <= \$524 ;
+    ring_best <= \$523 ;
   assign full = count == 10'h200;
   assign \$1  = $signed(bo_in[17:0]) - $signed(16'h4000);
   assign bo_q0 = $signed(\$2 ) >>> level;
@@ -46376,140 +47225,142 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign \$141  = ring_best < r_entry[42:9];
   assign \$142  = ring_best_valid & \$141 ;
   assign \$143  = \$140  & \$142 ;
-  assign \$144  = fetch ? r_index : node_addr;
-  assign \$145  = rb_node_en ? rb_i : { 1'h0, \$144  };
-  assign \$146  = rb_node_en | node_issue;
-  assign node_rd__en = \$146  | fetch;
-  assign \$147  = head_entry[12:10] == level;
-  assign \$148  = head_entry[9] & \$147 ;
-  assign \$149  = querying & c_start;
-  assign \$150  = querying & c_pending;
-  assign \$151  = ~ d1_valid;
-  assign \$152  = \$150  & \$151 ;
-  assign \$153  = ~ it_run;
-  assign \$154  = \$153  | ahead;
-  assign \$155  = a_par == w_par;
-  assign \$156  = a_valid & \$155 ;
-  assign \$157  = ~ \$156 ;
-  assign \$158  = \$154  & \$157 ;
-  assign \$159  = b_par == w_par;
-  assign \$160  = b_valid & \$159 ;
+  assign nb_valid = best_valid | e3_valid;
+  assign \$144  = ~ best_valid;
+  assign \$145  = { d2, e3_idx } < { best_d2, best_idx };
+  assign \$146  = \$144  | \$145 ;
+  assign \$147  = e3_valid & \$146 ;
+  assign nb_d2 = \$147  ? d2 : best_d2;
+  assign \$148  = fetch ? best_idx : node_addr;
+  assign \$149  = rb_node_en ? rb_i : { 1'h0, \$148  };
+  assign \$150  = rb_node_en | node_issue;
+  assign node_rd__en = \$150  | fetch;
+  assign \$151  = head_entry[12:10] == level;
+  assign \$152  = head_entry[9] & \$151 ;
+  assign \$153  = querying & c_start;
+  assign \$154  = querying & c_pending;
+  assign \$155  = ~ d1_valid;
+  assign \$156  = \$154  & \$155 ;
+  assign \$157  = ~ it_run;
+  assign \$158  = \$157  | ahead;
+  assign \$159  = a_par == w_par;
+  assign \$160  = a_valid & \$159 ;
   assign \$161  = ~ \$160 ;
   assign \$162  = \$158  & \$161 ;
-  assign \$163  = r_entry[43] == w_par;
-  assign \$164  = r_rdy & \$163 ;
+  assign \$163  = b_par == w_par;
+  assign \$164  = b_valid & \$163 ;
   assign \$165  = ~ \$164 ;
   assign \$166  = \$162  & \$165 ;
-  assign \$167  = ~ h_pend;
-  assign \$168  = \$166  & \$167 ;
-  assign \$169  = ~ hq_valid;
-  assign \$170  = \$168  & \$169 ;
-  assign \$171  = ~ w_node;
+  assign \$167  = r_entry[43] == w_par;
+  assign \$168  = r_rdy & \$167 ;
+  assign \$169  = ~ \$168 ;
+  assign \$170  = \$166  & \$169 ;
+  assign \$171  = ~ h_pend;
   assign \$172  = \$170  & \$171 ;
-  assign \$173  = ~ d1_valid;
+  assign \$173  = ~ hq_valid;
   assign \$174  = \$172  & \$173 ;
-  assign \$175  = ~ \$signal ;
+  assign \$175  = ~ w_node;
   assign \$176  = \$174  & \$175 ;
-  assign \$177  = ~ \$signal$135 ;
+  assign \$177  = ~ d1_valid;
   assign \$178  = \$176  & \$177 ;
-  assign \$179  = ~ e3_valid;
-  assign ring_done = \$178  & \$179 ;
+  assign \$179  = ~ \$signal ;
+  assign \$180  = \$178  & \$179 ;
+  assign \$181  = ~ \$signal$141 ;
+  assign ring_done = \$180  & \$181 ;
   assign u0 = $signed(rel0) - $signed({ 1'h0, clo0 });
   assign hi_u0 = $signed({ 1'h0, B }) - $signed(u0);
   assign u1 = $signed(rel1) - $signed({ 1'h0, clo1 });
   assign hi_u1 = $signed({ 1'h0, B }) - $signed(u1);
-  assign \$180  = $signed({ 1'h0, \$27  }) < $signed({ 1'h0, dim_max1 });
-  assign \$181  = $signed(rlo1) > $signed(1'h0);
-  assign \$182  = $signed({ 1'h0, \$26  }) < $signed({ 1'h0, dim_max0 });
-  assign \$183  = $signed(rlo0) > $signed(1'h0);
-  assign \$184  = $signed(u0) < $signed(20'h7ffff);
-  assign \$185  = \$183  & \$184 ;
-  assign \$186  = \$185  ? { u0[18], u0[18], u0 } : 21'h07ffff;
-  assign \$187  = $signed(hi_u0) < $signed(\$186 );
-  assign \$188  = \$182  & \$187 ;
-  assign \$189  = $signed(rlo0) > $signed(1'h0);
-  assign \$190  = $signed(u0) < $signed(20'h7ffff);
-  assign \$191  = \$189  & \$190 ;
-  assign \$192  = \$191  ? { u0[18], u0[18], u0 } : 21'h07ffff;
-  assign \$193  = \$188  ? { hi_u0[19], hi_u0 } : \$192 ;
-  assign \$194  = $signed(u1) < $signed(\$193 );
-  assign \$195  = \$181  & \$194 ;
-  assign \$196  = $signed({ 1'h0, \$26  }) < $signed({ 1'h0, dim_max0 });
-  assign \$197  = $signed(rlo0) > $signed(1'h0);
-  assign \$198  = $signed(u0) < $signed(20'h7ffff);
-  assign \$199  = \$197  & \$198 ;
-  assign \$200  = \$199  ? { u0[18], u0[18], u0 } : 21'h07ffff;
-  assign \$201  = $signed(hi_u0) < $signed(\$200 );
-  assign \$202  = \$196  & \$201 ;
-  assign \$203  = $signed(rlo0) > $signed(1'h0);
-  assign \$204  = $signed(u0) < $signed(20'h7ffff);
-  assign \$205  = \$203  & \$204 ;
-  assign \$206  = \$205  ? { u0[18], u0[18], u0 } : 21'h07ffff;
-  assign \$207  = \$202  ? { hi_u0[19], hi_u0 } : \$206 ;
-  assign \$208  = \$195  ? { u1[18], u1[18], u1 } : \$207 ;
-  assign \$209  = $signed(hi_u1) < $signed(\$208 );
-  assign \$210  = \$180  & \$209 ;
-  assign \$211  = $signed(rlo1) > $signed(1'h0);
-  assign \$212  = $signed({ 1'h0, \$26  }) < $signed({ 1'h0, dim_max0 });
-  assign \$213  = $signed(rlo0) > $signed(1'h0);
-  assign \$214  = $signed(u0) < $signed(20'h7ffff);
-  assign \$215  = \$213  & \$214 ;
-  assign \$216  = \$215  ? { u0[18], u0[18], u0 } : 21'h07ffff;
-  assign \$217  = $signed(hi_u0) < $signed(\$216 );
-  assign \$218  = \$212  & \$217 ;
-  assign \$219  = $signed(rlo0) > $signed(1'h0);
-  assign \$220  = $signed(u0) < $signed(20'h7ffff);
-  assign \$221  = \$219  & \$220 ;
-  assign \$222  = \$221  ? { u0[18], u0[18], u0 } : 21'h07ffff;
-  assign \$223  = \$218  ? { hi_u0[19], hi_u0 } : \$222 ;
-  assign \$224  = $signed(u1) < $signed(\$223 );
-  assign \$225  = \$211  & \$224 ;
-  assign \$226  = $signed({ 1'h0, \$26  }) < $signed({ 1'h0, dim_max0 });
-  assign \$227  = $signed(rlo0) > $signed(1'h0);
-  assign \$228  = $signed(u0) < $signed(20'h7ffff);
-  assign \$229  = \$227  & \$228 ;
-  assign \$230  = \$229  ? { u0[18], u0[18], u0 } : 21'h07ffff;
-  assign \$231  = $signed(hi_u0) < $signed(\$230 );
-  assign \$232  = \$226  & \$231 ;
-  assign \$233  = $signed(rlo0) > $signed(1'h0);
-  assign \$234  = $signed(u0) < $signed(20'h7ffff);
-  assign \$235  = \$233  & \$234 ;
-  assign \$236  = \$235  ? { u0[18], u0[18], u0 } : 21'h07ffff;
-  assign \$237  = \$232  ? { hi_u0[19], hi_u0 } : \$236 ;
-  assign \$238  = \$225  ? { u1[18], u1[18], u1 } : \$237 ;
-  assign \$239  = \$210  ? { hi_u1[19], hi_u1 } : \$238 ;
-  assign \$240  = $signed(\$239 ) + $signed({ 1'h0, rB });
-  assign \$241  = $signed(rlo0) > $signed(1'h0);
-  assign \$243  = $signed({ 1'h0, \$26  }) < $signed({ 1'h0, dim_max0 });
-  assign \$244  = \$242  | \$243 ;
-  assign \$245  = $signed(rlo1) > $signed(1'h0);
+  assign \$182  = $signed({ 1'h0, \$27  }) < $signed({ 1'h0, dim_max1 });
+  assign \$183  = $signed(rlo1) > $signed(1'h0);
+  assign \$184  = $signed({ 1'h0, \$26  }) < $signed({ 1'h0, dim_max0 });
+  assign \$185  = $signed(rlo0) > $signed(1'h0);
+  assign \$186  = $signed(u0) < $signed(20'h7ffff);
+  assign \$187  = \$185  & \$186 ;
+  assign \$188  = \$187  ? { u0[18], u0[18], u0 } : 21'h07ffff;
+  assign \$189  = $signed(hi_u0) < $signed(\$188 );
+  assign \$190  = \$184  & \$189 ;
+  assign \$191  = $signed(rlo0) > $signed(1'h0);
+  assign \$192  = $signed(u0) < $signed(20'h7ffff);
+  assign \$193  = \$191  & \$192 ;
+  assign \$194  = \$193  ? { u0[18], u0[18], u0 } : 21'h07ffff;
+  assign \$195  = \$190  ? { hi_u0[19], hi_u0 } : \$194 ;
+  assign \$196  = $signed(u1) < $signed(\$195 );
+  assign \$197  = \$183  & \$196 ;
+  assign \$198  = $signed({ 1'h0, \$26  }) < $signed({ 1'h0, dim_max0 });
+  assign \$199  = $signed(rlo0) > $signed(1'h0);
+  assign \$200  = $signed(u0) < $signed(20'h7ffff);
+  assign \$201  = \$199  & \$200 ;
+  assign \$202  = \$201  ? { u0[18], u0[18], u0 } : 21'h07ffff;
+  assign \$203  = $signed(hi_u0) < $signed(\$202 );
+  assign \$204  = \$198  & \$203 ;
+  assign \$205  = $signed(rlo0) > $signed(1'h0);
+  assign \$206  = $signed(u0) < $signed(20'h7ffff);
+  assign \$207  = \$205  & \$206 ;
+  assign \$208  = \$207  ? { u0[18], u0[18], u0 } : 21'h07ffff;
+  assign \$209  = \$204  ? { hi_u0[19], hi_u0 } : \$208 ;
+  assign \$210  = \$197  ? { u1[18], u1[18], u1 } : \$209 ;
+  assign \$211  = $signed(hi_u1) < $signed(\$210 );
+  assign \$212  = \$182  & \$211 ;
+  assign \$213  = $signed(rlo1) > $signed(1'h0);
+  assign \$214  = $signed({ 1'h0, \$26  }) < $signed({ 1'h0, dim_max0 });
+  assign \$215  = $signed(rlo0) > $signed(1'h0);
+  assign \$216  = $signed(u0) < $signed(20'h7ffff);
+  assign \$217  = \$215  & \$216 ;
+  assign \$218  = \$217  ? { u0[18], u0[18], u0 } : 21'h07ffff;
+  assign \$219  = $signed(hi_u0) < $signed(\$218 );
+  assign \$220  = \$214  & \$219 ;
+  assign \$221  = $signed(rlo0) > $signed(1'h0);
+  assign \$222  = $signed(u0) < $signed(20'h7ffff);
+  assign \$223  = \$221  & \$222 ;
+  assign \$224  = \$223  ? { u0[18], u0[18], u0 } : 21'h07ffff;
+  assign \$225  = \$220  ? { hi_u0[19], hi_u0 } : \$224 ;
+  assign \$226  = $signed(u1) < $signed(\$225 );
+  assign \$227  = \$213  & \$226 ;
+  assign \$228  = $signed({ 1'h0, \$26  }) < $signed({ 1'h0, dim_max0 });
+  assign \$229  = $signed(rlo0) > $signed(1'h0);
+  assign \$230  = $signed(u0) < $signed(20'h7ffff);
+  assign \$231  = \$229  & \$230 ;
+  assign \$232  = \$231  ? { u0[18], u0[18], u0 } : 21'h07ffff;
+  assign \$233  = $signed(hi_u0) < $signed(\$232 );
+  assign \$234  = \$228  & \$233 ;
+  assign \$235  = $signed(rlo0) > $signed(1'h0);
+  assign \$236  = $signed(u0) < $signed(20'h7ffff);
+  assign \$237  = \$235  & \$236 ;
+  assign \$238  = \$237  ? { u0[18], u0[18], u0 } : 21'h07ffff;
+  assign \$239  = \$234  ? { hi_u0[19], hi_u0 } : \$238 ;
+  assign \$240  = \$227  ? { u1[18], u1[18], u1 } : \$239 ;
+  assign \$241  = \$212  ? { hi_u1[19], hi_u1 } : \$240 ;
+  assign \$242  = $signed(\$241 ) + $signed({ 1'h0, rB });
+  assign \$243  = $signed(rlo0) > $signed(1'h0);
+  assign \$245  = $signed({ 1'h0, \$26  }) < $signed({ 1'h0, dim_max0 });
   assign \$246  = \$244  | \$245 ;
-  assign \$247  = $signed({ 1'h0, \$27  }) < $signed({ 1'h0, dim_max1 });
-  assign any_bounded = \$246  | \$247 ;
-  assign \$248  = count + 1'h1;
-  assign \$249  = \$248  >= 10'h200;
+  assign \$247  = $signed(rlo1) > $signed(1'h0);
+  assign \$248  = \$246  | \$247 ;
+  assign \$249  = $signed({ 1'h0, \$27  }) < $signed({ 1'h0, dim_max1 });
+  assign any_bounded = \$248  | \$249 ;
   assign \$250  = count + 1'h1;
-  assign \$251  = \$250  >= 8'h80;
+  assign \$251  = \$250  >= 10'h200;
   assign \$252  = count + 1'h1;
-  assign \$253  = \$252  >= 6'h20;
+  assign \$253  = \$252  >= 8'h80;
   assign \$254  = count + 1'h1;
-  assign \$255  = \$254  >= 4'h8;
+  assign \$255  = \$254  >= 6'h20;
   assign \$256  = count + 1'h1;
-  assign \$257  = \$256  >= 2'h2;
+  assign \$257  = \$256  >= 4'h8;
   assign \$258  = count + 1'h1;
-  assign \$259  = \$258  >= 1'h1;
-  assign \$261  = \$257  ? 3'h4 : 3'h5;
-  assign \$262  = \$255  ? 3'h3 : \$261 ;
-  assign \$263  = \$253  ? 3'h2 : \$262 ;
-  assign \$264  = \$251  ? 3'h1 : \$263 ;
-  assign \$265  = \$249  ? 3'h0 : \$264 ;
-  assign \$266  = \$265  < level;
-  assign \$267  = count - 1'h1;
-  assign \$268  = rb_i == \$267 ;
-  assign \$269  = ~ \$signal ;
-  assign \$270  = ~ \$signal$135 ;
-  assign \$271  = \$269  & \$270 ;
-  assign \$272  = ~ e3_valid;
+  assign \$259  = \$258  >= 2'h2;
+  assign \$260  = count + 1'h1;
+  assign \$261  = \$260  >= 1'h1;
+  assign \$263  = \$259  ? 3'h4 : 3'h5;
+  assign \$264  = \$257  ? 3'h3 : \$263 ;
+  assign \$265  = \$255  ? 3'h2 : \$264 ;
+  assign \$266  = \$253  ? 3'h1 : \$265 ;
+  assign \$267  = \$251  ? 3'h0 : \$266 ;
+  assign \$268  = \$267  < level;
+  assign \$269  = count - 1'h1;
+  assign \$270  = rb_i == \$269 ;
+  assign \$271  = ~ \$signal ;
+  assign \$272  = ~ \$signal$141 ;
   assign \$273  = \$271  & \$272 ;
   assign \$274  = ~ init_req;
   assign \$275  = ring_done & \$274 ;
@@ -46526,8 +47377,8 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign \$286  = \$284  & \$285 ;
   assign \$287  = \$286  & bounded_cur;
   assign \$288  = ~ bounded_cur;
-  assign \$289  = r_d2 < bsq_cur;
-  assign \$290  = best_valid & \$289 ;
+  assign \$289  = nb_d2 < bsq_cur;
+  assign \$290  = nb_valid & \$289 ;
   assign \$291  = \$288  | \$290 ;
   assign \$292  = ! fsm_state;
   assign \$293  = fsm_state == 1'h1;
@@ -46539,143 +47390,142 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign \$299  = fsm_state == 3'h7;
   assign \$300  = fsm_state == 4'h8;
   assign \$301  = fsm_state == 4'h9;
-  assign \$302  = ~ it_stall;
-  assign \$303  = it_run & \$302 ;
-  assign \$304  = \$37 [4:0] == rlo1;
-  assign \$306  = \$37 [4:0] == \$27 ;
-  assign \$307  = \$305  | \$306 ;
-  assign \$308  = ! r;
-  assign \$309  = \$307  | \$308 ;
-  assign \$310  = $signed(rlo0) >= $signed(1'h0);
-  assign \$311  = \$309  | \$310 ;
-  assign \$312  = $signed({ 1'h0, \$26  }) <= $signed({ 1'h0, dim_max0 });
-  assign \$313  = \$311  | \$312 ;
-  assign \$314  = \$37 [4:0] == rlo1;
-  assign \$316  = \$37 [4:0] == \$27 ;
-  assign \$317  = \$315  | \$316 ;
-  assign \$318  = ! r;
-  assign \$319  = \$317  | \$318 ;
-  assign \$320  = $signed(rlo0) >= $signed(1'h0);
-  assign \$321  = \$319  | \$320 ;
-  assign \$322  = \$321  ? { 3'h0, \$29 [3:0] } : { 1'h0, \$26  };
-  assign \$323  = \$37 [4:0] == rlo1;
-  assign \$325  = \$37 [4:0] == \$27 ;
-  assign \$326  = \$324  | \$325 ;
-  assign \$327  = ! r;
-  assign \$328  = \$326  | \$327 ;
-  assign \$329  = $signed(rlo0) >= $signed(1'h0);
-  assign \$330  = \$328  | \$329 ;
-  assign \$331  = \$330  ? \$32 [17:0] : \$35 [17:0];
-  assign \$332  = it_valid & in_row_has_next;
-  assign \$333  = it_box1 + 1'h1;
-  assign \$334  = $signed({ 1'h0, \$333  }) == $signed(rlo1);
-  assign \$336  = it_box1 + 1'h1;
-  assign \$337  = \$336  == \$27 ;
-  assign \$338  = \$335  | \$337 ;
-  assign \$339  = ! r;
-  assign \$340  = \$338  | \$339 ;
-  assign \$341  = $signed(rlo0) >= $signed(1'h0);
-  assign \$342  = \$340  | \$341 ;
-  assign \$343  = $signed({ 1'h0, \$26  }) <= $signed({ 1'h0, dim_max0 });
-  assign \$344  = \$342  | \$343 ;
-  assign \$345  = it_box1 + 1'h1;
-  assign \$346  = $signed({ 1'h0, \$345  }) == $signed(rlo1);
-  assign \$348  = it_box1 + 1'h1;
-  assign \$349  = \$348  == \$27 ;
-  assign \$350  = \$347  | \$349 ;
-  assign \$351  = ! r;
-  assign \$352  = \$350  | \$351 ;
-  assign \$353  = $signed(rlo0) >= $signed(1'h0);
-  assign \$354  = \$352  | \$353 ;
-  assign \$355  = \$354  ? { 3'h0, \$29 [3:0] } : { 1'h0, \$26  };
-  assign \$356  = it_box1 + 1'h1;
-  assign \$357  = $signed({ 1'h0, \$356  }) == $signed(rlo1);
-  assign \$359  = it_box1 + 1'h1;
-  assign \$360  = \$359  == \$27 ;
-  assign \$361  = \$358  | \$360 ;
-  assign \$362  = ! r;
-  assign \$363  = \$361  | \$362 ;
-  assign \$364  = $signed(rlo0) >= $signed(1'h0);
-  assign \$365  = \$363  | \$364 ;
-  assign \$366  = \$365  ? \$32 [17:0] : \$35 [17:0];
-  assign \$367  = it_box1 + 1'h1;
-  assign \$368  = $signed(it_lo1) + $signed({ 1'h0, B });
-  assign \$369  = ~ flush;
-  assign \$370  = it_emit & \$369 ;
-  assign \$371  = \$98 [16:0] > \$87 [16:0];
-  assign \$372  = \$371  ? \$98 [16:0] : \$87 [16:0];
-  assign \$375  = { 7'h00, \$373  } | \$374 ;
-  assign \$376  = ~ flush;
-  assign \$377  = a_valid & \$376 ;
-  assign \$378  = \$103 [16:0] * \$103 [16:0];
-  assign \$379  = ~ bypass;
-  assign \$380  = h_arrive & \$379 ;
-  assign \$381  = d1_valid | c_data;
-  assign \$382  = c_data ? c_index : walk_idx;
-  assign \$383  = c_data ? ins_state[31:0] : { 17'h00000, d_word[14:0] };
-  assign \$384  = $signed(sample[31:0]) - $signed(\$383 );
-  assign \$385  = c_data ? ins_state[63:32] : { 17'h00000, d_word[29:15] };
-  assign \$386  = $signed(sample[63:32]) - $signed(\$385 );
-  assign \$387  = $signed(diff0) * $signed(diff0);
-  assign \$388  = $signed(diff1) * $signed(diff1);
-  assign \$389  = sq0 + sq1;
-  assign \$390  = ~ best_valid;
-  assign \$391  = { d2, e3_idx } < { r_d2, r_index };
-  assign \$392  = \$390  | \$391 ;
-  assign \$393  = e3_valid & \$392 ;
-  assign \$394  = querying & c_start;
-  assign \$395  = querying & c_pending;
-  assign \$396  = ~ d1_valid;
-  assign \$397  = \$395  & \$396 ;
-  assign \$398  = clear_addr + 1'h1;
-  assign \$399  = clear_addr == 9'h1ff;
-  assign \$400  = count + 1'h1;
+  assign \$302  = fsm_state == 4'ha;
+  assign \$303  = ~ it_stall;
+  assign \$304  = it_run & \$303 ;
+  assign \$305  = \$37 [4:0] == rlo1;
+  assign \$307  = \$37 [4:0] == \$27 ;
+  assign \$308  = \$306  | \$307 ;
+  assign \$309  = ! r;
+  assign \$310  = \$308  | \$309 ;
+  assign \$311  = $signed(rlo0) >= $signed(1'h0);
+  assign \$312  = \$310  | \$311 ;
+  assign \$313  = $signed({ 1'h0, \$26  }) <= $signed({ 1'h0, dim_max0 });
+  assign \$314  = \$312  | \$313 ;
+  assign \$315  = \$37 [4:0] == rlo1;
+  assign \$317  = \$37 [4:0] == \$27 ;
+  assign \$318  = \$316  | \$317 ;
+  assign \$319  = ! r;
+  assign \$320  = \$318  | \$319 ;
+  assign \$321  = $signed(rlo0) >= $signed(1'h0);
+  assign \$322  = \$320  | \$321 ;
+  assign \$323  = \$322  ? { 3'h0, \$29 [3:0] } : { 1'h0, \$26  };
+  assign \$324  = \$37 [4:0] == rlo1;
+  assign \$326  = \$37 [4:0] == \$27 ;
+  assign \$327  = \$325  | \$326 ;
+  assign \$328  = ! r;
+  assign \$329  = \$327  | \$328 ;
+  assign \$330  = $signed(rlo0) >= $signed(1'h0);
+  assign \$331  = \$329  | \$330 ;
+  assign \$332  = \$331  ? \$32 [17:0] : \$35 [17:0];
+  assign \$333  = it_valid & in_row_has_next;
+  assign \$334  = it_box1 + 1'h1;
+  assign \$335  = $signed({ 1'h0, \$334  }) == $signed(rlo1);
+  assign \$337  = it_box1 + 1'h1;
+  assign \$338  = \$337  == \$27 ;
+  assign \$339  = \$336  | \$338 ;
+  assign \$340  = ! r;
+  assign \$341  = \$339  | \$340 ;
+  assign \$342  = $signed(rlo0) >= $signed(1'h0);
+  assign \$343  = \$341  | \$342 ;
+  assign \$344  = $signed({ 1'h0, \$26  }) <= $signed({ 1'h0, dim_max0 });
+  assign \$345  = \$343  | \$344 ;
+  assign \$346  = it_box1 + 1'h1;
+  assign \$347  = $signed({ 1'h0, \$346  }) == $signed(rlo1);
+  assign \$349  = it_box1 + 1'h1;
+  assign \$350  = \$349  == \$27 ;
+  assign \$351  = \$348  | \$350 ;
+  assign \$352  = ! r;
+  assign \$353  = \$351  | \$352 ;
+  assign \$354  = $signed(rlo0) >= $signed(1'h0);
+  assign \$355  = \$353  | \$354 ;
+  assign \$356  = \$355  ? { 3'h0, \$29 [3:0] } : { 1'h0, \$26  };
+  assign \$357  = it_box1 + 1'h1;
+  assign \$358  = $signed({ 1'h0, \$357  }) == $signed(rlo1);
+  assign \$360  = it_box1 + 1'h1;
+  assign \$361  = \$360  == \$27 ;
+  assign \$362  = \$359  | \$361 ;
+  assign \$363  = ! r;
+  assign \$364  = \$362  | \$363 ;
+  assign \$365  = $signed(rlo0) >= $signed(1'h0);
+  assign \$366  = \$364  | \$365 ;
+  assign \$367  = \$366  ? \$32 [17:0] : \$35 [17:0];
+  assign \$368  = it_box1 + 1'h1;
+  assign \$369  = $signed(it_lo1) + $signed({ 1'h0, B });
+  assign \$370  = ~ flush;
+  assign \$371  = it_emit & \$370 ;
+  assign \$372  = \$98 [16:0] > \$87 [16:0];
+  assign \$373  = \$372  ? \$98 [16:0] : \$87 [16:0];
+  assign \$376  = { 7'h00, \$374  } | \$375 ;
+  assign \$377  = ~ flush;
+  assign \$378  = a_valid & \$377 ;
+  assign \$379  = \$103 [16:0] * \$103 [16:0];
+  assign \$380  = ~ bypass;
+  assign \$381  = h_arrive & \$380 ;
+  assign \$382  = d1_valid | c_data;
+  assign \$383  = c_data ? c_index : walk_idx;
+  assign \$384  = c_data ? ins_state[31:0] : { 17'h00000, d_word[14:0] };
+  assign \$385  = $signed(sample[31:0]) - $signed(\$384 );
+  assign \$386  = c_data ? ins_state[63:32] : { 17'h00000, d_word[29:15] };
+  assign \$387  = $signed(sample[63:32]) - $signed(\$386 );
+  assign \$388  = $signed(diff0) * $signed(diff0);
+  assign \$389  = $signed(diff1) * $signed(diff1);
+  assign \$390  = sq0 + sq1;
+  assign \$391  = ~ best_valid;
+  assign \$392  = { d2, e3_idx } < { best_d2, best_idx };
+  assign \$393  = \$391  | \$392 ;
+  assign \$394  = e3_valid & \$393 ;
+  assign \$395  = querying & c_start;
+  assign \$396  = querying & c_pending;
+  assign \$397  = ~ d1_valid;
+  assign \$398  = \$396  & \$397 ;
+  assign \$399  = clear_addr + 1'h1;
+  assign \$400  = clear_addr == 9'h1ff;
   assign \$401  = count + 1'h1;
-  assign \$402  = \$401  >= 10'h200;
-  assign \$403  = count + 1'h1;
-  assign \$404  = \$403  >= 8'h80;
-  assign \$405  = count + 1'h1;
-  assign \$406  = \$405  >= 6'h20;
-  assign \$407  = count + 1'h1;
-  assign \$408  = \$407  >= 4'h8;
-  assign \$409  = count + 1'h1;
-  assign \$410  = \$409  >= 2'h2;
-  assign \$411  = count + 1'h1;
-  assign \$412  = \$411  >= 1'h1;
-  assign \$414  = \$410  ? 3'h4 : 3'h5;
-  assign \$415  = \$408  ? 3'h3 : \$414 ;
-  assign \$416  = \$406  ? 3'h2 : \$415 ;
-  assign \$417  = \$404  ? 3'h1 : \$416 ;
-  assign \$418  = \$402  ? 3'h0 : \$417 ;
-  assign \$419  = \$418  < level;
-  assign \$420  = count + 1'h1;
-  assign \$421  = \$420  >= 10'h200;
-  assign \$422  = count + 1'h1;
-  assign \$423  = \$422  >= 8'h80;
-  assign \$424  = count + 1'h1;
-  assign \$425  = \$424  >= 6'h20;
-  assign \$426  = count + 1'h1;
-  assign \$427  = \$426  >= 4'h8;
-  assign \$428  = count + 1'h1;
-  assign \$429  = \$428  >= 2'h2;
-  assign \$430  = count + 1'h1;
-  assign \$431  = \$430  >= 1'h1;
-  assign \$433  = \$429  ? 3'h4 : 3'h5;
-  assign \$434  = \$427  ? 3'h3 : \$433 ;
-  assign \$435  = \$425  ? 3'h2 : \$434 ;
-  assign \$436  = \$423  ? 3'h1 : \$435 ;
-  assign \$437  = \$421  ? 3'h0 : \$436 ;
-  assign \$438  = rb_i + 1'h1;
-  assign \$439  = count - 1'h1;
-  assign \$440  = rb_i == \$439 ;
-  assign \$441  = ~ \$signal ;
-  assign \$442  = ~ \$signal$135 ;
-  assign \$443  = \$441  & \$442 ;
-  assign \$444  = ~ e3_valid;
-  assign \$445  = \$443  & \$444 ;
-  assign \$446  = ~ it_run;
-  assign \$447  = ~ ahead;
-  assign \$448  = \$446  & \$447 ;
+  assign \$402  = count + 1'h1;
+  assign \$403  = \$402  >= 10'h200;
+  assign \$404  = count + 1'h1;
+  assign \$405  = \$404  >= 8'h80;
+  assign \$406  = count + 1'h1;
+  assign \$407  = \$406  >= 6'h20;
+  assign \$408  = count + 1'h1;
+  assign \$409  = \$408  >= 4'h8;
+  assign \$410  = count + 1'h1;
+  assign \$411  = \$410  >= 2'h2;
+  assign \$412  = count + 1'h1;
+  assign \$413  = \$412  >= 1'h1;
+  assign \$415  = \$411  ? 3'h4 : 3'h5;
+  assign \$416  = \$409  ? 3'h3 : \$415 ;
+  assign \$417  = \$407  ? 3'h2 : \$416 ;
+  assign \$418  = \$405  ? 3'h1 : \$417 ;
+  assign \$419  = \$403  ? 3'h0 : \$418 ;
+  assign \$420  = \$419  < level;
+  assign \$421  = count + 1'h1;
+  assign \$422  = \$421  >= 10'h200;
+  assign \$423  = count + 1'h1;
+  assign \$424  = \$423  >= 8'h80;
+  assign \$425  = count + 1'h1;
+  assign \$426  = \$425  >= 6'h20;
+  assign \$427  = count + 1'h1;
+  assign \$428  = \$427  >= 4'h8;
+  assign \$429  = count + 1'h1;
+  assign \$430  = \$429  >= 2'h2;
+  assign \$431  = count + 1'h1;
+  assign \$432  = \$431  >= 1'h1;
+  assign \$434  = \$430  ? 3'h4 : 3'h5;
+  assign \$435  = \$428  ? 3'h3 : \$434 ;
+  assign \$436  = \$426  ? 3'h2 : \$435 ;
+  assign \$437  = \$424  ? 3'h1 : \$436 ;
+  assign \$438  = \$422  ? 3'h0 : \$437 ;
+  assign \$439  = rb_i + 1'h1;
+  assign \$440  = count - 1'h1;
+  assign \$441  = rb_i == \$440 ;
+  assign \$442  = ~ \$signal ;
+  assign \$443  = ~ \$signal$141 ;
+  assign \$444  = \$442  & \$443 ;
+  assign \$445  = ~ it_run;
+  assign \$446  = ~ ahead;
+  assign \$447  = \$445  & \$446 ;
   \rrt_axi.system.core3.tree.fifo  fifo (
     .clk(clk),
     .flush(flush),
@@ -46790,7 +47640,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
     c_taken = 1'h0;
-    if (\$149 ) begin
+    if (\$153 ) begin
       c_taken = 1'h1;
     end
     casez (fsm_state)
@@ -46807,19 +47657,25 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
     c_data = 1'h0;
-    if (\$149 ) begin
-    end else if (\$152 ) begin
+    if (\$153 ) begin
+    end else if (\$156 ) begin
       c_data = 1'h1;
     end
     casez (fsm_state)
       4'h0:
           /* empty */;
       4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-            c_data = 1'h1;
-          end
+          /* empty */;
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          c_data = 1'h1;
     endcase
   end
   always @* begin
@@ -46896,7 +47752,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
           q_ready = 1'h1;
       4'h2:
           (* full_case = 1 *)
-          if (\$266 ) begin
+          if (\$268 ) begin
           end else begin
             q_ready = 1'h1;
           end
@@ -46918,7 +47774,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
           end
       4'h2:
           (* full_case = 1 *)
-          if (\$266 ) begin
+          if (\$268 ) begin
           end else begin
             if (q_start) begin
               bo_src = 2'h0;
@@ -47071,7 +47927,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h2:
           (* full_case = 1 *)
-          if (\$266 ) begin
+          if (\$268 ) begin
           end else begin
             done = 1'h1;
           end
@@ -47080,14 +47936,16 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
       4'h6:
           /* empty */;
       4'h7:
-          if (\$268 ) begin
+          if (\$270 ) begin
             done = 1'h1;
           end
       4'h3:
+          /* empty */;
+      4'h8:
           if (\$273 ) begin
             done = 1'h1;
           end
-      4'h8:
+      4'h9:
           done = 1'h1;
     endcase
   end
@@ -47124,6 +47982,8 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
       4'h3:
           /* empty */;
       4'h8:
+          /* empty */;
+      4'h9:
           fetch = 1'h1;
     endcase
   end
@@ -47146,6 +48006,8 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
       4'h3:
           /* empty */;
       4'h8:
+          /* empty */;
+      4'h9:
           /* empty */;
       4'h4:
           direct = 1'h1;
@@ -47171,9 +48033,11 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h8:
           /* empty */;
+      4'h9:
+          /* empty */;
       4'h4:
           searching = 1'h1;
-      4'h9:
+      4'ha:
           searching = 1'h1;
     endcase
   end
@@ -47197,9 +48061,11 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h8:
           /* empty */;
+      4'h9:
+          /* empty */;
       4'h4:
           querying = 1'h1;
-      4'h9:
+      4'ha:
           querying = 1'h1;
     endcase
   end
@@ -47223,9 +48089,11 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h8:
           /* empty */;
+      4'h9:
+          /* empty */;
       4'h4:
           /* empty */;
-      4'h9:
+      4'ha:
           decide = \$283 ;
     endcase
   end
@@ -47249,9 +48117,11 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h8:
           /* empty */;
+      4'h9:
+          /* empty */;
       4'h4:
           /* empty */;
-      4'h9:
+      4'ha:
           if (init_req) begin
             it_init = 1'h1;
           end
@@ -47277,9 +48147,11 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h8:
           /* empty */;
+      4'h9:
+          /* empty */;
       4'h4:
           /* empty */;
-      4'h9:
+      4'ha:
           if (init_req) begin
           end else if (decide) begin
             if (\$291 ) begin
@@ -47290,13 +48162,13 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
-    \$459  = it_run;
+    \$458  = it_run;
     if (it_init) begin
-      \$459  = 1'h1;
-    end else if (\$303 ) begin
-      if (\$332 ) begin
+      \$458  = 1'h1;
+    end else if (\$304 ) begin
+      if (\$333 ) begin
       end else if (outer_done) begin
-        \$459  = 1'h0;
+        \$458  = 1'h0;
       end
     end
     casez (fsm_state)
@@ -47316,17 +48188,40 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h8:
           /* empty */;
+      4'h9:
+          /* empty */;
       4'h4:
           /* empty */;
-      4'h9:
+      4'ha:
           if (init_req) begin
           end else if (decide) begin
-            if (\$453 ) begin
-              \$459  = 1'h0;
+            if (\$452 ) begin
+              \$458  = 1'h0;
             end
           end
     endcase
     if (\soft ) begin
+      \$458  = 1'h0;
+    end
+    if (rst) begin
+      \$458  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    \$459  = it_valid;
+    if (it_init) begin
+      \$459  = \$314 ;
+    end else if (\$304 ) begin
+      (* full_case = 1 *)
+      if (\$333 ) begin
+      end else if (outer_done) begin
+        \$459  = 1'h0;
+      end else begin
+        \$459  = \$345 ;
+      end
+    end
+    if (\soft ) begin
       \$459  = 1'h0;
     end
     if (rst) begin
@@ -47335,140 +48230,129 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
-    \$460  = it_valid;
+    \$460  = it_box0;
     if (it_init) begin
-      \$460  = \$313 ;
-    end else if (\$303 ) begin
+      \$460  = \$323 [3:0];
+    end else if (\$304 ) begin
       (* full_case = 1 *)
-      if (\$332 ) begin
+      if (\$333 ) begin
+        \$460  = \$65 [3:0];
       end else if (outer_done) begin
-        \$460  = 1'h0;
       end else begin
-        \$460  = \$344 ;
+        \$460  = \$356 [3:0];
       end
     end
     if (\soft ) begin
-      \$460  = 1'h0;
+      \$460  = 4'h0;
     end
     if (rst) begin
-      \$460  = 1'h0;
+      \$460  = 4'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
-    \$461  = it_box0;
+    \$461  = it_lo0;
     if (it_init) begin
-      \$461  = \$322 [3:0];
-    end else if (\$303 ) begin
+      \$461  = \$332 ;
+    end else if (\$304 ) begin
       (* full_case = 1 *)
-      if (\$332 ) begin
-        \$461  = \$65 [3:0];
+      if (\$333 ) begin
+        \$461  = \$74 [17:0];
       end else if (outer_done) begin
       end else begin
-        \$461  = \$355 [3:0];
+        \$461  = \$367 ;
       end
     end
     if (\soft ) begin
-      \$461  = 4'h0;
+      \$461  = 18'h00000;
     end
     if (rst) begin
-      \$461  = 4'h0;
+      \$461  = 18'h00000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
-    \$462  = it_lo0;
+    \$462  = it_box1;
     if (it_init) begin
-      \$462  = \$331 ;
-    end else if (\$303 ) begin
+      \$462  = \$37 [4:0];
+    end else if (\$304 ) begin
       (* full_case = 1 *)
-      if (\$332 ) begin
-        \$462  = \$74 [17:0];
+      if (\$333 ) begin
       end else if (outer_done) begin
       end else begin
-        \$462  = \$366 ;
+        \$462  = \$368 [4:0];
       end
     end
     if (\soft ) begin
-      \$462  = 18'h00000;
+      \$462  = 5'h00;
     end
     if (rst) begin
-      \$462  = 18'h00000;
+      \$462  = 5'h00;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
-    \$463  = it_box1;
+    \$463  = it_lo1;
     if (it_init) begin
-      \$463  = \$37 [4:0];
-    end else if (\$303 ) begin
+      \$463  = \$40 [17:0];
+    end else if (\$304 ) begin
       (* full_case = 1 *)
-      if (\$332 ) begin
+      if (\$333 ) begin
       end else if (outer_done) begin
       end else begin
-        \$463  = \$367 [4:0];
+        \$463  = \$369 [17:0];
       end
     end
     if (\soft ) begin
-      \$463  = 5'h00;
+      \$463  = 18'h00000;
     end
     if (rst) begin
-      \$463  = 5'h00;
+      \$463  = 18'h00000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
-    \$464  = it_lo1;
-    if (it_init) begin
-      \$464  = \$40 [17:0];
-    end else if (\$303 ) begin
-      (* full_case = 1 *)
-      if (\$332 ) begin
-      end else if (outer_done) begin
-      end else begin
-        \$464  = \$368 [17:0];
-      end
-    end
+    \$464  = \$371 ;
     if (\soft ) begin
-      \$464  = 18'h00000;
+      \$464  = 1'h0;
     end
     if (rst) begin
-      \$464  = 18'h00000;
+      \$464  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
-    \$465  = \$370 ;
+    \$465  = \$373 ;
     if (\soft ) begin
-      \$465  = 1'h0;
+      \$465  = 17'h00000;
     end
     if (rst) begin
-      \$465  = 1'h0;
+      \$465  = 17'h00000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
-    \$466  = \$372 ;
+    \$466  = \$376 [8:0];
     if (\soft ) begin
-      \$466  = 17'h00000;
+      \$466  = 9'h000;
     end
     if (rst) begin
-      \$466  = 17'h00000;
+      \$466  = 9'h000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
-    \$467  = \$375 [8:0];
+    \$467  = r[0];
     if (\soft ) begin
-      \$467  = 9'h000;
+      \$467  = 1'h0;
     end
     if (rst) begin
-      \$467  = 9'h000;
+      \$467  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
-    \$468  = r[0];
+    \$468  = \$378 ;
     if (\soft ) begin
       \$468  = 1'h0;
     end
@@ -47478,49 +48362,52 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
-    \$469  = \$377 ;
+    \$469  = \$379 ;
     if (\soft ) begin
-      \$469  = 1'h0;
+      \$469  = 34'h000000000;
     end
     if (rst) begin
-      \$469  = 1'h0;
+      \$469  = 34'h000000000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
-    \$470  = \$378 ;
+    \$470  = a_addr;
     if (\soft ) begin
-      \$470  = 34'h000000000;
+      \$470  = 9'h000;
     end
     if (rst) begin
-      \$470  = 34'h000000000;
+      \$470  = 9'h000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
-    \$471  = a_addr;
+    \$471  = a_par;
     if (\soft ) begin
-      \$471  = 9'h000;
+      \$471  = 1'h0;
     end
     if (rst) begin
-      \$471  = 9'h000;
+      \$471  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
-    \$472  = a_par;
-    if (\soft ) begin
-      \$472  = 1'h0;
-    end
-    if (rst) begin
-      \$472  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
-    \$473  = h_pend;
+    \$472  = h_pend;
     if (searching) begin
-      \$473  = pop;
+      \$472  = pop;
+    end
+    if (\soft ) begin
+      \$472  = 1'h0;
+    end
+    if (rst) begin
+      \$472  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    \$473  = w_node;
+    if (searching) begin
+      \$473  = node_issue;
     end
     if (\soft ) begin
       \$473  = 1'h0;
@@ -47531,9 +48418,9 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
-    \$474  = w_node;
+    \$474  = hq_valid;
     if (searching) begin
-      \$474  = node_issue;
+      \$474  = hq_next;
     end
     if (\soft ) begin
       \$474  = 1'h0;
@@ -47544,68 +48431,65 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
-    \$475  = hq_valid;
+    \$475  = hq_idx;
     if (searching) begin
-      \$475  = hq_next;
-    end
-    if (\soft ) begin
-      \$475  = 1'h0;
-    end
-    if (rst) begin
-      \$475  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
-    \$476  = hq_idx;
-    if (searching) begin
-      if (\$380 ) begin
-        \$476  = head_entry[8:0];
+      if (\$381 ) begin
+        \$475  = head_entry[8:0];
       end
     end
     if (\soft ) begin
-      \$476  = 9'h000;
+      \$475  = 9'h000;
     end
     if (rst) begin
-      \$476  = 9'h000;
+      \$475  = 9'h000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
-    \$477  = walk_idx;
+    \$476  = walk_idx;
     if (node_issue) begin
-      \$477  = node_addr;
+      \$476  = node_addr;
     end
     if (\soft ) begin
-      \$477  = 9'h000;
+      \$476  = 9'h000;
     end
     if (rst) begin
-      \$477  = 9'h000;
+      \$476  = 9'h000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
-    \$478  = \$381 ;
+    \$477  = \$382 ;
     if (\soft ) begin
-      \$478  = 1'h0;
+      \$477  = 1'h0;
     end
     if (rst) begin
-      \$478  = 1'h0;
+      \$477  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
-    \$479  = \$382 ;
+    \$478  = \$383 ;
     if (\soft ) begin
-      \$479  = 9'h000;
+      \$478  = 9'h000;
     end
     if (rst) begin
-      \$479  = 9'h000;
+      \$478  = 9'h000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
-    \$480  = \$384 [16:0];
+    \$479  = \$385 [16:0];
+    if (\soft ) begin
+      \$479  = 17'h00000;
+    end
+    if (rst) begin
+      \$479  = 17'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    \$480  = \$387 [16:0];
     if (\soft ) begin
       \$480  = 17'h00000;
     end
@@ -47615,37 +48499,37 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
-    \$481  = \$386 [16:0];
+    \$481  = \$signal ;
     if (\soft ) begin
-      \$481  = 17'h00000;
+      \$481  = 1'h0;
     end
     if (rst) begin
-      \$481  = 17'h00000;
+      \$481  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
-    \$482  = \$signal ;
+    \$482  = \$signal$177 ;
     if (\soft ) begin
-      \$482  = 1'h0;
+      \$482  = 9'h000;
     end
     if (rst) begin
-      \$482  = 1'h0;
+      \$482  = 9'h000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
-    \$483  = \$signal$173 ;
+    \$483  = \$388 ;
     if (\soft ) begin
-      \$483  = 9'h000;
+      \$483  = 34'h000000000;
     end
     if (rst) begin
-      \$483  = 9'h000;
+      \$483  = 34'h000000000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
-    \$484  = \$387 ;
+    \$484  = \$389 ;
     if (\soft ) begin
       \$484  = 34'h000000000;
     end
@@ -47655,49 +48539,39 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
-    \$485  = \$388 ;
+    \$485  = \$signal$141 ;
     if (\soft ) begin
-      \$485  = 34'h000000000;
+      \$485  = 1'h0;
     end
     if (rst) begin
-      \$485  = 34'h000000000;
+      \$485  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
-    \$486  = \$signal$135 ;
+    \$486  = \$signal$183 ;
     if (\soft ) begin
-      \$486  = 1'h0;
+      \$486  = 9'h000;
     end
     if (rst) begin
-      \$486  = 1'h0;
+      \$486  = 9'h000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
-    \$487  = \$signal$179 ;
+    \$487  = \$390 [33:0];
     if (\soft ) begin
-      \$487  = 9'h000;
+      \$487  = 34'h000000000;
     end
     if (rst) begin
-      \$487  = 9'h000;
+      \$487  = 34'h000000000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
-    \$488  = \$389 [33:0];
-    if (\soft ) begin
-      \$488  = 34'h000000000;
-    end
-    if (rst) begin
-      \$488  = 34'h000000000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
-    \$489  = best_valid;
-    if (\$393 ) begin
-      \$489  = 1'h1;
+    \$488  = best_valid;
+    if (\$394 ) begin
+      \$488  = 1'h1;
     end
     casez (fsm_state)
       4'h0:
@@ -47707,197 +48581,217 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
           end else if (ins_start) begin
           end else if (c_start) begin
           end else if (q_start) begin
-            \$489  = 1'h0;
+            \$488  = 1'h0;
           end
       4'h2:
           (* full_case = 1 *)
-          if (\$419 ) begin
+          if (\$420 ) begin
           end else begin
             if (q_start) begin
-              \$489  = 1'h0;
+              \$488  = 1'h0;
             end
           end
     endcase
     if (\soft ) begin
-      \$489  = 1'h0;
+      \$488  = 1'h0;
     end
     if (rst) begin
-      \$489  = 1'h0;
+      \$488  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
-    \$490  = r_d2;
-    if (\$393 ) begin
-      \$490  = d2;
-    end
-    if (\soft ) begin
-      \$490  = 34'h000000000;
-    end
-    if (rst) begin
-      \$490  = 34'h000000000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
-    \$491  = r_index;
-    if (\$393 ) begin
-      \$491  = e3_idx;
-    end
-    if (\soft ) begin
-      \$491  = 9'h000;
-    end
-    if (rst) begin
-      \$491  = 9'h000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
-    \$492  = c_pending;
+    \$489  = best_d2;
     if (\$394 ) begin
-      \$492  = 1'h1;
-    end else if (\$397 ) begin
-      \$492  = 1'h0;
+      \$489  = d2;
     end
     if (\soft ) begin
-      \$492  = 1'h0;
+      \$489  = 34'h000000000;
     end
     if (rst) begin
-      \$492  = 1'h0;
+      \$489  = 34'h000000000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
-    \$493  = clear_addr;
+    \$490  = best_idx;
+    if (\$394 ) begin
+      \$490  = e3_idx;
+    end
+    if (\soft ) begin
+      \$490  = 9'h000;
+    end
+    if (rst) begin
+      \$490  = 9'h000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    \$491  = c_pending;
+    if (\$395 ) begin
+      \$491  = 1'h1;
+    end else if (\$398 ) begin
+      \$491  = 1'h0;
+    end
+    if (\soft ) begin
+      \$491  = 1'h0;
+    end
+    if (rst) begin
+      \$491  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    \$492  = clear_addr;
     casez (fsm_state)
       4'h0:
         begin
-          \$493  = \$398 [8:0];
-          if (\$399 ) begin
-            \$493  = 9'h000;
+          \$492  = \$399 [8:0];
+          if (\$400 ) begin
+            \$492  = 9'h000;
           end
         end
       4'h1:
           if (clear) begin
-            \$493  = 9'h000;
+            \$492  = 9'h000;
           end
     endcase
     if (\soft ) begin
-      \$493  = 9'h000;
+      \$492  = 9'h000;
     end
     if (rst) begin
-      \$493  = 9'h000;
+      \$492  = 9'h000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
-    \$494  = count;
+    \$493  = count;
     casez (fsm_state)
       4'h0:
-          if (\$399 ) begin
-            \$494  = 10'h000;
+          if (\$400 ) begin
+            \$493  = 10'h000;
           end
       4'h1:
           /* empty */;
       4'h2:
-          \$494  = \$400 [9:0];
+          \$493  = \$401 [9:0];
     endcase
     if (\soft ) begin
-      \$494  = 10'h000;
+      \$493  = 10'h000;
     end
     if (rst) begin
-      \$494  = 10'h000;
+      \$493  = 10'h000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
-    \$495  = level;
+    \$494  = level;
     casez (fsm_state)
       4'h0:
-          if (\$399 ) begin
-            \$495  = 3'h5;
+          if (\$400 ) begin
+            \$494  = 3'h5;
           end
       4'h1:
           /* empty */;
       4'h2:
-          if (\$419 ) begin
-            \$495  = \$437 ;
+          if (\$420 ) begin
+            \$494  = \$438 ;
           end
     endcase
     if (\soft ) begin
-      \$495  = 3'h5;
+      \$494  = 3'h5;
     end
     if (rst) begin
-      \$495  = 3'h5;
+      \$494  = 3'h5;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
-    \$496  = fsm_state;
+    \$495  = fsm_state;
     casez (fsm_state)
       4'h0:
-          if (\$399 ) begin
-            \$496  = 4'h1;
+          if (\$400 ) begin
+            \$495  = 4'h1;
           end
       4'h1:
           if (clear) begin
-            \$496  = 4'h0;
+            \$495  = 4'h0;
           end else if (ins_start) begin
-            \$496  = 4'h2;
+            \$495  = 4'h2;
           end else if (c_start) begin
-            \$496  = 4'h3;
+            \$495  = 4'h3;
           end else if (q_start) begin
-            \$496  = 4'h4;
+            \$495  = 4'h4;
           end
       4'h2:
           (* full_case = 1 *)
-          if (\$419 ) begin
-            \$496  = 4'h5;
+          if (\$420 ) begin
+            \$495  = 4'h5;
           end else begin
             (* full_case = 1 *)
             if (q_start) begin
-              \$496  = 4'h4;
+              \$495  = 4'h4;
             end else begin
-              \$496  = 4'h1;
+              \$495  = 4'h1;
             end
           end
       4'h5:
-          \$496  = 4'h6;
+          \$495  = 4'h6;
       4'h6:
-          \$496  = 4'h7;
+          \$495  = 4'h7;
       4'h7:
           (* full_case = 1 *)
-          if (\$440 ) begin
-            \$496  = 4'h1;
+          if (\$441 ) begin
+            \$495  = 4'h1;
           end else begin
-            \$496  = 4'h5;
+            \$495  = 4'h5;
           end
       4'h3:
-          if (\$445 ) begin
-            \$496  = 4'h1;
-          end
+          \$495  = 4'h8;
       4'h8:
-          \$496  = 4'h1;
-      4'h4:
-          \$496  = 4'h9;
+          if (\$444 ) begin
+            \$495  = 4'h1;
+          end
       4'h9:
+          \$495  = 4'h1;
+      4'h4:
+          \$495  = 4'ha;
+      4'ha:
           if (init_req) begin
           end else if (decide) begin
-            if (\$453 ) begin
-              \$496  = 4'h8;
+            if (\$452 ) begin
+              \$495  = 4'h9;
             end
           end
     endcase
     if (\soft ) begin
-      \$496  = 4'h0;
+      \$495  = 4'h0;
     end
     if (rst) begin
-      \$496  = 4'h0;
+      \$495  = 4'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
-    \$497  = considered;
+    \$496  = considered;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+            \$496  = 32'd0;
+          end
+    endcase
+    if (\soft ) begin
+      \$496  = 32'd0;
+    end
+    if (rst) begin
+      \$496  = 32'd0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    \$497  = box_reads;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -47915,7 +48809,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
-    \$498  = box_reads;
+    \$498  = node_reads;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -47933,7 +48827,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
-    \$499  = node_reads;
+    \$499  = rings;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -47951,7 +48845,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
-    \$500  = rings;
+    \$500  = rebuild_nodes;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -47969,50 +48863,32 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
-    \$501  = rebuild_nodes;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-            \$501  = 32'd0;
-          end
-    endcase
-    if (\soft ) begin
-      \$501  = 32'd0;
-    end
-    if (rst) begin
-      \$501  = 32'd0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
-    \$502  = sel_addr;
+    \$501  = sel_addr;
     casez (fsm_state)
       4'h0:
           /* empty */;
       4'h1:
           if (clear) begin
           end else if (ins_start) begin
-            \$502  = \$25 [8:0];
+            \$501  = \$25 [8:0];
           end
       4'h2:
           /* empty */;
       4'h5:
           /* empty */;
       4'h6:
-          \$502  = \$25 [8:0];
+          \$501  = \$25 [8:0];
     endcase
     if (\soft ) begin
-      \$502  = 9'h000;
+      \$501  = 9'h000;
     end
     if (rst) begin
-      \$502  = 9'h000;
+      \$501  = 9'h000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
-    \$503  = sample;
+    \$502  = sample;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -48021,27 +48897,27 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
           end else if (ins_start) begin
           end else if (c_start) begin
           end else if (q_start) begin
-            \$503  = q_sample;
+            \$502  = q_sample;
           end
       4'h2:
           (* full_case = 1 *)
-          if (\$419 ) begin
+          if (\$420 ) begin
           end else begin
             if (q_start) begin
-              \$503  = q_sample;
+              \$502  = q_sample;
             end
           end
     endcase
     if (\soft ) begin
-      \$503  = 64'h0000000000000000;
+      \$502  = 64'h0000000000000000;
     end
     if (rst) begin
-      \$503  = 64'h0000000000000000;
+      \$502  = 64'h0000000000000000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
-    \$504  = r;
+    \$503  = r;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -48050,14 +48926,14 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
           end else if (ins_start) begin
           end else if (c_start) begin
           end else if (q_start) begin
-            \$504  = 5'h00;
+            \$503  = 5'h00;
           end
       4'h2:
           (* full_case = 1 *)
-          if (\$419 ) begin
+          if (\$420 ) begin
           end else begin
             if (q_start) begin
-              \$504  = 5'h00;
+              \$503  = 5'h00;
             end
           end
       4'h5:
@@ -48070,34 +48946,36 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h8:
           /* empty */;
+      4'h9:
+          /* empty */;
       4'h4:
           /* empty */;
-      4'h9:
+      4'ha:
           if (init_req) begin
           end else if (decide) begin
             (* full_case = 1 *)
-            if (\$453 ) begin
+            if (\$452 ) begin
             end else begin
               (* full_case = 1 *)
               if (ahead) begin
               end else begin
-                \$504  = \$455 [4:0];
+                \$503  = \$454 [4:0];
               end
             end
-          end else if (\$449 ) begin
-            \$504  = \$457 [4:0];
+          end else if (\$448 ) begin
+            \$503  = \$456 [4:0];
           end
     endcase
     if (\soft ) begin
-      \$504  = 5'h00;
+      \$503  = 5'h00;
     end
     if (rst) begin
-      \$504  = 5'h00;
+      \$503  = 5'h00;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
-    \$505  = rB;
+    \$504  = rB;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -48106,14 +48984,14 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
           end else if (ins_start) begin
           end else if (c_start) begin
           end else if (q_start) begin
-            \$505  = 18'h00000;
+            \$504  = 18'h00000;
           end
       4'h2:
           (* full_case = 1 *)
-          if (\$419 ) begin
+          if (\$420 ) begin
           end else begin
             if (q_start) begin
-              \$505  = 18'h00000;
+              \$504  = 18'h00000;
             end
           end
       4'h5:
@@ -48126,34 +49004,88 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h8:
           /* empty */;
+      4'h9:
+          /* empty */;
       4'h4:
           /* empty */;
-      4'h9:
+      4'ha:
           if (init_req) begin
           end else if (decide) begin
             (* full_case = 1 *)
-            if (\$453 ) begin
+            if (\$452 ) begin
             end else begin
               (* full_case = 1 *)
               if (ahead) begin
               end else begin
-                \$505  = \$456 [17:0];
+                \$504  = \$455 [17:0];
               end
             end
-          end else if (\$449 ) begin
-            \$505  = \$458 [17:0];
+          end else if (\$448 ) begin
+            \$504  = \$457 [17:0];
           end
     endcase
     if (\soft ) begin
-      \$505  = 18'h00000;
+      \$504  = 18'h00000;
     end
     if (rst) begin
-      \$505  = 18'h00000;
+      \$504  = 18'h00000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
-    \$506  = w_par;
+    \$505  = w_par;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$505  = 1'h0;
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$420 ) begin
+          end else begin
+            if (q_start) begin
+              \$505  = 1'h0;
+            end
+          end
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          /* empty */;
+      4'ha:
+          if (init_req) begin
+          end else if (decide) begin
+            (* full_case = 1 *)
+            if (\$452 ) begin
+            end else begin
+              \$505  = \$453 ;
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$505  = 1'h0;
+    end
+    if (rst) begin
+      \$505  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    \$506  = ring_best_valid;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -48166,7 +49098,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
           end
       4'h2:
           (* full_case = 1 *)
-          if (\$419 ) begin
+          if (\$420 ) begin
           end else begin
             if (q_start) begin
               \$506  = 1'h0;
@@ -48182,15 +49114,17 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h8:
           /* empty */;
+      4'h9:
+          /* empty */;
       4'h4:
           /* empty */;
-      4'h9:
+      4'ha:
           if (init_req) begin
           end else if (decide) begin
             (* full_case = 1 *)
-            if (\$453 ) begin
+            if (\$452 ) begin
             end else begin
-              \$506  = \$454 ;
+              \$506  = nb_valid;
             end
           end
     endcase
@@ -48203,7 +49137,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
-    \$507  = ring_best_valid;
+    \$507  = rel0;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -48212,16 +49146,205 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
           end else if (ins_start) begin
           end else if (c_start) begin
           end else if (q_start) begin
-            \$507  = 1'h0;
+            \$507  = \$1 [17:0];
           end
       4'h2:
           (* full_case = 1 *)
-          if (\$419 ) begin
+          if (\$420 ) begin
           end else begin
             if (q_start) begin
-              \$507  = 1'h0;
+              \$507  = \$1 [17:0];
             end
           end
+    endcase
+    if (\soft ) begin
+      \$507  = 18'h00000;
+    end
+    if (rst) begin
+      \$507  = 18'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    \$508  = cbox0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$508  = \$6 [3:0];
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$420 ) begin
+          end else begin
+            if (q_start) begin
+              \$508  = \$6 [3:0];
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$508  = 4'h0;
+    end
+    if (rst) begin
+      \$508  = 4'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    \$509  = clo0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$509  = \$11 [16:0];
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$420 ) begin
+          end else begin
+            if (q_start) begin
+              \$509  = \$11 [16:0];
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$509  = 17'h00000;
+    end
+    if (rst) begin
+      \$509  = 17'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    \$510  = rel1;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$510  = \$12 [17:0];
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$420 ) begin
+          end else begin
+            if (q_start) begin
+              \$510  = \$12 [17:0];
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$510  = 18'h00000;
+    end
+    if (rst) begin
+      \$510  = 18'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    \$511  = cbox1;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$511  = \$17 [4:0];
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$420 ) begin
+          end else begin
+            if (q_start) begin
+              \$511  = \$17 [4:0];
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$511  = 5'h00;
+    end
+    if (rst) begin
+      \$511  = 5'h00;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    \$512  = clo1;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$512  = \$22 [16:0];
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$420 ) begin
+          end else begin
+            if (q_start) begin
+              \$512  = \$22 [16:0];
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$512  = 17'h00000;
+    end
+    if (rst) begin
+      \$512  = 17'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    \$513  = rb_i;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          if (\$420 ) begin
+            \$513  = 10'h000;
+          end
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          \$513  = \$439 [9:0];
+    endcase
+    if (\soft ) begin
+      \$513  = 10'h000;
+    end
+    if (rst) begin
+      \$513  = 10'h000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    \$514  = bound;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          /* empty */;
       4'h5:
           /* empty */;
       4'h6:
@@ -48232,228 +49355,25 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h8:
           /* empty */;
-      4'h4:
-          /* empty */;
       4'h9:
+          /* empty */;
+      4'h4:
+          \$514  = \$242 [18:0];
+      4'ha:
           if (init_req) begin
-          end else if (decide) begin
-            (* full_case = 1 *)
-            if (\$453 ) begin
-            end else begin
-              \$507  = best_valid;
-            end
+            \$514  = \$242 [18:0];
           end
     endcase
     if (\soft ) begin
-      \$507  = 1'h0;
+      \$514  = 19'h00000;
     end
     if (rst) begin
-      \$507  = 1'h0;
+      \$514  = 19'h00000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
-    \$508  = rel0;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$508  = \$1 [17:0];
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$419 ) begin
-          end else begin
-            if (q_start) begin
-              \$508  = \$1 [17:0];
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$508  = 18'h00000;
-    end
-    if (rst) begin
-      \$508  = 18'h00000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
-    \$509  = cbox0;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$509  = \$6 [3:0];
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$419 ) begin
-          end else begin
-            if (q_start) begin
-              \$509  = \$6 [3:0];
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$509  = 4'h0;
-    end
-    if (rst) begin
-      \$509  = 4'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
-    \$510  = clo0;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$510  = \$11 [16:0];
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$419 ) begin
-          end else begin
-            if (q_start) begin
-              \$510  = \$11 [16:0];
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$510  = 17'h00000;
-    end
-    if (rst) begin
-      \$510  = 17'h00000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
-    \$511  = rel1;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$511  = \$12 [17:0];
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$419 ) begin
-          end else begin
-            if (q_start) begin
-              \$511  = \$12 [17:0];
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$511  = 18'h00000;
-    end
-    if (rst) begin
-      \$511  = 18'h00000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
-    \$512  = cbox1;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$512  = \$17 [4:0];
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$419 ) begin
-          end else begin
-            if (q_start) begin
-              \$512  = \$17 [4:0];
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$512  = 5'h00;
-    end
-    if (rst) begin
-      \$512  = 5'h00;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
-    \$513  = clo1;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$513  = \$22 [16:0];
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$419 ) begin
-          end else begin
-            if (q_start) begin
-              \$513  = \$22 [16:0];
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$513  = 17'h00000;
-    end
-    if (rst) begin
-      \$513  = 17'h00000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
-    \$514  = rb_i;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          if (\$419 ) begin
-            \$514  = 10'h000;
-          end
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          \$514  = \$438 [9:0];
-    endcase
-    if (\soft ) begin
-      \$514  = 10'h000;
-    end
-    if (rst) begin
-      \$514  = 10'h000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
-    \$515  = bound;
+    \$515  = sq_sel_bound;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -48471,60 +49391,28 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h8:
           /* empty */;
-      4'h4:
-          \$515  = \$240 [18:0];
       4'h9:
-          if (init_req) begin
-            \$515  = \$240 [18:0];
-          end
-    endcase
-    if (\soft ) begin
-      \$515  = 19'h00000;
-    end
-    if (rst) begin
-      \$515  = 19'h00000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
-    \$516  = sq_sel_bound;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          /* empty */;
-      4'h3:
-          /* empty */;
-      4'h8:
           /* empty */;
       4'h4:
-          \$516  = 1'h1;
-      4'h9:
+          \$515  = 1'h1;
+      4'ha:
         begin
-          \$516  = 1'h0;
+          \$515  = 1'h0;
           if (init_req) begin
-            \$516  = 1'h1;
+            \$515  = 1'h1;
           end
         end
     endcase
     if (\soft ) begin
-      \$516  = 1'h0;
+      \$515  = 1'h0;
     end
     if (rst) begin
-      \$516  = 1'h0;
+      \$515  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
-    \$517  = sq_dest;
+    \$516  = sq_dest;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -48542,23 +49430,25 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h8:
           /* empty */;
-      4'h4:
-          \$517  = 1'h0;
       4'h9:
+          /* empty */;
+      4'h4:
+          \$516  = 1'h0;
+      4'ha:
           if (init_req) begin
-            \$517  = ahead;
+            \$516  = ahead;
           end
     endcase
     if (\soft ) begin
-      \$517  = 1'h0;
+      \$516  = 1'h0;
     end
     if (rst) begin
-      \$517  = 1'h0;
+      \$516  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
-    \$518  = bounded_cur;
+    \$517  = bounded_cur;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -48576,35 +49466,37 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h8:
           /* empty */;
-      4'h4:
-          \$518  = any_bounded;
       4'h9:
+          /* empty */;
+      4'h4:
+          \$517  = any_bounded;
+      4'ha:
           if (init_req) begin
             (* full_case = 1 *)
             if (ahead) begin
             end else begin
-              \$518  = any_bounded;
+              \$517  = any_bounded;
             end
           end else if (decide) begin
             (* full_case = 1 *)
-            if (\$453 ) begin
+            if (\$452 ) begin
             end else begin
               if (ahead) begin
-                \$518  = bounded_next;
+                \$517  = bounded_next;
               end
             end
           end
     endcase
     if (\soft ) begin
-      \$518  = 1'h0;
+      \$517  = 1'h0;
     end
     if (rst) begin
-      \$518  = 1'h0;
+      \$517  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
-    \$519  = sq_bound_pending;
+    \$518  = sq_bound_pending;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -48622,28 +49514,30 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h8:
           /* empty */;
+      4'h9:
+          /* empty */;
       4'h4:
           /* empty */;
-      4'h9:
+      4'ha:
         begin
           if (sq_sel_bound) begin
-            \$519  = 1'h1;
+            \$518  = 1'h1;
           end
           if (sq_bound_pending) begin
-            \$519  = 1'h0;
+            \$518  = 1'h0;
           end
         end
     endcase
     if (\soft ) begin
-      \$519  = 1'h0;
+      \$518  = 1'h0;
     end
     if (rst) begin
-      \$519  = 1'h0;
+      \$518  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
-    \$520  = bsq_next;
+    \$519  = bsq_next;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -48661,75 +49555,79 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h8:
           /* empty */;
+      4'h9:
+          /* empty */;
       4'h4:
           /* empty */;
-      4'h9:
+      4'ha:
           if (sq_bound_pending) begin
             if (sq_dest) begin
+              \$519  = b_sq;
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$519  = 34'h000000000;
+    end
+    if (rst) begin
+      \$519  = 34'h000000000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    \$520  = bsq_cur;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          /* empty */;
+      4'ha:
+        begin
+          if (sq_bound_pending) begin
+            (* full_case = 1 *)
+            if (sq_dest) begin
+            end else begin
               \$520  = b_sq;
             end
           end
-    endcase
-    if (\soft ) begin
-      \$520  = 34'h000000000;
-    end
-    if (rst) begin
-      \$520  = 34'h000000000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
-    \$521  = bsq_cur;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          /* empty */;
-      4'h3:
-          /* empty */;
-      4'h8:
-          /* empty */;
-      4'h4:
-          /* empty */;
-      4'h9:
-        begin
-          if (sq_bound_pending) begin
-            (* full_case = 1 *)
-            if (sq_dest) begin
-            end else begin
-              \$521  = b_sq;
-            end
-          end
           if (init_req) begin
           end else if (decide) begin
             (* full_case = 1 *)
-            if (\$453 ) begin
+            if (\$452 ) begin
             end else begin
               if (ahead) begin
-                \$521  = bsq_next;
+                \$520  = bsq_next;
               end
             end
           end
         end
     endcase
     if (\soft ) begin
-      \$521  = 34'h000000000;
+      \$520  = 34'h000000000;
     end
     if (rst) begin
-      \$521  = 34'h000000000;
+      \$520  = 34'h000000000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
-    \$522  = init_req;
+    \$521  = init_req;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -48747,35 +49645,37 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h8:
           /* empty */;
+      4'h9:
+          /* empty */;
       4'h4:
           /* empty */;
-      4'h9:
+      4'ha:
           if (init_req) begin
-            \$522  = 1'h0;
+            \$521  = 1'h0;
           end else if (decide) begin
             (* full_case = 1 *)
-            if (\$453 ) begin
+            if (\$452 ) begin
             end else begin
               (* full_case = 1 *)
               if (ahead) begin
               end else begin
-                \$522  = 1'h1;
+                \$521  = 1'h1;
               end
             end
-          end else if (\$449 ) begin
-            \$522  = 1'h1;
+          end else if (\$448 ) begin
+            \$521  = 1'h1;
           end
     endcase
     if (\soft ) begin
-      \$522  = 1'h0;
+      \$521  = 1'h0;
     end
     if (rst) begin
-      \$522  = 1'h0;
+      \$521  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
-    \$523  = bounded_next;
+    \$522  = bounded_next;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -48793,25 +49693,27 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h8:
           /* empty */;
+      4'h9:
+          /* empty */;
       4'h4:
           /* empty */;
-      4'h9:
+      4'ha:
           if (init_req) begin
             if (ahead) begin
-              \$523  = any_bounded;
+              \$522  = any_bounded;
             end
           end
     endcase
     if (\soft ) begin
-      \$523  = 1'h0;
+      \$522  = 1'h0;
     end
     if (rst) begin
-      \$523  = 1'h0;
+      \$522  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
-    \$524  = ring_best;
+    \$523  = ring_best;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -48829,23 +49731,25 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h8:
           /* empty */;
+      4'h9:
+          /* empty */;
       4'h4:
           /* empty */;
-      4'h9:
+      4'ha:
           if (init_req) begin
           end else if (decide) begin
             (* full_case = 1 *)
-            if (\$453 ) begin
+            if (\$452 ) begin
             end else begin
-              \$524  = r_d2;
+              \$523  = nb_d2;
             end
           end
     endcase
     if (\soft ) begin
-      \$524  = 34'h000000000;
+      \$523  = 34'h000000000;
     end
     if (rst) begin
-      \$524  = 34'h000000000;
+      \$523  = 34'h000000000;
     end
   end
   always @* begin
@@ -48990,12 +49894,12 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign q_node_addr = node_addr;
   assign q_node_en = node_issue;
   assign node_rd__data = d_word;
-  assign best_idx = r_index;
-  assign best_d2 = r_d2;
-  assign node_rd__addr = \$145 [8:0];
+  assign r_index = best_idx;
+  assign r_d2 = best_d2;
+  assign node_rd__addr = \$149 [8:0];
   assign next_rd__addr = node_addr;
   assign next_rd__en = node_issue;
-  assign bnd = \$240 [18:0];
+  assign bnd = \$242 [18:0];
   assign c_state = ins_state;
   assign \bo_in[0]  = bo_in[31:0];
   assign \bo_in[1]  = bo_in[63:32];
@@ -49051,7 +49955,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign \c_state.y  = ins_state[63:32];
   assign \c_state.theta  = ins_state[79:64];
   assign stored[8:0] = head_entry[8:0];
-  assign stored[9] = \$148 ;
+  assign stored[9] = \$152 ;
   assign rb_pos[63:32] = { 17'h00000, d_word[29:15] };
   assign rb_pos[31:0] = { 17'h00000, d_word[14:0] };
   assign ins_word[45:30] = ins_state[79:64];
@@ -49074,18 +49978,18 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign \$100  = { 17'h00000, \$99 [18:17] };
   assign \$104  = { 1'h0, cbox0 };
   assign \$105  = { 3'h0, cbox1, 4'h0 };
-  assign \$242  = \$241 ;
-  assign \$260  = 3'h5;
-  assign \$305  = \$304 ;
-  assign \$315  = \$314 ;
-  assign \$324  = \$323 ;
-  assign \$335  = \$334 ;
-  assign \$347  = \$346 ;
-  assign \$358  = \$357 ;
-  assign \$373  = { 1'h0, it_box0 };
-  assign \$374  = { 3'h0, it_box1, 4'h0 };
-  assign \$413  = 3'h5;
-  assign \$432  = 3'h5;
+  assign \$244  = \$243 ;
+  assign \$262  = 3'h5;
+  assign \$306  = \$305 ;
+  assign \$316  = \$315 ;
+  assign \$325  = \$324 ;
+  assign \$336  = \$335 ;
+  assign \$348  = \$347 ;
+  assign \$359  = \$358 ;
+  assign \$374  = { 1'h0, it_box0 };
+  assign \$375  = { 3'h0, it_box1, 4'h0 };
+  assign \$414  = 3'h5;
+  assign \$433  = 3'h5;
 endmodule
 
 (* generator = "Amaranth" *)
@@ -49241,17 +50145,17 @@ module \rrt_axi.system.core3.tree.fifo (rst, w_en, r_en, r_rdy, r_data, \soft , 
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.map0 (rst, \port$2230$0 , \port$2234$0 , \port$3640$0 , \port$3644$0 , port0__data, port1__data, rd__en, \rd__en$8 , clk);
+module \rrt_axi.system.map0 (rst, \port$2259$0 , \port$2263$0 , \port$3698$0 , \port$3702$0 , port0__data, port1__data, rd__en, \rd__en$8 , clk);
   input rst;
   wire rst;
-  input [6:0] \port$2230$0 ;
-  wire [6:0] \port$2230$0 ;
-  input [6:0] \port$2234$0 ;
-  wire [6:0] \port$2234$0 ;
-  input [6:0] \port$3640$0 ;
-  wire [6:0] \port$3640$0 ;
-  input [6:0] \port$3644$0 ;
-  wire [6:0] \port$3644$0 ;
+  input [6:0] \port$2259$0 ;
+  wire [6:0] \port$2259$0 ;
+  input [6:0] \port$2263$0 ;
+  wire [6:0] \port$2263$0 ;
+  input [6:0] \port$3698$0 ;
+  wire [6:0] \port$3698$0 ;
+  input [6:0] \port$3702$0 ;
+  wire [6:0] \port$3702$0 ;
   output port0__data;
   wire port0__data;
   output port1__data;
@@ -65661,36 +66565,36 @@ module \rrt_axi.system.map0 (rst, \port$2230$0 , \port$2234$0 , \port$3640$0 , \
   reg [0:0] _1_;
   always @(posedge clk) begin
     if (rd__en) begin
-      _0_ <= mem[{ \port$2234$0 , \port$2230$0  }];
+      _0_ <= mem[{ \port$2263$0 , \port$2259$0  }];
     end
     if (\rd__en$8 ) begin
-      _1_ <= mem[{ \port$3644$0 , \port$3640$0  }];
+      _1_ <= mem[{ \port$3702$0 , \port$3698$0  }];
     end
   end
   assign port0__data = _0_;
   assign port1__data = _1_;
-  assign rd__addr = { \port$2234$0 , \port$2230$0  };
-  assign port0__addr = { \port$2234$0 , \port$2230$0  };
+  assign rd__addr = { \port$2263$0 , \port$2259$0  };
+  assign port0__addr = { \port$2263$0 , \port$2259$0  };
   assign port0__en = rd__en;
   assign rd__data = port0__data;
-  assign \rd__addr$6  = { \port$3644$0 , \port$3640$0  };
-  assign port1__addr = { \port$3644$0 , \port$3640$0  };
+  assign \rd__addr$6  = { \port$3702$0 , \port$3698$0  };
+  assign port1__addr = { \port$3702$0 , \port$3698$0  };
   assign port1__en = \rd__en$8 ;
   assign \rd__data$11  = port1__data;
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.map1 (rst, \port$5050$0 , \port$5054$0 , \port$6460$0 , \port$6464$0 , port0__data, port1__data, rd__en, \rd__en$8 , clk);
+module \rrt_axi.system.map1 (rst, \port$5137$0 , \port$5141$0 , \port$6576$0 , \port$6580$0 , port0__data, port1__data, rd__en, \rd__en$8 , clk);
   input rst;
   wire rst;
-  input [6:0] \port$5050$0 ;
-  wire [6:0] \port$5050$0 ;
-  input [6:0] \port$5054$0 ;
-  wire [6:0] \port$5054$0 ;
-  input [6:0] \port$6460$0 ;
-  wire [6:0] \port$6460$0 ;
-  input [6:0] \port$6464$0 ;
-  wire [6:0] \port$6464$0 ;
+  input [6:0] \port$5137$0 ;
+  wire [6:0] \port$5137$0 ;
+  input [6:0] \port$5141$0 ;
+  wire [6:0] \port$5141$0 ;
+  input [6:0] \port$6576$0 ;
+  wire [6:0] \port$6576$0 ;
+  input [6:0] \port$6580$0 ;
+  wire [6:0] \port$6580$0 ;
   output port0__data;
   wire port0__data;
   output port1__data;
@@ -82100,26 +83004,26 @@ module \rrt_axi.system.map1 (rst, \port$5050$0 , \port$5054$0 , \port$6460$0 , \
   reg [0:0] _1_;
   always @(posedge clk) begin
     if (rd__en) begin
-      _0_ <= mem[{ \port$5054$0 , \port$5050$0  }];
+      _0_ <= mem[{ \port$5141$0 , \port$5137$0  }];
     end
     if (\rd__en$8 ) begin
-      _1_ <= mem[{ \port$6464$0 , \port$6460$0  }];
+      _1_ <= mem[{ \port$6580$0 , \port$6576$0  }];
     end
   end
   assign port0__data = _0_;
   assign port1__data = _1_;
-  assign rd__addr = { \port$5054$0 , \port$5050$0  };
-  assign port0__addr = { \port$5054$0 , \port$5050$0  };
+  assign rd__addr = { \port$5141$0 , \port$5137$0  };
+  assign port0__addr = { \port$5141$0 , \port$5137$0  };
   assign port0__en = rd__en;
   assign rd__data = port0__data;
-  assign \rd__addr$6  = { \port$6464$0 , \port$6460$0  };
-  assign port1__addr = { \port$6464$0 , \port$6460$0  };
+  assign \rd__addr$6  = { \port$6580$0 , \port$6576$0  };
+  assign port1__addr = { \port$6580$0 , \port$6576$0  };
   assign port1__en = \rd__en$8 ;
   assign \rd__data$11  = port1__data;
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.network (rst, settled, r_data, full, i__1__ready, \i__0__ready$8 , i__2__ready, i__3__ready, r_addr, \soft , target, clear, count, writes, \port$6805$0 , \i__0__valid$10 , \port$7185$0 , i__0__valid, \port$7565$0 , \i__1__valid$16 , \port$7945$0 
+module \rrt_axi.system.network (rst, settled, r_data, full, i__1__ready, \i__0__ready$8 , i__2__ready, i__3__ready, r_addr, \soft , target, clear, count, writes, \i__0__payload$6 , \i__0__valid$10 , i__0__payload, i__0__valid, \i__1__payload$12 , \i__1__valid$16 , \i__2__payload$18 
 , \i__2__valid$22 , clk);
   input rst;
   wire rst;
@@ -82149,20 +83053,20 @@ module \rrt_axi.system.network (rst, settled, r_data, full, i__1__ready, \i__0__
   wire [15:0] count;
   output [1:0] writes;
   wire [1:0] writes;
-  input [97:0] \port$6805$0 ;
-  wire [97:0] \port$6805$0 ;
+  input [99:0] \i__0__payload$6 ;
+  wire [99:0] \i__0__payload$6 ;
   input \i__0__valid$10 ;
   wire \i__0__valid$10 ;
-  input [97:0] \port$7185$0 ;
-  wire [97:0] \port$7185$0 ;
+  input [99:0] i__0__payload;
+  wire [99:0] i__0__payload;
   input i__0__valid;
   wire i__0__valid;
-  input [97:0] \port$7565$0 ;
-  wire [97:0] \port$7565$0 ;
+  input [99:0] \i__1__payload$12 ;
+  wire [99:0] \i__1__payload$12 ;
   input \i__1__valid$16 ;
   wire \i__1__valid$16 ;
-  input [97:0] \port$7945$0 ;
-  wire [97:0] \port$7945$0 ;
+  input [99:0] \i__2__payload$18 ;
+  wire [99:0] \i__2__payload$18 ;
   input \i__2__valid$22 ;
   wire \i__2__valid$22 ;
   input clk;
@@ -82171,8 +83075,6 @@ module \rrt_axi.system.network (rst, settled, r_data, full, i__1__ready, \i__0__
   wire \clear$33 ;
   wire [15:0] \count$35 ;
   wire \full$37 ;
-  wire [99:0] i__0__payload;
-  wire [99:0] \i__0__payload$6 ;
   wire [1:0] \i__0__payload$6.core ;
   wire [8:0] \i__0__payload$6.index ;
   wire [8:0] \i__0__payload$6.parent ;
@@ -82199,7 +83101,6 @@ module \rrt_axi.system.network (rst, settled, r_data, full, i__1__ready, \i__0__
   wire \i__0__ready$9 ;
   wire \i__0__valid$11 ;
   wire [99:0] i__1__payload;
-  wire [99:0] \i__1__payload$12 ;
   wire [1:0] \i__1__payload$12.core ;
   wire [8:0] \i__1__payload$12.index ;
   wire [8:0] \i__1__payload$12.parent ;
@@ -82227,7 +83128,6 @@ module \rrt_axi.system.network (rst, settled, r_data, full, i__1__ready, \i__0__
   wire i__1__valid;
   wire \i__1__valid$28 ;
   wire [99:0] i__2__payload;
-  wire [99:0] \i__2__payload$18 ;
   wire [1:0] \i__2__payload$18.core ;
   wire [8:0] \i__2__payload$18.index ;
   wire [8:0] \i__2__payload$18.parent ;
@@ -82288,10 +83188,10 @@ module \rrt_axi.system.network (rst, settled, r_data, full, i__1__ready, \i__0__
     .count(count),
     .full(full),
     .grant(\$1 ),
+    .i__0__payload(i__0__payload),
     .i__0__valid(i__0__valid),
     .i__1__payload(\i__1__payload$24 ),
     .i__1__valid(\i__1__valid$28 ),
-    .\port$7185$0 (\port$7185$0 ),
     .r_addr(r_addr),
     .r_data(r_data),
     .rst(rst),
@@ -82301,7 +83201,10 @@ module \rrt_axi.system.network (rst, settled, r_data, full, i__1__ready, \i__0__
     .writes(writes)
   );
   \rrt_axi.system.network.tree  tree (
+    .a__payload(\i__0__payload$6 ),
     .a__valid(\i__0__valid$10 ),
+    .b__payload(\i__1__payload$12 ),
+    .\b__payload$24 (\i__2__payload$18 ),
     .b__valid(\i__1__valid$16 ),
     .\b__valid$28 (\i__2__valid$22 ),
     .clk(clk),
@@ -82311,26 +83214,19 @@ module \rrt_axi.system.network (rst, settled, r_data, full, i__1__ready, \i__0__
     .\o__payload$36 (\i__1__payload$24 ),
     .\o__ready$38 (\$1 [1]),
     .\o__valid$40 (\i__1__valid$28 ),
-    .\port$6805$0 (\port$6805$0 ),
-    .\port$7565$0 (\port$7565$0 ),
-    .\port$7945$0 (\port$7945$0 ),
     .rst(rst),
     .\soft (\soft )
   );
-  assign i__0__payload = { \port$7185$0 , 2'h1 };
-  assign i__1__payload = { \port$7185$0 , 2'h1 };
+  assign i__1__payload = i__0__payload;
   assign i__0__ready = \$1 [0];
   assign i__1__valid = i__0__valid;
-  assign \i__0__payload$6  = { \port$6805$0 , 2'h0 };
-  assign \i__0__payload$7  = { \port$6805$0 , 2'h0 };
+  assign \i__0__payload$7  = \i__0__payload$6 ;
   assign \i__0__ready$9  = \i__0__ready$8 ;
   assign \i__0__valid$11  = \i__0__valid$10 ;
-  assign \i__1__payload$12  = { \port$7565$0 , 2'h2 };
-  assign i__2__payload = { \port$7565$0 , 2'h2 };
+  assign i__2__payload = \i__1__payload$12 ;
   assign \i__1__ready$15  = i__2__ready;
   assign i__2__valid = \i__1__valid$16 ;
-  assign \i__2__payload$18  = { \port$7945$0 , 2'h3 };
-  assign i__3__payload = { \port$7945$0 , 2'h3 };
+  assign i__3__payload = \i__2__payload$18 ;
   assign \i__2__ready$21  = i__3__ready;
   assign i__3__valid = \i__2__valid$22 ;
   assign o__payload = \i__1__payload$24 ;
@@ -82346,62 +83242,62 @@ module \rrt_axi.system.network (rst, settled, r_data, full, i__1__ready, \i__0__
   assign \settled$43  = settled;
   assign \writes$45  = writes;
   assign i__1__ready = \$1 [0];
-  assign \i__0__payload.core  = 2'h1;
-  assign \i__0__payload.index  = \port$7185$0 [8:0];
-  assign \i__0__payload.parent  = \port$7185$0 [17:9];
-  assign \i__0__payload.state  = \port$7185$0 [97:18];
-  assign \i__0__payload.state.x  = \port$7185$0 [49:18];
-  assign \i__0__payload.state.y  = \port$7185$0 [81:50];
-  assign \i__0__payload.state.theta  = \port$7185$0 [97:82];
-  assign \i__1__payload.core  = 2'h1;
-  assign \i__1__payload.index  = \port$7185$0 [8:0];
-  assign \i__1__payload.parent  = \port$7185$0 [17:9];
-  assign \i__1__payload.state  = \port$7185$0 [97:18];
-  assign \i__1__payload.state.x  = \port$7185$0 [49:18];
-  assign \i__1__payload.state.y  = \port$7185$0 [81:50];
-  assign \i__1__payload.state.theta  = \port$7185$0 [97:82];
-  assign \i__0__payload$6.core  = 2'h0;
-  assign \i__0__payload$6.index  = \port$6805$0 [8:0];
-  assign \i__0__payload$6.parent  = \port$6805$0 [17:9];
-  assign \i__0__payload$6.state  = \port$6805$0 [97:18];
-  assign \i__0__payload$6.state.x  = \port$6805$0 [49:18];
-  assign \i__0__payload$6.state.y  = \port$6805$0 [81:50];
-  assign \i__0__payload$6.state.theta  = \port$6805$0 [97:82];
-  assign \i__0__payload$7.core  = 2'h0;
-  assign \i__0__payload$7.index  = \port$6805$0 [8:0];
-  assign \i__0__payload$7.parent  = \port$6805$0 [17:9];
-  assign \i__0__payload$7.state  = \port$6805$0 [97:18];
-  assign \i__0__payload$7.state.x  = \port$6805$0 [49:18];
-  assign \i__0__payload$7.state.y  = \port$6805$0 [81:50];
-  assign \i__0__payload$7.state.theta  = \port$6805$0 [97:82];
-  assign \i__1__payload$12.core  = 2'h2;
-  assign \i__1__payload$12.index  = \port$7565$0 [8:0];
-  assign \i__1__payload$12.parent  = \port$7565$0 [17:9];
-  assign \i__1__payload$12.state  = \port$7565$0 [97:18];
-  assign \i__1__payload$12.state.x  = \port$7565$0 [49:18];
-  assign \i__1__payload$12.state.y  = \port$7565$0 [81:50];
-  assign \i__1__payload$12.state.theta  = \port$7565$0 [97:82];
-  assign \i__2__payload.core  = 2'h2;
-  assign \i__2__payload.index  = \port$7565$0 [8:0];
-  assign \i__2__payload.parent  = \port$7565$0 [17:9];
-  assign \i__2__payload.state  = \port$7565$0 [97:18];
-  assign \i__2__payload.state.x  = \port$7565$0 [49:18];
-  assign \i__2__payload.state.y  = \port$7565$0 [81:50];
-  assign \i__2__payload.state.theta  = \port$7565$0 [97:82];
-  assign \i__2__payload$18.core  = 2'h3;
-  assign \i__2__payload$18.index  = \port$7945$0 [8:0];
-  assign \i__2__payload$18.parent  = \port$7945$0 [17:9];
-  assign \i__2__payload$18.state  = \port$7945$0 [97:18];
-  assign \i__2__payload$18.state.x  = \port$7945$0 [49:18];
-  assign \i__2__payload$18.state.y  = \port$7945$0 [81:50];
-  assign \i__2__payload$18.state.theta  = \port$7945$0 [97:82];
-  assign \i__3__payload.core  = 2'h3;
-  assign \i__3__payload.index  = \port$7945$0 [8:0];
-  assign \i__3__payload.parent  = \port$7945$0 [17:9];
-  assign \i__3__payload.state  = \port$7945$0 [97:18];
-  assign \i__3__payload.state.x  = \port$7945$0 [49:18];
-  assign \i__3__payload.state.y  = \port$7945$0 [81:50];
-  assign \i__3__payload.state.theta  = \port$7945$0 [97:82];
+  assign \i__0__payload.core  = i__0__payload[1:0];
+  assign \i__0__payload.index  = i__0__payload[10:2];
+  assign \i__0__payload.parent  = i__0__payload[19:11];
+  assign \i__0__payload.state  = i__0__payload[99:20];
+  assign \i__0__payload.state.x  = i__0__payload[51:20];
+  assign \i__0__payload.state.y  = i__0__payload[83:52];
+  assign \i__0__payload.state.theta  = i__0__payload[99:84];
+  assign \i__1__payload.core  = i__0__payload[1:0];
+  assign \i__1__payload.index  = i__0__payload[10:2];
+  assign \i__1__payload.parent  = i__0__payload[19:11];
+  assign \i__1__payload.state  = i__0__payload[99:20];
+  assign \i__1__payload.state.x  = i__0__payload[51:20];
+  assign \i__1__payload.state.y  = i__0__payload[83:52];
+  assign \i__1__payload.state.theta  = i__0__payload[99:84];
+  assign \i__0__payload$6.core  = \i__0__payload$6 [1:0];
+  assign \i__0__payload$6.index  = \i__0__payload$6 [10:2];
+  assign \i__0__payload$6.parent  = \i__0__payload$6 [19:11];
+  assign \i__0__payload$6.state  = \i__0__payload$6 [99:20];
+  assign \i__0__payload$6.state.x  = \i__0__payload$6 [51:20];
+  assign \i__0__payload$6.state.y  = \i__0__payload$6 [83:52];
+  assign \i__0__payload$6.state.theta  = \i__0__payload$6 [99:84];
+  assign \i__0__payload$7.core  = \i__0__payload$6 [1:0];
+  assign \i__0__payload$7.index  = \i__0__payload$6 [10:2];
+  assign \i__0__payload$7.parent  = \i__0__payload$6 [19:11];
+  assign \i__0__payload$7.state  = \i__0__payload$6 [99:20];
+  assign \i__0__payload$7.state.x  = \i__0__payload$6 [51:20];
+  assign \i__0__payload$7.state.y  = \i__0__payload$6 [83:52];
+  assign \i__0__payload$7.state.theta  = \i__0__payload$6 [99:84];
+  assign \i__1__payload$12.core  = \i__1__payload$12 [1:0];
+  assign \i__1__payload$12.index  = \i__1__payload$12 [10:2];
+  assign \i__1__payload$12.parent  = \i__1__payload$12 [19:11];
+  assign \i__1__payload$12.state  = \i__1__payload$12 [99:20];
+  assign \i__1__payload$12.state.x  = \i__1__payload$12 [51:20];
+  assign \i__1__payload$12.state.y  = \i__1__payload$12 [83:52];
+  assign \i__1__payload$12.state.theta  = \i__1__payload$12 [99:84];
+  assign \i__2__payload.core  = \i__1__payload$12 [1:0];
+  assign \i__2__payload.index  = \i__1__payload$12 [10:2];
+  assign \i__2__payload.parent  = \i__1__payload$12 [19:11];
+  assign \i__2__payload.state  = \i__1__payload$12 [99:20];
+  assign \i__2__payload.state.x  = \i__1__payload$12 [51:20];
+  assign \i__2__payload.state.y  = \i__1__payload$12 [83:52];
+  assign \i__2__payload.state.theta  = \i__1__payload$12 [99:84];
+  assign \i__2__payload$18.core  = \i__2__payload$18 [1:0];
+  assign \i__2__payload$18.index  = \i__2__payload$18 [10:2];
+  assign \i__2__payload$18.parent  = \i__2__payload$18 [19:11];
+  assign \i__2__payload$18.state  = \i__2__payload$18 [99:20];
+  assign \i__2__payload$18.state.x  = \i__2__payload$18 [51:20];
+  assign \i__2__payload$18.state.y  = \i__2__payload$18 [83:52];
+  assign \i__2__payload$18.state.theta  = \i__2__payload$18 [99:84];
+  assign \i__3__payload.core  = \i__2__payload$18 [1:0];
+  assign \i__3__payload.index  = \i__2__payload$18 [10:2];
+  assign \i__3__payload.parent  = \i__2__payload$18 [19:11];
+  assign \i__3__payload.state  = \i__2__payload$18 [99:20];
+  assign \i__3__payload.state.x  = \i__2__payload$18 [51:20];
+  assign \i__3__payload.state.y  = \i__2__payload$18 [83:52];
+  assign \i__3__payload.state.theta  = \i__2__payload$18 [99:84];
   assign \i__1__payload$24.core  = \i__1__payload$24 [1:0];
   assign \i__1__payload$24.index  = \i__1__payload$24 [10:2];
   assign \i__1__payload$24.parent  = \i__1__payload$24 [19:11];
@@ -82433,7 +83329,7 @@ module \rrt_axi.system.network (rst, settled, r_data, full, i__1__ready, \i__0__
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.network.roadmap (rst, settled, r_data, full, grant, i__1__payload, r_addr, \soft , target, clear, count, writes, i__1__valid, \port$7185$0 , i__0__valid, clk);
+module \rrt_axi.system.network.roadmap (rst, settled, r_data, full, grant, i__1__payload, r_addr, \soft , target, clear, count, writes, i__1__valid, i__0__payload, i__0__valid, clk);
   input rst;
   wire rst;
   output settled;
@@ -82460,8 +83356,8 @@ module \rrt_axi.system.network.roadmap (rst, settled, r_data, full, grant, i__1_
   wire [1:0] writes;
   input i__1__valid;
   wire i__1__valid;
-  input [97:0] \port$7185$0 ;
-  wire [97:0] \port$7185$0 ;
+  input [99:0] i__0__payload;
+  wire [99:0] i__0__payload;
   input i__0__valid;
   wire i__0__valid;
   input clk;
@@ -82477,7 +83373,6 @@ module \rrt_axi.system.network.roadmap (rst, settled, r_data, full, grant, i__1_
   wire [15:0] \count$7 ;
   wire [1:0] \full$12 ;
   wire \full$9 ;
-  wire [99:0] i__0__payload;
   wire [1:0] \i__0__payload.core ;
   wire [8:0] \i__0__payload.index ;
   wire [8:0] \i__0__payload.parent ;
@@ -82570,7 +83465,6 @@ module \rrt_axi.system.network.roadmap (rst, settled, r_data, full, grant, i__1_
   assign \count$7  = count;
   assign \full$9  = full;
   assign i__0__ready = grant[0];
-  assign i__0__payload = { \port$7185$0 , 2'h1 };
   assign i__1__ready = grant[1];
   assign \r_addr$22  = r_addr;
   assign \r_data$24  = r_data;
@@ -82590,13 +83484,13 @@ module \rrt_axi.system.network.roadmap (rst, settled, r_data, full, grant, i__1_
   assign \w_data[1].state.x  = w_data[151:120];
   assign \w_data[1].state.y  = w_data[183:152];
   assign \w_data[1].state.theta  = w_data[199:184];
-  assign \i__0__payload.core  = 2'h1;
-  assign \i__0__payload.index  = \port$7185$0 [8:0];
-  assign \i__0__payload.parent  = \port$7185$0 [17:9];
-  assign \i__0__payload.state  = \port$7185$0 [97:18];
-  assign \i__0__payload.state.x  = \port$7185$0 [49:18];
-  assign \i__0__payload.state.y  = \port$7185$0 [81:50];
-  assign \i__0__payload.state.theta  = \port$7185$0 [97:82];
+  assign \i__0__payload.core  = i__0__payload[1:0];
+  assign \i__0__payload.index  = i__0__payload[10:2];
+  assign \i__0__payload.parent  = i__0__payload[19:11];
+  assign \i__0__payload.state  = i__0__payload[99:20];
+  assign \i__0__payload.state.x  = i__0__payload[51:20];
+  assign \i__0__payload.state.y  = i__0__payload[83:52];
+  assign \i__0__payload.state.theta  = i__0__payload[99:84];
   assign \i__1__payload.core  = i__1__payload[1:0];
   assign \i__1__payload.index  = i__1__payload[10:2];
   assign \i__1__payload.parent  = i__1__payload[19:11];
@@ -82619,7 +83513,7 @@ module \rrt_axi.system.network.roadmap (rst, settled, r_data, full, grant, i__1_
   assign \r_data$24.state.y  = r_data[83:52];
   assign \r_data$24.state.theta  = r_data[99:84];
   assign w_data[199:100] = i__1__payload;
-  assign w_data[99:0] = { \port$7185$0 , 2'h1 };
+  assign w_data[99:0] = i__0__payload;
   assign w_en[1] = grant[1];
   assign w_en[0] = grant[0];
   assign request[1] = \$5 ;
@@ -86337,7 +87231,7 @@ module \rrt_axi.system.network.roadmap.mem (rst, r_data, r_addr, \soft , clear, 
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.network.tree (rst, \o__ready$38 , i__0__ready, i__1__ready, i__2__ready, \o__payload$36 , \soft , \o__valid$40 , \port$6805$0 , a__valid, \port$7565$0 , b__valid, \port$7945$0 , \b__valid$28 , clk);
+module \rrt_axi.system.network.tree (rst, \o__ready$38 , i__0__ready, i__1__ready, i__2__ready, \o__payload$36 , \soft , \o__valid$40 , a__payload, a__valid, b__payload, b__valid, \b__payload$24 , \b__valid$28 , clk);
   input rst;
   wire rst;
   input \o__ready$38 ;
@@ -86354,21 +87248,20 @@ module \rrt_axi.system.network.tree (rst, \o__ready$38 , i__0__ready, i__1__read
   wire \soft ;
   output \o__valid$40 ;
   wire \o__valid$40 ;
-  input [97:0] \port$6805$0 ;
-  wire [97:0] \port$6805$0 ;
+  input [99:0] a__payload;
+  wire [99:0] a__payload;
   input a__valid;
   wire a__valid;
-  input [97:0] \port$7565$0 ;
-  wire [97:0] \port$7565$0 ;
+  input [99:0] b__payload;
+  wire [99:0] b__payload;
   input b__valid;
   wire b__valid;
-  input [97:0] \port$7945$0 ;
-  wire [97:0] \port$7945$0 ;
+  input [99:0] \b__payload$24 ;
+  wire [99:0] \b__payload$24 ;
   input \b__valid$28 ;
   wire \b__valid$28 ;
   input clk;
   wire clk;
-  wire [99:0] a__payload;
   wire [99:0] \a__payload$18 ;
   wire [1:0] \a__payload$18.core ;
   wire [8:0] \a__payload$18.index ;
@@ -86387,8 +87280,6 @@ module \rrt_axi.system.network.tree (rst, \o__ready$38 , i__0__ready, i__1__read
   wire a__ready;
   wire \a__ready$21 ;
   wire \a__valid$22 ;
-  wire [99:0] b__payload;
-  wire [99:0] \b__payload$24 ;
   wire [1:0] \b__payload$24.core ;
   wire [8:0] \b__payload$24.index ;
   wire [8:0] \b__payload$24.parent ;
@@ -86522,16 +87413,16 @@ module \rrt_axi.system.network.tree (rst, \o__ready$38 , i__0__ready, i__1__read
     .w_en(\i__valid$34 )
   );
   \rrt_axi.system.network.tree.p0_0  p0_0 (
+    .a__payload(a__payload),
     .a__ready(i__0__ready),
     .a__valid(a__valid),
+    .b__payload(b__payload),
     .b__ready(i__1__ready),
     .b__valid(b__valid),
     .clk(clk),
     .o__payload(i__payload),
     .o__ready(o__ready),
     .o__valid(i__valid),
-    .\port$6805$0 (\port$6805$0 ),
-    .\port$7565$0 (\port$7565$0 ),
     .rst(rst),
     .\soft (\soft )
   );
@@ -86539,22 +87430,20 @@ module \rrt_axi.system.network.tree (rst, \o__ready$38 , i__0__ready, i__1__read
     .a__payload(\a__payload$18 ),
     .a__ready(\o__ready$20 ),
     .a__valid(\a__valid$22 ),
+    .b__payload(\b__payload$24 ),
     .b__ready(i__2__ready),
     .b__valid(\b__valid$28 ),
     .clk(clk),
     .o__payload(\i__payload$30 ),
     .o__ready(\o__ready$32 ),
     .o__valid(\i__valid$34 ),
-    .\port$7945$0 (\port$7945$0 ),
     .rst(rst),
     .\soft (\soft )
   );
-  assign a__payload = { \port$6805$0 , 2'h0 };
-  assign i__0__payload = { \port$6805$0 , 2'h0 };
+  assign i__0__payload = a__payload;
   assign a__ready = i__0__ready;
   assign i__0__valid = a__valid;
-  assign b__payload = { \port$7565$0 , 2'h2 };
-  assign i__1__payload = { \port$7565$0 , 2'h2 };
+  assign i__1__payload = b__payload;
   assign b__ready = i__1__ready;
   assign i__1__valid = b__valid;
   assign o__payload = i__payload;
@@ -86563,8 +87452,7 @@ module \rrt_axi.system.network.tree (rst, \o__ready$38 , i__0__ready, i__1__read
   assign \o__payload$19  = \a__payload$18 ;
   assign \a__ready$21  = \o__ready$20 ;
   assign \o__valid$23  = \a__valid$22 ;
-  assign \b__payload$24  = { \port$7945$0 , 2'h3 };
-  assign i__2__payload = { \port$7945$0 , 2'h3 };
+  assign i__2__payload = \b__payload$24 ;
   assign \b__ready$27  = i__2__ready;
   assign i__2__valid = \b__valid$28 ;
   assign \o__payload$31  = \i__payload$30 ;
@@ -86573,34 +87461,34 @@ module \rrt_axi.system.network.tree (rst, \o__ready$38 , i__0__ready, i__1__read
   assign \o__payload$37  = \o__payload$36 ;
   assign \o__ready$39  = \o__ready$38 ;
   assign \o__valid$41  = \o__valid$40 ;
-  assign \a__payload.core  = 2'h0;
-  assign \a__payload.index  = \port$6805$0 [8:0];
-  assign \a__payload.parent  = \port$6805$0 [17:9];
-  assign \a__payload.state  = \port$6805$0 [97:18];
-  assign \a__payload.state.x  = \port$6805$0 [49:18];
-  assign \a__payload.state.y  = \port$6805$0 [81:50];
-  assign \a__payload.state.theta  = \port$6805$0 [97:82];
-  assign \i__0__payload.core  = 2'h0;
-  assign \i__0__payload.index  = \port$6805$0 [8:0];
-  assign \i__0__payload.parent  = \port$6805$0 [17:9];
-  assign \i__0__payload.state  = \port$6805$0 [97:18];
-  assign \i__0__payload.state.x  = \port$6805$0 [49:18];
-  assign \i__0__payload.state.y  = \port$6805$0 [81:50];
-  assign \i__0__payload.state.theta  = \port$6805$0 [97:82];
-  assign \b__payload.core  = 2'h2;
-  assign \b__payload.index  = \port$7565$0 [8:0];
-  assign \b__payload.parent  = \port$7565$0 [17:9];
-  assign \b__payload.state  = \port$7565$0 [97:18];
-  assign \b__payload.state.x  = \port$7565$0 [49:18];
-  assign \b__payload.state.y  = \port$7565$0 [81:50];
-  assign \b__payload.state.theta  = \port$7565$0 [97:82];
-  assign \i__1__payload.core  = 2'h2;
-  assign \i__1__payload.index  = \port$7565$0 [8:0];
-  assign \i__1__payload.parent  = \port$7565$0 [17:9];
-  assign \i__1__payload.state  = \port$7565$0 [97:18];
-  assign \i__1__payload.state.x  = \port$7565$0 [49:18];
-  assign \i__1__payload.state.y  = \port$7565$0 [81:50];
-  assign \i__1__payload.state.theta  = \port$7565$0 [97:82];
+  assign \a__payload.core  = a__payload[1:0];
+  assign \a__payload.index  = a__payload[10:2];
+  assign \a__payload.parent  = a__payload[19:11];
+  assign \a__payload.state  = a__payload[99:20];
+  assign \a__payload.state.x  = a__payload[51:20];
+  assign \a__payload.state.y  = a__payload[83:52];
+  assign \a__payload.state.theta  = a__payload[99:84];
+  assign \i__0__payload.core  = a__payload[1:0];
+  assign \i__0__payload.index  = a__payload[10:2];
+  assign \i__0__payload.parent  = a__payload[19:11];
+  assign \i__0__payload.state  = a__payload[99:20];
+  assign \i__0__payload.state.x  = a__payload[51:20];
+  assign \i__0__payload.state.y  = a__payload[83:52];
+  assign \i__0__payload.state.theta  = a__payload[99:84];
+  assign \b__payload.core  = b__payload[1:0];
+  assign \b__payload.index  = b__payload[10:2];
+  assign \b__payload.parent  = b__payload[19:11];
+  assign \b__payload.state  = b__payload[99:20];
+  assign \b__payload.state.x  = b__payload[51:20];
+  assign \b__payload.state.y  = b__payload[83:52];
+  assign \b__payload.state.theta  = b__payload[99:84];
+  assign \i__1__payload.core  = b__payload[1:0];
+  assign \i__1__payload.index  = b__payload[10:2];
+  assign \i__1__payload.parent  = b__payload[19:11];
+  assign \i__1__payload.state  = b__payload[99:20];
+  assign \i__1__payload.state.x  = b__payload[51:20];
+  assign \i__1__payload.state.y  = b__payload[83:52];
+  assign \i__1__payload.state.theta  = b__payload[99:84];
   assign \i__payload.core  = i__payload[1:0];
   assign \i__payload.index  = i__payload[10:2];
   assign \i__payload.parent  = i__payload[19:11];
@@ -86629,20 +87517,20 @@ module \rrt_axi.system.network.tree (rst, \o__ready$38 , i__0__ready, i__1__read
   assign \o__payload$19.state.x  = \a__payload$18 [51:20];
   assign \o__payload$19.state.y  = \a__payload$18 [83:52];
   assign \o__payload$19.state.theta  = \a__payload$18 [99:84];
-  assign \b__payload$24.core  = 2'h3;
-  assign \b__payload$24.index  = \port$7945$0 [8:0];
-  assign \b__payload$24.parent  = \port$7945$0 [17:9];
-  assign \b__payload$24.state  = \port$7945$0 [97:18];
-  assign \b__payload$24.state.x  = \port$7945$0 [49:18];
-  assign \b__payload$24.state.y  = \port$7945$0 [81:50];
-  assign \b__payload$24.state.theta  = \port$7945$0 [97:82];
-  assign \i__2__payload.core  = 2'h3;
-  assign \i__2__payload.index  = \port$7945$0 [8:0];
-  assign \i__2__payload.parent  = \port$7945$0 [17:9];
-  assign \i__2__payload.state  = \port$7945$0 [97:18];
-  assign \i__2__payload.state.x  = \port$7945$0 [49:18];
-  assign \i__2__payload.state.y  = \port$7945$0 [81:50];
-  assign \i__2__payload.state.theta  = \port$7945$0 [97:82];
+  assign \b__payload$24.core  = \b__payload$24 [1:0];
+  assign \b__payload$24.index  = \b__payload$24 [10:2];
+  assign \b__payload$24.parent  = \b__payload$24 [19:11];
+  assign \b__payload$24.state  = \b__payload$24 [99:20];
+  assign \b__payload$24.state.x  = \b__payload$24 [51:20];
+  assign \b__payload$24.state.y  = \b__payload$24 [83:52];
+  assign \b__payload$24.state.theta  = \b__payload$24 [99:84];
+  assign \i__2__payload.core  = \b__payload$24 [1:0];
+  assign \i__2__payload.index  = \b__payload$24 [10:2];
+  assign \i__2__payload.parent  = \b__payload$24 [19:11];
+  assign \i__2__payload.state  = \b__payload$24 [99:20];
+  assign \i__2__payload.state.x  = \b__payload$24 [51:20];
+  assign \i__2__payload.state.y  = \b__payload$24 [83:52];
+  assign \i__2__payload.state.theta  = \b__payload$24 [99:84];
   assign \i__payload$30.core  = \i__payload$30 [1:0];
   assign \i__payload$30.index  = \i__payload$30 [10:2];
   assign \i__payload$30.parent  = \i__payload$30 [19:11];
@@ -87240,7 +88128,7 @@ module \rrt_axi.system.network.tree.f1_0.fifo (rst, r_en, w_rdy, w_level, r_data
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.network.tree.p0_0 (rst, a__ready, b__ready, o__ready, \soft , o__valid, o__payload, \port$6805$0 , a__valid, \port$7565$0 , b__valid, clk);
+module \rrt_axi.system.network.tree.p0_0 (rst, a__ready, b__ready, o__ready, \soft , o__valid, o__payload, a__payload, a__valid, b__payload, b__valid, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$43  = 0;
   input rst;
   wire rst;
@@ -87256,12 +88144,12 @@ module \rrt_axi.system.network.tree.p0_0 (rst, a__ready, b__ready, o__ready, \so
   reg o__valid = 1'h0;
   output [99:0] o__payload;
   reg [99:0] o__payload = 100'h0000000000000000000000000;
-  input [97:0] \port$6805$0 ;
-  wire [97:0] \port$6805$0 ;
+  input [99:0] a__payload;
+  wire [99:0] a__payload;
   input a__valid;
   wire a__valid;
-  input [97:0] \port$7565$0 ;
-  wire [97:0] \port$7565$0 ;
+  input [99:0] b__payload;
+  wire [99:0] b__payload;
   input b__valid;
   wire b__valid;
   input clk;
@@ -87285,7 +88173,6 @@ module \rrt_axi.system.network.tree.p0_0 (rst, a__ready, b__ready, o__ready, \so
   wire \$7 ;
   wire \$8 ;
   wire \$9 ;
-  wire [99:0] a__payload;
   wire [1:0] \a__payload.core ;
   wire [8:0] \a__payload.index ;
   wire [8:0] \a__payload.parent ;
@@ -87293,7 +88180,6 @@ module \rrt_axi.system.network.tree.p0_0 (rst, a__ready, b__ready, o__ready, \so
   wire signed [15:0] \a__payload.state.theta ;
   wire signed [31:0] \a__payload.state.x ;
   wire signed [31:0] \a__payload.state.y ;
-  wire [99:0] b__payload;
   wire [1:0] \b__payload.core ;
   wire [8:0] \b__payload.index ;
   wire [8:0] \b__payload.parent ;
@@ -87325,7 +88211,7 @@ module \rrt_axi.system.network.tree.p0_0 (rst, a__ready, b__ready, o__ready, \so
   assign \$12  = \$11  | o__ready;
   assign \$13  = turn ? b__valid : a__valid;
   assign \$14  = \$12  & \$13 ;
-  assign \$15  = turn ? { \port$7565$0 , 2'h2 } : { \port$6805$0 , 2'h0 };
+  assign \$15  = turn ? b__payload : a__payload;
   assign \$16  = ~ turn;
   always @(posedge clk)
     o__valid <= \$17 ;
@@ -87372,8 +88258,6 @@ module \rrt_axi.system.network.tree.p0_0 (rst, a__ready, b__ready, o__ready, \so
       \$19  = 1'h0;
     end
   end
-  assign a__payload = { \port$6805$0 , 2'h0 };
-  assign b__payload = { \port$7565$0 , 2'h2 };
   assign \o__payload.core  = o__payload[1:0];
   assign \o__payload.index  = o__payload[10:2];
   assign \o__payload.parent  = o__payload[19:11];
@@ -87381,24 +88265,24 @@ module \rrt_axi.system.network.tree.p0_0 (rst, a__ready, b__ready, o__ready, \so
   assign \o__payload.state.x  = o__payload[51:20];
   assign \o__payload.state.y  = o__payload[83:52];
   assign \o__payload.state.theta  = o__payload[99:84];
-  assign \a__payload.core  = 2'h0;
-  assign \a__payload.index  = \port$6805$0 [8:0];
-  assign \a__payload.parent  = \port$6805$0 [17:9];
-  assign \a__payload.state  = \port$6805$0 [97:18];
-  assign \a__payload.state.x  = \port$6805$0 [49:18];
-  assign \a__payload.state.y  = \port$6805$0 [81:50];
-  assign \a__payload.state.theta  = \port$6805$0 [97:82];
-  assign \b__payload.core  = 2'h2;
-  assign \b__payload.index  = \port$7565$0 [8:0];
-  assign \b__payload.parent  = \port$7565$0 [17:9];
-  assign \b__payload.state  = \port$7565$0 [97:18];
-  assign \b__payload.state.x  = \port$7565$0 [49:18];
-  assign \b__payload.state.y  = \port$7565$0 [81:50];
-  assign \b__payload.state.theta  = \port$7565$0 [97:82];
+  assign \a__payload.core  = a__payload[1:0];
+  assign \a__payload.index  = a__payload[10:2];
+  assign \a__payload.parent  = a__payload[19:11];
+  assign \a__payload.state  = a__payload[99:20];
+  assign \a__payload.state.x  = a__payload[51:20];
+  assign \a__payload.state.y  = a__payload[83:52];
+  assign \a__payload.state.theta  = a__payload[99:84];
+  assign \b__payload.core  = b__payload[1:0];
+  assign \b__payload.index  = b__payload[10:2];
+  assign \b__payload.parent  = b__payload[19:11];
+  assign \b__payload.state  = b__payload[99:20];
+  assign \b__payload.state.x  = b__payload[51:20];
+  assign \b__payload.state.y  = b__payload[83:52];
+  assign \b__payload.state.theta  = b__payload[99:84];
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.network.tree.p1_0 (rst, a__payload, a__ready, b__ready, o__ready, \soft , a__valid, o__valid, o__payload, \port$7945$0 , b__valid, clk);
+module \rrt_axi.system.network.tree.p1_0 (rst, a__payload, a__ready, b__ready, o__ready, \soft , a__valid, o__valid, o__payload, b__payload, b__valid, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$44  = 0;
   input rst;
   wire rst;
@@ -87418,8 +88302,8 @@ module \rrt_axi.system.network.tree.p1_0 (rst, a__payload, a__ready, b__ready, o
   reg o__valid = 1'h0;
   output [99:0] o__payload;
   reg [99:0] o__payload = 100'h0000000000000000000000000;
-  input [97:0] \port$7945$0 ;
-  wire [97:0] \port$7945$0 ;
+  input [99:0] b__payload;
+  wire [99:0] b__payload;
   input b__valid;
   wire b__valid;
   input clk;
@@ -87450,7 +88334,6 @@ module \rrt_axi.system.network.tree.p1_0 (rst, a__payload, a__ready, b__ready, o
   wire signed [15:0] \a__payload.state.theta ;
   wire signed [31:0] \a__payload.state.x ;
   wire signed [31:0] \a__payload.state.y ;
-  wire [99:0] b__payload;
   wire [1:0] \b__payload.core ;
   wire [8:0] \b__payload.index ;
   wire [8:0] \b__payload.parent ;
@@ -87482,7 +88365,7 @@ module \rrt_axi.system.network.tree.p1_0 (rst, a__payload, a__ready, b__ready, o
   assign \$12  = \$11  | o__ready;
   assign \$13  = turn ? b__valid : a__valid;
   assign \$14  = \$12  & \$13 ;
-  assign \$15  = turn ? { \port$7945$0 , 2'h3 } : a__payload;
+  assign \$15  = turn ? b__payload : a__payload;
   assign \$16  = ~ turn;
   always @(posedge clk)
     o__valid <= \$17 ;
@@ -87529,7 +88412,6 @@ module \rrt_axi.system.network.tree.p1_0 (rst, a__payload, a__ready, b__ready, o
       \$19  = 1'h0;
     end
   end
-  assign b__payload = { \port$7945$0 , 2'h3 };
   assign \o__payload.core  = o__payload[1:0];
   assign \o__payload.index  = o__payload[10:2];
   assign \o__payload.parent  = o__payload[19:11];
@@ -87544,11 +88426,11 @@ module \rrt_axi.system.network.tree.p1_0 (rst, a__payload, a__ready, b__ready, o
   assign \a__payload.state.x  = a__payload[51:20];
   assign \a__payload.state.y  = a__payload[83:52];
   assign \a__payload.state.theta  = a__payload[99:84];
-  assign \b__payload.core  = 2'h3;
-  assign \b__payload.index  = \port$7945$0 [8:0];
-  assign \b__payload.parent  = \port$7945$0 [17:9];
-  assign \b__payload.state  = \port$7945$0 [97:18];
-  assign \b__payload.state.x  = \port$7945$0 [49:18];
-  assign \b__payload.state.y  = \port$7945$0 [81:50];
-  assign \b__payload.state.theta  = \port$7945$0 [97:82];
+  assign \b__payload.core  = b__payload[1:0];
+  assign \b__payload.index  = b__payload[10:2];
+  assign \b__payload.parent  = b__payload[19:11];
+  assign \b__payload.state  = b__payload[99:20];
+  assign \b__payload.state.x  = b__payload[51:20];
+  assign \b__payload.state.y  = b__payload[83:52];
+  assign \b__payload.state.theta  = b__payload[99:84];
 endmodule

@@ -12,8 +12,9 @@ Counting rules (Yosys' cell names, xc7 primitives):
   Vivado folds them into the LUTs they drive.
 * ``ff``: FDRE, FDSE, FDCE, FDPE; ``carry4``; ``dsp``: DSP48E1; ``bram18``/``bram36``: RAMB18E1
   and RAMB36E1 (``bram18_equivalent`` = bram18 + 2 * bram36).
-* ``logic_levels``: the longest path between registers (flip-flops and block RAMs removed from
-  the graph) from Yosys ``ltp``, in cells; ``path_luts`` and ``path_carry4`` say how many of
+* ``logic_levels``: the longest path between registers (flip-flops, block RAMs and the DSP48E1s
+  whose multiplier or output register is used removed from the graph: a path ends there) from
+  Yosys ``ltp``, in cells; ``path_luts`` and ``path_carry4`` say how many of
   them are LUTs and CARRY4s (a CARRY4 is a fast ~0.1 ns hop, a LUT with routing ~0.5-1 ns).
   A rough indicator of the clock rate, not a timing analysis.
 
@@ -131,8 +132,15 @@ def _cache_dir():
         "synth"
 
 
+def _script(top):
+    registered = "t:FD* %d t:RAMB* %d t:DSP48E1 r:MREG!=0 %i %d t:DSP48E1 r:PREG!=0 %i %d"
+    return (f"read_verilog design.v; synth_xilinx -family xc7 -flatten -noiopad -top {top}; "
+            f"tee -q -o stat.txt stat; tee -q -o ltp.txt ltp -noff * {registered}")
+
+
 def _cache_path(text, top):
-    key = hashlib.sha256((top + "\n" + text).encode()).hexdigest()[:24]
+    # the script is part of the key: a changed measurement is not served from the cache
+    key = hashlib.sha256((top + "\n" + _script(top) + "\n" + text).encode()).hexdigest()[:24]
     return _cache_dir() / f"{top}-{key}.json"
 
 
@@ -155,8 +163,7 @@ def synthesize_verilog(text, top, *, cache=True, timeout=3600, progress=None):
         data.pop("bram18_equivalent", None)
         data.pop("fits_xc7z020", None)
         return Resources(cells=cells, **data)
-    script = (f"read_verilog design.v; synth_xilinx -family xc7 -flatten -noiopad -top {top}; "
-              f"tee -q -o stat.txt stat; tee -q -o ltp.txt ltp -noff * t:FD* %d t:RAMB* %d")
+    script = _script(top)
     with (progress or _quiet)(f"synthesising {top} with Yosys (this takes minutes)"):
         r = _run_yosys(text, top, script, timeout)
     if cache:

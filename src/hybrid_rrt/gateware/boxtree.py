@@ -489,6 +489,12 @@ class BoxTreeUnit(wiring.Component):
         better = ~best_valid | (Cat(e3_idx, d2) < Cat(best_idx, best_d2))   # (d2, index) order
         with m.If(e3_valid & better):
             m.d.sync += [best_valid.eq(1), best_d2.eq(d2), best_idx.eq(e3_idx)]
+        # The best including the distance leaving the pipeline this cycle: the ring's stop test
+        # is decided in the same cycle as its last distance.
+        nb_valid = Signal()
+        nb_d2 = Signal.like(best_d2)
+        m.d.comb += [nb_valid.eq(best_valid | e3_valid),
+                     nb_d2.eq(Mux(e3_valid & better, d2, best_d2))]
 
         # -- outputs: the best node's word is read back from node_mem after the search ---------
         m.d.comb += [self.r_index.eq(best_idx), self.r_d2.eq(best_d2)]
@@ -553,7 +559,7 @@ class BoxTreeUnit(wiring.Component):
         m.d.comb += ring_done.eq((~it_run | ahead) & ~(a_valid & (a_par == w_par))
                                  & ~(b_valid & (b_par == w_par)) & ~f_mine
                                  & ~h_pend & ~hq_valid & ~w_node
-                                 & ~d1_valid & ~e1_valid & ~e2_valid & ~e3_valid)
+                                 & ~d1_valid & ~e1_valid & ~e2_valid)
 
         # Stop test operands.
         bnd = Signal(pw + 1)
@@ -613,8 +619,8 @@ class BoxTreeUnit(wiring.Component):
                     m.d.sync += sel_addr.eq(bo_addr)
                     m.next = "INS_LINK"
                 with m.Elif(self.c_start):
-                    m.d.comb += [c_data.eq(1), self.c_taken.eq(1)]
-                    m.next = "C_DRAIN"
+                    m.d.comb += self.c_taken.eq(1)
+                    m.next = "C_DATA"
                 with m.Elif(self.q_start):
                     start_query()
             with m.State("INS_LINK"):
@@ -654,8 +660,11 @@ class BoxTreeUnit(wiring.Component):
                     m.next = "IDLE"
                 with m.Else():
                     m.next = "RB_READ"
-            with m.State("C_DRAIN"):
-                with m.If(~e1_valid & ~e2_valid & ~e3_valid):
+            with m.State("C_DATA"):     # a cycle apart from c_start: no control path into the DSPs
+                m.d.comb += c_data.eq(1)
+                m.next = "C_DRAIN"
+            with m.State("C_DRAIN"):                # done as the candidate's distance is compared
+                with m.If(~e1_valid & ~e2_valid):
                     m.d.comb += self.done.eq(1)
                     m.next = "IDLE"
             with m.State("Q_FETCH"):
@@ -695,13 +704,13 @@ class BoxTreeUnit(wiring.Component):
                 with m.Elif(decide):
                     if counters:
                         m.d.sync += self.rings.eq(self.rings + 1)
-                    with m.If(~bounded_cur | (best_valid & (best_d2 < bsq_cur))):
+                    with m.If(~bounded_cur | (nb_valid & (nb_d2 < bsq_cur))):
                         m.d.comb += flush.eq(1)
                         m.d.sync += it_run.eq(0)
                         m.next = "Q_FETCH"
                     with m.Else():
-                        m.d.sync += [w_par.eq(~w_par), ring_best.eq(best_d2),
-                                     ring_best_valid.eq(best_valid)]
+                        m.d.sync += [w_par.eq(~w_par), ring_best.eq(nb_d2),
+                                     ring_best_valid.eq(nb_valid)]
                         with m.If(ahead):
                             m.d.sync += [bsq_cur.eq(bsq_next), bounded_cur.eq(bounded_next)]
                         with m.Else():

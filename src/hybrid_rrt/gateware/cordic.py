@@ -32,8 +32,8 @@ ROTATE = 1
 
 #: Micro-rotations per clock of every design unless chosen otherwise. 2: at 1 a 2-D extension
 #: (about 40 cycles) is the core's bottleneck, at 2 the search side (about 30 cycles per sample)
-#: is, and unroll 2 measured the smaller area-time product (N = 64 core on Map 1: 3,082 LUT x
-#: 50.02 cycles per node against 2,786 x 63.21 at unroll 1; README, "Core v2").
+#: is, and unroll 2 measured the smaller area-time product (N = 64 core on Map 1: 3,186 LUT x
+#: 47.78 cycles per node against 2,906 x 59.36 at unroll 1; README, "Core v2").
 DEFAULT_UNROLL = 2
 
 

@@ -11,16 +11,18 @@ Two sides work at once on consecutive samples (the model's loop, pipelined):
 
 So sample k+1 is searched while sample k is extended. A query starts only when every accepted
 node is linked, so its result lacks at most the node accepted while it ran (node k): the box
-tree *considers* that node (during the query when it can, else right after it). Node k has the
+tree *considers* that node: during the query when it can; when the result is already held as
+the extension ends, the node is *probed* while its edge is checked (the outcome is applied only
+if the edge is free); else right after the query. Node k has the
 highest index, so it wins only if strictly closer, and the result is exactly the model's search
 over the grown tree. The root is emitted first and linked before the first query. When
 ``capacity`` nodes are accepted the core stops with ``full``; ``stop`` ends a run before the
 next extension. ``done`` stays high until the next ``start``. Backpressure on ``nodes`` stalls
 the core: no record is dropped or reordered.
 
-Cycles (Map 1, differential, CORDIC unroll 2, the N = 64 tree size of 157 nodes): about 50 per
-accepted node; the search side (about 30 cycles of list reads and ring latency per sample, plus
-links and considers) is the busier of the two. ``hybrid-rrt bench core --n 64`` measures it.
+Cycles (Map 1, differential, CORDIC unroll 2, the N = 64 tree size of 157 nodes): about 48 per
+accepted node; the two sides are about equally busy (the search about 30 cycles of list reads
+and ring latency per sample plus links, the extension about 32 with the collision check). ``hybrid-rrt bench core --n 64`` measures it.
 
 Configuration (``config``) is read during the whole run and must be held stable while ``busy``.
 The box grid, map, capacity and kinematics are elaboration parameters.
@@ -227,7 +229,8 @@ class RrtCore(wiring.Component):
         node = Signal(state_layout(kin))
         parent = Signal(self._index_bits)
         rec = Signal(self.record_layout)
-        # The node accepted last, until the search side has linked it into the tree.
+        # The node accepted last, until the search side has linked it into the tree. It is also
+        # the record being emitted: nothing changes it, nor `parent`, before the record is taken.
         pend = Signal()
         pend_state = Signal(state_layout(kin))
         pend_index = Signal(self._index_bits)
@@ -242,7 +245,8 @@ class RrtCore(wiring.Component):
         ]
         for a, f in enumerate(kin.fields[:dims]):
             m.d.comb += [col.p0[a].eq(getattr(node, f)), col.p1[a].eq(getattr(ext.new, f))]
-        m.d.comb += rec.core.eq(self._core_id)
+        m.d.comb += [rec.core.eq(self._core_id), rec.index.eq(pend_index),
+                     rec.parent.eq(parent), rec.state.eq(pend_state)]
 
         running = Signal()                        # between the root and done
         stale = Signal()                          # the query started before `pend` was
@@ -259,8 +263,14 @@ class RrtCore(wiring.Component):
         # most the node accepted while it was in flight (`stale`): the consider adds it, which
         # makes it exactly the model's search over the grown tree, before the extend side may
         # take it -- during the query when the tree takes it then (`c_sent`), else after it.
-        # The link of that node follows.
+        # The link of that node follows. When the result is already held as an extension ends, the
+        # new node is *probed* while its edge is checked: considered as if accepted, the outcome
+        # kept aside (`probe_wins`) and applied only if the edge is free.
         c_sent = Signal()
+        probe_req = Signal()                      # the extend side has a new node to check
+        probe_go = Signal()                       # ... and it is probed (pend_* take it)
+        probed = Signal()                         # the held result's probe is done
+        probe_wins = Signal()
         best_state = Signal(state_layout(kin))    # the result's state: the candidate's if it won
         m.d.comb += best_state.eq(Mux(tree.r_index == pend_index, pend_state, tree.r_state))
         def query():
@@ -297,10 +307,18 @@ class RrtCore(wiring.Component):
                 m.d.comb += [queried.eq(1), s_hold.eq(~stale)]
                 with m.If(~running):
                     m.next = "S_IDLE"
+                with m.Elif(stale & probed):      # the probed node was accepted
+                    with m.If(probe_wins):
+                        m.d.sync += [s_node.eq(pend_state), s_parent.eq(pend_index)]
+                    m.d.sync += stale.eq(0)
                 with m.Elif(stale):
                     m.d.comb += tree.c_start.eq(1)
                     m.next = "S_CONSIDER"
+                with m.Elif(probe_req & ~pend & tree.ready):
+                    m.d.comb += probe_go.eq(1)
+                    m.next = "S_PROBE_ISSUE"
                 with m.Elif(take):                # go on at once: link, or the next query
+                    m.d.sync += probed.eq(0)
                     with m.If(pend & tree.ready):
                         m.d.comb += tree.ins_start.eq(1)
                         m.next = "S_LINK"
@@ -311,6 +329,14 @@ class RrtCore(wiring.Component):
                 with m.Elif(pend):
                     m.d.comb += tree.ins_start.eq(1)
                     m.next = "S_HOLD_LINK"
+            with m.State("S_PROBE_ISSUE"):        # pend_* hold the candidate now
+                m.d.comb += [queried.eq(1), tree.c_start.eq(1)]
+                m.next = "S_PROBE"
+            with m.State("S_PROBE"):
+                m.d.comb += queried.eq(1)
+                with m.If(tree.ready & ~tree.c_start):
+                    m.d.sync += [probed.eq(1), probe_wins.eq(tree.r_index == pend_index)]
+                    m.next = "S_HOLD"
             with m.State("S_CONSIDER"):
                 m.d.comb += queried.eq(1)
                 with m.If(tree.ready & ~tree.c_start):
@@ -327,19 +353,21 @@ class RrtCore(wiring.Component):
                         m.next = "S_HOLD"
                 with m.Elif(take | ~running):
                     m.next = "S_LINK"
+                with m.If(take):
+                    m.d.sync += probed.eq(0)
         with m.If(accept):
             m.d.sync += [pend.eq(1), stale.eq(queried | q_issue)]
         with m.Elif(linked):
             m.d.sync += pend.eq(0)
 
         # -- extend side and run control ---------------------------------------------------------
-        new_rec = [rec.index.eq(accepted), rec.parent.eq(parent), rec.state.eq(ext.new),
-                   pend_state.eq(ext.new), pend_index.eq(accepted), accepted.eq(accepted + 1)]
+        new_rec = [pend_state.eq(ext.new), pend_index.eq(accepted), accepted.eq(accepted + 1)]
         with m.FSM(name="extend"):
             with m.State("IDLE"):
                 with m.If(self.start):
                     m.d.sync += [self.done.eq(0), self.samples.eq(0), self.rejections.eq(0),
-                                 accepted.eq(0), pend.eq(0), stale.eq(0), c_sent.eq(0)]
+                                 accepted.eq(0), pend.eq(0), stale.eq(0), c_sent.eq(0),
+                                 probed.eq(0)]
                     m.d.comb += [smp.load.eq(1), ext.init.eq(1)]
                     m.next = "PREP"
             with m.State("PREP"):                 # empty the tree of the previous run
@@ -352,9 +380,8 @@ class RrtCore(wiring.Component):
                 m.d.comb += self.busy.eq(1)
                 with m.If(tree.ready & ~tree.clear & ext.ready):
                     m.d.comb += accept.eq(1)
-                    m.d.sync += [rec.index.eq(0), rec.parent.eq(0), rec.state.eq(cfg.start),
-                                 pend_state.eq(cfg.start), pend_index.eq(0), accepted.eq(1),
-                                 running.eq(1)]
+                    m.d.sync += [parent.eq(0), pend_state.eq(cfg.start), pend_index.eq(0),
+                                 accepted.eq(1), running.eq(1)]
                     m.next = "EMIT"
             with m.State("WAIT"):
                 m.d.comb += self.busy.eq(1)
@@ -372,7 +399,9 @@ class RrtCore(wiring.Component):
             with m.State("EXTEND"):
                 m.d.comb += self.busy.eq(1)
                 with m.If(ext.done & ~ext.start):
-                    m.d.comb += col.start.eq(1)
+                    m.d.comb += [col.start.eq(1), probe_req.eq(1)]
+                    with m.If(probe_go):
+                        m.d.sync += [pend_state.eq(ext.new), pend_index.eq(accepted)]
                     m.next = "COLLIDE"
             with m.State("COLLIDE"):
                 m.d.comb += self.busy.eq(1)
