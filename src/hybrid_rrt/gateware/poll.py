@@ -7,6 +7,12 @@ on every clock edge whether or not that child had a record; if the polled child 
 output register is free (or being emptied), the record is acknowledged (``ready``) and latched.
 So a child is served at most every other cycle, and a record may wait a cycle for its turn:
 that scheduling is what the hierarchical architecture pays for its small size.
+
+The turn passes only on edges where the output register is free: while the output is blocked
+the polled child keeps its turn. (Passing it on every edge lets backpressure that is free on
+every other cycle, as a full FIFO read by a parent POLL is, serve one child for ever and starve
+the other; the formal contract, :mod:`hybrid_rrt.formal.poll`, found that.) So a child with a
+record is acknowledged by the second cycle in which the output is free.
 """
 
 from amaranth import Module, Mux, Signal
@@ -46,5 +52,6 @@ class Poll(wiring.Component):
         with m.If(take):
             m.d.sync += [self.o.valid.eq(1),
                          self.o.payload.eq(Mux(turn, self.b.payload, self.a.payload))]
-        m.d.sync += turn.eq(~turn)
+        with m.If(free):                      # a blocked output keeps the turn (no starvation)
+            m.d.sync += turn.eq(~turn)
         return m
