@@ -1,48 +1,26 @@
-"""The ZedBoard platform for the build tree: ``boards/zedboard.py``, found from the package.
+"""The ZedBoard platform for the build tree: ``boards/zedboard.py``, shipped as
+:mod:`hybrid_rrt.boards`.
 
-``boards/`` lives at the repository root, beside ``src/`` (it is not part of the installed
-``hybrid_rrt`` package), and its pins must not be copied anywhere else. The build command works
-from any directory after ``pip install -e .`` because an editable install keeps this package in
-the checkout: :func:`zedboard_platform_class` loads ``<repository>/boards/zedboard.py`` by path
-(or reuses ``boards.zedboard`` when it is already imported from that file, as in the tests).
-A wheel install has no ``boards/``; then a clear error says so.
+``boards/`` lives at the repository root, beside ``src/`` (the design card: its pins must not be
+copied anywhere else), and ``pyproject.toml`` maps it into the distribution as the subpackage
+``hybrid_rrt.boards`` (``package-dir``), so a wheel install and an editable one import the same
+file the same way, from any directory. :func:`zedboard_platform_class` returns its
+``ZedBoardPlatform``.
 
 :func:`ps_platform` subclasses it for tops whose Zynq PS pins (DDR, FIXED_IO) are top-level
 ports without a package pin: the ``processing_system7`` IP constrains those itself, so they are
 left out of the XDC.
 """
 
-import importlib.util
-import sys
-from pathlib import Path
-
-__all__ = ["REPOSITORY", "BOARD_FILE", "zedboard_platform_class", "ps_platform"]
-
-#: The checkout this package lives in (``src/hybrid_rrt/zedboard/`` is three levels down).
-REPOSITORY = Path(__file__).resolve().parents[3]
-#: Digilent's ZedBoard pins, as an Amaranth platform.
-BOARD_FILE = REPOSITORY / "boards" / "zedboard.py"
+__all__ = ["zedboard_platform_class", "ps_platform"]
 
 _cache = {}
 
 
 def zedboard_platform_class():
-    """``ZedBoardPlatform`` from ``boards/zedboard.py`` of this checkout."""
-    if "class" in _cache:
-        return _cache["class"]
-    loaded = sys.modules.get("boards.zedboard")
-    if loaded is not None and Path(getattr(loaded, "__file__", "")).resolve() == BOARD_FILE:
-        module = loaded
-    else:
-        if not BOARD_FILE.is_file():
-            raise ValueError(f"The ZedBoard platform {BOARD_FILE} is missing: the Zedboard "
-                             f"build needs the repository checkout (pip install -e .)")
-        spec = importlib.util.spec_from_file_location("hybrid_rrt.zedboard._board",
-                                                      BOARD_FILE)
-        module = importlib.util.module_from_spec(spec)
-        spec.loader.exec_module(module)
-    _cache["class"] = module.ZedBoardPlatform
-    return _cache["class"]
+    """``ZedBoardPlatform`` of ``boards/zedboard.py`` (the installed :mod:`hybrid_rrt.boards`)."""
+    from ..boards import ZedBoardPlatform
+    return ZedBoardPlatform
 
 
 def ps_platform(vadj="1.8"):
