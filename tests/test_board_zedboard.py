@@ -1,4 +1,5 @@
-"""Smoke tests for boards.zedboard.ZedBoardPlatform (no Vivado needed: do_build=False).
+"""Smoke tests for ZedBoardPlatform of boards/zedboard.py, installed as hybrid_rrt.boards (no
+Vivado needed: do_build=False).
 
 The expected pins below were copied by hand from Digilent's ZedBoard master XDC
 (Digilent/digilent-xdc, Zedboard-Master.xdc, commit 8f6665ba784023e05b8fb45354a6d392f68a9498,
@@ -7,18 +8,15 @@ module under test, so a typo in either place makes a test fail.
 """
 
 import re
-import sys
 from pathlib import Path
 
 import pytest
+from amaranth import Elaboratable, Module, Signal
+from amaranth.build import Attrs, Pins, Resource
+from amaranth.lib import io
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-
-from amaranth import Elaboratable, Module, Signal  # noqa: E402
-from amaranth.build import Attrs, Pins, Resource  # noqa: E402
-from amaranth.lib import io  # noqa: E402
-
-from boards.zedboard import ZedBoardPlatform  # noqa: E402
+from conftest import REPO
+from hybrid_rrt.boards.zedboard import ZedBoardPlatform
 
 
 # ---- Independent table, from Zedboard-Master.xdc ----------------------------------------
@@ -139,8 +137,17 @@ def _check_port(ports, port, pin, iostd):
 # ---- Tests ----------------------------------------------------------------------------
 
 def test_import_from_package_root():
-    import boards
+    import hybrid_rrt.boards as boards
     assert boards.ZedBoardPlatform is ZedBoardPlatform
+
+
+def test_the_installed_platform_is_the_design_card():
+    """hybrid_rrt.boards is boards/ at the repository root, shipped (pyproject's package-dir)."""
+    import hybrid_rrt.boards.zedboard as module
+    from hybrid_rrt.zedboard.platform import ps_platform, zedboard_platform_class
+    assert Path(module.__file__).read_bytes() == (REPO / "boards" / "zedboard.py").read_bytes()
+    assert zedboard_platform_class() is ZedBoardPlatform
+    assert isinstance(ps_platform(), ZedBoardPlatform)
 
 
 def test_part_and_toolchain():

@@ -1,5 +1,5 @@
 """The ZedBoard build tree (hybrid_rrt.zedboard, ``hybrid-rrt build zedboard``): part, clock,
-pins against boards/zedboard.py, the block design Tcl, the C header, the CLI, and the top level
+pins against boards/zedboard.py (hybrid_rrt.boards), the block design Tcl, the C header, the CLI, and the top level
 simulated with a stand-in for the Vivado block design."""
 
 import json
@@ -11,8 +11,8 @@ from pathlib import Path
 
 import pytest
 
-from boards.zedboard import ZedBoardPlatform
 from hybrid_rrt import sim
+from hybrid_rrt.boards.zedboard import ZedBoardPlatform
 from hybrid_rrt.cli import main
 from hybrid_rrt.gateware.axi import CONTROL_BITS, ID_VALUE, REGISTERS, STATUS_BITS
 from hybrid_rrt.scenario import Scenario
