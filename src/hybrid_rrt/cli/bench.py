@@ -78,8 +78,9 @@ def register(sub):
     o = bsub.add_parser("ompl", help=BENCH_COMMANDS["ompl"],
                         description="Wall time of OMPL's geometric RRT to grow a tree of N "
                                     "nodes on a hybrid_rrt map (needs the optional 'ompl' "
-                                    "package: pip install -e '.[baseline]'); with --cycles, "
-                                    "next to our cycle count at the accelerator clock.")
+                                    "package: pip install 'hybrid_rrt[baseline]'); with "
+                                    "--cycles, next to our cycle count at the accelerator "
+                                    "clock.")
     from ..bench.ompl_baseline import add_arguments as add_ompl_arguments
     add_ompl_arguments(o)
     o.set_defaults(func=run_ompl)
@@ -145,8 +146,8 @@ def run_ompl(args):
     try:
         ompl_baseline.run(args)
     except ImportError as exc:
-        raise CliError(f"the OMPL baseline needs the 'ompl' package (pip install -e "
-                       f"'.[baseline]'): {exc}") from None
+        raise CliError(f"the OMPL baseline needs the 'ompl' package (pip install "
+                       f"'hybrid_rrt[baseline]'): {exc}") from None
     except TypeError as exc:
         raise CliError(str(exc)) from None
     return 0
