@@ -10,10 +10,12 @@ the wheel, which the test checks.
 """
 
 import os
+import re
 import shutil
 import subprocess
 import sys
 import sysconfig
+import textwrap
 import venv
 import zipfile
 from pathlib import Path
@@ -140,18 +142,42 @@ def test_main_job_from_the_wheel_writes_what_the_editable_install_writes(install
     # The README's main job, by the console script the wheel installed, outside the checkout.
     cli = shutil.which("hybrid-rrt", path=str(bindir))
     assert cli is not None and Path(cli).resolve().is_relative_to(venv_root)
-    done = _run([cli, "build", "zedboard", "--out", "build/zedboard"], cwd=tmp_path, env=env)
-    assert "build it with build/zedboard/build.sh" in done.stdout
-    from_wheel = tmp_path / "build" / "zedboard"
-
+    # (in the background: the editable install builds the same tree meanwhile, on the other core)
+    wheel_job = subprocess.Popen([cli, "build", "zedboard", "--out", "build/zedboard"],
+                                 cwd=tmp_path, env=env, stdout=subprocess.PIPE,
+                                 stderr=subprocess.PIPE, text=True)
     from_checkout = tmp_path / "editable"
-    assert main(["build", "zedboard", "--out", str(from_checkout)]) == 0
+    try:
+        assert main(["build", "zedboard", "--out", str(from_checkout)]) == 0
+    finally:
+        stdout, stderr = wheel_job.communicate(timeout=600)
     capsys.readouterr()
+    assert wheel_job.returncode == 0, f"{stdout}\n{stderr}"
+    assert "build it with build/zedboard/build.sh" in stdout
+    from_wheel = tmp_path / "build" / "zedboard"
     names = sorted(p.name for p in from_checkout.iterdir())
     assert sorted(p.name for p in from_wheel.iterdir()) == names
     for name in names:
         assert (from_wheel / name).read_bytes() == (from_checkout / name).read_bytes(), name
     assert os.access(from_wheel / "build.sh", os.X_OK)
+
+
+def test_library_from_the_wheel(installed, tmp_path):
+    """The README's library example and every public name, imported from the wheel."""
+    python, bindir, env = installed
+    text = (REPO / "README.md").read_text()
+    (example,) = [b for b in re.findall(r"```python\n(.*?)```", text, flags=re.S)
+                  if "RrtSystem" in b]
+    probe = example + textwrap.dedent("""
+        import hybrid_rrt
+        for name in hybrid_rrt.__all__:
+            getattr(hybrid_rrt, name)
+        assert hybrid_rrt.builtin_map("map2-3d").shape == (64, 64, 8)
+        print(hybrid_rrt.__file__)
+        """)
+    (tmp_path / "example.py").write_text(probe)
+    done = _run([python, "example.py"], cwd=tmp_path, env=env)
+    assert Path(done.stdout.split()[-1]).resolve().is_relative_to(bindir.parent.resolve())
 
 
 @pytest.mark.parametrize("args, expect", [
