@@ -119,7 +119,9 @@ def _sby_text(il, *, mode, depth, cover_depth, solver):
         "[tasks]", *tasks, "",
         "[options]", *options, "",
         "[engines]", f"smtbmc {solver}", "",
-        "[script]", "read_rtlil spec.il", "prep -top top", "",
+        "[script]", "read_rtlil spec.il", "prep -top top",
+        # the specs' memories are small: bits solve much faster than SMT arrays
+        "memory_map", "opt -fast", "",
         "[files]", "spec.il", "",
     ])
 

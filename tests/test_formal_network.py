@@ -1,0 +1,90 @@
+"""The stream-network contract (hybrid_rrt.formal.network) by BMC: the FWFT FIFO wrapper and the
+hierarchical tree at N = 4 and 8 with small records; a FIFO that takes a record while full (and
+so loses one) and a tree whose POLL drops a record on a collision are rejected."""
+
+from unittest import mock
+
+import pytest
+
+from hybrid_rrt.formal import FormalFailed, check
+from hybrid_rrt.formal.network import NetworkSpec
+from hybrid_rrt.formal.streams import tagged_layout
+from hybrid_rrt.gateware import hierarchy
+from hybrid_rrt.gateware.hierarchy import HierarchicalNetwork
+from hybrid_rrt.gateware.stream_fifo import StreamFifo
+from test_formal_poll import DroppingPoll
+
+pytestmark = pytest.mark.formal
+
+FIFO_DEPTH = 4
+FIFO_LAYOUT = tagged_layout(1, 5, 2)
+
+
+def fifo_spec(dut):
+    # a record waits for the records ahead of it (depth - 1) in ready cycles; a full FIFO
+    # takes a record by the first ready cycle; both bounds are covered exactly
+    return NetworkSpec(dut, layout=FIFO_LAYOUT, inputs=lambda d: [d.i], capacity=FIFO_DEPTH,
+                       latency=FIFO_DEPTH - 1, wait=1, level=lambda d: d.level)
+
+
+#: a fill of the FIFO (depth + 1 cycles), its drain, and the bounds after it
+FIFO_BMC = 2 * FIFO_DEPTH + 6
+
+#: N -> (FIFO depth, BMC depth, latency and wait bounds reached within that depth); the depth
+#: covers the deepest pipeline (a POLL register and a FIFO per level) plus a FIFO fill
+TREES = {4: (2, 14, 10, 6), 8: (1, 12, 9, 8)}
+
+
+def tree_spec(n, dut=None):
+    fifo_depth, _, latency, wait = TREES[n]
+    layout = tagged_layout((n - 1).bit_length(), 4, 1)
+    dut = dut if dut is not None else HierarchicalNetwork(layout, n, fifo_depth=fifo_depth)
+    levels = len(dut.levels)
+    return NetworkSpec(dut, layout=layout, inputs=lambda d: list(d.i),
+                       capacity=levels * (fifo_depth + 1), latency=latency, wait=wait,
+                       tight=("capacity", "latency", "wait") if n == 4 else ("latency", "wait"))
+
+
+def test_fifo_contract(tmp_path):
+    check(fifo_spec(StreamFifo(FIFO_LAYOUT, FIFO_DEPTH)), name="fifo", mode="bmc",
+          depth=FIFO_BMC, cover_depth=FIFO_BMC, workdir=tmp_path)
+
+
+class OverfullFifo(StreamFifo):
+    """Mutant: always ready, so a record written while the FIFO is full is lost."""
+
+    def elaborate(self, platform):
+        m = super().elaborate(platform)
+        m.d.comb += self.i.ready.eq(1)
+        return m
+
+
+def test_fifo_that_takes_a_record_while_full_is_rejected(tmp_path):
+    with pytest.raises(FormalFailed) as err:
+        check(fifo_spec(OverfullFifo(FIFO_LAYOUT, FIFO_DEPTH)), name="fifo_overfull",
+              mode="bmc", depth=FIFO_BMC, workdir=tmp_path)
+    assert err.value.failed, err.value.log
+
+
+@pytest.mark.parametrize("n", sorted(TREES))
+def test_tree_contract(n, tmp_path):
+    depth = TREES[n][1]
+    check(tree_spec(n), name=f"tree{n}", mode="bmc", depth=depth, cover_depth=depth,
+          workdir=tmp_path)
+
+
+class DroppingTree(HierarchicalNetwork):
+    """Mutant: every POLL of the tree acknowledges both children on a collision."""
+
+    def elaborate(self, platform):
+        with mock.patch.object(hierarchy, "Poll", DroppingPoll):
+            return super().elaborate(platform)
+
+
+def test_tree_whose_poll_drops_on_a_collision_is_rejected(tmp_path):
+    fifo_depth, depth, _, _ = TREES[4]
+    layout = tagged_layout(2, 4, 1)
+    spec = tree_spec(4, DroppingTree(layout, 4, fifo_depth=fifo_depth))
+    with pytest.raises(FormalFailed) as err:
+        check(spec, name="tree_drop", mode="bmc", depth=depth, workdir=tmp_path)
+    assert err.value.failed, err.value.log
