@@ -45,6 +45,15 @@ class Probed:
             raise KeyError(f"{path!r} is not driven there; it drives {sorted(driven)}")
         return driven[name]
 
+    def in_state(self, fsm, name):
+        """A 1-bit value: FSM ``fsm`` (its ``name=``, or a dotted path to it) is in state
+        ``name`` (the encoding read from the state signal's decoder)."""
+        state = self.signal(f"{fsm}_state")
+        for value in range(1 << len(state)):
+            if state.decoder(value).split("/")[0] == name:
+                return state == value
+        raise KeyError(f"FSM {fsm!r} has no state {name!r}")
+
 
 def elaborate(dut, platform=None):
     """``dut`` elaborated once, as a :class:`Probed`."""
