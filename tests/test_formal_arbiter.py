@@ -55,4 +55,4 @@ def test_arbiter_with_an_off_by_one_offset_is_rejected(tmp_path):
     with pytest.raises(FormalFailed) as err:
         check(spec, name="arbiter_off_by_one", mode="bmc", depth=bmc_depth(spec),
               workdir=tmp_path)
-    assert err.value.failed, err.value.log
+    assert "the grants never exceed the limit" in err.value.properties

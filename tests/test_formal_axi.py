@@ -42,11 +42,13 @@ class OkayAxi(FreeSystemAxi):
         return m
 
 
-@pytest.mark.parametrize("mutant", [ImpatientAxi, OkayAxi])
-def test_broken_axi_slave_is_rejected(mutant, tmp_path):
+@pytest.mark.parametrize("mutant,broken", [
+    (ImpatientAxi, "VALID held until READY"),
+    (OkayAxi, "a read answers SLVERR exactly if unmapped")], ids=["impatient", "okay"])
+def test_broken_axi_slave_is_rejected(mutant, broken, tmp_path):
     with pytest.raises(FormalFailed) as err:
         # BMC deep enough for a write and a read to be answered (the induction's base case
         # of 4 cycles is not)
         check(AxiSpec(slave(mutant)), name=mutant.__name__, mode="bmc", depth=8,
               workdir=tmp_path)
-    assert err.value.failed, err.value.log
+    assert broken in err.value.properties

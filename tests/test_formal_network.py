@@ -5,6 +5,7 @@ so loses one) and a tree whose POLL drops a record on a collision are rejected."
 from unittest import mock
 
 import pytest
+from test_formal_poll import DroppingPoll
 
 from hybrid_rrt.formal import FormalFailed, check
 from hybrid_rrt.formal.network import NetworkSpec
@@ -12,7 +13,6 @@ from hybrid_rrt.formal.streams import tagged_layout
 from hybrid_rrt.gateware import hierarchy
 from hybrid_rrt.gateware.hierarchy import HierarchicalNetwork
 from hybrid_rrt.gateware.stream_fifo import StreamFifo
-from test_formal_poll import DroppingPoll
 
 pytestmark = pytest.mark.formal
 
@@ -63,7 +63,7 @@ def test_fifo_that_takes_a_record_while_full_is_rejected(tmp_path):
     with pytest.raises(FormalFailed) as err:
         check(fifo_spec(OverfullFifo(FIFO_LAYOUT, FIFO_DEPTH)), name="fifo_overfull",
               mode="bmc", depth=FIFO_BMC, workdir=tmp_path)
-    assert err.value.failed, err.value.log
+    assert "records in flight: the level" in err.value.properties
 
 
 @pytest.mark.parametrize("n", sorted(TREES))
@@ -87,4 +87,4 @@ def test_tree_whose_poll_drops_on_a_collision_is_rejected(tmp_path):
     spec = tree_spec(4, DroppingTree(layout, 4, fifo_depth=fifo_depth))
     with pytest.raises(FormalFailed) as err:
         check(spec, name="tree_drop", mode="bmc", depth=depth, workdir=tmp_path)
-    assert err.value.failed, err.value.log
+    assert "each tag's records come out once each, in order" in err.value.properties

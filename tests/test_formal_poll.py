@@ -39,4 +39,4 @@ def test_poll_that_drops_on_a_collision_is_rejected(tmp_path):
     with pytest.raises(FormalFailed) as err:
         check(PollSpec(DroppingPoll(poll_layout())), name="poll_drop", mode="prove", depth=3,
               workdir=tmp_path)
-    assert err.value.failed, err.value.log
+    assert "the polled child is acknowledged when the output is free" in err.value.properties

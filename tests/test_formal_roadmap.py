@@ -33,4 +33,4 @@ def test_roadmap_that_acknowledges_a_refused_record_is_rejected(tmp_path):
     dut = LeakyRoadmap(roadmap_layout(PORTS), ports=PORTS, depth=DEPTH, count_bits=4)
     with pytest.raises(FormalFailed) as err:
         check(RoadmapSpec(dut), name="roadmap_leak", mode="bmc", depth=BMC, workdir=tmp_path)
-    assert err.value.failed, err.value.log
+    assert "a bank holds its port's transfers" in err.value.properties

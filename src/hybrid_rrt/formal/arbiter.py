@@ -35,7 +35,7 @@ from amaranth.hdl import Assert, Cover
 from ..gateware.arbiter import TABLE_INPUTS, WriteArbiter, group_table
 from .probe import elaborate
 
-__all__ = ["GroupTableSpec", "ArbiterSpec", "reference_grants", "popcount"]
+__all__ = ["ArbiterSpec", "GroupTableSpec", "popcount", "reference_grants"]
 
 
 def popcount(bits):
@@ -170,23 +170,26 @@ class ArbiterSpec(Elaboratable):
         # proof invariants (the design's room registers are the exact room)
         remaining = probed.signal("remaining")
         with mod.If(~Initial()):                # remaining is set in the first cycle
-            mod.d.comb += Assert(remaining == Mux(dut.count < limit, limit - dut.count, 0))
+            mod.d.comb += Assert(remaining == Mux(dut.count < limit, limit - dut.count, 0),
+                                 "invariant: remaining")
         roomy = probed.signal("roomy")
         group = probed.signal("group")
-        mod.d.comb += Assert(~roomy | (dut.count + 2 * n < limit))
+        mod.d.comb += Assert(~roomy | (dut.count + 2 * n < limit), "invariant: roomy")
         with mod.If(probed.in_state("mode", "GRANT")):
-            mod.d.comb += Assert(prev == 0)
+            mod.d.comb += Assert(prev == 0, "invariant: nothing in flight in GRANT")
         with mod.If(probed.in_state("mode", "WALK")):
-            mod.d.comb += [Assert(rem == limit - (total + prev)), Assert(group < dut.groups),
-                           Assert(rem != 0)]
+            mod.d.comb += [Assert(rem == limit - (total + prev), "invariant: the walk's room"),
+                           Assert(group < dut.groups, "invariant: the walk's group"),
+                           Assert(rem != 0, "invariant: a walk has room")]
             for i in range(n):
                 with mod.If(group <= i // TABLE_INPUTS):
-                    mod.d.comb += Assert(~snap[i] | req[i])
+                    mod.d.comb += Assert(~snap[i] | req[i], "invariant: snapshot pending")
             with mod.If(in_round):
-                mod.d.comb += Assert(snap == asked)
+                mod.d.comb += Assert(snap == asked, "invariant: the snapshot kept")
                 for i in range(n):
                     g = i // TABLE_INPUTS
-                    mod.d.comb += Assert(acc[i] == ((group > g) & ref[i]))
+                    mod.d.comb += Assert(acc[i] == ((group > g) & ref[i]),
+                                         "invariant: the walk so far")
 
         # covers
         done_round = was_walking & ~walking & in_round

@@ -31,7 +31,7 @@ from amaranth.lib import wiring
 from ..gateware.axi import ID_VALUE, OKAY, REGISTERS, SLVERR, RrtAxiLite
 from .probe import elaborate
 
-__all__ = ["FreeSystem", "FreeSystemAxi", "AxiSpec"]
+__all__ = ["AxiSpec", "FreeSystem", "FreeSystemAxi"]
 
 
 class FreeSystem(wiring.Component):
@@ -71,7 +71,7 @@ def _hold(m, valid, ready, payload, name):
     held = Signal(len(payload), name=f"{name}_held")
     m.d.sync += [stalled.eq(valid & ~ready), held.eq(payload)]
     with m.If(stalled):
-        m.d.comb += Assert(valid & (payload == held), f"{name}: VALID held until READY")
+        m.d.comb += Assert(valid & (payload == held), "VALID held until READY")
 
 
 def _master_channel(m, valid, ready, payloads, name):
@@ -136,11 +136,13 @@ class AxiSpec(Elaboratable):
         # proof invariants: the outstanding requests are the slave's held ones
         aw_full, w_full = probed.signal("aw_full"), probed.signal("w_full")
         idle = probed.in_state("read", "IDLE")
-        m.d.comb += [Assert(out_aw == (aw_full | dut.s_axi_bvalid)),
-                     Assert(out_w == (w_full | dut.s_axi_bvalid)),
-                     Assert(~(dut.s_axi_bvalid & (aw_full | w_full))),
-                     Assert(out_ar == ~idle),
-                     Assert(dut.s_axi_rvalid == probed.in_state("read", "RESP"))]
+        m.d.comb += [Assert(out_aw == (aw_full | dut.s_axi_bvalid), "invariant: AW held"),
+                     Assert(out_w == (w_full | dut.s_axi_bvalid), "invariant: W held"),
+                     Assert(~(dut.s_axi_bvalid & (aw_full | w_full)),
+                            "invariant: nothing held while BVALID"),
+                     Assert(out_ar == ~idle, "invariant: a read in progress"),
+                     Assert(dut.s_axi_rvalid == probed.in_state("read", "RESP"),
+                            "invariant: RVALID in RESP")]
 
         # 2. bounded response
         w_wait = Signal(2)
@@ -200,9 +202,9 @@ class AxiSpec(Elaboratable):
                 m.d.comb += Assert(dut.s_axi_rdata == ID_VALUE, "ID reads its value")
         # proof invariants: the addresses held are the slave's
         with m.If(aw_full):
-            m.d.comb += Assert(wr_addr == probed.signal("aw_addr"))
+            m.d.comb += Assert(wr_addr == probed.signal("aw_addr"), "invariant: AWADDR held")
         with m.If(~idle):
-            m.d.comb += Assert(rd_addr == probed.signal("rd_addr"))
+            m.d.comb += Assert(rd_addr == probed.signal("rd_addr"), "invariant: ARADDR held")
         b_prev, r_prev = Signal(), Signal()
         m.d.sync += [b_prev.eq(dut.s_axi_bvalid), r_prev.eq(dut.s_axi_rvalid)]
         b_rise = dut.s_axi_bvalid & ~b_prev

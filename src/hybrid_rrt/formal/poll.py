@@ -58,11 +58,13 @@ class PollSpec(Elaboratable):
             m.d.comb += Assert((sent[t] - board.got[t])[:len(sent[t])] == holds,
                                "a child's records in flight are the output register's")
             with m.If(holds):
-                m.d.comb += Assert(dut.o.payload.seq == board.got[t])
+                m.d.comb += Assert(dut.o.payload.seq == board.got[t],
+                                   "invariant: the register holds the next record")
         # the watched record, while in the register, still has its data
         with m.If(dut.o.valid & (dut.o.payload.tag == watch.tag) &
                   (dut.o.payload.seq == watch.seq)):
-            m.d.comb += Assert(dut.o.payload.data == watch.data)
+            m.d.comb += Assert(dut.o.payload.data == watch.data,
+                               "invariant: the register keeps the watched data")
 
         # 3. the schedule: the polled child (the turn passes on every cycle the output
         # register is free) is acknowledged if it has a record and the register is free, the
@@ -82,10 +84,10 @@ class PollSpec(Elaboratable):
                 m.d.sync += missed.eq(missed + 1)
             m.d.comb += Assert(missed <= 1, "a child is served by its second free cycle")
             with m.If(missed == 1):
-                m.d.comb += Assert(child.valid & (turn == t))
+                m.d.comb += Assert(child.valid & (turn == t), "invariant: a missed child is next")
             waits.append(missed)
         # proof invariant: the design's turn is the schedule's
-        m.d.comb += Assert(probed.signal("turn") == turn)
+        m.d.comb += Assert(probed.signal("turn") == turn, "invariant: the design's turn")
 
         # covers: reachability of every case the properties speak of
         fire = board.fire

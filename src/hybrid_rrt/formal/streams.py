@@ -21,7 +21,7 @@ from amaranth.asserts import AnyConst, AnySeq
 from amaranth.hdl import Assert, Assume
 from amaranth.lib import data
 
-__all__ = ["tagged_layout", "producer", "Scoreboard", "stream_rule", "Watch"]
+__all__ = ["Scoreboard", "Watch", "producer", "stream_rule", "tagged_layout"]
 
 
 def tagged_layout(tag_bits, seq_bits, data_bits):
