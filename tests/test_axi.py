@@ -111,18 +111,19 @@ def test_register_rows_follow_the_layouts(kin):
 
 def test_register_map_geometry():
     k = make_kinematics("differential")
-    regs = RegisterMap(k, n=4, depth=2048, index_bits=9, core_bits=2)   # the default design
+    # the default design
+    regs = RegisterMap(k, n=4, depth=2048, index_bits=9, core_bits=2, coord_bits=15)
     assert (regs.cfg_stride, regs.rm_stride, regs.rm_base) == (0x40, 0x20, 0x10000)
     assert (regs.addr_bits, regs.aperture) == (17, 0x20000)
     assert regs.config_address(3, "max_gamma") == 0x1000 + 3 * 0x40 + 14 * 4
     assert regs.record_address(2047, "state.theta") == 0x10000 + 2047 * 0x20 + 5 * 4
-    small = RegisterMap(k, n=2, depth=100, index_bits=6, core_bits=1)
+    small = RegisterMap(k, n=2, depth=100, index_bits=6, core_bits=1, coord_bits=15)
     assert (small.window_slots, small.rm_base, small.addr_bits) == (128, 0x2000, 14)
     # the configuration block ends below the window, the window below the aperture's end
     assert CFG_BASE + small.n * small.cfg_stride <= small.rm_base
     assert small.rm_base + small.window_slots * small.rm_stride <= small.aperture
     wing = RegisterMap(make_kinematics("fixedwing"), n=16, depth=65536, index_bits=12,
-                       core_bits=4)
+                       core_bits=4, coord_bits=14)
     assert (wing.cfg_stride, wing.rm_stride) == (0x80, 0x20)
     assert (wing.rm_base, wing.aperture) == (0x200000, 0x400000)
 
@@ -130,11 +131,11 @@ def test_register_map_geometry():
 def test_register_map_errors():
     k = make_kinematics("differential")
     with pytest.raises(ValueError, match=r"^Cores must be an integer from 1 to 255, not 0$"):
-        RegisterMap(k, n=0, depth=10, index_bits=4, core_bits=1)
+        RegisterMap(k, n=0, depth=10, index_bits=4, core_bits=1, coord_bits=15)
     with pytest.raises(ValueError, match=r"^Depth must be an integer from 1 to 65536, "
                                          r"not 65537$"):
-        RegisterMap(k, n=1, depth=65537, index_bits=4, core_bits=1)
-    regs = RegisterMap(k, n=4, depth=200, index_bits=6, core_bits=2)
+        RegisterMap(k, n=1, depth=65537, index_bits=4, core_bits=1, coord_bits=15)
+    regs = RegisterMap(k, n=4, depth=200, index_bits=6, core_bits=2, coord_bits=15)
     with pytest.raises(ValueError, match=r"^Core must be from 0 to 3, not 4$"):
         regs.config_address(4, "seed")
     with pytest.raises(ValueError, match=r"^Record index must be from 0 to 199, not 200$"):
@@ -146,7 +147,7 @@ def test_register_map_errors():
 def test_config_words_and_record_decoding():
     plan = BUILTIN.plan()
     kin = plan.kinematics
-    regs = RegisterMap(kin, n=4, depth=200, index_bits=6, core_bits=2)
+    regs = RegisterMap(kin, n=4, depth=200, index_bits=6, core_bits=2, coord_bits=15)
     cfg = plan.configs[1]
     words = regs.config_words(config_value(cfg))
     names = [f["name"] for f in regs.config_fields]
@@ -154,11 +155,14 @@ def test_config_words_and_record_decoding():
     assert words[names.index("start.x")] == cfg.start[0]
     assert words[names.index("hi[1]")] == cfg.region.hi[1]
     assert words[names.index("step")] == kin.params["step"]
-    rec = NodeRecord(3, 45, 17, (1234, -5678, -25000))
-    raw = [3, 45, 17, 1234 & 0xFFFFFFFF, -5678 & 0xFFFFFFFF, -25000 & 0xFFFF]
+    # positions are unsigned coord_bits-bit fields (every node lies on the map), angles signed
+    assert [(f["width"], f["signed"]) for f in regs.record_fields[3:]] == \
+        [(15, False), (15, False), (16, True)]
+    rec = NodeRecord(3, 45, 17, (1234, 32767, -25000))
+    raw = [3, 45, 17, 1234, 32767, -25000 & 0xFFFF]
     assert regs.decode_record(raw) == (rec.core, rec.index, rec.parent, rec.state)
-    sign_extended = [3, 45, 17, 1234, -5678 & 0xFFFFFFFF, -25000 & 0xFFFFFFFF]
-    assert regs.decode_record(sign_extended) == (3, 45, 17, (1234, -5678, -25000))
+    sign_extended = [3, 45, 17, 1234 | 0xFFFF8000, 32767, -25000 & 0xFFFFFFFF]
+    assert regs.decode_record(sign_extended) == (3, 45, 17, (1234, 32767, -25000))
 
 
 def test_accelerator_parameters():

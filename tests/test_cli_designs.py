@@ -23,7 +23,9 @@ def test_generate_core_writes_verilog_and_manifest(tmp_path, capsys):
     assert {"clk", "rst", "config", "start", "stop", "nodes__payload", "nodes__valid",
             "nodes__ready"} <= set(names)
     rec = {f["name"]: f for f in man["record_layout"]}
-    assert rec["state.x"]["width"] == 32 and rec["state.theta"]["width"] == 16
+    # Map 1 is 128 cells wide: a stored position is unsigned 15-bit Q24.8, an angle 16-bit
+    assert (rec["state.x"]["width"], rec["state.x"]["signed"]) == (15, False)
+    assert (rec["state.theta"]["width"], rec["state.theta"]["signed"]) == (16, True)
     assert names["nodes__payload"]["width"] == sum(f["width"] for f in man["record_layout"])
     cfg = {f["name"] for f in man["config_layout"]}
     assert {"seed", "start.x", "lo[0]", "hi[1]", "step", "max_turn"} <= cfg

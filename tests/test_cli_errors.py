@@ -356,7 +356,8 @@ def test_simulate_json_stays_clean_with_progress(monkeypatch, capsys):
     from types import SimpleNamespace
 
     class System:
-        index_bits, core_bits, comb_cores = 8, 2, (0,)
+        record_widths = {"index_bits": 8, "core_bits": 2, "coord_bits": 15}
+        comb_cores = (0,)
     monkeypatch.setattr(s, "system_build",
                         lambda plan, arch, **kw: (SimpleNamespace(directory=None), System()))
     monkeypatch.setattr(s.sim, "run", lambda b, tb, **kw: SimpleNamespace(

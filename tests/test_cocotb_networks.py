@@ -52,7 +52,7 @@ def test_system_roadmap_matches_model_in_both_simulators(arch, m, n, target):
         b, system = system_build(plan, arch, sim=simulator, m=m)
         res = sim.run(b, "hybrid_rrt.sim.tb_system",
                       args={"scenario": sc.to_dict(), "target": target,
-                            "index_bits": system.index_bits, "core_bits": system.core_bits,
+                            "record_widths": system.record_widths,
                             "settle": 300})
         out = res.output
         assert out["match"] and out["nodes"] == target and out["cycles"] > 0, simulator

@@ -301,12 +301,14 @@ def test_rrt_system_m_auto(plan):
 def test_axi_register_map():
     k = make_kinematics("differential")
     with raises(TypeError, "Cores must be an integer, not 1.5"):
-        RegisterMap(k, n=1.5, depth=10, index_bits=4, core_bits=1)
+        RegisterMap(k, n=1.5, depth=10, index_bits=4, core_bits=1, coord_bits=15)
     with raises(ValueError, "Index bits must be a positive integer, not 0"):
-        RegisterMap(k, n=1, depth=10, index_bits=0, core_bits=1)
+        RegisterMap(k, n=1, depth=10, index_bits=0, core_bits=1, coord_bits=15)
     with raises(TypeError, "Core bits must be an integer, not None"):
-        RegisterMap(k, n=1, depth=10, index_bits=4, core_bits=None)
-    regs = RegisterMap(k, n=4, depth=200, index_bits=6, core_bits=2)
+        RegisterMap(k, n=1, depth=10, index_bits=4, core_bits=None, coord_bits=15)
+    with raises(ValueError, "Coordinate bits must be an integer from 1 to 32, not 33"):
+        RegisterMap(k, n=1, depth=10, index_bits=4, core_bits=1, coord_bits=33)
+    regs = RegisterMap(k, n=4, depth=200, index_bits=6, core_bits=2, coord_bits=15)
     with raises(TypeError, "Core must be an integer, not 1.0"):
         regs.config_address(1.0, "seed")
     with raises(TypeError, "Record index must be an integer, not '3'"):

@@ -71,8 +71,8 @@
 #define RRT_RM_CORE          0x00u  /* core: unsigned 2-bit */
 #define RRT_RM_INDEX         0x04u  /* index: unsigned 9-bit */
 #define RRT_RM_PARENT        0x08u  /* parent: unsigned 9-bit */
-#define RRT_RM_STATE_X       0x0Cu  /* state.x: signed 32-bit */
-#define RRT_RM_STATE_Y       0x10u  /* state.y: signed 32-bit */
+#define RRT_RM_STATE_X       0x0Cu  /* state.x: unsigned 15-bit */
+#define RRT_RM_STATE_Y       0x10u  /* state.y: unsigned 15-bit */
 #define RRT_RM_STATE_THETA   0x14u  /* state.theta: signed 16-bit */
 
 /* Every configuration field's offset in word order: an initialiser for

@@ -613,14 +613,14 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
   reg irq_pending = 1'h0;
   wire locked;
   reg [10:0] r_addr;
-  wire [99:0] r_data;
+  wire [65:0] r_data;
   wire [1:0] \r_data.core ;
   wire [8:0] \r_data.index ;
   wire [8:0] \r_data.parent ;
-  wire [79:0] \r_data.state ;
+  wire [45:0] \r_data.state ;
   wire signed [15:0] \r_data.state.theta ;
-  wire signed [31:0] \r_data.state.x ;
-  wire signed [31:0] \r_data.state.y ;
+  wire [14:0] \r_data.state.x ;
+  wire [14:0] \r_data.state.y ;
   reg [16:0] rd_addr = 17'h00000;
   reg rd_bus_err;
   reg rd_err;
@@ -6686,11 +6686,11 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
                 3'h2:
                     rdata = { 23'h000000, r_data[19:11] };
                 3'h3:
-                    rdata = r_data[51:20];
+                    rdata = { 17'h00000, r_data[34:20] };
                 3'h4:
-                    rdata = r_data[83:52];
+                    rdata = { 17'h00000, r_data[49:35] };
                 3'h5:
-                    rdata = { r_data[99], r_data[99], r_data[99], r_data[99], r_data[99], r_data[99], r_data[99], r_data[99], r_data[99], r_data[99], r_data[99], r_data[99], r_data[99], r_data[99], r_data[99], r_data[99], r_data[99:84] };
+                    rdata = { r_data[65], r_data[65], r_data[65], r_data[65], r_data[65], r_data[65], r_data[65], r_data[65], r_data[65], r_data[65], r_data[65], r_data[65], r_data[65], r_data[65], r_data[65], r_data[65], r_data[65:50] };
               endcase
             end
           end else begin
@@ -7946,10 +7946,10 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
   assign \r_data.core  = r_data[1:0];
   assign \r_data.index  = r_data[10:2];
   assign \r_data.parent  = r_data[19:11];
-  assign \r_data.state  = r_data[99:20];
-  assign \r_data.state.x  = r_data[51:20];
-  assign \r_data.state.y  = r_data[83:52];
-  assign \r_data.state.theta  = r_data[99:84];
+  assign \r_data.state  = r_data[65:20];
+  assign \r_data.state.x  = r_data[34:20];
+  assign \r_data.state.y  = r_data[49:35];
+  assign \r_data.state.theta  = r_data[65:50];
 endmodule
 
 (* generator = "Amaranth" *)
@@ -7961,8 +7961,8 @@ module \rrt_axi.system (rst, \start$74 , busy, r_data, r_addr, \soft , target, \
   wire \start$74 ;
   output busy;
   wire busy;
-  output [99:0] r_data;
-  wire [99:0] r_data;
+  output [65:0] r_data;
+  wire [65:0] r_data;
   input [10:0] r_addr;
   wire [10:0] r_addr;
   input \soft ;
@@ -8182,44 +8182,44 @@ module \rrt_axi.system (rst, \start$74 , busy, r_data, r_addr, \soft , target, \
   wire \done$60 ;
   reg finishing = 1'h0;
   wire full;
-  wire [99:0] i__0__payload;
+  wire [65:0] i__0__payload;
   wire [1:0] \i__0__payload.core ;
   wire [8:0] \i__0__payload.index ;
   wire [8:0] \i__0__payload.parent ;
-  wire [79:0] \i__0__payload.state ;
+  wire [45:0] \i__0__payload.state ;
   wire signed [15:0] \i__0__payload.state.theta ;
-  wire signed [31:0] \i__0__payload.state.x ;
-  wire signed [31:0] \i__0__payload.state.y ;
+  wire [14:0] \i__0__payload.state.x ;
+  wire [14:0] \i__0__payload.state.y ;
   wire i__0__ready;
   wire i__0__valid;
-  wire [99:0] i__1__payload;
+  wire [65:0] i__1__payload;
   wire [1:0] \i__1__payload.core ;
   wire [8:0] \i__1__payload.index ;
   wire [8:0] \i__1__payload.parent ;
-  wire [79:0] \i__1__payload.state ;
+  wire [45:0] \i__1__payload.state ;
   wire signed [15:0] \i__1__payload.state.theta ;
-  wire signed [31:0] \i__1__payload.state.x ;
-  wire signed [31:0] \i__1__payload.state.y ;
+  wire [14:0] \i__1__payload.state.x ;
+  wire [14:0] \i__1__payload.state.y ;
   wire i__1__ready;
   wire i__1__valid;
-  wire [99:0] i__2__payload;
+  wire [65:0] i__2__payload;
   wire [1:0] \i__2__payload.core ;
   wire [8:0] \i__2__payload.index ;
   wire [8:0] \i__2__payload.parent ;
-  wire [79:0] \i__2__payload.state ;
+  wire [45:0] \i__2__payload.state ;
   wire signed [15:0] \i__2__payload.state.theta ;
-  wire signed [31:0] \i__2__payload.state.x ;
-  wire signed [31:0] \i__2__payload.state.y ;
+  wire [14:0] \i__2__payload.state.x ;
+  wire [14:0] \i__2__payload.state.y ;
   wire i__2__ready;
   wire i__2__valid;
-  wire [99:0] i__3__payload;
+  wire [65:0] i__3__payload;
   wire [1:0] \i__3__payload.core ;
   wire [8:0] \i__3__payload.index ;
   wire [8:0] \i__3__payload.parent ;
-  wire [79:0] \i__3__payload.state ;
+  wire [45:0] \i__3__payload.state ;
   wire signed [15:0] \i__3__payload.state.theta ;
-  wire signed [31:0] \i__3__payload.state.x ;
-  wire signed [31:0] \i__3__payload.state.y ;
+  wire [14:0] \i__3__payload.state.x ;
+  wire [14:0] \i__3__payload.state.y ;
   wire i__3__ready;
   wire i__3__valid;
   reg [6:0] idle_cycles = 7'h00;
@@ -8235,38 +8235,38 @@ module \rrt_axi.system (rst, \start$74 , busy, r_data, r_addr, \soft , target, \
   wire \map__en$43 ;
   wire \map__en$49 ;
   wire \map__en$55 ;
-  wire [99:0] nodes__payload;
-  wire [99:0] \nodes__payload$11 ;
+  wire [65:0] nodes__payload;
+  wire [65:0] \nodes__payload$11 ;
   wire [1:0] \nodes__payload$11.core ;
   wire [8:0] \nodes__payload$11.index ;
   wire [8:0] \nodes__payload$11.parent ;
-  wire [79:0] \nodes__payload$11.state ;
+  wire [45:0] \nodes__payload$11.state ;
   wire signed [15:0] \nodes__payload$11.state.theta ;
-  wire signed [31:0] \nodes__payload$11.state.x ;
-  wire signed [31:0] \nodes__payload$11.state.y ;
-  wire [99:0] \nodes__payload$19 ;
+  wire [14:0] \nodes__payload$11.state.x ;
+  wire [14:0] \nodes__payload$11.state.y ;
+  wire [65:0] \nodes__payload$19 ;
   wire [1:0] \nodes__payload$19.core ;
   wire [8:0] \nodes__payload$19.index ;
   wire [8:0] \nodes__payload$19.parent ;
-  wire [79:0] \nodes__payload$19.state ;
+  wire [45:0] \nodes__payload$19.state ;
   wire signed [15:0] \nodes__payload$19.state.theta ;
-  wire signed [31:0] \nodes__payload$19.state.x ;
-  wire signed [31:0] \nodes__payload$19.state.y ;
-  wire [99:0] \nodes__payload$27 ;
+  wire [14:0] \nodes__payload$19.state.x ;
+  wire [14:0] \nodes__payload$19.state.y ;
+  wire [65:0] \nodes__payload$27 ;
   wire [1:0] \nodes__payload$27.core ;
   wire [8:0] \nodes__payload$27.index ;
   wire [8:0] \nodes__payload$27.parent ;
-  wire [79:0] \nodes__payload$27.state ;
+  wire [45:0] \nodes__payload$27.state ;
   wire signed [15:0] \nodes__payload$27.state.theta ;
-  wire signed [31:0] \nodes__payload$27.state.x ;
-  wire signed [31:0] \nodes__payload$27.state.y ;
+  wire [14:0] \nodes__payload$27.state.x ;
+  wire [14:0] \nodes__payload$27.state.y ;
   wire [1:0] \nodes__payload.core ;
   wire [8:0] \nodes__payload.index ;
   wire [8:0] \nodes__payload.parent ;
-  wire [79:0] \nodes__payload.state ;
+  wire [45:0] \nodes__payload.state ;
   wire signed [15:0] \nodes__payload.state.theta ;
-  wire signed [31:0] \nodes__payload.state.x ;
-  wire signed [31:0] \nodes__payload.state.y ;
+  wire [14:0] \nodes__payload.state.x ;
+  wire [14:0] \nodes__payload.state.y ;
   wire nodes__ready;
   wire \nodes__ready$12 ;
   wire \nodes__ready$20 ;
@@ -8288,21 +8288,21 @@ module \rrt_axi.system (rst, \start$74 , busy, r_data, r_addr, \soft , target, \
   wire port1__en;
   wire \port1__en$54 ;
   wire [10:0] \r_addr$64 ;
-  wire [99:0] \r_data$66 ;
+  wire [65:0] \r_data$66 ;
   wire [1:0] \r_data$66.core ;
   wire [8:0] \r_data$66.index ;
   wire [8:0] \r_data$66.parent ;
-  wire [79:0] \r_data$66.state ;
+  wire [45:0] \r_data$66.state ;
   wire signed [15:0] \r_data$66.state.theta ;
-  wire signed [31:0] \r_data$66.state.x ;
-  wire signed [31:0] \r_data$66.state.y ;
+  wire [14:0] \r_data$66.state.x ;
+  wire [14:0] \r_data$66.state.y ;
   wire [1:0] \r_data.core ;
   wire [8:0] \r_data.index ;
   wire [8:0] \r_data.parent ;
-  wire [79:0] \r_data.state ;
+  wire [45:0] \r_data.state ;
   wire signed [15:0] \r_data.state.theta ;
-  wire signed [31:0] \r_data.state.x ;
-  wire signed [31:0] \r_data.state.y ;
+  wire [14:0] \r_data.state.x ;
+  wire [14:0] \r_data.state.y ;
   reg running = 1'h0;
   wire settled;
   wire start;
@@ -8364,8 +8364,8 @@ module \rrt_axi.system (rst, \start$74 , busy, r_data, r_addr, \soft , target, \
     .nodes__payload(i__0__payload),
     .nodes__ready(nodes__ready),
     .nodes__valid(i__0__valid),
-    .\port$2259$0 (\$23 ),
-    .\port$2263$0 (\$24 ),
+    .\port$2267$0 (\$23 ),
+    .\port$2271$0 (\$24 ),
     .rst(rst),
     .\soft (\soft ),
     .start(start),
@@ -8380,8 +8380,8 @@ module \rrt_axi.system (rst, \start$74 , busy, r_data, r_addr, \soft , target, \
     .nodes__payload(i__1__payload),
     .nodes__ready(\nodes__ready$12 ),
     .nodes__valid(i__1__valid),
-    .\port$3698$0 (\$25 ),
-    .\port$3702$0 (\$26 ),
+    .\port$3706$0 (\$25 ),
+    .\port$3710$0 (\$26 ),
     .rst(rst),
     .\soft (\soft ),
     .start(\start$77 ),
@@ -8396,8 +8396,8 @@ module \rrt_axi.system (rst, \start$74 , busy, r_data, r_addr, \soft , target, \
     .nodes__payload(i__2__payload),
     .nodes__ready(\nodes__ready$20 ),
     .nodes__valid(i__2__valid),
-    .\port$5137$0 (\$27 ),
-    .\port$5141$0 (\$28 ),
+    .\port$5145$0 (\$27 ),
+    .\port$5149$0 (\$28 ),
     .rst(rst),
     .\soft (\soft ),
     .start(\start$79 ),
@@ -8412,8 +8412,8 @@ module \rrt_axi.system (rst, \start$74 , busy, r_data, r_addr, \soft , target, \
     .nodes__payload(i__3__payload),
     .nodes__ready(\nodes__ready$28 ),
     .nodes__valid(i__3__valid),
-    .\port$6576$0 (\$29 ),
-    .\port$6580$0 (\$30 ),
+    .\port$6584$0 (\$29 ),
+    .\port$6588$0 (\$30 ),
     .rst(rst),
     .\soft (\soft ),
     .start(\start$81 ),
@@ -8421,10 +8421,10 @@ module \rrt_axi.system (rst, \start$74 , busy, r_data, r_addr, \soft , target, \
   );
   \rrt_axi.system.map0  map0 (
     .clk(clk),
-    .\port$2259$0 (\$23 ),
-    .\port$2263$0 (\$24 ),
-    .\port$3698$0 (\$25 ),
-    .\port$3702$0 (\$26 ),
+    .\port$2267$0 (\$23 ),
+    .\port$2271$0 (\$24 ),
+    .\port$3706$0 (\$25 ),
+    .\port$3710$0 (\$26 ),
     .port0__data(map__data),
     .port1__data(\map__data$40 ),
     .rd__en(port0__en),
@@ -8433,10 +8433,10 @@ module \rrt_axi.system (rst, \start$74 , busy, r_data, r_addr, \soft , target, \
   );
   \rrt_axi.system.map1  map1 (
     .clk(clk),
-    .\port$5137$0 (\$27 ),
-    .\port$5141$0 (\$28 ),
-    .\port$6576$0 (\$29 ),
-    .\port$6580$0 (\$30 ),
+    .\port$5145$0 (\$27 ),
+    .\port$5149$0 (\$28 ),
+    .\port$6584$0 (\$29 ),
+    .\port$6588$0 (\$30 ),
     .port0__data(\map__data$46 ),
     .port1__data(\map__data$52 ),
     .rd__en(\port0__en$48 ),
@@ -8705,17 +8705,17 @@ module \rrt_axi.system (rst, \start$74 , busy, r_data, r_addr, \soft , target, \
   assign \i__0__payload.core  = i__0__payload[1:0];
   assign \i__0__payload.index  = i__0__payload[10:2];
   assign \i__0__payload.parent  = i__0__payload[19:11];
-  assign \i__0__payload.state  = i__0__payload[99:20];
-  assign \i__0__payload.state.x  = i__0__payload[51:20];
-  assign \i__0__payload.state.y  = i__0__payload[83:52];
-  assign \i__0__payload.state.theta  = i__0__payload[99:84];
+  assign \i__0__payload.state  = i__0__payload[65:20];
+  assign \i__0__payload.state.x  = i__0__payload[34:20];
+  assign \i__0__payload.state.y  = i__0__payload[49:35];
+  assign \i__0__payload.state.theta  = i__0__payload[65:50];
   assign \nodes__payload.core  = i__0__payload[1:0];
   assign \nodes__payload.index  = i__0__payload[10:2];
   assign \nodes__payload.parent  = i__0__payload[19:11];
-  assign \nodes__payload.state  = i__0__payload[99:20];
-  assign \nodes__payload.state.x  = i__0__payload[51:20];
-  assign \nodes__payload.state.y  = i__0__payload[83:52];
-  assign \nodes__payload.state.theta  = i__0__payload[99:84];
+  assign \nodes__payload.state  = i__0__payload[65:20];
+  assign \nodes__payload.state.x  = i__0__payload[34:20];
+  assign \nodes__payload.state.y  = i__0__payload[49:35];
+  assign \nodes__payload.state.theta  = i__0__payload[65:50];
   assign \config$8.seed  = \config$8 [31:0];
   assign \config$8.start  = \config$8 [111:32];
   assign \config$8.start.x  = \config$8 [63:32];
@@ -8757,17 +8757,17 @@ module \rrt_axi.system (rst, \start$74 , busy, r_data, r_addr, \soft , target, \
   assign \i__1__payload.core  = i__1__payload[1:0];
   assign \i__1__payload.index  = i__1__payload[10:2];
   assign \i__1__payload.parent  = i__1__payload[19:11];
-  assign \i__1__payload.state  = i__1__payload[99:20];
-  assign \i__1__payload.state.x  = i__1__payload[51:20];
-  assign \i__1__payload.state.y  = i__1__payload[83:52];
-  assign \i__1__payload.state.theta  = i__1__payload[99:84];
+  assign \i__1__payload.state  = i__1__payload[65:20];
+  assign \i__1__payload.state.x  = i__1__payload[34:20];
+  assign \i__1__payload.state.y  = i__1__payload[49:35];
+  assign \i__1__payload.state.theta  = i__1__payload[65:50];
   assign \nodes__payload$11.core  = i__1__payload[1:0];
   assign \nodes__payload$11.index  = i__1__payload[10:2];
   assign \nodes__payload$11.parent  = i__1__payload[19:11];
-  assign \nodes__payload$11.state  = i__1__payload[99:20];
-  assign \nodes__payload$11.state.x  = i__1__payload[51:20];
-  assign \nodes__payload$11.state.y  = i__1__payload[83:52];
-  assign \nodes__payload$11.state.theta  = i__1__payload[99:84];
+  assign \nodes__payload$11.state  = i__1__payload[65:20];
+  assign \nodes__payload$11.state.x  = i__1__payload[34:20];
+  assign \nodes__payload$11.state.y  = i__1__payload[49:35];
+  assign \nodes__payload$11.state.theta  = i__1__payload[65:50];
   assign \config$16.seed  = \config$16 [31:0];
   assign \config$16.start  = \config$16 [111:32];
   assign \config$16.start.x  = \config$16 [63:32];
@@ -8809,17 +8809,17 @@ module \rrt_axi.system (rst, \start$74 , busy, r_data, r_addr, \soft , target, \
   assign \i__2__payload.core  = i__2__payload[1:0];
   assign \i__2__payload.index  = i__2__payload[10:2];
   assign \i__2__payload.parent  = i__2__payload[19:11];
-  assign \i__2__payload.state  = i__2__payload[99:20];
-  assign \i__2__payload.state.x  = i__2__payload[51:20];
-  assign \i__2__payload.state.y  = i__2__payload[83:52];
-  assign \i__2__payload.state.theta  = i__2__payload[99:84];
+  assign \i__2__payload.state  = i__2__payload[65:20];
+  assign \i__2__payload.state.x  = i__2__payload[34:20];
+  assign \i__2__payload.state.y  = i__2__payload[49:35];
+  assign \i__2__payload.state.theta  = i__2__payload[65:50];
   assign \nodes__payload$19.core  = i__2__payload[1:0];
   assign \nodes__payload$19.index  = i__2__payload[10:2];
   assign \nodes__payload$19.parent  = i__2__payload[19:11];
-  assign \nodes__payload$19.state  = i__2__payload[99:20];
-  assign \nodes__payload$19.state.x  = i__2__payload[51:20];
-  assign \nodes__payload$19.state.y  = i__2__payload[83:52];
-  assign \nodes__payload$19.state.theta  = i__2__payload[99:84];
+  assign \nodes__payload$19.state  = i__2__payload[65:20];
+  assign \nodes__payload$19.state.x  = i__2__payload[34:20];
+  assign \nodes__payload$19.state.y  = i__2__payload[49:35];
+  assign \nodes__payload$19.state.theta  = i__2__payload[65:50];
   assign \config$24.seed  = \config$24 [31:0];
   assign \config$24.start  = \config$24 [111:32];
   assign \config$24.start.x  = \config$24 [63:32];
@@ -8861,35 +8861,35 @@ module \rrt_axi.system (rst, \start$74 , busy, r_data, r_addr, \soft , target, \
   assign \i__3__payload.core  = i__3__payload[1:0];
   assign \i__3__payload.index  = i__3__payload[10:2];
   assign \i__3__payload.parent  = i__3__payload[19:11];
-  assign \i__3__payload.state  = i__3__payload[99:20];
-  assign \i__3__payload.state.x  = i__3__payload[51:20];
-  assign \i__3__payload.state.y  = i__3__payload[83:52];
-  assign \i__3__payload.state.theta  = i__3__payload[99:84];
+  assign \i__3__payload.state  = i__3__payload[65:20];
+  assign \i__3__payload.state.x  = i__3__payload[34:20];
+  assign \i__3__payload.state.y  = i__3__payload[49:35];
+  assign \i__3__payload.state.theta  = i__3__payload[65:50];
   assign \nodes__payload$27.core  = i__3__payload[1:0];
   assign \nodes__payload$27.index  = i__3__payload[10:2];
   assign \nodes__payload$27.parent  = i__3__payload[19:11];
-  assign \nodes__payload$27.state  = i__3__payload[99:20];
-  assign \nodes__payload$27.state.x  = i__3__payload[51:20];
-  assign \nodes__payload$27.state.y  = i__3__payload[83:52];
-  assign \nodes__payload$27.state.theta  = i__3__payload[99:84];
+  assign \nodes__payload$27.state  = i__3__payload[65:20];
+  assign \nodes__payload$27.state.x  = i__3__payload[34:20];
+  assign \nodes__payload$27.state.y  = i__3__payload[49:35];
+  assign \nodes__payload$27.state.theta  = i__3__payload[65:50];
   assign \r_data.core  = r_data[1:0];
   assign \r_data.index  = r_data[10:2];
   assign \r_data.parent  = r_data[19:11];
-  assign \r_data.state  = r_data[99:20];
-  assign \r_data.state.x  = r_data[51:20];
-  assign \r_data.state.y  = r_data[83:52];
-  assign \r_data.state.theta  = r_data[99:84];
+  assign \r_data.state  = r_data[65:20];
+  assign \r_data.state.x  = r_data[34:20];
+  assign \r_data.state.y  = r_data[49:35];
+  assign \r_data.state.theta  = r_data[65:50];
   assign \r_data$66.core  = r_data[1:0];
   assign \r_data$66.index  = r_data[10:2];
   assign \r_data$66.parent  = r_data[19:11];
-  assign \r_data$66.state  = r_data[99:20];
-  assign \r_data$66.state.x  = r_data[51:20];
-  assign \r_data$66.state.y  = r_data[83:52];
-  assign \r_data$66.state.theta  = r_data[99:84];
+  assign \r_data$66.state  = r_data[65:20];
+  assign \r_data$66.state.x  = r_data[34:20];
+  assign \r_data$66.state.y  = r_data[49:35];
+  assign \r_data$66.state.theta  = r_data[65:50];
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2259$0 , \port$2263$0 , map_data, \soft , \config , stop, nodes__payload, nodes__valid, \done$81 , map__en, clk);
+module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2267$0 , \port$2271$0 , map_data, \soft , \config , stop, nodes__payload, nodes__valid, \done$81 , map__en, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$3  = 0;
   input rst;
   wire rst;
@@ -8897,10 +8897,10 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2259$0 , \port$226
   wire start;
   input nodes__ready;
   wire nodes__ready;
-  output [6:0] \port$2259$0 ;
-  wire [6:0] \port$2259$0 ;
-  output [6:0] \port$2263$0 ;
-  wire [6:0] \port$2263$0 ;
+  output [6:0] \port$2267$0 ;
+  wire [6:0] \port$2267$0 ;
+  output [6:0] \port$2271$0 ;
+  wire [6:0] \port$2271$0 ;
   input map_data;
   wire map_data;
   input \soft ;
@@ -8909,8 +8909,8 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2259$0 , \port$226
   wire [399:0] \config ;
   input stop;
   wire stop;
-  output [99:0] nodes__payload;
-  wire [99:0] nodes__payload;
+  output [65:0] nodes__payload;
+  wire [65:0] nodes__payload;
   output nodes__valid;
   reg nodes__valid;
   output \done$81 ;
@@ -9120,10 +9120,10 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2259$0 , \port$226
   wire [1:0] \nodes__payload.core ;
   wire [8:0] \nodes__payload.index ;
   wire [8:0] \nodes__payload.parent ;
-  wire [79:0] \nodes__payload.state ;
+  wire [45:0] \nodes__payload.state ;
   wire signed [15:0] \nodes__payload.state.theta ;
-  wire signed [31:0] \nodes__payload.state.x ;
-  wire signed [31:0] \nodes__payload.state.y ;
+  wire [14:0] \nodes__payload.state.x ;
+  wire [14:0] \nodes__payload.state.y ;
   wire [63:0] p0;
   wire signed [31:0] \p0[0] ;
   wire signed [31:0] \p0[1] ;
@@ -9157,14 +9157,14 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2259$0 , \port$226
   wire signed [31:0] \r_state.y ;
   wire ready;
   wire \ready$65 ;
-  wire [99:0] rec;
+  wire [65:0] rec;
   wire [1:0] \rec.core ;
   wire [8:0] \rec.index ;
   wire [8:0] \rec.parent ;
-  wire [79:0] \rec.state ;
+  wire [45:0] \rec.state ;
   wire signed [15:0] \rec.state.theta ;
-  wire signed [31:0] \rec.state.x ;
-  wire signed [31:0] \rec.state.y ;
+  wire [14:0] \rec.state.x ;
+  wire [14:0] \rec.state.y ;
   reg [31:0] rejections = 32'd0;
   reg running = 1'h0;
   reg s_hold;
@@ -9342,8 +9342,8 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2259$0 , \port$226
     .map_en(map__en),
     .p0(p0),
     .p1(p1),
-    .\port$2259$0 (\$117 ),
-    .\port$2263$0 (\$118 ),
+    .\port$2267$0 (\$117 ),
+    .\port$2271$0 (\$118 ),
     .rst(rst),
     .\soft (\soft ),
     .start(\start$70 )
@@ -9354,7 +9354,7 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2259$0 , \port$226
     .init(init),
     .\new (\new ),
     .node(node),
-    .\port$6792$320 (\config [367:320]),
+    .\port$6800$320 (\config [367:320]),
     .ready(\ready$65 ),
     .rst(rst),
     .sample(sample),
@@ -9364,7 +9364,7 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2259$0 , \port$226
   \rrt_axi.system.core0.sampler  sampler (
     .clk(clk),
     .load(load),
-    .\port$6792$112 (\config [319:112]),
+    .\port$6800$112 (\config [319:112]),
     .rst(rst),
     .sample__payload(q_sample),
     .sample__ready(sample__ready),
@@ -10555,8 +10555,8 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2259$0 , \port$226
   assign pend_state = ins_state;
   assign c_state = ins_state;
   assign pend_index = c_index;
-  assign \port$2259$0  = \$117 ;
-  assign \port$2263$0  = \$118 ;
+  assign \port$2267$0  = \$117 ;
+  assign \port$2271$0  = \$118 ;
   assign \config.seed  = \config [31:0];
   assign \config.start  = \config [111:32];
   assign \config.start.x  = \config [63:32];
@@ -10599,17 +10599,17 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2259$0 , \port$226
   assign \nodes__payload.core  = nodes__payload[1:0];
   assign \nodes__payload.index  = nodes__payload[10:2];
   assign \nodes__payload.parent  = nodes__payload[19:11];
-  assign \nodes__payload.state  = nodes__payload[99:20];
-  assign \nodes__payload.state.x  = nodes__payload[51:20];
-  assign \nodes__payload.state.y  = nodes__payload[83:52];
-  assign \nodes__payload.state.theta  = nodes__payload[99:84];
+  assign \nodes__payload.state  = nodes__payload[65:20];
+  assign \nodes__payload.state.x  = nodes__payload[34:20];
+  assign \nodes__payload.state.y  = nodes__payload[49:35];
+  assign \nodes__payload.state.theta  = nodes__payload[65:50];
   assign \rec.core  = nodes__payload[1:0];
   assign \rec.index  = nodes__payload[10:2];
   assign \rec.parent  = nodes__payload[19:11];
-  assign \rec.state  = nodes__payload[99:20];
-  assign \rec.state.x  = nodes__payload[51:20];
-  assign \rec.state.y  = nodes__payload[83:52];
-  assign \rec.state.theta  = nodes__payload[99:84];
+  assign \rec.state  = nodes__payload[65:20];
+  assign \rec.state.x  = nodes__payload[34:20];
+  assign \rec.state.y  = nodes__payload[49:35];
+  assign \rec.state.theta  = nodes__payload[65:50];
   assign \ins_state.x  = ins_state[31:0];
   assign \ins_state.y  = ins_state[63:32];
   assign \ins_state.theta  = ins_state[79:64];
@@ -10637,7 +10637,9 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2259$0 , \port$226
   assign \s_node.x  = s_node[31:0];
   assign \s_node.y  = s_node[63:32];
   assign \s_node.theta  = s_node[79:64];
-  assign nodes__payload[99:20] = ins_state;
+  assign nodes__payload[65:50] = ins_state[79:64];
+  assign nodes__payload[49:35] = ins_state[46:32];
+  assign nodes__payload[34:20] = ins_state[14:0];
   assign nodes__payload[19:11] = parent;
   assign nodes__payload[10:2] = c_index;
   assign nodes__payload[1:0] = 2'h0;
@@ -10648,14 +10650,14 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2259$0 , \port$226
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core0.col (rst, \port$2259$0 , \port$2263$0 , map_data, \soft , p0, p1, start, map_en, done, free, clk);
+module \rrt_axi.system.core0.col (rst, \port$2267$0 , \port$2271$0 , map_data, \soft , p0, p1, start, map_en, done, free, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$4  = 0;
   input rst;
   wire rst;
-  output [6:0] \port$2259$0 ;
-  wire [6:0] \port$2259$0 ;
-  output [6:0] \port$2263$0 ;
-  wire [6:0] \port$2263$0 ;
+  output [6:0] \port$2267$0 ;
+  wire [6:0] \port$2267$0 ;
+  output [6:0] \port$2271$0 ;
+  wire [6:0] \port$2271$0 ;
   input map_data;
   wire map_data;
   input \soft ;
@@ -11364,8 +11366,8 @@ module \rrt_axi.system.core0.col (rst, \port$2259$0 , \port$2263$0 , map_data, \
   assign nc0 = \$26 [8:0];
   assign nc1 = \$30 [8:0];
   assign map_addr = { \$30 [6:0], \$26 [6:0] };
-  assign \port$2259$0  = \$26 [6:0];
-  assign \port$2263$0  = \$30 [6:0];
+  assign \port$2267$0  = \$26 [6:0];
+  assign \port$2271$0  = \$30 [6:0];
   assign \p0[0]  = p0[31:0];
   assign \p0[1]  = p0[63:32];
   assign \p1[0]  = p1[31:0];
@@ -11392,14 +11394,14 @@ module \rrt_axi.system.core0.col (rst, \port$2259$0 , \port$2263$0 , map_data, \
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core0.ext (rst, \soft , \port$6792$320 , init, start, sample, node, ready, \done$28 , \new , clk);
+module \rrt_axi.system.core0.ext (rst, \soft , \port$6800$320 , init, start, sample, node, ready, \done$28 , \new , clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$5  = 0;
   input rst;
   wire rst;
   input \soft ;
   wire \soft ;
-  input [47:0] \port$6792$320 ;
-  wire [47:0] \port$6792$320 ;
+  input [47:0] \port$6800$320 ;
+  wire [47:0] \port$6800$320 ;
   input init;
   wire init;
   input start;
@@ -11547,44 +11549,44 @@ module \rrt_axi.system.core0.ext (rst, \soft , \port$6792$320 , init, start, sam
   assign \$29  = $signed(angle) - $signed(node[79:64]);
   assign \$30  = \$26  ? \$28  : { \$29 [16], \$29  };
   assign \$31  = \$22  ? \$24  : \$30 ;
-  assign \$32  = $signed(dth) > $signed(\port$6792$320 [47:32]);
-  assign \$33  = - $signed(\port$6792$320 [47:32]);
+  assign \$32  = $signed(dth) > $signed(\port$6800$320 [47:32]);
+  assign \$33  = - $signed(\port$6800$320 [47:32]);
   assign \$34  = $signed(dth) < $signed(\$33 );
-  assign \$35  = - $signed(\port$6792$320 [47:32]);
+  assign \$35  = - $signed(\port$6800$320 [47:32]);
   assign \$36  = \$34  ? \$35  : { dth[15], dth };
-  assign \$37  = \$32  ? { \port$6792$320 [47], \port$6792$320 [47:32] } : \$36 ;
+  assign \$37  = \$32  ? { \port$6800$320 [47], \port$6800$320 [47:32] } : \$36 ;
   assign \$38  = $signed(node[79:64]) + $signed(\$37 );
   assign \$39  = $signed(\$38 ) > $signed(16'h6488);
-  assign \$40  = $signed(dth) > $signed(\port$6792$320 [47:32]);
-  assign \$41  = - $signed(\port$6792$320 [47:32]);
+  assign \$40  = $signed(dth) > $signed(\port$6800$320 [47:32]);
+  assign \$41  = - $signed(\port$6800$320 [47:32]);
   assign \$42  = $signed(dth) < $signed(\$41 );
-  assign \$43  = - $signed(\port$6792$320 [47:32]);
+  assign \$43  = - $signed(\port$6800$320 [47:32]);
   assign \$44  = \$42  ? \$43  : { dth[15], dth };
-  assign \$45  = \$40  ? { \port$6792$320 [47], \port$6792$320 [47:32] } : \$44 ;
+  assign \$45  = \$40  ? { \port$6800$320 [47], \port$6800$320 [47:32] } : \$44 ;
   assign \$46  = $signed(node[79:64]) + $signed(\$45 );
   assign \$47  = $signed(\$46 ) - $signed(17'h0c910);
-  assign \$48  = $signed(dth) > $signed(\port$6792$320 [47:32]);
-  assign \$49  = - $signed(\port$6792$320 [47:32]);
+  assign \$48  = $signed(dth) > $signed(\port$6800$320 [47:32]);
+  assign \$49  = - $signed(\port$6800$320 [47:32]);
   assign \$50  = $signed(dth) < $signed(\$49 );
-  assign \$51  = - $signed(\port$6792$320 [47:32]);
+  assign \$51  = - $signed(\port$6800$320 [47:32]);
   assign \$52  = \$50  ? \$51  : { dth[15], dth };
-  assign \$53  = \$48  ? { \port$6792$320 [47], \port$6792$320 [47:32] } : \$52 ;
+  assign \$53  = \$48  ? { \port$6800$320 [47], \port$6800$320 [47:32] } : \$52 ;
   assign \$54  = $signed(node[79:64]) + $signed(\$53 );
   assign \$55  = $signed(\$54 ) < $signed(16'h9b78);
-  assign \$56  = $signed(dth) > $signed(\port$6792$320 [47:32]);
-  assign \$57  = - $signed(\port$6792$320 [47:32]);
+  assign \$56  = $signed(dth) > $signed(\port$6800$320 [47:32]);
+  assign \$57  = - $signed(\port$6800$320 [47:32]);
   assign \$58  = $signed(dth) < $signed(\$57 );
-  assign \$59  = - $signed(\port$6792$320 [47:32]);
+  assign \$59  = - $signed(\port$6800$320 [47:32]);
   assign \$60  = \$58  ? \$59  : { dth[15], dth };
-  assign \$61  = \$56  ? { \port$6792$320 [47], \port$6792$320 [47:32] } : \$60 ;
+  assign \$61  = \$56  ? { \port$6800$320 [47], \port$6800$320 [47:32] } : \$60 ;
   assign \$62  = $signed(node[79:64]) + $signed(\$61 );
   assign \$63  = $signed(\$62 ) + $signed(17'h0c910);
-  assign \$64  = $signed(dth) > $signed(\port$6792$320 [47:32]);
-  assign \$65  = - $signed(\port$6792$320 [47:32]);
+  assign \$64  = $signed(dth) > $signed(\port$6800$320 [47:32]);
+  assign \$65  = - $signed(\port$6800$320 [47:32]);
   assign \$66  = $signed(dth) < $signed(\$65 );
-  assign \$67  = - $signed(\port$6792$320 [47:32]);
+  assign \$67  = - $signed(\port$6800$320 [47:32]);
   assign \$68  = \$66  ? \$67  : { dth[15], dth };
-  assign \$69  = \$64  ? { \port$6792$320 [47], \port$6792$320 [47:32] } : \$68 ;
+  assign \$69  = \$64  ? { \port$6800$320 [47], \port$6800$320 [47:32] } : \$68 ;
   assign \$70  = $signed(node[79:64]) + $signed(\$69 );
   assign \$71  = \$55  ? \$63  : { \$70 [17], \$70  };
   assign \$72  = \$39  ? \$47  : \$71 ;
@@ -11637,10 +11639,10 @@ module \rrt_axi.system.core0.ext (rst, \soft , \port$6792$320 , init, start, sam
   );
   \rrt_axi.system.core0.ext.pre  pre (
     .a(\$82 ),
-    .\a$11 (\port$6792$320 [13:0]),
+    .\a$11 (\port$6800$320 [13:0]),
     .clk(clk),
     .done(\done$29 ),
-    .\port$7256$0 (\$83 ),
+    .\port$7264$0 (\$83 ),
     .rst(rst),
     .\soft (\soft ),
     .start(\start$8 )
@@ -11986,11 +11988,11 @@ module \rrt_axi.system.core0.ext (rst, \soft , \port$6792$320 , init, start, sam
       \$81  = 80'h00000000000000000000;
     end
   end
-  assign a = \port$6792$320 [13:0];
-  assign step = \port$6792$320 [31:0];
+  assign a = \port$6800$320 [13:0];
+  assign step = \port$6800$320 [31:0];
   assign b = 17'h136ea;
   assign p = { \$83 , \$82  };
-  assign max_turn = \port$6792$320 [47:32];
+  assign max_turn = \port$6800$320 [47:32];
   assign \sample[0]  = sample[31:0];
   assign \sample[1]  = sample[63:32];
   assign \node.x  = node[31:0];
@@ -12662,7 +12664,7 @@ module \rrt_axi.system.core0.ext.cordic (rst, angle, x_out, y_out, \soft , start
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core0.ext.pre (rst, \soft , \a$11 , start, a, \port$7256$0 , done, clk);
+module \rrt_axi.system.core0.ext.pre (rst, \soft , \a$11 , start, a, \port$7264$0 , done, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$7  = 0;
   input rst;
   wire rst;
@@ -12674,8 +12676,8 @@ module \rrt_axi.system.core0.ext.pre (rst, \soft , \a$11 , start, a, \port$7256$
   wire start;
   output [13:0] a;
   reg [13:0] a = 14'h0000;
-  output [16:0] \port$7256$0 ;
-  wire [16:0] \port$7256$0 ;
+  output [16:0] \port$7264$0 ;
+  wire [16:0] \port$7264$0 ;
   output done;
   reg done = 1'h0;
   input clk;
@@ -12872,7 +12874,7 @@ module \rrt_axi.system.core0.ext.pre (rst, \soft , \a$11 , start, a, \port$7256$
   end
   assign p = { acc[16:0], a };
   assign b = 17'h136ea;
-  assign \port$7256$0  = acc[16:0];
+  assign \port$7264$0  = acc[16:0];
   assign \$1  = { b1, 1'h0 };
   assign \$6  = fsm_state;
   assign \$7  = 18'h26dd4;
@@ -12881,7 +12883,7 @@ module \rrt_axi.system.core0.ext.pre (rst, \soft , \a$11 , start, a, \port$7256$
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core0.sampler (rst, \soft , seed, \port$6792$112 , sample__ready, load, sample__payload, sample__valid, clk);
+module \rrt_axi.system.core0.sampler (rst, \soft , seed, \port$6800$112 , sample__ready, load, sample__payload, sample__valid, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$8  = 0;
   input rst;
   wire rst;
@@ -12889,8 +12891,8 @@ module \rrt_axi.system.core0.sampler (rst, \soft , seed, \port$6792$112 , sample
   wire \soft ;
   input [31:0] seed;
   wire [31:0] seed;
-  input [207:0] \port$6792$112 ;
-  wire [207:0] \port$6792$112 ;
+  input [207:0] \port$6800$112 ;
+  wire [207:0] \port$6800$112 ;
   input sample__ready;
   wire sample__ready;
   input load;
@@ -13001,9 +13003,9 @@ module \rrt_axi.system.core0.sampler (rst, \soft , seed, \port$6792$112 , sample
   assign \$32  = lfsr_step14[0] ? 32'd2149580803 : 32'd0;
   assign lfsr_step15 = \$31  ^ \$32 ;
   assign \$33  = hi - lo;
-  assign use_goal = u < \port$6792$112 [207:192];
-  assign \$34  = use_goal ? \port$6792$112 [142:128] : coord0;
-  assign \$35  = use_goal ? \port$6792$112 [174:160] : coord1;
+  assign use_goal = u < \port$6800$112 [207:192];
+  assign \$34  = use_goal ? \port$6800$112 [142:128] : coord0;
+  assign \$35  = use_goal ? \port$6800$112 [174:160] : coord1;
   assign \$36  = ! fsm_state;
   assign \$37  = fsm_state == 1'h1;
   assign \$38  = fsm_state == 2'h2;
@@ -13058,24 +13060,24 @@ module \rrt_axi.system.core0.sampler (rst, \soft , seed, \port$6792$112 , sample
     .a(\$53 ),
     .clk(clk),
     .done(done),
-    .\port$1141$0 (lfsr_step0[0]),
-    .\port$1144$0 (lfsr_step1[0]),
-    .\port$1147$0 (lfsr_step2[0]),
-    .\port$1150$0 (lfsr_step3[0]),
-    .\port$1153$0 (lfsr_step4[0]),
-    .\port$1156$0 (lfsr_step5[0]),
-    .\port$1159$0 (lfsr_step6[0]),
-    .\port$1162$0 (lfsr_step7[0]),
-    .\port$1165$0 (lfsr_step8[0]),
-    .\port$1168$0 (lfsr_step9[0]),
-    .\port$1171$0 (lfsr_step10[0]),
-    .\port$1174$0 (lfsr_step11[0]),
-    .\port$1177$0 (lfsr_step12[0]),
-    .\port$1180$0 (lfsr_step13[0]),
-    .\port$1183$0 (lfsr_step14[0]),
-    .\port$1190$0 (\$33 ),
-    .\port$6988$0 (state[0]),
-    .\port$7009$0 (\$54 ),
+    .\port$1149$0 (lfsr_step0[0]),
+    .\port$1152$0 (lfsr_step1[0]),
+    .\port$1155$0 (lfsr_step2[0]),
+    .\port$1158$0 (lfsr_step3[0]),
+    .\port$1161$0 (lfsr_step4[0]),
+    .\port$1164$0 (lfsr_step5[0]),
+    .\port$1167$0 (lfsr_step6[0]),
+    .\port$1170$0 (lfsr_step7[0]),
+    .\port$1173$0 (lfsr_step8[0]),
+    .\port$1176$0 (lfsr_step9[0]),
+    .\port$1179$0 (lfsr_step10[0]),
+    .\port$1182$0 (lfsr_step11[0]),
+    .\port$1185$0 (lfsr_step12[0]),
+    .\port$1188$0 (lfsr_step13[0]),
+    .\port$1191$0 (lfsr_step14[0]),
+    .\port$1198$0 (\$33 ),
+    .\port$6996$0 (state[0]),
+    .\port$7017$0 (\$54 ),
     .rst(rst),
     .\soft (\soft ),
     .start(start)
@@ -13085,9 +13087,9 @@ module \rrt_axi.system.core0.sampler (rst, \soft , seed, \port$6792$112 , sample
     (* full_case = 1 *)
     casez (axis)
       1'h0:
-          lo = \port$6792$112 [14:0];
+          lo = \port$6800$112 [14:0];
       1'h1:
-          lo = \port$6792$112 [46:32];
+          lo = \port$6800$112 [46:32];
     endcase
   end
   always @* begin
@@ -13095,9 +13097,9 @@ module \rrt_axi.system.core0.sampler (rst, \soft , seed, \port$6792$112 , sample
     (* full_case = 1 *)
     casez (axis)
       1'h0:
-          hi = \port$6792$112 [79:64];
+          hi = \port$6800$112 [79:64];
       1'h1:
-          hi = \port$6792$112 [111:96];
+          hi = \port$6800$112 [111:96];
     endcase
   end
   always @* begin
@@ -13330,22 +13332,22 @@ module \rrt_axi.system.core0.sampler (rst, \soft , seed, \port$6792$112 , sample
       \$52  = 15'h0000;
     end
   end
-  assign \lo$19  = \port$6792$112 [63:0];
-  assign \hi$21  = \port$6792$112 [127:64];
+  assign \lo$19  = \port$6800$112 [63:0];
+  assign \hi$21  = \port$6800$112 [127:64];
   assign span = { \$33 [16], \$33  };
   assign a = { lfsr_step14[0], lfsr_step13[0], lfsr_step12[0], lfsr_step11[0], lfsr_step10[0], lfsr_step9[0], lfsr_step8[0], lfsr_step7[0], lfsr_step6[0], lfsr_step5[0], lfsr_step4[0], lfsr_step3[0], lfsr_step2[0], lfsr_step1[0], lfsr_step0[0], state[0] };
   assign b = { \$33 [16], \$33  };
-  assign goal_bias = \port$6792$112 [207:192];
-  assign goal = \port$6792$112 [191:128];
+  assign goal_bias = \port$6800$112 [207:192];
+  assign goal = \port$6800$112 [191:128];
   assign p = { \$54 , \$53  };
-  assign \lo$19[0]  = \port$6792$112 [31:0];
-  assign \lo$19[1]  = \port$6792$112 [63:32];
-  assign \hi$21[0]  = \port$6792$112 [95:64];
-  assign \hi$21[1]  = \port$6792$112 [127:96];
+  assign \lo$19[0]  = \port$6800$112 [31:0];
+  assign \lo$19[1]  = \port$6800$112 [63:32];
+  assign \hi$21[0]  = \port$6800$112 [95:64];
+  assign \hi$21[1]  = \port$6800$112 [127:96];
   assign \sample__payload[0]  = sample__payload[31:0];
   assign \sample__payload[1]  = sample__payload[63:32];
-  assign \goal[0]  = \port$6792$112 [159:128];
-  assign \goal[1]  = \port$6792$112 [191:160];
+  assign \goal[0]  = \port$6800$112 [159:128];
+  assign \goal[1]  = \port$6800$112 [191:160];
   assign sample__payload[63:32] = { 17'h00000, \$35  };
   assign sample__payload[31:0] = { 17'h00000, \$34  };
   assign \$1  = { 1'h0, state[31:1] };
@@ -13370,53 +13372,53 @@ module \rrt_axi.system.core0.sampler (rst, \soft , seed, \port$6792$112 , sample
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core0.sampler.mul (rst, \port$1141$0 , \port$1144$0 , \port$1147$0 , \port$1150$0 , \port$1153$0 , \port$1156$0 , \port$1159$0 , \port$1162$0 , \port$1165$0 , \port$1168$0 , \port$1171$0 , \port$1174$0 , \port$1177$0 , \port$1180$0 , \port$1183$0 , \port$1190$0 , \soft , start, \port$6988$0 , a
-, \port$7009$0 , done, clk);
+module \rrt_axi.system.core0.sampler.mul (rst, \port$1149$0 , \port$1152$0 , \port$1155$0 , \port$1158$0 , \port$1161$0 , \port$1164$0 , \port$1167$0 , \port$1170$0 , \port$1173$0 , \port$1176$0 , \port$1179$0 , \port$1182$0 , \port$1185$0 , \port$1188$0 , \port$1191$0 , \port$1198$0 , \soft , start, \port$6996$0 , a
+, \port$7017$0 , done, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$9  = 0;
   input rst;
   wire rst;
-  input \port$1141$0 ;
-  wire \port$1141$0 ;
-  input \port$1144$0 ;
-  wire \port$1144$0 ;
-  input \port$1147$0 ;
-  wire \port$1147$0 ;
-  input \port$1150$0 ;
-  wire \port$1150$0 ;
-  input \port$1153$0 ;
-  wire \port$1153$0 ;
-  input \port$1156$0 ;
-  wire \port$1156$0 ;
-  input \port$1159$0 ;
-  wire \port$1159$0 ;
-  input \port$1162$0 ;
-  wire \port$1162$0 ;
-  input \port$1165$0 ;
-  wire \port$1165$0 ;
-  input \port$1168$0 ;
-  wire \port$1168$0 ;
-  input \port$1171$0 ;
-  wire \port$1171$0 ;
-  input \port$1174$0 ;
-  wire \port$1174$0 ;
-  input \port$1177$0 ;
-  wire \port$1177$0 ;
-  input \port$1180$0 ;
-  wire \port$1180$0 ;
-  input \port$1183$0 ;
-  wire \port$1183$0 ;
-  input [16:0] \port$1190$0 ;
-  wire [16:0] \port$1190$0 ;
+  input \port$1149$0 ;
+  wire \port$1149$0 ;
+  input \port$1152$0 ;
+  wire \port$1152$0 ;
+  input \port$1155$0 ;
+  wire \port$1155$0 ;
+  input \port$1158$0 ;
+  wire \port$1158$0 ;
+  input \port$1161$0 ;
+  wire \port$1161$0 ;
+  input \port$1164$0 ;
+  wire \port$1164$0 ;
+  input \port$1167$0 ;
+  wire \port$1167$0 ;
+  input \port$1170$0 ;
+  wire \port$1170$0 ;
+  input \port$1173$0 ;
+  wire \port$1173$0 ;
+  input \port$1176$0 ;
+  wire \port$1176$0 ;
+  input \port$1179$0 ;
+  wire \port$1179$0 ;
+  input \port$1182$0 ;
+  wire \port$1182$0 ;
+  input \port$1185$0 ;
+  wire \port$1185$0 ;
+  input \port$1188$0 ;
+  wire \port$1188$0 ;
+  input \port$1191$0 ;
+  wire \port$1191$0 ;
+  input [16:0] \port$1198$0 ;
+  wire [16:0] \port$1198$0 ;
   input \soft ;
   wire \soft ;
   input start;
   wire start;
-  input \port$6988$0 ;
-  wire \port$6988$0 ;
+  input \port$6996$0 ;
+  wire \port$6996$0 ;
   output [15:0] a;
   reg [15:0] a = 16'h0000;
-  output [17:0] \port$7009$0 ;
-  wire [17:0] \port$7009$0 ;
+  output [17:0] \port$7017$0 ;
+  wire [17:0] \port$7017$0 ;
   output done;
   reg done = 1'h0;
   input clk;
@@ -13454,7 +13456,7 @@ module \rrt_axi.system.core0.sampler.mul (rst, \port$1141$0 , \port$1144$0 , \po
   assign \$4  = a[1] ? \$2  : { 2'h0, \$3  };
   assign total = acc + \$4 ;
   assign \$5  = ! fsm_state;
-  assign \$8  = { \port$1190$0 [16], \port$1190$0  } + \$7 ;
+  assign \$8  = { \port$1198$0 [16], \port$1198$0  } + \$7 ;
   assign \$10  = count + 1'h1;
   assign \$11  = count == 3'h7;
   always @(posedge clk)
@@ -13489,7 +13491,7 @@ module \rrt_axi.system.core0.sampler.mul (rst, \port$1141$0 , \port$1144$0 , \po
     casez (fsm_state)
       1'h0:
           if (start) begin
-            \$12  = { \port$1183$0 , \port$1180$0 , \port$1177$0 , \port$1174$0 , \port$1171$0 , \port$1168$0 , \port$1165$0 , \port$1162$0 , \port$1159$0 , \port$1156$0 , \port$1153$0 , \port$1150$0 , \port$1147$0 , \port$1144$0 , \port$1141$0 , \port$6988$0  };
+            \$12  = { \port$1191$0 , \port$1188$0 , \port$1185$0 , \port$1182$0 , \port$1179$0 , \port$1176$0 , \port$1173$0 , \port$1170$0 , \port$1167$0 , \port$1164$0 , \port$1161$0 , \port$1158$0 , \port$1155$0 , \port$1152$0 , \port$1149$0 , \port$6996$0  };
           end
       1'h1:
           \$12  = { total[1:0], a[15:2] };
@@ -13507,7 +13509,7 @@ module \rrt_axi.system.core0.sampler.mul (rst, \port$1141$0 , \port$1144$0 , \po
     casez (fsm_state)
       1'h0:
           if (start) begin
-            \$13  = { \port$1190$0 [16], \port$1190$0  };
+            \$13  = { \port$1198$0 [16], \port$1198$0  };
           end
     endcase
     if (\soft ) begin
@@ -13614,12 +13616,12 @@ module \rrt_axi.system.core0.sampler.mul (rst, \port$1141$0 , \port$1144$0 , \po
     end
   end
   assign p = { acc[17:0], a };
-  assign \a$11  = { \port$1183$0 , \port$1180$0 , \port$1177$0 , \port$1174$0 , \port$1171$0 , \port$1168$0 , \port$1165$0 , \port$1162$0 , \port$1159$0 , \port$1156$0 , \port$1153$0 , \port$1150$0 , \port$1147$0 , \port$1144$0 , \port$1141$0 , \port$6988$0  };
-  assign b = { \port$1190$0 [16], \port$1190$0  };
-  assign \port$7009$0  = acc[17:0];
+  assign \a$11  = { \port$1191$0 , \port$1188$0 , \port$1185$0 , \port$1182$0 , \port$1179$0 , \port$1176$0 , \port$1173$0 , \port$1170$0 , \port$1167$0 , \port$1164$0 , \port$1161$0 , \port$1158$0 , \port$1155$0 , \port$1152$0 , \port$1149$0 , \port$6996$0  };
+  assign b = { \port$1198$0 [16], \port$1198$0  };
+  assign \port$7017$0  = acc[17:0];
   assign \$1  = { b1, 1'h0 };
   assign \$6  = fsm_state;
-  assign \$7  = { \port$1190$0 [16], \port$1190$0 , 1'h0 };
+  assign \$7  = { \port$1198$0 [16], \port$1198$0 , 1'h0 };
   assign \$9  = { 2'h0, total[20:2] };
 endmodule
 
@@ -19203,7 +19205,7 @@ module \rrt_axi.system.core0.tree.fifo (rst, w_en, r_en, r_rdy, r_data, \soft , 
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3698$0 , \port$3702$0 , map_data, \soft , \config , stop, nodes__payload, nodes__valid, \done$81 , map__en, clk);
+module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3706$0 , \port$3710$0 , map_data, \soft , \config , stop, nodes__payload, nodes__valid, \done$81 , map__en, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$12  = 0;
   input rst;
   wire rst;
@@ -19211,10 +19213,10 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3698$0 , \port$370
   wire start;
   input nodes__ready;
   wire nodes__ready;
-  output [6:0] \port$3698$0 ;
-  wire [6:0] \port$3698$0 ;
-  output [6:0] \port$3702$0 ;
-  wire [6:0] \port$3702$0 ;
+  output [6:0] \port$3706$0 ;
+  wire [6:0] \port$3706$0 ;
+  output [6:0] \port$3710$0 ;
+  wire [6:0] \port$3710$0 ;
   input map_data;
   wire map_data;
   input \soft ;
@@ -19223,8 +19225,8 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3698$0 , \port$370
   wire [399:0] \config ;
   input stop;
   wire stop;
-  output [99:0] nodes__payload;
-  wire [99:0] nodes__payload;
+  output [65:0] nodes__payload;
+  wire [65:0] nodes__payload;
   output nodes__valid;
   reg nodes__valid;
   output \done$81 ;
@@ -19434,10 +19436,10 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3698$0 , \port$370
   wire [1:0] \nodes__payload.core ;
   wire [8:0] \nodes__payload.index ;
   wire [8:0] \nodes__payload.parent ;
-  wire [79:0] \nodes__payload.state ;
+  wire [45:0] \nodes__payload.state ;
   wire signed [15:0] \nodes__payload.state.theta ;
-  wire signed [31:0] \nodes__payload.state.x ;
-  wire signed [31:0] \nodes__payload.state.y ;
+  wire [14:0] \nodes__payload.state.x ;
+  wire [14:0] \nodes__payload.state.y ;
   wire [63:0] p0;
   wire signed [31:0] \p0[0] ;
   wire signed [31:0] \p0[1] ;
@@ -19471,14 +19473,14 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3698$0 , \port$370
   wire signed [31:0] \r_state.y ;
   wire ready;
   wire \ready$65 ;
-  wire [99:0] rec;
+  wire [65:0] rec;
   wire [1:0] \rec.core ;
   wire [8:0] \rec.index ;
   wire [8:0] \rec.parent ;
-  wire [79:0] \rec.state ;
+  wire [45:0] \rec.state ;
   wire signed [15:0] \rec.state.theta ;
-  wire signed [31:0] \rec.state.x ;
-  wire signed [31:0] \rec.state.y ;
+  wire [14:0] \rec.state.x ;
+  wire [14:0] \rec.state.y ;
   reg [31:0] rejections = 32'd0;
   reg running = 1'h0;
   reg s_hold;
@@ -19656,8 +19658,8 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3698$0 , \port$370
     .map_en(map__en),
     .p0(p0),
     .p1(p1),
-    .\port$3698$0 (\$117 ),
-    .\port$3702$0 (\$118 ),
+    .\port$3706$0 (\$117 ),
+    .\port$3710$0 (\$118 ),
     .rst(rst),
     .\soft (\soft ),
     .start(\start$70 )
@@ -19668,7 +19670,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3698$0 , \port$370
     .init(init),
     .\new (\new ),
     .node(node),
-    .\port$6794$320 (\config [367:320]),
+    .\port$6802$320 (\config [367:320]),
     .ready(\ready$65 ),
     .rst(rst),
     .sample(sample),
@@ -19678,7 +19680,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3698$0 , \port$370
   \rrt_axi.system.core1.sampler  sampler (
     .clk(clk),
     .load(load),
-    .\port$6794$112 (\config [319:112]),
+    .\port$6802$112 (\config [319:112]),
     .rst(rst),
     .sample__payload(q_sample),
     .sample__ready(sample__ready),
@@ -20869,8 +20871,8 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3698$0 , \port$370
   assign pend_state = ins_state;
   assign c_state = ins_state;
   assign pend_index = c_index;
-  assign \port$3698$0  = \$117 ;
-  assign \port$3702$0  = \$118 ;
+  assign \port$3706$0  = \$117 ;
+  assign \port$3710$0  = \$118 ;
   assign \config.seed  = \config [31:0];
   assign \config.start  = \config [111:32];
   assign \config.start.x  = \config [63:32];
@@ -20913,17 +20915,17 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3698$0 , \port$370
   assign \nodes__payload.core  = nodes__payload[1:0];
   assign \nodes__payload.index  = nodes__payload[10:2];
   assign \nodes__payload.parent  = nodes__payload[19:11];
-  assign \nodes__payload.state  = nodes__payload[99:20];
-  assign \nodes__payload.state.x  = nodes__payload[51:20];
-  assign \nodes__payload.state.y  = nodes__payload[83:52];
-  assign \nodes__payload.state.theta  = nodes__payload[99:84];
+  assign \nodes__payload.state  = nodes__payload[65:20];
+  assign \nodes__payload.state.x  = nodes__payload[34:20];
+  assign \nodes__payload.state.y  = nodes__payload[49:35];
+  assign \nodes__payload.state.theta  = nodes__payload[65:50];
   assign \rec.core  = nodes__payload[1:0];
   assign \rec.index  = nodes__payload[10:2];
   assign \rec.parent  = nodes__payload[19:11];
-  assign \rec.state  = nodes__payload[99:20];
-  assign \rec.state.x  = nodes__payload[51:20];
-  assign \rec.state.y  = nodes__payload[83:52];
-  assign \rec.state.theta  = nodes__payload[99:84];
+  assign \rec.state  = nodes__payload[65:20];
+  assign \rec.state.x  = nodes__payload[34:20];
+  assign \rec.state.y  = nodes__payload[49:35];
+  assign \rec.state.theta  = nodes__payload[65:50];
   assign \ins_state.x  = ins_state[31:0];
   assign \ins_state.y  = ins_state[63:32];
   assign \ins_state.theta  = ins_state[79:64];
@@ -20951,7 +20953,9 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3698$0 , \port$370
   assign \s_node.x  = s_node[31:0];
   assign \s_node.y  = s_node[63:32];
   assign \s_node.theta  = s_node[79:64];
-  assign nodes__payload[99:20] = ins_state;
+  assign nodes__payload[65:50] = ins_state[79:64];
+  assign nodes__payload[49:35] = ins_state[46:32];
+  assign nodes__payload[34:20] = ins_state[14:0];
   assign nodes__payload[19:11] = parent;
   assign nodes__payload[10:2] = c_index;
   assign nodes__payload[1:0] = 2'h1;
@@ -20962,14 +20966,14 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3698$0 , \port$370
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core1.col (rst, \port$3698$0 , \port$3702$0 , map_data, \soft , p0, p1, start, map_en, done, free, clk);
+module \rrt_axi.system.core1.col (rst, \port$3706$0 , \port$3710$0 , map_data, \soft , p0, p1, start, map_en, done, free, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$13  = 0;
   input rst;
   wire rst;
-  output [6:0] \port$3698$0 ;
-  wire [6:0] \port$3698$0 ;
-  output [6:0] \port$3702$0 ;
-  wire [6:0] \port$3702$0 ;
+  output [6:0] \port$3706$0 ;
+  wire [6:0] \port$3706$0 ;
+  output [6:0] \port$3710$0 ;
+  wire [6:0] \port$3710$0 ;
   input map_data;
   wire map_data;
   input \soft ;
@@ -21678,8 +21682,8 @@ module \rrt_axi.system.core1.col (rst, \port$3698$0 , \port$3702$0 , map_data, \
   assign nc0 = \$26 [8:0];
   assign nc1 = \$30 [8:0];
   assign map_addr = { \$30 [6:0], \$26 [6:0] };
-  assign \port$3698$0  = \$26 [6:0];
-  assign \port$3702$0  = \$30 [6:0];
+  assign \port$3706$0  = \$26 [6:0];
+  assign \port$3710$0  = \$30 [6:0];
   assign \p0[0]  = p0[31:0];
   assign \p0[1]  = p0[63:32];
   assign \p1[0]  = p1[31:0];
@@ -21706,14 +21710,14 @@ module \rrt_axi.system.core1.col (rst, \port$3698$0 , \port$3702$0 , map_data, \
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core1.ext (rst, \soft , \port$6794$320 , init, start, sample, node, ready, \done$28 , \new , clk);
+module \rrt_axi.system.core1.ext (rst, \soft , \port$6802$320 , init, start, sample, node, ready, \done$28 , \new , clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$14  = 0;
   input rst;
   wire rst;
   input \soft ;
   wire \soft ;
-  input [47:0] \port$6794$320 ;
-  wire [47:0] \port$6794$320 ;
+  input [47:0] \port$6802$320 ;
+  wire [47:0] \port$6802$320 ;
   input init;
   wire init;
   input start;
@@ -21861,44 +21865,44 @@ module \rrt_axi.system.core1.ext (rst, \soft , \port$6794$320 , init, start, sam
   assign \$29  = $signed(angle) - $signed(node[79:64]);
   assign \$30  = \$26  ? \$28  : { \$29 [16], \$29  };
   assign \$31  = \$22  ? \$24  : \$30 ;
-  assign \$32  = $signed(dth) > $signed(\port$6794$320 [47:32]);
-  assign \$33  = - $signed(\port$6794$320 [47:32]);
+  assign \$32  = $signed(dth) > $signed(\port$6802$320 [47:32]);
+  assign \$33  = - $signed(\port$6802$320 [47:32]);
   assign \$34  = $signed(dth) < $signed(\$33 );
-  assign \$35  = - $signed(\port$6794$320 [47:32]);
+  assign \$35  = - $signed(\port$6802$320 [47:32]);
   assign \$36  = \$34  ? \$35  : { dth[15], dth };
-  assign \$37  = \$32  ? { \port$6794$320 [47], \port$6794$320 [47:32] } : \$36 ;
+  assign \$37  = \$32  ? { \port$6802$320 [47], \port$6802$320 [47:32] } : \$36 ;
   assign \$38  = $signed(node[79:64]) + $signed(\$37 );
   assign \$39  = $signed(\$38 ) > $signed(16'h6488);
-  assign \$40  = $signed(dth) > $signed(\port$6794$320 [47:32]);
-  assign \$41  = - $signed(\port$6794$320 [47:32]);
+  assign \$40  = $signed(dth) > $signed(\port$6802$320 [47:32]);
+  assign \$41  = - $signed(\port$6802$320 [47:32]);
   assign \$42  = $signed(dth) < $signed(\$41 );
-  assign \$43  = - $signed(\port$6794$320 [47:32]);
+  assign \$43  = - $signed(\port$6802$320 [47:32]);
   assign \$44  = \$42  ? \$43  : { dth[15], dth };
-  assign \$45  = \$40  ? { \port$6794$320 [47], \port$6794$320 [47:32] } : \$44 ;
+  assign \$45  = \$40  ? { \port$6802$320 [47], \port$6802$320 [47:32] } : \$44 ;
   assign \$46  = $signed(node[79:64]) + $signed(\$45 );
   assign \$47  = $signed(\$46 ) - $signed(17'h0c910);
-  assign \$48  = $signed(dth) > $signed(\port$6794$320 [47:32]);
-  assign \$49  = - $signed(\port$6794$320 [47:32]);
+  assign \$48  = $signed(dth) > $signed(\port$6802$320 [47:32]);
+  assign \$49  = - $signed(\port$6802$320 [47:32]);
   assign \$50  = $signed(dth) < $signed(\$49 );
-  assign \$51  = - $signed(\port$6794$320 [47:32]);
+  assign \$51  = - $signed(\port$6802$320 [47:32]);
   assign \$52  = \$50  ? \$51  : { dth[15], dth };
-  assign \$53  = \$48  ? { \port$6794$320 [47], \port$6794$320 [47:32] } : \$52 ;
+  assign \$53  = \$48  ? { \port$6802$320 [47], \port$6802$320 [47:32] } : \$52 ;
   assign \$54  = $signed(node[79:64]) + $signed(\$53 );
   assign \$55  = $signed(\$54 ) < $signed(16'h9b78);
-  assign \$56  = $signed(dth) > $signed(\port$6794$320 [47:32]);
-  assign \$57  = - $signed(\port$6794$320 [47:32]);
+  assign \$56  = $signed(dth) > $signed(\port$6802$320 [47:32]);
+  assign \$57  = - $signed(\port$6802$320 [47:32]);
   assign \$58  = $signed(dth) < $signed(\$57 );
-  assign \$59  = - $signed(\port$6794$320 [47:32]);
+  assign \$59  = - $signed(\port$6802$320 [47:32]);
   assign \$60  = \$58  ? \$59  : { dth[15], dth };
-  assign \$61  = \$56  ? { \port$6794$320 [47], \port$6794$320 [47:32] } : \$60 ;
+  assign \$61  = \$56  ? { \port$6802$320 [47], \port$6802$320 [47:32] } : \$60 ;
   assign \$62  = $signed(node[79:64]) + $signed(\$61 );
   assign \$63  = $signed(\$62 ) + $signed(17'h0c910);
-  assign \$64  = $signed(dth) > $signed(\port$6794$320 [47:32]);
-  assign \$65  = - $signed(\port$6794$320 [47:32]);
+  assign \$64  = $signed(dth) > $signed(\port$6802$320 [47:32]);
+  assign \$65  = - $signed(\port$6802$320 [47:32]);
   assign \$66  = $signed(dth) < $signed(\$65 );
-  assign \$67  = - $signed(\port$6794$320 [47:32]);
+  assign \$67  = - $signed(\port$6802$320 [47:32]);
   assign \$68  = \$66  ? \$67  : { dth[15], dth };
-  assign \$69  = \$64  ? { \port$6794$320 [47], \port$6794$320 [47:32] } : \$68 ;
+  assign \$69  = \$64  ? { \port$6802$320 [47], \port$6802$320 [47:32] } : \$68 ;
   assign \$70  = $signed(node[79:64]) + $signed(\$69 );
   assign \$71  = \$55  ? \$63  : { \$70 [17], \$70  };
   assign \$72  = \$39  ? \$47  : \$71 ;
@@ -21951,10 +21955,10 @@ module \rrt_axi.system.core1.ext (rst, \soft , \port$6794$320 , init, start, sam
   );
   \rrt_axi.system.core1.ext.pre  pre (
     .a(\$82 ),
-    .\a$11 (\port$6794$320 [13:0]),
+    .\a$11 (\port$6802$320 [13:0]),
     .clk(clk),
     .done(\done$29 ),
-    .\port$7641$0 (\$83 ),
+    .\port$7649$0 (\$83 ),
     .rst(rst),
     .\soft (\soft ),
     .start(\start$8 )
@@ -22300,11 +22304,11 @@ module \rrt_axi.system.core1.ext (rst, \soft , \port$6794$320 , init, start, sam
       \$81  = 80'h00000000000000000000;
     end
   end
-  assign a = \port$6794$320 [13:0];
-  assign step = \port$6794$320 [31:0];
+  assign a = \port$6802$320 [13:0];
+  assign step = \port$6802$320 [31:0];
   assign b = 17'h136ea;
   assign p = { \$83 , \$82  };
-  assign max_turn = \port$6794$320 [47:32];
+  assign max_turn = \port$6802$320 [47:32];
   assign \sample[0]  = sample[31:0];
   assign \sample[1]  = sample[63:32];
   assign \node.x  = node[31:0];
@@ -22976,7 +22980,7 @@ module \rrt_axi.system.core1.ext.cordic (rst, angle, x_out, y_out, \soft , start
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core1.ext.pre (rst, \soft , \a$11 , start, a, \port$7641$0 , done, clk);
+module \rrt_axi.system.core1.ext.pre (rst, \soft , \a$11 , start, a, \port$7649$0 , done, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$16  = 0;
   input rst;
   wire rst;
@@ -22988,8 +22992,8 @@ module \rrt_axi.system.core1.ext.pre (rst, \soft , \a$11 , start, a, \port$7641$
   wire start;
   output [13:0] a;
   reg [13:0] a = 14'h0000;
-  output [16:0] \port$7641$0 ;
-  wire [16:0] \port$7641$0 ;
+  output [16:0] \port$7649$0 ;
+  wire [16:0] \port$7649$0 ;
   output done;
   reg done = 1'h0;
   input clk;
@@ -23186,7 +23190,7 @@ module \rrt_axi.system.core1.ext.pre (rst, \soft , \a$11 , start, a, \port$7641$
   end
   assign p = { acc[16:0], a };
   assign b = 17'h136ea;
-  assign \port$7641$0  = acc[16:0];
+  assign \port$7649$0  = acc[16:0];
   assign \$1  = { b1, 1'h0 };
   assign \$6  = fsm_state;
   assign \$7  = 18'h26dd4;
@@ -23195,7 +23199,7 @@ module \rrt_axi.system.core1.ext.pre (rst, \soft , \a$11 , start, a, \port$7641$
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core1.sampler (rst, \soft , seed, \port$6794$112 , sample__ready, load, sample__payload, sample__valid, clk);
+module \rrt_axi.system.core1.sampler (rst, \soft , seed, \port$6802$112 , sample__ready, load, sample__payload, sample__valid, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$17  = 0;
   input rst;
   wire rst;
@@ -23203,8 +23207,8 @@ module \rrt_axi.system.core1.sampler (rst, \soft , seed, \port$6794$112 , sample
   wire \soft ;
   input [31:0] seed;
   wire [31:0] seed;
-  input [207:0] \port$6794$112 ;
-  wire [207:0] \port$6794$112 ;
+  input [207:0] \port$6802$112 ;
+  wire [207:0] \port$6802$112 ;
   input sample__ready;
   wire sample__ready;
   input load;
@@ -23315,9 +23319,9 @@ module \rrt_axi.system.core1.sampler (rst, \soft , seed, \port$6794$112 , sample
   assign \$32  = lfsr_step14[0] ? 32'd2149580803 : 32'd0;
   assign lfsr_step15 = \$31  ^ \$32 ;
   assign \$33  = hi - lo;
-  assign use_goal = u < \port$6794$112 [207:192];
-  assign \$34  = use_goal ? \port$6794$112 [142:128] : coord0;
-  assign \$35  = use_goal ? \port$6794$112 [174:160] : coord1;
+  assign use_goal = u < \port$6802$112 [207:192];
+  assign \$34  = use_goal ? \port$6802$112 [142:128] : coord0;
+  assign \$35  = use_goal ? \port$6802$112 [174:160] : coord1;
   assign \$36  = ! fsm_state;
   assign \$37  = fsm_state == 1'h1;
   assign \$38  = fsm_state == 2'h2;
@@ -23372,24 +23376,24 @@ module \rrt_axi.system.core1.sampler (rst, \soft , seed, \port$6794$112 , sample
     .a(\$53 ),
     .clk(clk),
     .done(done),
-    .\port$2580$0 (lfsr_step0[0]),
-    .\port$2583$0 (lfsr_step1[0]),
-    .\port$2586$0 (lfsr_step2[0]),
-    .\port$2589$0 (lfsr_step3[0]),
-    .\port$2592$0 (lfsr_step4[0]),
-    .\port$2595$0 (lfsr_step5[0]),
-    .\port$2598$0 (lfsr_step6[0]),
-    .\port$2601$0 (lfsr_step7[0]),
-    .\port$2604$0 (lfsr_step8[0]),
-    .\port$2607$0 (lfsr_step9[0]),
-    .\port$2610$0 (lfsr_step10[0]),
-    .\port$2613$0 (lfsr_step11[0]),
-    .\port$2616$0 (lfsr_step12[0]),
-    .\port$2619$0 (lfsr_step13[0]),
-    .\port$2622$0 (lfsr_step14[0]),
-    .\port$2629$0 (\$33 ),
-    .\port$7373$0 (state[0]),
-    .\port$7394$0 (\$54 ),
+    .\port$2588$0 (lfsr_step0[0]),
+    .\port$2591$0 (lfsr_step1[0]),
+    .\port$2594$0 (lfsr_step2[0]),
+    .\port$2597$0 (lfsr_step3[0]),
+    .\port$2600$0 (lfsr_step4[0]),
+    .\port$2603$0 (lfsr_step5[0]),
+    .\port$2606$0 (lfsr_step6[0]),
+    .\port$2609$0 (lfsr_step7[0]),
+    .\port$2612$0 (lfsr_step8[0]),
+    .\port$2615$0 (lfsr_step9[0]),
+    .\port$2618$0 (lfsr_step10[0]),
+    .\port$2621$0 (lfsr_step11[0]),
+    .\port$2624$0 (lfsr_step12[0]),
+    .\port$2627$0 (lfsr_step13[0]),
+    .\port$2630$0 (lfsr_step14[0]),
+    .\port$2637$0 (\$33 ),
+    .\port$7381$0 (state[0]),
+    .\port$7402$0 (\$54 ),
     .rst(rst),
     .\soft (\soft ),
     .start(start)
@@ -23399,9 +23403,9 @@ module \rrt_axi.system.core1.sampler (rst, \soft , seed, \port$6794$112 , sample
     (* full_case = 1 *)
     casez (axis)
       1'h0:
-          lo = \port$6794$112 [14:0];
+          lo = \port$6802$112 [14:0];
       1'h1:
-          lo = \port$6794$112 [46:32];
+          lo = \port$6802$112 [46:32];
     endcase
   end
   always @* begin
@@ -23409,9 +23413,9 @@ module \rrt_axi.system.core1.sampler (rst, \soft , seed, \port$6794$112 , sample
     (* full_case = 1 *)
     casez (axis)
       1'h0:
-          hi = \port$6794$112 [79:64];
+          hi = \port$6802$112 [79:64];
       1'h1:
-          hi = \port$6794$112 [111:96];
+          hi = \port$6802$112 [111:96];
     endcase
   end
   always @* begin
@@ -23644,22 +23648,22 @@ module \rrt_axi.system.core1.sampler (rst, \soft , seed, \port$6794$112 , sample
       \$52  = 15'h0000;
     end
   end
-  assign \lo$19  = \port$6794$112 [63:0];
-  assign \hi$21  = \port$6794$112 [127:64];
+  assign \lo$19  = \port$6802$112 [63:0];
+  assign \hi$21  = \port$6802$112 [127:64];
   assign span = { \$33 [16], \$33  };
   assign a = { lfsr_step14[0], lfsr_step13[0], lfsr_step12[0], lfsr_step11[0], lfsr_step10[0], lfsr_step9[0], lfsr_step8[0], lfsr_step7[0], lfsr_step6[0], lfsr_step5[0], lfsr_step4[0], lfsr_step3[0], lfsr_step2[0], lfsr_step1[0], lfsr_step0[0], state[0] };
   assign b = { \$33 [16], \$33  };
-  assign goal_bias = \port$6794$112 [207:192];
-  assign goal = \port$6794$112 [191:128];
+  assign goal_bias = \port$6802$112 [207:192];
+  assign goal = \port$6802$112 [191:128];
   assign p = { \$54 , \$53  };
-  assign \lo$19[0]  = \port$6794$112 [31:0];
-  assign \lo$19[1]  = \port$6794$112 [63:32];
-  assign \hi$21[0]  = \port$6794$112 [95:64];
-  assign \hi$21[1]  = \port$6794$112 [127:96];
+  assign \lo$19[0]  = \port$6802$112 [31:0];
+  assign \lo$19[1]  = \port$6802$112 [63:32];
+  assign \hi$21[0]  = \port$6802$112 [95:64];
+  assign \hi$21[1]  = \port$6802$112 [127:96];
   assign \sample__payload[0]  = sample__payload[31:0];
   assign \sample__payload[1]  = sample__payload[63:32];
-  assign \goal[0]  = \port$6794$112 [159:128];
-  assign \goal[1]  = \port$6794$112 [191:160];
+  assign \goal[0]  = \port$6802$112 [159:128];
+  assign \goal[1]  = \port$6802$112 [191:160];
   assign sample__payload[63:32] = { 17'h00000, \$35  };
   assign sample__payload[31:0] = { 17'h00000, \$34  };
   assign \$1  = { 1'h0, state[31:1] };
@@ -23684,53 +23688,53 @@ module \rrt_axi.system.core1.sampler (rst, \soft , seed, \port$6794$112 , sample
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core1.sampler.mul (rst, \port$2580$0 , \port$2583$0 , \port$2586$0 , \port$2589$0 , \port$2592$0 , \port$2595$0 , \port$2598$0 , \port$2601$0 , \port$2604$0 , \port$2607$0 , \port$2610$0 , \port$2613$0 , \port$2616$0 , \port$2619$0 , \port$2622$0 , \port$2629$0 , \soft , start, \port$7373$0 , a
-, \port$7394$0 , done, clk);
+module \rrt_axi.system.core1.sampler.mul (rst, \port$2588$0 , \port$2591$0 , \port$2594$0 , \port$2597$0 , \port$2600$0 , \port$2603$0 , \port$2606$0 , \port$2609$0 , \port$2612$0 , \port$2615$0 , \port$2618$0 , \port$2621$0 , \port$2624$0 , \port$2627$0 , \port$2630$0 , \port$2637$0 , \soft , start, \port$7381$0 , a
+, \port$7402$0 , done, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$18  = 0;
   input rst;
   wire rst;
-  input \port$2580$0 ;
-  wire \port$2580$0 ;
-  input \port$2583$0 ;
-  wire \port$2583$0 ;
-  input \port$2586$0 ;
-  wire \port$2586$0 ;
-  input \port$2589$0 ;
-  wire \port$2589$0 ;
-  input \port$2592$0 ;
-  wire \port$2592$0 ;
-  input \port$2595$0 ;
-  wire \port$2595$0 ;
-  input \port$2598$0 ;
-  wire \port$2598$0 ;
-  input \port$2601$0 ;
-  wire \port$2601$0 ;
-  input \port$2604$0 ;
-  wire \port$2604$0 ;
-  input \port$2607$0 ;
-  wire \port$2607$0 ;
-  input \port$2610$0 ;
-  wire \port$2610$0 ;
-  input \port$2613$0 ;
-  wire \port$2613$0 ;
-  input \port$2616$0 ;
-  wire \port$2616$0 ;
-  input \port$2619$0 ;
-  wire \port$2619$0 ;
-  input \port$2622$0 ;
-  wire \port$2622$0 ;
-  input [16:0] \port$2629$0 ;
-  wire [16:0] \port$2629$0 ;
+  input \port$2588$0 ;
+  wire \port$2588$0 ;
+  input \port$2591$0 ;
+  wire \port$2591$0 ;
+  input \port$2594$0 ;
+  wire \port$2594$0 ;
+  input \port$2597$0 ;
+  wire \port$2597$0 ;
+  input \port$2600$0 ;
+  wire \port$2600$0 ;
+  input \port$2603$0 ;
+  wire \port$2603$0 ;
+  input \port$2606$0 ;
+  wire \port$2606$0 ;
+  input \port$2609$0 ;
+  wire \port$2609$0 ;
+  input \port$2612$0 ;
+  wire \port$2612$0 ;
+  input \port$2615$0 ;
+  wire \port$2615$0 ;
+  input \port$2618$0 ;
+  wire \port$2618$0 ;
+  input \port$2621$0 ;
+  wire \port$2621$0 ;
+  input \port$2624$0 ;
+  wire \port$2624$0 ;
+  input \port$2627$0 ;
+  wire \port$2627$0 ;
+  input \port$2630$0 ;
+  wire \port$2630$0 ;
+  input [16:0] \port$2637$0 ;
+  wire [16:0] \port$2637$0 ;
   input \soft ;
   wire \soft ;
   input start;
   wire start;
-  input \port$7373$0 ;
-  wire \port$7373$0 ;
+  input \port$7381$0 ;
+  wire \port$7381$0 ;
   output [15:0] a;
   reg [15:0] a = 16'h0000;
-  output [17:0] \port$7394$0 ;
-  wire [17:0] \port$7394$0 ;
+  output [17:0] \port$7402$0 ;
+  wire [17:0] \port$7402$0 ;
   output done;
   reg done = 1'h0;
   input clk;
@@ -23768,7 +23772,7 @@ module \rrt_axi.system.core1.sampler.mul (rst, \port$2580$0 , \port$2583$0 , \po
   assign \$4  = a[1] ? \$2  : { 2'h0, \$3  };
   assign total = acc + \$4 ;
   assign \$5  = ! fsm_state;
-  assign \$8  = { \port$2629$0 [16], \port$2629$0  } + \$7 ;
+  assign \$8  = { \port$2637$0 [16], \port$2637$0  } + \$7 ;
   assign \$10  = count + 1'h1;
   assign \$11  = count == 3'h7;
   always @(posedge clk)
@@ -23803,7 +23807,7 @@ module \rrt_axi.system.core1.sampler.mul (rst, \port$2580$0 , \port$2583$0 , \po
     casez (fsm_state)
       1'h0:
           if (start) begin
-            \$12  = { \port$2622$0 , \port$2619$0 , \port$2616$0 , \port$2613$0 , \port$2610$0 , \port$2607$0 , \port$2604$0 , \port$2601$0 , \port$2598$0 , \port$2595$0 , \port$2592$0 , \port$2589$0 , \port$2586$0 , \port$2583$0 , \port$2580$0 , \port$7373$0  };
+            \$12  = { \port$2630$0 , \port$2627$0 , \port$2624$0 , \port$2621$0 , \port$2618$0 , \port$2615$0 , \port$2612$0 , \port$2609$0 , \port$2606$0 , \port$2603$0 , \port$2600$0 , \port$2597$0 , \port$2594$0 , \port$2591$0 , \port$2588$0 , \port$7381$0  };
           end
       1'h1:
           \$12  = { total[1:0], a[15:2] };
@@ -23821,7 +23825,7 @@ module \rrt_axi.system.core1.sampler.mul (rst, \port$2580$0 , \port$2583$0 , \po
     casez (fsm_state)
       1'h0:
           if (start) begin
-            \$13  = { \port$2629$0 [16], \port$2629$0  };
+            \$13  = { \port$2637$0 [16], \port$2637$0  };
           end
     endcase
     if (\soft ) begin
@@ -23928,12 +23932,12 @@ module \rrt_axi.system.core1.sampler.mul (rst, \port$2580$0 , \port$2583$0 , \po
     end
   end
   assign p = { acc[17:0], a };
-  assign \a$11  = { \port$2622$0 , \port$2619$0 , \port$2616$0 , \port$2613$0 , \port$2610$0 , \port$2607$0 , \port$2604$0 , \port$2601$0 , \port$2598$0 , \port$2595$0 , \port$2592$0 , \port$2589$0 , \port$2586$0 , \port$2583$0 , \port$2580$0 , \port$7373$0  };
-  assign b = { \port$2629$0 [16], \port$2629$0  };
-  assign \port$7394$0  = acc[17:0];
+  assign \a$11  = { \port$2630$0 , \port$2627$0 , \port$2624$0 , \port$2621$0 , \port$2618$0 , \port$2615$0 , \port$2612$0 , \port$2609$0 , \port$2606$0 , \port$2603$0 , \port$2600$0 , \port$2597$0 , \port$2594$0 , \port$2591$0 , \port$2588$0 , \port$7381$0  };
+  assign b = { \port$2637$0 [16], \port$2637$0  };
+  assign \port$7402$0  = acc[17:0];
   assign \$1  = { b1, 1'h0 };
   assign \$6  = fsm_state;
-  assign \$7  = { \port$2629$0 [16], \port$2629$0 , 1'h0 };
+  assign \$7  = { \port$2637$0 [16], \port$2637$0 , 1'h0 };
   assign \$9  = { 2'h0, total[20:2] };
 endmodule
 
@@ -29517,7 +29521,7 @@ module \rrt_axi.system.core1.tree.fifo (rst, w_en, r_en, r_rdy, r_data, \soft , 
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5137$0 , \port$5141$0 , map_data, \soft , \config , stop, nodes__payload, nodes__valid, \done$81 , map__en, clk);
+module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5145$0 , \port$5149$0 , map_data, \soft , \config , stop, nodes__payload, nodes__valid, \done$81 , map__en, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$21  = 0;
   input rst;
   wire rst;
@@ -29525,10 +29529,10 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5137$0 , \port$514
   wire start;
   input nodes__ready;
   wire nodes__ready;
-  output [6:0] \port$5137$0 ;
-  wire [6:0] \port$5137$0 ;
-  output [6:0] \port$5141$0 ;
-  wire [6:0] \port$5141$0 ;
+  output [6:0] \port$5145$0 ;
+  wire [6:0] \port$5145$0 ;
+  output [6:0] \port$5149$0 ;
+  wire [6:0] \port$5149$0 ;
   input map_data;
   wire map_data;
   input \soft ;
@@ -29537,8 +29541,8 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5137$0 , \port$514
   wire [399:0] \config ;
   input stop;
   wire stop;
-  output [99:0] nodes__payload;
-  wire [99:0] nodes__payload;
+  output [65:0] nodes__payload;
+  wire [65:0] nodes__payload;
   output nodes__valid;
   reg nodes__valid;
   output \done$81 ;
@@ -29748,10 +29752,10 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5137$0 , \port$514
   wire [1:0] \nodes__payload.core ;
   wire [8:0] \nodes__payload.index ;
   wire [8:0] \nodes__payload.parent ;
-  wire [79:0] \nodes__payload.state ;
+  wire [45:0] \nodes__payload.state ;
   wire signed [15:0] \nodes__payload.state.theta ;
-  wire signed [31:0] \nodes__payload.state.x ;
-  wire signed [31:0] \nodes__payload.state.y ;
+  wire [14:0] \nodes__payload.state.x ;
+  wire [14:0] \nodes__payload.state.y ;
   wire [63:0] p0;
   wire signed [31:0] \p0[0] ;
   wire signed [31:0] \p0[1] ;
@@ -29785,14 +29789,14 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5137$0 , \port$514
   wire signed [31:0] \r_state.y ;
   wire ready;
   wire \ready$65 ;
-  wire [99:0] rec;
+  wire [65:0] rec;
   wire [1:0] \rec.core ;
   wire [8:0] \rec.index ;
   wire [8:0] \rec.parent ;
-  wire [79:0] \rec.state ;
+  wire [45:0] \rec.state ;
   wire signed [15:0] \rec.state.theta ;
-  wire signed [31:0] \rec.state.x ;
-  wire signed [31:0] \rec.state.y ;
+  wire [14:0] \rec.state.x ;
+  wire [14:0] \rec.state.y ;
   reg [31:0] rejections = 32'd0;
   reg running = 1'h0;
   reg s_hold;
@@ -29970,8 +29974,8 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5137$0 , \port$514
     .map_en(map__en),
     .p0(p0),
     .p1(p1),
-    .\port$5137$0 (\$117 ),
-    .\port$5141$0 (\$118 ),
+    .\port$5145$0 (\$117 ),
+    .\port$5149$0 (\$118 ),
     .rst(rst),
     .\soft (\soft ),
     .start(\start$70 )
@@ -29982,7 +29986,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5137$0 , \port$514
     .init(init),
     .\new (\new ),
     .node(node),
-    .\port$6796$320 (\config [367:320]),
+    .\port$6804$320 (\config [367:320]),
     .ready(\ready$65 ),
     .rst(rst),
     .sample(sample),
@@ -29992,7 +29996,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5137$0 , \port$514
   \rrt_axi.system.core2.sampler  sampler (
     .clk(clk),
     .load(load),
-    .\port$6796$112 (\config [319:112]),
+    .\port$6804$112 (\config [319:112]),
     .rst(rst),
     .sample__payload(q_sample),
     .sample__ready(sample__ready),
@@ -31183,8 +31187,8 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5137$0 , \port$514
   assign pend_state = ins_state;
   assign c_state = ins_state;
   assign pend_index = c_index;
-  assign \port$5137$0  = \$117 ;
-  assign \port$5141$0  = \$118 ;
+  assign \port$5145$0  = \$117 ;
+  assign \port$5149$0  = \$118 ;
   assign \config.seed  = \config [31:0];
   assign \config.start  = \config [111:32];
   assign \config.start.x  = \config [63:32];
@@ -31227,17 +31231,17 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5137$0 , \port$514
   assign \nodes__payload.core  = nodes__payload[1:0];
   assign \nodes__payload.index  = nodes__payload[10:2];
   assign \nodes__payload.parent  = nodes__payload[19:11];
-  assign \nodes__payload.state  = nodes__payload[99:20];
-  assign \nodes__payload.state.x  = nodes__payload[51:20];
-  assign \nodes__payload.state.y  = nodes__payload[83:52];
-  assign \nodes__payload.state.theta  = nodes__payload[99:84];
+  assign \nodes__payload.state  = nodes__payload[65:20];
+  assign \nodes__payload.state.x  = nodes__payload[34:20];
+  assign \nodes__payload.state.y  = nodes__payload[49:35];
+  assign \nodes__payload.state.theta  = nodes__payload[65:50];
   assign \rec.core  = nodes__payload[1:0];
   assign \rec.index  = nodes__payload[10:2];
   assign \rec.parent  = nodes__payload[19:11];
-  assign \rec.state  = nodes__payload[99:20];
-  assign \rec.state.x  = nodes__payload[51:20];
-  assign \rec.state.y  = nodes__payload[83:52];
-  assign \rec.state.theta  = nodes__payload[99:84];
+  assign \rec.state  = nodes__payload[65:20];
+  assign \rec.state.x  = nodes__payload[34:20];
+  assign \rec.state.y  = nodes__payload[49:35];
+  assign \rec.state.theta  = nodes__payload[65:50];
   assign \ins_state.x  = ins_state[31:0];
   assign \ins_state.y  = ins_state[63:32];
   assign \ins_state.theta  = ins_state[79:64];
@@ -31265,7 +31269,9 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5137$0 , \port$514
   assign \s_node.x  = s_node[31:0];
   assign \s_node.y  = s_node[63:32];
   assign \s_node.theta  = s_node[79:64];
-  assign nodes__payload[99:20] = ins_state;
+  assign nodes__payload[65:50] = ins_state[79:64];
+  assign nodes__payload[49:35] = ins_state[46:32];
+  assign nodes__payload[34:20] = ins_state[14:0];
   assign nodes__payload[19:11] = parent;
   assign nodes__payload[10:2] = c_index;
   assign nodes__payload[1:0] = 2'h2;
@@ -31276,14 +31282,14 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5137$0 , \port$514
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core2.col (rst, \port$5137$0 , \port$5141$0 , map_data, \soft , p0, p1, start, map_en, done, free, clk);
+module \rrt_axi.system.core2.col (rst, \port$5145$0 , \port$5149$0 , map_data, \soft , p0, p1, start, map_en, done, free, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$22  = 0;
   input rst;
   wire rst;
-  output [6:0] \port$5137$0 ;
-  wire [6:0] \port$5137$0 ;
-  output [6:0] \port$5141$0 ;
-  wire [6:0] \port$5141$0 ;
+  output [6:0] \port$5145$0 ;
+  wire [6:0] \port$5145$0 ;
+  output [6:0] \port$5149$0 ;
+  wire [6:0] \port$5149$0 ;
   input map_data;
   wire map_data;
   input \soft ;
@@ -31992,8 +31998,8 @@ module \rrt_axi.system.core2.col (rst, \port$5137$0 , \port$5141$0 , map_data, \
   assign nc0 = \$26 [8:0];
   assign nc1 = \$30 [8:0];
   assign map_addr = { \$30 [6:0], \$26 [6:0] };
-  assign \port$5137$0  = \$26 [6:0];
-  assign \port$5141$0  = \$30 [6:0];
+  assign \port$5145$0  = \$26 [6:0];
+  assign \port$5149$0  = \$30 [6:0];
   assign \p0[0]  = p0[31:0];
   assign \p0[1]  = p0[63:32];
   assign \p1[0]  = p1[31:0];
@@ -32020,14 +32026,14 @@ module \rrt_axi.system.core2.col (rst, \port$5137$0 , \port$5141$0 , map_data, \
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core2.ext (rst, \soft , \port$6796$320 , init, start, sample, node, ready, \done$28 , \new , clk);
+module \rrt_axi.system.core2.ext (rst, \soft , \port$6804$320 , init, start, sample, node, ready, \done$28 , \new , clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$23  = 0;
   input rst;
   wire rst;
   input \soft ;
   wire \soft ;
-  input [47:0] \port$6796$320 ;
-  wire [47:0] \port$6796$320 ;
+  input [47:0] \port$6804$320 ;
+  wire [47:0] \port$6804$320 ;
   input init;
   wire init;
   input start;
@@ -32175,44 +32181,44 @@ module \rrt_axi.system.core2.ext (rst, \soft , \port$6796$320 , init, start, sam
   assign \$29  = $signed(angle) - $signed(node[79:64]);
   assign \$30  = \$26  ? \$28  : { \$29 [16], \$29  };
   assign \$31  = \$22  ? \$24  : \$30 ;
-  assign \$32  = $signed(dth) > $signed(\port$6796$320 [47:32]);
-  assign \$33  = - $signed(\port$6796$320 [47:32]);
+  assign \$32  = $signed(dth) > $signed(\port$6804$320 [47:32]);
+  assign \$33  = - $signed(\port$6804$320 [47:32]);
   assign \$34  = $signed(dth) < $signed(\$33 );
-  assign \$35  = - $signed(\port$6796$320 [47:32]);
+  assign \$35  = - $signed(\port$6804$320 [47:32]);
   assign \$36  = \$34  ? \$35  : { dth[15], dth };
-  assign \$37  = \$32  ? { \port$6796$320 [47], \port$6796$320 [47:32] } : \$36 ;
+  assign \$37  = \$32  ? { \port$6804$320 [47], \port$6804$320 [47:32] } : \$36 ;
   assign \$38  = $signed(node[79:64]) + $signed(\$37 );
   assign \$39  = $signed(\$38 ) > $signed(16'h6488);
-  assign \$40  = $signed(dth) > $signed(\port$6796$320 [47:32]);
-  assign \$41  = - $signed(\port$6796$320 [47:32]);
+  assign \$40  = $signed(dth) > $signed(\port$6804$320 [47:32]);
+  assign \$41  = - $signed(\port$6804$320 [47:32]);
   assign \$42  = $signed(dth) < $signed(\$41 );
-  assign \$43  = - $signed(\port$6796$320 [47:32]);
+  assign \$43  = - $signed(\port$6804$320 [47:32]);
   assign \$44  = \$42  ? \$43  : { dth[15], dth };
-  assign \$45  = \$40  ? { \port$6796$320 [47], \port$6796$320 [47:32] } : \$44 ;
+  assign \$45  = \$40  ? { \port$6804$320 [47], \port$6804$320 [47:32] } : \$44 ;
   assign \$46  = $signed(node[79:64]) + $signed(\$45 );
   assign \$47  = $signed(\$46 ) - $signed(17'h0c910);
-  assign \$48  = $signed(dth) > $signed(\port$6796$320 [47:32]);
-  assign \$49  = - $signed(\port$6796$320 [47:32]);
+  assign \$48  = $signed(dth) > $signed(\port$6804$320 [47:32]);
+  assign \$49  = - $signed(\port$6804$320 [47:32]);
   assign \$50  = $signed(dth) < $signed(\$49 );
-  assign \$51  = - $signed(\port$6796$320 [47:32]);
+  assign \$51  = - $signed(\port$6804$320 [47:32]);
   assign \$52  = \$50  ? \$51  : { dth[15], dth };
-  assign \$53  = \$48  ? { \port$6796$320 [47], \port$6796$320 [47:32] } : \$52 ;
+  assign \$53  = \$48  ? { \port$6804$320 [47], \port$6804$320 [47:32] } : \$52 ;
   assign \$54  = $signed(node[79:64]) + $signed(\$53 );
   assign \$55  = $signed(\$54 ) < $signed(16'h9b78);
-  assign \$56  = $signed(dth) > $signed(\port$6796$320 [47:32]);
-  assign \$57  = - $signed(\port$6796$320 [47:32]);
+  assign \$56  = $signed(dth) > $signed(\port$6804$320 [47:32]);
+  assign \$57  = - $signed(\port$6804$320 [47:32]);
   assign \$58  = $signed(dth) < $signed(\$57 );
-  assign \$59  = - $signed(\port$6796$320 [47:32]);
+  assign \$59  = - $signed(\port$6804$320 [47:32]);
   assign \$60  = \$58  ? \$59  : { dth[15], dth };
-  assign \$61  = \$56  ? { \port$6796$320 [47], \port$6796$320 [47:32] } : \$60 ;
+  assign \$61  = \$56  ? { \port$6804$320 [47], \port$6804$320 [47:32] } : \$60 ;
   assign \$62  = $signed(node[79:64]) + $signed(\$61 );
   assign \$63  = $signed(\$62 ) + $signed(17'h0c910);
-  assign \$64  = $signed(dth) > $signed(\port$6796$320 [47:32]);
-  assign \$65  = - $signed(\port$6796$320 [47:32]);
+  assign \$64  = $signed(dth) > $signed(\port$6804$320 [47:32]);
+  assign \$65  = - $signed(\port$6804$320 [47:32]);
   assign \$66  = $signed(dth) < $signed(\$65 );
-  assign \$67  = - $signed(\port$6796$320 [47:32]);
+  assign \$67  = - $signed(\port$6804$320 [47:32]);
   assign \$68  = \$66  ? \$67  : { dth[15], dth };
-  assign \$69  = \$64  ? { \port$6796$320 [47], \port$6796$320 [47:32] } : \$68 ;
+  assign \$69  = \$64  ? { \port$6804$320 [47], \port$6804$320 [47:32] } : \$68 ;
   assign \$70  = $signed(node[79:64]) + $signed(\$69 );
   assign \$71  = \$55  ? \$63  : { \$70 [17], \$70  };
   assign \$72  = \$39  ? \$47  : \$71 ;
@@ -32265,10 +32271,10 @@ module \rrt_axi.system.core2.ext (rst, \soft , \port$6796$320 , init, start, sam
   );
   \rrt_axi.system.core2.ext.pre  pre (
     .a(\$82 ),
-    .\a$11 (\port$6796$320 [13:0]),
+    .\a$11 (\port$6804$320 [13:0]),
     .clk(clk),
     .done(\done$29 ),
-    .\port$8026$0 (\$83 ),
+    .\port$8034$0 (\$83 ),
     .rst(rst),
     .\soft (\soft ),
     .start(\start$8 )
@@ -32614,11 +32620,11 @@ module \rrt_axi.system.core2.ext (rst, \soft , \port$6796$320 , init, start, sam
       \$81  = 80'h00000000000000000000;
     end
   end
-  assign a = \port$6796$320 [13:0];
-  assign step = \port$6796$320 [31:0];
+  assign a = \port$6804$320 [13:0];
+  assign step = \port$6804$320 [31:0];
   assign b = 17'h136ea;
   assign p = { \$83 , \$82  };
-  assign max_turn = \port$6796$320 [47:32];
+  assign max_turn = \port$6804$320 [47:32];
   assign \sample[0]  = sample[31:0];
   assign \sample[1]  = sample[63:32];
   assign \node.x  = node[31:0];
@@ -33290,7 +33296,7 @@ module \rrt_axi.system.core2.ext.cordic (rst, angle, x_out, y_out, \soft , start
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core2.ext.pre (rst, \soft , \a$11 , start, a, \port$8026$0 , done, clk);
+module \rrt_axi.system.core2.ext.pre (rst, \soft , \a$11 , start, a, \port$8034$0 , done, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$25  = 0;
   input rst;
   wire rst;
@@ -33302,8 +33308,8 @@ module \rrt_axi.system.core2.ext.pre (rst, \soft , \a$11 , start, a, \port$8026$
   wire start;
   output [13:0] a;
   reg [13:0] a = 14'h0000;
-  output [16:0] \port$8026$0 ;
-  wire [16:0] \port$8026$0 ;
+  output [16:0] \port$8034$0 ;
+  wire [16:0] \port$8034$0 ;
   output done;
   reg done = 1'h0;
   input clk;
@@ -33500,7 +33506,7 @@ module \rrt_axi.system.core2.ext.pre (rst, \soft , \a$11 , start, a, \port$8026$
   end
   assign p = { acc[16:0], a };
   assign b = 17'h136ea;
-  assign \port$8026$0  = acc[16:0];
+  assign \port$8034$0  = acc[16:0];
   assign \$1  = { b1, 1'h0 };
   assign \$6  = fsm_state;
   assign \$7  = 18'h26dd4;
@@ -33509,7 +33515,7 @@ module \rrt_axi.system.core2.ext.pre (rst, \soft , \a$11 , start, a, \port$8026$
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core2.sampler (rst, \soft , seed, \port$6796$112 , sample__ready, load, sample__payload, sample__valid, clk);
+module \rrt_axi.system.core2.sampler (rst, \soft , seed, \port$6804$112 , sample__ready, load, sample__payload, sample__valid, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$26  = 0;
   input rst;
   wire rst;
@@ -33517,8 +33523,8 @@ module \rrt_axi.system.core2.sampler (rst, \soft , seed, \port$6796$112 , sample
   wire \soft ;
   input [31:0] seed;
   wire [31:0] seed;
-  input [207:0] \port$6796$112 ;
-  wire [207:0] \port$6796$112 ;
+  input [207:0] \port$6804$112 ;
+  wire [207:0] \port$6804$112 ;
   input sample__ready;
   wire sample__ready;
   input load;
@@ -33629,9 +33635,9 @@ module \rrt_axi.system.core2.sampler (rst, \soft , seed, \port$6796$112 , sample
   assign \$32  = lfsr_step14[0] ? 32'd2149580803 : 32'd0;
   assign lfsr_step15 = \$31  ^ \$32 ;
   assign \$33  = hi - lo;
-  assign use_goal = u < \port$6796$112 [207:192];
-  assign \$34  = use_goal ? \port$6796$112 [142:128] : coord0;
-  assign \$35  = use_goal ? \port$6796$112 [174:160] : coord1;
+  assign use_goal = u < \port$6804$112 [207:192];
+  assign \$34  = use_goal ? \port$6804$112 [142:128] : coord0;
+  assign \$35  = use_goal ? \port$6804$112 [174:160] : coord1;
   assign \$36  = ! fsm_state;
   assign \$37  = fsm_state == 1'h1;
   assign \$38  = fsm_state == 2'h2;
@@ -33686,24 +33692,24 @@ module \rrt_axi.system.core2.sampler (rst, \soft , seed, \port$6796$112 , sample
     .a(\$53 ),
     .clk(clk),
     .done(done),
-    .\port$4019$0 (lfsr_step0[0]),
-    .\port$4022$0 (lfsr_step1[0]),
-    .\port$4025$0 (lfsr_step2[0]),
-    .\port$4028$0 (lfsr_step3[0]),
-    .\port$4031$0 (lfsr_step4[0]),
-    .\port$4034$0 (lfsr_step5[0]),
-    .\port$4037$0 (lfsr_step6[0]),
-    .\port$4040$0 (lfsr_step7[0]),
-    .\port$4043$0 (lfsr_step8[0]),
-    .\port$4046$0 (lfsr_step9[0]),
-    .\port$4049$0 (lfsr_step10[0]),
-    .\port$4052$0 (lfsr_step11[0]),
-    .\port$4055$0 (lfsr_step12[0]),
-    .\port$4058$0 (lfsr_step13[0]),
-    .\port$4061$0 (lfsr_step14[0]),
-    .\port$4068$0 (\$33 ),
-    .\port$7758$0 (state[0]),
-    .\port$7779$0 (\$54 ),
+    .\port$4027$0 (lfsr_step0[0]),
+    .\port$4030$0 (lfsr_step1[0]),
+    .\port$4033$0 (lfsr_step2[0]),
+    .\port$4036$0 (lfsr_step3[0]),
+    .\port$4039$0 (lfsr_step4[0]),
+    .\port$4042$0 (lfsr_step5[0]),
+    .\port$4045$0 (lfsr_step6[0]),
+    .\port$4048$0 (lfsr_step7[0]),
+    .\port$4051$0 (lfsr_step8[0]),
+    .\port$4054$0 (lfsr_step9[0]),
+    .\port$4057$0 (lfsr_step10[0]),
+    .\port$4060$0 (lfsr_step11[0]),
+    .\port$4063$0 (lfsr_step12[0]),
+    .\port$4066$0 (lfsr_step13[0]),
+    .\port$4069$0 (lfsr_step14[0]),
+    .\port$4076$0 (\$33 ),
+    .\port$7766$0 (state[0]),
+    .\port$7787$0 (\$54 ),
     .rst(rst),
     .\soft (\soft ),
     .start(start)
@@ -33713,9 +33719,9 @@ module \rrt_axi.system.core2.sampler (rst, \soft , seed, \port$6796$112 , sample
     (* full_case = 1 *)
     casez (axis)
       1'h0:
-          lo = \port$6796$112 [14:0];
+          lo = \port$6804$112 [14:0];
       1'h1:
-          lo = \port$6796$112 [46:32];
+          lo = \port$6804$112 [46:32];
     endcase
   end
   always @* begin
@@ -33723,9 +33729,9 @@ module \rrt_axi.system.core2.sampler (rst, \soft , seed, \port$6796$112 , sample
     (* full_case = 1 *)
     casez (axis)
       1'h0:
-          hi = \port$6796$112 [79:64];
+          hi = \port$6804$112 [79:64];
       1'h1:
-          hi = \port$6796$112 [111:96];
+          hi = \port$6804$112 [111:96];
     endcase
   end
   always @* begin
@@ -33958,22 +33964,22 @@ module \rrt_axi.system.core2.sampler (rst, \soft , seed, \port$6796$112 , sample
       \$52  = 15'h0000;
     end
   end
-  assign \lo$19  = \port$6796$112 [63:0];
-  assign \hi$21  = \port$6796$112 [127:64];
+  assign \lo$19  = \port$6804$112 [63:0];
+  assign \hi$21  = \port$6804$112 [127:64];
   assign span = { \$33 [16], \$33  };
   assign a = { lfsr_step14[0], lfsr_step13[0], lfsr_step12[0], lfsr_step11[0], lfsr_step10[0], lfsr_step9[0], lfsr_step8[0], lfsr_step7[0], lfsr_step6[0], lfsr_step5[0], lfsr_step4[0], lfsr_step3[0], lfsr_step2[0], lfsr_step1[0], lfsr_step0[0], state[0] };
   assign b = { \$33 [16], \$33  };
-  assign goal_bias = \port$6796$112 [207:192];
-  assign goal = \port$6796$112 [191:128];
+  assign goal_bias = \port$6804$112 [207:192];
+  assign goal = \port$6804$112 [191:128];
   assign p = { \$54 , \$53  };
-  assign \lo$19[0]  = \port$6796$112 [31:0];
-  assign \lo$19[1]  = \port$6796$112 [63:32];
-  assign \hi$21[0]  = \port$6796$112 [95:64];
-  assign \hi$21[1]  = \port$6796$112 [127:96];
+  assign \lo$19[0]  = \port$6804$112 [31:0];
+  assign \lo$19[1]  = \port$6804$112 [63:32];
+  assign \hi$21[0]  = \port$6804$112 [95:64];
+  assign \hi$21[1]  = \port$6804$112 [127:96];
   assign \sample__payload[0]  = sample__payload[31:0];
   assign \sample__payload[1]  = sample__payload[63:32];
-  assign \goal[0]  = \port$6796$112 [159:128];
-  assign \goal[1]  = \port$6796$112 [191:160];
+  assign \goal[0]  = \port$6804$112 [159:128];
+  assign \goal[1]  = \port$6804$112 [191:160];
   assign sample__payload[63:32] = { 17'h00000, \$35  };
   assign sample__payload[31:0] = { 17'h00000, \$34  };
   assign \$1  = { 1'h0, state[31:1] };
@@ -33998,53 +34004,53 @@ module \rrt_axi.system.core2.sampler (rst, \soft , seed, \port$6796$112 , sample
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core2.sampler.mul (rst, \port$4019$0 , \port$4022$0 , \port$4025$0 , \port$4028$0 , \port$4031$0 , \port$4034$0 , \port$4037$0 , \port$4040$0 , \port$4043$0 , \port$4046$0 , \port$4049$0 , \port$4052$0 , \port$4055$0 , \port$4058$0 , \port$4061$0 , \port$4068$0 , \soft , start, \port$7758$0 , a
-, \port$7779$0 , done, clk);
+module \rrt_axi.system.core2.sampler.mul (rst, \port$4027$0 , \port$4030$0 , \port$4033$0 , \port$4036$0 , \port$4039$0 , \port$4042$0 , \port$4045$0 , \port$4048$0 , \port$4051$0 , \port$4054$0 , \port$4057$0 , \port$4060$0 , \port$4063$0 , \port$4066$0 , \port$4069$0 , \port$4076$0 , \soft , start, \port$7766$0 , a
+, \port$7787$0 , done, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$27  = 0;
   input rst;
   wire rst;
-  input \port$4019$0 ;
-  wire \port$4019$0 ;
-  input \port$4022$0 ;
-  wire \port$4022$0 ;
-  input \port$4025$0 ;
-  wire \port$4025$0 ;
-  input \port$4028$0 ;
-  wire \port$4028$0 ;
-  input \port$4031$0 ;
-  wire \port$4031$0 ;
-  input \port$4034$0 ;
-  wire \port$4034$0 ;
-  input \port$4037$0 ;
-  wire \port$4037$0 ;
-  input \port$4040$0 ;
-  wire \port$4040$0 ;
-  input \port$4043$0 ;
-  wire \port$4043$0 ;
-  input \port$4046$0 ;
-  wire \port$4046$0 ;
-  input \port$4049$0 ;
-  wire \port$4049$0 ;
-  input \port$4052$0 ;
-  wire \port$4052$0 ;
-  input \port$4055$0 ;
-  wire \port$4055$0 ;
-  input \port$4058$0 ;
-  wire \port$4058$0 ;
-  input \port$4061$0 ;
-  wire \port$4061$0 ;
-  input [16:0] \port$4068$0 ;
-  wire [16:0] \port$4068$0 ;
+  input \port$4027$0 ;
+  wire \port$4027$0 ;
+  input \port$4030$0 ;
+  wire \port$4030$0 ;
+  input \port$4033$0 ;
+  wire \port$4033$0 ;
+  input \port$4036$0 ;
+  wire \port$4036$0 ;
+  input \port$4039$0 ;
+  wire \port$4039$0 ;
+  input \port$4042$0 ;
+  wire \port$4042$0 ;
+  input \port$4045$0 ;
+  wire \port$4045$0 ;
+  input \port$4048$0 ;
+  wire \port$4048$0 ;
+  input \port$4051$0 ;
+  wire \port$4051$0 ;
+  input \port$4054$0 ;
+  wire \port$4054$0 ;
+  input \port$4057$0 ;
+  wire \port$4057$0 ;
+  input \port$4060$0 ;
+  wire \port$4060$0 ;
+  input \port$4063$0 ;
+  wire \port$4063$0 ;
+  input \port$4066$0 ;
+  wire \port$4066$0 ;
+  input \port$4069$0 ;
+  wire \port$4069$0 ;
+  input [16:0] \port$4076$0 ;
+  wire [16:0] \port$4076$0 ;
   input \soft ;
   wire \soft ;
   input start;
   wire start;
-  input \port$7758$0 ;
-  wire \port$7758$0 ;
+  input \port$7766$0 ;
+  wire \port$7766$0 ;
   output [15:0] a;
   reg [15:0] a = 16'h0000;
-  output [17:0] \port$7779$0 ;
-  wire [17:0] \port$7779$0 ;
+  output [17:0] \port$7787$0 ;
+  wire [17:0] \port$7787$0 ;
   output done;
   reg done = 1'h0;
   input clk;
@@ -34082,7 +34088,7 @@ module \rrt_axi.system.core2.sampler.mul (rst, \port$4019$0 , \port$4022$0 , \po
   assign \$4  = a[1] ? \$2  : { 2'h0, \$3  };
   assign total = acc + \$4 ;
   assign \$5  = ! fsm_state;
-  assign \$8  = { \port$4068$0 [16], \port$4068$0  } + \$7 ;
+  assign \$8  = { \port$4076$0 [16], \port$4076$0  } + \$7 ;
   assign \$10  = count + 1'h1;
   assign \$11  = count == 3'h7;
   always @(posedge clk)
@@ -34117,7 +34123,7 @@ module \rrt_axi.system.core2.sampler.mul (rst, \port$4019$0 , \port$4022$0 , \po
     casez (fsm_state)
       1'h0:
           if (start) begin
-            \$12  = { \port$4061$0 , \port$4058$0 , \port$4055$0 , \port$4052$0 , \port$4049$0 , \port$4046$0 , \port$4043$0 , \port$4040$0 , \port$4037$0 , \port$4034$0 , \port$4031$0 , \port$4028$0 , \port$4025$0 , \port$4022$0 , \port$4019$0 , \port$7758$0  };
+            \$12  = { \port$4069$0 , \port$4066$0 , \port$4063$0 , \port$4060$0 , \port$4057$0 , \port$4054$0 , \port$4051$0 , \port$4048$0 , \port$4045$0 , \port$4042$0 , \port$4039$0 , \port$4036$0 , \port$4033$0 , \port$4030$0 , \port$4027$0 , \port$7766$0  };
           end
       1'h1:
           \$12  = { total[1:0], a[15:2] };
@@ -34135,7 +34141,7 @@ module \rrt_axi.system.core2.sampler.mul (rst, \port$4019$0 , \port$4022$0 , \po
     casez (fsm_state)
       1'h0:
           if (start) begin
-            \$13  = { \port$4068$0 [16], \port$4068$0  };
+            \$13  = { \port$4076$0 [16], \port$4076$0  };
           end
     endcase
     if (\soft ) begin
@@ -34242,12 +34248,12 @@ module \rrt_axi.system.core2.sampler.mul (rst, \port$4019$0 , \port$4022$0 , \po
     end
   end
   assign p = { acc[17:0], a };
-  assign \a$11  = { \port$4061$0 , \port$4058$0 , \port$4055$0 , \port$4052$0 , \port$4049$0 , \port$4046$0 , \port$4043$0 , \port$4040$0 , \port$4037$0 , \port$4034$0 , \port$4031$0 , \port$4028$0 , \port$4025$0 , \port$4022$0 , \port$4019$0 , \port$7758$0  };
-  assign b = { \port$4068$0 [16], \port$4068$0  };
-  assign \port$7779$0  = acc[17:0];
+  assign \a$11  = { \port$4069$0 , \port$4066$0 , \port$4063$0 , \port$4060$0 , \port$4057$0 , \port$4054$0 , \port$4051$0 , \port$4048$0 , \port$4045$0 , \port$4042$0 , \port$4039$0 , \port$4036$0 , \port$4033$0 , \port$4030$0 , \port$4027$0 , \port$7766$0  };
+  assign b = { \port$4076$0 [16], \port$4076$0  };
+  assign \port$7787$0  = acc[17:0];
   assign \$1  = { b1, 1'h0 };
   assign \$6  = fsm_state;
-  assign \$7  = { \port$4068$0 [16], \port$4068$0 , 1'h0 };
+  assign \$7  = { \port$4076$0 [16], \port$4076$0 , 1'h0 };
   assign \$9  = { 2'h0, total[20:2] };
 endmodule
 
@@ -39831,7 +39837,7 @@ module \rrt_axi.system.core2.tree.fifo (rst, w_en, r_en, r_rdy, r_data, \soft , 
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6576$0 , \port$6580$0 , map_data, \soft , \config , stop, nodes__payload, nodes__valid, \done$81 , map__en, clk);
+module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6584$0 , \port$6588$0 , map_data, \soft , \config , stop, nodes__payload, nodes__valid, \done$81 , map__en, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$30  = 0;
   input rst;
   wire rst;
@@ -39839,10 +39845,10 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6576$0 , \port$658
   wire start;
   input nodes__ready;
   wire nodes__ready;
-  output [6:0] \port$6576$0 ;
-  wire [6:0] \port$6576$0 ;
-  output [6:0] \port$6580$0 ;
-  wire [6:0] \port$6580$0 ;
+  output [6:0] \port$6584$0 ;
+  wire [6:0] \port$6584$0 ;
+  output [6:0] \port$6588$0 ;
+  wire [6:0] \port$6588$0 ;
   input map_data;
   wire map_data;
   input \soft ;
@@ -39851,8 +39857,8 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6576$0 , \port$658
   wire [399:0] \config ;
   input stop;
   wire stop;
-  output [99:0] nodes__payload;
-  wire [99:0] nodes__payload;
+  output [65:0] nodes__payload;
+  wire [65:0] nodes__payload;
   output nodes__valid;
   reg nodes__valid;
   output \done$81 ;
@@ -40062,10 +40068,10 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6576$0 , \port$658
   wire [1:0] \nodes__payload.core ;
   wire [8:0] \nodes__payload.index ;
   wire [8:0] \nodes__payload.parent ;
-  wire [79:0] \nodes__payload.state ;
+  wire [45:0] \nodes__payload.state ;
   wire signed [15:0] \nodes__payload.state.theta ;
-  wire signed [31:0] \nodes__payload.state.x ;
-  wire signed [31:0] \nodes__payload.state.y ;
+  wire [14:0] \nodes__payload.state.x ;
+  wire [14:0] \nodes__payload.state.y ;
   wire [63:0] p0;
   wire signed [31:0] \p0[0] ;
   wire signed [31:0] \p0[1] ;
@@ -40099,14 +40105,14 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6576$0 , \port$658
   wire signed [31:0] \r_state.y ;
   wire ready;
   wire \ready$65 ;
-  wire [99:0] rec;
+  wire [65:0] rec;
   wire [1:0] \rec.core ;
   wire [8:0] \rec.index ;
   wire [8:0] \rec.parent ;
-  wire [79:0] \rec.state ;
+  wire [45:0] \rec.state ;
   wire signed [15:0] \rec.state.theta ;
-  wire signed [31:0] \rec.state.x ;
-  wire signed [31:0] \rec.state.y ;
+  wire [14:0] \rec.state.x ;
+  wire [14:0] \rec.state.y ;
   reg [31:0] rejections = 32'd0;
   reg running = 1'h0;
   reg s_hold;
@@ -40284,8 +40290,8 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6576$0 , \port$658
     .map_en(map__en),
     .p0(p0),
     .p1(p1),
-    .\port$6576$0 (\$117 ),
-    .\port$6580$0 (\$118 ),
+    .\port$6584$0 (\$117 ),
+    .\port$6588$0 (\$118 ),
     .rst(rst),
     .\soft (\soft ),
     .start(\start$70 )
@@ -40296,7 +40302,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6576$0 , \port$658
     .init(init),
     .\new (\new ),
     .node(node),
-    .\port$6798$320 (\config [367:320]),
+    .\port$6806$320 (\config [367:320]),
     .ready(\ready$65 ),
     .rst(rst),
     .sample(sample),
@@ -40306,7 +40312,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6576$0 , \port$658
   \rrt_axi.system.core3.sampler  sampler (
     .clk(clk),
     .load(load),
-    .\port$6798$112 (\config [319:112]),
+    .\port$6806$112 (\config [319:112]),
     .rst(rst),
     .sample__payload(q_sample),
     .sample__ready(sample__ready),
@@ -41497,8 +41503,8 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6576$0 , \port$658
   assign pend_state = ins_state;
   assign c_state = ins_state;
   assign pend_index = c_index;
-  assign \port$6576$0  = \$117 ;
-  assign \port$6580$0  = \$118 ;
+  assign \port$6584$0  = \$117 ;
+  assign \port$6588$0  = \$118 ;
   assign \config.seed  = \config [31:0];
   assign \config.start  = \config [111:32];
   assign \config.start.x  = \config [63:32];
@@ -41541,17 +41547,17 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6576$0 , \port$658
   assign \nodes__payload.core  = nodes__payload[1:0];
   assign \nodes__payload.index  = nodes__payload[10:2];
   assign \nodes__payload.parent  = nodes__payload[19:11];
-  assign \nodes__payload.state  = nodes__payload[99:20];
-  assign \nodes__payload.state.x  = nodes__payload[51:20];
-  assign \nodes__payload.state.y  = nodes__payload[83:52];
-  assign \nodes__payload.state.theta  = nodes__payload[99:84];
+  assign \nodes__payload.state  = nodes__payload[65:20];
+  assign \nodes__payload.state.x  = nodes__payload[34:20];
+  assign \nodes__payload.state.y  = nodes__payload[49:35];
+  assign \nodes__payload.state.theta  = nodes__payload[65:50];
   assign \rec.core  = nodes__payload[1:0];
   assign \rec.index  = nodes__payload[10:2];
   assign \rec.parent  = nodes__payload[19:11];
-  assign \rec.state  = nodes__payload[99:20];
-  assign \rec.state.x  = nodes__payload[51:20];
-  assign \rec.state.y  = nodes__payload[83:52];
-  assign \rec.state.theta  = nodes__payload[99:84];
+  assign \rec.state  = nodes__payload[65:20];
+  assign \rec.state.x  = nodes__payload[34:20];
+  assign \rec.state.y  = nodes__payload[49:35];
+  assign \rec.state.theta  = nodes__payload[65:50];
   assign \ins_state.x  = ins_state[31:0];
   assign \ins_state.y  = ins_state[63:32];
   assign \ins_state.theta  = ins_state[79:64];
@@ -41579,7 +41585,9 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6576$0 , \port$658
   assign \s_node.x  = s_node[31:0];
   assign \s_node.y  = s_node[63:32];
   assign \s_node.theta  = s_node[79:64];
-  assign nodes__payload[99:20] = ins_state;
+  assign nodes__payload[65:50] = ins_state[79:64];
+  assign nodes__payload[49:35] = ins_state[46:32];
+  assign nodes__payload[34:20] = ins_state[14:0];
   assign nodes__payload[19:11] = parent;
   assign nodes__payload[10:2] = c_index;
   assign nodes__payload[1:0] = 2'h3;
@@ -41590,14 +41598,14 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6576$0 , \port$658
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core3.col (rst, \port$6576$0 , \port$6580$0 , map_data, \soft , p0, p1, start, map_en, done, free, clk);
+module \rrt_axi.system.core3.col (rst, \port$6584$0 , \port$6588$0 , map_data, \soft , p0, p1, start, map_en, done, free, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$31  = 0;
   input rst;
   wire rst;
-  output [6:0] \port$6576$0 ;
-  wire [6:0] \port$6576$0 ;
-  output [6:0] \port$6580$0 ;
-  wire [6:0] \port$6580$0 ;
+  output [6:0] \port$6584$0 ;
+  wire [6:0] \port$6584$0 ;
+  output [6:0] \port$6588$0 ;
+  wire [6:0] \port$6588$0 ;
   input map_data;
   wire map_data;
   input \soft ;
@@ -42306,8 +42314,8 @@ module \rrt_axi.system.core3.col (rst, \port$6576$0 , \port$6580$0 , map_data, \
   assign nc0 = \$26 [8:0];
   assign nc1 = \$30 [8:0];
   assign map_addr = { \$30 [6:0], \$26 [6:0] };
-  assign \port$6576$0  = \$26 [6:0];
-  assign \port$6580$0  = \$30 [6:0];
+  assign \port$6584$0  = \$26 [6:0];
+  assign \port$6588$0  = \$30 [6:0];
   assign \p0[0]  = p0[31:0];
   assign \p0[1]  = p0[63:32];
   assign \p1[0]  = p1[31:0];
@@ -42334,14 +42342,14 @@ module \rrt_axi.system.core3.col (rst, \port$6576$0 , \port$6580$0 , map_data, \
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core3.ext (rst, \soft , \port$6798$320 , init, start, sample, node, ready, \done$28 , \new , clk);
+module \rrt_axi.system.core3.ext (rst, \soft , \port$6806$320 , init, start, sample, node, ready, \done$28 , \new , clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$32  = 0;
   input rst;
   wire rst;
   input \soft ;
   wire \soft ;
-  input [47:0] \port$6798$320 ;
-  wire [47:0] \port$6798$320 ;
+  input [47:0] \port$6806$320 ;
+  wire [47:0] \port$6806$320 ;
   input init;
   wire init;
   input start;
@@ -42489,44 +42497,44 @@ module \rrt_axi.system.core3.ext (rst, \soft , \port$6798$320 , init, start, sam
   assign \$29  = $signed(angle) - $signed(node[79:64]);
   assign \$30  = \$26  ? \$28  : { \$29 [16], \$29  };
   assign \$31  = \$22  ? \$24  : \$30 ;
-  assign \$32  = $signed(dth) > $signed(\port$6798$320 [47:32]);
-  assign \$33  = - $signed(\port$6798$320 [47:32]);
+  assign \$32  = $signed(dth) > $signed(\port$6806$320 [47:32]);
+  assign \$33  = - $signed(\port$6806$320 [47:32]);
   assign \$34  = $signed(dth) < $signed(\$33 );
-  assign \$35  = - $signed(\port$6798$320 [47:32]);
+  assign \$35  = - $signed(\port$6806$320 [47:32]);
   assign \$36  = \$34  ? \$35  : { dth[15], dth };
-  assign \$37  = \$32  ? { \port$6798$320 [47], \port$6798$320 [47:32] } : \$36 ;
+  assign \$37  = \$32  ? { \port$6806$320 [47], \port$6806$320 [47:32] } : \$36 ;
   assign \$38  = $signed(node[79:64]) + $signed(\$37 );
   assign \$39  = $signed(\$38 ) > $signed(16'h6488);
-  assign \$40  = $signed(dth) > $signed(\port$6798$320 [47:32]);
-  assign \$41  = - $signed(\port$6798$320 [47:32]);
+  assign \$40  = $signed(dth) > $signed(\port$6806$320 [47:32]);
+  assign \$41  = - $signed(\port$6806$320 [47:32]);
   assign \$42  = $signed(dth) < $signed(\$41 );
-  assign \$43  = - $signed(\port$6798$320 [47:32]);
+  assign \$43  = - $signed(\port$6806$320 [47:32]);
   assign \$44  = \$42  ? \$43  : { dth[15], dth };
-  assign \$45  = \$40  ? { \port$6798$320 [47], \port$6798$320 [47:32] } : \$44 ;
+  assign \$45  = \$40  ? { \port$6806$320 [47], \port$6806$320 [47:32] } : \$44 ;
   assign \$46  = $signed(node[79:64]) + $signed(\$45 );
   assign \$47  = $signed(\$46 ) - $signed(17'h0c910);
-  assign \$48  = $signed(dth) > $signed(\port$6798$320 [47:32]);
-  assign \$49  = - $signed(\port$6798$320 [47:32]);
+  assign \$48  = $signed(dth) > $signed(\port$6806$320 [47:32]);
+  assign \$49  = - $signed(\port$6806$320 [47:32]);
   assign \$50  = $signed(dth) < $signed(\$49 );
-  assign \$51  = - $signed(\port$6798$320 [47:32]);
+  assign \$51  = - $signed(\port$6806$320 [47:32]);
   assign \$52  = \$50  ? \$51  : { dth[15], dth };
-  assign \$53  = \$48  ? { \port$6798$320 [47], \port$6798$320 [47:32] } : \$52 ;
+  assign \$53  = \$48  ? { \port$6806$320 [47], \port$6806$320 [47:32] } : \$52 ;
   assign \$54  = $signed(node[79:64]) + $signed(\$53 );
   assign \$55  = $signed(\$54 ) < $signed(16'h9b78);
-  assign \$56  = $signed(dth) > $signed(\port$6798$320 [47:32]);
-  assign \$57  = - $signed(\port$6798$320 [47:32]);
+  assign \$56  = $signed(dth) > $signed(\port$6806$320 [47:32]);
+  assign \$57  = - $signed(\port$6806$320 [47:32]);
   assign \$58  = $signed(dth) < $signed(\$57 );
-  assign \$59  = - $signed(\port$6798$320 [47:32]);
+  assign \$59  = - $signed(\port$6806$320 [47:32]);
   assign \$60  = \$58  ? \$59  : { dth[15], dth };
-  assign \$61  = \$56  ? { \port$6798$320 [47], \port$6798$320 [47:32] } : \$60 ;
+  assign \$61  = \$56  ? { \port$6806$320 [47], \port$6806$320 [47:32] } : \$60 ;
   assign \$62  = $signed(node[79:64]) + $signed(\$61 );
   assign \$63  = $signed(\$62 ) + $signed(17'h0c910);
-  assign \$64  = $signed(dth) > $signed(\port$6798$320 [47:32]);
-  assign \$65  = - $signed(\port$6798$320 [47:32]);
+  assign \$64  = $signed(dth) > $signed(\port$6806$320 [47:32]);
+  assign \$65  = - $signed(\port$6806$320 [47:32]);
   assign \$66  = $signed(dth) < $signed(\$65 );
-  assign \$67  = - $signed(\port$6798$320 [47:32]);
+  assign \$67  = - $signed(\port$6806$320 [47:32]);
   assign \$68  = \$66  ? \$67  : { dth[15], dth };
-  assign \$69  = \$64  ? { \port$6798$320 [47], \port$6798$320 [47:32] } : \$68 ;
+  assign \$69  = \$64  ? { \port$6806$320 [47], \port$6806$320 [47:32] } : \$68 ;
   assign \$70  = $signed(node[79:64]) + $signed(\$69 );
   assign \$71  = \$55  ? \$63  : { \$70 [17], \$70  };
   assign \$72  = \$39  ? \$47  : \$71 ;
@@ -42579,10 +42587,10 @@ module \rrt_axi.system.core3.ext (rst, \soft , \port$6798$320 , init, start, sam
   );
   \rrt_axi.system.core3.ext.pre  pre (
     .a(\$82 ),
-    .\a$11 (\port$6798$320 [13:0]),
+    .\a$11 (\port$6806$320 [13:0]),
     .clk(clk),
     .done(\done$29 ),
-    .\port$8411$0 (\$83 ),
+    .\port$8419$0 (\$83 ),
     .rst(rst),
     .\soft (\soft ),
     .start(\start$8 )
@@ -42928,11 +42936,11 @@ module \rrt_axi.system.core3.ext (rst, \soft , \port$6798$320 , init, start, sam
       \$81  = 80'h00000000000000000000;
     end
   end
-  assign a = \port$6798$320 [13:0];
-  assign step = \port$6798$320 [31:0];
+  assign a = \port$6806$320 [13:0];
+  assign step = \port$6806$320 [31:0];
   assign b = 17'h136ea;
   assign p = { \$83 , \$82  };
-  assign max_turn = \port$6798$320 [47:32];
+  assign max_turn = \port$6806$320 [47:32];
   assign \sample[0]  = sample[31:0];
   assign \sample[1]  = sample[63:32];
   assign \node.x  = node[31:0];
@@ -43604,7 +43612,7 @@ module \rrt_axi.system.core3.ext.cordic (rst, angle, x_out, y_out, \soft , start
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core3.ext.pre (rst, \soft , \a$11 , start, a, \port$8411$0 , done, clk);
+module \rrt_axi.system.core3.ext.pre (rst, \soft , \a$11 , start, a, \port$8419$0 , done, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$34  = 0;
   input rst;
   wire rst;
@@ -43616,8 +43624,8 @@ module \rrt_axi.system.core3.ext.pre (rst, \soft , \a$11 , start, a, \port$8411$
   wire start;
   output [13:0] a;
   reg [13:0] a = 14'h0000;
-  output [16:0] \port$8411$0 ;
-  wire [16:0] \port$8411$0 ;
+  output [16:0] \port$8419$0 ;
+  wire [16:0] \port$8419$0 ;
   output done;
   reg done = 1'h0;
   input clk;
@@ -43814,7 +43822,7 @@ module \rrt_axi.system.core3.ext.pre (rst, \soft , \a$11 , start, a, \port$8411$
   end
   assign p = { acc[16:0], a };
   assign b = 17'h136ea;
-  assign \port$8411$0  = acc[16:0];
+  assign \port$8419$0  = acc[16:0];
   assign \$1  = { b1, 1'h0 };
   assign \$6  = fsm_state;
   assign \$7  = 18'h26dd4;
@@ -43823,7 +43831,7 @@ module \rrt_axi.system.core3.ext.pre (rst, \soft , \a$11 , start, a, \port$8411$
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core3.sampler (rst, \soft , seed, \port$6798$112 , sample__ready, load, sample__payload, sample__valid, clk);
+module \rrt_axi.system.core3.sampler (rst, \soft , seed, \port$6806$112 , sample__ready, load, sample__payload, sample__valid, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$35  = 0;
   input rst;
   wire rst;
@@ -43831,8 +43839,8 @@ module \rrt_axi.system.core3.sampler (rst, \soft , seed, \port$6798$112 , sample
   wire \soft ;
   input [31:0] seed;
   wire [31:0] seed;
-  input [207:0] \port$6798$112 ;
-  wire [207:0] \port$6798$112 ;
+  input [207:0] \port$6806$112 ;
+  wire [207:0] \port$6806$112 ;
   input sample__ready;
   wire sample__ready;
   input load;
@@ -43943,9 +43951,9 @@ module \rrt_axi.system.core3.sampler (rst, \soft , seed, \port$6798$112 , sample
   assign \$32  = lfsr_step14[0] ? 32'd2149580803 : 32'd0;
   assign lfsr_step15 = \$31  ^ \$32 ;
   assign \$33  = hi - lo;
-  assign use_goal = u < \port$6798$112 [207:192];
-  assign \$34  = use_goal ? \port$6798$112 [142:128] : coord0;
-  assign \$35  = use_goal ? \port$6798$112 [174:160] : coord1;
+  assign use_goal = u < \port$6806$112 [207:192];
+  assign \$34  = use_goal ? \port$6806$112 [142:128] : coord0;
+  assign \$35  = use_goal ? \port$6806$112 [174:160] : coord1;
   assign \$36  = ! fsm_state;
   assign \$37  = fsm_state == 1'h1;
   assign \$38  = fsm_state == 2'h2;
@@ -44000,24 +44008,24 @@ module \rrt_axi.system.core3.sampler (rst, \soft , seed, \port$6798$112 , sample
     .a(\$53 ),
     .clk(clk),
     .done(done),
-    .\port$5458$0 (lfsr_step0[0]),
-    .\port$5461$0 (lfsr_step1[0]),
-    .\port$5464$0 (lfsr_step2[0]),
-    .\port$5467$0 (lfsr_step3[0]),
-    .\port$5470$0 (lfsr_step4[0]),
-    .\port$5473$0 (lfsr_step5[0]),
-    .\port$5476$0 (lfsr_step6[0]),
-    .\port$5479$0 (lfsr_step7[0]),
-    .\port$5482$0 (lfsr_step8[0]),
-    .\port$5485$0 (lfsr_step9[0]),
-    .\port$5488$0 (lfsr_step10[0]),
-    .\port$5491$0 (lfsr_step11[0]),
-    .\port$5494$0 (lfsr_step12[0]),
-    .\port$5497$0 (lfsr_step13[0]),
-    .\port$5500$0 (lfsr_step14[0]),
-    .\port$5507$0 (\$33 ),
-    .\port$8143$0 (state[0]),
-    .\port$8164$0 (\$54 ),
+    .\port$5466$0 (lfsr_step0[0]),
+    .\port$5469$0 (lfsr_step1[0]),
+    .\port$5472$0 (lfsr_step2[0]),
+    .\port$5475$0 (lfsr_step3[0]),
+    .\port$5478$0 (lfsr_step4[0]),
+    .\port$5481$0 (lfsr_step5[0]),
+    .\port$5484$0 (lfsr_step6[0]),
+    .\port$5487$0 (lfsr_step7[0]),
+    .\port$5490$0 (lfsr_step8[0]),
+    .\port$5493$0 (lfsr_step9[0]),
+    .\port$5496$0 (lfsr_step10[0]),
+    .\port$5499$0 (lfsr_step11[0]),
+    .\port$5502$0 (lfsr_step12[0]),
+    .\port$5505$0 (lfsr_step13[0]),
+    .\port$5508$0 (lfsr_step14[0]),
+    .\port$5515$0 (\$33 ),
+    .\port$8151$0 (state[0]),
+    .\port$8172$0 (\$54 ),
     .rst(rst),
     .\soft (\soft ),
     .start(start)
@@ -44027,9 +44035,9 @@ module \rrt_axi.system.core3.sampler (rst, \soft , seed, \port$6798$112 , sample
     (* full_case = 1 *)
     casez (axis)
       1'h0:
-          lo = \port$6798$112 [14:0];
+          lo = \port$6806$112 [14:0];
       1'h1:
-          lo = \port$6798$112 [46:32];
+          lo = \port$6806$112 [46:32];
     endcase
   end
   always @* begin
@@ -44037,9 +44045,9 @@ module \rrt_axi.system.core3.sampler (rst, \soft , seed, \port$6798$112 , sample
     (* full_case = 1 *)
     casez (axis)
       1'h0:
-          hi = \port$6798$112 [79:64];
+          hi = \port$6806$112 [79:64];
       1'h1:
-          hi = \port$6798$112 [111:96];
+          hi = \port$6806$112 [111:96];
     endcase
   end
   always @* begin
@@ -44272,22 +44280,22 @@ module \rrt_axi.system.core3.sampler (rst, \soft , seed, \port$6798$112 , sample
       \$52  = 15'h0000;
     end
   end
-  assign \lo$19  = \port$6798$112 [63:0];
-  assign \hi$21  = \port$6798$112 [127:64];
+  assign \lo$19  = \port$6806$112 [63:0];
+  assign \hi$21  = \port$6806$112 [127:64];
   assign span = { \$33 [16], \$33  };
   assign a = { lfsr_step14[0], lfsr_step13[0], lfsr_step12[0], lfsr_step11[0], lfsr_step10[0], lfsr_step9[0], lfsr_step8[0], lfsr_step7[0], lfsr_step6[0], lfsr_step5[0], lfsr_step4[0], lfsr_step3[0], lfsr_step2[0], lfsr_step1[0], lfsr_step0[0], state[0] };
   assign b = { \$33 [16], \$33  };
-  assign goal_bias = \port$6798$112 [207:192];
-  assign goal = \port$6798$112 [191:128];
+  assign goal_bias = \port$6806$112 [207:192];
+  assign goal = \port$6806$112 [191:128];
   assign p = { \$54 , \$53  };
-  assign \lo$19[0]  = \port$6798$112 [31:0];
-  assign \lo$19[1]  = \port$6798$112 [63:32];
-  assign \hi$21[0]  = \port$6798$112 [95:64];
-  assign \hi$21[1]  = \port$6798$112 [127:96];
+  assign \lo$19[0]  = \port$6806$112 [31:0];
+  assign \lo$19[1]  = \port$6806$112 [63:32];
+  assign \hi$21[0]  = \port$6806$112 [95:64];
+  assign \hi$21[1]  = \port$6806$112 [127:96];
   assign \sample__payload[0]  = sample__payload[31:0];
   assign \sample__payload[1]  = sample__payload[63:32];
-  assign \goal[0]  = \port$6798$112 [159:128];
-  assign \goal[1]  = \port$6798$112 [191:160];
+  assign \goal[0]  = \port$6806$112 [159:128];
+  assign \goal[1]  = \port$6806$112 [191:160];
   assign sample__payload[63:32] = { 17'h00000, \$35  };
   assign sample__payload[31:0] = { 17'h00000, \$34  };
   assign \$1  = { 1'h0, state[31:1] };
@@ -44312,53 +44320,53 @@ module \rrt_axi.system.core3.sampler (rst, \soft , seed, \port$6798$112 , sample
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core3.sampler.mul (rst, \port$5458$0 , \port$5461$0 , \port$5464$0 , \port$5467$0 , \port$5470$0 , \port$5473$0 , \port$5476$0 , \port$5479$0 , \port$5482$0 , \port$5485$0 , \port$5488$0 , \port$5491$0 , \port$5494$0 , \port$5497$0 , \port$5500$0 , \port$5507$0 , \soft , start, \port$8143$0 , a
-, \port$8164$0 , done, clk);
+module \rrt_axi.system.core3.sampler.mul (rst, \port$5466$0 , \port$5469$0 , \port$5472$0 , \port$5475$0 , \port$5478$0 , \port$5481$0 , \port$5484$0 , \port$5487$0 , \port$5490$0 , \port$5493$0 , \port$5496$0 , \port$5499$0 , \port$5502$0 , \port$5505$0 , \port$5508$0 , \port$5515$0 , \soft , start, \port$8151$0 , a
+, \port$8172$0 , done, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$36  = 0;
   input rst;
   wire rst;
-  input \port$5458$0 ;
-  wire \port$5458$0 ;
-  input \port$5461$0 ;
-  wire \port$5461$0 ;
-  input \port$5464$0 ;
-  wire \port$5464$0 ;
-  input \port$5467$0 ;
-  wire \port$5467$0 ;
-  input \port$5470$0 ;
-  wire \port$5470$0 ;
-  input \port$5473$0 ;
-  wire \port$5473$0 ;
-  input \port$5476$0 ;
-  wire \port$5476$0 ;
-  input \port$5479$0 ;
-  wire \port$5479$0 ;
-  input \port$5482$0 ;
-  wire \port$5482$0 ;
-  input \port$5485$0 ;
-  wire \port$5485$0 ;
-  input \port$5488$0 ;
-  wire \port$5488$0 ;
-  input \port$5491$0 ;
-  wire \port$5491$0 ;
-  input \port$5494$0 ;
-  wire \port$5494$0 ;
-  input \port$5497$0 ;
-  wire \port$5497$0 ;
-  input \port$5500$0 ;
-  wire \port$5500$0 ;
-  input [16:0] \port$5507$0 ;
-  wire [16:0] \port$5507$0 ;
+  input \port$5466$0 ;
+  wire \port$5466$0 ;
+  input \port$5469$0 ;
+  wire \port$5469$0 ;
+  input \port$5472$0 ;
+  wire \port$5472$0 ;
+  input \port$5475$0 ;
+  wire \port$5475$0 ;
+  input \port$5478$0 ;
+  wire \port$5478$0 ;
+  input \port$5481$0 ;
+  wire \port$5481$0 ;
+  input \port$5484$0 ;
+  wire \port$5484$0 ;
+  input \port$5487$0 ;
+  wire \port$5487$0 ;
+  input \port$5490$0 ;
+  wire \port$5490$0 ;
+  input \port$5493$0 ;
+  wire \port$5493$0 ;
+  input \port$5496$0 ;
+  wire \port$5496$0 ;
+  input \port$5499$0 ;
+  wire \port$5499$0 ;
+  input \port$5502$0 ;
+  wire \port$5502$0 ;
+  input \port$5505$0 ;
+  wire \port$5505$0 ;
+  input \port$5508$0 ;
+  wire \port$5508$0 ;
+  input [16:0] \port$5515$0 ;
+  wire [16:0] \port$5515$0 ;
   input \soft ;
   wire \soft ;
   input start;
   wire start;
-  input \port$8143$0 ;
-  wire \port$8143$0 ;
+  input \port$8151$0 ;
+  wire \port$8151$0 ;
   output [15:0] a;
   reg [15:0] a = 16'h0000;
-  output [17:0] \port$8164$0 ;
-  wire [17:0] \port$8164$0 ;
+  output [17:0] \port$8172$0 ;
+  wire [17:0] \port$8172$0 ;
   output done;
   reg done = 1'h0;
   input clk;
@@ -44396,7 +44404,7 @@ module \rrt_axi.system.core3.sampler.mul (rst, \port$5458$0 , \port$5461$0 , \po
   assign \$4  = a[1] ? \$2  : { 2'h0, \$3  };
   assign total = acc + \$4 ;
   assign \$5  = ! fsm_state;
-  assign \$8  = { \port$5507$0 [16], \port$5507$0  } + \$7 ;
+  assign \$8  = { \port$5515$0 [16], \port$5515$0  } + \$7 ;
   assign \$10  = count + 1'h1;
   assign \$11  = count == 3'h7;
   always @(posedge clk)
@@ -44431,7 +44439,7 @@ module \rrt_axi.system.core3.sampler.mul (rst, \port$5458$0 , \port$5461$0 , \po
     casez (fsm_state)
       1'h0:
           if (start) begin
-            \$12  = { \port$5500$0 , \port$5497$0 , \port$5494$0 , \port$5491$0 , \port$5488$0 , \port$5485$0 , \port$5482$0 , \port$5479$0 , \port$5476$0 , \port$5473$0 , \port$5470$0 , \port$5467$0 , \port$5464$0 , \port$5461$0 , \port$5458$0 , \port$8143$0  };
+            \$12  = { \port$5508$0 , \port$5505$0 , \port$5502$0 , \port$5499$0 , \port$5496$0 , \port$5493$0 , \port$5490$0 , \port$5487$0 , \port$5484$0 , \port$5481$0 , \port$5478$0 , \port$5475$0 , \port$5472$0 , \port$5469$0 , \port$5466$0 , \port$8151$0  };
           end
       1'h1:
           \$12  = { total[1:0], a[15:2] };
@@ -44449,7 +44457,7 @@ module \rrt_axi.system.core3.sampler.mul (rst, \port$5458$0 , \port$5461$0 , \po
     casez (fsm_state)
       1'h0:
           if (start) begin
-            \$13  = { \port$5507$0 [16], \port$5507$0  };
+            \$13  = { \port$5515$0 [16], \port$5515$0  };
           end
     endcase
     if (\soft ) begin
@@ -44556,12 +44564,12 @@ module \rrt_axi.system.core3.sampler.mul (rst, \port$5458$0 , \port$5461$0 , \po
     end
   end
   assign p = { acc[17:0], a };
-  assign \a$11  = { \port$5500$0 , \port$5497$0 , \port$5494$0 , \port$5491$0 , \port$5488$0 , \port$5485$0 , \port$5482$0 , \port$5479$0 , \port$5476$0 , \port$5473$0 , \port$5470$0 , \port$5467$0 , \port$5464$0 , \port$5461$0 , \port$5458$0 , \port$8143$0  };
-  assign b = { \port$5507$0 [16], \port$5507$0  };
-  assign \port$8164$0  = acc[17:0];
+  assign \a$11  = { \port$5508$0 , \port$5505$0 , \port$5502$0 , \port$5499$0 , \port$5496$0 , \port$5493$0 , \port$5490$0 , \port$5487$0 , \port$5484$0 , \port$5481$0 , \port$5478$0 , \port$5475$0 , \port$5472$0 , \port$5469$0 , \port$5466$0 , \port$8151$0  };
+  assign b = { \port$5515$0 [16], \port$5515$0  };
+  assign \port$8172$0  = acc[17:0];
   assign \$1  = { b1, 1'h0 };
   assign \$6  = fsm_state;
-  assign \$7  = { \port$5507$0 [16], \port$5507$0 , 1'h0 };
+  assign \$7  = { \port$5515$0 [16], \port$5515$0 , 1'h0 };
   assign \$9  = { 2'h0, total[20:2] };
 endmodule
 
@@ -50145,17 +50153,17 @@ module \rrt_axi.system.core3.tree.fifo (rst, w_en, r_en, r_rdy, r_data, \soft , 
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.map0 (rst, \port$2259$0 , \port$2263$0 , \port$3698$0 , \port$3702$0 , port0__data, port1__data, rd__en, \rd__en$8 , clk);
+module \rrt_axi.system.map0 (rst, \port$2267$0 , \port$2271$0 , \port$3706$0 , \port$3710$0 , port0__data, port1__data, rd__en, \rd__en$8 , clk);
   input rst;
   wire rst;
-  input [6:0] \port$2259$0 ;
-  wire [6:0] \port$2259$0 ;
-  input [6:0] \port$2263$0 ;
-  wire [6:0] \port$2263$0 ;
-  input [6:0] \port$3698$0 ;
-  wire [6:0] \port$3698$0 ;
-  input [6:0] \port$3702$0 ;
-  wire [6:0] \port$3702$0 ;
+  input [6:0] \port$2267$0 ;
+  wire [6:0] \port$2267$0 ;
+  input [6:0] \port$2271$0 ;
+  wire [6:0] \port$2271$0 ;
+  input [6:0] \port$3706$0 ;
+  wire [6:0] \port$3706$0 ;
+  input [6:0] \port$3710$0 ;
+  wire [6:0] \port$3710$0 ;
   output port0__data;
   wire port0__data;
   output port1__data;
@@ -66565,36 +66573,36 @@ module \rrt_axi.system.map0 (rst, \port$2259$0 , \port$2263$0 , \port$3698$0 , \
   reg [0:0] _1_;
   always @(posedge clk) begin
     if (rd__en) begin
-      _0_ <= mem[{ \port$2263$0 , \port$2259$0  }];
+      _0_ <= mem[{ \port$2271$0 , \port$2267$0  }];
     end
     if (\rd__en$8 ) begin
-      _1_ <= mem[{ \port$3702$0 , \port$3698$0  }];
+      _1_ <= mem[{ \port$3710$0 , \port$3706$0  }];
     end
   end
   assign port0__data = _0_;
   assign port1__data = _1_;
-  assign rd__addr = { \port$2263$0 , \port$2259$0  };
-  assign port0__addr = { \port$2263$0 , \port$2259$0  };
+  assign rd__addr = { \port$2271$0 , \port$2267$0  };
+  assign port0__addr = { \port$2271$0 , \port$2267$0  };
   assign port0__en = rd__en;
   assign rd__data = port0__data;
-  assign \rd__addr$6  = { \port$3702$0 , \port$3698$0  };
-  assign port1__addr = { \port$3702$0 , \port$3698$0  };
+  assign \rd__addr$6  = { \port$3710$0 , \port$3706$0  };
+  assign port1__addr = { \port$3710$0 , \port$3706$0  };
   assign port1__en = \rd__en$8 ;
   assign \rd__data$11  = port1__data;
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.map1 (rst, \port$5137$0 , \port$5141$0 , \port$6576$0 , \port$6580$0 , port0__data, port1__data, rd__en, \rd__en$8 , clk);
+module \rrt_axi.system.map1 (rst, \port$5145$0 , \port$5149$0 , \port$6584$0 , \port$6588$0 , port0__data, port1__data, rd__en, \rd__en$8 , clk);
   input rst;
   wire rst;
-  input [6:0] \port$5137$0 ;
-  wire [6:0] \port$5137$0 ;
-  input [6:0] \port$5141$0 ;
-  wire [6:0] \port$5141$0 ;
-  input [6:0] \port$6576$0 ;
-  wire [6:0] \port$6576$0 ;
-  input [6:0] \port$6580$0 ;
-  wire [6:0] \port$6580$0 ;
+  input [6:0] \port$5145$0 ;
+  wire [6:0] \port$5145$0 ;
+  input [6:0] \port$5149$0 ;
+  wire [6:0] \port$5149$0 ;
+  input [6:0] \port$6584$0 ;
+  wire [6:0] \port$6584$0 ;
+  input [6:0] \port$6588$0 ;
+  wire [6:0] \port$6588$0 ;
   output port0__data;
   wire port0__data;
   output port1__data;
@@ -83004,20 +83012,20 @@ module \rrt_axi.system.map1 (rst, \port$5137$0 , \port$5141$0 , \port$6576$0 , \
   reg [0:0] _1_;
   always @(posedge clk) begin
     if (rd__en) begin
-      _0_ <= mem[{ \port$5141$0 , \port$5137$0  }];
+      _0_ <= mem[{ \port$5149$0 , \port$5145$0  }];
     end
     if (\rd__en$8 ) begin
-      _1_ <= mem[{ \port$6580$0 , \port$6576$0  }];
+      _1_ <= mem[{ \port$6588$0 , \port$6584$0  }];
     end
   end
   assign port0__data = _0_;
   assign port1__data = _1_;
-  assign rd__addr = { \port$5141$0 , \port$5137$0  };
-  assign port0__addr = { \port$5141$0 , \port$5137$0  };
+  assign rd__addr = { \port$5149$0 , \port$5145$0  };
+  assign port0__addr = { \port$5149$0 , \port$5145$0  };
   assign port0__en = rd__en;
   assign rd__data = port0__data;
-  assign \rd__addr$6  = { \port$6580$0 , \port$6576$0  };
-  assign port1__addr = { \port$6580$0 , \port$6576$0  };
+  assign \rd__addr$6  = { \port$6588$0 , \port$6584$0  };
+  assign port1__addr = { \port$6588$0 , \port$6584$0  };
   assign port1__en = \rd__en$8 ;
   assign \rd__data$11  = port1__data;
 endmodule
@@ -83029,8 +83037,8 @@ module \rrt_axi.system.network (rst, settled, r_data, full, i__1__ready, \i__0__
   wire rst;
   output settled;
   wire settled;
-  output [99:0] r_data;
-  wire [99:0] r_data;
+  output [65:0] r_data;
+  wire [65:0] r_data;
   output full;
   wire full;
   output i__1__ready;
@@ -83053,20 +83061,20 @@ module \rrt_axi.system.network (rst, settled, r_data, full, i__1__ready, \i__0__
   wire [15:0] count;
   output [1:0] writes;
   wire [1:0] writes;
-  input [99:0] \i__0__payload$6 ;
-  wire [99:0] \i__0__payload$6 ;
+  input [65:0] \i__0__payload$6 ;
+  wire [65:0] \i__0__payload$6 ;
   input \i__0__valid$10 ;
   wire \i__0__valid$10 ;
-  input [99:0] i__0__payload;
-  wire [99:0] i__0__payload;
+  input [65:0] i__0__payload;
+  wire [65:0] i__0__payload;
   input i__0__valid;
   wire i__0__valid;
-  input [99:0] \i__1__payload$12 ;
-  wire [99:0] \i__1__payload$12 ;
+  input [65:0] \i__1__payload$12 ;
+  wire [65:0] \i__1__payload$12 ;
   input \i__1__valid$16 ;
   wire \i__1__valid$16 ;
-  input [99:0] \i__2__payload$18 ;
-  wire [99:0] \i__2__payload$18 ;
+  input [65:0] \i__2__payload$18 ;
+  wire [65:0] \i__2__payload$18 ;
   input \i__2__valid$22 ;
   wire \i__2__valid$22 ;
   input clk;
@@ -83078,107 +83086,107 @@ module \rrt_axi.system.network (rst, settled, r_data, full, i__1__ready, \i__0__
   wire [1:0] \i__0__payload$6.core ;
   wire [8:0] \i__0__payload$6.index ;
   wire [8:0] \i__0__payload$6.parent ;
-  wire [79:0] \i__0__payload$6.state ;
+  wire [45:0] \i__0__payload$6.state ;
   wire signed [15:0] \i__0__payload$6.state.theta ;
-  wire signed [31:0] \i__0__payload$6.state.x ;
-  wire signed [31:0] \i__0__payload$6.state.y ;
-  wire [99:0] \i__0__payload$7 ;
+  wire [14:0] \i__0__payload$6.state.x ;
+  wire [14:0] \i__0__payload$6.state.y ;
+  wire [65:0] \i__0__payload$7 ;
   wire [1:0] \i__0__payload$7.core ;
   wire [8:0] \i__0__payload$7.index ;
   wire [8:0] \i__0__payload$7.parent ;
-  wire [79:0] \i__0__payload$7.state ;
+  wire [45:0] \i__0__payload$7.state ;
   wire signed [15:0] \i__0__payload$7.state.theta ;
-  wire signed [31:0] \i__0__payload$7.state.x ;
-  wire signed [31:0] \i__0__payload$7.state.y ;
+  wire [14:0] \i__0__payload$7.state.x ;
+  wire [14:0] \i__0__payload$7.state.y ;
   wire [1:0] \i__0__payload.core ;
   wire [8:0] \i__0__payload.index ;
   wire [8:0] \i__0__payload.parent ;
-  wire [79:0] \i__0__payload.state ;
+  wire [45:0] \i__0__payload.state ;
   wire signed [15:0] \i__0__payload.state.theta ;
-  wire signed [31:0] \i__0__payload.state.x ;
-  wire signed [31:0] \i__0__payload.state.y ;
+  wire [14:0] \i__0__payload.state.x ;
+  wire [14:0] \i__0__payload.state.y ;
   wire i__0__ready;
   wire \i__0__ready$9 ;
   wire \i__0__valid$11 ;
-  wire [99:0] i__1__payload;
+  wire [65:0] i__1__payload;
   wire [1:0] \i__1__payload$12.core ;
   wire [8:0] \i__1__payload$12.index ;
   wire [8:0] \i__1__payload$12.parent ;
-  wire [79:0] \i__1__payload$12.state ;
+  wire [45:0] \i__1__payload$12.state ;
   wire signed [15:0] \i__1__payload$12.state.theta ;
-  wire signed [31:0] \i__1__payload$12.state.x ;
-  wire signed [31:0] \i__1__payload$12.state.y ;
-  wire [99:0] \i__1__payload$24 ;
+  wire [14:0] \i__1__payload$12.state.x ;
+  wire [14:0] \i__1__payload$12.state.y ;
+  wire [65:0] \i__1__payload$24 ;
   wire [1:0] \i__1__payload$24.core ;
   wire [8:0] \i__1__payload$24.index ;
   wire [8:0] \i__1__payload$24.parent ;
-  wire [79:0] \i__1__payload$24.state ;
+  wire [45:0] \i__1__payload$24.state ;
   wire signed [15:0] \i__1__payload$24.state.theta ;
-  wire signed [31:0] \i__1__payload$24.state.x ;
-  wire signed [31:0] \i__1__payload$24.state.y ;
+  wire [14:0] \i__1__payload$24.state.x ;
+  wire [14:0] \i__1__payload$24.state.y ;
   wire [1:0] \i__1__payload.core ;
   wire [8:0] \i__1__payload.index ;
   wire [8:0] \i__1__payload.parent ;
-  wire [79:0] \i__1__payload.state ;
+  wire [45:0] \i__1__payload.state ;
   wire signed [15:0] \i__1__payload.state.theta ;
-  wire signed [31:0] \i__1__payload.state.x ;
-  wire signed [31:0] \i__1__payload.state.y ;
+  wire [14:0] \i__1__payload.state.x ;
+  wire [14:0] \i__1__payload.state.y ;
   wire \i__1__ready$15 ;
   wire \i__1__ready$27 ;
   wire i__1__valid;
   wire \i__1__valid$28 ;
-  wire [99:0] i__2__payload;
+  wire [65:0] i__2__payload;
   wire [1:0] \i__2__payload$18.core ;
   wire [8:0] \i__2__payload$18.index ;
   wire [8:0] \i__2__payload$18.parent ;
-  wire [79:0] \i__2__payload$18.state ;
+  wire [45:0] \i__2__payload$18.state ;
   wire signed [15:0] \i__2__payload$18.state.theta ;
-  wire signed [31:0] \i__2__payload$18.state.x ;
-  wire signed [31:0] \i__2__payload$18.state.y ;
+  wire [14:0] \i__2__payload$18.state.x ;
+  wire [14:0] \i__2__payload$18.state.y ;
   wire [1:0] \i__2__payload.core ;
   wire [8:0] \i__2__payload.index ;
   wire [8:0] \i__2__payload.parent ;
-  wire [79:0] \i__2__payload.state ;
+  wire [45:0] \i__2__payload.state ;
   wire signed [15:0] \i__2__payload.state.theta ;
-  wire signed [31:0] \i__2__payload.state.x ;
-  wire signed [31:0] \i__2__payload.state.y ;
+  wire [14:0] \i__2__payload.state.x ;
+  wire [14:0] \i__2__payload.state.y ;
   wire \i__2__ready$21 ;
   wire i__2__valid;
-  wire [99:0] i__3__payload;
+  wire [65:0] i__3__payload;
   wire [1:0] \i__3__payload.core ;
   wire [8:0] \i__3__payload.index ;
   wire [8:0] \i__3__payload.parent ;
-  wire [79:0] \i__3__payload.state ;
+  wire [45:0] \i__3__payload.state ;
   wire signed [15:0] \i__3__payload.state.theta ;
-  wire signed [31:0] \i__3__payload.state.x ;
-  wire signed [31:0] \i__3__payload.state.y ;
+  wire [14:0] \i__3__payload.state.x ;
+  wire [14:0] \i__3__payload.state.y ;
   wire i__3__valid;
-  wire [99:0] o__payload;
+  wire [65:0] o__payload;
   wire [1:0] \o__payload.core ;
   wire [8:0] \o__payload.index ;
   wire [8:0] \o__payload.parent ;
-  wire [79:0] \o__payload.state ;
+  wire [45:0] \o__payload.state ;
   wire signed [15:0] \o__payload.state.theta ;
-  wire signed [31:0] \o__payload.state.x ;
-  wire signed [31:0] \o__payload.state.y ;
+  wire [14:0] \o__payload.state.x ;
+  wire [14:0] \o__payload.state.y ;
   wire o__ready;
   wire o__valid;
   wire [10:0] \r_addr$39 ;
-  wire [99:0] \r_data$41 ;
+  wire [65:0] \r_data$41 ;
   wire [1:0] \r_data$41.core ;
   wire [8:0] \r_data$41.index ;
   wire [8:0] \r_data$41.parent ;
-  wire [79:0] \r_data$41.state ;
+  wire [45:0] \r_data$41.state ;
   wire signed [15:0] \r_data$41.state.theta ;
-  wire signed [31:0] \r_data$41.state.x ;
-  wire signed [31:0] \r_data$41.state.y ;
+  wire [14:0] \r_data$41.state.x ;
+  wire [14:0] \r_data$41.state.y ;
   wire [1:0] \r_data.core ;
   wire [8:0] \r_data.index ;
   wire [8:0] \r_data.parent ;
-  wire [79:0] \r_data.state ;
+  wire [45:0] \r_data.state ;
   wire signed [15:0] \r_data.state.theta ;
-  wire signed [31:0] \r_data.state.x ;
-  wire signed [31:0] \r_data.state.y ;
+  wire [14:0] \r_data.state.x ;
+  wire [14:0] \r_data.state.y ;
   wire \settled$43 ;
   wire [15:0] \target$31 ;
   wire [1:0] \writes$45 ;
@@ -83245,87 +83253,87 @@ module \rrt_axi.system.network (rst, settled, r_data, full, i__1__ready, \i__0__
   assign \i__0__payload.core  = i__0__payload[1:0];
   assign \i__0__payload.index  = i__0__payload[10:2];
   assign \i__0__payload.parent  = i__0__payload[19:11];
-  assign \i__0__payload.state  = i__0__payload[99:20];
-  assign \i__0__payload.state.x  = i__0__payload[51:20];
-  assign \i__0__payload.state.y  = i__0__payload[83:52];
-  assign \i__0__payload.state.theta  = i__0__payload[99:84];
+  assign \i__0__payload.state  = i__0__payload[65:20];
+  assign \i__0__payload.state.x  = i__0__payload[34:20];
+  assign \i__0__payload.state.y  = i__0__payload[49:35];
+  assign \i__0__payload.state.theta  = i__0__payload[65:50];
   assign \i__1__payload.core  = i__0__payload[1:0];
   assign \i__1__payload.index  = i__0__payload[10:2];
   assign \i__1__payload.parent  = i__0__payload[19:11];
-  assign \i__1__payload.state  = i__0__payload[99:20];
-  assign \i__1__payload.state.x  = i__0__payload[51:20];
-  assign \i__1__payload.state.y  = i__0__payload[83:52];
-  assign \i__1__payload.state.theta  = i__0__payload[99:84];
+  assign \i__1__payload.state  = i__0__payload[65:20];
+  assign \i__1__payload.state.x  = i__0__payload[34:20];
+  assign \i__1__payload.state.y  = i__0__payload[49:35];
+  assign \i__1__payload.state.theta  = i__0__payload[65:50];
   assign \i__0__payload$6.core  = \i__0__payload$6 [1:0];
   assign \i__0__payload$6.index  = \i__0__payload$6 [10:2];
   assign \i__0__payload$6.parent  = \i__0__payload$6 [19:11];
-  assign \i__0__payload$6.state  = \i__0__payload$6 [99:20];
-  assign \i__0__payload$6.state.x  = \i__0__payload$6 [51:20];
-  assign \i__0__payload$6.state.y  = \i__0__payload$6 [83:52];
-  assign \i__0__payload$6.state.theta  = \i__0__payload$6 [99:84];
+  assign \i__0__payload$6.state  = \i__0__payload$6 [65:20];
+  assign \i__0__payload$6.state.x  = \i__0__payload$6 [34:20];
+  assign \i__0__payload$6.state.y  = \i__0__payload$6 [49:35];
+  assign \i__0__payload$6.state.theta  = \i__0__payload$6 [65:50];
   assign \i__0__payload$7.core  = \i__0__payload$6 [1:0];
   assign \i__0__payload$7.index  = \i__0__payload$6 [10:2];
   assign \i__0__payload$7.parent  = \i__0__payload$6 [19:11];
-  assign \i__0__payload$7.state  = \i__0__payload$6 [99:20];
-  assign \i__0__payload$7.state.x  = \i__0__payload$6 [51:20];
-  assign \i__0__payload$7.state.y  = \i__0__payload$6 [83:52];
-  assign \i__0__payload$7.state.theta  = \i__0__payload$6 [99:84];
+  assign \i__0__payload$7.state  = \i__0__payload$6 [65:20];
+  assign \i__0__payload$7.state.x  = \i__0__payload$6 [34:20];
+  assign \i__0__payload$7.state.y  = \i__0__payload$6 [49:35];
+  assign \i__0__payload$7.state.theta  = \i__0__payload$6 [65:50];
   assign \i__1__payload$12.core  = \i__1__payload$12 [1:0];
   assign \i__1__payload$12.index  = \i__1__payload$12 [10:2];
   assign \i__1__payload$12.parent  = \i__1__payload$12 [19:11];
-  assign \i__1__payload$12.state  = \i__1__payload$12 [99:20];
-  assign \i__1__payload$12.state.x  = \i__1__payload$12 [51:20];
-  assign \i__1__payload$12.state.y  = \i__1__payload$12 [83:52];
-  assign \i__1__payload$12.state.theta  = \i__1__payload$12 [99:84];
+  assign \i__1__payload$12.state  = \i__1__payload$12 [65:20];
+  assign \i__1__payload$12.state.x  = \i__1__payload$12 [34:20];
+  assign \i__1__payload$12.state.y  = \i__1__payload$12 [49:35];
+  assign \i__1__payload$12.state.theta  = \i__1__payload$12 [65:50];
   assign \i__2__payload.core  = \i__1__payload$12 [1:0];
   assign \i__2__payload.index  = \i__1__payload$12 [10:2];
   assign \i__2__payload.parent  = \i__1__payload$12 [19:11];
-  assign \i__2__payload.state  = \i__1__payload$12 [99:20];
-  assign \i__2__payload.state.x  = \i__1__payload$12 [51:20];
-  assign \i__2__payload.state.y  = \i__1__payload$12 [83:52];
-  assign \i__2__payload.state.theta  = \i__1__payload$12 [99:84];
+  assign \i__2__payload.state  = \i__1__payload$12 [65:20];
+  assign \i__2__payload.state.x  = \i__1__payload$12 [34:20];
+  assign \i__2__payload.state.y  = \i__1__payload$12 [49:35];
+  assign \i__2__payload.state.theta  = \i__1__payload$12 [65:50];
   assign \i__2__payload$18.core  = \i__2__payload$18 [1:0];
   assign \i__2__payload$18.index  = \i__2__payload$18 [10:2];
   assign \i__2__payload$18.parent  = \i__2__payload$18 [19:11];
-  assign \i__2__payload$18.state  = \i__2__payload$18 [99:20];
-  assign \i__2__payload$18.state.x  = \i__2__payload$18 [51:20];
-  assign \i__2__payload$18.state.y  = \i__2__payload$18 [83:52];
-  assign \i__2__payload$18.state.theta  = \i__2__payload$18 [99:84];
+  assign \i__2__payload$18.state  = \i__2__payload$18 [65:20];
+  assign \i__2__payload$18.state.x  = \i__2__payload$18 [34:20];
+  assign \i__2__payload$18.state.y  = \i__2__payload$18 [49:35];
+  assign \i__2__payload$18.state.theta  = \i__2__payload$18 [65:50];
   assign \i__3__payload.core  = \i__2__payload$18 [1:0];
   assign \i__3__payload.index  = \i__2__payload$18 [10:2];
   assign \i__3__payload.parent  = \i__2__payload$18 [19:11];
-  assign \i__3__payload.state  = \i__2__payload$18 [99:20];
-  assign \i__3__payload.state.x  = \i__2__payload$18 [51:20];
-  assign \i__3__payload.state.y  = \i__2__payload$18 [83:52];
-  assign \i__3__payload.state.theta  = \i__2__payload$18 [99:84];
+  assign \i__3__payload.state  = \i__2__payload$18 [65:20];
+  assign \i__3__payload.state.x  = \i__2__payload$18 [34:20];
+  assign \i__3__payload.state.y  = \i__2__payload$18 [49:35];
+  assign \i__3__payload.state.theta  = \i__2__payload$18 [65:50];
   assign \i__1__payload$24.core  = \i__1__payload$24 [1:0];
   assign \i__1__payload$24.index  = \i__1__payload$24 [10:2];
   assign \i__1__payload$24.parent  = \i__1__payload$24 [19:11];
-  assign \i__1__payload$24.state  = \i__1__payload$24 [99:20];
-  assign \i__1__payload$24.state.x  = \i__1__payload$24 [51:20];
-  assign \i__1__payload$24.state.y  = \i__1__payload$24 [83:52];
-  assign \i__1__payload$24.state.theta  = \i__1__payload$24 [99:84];
+  assign \i__1__payload$24.state  = \i__1__payload$24 [65:20];
+  assign \i__1__payload$24.state.x  = \i__1__payload$24 [34:20];
+  assign \i__1__payload$24.state.y  = \i__1__payload$24 [49:35];
+  assign \i__1__payload$24.state.theta  = \i__1__payload$24 [65:50];
   assign \o__payload.core  = \i__1__payload$24 [1:0];
   assign \o__payload.index  = \i__1__payload$24 [10:2];
   assign \o__payload.parent  = \i__1__payload$24 [19:11];
-  assign \o__payload.state  = \i__1__payload$24 [99:20];
-  assign \o__payload.state.x  = \i__1__payload$24 [51:20];
-  assign \o__payload.state.y  = \i__1__payload$24 [83:52];
-  assign \o__payload.state.theta  = \i__1__payload$24 [99:84];
+  assign \o__payload.state  = \i__1__payload$24 [65:20];
+  assign \o__payload.state.x  = \i__1__payload$24 [34:20];
+  assign \o__payload.state.y  = \i__1__payload$24 [49:35];
+  assign \o__payload.state.theta  = \i__1__payload$24 [65:50];
   assign \r_data.core  = r_data[1:0];
   assign \r_data.index  = r_data[10:2];
   assign \r_data.parent  = r_data[19:11];
-  assign \r_data.state  = r_data[99:20];
-  assign \r_data.state.x  = r_data[51:20];
-  assign \r_data.state.y  = r_data[83:52];
-  assign \r_data.state.theta  = r_data[99:84];
+  assign \r_data.state  = r_data[65:20];
+  assign \r_data.state.x  = r_data[34:20];
+  assign \r_data.state.y  = r_data[49:35];
+  assign \r_data.state.theta  = r_data[65:50];
   assign \r_data$41.core  = r_data[1:0];
   assign \r_data$41.index  = r_data[10:2];
   assign \r_data$41.parent  = r_data[19:11];
-  assign \r_data$41.state  = r_data[99:20];
-  assign \r_data$41.state.x  = r_data[51:20];
-  assign \r_data$41.state.y  = r_data[83:52];
-  assign \r_data$41.state.theta  = r_data[99:84];
+  assign \r_data$41.state  = r_data[65:20];
+  assign \r_data$41.state.x  = r_data[34:20];
+  assign \r_data$41.state.y  = r_data[49:35];
+  assign \r_data$41.state.theta  = r_data[65:50];
 endmodule
 
 (* generator = "Amaranth" *)
@@ -83334,14 +83342,14 @@ module \rrt_axi.system.network.roadmap (rst, settled, r_data, full, grant, i__1_
   wire rst;
   output settled;
   wire settled;
-  output [99:0] r_data;
-  wire [99:0] r_data;
+  output [65:0] r_data;
+  wire [65:0] r_data;
   output full;
   wire full;
   output [1:0] grant;
   wire [1:0] grant;
-  input [99:0] i__1__payload;
-  wire [99:0] i__1__payload;
+  input [65:0] i__1__payload;
+  wire [65:0] i__1__payload;
   input [10:0] r_addr;
   wire [10:0] r_addr;
   input \soft ;
@@ -83356,8 +83364,8 @@ module \rrt_axi.system.network.roadmap (rst, settled, r_data, full, grant, i__1_
   wire [1:0] writes;
   input i__1__valid;
   wire i__1__valid;
-  input [99:0] i__0__payload;
-  wire [99:0] i__0__payload;
+  input [65:0] i__0__payload;
+  wire [65:0] i__0__payload;
   input i__0__valid;
   wire i__0__valid;
   input clk;
@@ -83376,56 +83384,56 @@ module \rrt_axi.system.network.roadmap (rst, settled, r_data, full, grant, i__1_
   wire [1:0] \i__0__payload.core ;
   wire [8:0] \i__0__payload.index ;
   wire [8:0] \i__0__payload.parent ;
-  wire [79:0] \i__0__payload.state ;
+  wire [45:0] \i__0__payload.state ;
   wire signed [15:0] \i__0__payload.state.theta ;
-  wire signed [31:0] \i__0__payload.state.x ;
-  wire signed [31:0] \i__0__payload.state.y ;
+  wire [14:0] \i__0__payload.state.x ;
+  wire [14:0] \i__0__payload.state.y ;
   wire i__0__ready;
   wire [1:0] \i__1__payload.core ;
   wire [8:0] \i__1__payload.index ;
   wire [8:0] \i__1__payload.parent ;
-  wire [79:0] \i__1__payload.state ;
+  wire [45:0] \i__1__payload.state ;
   wire signed [15:0] \i__1__payload.state.theta ;
-  wire signed [31:0] \i__1__payload.state.x ;
-  wire signed [31:0] \i__1__payload.state.y ;
+  wire [14:0] \i__1__payload.state.x ;
+  wire [14:0] \i__1__payload.state.y ;
   wire i__1__ready;
   wire [15:0] limit;
   wire [15:0] \limit$2 ;
   wire [10:0] \r_addr$22 ;
-  wire [99:0] \r_data$24 ;
+  wire [65:0] \r_data$24 ;
   wire [1:0] \r_data$24.core ;
   wire [8:0] \r_data$24.index ;
   wire [8:0] \r_data$24.parent ;
-  wire [79:0] \r_data$24.state ;
+  wire [45:0] \r_data$24.state ;
   wire signed [15:0] \r_data$24.state.theta ;
-  wire signed [31:0] \r_data$24.state.x ;
-  wire signed [31:0] \r_data$24.state.y ;
+  wire [14:0] \r_data$24.state.x ;
+  wire [14:0] \r_data$24.state.y ;
   wire [1:0] \r_data.core ;
   wire [8:0] \r_data.index ;
   wire [8:0] \r_data.parent ;
-  wire [79:0] \r_data.state ;
+  wire [45:0] \r_data.state ;
   wire signed [15:0] \r_data.state.theta ;
-  wire signed [31:0] \r_data.state.x ;
-  wire signed [31:0] \r_data.state.y ;
+  wire [14:0] \r_data.state.x ;
+  wire [14:0] \r_data.state.y ;
   wire [1:0] request;
   wire \settled$26 ;
-  wire [199:0] w_data;
-  wire [99:0] \w_data[0] ;
+  wire [131:0] w_data;
+  wire [65:0] \w_data[0] ;
   wire [1:0] \w_data[0].core ;
   wire [8:0] \w_data[0].index ;
   wire [8:0] \w_data[0].parent ;
-  wire [79:0] \w_data[0].state ;
+  wire [45:0] \w_data[0].state ;
   wire signed [15:0] \w_data[0].state.theta ;
-  wire signed [31:0] \w_data[0].state.x ;
-  wire signed [31:0] \w_data[0].state.y ;
-  wire [99:0] \w_data[1] ;
+  wire [14:0] \w_data[0].state.x ;
+  wire [14:0] \w_data[0].state.y ;
+  wire [65:0] \w_data[1] ;
   wire [1:0] \w_data[1].core ;
   wire [8:0] \w_data[1].index ;
   wire [8:0] \w_data[1].parent ;
-  wire [79:0] \w_data[1].state ;
+  wire [45:0] \w_data[1].state ;
   wire signed [15:0] \w_data[1].state.theta ;
-  wire signed [31:0] \w_data[1].state.x ;
-  wire signed [31:0] \w_data[1].state.y ;
+  wire [14:0] \w_data[1].state.x ;
+  wire [14:0] \w_data[1].state.y ;
   wire [1:0] w_en;
   assign \$3  = i__0__valid & \$2 ;
   assign \$4  = ~ \full$12 [1];
@@ -83468,52 +83476,52 @@ module \rrt_axi.system.network.roadmap (rst, settled, r_data, full, grant, i__1_
   assign i__1__ready = grant[1];
   assign \r_addr$22  = r_addr;
   assign \r_data$24  = r_data;
-  assign \w_data[0]  = w_data[99:0];
+  assign \w_data[0]  = w_data[65:0];
   assign \w_data[0].core  = w_data[1:0];
   assign \w_data[0].index  = w_data[10:2];
   assign \w_data[0].parent  = w_data[19:11];
-  assign \w_data[0].state  = w_data[99:20];
-  assign \w_data[0].state.x  = w_data[51:20];
-  assign \w_data[0].state.y  = w_data[83:52];
-  assign \w_data[0].state.theta  = w_data[99:84];
-  assign \w_data[1]  = w_data[199:100];
-  assign \w_data[1].core  = w_data[101:100];
-  assign \w_data[1].index  = w_data[110:102];
-  assign \w_data[1].parent  = w_data[119:111];
-  assign \w_data[1].state  = w_data[199:120];
-  assign \w_data[1].state.x  = w_data[151:120];
-  assign \w_data[1].state.y  = w_data[183:152];
-  assign \w_data[1].state.theta  = w_data[199:184];
+  assign \w_data[0].state  = w_data[65:20];
+  assign \w_data[0].state.x  = w_data[34:20];
+  assign \w_data[0].state.y  = w_data[49:35];
+  assign \w_data[0].state.theta  = w_data[65:50];
+  assign \w_data[1]  = w_data[131:66];
+  assign \w_data[1].core  = w_data[67:66];
+  assign \w_data[1].index  = w_data[76:68];
+  assign \w_data[1].parent  = w_data[85:77];
+  assign \w_data[1].state  = w_data[131:86];
+  assign \w_data[1].state.x  = w_data[100:86];
+  assign \w_data[1].state.y  = w_data[115:101];
+  assign \w_data[1].state.theta  = w_data[131:116];
   assign \i__0__payload.core  = i__0__payload[1:0];
   assign \i__0__payload.index  = i__0__payload[10:2];
   assign \i__0__payload.parent  = i__0__payload[19:11];
-  assign \i__0__payload.state  = i__0__payload[99:20];
-  assign \i__0__payload.state.x  = i__0__payload[51:20];
-  assign \i__0__payload.state.y  = i__0__payload[83:52];
-  assign \i__0__payload.state.theta  = i__0__payload[99:84];
+  assign \i__0__payload.state  = i__0__payload[65:20];
+  assign \i__0__payload.state.x  = i__0__payload[34:20];
+  assign \i__0__payload.state.y  = i__0__payload[49:35];
+  assign \i__0__payload.state.theta  = i__0__payload[65:50];
   assign \i__1__payload.core  = i__1__payload[1:0];
   assign \i__1__payload.index  = i__1__payload[10:2];
   assign \i__1__payload.parent  = i__1__payload[19:11];
-  assign \i__1__payload.state  = i__1__payload[99:20];
-  assign \i__1__payload.state.x  = i__1__payload[51:20];
-  assign \i__1__payload.state.y  = i__1__payload[83:52];
-  assign \i__1__payload.state.theta  = i__1__payload[99:84];
+  assign \i__1__payload.state  = i__1__payload[65:20];
+  assign \i__1__payload.state.x  = i__1__payload[34:20];
+  assign \i__1__payload.state.y  = i__1__payload[49:35];
+  assign \i__1__payload.state.theta  = i__1__payload[65:50];
   assign \r_data.core  = r_data[1:0];
   assign \r_data.index  = r_data[10:2];
   assign \r_data.parent  = r_data[19:11];
-  assign \r_data.state  = r_data[99:20];
-  assign \r_data.state.x  = r_data[51:20];
-  assign \r_data.state.y  = r_data[83:52];
-  assign \r_data.state.theta  = r_data[99:84];
+  assign \r_data.state  = r_data[65:20];
+  assign \r_data.state.x  = r_data[34:20];
+  assign \r_data.state.y  = r_data[49:35];
+  assign \r_data.state.theta  = r_data[65:50];
   assign \r_data$24.core  = r_data[1:0];
   assign \r_data$24.index  = r_data[10:2];
   assign \r_data$24.parent  = r_data[19:11];
-  assign \r_data$24.state  = r_data[99:20];
-  assign \r_data$24.state.x  = r_data[51:20];
-  assign \r_data$24.state.y  = r_data[83:52];
-  assign \r_data$24.state.theta  = r_data[99:84];
-  assign w_data[199:100] = i__1__payload;
-  assign w_data[99:0] = i__0__payload;
+  assign \r_data$24.state  = r_data[65:20];
+  assign \r_data$24.state.x  = r_data[34:20];
+  assign \r_data$24.state.y  = r_data[49:35];
+  assign \r_data$24.state.theta  = r_data[65:50];
+  assign w_data[131:66] = i__1__payload;
+  assign w_data[65:0] = i__0__payload;
   assign w_en[1] = grant[1];
   assign w_en[0] = grant[0];
   assign request[1] = \$5 ;
@@ -84842,8 +84850,8 @@ module \rrt_axi.system.network.roadmap.mem (rst, r_data, r_addr, \soft , clear, 
   reg \$auto$verilog_backend.cc:2542:dump_module$40  = 0;
   input rst;
   wire rst;
-  output [99:0] r_data;
-  reg [99:0] r_data;
+  output [65:0] r_data;
+  reg [65:0] r_data;
   input [10:0] r_addr;
   wire [10:0] r_addr;
   input \soft ;
@@ -84852,8 +84860,8 @@ module \rrt_axi.system.network.roadmap.mem (rst, r_data, r_addr, \soft , clear, 
   wire clear;
   input [1:0] w_en;
   wire [1:0] w_en;
-  input [199:0] w_data;
-  wire [199:0] w_data;
+  input [131:0] w_data;
+  wire [131:0] w_data;
   output [1:0] full;
   reg [1:0] full = 2'h0;
   output settled;
@@ -84903,2106 +84911,2106 @@ module \rrt_axi.system.network.roadmap.mem (rst, r_data, r_addr, \soft , clear, 
   wire [1:0] \r_data.core ;
   wire [8:0] \r_data.index ;
   wire [8:0] \r_data.parent ;
-  wire [79:0] \r_data.state ;
+  wire [45:0] \r_data.state ;
   wire signed [15:0] \r_data.state.theta ;
-  wire signed [31:0] \r_data.state.x ;
-  wire signed [31:0] \r_data.state.y ;
+  wire [14:0] \r_data.state.x ;
+  wire [14:0] \r_data.state.y ;
   wire [8:0] rd__addr;
   wire [10:0] \rd__addr$20 ;
-  wire [99:0] rd__data;
-  wire [99:0] \rd__data$25 ;
+  wire [65:0] rd__data;
+  wire [65:0] \rd__data$25 ;
   reg [1:0] sel_r = 2'h0;
-  wire [99:0] \w_data[0] ;
+  wire [65:0] \w_data[0] ;
   wire [1:0] \w_data[0].core ;
   wire [8:0] \w_data[0].index ;
   wire [8:0] \w_data[0].parent ;
-  wire [79:0] \w_data[0].state ;
+  wire [45:0] \w_data[0].state ;
   wire signed [15:0] \w_data[0].state.theta ;
-  wire signed [31:0] \w_data[0].state.x ;
-  wire signed [31:0] \w_data[0].state.y ;
-  wire [99:0] \w_data[1] ;
+  wire [14:0] \w_data[0].state.x ;
+  wire [14:0] \w_data[0].state.y ;
+  wire [65:0] \w_data[1] ;
   wire [1:0] \w_data[1].core ;
   wire [8:0] \w_data[1].index ;
   wire [8:0] \w_data[1].parent ;
-  wire [79:0] \w_data[1].state ;
+  wire [45:0] \w_data[1].state ;
   wire signed [15:0] \w_data[1].state.theta ;
-  wire signed [31:0] \w_data[1].state.x ;
-  wire signed [31:0] \w_data[1].state.y ;
+  wire [14:0] \w_data[1].state.x ;
+  wire [14:0] \w_data[1].state.y ;
   wire [8:0] wr__addr;
   wire [10:0] \wr__addr$10 ;
-  wire [99:0] wr__data;
-  wire [99:0] \wr__data$11 ;
+  wire [65:0] wr__data;
+  wire [65:0] \wr__data$11 ;
   wire wr__en;
   wire \wr__en$9 ;
   wire wrote;
-  reg [99:0] bank0 [511:0];
+  reg [65:0] bank0 [511:0];
   initial begin
-    bank0[0] = 100'h0000000000000000000000000;
-    bank0[1] = 100'h0000000000000000000000000;
-    bank0[2] = 100'h0000000000000000000000000;
-    bank0[3] = 100'h0000000000000000000000000;
-    bank0[4] = 100'h0000000000000000000000000;
-    bank0[5] = 100'h0000000000000000000000000;
-    bank0[6] = 100'h0000000000000000000000000;
-    bank0[7] = 100'h0000000000000000000000000;
-    bank0[8] = 100'h0000000000000000000000000;
-    bank0[9] = 100'h0000000000000000000000000;
-    bank0[10] = 100'h0000000000000000000000000;
-    bank0[11] = 100'h0000000000000000000000000;
-    bank0[12] = 100'h0000000000000000000000000;
-    bank0[13] = 100'h0000000000000000000000000;
-    bank0[14] = 100'h0000000000000000000000000;
-    bank0[15] = 100'h0000000000000000000000000;
-    bank0[16] = 100'h0000000000000000000000000;
-    bank0[17] = 100'h0000000000000000000000000;
-    bank0[18] = 100'h0000000000000000000000000;
-    bank0[19] = 100'h0000000000000000000000000;
-    bank0[20] = 100'h0000000000000000000000000;
-    bank0[21] = 100'h0000000000000000000000000;
-    bank0[22] = 100'h0000000000000000000000000;
-    bank0[23] = 100'h0000000000000000000000000;
-    bank0[24] = 100'h0000000000000000000000000;
-    bank0[25] = 100'h0000000000000000000000000;
-    bank0[26] = 100'h0000000000000000000000000;
-    bank0[27] = 100'h0000000000000000000000000;
-    bank0[28] = 100'h0000000000000000000000000;
-    bank0[29] = 100'h0000000000000000000000000;
-    bank0[30] = 100'h0000000000000000000000000;
-    bank0[31] = 100'h0000000000000000000000000;
-    bank0[32] = 100'h0000000000000000000000000;
-    bank0[33] = 100'h0000000000000000000000000;
-    bank0[34] = 100'h0000000000000000000000000;
-    bank0[35] = 100'h0000000000000000000000000;
-    bank0[36] = 100'h0000000000000000000000000;
-    bank0[37] = 100'h0000000000000000000000000;
-    bank0[38] = 100'h0000000000000000000000000;
-    bank0[39] = 100'h0000000000000000000000000;
-    bank0[40] = 100'h0000000000000000000000000;
-    bank0[41] = 100'h0000000000000000000000000;
-    bank0[42] = 100'h0000000000000000000000000;
-    bank0[43] = 100'h0000000000000000000000000;
-    bank0[44] = 100'h0000000000000000000000000;
-    bank0[45] = 100'h0000000000000000000000000;
-    bank0[46] = 100'h0000000000000000000000000;
-    bank0[47] = 100'h0000000000000000000000000;
-    bank0[48] = 100'h0000000000000000000000000;
-    bank0[49] = 100'h0000000000000000000000000;
-    bank0[50] = 100'h0000000000000000000000000;
-    bank0[51] = 100'h0000000000000000000000000;
-    bank0[52] = 100'h0000000000000000000000000;
-    bank0[53] = 100'h0000000000000000000000000;
-    bank0[54] = 100'h0000000000000000000000000;
-    bank0[55] = 100'h0000000000000000000000000;
-    bank0[56] = 100'h0000000000000000000000000;
-    bank0[57] = 100'h0000000000000000000000000;
-    bank0[58] = 100'h0000000000000000000000000;
-    bank0[59] = 100'h0000000000000000000000000;
-    bank0[60] = 100'h0000000000000000000000000;
-    bank0[61] = 100'h0000000000000000000000000;
-    bank0[62] = 100'h0000000000000000000000000;
-    bank0[63] = 100'h0000000000000000000000000;
-    bank0[64] = 100'h0000000000000000000000000;
-    bank0[65] = 100'h0000000000000000000000000;
-    bank0[66] = 100'h0000000000000000000000000;
-    bank0[67] = 100'h0000000000000000000000000;
-    bank0[68] = 100'h0000000000000000000000000;
-    bank0[69] = 100'h0000000000000000000000000;
-    bank0[70] = 100'h0000000000000000000000000;
-    bank0[71] = 100'h0000000000000000000000000;
-    bank0[72] = 100'h0000000000000000000000000;
-    bank0[73] = 100'h0000000000000000000000000;
-    bank0[74] = 100'h0000000000000000000000000;
-    bank0[75] = 100'h0000000000000000000000000;
-    bank0[76] = 100'h0000000000000000000000000;
-    bank0[77] = 100'h0000000000000000000000000;
-    bank0[78] = 100'h0000000000000000000000000;
-    bank0[79] = 100'h0000000000000000000000000;
-    bank0[80] = 100'h0000000000000000000000000;
-    bank0[81] = 100'h0000000000000000000000000;
-    bank0[82] = 100'h0000000000000000000000000;
-    bank0[83] = 100'h0000000000000000000000000;
-    bank0[84] = 100'h0000000000000000000000000;
-    bank0[85] = 100'h0000000000000000000000000;
-    bank0[86] = 100'h0000000000000000000000000;
-    bank0[87] = 100'h0000000000000000000000000;
-    bank0[88] = 100'h0000000000000000000000000;
-    bank0[89] = 100'h0000000000000000000000000;
-    bank0[90] = 100'h0000000000000000000000000;
-    bank0[91] = 100'h0000000000000000000000000;
-    bank0[92] = 100'h0000000000000000000000000;
-    bank0[93] = 100'h0000000000000000000000000;
-    bank0[94] = 100'h0000000000000000000000000;
-    bank0[95] = 100'h0000000000000000000000000;
-    bank0[96] = 100'h0000000000000000000000000;
-    bank0[97] = 100'h0000000000000000000000000;
-    bank0[98] = 100'h0000000000000000000000000;
-    bank0[99] = 100'h0000000000000000000000000;
-    bank0[100] = 100'h0000000000000000000000000;
-    bank0[101] = 100'h0000000000000000000000000;
-    bank0[102] = 100'h0000000000000000000000000;
-    bank0[103] = 100'h0000000000000000000000000;
-    bank0[104] = 100'h0000000000000000000000000;
-    bank0[105] = 100'h0000000000000000000000000;
-    bank0[106] = 100'h0000000000000000000000000;
-    bank0[107] = 100'h0000000000000000000000000;
-    bank0[108] = 100'h0000000000000000000000000;
-    bank0[109] = 100'h0000000000000000000000000;
-    bank0[110] = 100'h0000000000000000000000000;
-    bank0[111] = 100'h0000000000000000000000000;
-    bank0[112] = 100'h0000000000000000000000000;
-    bank0[113] = 100'h0000000000000000000000000;
-    bank0[114] = 100'h0000000000000000000000000;
-    bank0[115] = 100'h0000000000000000000000000;
-    bank0[116] = 100'h0000000000000000000000000;
-    bank0[117] = 100'h0000000000000000000000000;
-    bank0[118] = 100'h0000000000000000000000000;
-    bank0[119] = 100'h0000000000000000000000000;
-    bank0[120] = 100'h0000000000000000000000000;
-    bank0[121] = 100'h0000000000000000000000000;
-    bank0[122] = 100'h0000000000000000000000000;
-    bank0[123] = 100'h0000000000000000000000000;
-    bank0[124] = 100'h0000000000000000000000000;
-    bank0[125] = 100'h0000000000000000000000000;
-    bank0[126] = 100'h0000000000000000000000000;
-    bank0[127] = 100'h0000000000000000000000000;
-    bank0[128] = 100'h0000000000000000000000000;
-    bank0[129] = 100'h0000000000000000000000000;
-    bank0[130] = 100'h0000000000000000000000000;
-    bank0[131] = 100'h0000000000000000000000000;
-    bank0[132] = 100'h0000000000000000000000000;
-    bank0[133] = 100'h0000000000000000000000000;
-    bank0[134] = 100'h0000000000000000000000000;
-    bank0[135] = 100'h0000000000000000000000000;
-    bank0[136] = 100'h0000000000000000000000000;
-    bank0[137] = 100'h0000000000000000000000000;
-    bank0[138] = 100'h0000000000000000000000000;
-    bank0[139] = 100'h0000000000000000000000000;
-    bank0[140] = 100'h0000000000000000000000000;
-    bank0[141] = 100'h0000000000000000000000000;
-    bank0[142] = 100'h0000000000000000000000000;
-    bank0[143] = 100'h0000000000000000000000000;
-    bank0[144] = 100'h0000000000000000000000000;
-    bank0[145] = 100'h0000000000000000000000000;
-    bank0[146] = 100'h0000000000000000000000000;
-    bank0[147] = 100'h0000000000000000000000000;
-    bank0[148] = 100'h0000000000000000000000000;
-    bank0[149] = 100'h0000000000000000000000000;
-    bank0[150] = 100'h0000000000000000000000000;
-    bank0[151] = 100'h0000000000000000000000000;
-    bank0[152] = 100'h0000000000000000000000000;
-    bank0[153] = 100'h0000000000000000000000000;
-    bank0[154] = 100'h0000000000000000000000000;
-    bank0[155] = 100'h0000000000000000000000000;
-    bank0[156] = 100'h0000000000000000000000000;
-    bank0[157] = 100'h0000000000000000000000000;
-    bank0[158] = 100'h0000000000000000000000000;
-    bank0[159] = 100'h0000000000000000000000000;
-    bank0[160] = 100'h0000000000000000000000000;
-    bank0[161] = 100'h0000000000000000000000000;
-    bank0[162] = 100'h0000000000000000000000000;
-    bank0[163] = 100'h0000000000000000000000000;
-    bank0[164] = 100'h0000000000000000000000000;
-    bank0[165] = 100'h0000000000000000000000000;
-    bank0[166] = 100'h0000000000000000000000000;
-    bank0[167] = 100'h0000000000000000000000000;
-    bank0[168] = 100'h0000000000000000000000000;
-    bank0[169] = 100'h0000000000000000000000000;
-    bank0[170] = 100'h0000000000000000000000000;
-    bank0[171] = 100'h0000000000000000000000000;
-    bank0[172] = 100'h0000000000000000000000000;
-    bank0[173] = 100'h0000000000000000000000000;
-    bank0[174] = 100'h0000000000000000000000000;
-    bank0[175] = 100'h0000000000000000000000000;
-    bank0[176] = 100'h0000000000000000000000000;
-    bank0[177] = 100'h0000000000000000000000000;
-    bank0[178] = 100'h0000000000000000000000000;
-    bank0[179] = 100'h0000000000000000000000000;
-    bank0[180] = 100'h0000000000000000000000000;
-    bank0[181] = 100'h0000000000000000000000000;
-    bank0[182] = 100'h0000000000000000000000000;
-    bank0[183] = 100'h0000000000000000000000000;
-    bank0[184] = 100'h0000000000000000000000000;
-    bank0[185] = 100'h0000000000000000000000000;
-    bank0[186] = 100'h0000000000000000000000000;
-    bank0[187] = 100'h0000000000000000000000000;
-    bank0[188] = 100'h0000000000000000000000000;
-    bank0[189] = 100'h0000000000000000000000000;
-    bank0[190] = 100'h0000000000000000000000000;
-    bank0[191] = 100'h0000000000000000000000000;
-    bank0[192] = 100'h0000000000000000000000000;
-    bank0[193] = 100'h0000000000000000000000000;
-    bank0[194] = 100'h0000000000000000000000000;
-    bank0[195] = 100'h0000000000000000000000000;
-    bank0[196] = 100'h0000000000000000000000000;
-    bank0[197] = 100'h0000000000000000000000000;
-    bank0[198] = 100'h0000000000000000000000000;
-    bank0[199] = 100'h0000000000000000000000000;
-    bank0[200] = 100'h0000000000000000000000000;
-    bank0[201] = 100'h0000000000000000000000000;
-    bank0[202] = 100'h0000000000000000000000000;
-    bank0[203] = 100'h0000000000000000000000000;
-    bank0[204] = 100'h0000000000000000000000000;
-    bank0[205] = 100'h0000000000000000000000000;
-    bank0[206] = 100'h0000000000000000000000000;
-    bank0[207] = 100'h0000000000000000000000000;
-    bank0[208] = 100'h0000000000000000000000000;
-    bank0[209] = 100'h0000000000000000000000000;
-    bank0[210] = 100'h0000000000000000000000000;
-    bank0[211] = 100'h0000000000000000000000000;
-    bank0[212] = 100'h0000000000000000000000000;
-    bank0[213] = 100'h0000000000000000000000000;
-    bank0[214] = 100'h0000000000000000000000000;
-    bank0[215] = 100'h0000000000000000000000000;
-    bank0[216] = 100'h0000000000000000000000000;
-    bank0[217] = 100'h0000000000000000000000000;
-    bank0[218] = 100'h0000000000000000000000000;
-    bank0[219] = 100'h0000000000000000000000000;
-    bank0[220] = 100'h0000000000000000000000000;
-    bank0[221] = 100'h0000000000000000000000000;
-    bank0[222] = 100'h0000000000000000000000000;
-    bank0[223] = 100'h0000000000000000000000000;
-    bank0[224] = 100'h0000000000000000000000000;
-    bank0[225] = 100'h0000000000000000000000000;
-    bank0[226] = 100'h0000000000000000000000000;
-    bank0[227] = 100'h0000000000000000000000000;
-    bank0[228] = 100'h0000000000000000000000000;
-    bank0[229] = 100'h0000000000000000000000000;
-    bank0[230] = 100'h0000000000000000000000000;
-    bank0[231] = 100'h0000000000000000000000000;
-    bank0[232] = 100'h0000000000000000000000000;
-    bank0[233] = 100'h0000000000000000000000000;
-    bank0[234] = 100'h0000000000000000000000000;
-    bank0[235] = 100'h0000000000000000000000000;
-    bank0[236] = 100'h0000000000000000000000000;
-    bank0[237] = 100'h0000000000000000000000000;
-    bank0[238] = 100'h0000000000000000000000000;
-    bank0[239] = 100'h0000000000000000000000000;
-    bank0[240] = 100'h0000000000000000000000000;
-    bank0[241] = 100'h0000000000000000000000000;
-    bank0[242] = 100'h0000000000000000000000000;
-    bank0[243] = 100'h0000000000000000000000000;
-    bank0[244] = 100'h0000000000000000000000000;
-    bank0[245] = 100'h0000000000000000000000000;
-    bank0[246] = 100'h0000000000000000000000000;
-    bank0[247] = 100'h0000000000000000000000000;
-    bank0[248] = 100'h0000000000000000000000000;
-    bank0[249] = 100'h0000000000000000000000000;
-    bank0[250] = 100'h0000000000000000000000000;
-    bank0[251] = 100'h0000000000000000000000000;
-    bank0[252] = 100'h0000000000000000000000000;
-    bank0[253] = 100'h0000000000000000000000000;
-    bank0[254] = 100'h0000000000000000000000000;
-    bank0[255] = 100'h0000000000000000000000000;
-    bank0[256] = 100'h0000000000000000000000000;
-    bank0[257] = 100'h0000000000000000000000000;
-    bank0[258] = 100'h0000000000000000000000000;
-    bank0[259] = 100'h0000000000000000000000000;
-    bank0[260] = 100'h0000000000000000000000000;
-    bank0[261] = 100'h0000000000000000000000000;
-    bank0[262] = 100'h0000000000000000000000000;
-    bank0[263] = 100'h0000000000000000000000000;
-    bank0[264] = 100'h0000000000000000000000000;
-    bank0[265] = 100'h0000000000000000000000000;
-    bank0[266] = 100'h0000000000000000000000000;
-    bank0[267] = 100'h0000000000000000000000000;
-    bank0[268] = 100'h0000000000000000000000000;
-    bank0[269] = 100'h0000000000000000000000000;
-    bank0[270] = 100'h0000000000000000000000000;
-    bank0[271] = 100'h0000000000000000000000000;
-    bank0[272] = 100'h0000000000000000000000000;
-    bank0[273] = 100'h0000000000000000000000000;
-    bank0[274] = 100'h0000000000000000000000000;
-    bank0[275] = 100'h0000000000000000000000000;
-    bank0[276] = 100'h0000000000000000000000000;
-    bank0[277] = 100'h0000000000000000000000000;
-    bank0[278] = 100'h0000000000000000000000000;
-    bank0[279] = 100'h0000000000000000000000000;
-    bank0[280] = 100'h0000000000000000000000000;
-    bank0[281] = 100'h0000000000000000000000000;
-    bank0[282] = 100'h0000000000000000000000000;
-    bank0[283] = 100'h0000000000000000000000000;
-    bank0[284] = 100'h0000000000000000000000000;
-    bank0[285] = 100'h0000000000000000000000000;
-    bank0[286] = 100'h0000000000000000000000000;
-    bank0[287] = 100'h0000000000000000000000000;
-    bank0[288] = 100'h0000000000000000000000000;
-    bank0[289] = 100'h0000000000000000000000000;
-    bank0[290] = 100'h0000000000000000000000000;
-    bank0[291] = 100'h0000000000000000000000000;
-    bank0[292] = 100'h0000000000000000000000000;
-    bank0[293] = 100'h0000000000000000000000000;
-    bank0[294] = 100'h0000000000000000000000000;
-    bank0[295] = 100'h0000000000000000000000000;
-    bank0[296] = 100'h0000000000000000000000000;
-    bank0[297] = 100'h0000000000000000000000000;
-    bank0[298] = 100'h0000000000000000000000000;
-    bank0[299] = 100'h0000000000000000000000000;
-    bank0[300] = 100'h0000000000000000000000000;
-    bank0[301] = 100'h0000000000000000000000000;
-    bank0[302] = 100'h0000000000000000000000000;
-    bank0[303] = 100'h0000000000000000000000000;
-    bank0[304] = 100'h0000000000000000000000000;
-    bank0[305] = 100'h0000000000000000000000000;
-    bank0[306] = 100'h0000000000000000000000000;
-    bank0[307] = 100'h0000000000000000000000000;
-    bank0[308] = 100'h0000000000000000000000000;
-    bank0[309] = 100'h0000000000000000000000000;
-    bank0[310] = 100'h0000000000000000000000000;
-    bank0[311] = 100'h0000000000000000000000000;
-    bank0[312] = 100'h0000000000000000000000000;
-    bank0[313] = 100'h0000000000000000000000000;
-    bank0[314] = 100'h0000000000000000000000000;
-    bank0[315] = 100'h0000000000000000000000000;
-    bank0[316] = 100'h0000000000000000000000000;
-    bank0[317] = 100'h0000000000000000000000000;
-    bank0[318] = 100'h0000000000000000000000000;
-    bank0[319] = 100'h0000000000000000000000000;
-    bank0[320] = 100'h0000000000000000000000000;
-    bank0[321] = 100'h0000000000000000000000000;
-    bank0[322] = 100'h0000000000000000000000000;
-    bank0[323] = 100'h0000000000000000000000000;
-    bank0[324] = 100'h0000000000000000000000000;
-    bank0[325] = 100'h0000000000000000000000000;
-    bank0[326] = 100'h0000000000000000000000000;
-    bank0[327] = 100'h0000000000000000000000000;
-    bank0[328] = 100'h0000000000000000000000000;
-    bank0[329] = 100'h0000000000000000000000000;
-    bank0[330] = 100'h0000000000000000000000000;
-    bank0[331] = 100'h0000000000000000000000000;
-    bank0[332] = 100'h0000000000000000000000000;
-    bank0[333] = 100'h0000000000000000000000000;
-    bank0[334] = 100'h0000000000000000000000000;
-    bank0[335] = 100'h0000000000000000000000000;
-    bank0[336] = 100'h0000000000000000000000000;
-    bank0[337] = 100'h0000000000000000000000000;
-    bank0[338] = 100'h0000000000000000000000000;
-    bank0[339] = 100'h0000000000000000000000000;
-    bank0[340] = 100'h0000000000000000000000000;
-    bank0[341] = 100'h0000000000000000000000000;
-    bank0[342] = 100'h0000000000000000000000000;
-    bank0[343] = 100'h0000000000000000000000000;
-    bank0[344] = 100'h0000000000000000000000000;
-    bank0[345] = 100'h0000000000000000000000000;
-    bank0[346] = 100'h0000000000000000000000000;
-    bank0[347] = 100'h0000000000000000000000000;
-    bank0[348] = 100'h0000000000000000000000000;
-    bank0[349] = 100'h0000000000000000000000000;
-    bank0[350] = 100'h0000000000000000000000000;
-    bank0[351] = 100'h0000000000000000000000000;
-    bank0[352] = 100'h0000000000000000000000000;
-    bank0[353] = 100'h0000000000000000000000000;
-    bank0[354] = 100'h0000000000000000000000000;
-    bank0[355] = 100'h0000000000000000000000000;
-    bank0[356] = 100'h0000000000000000000000000;
-    bank0[357] = 100'h0000000000000000000000000;
-    bank0[358] = 100'h0000000000000000000000000;
-    bank0[359] = 100'h0000000000000000000000000;
-    bank0[360] = 100'h0000000000000000000000000;
-    bank0[361] = 100'h0000000000000000000000000;
-    bank0[362] = 100'h0000000000000000000000000;
-    bank0[363] = 100'h0000000000000000000000000;
-    bank0[364] = 100'h0000000000000000000000000;
-    bank0[365] = 100'h0000000000000000000000000;
-    bank0[366] = 100'h0000000000000000000000000;
-    bank0[367] = 100'h0000000000000000000000000;
-    bank0[368] = 100'h0000000000000000000000000;
-    bank0[369] = 100'h0000000000000000000000000;
-    bank0[370] = 100'h0000000000000000000000000;
-    bank0[371] = 100'h0000000000000000000000000;
-    bank0[372] = 100'h0000000000000000000000000;
-    bank0[373] = 100'h0000000000000000000000000;
-    bank0[374] = 100'h0000000000000000000000000;
-    bank0[375] = 100'h0000000000000000000000000;
-    bank0[376] = 100'h0000000000000000000000000;
-    bank0[377] = 100'h0000000000000000000000000;
-    bank0[378] = 100'h0000000000000000000000000;
-    bank0[379] = 100'h0000000000000000000000000;
-    bank0[380] = 100'h0000000000000000000000000;
-    bank0[381] = 100'h0000000000000000000000000;
-    bank0[382] = 100'h0000000000000000000000000;
-    bank0[383] = 100'h0000000000000000000000000;
-    bank0[384] = 100'h0000000000000000000000000;
-    bank0[385] = 100'h0000000000000000000000000;
-    bank0[386] = 100'h0000000000000000000000000;
-    bank0[387] = 100'h0000000000000000000000000;
-    bank0[388] = 100'h0000000000000000000000000;
-    bank0[389] = 100'h0000000000000000000000000;
-    bank0[390] = 100'h0000000000000000000000000;
-    bank0[391] = 100'h0000000000000000000000000;
-    bank0[392] = 100'h0000000000000000000000000;
-    bank0[393] = 100'h0000000000000000000000000;
-    bank0[394] = 100'h0000000000000000000000000;
-    bank0[395] = 100'h0000000000000000000000000;
-    bank0[396] = 100'h0000000000000000000000000;
-    bank0[397] = 100'h0000000000000000000000000;
-    bank0[398] = 100'h0000000000000000000000000;
-    bank0[399] = 100'h0000000000000000000000000;
-    bank0[400] = 100'h0000000000000000000000000;
-    bank0[401] = 100'h0000000000000000000000000;
-    bank0[402] = 100'h0000000000000000000000000;
-    bank0[403] = 100'h0000000000000000000000000;
-    bank0[404] = 100'h0000000000000000000000000;
-    bank0[405] = 100'h0000000000000000000000000;
-    bank0[406] = 100'h0000000000000000000000000;
-    bank0[407] = 100'h0000000000000000000000000;
-    bank0[408] = 100'h0000000000000000000000000;
-    bank0[409] = 100'h0000000000000000000000000;
-    bank0[410] = 100'h0000000000000000000000000;
-    bank0[411] = 100'h0000000000000000000000000;
-    bank0[412] = 100'h0000000000000000000000000;
-    bank0[413] = 100'h0000000000000000000000000;
-    bank0[414] = 100'h0000000000000000000000000;
-    bank0[415] = 100'h0000000000000000000000000;
-    bank0[416] = 100'h0000000000000000000000000;
-    bank0[417] = 100'h0000000000000000000000000;
-    bank0[418] = 100'h0000000000000000000000000;
-    bank0[419] = 100'h0000000000000000000000000;
-    bank0[420] = 100'h0000000000000000000000000;
-    bank0[421] = 100'h0000000000000000000000000;
-    bank0[422] = 100'h0000000000000000000000000;
-    bank0[423] = 100'h0000000000000000000000000;
-    bank0[424] = 100'h0000000000000000000000000;
-    bank0[425] = 100'h0000000000000000000000000;
-    bank0[426] = 100'h0000000000000000000000000;
-    bank0[427] = 100'h0000000000000000000000000;
-    bank0[428] = 100'h0000000000000000000000000;
-    bank0[429] = 100'h0000000000000000000000000;
-    bank0[430] = 100'h0000000000000000000000000;
-    bank0[431] = 100'h0000000000000000000000000;
-    bank0[432] = 100'h0000000000000000000000000;
-    bank0[433] = 100'h0000000000000000000000000;
-    bank0[434] = 100'h0000000000000000000000000;
-    bank0[435] = 100'h0000000000000000000000000;
-    bank0[436] = 100'h0000000000000000000000000;
-    bank0[437] = 100'h0000000000000000000000000;
-    bank0[438] = 100'h0000000000000000000000000;
-    bank0[439] = 100'h0000000000000000000000000;
-    bank0[440] = 100'h0000000000000000000000000;
-    bank0[441] = 100'h0000000000000000000000000;
-    bank0[442] = 100'h0000000000000000000000000;
-    bank0[443] = 100'h0000000000000000000000000;
-    bank0[444] = 100'h0000000000000000000000000;
-    bank0[445] = 100'h0000000000000000000000000;
-    bank0[446] = 100'h0000000000000000000000000;
-    bank0[447] = 100'h0000000000000000000000000;
-    bank0[448] = 100'h0000000000000000000000000;
-    bank0[449] = 100'h0000000000000000000000000;
-    bank0[450] = 100'h0000000000000000000000000;
-    bank0[451] = 100'h0000000000000000000000000;
-    bank0[452] = 100'h0000000000000000000000000;
-    bank0[453] = 100'h0000000000000000000000000;
-    bank0[454] = 100'h0000000000000000000000000;
-    bank0[455] = 100'h0000000000000000000000000;
-    bank0[456] = 100'h0000000000000000000000000;
-    bank0[457] = 100'h0000000000000000000000000;
-    bank0[458] = 100'h0000000000000000000000000;
-    bank0[459] = 100'h0000000000000000000000000;
-    bank0[460] = 100'h0000000000000000000000000;
-    bank0[461] = 100'h0000000000000000000000000;
-    bank0[462] = 100'h0000000000000000000000000;
-    bank0[463] = 100'h0000000000000000000000000;
-    bank0[464] = 100'h0000000000000000000000000;
-    bank0[465] = 100'h0000000000000000000000000;
-    bank0[466] = 100'h0000000000000000000000000;
-    bank0[467] = 100'h0000000000000000000000000;
-    bank0[468] = 100'h0000000000000000000000000;
-    bank0[469] = 100'h0000000000000000000000000;
-    bank0[470] = 100'h0000000000000000000000000;
-    bank0[471] = 100'h0000000000000000000000000;
-    bank0[472] = 100'h0000000000000000000000000;
-    bank0[473] = 100'h0000000000000000000000000;
-    bank0[474] = 100'h0000000000000000000000000;
-    bank0[475] = 100'h0000000000000000000000000;
-    bank0[476] = 100'h0000000000000000000000000;
-    bank0[477] = 100'h0000000000000000000000000;
-    bank0[478] = 100'h0000000000000000000000000;
-    bank0[479] = 100'h0000000000000000000000000;
-    bank0[480] = 100'h0000000000000000000000000;
-    bank0[481] = 100'h0000000000000000000000000;
-    bank0[482] = 100'h0000000000000000000000000;
-    bank0[483] = 100'h0000000000000000000000000;
-    bank0[484] = 100'h0000000000000000000000000;
-    bank0[485] = 100'h0000000000000000000000000;
-    bank0[486] = 100'h0000000000000000000000000;
-    bank0[487] = 100'h0000000000000000000000000;
-    bank0[488] = 100'h0000000000000000000000000;
-    bank0[489] = 100'h0000000000000000000000000;
-    bank0[490] = 100'h0000000000000000000000000;
-    bank0[491] = 100'h0000000000000000000000000;
-    bank0[492] = 100'h0000000000000000000000000;
-    bank0[493] = 100'h0000000000000000000000000;
-    bank0[494] = 100'h0000000000000000000000000;
-    bank0[495] = 100'h0000000000000000000000000;
-    bank0[496] = 100'h0000000000000000000000000;
-    bank0[497] = 100'h0000000000000000000000000;
-    bank0[498] = 100'h0000000000000000000000000;
-    bank0[499] = 100'h0000000000000000000000000;
-    bank0[500] = 100'h0000000000000000000000000;
-    bank0[501] = 100'h0000000000000000000000000;
-    bank0[502] = 100'h0000000000000000000000000;
-    bank0[503] = 100'h0000000000000000000000000;
-    bank0[504] = 100'h0000000000000000000000000;
-    bank0[505] = 100'h0000000000000000000000000;
-    bank0[506] = 100'h0000000000000000000000000;
-    bank0[507] = 100'h0000000000000000000000000;
-    bank0[508] = 100'h0000000000000000000000000;
-    bank0[509] = 100'h0000000000000000000000000;
-    bank0[510] = 100'h0000000000000000000000000;
-    bank0[511] = 100'h0000000000000000000000000;
+    bank0[0] = 66'h00000000000000000;
+    bank0[1] = 66'h00000000000000000;
+    bank0[2] = 66'h00000000000000000;
+    bank0[3] = 66'h00000000000000000;
+    bank0[4] = 66'h00000000000000000;
+    bank0[5] = 66'h00000000000000000;
+    bank0[6] = 66'h00000000000000000;
+    bank0[7] = 66'h00000000000000000;
+    bank0[8] = 66'h00000000000000000;
+    bank0[9] = 66'h00000000000000000;
+    bank0[10] = 66'h00000000000000000;
+    bank0[11] = 66'h00000000000000000;
+    bank0[12] = 66'h00000000000000000;
+    bank0[13] = 66'h00000000000000000;
+    bank0[14] = 66'h00000000000000000;
+    bank0[15] = 66'h00000000000000000;
+    bank0[16] = 66'h00000000000000000;
+    bank0[17] = 66'h00000000000000000;
+    bank0[18] = 66'h00000000000000000;
+    bank0[19] = 66'h00000000000000000;
+    bank0[20] = 66'h00000000000000000;
+    bank0[21] = 66'h00000000000000000;
+    bank0[22] = 66'h00000000000000000;
+    bank0[23] = 66'h00000000000000000;
+    bank0[24] = 66'h00000000000000000;
+    bank0[25] = 66'h00000000000000000;
+    bank0[26] = 66'h00000000000000000;
+    bank0[27] = 66'h00000000000000000;
+    bank0[28] = 66'h00000000000000000;
+    bank0[29] = 66'h00000000000000000;
+    bank0[30] = 66'h00000000000000000;
+    bank0[31] = 66'h00000000000000000;
+    bank0[32] = 66'h00000000000000000;
+    bank0[33] = 66'h00000000000000000;
+    bank0[34] = 66'h00000000000000000;
+    bank0[35] = 66'h00000000000000000;
+    bank0[36] = 66'h00000000000000000;
+    bank0[37] = 66'h00000000000000000;
+    bank0[38] = 66'h00000000000000000;
+    bank0[39] = 66'h00000000000000000;
+    bank0[40] = 66'h00000000000000000;
+    bank0[41] = 66'h00000000000000000;
+    bank0[42] = 66'h00000000000000000;
+    bank0[43] = 66'h00000000000000000;
+    bank0[44] = 66'h00000000000000000;
+    bank0[45] = 66'h00000000000000000;
+    bank0[46] = 66'h00000000000000000;
+    bank0[47] = 66'h00000000000000000;
+    bank0[48] = 66'h00000000000000000;
+    bank0[49] = 66'h00000000000000000;
+    bank0[50] = 66'h00000000000000000;
+    bank0[51] = 66'h00000000000000000;
+    bank0[52] = 66'h00000000000000000;
+    bank0[53] = 66'h00000000000000000;
+    bank0[54] = 66'h00000000000000000;
+    bank0[55] = 66'h00000000000000000;
+    bank0[56] = 66'h00000000000000000;
+    bank0[57] = 66'h00000000000000000;
+    bank0[58] = 66'h00000000000000000;
+    bank0[59] = 66'h00000000000000000;
+    bank0[60] = 66'h00000000000000000;
+    bank0[61] = 66'h00000000000000000;
+    bank0[62] = 66'h00000000000000000;
+    bank0[63] = 66'h00000000000000000;
+    bank0[64] = 66'h00000000000000000;
+    bank0[65] = 66'h00000000000000000;
+    bank0[66] = 66'h00000000000000000;
+    bank0[67] = 66'h00000000000000000;
+    bank0[68] = 66'h00000000000000000;
+    bank0[69] = 66'h00000000000000000;
+    bank0[70] = 66'h00000000000000000;
+    bank0[71] = 66'h00000000000000000;
+    bank0[72] = 66'h00000000000000000;
+    bank0[73] = 66'h00000000000000000;
+    bank0[74] = 66'h00000000000000000;
+    bank0[75] = 66'h00000000000000000;
+    bank0[76] = 66'h00000000000000000;
+    bank0[77] = 66'h00000000000000000;
+    bank0[78] = 66'h00000000000000000;
+    bank0[79] = 66'h00000000000000000;
+    bank0[80] = 66'h00000000000000000;
+    bank0[81] = 66'h00000000000000000;
+    bank0[82] = 66'h00000000000000000;
+    bank0[83] = 66'h00000000000000000;
+    bank0[84] = 66'h00000000000000000;
+    bank0[85] = 66'h00000000000000000;
+    bank0[86] = 66'h00000000000000000;
+    bank0[87] = 66'h00000000000000000;
+    bank0[88] = 66'h00000000000000000;
+    bank0[89] = 66'h00000000000000000;
+    bank0[90] = 66'h00000000000000000;
+    bank0[91] = 66'h00000000000000000;
+    bank0[92] = 66'h00000000000000000;
+    bank0[93] = 66'h00000000000000000;
+    bank0[94] = 66'h00000000000000000;
+    bank0[95] = 66'h00000000000000000;
+    bank0[96] = 66'h00000000000000000;
+    bank0[97] = 66'h00000000000000000;
+    bank0[98] = 66'h00000000000000000;
+    bank0[99] = 66'h00000000000000000;
+    bank0[100] = 66'h00000000000000000;
+    bank0[101] = 66'h00000000000000000;
+    bank0[102] = 66'h00000000000000000;
+    bank0[103] = 66'h00000000000000000;
+    bank0[104] = 66'h00000000000000000;
+    bank0[105] = 66'h00000000000000000;
+    bank0[106] = 66'h00000000000000000;
+    bank0[107] = 66'h00000000000000000;
+    bank0[108] = 66'h00000000000000000;
+    bank0[109] = 66'h00000000000000000;
+    bank0[110] = 66'h00000000000000000;
+    bank0[111] = 66'h00000000000000000;
+    bank0[112] = 66'h00000000000000000;
+    bank0[113] = 66'h00000000000000000;
+    bank0[114] = 66'h00000000000000000;
+    bank0[115] = 66'h00000000000000000;
+    bank0[116] = 66'h00000000000000000;
+    bank0[117] = 66'h00000000000000000;
+    bank0[118] = 66'h00000000000000000;
+    bank0[119] = 66'h00000000000000000;
+    bank0[120] = 66'h00000000000000000;
+    bank0[121] = 66'h00000000000000000;
+    bank0[122] = 66'h00000000000000000;
+    bank0[123] = 66'h00000000000000000;
+    bank0[124] = 66'h00000000000000000;
+    bank0[125] = 66'h00000000000000000;
+    bank0[126] = 66'h00000000000000000;
+    bank0[127] = 66'h00000000000000000;
+    bank0[128] = 66'h00000000000000000;
+    bank0[129] = 66'h00000000000000000;
+    bank0[130] = 66'h00000000000000000;
+    bank0[131] = 66'h00000000000000000;
+    bank0[132] = 66'h00000000000000000;
+    bank0[133] = 66'h00000000000000000;
+    bank0[134] = 66'h00000000000000000;
+    bank0[135] = 66'h00000000000000000;
+    bank0[136] = 66'h00000000000000000;
+    bank0[137] = 66'h00000000000000000;
+    bank0[138] = 66'h00000000000000000;
+    bank0[139] = 66'h00000000000000000;
+    bank0[140] = 66'h00000000000000000;
+    bank0[141] = 66'h00000000000000000;
+    bank0[142] = 66'h00000000000000000;
+    bank0[143] = 66'h00000000000000000;
+    bank0[144] = 66'h00000000000000000;
+    bank0[145] = 66'h00000000000000000;
+    bank0[146] = 66'h00000000000000000;
+    bank0[147] = 66'h00000000000000000;
+    bank0[148] = 66'h00000000000000000;
+    bank0[149] = 66'h00000000000000000;
+    bank0[150] = 66'h00000000000000000;
+    bank0[151] = 66'h00000000000000000;
+    bank0[152] = 66'h00000000000000000;
+    bank0[153] = 66'h00000000000000000;
+    bank0[154] = 66'h00000000000000000;
+    bank0[155] = 66'h00000000000000000;
+    bank0[156] = 66'h00000000000000000;
+    bank0[157] = 66'h00000000000000000;
+    bank0[158] = 66'h00000000000000000;
+    bank0[159] = 66'h00000000000000000;
+    bank0[160] = 66'h00000000000000000;
+    bank0[161] = 66'h00000000000000000;
+    bank0[162] = 66'h00000000000000000;
+    bank0[163] = 66'h00000000000000000;
+    bank0[164] = 66'h00000000000000000;
+    bank0[165] = 66'h00000000000000000;
+    bank0[166] = 66'h00000000000000000;
+    bank0[167] = 66'h00000000000000000;
+    bank0[168] = 66'h00000000000000000;
+    bank0[169] = 66'h00000000000000000;
+    bank0[170] = 66'h00000000000000000;
+    bank0[171] = 66'h00000000000000000;
+    bank0[172] = 66'h00000000000000000;
+    bank0[173] = 66'h00000000000000000;
+    bank0[174] = 66'h00000000000000000;
+    bank0[175] = 66'h00000000000000000;
+    bank0[176] = 66'h00000000000000000;
+    bank0[177] = 66'h00000000000000000;
+    bank0[178] = 66'h00000000000000000;
+    bank0[179] = 66'h00000000000000000;
+    bank0[180] = 66'h00000000000000000;
+    bank0[181] = 66'h00000000000000000;
+    bank0[182] = 66'h00000000000000000;
+    bank0[183] = 66'h00000000000000000;
+    bank0[184] = 66'h00000000000000000;
+    bank0[185] = 66'h00000000000000000;
+    bank0[186] = 66'h00000000000000000;
+    bank0[187] = 66'h00000000000000000;
+    bank0[188] = 66'h00000000000000000;
+    bank0[189] = 66'h00000000000000000;
+    bank0[190] = 66'h00000000000000000;
+    bank0[191] = 66'h00000000000000000;
+    bank0[192] = 66'h00000000000000000;
+    bank0[193] = 66'h00000000000000000;
+    bank0[194] = 66'h00000000000000000;
+    bank0[195] = 66'h00000000000000000;
+    bank0[196] = 66'h00000000000000000;
+    bank0[197] = 66'h00000000000000000;
+    bank0[198] = 66'h00000000000000000;
+    bank0[199] = 66'h00000000000000000;
+    bank0[200] = 66'h00000000000000000;
+    bank0[201] = 66'h00000000000000000;
+    bank0[202] = 66'h00000000000000000;
+    bank0[203] = 66'h00000000000000000;
+    bank0[204] = 66'h00000000000000000;
+    bank0[205] = 66'h00000000000000000;
+    bank0[206] = 66'h00000000000000000;
+    bank0[207] = 66'h00000000000000000;
+    bank0[208] = 66'h00000000000000000;
+    bank0[209] = 66'h00000000000000000;
+    bank0[210] = 66'h00000000000000000;
+    bank0[211] = 66'h00000000000000000;
+    bank0[212] = 66'h00000000000000000;
+    bank0[213] = 66'h00000000000000000;
+    bank0[214] = 66'h00000000000000000;
+    bank0[215] = 66'h00000000000000000;
+    bank0[216] = 66'h00000000000000000;
+    bank0[217] = 66'h00000000000000000;
+    bank0[218] = 66'h00000000000000000;
+    bank0[219] = 66'h00000000000000000;
+    bank0[220] = 66'h00000000000000000;
+    bank0[221] = 66'h00000000000000000;
+    bank0[222] = 66'h00000000000000000;
+    bank0[223] = 66'h00000000000000000;
+    bank0[224] = 66'h00000000000000000;
+    bank0[225] = 66'h00000000000000000;
+    bank0[226] = 66'h00000000000000000;
+    bank0[227] = 66'h00000000000000000;
+    bank0[228] = 66'h00000000000000000;
+    bank0[229] = 66'h00000000000000000;
+    bank0[230] = 66'h00000000000000000;
+    bank0[231] = 66'h00000000000000000;
+    bank0[232] = 66'h00000000000000000;
+    bank0[233] = 66'h00000000000000000;
+    bank0[234] = 66'h00000000000000000;
+    bank0[235] = 66'h00000000000000000;
+    bank0[236] = 66'h00000000000000000;
+    bank0[237] = 66'h00000000000000000;
+    bank0[238] = 66'h00000000000000000;
+    bank0[239] = 66'h00000000000000000;
+    bank0[240] = 66'h00000000000000000;
+    bank0[241] = 66'h00000000000000000;
+    bank0[242] = 66'h00000000000000000;
+    bank0[243] = 66'h00000000000000000;
+    bank0[244] = 66'h00000000000000000;
+    bank0[245] = 66'h00000000000000000;
+    bank0[246] = 66'h00000000000000000;
+    bank0[247] = 66'h00000000000000000;
+    bank0[248] = 66'h00000000000000000;
+    bank0[249] = 66'h00000000000000000;
+    bank0[250] = 66'h00000000000000000;
+    bank0[251] = 66'h00000000000000000;
+    bank0[252] = 66'h00000000000000000;
+    bank0[253] = 66'h00000000000000000;
+    bank0[254] = 66'h00000000000000000;
+    bank0[255] = 66'h00000000000000000;
+    bank0[256] = 66'h00000000000000000;
+    bank0[257] = 66'h00000000000000000;
+    bank0[258] = 66'h00000000000000000;
+    bank0[259] = 66'h00000000000000000;
+    bank0[260] = 66'h00000000000000000;
+    bank0[261] = 66'h00000000000000000;
+    bank0[262] = 66'h00000000000000000;
+    bank0[263] = 66'h00000000000000000;
+    bank0[264] = 66'h00000000000000000;
+    bank0[265] = 66'h00000000000000000;
+    bank0[266] = 66'h00000000000000000;
+    bank0[267] = 66'h00000000000000000;
+    bank0[268] = 66'h00000000000000000;
+    bank0[269] = 66'h00000000000000000;
+    bank0[270] = 66'h00000000000000000;
+    bank0[271] = 66'h00000000000000000;
+    bank0[272] = 66'h00000000000000000;
+    bank0[273] = 66'h00000000000000000;
+    bank0[274] = 66'h00000000000000000;
+    bank0[275] = 66'h00000000000000000;
+    bank0[276] = 66'h00000000000000000;
+    bank0[277] = 66'h00000000000000000;
+    bank0[278] = 66'h00000000000000000;
+    bank0[279] = 66'h00000000000000000;
+    bank0[280] = 66'h00000000000000000;
+    bank0[281] = 66'h00000000000000000;
+    bank0[282] = 66'h00000000000000000;
+    bank0[283] = 66'h00000000000000000;
+    bank0[284] = 66'h00000000000000000;
+    bank0[285] = 66'h00000000000000000;
+    bank0[286] = 66'h00000000000000000;
+    bank0[287] = 66'h00000000000000000;
+    bank0[288] = 66'h00000000000000000;
+    bank0[289] = 66'h00000000000000000;
+    bank0[290] = 66'h00000000000000000;
+    bank0[291] = 66'h00000000000000000;
+    bank0[292] = 66'h00000000000000000;
+    bank0[293] = 66'h00000000000000000;
+    bank0[294] = 66'h00000000000000000;
+    bank0[295] = 66'h00000000000000000;
+    bank0[296] = 66'h00000000000000000;
+    bank0[297] = 66'h00000000000000000;
+    bank0[298] = 66'h00000000000000000;
+    bank0[299] = 66'h00000000000000000;
+    bank0[300] = 66'h00000000000000000;
+    bank0[301] = 66'h00000000000000000;
+    bank0[302] = 66'h00000000000000000;
+    bank0[303] = 66'h00000000000000000;
+    bank0[304] = 66'h00000000000000000;
+    bank0[305] = 66'h00000000000000000;
+    bank0[306] = 66'h00000000000000000;
+    bank0[307] = 66'h00000000000000000;
+    bank0[308] = 66'h00000000000000000;
+    bank0[309] = 66'h00000000000000000;
+    bank0[310] = 66'h00000000000000000;
+    bank0[311] = 66'h00000000000000000;
+    bank0[312] = 66'h00000000000000000;
+    bank0[313] = 66'h00000000000000000;
+    bank0[314] = 66'h00000000000000000;
+    bank0[315] = 66'h00000000000000000;
+    bank0[316] = 66'h00000000000000000;
+    bank0[317] = 66'h00000000000000000;
+    bank0[318] = 66'h00000000000000000;
+    bank0[319] = 66'h00000000000000000;
+    bank0[320] = 66'h00000000000000000;
+    bank0[321] = 66'h00000000000000000;
+    bank0[322] = 66'h00000000000000000;
+    bank0[323] = 66'h00000000000000000;
+    bank0[324] = 66'h00000000000000000;
+    bank0[325] = 66'h00000000000000000;
+    bank0[326] = 66'h00000000000000000;
+    bank0[327] = 66'h00000000000000000;
+    bank0[328] = 66'h00000000000000000;
+    bank0[329] = 66'h00000000000000000;
+    bank0[330] = 66'h00000000000000000;
+    bank0[331] = 66'h00000000000000000;
+    bank0[332] = 66'h00000000000000000;
+    bank0[333] = 66'h00000000000000000;
+    bank0[334] = 66'h00000000000000000;
+    bank0[335] = 66'h00000000000000000;
+    bank0[336] = 66'h00000000000000000;
+    bank0[337] = 66'h00000000000000000;
+    bank0[338] = 66'h00000000000000000;
+    bank0[339] = 66'h00000000000000000;
+    bank0[340] = 66'h00000000000000000;
+    bank0[341] = 66'h00000000000000000;
+    bank0[342] = 66'h00000000000000000;
+    bank0[343] = 66'h00000000000000000;
+    bank0[344] = 66'h00000000000000000;
+    bank0[345] = 66'h00000000000000000;
+    bank0[346] = 66'h00000000000000000;
+    bank0[347] = 66'h00000000000000000;
+    bank0[348] = 66'h00000000000000000;
+    bank0[349] = 66'h00000000000000000;
+    bank0[350] = 66'h00000000000000000;
+    bank0[351] = 66'h00000000000000000;
+    bank0[352] = 66'h00000000000000000;
+    bank0[353] = 66'h00000000000000000;
+    bank0[354] = 66'h00000000000000000;
+    bank0[355] = 66'h00000000000000000;
+    bank0[356] = 66'h00000000000000000;
+    bank0[357] = 66'h00000000000000000;
+    bank0[358] = 66'h00000000000000000;
+    bank0[359] = 66'h00000000000000000;
+    bank0[360] = 66'h00000000000000000;
+    bank0[361] = 66'h00000000000000000;
+    bank0[362] = 66'h00000000000000000;
+    bank0[363] = 66'h00000000000000000;
+    bank0[364] = 66'h00000000000000000;
+    bank0[365] = 66'h00000000000000000;
+    bank0[366] = 66'h00000000000000000;
+    bank0[367] = 66'h00000000000000000;
+    bank0[368] = 66'h00000000000000000;
+    bank0[369] = 66'h00000000000000000;
+    bank0[370] = 66'h00000000000000000;
+    bank0[371] = 66'h00000000000000000;
+    bank0[372] = 66'h00000000000000000;
+    bank0[373] = 66'h00000000000000000;
+    bank0[374] = 66'h00000000000000000;
+    bank0[375] = 66'h00000000000000000;
+    bank0[376] = 66'h00000000000000000;
+    bank0[377] = 66'h00000000000000000;
+    bank0[378] = 66'h00000000000000000;
+    bank0[379] = 66'h00000000000000000;
+    bank0[380] = 66'h00000000000000000;
+    bank0[381] = 66'h00000000000000000;
+    bank0[382] = 66'h00000000000000000;
+    bank0[383] = 66'h00000000000000000;
+    bank0[384] = 66'h00000000000000000;
+    bank0[385] = 66'h00000000000000000;
+    bank0[386] = 66'h00000000000000000;
+    bank0[387] = 66'h00000000000000000;
+    bank0[388] = 66'h00000000000000000;
+    bank0[389] = 66'h00000000000000000;
+    bank0[390] = 66'h00000000000000000;
+    bank0[391] = 66'h00000000000000000;
+    bank0[392] = 66'h00000000000000000;
+    bank0[393] = 66'h00000000000000000;
+    bank0[394] = 66'h00000000000000000;
+    bank0[395] = 66'h00000000000000000;
+    bank0[396] = 66'h00000000000000000;
+    bank0[397] = 66'h00000000000000000;
+    bank0[398] = 66'h00000000000000000;
+    bank0[399] = 66'h00000000000000000;
+    bank0[400] = 66'h00000000000000000;
+    bank0[401] = 66'h00000000000000000;
+    bank0[402] = 66'h00000000000000000;
+    bank0[403] = 66'h00000000000000000;
+    bank0[404] = 66'h00000000000000000;
+    bank0[405] = 66'h00000000000000000;
+    bank0[406] = 66'h00000000000000000;
+    bank0[407] = 66'h00000000000000000;
+    bank0[408] = 66'h00000000000000000;
+    bank0[409] = 66'h00000000000000000;
+    bank0[410] = 66'h00000000000000000;
+    bank0[411] = 66'h00000000000000000;
+    bank0[412] = 66'h00000000000000000;
+    bank0[413] = 66'h00000000000000000;
+    bank0[414] = 66'h00000000000000000;
+    bank0[415] = 66'h00000000000000000;
+    bank0[416] = 66'h00000000000000000;
+    bank0[417] = 66'h00000000000000000;
+    bank0[418] = 66'h00000000000000000;
+    bank0[419] = 66'h00000000000000000;
+    bank0[420] = 66'h00000000000000000;
+    bank0[421] = 66'h00000000000000000;
+    bank0[422] = 66'h00000000000000000;
+    bank0[423] = 66'h00000000000000000;
+    bank0[424] = 66'h00000000000000000;
+    bank0[425] = 66'h00000000000000000;
+    bank0[426] = 66'h00000000000000000;
+    bank0[427] = 66'h00000000000000000;
+    bank0[428] = 66'h00000000000000000;
+    bank0[429] = 66'h00000000000000000;
+    bank0[430] = 66'h00000000000000000;
+    bank0[431] = 66'h00000000000000000;
+    bank0[432] = 66'h00000000000000000;
+    bank0[433] = 66'h00000000000000000;
+    bank0[434] = 66'h00000000000000000;
+    bank0[435] = 66'h00000000000000000;
+    bank0[436] = 66'h00000000000000000;
+    bank0[437] = 66'h00000000000000000;
+    bank0[438] = 66'h00000000000000000;
+    bank0[439] = 66'h00000000000000000;
+    bank0[440] = 66'h00000000000000000;
+    bank0[441] = 66'h00000000000000000;
+    bank0[442] = 66'h00000000000000000;
+    bank0[443] = 66'h00000000000000000;
+    bank0[444] = 66'h00000000000000000;
+    bank0[445] = 66'h00000000000000000;
+    bank0[446] = 66'h00000000000000000;
+    bank0[447] = 66'h00000000000000000;
+    bank0[448] = 66'h00000000000000000;
+    bank0[449] = 66'h00000000000000000;
+    bank0[450] = 66'h00000000000000000;
+    bank0[451] = 66'h00000000000000000;
+    bank0[452] = 66'h00000000000000000;
+    bank0[453] = 66'h00000000000000000;
+    bank0[454] = 66'h00000000000000000;
+    bank0[455] = 66'h00000000000000000;
+    bank0[456] = 66'h00000000000000000;
+    bank0[457] = 66'h00000000000000000;
+    bank0[458] = 66'h00000000000000000;
+    bank0[459] = 66'h00000000000000000;
+    bank0[460] = 66'h00000000000000000;
+    bank0[461] = 66'h00000000000000000;
+    bank0[462] = 66'h00000000000000000;
+    bank0[463] = 66'h00000000000000000;
+    bank0[464] = 66'h00000000000000000;
+    bank0[465] = 66'h00000000000000000;
+    bank0[466] = 66'h00000000000000000;
+    bank0[467] = 66'h00000000000000000;
+    bank0[468] = 66'h00000000000000000;
+    bank0[469] = 66'h00000000000000000;
+    bank0[470] = 66'h00000000000000000;
+    bank0[471] = 66'h00000000000000000;
+    bank0[472] = 66'h00000000000000000;
+    bank0[473] = 66'h00000000000000000;
+    bank0[474] = 66'h00000000000000000;
+    bank0[475] = 66'h00000000000000000;
+    bank0[476] = 66'h00000000000000000;
+    bank0[477] = 66'h00000000000000000;
+    bank0[478] = 66'h00000000000000000;
+    bank0[479] = 66'h00000000000000000;
+    bank0[480] = 66'h00000000000000000;
+    bank0[481] = 66'h00000000000000000;
+    bank0[482] = 66'h00000000000000000;
+    bank0[483] = 66'h00000000000000000;
+    bank0[484] = 66'h00000000000000000;
+    bank0[485] = 66'h00000000000000000;
+    bank0[486] = 66'h00000000000000000;
+    bank0[487] = 66'h00000000000000000;
+    bank0[488] = 66'h00000000000000000;
+    bank0[489] = 66'h00000000000000000;
+    bank0[490] = 66'h00000000000000000;
+    bank0[491] = 66'h00000000000000000;
+    bank0[492] = 66'h00000000000000000;
+    bank0[493] = 66'h00000000000000000;
+    bank0[494] = 66'h00000000000000000;
+    bank0[495] = 66'h00000000000000000;
+    bank0[496] = 66'h00000000000000000;
+    bank0[497] = 66'h00000000000000000;
+    bank0[498] = 66'h00000000000000000;
+    bank0[499] = 66'h00000000000000000;
+    bank0[500] = 66'h00000000000000000;
+    bank0[501] = 66'h00000000000000000;
+    bank0[502] = 66'h00000000000000000;
+    bank0[503] = 66'h00000000000000000;
+    bank0[504] = 66'h00000000000000000;
+    bank0[505] = 66'h00000000000000000;
+    bank0[506] = 66'h00000000000000000;
+    bank0[507] = 66'h00000000000000000;
+    bank0[508] = 66'h00000000000000000;
+    bank0[509] = 66'h00000000000000000;
+    bank0[510] = 66'h00000000000000000;
+    bank0[511] = 66'h00000000000000000;
   end
   always @(posedge clk) begin
     if (wr__en)
-      bank0[fill[8:0]] <= w_data[99:0];
+      bank0[fill[8:0]] <= w_data[65:0];
   end
-  reg [99:0] _0_;
+  reg [65:0] _0_;
   always @(posedge clk) begin
     _0_ <= bank0[r_addr[8:0]];
   end
   assign rd__data = _0_;
-  reg [99:0] bank1 [1535:0];
+  reg [65:0] bank1 [1535:0];
   initial begin
-    bank1[0] = 100'h0000000000000000000000000;
-    bank1[1] = 100'h0000000000000000000000000;
-    bank1[2] = 100'h0000000000000000000000000;
-    bank1[3] = 100'h0000000000000000000000000;
-    bank1[4] = 100'h0000000000000000000000000;
-    bank1[5] = 100'h0000000000000000000000000;
-    bank1[6] = 100'h0000000000000000000000000;
-    bank1[7] = 100'h0000000000000000000000000;
-    bank1[8] = 100'h0000000000000000000000000;
-    bank1[9] = 100'h0000000000000000000000000;
-    bank1[10] = 100'h0000000000000000000000000;
-    bank1[11] = 100'h0000000000000000000000000;
-    bank1[12] = 100'h0000000000000000000000000;
-    bank1[13] = 100'h0000000000000000000000000;
-    bank1[14] = 100'h0000000000000000000000000;
-    bank1[15] = 100'h0000000000000000000000000;
-    bank1[16] = 100'h0000000000000000000000000;
-    bank1[17] = 100'h0000000000000000000000000;
-    bank1[18] = 100'h0000000000000000000000000;
-    bank1[19] = 100'h0000000000000000000000000;
-    bank1[20] = 100'h0000000000000000000000000;
-    bank1[21] = 100'h0000000000000000000000000;
-    bank1[22] = 100'h0000000000000000000000000;
-    bank1[23] = 100'h0000000000000000000000000;
-    bank1[24] = 100'h0000000000000000000000000;
-    bank1[25] = 100'h0000000000000000000000000;
-    bank1[26] = 100'h0000000000000000000000000;
-    bank1[27] = 100'h0000000000000000000000000;
-    bank1[28] = 100'h0000000000000000000000000;
-    bank1[29] = 100'h0000000000000000000000000;
-    bank1[30] = 100'h0000000000000000000000000;
-    bank1[31] = 100'h0000000000000000000000000;
-    bank1[32] = 100'h0000000000000000000000000;
-    bank1[33] = 100'h0000000000000000000000000;
-    bank1[34] = 100'h0000000000000000000000000;
-    bank1[35] = 100'h0000000000000000000000000;
-    bank1[36] = 100'h0000000000000000000000000;
-    bank1[37] = 100'h0000000000000000000000000;
-    bank1[38] = 100'h0000000000000000000000000;
-    bank1[39] = 100'h0000000000000000000000000;
-    bank1[40] = 100'h0000000000000000000000000;
-    bank1[41] = 100'h0000000000000000000000000;
-    bank1[42] = 100'h0000000000000000000000000;
-    bank1[43] = 100'h0000000000000000000000000;
-    bank1[44] = 100'h0000000000000000000000000;
-    bank1[45] = 100'h0000000000000000000000000;
-    bank1[46] = 100'h0000000000000000000000000;
-    bank1[47] = 100'h0000000000000000000000000;
-    bank1[48] = 100'h0000000000000000000000000;
-    bank1[49] = 100'h0000000000000000000000000;
-    bank1[50] = 100'h0000000000000000000000000;
-    bank1[51] = 100'h0000000000000000000000000;
-    bank1[52] = 100'h0000000000000000000000000;
-    bank1[53] = 100'h0000000000000000000000000;
-    bank1[54] = 100'h0000000000000000000000000;
-    bank1[55] = 100'h0000000000000000000000000;
-    bank1[56] = 100'h0000000000000000000000000;
-    bank1[57] = 100'h0000000000000000000000000;
-    bank1[58] = 100'h0000000000000000000000000;
-    bank1[59] = 100'h0000000000000000000000000;
-    bank1[60] = 100'h0000000000000000000000000;
-    bank1[61] = 100'h0000000000000000000000000;
-    bank1[62] = 100'h0000000000000000000000000;
-    bank1[63] = 100'h0000000000000000000000000;
-    bank1[64] = 100'h0000000000000000000000000;
-    bank1[65] = 100'h0000000000000000000000000;
-    bank1[66] = 100'h0000000000000000000000000;
-    bank1[67] = 100'h0000000000000000000000000;
-    bank1[68] = 100'h0000000000000000000000000;
-    bank1[69] = 100'h0000000000000000000000000;
-    bank1[70] = 100'h0000000000000000000000000;
-    bank1[71] = 100'h0000000000000000000000000;
-    bank1[72] = 100'h0000000000000000000000000;
-    bank1[73] = 100'h0000000000000000000000000;
-    bank1[74] = 100'h0000000000000000000000000;
-    bank1[75] = 100'h0000000000000000000000000;
-    bank1[76] = 100'h0000000000000000000000000;
-    bank1[77] = 100'h0000000000000000000000000;
-    bank1[78] = 100'h0000000000000000000000000;
-    bank1[79] = 100'h0000000000000000000000000;
-    bank1[80] = 100'h0000000000000000000000000;
-    bank1[81] = 100'h0000000000000000000000000;
-    bank1[82] = 100'h0000000000000000000000000;
-    bank1[83] = 100'h0000000000000000000000000;
-    bank1[84] = 100'h0000000000000000000000000;
-    bank1[85] = 100'h0000000000000000000000000;
-    bank1[86] = 100'h0000000000000000000000000;
-    bank1[87] = 100'h0000000000000000000000000;
-    bank1[88] = 100'h0000000000000000000000000;
-    bank1[89] = 100'h0000000000000000000000000;
-    bank1[90] = 100'h0000000000000000000000000;
-    bank1[91] = 100'h0000000000000000000000000;
-    bank1[92] = 100'h0000000000000000000000000;
-    bank1[93] = 100'h0000000000000000000000000;
-    bank1[94] = 100'h0000000000000000000000000;
-    bank1[95] = 100'h0000000000000000000000000;
-    bank1[96] = 100'h0000000000000000000000000;
-    bank1[97] = 100'h0000000000000000000000000;
-    bank1[98] = 100'h0000000000000000000000000;
-    bank1[99] = 100'h0000000000000000000000000;
-    bank1[100] = 100'h0000000000000000000000000;
-    bank1[101] = 100'h0000000000000000000000000;
-    bank1[102] = 100'h0000000000000000000000000;
-    bank1[103] = 100'h0000000000000000000000000;
-    bank1[104] = 100'h0000000000000000000000000;
-    bank1[105] = 100'h0000000000000000000000000;
-    bank1[106] = 100'h0000000000000000000000000;
-    bank1[107] = 100'h0000000000000000000000000;
-    bank1[108] = 100'h0000000000000000000000000;
-    bank1[109] = 100'h0000000000000000000000000;
-    bank1[110] = 100'h0000000000000000000000000;
-    bank1[111] = 100'h0000000000000000000000000;
-    bank1[112] = 100'h0000000000000000000000000;
-    bank1[113] = 100'h0000000000000000000000000;
-    bank1[114] = 100'h0000000000000000000000000;
-    bank1[115] = 100'h0000000000000000000000000;
-    bank1[116] = 100'h0000000000000000000000000;
-    bank1[117] = 100'h0000000000000000000000000;
-    bank1[118] = 100'h0000000000000000000000000;
-    bank1[119] = 100'h0000000000000000000000000;
-    bank1[120] = 100'h0000000000000000000000000;
-    bank1[121] = 100'h0000000000000000000000000;
-    bank1[122] = 100'h0000000000000000000000000;
-    bank1[123] = 100'h0000000000000000000000000;
-    bank1[124] = 100'h0000000000000000000000000;
-    bank1[125] = 100'h0000000000000000000000000;
-    bank1[126] = 100'h0000000000000000000000000;
-    bank1[127] = 100'h0000000000000000000000000;
-    bank1[128] = 100'h0000000000000000000000000;
-    bank1[129] = 100'h0000000000000000000000000;
-    bank1[130] = 100'h0000000000000000000000000;
-    bank1[131] = 100'h0000000000000000000000000;
-    bank1[132] = 100'h0000000000000000000000000;
-    bank1[133] = 100'h0000000000000000000000000;
-    bank1[134] = 100'h0000000000000000000000000;
-    bank1[135] = 100'h0000000000000000000000000;
-    bank1[136] = 100'h0000000000000000000000000;
-    bank1[137] = 100'h0000000000000000000000000;
-    bank1[138] = 100'h0000000000000000000000000;
-    bank1[139] = 100'h0000000000000000000000000;
-    bank1[140] = 100'h0000000000000000000000000;
-    bank1[141] = 100'h0000000000000000000000000;
-    bank1[142] = 100'h0000000000000000000000000;
-    bank1[143] = 100'h0000000000000000000000000;
-    bank1[144] = 100'h0000000000000000000000000;
-    bank1[145] = 100'h0000000000000000000000000;
-    bank1[146] = 100'h0000000000000000000000000;
-    bank1[147] = 100'h0000000000000000000000000;
-    bank1[148] = 100'h0000000000000000000000000;
-    bank1[149] = 100'h0000000000000000000000000;
-    bank1[150] = 100'h0000000000000000000000000;
-    bank1[151] = 100'h0000000000000000000000000;
-    bank1[152] = 100'h0000000000000000000000000;
-    bank1[153] = 100'h0000000000000000000000000;
-    bank1[154] = 100'h0000000000000000000000000;
-    bank1[155] = 100'h0000000000000000000000000;
-    bank1[156] = 100'h0000000000000000000000000;
-    bank1[157] = 100'h0000000000000000000000000;
-    bank1[158] = 100'h0000000000000000000000000;
-    bank1[159] = 100'h0000000000000000000000000;
-    bank1[160] = 100'h0000000000000000000000000;
-    bank1[161] = 100'h0000000000000000000000000;
-    bank1[162] = 100'h0000000000000000000000000;
-    bank1[163] = 100'h0000000000000000000000000;
-    bank1[164] = 100'h0000000000000000000000000;
-    bank1[165] = 100'h0000000000000000000000000;
-    bank1[166] = 100'h0000000000000000000000000;
-    bank1[167] = 100'h0000000000000000000000000;
-    bank1[168] = 100'h0000000000000000000000000;
-    bank1[169] = 100'h0000000000000000000000000;
-    bank1[170] = 100'h0000000000000000000000000;
-    bank1[171] = 100'h0000000000000000000000000;
-    bank1[172] = 100'h0000000000000000000000000;
-    bank1[173] = 100'h0000000000000000000000000;
-    bank1[174] = 100'h0000000000000000000000000;
-    bank1[175] = 100'h0000000000000000000000000;
-    bank1[176] = 100'h0000000000000000000000000;
-    bank1[177] = 100'h0000000000000000000000000;
-    bank1[178] = 100'h0000000000000000000000000;
-    bank1[179] = 100'h0000000000000000000000000;
-    bank1[180] = 100'h0000000000000000000000000;
-    bank1[181] = 100'h0000000000000000000000000;
-    bank1[182] = 100'h0000000000000000000000000;
-    bank1[183] = 100'h0000000000000000000000000;
-    bank1[184] = 100'h0000000000000000000000000;
-    bank1[185] = 100'h0000000000000000000000000;
-    bank1[186] = 100'h0000000000000000000000000;
-    bank1[187] = 100'h0000000000000000000000000;
-    bank1[188] = 100'h0000000000000000000000000;
-    bank1[189] = 100'h0000000000000000000000000;
-    bank1[190] = 100'h0000000000000000000000000;
-    bank1[191] = 100'h0000000000000000000000000;
-    bank1[192] = 100'h0000000000000000000000000;
-    bank1[193] = 100'h0000000000000000000000000;
-    bank1[194] = 100'h0000000000000000000000000;
-    bank1[195] = 100'h0000000000000000000000000;
-    bank1[196] = 100'h0000000000000000000000000;
-    bank1[197] = 100'h0000000000000000000000000;
-    bank1[198] = 100'h0000000000000000000000000;
-    bank1[199] = 100'h0000000000000000000000000;
-    bank1[200] = 100'h0000000000000000000000000;
-    bank1[201] = 100'h0000000000000000000000000;
-    bank1[202] = 100'h0000000000000000000000000;
-    bank1[203] = 100'h0000000000000000000000000;
-    bank1[204] = 100'h0000000000000000000000000;
-    bank1[205] = 100'h0000000000000000000000000;
-    bank1[206] = 100'h0000000000000000000000000;
-    bank1[207] = 100'h0000000000000000000000000;
-    bank1[208] = 100'h0000000000000000000000000;
-    bank1[209] = 100'h0000000000000000000000000;
-    bank1[210] = 100'h0000000000000000000000000;
-    bank1[211] = 100'h0000000000000000000000000;
-    bank1[212] = 100'h0000000000000000000000000;
-    bank1[213] = 100'h0000000000000000000000000;
-    bank1[214] = 100'h0000000000000000000000000;
-    bank1[215] = 100'h0000000000000000000000000;
-    bank1[216] = 100'h0000000000000000000000000;
-    bank1[217] = 100'h0000000000000000000000000;
-    bank1[218] = 100'h0000000000000000000000000;
-    bank1[219] = 100'h0000000000000000000000000;
-    bank1[220] = 100'h0000000000000000000000000;
-    bank1[221] = 100'h0000000000000000000000000;
-    bank1[222] = 100'h0000000000000000000000000;
-    bank1[223] = 100'h0000000000000000000000000;
-    bank1[224] = 100'h0000000000000000000000000;
-    bank1[225] = 100'h0000000000000000000000000;
-    bank1[226] = 100'h0000000000000000000000000;
-    bank1[227] = 100'h0000000000000000000000000;
-    bank1[228] = 100'h0000000000000000000000000;
-    bank1[229] = 100'h0000000000000000000000000;
-    bank1[230] = 100'h0000000000000000000000000;
-    bank1[231] = 100'h0000000000000000000000000;
-    bank1[232] = 100'h0000000000000000000000000;
-    bank1[233] = 100'h0000000000000000000000000;
-    bank1[234] = 100'h0000000000000000000000000;
-    bank1[235] = 100'h0000000000000000000000000;
-    bank1[236] = 100'h0000000000000000000000000;
-    bank1[237] = 100'h0000000000000000000000000;
-    bank1[238] = 100'h0000000000000000000000000;
-    bank1[239] = 100'h0000000000000000000000000;
-    bank1[240] = 100'h0000000000000000000000000;
-    bank1[241] = 100'h0000000000000000000000000;
-    bank1[242] = 100'h0000000000000000000000000;
-    bank1[243] = 100'h0000000000000000000000000;
-    bank1[244] = 100'h0000000000000000000000000;
-    bank1[245] = 100'h0000000000000000000000000;
-    bank1[246] = 100'h0000000000000000000000000;
-    bank1[247] = 100'h0000000000000000000000000;
-    bank1[248] = 100'h0000000000000000000000000;
-    bank1[249] = 100'h0000000000000000000000000;
-    bank1[250] = 100'h0000000000000000000000000;
-    bank1[251] = 100'h0000000000000000000000000;
-    bank1[252] = 100'h0000000000000000000000000;
-    bank1[253] = 100'h0000000000000000000000000;
-    bank1[254] = 100'h0000000000000000000000000;
-    bank1[255] = 100'h0000000000000000000000000;
-    bank1[256] = 100'h0000000000000000000000000;
-    bank1[257] = 100'h0000000000000000000000000;
-    bank1[258] = 100'h0000000000000000000000000;
-    bank1[259] = 100'h0000000000000000000000000;
-    bank1[260] = 100'h0000000000000000000000000;
-    bank1[261] = 100'h0000000000000000000000000;
-    bank1[262] = 100'h0000000000000000000000000;
-    bank1[263] = 100'h0000000000000000000000000;
-    bank1[264] = 100'h0000000000000000000000000;
-    bank1[265] = 100'h0000000000000000000000000;
-    bank1[266] = 100'h0000000000000000000000000;
-    bank1[267] = 100'h0000000000000000000000000;
-    bank1[268] = 100'h0000000000000000000000000;
-    bank1[269] = 100'h0000000000000000000000000;
-    bank1[270] = 100'h0000000000000000000000000;
-    bank1[271] = 100'h0000000000000000000000000;
-    bank1[272] = 100'h0000000000000000000000000;
-    bank1[273] = 100'h0000000000000000000000000;
-    bank1[274] = 100'h0000000000000000000000000;
-    bank1[275] = 100'h0000000000000000000000000;
-    bank1[276] = 100'h0000000000000000000000000;
-    bank1[277] = 100'h0000000000000000000000000;
-    bank1[278] = 100'h0000000000000000000000000;
-    bank1[279] = 100'h0000000000000000000000000;
-    bank1[280] = 100'h0000000000000000000000000;
-    bank1[281] = 100'h0000000000000000000000000;
-    bank1[282] = 100'h0000000000000000000000000;
-    bank1[283] = 100'h0000000000000000000000000;
-    bank1[284] = 100'h0000000000000000000000000;
-    bank1[285] = 100'h0000000000000000000000000;
-    bank1[286] = 100'h0000000000000000000000000;
-    bank1[287] = 100'h0000000000000000000000000;
-    bank1[288] = 100'h0000000000000000000000000;
-    bank1[289] = 100'h0000000000000000000000000;
-    bank1[290] = 100'h0000000000000000000000000;
-    bank1[291] = 100'h0000000000000000000000000;
-    bank1[292] = 100'h0000000000000000000000000;
-    bank1[293] = 100'h0000000000000000000000000;
-    bank1[294] = 100'h0000000000000000000000000;
-    bank1[295] = 100'h0000000000000000000000000;
-    bank1[296] = 100'h0000000000000000000000000;
-    bank1[297] = 100'h0000000000000000000000000;
-    bank1[298] = 100'h0000000000000000000000000;
-    bank1[299] = 100'h0000000000000000000000000;
-    bank1[300] = 100'h0000000000000000000000000;
-    bank1[301] = 100'h0000000000000000000000000;
-    bank1[302] = 100'h0000000000000000000000000;
-    bank1[303] = 100'h0000000000000000000000000;
-    bank1[304] = 100'h0000000000000000000000000;
-    bank1[305] = 100'h0000000000000000000000000;
-    bank1[306] = 100'h0000000000000000000000000;
-    bank1[307] = 100'h0000000000000000000000000;
-    bank1[308] = 100'h0000000000000000000000000;
-    bank1[309] = 100'h0000000000000000000000000;
-    bank1[310] = 100'h0000000000000000000000000;
-    bank1[311] = 100'h0000000000000000000000000;
-    bank1[312] = 100'h0000000000000000000000000;
-    bank1[313] = 100'h0000000000000000000000000;
-    bank1[314] = 100'h0000000000000000000000000;
-    bank1[315] = 100'h0000000000000000000000000;
-    bank1[316] = 100'h0000000000000000000000000;
-    bank1[317] = 100'h0000000000000000000000000;
-    bank1[318] = 100'h0000000000000000000000000;
-    bank1[319] = 100'h0000000000000000000000000;
-    bank1[320] = 100'h0000000000000000000000000;
-    bank1[321] = 100'h0000000000000000000000000;
-    bank1[322] = 100'h0000000000000000000000000;
-    bank1[323] = 100'h0000000000000000000000000;
-    bank1[324] = 100'h0000000000000000000000000;
-    bank1[325] = 100'h0000000000000000000000000;
-    bank1[326] = 100'h0000000000000000000000000;
-    bank1[327] = 100'h0000000000000000000000000;
-    bank1[328] = 100'h0000000000000000000000000;
-    bank1[329] = 100'h0000000000000000000000000;
-    bank1[330] = 100'h0000000000000000000000000;
-    bank1[331] = 100'h0000000000000000000000000;
-    bank1[332] = 100'h0000000000000000000000000;
-    bank1[333] = 100'h0000000000000000000000000;
-    bank1[334] = 100'h0000000000000000000000000;
-    bank1[335] = 100'h0000000000000000000000000;
-    bank1[336] = 100'h0000000000000000000000000;
-    bank1[337] = 100'h0000000000000000000000000;
-    bank1[338] = 100'h0000000000000000000000000;
-    bank1[339] = 100'h0000000000000000000000000;
-    bank1[340] = 100'h0000000000000000000000000;
-    bank1[341] = 100'h0000000000000000000000000;
-    bank1[342] = 100'h0000000000000000000000000;
-    bank1[343] = 100'h0000000000000000000000000;
-    bank1[344] = 100'h0000000000000000000000000;
-    bank1[345] = 100'h0000000000000000000000000;
-    bank1[346] = 100'h0000000000000000000000000;
-    bank1[347] = 100'h0000000000000000000000000;
-    bank1[348] = 100'h0000000000000000000000000;
-    bank1[349] = 100'h0000000000000000000000000;
-    bank1[350] = 100'h0000000000000000000000000;
-    bank1[351] = 100'h0000000000000000000000000;
-    bank1[352] = 100'h0000000000000000000000000;
-    bank1[353] = 100'h0000000000000000000000000;
-    bank1[354] = 100'h0000000000000000000000000;
-    bank1[355] = 100'h0000000000000000000000000;
-    bank1[356] = 100'h0000000000000000000000000;
-    bank1[357] = 100'h0000000000000000000000000;
-    bank1[358] = 100'h0000000000000000000000000;
-    bank1[359] = 100'h0000000000000000000000000;
-    bank1[360] = 100'h0000000000000000000000000;
-    bank1[361] = 100'h0000000000000000000000000;
-    bank1[362] = 100'h0000000000000000000000000;
-    bank1[363] = 100'h0000000000000000000000000;
-    bank1[364] = 100'h0000000000000000000000000;
-    bank1[365] = 100'h0000000000000000000000000;
-    bank1[366] = 100'h0000000000000000000000000;
-    bank1[367] = 100'h0000000000000000000000000;
-    bank1[368] = 100'h0000000000000000000000000;
-    bank1[369] = 100'h0000000000000000000000000;
-    bank1[370] = 100'h0000000000000000000000000;
-    bank1[371] = 100'h0000000000000000000000000;
-    bank1[372] = 100'h0000000000000000000000000;
-    bank1[373] = 100'h0000000000000000000000000;
-    bank1[374] = 100'h0000000000000000000000000;
-    bank1[375] = 100'h0000000000000000000000000;
-    bank1[376] = 100'h0000000000000000000000000;
-    bank1[377] = 100'h0000000000000000000000000;
-    bank1[378] = 100'h0000000000000000000000000;
-    bank1[379] = 100'h0000000000000000000000000;
-    bank1[380] = 100'h0000000000000000000000000;
-    bank1[381] = 100'h0000000000000000000000000;
-    bank1[382] = 100'h0000000000000000000000000;
-    bank1[383] = 100'h0000000000000000000000000;
-    bank1[384] = 100'h0000000000000000000000000;
-    bank1[385] = 100'h0000000000000000000000000;
-    bank1[386] = 100'h0000000000000000000000000;
-    bank1[387] = 100'h0000000000000000000000000;
-    bank1[388] = 100'h0000000000000000000000000;
-    bank1[389] = 100'h0000000000000000000000000;
-    bank1[390] = 100'h0000000000000000000000000;
-    bank1[391] = 100'h0000000000000000000000000;
-    bank1[392] = 100'h0000000000000000000000000;
-    bank1[393] = 100'h0000000000000000000000000;
-    bank1[394] = 100'h0000000000000000000000000;
-    bank1[395] = 100'h0000000000000000000000000;
-    bank1[396] = 100'h0000000000000000000000000;
-    bank1[397] = 100'h0000000000000000000000000;
-    bank1[398] = 100'h0000000000000000000000000;
-    bank1[399] = 100'h0000000000000000000000000;
-    bank1[400] = 100'h0000000000000000000000000;
-    bank1[401] = 100'h0000000000000000000000000;
-    bank1[402] = 100'h0000000000000000000000000;
-    bank1[403] = 100'h0000000000000000000000000;
-    bank1[404] = 100'h0000000000000000000000000;
-    bank1[405] = 100'h0000000000000000000000000;
-    bank1[406] = 100'h0000000000000000000000000;
-    bank1[407] = 100'h0000000000000000000000000;
-    bank1[408] = 100'h0000000000000000000000000;
-    bank1[409] = 100'h0000000000000000000000000;
-    bank1[410] = 100'h0000000000000000000000000;
-    bank1[411] = 100'h0000000000000000000000000;
-    bank1[412] = 100'h0000000000000000000000000;
-    bank1[413] = 100'h0000000000000000000000000;
-    bank1[414] = 100'h0000000000000000000000000;
-    bank1[415] = 100'h0000000000000000000000000;
-    bank1[416] = 100'h0000000000000000000000000;
-    bank1[417] = 100'h0000000000000000000000000;
-    bank1[418] = 100'h0000000000000000000000000;
-    bank1[419] = 100'h0000000000000000000000000;
-    bank1[420] = 100'h0000000000000000000000000;
-    bank1[421] = 100'h0000000000000000000000000;
-    bank1[422] = 100'h0000000000000000000000000;
-    bank1[423] = 100'h0000000000000000000000000;
-    bank1[424] = 100'h0000000000000000000000000;
-    bank1[425] = 100'h0000000000000000000000000;
-    bank1[426] = 100'h0000000000000000000000000;
-    bank1[427] = 100'h0000000000000000000000000;
-    bank1[428] = 100'h0000000000000000000000000;
-    bank1[429] = 100'h0000000000000000000000000;
-    bank1[430] = 100'h0000000000000000000000000;
-    bank1[431] = 100'h0000000000000000000000000;
-    bank1[432] = 100'h0000000000000000000000000;
-    bank1[433] = 100'h0000000000000000000000000;
-    bank1[434] = 100'h0000000000000000000000000;
-    bank1[435] = 100'h0000000000000000000000000;
-    bank1[436] = 100'h0000000000000000000000000;
-    bank1[437] = 100'h0000000000000000000000000;
-    bank1[438] = 100'h0000000000000000000000000;
-    bank1[439] = 100'h0000000000000000000000000;
-    bank1[440] = 100'h0000000000000000000000000;
-    bank1[441] = 100'h0000000000000000000000000;
-    bank1[442] = 100'h0000000000000000000000000;
-    bank1[443] = 100'h0000000000000000000000000;
-    bank1[444] = 100'h0000000000000000000000000;
-    bank1[445] = 100'h0000000000000000000000000;
-    bank1[446] = 100'h0000000000000000000000000;
-    bank1[447] = 100'h0000000000000000000000000;
-    bank1[448] = 100'h0000000000000000000000000;
-    bank1[449] = 100'h0000000000000000000000000;
-    bank1[450] = 100'h0000000000000000000000000;
-    bank1[451] = 100'h0000000000000000000000000;
-    bank1[452] = 100'h0000000000000000000000000;
-    bank1[453] = 100'h0000000000000000000000000;
-    bank1[454] = 100'h0000000000000000000000000;
-    bank1[455] = 100'h0000000000000000000000000;
-    bank1[456] = 100'h0000000000000000000000000;
-    bank1[457] = 100'h0000000000000000000000000;
-    bank1[458] = 100'h0000000000000000000000000;
-    bank1[459] = 100'h0000000000000000000000000;
-    bank1[460] = 100'h0000000000000000000000000;
-    bank1[461] = 100'h0000000000000000000000000;
-    bank1[462] = 100'h0000000000000000000000000;
-    bank1[463] = 100'h0000000000000000000000000;
-    bank1[464] = 100'h0000000000000000000000000;
-    bank1[465] = 100'h0000000000000000000000000;
-    bank1[466] = 100'h0000000000000000000000000;
-    bank1[467] = 100'h0000000000000000000000000;
-    bank1[468] = 100'h0000000000000000000000000;
-    bank1[469] = 100'h0000000000000000000000000;
-    bank1[470] = 100'h0000000000000000000000000;
-    bank1[471] = 100'h0000000000000000000000000;
-    bank1[472] = 100'h0000000000000000000000000;
-    bank1[473] = 100'h0000000000000000000000000;
-    bank1[474] = 100'h0000000000000000000000000;
-    bank1[475] = 100'h0000000000000000000000000;
-    bank1[476] = 100'h0000000000000000000000000;
-    bank1[477] = 100'h0000000000000000000000000;
-    bank1[478] = 100'h0000000000000000000000000;
-    bank1[479] = 100'h0000000000000000000000000;
-    bank1[480] = 100'h0000000000000000000000000;
-    bank1[481] = 100'h0000000000000000000000000;
-    bank1[482] = 100'h0000000000000000000000000;
-    bank1[483] = 100'h0000000000000000000000000;
-    bank1[484] = 100'h0000000000000000000000000;
-    bank1[485] = 100'h0000000000000000000000000;
-    bank1[486] = 100'h0000000000000000000000000;
-    bank1[487] = 100'h0000000000000000000000000;
-    bank1[488] = 100'h0000000000000000000000000;
-    bank1[489] = 100'h0000000000000000000000000;
-    bank1[490] = 100'h0000000000000000000000000;
-    bank1[491] = 100'h0000000000000000000000000;
-    bank1[492] = 100'h0000000000000000000000000;
-    bank1[493] = 100'h0000000000000000000000000;
-    bank1[494] = 100'h0000000000000000000000000;
-    bank1[495] = 100'h0000000000000000000000000;
-    bank1[496] = 100'h0000000000000000000000000;
-    bank1[497] = 100'h0000000000000000000000000;
-    bank1[498] = 100'h0000000000000000000000000;
-    bank1[499] = 100'h0000000000000000000000000;
-    bank1[500] = 100'h0000000000000000000000000;
-    bank1[501] = 100'h0000000000000000000000000;
-    bank1[502] = 100'h0000000000000000000000000;
-    bank1[503] = 100'h0000000000000000000000000;
-    bank1[504] = 100'h0000000000000000000000000;
-    bank1[505] = 100'h0000000000000000000000000;
-    bank1[506] = 100'h0000000000000000000000000;
-    bank1[507] = 100'h0000000000000000000000000;
-    bank1[508] = 100'h0000000000000000000000000;
-    bank1[509] = 100'h0000000000000000000000000;
-    bank1[510] = 100'h0000000000000000000000000;
-    bank1[511] = 100'h0000000000000000000000000;
-    bank1[512] = 100'h0000000000000000000000000;
-    bank1[513] = 100'h0000000000000000000000000;
-    bank1[514] = 100'h0000000000000000000000000;
-    bank1[515] = 100'h0000000000000000000000000;
-    bank1[516] = 100'h0000000000000000000000000;
-    bank1[517] = 100'h0000000000000000000000000;
-    bank1[518] = 100'h0000000000000000000000000;
-    bank1[519] = 100'h0000000000000000000000000;
-    bank1[520] = 100'h0000000000000000000000000;
-    bank1[521] = 100'h0000000000000000000000000;
-    bank1[522] = 100'h0000000000000000000000000;
-    bank1[523] = 100'h0000000000000000000000000;
-    bank1[524] = 100'h0000000000000000000000000;
-    bank1[525] = 100'h0000000000000000000000000;
-    bank1[526] = 100'h0000000000000000000000000;
-    bank1[527] = 100'h0000000000000000000000000;
-    bank1[528] = 100'h0000000000000000000000000;
-    bank1[529] = 100'h0000000000000000000000000;
-    bank1[530] = 100'h0000000000000000000000000;
-    bank1[531] = 100'h0000000000000000000000000;
-    bank1[532] = 100'h0000000000000000000000000;
-    bank1[533] = 100'h0000000000000000000000000;
-    bank1[534] = 100'h0000000000000000000000000;
-    bank1[535] = 100'h0000000000000000000000000;
-    bank1[536] = 100'h0000000000000000000000000;
-    bank1[537] = 100'h0000000000000000000000000;
-    bank1[538] = 100'h0000000000000000000000000;
-    bank1[539] = 100'h0000000000000000000000000;
-    bank1[540] = 100'h0000000000000000000000000;
-    bank1[541] = 100'h0000000000000000000000000;
-    bank1[542] = 100'h0000000000000000000000000;
-    bank1[543] = 100'h0000000000000000000000000;
-    bank1[544] = 100'h0000000000000000000000000;
-    bank1[545] = 100'h0000000000000000000000000;
-    bank1[546] = 100'h0000000000000000000000000;
-    bank1[547] = 100'h0000000000000000000000000;
-    bank1[548] = 100'h0000000000000000000000000;
-    bank1[549] = 100'h0000000000000000000000000;
-    bank1[550] = 100'h0000000000000000000000000;
-    bank1[551] = 100'h0000000000000000000000000;
-    bank1[552] = 100'h0000000000000000000000000;
-    bank1[553] = 100'h0000000000000000000000000;
-    bank1[554] = 100'h0000000000000000000000000;
-    bank1[555] = 100'h0000000000000000000000000;
-    bank1[556] = 100'h0000000000000000000000000;
-    bank1[557] = 100'h0000000000000000000000000;
-    bank1[558] = 100'h0000000000000000000000000;
-    bank1[559] = 100'h0000000000000000000000000;
-    bank1[560] = 100'h0000000000000000000000000;
-    bank1[561] = 100'h0000000000000000000000000;
-    bank1[562] = 100'h0000000000000000000000000;
-    bank1[563] = 100'h0000000000000000000000000;
-    bank1[564] = 100'h0000000000000000000000000;
-    bank1[565] = 100'h0000000000000000000000000;
-    bank1[566] = 100'h0000000000000000000000000;
-    bank1[567] = 100'h0000000000000000000000000;
-    bank1[568] = 100'h0000000000000000000000000;
-    bank1[569] = 100'h0000000000000000000000000;
-    bank1[570] = 100'h0000000000000000000000000;
-    bank1[571] = 100'h0000000000000000000000000;
-    bank1[572] = 100'h0000000000000000000000000;
-    bank1[573] = 100'h0000000000000000000000000;
-    bank1[574] = 100'h0000000000000000000000000;
-    bank1[575] = 100'h0000000000000000000000000;
-    bank1[576] = 100'h0000000000000000000000000;
-    bank1[577] = 100'h0000000000000000000000000;
-    bank1[578] = 100'h0000000000000000000000000;
-    bank1[579] = 100'h0000000000000000000000000;
-    bank1[580] = 100'h0000000000000000000000000;
-    bank1[581] = 100'h0000000000000000000000000;
-    bank1[582] = 100'h0000000000000000000000000;
-    bank1[583] = 100'h0000000000000000000000000;
-    bank1[584] = 100'h0000000000000000000000000;
-    bank1[585] = 100'h0000000000000000000000000;
-    bank1[586] = 100'h0000000000000000000000000;
-    bank1[587] = 100'h0000000000000000000000000;
-    bank1[588] = 100'h0000000000000000000000000;
-    bank1[589] = 100'h0000000000000000000000000;
-    bank1[590] = 100'h0000000000000000000000000;
-    bank1[591] = 100'h0000000000000000000000000;
-    bank1[592] = 100'h0000000000000000000000000;
-    bank1[593] = 100'h0000000000000000000000000;
-    bank1[594] = 100'h0000000000000000000000000;
-    bank1[595] = 100'h0000000000000000000000000;
-    bank1[596] = 100'h0000000000000000000000000;
-    bank1[597] = 100'h0000000000000000000000000;
-    bank1[598] = 100'h0000000000000000000000000;
-    bank1[599] = 100'h0000000000000000000000000;
-    bank1[600] = 100'h0000000000000000000000000;
-    bank1[601] = 100'h0000000000000000000000000;
-    bank1[602] = 100'h0000000000000000000000000;
-    bank1[603] = 100'h0000000000000000000000000;
-    bank1[604] = 100'h0000000000000000000000000;
-    bank1[605] = 100'h0000000000000000000000000;
-    bank1[606] = 100'h0000000000000000000000000;
-    bank1[607] = 100'h0000000000000000000000000;
-    bank1[608] = 100'h0000000000000000000000000;
-    bank1[609] = 100'h0000000000000000000000000;
-    bank1[610] = 100'h0000000000000000000000000;
-    bank1[611] = 100'h0000000000000000000000000;
-    bank1[612] = 100'h0000000000000000000000000;
-    bank1[613] = 100'h0000000000000000000000000;
-    bank1[614] = 100'h0000000000000000000000000;
-    bank1[615] = 100'h0000000000000000000000000;
-    bank1[616] = 100'h0000000000000000000000000;
-    bank1[617] = 100'h0000000000000000000000000;
-    bank1[618] = 100'h0000000000000000000000000;
-    bank1[619] = 100'h0000000000000000000000000;
-    bank1[620] = 100'h0000000000000000000000000;
-    bank1[621] = 100'h0000000000000000000000000;
-    bank1[622] = 100'h0000000000000000000000000;
-    bank1[623] = 100'h0000000000000000000000000;
-    bank1[624] = 100'h0000000000000000000000000;
-    bank1[625] = 100'h0000000000000000000000000;
-    bank1[626] = 100'h0000000000000000000000000;
-    bank1[627] = 100'h0000000000000000000000000;
-    bank1[628] = 100'h0000000000000000000000000;
-    bank1[629] = 100'h0000000000000000000000000;
-    bank1[630] = 100'h0000000000000000000000000;
-    bank1[631] = 100'h0000000000000000000000000;
-    bank1[632] = 100'h0000000000000000000000000;
-    bank1[633] = 100'h0000000000000000000000000;
-    bank1[634] = 100'h0000000000000000000000000;
-    bank1[635] = 100'h0000000000000000000000000;
-    bank1[636] = 100'h0000000000000000000000000;
-    bank1[637] = 100'h0000000000000000000000000;
-    bank1[638] = 100'h0000000000000000000000000;
-    bank1[639] = 100'h0000000000000000000000000;
-    bank1[640] = 100'h0000000000000000000000000;
-    bank1[641] = 100'h0000000000000000000000000;
-    bank1[642] = 100'h0000000000000000000000000;
-    bank1[643] = 100'h0000000000000000000000000;
-    bank1[644] = 100'h0000000000000000000000000;
-    bank1[645] = 100'h0000000000000000000000000;
-    bank1[646] = 100'h0000000000000000000000000;
-    bank1[647] = 100'h0000000000000000000000000;
-    bank1[648] = 100'h0000000000000000000000000;
-    bank1[649] = 100'h0000000000000000000000000;
-    bank1[650] = 100'h0000000000000000000000000;
-    bank1[651] = 100'h0000000000000000000000000;
-    bank1[652] = 100'h0000000000000000000000000;
-    bank1[653] = 100'h0000000000000000000000000;
-    bank1[654] = 100'h0000000000000000000000000;
-    bank1[655] = 100'h0000000000000000000000000;
-    bank1[656] = 100'h0000000000000000000000000;
-    bank1[657] = 100'h0000000000000000000000000;
-    bank1[658] = 100'h0000000000000000000000000;
-    bank1[659] = 100'h0000000000000000000000000;
-    bank1[660] = 100'h0000000000000000000000000;
-    bank1[661] = 100'h0000000000000000000000000;
-    bank1[662] = 100'h0000000000000000000000000;
-    bank1[663] = 100'h0000000000000000000000000;
-    bank1[664] = 100'h0000000000000000000000000;
-    bank1[665] = 100'h0000000000000000000000000;
-    bank1[666] = 100'h0000000000000000000000000;
-    bank1[667] = 100'h0000000000000000000000000;
-    bank1[668] = 100'h0000000000000000000000000;
-    bank1[669] = 100'h0000000000000000000000000;
-    bank1[670] = 100'h0000000000000000000000000;
-    bank1[671] = 100'h0000000000000000000000000;
-    bank1[672] = 100'h0000000000000000000000000;
-    bank1[673] = 100'h0000000000000000000000000;
-    bank1[674] = 100'h0000000000000000000000000;
-    bank1[675] = 100'h0000000000000000000000000;
-    bank1[676] = 100'h0000000000000000000000000;
-    bank1[677] = 100'h0000000000000000000000000;
-    bank1[678] = 100'h0000000000000000000000000;
-    bank1[679] = 100'h0000000000000000000000000;
-    bank1[680] = 100'h0000000000000000000000000;
-    bank1[681] = 100'h0000000000000000000000000;
-    bank1[682] = 100'h0000000000000000000000000;
-    bank1[683] = 100'h0000000000000000000000000;
-    bank1[684] = 100'h0000000000000000000000000;
-    bank1[685] = 100'h0000000000000000000000000;
-    bank1[686] = 100'h0000000000000000000000000;
-    bank1[687] = 100'h0000000000000000000000000;
-    bank1[688] = 100'h0000000000000000000000000;
-    bank1[689] = 100'h0000000000000000000000000;
-    bank1[690] = 100'h0000000000000000000000000;
-    bank1[691] = 100'h0000000000000000000000000;
-    bank1[692] = 100'h0000000000000000000000000;
-    bank1[693] = 100'h0000000000000000000000000;
-    bank1[694] = 100'h0000000000000000000000000;
-    bank1[695] = 100'h0000000000000000000000000;
-    bank1[696] = 100'h0000000000000000000000000;
-    bank1[697] = 100'h0000000000000000000000000;
-    bank1[698] = 100'h0000000000000000000000000;
-    bank1[699] = 100'h0000000000000000000000000;
-    bank1[700] = 100'h0000000000000000000000000;
-    bank1[701] = 100'h0000000000000000000000000;
-    bank1[702] = 100'h0000000000000000000000000;
-    bank1[703] = 100'h0000000000000000000000000;
-    bank1[704] = 100'h0000000000000000000000000;
-    bank1[705] = 100'h0000000000000000000000000;
-    bank1[706] = 100'h0000000000000000000000000;
-    bank1[707] = 100'h0000000000000000000000000;
-    bank1[708] = 100'h0000000000000000000000000;
-    bank1[709] = 100'h0000000000000000000000000;
-    bank1[710] = 100'h0000000000000000000000000;
-    bank1[711] = 100'h0000000000000000000000000;
-    bank1[712] = 100'h0000000000000000000000000;
-    bank1[713] = 100'h0000000000000000000000000;
-    bank1[714] = 100'h0000000000000000000000000;
-    bank1[715] = 100'h0000000000000000000000000;
-    bank1[716] = 100'h0000000000000000000000000;
-    bank1[717] = 100'h0000000000000000000000000;
-    bank1[718] = 100'h0000000000000000000000000;
-    bank1[719] = 100'h0000000000000000000000000;
-    bank1[720] = 100'h0000000000000000000000000;
-    bank1[721] = 100'h0000000000000000000000000;
-    bank1[722] = 100'h0000000000000000000000000;
-    bank1[723] = 100'h0000000000000000000000000;
-    bank1[724] = 100'h0000000000000000000000000;
-    bank1[725] = 100'h0000000000000000000000000;
-    bank1[726] = 100'h0000000000000000000000000;
-    bank1[727] = 100'h0000000000000000000000000;
-    bank1[728] = 100'h0000000000000000000000000;
-    bank1[729] = 100'h0000000000000000000000000;
-    bank1[730] = 100'h0000000000000000000000000;
-    bank1[731] = 100'h0000000000000000000000000;
-    bank1[732] = 100'h0000000000000000000000000;
-    bank1[733] = 100'h0000000000000000000000000;
-    bank1[734] = 100'h0000000000000000000000000;
-    bank1[735] = 100'h0000000000000000000000000;
-    bank1[736] = 100'h0000000000000000000000000;
-    bank1[737] = 100'h0000000000000000000000000;
-    bank1[738] = 100'h0000000000000000000000000;
-    bank1[739] = 100'h0000000000000000000000000;
-    bank1[740] = 100'h0000000000000000000000000;
-    bank1[741] = 100'h0000000000000000000000000;
-    bank1[742] = 100'h0000000000000000000000000;
-    bank1[743] = 100'h0000000000000000000000000;
-    bank1[744] = 100'h0000000000000000000000000;
-    bank1[745] = 100'h0000000000000000000000000;
-    bank1[746] = 100'h0000000000000000000000000;
-    bank1[747] = 100'h0000000000000000000000000;
-    bank1[748] = 100'h0000000000000000000000000;
-    bank1[749] = 100'h0000000000000000000000000;
-    bank1[750] = 100'h0000000000000000000000000;
-    bank1[751] = 100'h0000000000000000000000000;
-    bank1[752] = 100'h0000000000000000000000000;
-    bank1[753] = 100'h0000000000000000000000000;
-    bank1[754] = 100'h0000000000000000000000000;
-    bank1[755] = 100'h0000000000000000000000000;
-    bank1[756] = 100'h0000000000000000000000000;
-    bank1[757] = 100'h0000000000000000000000000;
-    bank1[758] = 100'h0000000000000000000000000;
-    bank1[759] = 100'h0000000000000000000000000;
-    bank1[760] = 100'h0000000000000000000000000;
-    bank1[761] = 100'h0000000000000000000000000;
-    bank1[762] = 100'h0000000000000000000000000;
-    bank1[763] = 100'h0000000000000000000000000;
-    bank1[764] = 100'h0000000000000000000000000;
-    bank1[765] = 100'h0000000000000000000000000;
-    bank1[766] = 100'h0000000000000000000000000;
-    bank1[767] = 100'h0000000000000000000000000;
-    bank1[768] = 100'h0000000000000000000000000;
-    bank1[769] = 100'h0000000000000000000000000;
-    bank1[770] = 100'h0000000000000000000000000;
-    bank1[771] = 100'h0000000000000000000000000;
-    bank1[772] = 100'h0000000000000000000000000;
-    bank1[773] = 100'h0000000000000000000000000;
-    bank1[774] = 100'h0000000000000000000000000;
-    bank1[775] = 100'h0000000000000000000000000;
-    bank1[776] = 100'h0000000000000000000000000;
-    bank1[777] = 100'h0000000000000000000000000;
-    bank1[778] = 100'h0000000000000000000000000;
-    bank1[779] = 100'h0000000000000000000000000;
-    bank1[780] = 100'h0000000000000000000000000;
-    bank1[781] = 100'h0000000000000000000000000;
-    bank1[782] = 100'h0000000000000000000000000;
-    bank1[783] = 100'h0000000000000000000000000;
-    bank1[784] = 100'h0000000000000000000000000;
-    bank1[785] = 100'h0000000000000000000000000;
-    bank1[786] = 100'h0000000000000000000000000;
-    bank1[787] = 100'h0000000000000000000000000;
-    bank1[788] = 100'h0000000000000000000000000;
-    bank1[789] = 100'h0000000000000000000000000;
-    bank1[790] = 100'h0000000000000000000000000;
-    bank1[791] = 100'h0000000000000000000000000;
-    bank1[792] = 100'h0000000000000000000000000;
-    bank1[793] = 100'h0000000000000000000000000;
-    bank1[794] = 100'h0000000000000000000000000;
-    bank1[795] = 100'h0000000000000000000000000;
-    bank1[796] = 100'h0000000000000000000000000;
-    bank1[797] = 100'h0000000000000000000000000;
-    bank1[798] = 100'h0000000000000000000000000;
-    bank1[799] = 100'h0000000000000000000000000;
-    bank1[800] = 100'h0000000000000000000000000;
-    bank1[801] = 100'h0000000000000000000000000;
-    bank1[802] = 100'h0000000000000000000000000;
-    bank1[803] = 100'h0000000000000000000000000;
-    bank1[804] = 100'h0000000000000000000000000;
-    bank1[805] = 100'h0000000000000000000000000;
-    bank1[806] = 100'h0000000000000000000000000;
-    bank1[807] = 100'h0000000000000000000000000;
-    bank1[808] = 100'h0000000000000000000000000;
-    bank1[809] = 100'h0000000000000000000000000;
-    bank1[810] = 100'h0000000000000000000000000;
-    bank1[811] = 100'h0000000000000000000000000;
-    bank1[812] = 100'h0000000000000000000000000;
-    bank1[813] = 100'h0000000000000000000000000;
-    bank1[814] = 100'h0000000000000000000000000;
-    bank1[815] = 100'h0000000000000000000000000;
-    bank1[816] = 100'h0000000000000000000000000;
-    bank1[817] = 100'h0000000000000000000000000;
-    bank1[818] = 100'h0000000000000000000000000;
-    bank1[819] = 100'h0000000000000000000000000;
-    bank1[820] = 100'h0000000000000000000000000;
-    bank1[821] = 100'h0000000000000000000000000;
-    bank1[822] = 100'h0000000000000000000000000;
-    bank1[823] = 100'h0000000000000000000000000;
-    bank1[824] = 100'h0000000000000000000000000;
-    bank1[825] = 100'h0000000000000000000000000;
-    bank1[826] = 100'h0000000000000000000000000;
-    bank1[827] = 100'h0000000000000000000000000;
-    bank1[828] = 100'h0000000000000000000000000;
-    bank1[829] = 100'h0000000000000000000000000;
-    bank1[830] = 100'h0000000000000000000000000;
-    bank1[831] = 100'h0000000000000000000000000;
-    bank1[832] = 100'h0000000000000000000000000;
-    bank1[833] = 100'h0000000000000000000000000;
-    bank1[834] = 100'h0000000000000000000000000;
-    bank1[835] = 100'h0000000000000000000000000;
-    bank1[836] = 100'h0000000000000000000000000;
-    bank1[837] = 100'h0000000000000000000000000;
-    bank1[838] = 100'h0000000000000000000000000;
-    bank1[839] = 100'h0000000000000000000000000;
-    bank1[840] = 100'h0000000000000000000000000;
-    bank1[841] = 100'h0000000000000000000000000;
-    bank1[842] = 100'h0000000000000000000000000;
-    bank1[843] = 100'h0000000000000000000000000;
-    bank1[844] = 100'h0000000000000000000000000;
-    bank1[845] = 100'h0000000000000000000000000;
-    bank1[846] = 100'h0000000000000000000000000;
-    bank1[847] = 100'h0000000000000000000000000;
-    bank1[848] = 100'h0000000000000000000000000;
-    bank1[849] = 100'h0000000000000000000000000;
-    bank1[850] = 100'h0000000000000000000000000;
-    bank1[851] = 100'h0000000000000000000000000;
-    bank1[852] = 100'h0000000000000000000000000;
-    bank1[853] = 100'h0000000000000000000000000;
-    bank1[854] = 100'h0000000000000000000000000;
-    bank1[855] = 100'h0000000000000000000000000;
-    bank1[856] = 100'h0000000000000000000000000;
-    bank1[857] = 100'h0000000000000000000000000;
-    bank1[858] = 100'h0000000000000000000000000;
-    bank1[859] = 100'h0000000000000000000000000;
-    bank1[860] = 100'h0000000000000000000000000;
-    bank1[861] = 100'h0000000000000000000000000;
-    bank1[862] = 100'h0000000000000000000000000;
-    bank1[863] = 100'h0000000000000000000000000;
-    bank1[864] = 100'h0000000000000000000000000;
-    bank1[865] = 100'h0000000000000000000000000;
-    bank1[866] = 100'h0000000000000000000000000;
-    bank1[867] = 100'h0000000000000000000000000;
-    bank1[868] = 100'h0000000000000000000000000;
-    bank1[869] = 100'h0000000000000000000000000;
-    bank1[870] = 100'h0000000000000000000000000;
-    bank1[871] = 100'h0000000000000000000000000;
-    bank1[872] = 100'h0000000000000000000000000;
-    bank1[873] = 100'h0000000000000000000000000;
-    bank1[874] = 100'h0000000000000000000000000;
-    bank1[875] = 100'h0000000000000000000000000;
-    bank1[876] = 100'h0000000000000000000000000;
-    bank1[877] = 100'h0000000000000000000000000;
-    bank1[878] = 100'h0000000000000000000000000;
-    bank1[879] = 100'h0000000000000000000000000;
-    bank1[880] = 100'h0000000000000000000000000;
-    bank1[881] = 100'h0000000000000000000000000;
-    bank1[882] = 100'h0000000000000000000000000;
-    bank1[883] = 100'h0000000000000000000000000;
-    bank1[884] = 100'h0000000000000000000000000;
-    bank1[885] = 100'h0000000000000000000000000;
-    bank1[886] = 100'h0000000000000000000000000;
-    bank1[887] = 100'h0000000000000000000000000;
-    bank1[888] = 100'h0000000000000000000000000;
-    bank1[889] = 100'h0000000000000000000000000;
-    bank1[890] = 100'h0000000000000000000000000;
-    bank1[891] = 100'h0000000000000000000000000;
-    bank1[892] = 100'h0000000000000000000000000;
-    bank1[893] = 100'h0000000000000000000000000;
-    bank1[894] = 100'h0000000000000000000000000;
-    bank1[895] = 100'h0000000000000000000000000;
-    bank1[896] = 100'h0000000000000000000000000;
-    bank1[897] = 100'h0000000000000000000000000;
-    bank1[898] = 100'h0000000000000000000000000;
-    bank1[899] = 100'h0000000000000000000000000;
-    bank1[900] = 100'h0000000000000000000000000;
-    bank1[901] = 100'h0000000000000000000000000;
-    bank1[902] = 100'h0000000000000000000000000;
-    bank1[903] = 100'h0000000000000000000000000;
-    bank1[904] = 100'h0000000000000000000000000;
-    bank1[905] = 100'h0000000000000000000000000;
-    bank1[906] = 100'h0000000000000000000000000;
-    bank1[907] = 100'h0000000000000000000000000;
-    bank1[908] = 100'h0000000000000000000000000;
-    bank1[909] = 100'h0000000000000000000000000;
-    bank1[910] = 100'h0000000000000000000000000;
-    bank1[911] = 100'h0000000000000000000000000;
-    bank1[912] = 100'h0000000000000000000000000;
-    bank1[913] = 100'h0000000000000000000000000;
-    bank1[914] = 100'h0000000000000000000000000;
-    bank1[915] = 100'h0000000000000000000000000;
-    bank1[916] = 100'h0000000000000000000000000;
-    bank1[917] = 100'h0000000000000000000000000;
-    bank1[918] = 100'h0000000000000000000000000;
-    bank1[919] = 100'h0000000000000000000000000;
-    bank1[920] = 100'h0000000000000000000000000;
-    bank1[921] = 100'h0000000000000000000000000;
-    bank1[922] = 100'h0000000000000000000000000;
-    bank1[923] = 100'h0000000000000000000000000;
-    bank1[924] = 100'h0000000000000000000000000;
-    bank1[925] = 100'h0000000000000000000000000;
-    bank1[926] = 100'h0000000000000000000000000;
-    bank1[927] = 100'h0000000000000000000000000;
-    bank1[928] = 100'h0000000000000000000000000;
-    bank1[929] = 100'h0000000000000000000000000;
-    bank1[930] = 100'h0000000000000000000000000;
-    bank1[931] = 100'h0000000000000000000000000;
-    bank1[932] = 100'h0000000000000000000000000;
-    bank1[933] = 100'h0000000000000000000000000;
-    bank1[934] = 100'h0000000000000000000000000;
-    bank1[935] = 100'h0000000000000000000000000;
-    bank1[936] = 100'h0000000000000000000000000;
-    bank1[937] = 100'h0000000000000000000000000;
-    bank1[938] = 100'h0000000000000000000000000;
-    bank1[939] = 100'h0000000000000000000000000;
-    bank1[940] = 100'h0000000000000000000000000;
-    bank1[941] = 100'h0000000000000000000000000;
-    bank1[942] = 100'h0000000000000000000000000;
-    bank1[943] = 100'h0000000000000000000000000;
-    bank1[944] = 100'h0000000000000000000000000;
-    bank1[945] = 100'h0000000000000000000000000;
-    bank1[946] = 100'h0000000000000000000000000;
-    bank1[947] = 100'h0000000000000000000000000;
-    bank1[948] = 100'h0000000000000000000000000;
-    bank1[949] = 100'h0000000000000000000000000;
-    bank1[950] = 100'h0000000000000000000000000;
-    bank1[951] = 100'h0000000000000000000000000;
-    bank1[952] = 100'h0000000000000000000000000;
-    bank1[953] = 100'h0000000000000000000000000;
-    bank1[954] = 100'h0000000000000000000000000;
-    bank1[955] = 100'h0000000000000000000000000;
-    bank1[956] = 100'h0000000000000000000000000;
-    bank1[957] = 100'h0000000000000000000000000;
-    bank1[958] = 100'h0000000000000000000000000;
-    bank1[959] = 100'h0000000000000000000000000;
-    bank1[960] = 100'h0000000000000000000000000;
-    bank1[961] = 100'h0000000000000000000000000;
-    bank1[962] = 100'h0000000000000000000000000;
-    bank1[963] = 100'h0000000000000000000000000;
-    bank1[964] = 100'h0000000000000000000000000;
-    bank1[965] = 100'h0000000000000000000000000;
-    bank1[966] = 100'h0000000000000000000000000;
-    bank1[967] = 100'h0000000000000000000000000;
-    bank1[968] = 100'h0000000000000000000000000;
-    bank1[969] = 100'h0000000000000000000000000;
-    bank1[970] = 100'h0000000000000000000000000;
-    bank1[971] = 100'h0000000000000000000000000;
-    bank1[972] = 100'h0000000000000000000000000;
-    bank1[973] = 100'h0000000000000000000000000;
-    bank1[974] = 100'h0000000000000000000000000;
-    bank1[975] = 100'h0000000000000000000000000;
-    bank1[976] = 100'h0000000000000000000000000;
-    bank1[977] = 100'h0000000000000000000000000;
-    bank1[978] = 100'h0000000000000000000000000;
-    bank1[979] = 100'h0000000000000000000000000;
-    bank1[980] = 100'h0000000000000000000000000;
-    bank1[981] = 100'h0000000000000000000000000;
-    bank1[982] = 100'h0000000000000000000000000;
-    bank1[983] = 100'h0000000000000000000000000;
-    bank1[984] = 100'h0000000000000000000000000;
-    bank1[985] = 100'h0000000000000000000000000;
-    bank1[986] = 100'h0000000000000000000000000;
-    bank1[987] = 100'h0000000000000000000000000;
-    bank1[988] = 100'h0000000000000000000000000;
-    bank1[989] = 100'h0000000000000000000000000;
-    bank1[990] = 100'h0000000000000000000000000;
-    bank1[991] = 100'h0000000000000000000000000;
-    bank1[992] = 100'h0000000000000000000000000;
-    bank1[993] = 100'h0000000000000000000000000;
-    bank1[994] = 100'h0000000000000000000000000;
-    bank1[995] = 100'h0000000000000000000000000;
-    bank1[996] = 100'h0000000000000000000000000;
-    bank1[997] = 100'h0000000000000000000000000;
-    bank1[998] = 100'h0000000000000000000000000;
-    bank1[999] = 100'h0000000000000000000000000;
-    bank1[1000] = 100'h0000000000000000000000000;
-    bank1[1001] = 100'h0000000000000000000000000;
-    bank1[1002] = 100'h0000000000000000000000000;
-    bank1[1003] = 100'h0000000000000000000000000;
-    bank1[1004] = 100'h0000000000000000000000000;
-    bank1[1005] = 100'h0000000000000000000000000;
-    bank1[1006] = 100'h0000000000000000000000000;
-    bank1[1007] = 100'h0000000000000000000000000;
-    bank1[1008] = 100'h0000000000000000000000000;
-    bank1[1009] = 100'h0000000000000000000000000;
-    bank1[1010] = 100'h0000000000000000000000000;
-    bank1[1011] = 100'h0000000000000000000000000;
-    bank1[1012] = 100'h0000000000000000000000000;
-    bank1[1013] = 100'h0000000000000000000000000;
-    bank1[1014] = 100'h0000000000000000000000000;
-    bank1[1015] = 100'h0000000000000000000000000;
-    bank1[1016] = 100'h0000000000000000000000000;
-    bank1[1017] = 100'h0000000000000000000000000;
-    bank1[1018] = 100'h0000000000000000000000000;
-    bank1[1019] = 100'h0000000000000000000000000;
-    bank1[1020] = 100'h0000000000000000000000000;
-    bank1[1021] = 100'h0000000000000000000000000;
-    bank1[1022] = 100'h0000000000000000000000000;
-    bank1[1023] = 100'h0000000000000000000000000;
-    bank1[1024] = 100'h0000000000000000000000000;
-    bank1[1025] = 100'h0000000000000000000000000;
-    bank1[1026] = 100'h0000000000000000000000000;
-    bank1[1027] = 100'h0000000000000000000000000;
-    bank1[1028] = 100'h0000000000000000000000000;
-    bank1[1029] = 100'h0000000000000000000000000;
-    bank1[1030] = 100'h0000000000000000000000000;
-    bank1[1031] = 100'h0000000000000000000000000;
-    bank1[1032] = 100'h0000000000000000000000000;
-    bank1[1033] = 100'h0000000000000000000000000;
-    bank1[1034] = 100'h0000000000000000000000000;
-    bank1[1035] = 100'h0000000000000000000000000;
-    bank1[1036] = 100'h0000000000000000000000000;
-    bank1[1037] = 100'h0000000000000000000000000;
-    bank1[1038] = 100'h0000000000000000000000000;
-    bank1[1039] = 100'h0000000000000000000000000;
-    bank1[1040] = 100'h0000000000000000000000000;
-    bank1[1041] = 100'h0000000000000000000000000;
-    bank1[1042] = 100'h0000000000000000000000000;
-    bank1[1043] = 100'h0000000000000000000000000;
-    bank1[1044] = 100'h0000000000000000000000000;
-    bank1[1045] = 100'h0000000000000000000000000;
-    bank1[1046] = 100'h0000000000000000000000000;
-    bank1[1047] = 100'h0000000000000000000000000;
-    bank1[1048] = 100'h0000000000000000000000000;
-    bank1[1049] = 100'h0000000000000000000000000;
-    bank1[1050] = 100'h0000000000000000000000000;
-    bank1[1051] = 100'h0000000000000000000000000;
-    bank1[1052] = 100'h0000000000000000000000000;
-    bank1[1053] = 100'h0000000000000000000000000;
-    bank1[1054] = 100'h0000000000000000000000000;
-    bank1[1055] = 100'h0000000000000000000000000;
-    bank1[1056] = 100'h0000000000000000000000000;
-    bank1[1057] = 100'h0000000000000000000000000;
-    bank1[1058] = 100'h0000000000000000000000000;
-    bank1[1059] = 100'h0000000000000000000000000;
-    bank1[1060] = 100'h0000000000000000000000000;
-    bank1[1061] = 100'h0000000000000000000000000;
-    bank1[1062] = 100'h0000000000000000000000000;
-    bank1[1063] = 100'h0000000000000000000000000;
-    bank1[1064] = 100'h0000000000000000000000000;
-    bank1[1065] = 100'h0000000000000000000000000;
-    bank1[1066] = 100'h0000000000000000000000000;
-    bank1[1067] = 100'h0000000000000000000000000;
-    bank1[1068] = 100'h0000000000000000000000000;
-    bank1[1069] = 100'h0000000000000000000000000;
-    bank1[1070] = 100'h0000000000000000000000000;
-    bank1[1071] = 100'h0000000000000000000000000;
-    bank1[1072] = 100'h0000000000000000000000000;
-    bank1[1073] = 100'h0000000000000000000000000;
-    bank1[1074] = 100'h0000000000000000000000000;
-    bank1[1075] = 100'h0000000000000000000000000;
-    bank1[1076] = 100'h0000000000000000000000000;
-    bank1[1077] = 100'h0000000000000000000000000;
-    bank1[1078] = 100'h0000000000000000000000000;
-    bank1[1079] = 100'h0000000000000000000000000;
-    bank1[1080] = 100'h0000000000000000000000000;
-    bank1[1081] = 100'h0000000000000000000000000;
-    bank1[1082] = 100'h0000000000000000000000000;
-    bank1[1083] = 100'h0000000000000000000000000;
-    bank1[1084] = 100'h0000000000000000000000000;
-    bank1[1085] = 100'h0000000000000000000000000;
-    bank1[1086] = 100'h0000000000000000000000000;
-    bank1[1087] = 100'h0000000000000000000000000;
-    bank1[1088] = 100'h0000000000000000000000000;
-    bank1[1089] = 100'h0000000000000000000000000;
-    bank1[1090] = 100'h0000000000000000000000000;
-    bank1[1091] = 100'h0000000000000000000000000;
-    bank1[1092] = 100'h0000000000000000000000000;
-    bank1[1093] = 100'h0000000000000000000000000;
-    bank1[1094] = 100'h0000000000000000000000000;
-    bank1[1095] = 100'h0000000000000000000000000;
-    bank1[1096] = 100'h0000000000000000000000000;
-    bank1[1097] = 100'h0000000000000000000000000;
-    bank1[1098] = 100'h0000000000000000000000000;
-    bank1[1099] = 100'h0000000000000000000000000;
-    bank1[1100] = 100'h0000000000000000000000000;
-    bank1[1101] = 100'h0000000000000000000000000;
-    bank1[1102] = 100'h0000000000000000000000000;
-    bank1[1103] = 100'h0000000000000000000000000;
-    bank1[1104] = 100'h0000000000000000000000000;
-    bank1[1105] = 100'h0000000000000000000000000;
-    bank1[1106] = 100'h0000000000000000000000000;
-    bank1[1107] = 100'h0000000000000000000000000;
-    bank1[1108] = 100'h0000000000000000000000000;
-    bank1[1109] = 100'h0000000000000000000000000;
-    bank1[1110] = 100'h0000000000000000000000000;
-    bank1[1111] = 100'h0000000000000000000000000;
-    bank1[1112] = 100'h0000000000000000000000000;
-    bank1[1113] = 100'h0000000000000000000000000;
-    bank1[1114] = 100'h0000000000000000000000000;
-    bank1[1115] = 100'h0000000000000000000000000;
-    bank1[1116] = 100'h0000000000000000000000000;
-    bank1[1117] = 100'h0000000000000000000000000;
-    bank1[1118] = 100'h0000000000000000000000000;
-    bank1[1119] = 100'h0000000000000000000000000;
-    bank1[1120] = 100'h0000000000000000000000000;
-    bank1[1121] = 100'h0000000000000000000000000;
-    bank1[1122] = 100'h0000000000000000000000000;
-    bank1[1123] = 100'h0000000000000000000000000;
-    bank1[1124] = 100'h0000000000000000000000000;
-    bank1[1125] = 100'h0000000000000000000000000;
-    bank1[1126] = 100'h0000000000000000000000000;
-    bank1[1127] = 100'h0000000000000000000000000;
-    bank1[1128] = 100'h0000000000000000000000000;
-    bank1[1129] = 100'h0000000000000000000000000;
-    bank1[1130] = 100'h0000000000000000000000000;
-    bank1[1131] = 100'h0000000000000000000000000;
-    bank1[1132] = 100'h0000000000000000000000000;
-    bank1[1133] = 100'h0000000000000000000000000;
-    bank1[1134] = 100'h0000000000000000000000000;
-    bank1[1135] = 100'h0000000000000000000000000;
-    bank1[1136] = 100'h0000000000000000000000000;
-    bank1[1137] = 100'h0000000000000000000000000;
-    bank1[1138] = 100'h0000000000000000000000000;
-    bank1[1139] = 100'h0000000000000000000000000;
-    bank1[1140] = 100'h0000000000000000000000000;
-    bank1[1141] = 100'h0000000000000000000000000;
-    bank1[1142] = 100'h0000000000000000000000000;
-    bank1[1143] = 100'h0000000000000000000000000;
-    bank1[1144] = 100'h0000000000000000000000000;
-    bank1[1145] = 100'h0000000000000000000000000;
-    bank1[1146] = 100'h0000000000000000000000000;
-    bank1[1147] = 100'h0000000000000000000000000;
-    bank1[1148] = 100'h0000000000000000000000000;
-    bank1[1149] = 100'h0000000000000000000000000;
-    bank1[1150] = 100'h0000000000000000000000000;
-    bank1[1151] = 100'h0000000000000000000000000;
-    bank1[1152] = 100'h0000000000000000000000000;
-    bank1[1153] = 100'h0000000000000000000000000;
-    bank1[1154] = 100'h0000000000000000000000000;
-    bank1[1155] = 100'h0000000000000000000000000;
-    bank1[1156] = 100'h0000000000000000000000000;
-    bank1[1157] = 100'h0000000000000000000000000;
-    bank1[1158] = 100'h0000000000000000000000000;
-    bank1[1159] = 100'h0000000000000000000000000;
-    bank1[1160] = 100'h0000000000000000000000000;
-    bank1[1161] = 100'h0000000000000000000000000;
-    bank1[1162] = 100'h0000000000000000000000000;
-    bank1[1163] = 100'h0000000000000000000000000;
-    bank1[1164] = 100'h0000000000000000000000000;
-    bank1[1165] = 100'h0000000000000000000000000;
-    bank1[1166] = 100'h0000000000000000000000000;
-    bank1[1167] = 100'h0000000000000000000000000;
-    bank1[1168] = 100'h0000000000000000000000000;
-    bank1[1169] = 100'h0000000000000000000000000;
-    bank1[1170] = 100'h0000000000000000000000000;
-    bank1[1171] = 100'h0000000000000000000000000;
-    bank1[1172] = 100'h0000000000000000000000000;
-    bank1[1173] = 100'h0000000000000000000000000;
-    bank1[1174] = 100'h0000000000000000000000000;
-    bank1[1175] = 100'h0000000000000000000000000;
-    bank1[1176] = 100'h0000000000000000000000000;
-    bank1[1177] = 100'h0000000000000000000000000;
-    bank1[1178] = 100'h0000000000000000000000000;
-    bank1[1179] = 100'h0000000000000000000000000;
-    bank1[1180] = 100'h0000000000000000000000000;
-    bank1[1181] = 100'h0000000000000000000000000;
-    bank1[1182] = 100'h0000000000000000000000000;
-    bank1[1183] = 100'h0000000000000000000000000;
-    bank1[1184] = 100'h0000000000000000000000000;
-    bank1[1185] = 100'h0000000000000000000000000;
-    bank1[1186] = 100'h0000000000000000000000000;
-    bank1[1187] = 100'h0000000000000000000000000;
-    bank1[1188] = 100'h0000000000000000000000000;
-    bank1[1189] = 100'h0000000000000000000000000;
-    bank1[1190] = 100'h0000000000000000000000000;
-    bank1[1191] = 100'h0000000000000000000000000;
-    bank1[1192] = 100'h0000000000000000000000000;
-    bank1[1193] = 100'h0000000000000000000000000;
-    bank1[1194] = 100'h0000000000000000000000000;
-    bank1[1195] = 100'h0000000000000000000000000;
-    bank1[1196] = 100'h0000000000000000000000000;
-    bank1[1197] = 100'h0000000000000000000000000;
-    bank1[1198] = 100'h0000000000000000000000000;
-    bank1[1199] = 100'h0000000000000000000000000;
-    bank1[1200] = 100'h0000000000000000000000000;
-    bank1[1201] = 100'h0000000000000000000000000;
-    bank1[1202] = 100'h0000000000000000000000000;
-    bank1[1203] = 100'h0000000000000000000000000;
-    bank1[1204] = 100'h0000000000000000000000000;
-    bank1[1205] = 100'h0000000000000000000000000;
-    bank1[1206] = 100'h0000000000000000000000000;
-    bank1[1207] = 100'h0000000000000000000000000;
-    bank1[1208] = 100'h0000000000000000000000000;
-    bank1[1209] = 100'h0000000000000000000000000;
-    bank1[1210] = 100'h0000000000000000000000000;
-    bank1[1211] = 100'h0000000000000000000000000;
-    bank1[1212] = 100'h0000000000000000000000000;
-    bank1[1213] = 100'h0000000000000000000000000;
-    bank1[1214] = 100'h0000000000000000000000000;
-    bank1[1215] = 100'h0000000000000000000000000;
-    bank1[1216] = 100'h0000000000000000000000000;
-    bank1[1217] = 100'h0000000000000000000000000;
-    bank1[1218] = 100'h0000000000000000000000000;
-    bank1[1219] = 100'h0000000000000000000000000;
-    bank1[1220] = 100'h0000000000000000000000000;
-    bank1[1221] = 100'h0000000000000000000000000;
-    bank1[1222] = 100'h0000000000000000000000000;
-    bank1[1223] = 100'h0000000000000000000000000;
-    bank1[1224] = 100'h0000000000000000000000000;
-    bank1[1225] = 100'h0000000000000000000000000;
-    bank1[1226] = 100'h0000000000000000000000000;
-    bank1[1227] = 100'h0000000000000000000000000;
-    bank1[1228] = 100'h0000000000000000000000000;
-    bank1[1229] = 100'h0000000000000000000000000;
-    bank1[1230] = 100'h0000000000000000000000000;
-    bank1[1231] = 100'h0000000000000000000000000;
-    bank1[1232] = 100'h0000000000000000000000000;
-    bank1[1233] = 100'h0000000000000000000000000;
-    bank1[1234] = 100'h0000000000000000000000000;
-    bank1[1235] = 100'h0000000000000000000000000;
-    bank1[1236] = 100'h0000000000000000000000000;
-    bank1[1237] = 100'h0000000000000000000000000;
-    bank1[1238] = 100'h0000000000000000000000000;
-    bank1[1239] = 100'h0000000000000000000000000;
-    bank1[1240] = 100'h0000000000000000000000000;
-    bank1[1241] = 100'h0000000000000000000000000;
-    bank1[1242] = 100'h0000000000000000000000000;
-    bank1[1243] = 100'h0000000000000000000000000;
-    bank1[1244] = 100'h0000000000000000000000000;
-    bank1[1245] = 100'h0000000000000000000000000;
-    bank1[1246] = 100'h0000000000000000000000000;
-    bank1[1247] = 100'h0000000000000000000000000;
-    bank1[1248] = 100'h0000000000000000000000000;
-    bank1[1249] = 100'h0000000000000000000000000;
-    bank1[1250] = 100'h0000000000000000000000000;
-    bank1[1251] = 100'h0000000000000000000000000;
-    bank1[1252] = 100'h0000000000000000000000000;
-    bank1[1253] = 100'h0000000000000000000000000;
-    bank1[1254] = 100'h0000000000000000000000000;
-    bank1[1255] = 100'h0000000000000000000000000;
-    bank1[1256] = 100'h0000000000000000000000000;
-    bank1[1257] = 100'h0000000000000000000000000;
-    bank1[1258] = 100'h0000000000000000000000000;
-    bank1[1259] = 100'h0000000000000000000000000;
-    bank1[1260] = 100'h0000000000000000000000000;
-    bank1[1261] = 100'h0000000000000000000000000;
-    bank1[1262] = 100'h0000000000000000000000000;
-    bank1[1263] = 100'h0000000000000000000000000;
-    bank1[1264] = 100'h0000000000000000000000000;
-    bank1[1265] = 100'h0000000000000000000000000;
-    bank1[1266] = 100'h0000000000000000000000000;
-    bank1[1267] = 100'h0000000000000000000000000;
-    bank1[1268] = 100'h0000000000000000000000000;
-    bank1[1269] = 100'h0000000000000000000000000;
-    bank1[1270] = 100'h0000000000000000000000000;
-    bank1[1271] = 100'h0000000000000000000000000;
-    bank1[1272] = 100'h0000000000000000000000000;
-    bank1[1273] = 100'h0000000000000000000000000;
-    bank1[1274] = 100'h0000000000000000000000000;
-    bank1[1275] = 100'h0000000000000000000000000;
-    bank1[1276] = 100'h0000000000000000000000000;
-    bank1[1277] = 100'h0000000000000000000000000;
-    bank1[1278] = 100'h0000000000000000000000000;
-    bank1[1279] = 100'h0000000000000000000000000;
-    bank1[1280] = 100'h0000000000000000000000000;
-    bank1[1281] = 100'h0000000000000000000000000;
-    bank1[1282] = 100'h0000000000000000000000000;
-    bank1[1283] = 100'h0000000000000000000000000;
-    bank1[1284] = 100'h0000000000000000000000000;
-    bank1[1285] = 100'h0000000000000000000000000;
-    bank1[1286] = 100'h0000000000000000000000000;
-    bank1[1287] = 100'h0000000000000000000000000;
-    bank1[1288] = 100'h0000000000000000000000000;
-    bank1[1289] = 100'h0000000000000000000000000;
-    bank1[1290] = 100'h0000000000000000000000000;
-    bank1[1291] = 100'h0000000000000000000000000;
-    bank1[1292] = 100'h0000000000000000000000000;
-    bank1[1293] = 100'h0000000000000000000000000;
-    bank1[1294] = 100'h0000000000000000000000000;
-    bank1[1295] = 100'h0000000000000000000000000;
-    bank1[1296] = 100'h0000000000000000000000000;
-    bank1[1297] = 100'h0000000000000000000000000;
-    bank1[1298] = 100'h0000000000000000000000000;
-    bank1[1299] = 100'h0000000000000000000000000;
-    bank1[1300] = 100'h0000000000000000000000000;
-    bank1[1301] = 100'h0000000000000000000000000;
-    bank1[1302] = 100'h0000000000000000000000000;
-    bank1[1303] = 100'h0000000000000000000000000;
-    bank1[1304] = 100'h0000000000000000000000000;
-    bank1[1305] = 100'h0000000000000000000000000;
-    bank1[1306] = 100'h0000000000000000000000000;
-    bank1[1307] = 100'h0000000000000000000000000;
-    bank1[1308] = 100'h0000000000000000000000000;
-    bank1[1309] = 100'h0000000000000000000000000;
-    bank1[1310] = 100'h0000000000000000000000000;
-    bank1[1311] = 100'h0000000000000000000000000;
-    bank1[1312] = 100'h0000000000000000000000000;
-    bank1[1313] = 100'h0000000000000000000000000;
-    bank1[1314] = 100'h0000000000000000000000000;
-    bank1[1315] = 100'h0000000000000000000000000;
-    bank1[1316] = 100'h0000000000000000000000000;
-    bank1[1317] = 100'h0000000000000000000000000;
-    bank1[1318] = 100'h0000000000000000000000000;
-    bank1[1319] = 100'h0000000000000000000000000;
-    bank1[1320] = 100'h0000000000000000000000000;
-    bank1[1321] = 100'h0000000000000000000000000;
-    bank1[1322] = 100'h0000000000000000000000000;
-    bank1[1323] = 100'h0000000000000000000000000;
-    bank1[1324] = 100'h0000000000000000000000000;
-    bank1[1325] = 100'h0000000000000000000000000;
-    bank1[1326] = 100'h0000000000000000000000000;
-    bank1[1327] = 100'h0000000000000000000000000;
-    bank1[1328] = 100'h0000000000000000000000000;
-    bank1[1329] = 100'h0000000000000000000000000;
-    bank1[1330] = 100'h0000000000000000000000000;
-    bank1[1331] = 100'h0000000000000000000000000;
-    bank1[1332] = 100'h0000000000000000000000000;
-    bank1[1333] = 100'h0000000000000000000000000;
-    bank1[1334] = 100'h0000000000000000000000000;
-    bank1[1335] = 100'h0000000000000000000000000;
-    bank1[1336] = 100'h0000000000000000000000000;
-    bank1[1337] = 100'h0000000000000000000000000;
-    bank1[1338] = 100'h0000000000000000000000000;
-    bank1[1339] = 100'h0000000000000000000000000;
-    bank1[1340] = 100'h0000000000000000000000000;
-    bank1[1341] = 100'h0000000000000000000000000;
-    bank1[1342] = 100'h0000000000000000000000000;
-    bank1[1343] = 100'h0000000000000000000000000;
-    bank1[1344] = 100'h0000000000000000000000000;
-    bank1[1345] = 100'h0000000000000000000000000;
-    bank1[1346] = 100'h0000000000000000000000000;
-    bank1[1347] = 100'h0000000000000000000000000;
-    bank1[1348] = 100'h0000000000000000000000000;
-    bank1[1349] = 100'h0000000000000000000000000;
-    bank1[1350] = 100'h0000000000000000000000000;
-    bank1[1351] = 100'h0000000000000000000000000;
-    bank1[1352] = 100'h0000000000000000000000000;
-    bank1[1353] = 100'h0000000000000000000000000;
-    bank1[1354] = 100'h0000000000000000000000000;
-    bank1[1355] = 100'h0000000000000000000000000;
-    bank1[1356] = 100'h0000000000000000000000000;
-    bank1[1357] = 100'h0000000000000000000000000;
-    bank1[1358] = 100'h0000000000000000000000000;
-    bank1[1359] = 100'h0000000000000000000000000;
-    bank1[1360] = 100'h0000000000000000000000000;
-    bank1[1361] = 100'h0000000000000000000000000;
-    bank1[1362] = 100'h0000000000000000000000000;
-    bank1[1363] = 100'h0000000000000000000000000;
-    bank1[1364] = 100'h0000000000000000000000000;
-    bank1[1365] = 100'h0000000000000000000000000;
-    bank1[1366] = 100'h0000000000000000000000000;
-    bank1[1367] = 100'h0000000000000000000000000;
-    bank1[1368] = 100'h0000000000000000000000000;
-    bank1[1369] = 100'h0000000000000000000000000;
-    bank1[1370] = 100'h0000000000000000000000000;
-    bank1[1371] = 100'h0000000000000000000000000;
-    bank1[1372] = 100'h0000000000000000000000000;
-    bank1[1373] = 100'h0000000000000000000000000;
-    bank1[1374] = 100'h0000000000000000000000000;
-    bank1[1375] = 100'h0000000000000000000000000;
-    bank1[1376] = 100'h0000000000000000000000000;
-    bank1[1377] = 100'h0000000000000000000000000;
-    bank1[1378] = 100'h0000000000000000000000000;
-    bank1[1379] = 100'h0000000000000000000000000;
-    bank1[1380] = 100'h0000000000000000000000000;
-    bank1[1381] = 100'h0000000000000000000000000;
-    bank1[1382] = 100'h0000000000000000000000000;
-    bank1[1383] = 100'h0000000000000000000000000;
-    bank1[1384] = 100'h0000000000000000000000000;
-    bank1[1385] = 100'h0000000000000000000000000;
-    bank1[1386] = 100'h0000000000000000000000000;
-    bank1[1387] = 100'h0000000000000000000000000;
-    bank1[1388] = 100'h0000000000000000000000000;
-    bank1[1389] = 100'h0000000000000000000000000;
-    bank1[1390] = 100'h0000000000000000000000000;
-    bank1[1391] = 100'h0000000000000000000000000;
-    bank1[1392] = 100'h0000000000000000000000000;
-    bank1[1393] = 100'h0000000000000000000000000;
-    bank1[1394] = 100'h0000000000000000000000000;
-    bank1[1395] = 100'h0000000000000000000000000;
-    bank1[1396] = 100'h0000000000000000000000000;
-    bank1[1397] = 100'h0000000000000000000000000;
-    bank1[1398] = 100'h0000000000000000000000000;
-    bank1[1399] = 100'h0000000000000000000000000;
-    bank1[1400] = 100'h0000000000000000000000000;
-    bank1[1401] = 100'h0000000000000000000000000;
-    bank1[1402] = 100'h0000000000000000000000000;
-    bank1[1403] = 100'h0000000000000000000000000;
-    bank1[1404] = 100'h0000000000000000000000000;
-    bank1[1405] = 100'h0000000000000000000000000;
-    bank1[1406] = 100'h0000000000000000000000000;
-    bank1[1407] = 100'h0000000000000000000000000;
-    bank1[1408] = 100'h0000000000000000000000000;
-    bank1[1409] = 100'h0000000000000000000000000;
-    bank1[1410] = 100'h0000000000000000000000000;
-    bank1[1411] = 100'h0000000000000000000000000;
-    bank1[1412] = 100'h0000000000000000000000000;
-    bank1[1413] = 100'h0000000000000000000000000;
-    bank1[1414] = 100'h0000000000000000000000000;
-    bank1[1415] = 100'h0000000000000000000000000;
-    bank1[1416] = 100'h0000000000000000000000000;
-    bank1[1417] = 100'h0000000000000000000000000;
-    bank1[1418] = 100'h0000000000000000000000000;
-    bank1[1419] = 100'h0000000000000000000000000;
-    bank1[1420] = 100'h0000000000000000000000000;
-    bank1[1421] = 100'h0000000000000000000000000;
-    bank1[1422] = 100'h0000000000000000000000000;
-    bank1[1423] = 100'h0000000000000000000000000;
-    bank1[1424] = 100'h0000000000000000000000000;
-    bank1[1425] = 100'h0000000000000000000000000;
-    bank1[1426] = 100'h0000000000000000000000000;
-    bank1[1427] = 100'h0000000000000000000000000;
-    bank1[1428] = 100'h0000000000000000000000000;
-    bank1[1429] = 100'h0000000000000000000000000;
-    bank1[1430] = 100'h0000000000000000000000000;
-    bank1[1431] = 100'h0000000000000000000000000;
-    bank1[1432] = 100'h0000000000000000000000000;
-    bank1[1433] = 100'h0000000000000000000000000;
-    bank1[1434] = 100'h0000000000000000000000000;
-    bank1[1435] = 100'h0000000000000000000000000;
-    bank1[1436] = 100'h0000000000000000000000000;
-    bank1[1437] = 100'h0000000000000000000000000;
-    bank1[1438] = 100'h0000000000000000000000000;
-    bank1[1439] = 100'h0000000000000000000000000;
-    bank1[1440] = 100'h0000000000000000000000000;
-    bank1[1441] = 100'h0000000000000000000000000;
-    bank1[1442] = 100'h0000000000000000000000000;
-    bank1[1443] = 100'h0000000000000000000000000;
-    bank1[1444] = 100'h0000000000000000000000000;
-    bank1[1445] = 100'h0000000000000000000000000;
-    bank1[1446] = 100'h0000000000000000000000000;
-    bank1[1447] = 100'h0000000000000000000000000;
-    bank1[1448] = 100'h0000000000000000000000000;
-    bank1[1449] = 100'h0000000000000000000000000;
-    bank1[1450] = 100'h0000000000000000000000000;
-    bank1[1451] = 100'h0000000000000000000000000;
-    bank1[1452] = 100'h0000000000000000000000000;
-    bank1[1453] = 100'h0000000000000000000000000;
-    bank1[1454] = 100'h0000000000000000000000000;
-    bank1[1455] = 100'h0000000000000000000000000;
-    bank1[1456] = 100'h0000000000000000000000000;
-    bank1[1457] = 100'h0000000000000000000000000;
-    bank1[1458] = 100'h0000000000000000000000000;
-    bank1[1459] = 100'h0000000000000000000000000;
-    bank1[1460] = 100'h0000000000000000000000000;
-    bank1[1461] = 100'h0000000000000000000000000;
-    bank1[1462] = 100'h0000000000000000000000000;
-    bank1[1463] = 100'h0000000000000000000000000;
-    bank1[1464] = 100'h0000000000000000000000000;
-    bank1[1465] = 100'h0000000000000000000000000;
-    bank1[1466] = 100'h0000000000000000000000000;
-    bank1[1467] = 100'h0000000000000000000000000;
-    bank1[1468] = 100'h0000000000000000000000000;
-    bank1[1469] = 100'h0000000000000000000000000;
-    bank1[1470] = 100'h0000000000000000000000000;
-    bank1[1471] = 100'h0000000000000000000000000;
-    bank1[1472] = 100'h0000000000000000000000000;
-    bank1[1473] = 100'h0000000000000000000000000;
-    bank1[1474] = 100'h0000000000000000000000000;
-    bank1[1475] = 100'h0000000000000000000000000;
-    bank1[1476] = 100'h0000000000000000000000000;
-    bank1[1477] = 100'h0000000000000000000000000;
-    bank1[1478] = 100'h0000000000000000000000000;
-    bank1[1479] = 100'h0000000000000000000000000;
-    bank1[1480] = 100'h0000000000000000000000000;
-    bank1[1481] = 100'h0000000000000000000000000;
-    bank1[1482] = 100'h0000000000000000000000000;
-    bank1[1483] = 100'h0000000000000000000000000;
-    bank1[1484] = 100'h0000000000000000000000000;
-    bank1[1485] = 100'h0000000000000000000000000;
-    bank1[1486] = 100'h0000000000000000000000000;
-    bank1[1487] = 100'h0000000000000000000000000;
-    bank1[1488] = 100'h0000000000000000000000000;
-    bank1[1489] = 100'h0000000000000000000000000;
-    bank1[1490] = 100'h0000000000000000000000000;
-    bank1[1491] = 100'h0000000000000000000000000;
-    bank1[1492] = 100'h0000000000000000000000000;
-    bank1[1493] = 100'h0000000000000000000000000;
-    bank1[1494] = 100'h0000000000000000000000000;
-    bank1[1495] = 100'h0000000000000000000000000;
-    bank1[1496] = 100'h0000000000000000000000000;
-    bank1[1497] = 100'h0000000000000000000000000;
-    bank1[1498] = 100'h0000000000000000000000000;
-    bank1[1499] = 100'h0000000000000000000000000;
-    bank1[1500] = 100'h0000000000000000000000000;
-    bank1[1501] = 100'h0000000000000000000000000;
-    bank1[1502] = 100'h0000000000000000000000000;
-    bank1[1503] = 100'h0000000000000000000000000;
-    bank1[1504] = 100'h0000000000000000000000000;
-    bank1[1505] = 100'h0000000000000000000000000;
-    bank1[1506] = 100'h0000000000000000000000000;
-    bank1[1507] = 100'h0000000000000000000000000;
-    bank1[1508] = 100'h0000000000000000000000000;
-    bank1[1509] = 100'h0000000000000000000000000;
-    bank1[1510] = 100'h0000000000000000000000000;
-    bank1[1511] = 100'h0000000000000000000000000;
-    bank1[1512] = 100'h0000000000000000000000000;
-    bank1[1513] = 100'h0000000000000000000000000;
-    bank1[1514] = 100'h0000000000000000000000000;
-    bank1[1515] = 100'h0000000000000000000000000;
-    bank1[1516] = 100'h0000000000000000000000000;
-    bank1[1517] = 100'h0000000000000000000000000;
-    bank1[1518] = 100'h0000000000000000000000000;
-    bank1[1519] = 100'h0000000000000000000000000;
-    bank1[1520] = 100'h0000000000000000000000000;
-    bank1[1521] = 100'h0000000000000000000000000;
-    bank1[1522] = 100'h0000000000000000000000000;
-    bank1[1523] = 100'h0000000000000000000000000;
-    bank1[1524] = 100'h0000000000000000000000000;
-    bank1[1525] = 100'h0000000000000000000000000;
-    bank1[1526] = 100'h0000000000000000000000000;
-    bank1[1527] = 100'h0000000000000000000000000;
-    bank1[1528] = 100'h0000000000000000000000000;
-    bank1[1529] = 100'h0000000000000000000000000;
-    bank1[1530] = 100'h0000000000000000000000000;
-    bank1[1531] = 100'h0000000000000000000000000;
-    bank1[1532] = 100'h0000000000000000000000000;
-    bank1[1533] = 100'h0000000000000000000000000;
-    bank1[1534] = 100'h0000000000000000000000000;
-    bank1[1535] = 100'h0000000000000000000000000;
+    bank1[0] = 66'h00000000000000000;
+    bank1[1] = 66'h00000000000000000;
+    bank1[2] = 66'h00000000000000000;
+    bank1[3] = 66'h00000000000000000;
+    bank1[4] = 66'h00000000000000000;
+    bank1[5] = 66'h00000000000000000;
+    bank1[6] = 66'h00000000000000000;
+    bank1[7] = 66'h00000000000000000;
+    bank1[8] = 66'h00000000000000000;
+    bank1[9] = 66'h00000000000000000;
+    bank1[10] = 66'h00000000000000000;
+    bank1[11] = 66'h00000000000000000;
+    bank1[12] = 66'h00000000000000000;
+    bank1[13] = 66'h00000000000000000;
+    bank1[14] = 66'h00000000000000000;
+    bank1[15] = 66'h00000000000000000;
+    bank1[16] = 66'h00000000000000000;
+    bank1[17] = 66'h00000000000000000;
+    bank1[18] = 66'h00000000000000000;
+    bank1[19] = 66'h00000000000000000;
+    bank1[20] = 66'h00000000000000000;
+    bank1[21] = 66'h00000000000000000;
+    bank1[22] = 66'h00000000000000000;
+    bank1[23] = 66'h00000000000000000;
+    bank1[24] = 66'h00000000000000000;
+    bank1[25] = 66'h00000000000000000;
+    bank1[26] = 66'h00000000000000000;
+    bank1[27] = 66'h00000000000000000;
+    bank1[28] = 66'h00000000000000000;
+    bank1[29] = 66'h00000000000000000;
+    bank1[30] = 66'h00000000000000000;
+    bank1[31] = 66'h00000000000000000;
+    bank1[32] = 66'h00000000000000000;
+    bank1[33] = 66'h00000000000000000;
+    bank1[34] = 66'h00000000000000000;
+    bank1[35] = 66'h00000000000000000;
+    bank1[36] = 66'h00000000000000000;
+    bank1[37] = 66'h00000000000000000;
+    bank1[38] = 66'h00000000000000000;
+    bank1[39] = 66'h00000000000000000;
+    bank1[40] = 66'h00000000000000000;
+    bank1[41] = 66'h00000000000000000;
+    bank1[42] = 66'h00000000000000000;
+    bank1[43] = 66'h00000000000000000;
+    bank1[44] = 66'h00000000000000000;
+    bank1[45] = 66'h00000000000000000;
+    bank1[46] = 66'h00000000000000000;
+    bank1[47] = 66'h00000000000000000;
+    bank1[48] = 66'h00000000000000000;
+    bank1[49] = 66'h00000000000000000;
+    bank1[50] = 66'h00000000000000000;
+    bank1[51] = 66'h00000000000000000;
+    bank1[52] = 66'h00000000000000000;
+    bank1[53] = 66'h00000000000000000;
+    bank1[54] = 66'h00000000000000000;
+    bank1[55] = 66'h00000000000000000;
+    bank1[56] = 66'h00000000000000000;
+    bank1[57] = 66'h00000000000000000;
+    bank1[58] = 66'h00000000000000000;
+    bank1[59] = 66'h00000000000000000;
+    bank1[60] = 66'h00000000000000000;
+    bank1[61] = 66'h00000000000000000;
+    bank1[62] = 66'h00000000000000000;
+    bank1[63] = 66'h00000000000000000;
+    bank1[64] = 66'h00000000000000000;
+    bank1[65] = 66'h00000000000000000;
+    bank1[66] = 66'h00000000000000000;
+    bank1[67] = 66'h00000000000000000;
+    bank1[68] = 66'h00000000000000000;
+    bank1[69] = 66'h00000000000000000;
+    bank1[70] = 66'h00000000000000000;
+    bank1[71] = 66'h00000000000000000;
+    bank1[72] = 66'h00000000000000000;
+    bank1[73] = 66'h00000000000000000;
+    bank1[74] = 66'h00000000000000000;
+    bank1[75] = 66'h00000000000000000;
+    bank1[76] = 66'h00000000000000000;
+    bank1[77] = 66'h00000000000000000;
+    bank1[78] = 66'h00000000000000000;
+    bank1[79] = 66'h00000000000000000;
+    bank1[80] = 66'h00000000000000000;
+    bank1[81] = 66'h00000000000000000;
+    bank1[82] = 66'h00000000000000000;
+    bank1[83] = 66'h00000000000000000;
+    bank1[84] = 66'h00000000000000000;
+    bank1[85] = 66'h00000000000000000;
+    bank1[86] = 66'h00000000000000000;
+    bank1[87] = 66'h00000000000000000;
+    bank1[88] = 66'h00000000000000000;
+    bank1[89] = 66'h00000000000000000;
+    bank1[90] = 66'h00000000000000000;
+    bank1[91] = 66'h00000000000000000;
+    bank1[92] = 66'h00000000000000000;
+    bank1[93] = 66'h00000000000000000;
+    bank1[94] = 66'h00000000000000000;
+    bank1[95] = 66'h00000000000000000;
+    bank1[96] = 66'h00000000000000000;
+    bank1[97] = 66'h00000000000000000;
+    bank1[98] = 66'h00000000000000000;
+    bank1[99] = 66'h00000000000000000;
+    bank1[100] = 66'h00000000000000000;
+    bank1[101] = 66'h00000000000000000;
+    bank1[102] = 66'h00000000000000000;
+    bank1[103] = 66'h00000000000000000;
+    bank1[104] = 66'h00000000000000000;
+    bank1[105] = 66'h00000000000000000;
+    bank1[106] = 66'h00000000000000000;
+    bank1[107] = 66'h00000000000000000;
+    bank1[108] = 66'h00000000000000000;
+    bank1[109] = 66'h00000000000000000;
+    bank1[110] = 66'h00000000000000000;
+    bank1[111] = 66'h00000000000000000;
+    bank1[112] = 66'h00000000000000000;
+    bank1[113] = 66'h00000000000000000;
+    bank1[114] = 66'h00000000000000000;
+    bank1[115] = 66'h00000000000000000;
+    bank1[116] = 66'h00000000000000000;
+    bank1[117] = 66'h00000000000000000;
+    bank1[118] = 66'h00000000000000000;
+    bank1[119] = 66'h00000000000000000;
+    bank1[120] = 66'h00000000000000000;
+    bank1[121] = 66'h00000000000000000;
+    bank1[122] = 66'h00000000000000000;
+    bank1[123] = 66'h00000000000000000;
+    bank1[124] = 66'h00000000000000000;
+    bank1[125] = 66'h00000000000000000;
+    bank1[126] = 66'h00000000000000000;
+    bank1[127] = 66'h00000000000000000;
+    bank1[128] = 66'h00000000000000000;
+    bank1[129] = 66'h00000000000000000;
+    bank1[130] = 66'h00000000000000000;
+    bank1[131] = 66'h00000000000000000;
+    bank1[132] = 66'h00000000000000000;
+    bank1[133] = 66'h00000000000000000;
+    bank1[134] = 66'h00000000000000000;
+    bank1[135] = 66'h00000000000000000;
+    bank1[136] = 66'h00000000000000000;
+    bank1[137] = 66'h00000000000000000;
+    bank1[138] = 66'h00000000000000000;
+    bank1[139] = 66'h00000000000000000;
+    bank1[140] = 66'h00000000000000000;
+    bank1[141] = 66'h00000000000000000;
+    bank1[142] = 66'h00000000000000000;
+    bank1[143] = 66'h00000000000000000;
+    bank1[144] = 66'h00000000000000000;
+    bank1[145] = 66'h00000000000000000;
+    bank1[146] = 66'h00000000000000000;
+    bank1[147] = 66'h00000000000000000;
+    bank1[148] = 66'h00000000000000000;
+    bank1[149] = 66'h00000000000000000;
+    bank1[150] = 66'h00000000000000000;
+    bank1[151] = 66'h00000000000000000;
+    bank1[152] = 66'h00000000000000000;
+    bank1[153] = 66'h00000000000000000;
+    bank1[154] = 66'h00000000000000000;
+    bank1[155] = 66'h00000000000000000;
+    bank1[156] = 66'h00000000000000000;
+    bank1[157] = 66'h00000000000000000;
+    bank1[158] = 66'h00000000000000000;
+    bank1[159] = 66'h00000000000000000;
+    bank1[160] = 66'h00000000000000000;
+    bank1[161] = 66'h00000000000000000;
+    bank1[162] = 66'h00000000000000000;
+    bank1[163] = 66'h00000000000000000;
+    bank1[164] = 66'h00000000000000000;
+    bank1[165] = 66'h00000000000000000;
+    bank1[166] = 66'h00000000000000000;
+    bank1[167] = 66'h00000000000000000;
+    bank1[168] = 66'h00000000000000000;
+    bank1[169] = 66'h00000000000000000;
+    bank1[170] = 66'h00000000000000000;
+    bank1[171] = 66'h00000000000000000;
+    bank1[172] = 66'h00000000000000000;
+    bank1[173] = 66'h00000000000000000;
+    bank1[174] = 66'h00000000000000000;
+    bank1[175] = 66'h00000000000000000;
+    bank1[176] = 66'h00000000000000000;
+    bank1[177] = 66'h00000000000000000;
+    bank1[178] = 66'h00000000000000000;
+    bank1[179] = 66'h00000000000000000;
+    bank1[180] = 66'h00000000000000000;
+    bank1[181] = 66'h00000000000000000;
+    bank1[182] = 66'h00000000000000000;
+    bank1[183] = 66'h00000000000000000;
+    bank1[184] = 66'h00000000000000000;
+    bank1[185] = 66'h00000000000000000;
+    bank1[186] = 66'h00000000000000000;
+    bank1[187] = 66'h00000000000000000;
+    bank1[188] = 66'h00000000000000000;
+    bank1[189] = 66'h00000000000000000;
+    bank1[190] = 66'h00000000000000000;
+    bank1[191] = 66'h00000000000000000;
+    bank1[192] = 66'h00000000000000000;
+    bank1[193] = 66'h00000000000000000;
+    bank1[194] = 66'h00000000000000000;
+    bank1[195] = 66'h00000000000000000;
+    bank1[196] = 66'h00000000000000000;
+    bank1[197] = 66'h00000000000000000;
+    bank1[198] = 66'h00000000000000000;
+    bank1[199] = 66'h00000000000000000;
+    bank1[200] = 66'h00000000000000000;
+    bank1[201] = 66'h00000000000000000;
+    bank1[202] = 66'h00000000000000000;
+    bank1[203] = 66'h00000000000000000;
+    bank1[204] = 66'h00000000000000000;
+    bank1[205] = 66'h00000000000000000;
+    bank1[206] = 66'h00000000000000000;
+    bank1[207] = 66'h00000000000000000;
+    bank1[208] = 66'h00000000000000000;
+    bank1[209] = 66'h00000000000000000;
+    bank1[210] = 66'h00000000000000000;
+    bank1[211] = 66'h00000000000000000;
+    bank1[212] = 66'h00000000000000000;
+    bank1[213] = 66'h00000000000000000;
+    bank1[214] = 66'h00000000000000000;
+    bank1[215] = 66'h00000000000000000;
+    bank1[216] = 66'h00000000000000000;
+    bank1[217] = 66'h00000000000000000;
+    bank1[218] = 66'h00000000000000000;
+    bank1[219] = 66'h00000000000000000;
+    bank1[220] = 66'h00000000000000000;
+    bank1[221] = 66'h00000000000000000;
+    bank1[222] = 66'h00000000000000000;
+    bank1[223] = 66'h00000000000000000;
+    bank1[224] = 66'h00000000000000000;
+    bank1[225] = 66'h00000000000000000;
+    bank1[226] = 66'h00000000000000000;
+    bank1[227] = 66'h00000000000000000;
+    bank1[228] = 66'h00000000000000000;
+    bank1[229] = 66'h00000000000000000;
+    bank1[230] = 66'h00000000000000000;
+    bank1[231] = 66'h00000000000000000;
+    bank1[232] = 66'h00000000000000000;
+    bank1[233] = 66'h00000000000000000;
+    bank1[234] = 66'h00000000000000000;
+    bank1[235] = 66'h00000000000000000;
+    bank1[236] = 66'h00000000000000000;
+    bank1[237] = 66'h00000000000000000;
+    bank1[238] = 66'h00000000000000000;
+    bank1[239] = 66'h00000000000000000;
+    bank1[240] = 66'h00000000000000000;
+    bank1[241] = 66'h00000000000000000;
+    bank1[242] = 66'h00000000000000000;
+    bank1[243] = 66'h00000000000000000;
+    bank1[244] = 66'h00000000000000000;
+    bank1[245] = 66'h00000000000000000;
+    bank1[246] = 66'h00000000000000000;
+    bank1[247] = 66'h00000000000000000;
+    bank1[248] = 66'h00000000000000000;
+    bank1[249] = 66'h00000000000000000;
+    bank1[250] = 66'h00000000000000000;
+    bank1[251] = 66'h00000000000000000;
+    bank1[252] = 66'h00000000000000000;
+    bank1[253] = 66'h00000000000000000;
+    bank1[254] = 66'h00000000000000000;
+    bank1[255] = 66'h00000000000000000;
+    bank1[256] = 66'h00000000000000000;
+    bank1[257] = 66'h00000000000000000;
+    bank1[258] = 66'h00000000000000000;
+    bank1[259] = 66'h00000000000000000;
+    bank1[260] = 66'h00000000000000000;
+    bank1[261] = 66'h00000000000000000;
+    bank1[262] = 66'h00000000000000000;
+    bank1[263] = 66'h00000000000000000;
+    bank1[264] = 66'h00000000000000000;
+    bank1[265] = 66'h00000000000000000;
+    bank1[266] = 66'h00000000000000000;
+    bank1[267] = 66'h00000000000000000;
+    bank1[268] = 66'h00000000000000000;
+    bank1[269] = 66'h00000000000000000;
+    bank1[270] = 66'h00000000000000000;
+    bank1[271] = 66'h00000000000000000;
+    bank1[272] = 66'h00000000000000000;
+    bank1[273] = 66'h00000000000000000;
+    bank1[274] = 66'h00000000000000000;
+    bank1[275] = 66'h00000000000000000;
+    bank1[276] = 66'h00000000000000000;
+    bank1[277] = 66'h00000000000000000;
+    bank1[278] = 66'h00000000000000000;
+    bank1[279] = 66'h00000000000000000;
+    bank1[280] = 66'h00000000000000000;
+    bank1[281] = 66'h00000000000000000;
+    bank1[282] = 66'h00000000000000000;
+    bank1[283] = 66'h00000000000000000;
+    bank1[284] = 66'h00000000000000000;
+    bank1[285] = 66'h00000000000000000;
+    bank1[286] = 66'h00000000000000000;
+    bank1[287] = 66'h00000000000000000;
+    bank1[288] = 66'h00000000000000000;
+    bank1[289] = 66'h00000000000000000;
+    bank1[290] = 66'h00000000000000000;
+    bank1[291] = 66'h00000000000000000;
+    bank1[292] = 66'h00000000000000000;
+    bank1[293] = 66'h00000000000000000;
+    bank1[294] = 66'h00000000000000000;
+    bank1[295] = 66'h00000000000000000;
+    bank1[296] = 66'h00000000000000000;
+    bank1[297] = 66'h00000000000000000;
+    bank1[298] = 66'h00000000000000000;
+    bank1[299] = 66'h00000000000000000;
+    bank1[300] = 66'h00000000000000000;
+    bank1[301] = 66'h00000000000000000;
+    bank1[302] = 66'h00000000000000000;
+    bank1[303] = 66'h00000000000000000;
+    bank1[304] = 66'h00000000000000000;
+    bank1[305] = 66'h00000000000000000;
+    bank1[306] = 66'h00000000000000000;
+    bank1[307] = 66'h00000000000000000;
+    bank1[308] = 66'h00000000000000000;
+    bank1[309] = 66'h00000000000000000;
+    bank1[310] = 66'h00000000000000000;
+    bank1[311] = 66'h00000000000000000;
+    bank1[312] = 66'h00000000000000000;
+    bank1[313] = 66'h00000000000000000;
+    bank1[314] = 66'h00000000000000000;
+    bank1[315] = 66'h00000000000000000;
+    bank1[316] = 66'h00000000000000000;
+    bank1[317] = 66'h00000000000000000;
+    bank1[318] = 66'h00000000000000000;
+    bank1[319] = 66'h00000000000000000;
+    bank1[320] = 66'h00000000000000000;
+    bank1[321] = 66'h00000000000000000;
+    bank1[322] = 66'h00000000000000000;
+    bank1[323] = 66'h00000000000000000;
+    bank1[324] = 66'h00000000000000000;
+    bank1[325] = 66'h00000000000000000;
+    bank1[326] = 66'h00000000000000000;
+    bank1[327] = 66'h00000000000000000;
+    bank1[328] = 66'h00000000000000000;
+    bank1[329] = 66'h00000000000000000;
+    bank1[330] = 66'h00000000000000000;
+    bank1[331] = 66'h00000000000000000;
+    bank1[332] = 66'h00000000000000000;
+    bank1[333] = 66'h00000000000000000;
+    bank1[334] = 66'h00000000000000000;
+    bank1[335] = 66'h00000000000000000;
+    bank1[336] = 66'h00000000000000000;
+    bank1[337] = 66'h00000000000000000;
+    bank1[338] = 66'h00000000000000000;
+    bank1[339] = 66'h00000000000000000;
+    bank1[340] = 66'h00000000000000000;
+    bank1[341] = 66'h00000000000000000;
+    bank1[342] = 66'h00000000000000000;
+    bank1[343] = 66'h00000000000000000;
+    bank1[344] = 66'h00000000000000000;
+    bank1[345] = 66'h00000000000000000;
+    bank1[346] = 66'h00000000000000000;
+    bank1[347] = 66'h00000000000000000;
+    bank1[348] = 66'h00000000000000000;
+    bank1[349] = 66'h00000000000000000;
+    bank1[350] = 66'h00000000000000000;
+    bank1[351] = 66'h00000000000000000;
+    bank1[352] = 66'h00000000000000000;
+    bank1[353] = 66'h00000000000000000;
+    bank1[354] = 66'h00000000000000000;
+    bank1[355] = 66'h00000000000000000;
+    bank1[356] = 66'h00000000000000000;
+    bank1[357] = 66'h00000000000000000;
+    bank1[358] = 66'h00000000000000000;
+    bank1[359] = 66'h00000000000000000;
+    bank1[360] = 66'h00000000000000000;
+    bank1[361] = 66'h00000000000000000;
+    bank1[362] = 66'h00000000000000000;
+    bank1[363] = 66'h00000000000000000;
+    bank1[364] = 66'h00000000000000000;
+    bank1[365] = 66'h00000000000000000;
+    bank1[366] = 66'h00000000000000000;
+    bank1[367] = 66'h00000000000000000;
+    bank1[368] = 66'h00000000000000000;
+    bank1[369] = 66'h00000000000000000;
+    bank1[370] = 66'h00000000000000000;
+    bank1[371] = 66'h00000000000000000;
+    bank1[372] = 66'h00000000000000000;
+    bank1[373] = 66'h00000000000000000;
+    bank1[374] = 66'h00000000000000000;
+    bank1[375] = 66'h00000000000000000;
+    bank1[376] = 66'h00000000000000000;
+    bank1[377] = 66'h00000000000000000;
+    bank1[378] = 66'h00000000000000000;
+    bank1[379] = 66'h00000000000000000;
+    bank1[380] = 66'h00000000000000000;
+    bank1[381] = 66'h00000000000000000;
+    bank1[382] = 66'h00000000000000000;
+    bank1[383] = 66'h00000000000000000;
+    bank1[384] = 66'h00000000000000000;
+    bank1[385] = 66'h00000000000000000;
+    bank1[386] = 66'h00000000000000000;
+    bank1[387] = 66'h00000000000000000;
+    bank1[388] = 66'h00000000000000000;
+    bank1[389] = 66'h00000000000000000;
+    bank1[390] = 66'h00000000000000000;
+    bank1[391] = 66'h00000000000000000;
+    bank1[392] = 66'h00000000000000000;
+    bank1[393] = 66'h00000000000000000;
+    bank1[394] = 66'h00000000000000000;
+    bank1[395] = 66'h00000000000000000;
+    bank1[396] = 66'h00000000000000000;
+    bank1[397] = 66'h00000000000000000;
+    bank1[398] = 66'h00000000000000000;
+    bank1[399] = 66'h00000000000000000;
+    bank1[400] = 66'h00000000000000000;
+    bank1[401] = 66'h00000000000000000;
+    bank1[402] = 66'h00000000000000000;
+    bank1[403] = 66'h00000000000000000;
+    bank1[404] = 66'h00000000000000000;
+    bank1[405] = 66'h00000000000000000;
+    bank1[406] = 66'h00000000000000000;
+    bank1[407] = 66'h00000000000000000;
+    bank1[408] = 66'h00000000000000000;
+    bank1[409] = 66'h00000000000000000;
+    bank1[410] = 66'h00000000000000000;
+    bank1[411] = 66'h00000000000000000;
+    bank1[412] = 66'h00000000000000000;
+    bank1[413] = 66'h00000000000000000;
+    bank1[414] = 66'h00000000000000000;
+    bank1[415] = 66'h00000000000000000;
+    bank1[416] = 66'h00000000000000000;
+    bank1[417] = 66'h00000000000000000;
+    bank1[418] = 66'h00000000000000000;
+    bank1[419] = 66'h00000000000000000;
+    bank1[420] = 66'h00000000000000000;
+    bank1[421] = 66'h00000000000000000;
+    bank1[422] = 66'h00000000000000000;
+    bank1[423] = 66'h00000000000000000;
+    bank1[424] = 66'h00000000000000000;
+    bank1[425] = 66'h00000000000000000;
+    bank1[426] = 66'h00000000000000000;
+    bank1[427] = 66'h00000000000000000;
+    bank1[428] = 66'h00000000000000000;
+    bank1[429] = 66'h00000000000000000;
+    bank1[430] = 66'h00000000000000000;
+    bank1[431] = 66'h00000000000000000;
+    bank1[432] = 66'h00000000000000000;
+    bank1[433] = 66'h00000000000000000;
+    bank1[434] = 66'h00000000000000000;
+    bank1[435] = 66'h00000000000000000;
+    bank1[436] = 66'h00000000000000000;
+    bank1[437] = 66'h00000000000000000;
+    bank1[438] = 66'h00000000000000000;
+    bank1[439] = 66'h00000000000000000;
+    bank1[440] = 66'h00000000000000000;
+    bank1[441] = 66'h00000000000000000;
+    bank1[442] = 66'h00000000000000000;
+    bank1[443] = 66'h00000000000000000;
+    bank1[444] = 66'h00000000000000000;
+    bank1[445] = 66'h00000000000000000;
+    bank1[446] = 66'h00000000000000000;
+    bank1[447] = 66'h00000000000000000;
+    bank1[448] = 66'h00000000000000000;
+    bank1[449] = 66'h00000000000000000;
+    bank1[450] = 66'h00000000000000000;
+    bank1[451] = 66'h00000000000000000;
+    bank1[452] = 66'h00000000000000000;
+    bank1[453] = 66'h00000000000000000;
+    bank1[454] = 66'h00000000000000000;
+    bank1[455] = 66'h00000000000000000;
+    bank1[456] = 66'h00000000000000000;
+    bank1[457] = 66'h00000000000000000;
+    bank1[458] = 66'h00000000000000000;
+    bank1[459] = 66'h00000000000000000;
+    bank1[460] = 66'h00000000000000000;
+    bank1[461] = 66'h00000000000000000;
+    bank1[462] = 66'h00000000000000000;
+    bank1[463] = 66'h00000000000000000;
+    bank1[464] = 66'h00000000000000000;
+    bank1[465] = 66'h00000000000000000;
+    bank1[466] = 66'h00000000000000000;
+    bank1[467] = 66'h00000000000000000;
+    bank1[468] = 66'h00000000000000000;
+    bank1[469] = 66'h00000000000000000;
+    bank1[470] = 66'h00000000000000000;
+    bank1[471] = 66'h00000000000000000;
+    bank1[472] = 66'h00000000000000000;
+    bank1[473] = 66'h00000000000000000;
+    bank1[474] = 66'h00000000000000000;
+    bank1[475] = 66'h00000000000000000;
+    bank1[476] = 66'h00000000000000000;
+    bank1[477] = 66'h00000000000000000;
+    bank1[478] = 66'h00000000000000000;
+    bank1[479] = 66'h00000000000000000;
+    bank1[480] = 66'h00000000000000000;
+    bank1[481] = 66'h00000000000000000;
+    bank1[482] = 66'h00000000000000000;
+    bank1[483] = 66'h00000000000000000;
+    bank1[484] = 66'h00000000000000000;
+    bank1[485] = 66'h00000000000000000;
+    bank1[486] = 66'h00000000000000000;
+    bank1[487] = 66'h00000000000000000;
+    bank1[488] = 66'h00000000000000000;
+    bank1[489] = 66'h00000000000000000;
+    bank1[490] = 66'h00000000000000000;
+    bank1[491] = 66'h00000000000000000;
+    bank1[492] = 66'h00000000000000000;
+    bank1[493] = 66'h00000000000000000;
+    bank1[494] = 66'h00000000000000000;
+    bank1[495] = 66'h00000000000000000;
+    bank1[496] = 66'h00000000000000000;
+    bank1[497] = 66'h00000000000000000;
+    bank1[498] = 66'h00000000000000000;
+    bank1[499] = 66'h00000000000000000;
+    bank1[500] = 66'h00000000000000000;
+    bank1[501] = 66'h00000000000000000;
+    bank1[502] = 66'h00000000000000000;
+    bank1[503] = 66'h00000000000000000;
+    bank1[504] = 66'h00000000000000000;
+    bank1[505] = 66'h00000000000000000;
+    bank1[506] = 66'h00000000000000000;
+    bank1[507] = 66'h00000000000000000;
+    bank1[508] = 66'h00000000000000000;
+    bank1[509] = 66'h00000000000000000;
+    bank1[510] = 66'h00000000000000000;
+    bank1[511] = 66'h00000000000000000;
+    bank1[512] = 66'h00000000000000000;
+    bank1[513] = 66'h00000000000000000;
+    bank1[514] = 66'h00000000000000000;
+    bank1[515] = 66'h00000000000000000;
+    bank1[516] = 66'h00000000000000000;
+    bank1[517] = 66'h00000000000000000;
+    bank1[518] = 66'h00000000000000000;
+    bank1[519] = 66'h00000000000000000;
+    bank1[520] = 66'h00000000000000000;
+    bank1[521] = 66'h00000000000000000;
+    bank1[522] = 66'h00000000000000000;
+    bank1[523] = 66'h00000000000000000;
+    bank1[524] = 66'h00000000000000000;
+    bank1[525] = 66'h00000000000000000;
+    bank1[526] = 66'h00000000000000000;
+    bank1[527] = 66'h00000000000000000;
+    bank1[528] = 66'h00000000000000000;
+    bank1[529] = 66'h00000000000000000;
+    bank1[530] = 66'h00000000000000000;
+    bank1[531] = 66'h00000000000000000;
+    bank1[532] = 66'h00000000000000000;
+    bank1[533] = 66'h00000000000000000;
+    bank1[534] = 66'h00000000000000000;
+    bank1[535] = 66'h00000000000000000;
+    bank1[536] = 66'h00000000000000000;
+    bank1[537] = 66'h00000000000000000;
+    bank1[538] = 66'h00000000000000000;
+    bank1[539] = 66'h00000000000000000;
+    bank1[540] = 66'h00000000000000000;
+    bank1[541] = 66'h00000000000000000;
+    bank1[542] = 66'h00000000000000000;
+    bank1[543] = 66'h00000000000000000;
+    bank1[544] = 66'h00000000000000000;
+    bank1[545] = 66'h00000000000000000;
+    bank1[546] = 66'h00000000000000000;
+    bank1[547] = 66'h00000000000000000;
+    bank1[548] = 66'h00000000000000000;
+    bank1[549] = 66'h00000000000000000;
+    bank1[550] = 66'h00000000000000000;
+    bank1[551] = 66'h00000000000000000;
+    bank1[552] = 66'h00000000000000000;
+    bank1[553] = 66'h00000000000000000;
+    bank1[554] = 66'h00000000000000000;
+    bank1[555] = 66'h00000000000000000;
+    bank1[556] = 66'h00000000000000000;
+    bank1[557] = 66'h00000000000000000;
+    bank1[558] = 66'h00000000000000000;
+    bank1[559] = 66'h00000000000000000;
+    bank1[560] = 66'h00000000000000000;
+    bank1[561] = 66'h00000000000000000;
+    bank1[562] = 66'h00000000000000000;
+    bank1[563] = 66'h00000000000000000;
+    bank1[564] = 66'h00000000000000000;
+    bank1[565] = 66'h00000000000000000;
+    bank1[566] = 66'h00000000000000000;
+    bank1[567] = 66'h00000000000000000;
+    bank1[568] = 66'h00000000000000000;
+    bank1[569] = 66'h00000000000000000;
+    bank1[570] = 66'h00000000000000000;
+    bank1[571] = 66'h00000000000000000;
+    bank1[572] = 66'h00000000000000000;
+    bank1[573] = 66'h00000000000000000;
+    bank1[574] = 66'h00000000000000000;
+    bank1[575] = 66'h00000000000000000;
+    bank1[576] = 66'h00000000000000000;
+    bank1[577] = 66'h00000000000000000;
+    bank1[578] = 66'h00000000000000000;
+    bank1[579] = 66'h00000000000000000;
+    bank1[580] = 66'h00000000000000000;
+    bank1[581] = 66'h00000000000000000;
+    bank1[582] = 66'h00000000000000000;
+    bank1[583] = 66'h00000000000000000;
+    bank1[584] = 66'h00000000000000000;
+    bank1[585] = 66'h00000000000000000;
+    bank1[586] = 66'h00000000000000000;
+    bank1[587] = 66'h00000000000000000;
+    bank1[588] = 66'h00000000000000000;
+    bank1[589] = 66'h00000000000000000;
+    bank1[590] = 66'h00000000000000000;
+    bank1[591] = 66'h00000000000000000;
+    bank1[592] = 66'h00000000000000000;
+    bank1[593] = 66'h00000000000000000;
+    bank1[594] = 66'h00000000000000000;
+    bank1[595] = 66'h00000000000000000;
+    bank1[596] = 66'h00000000000000000;
+    bank1[597] = 66'h00000000000000000;
+    bank1[598] = 66'h00000000000000000;
+    bank1[599] = 66'h00000000000000000;
+    bank1[600] = 66'h00000000000000000;
+    bank1[601] = 66'h00000000000000000;
+    bank1[602] = 66'h00000000000000000;
+    bank1[603] = 66'h00000000000000000;
+    bank1[604] = 66'h00000000000000000;
+    bank1[605] = 66'h00000000000000000;
+    bank1[606] = 66'h00000000000000000;
+    bank1[607] = 66'h00000000000000000;
+    bank1[608] = 66'h00000000000000000;
+    bank1[609] = 66'h00000000000000000;
+    bank1[610] = 66'h00000000000000000;
+    bank1[611] = 66'h00000000000000000;
+    bank1[612] = 66'h00000000000000000;
+    bank1[613] = 66'h00000000000000000;
+    bank1[614] = 66'h00000000000000000;
+    bank1[615] = 66'h00000000000000000;
+    bank1[616] = 66'h00000000000000000;
+    bank1[617] = 66'h00000000000000000;
+    bank1[618] = 66'h00000000000000000;
+    bank1[619] = 66'h00000000000000000;
+    bank1[620] = 66'h00000000000000000;
+    bank1[621] = 66'h00000000000000000;
+    bank1[622] = 66'h00000000000000000;
+    bank1[623] = 66'h00000000000000000;
+    bank1[624] = 66'h00000000000000000;
+    bank1[625] = 66'h00000000000000000;
+    bank1[626] = 66'h00000000000000000;
+    bank1[627] = 66'h00000000000000000;
+    bank1[628] = 66'h00000000000000000;
+    bank1[629] = 66'h00000000000000000;
+    bank1[630] = 66'h00000000000000000;
+    bank1[631] = 66'h00000000000000000;
+    bank1[632] = 66'h00000000000000000;
+    bank1[633] = 66'h00000000000000000;
+    bank1[634] = 66'h00000000000000000;
+    bank1[635] = 66'h00000000000000000;
+    bank1[636] = 66'h00000000000000000;
+    bank1[637] = 66'h00000000000000000;
+    bank1[638] = 66'h00000000000000000;
+    bank1[639] = 66'h00000000000000000;
+    bank1[640] = 66'h00000000000000000;
+    bank1[641] = 66'h00000000000000000;
+    bank1[642] = 66'h00000000000000000;
+    bank1[643] = 66'h00000000000000000;
+    bank1[644] = 66'h00000000000000000;
+    bank1[645] = 66'h00000000000000000;
+    bank1[646] = 66'h00000000000000000;
+    bank1[647] = 66'h00000000000000000;
+    bank1[648] = 66'h00000000000000000;
+    bank1[649] = 66'h00000000000000000;
+    bank1[650] = 66'h00000000000000000;
+    bank1[651] = 66'h00000000000000000;
+    bank1[652] = 66'h00000000000000000;
+    bank1[653] = 66'h00000000000000000;
+    bank1[654] = 66'h00000000000000000;
+    bank1[655] = 66'h00000000000000000;
+    bank1[656] = 66'h00000000000000000;
+    bank1[657] = 66'h00000000000000000;
+    bank1[658] = 66'h00000000000000000;
+    bank1[659] = 66'h00000000000000000;
+    bank1[660] = 66'h00000000000000000;
+    bank1[661] = 66'h00000000000000000;
+    bank1[662] = 66'h00000000000000000;
+    bank1[663] = 66'h00000000000000000;
+    bank1[664] = 66'h00000000000000000;
+    bank1[665] = 66'h00000000000000000;
+    bank1[666] = 66'h00000000000000000;
+    bank1[667] = 66'h00000000000000000;
+    bank1[668] = 66'h00000000000000000;
+    bank1[669] = 66'h00000000000000000;
+    bank1[670] = 66'h00000000000000000;
+    bank1[671] = 66'h00000000000000000;
+    bank1[672] = 66'h00000000000000000;
+    bank1[673] = 66'h00000000000000000;
+    bank1[674] = 66'h00000000000000000;
+    bank1[675] = 66'h00000000000000000;
+    bank1[676] = 66'h00000000000000000;
+    bank1[677] = 66'h00000000000000000;
+    bank1[678] = 66'h00000000000000000;
+    bank1[679] = 66'h00000000000000000;
+    bank1[680] = 66'h00000000000000000;
+    bank1[681] = 66'h00000000000000000;
+    bank1[682] = 66'h00000000000000000;
+    bank1[683] = 66'h00000000000000000;
+    bank1[684] = 66'h00000000000000000;
+    bank1[685] = 66'h00000000000000000;
+    bank1[686] = 66'h00000000000000000;
+    bank1[687] = 66'h00000000000000000;
+    bank1[688] = 66'h00000000000000000;
+    bank1[689] = 66'h00000000000000000;
+    bank1[690] = 66'h00000000000000000;
+    bank1[691] = 66'h00000000000000000;
+    bank1[692] = 66'h00000000000000000;
+    bank1[693] = 66'h00000000000000000;
+    bank1[694] = 66'h00000000000000000;
+    bank1[695] = 66'h00000000000000000;
+    bank1[696] = 66'h00000000000000000;
+    bank1[697] = 66'h00000000000000000;
+    bank1[698] = 66'h00000000000000000;
+    bank1[699] = 66'h00000000000000000;
+    bank1[700] = 66'h00000000000000000;
+    bank1[701] = 66'h00000000000000000;
+    bank1[702] = 66'h00000000000000000;
+    bank1[703] = 66'h00000000000000000;
+    bank1[704] = 66'h00000000000000000;
+    bank1[705] = 66'h00000000000000000;
+    bank1[706] = 66'h00000000000000000;
+    bank1[707] = 66'h00000000000000000;
+    bank1[708] = 66'h00000000000000000;
+    bank1[709] = 66'h00000000000000000;
+    bank1[710] = 66'h00000000000000000;
+    bank1[711] = 66'h00000000000000000;
+    bank1[712] = 66'h00000000000000000;
+    bank1[713] = 66'h00000000000000000;
+    bank1[714] = 66'h00000000000000000;
+    bank1[715] = 66'h00000000000000000;
+    bank1[716] = 66'h00000000000000000;
+    bank1[717] = 66'h00000000000000000;
+    bank1[718] = 66'h00000000000000000;
+    bank1[719] = 66'h00000000000000000;
+    bank1[720] = 66'h00000000000000000;
+    bank1[721] = 66'h00000000000000000;
+    bank1[722] = 66'h00000000000000000;
+    bank1[723] = 66'h00000000000000000;
+    bank1[724] = 66'h00000000000000000;
+    bank1[725] = 66'h00000000000000000;
+    bank1[726] = 66'h00000000000000000;
+    bank1[727] = 66'h00000000000000000;
+    bank1[728] = 66'h00000000000000000;
+    bank1[729] = 66'h00000000000000000;
+    bank1[730] = 66'h00000000000000000;
+    bank1[731] = 66'h00000000000000000;
+    bank1[732] = 66'h00000000000000000;
+    bank1[733] = 66'h00000000000000000;
+    bank1[734] = 66'h00000000000000000;
+    bank1[735] = 66'h00000000000000000;
+    bank1[736] = 66'h00000000000000000;
+    bank1[737] = 66'h00000000000000000;
+    bank1[738] = 66'h00000000000000000;
+    bank1[739] = 66'h00000000000000000;
+    bank1[740] = 66'h00000000000000000;
+    bank1[741] = 66'h00000000000000000;
+    bank1[742] = 66'h00000000000000000;
+    bank1[743] = 66'h00000000000000000;
+    bank1[744] = 66'h00000000000000000;
+    bank1[745] = 66'h00000000000000000;
+    bank1[746] = 66'h00000000000000000;
+    bank1[747] = 66'h00000000000000000;
+    bank1[748] = 66'h00000000000000000;
+    bank1[749] = 66'h00000000000000000;
+    bank1[750] = 66'h00000000000000000;
+    bank1[751] = 66'h00000000000000000;
+    bank1[752] = 66'h00000000000000000;
+    bank1[753] = 66'h00000000000000000;
+    bank1[754] = 66'h00000000000000000;
+    bank1[755] = 66'h00000000000000000;
+    bank1[756] = 66'h00000000000000000;
+    bank1[757] = 66'h00000000000000000;
+    bank1[758] = 66'h00000000000000000;
+    bank1[759] = 66'h00000000000000000;
+    bank1[760] = 66'h00000000000000000;
+    bank1[761] = 66'h00000000000000000;
+    bank1[762] = 66'h00000000000000000;
+    bank1[763] = 66'h00000000000000000;
+    bank1[764] = 66'h00000000000000000;
+    bank1[765] = 66'h00000000000000000;
+    bank1[766] = 66'h00000000000000000;
+    bank1[767] = 66'h00000000000000000;
+    bank1[768] = 66'h00000000000000000;
+    bank1[769] = 66'h00000000000000000;
+    bank1[770] = 66'h00000000000000000;
+    bank1[771] = 66'h00000000000000000;
+    bank1[772] = 66'h00000000000000000;
+    bank1[773] = 66'h00000000000000000;
+    bank1[774] = 66'h00000000000000000;
+    bank1[775] = 66'h00000000000000000;
+    bank1[776] = 66'h00000000000000000;
+    bank1[777] = 66'h00000000000000000;
+    bank1[778] = 66'h00000000000000000;
+    bank1[779] = 66'h00000000000000000;
+    bank1[780] = 66'h00000000000000000;
+    bank1[781] = 66'h00000000000000000;
+    bank1[782] = 66'h00000000000000000;
+    bank1[783] = 66'h00000000000000000;
+    bank1[784] = 66'h00000000000000000;
+    bank1[785] = 66'h00000000000000000;
+    bank1[786] = 66'h00000000000000000;
+    bank1[787] = 66'h00000000000000000;
+    bank1[788] = 66'h00000000000000000;
+    bank1[789] = 66'h00000000000000000;
+    bank1[790] = 66'h00000000000000000;
+    bank1[791] = 66'h00000000000000000;
+    bank1[792] = 66'h00000000000000000;
+    bank1[793] = 66'h00000000000000000;
+    bank1[794] = 66'h00000000000000000;
+    bank1[795] = 66'h00000000000000000;
+    bank1[796] = 66'h00000000000000000;
+    bank1[797] = 66'h00000000000000000;
+    bank1[798] = 66'h00000000000000000;
+    bank1[799] = 66'h00000000000000000;
+    bank1[800] = 66'h00000000000000000;
+    bank1[801] = 66'h00000000000000000;
+    bank1[802] = 66'h00000000000000000;
+    bank1[803] = 66'h00000000000000000;
+    bank1[804] = 66'h00000000000000000;
+    bank1[805] = 66'h00000000000000000;
+    bank1[806] = 66'h00000000000000000;
+    bank1[807] = 66'h00000000000000000;
+    bank1[808] = 66'h00000000000000000;
+    bank1[809] = 66'h00000000000000000;
+    bank1[810] = 66'h00000000000000000;
+    bank1[811] = 66'h00000000000000000;
+    bank1[812] = 66'h00000000000000000;
+    bank1[813] = 66'h00000000000000000;
+    bank1[814] = 66'h00000000000000000;
+    bank1[815] = 66'h00000000000000000;
+    bank1[816] = 66'h00000000000000000;
+    bank1[817] = 66'h00000000000000000;
+    bank1[818] = 66'h00000000000000000;
+    bank1[819] = 66'h00000000000000000;
+    bank1[820] = 66'h00000000000000000;
+    bank1[821] = 66'h00000000000000000;
+    bank1[822] = 66'h00000000000000000;
+    bank1[823] = 66'h00000000000000000;
+    bank1[824] = 66'h00000000000000000;
+    bank1[825] = 66'h00000000000000000;
+    bank1[826] = 66'h00000000000000000;
+    bank1[827] = 66'h00000000000000000;
+    bank1[828] = 66'h00000000000000000;
+    bank1[829] = 66'h00000000000000000;
+    bank1[830] = 66'h00000000000000000;
+    bank1[831] = 66'h00000000000000000;
+    bank1[832] = 66'h00000000000000000;
+    bank1[833] = 66'h00000000000000000;
+    bank1[834] = 66'h00000000000000000;
+    bank1[835] = 66'h00000000000000000;
+    bank1[836] = 66'h00000000000000000;
+    bank1[837] = 66'h00000000000000000;
+    bank1[838] = 66'h00000000000000000;
+    bank1[839] = 66'h00000000000000000;
+    bank1[840] = 66'h00000000000000000;
+    bank1[841] = 66'h00000000000000000;
+    bank1[842] = 66'h00000000000000000;
+    bank1[843] = 66'h00000000000000000;
+    bank1[844] = 66'h00000000000000000;
+    bank1[845] = 66'h00000000000000000;
+    bank1[846] = 66'h00000000000000000;
+    bank1[847] = 66'h00000000000000000;
+    bank1[848] = 66'h00000000000000000;
+    bank1[849] = 66'h00000000000000000;
+    bank1[850] = 66'h00000000000000000;
+    bank1[851] = 66'h00000000000000000;
+    bank1[852] = 66'h00000000000000000;
+    bank1[853] = 66'h00000000000000000;
+    bank1[854] = 66'h00000000000000000;
+    bank1[855] = 66'h00000000000000000;
+    bank1[856] = 66'h00000000000000000;
+    bank1[857] = 66'h00000000000000000;
+    bank1[858] = 66'h00000000000000000;
+    bank1[859] = 66'h00000000000000000;
+    bank1[860] = 66'h00000000000000000;
+    bank1[861] = 66'h00000000000000000;
+    bank1[862] = 66'h00000000000000000;
+    bank1[863] = 66'h00000000000000000;
+    bank1[864] = 66'h00000000000000000;
+    bank1[865] = 66'h00000000000000000;
+    bank1[866] = 66'h00000000000000000;
+    bank1[867] = 66'h00000000000000000;
+    bank1[868] = 66'h00000000000000000;
+    bank1[869] = 66'h00000000000000000;
+    bank1[870] = 66'h00000000000000000;
+    bank1[871] = 66'h00000000000000000;
+    bank1[872] = 66'h00000000000000000;
+    bank1[873] = 66'h00000000000000000;
+    bank1[874] = 66'h00000000000000000;
+    bank1[875] = 66'h00000000000000000;
+    bank1[876] = 66'h00000000000000000;
+    bank1[877] = 66'h00000000000000000;
+    bank1[878] = 66'h00000000000000000;
+    bank1[879] = 66'h00000000000000000;
+    bank1[880] = 66'h00000000000000000;
+    bank1[881] = 66'h00000000000000000;
+    bank1[882] = 66'h00000000000000000;
+    bank1[883] = 66'h00000000000000000;
+    bank1[884] = 66'h00000000000000000;
+    bank1[885] = 66'h00000000000000000;
+    bank1[886] = 66'h00000000000000000;
+    bank1[887] = 66'h00000000000000000;
+    bank1[888] = 66'h00000000000000000;
+    bank1[889] = 66'h00000000000000000;
+    bank1[890] = 66'h00000000000000000;
+    bank1[891] = 66'h00000000000000000;
+    bank1[892] = 66'h00000000000000000;
+    bank1[893] = 66'h00000000000000000;
+    bank1[894] = 66'h00000000000000000;
+    bank1[895] = 66'h00000000000000000;
+    bank1[896] = 66'h00000000000000000;
+    bank1[897] = 66'h00000000000000000;
+    bank1[898] = 66'h00000000000000000;
+    bank1[899] = 66'h00000000000000000;
+    bank1[900] = 66'h00000000000000000;
+    bank1[901] = 66'h00000000000000000;
+    bank1[902] = 66'h00000000000000000;
+    bank1[903] = 66'h00000000000000000;
+    bank1[904] = 66'h00000000000000000;
+    bank1[905] = 66'h00000000000000000;
+    bank1[906] = 66'h00000000000000000;
+    bank1[907] = 66'h00000000000000000;
+    bank1[908] = 66'h00000000000000000;
+    bank1[909] = 66'h00000000000000000;
+    bank1[910] = 66'h00000000000000000;
+    bank1[911] = 66'h00000000000000000;
+    bank1[912] = 66'h00000000000000000;
+    bank1[913] = 66'h00000000000000000;
+    bank1[914] = 66'h00000000000000000;
+    bank1[915] = 66'h00000000000000000;
+    bank1[916] = 66'h00000000000000000;
+    bank1[917] = 66'h00000000000000000;
+    bank1[918] = 66'h00000000000000000;
+    bank1[919] = 66'h00000000000000000;
+    bank1[920] = 66'h00000000000000000;
+    bank1[921] = 66'h00000000000000000;
+    bank1[922] = 66'h00000000000000000;
+    bank1[923] = 66'h00000000000000000;
+    bank1[924] = 66'h00000000000000000;
+    bank1[925] = 66'h00000000000000000;
+    bank1[926] = 66'h00000000000000000;
+    bank1[927] = 66'h00000000000000000;
+    bank1[928] = 66'h00000000000000000;
+    bank1[929] = 66'h00000000000000000;
+    bank1[930] = 66'h00000000000000000;
+    bank1[931] = 66'h00000000000000000;
+    bank1[932] = 66'h00000000000000000;
+    bank1[933] = 66'h00000000000000000;
+    bank1[934] = 66'h00000000000000000;
+    bank1[935] = 66'h00000000000000000;
+    bank1[936] = 66'h00000000000000000;
+    bank1[937] = 66'h00000000000000000;
+    bank1[938] = 66'h00000000000000000;
+    bank1[939] = 66'h00000000000000000;
+    bank1[940] = 66'h00000000000000000;
+    bank1[941] = 66'h00000000000000000;
+    bank1[942] = 66'h00000000000000000;
+    bank1[943] = 66'h00000000000000000;
+    bank1[944] = 66'h00000000000000000;
+    bank1[945] = 66'h00000000000000000;
+    bank1[946] = 66'h00000000000000000;
+    bank1[947] = 66'h00000000000000000;
+    bank1[948] = 66'h00000000000000000;
+    bank1[949] = 66'h00000000000000000;
+    bank1[950] = 66'h00000000000000000;
+    bank1[951] = 66'h00000000000000000;
+    bank1[952] = 66'h00000000000000000;
+    bank1[953] = 66'h00000000000000000;
+    bank1[954] = 66'h00000000000000000;
+    bank1[955] = 66'h00000000000000000;
+    bank1[956] = 66'h00000000000000000;
+    bank1[957] = 66'h00000000000000000;
+    bank1[958] = 66'h00000000000000000;
+    bank1[959] = 66'h00000000000000000;
+    bank1[960] = 66'h00000000000000000;
+    bank1[961] = 66'h00000000000000000;
+    bank1[962] = 66'h00000000000000000;
+    bank1[963] = 66'h00000000000000000;
+    bank1[964] = 66'h00000000000000000;
+    bank1[965] = 66'h00000000000000000;
+    bank1[966] = 66'h00000000000000000;
+    bank1[967] = 66'h00000000000000000;
+    bank1[968] = 66'h00000000000000000;
+    bank1[969] = 66'h00000000000000000;
+    bank1[970] = 66'h00000000000000000;
+    bank1[971] = 66'h00000000000000000;
+    bank1[972] = 66'h00000000000000000;
+    bank1[973] = 66'h00000000000000000;
+    bank1[974] = 66'h00000000000000000;
+    bank1[975] = 66'h00000000000000000;
+    bank1[976] = 66'h00000000000000000;
+    bank1[977] = 66'h00000000000000000;
+    bank1[978] = 66'h00000000000000000;
+    bank1[979] = 66'h00000000000000000;
+    bank1[980] = 66'h00000000000000000;
+    bank1[981] = 66'h00000000000000000;
+    bank1[982] = 66'h00000000000000000;
+    bank1[983] = 66'h00000000000000000;
+    bank1[984] = 66'h00000000000000000;
+    bank1[985] = 66'h00000000000000000;
+    bank1[986] = 66'h00000000000000000;
+    bank1[987] = 66'h00000000000000000;
+    bank1[988] = 66'h00000000000000000;
+    bank1[989] = 66'h00000000000000000;
+    bank1[990] = 66'h00000000000000000;
+    bank1[991] = 66'h00000000000000000;
+    bank1[992] = 66'h00000000000000000;
+    bank1[993] = 66'h00000000000000000;
+    bank1[994] = 66'h00000000000000000;
+    bank1[995] = 66'h00000000000000000;
+    bank1[996] = 66'h00000000000000000;
+    bank1[997] = 66'h00000000000000000;
+    bank1[998] = 66'h00000000000000000;
+    bank1[999] = 66'h00000000000000000;
+    bank1[1000] = 66'h00000000000000000;
+    bank1[1001] = 66'h00000000000000000;
+    bank1[1002] = 66'h00000000000000000;
+    bank1[1003] = 66'h00000000000000000;
+    bank1[1004] = 66'h00000000000000000;
+    bank1[1005] = 66'h00000000000000000;
+    bank1[1006] = 66'h00000000000000000;
+    bank1[1007] = 66'h00000000000000000;
+    bank1[1008] = 66'h00000000000000000;
+    bank1[1009] = 66'h00000000000000000;
+    bank1[1010] = 66'h00000000000000000;
+    bank1[1011] = 66'h00000000000000000;
+    bank1[1012] = 66'h00000000000000000;
+    bank1[1013] = 66'h00000000000000000;
+    bank1[1014] = 66'h00000000000000000;
+    bank1[1015] = 66'h00000000000000000;
+    bank1[1016] = 66'h00000000000000000;
+    bank1[1017] = 66'h00000000000000000;
+    bank1[1018] = 66'h00000000000000000;
+    bank1[1019] = 66'h00000000000000000;
+    bank1[1020] = 66'h00000000000000000;
+    bank1[1021] = 66'h00000000000000000;
+    bank1[1022] = 66'h00000000000000000;
+    bank1[1023] = 66'h00000000000000000;
+    bank1[1024] = 66'h00000000000000000;
+    bank1[1025] = 66'h00000000000000000;
+    bank1[1026] = 66'h00000000000000000;
+    bank1[1027] = 66'h00000000000000000;
+    bank1[1028] = 66'h00000000000000000;
+    bank1[1029] = 66'h00000000000000000;
+    bank1[1030] = 66'h00000000000000000;
+    bank1[1031] = 66'h00000000000000000;
+    bank1[1032] = 66'h00000000000000000;
+    bank1[1033] = 66'h00000000000000000;
+    bank1[1034] = 66'h00000000000000000;
+    bank1[1035] = 66'h00000000000000000;
+    bank1[1036] = 66'h00000000000000000;
+    bank1[1037] = 66'h00000000000000000;
+    bank1[1038] = 66'h00000000000000000;
+    bank1[1039] = 66'h00000000000000000;
+    bank1[1040] = 66'h00000000000000000;
+    bank1[1041] = 66'h00000000000000000;
+    bank1[1042] = 66'h00000000000000000;
+    bank1[1043] = 66'h00000000000000000;
+    bank1[1044] = 66'h00000000000000000;
+    bank1[1045] = 66'h00000000000000000;
+    bank1[1046] = 66'h00000000000000000;
+    bank1[1047] = 66'h00000000000000000;
+    bank1[1048] = 66'h00000000000000000;
+    bank1[1049] = 66'h00000000000000000;
+    bank1[1050] = 66'h00000000000000000;
+    bank1[1051] = 66'h00000000000000000;
+    bank1[1052] = 66'h00000000000000000;
+    bank1[1053] = 66'h00000000000000000;
+    bank1[1054] = 66'h00000000000000000;
+    bank1[1055] = 66'h00000000000000000;
+    bank1[1056] = 66'h00000000000000000;
+    bank1[1057] = 66'h00000000000000000;
+    bank1[1058] = 66'h00000000000000000;
+    bank1[1059] = 66'h00000000000000000;
+    bank1[1060] = 66'h00000000000000000;
+    bank1[1061] = 66'h00000000000000000;
+    bank1[1062] = 66'h00000000000000000;
+    bank1[1063] = 66'h00000000000000000;
+    bank1[1064] = 66'h00000000000000000;
+    bank1[1065] = 66'h00000000000000000;
+    bank1[1066] = 66'h00000000000000000;
+    bank1[1067] = 66'h00000000000000000;
+    bank1[1068] = 66'h00000000000000000;
+    bank1[1069] = 66'h00000000000000000;
+    bank1[1070] = 66'h00000000000000000;
+    bank1[1071] = 66'h00000000000000000;
+    bank1[1072] = 66'h00000000000000000;
+    bank1[1073] = 66'h00000000000000000;
+    bank1[1074] = 66'h00000000000000000;
+    bank1[1075] = 66'h00000000000000000;
+    bank1[1076] = 66'h00000000000000000;
+    bank1[1077] = 66'h00000000000000000;
+    bank1[1078] = 66'h00000000000000000;
+    bank1[1079] = 66'h00000000000000000;
+    bank1[1080] = 66'h00000000000000000;
+    bank1[1081] = 66'h00000000000000000;
+    bank1[1082] = 66'h00000000000000000;
+    bank1[1083] = 66'h00000000000000000;
+    bank1[1084] = 66'h00000000000000000;
+    bank1[1085] = 66'h00000000000000000;
+    bank1[1086] = 66'h00000000000000000;
+    bank1[1087] = 66'h00000000000000000;
+    bank1[1088] = 66'h00000000000000000;
+    bank1[1089] = 66'h00000000000000000;
+    bank1[1090] = 66'h00000000000000000;
+    bank1[1091] = 66'h00000000000000000;
+    bank1[1092] = 66'h00000000000000000;
+    bank1[1093] = 66'h00000000000000000;
+    bank1[1094] = 66'h00000000000000000;
+    bank1[1095] = 66'h00000000000000000;
+    bank1[1096] = 66'h00000000000000000;
+    bank1[1097] = 66'h00000000000000000;
+    bank1[1098] = 66'h00000000000000000;
+    bank1[1099] = 66'h00000000000000000;
+    bank1[1100] = 66'h00000000000000000;
+    bank1[1101] = 66'h00000000000000000;
+    bank1[1102] = 66'h00000000000000000;
+    bank1[1103] = 66'h00000000000000000;
+    bank1[1104] = 66'h00000000000000000;
+    bank1[1105] = 66'h00000000000000000;
+    bank1[1106] = 66'h00000000000000000;
+    bank1[1107] = 66'h00000000000000000;
+    bank1[1108] = 66'h00000000000000000;
+    bank1[1109] = 66'h00000000000000000;
+    bank1[1110] = 66'h00000000000000000;
+    bank1[1111] = 66'h00000000000000000;
+    bank1[1112] = 66'h00000000000000000;
+    bank1[1113] = 66'h00000000000000000;
+    bank1[1114] = 66'h00000000000000000;
+    bank1[1115] = 66'h00000000000000000;
+    bank1[1116] = 66'h00000000000000000;
+    bank1[1117] = 66'h00000000000000000;
+    bank1[1118] = 66'h00000000000000000;
+    bank1[1119] = 66'h00000000000000000;
+    bank1[1120] = 66'h00000000000000000;
+    bank1[1121] = 66'h00000000000000000;
+    bank1[1122] = 66'h00000000000000000;
+    bank1[1123] = 66'h00000000000000000;
+    bank1[1124] = 66'h00000000000000000;
+    bank1[1125] = 66'h00000000000000000;
+    bank1[1126] = 66'h00000000000000000;
+    bank1[1127] = 66'h00000000000000000;
+    bank1[1128] = 66'h00000000000000000;
+    bank1[1129] = 66'h00000000000000000;
+    bank1[1130] = 66'h00000000000000000;
+    bank1[1131] = 66'h00000000000000000;
+    bank1[1132] = 66'h00000000000000000;
+    bank1[1133] = 66'h00000000000000000;
+    bank1[1134] = 66'h00000000000000000;
+    bank1[1135] = 66'h00000000000000000;
+    bank1[1136] = 66'h00000000000000000;
+    bank1[1137] = 66'h00000000000000000;
+    bank1[1138] = 66'h00000000000000000;
+    bank1[1139] = 66'h00000000000000000;
+    bank1[1140] = 66'h00000000000000000;
+    bank1[1141] = 66'h00000000000000000;
+    bank1[1142] = 66'h00000000000000000;
+    bank1[1143] = 66'h00000000000000000;
+    bank1[1144] = 66'h00000000000000000;
+    bank1[1145] = 66'h00000000000000000;
+    bank1[1146] = 66'h00000000000000000;
+    bank1[1147] = 66'h00000000000000000;
+    bank1[1148] = 66'h00000000000000000;
+    bank1[1149] = 66'h00000000000000000;
+    bank1[1150] = 66'h00000000000000000;
+    bank1[1151] = 66'h00000000000000000;
+    bank1[1152] = 66'h00000000000000000;
+    bank1[1153] = 66'h00000000000000000;
+    bank1[1154] = 66'h00000000000000000;
+    bank1[1155] = 66'h00000000000000000;
+    bank1[1156] = 66'h00000000000000000;
+    bank1[1157] = 66'h00000000000000000;
+    bank1[1158] = 66'h00000000000000000;
+    bank1[1159] = 66'h00000000000000000;
+    bank1[1160] = 66'h00000000000000000;
+    bank1[1161] = 66'h00000000000000000;
+    bank1[1162] = 66'h00000000000000000;
+    bank1[1163] = 66'h00000000000000000;
+    bank1[1164] = 66'h00000000000000000;
+    bank1[1165] = 66'h00000000000000000;
+    bank1[1166] = 66'h00000000000000000;
+    bank1[1167] = 66'h00000000000000000;
+    bank1[1168] = 66'h00000000000000000;
+    bank1[1169] = 66'h00000000000000000;
+    bank1[1170] = 66'h00000000000000000;
+    bank1[1171] = 66'h00000000000000000;
+    bank1[1172] = 66'h00000000000000000;
+    bank1[1173] = 66'h00000000000000000;
+    bank1[1174] = 66'h00000000000000000;
+    bank1[1175] = 66'h00000000000000000;
+    bank1[1176] = 66'h00000000000000000;
+    bank1[1177] = 66'h00000000000000000;
+    bank1[1178] = 66'h00000000000000000;
+    bank1[1179] = 66'h00000000000000000;
+    bank1[1180] = 66'h00000000000000000;
+    bank1[1181] = 66'h00000000000000000;
+    bank1[1182] = 66'h00000000000000000;
+    bank1[1183] = 66'h00000000000000000;
+    bank1[1184] = 66'h00000000000000000;
+    bank1[1185] = 66'h00000000000000000;
+    bank1[1186] = 66'h00000000000000000;
+    bank1[1187] = 66'h00000000000000000;
+    bank1[1188] = 66'h00000000000000000;
+    bank1[1189] = 66'h00000000000000000;
+    bank1[1190] = 66'h00000000000000000;
+    bank1[1191] = 66'h00000000000000000;
+    bank1[1192] = 66'h00000000000000000;
+    bank1[1193] = 66'h00000000000000000;
+    bank1[1194] = 66'h00000000000000000;
+    bank1[1195] = 66'h00000000000000000;
+    bank1[1196] = 66'h00000000000000000;
+    bank1[1197] = 66'h00000000000000000;
+    bank1[1198] = 66'h00000000000000000;
+    bank1[1199] = 66'h00000000000000000;
+    bank1[1200] = 66'h00000000000000000;
+    bank1[1201] = 66'h00000000000000000;
+    bank1[1202] = 66'h00000000000000000;
+    bank1[1203] = 66'h00000000000000000;
+    bank1[1204] = 66'h00000000000000000;
+    bank1[1205] = 66'h00000000000000000;
+    bank1[1206] = 66'h00000000000000000;
+    bank1[1207] = 66'h00000000000000000;
+    bank1[1208] = 66'h00000000000000000;
+    bank1[1209] = 66'h00000000000000000;
+    bank1[1210] = 66'h00000000000000000;
+    bank1[1211] = 66'h00000000000000000;
+    bank1[1212] = 66'h00000000000000000;
+    bank1[1213] = 66'h00000000000000000;
+    bank1[1214] = 66'h00000000000000000;
+    bank1[1215] = 66'h00000000000000000;
+    bank1[1216] = 66'h00000000000000000;
+    bank1[1217] = 66'h00000000000000000;
+    bank1[1218] = 66'h00000000000000000;
+    bank1[1219] = 66'h00000000000000000;
+    bank1[1220] = 66'h00000000000000000;
+    bank1[1221] = 66'h00000000000000000;
+    bank1[1222] = 66'h00000000000000000;
+    bank1[1223] = 66'h00000000000000000;
+    bank1[1224] = 66'h00000000000000000;
+    bank1[1225] = 66'h00000000000000000;
+    bank1[1226] = 66'h00000000000000000;
+    bank1[1227] = 66'h00000000000000000;
+    bank1[1228] = 66'h00000000000000000;
+    bank1[1229] = 66'h00000000000000000;
+    bank1[1230] = 66'h00000000000000000;
+    bank1[1231] = 66'h00000000000000000;
+    bank1[1232] = 66'h00000000000000000;
+    bank1[1233] = 66'h00000000000000000;
+    bank1[1234] = 66'h00000000000000000;
+    bank1[1235] = 66'h00000000000000000;
+    bank1[1236] = 66'h00000000000000000;
+    bank1[1237] = 66'h00000000000000000;
+    bank1[1238] = 66'h00000000000000000;
+    bank1[1239] = 66'h00000000000000000;
+    bank1[1240] = 66'h00000000000000000;
+    bank1[1241] = 66'h00000000000000000;
+    bank1[1242] = 66'h00000000000000000;
+    bank1[1243] = 66'h00000000000000000;
+    bank1[1244] = 66'h00000000000000000;
+    bank1[1245] = 66'h00000000000000000;
+    bank1[1246] = 66'h00000000000000000;
+    bank1[1247] = 66'h00000000000000000;
+    bank1[1248] = 66'h00000000000000000;
+    bank1[1249] = 66'h00000000000000000;
+    bank1[1250] = 66'h00000000000000000;
+    bank1[1251] = 66'h00000000000000000;
+    bank1[1252] = 66'h00000000000000000;
+    bank1[1253] = 66'h00000000000000000;
+    bank1[1254] = 66'h00000000000000000;
+    bank1[1255] = 66'h00000000000000000;
+    bank1[1256] = 66'h00000000000000000;
+    bank1[1257] = 66'h00000000000000000;
+    bank1[1258] = 66'h00000000000000000;
+    bank1[1259] = 66'h00000000000000000;
+    bank1[1260] = 66'h00000000000000000;
+    bank1[1261] = 66'h00000000000000000;
+    bank1[1262] = 66'h00000000000000000;
+    bank1[1263] = 66'h00000000000000000;
+    bank1[1264] = 66'h00000000000000000;
+    bank1[1265] = 66'h00000000000000000;
+    bank1[1266] = 66'h00000000000000000;
+    bank1[1267] = 66'h00000000000000000;
+    bank1[1268] = 66'h00000000000000000;
+    bank1[1269] = 66'h00000000000000000;
+    bank1[1270] = 66'h00000000000000000;
+    bank1[1271] = 66'h00000000000000000;
+    bank1[1272] = 66'h00000000000000000;
+    bank1[1273] = 66'h00000000000000000;
+    bank1[1274] = 66'h00000000000000000;
+    bank1[1275] = 66'h00000000000000000;
+    bank1[1276] = 66'h00000000000000000;
+    bank1[1277] = 66'h00000000000000000;
+    bank1[1278] = 66'h00000000000000000;
+    bank1[1279] = 66'h00000000000000000;
+    bank1[1280] = 66'h00000000000000000;
+    bank1[1281] = 66'h00000000000000000;
+    bank1[1282] = 66'h00000000000000000;
+    bank1[1283] = 66'h00000000000000000;
+    bank1[1284] = 66'h00000000000000000;
+    bank1[1285] = 66'h00000000000000000;
+    bank1[1286] = 66'h00000000000000000;
+    bank1[1287] = 66'h00000000000000000;
+    bank1[1288] = 66'h00000000000000000;
+    bank1[1289] = 66'h00000000000000000;
+    bank1[1290] = 66'h00000000000000000;
+    bank1[1291] = 66'h00000000000000000;
+    bank1[1292] = 66'h00000000000000000;
+    bank1[1293] = 66'h00000000000000000;
+    bank1[1294] = 66'h00000000000000000;
+    bank1[1295] = 66'h00000000000000000;
+    bank1[1296] = 66'h00000000000000000;
+    bank1[1297] = 66'h00000000000000000;
+    bank1[1298] = 66'h00000000000000000;
+    bank1[1299] = 66'h00000000000000000;
+    bank1[1300] = 66'h00000000000000000;
+    bank1[1301] = 66'h00000000000000000;
+    bank1[1302] = 66'h00000000000000000;
+    bank1[1303] = 66'h00000000000000000;
+    bank1[1304] = 66'h00000000000000000;
+    bank1[1305] = 66'h00000000000000000;
+    bank1[1306] = 66'h00000000000000000;
+    bank1[1307] = 66'h00000000000000000;
+    bank1[1308] = 66'h00000000000000000;
+    bank1[1309] = 66'h00000000000000000;
+    bank1[1310] = 66'h00000000000000000;
+    bank1[1311] = 66'h00000000000000000;
+    bank1[1312] = 66'h00000000000000000;
+    bank1[1313] = 66'h00000000000000000;
+    bank1[1314] = 66'h00000000000000000;
+    bank1[1315] = 66'h00000000000000000;
+    bank1[1316] = 66'h00000000000000000;
+    bank1[1317] = 66'h00000000000000000;
+    bank1[1318] = 66'h00000000000000000;
+    bank1[1319] = 66'h00000000000000000;
+    bank1[1320] = 66'h00000000000000000;
+    bank1[1321] = 66'h00000000000000000;
+    bank1[1322] = 66'h00000000000000000;
+    bank1[1323] = 66'h00000000000000000;
+    bank1[1324] = 66'h00000000000000000;
+    bank1[1325] = 66'h00000000000000000;
+    bank1[1326] = 66'h00000000000000000;
+    bank1[1327] = 66'h00000000000000000;
+    bank1[1328] = 66'h00000000000000000;
+    bank1[1329] = 66'h00000000000000000;
+    bank1[1330] = 66'h00000000000000000;
+    bank1[1331] = 66'h00000000000000000;
+    bank1[1332] = 66'h00000000000000000;
+    bank1[1333] = 66'h00000000000000000;
+    bank1[1334] = 66'h00000000000000000;
+    bank1[1335] = 66'h00000000000000000;
+    bank1[1336] = 66'h00000000000000000;
+    bank1[1337] = 66'h00000000000000000;
+    bank1[1338] = 66'h00000000000000000;
+    bank1[1339] = 66'h00000000000000000;
+    bank1[1340] = 66'h00000000000000000;
+    bank1[1341] = 66'h00000000000000000;
+    bank1[1342] = 66'h00000000000000000;
+    bank1[1343] = 66'h00000000000000000;
+    bank1[1344] = 66'h00000000000000000;
+    bank1[1345] = 66'h00000000000000000;
+    bank1[1346] = 66'h00000000000000000;
+    bank1[1347] = 66'h00000000000000000;
+    bank1[1348] = 66'h00000000000000000;
+    bank1[1349] = 66'h00000000000000000;
+    bank1[1350] = 66'h00000000000000000;
+    bank1[1351] = 66'h00000000000000000;
+    bank1[1352] = 66'h00000000000000000;
+    bank1[1353] = 66'h00000000000000000;
+    bank1[1354] = 66'h00000000000000000;
+    bank1[1355] = 66'h00000000000000000;
+    bank1[1356] = 66'h00000000000000000;
+    bank1[1357] = 66'h00000000000000000;
+    bank1[1358] = 66'h00000000000000000;
+    bank1[1359] = 66'h00000000000000000;
+    bank1[1360] = 66'h00000000000000000;
+    bank1[1361] = 66'h00000000000000000;
+    bank1[1362] = 66'h00000000000000000;
+    bank1[1363] = 66'h00000000000000000;
+    bank1[1364] = 66'h00000000000000000;
+    bank1[1365] = 66'h00000000000000000;
+    bank1[1366] = 66'h00000000000000000;
+    bank1[1367] = 66'h00000000000000000;
+    bank1[1368] = 66'h00000000000000000;
+    bank1[1369] = 66'h00000000000000000;
+    bank1[1370] = 66'h00000000000000000;
+    bank1[1371] = 66'h00000000000000000;
+    bank1[1372] = 66'h00000000000000000;
+    bank1[1373] = 66'h00000000000000000;
+    bank1[1374] = 66'h00000000000000000;
+    bank1[1375] = 66'h00000000000000000;
+    bank1[1376] = 66'h00000000000000000;
+    bank1[1377] = 66'h00000000000000000;
+    bank1[1378] = 66'h00000000000000000;
+    bank1[1379] = 66'h00000000000000000;
+    bank1[1380] = 66'h00000000000000000;
+    bank1[1381] = 66'h00000000000000000;
+    bank1[1382] = 66'h00000000000000000;
+    bank1[1383] = 66'h00000000000000000;
+    bank1[1384] = 66'h00000000000000000;
+    bank1[1385] = 66'h00000000000000000;
+    bank1[1386] = 66'h00000000000000000;
+    bank1[1387] = 66'h00000000000000000;
+    bank1[1388] = 66'h00000000000000000;
+    bank1[1389] = 66'h00000000000000000;
+    bank1[1390] = 66'h00000000000000000;
+    bank1[1391] = 66'h00000000000000000;
+    bank1[1392] = 66'h00000000000000000;
+    bank1[1393] = 66'h00000000000000000;
+    bank1[1394] = 66'h00000000000000000;
+    bank1[1395] = 66'h00000000000000000;
+    bank1[1396] = 66'h00000000000000000;
+    bank1[1397] = 66'h00000000000000000;
+    bank1[1398] = 66'h00000000000000000;
+    bank1[1399] = 66'h00000000000000000;
+    bank1[1400] = 66'h00000000000000000;
+    bank1[1401] = 66'h00000000000000000;
+    bank1[1402] = 66'h00000000000000000;
+    bank1[1403] = 66'h00000000000000000;
+    bank1[1404] = 66'h00000000000000000;
+    bank1[1405] = 66'h00000000000000000;
+    bank1[1406] = 66'h00000000000000000;
+    bank1[1407] = 66'h00000000000000000;
+    bank1[1408] = 66'h00000000000000000;
+    bank1[1409] = 66'h00000000000000000;
+    bank1[1410] = 66'h00000000000000000;
+    bank1[1411] = 66'h00000000000000000;
+    bank1[1412] = 66'h00000000000000000;
+    bank1[1413] = 66'h00000000000000000;
+    bank1[1414] = 66'h00000000000000000;
+    bank1[1415] = 66'h00000000000000000;
+    bank1[1416] = 66'h00000000000000000;
+    bank1[1417] = 66'h00000000000000000;
+    bank1[1418] = 66'h00000000000000000;
+    bank1[1419] = 66'h00000000000000000;
+    bank1[1420] = 66'h00000000000000000;
+    bank1[1421] = 66'h00000000000000000;
+    bank1[1422] = 66'h00000000000000000;
+    bank1[1423] = 66'h00000000000000000;
+    bank1[1424] = 66'h00000000000000000;
+    bank1[1425] = 66'h00000000000000000;
+    bank1[1426] = 66'h00000000000000000;
+    bank1[1427] = 66'h00000000000000000;
+    bank1[1428] = 66'h00000000000000000;
+    bank1[1429] = 66'h00000000000000000;
+    bank1[1430] = 66'h00000000000000000;
+    bank1[1431] = 66'h00000000000000000;
+    bank1[1432] = 66'h00000000000000000;
+    bank1[1433] = 66'h00000000000000000;
+    bank1[1434] = 66'h00000000000000000;
+    bank1[1435] = 66'h00000000000000000;
+    bank1[1436] = 66'h00000000000000000;
+    bank1[1437] = 66'h00000000000000000;
+    bank1[1438] = 66'h00000000000000000;
+    bank1[1439] = 66'h00000000000000000;
+    bank1[1440] = 66'h00000000000000000;
+    bank1[1441] = 66'h00000000000000000;
+    bank1[1442] = 66'h00000000000000000;
+    bank1[1443] = 66'h00000000000000000;
+    bank1[1444] = 66'h00000000000000000;
+    bank1[1445] = 66'h00000000000000000;
+    bank1[1446] = 66'h00000000000000000;
+    bank1[1447] = 66'h00000000000000000;
+    bank1[1448] = 66'h00000000000000000;
+    bank1[1449] = 66'h00000000000000000;
+    bank1[1450] = 66'h00000000000000000;
+    bank1[1451] = 66'h00000000000000000;
+    bank1[1452] = 66'h00000000000000000;
+    bank1[1453] = 66'h00000000000000000;
+    bank1[1454] = 66'h00000000000000000;
+    bank1[1455] = 66'h00000000000000000;
+    bank1[1456] = 66'h00000000000000000;
+    bank1[1457] = 66'h00000000000000000;
+    bank1[1458] = 66'h00000000000000000;
+    bank1[1459] = 66'h00000000000000000;
+    bank1[1460] = 66'h00000000000000000;
+    bank1[1461] = 66'h00000000000000000;
+    bank1[1462] = 66'h00000000000000000;
+    bank1[1463] = 66'h00000000000000000;
+    bank1[1464] = 66'h00000000000000000;
+    bank1[1465] = 66'h00000000000000000;
+    bank1[1466] = 66'h00000000000000000;
+    bank1[1467] = 66'h00000000000000000;
+    bank1[1468] = 66'h00000000000000000;
+    bank1[1469] = 66'h00000000000000000;
+    bank1[1470] = 66'h00000000000000000;
+    bank1[1471] = 66'h00000000000000000;
+    bank1[1472] = 66'h00000000000000000;
+    bank1[1473] = 66'h00000000000000000;
+    bank1[1474] = 66'h00000000000000000;
+    bank1[1475] = 66'h00000000000000000;
+    bank1[1476] = 66'h00000000000000000;
+    bank1[1477] = 66'h00000000000000000;
+    bank1[1478] = 66'h00000000000000000;
+    bank1[1479] = 66'h00000000000000000;
+    bank1[1480] = 66'h00000000000000000;
+    bank1[1481] = 66'h00000000000000000;
+    bank1[1482] = 66'h00000000000000000;
+    bank1[1483] = 66'h00000000000000000;
+    bank1[1484] = 66'h00000000000000000;
+    bank1[1485] = 66'h00000000000000000;
+    bank1[1486] = 66'h00000000000000000;
+    bank1[1487] = 66'h00000000000000000;
+    bank1[1488] = 66'h00000000000000000;
+    bank1[1489] = 66'h00000000000000000;
+    bank1[1490] = 66'h00000000000000000;
+    bank1[1491] = 66'h00000000000000000;
+    bank1[1492] = 66'h00000000000000000;
+    bank1[1493] = 66'h00000000000000000;
+    bank1[1494] = 66'h00000000000000000;
+    bank1[1495] = 66'h00000000000000000;
+    bank1[1496] = 66'h00000000000000000;
+    bank1[1497] = 66'h00000000000000000;
+    bank1[1498] = 66'h00000000000000000;
+    bank1[1499] = 66'h00000000000000000;
+    bank1[1500] = 66'h00000000000000000;
+    bank1[1501] = 66'h00000000000000000;
+    bank1[1502] = 66'h00000000000000000;
+    bank1[1503] = 66'h00000000000000000;
+    bank1[1504] = 66'h00000000000000000;
+    bank1[1505] = 66'h00000000000000000;
+    bank1[1506] = 66'h00000000000000000;
+    bank1[1507] = 66'h00000000000000000;
+    bank1[1508] = 66'h00000000000000000;
+    bank1[1509] = 66'h00000000000000000;
+    bank1[1510] = 66'h00000000000000000;
+    bank1[1511] = 66'h00000000000000000;
+    bank1[1512] = 66'h00000000000000000;
+    bank1[1513] = 66'h00000000000000000;
+    bank1[1514] = 66'h00000000000000000;
+    bank1[1515] = 66'h00000000000000000;
+    bank1[1516] = 66'h00000000000000000;
+    bank1[1517] = 66'h00000000000000000;
+    bank1[1518] = 66'h00000000000000000;
+    bank1[1519] = 66'h00000000000000000;
+    bank1[1520] = 66'h00000000000000000;
+    bank1[1521] = 66'h00000000000000000;
+    bank1[1522] = 66'h00000000000000000;
+    bank1[1523] = 66'h00000000000000000;
+    bank1[1524] = 66'h00000000000000000;
+    bank1[1525] = 66'h00000000000000000;
+    bank1[1526] = 66'h00000000000000000;
+    bank1[1527] = 66'h00000000000000000;
+    bank1[1528] = 66'h00000000000000000;
+    bank1[1529] = 66'h00000000000000000;
+    bank1[1530] = 66'h00000000000000000;
+    bank1[1531] = 66'h00000000000000000;
+    bank1[1532] = 66'h00000000000000000;
+    bank1[1533] = 66'h00000000000000000;
+    bank1[1534] = 66'h00000000000000000;
+    bank1[1535] = 66'h00000000000000000;
   end
   always @(posedge clk) begin
     if (\wr__en$9 )
-      bank1[fill[21:11]] <= w_data[199:100];
+      bank1[fill[21:11]] <= w_data[131:66];
   end
-  reg [99:0] _1_;
+  reg [65:0] _1_;
   always @(posedge clk) begin
     _1_ <= bank1[\rd__addr$20 ];
   end
@@ -87192,36 +87200,36 @@ module \rrt_axi.system.network.roadmap.mem (rst, r_data, r_addr, \soft , clear, 
     end
   end
   assign wr__addr = fill[8:0];
-  assign wr__data = w_data[99:0];
+  assign wr__data = w_data[65:0];
   assign \wr__addr$10  = fill[21:11];
-  assign \wr__data$11  = w_data[199:100];
+  assign \wr__data$11  = w_data[131:66];
   assign ge0 = 1'h1;
   assign rd__addr = r_addr[8:0];
   assign \fill[0]  = fill[10:0];
   assign \fill[1]  = fill[21:11];
-  assign \w_data[0]  = w_data[99:0];
+  assign \w_data[0]  = w_data[65:0];
   assign \w_data[0].core  = w_data[1:0];
   assign \w_data[0].index  = w_data[10:2];
   assign \w_data[0].parent  = w_data[19:11];
-  assign \w_data[0].state  = w_data[99:20];
-  assign \w_data[0].state.x  = w_data[51:20];
-  assign \w_data[0].state.y  = w_data[83:52];
-  assign \w_data[0].state.theta  = w_data[99:84];
-  assign \w_data[1]  = w_data[199:100];
-  assign \w_data[1].core  = w_data[101:100];
-  assign \w_data[1].index  = w_data[110:102];
-  assign \w_data[1].parent  = w_data[119:111];
-  assign \w_data[1].state  = w_data[199:120];
-  assign \w_data[1].state.x  = w_data[151:120];
-  assign \w_data[1].state.y  = w_data[183:152];
-  assign \w_data[1].state.theta  = w_data[199:184];
+  assign \w_data[0].state  = w_data[65:20];
+  assign \w_data[0].state.x  = w_data[34:20];
+  assign \w_data[0].state.y  = w_data[49:35];
+  assign \w_data[0].state.theta  = w_data[65:50];
+  assign \w_data[1]  = w_data[131:66];
+  assign \w_data[1].core  = w_data[67:66];
+  assign \w_data[1].index  = w_data[76:68];
+  assign \w_data[1].parent  = w_data[85:77];
+  assign \w_data[1].state  = w_data[131:86];
+  assign \w_data[1].state.x  = w_data[100:86];
+  assign \w_data[1].state.y  = w_data[115:101];
+  assign \w_data[1].state.theta  = w_data[131:116];
   assign \r_data.core  = r_data[1:0];
   assign \r_data.index  = r_data[10:2];
   assign \r_data.parent  = r_data[19:11];
-  assign \r_data.state  = r_data[99:20];
-  assign \r_data.state.x  = r_data[51:20];
-  assign \r_data.state.y  = r_data[83:52];
-  assign \r_data.state.theta  = r_data[99:84];
+  assign \r_data.state  = r_data[65:20];
+  assign \r_data.state.x  = r_data[34:20];
+  assign \r_data.state.y  = r_data[49:35];
+  assign \r_data.state.theta  = r_data[65:50];
   assign bank = sel_r[1];
   assign \$10  = q;
   assign \$17  = local1[11];
@@ -87242,146 +87250,146 @@ module \rrt_axi.system.network.tree (rst, \o__ready$38 , i__0__ready, i__1__read
   wire i__1__ready;
   output i__2__ready;
   wire i__2__ready;
-  output [99:0] \o__payload$36 ;
-  wire [99:0] \o__payload$36 ;
+  output [65:0] \o__payload$36 ;
+  wire [65:0] \o__payload$36 ;
   input \soft ;
   wire \soft ;
   output \o__valid$40 ;
   wire \o__valid$40 ;
-  input [99:0] a__payload;
-  wire [99:0] a__payload;
+  input [65:0] a__payload;
+  wire [65:0] a__payload;
   input a__valid;
   wire a__valid;
-  input [99:0] b__payload;
-  wire [99:0] b__payload;
+  input [65:0] b__payload;
+  wire [65:0] b__payload;
   input b__valid;
   wire b__valid;
-  input [99:0] \b__payload$24 ;
-  wire [99:0] \b__payload$24 ;
+  input [65:0] \b__payload$24 ;
+  wire [65:0] \b__payload$24 ;
   input \b__valid$28 ;
   wire \b__valid$28 ;
   input clk;
   wire clk;
-  wire [99:0] \a__payload$18 ;
+  wire [65:0] \a__payload$18 ;
   wire [1:0] \a__payload$18.core ;
   wire [8:0] \a__payload$18.index ;
   wire [8:0] \a__payload$18.parent ;
-  wire [79:0] \a__payload$18.state ;
+  wire [45:0] \a__payload$18.state ;
   wire signed [15:0] \a__payload$18.state.theta ;
-  wire signed [31:0] \a__payload$18.state.x ;
-  wire signed [31:0] \a__payload$18.state.y ;
+  wire [14:0] \a__payload$18.state.x ;
+  wire [14:0] \a__payload$18.state.y ;
   wire [1:0] \a__payload.core ;
   wire [8:0] \a__payload.index ;
   wire [8:0] \a__payload.parent ;
-  wire [79:0] \a__payload.state ;
+  wire [45:0] \a__payload.state ;
   wire signed [15:0] \a__payload.state.theta ;
-  wire signed [31:0] \a__payload.state.x ;
-  wire signed [31:0] \a__payload.state.y ;
+  wire [14:0] \a__payload.state.x ;
+  wire [14:0] \a__payload.state.y ;
   wire a__ready;
   wire \a__ready$21 ;
   wire \a__valid$22 ;
   wire [1:0] \b__payload$24.core ;
   wire [8:0] \b__payload$24.index ;
   wire [8:0] \b__payload$24.parent ;
-  wire [79:0] \b__payload$24.state ;
+  wire [45:0] \b__payload$24.state ;
   wire signed [15:0] \b__payload$24.state.theta ;
-  wire signed [31:0] \b__payload$24.state.x ;
-  wire signed [31:0] \b__payload$24.state.y ;
+  wire [14:0] \b__payload$24.state.x ;
+  wire [14:0] \b__payload$24.state.y ;
   wire [1:0] \b__payload.core ;
   wire [8:0] \b__payload.index ;
   wire [8:0] \b__payload.parent ;
-  wire [79:0] \b__payload.state ;
+  wire [45:0] \b__payload.state ;
   wire signed [15:0] \b__payload.state.theta ;
-  wire signed [31:0] \b__payload.state.x ;
-  wire signed [31:0] \b__payload.state.y ;
+  wire [14:0] \b__payload.state.x ;
+  wire [14:0] \b__payload.state.y ;
   wire b__ready;
   wire \b__ready$27 ;
-  wire [99:0] i__0__payload;
+  wire [65:0] i__0__payload;
   wire [1:0] \i__0__payload.core ;
   wire [8:0] \i__0__payload.index ;
   wire [8:0] \i__0__payload.parent ;
-  wire [79:0] \i__0__payload.state ;
+  wire [45:0] \i__0__payload.state ;
   wire signed [15:0] \i__0__payload.state.theta ;
-  wire signed [31:0] \i__0__payload.state.x ;
-  wire signed [31:0] \i__0__payload.state.y ;
+  wire [14:0] \i__0__payload.state.x ;
+  wire [14:0] \i__0__payload.state.y ;
   wire i__0__valid;
-  wire [99:0] i__1__payload;
+  wire [65:0] i__1__payload;
   wire [1:0] \i__1__payload.core ;
   wire [8:0] \i__1__payload.index ;
   wire [8:0] \i__1__payload.parent ;
-  wire [79:0] \i__1__payload.state ;
+  wire [45:0] \i__1__payload.state ;
   wire signed [15:0] \i__1__payload.state.theta ;
-  wire signed [31:0] \i__1__payload.state.x ;
-  wire signed [31:0] \i__1__payload.state.y ;
+  wire [14:0] \i__1__payload.state.x ;
+  wire [14:0] \i__1__payload.state.y ;
   wire i__1__valid;
-  wire [99:0] i__2__payload;
+  wire [65:0] i__2__payload;
   wire [1:0] \i__2__payload.core ;
   wire [8:0] \i__2__payload.index ;
   wire [8:0] \i__2__payload.parent ;
-  wire [79:0] \i__2__payload.state ;
+  wire [45:0] \i__2__payload.state ;
   wire signed [15:0] \i__2__payload.state.theta ;
-  wire signed [31:0] \i__2__payload.state.x ;
-  wire signed [31:0] \i__2__payload.state.y ;
+  wire [14:0] \i__2__payload.state.x ;
+  wire [14:0] \i__2__payload.state.y ;
   wire i__2__valid;
-  wire [99:0] i__payload;
-  wire [99:0] \i__payload$30 ;
+  wire [65:0] i__payload;
+  wire [65:0] \i__payload$30 ;
   wire [1:0] \i__payload$30.core ;
   wire [8:0] \i__payload$30.index ;
   wire [8:0] \i__payload$30.parent ;
-  wire [79:0] \i__payload$30.state ;
+  wire [45:0] \i__payload$30.state ;
   wire signed [15:0] \i__payload$30.state.theta ;
-  wire signed [31:0] \i__payload$30.state.x ;
-  wire signed [31:0] \i__payload$30.state.y ;
+  wire [14:0] \i__payload$30.state.x ;
+  wire [14:0] \i__payload$30.state.y ;
   wire [1:0] \i__payload.core ;
   wire [8:0] \i__payload.index ;
   wire [8:0] \i__payload.parent ;
-  wire [79:0] \i__payload.state ;
+  wire [45:0] \i__payload.state ;
   wire signed [15:0] \i__payload.state.theta ;
-  wire signed [31:0] \i__payload.state.x ;
-  wire signed [31:0] \i__payload.state.y ;
+  wire [14:0] \i__payload.state.x ;
+  wire [14:0] \i__payload.state.y ;
   wire i__ready;
   wire \i__ready$33 ;
   wire i__valid;
   wire \i__valid$34 ;
-  wire [99:0] o__payload;
-  wire [99:0] \o__payload$19 ;
+  wire [65:0] o__payload;
+  wire [65:0] \o__payload$19 ;
   wire [1:0] \o__payload$19.core ;
   wire [8:0] \o__payload$19.index ;
   wire [8:0] \o__payload$19.parent ;
-  wire [79:0] \o__payload$19.state ;
+  wire [45:0] \o__payload$19.state ;
   wire signed [15:0] \o__payload$19.state.theta ;
-  wire signed [31:0] \o__payload$19.state.x ;
-  wire signed [31:0] \o__payload$19.state.y ;
-  wire [99:0] \o__payload$31 ;
+  wire [14:0] \o__payload$19.state.x ;
+  wire [14:0] \o__payload$19.state.y ;
+  wire [65:0] \o__payload$31 ;
   wire [1:0] \o__payload$31.core ;
   wire [8:0] \o__payload$31.index ;
   wire [8:0] \o__payload$31.parent ;
-  wire [79:0] \o__payload$31.state ;
+  wire [45:0] \o__payload$31.state ;
   wire signed [15:0] \o__payload$31.state.theta ;
-  wire signed [31:0] \o__payload$31.state.x ;
-  wire signed [31:0] \o__payload$31.state.y ;
+  wire [14:0] \o__payload$31.state.x ;
+  wire [14:0] \o__payload$31.state.y ;
   wire [1:0] \o__payload$36.core ;
   wire [8:0] \o__payload$36.index ;
   wire [8:0] \o__payload$36.parent ;
-  wire [79:0] \o__payload$36.state ;
+  wire [45:0] \o__payload$36.state ;
   wire signed [15:0] \o__payload$36.state.theta ;
-  wire signed [31:0] \o__payload$36.state.x ;
-  wire signed [31:0] \o__payload$36.state.y ;
-  wire [99:0] \o__payload$37 ;
+  wire [14:0] \o__payload$36.state.x ;
+  wire [14:0] \o__payload$36.state.y ;
+  wire [65:0] \o__payload$37 ;
   wire [1:0] \o__payload$37.core ;
   wire [8:0] \o__payload$37.index ;
   wire [8:0] \o__payload$37.parent ;
-  wire [79:0] \o__payload$37.state ;
+  wire [45:0] \o__payload$37.state ;
   wire signed [15:0] \o__payload$37.state.theta ;
-  wire signed [31:0] \o__payload$37.state.x ;
-  wire signed [31:0] \o__payload$37.state.y ;
+  wire [14:0] \o__payload$37.state.x ;
+  wire [14:0] \o__payload$37.state.y ;
   wire [1:0] \o__payload.core ;
   wire [8:0] \o__payload.index ;
   wire [8:0] \o__payload.parent ;
-  wire [79:0] \o__payload.state ;
+  wire [45:0] \o__payload.state ;
   wire signed [15:0] \o__payload.state.theta ;
-  wire signed [31:0] \o__payload.state.x ;
-  wire signed [31:0] \o__payload.state.y ;
+  wire [14:0] \o__payload.state.x ;
+  wire [14:0] \o__payload.state.y ;
   wire o__ready;
   wire \o__ready$20 ;
   wire \o__ready$32 ;
@@ -87464,101 +87472,101 @@ module \rrt_axi.system.network.tree (rst, \o__ready$38 , i__0__ready, i__1__read
   assign \a__payload.core  = a__payload[1:0];
   assign \a__payload.index  = a__payload[10:2];
   assign \a__payload.parent  = a__payload[19:11];
-  assign \a__payload.state  = a__payload[99:20];
-  assign \a__payload.state.x  = a__payload[51:20];
-  assign \a__payload.state.y  = a__payload[83:52];
-  assign \a__payload.state.theta  = a__payload[99:84];
+  assign \a__payload.state  = a__payload[65:20];
+  assign \a__payload.state.x  = a__payload[34:20];
+  assign \a__payload.state.y  = a__payload[49:35];
+  assign \a__payload.state.theta  = a__payload[65:50];
   assign \i__0__payload.core  = a__payload[1:0];
   assign \i__0__payload.index  = a__payload[10:2];
   assign \i__0__payload.parent  = a__payload[19:11];
-  assign \i__0__payload.state  = a__payload[99:20];
-  assign \i__0__payload.state.x  = a__payload[51:20];
-  assign \i__0__payload.state.y  = a__payload[83:52];
-  assign \i__0__payload.state.theta  = a__payload[99:84];
+  assign \i__0__payload.state  = a__payload[65:20];
+  assign \i__0__payload.state.x  = a__payload[34:20];
+  assign \i__0__payload.state.y  = a__payload[49:35];
+  assign \i__0__payload.state.theta  = a__payload[65:50];
   assign \b__payload.core  = b__payload[1:0];
   assign \b__payload.index  = b__payload[10:2];
   assign \b__payload.parent  = b__payload[19:11];
-  assign \b__payload.state  = b__payload[99:20];
-  assign \b__payload.state.x  = b__payload[51:20];
-  assign \b__payload.state.y  = b__payload[83:52];
-  assign \b__payload.state.theta  = b__payload[99:84];
+  assign \b__payload.state  = b__payload[65:20];
+  assign \b__payload.state.x  = b__payload[34:20];
+  assign \b__payload.state.y  = b__payload[49:35];
+  assign \b__payload.state.theta  = b__payload[65:50];
   assign \i__1__payload.core  = b__payload[1:0];
   assign \i__1__payload.index  = b__payload[10:2];
   assign \i__1__payload.parent  = b__payload[19:11];
-  assign \i__1__payload.state  = b__payload[99:20];
-  assign \i__1__payload.state.x  = b__payload[51:20];
-  assign \i__1__payload.state.y  = b__payload[83:52];
-  assign \i__1__payload.state.theta  = b__payload[99:84];
+  assign \i__1__payload.state  = b__payload[65:20];
+  assign \i__1__payload.state.x  = b__payload[34:20];
+  assign \i__1__payload.state.y  = b__payload[49:35];
+  assign \i__1__payload.state.theta  = b__payload[65:50];
   assign \i__payload.core  = i__payload[1:0];
   assign \i__payload.index  = i__payload[10:2];
   assign \i__payload.parent  = i__payload[19:11];
-  assign \i__payload.state  = i__payload[99:20];
-  assign \i__payload.state.x  = i__payload[51:20];
-  assign \i__payload.state.y  = i__payload[83:52];
-  assign \i__payload.state.theta  = i__payload[99:84];
+  assign \i__payload.state  = i__payload[65:20];
+  assign \i__payload.state.x  = i__payload[34:20];
+  assign \i__payload.state.y  = i__payload[49:35];
+  assign \i__payload.state.theta  = i__payload[65:50];
   assign \o__payload.core  = i__payload[1:0];
   assign \o__payload.index  = i__payload[10:2];
   assign \o__payload.parent  = i__payload[19:11];
-  assign \o__payload.state  = i__payload[99:20];
-  assign \o__payload.state.x  = i__payload[51:20];
-  assign \o__payload.state.y  = i__payload[83:52];
-  assign \o__payload.state.theta  = i__payload[99:84];
+  assign \o__payload.state  = i__payload[65:20];
+  assign \o__payload.state.x  = i__payload[34:20];
+  assign \o__payload.state.y  = i__payload[49:35];
+  assign \o__payload.state.theta  = i__payload[65:50];
   assign \a__payload$18.core  = \a__payload$18 [1:0];
   assign \a__payload$18.index  = \a__payload$18 [10:2];
   assign \a__payload$18.parent  = \a__payload$18 [19:11];
-  assign \a__payload$18.state  = \a__payload$18 [99:20];
-  assign \a__payload$18.state.x  = \a__payload$18 [51:20];
-  assign \a__payload$18.state.y  = \a__payload$18 [83:52];
-  assign \a__payload$18.state.theta  = \a__payload$18 [99:84];
+  assign \a__payload$18.state  = \a__payload$18 [65:20];
+  assign \a__payload$18.state.x  = \a__payload$18 [34:20];
+  assign \a__payload$18.state.y  = \a__payload$18 [49:35];
+  assign \a__payload$18.state.theta  = \a__payload$18 [65:50];
   assign \o__payload$19.core  = \a__payload$18 [1:0];
   assign \o__payload$19.index  = \a__payload$18 [10:2];
   assign \o__payload$19.parent  = \a__payload$18 [19:11];
-  assign \o__payload$19.state  = \a__payload$18 [99:20];
-  assign \o__payload$19.state.x  = \a__payload$18 [51:20];
-  assign \o__payload$19.state.y  = \a__payload$18 [83:52];
-  assign \o__payload$19.state.theta  = \a__payload$18 [99:84];
+  assign \o__payload$19.state  = \a__payload$18 [65:20];
+  assign \o__payload$19.state.x  = \a__payload$18 [34:20];
+  assign \o__payload$19.state.y  = \a__payload$18 [49:35];
+  assign \o__payload$19.state.theta  = \a__payload$18 [65:50];
   assign \b__payload$24.core  = \b__payload$24 [1:0];
   assign \b__payload$24.index  = \b__payload$24 [10:2];
   assign \b__payload$24.parent  = \b__payload$24 [19:11];
-  assign \b__payload$24.state  = \b__payload$24 [99:20];
-  assign \b__payload$24.state.x  = \b__payload$24 [51:20];
-  assign \b__payload$24.state.y  = \b__payload$24 [83:52];
-  assign \b__payload$24.state.theta  = \b__payload$24 [99:84];
+  assign \b__payload$24.state  = \b__payload$24 [65:20];
+  assign \b__payload$24.state.x  = \b__payload$24 [34:20];
+  assign \b__payload$24.state.y  = \b__payload$24 [49:35];
+  assign \b__payload$24.state.theta  = \b__payload$24 [65:50];
   assign \i__2__payload.core  = \b__payload$24 [1:0];
   assign \i__2__payload.index  = \b__payload$24 [10:2];
   assign \i__2__payload.parent  = \b__payload$24 [19:11];
-  assign \i__2__payload.state  = \b__payload$24 [99:20];
-  assign \i__2__payload.state.x  = \b__payload$24 [51:20];
-  assign \i__2__payload.state.y  = \b__payload$24 [83:52];
-  assign \i__2__payload.state.theta  = \b__payload$24 [99:84];
+  assign \i__2__payload.state  = \b__payload$24 [65:20];
+  assign \i__2__payload.state.x  = \b__payload$24 [34:20];
+  assign \i__2__payload.state.y  = \b__payload$24 [49:35];
+  assign \i__2__payload.state.theta  = \b__payload$24 [65:50];
   assign \i__payload$30.core  = \i__payload$30 [1:0];
   assign \i__payload$30.index  = \i__payload$30 [10:2];
   assign \i__payload$30.parent  = \i__payload$30 [19:11];
-  assign \i__payload$30.state  = \i__payload$30 [99:20];
-  assign \i__payload$30.state.x  = \i__payload$30 [51:20];
-  assign \i__payload$30.state.y  = \i__payload$30 [83:52];
-  assign \i__payload$30.state.theta  = \i__payload$30 [99:84];
+  assign \i__payload$30.state  = \i__payload$30 [65:20];
+  assign \i__payload$30.state.x  = \i__payload$30 [34:20];
+  assign \i__payload$30.state.y  = \i__payload$30 [49:35];
+  assign \i__payload$30.state.theta  = \i__payload$30 [65:50];
   assign \o__payload$31.core  = \i__payload$30 [1:0];
   assign \o__payload$31.index  = \i__payload$30 [10:2];
   assign \o__payload$31.parent  = \i__payload$30 [19:11];
-  assign \o__payload$31.state  = \i__payload$30 [99:20];
-  assign \o__payload$31.state.x  = \i__payload$30 [51:20];
-  assign \o__payload$31.state.y  = \i__payload$30 [83:52];
-  assign \o__payload$31.state.theta  = \i__payload$30 [99:84];
+  assign \o__payload$31.state  = \i__payload$30 [65:20];
+  assign \o__payload$31.state.x  = \i__payload$30 [34:20];
+  assign \o__payload$31.state.y  = \i__payload$30 [49:35];
+  assign \o__payload$31.state.theta  = \i__payload$30 [65:50];
   assign \o__payload$36.core  = \o__payload$36 [1:0];
   assign \o__payload$36.index  = \o__payload$36 [10:2];
   assign \o__payload$36.parent  = \o__payload$36 [19:11];
-  assign \o__payload$36.state  = \o__payload$36 [99:20];
-  assign \o__payload$36.state.x  = \o__payload$36 [51:20];
-  assign \o__payload$36.state.y  = \o__payload$36 [83:52];
-  assign \o__payload$36.state.theta  = \o__payload$36 [99:84];
+  assign \o__payload$36.state  = \o__payload$36 [65:20];
+  assign \o__payload$36.state.x  = \o__payload$36 [34:20];
+  assign \o__payload$36.state.y  = \o__payload$36 [49:35];
+  assign \o__payload$36.state.theta  = \o__payload$36 [65:50];
   assign \o__payload$37.core  = \o__payload$36 [1:0];
   assign \o__payload$37.index  = \o__payload$36 [10:2];
   assign \o__payload$37.parent  = \o__payload$36 [19:11];
-  assign \o__payload$37.state  = \o__payload$36 [99:20];
-  assign \o__payload$37.state.x  = \o__payload$36 [51:20];
-  assign \o__payload$37.state.y  = \o__payload$36 [83:52];
-  assign \o__payload$37.state.theta  = \o__payload$36 [99:84];
+  assign \o__payload$37.state  = \o__payload$36 [65:20];
+  assign \o__payload$37.state.x  = \o__payload$36 [34:20];
+  assign \o__payload$37.state.y  = \o__payload$36 [49:35];
+  assign \o__payload$37.state.theta  = \o__payload$36 [65:50];
 endmodule
 
 (* generator = "Amaranth" *)
@@ -87567,40 +87575,40 @@ module \rrt_axi.system.network.tree.f0_0 (rst, i__ready, o__payload, r_en, \soft
   wire rst;
   output i__ready;
   wire i__ready;
-  output [99:0] o__payload;
-  wire [99:0] o__payload;
+  output [65:0] o__payload;
+  wire [65:0] o__payload;
   input r_en;
   wire r_en;
   input \soft ;
   wire \soft ;
   input w_en;
   wire w_en;
-  input [99:0] w_data;
-  wire [99:0] w_data;
+  input [65:0] w_data;
+  wire [65:0] w_data;
   output o__valid;
   wire o__valid;
   input clk;
   wire clk;
-  wire [99:0] i__payload;
+  wire [65:0] i__payload;
   wire [1:0] \i__payload.core ;
   wire [8:0] \i__payload.index ;
   wire [8:0] \i__payload.parent ;
-  wire [79:0] \i__payload.state ;
+  wire [45:0] \i__payload.state ;
   wire signed [15:0] \i__payload.state.theta ;
-  wire signed [31:0] \i__payload.state.x ;
-  wire signed [31:0] \i__payload.state.y ;
+  wire [14:0] \i__payload.state.x ;
+  wire [14:0] \i__payload.state.y ;
   wire i__valid;
   wire [4:0] level;
   wire [4:0] \level$13 ;
   wire [1:0] \o__payload.core ;
   wire [8:0] \o__payload.index ;
   wire [8:0] \o__payload.parent ;
-  wire [79:0] \o__payload.state ;
+  wire [45:0] \o__payload.state ;
   wire signed [15:0] \o__payload.state.theta ;
-  wire signed [31:0] \o__payload.state.x ;
-  wire signed [31:0] \o__payload.state.y ;
+  wire [14:0] \o__payload.state.x ;
+  wire [14:0] \o__payload.state.y ;
   wire o__ready;
-  wire [99:0] r_data;
+  wire [65:0] r_data;
   wire r_rdy;
   wire w_rdy;
   \rrt_axi.system.network.tree.f0_0.fifo  fifo (
@@ -87625,17 +87633,17 @@ module \rrt_axi.system.network.tree.f0_0 (rst, i__ready, o__payload, r_en, \soft
   assign \i__payload.core  = w_data[1:0];
   assign \i__payload.index  = w_data[10:2];
   assign \i__payload.parent  = w_data[19:11];
-  assign \i__payload.state  = w_data[99:20];
-  assign \i__payload.state.x  = w_data[51:20];
-  assign \i__payload.state.y  = w_data[83:52];
-  assign \i__payload.state.theta  = w_data[99:84];
+  assign \i__payload.state  = w_data[65:20];
+  assign \i__payload.state.x  = w_data[34:20];
+  assign \i__payload.state.y  = w_data[49:35];
+  assign \i__payload.state.theta  = w_data[65:50];
   assign \o__payload.core  = o__payload[1:0];
   assign \o__payload.index  = o__payload[10:2];
   assign \o__payload.parent  = o__payload[19:11];
-  assign \o__payload.state  = o__payload[99:20];
-  assign \o__payload.state.x  = o__payload[51:20];
-  assign \o__payload.state.y  = o__payload[83:52];
-  assign \o__payload.state.theta  = o__payload[99:84];
+  assign \o__payload.state  = o__payload[65:20];
+  assign \o__payload.state.x  = o__payload[34:20];
+  assign \o__payload.state.y  = o__payload[49:35];
+  assign \o__payload.state.theta  = o__payload[65:50];
 endmodule
 
 (* generator = "Amaranth" *)
@@ -87647,16 +87655,16 @@ module \rrt_axi.system.network.tree.f0_0.fifo (rst, w_rdy, w_level, r_data, r_en
   wire w_rdy;
   output [4:0] w_level;
   wire [4:0] w_level;
-  output [99:0] r_data;
-  wire [99:0] r_data;
+  output [65:0] r_data;
+  wire [65:0] r_data;
   input r_en;
   wire r_en;
   input \soft ;
   wire \soft ;
   input w_en;
   wire w_en;
-  input [99:0] w_port__data;
-  wire [99:0] w_port__data;
+  input [65:0] w_port__data;
+  wire [65:0] w_port__data;
   output r_rdy;
   reg r_rdy = 1'h0;
   input clk;
@@ -87703,34 +87711,34 @@ module \rrt_axi.system.network.tree.f0_0.fifo (rst, w_rdy, w_level, r_data, r_en
   wire [3:0] produce;
   wire [4:0] r_level;
   reg [3:0] r_port__addr = 4'h0;
-  wire [99:0] r_port__data;
+  wire [65:0] r_port__data;
   wire r_port__en;
-  wire [99:0] w_data;
+  wire [65:0] w_data;
   reg [3:0] w_port__addr = 4'h0;
   wire w_port__en;
-  reg [99:0] storage [14:0];
+  reg [65:0] storage [14:0];
   initial begin
-    storage[0] = 100'h0000000000000000000000000;
-    storage[1] = 100'h0000000000000000000000000;
-    storage[2] = 100'h0000000000000000000000000;
-    storage[3] = 100'h0000000000000000000000000;
-    storage[4] = 100'h0000000000000000000000000;
-    storage[5] = 100'h0000000000000000000000000;
-    storage[6] = 100'h0000000000000000000000000;
-    storage[7] = 100'h0000000000000000000000000;
-    storage[8] = 100'h0000000000000000000000000;
-    storage[9] = 100'h0000000000000000000000000;
-    storage[10] = 100'h0000000000000000000000000;
-    storage[11] = 100'h0000000000000000000000000;
-    storage[12] = 100'h0000000000000000000000000;
-    storage[13] = 100'h0000000000000000000000000;
-    storage[14] = 100'h0000000000000000000000000;
+    storage[0] = 66'h00000000000000000;
+    storage[1] = 66'h00000000000000000;
+    storage[2] = 66'h00000000000000000;
+    storage[3] = 66'h00000000000000000;
+    storage[4] = 66'h00000000000000000;
+    storage[5] = 66'h00000000000000000;
+    storage[6] = 66'h00000000000000000;
+    storage[7] = 66'h00000000000000000;
+    storage[8] = 66'h00000000000000000;
+    storage[9] = 66'h00000000000000000;
+    storage[10] = 66'h00000000000000000;
+    storage[11] = 66'h00000000000000000;
+    storage[12] = 66'h00000000000000000;
+    storage[13] = 66'h00000000000000000;
+    storage[14] = 66'h00000000000000000;
   end
   always @(posedge clk) begin
     if (w_port__en)
       storage[w_port__addr] <= w_port__data;
   end
-  reg [99:0] _0_;
+  reg [65:0] _0_;
   always @(posedge clk) begin
     if (r_port__en) begin
       _0_ <= storage[r_port__addr];
@@ -87852,38 +87860,38 @@ module \rrt_axi.system.network.tree.f1_0 (rst, r_en, i__ready, o__payload, \soft
   wire r_en;
   output i__ready;
   wire i__ready;
-  output [99:0] o__payload;
-  wire [99:0] o__payload;
+  output [65:0] o__payload;
+  wire [65:0] o__payload;
   input \soft ;
   wire \soft ;
   input w_en;
   wire w_en;
-  input [99:0] w_data;
-  wire [99:0] w_data;
+  input [65:0] w_data;
+  wire [65:0] w_data;
   output o__valid;
   wire o__valid;
   input clk;
   wire clk;
-  wire [99:0] i__payload;
+  wire [65:0] i__payload;
   wire [1:0] \i__payload.core ;
   wire [8:0] \i__payload.index ;
   wire [8:0] \i__payload.parent ;
-  wire [79:0] \i__payload.state ;
+  wire [45:0] \i__payload.state ;
   wire signed [15:0] \i__payload.state.theta ;
-  wire signed [31:0] \i__payload.state.x ;
-  wire signed [31:0] \i__payload.state.y ;
+  wire [14:0] \i__payload.state.x ;
+  wire [14:0] \i__payload.state.y ;
   wire i__valid;
   wire [4:0] level;
   wire [4:0] \level$13 ;
   wire [1:0] \o__payload.core ;
   wire [8:0] \o__payload.index ;
   wire [8:0] \o__payload.parent ;
-  wire [79:0] \o__payload.state ;
+  wire [45:0] \o__payload.state ;
   wire signed [15:0] \o__payload.state.theta ;
-  wire signed [31:0] \o__payload.state.x ;
-  wire signed [31:0] \o__payload.state.y ;
+  wire [14:0] \o__payload.state.x ;
+  wire [14:0] \o__payload.state.y ;
   wire o__ready;
-  wire [99:0] r_data;
+  wire [65:0] r_data;
   wire r_rdy;
   wire w_rdy;
   \rrt_axi.system.network.tree.f1_0.fifo  fifo (
@@ -87908,17 +87916,17 @@ module \rrt_axi.system.network.tree.f1_0 (rst, r_en, i__ready, o__payload, \soft
   assign \i__payload.core  = w_data[1:0];
   assign \i__payload.index  = w_data[10:2];
   assign \i__payload.parent  = w_data[19:11];
-  assign \i__payload.state  = w_data[99:20];
-  assign \i__payload.state.x  = w_data[51:20];
-  assign \i__payload.state.y  = w_data[83:52];
-  assign \i__payload.state.theta  = w_data[99:84];
+  assign \i__payload.state  = w_data[65:20];
+  assign \i__payload.state.x  = w_data[34:20];
+  assign \i__payload.state.y  = w_data[49:35];
+  assign \i__payload.state.theta  = w_data[65:50];
   assign \o__payload.core  = o__payload[1:0];
   assign \o__payload.index  = o__payload[10:2];
   assign \o__payload.parent  = o__payload[19:11];
-  assign \o__payload.state  = o__payload[99:20];
-  assign \o__payload.state.x  = o__payload[51:20];
-  assign \o__payload.state.y  = o__payload[83:52];
-  assign \o__payload.state.theta  = o__payload[99:84];
+  assign \o__payload.state  = o__payload[65:20];
+  assign \o__payload.state.x  = o__payload[34:20];
+  assign \o__payload.state.y  = o__payload[49:35];
+  assign \o__payload.state.theta  = o__payload[65:50];
 endmodule
 
 (* generator = "Amaranth" *)
@@ -87932,14 +87940,14 @@ module \rrt_axi.system.network.tree.f1_0.fifo (rst, r_en, w_rdy, w_level, r_data
   wire w_rdy;
   output [4:0] w_level;
   wire [4:0] w_level;
-  output [99:0] r_data;
-  wire [99:0] r_data;
+  output [65:0] r_data;
+  wire [65:0] r_data;
   input \soft ;
   wire \soft ;
   input w_en;
   wire w_en;
-  input [99:0] w_port__data;
-  wire [99:0] w_port__data;
+  input [65:0] w_port__data;
+  wire [65:0] w_port__data;
   output r_rdy;
   reg r_rdy = 1'h0;
   input clk;
@@ -87986,34 +87994,34 @@ module \rrt_axi.system.network.tree.f1_0.fifo (rst, r_en, w_rdy, w_level, r_data
   wire [3:0] produce;
   wire [4:0] r_level;
   reg [3:0] r_port__addr = 4'h0;
-  wire [99:0] r_port__data;
+  wire [65:0] r_port__data;
   wire r_port__en;
-  wire [99:0] w_data;
+  wire [65:0] w_data;
   reg [3:0] w_port__addr = 4'h0;
   wire w_port__en;
-  reg [99:0] storage [14:0];
+  reg [65:0] storage [14:0];
   initial begin
-    storage[0] = 100'h0000000000000000000000000;
-    storage[1] = 100'h0000000000000000000000000;
-    storage[2] = 100'h0000000000000000000000000;
-    storage[3] = 100'h0000000000000000000000000;
-    storage[4] = 100'h0000000000000000000000000;
-    storage[5] = 100'h0000000000000000000000000;
-    storage[6] = 100'h0000000000000000000000000;
-    storage[7] = 100'h0000000000000000000000000;
-    storage[8] = 100'h0000000000000000000000000;
-    storage[9] = 100'h0000000000000000000000000;
-    storage[10] = 100'h0000000000000000000000000;
-    storage[11] = 100'h0000000000000000000000000;
-    storage[12] = 100'h0000000000000000000000000;
-    storage[13] = 100'h0000000000000000000000000;
-    storage[14] = 100'h0000000000000000000000000;
+    storage[0] = 66'h00000000000000000;
+    storage[1] = 66'h00000000000000000;
+    storage[2] = 66'h00000000000000000;
+    storage[3] = 66'h00000000000000000;
+    storage[4] = 66'h00000000000000000;
+    storage[5] = 66'h00000000000000000;
+    storage[6] = 66'h00000000000000000;
+    storage[7] = 66'h00000000000000000;
+    storage[8] = 66'h00000000000000000;
+    storage[9] = 66'h00000000000000000;
+    storage[10] = 66'h00000000000000000;
+    storage[11] = 66'h00000000000000000;
+    storage[12] = 66'h00000000000000000;
+    storage[13] = 66'h00000000000000000;
+    storage[14] = 66'h00000000000000000;
   end
   always @(posedge clk) begin
     if (w_port__en)
       storage[w_port__addr] <= w_port__data;
   end
-  reg [99:0] _0_;
+  reg [65:0] _0_;
   always @(posedge clk) begin
     if (r_port__en) begin
       _0_ <= storage[r_port__addr];
@@ -88142,14 +88150,14 @@ module \rrt_axi.system.network.tree.p0_0 (rst, a__ready, b__ready, o__ready, \so
   wire \soft ;
   output o__valid;
   reg o__valid = 1'h0;
-  output [99:0] o__payload;
-  reg [99:0] o__payload = 100'h0000000000000000000000000;
-  input [99:0] a__payload;
-  wire [99:0] a__payload;
+  output [65:0] o__payload;
+  reg [65:0] o__payload = 66'h00000000000000000;
+  input [65:0] a__payload;
+  wire [65:0] a__payload;
   input a__valid;
   wire a__valid;
-  input [99:0] b__payload;
-  wire [99:0] b__payload;
+  input [65:0] b__payload;
+  wire [65:0] b__payload;
   input b__valid;
   wire b__valid;
   input clk;
@@ -88160,12 +88168,14 @@ module \rrt_axi.system.network.tree.p0_0 (rst, a__ready, b__ready, o__ready, \so
   wire \$12 ;
   wire \$13 ;
   wire \$14 ;
-  wire [99:0] \$15 ;
+  wire [65:0] \$15 ;
   wire \$16 ;
-  reg \$17 ;
-  reg [99:0] \$18 ;
+  wire \$17 ;
+  wire \$18 ;
   reg \$19 ;
   wire \$2 ;
+  reg [65:0] \$20 ;
+  reg \$21 ;
   wire \$3 ;
   wire \$4 ;
   wire \$5 ;
@@ -88176,24 +88186,24 @@ module \rrt_axi.system.network.tree.p0_0 (rst, a__ready, b__ready, o__ready, \so
   wire [1:0] \a__payload.core ;
   wire [8:0] \a__payload.index ;
   wire [8:0] \a__payload.parent ;
-  wire [79:0] \a__payload.state ;
+  wire [45:0] \a__payload.state ;
   wire signed [15:0] \a__payload.state.theta ;
-  wire signed [31:0] \a__payload.state.x ;
-  wire signed [31:0] \a__payload.state.y ;
+  wire [14:0] \a__payload.state.x ;
+  wire [14:0] \a__payload.state.y ;
   wire [1:0] \b__payload.core ;
   wire [8:0] \b__payload.index ;
   wire [8:0] \b__payload.parent ;
-  wire [79:0] \b__payload.state ;
+  wire [45:0] \b__payload.state ;
   wire signed [15:0] \b__payload.state.theta ;
-  wire signed [31:0] \b__payload.state.x ;
-  wire signed [31:0] \b__payload.state.y ;
+  wire [14:0] \b__payload.state.x ;
+  wire [14:0] \b__payload.state.y ;
   wire [1:0] \o__payload.core ;
   wire [8:0] \o__payload.index ;
   wire [8:0] \o__payload.parent ;
-  wire [79:0] \o__payload.state ;
+  wire [45:0] \o__payload.state ;
   wire signed [15:0] \o__payload.state.theta ;
-  wire signed [31:0] \o__payload.state.x ;
-  wire signed [31:0] \o__payload.state.y ;
+  wire [14:0] \o__payload.state.x ;
+  wire [14:0] \o__payload.state.y ;
   reg turn = 1'h0;
   assign \$1  = ~ o__valid;
   assign \$2  = \$1  | o__ready;
@@ -88212,73 +88222,78 @@ module \rrt_axi.system.network.tree.p0_0 (rst, a__ready, b__ready, o__ready, \so
   assign \$13  = turn ? b__valid : a__valid;
   assign \$14  = \$12  & \$13 ;
   assign \$15  = turn ? b__payload : a__payload;
-  assign \$16  = ~ turn;
+  assign \$16  = ~ o__valid;
+  assign \$17  = \$16  | o__ready;
+  assign \$18  = ~ turn;
   always @(posedge clk)
-    o__valid <= \$17 ;
+    o__valid <= \$19 ;
   always @(posedge clk)
-    o__payload <= \$18 ;
+    o__payload <= \$20 ;
   always @(posedge clk)
-    turn <= \$19 ;
+    turn <= \$21 ;
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$43 ) begin end
-    \$17  = o__valid;
+    \$19  = o__valid;
     if (\$10 ) begin
-      \$17  = 1'h0;
+      \$19  = 1'h0;
     end
     if (\$14 ) begin
-      \$17  = 1'h1;
+      \$19  = 1'h1;
     end
-    if (\soft ) begin
-      \$17  = 1'h0;
-    end
-    if (rst) begin
-      \$17  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$43 ) begin end
-    \$18  = o__payload;
-    if (\$14 ) begin
-      \$18  = \$15 ;
-    end
-    if (\soft ) begin
-      \$18  = 100'h0000000000000000000000000;
-    end
-    if (rst) begin
-      \$18  = 100'h0000000000000000000000000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$43 ) begin end
-    \$19  = \$16 ;
     if (\soft ) begin
       \$19  = 1'h0;
     end
     if (rst) begin
       \$19  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$43 ) begin end
+    \$20  = o__payload;
+    if (\$14 ) begin
+      \$20  = \$15 ;
+    end
+    if (\soft ) begin
+      \$20  = 66'h00000000000000000;
+    end
+    if (rst) begin
+      \$20  = 66'h00000000000000000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$43 ) begin end
+    \$21  = turn;
+    if (\$17 ) begin
+      \$21  = \$18 ;
+    end
+    if (\soft ) begin
+      \$21  = 1'h0;
+    end
+    if (rst) begin
+      \$21  = 1'h0;
     end
   end
   assign \o__payload.core  = o__payload[1:0];
   assign \o__payload.index  = o__payload[10:2];
   assign \o__payload.parent  = o__payload[19:11];
-  assign \o__payload.state  = o__payload[99:20];
-  assign \o__payload.state.x  = o__payload[51:20];
-  assign \o__payload.state.y  = o__payload[83:52];
-  assign \o__payload.state.theta  = o__payload[99:84];
+  assign \o__payload.state  = o__payload[65:20];
+  assign \o__payload.state.x  = o__payload[34:20];
+  assign \o__payload.state.y  = o__payload[49:35];
+  assign \o__payload.state.theta  = o__payload[65:50];
   assign \a__payload.core  = a__payload[1:0];
   assign \a__payload.index  = a__payload[10:2];
   assign \a__payload.parent  = a__payload[19:11];
-  assign \a__payload.state  = a__payload[99:20];
-  assign \a__payload.state.x  = a__payload[51:20];
-  assign \a__payload.state.y  = a__payload[83:52];
-  assign \a__payload.state.theta  = a__payload[99:84];
+  assign \a__payload.state  = a__payload[65:20];
+  assign \a__payload.state.x  = a__payload[34:20];
+  assign \a__payload.state.y  = a__payload[49:35];
+  assign \a__payload.state.theta  = a__payload[65:50];
   assign \b__payload.core  = b__payload[1:0];
   assign \b__payload.index  = b__payload[10:2];
   assign \b__payload.parent  = b__payload[19:11];
-  assign \b__payload.state  = b__payload[99:20];
-  assign \b__payload.state.x  = b__payload[51:20];
-  assign \b__payload.state.y  = b__payload[83:52];
-  assign \b__payload.state.theta  = b__payload[99:84];
+  assign \b__payload.state  = b__payload[65:20];
+  assign \b__payload.state.x  = b__payload[34:20];
+  assign \b__payload.state.y  = b__payload[49:35];
+  assign \b__payload.state.theta  = b__payload[65:50];
 endmodule
 
 (* generator = "Amaranth" *)
@@ -88286,8 +88301,8 @@ module \rrt_axi.system.network.tree.p1_0 (rst, a__payload, a__ready, b__ready, o
   reg \$auto$verilog_backend.cc:2542:dump_module$44  = 0;
   input rst;
   wire rst;
-  input [99:0] a__payload;
-  wire [99:0] a__payload;
+  input [65:0] a__payload;
+  wire [65:0] a__payload;
   output a__ready;
   wire a__ready;
   output b__ready;
@@ -88300,10 +88315,10 @@ module \rrt_axi.system.network.tree.p1_0 (rst, a__payload, a__ready, b__ready, o
   wire a__valid;
   output o__valid;
   reg o__valid = 1'h0;
-  output [99:0] o__payload;
-  reg [99:0] o__payload = 100'h0000000000000000000000000;
-  input [99:0] b__payload;
-  wire [99:0] b__payload;
+  output [65:0] o__payload;
+  reg [65:0] o__payload = 66'h00000000000000000;
+  input [65:0] b__payload;
+  wire [65:0] b__payload;
   input b__valid;
   wire b__valid;
   input clk;
@@ -88314,12 +88329,14 @@ module \rrt_axi.system.network.tree.p1_0 (rst, a__payload, a__ready, b__ready, o
   wire \$12 ;
   wire \$13 ;
   wire \$14 ;
-  wire [99:0] \$15 ;
+  wire [65:0] \$15 ;
   wire \$16 ;
-  reg \$17 ;
-  reg [99:0] \$18 ;
+  wire \$17 ;
+  wire \$18 ;
   reg \$19 ;
   wire \$2 ;
+  reg [65:0] \$20 ;
+  reg \$21 ;
   wire \$3 ;
   wire \$4 ;
   wire \$5 ;
@@ -88330,24 +88347,24 @@ module \rrt_axi.system.network.tree.p1_0 (rst, a__payload, a__ready, b__ready, o
   wire [1:0] \a__payload.core ;
   wire [8:0] \a__payload.index ;
   wire [8:0] \a__payload.parent ;
-  wire [79:0] \a__payload.state ;
+  wire [45:0] \a__payload.state ;
   wire signed [15:0] \a__payload.state.theta ;
-  wire signed [31:0] \a__payload.state.x ;
-  wire signed [31:0] \a__payload.state.y ;
+  wire [14:0] \a__payload.state.x ;
+  wire [14:0] \a__payload.state.y ;
   wire [1:0] \b__payload.core ;
   wire [8:0] \b__payload.index ;
   wire [8:0] \b__payload.parent ;
-  wire [79:0] \b__payload.state ;
+  wire [45:0] \b__payload.state ;
   wire signed [15:0] \b__payload.state.theta ;
-  wire signed [31:0] \b__payload.state.x ;
-  wire signed [31:0] \b__payload.state.y ;
+  wire [14:0] \b__payload.state.x ;
+  wire [14:0] \b__payload.state.y ;
   wire [1:0] \o__payload.core ;
   wire [8:0] \o__payload.index ;
   wire [8:0] \o__payload.parent ;
-  wire [79:0] \o__payload.state ;
+  wire [45:0] \o__payload.state ;
   wire signed [15:0] \o__payload.state.theta ;
-  wire signed [31:0] \o__payload.state.x ;
-  wire signed [31:0] \o__payload.state.y ;
+  wire [14:0] \o__payload.state.x ;
+  wire [14:0] \o__payload.state.y ;
   reg turn = 1'h0;
   assign \$1  = ~ o__valid;
   assign \$2  = \$1  | o__ready;
@@ -88366,71 +88383,76 @@ module \rrt_axi.system.network.tree.p1_0 (rst, a__payload, a__ready, b__ready, o
   assign \$13  = turn ? b__valid : a__valid;
   assign \$14  = \$12  & \$13 ;
   assign \$15  = turn ? b__payload : a__payload;
-  assign \$16  = ~ turn;
+  assign \$16  = ~ o__valid;
+  assign \$17  = \$16  | o__ready;
+  assign \$18  = ~ turn;
   always @(posedge clk)
-    o__valid <= \$17 ;
+    o__valid <= \$19 ;
   always @(posedge clk)
-    o__payload <= \$18 ;
+    o__payload <= \$20 ;
   always @(posedge clk)
-    turn <= \$19 ;
+    turn <= \$21 ;
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$44 ) begin end
-    \$17  = o__valid;
+    \$19  = o__valid;
     if (\$10 ) begin
-      \$17  = 1'h0;
+      \$19  = 1'h0;
     end
     if (\$14 ) begin
-      \$17  = 1'h1;
+      \$19  = 1'h1;
     end
-    if (\soft ) begin
-      \$17  = 1'h0;
-    end
-    if (rst) begin
-      \$17  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$44 ) begin end
-    \$18  = o__payload;
-    if (\$14 ) begin
-      \$18  = \$15 ;
-    end
-    if (\soft ) begin
-      \$18  = 100'h0000000000000000000000000;
-    end
-    if (rst) begin
-      \$18  = 100'h0000000000000000000000000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$44 ) begin end
-    \$19  = \$16 ;
     if (\soft ) begin
       \$19  = 1'h0;
     end
     if (rst) begin
       \$19  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$44 ) begin end
+    \$20  = o__payload;
+    if (\$14 ) begin
+      \$20  = \$15 ;
+    end
+    if (\soft ) begin
+      \$20  = 66'h00000000000000000;
+    end
+    if (rst) begin
+      \$20  = 66'h00000000000000000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$44 ) begin end
+    \$21  = turn;
+    if (\$17 ) begin
+      \$21  = \$18 ;
+    end
+    if (\soft ) begin
+      \$21  = 1'h0;
+    end
+    if (rst) begin
+      \$21  = 1'h0;
     end
   end
   assign \o__payload.core  = o__payload[1:0];
   assign \o__payload.index  = o__payload[10:2];
   assign \o__payload.parent  = o__payload[19:11];
-  assign \o__payload.state  = o__payload[99:20];
-  assign \o__payload.state.x  = o__payload[51:20];
-  assign \o__payload.state.y  = o__payload[83:52];
-  assign \o__payload.state.theta  = o__payload[99:84];
+  assign \o__payload.state  = o__payload[65:20];
+  assign \o__payload.state.x  = o__payload[34:20];
+  assign \o__payload.state.y  = o__payload[49:35];
+  assign \o__payload.state.theta  = o__payload[65:50];
   assign \a__payload.core  = a__payload[1:0];
   assign \a__payload.index  = a__payload[10:2];
   assign \a__payload.parent  = a__payload[19:11];
-  assign \a__payload.state  = a__payload[99:20];
-  assign \a__payload.state.x  = a__payload[51:20];
-  assign \a__payload.state.y  = a__payload[83:52];
-  assign \a__payload.state.theta  = a__payload[99:84];
+  assign \a__payload.state  = a__payload[65:20];
+  assign \a__payload.state.x  = a__payload[34:20];
+  assign \a__payload.state.y  = a__payload[49:35];
+  assign \a__payload.state.theta  = a__payload[65:50];
   assign \b__payload.core  = b__payload[1:0];
   assign \b__payload.index  = b__payload[10:2];
   assign \b__payload.parent  = b__payload[19:11];
-  assign \b__payload.state  = b__payload[99:20];
-  assign \b__payload.state.x  = b__payload[51:20];
-  assign \b__payload.state.y  = b__payload[83:52];
-  assign \b__payload.state.theta  = b__payload[99:84];
+  assign \b__payload.state  = b__payload[65:20];
+  assign \b__payload.state.x  = b__payload[34:20];
+  assign \b__payload.state.y  = b__payload[49:35];
+  assign \b__payload.state.theta  = b__payload[65:50];
 endmodule

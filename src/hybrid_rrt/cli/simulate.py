@@ -48,8 +48,8 @@ def simulate(scenario, arch, *, m=None, comb_cores=None, simulator="verilator", 
     with step(f"simulating {what} to {scenario.nodes} roadmap nodes"):
         res = sim.run(b, "hybrid_rrt.sim.tb_system", check=False,
                       args={"scenario": scenario.to_dict(), "arch": arch, "m": m,
-                            "target": scenario.nodes, "index_bits": system.index_bits,
-                            "core_bits": system.core_bits, "settle": settle, "check": check,
+                            "target": scenario.nodes, "record_widths": system.record_widths,
+                            "settle": settle, "check": check,
                             "assert_match": False, "assert_complete": False})
     run_s = time.perf_counter() - t0
     out = dict(res.output)

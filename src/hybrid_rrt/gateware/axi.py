@@ -93,8 +93,8 @@ Register map (differential drive, :func:`register_table`; other robots have othe
 | RM_BASE + 0x20*i + 0x00 | RM[i].core | R | - | roadmap record i: core (unsigned, design width) |
 | RM_BASE + 0x20*i + 0x04 | RM[i].index | R | - | roadmap record i: node index in its core's tree (unsigned, design width) |
 | RM_BASE + 0x20*i + 0x08 | RM[i].parent | R | - | roadmap record i: parent's node index (unsigned, design width) |
-| RM_BASE + 0x20*i + 0x0C | RM[i].state.x | R | - | roadmap record i: state x (signed 32-bit) |
-| RM_BASE + 0x20*i + 0x10 | RM[i].state.y | R | - | roadmap record i: state y (signed 32-bit) |
+| RM_BASE + 0x20*i + 0x0C | RM[i].state.x | R | - | roadmap record i: state x (unsigned, design width) |
+| RM_BASE + 0x20*i + 0x10 | RM[i].state.y | R | - | roadmap record i: state y (unsigned, design width) |
 | RM_BASE + 0x20*i + 0x14 | RM[i].state.theta | R | - | roadmap record i: state theta (signed 16-bit) |
 """
 
@@ -175,15 +175,16 @@ class RegisterMap:
         Cores (1 to 255).
     depth : int
         Roadmap capacity in records (1 to 65536).
-    index_bits, core_bits : int
-        Widths of the record's index/parent and core fields.
+    index_bits, core_bits, coord_bits : int
+        Widths of the record's index/parent, core and position fields.
     """
 
-    def __init__(self, kinematics, *, n, depth, index_bits, core_bits):
+    def __init__(self, kinematics, *, n, depth, index_bits, core_bits, coord_bits):
         n = check_int(n, "Cores", lo=1, hi=255)
         depth = check_int(depth, "Depth", lo=1, hi=1 << 16)
         index_bits = check_int(index_bits, "Index bits", lo=1)
         core_bits = check_int(core_bits, "Core bits", lo=1)
+        coord_bits = check_int(coord_bits, "Coordinate bits", lo=1, hi=32)
         if kinematics.name not in KINEMATICS_CODES:
             raise ValueError(f"Kinematics must be one of {', '.join(KINEMATICS_CODES)}, "
                              f"not {kinematics.name!r}")
@@ -192,9 +193,10 @@ class RegisterMap:
         self.depth = depth
         self.index_bits = index_bits
         self.core_bits = core_bits
+        self.coord_bits = coord_bits
         self.config_fields = _with_words(layout_fields(config_layout(kinematics)))
         self.record_fields = _with_words(layout_fields(record_layout(
-            kinematics, index_bits=index_bits, core_bits=core_bits)))
+            kinematics, index_bits=index_bits, core_bits=core_bits, coord_bits=coord_bits)))
         self.cfg_stride = 4 * pow2_ceil(len(self.config_fields))
         self.rm_stride = 4 * pow2_ceil(len(self.record_fields))
         self.window_slots = pow2_ceil(depth)
@@ -235,6 +237,7 @@ class RegisterMap:
         return {
             "kinematics": self.kinematics.name, "n": self.n, "depth": self.depth,
             "index_bits": self.index_bits, "core_bits": self.core_bits,
+            "coord_bits": self.coord_bits,
             "registers": dict(REGISTERS), "control_bits": dict(CONTROL_BITS),
             "status_bits": dict(STATUS_BITS), "id": ID_VALUE,
             "cfg_base": CFG_BASE, "cfg_stride": self.cfg_stride,
@@ -293,8 +296,9 @@ def register_map(kinematics):
         from ..model.kinematics import make_kinematics
         kinematics = make_kinematics(kinematics)
     cfg = _with_words(layout_fields(config_layout(kinematics)))
-    # the record's field names and widths do not depend on the index/core widths' values
-    rec = _with_words(layout_fields(record_layout(kinematics, index_bits=1, core_bits=1)))
+    # the record's field names and words do not depend on the design widths' values
+    rec = _with_words(layout_fields(record_layout(kinematics, index_bits=1, core_bits=1,
+                                                  coord_bits=1)))
     cfg_stride = 4 * pow2_ceil(len(cfg))
     rm_stride = 4 * pow2_ceil(len(rec))
     r = REGISTERS
@@ -341,7 +345,8 @@ def register_map(kinematics):
                     "description": "core k: " + _field_text(f["name"], f["width"],
                                                            f["signed"])})
     for f in rec:
-        design_width = f["name"] in ("core", "index", "parent")
+        # sized to the design: core and index to N and the capacity, positions to the map
+        design_width = f["name"].removeprefix("state.") not in kinematics.angle_fields
         out.append({"offset": f"RM_BASE + 0x{rm_stride:X}*i + 0x{4 * f['word']:02X}",
                     "name": f"RM[i].{f['name']}", "access": "R", "reset": "-",
                     "description": "roadmap record i: " + _field_text(
@@ -401,7 +406,8 @@ class RrtAxiLite(wiring.Component):
         self._target = check_int(target, "Target", lo=0, hi=65535)
         self._regs = RegisterMap(plan.kinematics, n=plan.n, depth=depth,
                                  index_bits=self._system.index_bits,
-                                 core_bits=self._system.core_bits)
+                                 core_bits=self._system.core_bits,
+                                 coord_bits=self._system.coord_bits)
         a = self._regs.addr_bits
         super().__init__({
             "s_axi_awaddr": In(a), "s_axi_awprot": In(3), "s_axi_awvalid": In(1),

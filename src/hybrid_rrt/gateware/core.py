@@ -42,7 +42,7 @@ from .collision import CollisionChecker
 from .cordic import DEFAULT_UNROLL
 from .extend import Extender
 from .mapmem import MapMemory, map_port_signature
-from .records import bits_for, position_layout, record_layout, state_layout
+from .records import bits_for, coord_bits_for, position_layout, record_layout, state_layout
 from .sampler import Sampler
 
 __all__ = ["RrtCore", "config_layout", "config_value"]
@@ -75,12 +75,6 @@ def config_value(cfg):
         "step": p["step"], "max_turn": p.get("max_turn", 0),
         "max_climb": p.get("max_climb", 0), "max_gamma": p.get("max_gamma", 0),
     }
-
-
-def coord_bits_for(grid):
-    """Bits of a stored coordinate for ``grid``: every position lies in [0, extent)."""
-    extent = max(grid.shape) << 8
-    return max(8, (extent - 1).bit_length())
 
 
 class RrtCore(wiring.Component):
@@ -189,12 +183,18 @@ class RrtCore(wiring.Component):
         return self._core_bits
 
     @property
+    def coord_bits(self):
+        """Bits of each position field of a record (:func:`~.records.coord_bits_for`)."""
+        return self._coord_bits
+
+    @property
     def map_addr_bits(self):
         return self._map_addr_bits
 
     @property
     def record_layout(self):
-        return record_layout(self._kin, index_bits=self._index_bits, core_bits=self._core_bits)
+        return record_layout(self._kin, index_bits=self._index_bits, core_bits=self._core_bits,
+                             coord_bits=self._coord_bits)
 
     def elaborate(self, platform):
         m = Module()
@@ -246,7 +246,8 @@ class RrtCore(wiring.Component):
         for a, f in enumerate(kin.fields[:dims]):
             m.d.comb += [col.p0[a].eq(getattr(node, f)), col.p1[a].eq(getattr(ext.new, f))]
         m.d.comb += [rec.core.eq(self._core_id), rec.index.eq(pend_index),
-                     rec.parent.eq(parent), rec.state.eq(pend_state)]
+                     rec.parent.eq(parent)]
+        m.d.comb += [rec.state[f].eq(pend_state[f]) for f in kin.fields]
 
         running = Signal()                        # between the root and done
         stale = Signal()                          # the query started before `pend` was

@@ -4,6 +4,13 @@ A coordinate is ``signed(32)`` (raw Q24.8) and an angle ``signed(16)`` (raw Q3.1
 formats of :mod:`hybrid_rrt.fixed`. A *position* is an array of ``dims`` coordinates, a *state*
 a struct with one field per state component of the robot, and a *node record* what a core emits
 and the roadmap stores: ``core``, ``index``, ``parent`` and ``state``.
+
+A record is sized to its design: ``core`` and ``index``/``parent`` to the core count and the
+capacity, and its state's positions to the map (:func:`coord_bits_for`): every accepted node lies
+in a free cell of the grid, so a stored coordinate is an unsigned ``coord_bits``-bit Q24.8 value
+(15 bits on a 128-cell map instead of 32). Angles keep their 16 bits. On Map 1 at N = 64 a 2-D
+record is 68 bits instead of 102: every FIFO, multiplexer and memory word of the write network
+shrinks with it.
 """
 
 from amaranth import signed, unsigned
@@ -13,8 +20,8 @@ from ..fixed import ANGLE, COORD
 from ..model.core import NodeRecord
 
 __all__ = ["coord_shape", "angle_shape", "position_layout", "state_layout", "record_layout",
-           "state_fields", "record_from_const", "record_to_value", "record_to_int",
-           "record_from_int", "pack", "bits_for"]
+           "record_state_layout", "coord_bits_for", "state_fields", "record_from_const",
+           "record_to_value", "record_to_int", "record_from_int", "pack", "bits_for"]
 
 
 def bits_for(n):
@@ -44,12 +51,25 @@ def state_layout(kinematics):
     return data.StructLayout(dict(state_fields(kinematics)))
 
 
-def record_layout(kinematics, *, index_bits, core_bits):
+def coord_bits_for(grid):
+    """Bits of a stored coordinate for ``grid``: every position lies in [0, extent), extent the
+    largest axis in raw Q24.8 units (at least 8 bits: one cell)."""
+    extent = max(grid.shape) << 8
+    return max(8, (extent - 1).bit_length())
+
+
+def record_state_layout(kinematics, coord_bits):
+    """A state as a record stores it: positions ``unsigned(coord_bits)``, angles 16-bit."""
+    return data.StructLayout({f: angle_shape() if f in kinematics.angle_fields
+                              else unsigned(coord_bits) for f in kinematics.fields})
+
+
+def record_layout(kinematics, *, index_bits, core_bits, coord_bits):
     return data.StructLayout({
         "core": unsigned(core_bits),
         "index": unsigned(index_bits),
         "parent": unsigned(index_bits),
-        "state": state_layout(kinematics),
+        "state": record_state_layout(kinematics, coord_bits),
     })
 
 
@@ -71,12 +91,14 @@ def pack(layout, value):
     return layout.const(value).as_value().value & ((1 << layout.size) - 1)
 
 
-def record_to_int(rec, kinematics, *, index_bits, core_bits):
+def record_to_int(rec, kinematics, *, index_bits, core_bits, coord_bits):
     """The record's bit pattern as an integer (what a cocotb handle of the payload reads)."""
-    layout = record_layout(kinematics, index_bits=index_bits, core_bits=core_bits)
+    layout = record_layout(kinematics, index_bits=index_bits, core_bits=core_bits,
+                           coord_bits=coord_bits)
     return pack(layout, record_to_value(rec, kinematics))
 
 
-def record_from_int(value, kinematics, *, index_bits, core_bits):
-    layout = record_layout(kinematics, index_bits=index_bits, core_bits=core_bits)
+def record_from_int(value, kinematics, *, index_bits, core_bits, coord_bits):
+    layout = record_layout(kinematics, index_bits=index_bits, core_bits=core_bits,
+                           coord_bits=coord_bits)
     return record_from_const(layout.from_bits(value), kinematics)

@@ -31,7 +31,7 @@ from .cordic import DEFAULT_UNROLL
 from .core import RrtCore, config_layout, config_value
 from .hierarchy import HierarchicalNetwork
 from .mapmem import MapMemory
-from .records import bits_for, record_layout
+from .records import bits_for, coord_bits_for, record_layout
 from .roadmap import Roadmap
 
 __all__ = ["WriteNetwork", "RrtSystem", "split_cores", "ARCHS"]
@@ -216,7 +216,9 @@ class RrtSystem(wiring.Component):
         cap = max(c.capacity for c in plan.configs)
         self._core_bits = bits_for(n)
         self._index_bits = bits_for(cap)
-        self._record = record_layout(kin, index_bits=self._index_bits, core_bits=self._core_bits)
+        self._coord_bits = coord_bits_for(plan.grid)
+        self._record = record_layout(kin, index_bits=self._index_bits, core_bits=self._core_bits,
+                                     coord_bits=self._coord_bits)
         self._cores = [RrtCore(kin, c.grid, capacity=cap, boxes=c.boxes, core_id=c.core_id,
                                core_bits=self._core_bits, unroll=unroll, map_port="external")
                        for c in plan.configs]
@@ -252,6 +254,17 @@ class RrtSystem(wiring.Component):
     @property
     def core_bits(self):
         return self._core_bits
+
+    @property
+    def coord_bits(self):
+        return self._coord_bits
+
+    @property
+    def record_widths(self):
+        """``{index_bits, core_bits, coord_bits}``: the record's design widths (the keyword
+        arguments of :func:`~.records.record_layout` and :func:`~.records.record_from_int`)."""
+        return {"index_bits": self._index_bits, "core_bits": self._core_bits,
+                "coord_bits": self._coord_bits}
 
     @property
     def comb_cores(self):

@@ -88,7 +88,7 @@ class CoreTB:
 
     def decode(self, value):
         return record_from_int(value, self.kin, index_bits=self.core.index_bits,
-                               core_bits=self.core.core_bits)
+                               core_bits=self.core.core_bits, coord_bits=self.core.coord_bits)
 
     def score(self, rec):
         """The scoreboard: the record must be the model's record of the same index."""

@@ -202,7 +202,8 @@ class Bench(AxiBus):
         self.plan = Scenario.from_dict(args["scenario"]).plan()
         d = args["regs"]
         self.regs = RegisterMap(self.plan.kinematics, n=d["n"], depth=d["depth"],
-                                index_bits=d["index_bits"], core_bits=d["core_bits"])
+                                index_bits=d["index_bits"], core_bits=d["core_bits"],
+                                coord_bits=d["coord_bits"])
         self.codes = driver_error_codes(Path(args["driver_header"]).read_text())
         self.base = args["base"]
         self.master = None

@@ -1,7 +1,7 @@
 """cocotb testbench of a whole system: run to the target, read the roadmap, check it.
 
 Arguments (:func:`~hybrid_rrt.sim.tb_args`; an unknown key is an error): required
-``scenario`` (a Scenario dict), ``target``, ``index_bits``, ``core_bits``; optional ``settle``
+``scenario`` (a Scenario dict), ``target``, ``record_widths`` (the system's); optional ``settle``
 (cycles after reset before start, default 20,000), ``max_cycles`` (simulated-time limit of the
 run, default 50,000,000), ``check`` (compare the roadmap with the golden model, default true),
 ``assert_match`` / ``assert_complete`` (fail the cocotb test on a mismatch / an incomplete
@@ -26,14 +26,14 @@ OPTIONAL = {"settle": 20000, "max_cycles": 50_000_000, "check": True, "assert_ma
 
 @cocotb.test()
 async def system(dut):
-    args = tb_args(required=("scenario", "target", "index_bits", "core_bits"),
+    args = tb_args(required=("scenario", "target", "record_widths"),
                    optional=OPTIONAL)
     dut._log.info(f"design: arch {args['arch']}, M {args['m']}, comb_cores "
                   f"{args['comb_cores']}, unroll {args['unroll']}")
     plan = Scenario.from_dict(args["scenario"]).plan()
     kin = plan.kinematics
     target = args["target"]
-    index_bits, core_bits = args["index_bits"], args["core_bits"]
+    widths = args["record_widths"]
     cocotb.start_soon(Clock(dut.clk, 10, unit="ns").start())
     dut.rst.value = 1
     dut.start.value = 0
@@ -53,7 +53,7 @@ async def system(dut):
     cycles = int(dut.cycles.value)
     count = int(dut.count.value)
     incomplete = bool(int(dut.incomplete.value))
-    records = [record_from_int(w, kin, index_bits=index_bits, core_bits=core_bits)
+    records = [record_from_int(w, kin, **widths)
                for w in await read_roadmap(dut, count)]
     per_core = [0] * plan.n
     for r in records:
