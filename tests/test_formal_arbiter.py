@@ -1,7 +1,7 @@
 """The write arbiter's contract (hybrid_rrt.formal.arbiter): the literal group tables against
-the arithmetic reference for every pattern, the arbiter by BMC for M = 4 and 8 (every request
-vector and room) and its cascaded walk over 2 and 3 tables for M = 12 and 16; an arbiter whose
-table offsets are one too small is rejected."""
+the arithmetic reference for every pattern; the arbiter (16-bit count, any limit) by
+k-induction for M = 4 and 8 (every request vector and room) and with its walk cascading over 2
+and 3 tables for M = 12 and 16; an arbiter whose table offsets are one too small is rejected."""
 
 from unittest import mock
 
@@ -24,15 +24,21 @@ def bmc_depth(spec):
     return spec.wait_bound + spec.dut.groups + 4
 
 
+def induction_depth(spec):
+    """k-induction closes once k exceeds the longest wait (the wait counters' values are
+    then implied by the k cycles before)."""
+    return spec.wait_bound + 2
+
+
 def test_group_tables_are_the_reference(tmp_path):
     check(GroupTableSpec(), name="tables", mode="bmc", depth=1, cover_depth=1,
           workdir=tmp_path)
 
 
-@pytest.mark.parametrize("m,count_bits", [(4, 6), (8, 6), (12, 4), (16, 5)])
-def test_arbiter_contract(m, count_bits, tmp_path):
-    spec = ArbiterSpec(m=m, count_bits=count_bits)
-    check(spec, name=f"arbiter{m}", mode="bmc", depth=bmc_depth(spec),
+@pytest.mark.parametrize("m", [4, 8, 12, 16])
+def test_arbiter_contract_is_proved(m, tmp_path):
+    spec = ArbiterSpec(m=m, count_bits=16)
+    check(spec, name=f"arbiter{m}", mode="prove", depth=induction_depth(spec),
           cover_depth=bmc_depth(spec) + 6, workdir=tmp_path)
 
 
@@ -51,7 +57,7 @@ class OffByOneArbiter(WriteArbiter):
 
 
 def test_arbiter_with_an_off_by_one_offset_is_rejected(tmp_path):
-    spec = ArbiterSpec(OffByOneArbiter(4, count_bits=6))
+    spec = ArbiterSpec(OffByOneArbiter(4, count_bits=16))
     with pytest.raises(FormalFailed) as err:
         check(spec, name="arbiter_off_by_one", mode="bmc", depth=bmc_depth(spec),
               workdir=tmp_path)

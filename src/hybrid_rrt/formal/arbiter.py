@@ -5,7 +5,9 @@
 below it in the group (its offset) and the group's number of requests (its count), for
 k = 1 .. 6, every pattern (the inputs are free).
 
-:class:`ArbiterSpec`: ``m`` requesters that obey the stream rule (a request stays up until
+:class:`ArbiterSpec` (k-induction closes at a depth above the wait bound, with the proof
+invariants at the end, which pin the design's room, mode and walk registers to the ports'
+history): ``m`` requesters that obey the stream rule (a request stays up until
 granted, new ones come at will), any ``limit`` (constant, ``AnyConst``), ``clear`` at will.
 Asserted in every cycle:
 
@@ -83,7 +85,7 @@ class GroupTableSpec(Elaboratable):
 class ArbiterSpec(Elaboratable):
     """``dut``: a :class:`WriteArbiter` (default: one of ``m`` requesters, ``count_bits``)."""
 
-    def __init__(self, dut=None, *, m=4, count_bits=6):
+    def __init__(self, dut=None, *, m=4, count_bits=16):
         self.dut = dut if dut is not None else WriteArbiter(m, count_bits=count_bits)
         self.m = self.dut.m
 
@@ -175,6 +177,7 @@ class ArbiterSpec(Elaboratable):
         roomy = probed.signal("roomy")
         group = probed.signal("group")
         mod.d.comb += Assert(~roomy | (dut.count + 2 * n < limit), "invariant: roomy")
+        mod.d.comb += Assert(~in_round | was_walking, "invariant: a round follows a walk")
         with mod.If(probed.in_state("mode", "GRANT")):
             mod.d.comb += Assert(prev == 0, "invariant: nothing in flight in GRANT")
         with mod.If(probed.in_state("mode", "WALK")):
