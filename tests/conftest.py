@@ -23,11 +23,6 @@ if str(REPO) not in sys.path:           # boards/ and bench/ live at the reposit
     sys.path.insert(0, str(REPO))
 
 
-def pytest_configure(config):
-    # until pyproject.toml lists it
-    config.addinivalue_line("markers", "formal: a SymbiYosys proof (hybrid_rrt.formal)")
-
-
 def shared_map(folder, name):
     path = SHARED_MAPS / folder / name
     if not path.exists():
