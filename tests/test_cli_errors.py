@@ -418,3 +418,23 @@ def test_top_level_help_lists_every_bench_command(capsys):
         assert name in bench, name
     for name in cli.COMMANDS:
         assert f"    {name}" in text
+
+
+@pytest.mark.parametrize("argv", [["simulate", "--n", "2", "--m", "1", "--nodes", "20"],
+                                  ["simulate", "--sim", "icarus", "--m", "1", "--nodes", "20"],
+                                  ["bench", "core", "--nodes", "20"]])
+def test_a_missing_simulator_is_bad_input_before_any_work(monkeypatch, capsys, argv):
+    """No simulator: one error line naming it and why, exit 2, and nothing built."""
+    import hybrid_rrt.bench.core as bench_core
+    import hybrid_rrt.cli.simulate as s
+    from hybrid_rrt import sim
+
+    def no_work(*args, **kwargs):
+        raise AssertionError("work started")
+    monkeypatch.setattr(sim, "available", lambda name: (False, f"{name} is not installed"))
+    monkeypatch.setattr(s, "system_build", no_work)
+    monkeypatch.setattr(bench_core, "core_cycles", no_work)
+    assert main(argv) == 2
+    simulator = argv[argv.index("--sim") + 1] if "--sim" in argv else "verilator"
+    assert capsys.readouterr().err == (f"hybrid-rrt: error: --sim {simulator} cannot run here: "
+                                       f"{simulator} is not installed\n")

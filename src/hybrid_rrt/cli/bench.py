@@ -9,8 +9,8 @@ from ..planning.models import ARCHS
 from . import CliError
 from .common import (CORES, KINEMATICS_NAME, MAX_CAPACITY, NONNEG, OUTPUT_FOLDER, POSITIVE,
                      SYSTEM_NODES, _int_between, _type, add_kinematics_args, add_map_args,
-                     core_count, kinematics_name, list_of, m_value, print_json, progress,
-                     resolve_kinematics, resolve_map)
+                     check_simulator, core_count, kinematics_name, list_of, m_value,
+                     print_json, progress, resolve_kinematics, resolve_map)
 
 #: The bench commands, in help order, with their one-line help.
 BENCH_COMMANDS = {
@@ -162,6 +162,7 @@ def run_core(args):
     resolve_map(args, kin.dims)
     if args.n > 1 and args.cores > args.n:
         raise CliError(f"--cores {args.cores} exceeds --n {args.n}")
+    check_simulator(args.sim)
     sc = Scenario(map=args.map, kinematics=args.kinematics, nodes=args.nodes, grid=args.grid,
                   levels=args.levels, kinematics_params=params, n=args.n)
     if args.n > 1:

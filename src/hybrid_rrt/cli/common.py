@@ -208,6 +208,14 @@ def check_system_nodes(nodes):
                        f"count are 16 bits: at most {MAX_SYSTEM_NODES})")
 
 
+def check_simulator(name):
+    """The simulator a command runs must be installed (checked before any work starts)."""
+    from .. import sim
+    ok, reason = sim.available(name)
+    if not ok:
+        raise CliError(f"--sim {name} cannot run here: {reason}")
+
+
 @contextlib.contextmanager
 def progress(message):
     """Tell stderr a long step starts (``hybrid-rrt: <message>...``) and, when it ends, how long

@@ -6,7 +6,7 @@ import time
 from .. import sim
 from ..gateware.cordic import DEFAULT_UNROLL
 from ..sim.hdl import system_build
-from .common import print_json, progress as cli_progress
+from .common import check_simulator, print_json, progress as cli_progress
 from .design_args import add_design_args, resolve_hybrid, scenario_from
 
 _SIM_NAMES = {"verilator": "Verilator", "icarus": "Icarus Verilog"}
@@ -72,6 +72,7 @@ def simulate(scenario, arch, *, m=None, comb_cores=None, simulator="verilator", 
 def run(args):
     sc = scenario_from(args, system=True)       # even --arch core runs as a one-core system
     m, comb = resolve_hybrid(args, sc.plan())
+    check_simulator(args.sim)
     out = simulate(sc, args.arch, m=m, comb_cores=comb, simulator=args.sim, check=args.check,
                    unroll=args.unroll, waves=args.waves, progress=cli_progress)
     if args.json:
