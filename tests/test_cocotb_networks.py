@@ -27,11 +27,13 @@ def test_network_synthetic_producers(simulator, name, target):
     b, net = network_build(n, comb, sim=simulator, depth=512, fifo_depth=4)
     per = 60
     res = sim.run(b, "hybrid_rrt.sim.tb_network",
-                  args={"n": n, "target": target, "per_producer": per, "seed": n})
+                  args={"n": n, "ports": net.ports, "target": target, "per_producer": per,
+                        "seed": n})
     want = min(target, n * per)
     assert res.output["count"] == want
     assert sum(res.output["per_producer"]) == want
     assert min(res.output["per_producer"]) > 0
+    assert sum(res.output["monitored"]) == want and min(res.output["monitored"]) > 0
 
 
 SYSTEMS = [("hierarchical", None), ("combinatorial", None), ("hybrid", "half")]
@@ -60,3 +62,4 @@ def test_system_roadmap_matches_model_in_both_simulators(arch, m, n, target):
         cycles[simulator] = out["cycles"]
     assert cycles["verilator"] == cycles["icarus"], \
         f"Verilator and Icarus disagree on the cycle count: {cycles}"
+

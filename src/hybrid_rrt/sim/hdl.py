@@ -19,14 +19,54 @@ def core_build(cfg, *, sim, unroll=DEFAULT_UNROLL, core_bits=None, waves=False,
 
 
 def network_build(n, comb, *, sim, depth, fifo_depth=16, payload_bits=32):
-    """Build a :class:`~hybrid_rrt.gateware.system.WriteNetwork` of ``payload_bits`` records."""
+    """Build a :class:`~hybrid_rrt.gateware.system.WriteNetwork` of ``payload_bits`` records,
+    its ports unchanged plus taps of the roadmap's inputs (the network's output streams, inside
+    the design): ``tap{p}_valid``, ``tap{p}_ready``, ``tap{p}_payload`` for port ``p``, which a
+    testbench's stream-rule monitor reads. Returns ``(Build, WriteNetwork)``."""
     from amaranth import unsigned
 
     from ..gateware.system import WriteNetwork
     net = WriteNetwork(unsigned(payload_bits), n, comb=comb, depth=depth,
                        fifo_depth=fifo_depth)
     name = "write_network"
-    return build(emit_verilog(net, name), name, sim=sim), net
+    return build(emit_verilog(_Tapped(net, payload_bits), name), name, sim=sim), net
+
+
+class _Tapped:
+    """A component with ``net``'s members plus the taps (see :func:`network_build`)."""
+
+    def __new__(cls, net, payload_bits):
+        from amaranth import Module
+        from amaranth.lib import wiring
+        from amaranth.lib.wiring import Out
+
+        class Tapped(wiring.Component):
+            def __init__(self):
+                members = dict(net.signature.members)
+                for p in range(net.ports):
+                    members[f"tap{p}_valid"] = Out(1)
+                    members[f"tap{p}_ready"] = Out(1)
+                    members[f"tap{p}_payload"] = Out(payload_bits)
+                super().__init__(members)
+
+            def elaborate(self, platform):
+                m = Module()
+                m.submodules.net = net
+                for k in range(len(net.i)):
+                    m.d.comb += [net.i[k].valid.eq(self.i[k].valid),
+                                 net.i[k].payload.eq(self.i[k].payload),
+                                 self.i[k].ready.eq(net.i[k].ready)]
+                for name in ("target", "clear", "r_addr"):
+                    m.d.comb += getattr(net, name).eq(getattr(self, name))
+                for name in ("count", "full", "r_data", "settled", "writes"):
+                    m.d.comb += getattr(self, name).eq(getattr(net, name))
+                for p in range(net.ports):
+                    s = net.roadmap.i[p]
+                    m.d.comb += [getattr(self, f"tap{p}_valid").eq(s.valid),
+                                 getattr(self, f"tap{p}_ready").eq(s.ready),
+                                 getattr(self, f"tap{p}_payload").eq(s.payload)]
+                return m
+        return Tapped()
 
 
 def system_build(plan, arch, *, sim, m=None, comb_cores=None, unroll=DEFAULT_UNROLL, depth=None,

@@ -8,9 +8,16 @@ reached the roadmap exactly once, that each producer's records are a prefix of i
 order, and that the node counter equals the records stored (``target`` caps it). Once the
 roadmap is full the producers keep their offers standing, and the network must take none.
 
-Arguments (all required): ``n``, ``target``, ``per_producer``, ``seed`` (of the valid
-patterns; producer ``k`` uses ``seed * 1000 + k``). Output: ``count``, ``sent``, ``cycles``,
-``per_producer``, ``seed``.
+Stream-rule monitors (:func:`hybrid_rrt.sim.streams.cocotb_monitor`) watch every producer's
+stream and, through the taps :func:`hybrid_rrt.sim.hdl.network_build` adds, every stream the
+network delivers to the roadmap (the tree's output and the combinatorial inputs): valid and
+payload held until ready, on every cycle. The transfers they saw into the roadmap must equal
+the node counter, so a monitor that watched nothing fails too.
+
+Arguments (all required): ``n``, ``ports`` (the roadmap's inputs), ``target``,
+``per_producer``, ``seed`` (of the valid patterns; producer ``k`` uses ``seed * 1000 + k``).
+Output: ``count``, ``sent``, ``cycles``, ``per_producer``, ``seed``, ``monitored`` (transfers
+the roadmap-side monitors saw, per port).
 """
 
 import random
@@ -20,6 +27,7 @@ from cocotb.clock import Clock
 from cocotb.triggers import ClockCycles, ReadOnly, RisingEdge
 
 from . import read_roadmap, tb_args, tb_output
+from .streams import StreamRules, cocotb_monitor
 
 
 class Producer:
@@ -59,10 +67,19 @@ class Producer:
 
 @cocotb.test()
 async def network(dut):
-    args = tb_args(required=("n", "target", "per_producer", "seed"))
+    args = tb_args(required=("n", "ports", "target", "per_producer", "seed"))
     n, target, per, seed = args["n"], args["target"], args["per_producer"], args["seed"]
     dut._log.info(f"producer seed: {seed}")
     cocotb.start_soon(Clock(dut.clk, 10, unit="ns").start())
+    for k in range(n):
+        cocotb.start_soon(cocotb_monitor(
+            dut.clk, getattr(dut, f"i__{k}__valid"), getattr(dut, f"i__{k}__ready"),
+            getattr(dut, f"i__{k}__payload"), f"producer {k}", rst=dut.rst))
+    taps = [StreamRules(f"roadmap input {p}") for p in range(args["ports"])]
+    for p, rules in enumerate(taps):
+        cocotb.start_soon(cocotb_monitor(
+            dut.clk, getattr(dut, f"tap{p}_valid"), getattr(dut, f"tap{p}_ready"),
+            getattr(dut, f"tap{p}_payload"), rules.name, rst=dut.rst, rules=rules))
     dut.rst.value = 1
     dut.clear.value = 0
     dut.r_addr.value = 0
@@ -102,5 +119,7 @@ async def network(dut):
         assert mine == list(range(len(mine))), f"producer {p.k}: order or records lost"
         if count < target:
             assert len(mine) == p.sent, f"producer {p.k}: {p.sent} sent, {len(mine)} stored"
-    tb_output(count=count, sent=sent, cycles=cycle, seed=seed,
+    monitored = [r.transfers for r in taps]
+    assert sum(monitored) == count, f"the monitors saw {monitored} transfers, count {count}"
+    tb_output(count=count, sent=sent, cycles=cycle, seed=seed, monitored=monitored,
               per_producer=[sum(1 for v in got if v >> 16 == p.k) for p in producers])
