@@ -63,3 +63,28 @@ def test_system_roadmap_matches_model_in_both_simulators(arch, m, n, target):
     assert cycles["verilator"] == cycles["icarus"], \
         f"Verilator and Icarus disagree on the cycle count: {cycles}"
 
+
+@pytest.mark.sim
+@pytest.mark.parametrize("simulator", sim.SIMULATORS)
+def test_soak_scoreboard_is_exact_and_catches_each_mutant(simulator):
+    """The soak's code path (bench soak) at CI size: the N = 16 hybrid (M = 4: the tree, FIFOs,
+    POLLs and combinatorial ports at once) delivers 10^4 records exactly once and in order
+    under backpressure and roadmap restarts; a dropped record, a duplicated one and a producer
+    that changes its payload while waiting are each caught."""
+    from hybrid_rrt.bench.soak import soak
+    sim.require(simulator)
+    kw = dict(n=16, m=4, records=10_000, seed=7, stall=24, sim=simulator, depth=256,
+              chunk=2_000, opt="fast-build")
+    good = soak("hybrid", **kw)
+    assert good["ok"], {k: v for k, v in good.items() if k != "per_core"}
+    assert good["records"] == good["sent"] == 10_000 and good["fills"] >= 30
+    assert good["lost"] == good["duplicated"] == good["reordered"] == 0
+    assert good["misrouted"] == good["stream_rule_errors"] == 0 and good["stall_cycles"] > 0
+    assert min(c["in_order"] for c in good["per_core"]) == 625
+    kw["records"] = 2_000                # the mutants act at record quota / 2 of core 0
+    dropped = soak("hybrid", mutant=1, **kw)
+    assert not dropped["ok"] and dropped["lost"] == 1 and dropped["per_core"][0]["lost"] == 1
+    twice = soak("hybrid", mutant=2, **kw)
+    assert not twice["ok"] and twice["duplicated"] == 1 and twice["lost"] == 0
+    changed = soak("hybrid", mutant=3, **kw)
+    assert not changed["ok"] and changed["stream_rule_errors"] > 0
