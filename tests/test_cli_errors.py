@@ -145,6 +145,24 @@ CATALOGUE = [
                                   "0.2"], "--max-turn does not apply to quadcopter"),
     ("bench-core-3d-map-ground-robot", ["bench", "core", "--map", "map2-3d"],
      "'map2-3d' is 3-D"),
+    # bench soak
+    ("bench-soak-unknown-network", ["bench", "soak", "--network", "ring"], "'ring'"),
+    ("bench-soak-network-repeated", ["bench", "soak", "--network", "hybrid,hybrid"],
+     "argument --network"),
+    ("bench-soak-n-one", ["bench", "soak", "--n", "1"], "argument --n"),
+    ("bench-soak-n-beyond-core-field", ["bench", "soak", "--n", "64"], "'64'"),
+    ("bench-soak-m-zero", ["bench", "soak", "--m", "0"], "argument --m"),
+    ("bench-soak-m-is-n", ["bench", "soak", "--n", "8", "--m", "8"],
+     "--m 8 must be between 1 and --n 8 - 1"),
+    ("bench-soak-records-zero", ["bench", "soak", "--records", "0"], "argument --records"),
+    ("bench-soak-records-beyond-seq", ["bench", "soak", "--records", "200000000"],
+     "'200000000'"),
+    ("bench-soak-fewer-records-than-cores", ["bench", "soak", "--records", "10"],
+     "--records 10 is fewer than --n 16"),
+    ("bench-soak-stall-256", ["bench", "soak", "--stall", "256"], "argument --stall"),
+    ("bench-soak-depth-small", ["bench", "soak", "--depth", "8"], "argument --depth"),
+    ("bench-soak-unknown-sim", ["bench", "soak", "--sim", "xsim"], "argument --sim"),
+    ("bench-soak-out-is-file", ["bench", "soak", "--out", "{tmp}/afile"], "is not a folder"),
     # bench ompl
     ("bench-ompl-nodes-one", ["bench", "ompl", "--nodes", "1"], "argument --nodes"),
     ("bench-ompl-unknown-kinematics", ["bench", "ompl", "--kinematics", "boat"], "'boat'"),
@@ -225,6 +243,7 @@ def workdir(tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
     import hybrid_rrt.bench.core
     import hybrid_rrt.bench.ompl_baseline
+    import hybrid_rrt.bench.soak
     import hybrid_rrt.bench.sweep
     import hybrid_rrt.cli.explore
     import hybrid_rrt.cli.generate
@@ -238,6 +257,7 @@ def workdir(tmp_path, monkeypatch):
                       (hybrid_rrt.cli.explore, "explore"),
                       (hybrid_rrt.bench.core, "core_cycles"),
                       (hybrid_rrt.bench.sweep, "sweep"),
+                      (hybrid_rrt.bench.soak, "soak"),
                       (hybrid_rrt.bench.ompl_baseline, "run"),
                       (hybrid_rrt.plot, "draw_map"),
                       (hybrid_rrt.zedboard, "write_tree")):
@@ -257,7 +277,7 @@ def test_catalogue_is_large_and_covers_every_command():
     for name in cli.COMMANDS:
         if name != "bench":
             assert (name,) in commands, name
-    for name in ("core", "ompl", "sweep", "networks", "paper-table"):
+    for name in ("core", "ompl", "sweep", "networks", "paper-table", "soak"):
         assert ("bench", name) in commands, name
 
 
@@ -414,7 +434,7 @@ def test_top_level_help_lists_every_bench_command(capsys):
     assert main(["--help"]) == 0
     text = capsys.readouterr().out
     bench = next(line for line in text.splitlines() if line.strip().startswith("bench"))
-    for name in ("core", "ompl", "sweep", "networks", "paper-table"):
+    for name in ("core", "ompl", "sweep", "networks", "paper-table", "soak"):
         assert name in bench, name
     for name in cli.COMMANDS:
         assert f"    {name}" in text
@@ -422,10 +442,12 @@ def test_top_level_help_lists_every_bench_command(capsys):
 
 @pytest.mark.parametrize("argv", [["simulate", "--n", "2", "--m", "1", "--nodes", "20"],
                                   ["simulate", "--sim", "icarus", "--m", "1", "--nodes", "20"],
-                                  ["bench", "core", "--nodes", "20"]])
+                                  ["bench", "core", "--nodes", "20"],
+                                  ["bench", "soak", "--records", "100"]])
 def test_a_missing_simulator_is_bad_input_before_any_work(monkeypatch, capsys, argv):
     """No simulator: one error line naming it and why, exit 2, and nothing built."""
     import hybrid_rrt.bench.core as bench_core
+    import hybrid_rrt.bench.soak as bench_soak
     import hybrid_rrt.cli.simulate as s
     from hybrid_rrt import sim
 
@@ -434,6 +456,7 @@ def test_a_missing_simulator_is_bad_input_before_any_work(monkeypatch, capsys, a
     monkeypatch.setattr(sim, "available", lambda name: (False, f"{name} is not installed"))
     monkeypatch.setattr(s, "system_build", no_work)
     monkeypatch.setattr(bench_core, "core_cycles", no_work)
+    monkeypatch.setattr(bench_soak, "soak", no_work)
     assert main(argv) == 2
     simulator = argv[argv.index("--sim") + 1] if "--sim" in argv else "verilator"
     assert capsys.readouterr().err == (f"hybrid-rrt: error: --sim {simulator} cannot run here: "

@@ -19,6 +19,7 @@ BENCH_COMMANDS = {
     "sweep": "a user's scenario: archs x N x M x seeds",
     "networks": "each architecture at N = 1, 4, 16, 32, 64 on one map",
     "paper-table": "the paper's table: 3 maps x 3 robots x N x archs",
+    "soak": "10^6 records through each write network: 0 lost, duplicated, reordered",
 }
 
 
@@ -43,6 +44,36 @@ M_LIST = list_of(m_value, "M values")
 MAP_LIST = list_of(_map_name, "maps")
 KINEMATICS_LIST = list_of(kinematics_name, "robots")
 CORE_NODES = _type(_core_nodes, "tree size")
+
+
+def _soak_network(text):
+    from ..bench.soak import NETWORKS
+    if text not in NETWORKS:
+        raise CliError(f"unknown network {text!r}; choose from {', '.join(NETWORKS)}")
+    return text
+
+
+def _soak_inputs(text):
+    return _int_between(text, 2, 63, " (the soak's records carry a 6-bit core number)")
+
+
+def _soak_records(text):
+    return _int_between(text, 1, 100_000_000, " (a core numbers its records in 26 bits)")
+
+
+def _soak_stall(text):
+    return _int_between(text, 0, 255, " (cycles in 256 that start a stall)")
+
+
+def _soak_depth(text):
+    return _int_between(text, 16, 65535, " (records the roadmap holds before it restarts)")
+
+
+SOAK_NETWORKS = list_of(_soak_network, "networks")
+SOAK_INPUTS = _type(_soak_inputs, "input count")
+SOAK_RECORDS = _type(_soak_records, "record count")
+SOAK_STALL = _type(_soak_stall, "stall rate")
+SOAK_DEPTH = _type(_soak_depth, "roadmap depth")
 
 
 def register(sub):
@@ -84,6 +115,39 @@ def register(sub):
     from ..bench.ompl_baseline import add_arguments as add_ompl_arguments
     add_ompl_arguments(o)
     o.set_defaults(func=run_ompl)
+
+    k = bsub.add_parser(
+        "soak", help=BENCH_COMMANDS["soak"],
+        description="Push records through each write network in the simulator, with "
+                    "stream-rule producers (random idle gaps and bursts), random backpressure "
+                    "from the roadmap's target, a roadmap that restarts (clear) at every fill, "
+                    "and a scoreboard per core in the simulated design; reports lost, "
+                    "duplicated and reordered records and the records per second simulated. "
+                    "Exit status 1 if any count is not zero.")
+    k.add_argument("--network", type=SOAK_NETWORKS, default=["hierarchical", "combinatorial",
+                                                             "hybrid"],
+                   help="networks, comma-separated (default: "
+                        "hierarchical,combinatorial,hybrid)")
+    k.add_argument("--n", type=SOAK_INPUTS, default=16,
+                   help="inputs (cores), 2 to 63 (default: %(default)s)")
+    k.add_argument("--m", type=POSITIVE, default=None,
+                   help="the hybrid's combinatorial inputs, 1 to N - 1, spread evenly "
+                        "(default: N / 4)")
+    k.add_argument("--records", type=SOAK_RECORDS, default=1_000_000,
+                   help="records per network, split evenly over the cores "
+                        "(default: %(default)s)")
+    k.add_argument("--stall", type=SOAK_STALL, default=16,
+                   help="backpressure: in how many cycles of 256 a stall of 1-16 cycles "
+                        "starts, 0 to 255 (default: %(default)s)")
+    k.add_argument("--depth", type=SOAK_DEPTH, default=1024,
+                   help="roadmap depth: records per fill (default: %(default)s)")
+    k.add_argument("--seed", type=NONNEG, default=1, help="stimulus seed (default: 1)")
+    k.add_argument("--sim", choices=("verilator", "icarus"), default="verilator",
+                   help="simulator (default: %(default)s)")
+    k.add_argument("--out", metavar="DIR", type=OUTPUT_FOLDER,
+                   help="also write the result as JSON into this folder")
+    k.add_argument("--json", action="store_true", help="print one JSON object")
+    k.set_defaults(func=run_soak)
 
     for name in ("sweep", "networks", "paper-table"):
         s = bsub.add_parser(name, help=BENCH_COMMANDS[name])
@@ -210,6 +274,44 @@ def run_core(args):
               f"{r['bram18']} RAMB18 + {r['bram36']} RAMB36, longest path {r['logic_levels']} "
               f"cells; LUT x cycles per node {out['lut_x_cycles_per_node']}")
     return 0
+
+
+def run_soak(args):
+    from ..bench.soak import soak
+    m = args.m if args.m is not None else max(1, args.n // 4)
+    if "hybrid" in args.network and not 0 < m < args.n:
+        raise CliError(f"--m {m} must be between 1 and --n {args.n} - 1 for the hybrid")
+    if args.records < args.n:
+        raise CliError(f"--records {args.records} is fewer than --n {args.n}: every core "
+                       "needs a record")
+    check_simulator(args.sim)
+    t0 = time.perf_counter()
+    runs = []
+    for arch in args.network:
+        with progress(f"soak: {args.records} records through the {arch} network, "
+                      f"N = {args.n}{f', M = {m}' if arch == 'hybrid' else ''}, in "
+                      f"{args.sim}"):
+            runs.append(soak(arch, n=args.n, m=m if arch == "hybrid" else None,
+                             records=args.records, seed=args.seed, stall=args.stall,
+                             sim=args.sim, depth=args.depth))
+    out = {"runs": runs, "ok": all(r["ok"] for r in runs),
+           "wall_seconds": round(time.perf_counter() - t0, 1)}
+    if args.out:
+        os.makedirs(args.out, exist_ok=True)
+        with open(os.path.join(args.out, f"soak-n{args.n}-{args.sim}.json"), "w") as f:
+            json.dump(out, f, indent=1)
+    if args.json:
+        print_json(out)
+    else:
+        for r in runs:
+            print(f"{r['network']:13s} N={r['n']} M={r['m']:<2d} {r['records']} records in "
+                  f"{r['cycles']} cycles ({r['fills']} fills): lost {r['lost']}, duplicated "
+                  f"{r['duplicated']}, reordered {r['reordered']}, misrouted "
+                  f"{r['misrouted']}, stream-rule errors {r['stream_rule_errors']}; "
+                  f"{r['records_per_second']} records/s in {r['run_seconds']} s "
+                  f"(build {r['build_seconds']} s)")
+        print(f"{'all exact' if out['ok'] else 'FAILED'} in {out['wall_seconds']} s")
+    return 0 if out["ok"] else 1
 
 
 def _specs(args):
