@@ -64,27 +64,41 @@ def test_system_roadmap_matches_model_in_both_simulators(arch, m, n, target):
         f"Verilator and Icarus disagree on the cycle count: {cycles}"
 
 
+SOAK = dict(n=16, m=4, seed=7, stall=24, depth=256, chunk=2_000, opt="fast-build")
+
+
 @pytest.mark.sim
 @pytest.mark.parametrize("simulator", sim.SIMULATORS)
-def test_soak_scoreboard_is_exact_and_catches_each_mutant(simulator):
-    """The soak's code path (bench soak) at CI size: the N = 16 hybrid (M = 4: the tree, FIFOs,
-    POLLs and combinatorial ports at once) delivers 10^4 records exactly once and in order
-    under backpressure and roadmap restarts; a dropped record, a duplicated one and a producer
-    that changes its payload while waiting are each caught."""
+@pytest.mark.parametrize("network", ["hierarchical", "combinatorial", "hybrid"])
+def test_soak_scoreboard_is_exact(simulator, network):
+    """The soak's code path (bench soak) at CI size: each N = 16 network (the hybrid at M = 4)
+    delivers 10^4 records exactly once and in order under idle gaps, target stalls and roadmap
+    restarts, with the stream rule held on every roadmap input."""
     from hybrid_rrt.bench.soak import soak
     sim.require(simulator)
-    kw = dict(n=16, m=4, records=10_000, seed=7, stall=24, sim=simulator, depth=256,
-              chunk=2_000, opt="fast-build")
-    good = soak("hybrid", **kw)
+    good = soak(network, records=10_000, sim=simulator,
+                **{**SOAK, "m": SOAK["m"] if network == "hybrid" else None})
     assert good["ok"], {k: v for k, v in good.items() if k != "per_core"}
     assert good["records"] == good["sent"] == 10_000 and good["fills"] >= 30
     assert good["lost"] == good["duplicated"] == good["reordered"] == 0
     assert good["misrouted"] == good["stream_rule_errors"] == 0 and good["stall_cycles"] > 0
-    assert min(c["in_order"] for c in good["per_core"]) == 625
-    kw["records"] = 2_000                # the mutants act at record quota / 2 of core 0
+    assert [c["in_order"] for c in good["per_core"]] == [625] * 16
+
+
+@pytest.mark.sim
+@pytest.mark.parametrize("simulator", sim.SIMULATORS)
+def test_soak_scoreboard_catches_each_mutant(simulator):
+    """The same harness (hybrid N = 16, M = 4, 2,000 records) with each mutant: a dropped
+    record, a duplicated one and a producer that changes its payload while waiting are each
+    caught, so the zero counts above can fail."""
+    from hybrid_rrt.bench.soak import soak
+    sim.require(simulator)
+    kw = dict(records=2_000, sim=simulator, **SOAK)
     dropped = soak("hybrid", mutant=1, **kw)
     assert not dropped["ok"] and dropped["lost"] == 1 and dropped["per_core"][0]["lost"] == 1
+    assert dropped["duplicated"] == 0
     twice = soak("hybrid", mutant=2, **kw)
     assert not twice["ok"] and twice["duplicated"] == 1 and twice["lost"] == 0
+    assert twice["per_core"][0]["duplicated"] == 1
     changed = soak("hybrid", mutant=3, **kw)
     assert not changed["ok"] and changed["stream_rule_errors"] > 0
