@@ -102,3 +102,21 @@ def test_soak_scoreboard_catches_each_mutant(simulator):
     assert twice["per_core"][0]["duplicated"] == 1
     changed = soak("hybrid", mutant=3, **kw)
     assert not changed["ok"] and changed["stream_rule_errors"] > 0
+
+
+@pytest.mark.sim
+@pytest.mark.parametrize("simulator", sim.SIMULATORS)
+def test_soak_catches_a_broken_network(simulator):
+    """A design-side mutant: the hierarchical network built with the POLL that acknowledges
+    both children on a collision (the formal tests' DroppingPoll) loses records, and the soak
+    says so."""
+    from unittest import mock
+
+    from test_formal_poll import DroppingPoll
+
+    from hybrid_rrt.bench.soak import soak
+    from hybrid_rrt.gateware import hierarchy
+    sim.require(simulator)
+    with mock.patch.object(hierarchy, "Poll", DroppingPoll):
+        broken = soak("hierarchical", records=2_000, sim=simulator, **{**SOAK, "m": None})
+    assert not broken["ok"] and broken["lost"] > 0 and broken["records"] < broken["sent"]
