@@ -64,7 +64,8 @@ def test_system_roadmap_matches_model_in_both_simulators(arch, m, n, target):
         f"Verilator and Icarus disagree on the cycle count: {cycles}"
 
 
-SOAK = dict(n=16, m=4, seed=7, stall=24, depth=256, chunk=2_000, opt="fast-build")
+SOAK = {"n": 16, "m": 4, "seed": 7, "stall": 24, "depth": 256, "chunk": 2_000,
+        "opt": "fast-build"}
 
 
 @pytest.mark.sim
@@ -93,7 +94,7 @@ def test_soak_scoreboard_catches_each_mutant(simulator):
     caught, so the zero counts above can fail."""
     from hybrid_rrt.bench.soak import soak
     sim.require(simulator)
-    kw = dict(records=2_000, sim=simulator, **SOAK)
+    kw = {"records": 2_000, "sim": simulator, **SOAK}
     dropped = soak("hybrid", mutant=1, **kw)
     assert not dropped["ok"] and dropped["lost"] == 1 and dropped["per_core"][0]["lost"] == 1
     assert dropped["duplicated"] == 0

@@ -40,7 +40,7 @@ def soak(arch, *, n, m=None, records, seed, stall, sim, depth=1024, fifo_depth=1
     comb = network_inputs(arch, n, m)
     quota = -(-records // n)
     t0 = time.perf_counter()
-    b, h = soak_build(n, comb, sim=sim, depth=depth, fifo_depth=fifo_depth, opt=opt)
+    b, _ = soak_build(n, comb, sim=sim, depth=depth, fifo_depth=fifo_depth, opt=opt)
     t1 = time.perf_counter()
     res = simmod.run(b, "hybrid_rrt.sim.tb_soak", timeout_s=timeout_s,
                      args={"n": n, "quota": quota, "seed": seed, "stall": stall,

@@ -44,7 +44,7 @@ from amaranth import Cat, Const, Module, Mux, Signal, unsigned
 from amaranth.lib import wiring
 from amaranth.lib.wiring import In, Out
 
-__all__ = ["SoakHarness", "SEQ_BITS", "CORE_BITS", "soak_build", "TOP"]
+__all__ = ["CORE_BITS", "SEQ_BITS", "TOP", "SoakHarness", "soak_build"]
 
 SEQ_BITS = 26
 CORE_BITS = 6
