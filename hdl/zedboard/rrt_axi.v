@@ -8364,8 +8364,8 @@ module \rrt_axi.system (rst, \start$74 , busy, r_data, r_addr, \soft , target, \
     .nodes__payload(i__0__payload),
     .nodes__ready(nodes__ready),
     .nodes__valid(i__0__valid),
-    .\port$2267$0 (\$23 ),
-    .\port$2271$0 (\$24 ),
+    .\port$2270$0 (\$23 ),
+    .\port$2274$0 (\$24 ),
     .rst(rst),
     .\soft (\soft ),
     .start(start),
@@ -8380,8 +8380,8 @@ module \rrt_axi.system (rst, \start$74 , busy, r_data, r_addr, \soft , target, \
     .nodes__payload(i__1__payload),
     .nodes__ready(\nodes__ready$12 ),
     .nodes__valid(i__1__valid),
-    .\port$3706$0 (\$25 ),
-    .\port$3710$0 (\$26 ),
+    .\port$3712$0 (\$25 ),
+    .\port$3716$0 (\$26 ),
     .rst(rst),
     .\soft (\soft ),
     .start(\start$77 ),
@@ -8396,8 +8396,8 @@ module \rrt_axi.system (rst, \start$74 , busy, r_data, r_addr, \soft , target, \
     .nodes__payload(i__2__payload),
     .nodes__ready(\nodes__ready$20 ),
     .nodes__valid(i__2__valid),
-    .\port$5145$0 (\$27 ),
-    .\port$5149$0 (\$28 ),
+    .\port$5154$0 (\$27 ),
+    .\port$5158$0 (\$28 ),
     .rst(rst),
     .\soft (\soft ),
     .start(\start$79 ),
@@ -8412,8 +8412,8 @@ module \rrt_axi.system (rst, \start$74 , busy, r_data, r_addr, \soft , target, \
     .nodes__payload(i__3__payload),
     .nodes__ready(\nodes__ready$28 ),
     .nodes__valid(i__3__valid),
-    .\port$6584$0 (\$29 ),
-    .\port$6588$0 (\$30 ),
+    .\port$6596$0 (\$29 ),
+    .\port$6600$0 (\$30 ),
     .rst(rst),
     .\soft (\soft ),
     .start(\start$81 ),
@@ -8421,10 +8421,10 @@ module \rrt_axi.system (rst, \start$74 , busy, r_data, r_addr, \soft , target, \
   );
   \rrt_axi.system.map0  map0 (
     .clk(clk),
-    .\port$2267$0 (\$23 ),
-    .\port$2271$0 (\$24 ),
-    .\port$3706$0 (\$25 ),
-    .\port$3710$0 (\$26 ),
+    .\port$2270$0 (\$23 ),
+    .\port$2274$0 (\$24 ),
+    .\port$3712$0 (\$25 ),
+    .\port$3716$0 (\$26 ),
     .port0__data(map__data),
     .port1__data(\map__data$40 ),
     .rd__en(port0__en),
@@ -8433,10 +8433,10 @@ module \rrt_axi.system (rst, \start$74 , busy, r_data, r_addr, \soft , target, \
   );
   \rrt_axi.system.map1  map1 (
     .clk(clk),
-    .\port$5145$0 (\$27 ),
-    .\port$5149$0 (\$28 ),
-    .\port$6584$0 (\$29 ),
-    .\port$6588$0 (\$30 ),
+    .\port$5154$0 (\$27 ),
+    .\port$5158$0 (\$28 ),
+    .\port$6596$0 (\$29 ),
+    .\port$6600$0 (\$30 ),
     .port0__data(\map__data$46 ),
     .port1__data(\map__data$52 ),
     .rd__en(\port0__en$48 ),
@@ -8889,7 +8889,7 @@ module \rrt_axi.system (rst, \start$74 , busy, r_data, r_addr, \soft , target, \
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2267$0 , \port$2271$0 , map_data, \soft , \config , stop, nodes__payload, nodes__valid, \done$81 , map__en, clk);
+module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2270$0 , \port$2274$0 , map_data, \soft , \config , stop, nodes__payload, nodes__valid, \done$81 , map__en, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$3  = 0;
   input rst;
   wire rst;
@@ -8897,10 +8897,10 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2267$0 , \port$227
   wire start;
   input nodes__ready;
   wire nodes__ready;
-  output [6:0] \port$2267$0 ;
-  wire [6:0] \port$2267$0 ;
-  output [6:0] \port$2271$0 ;
-  wire [6:0] \port$2271$0 ;
+  output [6:0] \port$2270$0 ;
+  wire [6:0] \port$2270$0 ;
+  output [6:0] \port$2274$0 ;
+  wire [6:0] \port$2274$0 ;
   input map_data;
   wire map_data;
   input \soft ;
@@ -9342,8 +9342,8 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2267$0 , \port$227
     .map_en(map__en),
     .p0(p0),
     .p1(p1),
-    .\port$2267$0 (\$117 ),
-    .\port$2271$0 (\$118 ),
+    .\port$2270$0 (\$117 ),
+    .\port$2274$0 (\$118 ),
     .rst(rst),
     .\soft (\soft ),
     .start(\start$70 )
@@ -9354,7 +9354,7 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2267$0 , \port$227
     .init(init),
     .\new (\new ),
     .node(node),
-    .\port$6800$320 (\config [367:320]),
+    .\port$6812$320 (\config [367:320]),
     .ready(\ready$65 ),
     .rst(rst),
     .sample(sample),
@@ -9364,7 +9364,7 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2267$0 , \port$227
   \rrt_axi.system.core0.sampler  sampler (
     .clk(clk),
     .load(load),
-    .\port$6800$112 (\config [319:112]),
+    .\port$6812$112 (\config [319:112]),
     .rst(rst),
     .sample__payload(q_sample),
     .sample__ready(sample__ready),
@@ -10555,8 +10555,8 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2267$0 , \port$227
   assign pend_state = ins_state;
   assign c_state = ins_state;
   assign pend_index = c_index;
-  assign \port$2267$0  = \$117 ;
-  assign \port$2271$0  = \$118 ;
+  assign \port$2270$0  = \$117 ;
+  assign \port$2274$0  = \$118 ;
   assign \config.seed  = \config [31:0];
   assign \config.start  = \config [111:32];
   assign \config.start.x  = \config [63:32];
@@ -10650,14 +10650,14 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2267$0 , \port$227
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core0.col (rst, \port$2267$0 , \port$2271$0 , map_data, \soft , p0, p1, start, map_en, done, free, clk);
+module \rrt_axi.system.core0.col (rst, \port$2270$0 , \port$2274$0 , map_data, \soft , p0, p1, start, map_en, done, free, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$4  = 0;
   input rst;
   wire rst;
-  output [6:0] \port$2267$0 ;
-  wire [6:0] \port$2267$0 ;
-  output [6:0] \port$2271$0 ;
-  wire [6:0] \port$2271$0 ;
+  output [6:0] \port$2270$0 ;
+  wire [6:0] \port$2270$0 ;
+  output [6:0] \port$2274$0 ;
+  wire [6:0] \port$2274$0 ;
   input map_data;
   wire map_data;
   input \soft ;
@@ -11366,8 +11366,8 @@ module \rrt_axi.system.core0.col (rst, \port$2267$0 , \port$2271$0 , map_data, \
   assign nc0 = \$26 [8:0];
   assign nc1 = \$30 [8:0];
   assign map_addr = { \$30 [6:0], \$26 [6:0] };
-  assign \port$2267$0  = \$26 [6:0];
-  assign \port$2271$0  = \$30 [6:0];
+  assign \port$2270$0  = \$26 [6:0];
+  assign \port$2274$0  = \$30 [6:0];
   assign \p0[0]  = p0[31:0];
   assign \p0[1]  = p0[63:32];
   assign \p1[0]  = p1[31:0];
@@ -11394,14 +11394,14 @@ module \rrt_axi.system.core0.col (rst, \port$2267$0 , \port$2271$0 , map_data, \
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core0.ext (rst, \soft , \port$6800$320 , init, start, sample, node, ready, \done$28 , \new , clk);
+module \rrt_axi.system.core0.ext (rst, \soft , \port$6812$320 , init, start, sample, node, ready, \done$28 , \new , clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$5  = 0;
   input rst;
   wire rst;
   input \soft ;
   wire \soft ;
-  input [47:0] \port$6800$320 ;
-  wire [47:0] \port$6800$320 ;
+  input [47:0] \port$6812$320 ;
+  wire [47:0] \port$6812$320 ;
   input init;
   wire init;
   input start;
@@ -11549,44 +11549,44 @@ module \rrt_axi.system.core0.ext (rst, \soft , \port$6800$320 , init, start, sam
   assign \$29  = $signed(angle) - $signed(node[79:64]);
   assign \$30  = \$26  ? \$28  : { \$29 [16], \$29  };
   assign \$31  = \$22  ? \$24  : \$30 ;
-  assign \$32  = $signed(dth) > $signed(\port$6800$320 [47:32]);
-  assign \$33  = - $signed(\port$6800$320 [47:32]);
+  assign \$32  = $signed(dth) > $signed(\port$6812$320 [47:32]);
+  assign \$33  = - $signed(\port$6812$320 [47:32]);
   assign \$34  = $signed(dth) < $signed(\$33 );
-  assign \$35  = - $signed(\port$6800$320 [47:32]);
+  assign \$35  = - $signed(\port$6812$320 [47:32]);
   assign \$36  = \$34  ? \$35  : { dth[15], dth };
-  assign \$37  = \$32  ? { \port$6800$320 [47], \port$6800$320 [47:32] } : \$36 ;
+  assign \$37  = \$32  ? { \port$6812$320 [47], \port$6812$320 [47:32] } : \$36 ;
   assign \$38  = $signed(node[79:64]) + $signed(\$37 );
   assign \$39  = $signed(\$38 ) > $signed(16'h6488);
-  assign \$40  = $signed(dth) > $signed(\port$6800$320 [47:32]);
-  assign \$41  = - $signed(\port$6800$320 [47:32]);
+  assign \$40  = $signed(dth) > $signed(\port$6812$320 [47:32]);
+  assign \$41  = - $signed(\port$6812$320 [47:32]);
   assign \$42  = $signed(dth) < $signed(\$41 );
-  assign \$43  = - $signed(\port$6800$320 [47:32]);
+  assign \$43  = - $signed(\port$6812$320 [47:32]);
   assign \$44  = \$42  ? \$43  : { dth[15], dth };
-  assign \$45  = \$40  ? { \port$6800$320 [47], \port$6800$320 [47:32] } : \$44 ;
+  assign \$45  = \$40  ? { \port$6812$320 [47], \port$6812$320 [47:32] } : \$44 ;
   assign \$46  = $signed(node[79:64]) + $signed(\$45 );
   assign \$47  = $signed(\$46 ) - $signed(17'h0c910);
-  assign \$48  = $signed(dth) > $signed(\port$6800$320 [47:32]);
-  assign \$49  = - $signed(\port$6800$320 [47:32]);
+  assign \$48  = $signed(dth) > $signed(\port$6812$320 [47:32]);
+  assign \$49  = - $signed(\port$6812$320 [47:32]);
   assign \$50  = $signed(dth) < $signed(\$49 );
-  assign \$51  = - $signed(\port$6800$320 [47:32]);
+  assign \$51  = - $signed(\port$6812$320 [47:32]);
   assign \$52  = \$50  ? \$51  : { dth[15], dth };
-  assign \$53  = \$48  ? { \port$6800$320 [47], \port$6800$320 [47:32] } : \$52 ;
+  assign \$53  = \$48  ? { \port$6812$320 [47], \port$6812$320 [47:32] } : \$52 ;
   assign \$54  = $signed(node[79:64]) + $signed(\$53 );
   assign \$55  = $signed(\$54 ) < $signed(16'h9b78);
-  assign \$56  = $signed(dth) > $signed(\port$6800$320 [47:32]);
-  assign \$57  = - $signed(\port$6800$320 [47:32]);
+  assign \$56  = $signed(dth) > $signed(\port$6812$320 [47:32]);
+  assign \$57  = - $signed(\port$6812$320 [47:32]);
   assign \$58  = $signed(dth) < $signed(\$57 );
-  assign \$59  = - $signed(\port$6800$320 [47:32]);
+  assign \$59  = - $signed(\port$6812$320 [47:32]);
   assign \$60  = \$58  ? \$59  : { dth[15], dth };
-  assign \$61  = \$56  ? { \port$6800$320 [47], \port$6800$320 [47:32] } : \$60 ;
+  assign \$61  = \$56  ? { \port$6812$320 [47], \port$6812$320 [47:32] } : \$60 ;
   assign \$62  = $signed(node[79:64]) + $signed(\$61 );
   assign \$63  = $signed(\$62 ) + $signed(17'h0c910);
-  assign \$64  = $signed(dth) > $signed(\port$6800$320 [47:32]);
-  assign \$65  = - $signed(\port$6800$320 [47:32]);
+  assign \$64  = $signed(dth) > $signed(\port$6812$320 [47:32]);
+  assign \$65  = - $signed(\port$6812$320 [47:32]);
   assign \$66  = $signed(dth) < $signed(\$65 );
-  assign \$67  = - $signed(\port$6800$320 [47:32]);
+  assign \$67  = - $signed(\port$6812$320 [47:32]);
   assign \$68  = \$66  ? \$67  : { dth[15], dth };
-  assign \$69  = \$64  ? { \port$6800$320 [47], \port$6800$320 [47:32] } : \$68 ;
+  assign \$69  = \$64  ? { \port$6812$320 [47], \port$6812$320 [47:32] } : \$68 ;
   assign \$70  = $signed(node[79:64]) + $signed(\$69 );
   assign \$71  = \$55  ? \$63  : { \$70 [17], \$70  };
   assign \$72  = \$39  ? \$47  : \$71 ;
@@ -11639,10 +11639,10 @@ module \rrt_axi.system.core0.ext (rst, \soft , \port$6800$320 , init, start, sam
   );
   \rrt_axi.system.core0.ext.pre  pre (
     .a(\$82 ),
-    .\a$11 (\port$6800$320 [13:0]),
+    .\a$11 (\port$6812$320 [13:0]),
     .clk(clk),
     .done(\done$29 ),
-    .\port$7264$0 (\$83 ),
+    .\port$7278$0 (\$83 ),
     .rst(rst),
     .\soft (\soft ),
     .start(\start$8 )
@@ -11988,11 +11988,11 @@ module \rrt_axi.system.core0.ext (rst, \soft , \port$6800$320 , init, start, sam
       \$81  = 80'h00000000000000000000;
     end
   end
-  assign a = \port$6800$320 [13:0];
-  assign step = \port$6800$320 [31:0];
+  assign a = \port$6812$320 [13:0];
+  assign step = \port$6812$320 [31:0];
   assign b = 17'h136ea;
   assign p = { \$83 , \$82  };
-  assign max_turn = \port$6800$320 [47:32];
+  assign max_turn = \port$6812$320 [47:32];
   assign \sample[0]  = sample[31:0];
   assign \sample[1]  = sample[63:32];
   assign \node.x  = node[31:0];
@@ -12664,7 +12664,7 @@ module \rrt_axi.system.core0.ext.cordic (rst, angle, x_out, y_out, \soft , start
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core0.ext.pre (rst, \soft , \a$11 , start, a, \port$7264$0 , done, clk);
+module \rrt_axi.system.core0.ext.pre (rst, \soft , \a$11 , start, a, \port$7278$0 , done, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$7  = 0;
   input rst;
   wire rst;
@@ -12676,8 +12676,8 @@ module \rrt_axi.system.core0.ext.pre (rst, \soft , \a$11 , start, a, \port$7264$
   wire start;
   output [13:0] a;
   reg [13:0] a = 14'h0000;
-  output [16:0] \port$7264$0 ;
-  wire [16:0] \port$7264$0 ;
+  output [16:0] \port$7278$0 ;
+  wire [16:0] \port$7278$0 ;
   output done;
   reg done = 1'h0;
   input clk;
@@ -12874,7 +12874,7 @@ module \rrt_axi.system.core0.ext.pre (rst, \soft , \a$11 , start, a, \port$7264$
   end
   assign p = { acc[16:0], a };
   assign b = 17'h136ea;
-  assign \port$7264$0  = acc[16:0];
+  assign \port$7278$0  = acc[16:0];
   assign \$1  = { b1, 1'h0 };
   assign \$6  = fsm_state;
   assign \$7  = 18'h26dd4;
@@ -12883,7 +12883,7 @@ module \rrt_axi.system.core0.ext.pre (rst, \soft , \a$11 , start, a, \port$7264$
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core0.sampler (rst, \soft , seed, \port$6800$112 , sample__ready, load, sample__payload, sample__valid, clk);
+module \rrt_axi.system.core0.sampler (rst, \soft , seed, \port$6812$112 , sample__ready, load, sample__payload, sample__valid, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$8  = 0;
   input rst;
   wire rst;
@@ -12891,8 +12891,8 @@ module \rrt_axi.system.core0.sampler (rst, \soft , seed, \port$6800$112 , sample
   wire \soft ;
   input [31:0] seed;
   wire [31:0] seed;
-  input [207:0] \port$6800$112 ;
-  wire [207:0] \port$6800$112 ;
+  input [207:0] \port$6812$112 ;
+  wire [207:0] \port$6812$112 ;
   input sample__ready;
   wire sample__ready;
   input load;
@@ -13003,9 +13003,9 @@ module \rrt_axi.system.core0.sampler (rst, \soft , seed, \port$6800$112 , sample
   assign \$32  = lfsr_step14[0] ? 32'd2149580803 : 32'd0;
   assign lfsr_step15 = \$31  ^ \$32 ;
   assign \$33  = hi - lo;
-  assign use_goal = u < \port$6800$112 [207:192];
-  assign \$34  = use_goal ? \port$6800$112 [142:128] : coord0;
-  assign \$35  = use_goal ? \port$6800$112 [174:160] : coord1;
+  assign use_goal = u < \port$6812$112 [207:192];
+  assign \$34  = use_goal ? \port$6812$112 [142:128] : coord0;
+  assign \$35  = use_goal ? \port$6812$112 [174:160] : coord1;
   assign \$36  = ! fsm_state;
   assign \$37  = fsm_state == 1'h1;
   assign \$38  = fsm_state == 2'h2;
@@ -13076,8 +13076,8 @@ module \rrt_axi.system.core0.sampler (rst, \soft , seed, \port$6800$112 , sample
     .\port$1188$0 (lfsr_step13[0]),
     .\port$1191$0 (lfsr_step14[0]),
     .\port$1198$0 (\$33 ),
-    .\port$6996$0 (state[0]),
-    .\port$7017$0 (\$54 ),
+    .\port$7008$0 (state[0]),
+    .\port$7029$0 (\$54 ),
     .rst(rst),
     .\soft (\soft ),
     .start(start)
@@ -13087,9 +13087,9 @@ module \rrt_axi.system.core0.sampler (rst, \soft , seed, \port$6800$112 , sample
     (* full_case = 1 *)
     casez (axis)
       1'h0:
-          lo = \port$6800$112 [14:0];
+          lo = \port$6812$112 [14:0];
       1'h1:
-          lo = \port$6800$112 [46:32];
+          lo = \port$6812$112 [46:32];
     endcase
   end
   always @* begin
@@ -13097,9 +13097,9 @@ module \rrt_axi.system.core0.sampler (rst, \soft , seed, \port$6800$112 , sample
     (* full_case = 1 *)
     casez (axis)
       1'h0:
-          hi = \port$6800$112 [79:64];
+          hi = \port$6812$112 [79:64];
       1'h1:
-          hi = \port$6800$112 [111:96];
+          hi = \port$6812$112 [111:96];
     endcase
   end
   always @* begin
@@ -13332,22 +13332,22 @@ module \rrt_axi.system.core0.sampler (rst, \soft , seed, \port$6800$112 , sample
       \$52  = 15'h0000;
     end
   end
-  assign \lo$19  = \port$6800$112 [63:0];
-  assign \hi$21  = \port$6800$112 [127:64];
+  assign \lo$19  = \port$6812$112 [63:0];
+  assign \hi$21  = \port$6812$112 [127:64];
   assign span = { \$33 [16], \$33  };
   assign a = { lfsr_step14[0], lfsr_step13[0], lfsr_step12[0], lfsr_step11[0], lfsr_step10[0], lfsr_step9[0], lfsr_step8[0], lfsr_step7[0], lfsr_step6[0], lfsr_step5[0], lfsr_step4[0], lfsr_step3[0], lfsr_step2[0], lfsr_step1[0], lfsr_step0[0], state[0] };
   assign b = { \$33 [16], \$33  };
-  assign goal_bias = \port$6800$112 [207:192];
-  assign goal = \port$6800$112 [191:128];
+  assign goal_bias = \port$6812$112 [207:192];
+  assign goal = \port$6812$112 [191:128];
   assign p = { \$54 , \$53  };
-  assign \lo$19[0]  = \port$6800$112 [31:0];
-  assign \lo$19[1]  = \port$6800$112 [63:32];
-  assign \hi$21[0]  = \port$6800$112 [95:64];
-  assign \hi$21[1]  = \port$6800$112 [127:96];
+  assign \lo$19[0]  = \port$6812$112 [31:0];
+  assign \lo$19[1]  = \port$6812$112 [63:32];
+  assign \hi$21[0]  = \port$6812$112 [95:64];
+  assign \hi$21[1]  = \port$6812$112 [127:96];
   assign \sample__payload[0]  = sample__payload[31:0];
   assign \sample__payload[1]  = sample__payload[63:32];
-  assign \goal[0]  = \port$6800$112 [159:128];
-  assign \goal[1]  = \port$6800$112 [191:160];
+  assign \goal[0]  = \port$6812$112 [159:128];
+  assign \goal[1]  = \port$6812$112 [191:160];
   assign sample__payload[63:32] = { 17'h00000, \$35  };
   assign sample__payload[31:0] = { 17'h00000, \$34  };
   assign \$1  = { 1'h0, state[31:1] };
@@ -13372,8 +13372,8 @@ module \rrt_axi.system.core0.sampler (rst, \soft , seed, \port$6800$112 , sample
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core0.sampler.mul (rst, \port$1149$0 , \port$1152$0 , \port$1155$0 , \port$1158$0 , \port$1161$0 , \port$1164$0 , \port$1167$0 , \port$1170$0 , \port$1173$0 , \port$1176$0 , \port$1179$0 , \port$1182$0 , \port$1185$0 , \port$1188$0 , \port$1191$0 , \port$1198$0 , \soft , start, \port$6996$0 , a
-, \port$7017$0 , done, clk);
+module \rrt_axi.system.core0.sampler.mul (rst, \port$1149$0 , \port$1152$0 , \port$1155$0 , \port$1158$0 , \port$1161$0 , \port$1164$0 , \port$1167$0 , \port$1170$0 , \port$1173$0 , \port$1176$0 , \port$1179$0 , \port$1182$0 , \port$1185$0 , \port$1188$0 , \port$1191$0 , \port$1198$0 , \soft , start, \port$7008$0 , a
+, \port$7029$0 , done, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$9  = 0;
   input rst;
   wire rst;
@@ -13413,12 +13413,12 @@ module \rrt_axi.system.core0.sampler.mul (rst, \port$1149$0 , \port$1152$0 , \po
   wire \soft ;
   input start;
   wire start;
-  input \port$6996$0 ;
-  wire \port$6996$0 ;
+  input \port$7008$0 ;
+  wire \port$7008$0 ;
   output [15:0] a;
   reg [15:0] a = 16'h0000;
-  output [17:0] \port$7017$0 ;
-  wire [17:0] \port$7017$0 ;
+  output [17:0] \port$7029$0 ;
+  wire [17:0] \port$7029$0 ;
   output done;
   reg done = 1'h0;
   input clk;
@@ -13491,7 +13491,7 @@ module \rrt_axi.system.core0.sampler.mul (rst, \port$1149$0 , \port$1152$0 , \po
     casez (fsm_state)
       1'h0:
           if (start) begin
-            \$12  = { \port$1191$0 , \port$1188$0 , \port$1185$0 , \port$1182$0 , \port$1179$0 , \port$1176$0 , \port$1173$0 , \port$1170$0 , \port$1167$0 , \port$1164$0 , \port$1161$0 , \port$1158$0 , \port$1155$0 , \port$1152$0 , \port$1149$0 , \port$6996$0  };
+            \$12  = { \port$1191$0 , \port$1188$0 , \port$1185$0 , \port$1182$0 , \port$1179$0 , \port$1176$0 , \port$1173$0 , \port$1170$0 , \port$1167$0 , \port$1164$0 , \port$1161$0 , \port$1158$0 , \port$1155$0 , \port$1152$0 , \port$1149$0 , \port$7008$0  };
           end
       1'h1:
           \$12  = { total[1:0], a[15:2] };
@@ -13616,9 +13616,9 @@ module \rrt_axi.system.core0.sampler.mul (rst, \port$1149$0 , \port$1152$0 , \po
     end
   end
   assign p = { acc[17:0], a };
-  assign \a$11  = { \port$1191$0 , \port$1188$0 , \port$1185$0 , \port$1182$0 , \port$1179$0 , \port$1176$0 , \port$1173$0 , \port$1170$0 , \port$1167$0 , \port$1164$0 , \port$1161$0 , \port$1158$0 , \port$1155$0 , \port$1152$0 , \port$1149$0 , \port$6996$0  };
+  assign \a$11  = { \port$1191$0 , \port$1188$0 , \port$1185$0 , \port$1182$0 , \port$1179$0 , \port$1176$0 , \port$1173$0 , \port$1170$0 , \port$1167$0 , \port$1164$0 , \port$1161$0 , \port$1158$0 , \port$1155$0 , \port$1152$0 , \port$1149$0 , \port$7008$0  };
   assign b = { \port$1198$0 [16], \port$1198$0  };
-  assign \port$7017$0  = acc[17:0];
+  assign \port$7029$0  = acc[17:0];
   assign \$1  = { b1, 1'h0 };
   assign \$6  = fsm_state;
   assign \$7  = { \port$1198$0 [16], \port$1198$0 , 1'h0 };
@@ -14329,19 +14329,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
   reg next_wr__en;
   reg [8:0] node_addr;
   reg node_issue;
-  wire [8:0] node_rd__addr;
-  wire [45:0] node_rd__data;
-  wire signed [15:0] \node_rd__data.theta ;
-  wire [14:0] \node_rd__data.x ;
-  wire [14:0] \node_rd__data.y ;
-  wire node_rd__en;
   reg [31:0] node_reads = 32'd0;
-  reg [8:0] node_wr__addr;
-  reg [45:0] node_wr__data;
-  wire signed [15:0] \node_wr__data.theta ;
-  wire [14:0] \node_wr__data.x ;
-  wire [14:0] \node_wr__data.y ;
-  reg node_wr__en;
   wire outer_done;
   reg pop;
   reg pop_skip;
@@ -14371,6 +14359,12 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire [63:0] rb_pos;
   wire signed [31:0] \rb_pos[0] ;
   wire signed [31:0] \rb_pos[1] ;
+  wire [8:0] read__addr;
+  wire [45:0] read__data;
+  wire signed [15:0] \read__data.theta ;
+  wire [14:0] \read__data.x ;
+  wire [14:0] \read__data.y ;
+  wire read__en;
   reg [31:0] rebuild_nodes = 32'd0;
   reg signed [17:0] rel0 = 18'h00000;
   reg signed [17:0] rel1 = 18'h00000;
@@ -14419,6 +14413,12 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
   reg w_node = 1'h0;
   reg w_par = 1'h0;
   reg [8:0] walk_idx = 9'h000;
+  reg [8:0] write__addr;
+  reg [45:0] write__data;
+  wire signed [15:0] \write__data.theta ;
+  wire [14:0] \write__data.x ;
+  wire [14:0] \write__data.y ;
+  reg write__en;
   reg [12:0] head_mem [511:0];
   initial begin
     head_mem[0] = 13'h0000;
@@ -14945,6 +14945,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   assign head_entry = _0_;
+  (* ram_style = "distributed" *)
   reg [9:0] next_mem [511:0];
   initial begin
     next_mem[0] = 10'h000;
@@ -15471,532 +15472,6 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   assign next_rd__data = _1_;
-  reg [45:0] node_mem [511:0];
-  initial begin
-    node_mem[0] = 46'h000000000000;
-    node_mem[1] = 46'h000000000000;
-    node_mem[2] = 46'h000000000000;
-    node_mem[3] = 46'h000000000000;
-    node_mem[4] = 46'h000000000000;
-    node_mem[5] = 46'h000000000000;
-    node_mem[6] = 46'h000000000000;
-    node_mem[7] = 46'h000000000000;
-    node_mem[8] = 46'h000000000000;
-    node_mem[9] = 46'h000000000000;
-    node_mem[10] = 46'h000000000000;
-    node_mem[11] = 46'h000000000000;
-    node_mem[12] = 46'h000000000000;
-    node_mem[13] = 46'h000000000000;
-    node_mem[14] = 46'h000000000000;
-    node_mem[15] = 46'h000000000000;
-    node_mem[16] = 46'h000000000000;
-    node_mem[17] = 46'h000000000000;
-    node_mem[18] = 46'h000000000000;
-    node_mem[19] = 46'h000000000000;
-    node_mem[20] = 46'h000000000000;
-    node_mem[21] = 46'h000000000000;
-    node_mem[22] = 46'h000000000000;
-    node_mem[23] = 46'h000000000000;
-    node_mem[24] = 46'h000000000000;
-    node_mem[25] = 46'h000000000000;
-    node_mem[26] = 46'h000000000000;
-    node_mem[27] = 46'h000000000000;
-    node_mem[28] = 46'h000000000000;
-    node_mem[29] = 46'h000000000000;
-    node_mem[30] = 46'h000000000000;
-    node_mem[31] = 46'h000000000000;
-    node_mem[32] = 46'h000000000000;
-    node_mem[33] = 46'h000000000000;
-    node_mem[34] = 46'h000000000000;
-    node_mem[35] = 46'h000000000000;
-    node_mem[36] = 46'h000000000000;
-    node_mem[37] = 46'h000000000000;
-    node_mem[38] = 46'h000000000000;
-    node_mem[39] = 46'h000000000000;
-    node_mem[40] = 46'h000000000000;
-    node_mem[41] = 46'h000000000000;
-    node_mem[42] = 46'h000000000000;
-    node_mem[43] = 46'h000000000000;
-    node_mem[44] = 46'h000000000000;
-    node_mem[45] = 46'h000000000000;
-    node_mem[46] = 46'h000000000000;
-    node_mem[47] = 46'h000000000000;
-    node_mem[48] = 46'h000000000000;
-    node_mem[49] = 46'h000000000000;
-    node_mem[50] = 46'h000000000000;
-    node_mem[51] = 46'h000000000000;
-    node_mem[52] = 46'h000000000000;
-    node_mem[53] = 46'h000000000000;
-    node_mem[54] = 46'h000000000000;
-    node_mem[55] = 46'h000000000000;
-    node_mem[56] = 46'h000000000000;
-    node_mem[57] = 46'h000000000000;
-    node_mem[58] = 46'h000000000000;
-    node_mem[59] = 46'h000000000000;
-    node_mem[60] = 46'h000000000000;
-    node_mem[61] = 46'h000000000000;
-    node_mem[62] = 46'h000000000000;
-    node_mem[63] = 46'h000000000000;
-    node_mem[64] = 46'h000000000000;
-    node_mem[65] = 46'h000000000000;
-    node_mem[66] = 46'h000000000000;
-    node_mem[67] = 46'h000000000000;
-    node_mem[68] = 46'h000000000000;
-    node_mem[69] = 46'h000000000000;
-    node_mem[70] = 46'h000000000000;
-    node_mem[71] = 46'h000000000000;
-    node_mem[72] = 46'h000000000000;
-    node_mem[73] = 46'h000000000000;
-    node_mem[74] = 46'h000000000000;
-    node_mem[75] = 46'h000000000000;
-    node_mem[76] = 46'h000000000000;
-    node_mem[77] = 46'h000000000000;
-    node_mem[78] = 46'h000000000000;
-    node_mem[79] = 46'h000000000000;
-    node_mem[80] = 46'h000000000000;
-    node_mem[81] = 46'h000000000000;
-    node_mem[82] = 46'h000000000000;
-    node_mem[83] = 46'h000000000000;
-    node_mem[84] = 46'h000000000000;
-    node_mem[85] = 46'h000000000000;
-    node_mem[86] = 46'h000000000000;
-    node_mem[87] = 46'h000000000000;
-    node_mem[88] = 46'h000000000000;
-    node_mem[89] = 46'h000000000000;
-    node_mem[90] = 46'h000000000000;
-    node_mem[91] = 46'h000000000000;
-    node_mem[92] = 46'h000000000000;
-    node_mem[93] = 46'h000000000000;
-    node_mem[94] = 46'h000000000000;
-    node_mem[95] = 46'h000000000000;
-    node_mem[96] = 46'h000000000000;
-    node_mem[97] = 46'h000000000000;
-    node_mem[98] = 46'h000000000000;
-    node_mem[99] = 46'h000000000000;
-    node_mem[100] = 46'h000000000000;
-    node_mem[101] = 46'h000000000000;
-    node_mem[102] = 46'h000000000000;
-    node_mem[103] = 46'h000000000000;
-    node_mem[104] = 46'h000000000000;
-    node_mem[105] = 46'h000000000000;
-    node_mem[106] = 46'h000000000000;
-    node_mem[107] = 46'h000000000000;
-    node_mem[108] = 46'h000000000000;
-    node_mem[109] = 46'h000000000000;
-    node_mem[110] = 46'h000000000000;
-    node_mem[111] = 46'h000000000000;
-    node_mem[112] = 46'h000000000000;
-    node_mem[113] = 46'h000000000000;
-    node_mem[114] = 46'h000000000000;
-    node_mem[115] = 46'h000000000000;
-    node_mem[116] = 46'h000000000000;
-    node_mem[117] = 46'h000000000000;
-    node_mem[118] = 46'h000000000000;
-    node_mem[119] = 46'h000000000000;
-    node_mem[120] = 46'h000000000000;
-    node_mem[121] = 46'h000000000000;
-    node_mem[122] = 46'h000000000000;
-    node_mem[123] = 46'h000000000000;
-    node_mem[124] = 46'h000000000000;
-    node_mem[125] = 46'h000000000000;
-    node_mem[126] = 46'h000000000000;
-    node_mem[127] = 46'h000000000000;
-    node_mem[128] = 46'h000000000000;
-    node_mem[129] = 46'h000000000000;
-    node_mem[130] = 46'h000000000000;
-    node_mem[131] = 46'h000000000000;
-    node_mem[132] = 46'h000000000000;
-    node_mem[133] = 46'h000000000000;
-    node_mem[134] = 46'h000000000000;
-    node_mem[135] = 46'h000000000000;
-    node_mem[136] = 46'h000000000000;
-    node_mem[137] = 46'h000000000000;
-    node_mem[138] = 46'h000000000000;
-    node_mem[139] = 46'h000000000000;
-    node_mem[140] = 46'h000000000000;
-    node_mem[141] = 46'h000000000000;
-    node_mem[142] = 46'h000000000000;
-    node_mem[143] = 46'h000000000000;
-    node_mem[144] = 46'h000000000000;
-    node_mem[145] = 46'h000000000000;
-    node_mem[146] = 46'h000000000000;
-    node_mem[147] = 46'h000000000000;
-    node_mem[148] = 46'h000000000000;
-    node_mem[149] = 46'h000000000000;
-    node_mem[150] = 46'h000000000000;
-    node_mem[151] = 46'h000000000000;
-    node_mem[152] = 46'h000000000000;
-    node_mem[153] = 46'h000000000000;
-    node_mem[154] = 46'h000000000000;
-    node_mem[155] = 46'h000000000000;
-    node_mem[156] = 46'h000000000000;
-    node_mem[157] = 46'h000000000000;
-    node_mem[158] = 46'h000000000000;
-    node_mem[159] = 46'h000000000000;
-    node_mem[160] = 46'h000000000000;
-    node_mem[161] = 46'h000000000000;
-    node_mem[162] = 46'h000000000000;
-    node_mem[163] = 46'h000000000000;
-    node_mem[164] = 46'h000000000000;
-    node_mem[165] = 46'h000000000000;
-    node_mem[166] = 46'h000000000000;
-    node_mem[167] = 46'h000000000000;
-    node_mem[168] = 46'h000000000000;
-    node_mem[169] = 46'h000000000000;
-    node_mem[170] = 46'h000000000000;
-    node_mem[171] = 46'h000000000000;
-    node_mem[172] = 46'h000000000000;
-    node_mem[173] = 46'h000000000000;
-    node_mem[174] = 46'h000000000000;
-    node_mem[175] = 46'h000000000000;
-    node_mem[176] = 46'h000000000000;
-    node_mem[177] = 46'h000000000000;
-    node_mem[178] = 46'h000000000000;
-    node_mem[179] = 46'h000000000000;
-    node_mem[180] = 46'h000000000000;
-    node_mem[181] = 46'h000000000000;
-    node_mem[182] = 46'h000000000000;
-    node_mem[183] = 46'h000000000000;
-    node_mem[184] = 46'h000000000000;
-    node_mem[185] = 46'h000000000000;
-    node_mem[186] = 46'h000000000000;
-    node_mem[187] = 46'h000000000000;
-    node_mem[188] = 46'h000000000000;
-    node_mem[189] = 46'h000000000000;
-    node_mem[190] = 46'h000000000000;
-    node_mem[191] = 46'h000000000000;
-    node_mem[192] = 46'h000000000000;
-    node_mem[193] = 46'h000000000000;
-    node_mem[194] = 46'h000000000000;
-    node_mem[195] = 46'h000000000000;
-    node_mem[196] = 46'h000000000000;
-    node_mem[197] = 46'h000000000000;
-    node_mem[198] = 46'h000000000000;
-    node_mem[199] = 46'h000000000000;
-    node_mem[200] = 46'h000000000000;
-    node_mem[201] = 46'h000000000000;
-    node_mem[202] = 46'h000000000000;
-    node_mem[203] = 46'h000000000000;
-    node_mem[204] = 46'h000000000000;
-    node_mem[205] = 46'h000000000000;
-    node_mem[206] = 46'h000000000000;
-    node_mem[207] = 46'h000000000000;
-    node_mem[208] = 46'h000000000000;
-    node_mem[209] = 46'h000000000000;
-    node_mem[210] = 46'h000000000000;
-    node_mem[211] = 46'h000000000000;
-    node_mem[212] = 46'h000000000000;
-    node_mem[213] = 46'h000000000000;
-    node_mem[214] = 46'h000000000000;
-    node_mem[215] = 46'h000000000000;
-    node_mem[216] = 46'h000000000000;
-    node_mem[217] = 46'h000000000000;
-    node_mem[218] = 46'h000000000000;
-    node_mem[219] = 46'h000000000000;
-    node_mem[220] = 46'h000000000000;
-    node_mem[221] = 46'h000000000000;
-    node_mem[222] = 46'h000000000000;
-    node_mem[223] = 46'h000000000000;
-    node_mem[224] = 46'h000000000000;
-    node_mem[225] = 46'h000000000000;
-    node_mem[226] = 46'h000000000000;
-    node_mem[227] = 46'h000000000000;
-    node_mem[228] = 46'h000000000000;
-    node_mem[229] = 46'h000000000000;
-    node_mem[230] = 46'h000000000000;
-    node_mem[231] = 46'h000000000000;
-    node_mem[232] = 46'h000000000000;
-    node_mem[233] = 46'h000000000000;
-    node_mem[234] = 46'h000000000000;
-    node_mem[235] = 46'h000000000000;
-    node_mem[236] = 46'h000000000000;
-    node_mem[237] = 46'h000000000000;
-    node_mem[238] = 46'h000000000000;
-    node_mem[239] = 46'h000000000000;
-    node_mem[240] = 46'h000000000000;
-    node_mem[241] = 46'h000000000000;
-    node_mem[242] = 46'h000000000000;
-    node_mem[243] = 46'h000000000000;
-    node_mem[244] = 46'h000000000000;
-    node_mem[245] = 46'h000000000000;
-    node_mem[246] = 46'h000000000000;
-    node_mem[247] = 46'h000000000000;
-    node_mem[248] = 46'h000000000000;
-    node_mem[249] = 46'h000000000000;
-    node_mem[250] = 46'h000000000000;
-    node_mem[251] = 46'h000000000000;
-    node_mem[252] = 46'h000000000000;
-    node_mem[253] = 46'h000000000000;
-    node_mem[254] = 46'h000000000000;
-    node_mem[255] = 46'h000000000000;
-    node_mem[256] = 46'h000000000000;
-    node_mem[257] = 46'h000000000000;
-    node_mem[258] = 46'h000000000000;
-    node_mem[259] = 46'h000000000000;
-    node_mem[260] = 46'h000000000000;
-    node_mem[261] = 46'h000000000000;
-    node_mem[262] = 46'h000000000000;
-    node_mem[263] = 46'h000000000000;
-    node_mem[264] = 46'h000000000000;
-    node_mem[265] = 46'h000000000000;
-    node_mem[266] = 46'h000000000000;
-    node_mem[267] = 46'h000000000000;
-    node_mem[268] = 46'h000000000000;
-    node_mem[269] = 46'h000000000000;
-    node_mem[270] = 46'h000000000000;
-    node_mem[271] = 46'h000000000000;
-    node_mem[272] = 46'h000000000000;
-    node_mem[273] = 46'h000000000000;
-    node_mem[274] = 46'h000000000000;
-    node_mem[275] = 46'h000000000000;
-    node_mem[276] = 46'h000000000000;
-    node_mem[277] = 46'h000000000000;
-    node_mem[278] = 46'h000000000000;
-    node_mem[279] = 46'h000000000000;
-    node_mem[280] = 46'h000000000000;
-    node_mem[281] = 46'h000000000000;
-    node_mem[282] = 46'h000000000000;
-    node_mem[283] = 46'h000000000000;
-    node_mem[284] = 46'h000000000000;
-    node_mem[285] = 46'h000000000000;
-    node_mem[286] = 46'h000000000000;
-    node_mem[287] = 46'h000000000000;
-    node_mem[288] = 46'h000000000000;
-    node_mem[289] = 46'h000000000000;
-    node_mem[290] = 46'h000000000000;
-    node_mem[291] = 46'h000000000000;
-    node_mem[292] = 46'h000000000000;
-    node_mem[293] = 46'h000000000000;
-    node_mem[294] = 46'h000000000000;
-    node_mem[295] = 46'h000000000000;
-    node_mem[296] = 46'h000000000000;
-    node_mem[297] = 46'h000000000000;
-    node_mem[298] = 46'h000000000000;
-    node_mem[299] = 46'h000000000000;
-    node_mem[300] = 46'h000000000000;
-    node_mem[301] = 46'h000000000000;
-    node_mem[302] = 46'h000000000000;
-    node_mem[303] = 46'h000000000000;
-    node_mem[304] = 46'h000000000000;
-    node_mem[305] = 46'h000000000000;
-    node_mem[306] = 46'h000000000000;
-    node_mem[307] = 46'h000000000000;
-    node_mem[308] = 46'h000000000000;
-    node_mem[309] = 46'h000000000000;
-    node_mem[310] = 46'h000000000000;
-    node_mem[311] = 46'h000000000000;
-    node_mem[312] = 46'h000000000000;
-    node_mem[313] = 46'h000000000000;
-    node_mem[314] = 46'h000000000000;
-    node_mem[315] = 46'h000000000000;
-    node_mem[316] = 46'h000000000000;
-    node_mem[317] = 46'h000000000000;
-    node_mem[318] = 46'h000000000000;
-    node_mem[319] = 46'h000000000000;
-    node_mem[320] = 46'h000000000000;
-    node_mem[321] = 46'h000000000000;
-    node_mem[322] = 46'h000000000000;
-    node_mem[323] = 46'h000000000000;
-    node_mem[324] = 46'h000000000000;
-    node_mem[325] = 46'h000000000000;
-    node_mem[326] = 46'h000000000000;
-    node_mem[327] = 46'h000000000000;
-    node_mem[328] = 46'h000000000000;
-    node_mem[329] = 46'h000000000000;
-    node_mem[330] = 46'h000000000000;
-    node_mem[331] = 46'h000000000000;
-    node_mem[332] = 46'h000000000000;
-    node_mem[333] = 46'h000000000000;
-    node_mem[334] = 46'h000000000000;
-    node_mem[335] = 46'h000000000000;
-    node_mem[336] = 46'h000000000000;
-    node_mem[337] = 46'h000000000000;
-    node_mem[338] = 46'h000000000000;
-    node_mem[339] = 46'h000000000000;
-    node_mem[340] = 46'h000000000000;
-    node_mem[341] = 46'h000000000000;
-    node_mem[342] = 46'h000000000000;
-    node_mem[343] = 46'h000000000000;
-    node_mem[344] = 46'h000000000000;
-    node_mem[345] = 46'h000000000000;
-    node_mem[346] = 46'h000000000000;
-    node_mem[347] = 46'h000000000000;
-    node_mem[348] = 46'h000000000000;
-    node_mem[349] = 46'h000000000000;
-    node_mem[350] = 46'h000000000000;
-    node_mem[351] = 46'h000000000000;
-    node_mem[352] = 46'h000000000000;
-    node_mem[353] = 46'h000000000000;
-    node_mem[354] = 46'h000000000000;
-    node_mem[355] = 46'h000000000000;
-    node_mem[356] = 46'h000000000000;
-    node_mem[357] = 46'h000000000000;
-    node_mem[358] = 46'h000000000000;
-    node_mem[359] = 46'h000000000000;
-    node_mem[360] = 46'h000000000000;
-    node_mem[361] = 46'h000000000000;
-    node_mem[362] = 46'h000000000000;
-    node_mem[363] = 46'h000000000000;
-    node_mem[364] = 46'h000000000000;
-    node_mem[365] = 46'h000000000000;
-    node_mem[366] = 46'h000000000000;
-    node_mem[367] = 46'h000000000000;
-    node_mem[368] = 46'h000000000000;
-    node_mem[369] = 46'h000000000000;
-    node_mem[370] = 46'h000000000000;
-    node_mem[371] = 46'h000000000000;
-    node_mem[372] = 46'h000000000000;
-    node_mem[373] = 46'h000000000000;
-    node_mem[374] = 46'h000000000000;
-    node_mem[375] = 46'h000000000000;
-    node_mem[376] = 46'h000000000000;
-    node_mem[377] = 46'h000000000000;
-    node_mem[378] = 46'h000000000000;
-    node_mem[379] = 46'h000000000000;
-    node_mem[380] = 46'h000000000000;
-    node_mem[381] = 46'h000000000000;
-    node_mem[382] = 46'h000000000000;
-    node_mem[383] = 46'h000000000000;
-    node_mem[384] = 46'h000000000000;
-    node_mem[385] = 46'h000000000000;
-    node_mem[386] = 46'h000000000000;
-    node_mem[387] = 46'h000000000000;
-    node_mem[388] = 46'h000000000000;
-    node_mem[389] = 46'h000000000000;
-    node_mem[390] = 46'h000000000000;
-    node_mem[391] = 46'h000000000000;
-    node_mem[392] = 46'h000000000000;
-    node_mem[393] = 46'h000000000000;
-    node_mem[394] = 46'h000000000000;
-    node_mem[395] = 46'h000000000000;
-    node_mem[396] = 46'h000000000000;
-    node_mem[397] = 46'h000000000000;
-    node_mem[398] = 46'h000000000000;
-    node_mem[399] = 46'h000000000000;
-    node_mem[400] = 46'h000000000000;
-    node_mem[401] = 46'h000000000000;
-    node_mem[402] = 46'h000000000000;
-    node_mem[403] = 46'h000000000000;
-    node_mem[404] = 46'h000000000000;
-    node_mem[405] = 46'h000000000000;
-    node_mem[406] = 46'h000000000000;
-    node_mem[407] = 46'h000000000000;
-    node_mem[408] = 46'h000000000000;
-    node_mem[409] = 46'h000000000000;
-    node_mem[410] = 46'h000000000000;
-    node_mem[411] = 46'h000000000000;
-    node_mem[412] = 46'h000000000000;
-    node_mem[413] = 46'h000000000000;
-    node_mem[414] = 46'h000000000000;
-    node_mem[415] = 46'h000000000000;
-    node_mem[416] = 46'h000000000000;
-    node_mem[417] = 46'h000000000000;
-    node_mem[418] = 46'h000000000000;
-    node_mem[419] = 46'h000000000000;
-    node_mem[420] = 46'h000000000000;
-    node_mem[421] = 46'h000000000000;
-    node_mem[422] = 46'h000000000000;
-    node_mem[423] = 46'h000000000000;
-    node_mem[424] = 46'h000000000000;
-    node_mem[425] = 46'h000000000000;
-    node_mem[426] = 46'h000000000000;
-    node_mem[427] = 46'h000000000000;
-    node_mem[428] = 46'h000000000000;
-    node_mem[429] = 46'h000000000000;
-    node_mem[430] = 46'h000000000000;
-    node_mem[431] = 46'h000000000000;
-    node_mem[432] = 46'h000000000000;
-    node_mem[433] = 46'h000000000000;
-    node_mem[434] = 46'h000000000000;
-    node_mem[435] = 46'h000000000000;
-    node_mem[436] = 46'h000000000000;
-    node_mem[437] = 46'h000000000000;
-    node_mem[438] = 46'h000000000000;
-    node_mem[439] = 46'h000000000000;
-    node_mem[440] = 46'h000000000000;
-    node_mem[441] = 46'h000000000000;
-    node_mem[442] = 46'h000000000000;
-    node_mem[443] = 46'h000000000000;
-    node_mem[444] = 46'h000000000000;
-    node_mem[445] = 46'h000000000000;
-    node_mem[446] = 46'h000000000000;
-    node_mem[447] = 46'h000000000000;
-    node_mem[448] = 46'h000000000000;
-    node_mem[449] = 46'h000000000000;
-    node_mem[450] = 46'h000000000000;
-    node_mem[451] = 46'h000000000000;
-    node_mem[452] = 46'h000000000000;
-    node_mem[453] = 46'h000000000000;
-    node_mem[454] = 46'h000000000000;
-    node_mem[455] = 46'h000000000000;
-    node_mem[456] = 46'h000000000000;
-    node_mem[457] = 46'h000000000000;
-    node_mem[458] = 46'h000000000000;
-    node_mem[459] = 46'h000000000000;
-    node_mem[460] = 46'h000000000000;
-    node_mem[461] = 46'h000000000000;
-    node_mem[462] = 46'h000000000000;
-    node_mem[463] = 46'h000000000000;
-    node_mem[464] = 46'h000000000000;
-    node_mem[465] = 46'h000000000000;
-    node_mem[466] = 46'h000000000000;
-    node_mem[467] = 46'h000000000000;
-    node_mem[468] = 46'h000000000000;
-    node_mem[469] = 46'h000000000000;
-    node_mem[470] = 46'h000000000000;
-    node_mem[471] = 46'h000000000000;
-    node_mem[472] = 46'h000000000000;
-    node_mem[473] = 46'h000000000000;
-    node_mem[474] = 46'h000000000000;
-    node_mem[475] = 46'h000000000000;
-    node_mem[476] = 46'h000000000000;
-    node_mem[477] = 46'h000000000000;
-    node_mem[478] = 46'h000000000000;
-    node_mem[479] = 46'h000000000000;
-    node_mem[480] = 46'h000000000000;
-    node_mem[481] = 46'h000000000000;
-    node_mem[482] = 46'h000000000000;
-    node_mem[483] = 46'h000000000000;
-    node_mem[484] = 46'h000000000000;
-    node_mem[485] = 46'h000000000000;
-    node_mem[486] = 46'h000000000000;
-    node_mem[487] = 46'h000000000000;
-    node_mem[488] = 46'h000000000000;
-    node_mem[489] = 46'h000000000000;
-    node_mem[490] = 46'h000000000000;
-    node_mem[491] = 46'h000000000000;
-    node_mem[492] = 46'h000000000000;
-    node_mem[493] = 46'h000000000000;
-    node_mem[494] = 46'h000000000000;
-    node_mem[495] = 46'h000000000000;
-    node_mem[496] = 46'h000000000000;
-    node_mem[497] = 46'h000000000000;
-    node_mem[498] = 46'h000000000000;
-    node_mem[499] = 46'h000000000000;
-    node_mem[500] = 46'h000000000000;
-    node_mem[501] = 46'h000000000000;
-    node_mem[502] = 46'h000000000000;
-    node_mem[503] = 46'h000000000000;
-    node_mem[504] = 46'h000000000000;
-    node_mem[505] = 46'h000000000000;
-    node_mem[506] = 46'h000000000000;
-    node_mem[507] = 46'h000000000000;
-    node_mem[508] = 46'h000000000000;
-    node_mem[509] = 46'h000000000000;
-    node_mem[510] = 46'h000000000000;
-    node_mem[511] = 46'h000000000000;
-  end
-  always @(posedge clk) begin
-    if (node_wr__en)
-      node_mem[node_wr__addr] <= node_wr__data;
-  end
-  reg [45:0] _2_;
-  always @(posedge clk) begin
-    if (node_rd__en) begin
-      _2_ <= node_mem[\$149 [8:0]];
-    end
-  end
-  assign d_word = _2_;
   assign \$448  = \$447  & bounded_cur;
   assign \$449  = ~ bounded_cur;
   assign \$450  = nb_d2 < bsq_cur;
@@ -16294,7 +15769,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign \$148  = fetch ? best_idx : node_addr;
   assign \$149  = rb_node_en ? rb_i : { 1'h0, \$148  };
   assign \$150  = rb_node_en | node_issue;
-  assign node_rd__en = \$150  | fetch;
+  assign read__en = \$150  | fetch;
   assign \$151  = head_entry[12:10] == level;
   assign \$152  = head_entry[9] & \$151 ;
   assign \$153  = querying & c_start;
@@ -16598,6 +16073,16 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     .w_en(w_en),
     .w_port__data(w_entry)
   );
+  \rrt_axi.system.core0.tree.node_mem  node_mem (
+    .clk(clk),
+    .read__addr(\$149 [8:0]),
+    .read__data(d_word),
+    .read__en(read__en),
+    .rst(rst),
+    .wr__addr(write__addr),
+    .wr__en(write__en),
+    .write__data(write__data)
+  );
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     head_rd__addr = r_entry[8:0];
@@ -16848,40 +16333,40 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    node_wr__addr = 9'h000;
+    write__addr = 9'h000;
     casez (fsm_state)
       4'h0:
           /* empty */;
       4'h1:
           if (clear) begin
           end else if (ins_start) begin
-            node_wr__addr = count[8:0];
+            write__addr = count[8:0];
           end
     endcase
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    node_wr__en = 1'h0;
+    write__en = 1'h0;
     casez (fsm_state)
       4'h0:
           /* empty */;
       4'h1:
           if (clear) begin
           end else if (ins_start) begin
-            node_wr__en = 1'h1;
+            write__en = 1'h1;
           end
     endcase
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    node_wr__data = 46'h000000000000;
+    write__data = 46'h000000000000;
     casez (fsm_state)
       4'h0:
           /* empty */;
       4'h1:
           if (clear) begin
           end else if (ins_start) begin
-            node_wr__data = ins_word;
+            write__data = ins_word;
           end
     endcase
   end
@@ -18953,10 +18438,10 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign head_rd__data = head_entry;
   assign q_node_addr = node_addr;
   assign q_node_en = node_issue;
-  assign node_rd__data = d_word;
+  assign read__data = d_word;
   assign r_index = best_idx;
   assign r_d2 = best_d2;
-  assign node_rd__addr = \$149 [8:0];
+  assign read__addr = \$149 [8:0];
   assign next_rd__addr = node_addr;
   assign next_rd__en = node_issue;
   assign bnd = \$242 [18:0];
@@ -18982,9 +18467,9 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign \d_word.x  = d_word[14:0];
   assign \d_word.y  = d_word[29:15];
   assign \d_word.theta  = d_word[45:30];
-  assign \node_rd__data.x  = d_word[14:0];
-  assign \node_rd__data.y  = d_word[29:15];
-  assign \node_rd__data.theta  = d_word[45:30];
+  assign \read__data.x  = d_word[14:0];
+  assign \read__data.y  = d_word[29:15];
+  assign \read__data.theta  = d_word[45:30];
   assign \r_state.x  = r_state[31:0];
   assign \r_state.y  = r_state[63:32];
   assign \r_state.theta  = r_state[79:64];
@@ -19004,9 +18489,9 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign \head_wr__data.ptr.idx  = head_wr__data[8:0];
   assign \head_wr__data.ptr.valid  = head_wr__data[9];
   assign \head_wr__data.tag  = head_wr__data[12:10];
-  assign \node_wr__data.x  = node_wr__data[14:0];
-  assign \node_wr__data.y  = node_wr__data[29:15];
-  assign \node_wr__data.theta  = node_wr__data[45:30];
+  assign \write__data.x  = write__data[14:0];
+  assign \write__data.y  = write__data[29:15];
+  assign \write__data.theta  = write__data[45:30];
   assign \next_wr__data.idx  = next_wr__data[8:0];
   assign \next_wr__data.valid  = next_wr__data[9];
   assign \sample[0]  = sample[31:0];
@@ -19205,7 +18690,1130 @@ module \rrt_axi.system.core0.tree.fifo (rst, w_en, r_en, r_rdy, r_data, \soft , 
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3706$0 , \port$3710$0 , map_data, \soft , \config , stop, nodes__payload, nodes__valid, \done$81 , map__en, clk);
+module \rrt_axi.system.core0.tree.node_mem (rst, read__addr, read__en, wr__addr, wr__en, write__data, read__data, clk);
+  input rst;
+  wire rst;
+  input [8:0] read__addr;
+  wire [8:0] read__addr;
+  input read__en;
+  wire read__en;
+  input [8:0] wr__addr;
+  wire [8:0] wr__addr;
+  input wr__en;
+  wire wr__en;
+  input [45:0] write__data;
+  wire [45:0] write__data;
+  output [45:0] read__data;
+  wire [45:0] read__data;
+  input clk;
+  wire clk;
+  wire [8:0] \$signature__addr ;
+  wire [8:0] \$signature__addr$12 ;
+  wire [29:0] \$signature__data ;
+  wire [15:0] \$signature__data$16 ;
+  wire signed [15:0] \$signature__data$16.theta ;
+  wire [14:0] \$signature__data.x ;
+  wire [14:0] \$signature__data.y ;
+  wire \$signature__en ;
+  wire \$signature__en$13 ;
+  wire signed [15:0] \read__data.theta ;
+  wire [14:0] \read__data.x ;
+  wire [14:0] \read__data.y ;
+  wire [8:0] \wr__addr$14 ;
+  wire [29:0] wr__data;
+  wire [15:0] \wr__data$17 ;
+  wire signed [15:0] \wr__data$17.theta ;
+  wire [14:0] \wr__data.x ;
+  wire [14:0] \wr__data.y ;
+  wire \wr__en$15 ;
+  wire [8:0] write__addr;
+  wire signed [15:0] \write__data.theta ;
+  wire [14:0] \write__data.x ;
+  wire [14:0] \write__data.y ;
+  wire write__en;
+  reg [29:0] block [511:0];
+  initial begin
+    block[0] = 30'h00000000;
+    block[1] = 30'h00000000;
+    block[2] = 30'h00000000;
+    block[3] = 30'h00000000;
+    block[4] = 30'h00000000;
+    block[5] = 30'h00000000;
+    block[6] = 30'h00000000;
+    block[7] = 30'h00000000;
+    block[8] = 30'h00000000;
+    block[9] = 30'h00000000;
+    block[10] = 30'h00000000;
+    block[11] = 30'h00000000;
+    block[12] = 30'h00000000;
+    block[13] = 30'h00000000;
+    block[14] = 30'h00000000;
+    block[15] = 30'h00000000;
+    block[16] = 30'h00000000;
+    block[17] = 30'h00000000;
+    block[18] = 30'h00000000;
+    block[19] = 30'h00000000;
+    block[20] = 30'h00000000;
+    block[21] = 30'h00000000;
+    block[22] = 30'h00000000;
+    block[23] = 30'h00000000;
+    block[24] = 30'h00000000;
+    block[25] = 30'h00000000;
+    block[26] = 30'h00000000;
+    block[27] = 30'h00000000;
+    block[28] = 30'h00000000;
+    block[29] = 30'h00000000;
+    block[30] = 30'h00000000;
+    block[31] = 30'h00000000;
+    block[32] = 30'h00000000;
+    block[33] = 30'h00000000;
+    block[34] = 30'h00000000;
+    block[35] = 30'h00000000;
+    block[36] = 30'h00000000;
+    block[37] = 30'h00000000;
+    block[38] = 30'h00000000;
+    block[39] = 30'h00000000;
+    block[40] = 30'h00000000;
+    block[41] = 30'h00000000;
+    block[42] = 30'h00000000;
+    block[43] = 30'h00000000;
+    block[44] = 30'h00000000;
+    block[45] = 30'h00000000;
+    block[46] = 30'h00000000;
+    block[47] = 30'h00000000;
+    block[48] = 30'h00000000;
+    block[49] = 30'h00000000;
+    block[50] = 30'h00000000;
+    block[51] = 30'h00000000;
+    block[52] = 30'h00000000;
+    block[53] = 30'h00000000;
+    block[54] = 30'h00000000;
+    block[55] = 30'h00000000;
+    block[56] = 30'h00000000;
+    block[57] = 30'h00000000;
+    block[58] = 30'h00000000;
+    block[59] = 30'h00000000;
+    block[60] = 30'h00000000;
+    block[61] = 30'h00000000;
+    block[62] = 30'h00000000;
+    block[63] = 30'h00000000;
+    block[64] = 30'h00000000;
+    block[65] = 30'h00000000;
+    block[66] = 30'h00000000;
+    block[67] = 30'h00000000;
+    block[68] = 30'h00000000;
+    block[69] = 30'h00000000;
+    block[70] = 30'h00000000;
+    block[71] = 30'h00000000;
+    block[72] = 30'h00000000;
+    block[73] = 30'h00000000;
+    block[74] = 30'h00000000;
+    block[75] = 30'h00000000;
+    block[76] = 30'h00000000;
+    block[77] = 30'h00000000;
+    block[78] = 30'h00000000;
+    block[79] = 30'h00000000;
+    block[80] = 30'h00000000;
+    block[81] = 30'h00000000;
+    block[82] = 30'h00000000;
+    block[83] = 30'h00000000;
+    block[84] = 30'h00000000;
+    block[85] = 30'h00000000;
+    block[86] = 30'h00000000;
+    block[87] = 30'h00000000;
+    block[88] = 30'h00000000;
+    block[89] = 30'h00000000;
+    block[90] = 30'h00000000;
+    block[91] = 30'h00000000;
+    block[92] = 30'h00000000;
+    block[93] = 30'h00000000;
+    block[94] = 30'h00000000;
+    block[95] = 30'h00000000;
+    block[96] = 30'h00000000;
+    block[97] = 30'h00000000;
+    block[98] = 30'h00000000;
+    block[99] = 30'h00000000;
+    block[100] = 30'h00000000;
+    block[101] = 30'h00000000;
+    block[102] = 30'h00000000;
+    block[103] = 30'h00000000;
+    block[104] = 30'h00000000;
+    block[105] = 30'h00000000;
+    block[106] = 30'h00000000;
+    block[107] = 30'h00000000;
+    block[108] = 30'h00000000;
+    block[109] = 30'h00000000;
+    block[110] = 30'h00000000;
+    block[111] = 30'h00000000;
+    block[112] = 30'h00000000;
+    block[113] = 30'h00000000;
+    block[114] = 30'h00000000;
+    block[115] = 30'h00000000;
+    block[116] = 30'h00000000;
+    block[117] = 30'h00000000;
+    block[118] = 30'h00000000;
+    block[119] = 30'h00000000;
+    block[120] = 30'h00000000;
+    block[121] = 30'h00000000;
+    block[122] = 30'h00000000;
+    block[123] = 30'h00000000;
+    block[124] = 30'h00000000;
+    block[125] = 30'h00000000;
+    block[126] = 30'h00000000;
+    block[127] = 30'h00000000;
+    block[128] = 30'h00000000;
+    block[129] = 30'h00000000;
+    block[130] = 30'h00000000;
+    block[131] = 30'h00000000;
+    block[132] = 30'h00000000;
+    block[133] = 30'h00000000;
+    block[134] = 30'h00000000;
+    block[135] = 30'h00000000;
+    block[136] = 30'h00000000;
+    block[137] = 30'h00000000;
+    block[138] = 30'h00000000;
+    block[139] = 30'h00000000;
+    block[140] = 30'h00000000;
+    block[141] = 30'h00000000;
+    block[142] = 30'h00000000;
+    block[143] = 30'h00000000;
+    block[144] = 30'h00000000;
+    block[145] = 30'h00000000;
+    block[146] = 30'h00000000;
+    block[147] = 30'h00000000;
+    block[148] = 30'h00000000;
+    block[149] = 30'h00000000;
+    block[150] = 30'h00000000;
+    block[151] = 30'h00000000;
+    block[152] = 30'h00000000;
+    block[153] = 30'h00000000;
+    block[154] = 30'h00000000;
+    block[155] = 30'h00000000;
+    block[156] = 30'h00000000;
+    block[157] = 30'h00000000;
+    block[158] = 30'h00000000;
+    block[159] = 30'h00000000;
+    block[160] = 30'h00000000;
+    block[161] = 30'h00000000;
+    block[162] = 30'h00000000;
+    block[163] = 30'h00000000;
+    block[164] = 30'h00000000;
+    block[165] = 30'h00000000;
+    block[166] = 30'h00000000;
+    block[167] = 30'h00000000;
+    block[168] = 30'h00000000;
+    block[169] = 30'h00000000;
+    block[170] = 30'h00000000;
+    block[171] = 30'h00000000;
+    block[172] = 30'h00000000;
+    block[173] = 30'h00000000;
+    block[174] = 30'h00000000;
+    block[175] = 30'h00000000;
+    block[176] = 30'h00000000;
+    block[177] = 30'h00000000;
+    block[178] = 30'h00000000;
+    block[179] = 30'h00000000;
+    block[180] = 30'h00000000;
+    block[181] = 30'h00000000;
+    block[182] = 30'h00000000;
+    block[183] = 30'h00000000;
+    block[184] = 30'h00000000;
+    block[185] = 30'h00000000;
+    block[186] = 30'h00000000;
+    block[187] = 30'h00000000;
+    block[188] = 30'h00000000;
+    block[189] = 30'h00000000;
+    block[190] = 30'h00000000;
+    block[191] = 30'h00000000;
+    block[192] = 30'h00000000;
+    block[193] = 30'h00000000;
+    block[194] = 30'h00000000;
+    block[195] = 30'h00000000;
+    block[196] = 30'h00000000;
+    block[197] = 30'h00000000;
+    block[198] = 30'h00000000;
+    block[199] = 30'h00000000;
+    block[200] = 30'h00000000;
+    block[201] = 30'h00000000;
+    block[202] = 30'h00000000;
+    block[203] = 30'h00000000;
+    block[204] = 30'h00000000;
+    block[205] = 30'h00000000;
+    block[206] = 30'h00000000;
+    block[207] = 30'h00000000;
+    block[208] = 30'h00000000;
+    block[209] = 30'h00000000;
+    block[210] = 30'h00000000;
+    block[211] = 30'h00000000;
+    block[212] = 30'h00000000;
+    block[213] = 30'h00000000;
+    block[214] = 30'h00000000;
+    block[215] = 30'h00000000;
+    block[216] = 30'h00000000;
+    block[217] = 30'h00000000;
+    block[218] = 30'h00000000;
+    block[219] = 30'h00000000;
+    block[220] = 30'h00000000;
+    block[221] = 30'h00000000;
+    block[222] = 30'h00000000;
+    block[223] = 30'h00000000;
+    block[224] = 30'h00000000;
+    block[225] = 30'h00000000;
+    block[226] = 30'h00000000;
+    block[227] = 30'h00000000;
+    block[228] = 30'h00000000;
+    block[229] = 30'h00000000;
+    block[230] = 30'h00000000;
+    block[231] = 30'h00000000;
+    block[232] = 30'h00000000;
+    block[233] = 30'h00000000;
+    block[234] = 30'h00000000;
+    block[235] = 30'h00000000;
+    block[236] = 30'h00000000;
+    block[237] = 30'h00000000;
+    block[238] = 30'h00000000;
+    block[239] = 30'h00000000;
+    block[240] = 30'h00000000;
+    block[241] = 30'h00000000;
+    block[242] = 30'h00000000;
+    block[243] = 30'h00000000;
+    block[244] = 30'h00000000;
+    block[245] = 30'h00000000;
+    block[246] = 30'h00000000;
+    block[247] = 30'h00000000;
+    block[248] = 30'h00000000;
+    block[249] = 30'h00000000;
+    block[250] = 30'h00000000;
+    block[251] = 30'h00000000;
+    block[252] = 30'h00000000;
+    block[253] = 30'h00000000;
+    block[254] = 30'h00000000;
+    block[255] = 30'h00000000;
+    block[256] = 30'h00000000;
+    block[257] = 30'h00000000;
+    block[258] = 30'h00000000;
+    block[259] = 30'h00000000;
+    block[260] = 30'h00000000;
+    block[261] = 30'h00000000;
+    block[262] = 30'h00000000;
+    block[263] = 30'h00000000;
+    block[264] = 30'h00000000;
+    block[265] = 30'h00000000;
+    block[266] = 30'h00000000;
+    block[267] = 30'h00000000;
+    block[268] = 30'h00000000;
+    block[269] = 30'h00000000;
+    block[270] = 30'h00000000;
+    block[271] = 30'h00000000;
+    block[272] = 30'h00000000;
+    block[273] = 30'h00000000;
+    block[274] = 30'h00000000;
+    block[275] = 30'h00000000;
+    block[276] = 30'h00000000;
+    block[277] = 30'h00000000;
+    block[278] = 30'h00000000;
+    block[279] = 30'h00000000;
+    block[280] = 30'h00000000;
+    block[281] = 30'h00000000;
+    block[282] = 30'h00000000;
+    block[283] = 30'h00000000;
+    block[284] = 30'h00000000;
+    block[285] = 30'h00000000;
+    block[286] = 30'h00000000;
+    block[287] = 30'h00000000;
+    block[288] = 30'h00000000;
+    block[289] = 30'h00000000;
+    block[290] = 30'h00000000;
+    block[291] = 30'h00000000;
+    block[292] = 30'h00000000;
+    block[293] = 30'h00000000;
+    block[294] = 30'h00000000;
+    block[295] = 30'h00000000;
+    block[296] = 30'h00000000;
+    block[297] = 30'h00000000;
+    block[298] = 30'h00000000;
+    block[299] = 30'h00000000;
+    block[300] = 30'h00000000;
+    block[301] = 30'h00000000;
+    block[302] = 30'h00000000;
+    block[303] = 30'h00000000;
+    block[304] = 30'h00000000;
+    block[305] = 30'h00000000;
+    block[306] = 30'h00000000;
+    block[307] = 30'h00000000;
+    block[308] = 30'h00000000;
+    block[309] = 30'h00000000;
+    block[310] = 30'h00000000;
+    block[311] = 30'h00000000;
+    block[312] = 30'h00000000;
+    block[313] = 30'h00000000;
+    block[314] = 30'h00000000;
+    block[315] = 30'h00000000;
+    block[316] = 30'h00000000;
+    block[317] = 30'h00000000;
+    block[318] = 30'h00000000;
+    block[319] = 30'h00000000;
+    block[320] = 30'h00000000;
+    block[321] = 30'h00000000;
+    block[322] = 30'h00000000;
+    block[323] = 30'h00000000;
+    block[324] = 30'h00000000;
+    block[325] = 30'h00000000;
+    block[326] = 30'h00000000;
+    block[327] = 30'h00000000;
+    block[328] = 30'h00000000;
+    block[329] = 30'h00000000;
+    block[330] = 30'h00000000;
+    block[331] = 30'h00000000;
+    block[332] = 30'h00000000;
+    block[333] = 30'h00000000;
+    block[334] = 30'h00000000;
+    block[335] = 30'h00000000;
+    block[336] = 30'h00000000;
+    block[337] = 30'h00000000;
+    block[338] = 30'h00000000;
+    block[339] = 30'h00000000;
+    block[340] = 30'h00000000;
+    block[341] = 30'h00000000;
+    block[342] = 30'h00000000;
+    block[343] = 30'h00000000;
+    block[344] = 30'h00000000;
+    block[345] = 30'h00000000;
+    block[346] = 30'h00000000;
+    block[347] = 30'h00000000;
+    block[348] = 30'h00000000;
+    block[349] = 30'h00000000;
+    block[350] = 30'h00000000;
+    block[351] = 30'h00000000;
+    block[352] = 30'h00000000;
+    block[353] = 30'h00000000;
+    block[354] = 30'h00000000;
+    block[355] = 30'h00000000;
+    block[356] = 30'h00000000;
+    block[357] = 30'h00000000;
+    block[358] = 30'h00000000;
+    block[359] = 30'h00000000;
+    block[360] = 30'h00000000;
+    block[361] = 30'h00000000;
+    block[362] = 30'h00000000;
+    block[363] = 30'h00000000;
+    block[364] = 30'h00000000;
+    block[365] = 30'h00000000;
+    block[366] = 30'h00000000;
+    block[367] = 30'h00000000;
+    block[368] = 30'h00000000;
+    block[369] = 30'h00000000;
+    block[370] = 30'h00000000;
+    block[371] = 30'h00000000;
+    block[372] = 30'h00000000;
+    block[373] = 30'h00000000;
+    block[374] = 30'h00000000;
+    block[375] = 30'h00000000;
+    block[376] = 30'h00000000;
+    block[377] = 30'h00000000;
+    block[378] = 30'h00000000;
+    block[379] = 30'h00000000;
+    block[380] = 30'h00000000;
+    block[381] = 30'h00000000;
+    block[382] = 30'h00000000;
+    block[383] = 30'h00000000;
+    block[384] = 30'h00000000;
+    block[385] = 30'h00000000;
+    block[386] = 30'h00000000;
+    block[387] = 30'h00000000;
+    block[388] = 30'h00000000;
+    block[389] = 30'h00000000;
+    block[390] = 30'h00000000;
+    block[391] = 30'h00000000;
+    block[392] = 30'h00000000;
+    block[393] = 30'h00000000;
+    block[394] = 30'h00000000;
+    block[395] = 30'h00000000;
+    block[396] = 30'h00000000;
+    block[397] = 30'h00000000;
+    block[398] = 30'h00000000;
+    block[399] = 30'h00000000;
+    block[400] = 30'h00000000;
+    block[401] = 30'h00000000;
+    block[402] = 30'h00000000;
+    block[403] = 30'h00000000;
+    block[404] = 30'h00000000;
+    block[405] = 30'h00000000;
+    block[406] = 30'h00000000;
+    block[407] = 30'h00000000;
+    block[408] = 30'h00000000;
+    block[409] = 30'h00000000;
+    block[410] = 30'h00000000;
+    block[411] = 30'h00000000;
+    block[412] = 30'h00000000;
+    block[413] = 30'h00000000;
+    block[414] = 30'h00000000;
+    block[415] = 30'h00000000;
+    block[416] = 30'h00000000;
+    block[417] = 30'h00000000;
+    block[418] = 30'h00000000;
+    block[419] = 30'h00000000;
+    block[420] = 30'h00000000;
+    block[421] = 30'h00000000;
+    block[422] = 30'h00000000;
+    block[423] = 30'h00000000;
+    block[424] = 30'h00000000;
+    block[425] = 30'h00000000;
+    block[426] = 30'h00000000;
+    block[427] = 30'h00000000;
+    block[428] = 30'h00000000;
+    block[429] = 30'h00000000;
+    block[430] = 30'h00000000;
+    block[431] = 30'h00000000;
+    block[432] = 30'h00000000;
+    block[433] = 30'h00000000;
+    block[434] = 30'h00000000;
+    block[435] = 30'h00000000;
+    block[436] = 30'h00000000;
+    block[437] = 30'h00000000;
+    block[438] = 30'h00000000;
+    block[439] = 30'h00000000;
+    block[440] = 30'h00000000;
+    block[441] = 30'h00000000;
+    block[442] = 30'h00000000;
+    block[443] = 30'h00000000;
+    block[444] = 30'h00000000;
+    block[445] = 30'h00000000;
+    block[446] = 30'h00000000;
+    block[447] = 30'h00000000;
+    block[448] = 30'h00000000;
+    block[449] = 30'h00000000;
+    block[450] = 30'h00000000;
+    block[451] = 30'h00000000;
+    block[452] = 30'h00000000;
+    block[453] = 30'h00000000;
+    block[454] = 30'h00000000;
+    block[455] = 30'h00000000;
+    block[456] = 30'h00000000;
+    block[457] = 30'h00000000;
+    block[458] = 30'h00000000;
+    block[459] = 30'h00000000;
+    block[460] = 30'h00000000;
+    block[461] = 30'h00000000;
+    block[462] = 30'h00000000;
+    block[463] = 30'h00000000;
+    block[464] = 30'h00000000;
+    block[465] = 30'h00000000;
+    block[466] = 30'h00000000;
+    block[467] = 30'h00000000;
+    block[468] = 30'h00000000;
+    block[469] = 30'h00000000;
+    block[470] = 30'h00000000;
+    block[471] = 30'h00000000;
+    block[472] = 30'h00000000;
+    block[473] = 30'h00000000;
+    block[474] = 30'h00000000;
+    block[475] = 30'h00000000;
+    block[476] = 30'h00000000;
+    block[477] = 30'h00000000;
+    block[478] = 30'h00000000;
+    block[479] = 30'h00000000;
+    block[480] = 30'h00000000;
+    block[481] = 30'h00000000;
+    block[482] = 30'h00000000;
+    block[483] = 30'h00000000;
+    block[484] = 30'h00000000;
+    block[485] = 30'h00000000;
+    block[486] = 30'h00000000;
+    block[487] = 30'h00000000;
+    block[488] = 30'h00000000;
+    block[489] = 30'h00000000;
+    block[490] = 30'h00000000;
+    block[491] = 30'h00000000;
+    block[492] = 30'h00000000;
+    block[493] = 30'h00000000;
+    block[494] = 30'h00000000;
+    block[495] = 30'h00000000;
+    block[496] = 30'h00000000;
+    block[497] = 30'h00000000;
+    block[498] = 30'h00000000;
+    block[499] = 30'h00000000;
+    block[500] = 30'h00000000;
+    block[501] = 30'h00000000;
+    block[502] = 30'h00000000;
+    block[503] = 30'h00000000;
+    block[504] = 30'h00000000;
+    block[505] = 30'h00000000;
+    block[506] = 30'h00000000;
+    block[507] = 30'h00000000;
+    block[508] = 30'h00000000;
+    block[509] = 30'h00000000;
+    block[510] = 30'h00000000;
+    block[511] = 30'h00000000;
+  end
+  always @(posedge clk) begin
+    if (wr__en)
+      block[wr__addr] <= wr__data;
+  end
+  reg [29:0] _0_;
+  always @(posedge clk) begin
+    if (read__en) begin
+      _0_ <= block[read__addr];
+    end
+  end
+  assign \$signature__data  = _0_;
+  (* ram_style = "distributed" *)
+  reg [15:0] lut [511:0];
+  initial begin
+    lut[0] = 16'h0000;
+    lut[1] = 16'h0000;
+    lut[2] = 16'h0000;
+    lut[3] = 16'h0000;
+    lut[4] = 16'h0000;
+    lut[5] = 16'h0000;
+    lut[6] = 16'h0000;
+    lut[7] = 16'h0000;
+    lut[8] = 16'h0000;
+    lut[9] = 16'h0000;
+    lut[10] = 16'h0000;
+    lut[11] = 16'h0000;
+    lut[12] = 16'h0000;
+    lut[13] = 16'h0000;
+    lut[14] = 16'h0000;
+    lut[15] = 16'h0000;
+    lut[16] = 16'h0000;
+    lut[17] = 16'h0000;
+    lut[18] = 16'h0000;
+    lut[19] = 16'h0000;
+    lut[20] = 16'h0000;
+    lut[21] = 16'h0000;
+    lut[22] = 16'h0000;
+    lut[23] = 16'h0000;
+    lut[24] = 16'h0000;
+    lut[25] = 16'h0000;
+    lut[26] = 16'h0000;
+    lut[27] = 16'h0000;
+    lut[28] = 16'h0000;
+    lut[29] = 16'h0000;
+    lut[30] = 16'h0000;
+    lut[31] = 16'h0000;
+    lut[32] = 16'h0000;
+    lut[33] = 16'h0000;
+    lut[34] = 16'h0000;
+    lut[35] = 16'h0000;
+    lut[36] = 16'h0000;
+    lut[37] = 16'h0000;
+    lut[38] = 16'h0000;
+    lut[39] = 16'h0000;
+    lut[40] = 16'h0000;
+    lut[41] = 16'h0000;
+    lut[42] = 16'h0000;
+    lut[43] = 16'h0000;
+    lut[44] = 16'h0000;
+    lut[45] = 16'h0000;
+    lut[46] = 16'h0000;
+    lut[47] = 16'h0000;
+    lut[48] = 16'h0000;
+    lut[49] = 16'h0000;
+    lut[50] = 16'h0000;
+    lut[51] = 16'h0000;
+    lut[52] = 16'h0000;
+    lut[53] = 16'h0000;
+    lut[54] = 16'h0000;
+    lut[55] = 16'h0000;
+    lut[56] = 16'h0000;
+    lut[57] = 16'h0000;
+    lut[58] = 16'h0000;
+    lut[59] = 16'h0000;
+    lut[60] = 16'h0000;
+    lut[61] = 16'h0000;
+    lut[62] = 16'h0000;
+    lut[63] = 16'h0000;
+    lut[64] = 16'h0000;
+    lut[65] = 16'h0000;
+    lut[66] = 16'h0000;
+    lut[67] = 16'h0000;
+    lut[68] = 16'h0000;
+    lut[69] = 16'h0000;
+    lut[70] = 16'h0000;
+    lut[71] = 16'h0000;
+    lut[72] = 16'h0000;
+    lut[73] = 16'h0000;
+    lut[74] = 16'h0000;
+    lut[75] = 16'h0000;
+    lut[76] = 16'h0000;
+    lut[77] = 16'h0000;
+    lut[78] = 16'h0000;
+    lut[79] = 16'h0000;
+    lut[80] = 16'h0000;
+    lut[81] = 16'h0000;
+    lut[82] = 16'h0000;
+    lut[83] = 16'h0000;
+    lut[84] = 16'h0000;
+    lut[85] = 16'h0000;
+    lut[86] = 16'h0000;
+    lut[87] = 16'h0000;
+    lut[88] = 16'h0000;
+    lut[89] = 16'h0000;
+    lut[90] = 16'h0000;
+    lut[91] = 16'h0000;
+    lut[92] = 16'h0000;
+    lut[93] = 16'h0000;
+    lut[94] = 16'h0000;
+    lut[95] = 16'h0000;
+    lut[96] = 16'h0000;
+    lut[97] = 16'h0000;
+    lut[98] = 16'h0000;
+    lut[99] = 16'h0000;
+    lut[100] = 16'h0000;
+    lut[101] = 16'h0000;
+    lut[102] = 16'h0000;
+    lut[103] = 16'h0000;
+    lut[104] = 16'h0000;
+    lut[105] = 16'h0000;
+    lut[106] = 16'h0000;
+    lut[107] = 16'h0000;
+    lut[108] = 16'h0000;
+    lut[109] = 16'h0000;
+    lut[110] = 16'h0000;
+    lut[111] = 16'h0000;
+    lut[112] = 16'h0000;
+    lut[113] = 16'h0000;
+    lut[114] = 16'h0000;
+    lut[115] = 16'h0000;
+    lut[116] = 16'h0000;
+    lut[117] = 16'h0000;
+    lut[118] = 16'h0000;
+    lut[119] = 16'h0000;
+    lut[120] = 16'h0000;
+    lut[121] = 16'h0000;
+    lut[122] = 16'h0000;
+    lut[123] = 16'h0000;
+    lut[124] = 16'h0000;
+    lut[125] = 16'h0000;
+    lut[126] = 16'h0000;
+    lut[127] = 16'h0000;
+    lut[128] = 16'h0000;
+    lut[129] = 16'h0000;
+    lut[130] = 16'h0000;
+    lut[131] = 16'h0000;
+    lut[132] = 16'h0000;
+    lut[133] = 16'h0000;
+    lut[134] = 16'h0000;
+    lut[135] = 16'h0000;
+    lut[136] = 16'h0000;
+    lut[137] = 16'h0000;
+    lut[138] = 16'h0000;
+    lut[139] = 16'h0000;
+    lut[140] = 16'h0000;
+    lut[141] = 16'h0000;
+    lut[142] = 16'h0000;
+    lut[143] = 16'h0000;
+    lut[144] = 16'h0000;
+    lut[145] = 16'h0000;
+    lut[146] = 16'h0000;
+    lut[147] = 16'h0000;
+    lut[148] = 16'h0000;
+    lut[149] = 16'h0000;
+    lut[150] = 16'h0000;
+    lut[151] = 16'h0000;
+    lut[152] = 16'h0000;
+    lut[153] = 16'h0000;
+    lut[154] = 16'h0000;
+    lut[155] = 16'h0000;
+    lut[156] = 16'h0000;
+    lut[157] = 16'h0000;
+    lut[158] = 16'h0000;
+    lut[159] = 16'h0000;
+    lut[160] = 16'h0000;
+    lut[161] = 16'h0000;
+    lut[162] = 16'h0000;
+    lut[163] = 16'h0000;
+    lut[164] = 16'h0000;
+    lut[165] = 16'h0000;
+    lut[166] = 16'h0000;
+    lut[167] = 16'h0000;
+    lut[168] = 16'h0000;
+    lut[169] = 16'h0000;
+    lut[170] = 16'h0000;
+    lut[171] = 16'h0000;
+    lut[172] = 16'h0000;
+    lut[173] = 16'h0000;
+    lut[174] = 16'h0000;
+    lut[175] = 16'h0000;
+    lut[176] = 16'h0000;
+    lut[177] = 16'h0000;
+    lut[178] = 16'h0000;
+    lut[179] = 16'h0000;
+    lut[180] = 16'h0000;
+    lut[181] = 16'h0000;
+    lut[182] = 16'h0000;
+    lut[183] = 16'h0000;
+    lut[184] = 16'h0000;
+    lut[185] = 16'h0000;
+    lut[186] = 16'h0000;
+    lut[187] = 16'h0000;
+    lut[188] = 16'h0000;
+    lut[189] = 16'h0000;
+    lut[190] = 16'h0000;
+    lut[191] = 16'h0000;
+    lut[192] = 16'h0000;
+    lut[193] = 16'h0000;
+    lut[194] = 16'h0000;
+    lut[195] = 16'h0000;
+    lut[196] = 16'h0000;
+    lut[197] = 16'h0000;
+    lut[198] = 16'h0000;
+    lut[199] = 16'h0000;
+    lut[200] = 16'h0000;
+    lut[201] = 16'h0000;
+    lut[202] = 16'h0000;
+    lut[203] = 16'h0000;
+    lut[204] = 16'h0000;
+    lut[205] = 16'h0000;
+    lut[206] = 16'h0000;
+    lut[207] = 16'h0000;
+    lut[208] = 16'h0000;
+    lut[209] = 16'h0000;
+    lut[210] = 16'h0000;
+    lut[211] = 16'h0000;
+    lut[212] = 16'h0000;
+    lut[213] = 16'h0000;
+    lut[214] = 16'h0000;
+    lut[215] = 16'h0000;
+    lut[216] = 16'h0000;
+    lut[217] = 16'h0000;
+    lut[218] = 16'h0000;
+    lut[219] = 16'h0000;
+    lut[220] = 16'h0000;
+    lut[221] = 16'h0000;
+    lut[222] = 16'h0000;
+    lut[223] = 16'h0000;
+    lut[224] = 16'h0000;
+    lut[225] = 16'h0000;
+    lut[226] = 16'h0000;
+    lut[227] = 16'h0000;
+    lut[228] = 16'h0000;
+    lut[229] = 16'h0000;
+    lut[230] = 16'h0000;
+    lut[231] = 16'h0000;
+    lut[232] = 16'h0000;
+    lut[233] = 16'h0000;
+    lut[234] = 16'h0000;
+    lut[235] = 16'h0000;
+    lut[236] = 16'h0000;
+    lut[237] = 16'h0000;
+    lut[238] = 16'h0000;
+    lut[239] = 16'h0000;
+    lut[240] = 16'h0000;
+    lut[241] = 16'h0000;
+    lut[242] = 16'h0000;
+    lut[243] = 16'h0000;
+    lut[244] = 16'h0000;
+    lut[245] = 16'h0000;
+    lut[246] = 16'h0000;
+    lut[247] = 16'h0000;
+    lut[248] = 16'h0000;
+    lut[249] = 16'h0000;
+    lut[250] = 16'h0000;
+    lut[251] = 16'h0000;
+    lut[252] = 16'h0000;
+    lut[253] = 16'h0000;
+    lut[254] = 16'h0000;
+    lut[255] = 16'h0000;
+    lut[256] = 16'h0000;
+    lut[257] = 16'h0000;
+    lut[258] = 16'h0000;
+    lut[259] = 16'h0000;
+    lut[260] = 16'h0000;
+    lut[261] = 16'h0000;
+    lut[262] = 16'h0000;
+    lut[263] = 16'h0000;
+    lut[264] = 16'h0000;
+    lut[265] = 16'h0000;
+    lut[266] = 16'h0000;
+    lut[267] = 16'h0000;
+    lut[268] = 16'h0000;
+    lut[269] = 16'h0000;
+    lut[270] = 16'h0000;
+    lut[271] = 16'h0000;
+    lut[272] = 16'h0000;
+    lut[273] = 16'h0000;
+    lut[274] = 16'h0000;
+    lut[275] = 16'h0000;
+    lut[276] = 16'h0000;
+    lut[277] = 16'h0000;
+    lut[278] = 16'h0000;
+    lut[279] = 16'h0000;
+    lut[280] = 16'h0000;
+    lut[281] = 16'h0000;
+    lut[282] = 16'h0000;
+    lut[283] = 16'h0000;
+    lut[284] = 16'h0000;
+    lut[285] = 16'h0000;
+    lut[286] = 16'h0000;
+    lut[287] = 16'h0000;
+    lut[288] = 16'h0000;
+    lut[289] = 16'h0000;
+    lut[290] = 16'h0000;
+    lut[291] = 16'h0000;
+    lut[292] = 16'h0000;
+    lut[293] = 16'h0000;
+    lut[294] = 16'h0000;
+    lut[295] = 16'h0000;
+    lut[296] = 16'h0000;
+    lut[297] = 16'h0000;
+    lut[298] = 16'h0000;
+    lut[299] = 16'h0000;
+    lut[300] = 16'h0000;
+    lut[301] = 16'h0000;
+    lut[302] = 16'h0000;
+    lut[303] = 16'h0000;
+    lut[304] = 16'h0000;
+    lut[305] = 16'h0000;
+    lut[306] = 16'h0000;
+    lut[307] = 16'h0000;
+    lut[308] = 16'h0000;
+    lut[309] = 16'h0000;
+    lut[310] = 16'h0000;
+    lut[311] = 16'h0000;
+    lut[312] = 16'h0000;
+    lut[313] = 16'h0000;
+    lut[314] = 16'h0000;
+    lut[315] = 16'h0000;
+    lut[316] = 16'h0000;
+    lut[317] = 16'h0000;
+    lut[318] = 16'h0000;
+    lut[319] = 16'h0000;
+    lut[320] = 16'h0000;
+    lut[321] = 16'h0000;
+    lut[322] = 16'h0000;
+    lut[323] = 16'h0000;
+    lut[324] = 16'h0000;
+    lut[325] = 16'h0000;
+    lut[326] = 16'h0000;
+    lut[327] = 16'h0000;
+    lut[328] = 16'h0000;
+    lut[329] = 16'h0000;
+    lut[330] = 16'h0000;
+    lut[331] = 16'h0000;
+    lut[332] = 16'h0000;
+    lut[333] = 16'h0000;
+    lut[334] = 16'h0000;
+    lut[335] = 16'h0000;
+    lut[336] = 16'h0000;
+    lut[337] = 16'h0000;
+    lut[338] = 16'h0000;
+    lut[339] = 16'h0000;
+    lut[340] = 16'h0000;
+    lut[341] = 16'h0000;
+    lut[342] = 16'h0000;
+    lut[343] = 16'h0000;
+    lut[344] = 16'h0000;
+    lut[345] = 16'h0000;
+    lut[346] = 16'h0000;
+    lut[347] = 16'h0000;
+    lut[348] = 16'h0000;
+    lut[349] = 16'h0000;
+    lut[350] = 16'h0000;
+    lut[351] = 16'h0000;
+    lut[352] = 16'h0000;
+    lut[353] = 16'h0000;
+    lut[354] = 16'h0000;
+    lut[355] = 16'h0000;
+    lut[356] = 16'h0000;
+    lut[357] = 16'h0000;
+    lut[358] = 16'h0000;
+    lut[359] = 16'h0000;
+    lut[360] = 16'h0000;
+    lut[361] = 16'h0000;
+    lut[362] = 16'h0000;
+    lut[363] = 16'h0000;
+    lut[364] = 16'h0000;
+    lut[365] = 16'h0000;
+    lut[366] = 16'h0000;
+    lut[367] = 16'h0000;
+    lut[368] = 16'h0000;
+    lut[369] = 16'h0000;
+    lut[370] = 16'h0000;
+    lut[371] = 16'h0000;
+    lut[372] = 16'h0000;
+    lut[373] = 16'h0000;
+    lut[374] = 16'h0000;
+    lut[375] = 16'h0000;
+    lut[376] = 16'h0000;
+    lut[377] = 16'h0000;
+    lut[378] = 16'h0000;
+    lut[379] = 16'h0000;
+    lut[380] = 16'h0000;
+    lut[381] = 16'h0000;
+    lut[382] = 16'h0000;
+    lut[383] = 16'h0000;
+    lut[384] = 16'h0000;
+    lut[385] = 16'h0000;
+    lut[386] = 16'h0000;
+    lut[387] = 16'h0000;
+    lut[388] = 16'h0000;
+    lut[389] = 16'h0000;
+    lut[390] = 16'h0000;
+    lut[391] = 16'h0000;
+    lut[392] = 16'h0000;
+    lut[393] = 16'h0000;
+    lut[394] = 16'h0000;
+    lut[395] = 16'h0000;
+    lut[396] = 16'h0000;
+    lut[397] = 16'h0000;
+    lut[398] = 16'h0000;
+    lut[399] = 16'h0000;
+    lut[400] = 16'h0000;
+    lut[401] = 16'h0000;
+    lut[402] = 16'h0000;
+    lut[403] = 16'h0000;
+    lut[404] = 16'h0000;
+    lut[405] = 16'h0000;
+    lut[406] = 16'h0000;
+    lut[407] = 16'h0000;
+    lut[408] = 16'h0000;
+    lut[409] = 16'h0000;
+    lut[410] = 16'h0000;
+    lut[411] = 16'h0000;
+    lut[412] = 16'h0000;
+    lut[413] = 16'h0000;
+    lut[414] = 16'h0000;
+    lut[415] = 16'h0000;
+    lut[416] = 16'h0000;
+    lut[417] = 16'h0000;
+    lut[418] = 16'h0000;
+    lut[419] = 16'h0000;
+    lut[420] = 16'h0000;
+    lut[421] = 16'h0000;
+    lut[422] = 16'h0000;
+    lut[423] = 16'h0000;
+    lut[424] = 16'h0000;
+    lut[425] = 16'h0000;
+    lut[426] = 16'h0000;
+    lut[427] = 16'h0000;
+    lut[428] = 16'h0000;
+    lut[429] = 16'h0000;
+    lut[430] = 16'h0000;
+    lut[431] = 16'h0000;
+    lut[432] = 16'h0000;
+    lut[433] = 16'h0000;
+    lut[434] = 16'h0000;
+    lut[435] = 16'h0000;
+    lut[436] = 16'h0000;
+    lut[437] = 16'h0000;
+    lut[438] = 16'h0000;
+    lut[439] = 16'h0000;
+    lut[440] = 16'h0000;
+    lut[441] = 16'h0000;
+    lut[442] = 16'h0000;
+    lut[443] = 16'h0000;
+    lut[444] = 16'h0000;
+    lut[445] = 16'h0000;
+    lut[446] = 16'h0000;
+    lut[447] = 16'h0000;
+    lut[448] = 16'h0000;
+    lut[449] = 16'h0000;
+    lut[450] = 16'h0000;
+    lut[451] = 16'h0000;
+    lut[452] = 16'h0000;
+    lut[453] = 16'h0000;
+    lut[454] = 16'h0000;
+    lut[455] = 16'h0000;
+    lut[456] = 16'h0000;
+    lut[457] = 16'h0000;
+    lut[458] = 16'h0000;
+    lut[459] = 16'h0000;
+    lut[460] = 16'h0000;
+    lut[461] = 16'h0000;
+    lut[462] = 16'h0000;
+    lut[463] = 16'h0000;
+    lut[464] = 16'h0000;
+    lut[465] = 16'h0000;
+    lut[466] = 16'h0000;
+    lut[467] = 16'h0000;
+    lut[468] = 16'h0000;
+    lut[469] = 16'h0000;
+    lut[470] = 16'h0000;
+    lut[471] = 16'h0000;
+    lut[472] = 16'h0000;
+    lut[473] = 16'h0000;
+    lut[474] = 16'h0000;
+    lut[475] = 16'h0000;
+    lut[476] = 16'h0000;
+    lut[477] = 16'h0000;
+    lut[478] = 16'h0000;
+    lut[479] = 16'h0000;
+    lut[480] = 16'h0000;
+    lut[481] = 16'h0000;
+    lut[482] = 16'h0000;
+    lut[483] = 16'h0000;
+    lut[484] = 16'h0000;
+    lut[485] = 16'h0000;
+    lut[486] = 16'h0000;
+    lut[487] = 16'h0000;
+    lut[488] = 16'h0000;
+    lut[489] = 16'h0000;
+    lut[490] = 16'h0000;
+    lut[491] = 16'h0000;
+    lut[492] = 16'h0000;
+    lut[493] = 16'h0000;
+    lut[494] = 16'h0000;
+    lut[495] = 16'h0000;
+    lut[496] = 16'h0000;
+    lut[497] = 16'h0000;
+    lut[498] = 16'h0000;
+    lut[499] = 16'h0000;
+    lut[500] = 16'h0000;
+    lut[501] = 16'h0000;
+    lut[502] = 16'h0000;
+    lut[503] = 16'h0000;
+    lut[504] = 16'h0000;
+    lut[505] = 16'h0000;
+    lut[506] = 16'h0000;
+    lut[507] = 16'h0000;
+    lut[508] = 16'h0000;
+    lut[509] = 16'h0000;
+    lut[510] = 16'h0000;
+    lut[511] = 16'h0000;
+  end
+  always @(posedge clk) begin
+    if (wr__en)
+      lut[wr__addr] <= write__data[45:30];
+  end
+  reg [15:0] _1_;
+  always @(posedge clk) begin
+    if (read__en) begin
+      _1_ <= lut[read__addr];
+    end
+  end
+  assign \$signature__data$16  = _1_;
+  assign \$signature__addr  = read__addr;
+  assign \$signature__en  = read__en;
+  assign write__addr = wr__addr;
+  assign write__en = wr__en;
+  assign \$signature__addr$12  = read__addr;
+  assign \$signature__en$13  = read__en;
+  assign \wr__addr$14  = wr__addr;
+  assign \wr__en$15  = wr__en;
+  assign \wr__data$17  = write__data[45:30];
+  assign \read__data.x  = read__data[14:0];
+  assign \read__data.y  = read__data[29:15];
+  assign \read__data.theta  = read__data[45:30];
+  assign \$signature__data.x  = \$signature__data [14:0];
+  assign \$signature__data.y  = \$signature__data [29:15];
+  assign \wr__data.x  = wr__data[14:0];
+  assign \wr__data.y  = wr__data[29:15];
+  assign \write__data.x  = write__data[14:0];
+  assign \write__data.y  = write__data[29:15];
+  assign \write__data.theta  = write__data[45:30];
+  assign \$signature__data$16.theta  = \$signature__data$16 ;
+  assign \wr__data$17.theta  = write__data[45:30];
+  assign wr__data[29:15] = write__data[29:15];
+  assign wr__data[14:0] = write__data[14:0];
+  assign read__data[45:30] = \$signature__data$16 ;
+  assign read__data[29:15] = \$signature__data [29:15];
+  assign read__data[14:0] = \$signature__data [14:0];
+endmodule
+
+(* generator = "Amaranth" *)
+module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3712$0 , \port$3716$0 , map_data, \soft , \config , stop, nodes__payload, nodes__valid, \done$81 , map__en, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$12  = 0;
   input rst;
   wire rst;
@@ -19213,10 +19821,10 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3706$0 , \port$371
   wire start;
   input nodes__ready;
   wire nodes__ready;
-  output [6:0] \port$3706$0 ;
-  wire [6:0] \port$3706$0 ;
-  output [6:0] \port$3710$0 ;
-  wire [6:0] \port$3710$0 ;
+  output [6:0] \port$3712$0 ;
+  wire [6:0] \port$3712$0 ;
+  output [6:0] \port$3716$0 ;
+  wire [6:0] \port$3716$0 ;
   input map_data;
   wire map_data;
   input \soft ;
@@ -19658,8 +20266,8 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3706$0 , \port$371
     .map_en(map__en),
     .p0(p0),
     .p1(p1),
-    .\port$3706$0 (\$117 ),
-    .\port$3710$0 (\$118 ),
+    .\port$3712$0 (\$117 ),
+    .\port$3716$0 (\$118 ),
     .rst(rst),
     .\soft (\soft ),
     .start(\start$70 )
@@ -19670,7 +20278,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3706$0 , \port$371
     .init(init),
     .\new (\new ),
     .node(node),
-    .\port$6802$320 (\config [367:320]),
+    .\port$6814$320 (\config [367:320]),
     .ready(\ready$65 ),
     .rst(rst),
     .sample(sample),
@@ -19680,7 +20288,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3706$0 , \port$371
   \rrt_axi.system.core1.sampler  sampler (
     .clk(clk),
     .load(load),
-    .\port$6802$112 (\config [319:112]),
+    .\port$6814$112 (\config [319:112]),
     .rst(rst),
     .sample__payload(q_sample),
     .sample__ready(sample__ready),
@@ -20871,8 +21479,8 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3706$0 , \port$371
   assign pend_state = ins_state;
   assign c_state = ins_state;
   assign pend_index = c_index;
-  assign \port$3706$0  = \$117 ;
-  assign \port$3710$0  = \$118 ;
+  assign \port$3712$0  = \$117 ;
+  assign \port$3716$0  = \$118 ;
   assign \config.seed  = \config [31:0];
   assign \config.start  = \config [111:32];
   assign \config.start.x  = \config [63:32];
@@ -20966,14 +21574,14 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3706$0 , \port$371
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core1.col (rst, \port$3706$0 , \port$3710$0 , map_data, \soft , p0, p1, start, map_en, done, free, clk);
+module \rrt_axi.system.core1.col (rst, \port$3712$0 , \port$3716$0 , map_data, \soft , p0, p1, start, map_en, done, free, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$13  = 0;
   input rst;
   wire rst;
-  output [6:0] \port$3706$0 ;
-  wire [6:0] \port$3706$0 ;
-  output [6:0] \port$3710$0 ;
-  wire [6:0] \port$3710$0 ;
+  output [6:0] \port$3712$0 ;
+  wire [6:0] \port$3712$0 ;
+  output [6:0] \port$3716$0 ;
+  wire [6:0] \port$3716$0 ;
   input map_data;
   wire map_data;
   input \soft ;
@@ -21682,8 +22290,8 @@ module \rrt_axi.system.core1.col (rst, \port$3706$0 , \port$3710$0 , map_data, \
   assign nc0 = \$26 [8:0];
   assign nc1 = \$30 [8:0];
   assign map_addr = { \$30 [6:0], \$26 [6:0] };
-  assign \port$3706$0  = \$26 [6:0];
-  assign \port$3710$0  = \$30 [6:0];
+  assign \port$3712$0  = \$26 [6:0];
+  assign \port$3716$0  = \$30 [6:0];
   assign \p0[0]  = p0[31:0];
   assign \p0[1]  = p0[63:32];
   assign \p1[0]  = p1[31:0];
@@ -21710,14 +22318,14 @@ module \rrt_axi.system.core1.col (rst, \port$3706$0 , \port$3710$0 , map_data, \
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core1.ext (rst, \soft , \port$6802$320 , init, start, sample, node, ready, \done$28 , \new , clk);
+module \rrt_axi.system.core1.ext (rst, \soft , \port$6814$320 , init, start, sample, node, ready, \done$28 , \new , clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$14  = 0;
   input rst;
   wire rst;
   input \soft ;
   wire \soft ;
-  input [47:0] \port$6802$320 ;
-  wire [47:0] \port$6802$320 ;
+  input [47:0] \port$6814$320 ;
+  wire [47:0] \port$6814$320 ;
   input init;
   wire init;
   input start;
@@ -21865,44 +22473,44 @@ module \rrt_axi.system.core1.ext (rst, \soft , \port$6802$320 , init, start, sam
   assign \$29  = $signed(angle) - $signed(node[79:64]);
   assign \$30  = \$26  ? \$28  : { \$29 [16], \$29  };
   assign \$31  = \$22  ? \$24  : \$30 ;
-  assign \$32  = $signed(dth) > $signed(\port$6802$320 [47:32]);
-  assign \$33  = - $signed(\port$6802$320 [47:32]);
+  assign \$32  = $signed(dth) > $signed(\port$6814$320 [47:32]);
+  assign \$33  = - $signed(\port$6814$320 [47:32]);
   assign \$34  = $signed(dth) < $signed(\$33 );
-  assign \$35  = - $signed(\port$6802$320 [47:32]);
+  assign \$35  = - $signed(\port$6814$320 [47:32]);
   assign \$36  = \$34  ? \$35  : { dth[15], dth };
-  assign \$37  = \$32  ? { \port$6802$320 [47], \port$6802$320 [47:32] } : \$36 ;
+  assign \$37  = \$32  ? { \port$6814$320 [47], \port$6814$320 [47:32] } : \$36 ;
   assign \$38  = $signed(node[79:64]) + $signed(\$37 );
   assign \$39  = $signed(\$38 ) > $signed(16'h6488);
-  assign \$40  = $signed(dth) > $signed(\port$6802$320 [47:32]);
-  assign \$41  = - $signed(\port$6802$320 [47:32]);
+  assign \$40  = $signed(dth) > $signed(\port$6814$320 [47:32]);
+  assign \$41  = - $signed(\port$6814$320 [47:32]);
   assign \$42  = $signed(dth) < $signed(\$41 );
-  assign \$43  = - $signed(\port$6802$320 [47:32]);
+  assign \$43  = - $signed(\port$6814$320 [47:32]);
   assign \$44  = \$42  ? \$43  : { dth[15], dth };
-  assign \$45  = \$40  ? { \port$6802$320 [47], \port$6802$320 [47:32] } : \$44 ;
+  assign \$45  = \$40  ? { \port$6814$320 [47], \port$6814$320 [47:32] } : \$44 ;
   assign \$46  = $signed(node[79:64]) + $signed(\$45 );
   assign \$47  = $signed(\$46 ) - $signed(17'h0c910);
-  assign \$48  = $signed(dth) > $signed(\port$6802$320 [47:32]);
-  assign \$49  = - $signed(\port$6802$320 [47:32]);
+  assign \$48  = $signed(dth) > $signed(\port$6814$320 [47:32]);
+  assign \$49  = - $signed(\port$6814$320 [47:32]);
   assign \$50  = $signed(dth) < $signed(\$49 );
-  assign \$51  = - $signed(\port$6802$320 [47:32]);
+  assign \$51  = - $signed(\port$6814$320 [47:32]);
   assign \$52  = \$50  ? \$51  : { dth[15], dth };
-  assign \$53  = \$48  ? { \port$6802$320 [47], \port$6802$320 [47:32] } : \$52 ;
+  assign \$53  = \$48  ? { \port$6814$320 [47], \port$6814$320 [47:32] } : \$52 ;
   assign \$54  = $signed(node[79:64]) + $signed(\$53 );
   assign \$55  = $signed(\$54 ) < $signed(16'h9b78);
-  assign \$56  = $signed(dth) > $signed(\port$6802$320 [47:32]);
-  assign \$57  = - $signed(\port$6802$320 [47:32]);
+  assign \$56  = $signed(dth) > $signed(\port$6814$320 [47:32]);
+  assign \$57  = - $signed(\port$6814$320 [47:32]);
   assign \$58  = $signed(dth) < $signed(\$57 );
-  assign \$59  = - $signed(\port$6802$320 [47:32]);
+  assign \$59  = - $signed(\port$6814$320 [47:32]);
   assign \$60  = \$58  ? \$59  : { dth[15], dth };
-  assign \$61  = \$56  ? { \port$6802$320 [47], \port$6802$320 [47:32] } : \$60 ;
+  assign \$61  = \$56  ? { \port$6814$320 [47], \port$6814$320 [47:32] } : \$60 ;
   assign \$62  = $signed(node[79:64]) + $signed(\$61 );
   assign \$63  = $signed(\$62 ) + $signed(17'h0c910);
-  assign \$64  = $signed(dth) > $signed(\port$6802$320 [47:32]);
-  assign \$65  = - $signed(\port$6802$320 [47:32]);
+  assign \$64  = $signed(dth) > $signed(\port$6814$320 [47:32]);
+  assign \$65  = - $signed(\port$6814$320 [47:32]);
   assign \$66  = $signed(dth) < $signed(\$65 );
-  assign \$67  = - $signed(\port$6802$320 [47:32]);
+  assign \$67  = - $signed(\port$6814$320 [47:32]);
   assign \$68  = \$66  ? \$67  : { dth[15], dth };
-  assign \$69  = \$64  ? { \port$6802$320 [47], \port$6802$320 [47:32] } : \$68 ;
+  assign \$69  = \$64  ? { \port$6814$320 [47], \port$6814$320 [47:32] } : \$68 ;
   assign \$70  = $signed(node[79:64]) + $signed(\$69 );
   assign \$71  = \$55  ? \$63  : { \$70 [17], \$70  };
   assign \$72  = \$39  ? \$47  : \$71 ;
@@ -21955,10 +22563,10 @@ module \rrt_axi.system.core1.ext (rst, \soft , \port$6802$320 , init, start, sam
   );
   \rrt_axi.system.core1.ext.pre  pre (
     .a(\$82 ),
-    .\a$11 (\port$6802$320 [13:0]),
+    .\a$11 (\port$6814$320 [13:0]),
     .clk(clk),
     .done(\done$29 ),
-    .\port$7649$0 (\$83 ),
+    .\port$7665$0 (\$83 ),
     .rst(rst),
     .\soft (\soft ),
     .start(\start$8 )
@@ -22304,11 +22912,11 @@ module \rrt_axi.system.core1.ext (rst, \soft , \port$6802$320 , init, start, sam
       \$81  = 80'h00000000000000000000;
     end
   end
-  assign a = \port$6802$320 [13:0];
-  assign step = \port$6802$320 [31:0];
+  assign a = \port$6814$320 [13:0];
+  assign step = \port$6814$320 [31:0];
   assign b = 17'h136ea;
   assign p = { \$83 , \$82  };
-  assign max_turn = \port$6802$320 [47:32];
+  assign max_turn = \port$6814$320 [47:32];
   assign \sample[0]  = sample[31:0];
   assign \sample[1]  = sample[63:32];
   assign \node.x  = node[31:0];
@@ -22980,7 +23588,7 @@ module \rrt_axi.system.core1.ext.cordic (rst, angle, x_out, y_out, \soft , start
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core1.ext.pre (rst, \soft , \a$11 , start, a, \port$7649$0 , done, clk);
+module \rrt_axi.system.core1.ext.pre (rst, \soft , \a$11 , start, a, \port$7665$0 , done, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$16  = 0;
   input rst;
   wire rst;
@@ -22992,8 +23600,8 @@ module \rrt_axi.system.core1.ext.pre (rst, \soft , \a$11 , start, a, \port$7649$
   wire start;
   output [13:0] a;
   reg [13:0] a = 14'h0000;
-  output [16:0] \port$7649$0 ;
-  wire [16:0] \port$7649$0 ;
+  output [16:0] \port$7665$0 ;
+  wire [16:0] \port$7665$0 ;
   output done;
   reg done = 1'h0;
   input clk;
@@ -23190,7 +23798,7 @@ module \rrt_axi.system.core1.ext.pre (rst, \soft , \a$11 , start, a, \port$7649$
   end
   assign p = { acc[16:0], a };
   assign b = 17'h136ea;
-  assign \port$7649$0  = acc[16:0];
+  assign \port$7665$0  = acc[16:0];
   assign \$1  = { b1, 1'h0 };
   assign \$6  = fsm_state;
   assign \$7  = 18'h26dd4;
@@ -23199,7 +23807,7 @@ module \rrt_axi.system.core1.ext.pre (rst, \soft , \a$11 , start, a, \port$7649$
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core1.sampler (rst, \soft , seed, \port$6802$112 , sample__ready, load, sample__payload, sample__valid, clk);
+module \rrt_axi.system.core1.sampler (rst, \soft , seed, \port$6814$112 , sample__ready, load, sample__payload, sample__valid, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$17  = 0;
   input rst;
   wire rst;
@@ -23207,8 +23815,8 @@ module \rrt_axi.system.core1.sampler (rst, \soft , seed, \port$6802$112 , sample
   wire \soft ;
   input [31:0] seed;
   wire [31:0] seed;
-  input [207:0] \port$6802$112 ;
-  wire [207:0] \port$6802$112 ;
+  input [207:0] \port$6814$112 ;
+  wire [207:0] \port$6814$112 ;
   input sample__ready;
   wire sample__ready;
   input load;
@@ -23319,9 +23927,9 @@ module \rrt_axi.system.core1.sampler (rst, \soft , seed, \port$6802$112 , sample
   assign \$32  = lfsr_step14[0] ? 32'd2149580803 : 32'd0;
   assign lfsr_step15 = \$31  ^ \$32 ;
   assign \$33  = hi - lo;
-  assign use_goal = u < \port$6802$112 [207:192];
-  assign \$34  = use_goal ? \port$6802$112 [142:128] : coord0;
-  assign \$35  = use_goal ? \port$6802$112 [174:160] : coord1;
+  assign use_goal = u < \port$6814$112 [207:192];
+  assign \$34  = use_goal ? \port$6814$112 [142:128] : coord0;
+  assign \$35  = use_goal ? \port$6814$112 [174:160] : coord1;
   assign \$36  = ! fsm_state;
   assign \$37  = fsm_state == 1'h1;
   assign \$38  = fsm_state == 2'h2;
@@ -23376,24 +23984,24 @@ module \rrt_axi.system.core1.sampler (rst, \soft , seed, \port$6802$112 , sample
     .a(\$53 ),
     .clk(clk),
     .done(done),
-    .\port$2588$0 (lfsr_step0[0]),
-    .\port$2591$0 (lfsr_step1[0]),
-    .\port$2594$0 (lfsr_step2[0]),
-    .\port$2597$0 (lfsr_step3[0]),
-    .\port$2600$0 (lfsr_step4[0]),
-    .\port$2603$0 (lfsr_step5[0]),
-    .\port$2606$0 (lfsr_step6[0]),
-    .\port$2609$0 (lfsr_step7[0]),
-    .\port$2612$0 (lfsr_step8[0]),
-    .\port$2615$0 (lfsr_step9[0]),
-    .\port$2618$0 (lfsr_step10[0]),
-    .\port$2621$0 (lfsr_step11[0]),
-    .\port$2624$0 (lfsr_step12[0]),
-    .\port$2627$0 (lfsr_step13[0]),
-    .\port$2630$0 (lfsr_step14[0]),
-    .\port$2637$0 (\$33 ),
-    .\port$7381$0 (state[0]),
-    .\port$7402$0 (\$54 ),
+    .\port$2591$0 (lfsr_step0[0]),
+    .\port$2594$0 (lfsr_step1[0]),
+    .\port$2597$0 (lfsr_step2[0]),
+    .\port$2600$0 (lfsr_step3[0]),
+    .\port$2603$0 (lfsr_step4[0]),
+    .\port$2606$0 (lfsr_step5[0]),
+    .\port$2609$0 (lfsr_step6[0]),
+    .\port$2612$0 (lfsr_step7[0]),
+    .\port$2615$0 (lfsr_step8[0]),
+    .\port$2618$0 (lfsr_step9[0]),
+    .\port$2621$0 (lfsr_step10[0]),
+    .\port$2624$0 (lfsr_step11[0]),
+    .\port$2627$0 (lfsr_step12[0]),
+    .\port$2630$0 (lfsr_step13[0]),
+    .\port$2633$0 (lfsr_step14[0]),
+    .\port$2640$0 (\$33 ),
+    .\port$7395$0 (state[0]),
+    .\port$7416$0 (\$54 ),
     .rst(rst),
     .\soft (\soft ),
     .start(start)
@@ -23403,9 +24011,9 @@ module \rrt_axi.system.core1.sampler (rst, \soft , seed, \port$6802$112 , sample
     (* full_case = 1 *)
     casez (axis)
       1'h0:
-          lo = \port$6802$112 [14:0];
+          lo = \port$6814$112 [14:0];
       1'h1:
-          lo = \port$6802$112 [46:32];
+          lo = \port$6814$112 [46:32];
     endcase
   end
   always @* begin
@@ -23413,9 +24021,9 @@ module \rrt_axi.system.core1.sampler (rst, \soft , seed, \port$6802$112 , sample
     (* full_case = 1 *)
     casez (axis)
       1'h0:
-          hi = \port$6802$112 [79:64];
+          hi = \port$6814$112 [79:64];
       1'h1:
-          hi = \port$6802$112 [111:96];
+          hi = \port$6814$112 [111:96];
     endcase
   end
   always @* begin
@@ -23648,22 +24256,22 @@ module \rrt_axi.system.core1.sampler (rst, \soft , seed, \port$6802$112 , sample
       \$52  = 15'h0000;
     end
   end
-  assign \lo$19  = \port$6802$112 [63:0];
-  assign \hi$21  = \port$6802$112 [127:64];
+  assign \lo$19  = \port$6814$112 [63:0];
+  assign \hi$21  = \port$6814$112 [127:64];
   assign span = { \$33 [16], \$33  };
   assign a = { lfsr_step14[0], lfsr_step13[0], lfsr_step12[0], lfsr_step11[0], lfsr_step10[0], lfsr_step9[0], lfsr_step8[0], lfsr_step7[0], lfsr_step6[0], lfsr_step5[0], lfsr_step4[0], lfsr_step3[0], lfsr_step2[0], lfsr_step1[0], lfsr_step0[0], state[0] };
   assign b = { \$33 [16], \$33  };
-  assign goal_bias = \port$6802$112 [207:192];
-  assign goal = \port$6802$112 [191:128];
+  assign goal_bias = \port$6814$112 [207:192];
+  assign goal = \port$6814$112 [191:128];
   assign p = { \$54 , \$53  };
-  assign \lo$19[0]  = \port$6802$112 [31:0];
-  assign \lo$19[1]  = \port$6802$112 [63:32];
-  assign \hi$21[0]  = \port$6802$112 [95:64];
-  assign \hi$21[1]  = \port$6802$112 [127:96];
+  assign \lo$19[0]  = \port$6814$112 [31:0];
+  assign \lo$19[1]  = \port$6814$112 [63:32];
+  assign \hi$21[0]  = \port$6814$112 [95:64];
+  assign \hi$21[1]  = \port$6814$112 [127:96];
   assign \sample__payload[0]  = sample__payload[31:0];
   assign \sample__payload[1]  = sample__payload[63:32];
-  assign \goal[0]  = \port$6802$112 [159:128];
-  assign \goal[1]  = \port$6802$112 [191:160];
+  assign \goal[0]  = \port$6814$112 [159:128];
+  assign \goal[1]  = \port$6814$112 [191:160];
   assign sample__payload[63:32] = { 17'h00000, \$35  };
   assign sample__payload[31:0] = { 17'h00000, \$34  };
   assign \$1  = { 1'h0, state[31:1] };
@@ -23688,13 +24296,11 @@ module \rrt_axi.system.core1.sampler (rst, \soft , seed, \port$6802$112 , sample
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core1.sampler.mul (rst, \port$2588$0 , \port$2591$0 , \port$2594$0 , \port$2597$0 , \port$2600$0 , \port$2603$0 , \port$2606$0 , \port$2609$0 , \port$2612$0 , \port$2615$0 , \port$2618$0 , \port$2621$0 , \port$2624$0 , \port$2627$0 , \port$2630$0 , \port$2637$0 , \soft , start, \port$7381$0 , a
-, \port$7402$0 , done, clk);
+module \rrt_axi.system.core1.sampler.mul (rst, \port$2591$0 , \port$2594$0 , \port$2597$0 , \port$2600$0 , \port$2603$0 , \port$2606$0 , \port$2609$0 , \port$2612$0 , \port$2615$0 , \port$2618$0 , \port$2621$0 , \port$2624$0 , \port$2627$0 , \port$2630$0 , \port$2633$0 , \port$2640$0 , \soft , start, \port$7395$0 , a
+, \port$7416$0 , done, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$18  = 0;
   input rst;
   wire rst;
-  input \port$2588$0 ;
-  wire \port$2588$0 ;
   input \port$2591$0 ;
   wire \port$2591$0 ;
   input \port$2594$0 ;
@@ -23723,18 +24329,20 @@ module \rrt_axi.system.core1.sampler.mul (rst, \port$2588$0 , \port$2591$0 , \po
   wire \port$2627$0 ;
   input \port$2630$0 ;
   wire \port$2630$0 ;
-  input [16:0] \port$2637$0 ;
-  wire [16:0] \port$2637$0 ;
+  input \port$2633$0 ;
+  wire \port$2633$0 ;
+  input [16:0] \port$2640$0 ;
+  wire [16:0] \port$2640$0 ;
   input \soft ;
   wire \soft ;
   input start;
   wire start;
-  input \port$7381$0 ;
-  wire \port$7381$0 ;
+  input \port$7395$0 ;
+  wire \port$7395$0 ;
   output [15:0] a;
   reg [15:0] a = 16'h0000;
-  output [17:0] \port$7402$0 ;
-  wire [17:0] \port$7402$0 ;
+  output [17:0] \port$7416$0 ;
+  wire [17:0] \port$7416$0 ;
   output done;
   reg done = 1'h0;
   input clk;
@@ -23772,7 +24380,7 @@ module \rrt_axi.system.core1.sampler.mul (rst, \port$2588$0 , \port$2591$0 , \po
   assign \$4  = a[1] ? \$2  : { 2'h0, \$3  };
   assign total = acc + \$4 ;
   assign \$5  = ! fsm_state;
-  assign \$8  = { \port$2637$0 [16], \port$2637$0  } + \$7 ;
+  assign \$8  = { \port$2640$0 [16], \port$2640$0  } + \$7 ;
   assign \$10  = count + 1'h1;
   assign \$11  = count == 3'h7;
   always @(posedge clk)
@@ -23807,7 +24415,7 @@ module \rrt_axi.system.core1.sampler.mul (rst, \port$2588$0 , \port$2591$0 , \po
     casez (fsm_state)
       1'h0:
           if (start) begin
-            \$12  = { \port$2630$0 , \port$2627$0 , \port$2624$0 , \port$2621$0 , \port$2618$0 , \port$2615$0 , \port$2612$0 , \port$2609$0 , \port$2606$0 , \port$2603$0 , \port$2600$0 , \port$2597$0 , \port$2594$0 , \port$2591$0 , \port$2588$0 , \port$7381$0  };
+            \$12  = { \port$2633$0 , \port$2630$0 , \port$2627$0 , \port$2624$0 , \port$2621$0 , \port$2618$0 , \port$2615$0 , \port$2612$0 , \port$2609$0 , \port$2606$0 , \port$2603$0 , \port$2600$0 , \port$2597$0 , \port$2594$0 , \port$2591$0 , \port$7395$0  };
           end
       1'h1:
           \$12  = { total[1:0], a[15:2] };
@@ -23825,7 +24433,7 @@ module \rrt_axi.system.core1.sampler.mul (rst, \port$2588$0 , \port$2591$0 , \po
     casez (fsm_state)
       1'h0:
           if (start) begin
-            \$13  = { \port$2637$0 [16], \port$2637$0  };
+            \$13  = { \port$2640$0 [16], \port$2640$0  };
           end
     endcase
     if (\soft ) begin
@@ -23932,12 +24540,12 @@ module \rrt_axi.system.core1.sampler.mul (rst, \port$2588$0 , \port$2591$0 , \po
     end
   end
   assign p = { acc[17:0], a };
-  assign \a$11  = { \port$2630$0 , \port$2627$0 , \port$2624$0 , \port$2621$0 , \port$2618$0 , \port$2615$0 , \port$2612$0 , \port$2609$0 , \port$2606$0 , \port$2603$0 , \port$2600$0 , \port$2597$0 , \port$2594$0 , \port$2591$0 , \port$2588$0 , \port$7381$0  };
-  assign b = { \port$2637$0 [16], \port$2637$0  };
-  assign \port$7402$0  = acc[17:0];
+  assign \a$11  = { \port$2633$0 , \port$2630$0 , \port$2627$0 , \port$2624$0 , \port$2621$0 , \port$2618$0 , \port$2615$0 , \port$2612$0 , \port$2609$0 , \port$2606$0 , \port$2603$0 , \port$2600$0 , \port$2597$0 , \port$2594$0 , \port$2591$0 , \port$7395$0  };
+  assign b = { \port$2640$0 [16], \port$2640$0  };
+  assign \port$7416$0  = acc[17:0];
   assign \$1  = { b1, 1'h0 };
   assign \$6  = fsm_state;
-  assign \$7  = { \port$2637$0 [16], \port$2637$0 , 1'h0 };
+  assign \$7  = { \port$2640$0 [16], \port$2640$0 , 1'h0 };
   assign \$9  = { 2'h0, total[20:2] };
 endmodule
 
@@ -24645,19 +25253,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
   reg next_wr__en;
   reg [8:0] node_addr;
   reg node_issue;
-  wire [8:0] node_rd__addr;
-  wire [45:0] node_rd__data;
-  wire signed [15:0] \node_rd__data.theta ;
-  wire [14:0] \node_rd__data.x ;
-  wire [14:0] \node_rd__data.y ;
-  wire node_rd__en;
   reg [31:0] node_reads = 32'd0;
-  reg [8:0] node_wr__addr;
-  reg [45:0] node_wr__data;
-  wire signed [15:0] \node_wr__data.theta ;
-  wire [14:0] \node_wr__data.x ;
-  wire [14:0] \node_wr__data.y ;
-  reg node_wr__en;
   wire outer_done;
   reg pop;
   reg pop_skip;
@@ -24687,6 +25283,12 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire [63:0] rb_pos;
   wire signed [31:0] \rb_pos[0] ;
   wire signed [31:0] \rb_pos[1] ;
+  wire [8:0] read__addr;
+  wire [45:0] read__data;
+  wire signed [15:0] \read__data.theta ;
+  wire [14:0] \read__data.x ;
+  wire [14:0] \read__data.y ;
+  wire read__en;
   reg [31:0] rebuild_nodes = 32'd0;
   reg signed [17:0] rel0 = 18'h00000;
   reg signed [17:0] rel1 = 18'h00000;
@@ -24735,6 +25337,12 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
   reg w_node = 1'h0;
   reg w_par = 1'h0;
   reg [8:0] walk_idx = 9'h000;
+  reg [8:0] write__addr;
+  reg [45:0] write__data;
+  wire signed [15:0] \write__data.theta ;
+  wire [14:0] \write__data.x ;
+  wire [14:0] \write__data.y ;
+  reg write__en;
   reg [12:0] head_mem [511:0];
   initial begin
     head_mem[0] = 13'h0000;
@@ -25261,6 +25869,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   assign head_entry = _0_;
+  (* ram_style = "distributed" *)
   reg [9:0] next_mem [511:0];
   initial begin
     next_mem[0] = 10'h000;
@@ -25787,532 +26396,6 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   assign next_rd__data = _1_;
-  reg [45:0] node_mem [511:0];
-  initial begin
-    node_mem[0] = 46'h000000000000;
-    node_mem[1] = 46'h000000000000;
-    node_mem[2] = 46'h000000000000;
-    node_mem[3] = 46'h000000000000;
-    node_mem[4] = 46'h000000000000;
-    node_mem[5] = 46'h000000000000;
-    node_mem[6] = 46'h000000000000;
-    node_mem[7] = 46'h000000000000;
-    node_mem[8] = 46'h000000000000;
-    node_mem[9] = 46'h000000000000;
-    node_mem[10] = 46'h000000000000;
-    node_mem[11] = 46'h000000000000;
-    node_mem[12] = 46'h000000000000;
-    node_mem[13] = 46'h000000000000;
-    node_mem[14] = 46'h000000000000;
-    node_mem[15] = 46'h000000000000;
-    node_mem[16] = 46'h000000000000;
-    node_mem[17] = 46'h000000000000;
-    node_mem[18] = 46'h000000000000;
-    node_mem[19] = 46'h000000000000;
-    node_mem[20] = 46'h000000000000;
-    node_mem[21] = 46'h000000000000;
-    node_mem[22] = 46'h000000000000;
-    node_mem[23] = 46'h000000000000;
-    node_mem[24] = 46'h000000000000;
-    node_mem[25] = 46'h000000000000;
-    node_mem[26] = 46'h000000000000;
-    node_mem[27] = 46'h000000000000;
-    node_mem[28] = 46'h000000000000;
-    node_mem[29] = 46'h000000000000;
-    node_mem[30] = 46'h000000000000;
-    node_mem[31] = 46'h000000000000;
-    node_mem[32] = 46'h000000000000;
-    node_mem[33] = 46'h000000000000;
-    node_mem[34] = 46'h000000000000;
-    node_mem[35] = 46'h000000000000;
-    node_mem[36] = 46'h000000000000;
-    node_mem[37] = 46'h000000000000;
-    node_mem[38] = 46'h000000000000;
-    node_mem[39] = 46'h000000000000;
-    node_mem[40] = 46'h000000000000;
-    node_mem[41] = 46'h000000000000;
-    node_mem[42] = 46'h000000000000;
-    node_mem[43] = 46'h000000000000;
-    node_mem[44] = 46'h000000000000;
-    node_mem[45] = 46'h000000000000;
-    node_mem[46] = 46'h000000000000;
-    node_mem[47] = 46'h000000000000;
-    node_mem[48] = 46'h000000000000;
-    node_mem[49] = 46'h000000000000;
-    node_mem[50] = 46'h000000000000;
-    node_mem[51] = 46'h000000000000;
-    node_mem[52] = 46'h000000000000;
-    node_mem[53] = 46'h000000000000;
-    node_mem[54] = 46'h000000000000;
-    node_mem[55] = 46'h000000000000;
-    node_mem[56] = 46'h000000000000;
-    node_mem[57] = 46'h000000000000;
-    node_mem[58] = 46'h000000000000;
-    node_mem[59] = 46'h000000000000;
-    node_mem[60] = 46'h000000000000;
-    node_mem[61] = 46'h000000000000;
-    node_mem[62] = 46'h000000000000;
-    node_mem[63] = 46'h000000000000;
-    node_mem[64] = 46'h000000000000;
-    node_mem[65] = 46'h000000000000;
-    node_mem[66] = 46'h000000000000;
-    node_mem[67] = 46'h000000000000;
-    node_mem[68] = 46'h000000000000;
-    node_mem[69] = 46'h000000000000;
-    node_mem[70] = 46'h000000000000;
-    node_mem[71] = 46'h000000000000;
-    node_mem[72] = 46'h000000000000;
-    node_mem[73] = 46'h000000000000;
-    node_mem[74] = 46'h000000000000;
-    node_mem[75] = 46'h000000000000;
-    node_mem[76] = 46'h000000000000;
-    node_mem[77] = 46'h000000000000;
-    node_mem[78] = 46'h000000000000;
-    node_mem[79] = 46'h000000000000;
-    node_mem[80] = 46'h000000000000;
-    node_mem[81] = 46'h000000000000;
-    node_mem[82] = 46'h000000000000;
-    node_mem[83] = 46'h000000000000;
-    node_mem[84] = 46'h000000000000;
-    node_mem[85] = 46'h000000000000;
-    node_mem[86] = 46'h000000000000;
-    node_mem[87] = 46'h000000000000;
-    node_mem[88] = 46'h000000000000;
-    node_mem[89] = 46'h000000000000;
-    node_mem[90] = 46'h000000000000;
-    node_mem[91] = 46'h000000000000;
-    node_mem[92] = 46'h000000000000;
-    node_mem[93] = 46'h000000000000;
-    node_mem[94] = 46'h000000000000;
-    node_mem[95] = 46'h000000000000;
-    node_mem[96] = 46'h000000000000;
-    node_mem[97] = 46'h000000000000;
-    node_mem[98] = 46'h000000000000;
-    node_mem[99] = 46'h000000000000;
-    node_mem[100] = 46'h000000000000;
-    node_mem[101] = 46'h000000000000;
-    node_mem[102] = 46'h000000000000;
-    node_mem[103] = 46'h000000000000;
-    node_mem[104] = 46'h000000000000;
-    node_mem[105] = 46'h000000000000;
-    node_mem[106] = 46'h000000000000;
-    node_mem[107] = 46'h000000000000;
-    node_mem[108] = 46'h000000000000;
-    node_mem[109] = 46'h000000000000;
-    node_mem[110] = 46'h000000000000;
-    node_mem[111] = 46'h000000000000;
-    node_mem[112] = 46'h000000000000;
-    node_mem[113] = 46'h000000000000;
-    node_mem[114] = 46'h000000000000;
-    node_mem[115] = 46'h000000000000;
-    node_mem[116] = 46'h000000000000;
-    node_mem[117] = 46'h000000000000;
-    node_mem[118] = 46'h000000000000;
-    node_mem[119] = 46'h000000000000;
-    node_mem[120] = 46'h000000000000;
-    node_mem[121] = 46'h000000000000;
-    node_mem[122] = 46'h000000000000;
-    node_mem[123] = 46'h000000000000;
-    node_mem[124] = 46'h000000000000;
-    node_mem[125] = 46'h000000000000;
-    node_mem[126] = 46'h000000000000;
-    node_mem[127] = 46'h000000000000;
-    node_mem[128] = 46'h000000000000;
-    node_mem[129] = 46'h000000000000;
-    node_mem[130] = 46'h000000000000;
-    node_mem[131] = 46'h000000000000;
-    node_mem[132] = 46'h000000000000;
-    node_mem[133] = 46'h000000000000;
-    node_mem[134] = 46'h000000000000;
-    node_mem[135] = 46'h000000000000;
-    node_mem[136] = 46'h000000000000;
-    node_mem[137] = 46'h000000000000;
-    node_mem[138] = 46'h000000000000;
-    node_mem[139] = 46'h000000000000;
-    node_mem[140] = 46'h000000000000;
-    node_mem[141] = 46'h000000000000;
-    node_mem[142] = 46'h000000000000;
-    node_mem[143] = 46'h000000000000;
-    node_mem[144] = 46'h000000000000;
-    node_mem[145] = 46'h000000000000;
-    node_mem[146] = 46'h000000000000;
-    node_mem[147] = 46'h000000000000;
-    node_mem[148] = 46'h000000000000;
-    node_mem[149] = 46'h000000000000;
-    node_mem[150] = 46'h000000000000;
-    node_mem[151] = 46'h000000000000;
-    node_mem[152] = 46'h000000000000;
-    node_mem[153] = 46'h000000000000;
-    node_mem[154] = 46'h000000000000;
-    node_mem[155] = 46'h000000000000;
-    node_mem[156] = 46'h000000000000;
-    node_mem[157] = 46'h000000000000;
-    node_mem[158] = 46'h000000000000;
-    node_mem[159] = 46'h000000000000;
-    node_mem[160] = 46'h000000000000;
-    node_mem[161] = 46'h000000000000;
-    node_mem[162] = 46'h000000000000;
-    node_mem[163] = 46'h000000000000;
-    node_mem[164] = 46'h000000000000;
-    node_mem[165] = 46'h000000000000;
-    node_mem[166] = 46'h000000000000;
-    node_mem[167] = 46'h000000000000;
-    node_mem[168] = 46'h000000000000;
-    node_mem[169] = 46'h000000000000;
-    node_mem[170] = 46'h000000000000;
-    node_mem[171] = 46'h000000000000;
-    node_mem[172] = 46'h000000000000;
-    node_mem[173] = 46'h000000000000;
-    node_mem[174] = 46'h000000000000;
-    node_mem[175] = 46'h000000000000;
-    node_mem[176] = 46'h000000000000;
-    node_mem[177] = 46'h000000000000;
-    node_mem[178] = 46'h000000000000;
-    node_mem[179] = 46'h000000000000;
-    node_mem[180] = 46'h000000000000;
-    node_mem[181] = 46'h000000000000;
-    node_mem[182] = 46'h000000000000;
-    node_mem[183] = 46'h000000000000;
-    node_mem[184] = 46'h000000000000;
-    node_mem[185] = 46'h000000000000;
-    node_mem[186] = 46'h000000000000;
-    node_mem[187] = 46'h000000000000;
-    node_mem[188] = 46'h000000000000;
-    node_mem[189] = 46'h000000000000;
-    node_mem[190] = 46'h000000000000;
-    node_mem[191] = 46'h000000000000;
-    node_mem[192] = 46'h000000000000;
-    node_mem[193] = 46'h000000000000;
-    node_mem[194] = 46'h000000000000;
-    node_mem[195] = 46'h000000000000;
-    node_mem[196] = 46'h000000000000;
-    node_mem[197] = 46'h000000000000;
-    node_mem[198] = 46'h000000000000;
-    node_mem[199] = 46'h000000000000;
-    node_mem[200] = 46'h000000000000;
-    node_mem[201] = 46'h000000000000;
-    node_mem[202] = 46'h000000000000;
-    node_mem[203] = 46'h000000000000;
-    node_mem[204] = 46'h000000000000;
-    node_mem[205] = 46'h000000000000;
-    node_mem[206] = 46'h000000000000;
-    node_mem[207] = 46'h000000000000;
-    node_mem[208] = 46'h000000000000;
-    node_mem[209] = 46'h000000000000;
-    node_mem[210] = 46'h000000000000;
-    node_mem[211] = 46'h000000000000;
-    node_mem[212] = 46'h000000000000;
-    node_mem[213] = 46'h000000000000;
-    node_mem[214] = 46'h000000000000;
-    node_mem[215] = 46'h000000000000;
-    node_mem[216] = 46'h000000000000;
-    node_mem[217] = 46'h000000000000;
-    node_mem[218] = 46'h000000000000;
-    node_mem[219] = 46'h000000000000;
-    node_mem[220] = 46'h000000000000;
-    node_mem[221] = 46'h000000000000;
-    node_mem[222] = 46'h000000000000;
-    node_mem[223] = 46'h000000000000;
-    node_mem[224] = 46'h000000000000;
-    node_mem[225] = 46'h000000000000;
-    node_mem[226] = 46'h000000000000;
-    node_mem[227] = 46'h000000000000;
-    node_mem[228] = 46'h000000000000;
-    node_mem[229] = 46'h000000000000;
-    node_mem[230] = 46'h000000000000;
-    node_mem[231] = 46'h000000000000;
-    node_mem[232] = 46'h000000000000;
-    node_mem[233] = 46'h000000000000;
-    node_mem[234] = 46'h000000000000;
-    node_mem[235] = 46'h000000000000;
-    node_mem[236] = 46'h000000000000;
-    node_mem[237] = 46'h000000000000;
-    node_mem[238] = 46'h000000000000;
-    node_mem[239] = 46'h000000000000;
-    node_mem[240] = 46'h000000000000;
-    node_mem[241] = 46'h000000000000;
-    node_mem[242] = 46'h000000000000;
-    node_mem[243] = 46'h000000000000;
-    node_mem[244] = 46'h000000000000;
-    node_mem[245] = 46'h000000000000;
-    node_mem[246] = 46'h000000000000;
-    node_mem[247] = 46'h000000000000;
-    node_mem[248] = 46'h000000000000;
-    node_mem[249] = 46'h000000000000;
-    node_mem[250] = 46'h000000000000;
-    node_mem[251] = 46'h000000000000;
-    node_mem[252] = 46'h000000000000;
-    node_mem[253] = 46'h000000000000;
-    node_mem[254] = 46'h000000000000;
-    node_mem[255] = 46'h000000000000;
-    node_mem[256] = 46'h000000000000;
-    node_mem[257] = 46'h000000000000;
-    node_mem[258] = 46'h000000000000;
-    node_mem[259] = 46'h000000000000;
-    node_mem[260] = 46'h000000000000;
-    node_mem[261] = 46'h000000000000;
-    node_mem[262] = 46'h000000000000;
-    node_mem[263] = 46'h000000000000;
-    node_mem[264] = 46'h000000000000;
-    node_mem[265] = 46'h000000000000;
-    node_mem[266] = 46'h000000000000;
-    node_mem[267] = 46'h000000000000;
-    node_mem[268] = 46'h000000000000;
-    node_mem[269] = 46'h000000000000;
-    node_mem[270] = 46'h000000000000;
-    node_mem[271] = 46'h000000000000;
-    node_mem[272] = 46'h000000000000;
-    node_mem[273] = 46'h000000000000;
-    node_mem[274] = 46'h000000000000;
-    node_mem[275] = 46'h000000000000;
-    node_mem[276] = 46'h000000000000;
-    node_mem[277] = 46'h000000000000;
-    node_mem[278] = 46'h000000000000;
-    node_mem[279] = 46'h000000000000;
-    node_mem[280] = 46'h000000000000;
-    node_mem[281] = 46'h000000000000;
-    node_mem[282] = 46'h000000000000;
-    node_mem[283] = 46'h000000000000;
-    node_mem[284] = 46'h000000000000;
-    node_mem[285] = 46'h000000000000;
-    node_mem[286] = 46'h000000000000;
-    node_mem[287] = 46'h000000000000;
-    node_mem[288] = 46'h000000000000;
-    node_mem[289] = 46'h000000000000;
-    node_mem[290] = 46'h000000000000;
-    node_mem[291] = 46'h000000000000;
-    node_mem[292] = 46'h000000000000;
-    node_mem[293] = 46'h000000000000;
-    node_mem[294] = 46'h000000000000;
-    node_mem[295] = 46'h000000000000;
-    node_mem[296] = 46'h000000000000;
-    node_mem[297] = 46'h000000000000;
-    node_mem[298] = 46'h000000000000;
-    node_mem[299] = 46'h000000000000;
-    node_mem[300] = 46'h000000000000;
-    node_mem[301] = 46'h000000000000;
-    node_mem[302] = 46'h000000000000;
-    node_mem[303] = 46'h000000000000;
-    node_mem[304] = 46'h000000000000;
-    node_mem[305] = 46'h000000000000;
-    node_mem[306] = 46'h000000000000;
-    node_mem[307] = 46'h000000000000;
-    node_mem[308] = 46'h000000000000;
-    node_mem[309] = 46'h000000000000;
-    node_mem[310] = 46'h000000000000;
-    node_mem[311] = 46'h000000000000;
-    node_mem[312] = 46'h000000000000;
-    node_mem[313] = 46'h000000000000;
-    node_mem[314] = 46'h000000000000;
-    node_mem[315] = 46'h000000000000;
-    node_mem[316] = 46'h000000000000;
-    node_mem[317] = 46'h000000000000;
-    node_mem[318] = 46'h000000000000;
-    node_mem[319] = 46'h000000000000;
-    node_mem[320] = 46'h000000000000;
-    node_mem[321] = 46'h000000000000;
-    node_mem[322] = 46'h000000000000;
-    node_mem[323] = 46'h000000000000;
-    node_mem[324] = 46'h000000000000;
-    node_mem[325] = 46'h000000000000;
-    node_mem[326] = 46'h000000000000;
-    node_mem[327] = 46'h000000000000;
-    node_mem[328] = 46'h000000000000;
-    node_mem[329] = 46'h000000000000;
-    node_mem[330] = 46'h000000000000;
-    node_mem[331] = 46'h000000000000;
-    node_mem[332] = 46'h000000000000;
-    node_mem[333] = 46'h000000000000;
-    node_mem[334] = 46'h000000000000;
-    node_mem[335] = 46'h000000000000;
-    node_mem[336] = 46'h000000000000;
-    node_mem[337] = 46'h000000000000;
-    node_mem[338] = 46'h000000000000;
-    node_mem[339] = 46'h000000000000;
-    node_mem[340] = 46'h000000000000;
-    node_mem[341] = 46'h000000000000;
-    node_mem[342] = 46'h000000000000;
-    node_mem[343] = 46'h000000000000;
-    node_mem[344] = 46'h000000000000;
-    node_mem[345] = 46'h000000000000;
-    node_mem[346] = 46'h000000000000;
-    node_mem[347] = 46'h000000000000;
-    node_mem[348] = 46'h000000000000;
-    node_mem[349] = 46'h000000000000;
-    node_mem[350] = 46'h000000000000;
-    node_mem[351] = 46'h000000000000;
-    node_mem[352] = 46'h000000000000;
-    node_mem[353] = 46'h000000000000;
-    node_mem[354] = 46'h000000000000;
-    node_mem[355] = 46'h000000000000;
-    node_mem[356] = 46'h000000000000;
-    node_mem[357] = 46'h000000000000;
-    node_mem[358] = 46'h000000000000;
-    node_mem[359] = 46'h000000000000;
-    node_mem[360] = 46'h000000000000;
-    node_mem[361] = 46'h000000000000;
-    node_mem[362] = 46'h000000000000;
-    node_mem[363] = 46'h000000000000;
-    node_mem[364] = 46'h000000000000;
-    node_mem[365] = 46'h000000000000;
-    node_mem[366] = 46'h000000000000;
-    node_mem[367] = 46'h000000000000;
-    node_mem[368] = 46'h000000000000;
-    node_mem[369] = 46'h000000000000;
-    node_mem[370] = 46'h000000000000;
-    node_mem[371] = 46'h000000000000;
-    node_mem[372] = 46'h000000000000;
-    node_mem[373] = 46'h000000000000;
-    node_mem[374] = 46'h000000000000;
-    node_mem[375] = 46'h000000000000;
-    node_mem[376] = 46'h000000000000;
-    node_mem[377] = 46'h000000000000;
-    node_mem[378] = 46'h000000000000;
-    node_mem[379] = 46'h000000000000;
-    node_mem[380] = 46'h000000000000;
-    node_mem[381] = 46'h000000000000;
-    node_mem[382] = 46'h000000000000;
-    node_mem[383] = 46'h000000000000;
-    node_mem[384] = 46'h000000000000;
-    node_mem[385] = 46'h000000000000;
-    node_mem[386] = 46'h000000000000;
-    node_mem[387] = 46'h000000000000;
-    node_mem[388] = 46'h000000000000;
-    node_mem[389] = 46'h000000000000;
-    node_mem[390] = 46'h000000000000;
-    node_mem[391] = 46'h000000000000;
-    node_mem[392] = 46'h000000000000;
-    node_mem[393] = 46'h000000000000;
-    node_mem[394] = 46'h000000000000;
-    node_mem[395] = 46'h000000000000;
-    node_mem[396] = 46'h000000000000;
-    node_mem[397] = 46'h000000000000;
-    node_mem[398] = 46'h000000000000;
-    node_mem[399] = 46'h000000000000;
-    node_mem[400] = 46'h000000000000;
-    node_mem[401] = 46'h000000000000;
-    node_mem[402] = 46'h000000000000;
-    node_mem[403] = 46'h000000000000;
-    node_mem[404] = 46'h000000000000;
-    node_mem[405] = 46'h000000000000;
-    node_mem[406] = 46'h000000000000;
-    node_mem[407] = 46'h000000000000;
-    node_mem[408] = 46'h000000000000;
-    node_mem[409] = 46'h000000000000;
-    node_mem[410] = 46'h000000000000;
-    node_mem[411] = 46'h000000000000;
-    node_mem[412] = 46'h000000000000;
-    node_mem[413] = 46'h000000000000;
-    node_mem[414] = 46'h000000000000;
-    node_mem[415] = 46'h000000000000;
-    node_mem[416] = 46'h000000000000;
-    node_mem[417] = 46'h000000000000;
-    node_mem[418] = 46'h000000000000;
-    node_mem[419] = 46'h000000000000;
-    node_mem[420] = 46'h000000000000;
-    node_mem[421] = 46'h000000000000;
-    node_mem[422] = 46'h000000000000;
-    node_mem[423] = 46'h000000000000;
-    node_mem[424] = 46'h000000000000;
-    node_mem[425] = 46'h000000000000;
-    node_mem[426] = 46'h000000000000;
-    node_mem[427] = 46'h000000000000;
-    node_mem[428] = 46'h000000000000;
-    node_mem[429] = 46'h000000000000;
-    node_mem[430] = 46'h000000000000;
-    node_mem[431] = 46'h000000000000;
-    node_mem[432] = 46'h000000000000;
-    node_mem[433] = 46'h000000000000;
-    node_mem[434] = 46'h000000000000;
-    node_mem[435] = 46'h000000000000;
-    node_mem[436] = 46'h000000000000;
-    node_mem[437] = 46'h000000000000;
-    node_mem[438] = 46'h000000000000;
-    node_mem[439] = 46'h000000000000;
-    node_mem[440] = 46'h000000000000;
-    node_mem[441] = 46'h000000000000;
-    node_mem[442] = 46'h000000000000;
-    node_mem[443] = 46'h000000000000;
-    node_mem[444] = 46'h000000000000;
-    node_mem[445] = 46'h000000000000;
-    node_mem[446] = 46'h000000000000;
-    node_mem[447] = 46'h000000000000;
-    node_mem[448] = 46'h000000000000;
-    node_mem[449] = 46'h000000000000;
-    node_mem[450] = 46'h000000000000;
-    node_mem[451] = 46'h000000000000;
-    node_mem[452] = 46'h000000000000;
-    node_mem[453] = 46'h000000000000;
-    node_mem[454] = 46'h000000000000;
-    node_mem[455] = 46'h000000000000;
-    node_mem[456] = 46'h000000000000;
-    node_mem[457] = 46'h000000000000;
-    node_mem[458] = 46'h000000000000;
-    node_mem[459] = 46'h000000000000;
-    node_mem[460] = 46'h000000000000;
-    node_mem[461] = 46'h000000000000;
-    node_mem[462] = 46'h000000000000;
-    node_mem[463] = 46'h000000000000;
-    node_mem[464] = 46'h000000000000;
-    node_mem[465] = 46'h000000000000;
-    node_mem[466] = 46'h000000000000;
-    node_mem[467] = 46'h000000000000;
-    node_mem[468] = 46'h000000000000;
-    node_mem[469] = 46'h000000000000;
-    node_mem[470] = 46'h000000000000;
-    node_mem[471] = 46'h000000000000;
-    node_mem[472] = 46'h000000000000;
-    node_mem[473] = 46'h000000000000;
-    node_mem[474] = 46'h000000000000;
-    node_mem[475] = 46'h000000000000;
-    node_mem[476] = 46'h000000000000;
-    node_mem[477] = 46'h000000000000;
-    node_mem[478] = 46'h000000000000;
-    node_mem[479] = 46'h000000000000;
-    node_mem[480] = 46'h000000000000;
-    node_mem[481] = 46'h000000000000;
-    node_mem[482] = 46'h000000000000;
-    node_mem[483] = 46'h000000000000;
-    node_mem[484] = 46'h000000000000;
-    node_mem[485] = 46'h000000000000;
-    node_mem[486] = 46'h000000000000;
-    node_mem[487] = 46'h000000000000;
-    node_mem[488] = 46'h000000000000;
-    node_mem[489] = 46'h000000000000;
-    node_mem[490] = 46'h000000000000;
-    node_mem[491] = 46'h000000000000;
-    node_mem[492] = 46'h000000000000;
-    node_mem[493] = 46'h000000000000;
-    node_mem[494] = 46'h000000000000;
-    node_mem[495] = 46'h000000000000;
-    node_mem[496] = 46'h000000000000;
-    node_mem[497] = 46'h000000000000;
-    node_mem[498] = 46'h000000000000;
-    node_mem[499] = 46'h000000000000;
-    node_mem[500] = 46'h000000000000;
-    node_mem[501] = 46'h000000000000;
-    node_mem[502] = 46'h000000000000;
-    node_mem[503] = 46'h000000000000;
-    node_mem[504] = 46'h000000000000;
-    node_mem[505] = 46'h000000000000;
-    node_mem[506] = 46'h000000000000;
-    node_mem[507] = 46'h000000000000;
-    node_mem[508] = 46'h000000000000;
-    node_mem[509] = 46'h000000000000;
-    node_mem[510] = 46'h000000000000;
-    node_mem[511] = 46'h000000000000;
-  end
-  always @(posedge clk) begin
-    if (node_wr__en)
-      node_mem[node_wr__addr] <= node_wr__data;
-  end
-  reg [45:0] _2_;
-  always @(posedge clk) begin
-    if (node_rd__en) begin
-      _2_ <= node_mem[\$149 [8:0]];
-    end
-  end
-  assign d_word = _2_;
   assign \$448  = \$447  & bounded_cur;
   assign \$449  = ~ bounded_cur;
   assign \$450  = nb_d2 < bsq_cur;
@@ -26610,7 +26693,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign \$148  = fetch ? best_idx : node_addr;
   assign \$149  = rb_node_en ? rb_i : { 1'h0, \$148  };
   assign \$150  = rb_node_en | node_issue;
-  assign node_rd__en = \$150  | fetch;
+  assign read__en = \$150  | fetch;
   assign \$151  = head_entry[12:10] == level;
   assign \$152  = head_entry[9] & \$151 ;
   assign \$153  = querying & c_start;
@@ -26914,6 +26997,16 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     .w_en(w_en),
     .w_port__data(w_entry)
   );
+  \rrt_axi.system.core1.tree.node_mem  node_mem (
+    .clk(clk),
+    .read__addr(\$149 [8:0]),
+    .read__data(d_word),
+    .read__en(read__en),
+    .rst(rst),
+    .wr__addr(write__addr),
+    .wr__en(write__en),
+    .write__data(write__data)
+  );
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
     head_rd__addr = r_entry[8:0];
@@ -27164,40 +27257,40 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
-    node_wr__addr = 9'h000;
+    write__addr = 9'h000;
     casez (fsm_state)
       4'h0:
           /* empty */;
       4'h1:
           if (clear) begin
           end else if (ins_start) begin
-            node_wr__addr = count[8:0];
+            write__addr = count[8:0];
           end
     endcase
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
-    node_wr__en = 1'h0;
+    write__en = 1'h0;
     casez (fsm_state)
       4'h0:
           /* empty */;
       4'h1:
           if (clear) begin
           end else if (ins_start) begin
-            node_wr__en = 1'h1;
+            write__en = 1'h1;
           end
     endcase
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
-    node_wr__data = 46'h000000000000;
+    write__data = 46'h000000000000;
     casez (fsm_state)
       4'h0:
           /* empty */;
       4'h1:
           if (clear) begin
           end else if (ins_start) begin
-            node_wr__data = ins_word;
+            write__data = ins_word;
           end
     endcase
   end
@@ -29269,10 +29362,10 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign head_rd__data = head_entry;
   assign q_node_addr = node_addr;
   assign q_node_en = node_issue;
-  assign node_rd__data = d_word;
+  assign read__data = d_word;
   assign r_index = best_idx;
   assign r_d2 = best_d2;
-  assign node_rd__addr = \$149 [8:0];
+  assign read__addr = \$149 [8:0];
   assign next_rd__addr = node_addr;
   assign next_rd__en = node_issue;
   assign bnd = \$242 [18:0];
@@ -29298,9 +29391,9 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign \d_word.x  = d_word[14:0];
   assign \d_word.y  = d_word[29:15];
   assign \d_word.theta  = d_word[45:30];
-  assign \node_rd__data.x  = d_word[14:0];
-  assign \node_rd__data.y  = d_word[29:15];
-  assign \node_rd__data.theta  = d_word[45:30];
+  assign \read__data.x  = d_word[14:0];
+  assign \read__data.y  = d_word[29:15];
+  assign \read__data.theta  = d_word[45:30];
   assign \r_state.x  = r_state[31:0];
   assign \r_state.y  = r_state[63:32];
   assign \r_state.theta  = r_state[79:64];
@@ -29320,9 +29413,9 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign \head_wr__data.ptr.idx  = head_wr__data[8:0];
   assign \head_wr__data.ptr.valid  = head_wr__data[9];
   assign \head_wr__data.tag  = head_wr__data[12:10];
-  assign \node_wr__data.x  = node_wr__data[14:0];
-  assign \node_wr__data.y  = node_wr__data[29:15];
-  assign \node_wr__data.theta  = node_wr__data[45:30];
+  assign \write__data.x  = write__data[14:0];
+  assign \write__data.y  = write__data[29:15];
+  assign \write__data.theta  = write__data[45:30];
   assign \next_wr__data.idx  = next_wr__data[8:0];
   assign \next_wr__data.valid  = next_wr__data[9];
   assign \sample[0]  = sample[31:0];
@@ -29521,7 +29614,1130 @@ module \rrt_axi.system.core1.tree.fifo (rst, w_en, r_en, r_rdy, r_data, \soft , 
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5145$0 , \port$5149$0 , map_data, \soft , \config , stop, nodes__payload, nodes__valid, \done$81 , map__en, clk);
+module \rrt_axi.system.core1.tree.node_mem (rst, read__addr, read__en, wr__addr, wr__en, write__data, read__data, clk);
+  input rst;
+  wire rst;
+  input [8:0] read__addr;
+  wire [8:0] read__addr;
+  input read__en;
+  wire read__en;
+  input [8:0] wr__addr;
+  wire [8:0] wr__addr;
+  input wr__en;
+  wire wr__en;
+  input [45:0] write__data;
+  wire [45:0] write__data;
+  output [45:0] read__data;
+  wire [45:0] read__data;
+  input clk;
+  wire clk;
+  wire [8:0] \$signature__addr ;
+  wire [8:0] \$signature__addr$12 ;
+  wire [29:0] \$signature__data ;
+  wire [15:0] \$signature__data$16 ;
+  wire signed [15:0] \$signature__data$16.theta ;
+  wire [14:0] \$signature__data.x ;
+  wire [14:0] \$signature__data.y ;
+  wire \$signature__en ;
+  wire \$signature__en$13 ;
+  wire signed [15:0] \read__data.theta ;
+  wire [14:0] \read__data.x ;
+  wire [14:0] \read__data.y ;
+  wire [8:0] \wr__addr$14 ;
+  wire [29:0] wr__data;
+  wire [15:0] \wr__data$17 ;
+  wire signed [15:0] \wr__data$17.theta ;
+  wire [14:0] \wr__data.x ;
+  wire [14:0] \wr__data.y ;
+  wire \wr__en$15 ;
+  wire [8:0] write__addr;
+  wire signed [15:0] \write__data.theta ;
+  wire [14:0] \write__data.x ;
+  wire [14:0] \write__data.y ;
+  wire write__en;
+  reg [29:0] block [511:0];
+  initial begin
+    block[0] = 30'h00000000;
+    block[1] = 30'h00000000;
+    block[2] = 30'h00000000;
+    block[3] = 30'h00000000;
+    block[4] = 30'h00000000;
+    block[5] = 30'h00000000;
+    block[6] = 30'h00000000;
+    block[7] = 30'h00000000;
+    block[8] = 30'h00000000;
+    block[9] = 30'h00000000;
+    block[10] = 30'h00000000;
+    block[11] = 30'h00000000;
+    block[12] = 30'h00000000;
+    block[13] = 30'h00000000;
+    block[14] = 30'h00000000;
+    block[15] = 30'h00000000;
+    block[16] = 30'h00000000;
+    block[17] = 30'h00000000;
+    block[18] = 30'h00000000;
+    block[19] = 30'h00000000;
+    block[20] = 30'h00000000;
+    block[21] = 30'h00000000;
+    block[22] = 30'h00000000;
+    block[23] = 30'h00000000;
+    block[24] = 30'h00000000;
+    block[25] = 30'h00000000;
+    block[26] = 30'h00000000;
+    block[27] = 30'h00000000;
+    block[28] = 30'h00000000;
+    block[29] = 30'h00000000;
+    block[30] = 30'h00000000;
+    block[31] = 30'h00000000;
+    block[32] = 30'h00000000;
+    block[33] = 30'h00000000;
+    block[34] = 30'h00000000;
+    block[35] = 30'h00000000;
+    block[36] = 30'h00000000;
+    block[37] = 30'h00000000;
+    block[38] = 30'h00000000;
+    block[39] = 30'h00000000;
+    block[40] = 30'h00000000;
+    block[41] = 30'h00000000;
+    block[42] = 30'h00000000;
+    block[43] = 30'h00000000;
+    block[44] = 30'h00000000;
+    block[45] = 30'h00000000;
+    block[46] = 30'h00000000;
+    block[47] = 30'h00000000;
+    block[48] = 30'h00000000;
+    block[49] = 30'h00000000;
+    block[50] = 30'h00000000;
+    block[51] = 30'h00000000;
+    block[52] = 30'h00000000;
+    block[53] = 30'h00000000;
+    block[54] = 30'h00000000;
+    block[55] = 30'h00000000;
+    block[56] = 30'h00000000;
+    block[57] = 30'h00000000;
+    block[58] = 30'h00000000;
+    block[59] = 30'h00000000;
+    block[60] = 30'h00000000;
+    block[61] = 30'h00000000;
+    block[62] = 30'h00000000;
+    block[63] = 30'h00000000;
+    block[64] = 30'h00000000;
+    block[65] = 30'h00000000;
+    block[66] = 30'h00000000;
+    block[67] = 30'h00000000;
+    block[68] = 30'h00000000;
+    block[69] = 30'h00000000;
+    block[70] = 30'h00000000;
+    block[71] = 30'h00000000;
+    block[72] = 30'h00000000;
+    block[73] = 30'h00000000;
+    block[74] = 30'h00000000;
+    block[75] = 30'h00000000;
+    block[76] = 30'h00000000;
+    block[77] = 30'h00000000;
+    block[78] = 30'h00000000;
+    block[79] = 30'h00000000;
+    block[80] = 30'h00000000;
+    block[81] = 30'h00000000;
+    block[82] = 30'h00000000;
+    block[83] = 30'h00000000;
+    block[84] = 30'h00000000;
+    block[85] = 30'h00000000;
+    block[86] = 30'h00000000;
+    block[87] = 30'h00000000;
+    block[88] = 30'h00000000;
+    block[89] = 30'h00000000;
+    block[90] = 30'h00000000;
+    block[91] = 30'h00000000;
+    block[92] = 30'h00000000;
+    block[93] = 30'h00000000;
+    block[94] = 30'h00000000;
+    block[95] = 30'h00000000;
+    block[96] = 30'h00000000;
+    block[97] = 30'h00000000;
+    block[98] = 30'h00000000;
+    block[99] = 30'h00000000;
+    block[100] = 30'h00000000;
+    block[101] = 30'h00000000;
+    block[102] = 30'h00000000;
+    block[103] = 30'h00000000;
+    block[104] = 30'h00000000;
+    block[105] = 30'h00000000;
+    block[106] = 30'h00000000;
+    block[107] = 30'h00000000;
+    block[108] = 30'h00000000;
+    block[109] = 30'h00000000;
+    block[110] = 30'h00000000;
+    block[111] = 30'h00000000;
+    block[112] = 30'h00000000;
+    block[113] = 30'h00000000;
+    block[114] = 30'h00000000;
+    block[115] = 30'h00000000;
+    block[116] = 30'h00000000;
+    block[117] = 30'h00000000;
+    block[118] = 30'h00000000;
+    block[119] = 30'h00000000;
+    block[120] = 30'h00000000;
+    block[121] = 30'h00000000;
+    block[122] = 30'h00000000;
+    block[123] = 30'h00000000;
+    block[124] = 30'h00000000;
+    block[125] = 30'h00000000;
+    block[126] = 30'h00000000;
+    block[127] = 30'h00000000;
+    block[128] = 30'h00000000;
+    block[129] = 30'h00000000;
+    block[130] = 30'h00000000;
+    block[131] = 30'h00000000;
+    block[132] = 30'h00000000;
+    block[133] = 30'h00000000;
+    block[134] = 30'h00000000;
+    block[135] = 30'h00000000;
+    block[136] = 30'h00000000;
+    block[137] = 30'h00000000;
+    block[138] = 30'h00000000;
+    block[139] = 30'h00000000;
+    block[140] = 30'h00000000;
+    block[141] = 30'h00000000;
+    block[142] = 30'h00000000;
+    block[143] = 30'h00000000;
+    block[144] = 30'h00000000;
+    block[145] = 30'h00000000;
+    block[146] = 30'h00000000;
+    block[147] = 30'h00000000;
+    block[148] = 30'h00000000;
+    block[149] = 30'h00000000;
+    block[150] = 30'h00000000;
+    block[151] = 30'h00000000;
+    block[152] = 30'h00000000;
+    block[153] = 30'h00000000;
+    block[154] = 30'h00000000;
+    block[155] = 30'h00000000;
+    block[156] = 30'h00000000;
+    block[157] = 30'h00000000;
+    block[158] = 30'h00000000;
+    block[159] = 30'h00000000;
+    block[160] = 30'h00000000;
+    block[161] = 30'h00000000;
+    block[162] = 30'h00000000;
+    block[163] = 30'h00000000;
+    block[164] = 30'h00000000;
+    block[165] = 30'h00000000;
+    block[166] = 30'h00000000;
+    block[167] = 30'h00000000;
+    block[168] = 30'h00000000;
+    block[169] = 30'h00000000;
+    block[170] = 30'h00000000;
+    block[171] = 30'h00000000;
+    block[172] = 30'h00000000;
+    block[173] = 30'h00000000;
+    block[174] = 30'h00000000;
+    block[175] = 30'h00000000;
+    block[176] = 30'h00000000;
+    block[177] = 30'h00000000;
+    block[178] = 30'h00000000;
+    block[179] = 30'h00000000;
+    block[180] = 30'h00000000;
+    block[181] = 30'h00000000;
+    block[182] = 30'h00000000;
+    block[183] = 30'h00000000;
+    block[184] = 30'h00000000;
+    block[185] = 30'h00000000;
+    block[186] = 30'h00000000;
+    block[187] = 30'h00000000;
+    block[188] = 30'h00000000;
+    block[189] = 30'h00000000;
+    block[190] = 30'h00000000;
+    block[191] = 30'h00000000;
+    block[192] = 30'h00000000;
+    block[193] = 30'h00000000;
+    block[194] = 30'h00000000;
+    block[195] = 30'h00000000;
+    block[196] = 30'h00000000;
+    block[197] = 30'h00000000;
+    block[198] = 30'h00000000;
+    block[199] = 30'h00000000;
+    block[200] = 30'h00000000;
+    block[201] = 30'h00000000;
+    block[202] = 30'h00000000;
+    block[203] = 30'h00000000;
+    block[204] = 30'h00000000;
+    block[205] = 30'h00000000;
+    block[206] = 30'h00000000;
+    block[207] = 30'h00000000;
+    block[208] = 30'h00000000;
+    block[209] = 30'h00000000;
+    block[210] = 30'h00000000;
+    block[211] = 30'h00000000;
+    block[212] = 30'h00000000;
+    block[213] = 30'h00000000;
+    block[214] = 30'h00000000;
+    block[215] = 30'h00000000;
+    block[216] = 30'h00000000;
+    block[217] = 30'h00000000;
+    block[218] = 30'h00000000;
+    block[219] = 30'h00000000;
+    block[220] = 30'h00000000;
+    block[221] = 30'h00000000;
+    block[222] = 30'h00000000;
+    block[223] = 30'h00000000;
+    block[224] = 30'h00000000;
+    block[225] = 30'h00000000;
+    block[226] = 30'h00000000;
+    block[227] = 30'h00000000;
+    block[228] = 30'h00000000;
+    block[229] = 30'h00000000;
+    block[230] = 30'h00000000;
+    block[231] = 30'h00000000;
+    block[232] = 30'h00000000;
+    block[233] = 30'h00000000;
+    block[234] = 30'h00000000;
+    block[235] = 30'h00000000;
+    block[236] = 30'h00000000;
+    block[237] = 30'h00000000;
+    block[238] = 30'h00000000;
+    block[239] = 30'h00000000;
+    block[240] = 30'h00000000;
+    block[241] = 30'h00000000;
+    block[242] = 30'h00000000;
+    block[243] = 30'h00000000;
+    block[244] = 30'h00000000;
+    block[245] = 30'h00000000;
+    block[246] = 30'h00000000;
+    block[247] = 30'h00000000;
+    block[248] = 30'h00000000;
+    block[249] = 30'h00000000;
+    block[250] = 30'h00000000;
+    block[251] = 30'h00000000;
+    block[252] = 30'h00000000;
+    block[253] = 30'h00000000;
+    block[254] = 30'h00000000;
+    block[255] = 30'h00000000;
+    block[256] = 30'h00000000;
+    block[257] = 30'h00000000;
+    block[258] = 30'h00000000;
+    block[259] = 30'h00000000;
+    block[260] = 30'h00000000;
+    block[261] = 30'h00000000;
+    block[262] = 30'h00000000;
+    block[263] = 30'h00000000;
+    block[264] = 30'h00000000;
+    block[265] = 30'h00000000;
+    block[266] = 30'h00000000;
+    block[267] = 30'h00000000;
+    block[268] = 30'h00000000;
+    block[269] = 30'h00000000;
+    block[270] = 30'h00000000;
+    block[271] = 30'h00000000;
+    block[272] = 30'h00000000;
+    block[273] = 30'h00000000;
+    block[274] = 30'h00000000;
+    block[275] = 30'h00000000;
+    block[276] = 30'h00000000;
+    block[277] = 30'h00000000;
+    block[278] = 30'h00000000;
+    block[279] = 30'h00000000;
+    block[280] = 30'h00000000;
+    block[281] = 30'h00000000;
+    block[282] = 30'h00000000;
+    block[283] = 30'h00000000;
+    block[284] = 30'h00000000;
+    block[285] = 30'h00000000;
+    block[286] = 30'h00000000;
+    block[287] = 30'h00000000;
+    block[288] = 30'h00000000;
+    block[289] = 30'h00000000;
+    block[290] = 30'h00000000;
+    block[291] = 30'h00000000;
+    block[292] = 30'h00000000;
+    block[293] = 30'h00000000;
+    block[294] = 30'h00000000;
+    block[295] = 30'h00000000;
+    block[296] = 30'h00000000;
+    block[297] = 30'h00000000;
+    block[298] = 30'h00000000;
+    block[299] = 30'h00000000;
+    block[300] = 30'h00000000;
+    block[301] = 30'h00000000;
+    block[302] = 30'h00000000;
+    block[303] = 30'h00000000;
+    block[304] = 30'h00000000;
+    block[305] = 30'h00000000;
+    block[306] = 30'h00000000;
+    block[307] = 30'h00000000;
+    block[308] = 30'h00000000;
+    block[309] = 30'h00000000;
+    block[310] = 30'h00000000;
+    block[311] = 30'h00000000;
+    block[312] = 30'h00000000;
+    block[313] = 30'h00000000;
+    block[314] = 30'h00000000;
+    block[315] = 30'h00000000;
+    block[316] = 30'h00000000;
+    block[317] = 30'h00000000;
+    block[318] = 30'h00000000;
+    block[319] = 30'h00000000;
+    block[320] = 30'h00000000;
+    block[321] = 30'h00000000;
+    block[322] = 30'h00000000;
+    block[323] = 30'h00000000;
+    block[324] = 30'h00000000;
+    block[325] = 30'h00000000;
+    block[326] = 30'h00000000;
+    block[327] = 30'h00000000;
+    block[328] = 30'h00000000;
+    block[329] = 30'h00000000;
+    block[330] = 30'h00000000;
+    block[331] = 30'h00000000;
+    block[332] = 30'h00000000;
+    block[333] = 30'h00000000;
+    block[334] = 30'h00000000;
+    block[335] = 30'h00000000;
+    block[336] = 30'h00000000;
+    block[337] = 30'h00000000;
+    block[338] = 30'h00000000;
+    block[339] = 30'h00000000;
+    block[340] = 30'h00000000;
+    block[341] = 30'h00000000;
+    block[342] = 30'h00000000;
+    block[343] = 30'h00000000;
+    block[344] = 30'h00000000;
+    block[345] = 30'h00000000;
+    block[346] = 30'h00000000;
+    block[347] = 30'h00000000;
+    block[348] = 30'h00000000;
+    block[349] = 30'h00000000;
+    block[350] = 30'h00000000;
+    block[351] = 30'h00000000;
+    block[352] = 30'h00000000;
+    block[353] = 30'h00000000;
+    block[354] = 30'h00000000;
+    block[355] = 30'h00000000;
+    block[356] = 30'h00000000;
+    block[357] = 30'h00000000;
+    block[358] = 30'h00000000;
+    block[359] = 30'h00000000;
+    block[360] = 30'h00000000;
+    block[361] = 30'h00000000;
+    block[362] = 30'h00000000;
+    block[363] = 30'h00000000;
+    block[364] = 30'h00000000;
+    block[365] = 30'h00000000;
+    block[366] = 30'h00000000;
+    block[367] = 30'h00000000;
+    block[368] = 30'h00000000;
+    block[369] = 30'h00000000;
+    block[370] = 30'h00000000;
+    block[371] = 30'h00000000;
+    block[372] = 30'h00000000;
+    block[373] = 30'h00000000;
+    block[374] = 30'h00000000;
+    block[375] = 30'h00000000;
+    block[376] = 30'h00000000;
+    block[377] = 30'h00000000;
+    block[378] = 30'h00000000;
+    block[379] = 30'h00000000;
+    block[380] = 30'h00000000;
+    block[381] = 30'h00000000;
+    block[382] = 30'h00000000;
+    block[383] = 30'h00000000;
+    block[384] = 30'h00000000;
+    block[385] = 30'h00000000;
+    block[386] = 30'h00000000;
+    block[387] = 30'h00000000;
+    block[388] = 30'h00000000;
+    block[389] = 30'h00000000;
+    block[390] = 30'h00000000;
+    block[391] = 30'h00000000;
+    block[392] = 30'h00000000;
+    block[393] = 30'h00000000;
+    block[394] = 30'h00000000;
+    block[395] = 30'h00000000;
+    block[396] = 30'h00000000;
+    block[397] = 30'h00000000;
+    block[398] = 30'h00000000;
+    block[399] = 30'h00000000;
+    block[400] = 30'h00000000;
+    block[401] = 30'h00000000;
+    block[402] = 30'h00000000;
+    block[403] = 30'h00000000;
+    block[404] = 30'h00000000;
+    block[405] = 30'h00000000;
+    block[406] = 30'h00000000;
+    block[407] = 30'h00000000;
+    block[408] = 30'h00000000;
+    block[409] = 30'h00000000;
+    block[410] = 30'h00000000;
+    block[411] = 30'h00000000;
+    block[412] = 30'h00000000;
+    block[413] = 30'h00000000;
+    block[414] = 30'h00000000;
+    block[415] = 30'h00000000;
+    block[416] = 30'h00000000;
+    block[417] = 30'h00000000;
+    block[418] = 30'h00000000;
+    block[419] = 30'h00000000;
+    block[420] = 30'h00000000;
+    block[421] = 30'h00000000;
+    block[422] = 30'h00000000;
+    block[423] = 30'h00000000;
+    block[424] = 30'h00000000;
+    block[425] = 30'h00000000;
+    block[426] = 30'h00000000;
+    block[427] = 30'h00000000;
+    block[428] = 30'h00000000;
+    block[429] = 30'h00000000;
+    block[430] = 30'h00000000;
+    block[431] = 30'h00000000;
+    block[432] = 30'h00000000;
+    block[433] = 30'h00000000;
+    block[434] = 30'h00000000;
+    block[435] = 30'h00000000;
+    block[436] = 30'h00000000;
+    block[437] = 30'h00000000;
+    block[438] = 30'h00000000;
+    block[439] = 30'h00000000;
+    block[440] = 30'h00000000;
+    block[441] = 30'h00000000;
+    block[442] = 30'h00000000;
+    block[443] = 30'h00000000;
+    block[444] = 30'h00000000;
+    block[445] = 30'h00000000;
+    block[446] = 30'h00000000;
+    block[447] = 30'h00000000;
+    block[448] = 30'h00000000;
+    block[449] = 30'h00000000;
+    block[450] = 30'h00000000;
+    block[451] = 30'h00000000;
+    block[452] = 30'h00000000;
+    block[453] = 30'h00000000;
+    block[454] = 30'h00000000;
+    block[455] = 30'h00000000;
+    block[456] = 30'h00000000;
+    block[457] = 30'h00000000;
+    block[458] = 30'h00000000;
+    block[459] = 30'h00000000;
+    block[460] = 30'h00000000;
+    block[461] = 30'h00000000;
+    block[462] = 30'h00000000;
+    block[463] = 30'h00000000;
+    block[464] = 30'h00000000;
+    block[465] = 30'h00000000;
+    block[466] = 30'h00000000;
+    block[467] = 30'h00000000;
+    block[468] = 30'h00000000;
+    block[469] = 30'h00000000;
+    block[470] = 30'h00000000;
+    block[471] = 30'h00000000;
+    block[472] = 30'h00000000;
+    block[473] = 30'h00000000;
+    block[474] = 30'h00000000;
+    block[475] = 30'h00000000;
+    block[476] = 30'h00000000;
+    block[477] = 30'h00000000;
+    block[478] = 30'h00000000;
+    block[479] = 30'h00000000;
+    block[480] = 30'h00000000;
+    block[481] = 30'h00000000;
+    block[482] = 30'h00000000;
+    block[483] = 30'h00000000;
+    block[484] = 30'h00000000;
+    block[485] = 30'h00000000;
+    block[486] = 30'h00000000;
+    block[487] = 30'h00000000;
+    block[488] = 30'h00000000;
+    block[489] = 30'h00000000;
+    block[490] = 30'h00000000;
+    block[491] = 30'h00000000;
+    block[492] = 30'h00000000;
+    block[493] = 30'h00000000;
+    block[494] = 30'h00000000;
+    block[495] = 30'h00000000;
+    block[496] = 30'h00000000;
+    block[497] = 30'h00000000;
+    block[498] = 30'h00000000;
+    block[499] = 30'h00000000;
+    block[500] = 30'h00000000;
+    block[501] = 30'h00000000;
+    block[502] = 30'h00000000;
+    block[503] = 30'h00000000;
+    block[504] = 30'h00000000;
+    block[505] = 30'h00000000;
+    block[506] = 30'h00000000;
+    block[507] = 30'h00000000;
+    block[508] = 30'h00000000;
+    block[509] = 30'h00000000;
+    block[510] = 30'h00000000;
+    block[511] = 30'h00000000;
+  end
+  always @(posedge clk) begin
+    if (wr__en)
+      block[wr__addr] <= wr__data;
+  end
+  reg [29:0] _0_;
+  always @(posedge clk) begin
+    if (read__en) begin
+      _0_ <= block[read__addr];
+    end
+  end
+  assign \$signature__data  = _0_;
+  (* ram_style = "distributed" *)
+  reg [15:0] lut [511:0];
+  initial begin
+    lut[0] = 16'h0000;
+    lut[1] = 16'h0000;
+    lut[2] = 16'h0000;
+    lut[3] = 16'h0000;
+    lut[4] = 16'h0000;
+    lut[5] = 16'h0000;
+    lut[6] = 16'h0000;
+    lut[7] = 16'h0000;
+    lut[8] = 16'h0000;
+    lut[9] = 16'h0000;
+    lut[10] = 16'h0000;
+    lut[11] = 16'h0000;
+    lut[12] = 16'h0000;
+    lut[13] = 16'h0000;
+    lut[14] = 16'h0000;
+    lut[15] = 16'h0000;
+    lut[16] = 16'h0000;
+    lut[17] = 16'h0000;
+    lut[18] = 16'h0000;
+    lut[19] = 16'h0000;
+    lut[20] = 16'h0000;
+    lut[21] = 16'h0000;
+    lut[22] = 16'h0000;
+    lut[23] = 16'h0000;
+    lut[24] = 16'h0000;
+    lut[25] = 16'h0000;
+    lut[26] = 16'h0000;
+    lut[27] = 16'h0000;
+    lut[28] = 16'h0000;
+    lut[29] = 16'h0000;
+    lut[30] = 16'h0000;
+    lut[31] = 16'h0000;
+    lut[32] = 16'h0000;
+    lut[33] = 16'h0000;
+    lut[34] = 16'h0000;
+    lut[35] = 16'h0000;
+    lut[36] = 16'h0000;
+    lut[37] = 16'h0000;
+    lut[38] = 16'h0000;
+    lut[39] = 16'h0000;
+    lut[40] = 16'h0000;
+    lut[41] = 16'h0000;
+    lut[42] = 16'h0000;
+    lut[43] = 16'h0000;
+    lut[44] = 16'h0000;
+    lut[45] = 16'h0000;
+    lut[46] = 16'h0000;
+    lut[47] = 16'h0000;
+    lut[48] = 16'h0000;
+    lut[49] = 16'h0000;
+    lut[50] = 16'h0000;
+    lut[51] = 16'h0000;
+    lut[52] = 16'h0000;
+    lut[53] = 16'h0000;
+    lut[54] = 16'h0000;
+    lut[55] = 16'h0000;
+    lut[56] = 16'h0000;
+    lut[57] = 16'h0000;
+    lut[58] = 16'h0000;
+    lut[59] = 16'h0000;
+    lut[60] = 16'h0000;
+    lut[61] = 16'h0000;
+    lut[62] = 16'h0000;
+    lut[63] = 16'h0000;
+    lut[64] = 16'h0000;
+    lut[65] = 16'h0000;
+    lut[66] = 16'h0000;
+    lut[67] = 16'h0000;
+    lut[68] = 16'h0000;
+    lut[69] = 16'h0000;
+    lut[70] = 16'h0000;
+    lut[71] = 16'h0000;
+    lut[72] = 16'h0000;
+    lut[73] = 16'h0000;
+    lut[74] = 16'h0000;
+    lut[75] = 16'h0000;
+    lut[76] = 16'h0000;
+    lut[77] = 16'h0000;
+    lut[78] = 16'h0000;
+    lut[79] = 16'h0000;
+    lut[80] = 16'h0000;
+    lut[81] = 16'h0000;
+    lut[82] = 16'h0000;
+    lut[83] = 16'h0000;
+    lut[84] = 16'h0000;
+    lut[85] = 16'h0000;
+    lut[86] = 16'h0000;
+    lut[87] = 16'h0000;
+    lut[88] = 16'h0000;
+    lut[89] = 16'h0000;
+    lut[90] = 16'h0000;
+    lut[91] = 16'h0000;
+    lut[92] = 16'h0000;
+    lut[93] = 16'h0000;
+    lut[94] = 16'h0000;
+    lut[95] = 16'h0000;
+    lut[96] = 16'h0000;
+    lut[97] = 16'h0000;
+    lut[98] = 16'h0000;
+    lut[99] = 16'h0000;
+    lut[100] = 16'h0000;
+    lut[101] = 16'h0000;
+    lut[102] = 16'h0000;
+    lut[103] = 16'h0000;
+    lut[104] = 16'h0000;
+    lut[105] = 16'h0000;
+    lut[106] = 16'h0000;
+    lut[107] = 16'h0000;
+    lut[108] = 16'h0000;
+    lut[109] = 16'h0000;
+    lut[110] = 16'h0000;
+    lut[111] = 16'h0000;
+    lut[112] = 16'h0000;
+    lut[113] = 16'h0000;
+    lut[114] = 16'h0000;
+    lut[115] = 16'h0000;
+    lut[116] = 16'h0000;
+    lut[117] = 16'h0000;
+    lut[118] = 16'h0000;
+    lut[119] = 16'h0000;
+    lut[120] = 16'h0000;
+    lut[121] = 16'h0000;
+    lut[122] = 16'h0000;
+    lut[123] = 16'h0000;
+    lut[124] = 16'h0000;
+    lut[125] = 16'h0000;
+    lut[126] = 16'h0000;
+    lut[127] = 16'h0000;
+    lut[128] = 16'h0000;
+    lut[129] = 16'h0000;
+    lut[130] = 16'h0000;
+    lut[131] = 16'h0000;
+    lut[132] = 16'h0000;
+    lut[133] = 16'h0000;
+    lut[134] = 16'h0000;
+    lut[135] = 16'h0000;
+    lut[136] = 16'h0000;
+    lut[137] = 16'h0000;
+    lut[138] = 16'h0000;
+    lut[139] = 16'h0000;
+    lut[140] = 16'h0000;
+    lut[141] = 16'h0000;
+    lut[142] = 16'h0000;
+    lut[143] = 16'h0000;
+    lut[144] = 16'h0000;
+    lut[145] = 16'h0000;
+    lut[146] = 16'h0000;
+    lut[147] = 16'h0000;
+    lut[148] = 16'h0000;
+    lut[149] = 16'h0000;
+    lut[150] = 16'h0000;
+    lut[151] = 16'h0000;
+    lut[152] = 16'h0000;
+    lut[153] = 16'h0000;
+    lut[154] = 16'h0000;
+    lut[155] = 16'h0000;
+    lut[156] = 16'h0000;
+    lut[157] = 16'h0000;
+    lut[158] = 16'h0000;
+    lut[159] = 16'h0000;
+    lut[160] = 16'h0000;
+    lut[161] = 16'h0000;
+    lut[162] = 16'h0000;
+    lut[163] = 16'h0000;
+    lut[164] = 16'h0000;
+    lut[165] = 16'h0000;
+    lut[166] = 16'h0000;
+    lut[167] = 16'h0000;
+    lut[168] = 16'h0000;
+    lut[169] = 16'h0000;
+    lut[170] = 16'h0000;
+    lut[171] = 16'h0000;
+    lut[172] = 16'h0000;
+    lut[173] = 16'h0000;
+    lut[174] = 16'h0000;
+    lut[175] = 16'h0000;
+    lut[176] = 16'h0000;
+    lut[177] = 16'h0000;
+    lut[178] = 16'h0000;
+    lut[179] = 16'h0000;
+    lut[180] = 16'h0000;
+    lut[181] = 16'h0000;
+    lut[182] = 16'h0000;
+    lut[183] = 16'h0000;
+    lut[184] = 16'h0000;
+    lut[185] = 16'h0000;
+    lut[186] = 16'h0000;
+    lut[187] = 16'h0000;
+    lut[188] = 16'h0000;
+    lut[189] = 16'h0000;
+    lut[190] = 16'h0000;
+    lut[191] = 16'h0000;
+    lut[192] = 16'h0000;
+    lut[193] = 16'h0000;
+    lut[194] = 16'h0000;
+    lut[195] = 16'h0000;
+    lut[196] = 16'h0000;
+    lut[197] = 16'h0000;
+    lut[198] = 16'h0000;
+    lut[199] = 16'h0000;
+    lut[200] = 16'h0000;
+    lut[201] = 16'h0000;
+    lut[202] = 16'h0000;
+    lut[203] = 16'h0000;
+    lut[204] = 16'h0000;
+    lut[205] = 16'h0000;
+    lut[206] = 16'h0000;
+    lut[207] = 16'h0000;
+    lut[208] = 16'h0000;
+    lut[209] = 16'h0000;
+    lut[210] = 16'h0000;
+    lut[211] = 16'h0000;
+    lut[212] = 16'h0000;
+    lut[213] = 16'h0000;
+    lut[214] = 16'h0000;
+    lut[215] = 16'h0000;
+    lut[216] = 16'h0000;
+    lut[217] = 16'h0000;
+    lut[218] = 16'h0000;
+    lut[219] = 16'h0000;
+    lut[220] = 16'h0000;
+    lut[221] = 16'h0000;
+    lut[222] = 16'h0000;
+    lut[223] = 16'h0000;
+    lut[224] = 16'h0000;
+    lut[225] = 16'h0000;
+    lut[226] = 16'h0000;
+    lut[227] = 16'h0000;
+    lut[228] = 16'h0000;
+    lut[229] = 16'h0000;
+    lut[230] = 16'h0000;
+    lut[231] = 16'h0000;
+    lut[232] = 16'h0000;
+    lut[233] = 16'h0000;
+    lut[234] = 16'h0000;
+    lut[235] = 16'h0000;
+    lut[236] = 16'h0000;
+    lut[237] = 16'h0000;
+    lut[238] = 16'h0000;
+    lut[239] = 16'h0000;
+    lut[240] = 16'h0000;
+    lut[241] = 16'h0000;
+    lut[242] = 16'h0000;
+    lut[243] = 16'h0000;
+    lut[244] = 16'h0000;
+    lut[245] = 16'h0000;
+    lut[246] = 16'h0000;
+    lut[247] = 16'h0000;
+    lut[248] = 16'h0000;
+    lut[249] = 16'h0000;
+    lut[250] = 16'h0000;
+    lut[251] = 16'h0000;
+    lut[252] = 16'h0000;
+    lut[253] = 16'h0000;
+    lut[254] = 16'h0000;
+    lut[255] = 16'h0000;
+    lut[256] = 16'h0000;
+    lut[257] = 16'h0000;
+    lut[258] = 16'h0000;
+    lut[259] = 16'h0000;
+    lut[260] = 16'h0000;
+    lut[261] = 16'h0000;
+    lut[262] = 16'h0000;
+    lut[263] = 16'h0000;
+    lut[264] = 16'h0000;
+    lut[265] = 16'h0000;
+    lut[266] = 16'h0000;
+    lut[267] = 16'h0000;
+    lut[268] = 16'h0000;
+    lut[269] = 16'h0000;
+    lut[270] = 16'h0000;
+    lut[271] = 16'h0000;
+    lut[272] = 16'h0000;
+    lut[273] = 16'h0000;
+    lut[274] = 16'h0000;
+    lut[275] = 16'h0000;
+    lut[276] = 16'h0000;
+    lut[277] = 16'h0000;
+    lut[278] = 16'h0000;
+    lut[279] = 16'h0000;
+    lut[280] = 16'h0000;
+    lut[281] = 16'h0000;
+    lut[282] = 16'h0000;
+    lut[283] = 16'h0000;
+    lut[284] = 16'h0000;
+    lut[285] = 16'h0000;
+    lut[286] = 16'h0000;
+    lut[287] = 16'h0000;
+    lut[288] = 16'h0000;
+    lut[289] = 16'h0000;
+    lut[290] = 16'h0000;
+    lut[291] = 16'h0000;
+    lut[292] = 16'h0000;
+    lut[293] = 16'h0000;
+    lut[294] = 16'h0000;
+    lut[295] = 16'h0000;
+    lut[296] = 16'h0000;
+    lut[297] = 16'h0000;
+    lut[298] = 16'h0000;
+    lut[299] = 16'h0000;
+    lut[300] = 16'h0000;
+    lut[301] = 16'h0000;
+    lut[302] = 16'h0000;
+    lut[303] = 16'h0000;
+    lut[304] = 16'h0000;
+    lut[305] = 16'h0000;
+    lut[306] = 16'h0000;
+    lut[307] = 16'h0000;
+    lut[308] = 16'h0000;
+    lut[309] = 16'h0000;
+    lut[310] = 16'h0000;
+    lut[311] = 16'h0000;
+    lut[312] = 16'h0000;
+    lut[313] = 16'h0000;
+    lut[314] = 16'h0000;
+    lut[315] = 16'h0000;
+    lut[316] = 16'h0000;
+    lut[317] = 16'h0000;
+    lut[318] = 16'h0000;
+    lut[319] = 16'h0000;
+    lut[320] = 16'h0000;
+    lut[321] = 16'h0000;
+    lut[322] = 16'h0000;
+    lut[323] = 16'h0000;
+    lut[324] = 16'h0000;
+    lut[325] = 16'h0000;
+    lut[326] = 16'h0000;
+    lut[327] = 16'h0000;
+    lut[328] = 16'h0000;
+    lut[329] = 16'h0000;
+    lut[330] = 16'h0000;
+    lut[331] = 16'h0000;
+    lut[332] = 16'h0000;
+    lut[333] = 16'h0000;
+    lut[334] = 16'h0000;
+    lut[335] = 16'h0000;
+    lut[336] = 16'h0000;
+    lut[337] = 16'h0000;
+    lut[338] = 16'h0000;
+    lut[339] = 16'h0000;
+    lut[340] = 16'h0000;
+    lut[341] = 16'h0000;
+    lut[342] = 16'h0000;
+    lut[343] = 16'h0000;
+    lut[344] = 16'h0000;
+    lut[345] = 16'h0000;
+    lut[346] = 16'h0000;
+    lut[347] = 16'h0000;
+    lut[348] = 16'h0000;
+    lut[349] = 16'h0000;
+    lut[350] = 16'h0000;
+    lut[351] = 16'h0000;
+    lut[352] = 16'h0000;
+    lut[353] = 16'h0000;
+    lut[354] = 16'h0000;
+    lut[355] = 16'h0000;
+    lut[356] = 16'h0000;
+    lut[357] = 16'h0000;
+    lut[358] = 16'h0000;
+    lut[359] = 16'h0000;
+    lut[360] = 16'h0000;
+    lut[361] = 16'h0000;
+    lut[362] = 16'h0000;
+    lut[363] = 16'h0000;
+    lut[364] = 16'h0000;
+    lut[365] = 16'h0000;
+    lut[366] = 16'h0000;
+    lut[367] = 16'h0000;
+    lut[368] = 16'h0000;
+    lut[369] = 16'h0000;
+    lut[370] = 16'h0000;
+    lut[371] = 16'h0000;
+    lut[372] = 16'h0000;
+    lut[373] = 16'h0000;
+    lut[374] = 16'h0000;
+    lut[375] = 16'h0000;
+    lut[376] = 16'h0000;
+    lut[377] = 16'h0000;
+    lut[378] = 16'h0000;
+    lut[379] = 16'h0000;
+    lut[380] = 16'h0000;
+    lut[381] = 16'h0000;
+    lut[382] = 16'h0000;
+    lut[383] = 16'h0000;
+    lut[384] = 16'h0000;
+    lut[385] = 16'h0000;
+    lut[386] = 16'h0000;
+    lut[387] = 16'h0000;
+    lut[388] = 16'h0000;
+    lut[389] = 16'h0000;
+    lut[390] = 16'h0000;
+    lut[391] = 16'h0000;
+    lut[392] = 16'h0000;
+    lut[393] = 16'h0000;
+    lut[394] = 16'h0000;
+    lut[395] = 16'h0000;
+    lut[396] = 16'h0000;
+    lut[397] = 16'h0000;
+    lut[398] = 16'h0000;
+    lut[399] = 16'h0000;
+    lut[400] = 16'h0000;
+    lut[401] = 16'h0000;
+    lut[402] = 16'h0000;
+    lut[403] = 16'h0000;
+    lut[404] = 16'h0000;
+    lut[405] = 16'h0000;
+    lut[406] = 16'h0000;
+    lut[407] = 16'h0000;
+    lut[408] = 16'h0000;
+    lut[409] = 16'h0000;
+    lut[410] = 16'h0000;
+    lut[411] = 16'h0000;
+    lut[412] = 16'h0000;
+    lut[413] = 16'h0000;
+    lut[414] = 16'h0000;
+    lut[415] = 16'h0000;
+    lut[416] = 16'h0000;
+    lut[417] = 16'h0000;
+    lut[418] = 16'h0000;
+    lut[419] = 16'h0000;
+    lut[420] = 16'h0000;
+    lut[421] = 16'h0000;
+    lut[422] = 16'h0000;
+    lut[423] = 16'h0000;
+    lut[424] = 16'h0000;
+    lut[425] = 16'h0000;
+    lut[426] = 16'h0000;
+    lut[427] = 16'h0000;
+    lut[428] = 16'h0000;
+    lut[429] = 16'h0000;
+    lut[430] = 16'h0000;
+    lut[431] = 16'h0000;
+    lut[432] = 16'h0000;
+    lut[433] = 16'h0000;
+    lut[434] = 16'h0000;
+    lut[435] = 16'h0000;
+    lut[436] = 16'h0000;
+    lut[437] = 16'h0000;
+    lut[438] = 16'h0000;
+    lut[439] = 16'h0000;
+    lut[440] = 16'h0000;
+    lut[441] = 16'h0000;
+    lut[442] = 16'h0000;
+    lut[443] = 16'h0000;
+    lut[444] = 16'h0000;
+    lut[445] = 16'h0000;
+    lut[446] = 16'h0000;
+    lut[447] = 16'h0000;
+    lut[448] = 16'h0000;
+    lut[449] = 16'h0000;
+    lut[450] = 16'h0000;
+    lut[451] = 16'h0000;
+    lut[452] = 16'h0000;
+    lut[453] = 16'h0000;
+    lut[454] = 16'h0000;
+    lut[455] = 16'h0000;
+    lut[456] = 16'h0000;
+    lut[457] = 16'h0000;
+    lut[458] = 16'h0000;
+    lut[459] = 16'h0000;
+    lut[460] = 16'h0000;
+    lut[461] = 16'h0000;
+    lut[462] = 16'h0000;
+    lut[463] = 16'h0000;
+    lut[464] = 16'h0000;
+    lut[465] = 16'h0000;
+    lut[466] = 16'h0000;
+    lut[467] = 16'h0000;
+    lut[468] = 16'h0000;
+    lut[469] = 16'h0000;
+    lut[470] = 16'h0000;
+    lut[471] = 16'h0000;
+    lut[472] = 16'h0000;
+    lut[473] = 16'h0000;
+    lut[474] = 16'h0000;
+    lut[475] = 16'h0000;
+    lut[476] = 16'h0000;
+    lut[477] = 16'h0000;
+    lut[478] = 16'h0000;
+    lut[479] = 16'h0000;
+    lut[480] = 16'h0000;
+    lut[481] = 16'h0000;
+    lut[482] = 16'h0000;
+    lut[483] = 16'h0000;
+    lut[484] = 16'h0000;
+    lut[485] = 16'h0000;
+    lut[486] = 16'h0000;
+    lut[487] = 16'h0000;
+    lut[488] = 16'h0000;
+    lut[489] = 16'h0000;
+    lut[490] = 16'h0000;
+    lut[491] = 16'h0000;
+    lut[492] = 16'h0000;
+    lut[493] = 16'h0000;
+    lut[494] = 16'h0000;
+    lut[495] = 16'h0000;
+    lut[496] = 16'h0000;
+    lut[497] = 16'h0000;
+    lut[498] = 16'h0000;
+    lut[499] = 16'h0000;
+    lut[500] = 16'h0000;
+    lut[501] = 16'h0000;
+    lut[502] = 16'h0000;
+    lut[503] = 16'h0000;
+    lut[504] = 16'h0000;
+    lut[505] = 16'h0000;
+    lut[506] = 16'h0000;
+    lut[507] = 16'h0000;
+    lut[508] = 16'h0000;
+    lut[509] = 16'h0000;
+    lut[510] = 16'h0000;
+    lut[511] = 16'h0000;
+  end
+  always @(posedge clk) begin
+    if (wr__en)
+      lut[wr__addr] <= write__data[45:30];
+  end
+  reg [15:0] _1_;
+  always @(posedge clk) begin
+    if (read__en) begin
+      _1_ <= lut[read__addr];
+    end
+  end
+  assign \$signature__data$16  = _1_;
+  assign \$signature__addr  = read__addr;
+  assign \$signature__en  = read__en;
+  assign write__addr = wr__addr;
+  assign write__en = wr__en;
+  assign \$signature__addr$12  = read__addr;
+  assign \$signature__en$13  = read__en;
+  assign \wr__addr$14  = wr__addr;
+  assign \wr__en$15  = wr__en;
+  assign \wr__data$17  = write__data[45:30];
+  assign \read__data.x  = read__data[14:0];
+  assign \read__data.y  = read__data[29:15];
+  assign \read__data.theta  = read__data[45:30];
+  assign \$signature__data.x  = \$signature__data [14:0];
+  assign \$signature__data.y  = \$signature__data [29:15];
+  assign \wr__data.x  = wr__data[14:0];
+  assign \wr__data.y  = wr__data[29:15];
+  assign \write__data.x  = write__data[14:0];
+  assign \write__data.y  = write__data[29:15];
+  assign \write__data.theta  = write__data[45:30];
+  assign \$signature__data$16.theta  = \$signature__data$16 ;
+  assign \wr__data$17.theta  = write__data[45:30];
+  assign wr__data[29:15] = write__data[29:15];
+  assign wr__data[14:0] = write__data[14:0];
+  assign read__data[45:30] = \$signature__data$16 ;
+  assign read__data[29:15] = \$signature__data [29:15];
+  assign read__data[14:0] = \$signature__data [14:0];
+endmodule
+
+(* generator = "Amaranth" *)
+module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5154$0 , \port$5158$0 , map_data, \soft , \config , stop, nodes__payload, nodes__valid, \done$81 , map__en, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$21  = 0;
   input rst;
   wire rst;
@@ -29529,10 +30745,10 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5145$0 , \port$514
   wire start;
   input nodes__ready;
   wire nodes__ready;
-  output [6:0] \port$5145$0 ;
-  wire [6:0] \port$5145$0 ;
-  output [6:0] \port$5149$0 ;
-  wire [6:0] \port$5149$0 ;
+  output [6:0] \port$5154$0 ;
+  wire [6:0] \port$5154$0 ;
+  output [6:0] \port$5158$0 ;
+  wire [6:0] \port$5158$0 ;
   input map_data;
   wire map_data;
   input \soft ;
@@ -29974,8 +31190,8 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5145$0 , \port$514
     .map_en(map__en),
     .p0(p0),
     .p1(p1),
-    .\port$5145$0 (\$117 ),
-    .\port$5149$0 (\$118 ),
+    .\port$5154$0 (\$117 ),
+    .\port$5158$0 (\$118 ),
     .rst(rst),
     .\soft (\soft ),
     .start(\start$70 )
@@ -29986,7 +31202,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5145$0 , \port$514
     .init(init),
     .\new (\new ),
     .node(node),
-    .\port$6804$320 (\config [367:320]),
+    .\port$6816$320 (\config [367:320]),
     .ready(\ready$65 ),
     .rst(rst),
     .sample(sample),
@@ -29996,7 +31212,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5145$0 , \port$514
   \rrt_axi.system.core2.sampler  sampler (
     .clk(clk),
     .load(load),
-    .\port$6804$112 (\config [319:112]),
+    .\port$6816$112 (\config [319:112]),
     .rst(rst),
     .sample__payload(q_sample),
     .sample__ready(sample__ready),
@@ -31187,8 +32403,8 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5145$0 , \port$514
   assign pend_state = ins_state;
   assign c_state = ins_state;
   assign pend_index = c_index;
-  assign \port$5145$0  = \$117 ;
-  assign \port$5149$0  = \$118 ;
+  assign \port$5154$0  = \$117 ;
+  assign \port$5158$0  = \$118 ;
   assign \config.seed  = \config [31:0];
   assign \config.start  = \config [111:32];
   assign \config.start.x  = \config [63:32];
@@ -31282,14 +32498,14 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5145$0 , \port$514
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core2.col (rst, \port$5145$0 , \port$5149$0 , map_data, \soft , p0, p1, start, map_en, done, free, clk);
+module \rrt_axi.system.core2.col (rst, \port$5154$0 , \port$5158$0 , map_data, \soft , p0, p1, start, map_en, done, free, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$22  = 0;
   input rst;
   wire rst;
-  output [6:0] \port$5145$0 ;
-  wire [6:0] \port$5145$0 ;
-  output [6:0] \port$5149$0 ;
-  wire [6:0] \port$5149$0 ;
+  output [6:0] \port$5154$0 ;
+  wire [6:0] \port$5154$0 ;
+  output [6:0] \port$5158$0 ;
+  wire [6:0] \port$5158$0 ;
   input map_data;
   wire map_data;
   input \soft ;
@@ -31998,8 +33214,8 @@ module \rrt_axi.system.core2.col (rst, \port$5145$0 , \port$5149$0 , map_data, \
   assign nc0 = \$26 [8:0];
   assign nc1 = \$30 [8:0];
   assign map_addr = { \$30 [6:0], \$26 [6:0] };
-  assign \port$5145$0  = \$26 [6:0];
-  assign \port$5149$0  = \$30 [6:0];
+  assign \port$5154$0  = \$26 [6:0];
+  assign \port$5158$0  = \$30 [6:0];
   assign \p0[0]  = p0[31:0];
   assign \p0[1]  = p0[63:32];
   assign \p1[0]  = p1[31:0];
@@ -32026,14 +33242,14 @@ module \rrt_axi.system.core2.col (rst, \port$5145$0 , \port$5149$0 , map_data, \
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core2.ext (rst, \soft , \port$6804$320 , init, start, sample, node, ready, \done$28 , \new , clk);
+module \rrt_axi.system.core2.ext (rst, \soft , \port$6816$320 , init, start, sample, node, ready, \done$28 , \new , clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$23  = 0;
   input rst;
   wire rst;
   input \soft ;
   wire \soft ;
-  input [47:0] \port$6804$320 ;
-  wire [47:0] \port$6804$320 ;
+  input [47:0] \port$6816$320 ;
+  wire [47:0] \port$6816$320 ;
   input init;
   wire init;
   input start;
@@ -32181,44 +33397,44 @@ module \rrt_axi.system.core2.ext (rst, \soft , \port$6804$320 , init, start, sam
   assign \$29  = $signed(angle) - $signed(node[79:64]);
   assign \$30  = \$26  ? \$28  : { \$29 [16], \$29  };
   assign \$31  = \$22  ? \$24  : \$30 ;
-  assign \$32  = $signed(dth) > $signed(\port$6804$320 [47:32]);
-  assign \$33  = - $signed(\port$6804$320 [47:32]);
+  assign \$32  = $signed(dth) > $signed(\port$6816$320 [47:32]);
+  assign \$33  = - $signed(\port$6816$320 [47:32]);
   assign \$34  = $signed(dth) < $signed(\$33 );
-  assign \$35  = - $signed(\port$6804$320 [47:32]);
+  assign \$35  = - $signed(\port$6816$320 [47:32]);
   assign \$36  = \$34  ? \$35  : { dth[15], dth };
-  assign \$37  = \$32  ? { \port$6804$320 [47], \port$6804$320 [47:32] } : \$36 ;
+  assign \$37  = \$32  ? { \port$6816$320 [47], \port$6816$320 [47:32] } : \$36 ;
   assign \$38  = $signed(node[79:64]) + $signed(\$37 );
   assign \$39  = $signed(\$38 ) > $signed(16'h6488);
-  assign \$40  = $signed(dth) > $signed(\port$6804$320 [47:32]);
-  assign \$41  = - $signed(\port$6804$320 [47:32]);
+  assign \$40  = $signed(dth) > $signed(\port$6816$320 [47:32]);
+  assign \$41  = - $signed(\port$6816$320 [47:32]);
   assign \$42  = $signed(dth) < $signed(\$41 );
-  assign \$43  = - $signed(\port$6804$320 [47:32]);
+  assign \$43  = - $signed(\port$6816$320 [47:32]);
   assign \$44  = \$42  ? \$43  : { dth[15], dth };
-  assign \$45  = \$40  ? { \port$6804$320 [47], \port$6804$320 [47:32] } : \$44 ;
+  assign \$45  = \$40  ? { \port$6816$320 [47], \port$6816$320 [47:32] } : \$44 ;
   assign \$46  = $signed(node[79:64]) + $signed(\$45 );
   assign \$47  = $signed(\$46 ) - $signed(17'h0c910);
-  assign \$48  = $signed(dth) > $signed(\port$6804$320 [47:32]);
-  assign \$49  = - $signed(\port$6804$320 [47:32]);
+  assign \$48  = $signed(dth) > $signed(\port$6816$320 [47:32]);
+  assign \$49  = - $signed(\port$6816$320 [47:32]);
   assign \$50  = $signed(dth) < $signed(\$49 );
-  assign \$51  = - $signed(\port$6804$320 [47:32]);
+  assign \$51  = - $signed(\port$6816$320 [47:32]);
   assign \$52  = \$50  ? \$51  : { dth[15], dth };
-  assign \$53  = \$48  ? { \port$6804$320 [47], \port$6804$320 [47:32] } : \$52 ;
+  assign \$53  = \$48  ? { \port$6816$320 [47], \port$6816$320 [47:32] } : \$52 ;
   assign \$54  = $signed(node[79:64]) + $signed(\$53 );
   assign \$55  = $signed(\$54 ) < $signed(16'h9b78);
-  assign \$56  = $signed(dth) > $signed(\port$6804$320 [47:32]);
-  assign \$57  = - $signed(\port$6804$320 [47:32]);
+  assign \$56  = $signed(dth) > $signed(\port$6816$320 [47:32]);
+  assign \$57  = - $signed(\port$6816$320 [47:32]);
   assign \$58  = $signed(dth) < $signed(\$57 );
-  assign \$59  = - $signed(\port$6804$320 [47:32]);
+  assign \$59  = - $signed(\port$6816$320 [47:32]);
   assign \$60  = \$58  ? \$59  : { dth[15], dth };
-  assign \$61  = \$56  ? { \port$6804$320 [47], \port$6804$320 [47:32] } : \$60 ;
+  assign \$61  = \$56  ? { \port$6816$320 [47], \port$6816$320 [47:32] } : \$60 ;
   assign \$62  = $signed(node[79:64]) + $signed(\$61 );
   assign \$63  = $signed(\$62 ) + $signed(17'h0c910);
-  assign \$64  = $signed(dth) > $signed(\port$6804$320 [47:32]);
-  assign \$65  = - $signed(\port$6804$320 [47:32]);
+  assign \$64  = $signed(dth) > $signed(\port$6816$320 [47:32]);
+  assign \$65  = - $signed(\port$6816$320 [47:32]);
   assign \$66  = $signed(dth) < $signed(\$65 );
-  assign \$67  = - $signed(\port$6804$320 [47:32]);
+  assign \$67  = - $signed(\port$6816$320 [47:32]);
   assign \$68  = \$66  ? \$67  : { dth[15], dth };
-  assign \$69  = \$64  ? { \port$6804$320 [47], \port$6804$320 [47:32] } : \$68 ;
+  assign \$69  = \$64  ? { \port$6816$320 [47], \port$6816$320 [47:32] } : \$68 ;
   assign \$70  = $signed(node[79:64]) + $signed(\$69 );
   assign \$71  = \$55  ? \$63  : { \$70 [17], \$70  };
   assign \$72  = \$39  ? \$47  : \$71 ;
@@ -32271,10 +33487,10 @@ module \rrt_axi.system.core2.ext (rst, \soft , \port$6804$320 , init, start, sam
   );
   \rrt_axi.system.core2.ext.pre  pre (
     .a(\$82 ),
-    .\a$11 (\port$6804$320 [13:0]),
+    .\a$11 (\port$6816$320 [13:0]),
     .clk(clk),
     .done(\done$29 ),
-    .\port$8034$0 (\$83 ),
+    .\port$8052$0 (\$83 ),
     .rst(rst),
     .\soft (\soft ),
     .start(\start$8 )
@@ -32620,11 +33836,11 @@ module \rrt_axi.system.core2.ext (rst, \soft , \port$6804$320 , init, start, sam
       \$81  = 80'h00000000000000000000;
     end
   end
-  assign a = \port$6804$320 [13:0];
-  assign step = \port$6804$320 [31:0];
+  assign a = \port$6816$320 [13:0];
+  assign step = \port$6816$320 [31:0];
   assign b = 17'h136ea;
   assign p = { \$83 , \$82  };
-  assign max_turn = \port$6804$320 [47:32];
+  assign max_turn = \port$6816$320 [47:32];
   assign \sample[0]  = sample[31:0];
   assign \sample[1]  = sample[63:32];
   assign \node.x  = node[31:0];
@@ -33296,7 +34512,7 @@ module \rrt_axi.system.core2.ext.cordic (rst, angle, x_out, y_out, \soft , start
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core2.ext.pre (rst, \soft , \a$11 , start, a, \port$8034$0 , done, clk);
+module \rrt_axi.system.core2.ext.pre (rst, \soft , \a$11 , start, a, \port$8052$0 , done, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$25  = 0;
   input rst;
   wire rst;
@@ -33308,8 +34524,8 @@ module \rrt_axi.system.core2.ext.pre (rst, \soft , \a$11 , start, a, \port$8034$
   wire start;
   output [13:0] a;
   reg [13:0] a = 14'h0000;
-  output [16:0] \port$8034$0 ;
-  wire [16:0] \port$8034$0 ;
+  output [16:0] \port$8052$0 ;
+  wire [16:0] \port$8052$0 ;
   output done;
   reg done = 1'h0;
   input clk;
@@ -33506,7 +34722,7 @@ module \rrt_axi.system.core2.ext.pre (rst, \soft , \a$11 , start, a, \port$8034$
   end
   assign p = { acc[16:0], a };
   assign b = 17'h136ea;
-  assign \port$8034$0  = acc[16:0];
+  assign \port$8052$0  = acc[16:0];
   assign \$1  = { b1, 1'h0 };
   assign \$6  = fsm_state;
   assign \$7  = 18'h26dd4;
@@ -33515,7 +34731,7 @@ module \rrt_axi.system.core2.ext.pre (rst, \soft , \a$11 , start, a, \port$8034$
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core2.sampler (rst, \soft , seed, \port$6804$112 , sample__ready, load, sample__payload, sample__valid, clk);
+module \rrt_axi.system.core2.sampler (rst, \soft , seed, \port$6816$112 , sample__ready, load, sample__payload, sample__valid, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$26  = 0;
   input rst;
   wire rst;
@@ -33523,8 +34739,8 @@ module \rrt_axi.system.core2.sampler (rst, \soft , seed, \port$6804$112 , sample
   wire \soft ;
   input [31:0] seed;
   wire [31:0] seed;
-  input [207:0] \port$6804$112 ;
-  wire [207:0] \port$6804$112 ;
+  input [207:0] \port$6816$112 ;
+  wire [207:0] \port$6816$112 ;
   input sample__ready;
   wire sample__ready;
   input load;
@@ -33635,9 +34851,9 @@ module \rrt_axi.system.core2.sampler (rst, \soft , seed, \port$6804$112 , sample
   assign \$32  = lfsr_step14[0] ? 32'd2149580803 : 32'd0;
   assign lfsr_step15 = \$31  ^ \$32 ;
   assign \$33  = hi - lo;
-  assign use_goal = u < \port$6804$112 [207:192];
-  assign \$34  = use_goal ? \port$6804$112 [142:128] : coord0;
-  assign \$35  = use_goal ? \port$6804$112 [174:160] : coord1;
+  assign use_goal = u < \port$6816$112 [207:192];
+  assign \$34  = use_goal ? \port$6816$112 [142:128] : coord0;
+  assign \$35  = use_goal ? \port$6816$112 [174:160] : coord1;
   assign \$36  = ! fsm_state;
   assign \$37  = fsm_state == 1'h1;
   assign \$38  = fsm_state == 2'h2;
@@ -33692,24 +34908,24 @@ module \rrt_axi.system.core2.sampler (rst, \soft , seed, \port$6804$112 , sample
     .a(\$53 ),
     .clk(clk),
     .done(done),
-    .\port$4027$0 (lfsr_step0[0]),
-    .\port$4030$0 (lfsr_step1[0]),
-    .\port$4033$0 (lfsr_step2[0]),
-    .\port$4036$0 (lfsr_step3[0]),
-    .\port$4039$0 (lfsr_step4[0]),
-    .\port$4042$0 (lfsr_step5[0]),
-    .\port$4045$0 (lfsr_step6[0]),
-    .\port$4048$0 (lfsr_step7[0]),
-    .\port$4051$0 (lfsr_step8[0]),
-    .\port$4054$0 (lfsr_step9[0]),
-    .\port$4057$0 (lfsr_step10[0]),
-    .\port$4060$0 (lfsr_step11[0]),
-    .\port$4063$0 (lfsr_step12[0]),
-    .\port$4066$0 (lfsr_step13[0]),
-    .\port$4069$0 (lfsr_step14[0]),
-    .\port$4076$0 (\$33 ),
-    .\port$7766$0 (state[0]),
-    .\port$7787$0 (\$54 ),
+    .\port$4033$0 (lfsr_step0[0]),
+    .\port$4036$0 (lfsr_step1[0]),
+    .\port$4039$0 (lfsr_step2[0]),
+    .\port$4042$0 (lfsr_step3[0]),
+    .\port$4045$0 (lfsr_step4[0]),
+    .\port$4048$0 (lfsr_step5[0]),
+    .\port$4051$0 (lfsr_step6[0]),
+    .\port$4054$0 (lfsr_step7[0]),
+    .\port$4057$0 (lfsr_step8[0]),
+    .\port$4060$0 (lfsr_step9[0]),
+    .\port$4063$0 (lfsr_step10[0]),
+    .\port$4066$0 (lfsr_step11[0]),
+    .\port$4069$0 (lfsr_step12[0]),
+    .\port$4072$0 (lfsr_step13[0]),
+    .\port$4075$0 (lfsr_step14[0]),
+    .\port$4082$0 (\$33 ),
+    .\port$7782$0 (state[0]),
+    .\port$7803$0 (\$54 ),
     .rst(rst),
     .\soft (\soft ),
     .start(start)
@@ -33719,9 +34935,9 @@ module \rrt_axi.system.core2.sampler (rst, \soft , seed, \port$6804$112 , sample
     (* full_case = 1 *)
     casez (axis)
       1'h0:
-          lo = \port$6804$112 [14:0];
+          lo = \port$6816$112 [14:0];
       1'h1:
-          lo = \port$6804$112 [46:32];
+          lo = \port$6816$112 [46:32];
     endcase
   end
   always @* begin
@@ -33729,9 +34945,9 @@ module \rrt_axi.system.core2.sampler (rst, \soft , seed, \port$6804$112 , sample
     (* full_case = 1 *)
     casez (axis)
       1'h0:
-          hi = \port$6804$112 [79:64];
+          hi = \port$6816$112 [79:64];
       1'h1:
-          hi = \port$6804$112 [111:96];
+          hi = \port$6816$112 [111:96];
     endcase
   end
   always @* begin
@@ -33964,22 +35180,22 @@ module \rrt_axi.system.core2.sampler (rst, \soft , seed, \port$6804$112 , sample
       \$52  = 15'h0000;
     end
   end
-  assign \lo$19  = \port$6804$112 [63:0];
-  assign \hi$21  = \port$6804$112 [127:64];
+  assign \lo$19  = \port$6816$112 [63:0];
+  assign \hi$21  = \port$6816$112 [127:64];
   assign span = { \$33 [16], \$33  };
   assign a = { lfsr_step14[0], lfsr_step13[0], lfsr_step12[0], lfsr_step11[0], lfsr_step10[0], lfsr_step9[0], lfsr_step8[0], lfsr_step7[0], lfsr_step6[0], lfsr_step5[0], lfsr_step4[0], lfsr_step3[0], lfsr_step2[0], lfsr_step1[0], lfsr_step0[0], state[0] };
   assign b = { \$33 [16], \$33  };
-  assign goal_bias = \port$6804$112 [207:192];
-  assign goal = \port$6804$112 [191:128];
+  assign goal_bias = \port$6816$112 [207:192];
+  assign goal = \port$6816$112 [191:128];
   assign p = { \$54 , \$53  };
-  assign \lo$19[0]  = \port$6804$112 [31:0];
-  assign \lo$19[1]  = \port$6804$112 [63:32];
-  assign \hi$21[0]  = \port$6804$112 [95:64];
-  assign \hi$21[1]  = \port$6804$112 [127:96];
+  assign \lo$19[0]  = \port$6816$112 [31:0];
+  assign \lo$19[1]  = \port$6816$112 [63:32];
+  assign \hi$21[0]  = \port$6816$112 [95:64];
+  assign \hi$21[1]  = \port$6816$112 [127:96];
   assign \sample__payload[0]  = sample__payload[31:0];
   assign \sample__payload[1]  = sample__payload[63:32];
-  assign \goal[0]  = \port$6804$112 [159:128];
-  assign \goal[1]  = \port$6804$112 [191:160];
+  assign \goal[0]  = \port$6816$112 [159:128];
+  assign \goal[1]  = \port$6816$112 [191:160];
   assign sample__payload[63:32] = { 17'h00000, \$35  };
   assign sample__payload[31:0] = { 17'h00000, \$34  };
   assign \$1  = { 1'h0, state[31:1] };
@@ -34004,15 +35220,11 @@ module \rrt_axi.system.core2.sampler (rst, \soft , seed, \port$6804$112 , sample
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core2.sampler.mul (rst, \port$4027$0 , \port$4030$0 , \port$4033$0 , \port$4036$0 , \port$4039$0 , \port$4042$0 , \port$4045$0 , \port$4048$0 , \port$4051$0 , \port$4054$0 , \port$4057$0 , \port$4060$0 , \port$4063$0 , \port$4066$0 , \port$4069$0 , \port$4076$0 , \soft , start, \port$7766$0 , a
-, \port$7787$0 , done, clk);
+module \rrt_axi.system.core2.sampler.mul (rst, \port$4033$0 , \port$4036$0 , \port$4039$0 , \port$4042$0 , \port$4045$0 , \port$4048$0 , \port$4051$0 , \port$4054$0 , \port$4057$0 , \port$4060$0 , \port$4063$0 , \port$4066$0 , \port$4069$0 , \port$4072$0 , \port$4075$0 , \port$4082$0 , \soft , start, \port$7782$0 , a
+, \port$7803$0 , done, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$27  = 0;
   input rst;
   wire rst;
-  input \port$4027$0 ;
-  wire \port$4027$0 ;
-  input \port$4030$0 ;
-  wire \port$4030$0 ;
   input \port$4033$0 ;
   wire \port$4033$0 ;
   input \port$4036$0 ;
@@ -34039,18 +35251,22 @@ module \rrt_axi.system.core2.sampler.mul (rst, \port$4027$0 , \port$4030$0 , \po
   wire \port$4066$0 ;
   input \port$4069$0 ;
   wire \port$4069$0 ;
-  input [16:0] \port$4076$0 ;
-  wire [16:0] \port$4076$0 ;
+  input \port$4072$0 ;
+  wire \port$4072$0 ;
+  input \port$4075$0 ;
+  wire \port$4075$0 ;
+  input [16:0] \port$4082$0 ;
+  wire [16:0] \port$4082$0 ;
   input \soft ;
   wire \soft ;
   input start;
   wire start;
-  input \port$7766$0 ;
-  wire \port$7766$0 ;
+  input \port$7782$0 ;
+  wire \port$7782$0 ;
   output [15:0] a;
   reg [15:0] a = 16'h0000;
-  output [17:0] \port$7787$0 ;
-  wire [17:0] \port$7787$0 ;
+  output [17:0] \port$7803$0 ;
+  wire [17:0] \port$7803$0 ;
   output done;
   reg done = 1'h0;
   input clk;
@@ -34088,7 +35304,7 @@ module \rrt_axi.system.core2.sampler.mul (rst, \port$4027$0 , \port$4030$0 , \po
   assign \$4  = a[1] ? \$2  : { 2'h0, \$3  };
   assign total = acc + \$4 ;
   assign \$5  = ! fsm_state;
-  assign \$8  = { \port$4076$0 [16], \port$4076$0  } + \$7 ;
+  assign \$8  = { \port$4082$0 [16], \port$4082$0  } + \$7 ;
   assign \$10  = count + 1'h1;
   assign \$11  = count == 3'h7;
   always @(posedge clk)
@@ -34123,7 +35339,7 @@ module \rrt_axi.system.core2.sampler.mul (rst, \port$4027$0 , \port$4030$0 , \po
     casez (fsm_state)
       1'h0:
           if (start) begin
-            \$12  = { \port$4069$0 , \port$4066$0 , \port$4063$0 , \port$4060$0 , \port$4057$0 , \port$4054$0 , \port$4051$0 , \port$4048$0 , \port$4045$0 , \port$4042$0 , \port$4039$0 , \port$4036$0 , \port$4033$0 , \port$4030$0 , \port$4027$0 , \port$7766$0  };
+            \$12  = { \port$4075$0 , \port$4072$0 , \port$4069$0 , \port$4066$0 , \port$4063$0 , \port$4060$0 , \port$4057$0 , \port$4054$0 , \port$4051$0 , \port$4048$0 , \port$4045$0 , \port$4042$0 , \port$4039$0 , \port$4036$0 , \port$4033$0 , \port$7782$0  };
           end
       1'h1:
           \$12  = { total[1:0], a[15:2] };
@@ -34141,7 +35357,7 @@ module \rrt_axi.system.core2.sampler.mul (rst, \port$4027$0 , \port$4030$0 , \po
     casez (fsm_state)
       1'h0:
           if (start) begin
-            \$13  = { \port$4076$0 [16], \port$4076$0  };
+            \$13  = { \port$4082$0 [16], \port$4082$0  };
           end
     endcase
     if (\soft ) begin
@@ -34248,12 +35464,12 @@ module \rrt_axi.system.core2.sampler.mul (rst, \port$4027$0 , \port$4030$0 , \po
     end
   end
   assign p = { acc[17:0], a };
-  assign \a$11  = { \port$4069$0 , \port$4066$0 , \port$4063$0 , \port$4060$0 , \port$4057$0 , \port$4054$0 , \port$4051$0 , \port$4048$0 , \port$4045$0 , \port$4042$0 , \port$4039$0 , \port$4036$0 , \port$4033$0 , \port$4030$0 , \port$4027$0 , \port$7766$0  };
-  assign b = { \port$4076$0 [16], \port$4076$0  };
-  assign \port$7787$0  = acc[17:0];
+  assign \a$11  = { \port$4075$0 , \port$4072$0 , \port$4069$0 , \port$4066$0 , \port$4063$0 , \port$4060$0 , \port$4057$0 , \port$4054$0 , \port$4051$0 , \port$4048$0 , \port$4045$0 , \port$4042$0 , \port$4039$0 , \port$4036$0 , \port$4033$0 , \port$7782$0  };
+  assign b = { \port$4082$0 [16], \port$4082$0  };
+  assign \port$7803$0  = acc[17:0];
   assign \$1  = { b1, 1'h0 };
   assign \$6  = fsm_state;
-  assign \$7  = { \port$4076$0 [16], \port$4076$0 , 1'h0 };
+  assign \$7  = { \port$4082$0 [16], \port$4082$0 , 1'h0 };
   assign \$9  = { 2'h0, total[20:2] };
 endmodule
 
@@ -34961,19 +36177,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
   reg next_wr__en;
   reg [8:0] node_addr;
   reg node_issue;
-  wire [8:0] node_rd__addr;
-  wire [45:0] node_rd__data;
-  wire signed [15:0] \node_rd__data.theta ;
-  wire [14:0] \node_rd__data.x ;
-  wire [14:0] \node_rd__data.y ;
-  wire node_rd__en;
   reg [31:0] node_reads = 32'd0;
-  reg [8:0] node_wr__addr;
-  reg [45:0] node_wr__data;
-  wire signed [15:0] \node_wr__data.theta ;
-  wire [14:0] \node_wr__data.x ;
-  wire [14:0] \node_wr__data.y ;
-  reg node_wr__en;
   wire outer_done;
   reg pop;
   reg pop_skip;
@@ -35003,6 +36207,12 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire [63:0] rb_pos;
   wire signed [31:0] \rb_pos[0] ;
   wire signed [31:0] \rb_pos[1] ;
+  wire [8:0] read__addr;
+  wire [45:0] read__data;
+  wire signed [15:0] \read__data.theta ;
+  wire [14:0] \read__data.x ;
+  wire [14:0] \read__data.y ;
+  wire read__en;
   reg [31:0] rebuild_nodes = 32'd0;
   reg signed [17:0] rel0 = 18'h00000;
   reg signed [17:0] rel1 = 18'h00000;
@@ -35051,6 +36261,12 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
   reg w_node = 1'h0;
   reg w_par = 1'h0;
   reg [8:0] walk_idx = 9'h000;
+  reg [8:0] write__addr;
+  reg [45:0] write__data;
+  wire signed [15:0] \write__data.theta ;
+  wire [14:0] \write__data.x ;
+  wire [14:0] \write__data.y ;
+  reg write__en;
   reg [12:0] head_mem [511:0];
   initial begin
     head_mem[0] = 13'h0000;
@@ -35577,6 +36793,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   assign head_entry = _0_;
+  (* ram_style = "distributed" *)
   reg [9:0] next_mem [511:0];
   initial begin
     next_mem[0] = 10'h000;
@@ -36103,532 +37320,6 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   assign next_rd__data = _1_;
-  reg [45:0] node_mem [511:0];
-  initial begin
-    node_mem[0] = 46'h000000000000;
-    node_mem[1] = 46'h000000000000;
-    node_mem[2] = 46'h000000000000;
-    node_mem[3] = 46'h000000000000;
-    node_mem[4] = 46'h000000000000;
-    node_mem[5] = 46'h000000000000;
-    node_mem[6] = 46'h000000000000;
-    node_mem[7] = 46'h000000000000;
-    node_mem[8] = 46'h000000000000;
-    node_mem[9] = 46'h000000000000;
-    node_mem[10] = 46'h000000000000;
-    node_mem[11] = 46'h000000000000;
-    node_mem[12] = 46'h000000000000;
-    node_mem[13] = 46'h000000000000;
-    node_mem[14] = 46'h000000000000;
-    node_mem[15] = 46'h000000000000;
-    node_mem[16] = 46'h000000000000;
-    node_mem[17] = 46'h000000000000;
-    node_mem[18] = 46'h000000000000;
-    node_mem[19] = 46'h000000000000;
-    node_mem[20] = 46'h000000000000;
-    node_mem[21] = 46'h000000000000;
-    node_mem[22] = 46'h000000000000;
-    node_mem[23] = 46'h000000000000;
-    node_mem[24] = 46'h000000000000;
-    node_mem[25] = 46'h000000000000;
-    node_mem[26] = 46'h000000000000;
-    node_mem[27] = 46'h000000000000;
-    node_mem[28] = 46'h000000000000;
-    node_mem[29] = 46'h000000000000;
-    node_mem[30] = 46'h000000000000;
-    node_mem[31] = 46'h000000000000;
-    node_mem[32] = 46'h000000000000;
-    node_mem[33] = 46'h000000000000;
-    node_mem[34] = 46'h000000000000;
-    node_mem[35] = 46'h000000000000;
-    node_mem[36] = 46'h000000000000;
-    node_mem[37] = 46'h000000000000;
-    node_mem[38] = 46'h000000000000;
-    node_mem[39] = 46'h000000000000;
-    node_mem[40] = 46'h000000000000;
-    node_mem[41] = 46'h000000000000;
-    node_mem[42] = 46'h000000000000;
-    node_mem[43] = 46'h000000000000;
-    node_mem[44] = 46'h000000000000;
-    node_mem[45] = 46'h000000000000;
-    node_mem[46] = 46'h000000000000;
-    node_mem[47] = 46'h000000000000;
-    node_mem[48] = 46'h000000000000;
-    node_mem[49] = 46'h000000000000;
-    node_mem[50] = 46'h000000000000;
-    node_mem[51] = 46'h000000000000;
-    node_mem[52] = 46'h000000000000;
-    node_mem[53] = 46'h000000000000;
-    node_mem[54] = 46'h000000000000;
-    node_mem[55] = 46'h000000000000;
-    node_mem[56] = 46'h000000000000;
-    node_mem[57] = 46'h000000000000;
-    node_mem[58] = 46'h000000000000;
-    node_mem[59] = 46'h000000000000;
-    node_mem[60] = 46'h000000000000;
-    node_mem[61] = 46'h000000000000;
-    node_mem[62] = 46'h000000000000;
-    node_mem[63] = 46'h000000000000;
-    node_mem[64] = 46'h000000000000;
-    node_mem[65] = 46'h000000000000;
-    node_mem[66] = 46'h000000000000;
-    node_mem[67] = 46'h000000000000;
-    node_mem[68] = 46'h000000000000;
-    node_mem[69] = 46'h000000000000;
-    node_mem[70] = 46'h000000000000;
-    node_mem[71] = 46'h000000000000;
-    node_mem[72] = 46'h000000000000;
-    node_mem[73] = 46'h000000000000;
-    node_mem[74] = 46'h000000000000;
-    node_mem[75] = 46'h000000000000;
-    node_mem[76] = 46'h000000000000;
-    node_mem[77] = 46'h000000000000;
-    node_mem[78] = 46'h000000000000;
-    node_mem[79] = 46'h000000000000;
-    node_mem[80] = 46'h000000000000;
-    node_mem[81] = 46'h000000000000;
-    node_mem[82] = 46'h000000000000;
-    node_mem[83] = 46'h000000000000;
-    node_mem[84] = 46'h000000000000;
-    node_mem[85] = 46'h000000000000;
-    node_mem[86] = 46'h000000000000;
-    node_mem[87] = 46'h000000000000;
-    node_mem[88] = 46'h000000000000;
-    node_mem[89] = 46'h000000000000;
-    node_mem[90] = 46'h000000000000;
-    node_mem[91] = 46'h000000000000;
-    node_mem[92] = 46'h000000000000;
-    node_mem[93] = 46'h000000000000;
-    node_mem[94] = 46'h000000000000;
-    node_mem[95] = 46'h000000000000;
-    node_mem[96] = 46'h000000000000;
-    node_mem[97] = 46'h000000000000;
-    node_mem[98] = 46'h000000000000;
-    node_mem[99] = 46'h000000000000;
-    node_mem[100] = 46'h000000000000;
-    node_mem[101] = 46'h000000000000;
-    node_mem[102] = 46'h000000000000;
-    node_mem[103] = 46'h000000000000;
-    node_mem[104] = 46'h000000000000;
-    node_mem[105] = 46'h000000000000;
-    node_mem[106] = 46'h000000000000;
-    node_mem[107] = 46'h000000000000;
-    node_mem[108] = 46'h000000000000;
-    node_mem[109] = 46'h000000000000;
-    node_mem[110] = 46'h000000000000;
-    node_mem[111] = 46'h000000000000;
-    node_mem[112] = 46'h000000000000;
-    node_mem[113] = 46'h000000000000;
-    node_mem[114] = 46'h000000000000;
-    node_mem[115] = 46'h000000000000;
-    node_mem[116] = 46'h000000000000;
-    node_mem[117] = 46'h000000000000;
-    node_mem[118] = 46'h000000000000;
-    node_mem[119] = 46'h000000000000;
-    node_mem[120] = 46'h000000000000;
-    node_mem[121] = 46'h000000000000;
-    node_mem[122] = 46'h000000000000;
-    node_mem[123] = 46'h000000000000;
-    node_mem[124] = 46'h000000000000;
-    node_mem[125] = 46'h000000000000;
-    node_mem[126] = 46'h000000000000;
-    node_mem[127] = 46'h000000000000;
-    node_mem[128] = 46'h000000000000;
-    node_mem[129] = 46'h000000000000;
-    node_mem[130] = 46'h000000000000;
-    node_mem[131] = 46'h000000000000;
-    node_mem[132] = 46'h000000000000;
-    node_mem[133] = 46'h000000000000;
-    node_mem[134] = 46'h000000000000;
-    node_mem[135] = 46'h000000000000;
-    node_mem[136] = 46'h000000000000;
-    node_mem[137] = 46'h000000000000;
-    node_mem[138] = 46'h000000000000;
-    node_mem[139] = 46'h000000000000;
-    node_mem[140] = 46'h000000000000;
-    node_mem[141] = 46'h000000000000;
-    node_mem[142] = 46'h000000000000;
-    node_mem[143] = 46'h000000000000;
-    node_mem[144] = 46'h000000000000;
-    node_mem[145] = 46'h000000000000;
-    node_mem[146] = 46'h000000000000;
-    node_mem[147] = 46'h000000000000;
-    node_mem[148] = 46'h000000000000;
-    node_mem[149] = 46'h000000000000;
-    node_mem[150] = 46'h000000000000;
-    node_mem[151] = 46'h000000000000;
-    node_mem[152] = 46'h000000000000;
-    node_mem[153] = 46'h000000000000;
-    node_mem[154] = 46'h000000000000;
-    node_mem[155] = 46'h000000000000;
-    node_mem[156] = 46'h000000000000;
-    node_mem[157] = 46'h000000000000;
-    node_mem[158] = 46'h000000000000;
-    node_mem[159] = 46'h000000000000;
-    node_mem[160] = 46'h000000000000;
-    node_mem[161] = 46'h000000000000;
-    node_mem[162] = 46'h000000000000;
-    node_mem[163] = 46'h000000000000;
-    node_mem[164] = 46'h000000000000;
-    node_mem[165] = 46'h000000000000;
-    node_mem[166] = 46'h000000000000;
-    node_mem[167] = 46'h000000000000;
-    node_mem[168] = 46'h000000000000;
-    node_mem[169] = 46'h000000000000;
-    node_mem[170] = 46'h000000000000;
-    node_mem[171] = 46'h000000000000;
-    node_mem[172] = 46'h000000000000;
-    node_mem[173] = 46'h000000000000;
-    node_mem[174] = 46'h000000000000;
-    node_mem[175] = 46'h000000000000;
-    node_mem[176] = 46'h000000000000;
-    node_mem[177] = 46'h000000000000;
-    node_mem[178] = 46'h000000000000;
-    node_mem[179] = 46'h000000000000;
-    node_mem[180] = 46'h000000000000;
-    node_mem[181] = 46'h000000000000;
-    node_mem[182] = 46'h000000000000;
-    node_mem[183] = 46'h000000000000;
-    node_mem[184] = 46'h000000000000;
-    node_mem[185] = 46'h000000000000;
-    node_mem[186] = 46'h000000000000;
-    node_mem[187] = 46'h000000000000;
-    node_mem[188] = 46'h000000000000;
-    node_mem[189] = 46'h000000000000;
-    node_mem[190] = 46'h000000000000;
-    node_mem[191] = 46'h000000000000;
-    node_mem[192] = 46'h000000000000;
-    node_mem[193] = 46'h000000000000;
-    node_mem[194] = 46'h000000000000;
-    node_mem[195] = 46'h000000000000;
-    node_mem[196] = 46'h000000000000;
-    node_mem[197] = 46'h000000000000;
-    node_mem[198] = 46'h000000000000;
-    node_mem[199] = 46'h000000000000;
-    node_mem[200] = 46'h000000000000;
-    node_mem[201] = 46'h000000000000;
-    node_mem[202] = 46'h000000000000;
-    node_mem[203] = 46'h000000000000;
-    node_mem[204] = 46'h000000000000;
-    node_mem[205] = 46'h000000000000;
-    node_mem[206] = 46'h000000000000;
-    node_mem[207] = 46'h000000000000;
-    node_mem[208] = 46'h000000000000;
-    node_mem[209] = 46'h000000000000;
-    node_mem[210] = 46'h000000000000;
-    node_mem[211] = 46'h000000000000;
-    node_mem[212] = 46'h000000000000;
-    node_mem[213] = 46'h000000000000;
-    node_mem[214] = 46'h000000000000;
-    node_mem[215] = 46'h000000000000;
-    node_mem[216] = 46'h000000000000;
-    node_mem[217] = 46'h000000000000;
-    node_mem[218] = 46'h000000000000;
-    node_mem[219] = 46'h000000000000;
-    node_mem[220] = 46'h000000000000;
-    node_mem[221] = 46'h000000000000;
-    node_mem[222] = 46'h000000000000;
-    node_mem[223] = 46'h000000000000;
-    node_mem[224] = 46'h000000000000;
-    node_mem[225] = 46'h000000000000;
-    node_mem[226] = 46'h000000000000;
-    node_mem[227] = 46'h000000000000;
-    node_mem[228] = 46'h000000000000;
-    node_mem[229] = 46'h000000000000;
-    node_mem[230] = 46'h000000000000;
-    node_mem[231] = 46'h000000000000;
-    node_mem[232] = 46'h000000000000;
-    node_mem[233] = 46'h000000000000;
-    node_mem[234] = 46'h000000000000;
-    node_mem[235] = 46'h000000000000;
-    node_mem[236] = 46'h000000000000;
-    node_mem[237] = 46'h000000000000;
-    node_mem[238] = 46'h000000000000;
-    node_mem[239] = 46'h000000000000;
-    node_mem[240] = 46'h000000000000;
-    node_mem[241] = 46'h000000000000;
-    node_mem[242] = 46'h000000000000;
-    node_mem[243] = 46'h000000000000;
-    node_mem[244] = 46'h000000000000;
-    node_mem[245] = 46'h000000000000;
-    node_mem[246] = 46'h000000000000;
-    node_mem[247] = 46'h000000000000;
-    node_mem[248] = 46'h000000000000;
-    node_mem[249] = 46'h000000000000;
-    node_mem[250] = 46'h000000000000;
-    node_mem[251] = 46'h000000000000;
-    node_mem[252] = 46'h000000000000;
-    node_mem[253] = 46'h000000000000;
-    node_mem[254] = 46'h000000000000;
-    node_mem[255] = 46'h000000000000;
-    node_mem[256] = 46'h000000000000;
-    node_mem[257] = 46'h000000000000;
-    node_mem[258] = 46'h000000000000;
-    node_mem[259] = 46'h000000000000;
-    node_mem[260] = 46'h000000000000;
-    node_mem[261] = 46'h000000000000;
-    node_mem[262] = 46'h000000000000;
-    node_mem[263] = 46'h000000000000;
-    node_mem[264] = 46'h000000000000;
-    node_mem[265] = 46'h000000000000;
-    node_mem[266] = 46'h000000000000;
-    node_mem[267] = 46'h000000000000;
-    node_mem[268] = 46'h000000000000;
-    node_mem[269] = 46'h000000000000;
-    node_mem[270] = 46'h000000000000;
-    node_mem[271] = 46'h000000000000;
-    node_mem[272] = 46'h000000000000;
-    node_mem[273] = 46'h000000000000;
-    node_mem[274] = 46'h000000000000;
-    node_mem[275] = 46'h000000000000;
-    node_mem[276] = 46'h000000000000;
-    node_mem[277] = 46'h000000000000;
-    node_mem[278] = 46'h000000000000;
-    node_mem[279] = 46'h000000000000;
-    node_mem[280] = 46'h000000000000;
-    node_mem[281] = 46'h000000000000;
-    node_mem[282] = 46'h000000000000;
-    node_mem[283] = 46'h000000000000;
-    node_mem[284] = 46'h000000000000;
-    node_mem[285] = 46'h000000000000;
-    node_mem[286] = 46'h000000000000;
-    node_mem[287] = 46'h000000000000;
-    node_mem[288] = 46'h000000000000;
-    node_mem[289] = 46'h000000000000;
-    node_mem[290] = 46'h000000000000;
-    node_mem[291] = 46'h000000000000;
-    node_mem[292] = 46'h000000000000;
-    node_mem[293] = 46'h000000000000;
-    node_mem[294] = 46'h000000000000;
-    node_mem[295] = 46'h000000000000;
-    node_mem[296] = 46'h000000000000;
-    node_mem[297] = 46'h000000000000;
-    node_mem[298] = 46'h000000000000;
-    node_mem[299] = 46'h000000000000;
-    node_mem[300] = 46'h000000000000;
-    node_mem[301] = 46'h000000000000;
-    node_mem[302] = 46'h000000000000;
-    node_mem[303] = 46'h000000000000;
-    node_mem[304] = 46'h000000000000;
-    node_mem[305] = 46'h000000000000;
-    node_mem[306] = 46'h000000000000;
-    node_mem[307] = 46'h000000000000;
-    node_mem[308] = 46'h000000000000;
-    node_mem[309] = 46'h000000000000;
-    node_mem[310] = 46'h000000000000;
-    node_mem[311] = 46'h000000000000;
-    node_mem[312] = 46'h000000000000;
-    node_mem[313] = 46'h000000000000;
-    node_mem[314] = 46'h000000000000;
-    node_mem[315] = 46'h000000000000;
-    node_mem[316] = 46'h000000000000;
-    node_mem[317] = 46'h000000000000;
-    node_mem[318] = 46'h000000000000;
-    node_mem[319] = 46'h000000000000;
-    node_mem[320] = 46'h000000000000;
-    node_mem[321] = 46'h000000000000;
-    node_mem[322] = 46'h000000000000;
-    node_mem[323] = 46'h000000000000;
-    node_mem[324] = 46'h000000000000;
-    node_mem[325] = 46'h000000000000;
-    node_mem[326] = 46'h000000000000;
-    node_mem[327] = 46'h000000000000;
-    node_mem[328] = 46'h000000000000;
-    node_mem[329] = 46'h000000000000;
-    node_mem[330] = 46'h000000000000;
-    node_mem[331] = 46'h000000000000;
-    node_mem[332] = 46'h000000000000;
-    node_mem[333] = 46'h000000000000;
-    node_mem[334] = 46'h000000000000;
-    node_mem[335] = 46'h000000000000;
-    node_mem[336] = 46'h000000000000;
-    node_mem[337] = 46'h000000000000;
-    node_mem[338] = 46'h000000000000;
-    node_mem[339] = 46'h000000000000;
-    node_mem[340] = 46'h000000000000;
-    node_mem[341] = 46'h000000000000;
-    node_mem[342] = 46'h000000000000;
-    node_mem[343] = 46'h000000000000;
-    node_mem[344] = 46'h000000000000;
-    node_mem[345] = 46'h000000000000;
-    node_mem[346] = 46'h000000000000;
-    node_mem[347] = 46'h000000000000;
-    node_mem[348] = 46'h000000000000;
-    node_mem[349] = 46'h000000000000;
-    node_mem[350] = 46'h000000000000;
-    node_mem[351] = 46'h000000000000;
-    node_mem[352] = 46'h000000000000;
-    node_mem[353] = 46'h000000000000;
-    node_mem[354] = 46'h000000000000;
-    node_mem[355] = 46'h000000000000;
-    node_mem[356] = 46'h000000000000;
-    node_mem[357] = 46'h000000000000;
-    node_mem[358] = 46'h000000000000;
-    node_mem[359] = 46'h000000000000;
-    node_mem[360] = 46'h000000000000;
-    node_mem[361] = 46'h000000000000;
-    node_mem[362] = 46'h000000000000;
-    node_mem[363] = 46'h000000000000;
-    node_mem[364] = 46'h000000000000;
-    node_mem[365] = 46'h000000000000;
-    node_mem[366] = 46'h000000000000;
-    node_mem[367] = 46'h000000000000;
-    node_mem[368] = 46'h000000000000;
-    node_mem[369] = 46'h000000000000;
-    node_mem[370] = 46'h000000000000;
-    node_mem[371] = 46'h000000000000;
-    node_mem[372] = 46'h000000000000;
-    node_mem[373] = 46'h000000000000;
-    node_mem[374] = 46'h000000000000;
-    node_mem[375] = 46'h000000000000;
-    node_mem[376] = 46'h000000000000;
-    node_mem[377] = 46'h000000000000;
-    node_mem[378] = 46'h000000000000;
-    node_mem[379] = 46'h000000000000;
-    node_mem[380] = 46'h000000000000;
-    node_mem[381] = 46'h000000000000;
-    node_mem[382] = 46'h000000000000;
-    node_mem[383] = 46'h000000000000;
-    node_mem[384] = 46'h000000000000;
-    node_mem[385] = 46'h000000000000;
-    node_mem[386] = 46'h000000000000;
-    node_mem[387] = 46'h000000000000;
-    node_mem[388] = 46'h000000000000;
-    node_mem[389] = 46'h000000000000;
-    node_mem[390] = 46'h000000000000;
-    node_mem[391] = 46'h000000000000;
-    node_mem[392] = 46'h000000000000;
-    node_mem[393] = 46'h000000000000;
-    node_mem[394] = 46'h000000000000;
-    node_mem[395] = 46'h000000000000;
-    node_mem[396] = 46'h000000000000;
-    node_mem[397] = 46'h000000000000;
-    node_mem[398] = 46'h000000000000;
-    node_mem[399] = 46'h000000000000;
-    node_mem[400] = 46'h000000000000;
-    node_mem[401] = 46'h000000000000;
-    node_mem[402] = 46'h000000000000;
-    node_mem[403] = 46'h000000000000;
-    node_mem[404] = 46'h000000000000;
-    node_mem[405] = 46'h000000000000;
-    node_mem[406] = 46'h000000000000;
-    node_mem[407] = 46'h000000000000;
-    node_mem[408] = 46'h000000000000;
-    node_mem[409] = 46'h000000000000;
-    node_mem[410] = 46'h000000000000;
-    node_mem[411] = 46'h000000000000;
-    node_mem[412] = 46'h000000000000;
-    node_mem[413] = 46'h000000000000;
-    node_mem[414] = 46'h000000000000;
-    node_mem[415] = 46'h000000000000;
-    node_mem[416] = 46'h000000000000;
-    node_mem[417] = 46'h000000000000;
-    node_mem[418] = 46'h000000000000;
-    node_mem[419] = 46'h000000000000;
-    node_mem[420] = 46'h000000000000;
-    node_mem[421] = 46'h000000000000;
-    node_mem[422] = 46'h000000000000;
-    node_mem[423] = 46'h000000000000;
-    node_mem[424] = 46'h000000000000;
-    node_mem[425] = 46'h000000000000;
-    node_mem[426] = 46'h000000000000;
-    node_mem[427] = 46'h000000000000;
-    node_mem[428] = 46'h000000000000;
-    node_mem[429] = 46'h000000000000;
-    node_mem[430] = 46'h000000000000;
-    node_mem[431] = 46'h000000000000;
-    node_mem[432] = 46'h000000000000;
-    node_mem[433] = 46'h000000000000;
-    node_mem[434] = 46'h000000000000;
-    node_mem[435] = 46'h000000000000;
-    node_mem[436] = 46'h000000000000;
-    node_mem[437] = 46'h000000000000;
-    node_mem[438] = 46'h000000000000;
-    node_mem[439] = 46'h000000000000;
-    node_mem[440] = 46'h000000000000;
-    node_mem[441] = 46'h000000000000;
-    node_mem[442] = 46'h000000000000;
-    node_mem[443] = 46'h000000000000;
-    node_mem[444] = 46'h000000000000;
-    node_mem[445] = 46'h000000000000;
-    node_mem[446] = 46'h000000000000;
-    node_mem[447] = 46'h000000000000;
-    node_mem[448] = 46'h000000000000;
-    node_mem[449] = 46'h000000000000;
-    node_mem[450] = 46'h000000000000;
-    node_mem[451] = 46'h000000000000;
-    node_mem[452] = 46'h000000000000;
-    node_mem[453] = 46'h000000000000;
-    node_mem[454] = 46'h000000000000;
-    node_mem[455] = 46'h000000000000;
-    node_mem[456] = 46'h000000000000;
-    node_mem[457] = 46'h000000000000;
-    node_mem[458] = 46'h000000000000;
-    node_mem[459] = 46'h000000000000;
-    node_mem[460] = 46'h000000000000;
-    node_mem[461] = 46'h000000000000;
-    node_mem[462] = 46'h000000000000;
-    node_mem[463] = 46'h000000000000;
-    node_mem[464] = 46'h000000000000;
-    node_mem[465] = 46'h000000000000;
-    node_mem[466] = 46'h000000000000;
-    node_mem[467] = 46'h000000000000;
-    node_mem[468] = 46'h000000000000;
-    node_mem[469] = 46'h000000000000;
-    node_mem[470] = 46'h000000000000;
-    node_mem[471] = 46'h000000000000;
-    node_mem[472] = 46'h000000000000;
-    node_mem[473] = 46'h000000000000;
-    node_mem[474] = 46'h000000000000;
-    node_mem[475] = 46'h000000000000;
-    node_mem[476] = 46'h000000000000;
-    node_mem[477] = 46'h000000000000;
-    node_mem[478] = 46'h000000000000;
-    node_mem[479] = 46'h000000000000;
-    node_mem[480] = 46'h000000000000;
-    node_mem[481] = 46'h000000000000;
-    node_mem[482] = 46'h000000000000;
-    node_mem[483] = 46'h000000000000;
-    node_mem[484] = 46'h000000000000;
-    node_mem[485] = 46'h000000000000;
-    node_mem[486] = 46'h000000000000;
-    node_mem[487] = 46'h000000000000;
-    node_mem[488] = 46'h000000000000;
-    node_mem[489] = 46'h000000000000;
-    node_mem[490] = 46'h000000000000;
-    node_mem[491] = 46'h000000000000;
-    node_mem[492] = 46'h000000000000;
-    node_mem[493] = 46'h000000000000;
-    node_mem[494] = 46'h000000000000;
-    node_mem[495] = 46'h000000000000;
-    node_mem[496] = 46'h000000000000;
-    node_mem[497] = 46'h000000000000;
-    node_mem[498] = 46'h000000000000;
-    node_mem[499] = 46'h000000000000;
-    node_mem[500] = 46'h000000000000;
-    node_mem[501] = 46'h000000000000;
-    node_mem[502] = 46'h000000000000;
-    node_mem[503] = 46'h000000000000;
-    node_mem[504] = 46'h000000000000;
-    node_mem[505] = 46'h000000000000;
-    node_mem[506] = 46'h000000000000;
-    node_mem[507] = 46'h000000000000;
-    node_mem[508] = 46'h000000000000;
-    node_mem[509] = 46'h000000000000;
-    node_mem[510] = 46'h000000000000;
-    node_mem[511] = 46'h000000000000;
-  end
-  always @(posedge clk) begin
-    if (node_wr__en)
-      node_mem[node_wr__addr] <= node_wr__data;
-  end
-  reg [45:0] _2_;
-  always @(posedge clk) begin
-    if (node_rd__en) begin
-      _2_ <= node_mem[\$149 [8:0]];
-    end
-  end
-  assign d_word = _2_;
   assign \$448  = \$447  & bounded_cur;
   assign \$449  = ~ bounded_cur;
   assign \$450  = nb_d2 < bsq_cur;
@@ -36926,7 +37617,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign \$148  = fetch ? best_idx : node_addr;
   assign \$149  = rb_node_en ? rb_i : { 1'h0, \$148  };
   assign \$150  = rb_node_en | node_issue;
-  assign node_rd__en = \$150  | fetch;
+  assign read__en = \$150  | fetch;
   assign \$151  = head_entry[12:10] == level;
   assign \$152  = head_entry[9] & \$151 ;
   assign \$153  = querying & c_start;
@@ -37230,6 +37921,16 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     .w_en(w_en),
     .w_port__data(w_entry)
   );
+  \rrt_axi.system.core2.tree.node_mem  node_mem (
+    .clk(clk),
+    .read__addr(\$149 [8:0]),
+    .read__data(d_word),
+    .read__en(read__en),
+    .rst(rst),
+    .wr__addr(write__addr),
+    .wr__en(write__en),
+    .write__data(write__data)
+  );
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
     head_rd__addr = r_entry[8:0];
@@ -37480,40 +38181,40 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
-    node_wr__addr = 9'h000;
+    write__addr = 9'h000;
     casez (fsm_state)
       4'h0:
           /* empty */;
       4'h1:
           if (clear) begin
           end else if (ins_start) begin
-            node_wr__addr = count[8:0];
+            write__addr = count[8:0];
           end
     endcase
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
-    node_wr__en = 1'h0;
+    write__en = 1'h0;
     casez (fsm_state)
       4'h0:
           /* empty */;
       4'h1:
           if (clear) begin
           end else if (ins_start) begin
-            node_wr__en = 1'h1;
+            write__en = 1'h1;
           end
     endcase
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
-    node_wr__data = 46'h000000000000;
+    write__data = 46'h000000000000;
     casez (fsm_state)
       4'h0:
           /* empty */;
       4'h1:
           if (clear) begin
           end else if (ins_start) begin
-            node_wr__data = ins_word;
+            write__data = ins_word;
           end
     endcase
   end
@@ -39585,10 +40286,10 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign head_rd__data = head_entry;
   assign q_node_addr = node_addr;
   assign q_node_en = node_issue;
-  assign node_rd__data = d_word;
+  assign read__data = d_word;
   assign r_index = best_idx;
   assign r_d2 = best_d2;
-  assign node_rd__addr = \$149 [8:0];
+  assign read__addr = \$149 [8:0];
   assign next_rd__addr = node_addr;
   assign next_rd__en = node_issue;
   assign bnd = \$242 [18:0];
@@ -39614,9 +40315,9 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign \d_word.x  = d_word[14:0];
   assign \d_word.y  = d_word[29:15];
   assign \d_word.theta  = d_word[45:30];
-  assign \node_rd__data.x  = d_word[14:0];
-  assign \node_rd__data.y  = d_word[29:15];
-  assign \node_rd__data.theta  = d_word[45:30];
+  assign \read__data.x  = d_word[14:0];
+  assign \read__data.y  = d_word[29:15];
+  assign \read__data.theta  = d_word[45:30];
   assign \r_state.x  = r_state[31:0];
   assign \r_state.y  = r_state[63:32];
   assign \r_state.theta  = r_state[79:64];
@@ -39636,9 +40337,9 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign \head_wr__data.ptr.idx  = head_wr__data[8:0];
   assign \head_wr__data.ptr.valid  = head_wr__data[9];
   assign \head_wr__data.tag  = head_wr__data[12:10];
-  assign \node_wr__data.x  = node_wr__data[14:0];
-  assign \node_wr__data.y  = node_wr__data[29:15];
-  assign \node_wr__data.theta  = node_wr__data[45:30];
+  assign \write__data.x  = write__data[14:0];
+  assign \write__data.y  = write__data[29:15];
+  assign \write__data.theta  = write__data[45:30];
   assign \next_wr__data.idx  = next_wr__data[8:0];
   assign \next_wr__data.valid  = next_wr__data[9];
   assign \sample[0]  = sample[31:0];
@@ -39837,7 +40538,1130 @@ module \rrt_axi.system.core2.tree.fifo (rst, w_en, r_en, r_rdy, r_data, \soft , 
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6584$0 , \port$6588$0 , map_data, \soft , \config , stop, nodes__payload, nodes__valid, \done$81 , map__en, clk);
+module \rrt_axi.system.core2.tree.node_mem (rst, read__addr, read__en, wr__addr, wr__en, write__data, read__data, clk);
+  input rst;
+  wire rst;
+  input [8:0] read__addr;
+  wire [8:0] read__addr;
+  input read__en;
+  wire read__en;
+  input [8:0] wr__addr;
+  wire [8:0] wr__addr;
+  input wr__en;
+  wire wr__en;
+  input [45:0] write__data;
+  wire [45:0] write__data;
+  output [45:0] read__data;
+  wire [45:0] read__data;
+  input clk;
+  wire clk;
+  wire [8:0] \$signature__addr ;
+  wire [8:0] \$signature__addr$12 ;
+  wire [29:0] \$signature__data ;
+  wire [15:0] \$signature__data$16 ;
+  wire signed [15:0] \$signature__data$16.theta ;
+  wire [14:0] \$signature__data.x ;
+  wire [14:0] \$signature__data.y ;
+  wire \$signature__en ;
+  wire \$signature__en$13 ;
+  wire signed [15:0] \read__data.theta ;
+  wire [14:0] \read__data.x ;
+  wire [14:0] \read__data.y ;
+  wire [8:0] \wr__addr$14 ;
+  wire [29:0] wr__data;
+  wire [15:0] \wr__data$17 ;
+  wire signed [15:0] \wr__data$17.theta ;
+  wire [14:0] \wr__data.x ;
+  wire [14:0] \wr__data.y ;
+  wire \wr__en$15 ;
+  wire [8:0] write__addr;
+  wire signed [15:0] \write__data.theta ;
+  wire [14:0] \write__data.x ;
+  wire [14:0] \write__data.y ;
+  wire write__en;
+  reg [29:0] block [511:0];
+  initial begin
+    block[0] = 30'h00000000;
+    block[1] = 30'h00000000;
+    block[2] = 30'h00000000;
+    block[3] = 30'h00000000;
+    block[4] = 30'h00000000;
+    block[5] = 30'h00000000;
+    block[6] = 30'h00000000;
+    block[7] = 30'h00000000;
+    block[8] = 30'h00000000;
+    block[9] = 30'h00000000;
+    block[10] = 30'h00000000;
+    block[11] = 30'h00000000;
+    block[12] = 30'h00000000;
+    block[13] = 30'h00000000;
+    block[14] = 30'h00000000;
+    block[15] = 30'h00000000;
+    block[16] = 30'h00000000;
+    block[17] = 30'h00000000;
+    block[18] = 30'h00000000;
+    block[19] = 30'h00000000;
+    block[20] = 30'h00000000;
+    block[21] = 30'h00000000;
+    block[22] = 30'h00000000;
+    block[23] = 30'h00000000;
+    block[24] = 30'h00000000;
+    block[25] = 30'h00000000;
+    block[26] = 30'h00000000;
+    block[27] = 30'h00000000;
+    block[28] = 30'h00000000;
+    block[29] = 30'h00000000;
+    block[30] = 30'h00000000;
+    block[31] = 30'h00000000;
+    block[32] = 30'h00000000;
+    block[33] = 30'h00000000;
+    block[34] = 30'h00000000;
+    block[35] = 30'h00000000;
+    block[36] = 30'h00000000;
+    block[37] = 30'h00000000;
+    block[38] = 30'h00000000;
+    block[39] = 30'h00000000;
+    block[40] = 30'h00000000;
+    block[41] = 30'h00000000;
+    block[42] = 30'h00000000;
+    block[43] = 30'h00000000;
+    block[44] = 30'h00000000;
+    block[45] = 30'h00000000;
+    block[46] = 30'h00000000;
+    block[47] = 30'h00000000;
+    block[48] = 30'h00000000;
+    block[49] = 30'h00000000;
+    block[50] = 30'h00000000;
+    block[51] = 30'h00000000;
+    block[52] = 30'h00000000;
+    block[53] = 30'h00000000;
+    block[54] = 30'h00000000;
+    block[55] = 30'h00000000;
+    block[56] = 30'h00000000;
+    block[57] = 30'h00000000;
+    block[58] = 30'h00000000;
+    block[59] = 30'h00000000;
+    block[60] = 30'h00000000;
+    block[61] = 30'h00000000;
+    block[62] = 30'h00000000;
+    block[63] = 30'h00000000;
+    block[64] = 30'h00000000;
+    block[65] = 30'h00000000;
+    block[66] = 30'h00000000;
+    block[67] = 30'h00000000;
+    block[68] = 30'h00000000;
+    block[69] = 30'h00000000;
+    block[70] = 30'h00000000;
+    block[71] = 30'h00000000;
+    block[72] = 30'h00000000;
+    block[73] = 30'h00000000;
+    block[74] = 30'h00000000;
+    block[75] = 30'h00000000;
+    block[76] = 30'h00000000;
+    block[77] = 30'h00000000;
+    block[78] = 30'h00000000;
+    block[79] = 30'h00000000;
+    block[80] = 30'h00000000;
+    block[81] = 30'h00000000;
+    block[82] = 30'h00000000;
+    block[83] = 30'h00000000;
+    block[84] = 30'h00000000;
+    block[85] = 30'h00000000;
+    block[86] = 30'h00000000;
+    block[87] = 30'h00000000;
+    block[88] = 30'h00000000;
+    block[89] = 30'h00000000;
+    block[90] = 30'h00000000;
+    block[91] = 30'h00000000;
+    block[92] = 30'h00000000;
+    block[93] = 30'h00000000;
+    block[94] = 30'h00000000;
+    block[95] = 30'h00000000;
+    block[96] = 30'h00000000;
+    block[97] = 30'h00000000;
+    block[98] = 30'h00000000;
+    block[99] = 30'h00000000;
+    block[100] = 30'h00000000;
+    block[101] = 30'h00000000;
+    block[102] = 30'h00000000;
+    block[103] = 30'h00000000;
+    block[104] = 30'h00000000;
+    block[105] = 30'h00000000;
+    block[106] = 30'h00000000;
+    block[107] = 30'h00000000;
+    block[108] = 30'h00000000;
+    block[109] = 30'h00000000;
+    block[110] = 30'h00000000;
+    block[111] = 30'h00000000;
+    block[112] = 30'h00000000;
+    block[113] = 30'h00000000;
+    block[114] = 30'h00000000;
+    block[115] = 30'h00000000;
+    block[116] = 30'h00000000;
+    block[117] = 30'h00000000;
+    block[118] = 30'h00000000;
+    block[119] = 30'h00000000;
+    block[120] = 30'h00000000;
+    block[121] = 30'h00000000;
+    block[122] = 30'h00000000;
+    block[123] = 30'h00000000;
+    block[124] = 30'h00000000;
+    block[125] = 30'h00000000;
+    block[126] = 30'h00000000;
+    block[127] = 30'h00000000;
+    block[128] = 30'h00000000;
+    block[129] = 30'h00000000;
+    block[130] = 30'h00000000;
+    block[131] = 30'h00000000;
+    block[132] = 30'h00000000;
+    block[133] = 30'h00000000;
+    block[134] = 30'h00000000;
+    block[135] = 30'h00000000;
+    block[136] = 30'h00000000;
+    block[137] = 30'h00000000;
+    block[138] = 30'h00000000;
+    block[139] = 30'h00000000;
+    block[140] = 30'h00000000;
+    block[141] = 30'h00000000;
+    block[142] = 30'h00000000;
+    block[143] = 30'h00000000;
+    block[144] = 30'h00000000;
+    block[145] = 30'h00000000;
+    block[146] = 30'h00000000;
+    block[147] = 30'h00000000;
+    block[148] = 30'h00000000;
+    block[149] = 30'h00000000;
+    block[150] = 30'h00000000;
+    block[151] = 30'h00000000;
+    block[152] = 30'h00000000;
+    block[153] = 30'h00000000;
+    block[154] = 30'h00000000;
+    block[155] = 30'h00000000;
+    block[156] = 30'h00000000;
+    block[157] = 30'h00000000;
+    block[158] = 30'h00000000;
+    block[159] = 30'h00000000;
+    block[160] = 30'h00000000;
+    block[161] = 30'h00000000;
+    block[162] = 30'h00000000;
+    block[163] = 30'h00000000;
+    block[164] = 30'h00000000;
+    block[165] = 30'h00000000;
+    block[166] = 30'h00000000;
+    block[167] = 30'h00000000;
+    block[168] = 30'h00000000;
+    block[169] = 30'h00000000;
+    block[170] = 30'h00000000;
+    block[171] = 30'h00000000;
+    block[172] = 30'h00000000;
+    block[173] = 30'h00000000;
+    block[174] = 30'h00000000;
+    block[175] = 30'h00000000;
+    block[176] = 30'h00000000;
+    block[177] = 30'h00000000;
+    block[178] = 30'h00000000;
+    block[179] = 30'h00000000;
+    block[180] = 30'h00000000;
+    block[181] = 30'h00000000;
+    block[182] = 30'h00000000;
+    block[183] = 30'h00000000;
+    block[184] = 30'h00000000;
+    block[185] = 30'h00000000;
+    block[186] = 30'h00000000;
+    block[187] = 30'h00000000;
+    block[188] = 30'h00000000;
+    block[189] = 30'h00000000;
+    block[190] = 30'h00000000;
+    block[191] = 30'h00000000;
+    block[192] = 30'h00000000;
+    block[193] = 30'h00000000;
+    block[194] = 30'h00000000;
+    block[195] = 30'h00000000;
+    block[196] = 30'h00000000;
+    block[197] = 30'h00000000;
+    block[198] = 30'h00000000;
+    block[199] = 30'h00000000;
+    block[200] = 30'h00000000;
+    block[201] = 30'h00000000;
+    block[202] = 30'h00000000;
+    block[203] = 30'h00000000;
+    block[204] = 30'h00000000;
+    block[205] = 30'h00000000;
+    block[206] = 30'h00000000;
+    block[207] = 30'h00000000;
+    block[208] = 30'h00000000;
+    block[209] = 30'h00000000;
+    block[210] = 30'h00000000;
+    block[211] = 30'h00000000;
+    block[212] = 30'h00000000;
+    block[213] = 30'h00000000;
+    block[214] = 30'h00000000;
+    block[215] = 30'h00000000;
+    block[216] = 30'h00000000;
+    block[217] = 30'h00000000;
+    block[218] = 30'h00000000;
+    block[219] = 30'h00000000;
+    block[220] = 30'h00000000;
+    block[221] = 30'h00000000;
+    block[222] = 30'h00000000;
+    block[223] = 30'h00000000;
+    block[224] = 30'h00000000;
+    block[225] = 30'h00000000;
+    block[226] = 30'h00000000;
+    block[227] = 30'h00000000;
+    block[228] = 30'h00000000;
+    block[229] = 30'h00000000;
+    block[230] = 30'h00000000;
+    block[231] = 30'h00000000;
+    block[232] = 30'h00000000;
+    block[233] = 30'h00000000;
+    block[234] = 30'h00000000;
+    block[235] = 30'h00000000;
+    block[236] = 30'h00000000;
+    block[237] = 30'h00000000;
+    block[238] = 30'h00000000;
+    block[239] = 30'h00000000;
+    block[240] = 30'h00000000;
+    block[241] = 30'h00000000;
+    block[242] = 30'h00000000;
+    block[243] = 30'h00000000;
+    block[244] = 30'h00000000;
+    block[245] = 30'h00000000;
+    block[246] = 30'h00000000;
+    block[247] = 30'h00000000;
+    block[248] = 30'h00000000;
+    block[249] = 30'h00000000;
+    block[250] = 30'h00000000;
+    block[251] = 30'h00000000;
+    block[252] = 30'h00000000;
+    block[253] = 30'h00000000;
+    block[254] = 30'h00000000;
+    block[255] = 30'h00000000;
+    block[256] = 30'h00000000;
+    block[257] = 30'h00000000;
+    block[258] = 30'h00000000;
+    block[259] = 30'h00000000;
+    block[260] = 30'h00000000;
+    block[261] = 30'h00000000;
+    block[262] = 30'h00000000;
+    block[263] = 30'h00000000;
+    block[264] = 30'h00000000;
+    block[265] = 30'h00000000;
+    block[266] = 30'h00000000;
+    block[267] = 30'h00000000;
+    block[268] = 30'h00000000;
+    block[269] = 30'h00000000;
+    block[270] = 30'h00000000;
+    block[271] = 30'h00000000;
+    block[272] = 30'h00000000;
+    block[273] = 30'h00000000;
+    block[274] = 30'h00000000;
+    block[275] = 30'h00000000;
+    block[276] = 30'h00000000;
+    block[277] = 30'h00000000;
+    block[278] = 30'h00000000;
+    block[279] = 30'h00000000;
+    block[280] = 30'h00000000;
+    block[281] = 30'h00000000;
+    block[282] = 30'h00000000;
+    block[283] = 30'h00000000;
+    block[284] = 30'h00000000;
+    block[285] = 30'h00000000;
+    block[286] = 30'h00000000;
+    block[287] = 30'h00000000;
+    block[288] = 30'h00000000;
+    block[289] = 30'h00000000;
+    block[290] = 30'h00000000;
+    block[291] = 30'h00000000;
+    block[292] = 30'h00000000;
+    block[293] = 30'h00000000;
+    block[294] = 30'h00000000;
+    block[295] = 30'h00000000;
+    block[296] = 30'h00000000;
+    block[297] = 30'h00000000;
+    block[298] = 30'h00000000;
+    block[299] = 30'h00000000;
+    block[300] = 30'h00000000;
+    block[301] = 30'h00000000;
+    block[302] = 30'h00000000;
+    block[303] = 30'h00000000;
+    block[304] = 30'h00000000;
+    block[305] = 30'h00000000;
+    block[306] = 30'h00000000;
+    block[307] = 30'h00000000;
+    block[308] = 30'h00000000;
+    block[309] = 30'h00000000;
+    block[310] = 30'h00000000;
+    block[311] = 30'h00000000;
+    block[312] = 30'h00000000;
+    block[313] = 30'h00000000;
+    block[314] = 30'h00000000;
+    block[315] = 30'h00000000;
+    block[316] = 30'h00000000;
+    block[317] = 30'h00000000;
+    block[318] = 30'h00000000;
+    block[319] = 30'h00000000;
+    block[320] = 30'h00000000;
+    block[321] = 30'h00000000;
+    block[322] = 30'h00000000;
+    block[323] = 30'h00000000;
+    block[324] = 30'h00000000;
+    block[325] = 30'h00000000;
+    block[326] = 30'h00000000;
+    block[327] = 30'h00000000;
+    block[328] = 30'h00000000;
+    block[329] = 30'h00000000;
+    block[330] = 30'h00000000;
+    block[331] = 30'h00000000;
+    block[332] = 30'h00000000;
+    block[333] = 30'h00000000;
+    block[334] = 30'h00000000;
+    block[335] = 30'h00000000;
+    block[336] = 30'h00000000;
+    block[337] = 30'h00000000;
+    block[338] = 30'h00000000;
+    block[339] = 30'h00000000;
+    block[340] = 30'h00000000;
+    block[341] = 30'h00000000;
+    block[342] = 30'h00000000;
+    block[343] = 30'h00000000;
+    block[344] = 30'h00000000;
+    block[345] = 30'h00000000;
+    block[346] = 30'h00000000;
+    block[347] = 30'h00000000;
+    block[348] = 30'h00000000;
+    block[349] = 30'h00000000;
+    block[350] = 30'h00000000;
+    block[351] = 30'h00000000;
+    block[352] = 30'h00000000;
+    block[353] = 30'h00000000;
+    block[354] = 30'h00000000;
+    block[355] = 30'h00000000;
+    block[356] = 30'h00000000;
+    block[357] = 30'h00000000;
+    block[358] = 30'h00000000;
+    block[359] = 30'h00000000;
+    block[360] = 30'h00000000;
+    block[361] = 30'h00000000;
+    block[362] = 30'h00000000;
+    block[363] = 30'h00000000;
+    block[364] = 30'h00000000;
+    block[365] = 30'h00000000;
+    block[366] = 30'h00000000;
+    block[367] = 30'h00000000;
+    block[368] = 30'h00000000;
+    block[369] = 30'h00000000;
+    block[370] = 30'h00000000;
+    block[371] = 30'h00000000;
+    block[372] = 30'h00000000;
+    block[373] = 30'h00000000;
+    block[374] = 30'h00000000;
+    block[375] = 30'h00000000;
+    block[376] = 30'h00000000;
+    block[377] = 30'h00000000;
+    block[378] = 30'h00000000;
+    block[379] = 30'h00000000;
+    block[380] = 30'h00000000;
+    block[381] = 30'h00000000;
+    block[382] = 30'h00000000;
+    block[383] = 30'h00000000;
+    block[384] = 30'h00000000;
+    block[385] = 30'h00000000;
+    block[386] = 30'h00000000;
+    block[387] = 30'h00000000;
+    block[388] = 30'h00000000;
+    block[389] = 30'h00000000;
+    block[390] = 30'h00000000;
+    block[391] = 30'h00000000;
+    block[392] = 30'h00000000;
+    block[393] = 30'h00000000;
+    block[394] = 30'h00000000;
+    block[395] = 30'h00000000;
+    block[396] = 30'h00000000;
+    block[397] = 30'h00000000;
+    block[398] = 30'h00000000;
+    block[399] = 30'h00000000;
+    block[400] = 30'h00000000;
+    block[401] = 30'h00000000;
+    block[402] = 30'h00000000;
+    block[403] = 30'h00000000;
+    block[404] = 30'h00000000;
+    block[405] = 30'h00000000;
+    block[406] = 30'h00000000;
+    block[407] = 30'h00000000;
+    block[408] = 30'h00000000;
+    block[409] = 30'h00000000;
+    block[410] = 30'h00000000;
+    block[411] = 30'h00000000;
+    block[412] = 30'h00000000;
+    block[413] = 30'h00000000;
+    block[414] = 30'h00000000;
+    block[415] = 30'h00000000;
+    block[416] = 30'h00000000;
+    block[417] = 30'h00000000;
+    block[418] = 30'h00000000;
+    block[419] = 30'h00000000;
+    block[420] = 30'h00000000;
+    block[421] = 30'h00000000;
+    block[422] = 30'h00000000;
+    block[423] = 30'h00000000;
+    block[424] = 30'h00000000;
+    block[425] = 30'h00000000;
+    block[426] = 30'h00000000;
+    block[427] = 30'h00000000;
+    block[428] = 30'h00000000;
+    block[429] = 30'h00000000;
+    block[430] = 30'h00000000;
+    block[431] = 30'h00000000;
+    block[432] = 30'h00000000;
+    block[433] = 30'h00000000;
+    block[434] = 30'h00000000;
+    block[435] = 30'h00000000;
+    block[436] = 30'h00000000;
+    block[437] = 30'h00000000;
+    block[438] = 30'h00000000;
+    block[439] = 30'h00000000;
+    block[440] = 30'h00000000;
+    block[441] = 30'h00000000;
+    block[442] = 30'h00000000;
+    block[443] = 30'h00000000;
+    block[444] = 30'h00000000;
+    block[445] = 30'h00000000;
+    block[446] = 30'h00000000;
+    block[447] = 30'h00000000;
+    block[448] = 30'h00000000;
+    block[449] = 30'h00000000;
+    block[450] = 30'h00000000;
+    block[451] = 30'h00000000;
+    block[452] = 30'h00000000;
+    block[453] = 30'h00000000;
+    block[454] = 30'h00000000;
+    block[455] = 30'h00000000;
+    block[456] = 30'h00000000;
+    block[457] = 30'h00000000;
+    block[458] = 30'h00000000;
+    block[459] = 30'h00000000;
+    block[460] = 30'h00000000;
+    block[461] = 30'h00000000;
+    block[462] = 30'h00000000;
+    block[463] = 30'h00000000;
+    block[464] = 30'h00000000;
+    block[465] = 30'h00000000;
+    block[466] = 30'h00000000;
+    block[467] = 30'h00000000;
+    block[468] = 30'h00000000;
+    block[469] = 30'h00000000;
+    block[470] = 30'h00000000;
+    block[471] = 30'h00000000;
+    block[472] = 30'h00000000;
+    block[473] = 30'h00000000;
+    block[474] = 30'h00000000;
+    block[475] = 30'h00000000;
+    block[476] = 30'h00000000;
+    block[477] = 30'h00000000;
+    block[478] = 30'h00000000;
+    block[479] = 30'h00000000;
+    block[480] = 30'h00000000;
+    block[481] = 30'h00000000;
+    block[482] = 30'h00000000;
+    block[483] = 30'h00000000;
+    block[484] = 30'h00000000;
+    block[485] = 30'h00000000;
+    block[486] = 30'h00000000;
+    block[487] = 30'h00000000;
+    block[488] = 30'h00000000;
+    block[489] = 30'h00000000;
+    block[490] = 30'h00000000;
+    block[491] = 30'h00000000;
+    block[492] = 30'h00000000;
+    block[493] = 30'h00000000;
+    block[494] = 30'h00000000;
+    block[495] = 30'h00000000;
+    block[496] = 30'h00000000;
+    block[497] = 30'h00000000;
+    block[498] = 30'h00000000;
+    block[499] = 30'h00000000;
+    block[500] = 30'h00000000;
+    block[501] = 30'h00000000;
+    block[502] = 30'h00000000;
+    block[503] = 30'h00000000;
+    block[504] = 30'h00000000;
+    block[505] = 30'h00000000;
+    block[506] = 30'h00000000;
+    block[507] = 30'h00000000;
+    block[508] = 30'h00000000;
+    block[509] = 30'h00000000;
+    block[510] = 30'h00000000;
+    block[511] = 30'h00000000;
+  end
+  always @(posedge clk) begin
+    if (wr__en)
+      block[wr__addr] <= wr__data;
+  end
+  reg [29:0] _0_;
+  always @(posedge clk) begin
+    if (read__en) begin
+      _0_ <= block[read__addr];
+    end
+  end
+  assign \$signature__data  = _0_;
+  (* ram_style = "distributed" *)
+  reg [15:0] lut [511:0];
+  initial begin
+    lut[0] = 16'h0000;
+    lut[1] = 16'h0000;
+    lut[2] = 16'h0000;
+    lut[3] = 16'h0000;
+    lut[4] = 16'h0000;
+    lut[5] = 16'h0000;
+    lut[6] = 16'h0000;
+    lut[7] = 16'h0000;
+    lut[8] = 16'h0000;
+    lut[9] = 16'h0000;
+    lut[10] = 16'h0000;
+    lut[11] = 16'h0000;
+    lut[12] = 16'h0000;
+    lut[13] = 16'h0000;
+    lut[14] = 16'h0000;
+    lut[15] = 16'h0000;
+    lut[16] = 16'h0000;
+    lut[17] = 16'h0000;
+    lut[18] = 16'h0000;
+    lut[19] = 16'h0000;
+    lut[20] = 16'h0000;
+    lut[21] = 16'h0000;
+    lut[22] = 16'h0000;
+    lut[23] = 16'h0000;
+    lut[24] = 16'h0000;
+    lut[25] = 16'h0000;
+    lut[26] = 16'h0000;
+    lut[27] = 16'h0000;
+    lut[28] = 16'h0000;
+    lut[29] = 16'h0000;
+    lut[30] = 16'h0000;
+    lut[31] = 16'h0000;
+    lut[32] = 16'h0000;
+    lut[33] = 16'h0000;
+    lut[34] = 16'h0000;
+    lut[35] = 16'h0000;
+    lut[36] = 16'h0000;
+    lut[37] = 16'h0000;
+    lut[38] = 16'h0000;
+    lut[39] = 16'h0000;
+    lut[40] = 16'h0000;
+    lut[41] = 16'h0000;
+    lut[42] = 16'h0000;
+    lut[43] = 16'h0000;
+    lut[44] = 16'h0000;
+    lut[45] = 16'h0000;
+    lut[46] = 16'h0000;
+    lut[47] = 16'h0000;
+    lut[48] = 16'h0000;
+    lut[49] = 16'h0000;
+    lut[50] = 16'h0000;
+    lut[51] = 16'h0000;
+    lut[52] = 16'h0000;
+    lut[53] = 16'h0000;
+    lut[54] = 16'h0000;
+    lut[55] = 16'h0000;
+    lut[56] = 16'h0000;
+    lut[57] = 16'h0000;
+    lut[58] = 16'h0000;
+    lut[59] = 16'h0000;
+    lut[60] = 16'h0000;
+    lut[61] = 16'h0000;
+    lut[62] = 16'h0000;
+    lut[63] = 16'h0000;
+    lut[64] = 16'h0000;
+    lut[65] = 16'h0000;
+    lut[66] = 16'h0000;
+    lut[67] = 16'h0000;
+    lut[68] = 16'h0000;
+    lut[69] = 16'h0000;
+    lut[70] = 16'h0000;
+    lut[71] = 16'h0000;
+    lut[72] = 16'h0000;
+    lut[73] = 16'h0000;
+    lut[74] = 16'h0000;
+    lut[75] = 16'h0000;
+    lut[76] = 16'h0000;
+    lut[77] = 16'h0000;
+    lut[78] = 16'h0000;
+    lut[79] = 16'h0000;
+    lut[80] = 16'h0000;
+    lut[81] = 16'h0000;
+    lut[82] = 16'h0000;
+    lut[83] = 16'h0000;
+    lut[84] = 16'h0000;
+    lut[85] = 16'h0000;
+    lut[86] = 16'h0000;
+    lut[87] = 16'h0000;
+    lut[88] = 16'h0000;
+    lut[89] = 16'h0000;
+    lut[90] = 16'h0000;
+    lut[91] = 16'h0000;
+    lut[92] = 16'h0000;
+    lut[93] = 16'h0000;
+    lut[94] = 16'h0000;
+    lut[95] = 16'h0000;
+    lut[96] = 16'h0000;
+    lut[97] = 16'h0000;
+    lut[98] = 16'h0000;
+    lut[99] = 16'h0000;
+    lut[100] = 16'h0000;
+    lut[101] = 16'h0000;
+    lut[102] = 16'h0000;
+    lut[103] = 16'h0000;
+    lut[104] = 16'h0000;
+    lut[105] = 16'h0000;
+    lut[106] = 16'h0000;
+    lut[107] = 16'h0000;
+    lut[108] = 16'h0000;
+    lut[109] = 16'h0000;
+    lut[110] = 16'h0000;
+    lut[111] = 16'h0000;
+    lut[112] = 16'h0000;
+    lut[113] = 16'h0000;
+    lut[114] = 16'h0000;
+    lut[115] = 16'h0000;
+    lut[116] = 16'h0000;
+    lut[117] = 16'h0000;
+    lut[118] = 16'h0000;
+    lut[119] = 16'h0000;
+    lut[120] = 16'h0000;
+    lut[121] = 16'h0000;
+    lut[122] = 16'h0000;
+    lut[123] = 16'h0000;
+    lut[124] = 16'h0000;
+    lut[125] = 16'h0000;
+    lut[126] = 16'h0000;
+    lut[127] = 16'h0000;
+    lut[128] = 16'h0000;
+    lut[129] = 16'h0000;
+    lut[130] = 16'h0000;
+    lut[131] = 16'h0000;
+    lut[132] = 16'h0000;
+    lut[133] = 16'h0000;
+    lut[134] = 16'h0000;
+    lut[135] = 16'h0000;
+    lut[136] = 16'h0000;
+    lut[137] = 16'h0000;
+    lut[138] = 16'h0000;
+    lut[139] = 16'h0000;
+    lut[140] = 16'h0000;
+    lut[141] = 16'h0000;
+    lut[142] = 16'h0000;
+    lut[143] = 16'h0000;
+    lut[144] = 16'h0000;
+    lut[145] = 16'h0000;
+    lut[146] = 16'h0000;
+    lut[147] = 16'h0000;
+    lut[148] = 16'h0000;
+    lut[149] = 16'h0000;
+    lut[150] = 16'h0000;
+    lut[151] = 16'h0000;
+    lut[152] = 16'h0000;
+    lut[153] = 16'h0000;
+    lut[154] = 16'h0000;
+    lut[155] = 16'h0000;
+    lut[156] = 16'h0000;
+    lut[157] = 16'h0000;
+    lut[158] = 16'h0000;
+    lut[159] = 16'h0000;
+    lut[160] = 16'h0000;
+    lut[161] = 16'h0000;
+    lut[162] = 16'h0000;
+    lut[163] = 16'h0000;
+    lut[164] = 16'h0000;
+    lut[165] = 16'h0000;
+    lut[166] = 16'h0000;
+    lut[167] = 16'h0000;
+    lut[168] = 16'h0000;
+    lut[169] = 16'h0000;
+    lut[170] = 16'h0000;
+    lut[171] = 16'h0000;
+    lut[172] = 16'h0000;
+    lut[173] = 16'h0000;
+    lut[174] = 16'h0000;
+    lut[175] = 16'h0000;
+    lut[176] = 16'h0000;
+    lut[177] = 16'h0000;
+    lut[178] = 16'h0000;
+    lut[179] = 16'h0000;
+    lut[180] = 16'h0000;
+    lut[181] = 16'h0000;
+    lut[182] = 16'h0000;
+    lut[183] = 16'h0000;
+    lut[184] = 16'h0000;
+    lut[185] = 16'h0000;
+    lut[186] = 16'h0000;
+    lut[187] = 16'h0000;
+    lut[188] = 16'h0000;
+    lut[189] = 16'h0000;
+    lut[190] = 16'h0000;
+    lut[191] = 16'h0000;
+    lut[192] = 16'h0000;
+    lut[193] = 16'h0000;
+    lut[194] = 16'h0000;
+    lut[195] = 16'h0000;
+    lut[196] = 16'h0000;
+    lut[197] = 16'h0000;
+    lut[198] = 16'h0000;
+    lut[199] = 16'h0000;
+    lut[200] = 16'h0000;
+    lut[201] = 16'h0000;
+    lut[202] = 16'h0000;
+    lut[203] = 16'h0000;
+    lut[204] = 16'h0000;
+    lut[205] = 16'h0000;
+    lut[206] = 16'h0000;
+    lut[207] = 16'h0000;
+    lut[208] = 16'h0000;
+    lut[209] = 16'h0000;
+    lut[210] = 16'h0000;
+    lut[211] = 16'h0000;
+    lut[212] = 16'h0000;
+    lut[213] = 16'h0000;
+    lut[214] = 16'h0000;
+    lut[215] = 16'h0000;
+    lut[216] = 16'h0000;
+    lut[217] = 16'h0000;
+    lut[218] = 16'h0000;
+    lut[219] = 16'h0000;
+    lut[220] = 16'h0000;
+    lut[221] = 16'h0000;
+    lut[222] = 16'h0000;
+    lut[223] = 16'h0000;
+    lut[224] = 16'h0000;
+    lut[225] = 16'h0000;
+    lut[226] = 16'h0000;
+    lut[227] = 16'h0000;
+    lut[228] = 16'h0000;
+    lut[229] = 16'h0000;
+    lut[230] = 16'h0000;
+    lut[231] = 16'h0000;
+    lut[232] = 16'h0000;
+    lut[233] = 16'h0000;
+    lut[234] = 16'h0000;
+    lut[235] = 16'h0000;
+    lut[236] = 16'h0000;
+    lut[237] = 16'h0000;
+    lut[238] = 16'h0000;
+    lut[239] = 16'h0000;
+    lut[240] = 16'h0000;
+    lut[241] = 16'h0000;
+    lut[242] = 16'h0000;
+    lut[243] = 16'h0000;
+    lut[244] = 16'h0000;
+    lut[245] = 16'h0000;
+    lut[246] = 16'h0000;
+    lut[247] = 16'h0000;
+    lut[248] = 16'h0000;
+    lut[249] = 16'h0000;
+    lut[250] = 16'h0000;
+    lut[251] = 16'h0000;
+    lut[252] = 16'h0000;
+    lut[253] = 16'h0000;
+    lut[254] = 16'h0000;
+    lut[255] = 16'h0000;
+    lut[256] = 16'h0000;
+    lut[257] = 16'h0000;
+    lut[258] = 16'h0000;
+    lut[259] = 16'h0000;
+    lut[260] = 16'h0000;
+    lut[261] = 16'h0000;
+    lut[262] = 16'h0000;
+    lut[263] = 16'h0000;
+    lut[264] = 16'h0000;
+    lut[265] = 16'h0000;
+    lut[266] = 16'h0000;
+    lut[267] = 16'h0000;
+    lut[268] = 16'h0000;
+    lut[269] = 16'h0000;
+    lut[270] = 16'h0000;
+    lut[271] = 16'h0000;
+    lut[272] = 16'h0000;
+    lut[273] = 16'h0000;
+    lut[274] = 16'h0000;
+    lut[275] = 16'h0000;
+    lut[276] = 16'h0000;
+    lut[277] = 16'h0000;
+    lut[278] = 16'h0000;
+    lut[279] = 16'h0000;
+    lut[280] = 16'h0000;
+    lut[281] = 16'h0000;
+    lut[282] = 16'h0000;
+    lut[283] = 16'h0000;
+    lut[284] = 16'h0000;
+    lut[285] = 16'h0000;
+    lut[286] = 16'h0000;
+    lut[287] = 16'h0000;
+    lut[288] = 16'h0000;
+    lut[289] = 16'h0000;
+    lut[290] = 16'h0000;
+    lut[291] = 16'h0000;
+    lut[292] = 16'h0000;
+    lut[293] = 16'h0000;
+    lut[294] = 16'h0000;
+    lut[295] = 16'h0000;
+    lut[296] = 16'h0000;
+    lut[297] = 16'h0000;
+    lut[298] = 16'h0000;
+    lut[299] = 16'h0000;
+    lut[300] = 16'h0000;
+    lut[301] = 16'h0000;
+    lut[302] = 16'h0000;
+    lut[303] = 16'h0000;
+    lut[304] = 16'h0000;
+    lut[305] = 16'h0000;
+    lut[306] = 16'h0000;
+    lut[307] = 16'h0000;
+    lut[308] = 16'h0000;
+    lut[309] = 16'h0000;
+    lut[310] = 16'h0000;
+    lut[311] = 16'h0000;
+    lut[312] = 16'h0000;
+    lut[313] = 16'h0000;
+    lut[314] = 16'h0000;
+    lut[315] = 16'h0000;
+    lut[316] = 16'h0000;
+    lut[317] = 16'h0000;
+    lut[318] = 16'h0000;
+    lut[319] = 16'h0000;
+    lut[320] = 16'h0000;
+    lut[321] = 16'h0000;
+    lut[322] = 16'h0000;
+    lut[323] = 16'h0000;
+    lut[324] = 16'h0000;
+    lut[325] = 16'h0000;
+    lut[326] = 16'h0000;
+    lut[327] = 16'h0000;
+    lut[328] = 16'h0000;
+    lut[329] = 16'h0000;
+    lut[330] = 16'h0000;
+    lut[331] = 16'h0000;
+    lut[332] = 16'h0000;
+    lut[333] = 16'h0000;
+    lut[334] = 16'h0000;
+    lut[335] = 16'h0000;
+    lut[336] = 16'h0000;
+    lut[337] = 16'h0000;
+    lut[338] = 16'h0000;
+    lut[339] = 16'h0000;
+    lut[340] = 16'h0000;
+    lut[341] = 16'h0000;
+    lut[342] = 16'h0000;
+    lut[343] = 16'h0000;
+    lut[344] = 16'h0000;
+    lut[345] = 16'h0000;
+    lut[346] = 16'h0000;
+    lut[347] = 16'h0000;
+    lut[348] = 16'h0000;
+    lut[349] = 16'h0000;
+    lut[350] = 16'h0000;
+    lut[351] = 16'h0000;
+    lut[352] = 16'h0000;
+    lut[353] = 16'h0000;
+    lut[354] = 16'h0000;
+    lut[355] = 16'h0000;
+    lut[356] = 16'h0000;
+    lut[357] = 16'h0000;
+    lut[358] = 16'h0000;
+    lut[359] = 16'h0000;
+    lut[360] = 16'h0000;
+    lut[361] = 16'h0000;
+    lut[362] = 16'h0000;
+    lut[363] = 16'h0000;
+    lut[364] = 16'h0000;
+    lut[365] = 16'h0000;
+    lut[366] = 16'h0000;
+    lut[367] = 16'h0000;
+    lut[368] = 16'h0000;
+    lut[369] = 16'h0000;
+    lut[370] = 16'h0000;
+    lut[371] = 16'h0000;
+    lut[372] = 16'h0000;
+    lut[373] = 16'h0000;
+    lut[374] = 16'h0000;
+    lut[375] = 16'h0000;
+    lut[376] = 16'h0000;
+    lut[377] = 16'h0000;
+    lut[378] = 16'h0000;
+    lut[379] = 16'h0000;
+    lut[380] = 16'h0000;
+    lut[381] = 16'h0000;
+    lut[382] = 16'h0000;
+    lut[383] = 16'h0000;
+    lut[384] = 16'h0000;
+    lut[385] = 16'h0000;
+    lut[386] = 16'h0000;
+    lut[387] = 16'h0000;
+    lut[388] = 16'h0000;
+    lut[389] = 16'h0000;
+    lut[390] = 16'h0000;
+    lut[391] = 16'h0000;
+    lut[392] = 16'h0000;
+    lut[393] = 16'h0000;
+    lut[394] = 16'h0000;
+    lut[395] = 16'h0000;
+    lut[396] = 16'h0000;
+    lut[397] = 16'h0000;
+    lut[398] = 16'h0000;
+    lut[399] = 16'h0000;
+    lut[400] = 16'h0000;
+    lut[401] = 16'h0000;
+    lut[402] = 16'h0000;
+    lut[403] = 16'h0000;
+    lut[404] = 16'h0000;
+    lut[405] = 16'h0000;
+    lut[406] = 16'h0000;
+    lut[407] = 16'h0000;
+    lut[408] = 16'h0000;
+    lut[409] = 16'h0000;
+    lut[410] = 16'h0000;
+    lut[411] = 16'h0000;
+    lut[412] = 16'h0000;
+    lut[413] = 16'h0000;
+    lut[414] = 16'h0000;
+    lut[415] = 16'h0000;
+    lut[416] = 16'h0000;
+    lut[417] = 16'h0000;
+    lut[418] = 16'h0000;
+    lut[419] = 16'h0000;
+    lut[420] = 16'h0000;
+    lut[421] = 16'h0000;
+    lut[422] = 16'h0000;
+    lut[423] = 16'h0000;
+    lut[424] = 16'h0000;
+    lut[425] = 16'h0000;
+    lut[426] = 16'h0000;
+    lut[427] = 16'h0000;
+    lut[428] = 16'h0000;
+    lut[429] = 16'h0000;
+    lut[430] = 16'h0000;
+    lut[431] = 16'h0000;
+    lut[432] = 16'h0000;
+    lut[433] = 16'h0000;
+    lut[434] = 16'h0000;
+    lut[435] = 16'h0000;
+    lut[436] = 16'h0000;
+    lut[437] = 16'h0000;
+    lut[438] = 16'h0000;
+    lut[439] = 16'h0000;
+    lut[440] = 16'h0000;
+    lut[441] = 16'h0000;
+    lut[442] = 16'h0000;
+    lut[443] = 16'h0000;
+    lut[444] = 16'h0000;
+    lut[445] = 16'h0000;
+    lut[446] = 16'h0000;
+    lut[447] = 16'h0000;
+    lut[448] = 16'h0000;
+    lut[449] = 16'h0000;
+    lut[450] = 16'h0000;
+    lut[451] = 16'h0000;
+    lut[452] = 16'h0000;
+    lut[453] = 16'h0000;
+    lut[454] = 16'h0000;
+    lut[455] = 16'h0000;
+    lut[456] = 16'h0000;
+    lut[457] = 16'h0000;
+    lut[458] = 16'h0000;
+    lut[459] = 16'h0000;
+    lut[460] = 16'h0000;
+    lut[461] = 16'h0000;
+    lut[462] = 16'h0000;
+    lut[463] = 16'h0000;
+    lut[464] = 16'h0000;
+    lut[465] = 16'h0000;
+    lut[466] = 16'h0000;
+    lut[467] = 16'h0000;
+    lut[468] = 16'h0000;
+    lut[469] = 16'h0000;
+    lut[470] = 16'h0000;
+    lut[471] = 16'h0000;
+    lut[472] = 16'h0000;
+    lut[473] = 16'h0000;
+    lut[474] = 16'h0000;
+    lut[475] = 16'h0000;
+    lut[476] = 16'h0000;
+    lut[477] = 16'h0000;
+    lut[478] = 16'h0000;
+    lut[479] = 16'h0000;
+    lut[480] = 16'h0000;
+    lut[481] = 16'h0000;
+    lut[482] = 16'h0000;
+    lut[483] = 16'h0000;
+    lut[484] = 16'h0000;
+    lut[485] = 16'h0000;
+    lut[486] = 16'h0000;
+    lut[487] = 16'h0000;
+    lut[488] = 16'h0000;
+    lut[489] = 16'h0000;
+    lut[490] = 16'h0000;
+    lut[491] = 16'h0000;
+    lut[492] = 16'h0000;
+    lut[493] = 16'h0000;
+    lut[494] = 16'h0000;
+    lut[495] = 16'h0000;
+    lut[496] = 16'h0000;
+    lut[497] = 16'h0000;
+    lut[498] = 16'h0000;
+    lut[499] = 16'h0000;
+    lut[500] = 16'h0000;
+    lut[501] = 16'h0000;
+    lut[502] = 16'h0000;
+    lut[503] = 16'h0000;
+    lut[504] = 16'h0000;
+    lut[505] = 16'h0000;
+    lut[506] = 16'h0000;
+    lut[507] = 16'h0000;
+    lut[508] = 16'h0000;
+    lut[509] = 16'h0000;
+    lut[510] = 16'h0000;
+    lut[511] = 16'h0000;
+  end
+  always @(posedge clk) begin
+    if (wr__en)
+      lut[wr__addr] <= write__data[45:30];
+  end
+  reg [15:0] _1_;
+  always @(posedge clk) begin
+    if (read__en) begin
+      _1_ <= lut[read__addr];
+    end
+  end
+  assign \$signature__data$16  = _1_;
+  assign \$signature__addr  = read__addr;
+  assign \$signature__en  = read__en;
+  assign write__addr = wr__addr;
+  assign write__en = wr__en;
+  assign \$signature__addr$12  = read__addr;
+  assign \$signature__en$13  = read__en;
+  assign \wr__addr$14  = wr__addr;
+  assign \wr__en$15  = wr__en;
+  assign \wr__data$17  = write__data[45:30];
+  assign \read__data.x  = read__data[14:0];
+  assign \read__data.y  = read__data[29:15];
+  assign \read__data.theta  = read__data[45:30];
+  assign \$signature__data.x  = \$signature__data [14:0];
+  assign \$signature__data.y  = \$signature__data [29:15];
+  assign \wr__data.x  = wr__data[14:0];
+  assign \wr__data.y  = wr__data[29:15];
+  assign \write__data.x  = write__data[14:0];
+  assign \write__data.y  = write__data[29:15];
+  assign \write__data.theta  = write__data[45:30];
+  assign \$signature__data$16.theta  = \$signature__data$16 ;
+  assign \wr__data$17.theta  = write__data[45:30];
+  assign wr__data[29:15] = write__data[29:15];
+  assign wr__data[14:0] = write__data[14:0];
+  assign read__data[45:30] = \$signature__data$16 ;
+  assign read__data[29:15] = \$signature__data [29:15];
+  assign read__data[14:0] = \$signature__data [14:0];
+endmodule
+
+(* generator = "Amaranth" *)
+module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6596$0 , \port$6600$0 , map_data, \soft , \config , stop, nodes__payload, nodes__valid, \done$81 , map__en, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$30  = 0;
   input rst;
   wire rst;
@@ -39845,10 +41669,10 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6584$0 , \port$658
   wire start;
   input nodes__ready;
   wire nodes__ready;
-  output [6:0] \port$6584$0 ;
-  wire [6:0] \port$6584$0 ;
-  output [6:0] \port$6588$0 ;
-  wire [6:0] \port$6588$0 ;
+  output [6:0] \port$6596$0 ;
+  wire [6:0] \port$6596$0 ;
+  output [6:0] \port$6600$0 ;
+  wire [6:0] \port$6600$0 ;
   input map_data;
   wire map_data;
   input \soft ;
@@ -40290,8 +42114,8 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6584$0 , \port$658
     .map_en(map__en),
     .p0(p0),
     .p1(p1),
-    .\port$6584$0 (\$117 ),
-    .\port$6588$0 (\$118 ),
+    .\port$6596$0 (\$117 ),
+    .\port$6600$0 (\$118 ),
     .rst(rst),
     .\soft (\soft ),
     .start(\start$70 )
@@ -40302,7 +42126,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6584$0 , \port$658
     .init(init),
     .\new (\new ),
     .node(node),
-    .\port$6806$320 (\config [367:320]),
+    .\port$6818$320 (\config [367:320]),
     .ready(\ready$65 ),
     .rst(rst),
     .sample(sample),
@@ -40312,7 +42136,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6584$0 , \port$658
   \rrt_axi.system.core3.sampler  sampler (
     .clk(clk),
     .load(load),
-    .\port$6806$112 (\config [319:112]),
+    .\port$6818$112 (\config [319:112]),
     .rst(rst),
     .sample__payload(q_sample),
     .sample__ready(sample__ready),
@@ -41503,8 +43327,8 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6584$0 , \port$658
   assign pend_state = ins_state;
   assign c_state = ins_state;
   assign pend_index = c_index;
-  assign \port$6584$0  = \$117 ;
-  assign \port$6588$0  = \$118 ;
+  assign \port$6596$0  = \$117 ;
+  assign \port$6600$0  = \$118 ;
   assign \config.seed  = \config [31:0];
   assign \config.start  = \config [111:32];
   assign \config.start.x  = \config [63:32];
@@ -41598,14 +43422,14 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6584$0 , \port$658
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core3.col (rst, \port$6584$0 , \port$6588$0 , map_data, \soft , p0, p1, start, map_en, done, free, clk);
+module \rrt_axi.system.core3.col (rst, \port$6596$0 , \port$6600$0 , map_data, \soft , p0, p1, start, map_en, done, free, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$31  = 0;
   input rst;
   wire rst;
-  output [6:0] \port$6584$0 ;
-  wire [6:0] \port$6584$0 ;
-  output [6:0] \port$6588$0 ;
-  wire [6:0] \port$6588$0 ;
+  output [6:0] \port$6596$0 ;
+  wire [6:0] \port$6596$0 ;
+  output [6:0] \port$6600$0 ;
+  wire [6:0] \port$6600$0 ;
   input map_data;
   wire map_data;
   input \soft ;
@@ -42314,8 +44138,8 @@ module \rrt_axi.system.core3.col (rst, \port$6584$0 , \port$6588$0 , map_data, \
   assign nc0 = \$26 [8:0];
   assign nc1 = \$30 [8:0];
   assign map_addr = { \$30 [6:0], \$26 [6:0] };
-  assign \port$6584$0  = \$26 [6:0];
-  assign \port$6588$0  = \$30 [6:0];
+  assign \port$6596$0  = \$26 [6:0];
+  assign \port$6600$0  = \$30 [6:0];
   assign \p0[0]  = p0[31:0];
   assign \p0[1]  = p0[63:32];
   assign \p1[0]  = p1[31:0];
@@ -42342,14 +44166,14 @@ module \rrt_axi.system.core3.col (rst, \port$6584$0 , \port$6588$0 , map_data, \
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core3.ext (rst, \soft , \port$6806$320 , init, start, sample, node, ready, \done$28 , \new , clk);
+module \rrt_axi.system.core3.ext (rst, \soft , \port$6818$320 , init, start, sample, node, ready, \done$28 , \new , clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$32  = 0;
   input rst;
   wire rst;
   input \soft ;
   wire \soft ;
-  input [47:0] \port$6806$320 ;
-  wire [47:0] \port$6806$320 ;
+  input [47:0] \port$6818$320 ;
+  wire [47:0] \port$6818$320 ;
   input init;
   wire init;
   input start;
@@ -42497,44 +44321,44 @@ module \rrt_axi.system.core3.ext (rst, \soft , \port$6806$320 , init, start, sam
   assign \$29  = $signed(angle) - $signed(node[79:64]);
   assign \$30  = \$26  ? \$28  : { \$29 [16], \$29  };
   assign \$31  = \$22  ? \$24  : \$30 ;
-  assign \$32  = $signed(dth) > $signed(\port$6806$320 [47:32]);
-  assign \$33  = - $signed(\port$6806$320 [47:32]);
+  assign \$32  = $signed(dth) > $signed(\port$6818$320 [47:32]);
+  assign \$33  = - $signed(\port$6818$320 [47:32]);
   assign \$34  = $signed(dth) < $signed(\$33 );
-  assign \$35  = - $signed(\port$6806$320 [47:32]);
+  assign \$35  = - $signed(\port$6818$320 [47:32]);
   assign \$36  = \$34  ? \$35  : { dth[15], dth };
-  assign \$37  = \$32  ? { \port$6806$320 [47], \port$6806$320 [47:32] } : \$36 ;
+  assign \$37  = \$32  ? { \port$6818$320 [47], \port$6818$320 [47:32] } : \$36 ;
   assign \$38  = $signed(node[79:64]) + $signed(\$37 );
   assign \$39  = $signed(\$38 ) > $signed(16'h6488);
-  assign \$40  = $signed(dth) > $signed(\port$6806$320 [47:32]);
-  assign \$41  = - $signed(\port$6806$320 [47:32]);
+  assign \$40  = $signed(dth) > $signed(\port$6818$320 [47:32]);
+  assign \$41  = - $signed(\port$6818$320 [47:32]);
   assign \$42  = $signed(dth) < $signed(\$41 );
-  assign \$43  = - $signed(\port$6806$320 [47:32]);
+  assign \$43  = - $signed(\port$6818$320 [47:32]);
   assign \$44  = \$42  ? \$43  : { dth[15], dth };
-  assign \$45  = \$40  ? { \port$6806$320 [47], \port$6806$320 [47:32] } : \$44 ;
+  assign \$45  = \$40  ? { \port$6818$320 [47], \port$6818$320 [47:32] } : \$44 ;
   assign \$46  = $signed(node[79:64]) + $signed(\$45 );
   assign \$47  = $signed(\$46 ) - $signed(17'h0c910);
-  assign \$48  = $signed(dth) > $signed(\port$6806$320 [47:32]);
-  assign \$49  = - $signed(\port$6806$320 [47:32]);
+  assign \$48  = $signed(dth) > $signed(\port$6818$320 [47:32]);
+  assign \$49  = - $signed(\port$6818$320 [47:32]);
   assign \$50  = $signed(dth) < $signed(\$49 );
-  assign \$51  = - $signed(\port$6806$320 [47:32]);
+  assign \$51  = - $signed(\port$6818$320 [47:32]);
   assign \$52  = \$50  ? \$51  : { dth[15], dth };
-  assign \$53  = \$48  ? { \port$6806$320 [47], \port$6806$320 [47:32] } : \$52 ;
+  assign \$53  = \$48  ? { \port$6818$320 [47], \port$6818$320 [47:32] } : \$52 ;
   assign \$54  = $signed(node[79:64]) + $signed(\$53 );
   assign \$55  = $signed(\$54 ) < $signed(16'h9b78);
-  assign \$56  = $signed(dth) > $signed(\port$6806$320 [47:32]);
-  assign \$57  = - $signed(\port$6806$320 [47:32]);
+  assign \$56  = $signed(dth) > $signed(\port$6818$320 [47:32]);
+  assign \$57  = - $signed(\port$6818$320 [47:32]);
   assign \$58  = $signed(dth) < $signed(\$57 );
-  assign \$59  = - $signed(\port$6806$320 [47:32]);
+  assign \$59  = - $signed(\port$6818$320 [47:32]);
   assign \$60  = \$58  ? \$59  : { dth[15], dth };
-  assign \$61  = \$56  ? { \port$6806$320 [47], \port$6806$320 [47:32] } : \$60 ;
+  assign \$61  = \$56  ? { \port$6818$320 [47], \port$6818$320 [47:32] } : \$60 ;
   assign \$62  = $signed(node[79:64]) + $signed(\$61 );
   assign \$63  = $signed(\$62 ) + $signed(17'h0c910);
-  assign \$64  = $signed(dth) > $signed(\port$6806$320 [47:32]);
-  assign \$65  = - $signed(\port$6806$320 [47:32]);
+  assign \$64  = $signed(dth) > $signed(\port$6818$320 [47:32]);
+  assign \$65  = - $signed(\port$6818$320 [47:32]);
   assign \$66  = $signed(dth) < $signed(\$65 );
-  assign \$67  = - $signed(\port$6806$320 [47:32]);
+  assign \$67  = - $signed(\port$6818$320 [47:32]);
   assign \$68  = \$66  ? \$67  : { dth[15], dth };
-  assign \$69  = \$64  ? { \port$6806$320 [47], \port$6806$320 [47:32] } : \$68 ;
+  assign \$69  = \$64  ? { \port$6818$320 [47], \port$6818$320 [47:32] } : \$68 ;
   assign \$70  = $signed(node[79:64]) + $signed(\$69 );
   assign \$71  = \$55  ? \$63  : { \$70 [17], \$70  };
   assign \$72  = \$39  ? \$47  : \$71 ;
@@ -42587,10 +44411,10 @@ module \rrt_axi.system.core3.ext (rst, \soft , \port$6806$320 , init, start, sam
   );
   \rrt_axi.system.core3.ext.pre  pre (
     .a(\$82 ),
-    .\a$11 (\port$6806$320 [13:0]),
+    .\a$11 (\port$6818$320 [13:0]),
     .clk(clk),
     .done(\done$29 ),
-    .\port$8419$0 (\$83 ),
+    .\port$8439$0 (\$83 ),
     .rst(rst),
     .\soft (\soft ),
     .start(\start$8 )
@@ -42936,11 +44760,11 @@ module \rrt_axi.system.core3.ext (rst, \soft , \port$6806$320 , init, start, sam
       \$81  = 80'h00000000000000000000;
     end
   end
-  assign a = \port$6806$320 [13:0];
-  assign step = \port$6806$320 [31:0];
+  assign a = \port$6818$320 [13:0];
+  assign step = \port$6818$320 [31:0];
   assign b = 17'h136ea;
   assign p = { \$83 , \$82  };
-  assign max_turn = \port$6806$320 [47:32];
+  assign max_turn = \port$6818$320 [47:32];
   assign \sample[0]  = sample[31:0];
   assign \sample[1]  = sample[63:32];
   assign \node.x  = node[31:0];
@@ -43612,7 +45436,7 @@ module \rrt_axi.system.core3.ext.cordic (rst, angle, x_out, y_out, \soft , start
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core3.ext.pre (rst, \soft , \a$11 , start, a, \port$8419$0 , done, clk);
+module \rrt_axi.system.core3.ext.pre (rst, \soft , \a$11 , start, a, \port$8439$0 , done, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$34  = 0;
   input rst;
   wire rst;
@@ -43624,8 +45448,8 @@ module \rrt_axi.system.core3.ext.pre (rst, \soft , \a$11 , start, a, \port$8419$
   wire start;
   output [13:0] a;
   reg [13:0] a = 14'h0000;
-  output [16:0] \port$8419$0 ;
-  wire [16:0] \port$8419$0 ;
+  output [16:0] \port$8439$0 ;
+  wire [16:0] \port$8439$0 ;
   output done;
   reg done = 1'h0;
   input clk;
@@ -43822,7 +45646,7 @@ module \rrt_axi.system.core3.ext.pre (rst, \soft , \a$11 , start, a, \port$8419$
   end
   assign p = { acc[16:0], a };
   assign b = 17'h136ea;
-  assign \port$8419$0  = acc[16:0];
+  assign \port$8439$0  = acc[16:0];
   assign \$1  = { b1, 1'h0 };
   assign \$6  = fsm_state;
   assign \$7  = 18'h26dd4;
@@ -43831,7 +45655,7 @@ module \rrt_axi.system.core3.ext.pre (rst, \soft , \a$11 , start, a, \port$8419$
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core3.sampler (rst, \soft , seed, \port$6806$112 , sample__ready, load, sample__payload, sample__valid, clk);
+module \rrt_axi.system.core3.sampler (rst, \soft , seed, \port$6818$112 , sample__ready, load, sample__payload, sample__valid, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$35  = 0;
   input rst;
   wire rst;
@@ -43839,8 +45663,8 @@ module \rrt_axi.system.core3.sampler (rst, \soft , seed, \port$6806$112 , sample
   wire \soft ;
   input [31:0] seed;
   wire [31:0] seed;
-  input [207:0] \port$6806$112 ;
-  wire [207:0] \port$6806$112 ;
+  input [207:0] \port$6818$112 ;
+  wire [207:0] \port$6818$112 ;
   input sample__ready;
   wire sample__ready;
   input load;
@@ -43951,9 +45775,9 @@ module \rrt_axi.system.core3.sampler (rst, \soft , seed, \port$6806$112 , sample
   assign \$32  = lfsr_step14[0] ? 32'd2149580803 : 32'd0;
   assign lfsr_step15 = \$31  ^ \$32 ;
   assign \$33  = hi - lo;
-  assign use_goal = u < \port$6806$112 [207:192];
-  assign \$34  = use_goal ? \port$6806$112 [142:128] : coord0;
-  assign \$35  = use_goal ? \port$6806$112 [174:160] : coord1;
+  assign use_goal = u < \port$6818$112 [207:192];
+  assign \$34  = use_goal ? \port$6818$112 [142:128] : coord0;
+  assign \$35  = use_goal ? \port$6818$112 [174:160] : coord1;
   assign \$36  = ! fsm_state;
   assign \$37  = fsm_state == 1'h1;
   assign \$38  = fsm_state == 2'h2;
@@ -44008,24 +45832,24 @@ module \rrt_axi.system.core3.sampler (rst, \soft , seed, \port$6806$112 , sample
     .a(\$53 ),
     .clk(clk),
     .done(done),
-    .\port$5466$0 (lfsr_step0[0]),
-    .\port$5469$0 (lfsr_step1[0]),
-    .\port$5472$0 (lfsr_step2[0]),
-    .\port$5475$0 (lfsr_step3[0]),
-    .\port$5478$0 (lfsr_step4[0]),
-    .\port$5481$0 (lfsr_step5[0]),
-    .\port$5484$0 (lfsr_step6[0]),
-    .\port$5487$0 (lfsr_step7[0]),
-    .\port$5490$0 (lfsr_step8[0]),
-    .\port$5493$0 (lfsr_step9[0]),
-    .\port$5496$0 (lfsr_step10[0]),
-    .\port$5499$0 (lfsr_step11[0]),
-    .\port$5502$0 (lfsr_step12[0]),
-    .\port$5505$0 (lfsr_step13[0]),
-    .\port$5508$0 (lfsr_step14[0]),
-    .\port$5515$0 (\$33 ),
-    .\port$8151$0 (state[0]),
-    .\port$8172$0 (\$54 ),
+    .\port$5475$0 (lfsr_step0[0]),
+    .\port$5478$0 (lfsr_step1[0]),
+    .\port$5481$0 (lfsr_step2[0]),
+    .\port$5484$0 (lfsr_step3[0]),
+    .\port$5487$0 (lfsr_step4[0]),
+    .\port$5490$0 (lfsr_step5[0]),
+    .\port$5493$0 (lfsr_step6[0]),
+    .\port$5496$0 (lfsr_step7[0]),
+    .\port$5499$0 (lfsr_step8[0]),
+    .\port$5502$0 (lfsr_step9[0]),
+    .\port$5505$0 (lfsr_step10[0]),
+    .\port$5508$0 (lfsr_step11[0]),
+    .\port$5511$0 (lfsr_step12[0]),
+    .\port$5514$0 (lfsr_step13[0]),
+    .\port$5517$0 (lfsr_step14[0]),
+    .\port$5524$0 (\$33 ),
+    .\port$8169$0 (state[0]),
+    .\port$8190$0 (\$54 ),
     .rst(rst),
     .\soft (\soft ),
     .start(start)
@@ -44035,9 +45859,9 @@ module \rrt_axi.system.core3.sampler (rst, \soft , seed, \port$6806$112 , sample
     (* full_case = 1 *)
     casez (axis)
       1'h0:
-          lo = \port$6806$112 [14:0];
+          lo = \port$6818$112 [14:0];
       1'h1:
-          lo = \port$6806$112 [46:32];
+          lo = \port$6818$112 [46:32];
     endcase
   end
   always @* begin
@@ -44045,9 +45869,9 @@ module \rrt_axi.system.core3.sampler (rst, \soft , seed, \port$6806$112 , sample
     (* full_case = 1 *)
     casez (axis)
       1'h0:
-          hi = \port$6806$112 [79:64];
+          hi = \port$6818$112 [79:64];
       1'h1:
-          hi = \port$6806$112 [111:96];
+          hi = \port$6818$112 [111:96];
     endcase
   end
   always @* begin
@@ -44280,22 +46104,22 @@ module \rrt_axi.system.core3.sampler (rst, \soft , seed, \port$6806$112 , sample
       \$52  = 15'h0000;
     end
   end
-  assign \lo$19  = \port$6806$112 [63:0];
-  assign \hi$21  = \port$6806$112 [127:64];
+  assign \lo$19  = \port$6818$112 [63:0];
+  assign \hi$21  = \port$6818$112 [127:64];
   assign span = { \$33 [16], \$33  };
   assign a = { lfsr_step14[0], lfsr_step13[0], lfsr_step12[0], lfsr_step11[0], lfsr_step10[0], lfsr_step9[0], lfsr_step8[0], lfsr_step7[0], lfsr_step6[0], lfsr_step5[0], lfsr_step4[0], lfsr_step3[0], lfsr_step2[0], lfsr_step1[0], lfsr_step0[0], state[0] };
   assign b = { \$33 [16], \$33  };
-  assign goal_bias = \port$6806$112 [207:192];
-  assign goal = \port$6806$112 [191:128];
+  assign goal_bias = \port$6818$112 [207:192];
+  assign goal = \port$6818$112 [191:128];
   assign p = { \$54 , \$53  };
-  assign \lo$19[0]  = \port$6806$112 [31:0];
-  assign \lo$19[1]  = \port$6806$112 [63:32];
-  assign \hi$21[0]  = \port$6806$112 [95:64];
-  assign \hi$21[1]  = \port$6806$112 [127:96];
+  assign \lo$19[0]  = \port$6818$112 [31:0];
+  assign \lo$19[1]  = \port$6818$112 [63:32];
+  assign \hi$21[0]  = \port$6818$112 [95:64];
+  assign \hi$21[1]  = \port$6818$112 [127:96];
   assign \sample__payload[0]  = sample__payload[31:0];
   assign \sample__payload[1]  = sample__payload[63:32];
-  assign \goal[0]  = \port$6806$112 [159:128];
-  assign \goal[1]  = \port$6806$112 [191:160];
+  assign \goal[0]  = \port$6818$112 [159:128];
+  assign \goal[1]  = \port$6818$112 [191:160];
   assign sample__payload[63:32] = { 17'h00000, \$35  };
   assign sample__payload[31:0] = { 17'h00000, \$34  };
   assign \$1  = { 1'h0, state[31:1] };
@@ -44320,17 +46144,11 @@ module \rrt_axi.system.core3.sampler (rst, \soft , seed, \port$6806$112 , sample
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core3.sampler.mul (rst, \port$5466$0 , \port$5469$0 , \port$5472$0 , \port$5475$0 , \port$5478$0 , \port$5481$0 , \port$5484$0 , \port$5487$0 , \port$5490$0 , \port$5493$0 , \port$5496$0 , \port$5499$0 , \port$5502$0 , \port$5505$0 , \port$5508$0 , \port$5515$0 , \soft , start, \port$8151$0 , a
-, \port$8172$0 , done, clk);
+module \rrt_axi.system.core3.sampler.mul (rst, \port$5475$0 , \port$5478$0 , \port$5481$0 , \port$5484$0 , \port$5487$0 , \port$5490$0 , \port$5493$0 , \port$5496$0 , \port$5499$0 , \port$5502$0 , \port$5505$0 , \port$5508$0 , \port$5511$0 , \port$5514$0 , \port$5517$0 , \port$5524$0 , \soft , start, \port$8169$0 , a
+, \port$8190$0 , done, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$36  = 0;
   input rst;
   wire rst;
-  input \port$5466$0 ;
-  wire \port$5466$0 ;
-  input \port$5469$0 ;
-  wire \port$5469$0 ;
-  input \port$5472$0 ;
-  wire \port$5472$0 ;
   input \port$5475$0 ;
   wire \port$5475$0 ;
   input \port$5478$0 ;
@@ -44355,18 +46173,24 @@ module \rrt_axi.system.core3.sampler.mul (rst, \port$5466$0 , \port$5469$0 , \po
   wire \port$5505$0 ;
   input \port$5508$0 ;
   wire \port$5508$0 ;
-  input [16:0] \port$5515$0 ;
-  wire [16:0] \port$5515$0 ;
+  input \port$5511$0 ;
+  wire \port$5511$0 ;
+  input \port$5514$0 ;
+  wire \port$5514$0 ;
+  input \port$5517$0 ;
+  wire \port$5517$0 ;
+  input [16:0] \port$5524$0 ;
+  wire [16:0] \port$5524$0 ;
   input \soft ;
   wire \soft ;
   input start;
   wire start;
-  input \port$8151$0 ;
-  wire \port$8151$0 ;
+  input \port$8169$0 ;
+  wire \port$8169$0 ;
   output [15:0] a;
   reg [15:0] a = 16'h0000;
-  output [17:0] \port$8172$0 ;
-  wire [17:0] \port$8172$0 ;
+  output [17:0] \port$8190$0 ;
+  wire [17:0] \port$8190$0 ;
   output done;
   reg done = 1'h0;
   input clk;
@@ -44404,7 +46228,7 @@ module \rrt_axi.system.core3.sampler.mul (rst, \port$5466$0 , \port$5469$0 , \po
   assign \$4  = a[1] ? \$2  : { 2'h0, \$3  };
   assign total = acc + \$4 ;
   assign \$5  = ! fsm_state;
-  assign \$8  = { \port$5515$0 [16], \port$5515$0  } + \$7 ;
+  assign \$8  = { \port$5524$0 [16], \port$5524$0  } + \$7 ;
   assign \$10  = count + 1'h1;
   assign \$11  = count == 3'h7;
   always @(posedge clk)
@@ -44439,7 +46263,7 @@ module \rrt_axi.system.core3.sampler.mul (rst, \port$5466$0 , \port$5469$0 , \po
     casez (fsm_state)
       1'h0:
           if (start) begin
-            \$12  = { \port$5508$0 , \port$5505$0 , \port$5502$0 , \port$5499$0 , \port$5496$0 , \port$5493$0 , \port$5490$0 , \port$5487$0 , \port$5484$0 , \port$5481$0 , \port$5478$0 , \port$5475$0 , \port$5472$0 , \port$5469$0 , \port$5466$0 , \port$8151$0  };
+            \$12  = { \port$5517$0 , \port$5514$0 , \port$5511$0 , \port$5508$0 , \port$5505$0 , \port$5502$0 , \port$5499$0 , \port$5496$0 , \port$5493$0 , \port$5490$0 , \port$5487$0 , \port$5484$0 , \port$5481$0 , \port$5478$0 , \port$5475$0 , \port$8169$0  };
           end
       1'h1:
           \$12  = { total[1:0], a[15:2] };
@@ -44457,7 +46281,7 @@ module \rrt_axi.system.core3.sampler.mul (rst, \port$5466$0 , \port$5469$0 , \po
     casez (fsm_state)
       1'h0:
           if (start) begin
-            \$13  = { \port$5515$0 [16], \port$5515$0  };
+            \$13  = { \port$5524$0 [16], \port$5524$0  };
           end
     endcase
     if (\soft ) begin
@@ -44564,12 +46388,12 @@ module \rrt_axi.system.core3.sampler.mul (rst, \port$5466$0 , \port$5469$0 , \po
     end
   end
   assign p = { acc[17:0], a };
-  assign \a$11  = { \port$5508$0 , \port$5505$0 , \port$5502$0 , \port$5499$0 , \port$5496$0 , \port$5493$0 , \port$5490$0 , \port$5487$0 , \port$5484$0 , \port$5481$0 , \port$5478$0 , \port$5475$0 , \port$5472$0 , \port$5469$0 , \port$5466$0 , \port$8151$0  };
-  assign b = { \port$5515$0 [16], \port$5515$0  };
-  assign \port$8172$0  = acc[17:0];
+  assign \a$11  = { \port$5517$0 , \port$5514$0 , \port$5511$0 , \port$5508$0 , \port$5505$0 , \port$5502$0 , \port$5499$0 , \port$5496$0 , \port$5493$0 , \port$5490$0 , \port$5487$0 , \port$5484$0 , \port$5481$0 , \port$5478$0 , \port$5475$0 , \port$8169$0  };
+  assign b = { \port$5524$0 [16], \port$5524$0  };
+  assign \port$8190$0  = acc[17:0];
   assign \$1  = { b1, 1'h0 };
   assign \$6  = fsm_state;
-  assign \$7  = { \port$5515$0 [16], \port$5515$0 , 1'h0 };
+  assign \$7  = { \port$5524$0 [16], \port$5524$0 , 1'h0 };
   assign \$9  = { 2'h0, total[20:2] };
 endmodule
 
@@ -45277,19 +47101,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
   reg next_wr__en;
   reg [8:0] node_addr;
   reg node_issue;
-  wire [8:0] node_rd__addr;
-  wire [45:0] node_rd__data;
-  wire signed [15:0] \node_rd__data.theta ;
-  wire [14:0] \node_rd__data.x ;
-  wire [14:0] \node_rd__data.y ;
-  wire node_rd__en;
   reg [31:0] node_reads = 32'd0;
-  reg [8:0] node_wr__addr;
-  reg [45:0] node_wr__data;
-  wire signed [15:0] \node_wr__data.theta ;
-  wire [14:0] \node_wr__data.x ;
-  wire [14:0] \node_wr__data.y ;
-  reg node_wr__en;
   wire outer_done;
   reg pop;
   reg pop_skip;
@@ -45319,6 +47131,12 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire [63:0] rb_pos;
   wire signed [31:0] \rb_pos[0] ;
   wire signed [31:0] \rb_pos[1] ;
+  wire [8:0] read__addr;
+  wire [45:0] read__data;
+  wire signed [15:0] \read__data.theta ;
+  wire [14:0] \read__data.x ;
+  wire [14:0] \read__data.y ;
+  wire read__en;
   reg [31:0] rebuild_nodes = 32'd0;
   reg signed [17:0] rel0 = 18'h00000;
   reg signed [17:0] rel1 = 18'h00000;
@@ -45367,6 +47185,12 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
   reg w_node = 1'h0;
   reg w_par = 1'h0;
   reg [8:0] walk_idx = 9'h000;
+  reg [8:0] write__addr;
+  reg [45:0] write__data;
+  wire signed [15:0] \write__data.theta ;
+  wire [14:0] \write__data.x ;
+  wire [14:0] \write__data.y ;
+  reg write__en;
   reg [12:0] head_mem [511:0];
   initial begin
     head_mem[0] = 13'h0000;
@@ -45893,6 +47717,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   assign head_entry = _0_;
+  (* ram_style = "distributed" *)
   reg [9:0] next_mem [511:0];
   initial begin
     next_mem[0] = 10'h000;
@@ -46419,532 +48244,6 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   assign next_rd__data = _1_;
-  reg [45:0] node_mem [511:0];
-  initial begin
-    node_mem[0] = 46'h000000000000;
-    node_mem[1] = 46'h000000000000;
-    node_mem[2] = 46'h000000000000;
-    node_mem[3] = 46'h000000000000;
-    node_mem[4] = 46'h000000000000;
-    node_mem[5] = 46'h000000000000;
-    node_mem[6] = 46'h000000000000;
-    node_mem[7] = 46'h000000000000;
-    node_mem[8] = 46'h000000000000;
-    node_mem[9] = 46'h000000000000;
-    node_mem[10] = 46'h000000000000;
-    node_mem[11] = 46'h000000000000;
-    node_mem[12] = 46'h000000000000;
-    node_mem[13] = 46'h000000000000;
-    node_mem[14] = 46'h000000000000;
-    node_mem[15] = 46'h000000000000;
-    node_mem[16] = 46'h000000000000;
-    node_mem[17] = 46'h000000000000;
-    node_mem[18] = 46'h000000000000;
-    node_mem[19] = 46'h000000000000;
-    node_mem[20] = 46'h000000000000;
-    node_mem[21] = 46'h000000000000;
-    node_mem[22] = 46'h000000000000;
-    node_mem[23] = 46'h000000000000;
-    node_mem[24] = 46'h000000000000;
-    node_mem[25] = 46'h000000000000;
-    node_mem[26] = 46'h000000000000;
-    node_mem[27] = 46'h000000000000;
-    node_mem[28] = 46'h000000000000;
-    node_mem[29] = 46'h000000000000;
-    node_mem[30] = 46'h000000000000;
-    node_mem[31] = 46'h000000000000;
-    node_mem[32] = 46'h000000000000;
-    node_mem[33] = 46'h000000000000;
-    node_mem[34] = 46'h000000000000;
-    node_mem[35] = 46'h000000000000;
-    node_mem[36] = 46'h000000000000;
-    node_mem[37] = 46'h000000000000;
-    node_mem[38] = 46'h000000000000;
-    node_mem[39] = 46'h000000000000;
-    node_mem[40] = 46'h000000000000;
-    node_mem[41] = 46'h000000000000;
-    node_mem[42] = 46'h000000000000;
-    node_mem[43] = 46'h000000000000;
-    node_mem[44] = 46'h000000000000;
-    node_mem[45] = 46'h000000000000;
-    node_mem[46] = 46'h000000000000;
-    node_mem[47] = 46'h000000000000;
-    node_mem[48] = 46'h000000000000;
-    node_mem[49] = 46'h000000000000;
-    node_mem[50] = 46'h000000000000;
-    node_mem[51] = 46'h000000000000;
-    node_mem[52] = 46'h000000000000;
-    node_mem[53] = 46'h000000000000;
-    node_mem[54] = 46'h000000000000;
-    node_mem[55] = 46'h000000000000;
-    node_mem[56] = 46'h000000000000;
-    node_mem[57] = 46'h000000000000;
-    node_mem[58] = 46'h000000000000;
-    node_mem[59] = 46'h000000000000;
-    node_mem[60] = 46'h000000000000;
-    node_mem[61] = 46'h000000000000;
-    node_mem[62] = 46'h000000000000;
-    node_mem[63] = 46'h000000000000;
-    node_mem[64] = 46'h000000000000;
-    node_mem[65] = 46'h000000000000;
-    node_mem[66] = 46'h000000000000;
-    node_mem[67] = 46'h000000000000;
-    node_mem[68] = 46'h000000000000;
-    node_mem[69] = 46'h000000000000;
-    node_mem[70] = 46'h000000000000;
-    node_mem[71] = 46'h000000000000;
-    node_mem[72] = 46'h000000000000;
-    node_mem[73] = 46'h000000000000;
-    node_mem[74] = 46'h000000000000;
-    node_mem[75] = 46'h000000000000;
-    node_mem[76] = 46'h000000000000;
-    node_mem[77] = 46'h000000000000;
-    node_mem[78] = 46'h000000000000;
-    node_mem[79] = 46'h000000000000;
-    node_mem[80] = 46'h000000000000;
-    node_mem[81] = 46'h000000000000;
-    node_mem[82] = 46'h000000000000;
-    node_mem[83] = 46'h000000000000;
-    node_mem[84] = 46'h000000000000;
-    node_mem[85] = 46'h000000000000;
-    node_mem[86] = 46'h000000000000;
-    node_mem[87] = 46'h000000000000;
-    node_mem[88] = 46'h000000000000;
-    node_mem[89] = 46'h000000000000;
-    node_mem[90] = 46'h000000000000;
-    node_mem[91] = 46'h000000000000;
-    node_mem[92] = 46'h000000000000;
-    node_mem[93] = 46'h000000000000;
-    node_mem[94] = 46'h000000000000;
-    node_mem[95] = 46'h000000000000;
-    node_mem[96] = 46'h000000000000;
-    node_mem[97] = 46'h000000000000;
-    node_mem[98] = 46'h000000000000;
-    node_mem[99] = 46'h000000000000;
-    node_mem[100] = 46'h000000000000;
-    node_mem[101] = 46'h000000000000;
-    node_mem[102] = 46'h000000000000;
-    node_mem[103] = 46'h000000000000;
-    node_mem[104] = 46'h000000000000;
-    node_mem[105] = 46'h000000000000;
-    node_mem[106] = 46'h000000000000;
-    node_mem[107] = 46'h000000000000;
-    node_mem[108] = 46'h000000000000;
-    node_mem[109] = 46'h000000000000;
-    node_mem[110] = 46'h000000000000;
-    node_mem[111] = 46'h000000000000;
-    node_mem[112] = 46'h000000000000;
-    node_mem[113] = 46'h000000000000;
-    node_mem[114] = 46'h000000000000;
-    node_mem[115] = 46'h000000000000;
-    node_mem[116] = 46'h000000000000;
-    node_mem[117] = 46'h000000000000;
-    node_mem[118] = 46'h000000000000;
-    node_mem[119] = 46'h000000000000;
-    node_mem[120] = 46'h000000000000;
-    node_mem[121] = 46'h000000000000;
-    node_mem[122] = 46'h000000000000;
-    node_mem[123] = 46'h000000000000;
-    node_mem[124] = 46'h000000000000;
-    node_mem[125] = 46'h000000000000;
-    node_mem[126] = 46'h000000000000;
-    node_mem[127] = 46'h000000000000;
-    node_mem[128] = 46'h000000000000;
-    node_mem[129] = 46'h000000000000;
-    node_mem[130] = 46'h000000000000;
-    node_mem[131] = 46'h000000000000;
-    node_mem[132] = 46'h000000000000;
-    node_mem[133] = 46'h000000000000;
-    node_mem[134] = 46'h000000000000;
-    node_mem[135] = 46'h000000000000;
-    node_mem[136] = 46'h000000000000;
-    node_mem[137] = 46'h000000000000;
-    node_mem[138] = 46'h000000000000;
-    node_mem[139] = 46'h000000000000;
-    node_mem[140] = 46'h000000000000;
-    node_mem[141] = 46'h000000000000;
-    node_mem[142] = 46'h000000000000;
-    node_mem[143] = 46'h000000000000;
-    node_mem[144] = 46'h000000000000;
-    node_mem[145] = 46'h000000000000;
-    node_mem[146] = 46'h000000000000;
-    node_mem[147] = 46'h000000000000;
-    node_mem[148] = 46'h000000000000;
-    node_mem[149] = 46'h000000000000;
-    node_mem[150] = 46'h000000000000;
-    node_mem[151] = 46'h000000000000;
-    node_mem[152] = 46'h000000000000;
-    node_mem[153] = 46'h000000000000;
-    node_mem[154] = 46'h000000000000;
-    node_mem[155] = 46'h000000000000;
-    node_mem[156] = 46'h000000000000;
-    node_mem[157] = 46'h000000000000;
-    node_mem[158] = 46'h000000000000;
-    node_mem[159] = 46'h000000000000;
-    node_mem[160] = 46'h000000000000;
-    node_mem[161] = 46'h000000000000;
-    node_mem[162] = 46'h000000000000;
-    node_mem[163] = 46'h000000000000;
-    node_mem[164] = 46'h000000000000;
-    node_mem[165] = 46'h000000000000;
-    node_mem[166] = 46'h000000000000;
-    node_mem[167] = 46'h000000000000;
-    node_mem[168] = 46'h000000000000;
-    node_mem[169] = 46'h000000000000;
-    node_mem[170] = 46'h000000000000;
-    node_mem[171] = 46'h000000000000;
-    node_mem[172] = 46'h000000000000;
-    node_mem[173] = 46'h000000000000;
-    node_mem[174] = 46'h000000000000;
-    node_mem[175] = 46'h000000000000;
-    node_mem[176] = 46'h000000000000;
-    node_mem[177] = 46'h000000000000;
-    node_mem[178] = 46'h000000000000;
-    node_mem[179] = 46'h000000000000;
-    node_mem[180] = 46'h000000000000;
-    node_mem[181] = 46'h000000000000;
-    node_mem[182] = 46'h000000000000;
-    node_mem[183] = 46'h000000000000;
-    node_mem[184] = 46'h000000000000;
-    node_mem[185] = 46'h000000000000;
-    node_mem[186] = 46'h000000000000;
-    node_mem[187] = 46'h000000000000;
-    node_mem[188] = 46'h000000000000;
-    node_mem[189] = 46'h000000000000;
-    node_mem[190] = 46'h000000000000;
-    node_mem[191] = 46'h000000000000;
-    node_mem[192] = 46'h000000000000;
-    node_mem[193] = 46'h000000000000;
-    node_mem[194] = 46'h000000000000;
-    node_mem[195] = 46'h000000000000;
-    node_mem[196] = 46'h000000000000;
-    node_mem[197] = 46'h000000000000;
-    node_mem[198] = 46'h000000000000;
-    node_mem[199] = 46'h000000000000;
-    node_mem[200] = 46'h000000000000;
-    node_mem[201] = 46'h000000000000;
-    node_mem[202] = 46'h000000000000;
-    node_mem[203] = 46'h000000000000;
-    node_mem[204] = 46'h000000000000;
-    node_mem[205] = 46'h000000000000;
-    node_mem[206] = 46'h000000000000;
-    node_mem[207] = 46'h000000000000;
-    node_mem[208] = 46'h000000000000;
-    node_mem[209] = 46'h000000000000;
-    node_mem[210] = 46'h000000000000;
-    node_mem[211] = 46'h000000000000;
-    node_mem[212] = 46'h000000000000;
-    node_mem[213] = 46'h000000000000;
-    node_mem[214] = 46'h000000000000;
-    node_mem[215] = 46'h000000000000;
-    node_mem[216] = 46'h000000000000;
-    node_mem[217] = 46'h000000000000;
-    node_mem[218] = 46'h000000000000;
-    node_mem[219] = 46'h000000000000;
-    node_mem[220] = 46'h000000000000;
-    node_mem[221] = 46'h000000000000;
-    node_mem[222] = 46'h000000000000;
-    node_mem[223] = 46'h000000000000;
-    node_mem[224] = 46'h000000000000;
-    node_mem[225] = 46'h000000000000;
-    node_mem[226] = 46'h000000000000;
-    node_mem[227] = 46'h000000000000;
-    node_mem[228] = 46'h000000000000;
-    node_mem[229] = 46'h000000000000;
-    node_mem[230] = 46'h000000000000;
-    node_mem[231] = 46'h000000000000;
-    node_mem[232] = 46'h000000000000;
-    node_mem[233] = 46'h000000000000;
-    node_mem[234] = 46'h000000000000;
-    node_mem[235] = 46'h000000000000;
-    node_mem[236] = 46'h000000000000;
-    node_mem[237] = 46'h000000000000;
-    node_mem[238] = 46'h000000000000;
-    node_mem[239] = 46'h000000000000;
-    node_mem[240] = 46'h000000000000;
-    node_mem[241] = 46'h000000000000;
-    node_mem[242] = 46'h000000000000;
-    node_mem[243] = 46'h000000000000;
-    node_mem[244] = 46'h000000000000;
-    node_mem[245] = 46'h000000000000;
-    node_mem[246] = 46'h000000000000;
-    node_mem[247] = 46'h000000000000;
-    node_mem[248] = 46'h000000000000;
-    node_mem[249] = 46'h000000000000;
-    node_mem[250] = 46'h000000000000;
-    node_mem[251] = 46'h000000000000;
-    node_mem[252] = 46'h000000000000;
-    node_mem[253] = 46'h000000000000;
-    node_mem[254] = 46'h000000000000;
-    node_mem[255] = 46'h000000000000;
-    node_mem[256] = 46'h000000000000;
-    node_mem[257] = 46'h000000000000;
-    node_mem[258] = 46'h000000000000;
-    node_mem[259] = 46'h000000000000;
-    node_mem[260] = 46'h000000000000;
-    node_mem[261] = 46'h000000000000;
-    node_mem[262] = 46'h000000000000;
-    node_mem[263] = 46'h000000000000;
-    node_mem[264] = 46'h000000000000;
-    node_mem[265] = 46'h000000000000;
-    node_mem[266] = 46'h000000000000;
-    node_mem[267] = 46'h000000000000;
-    node_mem[268] = 46'h000000000000;
-    node_mem[269] = 46'h000000000000;
-    node_mem[270] = 46'h000000000000;
-    node_mem[271] = 46'h000000000000;
-    node_mem[272] = 46'h000000000000;
-    node_mem[273] = 46'h000000000000;
-    node_mem[274] = 46'h000000000000;
-    node_mem[275] = 46'h000000000000;
-    node_mem[276] = 46'h000000000000;
-    node_mem[277] = 46'h000000000000;
-    node_mem[278] = 46'h000000000000;
-    node_mem[279] = 46'h000000000000;
-    node_mem[280] = 46'h000000000000;
-    node_mem[281] = 46'h000000000000;
-    node_mem[282] = 46'h000000000000;
-    node_mem[283] = 46'h000000000000;
-    node_mem[284] = 46'h000000000000;
-    node_mem[285] = 46'h000000000000;
-    node_mem[286] = 46'h000000000000;
-    node_mem[287] = 46'h000000000000;
-    node_mem[288] = 46'h000000000000;
-    node_mem[289] = 46'h000000000000;
-    node_mem[290] = 46'h000000000000;
-    node_mem[291] = 46'h000000000000;
-    node_mem[292] = 46'h000000000000;
-    node_mem[293] = 46'h000000000000;
-    node_mem[294] = 46'h000000000000;
-    node_mem[295] = 46'h000000000000;
-    node_mem[296] = 46'h000000000000;
-    node_mem[297] = 46'h000000000000;
-    node_mem[298] = 46'h000000000000;
-    node_mem[299] = 46'h000000000000;
-    node_mem[300] = 46'h000000000000;
-    node_mem[301] = 46'h000000000000;
-    node_mem[302] = 46'h000000000000;
-    node_mem[303] = 46'h000000000000;
-    node_mem[304] = 46'h000000000000;
-    node_mem[305] = 46'h000000000000;
-    node_mem[306] = 46'h000000000000;
-    node_mem[307] = 46'h000000000000;
-    node_mem[308] = 46'h000000000000;
-    node_mem[309] = 46'h000000000000;
-    node_mem[310] = 46'h000000000000;
-    node_mem[311] = 46'h000000000000;
-    node_mem[312] = 46'h000000000000;
-    node_mem[313] = 46'h000000000000;
-    node_mem[314] = 46'h000000000000;
-    node_mem[315] = 46'h000000000000;
-    node_mem[316] = 46'h000000000000;
-    node_mem[317] = 46'h000000000000;
-    node_mem[318] = 46'h000000000000;
-    node_mem[319] = 46'h000000000000;
-    node_mem[320] = 46'h000000000000;
-    node_mem[321] = 46'h000000000000;
-    node_mem[322] = 46'h000000000000;
-    node_mem[323] = 46'h000000000000;
-    node_mem[324] = 46'h000000000000;
-    node_mem[325] = 46'h000000000000;
-    node_mem[326] = 46'h000000000000;
-    node_mem[327] = 46'h000000000000;
-    node_mem[328] = 46'h000000000000;
-    node_mem[329] = 46'h000000000000;
-    node_mem[330] = 46'h000000000000;
-    node_mem[331] = 46'h000000000000;
-    node_mem[332] = 46'h000000000000;
-    node_mem[333] = 46'h000000000000;
-    node_mem[334] = 46'h000000000000;
-    node_mem[335] = 46'h000000000000;
-    node_mem[336] = 46'h000000000000;
-    node_mem[337] = 46'h000000000000;
-    node_mem[338] = 46'h000000000000;
-    node_mem[339] = 46'h000000000000;
-    node_mem[340] = 46'h000000000000;
-    node_mem[341] = 46'h000000000000;
-    node_mem[342] = 46'h000000000000;
-    node_mem[343] = 46'h000000000000;
-    node_mem[344] = 46'h000000000000;
-    node_mem[345] = 46'h000000000000;
-    node_mem[346] = 46'h000000000000;
-    node_mem[347] = 46'h000000000000;
-    node_mem[348] = 46'h000000000000;
-    node_mem[349] = 46'h000000000000;
-    node_mem[350] = 46'h000000000000;
-    node_mem[351] = 46'h000000000000;
-    node_mem[352] = 46'h000000000000;
-    node_mem[353] = 46'h000000000000;
-    node_mem[354] = 46'h000000000000;
-    node_mem[355] = 46'h000000000000;
-    node_mem[356] = 46'h000000000000;
-    node_mem[357] = 46'h000000000000;
-    node_mem[358] = 46'h000000000000;
-    node_mem[359] = 46'h000000000000;
-    node_mem[360] = 46'h000000000000;
-    node_mem[361] = 46'h000000000000;
-    node_mem[362] = 46'h000000000000;
-    node_mem[363] = 46'h000000000000;
-    node_mem[364] = 46'h000000000000;
-    node_mem[365] = 46'h000000000000;
-    node_mem[366] = 46'h000000000000;
-    node_mem[367] = 46'h000000000000;
-    node_mem[368] = 46'h000000000000;
-    node_mem[369] = 46'h000000000000;
-    node_mem[370] = 46'h000000000000;
-    node_mem[371] = 46'h000000000000;
-    node_mem[372] = 46'h000000000000;
-    node_mem[373] = 46'h000000000000;
-    node_mem[374] = 46'h000000000000;
-    node_mem[375] = 46'h000000000000;
-    node_mem[376] = 46'h000000000000;
-    node_mem[377] = 46'h000000000000;
-    node_mem[378] = 46'h000000000000;
-    node_mem[379] = 46'h000000000000;
-    node_mem[380] = 46'h000000000000;
-    node_mem[381] = 46'h000000000000;
-    node_mem[382] = 46'h000000000000;
-    node_mem[383] = 46'h000000000000;
-    node_mem[384] = 46'h000000000000;
-    node_mem[385] = 46'h000000000000;
-    node_mem[386] = 46'h000000000000;
-    node_mem[387] = 46'h000000000000;
-    node_mem[388] = 46'h000000000000;
-    node_mem[389] = 46'h000000000000;
-    node_mem[390] = 46'h000000000000;
-    node_mem[391] = 46'h000000000000;
-    node_mem[392] = 46'h000000000000;
-    node_mem[393] = 46'h000000000000;
-    node_mem[394] = 46'h000000000000;
-    node_mem[395] = 46'h000000000000;
-    node_mem[396] = 46'h000000000000;
-    node_mem[397] = 46'h000000000000;
-    node_mem[398] = 46'h000000000000;
-    node_mem[399] = 46'h000000000000;
-    node_mem[400] = 46'h000000000000;
-    node_mem[401] = 46'h000000000000;
-    node_mem[402] = 46'h000000000000;
-    node_mem[403] = 46'h000000000000;
-    node_mem[404] = 46'h000000000000;
-    node_mem[405] = 46'h000000000000;
-    node_mem[406] = 46'h000000000000;
-    node_mem[407] = 46'h000000000000;
-    node_mem[408] = 46'h000000000000;
-    node_mem[409] = 46'h000000000000;
-    node_mem[410] = 46'h000000000000;
-    node_mem[411] = 46'h000000000000;
-    node_mem[412] = 46'h000000000000;
-    node_mem[413] = 46'h000000000000;
-    node_mem[414] = 46'h000000000000;
-    node_mem[415] = 46'h000000000000;
-    node_mem[416] = 46'h000000000000;
-    node_mem[417] = 46'h000000000000;
-    node_mem[418] = 46'h000000000000;
-    node_mem[419] = 46'h000000000000;
-    node_mem[420] = 46'h000000000000;
-    node_mem[421] = 46'h000000000000;
-    node_mem[422] = 46'h000000000000;
-    node_mem[423] = 46'h000000000000;
-    node_mem[424] = 46'h000000000000;
-    node_mem[425] = 46'h000000000000;
-    node_mem[426] = 46'h000000000000;
-    node_mem[427] = 46'h000000000000;
-    node_mem[428] = 46'h000000000000;
-    node_mem[429] = 46'h000000000000;
-    node_mem[430] = 46'h000000000000;
-    node_mem[431] = 46'h000000000000;
-    node_mem[432] = 46'h000000000000;
-    node_mem[433] = 46'h000000000000;
-    node_mem[434] = 46'h000000000000;
-    node_mem[435] = 46'h000000000000;
-    node_mem[436] = 46'h000000000000;
-    node_mem[437] = 46'h000000000000;
-    node_mem[438] = 46'h000000000000;
-    node_mem[439] = 46'h000000000000;
-    node_mem[440] = 46'h000000000000;
-    node_mem[441] = 46'h000000000000;
-    node_mem[442] = 46'h000000000000;
-    node_mem[443] = 46'h000000000000;
-    node_mem[444] = 46'h000000000000;
-    node_mem[445] = 46'h000000000000;
-    node_mem[446] = 46'h000000000000;
-    node_mem[447] = 46'h000000000000;
-    node_mem[448] = 46'h000000000000;
-    node_mem[449] = 46'h000000000000;
-    node_mem[450] = 46'h000000000000;
-    node_mem[451] = 46'h000000000000;
-    node_mem[452] = 46'h000000000000;
-    node_mem[453] = 46'h000000000000;
-    node_mem[454] = 46'h000000000000;
-    node_mem[455] = 46'h000000000000;
-    node_mem[456] = 46'h000000000000;
-    node_mem[457] = 46'h000000000000;
-    node_mem[458] = 46'h000000000000;
-    node_mem[459] = 46'h000000000000;
-    node_mem[460] = 46'h000000000000;
-    node_mem[461] = 46'h000000000000;
-    node_mem[462] = 46'h000000000000;
-    node_mem[463] = 46'h000000000000;
-    node_mem[464] = 46'h000000000000;
-    node_mem[465] = 46'h000000000000;
-    node_mem[466] = 46'h000000000000;
-    node_mem[467] = 46'h000000000000;
-    node_mem[468] = 46'h000000000000;
-    node_mem[469] = 46'h000000000000;
-    node_mem[470] = 46'h000000000000;
-    node_mem[471] = 46'h000000000000;
-    node_mem[472] = 46'h000000000000;
-    node_mem[473] = 46'h000000000000;
-    node_mem[474] = 46'h000000000000;
-    node_mem[475] = 46'h000000000000;
-    node_mem[476] = 46'h000000000000;
-    node_mem[477] = 46'h000000000000;
-    node_mem[478] = 46'h000000000000;
-    node_mem[479] = 46'h000000000000;
-    node_mem[480] = 46'h000000000000;
-    node_mem[481] = 46'h000000000000;
-    node_mem[482] = 46'h000000000000;
-    node_mem[483] = 46'h000000000000;
-    node_mem[484] = 46'h000000000000;
-    node_mem[485] = 46'h000000000000;
-    node_mem[486] = 46'h000000000000;
-    node_mem[487] = 46'h000000000000;
-    node_mem[488] = 46'h000000000000;
-    node_mem[489] = 46'h000000000000;
-    node_mem[490] = 46'h000000000000;
-    node_mem[491] = 46'h000000000000;
-    node_mem[492] = 46'h000000000000;
-    node_mem[493] = 46'h000000000000;
-    node_mem[494] = 46'h000000000000;
-    node_mem[495] = 46'h000000000000;
-    node_mem[496] = 46'h000000000000;
-    node_mem[497] = 46'h000000000000;
-    node_mem[498] = 46'h000000000000;
-    node_mem[499] = 46'h000000000000;
-    node_mem[500] = 46'h000000000000;
-    node_mem[501] = 46'h000000000000;
-    node_mem[502] = 46'h000000000000;
-    node_mem[503] = 46'h000000000000;
-    node_mem[504] = 46'h000000000000;
-    node_mem[505] = 46'h000000000000;
-    node_mem[506] = 46'h000000000000;
-    node_mem[507] = 46'h000000000000;
-    node_mem[508] = 46'h000000000000;
-    node_mem[509] = 46'h000000000000;
-    node_mem[510] = 46'h000000000000;
-    node_mem[511] = 46'h000000000000;
-  end
-  always @(posedge clk) begin
-    if (node_wr__en)
-      node_mem[node_wr__addr] <= node_wr__data;
-  end
-  reg [45:0] _2_;
-  always @(posedge clk) begin
-    if (node_rd__en) begin
-      _2_ <= node_mem[\$149 [8:0]];
-    end
-  end
-  assign d_word = _2_;
   assign \$448  = \$447  & bounded_cur;
   assign \$449  = ~ bounded_cur;
   assign \$450  = nb_d2 < bsq_cur;
@@ -47242,7 +48541,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign \$148  = fetch ? best_idx : node_addr;
   assign \$149  = rb_node_en ? rb_i : { 1'h0, \$148  };
   assign \$150  = rb_node_en | node_issue;
-  assign node_rd__en = \$150  | fetch;
+  assign read__en = \$150  | fetch;
   assign \$151  = head_entry[12:10] == level;
   assign \$152  = head_entry[9] & \$151 ;
   assign \$153  = querying & c_start;
@@ -47546,6 +48845,16 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     .w_en(w_en),
     .w_port__data(w_entry)
   );
+  \rrt_axi.system.core3.tree.node_mem  node_mem (
+    .clk(clk),
+    .read__addr(\$149 [8:0]),
+    .read__data(d_word),
+    .read__en(read__en),
+    .rst(rst),
+    .wr__addr(write__addr),
+    .wr__en(write__en),
+    .write__data(write__data)
+  );
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
     head_rd__addr = r_entry[8:0];
@@ -47796,40 +49105,40 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
-    node_wr__addr = 9'h000;
+    write__addr = 9'h000;
     casez (fsm_state)
       4'h0:
           /* empty */;
       4'h1:
           if (clear) begin
           end else if (ins_start) begin
-            node_wr__addr = count[8:0];
+            write__addr = count[8:0];
           end
     endcase
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
-    node_wr__en = 1'h0;
+    write__en = 1'h0;
     casez (fsm_state)
       4'h0:
           /* empty */;
       4'h1:
           if (clear) begin
           end else if (ins_start) begin
-            node_wr__en = 1'h1;
+            write__en = 1'h1;
           end
     endcase
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
-    node_wr__data = 46'h000000000000;
+    write__data = 46'h000000000000;
     casez (fsm_state)
       4'h0:
           /* empty */;
       4'h1:
           if (clear) begin
           end else if (ins_start) begin
-            node_wr__data = ins_word;
+            write__data = ins_word;
           end
     endcase
   end
@@ -49901,10 +51210,10 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign head_rd__data = head_entry;
   assign q_node_addr = node_addr;
   assign q_node_en = node_issue;
-  assign node_rd__data = d_word;
+  assign read__data = d_word;
   assign r_index = best_idx;
   assign r_d2 = best_d2;
-  assign node_rd__addr = \$149 [8:0];
+  assign read__addr = \$149 [8:0];
   assign next_rd__addr = node_addr;
   assign next_rd__en = node_issue;
   assign bnd = \$242 [18:0];
@@ -49930,9 +51239,9 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign \d_word.x  = d_word[14:0];
   assign \d_word.y  = d_word[29:15];
   assign \d_word.theta  = d_word[45:30];
-  assign \node_rd__data.x  = d_word[14:0];
-  assign \node_rd__data.y  = d_word[29:15];
-  assign \node_rd__data.theta  = d_word[45:30];
+  assign \read__data.x  = d_word[14:0];
+  assign \read__data.y  = d_word[29:15];
+  assign \read__data.theta  = d_word[45:30];
   assign \r_state.x  = r_state[31:0];
   assign \r_state.y  = r_state[63:32];
   assign \r_state.theta  = r_state[79:64];
@@ -49952,9 +51261,9 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign \head_wr__data.ptr.idx  = head_wr__data[8:0];
   assign \head_wr__data.ptr.valid  = head_wr__data[9];
   assign \head_wr__data.tag  = head_wr__data[12:10];
-  assign \node_wr__data.x  = node_wr__data[14:0];
-  assign \node_wr__data.y  = node_wr__data[29:15];
-  assign \node_wr__data.theta  = node_wr__data[45:30];
+  assign \write__data.x  = write__data[14:0];
+  assign \write__data.y  = write__data[29:15];
+  assign \write__data.theta  = write__data[45:30];
   assign \next_wr__data.idx  = next_wr__data[8:0];
   assign \next_wr__data.valid  = next_wr__data[9];
   assign \sample[0]  = sample[31:0];
@@ -50153,17 +51462,1140 @@ module \rrt_axi.system.core3.tree.fifo (rst, w_en, r_en, r_rdy, r_data, \soft , 
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.map0 (rst, \port$2267$0 , \port$2271$0 , \port$3706$0 , \port$3710$0 , port0__data, port1__data, rd__en, \rd__en$8 , clk);
+module \rrt_axi.system.core3.tree.node_mem (rst, read__addr, read__en, wr__addr, wr__en, write__data, read__data, clk);
   input rst;
   wire rst;
-  input [6:0] \port$2267$0 ;
-  wire [6:0] \port$2267$0 ;
-  input [6:0] \port$2271$0 ;
-  wire [6:0] \port$2271$0 ;
-  input [6:0] \port$3706$0 ;
-  wire [6:0] \port$3706$0 ;
-  input [6:0] \port$3710$0 ;
-  wire [6:0] \port$3710$0 ;
+  input [8:0] read__addr;
+  wire [8:0] read__addr;
+  input read__en;
+  wire read__en;
+  input [8:0] wr__addr;
+  wire [8:0] wr__addr;
+  input wr__en;
+  wire wr__en;
+  input [45:0] write__data;
+  wire [45:0] write__data;
+  output [45:0] read__data;
+  wire [45:0] read__data;
+  input clk;
+  wire clk;
+  wire [8:0] \$signature__addr ;
+  wire [8:0] \$signature__addr$12 ;
+  wire [29:0] \$signature__data ;
+  wire [15:0] \$signature__data$16 ;
+  wire signed [15:0] \$signature__data$16.theta ;
+  wire [14:0] \$signature__data.x ;
+  wire [14:0] \$signature__data.y ;
+  wire \$signature__en ;
+  wire \$signature__en$13 ;
+  wire signed [15:0] \read__data.theta ;
+  wire [14:0] \read__data.x ;
+  wire [14:0] \read__data.y ;
+  wire [8:0] \wr__addr$14 ;
+  wire [29:0] wr__data;
+  wire [15:0] \wr__data$17 ;
+  wire signed [15:0] \wr__data$17.theta ;
+  wire [14:0] \wr__data.x ;
+  wire [14:0] \wr__data.y ;
+  wire \wr__en$15 ;
+  wire [8:0] write__addr;
+  wire signed [15:0] \write__data.theta ;
+  wire [14:0] \write__data.x ;
+  wire [14:0] \write__data.y ;
+  wire write__en;
+  reg [29:0] block [511:0];
+  initial begin
+    block[0] = 30'h00000000;
+    block[1] = 30'h00000000;
+    block[2] = 30'h00000000;
+    block[3] = 30'h00000000;
+    block[4] = 30'h00000000;
+    block[5] = 30'h00000000;
+    block[6] = 30'h00000000;
+    block[7] = 30'h00000000;
+    block[8] = 30'h00000000;
+    block[9] = 30'h00000000;
+    block[10] = 30'h00000000;
+    block[11] = 30'h00000000;
+    block[12] = 30'h00000000;
+    block[13] = 30'h00000000;
+    block[14] = 30'h00000000;
+    block[15] = 30'h00000000;
+    block[16] = 30'h00000000;
+    block[17] = 30'h00000000;
+    block[18] = 30'h00000000;
+    block[19] = 30'h00000000;
+    block[20] = 30'h00000000;
+    block[21] = 30'h00000000;
+    block[22] = 30'h00000000;
+    block[23] = 30'h00000000;
+    block[24] = 30'h00000000;
+    block[25] = 30'h00000000;
+    block[26] = 30'h00000000;
+    block[27] = 30'h00000000;
+    block[28] = 30'h00000000;
+    block[29] = 30'h00000000;
+    block[30] = 30'h00000000;
+    block[31] = 30'h00000000;
+    block[32] = 30'h00000000;
+    block[33] = 30'h00000000;
+    block[34] = 30'h00000000;
+    block[35] = 30'h00000000;
+    block[36] = 30'h00000000;
+    block[37] = 30'h00000000;
+    block[38] = 30'h00000000;
+    block[39] = 30'h00000000;
+    block[40] = 30'h00000000;
+    block[41] = 30'h00000000;
+    block[42] = 30'h00000000;
+    block[43] = 30'h00000000;
+    block[44] = 30'h00000000;
+    block[45] = 30'h00000000;
+    block[46] = 30'h00000000;
+    block[47] = 30'h00000000;
+    block[48] = 30'h00000000;
+    block[49] = 30'h00000000;
+    block[50] = 30'h00000000;
+    block[51] = 30'h00000000;
+    block[52] = 30'h00000000;
+    block[53] = 30'h00000000;
+    block[54] = 30'h00000000;
+    block[55] = 30'h00000000;
+    block[56] = 30'h00000000;
+    block[57] = 30'h00000000;
+    block[58] = 30'h00000000;
+    block[59] = 30'h00000000;
+    block[60] = 30'h00000000;
+    block[61] = 30'h00000000;
+    block[62] = 30'h00000000;
+    block[63] = 30'h00000000;
+    block[64] = 30'h00000000;
+    block[65] = 30'h00000000;
+    block[66] = 30'h00000000;
+    block[67] = 30'h00000000;
+    block[68] = 30'h00000000;
+    block[69] = 30'h00000000;
+    block[70] = 30'h00000000;
+    block[71] = 30'h00000000;
+    block[72] = 30'h00000000;
+    block[73] = 30'h00000000;
+    block[74] = 30'h00000000;
+    block[75] = 30'h00000000;
+    block[76] = 30'h00000000;
+    block[77] = 30'h00000000;
+    block[78] = 30'h00000000;
+    block[79] = 30'h00000000;
+    block[80] = 30'h00000000;
+    block[81] = 30'h00000000;
+    block[82] = 30'h00000000;
+    block[83] = 30'h00000000;
+    block[84] = 30'h00000000;
+    block[85] = 30'h00000000;
+    block[86] = 30'h00000000;
+    block[87] = 30'h00000000;
+    block[88] = 30'h00000000;
+    block[89] = 30'h00000000;
+    block[90] = 30'h00000000;
+    block[91] = 30'h00000000;
+    block[92] = 30'h00000000;
+    block[93] = 30'h00000000;
+    block[94] = 30'h00000000;
+    block[95] = 30'h00000000;
+    block[96] = 30'h00000000;
+    block[97] = 30'h00000000;
+    block[98] = 30'h00000000;
+    block[99] = 30'h00000000;
+    block[100] = 30'h00000000;
+    block[101] = 30'h00000000;
+    block[102] = 30'h00000000;
+    block[103] = 30'h00000000;
+    block[104] = 30'h00000000;
+    block[105] = 30'h00000000;
+    block[106] = 30'h00000000;
+    block[107] = 30'h00000000;
+    block[108] = 30'h00000000;
+    block[109] = 30'h00000000;
+    block[110] = 30'h00000000;
+    block[111] = 30'h00000000;
+    block[112] = 30'h00000000;
+    block[113] = 30'h00000000;
+    block[114] = 30'h00000000;
+    block[115] = 30'h00000000;
+    block[116] = 30'h00000000;
+    block[117] = 30'h00000000;
+    block[118] = 30'h00000000;
+    block[119] = 30'h00000000;
+    block[120] = 30'h00000000;
+    block[121] = 30'h00000000;
+    block[122] = 30'h00000000;
+    block[123] = 30'h00000000;
+    block[124] = 30'h00000000;
+    block[125] = 30'h00000000;
+    block[126] = 30'h00000000;
+    block[127] = 30'h00000000;
+    block[128] = 30'h00000000;
+    block[129] = 30'h00000000;
+    block[130] = 30'h00000000;
+    block[131] = 30'h00000000;
+    block[132] = 30'h00000000;
+    block[133] = 30'h00000000;
+    block[134] = 30'h00000000;
+    block[135] = 30'h00000000;
+    block[136] = 30'h00000000;
+    block[137] = 30'h00000000;
+    block[138] = 30'h00000000;
+    block[139] = 30'h00000000;
+    block[140] = 30'h00000000;
+    block[141] = 30'h00000000;
+    block[142] = 30'h00000000;
+    block[143] = 30'h00000000;
+    block[144] = 30'h00000000;
+    block[145] = 30'h00000000;
+    block[146] = 30'h00000000;
+    block[147] = 30'h00000000;
+    block[148] = 30'h00000000;
+    block[149] = 30'h00000000;
+    block[150] = 30'h00000000;
+    block[151] = 30'h00000000;
+    block[152] = 30'h00000000;
+    block[153] = 30'h00000000;
+    block[154] = 30'h00000000;
+    block[155] = 30'h00000000;
+    block[156] = 30'h00000000;
+    block[157] = 30'h00000000;
+    block[158] = 30'h00000000;
+    block[159] = 30'h00000000;
+    block[160] = 30'h00000000;
+    block[161] = 30'h00000000;
+    block[162] = 30'h00000000;
+    block[163] = 30'h00000000;
+    block[164] = 30'h00000000;
+    block[165] = 30'h00000000;
+    block[166] = 30'h00000000;
+    block[167] = 30'h00000000;
+    block[168] = 30'h00000000;
+    block[169] = 30'h00000000;
+    block[170] = 30'h00000000;
+    block[171] = 30'h00000000;
+    block[172] = 30'h00000000;
+    block[173] = 30'h00000000;
+    block[174] = 30'h00000000;
+    block[175] = 30'h00000000;
+    block[176] = 30'h00000000;
+    block[177] = 30'h00000000;
+    block[178] = 30'h00000000;
+    block[179] = 30'h00000000;
+    block[180] = 30'h00000000;
+    block[181] = 30'h00000000;
+    block[182] = 30'h00000000;
+    block[183] = 30'h00000000;
+    block[184] = 30'h00000000;
+    block[185] = 30'h00000000;
+    block[186] = 30'h00000000;
+    block[187] = 30'h00000000;
+    block[188] = 30'h00000000;
+    block[189] = 30'h00000000;
+    block[190] = 30'h00000000;
+    block[191] = 30'h00000000;
+    block[192] = 30'h00000000;
+    block[193] = 30'h00000000;
+    block[194] = 30'h00000000;
+    block[195] = 30'h00000000;
+    block[196] = 30'h00000000;
+    block[197] = 30'h00000000;
+    block[198] = 30'h00000000;
+    block[199] = 30'h00000000;
+    block[200] = 30'h00000000;
+    block[201] = 30'h00000000;
+    block[202] = 30'h00000000;
+    block[203] = 30'h00000000;
+    block[204] = 30'h00000000;
+    block[205] = 30'h00000000;
+    block[206] = 30'h00000000;
+    block[207] = 30'h00000000;
+    block[208] = 30'h00000000;
+    block[209] = 30'h00000000;
+    block[210] = 30'h00000000;
+    block[211] = 30'h00000000;
+    block[212] = 30'h00000000;
+    block[213] = 30'h00000000;
+    block[214] = 30'h00000000;
+    block[215] = 30'h00000000;
+    block[216] = 30'h00000000;
+    block[217] = 30'h00000000;
+    block[218] = 30'h00000000;
+    block[219] = 30'h00000000;
+    block[220] = 30'h00000000;
+    block[221] = 30'h00000000;
+    block[222] = 30'h00000000;
+    block[223] = 30'h00000000;
+    block[224] = 30'h00000000;
+    block[225] = 30'h00000000;
+    block[226] = 30'h00000000;
+    block[227] = 30'h00000000;
+    block[228] = 30'h00000000;
+    block[229] = 30'h00000000;
+    block[230] = 30'h00000000;
+    block[231] = 30'h00000000;
+    block[232] = 30'h00000000;
+    block[233] = 30'h00000000;
+    block[234] = 30'h00000000;
+    block[235] = 30'h00000000;
+    block[236] = 30'h00000000;
+    block[237] = 30'h00000000;
+    block[238] = 30'h00000000;
+    block[239] = 30'h00000000;
+    block[240] = 30'h00000000;
+    block[241] = 30'h00000000;
+    block[242] = 30'h00000000;
+    block[243] = 30'h00000000;
+    block[244] = 30'h00000000;
+    block[245] = 30'h00000000;
+    block[246] = 30'h00000000;
+    block[247] = 30'h00000000;
+    block[248] = 30'h00000000;
+    block[249] = 30'h00000000;
+    block[250] = 30'h00000000;
+    block[251] = 30'h00000000;
+    block[252] = 30'h00000000;
+    block[253] = 30'h00000000;
+    block[254] = 30'h00000000;
+    block[255] = 30'h00000000;
+    block[256] = 30'h00000000;
+    block[257] = 30'h00000000;
+    block[258] = 30'h00000000;
+    block[259] = 30'h00000000;
+    block[260] = 30'h00000000;
+    block[261] = 30'h00000000;
+    block[262] = 30'h00000000;
+    block[263] = 30'h00000000;
+    block[264] = 30'h00000000;
+    block[265] = 30'h00000000;
+    block[266] = 30'h00000000;
+    block[267] = 30'h00000000;
+    block[268] = 30'h00000000;
+    block[269] = 30'h00000000;
+    block[270] = 30'h00000000;
+    block[271] = 30'h00000000;
+    block[272] = 30'h00000000;
+    block[273] = 30'h00000000;
+    block[274] = 30'h00000000;
+    block[275] = 30'h00000000;
+    block[276] = 30'h00000000;
+    block[277] = 30'h00000000;
+    block[278] = 30'h00000000;
+    block[279] = 30'h00000000;
+    block[280] = 30'h00000000;
+    block[281] = 30'h00000000;
+    block[282] = 30'h00000000;
+    block[283] = 30'h00000000;
+    block[284] = 30'h00000000;
+    block[285] = 30'h00000000;
+    block[286] = 30'h00000000;
+    block[287] = 30'h00000000;
+    block[288] = 30'h00000000;
+    block[289] = 30'h00000000;
+    block[290] = 30'h00000000;
+    block[291] = 30'h00000000;
+    block[292] = 30'h00000000;
+    block[293] = 30'h00000000;
+    block[294] = 30'h00000000;
+    block[295] = 30'h00000000;
+    block[296] = 30'h00000000;
+    block[297] = 30'h00000000;
+    block[298] = 30'h00000000;
+    block[299] = 30'h00000000;
+    block[300] = 30'h00000000;
+    block[301] = 30'h00000000;
+    block[302] = 30'h00000000;
+    block[303] = 30'h00000000;
+    block[304] = 30'h00000000;
+    block[305] = 30'h00000000;
+    block[306] = 30'h00000000;
+    block[307] = 30'h00000000;
+    block[308] = 30'h00000000;
+    block[309] = 30'h00000000;
+    block[310] = 30'h00000000;
+    block[311] = 30'h00000000;
+    block[312] = 30'h00000000;
+    block[313] = 30'h00000000;
+    block[314] = 30'h00000000;
+    block[315] = 30'h00000000;
+    block[316] = 30'h00000000;
+    block[317] = 30'h00000000;
+    block[318] = 30'h00000000;
+    block[319] = 30'h00000000;
+    block[320] = 30'h00000000;
+    block[321] = 30'h00000000;
+    block[322] = 30'h00000000;
+    block[323] = 30'h00000000;
+    block[324] = 30'h00000000;
+    block[325] = 30'h00000000;
+    block[326] = 30'h00000000;
+    block[327] = 30'h00000000;
+    block[328] = 30'h00000000;
+    block[329] = 30'h00000000;
+    block[330] = 30'h00000000;
+    block[331] = 30'h00000000;
+    block[332] = 30'h00000000;
+    block[333] = 30'h00000000;
+    block[334] = 30'h00000000;
+    block[335] = 30'h00000000;
+    block[336] = 30'h00000000;
+    block[337] = 30'h00000000;
+    block[338] = 30'h00000000;
+    block[339] = 30'h00000000;
+    block[340] = 30'h00000000;
+    block[341] = 30'h00000000;
+    block[342] = 30'h00000000;
+    block[343] = 30'h00000000;
+    block[344] = 30'h00000000;
+    block[345] = 30'h00000000;
+    block[346] = 30'h00000000;
+    block[347] = 30'h00000000;
+    block[348] = 30'h00000000;
+    block[349] = 30'h00000000;
+    block[350] = 30'h00000000;
+    block[351] = 30'h00000000;
+    block[352] = 30'h00000000;
+    block[353] = 30'h00000000;
+    block[354] = 30'h00000000;
+    block[355] = 30'h00000000;
+    block[356] = 30'h00000000;
+    block[357] = 30'h00000000;
+    block[358] = 30'h00000000;
+    block[359] = 30'h00000000;
+    block[360] = 30'h00000000;
+    block[361] = 30'h00000000;
+    block[362] = 30'h00000000;
+    block[363] = 30'h00000000;
+    block[364] = 30'h00000000;
+    block[365] = 30'h00000000;
+    block[366] = 30'h00000000;
+    block[367] = 30'h00000000;
+    block[368] = 30'h00000000;
+    block[369] = 30'h00000000;
+    block[370] = 30'h00000000;
+    block[371] = 30'h00000000;
+    block[372] = 30'h00000000;
+    block[373] = 30'h00000000;
+    block[374] = 30'h00000000;
+    block[375] = 30'h00000000;
+    block[376] = 30'h00000000;
+    block[377] = 30'h00000000;
+    block[378] = 30'h00000000;
+    block[379] = 30'h00000000;
+    block[380] = 30'h00000000;
+    block[381] = 30'h00000000;
+    block[382] = 30'h00000000;
+    block[383] = 30'h00000000;
+    block[384] = 30'h00000000;
+    block[385] = 30'h00000000;
+    block[386] = 30'h00000000;
+    block[387] = 30'h00000000;
+    block[388] = 30'h00000000;
+    block[389] = 30'h00000000;
+    block[390] = 30'h00000000;
+    block[391] = 30'h00000000;
+    block[392] = 30'h00000000;
+    block[393] = 30'h00000000;
+    block[394] = 30'h00000000;
+    block[395] = 30'h00000000;
+    block[396] = 30'h00000000;
+    block[397] = 30'h00000000;
+    block[398] = 30'h00000000;
+    block[399] = 30'h00000000;
+    block[400] = 30'h00000000;
+    block[401] = 30'h00000000;
+    block[402] = 30'h00000000;
+    block[403] = 30'h00000000;
+    block[404] = 30'h00000000;
+    block[405] = 30'h00000000;
+    block[406] = 30'h00000000;
+    block[407] = 30'h00000000;
+    block[408] = 30'h00000000;
+    block[409] = 30'h00000000;
+    block[410] = 30'h00000000;
+    block[411] = 30'h00000000;
+    block[412] = 30'h00000000;
+    block[413] = 30'h00000000;
+    block[414] = 30'h00000000;
+    block[415] = 30'h00000000;
+    block[416] = 30'h00000000;
+    block[417] = 30'h00000000;
+    block[418] = 30'h00000000;
+    block[419] = 30'h00000000;
+    block[420] = 30'h00000000;
+    block[421] = 30'h00000000;
+    block[422] = 30'h00000000;
+    block[423] = 30'h00000000;
+    block[424] = 30'h00000000;
+    block[425] = 30'h00000000;
+    block[426] = 30'h00000000;
+    block[427] = 30'h00000000;
+    block[428] = 30'h00000000;
+    block[429] = 30'h00000000;
+    block[430] = 30'h00000000;
+    block[431] = 30'h00000000;
+    block[432] = 30'h00000000;
+    block[433] = 30'h00000000;
+    block[434] = 30'h00000000;
+    block[435] = 30'h00000000;
+    block[436] = 30'h00000000;
+    block[437] = 30'h00000000;
+    block[438] = 30'h00000000;
+    block[439] = 30'h00000000;
+    block[440] = 30'h00000000;
+    block[441] = 30'h00000000;
+    block[442] = 30'h00000000;
+    block[443] = 30'h00000000;
+    block[444] = 30'h00000000;
+    block[445] = 30'h00000000;
+    block[446] = 30'h00000000;
+    block[447] = 30'h00000000;
+    block[448] = 30'h00000000;
+    block[449] = 30'h00000000;
+    block[450] = 30'h00000000;
+    block[451] = 30'h00000000;
+    block[452] = 30'h00000000;
+    block[453] = 30'h00000000;
+    block[454] = 30'h00000000;
+    block[455] = 30'h00000000;
+    block[456] = 30'h00000000;
+    block[457] = 30'h00000000;
+    block[458] = 30'h00000000;
+    block[459] = 30'h00000000;
+    block[460] = 30'h00000000;
+    block[461] = 30'h00000000;
+    block[462] = 30'h00000000;
+    block[463] = 30'h00000000;
+    block[464] = 30'h00000000;
+    block[465] = 30'h00000000;
+    block[466] = 30'h00000000;
+    block[467] = 30'h00000000;
+    block[468] = 30'h00000000;
+    block[469] = 30'h00000000;
+    block[470] = 30'h00000000;
+    block[471] = 30'h00000000;
+    block[472] = 30'h00000000;
+    block[473] = 30'h00000000;
+    block[474] = 30'h00000000;
+    block[475] = 30'h00000000;
+    block[476] = 30'h00000000;
+    block[477] = 30'h00000000;
+    block[478] = 30'h00000000;
+    block[479] = 30'h00000000;
+    block[480] = 30'h00000000;
+    block[481] = 30'h00000000;
+    block[482] = 30'h00000000;
+    block[483] = 30'h00000000;
+    block[484] = 30'h00000000;
+    block[485] = 30'h00000000;
+    block[486] = 30'h00000000;
+    block[487] = 30'h00000000;
+    block[488] = 30'h00000000;
+    block[489] = 30'h00000000;
+    block[490] = 30'h00000000;
+    block[491] = 30'h00000000;
+    block[492] = 30'h00000000;
+    block[493] = 30'h00000000;
+    block[494] = 30'h00000000;
+    block[495] = 30'h00000000;
+    block[496] = 30'h00000000;
+    block[497] = 30'h00000000;
+    block[498] = 30'h00000000;
+    block[499] = 30'h00000000;
+    block[500] = 30'h00000000;
+    block[501] = 30'h00000000;
+    block[502] = 30'h00000000;
+    block[503] = 30'h00000000;
+    block[504] = 30'h00000000;
+    block[505] = 30'h00000000;
+    block[506] = 30'h00000000;
+    block[507] = 30'h00000000;
+    block[508] = 30'h00000000;
+    block[509] = 30'h00000000;
+    block[510] = 30'h00000000;
+    block[511] = 30'h00000000;
+  end
+  always @(posedge clk) begin
+    if (wr__en)
+      block[wr__addr] <= wr__data;
+  end
+  reg [29:0] _0_;
+  always @(posedge clk) begin
+    if (read__en) begin
+      _0_ <= block[read__addr];
+    end
+  end
+  assign \$signature__data  = _0_;
+  (* ram_style = "distributed" *)
+  reg [15:0] lut [511:0];
+  initial begin
+    lut[0] = 16'h0000;
+    lut[1] = 16'h0000;
+    lut[2] = 16'h0000;
+    lut[3] = 16'h0000;
+    lut[4] = 16'h0000;
+    lut[5] = 16'h0000;
+    lut[6] = 16'h0000;
+    lut[7] = 16'h0000;
+    lut[8] = 16'h0000;
+    lut[9] = 16'h0000;
+    lut[10] = 16'h0000;
+    lut[11] = 16'h0000;
+    lut[12] = 16'h0000;
+    lut[13] = 16'h0000;
+    lut[14] = 16'h0000;
+    lut[15] = 16'h0000;
+    lut[16] = 16'h0000;
+    lut[17] = 16'h0000;
+    lut[18] = 16'h0000;
+    lut[19] = 16'h0000;
+    lut[20] = 16'h0000;
+    lut[21] = 16'h0000;
+    lut[22] = 16'h0000;
+    lut[23] = 16'h0000;
+    lut[24] = 16'h0000;
+    lut[25] = 16'h0000;
+    lut[26] = 16'h0000;
+    lut[27] = 16'h0000;
+    lut[28] = 16'h0000;
+    lut[29] = 16'h0000;
+    lut[30] = 16'h0000;
+    lut[31] = 16'h0000;
+    lut[32] = 16'h0000;
+    lut[33] = 16'h0000;
+    lut[34] = 16'h0000;
+    lut[35] = 16'h0000;
+    lut[36] = 16'h0000;
+    lut[37] = 16'h0000;
+    lut[38] = 16'h0000;
+    lut[39] = 16'h0000;
+    lut[40] = 16'h0000;
+    lut[41] = 16'h0000;
+    lut[42] = 16'h0000;
+    lut[43] = 16'h0000;
+    lut[44] = 16'h0000;
+    lut[45] = 16'h0000;
+    lut[46] = 16'h0000;
+    lut[47] = 16'h0000;
+    lut[48] = 16'h0000;
+    lut[49] = 16'h0000;
+    lut[50] = 16'h0000;
+    lut[51] = 16'h0000;
+    lut[52] = 16'h0000;
+    lut[53] = 16'h0000;
+    lut[54] = 16'h0000;
+    lut[55] = 16'h0000;
+    lut[56] = 16'h0000;
+    lut[57] = 16'h0000;
+    lut[58] = 16'h0000;
+    lut[59] = 16'h0000;
+    lut[60] = 16'h0000;
+    lut[61] = 16'h0000;
+    lut[62] = 16'h0000;
+    lut[63] = 16'h0000;
+    lut[64] = 16'h0000;
+    lut[65] = 16'h0000;
+    lut[66] = 16'h0000;
+    lut[67] = 16'h0000;
+    lut[68] = 16'h0000;
+    lut[69] = 16'h0000;
+    lut[70] = 16'h0000;
+    lut[71] = 16'h0000;
+    lut[72] = 16'h0000;
+    lut[73] = 16'h0000;
+    lut[74] = 16'h0000;
+    lut[75] = 16'h0000;
+    lut[76] = 16'h0000;
+    lut[77] = 16'h0000;
+    lut[78] = 16'h0000;
+    lut[79] = 16'h0000;
+    lut[80] = 16'h0000;
+    lut[81] = 16'h0000;
+    lut[82] = 16'h0000;
+    lut[83] = 16'h0000;
+    lut[84] = 16'h0000;
+    lut[85] = 16'h0000;
+    lut[86] = 16'h0000;
+    lut[87] = 16'h0000;
+    lut[88] = 16'h0000;
+    lut[89] = 16'h0000;
+    lut[90] = 16'h0000;
+    lut[91] = 16'h0000;
+    lut[92] = 16'h0000;
+    lut[93] = 16'h0000;
+    lut[94] = 16'h0000;
+    lut[95] = 16'h0000;
+    lut[96] = 16'h0000;
+    lut[97] = 16'h0000;
+    lut[98] = 16'h0000;
+    lut[99] = 16'h0000;
+    lut[100] = 16'h0000;
+    lut[101] = 16'h0000;
+    lut[102] = 16'h0000;
+    lut[103] = 16'h0000;
+    lut[104] = 16'h0000;
+    lut[105] = 16'h0000;
+    lut[106] = 16'h0000;
+    lut[107] = 16'h0000;
+    lut[108] = 16'h0000;
+    lut[109] = 16'h0000;
+    lut[110] = 16'h0000;
+    lut[111] = 16'h0000;
+    lut[112] = 16'h0000;
+    lut[113] = 16'h0000;
+    lut[114] = 16'h0000;
+    lut[115] = 16'h0000;
+    lut[116] = 16'h0000;
+    lut[117] = 16'h0000;
+    lut[118] = 16'h0000;
+    lut[119] = 16'h0000;
+    lut[120] = 16'h0000;
+    lut[121] = 16'h0000;
+    lut[122] = 16'h0000;
+    lut[123] = 16'h0000;
+    lut[124] = 16'h0000;
+    lut[125] = 16'h0000;
+    lut[126] = 16'h0000;
+    lut[127] = 16'h0000;
+    lut[128] = 16'h0000;
+    lut[129] = 16'h0000;
+    lut[130] = 16'h0000;
+    lut[131] = 16'h0000;
+    lut[132] = 16'h0000;
+    lut[133] = 16'h0000;
+    lut[134] = 16'h0000;
+    lut[135] = 16'h0000;
+    lut[136] = 16'h0000;
+    lut[137] = 16'h0000;
+    lut[138] = 16'h0000;
+    lut[139] = 16'h0000;
+    lut[140] = 16'h0000;
+    lut[141] = 16'h0000;
+    lut[142] = 16'h0000;
+    lut[143] = 16'h0000;
+    lut[144] = 16'h0000;
+    lut[145] = 16'h0000;
+    lut[146] = 16'h0000;
+    lut[147] = 16'h0000;
+    lut[148] = 16'h0000;
+    lut[149] = 16'h0000;
+    lut[150] = 16'h0000;
+    lut[151] = 16'h0000;
+    lut[152] = 16'h0000;
+    lut[153] = 16'h0000;
+    lut[154] = 16'h0000;
+    lut[155] = 16'h0000;
+    lut[156] = 16'h0000;
+    lut[157] = 16'h0000;
+    lut[158] = 16'h0000;
+    lut[159] = 16'h0000;
+    lut[160] = 16'h0000;
+    lut[161] = 16'h0000;
+    lut[162] = 16'h0000;
+    lut[163] = 16'h0000;
+    lut[164] = 16'h0000;
+    lut[165] = 16'h0000;
+    lut[166] = 16'h0000;
+    lut[167] = 16'h0000;
+    lut[168] = 16'h0000;
+    lut[169] = 16'h0000;
+    lut[170] = 16'h0000;
+    lut[171] = 16'h0000;
+    lut[172] = 16'h0000;
+    lut[173] = 16'h0000;
+    lut[174] = 16'h0000;
+    lut[175] = 16'h0000;
+    lut[176] = 16'h0000;
+    lut[177] = 16'h0000;
+    lut[178] = 16'h0000;
+    lut[179] = 16'h0000;
+    lut[180] = 16'h0000;
+    lut[181] = 16'h0000;
+    lut[182] = 16'h0000;
+    lut[183] = 16'h0000;
+    lut[184] = 16'h0000;
+    lut[185] = 16'h0000;
+    lut[186] = 16'h0000;
+    lut[187] = 16'h0000;
+    lut[188] = 16'h0000;
+    lut[189] = 16'h0000;
+    lut[190] = 16'h0000;
+    lut[191] = 16'h0000;
+    lut[192] = 16'h0000;
+    lut[193] = 16'h0000;
+    lut[194] = 16'h0000;
+    lut[195] = 16'h0000;
+    lut[196] = 16'h0000;
+    lut[197] = 16'h0000;
+    lut[198] = 16'h0000;
+    lut[199] = 16'h0000;
+    lut[200] = 16'h0000;
+    lut[201] = 16'h0000;
+    lut[202] = 16'h0000;
+    lut[203] = 16'h0000;
+    lut[204] = 16'h0000;
+    lut[205] = 16'h0000;
+    lut[206] = 16'h0000;
+    lut[207] = 16'h0000;
+    lut[208] = 16'h0000;
+    lut[209] = 16'h0000;
+    lut[210] = 16'h0000;
+    lut[211] = 16'h0000;
+    lut[212] = 16'h0000;
+    lut[213] = 16'h0000;
+    lut[214] = 16'h0000;
+    lut[215] = 16'h0000;
+    lut[216] = 16'h0000;
+    lut[217] = 16'h0000;
+    lut[218] = 16'h0000;
+    lut[219] = 16'h0000;
+    lut[220] = 16'h0000;
+    lut[221] = 16'h0000;
+    lut[222] = 16'h0000;
+    lut[223] = 16'h0000;
+    lut[224] = 16'h0000;
+    lut[225] = 16'h0000;
+    lut[226] = 16'h0000;
+    lut[227] = 16'h0000;
+    lut[228] = 16'h0000;
+    lut[229] = 16'h0000;
+    lut[230] = 16'h0000;
+    lut[231] = 16'h0000;
+    lut[232] = 16'h0000;
+    lut[233] = 16'h0000;
+    lut[234] = 16'h0000;
+    lut[235] = 16'h0000;
+    lut[236] = 16'h0000;
+    lut[237] = 16'h0000;
+    lut[238] = 16'h0000;
+    lut[239] = 16'h0000;
+    lut[240] = 16'h0000;
+    lut[241] = 16'h0000;
+    lut[242] = 16'h0000;
+    lut[243] = 16'h0000;
+    lut[244] = 16'h0000;
+    lut[245] = 16'h0000;
+    lut[246] = 16'h0000;
+    lut[247] = 16'h0000;
+    lut[248] = 16'h0000;
+    lut[249] = 16'h0000;
+    lut[250] = 16'h0000;
+    lut[251] = 16'h0000;
+    lut[252] = 16'h0000;
+    lut[253] = 16'h0000;
+    lut[254] = 16'h0000;
+    lut[255] = 16'h0000;
+    lut[256] = 16'h0000;
+    lut[257] = 16'h0000;
+    lut[258] = 16'h0000;
+    lut[259] = 16'h0000;
+    lut[260] = 16'h0000;
+    lut[261] = 16'h0000;
+    lut[262] = 16'h0000;
+    lut[263] = 16'h0000;
+    lut[264] = 16'h0000;
+    lut[265] = 16'h0000;
+    lut[266] = 16'h0000;
+    lut[267] = 16'h0000;
+    lut[268] = 16'h0000;
+    lut[269] = 16'h0000;
+    lut[270] = 16'h0000;
+    lut[271] = 16'h0000;
+    lut[272] = 16'h0000;
+    lut[273] = 16'h0000;
+    lut[274] = 16'h0000;
+    lut[275] = 16'h0000;
+    lut[276] = 16'h0000;
+    lut[277] = 16'h0000;
+    lut[278] = 16'h0000;
+    lut[279] = 16'h0000;
+    lut[280] = 16'h0000;
+    lut[281] = 16'h0000;
+    lut[282] = 16'h0000;
+    lut[283] = 16'h0000;
+    lut[284] = 16'h0000;
+    lut[285] = 16'h0000;
+    lut[286] = 16'h0000;
+    lut[287] = 16'h0000;
+    lut[288] = 16'h0000;
+    lut[289] = 16'h0000;
+    lut[290] = 16'h0000;
+    lut[291] = 16'h0000;
+    lut[292] = 16'h0000;
+    lut[293] = 16'h0000;
+    lut[294] = 16'h0000;
+    lut[295] = 16'h0000;
+    lut[296] = 16'h0000;
+    lut[297] = 16'h0000;
+    lut[298] = 16'h0000;
+    lut[299] = 16'h0000;
+    lut[300] = 16'h0000;
+    lut[301] = 16'h0000;
+    lut[302] = 16'h0000;
+    lut[303] = 16'h0000;
+    lut[304] = 16'h0000;
+    lut[305] = 16'h0000;
+    lut[306] = 16'h0000;
+    lut[307] = 16'h0000;
+    lut[308] = 16'h0000;
+    lut[309] = 16'h0000;
+    lut[310] = 16'h0000;
+    lut[311] = 16'h0000;
+    lut[312] = 16'h0000;
+    lut[313] = 16'h0000;
+    lut[314] = 16'h0000;
+    lut[315] = 16'h0000;
+    lut[316] = 16'h0000;
+    lut[317] = 16'h0000;
+    lut[318] = 16'h0000;
+    lut[319] = 16'h0000;
+    lut[320] = 16'h0000;
+    lut[321] = 16'h0000;
+    lut[322] = 16'h0000;
+    lut[323] = 16'h0000;
+    lut[324] = 16'h0000;
+    lut[325] = 16'h0000;
+    lut[326] = 16'h0000;
+    lut[327] = 16'h0000;
+    lut[328] = 16'h0000;
+    lut[329] = 16'h0000;
+    lut[330] = 16'h0000;
+    lut[331] = 16'h0000;
+    lut[332] = 16'h0000;
+    lut[333] = 16'h0000;
+    lut[334] = 16'h0000;
+    lut[335] = 16'h0000;
+    lut[336] = 16'h0000;
+    lut[337] = 16'h0000;
+    lut[338] = 16'h0000;
+    lut[339] = 16'h0000;
+    lut[340] = 16'h0000;
+    lut[341] = 16'h0000;
+    lut[342] = 16'h0000;
+    lut[343] = 16'h0000;
+    lut[344] = 16'h0000;
+    lut[345] = 16'h0000;
+    lut[346] = 16'h0000;
+    lut[347] = 16'h0000;
+    lut[348] = 16'h0000;
+    lut[349] = 16'h0000;
+    lut[350] = 16'h0000;
+    lut[351] = 16'h0000;
+    lut[352] = 16'h0000;
+    lut[353] = 16'h0000;
+    lut[354] = 16'h0000;
+    lut[355] = 16'h0000;
+    lut[356] = 16'h0000;
+    lut[357] = 16'h0000;
+    lut[358] = 16'h0000;
+    lut[359] = 16'h0000;
+    lut[360] = 16'h0000;
+    lut[361] = 16'h0000;
+    lut[362] = 16'h0000;
+    lut[363] = 16'h0000;
+    lut[364] = 16'h0000;
+    lut[365] = 16'h0000;
+    lut[366] = 16'h0000;
+    lut[367] = 16'h0000;
+    lut[368] = 16'h0000;
+    lut[369] = 16'h0000;
+    lut[370] = 16'h0000;
+    lut[371] = 16'h0000;
+    lut[372] = 16'h0000;
+    lut[373] = 16'h0000;
+    lut[374] = 16'h0000;
+    lut[375] = 16'h0000;
+    lut[376] = 16'h0000;
+    lut[377] = 16'h0000;
+    lut[378] = 16'h0000;
+    lut[379] = 16'h0000;
+    lut[380] = 16'h0000;
+    lut[381] = 16'h0000;
+    lut[382] = 16'h0000;
+    lut[383] = 16'h0000;
+    lut[384] = 16'h0000;
+    lut[385] = 16'h0000;
+    lut[386] = 16'h0000;
+    lut[387] = 16'h0000;
+    lut[388] = 16'h0000;
+    lut[389] = 16'h0000;
+    lut[390] = 16'h0000;
+    lut[391] = 16'h0000;
+    lut[392] = 16'h0000;
+    lut[393] = 16'h0000;
+    lut[394] = 16'h0000;
+    lut[395] = 16'h0000;
+    lut[396] = 16'h0000;
+    lut[397] = 16'h0000;
+    lut[398] = 16'h0000;
+    lut[399] = 16'h0000;
+    lut[400] = 16'h0000;
+    lut[401] = 16'h0000;
+    lut[402] = 16'h0000;
+    lut[403] = 16'h0000;
+    lut[404] = 16'h0000;
+    lut[405] = 16'h0000;
+    lut[406] = 16'h0000;
+    lut[407] = 16'h0000;
+    lut[408] = 16'h0000;
+    lut[409] = 16'h0000;
+    lut[410] = 16'h0000;
+    lut[411] = 16'h0000;
+    lut[412] = 16'h0000;
+    lut[413] = 16'h0000;
+    lut[414] = 16'h0000;
+    lut[415] = 16'h0000;
+    lut[416] = 16'h0000;
+    lut[417] = 16'h0000;
+    lut[418] = 16'h0000;
+    lut[419] = 16'h0000;
+    lut[420] = 16'h0000;
+    lut[421] = 16'h0000;
+    lut[422] = 16'h0000;
+    lut[423] = 16'h0000;
+    lut[424] = 16'h0000;
+    lut[425] = 16'h0000;
+    lut[426] = 16'h0000;
+    lut[427] = 16'h0000;
+    lut[428] = 16'h0000;
+    lut[429] = 16'h0000;
+    lut[430] = 16'h0000;
+    lut[431] = 16'h0000;
+    lut[432] = 16'h0000;
+    lut[433] = 16'h0000;
+    lut[434] = 16'h0000;
+    lut[435] = 16'h0000;
+    lut[436] = 16'h0000;
+    lut[437] = 16'h0000;
+    lut[438] = 16'h0000;
+    lut[439] = 16'h0000;
+    lut[440] = 16'h0000;
+    lut[441] = 16'h0000;
+    lut[442] = 16'h0000;
+    lut[443] = 16'h0000;
+    lut[444] = 16'h0000;
+    lut[445] = 16'h0000;
+    lut[446] = 16'h0000;
+    lut[447] = 16'h0000;
+    lut[448] = 16'h0000;
+    lut[449] = 16'h0000;
+    lut[450] = 16'h0000;
+    lut[451] = 16'h0000;
+    lut[452] = 16'h0000;
+    lut[453] = 16'h0000;
+    lut[454] = 16'h0000;
+    lut[455] = 16'h0000;
+    lut[456] = 16'h0000;
+    lut[457] = 16'h0000;
+    lut[458] = 16'h0000;
+    lut[459] = 16'h0000;
+    lut[460] = 16'h0000;
+    lut[461] = 16'h0000;
+    lut[462] = 16'h0000;
+    lut[463] = 16'h0000;
+    lut[464] = 16'h0000;
+    lut[465] = 16'h0000;
+    lut[466] = 16'h0000;
+    lut[467] = 16'h0000;
+    lut[468] = 16'h0000;
+    lut[469] = 16'h0000;
+    lut[470] = 16'h0000;
+    lut[471] = 16'h0000;
+    lut[472] = 16'h0000;
+    lut[473] = 16'h0000;
+    lut[474] = 16'h0000;
+    lut[475] = 16'h0000;
+    lut[476] = 16'h0000;
+    lut[477] = 16'h0000;
+    lut[478] = 16'h0000;
+    lut[479] = 16'h0000;
+    lut[480] = 16'h0000;
+    lut[481] = 16'h0000;
+    lut[482] = 16'h0000;
+    lut[483] = 16'h0000;
+    lut[484] = 16'h0000;
+    lut[485] = 16'h0000;
+    lut[486] = 16'h0000;
+    lut[487] = 16'h0000;
+    lut[488] = 16'h0000;
+    lut[489] = 16'h0000;
+    lut[490] = 16'h0000;
+    lut[491] = 16'h0000;
+    lut[492] = 16'h0000;
+    lut[493] = 16'h0000;
+    lut[494] = 16'h0000;
+    lut[495] = 16'h0000;
+    lut[496] = 16'h0000;
+    lut[497] = 16'h0000;
+    lut[498] = 16'h0000;
+    lut[499] = 16'h0000;
+    lut[500] = 16'h0000;
+    lut[501] = 16'h0000;
+    lut[502] = 16'h0000;
+    lut[503] = 16'h0000;
+    lut[504] = 16'h0000;
+    lut[505] = 16'h0000;
+    lut[506] = 16'h0000;
+    lut[507] = 16'h0000;
+    lut[508] = 16'h0000;
+    lut[509] = 16'h0000;
+    lut[510] = 16'h0000;
+    lut[511] = 16'h0000;
+  end
+  always @(posedge clk) begin
+    if (wr__en)
+      lut[wr__addr] <= write__data[45:30];
+  end
+  reg [15:0] _1_;
+  always @(posedge clk) begin
+    if (read__en) begin
+      _1_ <= lut[read__addr];
+    end
+  end
+  assign \$signature__data$16  = _1_;
+  assign \$signature__addr  = read__addr;
+  assign \$signature__en  = read__en;
+  assign write__addr = wr__addr;
+  assign write__en = wr__en;
+  assign \$signature__addr$12  = read__addr;
+  assign \$signature__en$13  = read__en;
+  assign \wr__addr$14  = wr__addr;
+  assign \wr__en$15  = wr__en;
+  assign \wr__data$17  = write__data[45:30];
+  assign \read__data.x  = read__data[14:0];
+  assign \read__data.y  = read__data[29:15];
+  assign \read__data.theta  = read__data[45:30];
+  assign \$signature__data.x  = \$signature__data [14:0];
+  assign \$signature__data.y  = \$signature__data [29:15];
+  assign \wr__data.x  = wr__data[14:0];
+  assign \wr__data.y  = wr__data[29:15];
+  assign \write__data.x  = write__data[14:0];
+  assign \write__data.y  = write__data[29:15];
+  assign \write__data.theta  = write__data[45:30];
+  assign \$signature__data$16.theta  = \$signature__data$16 ;
+  assign \wr__data$17.theta  = write__data[45:30];
+  assign wr__data[29:15] = write__data[29:15];
+  assign wr__data[14:0] = write__data[14:0];
+  assign read__data[45:30] = \$signature__data$16 ;
+  assign read__data[29:15] = \$signature__data [29:15];
+  assign read__data[14:0] = \$signature__data [14:0];
+endmodule
+
+(* generator = "Amaranth" *)
+module \rrt_axi.system.map0 (rst, \port$2270$0 , \port$2274$0 , \port$3712$0 , \port$3716$0 , port0__data, port1__data, rd__en, \rd__en$8 , clk);
+  input rst;
+  wire rst;
+  input [6:0] \port$2270$0 ;
+  wire [6:0] \port$2270$0 ;
+  input [6:0] \port$2274$0 ;
+  wire [6:0] \port$2274$0 ;
+  input [6:0] \port$3712$0 ;
+  wire [6:0] \port$3712$0 ;
+  input [6:0] \port$3716$0 ;
+  wire [6:0] \port$3716$0 ;
   output port0__data;
   wire port0__data;
   output port1__data;
@@ -66573,36 +69005,36 @@ module \rrt_axi.system.map0 (rst, \port$2267$0 , \port$2271$0 , \port$3706$0 , \
   reg [0:0] _1_;
   always @(posedge clk) begin
     if (rd__en) begin
-      _0_ <= mem[{ \port$2271$0 , \port$2267$0  }];
+      _0_ <= mem[{ \port$2274$0 , \port$2270$0  }];
     end
     if (\rd__en$8 ) begin
-      _1_ <= mem[{ \port$3710$0 , \port$3706$0  }];
+      _1_ <= mem[{ \port$3716$0 , \port$3712$0  }];
     end
   end
   assign port0__data = _0_;
   assign port1__data = _1_;
-  assign rd__addr = { \port$2271$0 , \port$2267$0  };
-  assign port0__addr = { \port$2271$0 , \port$2267$0  };
+  assign rd__addr = { \port$2274$0 , \port$2270$0  };
+  assign port0__addr = { \port$2274$0 , \port$2270$0  };
   assign port0__en = rd__en;
   assign rd__data = port0__data;
-  assign \rd__addr$6  = { \port$3710$0 , \port$3706$0  };
-  assign port1__addr = { \port$3710$0 , \port$3706$0  };
+  assign \rd__addr$6  = { \port$3716$0 , \port$3712$0  };
+  assign port1__addr = { \port$3716$0 , \port$3712$0  };
   assign port1__en = \rd__en$8 ;
   assign \rd__data$11  = port1__data;
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.map1 (rst, \port$5145$0 , \port$5149$0 , \port$6584$0 , \port$6588$0 , port0__data, port1__data, rd__en, \rd__en$8 , clk);
+module \rrt_axi.system.map1 (rst, \port$5154$0 , \port$5158$0 , \port$6596$0 , \port$6600$0 , port0__data, port1__data, rd__en, \rd__en$8 , clk);
   input rst;
   wire rst;
-  input [6:0] \port$5145$0 ;
-  wire [6:0] \port$5145$0 ;
-  input [6:0] \port$5149$0 ;
-  wire [6:0] \port$5149$0 ;
-  input [6:0] \port$6584$0 ;
-  wire [6:0] \port$6584$0 ;
-  input [6:0] \port$6588$0 ;
-  wire [6:0] \port$6588$0 ;
+  input [6:0] \port$5154$0 ;
+  wire [6:0] \port$5154$0 ;
+  input [6:0] \port$5158$0 ;
+  wire [6:0] \port$5158$0 ;
+  input [6:0] \port$6596$0 ;
+  wire [6:0] \port$6596$0 ;
+  input [6:0] \port$6600$0 ;
+  wire [6:0] \port$6600$0 ;
   output port0__data;
   wire port0__data;
   output port1__data;
@@ -83012,20 +85444,20 @@ module \rrt_axi.system.map1 (rst, \port$5145$0 , \port$5149$0 , \port$6584$0 , \
   reg [0:0] _1_;
   always @(posedge clk) begin
     if (rd__en) begin
-      _0_ <= mem[{ \port$5149$0 , \port$5145$0  }];
+      _0_ <= mem[{ \port$5158$0 , \port$5154$0  }];
     end
     if (\rd__en$8 ) begin
-      _1_ <= mem[{ \port$6588$0 , \port$6584$0  }];
+      _1_ <= mem[{ \port$6600$0 , \port$6596$0  }];
     end
   end
   assign port0__data = _0_;
   assign port1__data = _1_;
-  assign rd__addr = { \port$5149$0 , \port$5145$0  };
-  assign port0__addr = { \port$5149$0 , \port$5145$0  };
+  assign rd__addr = { \port$5158$0 , \port$5154$0  };
+  assign port0__addr = { \port$5158$0 , \port$5154$0  };
   assign port0__en = rd__en;
   assign rd__data = port0__data;
-  assign \rd__addr$6  = { \port$6588$0 , \port$6584$0  };
-  assign port1__addr = { \port$6588$0 , \port$6584$0  };
+  assign \rd__addr$6  = { \port$6600$0 , \port$6596$0  };
+  assign port1__addr = { \port$6600$0 , \port$6596$0  };
   assign port1__en = \rd__en$8 ;
   assign \rd__data$11  = port1__data;
 endmodule

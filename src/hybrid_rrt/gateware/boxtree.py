@@ -4,8 +4,11 @@
 Memories (``amaranth.lib.memory``):
 
 * ``node_mem`` (``capacity`` words): a node's position (``coord_bits`` per axis, unsigned: nodes
-  always lie inside the map) and its angles;
-* ``next_mem`` (``capacity`` words): the next node in the same box (a valid bit and an index);
+  always lie inside the map) in block RAM and its angles in LUT RAM (a
+  :class:`~.splitmem.SplitMemory`: a 2-D differential core at the N = 64 tree size keeps its
+  positions in one RAMB18);
+* ``next_mem`` (``capacity`` words, LUT RAM): the next node in the same box (a valid bit and an
+  index);
 * ``head_mem`` (one word per box of the finest grid): the newest node of each box, tagged with
   the grid level it was written at, so a rebuild at a finer level needs no clearing (entries of
   other levels read as empty). Coarser levels address a subset of the finest layout.
@@ -48,6 +51,7 @@ from ..checks import check_int
 from ..model.core import MAX_CAPACITY
 from ..model.nearest import BoxGrid
 from .records import bits_for, position_layout, state_layout
+from .splitmem import DISTRIBUTED, SplitMemory
 
 __all__ = ["BoxTreeUnit"]
 
@@ -151,13 +155,20 @@ class BoxTreeUnit(wiring.Component):
         word = self.word_layout
         ptr = data.StructLayout({"idx": unsigned(idx_bits), "valid": unsigned(1)})
         head = data.StructLayout({"ptr": ptr, "tag": unsigned(tag_bits)})
-        m.submodules.node_mem = node_mem = Memory(shape=word, depth=self._capacity, init=[])
-        m.submodules.next_mem = next_mem = Memory(shape=ptr, depth=self._capacity, init=[])
+        # Positions in block RAM, angles and links in LUT RAM: the 2-D node word's 30 position
+        # bits fit one RAMB18 (positions and angle together, 46 bits, needed a RAMB36), the
+        # heads take the core's second RAMB18. Measured on the N = 64 core (Yosys): 1 RAMB18 +
+        # 1 RAMB36 and 3,158 LUT before, 2 RAMB18 and 3,289 LUT now; heads in LUT RAM as well
+        # would be 1 RAMB18 and 3,403 LUT, and LUTs are the scarcer resource.
+        m.submodules.node_mem = node_mem = SplitMemory(word, self._capacity,
+                                                       distributed=kin.angle_fields)
+        m.submodules.next_mem = next_mem = Memory(shape=ptr, depth=self._capacity, init=[],
+                                                  attrs=DISTRIBUTED)
         m.submodules.head_mem = head_mem = Memory(shape=head, depth=n_boxes, init=[])
-        node_rd = node_mem.read_port()
+        node_rd = node_mem.read
         next_rd = next_mem.read_port()
         head_rd = head_mem.read_port()
-        node_wr = node_mem.write_port()
+        node_wr = node_mem.write
         next_wr = next_mem.write_port()
         head_wr = head_mem.write_port()
 
