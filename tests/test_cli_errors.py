@@ -163,6 +163,16 @@ CATALOGUE = [
     ("bench-soak-depth-small", ["bench", "soak", "--depth", "8"], "argument --depth"),
     ("bench-soak-unknown-sim", ["bench", "soak", "--sim", "xsim"], "argument --sim"),
     ("bench-soak-out-is-file", ["bench", "soak", "--out", "{tmp}/afile"], "is not a folder"),
+    # bench soak-axi
+    ("bench-soak-axi-transactions-zero", ["bench", "soak-axi", "--transactions", "0"],
+     "argument --transactions"),
+    ("bench-soak-axi-transactions-huge", ["bench", "soak-axi", "--transactions", "1000000000"],
+     "'1000000000'"),
+    ("bench-soak-axi-pause-256", ["bench", "soak-axi", "--pause", "256"], "argument --pause"),
+    ("bench-soak-axi-seed-negative", ["bench", "soak-axi", "--seed", "-1"], "argument --seed"),
+    ("bench-soak-axi-unknown-sim", ["bench", "soak-axi", "--sim", "xsim"], "argument --sim"),
+    ("bench-soak-axi-out-is-file", ["bench", "soak-axi", "--out", "{tmp}/afile"],
+     "is not a folder"),
     # bench ompl
     ("bench-ompl-nodes-one", ["bench", "ompl", "--nodes", "1"], "argument --nodes"),
     ("bench-ompl-unknown-kinematics", ["bench", "ompl", "--kinematics", "boat"], "'boat'"),
@@ -244,6 +254,7 @@ def workdir(tmp_path, monkeypatch):
     import hybrid_rrt.bench.core
     import hybrid_rrt.bench.ompl_baseline
     import hybrid_rrt.bench.soak
+    import hybrid_rrt.bench.soak_axi
     import hybrid_rrt.bench.sweep
     import hybrid_rrt.cli.explore
     import hybrid_rrt.cli.generate
@@ -258,6 +269,7 @@ def workdir(tmp_path, monkeypatch):
                       (hybrid_rrt.bench.core, "core_cycles"),
                       (hybrid_rrt.bench.sweep, "sweep"),
                       (hybrid_rrt.bench.soak, "soak"),
+                      (hybrid_rrt.bench.soak_axi, "soak_axi"),
                       (hybrid_rrt.bench.ompl_baseline, "run"),
                       (hybrid_rrt.plot, "draw_map"),
                       (hybrid_rrt.zedboard, "write_tree")):
@@ -277,7 +289,7 @@ def test_catalogue_is_large_and_covers_every_command():
     for name in cli.COMMANDS:
         if name != "bench":
             assert (name,) in commands, name
-    for name in ("core", "ompl", "sweep", "networks", "paper-table", "soak"):
+    for name in ("core", "ompl", "sweep", "networks", "paper-table", "soak", "soak-axi"):
         assert ("bench", name) in commands, name
 
 
@@ -433,8 +445,14 @@ def test_every_option_and_command_has_help():
 def test_top_level_help_lists_every_bench_command(capsys):
     assert main(["--help"]) == 0
     text = capsys.readouterr().out
-    bench = next(line for line in text.splitlines() if line.strip().startswith("bench"))
-    for name in ("core", "ompl", "sweep", "networks", "paper-table", "soak"):
+    lines = text.splitlines()
+    at = next(i for i, line in enumerate(lines) if line.strip().startswith("bench"))
+    bench = lines[at]                           # argparse wraps it: add the continuation lines
+    for line in lines[at + 1:]:
+        if not line.startswith(" " * 10):
+            break
+        bench += " " + line.strip()
+    for name in ("core", "ompl", "sweep", "networks", "paper-table", "soak", "soak-axi"):
         assert name in bench, name
     for name in cli.COMMANDS:
         assert f"    {name}" in text

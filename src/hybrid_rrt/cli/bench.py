@@ -20,6 +20,7 @@ BENCH_COMMANDS = {
     "networks": "each architecture at N = 1, 4, 16, 32, 64 on one map",
     "paper-table": "the paper's table: 3 maps x 3 robots x N x archs",
     "soak": "10^6 records through each write network: 0 lost, duplicated, reordered",
+    "soak-axi": "10^5 random AXI4-Lite accesses, every response checked against the model",
 }
 
 
@@ -74,6 +75,18 @@ SOAK_INPUTS = _type(_soak_inputs, "input count")
 SOAK_RECORDS = _type(_soak_records, "record count")
 SOAK_STALL = _type(_soak_stall, "stall rate")
 SOAK_DEPTH = _type(_soak_depth, "roadmap depth")
+
+
+def _axi_transactions(text):
+    return _int_between(text, 1, 100_000_000, " (bus accesses)")
+
+
+def _axi_pause(text):
+    return _int_between(text, 0, 255, " (cycles in 256 that start a pause on each channel)")
+
+
+AXI_TRANSACTIONS = _type(_axi_transactions, "transaction count")
+AXI_PAUSE = _type(_axi_pause, "pause rate")
 
 
 def register(sub):
@@ -148,6 +161,28 @@ def register(sub):
                    help="also write the result as JSON into this folder")
     k.add_argument("--json", action="store_true", help="print one JSON object")
     k.set_defaults(func=run_soak)
+
+    a = bsub.add_parser(
+        "soak-axi", help=BENCH_COMMANDS["soak-axi"],
+        description="Random AXI4-Lite traffic from cocotbext-axi's AxiLiteMaster against the "
+                    "accelerator's slave (the tests' design: 4 cores, depth 200) in the "
+                    "simulator: reads and writes mixed, unmapped, misaligned and partial "
+                    "accesses, runs started and soft resets so configuration writes are "
+                    "refused, pause generators (idle and backpressure) on all five channels; "
+                    "every response and read value checked against a register model, a "
+                    "watchdog on every access. Exit status 1 on any mismatch.")
+    a.add_argument("--transactions", type=AXI_TRANSACTIONS, default=100_000,
+                   help="bus accesses (default: %(default)s)")
+    a.add_argument("--pause", type=AXI_PAUSE, default=48,
+                   help="in how many cycles of 256 a pause of 1-8 cycles starts on each "
+                        "channel, 0 to 255 (default: %(default)s)")
+    a.add_argument("--seed", type=NONNEG, default=1, help="stimulus seed (default: 1)")
+    a.add_argument("--sim", choices=("verilator", "icarus"), default="verilator",
+                   help="simulator (default: %(default)s)")
+    a.add_argument("--out", metavar="DIR", type=OUTPUT_FOLDER,
+                   help="also write the result as JSON into this folder")
+    a.add_argument("--json", action="store_true", help="print one JSON object")
+    a.set_defaults(func=run_soak_axi)
 
     for name in ("sweep", "networks", "paper-table"):
         s = bsub.add_parser(name, help=BENCH_COMMANDS[name])
@@ -311,6 +346,33 @@ def run_soak(args):
                   f"{r['records_per_second']} records/s in {r['run_seconds']} s "
                   f"(build {r['build_seconds']} s)")
         print(f"{'all exact' if out['ok'] else 'FAILED'} in {out['wall_seconds']} s")
+    return 0 if out["ok"] else 1
+
+
+def run_soak_axi(args):
+    from ..bench.soak_axi import soak_axi
+    check_simulator(args.sim)
+    t0 = time.perf_counter()
+    with progress(f"soak-axi: {args.transactions} AXI4-Lite accesses in {args.sim}"):
+        out = soak_axi(transactions=args.transactions, seed=args.seed, sim=args.sim,
+                       pause=args.pause)
+    out["wall_seconds"] = round(time.perf_counter() - t0, 1)
+    if args.out:
+        os.makedirs(args.out, exist_ok=True)
+        with open(os.path.join(args.out, f"soak-axi-{args.sim}.json"), "w") as f:
+            json.dump(out, f, indent=1)
+    if args.json:
+        print_json(out)
+    else:
+        print(f"{out['transactions']} accesses ({out['reads']} reads, {out['writes']} writes; "
+              f"{out['slverr']} SLVERR, {out['refused']} refused while busy, "
+              f"{out['unmapped']} unmapped, {out['misaligned']} misaligned; {out['runs']} runs, "
+              f"{out['soft_resets']} soft resets) in {out['cycles']} cycles: "
+              f"{out['mismatches']} mismatches; {out['transactions_per_second']} accesses/s "
+              f"in {out['run_seconds']} s (build {out['build_seconds']} s)")
+        for e in out["examples"]:
+            print(f"  {e}")
+        print(f"{'all as modelled' if out['ok'] else 'FAILED'} in {out['wall_seconds']} s")
     return 0 if out["ok"] else 1
 
 
