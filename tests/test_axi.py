@@ -214,3 +214,35 @@ def test_axi_slave_in_both_simulators():
         assert min(cycles[simulator]) > 0, simulator
     assert cycles["verilator"] == cycles["icarus"], \
         f"Verilator and Icarus disagree on the cycle counts: {cycles}"
+
+
+@pytest.mark.sim
+def test_axi_random_traffic_against_the_model():
+    """2,000 random accesses (hybrid_rrt.sim.tb_axi_traffic: mixed reads and writes, unmapped,
+    misaligned, partial, refused while busy, pause generators on all five channels, a watchdog
+    on every access) in Verilator and in Icarus, every response checked against the register
+    model: no mismatch, and every kind of access present. Then, in Verilator, two wrong models
+    (no refusal expected; misaligned expected to be SLVERR) must each report mismatches, so the
+    comparison is shown to fail when the model and the slave disagree, and a watchdog too short
+    for the pauses must fail the run, so the hang check is shown to fire."""
+    from hybrid_rrt.bench.soak_axi import BUILTIN as AXI_BUILTIN
+    from hybrid_rrt.bench.soak_axi import soak_axi
+    assert AXI_BUILTIN == BUILTIN
+    for simulator in sim.SIMULATORS:
+        sim.require(simulator)
+    for simulator in sim.SIMULATORS:
+        out = soak_axi(transactions=2000, seed=7, sim=simulator, opt="fast-build")
+        assert out["transactions"] == 2000 and out["reads"] + out["writes"] == 2000, simulator
+        assert out["mismatches"] == 0, (simulator, out["examples"])
+        assert out["ok"], simulator
+        for kind in ("refused", "misaligned", "unmapped", "runs", "soft_resets", "slverr"):
+            assert out[kind] > 0, (simulator, kind)
+    for mutant in ("refusal", "misaligned"):
+        out = soak_axi(transactions=500, seed=7, sim="verilator", mutant=mutant,
+                       opt="fast-build")
+        assert out["mismatches"] > 0 and not out["ok"], mutant
+    # the watchdog can fire: with 2 cycles allowed per access and every channel paused most
+    # of the time, an access takes longer and the cocotb test fails
+    with pytest.raises(sim.SimulationFailed):
+        soak_axi(transactions=200, seed=7, sim="verilator", pause=250, tx_timeout_cycles=2,
+                 opt="fast-build")

@@ -25,10 +25,11 @@ def axi_design():
 
 
 def soak_axi(*, transactions, seed, sim, pause=48, mutant="", opt="fast-run",
-             timeout_s=None):
+             timeout_s=None, tx_timeout_cycles=5_000):
     """Run ``transactions`` random accesses in ``sim``; returns the testbench's counts plus
     ``ok`` (no mismatch), wall times and ``transactions_per_second`` (over the run's wall time,
-    simulator start-up included)."""
+    simulator start-up included). ``tx_timeout_cycles``: the watchdog's limit per access (a
+    hang fails the cocotb test: :class:`~hybrid_rrt.sim.SimulationFailed`)."""
     from .. import sim as simmod
     t0 = time.perf_counter()
     dut = axi_design()
@@ -39,7 +40,7 @@ def soak_axi(*, transactions, seed, sim, pause=48, mutant="", opt="fast-run",
                      args={"regs": dut.regs.as_dict(), "info": dut.info_words(),
                            "builtin": BUILTIN.to_dict(), "target_builtin": TARGET,
                            "transactions": transactions, "seed": seed, "pause": pause,
-                           "mutant": mutant})
+                           "mutant": mutant, "tx_timeout_cycles": tx_timeout_cycles})
     t2 = time.perf_counter()
     out = dict(res.output)
     out.update(ok=out["mismatches"] == 0 and out["transactions"] == transactions,

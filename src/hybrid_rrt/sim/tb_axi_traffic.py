@@ -47,13 +47,14 @@ SLVERR for every misaligned address): a wrong model, to show that the comparison
 
 Output: ``transactions``, ``reads``, ``writes``, ``slverr``, ``refused`` (writes refused while
 busy), ``misaligned``, ``unmapped``, ``ambiguous``, ``runs`` (START writes that found the
-accelerator idle), ``soft_resets``, ``cycles``, ``mismatches`` and ``examples`` (the first 10).
+accelerator idle), ``soft_resets``, ``cycles``, ``mismatches``, ``examples`` (the first 10) and
+``hang`` (the watchdog fired: the test then fails, after writing the output).
 """
 
 import random
 
 import cocotb
-from cocotb.triggers import ClockCycles, RisingEdge, with_timeout
+from cocotb.triggers import ClockCycles, RisingEdge, SimTimeoutError, with_timeout
 
 from ..gateware.axi import (
     CFG_BASE,
@@ -411,6 +412,12 @@ async def random_traffic(dut):
                           "mismatches")}
     out["examples"] = []
     limit = max(100_000, 400 * b.args["transactions"]) * 10
-    await with_timeout(b.traffic(out), limit, "ns")
-    out["cycles"] = b.cycle
-    tb_output(**out)
+    out["hang"] = False
+    try:
+        await with_timeout(b.traffic(out), limit, "ns")
+    except SimTimeoutError:
+        out["hang"] = True                  # the watchdog: report, then fail the test
+        raise
+    finally:
+        out["cycles"] = b.cycle
+        tb_output(**out)
