@@ -10,6 +10,7 @@ import functools
 import os
 
 from .grid import MapError
+from .io import load_array, load_ros_map
 
 __all__ = ["BUILTIN_NAMES", "BUILTIN_FAMILIES", "builtin_map", "describe_builtin"]
 
@@ -26,7 +27,6 @@ BUILTIN_NAMES = BUILTIN_FAMILIES + tuple(f"{f}-{d}" for f in BUILTIN_FAMILIES
 
 @functools.lru_cache(maxsize=None)
 def _load(family, dims):
-    from .io import load_array, load_ros_map
     if dims == 2:
         grid = load_ros_map(os.path.join(_DATA, family + ".yaml"))
         return grid.with_name(family)

@@ -16,10 +16,12 @@ anything outside the grid is a collision. :attr:`OccupancyGrid.bram` gives the c
 
 import math
 import numbers
+import os
 
 import numpy as np
 
 from ..checks import check_int
+from ..util import pow2_ceil
 
 __all__ = ["MapError", "OccupancyGrid", "pow2_ceil"]
 
@@ -35,10 +37,6 @@ RAMB36_BITS = 32 * 1024
 
 class MapError(ValueError):
     """A map, map file or map-related argument is invalid. The message is one line."""
-
-
-def pow2_ceil(n):
-    return 1 << max(0, int(n - 1).bit_length())
 
 
 def _as_float(value, what):
@@ -295,9 +293,26 @@ class OccupancyGrid:
 
     # -- persistence ----------------------------------------------------------------------------
     def save(self, path):
-        """Save as a map_server pair (``.yaml`` + ``.pgm``, 2-D) or a ``.npy`` array (3-D)."""
-        from .io import save_map
-        return save_map(self, path)
+        """Save as a map_server pair (``.yaml`` + ``.pgm``, 2-D) or a ``.npy`` array (3-D);
+        returns the path written (the ``.yaml`` of a pair)."""
+        path = os.fspath(path)
+        if self.ndim == 3 or path.endswith(".npy"):
+            if not path.endswith(".npy"):
+                raise MapError("A 3-D map is saved as .npy")
+            np.save(path, self.blocked)
+            return path
+        if not path.endswith((".yaml", ".yml")):
+            raise MapError("A 2-D map is saved as a map_server .yaml (with a .pgm beside it)")
+        from PIL import Image
+        pgm = os.path.splitext(path)[0] + ".pgm"
+        img = np.where(self.blocked[::-1], 0, 254).astype(np.uint8)
+        Image.fromarray(img, mode="L").save(pgm)
+        ox, oy = self.origin
+        with open(path, "w", encoding="utf-8") as f:
+            f.write(f"image: {os.path.basename(pgm)}\nmode: trinary\n"
+                    f"resolution: {self.resolution!r}\norigin: [{ox!r}, {oy!r}, 0.0]\n"
+                    f"negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n")
+        return path
 
     def __getstate__(self):
         return {"blocked": np.array(self._blocked), "resolution": self._resolution,

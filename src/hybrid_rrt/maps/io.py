@@ -22,7 +22,7 @@ import numpy as np
 
 from .grid import MapError, OccupancyGrid
 
-__all__ = ["load_map", "load_ros_map", "load_image", "load_array", "save_map",
+__all__ = ["load_ros_map", "load_image", "load_array", "save_map",
            "interpret_pixels"]
 
 _MODES = ("trinary", "scale", "raw")
@@ -170,53 +170,6 @@ def load_array(path_or_array, *, resolution=1.0, origin=None, name=None):
     return OccupancyGrid(arr, resolution=resolution, origin=origin, name=name)
 
 
-def load_map(spec, **kwargs):
-    """A map from a built-in name, a map_server ``.yaml``, an image or a ``.npy`` file.
-
-    An :class:`OccupancyGrid` or a NumPy array is accepted as it is.
-    """
-    if isinstance(spec, OccupancyGrid):
-        return spec
-    if isinstance(spec, np.ndarray):
-        return load_array(spec, **kwargs)
-    if not isinstance(spec, (str, os.PathLike)):
-        raise MapError(f"Map must be a name, a path or an array, not {spec!r}")
-    spec = os.fspath(spec)
-    from .builtin import BUILTIN_NAMES, builtin_map
-    base = spec.lower()
-    if base in BUILTIN_NAMES:
-        return builtin_map(base, **kwargs)
-    ext = os.path.splitext(spec)[1].lower()
-    if ext in (".yaml", ".yml"):
-        return load_ros_map(spec)
-    if ext == ".npy":
-        return load_array(spec, **kwargs)
-    if ext in (".png", ".pgm", ".ppm", ".bmp", ".gif", ".tif", ".tiff"):
-        return load_image(spec, **kwargs)
-    if not os.path.exists(spec):
-        raise MapError(f"Map {spec!r} is neither a built-in map ({', '.join(BUILTIN_NAMES)}) "
-                       f"nor an existing file")
-    raise MapError(f"Map file {spec} has an unknown type; use .yaml (map_server), .png/.pgm "
-                   f"or .npy")
-
-
 def save_map(grid, path):
     """Write a 2-D map as map_server ``.yaml`` + ``.pgm`` (or a 3-D map as ``.npy``)."""
-    path = os.fspath(path)
-    if grid.ndim == 3 or path.endswith(".npy"):
-        if not path.endswith(".npy"):
-            raise MapError("A 3-D map is saved as .npy")
-        np.save(path, grid.blocked)
-        return path
-    if not path.endswith((".yaml", ".yml")):
-        raise MapError("A 2-D map is saved as a map_server .yaml (with a .pgm beside it)")
-    from PIL import Image
-    pgm = os.path.splitext(path)[0] + ".pgm"
-    img = np.where(grid.blocked[::-1], 0, 254).astype(np.uint8)
-    Image.fromarray(img, mode="L").save(pgm)
-    ox, oy = grid.origin
-    with open(path, "w", encoding="utf-8") as f:
-        f.write(f"image: {os.path.basename(pgm)}\nmode: trinary\n"
-                f"resolution: {grid.resolution!r}\norigin: [{ox!r}, {oy!r}, 0.0]\n"
-                f"negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n")
-    return path
+    return grid.save(path)
