@@ -2,6 +2,7 @@
 arguments, timeouts, CI detection, test scale and the stream-rule checker."""
 
 import json
+import os
 
 import pytest
 from amaranth import Module, Mux, Signal, unsigned
@@ -152,6 +153,21 @@ def test_unavailable_fails_in_ci_and_skips_elsewhere(monkeypatch):
     monkeypatch.setenv("CI", "")
     with pytest.raises(pytest.skip.Exception, match="thing not available: gone"):
         sim.unavailable("thing", "gone")
+
+
+def test_unavailable_skips_without_pytest():
+    """Outside pytest the library raises unittest's SkipTest and never imports pytest."""
+    import subprocess
+    import sys
+    code = ("import sys, unittest\n"
+            "from hybrid_rrt import sim\n"
+            "try:\n"
+            "    sim.unavailable('thing', 'gone')\n"
+            "except unittest.SkipTest as exc:\n"
+            "    print(exc, 'pytest' in sys.modules)\n")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         env={**os.environ, "CI": ""}, check=True)
+    assert out.stdout == "thing not available: gone False\n"
 
 
 def test_scale(monkeypatch):

@@ -213,7 +213,7 @@ def synthesize(component, name, *, cache=True, timeout=3600, progress=None):
     """Synthesise an Amaranth component (as module ``name``); Yosys is stopped after
     ``timeout`` seconds (:class:`subprocess.TimeoutExpired`). ``progress`` as for
     :func:`synthesize_verilog`."""
-    from .sim import emit_verilog
+    from .verilog import emit_verilog
     return synthesize_verilog(emit_verilog(component, name), name, cache=cache,
                               timeout=timeout, progress=progress)
 
@@ -373,7 +373,7 @@ def synthesize_system(system, *, cache=True, timeout=3600, progress=None):
     ``progress``: a context-manager factory taking a message (e.g.
     :func:`hybrid_rrt.cli.common.progress`), entered once per block."""
     from .gateware.system import RrtSystem
-    from .sim import emit_verilog
+    from .verilog import emit_verilog
     if not isinstance(system, RrtSystem):
         raise TypeError(f"System must be an RrtSystem, not {system!r}")
     blocks = system_blocks(system)

@@ -1,0 +1,120 @@
+"""Simulation builds, cached by content: one directory per (top, simulator, hash of the Verilog
+and the options) under :func:`~hybrid_rrt.sim.env.build_root`, reused until the Verilog changes,
+guarded by a file lock so parallel processes never build the same one twice.
+
+Amaranth's Verilog trips Verilator lint warnings that are fatal by default, so builds pass
+``-Wno-fatal``; Icarus builds use a 1 ns / 1 ps timescale and get :func:`~.verilog.fix_time0`.
+"""
+
+import fcntl
+import hashlib
+import json
+import os
+import sys
+from dataclasses import dataclass
+from pathlib import Path
+
+from .env import SimulatorMissing, _sim_env, available, build_root, usage
+from .runner import SimulationFailed
+from .verilog import compact_inits, fix_time0
+
+__all__ = ["Build", "build", "TIMESCALE"]
+
+TIMESCALE = ("1ns", "1ps")
+
+
+@dataclass(frozen=True)
+class Build:
+    """A compiled simulation model."""
+    sim: str
+    toplevel: str
+    directory: Path
+    sources: tuple
+    waves: bool
+
+
+def _runner(sim):
+    """cocotb's runner for ``sim``; for Verilator one that makes only the top's ports public.
+
+    cocotb's Verilator runner always passes ``--public-flat-rw``, which makes every internal
+    signal public and keeps Verilator from inlining and removing logic: a 64-core system then
+    simulates at about 200 cycles per second. The testbenches touch top-level ports only, so
+    ``--public-depth 1`` is enough.
+    """
+    from cocotb_tools.runner import Verilator, get_runner
+    if sim != "verilator":
+        return get_runner(sim)
+
+    class PortsOnlyVerilator(Verilator):
+        def _build_command(self):
+            cmds = super()._build_command()
+            first = [a for a in cmds[0] if a != "--public-flat-rw"]
+            at = first.index("--vpi") + 1
+            cmds[0] = first[:at] + ["--public-depth", "1"] + first[at:]
+            return cmds
+    return PortsOnlyVerilator()
+
+
+def _build_args(sim):
+    if sim == "verilator":
+        return ["-Wno-fatal", "-Wno-lint", "-Wno-style", "-O3", "--x-assign", "fast",
+                "--x-initial", "fast"]
+    return []
+
+
+def build(verilog_text, toplevel, *, sim, waves=False, extra_sources=(), tag="", time0_fix=True,
+          opt="fast-build"):
+    """Compile ``verilog_text`` (module ``toplevel``) for ``sim``, cached by content.
+
+    ``extra_sources`` are Verilog file paths added to the build (their contents are hashed).
+    For Icarus the text goes through :func:`fix_time0` unless ``time0_fix`` is false. Memory
+    initialisers become ``$readmemh`` files (:func:`compact_inits`). ``opt`` picks Verilator's
+    C++ optimisation: ``"fast-build"`` (-O0: tests, about 2.5x quicker to build, 2x slower to
+    run) or ``"fast-run"`` (the makefile's -Os: benchmarks). Returns a :class:`Build`.
+    """
+    if opt not in ("fast-build", "fast-run"):
+        raise ValueError(f"Optimisation must be fast-build or fast-run, not {opt!r}")
+    usage["builds"] += 1
+    require_ok, reason = available(sim)
+    if not require_ok:
+        raise SimulatorMissing(f"{sim}: {reason}")
+    if sim == "icarus" and time0_fix:
+        verilog_text = fix_time0(verilog_text)
+    h = hashlib.sha256()
+    h.update(verilog_text.encode())
+    for src in extra_sources:
+        h.update(Path(src).read_bytes())
+    h.update(json.dumps([sim, toplevel, bool(waves), _build_args(sim), TIMESCALE,
+                         sys.version_info[:2], opt, "ports-public"]).encode())
+    digest = h.hexdigest()[:16]
+    label = f"{toplevel}{'-' + tag if tag else ''}-{sim}{'-waves' if waves else ''}-{digest}"
+    directory = build_root() / label
+    directory.mkdir(parents=True, exist_ok=True)
+    src = directory / f"{toplevel}.v"
+    stamp = directory / "built.stamp"
+    with open(directory / ".lock", "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        if not stamp.exists():
+            src.write_text(compact_inits(verilog_text, directory))
+            runner = _runner(sim)
+            runner.env = _sim_env()
+            saved = os.environ.get("MAKEFLAGS")
+            if sim == "verilator" and opt == "fast-build":
+                os.environ["MAKEFLAGS"] = (os.environ.get("MAKEFLAGS", "") +
+                                           " OPT_FAST=-O0 OPT_SLOW=-O0 OPT_GLOBAL=-O0").strip()
+            log = directory / "build.log"
+            try:
+                runner.build(sources=[src, *map(Path, extra_sources)], hdl_toplevel=toplevel,
+                             build_dir=directory / "sim_build", build_args=_build_args(sim),
+                             timescale=TIMESCALE, waves=waves, always=True, log_file=log)
+            except (RuntimeError, SystemExit) as exc:
+                tail = log.read_text(errors="replace")[-2000:] if log.exists() else ""
+                raise SimulationFailed(f"{sim} build of {toplevel} failed ({exc}); "
+                                       f"log {log}\n{tail}") from None
+            finally:
+                if saved is None:
+                    os.environ.pop("MAKEFLAGS", None)
+                else:
+                    os.environ["MAKEFLAGS"] = saved
+            stamp.write_text(digest)
+    return Build(sim, toplevel, directory, (src, *map(Path, extra_sources)), waves)
