@@ -12,7 +12,13 @@ from .maps.builtin import BUILTIN_NAMES, builtin_map
 from .model.explore import plan_exploration
 from .model.kinematics import DEFAULTS, make_kinematics
 
-__all__ = ["Scenario"]
+__all__ = ["Scenario", "MAX_CORES", "MAX_SYSTEM_NODES"]
+
+#: Most cores of one exploration: core ids are 8 bits (``CoreConfig`` and ``RrtCore`` take
+#: ids 0 to 255).
+MAX_CORES = 256
+#: Most roadmap nodes a system can be asked for: its ``target`` and ``count`` are 16 bits.
+MAX_SYSTEM_NODES = (1 << 16) - 1
 
 
 @dataclass(frozen=True)

@@ -147,12 +147,11 @@ def check_specs(specs):
     the hybrid's M resolves (an integer from 0 to N, or ``"auto"`` under the budget).
     Raises :class:`ValueError` (a :class:`~hybrid_rrt.maps.MapError` for maps) naming the
     spec."""
-    from ..cli.common import MAX_CORES, MAX_SYSTEM_NODES
     from ..maps.grid import MapError
     from ..maps.starts import reachable_free
     from ..planning import resolve_m
     from ..planning.models import ARCHS
-    from ..scenario import Scenario
+    from ..scenario import MAX_CORES, MAX_SYSTEM_NODES, Scenario
     free = {}
     for s in specs:
         what = f"{s.arch} N={s.n} on {s.map} ({s.kinematics})"

@@ -17,6 +17,7 @@ import time
 from ..maps import MapError, load_map
 from ..model.core import MAX_CAPACITY
 from ..model.kinematics import KINEMATICS, make_kinematics
+from ..scenario import MAX_CORES, MAX_SYSTEM_NODES
 from . import CliError
 
 __all__ = ["add_map_args", "add_kinematics_args", "resolve_map", "resolve_kinematics",
@@ -25,11 +26,6 @@ __all__ = ["add_map_args", "add_kinematics_args", "resolve_map", "resolve_kinema
            "m_value", "system_nodes", "tree_capacity", "check_cores_fit", "check_tree_share", "check_system_nodes", "progress",
            "read_map", "MAX_CORES", "MAX_SYSTEM_NODES", "MAX_CAPACITY", "PICTURE_SUFFIXES"]
 
-#: Most cores of one exploration: core ids are 8 bits (``CoreConfig`` and ``RrtCore`` take
-#: ids 0 to 255).
-MAX_CORES = 256
-#: Most roadmap nodes a system can be asked for: its ``target`` and ``count`` are 16 bits.
-MAX_SYSTEM_NODES = (1 << 16) - 1
 #: Picture formats ``--out``/``--plot`` write (matplotlib picks the format by the suffix).
 PICTURE_SUFFIXES = (".png", ".pdf", ".svg")
 

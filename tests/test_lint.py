@@ -1,0 +1,46 @@
+"""Static checks CI runs through pytest: the import layers (import-linter).
+
+Each takes seconds. The layer test also runs a contract this code base must break, so a
+linter that analysed nothing (a wrong root package, an empty graph) cannot pass unnoticed.
+"""
+
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+from hybrid_rrt.sim import unavailable
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def _tool(name):
+    path = shutil.which(name) or shutil.which(name, path=str(Path(sys.executable).parent))
+    if path is None:
+        unavailable(name, f"{name} is not installed (pip install -e '.[lint]')")
+    return path
+
+
+def _run(*argv, cwd=ROOT):
+    return subprocess.run(argv, cwd=cwd, capture_output=True, text=True, timeout=300,
+                          check=False)
+
+
+def test_import_layers():
+    """pyproject.toml's [tool.importlinter] contracts hold (fixed point and maps < model <
+    gateware < sim < bench < cli, and the others)."""
+    out = _run(_tool("lint-imports"), "--no-logo", "--no-cache")
+    assert out.returncode == 0, out.stdout + out.stderr
+    assert "0 broken" in out.stdout
+
+
+def test_import_layers_catch_a_broken_contract(tmp_path):
+    """The same tool on a contract that is false here (cli below checks: every command
+    imports the argument checks) reports it broken, naming an import."""
+    cfg = tmp_path / "contracts.toml"
+    cfg.write_text('[tool.importlinter]\nroot_package = "hybrid_rrt"\n\n'
+                   '[[tool.importlinter.contracts]]\nname = "upside down"\ntype = "layers"\n'
+                   'containers = ["hybrid_rrt"]\nlayers = ["checks", "cli"]\n')
+    out = _run(_tool("lint-imports"), "--no-logo", "--no-cache", str(cfg))
+    assert out.returncode == 1, out.stdout + out.stderr
+    assert "hybrid_rrt.cli is not allowed to import hybrid_rrt.checks" in out.stdout
