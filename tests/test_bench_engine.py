@@ -92,7 +92,7 @@ def test_design_resources_lists_a_timed_out_design(tmp_path, monkeypatch):
 
 def test_measurements_csv_feeds_plan_fit(tmp_path):
     from hybrid_rrt.bench.report import write_measurements
-    from hybrid_rrt.planning.models import read_measurements
+    from hybrid_rrt.planning.measurements import read_measurements
     rows = [{"map": "map1", "kinematics": "differential", "arch": a, "n": n, "m": None,
              "speedup_mean": s, "reps": 1}
             for a, pts in (("combinatorial", ((4, 4.1), (16, 16.3), (32, 34.3))),

@@ -90,7 +90,8 @@ def paper_table_markdown(rows, maps=("map1", "map2", "map3"), ns=(4, 16, 32, 64)
                          power=None):
     """The paper's table layout: per architecture, speed-ups (D, Q, F) per map and N, ours beside
     the paper's ("ours / paper"), and a power row when ``power[(arch, n)]`` is given."""
-    from ..planning.models import ARCHS, paper_measurements
+    from ..planning.measurements import paper_measurements
+    from ..planning.models import ARCHS
     kins = ("differential", "quadcopter", "fixedwing")
     ours = {(r["map"], r["kinematics"], r["arch"], r["n"]): r for r in rows}
     lines = []

@@ -2,8 +2,10 @@
 
 * :mod:`.models`: the speed-up and power polynomials of both architectures (:class:`ModelSet`,
   :data:`PAPER_MODELS`), the cost function ``J(M) = S_total(M) + 1 / P_total(M)``
-  (:func:`objective`, :func:`total_speedup`, :func:`total_power`) and fitting models to
-  measurements (:func:`fit_models`).
+  (:func:`objective`, :func:`total_speedup`, :func:`total_power`).
+* :mod:`.measurements`: measured rows (:class:`Measurement`, :func:`read_measurements`, the
+  paper's Table as :func:`paper_measurements`); :mod:`.fitting`: the models fitted to them
+  (:func:`fit_models`).
 * :mod:`.solver`: the M maximising J under a power budget, by branch and bound
   (:func:`solve_m`), and the exhaustive reference (:func:`exhaustive_m`).
 * :mod:`.tagging`: the paper's BFS area estimate ``A_comb`` and the choice of the M
@@ -13,9 +15,10 @@
 """
 
 from ..maps.starts import Decomposition, decompose
-from .models import (SERIES, FitReport, Measurement, ModelSet, PAPER_MODELS, SeriesFit,
-                     fit_models, objective, paper_measurements, paper_models,
-                     read_measurements, total_power, total_speedup)
+from .fitting import FitReport, SeriesFit, fit_models
+from .measurements import Measurement, paper_measurements, read_measurements
+from .models import (SERIES, ModelSet, PAPER_MODELS, objective, paper_models, total_power,
+                     total_speedup)
 from .solver import (DEFAULT_POWER_BUDGET, InfeasibleBudget, MAX_N, Solution, exhaustive_m,
                      midpoint_budget, resolve_m, smallest_power, solve_m)
 from .tagging import Tagging, bfs_distances, combinatorial_cores, tag_cores
