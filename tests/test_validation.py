@@ -125,9 +125,9 @@ def test_no_inline_integer_checks_left():
     src = Path(hybrid_rrt.checks.__file__).parent
     pattern = re.compile(r"isinstance\((\w+), bool\) or not isinstance\(\1, "
                          r"(int\b|\(int, np\.integer\)|numbers\.Integral)")
-    files = [f for sub in ("model", "gateware", "maps", "zedboard", "planning")
+    files = [f for sub in ("model", "gateware", "maps", "zedboard", "planning", "power", "bench")
              for f in sorted((src / sub).glob("*.py"))]
-    files += [src / "fixed.py", src / "power.py", src / "bench" / "ompl_baseline.py"]
+    files += [src / "fixed.py"]
     # Not parameter checks of one integer: raw Q-format values ("must be a raw integer") and
     # the M of a hybrid, an integer or "auto".
     allowed = {"fixed.py", "model/kinematics.py", "gateware/system.py", "planning/solver.py"}
