@@ -252,7 +252,7 @@ def workdir(tmp_path, monkeypatch):
     (tmp_path / "data.csv").write_text("arch,n,speedup,power\n")
     monkeypatch.chdir(tmp_path)
     import hybrid_rrt.bench.core
-    import hybrid_rrt.bench.ompl_baseline
+    import hybrid_rrt.bench.ompl_cli
     import hybrid_rrt.bench.soak
     import hybrid_rrt.bench.soak_axi
     import hybrid_rrt.bench.sweep
@@ -270,7 +270,7 @@ def workdir(tmp_path, monkeypatch):
                       (hybrid_rrt.bench.sweep, "sweep"),
                       (hybrid_rrt.bench.soak, "soak"),
                       (hybrid_rrt.bench.soak_axi, "soak_axi"),
-                      (hybrid_rrt.bench.ompl_baseline, "run"),
+                      (hybrid_rrt.bench.ompl_cli, "run"),
                       (hybrid_rrt.plot, "draw_map"),
                       (hybrid_rrt.zedboard, "write_tree")):
         monkeypatch.setattr(mod, name, _work_started)

@@ -122,7 +122,7 @@ def test_bad_arguments():
 
 def test_main_prints_json(capsys):
     _require_ompl()
-    from hybrid_rrt.bench.ompl_baseline import main
+    from hybrid_rrt.bench.ompl_cli import main
     assert main(["--map", "map1", "--kinematics", "quadcopter", "--nodes", "200", "--reps",
                  "1", "--cycles", "20000", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)

@@ -77,20 +77,18 @@ OMPL gets, not OMPL's best.
 the generators created afterwards (it logs "Random number generation already started" when it
 is not the process's first seed, which is muted here), so every repetition is reproducible.
 
-Run ``python -m hybrid_rrt.bench.ompl_baseline --map map1 --kinematics differential --nodes
-10000 --json``; add ``--cycles N`` to compare with our cycle count at ``--clock-hz``.
+The command line (``hybrid-rrt bench ompl``, or ``python -m hybrid_rrt.bench.ompl_cli --map map1
+--kinematics differential --nodes 10000 --json``; add ``--cycles N`` to compare with our cycle
+count at ``--clock-hz``) is :mod:`hybrid_rrt.bench.ompl_cli`.
 """
 
-import argparse
-import json
 import math
-import sys
 import time
 
 from ..checks import check_int
 
-__all__ = ["OMPL_VERSION_WANTED", "SPACES", "ompl_version", "ompl_time_to_nodes", "ompl_tree",
-           "compare", "main"]
+__all__ = ["OMPL_VERSION_WANTED", "SPACES", "MOTIONS", "ompl_version", "ompl_time_to_nodes",
+           "ompl_tree", "compare", "check_problem", "robot_name"]
 
 OMPL_VERSION_WANTED = "2.0.1"
 
@@ -101,7 +99,7 @@ SPACES = {
     "fixedwing": ("realvector", "vanaowen"),
 }
 _CURVED = ("dubins", "vanaowen")
-_MOTIONS = ("exact", "discrete")
+MOTIONS = ("exact", "discrete")
 
 
 def _import_ompl():
@@ -122,7 +120,9 @@ def ompl_version():
         return None
 
 
-def _kinematics_name(name):
+def robot_name(name):
+    """The canonical name of the robot ``name`` (an alias or a kinematics name); raises
+    :class:`ValueError` for an unknown one."""
     from ..model.kinematics import make_kinematics
     return make_kinematics(name).name
 
@@ -391,11 +391,13 @@ def _blocked_cell(grid):
     return tuple(int(v) for v in xyz[k])
 
 
-def _check_args(grid, kinematics_name, nodes, step, seed, reps, space, motion, resolution):
+def check_problem(grid, kinematics_name, nodes, step, seed, reps, space, motion, resolution):
+    """Check one baseline problem before OMPL is imported; returns ``(robot, space, motion)``
+    with the defaults filled in. Raises :class:`TypeError` or :class:`ValueError`."""
     from ..maps.grid import OccupancyGrid
     if not isinstance(grid, OccupancyGrid):
         raise TypeError(f"grid must be an OccupancyGrid, not {type(grid).__name__}")
-    kin_name = _kinematics_name(kinematics_name)
+    kin_name = robot_name(kinematics_name)
     check_int(nodes, "nodes", lo=2)
     check_int(reps, "reps", lo=1)
     check_int(seed, "seed", lo=0)
@@ -406,8 +408,8 @@ def _check_args(grid, kinematics_name, nodes, step, seed, reps, space, motion, r
     if space not in SPACES[kin_name]:
         raise ValueError(f"space {space!r} does not fit {kin_name} kinematics; choose from "
                          f"{', '.join(SPACES[kin_name])}")
-    if motion not in _MOTIONS:
-        raise ValueError(f"motion must be one of {', '.join(_MOTIONS)}, not {motion!r}")
+    if motion not in MOTIONS:
+        raise ValueError(f"motion must be one of {', '.join(MOTIONS)}, not {motion!r}")
     if space in _CURVED and motion == "exact":
         motion = "discrete"             # curved edges: OMPL's own discrete validator
     if not isinstance(resolution, (int, float)) or not 0 < resolution <= 1:
@@ -476,7 +478,7 @@ def ompl_time_to_nodes(grid, kinematics_name, nodes=10000, step=1.0, seed=1, rep
     ``min_seconds``, ``vertices`` (per repetition, from ``getPlannerData``), counts of the work
     done, the OMPL version, the planner and its settings (see the module docstring).
     """
-    kin_name, space, motion = _check_args(grid, kinematics_name, nodes, step, seed, reps,
+    kin_name, space, motion = check_problem(grid, kinematics_name, nodes, step, seed, reps,
                                           space, motion, resolution)
     _, _, ou = _import_ompl()
     level = ou.getLogLevel()
@@ -561,7 +563,7 @@ def ompl_tree(grid, kinematics_name, nodes=500, step=1.0, seed=1, *, space=None,
     (space, motion).
     """
     import numpy as np
-    kin_name, space, motion = _check_args(grid, kinematics_name, nodes, step, seed, 1,
+    kin_name, space, motion = check_problem(grid, kinematics_name, nodes, step, seed, 1,
                                           space, motion, resolution)
     _, _, ou = _import_ompl()
     level = ou.getLogLevel()
@@ -598,139 +600,3 @@ def compare(ours_cycles, ompl_seconds, clock_hz=100e6):
     return {"ours_cycles": ours_cycles, "clock_hz": float(clock_hz), "ours_seconds": ours_s,
             "ompl_seconds": float(ompl_seconds), "time_ratio": ours_s / ompl_seconds,
             "speedup": ompl_seconds / ours_s}
-
-
-def _grid_for(map_name, kin_name, grid_cells=None, levels=8):
-    from ..model.kinematics import make_kinematics
-    from ..scenario import Scenario
-    sc = Scenario(map=map_name, kinematics=kin_name, grid=grid_cells, levels=levels)
-    return sc.make_grid(make_kinematics(kin_name).dims)
-
-
-def _arg_type(check, what):
-    """An argparse type: ``check(value)`` raises :class:`ValueError` on a bad value."""
-    import argparse
-
-    def conv(text):
-        try:
-            return check(text)
-        except ValueError as exc:
-            raise argparse.ArgumentTypeError(f"expected {what}, not {text!r}") from None
-    conv.__name__ = what
-    return conv
-
-
-def _int_from(lo):
-    def check(text):
-        v = int(text)
-        if v < lo:
-            raise ValueError(text)
-        return v
-    return check
-
-
-def _positive_float(text):
-    v = float(text)
-    if not (math.isfinite(v) and v > 0):
-        raise ValueError(text)
-    return v
-
-
-def _resolution(text):
-    v = float(text)
-    if not 0 < v <= 1:
-        raise ValueError(text)
-    return v
-
-
-def add_arguments(p):
-    """The baseline's options on parser ``p`` (``hybrid-rrt bench ompl`` and ``python -m``).
-    Each value is checked as it is parsed; :func:`check_arguments` checks the combinations."""
-    p.add_argument("--map", default="map1", help="built-in map or map file (default: map1)")
-    p.add_argument("--kinematics", type=_arg_type(_kinematics_name, "a robot: differential, "
-                                                  "quadcopter or fixedwing"),
-                   default="differential",
-                   help="differential, quadcopter or fixedwing (default: differential)")
-    p.add_argument("--nodes", type=_arg_type(_int_from(2), "an integer of at least 2"),
-                   default=10000, help="tree size (default: 10000)")
-    p.add_argument("--step", type=_arg_type(_positive_float, "a positive number of cells"),
-                   default=1.0, help="RRT range in cells (default: 1)")
-    p.add_argument("--seed", type=_arg_type(_int_from(0), "a non-negative integer"), default=1,
-                   help="OMPL's RNG seed (default: 1)")
-    p.add_argument("--reps", type=_arg_type(_int_from(1), "a positive integer"), default=3,
-                   help="timed runs (default: 3)")
-    p.add_argument("--space", default=None,
-                   help="OMPL state space (default: the robot's first): " + "; ".join(
-                       f"{k}: {', '.join(v)}" for k, v in SPACES.items()))
-    p.add_argument("--motion", choices=_MOTIONS, default="exact",
-                   help="motion validity check (default: exact)")
-    p.add_argument("--resolution", type=_arg_type(_resolution, "a number of cells in (0, 1]"),
-                   default=0.5, help="discrete motion check spacing in cells (default: 0.5)")
-    p.add_argument("--grid", type=_arg_type(_int_from(1), "a positive integer"), default=None,
-                   help="resample the map to this edge")
-    p.add_argument("--cycles", type=_arg_type(_positive_float, "a positive number"),
-                   default=None, help="our cycle count to the same node count, for the ratio")
-    p.add_argument("--clock-hz", type=_arg_type(_positive_float, "a positive number of Hz"),
-                   default=100e6, help="accelerator clock for --cycles (default: 100e6)")
-    p.add_argument("--json", action="store_true", help="print one JSON object")
-
-
-def check_arguments(args):
-    """Check parsed ``args`` before any work: the map loads for the robot, and the state
-    space and motion check fit it. Returns the grid. Raises :class:`ValueError`."""
-    from ..maps.grid import MapError
-    from ..model.kinematics import make_kinematics
-    kin_name = _kinematics_name(args.kinematics)
-    grid = _grid_for(args.map, kin_name, args.grid)
-    dims = make_kinematics(kin_name).dims
-    if grid.ndim != dims:
-        raise MapError(f"{kin_name} kinematics needs a {dims}-D map; {grid.name!r} is "
-                       f"{grid.ndim}-D")
-    grid.check_on_chip()
-    _check_args(grid, kin_name, args.nodes, args.step, args.seed, args.reps, args.space,
-                args.motion, args.resolution)
-    return grid
-
-
-def run(args):
-    """Run the baseline for parsed ``args`` and print it; returns the result dict.
-
-    Raises :class:`ValueError`/:class:`TypeError` on bad input and :class:`ImportError`
-    without ``ompl``."""
-    kin_name = _kinematics_name(args.kinematics)
-    grid = _grid_for(args.map, kin_name, args.grid)
-    res = ompl_time_to_nodes(grid, kin_name, nodes=args.nodes, step=args.step,
-                             seed=args.seed, reps=args.reps, space=args.space,
-                             motion=args.motion, resolution=args.resolution)
-    if args.cycles is not None:
-        res["compare"] = compare(args.cycles, res["mean_seconds"], args.clock_hz)
-    if args.json:
-        print(json.dumps(res, indent=2))
-    else:
-        print(f"OMPL {res['ompl_version']} {res['planner']} on {res['map']} "
-              f"({res['kinematics']}, {res['settings']['state_space']}, "
-              f"{res['settings']['motion']} motion check): {res['nodes']} nodes in "
-              f"{res['mean_seconds']:.4f} s mean, {res['min_seconds']:.4f} s min over "
-              f"{res['reps']} reps (vertices {res['vertices']})")
-        if "compare" in res:
-            c = res["compare"]
-            print(f"ours: {c['ours_cycles']:.0f} cycles at {c['clock_hz'] / 1e6:g} MHz = "
-                  f"{c['ours_seconds']:.6f} s; speed-up {c['speedup']:.1f}x")
-    return res
-
-
-def main(argv=None):
-    p = argparse.ArgumentParser(
-        prog="python -m hybrid_rrt.bench.ompl_baseline",
-        description="Wall time of OMPL's geometric RRT to N tree nodes on a hybrid_rrt map.")
-    add_arguments(p)
-    args = p.parse_args(argv)
-    try:
-        run(args)
-    except (ValueError, TypeError, ImportError) as exc:
-        p.exit(2, f"{p.prog}: error: {exc}\n")
-    return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())

@@ -125,7 +125,7 @@ def register(sub):
                                     "package: pip install 'hybrid_rrt[baseline]'); with "
                                     "--cycles, next to our cycle count at the accelerator "
                                     "clock.")
-    from ..bench.ompl_baseline import add_arguments as add_ompl_arguments
+    from ..bench.ompl_cli import add_arguments as add_ompl_arguments
     add_ompl_arguments(o)
     o.set_defaults(func=run_ompl)
 
@@ -240,10 +240,10 @@ def register(sub):
 
 
 def run_ompl(args):
-    from ..bench import ompl_baseline
-    ompl_baseline.check_arguments(args)         # before OMPL is imported or anything runs
+    from ..bench import ompl_cli
+    ompl_cli.check_arguments(args)         # before OMPL is imported or anything runs
     try:
-        ompl_baseline.run(args)
+        ompl_cli.run(args)
     except ImportError as exc:
         raise CliError(f"the OMPL baseline needs the 'ompl' package (pip install "
                        f"'hybrid_rrt[baseline]'): {exc}") from None
