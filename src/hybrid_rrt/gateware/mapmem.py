@@ -1,18 +1,27 @@
-"""The map in block RAM: one bit per cell, read ports for the cores.
+"""The map in block RAM: one bit per cell, read ports for the cores, optionally a load port.
 
 :class:`MapMemory` holds one copy of an :class:`~hybrid_rrt.maps.OccupancyGrid` (padding to
 powers of two blocked, see :meth:`~hybrid_rrt.maps.OccupancyGrid.storage_words`) with ``ports``
 synchronous read ports; a true dual-port block RAM gives two cores one port each.
+
+With ``writable=True`` the memory also has a ``load`` port (one cell per cycle: ``addr``,
+``data``, ``en``) that shares block RAM port 0 with the first core: while ``load.en`` is high
+port 0's address is the load address and the cell is written; otherwise port 0 is the core's
+read port, as without it. So a loadable map costs no block RAM (Yosys maps the write port and
+read port 0 onto one read/write port of the same RAMB18/RAMB36), only the address multiplexer.
+The grid given is the initial content (the map after configuration) and fixes the size; any map
+of the same storage shape can be loaded. Load only while the cores are stopped (the load port
+takes port 0 from the first core): :class:`~.axi.RrtAxiLite` refuses map writes while busy.
 """
 
-from amaranth import Module
+from amaranth import Module, Mux, Signal
 from amaranth.lib import wiring
 from amaranth.lib.memory import Memory
 from amaranth.lib.wiring import In, Out
 
 from ..checks import check_int
 
-__all__ = ["MapMemory", "map_port_signature"]
+__all__ = ["MapMemory", "map_port_signature", "map_load_signature"]
 
 
 def map_port_signature(addr_bits):
@@ -20,25 +29,45 @@ def map_port_signature(addr_bits):
     return wiring.Signature({"addr": Out(addr_bits), "en": Out(1), "data": In(1)})
 
 
+def map_load_signature(addr_bits):
+    """The loader's side of a map load port: write cell ``addr`` with ``data`` when ``en``."""
+    return wiring.Signature({"addr": Out(addr_bits), "data": Out(1), "en": Out(1)})
+
+
 class MapMemory(wiring.Component):
     """One map copy with ``ports`` read ports ``port0``, ``port1``, ... (flipped signatures:
-    connect them to cores' ``map`` interfaces)."""
+    connect them to cores' ``map`` interfaces) and, if ``writable``, a ``load`` port (flipped
+    :func:`map_load_signature`) sharing port 0."""
 
-    def __init__(self, grid, *, ports=1):
+    def __init__(self, grid, *, ports=1, writable=False):
         ports = check_int(ports, "Ports")
         if ports not in (1, 2):
             raise ValueError(f"Ports must be 1 or 2 (a block RAM has two), not {ports!r}")
+        if not isinstance(writable, bool):
+            raise TypeError(f"Writable must be a bool, not {writable!r}")
         self._grid = grid
         self._ports = ports
+        self._writable = writable
         bits = grid.storage_words()
         self._depth = len(bits)
         self._addr_bits = max(1, (self._depth - 1).bit_length())
-        super().__init__({f"port{k}": In(map_port_signature(self._addr_bits))
-                          for k in range(ports)})
+        members = {f"port{k}": In(map_port_signature(self._addr_bits)) for k in range(ports)}
+        if writable:
+            members["load"] = In(map_load_signature(self._addr_bits))
+        super().__init__(members)
 
     @property
     def addr_bits(self):
         return self._addr_bits
+
+    @property
+    def depth(self):
+        """Cells stored (the grid's padded storage size)."""
+        return self._depth
+
+    @property
+    def writable(self):
+        return self._writable
 
     def elaborate(self, platform):
         m = Module()
@@ -47,5 +76,12 @@ class MapMemory(wiring.Component):
         for k in range(self._ports):
             port = getattr(self, f"port{k}")
             rd = mem.read_port()
-            m.d.comb += [rd.addr.eq(port.addr), rd.en.eq(port.en), port.data.eq(rd.data)]
+            addr = port.addr
+            if k == 0 and self._writable:
+                addr = Signal(self._addr_bits, name="port0_addr")
+                m.d.comb += addr.eq(Mux(self.load.en, self.load.addr, port.addr))
+                wr = mem.write_port()
+                m.d.comb += [wr.addr.eq(addr), wr.data.eq(self.load.data),
+                             wr.en.eq(self.load.en)]
+            m.d.comb += [rd.addr.eq(addr), rd.en.eq(port.en), port.data.eq(rd.data)]
         return m

@@ -30,7 +30,7 @@ from ..planning.models import ARCHS
 from .cordic import DEFAULT_UNROLL
 from .core import RrtCore, config_layout, config_value
 from .hierarchy import HierarchicalNetwork
-from .mapmem import MapMemory
+from .mapmem import MapMemory, map_load_signature
 from .records import bits_for, coord_bits_for, record_layout
 from .roadmap import Roadmap
 
@@ -180,6 +180,11 @@ class RrtSystem(wiring.Component):
         that writes them, such as the Zedboard's AXI4-Lite registers). The box grids stay
         elaboration parameters from the plan: the search is exact for any region, and fastest
         for the plan's.
+    map_load : bool
+        Add a ``map_load`` port that writes one map cell per cycle into every map block RAM
+        (through port 0, shared with the first core of each pair: no extra block RAM; see
+        :class:`~.mapmem.MapMemory`). Load only while not busy. The plan's grid is the initial
+        content and fixes the grid size.
 
     Members
     -------
@@ -192,10 +197,16 @@ class RrtSystem(wiring.Component):
     busy, done, incomplete : Out(1)
     cycles : Out(32), count : Out(16)
     r_addr : In, r_data : Out(record)
+    map_load : In(map_load_signature) (``map_load=True``)
+        ``addr`` (a cell's storage address), ``data``, ``en``: written to every map copy.
     """
 
     def __init__(self, plan, *, arch, m=None, comb_cores=None, depth=None, fifo_depth=16,
-                 unroll=DEFAULT_UNROLL, runtime_config="seeds", power_budget=DEFAULT_POWER_BUDGET):
+                 unroll=DEFAULT_UNROLL, runtime_config="seeds", power_budget=DEFAULT_POWER_BUDGET,
+                 map_load=False):
+        if not isinstance(map_load, bool):
+            raise TypeError(f"Map load must be a bool, not {map_load!r}")
+        self._map_load = map_load
         if runtime_config not in ("seeds", "all"):
             raise ValueError(f"Runtime config must be seeds or all, not {runtime_config!r}")
         self._runtime = runtime_config
@@ -228,8 +239,10 @@ class RrtSystem(wiring.Component):
                                      fifo_depth=fifo_depth, input_depths=caps)
         cfg_member = ({"seeds": In(32).array(n)} if runtime_config == "seeds" else
                       {"config": In(config_layout(kin)).array(n)})
+        load_member = ({"map_load": In(map_load_signature(
+            max(1, (plan.grid.storage_bits - 1).bit_length())))} if map_load else {})
         super().__init__({
-            "start": In(1), "target": In(16), **cfg_member,
+            "start": In(1), "target": In(16), **cfg_member, **load_member,
             "busy": Out(1), "done": Out(1), "incomplete": Out(1),
             "cycles": Out(32), "count": Out(16),
             "r_addr": In(len(self._network.r_addr)), "r_data": Out(self._record),
@@ -295,8 +308,12 @@ class RrtSystem(wiring.Component):
             wiring.connect(m, core.nodes, net.i[k])
         for pair in range(0, n, 2):
             group = cores[pair:pair + 2]
-            mem = MapMemory(plan.grid, ports=len(group))
+            mem = MapMemory(plan.grid, ports=len(group), writable=self._map_load)
             m.submodules[f"map{pair // 2}"] = mem
+            if self._map_load:
+                m.d.comb += [mem.load.addr.eq(self.map_load.addr),
+                             mem.load.data.eq(self.map_load.data),
+                             mem.load.en.eq(self.map_load.en)]
             for j, core in enumerate(group):
                 wiring.connect(m, core.map, getattr(mem, f"port{j}"))
 
