@@ -180,7 +180,8 @@ CATALOGUE = [
     ("bench-ompl-resolution-over-1", ["bench", "ompl", "--resolution", "2"],
      "argument --resolution"),
     ("bench-ompl-unknown-map", ["bench", "ompl", "--map", "nosuch"], "'nosuch'"),
-    ("bench-ompl-empty-npy", ["bench", "ompl", "--map", "{tmp}/empty.npy"], "is not a readable .npy file"),
+    ("bench-ompl-empty-npy", ["bench", "ompl", "--map", "{tmp}/empty.npy"],
+     "is not a readable .npy file"),
     ("bench-ompl-clock-zero", ["bench", "ompl", "--clock-hz", "0"], "argument --clock-hz"),
     # bench sweep
     ("sweep-without-map", ["bench", "sweep", "--out", "res"], "required: --map"),

@@ -134,7 +134,7 @@ def test_fit_then_plan_with_models(capsys, tmp_path):
 
 def test_fit_json_and_degree(capsys, tmp_path):
     data = tmp_path / "r.json"
-    data.write_text(json.dumps([dict(arch=r.arch, n=r.n, speedup=r.speedup, power=r.power)
+    data.write_text(json.dumps([{"arch": r.arch, "n": r.n, "speedup": r.speedup, "power": r.power}
                                 for r in paper_measurements()]))
     d = run_json(capsys, "plan", "--fit", str(data), "--degree", "2")
     assert [len(d[k]) for k in ("S_hier", "P_hier", "S_comb", "P_comb")] == [3, 3, 3, 3]

@@ -112,5 +112,6 @@ def test_parent_cell_costs_no_read():
     assert check_edge(blocked, (4, 4), (300, 300), (600, 300)) == (True, 1)
     blocked[1, 2] = True
     assert check_edge(blocked, (4, 4), (300, 300), (700, 300)) == (False, 1)
-    assert check_edge(blocked, (4, 4), (300, 300), (-10, 300)) == (False, 1)   # (0,1) read, then out
+    # (0,1) read, then out
+    assert check_edge(blocked, (4, 4), (300, 300), (-10, 300)) == (False, 1)
     assert check_edge(blocked, (4, 4), (100, 300), (-10, 300)) == (False, 0)   # straight out

@@ -3,9 +3,8 @@
 import numpy as np
 import pytest
 
-from hybrid_rrt.fixed import coord
 from hybrid_rrt.maps import MapError, builtin_map
-from hybrid_rrt.model import (CoreConfig, RrtCore, Region, make_kinematics, plan_exploration)
+from hybrid_rrt.model import (RrtCore, Region, make_kinematics, plan_exploration)
 from test_collision import supersampled_cells
 
 

@@ -37,7 +37,8 @@ def test_bad_arguments(kwargs, message):
 
 
 def test_unknown_solver():
-    with pytest.raises(ValueError, match="^Solver must be one of yices, z3, boolector, not 'cvc9'$"):
+    with pytest.raises(ValueError,
+                       match="^Solver must be one of yices, z3, boolector, not 'cvc9'$"):
         formal.solver_available("cvc9")
 
 

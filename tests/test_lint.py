@@ -1,4 +1,4 @@
-"""Static checks CI runs through pytest: the import layers (import-linter).
+"""Static checks CI runs through pytest: the import layers (import-linter) and ruff.
 
 Each takes seconds. The layer test also runs a contract this code base must break, so a
 linter that analysed nothing (a wrong root package, an empty graph) cannot pass unnoticed.
@@ -8,6 +8,8 @@ import shutil
 import subprocess
 import sys
 from pathlib import Path
+
+import pytest
 
 from hybrid_rrt.sim import unavailable
 
@@ -44,3 +46,20 @@ def test_import_layers_catch_a_broken_contract(tmp_path):
     out = _run(_tool("lint-imports"), "--no-logo", "--no-cache", str(cfg))
     assert out.returncode == 1, out.stdout + out.stderr
     assert "hybrid_rrt.cli is not allowed to import hybrid_rrt.checks" in out.stdout
+
+
+def test_ruff_check():
+    """ruff check with pyproject.toml's [tool.ruff] configuration finds nothing."""
+    out = _run(_tool("ruff"), "check", "--no-cache", "src", "tests", "boards")
+    assert out.returncode == 0, out.stdout + out.stderr
+
+
+@pytest.mark.parametrize("rule", ["F401"])
+def test_ruff_reports_a_finding(tmp_path, rule):
+    """ruff with the project's configuration does flag a violation (an unused import), so the
+    clean check above is not clean because nothing was checked."""
+    bad = tmp_path / "bad.py"
+    bad.write_text("import os\n")
+    out = _run(_tool("ruff"), "check", "--no-cache", "--config", str(ROOT / "pyproject.toml"),
+               str(bad))
+    assert out.returncode == 1 and rule in out.stdout, out.stdout + out.stderr

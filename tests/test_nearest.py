@@ -93,7 +93,7 @@ def test_levels_refine_with_tree_size_and_rebuild():
     t = BoxTree(grid, 10000)
     levels = []
     rng = np.random.default_rng(1)
-    for k in range(5000):
+    for _ in range(5000):
         t.insert(tuple(int(v) for v in rng.integers(0, 64 * 256, size=2)))
         levels.append(t.grid.count)
     assert levels[0] == 1 and levels[-1] == 4096
@@ -111,7 +111,8 @@ def test_read_counts_of_a_small_case():
     Ring 0 reads box (1, 0): node 1 at (384, 128), d2 = 84**2 + 2**2 = 7060. The bound is 44
     (to x = 256), 44**2 < 7060, so ring 1 runs: boxes (0,0), (2,0), (0,1), (1,1), (2,1). Only
     (0, 0) has a lower bound (max gap 45, 45**2 = 2025) not above 7060; it is read (node 0, no
-    better); the others have max gaps 212, 126, 126 and 212, squares above 7060: skipped. The bound after ring 1 is 382 (to y = 512): 382**2 > 7060, stop.
+    better); the others have max gaps 212, 126, 126 and 212, squares above 7060: skipped. The
+    bound after ring 1 is 382 (to y = 512): 382**2 > 7060, stop.
     """
     grid = BoxGrid((0, 0), 8, (4, 4))
     t = BoxTree(grid, 16)

@@ -72,7 +72,7 @@ def test_system_blocks_count_cores_networks_and_maps():
     system = _system(3)
     blocks = synth.system_blocks(system)
     kinds = {}
-    for name, kind, count, comp, what in blocks:
+    for _name, kind, count, _comp, _what in blocks:
         kinds[kind] = kinds.get(kind, 0) + count
     assert kinds == {"cores": 3, "network": 1, "maps": 2}
     names = [b[0] for b in blocks]

@@ -5,7 +5,7 @@ import json
 import os
 
 import pytest
-from amaranth import Module, Mux, Signal, unsigned
+from amaranth import Module, Signal, unsigned
 from amaranth.lib import wiring
 from amaranth.lib.wiring import In, Out
 
@@ -68,11 +68,12 @@ def test_smoke_runs(simulator, smoke_verilog):
 
 
 def test_fix_rewrites_every_kick(smoke_verilog):
-    kicks = [l for l in smoke_verilog.splitlines() if "reg \\$auto$verilog_backend" in l]
-    assert kicks and all(l.rstrip().endswith("= 0;") for l in kicks)
+    kicks = [line for line in smoke_verilog.splitlines()
+             if "reg \\$auto$verilog_backend" in line]
+    assert kicks and all(line.rstrip().endswith("= 0;") for line in kicks)
     fixed = sim.fix_time0(smoke_verilog)
     assert fixed.count("initial #0 \\$auto$verilog_backend") == len(kicks)
-    assert not [l for l in fixed.splitlines() if "reg \\$auto$" in l and "= 0" in l]
+    assert not [line for line in fixed.splitlines() if "reg \\$auto$" in line and "= 0" in line]
     uses = smoke_verilog.count("dump_module$")
     assert fixed.count("dump_module$") == uses + len(kicks)
 

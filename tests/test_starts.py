@@ -31,8 +31,8 @@ def test_regions_are_voronoi_bounding_boxes():
     g = builtin_map("map1")
     dec = decompose(g, 9, seed=2)
     for (lo, hi), s in zip(dec.regions, dec.starts):
-        assert all(l <= c < h for l, c, h in zip(lo, s, hi))
-        assert all(0 <= l < h <= n for l, h, n in zip(lo, hi, g.shape))
+        assert all(a <= c < b for a, c, b in zip(lo, s, hi))
+        assert all(0 <= a < b <= n for a, b, n in zip(lo, hi, g.shape))
     covered = np.zeros(g.blocked.shape, bool)
     for lo, hi in dec.regions:
         covered[lo[1]:hi[1], lo[0]:hi[0]] = True

@@ -226,7 +226,7 @@ def test_write_network():
 
 def _core(plan, **kwargs):
     cfg = plan.configs[0]
-    args = dict(capacity=64, boxes=cfg.boxes)
+    args = {"capacity": 64, "boxes": cfg.boxes}
     args.update(kwargs)
     return RrtCore(plan.kinematics, cfg.grid, **args)
 

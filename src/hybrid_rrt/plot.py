@@ -42,11 +42,11 @@ def draw_roadmap(grid, records, path, *, n_cores=None, title=None, colours=None,
     n = n_cores or (1 + max((r[0] for r in recs), default=0))
     fig, ax, plt = _figure(grid, title or f"{len(recs)} nodes, {n} cores on {grid.name}")
     pos = {}
-    for core, index, parent, state in recs:
+    for core, index, _parent, state in recs:
         pos[(core, index)] = (state[0] / 256.0, state[1] / 256.0)
     cmap = plt.get_cmap("tab20" if n > 10 else "tab10")
     segs = {}
-    for core, index, parent, state in recs:
+    for core, index, parent, _state in recs:
         if index == parent or (core, parent) not in pos:
             continue
         c = colours(core) if colours else cmap(core % cmap.N)

@@ -177,7 +177,7 @@ def _quiet(message):
 
 
 def _run_yosys(text, top, script, timeout):
-    for attempt in range(2):               # the WebAssembly ABC occasionally dies; retry once
+    for _attempt in range(2):               # the WebAssembly ABC occasionally dies; retry once
         with tempfile.TemporaryDirectory() as tmp:
             (Path(tmp) / "design.v").write_text(text)
             proc = subprocess.run(

@@ -37,7 +37,7 @@ def power_of(resources_total, clock_hz=100e6):
     for key in ("total_w", "total"):
         if isinstance(est, dict) and key in est:
             return float(est[key])
-    return float(getattr(est, "total_w", getattr(est, "total")))
+    return float(getattr(est, "total_w", est.total))
 
 
 def design_resources(runs, out_dir, *, timeout=3600):

@@ -30,7 +30,7 @@ def _arg_type(check, what):
     def conv(text):
         try:
             return check(text)
-        except ValueError as exc:
+        except ValueError:
             raise argparse.ArgumentTypeError(f"expected {what}, not {text!r}") from None
     conv.__name__ = what
     return conv

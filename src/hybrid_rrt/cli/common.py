@@ -23,7 +23,8 @@ from . import CliError
 __all__ = ["add_map_args", "add_kinematics_args", "resolve_map", "resolve_kinematics",
            "print_json", "positive_int", "nonneg_int", "core_count", "list_of", "output_folder",
            "output_file", "picture_file", "positive_float", "watts", "kinematics_name",
-           "m_value", "system_nodes", "tree_capacity", "check_cores_fit", "check_tree_share", "check_system_nodes", "progress",
+           "m_value", "system_nodes", "tree_capacity", "check_cores_fit", "check_tree_share",
+           "check_system_nodes", "progress",
            "read_map", "MAX_CORES", "MAX_SYSTEM_NODES", "MAX_CAPACITY", "PICTURE_SUFFIXES"]
 
 #: Picture formats ``--out``/``--plot`` write (matplotlib picks the format by the suffix).
@@ -281,7 +282,7 @@ def resolve_kinematics(args):
         over["max_climb"] = args.max_climb
         over["max_gamma"] = args.max_gamma
     elif args.max_climb is not None or args.max_gamma is not None:
-        raise CliError(f"--max-climb/--max-gamma apply to fixedwing kinematics only")
+        raise CliError("--max-climb/--max-gamma apply to fixedwing kinematics only")
     return make_kinematics(name, **over)
 
 

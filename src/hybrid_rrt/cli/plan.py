@@ -119,7 +119,7 @@ def run(args):
     grid = None
     if args.map is not None:
         spec = args.map.lower()
-        dims = 3 if spec.endswith("-3d") or spec.endswith(".npy") else 2
+        dims = 3 if spec.endswith(("-3d", ".npy")) else 2
         grid = resolve_map(args, dims)
         check_cores_fit(grid, args.n)
     result = plan(args.n, args.power_budget, models=models, grid=grid,

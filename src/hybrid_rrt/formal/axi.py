@@ -51,7 +51,7 @@ class FreeSystem(wiring.Component):
 
     def elaborate(self, platform):
         m = Module()
-        for path, member, value in self.signature.flatten(self):
+        for _path, member, value in self.signature.flatten(self):
             if member.flow == wiring.Out:
                 v = value.as_value() if hasattr(value, "as_value") else value
                 m.d.comb += v.eq(AnySeq(len(v)))

@@ -25,7 +25,7 @@ BUILTIN_NAMES = BUILTIN_FAMILIES + tuple(f"{f}-{d}" for f in BUILTIN_FAMILIES
                                          for d in ("2d", "3d"))
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _load(family, dims):
     if dims == 2:
         grid = load_ros_map(os.path.join(_DATA, family + ".yaml"))

@@ -98,7 +98,7 @@ def load_ros_map(path):
     """Load a map_server map from its YAML file."""
     import yaml
     try:
-        with open(path, "r", encoding="utf-8") as f:
+        with open(path, encoding="utf-8") as f:
             meta = yaml.safe_load(f)
     except FileNotFoundError:
         raise MapError(f"Map file {path} does not exist") from None

@@ -111,7 +111,7 @@ def _fit_series(name, x, y, degree):
         if top < 1:
             chosen = distinct - 1            # 1 or 2 N values: the interpolating polynomial
         else:
-            loo = {d: _loo_rms(x, y, d) for d in range(0, top + 1)}
+            loo = {d: _loo_rms(x, y, d) for d in range(top + 1)}
             floor = 1e-9 * float(np.max(np.abs(y)))
             best = min(loo.values())
             chosen = min(d for d, e in loo.items() if e <= (1 + LOO_TOLERANCE) * best + floor)
@@ -173,7 +173,7 @@ def fit_models(data, *, degree=None, source=None):
             raise ValueError(f"Degree given for unknown series {unknown[0]!r}")
         degrees = {k: degree.get(k) for k in SERIES}
     else:
-        degrees = {k: degree for k in SERIES}
+        degrees = dict.fromkeys(SERIES, degree)
     used = [r for r in rows if r.arch != "hybrid"]
     skipped = len(rows) - len(used)
     polys, fits = {}, {}

@@ -2,9 +2,9 @@
 
 :func:`activity_from_vcd` measures the mean toggle rate (transitions per bit per clock cycle,
 Vivado's definition: 0.125 = one transition every 8 cycles) of all signals of a VCD (Verilator's
-``simulate --waves``); pass it to :func:`~.estimate.estimate_power` as ``toggle_rate``. The coefficients assume Vivado's propagated
-vector-less activity corresponds to 12.5 %; a measured rate rescales the activity-dependent
-classes.
+``simulate --waves``); pass it to :func:`~.estimate.estimate_power` as ``toggle_rate``. The
+coefficients assume Vivado's propagated vector-less activity corresponds to 12.5 %; a measured
+rate rescales the activity-dependent classes.
 """
 
 import os

@@ -66,8 +66,8 @@ def parse_vivado_power(text, *, name="report"):
         raise ValueError(f"{name}: not a Vivado report_power text report (no "
                          "'Total On-Chip Power (W)' line with a number)")
     # "1.1 On-Chip Components": the section header followed by a dashed underline
-    start = next((i for i, l in enumerate(lines[:-1])
-                  if l.strip() == "1.1 On-Chip Components"
+    start = next((i for i, line in enumerate(lines[:-1])
+                  if line.strip() == "1.1 On-Chip Components"
                   and lines[i + 1].strip().startswith("---")), None)
     if start is not None:
         parent = None

@@ -1,4 +1,5 @@
-"""Running cocotb on this project's Verilog, in Verilator and in Icarus: the one place that knows how.
+"""Running cocotb on this project's Verilog, in Verilator and in Icarus: the one place that knows
+how.
 
 The package re-exports the public names of its modules, one job each:
 
@@ -28,4 +29,5 @@ from .verilog import compact_inits, emit_verilog, fix_time0
 __all__ = ["SIMULATORS", "ToolMissing", "SimulatorMissing", "SimulationFailed",
            "TestbenchArgumentError", "available", "require", "unavailable", "in_ci", "scale",
            "stimulus_rng", "read_roadmap", "emit_verilog", "fix_time0", "build", "Build", "run",
-           "RunResult", "build_root", "tb_args", "tb_output"]
+           "RunResult", "build_root", "tb_args", "tb_output", "TIMESCALE", "usage",
+           "compact_inits"]

@@ -76,7 +76,8 @@ class SoakHarness(wiring.Component):
         self.port_of = tuple(ports[k] for k in range(n))
         members = {
             "start": In(1), "seed": In(32), "quota": In(32), "stall": In(8), "mutant": In(2),
-            "finished": Out(1), "cycles": Out(40), "last_store": Out(40), "fills": Out(32), "stall_cycles": Out(40),
+            "finished": Out(1), "cycles": Out(40), "last_store": Out(40), "fills": Out(32),
+            "stall_cycles": Out(40),
             "misrouted": Out(32), "rule_errors": Out(32),
         }
         for k in range(n):

@@ -7,8 +7,9 @@ per cycle) until every producer has sent its quota, and then until the scoreboar
 many records as were sent or ``drain`` cycles pass without a new one.
 
 Arguments (all required): ``n``, ``quota``, ``seed``, ``stall``, ``mutant``, ``chunk``,
-``drain``. Output: ``cycles``, ``last_store``, ``fills``, ``stall_cycles``, ``misrouted``, ``rule_errors`` and
-per core lists ``sent``, ``issued``, ``received``, ``in_order``, ``ahead``, ``behind``.
+``drain``. Output: ``cycles``, ``last_store``, ``fills``, ``stall_cycles``, ``misrouted``,
+``rule_errors`` and per core lists ``sent``, ``issued``, ``received``, ``in_order``, ``ahead``,
+``behind``.
 """
 
 import cocotb
