@@ -5,12 +5,16 @@ Two kinds of bound (LSB), each a measured maximum rounded up to 0.01:
 * the default runs (100,000 random vectors and rotations) assert the maximum of exactly their
   own stimulus, so any change to the CORDIC that makes them worse fails;
 * the ``slow`` runs assert the documented figures (the README's), measured over far more
-  inputs: atan2 0.81 (exhaustive over every integer vector of length 1 to 4 units, where the
-  error is largest: 0.8075 at (53, -310); random vectors up to the input limit stay below),
-  magnitude 1.28 (1.2753, the largest seen, over 10,000,000 vectors near the input limit, where it
+  inputs: atan2 5.03 (exhaustive over every integer vector of length 1 to 4 units, where the
+  error is largest: 5.0298 at (-310, 24); random vectors up to the input limit stay below),
+  magnitude 1.28 (1.2726, the largest seen, over 10,000,000 vectors near the input limit, where it
   is largest: this file's sweep at ``HYBRID_RRT_SCALE=10``),
-  rotation 0.63 (exhaustive over every step of 0 to 16 units and every angle: 0.6262 at
-  r = 4093, theta = -12623). Their random sweeps take 1,000,000 times ``HYBRID_RRT_SCALE``
+  rotation 2.46 (exhaustive over every step of 0 to 16 units and every angle: 2.4565 at
+  r = 4071, theta = -14555).
+
+The CORDIC is 12 iterations with 7 guard bits (it was 16 and 10, with bounds 0.81, 1.28 and
+0.63): the atan2 error is the residual angle of the last micro-rotation, atan(2**-11) = 4.0
+LSB, plus rounding. Their random sweeps take 1,000,000 times ``HYBRID_RRT_SCALE``
   inputs.
 """
 
@@ -27,9 +31,9 @@ from hybrid_rrt.sim import scale, stimulus_rng
 C = Cordic()
 
 # (the 100,000-input default run's measured maximum, the documented bound), rounded up
-ATAN2_LSB = (0.77, 0.81)         # Q3.13, vectors of length 1 to 1024 units (0.7645; 0.8075)
-MAGNITUDE_LSB = (1.25, 1.28)     # Q24.8, the same vectors (1.2490; 1.2753)
-ROTATION_LSB = (0.62, 0.63)      # Q24.8, steps up to 16 units (0.6152; 0.6262)
+ATAN2_LSB = (4.76, 5.03)         # Q3.13, vectors of length 1 to 1024 units (4.7508; 5.0298)
+MAGNITUDE_LSB = (1.24, 1.28)     # Q24.8, the same vectors (1.2364; 1.2726)
+ROTATION_LSB = (2.35, 2.46)      # Q24.8, steps up to 16 units (2.3497; 2.4565)
 
 
 def _angle_error_lsb(raw, ref_rad):
@@ -159,15 +163,15 @@ def test_scalar_and_array_paths_are_one_definition():
 
 
 def test_constants():
-    assert C.atan_table[0] == round(math.pi / 4 * 2 ** 23)
-    assert len(C.atan_table) == 16
-    assert abs(C.gain - 1.6467602581) < 1e-9
+    assert C.atan_table[0] == round(math.pi / 4 * 2 ** 20)
+    assert len(C.atan_table) == 12
+    assert abs(C.gain - 1.6467601927) < 1e-9
     assert C.inv_gain == round(2 ** 17 / C.gain) and C.inv_gain < 2 ** 17   # 18-bit signed
-    assert C.xy_width() == 31 and C.xy_width(17) == 30 and C.z_width == 27
+    assert C.xy_width() == 28 and C.xy_width(17) == 27 and C.z_width == 24
     for r in (1, 256, 4096, 2 ** 14 - 1):          # r / K in guard units, constant rounded
-        bound = 0.5 + r * 2 ** 10 * 0.5 / 2 ** 17
-        assert abs(C.prescale(r) - r / C.gain * 2 ** 10) <= bound
-    assert Cordic(12, 2) != C and Cordic() == C
+        bound = 0.5 + r * 2 ** 7 * 0.5 / 2 ** 17
+        assert abs(C.prescale(r) - r / C.gain * 2 ** 7) <= bound
+    assert Cordic(12, 2) != C and Cordic(16, 7) != C and Cordic() == C
 
 
 def test_validation_messages():

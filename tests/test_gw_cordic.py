@@ -64,4 +64,4 @@ def test_cordic_unit_parameters():
     with pytest.raises(ValueError, match=r"Iterations \(15\) must be a multiple of the unroll "
                                          r"factor \(2\)"):
         CordicUnit(Cordic(15), unroll=2)
-    assert CordicUnit(Cordic(), unroll=2).latency == 9
+    assert CordicUnit(Cordic(), unroll=2).latency == 7

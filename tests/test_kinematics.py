@@ -36,8 +36,9 @@ def test_differential_turn_bound_and_step():
         want = math.atan2(s[1] - node[1], s[0] - node[0])
         dev = (want - node[2] / ANGLE.scale + math.pi) % (2 * math.pi) - math.pi
         if abs(dev) < 0.39 and math.hypot(s[0] - node[0], s[1] - node[1]) > 256:
-            # within the turn bound the robot heads straight at the sample
-            assert abs(wrap_angle(th - round(want * ANGLE.scale))) <= 2
+            # within the turn bound the robot heads straight at the sample, within the
+            # CORDIC's atan2 bound (5.03 LSB, tests/test_cordic.py)
+            assert abs(wrap_angle(th - round(want * ANGLE.scale))) <= 5
 
 
 def test_quadcopter_steps_towards_the_sample():

@@ -80,15 +80,21 @@ class Cordic:
     Parameters
     ----------
     iterations : int
-        Micro-rotations per operation, 1 to 30 (default 16).
+        Micro-rotations per operation, 1 to 30 (default 12).
     guard : int
-        Extra fraction bits of x, y and z, 1 to 16 (default 10).
+        Extra fraction bits of x, y and z, 1 to 16 (default 7).
+
+    The default (12, 7) was 16 iterations and 10 guard bits until the core v2 work: 12
+    iterations leave a residual angle of atan(2**-11) = 4 LSB, measured atan2 within 5.03 LSB
+    of Q3.13 (0.035 degrees), rotation within 2.46 LSB of Q24.8 for steps up to 16 units,
+    magnitude within 1.28 LSB (``tests/test_cordic.py``; 16/10 measured 0.81, 0.63, 1.28),
+    and save 2 cycles per operation at unroll 2 and 3 bits of every x, y, z register.
     input_bits : int
         Vectoring inputs must satisfy ``|x|, |y| < 2**input_bits`` (default 18: coordinate
         differences within a 512-cell map).
     """
 
-    def __init__(self, iterations=16, guard=10, *, input_bits=18):
+    def __init__(self, iterations=12, guard=7, *, input_bits=18):
         iterations = check_int(iterations, "Iterations", lo=1, hi=30)
         guard = check_int(guard, "Guard bits", lo=1, hi=16)
         input_bits = check_int(input_bits, "Input bits", lo=ROTATE_INPUT_BITS, hi=24)
