@@ -49,8 +49,9 @@ def test_import_layers_catch_a_broken_contract(tmp_path):
 
 
 def test_ruff_check():
-    """ruff check with pyproject.toml's [tool.ruff] configuration finds nothing."""
-    out = _run(_tool("ruff"), "check", "--no-cache", "src", "tests", "boards")
+    """ruff check with pyproject.toml's [tool.ruff] configuration finds nothing in the code,
+    the tests, the board files and the Sphinx configuration."""
+    out = _run(_tool("ruff"), "check", "--no-cache", "src", "tests", "boards", "docs")
     assert out.returncode == 0, out.stdout + out.stderr
 
 

@@ -55,10 +55,14 @@ def check_int(value, name, *, lo=None, hi=None, error=ValueError):
     error : type
         The exception for an out-of-range value: :class:`ValueError` (default) or a subclass.
 
-    Raises :class:`TypeError` ("<name> must be an integer, not <value!r>") when ``value`` is
-    not an integer (a :class:`bool` is not), and ``error`` ("<name> must be a positive integer,
-    not 0", "... an integer from 1 to 30, not 31", see :func:`int_range_text`) when it is out
-    of range.
+    Raises
+    ------
+    TypeError
+        "<name> must be an integer, not <value!r>" when ``value`` is not an integer (a
+        :class:`bool` is not).
+    error
+        "<name> must be a positive integer, not 0", "... an integer from 1 to 30, not 31" (see
+        :func:`int_range_text`) when it is out of range.
     """
     if isinstance(value, bool) or not isinstance(value, numbers.Integral):
         raise TypeError(f"{name} must be an integer, not {value!r}")

@@ -142,14 +142,19 @@ def fit_models(data, *, degree=None, source=None):
     source : str or None
         Label of the resulting :class:`ModelSet` (default: the file name, or ``"fit"``).
 
+    Returns
+    -------
+    FitReport
+        The fitted models and how each series was fitted.
+
+    Notes
+    -----
     Automatic degree rule, per series with k distinct N values: with k <= 2 the degree is
     k - 1 (the interpolating polynomial). Otherwise every degree d from 0 to
     ``min(MAX_AUTO_DEGREE, k - 2)`` is scored by its leave-one-N-out RMS prediction error
     e(d) (all rows of one N value held out at a time, so each held-out fit still determines d);
-    the chosen degree is the lowest d with ``e(d) <= (1 + LOO_TOLERANCE) * min e + 1e-9 *
-    max|y|``. The degree therefore never exceeds k - 1 (nor the number of points minus one).
-
-    Returns a :class:`FitReport`.
+    the chosen degree is the lowest d with ``e(d) <= (1 + LOO_TOLERANCE) * min e + 1e-9 * max|y|``.
+    The degree therefore never exceeds k - 1 (nor the number of points minus one).
     """
     if isinstance(data, (str, os.PathLike)):
         rows = read_measurements(data)

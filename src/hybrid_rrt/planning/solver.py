@@ -301,9 +301,18 @@ def solve_m(n, power_budget, models=None):
     models : ModelSet or None
         Default: :data:`.PAPER_MODELS`.
 
-    Returns a :class:`Solution`. Raises :class:`InfeasibleBudget` when no M meets the budget,
-    and :class:`ValueError` when the models give a non-positive ``P_total`` for some M (both
-    name the smallest ``P_total`` and its M, found by :func:`smallest_power`).
+    Returns
+    -------
+    Solution
+        The best M and its figures.
+
+    Raises
+    ------
+    InfeasibleBudget
+        When no M meets the budget.
+    ValueError
+        When the models give a non-positive ``P_total`` for some M (both errors name the
+        smallest ``P_total`` and its M, found by :func:`smallest_power`).
     """
     n = _check_n(n)
     omega = _check_budget(power_budget)

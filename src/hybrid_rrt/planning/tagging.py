@@ -210,7 +210,10 @@ def tag_cores(grid, starts, m, alpha=None):
         The paper's threshold on the mean ``A_comb`` of the combinatorial cores; checked and
         reported, never raised.
 
-    Returns a :class:`Tagging`.
+    Returns
+    -------
+    Tagging
+        The combinatorial cores and every core's ``A_comb``.
     """
     grid = _check_grid(grid)
     cells = _start_cells(grid, starts)

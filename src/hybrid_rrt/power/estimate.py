@@ -19,18 +19,18 @@ of a public routed ``report_power`` of a PL-only Vitis HLS design at a single 10
 repository ``Crinstaniev/ParticleCoverHLS``, file
 ``impl/verilog/project.runs/impl_1/bd_0_wrapper_power_routed.rpt``. Per unit at 100 MHz:
 
-================  ==========  =======  =============  ================================
-class             report (W)  used     uW per unit    k (uW/MHz per unit)
-================  ==========  =======  =============  ================================
-LUT as logic      0.074       19349    3.82           0.0382
-LUT as RAM + SRL  0.003       1149     2.61           0.0261
-register (FF)     0.004       15010    0.266          0.00266
-CARRY4            0.007       2920     2.40           0.0240
-signals           0.088       38428*   2.29           0.0229 per LUT+FF+CARRY4 cell
-clocks            0.055       15010**  3.66           0.0366 per FF
-block RAM         0.007       9 RAMB36 778            7.78 per RAMB36, half per RAMB18
-DSP48E1           0.038       58       655            6.55
-================  ==========  =======  =============  ================================
+================  ==========  ========  =============  ================================
+class             report (W)  used      uW per unit    k (uW/MHz per unit)
+================  ==========  ========  =============  ================================
+LUT as logic      0.074       19349     3.82           0.0382
+LUT as RAM + SRL  0.003       1149      2.61           0.0261
+register (FF)     0.004       15010     0.266          0.00266
+CARRY4            0.007       2920      2.40           0.0240
+signals           0.088       38428*    2.29           0.0229 per LUT+FF+CARRY4 cell
+clocks            0.055       15010**   3.66           0.0366 per FF
+block RAM         0.007       9 RAMB36  778            7.78 per RAMB36, half per RAMB18
+DSP48E1           0.038       58        655            6.55
+================  ==========  ========  =============  ================================
 
 \\* The report gives 34654 nets; the model needs a count it can get from synthesis, so routing
 is spread over the LUT + FF + CARRY4 cells (19349 + 517 + 632 + 15010 + 2920 = 38428).
