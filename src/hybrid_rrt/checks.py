@@ -24,7 +24,7 @@ import numbers
 __all__ = ["check_int", "int_range_text"]
 
 
-def int_range_text(lo=None, hi=None):
+def int_range_text(lo: int | None = None, hi: int | None = None) -> str:
     """What an integer from ``lo`` to ``hi`` (either may be None: unbounded) is called in a
     message: "an integer", "a non-negative integer", "a positive integer", "an integer of at
     least 2", "an integer of at most 7" or "an integer from 1 to 30"."""
@@ -41,7 +41,8 @@ def int_range_text(lo=None, hi=None):
     return f"an integer from {lo} to {hi}"
 
 
-def check_int(value, name, *, lo=None, hi=None, error=ValueError):
+def check_int(value: object, name: str, *, lo: int | None = None, hi: int | None = None,
+              error: type[Exception] = ValueError) -> int:
     """Return ``value`` as an ``int`` if it is an integer with ``lo <= value <= hi``.
 
     Parameters

@@ -82,10 +82,16 @@ The command line (``hybrid-rrt bench ompl``, or ``python -m hybrid_rrt.bench.omp
 count at ``--clock-hz``) is :mod:`hybrid_rrt.bench.ompl_cli`.
 """
 
+from __future__ import annotations
+
 import math
 import time
+from typing import TYPE_CHECKING
 
 from ..checks import check_int
+
+if TYPE_CHECKING:
+    from ..maps.grid import OccupancyGrid
 
 __all__ = ["OMPL_VERSION_WANTED", "SPACES", "MOTIONS", "ompl_version", "ompl_time_to_nodes",
            "ompl_tree", "compare", "check_problem", "robot_name"]
@@ -111,7 +117,7 @@ def _import_ompl():
     return ob, og, ou
 
 
-def ompl_version():
+def ompl_version() -> str | None:
     """The installed ``ompl`` distribution's version (``None`` if it is not installed)."""
     from importlib import metadata
     try:
@@ -120,7 +126,7 @@ def ompl_version():
         return None
 
 
-def robot_name(name):
+def robot_name(name: str) -> str:
     """The canonical name of the robot ``name`` (an alias or a kinematics name); raises
     :class:`ValueError` for an unknown one."""
     from ..model.kinematics import make_kinematics
@@ -462,8 +468,10 @@ def _run(grid, kin_name, nodes, step, seed, space, motion, resolution, start):
     return prob, seconds, setup_s, status, start
 
 
-def ompl_time_to_nodes(grid, kinematics_name, nodes=10000, step=1.0, seed=1, reps=3, *,
-                       space=None, motion="exact", resolution=0.5, start=None, log=False):
+def ompl_time_to_nodes(grid: OccupancyGrid, kinematics_name: str, nodes: int = 10000,
+                       step: float = 1.0, seed: int = 1, reps: int = 3, *,
+                       space: str | None = None, motion: str = "exact",
+                       resolution: float = 0.5, start=None, log: bool = False) -> dict:
     """Wall time of OMPL's geometric RRT to grow a tree of ``nodes`` vertices on ``grid``.
 
     Parameters: ``grid`` an :class:`~hybrid_rrt.maps.OccupancyGrid` of the robot's dimension;
@@ -554,8 +562,9 @@ _COMPARABLE = {
 }
 
 
-def ompl_tree(grid, kinematics_name, nodes=500, step=1.0, seed=1, *, space=None,
-              motion="exact", resolution=0.5, start=None):
+def ompl_tree(grid: OccupancyGrid, kinematics_name: str, nodes: int = 500, step: float = 1.0,
+              seed: int = 1, *, space: str | None = None, motion: str = "exact",
+              resolution: float = 0.5, start=None) -> dict:
     """Grow one tree as :func:`ompl_time_to_nodes` does and return it.
 
     Returns a dict: ``vertices`` (an ``(n, dims)`` float array of positions), ``edges`` (an
@@ -584,7 +593,7 @@ def ompl_tree(grid, kinematics_name, nodes=500, step=1.0, seed=1, *, space=None,
             "seconds": seconds, "space": space, "motion": motion}
 
 
-def compare(ours_cycles, ompl_seconds, clock_hz=100e6):
+def compare(ours_cycles: float, ompl_seconds: float, clock_hz: float = 100e6) -> dict:
     """Our cycle count at ``clock_hz`` next to OMPL's wall time.
 
     Returns a dict with ``ours_seconds = ours_cycles / clock_hz``, ``ompl_seconds``,

@@ -6,13 +6,19 @@
 :func:`~hybrid_rrt.bench.ompl_baseline.ompl_time_to_nodes` and prints the result.
 """
 
+from __future__ import annotations
+
 import argparse
 import json
 import math
 import sys
+from typing import TYPE_CHECKING
 
 from .ompl_baseline import (MOTIONS, SPACES, check_problem, compare, robot_name,
                             ompl_time_to_nodes)
+
+if TYPE_CHECKING:
+    from ..maps.grid import OccupancyGrid
 
 __all__ = ["add_arguments", "check_arguments", "run", "main"]
 
@@ -59,7 +65,7 @@ def _resolution(text):
     return v
 
 
-def add_arguments(p):
+def add_arguments(p: argparse.ArgumentParser) -> None:
     """The baseline's options on parser ``p`` (``hybrid-rrt bench ompl`` and ``python -m``).
     Each value is checked as it is parsed; :func:`check_arguments` checks the combinations."""
     p.add_argument("--map", default="map1", help="built-in map or map file (default: map1)")
@@ -91,7 +97,7 @@ def add_arguments(p):
     p.add_argument("--json", action="store_true", help="print one JSON object")
 
 
-def check_arguments(args):
+def check_arguments(args: argparse.Namespace) -> OccupancyGrid:
     """Check parsed ``args`` before any work: the map loads for the robot, and the state
     space and motion check fit it. Returns the grid. Raises :class:`ValueError`."""
     from ..maps.grid import MapError
@@ -108,7 +114,7 @@ def check_arguments(args):
     return grid
 
 
-def run(args):
+def run(args: argparse.Namespace) -> dict:
     """Run the baseline for parsed ``args`` and print it; returns the result dict.
 
     Raises :class:`ValueError`/:class:`TypeError` on bad input and :class:`ImportError`
@@ -135,7 +141,7 @@ def run(args):
     return res
 
 
-def main(argv=None):
+def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(
         prog="python -m hybrid_rrt.bench.ompl_cli",
         description="Wall time of OMPL's geometric RRT to N tree nodes on a hybrid_rrt map.")

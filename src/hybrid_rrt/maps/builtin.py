@@ -6,10 +6,12 @@ names the family; ``map1-2d`` and ``map1-3d`` name one member. The files under `
 by :mod:`hybrid_rrt.maps.generate`.
 """
 
+from __future__ import annotations
+
 import functools
 import os
 
-from .grid import MapError
+from .grid import MapError, OccupancyGrid
 from .io import load_array, load_ros_map
 
 __all__ = ["BUILTIN_NAMES", "BUILTIN_FAMILIES", "builtin_map", "describe_builtin"]
@@ -35,7 +37,7 @@ def _load(family, dims):
     return grid
 
 
-def builtin_map(name, *, dims=None):
+def builtin_map(name: str, *, dims: int | None = None) -> OccupancyGrid:
     """The built-in map ``name``; for a family name, ``dims`` (2 or 3) picks the member (2)."""
     name = name.lower()
     if name not in BUILTIN_NAMES:
@@ -53,7 +55,7 @@ def builtin_map(name, *, dims=None):
     return _load(family, dims)
 
 
-def describe_builtin():
+def describe_builtin() -> list[tuple]:
     """Rows ``(name, dims, shape, description, bram)`` of every built-in map."""
     rows = []
     for family in BUILTIN_FAMILIES:

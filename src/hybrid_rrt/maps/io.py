@@ -15,6 +15,8 @@ occupied, unknown and graded (neither free nor occupied) cells are all blocked. 
 conservative choice for a planner. The image's top row is the map's top (largest y).
 """
 
+from __future__ import annotations
+
 import math
 import os
 
@@ -94,7 +96,7 @@ def _as_thresh(value, what):
     return v
 
 
-def load_ros_map(path):
+def load_ros_map(path: str | os.PathLike) -> OccupancyGrid:
     """Load a map_server map from its YAML file."""
     import yaml
     try:
@@ -144,7 +146,8 @@ def load_ros_map(path):
         raise MapError(f"Map file {path}: {exc}") from None
 
 
-def load_image(path, *, resolution=1.0, origin=(0.0, 0.0), **interpretation):
+def load_image(path: str | os.PathLike, *, resolution: float = 1.0,
+               origin: tuple[float, float] = (0.0, 0.0), **interpretation) -> OccupancyGrid:
     """Load a PNG/PGM/... image with map_server's trinary interpretation (or as given)."""
     colour, alpha = _read_image(path)
     blocked = interpret_pixels(colour, alpha, **interpretation)
@@ -152,7 +155,8 @@ def load_image(path, *, resolution=1.0, origin=(0.0, 0.0), **interpretation):
     return OccupancyGrid(blocked[::-1], resolution=resolution, origin=origin, name=name)
 
 
-def load_array(path_or_array, *, resolution=1.0, origin=None, name=None):
+def load_array(path_or_array, *, resolution: float = 1.0, origin=None,
+               name: str | None = None) -> OccupancyGrid:
     """Load a NumPy ``.npy`` file or array: nonzero/True = blocked, row 0 at the bottom."""
     if isinstance(path_or_array, (str, os.PathLike)):
         path = os.fspath(path_or_array)
@@ -170,6 +174,6 @@ def load_array(path_or_array, *, resolution=1.0, origin=None, name=None):
     return OccupancyGrid(arr, resolution=resolution, origin=origin, name=name)
 
 
-def save_map(grid, path):
+def save_map(grid: OccupancyGrid, path: str | os.PathLike) -> str:
     """Write a 2-D map as map_server ``.yaml`` + ``.pgm`` (or a 3-D map as ``.npy``)."""
     return grid.save(path)

@@ -5,6 +5,8 @@ built-in maps, which are files read through :mod:`~hybrid_rrt.maps.io`), so the 
 import each other in one direction only: ``grid`` < ``io`` < ``builtin`` < ``load``.
 """
 
+from __future__ import annotations
+
 import os
 
 import numpy as np
@@ -16,7 +18,7 @@ from .io import load_array, load_image, load_ros_map
 __all__ = ["load_map"]
 
 
-def load_map(spec, **kwargs):
+def load_map(spec: str | os.PathLike | np.ndarray | OccupancyGrid, **kwargs) -> OccupancyGrid:
     """A map from a built-in name, a map_server ``.yaml``, an image or a ``.npy`` file.
 
     An :class:`OccupancyGrid` or a NumPy array is accepted as it is.

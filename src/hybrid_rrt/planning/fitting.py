@@ -5,6 +5,8 @@ the result is a :class:`FitReport` holding the fitted :class:`~.models.ModelSet`
 :class:`SeriesFit` per series.
 """
 
+from __future__ import annotations
+
 import os
 
 import numpy as np
@@ -126,7 +128,7 @@ def _fit_series(name, x, y, degree):
     return Polynomial(coef), SeriesFit(name, chosen, len(x), distinct, rms, loo)
 
 
-def fit_models(data, *, degree=None, source=None):
+def fit_models(data, *, degree: int | dict | None = None, source: str | None = None) -> FitReport:
     """Least-squares fit of ``S_hier``, ``P_hier``, ``S_comb`` and ``P_comb`` to measurements.
 
     Parameters

@@ -5,6 +5,8 @@ the file and line); :func:`paper_measurements` gives the paper's Table, its only
 in the same form. The rows feed :func:`hybrid_rrt.planning.fitting.fit_models`.
 """
 
+from __future__ import annotations
+
 import csv
 import io
 import json
@@ -21,7 +23,7 @@ class Measurement(tuple):
     ``"combinatorial"`` or ``"hybrid"``."""
     __slots__ = ()
 
-    def __new__(cls, arch, n, speedup, power):
+    def __new__(cls, arch: str, n: int, speedup: float, power: float) -> Measurement:
         return super().__new__(cls, (arch, n, speedup, power))
 
     arch = property(lambda self: self[0])
@@ -66,7 +68,7 @@ def _from_mapping(where, obj):
     return _row(where, *(obj[c] for c in _COLUMNS))
 
 
-def read_measurements(path):
+def read_measurements(path: str | os.PathLike) -> list[Measurement]:
     """Measured rows of a CSV, JSON-list or JSON-lines file, as :class:`Measurement` tuples.
 
     * **CSV**: a header naming at least the columns ``arch``, ``n``, ``speedup`` and ``power``
@@ -160,7 +162,7 @@ _TABLE = {
 _KINEMATICS = ("differential", "quadcopter", "fixedwing")
 
 
-def paper_measurements(map_index=1, kinematics="differential"):
+def paper_measurements(map_index: int = 1, kinematics: str = "differential") -> list[Measurement]:
     """The paper's Table for one map (1, 2 or 3) and kinematics (``differential``,
     ``quadcopter``, ``fixedwing``): rows for N = 4, 16, 32, 64 of the combinatorial,
     hierarchical and hybrid architectures, as :class:`Measurement` tuples."""

@@ -38,6 +38,8 @@ Measured rows ``(arch, n, speedup, power)`` are read by :mod:`.measurements`
 polynomials to them (:func:`~.fitting.fit_models`, :meth:`ModelSet.fit`).
 """
 
+from __future__ import annotations
+
 import json
 import os
 
@@ -121,7 +123,8 @@ class ModelSet:
     A model set is immutable: the properties return fresh copies.
     """
 
-    def __init__(self, s_hier, p_hier, s_comb, p_comb, *, source=None):
+    def __init__(self, s_hier: Polynomial, p_hier: Polynomial, s_comb: Polynomial,
+                 p_comb: Polynomial, *, source: str | None = None) -> None:
         coefs = {}
         for name, poly in zip(SERIES, (s_hier, p_hier, s_comb, p_comb)):
             coefs[name] = _check_polynomial(name, poly)
@@ -276,7 +279,7 @@ PAPER_MODELS = ModelSet(
 )
 
 
-def paper_models():
+def paper_models() -> ModelSet:
     """The paper's model set, :data:`PAPER_MODELS`."""
     return PAPER_MODELS
 
@@ -303,7 +306,7 @@ def _scalar(x, m):
     return float(x) if np.ndim(m) == 0 else x
 
 
-def total_speedup(n, m, *, models=None):
+def total_speedup(n: int, m, *, models: ModelSet | None = None):
     """``S_total(M) = S_hier(N - M) + S_comb(M)`` for integer ``m`` (scalar or array)."""
     n = _check_n(n)
     models = _check_models(models)
@@ -320,7 +323,7 @@ def _check_power(p, arr):
                          f"not positive; the models are not physical there")
 
 
-def total_power(n, m, *, models=None):
+def total_power(n: int, m, *, models: ModelSet | None = None):
     """``P_total(M) = P_hier(N - M) + P_comb(M + 1)`` (W) for integer ``m`` (scalar or array)."""
     n = _check_n(n)
     models = _check_models(models)
@@ -328,7 +331,7 @@ def total_power(n, m, *, models=None):
     return _scalar(models.evaluate(n, arr)[1], m)
 
 
-def objective(n, m, *, models=None):
+def objective(n: int, m, *, models: ModelSet | None = None):
     """The paper's cost function ``J(M) = S_total(M) + 1 / P_total(M)``.
 
     Raises :class:`ValueError` if ``P_total`` is not positive at some requested M.

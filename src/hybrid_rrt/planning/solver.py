@@ -64,6 +64,8 @@ checks every figure):
   model set reaches the measured hybrid point (S = 323.6 at 17.0 W).
 """
 
+from __future__ import annotations
+
 import heapq
 import math
 import numbers
@@ -74,6 +76,7 @@ from numpy.polynomial import polynomial as _poly
 
 from ..checks import check_int
 from .models import _check_models, _check_n as _check_modules
+from .models import ModelSet
 
 __all__ = ["MAX_N", "DEFAULT_POWER_BUDGET", "InfeasibleBudget", "Solution", "solve_m",
            "exhaustive_m", "smallest_power", "midpoint_budget", "resolve_m"]
@@ -280,7 +283,7 @@ def _non_physical(n, p_min, m_min):
                       f"{p_min:.6g} W (the smallest for M from 1 to {n})")
 
 
-def smallest_power(n, *, models=None):
+def smallest_power(n: int, *, models: ModelSet | None = None):
     """``(P_min, M)``: the smallest ``P_total(M)`` over M = 1..N (W) and the smallest M
     giving it."""
     n = _check_n(n)
@@ -289,7 +292,7 @@ def smallest_power(n, *, models=None):
     return _Problem(n, models).smallest_power()
 
 
-def solve_m(n, power_budget, models=None):
+def solve_m(n: int, power_budget: float, models: ModelSet | None = None) -> Solution:
     """The M maximising ``J`` under the power budget, by branch and bound.
 
     Parameters
@@ -368,7 +371,7 @@ def solve_m(n, power_budget, models=None):
                     explored=explored, pruned=pruned, method="branch-and-bound", models=models)
 
 
-def exhaustive_m(n, power_budget, models=None):
+def exhaustive_m(n: int, power_budget: float, models: ModelSet | None = None) -> Solution:
     """Reference search: evaluate every M from 1 to N; same result and errors as
     :func:`solve_m` (``explored`` is N, ``pruned`` 0)."""
     n = _check_n(n)
@@ -389,7 +392,7 @@ def exhaustive_m(n, power_budget, models=None):
                     method="exhaustive", models=models)
 
 
-def midpoint_budget(n, models=None):
+def midpoint_budget(n: int, models: ModelSet | None = None) -> float:
     """``(P_total(0) + P_total(N)) / 2`` of the model set (the paper's by default): a budget
     that gives an interior M (with one fixed budget the paper's models give M = N for small N
     and no feasible M for large N). The benchmarks' ``"mid"`` budget."""
@@ -397,7 +400,7 @@ def midpoint_budget(n, models=None):
     return 0.5 * (total_power(n, 0, models=models) + total_power(n, n, models=models))
 
 
-def resolve_m(n, m, power_budget=DEFAULT_POWER_BUDGET, models=None):
+def resolve_m(n: int, m, power_budget=DEFAULT_POWER_BUDGET, models: ModelSet | None = None) -> int:
     """The hybrid's M for N modules: the one place that turns what a user gives into M.
 
     ``m`` is an integer from 0 to N, or ``"auto"``: :func:`solve_m` under ``power_budget``

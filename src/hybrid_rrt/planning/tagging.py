@@ -29,6 +29,8 @@ largest possible mean, so when they miss alpha no choice of M cores meets it. Th
 the largest number of top cores whose mean still meets alpha (0 if not even the best core does).
 """
 
+from __future__ import annotations
+
 import math
 import numbers
 
@@ -92,7 +94,7 @@ def _distances(graph, ids):
         yield shortest_path(graph, directed=False, unweighted=True, indices=ids[k:k + _CHUNK])
 
 
-def bfs_distances(grid, starts):
+def bfs_distances(grid: OccupancyGrid, starts):
     """BFS distances from each start to every cell: an int64 array of shape
     ``(N,) + grid.blocked.shape`` (array order ``[y, x]`` / ``[z, y, x]``), -1 for blocked and
     unreachable cells. Starts are cells ``(x, y[, z])`` in the main free component, or a
@@ -194,7 +196,7 @@ def _check_alpha(alpha):
     return float(alpha)
 
 
-def tag_cores(grid, starts, m, alpha=None):
+def tag_cores(grid: OccupancyGrid, starts, m: int, alpha: float | None = None) -> Tagging:
     """Tag the M cores with the largest ``A_comb`` as combinatorial (module docstring).
 
     Parameters
@@ -237,7 +239,7 @@ def tag_cores(grid, starts, m, alpha=None):
                    connectivity=4 if grid.ndim == 2 else 6, m=int(m), alpha=alpha)
 
 
-def combinatorial_cores(plan, m):
+def combinatorial_cores(plan, m: int) -> tuple[int, ...]:
     """The hybrid's M combinatorial cores of exploration plan ``plan``: the one place that
     decides it, for the library (:class:`~hybrid_rrt.gateware.system.RrtSystem`'s default), the
     command line, the benchmarks and the Zedboard build.

@@ -14,6 +14,8 @@ The model, its coefficients and their sources are documented in :mod:`.estimate`
 ``docs/power.md``.
 """
 
+from __future__ import annotations
+
 import math
 from collections.abc import Mapping
 
@@ -27,7 +29,7 @@ __all__ = ["CALIBRATION", "COEFFICIENTS", "REFERENCE_TOGGLE_RATE", "REFERENCE_BR
            "activity_from_vcd", "read_vivado_power", "parse_vivado_power", "efficiency"]
 
 
-def efficiency(speedup, power_w):
+def efficiency(speedup: float, power_w: float | Mapping) -> float:
     """Speed-up per watt: ``speedup / power_w``. ``power_w`` may be a number of watts or a
     dict from :func:`estimate_power` or :func:`read_vivado_power` (its ``total_w``)."""
     if isinstance(power_w, Mapping):

@@ -56,6 +56,8 @@ uses the 0.158 W static figure, for a whole-chip number like a Vivado report of 
 the processing system.
 """
 
+from __future__ import annotations
+
 import math
 from collections.abc import Mapping
 
@@ -135,9 +137,11 @@ def _fraction(value, what, hi=1.0):
     return float(value)
 
 
-def estimate_power(resources, clock_hz=100e6, toggle_rate=REFERENCE_TOGGLE_RATE,
-                   bram_enable=REFERENCE_BRAM_ENABLE, *, include_ps=False, static_w=None,
-                   coefficients=None):
+def estimate_power(resources, clock_hz: float = 100e6,
+                   toggle_rate: float = REFERENCE_TOGGLE_RATE,
+                   bram_enable: float = REFERENCE_BRAM_ENABLE, *, include_ps: bool = False,
+                   static_w: float | None = None,
+                   coefficients: Mapping[str, float] | None = None) -> dict:
     """Estimated power (W) of a design with ``resources`` at ``clock_hz`` on the xc7z020.
 
     ``resources``: a :class:`hybrid_rrt.synth.Resources` or a mapping with its counts

@@ -7,6 +7,8 @@ coefficients assume Vivado's propagated vector-less activity corresponds to 12.5
 rate rescales the activity-dependent classes.
 """
 
+from __future__ import annotations
+
 import os
 
 __all__ = ["activity_from_vcd"]
@@ -83,7 +85,7 @@ class _VcdStream:
         return self._raw.readinto(buf)
 
 
-def activity_from_vcd(path, clock=None):
+def activity_from_vcd(path: str | os.PathLike, clock: str | None = None) -> dict:
     """Mean toggle rate per clock cycle of all signals of the VCD file ``path``.
 
     Every bit of every variable counts as one signal (aliases, variables sharing an identifier

@@ -6,6 +6,8 @@ table); its ``total_w`` is the authoritative figure and :func:`hybrid_rrt.power.
 takes either dict.
 """
 
+from __future__ import annotations
+
 import os
 import re
 
@@ -41,7 +43,7 @@ def _number(text):
         return None, None
 
 
-def parse_vivado_power(text, *, name="report"):
+def parse_vivado_power(text: str, *, name: str = "report") -> dict:
     """Parse the text of a Vivado ``report_power`` report (see :func:`read_vivado_power`)."""
     if not isinstance(text, str):
         raise ValueError(f"{name}: the report must be text, not {type(text).__name__}")
@@ -109,7 +111,7 @@ def parse_vivado_power(text, *, name="report"):
     return out
 
 
-def read_vivado_power(path):
+def read_vivado_power(path: str | os.PathLike) -> dict:
     """The figures of a Vivado ``report_power`` text report file.
 
     Returns a dict: ``total_w``, ``dynamic_w``, ``static_w`` (the "Total On-Chip Power (W)",

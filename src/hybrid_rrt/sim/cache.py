@@ -6,11 +6,14 @@ Amaranth's Verilog trips Verilator lint warnings that are fatal by default, so b
 ``-Wno-fatal``; Icarus builds use a 1 ns / 1 ps timescale and get :func:`~.verilog.fix_time0`.
 """
 
+from __future__ import annotations
+
 import fcntl
 import hashlib
 import json
 import os
 import sys
+from collections.abc import Iterable
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -62,8 +65,9 @@ def _build_args(sim):
     return []
 
 
-def build(verilog_text, toplevel, *, sim, waves=False, extra_sources=(), tag="", time0_fix=True,
-          opt="fast-build"):
+def build(verilog_text: str, toplevel: str, *, sim: str, waves: bool = False,
+          extra_sources: Iterable[str | os.PathLike] = (), tag: str = "",
+          time0_fix: bool = True, opt: str = "fast-build") -> Build:
     """Compile ``verilog_text`` (module ``toplevel``) for ``sim``, cached by content.
 
     ``extra_sources`` are Verilog file paths added to the build (their contents are hashed).

@@ -13,10 +13,13 @@
   multiply their stimulus counts.
 """
 
+from __future__ import annotations
+
 import os
 import shutil
 import sys
 import unittest
+from typing import NoReturn
 from pathlib import Path
 
 __all__ = ["SIMULATORS", "ToolMissing", "SimulatorMissing", "available", "require",
@@ -33,13 +36,13 @@ class SimulatorMissing(ToolMissing):
     """A simulator that is needed is not installed (a failure under CI)."""
 
 
-def in_ci():
+def in_ci() -> bool:
     """True when running under continuous integration: ``$CI`` is ``1``, ``true`` or ``yes``
     (any case). There a missing simulator, tool or data file is a failure, not a skip."""
     return os.environ.get("CI", "").strip().lower() in ("1", "true", "yes")
 
 
-def scale():
+def scale() -> int:
     """The test-scale factor: ``$HYBRID_RRT_SCALE``, a positive integer, 1 when unset.
 
     Tests marked ``slow`` (2,000-node cores on 128 x 128 grids, the long CORDIC and extender
@@ -59,7 +62,7 @@ def scale():
     return value
 
 
-def stimulus_rng(seed, label="stimulus", *, numpy=False):
+def stimulus_rng(seed: int, label: str = "stimulus", *, numpy: bool = False):
     """A random generator for test stimulus with the fixed ``seed``, printed (pytest shows it
     with a failing test's output) so that any run can be repeated. ``numpy`` gives a
     ``numpy.random.Generator``, else a ``random.Random``."""
@@ -113,7 +116,7 @@ def _sim_env():
     return env
 
 
-def available(sim):
+def available(sim: str) -> tuple[bool, str]:
     """``(True, "")`` if ``sim`` can build and run, else ``(False, reason)``."""
     if sim not in SIMULATORS:
         raise ValueError(f"Simulator must be one of {', '.join(SIMULATORS)}, not {sim!r}")
@@ -131,7 +134,7 @@ def available(sim):
     return True, ""
 
 
-def unavailable(what, reason, *, error=ToolMissing):
+def unavailable(what: str, reason: str, *, error: type[Exception] = ToolMissing) -> NoReturn:
     """``what`` (a tool or package a test needs) is missing: under CI (:func:`in_ci`) raise
     ``error`` (a failure), elsewhere skip the calling pytest test. Never returns."""
     if in_ci():
@@ -145,7 +148,7 @@ def unavailable(what, reason, *, error=ToolMissing):
     raise unittest.SkipTest(message)
 
 
-def require(sim):
+def require(sim: str) -> None:
     """Return if ``sim`` works; else fail under CI, skip the pytest test elsewhere."""
     usage["requires"] += 1
     ok, reason = available(sim)
@@ -154,7 +157,7 @@ def require(sim):
     unavailable(sim, reason, error=SimulatorMissing)
 
 
-def build_root():
+def build_root() -> Path:
     """Where builds go: ``$HYBRID_RRT_BUILD_DIR`` or ``~/.cache/hybrid_rrt/sim``."""
     root = os.environ.get("HYBRID_RRT_BUILD_DIR")
     if root:

@@ -9,16 +9,23 @@ of the protocol.
   thread in the simulator process ends it, and :func:`run` raises :class:`SimulationFailed`.
 """
 
+from __future__ import annotations
+
 import json
 import os
 import sys
 import tempfile
 import threading
 import time
+from collections.abc import Iterable, Mapping
+from typing import TYPE_CHECKING, Any
 from dataclasses import dataclass
 from pathlib import Path
 
 from .env import _sim_env, usage
+
+if TYPE_CHECKING:
+    from .cache import Build
 
 __all__ = ["SimulationFailed", "TestbenchArgumentError", "RunResult", "run", "tb_args",
            "tb_output", "read_roadmap"]
@@ -47,7 +54,7 @@ class RunResult:
         return self.failed == 0 and self.tests > 0
 
 
-async def read_roadmap(dut, count):
+async def read_roadmap(dut, count: int) -> list[int]:
     """The first ``count`` words of a roadmap through its synchronous read port (``r_addr``,
     ``r_data``; one address per cycle), for cocotb testbenches; returns a list of ints."""
     from cocotb.triggers import ReadOnly, RisingEdge
@@ -62,7 +69,7 @@ async def read_roadmap(dut, count):
     return words
 
 
-def tb_args(required=(), optional=None):
+def tb_args(required: Iterable[str] = (), optional: Mapping[str, Any] | None = None) -> dict:
     """Inside a cocotb test: the arguments dict :func:`run` passed, checked.
 
     ``required`` names the keys that must be present; ``optional`` maps the other keys the
@@ -96,7 +103,7 @@ def tb_args(required=(), optional=None):
     return {**optional, **given}
 
 
-def tb_output(**values):
+def tb_output(**values: Any) -> None:
     """Inside a cocotb test: merge ``values`` into the output :func:`run` returns."""
     path = os.environ.get("HYBRID_RRT_TB_OUT")
     if not path:
@@ -140,8 +147,9 @@ def _arm_watchdog():
 _arm_watchdog()                         # a no-op except in a simulator started by run()
 
 
-def run(b, test_module, *, testcase=None, args=None, seed=None, waves=None, check=True,
-        timeout_s=None):
+def run(b: Build, test_module: str, *, testcase: str | None = None, args: Any = None,
+        seed: int | None = None, waves: bool | None = None, check: bool = True,
+        timeout_s: float | None = None) -> RunResult:
     """Run cocotb ``test_module`` (an importable module name) on build ``b``.
 
     ``args`` (JSON-serialisable) reaches the test through :func:`tb_args`; what the test passes

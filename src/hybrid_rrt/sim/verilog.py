@@ -13,7 +13,10 @@
   converts an Amaranth component.
 """
 
+from __future__ import annotations
+
 import hashlib
+import os
 import re
 from pathlib import Path
 
@@ -25,7 +28,7 @@ _KICK = re.compile(r"^(\s*)reg (\\\$auto\$verilog_backend\.cc:\d+:dump_module\$\
                    re.MULTILINE)
 
 
-def fix_time0(text):
+def fix_time0(text: str) -> str:
     """Rewrite Amaranth's time-0 kick registers so Icarus (-g2012) evaluates ``always @*`` at 0."""
     return _KICK.sub(r"\1reg \2 ;\n\1initial #0 \2 = 1'b0;", text)
 
@@ -37,7 +40,7 @@ _INIT_LINE = re.compile(r"^[ \t]*(\\\S+ |[A-Za-z_][\w$]*)\[(\d+)\] = \d+'h([0-9a
                         re.MULTILINE)
 
 
-def compact_inits(text, directory):
+def compact_inits(text: str, directory: str | os.PathLike) -> str:
     """Replace each memory's inline ``initial`` block by ``$readmemh`` of a data file.
 
     Amaranth writes one assignment per word (a map copy is 16,384 lines), which makes the
