@@ -98,6 +98,10 @@ class RrtCore(wiring.Component):
     map_port : str
         "internal": the core owns a map memory; "external": it exposes ``map`` (a read port
         interface) so two cores can share one dual-port memory.
+    cordic : str
+        "internal": the core owns an iterative CORDIC; "external": it exposes ``cordic`` (a
+        :class:`~.cordic_port.CordicPort` requester) so a cluster of cores can share one
+        :class:`~.cordic_pipe.PipelinedCordic`.
     instrument : bool
         Keep the box tree's read counters (for tests; they cost about 160 LUTs).
 
@@ -110,10 +114,12 @@ class RrtCore(wiring.Component):
     samples, rejections : Out(32)
         Counters of the current run.
     map : Out(map_port_signature) (only with ``map_port="external"``)
+    cordic : Out(CordicPort.Signature) (only with ``cordic="external"``)
     """
 
     def __init__(self, kinematics, grid, *, capacity, boxes, core_id=0, core_bits=None,
-                 unroll=DEFAULT_UNROLL, map_port="internal", instrument=False):
+                 unroll=DEFAULT_UNROLL, map_port="internal", cordic="internal",
+                 instrument=False):
         if not isinstance(kinematics, Kinematics):
             raise TypeError(f"Kinematics must be a Kinematics, not {kinematics!r}")
         if not isinstance(grid, OccupancyGrid):
@@ -125,6 +131,8 @@ class RrtCore(wiring.Component):
         unroll = check_int(unroll, "Unroll")
         if map_port not in ("internal", "external"):
             raise ValueError(f"Map port must be internal or external, not {map_port!r}")
+        if cordic not in ("internal", "external"):
+            raise ValueError(f"CORDIC must be internal or external, not {cordic!r}")
         if grid.ndim != kinematics.dims:
             raise ValueError(f"{kinematics.name} kinematics needs a {kinematics.dims}-D map, "
                              f"not {grid.ndim}-D")
@@ -144,7 +152,8 @@ class RrtCore(wiring.Component):
         self._index_bits = bits_for(capacity)
         self._tree = BoxTreeUnit(kinematics, boxes=boxes, capacity=capacity,
                                  coord_bits=self._coord_bits, instrument=instrument)
-        self._ext = Extender(kinematics, input_bits=self._coord_bits + 1, unroll=unroll)
+        self._ext = Extender(kinematics, input_bits=self._coord_bits + 1, unroll=unroll,
+                             cordic=cordic)
         self._col = CollisionChecker(grid.shape)
         self._map_addr_bits = len(self._col.map_addr)
         members = {
@@ -156,6 +165,8 @@ class RrtCore(wiring.Component):
         }
         if map_port == "external":
             members["map"] = Out(map_port_signature(self._map_addr_bits))
+        if cordic == "external":
+            members["cordic"] = Out(self._ext.signature.members["cordic"].signature)
         super().__init__(members)
 
     @classmethod
@@ -205,6 +216,8 @@ class RrtCore(wiring.Component):
         m.submodules.tree = tree = self._tree
         m.submodules.ext = ext = self._ext
         m.submodules.col = col = self._col
+        if "cordic" in self.signature.members:
+            wiring.connect(m, wiring.flipped(self.cordic), ext.cordic)
         if self._map_port == "internal":
             m.submodules.mapmem = mapmem = MapMemory(self._grid)
             port = mapmem.port0

@@ -1,6 +1,9 @@
 """Kinematic extension (gateware of :mod:`hybrid_rrt.model.kinematics`).
 
-One :class:`~.cordic.CordicUnit` does every trigonometric step in sequence:
+One CORDIC does every trigonometric step in sequence, through a
+:class:`~.cordic_port.CordicPort` (one request in flight at a time): the extender's own
+:class:`~.cordic_port.IterativeCordic` (``cordic="internal"``), or a port to a
+:class:`~.cordic_pipe.PipelinedCordic` shared with other cores (``cordic="external"``):
 
 * differential: vector (heading to the sample), turn, rotate (the step) -- 2 CORDIC operations;
 * quad-copter and fixed-wing: vector (azimuth, horizontal distance), gain correction, vector
@@ -17,7 +20,8 @@ from amaranth.lib.wiring import In, Out
 
 from ..fixed import ANGLE, COORD, PI, TWO_PI
 from ..model.cordic import INV_GAIN_BITS, ROTATE_INPUT_BITS
-from .cordic import DEFAULT_UNROLL, ROTATE, VECTOR, CordicUnit
+from .cordic import DEFAULT_UNROLL, ROTATE, VECTOR
+from .cordic_port import CordicPort, IterativeCordic
 from .records import position_layout, state_layout
 from .serial_mul import SerialMultiplier
 
@@ -43,7 +47,10 @@ class Extender(wiring.Component):
     input_bits : int
         Coordinate differences satisfy ``|d| < 2**input_bits``.
     unroll : int
-        CORDIC micro-rotations per cycle (1 or 2).
+        CORDIC micro-rotations per cycle (1 or 2) of the internal CORDIC.
+    cordic : str
+        "internal": an :class:`~.cordic_port.IterativeCordic` of its own; "external": the
+        member ``cordic`` (a :class:`~.cordic_port.CordicPort` requester) goes to a shared one.
 
     Members
     -------
@@ -56,13 +63,20 @@ class Extender(wiring.Component):
         Idle and initialised.
     done : Out(1), new : Out(state)
         ``done`` is high from the end of an extension until the next ``start``.
+    cordic : Out(CordicPort.Signature) (only with ``cordic="external"``)
     """
 
-    def __init__(self, kinematics, *, input_bits=17, unroll=DEFAULT_UNROLL):
+    def __init__(self, kinematics, *, input_bits=17, unroll=DEFAULT_UNROLL, cordic="internal"):
+        if cordic not in ("internal", "external"):
+            raise ValueError(f"CORDIC must be internal or external, not {cordic!r}")
         self._kin = kinematics
-        self._cordic_unit = CordicUnit(kinematics.cordic, input_bits=input_bits, unroll=unroll)
+        self._server = (IterativeCordic(kinematics.cordic, input_bits=input_bits, unroll=unroll)
+                        if cordic == "internal" else None)
         self._input_bits = input_bits
+        port = {"cordic": Out(CordicPort.Signature(kinematics.cordic, input_bits))} \
+            if cordic == "external" else {}
         super().__init__({
+            **port,
             "init": In(1), "step": In(signed(COORD.width)), "max_turn": In(signed(ANGLE.width)),
             "max_climb": In(signed(ANGLE.width)), "max_gamma": In(signed(ANGLE.width)),
             "start": In(1), "node": In(state_layout(kinematics)),
@@ -72,14 +86,20 @@ class Extender(wiring.Component):
 
     @property
     def cordic_unit(self):
-        return self._cordic_unit
+        """The internal :class:`~.cordic.CordicUnit` (None with an external CORDIC)."""
+        return self._server.unit if self._server is not None else None
 
     def elaborate(self, platform):
         m = Module()
         kin = self._kin
         c = kin.cordic
         g = c.guard
-        m.submodules.cordic = cu = self._cordic_unit
+        if self._server is not None:
+            m.submodules.cordic = server = self._server
+            port = wiring.flipped(server.port)
+        else:
+            port = self.cordic
+        req, resp = port.req, port.resp
         m.submodules.pre = pre = SerialMultiplier(ROTATE_INPUT_BITS, INV_GAIN_BITS)
         x0 = Signal(signed(c.xy_width(self._input_bits)))       # prescale(step)
         initialised = Signal()
@@ -91,7 +111,8 @@ class Extender(wiring.Component):
         m.d.comb += [pre.a.eq(self.step[:ROTATE_INPUT_BITS]), pre.b.eq(c.inv_gain)]
         pre_shift = INV_GAIN_BITS - g
         new = self.new
-        angle = cu.angle
+        angle = resp.payload.angle
+        got = resp.valid                       # the response to the request in flight
 
         # Registers between CORDIC operations.
         psi = Signal(signed(ANGLE.width))     # azimuth (3-D) / new heading
@@ -122,10 +143,12 @@ class Extender(wiring.Component):
             m.d.comb += v.eq(getattr(node, f)[:pw] + delta)
             return v
 
-        def go(mode, **operands):
-            m.d.comb += [cu.start.eq(1), cu.mode.eq(mode)]
-            for k, val in operands.items():
-                m.d.comb += getattr(cu, k).eq(val)
+        def go(mode, a, b, then):
+            """Request an operation (held until taken), then wait in state ``then``."""
+            m.d.comb += [req.valid.eq(1), req.payload.mode.eq(mode), req.payload.a.eq(a),
+                         req.payload.b.eq(b)]
+            with m.If(req.ready):
+                m.next = then
 
         with m.FSM():
             with m.State("IDLE"):
@@ -136,8 +159,10 @@ class Extender(wiring.Component):
                     m.next = "PRESCALE"
                 with m.Elif(self.start & initialised):
                     m.d.sync += self.done.eq(0)
-                    go(VECTOR, x_in=diff(0, "x"), y_in=diff(1, "y"))
-                    m.next = "VEC1"
+                    m.next = "VEC1_START"
+                    go(VECTOR, diff(0, "x"), diff(1, "y"), "VEC1")
+            with m.State("VEC1_START"):           # the request was not taken at once
+                go(VECTOR, diff(0, "x"), diff(1, "y"), "VEC1")
             with m.State("PRESCALE"):
                 with m.If(pre.done):
                     m.d.sync += [x0.eq((pre.p + (1 << (pre_shift - 1))) >> pre_shift),
@@ -147,34 +172,32 @@ class Extender(wiring.Component):
                 with m.State("VEC1"):
                     # The heading change is split over two registered steps (wrap the
                     # difference; clamp, add, wrap) so no path chains four adders.
-                    with m.If(cu.done & ~cu.start):
+                    with m.If(got):
                         m.d.sync += dth.eq(_wrap(angle - node.theta))
                         m.next = "TURN"
                 with m.State("TURN"):
                     m.d.sync += psi.eq(_wrap(node.theta + _clamp(dth, self.max_turn)))
                     m.next = "ROT_START"
                 with m.State("ROT_START"):
-                    go(ROTATE, x0_in=x0, theta_in=psi)
-                    m.next = "ROT"
+                    go(ROTATE, x0, psi, "ROT")
                 with m.State("ROT"):
-                    with m.If(cu.done & ~cu.start):
-                        m.d.sync += [new.x.eq(moved("x", cu.x_out)),
-                                     new.y.eq(moved("y", cu.y_out)),
+                    with m.If(got):
+                        m.d.sync += [new.x.eq(moved("x", resp.payload.x)),
+                                     new.y.eq(moved("y", resp.payload.y)),
                                      new.theta.eq(psi), self.done.eq(1)]
                         m.next = "IDLE"
             else:
                 with m.State("VEC1"):
-                    with m.If(cu.done & ~cu.start):
-                        m.d.comb += mul_in.eq(cu.x_out)
+                    with m.If(got):
+                        m.d.comb += mul_in.eq(resp.payload.x)
                         m.d.sync += [psi.eq(angle),
                                      rxy.eq((product + (1 << (INV_GAIN_BITS - 1)))
                                             >> INV_GAIN_BITS)]
                         m.next = "VEC2_START"
                 with m.State("VEC2_START"):
-                    go(VECTOR, x_in=rxy, y_in=diff(2, "z"))
-                    m.next = "VEC2"
+                    go(VECTOR, rxy, diff(2, "z"), "VEC2")
                 with m.State("VEC2"):
-                    with m.If(cu.done & ~cu.start):
+                    with m.If(got):
                         if fixed_wing:
                             turn = _clamp(_wrap(psi - node.psi), self.max_turn)
                             target = _clamp(angle, self.max_gamma)
@@ -185,21 +208,19 @@ class Extender(wiring.Component):
                             m.d.sync += gam.eq(angle)
                         m.next = "ROT1_START"
                 with m.State("ROT1_START"):
-                    go(ROTATE, x0_in=x0, theta_in=gam)
-                    m.next = "ROT1"
+                    go(ROTATE, x0, gam, "ROT1")
                 with m.State("ROT1"):
-                    with m.If(cu.done & ~cu.start):
-                        m.d.comb += mul_in.eq(cu.x_out)
+                    with m.If(got):
+                        m.d.comb += mul_in.eq(resp.payload.x)
                         m.d.sync += [h.eq((product + (1 << (pre_shift - 1))) >> pre_shift),
-                                     v.eq(cu.y_out)]
+                                     v.eq(resp.payload.y)]
                         m.next = "ROT2_START"
                 with m.State("ROT2_START"):
-                    go(ROTATE, x0_in=h, theta_in=psi)
-                    m.next = "ROT2"
+                    go(ROTATE, h, psi, "ROT2")
                 with m.State("ROT2"):
-                    with m.If(cu.done & ~cu.start):
-                        m.d.sync += [new.x.eq(moved("x", cu.x_out)),
-                                     new.y.eq(moved("y", cu.y_out)),
+                    with m.If(got):
+                        m.d.sync += [new.x.eq(moved("x", resp.payload.x)),
+                                     new.y.eq(moved("y", resp.payload.y)),
                                      new.z.eq(moved("z", v)), self.done.eq(1)]
                         if fixed_wing:
                             m.d.sync += [new.psi.eq(psi), new.gamma.eq(gam)]

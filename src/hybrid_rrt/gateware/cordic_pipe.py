@@ -1,0 +1,188 @@
+"""A pipelined CORDIC shared by a cluster of cores (gateware of :mod:`hybrid_rrt.model.cordic`).
+
+An RRT core needs a CORDIC operation only now and then (a 2-D extension is two operations per
+sample of about 42 cycles), so a core's own iterative unit idles most of the time while its
+barrel shifters and adders cost the most LUTs of the extender. Here ``ports`` cores share one
+unit that starts an operation every cycle:
+
+* **arbitrate and load** (1 cycle): a round-robin grant among the requesting ports (the one
+  after the last granted first, so no port waits more than ``ports - 1`` grants), the granted
+  request multiplexed and folded into the right half plane (vectoring: rotate by pi; rotation:
+  fold theta by pi), registered with its port number;
+* **micro-rotations**: ``per_stage`` of them per pipeline stage, each shift a fixed wiring
+  (stage ``i`` shifts by ``i``: no barrel shifter);
+* **round** (1 cycle): ``round_shift`` of x, y and z, the angle wrapped into [-pi, pi],
+  registered; the response goes to the port that asked, valid for one cycle.
+
+So an operation takes ``2 + iterations / per_stage`` cycles from the request's transfer to its
+response (:attr:`PipelinedCordic.latency`), and nothing stalls: every stage moves every cycle.
+The results are the model's bits, as :class:`~.cordic.CordicUnit`'s.
+"""
+
+from amaranth import Cat, Const, Module, Mux, Signal, signed
+from amaranth.lib import wiring
+from amaranth.lib.wiring import In
+
+from ..checks import check_int
+from ..fixed import ANGLE, HALF_PI, PI, TWO_PI
+from ..model.cordic import Cordic
+from .cordic import VECTOR
+from .cordic_port import CordicPort
+
+__all__ = ["PipelinedCordic"]
+
+
+class PipelinedCordic(wiring.Component):
+    """A CORDIC pipeline serving ``ports`` :class:`~.cordic_port.CordicPort` requesters.
+
+    Parameters
+    ----------
+    cordic : Cordic
+    input_bits : int
+        Vectoring inputs satisfy ``|x|, |y| < 2**input_bits``.
+    ports : int
+        Requesters, 1 to 64.
+    per_stage : int
+        Micro-rotations per pipeline stage, 1 or 2 (``iterations`` must be a multiple).
+
+    Members
+    -------
+    port : In(CordicPort.Signature).array(ports)
+    """
+
+    def __init__(self, cordic=None, *, input_bits=17, ports, per_stage=2):
+        cordic = cordic if cordic is not None else Cordic()
+        if not isinstance(cordic, Cordic):
+            raise TypeError(f"CORDIC must be a Cordic, not {cordic!r}")
+        ports = check_int(ports, "Ports", lo=1, hi=64)
+        per_stage = check_int(per_stage, "Micro-rotations per stage")
+        if per_stage not in (1, 2):
+            raise ValueError(f"Micro-rotations per stage must be 1 or 2, not {per_stage!r}")
+        if cordic.iterations % per_stage:
+            raise ValueError(f"Iterations ({cordic.iterations}) must be a multiple of the "
+                             f"micro-rotations per stage ({per_stage})")
+        input_bits = check_int(input_bits, "Input bits", lo=1, hi=cordic.input_bits)
+        self._cordic = cordic
+        self._input_bits = input_bits
+        self._ports = ports
+        self._per_stage = per_stage
+        super().__init__({
+            "port": In(CordicPort.Signature(cordic, input_bits)).array(ports),
+        })
+
+    @property
+    def cordic(self):
+        return self._cordic
+
+    @property
+    def ports(self):
+        return self._ports
+
+    @property
+    def latency(self):
+        """Cycles from a request's transfer to its response."""
+        return 2 + self._cordic.iterations // self._per_stage
+
+    def elaborate(self, platform):
+        m = Module()
+        c = self._cordic
+        g = c.guard
+        k = self._ports
+        xy_w, z_w = c.xy_width(self._input_bits), c.z_width
+        tag_w = max(1, (k - 1).bit_length())
+        pi_g = Const(c.pi_internal, signed(z_w))
+
+        # -- arbitrate: round robin, the first requester at or after `turn` -----------------------
+        valid = Signal(k)
+        m.d.comb += valid.eq(Cat(p.req.valid for p in self.port))
+        turn = Signal(range(k))
+        at_or_after = Signal(k)
+        m.d.comb += at_or_after.eq(valid & Cat(Const(i, range(k)) >= turn for i in range(k)))
+        pick = Signal(k)
+        m.d.comb += pick.eq(Mux(at_or_after.any(), at_or_after, valid))
+        grant = Signal(k)
+        m.d.comb += grant.eq(pick & (~pick + 1))           # its lowest set bit
+        tag = Signal(tag_w)
+        for i in range(k):
+            if i:
+                with m.If(grant[i]):
+                    m.d.comb += tag.eq(i)
+            m.d.comb += self.port[i].req.ready.eq(grant[i])
+        with m.If(valid.any()):
+            m.d.sync += turn.eq(Mux(tag == k - 1, 0, tag + 1))
+
+        # the granted request: AND-OR of the payloads
+        layout = CordicPort.request_layout(c, self._input_bits)
+        req = Signal(layout)
+        bits = Const(0, len(req.as_value()))
+        for i in range(k):
+            bits = bits | Mux(grant[i], self.port[i].req.payload.as_value(), 0)
+        m.d.comb += req.as_value().eq(bits)
+
+        # -- load: fold into the right half plane (as CordicUnit) ----------------------------------
+        a, b = req.a, req.b
+        theta = b[:ANGLE.width].as_signed()
+        vec = req.mode == VECTOR
+        neg = a < 0
+        hi = theta > HALF_PI
+        lo = theta < -HALF_PI
+        flip = Mux(vec, neg, hi | lo)
+        x_load = Signal(signed(xy_w))
+        m.d.comb += x_load.eq(Mux(vec, a << g, a))
+        stage_v = Signal(name="v0")
+        stage_tag = Signal(tag_w, name="tag0")
+        x = Signal(signed(xy_w), name="x0")
+        y = Signal(signed(xy_w), name="y0")
+        z = Signal(signed(z_w), name="z0")
+        mode = Signal(name="mode0")
+        m.d.sync += [
+            stage_v.eq(valid.any()), stage_tag.eq(tag), mode.eq(req.mode),
+            x.eq(Mux(flip, -x_load, x_load)),
+            y.eq(Mux(vec, Mux(neg, -b, b) << g, 0)),
+            z.eq(Mux(vec, Mux(neg, Mux(b >= 0, pi_g, -pi_g), 0),
+                     (theta << g) + Mux(hi, -pi_g, Mux(lo, pi_g, 0)))),
+        ]
+
+        # -- micro-rotations, `per_stage` per register stage ---------------------------------------
+        for s in range(c.iterations // self._per_stage):
+            xs, ys, zs = x, y, z
+            for u in range(self._per_stage):
+                i = s * self._per_stage + u
+                sigma = Mux(mode == VECTOR, ys >= 0, zs < 0)
+                nx = Signal(signed(xy_w), name=f"x{s}_{u}")
+                ny = Signal(signed(xy_w), name=f"y{s}_{u}")
+                nz = Signal(signed(z_w), name=f"z{s}_{u}")
+                ysh, xsh, at = ys >> i, xs >> i, Const(c.atan_table[i], signed(z_w))
+                # one adder-subtractor each: a - b = a + ~b + 1 (as CordicUnit)
+                m.d.comb += [
+                    nx.eq(xs + Mux(sigma, ysh, ~ysh) + ~sigma),
+                    ny.eq(ys + Mux(sigma, ~xsh, xsh) + sigma),
+                    nz.eq(zs + Mux(sigma, at, ~at) + ~sigma),
+                ]
+                xs, ys, zs = nx, ny, nz
+            v2 = Signal(name=f"v{s + 1}")
+            t2 = Signal(tag_w, name=f"tag{s + 1}")
+            x2 = Signal(signed(xy_w), name=f"x{s + 1}")
+            y2 = Signal(signed(xy_w), name=f"y{s + 1}")
+            z2 = Signal(signed(z_w), name=f"z{s + 1}")
+            mode2 = Signal(name=f"mode{s + 1}")
+            m.d.sync += [v2.eq(stage_v), t2.eq(stage_tag), mode2.eq(mode),
+                         x2.eq(xs), y2.eq(ys), z2.eq(zs)]
+            stage_v, stage_tag, mode, x, y, z = v2, t2, mode2, x2, y2, z2
+
+        # -- round and answer ----------------------------------------------------------------------
+        half = 1 << (g - 1)
+        ang = Signal(signed(z_w - g + 1))
+        m.d.comb += ang.eq((z + half) >> g)
+        out = Signal(CordicPort.response_layout(c, self._input_bits))
+        out_v = Signal()
+        out_tag = Signal(tag_w)
+        m.d.sync += [
+            out_v.eq(stage_v), out_tag.eq(stage_tag),
+            out.angle.eq(Mux(ang > PI, ang - TWO_PI, Mux(ang < -PI, ang + TWO_PI, ang))),
+            out.x.eq((x + half) >> g), out.y.eq((y + half) >> g),
+        ]
+        for i in range(k):
+            m.d.comb += [self.port[i].resp.valid.eq(out_v & (out_tag == i)),
+                         self.port[i].resp.payload.eq(out)]
+        return m
