@@ -13,7 +13,7 @@ import pytest
 
 from hybrid_rrt import sim
 from hybrid_rrt.design import layout_fields
-from hybrid_rrt.gateware import axi
+from hybrid_rrt.gateware import regmap
 from hybrid_rrt.gateware.axi import (CFG_BASE, REGISTERS, RegisterMap, RrtAxiLite,
                                      register_map, register_table)
 from hybrid_rrt.gateware.core import config_layout, config_value
@@ -31,7 +31,8 @@ DOCUMENTED = {
     "registers": {"ID": 0x0000, "INFO": 0x0004, "ARCH": 0x0008, "DEPTH": 0x000C,
                   "CFG_BASE": 0x0010, "CFG_STRIDE": 0x0014, "RM_BASE": 0x0018,
                   "RM_STRIDE": 0x001C, "CONTROL": 0x0020, "STATUS": 0x0024, "TARGET": 0x0028,
-                  "COUNT": 0x002C, "CYCLES_LO": 0x0030, "CYCLES_HI": 0x0034},
+                  "COUNT": 0x002C, "CYCLES_LO": 0x0030, "CYCLES_HI": 0x0034,
+                  "MAP_BASE": 0x0038, "MAP_WORDS": 0x003C, "MAP_SHAPE": 0x0040},
     "cfg_base": 0x1000, "cfg_stride": 0x40,
     "cfg_fields": {"seed": 0x00, "start.x": 0x04, "start.y": 0x08, "start.theta": 0x0C,
                    "lo[0]": 0x10, "lo[1]": 0x14, "hi[0]": 0x18, "hi[1]": 0x1C,
@@ -53,7 +54,7 @@ K_RUNTIME = 120
 
 def test_register_table_in_docstring_and_docs():
     table = register_table("differential")
-    assert table in axi.__doc__
+    assert table in regmap.__doc__
     assert table in DOCS.read_text()
     assert table.count("\n") + 1 == 2 + len(register_map("differential"))
 

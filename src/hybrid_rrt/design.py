@@ -9,9 +9,10 @@ structured ports (``config``, node records) so software can pack and unpack them
 import itertools
 
 from amaranth import Shape
-from amaranth.lib import data, wiring
+from amaranth.lib import wiring
 
 from .gateware.cordic import DEFAULT_UNROLL
+from .gateware.regmap import layout_fields
 from .planning.models import ARCHS
 from .scenario import Scenario
 
@@ -19,25 +20,6 @@ __all__ = ["ARCHITECTURES", "make_design", "manifest", "layout_fields", "port_li
 
 #: What ``make_design`` builds: one core, or a system of one of the three architectures.
 ARCHITECTURES = ("core",) + ARCHS
-
-
-def layout_fields(layout, prefix="", offset=0):
-    """Flat ``[{name, offset, width, signed}]`` of a data layout (arrays as ``name[i]``)."""
-    out = []
-    if isinstance(layout, data.StructLayout):
-        for name, f in layout:
-            out += layout_fields(f.shape, f"{prefix}{name}" if not prefix else
-                                 f"{prefix}.{name}", offset + f.offset)
-    elif isinstance(layout, data.ArrayLayout):
-        elem = layout.elem_shape
-        size = Shape.cast(elem).width
-        for i in range(layout.length):
-            out += layout_fields(elem, f"{prefix}[{i}]", offset + i * size)
-    else:
-        shape = Shape.cast(layout)
-        out.append({"name": prefix, "offset": offset, "width": shape.width,
-                    "signed": shape.signed})
-    return out
 
 
 def port_list(component):

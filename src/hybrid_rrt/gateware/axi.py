@@ -22,10 +22,22 @@ the bus. Responses are OKAY (0b00) or SLVERR (0b10):
   roadmap slots at or beyond DEPTH, record words past the last field) answer SLVERR on reads and
   writes, and so do writes to read-only registers and to the roadmap window; each sets the sticky
   STATUS.BUS_ERROR;
-* **writes to the configuration while busy** (TARGET and every CFG word, while STATUS.BUSY or in
-  the cycle a start is taken) are refused: the register keeps its value, the response is SLVERR
+* **writes to the configuration or the map while busy** (TARGET, every CFG word and every MAP
+  word, while STATUS.BUSY or in the cycle a start is taken) are refused: the register keeps its value, the response is SLVERR
   and the sticky STATUS.REFUSED is set. (On the Zynq an SLVERR is a bus fault for the CPU: check
   BUSY before configuring.) CONTROL and STATUS can always be written.
+
+Map window (``map_load=True``)
+------------------------------
+MAP_WORDS words at MAP_BASE, write-only (reads answer SLVERR): bit j of word w is cell
+``32 * w + j`` of the map in block-RAM storage order (``x + X * (y + Y * z)``, X and Y the
+powers of two at or above the grid's size; 1 = blocked); WSTRB selects which bytes' cells are
+written. A taken word is written into every map block RAM one cell per cycle, through the port
+each shares with a core (no extra block RAM, :class:`~.mapmem.MapMemory`), so the slave takes
+32 cycles per word: the write's response comes at once, but the next write (of any register) is
+held until the 32 cycles are over, and START (or ``ext_start``) is ignored meanwhile, so a run
+always sees a whole map. The plan's grid is the content after configuration and fixes the grid
+size: any map of that shape can be loaded (``hybrid-rrt configure``).
 
 Run control
 -----------
@@ -56,312 +68,25 @@ space is ``2 * RM_BASE`` bytes. The window holds the roadmap bank by bank (each 
 records in write order, so every core's in its own order); slots at or beyond COUNT hold stale
 data.
 
-Register map (differential drive, :func:`register_table`; other robots have other fields, and
-:class:`RegisterMap` gives any design's map):
-
-| Offset | Name | Access | Reset | Description |
-|---|---|---|---|---|
-| 0x0000 | ID | R | 0x52525401 | "RRT" (0x525254) and register-map version 1 in bits 7:0 |
-| 0x0004 | INFO | R | design | N cores [7:0], configuration words per core [15:8], record words [23:16], kinematics [31:24] (0 differential, 1 quadcopter, 2 fixedwing) |
-| 0x0008 | ARCH | R | design | write network [1:0] (0 hierarchical, 1 combinatorial, 2 hybrid), M combinatorial cores [15:8] |
-| 0x000C | DEPTH | R | design | roadmap capacity in records: window slots 0 to DEPTH - 1 |
-| 0x0010 | CFG_BASE | R | 0x1000 | offset of core 0's configuration |
-| 0x0014 | CFG_STRIDE | R | 0x40 | bytes from one core's configuration to the next |
-| 0x0018 | RM_BASE | R | design | offset of the roadmap window (a power of two; the slave decodes 2 * RM_BASE bytes) |
-| 0x001C | RM_STRIDE | R | 0x20 | bytes from one roadmap record to the next |
-| 0x0020 | CONTROL | RW | 0x4 | bit 0 START (write 1: start a run; reads 0), bit 1 SOFT_RESET (write 1: reset the accelerator; reads 0), bit 2 IRQ_EN (interrupt enable) |
-| 0x0024 | STATUS | R/W1C | 0x0 | bit 0 BUSY, bit 1 DONE, bit 2 INCOMPLETE (every core full before the target), bit 3 IRQ (pending; write 1 to clear), bit 4 REFUSED (a configuration write while busy; W1C), bit 5 BUS_ERROR (an unmapped or read-only access; W1C) |
-| 0x0028 | TARGET | RW, refused while busy | plan | K: the run ends when the roadmap holds K records [15:0] (K above DEPTH acts as DEPTH) |
-| 0x002C | COUNT | R | 0x0 | records in the roadmap (the node counter) |
-| 0x0030 | CYCLES_LO | R | 0x0 | cycle counter bits 31:0 (cycles busy in the last or current run); reading it latches CYCLES_HI |
-| 0x0034 | CYCLES_HI | R | 0x0 | cycle counter bits 63:32, as latched by the last CYCLES_LO read |
-| 0x1000 + 0x40*k + 0x00 | CFG[k].seed | RW, refused while busy | plan | core k: LFSR seed (unsigned 32-bit) |
-| 0x1000 + 0x40*k + 0x04 | CFG[k].start.x | RW, refused while busy | plan | core k: start state x (signed 32-bit) |
-| 0x1000 + 0x40*k + 0x08 | CFG[k].start.y | RW, refused while busy | plan | core k: start state y (signed 32-bit) |
-| 0x1000 + 0x40*k + 0x0C | CFG[k].start.theta | RW, refused while busy | plan | core k: start state theta (signed 16-bit) |
-| 0x1000 + 0x40*k + 0x10 | CFG[k].lo[0] | RW, refused while busy | plan | core k: sampling region low corner, axis 0 (signed 32-bit) |
-| 0x1000 + 0x40*k + 0x14 | CFG[k].lo[1] | RW, refused while busy | plan | core k: sampling region low corner, axis 1 (signed 32-bit) |
-| 0x1000 + 0x40*k + 0x18 | CFG[k].hi[0] | RW, refused while busy | plan | core k: sampling region high corner, axis 0 (signed 32-bit) |
-| 0x1000 + 0x40*k + 0x1C | CFG[k].hi[1] | RW, refused while busy | plan | core k: sampling region high corner, axis 1 (signed 32-bit) |
-| 0x1000 + 0x40*k + 0x20 | CFG[k].goal[0] | RW, refused while busy | plan | core k: goal position, axis 0 (signed 32-bit) |
-| 0x1000 + 0x40*k + 0x24 | CFG[k].goal[1] | RW, refused while busy | plan | core k: goal position, axis 1 (signed 32-bit) |
-| 0x1000 + 0x40*k + 0x28 | CFG[k].goal_bias | RW, refused while busy | plan | core k: goal bias, in 1/65536 (unsigned 16-bit) |
-| 0x1000 + 0x40*k + 0x2C | CFG[k].step | RW, refused while busy | plan | core k: step length (signed 32-bit) |
-| 0x1000 + 0x40*k + 0x30 | CFG[k].max_turn | RW, refused while busy | plan | core k: turn bound per step (signed 16-bit) |
-| 0x1000 + 0x40*k + 0x34 | CFG[k].max_climb | RW, refused while busy | plan | core k: flight-path change bound per step (signed 16-bit) |
-| 0x1000 + 0x40*k + 0x38 | CFG[k].max_gamma | RW, refused while busy | plan | core k: flight-path angle bound (signed 16-bit) |
-| RM_BASE + 0x20*i + 0x00 | RM[i].core | R | - | roadmap record i: core (unsigned, design width) |
-| RM_BASE + 0x20*i + 0x04 | RM[i].index | R | - | roadmap record i: node index in its core's tree (unsigned, design width) |
-| RM_BASE + 0x20*i + 0x08 | RM[i].parent | R | - | roadmap record i: parent's node index (unsigned, design width) |
-| RM_BASE + 0x20*i + 0x0C | RM[i].state.x | R | - | roadmap record i: state x (unsigned, design width) |
-| RM_BASE + 0x20*i + 0x10 | RM[i].state.y | R | - | roadmap record i: state y (unsigned, design width) |
-| RM_BASE + 0x20*i + 0x14 | RM[i].state.theta | R | - | roadmap record i: state theta (signed 16-bit) |
+The register map (offsets, fields, the documented table) is :mod:`.regmap`; this module
+re-exports it, so ``from hybrid_rrt.gateware.axi import RegisterMap, REGISTERS, ...`` works.
 """
-
 from amaranth import Cat, Const, Module, Mux, ResetInserter, Signal, Value
 from amaranth.lib import wiring
 from amaranth.lib.wiring import In, Out
 
 from ..checks import check_int
-from ..design import layout_fields
-from ..maps.grid import pow2_ceil
 from ..model.explore import ExplorationPlan
 from .cordic import DEFAULT_UNROLL
 from .core import config_layout, config_value
-from .records import record_layout
+from .regmap import (CFG_BASE, CONTROL_BITS, ID_VALUE, KINEMATICS_CODES, MAP_EDGE_MAX, OKAY,
+                     REGISTERS, SLVERR, STATUS_BITS, RegisterMap, layout_fields, register_map,
+                     register_table)
 from .system import ARCHS, RrtSystem
 
-__all__ = ["RrtAxiLite", "RegisterMap", "register_map", "register_table", "ID_VALUE",
-           "KINEMATICS_CODES", "REGISTERS", "CONTROL_BITS", "STATUS_BITS", "CFG_BASE",
-           "OKAY", "SLVERR"]
-
-#: ``"RRT"`` and the register-map version.
-ID_VALUE = 0x52525401
-#: INFO[31:24] for each robot.
-KINEMATICS_CODES = ("differential", "quadcopter", "fixedwing")
-#: Offset of core 0's configuration words.
-CFG_BASE = 0x1000
-#: AXI responses.
-OKAY, SLVERR = 0b00, 0b10
-
-#: Fixed registers: name -> byte offset.
-REGISTERS = {
-    "ID": 0x000, "INFO": 0x004, "ARCH": 0x008, "DEPTH": 0x00C,
-    "CFG_BASE": 0x010, "CFG_STRIDE": 0x014, "RM_BASE": 0x018, "RM_STRIDE": 0x01C,
-    "CONTROL": 0x020, "STATUS": 0x024, "TARGET": 0x028, "COUNT": 0x02C,
-    "CYCLES_LO": 0x030, "CYCLES_HI": 0x034,
-}
-#: Bit numbers in CONTROL and STATUS.
-CONTROL_BITS = {"START": 0, "SOFT_RESET": 1, "IRQ_EN": 2}
-STATUS_BITS = {"BUSY": 0, "DONE": 1, "INCOMPLETE": 2, "IRQ": 3, "REFUSED": 4, "BUS_ERROR": 5}
-
-_REFUSABLE = "RW, refused while busy"
-
-_FIELD_TEXT = {
-    "seed": "LFSR seed", "goal_bias": "goal bias, in 1/65536", "step": "step length",
-    "max_turn": "turn bound per step", "max_climb": "flight-path change bound per step",
-    "max_gamma": "flight-path angle bound", "core": "core",
-    "index": "node index in its core's tree", "parent": "parent's node index",
-}
-_ARRAY_TEXT = {"lo": "sampling region low corner", "hi": "sampling region high corner",
-               "goal": "goal position"}
-
-
-def _field_text(name, width, signed, design_width=False):
-    head, _, rest = name.partition(".")
-    if head in ("start", "state"):
-        what = f"{head} state {rest}" if head == "start" else f"state {rest}"
-    elif "[" in head:
-        base, axis = head[:-1].split("[")
-        what = f"{_ARRAY_TEXT[base]}, axis {axis}"
-    else:
-        what = _FIELD_TEXT[head]
-    kind = "signed" if signed else "unsigned"
-    return f"{what} ({kind}, design width)" if design_width else f"{what} ({kind} {width}-bit)"
-
-
-def _hex(v, digits=4):
-    return f"0x{v:0{digits}X}"
-
-
-class RegisterMap:
-    """The address map of an :class:`RrtAxiLite` (pure data: the gateware, the testbench, the
-    C header and the documentation all come from it).
-
-    Parameters
-    ----------
-    kinematics : Kinematics
-    n : int
-        Cores (1 to 255).
-    depth : int
-        Roadmap capacity in records (1 to 65536).
-    index_bits, core_bits, coord_bits : int
-        Widths of the record's index/parent, core and position fields.
-    """
-
-    def __init__(self, kinematics, *, n, depth, index_bits, core_bits, coord_bits):
-        n = check_int(n, "Cores", lo=1, hi=255)
-        depth = check_int(depth, "Depth", lo=1, hi=1 << 16)
-        index_bits = check_int(index_bits, "Index bits", lo=1)
-        core_bits = check_int(core_bits, "Core bits", lo=1)
-        coord_bits = check_int(coord_bits, "Coordinate bits", lo=1, hi=32)
-        if kinematics.name not in KINEMATICS_CODES:
-            raise ValueError(f"Kinematics must be one of {', '.join(KINEMATICS_CODES)}, "
-                             f"not {kinematics.name!r}")
-        self.kinematics = kinematics
-        self.n = n
-        self.depth = depth
-        self.index_bits = index_bits
-        self.core_bits = core_bits
-        self.coord_bits = coord_bits
-        self.config_fields = _with_words(layout_fields(config_layout(kinematics)))
-        self.record_fields = _with_words(layout_fields(record_layout(
-            kinematics, index_bits=index_bits, core_bits=core_bits, coord_bits=coord_bits)))
-        self.cfg_stride = 4 * pow2_ceil(len(self.config_fields))
-        self.rm_stride = 4 * pow2_ceil(len(self.record_fields))
-        self.window_slots = pow2_ceil(depth)
-        cfg_end = CFG_BASE + n * self.cfg_stride
-        self.rm_base = max(pow2_ceil(cfg_end), self.window_slots * self.rm_stride)
-        #: Byte-address bits the slave decodes (its ``s_axi_awaddr``/``araddr`` width).
-        self.addr_bits = self.rm_base.bit_length()
-
-    @property
-    def aperture(self):
-        """Bytes of address space the slave decodes: ``2 * rm_base``."""
-        return 1 << self.addr_bits
-
-    def config_address(self, core, field):
-        """Byte offset of ``field`` (a :func:`layout_fields` name) of ``core``'s configuration."""
-        core = check_int(core, "Core")
-        if not 0 <= core < self.n:
-            raise ValueError(f"Core must be from 0 to {self.n - 1}, not {core!r}")
-        return CFG_BASE + core * self.cfg_stride + 4 * _word_of(self.config_fields, field)
-
-    def record_address(self, index, field):
-        """Byte offset of ``field`` of roadmap record ``index``."""
-        index = check_int(index, "Record index")
-        if not 0 <= index < self.depth:
-            raise ValueError(f"Record index must be from 0 to {self.depth - 1}, not {index!r}")
-        return self.rm_base + index * self.rm_stride + 4 * _word_of(self.record_fields, field)
-
-    def rows(self):
-        """The register map as rows ``{offset, name, access, reset, description}``."""
-        return register_map(self.kinematics)
-
-    def table(self):
-        """The register map as a Markdown table."""
-        return register_table(self.kinematics)
-
-    def as_dict(self):
-        """A JSON-able description (what software needs to drive the slave)."""
-        return {
-            "kinematics": self.kinematics.name, "n": self.n, "depth": self.depth,
-            "index_bits": self.index_bits, "core_bits": self.core_bits,
-            "coord_bits": self.coord_bits,
-            "registers": dict(REGISTERS), "control_bits": dict(CONTROL_BITS),
-            "status_bits": dict(STATUS_BITS), "id": ID_VALUE,
-            "cfg_base": CFG_BASE, "cfg_stride": self.cfg_stride,
-            "rm_base": self.rm_base, "rm_stride": self.rm_stride,
-            "addr_bits": self.addr_bits, "aperture": self.aperture,
-            "config_fields": [dict(f) for f in self.config_fields],
-            "record_fields": [dict(f) for f in self.record_fields],
-        }
-
-    def decode_record(self, words):
-        """``(core, index, parent, state)`` from a record's window words (ints, as read)."""
-        values = {}
-        for f in self.record_fields:
-            v = words[f["word"]] & ((1 << f["width"]) - 1)
-            if f["signed"] and v >> (f["width"] - 1):
-                v -= 1 << f["width"]
-            values[f["name"]] = v
-        state = tuple(values[f"state.{k}"] for k in self.kinematics.fields)
-        return values["core"], values["index"], values["parent"], state
-
-    def config_words(self, value):
-        """The register words (ints, 32-bit two's complement) of a ``config_value`` dict."""
-        flat = _flatten(value)
-        return [flat[f["name"]] & 0xFFFFFFFF for f in self.config_fields]
-
-
-def _with_words(fields):
-    return [dict(f, word=j) for j, f in enumerate(fields)]
-
-
-def _word_of(fields, name):
-    for f in fields:
-        if f["name"] == name:
-            return f["word"]
-    raise ValueError(f"No field {name!r}; fields are {', '.join(f['name'] for f in fields)}")
-
-
-def _flatten(value, prefix=""):
-    out = {}
-    if isinstance(value, dict):
-        for k, v in value.items():
-            out.update(_flatten(v, f"{prefix}.{k}" if prefix else k))
-    elif isinstance(value, (list, tuple)):
-        for i, v in enumerate(value):
-            out.update(_flatten(v, f"{prefix}[{i}]"))
-    else:
-        out[prefix] = int(value)
-    return out
-
-
-def register_map(kinematics):
-    """The register map of a slave for ``kinematics`` (an instance or a name) as rows
-    ``{offset, name, access, reset, description}``; offsets of the per-core configuration and
-    of the window are expressions in ``k`` (core) and ``i`` (record)."""
-    if isinstance(kinematics, str):
-        from ..model.kinematics import make_kinematics
-        kinematics = make_kinematics(kinematics)
-    cfg = _with_words(layout_fields(config_layout(kinematics)))
-    # the record's field names and words do not depend on the design widths' values
-    rec = _with_words(layout_fields(record_layout(kinematics, index_bits=1, core_bits=1,
-                                                  coord_bits=1)))
-    cfg_stride = 4 * pow2_ceil(len(cfg))
-    rm_stride = 4 * pow2_ceil(len(rec))
-    r = REGISTERS
-    rows = [
-        (r["ID"], "ID", "R", _hex(ID_VALUE, 8),
-         '"RRT" (0x525254) and register-map version 1 in bits 7:0'),
-        (r["INFO"], "INFO", "R", "design",
-         "N cores [7:0], configuration words per core [15:8], record words [23:16], "
-         "kinematics [31:24] (0 differential, 1 quadcopter, 2 fixedwing)"),
-        (r["ARCH"], "ARCH", "R", "design",
-         "write network [1:0] (0 hierarchical, 1 combinatorial, 2 hybrid), "
-         "M combinatorial cores [15:8]"),
-        (r["DEPTH"], "DEPTH", "R", "design",
-         "roadmap capacity in records: window slots 0 to DEPTH - 1"),
-        (r["CFG_BASE"], "CFG_BASE", "R", _hex(CFG_BASE), "offset of core 0's configuration"),
-        (r["CFG_STRIDE"], "CFG_STRIDE", "R", f"0x{cfg_stride:X}",
-         "bytes from one core's configuration to the next"),
-        (r["RM_BASE"], "RM_BASE", "R", "design",
-         "offset of the roadmap window (a power of two; the slave decodes 2 * RM_BASE bytes)"),
-        (r["RM_STRIDE"], "RM_STRIDE", "R", f"0x{rm_stride:X}",
-         "bytes from one roadmap record to the next"),
-        (r["CONTROL"], "CONTROL", "RW", "0x4",
-         "bit 0 START (write 1: start a run; reads 0), bit 1 SOFT_RESET (write 1: reset the "
-         "accelerator; reads 0), bit 2 IRQ_EN (interrupt enable)"),
-        (r["STATUS"], "STATUS", "R/W1C", "0x0",
-         "bit 0 BUSY, bit 1 DONE, bit 2 INCOMPLETE (every core full before the target), "
-         "bit 3 IRQ (pending; write 1 to clear), bit 4 REFUSED (a configuration write while "
-         "busy; W1C), bit 5 BUS_ERROR (an unmapped or read-only access; W1C)"),
-        (r["TARGET"], "TARGET", _REFUSABLE, "plan",
-         "K: the run ends when the roadmap holds K records [15:0] (K above DEPTH acts as "
-         "DEPTH)"),
-        (r["COUNT"], "COUNT", "R", "0x0", "records in the roadmap (the node counter)"),
-        (r["CYCLES_LO"], "CYCLES_LO", "R", "0x0",
-         "cycle counter bits 31:0 (cycles busy in the last or current run); reading it "
-         "latches CYCLES_HI"),
-        (r["CYCLES_HI"], "CYCLES_HI", "R", "0x0",
-         "cycle counter bits 63:32, as latched by the last CYCLES_LO read"),
-    ]
-    out = [{"offset": _hex(off), "name": name, "access": acc, "reset": reset,
-            "description": desc} for off, name, acc, reset, desc in rows]
-    for f in cfg:
-        out.append({"offset": f"0x{CFG_BASE:X} + 0x{cfg_stride:X}*k + 0x{4 * f['word']:02X}",
-                    "name": f"CFG[k].{f['name']}", "access": _REFUSABLE, "reset": "plan",
-                    "description": "core k: " + _field_text(f["name"], f["width"],
-                                                           f["signed"])})
-    for f in rec:
-        # sized to the design: core and index to N and the capacity, positions to the map
-        design_width = f["name"].removeprefix("state.") not in kinematics.angle_fields
-        out.append({"offset": f"RM_BASE + 0x{rm_stride:X}*i + 0x{4 * f['word']:02X}",
-                    "name": f"RM[i].{f['name']}", "access": "R", "reset": "-",
-                    "description": "roadmap record i: " + _field_text(
-                        f["name"], f["width"], f["signed"], design_width)})
-    return out
-
-
-def register_table(kinematics):
-    """:func:`register_map` as a Markdown table (the one in this module's docstring, for the
-    differential drive)."""
-    lines = ["| Offset | Name | Access | Reset | Description |", "|---|---|---|---|---|"]
-    for row in register_map(kinematics):
-        lines.append(f"| {row['offset']} | {row['name']} | {row['access']} | {row['reset']} | "
-                     f"{row['description']} |")
-    return "\n".join(lines)
+__all__ = ["RrtAxiLite", "RegisterMap", "register_map", "register_table", "layout_fields",
+           "ID_VALUE", "KINEMATICS_CODES", "REGISTERS", "CONTROL_BITS", "STATUS_BITS",
+           "CFG_BASE", "MAP_EDGE_MAX", "OKAY", "SLVERR"]
 
 
 class RrtAxiLite(wiring.Component):
@@ -376,6 +101,10 @@ class RrtAxiLite(wiring.Component):
         the cores' capacities).
     target : int
         TARGET's reset value (default: the roadmap depth, at most 65535).
+    map_load : bool
+        A map window (MAP_BASE, MAP_WORDS): the map block RAMs are written from the bus while
+        idle, through the port each shares with a core (:class:`~.mapmem.MapMemory`); the plan's
+        grid is their content after configuration and fixes the grid size. Default False.
 
     Members
     -------
@@ -391,13 +120,20 @@ class RrtAxiLite(wiring.Component):
     """
 
     def __init__(self, plan, *, arch, m=None, comb_cores=None, depth=None, unroll=DEFAULT_UNROLL,
-                 fifo_depth=16, target=None):
+                 fifo_depth=16, target=None, map_load=False):
         if not isinstance(plan, ExplorationPlan):
             raise TypeError(f"Plan must be an ExplorationPlan, not {plan!r}")
+        if not isinstance(map_load, bool):
+            raise TypeError(f"Map load must be a bool, not {map_load!r}")
+        if map_load and max(plan.grid.storage_shape) > MAP_EDGE_MAX:
+            raise ValueError(f"A loadable map's storage edges must be at most {MAP_EDGE_MAX}, "
+                             f"not {plan.grid.storage_shape!r}")
+        self._map_load = map_load
         if arch not in ARCHS:
             raise ValueError(f"Architecture must be one of {', '.join(ARCHS)}, not {arch!r}")
         self._system = RrtSystem(plan, arch=arch, m=m, comb_cores=comb_cores, depth=depth,
-                                 unroll=unroll, fifo_depth=fifo_depth, runtime_config="all")
+                                 unroll=unroll, fifo_depth=fifo_depth, runtime_config="all",
+                                 map_load=map_load)
         self._plan = plan
         self._arch = arch
         depth = self._system.depth
@@ -407,7 +143,8 @@ class RrtAxiLite(wiring.Component):
         self._regs = RegisterMap(plan.kinematics, n=plan.n, depth=depth,
                                  index_bits=self._system.index_bits,
                                  core_bits=self._system.core_bits,
-                                 coord_bits=self._system.coord_bits)
+                                 coord_bits=self._system.coord_bits,
+                                 map_shape=plan.grid.storage_shape if map_load else None)
         a = self._regs.addr_bits
         super().__init__({
             "s_axi_awaddr": In(a), "s_axi_awprot": In(3), "s_axi_awvalid": In(1),
@@ -441,6 +178,10 @@ class RrtAxiLite(wiring.Component):
         return self._target
 
     @property
+    def map_load(self):
+        return self._map_load
+
+    @property
     def record_layout(self):
         return self._system.record_layout
 
@@ -458,6 +199,8 @@ class RrtAxiLite(wiring.Component):
             "ARCH": ARCHS.index(self._arch) | len(self._system.comb_cores) << 8,
             "DEPTH": regs.depth, "CFG_BASE": CFG_BASE, "CFG_STRIDE": regs.cfg_stride,
             "RM_BASE": regs.rm_base, "RM_STRIDE": regs.rm_stride,
+            "MAP_BASE": regs.map_base, "MAP_WORDS": regs.map_words,
+            "MAP_SHAPE": regs.map_shape_word,
         }
 
     def elaborate(self, platform):
@@ -489,7 +232,9 @@ class RrtAxiLite(wiring.Component):
         done_q = Signal()
         sys_start = Signal()
         start_accept = Signal()
-        m.d.comb += [sys_start.eq(start_req | self.ext_start), sysm.start.eq(sys_start),
+        loading = Signal()                    # the map loader is writing a word's cells
+        m.d.comb += [sys_start.eq((start_req | self.ext_start) & ~loading),
+                     sysm.start.eq(sys_start),
                      start_accept.eq(sys_start & ~sysm.busy & ~soft)]
         locked = Signal()                     # configuration writes are refused
         m.d.comb += locked.eq(sysm.busy | sys_start)
@@ -545,13 +290,47 @@ class RrtAxiLite(wiring.Component):
             m.d.comb += cur.eq(field_value.as_signed() if signed else field_value)
             return ((cur & ~mask) | (w_data & mask))[:width]
 
+        # -- map loader: one word's 32 cells, one per cycle, into every map copy -----------
+        map_start = Signal()                  # a map word write taken this cycle
+        if self._map_load:
+            cells = regs.map_cells
+            cell_bits = max(1, (cells - 1).bit_length())
+            ld_data = Signal(32)
+            ld_mask = Signal(32)
+            ld_cell = Signal(cell_bits)
+            ld_left = Signal(range(33))
+            m.d.comb += loading.eq(ld_left != 0)
+            m.d.comb += [sysm.map_load.addr.eq(ld_cell), sysm.map_load.data.eq(ld_data[0]),
+                         sysm.map_load.en.eq(loading & ld_mask[0])]
+            with m.If(loading):
+                m.d.sync += [ld_data.eq(ld_data >> 1), ld_mask.eq(ld_mask >> 1),
+                             ld_cell.eq(ld_cell + 1), ld_left.eq(ld_left - 1)]
+            word_bits = max(0, (regs.map_words - 1).bit_length())
+            in_map = Signal()
+            m.d.comb += in_map.eq(~aw_addr[a - 1] &
+                                  (aw_addr[2:a - 1] >= (regs.map_base >> 2)) &
+                                  (aw_addr[2:a - 1] < (regs.map_base >> 2) + regs.map_words))
+            valid_cells = (1 << min(cells, 32)) - 1       # a map under 32 cells: its bits only
+            with m.If(map_start):
+                m.d.sync += [ld_data.eq(w_data), ld_mask.eq(mask & valid_cells),
+                             ld_cell.eq(Cat(Const(0, 5), aw_addr[2:2 + word_bits])
+                                        if word_bits else 0),
+                             ld_left.eq(32)]
+        else:
+            in_map = Const(0)
+
         do_write = Signal()
-        m.d.comb += do_write.eq(aw_full & w_full & ~bvalid)
+        m.d.comb += do_write.eq(aw_full & w_full & ~bvalid & ~loading)
         with m.If(do_write):
             m.d.sync += [bvalid.eq(1), aw_full.eq(0), w_full.eq(0),
                          self.s_axi_bresp.eq(Mux(wr_bus_err | wr_refused, SLVERR, OKAY))]
             with m.If(aw_addr[a - 1]):                      # the roadmap window: read-only
                 m.d.comb += wr_bus_err.eq(1)
+            with m.Elif(in_map):                            # the map window: write-only
+                with m.If(locked):
+                    m.d.comb += wr_refused.eq(1)
+                with m.Else():
+                    m.d.comb += map_start.eq(1)
             with m.Else():
                 with m.Switch(aw_addr[2:a - 1]):
                     with m.Case(REGISTERS["CONTROL"] >> 2):

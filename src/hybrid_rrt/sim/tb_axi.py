@@ -271,7 +271,7 @@ async def bus_errors(dut):
     regs = b.regs
     last_cfg = b.addr.config_address(regs.n - 1, b.addr.last_cfg_field)
     unmapped = [
-        0x038,                                              # after CYCLES_HI
+        0x044,                                              # after MAP_SHAPE
         0xFFC,                                              # below CFG_BASE
         b.addr.config_address(0, b.addr.last_cfg_field) + 4,   # past core 0's fields
         last_cfg + 4 if b.addr.cfg_fields[b.addr.last_cfg_field] + 4 < b.addr.cfg_stride
@@ -286,7 +286,8 @@ async def bus_errors(dut):
         unmapped.append(b.addr.rm_base + (slots - 1) * b.addr.rm_stride)
     unmapped = [u for u in unmapped if u is not None]
     read_only = [b.R[k] for k in ("ID", "INFO", "ARCH", "DEPTH", "CFG_BASE", "CFG_STRIDE",
-                                "RM_BASE", "RM_STRIDE", "COUNT", "CYCLES_LO", "CYCLES_HI")]
+                                "RM_BASE", "RM_STRIDE", "COUNT", "CYCLES_LO", "CYCLES_HI",
+                                "MAP_BASE", "MAP_WORDS", "MAP_SHAPE")]
     window = [b.addr.record_address(0, "core"), b.addr.record_address(regs.depth - 1, "state.x")]
     # valid accesses leave BUS_ERROR clear
     await b.write_ok(b.R["TARGET"], 7)
@@ -439,8 +440,8 @@ async def handshakes(dut):
     for order, value in (("aw", 11), ("w", 22), ("both", 33)):
         assert await _raw_write(dut, t, value, order=order) == OKAY
         assert await _raw_read(dut, t) == (value, OKAY), order
-    assert await _raw_write(dut, 0x038, 1, order="w") == SLVERR
-    assert await _raw_read(dut, 0x038) == (0, SLVERR)
+    assert await _raw_write(dut, 0x044, 1, order="w") == SLVERR
+    assert await _raw_read(dut, 0x044) == (0, SLVERR)
     data, resp = await _raw_read(dut, b.R["STATUS"])
     assert resp == OKAY and data & BUS_ERROR
     tb_output(handshakes_ok=True)

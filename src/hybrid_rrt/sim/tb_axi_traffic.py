@@ -17,8 +17,8 @@ The model (:class:`Model`) predicts, for every access:
 * the response, OKAY or SLVERR: SLVERR for unmapped words, writes to read-only registers and the
   window, and configuration/TARGET writes while the accelerator is busy;
 * the read data (the bytes the master returns, so misaligned reads are checked byte for byte):
-  ID, INFO, ARCH, DEPTH, CFG_BASE, CFG_STRIDE, RM_BASE, RM_STRIDE exactly; CONTROL (START and
-  SOFT_RESET read 0, IRQ_EN as last written with byte 0 strobed); TARGET and every configuration
+  ID, INFO, ARCH, DEPTH, CFG_BASE, CFG_STRIDE, RM_BASE, RM_STRIDE, MAP_BASE, MAP_WORDS, MAP_SHAPE
+  exactly; CONTROL (START and SOFT_RESET read 0, IRQ_EN as last written with byte 0 strobed); TARGET and every configuration
   word as the model holds them (reset value, then merged under the byte strobes, kept to the
   field's width and sign- or zero-extended on reads); STATUS bits REFUSED and BUS_ERROR (sticky,
   write-1-to-clear) exactly and bits 31:6 zero, BUSY when the ``busy`` port did not change during
@@ -112,7 +112,13 @@ class Model:
         self.fixed = {REGISTERS["ID"]: ID_VALUE, REGISTERS["CFG_BASE"]: CFG_BASE,
                       REGISTERS["CFG_STRIDE"]: regs.cfg_stride,
                       REGISTERS["RM_BASE"]: regs.rm_base,
-                      REGISTERS["RM_STRIDE"]: regs.rm_stride, REGISTERS["DEPTH"]: regs.depth}
+                      REGISTERS["RM_STRIDE"]: regs.rm_stride, REGISTERS["DEPTH"]: regs.depth,
+                      REGISTERS["MAP_BASE"]: regs.map_base,
+                      REGISTERS["MAP_WORDS"]: regs.map_words,
+                      REGISTERS["MAP_SHAPE"]: regs.map_shape_word}
+        if regs.map_words:
+            raise ValueError("The traffic model does not model a map window: build the "
+                             "design without map_load (tb_axi_load tests the window)")
         for name in ("INFO", "ARCH"):
             self.fixed[REGISTERS[name]] = info[name]
         self.cfg = {}                                   # word address -> (field, raw value)
