@@ -65,7 +65,7 @@ def test_tree_files(small):
     assert manifest["part"] == PART and manifest["top"] == "zedboard_top"
     assert manifest["register_map"] == acc.regs.as_dict()
     assert manifest["design_registers"] == acc.info_words()
-    assert manifest["base_address"] == 0x43C00000 and manifest["aperture"] == 0x4000
+    assert manifest["base_address"] == 0x43C00000 and manifest["aperture"] == 0x8000
     assert acc.regs.table() in files["README.md"]
 
 
@@ -92,7 +92,7 @@ def test_tcl_part_clock_and_ps(small):
     assert "CONFIG.PROTOCOL {AXI4LITE}" in bd
     assert "CONFIG.SENSITIVITY {LEVEL_HIGH}" in bd
     assert ("connect_bd_net $irq [get_bd_pins processing_system7_0/IRQ_F2P]") in bd
-    assert ("assign_bd_address -offset 0x43c00000 -range 0x00004000 \\\n"
+    assert ("assign_bd_address -offset 0x43c00000 -range 0x00008000 \\\n"
             "        -target_address_space [get_bd_addr_spaces processing_system7_0/Data] \\\n"
             "        [get_bd_addr_segs M_AXI/Reg] -force") in bd
     # every port the top expects from the block design is created in it
@@ -180,7 +180,7 @@ def test_cli_build_errors(tmp_path, capsys):
                  "--out", out]) == 2
     assert capsys.readouterr().err == (
         "hybrid-rrt: error: Base address 0x43c01000 is not aligned to the slave's "
-        "0x4000-byte aperture\n")
+        "0x8000-byte aperture\n")
     assert main(["build", "zedboard", *SMALL_ARGS, "--base-address", "0x10000000",
                  "--out", out]) == 2
     assert capsys.readouterr().err == (

@@ -10,7 +10,7 @@
 
 #define RRT_BASE_ADDRESS 0x43C00000u
 #define RRT_APERTURE     0x00020000u
-#define RRT_ID_VALUE     0x52525401u
+#define RRT_ID_VALUE     0x52525402u
 
 #define RRT_REG_ID          0x0000u
 #define RRT_REG_INFO        0x0004u
@@ -26,6 +26,9 @@
 #define RRT_REG_COUNT       0x002Cu
 #define RRT_REG_CYCLES_LO   0x0030u
 #define RRT_REG_CYCLES_HI   0x0034u
+#define RRT_REG_MAP_BASE    0x0038u
+#define RRT_REG_MAP_WORDS   0x003Cu
+#define RRT_REG_MAP_SHAPE   0x0040u
 
 #define RRT_CONTROL_START       (1u << 0)
 #define RRT_CONTROL_SOFT_RESET  (1u << 1)
@@ -49,6 +52,23 @@
 #define RRT_INFO         0x00060F04u
 #define RRT_ARCH         0x00000102u
 #define RRT_TARGET_RESET 1000u
+
+/* The map window (0 words: none) and the grid a run file must be made for
+ * (hybrid-rrt configure --cells RRT_GRID_X ...; RRT_CAPACITY: each core's tree). */
+#define RRT_MAP_BASE     0x2000u
+#define RRT_MAP_WORDS    512u
+#define RRT_MAP_SHAPE    0x00120080u
+#define RRT_GRID_X       128u
+#define RRT_GRID_Y       128u
+#define RRT_GRID_Z       1u
+#define RRT_CAPACITY     512u
+
+/* Run files (hybrid-rrt configure; hybrid_rrt.zedboard.runfile): magic (the bytes
+ * "RRUN"), version, header words, and the size of one made for this design. */
+#define RRT_RUN_MAGIC    0x4E555252u
+#define RRT_RUN_VERSION  1u
+#define RRT_RUN_HEADER   16u
+#define RRT_RUN_WORDS_DESIGN 589u
 
 /* Byte offsets of the fields inside one core's configuration block. */
 #define RRT_CFG_SEED         0x00u  /* seed: unsigned 32-bit */

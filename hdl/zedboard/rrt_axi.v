@@ -182,7 +182,7 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
   wire [31:0] \$207 ;
   wire [31:0] \$208 ;
   wire [31:0] \$209 ;
-  wire [64:0] \$21 ;
+  wire \$21 ;
   wire [31:0] \$210 ;
   wire [31:0] \$211 ;
   wire [31:0] \$212 ;
@@ -265,60 +265,77 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
   wire [31:0] \$282 ;
   wire [31:0] \$283 ;
   wire [31:0] \$284 ;
-  wire [1:0] \$285 ;
-  reg [63:0] \$286 ;
-  reg \$287 ;
-  reg \$288 ;
-  reg \$289 ;
-  wire \$29 ;
-  reg \$290 ;
-  reg \$291 ;
-  reg \$292 ;
-  reg \$293 ;
-  reg [16:0] \$294 ;
-  reg \$295 ;
-  reg [31:0] \$296 ;
-  reg [3:0] \$297 ;
-  reg \$298 ;
-  reg [1:0] \$299 ;
+  wire [31:0] \$285 ;
+  wire [31:0] \$286 ;
+  wire [31:0] \$287 ;
+  wire [31:0] \$288 ;
+  wire [31:0] \$289 ;
+  wire [64:0] \$29 ;
+  wire [31:0] \$290 ;
+  wire [31:0] \$291 ;
+  wire [31:0] \$292 ;
+  wire [31:0] \$293 ;
+  wire [31:0] \$294 ;
+  wire [31:0] \$295 ;
+  wire [31:0] \$296 ;
+  wire [31:0] \$297 ;
+  wire [1:0] \$298 ;
+  reg [63:0] \$299 ;
   wire \$3 ;
   wire \$30 ;
   reg \$300 ;
-  reg [15:0] \$301 ;
-  reg [399:0] \$302 ;
-  reg [399:0] \$303 ;
-  reg [399:0] \$304 ;
-  reg [399:0] \$305 ;
-  reg [16:0] \$306 ;
-  reg [1:0] \$307 ;
-  reg [31:0] \$308 ;
+  reg \$301 ;
+  reg \$302 ;
+  reg \$303 ;
+  reg \$304 ;
+  reg \$305 ;
+  reg \$306 ;
+  reg [16:0] \$307 ;
+  reg \$308 ;
   reg [31:0] \$309 ;
   wire \$31 ;
-  reg [1:0] \$310 ;
+  reg [3:0] \$310 ;
   reg \$311 ;
+  reg [31:0] \$312 ;
+  reg [31:0] \$313 ;
+  reg [13:0] \$314 ;
+  reg [5:0] \$315 ;
+  reg [1:0] \$316 ;
+  reg \$317 ;
+  reg [15:0] \$318 ;
+  reg [399:0] \$319 ;
   wire \$32 ;
+  reg [399:0] \$320 ;
+  reg [399:0] \$321 ;
+  reg [399:0] \$322 ;
+  reg [16:0] \$323 ;
+  reg [1:0] \$324 ;
+  reg [31:0] \$325 ;
+  reg [31:0] \$326 ;
+  reg [1:0] \$327 ;
+  reg \$328 ;
   wire \$33 ;
   wire \$34 ;
   wire \$35 ;
   wire \$36 ;
   wire \$37 ;
   wire \$38 ;
-  wire [1:0] \$39 ;
+  wire \$39 ;
   wire \$4 ;
-  wire [31:0] \$40 ;
-  wire [31:0] \$41 ;
-  wire [31:0] \$42 ;
-  wire [31:0] \$43 ;
-  wire [31:0] \$44 ;
-  wire [31:0] \$45 ;
+  wire \$40 ;
+  wire \$41 ;
+  wire \$42 ;
+  wire \$43 ;
+  wire \$44 ;
+  wire \$45 ;
   wire [31:0] \$46 ;
   wire [31:0] \$47 ;
-  wire [31:0] \$48 ;
-  wire [31:0] \$49 ;
+  wire [14:0] \$48 ;
+  wire [6:0] \$49 ;
   wire \$5 ;
   wire [31:0] \$50 ;
-  wire [31:0] \$51 ;
-  wire [31:0] \$52 ;
+  wire \$51 ;
+  wire [1:0] \$52 ;
   wire [31:0] \$53 ;
   wire [31:0] \$54 ;
   wire [31:0] \$55 ;
@@ -373,7 +390,7 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
   reg [16:0] aw_addr = 17'h00000;
   reg aw_full = 1'h0;
   reg bus_error = 1'h0;
-  wire \busy$41 ;
+  wire \busy$42 ;
   (* init = 400'h000000001000000001000000000000000000000000003f000000800000000000000041004b6600001e8000006180f40862df *)
   wire [399:0] cfg0;
   wire [63:0] \cfg0.goal ;
@@ -566,16 +583,16 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
   reg [31:0] \cur$121 ;
   reg [31:0] \cur$122 ;
   reg [31:0] \cur$123 ;
-  reg [31:0] \cur$64 ;
-  reg [31:0] \cur$65 ;
-  reg [31:0] \cur$66 ;
-  reg [31:0] \cur$67 ;
-  reg [31:0] \cur$68 ;
-  reg [31:0] \cur$69 ;
-  reg [31:0] \cur$70 ;
-  reg [31:0] \cur$71 ;
-  reg [31:0] \cur$72 ;
-  reg [31:0] \cur$73 ;
+  reg [31:0] \cur$124 ;
+  reg [31:0] \cur$125 ;
+  reg [31:0] \cur$126 ;
+  reg [31:0] \cur$127 ;
+  reg [31:0] \cur$128 ;
+  reg [31:0] \cur$129 ;
+  reg [31:0] \cur$130 ;
+  reg [31:0] \cur$131 ;
+  reg [31:0] \cur$132 ;
+  reg [31:0] \cur$133 ;
   reg [31:0] \cur$74 ;
   reg [31:0] \cur$75 ;
   reg [31:0] \cur$76 ;
@@ -605,13 +622,24 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
   reg [63:0] cycles = 64'h0000000000000000;
   reg [31:0] cycles_hi = 32'd0;
   wire do_write;
-  wire \done$46 ;
+  wire \done$47 ;
   reg done_q = 1'h0;
-  wire \incomplete$49 ;
+  wire in_map;
+  wire \incomplete$50 ;
   reg irq_en = 1'h1;
   wire irq_now;
   reg irq_pending = 1'h0;
+  (* init = 14'h0000 *)
+  wire [13:0] ld_cell;
+  reg [31:0] ld_data = 32'd0;
+  reg [5:0] ld_left = 6'h00;
+  reg [31:0] ld_mask = 32'd0;
+  wire loading;
   wire locked;
+  reg [13:0] map_load__addr = 14'h0000;
+  wire map_load__data;
+  wire map_load__en;
+  reg map_start;
   reg [10:0] r_addr;
   wire [65:0] r_data;
   wire [1:0] \r_data.core ;
@@ -641,352 +669,373 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
   reg [3:0] w_strb = 4'h0;
   reg wr_bus_err;
   reg wr_refused;
-  assign sys_start = start_req | ext_start;
-  assign \$1  = ~ busy;
-  assign \$2  = sys_start & \$1 ;
-  assign \$3  = ~ \soft ;
-  assign start_accept = \$2  & \$3 ;
+  assign \$1  = start_req | ext_start;
+  assign \$2  = ~ loading;
+  assign sys_start = \$1  & \$2 ;
+  assign \$3  = ~ busy;
+  assign \$4  = sys_start & \$3 ;
+  assign \$5  = ~ \soft ;
+  assign start_accept = \$4  & \$5 ;
   assign locked = busy | sys_start;
-  assign \$4  = ~ done_q;
-  assign \$5  = done & \$4 ;
-  assign \$6  = ~ \soft ;
-  assign \$7  = \$5  & \$6 ;
-  assign irq_now = irq_pending | \$7 ;
+  assign \$6  = ~ done_q;
+  assign \$7  = done & \$6 ;
+  assign \$8  = ~ \soft ;
+  assign \$9  = \$7  & \$8 ;
+  assign irq_now = irq_pending | \$9 ;
   assign irq = irq_now & irq_en;
   assign error = refused | bus_error;
-  assign \$8  = ~ aw_full;
-  assign \$9  = ~ s_axi_bvalid;
-  assign s_axi_awready = \$8  & \$9 ;
-  assign \$10  = ~ w_full;
+  assign \$10  = ~ aw_full;
   assign \$11  = ~ s_axi_bvalid;
-  assign s_axi_wready = \$10  & \$11 ;
-  assign \$12  = aw_full & w_full;
+  assign s_axi_awready = \$10  & \$11 ;
+  assign \$12  = ~ w_full;
   assign \$13  = ~ s_axi_bvalid;
-  assign do_write = \$12  & \$13 ;
-  assign \$14  = ~ w_data[1];
-  assign \$15  = w_data[0] & \$14 ;
-  assign \$16  = rd_addr[15:5] >= 12'h800;
-  assign \$17  = ! read_state;
-  assign \$18  = read_state == 1'h1;
-  assign \$19  = read_state == 2'h2;
-  assign \$20  = \soft  | start_accept;
-  assign \$21  = cycles + 1'h1;
-  assign \$22  = w1c[0] | start_accept;
-  assign \$23  = ~ \$22 ;
-  assign \$24  = irq_pending & \$23 ;
-  assign \$25  = ~ done_q;
-  assign \$26  = done & \$25 ;
-  assign \$27  = \$24  | \$26 ;
-  assign \$28  = ~ w1c[1];
-  assign \$29  = refused & \$28 ;
-  assign \$30  = \$29  | wr_refused;
-  assign \$31  = ~ w1c[2];
-  assign \$32  = bus_error & \$31 ;
-  assign \$33  = \$32  | wr_bus_err;
-  assign \$34  = \$33  | rd_bus_err;
-  assign \$35  = s_axi_awvalid & s_axi_awready;
-  assign \$36  = s_axi_wvalid & s_axi_wready;
-  assign \$37  = s_axi_bvalid & s_axi_bready;
-  assign \$38  = wr_bus_err | wr_refused;
-  assign \$39  = \$38  ? 2'h2 : 2'h0;
-  assign \$40  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$41  = cur & \$40 ;
-  assign \$42  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$43  = \$41  | \$42 ;
-  assign \$44  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$45  = \cur$64  & \$44 ;
-  assign \$46  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$47  = \$45  | \$46 ;
-  assign \$48  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$49  = \cur$65  & \$48 ;
-  assign \$50  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$51  = \$49  | \$50 ;
-  assign \$52  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$53  = \cur$66  & \$52 ;
-  assign \$54  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$55  = \$53  | \$54 ;
-  assign \$56  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$57  = \cur$67  & \$56 ;
-  assign \$58  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$59  = \$57  | \$58 ;
-  assign \$60  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$61  = \cur$68  & \$60 ;
-  assign \$62  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$63  = \$61  | \$62 ;
-  assign \$64  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$65  = \cur$69  & \$64 ;
-  assign \$66  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$67  = \$65  | \$66 ;
-  assign \$68  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$69  = \cur$70  & \$68 ;
-  assign \$70  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$71  = \$69  | \$70 ;
-  assign \$72  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$73  = \cur$71  & \$72 ;
-  assign \$74  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$75  = \$73  | \$74 ;
-  assign \$76  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$77  = \cur$72  & \$76 ;
-  assign \$78  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$79  = \$77  | \$78 ;
-  assign \$80  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$81  = \cur$73  & \$80 ;
-  assign \$82  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$83  = \$81  | \$82 ;
-  assign \$84  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$85  = \cur$74  & \$84 ;
-  assign \$86  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$87  = \$85  | \$86 ;
-  assign \$88  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$89  = \cur$75  & \$88 ;
-  assign \$90  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$91  = \$89  | \$90 ;
-  assign \$92  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$93  = \cur$76  & \$92 ;
-  assign \$94  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$95  = \$93  | \$94 ;
-  assign \$96  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$97  = \cur$77  & \$96 ;
-  assign \$98  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$99  = \$97  | \$98 ;
-  assign \$100  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$101  = \cur$78  & \$100 ;
-  assign \$102  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$103  = \$101  | \$102 ;
-  assign \$104  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$105  = \cur$79  & \$104 ;
-  assign \$106  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$107  = \$105  | \$106 ;
-  assign \$108  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$109  = \cur$80  & \$108 ;
-  assign \$110  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$111  = \$109  | \$110 ;
-  assign \$112  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$113  = \cur$81  & \$112 ;
-  assign \$114  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$115  = \$113  | \$114 ;
-  assign \$116  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$117  = \cur$82  & \$116 ;
-  assign \$118  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$119  = \$117  | \$118 ;
-  assign \$120  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$121  = \cur$83  & \$120 ;
-  assign \$122  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$123  = \$121  | \$122 ;
-  assign \$124  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$125  = \cur$84  & \$124 ;
-  assign \$126  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$127  = \$125  | \$126 ;
-  assign \$128  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$129  = \cur$85  & \$128 ;
-  assign \$130  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$131  = \$129  | \$130 ;
-  assign \$132  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$133  = \cur$86  & \$132 ;
-  assign \$134  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$135  = \$133  | \$134 ;
-  assign \$136  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$137  = \cur$87  & \$136 ;
-  assign \$138  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$139  = \$137  | \$138 ;
-  assign \$140  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$141  = \cur$88  & \$140 ;
-  assign \$142  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$143  = \$141  | \$142 ;
-  assign \$144  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$145  = \cur$89  & \$144 ;
-  assign \$146  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$147  = \$145  | \$146 ;
-  assign \$148  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$149  = \cur$90  & \$148 ;
-  assign \$150  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$151  = \$149  | \$150 ;
-  assign \$152  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$153  = \cur$91  & \$152 ;
-  assign \$154  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$155  = \$153  | \$154 ;
-  assign \$156  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$157  = \cur$92  & \$156 ;
-  assign \$158  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$159  = \$157  | \$158 ;
-  assign \$160  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$161  = \cur$93  & \$160 ;
-  assign \$162  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$163  = \$161  | \$162 ;
-  assign \$164  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$165  = \cur$94  & \$164 ;
-  assign \$166  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$167  = \$165  | \$166 ;
-  assign \$168  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$169  = \cur$95  & \$168 ;
-  assign \$170  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$171  = \$169  | \$170 ;
-  assign \$172  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$173  = \cur$96  & \$172 ;
-  assign \$174  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$175  = \$173  | \$174 ;
-  assign \$176  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$177  = \cur$97  & \$176 ;
-  assign \$178  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$179  = \$177  | \$178 ;
-  assign \$180  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$181  = \cur$98  & \$180 ;
-  assign \$182  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$183  = \$181  | \$182 ;
-  assign \$184  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$185  = \cur$99  & \$184 ;
-  assign \$186  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$187  = \$185  | \$186 ;
-  assign \$188  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$189  = \cur$100  & \$188 ;
-  assign \$190  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$191  = \$189  | \$190 ;
-  assign \$192  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$193  = \cur$101  & \$192 ;
-  assign \$194  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$195  = \$193  | \$194 ;
-  assign \$196  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$197  = \cur$102  & \$196 ;
-  assign \$198  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$199  = \$197  | \$198 ;
-  assign \$200  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$201  = \cur$103  & \$200 ;
-  assign \$202  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$203  = \$201  | \$202 ;
-  assign \$204  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$205  = \cur$104  & \$204 ;
-  assign \$206  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$207  = \$205  | \$206 ;
-  assign \$208  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$209  = \cur$105  & \$208 ;
-  assign \$210  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$211  = \$209  | \$210 ;
-  assign \$212  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$213  = \cur$106  & \$212 ;
-  assign \$214  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$215  = \$213  | \$214 ;
-  assign \$216  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$217  = \cur$107  & \$216 ;
-  assign \$218  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$219  = \$217  | \$218 ;
-  assign \$220  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$221  = \cur$108  & \$220 ;
-  assign \$222  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$223  = \$221  | \$222 ;
-  assign \$224  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$225  = \cur$109  & \$224 ;
-  assign \$226  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$227  = \$225  | \$226 ;
-  assign \$228  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$229  = \cur$110  & \$228 ;
-  assign \$230  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$231  = \$229  | \$230 ;
-  assign \$232  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$233  = \cur$111  & \$232 ;
-  assign \$234  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$235  = \$233  | \$234 ;
-  assign \$236  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$237  = \cur$112  & \$236 ;
-  assign \$238  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$239  = \$237  | \$238 ;
-  assign \$240  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$241  = \cur$113  & \$240 ;
-  assign \$242  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$243  = \$241  | \$242 ;
-  assign \$244  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$245  = \cur$114  & \$244 ;
-  assign \$246  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$247  = \$245  | \$246 ;
-  assign \$248  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$249  = \cur$115  & \$248 ;
-  assign \$250  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$251  = \$249  | \$250 ;
-  assign \$252  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$253  = \cur$116  & \$252 ;
-  assign \$254  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$255  = \$253  | \$254 ;
-  assign \$256  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$257  = \cur$117  & \$256 ;
-  assign \$258  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$259  = \$257  | \$258 ;
-  assign \$260  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$261  = \cur$118  & \$260 ;
-  assign \$262  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$263  = \$261  | \$262 ;
-  assign \$264  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$265  = \cur$119  & \$264 ;
-  assign \$266  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$267  = \$265  | \$266 ;
-  assign \$268  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$269  = \cur$120  & \$268 ;
-  assign \$270  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$271  = \$269  | \$270 ;
-  assign \$272  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$273  = \cur$121  & \$272 ;
-  assign \$274  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$275  = \$273  | \$274 ;
-  assign \$276  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$277  = \cur$122  & \$276 ;
-  assign \$278  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$279  = \$277  | \$278 ;
-  assign \$280  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$281  = \cur$123  & \$280 ;
-  assign \$282  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
-  assign \$283  = \$281  | \$282 ;
-  assign \$284  = rd_err ? 32'd0 : rdata;
-  assign \$285  = rd_err ? 2'h2 : 2'h0;
+  assign s_axi_wready = \$12  & \$13 ;
+  assign loading = | ld_left;
+  assign map_load__en = loading & ld_mask[0];
+  assign \$14  = ~ aw_addr[16];
+  assign \$15  = aw_addr[15:2] >= 12'h800;
+  assign \$16  = \$14  & \$15 ;
+  assign \$17  = aw_addr[15:2] < 12'ha00;
+  assign in_map = \$16  & \$17 ;
+  assign \$18  = aw_full & w_full;
+  assign \$19  = ~ s_axi_bvalid;
+  assign \$20  = \$18  & \$19 ;
+  assign \$21  = ~ loading;
+  assign do_write = \$20  & \$21 ;
+  assign \$22  = ~ w_data[1];
+  assign \$23  = w_data[0] & \$22 ;
+  assign \$24  = rd_addr[15:5] >= 12'h800;
+  assign \$25  = ! read_state;
+  assign \$26  = read_state == 1'h1;
+  assign \$27  = read_state == 2'h2;
+  assign \$28  = \soft  | start_accept;
+  assign \$29  = cycles + 1'h1;
+  assign \$30  = w1c[0] | start_accept;
+  assign \$31  = ~ \$30 ;
+  assign \$32  = irq_pending & \$31 ;
+  assign \$33  = ~ done_q;
+  assign \$34  = done & \$33 ;
+  assign \$35  = \$32  | \$34 ;
+  assign \$36  = ~ w1c[1];
+  assign \$37  = refused & \$36 ;
+  assign \$38  = \$37  | wr_refused;
+  assign \$39  = ~ w1c[2];
+  assign \$40  = bus_error & \$39 ;
+  assign \$41  = \$40  | wr_bus_err;
+  assign \$42  = \$41  | rd_bus_err;
+  assign \$43  = s_axi_awvalid & s_axi_awready;
+  assign \$44  = s_axi_wvalid & s_axi_wready;
+  assign \$45  = s_axi_bvalid & s_axi_bready;
+  assign \$48  = map_load__addr + 1'h1;
+  assign \$49  = ld_left - 1'h1;
+  assign \$51  = wr_bus_err | wr_refused;
+  assign \$52  = \$51  ? 2'h2 : 2'h0;
+  assign \$53  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$54  = cur & \$53 ;
+  assign \$55  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$56  = \$54  | \$55 ;
+  assign \$57  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$58  = \cur$74  & \$57 ;
+  assign \$59  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$60  = \$58  | \$59 ;
+  assign \$61  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$62  = \cur$75  & \$61 ;
+  assign \$63  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$64  = \$62  | \$63 ;
+  assign \$65  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$66  = \cur$76  & \$65 ;
+  assign \$67  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$68  = \$66  | \$67 ;
+  assign \$69  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$70  = \cur$77  & \$69 ;
+  assign \$71  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$72  = \$70  | \$71 ;
+  assign \$73  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$74  = \cur$78  & \$73 ;
+  assign \$75  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$76  = \$74  | \$75 ;
+  assign \$77  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$78  = \cur$79  & \$77 ;
+  assign \$79  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$80  = \$78  | \$79 ;
+  assign \$81  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$82  = \cur$80  & \$81 ;
+  assign \$83  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$84  = \$82  | \$83 ;
+  assign \$85  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$86  = \cur$81  & \$85 ;
+  assign \$87  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$88  = \$86  | \$87 ;
+  assign \$89  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$90  = \cur$82  & \$89 ;
+  assign \$91  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$92  = \$90  | \$91 ;
+  assign \$93  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$94  = \cur$83  & \$93 ;
+  assign \$95  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$96  = \$94  | \$95 ;
+  assign \$97  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$98  = \cur$84  & \$97 ;
+  assign \$99  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$100  = \$98  | \$99 ;
+  assign \$101  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$102  = \cur$85  & \$101 ;
+  assign \$103  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$104  = \$102  | \$103 ;
+  assign \$105  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$106  = \cur$86  & \$105 ;
+  assign \$107  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$108  = \$106  | \$107 ;
+  assign \$109  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$110  = \cur$87  & \$109 ;
+  assign \$111  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$112  = \$110  | \$111 ;
+  assign \$113  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$114  = \cur$88  & \$113 ;
+  assign \$115  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$116  = \$114  | \$115 ;
+  assign \$117  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$118  = \cur$89  & \$117 ;
+  assign \$119  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$120  = \$118  | \$119 ;
+  assign \$121  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$122  = \cur$90  & \$121 ;
+  assign \$123  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$124  = \$122  | \$123 ;
+  assign \$125  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$126  = \cur$91  & \$125 ;
+  assign \$127  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$128  = \$126  | \$127 ;
+  assign \$129  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$130  = \cur$92  & \$129 ;
+  assign \$131  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$132  = \$130  | \$131 ;
+  assign \$133  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$134  = \cur$93  & \$133 ;
+  assign \$135  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$136  = \$134  | \$135 ;
+  assign \$137  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$138  = \cur$94  & \$137 ;
+  assign \$139  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$140  = \$138  | \$139 ;
+  assign \$141  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$142  = \cur$95  & \$141 ;
+  assign \$143  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$144  = \$142  | \$143 ;
+  assign \$145  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$146  = \cur$96  & \$145 ;
+  assign \$147  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$148  = \$146  | \$147 ;
+  assign \$149  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$150  = \cur$97  & \$149 ;
+  assign \$151  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$152  = \$150  | \$151 ;
+  assign \$153  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$154  = \cur$98  & \$153 ;
+  assign \$155  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$156  = \$154  | \$155 ;
+  assign \$157  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$158  = \cur$99  & \$157 ;
+  assign \$159  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$160  = \$158  | \$159 ;
+  assign \$161  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$162  = \cur$100  & \$161 ;
+  assign \$163  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$164  = \$162  | \$163 ;
+  assign \$165  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$166  = \cur$101  & \$165 ;
+  assign \$167  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$168  = \$166  | \$167 ;
+  assign \$169  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$170  = \cur$102  & \$169 ;
+  assign \$171  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$172  = \$170  | \$171 ;
+  assign \$173  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$174  = \cur$103  & \$173 ;
+  assign \$175  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$176  = \$174  | \$175 ;
+  assign \$177  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$178  = \cur$104  & \$177 ;
+  assign \$179  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$180  = \$178  | \$179 ;
+  assign \$181  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$182  = \cur$105  & \$181 ;
+  assign \$183  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$184  = \$182  | \$183 ;
+  assign \$185  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$186  = \cur$106  & \$185 ;
+  assign \$187  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$188  = \$186  | \$187 ;
+  assign \$189  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$190  = \cur$107  & \$189 ;
+  assign \$191  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$192  = \$190  | \$191 ;
+  assign \$193  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$194  = \cur$108  & \$193 ;
+  assign \$195  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$196  = \$194  | \$195 ;
+  assign \$197  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$198  = \cur$109  & \$197 ;
+  assign \$199  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$200  = \$198  | \$199 ;
+  assign \$201  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$202  = \cur$110  & \$201 ;
+  assign \$203  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$204  = \$202  | \$203 ;
+  assign \$205  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$206  = \cur$111  & \$205 ;
+  assign \$207  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$208  = \$206  | \$207 ;
+  assign \$209  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$210  = \cur$112  & \$209 ;
+  assign \$211  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$212  = \$210  | \$211 ;
+  assign \$213  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$214  = \cur$113  & \$213 ;
+  assign \$215  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$216  = \$214  | \$215 ;
+  assign \$217  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$218  = \cur$114  & \$217 ;
+  assign \$219  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$220  = \$218  | \$219 ;
+  assign \$221  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$222  = \cur$115  & \$221 ;
+  assign \$223  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$224  = \$222  | \$223 ;
+  assign \$225  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$226  = \cur$116  & \$225 ;
+  assign \$227  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$228  = \$226  | \$227 ;
+  assign \$229  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$230  = \cur$117  & \$229 ;
+  assign \$231  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$232  = \$230  | \$231 ;
+  assign \$233  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$234  = \cur$118  & \$233 ;
+  assign \$235  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$236  = \$234  | \$235 ;
+  assign \$237  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$238  = \cur$119  & \$237 ;
+  assign \$239  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$240  = \$238  | \$239 ;
+  assign \$241  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$242  = \cur$120  & \$241 ;
+  assign \$243  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$244  = \$242  | \$243 ;
+  assign \$245  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$246  = \cur$121  & \$245 ;
+  assign \$247  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$248  = \$246  | \$247 ;
+  assign \$249  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$250  = \cur$122  & \$249 ;
+  assign \$251  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$252  = \$250  | \$251 ;
+  assign \$253  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$254  = \cur$123  & \$253 ;
+  assign \$255  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$256  = \$254  | \$255 ;
+  assign \$257  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$258  = \cur$124  & \$257 ;
+  assign \$259  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$260  = \$258  | \$259 ;
+  assign \$261  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$262  = \cur$125  & \$261 ;
+  assign \$263  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$264  = \$262  | \$263 ;
+  assign \$265  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$266  = \cur$126  & \$265 ;
+  assign \$267  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$268  = \$266  | \$267 ;
+  assign \$269  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$270  = \cur$127  & \$269 ;
+  assign \$271  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$272  = \$270  | \$271 ;
+  assign \$273  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$274  = \cur$128  & \$273 ;
+  assign \$275  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$276  = \$274  | \$275 ;
+  assign \$277  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$278  = \cur$129  & \$277 ;
+  assign \$279  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$280  = \$278  | \$279 ;
+  assign \$281  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$282  = \cur$130  & \$281 ;
+  assign \$283  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$284  = \$282  | \$283 ;
+  assign \$285  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$286  = \cur$131  & \$285 ;
+  assign \$287  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$288  = \$286  | \$287 ;
+  assign \$289  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$290  = \cur$132  & \$289 ;
+  assign \$291  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$292  = \$290  | \$291 ;
+  assign \$293  = ~ { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$294  = \cur$133  & \$293 ;
+  assign \$295  = w_data & { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
+  assign \$296  = \$294  | \$295 ;
+  assign \$297  = rd_err ? 32'd0 : rdata;
+  assign \$298  = rd_err ? 2'h2 : 2'h0;
   always @(posedge clk)
-    cycles <= \$286 ;
+    cycles <= \$299 ;
   always @(posedge clk)
-    start_req <= \$287 ;
+    start_req <= \$300 ;
   always @(posedge clk)
-    \soft  <= \$288 ;
+    \soft  <= \$301 ;
   always @(posedge clk)
-    done_q <= \$289 ;
+    done_q <= \$302 ;
   always @(posedge clk)
-    irq_pending <= \$290 ;
+    irq_pending <= \$303 ;
   always @(posedge clk)
-    refused <= \$291 ;
+    refused <= \$304 ;
   always @(posedge clk)
-    bus_error <= \$292 ;
+    bus_error <= \$305 ;
   always @(posedge clk)
-    aw_full <= \$293 ;
+    aw_full <= \$306 ;
   always @(posedge clk)
-    aw_addr <= \$294 ;
+    aw_addr <= \$307 ;
   always @(posedge clk)
-    w_full <= \$295 ;
+    w_full <= \$308 ;
   always @(posedge clk)
-    w_data <= \$296 ;
+    w_data <= \$309 ;
   always @(posedge clk)
-    w_strb <= \$297 ;
+    w_strb <= \$310 ;
   always @(posedge clk)
-    s_axi_bvalid <= \$298 ;
+    s_axi_bvalid <= \$311 ;
   always @(posedge clk)
-    s_axi_bresp <= \$299 ;
+    ld_data <= \$312 ;
   always @(posedge clk)
-    irq_en <= \$300 ;
+    ld_mask <= \$313 ;
   always @(posedge clk)
-    target <= \$301 ;
+    map_load__addr <= \$314 ;
   always @(posedge clk)
-    config__0 <= \$302 ;
+    ld_left <= \$315 ;
   always @(posedge clk)
-    config__1 <= \$303 ;
+    s_axi_bresp <= \$316 ;
   always @(posedge clk)
-    config__2 <= \$304 ;
+    irq_en <= \$317 ;
   always @(posedge clk)
-    config__3 <= \$305 ;
+    target <= \$318 ;
   always @(posedge clk)
-    rd_addr <= \$306 ;
+    config__0 <= \$319 ;
   always @(posedge clk)
-    read_state <= \$307 ;
+    config__1 <= \$320 ;
   always @(posedge clk)
-    cycles_hi <= \$308 ;
+    config__2 <= \$321 ;
   always @(posedge clk)
-    s_axi_rdata <= \$309 ;
+    config__3 <= \$322 ;
   always @(posedge clk)
-    s_axi_rresp <= \$310 ;
+    rd_addr <= \$323 ;
   always @(posedge clk)
-    s_axi_rvalid <= \$311 ;
+    read_state <= \$324 ;
+  always @(posedge clk)
+    cycles_hi <= \$325 ;
+  always @(posedge clk)
+    s_axi_rdata <= \$326 ;
+  always @(posedge clk)
+    s_axi_rresp <= \$327 ;
+  always @(posedge clk)
+    s_axi_rvalid <= \$328 ;
   \rrt_axi.system  system (
     .busy(busy),
     .clk(clk),
@@ -995,13 +1044,16 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
     .\config$24 (config__3),
     .\config$8 (config__1),
     .count(count),
-    .\done$86 (done),
+    .\done$95 (done),
     .incomplete(incomplete),
+    .load__addr(map_load__addr),
+    .load__data(ld_data[0]),
+    .load__en(map_load__en),
     .r_addr(r_addr),
     .r_data(r_data),
     .rst(rst),
     .\soft (\soft ),
-    .\start$74 (sys_start),
+    .\start$83 (sys_start),
     .target(target)
   );
   always @* begin
@@ -1011,6 +1063,7 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
       (* full_case = 1 *)
       if (aw_addr[16]) begin
         wr_bus_err = 1'h1;
+      end else if (in_map) begin
       end else begin
         (* full_case = 1 *)
         casez (aw_addr[15:2])
@@ -1148,60 +1201,14 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
-    ctl_start = 1'h0;
-    if (do_write) begin
-      (* full_case = 1 *)
-      if (aw_addr[16]) begin
-      end else begin
-        casez (aw_addr[15:2])
-          14'h0008:
-              if (w_strb[0]) begin
-                ctl_start = \$15 ;
-              end
-        endcase
-      end
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
-    ctl_soft = 1'h0;
-    if (do_write) begin
-      (* full_case = 1 *)
-      if (aw_addr[16]) begin
-      end else begin
-        casez (aw_addr[15:2])
-          14'h0008:
-              if (w_strb[0]) begin
-                ctl_soft = w_data[1];
-              end
-        endcase
-      end
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
-    w1c = 3'h0;
-    if (do_write) begin
-      (* full_case = 1 *)
-      if (aw_addr[16]) begin
-      end else begin
-        casez (aw_addr[15:2])
-          14'h0008:
-              /* empty */;
-          14'h0009:
-              if (w_strb[0]) begin
-                w1c = w_data[5:3];
-              end
-        endcase
-      end
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
     wr_refused = 1'h0;
     if (do_write) begin
       (* full_case = 1 *)
       if (aw_addr[16]) begin
+      end else if (in_map) begin
+        if (locked) begin
+          wr_refused = 1'h1;
+        end
       end else begin
         casez (aw_addr[15:2])
           14'h0008:
@@ -1458,10 +1465,78 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
+    map_start = 1'h0;
+    if (do_write) begin
+      if (aw_addr[16]) begin
+      end else if (in_map) begin
+        (* full_case = 1 *)
+        if (locked) begin
+        end else begin
+          map_start = 1'h1;
+        end
+      end
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
+    ctl_start = 1'h0;
+    if (do_write) begin
+      (* full_case = 1 *)
+      if (aw_addr[16]) begin
+      end else if (in_map) begin
+      end else begin
+        casez (aw_addr[15:2])
+          14'h0008:
+              if (w_strb[0]) begin
+                ctl_start = \$23 ;
+              end
+        endcase
+      end
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
+    ctl_soft = 1'h0;
+    if (do_write) begin
+      (* full_case = 1 *)
+      if (aw_addr[16]) begin
+      end else if (in_map) begin
+      end else begin
+        casez (aw_addr[15:2])
+          14'h0008:
+              if (w_strb[0]) begin
+                ctl_soft = w_data[1];
+              end
+        endcase
+      end
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
+    w1c = 3'h0;
+    if (do_write) begin
+      (* full_case = 1 *)
+      if (aw_addr[16]) begin
+      end else if (in_map) begin
+      end else begin
+        casez (aw_addr[15:2])
+          14'h0008:
+              /* empty */;
+          14'h0009:
+              if (w_strb[0]) begin
+                w1c = w_data[5:3];
+              end
+        endcase
+      end
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
     cur = 32'd0;
     if (do_write) begin
       (* full_case = 1 *)
       if (aw_addr[16]) begin
+      end else if (in_map) begin
       end else begin
         casez (aw_addr[15:2])
           14'h0008:
@@ -1480,10 +1555,11 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
-    \cur$64  = 32'd0;
+    \cur$74  = 32'd0;
     if (do_write) begin
       (* full_case = 1 *)
       if (aw_addr[16]) begin
+      end else if (in_map) begin
       end else begin
         casez (aw_addr[15:2])
           14'h0008:
@@ -1496,7 +1572,7 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \cur$64  = config__0[31:0];
+                \cur$74  = config__0[31:0];
               end
         endcase
       end
@@ -1504,10 +1580,11 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
-    \cur$65  = 32'd0;
+    \cur$75  = 32'd0;
     if (do_write) begin
       (* full_case = 1 *)
       if (aw_addr[16]) begin
+      end else if (in_map) begin
       end else begin
         casez (aw_addr[15:2])
           14'h0008:
@@ -1522,7 +1599,7 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \cur$65  = config__0[63:32];
+                \cur$75  = config__0[63:32];
               end
         endcase
       end
@@ -1530,10 +1607,11 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
-    \cur$66  = 32'd0;
+    \cur$76  = 32'd0;
     if (do_write) begin
       (* full_case = 1 *)
       if (aw_addr[16]) begin
+      end else if (in_map) begin
       end else begin
         casez (aw_addr[15:2])
           14'h0008:
@@ -1550,7 +1628,7 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \cur$66  = config__0[95:64];
+                \cur$76  = config__0[95:64];
               end
         endcase
       end
@@ -1558,10 +1636,11 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
-    \cur$67  = 32'd0;
+    \cur$77  = 32'd0;
     if (do_write) begin
       (* full_case = 1 *)
       if (aw_addr[16]) begin
+      end else if (in_map) begin
       end else begin
         casez (aw_addr[15:2])
           14'h0008:
@@ -1580,7 +1659,7 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \cur$67  = { config__0[111], config__0[111], config__0[111], config__0[111], config__0[111], config__0[111], config__0[111], config__0[111], config__0[111], config__0[111], config__0[111], config__0[111], config__0[111], config__0[111], config__0[111], config__0[111], config__0[111:96] };
+                \cur$77  = { config__0[111], config__0[111], config__0[111], config__0[111], config__0[111], config__0[111], config__0[111], config__0[111], config__0[111], config__0[111], config__0[111], config__0[111], config__0[111], config__0[111], config__0[111], config__0[111], config__0[111:96] };
               end
         endcase
       end
@@ -1588,10 +1667,11 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
-    \cur$68  = 32'd0;
+    \cur$78  = 32'd0;
     if (do_write) begin
       (* full_case = 1 *)
       if (aw_addr[16]) begin
+      end else if (in_map) begin
       end else begin
         casez (aw_addr[15:2])
           14'h0008:
@@ -1612,7 +1692,7 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \cur$68  = config__0[143:112];
+                \cur$78  = config__0[143:112];
               end
         endcase
       end
@@ -1620,10 +1700,11 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
-    \cur$69  = 32'd0;
+    \cur$79  = 32'd0;
     if (do_write) begin
       (* full_case = 1 *)
       if (aw_addr[16]) begin
+      end else if (in_map) begin
       end else begin
         casez (aw_addr[15:2])
           14'h0008:
@@ -1646,7 +1727,7 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \cur$69  = config__0[175:144];
+                \cur$79  = config__0[175:144];
               end
         endcase
       end
@@ -1654,10 +1735,11 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
-    \cur$70  = 32'd0;
+    \cur$80  = 32'd0;
     if (do_write) begin
       (* full_case = 1 *)
       if (aw_addr[16]) begin
+      end else if (in_map) begin
       end else begin
         casez (aw_addr[15:2])
           14'h0008:
@@ -1682,7 +1764,7 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \cur$70  = config__0[207:176];
+                \cur$80  = config__0[207:176];
               end
         endcase
       end
@@ -1690,10 +1772,11 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
-    \cur$71  = 32'd0;
+    \cur$81  = 32'd0;
     if (do_write) begin
       (* full_case = 1 *)
       if (aw_addr[16]) begin
+      end else if (in_map) begin
       end else begin
         casez (aw_addr[15:2])
           14'h0008:
@@ -1720,7 +1803,7 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \cur$71  = config__0[239:208];
+                \cur$81  = config__0[239:208];
               end
         endcase
       end
@@ -1728,10 +1811,11 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
-    \cur$72  = 32'd0;
+    \cur$82  = 32'd0;
     if (do_write) begin
       (* full_case = 1 *)
       if (aw_addr[16]) begin
+      end else if (in_map) begin
       end else begin
         casez (aw_addr[15:2])
           14'h0008:
@@ -1760,7 +1844,7 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \cur$72  = config__0[271:240];
+                \cur$82  = config__0[271:240];
               end
         endcase
       end
@@ -1768,10 +1852,11 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
-    \cur$73  = 32'd0;
+    \cur$83  = 32'd0;
     if (do_write) begin
       (* full_case = 1 *)
       if (aw_addr[16]) begin
+      end else if (in_map) begin
       end else begin
         casez (aw_addr[15:2])
           14'h0008:
@@ -1802,7 +1887,7 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \cur$73  = config__0[303:272];
+                \cur$83  = config__0[303:272];
               end
         endcase
       end
@@ -1810,10 +1895,11 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
-    \cur$74  = 32'd0;
+    \cur$84  = 32'd0;
     if (do_write) begin
       (* full_case = 1 *)
       if (aw_addr[16]) begin
+      end else if (in_map) begin
       end else begin
         casez (aw_addr[15:2])
           14'h0008:
@@ -1846,7 +1932,7 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \cur$74  = { 16'h0000, config__0[319:304] };
+                \cur$84  = { 16'h0000, config__0[319:304] };
               end
         endcase
       end
@@ -1854,10 +1940,11 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
-    \cur$75  = 32'd0;
+    \cur$85  = 32'd0;
     if (do_write) begin
       (* full_case = 1 *)
       if (aw_addr[16]) begin
+      end else if (in_map) begin
       end else begin
         casez (aw_addr[15:2])
           14'h0008:
@@ -1892,7 +1979,7 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \cur$75  = config__0[351:320];
+                \cur$85  = config__0[351:320];
               end
         endcase
       end
@@ -1900,10 +1987,11 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
-    \cur$76  = 32'd0;
+    \cur$86  = 32'd0;
     if (do_write) begin
       (* full_case = 1 *)
       if (aw_addr[16]) begin
+      end else if (in_map) begin
       end else begin
         casez (aw_addr[15:2])
           14'h0008:
@@ -1940,7 +2028,7 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \cur$76  = { config__0[367], config__0[367], config__0[367], config__0[367], config__0[367], config__0[367], config__0[367], config__0[367], config__0[367], config__0[367], config__0[367], config__0[367], config__0[367], config__0[367], config__0[367], config__0[367], config__0[367:352] };
+                \cur$86  = { config__0[367], config__0[367], config__0[367], config__0[367], config__0[367], config__0[367], config__0[367], config__0[367], config__0[367], config__0[367], config__0[367], config__0[367], config__0[367], config__0[367], config__0[367], config__0[367], config__0[367:352] };
               end
         endcase
       end
@@ -1948,10 +2036,11 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
-    \cur$77  = 32'd0;
+    \cur$87  = 32'd0;
     if (do_write) begin
       (* full_case = 1 *)
       if (aw_addr[16]) begin
+      end else if (in_map) begin
       end else begin
         casez (aw_addr[15:2])
           14'h0008:
@@ -1990,7 +2079,7 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \cur$77  = { config__0[383], config__0[383], config__0[383], config__0[383], config__0[383], config__0[383], config__0[383], config__0[383], config__0[383], config__0[383], config__0[383], config__0[383], config__0[383], config__0[383], config__0[383], config__0[383], config__0[383:368] };
+                \cur$87  = { config__0[383], config__0[383], config__0[383], config__0[383], config__0[383], config__0[383], config__0[383], config__0[383], config__0[383], config__0[383], config__0[383], config__0[383], config__0[383], config__0[383], config__0[383], config__0[383], config__0[383:368] };
               end
         endcase
       end
@@ -1998,10 +2087,11 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
-    \cur$78  = 32'd0;
+    \cur$88  = 32'd0;
     if (do_write) begin
       (* full_case = 1 *)
       if (aw_addr[16]) begin
+      end else if (in_map) begin
       end else begin
         casez (aw_addr[15:2])
           14'h0008:
@@ -2042,7 +2132,7 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \cur$78  = { config__0[399], config__0[399], config__0[399], config__0[399], config__0[399], config__0[399], config__0[399], config__0[399], config__0[399], config__0[399], config__0[399], config__0[399], config__0[399], config__0[399], config__0[399], config__0[399], config__0[399:384] };
+                \cur$88  = { config__0[399], config__0[399], config__0[399], config__0[399], config__0[399], config__0[399], config__0[399], config__0[399], config__0[399], config__0[399], config__0[399], config__0[399], config__0[399], config__0[399], config__0[399], config__0[399], config__0[399:384] };
               end
         endcase
       end
@@ -2050,10 +2140,11 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
-    \cur$79  = 32'd0;
+    \cur$89  = 32'd0;
     if (do_write) begin
       (* full_case = 1 *)
       if (aw_addr[16]) begin
+      end else if (in_map) begin
       end else begin
         casez (aw_addr[15:2])
           14'h0008:
@@ -2096,7 +2187,7 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \cur$79  = config__1[31:0];
+                \cur$89  = config__1[31:0];
               end
         endcase
       end
@@ -2104,10 +2195,11 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
-    \cur$80  = 32'd0;
+    \cur$90  = 32'd0;
     if (do_write) begin
       (* full_case = 1 *)
       if (aw_addr[16]) begin
+      end else if (in_map) begin
       end else begin
         casez (aw_addr[15:2])
           14'h0008:
@@ -2152,7 +2244,7 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \cur$80  = config__1[63:32];
+                \cur$90  = config__1[63:32];
               end
         endcase
       end
@@ -2160,10 +2252,11 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
-    \cur$81  = 32'd0;
+    \cur$91  = 32'd0;
     if (do_write) begin
       (* full_case = 1 *)
       if (aw_addr[16]) begin
+      end else if (in_map) begin
       end else begin
         casez (aw_addr[15:2])
           14'h0008:
@@ -2210,7 +2303,7 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \cur$81  = config__1[95:64];
+                \cur$91  = config__1[95:64];
               end
         endcase
       end
@@ -2218,10 +2311,11 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
-    \cur$82  = 32'd0;
+    \cur$92  = 32'd0;
     if (do_write) begin
       (* full_case = 1 *)
       if (aw_addr[16]) begin
+      end else if (in_map) begin
       end else begin
         casez (aw_addr[15:2])
           14'h0008:
@@ -2270,7 +2364,7 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \cur$82  = { config__1[111], config__1[111], config__1[111], config__1[111], config__1[111], config__1[111], config__1[111], config__1[111], config__1[111], config__1[111], config__1[111], config__1[111], config__1[111], config__1[111], config__1[111], config__1[111], config__1[111:96] };
+                \cur$92  = { config__1[111], config__1[111], config__1[111], config__1[111], config__1[111], config__1[111], config__1[111], config__1[111], config__1[111], config__1[111], config__1[111], config__1[111], config__1[111], config__1[111], config__1[111], config__1[111], config__1[111:96] };
               end
         endcase
       end
@@ -2278,10 +2372,11 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
-    \cur$83  = 32'd0;
+    \cur$93  = 32'd0;
     if (do_write) begin
       (* full_case = 1 *)
       if (aw_addr[16]) begin
+      end else if (in_map) begin
       end else begin
         casez (aw_addr[15:2])
           14'h0008:
@@ -2332,7 +2427,7 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \cur$83  = config__1[143:112];
+                \cur$93  = config__1[143:112];
               end
         endcase
       end
@@ -2340,10 +2435,11 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
-    \cur$84  = 32'd0;
+    \cur$94  = 32'd0;
     if (do_write) begin
       (* full_case = 1 *)
       if (aw_addr[16]) begin
+      end else if (in_map) begin
       end else begin
         casez (aw_addr[15:2])
           14'h0008:
@@ -2396,7 +2492,7 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \cur$84  = config__1[175:144];
+                \cur$94  = config__1[175:144];
               end
         endcase
       end
@@ -2404,10 +2500,11 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
-    \cur$85  = 32'd0;
+    \cur$95  = 32'd0;
     if (do_write) begin
       (* full_case = 1 *)
       if (aw_addr[16]) begin
+      end else if (in_map) begin
       end else begin
         casez (aw_addr[15:2])
           14'h0008:
@@ -2462,7 +2559,7 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \cur$85  = config__1[207:176];
+                \cur$95  = config__1[207:176];
               end
         endcase
       end
@@ -2470,10 +2567,11 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
-    \cur$86  = 32'd0;
+    \cur$96  = 32'd0;
     if (do_write) begin
       (* full_case = 1 *)
       if (aw_addr[16]) begin
+      end else if (in_map) begin
       end else begin
         casez (aw_addr[15:2])
           14'h0008:
@@ -2530,7 +2628,7 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \cur$86  = config__1[239:208];
+                \cur$96  = config__1[239:208];
               end
         endcase
       end
@@ -2538,10 +2636,11 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
-    \cur$87  = 32'd0;
+    \cur$97  = 32'd0;
     if (do_write) begin
       (* full_case = 1 *)
       if (aw_addr[16]) begin
+      end else if (in_map) begin
       end else begin
         casez (aw_addr[15:2])
           14'h0008:
@@ -2600,7 +2699,7 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \cur$87  = config__1[271:240];
+                \cur$97  = config__1[271:240];
               end
         endcase
       end
@@ -2608,10 +2707,11 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
-    \cur$88  = 32'd0;
+    \cur$98  = 32'd0;
     if (do_write) begin
       (* full_case = 1 *)
       if (aw_addr[16]) begin
+      end else if (in_map) begin
       end else begin
         casez (aw_addr[15:2])
           14'h0008:
@@ -2672,7 +2772,7 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \cur$88  = config__1[303:272];
+                \cur$98  = config__1[303:272];
               end
         endcase
       end
@@ -2680,10 +2780,11 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
-    \cur$89  = 32'd0;
+    \cur$99  = 32'd0;
     if (do_write) begin
       (* full_case = 1 *)
       if (aw_addr[16]) begin
+      end else if (in_map) begin
       end else begin
         casez (aw_addr[15:2])
           14'h0008:
@@ -2746,7 +2847,7 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \cur$89  = { 16'h0000, config__1[319:304] };
+                \cur$99  = { 16'h0000, config__1[319:304] };
               end
         endcase
       end
@@ -2754,10 +2855,11 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
-    \cur$90  = 32'd0;
+    \cur$100  = 32'd0;
     if (do_write) begin
       (* full_case = 1 *)
       if (aw_addr[16]) begin
+      end else if (in_map) begin
       end else begin
         casez (aw_addr[15:2])
           14'h0008:
@@ -2822,7 +2924,7 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \cur$90  = config__1[351:320];
+                \cur$100  = config__1[351:320];
               end
         endcase
       end
@@ -2830,10 +2932,11 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
-    \cur$91  = 32'd0;
+    \cur$101  = 32'd0;
     if (do_write) begin
       (* full_case = 1 *)
       if (aw_addr[16]) begin
+      end else if (in_map) begin
       end else begin
         casez (aw_addr[15:2])
           14'h0008:
@@ -2900,7 +3003,7 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \cur$91  = { config__1[367], config__1[367], config__1[367], config__1[367], config__1[367], config__1[367], config__1[367], config__1[367], config__1[367], config__1[367], config__1[367], config__1[367], config__1[367], config__1[367], config__1[367], config__1[367], config__1[367:352] };
+                \cur$101  = { config__1[367], config__1[367], config__1[367], config__1[367], config__1[367], config__1[367], config__1[367], config__1[367], config__1[367], config__1[367], config__1[367], config__1[367], config__1[367], config__1[367], config__1[367], config__1[367], config__1[367:352] };
               end
         endcase
       end
@@ -2908,10 +3011,11 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
-    \cur$92  = 32'd0;
+    \cur$102  = 32'd0;
     if (do_write) begin
       (* full_case = 1 *)
       if (aw_addr[16]) begin
+      end else if (in_map) begin
       end else begin
         casez (aw_addr[15:2])
           14'h0008:
@@ -2980,7 +3084,7 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \cur$92  = { config__1[383], config__1[383], config__1[383], config__1[383], config__1[383], config__1[383], config__1[383], config__1[383], config__1[383], config__1[383], config__1[383], config__1[383], config__1[383], config__1[383], config__1[383], config__1[383], config__1[383:368] };
+                \cur$102  = { config__1[383], config__1[383], config__1[383], config__1[383], config__1[383], config__1[383], config__1[383], config__1[383], config__1[383], config__1[383], config__1[383], config__1[383], config__1[383], config__1[383], config__1[383], config__1[383], config__1[383:368] };
               end
         endcase
       end
@@ -2988,10 +3092,11 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
-    \cur$93  = 32'd0;
+    \cur$103  = 32'd0;
     if (do_write) begin
       (* full_case = 1 *)
       if (aw_addr[16]) begin
+      end else if (in_map) begin
       end else begin
         casez (aw_addr[15:2])
           14'h0008:
@@ -3062,7 +3167,7 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \cur$93  = { config__1[399], config__1[399], config__1[399], config__1[399], config__1[399], config__1[399], config__1[399], config__1[399], config__1[399], config__1[399], config__1[399], config__1[399], config__1[399], config__1[399], config__1[399], config__1[399], config__1[399:384] };
+                \cur$103  = { config__1[399], config__1[399], config__1[399], config__1[399], config__1[399], config__1[399], config__1[399], config__1[399], config__1[399], config__1[399], config__1[399], config__1[399], config__1[399], config__1[399], config__1[399], config__1[399], config__1[399:384] };
               end
         endcase
       end
@@ -3070,10 +3175,11 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
-    \cur$94  = 32'd0;
+    \cur$104  = 32'd0;
     if (do_write) begin
       (* full_case = 1 *)
       if (aw_addr[16]) begin
+      end else if (in_map) begin
       end else begin
         casez (aw_addr[15:2])
           14'h0008:
@@ -3146,7 +3252,7 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \cur$94  = config__2[31:0];
+                \cur$104  = config__2[31:0];
               end
         endcase
       end
@@ -3154,10 +3260,11 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
-    \cur$95  = 32'd0;
+    \cur$105  = 32'd0;
     if (do_write) begin
       (* full_case = 1 *)
       if (aw_addr[16]) begin
+      end else if (in_map) begin
       end else begin
         casez (aw_addr[15:2])
           14'h0008:
@@ -3232,7 +3339,7 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \cur$95  = config__2[63:32];
+                \cur$105  = config__2[63:32];
               end
         endcase
       end
@@ -3240,10 +3347,11 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
-    \cur$96  = 32'd0;
+    \cur$106  = 32'd0;
     if (do_write) begin
       (* full_case = 1 *)
       if (aw_addr[16]) begin
+      end else if (in_map) begin
       end else begin
         casez (aw_addr[15:2])
           14'h0008:
@@ -3320,7 +3428,7 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \cur$96  = config__2[95:64];
+                \cur$106  = config__2[95:64];
               end
         endcase
       end
@@ -3328,10 +3436,11 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
-    \cur$97  = 32'd0;
+    \cur$107  = 32'd0;
     if (do_write) begin
       (* full_case = 1 *)
       if (aw_addr[16]) begin
+      end else if (in_map) begin
       end else begin
         casez (aw_addr[15:2])
           14'h0008:
@@ -3410,7 +3519,7 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \cur$97  = { config__2[111], config__2[111], config__2[111], config__2[111], config__2[111], config__2[111], config__2[111], config__2[111], config__2[111], config__2[111], config__2[111], config__2[111], config__2[111], config__2[111], config__2[111], config__2[111], config__2[111:96] };
+                \cur$107  = { config__2[111], config__2[111], config__2[111], config__2[111], config__2[111], config__2[111], config__2[111], config__2[111], config__2[111], config__2[111], config__2[111], config__2[111], config__2[111], config__2[111], config__2[111], config__2[111], config__2[111:96] };
               end
         endcase
       end
@@ -3418,10 +3527,11 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
-    \cur$98  = 32'd0;
+    \cur$108  = 32'd0;
     if (do_write) begin
       (* full_case = 1 *)
       if (aw_addr[16]) begin
+      end else if (in_map) begin
       end else begin
         casez (aw_addr[15:2])
           14'h0008:
@@ -3502,7 +3612,7 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \cur$98  = config__2[143:112];
+                \cur$108  = config__2[143:112];
               end
         endcase
       end
@@ -3510,10 +3620,11 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
-    \cur$99  = 32'd0;
+    \cur$109  = 32'd0;
     if (do_write) begin
       (* full_case = 1 *)
       if (aw_addr[16]) begin
+      end else if (in_map) begin
       end else begin
         casez (aw_addr[15:2])
           14'h0008:
@@ -3596,7 +3707,7 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \cur$99  = config__2[175:144];
+                \cur$109  = config__2[175:144];
               end
         endcase
       end
@@ -3604,10 +3715,11 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
-    \cur$100  = 32'd0;
+    \cur$110  = 32'd0;
     if (do_write) begin
       (* full_case = 1 *)
       if (aw_addr[16]) begin
+      end else if (in_map) begin
       end else begin
         casez (aw_addr[15:2])
           14'h0008:
@@ -3692,7 +3804,7 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \cur$100  = config__2[207:176];
+                \cur$110  = config__2[207:176];
               end
         endcase
       end
@@ -3700,10 +3812,11 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
-    \cur$101  = 32'd0;
+    \cur$111  = 32'd0;
     if (do_write) begin
       (* full_case = 1 *)
       if (aw_addr[16]) begin
+      end else if (in_map) begin
       end else begin
         casez (aw_addr[15:2])
           14'h0008:
@@ -3790,7 +3903,7 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \cur$101  = config__2[239:208];
+                \cur$111  = config__2[239:208];
               end
         endcase
       end
@@ -3798,10 +3911,11 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
-    \cur$102  = 32'd0;
+    \cur$112  = 32'd0;
     if (do_write) begin
       (* full_case = 1 *)
       if (aw_addr[16]) begin
+      end else if (in_map) begin
       end else begin
         casez (aw_addr[15:2])
           14'h0008:
@@ -3890,7 +4004,7 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \cur$102  = config__2[271:240];
+                \cur$112  = config__2[271:240];
               end
         endcase
       end
@@ -3898,10 +4012,11 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
-    \cur$103  = 32'd0;
+    \cur$113  = 32'd0;
     if (do_write) begin
       (* full_case = 1 *)
       if (aw_addr[16]) begin
+      end else if (in_map) begin
       end else begin
         casez (aw_addr[15:2])
           14'h0008:
@@ -3992,7 +4107,7 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \cur$103  = config__2[303:272];
+                \cur$113  = config__2[303:272];
               end
         endcase
       end
@@ -4000,10 +4115,11 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
-    \cur$104  = 32'd0;
+    \cur$114  = 32'd0;
     if (do_write) begin
       (* full_case = 1 *)
       if (aw_addr[16]) begin
+      end else if (in_map) begin
       end else begin
         casez (aw_addr[15:2])
           14'h0008:
@@ -4096,7 +4212,7 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \cur$104  = { 16'h0000, config__2[319:304] };
+                \cur$114  = { 16'h0000, config__2[319:304] };
               end
         endcase
       end
@@ -4104,10 +4220,11 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
-    \cur$105  = 32'd0;
+    \cur$115  = 32'd0;
     if (do_write) begin
       (* full_case = 1 *)
       if (aw_addr[16]) begin
+      end else if (in_map) begin
       end else begin
         casez (aw_addr[15:2])
           14'h0008:
@@ -4202,7 +4319,7 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \cur$105  = config__2[351:320];
+                \cur$115  = config__2[351:320];
               end
         endcase
       end
@@ -4210,10 +4327,11 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
-    \cur$106  = 32'd0;
+    \cur$116  = 32'd0;
     if (do_write) begin
       (* full_case = 1 *)
       if (aw_addr[16]) begin
+      end else if (in_map) begin
       end else begin
         casez (aw_addr[15:2])
           14'h0008:
@@ -4310,7 +4428,7 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \cur$106  = { config__2[367], config__2[367], config__2[367], config__2[367], config__2[367], config__2[367], config__2[367], config__2[367], config__2[367], config__2[367], config__2[367], config__2[367], config__2[367], config__2[367], config__2[367], config__2[367], config__2[367:352] };
+                \cur$116  = { config__2[367], config__2[367], config__2[367], config__2[367], config__2[367], config__2[367], config__2[367], config__2[367], config__2[367], config__2[367], config__2[367], config__2[367], config__2[367], config__2[367], config__2[367], config__2[367], config__2[367:352] };
               end
         endcase
       end
@@ -4318,10 +4436,11 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
-    \cur$107  = 32'd0;
+    \cur$117  = 32'd0;
     if (do_write) begin
       (* full_case = 1 *)
       if (aw_addr[16]) begin
+      end else if (in_map) begin
       end else begin
         casez (aw_addr[15:2])
           14'h0008:
@@ -4420,7 +4539,7 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \cur$107  = { config__2[383], config__2[383], config__2[383], config__2[383], config__2[383], config__2[383], config__2[383], config__2[383], config__2[383], config__2[383], config__2[383], config__2[383], config__2[383], config__2[383], config__2[383], config__2[383], config__2[383:368] };
+                \cur$117  = { config__2[383], config__2[383], config__2[383], config__2[383], config__2[383], config__2[383], config__2[383], config__2[383], config__2[383], config__2[383], config__2[383], config__2[383], config__2[383], config__2[383], config__2[383], config__2[383], config__2[383:368] };
               end
         endcase
       end
@@ -4428,10 +4547,11 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
-    \cur$108  = 32'd0;
+    \cur$118  = 32'd0;
     if (do_write) begin
       (* full_case = 1 *)
       if (aw_addr[16]) begin
+      end else if (in_map) begin
       end else begin
         casez (aw_addr[15:2])
           14'h0008:
@@ -4532,7 +4652,7 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \cur$108  = { config__2[399], config__2[399], config__2[399], config__2[399], config__2[399], config__2[399], config__2[399], config__2[399], config__2[399], config__2[399], config__2[399], config__2[399], config__2[399], config__2[399], config__2[399], config__2[399], config__2[399:384] };
+                \cur$118  = { config__2[399], config__2[399], config__2[399], config__2[399], config__2[399], config__2[399], config__2[399], config__2[399], config__2[399], config__2[399], config__2[399], config__2[399], config__2[399], config__2[399], config__2[399], config__2[399], config__2[399:384] };
               end
         endcase
       end
@@ -4540,10 +4660,11 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
-    \cur$109  = 32'd0;
+    \cur$119  = 32'd0;
     if (do_write) begin
       (* full_case = 1 *)
       if (aw_addr[16]) begin
+      end else if (in_map) begin
       end else begin
         casez (aw_addr[15:2])
           14'h0008:
@@ -4646,7 +4767,7 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \cur$109  = config__3[31:0];
+                \cur$119  = config__3[31:0];
               end
         endcase
       end
@@ -4654,10 +4775,11 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
-    \cur$110  = 32'd0;
+    \cur$120  = 32'd0;
     if (do_write) begin
       (* full_case = 1 *)
       if (aw_addr[16]) begin
+      end else if (in_map) begin
       end else begin
         casez (aw_addr[15:2])
           14'h0008:
@@ -4762,7 +4884,7 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \cur$110  = config__3[63:32];
+                \cur$120  = config__3[63:32];
               end
         endcase
       end
@@ -4770,10 +4892,11 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
-    \cur$111  = 32'd0;
+    \cur$121  = 32'd0;
     if (do_write) begin
       (* full_case = 1 *)
       if (aw_addr[16]) begin
+      end else if (in_map) begin
       end else begin
         casez (aw_addr[15:2])
           14'h0008:
@@ -4880,7 +5003,7 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \cur$111  = config__3[95:64];
+                \cur$121  = config__3[95:64];
               end
         endcase
       end
@@ -4888,10 +5011,11 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
-    \cur$112  = 32'd0;
+    \cur$122  = 32'd0;
     if (do_write) begin
       (* full_case = 1 *)
       if (aw_addr[16]) begin
+      end else if (in_map) begin
       end else begin
         casez (aw_addr[15:2])
           14'h0008:
@@ -5000,7 +5124,7 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \cur$112  = { config__3[111], config__3[111], config__3[111], config__3[111], config__3[111], config__3[111], config__3[111], config__3[111], config__3[111], config__3[111], config__3[111], config__3[111], config__3[111], config__3[111], config__3[111], config__3[111], config__3[111:96] };
+                \cur$122  = { config__3[111], config__3[111], config__3[111], config__3[111], config__3[111], config__3[111], config__3[111], config__3[111], config__3[111], config__3[111], config__3[111], config__3[111], config__3[111], config__3[111], config__3[111], config__3[111], config__3[111:96] };
               end
         endcase
       end
@@ -5008,10 +5132,11 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
-    \cur$113  = 32'd0;
+    \cur$123  = 32'd0;
     if (do_write) begin
       (* full_case = 1 *)
       if (aw_addr[16]) begin
+      end else if (in_map) begin
       end else begin
         casez (aw_addr[15:2])
           14'h0008:
@@ -5122,7 +5247,7 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \cur$113  = config__3[143:112];
+                \cur$123  = config__3[143:112];
               end
         endcase
       end
@@ -5130,10 +5255,11 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
-    \cur$114  = 32'd0;
+    \cur$124  = 32'd0;
     if (do_write) begin
       (* full_case = 1 *)
       if (aw_addr[16]) begin
+      end else if (in_map) begin
       end else begin
         casez (aw_addr[15:2])
           14'h0008:
@@ -5246,7 +5372,7 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \cur$114  = config__3[175:144];
+                \cur$124  = config__3[175:144];
               end
         endcase
       end
@@ -5254,10 +5380,11 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
-    \cur$115  = 32'd0;
+    \cur$125  = 32'd0;
     if (do_write) begin
       (* full_case = 1 *)
       if (aw_addr[16]) begin
+      end else if (in_map) begin
       end else begin
         casez (aw_addr[15:2])
           14'h0008:
@@ -5372,7 +5499,7 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \cur$115  = config__3[207:176];
+                \cur$125  = config__3[207:176];
               end
         endcase
       end
@@ -5380,10 +5507,11 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
-    \cur$116  = 32'd0;
+    \cur$126  = 32'd0;
     if (do_write) begin
       (* full_case = 1 *)
       if (aw_addr[16]) begin
+      end else if (in_map) begin
       end else begin
         casez (aw_addr[15:2])
           14'h0008:
@@ -5500,7 +5628,7 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \cur$116  = config__3[239:208];
+                \cur$126  = config__3[239:208];
               end
         endcase
       end
@@ -5508,10 +5636,11 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
-    \cur$117  = 32'd0;
+    \cur$127  = 32'd0;
     if (do_write) begin
       (* full_case = 1 *)
       if (aw_addr[16]) begin
+      end else if (in_map) begin
       end else begin
         casez (aw_addr[15:2])
           14'h0008:
@@ -5630,7 +5759,7 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \cur$117  = config__3[271:240];
+                \cur$127  = config__3[271:240];
               end
         endcase
       end
@@ -5638,10 +5767,11 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
-    \cur$118  = 32'd0;
+    \cur$128  = 32'd0;
     if (do_write) begin
       (* full_case = 1 *)
       if (aw_addr[16]) begin
+      end else if (in_map) begin
       end else begin
         casez (aw_addr[15:2])
           14'h0008:
@@ -5762,7 +5892,7 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \cur$118  = config__3[303:272];
+                \cur$128  = config__3[303:272];
               end
         endcase
       end
@@ -5770,10 +5900,11 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
-    \cur$119  = 32'd0;
+    \cur$129  = 32'd0;
     if (do_write) begin
       (* full_case = 1 *)
       if (aw_addr[16]) begin
+      end else if (in_map) begin
       end else begin
         casez (aw_addr[15:2])
           14'h0008:
@@ -5896,7 +6027,7 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \cur$119  = { 16'h0000, config__3[319:304] };
+                \cur$129  = { 16'h0000, config__3[319:304] };
               end
         endcase
       end
@@ -5904,10 +6035,11 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
-    \cur$120  = 32'd0;
+    \cur$130  = 32'd0;
     if (do_write) begin
       (* full_case = 1 *)
       if (aw_addr[16]) begin
+      end else if (in_map) begin
       end else begin
         casez (aw_addr[15:2])
           14'h0008:
@@ -6032,7 +6164,7 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \cur$120  = config__3[351:320];
+                \cur$130  = config__3[351:320];
               end
         endcase
       end
@@ -6040,10 +6172,11 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
-    \cur$121  = 32'd0;
+    \cur$131  = 32'd0;
     if (do_write) begin
       (* full_case = 1 *)
       if (aw_addr[16]) begin
+      end else if (in_map) begin
       end else begin
         casez (aw_addr[15:2])
           14'h0008:
@@ -6170,7 +6303,7 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \cur$121  = { config__3[367], config__3[367], config__3[367], config__3[367], config__3[367], config__3[367], config__3[367], config__3[367], config__3[367], config__3[367], config__3[367], config__3[367], config__3[367], config__3[367], config__3[367], config__3[367], config__3[367:352] };
+                \cur$131  = { config__3[367], config__3[367], config__3[367], config__3[367], config__3[367], config__3[367], config__3[367], config__3[367], config__3[367], config__3[367], config__3[367], config__3[367], config__3[367], config__3[367], config__3[367], config__3[367], config__3[367:352] };
               end
         endcase
       end
@@ -6178,10 +6311,11 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
-    \cur$122  = 32'd0;
+    \cur$132  = 32'd0;
     if (do_write) begin
       (* full_case = 1 *)
       if (aw_addr[16]) begin
+      end else if (in_map) begin
       end else begin
         casez (aw_addr[15:2])
           14'h0008:
@@ -6310,7 +6444,7 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \cur$122  = { config__3[383], config__3[383], config__3[383], config__3[383], config__3[383], config__3[383], config__3[383], config__3[383], config__3[383], config__3[383], config__3[383], config__3[383], config__3[383], config__3[383], config__3[383], config__3[383], config__3[383:368] };
+                \cur$132  = { config__3[383], config__3[383], config__3[383], config__3[383], config__3[383], config__3[383], config__3[383], config__3[383], config__3[383], config__3[383], config__3[383], config__3[383], config__3[383], config__3[383], config__3[383], config__3[383], config__3[383:368] };
               end
         endcase
       end
@@ -6318,10 +6452,11 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
-    \cur$123  = 32'd0;
+    \cur$133  = 32'd0;
     if (do_write) begin
       (* full_case = 1 *)
       if (aw_addr[16]) begin
+      end else if (in_map) begin
       end else begin
         casez (aw_addr[15:2])
           14'h0008:
@@ -6452,7 +6587,7 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \cur$123  = { config__3[399], config__3[399], config__3[399], config__3[399], config__3[399], config__3[399], config__3[399], config__3[399], config__3[399], config__3[399], config__3[399], config__3[399], config__3[399], config__3[399], config__3[399], config__3[399], config__3[399:384] };
+                \cur$133  = { config__3[399], config__3[399], config__3[399], config__3[399], config__3[399], config__3[399], config__3[399], config__3[399], config__3[399], config__3[399], config__3[399], config__3[399], config__3[399], config__3[399], config__3[399], config__3[399], config__3[399:384] };
               end
         endcase
       end
@@ -6488,7 +6623,7 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
           (* full_case = 1 *)
           if (rd_addr[16]) begin
             (* full_case = 1 *)
-            if (\$16 ) begin
+            if (\$24 ) begin
               rd_err = 1'h1;
             end else begin
               (* full_case = 1 *)
@@ -6527,6 +6662,12 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
               14'h0006:
                   /* empty */;
               14'h0007:
+                  /* empty */;
+              14'h000e:
+                  /* empty */;
+              14'h000f:
+                  /* empty */;
+              14'h0010:
                   /* empty */;
               14'h0008:
                   /* empty */;
@@ -6676,7 +6817,7 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
           (* full_case = 1 *)
           if (rd_addr[16]) begin
             (* full_case = 1 *)
-            if (\$16 ) begin
+            if (\$24 ) begin
             end else begin
               casez (rd_addr[4:2])
                 3'h0:
@@ -6696,7 +6837,7 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
           end else begin
             casez (rd_addr[15:2])
               14'h0000:
-                  rdata = 32'd1381127169;
+                  rdata = 32'd1381127170;
               14'h0001:
                   rdata = 32'd397060;
               14'h0002:
@@ -6711,6 +6852,12 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
                   rdata = 32'd65536;
               14'h0007:
                   rdata = 32'd32;
+              14'h000e:
+                  rdata = 32'd8192;
+              14'h000f:
+                  rdata = 32'd512;
+              14'h0010:
+                  rdata = 32'd1179776;
               14'h0008:
                   rdata[2] = irq_en;
               14'h0009:
@@ -6859,167 +7006,221 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
-    \$286  = cycles;
-    if (\$20 ) begin
-      \$286  = 64'h0000000000000000;
+    \$299  = cycles;
+    if (\$28 ) begin
+      \$299  = 64'h0000000000000000;
     end else if (busy) begin
-      \$286  = \$21 [63:0];
+      \$299  = \$29 [63:0];
     end
     if (rst) begin
-      \$286  = 64'h0000000000000000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
-    \$287  = ctl_start;
-    if (rst) begin
-      \$287  = 1'h0;
+      \$299  = 64'h0000000000000000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
-    \$288  = ctl_soft;
+    \$300  = ctl_start;
     if (rst) begin
-      \$288  = 1'h0;
+      \$300  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
-    \$289  = done;
+    \$301  = ctl_soft;
     if (rst) begin
-      \$289  = 1'h0;
+      \$301  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
+    \$302  = done;
+    if (rst) begin
+      \$302  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
     (* full_case = 1 *)
     if (\soft ) begin
-      \$290  = 1'h0;
+      \$303  = 1'h0;
     end else begin
-      \$290  = \$27 ;
+      \$303  = \$35 ;
     end
     if (rst) begin
-      \$290  = 1'h0;
+      \$303  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
-    \$291  = \$30 ;
+    \$304  = \$38 ;
     if (rst) begin
-      \$291  = 1'h0;
+      \$304  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
-    \$292  = \$34 ;
+    \$305  = \$42 ;
     if (rst) begin
-      \$292  = 1'h0;
+      \$305  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
-    \$293  = aw_full;
-    if (\$35 ) begin
-      \$293  = 1'h1;
+    \$306  = aw_full;
+    if (\$43 ) begin
+      \$306  = 1'h1;
     end
     if (do_write) begin
-      \$293  = 1'h0;
+      \$306  = 1'h0;
     end
     if (rst) begin
-      \$293  = 1'h0;
+      \$306  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
-    \$294  = aw_addr;
-    if (\$35 ) begin
-      \$294  = s_axi_awaddr;
+    \$307  = aw_addr;
+    if (\$43 ) begin
+      \$307  = s_axi_awaddr;
     end
     if (rst) begin
-      \$294  = 17'h00000;
+      \$307  = 17'h00000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
-    \$295  = w_full;
-    if (\$36 ) begin
-      \$295  = 1'h1;
+    \$308  = w_full;
+    if (\$44 ) begin
+      \$308  = 1'h1;
     end
     if (do_write) begin
-      \$295  = 1'h0;
+      \$308  = 1'h0;
     end
     if (rst) begin
-      \$295  = 1'h0;
+      \$308  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
-    \$296  = w_data;
-    if (\$36 ) begin
-      \$296  = s_axi_wdata;
+    \$309  = w_data;
+    if (\$44 ) begin
+      \$309  = s_axi_wdata;
     end
     if (rst) begin
-      \$296  = 32'd0;
+      \$309  = 32'd0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
-    \$297  = w_strb;
-    if (\$36 ) begin
-      \$297  = s_axi_wstrb;
+    \$310  = w_strb;
+    if (\$44 ) begin
+      \$310  = s_axi_wstrb;
     end
     if (rst) begin
-      \$297  = 4'h0;
+      \$310  = 4'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
-    \$298  = s_axi_bvalid;
-    if (\$37 ) begin
-      \$298  = 1'h0;
+    \$311  = s_axi_bvalid;
+    if (\$45 ) begin
+      \$311  = 1'h0;
     end
     if (do_write) begin
-      \$298  = 1'h1;
+      \$311  = 1'h1;
     end
     if (rst) begin
-      \$298  = 1'h0;
+      \$311  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
-    \$299  = s_axi_bresp;
+    \$312  = ld_data;
+    if (loading) begin
+      \$312  = \$46 ;
+    end
+    if (map_start) begin
+      \$312  = w_data;
+    end
+    if (rst) begin
+      \$312  = 32'd0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
+    \$313  = ld_mask;
+    if (loading) begin
+      \$313  = \$47 ;
+    end
+    if (map_start) begin
+      \$313  = \$50 ;
+    end
+    if (rst) begin
+      \$313  = 32'd0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
+    \$314  = map_load__addr;
+    if (loading) begin
+      \$314  = \$48 [13:0];
+    end
+    if (map_start) begin
+      \$314  = { aw_addr[10:2], 5'h00 };
+    end
+    if (rst) begin
+      \$314  = 14'h0000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
+    \$315  = ld_left;
+    if (loading) begin
+      \$315  = \$49 [5:0];
+    end
+    if (map_start) begin
+      \$315  = 6'h20;
+    end
+    if (rst) begin
+      \$315  = 6'h00;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
+    \$316  = s_axi_bresp;
     if (do_write) begin
-      \$299  = \$39 ;
+      \$316  = \$52 ;
     end
     if (rst) begin
-      \$299  = 2'h0;
+      \$316  = 2'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
-    \$300  = irq_en;
+    \$317  = irq_en;
     if (do_write) begin
       (* full_case = 1 *)
       if (aw_addr[16]) begin
+      end else if (in_map) begin
       end else begin
         casez (aw_addr[15:2])
           14'h0008:
               if (w_strb[0]) begin
-                \$300  = w_data[2];
+                \$317  = w_data[2];
               end
         endcase
       end
     end
     if (rst) begin
-      \$300  = 1'h1;
+      \$317  = 1'h1;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
-    \$301  = target;
+    \$318  = target;
     if (do_write) begin
       (* full_case = 1 *)
       if (aw_addr[16]) begin
+      end else if (in_map) begin
       end else begin
         casez (aw_addr[15:2])
           14'h0008:
@@ -7030,21 +7231,22 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \$301  = \$43 [15:0];
+                \$318  = \$56 [15:0];
               end
         endcase
       end
     end
     if (rst) begin
-      \$301  = 16'h03e8;
+      \$318  = 16'h03e8;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
-    \$302  = config__0;
+    \$319  = config__0;
     if (do_write) begin
       (* full_case = 1 *)
       if (aw_addr[16]) begin
+      end else if (in_map) begin
       end else begin
         casez (aw_addr[15:2])
           14'h0008:
@@ -7057,105 +7259,106 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \$302 [31:0] = \$47 ;
+                \$319 [31:0] = \$60 ;
               end
           14'h0401:
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \$302 [63:32] = \$51 ;
+                \$319 [63:32] = \$64 ;
               end
           14'h0402:
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \$302 [95:64] = \$55 ;
+                \$319 [95:64] = \$68 ;
               end
           14'h0403:
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \$302 [111:96] = \$59 [15:0];
+                \$319 [111:96] = \$72 [15:0];
               end
           14'h0404:
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \$302 [143:112] = \$63 ;
+                \$319 [143:112] = \$76 ;
               end
           14'h0405:
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \$302 [175:144] = \$67 ;
+                \$319 [175:144] = \$80 ;
               end
           14'h0406:
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \$302 [207:176] = \$71 ;
+                \$319 [207:176] = \$84 ;
               end
           14'h0407:
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \$302 [239:208] = \$75 ;
+                \$319 [239:208] = \$88 ;
               end
           14'h0408:
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \$302 [271:240] = \$79 ;
+                \$319 [271:240] = \$92 ;
               end
           14'h0409:
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \$302 [303:272] = \$83 ;
+                \$319 [303:272] = \$96 ;
               end
           14'h040a:
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \$302 [319:304] = \$87 [15:0];
+                \$319 [319:304] = \$100 [15:0];
               end
           14'h040b:
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \$302 [351:320] = \$91 ;
+                \$319 [351:320] = \$104 ;
               end
           14'h040c:
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \$302 [367:352] = \$95 [15:0];
+                \$319 [367:352] = \$108 [15:0];
               end
           14'h040d:
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \$302 [383:368] = \$99 [15:0];
+                \$319 [383:368] = \$112 [15:0];
               end
           14'h040e:
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \$302 [399:384] = \$103 [15:0];
+                \$319 [399:384] = \$116 [15:0];
               end
         endcase
       end
     end
     if (rst) begin
-      \$302  = 400'h000000001000000001000000000000000000000000003f000000800000000000000041004b6600001e8000006180f40862df;
+      \$319  = 400'h000000001000000001000000000000000000000000003f000000800000000000000041004b6600001e8000006180f40862df;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
-    \$303  = config__1;
+    \$320  = config__1;
     if (do_write) begin
       (* full_case = 1 *)
       if (aw_addr[16]) begin
+      end else if (in_map) begin
       end else begin
         casez (aw_addr[15:2])
           14'h0008:
@@ -7198,105 +7401,106 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \$303 [31:0] = \$107 ;
+                \$320 [31:0] = \$120 ;
               end
           14'h0411:
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \$303 [63:32] = \$111 ;
+                \$320 [63:32] = \$124 ;
               end
           14'h0412:
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \$303 [95:64] = \$115 ;
+                \$320 [95:64] = \$128 ;
               end
           14'h0413:
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \$303 [111:96] = \$119 [15:0];
+                \$320 [111:96] = \$132 [15:0];
               end
           14'h0414:
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \$303 [143:112] = \$123 ;
+                \$320 [143:112] = \$136 ;
               end
           14'h0415:
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \$303 [175:144] = \$127 ;
+                \$320 [175:144] = \$140 ;
               end
           14'h0416:
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \$303 [207:176] = \$131 ;
+                \$320 [207:176] = \$144 ;
               end
           14'h0417:
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \$303 [239:208] = \$135 ;
+                \$320 [239:208] = \$148 ;
               end
           14'h0418:
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \$303 [271:240] = \$139 ;
+                \$320 [271:240] = \$152 ;
               end
           14'h0419:
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \$303 [303:272] = \$143 ;
+                \$320 [303:272] = \$156 ;
               end
           14'h041a:
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \$303 [319:304] = \$147 [15:0];
+                \$320 [319:304] = \$160 [15:0];
               end
           14'h041b:
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \$303 [351:320] = \$151 ;
+                \$320 [351:320] = \$164 ;
               end
           14'h041c:
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \$303 [367:352] = \$155 [15:0];
+                \$320 [367:352] = \$168 [15:0];
               end
           14'h041d:
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \$303 [383:368] = \$159 [15:0];
+                \$320 [383:368] = \$172 [15:0];
               end
           14'h041e:
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \$303 [399:384] = \$163 [15:0];
+                \$320 [399:384] = \$176 [15:0];
               end
         endcase
       end
     end
     if (rst) begin
-      \$303  = 400'h000000001000000001000000000000000000000000008000000042000000400000000000da4d0000618000002080776178c3;
+      \$320  = 400'h000000001000000001000000000000000000000000008000000042000000400000000000da4d0000618000002080776178c3;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
-    \$304  = config__2;
+    \$321  = config__2;
     if (do_write) begin
       (* full_case = 1 *)
       if (aw_addr[16]) begin
+      end else if (in_map) begin
       end else begin
         casez (aw_addr[15:2])
           14'h0008:
@@ -7369,105 +7573,106 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \$304 [31:0] = \$167 ;
+                \$321 [31:0] = \$180 ;
               end
           14'h0421:
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \$304 [63:32] = \$171 ;
+                \$321 [63:32] = \$184 ;
               end
           14'h0422:
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \$304 [95:64] = \$175 ;
+                \$321 [95:64] = \$188 ;
               end
           14'h0423:
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \$304 [111:96] = \$179 [15:0];
+                \$321 [111:96] = \$192 [15:0];
               end
           14'h0424:
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \$304 [143:112] = \$183 ;
+                \$321 [143:112] = \$196 ;
               end
           14'h0425:
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \$304 [175:144] = \$187 ;
+                \$321 [175:144] = \$200 ;
               end
           14'h0426:
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \$304 [207:176] = \$191 ;
+                \$321 [207:176] = \$204 ;
               end
           14'h0427:
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \$304 [239:208] = \$195 ;
+                \$321 [239:208] = \$208 ;
               end
           14'h0428:
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \$304 [271:240] = \$199 ;
+                \$321 [271:240] = \$212 ;
               end
           14'h0429:
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \$304 [303:272] = \$203 ;
+                \$321 [303:272] = \$216 ;
               end
           14'h042a:
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \$304 [319:304] = \$207 [15:0];
+                \$321 [319:304] = \$220 [15:0];
               end
           14'h042b:
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \$304 [351:320] = \$211 ;
+                \$321 [351:320] = \$224 ;
               end
           14'h042c:
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \$304 [367:352] = \$215 [15:0];
+                \$321 [367:352] = \$228 [15:0];
               end
           14'h042d:
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \$304 [383:368] = \$219 [15:0];
+                \$321 [383:368] = \$232 [15:0];
               end
           14'h042e:
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \$304 [399:384] = \$223 [15:0];
+                \$321 [399:384] = \$236 [15:0];
               end
         endcase
       end
     end
     if (rst) begin
-      \$304  = 400'h0000000010000000010000000000000000000000000040000000410000000000000000003ed500001e8000002180cf69fbb5;
+      \$321  = 400'h0000000010000000010000000000000000000000000040000000410000000000000000003ed500001e8000002180cf69fbb5;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
-    \$305  = config__3;
+    \$322  = config__3;
     if (do_write) begin
       (* full_case = 1 *)
       if (aw_addr[16]) begin
+      end else if (in_map) begin
       end else begin
         casez (aw_addr[15:2])
           14'h0008:
@@ -7570,134 +7775,134 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \$305 [31:0] = \$227 ;
+                \$322 [31:0] = \$240 ;
               end
           14'h0431:
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \$305 [63:32] = \$231 ;
+                \$322 [63:32] = \$244 ;
               end
           14'h0432:
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \$305 [95:64] = \$235 ;
+                \$322 [95:64] = \$248 ;
               end
           14'h0433:
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \$305 [111:96] = \$239 [15:0];
+                \$322 [111:96] = \$252 [15:0];
               end
           14'h0434:
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \$305 [143:112] = \$243 ;
+                \$322 [143:112] = \$256 ;
               end
           14'h0435:
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \$305 [175:144] = \$247 ;
+                \$322 [175:144] = \$260 ;
               end
           14'h0436:
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \$305 [207:176] = \$251 ;
+                \$322 [207:176] = \$264 ;
               end
           14'h0437:
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \$305 [239:208] = \$255 ;
+                \$322 [239:208] = \$268 ;
               end
           14'h0438:
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \$305 [271:240] = \$259 ;
+                \$322 [271:240] = \$272 ;
               end
           14'h0439:
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \$305 [303:272] = \$263 ;
+                \$322 [303:272] = \$276 ;
               end
           14'h043a:
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \$305 [319:304] = \$267 [15:0];
+                \$322 [319:304] = \$280 [15:0];
               end
           14'h043b:
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \$305 [351:320] = \$271 ;
+                \$322 [351:320] = \$284 ;
               end
           14'h043c:
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \$305 [367:352] = \$275 [15:0];
+                \$322 [367:352] = \$288 [15:0];
               end
           14'h043d:
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \$305 [383:368] = \$279 [15:0];
+                \$322 [383:368] = \$292 [15:0];
               end
           14'h043e:
               (* full_case = 1 *)
               if (locked) begin
               end else begin
-                \$305 [399:384] = \$283 [15:0];
+                \$322 [399:384] = \$296 [15:0];
               end
         endcase
       end
     end
     if (rst) begin
-      \$305  = 400'h0000000010000000010000000000000000000000000080000000800000003f0000004000648800005f80000061808b931853;
+      \$322  = 400'h0000000010000000010000000000000000000000000080000000800000003f0000004000648800005f80000061808b931853;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
-    \$306  = rd_addr;
+    \$323  = rd_addr;
     casez (read_state)
       2'h0:
           if (s_axi_arvalid) begin
-            \$306  = s_axi_araddr;
+            \$323  = s_axi_araddr;
           end
     endcase
     if (rst) begin
-      \$306  = 17'h00000;
+      \$323  = 17'h00000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
-    \$307  = read_state;
+    \$324  = read_state;
     casez (read_state)
       2'h0:
           if (s_axi_arvalid) begin
-            \$307  = 2'h1;
+            \$324  = 2'h1;
           end
       2'h1:
-          \$307  = 2'h2;
+          \$324  = 2'h2;
       2'h2:
           if (s_axi_rready) begin
-            \$307  = 2'h0;
+            \$324  = 2'h0;
           end
     endcase
     if (rst) begin
-      \$307  = 2'h0;
+      \$324  = 2'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
-    \$308  = cycles_hi;
+    \$325  = cycles_hi;
     casez (read_state)
       2'h0:
           /* empty */;
@@ -7722,6 +7927,12 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
                   /* empty */;
               14'h0007:
                   /* empty */;
+              14'h000e:
+                  /* empty */;
+              14'h000f:
+                  /* empty */;
+              14'h0010:
+                  /* empty */;
               14'h0008:
                   /* empty */;
               14'h0009:
@@ -7731,55 +7942,55 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
               14'h000b:
                   /* empty */;
               14'h000c:
-                  \$308  = cycles[63:32];
+                  \$325  = cycles[63:32];
             endcase
           end
     endcase
     if (rst) begin
-      \$308  = 32'd0;
+      \$325  = 32'd0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
-    \$309  = s_axi_rdata;
+    \$326  = s_axi_rdata;
     casez (read_state)
       2'h0:
           /* empty */;
       2'h1:
-          \$309  = \$284 ;
+          \$326  = \$297 ;
     endcase
     if (rst) begin
-      \$309  = 32'd0;
+      \$326  = 32'd0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
-    \$310  = s_axi_rresp;
+    \$327  = s_axi_rresp;
     casez (read_state)
       2'h0:
           /* empty */;
       2'h1:
-          \$310  = \$285 ;
+          \$327  = \$298 ;
     endcase
     if (rst) begin
-      \$310  = 2'h0;
+      \$327  = 2'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$1 ) begin end
-    \$311  = s_axi_rvalid;
+    \$328  = s_axi_rvalid;
     casez (read_state)
       2'h0:
           /* empty */;
       2'h1:
-          \$311  = 1'h1;
+          \$328  = 1'h1;
       2'h2:
           if (s_axi_rready) begin
-            \$311  = 1'h0;
+            \$328  = 1'h0;
           end
     endcase
     if (rst) begin
-      \$311  = 1'h0;
+      \$328  = 1'h0;
     end
   end
   assign cfg0 = config__0;
@@ -7788,9 +7999,11 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
   assign cfg3 = config__3;
   assign \target$36  = target;
   assign start = sys_start;
-  assign \busy$41  = busy;
-  assign \done$46  = done;
-  assign \incomplete$49  = incomplete;
+  assign \busy$42  = busy;
+  assign \done$47  = done;
+  assign \incomplete$50  = incomplete;
+  assign ld_cell = map_load__addr;
+  assign map_load__data = ld_data[0];
   assign \config__0.seed  = config__0[31:0];
   assign \config__0.start  = config__0[111:32];
   assign \config__0.start.x  = config__0[63:32];
@@ -7950,15 +8163,20 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
   assign \r_data.state.x  = r_data[34:20];
   assign \r_data.state.y  = r_data[49:35];
   assign \r_data.state.theta  = r_data[65:50];
+  assign \$46  = { 1'h0, ld_data[31:1] };
+  assign \$47  = { 1'h0, ld_mask[31:1] };
+  assign \$50  = { w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3], w_strb[3:2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2], w_strb[2:1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1], w_strb[1:0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0], w_strb[0] };
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system (rst, \start$74 , busy, r_data, r_addr, \soft , target, \config , \config$8 , \config$16 , \config$24 , \done$86 , incomplete, count, clk);
+module \rrt_axi.system (rst, \start$83 , load__en, busy, r_data, r_addr, \soft , load__data, load__addr, target, \config , \config$8 , \config$16 , \config$24 , \done$95 , incomplete, count, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$2  = 0;
   input rst;
   wire rst;
-  input \start$74 ;
-  wire \start$74 ;
+  input \start$83 ;
+  wire \start$83 ;
+  input load__en;
+  wire load__en;
   output busy;
   wire busy;
   output [65:0] r_data;
@@ -7967,6 +8185,10 @@ module \rrt_axi.system (rst, \start$74 , busy, r_data, r_addr, \soft , target, \
   wire [10:0] r_addr;
   input \soft ;
   wire \soft ;
+  input load__data;
+  wire load__data;
+  input [13:0] load__addr;
+  wire [13:0] load__addr;
   input [15:0] target;
   wire [15:0] target;
   input [399:0] \config ;
@@ -7977,8 +8199,8 @@ module \rrt_axi.system (rst, \start$74 , busy, r_data, r_addr, \soft , target, \
   wire [399:0] \config$16 ;
   input [399:0] \config$24 ;
   wire [399:0] \config$24 ;
-  output \done$86 ;
-  reg \done$86  = 1'h0;
+  output \done$95 ;
+  reg \done$95  = 1'h0;
   output incomplete;
   reg incomplete = 1'h0;
   output [15:0] count;
@@ -8016,7 +8238,7 @@ module \rrt_axi.system (rst, \start$74 , busy, r_data, r_addr, \soft , target, \
   wire \$8 ;
   wire \$9 ;
   wire all_done;
-  wire \busy$72 ;
+  wire \busy$81 ;
   reg clear;
   wire [63:0] \config$16.goal ;
   wire signed [31:0] \config$16.goal[0] ;
@@ -8174,12 +8396,12 @@ module \rrt_axi.system (rst, \start$74 , busy, r_data, r_addr, \soft , target, \
   wire signed [31:0] \config__3.start.x ;
   wire signed [31:0] \config__3.start.y ;
   wire signed [31:0] \config__3.step ;
-  wire [15:0] \count$68 ;
+  wire [15:0] \count$77 ;
   reg [31:0] cycles = 32'd0;
   wire done;
-  wire \done$58 ;
-  wire \done$59 ;
-  wire \done$60 ;
+  wire \done$67 ;
+  wire \done$68 ;
+  wire \done$69 ;
   reg finishing = 1'h0;
   wire full;
   wire [65:0] i__0__payload;
@@ -8223,18 +8445,24 @@ module \rrt_axi.system (rst, \start$74 , busy, r_data, r_addr, \soft , target, \
   wire i__3__ready;
   wire i__3__valid;
   reg [6:0] idle_cycles = 7'h00;
+  wire [13:0] \load__addr$50 ;
+  wire \load__data$51 ;
+  wire \load__en$52 ;
   wire [13:0] map__addr;
-  wire [13:0] \map__addr$39 ;
   wire [13:0] \map__addr$45 ;
-  wire [13:0] \map__addr$51 ;
+  wire [13:0] \map__addr$54 ;
+  wire [13:0] \map__addr$60 ;
   wire map__data;
-  wire \map__data$40 ;
   wire \map__data$46 ;
-  wire \map__data$52 ;
+  wire \map__data$55 ;
+  wire \map__data$61 ;
   wire map__en;
-  wire \map__en$43 ;
   wire \map__en$49 ;
-  wire \map__en$55 ;
+  wire \map__en$58 ;
+  wire \map__en$64 ;
+  wire [13:0] map_load__addr;
+  wire map_load__data;
+  wire map_load__en;
   wire [65:0] nodes__payload;
   wire [65:0] \nodes__payload$11 ;
   wire [1:0] \nodes__payload$11.core ;
@@ -8276,26 +8504,26 @@ module \rrt_axi.system (rst, \start$74 , busy, r_data, r_addr, \soft , target, \
   wire \nodes__valid$23 ;
   wire \nodes__valid$31 ;
   wire [13:0] port0__addr;
-  wire [13:0] \port0__addr$44 ;
+  wire [13:0] \port0__addr$53 ;
   wire port0__data;
-  wire \port0__data$47 ;
+  wire \port0__data$56 ;
   wire port0__en;
-  wire \port0__en$48 ;
+  wire \port0__en$57 ;
   wire [13:0] port1__addr;
-  wire [13:0] \port1__addr$50 ;
+  wire [13:0] \port1__addr$59 ;
   wire port1__data;
-  wire \port1__data$53 ;
+  wire \port1__data$62 ;
   wire port1__en;
-  wire \port1__en$54 ;
-  wire [10:0] \r_addr$64 ;
-  wire [65:0] \r_data$66 ;
-  wire [1:0] \r_data$66.core ;
-  wire [8:0] \r_data$66.index ;
-  wire [8:0] \r_data$66.parent ;
-  wire [45:0] \r_data$66.state ;
-  wire signed [15:0] \r_data$66.state.theta ;
-  wire [14:0] \r_data$66.state.x ;
-  wire [14:0] \r_data$66.state.y ;
+  wire \port1__en$63 ;
+  wire [10:0] \r_addr$73 ;
+  wire [65:0] \r_data$75 ;
+  wire [1:0] \r_data$75.core ;
+  wire [8:0] \r_data$75.index ;
+  wire [8:0] \r_data$75.parent ;
+  wire [45:0] \r_data$75.state ;
+  wire signed [15:0] \r_data$75.state.theta ;
+  wire [14:0] \r_data$75.state.x ;
+  wire [14:0] \r_data$75.state.y ;
   wire [1:0] \r_data.core ;
   wire [8:0] \r_data.index ;
   wire [8:0] \r_data.parent ;
@@ -8306,36 +8534,36 @@ module \rrt_axi.system (rst, \start$74 , busy, r_data, r_addr, \soft , target, \
   reg running = 1'h0;
   wire settled;
   wire start;
-  wire \start$77 ;
-  wire \start$79 ;
-  wire \start$81 ;
+  wire \start$86 ;
+  wire \start$88 ;
+  wire \start$90 ;
   reg stop = 1'h0;
   (* init = 1'h0 *)
-  wire \stop$78 ;
+  wire \stop$87 ;
   (* init = 1'h0 *)
-  wire \stop$80 ;
+  wire \stop$89 ;
   (* init = 1'h0 *)
-  wire \stop$82 ;
+  wire \stop$91 ;
   (* init = 1'h0 *)
   wire stopped;
-  wire [15:0] \target$62 ;
+  wire [15:0] \target$71 ;
   wire [1:0] writes;
-  assign \$1  = done & \done$58 ;
-  assign \$2  = \$1  & \done$59 ;
-  assign all_done = \$2  & \done$60 ;
+  assign \$1  = done & \done$67 ;
+  assign \$2  = \$1  & \done$68 ;
+  assign all_done = \$2  & \done$69 ;
   assign busy = running | finishing;
   assign \$3  = ~ busy;
-  assign start = \start$74  & \$3 ;
+  assign start = \start$83  & \$3 ;
   assign \$4  = ~ busy;
-  assign \start$77  = \start$74  & \$4 ;
+  assign \start$86  = \start$83  & \$4 ;
   assign \$5  = ~ busy;
-  assign \start$79  = \start$74  & \$5 ;
+  assign \start$88  = \start$83  & \$5 ;
   assign \$6  = ~ busy;
-  assign \start$81  = \start$74  & \$6 ;
+  assign \start$90  = \start$83  & \$6 ;
   assign \$7  = ~ busy;
-  assign \$8  = \start$74  & \$7 ;
+  assign \$8  = \start$83  & \$7 ;
   assign \$9  = ~ busy;
-  assign \$10  = \start$74  & \$9 ;
+  assign \$10  = \start$83  & \$9 ;
   assign \$11  = cycles + 1'h1;
   assign \$12  = ! writes;
   assign \$13  = all_done & \$12 ;
@@ -8346,7 +8574,7 @@ module \rrt_axi.system (rst, \start$74 , busy, r_data, r_addr, \soft , target, \
   always @(posedge clk)
     stop <= \$17 ;
   always @(posedge clk)
-    \done$86  <= \$18 ;
+    \done$95  <= \$18 ;
   always @(posedge clk)
     incomplete <= \$19 ;
   always @(posedge clk)
@@ -8364,8 +8592,8 @@ module \rrt_axi.system (rst, \start$74 , busy, r_data, r_addr, \soft , target, \
     .nodes__payload(i__0__payload),
     .nodes__ready(nodes__ready),
     .nodes__valid(i__0__valid),
-    .\port$2270$0 (\$23 ),
-    .\port$2274$0 (\$24 ),
+    .\port$2291$0 (\$23 ),
+    .\port$2295$0 (\$24 ),
     .rst(rst),
     .\soft (\soft ),
     .start(start),
@@ -8374,74 +8602,80 @@ module \rrt_axi.system (rst, \start$74 , busy, r_data, r_addr, \soft , target, \
   \rrt_axi.system.core1  core1 (
     .clk(clk),
     .\config (\config$8 ),
-    .\done$81 (\done$58 ),
+    .\done$81 (\done$67 ),
     .map__en(port1__en),
-    .map_data(\map__data$40 ),
+    .map_data(\map__data$46 ),
     .nodes__payload(i__1__payload),
     .nodes__ready(\nodes__ready$12 ),
     .nodes__valid(i__1__valid),
-    .\port$3712$0 (\$25 ),
-    .\port$3716$0 (\$26 ),
+    .\port$3728$0 (\$25 ),
+    .\port$3732$0 (\$26 ),
     .rst(rst),
     .\soft (\soft ),
-    .start(\start$77 ),
+    .start(\start$86 ),
     .stop(stop)
   );
   \rrt_axi.system.core2  core2 (
     .clk(clk),
     .\config (\config$16 ),
-    .\done$81 (\done$59 ),
-    .map__en(\port0__en$48 ),
-    .map_data(\map__data$46 ),
+    .\done$81 (\done$68 ),
+    .map__en(\port0__en$57 ),
+    .map_data(\map__data$55 ),
     .nodes__payload(i__2__payload),
     .nodes__ready(\nodes__ready$20 ),
     .nodes__valid(i__2__valid),
-    .\port$5154$0 (\$27 ),
-    .\port$5158$0 (\$28 ),
+    .\port$5165$0 (\$27 ),
+    .\port$5169$0 (\$28 ),
     .rst(rst),
     .\soft (\soft ),
-    .start(\start$79 ),
+    .start(\start$88 ),
     .stop(stop)
   );
   \rrt_axi.system.core3  core3 (
     .clk(clk),
     .\config (\config$24 ),
-    .\done$81 (\done$60 ),
-    .map__en(\port1__en$54 ),
-    .map_data(\map__data$52 ),
+    .\done$81 (\done$69 ),
+    .map__en(\port1__en$63 ),
+    .map_data(\map__data$61 ),
     .nodes__payload(i__3__payload),
     .nodes__ready(\nodes__ready$28 ),
     .nodes__valid(i__3__valid),
-    .\port$6596$0 (\$29 ),
-    .\port$6600$0 (\$30 ),
+    .\port$6602$0 (\$29 ),
+    .\port$6606$0 (\$30 ),
     .rst(rst),
     .\soft (\soft ),
-    .start(\start$81 ),
+    .start(\start$90 ),
     .stop(stop)
   );
   \rrt_axi.system.map0  map0 (
     .clk(clk),
-    .\port$2270$0 (\$23 ),
-    .\port$2274$0 (\$24 ),
-    .\port$3712$0 (\$25 ),
-    .\port$3716$0 (\$26 ),
+    .load__addr(load__addr),
+    .load__en(load__en),
+    .\port$2291$0 (\$23 ),
+    .\port$2295$0 (\$24 ),
+    .\port$3728$0 (\$25 ),
+    .\port$3732$0 (\$26 ),
     .port0__data(map__data),
-    .port1__data(\map__data$40 ),
+    .port1__data(\map__data$46 ),
     .rd__en(port0__en),
-    .\rd__en$8 (port1__en),
-    .rst(rst)
+    .\rd__en$15 (port1__en),
+    .rst(rst),
+    .wr__data(load__data)
   );
   \rrt_axi.system.map1  map1 (
     .clk(clk),
-    .\port$5154$0 (\$27 ),
-    .\port$5158$0 (\$28 ),
-    .\port$6596$0 (\$29 ),
-    .\port$6600$0 (\$30 ),
-    .port0__data(\map__data$46 ),
-    .port1__data(\map__data$52 ),
-    .rd__en(\port0__en$48 ),
-    .\rd__en$8 (\port1__en$54 ),
-    .rst(rst)
+    .load__addr(load__addr),
+    .load__en(load__en),
+    .\port$5165$0 (\$27 ),
+    .\port$5169$0 (\$28 ),
+    .\port$6602$0 (\$29 ),
+    .\port$6606$0 (\$30 ),
+    .port0__data(\map__data$55 ),
+    .port1__data(\map__data$61 ),
+    .rd__en(\port0__en$57 ),
+    .\rd__en$15 (\port1__en$63 ),
+    .rst(rst),
+    .wr__data(load__data)
   );
   \rrt_axi.system.network  network (
     .clear(clear),
@@ -8521,7 +8755,7 @@ module \rrt_axi.system (rst, \start$74 , busy, r_data, r_addr, \soft , target, \
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$2 ) begin end
-    \$18  = \done$86 ;
+    \$18  = \done$95 ;
     if (\$10 ) begin
       \$18  = 1'h0;
     end else if (finishing) begin
@@ -8639,31 +8873,37 @@ module \rrt_axi.system (rst, \start$74 , busy, r_data, r_addr, \soft , target, \
   assign \nodes__payload$27  = i__3__payload;
   assign i__3__ready = \nodes__ready$28 ;
   assign \nodes__valid$31  = i__3__valid;
+  assign map_load__addr = load__addr;
+  assign map_load__data = load__data;
+  assign map_load__en = load__en;
   assign port0__addr = { \$24 , \$23  };
   assign map__addr = { \$24 , \$23  };
   assign port0__data = map__data;
   assign map__en = port0__en;
   assign port1__addr = { \$26 , \$25  };
-  assign \map__addr$39  = { \$26 , \$25  };
-  assign port1__data = \map__data$40 ;
-  assign \map__en$43  = port1__en;
-  assign \port0__addr$44  = { \$28 , \$27  };
-  assign \map__addr$45  = { \$28 , \$27  };
-  assign \port0__data$47  = \map__data$46 ;
-  assign \map__en$49  = \port0__en$48 ;
-  assign \port1__addr$50  = { \$30 , \$29  };
-  assign \map__addr$51  = { \$30 , \$29  };
-  assign \port1__data$53  = \map__data$52 ;
-  assign \map__en$55  = \port1__en$54 ;
-  assign \target$62  = target;
-  assign \r_addr$64  = r_addr;
-  assign \r_data$66  = r_data;
-  assign \count$68  = count;
-  assign \busy$72  = busy;
+  assign \map__addr$45  = { \$26 , \$25  };
+  assign port1__data = \map__data$46 ;
+  assign \map__en$49  = port1__en;
+  assign \load__addr$50  = load__addr;
+  assign \load__data$51  = load__data;
+  assign \load__en$52  = load__en;
+  assign \port0__addr$53  = { \$28 , \$27  };
+  assign \map__addr$54  = { \$28 , \$27  };
+  assign \port0__data$56  = \map__data$55 ;
+  assign \map__en$58  = \port0__en$57 ;
+  assign \port1__addr$59  = { \$30 , \$29  };
+  assign \map__addr$60  = { \$30 , \$29  };
+  assign \port1__data$62  = \map__data$61 ;
+  assign \map__en$64  = \port1__en$63 ;
+  assign \target$71  = target;
+  assign \r_addr$73  = r_addr;
+  assign \r_data$75  = r_data;
+  assign \count$77  = count;
+  assign \busy$81  = busy;
   assign stopped = stop;
-  assign \stop$78  = stop;
-  assign \stop$80  = stop;
-  assign \stop$82  = stop;
+  assign \stop$87  = stop;
+  assign \stop$89  = stop;
+  assign \stop$91  = stop;
   assign \config.seed  = \config [31:0];
   assign \config.start  = \config [111:32];
   assign \config.start.x  = \config [63:32];
@@ -8879,17 +9119,17 @@ module \rrt_axi.system (rst, \start$74 , busy, r_data, r_addr, \soft , target, \
   assign \r_data.state.x  = r_data[34:20];
   assign \r_data.state.y  = r_data[49:35];
   assign \r_data.state.theta  = r_data[65:50];
-  assign \r_data$66.core  = r_data[1:0];
-  assign \r_data$66.index  = r_data[10:2];
-  assign \r_data$66.parent  = r_data[19:11];
-  assign \r_data$66.state  = r_data[65:20];
-  assign \r_data$66.state.x  = r_data[34:20];
-  assign \r_data$66.state.y  = r_data[49:35];
-  assign \r_data$66.state.theta  = r_data[65:50];
+  assign \r_data$75.core  = r_data[1:0];
+  assign \r_data$75.index  = r_data[10:2];
+  assign \r_data$75.parent  = r_data[19:11];
+  assign \r_data$75.state  = r_data[65:20];
+  assign \r_data$75.state.x  = r_data[34:20];
+  assign \r_data$75.state.y  = r_data[49:35];
+  assign \r_data$75.state.theta  = r_data[65:50];
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2270$0 , \port$2274$0 , map_data, \soft , \config , stop, nodes__payload, nodes__valid, \done$81 , map__en, clk);
+module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2291$0 , \port$2295$0 , map_data, \soft , \config , stop, nodes__payload, nodes__valid, \done$81 , map__en, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$3  = 0;
   input rst;
   wire rst;
@@ -8897,10 +9137,10 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2270$0 , \port$227
   wire start;
   input nodes__ready;
   wire nodes__ready;
-  output [6:0] \port$2270$0 ;
-  wire [6:0] \port$2270$0 ;
-  output [6:0] \port$2274$0 ;
-  wire [6:0] \port$2274$0 ;
+  output [6:0] \port$2291$0 ;
+  wire [6:0] \port$2291$0 ;
+  output [6:0] \port$2295$0 ;
+  wire [6:0] \port$2295$0 ;
   input map_data;
   wire map_data;
   input \soft ;
@@ -9342,19 +9582,19 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2270$0 , \port$227
     .map_en(map__en),
     .p0(p0),
     .p1(p1),
-    .\port$2270$0 (\$117 ),
-    .\port$2274$0 (\$118 ),
+    .\port$2291$0 (\$117 ),
+    .\port$2295$0 (\$118 ),
     .rst(rst),
     .\soft (\soft ),
     .start(\start$70 )
   );
   \rrt_axi.system.core0.ext  ext (
     .clk(clk),
-    .\done$28 (done),
+    .done(done),
     .init(init),
     .\new (\new ),
     .node(node),
-    .\port$6812$320 (\config [367:320]),
+    .\port$6831$320 (\config [367:320]),
     .ready(\ready$65 ),
     .rst(rst),
     .sample(sample),
@@ -9364,7 +9604,7 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2270$0 , \port$227
   \rrt_axi.system.core0.sampler  sampler (
     .clk(clk),
     .load(load),
-    .\port$6812$112 (\config [319:112]),
+    .\port$6831$112 (\config [319:112]),
     .rst(rst),
     .sample__payload(q_sample),
     .sample__ready(sample__ready),
@@ -10555,8 +10795,8 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2270$0 , \port$227
   assign pend_state = ins_state;
   assign c_state = ins_state;
   assign pend_index = c_index;
-  assign \port$2270$0  = \$117 ;
-  assign \port$2274$0  = \$118 ;
+  assign \port$2291$0  = \$117 ;
+  assign \port$2295$0  = \$118 ;
   assign \config.seed  = \config [31:0];
   assign \config.start  = \config [111:32];
   assign \config.start.x  = \config [63:32];
@@ -10650,14 +10890,14 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2270$0 , \port$227
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core0.col (rst, \port$2270$0 , \port$2274$0 , map_data, \soft , p0, p1, start, map_en, done, free, clk);
+module \rrt_axi.system.core0.col (rst, \port$2291$0 , \port$2295$0 , map_data, \soft , p0, p1, start, map_en, done, free, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$4  = 0;
   input rst;
   wire rst;
-  output [6:0] \port$2270$0 ;
-  wire [6:0] \port$2270$0 ;
-  output [6:0] \port$2274$0 ;
-  wire [6:0] \port$2274$0 ;
+  output [6:0] \port$2291$0 ;
+  wire [6:0] \port$2291$0 ;
+  output [6:0] \port$2295$0 ;
+  wire [6:0] \port$2295$0 ;
   input map_data;
   wire map_data;
   input \soft ;
@@ -11366,8 +11606,8 @@ module \rrt_axi.system.core0.col (rst, \port$2270$0 , \port$2274$0 , map_data, \
   assign nc0 = \$26 [8:0];
   assign nc1 = \$30 [8:0];
   assign map_addr = { \$30 [6:0], \$26 [6:0] };
-  assign \port$2270$0  = \$26 [6:0];
-  assign \port$2274$0  = \$30 [6:0];
+  assign \port$2291$0  = \$26 [6:0];
+  assign \port$2295$0  = \$30 [6:0];
   assign \p0[0]  = p0[31:0];
   assign \p0[1]  = p0[63:32];
   assign \p1[0]  = p1[31:0];
@@ -11394,14 +11634,14 @@ module \rrt_axi.system.core0.col (rst, \port$2270$0 , \port$2274$0 , map_data, \
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core0.ext (rst, \soft , \port$6812$320 , init, start, sample, node, ready, \done$28 , \new , clk);
+module \rrt_axi.system.core0.ext (rst, \soft , \port$6831$320 , init, start, sample, node, ready, done, \new , clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$5  = 0;
   input rst;
   wire rst;
   input \soft ;
   wire \soft ;
-  input [47:0] \port$6812$320 ;
-  wire [47:0] \port$6812$320 ;
+  input [47:0] \port$6831$320 ;
+  wire [47:0] \port$6831$320 ;
   input init;
   wire init;
   input start;
@@ -11412,8 +11652,8 @@ module \rrt_axi.system.core0.ext (rst, \soft , \port$6812$320 , init, start, sam
   wire [79:0] node;
   output ready;
   reg ready;
-  output \done$28 ;
-  reg \done$28  = 1'h0;
+  output done;
+  reg done = 1'h0;
   output [79:0] \new ;
   reg [79:0] \new  = 80'h00000000000000000000;
   input clk;
@@ -11426,93 +11666,89 @@ module \rrt_axi.system.core0.ext (rst, \soft , \port$6812$320 , init, start, sam
   wire \$14 ;
   wire \$15 ;
   wire \$16 ;
-  wire [31:0] \$17 ;
+  wire \$17 ;
   wire [31:0] \$18 ;
-  wire \$19 ;
+  wire [31:0] \$19 ;
   wire \$2 ;
-  wire \$20 ;
-  wire [16:0] \$21 ;
-  wire \$22 ;
-  wire [16:0] \$23 ;
-  wire [17:0] \$24 ;
-  wire [16:0] \$25 ;
-  wire \$26 ;
-  wire [16:0] \$27 ;
-  wire [17:0] \$28 ;
-  wire [16:0] \$29 ;
+  wire [16:0] \$20 ;
+  wire \$21 ;
+  wire [16:0] \$22 ;
+  wire [17:0] \$23 ;
+  wire [16:0] \$24 ;
+  wire \$25 ;
+  wire [16:0] \$26 ;
+  wire [17:0] \$27 ;
+  wire [16:0] \$28 ;
+  wire [17:0] \$29 ;
   wire \$3 ;
   wire [17:0] \$30 ;
-  wire [17:0] \$31 ;
-  wire \$32 ;
-  wire [16:0] \$33 ;
-  wire \$34 ;
+  wire \$31 ;
+  wire [16:0] \$32 ;
+  wire \$33 ;
+  wire [16:0] \$34 ;
   wire [16:0] \$35 ;
   wire [16:0] \$36 ;
-  wire [16:0] \$37 ;
-  wire [17:0] \$38 ;
+  wire [17:0] \$37 ;
+  wire \$38 ;
   wire \$39 ;
   wire [17:0] \$4 ;
-  wire \$40 ;
-  wire [16:0] \$41 ;
-  wire \$42 ;
+  wire [16:0] \$40 ;
+  wire \$41 ;
+  wire [16:0] \$42 ;
   wire [16:0] \$43 ;
   wire [16:0] \$44 ;
-  wire [16:0] \$45 ;
-  wire [17:0] \$46 ;
-  wire [18:0] \$47 ;
-  wire \$48 ;
-  wire [16:0] \$49 ;
+  wire [17:0] \$45 ;
+  wire [18:0] \$46 ;
+  wire \$47 ;
+  wire [16:0] \$48 ;
+  wire \$49 ;
   wire [17:0] \$5 ;
-  wire \$50 ;
+  wire [16:0] \$50 ;
   wire [16:0] \$51 ;
   wire [16:0] \$52 ;
-  wire [16:0] \$53 ;
-  wire [17:0] \$54 ;
+  wire [17:0] \$53 ;
+  wire \$54 ;
   wire \$55 ;
-  wire \$56 ;
-  wire [16:0] \$57 ;
-  wire \$58 ;
+  wire [16:0] \$56 ;
+  wire \$57 ;
+  wire [16:0] \$58 ;
   wire [16:0] \$59 ;
-  wire \$6 ;
+  wire [17:0] \$6 ;
   wire [16:0] \$60 ;
-  wire [16:0] \$61 ;
-  wire [17:0] \$62 ;
-  wire [18:0] \$63 ;
-  wire \$64 ;
-  wire [16:0] \$65 ;
-  wire \$66 ;
+  wire [17:0] \$61 ;
+  wire [18:0] \$62 ;
+  wire \$63 ;
+  wire [16:0] \$64 ;
+  wire \$65 ;
+  wire [16:0] \$66 ;
   wire [16:0] \$67 ;
   wire [16:0] \$68 ;
-  wire [16:0] \$69 ;
-  wire \$7 ;
-  wire [17:0] \$70 ;
+  wire [17:0] \$69 ;
+  wire [17:0] \$7 ;
+  wire [18:0] \$70 ;
   wire [18:0] \$71 ;
-  wire [18:0] \$72 ;
-  wire \$73 ;
-  wire \$74 ;
-  reg \$75 ;
-  reg [2:0] \$76 ;
-  reg \$77 ;
-  reg [28:0] \$78 ;
-  reg [15:0] \$79 ;
+  reg \$72 ;
+  reg [2:0] \$73 ;
+  reg \$74 ;
+  reg [25:0] \$75 ;
+  reg [15:0] \$76 ;
+  reg [15:0] \$77 ;
+  reg [79:0] \$78 ;
+  wire [13:0] \$79 ;
   wire [20:0] \$8 ;
-  reg [15:0] \$80 ;
-  reg [79:0] \$81 ;
-  wire [13:0] \$82 ;
-  wire [16:0] \$83 ;
+  wire [16:0] \$80 ;
   wire [20:0] \$9 ;
   wire [13:0] a;
-  wire signed [15:0] angle;
   wire [16:0] b;
   reg signed [16:0] d_x;
+  reg signed [16:0] \d_x$15 ;
   reg signed [16:0] d_y;
-  wire done;
-  wire \done$29 ;
+  reg signed [16:0] \d_y$16 ;
+  wire \done$27 ;
   reg signed [15:0] dth = 16'h0000;
   reg [2:0] fsm_state = 3'h0;
   reg initialised = 1'h0;
   wire signed [15:0] max_turn;
-  reg mode;
   wire signed [15:0] \new.theta ;
   wire signed [31:0] \new.x ;
   wire signed [31:0] \new.y ;
@@ -11522,127 +11758,123 @@ module \rrt_axi.system.core0.ext (rst, \soft , \port$6812$320 , init, start, sam
   wire signed [31:0] \node.x ;
   wire signed [31:0] \node.y ;
   wire [30:0] p;
+  reg [43:0] port__req__payload;
+  wire signed [25:0] \port__req__payload.a ;
+  wire signed [16:0] \port__req__payload.b ;
+  wire \port__req__payload.mode ;
+  wire port__req__ready;
+  reg port__req__valid;
+  wire [55:0] port__resp__payload;
+  wire signed [15:0] \port__resp__payload.angle ;
+  wire signed [19:0] \port__resp__payload.x ;
+  wire signed [19:0] \port__resp__payload.y ;
+  wire port__resp__valid;
   reg signed [15:0] psi = 16'h0000;
   wire signed [31:0] \sample[0] ;
   wire signed [31:0] \sample[1] ;
-  reg \start$13 ;
   reg \start$8 ;
   wire signed [31:0] step;
-  reg signed [15:0] theta_in;
-  reg signed [28:0] x0 = 29'h00000000;
-  reg signed [28:0] x0_in;
-  reg signed [16:0] x_in;
-  wire signed [19:0] x_out;
-  reg signed [16:0] y_in;
-  wire signed [19:0] y_out;
-  assign \$17  = { \$83 , \$82  } + 7'h40;
-  assign \$19  = ~ \start$13 ;
-  assign \$20  = done & \$19 ;
-  assign \$21  = $signed(angle) - $signed(node[79:64]);
-  assign \$22  = $signed(\$21 ) > $signed(16'h6488);
-  assign \$23  = $signed(angle) - $signed(node[79:64]);
-  assign \$24  = $signed(\$23 ) - $signed(17'h0c910);
-  assign \$25  = $signed(angle) - $signed(node[79:64]);
-  assign \$26  = $signed(\$25 ) < $signed(16'h9b78);
-  assign \$27  = $signed(angle) - $signed(node[79:64]);
-  assign \$28  = $signed(\$27 ) + $signed(17'h0c910);
-  assign \$29  = $signed(angle) - $signed(node[79:64]);
-  assign \$30  = \$26  ? \$28  : { \$29 [16], \$29  };
-  assign \$31  = \$22  ? \$24  : \$30 ;
-  assign \$32  = $signed(dth) > $signed(\port$6812$320 [47:32]);
-  assign \$33  = - $signed(\port$6812$320 [47:32]);
-  assign \$34  = $signed(dth) < $signed(\$33 );
-  assign \$35  = - $signed(\port$6812$320 [47:32]);
-  assign \$36  = \$34  ? \$35  : { dth[15], dth };
-  assign \$37  = \$32  ? { \port$6812$320 [47], \port$6812$320 [47:32] } : \$36 ;
-  assign \$38  = $signed(node[79:64]) + $signed(\$37 );
-  assign \$39  = $signed(\$38 ) > $signed(16'h6488);
-  assign \$40  = $signed(dth) > $signed(\port$6812$320 [47:32]);
-  assign \$41  = - $signed(\port$6812$320 [47:32]);
-  assign \$42  = $signed(dth) < $signed(\$41 );
-  assign \$43  = - $signed(\port$6812$320 [47:32]);
-  assign \$44  = \$42  ? \$43  : { dth[15], dth };
-  assign \$45  = \$40  ? { \port$6812$320 [47], \port$6812$320 [47:32] } : \$44 ;
-  assign \$46  = $signed(node[79:64]) + $signed(\$45 );
-  assign \$47  = $signed(\$46 ) - $signed(17'h0c910);
-  assign \$48  = $signed(dth) > $signed(\port$6812$320 [47:32]);
-  assign \$49  = - $signed(\port$6812$320 [47:32]);
-  assign \$50  = $signed(dth) < $signed(\$49 );
-  assign \$51  = - $signed(\port$6812$320 [47:32]);
-  assign \$52  = \$50  ? \$51  : { dth[15], dth };
-  assign \$53  = \$48  ? { \port$6812$320 [47], \port$6812$320 [47:32] } : \$52 ;
-  assign \$54  = $signed(node[79:64]) + $signed(\$53 );
-  assign \$55  = $signed(\$54 ) < $signed(16'h9b78);
-  assign \$56  = $signed(dth) > $signed(\port$6812$320 [47:32]);
-  assign \$57  = - $signed(\port$6812$320 [47:32]);
-  assign \$58  = $signed(dth) < $signed(\$57 );
-  assign \$59  = - $signed(\port$6812$320 [47:32]);
-  assign \$60  = \$58  ? \$59  : { dth[15], dth };
-  assign \$61  = \$56  ? { \port$6812$320 [47], \port$6812$320 [47:32] } : \$60 ;
-  assign \$62  = $signed(node[79:64]) + $signed(\$61 );
-  assign \$63  = $signed(\$62 ) + $signed(17'h0c910);
-  assign \$64  = $signed(dth) > $signed(\port$6812$320 [47:32]);
-  assign \$65  = - $signed(\port$6812$320 [47:32]);
-  assign \$66  = $signed(dth) < $signed(\$65 );
-  assign \$67  = - $signed(\port$6812$320 [47:32]);
-  assign \$68  = \$66  ? \$67  : { dth[15], dth };
-  assign \$69  = \$64  ? { \port$6812$320 [47], \port$6812$320 [47:32] } : \$68 ;
-  assign \$70  = $signed(node[79:64]) + $signed(\$69 );
-  assign \$71  = \$55  ? \$63  : { \$70 [17], \$70  };
-  assign \$72  = \$39  ? \$47  : \$71 ;
-  assign \$73  = ~ \start$13 ;
-  assign \$74  = done & \$73 ;
+  reg signed [25:0] x0 = 26'h0000000;
+  assign \$20  = $signed(port__resp__payload[15:0]) - $signed(node[79:64]);
+  assign \$21  = $signed(\$20 ) > $signed(16'h6488);
+  assign \$22  = $signed(port__resp__payload[15:0]) - $signed(node[79:64]);
+  assign \$23  = $signed(\$22 ) - $signed(17'h0c910);
+  assign \$24  = $signed(port__resp__payload[15:0]) - $signed(node[79:64]);
+  assign \$25  = $signed(\$24 ) < $signed(16'h9b78);
+  assign \$26  = $signed(port__resp__payload[15:0]) - $signed(node[79:64]);
+  assign \$27  = $signed(\$26 ) + $signed(17'h0c910);
+  assign \$28  = $signed(port__resp__payload[15:0]) - $signed(node[79:64]);
+  assign \$29  = \$25  ? \$27  : { \$28 [16], \$28  };
+  assign \$30  = \$21  ? \$23  : \$29 ;
+  assign \$31  = $signed(dth) > $signed(\port$6831$320 [47:32]);
+  assign \$32  = - $signed(\port$6831$320 [47:32]);
+  assign \$33  = $signed(dth) < $signed(\$32 );
+  assign \$34  = - $signed(\port$6831$320 [47:32]);
+  assign \$35  = \$33  ? \$34  : { dth[15], dth };
+  assign \$36  = \$31  ? { \port$6831$320 [47], \port$6831$320 [47:32] } : \$35 ;
+  assign \$37  = $signed(node[79:64]) + $signed(\$36 );
+  assign \$38  = $signed(\$37 ) > $signed(16'h6488);
+  assign \$39  = $signed(dth) > $signed(\port$6831$320 [47:32]);
+  assign \$40  = - $signed(\port$6831$320 [47:32]);
+  assign \$41  = $signed(dth) < $signed(\$40 );
+  assign \$42  = - $signed(\port$6831$320 [47:32]);
+  assign \$43  = \$41  ? \$42  : { dth[15], dth };
+  assign \$44  = \$39  ? { \port$6831$320 [47], \port$6831$320 [47:32] } : \$43 ;
+  assign \$45  = $signed(node[79:64]) + $signed(\$44 );
+  assign \$46  = $signed(\$45 ) - $signed(17'h0c910);
+  assign \$47  = $signed(dth) > $signed(\port$6831$320 [47:32]);
+  assign \$48  = - $signed(\port$6831$320 [47:32]);
+  assign \$49  = $signed(dth) < $signed(\$48 );
+  assign \$50  = - $signed(\port$6831$320 [47:32]);
+  assign \$51  = \$49  ? \$50  : { dth[15], dth };
+  assign \$52  = \$47  ? { \port$6831$320 [47], \port$6831$320 [47:32] } : \$51 ;
+  assign \$53  = $signed(node[79:64]) + $signed(\$52 );
+  assign \$54  = $signed(\$53 ) < $signed(16'h9b78);
+  assign \$55  = $signed(dth) > $signed(\port$6831$320 [47:32]);
+  assign \$56  = - $signed(\port$6831$320 [47:32]);
+  assign \$57  = $signed(dth) < $signed(\$56 );
+  assign \$58  = - $signed(\port$6831$320 [47:32]);
+  assign \$59  = \$57  ? \$58  : { dth[15], dth };
+  assign \$60  = \$55  ? { \port$6831$320 [47], \port$6831$320 [47:32] } : \$59 ;
+  assign \$61  = $signed(node[79:64]) + $signed(\$60 );
+  assign \$62  = $signed(\$61 ) + $signed(17'h0c910);
+  assign \$63  = $signed(dth) > $signed(\port$6831$320 [47:32]);
+  assign \$64  = - $signed(\port$6831$320 [47:32]);
+  assign \$65  = $signed(dth) < $signed(\$64 );
+  assign \$66  = - $signed(\port$6831$320 [47:32]);
+  assign \$67  = \$65  ? \$66  : { dth[15], dth };
+  assign \$68  = \$63  ? { \port$6831$320 [47], \port$6831$320 [47:32] } : \$67 ;
+  assign \$69  = $signed(node[79:64]) + $signed(\$68 );
+  assign \$70  = \$54  ? \$62  : { \$69 [17], \$69  };
+  assign \$71  = \$38  ? \$46  : \$70 ;
   always @(posedge clk)
-    initialised <= \$75 ;
+    initialised <= \$72 ;
   always @(posedge clk)
-    fsm_state <= \$76 ;
+    fsm_state <= \$73 ;
   always @(posedge clk)
-    \done$28  <= \$77 ;
+    done <= \$74 ;
   always @(posedge clk)
-    x0 <= \$78 ;
+    x0 <= \$75 ;
   always @(posedge clk)
-    dth <= \$79 ;
+    dth <= \$76 ;
   always @(posedge clk)
-    psi <= \$80 ;
+    psi <= \$77 ;
   always @(posedge clk)
-    \new  <= \$81 ;
+    \new  <= \$78 ;
   assign \$1  = ~ init;
   assign \$2  = initialised & \$1 ;
   assign \$3  = start & initialised;
   assign \$4  = sample[16:0] - node[16:0];
   assign \$5  = sample[48:32] - node[48:32];
-  assign \$6  = ~ \start$13 ;
-  assign \$7  = done & \$6 ;
-  assign \$8  = $signed({ 1'h0, node[17:0] }) + $signed(x_out);
-  assign \$9  = $signed({ 1'h0, node[49:32] }) + $signed(y_out);
+  assign \$6  = sample[16:0] - node[16:0];
+  assign \$7  = sample[48:32] - node[48:32];
+  assign \$8  = $signed({ 1'h0, node[17:0] }) + $signed(port__resp__payload[35:16]);
+  assign \$9  = $signed({ 1'h0, node[49:32] }) + $signed(port__resp__payload[55:36]);
   assign \$10  = ! fsm_state;
   assign \$11  = fsm_state == 1'h1;
   assign \$12  = fsm_state == 2'h2;
   assign \$13  = fsm_state == 2'h3;
   assign \$14  = fsm_state == 3'h4;
   assign \$15  = fsm_state == 3'h5;
-  assign \$16  = start & initialised;
+  assign \$16  = fsm_state == 3'h6;
+  assign \$17  = start & initialised;
+  assign \$18  = { \$80 , \$79  } + 10'h200;
   \rrt_axi.system.core0.ext.cordic  cordic (
-    .angle(angle),
     .clk(clk),
-    .done(done),
-    .mode(mode),
+    .port__req__payload(port__req__payload),
+    .port__req__ready(port__req__ready),
+    .port__req__valid(port__req__valid),
+    .port__resp__payload(port__resp__payload),
+    .port__resp__valid(port__resp__valid),
     .rst(rst),
-    .\soft (\soft ),
-    .start(\start$13 ),
-    .theta_in(theta_in),
-    .x0_in(x0_in),
-    .x_in(x_in),
-    .x_out(x_out),
-    .y_in(y_in),
-    .y_out(y_out)
+    .\soft (\soft )
   );
   \rrt_axi.system.core0.ext.pre  pre (
-    .a(\$82 ),
-    .\a$11 (\port$6812$320 [13:0]),
+    .a(\$79 ),
+    .\a$11 (\port$6831$320 [13:0]),
     .clk(clk),
-    .done(\done$29 ),
-    .\port$7278$0 (\$83 ),
+    .done(\done$27 ),
+    .\port$7300$0 (\$80 ),
     .rst(rst),
     .\soft (\soft ),
     .start(\start$8 )
@@ -11689,94 +11921,74 @@ module \rrt_axi.system.core0.ext (rst, \soft , \port$6812$320 , init, start, sam
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$5 ) begin end
-    \start$13  = 1'h0;
+    port__req__valid = 1'h0;
     casez (fsm_state)
       3'h0:
           if (init) begin
           end else if (\$3 ) begin
-            \start$13  = 1'h1;
+            port__req__valid = 1'h1;
           end
-      3'h1:
-          /* empty */;
       3'h2:
+          port__req__valid = 1'h1;
+      3'h1:
           /* empty */;
       3'h3:
           /* empty */;
       3'h4:
-          \start$13  = 1'h1;
+          /* empty */;
+      3'h5:
+          port__req__valid = 1'h1;
     endcase
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$5 ) begin end
-    mode = 1'h0;
+    port__req__payload = 44'h00000000000;
     casez (fsm_state)
       3'h0:
           if (init) begin
           end else if (\$3 ) begin
-            mode = 1'h0;
+            port__req__payload[0] = 1'h0;
+            port__req__payload[26:1] = { d_x[16], d_x[16], d_x[16], d_x[16], d_x[16], d_x[16], d_x[16], d_x[16], d_x[16], d_x };
+            port__req__payload[43:27] = d_y;
           end
-      3'h1:
-          /* empty */;
       3'h2:
+        begin
+          port__req__payload[0] = 1'h0;
+          port__req__payload[26:1] = { \d_x$15 [16], \d_x$15 [16], \d_x$15 [16], \d_x$15 [16], \d_x$15 [16], \d_x$15 [16], \d_x$15 [16], \d_x$15 [16], \d_x$15 [16], \d_x$15  };
+          port__req__payload[43:27] = \d_y$16 ;
+        end
+      3'h1:
           /* empty */;
       3'h3:
           /* empty */;
       3'h4:
-          mode = 1'h1;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$5 ) begin end
-    x_in = 17'h00000;
-    casez (fsm_state)
-      3'h0:
-          if (init) begin
-          end else if (\$3 ) begin
-            x_in = d_x;
-          end
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$5 ) begin end
-    y_in = 17'h00000;
-    casez (fsm_state)
-      3'h0:
-          if (init) begin
-          end else if (\$3 ) begin
-            y_in = d_y;
-          end
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$5 ) begin end
-    x0_in = 29'h00000000;
-    casez (fsm_state)
-      3'h0:
           /* empty */;
-      3'h1:
+      3'h5:
+        begin
+          port__req__payload[0] = 1'h1;
+          port__req__payload[26:1] = x0;
+          port__req__payload[43:27] = { psi[15], psi };
+        end
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$5 ) begin end
+    \d_x$15  = 17'h00000;
+    casez (fsm_state)
+      3'h0:
           /* empty */;
       3'h2:
-          /* empty */;
-      3'h3:
-          /* empty */;
-      3'h4:
-          x0_in = x0;
+          \d_x$15  = \$6 [16:0];
     endcase
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$5 ) begin end
-    theta_in = 16'h0000;
+    \d_y$16  = 17'h00000;
     casez (fsm_state)
       3'h0:
           /* empty */;
-      3'h1:
-          /* empty */;
       3'h2:
-          /* empty */;
-      3'h3:
-          /* empty */;
-      3'h4:
-          theta_in = psi;
+          \d_y$16  = \$7 [16:0];
     endcase
   end
   always @* begin
@@ -11785,16 +11997,18 @@ module \rrt_axi.system.core0.ext (rst, \soft , \port$6812$320 , init, start, sam
     casez (fsm_state)
       3'h0:
           /* empty */;
-      3'h1:
-          /* empty */;
       3'h2:
+          /* empty */;
+      3'h1:
           /* empty */;
       3'h3:
           /* empty */;
       3'h4:
           /* empty */;
       3'h5:
-          if (\$7 ) begin
+          /* empty */;
+      3'h6:
+          if (port__resp__valid) begin
             new_x = \$8 [17:0];
           end
     endcase
@@ -11805,210 +12019,332 @@ module \rrt_axi.system.core0.ext (rst, \soft , \port$6812$320 , init, start, sam
     casez (fsm_state)
       3'h0:
           /* empty */;
-      3'h1:
-          /* empty */;
       3'h2:
+          /* empty */;
+      3'h1:
           /* empty */;
       3'h3:
           /* empty */;
       3'h4:
           /* empty */;
       3'h5:
-          if (\$7 ) begin
+          /* empty */;
+      3'h6:
+          if (port__resp__valid) begin
             new_y = \$9 [17:0];
           end
     endcase
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$5 ) begin end
-    \$75  = initialised;
+    \$72  = initialised;
     casez (fsm_state)
       3'h0:
           if (init) begin
-            \$75  = 1'h0;
+            \$72  = 1'h0;
           end
+      3'h2:
+          /* empty */;
       3'h1:
-          if (\done$29 ) begin
-            \$75  = 1'h1;
+          if (\done$27 ) begin
+            \$72  = 1'h1;
           end
     endcase
     if (\soft ) begin
-      \$75  = 1'h0;
+      \$72  = 1'h0;
     end
     if (rst) begin
-      \$75  = 1'h0;
+      \$72  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$5 ) begin end
-    \$76  = fsm_state;
+    \$73  = fsm_state;
     casez (fsm_state)
       3'h0:
           if (init) begin
-            \$76  = 3'h1;
-          end else if (\$16 ) begin
-            \$76  = 3'h2;
-          end
-      3'h1:
-          if (\done$29 ) begin
-            \$76  = 3'h0;
+            \$73  = 3'h1;
+          end else if (\$17 ) begin
+            \$73  = 3'h2;
+            if (port__req__ready) begin
+              \$73  = 3'h3;
+            end
           end
       3'h2:
-          if (\$20 ) begin
-            \$76  = 3'h3;
+          if (port__req__ready) begin
+            \$73  = 3'h3;
+          end
+      3'h1:
+          if (\done$27 ) begin
+            \$73  = 3'h0;
           end
       3'h3:
-          \$76  = 3'h4;
+          if (port__resp__valid) begin
+            \$73  = 3'h4;
+          end
       3'h4:
-          \$76  = 3'h5;
+          \$73  = 3'h5;
       3'h5:
-          if (\$74 ) begin
-            \$76  = 3'h0;
+          if (port__req__ready) begin
+            \$73  = 3'h6;
+          end
+      3'h6:
+          if (port__resp__valid) begin
+            \$73  = 3'h0;
           end
     endcase
     if (\soft ) begin
-      \$76  = 3'h0;
+      \$73  = 3'h0;
     end
     if (rst) begin
-      \$76  = 3'h0;
+      \$73  = 3'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$5 ) begin end
-    \$77  = \done$28 ;
+    \$74  = done;
     casez (fsm_state)
       3'h0:
           if (init) begin
-          end else if (\$16 ) begin
-            \$77  = 1'h0;
+          end else if (\$17 ) begin
+            \$74  = 1'h0;
           end
-      3'h1:
-          /* empty */;
       3'h2:
           /* empty */;
-      3'h3:
-          /* empty */;
-      3'h4:
-          /* empty */;
-      3'h5:
-          if (\$74 ) begin
-            \$77  = 1'h1;
-          end
-    endcase
-    if (\soft ) begin
-      \$77  = 1'h0;
-    end
-    if (rst) begin
-      \$77  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$5 ) begin end
-    \$78  = x0;
-    casez (fsm_state)
-      3'h0:
-          /* empty */;
       3'h1:
-          if (\done$29 ) begin
-            \$78  = \$18 [28:0];
-          end
-    endcase
-    if (\soft ) begin
-      \$78  = 29'h00000000;
-    end
-    if (rst) begin
-      \$78  = 29'h00000000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$5 ) begin end
-    \$79  = dth;
-    casez (fsm_state)
-      3'h0:
-          /* empty */;
-      3'h1:
-          /* empty */;
-      3'h2:
-          if (\$20 ) begin
-            \$79  = \$31 [15:0];
-          end
-    endcase
-    if (\soft ) begin
-      \$79  = 16'h0000;
-    end
-    if (rst) begin
-      \$79  = 16'h0000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$5 ) begin end
-    \$80  = psi;
-    casez (fsm_state)
-      3'h0:
-          /* empty */;
-      3'h1:
-          /* empty */;
-      3'h2:
-          /* empty */;
-      3'h3:
-          \$80  = \$72 [15:0];
-    endcase
-    if (\soft ) begin
-      \$80  = 16'h0000;
-    end
-    if (rst) begin
-      \$80  = 16'h0000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$5 ) begin end
-    \$81  = \new ;
-    casez (fsm_state)
-      3'h0:
-          /* empty */;
-      3'h1:
-          /* empty */;
-      3'h2:
           /* empty */;
       3'h3:
           /* empty */;
       3'h4:
           /* empty */;
       3'h5:
-          if (\$74 ) begin
-            \$81 [31:0] = { new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x };
-            \$81 [63:32] = { new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y };
-            \$81 [79:64] = psi;
+          /* empty */;
+      3'h6:
+          if (port__resp__valid) begin
+            \$74  = 1'h1;
           end
     endcase
     if (\soft ) begin
-      \$81  = 80'h00000000000000000000;
+      \$74  = 1'h0;
     end
     if (rst) begin
-      \$81  = 80'h00000000000000000000;
+      \$74  = 1'h0;
     end
   end
-  assign a = \port$6812$320 [13:0];
-  assign step = \port$6812$320 [31:0];
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$5 ) begin end
+    \$75  = x0;
+    casez (fsm_state)
+      3'h0:
+          /* empty */;
+      3'h2:
+          /* empty */;
+      3'h1:
+          if (\done$27 ) begin
+            \$75  = \$19 [25:0];
+          end
+    endcase
+    if (\soft ) begin
+      \$75  = 26'h0000000;
+    end
+    if (rst) begin
+      \$75  = 26'h0000000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$5 ) begin end
+    \$76  = dth;
+    casez (fsm_state)
+      3'h0:
+          /* empty */;
+      3'h2:
+          /* empty */;
+      3'h1:
+          /* empty */;
+      3'h3:
+          if (port__resp__valid) begin
+            \$76  = \$30 [15:0];
+          end
+    endcase
+    if (\soft ) begin
+      \$76  = 16'h0000;
+    end
+    if (rst) begin
+      \$76  = 16'h0000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$5 ) begin end
+    \$77  = psi;
+    casez (fsm_state)
+      3'h0:
+          /* empty */;
+      3'h2:
+          /* empty */;
+      3'h1:
+          /* empty */;
+      3'h3:
+          /* empty */;
+      3'h4:
+          \$77  = \$71 [15:0];
+    endcase
+    if (\soft ) begin
+      \$77  = 16'h0000;
+    end
+    if (rst) begin
+      \$77  = 16'h0000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$5 ) begin end
+    \$78  = \new ;
+    casez (fsm_state)
+      3'h0:
+          /* empty */;
+      3'h2:
+          /* empty */;
+      3'h1:
+          /* empty */;
+      3'h3:
+          /* empty */;
+      3'h4:
+          /* empty */;
+      3'h5:
+          /* empty */;
+      3'h6:
+          if (port__resp__valid) begin
+            \$78 [31:0] = { new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x };
+            \$78 [63:32] = { new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y };
+            \$78 [79:64] = psi;
+          end
+    endcase
+    if (\soft ) begin
+      \$78  = 80'h00000000000000000000;
+    end
+    if (rst) begin
+      \$78  = 80'h00000000000000000000;
+    end
+  end
+  assign a = \port$6831$320 [13:0];
+  assign step = \port$6831$320 [31:0];
   assign b = 17'h136ea;
-  assign p = { \$83 , \$82  };
-  assign max_turn = \port$6812$320 [47:32];
+  assign p = { \$80 , \$79  };
+  assign max_turn = \port$6831$320 [47:32];
   assign \sample[0]  = sample[31:0];
   assign \sample[1]  = sample[63:32];
   assign \node.x  = node[31:0];
   assign \node.y  = node[63:32];
   assign \node.theta  = node[79:64];
+  assign \port__req__payload.mode  = port__req__payload[0];
+  assign \port__req__payload.a  = port__req__payload[26:1];
+  assign \port__req__payload.b  = port__req__payload[43:27];
+  assign \port__resp__payload.angle  = port__resp__payload[15:0];
+  assign \port__resp__payload.x  = port__resp__payload[35:16];
+  assign \port__resp__payload.y  = port__resp__payload[55:36];
   assign \new.x  = \new [31:0];
   assign \new.y  = \new [63:32];
   assign \new.theta  = \new [79:64];
-  assign \$18  = { 7'h00, \$17 [31:7] };
+  assign \$19  = { 10'h000, \$18 [31:10] };
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core0.ext.cordic (rst, angle, x_out, y_out, \soft , start, mode, x_in, y_in, x0_in, theta_in, done, clk);
+module \rrt_axi.system.core0.ext.cordic (rst, port__req__ready, port__resp__valid, \soft , port__req__valid, port__req__payload, port__resp__payload, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$6  = 0;
   input rst;
   wire rst;
+  output port__req__ready;
+  wire port__req__ready;
+  output port__resp__valid;
+  wire port__resp__valid;
+  input \soft ;
+  wire \soft ;
+  input port__req__valid;
+  wire port__req__valid;
+  input [43:0] port__req__payload;
+  wire [43:0] port__req__payload;
+  output [55:0] port__resp__payload;
+  wire [55:0] port__resp__payload;
+  input clk;
+  wire clk;
+  wire \$1 ;
+  wire \$2 ;
+  reg \$3 ;
+  wire signed [15:0] angle;
+  wire busy;
+  wire done;
+  wire mode;
+  reg pending = 1'h0;
+  wire signed [25:0] \port__req__payload.a ;
+  wire signed [16:0] \port__req__payload.b ;
+  wire \port__req__payload.mode ;
+  wire signed [15:0] \port__resp__payload.angle ;
+  wire signed [19:0] \port__resp__payload.x ;
+  wire signed [19:0] \port__resp__payload.y ;
+  wire start;
+  wire signed [15:0] theta_in;
+  wire signed [25:0] x0_in;
+  wire signed [16:0] x_in;
+  wire signed [19:0] x_out;
+  wire signed [16:0] y_in;
+  wire signed [19:0] y_out;
+  always @(posedge clk)
+    pending <= \$3 ;
+  assign \$1  = ~ busy;
+  assign \$2  = ~ pending;
+  assign port__req__ready = \$1  & \$2 ;
+  assign start = port__req__valid & port__req__ready;
+  assign port__resp__valid = pending & done;
+  \rrt_axi.system.core0.ext.cordic.unit  unit (
+    .angle(angle),
+    .busy(busy),
+    .clk(clk),
+    .done(done),
+    .\port$7247$0 (port__req__payload),
+    .rst(rst),
+    .\soft (\soft ),
+    .start(start),
+    .x_out(x_out),
+    .y_out(y_out)
+  );
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$6 ) begin end
+    \$3  = pending;
+    if (port__resp__valid) begin
+      \$3  = 1'h0;
+    end
+    if (start) begin
+      \$3  = 1'h1;
+    end
+    if (\soft ) begin
+      \$3  = 1'h0;
+    end
+    if (rst) begin
+      \$3  = 1'h0;
+    end
+  end
+  assign mode = port__req__payload[0];
+  assign x_in = port__req__payload[17:1];
+  assign y_in = port__req__payload[43:27];
+  assign x0_in = port__req__payload[26:1];
+  assign theta_in = port__req__payload[42:27];
+  assign \port__req__payload.mode  = port__req__payload[0];
+  assign \port__req__payload.a  = port__req__payload[26:1];
+  assign \port__req__payload.b  = port__req__payload[43:27];
+  assign \port__resp__payload.angle  = port__resp__payload[15:0];
+  assign \port__resp__payload.x  = port__resp__payload[35:16];
+  assign \port__resp__payload.y  = port__resp__payload[55:36];
+  assign port__resp__payload[55:36] = y_out;
+  assign port__resp__payload[35:16] = x_out;
+  assign port__resp__payload[15:0] = angle;
+endmodule
+
+(* generator = "Amaranth" *)
+module \rrt_axi.system.core0.ext.cordic.unit (rst, start, angle, x_out, y_out, \soft , \port$7247$0 , busy, done, clk);
+  reg \$auto$verilog_backend.cc:2542:dump_module$7  = 0;
+  input rst;
+  wire rst;
+  input start;
+  wire start;
   output signed [15:0] angle;
   wire signed [15:0] angle;
   output signed [19:0] x_out;
@@ -12017,29 +12353,21 @@ module \rrt_axi.system.core0.ext.cordic (rst, angle, x_out, y_out, \soft , start
   wire signed [19:0] y_out;
   input \soft ;
   wire \soft ;
-  input start;
-  wire start;
-  input mode;
-  wire mode;
-  input signed [16:0] x_in;
-  wire signed [16:0] x_in;
-  input signed [16:0] y_in;
-  wire signed [16:0] y_in;
-  input signed [28:0] x0_in;
-  wire signed [28:0] x0_in;
-  input signed [15:0] theta_in;
-  wire signed [15:0] theta_in;
+  input [43:0] \port$7247$0 ;
+  wire [43:0] \port$7247$0 ;
+  output busy;
+  reg busy;
   output done;
   reg done = 1'h0;
   input clk;
   wire clk;
   wire \$1 ;
-  wire [32:0] \$10 ;
+  wire [26:0] \$10 ;
   wire \$100 ;
   wire \$101 ;
-  wire [28:0] \$102 ;
-  wire [27:0] \$103 ;
-  wire [27:0] \$104 ;
+  wire [25:0] \$102 ;
+  wire [24:0] \$103 ;
+  wire [24:0] \$104 ;
   wire \$105 ;
   wire [18:0] \$106 ;
   wire \$107 ;
@@ -12047,165 +12375,169 @@ module \rrt_axi.system.core0.ext.cordic (rst, angle, x_out, y_out, \soft , start
   wire [18:0] \$109 ;
   wire \$11 ;
   wire [18:0] \$110 ;
-  wire [29:0] \$111 ;
-  wire [29:0] \$112 ;
-  wire [29:0] \$113 ;
-  wire [29:0] \$114 ;
+  wire [26:0] \$111 ;
+  wire [26:0] \$112 ;
+  wire [26:0] \$113 ;
+  wire [26:0] \$114 ;
   wire \$115 ;
   wire \$116 ;
   wire \$117 ;
   wire \$118 ;
   wire [17:0] \$119 ;
-  wire [31:0] \$12 ;
+  wire [23:0] \$12 ;
   wire [17:0] \$120 ;
-  wire [32:0] \$121 ;
+  wire [24:0] \$121 ;
   wire \$122 ;
   wire \$123 ;
-  wire [27:0] \$124 ;
-  wire [27:0] \$125 ;
-  wire [27:0] \$126 ;
-  wire [30:0] \$127 ;
+  wire [24:0] \$124 ;
+  wire [24:0] \$125 ;
+  wire [24:0] \$126 ;
+  wire [22:0] \$127 ;
   wire \$128 ;
-  wire [27:0] \$129 ;
-  wire [31:0] \$13 ;
+  wire [24:0] \$129 ;
+  wire [25:0] \$13 ;
   wire \$130 ;
-  wire [26:0] \$131 ;
-  wire [27:0] \$132 ;
-  wire [31:0] \$133 ;
-  wire [5:0] \$134 ;
+  wire [23:0] \$131 ;
+  wire [24:0] \$132 ;
+  wire [25:0] \$133 ;
+  wire [4:0] \$134 ;
   wire \$135 ;
   reg \$136 ;
-  reg [4:0] \$137 ;
+  reg [3:0] \$137 ;
   reg \$138 ;
-  reg [28:0] \$139 ;
-  wire [32:0] \$14 ;
-  reg [28:0] \$140 ;
-  reg [26:0] \$141 ;
+  reg [25:0] \$139 ;
+  wire [26:0] \$14 ;
+  reg [25:0] \$140 ;
+  reg [23:0] \$141 ;
   reg \$142 ;
-  wire [5:0] \$15 ;
-  wire [5:0] \$16 ;
+  wire [4:0] \$15 ;
+  wire [4:0] \$16 ;
   wire \$17 ;
   wire \$18 ;
   wire \$19 ;
   wire \$2 ;
   wire \$20 ;
-  wire [28:0] \$21 ;
-  wire [28:0] \$22 ;
-  wire [29:0] \$23 ;
+  wire [25:0] \$21 ;
+  wire [25:0] \$22 ;
+  wire [26:0] \$23 ;
   wire \$24 ;
   wire \$25 ;
   wire \$26 ;
   wire \$27 ;
   wire \$28 ;
-  wire [30:0] \$29 ;
+  wire [27:0] \$29 ;
   wire \$3 ;
   wire \$30 ;
   wire \$31 ;
   wire \$32 ;
   wire \$33 ;
-  wire [28:0] \$34 ;
-  wire [28:0] \$35 ;
-  wire [29:0] \$36 ;
+  wire [25:0] \$34 ;
+  wire [25:0] \$35 ;
+  wire [26:0] \$36 ;
   wire \$37 ;
   wire \$38 ;
   wire \$39 ;
   wire \$4 ;
   wire \$40 ;
-  wire [30:0] \$41 ;
+  wire [27:0] \$41 ;
   wire \$42 ;
   wire \$43 ;
   wire \$44 ;
   wire \$45 ;
-  wire [5:0] \$46 ;
-  reg [26:0] \$47 ;
-  wire [5:0] \$48 ;
-  reg [26:0] \$49 ;
+  wire [4:0] \$46 ;
+  reg [23:0] \$47 ;
+  wire [4:0] \$48 ;
+  reg [23:0] \$49 ;
   wire \$5 ;
-  wire [26:0] \$50 ;
-  wire [26:0] \$51 ;
-  wire [27:0] \$52 ;
+  wire [23:0] \$50 ;
+  wire [23:0] \$51 ;
+  wire [24:0] \$52 ;
   wire \$53 ;
   wire \$54 ;
   wire \$55 ;
   wire \$56 ;
   wire \$57 ;
-  wire [28:0] \$58 ;
-  wire [5:0] \$59 ;
+  wire [25:0] \$58 ;
+  wire [4:0] \$59 ;
   wire \$6 ;
-  wire [5:0] \$60 ;
+  wire [4:0] \$60 ;
   wire \$61 ;
   wire \$62 ;
   wire \$63 ;
   wire \$64 ;
-  wire [28:0] \$65 ;
-  wire [28:0] \$66 ;
-  wire [29:0] \$67 ;
+  wire [25:0] \$65 ;
+  wire [25:0] \$66 ;
+  wire [26:0] \$67 ;
   wire \$68 ;
   wire \$69 ;
   wire \$7 ;
   wire \$70 ;
   wire \$71 ;
   wire \$72 ;
-  wire [30:0] \$73 ;
+  wire [27:0] \$73 ;
   wire \$74 ;
   wire \$75 ;
   wire \$76 ;
   wire \$77 ;
-  wire [28:0] \$78 ;
-  wire [28:0] \$79 ;
-  wire [31:0] \$8 ;
-  wire [29:0] \$80 ;
+  wire [25:0] \$78 ;
+  wire [25:0] \$79 ;
+  wire [23:0] \$8 ;
+  wire [26:0] \$80 ;
   wire \$81 ;
   wire \$82 ;
   wire \$83 ;
   wire \$84 ;
-  wire [30:0] \$85 ;
+  wire [27:0] \$85 ;
   wire \$86 ;
   wire \$87 ;
   wire \$88 ;
   wire \$89 ;
-  wire [31:0] \$9 ;
-  wire [5:0] \$90 ;
-  reg [26:0] \$91 ;
-  wire [5:0] \$92 ;
-  reg [26:0] \$93 ;
-  wire [26:0] \$94 ;
-  wire [26:0] \$95 ;
-  wire [27:0] \$96 ;
+  wire [25:0] \$9 ;
+  wire [4:0] \$90 ;
+  reg [23:0] \$91 ;
+  wire [4:0] \$92 ;
+  reg [23:0] \$93 ;
+  wire [23:0] \$94 ;
+  wire [23:0] \$95 ;
+  wire [24:0] \$96 ;
   wire \$97 ;
   wire \$98 ;
   wire \$99 ;
   wire signed [17:0] ang;
-  reg busy;
   reg fsm_state = 1'h0;
-  reg [4:0] it = 5'h00;
+  reg [3:0] it = 4'h0;
+  wire mode;
   reg \mode$11  = 1'h0;
-  reg signed [28:0] x = 29'h00000000;
-  wire signed [28:0] x0;
-  wire signed [28:0] x1;
-  wire signed [28:0] x_load;
-  wire signed [28:0] xsh0;
-  wire signed [28:0] xsh1;
-  reg signed [28:0] y = 29'h00000000;
-  wire signed [28:0] y0;
-  wire signed [28:0] y1;
-  wire signed [28:0] ysh0;
-  wire signed [28:0] ysh1;
-  reg signed [26:0] z = 27'h0000000;
-  wire signed [26:0] z0;
-  wire signed [26:0] z1;
-  assign \$1  = ! mode;
-  assign \$2  = $signed(x_in) < $signed(1'h0);
-  assign \$3  = $signed(theta_in) > $signed(15'h3244);
-  assign \$4  = $signed(theta_in) < $signed(15'h4dbc);
+  wire signed [15:0] theta_in;
+  reg signed [25:0] x = 26'h0000000;
+  wire signed [25:0] x0;
+  wire signed [25:0] x0_in;
+  wire signed [25:0] x1;
+  wire signed [16:0] x_in;
+  wire signed [25:0] x_load;
+  wire signed [25:0] xsh0;
+  wire signed [25:0] xsh1;
+  reg signed [25:0] y = 26'h0000000;
+  wire signed [25:0] y0;
+  wire signed [25:0] y1;
+  wire signed [16:0] y_in;
+  wire signed [25:0] ysh0;
+  wire signed [25:0] ysh1;
+  reg signed [23:0] z = 24'h000000;
+  wire signed [23:0] z0;
+  wire signed [23:0] z1;
+  assign \$1  = ! \port$7247$0 [0];
+  assign \$2  = $signed(\port$7247$0 [17:1]) < $signed(1'h0);
+  assign \$3  = $signed(\port$7247$0 [42:27]) > $signed(15'h3244);
+  assign \$4  = $signed(\port$7247$0 [42:27]) < $signed(15'h4dbc);
   assign \$5  = \$3  | \$4 ;
-  assign \$6  = mode ? \$5  : \$2 ;
-  assign \$7  = ! mode;
-  assign \$9  = mode ? { x0_in[28], x0_in[28], x0_in[28], x0_in } : \$8 ;
+  assign \$6  = \port$7247$0 [0] ? \$5  : \$2 ;
+  assign \$7  = ! \port$7247$0 [0];
+  assign \$9  = \port$7247$0 [0] ? \port$7247$0 [26:1] : { \$8 [23], \$8 [23], \$8  };
   assign \$10  = - $signed(\$9 );
-  assign \$11  = ! mode;
-  assign \$13  = mode ? { x0_in[28], x0_in[28], x0_in[28], x0_in } : \$12 ;
-  assign \$14  = \$6  ? \$10  : { \$13 [31], \$13  };
+  assign \$11  = ! \port$7247$0 [0];
+  assign \$13  = \port$7247$0 [0] ? \port$7247$0 [26:1] : { \$12 [23], \$12 [23], \$12  };
+  assign \$14  = \$6  ? \$10  : { \$13 [25], \$13  };
   assign \$15  = it + 1'h0;
   assign ysh0 = $signed(y) >>> \$15 ;
   assign \$16  = it + 1'h0;
@@ -12251,74 +12583,74 @@ module \rrt_axi.system.core0.ext.cordic (rst, angle, x_out, y_out, \soft , start
   assign \$57  = ~ \$56 ;
   assign \$58  = $signed(\$52 ) + $signed({ 1'h0, \$57  });
   assign \$59  = it + 1'h1;
-  assign ysh1 = $signed(\$41 [28:0]) >>> \$59 ;
+  assign ysh1 = $signed(\$41 [25:0]) >>> \$59 ;
   assign \$60  = it + 1'h1;
-  assign xsh1 = $signed(\$29 [28:0]) >>> \$60 ;
+  assign xsh1 = $signed(\$29 [25:0]) >>> \$60 ;
   assign \$61  = ! \mode$11 ;
-  assign \$62  = $signed(\$41 [28:0]) >= $signed(1'h0);
-  assign \$63  = $signed(\$58 [26:0]) < $signed(1'h0);
+  assign \$62  = $signed(\$41 [25:0]) >= $signed(1'h0);
+  assign \$63  = $signed(\$58 [23:0]) < $signed(1'h0);
   assign \$64  = \mode$11  ? \$63  : \$62 ;
   assign \$65  = ~ ysh1;
   assign \$66  = \$64  ? ysh1 : \$65 ;
-  assign \$67  = $signed(\$29 [28:0]) + $signed(\$66 );
+  assign \$67  = $signed(\$29 [25:0]) + $signed(\$66 );
   assign \$68  = ! \mode$11 ;
-  assign \$69  = $signed(\$41 [28:0]) >= $signed(1'h0);
-  assign \$70  = $signed(\$58 [26:0]) < $signed(1'h0);
+  assign \$69  = $signed(\$41 [25:0]) >= $signed(1'h0);
+  assign \$70  = $signed(\$58 [23:0]) < $signed(1'h0);
   assign \$71  = \mode$11  ? \$70  : \$69 ;
   assign \$72  = ~ \$71 ;
   assign \$73  = $signed(\$67 ) + $signed({ 1'h0, \$72  });
   assign \$74  = ! \mode$11 ;
-  assign \$75  = $signed(\$41 [28:0]) >= $signed(1'h0);
-  assign \$76  = $signed(\$58 [26:0]) < $signed(1'h0);
+  assign \$75  = $signed(\$41 [25:0]) >= $signed(1'h0);
+  assign \$76  = $signed(\$58 [23:0]) < $signed(1'h0);
   assign \$77  = \mode$11  ? \$76  : \$75 ;
   assign \$78  = ~ xsh1;
   assign \$79  = \$77  ? \$78  : xsh1;
-  assign \$80  = $signed(\$41 [28:0]) + $signed(\$79 );
+  assign \$80  = $signed(\$41 [25:0]) + $signed(\$79 );
   assign \$81  = ! \mode$11 ;
-  assign \$82  = $signed(\$41 [28:0]) >= $signed(1'h0);
-  assign \$83  = $signed(\$58 [26:0]) < $signed(1'h0);
+  assign \$82  = $signed(\$41 [25:0]) >= $signed(1'h0);
+  assign \$83  = $signed(\$58 [23:0]) < $signed(1'h0);
   assign \$84  = \mode$11  ? \$83  : \$82 ;
   assign \$85  = $signed(\$80 ) + $signed({ 1'h0, \$84  });
   assign \$86  = ! \mode$11 ;
-  assign \$87  = $signed(\$41 [28:0]) >= $signed(1'h0);
-  assign \$88  = $signed(\$58 [26:0]) < $signed(1'h0);
+  assign \$87  = $signed(\$41 [25:0]) >= $signed(1'h0);
+  assign \$88  = $signed(\$58 [23:0]) < $signed(1'h0);
   assign \$89  = \mode$11  ? \$88  : \$87 ;
   assign \$90  = it + 1'h1;
   assign \$92  = it + 1'h1;
   assign \$94  = ~ \$93 ;
   assign \$95  = \$89  ? \$91  : \$94 ;
-  assign \$96  = $signed(\$58 [26:0]) + $signed(\$95 );
+  assign \$96  = $signed(\$58 [23:0]) + $signed(\$95 );
   assign \$97  = ! \mode$11 ;
-  assign \$98  = $signed(\$41 [28:0]) >= $signed(1'h0);
-  assign \$99  = $signed(\$58 [26:0]) < $signed(1'h0);
+  assign \$98  = $signed(\$41 [25:0]) >= $signed(1'h0);
+  assign \$99  = $signed(\$58 [23:0]) < $signed(1'h0);
   assign \$100  = \mode$11  ? \$99  : \$98 ;
   assign \$101  = ~ \$100 ;
   assign \$102  = $signed(\$96 ) + $signed({ 1'h0, \$101  });
-  assign \$103  = $signed(z) + $signed(11'h200);
+  assign \$103  = $signed(z) + $signed(8'h40);
   assign \$105  = $signed(\$104 [17:0]) > $signed(16'h6488);
   assign \$106  = $signed(\$104 [17:0]) - $signed(17'h0c910);
   assign \$107  = $signed(\$104 [17:0]) < $signed(16'h9b78);
   assign \$108  = $signed(\$104 [17:0]) + $signed(17'h0c910);
   assign \$109  = \$107  ? \$108  : { \$104 [17], \$104 [17:0] };
   assign \$110  = \$105  ? \$106  : \$109 ;
-  assign \$111  = $signed(x) + $signed(11'h200);
-  assign \$113  = $signed(y) + $signed(11'h200);
+  assign \$111  = $signed(x) + $signed(8'h40);
+  assign \$113  = $signed(y) + $signed(8'h40);
   assign \$115  = ! fsm_state;
-  assign \$117  = ! mode;
-  assign \$118  = $signed(x_in) < $signed(1'h0);
-  assign \$119  = - $signed(y_in);
-  assign \$120  = \$118  ? \$119  : { y_in[16], y_in };
-  assign \$122  = $signed(x_in) < $signed(1'h0);
-  assign \$123  = $signed(y_in) >= $signed(1'h0);
-  assign \$125  = \$123  ? 28'h1921fb5 : 28'he6de04b;
-  assign \$126  = \$122  ? \$125  : 28'h0000000;
-  assign \$128  = $signed(theta_in) > $signed(15'h3244);
-  assign \$130  = $signed(theta_in) < $signed(15'h4dbc);
-  assign \$131  = \$130  ? 27'h1921fb5 : 27'h0000000;
-  assign \$132  = \$128  ? 28'he6de04b : { \$131 [26], \$131  };
+  assign \$117  = ! \port$7247$0 [0];
+  assign \$118  = $signed(\port$7247$0 [17:1]) < $signed(1'h0);
+  assign \$119  = - $signed(\port$7247$0 [43:27]);
+  assign \$120  = \$118  ? \$119  : { \port$7247$0 [43], \port$7247$0 [43:27] };
+  assign \$122  = $signed(\port$7247$0 [17:1]) < $signed(1'h0);
+  assign \$123  = $signed(\port$7247$0 [43:27]) >= $signed(1'h0);
+  assign \$125  = \$123  ? 25'h03243f7 : 25'h1cdbc09;
+  assign \$126  = \$122  ? \$125  : 25'h0000000;
+  assign \$128  = $signed(\port$7247$0 [42:27]) > $signed(15'h3244);
+  assign \$130  = $signed(\port$7247$0 [42:27]) < $signed(15'h4dbc);
+  assign \$131  = \$130  ? 24'h3243f7 : 24'h000000;
+  assign \$132  = \$128  ? 25'h1cdbc09 : { \$131 [23], \$131  };
   assign \$133  = $signed(\$127 ) + $signed(\$132 );
   assign \$134  = it + 2'h2;
-  assign \$135  = it == 4'he;
+  assign \$135  = it == 4'ha;
   always @(posedge clk)
     \mode$11  <= \$136 ;
   always @(posedge clk)
@@ -12334,159 +12666,127 @@ module \rrt_axi.system.core0.ext.cordic (rst, angle, x_out, y_out, \soft , start
   always @(posedge clk)
     fsm_state <= \$142 ;
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$6 ) begin end
-    \$47  = 27'h0000000;
+    if (\$auto$verilog_backend.cc:2542:dump_module$7 ) begin end
+    \$47  = 24'h000000;
     casez (\$46 )
-      6'h00:
-          \$47  = 27'h06487ed;
-      6'h01:
-          \$47  = 27'h03b58ce;
-      6'h02:
-          \$47  = 27'h01f5b76;
-      6'h03:
-          \$47  = 27'h00feadd;
-      6'h04:
-          \$47  = 27'h007fd57;
-      6'h05:
-          \$47  = 27'h003ffab;
-      6'h06:
-          \$47  = 27'h001fff5;
-      6'h07:
-          \$47  = 27'h000ffff;
-      6'h08:
-          \$47  = 27'h0008000;
-      6'h09:
-          \$47  = 27'h0004000;
-      6'h0a:
-          \$47  = 27'h0002000;
-      6'h0b:
-          \$47  = 27'h0001000;
-      6'h0c:
-          \$47  = 27'h0000800;
-      6'h0d:
-          \$47  = 27'h0000400;
-      6'h0e:
-          \$47  = 27'h0000200;
-      6'h0f:
-          \$47  = 27'h0000100;
+      5'h00:
+          \$47  = 24'h0c90fe;
+      5'h01:
+          \$47  = 24'h076b1a;
+      5'h02:
+          \$47  = 24'h03eb6f;
+      5'h03:
+          \$47  = 24'h01fd5c;
+      5'h04:
+          \$47  = 24'h00ffab;
+      5'h05:
+          \$47  = 24'h007ff5;
+      5'h06:
+          \$47  = 24'h003fff;
+      5'h07:
+          \$47  = 24'h002000;
+      5'h08:
+          \$47  = 24'h001000;
+      5'h09:
+          \$47  = 24'h000800;
+      5'h0a:
+          \$47  = 24'h000400;
+      5'h0b:
+          \$47  = 24'h000200;
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$6 ) begin end
-    \$49  = 27'h0000000;
+    if (\$auto$verilog_backend.cc:2542:dump_module$7 ) begin end
+    \$49  = 24'h000000;
     casez (\$48 )
-      6'h00:
-          \$49  = 27'h06487ed;
-      6'h01:
-          \$49  = 27'h03b58ce;
-      6'h02:
-          \$49  = 27'h01f5b76;
-      6'h03:
-          \$49  = 27'h00feadd;
-      6'h04:
-          \$49  = 27'h007fd57;
-      6'h05:
-          \$49  = 27'h003ffab;
-      6'h06:
-          \$49  = 27'h001fff5;
-      6'h07:
-          \$49  = 27'h000ffff;
-      6'h08:
-          \$49  = 27'h0008000;
-      6'h09:
-          \$49  = 27'h0004000;
-      6'h0a:
-          \$49  = 27'h0002000;
-      6'h0b:
-          \$49  = 27'h0001000;
-      6'h0c:
-          \$49  = 27'h0000800;
-      6'h0d:
-          \$49  = 27'h0000400;
-      6'h0e:
-          \$49  = 27'h0000200;
-      6'h0f:
-          \$49  = 27'h0000100;
+      5'h00:
+          \$49  = 24'h0c90fe;
+      5'h01:
+          \$49  = 24'h076b1a;
+      5'h02:
+          \$49  = 24'h03eb6f;
+      5'h03:
+          \$49  = 24'h01fd5c;
+      5'h04:
+          \$49  = 24'h00ffab;
+      5'h05:
+          \$49  = 24'h007ff5;
+      5'h06:
+          \$49  = 24'h003fff;
+      5'h07:
+          \$49  = 24'h002000;
+      5'h08:
+          \$49  = 24'h001000;
+      5'h09:
+          \$49  = 24'h000800;
+      5'h0a:
+          \$49  = 24'h000400;
+      5'h0b:
+          \$49  = 24'h000200;
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$6 ) begin end
-    \$91  = 27'h0000000;
+    if (\$auto$verilog_backend.cc:2542:dump_module$7 ) begin end
+    \$91  = 24'h000000;
     casez (\$90 )
-      6'h00:
-          \$91  = 27'h06487ed;
-      6'h01:
-          \$91  = 27'h03b58ce;
-      6'h02:
-          \$91  = 27'h01f5b76;
-      6'h03:
-          \$91  = 27'h00feadd;
-      6'h04:
-          \$91  = 27'h007fd57;
-      6'h05:
-          \$91  = 27'h003ffab;
-      6'h06:
-          \$91  = 27'h001fff5;
-      6'h07:
-          \$91  = 27'h000ffff;
-      6'h08:
-          \$91  = 27'h0008000;
-      6'h09:
-          \$91  = 27'h0004000;
-      6'h0a:
-          \$91  = 27'h0002000;
-      6'h0b:
-          \$91  = 27'h0001000;
-      6'h0c:
-          \$91  = 27'h0000800;
-      6'h0d:
-          \$91  = 27'h0000400;
-      6'h0e:
-          \$91  = 27'h0000200;
-      6'h0f:
-          \$91  = 27'h0000100;
+      5'h00:
+          \$91  = 24'h0c90fe;
+      5'h01:
+          \$91  = 24'h076b1a;
+      5'h02:
+          \$91  = 24'h03eb6f;
+      5'h03:
+          \$91  = 24'h01fd5c;
+      5'h04:
+          \$91  = 24'h00ffab;
+      5'h05:
+          \$91  = 24'h007ff5;
+      5'h06:
+          \$91  = 24'h003fff;
+      5'h07:
+          \$91  = 24'h002000;
+      5'h08:
+          \$91  = 24'h001000;
+      5'h09:
+          \$91  = 24'h000800;
+      5'h0a:
+          \$91  = 24'h000400;
+      5'h0b:
+          \$91  = 24'h000200;
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$6 ) begin end
-    \$93  = 27'h0000000;
+    if (\$auto$verilog_backend.cc:2542:dump_module$7 ) begin end
+    \$93  = 24'h000000;
     casez (\$92 )
-      6'h00:
-          \$93  = 27'h06487ed;
-      6'h01:
-          \$93  = 27'h03b58ce;
-      6'h02:
-          \$93  = 27'h01f5b76;
-      6'h03:
-          \$93  = 27'h00feadd;
-      6'h04:
-          \$93  = 27'h007fd57;
-      6'h05:
-          \$93  = 27'h003ffab;
-      6'h06:
-          \$93  = 27'h001fff5;
-      6'h07:
-          \$93  = 27'h000ffff;
-      6'h08:
-          \$93  = 27'h0008000;
-      6'h09:
-          \$93  = 27'h0004000;
-      6'h0a:
-          \$93  = 27'h0002000;
-      6'h0b:
-          \$93  = 27'h0001000;
-      6'h0c:
-          \$93  = 27'h0000800;
-      6'h0d:
-          \$93  = 27'h0000400;
-      6'h0e:
-          \$93  = 27'h0000200;
-      6'h0f:
-          \$93  = 27'h0000100;
+      5'h00:
+          \$93  = 24'h0c90fe;
+      5'h01:
+          \$93  = 24'h076b1a;
+      5'h02:
+          \$93  = 24'h03eb6f;
+      5'h03:
+          \$93  = 24'h01fd5c;
+      5'h04:
+          \$93  = 24'h00ffab;
+      5'h05:
+          \$93  = 24'h007ff5;
+      5'h06:
+          \$93  = 24'h003fff;
+      5'h07:
+          \$93  = 24'h002000;
+      5'h08:
+          \$93  = 24'h001000;
+      5'h09:
+          \$93  = 24'h000800;
+      5'h0a:
+          \$93  = 24'h000400;
+      5'h0b:
+          \$93  = 24'h000200;
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$6 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$7 ) begin end
     busy = 1'h0;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -12497,12 +12797,12 @@ module \rrt_axi.system.core0.ext.cordic (rst, angle, x_out, y_out, \soft , start
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$6 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$7 ) begin end
     \$136  = \mode$11 ;
     casez (fsm_state)
       1'h0:
           if (start) begin
-            \$136  = mode;
+            \$136  = \port$7247$0 [0];
           end
     endcase
     if (\soft ) begin
@@ -12513,26 +12813,26 @@ module \rrt_axi.system.core0.ext.cordic (rst, angle, x_out, y_out, \soft , start
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$6 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$7 ) begin end
     \$137  = it;
     (* full_case = 1 *)
     casez (fsm_state)
       1'h0:
           if (start) begin
-            \$137  = 5'h00;
+            \$137  = 4'h0;
           end
       1'h1:
-          \$137  = \$134 [4:0];
+          \$137  = \$134 [3:0];
     endcase
     if (\soft ) begin
-      \$137  = 5'h00;
+      \$137  = 4'h0;
     end
     if (rst) begin
-      \$137  = 5'h00;
+      \$137  = 4'h0;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$6 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$7 ) begin end
     \$138  = done;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -12553,26 +12853,26 @@ module \rrt_axi.system.core0.ext.cordic (rst, angle, x_out, y_out, \soft , start
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$6 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$7 ) begin end
     \$139  = x;
     (* full_case = 1 *)
     casez (fsm_state)
       1'h0:
           if (start) begin
-            \$139  = \$14 [28:0];
+            \$139  = \$14 [25:0];
           end
       1'h1:
-          \$139  = \$73 [28:0];
+          \$139  = \$73 [25:0];
     endcase
     if (\soft ) begin
-      \$139  = 29'h00000000;
+      \$139  = 26'h0000000;
     end
     if (rst) begin
-      \$139  = 29'h00000000;
+      \$139  = 26'h0000000;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$6 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$7 ) begin end
     \$140  = y;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -12580,23 +12880,23 @@ module \rrt_axi.system.core0.ext.cordic (rst, angle, x_out, y_out, \soft , start
           if (start) begin
             (* full_case = 1 *)
             if (\$117 ) begin
-              \$140  = \$121 [28:0];
+              \$140  = { \$121 [24], \$121  };
             end else begin
-              \$140  = 29'h00000000;
+              \$140  = 26'h0000000;
             end
           end
       1'h1:
-          \$140  = \$85 [28:0];
+          \$140  = \$85 [25:0];
     endcase
     if (\soft ) begin
-      \$140  = 29'h00000000;
+      \$140  = 26'h0000000;
     end
     if (rst) begin
-      \$140  = 29'h00000000;
+      \$140  = 26'h0000000;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$6 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$7 ) begin end
     \$141  = z;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -12604,23 +12904,23 @@ module \rrt_axi.system.core0.ext.cordic (rst, angle, x_out, y_out, \soft , start
           if (start) begin
             (* full_case = 1 *)
             if (\$117 ) begin
-              \$141  = \$126 [26:0];
+              \$141  = \$126 [23:0];
             end else begin
-              \$141  = \$133 [26:0];
+              \$141  = \$133 [23:0];
             end
           end
       1'h1:
-          \$141  = \$102 [26:0];
+          \$141  = \$102 [23:0];
     endcase
     if (\soft ) begin
-      \$141  = 27'h0000000;
+      \$141  = 24'h000000;
     end
     if (rst) begin
-      \$141  = 27'h0000000;
+      \$141  = 24'h000000;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$6 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$7 ) begin end
     \$142  = fsm_state;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -12640,32 +12940,37 @@ module \rrt_axi.system.core0.ext.cordic (rst, angle, x_out, y_out, \soft , start
       \$142  = 1'h0;
     end
   end
-  assign x_load = \$14 [28:0];
-  assign x0 = \$29 [28:0];
-  assign y0 = \$41 [28:0];
-  assign z0 = \$58 [26:0];
-  assign x1 = \$73 [28:0];
-  assign y1 = \$85 [28:0];
-  assign z1 = \$102 [26:0];
+  assign x_load = \$14 [25:0];
+  assign mode = \port$7247$0 [0];
+  assign theta_in = \port$7247$0 [42:27];
+  assign x_in = \port$7247$0 [17:1];
+  assign x0_in = \port$7247$0 [26:1];
+  assign x0 = \$29 [25:0];
+  assign y0 = \$41 [25:0];
+  assign z0 = \$58 [23:0];
+  assign x1 = \$73 [25:0];
+  assign y1 = \$85 [25:0];
+  assign z1 = \$102 [23:0];
   assign ang = \$104 [17:0];
+  assign y_in = \port$7247$0 [43:27];
   assign angle = \$110 [15:0];
   assign x_out = \$112 [19:0];
   assign y_out = \$114 [19:0];
-  assign \$8  = { x_in[16], x_in[16], x_in[16], x_in[16], x_in[16], x_in, 10'h000 };
-  assign \$12  = { x_in[16], x_in[16], x_in[16], x_in[16], x_in[16], x_in, 10'h000 };
-  assign \$104  = { \$103 [27], \$103 [27], \$103 [27], \$103 [27], \$103 [27], \$103 [27], \$103 [27], \$103 [27], \$103 [27], \$103 [27], \$103 [27:10] };
-  assign \$112  = { \$111 [29], \$111 [29], \$111 [29], \$111 [29], \$111 [29], \$111 [29], \$111 [29], \$111 [29], \$111 [29], \$111 [29], \$111 [29:10] };
-  assign \$114  = { \$113 [29], \$113 [29], \$113 [29], \$113 [29], \$113 [29], \$113 [29], \$113 [29], \$113 [29], \$113 [29], \$113 [29], \$113 [29:10] };
+  assign \$8  = { \port$7247$0 [17:1], 7'h00 };
+  assign \$12  = { \port$7247$0 [17:1], 7'h00 };
+  assign \$104  = { \$103 [24], \$103 [24], \$103 [24], \$103 [24], \$103 [24], \$103 [24], \$103 [24], \$103 [24:7] };
+  assign \$112  = { \$111 [26], \$111 [26], \$111 [26], \$111 [26], \$111 [26], \$111 [26], \$111 [26], \$111 [26:7] };
+  assign \$114  = { \$113 [26], \$113 [26], \$113 [26], \$113 [26], \$113 [26], \$113 [26], \$113 [26], \$113 [26:7] };
   assign \$116  = fsm_state;
-  assign \$121  = { \$120 [17], \$120 [17], \$120 [17], \$120 [17], \$120 [17], \$120 , 10'h000 };
-  assign \$124  = 28'he6de04b;
-  assign \$127  = { theta_in[15], theta_in[15], theta_in[15], theta_in[15], theta_in[15], theta_in, 10'h000 };
-  assign \$129  = 28'he6de04b;
+  assign \$121  = { \$120 , 7'h00 };
+  assign \$124  = 25'h1cdbc09;
+  assign \$127  = { \port$7247$0 [42:27], 7'h00 };
+  assign \$129  = 25'h1cdbc09;
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core0.ext.pre (rst, \soft , \a$11 , start, a, \port$7278$0 , done, clk);
-  reg \$auto$verilog_backend.cc:2542:dump_module$7  = 0;
+module \rrt_axi.system.core0.ext.pre (rst, \soft , \a$11 , start, a, \port$7300$0 , done, clk);
+  reg \$auto$verilog_backend.cc:2542:dump_module$8  = 0;
   input rst;
   wire rst;
   input \soft ;
@@ -12676,8 +12981,8 @@ module \rrt_axi.system.core0.ext.pre (rst, \soft , \a$11 , start, a, \port$7278$
   wire start;
   output [13:0] a;
   reg [13:0] a = 14'h0000;
-  output [16:0] \port$7278$0 ;
-  wire [16:0] \port$7278$0 ;
+  output [16:0] \port$7300$0 ;
+  wire [16:0] \port$7300$0 ;
   output done;
   reg done = 1'h0;
   input clk;
@@ -12731,7 +13036,7 @@ module \rrt_axi.system.core0.ext.pre (rst, \soft , \a$11 , start, a, \port$7278$
   always @(posedge clk)
     fsm_state <= \$18 ;
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$7 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$8 ) begin end
     busy = 1'h0;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -12742,7 +13047,7 @@ module \rrt_axi.system.core0.ext.pre (rst, \soft , \a$11 , start, a, \port$7278$
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$7 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$8 ) begin end
     \$12  = a;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -12761,7 +13066,7 @@ module \rrt_axi.system.core0.ext.pre (rst, \soft , \a$11 , start, a, \port$7278$
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$7 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$8 ) begin end
     \$13  = b1;
     casez (fsm_state)
       1'h0:
@@ -12777,7 +13082,7 @@ module \rrt_axi.system.core0.ext.pre (rst, \soft , \a$11 , start, a, \port$7278$
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$7 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$8 ) begin end
     \$14  = b3;
     casez (fsm_state)
       1'h0:
@@ -12793,7 +13098,7 @@ module \rrt_axi.system.core0.ext.pre (rst, \soft , \a$11 , start, a, \port$7278$
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$7 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$8 ) begin end
     \$15  = acc;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -12812,7 +13117,7 @@ module \rrt_axi.system.core0.ext.pre (rst, \soft , \a$11 , start, a, \port$7278$
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$7 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$8 ) begin end
     \$16  = count;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -12831,7 +13136,7 @@ module \rrt_axi.system.core0.ext.pre (rst, \soft , \a$11 , start, a, \port$7278$
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$7 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$8 ) begin end
     \$17  = done;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -12852,7 +13157,7 @@ module \rrt_axi.system.core0.ext.pre (rst, \soft , \a$11 , start, a, \port$7278$
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$7 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$8 ) begin end
     \$18  = fsm_state;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -12874,7 +13179,7 @@ module \rrt_axi.system.core0.ext.pre (rst, \soft , \a$11 , start, a, \port$7278$
   end
   assign p = { acc[16:0], a };
   assign b = 17'h136ea;
-  assign \port$7278$0  = acc[16:0];
+  assign \port$7300$0  = acc[16:0];
   assign \$1  = { b1, 1'h0 };
   assign \$6  = fsm_state;
   assign \$7  = 18'h26dd4;
@@ -12883,16 +13188,16 @@ module \rrt_axi.system.core0.ext.pre (rst, \soft , \a$11 , start, a, \port$7278$
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core0.sampler (rst, \soft , seed, \port$6812$112 , sample__ready, load, sample__payload, sample__valid, clk);
-  reg \$auto$verilog_backend.cc:2542:dump_module$8  = 0;
+module \rrt_axi.system.core0.sampler (rst, \soft , seed, \port$6831$112 , sample__ready, load, sample__payload, sample__valid, clk);
+  reg \$auto$verilog_backend.cc:2542:dump_module$9  = 0;
   input rst;
   wire rst;
   input \soft ;
   wire \soft ;
   input [31:0] seed;
   wire [31:0] seed;
-  input [207:0] \port$6812$112 ;
-  wire [207:0] \port$6812$112 ;
+  input [207:0] \port$6831$112 ;
+  wire [207:0] \port$6831$112 ;
   input sample__ready;
   wire sample__ready;
   input load;
@@ -13003,9 +13308,9 @@ module \rrt_axi.system.core0.sampler (rst, \soft , seed, \port$6812$112 , sample
   assign \$32  = lfsr_step14[0] ? 32'd2149580803 : 32'd0;
   assign lfsr_step15 = \$31  ^ \$32 ;
   assign \$33  = hi - lo;
-  assign use_goal = u < \port$6812$112 [207:192];
-  assign \$34  = use_goal ? \port$6812$112 [142:128] : coord0;
-  assign \$35  = use_goal ? \port$6812$112 [174:160] : coord1;
+  assign use_goal = u < \port$6831$112 [207:192];
+  assign \$34  = use_goal ? \port$6831$112 [142:128] : coord0;
+  assign \$35  = use_goal ? \port$6831$112 [174:160] : coord1;
   assign \$36  = ! fsm_state;
   assign \$37  = fsm_state == 1'h1;
   assign \$38  = fsm_state == 2'h2;
@@ -13060,50 +13365,50 @@ module \rrt_axi.system.core0.sampler (rst, \soft , seed, \port$6812$112 , sample
     .a(\$53 ),
     .clk(clk),
     .done(done),
-    .\port$1149$0 (lfsr_step0[0]),
-    .\port$1152$0 (lfsr_step1[0]),
-    .\port$1155$0 (lfsr_step2[0]),
-    .\port$1158$0 (lfsr_step3[0]),
-    .\port$1161$0 (lfsr_step4[0]),
-    .\port$1164$0 (lfsr_step5[0]),
-    .\port$1167$0 (lfsr_step6[0]),
-    .\port$1170$0 (lfsr_step7[0]),
-    .\port$1173$0 (lfsr_step8[0]),
-    .\port$1176$0 (lfsr_step9[0]),
-    .\port$1179$0 (lfsr_step10[0]),
-    .\port$1182$0 (lfsr_step11[0]),
-    .\port$1185$0 (lfsr_step12[0]),
-    .\port$1188$0 (lfsr_step13[0]),
-    .\port$1191$0 (lfsr_step14[0]),
-    .\port$1198$0 (\$33 ),
-    .\port$7008$0 (state[0]),
-    .\port$7029$0 (\$54 ),
+    .\port$1175$0 (lfsr_step0[0]),
+    .\port$1178$0 (lfsr_step1[0]),
+    .\port$1181$0 (lfsr_step2[0]),
+    .\port$1184$0 (lfsr_step3[0]),
+    .\port$1187$0 (lfsr_step4[0]),
+    .\port$1190$0 (lfsr_step5[0]),
+    .\port$1193$0 (lfsr_step6[0]),
+    .\port$1196$0 (lfsr_step7[0]),
+    .\port$1199$0 (lfsr_step8[0]),
+    .\port$1202$0 (lfsr_step9[0]),
+    .\port$1205$0 (lfsr_step10[0]),
+    .\port$1208$0 (lfsr_step11[0]),
+    .\port$1211$0 (lfsr_step12[0]),
+    .\port$1214$0 (lfsr_step13[0]),
+    .\port$1217$0 (lfsr_step14[0]),
+    .\port$1224$0 (\$33 ),
+    .\port$7027$0 (state[0]),
+    .\port$7048$0 (\$54 ),
     .rst(rst),
     .\soft (\soft ),
     .start(start)
   );
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$8 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$9 ) begin end
     (* full_case = 1 *)
     casez (axis)
       1'h0:
-          lo = \port$6812$112 [14:0];
+          lo = \port$6831$112 [14:0];
       1'h1:
-          lo = \port$6812$112 [46:32];
+          lo = \port$6831$112 [46:32];
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$8 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$9 ) begin end
     (* full_case = 1 *)
     casez (axis)
       1'h0:
-          hi = \port$6812$112 [79:64];
+          hi = \port$6831$112 [79:64];
       1'h1:
-          hi = \port$6812$112 [111:96];
+          hi = \port$6831$112 [111:96];
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$8 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$9 ) begin end
     start = 1'h0;
     casez (fsm_state)
       3'h0:
@@ -13119,7 +13424,7 @@ module \rrt_axi.system.core0.sampler (rst, \soft , seed, \port$6812$112 , sample
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$8 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$9 ) begin end
     sample__valid = 1'h0;
     casez (fsm_state)
       3'h0:
@@ -13139,7 +13444,7 @@ module \rrt_axi.system.core0.sampler (rst, \soft , seed, \port$6812$112 , sample
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$8 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$9 ) begin end
     \$47  = state;
     casez (fsm_state)
       3'h0:
@@ -13177,7 +13482,7 @@ module \rrt_axi.system.core0.sampler (rst, \soft , seed, \port$6812$112 , sample
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$8 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$9 ) begin end
     \$48  = fsm_state;
     casez (fsm_state)
       3'h0:
@@ -13227,7 +13532,7 @@ module \rrt_axi.system.core0.sampler (rst, \soft , seed, \port$6812$112 , sample
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$8 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$9 ) begin end
     \$49  = u;
     casez (fsm_state)
       3'h0:
@@ -13247,7 +13552,7 @@ module \rrt_axi.system.core0.sampler (rst, \soft , seed, \port$6812$112 , sample
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$8 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$9 ) begin end
     \$50  = axis;
     casez (fsm_state)
       3'h0:
@@ -13278,7 +13583,7 @@ module \rrt_axi.system.core0.sampler (rst, \soft , seed, \port$6812$112 , sample
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$8 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$9 ) begin end
     \$51  = coord0;
     casez (fsm_state)
       3'h0:
@@ -13304,7 +13609,7 @@ module \rrt_axi.system.core0.sampler (rst, \soft , seed, \port$6812$112 , sample
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$8 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$9 ) begin end
     \$52  = coord1;
     casez (fsm_state)
       3'h0:
@@ -13332,22 +13637,22 @@ module \rrt_axi.system.core0.sampler (rst, \soft , seed, \port$6812$112 , sample
       \$52  = 15'h0000;
     end
   end
-  assign \lo$19  = \port$6812$112 [63:0];
-  assign \hi$21  = \port$6812$112 [127:64];
+  assign \lo$19  = \port$6831$112 [63:0];
+  assign \hi$21  = \port$6831$112 [127:64];
   assign span = { \$33 [16], \$33  };
   assign a = { lfsr_step14[0], lfsr_step13[0], lfsr_step12[0], lfsr_step11[0], lfsr_step10[0], lfsr_step9[0], lfsr_step8[0], lfsr_step7[0], lfsr_step6[0], lfsr_step5[0], lfsr_step4[0], lfsr_step3[0], lfsr_step2[0], lfsr_step1[0], lfsr_step0[0], state[0] };
   assign b = { \$33 [16], \$33  };
-  assign goal_bias = \port$6812$112 [207:192];
-  assign goal = \port$6812$112 [191:128];
+  assign goal_bias = \port$6831$112 [207:192];
+  assign goal = \port$6831$112 [191:128];
   assign p = { \$54 , \$53  };
-  assign \lo$19[0]  = \port$6812$112 [31:0];
-  assign \lo$19[1]  = \port$6812$112 [63:32];
-  assign \hi$21[0]  = \port$6812$112 [95:64];
-  assign \hi$21[1]  = \port$6812$112 [127:96];
+  assign \lo$19[0]  = \port$6831$112 [31:0];
+  assign \lo$19[1]  = \port$6831$112 [63:32];
+  assign \hi$21[0]  = \port$6831$112 [95:64];
+  assign \hi$21[1]  = \port$6831$112 [127:96];
   assign \sample__payload[0]  = sample__payload[31:0];
   assign \sample__payload[1]  = sample__payload[63:32];
-  assign \goal[0]  = \port$6812$112 [159:128];
-  assign \goal[1]  = \port$6812$112 [191:160];
+  assign \goal[0]  = \port$6831$112 [159:128];
+  assign \goal[1]  = \port$6831$112 [191:160];
   assign sample__payload[63:32] = { 17'h00000, \$35  };
   assign sample__payload[31:0] = { 17'h00000, \$34  };
   assign \$1  = { 1'h0, state[31:1] };
@@ -13372,53 +13677,53 @@ module \rrt_axi.system.core0.sampler (rst, \soft , seed, \port$6812$112 , sample
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core0.sampler.mul (rst, \port$1149$0 , \port$1152$0 , \port$1155$0 , \port$1158$0 , \port$1161$0 , \port$1164$0 , \port$1167$0 , \port$1170$0 , \port$1173$0 , \port$1176$0 , \port$1179$0 , \port$1182$0 , \port$1185$0 , \port$1188$0 , \port$1191$0 , \port$1198$0 , \soft , start, \port$7008$0 , a
-, \port$7029$0 , done, clk);
-  reg \$auto$verilog_backend.cc:2542:dump_module$9  = 0;
+module \rrt_axi.system.core0.sampler.mul (rst, \port$1175$0 , \port$1178$0 , \port$1181$0 , \port$1184$0 , \port$1187$0 , \port$1190$0 , \port$1193$0 , \port$1196$0 , \port$1199$0 , \port$1202$0 , \port$1205$0 , \port$1208$0 , \port$1211$0 , \port$1214$0 , \port$1217$0 , \port$1224$0 , \soft , start, \port$7027$0 , a
+, \port$7048$0 , done, clk);
+  reg \$auto$verilog_backend.cc:2542:dump_module$10  = 0;
   input rst;
   wire rst;
-  input \port$1149$0 ;
-  wire \port$1149$0 ;
-  input \port$1152$0 ;
-  wire \port$1152$0 ;
-  input \port$1155$0 ;
-  wire \port$1155$0 ;
-  input \port$1158$0 ;
-  wire \port$1158$0 ;
-  input \port$1161$0 ;
-  wire \port$1161$0 ;
-  input \port$1164$0 ;
-  wire \port$1164$0 ;
-  input \port$1167$0 ;
-  wire \port$1167$0 ;
-  input \port$1170$0 ;
-  wire \port$1170$0 ;
-  input \port$1173$0 ;
-  wire \port$1173$0 ;
-  input \port$1176$0 ;
-  wire \port$1176$0 ;
-  input \port$1179$0 ;
-  wire \port$1179$0 ;
-  input \port$1182$0 ;
-  wire \port$1182$0 ;
-  input \port$1185$0 ;
-  wire \port$1185$0 ;
-  input \port$1188$0 ;
-  wire \port$1188$0 ;
-  input \port$1191$0 ;
-  wire \port$1191$0 ;
-  input [16:0] \port$1198$0 ;
-  wire [16:0] \port$1198$0 ;
+  input \port$1175$0 ;
+  wire \port$1175$0 ;
+  input \port$1178$0 ;
+  wire \port$1178$0 ;
+  input \port$1181$0 ;
+  wire \port$1181$0 ;
+  input \port$1184$0 ;
+  wire \port$1184$0 ;
+  input \port$1187$0 ;
+  wire \port$1187$0 ;
+  input \port$1190$0 ;
+  wire \port$1190$0 ;
+  input \port$1193$0 ;
+  wire \port$1193$0 ;
+  input \port$1196$0 ;
+  wire \port$1196$0 ;
+  input \port$1199$0 ;
+  wire \port$1199$0 ;
+  input \port$1202$0 ;
+  wire \port$1202$0 ;
+  input \port$1205$0 ;
+  wire \port$1205$0 ;
+  input \port$1208$0 ;
+  wire \port$1208$0 ;
+  input \port$1211$0 ;
+  wire \port$1211$0 ;
+  input \port$1214$0 ;
+  wire \port$1214$0 ;
+  input \port$1217$0 ;
+  wire \port$1217$0 ;
+  input [16:0] \port$1224$0 ;
+  wire [16:0] \port$1224$0 ;
   input \soft ;
   wire \soft ;
   input start;
   wire start;
-  input \port$7008$0 ;
-  wire \port$7008$0 ;
+  input \port$7027$0 ;
+  wire \port$7027$0 ;
   output [15:0] a;
   reg [15:0] a = 16'h0000;
-  output [17:0] \port$7029$0 ;
-  wire [17:0] \port$7029$0 ;
+  output [17:0] \port$7048$0 ;
+  wire [17:0] \port$7048$0 ;
   output done;
   reg done = 1'h0;
   input clk;
@@ -13456,7 +13761,7 @@ module \rrt_axi.system.core0.sampler.mul (rst, \port$1149$0 , \port$1152$0 , \po
   assign \$4  = a[1] ? \$2  : { 2'h0, \$3  };
   assign total = acc + \$4 ;
   assign \$5  = ! fsm_state;
-  assign \$8  = { \port$1198$0 [16], \port$1198$0  } + \$7 ;
+  assign \$8  = { \port$1224$0 [16], \port$1224$0  } + \$7 ;
   assign \$10  = count + 1'h1;
   assign \$11  = count == 3'h7;
   always @(posedge clk)
@@ -13474,7 +13779,7 @@ module \rrt_axi.system.core0.sampler.mul (rst, \port$1149$0 , \port$1152$0 , \po
   always @(posedge clk)
     fsm_state <= \$18 ;
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$9 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     busy = 1'h0;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -13485,13 +13790,13 @@ module \rrt_axi.system.core0.sampler.mul (rst, \port$1149$0 , \port$1152$0 , \po
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$9 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     \$12  = a;
     (* full_case = 1 *)
     casez (fsm_state)
       1'h0:
           if (start) begin
-            \$12  = { \port$1191$0 , \port$1188$0 , \port$1185$0 , \port$1182$0 , \port$1179$0 , \port$1176$0 , \port$1173$0 , \port$1170$0 , \port$1167$0 , \port$1164$0 , \port$1161$0 , \port$1158$0 , \port$1155$0 , \port$1152$0 , \port$1149$0 , \port$7008$0  };
+            \$12  = { \port$1217$0 , \port$1214$0 , \port$1211$0 , \port$1208$0 , \port$1205$0 , \port$1202$0 , \port$1199$0 , \port$1196$0 , \port$1193$0 , \port$1190$0 , \port$1187$0 , \port$1184$0 , \port$1181$0 , \port$1178$0 , \port$1175$0 , \port$7027$0  };
           end
       1'h1:
           \$12  = { total[1:0], a[15:2] };
@@ -13504,12 +13809,12 @@ module \rrt_axi.system.core0.sampler.mul (rst, \port$1149$0 , \port$1152$0 , \po
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$9 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     \$13  = b1;
     casez (fsm_state)
       1'h0:
           if (start) begin
-            \$13  = { \port$1198$0 [16], \port$1198$0  };
+            \$13  = { \port$1224$0 [16], \port$1224$0  };
           end
     endcase
     if (\soft ) begin
@@ -13520,7 +13825,7 @@ module \rrt_axi.system.core0.sampler.mul (rst, \port$1149$0 , \port$1152$0 , \po
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$9 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     \$14  = b3;
     casez (fsm_state)
       1'h0:
@@ -13536,7 +13841,7 @@ module \rrt_axi.system.core0.sampler.mul (rst, \port$1149$0 , \port$1152$0 , \po
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$9 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     \$15  = acc;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -13555,7 +13860,7 @@ module \rrt_axi.system.core0.sampler.mul (rst, \port$1149$0 , \port$1152$0 , \po
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$9 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     \$16  = count;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -13574,7 +13879,7 @@ module \rrt_axi.system.core0.sampler.mul (rst, \port$1149$0 , \port$1152$0 , \po
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$9 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     \$17  = done;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -13595,7 +13900,7 @@ module \rrt_axi.system.core0.sampler.mul (rst, \port$1149$0 , \port$1152$0 , \po
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$9 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     \$18  = fsm_state;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -13616,18 +13921,18 @@ module \rrt_axi.system.core0.sampler.mul (rst, \port$1149$0 , \port$1152$0 , \po
     end
   end
   assign p = { acc[17:0], a };
-  assign \a$11  = { \port$1191$0 , \port$1188$0 , \port$1185$0 , \port$1182$0 , \port$1179$0 , \port$1176$0 , \port$1173$0 , \port$1170$0 , \port$1167$0 , \port$1164$0 , \port$1161$0 , \port$1158$0 , \port$1155$0 , \port$1152$0 , \port$1149$0 , \port$7008$0  };
-  assign b = { \port$1198$0 [16], \port$1198$0  };
-  assign \port$7029$0  = acc[17:0];
+  assign \a$11  = { \port$1217$0 , \port$1214$0 , \port$1211$0 , \port$1208$0 , \port$1205$0 , \port$1202$0 , \port$1199$0 , \port$1196$0 , \port$1193$0 , \port$1190$0 , \port$1187$0 , \port$1184$0 , \port$1181$0 , \port$1178$0 , \port$1175$0 , \port$7027$0  };
+  assign b = { \port$1224$0 [16], \port$1224$0  };
+  assign \port$7048$0  = acc[17:0];
   assign \$1  = { b1, 1'h0 };
   assign \$6  = fsm_state;
-  assign \$7  = { \port$1198$0 [16], \port$1198$0 , 1'h0 };
+  assign \$7  = { \port$1224$0 [16], \port$1224$0 , 1'h0 };
   assign \$9  = { 2'h0, total[20:2] };
 endmodule
 
 (* generator = "Amaranth" *)
 module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, clear, ins_state, c_index, q_sample, r_state, c_taken, ready, q_ready, best_idx, count, clk);
-  reg \$auto$verilog_backend.cc:2542:dump_module$10  = 0;
+  reg \$auto$verilog_backend.cc:2542:dump_module$11  = 0;
   input rst;
   wire rst;
   input \soft ;
@@ -16084,91 +16389,91 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     .write__data(write__data)
   );
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     head_rd__addr = r_entry[8:0];
     if (ctl_head_en) begin
       head_rd__addr = ctl_head_addr;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     head_rd__en = pop;
     if (ctl_head_en) begin
       head_rd__en = 1'h1;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     h_arrive = 1'h0;
     if (searching) begin
       h_arrive = \$112 ;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     d1_valid = 1'h0;
     if (searching) begin
       d1_valid = w_node;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     list_end = 1'h0;
     if (searching) begin
       list_end = \$115 ;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     hq_take = 1'h0;
     if (searching) begin
       hq_take = \$116 ;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     bypass = 1'h0;
     if (searching) begin
       bypass = \$119 ;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     node_issue = 1'h0;
     if (searching) begin
       node_issue = \$122 ;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     node_addr = 9'h000;
     if (searching) begin
       node_addr = \$125 ;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     hq_next = 1'h0;
     if (searching) begin
       hq_next = \$130 ;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     pop = 1'h0;
     if (searching) begin
       pop = \$138 ;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     pop_skip = 1'h0;
     if (searching) begin
       pop_skip = \$143 ;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     bo_in = 64'h0000000000000000;
     casez (bo_src)
       2'h0:
@@ -16183,7 +16488,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     c_taken = 1'h0;
     if (\$153 ) begin
       c_taken = 1'h1;
@@ -16200,7 +16505,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     c_data = 1'h0;
     if (\$153 ) begin
     end else if (\$156 ) begin
@@ -16224,7 +16529,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     head_wr__addr = 9'h000;
     casez (fsm_state)
       4'h0:
@@ -16242,7 +16547,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     head_wr__en = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -16260,7 +16565,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     head_wr__data = 13'h0000;
     casez (fsm_state)
       4'h0:
@@ -16278,7 +16583,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     ready = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -16288,7 +16593,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     q_ready = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -16304,7 +16609,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     bo_src = 2'h0;
     casez (fsm_state)
       4'h0:
@@ -16332,7 +16637,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     write__addr = 9'h000;
     casez (fsm_state)
       4'h0:
@@ -16345,7 +16650,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     write__en = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -16358,7 +16663,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     write__data = 46'h000000000000;
     casez (fsm_state)
       4'h0:
@@ -16371,7 +16676,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     ctl_head_addr = 9'h000;
     casez (fsm_state)
       4'h0:
@@ -16390,7 +16695,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     ctl_head_en = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -16409,7 +16714,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     next_wr__addr = 9'h000;
     casez (fsm_state)
       4'h0:
@@ -16427,7 +16732,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     next_wr__en = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -16445,7 +16750,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     next_wr__data = 10'h000;
     casez (fsm_state)
       4'h0:
@@ -16463,7 +16768,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     done = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -16495,7 +16800,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     rb_node_en = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -16509,7 +16814,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     fetch = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -16533,7 +16838,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     direct = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -16559,7 +16864,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     searching = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -16587,7 +16892,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     querying = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -16615,7 +16920,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     decide = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -16643,7 +16948,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     it_init = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -16673,7 +16978,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     flush = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -16706,7 +17011,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     \$458  = it_run;
     if (it_init) begin
       \$458  = 1'h1;
@@ -16753,7 +17058,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     \$459  = it_valid;
     if (it_init) begin
       \$459  = \$314 ;
@@ -16774,7 +17079,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     \$460  = it_box0;
     if (it_init) begin
       \$460  = \$323 [4:0];
@@ -16795,7 +17100,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     \$461  = it_lo0;
     if (it_init) begin
       \$461  = \$332 ;
@@ -16816,7 +17121,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     \$462  = it_box1;
     if (it_init) begin
       \$462  = \$37 [3:0];
@@ -16836,7 +17141,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     \$463  = it_lo1;
     if (it_init) begin
       \$463  = \$40 [17:0];
@@ -16856,7 +17161,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     \$464  = \$371 ;
     if (\soft ) begin
       \$464  = 1'h0;
@@ -16866,7 +17171,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     \$465  = \$373 ;
     if (\soft ) begin
       \$465  = 17'h00000;
@@ -16876,7 +17181,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     \$466  = \$376 [8:0];
     if (\soft ) begin
       \$466  = 9'h000;
@@ -16886,7 +17191,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     \$467  = r[0];
     if (\soft ) begin
       \$467  = 1'h0;
@@ -16896,7 +17201,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     \$468  = \$378 ;
     if (\soft ) begin
       \$468  = 1'h0;
@@ -16906,7 +17211,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     \$469  = \$379 ;
     if (\soft ) begin
       \$469  = 34'h000000000;
@@ -16916,7 +17221,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     \$470  = a_addr;
     if (\soft ) begin
       \$470  = 9'h000;
@@ -16926,7 +17231,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     \$471  = a_par;
     if (\soft ) begin
       \$471  = 1'h0;
@@ -16936,7 +17241,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     \$472  = h_pend;
     if (searching) begin
       \$472  = pop;
@@ -16949,7 +17254,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     \$473  = w_node;
     if (searching) begin
       \$473  = node_issue;
@@ -16962,7 +17267,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     \$474  = hq_valid;
     if (searching) begin
       \$474  = hq_next;
@@ -16975,7 +17280,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     \$475  = hq_idx;
     if (searching) begin
       if (\$381 ) begin
@@ -16990,7 +17295,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     \$476  = walk_idx;
     if (node_issue) begin
       \$476  = node_addr;
@@ -17003,7 +17308,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     \$477  = \$382 ;
     if (\soft ) begin
       \$477  = 1'h0;
@@ -17013,7 +17318,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     \$478  = \$383 ;
     if (\soft ) begin
       \$478  = 9'h000;
@@ -17023,7 +17328,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     \$479  = \$385 [16:0];
     if (\soft ) begin
       \$479  = 17'h00000;
@@ -17033,7 +17338,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     \$480  = \$387 [16:0];
     if (\soft ) begin
       \$480  = 17'h00000;
@@ -17043,7 +17348,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     \$481  = \$signal ;
     if (\soft ) begin
       \$481  = 1'h0;
@@ -17053,7 +17358,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     \$482  = \$signal$177 ;
     if (\soft ) begin
       \$482  = 9'h000;
@@ -17063,7 +17368,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     \$483  = \$388 ;
     if (\soft ) begin
       \$483  = 34'h000000000;
@@ -17073,7 +17378,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     \$484  = \$389 ;
     if (\soft ) begin
       \$484  = 34'h000000000;
@@ -17083,7 +17388,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     \$485  = \$signal$141 ;
     if (\soft ) begin
       \$485  = 1'h0;
@@ -17093,7 +17398,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     \$486  = \$signal$183 ;
     if (\soft ) begin
       \$486  = 9'h000;
@@ -17103,7 +17408,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     \$487  = \$390 [33:0];
     if (\soft ) begin
       \$487  = 34'h000000000;
@@ -17113,7 +17418,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     \$488  = best_valid;
     if (\$394 ) begin
       \$488  = 1'h1;
@@ -17145,7 +17450,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     \$489  = best_d2;
     if (\$394 ) begin
       \$489  = d2;
@@ -17158,7 +17463,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     \$490  = best_idx;
     if (\$394 ) begin
       \$490  = e3_idx;
@@ -17171,7 +17476,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     \$491  = c_pending;
     if (\$395 ) begin
       \$491  = 1'h1;
@@ -17186,7 +17491,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     \$492  = clear_addr;
     casez (fsm_state)
       4'h0:
@@ -17209,7 +17514,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     \$493  = count;
     casez (fsm_state)
       4'h0:
@@ -17229,7 +17534,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     \$494  = level;
     casez (fsm_state)
       4'h0:
@@ -17251,7 +17556,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     \$495  = fsm_state;
     casez (fsm_state)
       4'h0:
@@ -17317,7 +17622,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     \$496  = considered;
     casez (fsm_state)
       4'h0:
@@ -17335,7 +17640,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     \$497  = box_reads;
     casez (fsm_state)
       4'h0:
@@ -17353,7 +17658,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     \$498  = node_reads;
     casez (fsm_state)
       4'h0:
@@ -17371,7 +17676,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     \$499  = rings;
     casez (fsm_state)
       4'h0:
@@ -17389,7 +17694,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     \$500  = rebuild_nodes;
     casez (fsm_state)
       4'h0:
@@ -17407,7 +17712,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     \$501  = sel_addr;
     casez (fsm_state)
       4'h0:
@@ -17432,7 +17737,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     \$502  = sample;
     casez (fsm_state)
       4'h0:
@@ -17461,7 +17766,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     \$503  = r;
     casez (fsm_state)
       4'h0:
@@ -17519,7 +17824,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     \$504  = rB;
     casez (fsm_state)
       4'h0:
@@ -17577,7 +17882,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     \$505  = w_par;
     casez (fsm_state)
       4'h0:
@@ -17629,7 +17934,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     \$506  = ring_best_valid;
     casez (fsm_state)
       4'h0:
@@ -17681,7 +17986,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     \$507  = rel0;
     casez (fsm_state)
       4'h0:
@@ -17710,7 +18015,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     \$508  = cbox0;
     casez (fsm_state)
       4'h0:
@@ -17739,7 +18044,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     \$509  = clo0;
     casez (fsm_state)
       4'h0:
@@ -17768,7 +18073,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     \$510  = rel1;
     casez (fsm_state)
       4'h0:
@@ -17797,7 +18102,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     \$511  = cbox1;
     casez (fsm_state)
       4'h0:
@@ -17826,7 +18131,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     \$512  = clo1;
     casez (fsm_state)
       4'h0:
@@ -17855,7 +18160,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     \$513  = rb_i;
     casez (fsm_state)
       4'h0:
@@ -17881,7 +18186,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     \$514  = bound;
     casez (fsm_state)
       4'h0:
@@ -17917,7 +18222,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     \$515  = sq_sel_bound;
     casez (fsm_state)
       4'h0:
@@ -17956,7 +18261,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     \$516  = sq_dest;
     casez (fsm_state)
       4'h0:
@@ -17992,7 +18297,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     \$517  = bounded_cur;
     casez (fsm_state)
       4'h0:
@@ -18040,7 +18345,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     \$518  = sq_bound_pending;
     casez (fsm_state)
       4'h0:
@@ -18081,7 +18386,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     \$519  = bsq_next;
     casez (fsm_state)
       4'h0:
@@ -18119,7 +18424,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     \$520  = bsq_cur;
     casez (fsm_state)
       4'h0:
@@ -18171,7 +18476,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     \$521  = init_req;
     casez (fsm_state)
       4'h0:
@@ -18219,7 +18524,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     \$522  = bounded_next;
     casez (fsm_state)
       4'h0:
@@ -18257,7 +18562,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     \$523  = ring_best;
     casez (fsm_state)
       4'h0:
@@ -18298,7 +18603,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     dim_max0 = 5'h00;
     casez (level)
       3'h0:
@@ -18316,7 +18621,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     max_lo0 = 17'h00000;
     casez (level)
       3'h0:
@@ -18334,7 +18639,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     dim_max1 = 4'h0;
     casez (level)
       3'h0:
@@ -18352,7 +18657,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     max_lo1 = 17'h00000;
     casez (level)
       3'h0:
@@ -18370,7 +18675,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     B = 17'h00000;
     casez (level)
       3'h0:
@@ -18388,7 +18693,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     lo_mask = 17'h00000;
     casez (level)
       3'h0:
@@ -18539,7 +18844,7 @@ endmodule
 
 (* generator = "Amaranth" *)
 module \rrt_axi.system.core0.tree.fifo (rst, w_en, r_en, r_rdy, r_data, \soft , w_port__data, flush, level, clk);
-  reg \$auto$verilog_backend.cc:2542:dump_module$11  = 0;
+  reg \$auto$verilog_backend.cc:2542:dump_module$12  = 0;
   input rst;
   wire rst;
   input w_en;
@@ -18631,7 +18936,7 @@ module \rrt_axi.system.core0.tree.fifo (rst, w_en, r_en, r_rdy, r_data, \soft , 
   always @(posedge clk)
     level <= \$17 ;
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
     \$15  = w_port__addr;
     if (\$1 ) begin
       \$15  = \$2 [2:0];
@@ -18647,7 +18952,7 @@ module \rrt_axi.system.core0.tree.fifo (rst, w_en, r_en, r_rdy, r_data, \soft , 
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
     \$16  = r_port__addr;
     if (\$3 ) begin
       \$16  = \$4 [2:0];
@@ -18663,7 +18968,7 @@ module \rrt_axi.system.core0.tree.fifo (rst, w_en, r_en, r_rdy, r_data, \soft , 
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
     \$17  = level;
     if (\$8 ) begin
       \$17  = \$9 [3:0];
@@ -19813,18 +20118,18 @@ module \rrt_axi.system.core0.tree.node_mem (rst, read__addr, read__en, wr__addr,
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3712$0 , \port$3716$0 , map_data, \soft , \config , stop, nodes__payload, nodes__valid, \done$81 , map__en, clk);
-  reg \$auto$verilog_backend.cc:2542:dump_module$12  = 0;
+module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3728$0 , \port$3732$0 , map_data, \soft , \config , stop, nodes__payload, nodes__valid, \done$81 , map__en, clk);
+  reg \$auto$verilog_backend.cc:2542:dump_module$13  = 0;
   input rst;
   wire rst;
   input start;
   wire start;
   input nodes__ready;
   wire nodes__ready;
-  output [6:0] \port$3712$0 ;
-  wire [6:0] \port$3712$0 ;
-  output [6:0] \port$3716$0 ;
-  wire [6:0] \port$3716$0 ;
+  output [6:0] \port$3728$0 ;
+  wire [6:0] \port$3728$0 ;
+  output [6:0] \port$3732$0 ;
+  wire [6:0] \port$3732$0 ;
   input map_data;
   wire map_data;
   input \soft ;
@@ -20266,19 +20571,19 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3712$0 , \port$371
     .map_en(map__en),
     .p0(p0),
     .p1(p1),
-    .\port$3712$0 (\$117 ),
-    .\port$3716$0 (\$118 ),
+    .\port$3728$0 (\$117 ),
+    .\port$3732$0 (\$118 ),
     .rst(rst),
     .\soft (\soft ),
     .start(\start$70 )
   );
   \rrt_axi.system.core1.ext  ext (
     .clk(clk),
-    .\done$28 (done),
+    .done(done),
     .init(init),
     .\new (\new ),
     .node(node),
-    .\port$6814$320 (\config [367:320]),
+    .\port$6833$320 (\config [367:320]),
     .ready(\ready$65 ),
     .rst(rst),
     .sample(sample),
@@ -20288,7 +20593,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3712$0 , \port$371
   \rrt_axi.system.core1.sampler  sampler (
     .clk(clk),
     .load(load),
-    .\port$6814$112 (\config [319:112]),
+    .\port$6833$112 (\config [319:112]),
     .rst(rst),
     .sample__payload(q_sample),
     .sample__ready(sample__ready),
@@ -20315,7 +20620,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3712$0 , \port$371
     .\soft (\soft )
   );
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
     ins_start = 1'h0;
     casez (search_state)
       3'h0:
@@ -20341,7 +20646,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3712$0 , \port$371
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
     sample__ready = 1'h0;
     casez (search_state)
       3'h0:
@@ -20371,7 +20676,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3712$0 , \port$371
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
     q_start = 1'h0;
     casez (search_state)
       3'h0:
@@ -20401,7 +20706,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3712$0 , \port$371
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
     q_issue = 1'h0;
     casez (search_state)
       3'h0:
@@ -20431,7 +20736,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3712$0 , \port$371
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
     linked = 1'h0;
     (* full_case = 1 *)
     casez (search_state)
@@ -20458,7 +20763,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3712$0 , \port$371
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
     queried = 1'h0;
     (* full_case = 1 *)
     casez (search_state)
@@ -20481,7 +20786,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3712$0 , \port$371
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
     c_start = 1'h0;
     casez (search_state)
       3'h0:
@@ -20504,7 +20809,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3712$0 , \port$371
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
     s_hold = 1'h0;
     (* full_case = 1 *)
     casez (search_state)
@@ -20527,7 +20832,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3712$0 , \port$371
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
     probe_go = 1'h0;
     casez (search_state)
       3'h0:
@@ -20546,7 +20851,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3712$0 , \port$371
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
     load = 1'h0;
     casez (extend_state)
       4'h0:
@@ -20556,7 +20861,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3712$0 , \port$371
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
     init = 1'h0;
     casez (extend_state)
       4'h0:
@@ -20566,7 +20871,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3712$0 , \port$371
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
     busy = 1'h0;
     casez (extend_state)
       4'h0:
@@ -20590,7 +20895,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3712$0 , \port$371
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
     clear = 1'h0;
     casez (extend_state)
       4'h0:
@@ -20604,7 +20909,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3712$0 , \port$371
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
     accept = 1'h0;
     casez (extend_state)
       4'h0:
@@ -20635,7 +20940,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3712$0 , \port$371
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
     take = 1'h0;
     casez (extend_state)
       4'h0:
@@ -20652,7 +20957,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3712$0 , \port$371
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
     \start$68  = 1'h0;
     casez (extend_state)
       4'h0:
@@ -20668,7 +20973,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3712$0 , \port$371
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
     \start$70  = 1'h0;
     casez (extend_state)
       4'h0:
@@ -20688,7 +20993,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3712$0 , \port$371
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
     probe_req = 1'h0;
     casez (extend_state)
       4'h0:
@@ -20708,7 +21013,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3712$0 , \port$371
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
     nodes__valid = 1'h0;
     casez (extend_state)
       4'h0:
@@ -20732,7 +21037,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3712$0 , \port$371
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
     \$97  = search_state;
     (* full_case = 1 *)
     casez (search_state)
@@ -20805,7 +21110,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3712$0 , \port$371
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
     \$98  = s_sample;
     casez (search_state)
       3'h0:
@@ -20841,7 +21146,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3712$0 , \port$371
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
     \$99  = s_node;
     casez (search_state)
       3'h0:
@@ -20876,7 +21181,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3712$0 , \port$371
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
     \$100  = s_parent;
     casez (search_state)
       3'h0:
@@ -20911,7 +21216,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3712$0 , \port$371
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
     \$101  = c_sent;
     casez (search_state)
       3'h0:
@@ -20939,7 +21244,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3712$0 , \port$371
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
     \$102  = stale;
     casez (search_state)
       3'h0:
@@ -20983,7 +21288,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3712$0 , \port$371
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
     \$103  = probed;
     (* full_case = 1 *)
     casez (search_state)
@@ -21028,7 +21333,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3712$0 , \port$371
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
     \$104  = probe_wins;
     casez (search_state)
       3'h0:
@@ -21054,7 +21359,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3712$0 , \port$371
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
     \$105  = pend;
     if (accept) begin
       \$105  = 1'h1;
@@ -21075,7 +21380,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3712$0 , \port$371
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
     \$106  = \done$81 ;
     casez (extend_state)
       4'h0:
@@ -21113,7 +21418,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3712$0 , \port$371
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
     \$107  = samples;
     casez (extend_state)
       4'h0:
@@ -21138,7 +21443,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3712$0 , \port$371
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
     \$108  = rejections;
     casez (extend_state)
       4'h0:
@@ -21170,7 +21475,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3712$0 , \port$371
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
     \$109  = accepted;
     casez (extend_state)
       4'h0:
@@ -21209,7 +21514,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3712$0 , \port$371
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
     \$110  = extend_state;
     casez (extend_state)
       4'h0:
@@ -21269,7 +21574,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3712$0 , \port$371
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
     \$111  = parent;
     casez (extend_state)
       4'h0:
@@ -21294,7 +21599,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3712$0 , \port$371
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
     \$112  = ins_state;
     casez (extend_state)
       4'h0:
@@ -21335,7 +21640,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3712$0 , \port$371
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
     \$113  = c_index;
     casez (extend_state)
       4'h0:
@@ -21376,7 +21681,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3712$0 , \port$371
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
     \$114  = running;
     casez (extend_state)
       4'h0:
@@ -21414,7 +21719,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3712$0 , \port$371
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
     \$115  = sample;
     casez (extend_state)
       4'h0:
@@ -21437,7 +21742,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3712$0 , \port$371
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
     \$116  = node;
     casez (extend_state)
       4'h0:
@@ -21479,8 +21784,8 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3712$0 , \port$371
   assign pend_state = ins_state;
   assign c_state = ins_state;
   assign pend_index = c_index;
-  assign \port$3712$0  = \$117 ;
-  assign \port$3716$0  = \$118 ;
+  assign \port$3728$0  = \$117 ;
+  assign \port$3732$0  = \$118 ;
   assign \config.seed  = \config [31:0];
   assign \config.start  = \config [111:32];
   assign \config.start.x  = \config [63:32];
@@ -21574,14 +21879,14 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3712$0 , \port$371
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core1.col (rst, \port$3712$0 , \port$3716$0 , map_data, \soft , p0, p1, start, map_en, done, free, clk);
-  reg \$auto$verilog_backend.cc:2542:dump_module$13  = 0;
+module \rrt_axi.system.core1.col (rst, \port$3728$0 , \port$3732$0 , map_data, \soft , p0, p1, start, map_en, done, free, clk);
+  reg \$auto$verilog_backend.cc:2542:dump_module$14  = 0;
   input rst;
   wire rst;
-  output [6:0] \port$3712$0 ;
-  wire [6:0] \port$3712$0 ;
-  output [6:0] \port$3716$0 ;
-  wire [6:0] \port$3716$0 ;
+  output [6:0] \port$3728$0 ;
+  wire [6:0] \port$3728$0 ;
+  output [6:0] \port$3732$0 ;
+  wire [6:0] \port$3732$0 ;
   input map_data;
   wire map_data;
   input \soft ;
@@ -21878,7 +22183,7 @@ module \rrt_axi.system.core1.col (rst, \port$3712$0 , \port$3716$0 , map_data, \
   always @(posedge clk)
     free <= \$118 ;
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$14 ) begin end
     busy = 1'h0;
     casez (fsm_state)
       2'h0:
@@ -21890,7 +22195,7 @@ module \rrt_axi.system.core1.col (rst, \port$3712$0 , \port$3716$0 , map_data, \
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$14 ) begin end
     map_en = 1'h0;
     casez (fsm_state)
       2'h0:
@@ -21908,7 +22213,7 @@ module \rrt_axi.system.core1.col (rst, \port$3712$0 , \port$3716$0 , map_data, \
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$14 ) begin end
     \$102  = c0;
     if (\$46 ) begin
       \$102  = \$1 [8:0];
@@ -21935,7 +22240,7 @@ module \rrt_axi.system.core1.col (rst, \port$3712$0 , \port$3716$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$14 ) begin end
     \$103  = n0;
     if (\$46 ) begin
       \$103  = \$49 [7:0];
@@ -21962,7 +22267,7 @@ module \rrt_axi.system.core1.col (rst, \port$3712$0 , \port$3716$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$14 ) begin end
     \$104  = d0;
     if (\$46 ) begin
       \$104  = \$52 [14:0];
@@ -21975,7 +22280,7 @@ module \rrt_axi.system.core1.col (rst, \port$3712$0 , \port$3716$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$14 ) begin end
     \$105  = up0;
     if (\$46 ) begin
       \$105  = \$53 ;
@@ -21988,7 +22293,7 @@ module \rrt_axi.system.core1.col (rst, \port$3712$0 , \port$3716$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$14 ) begin end
     \$106  = b0;
     if (\$46 ) begin
       \$106  = \$56 ;
@@ -22007,7 +22312,7 @@ module \rrt_axi.system.core1.col (rst, \port$3712$0 , \port$3716$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$14 ) begin end
     \$107  = c1;
     if (\$58 ) begin
       \$107  = \$4 [8:0];
@@ -22034,7 +22339,7 @@ module \rrt_axi.system.core1.col (rst, \port$3712$0 , \port$3716$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$14 ) begin end
     \$108  = n1;
     if (\$58 ) begin
       \$108  = \$61 [7:0];
@@ -22061,7 +22366,7 @@ module \rrt_axi.system.core1.col (rst, \port$3712$0 , \port$3716$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$14 ) begin end
     \$109  = d1;
     if (\$58 ) begin
       \$109  = \$64 [14:0];
@@ -22074,7 +22379,7 @@ module \rrt_axi.system.core1.col (rst, \port$3712$0 , \port$3716$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$14 ) begin end
     \$110  = up1;
     if (\$58 ) begin
       \$110  = \$65 ;
@@ -22087,7 +22392,7 @@ module \rrt_axi.system.core1.col (rst, \port$3712$0 , \port$3716$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$14 ) begin end
     \$111  = b1;
     if (\$58 ) begin
       \$111  = \$68 ;
@@ -22106,7 +22411,7 @@ module \rrt_axi.system.core1.col (rst, \port$3712$0 , \port$3716$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$14 ) begin end
     \$112  = step;
     casez (fsm_state)
       2'h0:
@@ -22124,7 +22429,7 @@ module \rrt_axi.system.core1.col (rst, \port$3712$0 , \port$3716$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$14 ) begin end
     \$113  = done;
     casez (fsm_state)
       2'h0:
@@ -22150,7 +22455,7 @@ module \rrt_axi.system.core1.col (rst, \port$3712$0 , \port$3716$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$14 ) begin end
     \$114  = pending;
     casez (fsm_state)
       2'h0:
@@ -22179,7 +22484,7 @@ module \rrt_axi.system.core1.col (rst, \port$3712$0 , \port$3716$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$14 ) begin end
     \$115  = E01;
     casez (fsm_state)
       2'h0:
@@ -22210,7 +22515,7 @@ module \rrt_axi.system.core1.col (rst, \port$3712$0 , \port$3716$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$14 ) begin end
     \$116  = fsm_state;
     casez (fsm_state)
       2'h0:
@@ -22238,7 +22543,7 @@ module \rrt_axi.system.core1.col (rst, \port$3712$0 , \port$3716$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$14 ) begin end
     \$117  = reads;
     casez (fsm_state)
       2'h0:
@@ -22258,7 +22563,7 @@ module \rrt_axi.system.core1.col (rst, \port$3712$0 , \port$3716$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$14 ) begin end
     \$118  = free;
     casez (fsm_state)
       2'h0:
@@ -22290,8 +22595,8 @@ module \rrt_axi.system.core1.col (rst, \port$3712$0 , \port$3716$0 , map_data, \
   assign nc0 = \$26 [8:0];
   assign nc1 = \$30 [8:0];
   assign map_addr = { \$30 [6:0], \$26 [6:0] };
-  assign \port$3712$0  = \$26 [6:0];
-  assign \port$3716$0  = \$30 [6:0];
+  assign \port$3728$0  = \$26 [6:0];
+  assign \port$3732$0  = \$30 [6:0];
   assign \p0[0]  = p0[31:0];
   assign \p0[1]  = p0[63:32];
   assign \p1[0]  = p1[31:0];
@@ -22318,14 +22623,14 @@ module \rrt_axi.system.core1.col (rst, \port$3712$0 , \port$3716$0 , map_data, \
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core1.ext (rst, \soft , \port$6814$320 , init, start, sample, node, ready, \done$28 , \new , clk);
-  reg \$auto$verilog_backend.cc:2542:dump_module$14  = 0;
+module \rrt_axi.system.core1.ext (rst, \soft , \port$6833$320 , init, start, sample, node, ready, done, \new , clk);
+  reg \$auto$verilog_backend.cc:2542:dump_module$15  = 0;
   input rst;
   wire rst;
   input \soft ;
   wire \soft ;
-  input [47:0] \port$6814$320 ;
-  wire [47:0] \port$6814$320 ;
+  input [47:0] \port$6833$320 ;
+  wire [47:0] \port$6833$320 ;
   input init;
   wire init;
   input start;
@@ -22336,8 +22641,8 @@ module \rrt_axi.system.core1.ext (rst, \soft , \port$6814$320 , init, start, sam
   wire [79:0] node;
   output ready;
   reg ready;
-  output \done$28 ;
-  reg \done$28  = 1'h0;
+  output done;
+  reg done = 1'h0;
   output [79:0] \new ;
   reg [79:0] \new  = 80'h00000000000000000000;
   input clk;
@@ -22350,93 +22655,89 @@ module \rrt_axi.system.core1.ext (rst, \soft , \port$6814$320 , init, start, sam
   wire \$14 ;
   wire \$15 ;
   wire \$16 ;
-  wire [31:0] \$17 ;
+  wire \$17 ;
   wire [31:0] \$18 ;
-  wire \$19 ;
+  wire [31:0] \$19 ;
   wire \$2 ;
-  wire \$20 ;
-  wire [16:0] \$21 ;
-  wire \$22 ;
-  wire [16:0] \$23 ;
-  wire [17:0] \$24 ;
-  wire [16:0] \$25 ;
-  wire \$26 ;
-  wire [16:0] \$27 ;
-  wire [17:0] \$28 ;
-  wire [16:0] \$29 ;
+  wire [16:0] \$20 ;
+  wire \$21 ;
+  wire [16:0] \$22 ;
+  wire [17:0] \$23 ;
+  wire [16:0] \$24 ;
+  wire \$25 ;
+  wire [16:0] \$26 ;
+  wire [17:0] \$27 ;
+  wire [16:0] \$28 ;
+  wire [17:0] \$29 ;
   wire \$3 ;
   wire [17:0] \$30 ;
-  wire [17:0] \$31 ;
-  wire \$32 ;
-  wire [16:0] \$33 ;
-  wire \$34 ;
+  wire \$31 ;
+  wire [16:0] \$32 ;
+  wire \$33 ;
+  wire [16:0] \$34 ;
   wire [16:0] \$35 ;
   wire [16:0] \$36 ;
-  wire [16:0] \$37 ;
-  wire [17:0] \$38 ;
+  wire [17:0] \$37 ;
+  wire \$38 ;
   wire \$39 ;
   wire [17:0] \$4 ;
-  wire \$40 ;
-  wire [16:0] \$41 ;
-  wire \$42 ;
+  wire [16:0] \$40 ;
+  wire \$41 ;
+  wire [16:0] \$42 ;
   wire [16:0] \$43 ;
   wire [16:0] \$44 ;
-  wire [16:0] \$45 ;
-  wire [17:0] \$46 ;
-  wire [18:0] \$47 ;
-  wire \$48 ;
-  wire [16:0] \$49 ;
+  wire [17:0] \$45 ;
+  wire [18:0] \$46 ;
+  wire \$47 ;
+  wire [16:0] \$48 ;
+  wire \$49 ;
   wire [17:0] \$5 ;
-  wire \$50 ;
+  wire [16:0] \$50 ;
   wire [16:0] \$51 ;
   wire [16:0] \$52 ;
-  wire [16:0] \$53 ;
-  wire [17:0] \$54 ;
+  wire [17:0] \$53 ;
+  wire \$54 ;
   wire \$55 ;
-  wire \$56 ;
-  wire [16:0] \$57 ;
-  wire \$58 ;
+  wire [16:0] \$56 ;
+  wire \$57 ;
+  wire [16:0] \$58 ;
   wire [16:0] \$59 ;
-  wire \$6 ;
+  wire [17:0] \$6 ;
   wire [16:0] \$60 ;
-  wire [16:0] \$61 ;
-  wire [17:0] \$62 ;
-  wire [18:0] \$63 ;
-  wire \$64 ;
-  wire [16:0] \$65 ;
-  wire \$66 ;
+  wire [17:0] \$61 ;
+  wire [18:0] \$62 ;
+  wire \$63 ;
+  wire [16:0] \$64 ;
+  wire \$65 ;
+  wire [16:0] \$66 ;
   wire [16:0] \$67 ;
   wire [16:0] \$68 ;
-  wire [16:0] \$69 ;
-  wire \$7 ;
-  wire [17:0] \$70 ;
+  wire [17:0] \$69 ;
+  wire [17:0] \$7 ;
+  wire [18:0] \$70 ;
   wire [18:0] \$71 ;
-  wire [18:0] \$72 ;
-  wire \$73 ;
-  wire \$74 ;
-  reg \$75 ;
-  reg [2:0] \$76 ;
-  reg \$77 ;
-  reg [28:0] \$78 ;
-  reg [15:0] \$79 ;
+  reg \$72 ;
+  reg [2:0] \$73 ;
+  reg \$74 ;
+  reg [25:0] \$75 ;
+  reg [15:0] \$76 ;
+  reg [15:0] \$77 ;
+  reg [79:0] \$78 ;
+  wire [13:0] \$79 ;
   wire [20:0] \$8 ;
-  reg [15:0] \$80 ;
-  reg [79:0] \$81 ;
-  wire [13:0] \$82 ;
-  wire [16:0] \$83 ;
+  wire [16:0] \$80 ;
   wire [20:0] \$9 ;
   wire [13:0] a;
-  wire signed [15:0] angle;
   wire [16:0] b;
   reg signed [16:0] d_x;
+  reg signed [16:0] \d_x$15 ;
   reg signed [16:0] d_y;
-  wire done;
-  wire \done$29 ;
+  reg signed [16:0] \d_y$16 ;
+  wire \done$27 ;
   reg signed [15:0] dth = 16'h0000;
   reg [2:0] fsm_state = 3'h0;
   reg initialised = 1'h0;
   wire signed [15:0] max_turn;
-  reg mode;
   wire signed [15:0] \new.theta ;
   wire signed [31:0] \new.x ;
   wire signed [31:0] \new.y ;
@@ -22446,133 +22747,129 @@ module \rrt_axi.system.core1.ext (rst, \soft , \port$6814$320 , init, start, sam
   wire signed [31:0] \node.x ;
   wire signed [31:0] \node.y ;
   wire [30:0] p;
+  reg [43:0] port__req__payload;
+  wire signed [25:0] \port__req__payload.a ;
+  wire signed [16:0] \port__req__payload.b ;
+  wire \port__req__payload.mode ;
+  wire port__req__ready;
+  reg port__req__valid;
+  wire [55:0] port__resp__payload;
+  wire signed [15:0] \port__resp__payload.angle ;
+  wire signed [19:0] \port__resp__payload.x ;
+  wire signed [19:0] \port__resp__payload.y ;
+  wire port__resp__valid;
   reg signed [15:0] psi = 16'h0000;
   wire signed [31:0] \sample[0] ;
   wire signed [31:0] \sample[1] ;
-  reg \start$13 ;
   reg \start$8 ;
   wire signed [31:0] step;
-  reg signed [15:0] theta_in;
-  reg signed [28:0] x0 = 29'h00000000;
-  reg signed [28:0] x0_in;
-  reg signed [16:0] x_in;
-  wire signed [19:0] x_out;
-  reg signed [16:0] y_in;
-  wire signed [19:0] y_out;
-  assign \$17  = { \$83 , \$82  } + 7'h40;
-  assign \$19  = ~ \start$13 ;
-  assign \$20  = done & \$19 ;
-  assign \$21  = $signed(angle) - $signed(node[79:64]);
-  assign \$22  = $signed(\$21 ) > $signed(16'h6488);
-  assign \$23  = $signed(angle) - $signed(node[79:64]);
-  assign \$24  = $signed(\$23 ) - $signed(17'h0c910);
-  assign \$25  = $signed(angle) - $signed(node[79:64]);
-  assign \$26  = $signed(\$25 ) < $signed(16'h9b78);
-  assign \$27  = $signed(angle) - $signed(node[79:64]);
-  assign \$28  = $signed(\$27 ) + $signed(17'h0c910);
-  assign \$29  = $signed(angle) - $signed(node[79:64]);
-  assign \$30  = \$26  ? \$28  : { \$29 [16], \$29  };
-  assign \$31  = \$22  ? \$24  : \$30 ;
-  assign \$32  = $signed(dth) > $signed(\port$6814$320 [47:32]);
-  assign \$33  = - $signed(\port$6814$320 [47:32]);
-  assign \$34  = $signed(dth) < $signed(\$33 );
-  assign \$35  = - $signed(\port$6814$320 [47:32]);
-  assign \$36  = \$34  ? \$35  : { dth[15], dth };
-  assign \$37  = \$32  ? { \port$6814$320 [47], \port$6814$320 [47:32] } : \$36 ;
-  assign \$38  = $signed(node[79:64]) + $signed(\$37 );
-  assign \$39  = $signed(\$38 ) > $signed(16'h6488);
-  assign \$40  = $signed(dth) > $signed(\port$6814$320 [47:32]);
-  assign \$41  = - $signed(\port$6814$320 [47:32]);
-  assign \$42  = $signed(dth) < $signed(\$41 );
-  assign \$43  = - $signed(\port$6814$320 [47:32]);
-  assign \$44  = \$42  ? \$43  : { dth[15], dth };
-  assign \$45  = \$40  ? { \port$6814$320 [47], \port$6814$320 [47:32] } : \$44 ;
-  assign \$46  = $signed(node[79:64]) + $signed(\$45 );
-  assign \$47  = $signed(\$46 ) - $signed(17'h0c910);
-  assign \$48  = $signed(dth) > $signed(\port$6814$320 [47:32]);
-  assign \$49  = - $signed(\port$6814$320 [47:32]);
-  assign \$50  = $signed(dth) < $signed(\$49 );
-  assign \$51  = - $signed(\port$6814$320 [47:32]);
-  assign \$52  = \$50  ? \$51  : { dth[15], dth };
-  assign \$53  = \$48  ? { \port$6814$320 [47], \port$6814$320 [47:32] } : \$52 ;
-  assign \$54  = $signed(node[79:64]) + $signed(\$53 );
-  assign \$55  = $signed(\$54 ) < $signed(16'h9b78);
-  assign \$56  = $signed(dth) > $signed(\port$6814$320 [47:32]);
-  assign \$57  = - $signed(\port$6814$320 [47:32]);
-  assign \$58  = $signed(dth) < $signed(\$57 );
-  assign \$59  = - $signed(\port$6814$320 [47:32]);
-  assign \$60  = \$58  ? \$59  : { dth[15], dth };
-  assign \$61  = \$56  ? { \port$6814$320 [47], \port$6814$320 [47:32] } : \$60 ;
-  assign \$62  = $signed(node[79:64]) + $signed(\$61 );
-  assign \$63  = $signed(\$62 ) + $signed(17'h0c910);
-  assign \$64  = $signed(dth) > $signed(\port$6814$320 [47:32]);
-  assign \$65  = - $signed(\port$6814$320 [47:32]);
-  assign \$66  = $signed(dth) < $signed(\$65 );
-  assign \$67  = - $signed(\port$6814$320 [47:32]);
-  assign \$68  = \$66  ? \$67  : { dth[15], dth };
-  assign \$69  = \$64  ? { \port$6814$320 [47], \port$6814$320 [47:32] } : \$68 ;
-  assign \$70  = $signed(node[79:64]) + $signed(\$69 );
-  assign \$71  = \$55  ? \$63  : { \$70 [17], \$70  };
-  assign \$72  = \$39  ? \$47  : \$71 ;
-  assign \$73  = ~ \start$13 ;
-  assign \$74  = done & \$73 ;
+  reg signed [25:0] x0 = 26'h0000000;
+  assign \$20  = $signed(port__resp__payload[15:0]) - $signed(node[79:64]);
+  assign \$21  = $signed(\$20 ) > $signed(16'h6488);
+  assign \$22  = $signed(port__resp__payload[15:0]) - $signed(node[79:64]);
+  assign \$23  = $signed(\$22 ) - $signed(17'h0c910);
+  assign \$24  = $signed(port__resp__payload[15:0]) - $signed(node[79:64]);
+  assign \$25  = $signed(\$24 ) < $signed(16'h9b78);
+  assign \$26  = $signed(port__resp__payload[15:0]) - $signed(node[79:64]);
+  assign \$27  = $signed(\$26 ) + $signed(17'h0c910);
+  assign \$28  = $signed(port__resp__payload[15:0]) - $signed(node[79:64]);
+  assign \$29  = \$25  ? \$27  : { \$28 [16], \$28  };
+  assign \$30  = \$21  ? \$23  : \$29 ;
+  assign \$31  = $signed(dth) > $signed(\port$6833$320 [47:32]);
+  assign \$32  = - $signed(\port$6833$320 [47:32]);
+  assign \$33  = $signed(dth) < $signed(\$32 );
+  assign \$34  = - $signed(\port$6833$320 [47:32]);
+  assign \$35  = \$33  ? \$34  : { dth[15], dth };
+  assign \$36  = \$31  ? { \port$6833$320 [47], \port$6833$320 [47:32] } : \$35 ;
+  assign \$37  = $signed(node[79:64]) + $signed(\$36 );
+  assign \$38  = $signed(\$37 ) > $signed(16'h6488);
+  assign \$39  = $signed(dth) > $signed(\port$6833$320 [47:32]);
+  assign \$40  = - $signed(\port$6833$320 [47:32]);
+  assign \$41  = $signed(dth) < $signed(\$40 );
+  assign \$42  = - $signed(\port$6833$320 [47:32]);
+  assign \$43  = \$41  ? \$42  : { dth[15], dth };
+  assign \$44  = \$39  ? { \port$6833$320 [47], \port$6833$320 [47:32] } : \$43 ;
+  assign \$45  = $signed(node[79:64]) + $signed(\$44 );
+  assign \$46  = $signed(\$45 ) - $signed(17'h0c910);
+  assign \$47  = $signed(dth) > $signed(\port$6833$320 [47:32]);
+  assign \$48  = - $signed(\port$6833$320 [47:32]);
+  assign \$49  = $signed(dth) < $signed(\$48 );
+  assign \$50  = - $signed(\port$6833$320 [47:32]);
+  assign \$51  = \$49  ? \$50  : { dth[15], dth };
+  assign \$52  = \$47  ? { \port$6833$320 [47], \port$6833$320 [47:32] } : \$51 ;
+  assign \$53  = $signed(node[79:64]) + $signed(\$52 );
+  assign \$54  = $signed(\$53 ) < $signed(16'h9b78);
+  assign \$55  = $signed(dth) > $signed(\port$6833$320 [47:32]);
+  assign \$56  = - $signed(\port$6833$320 [47:32]);
+  assign \$57  = $signed(dth) < $signed(\$56 );
+  assign \$58  = - $signed(\port$6833$320 [47:32]);
+  assign \$59  = \$57  ? \$58  : { dth[15], dth };
+  assign \$60  = \$55  ? { \port$6833$320 [47], \port$6833$320 [47:32] } : \$59 ;
+  assign \$61  = $signed(node[79:64]) + $signed(\$60 );
+  assign \$62  = $signed(\$61 ) + $signed(17'h0c910);
+  assign \$63  = $signed(dth) > $signed(\port$6833$320 [47:32]);
+  assign \$64  = - $signed(\port$6833$320 [47:32]);
+  assign \$65  = $signed(dth) < $signed(\$64 );
+  assign \$66  = - $signed(\port$6833$320 [47:32]);
+  assign \$67  = \$65  ? \$66  : { dth[15], dth };
+  assign \$68  = \$63  ? { \port$6833$320 [47], \port$6833$320 [47:32] } : \$67 ;
+  assign \$69  = $signed(node[79:64]) + $signed(\$68 );
+  assign \$70  = \$54  ? \$62  : { \$69 [17], \$69  };
+  assign \$71  = \$38  ? \$46  : \$70 ;
   always @(posedge clk)
-    initialised <= \$75 ;
+    initialised <= \$72 ;
   always @(posedge clk)
-    fsm_state <= \$76 ;
+    fsm_state <= \$73 ;
   always @(posedge clk)
-    \done$28  <= \$77 ;
+    done <= \$74 ;
   always @(posedge clk)
-    x0 <= \$78 ;
+    x0 <= \$75 ;
   always @(posedge clk)
-    dth <= \$79 ;
+    dth <= \$76 ;
   always @(posedge clk)
-    psi <= \$80 ;
+    psi <= \$77 ;
   always @(posedge clk)
-    \new  <= \$81 ;
+    \new  <= \$78 ;
   assign \$1  = ~ init;
   assign \$2  = initialised & \$1 ;
   assign \$3  = start & initialised;
   assign \$4  = sample[16:0] - node[16:0];
   assign \$5  = sample[48:32] - node[48:32];
-  assign \$6  = ~ \start$13 ;
-  assign \$7  = done & \$6 ;
-  assign \$8  = $signed({ 1'h0, node[17:0] }) + $signed(x_out);
-  assign \$9  = $signed({ 1'h0, node[49:32] }) + $signed(y_out);
+  assign \$6  = sample[16:0] - node[16:0];
+  assign \$7  = sample[48:32] - node[48:32];
+  assign \$8  = $signed({ 1'h0, node[17:0] }) + $signed(port__resp__payload[35:16]);
+  assign \$9  = $signed({ 1'h0, node[49:32] }) + $signed(port__resp__payload[55:36]);
   assign \$10  = ! fsm_state;
   assign \$11  = fsm_state == 1'h1;
   assign \$12  = fsm_state == 2'h2;
   assign \$13  = fsm_state == 2'h3;
   assign \$14  = fsm_state == 3'h4;
   assign \$15  = fsm_state == 3'h5;
-  assign \$16  = start & initialised;
+  assign \$16  = fsm_state == 3'h6;
+  assign \$17  = start & initialised;
+  assign \$18  = { \$80 , \$79  } + 10'h200;
   \rrt_axi.system.core1.ext.cordic  cordic (
-    .angle(angle),
     .clk(clk),
-    .done(done),
-    .mode(mode),
+    .port__req__payload(port__req__payload),
+    .port__req__ready(port__req__ready),
+    .port__req__valid(port__req__valid),
+    .port__resp__payload(port__resp__payload),
+    .port__resp__valid(port__resp__valid),
     .rst(rst),
-    .\soft (\soft ),
-    .start(\start$13 ),
-    .theta_in(theta_in),
-    .x0_in(x0_in),
-    .x_in(x_in),
-    .x_out(x_out),
-    .y_in(y_in),
-    .y_out(y_out)
+    .\soft (\soft )
   );
   \rrt_axi.system.core1.ext.pre  pre (
-    .a(\$82 ),
-    .\a$11 (\port$6814$320 [13:0]),
+    .a(\$79 ),
+    .\a$11 (\port$6833$320 [13:0]),
     .clk(clk),
-    .done(\done$29 ),
-    .\port$7665$0 (\$83 ),
+    .done(\done$27 ),
+    .\port$7690$0 (\$80 ),
     .rst(rst),
     .\soft (\soft ),
     .start(\start$8 )
   );
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$14 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$15 ) begin end
     ready = 1'h0;
     casez (fsm_state)
       3'h0:
@@ -22580,7 +22877,7 @@ module \rrt_axi.system.core1.ext (rst, \soft , \port$6814$320 , init, start, sam
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$14 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$15 ) begin end
     \start$8  = 1'h0;
     casez (fsm_state)
       3'h0:
@@ -22590,7 +22887,7 @@ module \rrt_axi.system.core1.ext (rst, \soft , \port$6814$320 , init, start, sam
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$14 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$15 ) begin end
     d_x = 17'h00000;
     casez (fsm_state)
       3'h0:
@@ -22601,7 +22898,7 @@ module \rrt_axi.system.core1.ext (rst, \soft , \port$6814$320 , init, start, sam
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$14 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$15 ) begin end
     d_y = 17'h00000;
     casez (fsm_state)
       3'h0:
@@ -22612,327 +22909,431 @@ module \rrt_axi.system.core1.ext (rst, \soft , \port$6814$320 , init, start, sam
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$14 ) begin end
-    \start$13  = 1'h0;
+    if (\$auto$verilog_backend.cc:2542:dump_module$15 ) begin end
+    port__req__valid = 1'h0;
     casez (fsm_state)
       3'h0:
           if (init) begin
           end else if (\$3 ) begin
-            \start$13  = 1'h1;
+            port__req__valid = 1'h1;
           end
-      3'h1:
-          /* empty */;
       3'h2:
-          /* empty */;
-      3'h3:
-          /* empty */;
-      3'h4:
-          \start$13  = 1'h1;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$14 ) begin end
-    mode = 1'h0;
-    casez (fsm_state)
-      3'h0:
-          if (init) begin
-          end else if (\$3 ) begin
-            mode = 1'h0;
-          end
+          port__req__valid = 1'h1;
       3'h1:
-          /* empty */;
-      3'h2:
-          /* empty */;
-      3'h3:
-          /* empty */;
-      3'h4:
-          mode = 1'h1;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$14 ) begin end
-    x_in = 17'h00000;
-    casez (fsm_state)
-      3'h0:
-          if (init) begin
-          end else if (\$3 ) begin
-            x_in = d_x;
-          end
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$14 ) begin end
-    y_in = 17'h00000;
-    casez (fsm_state)
-      3'h0:
-          if (init) begin
-          end else if (\$3 ) begin
-            y_in = d_y;
-          end
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$14 ) begin end
-    x0_in = 29'h00000000;
-    casez (fsm_state)
-      3'h0:
-          /* empty */;
-      3'h1:
-          /* empty */;
-      3'h2:
-          /* empty */;
-      3'h3:
-          /* empty */;
-      3'h4:
-          x0_in = x0;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$14 ) begin end
-    theta_in = 16'h0000;
-    casez (fsm_state)
-      3'h0:
-          /* empty */;
-      3'h1:
-          /* empty */;
-      3'h2:
-          /* empty */;
-      3'h3:
-          /* empty */;
-      3'h4:
-          theta_in = psi;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$14 ) begin end
-    new_x = 18'h00000;
-    casez (fsm_state)
-      3'h0:
-          /* empty */;
-      3'h1:
-          /* empty */;
-      3'h2:
           /* empty */;
       3'h3:
           /* empty */;
       3'h4:
           /* empty */;
       3'h5:
-          if (\$7 ) begin
+          port__req__valid = 1'h1;
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$15 ) begin end
+    port__req__payload = 44'h00000000000;
+    casez (fsm_state)
+      3'h0:
+          if (init) begin
+          end else if (\$3 ) begin
+            port__req__payload[0] = 1'h0;
+            port__req__payload[26:1] = { d_x[16], d_x[16], d_x[16], d_x[16], d_x[16], d_x[16], d_x[16], d_x[16], d_x[16], d_x };
+            port__req__payload[43:27] = d_y;
+          end
+      3'h2:
+        begin
+          port__req__payload[0] = 1'h0;
+          port__req__payload[26:1] = { \d_x$15 [16], \d_x$15 [16], \d_x$15 [16], \d_x$15 [16], \d_x$15 [16], \d_x$15 [16], \d_x$15 [16], \d_x$15 [16], \d_x$15 [16], \d_x$15  };
+          port__req__payload[43:27] = \d_y$16 ;
+        end
+      3'h1:
+          /* empty */;
+      3'h3:
+          /* empty */;
+      3'h4:
+          /* empty */;
+      3'h5:
+        begin
+          port__req__payload[0] = 1'h1;
+          port__req__payload[26:1] = x0;
+          port__req__payload[43:27] = { psi[15], psi };
+        end
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$15 ) begin end
+    \d_x$15  = 17'h00000;
+    casez (fsm_state)
+      3'h0:
+          /* empty */;
+      3'h2:
+          \d_x$15  = \$6 [16:0];
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$15 ) begin end
+    \d_y$16  = 17'h00000;
+    casez (fsm_state)
+      3'h0:
+          /* empty */;
+      3'h2:
+          \d_y$16  = \$7 [16:0];
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$15 ) begin end
+    new_x = 18'h00000;
+    casez (fsm_state)
+      3'h0:
+          /* empty */;
+      3'h2:
+          /* empty */;
+      3'h1:
+          /* empty */;
+      3'h3:
+          /* empty */;
+      3'h4:
+          /* empty */;
+      3'h5:
+          /* empty */;
+      3'h6:
+          if (port__resp__valid) begin
             new_x = \$8 [17:0];
           end
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$14 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$15 ) begin end
     new_y = 18'h00000;
     casez (fsm_state)
       3'h0:
           /* empty */;
-      3'h1:
-          /* empty */;
       3'h2:
+          /* empty */;
+      3'h1:
           /* empty */;
       3'h3:
           /* empty */;
       3'h4:
           /* empty */;
       3'h5:
-          if (\$7 ) begin
+          /* empty */;
+      3'h6:
+          if (port__resp__valid) begin
             new_y = \$9 [17:0];
           end
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$14 ) begin end
-    \$75  = initialised;
+    if (\$auto$verilog_backend.cc:2542:dump_module$15 ) begin end
+    \$72  = initialised;
     casez (fsm_state)
       3'h0:
           if (init) begin
-            \$75  = 1'h0;
+            \$72  = 1'h0;
           end
+      3'h2:
+          /* empty */;
       3'h1:
-          if (\done$29 ) begin
-            \$75  = 1'h1;
+          if (\done$27 ) begin
+            \$72  = 1'h1;
           end
     endcase
     if (\soft ) begin
-      \$75  = 1'h0;
+      \$72  = 1'h0;
     end
     if (rst) begin
-      \$75  = 1'h0;
+      \$72  = 1'h0;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$14 ) begin end
-    \$76  = fsm_state;
+    if (\$auto$verilog_backend.cc:2542:dump_module$15 ) begin end
+    \$73  = fsm_state;
     casez (fsm_state)
       3'h0:
           if (init) begin
-            \$76  = 3'h1;
-          end else if (\$16 ) begin
-            \$76  = 3'h2;
-          end
-      3'h1:
-          if (\done$29 ) begin
-            \$76  = 3'h0;
+            \$73  = 3'h1;
+          end else if (\$17 ) begin
+            \$73  = 3'h2;
+            if (port__req__ready) begin
+              \$73  = 3'h3;
+            end
           end
       3'h2:
-          if (\$20 ) begin
-            \$76  = 3'h3;
+          if (port__req__ready) begin
+            \$73  = 3'h3;
+          end
+      3'h1:
+          if (\done$27 ) begin
+            \$73  = 3'h0;
           end
       3'h3:
-          \$76  = 3'h4;
+          if (port__resp__valid) begin
+            \$73  = 3'h4;
+          end
       3'h4:
-          \$76  = 3'h5;
+          \$73  = 3'h5;
       3'h5:
-          if (\$74 ) begin
-            \$76  = 3'h0;
+          if (port__req__ready) begin
+            \$73  = 3'h6;
+          end
+      3'h6:
+          if (port__resp__valid) begin
+            \$73  = 3'h0;
           end
     endcase
     if (\soft ) begin
-      \$76  = 3'h0;
+      \$73  = 3'h0;
     end
     if (rst) begin
-      \$76  = 3'h0;
+      \$73  = 3'h0;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$14 ) begin end
-    \$77  = \done$28 ;
+    if (\$auto$verilog_backend.cc:2542:dump_module$15 ) begin end
+    \$74  = done;
     casez (fsm_state)
       3'h0:
           if (init) begin
-          end else if (\$16 ) begin
-            \$77  = 1'h0;
+          end else if (\$17 ) begin
+            \$74  = 1'h0;
           end
-      3'h1:
-          /* empty */;
       3'h2:
           /* empty */;
-      3'h3:
-          /* empty */;
-      3'h4:
-          /* empty */;
-      3'h5:
-          if (\$74 ) begin
-            \$77  = 1'h1;
-          end
-    endcase
-    if (\soft ) begin
-      \$77  = 1'h0;
-    end
-    if (rst) begin
-      \$77  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$14 ) begin end
-    \$78  = x0;
-    casez (fsm_state)
-      3'h0:
-          /* empty */;
       3'h1:
-          if (\done$29 ) begin
-            \$78  = \$18 [28:0];
-          end
-    endcase
-    if (\soft ) begin
-      \$78  = 29'h00000000;
-    end
-    if (rst) begin
-      \$78  = 29'h00000000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$14 ) begin end
-    \$79  = dth;
-    casez (fsm_state)
-      3'h0:
-          /* empty */;
-      3'h1:
-          /* empty */;
-      3'h2:
-          if (\$20 ) begin
-            \$79  = \$31 [15:0];
-          end
-    endcase
-    if (\soft ) begin
-      \$79  = 16'h0000;
-    end
-    if (rst) begin
-      \$79  = 16'h0000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$14 ) begin end
-    \$80  = psi;
-    casez (fsm_state)
-      3'h0:
-          /* empty */;
-      3'h1:
-          /* empty */;
-      3'h2:
-          /* empty */;
-      3'h3:
-          \$80  = \$72 [15:0];
-    endcase
-    if (\soft ) begin
-      \$80  = 16'h0000;
-    end
-    if (rst) begin
-      \$80  = 16'h0000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$14 ) begin end
-    \$81  = \new ;
-    casez (fsm_state)
-      3'h0:
-          /* empty */;
-      3'h1:
-          /* empty */;
-      3'h2:
           /* empty */;
       3'h3:
           /* empty */;
       3'h4:
           /* empty */;
       3'h5:
-          if (\$74 ) begin
-            \$81 [31:0] = { new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x };
-            \$81 [63:32] = { new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y };
-            \$81 [79:64] = psi;
+          /* empty */;
+      3'h6:
+          if (port__resp__valid) begin
+            \$74  = 1'h1;
           end
     endcase
     if (\soft ) begin
-      \$81  = 80'h00000000000000000000;
+      \$74  = 1'h0;
     end
     if (rst) begin
-      \$81  = 80'h00000000000000000000;
+      \$74  = 1'h0;
     end
   end
-  assign a = \port$6814$320 [13:0];
-  assign step = \port$6814$320 [31:0];
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$15 ) begin end
+    \$75  = x0;
+    casez (fsm_state)
+      3'h0:
+          /* empty */;
+      3'h2:
+          /* empty */;
+      3'h1:
+          if (\done$27 ) begin
+            \$75  = \$19 [25:0];
+          end
+    endcase
+    if (\soft ) begin
+      \$75  = 26'h0000000;
+    end
+    if (rst) begin
+      \$75  = 26'h0000000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$15 ) begin end
+    \$76  = dth;
+    casez (fsm_state)
+      3'h0:
+          /* empty */;
+      3'h2:
+          /* empty */;
+      3'h1:
+          /* empty */;
+      3'h3:
+          if (port__resp__valid) begin
+            \$76  = \$30 [15:0];
+          end
+    endcase
+    if (\soft ) begin
+      \$76  = 16'h0000;
+    end
+    if (rst) begin
+      \$76  = 16'h0000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$15 ) begin end
+    \$77  = psi;
+    casez (fsm_state)
+      3'h0:
+          /* empty */;
+      3'h2:
+          /* empty */;
+      3'h1:
+          /* empty */;
+      3'h3:
+          /* empty */;
+      3'h4:
+          \$77  = \$71 [15:0];
+    endcase
+    if (\soft ) begin
+      \$77  = 16'h0000;
+    end
+    if (rst) begin
+      \$77  = 16'h0000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$15 ) begin end
+    \$78  = \new ;
+    casez (fsm_state)
+      3'h0:
+          /* empty */;
+      3'h2:
+          /* empty */;
+      3'h1:
+          /* empty */;
+      3'h3:
+          /* empty */;
+      3'h4:
+          /* empty */;
+      3'h5:
+          /* empty */;
+      3'h6:
+          if (port__resp__valid) begin
+            \$78 [31:0] = { new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x };
+            \$78 [63:32] = { new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y };
+            \$78 [79:64] = psi;
+          end
+    endcase
+    if (\soft ) begin
+      \$78  = 80'h00000000000000000000;
+    end
+    if (rst) begin
+      \$78  = 80'h00000000000000000000;
+    end
+  end
+  assign a = \port$6833$320 [13:0];
+  assign step = \port$6833$320 [31:0];
   assign b = 17'h136ea;
-  assign p = { \$83 , \$82  };
-  assign max_turn = \port$6814$320 [47:32];
+  assign p = { \$80 , \$79  };
+  assign max_turn = \port$6833$320 [47:32];
   assign \sample[0]  = sample[31:0];
   assign \sample[1]  = sample[63:32];
   assign \node.x  = node[31:0];
   assign \node.y  = node[63:32];
   assign \node.theta  = node[79:64];
+  assign \port__req__payload.mode  = port__req__payload[0];
+  assign \port__req__payload.a  = port__req__payload[26:1];
+  assign \port__req__payload.b  = port__req__payload[43:27];
+  assign \port__resp__payload.angle  = port__resp__payload[15:0];
+  assign \port__resp__payload.x  = port__resp__payload[35:16];
+  assign \port__resp__payload.y  = port__resp__payload[55:36];
   assign \new.x  = \new [31:0];
   assign \new.y  = \new [63:32];
   assign \new.theta  = \new [79:64];
-  assign \$18  = { 7'h00, \$17 [31:7] };
+  assign \$19  = { 10'h000, \$18 [31:10] };
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core1.ext.cordic (rst, angle, x_out, y_out, \soft , start, mode, x_in, y_in, x0_in, theta_in, done, clk);
-  reg \$auto$verilog_backend.cc:2542:dump_module$15  = 0;
+module \rrt_axi.system.core1.ext.cordic (rst, port__req__ready, port__resp__valid, \soft , port__req__valid, port__req__payload, port__resp__payload, clk);
+  reg \$auto$verilog_backend.cc:2542:dump_module$16  = 0;
   input rst;
   wire rst;
+  output port__req__ready;
+  wire port__req__ready;
+  output port__resp__valid;
+  wire port__resp__valid;
+  input \soft ;
+  wire \soft ;
+  input port__req__valid;
+  wire port__req__valid;
+  input [43:0] port__req__payload;
+  wire [43:0] port__req__payload;
+  output [55:0] port__resp__payload;
+  wire [55:0] port__resp__payload;
+  input clk;
+  wire clk;
+  wire \$1 ;
+  wire \$2 ;
+  reg \$3 ;
+  wire signed [15:0] angle;
+  wire busy;
+  wire done;
+  wire mode;
+  reg pending = 1'h0;
+  wire signed [25:0] \port__req__payload.a ;
+  wire signed [16:0] \port__req__payload.b ;
+  wire \port__req__payload.mode ;
+  wire signed [15:0] \port__resp__payload.angle ;
+  wire signed [19:0] \port__resp__payload.x ;
+  wire signed [19:0] \port__resp__payload.y ;
+  wire start;
+  wire signed [15:0] theta_in;
+  wire signed [25:0] x0_in;
+  wire signed [16:0] x_in;
+  wire signed [19:0] x_out;
+  wire signed [16:0] y_in;
+  wire signed [19:0] y_out;
+  always @(posedge clk)
+    pending <= \$3 ;
+  assign \$1  = ~ busy;
+  assign \$2  = ~ pending;
+  assign port__req__ready = \$1  & \$2 ;
+  assign start = port__req__valid & port__req__ready;
+  assign port__resp__valid = pending & done;
+  \rrt_axi.system.core1.ext.cordic.unit  unit (
+    .angle(angle),
+    .busy(busy),
+    .clk(clk),
+    .done(done),
+    .\port$7637$0 (port__req__payload),
+    .rst(rst),
+    .\soft (\soft ),
+    .start(start),
+    .x_out(x_out),
+    .y_out(y_out)
+  );
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$16 ) begin end
+    \$3  = pending;
+    if (port__resp__valid) begin
+      \$3  = 1'h0;
+    end
+    if (start) begin
+      \$3  = 1'h1;
+    end
+    if (\soft ) begin
+      \$3  = 1'h0;
+    end
+    if (rst) begin
+      \$3  = 1'h0;
+    end
+  end
+  assign mode = port__req__payload[0];
+  assign x_in = port__req__payload[17:1];
+  assign y_in = port__req__payload[43:27];
+  assign x0_in = port__req__payload[26:1];
+  assign theta_in = port__req__payload[42:27];
+  assign \port__req__payload.mode  = port__req__payload[0];
+  assign \port__req__payload.a  = port__req__payload[26:1];
+  assign \port__req__payload.b  = port__req__payload[43:27];
+  assign \port__resp__payload.angle  = port__resp__payload[15:0];
+  assign \port__resp__payload.x  = port__resp__payload[35:16];
+  assign \port__resp__payload.y  = port__resp__payload[55:36];
+  assign port__resp__payload[55:36] = y_out;
+  assign port__resp__payload[35:16] = x_out;
+  assign port__resp__payload[15:0] = angle;
+endmodule
+
+(* generator = "Amaranth" *)
+module \rrt_axi.system.core1.ext.cordic.unit (rst, start, angle, x_out, y_out, \soft , \port$7637$0 , busy, done, clk);
+  reg \$auto$verilog_backend.cc:2542:dump_module$17  = 0;
+  input rst;
+  wire rst;
+  input start;
+  wire start;
   output signed [15:0] angle;
   wire signed [15:0] angle;
   output signed [19:0] x_out;
@@ -22941,29 +23342,21 @@ module \rrt_axi.system.core1.ext.cordic (rst, angle, x_out, y_out, \soft , start
   wire signed [19:0] y_out;
   input \soft ;
   wire \soft ;
-  input start;
-  wire start;
-  input mode;
-  wire mode;
-  input signed [16:0] x_in;
-  wire signed [16:0] x_in;
-  input signed [16:0] y_in;
-  wire signed [16:0] y_in;
-  input signed [28:0] x0_in;
-  wire signed [28:0] x0_in;
-  input signed [15:0] theta_in;
-  wire signed [15:0] theta_in;
+  input [43:0] \port$7637$0 ;
+  wire [43:0] \port$7637$0 ;
+  output busy;
+  reg busy;
   output done;
   reg done = 1'h0;
   input clk;
   wire clk;
   wire \$1 ;
-  wire [32:0] \$10 ;
+  wire [26:0] \$10 ;
   wire \$100 ;
   wire \$101 ;
-  wire [28:0] \$102 ;
-  wire [27:0] \$103 ;
-  wire [27:0] \$104 ;
+  wire [25:0] \$102 ;
+  wire [24:0] \$103 ;
+  wire [24:0] \$104 ;
   wire \$105 ;
   wire [18:0] \$106 ;
   wire \$107 ;
@@ -22971,165 +23364,169 @@ module \rrt_axi.system.core1.ext.cordic (rst, angle, x_out, y_out, \soft , start
   wire [18:0] \$109 ;
   wire \$11 ;
   wire [18:0] \$110 ;
-  wire [29:0] \$111 ;
-  wire [29:0] \$112 ;
-  wire [29:0] \$113 ;
-  wire [29:0] \$114 ;
+  wire [26:0] \$111 ;
+  wire [26:0] \$112 ;
+  wire [26:0] \$113 ;
+  wire [26:0] \$114 ;
   wire \$115 ;
   wire \$116 ;
   wire \$117 ;
   wire \$118 ;
   wire [17:0] \$119 ;
-  wire [31:0] \$12 ;
+  wire [23:0] \$12 ;
   wire [17:0] \$120 ;
-  wire [32:0] \$121 ;
+  wire [24:0] \$121 ;
   wire \$122 ;
   wire \$123 ;
-  wire [27:0] \$124 ;
-  wire [27:0] \$125 ;
-  wire [27:0] \$126 ;
-  wire [30:0] \$127 ;
+  wire [24:0] \$124 ;
+  wire [24:0] \$125 ;
+  wire [24:0] \$126 ;
+  wire [22:0] \$127 ;
   wire \$128 ;
-  wire [27:0] \$129 ;
-  wire [31:0] \$13 ;
+  wire [24:0] \$129 ;
+  wire [25:0] \$13 ;
   wire \$130 ;
-  wire [26:0] \$131 ;
-  wire [27:0] \$132 ;
-  wire [31:0] \$133 ;
-  wire [5:0] \$134 ;
+  wire [23:0] \$131 ;
+  wire [24:0] \$132 ;
+  wire [25:0] \$133 ;
+  wire [4:0] \$134 ;
   wire \$135 ;
   reg \$136 ;
-  reg [4:0] \$137 ;
+  reg [3:0] \$137 ;
   reg \$138 ;
-  reg [28:0] \$139 ;
-  wire [32:0] \$14 ;
-  reg [28:0] \$140 ;
-  reg [26:0] \$141 ;
+  reg [25:0] \$139 ;
+  wire [26:0] \$14 ;
+  reg [25:0] \$140 ;
+  reg [23:0] \$141 ;
   reg \$142 ;
-  wire [5:0] \$15 ;
-  wire [5:0] \$16 ;
+  wire [4:0] \$15 ;
+  wire [4:0] \$16 ;
   wire \$17 ;
   wire \$18 ;
   wire \$19 ;
   wire \$2 ;
   wire \$20 ;
-  wire [28:0] \$21 ;
-  wire [28:0] \$22 ;
-  wire [29:0] \$23 ;
+  wire [25:0] \$21 ;
+  wire [25:0] \$22 ;
+  wire [26:0] \$23 ;
   wire \$24 ;
   wire \$25 ;
   wire \$26 ;
   wire \$27 ;
   wire \$28 ;
-  wire [30:0] \$29 ;
+  wire [27:0] \$29 ;
   wire \$3 ;
   wire \$30 ;
   wire \$31 ;
   wire \$32 ;
   wire \$33 ;
-  wire [28:0] \$34 ;
-  wire [28:0] \$35 ;
-  wire [29:0] \$36 ;
+  wire [25:0] \$34 ;
+  wire [25:0] \$35 ;
+  wire [26:0] \$36 ;
   wire \$37 ;
   wire \$38 ;
   wire \$39 ;
   wire \$4 ;
   wire \$40 ;
-  wire [30:0] \$41 ;
+  wire [27:0] \$41 ;
   wire \$42 ;
   wire \$43 ;
   wire \$44 ;
   wire \$45 ;
-  wire [5:0] \$46 ;
-  reg [26:0] \$47 ;
-  wire [5:0] \$48 ;
-  reg [26:0] \$49 ;
+  wire [4:0] \$46 ;
+  reg [23:0] \$47 ;
+  wire [4:0] \$48 ;
+  reg [23:0] \$49 ;
   wire \$5 ;
-  wire [26:0] \$50 ;
-  wire [26:0] \$51 ;
-  wire [27:0] \$52 ;
+  wire [23:0] \$50 ;
+  wire [23:0] \$51 ;
+  wire [24:0] \$52 ;
   wire \$53 ;
   wire \$54 ;
   wire \$55 ;
   wire \$56 ;
   wire \$57 ;
-  wire [28:0] \$58 ;
-  wire [5:0] \$59 ;
+  wire [25:0] \$58 ;
+  wire [4:0] \$59 ;
   wire \$6 ;
-  wire [5:0] \$60 ;
+  wire [4:0] \$60 ;
   wire \$61 ;
   wire \$62 ;
   wire \$63 ;
   wire \$64 ;
-  wire [28:0] \$65 ;
-  wire [28:0] \$66 ;
-  wire [29:0] \$67 ;
+  wire [25:0] \$65 ;
+  wire [25:0] \$66 ;
+  wire [26:0] \$67 ;
   wire \$68 ;
   wire \$69 ;
   wire \$7 ;
   wire \$70 ;
   wire \$71 ;
   wire \$72 ;
-  wire [30:0] \$73 ;
+  wire [27:0] \$73 ;
   wire \$74 ;
   wire \$75 ;
   wire \$76 ;
   wire \$77 ;
-  wire [28:0] \$78 ;
-  wire [28:0] \$79 ;
-  wire [31:0] \$8 ;
-  wire [29:0] \$80 ;
+  wire [25:0] \$78 ;
+  wire [25:0] \$79 ;
+  wire [23:0] \$8 ;
+  wire [26:0] \$80 ;
   wire \$81 ;
   wire \$82 ;
   wire \$83 ;
   wire \$84 ;
-  wire [30:0] \$85 ;
+  wire [27:0] \$85 ;
   wire \$86 ;
   wire \$87 ;
   wire \$88 ;
   wire \$89 ;
-  wire [31:0] \$9 ;
-  wire [5:0] \$90 ;
-  reg [26:0] \$91 ;
-  wire [5:0] \$92 ;
-  reg [26:0] \$93 ;
-  wire [26:0] \$94 ;
-  wire [26:0] \$95 ;
-  wire [27:0] \$96 ;
+  wire [25:0] \$9 ;
+  wire [4:0] \$90 ;
+  reg [23:0] \$91 ;
+  wire [4:0] \$92 ;
+  reg [23:0] \$93 ;
+  wire [23:0] \$94 ;
+  wire [23:0] \$95 ;
+  wire [24:0] \$96 ;
   wire \$97 ;
   wire \$98 ;
   wire \$99 ;
   wire signed [17:0] ang;
-  reg busy;
   reg fsm_state = 1'h0;
-  reg [4:0] it = 5'h00;
+  reg [3:0] it = 4'h0;
+  wire mode;
   reg \mode$11  = 1'h0;
-  reg signed [28:0] x = 29'h00000000;
-  wire signed [28:0] x0;
-  wire signed [28:0] x1;
-  wire signed [28:0] x_load;
-  wire signed [28:0] xsh0;
-  wire signed [28:0] xsh1;
-  reg signed [28:0] y = 29'h00000000;
-  wire signed [28:0] y0;
-  wire signed [28:0] y1;
-  wire signed [28:0] ysh0;
-  wire signed [28:0] ysh1;
-  reg signed [26:0] z = 27'h0000000;
-  wire signed [26:0] z0;
-  wire signed [26:0] z1;
-  assign \$1  = ! mode;
-  assign \$2  = $signed(x_in) < $signed(1'h0);
-  assign \$3  = $signed(theta_in) > $signed(15'h3244);
-  assign \$4  = $signed(theta_in) < $signed(15'h4dbc);
+  wire signed [15:0] theta_in;
+  reg signed [25:0] x = 26'h0000000;
+  wire signed [25:0] x0;
+  wire signed [25:0] x0_in;
+  wire signed [25:0] x1;
+  wire signed [16:0] x_in;
+  wire signed [25:0] x_load;
+  wire signed [25:0] xsh0;
+  wire signed [25:0] xsh1;
+  reg signed [25:0] y = 26'h0000000;
+  wire signed [25:0] y0;
+  wire signed [25:0] y1;
+  wire signed [16:0] y_in;
+  wire signed [25:0] ysh0;
+  wire signed [25:0] ysh1;
+  reg signed [23:0] z = 24'h000000;
+  wire signed [23:0] z0;
+  wire signed [23:0] z1;
+  assign \$1  = ! \port$7637$0 [0];
+  assign \$2  = $signed(\port$7637$0 [17:1]) < $signed(1'h0);
+  assign \$3  = $signed(\port$7637$0 [42:27]) > $signed(15'h3244);
+  assign \$4  = $signed(\port$7637$0 [42:27]) < $signed(15'h4dbc);
   assign \$5  = \$3  | \$4 ;
-  assign \$6  = mode ? \$5  : \$2 ;
-  assign \$7  = ! mode;
-  assign \$9  = mode ? { x0_in[28], x0_in[28], x0_in[28], x0_in } : \$8 ;
+  assign \$6  = \port$7637$0 [0] ? \$5  : \$2 ;
+  assign \$7  = ! \port$7637$0 [0];
+  assign \$9  = \port$7637$0 [0] ? \port$7637$0 [26:1] : { \$8 [23], \$8 [23], \$8  };
   assign \$10  = - $signed(\$9 );
-  assign \$11  = ! mode;
-  assign \$13  = mode ? { x0_in[28], x0_in[28], x0_in[28], x0_in } : \$12 ;
-  assign \$14  = \$6  ? \$10  : { \$13 [31], \$13  };
+  assign \$11  = ! \port$7637$0 [0];
+  assign \$13  = \port$7637$0 [0] ? \port$7637$0 [26:1] : { \$12 [23], \$12 [23], \$12  };
+  assign \$14  = \$6  ? \$10  : { \$13 [25], \$13  };
   assign \$15  = it + 1'h0;
   assign ysh0 = $signed(y) >>> \$15 ;
   assign \$16  = it + 1'h0;
@@ -23175,74 +23572,74 @@ module \rrt_axi.system.core1.ext.cordic (rst, angle, x_out, y_out, \soft , start
   assign \$57  = ~ \$56 ;
   assign \$58  = $signed(\$52 ) + $signed({ 1'h0, \$57  });
   assign \$59  = it + 1'h1;
-  assign ysh1 = $signed(\$41 [28:0]) >>> \$59 ;
+  assign ysh1 = $signed(\$41 [25:0]) >>> \$59 ;
   assign \$60  = it + 1'h1;
-  assign xsh1 = $signed(\$29 [28:0]) >>> \$60 ;
+  assign xsh1 = $signed(\$29 [25:0]) >>> \$60 ;
   assign \$61  = ! \mode$11 ;
-  assign \$62  = $signed(\$41 [28:0]) >= $signed(1'h0);
-  assign \$63  = $signed(\$58 [26:0]) < $signed(1'h0);
+  assign \$62  = $signed(\$41 [25:0]) >= $signed(1'h0);
+  assign \$63  = $signed(\$58 [23:0]) < $signed(1'h0);
   assign \$64  = \mode$11  ? \$63  : \$62 ;
   assign \$65  = ~ ysh1;
   assign \$66  = \$64  ? ysh1 : \$65 ;
-  assign \$67  = $signed(\$29 [28:0]) + $signed(\$66 );
+  assign \$67  = $signed(\$29 [25:0]) + $signed(\$66 );
   assign \$68  = ! \mode$11 ;
-  assign \$69  = $signed(\$41 [28:0]) >= $signed(1'h0);
-  assign \$70  = $signed(\$58 [26:0]) < $signed(1'h0);
+  assign \$69  = $signed(\$41 [25:0]) >= $signed(1'h0);
+  assign \$70  = $signed(\$58 [23:0]) < $signed(1'h0);
   assign \$71  = \mode$11  ? \$70  : \$69 ;
   assign \$72  = ~ \$71 ;
   assign \$73  = $signed(\$67 ) + $signed({ 1'h0, \$72  });
   assign \$74  = ! \mode$11 ;
-  assign \$75  = $signed(\$41 [28:0]) >= $signed(1'h0);
-  assign \$76  = $signed(\$58 [26:0]) < $signed(1'h0);
+  assign \$75  = $signed(\$41 [25:0]) >= $signed(1'h0);
+  assign \$76  = $signed(\$58 [23:0]) < $signed(1'h0);
   assign \$77  = \mode$11  ? \$76  : \$75 ;
   assign \$78  = ~ xsh1;
   assign \$79  = \$77  ? \$78  : xsh1;
-  assign \$80  = $signed(\$41 [28:0]) + $signed(\$79 );
+  assign \$80  = $signed(\$41 [25:0]) + $signed(\$79 );
   assign \$81  = ! \mode$11 ;
-  assign \$82  = $signed(\$41 [28:0]) >= $signed(1'h0);
-  assign \$83  = $signed(\$58 [26:0]) < $signed(1'h0);
+  assign \$82  = $signed(\$41 [25:0]) >= $signed(1'h0);
+  assign \$83  = $signed(\$58 [23:0]) < $signed(1'h0);
   assign \$84  = \mode$11  ? \$83  : \$82 ;
   assign \$85  = $signed(\$80 ) + $signed({ 1'h0, \$84  });
   assign \$86  = ! \mode$11 ;
-  assign \$87  = $signed(\$41 [28:0]) >= $signed(1'h0);
-  assign \$88  = $signed(\$58 [26:0]) < $signed(1'h0);
+  assign \$87  = $signed(\$41 [25:0]) >= $signed(1'h0);
+  assign \$88  = $signed(\$58 [23:0]) < $signed(1'h0);
   assign \$89  = \mode$11  ? \$88  : \$87 ;
   assign \$90  = it + 1'h1;
   assign \$92  = it + 1'h1;
   assign \$94  = ~ \$93 ;
   assign \$95  = \$89  ? \$91  : \$94 ;
-  assign \$96  = $signed(\$58 [26:0]) + $signed(\$95 );
+  assign \$96  = $signed(\$58 [23:0]) + $signed(\$95 );
   assign \$97  = ! \mode$11 ;
-  assign \$98  = $signed(\$41 [28:0]) >= $signed(1'h0);
-  assign \$99  = $signed(\$58 [26:0]) < $signed(1'h0);
+  assign \$98  = $signed(\$41 [25:0]) >= $signed(1'h0);
+  assign \$99  = $signed(\$58 [23:0]) < $signed(1'h0);
   assign \$100  = \mode$11  ? \$99  : \$98 ;
   assign \$101  = ~ \$100 ;
   assign \$102  = $signed(\$96 ) + $signed({ 1'h0, \$101  });
-  assign \$103  = $signed(z) + $signed(11'h200);
+  assign \$103  = $signed(z) + $signed(8'h40);
   assign \$105  = $signed(\$104 [17:0]) > $signed(16'h6488);
   assign \$106  = $signed(\$104 [17:0]) - $signed(17'h0c910);
   assign \$107  = $signed(\$104 [17:0]) < $signed(16'h9b78);
   assign \$108  = $signed(\$104 [17:0]) + $signed(17'h0c910);
   assign \$109  = \$107  ? \$108  : { \$104 [17], \$104 [17:0] };
   assign \$110  = \$105  ? \$106  : \$109 ;
-  assign \$111  = $signed(x) + $signed(11'h200);
-  assign \$113  = $signed(y) + $signed(11'h200);
+  assign \$111  = $signed(x) + $signed(8'h40);
+  assign \$113  = $signed(y) + $signed(8'h40);
   assign \$115  = ! fsm_state;
-  assign \$117  = ! mode;
-  assign \$118  = $signed(x_in) < $signed(1'h0);
-  assign \$119  = - $signed(y_in);
-  assign \$120  = \$118  ? \$119  : { y_in[16], y_in };
-  assign \$122  = $signed(x_in) < $signed(1'h0);
-  assign \$123  = $signed(y_in) >= $signed(1'h0);
-  assign \$125  = \$123  ? 28'h1921fb5 : 28'he6de04b;
-  assign \$126  = \$122  ? \$125  : 28'h0000000;
-  assign \$128  = $signed(theta_in) > $signed(15'h3244);
-  assign \$130  = $signed(theta_in) < $signed(15'h4dbc);
-  assign \$131  = \$130  ? 27'h1921fb5 : 27'h0000000;
-  assign \$132  = \$128  ? 28'he6de04b : { \$131 [26], \$131  };
+  assign \$117  = ! \port$7637$0 [0];
+  assign \$118  = $signed(\port$7637$0 [17:1]) < $signed(1'h0);
+  assign \$119  = - $signed(\port$7637$0 [43:27]);
+  assign \$120  = \$118  ? \$119  : { \port$7637$0 [43], \port$7637$0 [43:27] };
+  assign \$122  = $signed(\port$7637$0 [17:1]) < $signed(1'h0);
+  assign \$123  = $signed(\port$7637$0 [43:27]) >= $signed(1'h0);
+  assign \$125  = \$123  ? 25'h03243f7 : 25'h1cdbc09;
+  assign \$126  = \$122  ? \$125  : 25'h0000000;
+  assign \$128  = $signed(\port$7637$0 [42:27]) > $signed(15'h3244);
+  assign \$130  = $signed(\port$7637$0 [42:27]) < $signed(15'h4dbc);
+  assign \$131  = \$130  ? 24'h3243f7 : 24'h000000;
+  assign \$132  = \$128  ? 25'h1cdbc09 : { \$131 [23], \$131  };
   assign \$133  = $signed(\$127 ) + $signed(\$132 );
   assign \$134  = it + 2'h2;
-  assign \$135  = it == 4'he;
+  assign \$135  = it == 4'ha;
   always @(posedge clk)
     \mode$11  <= \$136 ;
   always @(posedge clk)
@@ -23258,159 +23655,127 @@ module \rrt_axi.system.core1.ext.cordic (rst, angle, x_out, y_out, \soft , start
   always @(posedge clk)
     fsm_state <= \$142 ;
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$15 ) begin end
-    \$47  = 27'h0000000;
+    if (\$auto$verilog_backend.cc:2542:dump_module$17 ) begin end
+    \$47  = 24'h000000;
     casez (\$46 )
-      6'h00:
-          \$47  = 27'h06487ed;
-      6'h01:
-          \$47  = 27'h03b58ce;
-      6'h02:
-          \$47  = 27'h01f5b76;
-      6'h03:
-          \$47  = 27'h00feadd;
-      6'h04:
-          \$47  = 27'h007fd57;
-      6'h05:
-          \$47  = 27'h003ffab;
-      6'h06:
-          \$47  = 27'h001fff5;
-      6'h07:
-          \$47  = 27'h000ffff;
-      6'h08:
-          \$47  = 27'h0008000;
-      6'h09:
-          \$47  = 27'h0004000;
-      6'h0a:
-          \$47  = 27'h0002000;
-      6'h0b:
-          \$47  = 27'h0001000;
-      6'h0c:
-          \$47  = 27'h0000800;
-      6'h0d:
-          \$47  = 27'h0000400;
-      6'h0e:
-          \$47  = 27'h0000200;
-      6'h0f:
-          \$47  = 27'h0000100;
+      5'h00:
+          \$47  = 24'h0c90fe;
+      5'h01:
+          \$47  = 24'h076b1a;
+      5'h02:
+          \$47  = 24'h03eb6f;
+      5'h03:
+          \$47  = 24'h01fd5c;
+      5'h04:
+          \$47  = 24'h00ffab;
+      5'h05:
+          \$47  = 24'h007ff5;
+      5'h06:
+          \$47  = 24'h003fff;
+      5'h07:
+          \$47  = 24'h002000;
+      5'h08:
+          \$47  = 24'h001000;
+      5'h09:
+          \$47  = 24'h000800;
+      5'h0a:
+          \$47  = 24'h000400;
+      5'h0b:
+          \$47  = 24'h000200;
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$15 ) begin end
-    \$49  = 27'h0000000;
+    if (\$auto$verilog_backend.cc:2542:dump_module$17 ) begin end
+    \$49  = 24'h000000;
     casez (\$48 )
-      6'h00:
-          \$49  = 27'h06487ed;
-      6'h01:
-          \$49  = 27'h03b58ce;
-      6'h02:
-          \$49  = 27'h01f5b76;
-      6'h03:
-          \$49  = 27'h00feadd;
-      6'h04:
-          \$49  = 27'h007fd57;
-      6'h05:
-          \$49  = 27'h003ffab;
-      6'h06:
-          \$49  = 27'h001fff5;
-      6'h07:
-          \$49  = 27'h000ffff;
-      6'h08:
-          \$49  = 27'h0008000;
-      6'h09:
-          \$49  = 27'h0004000;
-      6'h0a:
-          \$49  = 27'h0002000;
-      6'h0b:
-          \$49  = 27'h0001000;
-      6'h0c:
-          \$49  = 27'h0000800;
-      6'h0d:
-          \$49  = 27'h0000400;
-      6'h0e:
-          \$49  = 27'h0000200;
-      6'h0f:
-          \$49  = 27'h0000100;
+      5'h00:
+          \$49  = 24'h0c90fe;
+      5'h01:
+          \$49  = 24'h076b1a;
+      5'h02:
+          \$49  = 24'h03eb6f;
+      5'h03:
+          \$49  = 24'h01fd5c;
+      5'h04:
+          \$49  = 24'h00ffab;
+      5'h05:
+          \$49  = 24'h007ff5;
+      5'h06:
+          \$49  = 24'h003fff;
+      5'h07:
+          \$49  = 24'h002000;
+      5'h08:
+          \$49  = 24'h001000;
+      5'h09:
+          \$49  = 24'h000800;
+      5'h0a:
+          \$49  = 24'h000400;
+      5'h0b:
+          \$49  = 24'h000200;
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$15 ) begin end
-    \$91  = 27'h0000000;
+    if (\$auto$verilog_backend.cc:2542:dump_module$17 ) begin end
+    \$91  = 24'h000000;
     casez (\$90 )
-      6'h00:
-          \$91  = 27'h06487ed;
-      6'h01:
-          \$91  = 27'h03b58ce;
-      6'h02:
-          \$91  = 27'h01f5b76;
-      6'h03:
-          \$91  = 27'h00feadd;
-      6'h04:
-          \$91  = 27'h007fd57;
-      6'h05:
-          \$91  = 27'h003ffab;
-      6'h06:
-          \$91  = 27'h001fff5;
-      6'h07:
-          \$91  = 27'h000ffff;
-      6'h08:
-          \$91  = 27'h0008000;
-      6'h09:
-          \$91  = 27'h0004000;
-      6'h0a:
-          \$91  = 27'h0002000;
-      6'h0b:
-          \$91  = 27'h0001000;
-      6'h0c:
-          \$91  = 27'h0000800;
-      6'h0d:
-          \$91  = 27'h0000400;
-      6'h0e:
-          \$91  = 27'h0000200;
-      6'h0f:
-          \$91  = 27'h0000100;
+      5'h00:
+          \$91  = 24'h0c90fe;
+      5'h01:
+          \$91  = 24'h076b1a;
+      5'h02:
+          \$91  = 24'h03eb6f;
+      5'h03:
+          \$91  = 24'h01fd5c;
+      5'h04:
+          \$91  = 24'h00ffab;
+      5'h05:
+          \$91  = 24'h007ff5;
+      5'h06:
+          \$91  = 24'h003fff;
+      5'h07:
+          \$91  = 24'h002000;
+      5'h08:
+          \$91  = 24'h001000;
+      5'h09:
+          \$91  = 24'h000800;
+      5'h0a:
+          \$91  = 24'h000400;
+      5'h0b:
+          \$91  = 24'h000200;
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$15 ) begin end
-    \$93  = 27'h0000000;
+    if (\$auto$verilog_backend.cc:2542:dump_module$17 ) begin end
+    \$93  = 24'h000000;
     casez (\$92 )
-      6'h00:
-          \$93  = 27'h06487ed;
-      6'h01:
-          \$93  = 27'h03b58ce;
-      6'h02:
-          \$93  = 27'h01f5b76;
-      6'h03:
-          \$93  = 27'h00feadd;
-      6'h04:
-          \$93  = 27'h007fd57;
-      6'h05:
-          \$93  = 27'h003ffab;
-      6'h06:
-          \$93  = 27'h001fff5;
-      6'h07:
-          \$93  = 27'h000ffff;
-      6'h08:
-          \$93  = 27'h0008000;
-      6'h09:
-          \$93  = 27'h0004000;
-      6'h0a:
-          \$93  = 27'h0002000;
-      6'h0b:
-          \$93  = 27'h0001000;
-      6'h0c:
-          \$93  = 27'h0000800;
-      6'h0d:
-          \$93  = 27'h0000400;
-      6'h0e:
-          \$93  = 27'h0000200;
-      6'h0f:
-          \$93  = 27'h0000100;
+      5'h00:
+          \$93  = 24'h0c90fe;
+      5'h01:
+          \$93  = 24'h076b1a;
+      5'h02:
+          \$93  = 24'h03eb6f;
+      5'h03:
+          \$93  = 24'h01fd5c;
+      5'h04:
+          \$93  = 24'h00ffab;
+      5'h05:
+          \$93  = 24'h007ff5;
+      5'h06:
+          \$93  = 24'h003fff;
+      5'h07:
+          \$93  = 24'h002000;
+      5'h08:
+          \$93  = 24'h001000;
+      5'h09:
+          \$93  = 24'h000800;
+      5'h0a:
+          \$93  = 24'h000400;
+      5'h0b:
+          \$93  = 24'h000200;
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$15 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$17 ) begin end
     busy = 1'h0;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -23421,12 +23786,12 @@ module \rrt_axi.system.core1.ext.cordic (rst, angle, x_out, y_out, \soft , start
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$15 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$17 ) begin end
     \$136  = \mode$11 ;
     casez (fsm_state)
       1'h0:
           if (start) begin
-            \$136  = mode;
+            \$136  = \port$7637$0 [0];
           end
     endcase
     if (\soft ) begin
@@ -23437,26 +23802,26 @@ module \rrt_axi.system.core1.ext.cordic (rst, angle, x_out, y_out, \soft , start
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$15 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$17 ) begin end
     \$137  = it;
     (* full_case = 1 *)
     casez (fsm_state)
       1'h0:
           if (start) begin
-            \$137  = 5'h00;
+            \$137  = 4'h0;
           end
       1'h1:
-          \$137  = \$134 [4:0];
+          \$137  = \$134 [3:0];
     endcase
     if (\soft ) begin
-      \$137  = 5'h00;
+      \$137  = 4'h0;
     end
     if (rst) begin
-      \$137  = 5'h00;
+      \$137  = 4'h0;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$15 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$17 ) begin end
     \$138  = done;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -23477,26 +23842,26 @@ module \rrt_axi.system.core1.ext.cordic (rst, angle, x_out, y_out, \soft , start
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$15 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$17 ) begin end
     \$139  = x;
     (* full_case = 1 *)
     casez (fsm_state)
       1'h0:
           if (start) begin
-            \$139  = \$14 [28:0];
+            \$139  = \$14 [25:0];
           end
       1'h1:
-          \$139  = \$73 [28:0];
+          \$139  = \$73 [25:0];
     endcase
     if (\soft ) begin
-      \$139  = 29'h00000000;
+      \$139  = 26'h0000000;
     end
     if (rst) begin
-      \$139  = 29'h00000000;
+      \$139  = 26'h0000000;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$15 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$17 ) begin end
     \$140  = y;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -23504,23 +23869,23 @@ module \rrt_axi.system.core1.ext.cordic (rst, angle, x_out, y_out, \soft , start
           if (start) begin
             (* full_case = 1 *)
             if (\$117 ) begin
-              \$140  = \$121 [28:0];
+              \$140  = { \$121 [24], \$121  };
             end else begin
-              \$140  = 29'h00000000;
+              \$140  = 26'h0000000;
             end
           end
       1'h1:
-          \$140  = \$85 [28:0];
+          \$140  = \$85 [25:0];
     endcase
     if (\soft ) begin
-      \$140  = 29'h00000000;
+      \$140  = 26'h0000000;
     end
     if (rst) begin
-      \$140  = 29'h00000000;
+      \$140  = 26'h0000000;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$15 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$17 ) begin end
     \$141  = z;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -23528,23 +23893,23 @@ module \rrt_axi.system.core1.ext.cordic (rst, angle, x_out, y_out, \soft , start
           if (start) begin
             (* full_case = 1 *)
             if (\$117 ) begin
-              \$141  = \$126 [26:0];
+              \$141  = \$126 [23:0];
             end else begin
-              \$141  = \$133 [26:0];
+              \$141  = \$133 [23:0];
             end
           end
       1'h1:
-          \$141  = \$102 [26:0];
+          \$141  = \$102 [23:0];
     endcase
     if (\soft ) begin
-      \$141  = 27'h0000000;
+      \$141  = 24'h000000;
     end
     if (rst) begin
-      \$141  = 27'h0000000;
+      \$141  = 24'h000000;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$15 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$17 ) begin end
     \$142  = fsm_state;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -23564,32 +23929,37 @@ module \rrt_axi.system.core1.ext.cordic (rst, angle, x_out, y_out, \soft , start
       \$142  = 1'h0;
     end
   end
-  assign x_load = \$14 [28:0];
-  assign x0 = \$29 [28:0];
-  assign y0 = \$41 [28:0];
-  assign z0 = \$58 [26:0];
-  assign x1 = \$73 [28:0];
-  assign y1 = \$85 [28:0];
-  assign z1 = \$102 [26:0];
+  assign x_load = \$14 [25:0];
+  assign mode = \port$7637$0 [0];
+  assign theta_in = \port$7637$0 [42:27];
+  assign x_in = \port$7637$0 [17:1];
+  assign x0_in = \port$7637$0 [26:1];
+  assign x0 = \$29 [25:0];
+  assign y0 = \$41 [25:0];
+  assign z0 = \$58 [23:0];
+  assign x1 = \$73 [25:0];
+  assign y1 = \$85 [25:0];
+  assign z1 = \$102 [23:0];
   assign ang = \$104 [17:0];
+  assign y_in = \port$7637$0 [43:27];
   assign angle = \$110 [15:0];
   assign x_out = \$112 [19:0];
   assign y_out = \$114 [19:0];
-  assign \$8  = { x_in[16], x_in[16], x_in[16], x_in[16], x_in[16], x_in, 10'h000 };
-  assign \$12  = { x_in[16], x_in[16], x_in[16], x_in[16], x_in[16], x_in, 10'h000 };
-  assign \$104  = { \$103 [27], \$103 [27], \$103 [27], \$103 [27], \$103 [27], \$103 [27], \$103 [27], \$103 [27], \$103 [27], \$103 [27], \$103 [27:10] };
-  assign \$112  = { \$111 [29], \$111 [29], \$111 [29], \$111 [29], \$111 [29], \$111 [29], \$111 [29], \$111 [29], \$111 [29], \$111 [29], \$111 [29:10] };
-  assign \$114  = { \$113 [29], \$113 [29], \$113 [29], \$113 [29], \$113 [29], \$113 [29], \$113 [29], \$113 [29], \$113 [29], \$113 [29], \$113 [29:10] };
+  assign \$8  = { \port$7637$0 [17:1], 7'h00 };
+  assign \$12  = { \port$7637$0 [17:1], 7'h00 };
+  assign \$104  = { \$103 [24], \$103 [24], \$103 [24], \$103 [24], \$103 [24], \$103 [24], \$103 [24], \$103 [24:7] };
+  assign \$112  = { \$111 [26], \$111 [26], \$111 [26], \$111 [26], \$111 [26], \$111 [26], \$111 [26], \$111 [26:7] };
+  assign \$114  = { \$113 [26], \$113 [26], \$113 [26], \$113 [26], \$113 [26], \$113 [26], \$113 [26], \$113 [26:7] };
   assign \$116  = fsm_state;
-  assign \$121  = { \$120 [17], \$120 [17], \$120 [17], \$120 [17], \$120 [17], \$120 , 10'h000 };
-  assign \$124  = 28'he6de04b;
-  assign \$127  = { theta_in[15], theta_in[15], theta_in[15], theta_in[15], theta_in[15], theta_in, 10'h000 };
-  assign \$129  = 28'he6de04b;
+  assign \$121  = { \$120 , 7'h00 };
+  assign \$124  = 25'h1cdbc09;
+  assign \$127  = { \port$7637$0 [42:27], 7'h00 };
+  assign \$129  = 25'h1cdbc09;
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core1.ext.pre (rst, \soft , \a$11 , start, a, \port$7665$0 , done, clk);
-  reg \$auto$verilog_backend.cc:2542:dump_module$16  = 0;
+module \rrt_axi.system.core1.ext.pre (rst, \soft , \a$11 , start, a, \port$7690$0 , done, clk);
+  reg \$auto$verilog_backend.cc:2542:dump_module$18  = 0;
   input rst;
   wire rst;
   input \soft ;
@@ -23600,8 +23970,8 @@ module \rrt_axi.system.core1.ext.pre (rst, \soft , \a$11 , start, a, \port$7665$
   wire start;
   output [13:0] a;
   reg [13:0] a = 14'h0000;
-  output [16:0] \port$7665$0 ;
-  wire [16:0] \port$7665$0 ;
+  output [16:0] \port$7690$0 ;
+  wire [16:0] \port$7690$0 ;
   output done;
   reg done = 1'h0;
   input clk;
@@ -23655,7 +24025,7 @@ module \rrt_axi.system.core1.ext.pre (rst, \soft , \a$11 , start, a, \port$7665$
   always @(posedge clk)
     fsm_state <= \$18 ;
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$16 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     busy = 1'h0;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -23666,7 +24036,7 @@ module \rrt_axi.system.core1.ext.pre (rst, \soft , \a$11 , start, a, \port$7665$
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$16 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     \$12  = a;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -23685,7 +24055,7 @@ module \rrt_axi.system.core1.ext.pre (rst, \soft , \a$11 , start, a, \port$7665$
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$16 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     \$13  = b1;
     casez (fsm_state)
       1'h0:
@@ -23701,7 +24071,7 @@ module \rrt_axi.system.core1.ext.pre (rst, \soft , \a$11 , start, a, \port$7665$
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$16 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     \$14  = b3;
     casez (fsm_state)
       1'h0:
@@ -23717,7 +24087,7 @@ module \rrt_axi.system.core1.ext.pre (rst, \soft , \a$11 , start, a, \port$7665$
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$16 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     \$15  = acc;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -23736,7 +24106,7 @@ module \rrt_axi.system.core1.ext.pre (rst, \soft , \a$11 , start, a, \port$7665$
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$16 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     \$16  = count;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -23755,7 +24125,7 @@ module \rrt_axi.system.core1.ext.pre (rst, \soft , \a$11 , start, a, \port$7665$
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$16 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     \$17  = done;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -23776,7 +24146,7 @@ module \rrt_axi.system.core1.ext.pre (rst, \soft , \a$11 , start, a, \port$7665$
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$16 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     \$18  = fsm_state;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -23798,7 +24168,7 @@ module \rrt_axi.system.core1.ext.pre (rst, \soft , \a$11 , start, a, \port$7665$
   end
   assign p = { acc[16:0], a };
   assign b = 17'h136ea;
-  assign \port$7665$0  = acc[16:0];
+  assign \port$7690$0  = acc[16:0];
   assign \$1  = { b1, 1'h0 };
   assign \$6  = fsm_state;
   assign \$7  = 18'h26dd4;
@@ -23807,16 +24177,16 @@ module \rrt_axi.system.core1.ext.pre (rst, \soft , \a$11 , start, a, \port$7665$
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core1.sampler (rst, \soft , seed, \port$6814$112 , sample__ready, load, sample__payload, sample__valid, clk);
-  reg \$auto$verilog_backend.cc:2542:dump_module$17  = 0;
+module \rrt_axi.system.core1.sampler (rst, \soft , seed, \port$6833$112 , sample__ready, load, sample__payload, sample__valid, clk);
+  reg \$auto$verilog_backend.cc:2542:dump_module$19  = 0;
   input rst;
   wire rst;
   input \soft ;
   wire \soft ;
   input [31:0] seed;
   wire [31:0] seed;
-  input [207:0] \port$6814$112 ;
-  wire [207:0] \port$6814$112 ;
+  input [207:0] \port$6833$112 ;
+  wire [207:0] \port$6833$112 ;
   input sample__ready;
   wire sample__ready;
   input load;
@@ -23927,9 +24297,9 @@ module \rrt_axi.system.core1.sampler (rst, \soft , seed, \port$6814$112 , sample
   assign \$32  = lfsr_step14[0] ? 32'd2149580803 : 32'd0;
   assign lfsr_step15 = \$31  ^ \$32 ;
   assign \$33  = hi - lo;
-  assign use_goal = u < \port$6814$112 [207:192];
-  assign \$34  = use_goal ? \port$6814$112 [142:128] : coord0;
-  assign \$35  = use_goal ? \port$6814$112 [174:160] : coord1;
+  assign use_goal = u < \port$6833$112 [207:192];
+  assign \$34  = use_goal ? \port$6833$112 [142:128] : coord0;
+  assign \$35  = use_goal ? \port$6833$112 [174:160] : coord1;
   assign \$36  = ! fsm_state;
   assign \$37  = fsm_state == 1'h1;
   assign \$38  = fsm_state == 2'h2;
@@ -23984,50 +24354,50 @@ module \rrt_axi.system.core1.sampler (rst, \soft , seed, \port$6814$112 , sample
     .a(\$53 ),
     .clk(clk),
     .done(done),
-    .\port$2591$0 (lfsr_step0[0]),
-    .\port$2594$0 (lfsr_step1[0]),
-    .\port$2597$0 (lfsr_step2[0]),
-    .\port$2600$0 (lfsr_step3[0]),
-    .\port$2603$0 (lfsr_step4[0]),
-    .\port$2606$0 (lfsr_step5[0]),
-    .\port$2609$0 (lfsr_step6[0]),
-    .\port$2612$0 (lfsr_step7[0]),
-    .\port$2615$0 (lfsr_step8[0]),
-    .\port$2618$0 (lfsr_step9[0]),
-    .\port$2621$0 (lfsr_step10[0]),
-    .\port$2624$0 (lfsr_step11[0]),
-    .\port$2627$0 (lfsr_step12[0]),
-    .\port$2630$0 (lfsr_step13[0]),
-    .\port$2633$0 (lfsr_step14[0]),
-    .\port$2640$0 (\$33 ),
-    .\port$7395$0 (state[0]),
-    .\port$7416$0 (\$54 ),
+    .\port$2612$0 (lfsr_step0[0]),
+    .\port$2615$0 (lfsr_step1[0]),
+    .\port$2618$0 (lfsr_step2[0]),
+    .\port$2621$0 (lfsr_step3[0]),
+    .\port$2624$0 (lfsr_step4[0]),
+    .\port$2627$0 (lfsr_step5[0]),
+    .\port$2630$0 (lfsr_step6[0]),
+    .\port$2633$0 (lfsr_step7[0]),
+    .\port$2636$0 (lfsr_step8[0]),
+    .\port$2639$0 (lfsr_step9[0]),
+    .\port$2642$0 (lfsr_step10[0]),
+    .\port$2645$0 (lfsr_step11[0]),
+    .\port$2648$0 (lfsr_step12[0]),
+    .\port$2651$0 (lfsr_step13[0]),
+    .\port$2654$0 (lfsr_step14[0]),
+    .\port$2661$0 (\$33 ),
+    .\port$7417$0 (state[0]),
+    .\port$7438$0 (\$54 ),
     .rst(rst),
     .\soft (\soft ),
     .start(start)
   );
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$17 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
     (* full_case = 1 *)
     casez (axis)
       1'h0:
-          lo = \port$6814$112 [14:0];
+          lo = \port$6833$112 [14:0];
       1'h1:
-          lo = \port$6814$112 [46:32];
+          lo = \port$6833$112 [46:32];
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$17 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
     (* full_case = 1 *)
     casez (axis)
       1'h0:
-          hi = \port$6814$112 [79:64];
+          hi = \port$6833$112 [79:64];
       1'h1:
-          hi = \port$6814$112 [111:96];
+          hi = \port$6833$112 [111:96];
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$17 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
     start = 1'h0;
     casez (fsm_state)
       3'h0:
@@ -24043,7 +24413,7 @@ module \rrt_axi.system.core1.sampler (rst, \soft , seed, \port$6814$112 , sample
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$17 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
     sample__valid = 1'h0;
     casez (fsm_state)
       3'h0:
@@ -24063,7 +24433,7 @@ module \rrt_axi.system.core1.sampler (rst, \soft , seed, \port$6814$112 , sample
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$17 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
     \$47  = state;
     casez (fsm_state)
       3'h0:
@@ -24101,7 +24471,7 @@ module \rrt_axi.system.core1.sampler (rst, \soft , seed, \port$6814$112 , sample
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$17 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
     \$48  = fsm_state;
     casez (fsm_state)
       3'h0:
@@ -24151,7 +24521,7 @@ module \rrt_axi.system.core1.sampler (rst, \soft , seed, \port$6814$112 , sample
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$17 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
     \$49  = u;
     casez (fsm_state)
       3'h0:
@@ -24171,7 +24541,7 @@ module \rrt_axi.system.core1.sampler (rst, \soft , seed, \port$6814$112 , sample
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$17 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
     \$50  = axis;
     casez (fsm_state)
       3'h0:
@@ -24202,7 +24572,7 @@ module \rrt_axi.system.core1.sampler (rst, \soft , seed, \port$6814$112 , sample
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$17 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
     \$51  = coord0;
     casez (fsm_state)
       3'h0:
@@ -24228,7 +24598,7 @@ module \rrt_axi.system.core1.sampler (rst, \soft , seed, \port$6814$112 , sample
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$17 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
     \$52  = coord1;
     casez (fsm_state)
       3'h0:
@@ -24256,22 +24626,22 @@ module \rrt_axi.system.core1.sampler (rst, \soft , seed, \port$6814$112 , sample
       \$52  = 15'h0000;
     end
   end
-  assign \lo$19  = \port$6814$112 [63:0];
-  assign \hi$21  = \port$6814$112 [127:64];
+  assign \lo$19  = \port$6833$112 [63:0];
+  assign \hi$21  = \port$6833$112 [127:64];
   assign span = { \$33 [16], \$33  };
   assign a = { lfsr_step14[0], lfsr_step13[0], lfsr_step12[0], lfsr_step11[0], lfsr_step10[0], lfsr_step9[0], lfsr_step8[0], lfsr_step7[0], lfsr_step6[0], lfsr_step5[0], lfsr_step4[0], lfsr_step3[0], lfsr_step2[0], lfsr_step1[0], lfsr_step0[0], state[0] };
   assign b = { \$33 [16], \$33  };
-  assign goal_bias = \port$6814$112 [207:192];
-  assign goal = \port$6814$112 [191:128];
+  assign goal_bias = \port$6833$112 [207:192];
+  assign goal = \port$6833$112 [191:128];
   assign p = { \$54 , \$53  };
-  assign \lo$19[0]  = \port$6814$112 [31:0];
-  assign \lo$19[1]  = \port$6814$112 [63:32];
-  assign \hi$21[0]  = \port$6814$112 [95:64];
-  assign \hi$21[1]  = \port$6814$112 [127:96];
+  assign \lo$19[0]  = \port$6833$112 [31:0];
+  assign \lo$19[1]  = \port$6833$112 [63:32];
+  assign \hi$21[0]  = \port$6833$112 [95:64];
+  assign \hi$21[1]  = \port$6833$112 [127:96];
   assign \sample__payload[0]  = sample__payload[31:0];
   assign \sample__payload[1]  = sample__payload[63:32];
-  assign \goal[0]  = \port$6814$112 [159:128];
-  assign \goal[1]  = \port$6814$112 [191:160];
+  assign \goal[0]  = \port$6833$112 [159:128];
+  assign \goal[1]  = \port$6833$112 [191:160];
   assign sample__payload[63:32] = { 17'h00000, \$35  };
   assign sample__payload[31:0] = { 17'h00000, \$34  };
   assign \$1  = { 1'h0, state[31:1] };
@@ -24296,25 +24666,11 @@ module \rrt_axi.system.core1.sampler (rst, \soft , seed, \port$6814$112 , sample
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core1.sampler.mul (rst, \port$2591$0 , \port$2594$0 , \port$2597$0 , \port$2600$0 , \port$2603$0 , \port$2606$0 , \port$2609$0 , \port$2612$0 , \port$2615$0 , \port$2618$0 , \port$2621$0 , \port$2624$0 , \port$2627$0 , \port$2630$0 , \port$2633$0 , \port$2640$0 , \soft , start, \port$7395$0 , a
-, \port$7416$0 , done, clk);
-  reg \$auto$verilog_backend.cc:2542:dump_module$18  = 0;
+module \rrt_axi.system.core1.sampler.mul (rst, \port$2612$0 , \port$2615$0 , \port$2618$0 , \port$2621$0 , \port$2624$0 , \port$2627$0 , \port$2630$0 , \port$2633$0 , \port$2636$0 , \port$2639$0 , \port$2642$0 , \port$2645$0 , \port$2648$0 , \port$2651$0 , \port$2654$0 , \port$2661$0 , \soft , start, \port$7417$0 , a
+, \port$7438$0 , done, clk);
+  reg \$auto$verilog_backend.cc:2542:dump_module$20  = 0;
   input rst;
   wire rst;
-  input \port$2591$0 ;
-  wire \port$2591$0 ;
-  input \port$2594$0 ;
-  wire \port$2594$0 ;
-  input \port$2597$0 ;
-  wire \port$2597$0 ;
-  input \port$2600$0 ;
-  wire \port$2600$0 ;
-  input \port$2603$0 ;
-  wire \port$2603$0 ;
-  input \port$2606$0 ;
-  wire \port$2606$0 ;
-  input \port$2609$0 ;
-  wire \port$2609$0 ;
   input \port$2612$0 ;
   wire \port$2612$0 ;
   input \port$2615$0 ;
@@ -24331,18 +24687,32 @@ module \rrt_axi.system.core1.sampler.mul (rst, \port$2591$0 , \port$2594$0 , \po
   wire \port$2630$0 ;
   input \port$2633$0 ;
   wire \port$2633$0 ;
-  input [16:0] \port$2640$0 ;
-  wire [16:0] \port$2640$0 ;
+  input \port$2636$0 ;
+  wire \port$2636$0 ;
+  input \port$2639$0 ;
+  wire \port$2639$0 ;
+  input \port$2642$0 ;
+  wire \port$2642$0 ;
+  input \port$2645$0 ;
+  wire \port$2645$0 ;
+  input \port$2648$0 ;
+  wire \port$2648$0 ;
+  input \port$2651$0 ;
+  wire \port$2651$0 ;
+  input \port$2654$0 ;
+  wire \port$2654$0 ;
+  input [16:0] \port$2661$0 ;
+  wire [16:0] \port$2661$0 ;
   input \soft ;
   wire \soft ;
   input start;
   wire start;
-  input \port$7395$0 ;
-  wire \port$7395$0 ;
+  input \port$7417$0 ;
+  wire \port$7417$0 ;
   output [15:0] a;
   reg [15:0] a = 16'h0000;
-  output [17:0] \port$7416$0 ;
-  wire [17:0] \port$7416$0 ;
+  output [17:0] \port$7438$0 ;
+  wire [17:0] \port$7438$0 ;
   output done;
   reg done = 1'h0;
   input clk;
@@ -24380,7 +24750,7 @@ module \rrt_axi.system.core1.sampler.mul (rst, \port$2591$0 , \port$2594$0 , \po
   assign \$4  = a[1] ? \$2  : { 2'h0, \$3  };
   assign total = acc + \$4 ;
   assign \$5  = ! fsm_state;
-  assign \$8  = { \port$2640$0 [16], \port$2640$0  } + \$7 ;
+  assign \$8  = { \port$2661$0 [16], \port$2661$0  } + \$7 ;
   assign \$10  = count + 1'h1;
   assign \$11  = count == 3'h7;
   always @(posedge clk)
@@ -24398,7 +24768,7 @@ module \rrt_axi.system.core1.sampler.mul (rst, \port$2591$0 , \port$2594$0 , \po
   always @(posedge clk)
     fsm_state <= \$18 ;
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$20 ) begin end
     busy = 1'h0;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -24409,13 +24779,13 @@ module \rrt_axi.system.core1.sampler.mul (rst, \port$2591$0 , \port$2594$0 , \po
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$20 ) begin end
     \$12  = a;
     (* full_case = 1 *)
     casez (fsm_state)
       1'h0:
           if (start) begin
-            \$12  = { \port$2633$0 , \port$2630$0 , \port$2627$0 , \port$2624$0 , \port$2621$0 , \port$2618$0 , \port$2615$0 , \port$2612$0 , \port$2609$0 , \port$2606$0 , \port$2603$0 , \port$2600$0 , \port$2597$0 , \port$2594$0 , \port$2591$0 , \port$7395$0  };
+            \$12  = { \port$2654$0 , \port$2651$0 , \port$2648$0 , \port$2645$0 , \port$2642$0 , \port$2639$0 , \port$2636$0 , \port$2633$0 , \port$2630$0 , \port$2627$0 , \port$2624$0 , \port$2621$0 , \port$2618$0 , \port$2615$0 , \port$2612$0 , \port$7417$0  };
           end
       1'h1:
           \$12  = { total[1:0], a[15:2] };
@@ -24428,12 +24798,12 @@ module \rrt_axi.system.core1.sampler.mul (rst, \port$2591$0 , \port$2594$0 , \po
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$20 ) begin end
     \$13  = b1;
     casez (fsm_state)
       1'h0:
           if (start) begin
-            \$13  = { \port$2640$0 [16], \port$2640$0  };
+            \$13  = { \port$2661$0 [16], \port$2661$0  };
           end
     endcase
     if (\soft ) begin
@@ -24444,7 +24814,7 @@ module \rrt_axi.system.core1.sampler.mul (rst, \port$2591$0 , \port$2594$0 , \po
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$20 ) begin end
     \$14  = b3;
     casez (fsm_state)
       1'h0:
@@ -24460,7 +24830,7 @@ module \rrt_axi.system.core1.sampler.mul (rst, \port$2591$0 , \port$2594$0 , \po
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$20 ) begin end
     \$15  = acc;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -24479,7 +24849,7 @@ module \rrt_axi.system.core1.sampler.mul (rst, \port$2591$0 , \port$2594$0 , \po
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$20 ) begin end
     \$16  = count;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -24498,7 +24868,7 @@ module \rrt_axi.system.core1.sampler.mul (rst, \port$2591$0 , \port$2594$0 , \po
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$20 ) begin end
     \$17  = done;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -24519,7 +24889,7 @@ module \rrt_axi.system.core1.sampler.mul (rst, \port$2591$0 , \port$2594$0 , \po
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$20 ) begin end
     \$18  = fsm_state;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -24540,18 +24910,18 @@ module \rrt_axi.system.core1.sampler.mul (rst, \port$2591$0 , \port$2594$0 , \po
     end
   end
   assign p = { acc[17:0], a };
-  assign \a$11  = { \port$2633$0 , \port$2630$0 , \port$2627$0 , \port$2624$0 , \port$2621$0 , \port$2618$0 , \port$2615$0 , \port$2612$0 , \port$2609$0 , \port$2606$0 , \port$2603$0 , \port$2600$0 , \port$2597$0 , \port$2594$0 , \port$2591$0 , \port$7395$0  };
-  assign b = { \port$2640$0 [16], \port$2640$0  };
-  assign \port$7416$0  = acc[17:0];
+  assign \a$11  = { \port$2654$0 , \port$2651$0 , \port$2648$0 , \port$2645$0 , \port$2642$0 , \port$2639$0 , \port$2636$0 , \port$2633$0 , \port$2630$0 , \port$2627$0 , \port$2624$0 , \port$2621$0 , \port$2618$0 , \port$2615$0 , \port$2612$0 , \port$7417$0  };
+  assign b = { \port$2661$0 [16], \port$2661$0  };
+  assign \port$7438$0  = acc[17:0];
   assign \$1  = { b1, 1'h0 };
   assign \$6  = fsm_state;
-  assign \$7  = { \port$2640$0 [16], \port$2640$0 , 1'h0 };
+  assign \$7  = { \port$2661$0 [16], \port$2661$0 , 1'h0 };
   assign \$9  = { 2'h0, total[20:2] };
 endmodule
 
 (* generator = "Amaranth" *)
 module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, clear, ins_state, c_index, q_sample, r_state, c_taken, ready, q_ready, best_idx, count, clk);
-  reg \$auto$verilog_backend.cc:2542:dump_module$19  = 0;
+  reg \$auto$verilog_backend.cc:2542:dump_module$21  = 0;
   input rst;
   wire rst;
   input \soft ;
@@ -27008,91 +27378,91 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     .write__data(write__data)
   );
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     head_rd__addr = r_entry[8:0];
     if (ctl_head_en) begin
       head_rd__addr = ctl_head_addr;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     head_rd__en = pop;
     if (ctl_head_en) begin
       head_rd__en = 1'h1;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     h_arrive = 1'h0;
     if (searching) begin
       h_arrive = \$112 ;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     d1_valid = 1'h0;
     if (searching) begin
       d1_valid = w_node;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     list_end = 1'h0;
     if (searching) begin
       list_end = \$115 ;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     hq_take = 1'h0;
     if (searching) begin
       hq_take = \$116 ;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     bypass = 1'h0;
     if (searching) begin
       bypass = \$119 ;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     node_issue = 1'h0;
     if (searching) begin
       node_issue = \$122 ;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     node_addr = 9'h000;
     if (searching) begin
       node_addr = \$125 ;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     hq_next = 1'h0;
     if (searching) begin
       hq_next = \$130 ;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     pop = 1'h0;
     if (searching) begin
       pop = \$138 ;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     pop_skip = 1'h0;
     if (searching) begin
       pop_skip = \$143 ;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     bo_in = 64'h0000000000000000;
     casez (bo_src)
       2'h0:
@@ -27107,7 +27477,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     c_taken = 1'h0;
     if (\$153 ) begin
       c_taken = 1'h1;
@@ -27124,7 +27494,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     c_data = 1'h0;
     if (\$153 ) begin
     end else if (\$156 ) begin
@@ -27148,7 +27518,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     head_wr__addr = 9'h000;
     casez (fsm_state)
       4'h0:
@@ -27166,7 +27536,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     head_wr__en = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -27184,7 +27554,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     head_wr__data = 13'h0000;
     casez (fsm_state)
       4'h0:
@@ -27202,7 +27572,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     ready = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -27212,7 +27582,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     q_ready = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -27228,7 +27598,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     bo_src = 2'h0;
     casez (fsm_state)
       4'h0:
@@ -27256,7 +27626,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     write__addr = 9'h000;
     casez (fsm_state)
       4'h0:
@@ -27269,7 +27639,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     write__en = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -27282,7 +27652,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     write__data = 46'h000000000000;
     casez (fsm_state)
       4'h0:
@@ -27295,7 +27665,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     ctl_head_addr = 9'h000;
     casez (fsm_state)
       4'h0:
@@ -27314,7 +27684,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     ctl_head_en = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -27333,7 +27703,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     next_wr__addr = 9'h000;
     casez (fsm_state)
       4'h0:
@@ -27351,7 +27721,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     next_wr__en = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -27369,7 +27739,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     next_wr__data = 10'h000;
     casez (fsm_state)
       4'h0:
@@ -27387,7 +27757,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     done = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -27419,7 +27789,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     rb_node_en = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -27433,7 +27803,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     fetch = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -27457,7 +27827,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     direct = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -27483,7 +27853,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     searching = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -27511,7 +27881,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     querying = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -27539,7 +27909,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     decide = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -27567,7 +27937,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     it_init = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -27597,7 +27967,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     flush = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -27630,7 +28000,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     \$458  = it_run;
     if (it_init) begin
       \$458  = 1'h1;
@@ -27677,7 +28047,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     \$459  = it_valid;
     if (it_init) begin
       \$459  = \$314 ;
@@ -27698,7 +28068,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     \$460  = it_box0;
     if (it_init) begin
       \$460  = \$323 [4:0];
@@ -27719,7 +28089,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     \$461  = it_lo0;
     if (it_init) begin
       \$461  = \$332 ;
@@ -27740,7 +28110,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     \$462  = it_box1;
     if (it_init) begin
       \$462  = \$37 [3:0];
@@ -27760,7 +28130,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     \$463  = it_lo1;
     if (it_init) begin
       \$463  = \$40 [17:0];
@@ -27780,7 +28150,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     \$464  = \$371 ;
     if (\soft ) begin
       \$464  = 1'h0;
@@ -27790,7 +28160,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     \$465  = \$373 ;
     if (\soft ) begin
       \$465  = 17'h00000;
@@ -27800,7 +28170,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     \$466  = \$376 [8:0];
     if (\soft ) begin
       \$466  = 9'h000;
@@ -27810,7 +28180,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     \$467  = r[0];
     if (\soft ) begin
       \$467  = 1'h0;
@@ -27820,7 +28190,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     \$468  = \$378 ;
     if (\soft ) begin
       \$468  = 1'h0;
@@ -27830,7 +28200,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     \$469  = \$379 ;
     if (\soft ) begin
       \$469  = 34'h000000000;
@@ -27840,7 +28210,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     \$470  = a_addr;
     if (\soft ) begin
       \$470  = 9'h000;
@@ -27850,7 +28220,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     \$471  = a_par;
     if (\soft ) begin
       \$471  = 1'h0;
@@ -27860,7 +28230,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     \$472  = h_pend;
     if (searching) begin
       \$472  = pop;
@@ -27873,7 +28243,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     \$473  = w_node;
     if (searching) begin
       \$473  = node_issue;
@@ -27886,7 +28256,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     \$474  = hq_valid;
     if (searching) begin
       \$474  = hq_next;
@@ -27899,7 +28269,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     \$475  = hq_idx;
     if (searching) begin
       if (\$381 ) begin
@@ -27914,7 +28284,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     \$476  = walk_idx;
     if (node_issue) begin
       \$476  = node_addr;
@@ -27927,7 +28297,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     \$477  = \$382 ;
     if (\soft ) begin
       \$477  = 1'h0;
@@ -27937,7 +28307,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     \$478  = \$383 ;
     if (\soft ) begin
       \$478  = 9'h000;
@@ -27947,7 +28317,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     \$479  = \$385 [16:0];
     if (\soft ) begin
       \$479  = 17'h00000;
@@ -27957,7 +28327,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     \$480  = \$387 [16:0];
     if (\soft ) begin
       \$480  = 17'h00000;
@@ -27967,7 +28337,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     \$481  = \$signal ;
     if (\soft ) begin
       \$481  = 1'h0;
@@ -27977,7 +28347,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     \$482  = \$signal$177 ;
     if (\soft ) begin
       \$482  = 9'h000;
@@ -27987,7 +28357,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     \$483  = \$388 ;
     if (\soft ) begin
       \$483  = 34'h000000000;
@@ -27997,7 +28367,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     \$484  = \$389 ;
     if (\soft ) begin
       \$484  = 34'h000000000;
@@ -28007,7 +28377,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     \$485  = \$signal$141 ;
     if (\soft ) begin
       \$485  = 1'h0;
@@ -28017,7 +28387,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     \$486  = \$signal$183 ;
     if (\soft ) begin
       \$486  = 9'h000;
@@ -28027,7 +28397,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     \$487  = \$390 [33:0];
     if (\soft ) begin
       \$487  = 34'h000000000;
@@ -28037,7 +28407,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     \$488  = best_valid;
     if (\$394 ) begin
       \$488  = 1'h1;
@@ -28069,7 +28439,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     \$489  = best_d2;
     if (\$394 ) begin
       \$489  = d2;
@@ -28082,7 +28452,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     \$490  = best_idx;
     if (\$394 ) begin
       \$490  = e3_idx;
@@ -28095,7 +28465,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     \$491  = c_pending;
     if (\$395 ) begin
       \$491  = 1'h1;
@@ -28110,7 +28480,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     \$492  = clear_addr;
     casez (fsm_state)
       4'h0:
@@ -28133,7 +28503,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     \$493  = count;
     casez (fsm_state)
       4'h0:
@@ -28153,7 +28523,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     \$494  = level;
     casez (fsm_state)
       4'h0:
@@ -28175,7 +28545,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     \$495  = fsm_state;
     casez (fsm_state)
       4'h0:
@@ -28241,7 +28611,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     \$496  = considered;
     casez (fsm_state)
       4'h0:
@@ -28259,7 +28629,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     \$497  = box_reads;
     casez (fsm_state)
       4'h0:
@@ -28277,7 +28647,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     \$498  = node_reads;
     casez (fsm_state)
       4'h0:
@@ -28295,7 +28665,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     \$499  = rings;
     casez (fsm_state)
       4'h0:
@@ -28313,7 +28683,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     \$500  = rebuild_nodes;
     casez (fsm_state)
       4'h0:
@@ -28331,7 +28701,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     \$501  = sel_addr;
     casez (fsm_state)
       4'h0:
@@ -28356,7 +28726,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     \$502  = sample;
     casez (fsm_state)
       4'h0:
@@ -28385,7 +28755,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     \$503  = r;
     casez (fsm_state)
       4'h0:
@@ -28443,7 +28813,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     \$504  = rB;
     casez (fsm_state)
       4'h0:
@@ -28501,7 +28871,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     \$505  = w_par;
     casez (fsm_state)
       4'h0:
@@ -28553,7 +28923,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     \$506  = ring_best_valid;
     casez (fsm_state)
       4'h0:
@@ -28605,7 +28975,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     \$507  = rel0;
     casez (fsm_state)
       4'h0:
@@ -28634,7 +29004,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     \$508  = cbox0;
     casez (fsm_state)
       4'h0:
@@ -28663,7 +29033,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     \$509  = clo0;
     casez (fsm_state)
       4'h0:
@@ -28692,7 +29062,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     \$510  = rel1;
     casez (fsm_state)
       4'h0:
@@ -28721,7 +29091,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     \$511  = cbox1;
     casez (fsm_state)
       4'h0:
@@ -28750,7 +29120,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     \$512  = clo1;
     casez (fsm_state)
       4'h0:
@@ -28779,7 +29149,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     \$513  = rb_i;
     casez (fsm_state)
       4'h0:
@@ -28805,7 +29175,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     \$514  = bound;
     casez (fsm_state)
       4'h0:
@@ -28841,7 +29211,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     \$515  = sq_sel_bound;
     casez (fsm_state)
       4'h0:
@@ -28880,7 +29250,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     \$516  = sq_dest;
     casez (fsm_state)
       4'h0:
@@ -28916,7 +29286,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     \$517  = bounded_cur;
     casez (fsm_state)
       4'h0:
@@ -28964,7 +29334,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     \$518  = sq_bound_pending;
     casez (fsm_state)
       4'h0:
@@ -29005,7 +29375,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     \$519  = bsq_next;
     casez (fsm_state)
       4'h0:
@@ -29043,7 +29413,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     \$520  = bsq_cur;
     casez (fsm_state)
       4'h0:
@@ -29095,7 +29465,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     \$521  = init_req;
     casez (fsm_state)
       4'h0:
@@ -29143,7 +29513,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     \$522  = bounded_next;
     casez (fsm_state)
       4'h0:
@@ -29181,7 +29551,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     \$523  = ring_best;
     casez (fsm_state)
       4'h0:
@@ -29222,7 +29592,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     dim_max0 = 5'h00;
     casez (level)
       3'h0:
@@ -29240,7 +29610,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     max_lo0 = 17'h00000;
     casez (level)
       3'h0:
@@ -29258,7 +29628,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     dim_max1 = 4'h0;
     casez (level)
       3'h0:
@@ -29276,7 +29646,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     max_lo1 = 17'h00000;
     casez (level)
       3'h0:
@@ -29294,7 +29664,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     B = 17'h00000;
     casez (level)
       3'h0:
@@ -29312,7 +29682,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     lo_mask = 17'h00000;
     casez (level)
       3'h0:
@@ -29463,7 +29833,7 @@ endmodule
 
 (* generator = "Amaranth" *)
 module \rrt_axi.system.core1.tree.fifo (rst, w_en, r_en, r_rdy, r_data, \soft , w_port__data, flush, level, clk);
-  reg \$auto$verilog_backend.cc:2542:dump_module$20  = 0;
+  reg \$auto$verilog_backend.cc:2542:dump_module$22  = 0;
   input rst;
   wire rst;
   input w_en;
@@ -29555,7 +29925,7 @@ module \rrt_axi.system.core1.tree.fifo (rst, w_en, r_en, r_rdy, r_data, \soft , 
   always @(posedge clk)
     level <= \$17 ;
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$20 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$22 ) begin end
     \$15  = w_port__addr;
     if (\$1 ) begin
       \$15  = \$2 [2:0];
@@ -29571,7 +29941,7 @@ module \rrt_axi.system.core1.tree.fifo (rst, w_en, r_en, r_rdy, r_data, \soft , 
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$20 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$22 ) begin end
     \$16  = r_port__addr;
     if (\$3 ) begin
       \$16  = \$4 [2:0];
@@ -29587,7 +29957,7 @@ module \rrt_axi.system.core1.tree.fifo (rst, w_en, r_en, r_rdy, r_data, \soft , 
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$20 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$22 ) begin end
     \$17  = level;
     if (\$8 ) begin
       \$17  = \$9 [3:0];
@@ -30737,18 +31107,18 @@ module \rrt_axi.system.core1.tree.node_mem (rst, read__addr, read__en, wr__addr,
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5154$0 , \port$5158$0 , map_data, \soft , \config , stop, nodes__payload, nodes__valid, \done$81 , map__en, clk);
-  reg \$auto$verilog_backend.cc:2542:dump_module$21  = 0;
+module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5165$0 , \port$5169$0 , map_data, \soft , \config , stop, nodes__payload, nodes__valid, \done$81 , map__en, clk);
+  reg \$auto$verilog_backend.cc:2542:dump_module$23  = 0;
   input rst;
   wire rst;
   input start;
   wire start;
   input nodes__ready;
   wire nodes__ready;
-  output [6:0] \port$5154$0 ;
-  wire [6:0] \port$5154$0 ;
-  output [6:0] \port$5158$0 ;
-  wire [6:0] \port$5158$0 ;
+  output [6:0] \port$5165$0 ;
+  wire [6:0] \port$5165$0 ;
+  output [6:0] \port$5169$0 ;
+  wire [6:0] \port$5169$0 ;
   input map_data;
   wire map_data;
   input \soft ;
@@ -31190,19 +31560,19 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5154$0 , \port$515
     .map_en(map__en),
     .p0(p0),
     .p1(p1),
-    .\port$5154$0 (\$117 ),
-    .\port$5158$0 (\$118 ),
+    .\port$5165$0 (\$117 ),
+    .\port$5169$0 (\$118 ),
     .rst(rst),
     .\soft (\soft ),
     .start(\start$70 )
   );
   \rrt_axi.system.core2.ext  ext (
     .clk(clk),
-    .\done$28 (done),
+    .done(done),
     .init(init),
     .\new (\new ),
     .node(node),
-    .\port$6816$320 (\config [367:320]),
+    .\port$6835$320 (\config [367:320]),
     .ready(\ready$65 ),
     .rst(rst),
     .sample(sample),
@@ -31212,7 +31582,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5154$0 , \port$515
   \rrt_axi.system.core2.sampler  sampler (
     .clk(clk),
     .load(load),
-    .\port$6816$112 (\config [319:112]),
+    .\port$6835$112 (\config [319:112]),
     .rst(rst),
     .sample__payload(q_sample),
     .sample__ready(sample__ready),
@@ -31239,7 +31609,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5154$0 , \port$515
     .\soft (\soft )
   );
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
     ins_start = 1'h0;
     casez (search_state)
       3'h0:
@@ -31265,7 +31635,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5154$0 , \port$515
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
     sample__ready = 1'h0;
     casez (search_state)
       3'h0:
@@ -31295,7 +31665,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5154$0 , \port$515
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
     q_start = 1'h0;
     casez (search_state)
       3'h0:
@@ -31325,7 +31695,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5154$0 , \port$515
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
     q_issue = 1'h0;
     casez (search_state)
       3'h0:
@@ -31355,7 +31725,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5154$0 , \port$515
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
     linked = 1'h0;
     (* full_case = 1 *)
     casez (search_state)
@@ -31382,7 +31752,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5154$0 , \port$515
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
     queried = 1'h0;
     (* full_case = 1 *)
     casez (search_state)
@@ -31405,7 +31775,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5154$0 , \port$515
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
     c_start = 1'h0;
     casez (search_state)
       3'h0:
@@ -31428,7 +31798,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5154$0 , \port$515
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
     s_hold = 1'h0;
     (* full_case = 1 *)
     casez (search_state)
@@ -31451,7 +31821,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5154$0 , \port$515
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
     probe_go = 1'h0;
     casez (search_state)
       3'h0:
@@ -31470,7 +31840,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5154$0 , \port$515
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
     load = 1'h0;
     casez (extend_state)
       4'h0:
@@ -31480,7 +31850,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5154$0 , \port$515
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
     init = 1'h0;
     casez (extend_state)
       4'h0:
@@ -31490,7 +31860,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5154$0 , \port$515
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
     busy = 1'h0;
     casez (extend_state)
       4'h0:
@@ -31514,7 +31884,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5154$0 , \port$515
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
     clear = 1'h0;
     casez (extend_state)
       4'h0:
@@ -31528,7 +31898,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5154$0 , \port$515
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
     accept = 1'h0;
     casez (extend_state)
       4'h0:
@@ -31559,7 +31929,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5154$0 , \port$515
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
     take = 1'h0;
     casez (extend_state)
       4'h0:
@@ -31576,7 +31946,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5154$0 , \port$515
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
     \start$68  = 1'h0;
     casez (extend_state)
       4'h0:
@@ -31592,7 +31962,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5154$0 , \port$515
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
     \start$70  = 1'h0;
     casez (extend_state)
       4'h0:
@@ -31612,7 +31982,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5154$0 , \port$515
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
     probe_req = 1'h0;
     casez (extend_state)
       4'h0:
@@ -31632,7 +32002,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5154$0 , \port$515
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
     nodes__valid = 1'h0;
     casez (extend_state)
       4'h0:
@@ -31656,7 +32026,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5154$0 , \port$515
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
     \$97  = search_state;
     (* full_case = 1 *)
     casez (search_state)
@@ -31729,7 +32099,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5154$0 , \port$515
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
     \$98  = s_sample;
     casez (search_state)
       3'h0:
@@ -31765,7 +32135,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5154$0 , \port$515
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
     \$99  = s_node;
     casez (search_state)
       3'h0:
@@ -31800,7 +32170,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5154$0 , \port$515
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
     \$100  = s_parent;
     casez (search_state)
       3'h0:
@@ -31835,7 +32205,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5154$0 , \port$515
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
     \$101  = c_sent;
     casez (search_state)
       3'h0:
@@ -31863,7 +32233,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5154$0 , \port$515
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
     \$102  = stale;
     casez (search_state)
       3'h0:
@@ -31907,7 +32277,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5154$0 , \port$515
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
     \$103  = probed;
     (* full_case = 1 *)
     casez (search_state)
@@ -31952,7 +32322,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5154$0 , \port$515
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
     \$104  = probe_wins;
     casez (search_state)
       3'h0:
@@ -31978,7 +32348,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5154$0 , \port$515
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
     \$105  = pend;
     if (accept) begin
       \$105  = 1'h1;
@@ -31999,7 +32369,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5154$0 , \port$515
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
     \$106  = \done$81 ;
     casez (extend_state)
       4'h0:
@@ -32037,7 +32407,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5154$0 , \port$515
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
     \$107  = samples;
     casez (extend_state)
       4'h0:
@@ -32062,7 +32432,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5154$0 , \port$515
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
     \$108  = rejections;
     casez (extend_state)
       4'h0:
@@ -32094,7 +32464,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5154$0 , \port$515
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
     \$109  = accepted;
     casez (extend_state)
       4'h0:
@@ -32133,7 +32503,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5154$0 , \port$515
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
     \$110  = extend_state;
     casez (extend_state)
       4'h0:
@@ -32193,7 +32563,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5154$0 , \port$515
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
     \$111  = parent;
     casez (extend_state)
       4'h0:
@@ -32218,7 +32588,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5154$0 , \port$515
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
     \$112  = ins_state;
     casez (extend_state)
       4'h0:
@@ -32259,7 +32629,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5154$0 , \port$515
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
     \$113  = c_index;
     casez (extend_state)
       4'h0:
@@ -32300,7 +32670,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5154$0 , \port$515
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
     \$114  = running;
     casez (extend_state)
       4'h0:
@@ -32338,7 +32708,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5154$0 , \port$515
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
     \$115  = sample;
     casez (extend_state)
       4'h0:
@@ -32361,7 +32731,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5154$0 , \port$515
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
     \$116  = node;
     casez (extend_state)
       4'h0:
@@ -32403,8 +32773,8 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5154$0 , \port$515
   assign pend_state = ins_state;
   assign c_state = ins_state;
   assign pend_index = c_index;
-  assign \port$5154$0  = \$117 ;
-  assign \port$5158$0  = \$118 ;
+  assign \port$5165$0  = \$117 ;
+  assign \port$5169$0  = \$118 ;
   assign \config.seed  = \config [31:0];
   assign \config.start  = \config [111:32];
   assign \config.start.x  = \config [63:32];
@@ -32498,14 +32868,14 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5154$0 , \port$515
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core2.col (rst, \port$5154$0 , \port$5158$0 , map_data, \soft , p0, p1, start, map_en, done, free, clk);
-  reg \$auto$verilog_backend.cc:2542:dump_module$22  = 0;
+module \rrt_axi.system.core2.col (rst, \port$5165$0 , \port$5169$0 , map_data, \soft , p0, p1, start, map_en, done, free, clk);
+  reg \$auto$verilog_backend.cc:2542:dump_module$24  = 0;
   input rst;
   wire rst;
-  output [6:0] \port$5154$0 ;
-  wire [6:0] \port$5154$0 ;
-  output [6:0] \port$5158$0 ;
-  wire [6:0] \port$5158$0 ;
+  output [6:0] \port$5165$0 ;
+  wire [6:0] \port$5165$0 ;
+  output [6:0] \port$5169$0 ;
+  wire [6:0] \port$5169$0 ;
   input map_data;
   wire map_data;
   input \soft ;
@@ -32802,7 +33172,7 @@ module \rrt_axi.system.core2.col (rst, \port$5154$0 , \port$5158$0 , map_data, \
   always @(posedge clk)
     free <= \$118 ;
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$22 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$24 ) begin end
     busy = 1'h0;
     casez (fsm_state)
       2'h0:
@@ -32814,7 +33184,7 @@ module \rrt_axi.system.core2.col (rst, \port$5154$0 , \port$5158$0 , map_data, \
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$22 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$24 ) begin end
     map_en = 1'h0;
     casez (fsm_state)
       2'h0:
@@ -32832,7 +33202,7 @@ module \rrt_axi.system.core2.col (rst, \port$5154$0 , \port$5158$0 , map_data, \
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$22 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$24 ) begin end
     \$102  = c0;
     if (\$46 ) begin
       \$102  = \$1 [8:0];
@@ -32859,7 +33229,7 @@ module \rrt_axi.system.core2.col (rst, \port$5154$0 , \port$5158$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$22 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$24 ) begin end
     \$103  = n0;
     if (\$46 ) begin
       \$103  = \$49 [7:0];
@@ -32886,7 +33256,7 @@ module \rrt_axi.system.core2.col (rst, \port$5154$0 , \port$5158$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$22 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$24 ) begin end
     \$104  = d0;
     if (\$46 ) begin
       \$104  = \$52 [14:0];
@@ -32899,7 +33269,7 @@ module \rrt_axi.system.core2.col (rst, \port$5154$0 , \port$5158$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$22 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$24 ) begin end
     \$105  = up0;
     if (\$46 ) begin
       \$105  = \$53 ;
@@ -32912,7 +33282,7 @@ module \rrt_axi.system.core2.col (rst, \port$5154$0 , \port$5158$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$22 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$24 ) begin end
     \$106  = b0;
     if (\$46 ) begin
       \$106  = \$56 ;
@@ -32931,7 +33301,7 @@ module \rrt_axi.system.core2.col (rst, \port$5154$0 , \port$5158$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$22 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$24 ) begin end
     \$107  = c1;
     if (\$58 ) begin
       \$107  = \$4 [8:0];
@@ -32958,7 +33328,7 @@ module \rrt_axi.system.core2.col (rst, \port$5154$0 , \port$5158$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$22 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$24 ) begin end
     \$108  = n1;
     if (\$58 ) begin
       \$108  = \$61 [7:0];
@@ -32985,7 +33355,7 @@ module \rrt_axi.system.core2.col (rst, \port$5154$0 , \port$5158$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$22 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$24 ) begin end
     \$109  = d1;
     if (\$58 ) begin
       \$109  = \$64 [14:0];
@@ -32998,7 +33368,7 @@ module \rrt_axi.system.core2.col (rst, \port$5154$0 , \port$5158$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$22 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$24 ) begin end
     \$110  = up1;
     if (\$58 ) begin
       \$110  = \$65 ;
@@ -33011,7 +33381,7 @@ module \rrt_axi.system.core2.col (rst, \port$5154$0 , \port$5158$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$22 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$24 ) begin end
     \$111  = b1;
     if (\$58 ) begin
       \$111  = \$68 ;
@@ -33030,7 +33400,7 @@ module \rrt_axi.system.core2.col (rst, \port$5154$0 , \port$5158$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$22 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$24 ) begin end
     \$112  = step;
     casez (fsm_state)
       2'h0:
@@ -33048,7 +33418,7 @@ module \rrt_axi.system.core2.col (rst, \port$5154$0 , \port$5158$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$22 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$24 ) begin end
     \$113  = done;
     casez (fsm_state)
       2'h0:
@@ -33074,7 +33444,7 @@ module \rrt_axi.system.core2.col (rst, \port$5154$0 , \port$5158$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$22 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$24 ) begin end
     \$114  = pending;
     casez (fsm_state)
       2'h0:
@@ -33103,7 +33473,7 @@ module \rrt_axi.system.core2.col (rst, \port$5154$0 , \port$5158$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$22 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$24 ) begin end
     \$115  = E01;
     casez (fsm_state)
       2'h0:
@@ -33134,7 +33504,7 @@ module \rrt_axi.system.core2.col (rst, \port$5154$0 , \port$5158$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$22 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$24 ) begin end
     \$116  = fsm_state;
     casez (fsm_state)
       2'h0:
@@ -33162,7 +33532,7 @@ module \rrt_axi.system.core2.col (rst, \port$5154$0 , \port$5158$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$22 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$24 ) begin end
     \$117  = reads;
     casez (fsm_state)
       2'h0:
@@ -33182,7 +33552,7 @@ module \rrt_axi.system.core2.col (rst, \port$5154$0 , \port$5158$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$22 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$24 ) begin end
     \$118  = free;
     casez (fsm_state)
       2'h0:
@@ -33214,8 +33584,8 @@ module \rrt_axi.system.core2.col (rst, \port$5154$0 , \port$5158$0 , map_data, \
   assign nc0 = \$26 [8:0];
   assign nc1 = \$30 [8:0];
   assign map_addr = { \$30 [6:0], \$26 [6:0] };
-  assign \port$5154$0  = \$26 [6:0];
-  assign \port$5158$0  = \$30 [6:0];
+  assign \port$5165$0  = \$26 [6:0];
+  assign \port$5169$0  = \$30 [6:0];
   assign \p0[0]  = p0[31:0];
   assign \p0[1]  = p0[63:32];
   assign \p1[0]  = p1[31:0];
@@ -33242,14 +33612,14 @@ module \rrt_axi.system.core2.col (rst, \port$5154$0 , \port$5158$0 , map_data, \
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core2.ext (rst, \soft , \port$6816$320 , init, start, sample, node, ready, \done$28 , \new , clk);
-  reg \$auto$verilog_backend.cc:2542:dump_module$23  = 0;
+module \rrt_axi.system.core2.ext (rst, \soft , \port$6835$320 , init, start, sample, node, ready, done, \new , clk);
+  reg \$auto$verilog_backend.cc:2542:dump_module$25  = 0;
   input rst;
   wire rst;
   input \soft ;
   wire \soft ;
-  input [47:0] \port$6816$320 ;
-  wire [47:0] \port$6816$320 ;
+  input [47:0] \port$6835$320 ;
+  wire [47:0] \port$6835$320 ;
   input init;
   wire init;
   input start;
@@ -33260,8 +33630,8 @@ module \rrt_axi.system.core2.ext (rst, \soft , \port$6816$320 , init, start, sam
   wire [79:0] node;
   output ready;
   reg ready;
-  output \done$28 ;
-  reg \done$28  = 1'h0;
+  output done;
+  reg done = 1'h0;
   output [79:0] \new ;
   reg [79:0] \new  = 80'h00000000000000000000;
   input clk;
@@ -33274,93 +33644,89 @@ module \rrt_axi.system.core2.ext (rst, \soft , \port$6816$320 , init, start, sam
   wire \$14 ;
   wire \$15 ;
   wire \$16 ;
-  wire [31:0] \$17 ;
+  wire \$17 ;
   wire [31:0] \$18 ;
-  wire \$19 ;
+  wire [31:0] \$19 ;
   wire \$2 ;
-  wire \$20 ;
-  wire [16:0] \$21 ;
-  wire \$22 ;
-  wire [16:0] \$23 ;
-  wire [17:0] \$24 ;
-  wire [16:0] \$25 ;
-  wire \$26 ;
-  wire [16:0] \$27 ;
-  wire [17:0] \$28 ;
-  wire [16:0] \$29 ;
+  wire [16:0] \$20 ;
+  wire \$21 ;
+  wire [16:0] \$22 ;
+  wire [17:0] \$23 ;
+  wire [16:0] \$24 ;
+  wire \$25 ;
+  wire [16:0] \$26 ;
+  wire [17:0] \$27 ;
+  wire [16:0] \$28 ;
+  wire [17:0] \$29 ;
   wire \$3 ;
   wire [17:0] \$30 ;
-  wire [17:0] \$31 ;
-  wire \$32 ;
-  wire [16:0] \$33 ;
-  wire \$34 ;
+  wire \$31 ;
+  wire [16:0] \$32 ;
+  wire \$33 ;
+  wire [16:0] \$34 ;
   wire [16:0] \$35 ;
   wire [16:0] \$36 ;
-  wire [16:0] \$37 ;
-  wire [17:0] \$38 ;
+  wire [17:0] \$37 ;
+  wire \$38 ;
   wire \$39 ;
   wire [17:0] \$4 ;
-  wire \$40 ;
-  wire [16:0] \$41 ;
-  wire \$42 ;
+  wire [16:0] \$40 ;
+  wire \$41 ;
+  wire [16:0] \$42 ;
   wire [16:0] \$43 ;
   wire [16:0] \$44 ;
-  wire [16:0] \$45 ;
-  wire [17:0] \$46 ;
-  wire [18:0] \$47 ;
-  wire \$48 ;
-  wire [16:0] \$49 ;
+  wire [17:0] \$45 ;
+  wire [18:0] \$46 ;
+  wire \$47 ;
+  wire [16:0] \$48 ;
+  wire \$49 ;
   wire [17:0] \$5 ;
-  wire \$50 ;
+  wire [16:0] \$50 ;
   wire [16:0] \$51 ;
   wire [16:0] \$52 ;
-  wire [16:0] \$53 ;
-  wire [17:0] \$54 ;
+  wire [17:0] \$53 ;
+  wire \$54 ;
   wire \$55 ;
-  wire \$56 ;
-  wire [16:0] \$57 ;
-  wire \$58 ;
+  wire [16:0] \$56 ;
+  wire \$57 ;
+  wire [16:0] \$58 ;
   wire [16:0] \$59 ;
-  wire \$6 ;
+  wire [17:0] \$6 ;
   wire [16:0] \$60 ;
-  wire [16:0] \$61 ;
-  wire [17:0] \$62 ;
-  wire [18:0] \$63 ;
-  wire \$64 ;
-  wire [16:0] \$65 ;
-  wire \$66 ;
+  wire [17:0] \$61 ;
+  wire [18:0] \$62 ;
+  wire \$63 ;
+  wire [16:0] \$64 ;
+  wire \$65 ;
+  wire [16:0] \$66 ;
   wire [16:0] \$67 ;
   wire [16:0] \$68 ;
-  wire [16:0] \$69 ;
-  wire \$7 ;
-  wire [17:0] \$70 ;
+  wire [17:0] \$69 ;
+  wire [17:0] \$7 ;
+  wire [18:0] \$70 ;
   wire [18:0] \$71 ;
-  wire [18:0] \$72 ;
-  wire \$73 ;
-  wire \$74 ;
-  reg \$75 ;
-  reg [2:0] \$76 ;
-  reg \$77 ;
-  reg [28:0] \$78 ;
-  reg [15:0] \$79 ;
+  reg \$72 ;
+  reg [2:0] \$73 ;
+  reg \$74 ;
+  reg [25:0] \$75 ;
+  reg [15:0] \$76 ;
+  reg [15:0] \$77 ;
+  reg [79:0] \$78 ;
+  wire [13:0] \$79 ;
   wire [20:0] \$8 ;
-  reg [15:0] \$80 ;
-  reg [79:0] \$81 ;
-  wire [13:0] \$82 ;
-  wire [16:0] \$83 ;
+  wire [16:0] \$80 ;
   wire [20:0] \$9 ;
   wire [13:0] a;
-  wire signed [15:0] angle;
   wire [16:0] b;
   reg signed [16:0] d_x;
+  reg signed [16:0] \d_x$15 ;
   reg signed [16:0] d_y;
-  wire done;
-  wire \done$29 ;
+  reg signed [16:0] \d_y$16 ;
+  wire \done$27 ;
   reg signed [15:0] dth = 16'h0000;
   reg [2:0] fsm_state = 3'h0;
   reg initialised = 1'h0;
   wire signed [15:0] max_turn;
-  reg mode;
   wire signed [15:0] \new.theta ;
   wire signed [31:0] \new.x ;
   wire signed [31:0] \new.y ;
@@ -33370,133 +33736,129 @@ module \rrt_axi.system.core2.ext (rst, \soft , \port$6816$320 , init, start, sam
   wire signed [31:0] \node.x ;
   wire signed [31:0] \node.y ;
   wire [30:0] p;
+  reg [43:0] port__req__payload;
+  wire signed [25:0] \port__req__payload.a ;
+  wire signed [16:0] \port__req__payload.b ;
+  wire \port__req__payload.mode ;
+  wire port__req__ready;
+  reg port__req__valid;
+  wire [55:0] port__resp__payload;
+  wire signed [15:0] \port__resp__payload.angle ;
+  wire signed [19:0] \port__resp__payload.x ;
+  wire signed [19:0] \port__resp__payload.y ;
+  wire port__resp__valid;
   reg signed [15:0] psi = 16'h0000;
   wire signed [31:0] \sample[0] ;
   wire signed [31:0] \sample[1] ;
-  reg \start$13 ;
   reg \start$8 ;
   wire signed [31:0] step;
-  reg signed [15:0] theta_in;
-  reg signed [28:0] x0 = 29'h00000000;
-  reg signed [28:0] x0_in;
-  reg signed [16:0] x_in;
-  wire signed [19:0] x_out;
-  reg signed [16:0] y_in;
-  wire signed [19:0] y_out;
-  assign \$17  = { \$83 , \$82  } + 7'h40;
-  assign \$19  = ~ \start$13 ;
-  assign \$20  = done & \$19 ;
-  assign \$21  = $signed(angle) - $signed(node[79:64]);
-  assign \$22  = $signed(\$21 ) > $signed(16'h6488);
-  assign \$23  = $signed(angle) - $signed(node[79:64]);
-  assign \$24  = $signed(\$23 ) - $signed(17'h0c910);
-  assign \$25  = $signed(angle) - $signed(node[79:64]);
-  assign \$26  = $signed(\$25 ) < $signed(16'h9b78);
-  assign \$27  = $signed(angle) - $signed(node[79:64]);
-  assign \$28  = $signed(\$27 ) + $signed(17'h0c910);
-  assign \$29  = $signed(angle) - $signed(node[79:64]);
-  assign \$30  = \$26  ? \$28  : { \$29 [16], \$29  };
-  assign \$31  = \$22  ? \$24  : \$30 ;
-  assign \$32  = $signed(dth) > $signed(\port$6816$320 [47:32]);
-  assign \$33  = - $signed(\port$6816$320 [47:32]);
-  assign \$34  = $signed(dth) < $signed(\$33 );
-  assign \$35  = - $signed(\port$6816$320 [47:32]);
-  assign \$36  = \$34  ? \$35  : { dth[15], dth };
-  assign \$37  = \$32  ? { \port$6816$320 [47], \port$6816$320 [47:32] } : \$36 ;
-  assign \$38  = $signed(node[79:64]) + $signed(\$37 );
-  assign \$39  = $signed(\$38 ) > $signed(16'h6488);
-  assign \$40  = $signed(dth) > $signed(\port$6816$320 [47:32]);
-  assign \$41  = - $signed(\port$6816$320 [47:32]);
-  assign \$42  = $signed(dth) < $signed(\$41 );
-  assign \$43  = - $signed(\port$6816$320 [47:32]);
-  assign \$44  = \$42  ? \$43  : { dth[15], dth };
-  assign \$45  = \$40  ? { \port$6816$320 [47], \port$6816$320 [47:32] } : \$44 ;
-  assign \$46  = $signed(node[79:64]) + $signed(\$45 );
-  assign \$47  = $signed(\$46 ) - $signed(17'h0c910);
-  assign \$48  = $signed(dth) > $signed(\port$6816$320 [47:32]);
-  assign \$49  = - $signed(\port$6816$320 [47:32]);
-  assign \$50  = $signed(dth) < $signed(\$49 );
-  assign \$51  = - $signed(\port$6816$320 [47:32]);
-  assign \$52  = \$50  ? \$51  : { dth[15], dth };
-  assign \$53  = \$48  ? { \port$6816$320 [47], \port$6816$320 [47:32] } : \$52 ;
-  assign \$54  = $signed(node[79:64]) + $signed(\$53 );
-  assign \$55  = $signed(\$54 ) < $signed(16'h9b78);
-  assign \$56  = $signed(dth) > $signed(\port$6816$320 [47:32]);
-  assign \$57  = - $signed(\port$6816$320 [47:32]);
-  assign \$58  = $signed(dth) < $signed(\$57 );
-  assign \$59  = - $signed(\port$6816$320 [47:32]);
-  assign \$60  = \$58  ? \$59  : { dth[15], dth };
-  assign \$61  = \$56  ? { \port$6816$320 [47], \port$6816$320 [47:32] } : \$60 ;
-  assign \$62  = $signed(node[79:64]) + $signed(\$61 );
-  assign \$63  = $signed(\$62 ) + $signed(17'h0c910);
-  assign \$64  = $signed(dth) > $signed(\port$6816$320 [47:32]);
-  assign \$65  = - $signed(\port$6816$320 [47:32]);
-  assign \$66  = $signed(dth) < $signed(\$65 );
-  assign \$67  = - $signed(\port$6816$320 [47:32]);
-  assign \$68  = \$66  ? \$67  : { dth[15], dth };
-  assign \$69  = \$64  ? { \port$6816$320 [47], \port$6816$320 [47:32] } : \$68 ;
-  assign \$70  = $signed(node[79:64]) + $signed(\$69 );
-  assign \$71  = \$55  ? \$63  : { \$70 [17], \$70  };
-  assign \$72  = \$39  ? \$47  : \$71 ;
-  assign \$73  = ~ \start$13 ;
-  assign \$74  = done & \$73 ;
+  reg signed [25:0] x0 = 26'h0000000;
+  assign \$20  = $signed(port__resp__payload[15:0]) - $signed(node[79:64]);
+  assign \$21  = $signed(\$20 ) > $signed(16'h6488);
+  assign \$22  = $signed(port__resp__payload[15:0]) - $signed(node[79:64]);
+  assign \$23  = $signed(\$22 ) - $signed(17'h0c910);
+  assign \$24  = $signed(port__resp__payload[15:0]) - $signed(node[79:64]);
+  assign \$25  = $signed(\$24 ) < $signed(16'h9b78);
+  assign \$26  = $signed(port__resp__payload[15:0]) - $signed(node[79:64]);
+  assign \$27  = $signed(\$26 ) + $signed(17'h0c910);
+  assign \$28  = $signed(port__resp__payload[15:0]) - $signed(node[79:64]);
+  assign \$29  = \$25  ? \$27  : { \$28 [16], \$28  };
+  assign \$30  = \$21  ? \$23  : \$29 ;
+  assign \$31  = $signed(dth) > $signed(\port$6835$320 [47:32]);
+  assign \$32  = - $signed(\port$6835$320 [47:32]);
+  assign \$33  = $signed(dth) < $signed(\$32 );
+  assign \$34  = - $signed(\port$6835$320 [47:32]);
+  assign \$35  = \$33  ? \$34  : { dth[15], dth };
+  assign \$36  = \$31  ? { \port$6835$320 [47], \port$6835$320 [47:32] } : \$35 ;
+  assign \$37  = $signed(node[79:64]) + $signed(\$36 );
+  assign \$38  = $signed(\$37 ) > $signed(16'h6488);
+  assign \$39  = $signed(dth) > $signed(\port$6835$320 [47:32]);
+  assign \$40  = - $signed(\port$6835$320 [47:32]);
+  assign \$41  = $signed(dth) < $signed(\$40 );
+  assign \$42  = - $signed(\port$6835$320 [47:32]);
+  assign \$43  = \$41  ? \$42  : { dth[15], dth };
+  assign \$44  = \$39  ? { \port$6835$320 [47], \port$6835$320 [47:32] } : \$43 ;
+  assign \$45  = $signed(node[79:64]) + $signed(\$44 );
+  assign \$46  = $signed(\$45 ) - $signed(17'h0c910);
+  assign \$47  = $signed(dth) > $signed(\port$6835$320 [47:32]);
+  assign \$48  = - $signed(\port$6835$320 [47:32]);
+  assign \$49  = $signed(dth) < $signed(\$48 );
+  assign \$50  = - $signed(\port$6835$320 [47:32]);
+  assign \$51  = \$49  ? \$50  : { dth[15], dth };
+  assign \$52  = \$47  ? { \port$6835$320 [47], \port$6835$320 [47:32] } : \$51 ;
+  assign \$53  = $signed(node[79:64]) + $signed(\$52 );
+  assign \$54  = $signed(\$53 ) < $signed(16'h9b78);
+  assign \$55  = $signed(dth) > $signed(\port$6835$320 [47:32]);
+  assign \$56  = - $signed(\port$6835$320 [47:32]);
+  assign \$57  = $signed(dth) < $signed(\$56 );
+  assign \$58  = - $signed(\port$6835$320 [47:32]);
+  assign \$59  = \$57  ? \$58  : { dth[15], dth };
+  assign \$60  = \$55  ? { \port$6835$320 [47], \port$6835$320 [47:32] } : \$59 ;
+  assign \$61  = $signed(node[79:64]) + $signed(\$60 );
+  assign \$62  = $signed(\$61 ) + $signed(17'h0c910);
+  assign \$63  = $signed(dth) > $signed(\port$6835$320 [47:32]);
+  assign \$64  = - $signed(\port$6835$320 [47:32]);
+  assign \$65  = $signed(dth) < $signed(\$64 );
+  assign \$66  = - $signed(\port$6835$320 [47:32]);
+  assign \$67  = \$65  ? \$66  : { dth[15], dth };
+  assign \$68  = \$63  ? { \port$6835$320 [47], \port$6835$320 [47:32] } : \$67 ;
+  assign \$69  = $signed(node[79:64]) + $signed(\$68 );
+  assign \$70  = \$54  ? \$62  : { \$69 [17], \$69  };
+  assign \$71  = \$38  ? \$46  : \$70 ;
   always @(posedge clk)
-    initialised <= \$75 ;
+    initialised <= \$72 ;
   always @(posedge clk)
-    fsm_state <= \$76 ;
+    fsm_state <= \$73 ;
   always @(posedge clk)
-    \done$28  <= \$77 ;
+    done <= \$74 ;
   always @(posedge clk)
-    x0 <= \$78 ;
+    x0 <= \$75 ;
   always @(posedge clk)
-    dth <= \$79 ;
+    dth <= \$76 ;
   always @(posedge clk)
-    psi <= \$80 ;
+    psi <= \$77 ;
   always @(posedge clk)
-    \new  <= \$81 ;
+    \new  <= \$78 ;
   assign \$1  = ~ init;
   assign \$2  = initialised & \$1 ;
   assign \$3  = start & initialised;
   assign \$4  = sample[16:0] - node[16:0];
   assign \$5  = sample[48:32] - node[48:32];
-  assign \$6  = ~ \start$13 ;
-  assign \$7  = done & \$6 ;
-  assign \$8  = $signed({ 1'h0, node[17:0] }) + $signed(x_out);
-  assign \$9  = $signed({ 1'h0, node[49:32] }) + $signed(y_out);
+  assign \$6  = sample[16:0] - node[16:0];
+  assign \$7  = sample[48:32] - node[48:32];
+  assign \$8  = $signed({ 1'h0, node[17:0] }) + $signed(port__resp__payload[35:16]);
+  assign \$9  = $signed({ 1'h0, node[49:32] }) + $signed(port__resp__payload[55:36]);
   assign \$10  = ! fsm_state;
   assign \$11  = fsm_state == 1'h1;
   assign \$12  = fsm_state == 2'h2;
   assign \$13  = fsm_state == 2'h3;
   assign \$14  = fsm_state == 3'h4;
   assign \$15  = fsm_state == 3'h5;
-  assign \$16  = start & initialised;
+  assign \$16  = fsm_state == 3'h6;
+  assign \$17  = start & initialised;
+  assign \$18  = { \$80 , \$79  } + 10'h200;
   \rrt_axi.system.core2.ext.cordic  cordic (
-    .angle(angle),
     .clk(clk),
-    .done(done),
-    .mode(mode),
+    .port__req__payload(port__req__payload),
+    .port__req__ready(port__req__ready),
+    .port__req__valid(port__req__valid),
+    .port__resp__payload(port__resp__payload),
+    .port__resp__valid(port__resp__valid),
     .rst(rst),
-    .\soft (\soft ),
-    .start(\start$13 ),
-    .theta_in(theta_in),
-    .x0_in(x0_in),
-    .x_in(x_in),
-    .x_out(x_out),
-    .y_in(y_in),
-    .y_out(y_out)
+    .\soft (\soft )
   );
   \rrt_axi.system.core2.ext.pre  pre (
-    .a(\$82 ),
-    .\a$11 (\port$6816$320 [13:0]),
+    .a(\$79 ),
+    .\a$11 (\port$6835$320 [13:0]),
     .clk(clk),
-    .done(\done$29 ),
-    .\port$8052$0 (\$83 ),
+    .done(\done$27 ),
+    .\port$8080$0 (\$80 ),
     .rst(rst),
     .\soft (\soft ),
     .start(\start$8 )
   );
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$25 ) begin end
     ready = 1'h0;
     casez (fsm_state)
       3'h0:
@@ -33504,7 +33866,7 @@ module \rrt_axi.system.core2.ext (rst, \soft , \port$6816$320 , init, start, sam
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$25 ) begin end
     \start$8  = 1'h0;
     casez (fsm_state)
       3'h0:
@@ -33514,7 +33876,7 @@ module \rrt_axi.system.core2.ext (rst, \soft , \port$6816$320 , init, start, sam
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$25 ) begin end
     d_x = 17'h00000;
     casez (fsm_state)
       3'h0:
@@ -33525,7 +33887,7 @@ module \rrt_axi.system.core2.ext (rst, \soft , \port$6816$320 , init, start, sam
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$25 ) begin end
     d_y = 17'h00000;
     casez (fsm_state)
       3'h0:
@@ -33536,327 +33898,431 @@ module \rrt_axi.system.core2.ext (rst, \soft , \port$6816$320 , init, start, sam
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
-    \start$13  = 1'h0;
+    if (\$auto$verilog_backend.cc:2542:dump_module$25 ) begin end
+    port__req__valid = 1'h0;
     casez (fsm_state)
       3'h0:
           if (init) begin
           end else if (\$3 ) begin
-            \start$13  = 1'h1;
+            port__req__valid = 1'h1;
           end
-      3'h1:
-          /* empty */;
       3'h2:
-          /* empty */;
-      3'h3:
-          /* empty */;
-      3'h4:
-          \start$13  = 1'h1;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
-    mode = 1'h0;
-    casez (fsm_state)
-      3'h0:
-          if (init) begin
-          end else if (\$3 ) begin
-            mode = 1'h0;
-          end
+          port__req__valid = 1'h1;
       3'h1:
-          /* empty */;
-      3'h2:
-          /* empty */;
-      3'h3:
-          /* empty */;
-      3'h4:
-          mode = 1'h1;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
-    x_in = 17'h00000;
-    casez (fsm_state)
-      3'h0:
-          if (init) begin
-          end else if (\$3 ) begin
-            x_in = d_x;
-          end
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
-    y_in = 17'h00000;
-    casez (fsm_state)
-      3'h0:
-          if (init) begin
-          end else if (\$3 ) begin
-            y_in = d_y;
-          end
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
-    x0_in = 29'h00000000;
-    casez (fsm_state)
-      3'h0:
-          /* empty */;
-      3'h1:
-          /* empty */;
-      3'h2:
-          /* empty */;
-      3'h3:
-          /* empty */;
-      3'h4:
-          x0_in = x0;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
-    theta_in = 16'h0000;
-    casez (fsm_state)
-      3'h0:
-          /* empty */;
-      3'h1:
-          /* empty */;
-      3'h2:
-          /* empty */;
-      3'h3:
-          /* empty */;
-      3'h4:
-          theta_in = psi;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
-    new_x = 18'h00000;
-    casez (fsm_state)
-      3'h0:
-          /* empty */;
-      3'h1:
-          /* empty */;
-      3'h2:
           /* empty */;
       3'h3:
           /* empty */;
       3'h4:
           /* empty */;
       3'h5:
-          if (\$7 ) begin
+          port__req__valid = 1'h1;
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$25 ) begin end
+    port__req__payload = 44'h00000000000;
+    casez (fsm_state)
+      3'h0:
+          if (init) begin
+          end else if (\$3 ) begin
+            port__req__payload[0] = 1'h0;
+            port__req__payload[26:1] = { d_x[16], d_x[16], d_x[16], d_x[16], d_x[16], d_x[16], d_x[16], d_x[16], d_x[16], d_x };
+            port__req__payload[43:27] = d_y;
+          end
+      3'h2:
+        begin
+          port__req__payload[0] = 1'h0;
+          port__req__payload[26:1] = { \d_x$15 [16], \d_x$15 [16], \d_x$15 [16], \d_x$15 [16], \d_x$15 [16], \d_x$15 [16], \d_x$15 [16], \d_x$15 [16], \d_x$15 [16], \d_x$15  };
+          port__req__payload[43:27] = \d_y$16 ;
+        end
+      3'h1:
+          /* empty */;
+      3'h3:
+          /* empty */;
+      3'h4:
+          /* empty */;
+      3'h5:
+        begin
+          port__req__payload[0] = 1'h1;
+          port__req__payload[26:1] = x0;
+          port__req__payload[43:27] = { psi[15], psi };
+        end
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$25 ) begin end
+    \d_x$15  = 17'h00000;
+    casez (fsm_state)
+      3'h0:
+          /* empty */;
+      3'h2:
+          \d_x$15  = \$6 [16:0];
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$25 ) begin end
+    \d_y$16  = 17'h00000;
+    casez (fsm_state)
+      3'h0:
+          /* empty */;
+      3'h2:
+          \d_y$16  = \$7 [16:0];
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$25 ) begin end
+    new_x = 18'h00000;
+    casez (fsm_state)
+      3'h0:
+          /* empty */;
+      3'h2:
+          /* empty */;
+      3'h1:
+          /* empty */;
+      3'h3:
+          /* empty */;
+      3'h4:
+          /* empty */;
+      3'h5:
+          /* empty */;
+      3'h6:
+          if (port__resp__valid) begin
             new_x = \$8 [17:0];
           end
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$25 ) begin end
     new_y = 18'h00000;
     casez (fsm_state)
       3'h0:
           /* empty */;
-      3'h1:
-          /* empty */;
       3'h2:
+          /* empty */;
+      3'h1:
           /* empty */;
       3'h3:
           /* empty */;
       3'h4:
           /* empty */;
       3'h5:
-          if (\$7 ) begin
+          /* empty */;
+      3'h6:
+          if (port__resp__valid) begin
             new_y = \$9 [17:0];
           end
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
-    \$75  = initialised;
+    if (\$auto$verilog_backend.cc:2542:dump_module$25 ) begin end
+    \$72  = initialised;
     casez (fsm_state)
       3'h0:
           if (init) begin
-            \$75  = 1'h0;
+            \$72  = 1'h0;
           end
+      3'h2:
+          /* empty */;
       3'h1:
-          if (\done$29 ) begin
-            \$75  = 1'h1;
+          if (\done$27 ) begin
+            \$72  = 1'h1;
           end
     endcase
     if (\soft ) begin
-      \$75  = 1'h0;
+      \$72  = 1'h0;
     end
     if (rst) begin
-      \$75  = 1'h0;
+      \$72  = 1'h0;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
-    \$76  = fsm_state;
+    if (\$auto$verilog_backend.cc:2542:dump_module$25 ) begin end
+    \$73  = fsm_state;
     casez (fsm_state)
       3'h0:
           if (init) begin
-            \$76  = 3'h1;
-          end else if (\$16 ) begin
-            \$76  = 3'h2;
-          end
-      3'h1:
-          if (\done$29 ) begin
-            \$76  = 3'h0;
+            \$73  = 3'h1;
+          end else if (\$17 ) begin
+            \$73  = 3'h2;
+            if (port__req__ready) begin
+              \$73  = 3'h3;
+            end
           end
       3'h2:
-          if (\$20 ) begin
-            \$76  = 3'h3;
+          if (port__req__ready) begin
+            \$73  = 3'h3;
+          end
+      3'h1:
+          if (\done$27 ) begin
+            \$73  = 3'h0;
           end
       3'h3:
-          \$76  = 3'h4;
+          if (port__resp__valid) begin
+            \$73  = 3'h4;
+          end
       3'h4:
-          \$76  = 3'h5;
+          \$73  = 3'h5;
       3'h5:
-          if (\$74 ) begin
-            \$76  = 3'h0;
+          if (port__req__ready) begin
+            \$73  = 3'h6;
+          end
+      3'h6:
+          if (port__resp__valid) begin
+            \$73  = 3'h0;
           end
     endcase
     if (\soft ) begin
-      \$76  = 3'h0;
+      \$73  = 3'h0;
     end
     if (rst) begin
-      \$76  = 3'h0;
+      \$73  = 3'h0;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
-    \$77  = \done$28 ;
+    if (\$auto$verilog_backend.cc:2542:dump_module$25 ) begin end
+    \$74  = done;
     casez (fsm_state)
       3'h0:
           if (init) begin
-          end else if (\$16 ) begin
-            \$77  = 1'h0;
+          end else if (\$17 ) begin
+            \$74  = 1'h0;
           end
-      3'h1:
-          /* empty */;
       3'h2:
           /* empty */;
-      3'h3:
-          /* empty */;
-      3'h4:
-          /* empty */;
-      3'h5:
-          if (\$74 ) begin
-            \$77  = 1'h1;
-          end
-    endcase
-    if (\soft ) begin
-      \$77  = 1'h0;
-    end
-    if (rst) begin
-      \$77  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
-    \$78  = x0;
-    casez (fsm_state)
-      3'h0:
-          /* empty */;
       3'h1:
-          if (\done$29 ) begin
-            \$78  = \$18 [28:0];
-          end
-    endcase
-    if (\soft ) begin
-      \$78  = 29'h00000000;
-    end
-    if (rst) begin
-      \$78  = 29'h00000000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
-    \$79  = dth;
-    casez (fsm_state)
-      3'h0:
-          /* empty */;
-      3'h1:
-          /* empty */;
-      3'h2:
-          if (\$20 ) begin
-            \$79  = \$31 [15:0];
-          end
-    endcase
-    if (\soft ) begin
-      \$79  = 16'h0000;
-    end
-    if (rst) begin
-      \$79  = 16'h0000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
-    \$80  = psi;
-    casez (fsm_state)
-      3'h0:
-          /* empty */;
-      3'h1:
-          /* empty */;
-      3'h2:
-          /* empty */;
-      3'h3:
-          \$80  = \$72 [15:0];
-    endcase
-    if (\soft ) begin
-      \$80  = 16'h0000;
-    end
-    if (rst) begin
-      \$80  = 16'h0000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
-    \$81  = \new ;
-    casez (fsm_state)
-      3'h0:
-          /* empty */;
-      3'h1:
-          /* empty */;
-      3'h2:
           /* empty */;
       3'h3:
           /* empty */;
       3'h4:
           /* empty */;
       3'h5:
-          if (\$74 ) begin
-            \$81 [31:0] = { new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x };
-            \$81 [63:32] = { new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y };
-            \$81 [79:64] = psi;
+          /* empty */;
+      3'h6:
+          if (port__resp__valid) begin
+            \$74  = 1'h1;
           end
     endcase
     if (\soft ) begin
-      \$81  = 80'h00000000000000000000;
+      \$74  = 1'h0;
     end
     if (rst) begin
-      \$81  = 80'h00000000000000000000;
+      \$74  = 1'h0;
     end
   end
-  assign a = \port$6816$320 [13:0];
-  assign step = \port$6816$320 [31:0];
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$25 ) begin end
+    \$75  = x0;
+    casez (fsm_state)
+      3'h0:
+          /* empty */;
+      3'h2:
+          /* empty */;
+      3'h1:
+          if (\done$27 ) begin
+            \$75  = \$19 [25:0];
+          end
+    endcase
+    if (\soft ) begin
+      \$75  = 26'h0000000;
+    end
+    if (rst) begin
+      \$75  = 26'h0000000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$25 ) begin end
+    \$76  = dth;
+    casez (fsm_state)
+      3'h0:
+          /* empty */;
+      3'h2:
+          /* empty */;
+      3'h1:
+          /* empty */;
+      3'h3:
+          if (port__resp__valid) begin
+            \$76  = \$30 [15:0];
+          end
+    endcase
+    if (\soft ) begin
+      \$76  = 16'h0000;
+    end
+    if (rst) begin
+      \$76  = 16'h0000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$25 ) begin end
+    \$77  = psi;
+    casez (fsm_state)
+      3'h0:
+          /* empty */;
+      3'h2:
+          /* empty */;
+      3'h1:
+          /* empty */;
+      3'h3:
+          /* empty */;
+      3'h4:
+          \$77  = \$71 [15:0];
+    endcase
+    if (\soft ) begin
+      \$77  = 16'h0000;
+    end
+    if (rst) begin
+      \$77  = 16'h0000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$25 ) begin end
+    \$78  = \new ;
+    casez (fsm_state)
+      3'h0:
+          /* empty */;
+      3'h2:
+          /* empty */;
+      3'h1:
+          /* empty */;
+      3'h3:
+          /* empty */;
+      3'h4:
+          /* empty */;
+      3'h5:
+          /* empty */;
+      3'h6:
+          if (port__resp__valid) begin
+            \$78 [31:0] = { new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x };
+            \$78 [63:32] = { new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y };
+            \$78 [79:64] = psi;
+          end
+    endcase
+    if (\soft ) begin
+      \$78  = 80'h00000000000000000000;
+    end
+    if (rst) begin
+      \$78  = 80'h00000000000000000000;
+    end
+  end
+  assign a = \port$6835$320 [13:0];
+  assign step = \port$6835$320 [31:0];
   assign b = 17'h136ea;
-  assign p = { \$83 , \$82  };
-  assign max_turn = \port$6816$320 [47:32];
+  assign p = { \$80 , \$79  };
+  assign max_turn = \port$6835$320 [47:32];
   assign \sample[0]  = sample[31:0];
   assign \sample[1]  = sample[63:32];
   assign \node.x  = node[31:0];
   assign \node.y  = node[63:32];
   assign \node.theta  = node[79:64];
+  assign \port__req__payload.mode  = port__req__payload[0];
+  assign \port__req__payload.a  = port__req__payload[26:1];
+  assign \port__req__payload.b  = port__req__payload[43:27];
+  assign \port__resp__payload.angle  = port__resp__payload[15:0];
+  assign \port__resp__payload.x  = port__resp__payload[35:16];
+  assign \port__resp__payload.y  = port__resp__payload[55:36];
   assign \new.x  = \new [31:0];
   assign \new.y  = \new [63:32];
   assign \new.theta  = \new [79:64];
-  assign \$18  = { 7'h00, \$17 [31:7] };
+  assign \$19  = { 10'h000, \$18 [31:10] };
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core2.ext.cordic (rst, angle, x_out, y_out, \soft , start, mode, x_in, y_in, x0_in, theta_in, done, clk);
-  reg \$auto$verilog_backend.cc:2542:dump_module$24  = 0;
+module \rrt_axi.system.core2.ext.cordic (rst, port__req__ready, port__resp__valid, \soft , port__req__valid, port__req__payload, port__resp__payload, clk);
+  reg \$auto$verilog_backend.cc:2542:dump_module$26  = 0;
   input rst;
   wire rst;
+  output port__req__ready;
+  wire port__req__ready;
+  output port__resp__valid;
+  wire port__resp__valid;
+  input \soft ;
+  wire \soft ;
+  input port__req__valid;
+  wire port__req__valid;
+  input [43:0] port__req__payload;
+  wire [43:0] port__req__payload;
+  output [55:0] port__resp__payload;
+  wire [55:0] port__resp__payload;
+  input clk;
+  wire clk;
+  wire \$1 ;
+  wire \$2 ;
+  reg \$3 ;
+  wire signed [15:0] angle;
+  wire busy;
+  wire done;
+  wire mode;
+  reg pending = 1'h0;
+  wire signed [25:0] \port__req__payload.a ;
+  wire signed [16:0] \port__req__payload.b ;
+  wire \port__req__payload.mode ;
+  wire signed [15:0] \port__resp__payload.angle ;
+  wire signed [19:0] \port__resp__payload.x ;
+  wire signed [19:0] \port__resp__payload.y ;
+  wire start;
+  wire signed [15:0] theta_in;
+  wire signed [25:0] x0_in;
+  wire signed [16:0] x_in;
+  wire signed [19:0] x_out;
+  wire signed [16:0] y_in;
+  wire signed [19:0] y_out;
+  always @(posedge clk)
+    pending <= \$3 ;
+  assign \$1  = ~ busy;
+  assign \$2  = ~ pending;
+  assign port__req__ready = \$1  & \$2 ;
+  assign start = port__req__valid & port__req__ready;
+  assign port__resp__valid = pending & done;
+  \rrt_axi.system.core2.ext.cordic.unit  unit (
+    .angle(angle),
+    .busy(busy),
+    .clk(clk),
+    .done(done),
+    .\port$8027$0 (port__req__payload),
+    .rst(rst),
+    .\soft (\soft ),
+    .start(start),
+    .x_out(x_out),
+    .y_out(y_out)
+  );
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$3  = pending;
+    if (port__resp__valid) begin
+      \$3  = 1'h0;
+    end
+    if (start) begin
+      \$3  = 1'h1;
+    end
+    if (\soft ) begin
+      \$3  = 1'h0;
+    end
+    if (rst) begin
+      \$3  = 1'h0;
+    end
+  end
+  assign mode = port__req__payload[0];
+  assign x_in = port__req__payload[17:1];
+  assign y_in = port__req__payload[43:27];
+  assign x0_in = port__req__payload[26:1];
+  assign theta_in = port__req__payload[42:27];
+  assign \port__req__payload.mode  = port__req__payload[0];
+  assign \port__req__payload.a  = port__req__payload[26:1];
+  assign \port__req__payload.b  = port__req__payload[43:27];
+  assign \port__resp__payload.angle  = port__resp__payload[15:0];
+  assign \port__resp__payload.x  = port__resp__payload[35:16];
+  assign \port__resp__payload.y  = port__resp__payload[55:36];
+  assign port__resp__payload[55:36] = y_out;
+  assign port__resp__payload[35:16] = x_out;
+  assign port__resp__payload[15:0] = angle;
+endmodule
+
+(* generator = "Amaranth" *)
+module \rrt_axi.system.core2.ext.cordic.unit (rst, start, angle, x_out, y_out, \soft , \port$8027$0 , busy, done, clk);
+  reg \$auto$verilog_backend.cc:2542:dump_module$27  = 0;
+  input rst;
+  wire rst;
+  input start;
+  wire start;
   output signed [15:0] angle;
   wire signed [15:0] angle;
   output signed [19:0] x_out;
@@ -33865,29 +34331,21 @@ module \rrt_axi.system.core2.ext.cordic (rst, angle, x_out, y_out, \soft , start
   wire signed [19:0] y_out;
   input \soft ;
   wire \soft ;
-  input start;
-  wire start;
-  input mode;
-  wire mode;
-  input signed [16:0] x_in;
-  wire signed [16:0] x_in;
-  input signed [16:0] y_in;
-  wire signed [16:0] y_in;
-  input signed [28:0] x0_in;
-  wire signed [28:0] x0_in;
-  input signed [15:0] theta_in;
-  wire signed [15:0] theta_in;
+  input [43:0] \port$8027$0 ;
+  wire [43:0] \port$8027$0 ;
+  output busy;
+  reg busy;
   output done;
   reg done = 1'h0;
   input clk;
   wire clk;
   wire \$1 ;
-  wire [32:0] \$10 ;
+  wire [26:0] \$10 ;
   wire \$100 ;
   wire \$101 ;
-  wire [28:0] \$102 ;
-  wire [27:0] \$103 ;
-  wire [27:0] \$104 ;
+  wire [25:0] \$102 ;
+  wire [24:0] \$103 ;
+  wire [24:0] \$104 ;
   wire \$105 ;
   wire [18:0] \$106 ;
   wire \$107 ;
@@ -33895,165 +34353,169 @@ module \rrt_axi.system.core2.ext.cordic (rst, angle, x_out, y_out, \soft , start
   wire [18:0] \$109 ;
   wire \$11 ;
   wire [18:0] \$110 ;
-  wire [29:0] \$111 ;
-  wire [29:0] \$112 ;
-  wire [29:0] \$113 ;
-  wire [29:0] \$114 ;
+  wire [26:0] \$111 ;
+  wire [26:0] \$112 ;
+  wire [26:0] \$113 ;
+  wire [26:0] \$114 ;
   wire \$115 ;
   wire \$116 ;
   wire \$117 ;
   wire \$118 ;
   wire [17:0] \$119 ;
-  wire [31:0] \$12 ;
+  wire [23:0] \$12 ;
   wire [17:0] \$120 ;
-  wire [32:0] \$121 ;
+  wire [24:0] \$121 ;
   wire \$122 ;
   wire \$123 ;
-  wire [27:0] \$124 ;
-  wire [27:0] \$125 ;
-  wire [27:0] \$126 ;
-  wire [30:0] \$127 ;
+  wire [24:0] \$124 ;
+  wire [24:0] \$125 ;
+  wire [24:0] \$126 ;
+  wire [22:0] \$127 ;
   wire \$128 ;
-  wire [27:0] \$129 ;
-  wire [31:0] \$13 ;
+  wire [24:0] \$129 ;
+  wire [25:0] \$13 ;
   wire \$130 ;
-  wire [26:0] \$131 ;
-  wire [27:0] \$132 ;
-  wire [31:0] \$133 ;
-  wire [5:0] \$134 ;
+  wire [23:0] \$131 ;
+  wire [24:0] \$132 ;
+  wire [25:0] \$133 ;
+  wire [4:0] \$134 ;
   wire \$135 ;
   reg \$136 ;
-  reg [4:0] \$137 ;
+  reg [3:0] \$137 ;
   reg \$138 ;
-  reg [28:0] \$139 ;
-  wire [32:0] \$14 ;
-  reg [28:0] \$140 ;
-  reg [26:0] \$141 ;
+  reg [25:0] \$139 ;
+  wire [26:0] \$14 ;
+  reg [25:0] \$140 ;
+  reg [23:0] \$141 ;
   reg \$142 ;
-  wire [5:0] \$15 ;
-  wire [5:0] \$16 ;
+  wire [4:0] \$15 ;
+  wire [4:0] \$16 ;
   wire \$17 ;
   wire \$18 ;
   wire \$19 ;
   wire \$2 ;
   wire \$20 ;
-  wire [28:0] \$21 ;
-  wire [28:0] \$22 ;
-  wire [29:0] \$23 ;
+  wire [25:0] \$21 ;
+  wire [25:0] \$22 ;
+  wire [26:0] \$23 ;
   wire \$24 ;
   wire \$25 ;
   wire \$26 ;
   wire \$27 ;
   wire \$28 ;
-  wire [30:0] \$29 ;
+  wire [27:0] \$29 ;
   wire \$3 ;
   wire \$30 ;
   wire \$31 ;
   wire \$32 ;
   wire \$33 ;
-  wire [28:0] \$34 ;
-  wire [28:0] \$35 ;
-  wire [29:0] \$36 ;
+  wire [25:0] \$34 ;
+  wire [25:0] \$35 ;
+  wire [26:0] \$36 ;
   wire \$37 ;
   wire \$38 ;
   wire \$39 ;
   wire \$4 ;
   wire \$40 ;
-  wire [30:0] \$41 ;
+  wire [27:0] \$41 ;
   wire \$42 ;
   wire \$43 ;
   wire \$44 ;
   wire \$45 ;
-  wire [5:0] \$46 ;
-  reg [26:0] \$47 ;
-  wire [5:0] \$48 ;
-  reg [26:0] \$49 ;
+  wire [4:0] \$46 ;
+  reg [23:0] \$47 ;
+  wire [4:0] \$48 ;
+  reg [23:0] \$49 ;
   wire \$5 ;
-  wire [26:0] \$50 ;
-  wire [26:0] \$51 ;
-  wire [27:0] \$52 ;
+  wire [23:0] \$50 ;
+  wire [23:0] \$51 ;
+  wire [24:0] \$52 ;
   wire \$53 ;
   wire \$54 ;
   wire \$55 ;
   wire \$56 ;
   wire \$57 ;
-  wire [28:0] \$58 ;
-  wire [5:0] \$59 ;
+  wire [25:0] \$58 ;
+  wire [4:0] \$59 ;
   wire \$6 ;
-  wire [5:0] \$60 ;
+  wire [4:0] \$60 ;
   wire \$61 ;
   wire \$62 ;
   wire \$63 ;
   wire \$64 ;
-  wire [28:0] \$65 ;
-  wire [28:0] \$66 ;
-  wire [29:0] \$67 ;
+  wire [25:0] \$65 ;
+  wire [25:0] \$66 ;
+  wire [26:0] \$67 ;
   wire \$68 ;
   wire \$69 ;
   wire \$7 ;
   wire \$70 ;
   wire \$71 ;
   wire \$72 ;
-  wire [30:0] \$73 ;
+  wire [27:0] \$73 ;
   wire \$74 ;
   wire \$75 ;
   wire \$76 ;
   wire \$77 ;
-  wire [28:0] \$78 ;
-  wire [28:0] \$79 ;
-  wire [31:0] \$8 ;
-  wire [29:0] \$80 ;
+  wire [25:0] \$78 ;
+  wire [25:0] \$79 ;
+  wire [23:0] \$8 ;
+  wire [26:0] \$80 ;
   wire \$81 ;
   wire \$82 ;
   wire \$83 ;
   wire \$84 ;
-  wire [30:0] \$85 ;
+  wire [27:0] \$85 ;
   wire \$86 ;
   wire \$87 ;
   wire \$88 ;
   wire \$89 ;
-  wire [31:0] \$9 ;
-  wire [5:0] \$90 ;
-  reg [26:0] \$91 ;
-  wire [5:0] \$92 ;
-  reg [26:0] \$93 ;
-  wire [26:0] \$94 ;
-  wire [26:0] \$95 ;
-  wire [27:0] \$96 ;
+  wire [25:0] \$9 ;
+  wire [4:0] \$90 ;
+  reg [23:0] \$91 ;
+  wire [4:0] \$92 ;
+  reg [23:0] \$93 ;
+  wire [23:0] \$94 ;
+  wire [23:0] \$95 ;
+  wire [24:0] \$96 ;
   wire \$97 ;
   wire \$98 ;
   wire \$99 ;
   wire signed [17:0] ang;
-  reg busy;
   reg fsm_state = 1'h0;
-  reg [4:0] it = 5'h00;
+  reg [3:0] it = 4'h0;
+  wire mode;
   reg \mode$11  = 1'h0;
-  reg signed [28:0] x = 29'h00000000;
-  wire signed [28:0] x0;
-  wire signed [28:0] x1;
-  wire signed [28:0] x_load;
-  wire signed [28:0] xsh0;
-  wire signed [28:0] xsh1;
-  reg signed [28:0] y = 29'h00000000;
-  wire signed [28:0] y0;
-  wire signed [28:0] y1;
-  wire signed [28:0] ysh0;
-  wire signed [28:0] ysh1;
-  reg signed [26:0] z = 27'h0000000;
-  wire signed [26:0] z0;
-  wire signed [26:0] z1;
-  assign \$1  = ! mode;
-  assign \$2  = $signed(x_in) < $signed(1'h0);
-  assign \$3  = $signed(theta_in) > $signed(15'h3244);
-  assign \$4  = $signed(theta_in) < $signed(15'h4dbc);
+  wire signed [15:0] theta_in;
+  reg signed [25:0] x = 26'h0000000;
+  wire signed [25:0] x0;
+  wire signed [25:0] x0_in;
+  wire signed [25:0] x1;
+  wire signed [16:0] x_in;
+  wire signed [25:0] x_load;
+  wire signed [25:0] xsh0;
+  wire signed [25:0] xsh1;
+  reg signed [25:0] y = 26'h0000000;
+  wire signed [25:0] y0;
+  wire signed [25:0] y1;
+  wire signed [16:0] y_in;
+  wire signed [25:0] ysh0;
+  wire signed [25:0] ysh1;
+  reg signed [23:0] z = 24'h000000;
+  wire signed [23:0] z0;
+  wire signed [23:0] z1;
+  assign \$1  = ! \port$8027$0 [0];
+  assign \$2  = $signed(\port$8027$0 [17:1]) < $signed(1'h0);
+  assign \$3  = $signed(\port$8027$0 [42:27]) > $signed(15'h3244);
+  assign \$4  = $signed(\port$8027$0 [42:27]) < $signed(15'h4dbc);
   assign \$5  = \$3  | \$4 ;
-  assign \$6  = mode ? \$5  : \$2 ;
-  assign \$7  = ! mode;
-  assign \$9  = mode ? { x0_in[28], x0_in[28], x0_in[28], x0_in } : \$8 ;
+  assign \$6  = \port$8027$0 [0] ? \$5  : \$2 ;
+  assign \$7  = ! \port$8027$0 [0];
+  assign \$9  = \port$8027$0 [0] ? \port$8027$0 [26:1] : { \$8 [23], \$8 [23], \$8  };
   assign \$10  = - $signed(\$9 );
-  assign \$11  = ! mode;
-  assign \$13  = mode ? { x0_in[28], x0_in[28], x0_in[28], x0_in } : \$12 ;
-  assign \$14  = \$6  ? \$10  : { \$13 [31], \$13  };
+  assign \$11  = ! \port$8027$0 [0];
+  assign \$13  = \port$8027$0 [0] ? \port$8027$0 [26:1] : { \$12 [23], \$12 [23], \$12  };
+  assign \$14  = \$6  ? \$10  : { \$13 [25], \$13  };
   assign \$15  = it + 1'h0;
   assign ysh0 = $signed(y) >>> \$15 ;
   assign \$16  = it + 1'h0;
@@ -34099,74 +34561,74 @@ module \rrt_axi.system.core2.ext.cordic (rst, angle, x_out, y_out, \soft , start
   assign \$57  = ~ \$56 ;
   assign \$58  = $signed(\$52 ) + $signed({ 1'h0, \$57  });
   assign \$59  = it + 1'h1;
-  assign ysh1 = $signed(\$41 [28:0]) >>> \$59 ;
+  assign ysh1 = $signed(\$41 [25:0]) >>> \$59 ;
   assign \$60  = it + 1'h1;
-  assign xsh1 = $signed(\$29 [28:0]) >>> \$60 ;
+  assign xsh1 = $signed(\$29 [25:0]) >>> \$60 ;
   assign \$61  = ! \mode$11 ;
-  assign \$62  = $signed(\$41 [28:0]) >= $signed(1'h0);
-  assign \$63  = $signed(\$58 [26:0]) < $signed(1'h0);
+  assign \$62  = $signed(\$41 [25:0]) >= $signed(1'h0);
+  assign \$63  = $signed(\$58 [23:0]) < $signed(1'h0);
   assign \$64  = \mode$11  ? \$63  : \$62 ;
   assign \$65  = ~ ysh1;
   assign \$66  = \$64  ? ysh1 : \$65 ;
-  assign \$67  = $signed(\$29 [28:0]) + $signed(\$66 );
+  assign \$67  = $signed(\$29 [25:0]) + $signed(\$66 );
   assign \$68  = ! \mode$11 ;
-  assign \$69  = $signed(\$41 [28:0]) >= $signed(1'h0);
-  assign \$70  = $signed(\$58 [26:0]) < $signed(1'h0);
+  assign \$69  = $signed(\$41 [25:0]) >= $signed(1'h0);
+  assign \$70  = $signed(\$58 [23:0]) < $signed(1'h0);
   assign \$71  = \mode$11  ? \$70  : \$69 ;
   assign \$72  = ~ \$71 ;
   assign \$73  = $signed(\$67 ) + $signed({ 1'h0, \$72  });
   assign \$74  = ! \mode$11 ;
-  assign \$75  = $signed(\$41 [28:0]) >= $signed(1'h0);
-  assign \$76  = $signed(\$58 [26:0]) < $signed(1'h0);
+  assign \$75  = $signed(\$41 [25:0]) >= $signed(1'h0);
+  assign \$76  = $signed(\$58 [23:0]) < $signed(1'h0);
   assign \$77  = \mode$11  ? \$76  : \$75 ;
   assign \$78  = ~ xsh1;
   assign \$79  = \$77  ? \$78  : xsh1;
-  assign \$80  = $signed(\$41 [28:0]) + $signed(\$79 );
+  assign \$80  = $signed(\$41 [25:0]) + $signed(\$79 );
   assign \$81  = ! \mode$11 ;
-  assign \$82  = $signed(\$41 [28:0]) >= $signed(1'h0);
-  assign \$83  = $signed(\$58 [26:0]) < $signed(1'h0);
+  assign \$82  = $signed(\$41 [25:0]) >= $signed(1'h0);
+  assign \$83  = $signed(\$58 [23:0]) < $signed(1'h0);
   assign \$84  = \mode$11  ? \$83  : \$82 ;
   assign \$85  = $signed(\$80 ) + $signed({ 1'h0, \$84  });
   assign \$86  = ! \mode$11 ;
-  assign \$87  = $signed(\$41 [28:0]) >= $signed(1'h0);
-  assign \$88  = $signed(\$58 [26:0]) < $signed(1'h0);
+  assign \$87  = $signed(\$41 [25:0]) >= $signed(1'h0);
+  assign \$88  = $signed(\$58 [23:0]) < $signed(1'h0);
   assign \$89  = \mode$11  ? \$88  : \$87 ;
   assign \$90  = it + 1'h1;
   assign \$92  = it + 1'h1;
   assign \$94  = ~ \$93 ;
   assign \$95  = \$89  ? \$91  : \$94 ;
-  assign \$96  = $signed(\$58 [26:0]) + $signed(\$95 );
+  assign \$96  = $signed(\$58 [23:0]) + $signed(\$95 );
   assign \$97  = ! \mode$11 ;
-  assign \$98  = $signed(\$41 [28:0]) >= $signed(1'h0);
-  assign \$99  = $signed(\$58 [26:0]) < $signed(1'h0);
+  assign \$98  = $signed(\$41 [25:0]) >= $signed(1'h0);
+  assign \$99  = $signed(\$58 [23:0]) < $signed(1'h0);
   assign \$100  = \mode$11  ? \$99  : \$98 ;
   assign \$101  = ~ \$100 ;
   assign \$102  = $signed(\$96 ) + $signed({ 1'h0, \$101  });
-  assign \$103  = $signed(z) + $signed(11'h200);
+  assign \$103  = $signed(z) + $signed(8'h40);
   assign \$105  = $signed(\$104 [17:0]) > $signed(16'h6488);
   assign \$106  = $signed(\$104 [17:0]) - $signed(17'h0c910);
   assign \$107  = $signed(\$104 [17:0]) < $signed(16'h9b78);
   assign \$108  = $signed(\$104 [17:0]) + $signed(17'h0c910);
   assign \$109  = \$107  ? \$108  : { \$104 [17], \$104 [17:0] };
   assign \$110  = \$105  ? \$106  : \$109 ;
-  assign \$111  = $signed(x) + $signed(11'h200);
-  assign \$113  = $signed(y) + $signed(11'h200);
+  assign \$111  = $signed(x) + $signed(8'h40);
+  assign \$113  = $signed(y) + $signed(8'h40);
   assign \$115  = ! fsm_state;
-  assign \$117  = ! mode;
-  assign \$118  = $signed(x_in) < $signed(1'h0);
-  assign \$119  = - $signed(y_in);
-  assign \$120  = \$118  ? \$119  : { y_in[16], y_in };
-  assign \$122  = $signed(x_in) < $signed(1'h0);
-  assign \$123  = $signed(y_in) >= $signed(1'h0);
-  assign \$125  = \$123  ? 28'h1921fb5 : 28'he6de04b;
-  assign \$126  = \$122  ? \$125  : 28'h0000000;
-  assign \$128  = $signed(theta_in) > $signed(15'h3244);
-  assign \$130  = $signed(theta_in) < $signed(15'h4dbc);
-  assign \$131  = \$130  ? 27'h1921fb5 : 27'h0000000;
-  assign \$132  = \$128  ? 28'he6de04b : { \$131 [26], \$131  };
+  assign \$117  = ! \port$8027$0 [0];
+  assign \$118  = $signed(\port$8027$0 [17:1]) < $signed(1'h0);
+  assign \$119  = - $signed(\port$8027$0 [43:27]);
+  assign \$120  = \$118  ? \$119  : { \port$8027$0 [43], \port$8027$0 [43:27] };
+  assign \$122  = $signed(\port$8027$0 [17:1]) < $signed(1'h0);
+  assign \$123  = $signed(\port$8027$0 [43:27]) >= $signed(1'h0);
+  assign \$125  = \$123  ? 25'h03243f7 : 25'h1cdbc09;
+  assign \$126  = \$122  ? \$125  : 25'h0000000;
+  assign \$128  = $signed(\port$8027$0 [42:27]) > $signed(15'h3244);
+  assign \$130  = $signed(\port$8027$0 [42:27]) < $signed(15'h4dbc);
+  assign \$131  = \$130  ? 24'h3243f7 : 24'h000000;
+  assign \$132  = \$128  ? 25'h1cdbc09 : { \$131 [23], \$131  };
   assign \$133  = $signed(\$127 ) + $signed(\$132 );
   assign \$134  = it + 2'h2;
-  assign \$135  = it == 4'he;
+  assign \$135  = it == 4'ha;
   always @(posedge clk)
     \mode$11  <= \$136 ;
   always @(posedge clk)
@@ -34182,159 +34644,127 @@ module \rrt_axi.system.core2.ext.cordic (rst, angle, x_out, y_out, \soft , start
   always @(posedge clk)
     fsm_state <= \$142 ;
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$24 ) begin end
-    \$47  = 27'h0000000;
+    if (\$auto$verilog_backend.cc:2542:dump_module$27 ) begin end
+    \$47  = 24'h000000;
     casez (\$46 )
-      6'h00:
-          \$47  = 27'h06487ed;
-      6'h01:
-          \$47  = 27'h03b58ce;
-      6'h02:
-          \$47  = 27'h01f5b76;
-      6'h03:
-          \$47  = 27'h00feadd;
-      6'h04:
-          \$47  = 27'h007fd57;
-      6'h05:
-          \$47  = 27'h003ffab;
-      6'h06:
-          \$47  = 27'h001fff5;
-      6'h07:
-          \$47  = 27'h000ffff;
-      6'h08:
-          \$47  = 27'h0008000;
-      6'h09:
-          \$47  = 27'h0004000;
-      6'h0a:
-          \$47  = 27'h0002000;
-      6'h0b:
-          \$47  = 27'h0001000;
-      6'h0c:
-          \$47  = 27'h0000800;
-      6'h0d:
-          \$47  = 27'h0000400;
-      6'h0e:
-          \$47  = 27'h0000200;
-      6'h0f:
-          \$47  = 27'h0000100;
+      5'h00:
+          \$47  = 24'h0c90fe;
+      5'h01:
+          \$47  = 24'h076b1a;
+      5'h02:
+          \$47  = 24'h03eb6f;
+      5'h03:
+          \$47  = 24'h01fd5c;
+      5'h04:
+          \$47  = 24'h00ffab;
+      5'h05:
+          \$47  = 24'h007ff5;
+      5'h06:
+          \$47  = 24'h003fff;
+      5'h07:
+          \$47  = 24'h002000;
+      5'h08:
+          \$47  = 24'h001000;
+      5'h09:
+          \$47  = 24'h000800;
+      5'h0a:
+          \$47  = 24'h000400;
+      5'h0b:
+          \$47  = 24'h000200;
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$24 ) begin end
-    \$49  = 27'h0000000;
+    if (\$auto$verilog_backend.cc:2542:dump_module$27 ) begin end
+    \$49  = 24'h000000;
     casez (\$48 )
-      6'h00:
-          \$49  = 27'h06487ed;
-      6'h01:
-          \$49  = 27'h03b58ce;
-      6'h02:
-          \$49  = 27'h01f5b76;
-      6'h03:
-          \$49  = 27'h00feadd;
-      6'h04:
-          \$49  = 27'h007fd57;
-      6'h05:
-          \$49  = 27'h003ffab;
-      6'h06:
-          \$49  = 27'h001fff5;
-      6'h07:
-          \$49  = 27'h000ffff;
-      6'h08:
-          \$49  = 27'h0008000;
-      6'h09:
-          \$49  = 27'h0004000;
-      6'h0a:
-          \$49  = 27'h0002000;
-      6'h0b:
-          \$49  = 27'h0001000;
-      6'h0c:
-          \$49  = 27'h0000800;
-      6'h0d:
-          \$49  = 27'h0000400;
-      6'h0e:
-          \$49  = 27'h0000200;
-      6'h0f:
-          \$49  = 27'h0000100;
+      5'h00:
+          \$49  = 24'h0c90fe;
+      5'h01:
+          \$49  = 24'h076b1a;
+      5'h02:
+          \$49  = 24'h03eb6f;
+      5'h03:
+          \$49  = 24'h01fd5c;
+      5'h04:
+          \$49  = 24'h00ffab;
+      5'h05:
+          \$49  = 24'h007ff5;
+      5'h06:
+          \$49  = 24'h003fff;
+      5'h07:
+          \$49  = 24'h002000;
+      5'h08:
+          \$49  = 24'h001000;
+      5'h09:
+          \$49  = 24'h000800;
+      5'h0a:
+          \$49  = 24'h000400;
+      5'h0b:
+          \$49  = 24'h000200;
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$24 ) begin end
-    \$91  = 27'h0000000;
+    if (\$auto$verilog_backend.cc:2542:dump_module$27 ) begin end
+    \$91  = 24'h000000;
     casez (\$90 )
-      6'h00:
-          \$91  = 27'h06487ed;
-      6'h01:
-          \$91  = 27'h03b58ce;
-      6'h02:
-          \$91  = 27'h01f5b76;
-      6'h03:
-          \$91  = 27'h00feadd;
-      6'h04:
-          \$91  = 27'h007fd57;
-      6'h05:
-          \$91  = 27'h003ffab;
-      6'h06:
-          \$91  = 27'h001fff5;
-      6'h07:
-          \$91  = 27'h000ffff;
-      6'h08:
-          \$91  = 27'h0008000;
-      6'h09:
-          \$91  = 27'h0004000;
-      6'h0a:
-          \$91  = 27'h0002000;
-      6'h0b:
-          \$91  = 27'h0001000;
-      6'h0c:
-          \$91  = 27'h0000800;
-      6'h0d:
-          \$91  = 27'h0000400;
-      6'h0e:
-          \$91  = 27'h0000200;
-      6'h0f:
-          \$91  = 27'h0000100;
+      5'h00:
+          \$91  = 24'h0c90fe;
+      5'h01:
+          \$91  = 24'h076b1a;
+      5'h02:
+          \$91  = 24'h03eb6f;
+      5'h03:
+          \$91  = 24'h01fd5c;
+      5'h04:
+          \$91  = 24'h00ffab;
+      5'h05:
+          \$91  = 24'h007ff5;
+      5'h06:
+          \$91  = 24'h003fff;
+      5'h07:
+          \$91  = 24'h002000;
+      5'h08:
+          \$91  = 24'h001000;
+      5'h09:
+          \$91  = 24'h000800;
+      5'h0a:
+          \$91  = 24'h000400;
+      5'h0b:
+          \$91  = 24'h000200;
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$24 ) begin end
-    \$93  = 27'h0000000;
+    if (\$auto$verilog_backend.cc:2542:dump_module$27 ) begin end
+    \$93  = 24'h000000;
     casez (\$92 )
-      6'h00:
-          \$93  = 27'h06487ed;
-      6'h01:
-          \$93  = 27'h03b58ce;
-      6'h02:
-          \$93  = 27'h01f5b76;
-      6'h03:
-          \$93  = 27'h00feadd;
-      6'h04:
-          \$93  = 27'h007fd57;
-      6'h05:
-          \$93  = 27'h003ffab;
-      6'h06:
-          \$93  = 27'h001fff5;
-      6'h07:
-          \$93  = 27'h000ffff;
-      6'h08:
-          \$93  = 27'h0008000;
-      6'h09:
-          \$93  = 27'h0004000;
-      6'h0a:
-          \$93  = 27'h0002000;
-      6'h0b:
-          \$93  = 27'h0001000;
-      6'h0c:
-          \$93  = 27'h0000800;
-      6'h0d:
-          \$93  = 27'h0000400;
-      6'h0e:
-          \$93  = 27'h0000200;
-      6'h0f:
-          \$93  = 27'h0000100;
+      5'h00:
+          \$93  = 24'h0c90fe;
+      5'h01:
+          \$93  = 24'h076b1a;
+      5'h02:
+          \$93  = 24'h03eb6f;
+      5'h03:
+          \$93  = 24'h01fd5c;
+      5'h04:
+          \$93  = 24'h00ffab;
+      5'h05:
+          \$93  = 24'h007ff5;
+      5'h06:
+          \$93  = 24'h003fff;
+      5'h07:
+          \$93  = 24'h002000;
+      5'h08:
+          \$93  = 24'h001000;
+      5'h09:
+          \$93  = 24'h000800;
+      5'h0a:
+          \$93  = 24'h000400;
+      5'h0b:
+          \$93  = 24'h000200;
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$24 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$27 ) begin end
     busy = 1'h0;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -34345,12 +34775,12 @@ module \rrt_axi.system.core2.ext.cordic (rst, angle, x_out, y_out, \soft , start
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$24 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$27 ) begin end
     \$136  = \mode$11 ;
     casez (fsm_state)
       1'h0:
           if (start) begin
-            \$136  = mode;
+            \$136  = \port$8027$0 [0];
           end
     endcase
     if (\soft ) begin
@@ -34361,26 +34791,26 @@ module \rrt_axi.system.core2.ext.cordic (rst, angle, x_out, y_out, \soft , start
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$24 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$27 ) begin end
     \$137  = it;
     (* full_case = 1 *)
     casez (fsm_state)
       1'h0:
           if (start) begin
-            \$137  = 5'h00;
+            \$137  = 4'h0;
           end
       1'h1:
-          \$137  = \$134 [4:0];
+          \$137  = \$134 [3:0];
     endcase
     if (\soft ) begin
-      \$137  = 5'h00;
+      \$137  = 4'h0;
     end
     if (rst) begin
-      \$137  = 5'h00;
+      \$137  = 4'h0;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$24 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$27 ) begin end
     \$138  = done;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -34401,26 +34831,26 @@ module \rrt_axi.system.core2.ext.cordic (rst, angle, x_out, y_out, \soft , start
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$24 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$27 ) begin end
     \$139  = x;
     (* full_case = 1 *)
     casez (fsm_state)
       1'h0:
           if (start) begin
-            \$139  = \$14 [28:0];
+            \$139  = \$14 [25:0];
           end
       1'h1:
-          \$139  = \$73 [28:0];
+          \$139  = \$73 [25:0];
     endcase
     if (\soft ) begin
-      \$139  = 29'h00000000;
+      \$139  = 26'h0000000;
     end
     if (rst) begin
-      \$139  = 29'h00000000;
+      \$139  = 26'h0000000;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$24 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$27 ) begin end
     \$140  = y;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -34428,23 +34858,23 @@ module \rrt_axi.system.core2.ext.cordic (rst, angle, x_out, y_out, \soft , start
           if (start) begin
             (* full_case = 1 *)
             if (\$117 ) begin
-              \$140  = \$121 [28:0];
+              \$140  = { \$121 [24], \$121  };
             end else begin
-              \$140  = 29'h00000000;
+              \$140  = 26'h0000000;
             end
           end
       1'h1:
-          \$140  = \$85 [28:0];
+          \$140  = \$85 [25:0];
     endcase
     if (\soft ) begin
-      \$140  = 29'h00000000;
+      \$140  = 26'h0000000;
     end
     if (rst) begin
-      \$140  = 29'h00000000;
+      \$140  = 26'h0000000;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$24 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$27 ) begin end
     \$141  = z;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -34452,23 +34882,23 @@ module \rrt_axi.system.core2.ext.cordic (rst, angle, x_out, y_out, \soft , start
           if (start) begin
             (* full_case = 1 *)
             if (\$117 ) begin
-              \$141  = \$126 [26:0];
+              \$141  = \$126 [23:0];
             end else begin
-              \$141  = \$133 [26:0];
+              \$141  = \$133 [23:0];
             end
           end
       1'h1:
-          \$141  = \$102 [26:0];
+          \$141  = \$102 [23:0];
     endcase
     if (\soft ) begin
-      \$141  = 27'h0000000;
+      \$141  = 24'h000000;
     end
     if (rst) begin
-      \$141  = 27'h0000000;
+      \$141  = 24'h000000;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$24 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$27 ) begin end
     \$142  = fsm_state;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -34488,32 +34918,37 @@ module \rrt_axi.system.core2.ext.cordic (rst, angle, x_out, y_out, \soft , start
       \$142  = 1'h0;
     end
   end
-  assign x_load = \$14 [28:0];
-  assign x0 = \$29 [28:0];
-  assign y0 = \$41 [28:0];
-  assign z0 = \$58 [26:0];
-  assign x1 = \$73 [28:0];
-  assign y1 = \$85 [28:0];
-  assign z1 = \$102 [26:0];
+  assign x_load = \$14 [25:0];
+  assign mode = \port$8027$0 [0];
+  assign theta_in = \port$8027$0 [42:27];
+  assign x_in = \port$8027$0 [17:1];
+  assign x0_in = \port$8027$0 [26:1];
+  assign x0 = \$29 [25:0];
+  assign y0 = \$41 [25:0];
+  assign z0 = \$58 [23:0];
+  assign x1 = \$73 [25:0];
+  assign y1 = \$85 [25:0];
+  assign z1 = \$102 [23:0];
   assign ang = \$104 [17:0];
+  assign y_in = \port$8027$0 [43:27];
   assign angle = \$110 [15:0];
   assign x_out = \$112 [19:0];
   assign y_out = \$114 [19:0];
-  assign \$8  = { x_in[16], x_in[16], x_in[16], x_in[16], x_in[16], x_in, 10'h000 };
-  assign \$12  = { x_in[16], x_in[16], x_in[16], x_in[16], x_in[16], x_in, 10'h000 };
-  assign \$104  = { \$103 [27], \$103 [27], \$103 [27], \$103 [27], \$103 [27], \$103 [27], \$103 [27], \$103 [27], \$103 [27], \$103 [27], \$103 [27:10] };
-  assign \$112  = { \$111 [29], \$111 [29], \$111 [29], \$111 [29], \$111 [29], \$111 [29], \$111 [29], \$111 [29], \$111 [29], \$111 [29], \$111 [29:10] };
-  assign \$114  = { \$113 [29], \$113 [29], \$113 [29], \$113 [29], \$113 [29], \$113 [29], \$113 [29], \$113 [29], \$113 [29], \$113 [29], \$113 [29:10] };
+  assign \$8  = { \port$8027$0 [17:1], 7'h00 };
+  assign \$12  = { \port$8027$0 [17:1], 7'h00 };
+  assign \$104  = { \$103 [24], \$103 [24], \$103 [24], \$103 [24], \$103 [24], \$103 [24], \$103 [24], \$103 [24:7] };
+  assign \$112  = { \$111 [26], \$111 [26], \$111 [26], \$111 [26], \$111 [26], \$111 [26], \$111 [26], \$111 [26:7] };
+  assign \$114  = { \$113 [26], \$113 [26], \$113 [26], \$113 [26], \$113 [26], \$113 [26], \$113 [26], \$113 [26:7] };
   assign \$116  = fsm_state;
-  assign \$121  = { \$120 [17], \$120 [17], \$120 [17], \$120 [17], \$120 [17], \$120 , 10'h000 };
-  assign \$124  = 28'he6de04b;
-  assign \$127  = { theta_in[15], theta_in[15], theta_in[15], theta_in[15], theta_in[15], theta_in, 10'h000 };
-  assign \$129  = 28'he6de04b;
+  assign \$121  = { \$120 , 7'h00 };
+  assign \$124  = 25'h1cdbc09;
+  assign \$127  = { \port$8027$0 [42:27], 7'h00 };
+  assign \$129  = 25'h1cdbc09;
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core2.ext.pre (rst, \soft , \a$11 , start, a, \port$8052$0 , done, clk);
-  reg \$auto$verilog_backend.cc:2542:dump_module$25  = 0;
+module \rrt_axi.system.core2.ext.pre (rst, \soft , \a$11 , start, a, \port$8080$0 , done, clk);
+  reg \$auto$verilog_backend.cc:2542:dump_module$28  = 0;
   input rst;
   wire rst;
   input \soft ;
@@ -34524,8 +34959,8 @@ module \rrt_axi.system.core2.ext.pre (rst, \soft , \a$11 , start, a, \port$8052$
   wire start;
   output [13:0] a;
   reg [13:0] a = 14'h0000;
-  output [16:0] \port$8052$0 ;
-  wire [16:0] \port$8052$0 ;
+  output [16:0] \port$8080$0 ;
+  wire [16:0] \port$8080$0 ;
   output done;
   reg done = 1'h0;
   input clk;
@@ -34579,7 +35014,7 @@ module \rrt_axi.system.core2.ext.pre (rst, \soft , \a$11 , start, a, \port$8052$
   always @(posedge clk)
     fsm_state <= \$18 ;
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$25 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
     busy = 1'h0;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -34590,7 +35025,7 @@ module \rrt_axi.system.core2.ext.pre (rst, \soft , \a$11 , start, a, \port$8052$
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$25 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
     \$12  = a;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -34609,7 +35044,7 @@ module \rrt_axi.system.core2.ext.pre (rst, \soft , \a$11 , start, a, \port$8052$
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$25 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
     \$13  = b1;
     casez (fsm_state)
       1'h0:
@@ -34625,7 +35060,7 @@ module \rrt_axi.system.core2.ext.pre (rst, \soft , \a$11 , start, a, \port$8052$
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$25 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
     \$14  = b3;
     casez (fsm_state)
       1'h0:
@@ -34641,7 +35076,7 @@ module \rrt_axi.system.core2.ext.pre (rst, \soft , \a$11 , start, a, \port$8052$
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$25 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
     \$15  = acc;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -34660,7 +35095,7 @@ module \rrt_axi.system.core2.ext.pre (rst, \soft , \a$11 , start, a, \port$8052$
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$25 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
     \$16  = count;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -34679,7 +35114,7 @@ module \rrt_axi.system.core2.ext.pre (rst, \soft , \a$11 , start, a, \port$8052$
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$25 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
     \$17  = done;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -34700,7 +35135,7 @@ module \rrt_axi.system.core2.ext.pre (rst, \soft , \a$11 , start, a, \port$8052$
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$25 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
     \$18  = fsm_state;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -34722,7 +35157,7 @@ module \rrt_axi.system.core2.ext.pre (rst, \soft , \a$11 , start, a, \port$8052$
   end
   assign p = { acc[16:0], a };
   assign b = 17'h136ea;
-  assign \port$8052$0  = acc[16:0];
+  assign \port$8080$0  = acc[16:0];
   assign \$1  = { b1, 1'h0 };
   assign \$6  = fsm_state;
   assign \$7  = 18'h26dd4;
@@ -34731,16 +35166,16 @@ module \rrt_axi.system.core2.ext.pre (rst, \soft , \a$11 , start, a, \port$8052$
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core2.sampler (rst, \soft , seed, \port$6816$112 , sample__ready, load, sample__payload, sample__valid, clk);
-  reg \$auto$verilog_backend.cc:2542:dump_module$26  = 0;
+module \rrt_axi.system.core2.sampler (rst, \soft , seed, \port$6835$112 , sample__ready, load, sample__payload, sample__valid, clk);
+  reg \$auto$verilog_backend.cc:2542:dump_module$29  = 0;
   input rst;
   wire rst;
   input \soft ;
   wire \soft ;
   input [31:0] seed;
   wire [31:0] seed;
-  input [207:0] \port$6816$112 ;
-  wire [207:0] \port$6816$112 ;
+  input [207:0] \port$6835$112 ;
+  wire [207:0] \port$6835$112 ;
   input sample__ready;
   wire sample__ready;
   input load;
@@ -34851,9 +35286,9 @@ module \rrt_axi.system.core2.sampler (rst, \soft , seed, \port$6816$112 , sample
   assign \$32  = lfsr_step14[0] ? 32'd2149580803 : 32'd0;
   assign lfsr_step15 = \$31  ^ \$32 ;
   assign \$33  = hi - lo;
-  assign use_goal = u < \port$6816$112 [207:192];
-  assign \$34  = use_goal ? \port$6816$112 [142:128] : coord0;
-  assign \$35  = use_goal ? \port$6816$112 [174:160] : coord1;
+  assign use_goal = u < \port$6835$112 [207:192];
+  assign \$34  = use_goal ? \port$6835$112 [142:128] : coord0;
+  assign \$35  = use_goal ? \port$6835$112 [174:160] : coord1;
   assign \$36  = ! fsm_state;
   assign \$37  = fsm_state == 1'h1;
   assign \$38  = fsm_state == 2'h2;
@@ -34908,50 +35343,50 @@ module \rrt_axi.system.core2.sampler (rst, \soft , seed, \port$6816$112 , sample
     .a(\$53 ),
     .clk(clk),
     .done(done),
-    .\port$4033$0 (lfsr_step0[0]),
-    .\port$4036$0 (lfsr_step1[0]),
-    .\port$4039$0 (lfsr_step2[0]),
-    .\port$4042$0 (lfsr_step3[0]),
-    .\port$4045$0 (lfsr_step4[0]),
-    .\port$4048$0 (lfsr_step5[0]),
-    .\port$4051$0 (lfsr_step6[0]),
-    .\port$4054$0 (lfsr_step7[0]),
-    .\port$4057$0 (lfsr_step8[0]),
-    .\port$4060$0 (lfsr_step9[0]),
-    .\port$4063$0 (lfsr_step10[0]),
-    .\port$4066$0 (lfsr_step11[0]),
-    .\port$4069$0 (lfsr_step12[0]),
-    .\port$4072$0 (lfsr_step13[0]),
-    .\port$4075$0 (lfsr_step14[0]),
-    .\port$4082$0 (\$33 ),
-    .\port$7782$0 (state[0]),
-    .\port$7803$0 (\$54 ),
+    .\port$4049$0 (lfsr_step0[0]),
+    .\port$4052$0 (lfsr_step1[0]),
+    .\port$4055$0 (lfsr_step2[0]),
+    .\port$4058$0 (lfsr_step3[0]),
+    .\port$4061$0 (lfsr_step4[0]),
+    .\port$4064$0 (lfsr_step5[0]),
+    .\port$4067$0 (lfsr_step6[0]),
+    .\port$4070$0 (lfsr_step7[0]),
+    .\port$4073$0 (lfsr_step8[0]),
+    .\port$4076$0 (lfsr_step9[0]),
+    .\port$4079$0 (lfsr_step10[0]),
+    .\port$4082$0 (lfsr_step11[0]),
+    .\port$4085$0 (lfsr_step12[0]),
+    .\port$4088$0 (lfsr_step13[0]),
+    .\port$4091$0 (lfsr_step14[0]),
+    .\port$4098$0 (\$33 ),
+    .\port$7807$0 (state[0]),
+    .\port$7828$0 (\$54 ),
     .rst(rst),
     .\soft (\soft ),
     .start(start)
   );
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$29 ) begin end
     (* full_case = 1 *)
     casez (axis)
       1'h0:
-          lo = \port$6816$112 [14:0];
+          lo = \port$6835$112 [14:0];
       1'h1:
-          lo = \port$6816$112 [46:32];
+          lo = \port$6835$112 [46:32];
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$29 ) begin end
     (* full_case = 1 *)
     casez (axis)
       1'h0:
-          hi = \port$6816$112 [79:64];
+          hi = \port$6835$112 [79:64];
       1'h1:
-          hi = \port$6816$112 [111:96];
+          hi = \port$6835$112 [111:96];
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$29 ) begin end
     start = 1'h0;
     casez (fsm_state)
       3'h0:
@@ -34967,7 +35402,7 @@ module \rrt_axi.system.core2.sampler (rst, \soft , seed, \port$6816$112 , sample
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$29 ) begin end
     sample__valid = 1'h0;
     casez (fsm_state)
       3'h0:
@@ -34987,7 +35422,7 @@ module \rrt_axi.system.core2.sampler (rst, \soft , seed, \port$6816$112 , sample
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$29 ) begin end
     \$47  = state;
     casez (fsm_state)
       3'h0:
@@ -35025,7 +35460,7 @@ module \rrt_axi.system.core2.sampler (rst, \soft , seed, \port$6816$112 , sample
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$29 ) begin end
     \$48  = fsm_state;
     casez (fsm_state)
       3'h0:
@@ -35075,7 +35510,7 @@ module \rrt_axi.system.core2.sampler (rst, \soft , seed, \port$6816$112 , sample
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$29 ) begin end
     \$49  = u;
     casez (fsm_state)
       3'h0:
@@ -35095,7 +35530,7 @@ module \rrt_axi.system.core2.sampler (rst, \soft , seed, \port$6816$112 , sample
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$29 ) begin end
     \$50  = axis;
     casez (fsm_state)
       3'h0:
@@ -35126,7 +35561,7 @@ module \rrt_axi.system.core2.sampler (rst, \soft , seed, \port$6816$112 , sample
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$29 ) begin end
     \$51  = coord0;
     casez (fsm_state)
       3'h0:
@@ -35152,7 +35587,7 @@ module \rrt_axi.system.core2.sampler (rst, \soft , seed, \port$6816$112 , sample
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$29 ) begin end
     \$52  = coord1;
     casez (fsm_state)
       3'h0:
@@ -35180,22 +35615,22 @@ module \rrt_axi.system.core2.sampler (rst, \soft , seed, \port$6816$112 , sample
       \$52  = 15'h0000;
     end
   end
-  assign \lo$19  = \port$6816$112 [63:0];
-  assign \hi$21  = \port$6816$112 [127:64];
+  assign \lo$19  = \port$6835$112 [63:0];
+  assign \hi$21  = \port$6835$112 [127:64];
   assign span = { \$33 [16], \$33  };
   assign a = { lfsr_step14[0], lfsr_step13[0], lfsr_step12[0], lfsr_step11[0], lfsr_step10[0], lfsr_step9[0], lfsr_step8[0], lfsr_step7[0], lfsr_step6[0], lfsr_step5[0], lfsr_step4[0], lfsr_step3[0], lfsr_step2[0], lfsr_step1[0], lfsr_step0[0], state[0] };
   assign b = { \$33 [16], \$33  };
-  assign goal_bias = \port$6816$112 [207:192];
-  assign goal = \port$6816$112 [191:128];
+  assign goal_bias = \port$6835$112 [207:192];
+  assign goal = \port$6835$112 [191:128];
   assign p = { \$54 , \$53  };
-  assign \lo$19[0]  = \port$6816$112 [31:0];
-  assign \lo$19[1]  = \port$6816$112 [63:32];
-  assign \hi$21[0]  = \port$6816$112 [95:64];
-  assign \hi$21[1]  = \port$6816$112 [127:96];
+  assign \lo$19[0]  = \port$6835$112 [31:0];
+  assign \lo$19[1]  = \port$6835$112 [63:32];
+  assign \hi$21[0]  = \port$6835$112 [95:64];
+  assign \hi$21[1]  = \port$6835$112 [127:96];
   assign \sample__payload[0]  = sample__payload[31:0];
   assign \sample__payload[1]  = sample__payload[63:32];
-  assign \goal[0]  = \port$6816$112 [159:128];
-  assign \goal[1]  = \port$6816$112 [191:160];
+  assign \goal[0]  = \port$6835$112 [159:128];
+  assign \goal[1]  = \port$6835$112 [191:160];
   assign sample__payload[63:32] = { 17'h00000, \$35  };
   assign sample__payload[31:0] = { 17'h00000, \$34  };
   assign \$1  = { 1'h0, state[31:1] };
@@ -35220,53 +35655,53 @@ module \rrt_axi.system.core2.sampler (rst, \soft , seed, \port$6816$112 , sample
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core2.sampler.mul (rst, \port$4033$0 , \port$4036$0 , \port$4039$0 , \port$4042$0 , \port$4045$0 , \port$4048$0 , \port$4051$0 , \port$4054$0 , \port$4057$0 , \port$4060$0 , \port$4063$0 , \port$4066$0 , \port$4069$0 , \port$4072$0 , \port$4075$0 , \port$4082$0 , \soft , start, \port$7782$0 , a
-, \port$7803$0 , done, clk);
-  reg \$auto$verilog_backend.cc:2542:dump_module$27  = 0;
+module \rrt_axi.system.core2.sampler.mul (rst, \port$4049$0 , \port$4052$0 , \port$4055$0 , \port$4058$0 , \port$4061$0 , \port$4064$0 , \port$4067$0 , \port$4070$0 , \port$4073$0 , \port$4076$0 , \port$4079$0 , \port$4082$0 , \port$4085$0 , \port$4088$0 , \port$4091$0 , \port$4098$0 , \soft , start, \port$7807$0 , a
+, \port$7828$0 , done, clk);
+  reg \$auto$verilog_backend.cc:2542:dump_module$30  = 0;
   input rst;
   wire rst;
-  input \port$4033$0 ;
-  wire \port$4033$0 ;
-  input \port$4036$0 ;
-  wire \port$4036$0 ;
-  input \port$4039$0 ;
-  wire \port$4039$0 ;
-  input \port$4042$0 ;
-  wire \port$4042$0 ;
-  input \port$4045$0 ;
-  wire \port$4045$0 ;
-  input \port$4048$0 ;
-  wire \port$4048$0 ;
-  input \port$4051$0 ;
-  wire \port$4051$0 ;
-  input \port$4054$0 ;
-  wire \port$4054$0 ;
-  input \port$4057$0 ;
-  wire \port$4057$0 ;
-  input \port$4060$0 ;
-  wire \port$4060$0 ;
-  input \port$4063$0 ;
-  wire \port$4063$0 ;
-  input \port$4066$0 ;
-  wire \port$4066$0 ;
-  input \port$4069$0 ;
-  wire \port$4069$0 ;
-  input \port$4072$0 ;
-  wire \port$4072$0 ;
-  input \port$4075$0 ;
-  wire \port$4075$0 ;
-  input [16:0] \port$4082$0 ;
-  wire [16:0] \port$4082$0 ;
+  input \port$4049$0 ;
+  wire \port$4049$0 ;
+  input \port$4052$0 ;
+  wire \port$4052$0 ;
+  input \port$4055$0 ;
+  wire \port$4055$0 ;
+  input \port$4058$0 ;
+  wire \port$4058$0 ;
+  input \port$4061$0 ;
+  wire \port$4061$0 ;
+  input \port$4064$0 ;
+  wire \port$4064$0 ;
+  input \port$4067$0 ;
+  wire \port$4067$0 ;
+  input \port$4070$0 ;
+  wire \port$4070$0 ;
+  input \port$4073$0 ;
+  wire \port$4073$0 ;
+  input \port$4076$0 ;
+  wire \port$4076$0 ;
+  input \port$4079$0 ;
+  wire \port$4079$0 ;
+  input \port$4082$0 ;
+  wire \port$4082$0 ;
+  input \port$4085$0 ;
+  wire \port$4085$0 ;
+  input \port$4088$0 ;
+  wire \port$4088$0 ;
+  input \port$4091$0 ;
+  wire \port$4091$0 ;
+  input [16:0] \port$4098$0 ;
+  wire [16:0] \port$4098$0 ;
   input \soft ;
   wire \soft ;
   input start;
   wire start;
-  input \port$7782$0 ;
-  wire \port$7782$0 ;
+  input \port$7807$0 ;
+  wire \port$7807$0 ;
   output [15:0] a;
   reg [15:0] a = 16'h0000;
-  output [17:0] \port$7803$0 ;
-  wire [17:0] \port$7803$0 ;
+  output [17:0] \port$7828$0 ;
+  wire [17:0] \port$7828$0 ;
   output done;
   reg done = 1'h0;
   input clk;
@@ -35304,7 +35739,7 @@ module \rrt_axi.system.core2.sampler.mul (rst, \port$4033$0 , \port$4036$0 , \po
   assign \$4  = a[1] ? \$2  : { 2'h0, \$3  };
   assign total = acc + \$4 ;
   assign \$5  = ! fsm_state;
-  assign \$8  = { \port$4082$0 [16], \port$4082$0  } + \$7 ;
+  assign \$8  = { \port$4098$0 [16], \port$4098$0  } + \$7 ;
   assign \$10  = count + 1'h1;
   assign \$11  = count == 3'h7;
   always @(posedge clk)
@@ -35322,7 +35757,7 @@ module \rrt_axi.system.core2.sampler.mul (rst, \port$4033$0 , \port$4036$0 , \po
   always @(posedge clk)
     fsm_state <= \$18 ;
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$27 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
     busy = 1'h0;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -35333,13 +35768,13 @@ module \rrt_axi.system.core2.sampler.mul (rst, \port$4033$0 , \port$4036$0 , \po
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$27 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
     \$12  = a;
     (* full_case = 1 *)
     casez (fsm_state)
       1'h0:
           if (start) begin
-            \$12  = { \port$4075$0 , \port$4072$0 , \port$4069$0 , \port$4066$0 , \port$4063$0 , \port$4060$0 , \port$4057$0 , \port$4054$0 , \port$4051$0 , \port$4048$0 , \port$4045$0 , \port$4042$0 , \port$4039$0 , \port$4036$0 , \port$4033$0 , \port$7782$0  };
+            \$12  = { \port$4091$0 , \port$4088$0 , \port$4085$0 , \port$4082$0 , \port$4079$0 , \port$4076$0 , \port$4073$0 , \port$4070$0 , \port$4067$0 , \port$4064$0 , \port$4061$0 , \port$4058$0 , \port$4055$0 , \port$4052$0 , \port$4049$0 , \port$7807$0  };
           end
       1'h1:
           \$12  = { total[1:0], a[15:2] };
@@ -35352,12 +35787,12 @@ module \rrt_axi.system.core2.sampler.mul (rst, \port$4033$0 , \port$4036$0 , \po
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$27 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
     \$13  = b1;
     casez (fsm_state)
       1'h0:
           if (start) begin
-            \$13  = { \port$4082$0 [16], \port$4082$0  };
+            \$13  = { \port$4098$0 [16], \port$4098$0  };
           end
     endcase
     if (\soft ) begin
@@ -35368,7 +35803,7 @@ module \rrt_axi.system.core2.sampler.mul (rst, \port$4033$0 , \port$4036$0 , \po
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$27 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
     \$14  = b3;
     casez (fsm_state)
       1'h0:
@@ -35384,7 +35819,7 @@ module \rrt_axi.system.core2.sampler.mul (rst, \port$4033$0 , \port$4036$0 , \po
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$27 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
     \$15  = acc;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -35403,7 +35838,7 @@ module \rrt_axi.system.core2.sampler.mul (rst, \port$4033$0 , \port$4036$0 , \po
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$27 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
     \$16  = count;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -35422,7 +35857,7 @@ module \rrt_axi.system.core2.sampler.mul (rst, \port$4033$0 , \port$4036$0 , \po
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$27 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
     \$17  = done;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -35443,7 +35878,7 @@ module \rrt_axi.system.core2.sampler.mul (rst, \port$4033$0 , \port$4036$0 , \po
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$27 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
     \$18  = fsm_state;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -35464,18 +35899,18 @@ module \rrt_axi.system.core2.sampler.mul (rst, \port$4033$0 , \port$4036$0 , \po
     end
   end
   assign p = { acc[17:0], a };
-  assign \a$11  = { \port$4075$0 , \port$4072$0 , \port$4069$0 , \port$4066$0 , \port$4063$0 , \port$4060$0 , \port$4057$0 , \port$4054$0 , \port$4051$0 , \port$4048$0 , \port$4045$0 , \port$4042$0 , \port$4039$0 , \port$4036$0 , \port$4033$0 , \port$7782$0  };
-  assign b = { \port$4082$0 [16], \port$4082$0  };
-  assign \port$7803$0  = acc[17:0];
+  assign \a$11  = { \port$4091$0 , \port$4088$0 , \port$4085$0 , \port$4082$0 , \port$4079$0 , \port$4076$0 , \port$4073$0 , \port$4070$0 , \port$4067$0 , \port$4064$0 , \port$4061$0 , \port$4058$0 , \port$4055$0 , \port$4052$0 , \port$4049$0 , \port$7807$0  };
+  assign b = { \port$4098$0 [16], \port$4098$0  };
+  assign \port$7828$0  = acc[17:0];
   assign \$1  = { b1, 1'h0 };
   assign \$6  = fsm_state;
-  assign \$7  = { \port$4082$0 [16], \port$4082$0 , 1'h0 };
+  assign \$7  = { \port$4098$0 [16], \port$4098$0 , 1'h0 };
   assign \$9  = { 2'h0, total[20:2] };
 endmodule
 
 (* generator = "Amaranth" *)
 module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, clear, ins_state, c_index, q_sample, r_state, c_taken, ready, q_ready, best_idx, count, clk);
-  reg \$auto$verilog_backend.cc:2542:dump_module$28  = 0;
+  reg \$auto$verilog_backend.cc:2542:dump_module$31  = 0;
   input rst;
   wire rst;
   input \soft ;
@@ -37932,91 +38367,91 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     .write__data(write__data)
   );
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     head_rd__addr = r_entry[8:0];
     if (ctl_head_en) begin
       head_rd__addr = ctl_head_addr;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     head_rd__en = pop;
     if (ctl_head_en) begin
       head_rd__en = 1'h1;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     h_arrive = 1'h0;
     if (searching) begin
       h_arrive = \$112 ;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     d1_valid = 1'h0;
     if (searching) begin
       d1_valid = w_node;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     list_end = 1'h0;
     if (searching) begin
       list_end = \$115 ;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     hq_take = 1'h0;
     if (searching) begin
       hq_take = \$116 ;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     bypass = 1'h0;
     if (searching) begin
       bypass = \$119 ;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     node_issue = 1'h0;
     if (searching) begin
       node_issue = \$122 ;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     node_addr = 9'h000;
     if (searching) begin
       node_addr = \$125 ;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     hq_next = 1'h0;
     if (searching) begin
       hq_next = \$130 ;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     pop = 1'h0;
     if (searching) begin
       pop = \$138 ;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     pop_skip = 1'h0;
     if (searching) begin
       pop_skip = \$143 ;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     bo_in = 64'h0000000000000000;
     casez (bo_src)
       2'h0:
@@ -38031,7 +38466,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     c_taken = 1'h0;
     if (\$153 ) begin
       c_taken = 1'h1;
@@ -38048,7 +38483,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     c_data = 1'h0;
     if (\$153 ) begin
     end else if (\$156 ) begin
@@ -38072,7 +38507,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     head_wr__addr = 9'h000;
     casez (fsm_state)
       4'h0:
@@ -38090,7 +38525,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     head_wr__en = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -38108,7 +38543,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     head_wr__data = 13'h0000;
     casez (fsm_state)
       4'h0:
@@ -38126,7 +38561,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     ready = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -38136,7 +38571,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     q_ready = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -38152,7 +38587,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     bo_src = 2'h0;
     casez (fsm_state)
       4'h0:
@@ -38180,7 +38615,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     write__addr = 9'h000;
     casez (fsm_state)
       4'h0:
@@ -38193,7 +38628,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     write__en = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -38206,7 +38641,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     write__data = 46'h000000000000;
     casez (fsm_state)
       4'h0:
@@ -38219,7 +38654,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     ctl_head_addr = 9'h000;
     casez (fsm_state)
       4'h0:
@@ -38238,7 +38673,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     ctl_head_en = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -38257,7 +38692,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     next_wr__addr = 9'h000;
     casez (fsm_state)
       4'h0:
@@ -38275,7 +38710,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     next_wr__en = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -38293,7 +38728,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     next_wr__data = 10'h000;
     casez (fsm_state)
       4'h0:
@@ -38311,7 +38746,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     done = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -38343,7 +38778,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     rb_node_en = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -38357,7 +38792,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     fetch = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -38381,7 +38816,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     direct = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -38407,7 +38842,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     searching = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -38435,7 +38870,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     querying = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -38463,7 +38898,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     decide = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -38491,7 +38926,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     it_init = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -38521,7 +38956,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     flush = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -38554,7 +38989,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     \$458  = it_run;
     if (it_init) begin
       \$458  = 1'h1;
@@ -38601,7 +39036,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     \$459  = it_valid;
     if (it_init) begin
       \$459  = \$314 ;
@@ -38622,7 +39057,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     \$460  = it_box0;
     if (it_init) begin
       \$460  = \$323 [4:0];
@@ -38643,7 +39078,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     \$461  = it_lo0;
     if (it_init) begin
       \$461  = \$332 ;
@@ -38664,7 +39099,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     \$462  = it_box1;
     if (it_init) begin
       \$462  = \$37 [3:0];
@@ -38684,7 +39119,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     \$463  = it_lo1;
     if (it_init) begin
       \$463  = \$40 [17:0];
@@ -38704,7 +39139,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     \$464  = \$371 ;
     if (\soft ) begin
       \$464  = 1'h0;
@@ -38714,7 +39149,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     \$465  = \$373 ;
     if (\soft ) begin
       \$465  = 17'h00000;
@@ -38724,7 +39159,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     \$466  = \$376 [8:0];
     if (\soft ) begin
       \$466  = 9'h000;
@@ -38734,7 +39169,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     \$467  = r[0];
     if (\soft ) begin
       \$467  = 1'h0;
@@ -38744,7 +39179,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     \$468  = \$378 ;
     if (\soft ) begin
       \$468  = 1'h0;
@@ -38754,7 +39189,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     \$469  = \$379 ;
     if (\soft ) begin
       \$469  = 34'h000000000;
@@ -38764,7 +39199,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     \$470  = a_addr;
     if (\soft ) begin
       \$470  = 9'h000;
@@ -38774,7 +39209,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     \$471  = a_par;
     if (\soft ) begin
       \$471  = 1'h0;
@@ -38784,7 +39219,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     \$472  = h_pend;
     if (searching) begin
       \$472  = pop;
@@ -38797,7 +39232,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     \$473  = w_node;
     if (searching) begin
       \$473  = node_issue;
@@ -38810,7 +39245,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     \$474  = hq_valid;
     if (searching) begin
       \$474  = hq_next;
@@ -38823,7 +39258,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     \$475  = hq_idx;
     if (searching) begin
       if (\$381 ) begin
@@ -38838,7 +39273,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     \$476  = walk_idx;
     if (node_issue) begin
       \$476  = node_addr;
@@ -38851,7 +39286,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     \$477  = \$382 ;
     if (\soft ) begin
       \$477  = 1'h0;
@@ -38861,7 +39296,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     \$478  = \$383 ;
     if (\soft ) begin
       \$478  = 9'h000;
@@ -38871,7 +39306,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     \$479  = \$385 [16:0];
     if (\soft ) begin
       \$479  = 17'h00000;
@@ -38881,7 +39316,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     \$480  = \$387 [16:0];
     if (\soft ) begin
       \$480  = 17'h00000;
@@ -38891,7 +39326,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     \$481  = \$signal ;
     if (\soft ) begin
       \$481  = 1'h0;
@@ -38901,7 +39336,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     \$482  = \$signal$177 ;
     if (\soft ) begin
       \$482  = 9'h000;
@@ -38911,7 +39346,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     \$483  = \$388 ;
     if (\soft ) begin
       \$483  = 34'h000000000;
@@ -38921,7 +39356,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     \$484  = \$389 ;
     if (\soft ) begin
       \$484  = 34'h000000000;
@@ -38931,7 +39366,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     \$485  = \$signal$141 ;
     if (\soft ) begin
       \$485  = 1'h0;
@@ -38941,7 +39376,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     \$486  = \$signal$183 ;
     if (\soft ) begin
       \$486  = 9'h000;
@@ -38951,7 +39386,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     \$487  = \$390 [33:0];
     if (\soft ) begin
       \$487  = 34'h000000000;
@@ -38961,7 +39396,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     \$488  = best_valid;
     if (\$394 ) begin
       \$488  = 1'h1;
@@ -38993,7 +39428,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     \$489  = best_d2;
     if (\$394 ) begin
       \$489  = d2;
@@ -39006,7 +39441,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     \$490  = best_idx;
     if (\$394 ) begin
       \$490  = e3_idx;
@@ -39019,7 +39454,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     \$491  = c_pending;
     if (\$395 ) begin
       \$491  = 1'h1;
@@ -39034,7 +39469,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     \$492  = clear_addr;
     casez (fsm_state)
       4'h0:
@@ -39057,7 +39492,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     \$493  = count;
     casez (fsm_state)
       4'h0:
@@ -39077,7 +39512,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     \$494  = level;
     casez (fsm_state)
       4'h0:
@@ -39099,7 +39534,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     \$495  = fsm_state;
     casez (fsm_state)
       4'h0:
@@ -39165,7 +39600,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     \$496  = considered;
     casez (fsm_state)
       4'h0:
@@ -39183,7 +39618,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     \$497  = box_reads;
     casez (fsm_state)
       4'h0:
@@ -39201,7 +39636,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     \$498  = node_reads;
     casez (fsm_state)
       4'h0:
@@ -39219,7 +39654,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     \$499  = rings;
     casez (fsm_state)
       4'h0:
@@ -39237,7 +39672,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     \$500  = rebuild_nodes;
     casez (fsm_state)
       4'h0:
@@ -39255,7 +39690,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     \$501  = sel_addr;
     casez (fsm_state)
       4'h0:
@@ -39280,7 +39715,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     \$502  = sample;
     casez (fsm_state)
       4'h0:
@@ -39309,7 +39744,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     \$503  = r;
     casez (fsm_state)
       4'h0:
@@ -39367,7 +39802,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     \$504  = rB;
     casez (fsm_state)
       4'h0:
@@ -39425,7 +39860,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     \$505  = w_par;
     casez (fsm_state)
       4'h0:
@@ -39477,7 +39912,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     \$506  = ring_best_valid;
     casez (fsm_state)
       4'h0:
@@ -39529,7 +39964,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     \$507  = rel0;
     casez (fsm_state)
       4'h0:
@@ -39558,7 +39993,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     \$508  = cbox0;
     casez (fsm_state)
       4'h0:
@@ -39587,7 +40022,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     \$509  = clo0;
     casez (fsm_state)
       4'h0:
@@ -39616,7 +40051,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     \$510  = rel1;
     casez (fsm_state)
       4'h0:
@@ -39645,7 +40080,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     \$511  = cbox1;
     casez (fsm_state)
       4'h0:
@@ -39674,7 +40109,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     \$512  = clo1;
     casez (fsm_state)
       4'h0:
@@ -39703,7 +40138,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     \$513  = rb_i;
     casez (fsm_state)
       4'h0:
@@ -39729,7 +40164,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     \$514  = bound;
     casez (fsm_state)
       4'h0:
@@ -39765,7 +40200,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     \$515  = sq_sel_bound;
     casez (fsm_state)
       4'h0:
@@ -39804,7 +40239,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     \$516  = sq_dest;
     casez (fsm_state)
       4'h0:
@@ -39840,7 +40275,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     \$517  = bounded_cur;
     casez (fsm_state)
       4'h0:
@@ -39888,7 +40323,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     \$518  = sq_bound_pending;
     casez (fsm_state)
       4'h0:
@@ -39929,7 +40364,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     \$519  = bsq_next;
     casez (fsm_state)
       4'h0:
@@ -39967,7 +40402,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     \$520  = bsq_cur;
     casez (fsm_state)
       4'h0:
@@ -40019,7 +40454,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     \$521  = init_req;
     casez (fsm_state)
       4'h0:
@@ -40067,7 +40502,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     \$522  = bounded_next;
     casez (fsm_state)
       4'h0:
@@ -40105,7 +40540,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     \$523  = ring_best;
     casez (fsm_state)
       4'h0:
@@ -40146,7 +40581,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     dim_max0 = 5'h00;
     casez (level)
       3'h0:
@@ -40164,7 +40599,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     max_lo0 = 17'h00000;
     casez (level)
       3'h0:
@@ -40182,7 +40617,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     dim_max1 = 4'h0;
     casez (level)
       3'h0:
@@ -40200,7 +40635,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     max_lo1 = 17'h00000;
     casez (level)
       3'h0:
@@ -40218,7 +40653,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     B = 17'h00000;
     casez (level)
       3'h0:
@@ -40236,7 +40671,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     lo_mask = 17'h00000;
     casez (level)
       3'h0:
@@ -40387,7 +40822,7 @@ endmodule
 
 (* generator = "Amaranth" *)
 module \rrt_axi.system.core2.tree.fifo (rst, w_en, r_en, r_rdy, r_data, \soft , w_port__data, flush, level, clk);
-  reg \$auto$verilog_backend.cc:2542:dump_module$29  = 0;
+  reg \$auto$verilog_backend.cc:2542:dump_module$32  = 0;
   input rst;
   wire rst;
   input w_en;
@@ -40479,7 +40914,7 @@ module \rrt_axi.system.core2.tree.fifo (rst, w_en, r_en, r_rdy, r_data, \soft , 
   always @(posedge clk)
     level <= \$17 ;
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$29 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$32 ) begin end
     \$15  = w_port__addr;
     if (\$1 ) begin
       \$15  = \$2 [2:0];
@@ -40495,7 +40930,7 @@ module \rrt_axi.system.core2.tree.fifo (rst, w_en, r_en, r_rdy, r_data, \soft , 
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$29 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$32 ) begin end
     \$16  = r_port__addr;
     if (\$3 ) begin
       \$16  = \$4 [2:0];
@@ -40511,7 +40946,7 @@ module \rrt_axi.system.core2.tree.fifo (rst, w_en, r_en, r_rdy, r_data, \soft , 
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$29 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$32 ) begin end
     \$17  = level;
     if (\$8 ) begin
       \$17  = \$9 [3:0];
@@ -41661,18 +42096,18 @@ module \rrt_axi.system.core2.tree.node_mem (rst, read__addr, read__en, wr__addr,
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6596$0 , \port$6600$0 , map_data, \soft , \config , stop, nodes__payload, nodes__valid, \done$81 , map__en, clk);
-  reg \$auto$verilog_backend.cc:2542:dump_module$30  = 0;
+module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6602$0 , \port$6606$0 , map_data, \soft , \config , stop, nodes__payload, nodes__valid, \done$81 , map__en, clk);
+  reg \$auto$verilog_backend.cc:2542:dump_module$33  = 0;
   input rst;
   wire rst;
   input start;
   wire start;
   input nodes__ready;
   wire nodes__ready;
-  output [6:0] \port$6596$0 ;
-  wire [6:0] \port$6596$0 ;
-  output [6:0] \port$6600$0 ;
-  wire [6:0] \port$6600$0 ;
+  output [6:0] \port$6602$0 ;
+  wire [6:0] \port$6602$0 ;
+  output [6:0] \port$6606$0 ;
+  wire [6:0] \port$6606$0 ;
   input map_data;
   wire map_data;
   input \soft ;
@@ -42114,19 +42549,19 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6596$0 , \port$660
     .map_en(map__en),
     .p0(p0),
     .p1(p1),
-    .\port$6596$0 (\$117 ),
-    .\port$6600$0 (\$118 ),
+    .\port$6602$0 (\$117 ),
+    .\port$6606$0 (\$118 ),
     .rst(rst),
     .\soft (\soft ),
     .start(\start$70 )
   );
   \rrt_axi.system.core3.ext  ext (
     .clk(clk),
-    .\done$28 (done),
+    .done(done),
     .init(init),
     .\new (\new ),
     .node(node),
-    .\port$6818$320 (\config [367:320]),
+    .\port$6837$320 (\config [367:320]),
     .ready(\ready$65 ),
     .rst(rst),
     .sample(sample),
@@ -42136,7 +42571,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6596$0 , \port$660
   \rrt_axi.system.core3.sampler  sampler (
     .clk(clk),
     .load(load),
-    .\port$6818$112 (\config [319:112]),
+    .\port$6837$112 (\config [319:112]),
     .rst(rst),
     .sample__payload(q_sample),
     .sample__ready(sample__ready),
@@ -42163,7 +42598,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6596$0 , \port$660
     .\soft (\soft )
   );
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
     ins_start = 1'h0;
     casez (search_state)
       3'h0:
@@ -42189,7 +42624,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6596$0 , \port$660
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
     sample__ready = 1'h0;
     casez (search_state)
       3'h0:
@@ -42219,7 +42654,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6596$0 , \port$660
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
     q_start = 1'h0;
     casez (search_state)
       3'h0:
@@ -42249,7 +42684,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6596$0 , \port$660
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
     q_issue = 1'h0;
     casez (search_state)
       3'h0:
@@ -42279,7 +42714,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6596$0 , \port$660
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
     linked = 1'h0;
     (* full_case = 1 *)
     casez (search_state)
@@ -42306,7 +42741,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6596$0 , \port$660
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
     queried = 1'h0;
     (* full_case = 1 *)
     casez (search_state)
@@ -42329,7 +42764,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6596$0 , \port$660
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
     c_start = 1'h0;
     casez (search_state)
       3'h0:
@@ -42352,7 +42787,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6596$0 , \port$660
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
     s_hold = 1'h0;
     (* full_case = 1 *)
     casez (search_state)
@@ -42375,7 +42810,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6596$0 , \port$660
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
     probe_go = 1'h0;
     casez (search_state)
       3'h0:
@@ -42394,7 +42829,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6596$0 , \port$660
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
     load = 1'h0;
     casez (extend_state)
       4'h0:
@@ -42404,7 +42839,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6596$0 , \port$660
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
     init = 1'h0;
     casez (extend_state)
       4'h0:
@@ -42414,7 +42849,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6596$0 , \port$660
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
     busy = 1'h0;
     casez (extend_state)
       4'h0:
@@ -42438,7 +42873,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6596$0 , \port$660
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
     clear = 1'h0;
     casez (extend_state)
       4'h0:
@@ -42452,7 +42887,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6596$0 , \port$660
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
     accept = 1'h0;
     casez (extend_state)
       4'h0:
@@ -42483,7 +42918,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6596$0 , \port$660
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
     take = 1'h0;
     casez (extend_state)
       4'h0:
@@ -42500,7 +42935,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6596$0 , \port$660
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
     \start$68  = 1'h0;
     casez (extend_state)
       4'h0:
@@ -42516,7 +42951,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6596$0 , \port$660
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
     \start$70  = 1'h0;
     casez (extend_state)
       4'h0:
@@ -42536,7 +42971,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6596$0 , \port$660
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
     probe_req = 1'h0;
     casez (extend_state)
       4'h0:
@@ -42556,7 +42991,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6596$0 , \port$660
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
     nodes__valid = 1'h0;
     casez (extend_state)
       4'h0:
@@ -42580,7 +43015,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6596$0 , \port$660
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
     \$97  = search_state;
     (* full_case = 1 *)
     casez (search_state)
@@ -42653,7 +43088,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6596$0 , \port$660
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
     \$98  = s_sample;
     casez (search_state)
       3'h0:
@@ -42689,7 +43124,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6596$0 , \port$660
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
     \$99  = s_node;
     casez (search_state)
       3'h0:
@@ -42724,7 +43159,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6596$0 , \port$660
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
     \$100  = s_parent;
     casez (search_state)
       3'h0:
@@ -42759,7 +43194,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6596$0 , \port$660
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
     \$101  = c_sent;
     casez (search_state)
       3'h0:
@@ -42787,7 +43222,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6596$0 , \port$660
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
     \$102  = stale;
     casez (search_state)
       3'h0:
@@ -42831,7 +43266,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6596$0 , \port$660
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
     \$103  = probed;
     (* full_case = 1 *)
     casez (search_state)
@@ -42876,7 +43311,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6596$0 , \port$660
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
     \$104  = probe_wins;
     casez (search_state)
       3'h0:
@@ -42902,7 +43337,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6596$0 , \port$660
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
     \$105  = pend;
     if (accept) begin
       \$105  = 1'h1;
@@ -42923,7 +43358,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6596$0 , \port$660
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
     \$106  = \done$81 ;
     casez (extend_state)
       4'h0:
@@ -42961,7 +43396,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6596$0 , \port$660
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
     \$107  = samples;
     casez (extend_state)
       4'h0:
@@ -42986,7 +43421,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6596$0 , \port$660
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
     \$108  = rejections;
     casez (extend_state)
       4'h0:
@@ -43018,7 +43453,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6596$0 , \port$660
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
     \$109  = accepted;
     casez (extend_state)
       4'h0:
@@ -43057,7 +43492,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6596$0 , \port$660
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
     \$110  = extend_state;
     casez (extend_state)
       4'h0:
@@ -43117,7 +43552,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6596$0 , \port$660
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
     \$111  = parent;
     casez (extend_state)
       4'h0:
@@ -43142,7 +43577,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6596$0 , \port$660
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
     \$112  = ins_state;
     casez (extend_state)
       4'h0:
@@ -43183,7 +43618,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6596$0 , \port$660
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
     \$113  = c_index;
     casez (extend_state)
       4'h0:
@@ -43224,7 +43659,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6596$0 , \port$660
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
     \$114  = running;
     casez (extend_state)
       4'h0:
@@ -43262,7 +43697,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6596$0 , \port$660
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
     \$115  = sample;
     casez (extend_state)
       4'h0:
@@ -43285,7 +43720,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6596$0 , \port$660
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
     \$116  = node;
     casez (extend_state)
       4'h0:
@@ -43327,8 +43762,8 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6596$0 , \port$660
   assign pend_state = ins_state;
   assign c_state = ins_state;
   assign pend_index = c_index;
-  assign \port$6596$0  = \$117 ;
-  assign \port$6600$0  = \$118 ;
+  assign \port$6602$0  = \$117 ;
+  assign \port$6606$0  = \$118 ;
   assign \config.seed  = \config [31:0];
   assign \config.start  = \config [111:32];
   assign \config.start.x  = \config [63:32];
@@ -43422,14 +43857,14 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6596$0 , \port$660
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core3.col (rst, \port$6596$0 , \port$6600$0 , map_data, \soft , p0, p1, start, map_en, done, free, clk);
-  reg \$auto$verilog_backend.cc:2542:dump_module$31  = 0;
+module \rrt_axi.system.core3.col (rst, \port$6602$0 , \port$6606$0 , map_data, \soft , p0, p1, start, map_en, done, free, clk);
+  reg \$auto$verilog_backend.cc:2542:dump_module$34  = 0;
   input rst;
   wire rst;
-  output [6:0] \port$6596$0 ;
-  wire [6:0] \port$6596$0 ;
-  output [6:0] \port$6600$0 ;
-  wire [6:0] \port$6600$0 ;
+  output [6:0] \port$6602$0 ;
+  wire [6:0] \port$6602$0 ;
+  output [6:0] \port$6606$0 ;
+  wire [6:0] \port$6606$0 ;
   input map_data;
   wire map_data;
   input \soft ;
@@ -43726,7 +44161,7 @@ module \rrt_axi.system.core3.col (rst, \port$6596$0 , \port$6600$0 , map_data, \
   always @(posedge clk)
     free <= \$118 ;
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     busy = 1'h0;
     casez (fsm_state)
       2'h0:
@@ -43738,7 +44173,7 @@ module \rrt_axi.system.core3.col (rst, \port$6596$0 , \port$6600$0 , map_data, \
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     map_en = 1'h0;
     casez (fsm_state)
       2'h0:
@@ -43756,7 +44191,7 @@ module \rrt_axi.system.core3.col (rst, \port$6596$0 , \port$6600$0 , map_data, \
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     \$102  = c0;
     if (\$46 ) begin
       \$102  = \$1 [8:0];
@@ -43783,7 +44218,7 @@ module \rrt_axi.system.core3.col (rst, \port$6596$0 , \port$6600$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     \$103  = n0;
     if (\$46 ) begin
       \$103  = \$49 [7:0];
@@ -43810,7 +44245,7 @@ module \rrt_axi.system.core3.col (rst, \port$6596$0 , \port$6600$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     \$104  = d0;
     if (\$46 ) begin
       \$104  = \$52 [14:0];
@@ -43823,7 +44258,7 @@ module \rrt_axi.system.core3.col (rst, \port$6596$0 , \port$6600$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     \$105  = up0;
     if (\$46 ) begin
       \$105  = \$53 ;
@@ -43836,7 +44271,7 @@ module \rrt_axi.system.core3.col (rst, \port$6596$0 , \port$6600$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     \$106  = b0;
     if (\$46 ) begin
       \$106  = \$56 ;
@@ -43855,7 +44290,7 @@ module \rrt_axi.system.core3.col (rst, \port$6596$0 , \port$6600$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     \$107  = c1;
     if (\$58 ) begin
       \$107  = \$4 [8:0];
@@ -43882,7 +44317,7 @@ module \rrt_axi.system.core3.col (rst, \port$6596$0 , \port$6600$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     \$108  = n1;
     if (\$58 ) begin
       \$108  = \$61 [7:0];
@@ -43909,7 +44344,7 @@ module \rrt_axi.system.core3.col (rst, \port$6596$0 , \port$6600$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     \$109  = d1;
     if (\$58 ) begin
       \$109  = \$64 [14:0];
@@ -43922,7 +44357,7 @@ module \rrt_axi.system.core3.col (rst, \port$6596$0 , \port$6600$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     \$110  = up1;
     if (\$58 ) begin
       \$110  = \$65 ;
@@ -43935,7 +44370,7 @@ module \rrt_axi.system.core3.col (rst, \port$6596$0 , \port$6600$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     \$111  = b1;
     if (\$58 ) begin
       \$111  = \$68 ;
@@ -43954,7 +44389,7 @@ module \rrt_axi.system.core3.col (rst, \port$6596$0 , \port$6600$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     \$112  = step;
     casez (fsm_state)
       2'h0:
@@ -43972,7 +44407,7 @@ module \rrt_axi.system.core3.col (rst, \port$6596$0 , \port$6600$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     \$113  = done;
     casez (fsm_state)
       2'h0:
@@ -43998,7 +44433,7 @@ module \rrt_axi.system.core3.col (rst, \port$6596$0 , \port$6600$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     \$114  = pending;
     casez (fsm_state)
       2'h0:
@@ -44027,7 +44462,7 @@ module \rrt_axi.system.core3.col (rst, \port$6596$0 , \port$6600$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     \$115  = E01;
     casez (fsm_state)
       2'h0:
@@ -44058,7 +44493,7 @@ module \rrt_axi.system.core3.col (rst, \port$6596$0 , \port$6600$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     \$116  = fsm_state;
     casez (fsm_state)
       2'h0:
@@ -44086,7 +44521,7 @@ module \rrt_axi.system.core3.col (rst, \port$6596$0 , \port$6600$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     \$117  = reads;
     casez (fsm_state)
       2'h0:
@@ -44106,7 +44541,7 @@ module \rrt_axi.system.core3.col (rst, \port$6596$0 , \port$6600$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     \$118  = free;
     casez (fsm_state)
       2'h0:
@@ -44138,8 +44573,8 @@ module \rrt_axi.system.core3.col (rst, \port$6596$0 , \port$6600$0 , map_data, \
   assign nc0 = \$26 [8:0];
   assign nc1 = \$30 [8:0];
   assign map_addr = { \$30 [6:0], \$26 [6:0] };
-  assign \port$6596$0  = \$26 [6:0];
-  assign \port$6600$0  = \$30 [6:0];
+  assign \port$6602$0  = \$26 [6:0];
+  assign \port$6606$0  = \$30 [6:0];
   assign \p0[0]  = p0[31:0];
   assign \p0[1]  = p0[63:32];
   assign \p1[0]  = p1[31:0];
@@ -44166,14 +44601,14 @@ module \rrt_axi.system.core3.col (rst, \port$6596$0 , \port$6600$0 , map_data, \
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core3.ext (rst, \soft , \port$6818$320 , init, start, sample, node, ready, \done$28 , \new , clk);
-  reg \$auto$verilog_backend.cc:2542:dump_module$32  = 0;
+module \rrt_axi.system.core3.ext (rst, \soft , \port$6837$320 , init, start, sample, node, ready, done, \new , clk);
+  reg \$auto$verilog_backend.cc:2542:dump_module$35  = 0;
   input rst;
   wire rst;
   input \soft ;
   wire \soft ;
-  input [47:0] \port$6818$320 ;
-  wire [47:0] \port$6818$320 ;
+  input [47:0] \port$6837$320 ;
+  wire [47:0] \port$6837$320 ;
   input init;
   wire init;
   input start;
@@ -44184,8 +44619,8 @@ module \rrt_axi.system.core3.ext (rst, \soft , \port$6818$320 , init, start, sam
   wire [79:0] node;
   output ready;
   reg ready;
-  output \done$28 ;
-  reg \done$28  = 1'h0;
+  output done;
+  reg done = 1'h0;
   output [79:0] \new ;
   reg [79:0] \new  = 80'h00000000000000000000;
   input clk;
@@ -44198,93 +44633,89 @@ module \rrt_axi.system.core3.ext (rst, \soft , \port$6818$320 , init, start, sam
   wire \$14 ;
   wire \$15 ;
   wire \$16 ;
-  wire [31:0] \$17 ;
+  wire \$17 ;
   wire [31:0] \$18 ;
-  wire \$19 ;
+  wire [31:0] \$19 ;
   wire \$2 ;
-  wire \$20 ;
-  wire [16:0] \$21 ;
-  wire \$22 ;
-  wire [16:0] \$23 ;
-  wire [17:0] \$24 ;
-  wire [16:0] \$25 ;
-  wire \$26 ;
-  wire [16:0] \$27 ;
-  wire [17:0] \$28 ;
-  wire [16:0] \$29 ;
+  wire [16:0] \$20 ;
+  wire \$21 ;
+  wire [16:0] \$22 ;
+  wire [17:0] \$23 ;
+  wire [16:0] \$24 ;
+  wire \$25 ;
+  wire [16:0] \$26 ;
+  wire [17:0] \$27 ;
+  wire [16:0] \$28 ;
+  wire [17:0] \$29 ;
   wire \$3 ;
   wire [17:0] \$30 ;
-  wire [17:0] \$31 ;
-  wire \$32 ;
-  wire [16:0] \$33 ;
-  wire \$34 ;
+  wire \$31 ;
+  wire [16:0] \$32 ;
+  wire \$33 ;
+  wire [16:0] \$34 ;
   wire [16:0] \$35 ;
   wire [16:0] \$36 ;
-  wire [16:0] \$37 ;
-  wire [17:0] \$38 ;
+  wire [17:0] \$37 ;
+  wire \$38 ;
   wire \$39 ;
   wire [17:0] \$4 ;
-  wire \$40 ;
-  wire [16:0] \$41 ;
-  wire \$42 ;
+  wire [16:0] \$40 ;
+  wire \$41 ;
+  wire [16:0] \$42 ;
   wire [16:0] \$43 ;
   wire [16:0] \$44 ;
-  wire [16:0] \$45 ;
-  wire [17:0] \$46 ;
-  wire [18:0] \$47 ;
-  wire \$48 ;
-  wire [16:0] \$49 ;
+  wire [17:0] \$45 ;
+  wire [18:0] \$46 ;
+  wire \$47 ;
+  wire [16:0] \$48 ;
+  wire \$49 ;
   wire [17:0] \$5 ;
-  wire \$50 ;
+  wire [16:0] \$50 ;
   wire [16:0] \$51 ;
   wire [16:0] \$52 ;
-  wire [16:0] \$53 ;
-  wire [17:0] \$54 ;
+  wire [17:0] \$53 ;
+  wire \$54 ;
   wire \$55 ;
-  wire \$56 ;
-  wire [16:0] \$57 ;
-  wire \$58 ;
+  wire [16:0] \$56 ;
+  wire \$57 ;
+  wire [16:0] \$58 ;
   wire [16:0] \$59 ;
-  wire \$6 ;
+  wire [17:0] \$6 ;
   wire [16:0] \$60 ;
-  wire [16:0] \$61 ;
-  wire [17:0] \$62 ;
-  wire [18:0] \$63 ;
-  wire \$64 ;
-  wire [16:0] \$65 ;
-  wire \$66 ;
+  wire [17:0] \$61 ;
+  wire [18:0] \$62 ;
+  wire \$63 ;
+  wire [16:0] \$64 ;
+  wire \$65 ;
+  wire [16:0] \$66 ;
   wire [16:0] \$67 ;
   wire [16:0] \$68 ;
-  wire [16:0] \$69 ;
-  wire \$7 ;
-  wire [17:0] \$70 ;
+  wire [17:0] \$69 ;
+  wire [17:0] \$7 ;
+  wire [18:0] \$70 ;
   wire [18:0] \$71 ;
-  wire [18:0] \$72 ;
-  wire \$73 ;
-  wire \$74 ;
-  reg \$75 ;
-  reg [2:0] \$76 ;
-  reg \$77 ;
-  reg [28:0] \$78 ;
-  reg [15:0] \$79 ;
+  reg \$72 ;
+  reg [2:0] \$73 ;
+  reg \$74 ;
+  reg [25:0] \$75 ;
+  reg [15:0] \$76 ;
+  reg [15:0] \$77 ;
+  reg [79:0] \$78 ;
+  wire [13:0] \$79 ;
   wire [20:0] \$8 ;
-  reg [15:0] \$80 ;
-  reg [79:0] \$81 ;
-  wire [13:0] \$82 ;
-  wire [16:0] \$83 ;
+  wire [16:0] \$80 ;
   wire [20:0] \$9 ;
   wire [13:0] a;
-  wire signed [15:0] angle;
   wire [16:0] b;
   reg signed [16:0] d_x;
+  reg signed [16:0] \d_x$15 ;
   reg signed [16:0] d_y;
-  wire done;
-  wire \done$29 ;
+  reg signed [16:0] \d_y$16 ;
+  wire \done$27 ;
   reg signed [15:0] dth = 16'h0000;
   reg [2:0] fsm_state = 3'h0;
   reg initialised = 1'h0;
   wire signed [15:0] max_turn;
-  reg mode;
   wire signed [15:0] \new.theta ;
   wire signed [31:0] \new.x ;
   wire signed [31:0] \new.y ;
@@ -44294,133 +44725,129 @@ module \rrt_axi.system.core3.ext (rst, \soft , \port$6818$320 , init, start, sam
   wire signed [31:0] \node.x ;
   wire signed [31:0] \node.y ;
   wire [30:0] p;
+  reg [43:0] port__req__payload;
+  wire signed [25:0] \port__req__payload.a ;
+  wire signed [16:0] \port__req__payload.b ;
+  wire \port__req__payload.mode ;
+  wire port__req__ready;
+  reg port__req__valid;
+  wire [55:0] port__resp__payload;
+  wire signed [15:0] \port__resp__payload.angle ;
+  wire signed [19:0] \port__resp__payload.x ;
+  wire signed [19:0] \port__resp__payload.y ;
+  wire port__resp__valid;
   reg signed [15:0] psi = 16'h0000;
   wire signed [31:0] \sample[0] ;
   wire signed [31:0] \sample[1] ;
-  reg \start$13 ;
   reg \start$8 ;
   wire signed [31:0] step;
-  reg signed [15:0] theta_in;
-  reg signed [28:0] x0 = 29'h00000000;
-  reg signed [28:0] x0_in;
-  reg signed [16:0] x_in;
-  wire signed [19:0] x_out;
-  reg signed [16:0] y_in;
-  wire signed [19:0] y_out;
-  assign \$17  = { \$83 , \$82  } + 7'h40;
-  assign \$19  = ~ \start$13 ;
-  assign \$20  = done & \$19 ;
-  assign \$21  = $signed(angle) - $signed(node[79:64]);
-  assign \$22  = $signed(\$21 ) > $signed(16'h6488);
-  assign \$23  = $signed(angle) - $signed(node[79:64]);
-  assign \$24  = $signed(\$23 ) - $signed(17'h0c910);
-  assign \$25  = $signed(angle) - $signed(node[79:64]);
-  assign \$26  = $signed(\$25 ) < $signed(16'h9b78);
-  assign \$27  = $signed(angle) - $signed(node[79:64]);
-  assign \$28  = $signed(\$27 ) + $signed(17'h0c910);
-  assign \$29  = $signed(angle) - $signed(node[79:64]);
-  assign \$30  = \$26  ? \$28  : { \$29 [16], \$29  };
-  assign \$31  = \$22  ? \$24  : \$30 ;
-  assign \$32  = $signed(dth) > $signed(\port$6818$320 [47:32]);
-  assign \$33  = - $signed(\port$6818$320 [47:32]);
-  assign \$34  = $signed(dth) < $signed(\$33 );
-  assign \$35  = - $signed(\port$6818$320 [47:32]);
-  assign \$36  = \$34  ? \$35  : { dth[15], dth };
-  assign \$37  = \$32  ? { \port$6818$320 [47], \port$6818$320 [47:32] } : \$36 ;
-  assign \$38  = $signed(node[79:64]) + $signed(\$37 );
-  assign \$39  = $signed(\$38 ) > $signed(16'h6488);
-  assign \$40  = $signed(dth) > $signed(\port$6818$320 [47:32]);
-  assign \$41  = - $signed(\port$6818$320 [47:32]);
-  assign \$42  = $signed(dth) < $signed(\$41 );
-  assign \$43  = - $signed(\port$6818$320 [47:32]);
-  assign \$44  = \$42  ? \$43  : { dth[15], dth };
-  assign \$45  = \$40  ? { \port$6818$320 [47], \port$6818$320 [47:32] } : \$44 ;
-  assign \$46  = $signed(node[79:64]) + $signed(\$45 );
-  assign \$47  = $signed(\$46 ) - $signed(17'h0c910);
-  assign \$48  = $signed(dth) > $signed(\port$6818$320 [47:32]);
-  assign \$49  = - $signed(\port$6818$320 [47:32]);
-  assign \$50  = $signed(dth) < $signed(\$49 );
-  assign \$51  = - $signed(\port$6818$320 [47:32]);
-  assign \$52  = \$50  ? \$51  : { dth[15], dth };
-  assign \$53  = \$48  ? { \port$6818$320 [47], \port$6818$320 [47:32] } : \$52 ;
-  assign \$54  = $signed(node[79:64]) + $signed(\$53 );
-  assign \$55  = $signed(\$54 ) < $signed(16'h9b78);
-  assign \$56  = $signed(dth) > $signed(\port$6818$320 [47:32]);
-  assign \$57  = - $signed(\port$6818$320 [47:32]);
-  assign \$58  = $signed(dth) < $signed(\$57 );
-  assign \$59  = - $signed(\port$6818$320 [47:32]);
-  assign \$60  = \$58  ? \$59  : { dth[15], dth };
-  assign \$61  = \$56  ? { \port$6818$320 [47], \port$6818$320 [47:32] } : \$60 ;
-  assign \$62  = $signed(node[79:64]) + $signed(\$61 );
-  assign \$63  = $signed(\$62 ) + $signed(17'h0c910);
-  assign \$64  = $signed(dth) > $signed(\port$6818$320 [47:32]);
-  assign \$65  = - $signed(\port$6818$320 [47:32]);
-  assign \$66  = $signed(dth) < $signed(\$65 );
-  assign \$67  = - $signed(\port$6818$320 [47:32]);
-  assign \$68  = \$66  ? \$67  : { dth[15], dth };
-  assign \$69  = \$64  ? { \port$6818$320 [47], \port$6818$320 [47:32] } : \$68 ;
-  assign \$70  = $signed(node[79:64]) + $signed(\$69 );
-  assign \$71  = \$55  ? \$63  : { \$70 [17], \$70  };
-  assign \$72  = \$39  ? \$47  : \$71 ;
-  assign \$73  = ~ \start$13 ;
-  assign \$74  = done & \$73 ;
+  reg signed [25:0] x0 = 26'h0000000;
+  assign \$20  = $signed(port__resp__payload[15:0]) - $signed(node[79:64]);
+  assign \$21  = $signed(\$20 ) > $signed(16'h6488);
+  assign \$22  = $signed(port__resp__payload[15:0]) - $signed(node[79:64]);
+  assign \$23  = $signed(\$22 ) - $signed(17'h0c910);
+  assign \$24  = $signed(port__resp__payload[15:0]) - $signed(node[79:64]);
+  assign \$25  = $signed(\$24 ) < $signed(16'h9b78);
+  assign \$26  = $signed(port__resp__payload[15:0]) - $signed(node[79:64]);
+  assign \$27  = $signed(\$26 ) + $signed(17'h0c910);
+  assign \$28  = $signed(port__resp__payload[15:0]) - $signed(node[79:64]);
+  assign \$29  = \$25  ? \$27  : { \$28 [16], \$28  };
+  assign \$30  = \$21  ? \$23  : \$29 ;
+  assign \$31  = $signed(dth) > $signed(\port$6837$320 [47:32]);
+  assign \$32  = - $signed(\port$6837$320 [47:32]);
+  assign \$33  = $signed(dth) < $signed(\$32 );
+  assign \$34  = - $signed(\port$6837$320 [47:32]);
+  assign \$35  = \$33  ? \$34  : { dth[15], dth };
+  assign \$36  = \$31  ? { \port$6837$320 [47], \port$6837$320 [47:32] } : \$35 ;
+  assign \$37  = $signed(node[79:64]) + $signed(\$36 );
+  assign \$38  = $signed(\$37 ) > $signed(16'h6488);
+  assign \$39  = $signed(dth) > $signed(\port$6837$320 [47:32]);
+  assign \$40  = - $signed(\port$6837$320 [47:32]);
+  assign \$41  = $signed(dth) < $signed(\$40 );
+  assign \$42  = - $signed(\port$6837$320 [47:32]);
+  assign \$43  = \$41  ? \$42  : { dth[15], dth };
+  assign \$44  = \$39  ? { \port$6837$320 [47], \port$6837$320 [47:32] } : \$43 ;
+  assign \$45  = $signed(node[79:64]) + $signed(\$44 );
+  assign \$46  = $signed(\$45 ) - $signed(17'h0c910);
+  assign \$47  = $signed(dth) > $signed(\port$6837$320 [47:32]);
+  assign \$48  = - $signed(\port$6837$320 [47:32]);
+  assign \$49  = $signed(dth) < $signed(\$48 );
+  assign \$50  = - $signed(\port$6837$320 [47:32]);
+  assign \$51  = \$49  ? \$50  : { dth[15], dth };
+  assign \$52  = \$47  ? { \port$6837$320 [47], \port$6837$320 [47:32] } : \$51 ;
+  assign \$53  = $signed(node[79:64]) + $signed(\$52 );
+  assign \$54  = $signed(\$53 ) < $signed(16'h9b78);
+  assign \$55  = $signed(dth) > $signed(\port$6837$320 [47:32]);
+  assign \$56  = - $signed(\port$6837$320 [47:32]);
+  assign \$57  = $signed(dth) < $signed(\$56 );
+  assign \$58  = - $signed(\port$6837$320 [47:32]);
+  assign \$59  = \$57  ? \$58  : { dth[15], dth };
+  assign \$60  = \$55  ? { \port$6837$320 [47], \port$6837$320 [47:32] } : \$59 ;
+  assign \$61  = $signed(node[79:64]) + $signed(\$60 );
+  assign \$62  = $signed(\$61 ) + $signed(17'h0c910);
+  assign \$63  = $signed(dth) > $signed(\port$6837$320 [47:32]);
+  assign \$64  = - $signed(\port$6837$320 [47:32]);
+  assign \$65  = $signed(dth) < $signed(\$64 );
+  assign \$66  = - $signed(\port$6837$320 [47:32]);
+  assign \$67  = \$65  ? \$66  : { dth[15], dth };
+  assign \$68  = \$63  ? { \port$6837$320 [47], \port$6837$320 [47:32] } : \$67 ;
+  assign \$69  = $signed(node[79:64]) + $signed(\$68 );
+  assign \$70  = \$54  ? \$62  : { \$69 [17], \$69  };
+  assign \$71  = \$38  ? \$46  : \$70 ;
   always @(posedge clk)
-    initialised <= \$75 ;
+    initialised <= \$72 ;
   always @(posedge clk)
-    fsm_state <= \$76 ;
+    fsm_state <= \$73 ;
   always @(posedge clk)
-    \done$28  <= \$77 ;
+    done <= \$74 ;
   always @(posedge clk)
-    x0 <= \$78 ;
+    x0 <= \$75 ;
   always @(posedge clk)
-    dth <= \$79 ;
+    dth <= \$76 ;
   always @(posedge clk)
-    psi <= \$80 ;
+    psi <= \$77 ;
   always @(posedge clk)
-    \new  <= \$81 ;
+    \new  <= \$78 ;
   assign \$1  = ~ init;
   assign \$2  = initialised & \$1 ;
   assign \$3  = start & initialised;
   assign \$4  = sample[16:0] - node[16:0];
   assign \$5  = sample[48:32] - node[48:32];
-  assign \$6  = ~ \start$13 ;
-  assign \$7  = done & \$6 ;
-  assign \$8  = $signed({ 1'h0, node[17:0] }) + $signed(x_out);
-  assign \$9  = $signed({ 1'h0, node[49:32] }) + $signed(y_out);
+  assign \$6  = sample[16:0] - node[16:0];
+  assign \$7  = sample[48:32] - node[48:32];
+  assign \$8  = $signed({ 1'h0, node[17:0] }) + $signed(port__resp__payload[35:16]);
+  assign \$9  = $signed({ 1'h0, node[49:32] }) + $signed(port__resp__payload[55:36]);
   assign \$10  = ! fsm_state;
   assign \$11  = fsm_state == 1'h1;
   assign \$12  = fsm_state == 2'h2;
   assign \$13  = fsm_state == 2'h3;
   assign \$14  = fsm_state == 3'h4;
   assign \$15  = fsm_state == 3'h5;
-  assign \$16  = start & initialised;
+  assign \$16  = fsm_state == 3'h6;
+  assign \$17  = start & initialised;
+  assign \$18  = { \$80 , \$79  } + 10'h200;
   \rrt_axi.system.core3.ext.cordic  cordic (
-    .angle(angle),
     .clk(clk),
-    .done(done),
-    .mode(mode),
+    .port__req__payload(port__req__payload),
+    .port__req__ready(port__req__ready),
+    .port__req__valid(port__req__valid),
+    .port__resp__payload(port__resp__payload),
+    .port__resp__valid(port__resp__valid),
     .rst(rst),
-    .\soft (\soft ),
-    .start(\start$13 ),
-    .theta_in(theta_in),
-    .x0_in(x0_in),
-    .x_in(x_in),
-    .x_out(x_out),
-    .y_in(y_in),
-    .y_out(y_out)
+    .\soft (\soft )
   );
   \rrt_axi.system.core3.ext.pre  pre (
-    .a(\$82 ),
-    .\a$11 (\port$6818$320 [13:0]),
+    .a(\$79 ),
+    .\a$11 (\port$6837$320 [13:0]),
     .clk(clk),
-    .done(\done$29 ),
-    .\port$8439$0 (\$83 ),
+    .done(\done$27 ),
+    .\port$8470$0 (\$80 ),
     .rst(rst),
     .\soft (\soft ),
     .start(\start$8 )
   );
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$32 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$35 ) begin end
     ready = 1'h0;
     casez (fsm_state)
       3'h0:
@@ -44428,7 +44855,7 @@ module \rrt_axi.system.core3.ext (rst, \soft , \port$6818$320 , init, start, sam
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$32 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$35 ) begin end
     \start$8  = 1'h0;
     casez (fsm_state)
       3'h0:
@@ -44438,7 +44865,7 @@ module \rrt_axi.system.core3.ext (rst, \soft , \port$6818$320 , init, start, sam
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$32 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$35 ) begin end
     d_x = 17'h00000;
     casez (fsm_state)
       3'h0:
@@ -44449,7 +44876,7 @@ module \rrt_axi.system.core3.ext (rst, \soft , \port$6818$320 , init, start, sam
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$32 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$35 ) begin end
     d_y = 17'h00000;
     casez (fsm_state)
       3'h0:
@@ -44460,327 +44887,431 @@ module \rrt_axi.system.core3.ext (rst, \soft , \port$6818$320 , init, start, sam
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$32 ) begin end
-    \start$13  = 1'h0;
+    if (\$auto$verilog_backend.cc:2542:dump_module$35 ) begin end
+    port__req__valid = 1'h0;
     casez (fsm_state)
       3'h0:
           if (init) begin
           end else if (\$3 ) begin
-            \start$13  = 1'h1;
+            port__req__valid = 1'h1;
           end
-      3'h1:
-          /* empty */;
       3'h2:
-          /* empty */;
-      3'h3:
-          /* empty */;
-      3'h4:
-          \start$13  = 1'h1;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$32 ) begin end
-    mode = 1'h0;
-    casez (fsm_state)
-      3'h0:
-          if (init) begin
-          end else if (\$3 ) begin
-            mode = 1'h0;
-          end
+          port__req__valid = 1'h1;
       3'h1:
-          /* empty */;
-      3'h2:
-          /* empty */;
-      3'h3:
-          /* empty */;
-      3'h4:
-          mode = 1'h1;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$32 ) begin end
-    x_in = 17'h00000;
-    casez (fsm_state)
-      3'h0:
-          if (init) begin
-          end else if (\$3 ) begin
-            x_in = d_x;
-          end
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$32 ) begin end
-    y_in = 17'h00000;
-    casez (fsm_state)
-      3'h0:
-          if (init) begin
-          end else if (\$3 ) begin
-            y_in = d_y;
-          end
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$32 ) begin end
-    x0_in = 29'h00000000;
-    casez (fsm_state)
-      3'h0:
-          /* empty */;
-      3'h1:
-          /* empty */;
-      3'h2:
-          /* empty */;
-      3'h3:
-          /* empty */;
-      3'h4:
-          x0_in = x0;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$32 ) begin end
-    theta_in = 16'h0000;
-    casez (fsm_state)
-      3'h0:
-          /* empty */;
-      3'h1:
-          /* empty */;
-      3'h2:
-          /* empty */;
-      3'h3:
-          /* empty */;
-      3'h4:
-          theta_in = psi;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$32 ) begin end
-    new_x = 18'h00000;
-    casez (fsm_state)
-      3'h0:
-          /* empty */;
-      3'h1:
-          /* empty */;
-      3'h2:
           /* empty */;
       3'h3:
           /* empty */;
       3'h4:
           /* empty */;
       3'h5:
-          if (\$7 ) begin
+          port__req__valid = 1'h1;
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$35 ) begin end
+    port__req__payload = 44'h00000000000;
+    casez (fsm_state)
+      3'h0:
+          if (init) begin
+          end else if (\$3 ) begin
+            port__req__payload[0] = 1'h0;
+            port__req__payload[26:1] = { d_x[16], d_x[16], d_x[16], d_x[16], d_x[16], d_x[16], d_x[16], d_x[16], d_x[16], d_x };
+            port__req__payload[43:27] = d_y;
+          end
+      3'h2:
+        begin
+          port__req__payload[0] = 1'h0;
+          port__req__payload[26:1] = { \d_x$15 [16], \d_x$15 [16], \d_x$15 [16], \d_x$15 [16], \d_x$15 [16], \d_x$15 [16], \d_x$15 [16], \d_x$15 [16], \d_x$15 [16], \d_x$15  };
+          port__req__payload[43:27] = \d_y$16 ;
+        end
+      3'h1:
+          /* empty */;
+      3'h3:
+          /* empty */;
+      3'h4:
+          /* empty */;
+      3'h5:
+        begin
+          port__req__payload[0] = 1'h1;
+          port__req__payload[26:1] = x0;
+          port__req__payload[43:27] = { psi[15], psi };
+        end
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$35 ) begin end
+    \d_x$15  = 17'h00000;
+    casez (fsm_state)
+      3'h0:
+          /* empty */;
+      3'h2:
+          \d_x$15  = \$6 [16:0];
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$35 ) begin end
+    \d_y$16  = 17'h00000;
+    casez (fsm_state)
+      3'h0:
+          /* empty */;
+      3'h2:
+          \d_y$16  = \$7 [16:0];
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$35 ) begin end
+    new_x = 18'h00000;
+    casez (fsm_state)
+      3'h0:
+          /* empty */;
+      3'h2:
+          /* empty */;
+      3'h1:
+          /* empty */;
+      3'h3:
+          /* empty */;
+      3'h4:
+          /* empty */;
+      3'h5:
+          /* empty */;
+      3'h6:
+          if (port__resp__valid) begin
             new_x = \$8 [17:0];
           end
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$32 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$35 ) begin end
     new_y = 18'h00000;
     casez (fsm_state)
       3'h0:
           /* empty */;
-      3'h1:
-          /* empty */;
       3'h2:
+          /* empty */;
+      3'h1:
           /* empty */;
       3'h3:
           /* empty */;
       3'h4:
           /* empty */;
       3'h5:
-          if (\$7 ) begin
+          /* empty */;
+      3'h6:
+          if (port__resp__valid) begin
             new_y = \$9 [17:0];
           end
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$32 ) begin end
-    \$75  = initialised;
+    if (\$auto$verilog_backend.cc:2542:dump_module$35 ) begin end
+    \$72  = initialised;
     casez (fsm_state)
       3'h0:
           if (init) begin
-            \$75  = 1'h0;
+            \$72  = 1'h0;
           end
+      3'h2:
+          /* empty */;
       3'h1:
-          if (\done$29 ) begin
-            \$75  = 1'h1;
+          if (\done$27 ) begin
+            \$72  = 1'h1;
           end
     endcase
     if (\soft ) begin
-      \$75  = 1'h0;
+      \$72  = 1'h0;
     end
     if (rst) begin
-      \$75  = 1'h0;
+      \$72  = 1'h0;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$32 ) begin end
-    \$76  = fsm_state;
+    if (\$auto$verilog_backend.cc:2542:dump_module$35 ) begin end
+    \$73  = fsm_state;
     casez (fsm_state)
       3'h0:
           if (init) begin
-            \$76  = 3'h1;
-          end else if (\$16 ) begin
-            \$76  = 3'h2;
-          end
-      3'h1:
-          if (\done$29 ) begin
-            \$76  = 3'h0;
+            \$73  = 3'h1;
+          end else if (\$17 ) begin
+            \$73  = 3'h2;
+            if (port__req__ready) begin
+              \$73  = 3'h3;
+            end
           end
       3'h2:
-          if (\$20 ) begin
-            \$76  = 3'h3;
+          if (port__req__ready) begin
+            \$73  = 3'h3;
+          end
+      3'h1:
+          if (\done$27 ) begin
+            \$73  = 3'h0;
           end
       3'h3:
-          \$76  = 3'h4;
+          if (port__resp__valid) begin
+            \$73  = 3'h4;
+          end
       3'h4:
-          \$76  = 3'h5;
+          \$73  = 3'h5;
       3'h5:
-          if (\$74 ) begin
-            \$76  = 3'h0;
+          if (port__req__ready) begin
+            \$73  = 3'h6;
+          end
+      3'h6:
+          if (port__resp__valid) begin
+            \$73  = 3'h0;
           end
     endcase
     if (\soft ) begin
-      \$76  = 3'h0;
+      \$73  = 3'h0;
     end
     if (rst) begin
-      \$76  = 3'h0;
+      \$73  = 3'h0;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$32 ) begin end
-    \$77  = \done$28 ;
+    if (\$auto$verilog_backend.cc:2542:dump_module$35 ) begin end
+    \$74  = done;
     casez (fsm_state)
       3'h0:
           if (init) begin
-          end else if (\$16 ) begin
-            \$77  = 1'h0;
+          end else if (\$17 ) begin
+            \$74  = 1'h0;
           end
-      3'h1:
-          /* empty */;
       3'h2:
           /* empty */;
-      3'h3:
-          /* empty */;
-      3'h4:
-          /* empty */;
-      3'h5:
-          if (\$74 ) begin
-            \$77  = 1'h1;
-          end
-    endcase
-    if (\soft ) begin
-      \$77  = 1'h0;
-    end
-    if (rst) begin
-      \$77  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$32 ) begin end
-    \$78  = x0;
-    casez (fsm_state)
-      3'h0:
-          /* empty */;
       3'h1:
-          if (\done$29 ) begin
-            \$78  = \$18 [28:0];
-          end
-    endcase
-    if (\soft ) begin
-      \$78  = 29'h00000000;
-    end
-    if (rst) begin
-      \$78  = 29'h00000000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$32 ) begin end
-    \$79  = dth;
-    casez (fsm_state)
-      3'h0:
-          /* empty */;
-      3'h1:
-          /* empty */;
-      3'h2:
-          if (\$20 ) begin
-            \$79  = \$31 [15:0];
-          end
-    endcase
-    if (\soft ) begin
-      \$79  = 16'h0000;
-    end
-    if (rst) begin
-      \$79  = 16'h0000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$32 ) begin end
-    \$80  = psi;
-    casez (fsm_state)
-      3'h0:
-          /* empty */;
-      3'h1:
-          /* empty */;
-      3'h2:
-          /* empty */;
-      3'h3:
-          \$80  = \$72 [15:0];
-    endcase
-    if (\soft ) begin
-      \$80  = 16'h0000;
-    end
-    if (rst) begin
-      \$80  = 16'h0000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$32 ) begin end
-    \$81  = \new ;
-    casez (fsm_state)
-      3'h0:
-          /* empty */;
-      3'h1:
-          /* empty */;
-      3'h2:
           /* empty */;
       3'h3:
           /* empty */;
       3'h4:
           /* empty */;
       3'h5:
-          if (\$74 ) begin
-            \$81 [31:0] = { new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x };
-            \$81 [63:32] = { new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y };
-            \$81 [79:64] = psi;
+          /* empty */;
+      3'h6:
+          if (port__resp__valid) begin
+            \$74  = 1'h1;
           end
     endcase
     if (\soft ) begin
-      \$81  = 80'h00000000000000000000;
+      \$74  = 1'h0;
     end
     if (rst) begin
-      \$81  = 80'h00000000000000000000;
+      \$74  = 1'h0;
     end
   end
-  assign a = \port$6818$320 [13:0];
-  assign step = \port$6818$320 [31:0];
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$35 ) begin end
+    \$75  = x0;
+    casez (fsm_state)
+      3'h0:
+          /* empty */;
+      3'h2:
+          /* empty */;
+      3'h1:
+          if (\done$27 ) begin
+            \$75  = \$19 [25:0];
+          end
+    endcase
+    if (\soft ) begin
+      \$75  = 26'h0000000;
+    end
+    if (rst) begin
+      \$75  = 26'h0000000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$35 ) begin end
+    \$76  = dth;
+    casez (fsm_state)
+      3'h0:
+          /* empty */;
+      3'h2:
+          /* empty */;
+      3'h1:
+          /* empty */;
+      3'h3:
+          if (port__resp__valid) begin
+            \$76  = \$30 [15:0];
+          end
+    endcase
+    if (\soft ) begin
+      \$76  = 16'h0000;
+    end
+    if (rst) begin
+      \$76  = 16'h0000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$35 ) begin end
+    \$77  = psi;
+    casez (fsm_state)
+      3'h0:
+          /* empty */;
+      3'h2:
+          /* empty */;
+      3'h1:
+          /* empty */;
+      3'h3:
+          /* empty */;
+      3'h4:
+          \$77  = \$71 [15:0];
+    endcase
+    if (\soft ) begin
+      \$77  = 16'h0000;
+    end
+    if (rst) begin
+      \$77  = 16'h0000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$35 ) begin end
+    \$78  = \new ;
+    casez (fsm_state)
+      3'h0:
+          /* empty */;
+      3'h2:
+          /* empty */;
+      3'h1:
+          /* empty */;
+      3'h3:
+          /* empty */;
+      3'h4:
+          /* empty */;
+      3'h5:
+          /* empty */;
+      3'h6:
+          if (port__resp__valid) begin
+            \$78 [31:0] = { new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x };
+            \$78 [63:32] = { new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y };
+            \$78 [79:64] = psi;
+          end
+    endcase
+    if (\soft ) begin
+      \$78  = 80'h00000000000000000000;
+    end
+    if (rst) begin
+      \$78  = 80'h00000000000000000000;
+    end
+  end
+  assign a = \port$6837$320 [13:0];
+  assign step = \port$6837$320 [31:0];
   assign b = 17'h136ea;
-  assign p = { \$83 , \$82  };
-  assign max_turn = \port$6818$320 [47:32];
+  assign p = { \$80 , \$79  };
+  assign max_turn = \port$6837$320 [47:32];
   assign \sample[0]  = sample[31:0];
   assign \sample[1]  = sample[63:32];
   assign \node.x  = node[31:0];
   assign \node.y  = node[63:32];
   assign \node.theta  = node[79:64];
+  assign \port__req__payload.mode  = port__req__payload[0];
+  assign \port__req__payload.a  = port__req__payload[26:1];
+  assign \port__req__payload.b  = port__req__payload[43:27];
+  assign \port__resp__payload.angle  = port__resp__payload[15:0];
+  assign \port__resp__payload.x  = port__resp__payload[35:16];
+  assign \port__resp__payload.y  = port__resp__payload[55:36];
   assign \new.x  = \new [31:0];
   assign \new.y  = \new [63:32];
   assign \new.theta  = \new [79:64];
-  assign \$18  = { 7'h00, \$17 [31:7] };
+  assign \$19  = { 10'h000, \$18 [31:10] };
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core3.ext.cordic (rst, angle, x_out, y_out, \soft , start, mode, x_in, y_in, x0_in, theta_in, done, clk);
-  reg \$auto$verilog_backend.cc:2542:dump_module$33  = 0;
+module \rrt_axi.system.core3.ext.cordic (rst, port__req__ready, port__resp__valid, \soft , port__req__valid, port__req__payload, port__resp__payload, clk);
+  reg \$auto$verilog_backend.cc:2542:dump_module$36  = 0;
   input rst;
   wire rst;
+  output port__req__ready;
+  wire port__req__ready;
+  output port__resp__valid;
+  wire port__resp__valid;
+  input \soft ;
+  wire \soft ;
+  input port__req__valid;
+  wire port__req__valid;
+  input [43:0] port__req__payload;
+  wire [43:0] port__req__payload;
+  output [55:0] port__resp__payload;
+  wire [55:0] port__resp__payload;
+  input clk;
+  wire clk;
+  wire \$1 ;
+  wire \$2 ;
+  reg \$3 ;
+  wire signed [15:0] angle;
+  wire busy;
+  wire done;
+  wire mode;
+  reg pending = 1'h0;
+  wire signed [25:0] \port__req__payload.a ;
+  wire signed [16:0] \port__req__payload.b ;
+  wire \port__req__payload.mode ;
+  wire signed [15:0] \port__resp__payload.angle ;
+  wire signed [19:0] \port__resp__payload.x ;
+  wire signed [19:0] \port__resp__payload.y ;
+  wire start;
+  wire signed [15:0] theta_in;
+  wire signed [25:0] x0_in;
+  wire signed [16:0] x_in;
+  wire signed [19:0] x_out;
+  wire signed [16:0] y_in;
+  wire signed [19:0] y_out;
+  always @(posedge clk)
+    pending <= \$3 ;
+  assign \$1  = ~ busy;
+  assign \$2  = ~ pending;
+  assign port__req__ready = \$1  & \$2 ;
+  assign start = port__req__valid & port__req__ready;
+  assign port__resp__valid = pending & done;
+  \rrt_axi.system.core3.ext.cordic.unit  unit (
+    .angle(angle),
+    .busy(busy),
+    .clk(clk),
+    .done(done),
+    .\port$8417$0 (port__req__payload),
+    .rst(rst),
+    .\soft (\soft ),
+    .start(start),
+    .x_out(x_out),
+    .y_out(y_out)
+  );
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$36 ) begin end
+    \$3  = pending;
+    if (port__resp__valid) begin
+      \$3  = 1'h0;
+    end
+    if (start) begin
+      \$3  = 1'h1;
+    end
+    if (\soft ) begin
+      \$3  = 1'h0;
+    end
+    if (rst) begin
+      \$3  = 1'h0;
+    end
+  end
+  assign mode = port__req__payload[0];
+  assign x_in = port__req__payload[17:1];
+  assign y_in = port__req__payload[43:27];
+  assign x0_in = port__req__payload[26:1];
+  assign theta_in = port__req__payload[42:27];
+  assign \port__req__payload.mode  = port__req__payload[0];
+  assign \port__req__payload.a  = port__req__payload[26:1];
+  assign \port__req__payload.b  = port__req__payload[43:27];
+  assign \port__resp__payload.angle  = port__resp__payload[15:0];
+  assign \port__resp__payload.x  = port__resp__payload[35:16];
+  assign \port__resp__payload.y  = port__resp__payload[55:36];
+  assign port__resp__payload[55:36] = y_out;
+  assign port__resp__payload[35:16] = x_out;
+  assign port__resp__payload[15:0] = angle;
+endmodule
+
+(* generator = "Amaranth" *)
+module \rrt_axi.system.core3.ext.cordic.unit (rst, start, angle, x_out, y_out, \soft , \port$8417$0 , busy, done, clk);
+  reg \$auto$verilog_backend.cc:2542:dump_module$37  = 0;
+  input rst;
+  wire rst;
+  input start;
+  wire start;
   output signed [15:0] angle;
   wire signed [15:0] angle;
   output signed [19:0] x_out;
@@ -44789,29 +45320,21 @@ module \rrt_axi.system.core3.ext.cordic (rst, angle, x_out, y_out, \soft , start
   wire signed [19:0] y_out;
   input \soft ;
   wire \soft ;
-  input start;
-  wire start;
-  input mode;
-  wire mode;
-  input signed [16:0] x_in;
-  wire signed [16:0] x_in;
-  input signed [16:0] y_in;
-  wire signed [16:0] y_in;
-  input signed [28:0] x0_in;
-  wire signed [28:0] x0_in;
-  input signed [15:0] theta_in;
-  wire signed [15:0] theta_in;
+  input [43:0] \port$8417$0 ;
+  wire [43:0] \port$8417$0 ;
+  output busy;
+  reg busy;
   output done;
   reg done = 1'h0;
   input clk;
   wire clk;
   wire \$1 ;
-  wire [32:0] \$10 ;
+  wire [26:0] \$10 ;
   wire \$100 ;
   wire \$101 ;
-  wire [28:0] \$102 ;
-  wire [27:0] \$103 ;
-  wire [27:0] \$104 ;
+  wire [25:0] \$102 ;
+  wire [24:0] \$103 ;
+  wire [24:0] \$104 ;
   wire \$105 ;
   wire [18:0] \$106 ;
   wire \$107 ;
@@ -44819,165 +45342,169 @@ module \rrt_axi.system.core3.ext.cordic (rst, angle, x_out, y_out, \soft , start
   wire [18:0] \$109 ;
   wire \$11 ;
   wire [18:0] \$110 ;
-  wire [29:0] \$111 ;
-  wire [29:0] \$112 ;
-  wire [29:0] \$113 ;
-  wire [29:0] \$114 ;
+  wire [26:0] \$111 ;
+  wire [26:0] \$112 ;
+  wire [26:0] \$113 ;
+  wire [26:0] \$114 ;
   wire \$115 ;
   wire \$116 ;
   wire \$117 ;
   wire \$118 ;
   wire [17:0] \$119 ;
-  wire [31:0] \$12 ;
+  wire [23:0] \$12 ;
   wire [17:0] \$120 ;
-  wire [32:0] \$121 ;
+  wire [24:0] \$121 ;
   wire \$122 ;
   wire \$123 ;
-  wire [27:0] \$124 ;
-  wire [27:0] \$125 ;
-  wire [27:0] \$126 ;
-  wire [30:0] \$127 ;
+  wire [24:0] \$124 ;
+  wire [24:0] \$125 ;
+  wire [24:0] \$126 ;
+  wire [22:0] \$127 ;
   wire \$128 ;
-  wire [27:0] \$129 ;
-  wire [31:0] \$13 ;
+  wire [24:0] \$129 ;
+  wire [25:0] \$13 ;
   wire \$130 ;
-  wire [26:0] \$131 ;
-  wire [27:0] \$132 ;
-  wire [31:0] \$133 ;
-  wire [5:0] \$134 ;
+  wire [23:0] \$131 ;
+  wire [24:0] \$132 ;
+  wire [25:0] \$133 ;
+  wire [4:0] \$134 ;
   wire \$135 ;
   reg \$136 ;
-  reg [4:0] \$137 ;
+  reg [3:0] \$137 ;
   reg \$138 ;
-  reg [28:0] \$139 ;
-  wire [32:0] \$14 ;
-  reg [28:0] \$140 ;
-  reg [26:0] \$141 ;
+  reg [25:0] \$139 ;
+  wire [26:0] \$14 ;
+  reg [25:0] \$140 ;
+  reg [23:0] \$141 ;
   reg \$142 ;
-  wire [5:0] \$15 ;
-  wire [5:0] \$16 ;
+  wire [4:0] \$15 ;
+  wire [4:0] \$16 ;
   wire \$17 ;
   wire \$18 ;
   wire \$19 ;
   wire \$2 ;
   wire \$20 ;
-  wire [28:0] \$21 ;
-  wire [28:0] \$22 ;
-  wire [29:0] \$23 ;
+  wire [25:0] \$21 ;
+  wire [25:0] \$22 ;
+  wire [26:0] \$23 ;
   wire \$24 ;
   wire \$25 ;
   wire \$26 ;
   wire \$27 ;
   wire \$28 ;
-  wire [30:0] \$29 ;
+  wire [27:0] \$29 ;
   wire \$3 ;
   wire \$30 ;
   wire \$31 ;
   wire \$32 ;
   wire \$33 ;
-  wire [28:0] \$34 ;
-  wire [28:0] \$35 ;
-  wire [29:0] \$36 ;
+  wire [25:0] \$34 ;
+  wire [25:0] \$35 ;
+  wire [26:0] \$36 ;
   wire \$37 ;
   wire \$38 ;
   wire \$39 ;
   wire \$4 ;
   wire \$40 ;
-  wire [30:0] \$41 ;
+  wire [27:0] \$41 ;
   wire \$42 ;
   wire \$43 ;
   wire \$44 ;
   wire \$45 ;
-  wire [5:0] \$46 ;
-  reg [26:0] \$47 ;
-  wire [5:0] \$48 ;
-  reg [26:0] \$49 ;
+  wire [4:0] \$46 ;
+  reg [23:0] \$47 ;
+  wire [4:0] \$48 ;
+  reg [23:0] \$49 ;
   wire \$5 ;
-  wire [26:0] \$50 ;
-  wire [26:0] \$51 ;
-  wire [27:0] \$52 ;
+  wire [23:0] \$50 ;
+  wire [23:0] \$51 ;
+  wire [24:0] \$52 ;
   wire \$53 ;
   wire \$54 ;
   wire \$55 ;
   wire \$56 ;
   wire \$57 ;
-  wire [28:0] \$58 ;
-  wire [5:0] \$59 ;
+  wire [25:0] \$58 ;
+  wire [4:0] \$59 ;
   wire \$6 ;
-  wire [5:0] \$60 ;
+  wire [4:0] \$60 ;
   wire \$61 ;
   wire \$62 ;
   wire \$63 ;
   wire \$64 ;
-  wire [28:0] \$65 ;
-  wire [28:0] \$66 ;
-  wire [29:0] \$67 ;
+  wire [25:0] \$65 ;
+  wire [25:0] \$66 ;
+  wire [26:0] \$67 ;
   wire \$68 ;
   wire \$69 ;
   wire \$7 ;
   wire \$70 ;
   wire \$71 ;
   wire \$72 ;
-  wire [30:0] \$73 ;
+  wire [27:0] \$73 ;
   wire \$74 ;
   wire \$75 ;
   wire \$76 ;
   wire \$77 ;
-  wire [28:0] \$78 ;
-  wire [28:0] \$79 ;
-  wire [31:0] \$8 ;
-  wire [29:0] \$80 ;
+  wire [25:0] \$78 ;
+  wire [25:0] \$79 ;
+  wire [23:0] \$8 ;
+  wire [26:0] \$80 ;
   wire \$81 ;
   wire \$82 ;
   wire \$83 ;
   wire \$84 ;
-  wire [30:0] \$85 ;
+  wire [27:0] \$85 ;
   wire \$86 ;
   wire \$87 ;
   wire \$88 ;
   wire \$89 ;
-  wire [31:0] \$9 ;
-  wire [5:0] \$90 ;
-  reg [26:0] \$91 ;
-  wire [5:0] \$92 ;
-  reg [26:0] \$93 ;
-  wire [26:0] \$94 ;
-  wire [26:0] \$95 ;
-  wire [27:0] \$96 ;
+  wire [25:0] \$9 ;
+  wire [4:0] \$90 ;
+  reg [23:0] \$91 ;
+  wire [4:0] \$92 ;
+  reg [23:0] \$93 ;
+  wire [23:0] \$94 ;
+  wire [23:0] \$95 ;
+  wire [24:0] \$96 ;
   wire \$97 ;
   wire \$98 ;
   wire \$99 ;
   wire signed [17:0] ang;
-  reg busy;
   reg fsm_state = 1'h0;
-  reg [4:0] it = 5'h00;
+  reg [3:0] it = 4'h0;
+  wire mode;
   reg \mode$11  = 1'h0;
-  reg signed [28:0] x = 29'h00000000;
-  wire signed [28:0] x0;
-  wire signed [28:0] x1;
-  wire signed [28:0] x_load;
-  wire signed [28:0] xsh0;
-  wire signed [28:0] xsh1;
-  reg signed [28:0] y = 29'h00000000;
-  wire signed [28:0] y0;
-  wire signed [28:0] y1;
-  wire signed [28:0] ysh0;
-  wire signed [28:0] ysh1;
-  reg signed [26:0] z = 27'h0000000;
-  wire signed [26:0] z0;
-  wire signed [26:0] z1;
-  assign \$1  = ! mode;
-  assign \$2  = $signed(x_in) < $signed(1'h0);
-  assign \$3  = $signed(theta_in) > $signed(15'h3244);
-  assign \$4  = $signed(theta_in) < $signed(15'h4dbc);
+  wire signed [15:0] theta_in;
+  reg signed [25:0] x = 26'h0000000;
+  wire signed [25:0] x0;
+  wire signed [25:0] x0_in;
+  wire signed [25:0] x1;
+  wire signed [16:0] x_in;
+  wire signed [25:0] x_load;
+  wire signed [25:0] xsh0;
+  wire signed [25:0] xsh1;
+  reg signed [25:0] y = 26'h0000000;
+  wire signed [25:0] y0;
+  wire signed [25:0] y1;
+  wire signed [16:0] y_in;
+  wire signed [25:0] ysh0;
+  wire signed [25:0] ysh1;
+  reg signed [23:0] z = 24'h000000;
+  wire signed [23:0] z0;
+  wire signed [23:0] z1;
+  assign \$1  = ! \port$8417$0 [0];
+  assign \$2  = $signed(\port$8417$0 [17:1]) < $signed(1'h0);
+  assign \$3  = $signed(\port$8417$0 [42:27]) > $signed(15'h3244);
+  assign \$4  = $signed(\port$8417$0 [42:27]) < $signed(15'h4dbc);
   assign \$5  = \$3  | \$4 ;
-  assign \$6  = mode ? \$5  : \$2 ;
-  assign \$7  = ! mode;
-  assign \$9  = mode ? { x0_in[28], x0_in[28], x0_in[28], x0_in } : \$8 ;
+  assign \$6  = \port$8417$0 [0] ? \$5  : \$2 ;
+  assign \$7  = ! \port$8417$0 [0];
+  assign \$9  = \port$8417$0 [0] ? \port$8417$0 [26:1] : { \$8 [23], \$8 [23], \$8  };
   assign \$10  = - $signed(\$9 );
-  assign \$11  = ! mode;
-  assign \$13  = mode ? { x0_in[28], x0_in[28], x0_in[28], x0_in } : \$12 ;
-  assign \$14  = \$6  ? \$10  : { \$13 [31], \$13  };
+  assign \$11  = ! \port$8417$0 [0];
+  assign \$13  = \port$8417$0 [0] ? \port$8417$0 [26:1] : { \$12 [23], \$12 [23], \$12  };
+  assign \$14  = \$6  ? \$10  : { \$13 [25], \$13  };
   assign \$15  = it + 1'h0;
   assign ysh0 = $signed(y) >>> \$15 ;
   assign \$16  = it + 1'h0;
@@ -45023,74 +45550,74 @@ module \rrt_axi.system.core3.ext.cordic (rst, angle, x_out, y_out, \soft , start
   assign \$57  = ~ \$56 ;
   assign \$58  = $signed(\$52 ) + $signed({ 1'h0, \$57  });
   assign \$59  = it + 1'h1;
-  assign ysh1 = $signed(\$41 [28:0]) >>> \$59 ;
+  assign ysh1 = $signed(\$41 [25:0]) >>> \$59 ;
   assign \$60  = it + 1'h1;
-  assign xsh1 = $signed(\$29 [28:0]) >>> \$60 ;
+  assign xsh1 = $signed(\$29 [25:0]) >>> \$60 ;
   assign \$61  = ! \mode$11 ;
-  assign \$62  = $signed(\$41 [28:0]) >= $signed(1'h0);
-  assign \$63  = $signed(\$58 [26:0]) < $signed(1'h0);
+  assign \$62  = $signed(\$41 [25:0]) >= $signed(1'h0);
+  assign \$63  = $signed(\$58 [23:0]) < $signed(1'h0);
   assign \$64  = \mode$11  ? \$63  : \$62 ;
   assign \$65  = ~ ysh1;
   assign \$66  = \$64  ? ysh1 : \$65 ;
-  assign \$67  = $signed(\$29 [28:0]) + $signed(\$66 );
+  assign \$67  = $signed(\$29 [25:0]) + $signed(\$66 );
   assign \$68  = ! \mode$11 ;
-  assign \$69  = $signed(\$41 [28:0]) >= $signed(1'h0);
-  assign \$70  = $signed(\$58 [26:0]) < $signed(1'h0);
+  assign \$69  = $signed(\$41 [25:0]) >= $signed(1'h0);
+  assign \$70  = $signed(\$58 [23:0]) < $signed(1'h0);
   assign \$71  = \mode$11  ? \$70  : \$69 ;
   assign \$72  = ~ \$71 ;
   assign \$73  = $signed(\$67 ) + $signed({ 1'h0, \$72  });
   assign \$74  = ! \mode$11 ;
-  assign \$75  = $signed(\$41 [28:0]) >= $signed(1'h0);
-  assign \$76  = $signed(\$58 [26:0]) < $signed(1'h0);
+  assign \$75  = $signed(\$41 [25:0]) >= $signed(1'h0);
+  assign \$76  = $signed(\$58 [23:0]) < $signed(1'h0);
   assign \$77  = \mode$11  ? \$76  : \$75 ;
   assign \$78  = ~ xsh1;
   assign \$79  = \$77  ? \$78  : xsh1;
-  assign \$80  = $signed(\$41 [28:0]) + $signed(\$79 );
+  assign \$80  = $signed(\$41 [25:0]) + $signed(\$79 );
   assign \$81  = ! \mode$11 ;
-  assign \$82  = $signed(\$41 [28:0]) >= $signed(1'h0);
-  assign \$83  = $signed(\$58 [26:0]) < $signed(1'h0);
+  assign \$82  = $signed(\$41 [25:0]) >= $signed(1'h0);
+  assign \$83  = $signed(\$58 [23:0]) < $signed(1'h0);
   assign \$84  = \mode$11  ? \$83  : \$82 ;
   assign \$85  = $signed(\$80 ) + $signed({ 1'h0, \$84  });
   assign \$86  = ! \mode$11 ;
-  assign \$87  = $signed(\$41 [28:0]) >= $signed(1'h0);
-  assign \$88  = $signed(\$58 [26:0]) < $signed(1'h0);
+  assign \$87  = $signed(\$41 [25:0]) >= $signed(1'h0);
+  assign \$88  = $signed(\$58 [23:0]) < $signed(1'h0);
   assign \$89  = \mode$11  ? \$88  : \$87 ;
   assign \$90  = it + 1'h1;
   assign \$92  = it + 1'h1;
   assign \$94  = ~ \$93 ;
   assign \$95  = \$89  ? \$91  : \$94 ;
-  assign \$96  = $signed(\$58 [26:0]) + $signed(\$95 );
+  assign \$96  = $signed(\$58 [23:0]) + $signed(\$95 );
   assign \$97  = ! \mode$11 ;
-  assign \$98  = $signed(\$41 [28:0]) >= $signed(1'h0);
-  assign \$99  = $signed(\$58 [26:0]) < $signed(1'h0);
+  assign \$98  = $signed(\$41 [25:0]) >= $signed(1'h0);
+  assign \$99  = $signed(\$58 [23:0]) < $signed(1'h0);
   assign \$100  = \mode$11  ? \$99  : \$98 ;
   assign \$101  = ~ \$100 ;
   assign \$102  = $signed(\$96 ) + $signed({ 1'h0, \$101  });
-  assign \$103  = $signed(z) + $signed(11'h200);
+  assign \$103  = $signed(z) + $signed(8'h40);
   assign \$105  = $signed(\$104 [17:0]) > $signed(16'h6488);
   assign \$106  = $signed(\$104 [17:0]) - $signed(17'h0c910);
   assign \$107  = $signed(\$104 [17:0]) < $signed(16'h9b78);
   assign \$108  = $signed(\$104 [17:0]) + $signed(17'h0c910);
   assign \$109  = \$107  ? \$108  : { \$104 [17], \$104 [17:0] };
   assign \$110  = \$105  ? \$106  : \$109 ;
-  assign \$111  = $signed(x) + $signed(11'h200);
-  assign \$113  = $signed(y) + $signed(11'h200);
+  assign \$111  = $signed(x) + $signed(8'h40);
+  assign \$113  = $signed(y) + $signed(8'h40);
   assign \$115  = ! fsm_state;
-  assign \$117  = ! mode;
-  assign \$118  = $signed(x_in) < $signed(1'h0);
-  assign \$119  = - $signed(y_in);
-  assign \$120  = \$118  ? \$119  : { y_in[16], y_in };
-  assign \$122  = $signed(x_in) < $signed(1'h0);
-  assign \$123  = $signed(y_in) >= $signed(1'h0);
-  assign \$125  = \$123  ? 28'h1921fb5 : 28'he6de04b;
-  assign \$126  = \$122  ? \$125  : 28'h0000000;
-  assign \$128  = $signed(theta_in) > $signed(15'h3244);
-  assign \$130  = $signed(theta_in) < $signed(15'h4dbc);
-  assign \$131  = \$130  ? 27'h1921fb5 : 27'h0000000;
-  assign \$132  = \$128  ? 28'he6de04b : { \$131 [26], \$131  };
+  assign \$117  = ! \port$8417$0 [0];
+  assign \$118  = $signed(\port$8417$0 [17:1]) < $signed(1'h0);
+  assign \$119  = - $signed(\port$8417$0 [43:27]);
+  assign \$120  = \$118  ? \$119  : { \port$8417$0 [43], \port$8417$0 [43:27] };
+  assign \$122  = $signed(\port$8417$0 [17:1]) < $signed(1'h0);
+  assign \$123  = $signed(\port$8417$0 [43:27]) >= $signed(1'h0);
+  assign \$125  = \$123  ? 25'h03243f7 : 25'h1cdbc09;
+  assign \$126  = \$122  ? \$125  : 25'h0000000;
+  assign \$128  = $signed(\port$8417$0 [42:27]) > $signed(15'h3244);
+  assign \$130  = $signed(\port$8417$0 [42:27]) < $signed(15'h4dbc);
+  assign \$131  = \$130  ? 24'h3243f7 : 24'h000000;
+  assign \$132  = \$128  ? 25'h1cdbc09 : { \$131 [23], \$131  };
   assign \$133  = $signed(\$127 ) + $signed(\$132 );
   assign \$134  = it + 2'h2;
-  assign \$135  = it == 4'he;
+  assign \$135  = it == 4'ha;
   always @(posedge clk)
     \mode$11  <= \$136 ;
   always @(posedge clk)
@@ -45106,159 +45633,127 @@ module \rrt_axi.system.core3.ext.cordic (rst, angle, x_out, y_out, \soft , start
   always @(posedge clk)
     fsm_state <= \$142 ;
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
-    \$47  = 27'h0000000;
+    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    \$47  = 24'h000000;
     casez (\$46 )
-      6'h00:
-          \$47  = 27'h06487ed;
-      6'h01:
-          \$47  = 27'h03b58ce;
-      6'h02:
-          \$47  = 27'h01f5b76;
-      6'h03:
-          \$47  = 27'h00feadd;
-      6'h04:
-          \$47  = 27'h007fd57;
-      6'h05:
-          \$47  = 27'h003ffab;
-      6'h06:
-          \$47  = 27'h001fff5;
-      6'h07:
-          \$47  = 27'h000ffff;
-      6'h08:
-          \$47  = 27'h0008000;
-      6'h09:
-          \$47  = 27'h0004000;
-      6'h0a:
-          \$47  = 27'h0002000;
-      6'h0b:
-          \$47  = 27'h0001000;
-      6'h0c:
-          \$47  = 27'h0000800;
-      6'h0d:
-          \$47  = 27'h0000400;
-      6'h0e:
-          \$47  = 27'h0000200;
-      6'h0f:
-          \$47  = 27'h0000100;
+      5'h00:
+          \$47  = 24'h0c90fe;
+      5'h01:
+          \$47  = 24'h076b1a;
+      5'h02:
+          \$47  = 24'h03eb6f;
+      5'h03:
+          \$47  = 24'h01fd5c;
+      5'h04:
+          \$47  = 24'h00ffab;
+      5'h05:
+          \$47  = 24'h007ff5;
+      5'h06:
+          \$47  = 24'h003fff;
+      5'h07:
+          \$47  = 24'h002000;
+      5'h08:
+          \$47  = 24'h001000;
+      5'h09:
+          \$47  = 24'h000800;
+      5'h0a:
+          \$47  = 24'h000400;
+      5'h0b:
+          \$47  = 24'h000200;
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
-    \$49  = 27'h0000000;
+    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    \$49  = 24'h000000;
     casez (\$48 )
-      6'h00:
-          \$49  = 27'h06487ed;
-      6'h01:
-          \$49  = 27'h03b58ce;
-      6'h02:
-          \$49  = 27'h01f5b76;
-      6'h03:
-          \$49  = 27'h00feadd;
-      6'h04:
-          \$49  = 27'h007fd57;
-      6'h05:
-          \$49  = 27'h003ffab;
-      6'h06:
-          \$49  = 27'h001fff5;
-      6'h07:
-          \$49  = 27'h000ffff;
-      6'h08:
-          \$49  = 27'h0008000;
-      6'h09:
-          \$49  = 27'h0004000;
-      6'h0a:
-          \$49  = 27'h0002000;
-      6'h0b:
-          \$49  = 27'h0001000;
-      6'h0c:
-          \$49  = 27'h0000800;
-      6'h0d:
-          \$49  = 27'h0000400;
-      6'h0e:
-          \$49  = 27'h0000200;
-      6'h0f:
-          \$49  = 27'h0000100;
+      5'h00:
+          \$49  = 24'h0c90fe;
+      5'h01:
+          \$49  = 24'h076b1a;
+      5'h02:
+          \$49  = 24'h03eb6f;
+      5'h03:
+          \$49  = 24'h01fd5c;
+      5'h04:
+          \$49  = 24'h00ffab;
+      5'h05:
+          \$49  = 24'h007ff5;
+      5'h06:
+          \$49  = 24'h003fff;
+      5'h07:
+          \$49  = 24'h002000;
+      5'h08:
+          \$49  = 24'h001000;
+      5'h09:
+          \$49  = 24'h000800;
+      5'h0a:
+          \$49  = 24'h000400;
+      5'h0b:
+          \$49  = 24'h000200;
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
-    \$91  = 27'h0000000;
+    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    \$91  = 24'h000000;
     casez (\$90 )
-      6'h00:
-          \$91  = 27'h06487ed;
-      6'h01:
-          \$91  = 27'h03b58ce;
-      6'h02:
-          \$91  = 27'h01f5b76;
-      6'h03:
-          \$91  = 27'h00feadd;
-      6'h04:
-          \$91  = 27'h007fd57;
-      6'h05:
-          \$91  = 27'h003ffab;
-      6'h06:
-          \$91  = 27'h001fff5;
-      6'h07:
-          \$91  = 27'h000ffff;
-      6'h08:
-          \$91  = 27'h0008000;
-      6'h09:
-          \$91  = 27'h0004000;
-      6'h0a:
-          \$91  = 27'h0002000;
-      6'h0b:
-          \$91  = 27'h0001000;
-      6'h0c:
-          \$91  = 27'h0000800;
-      6'h0d:
-          \$91  = 27'h0000400;
-      6'h0e:
-          \$91  = 27'h0000200;
-      6'h0f:
-          \$91  = 27'h0000100;
+      5'h00:
+          \$91  = 24'h0c90fe;
+      5'h01:
+          \$91  = 24'h076b1a;
+      5'h02:
+          \$91  = 24'h03eb6f;
+      5'h03:
+          \$91  = 24'h01fd5c;
+      5'h04:
+          \$91  = 24'h00ffab;
+      5'h05:
+          \$91  = 24'h007ff5;
+      5'h06:
+          \$91  = 24'h003fff;
+      5'h07:
+          \$91  = 24'h002000;
+      5'h08:
+          \$91  = 24'h001000;
+      5'h09:
+          \$91  = 24'h000800;
+      5'h0a:
+          \$91  = 24'h000400;
+      5'h0b:
+          \$91  = 24'h000200;
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
-    \$93  = 27'h0000000;
+    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    \$93  = 24'h000000;
     casez (\$92 )
-      6'h00:
-          \$93  = 27'h06487ed;
-      6'h01:
-          \$93  = 27'h03b58ce;
-      6'h02:
-          \$93  = 27'h01f5b76;
-      6'h03:
-          \$93  = 27'h00feadd;
-      6'h04:
-          \$93  = 27'h007fd57;
-      6'h05:
-          \$93  = 27'h003ffab;
-      6'h06:
-          \$93  = 27'h001fff5;
-      6'h07:
-          \$93  = 27'h000ffff;
-      6'h08:
-          \$93  = 27'h0008000;
-      6'h09:
-          \$93  = 27'h0004000;
-      6'h0a:
-          \$93  = 27'h0002000;
-      6'h0b:
-          \$93  = 27'h0001000;
-      6'h0c:
-          \$93  = 27'h0000800;
-      6'h0d:
-          \$93  = 27'h0000400;
-      6'h0e:
-          \$93  = 27'h0000200;
-      6'h0f:
-          \$93  = 27'h0000100;
+      5'h00:
+          \$93  = 24'h0c90fe;
+      5'h01:
+          \$93  = 24'h076b1a;
+      5'h02:
+          \$93  = 24'h03eb6f;
+      5'h03:
+          \$93  = 24'h01fd5c;
+      5'h04:
+          \$93  = 24'h00ffab;
+      5'h05:
+          \$93  = 24'h007ff5;
+      5'h06:
+          \$93  = 24'h003fff;
+      5'h07:
+          \$93  = 24'h002000;
+      5'h08:
+          \$93  = 24'h001000;
+      5'h09:
+          \$93  = 24'h000800;
+      5'h0a:
+          \$93  = 24'h000400;
+      5'h0b:
+          \$93  = 24'h000200;
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
     busy = 1'h0;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -45269,12 +45764,12 @@ module \rrt_axi.system.core3.ext.cordic (rst, angle, x_out, y_out, \soft , start
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
     \$136  = \mode$11 ;
     casez (fsm_state)
       1'h0:
           if (start) begin
-            \$136  = mode;
+            \$136  = \port$8417$0 [0];
           end
     endcase
     if (\soft ) begin
@@ -45285,26 +45780,26 @@ module \rrt_axi.system.core3.ext.cordic (rst, angle, x_out, y_out, \soft , start
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
     \$137  = it;
     (* full_case = 1 *)
     casez (fsm_state)
       1'h0:
           if (start) begin
-            \$137  = 5'h00;
+            \$137  = 4'h0;
           end
       1'h1:
-          \$137  = \$134 [4:0];
+          \$137  = \$134 [3:0];
     endcase
     if (\soft ) begin
-      \$137  = 5'h00;
+      \$137  = 4'h0;
     end
     if (rst) begin
-      \$137  = 5'h00;
+      \$137  = 4'h0;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
     \$138  = done;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -45325,26 +45820,26 @@ module \rrt_axi.system.core3.ext.cordic (rst, angle, x_out, y_out, \soft , start
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
     \$139  = x;
     (* full_case = 1 *)
     casez (fsm_state)
       1'h0:
           if (start) begin
-            \$139  = \$14 [28:0];
+            \$139  = \$14 [25:0];
           end
       1'h1:
-          \$139  = \$73 [28:0];
+          \$139  = \$73 [25:0];
     endcase
     if (\soft ) begin
-      \$139  = 29'h00000000;
+      \$139  = 26'h0000000;
     end
     if (rst) begin
-      \$139  = 29'h00000000;
+      \$139  = 26'h0000000;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
     \$140  = y;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -45352,23 +45847,23 @@ module \rrt_axi.system.core3.ext.cordic (rst, angle, x_out, y_out, \soft , start
           if (start) begin
             (* full_case = 1 *)
             if (\$117 ) begin
-              \$140  = \$121 [28:0];
+              \$140  = { \$121 [24], \$121  };
             end else begin
-              \$140  = 29'h00000000;
+              \$140  = 26'h0000000;
             end
           end
       1'h1:
-          \$140  = \$85 [28:0];
+          \$140  = \$85 [25:0];
     endcase
     if (\soft ) begin
-      \$140  = 29'h00000000;
+      \$140  = 26'h0000000;
     end
     if (rst) begin
-      \$140  = 29'h00000000;
+      \$140  = 26'h0000000;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
     \$141  = z;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -45376,23 +45871,23 @@ module \rrt_axi.system.core3.ext.cordic (rst, angle, x_out, y_out, \soft , start
           if (start) begin
             (* full_case = 1 *)
             if (\$117 ) begin
-              \$141  = \$126 [26:0];
+              \$141  = \$126 [23:0];
             end else begin
-              \$141  = \$133 [26:0];
+              \$141  = \$133 [23:0];
             end
           end
       1'h1:
-          \$141  = \$102 [26:0];
+          \$141  = \$102 [23:0];
     endcase
     if (\soft ) begin
-      \$141  = 27'h0000000;
+      \$141  = 24'h000000;
     end
     if (rst) begin
-      \$141  = 27'h0000000;
+      \$141  = 24'h000000;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
     \$142  = fsm_state;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -45412,32 +45907,37 @@ module \rrt_axi.system.core3.ext.cordic (rst, angle, x_out, y_out, \soft , start
       \$142  = 1'h0;
     end
   end
-  assign x_load = \$14 [28:0];
-  assign x0 = \$29 [28:0];
-  assign y0 = \$41 [28:0];
-  assign z0 = \$58 [26:0];
-  assign x1 = \$73 [28:0];
-  assign y1 = \$85 [28:0];
-  assign z1 = \$102 [26:0];
+  assign x_load = \$14 [25:0];
+  assign mode = \port$8417$0 [0];
+  assign theta_in = \port$8417$0 [42:27];
+  assign x_in = \port$8417$0 [17:1];
+  assign x0_in = \port$8417$0 [26:1];
+  assign x0 = \$29 [25:0];
+  assign y0 = \$41 [25:0];
+  assign z0 = \$58 [23:0];
+  assign x1 = \$73 [25:0];
+  assign y1 = \$85 [25:0];
+  assign z1 = \$102 [23:0];
   assign ang = \$104 [17:0];
+  assign y_in = \port$8417$0 [43:27];
   assign angle = \$110 [15:0];
   assign x_out = \$112 [19:0];
   assign y_out = \$114 [19:0];
-  assign \$8  = { x_in[16], x_in[16], x_in[16], x_in[16], x_in[16], x_in, 10'h000 };
-  assign \$12  = { x_in[16], x_in[16], x_in[16], x_in[16], x_in[16], x_in, 10'h000 };
-  assign \$104  = { \$103 [27], \$103 [27], \$103 [27], \$103 [27], \$103 [27], \$103 [27], \$103 [27], \$103 [27], \$103 [27], \$103 [27], \$103 [27:10] };
-  assign \$112  = { \$111 [29], \$111 [29], \$111 [29], \$111 [29], \$111 [29], \$111 [29], \$111 [29], \$111 [29], \$111 [29], \$111 [29], \$111 [29:10] };
-  assign \$114  = { \$113 [29], \$113 [29], \$113 [29], \$113 [29], \$113 [29], \$113 [29], \$113 [29], \$113 [29], \$113 [29], \$113 [29], \$113 [29:10] };
+  assign \$8  = { \port$8417$0 [17:1], 7'h00 };
+  assign \$12  = { \port$8417$0 [17:1], 7'h00 };
+  assign \$104  = { \$103 [24], \$103 [24], \$103 [24], \$103 [24], \$103 [24], \$103 [24], \$103 [24], \$103 [24:7] };
+  assign \$112  = { \$111 [26], \$111 [26], \$111 [26], \$111 [26], \$111 [26], \$111 [26], \$111 [26], \$111 [26:7] };
+  assign \$114  = { \$113 [26], \$113 [26], \$113 [26], \$113 [26], \$113 [26], \$113 [26], \$113 [26], \$113 [26:7] };
   assign \$116  = fsm_state;
-  assign \$121  = { \$120 [17], \$120 [17], \$120 [17], \$120 [17], \$120 [17], \$120 , 10'h000 };
-  assign \$124  = 28'he6de04b;
-  assign \$127  = { theta_in[15], theta_in[15], theta_in[15], theta_in[15], theta_in[15], theta_in, 10'h000 };
-  assign \$129  = 28'he6de04b;
+  assign \$121  = { \$120 , 7'h00 };
+  assign \$124  = 25'h1cdbc09;
+  assign \$127  = { \port$8417$0 [42:27], 7'h00 };
+  assign \$129  = 25'h1cdbc09;
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core3.ext.pre (rst, \soft , \a$11 , start, a, \port$8439$0 , done, clk);
-  reg \$auto$verilog_backend.cc:2542:dump_module$34  = 0;
+module \rrt_axi.system.core3.ext.pre (rst, \soft , \a$11 , start, a, \port$8470$0 , done, clk);
+  reg \$auto$verilog_backend.cc:2542:dump_module$38  = 0;
   input rst;
   wire rst;
   input \soft ;
@@ -45448,8 +45948,8 @@ module \rrt_axi.system.core3.ext.pre (rst, \soft , \a$11 , start, a, \port$8439$
   wire start;
   output [13:0] a;
   reg [13:0] a = 14'h0000;
-  output [16:0] \port$8439$0 ;
-  wire [16:0] \port$8439$0 ;
+  output [16:0] \port$8470$0 ;
+  wire [16:0] \port$8470$0 ;
   output done;
   reg done = 1'h0;
   input clk;
@@ -45503,7 +46003,7 @@ module \rrt_axi.system.core3.ext.pre (rst, \soft , \a$11 , start, a, \port$8439$
   always @(posedge clk)
     fsm_state <= \$18 ;
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$38 ) begin end
     busy = 1'h0;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -45514,7 +46014,7 @@ module \rrt_axi.system.core3.ext.pre (rst, \soft , \a$11 , start, a, \port$8439$
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$38 ) begin end
     \$12  = a;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -45533,7 +46033,7 @@ module \rrt_axi.system.core3.ext.pre (rst, \soft , \a$11 , start, a, \port$8439$
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$38 ) begin end
     \$13  = b1;
     casez (fsm_state)
       1'h0:
@@ -45549,7 +46049,7 @@ module \rrt_axi.system.core3.ext.pre (rst, \soft , \a$11 , start, a, \port$8439$
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$38 ) begin end
     \$14  = b3;
     casez (fsm_state)
       1'h0:
@@ -45565,7 +46065,7 @@ module \rrt_axi.system.core3.ext.pre (rst, \soft , \a$11 , start, a, \port$8439$
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$38 ) begin end
     \$15  = acc;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -45584,7 +46084,7 @@ module \rrt_axi.system.core3.ext.pre (rst, \soft , \a$11 , start, a, \port$8439$
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$38 ) begin end
     \$16  = count;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -45603,7 +46103,7 @@ module \rrt_axi.system.core3.ext.pre (rst, \soft , \a$11 , start, a, \port$8439$
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$38 ) begin end
     \$17  = done;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -45624,7 +46124,7 @@ module \rrt_axi.system.core3.ext.pre (rst, \soft , \a$11 , start, a, \port$8439$
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$38 ) begin end
     \$18  = fsm_state;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -45646,7 +46146,7 @@ module \rrt_axi.system.core3.ext.pre (rst, \soft , \a$11 , start, a, \port$8439$
   end
   assign p = { acc[16:0], a };
   assign b = 17'h136ea;
-  assign \port$8439$0  = acc[16:0];
+  assign \port$8470$0  = acc[16:0];
   assign \$1  = { b1, 1'h0 };
   assign \$6  = fsm_state;
   assign \$7  = 18'h26dd4;
@@ -45655,16 +46155,16 @@ module \rrt_axi.system.core3.ext.pre (rst, \soft , \a$11 , start, a, \port$8439$
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core3.sampler (rst, \soft , seed, \port$6818$112 , sample__ready, load, sample__payload, sample__valid, clk);
-  reg \$auto$verilog_backend.cc:2542:dump_module$35  = 0;
+module \rrt_axi.system.core3.sampler (rst, \soft , seed, \port$6837$112 , sample__ready, load, sample__payload, sample__valid, clk);
+  reg \$auto$verilog_backend.cc:2542:dump_module$39  = 0;
   input rst;
   wire rst;
   input \soft ;
   wire \soft ;
   input [31:0] seed;
   wire [31:0] seed;
-  input [207:0] \port$6818$112 ;
-  wire [207:0] \port$6818$112 ;
+  input [207:0] \port$6837$112 ;
+  wire [207:0] \port$6837$112 ;
   input sample__ready;
   wire sample__ready;
   input load;
@@ -45775,9 +46275,9 @@ module \rrt_axi.system.core3.sampler (rst, \soft , seed, \port$6818$112 , sample
   assign \$32  = lfsr_step14[0] ? 32'd2149580803 : 32'd0;
   assign lfsr_step15 = \$31  ^ \$32 ;
   assign \$33  = hi - lo;
-  assign use_goal = u < \port$6818$112 [207:192];
-  assign \$34  = use_goal ? \port$6818$112 [142:128] : coord0;
-  assign \$35  = use_goal ? \port$6818$112 [174:160] : coord1;
+  assign use_goal = u < \port$6837$112 [207:192];
+  assign \$34  = use_goal ? \port$6837$112 [142:128] : coord0;
+  assign \$35  = use_goal ? \port$6837$112 [174:160] : coord1;
   assign \$36  = ! fsm_state;
   assign \$37  = fsm_state == 1'h1;
   assign \$38  = fsm_state == 2'h2;
@@ -45832,50 +46332,50 @@ module \rrt_axi.system.core3.sampler (rst, \soft , seed, \port$6818$112 , sample
     .a(\$53 ),
     .clk(clk),
     .done(done),
-    .\port$5475$0 (lfsr_step0[0]),
-    .\port$5478$0 (lfsr_step1[0]),
-    .\port$5481$0 (lfsr_step2[0]),
-    .\port$5484$0 (lfsr_step3[0]),
-    .\port$5487$0 (lfsr_step4[0]),
-    .\port$5490$0 (lfsr_step5[0]),
-    .\port$5493$0 (lfsr_step6[0]),
-    .\port$5496$0 (lfsr_step7[0]),
-    .\port$5499$0 (lfsr_step8[0]),
-    .\port$5502$0 (lfsr_step9[0]),
-    .\port$5505$0 (lfsr_step10[0]),
-    .\port$5508$0 (lfsr_step11[0]),
-    .\port$5511$0 (lfsr_step12[0]),
-    .\port$5514$0 (lfsr_step13[0]),
-    .\port$5517$0 (lfsr_step14[0]),
-    .\port$5524$0 (\$33 ),
-    .\port$8169$0 (state[0]),
-    .\port$8190$0 (\$54 ),
+    .\port$5486$0 (lfsr_step0[0]),
+    .\port$5489$0 (lfsr_step1[0]),
+    .\port$5492$0 (lfsr_step2[0]),
+    .\port$5495$0 (lfsr_step3[0]),
+    .\port$5498$0 (lfsr_step4[0]),
+    .\port$5501$0 (lfsr_step5[0]),
+    .\port$5504$0 (lfsr_step6[0]),
+    .\port$5507$0 (lfsr_step7[0]),
+    .\port$5510$0 (lfsr_step8[0]),
+    .\port$5513$0 (lfsr_step9[0]),
+    .\port$5516$0 (lfsr_step10[0]),
+    .\port$5519$0 (lfsr_step11[0]),
+    .\port$5522$0 (lfsr_step12[0]),
+    .\port$5525$0 (lfsr_step13[0]),
+    .\port$5528$0 (lfsr_step14[0]),
+    .\port$5535$0 (\$33 ),
+    .\port$8197$0 (state[0]),
+    .\port$8218$0 (\$54 ),
     .rst(rst),
     .\soft (\soft ),
     .start(start)
   );
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$35 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$39 ) begin end
     (* full_case = 1 *)
     casez (axis)
       1'h0:
-          lo = \port$6818$112 [14:0];
+          lo = \port$6837$112 [14:0];
       1'h1:
-          lo = \port$6818$112 [46:32];
+          lo = \port$6837$112 [46:32];
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$35 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$39 ) begin end
     (* full_case = 1 *)
     casez (axis)
       1'h0:
-          hi = \port$6818$112 [79:64];
+          hi = \port$6837$112 [79:64];
       1'h1:
-          hi = \port$6818$112 [111:96];
+          hi = \port$6837$112 [111:96];
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$35 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$39 ) begin end
     start = 1'h0;
     casez (fsm_state)
       3'h0:
@@ -45891,7 +46391,7 @@ module \rrt_axi.system.core3.sampler (rst, \soft , seed, \port$6818$112 , sample
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$35 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$39 ) begin end
     sample__valid = 1'h0;
     casez (fsm_state)
       3'h0:
@@ -45911,7 +46411,7 @@ module \rrt_axi.system.core3.sampler (rst, \soft , seed, \port$6818$112 , sample
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$35 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$39 ) begin end
     \$47  = state;
     casez (fsm_state)
       3'h0:
@@ -45949,7 +46449,7 @@ module \rrt_axi.system.core3.sampler (rst, \soft , seed, \port$6818$112 , sample
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$35 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$39 ) begin end
     \$48  = fsm_state;
     casez (fsm_state)
       3'h0:
@@ -45999,7 +46499,7 @@ module \rrt_axi.system.core3.sampler (rst, \soft , seed, \port$6818$112 , sample
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$35 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$39 ) begin end
     \$49  = u;
     casez (fsm_state)
       3'h0:
@@ -46019,7 +46519,7 @@ module \rrt_axi.system.core3.sampler (rst, \soft , seed, \port$6818$112 , sample
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$35 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$39 ) begin end
     \$50  = axis;
     casez (fsm_state)
       3'h0:
@@ -46050,7 +46550,7 @@ module \rrt_axi.system.core3.sampler (rst, \soft , seed, \port$6818$112 , sample
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$35 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$39 ) begin end
     \$51  = coord0;
     casez (fsm_state)
       3'h0:
@@ -46076,7 +46576,7 @@ module \rrt_axi.system.core3.sampler (rst, \soft , seed, \port$6818$112 , sample
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$35 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$39 ) begin end
     \$52  = coord1;
     casez (fsm_state)
       3'h0:
@@ -46104,22 +46604,22 @@ module \rrt_axi.system.core3.sampler (rst, \soft , seed, \port$6818$112 , sample
       \$52  = 15'h0000;
     end
   end
-  assign \lo$19  = \port$6818$112 [63:0];
-  assign \hi$21  = \port$6818$112 [127:64];
+  assign \lo$19  = \port$6837$112 [63:0];
+  assign \hi$21  = \port$6837$112 [127:64];
   assign span = { \$33 [16], \$33  };
   assign a = { lfsr_step14[0], lfsr_step13[0], lfsr_step12[0], lfsr_step11[0], lfsr_step10[0], lfsr_step9[0], lfsr_step8[0], lfsr_step7[0], lfsr_step6[0], lfsr_step5[0], lfsr_step4[0], lfsr_step3[0], lfsr_step2[0], lfsr_step1[0], lfsr_step0[0], state[0] };
   assign b = { \$33 [16], \$33  };
-  assign goal_bias = \port$6818$112 [207:192];
-  assign goal = \port$6818$112 [191:128];
+  assign goal_bias = \port$6837$112 [207:192];
+  assign goal = \port$6837$112 [191:128];
   assign p = { \$54 , \$53  };
-  assign \lo$19[0]  = \port$6818$112 [31:0];
-  assign \lo$19[1]  = \port$6818$112 [63:32];
-  assign \hi$21[0]  = \port$6818$112 [95:64];
-  assign \hi$21[1]  = \port$6818$112 [127:96];
+  assign \lo$19[0]  = \port$6837$112 [31:0];
+  assign \lo$19[1]  = \port$6837$112 [63:32];
+  assign \hi$21[0]  = \port$6837$112 [95:64];
+  assign \hi$21[1]  = \port$6837$112 [127:96];
   assign \sample__payload[0]  = sample__payload[31:0];
   assign \sample__payload[1]  = sample__payload[63:32];
-  assign \goal[0]  = \port$6818$112 [159:128];
-  assign \goal[1]  = \port$6818$112 [191:160];
+  assign \goal[0]  = \port$6837$112 [159:128];
+  assign \goal[1]  = \port$6837$112 [191:160];
   assign sample__payload[63:32] = { 17'h00000, \$35  };
   assign sample__payload[31:0] = { 17'h00000, \$34  };
   assign \$1  = { 1'h0, state[31:1] };
@@ -46144,53 +46644,53 @@ module \rrt_axi.system.core3.sampler (rst, \soft , seed, \port$6818$112 , sample
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core3.sampler.mul (rst, \port$5475$0 , \port$5478$0 , \port$5481$0 , \port$5484$0 , \port$5487$0 , \port$5490$0 , \port$5493$0 , \port$5496$0 , \port$5499$0 , \port$5502$0 , \port$5505$0 , \port$5508$0 , \port$5511$0 , \port$5514$0 , \port$5517$0 , \port$5524$0 , \soft , start, \port$8169$0 , a
-, \port$8190$0 , done, clk);
-  reg \$auto$verilog_backend.cc:2542:dump_module$36  = 0;
+module \rrt_axi.system.core3.sampler.mul (rst, \port$5486$0 , \port$5489$0 , \port$5492$0 , \port$5495$0 , \port$5498$0 , \port$5501$0 , \port$5504$0 , \port$5507$0 , \port$5510$0 , \port$5513$0 , \port$5516$0 , \port$5519$0 , \port$5522$0 , \port$5525$0 , \port$5528$0 , \port$5535$0 , \soft , start, \port$8197$0 , a
+, \port$8218$0 , done, clk);
+  reg \$auto$verilog_backend.cc:2542:dump_module$40  = 0;
   input rst;
   wire rst;
-  input \port$5475$0 ;
-  wire \port$5475$0 ;
-  input \port$5478$0 ;
-  wire \port$5478$0 ;
-  input \port$5481$0 ;
-  wire \port$5481$0 ;
-  input \port$5484$0 ;
-  wire \port$5484$0 ;
-  input \port$5487$0 ;
-  wire \port$5487$0 ;
-  input \port$5490$0 ;
-  wire \port$5490$0 ;
-  input \port$5493$0 ;
-  wire \port$5493$0 ;
-  input \port$5496$0 ;
-  wire \port$5496$0 ;
-  input \port$5499$0 ;
-  wire \port$5499$0 ;
-  input \port$5502$0 ;
-  wire \port$5502$0 ;
-  input \port$5505$0 ;
-  wire \port$5505$0 ;
-  input \port$5508$0 ;
-  wire \port$5508$0 ;
-  input \port$5511$0 ;
-  wire \port$5511$0 ;
-  input \port$5514$0 ;
-  wire \port$5514$0 ;
-  input \port$5517$0 ;
-  wire \port$5517$0 ;
-  input [16:0] \port$5524$0 ;
-  wire [16:0] \port$5524$0 ;
+  input \port$5486$0 ;
+  wire \port$5486$0 ;
+  input \port$5489$0 ;
+  wire \port$5489$0 ;
+  input \port$5492$0 ;
+  wire \port$5492$0 ;
+  input \port$5495$0 ;
+  wire \port$5495$0 ;
+  input \port$5498$0 ;
+  wire \port$5498$0 ;
+  input \port$5501$0 ;
+  wire \port$5501$0 ;
+  input \port$5504$0 ;
+  wire \port$5504$0 ;
+  input \port$5507$0 ;
+  wire \port$5507$0 ;
+  input \port$5510$0 ;
+  wire \port$5510$0 ;
+  input \port$5513$0 ;
+  wire \port$5513$0 ;
+  input \port$5516$0 ;
+  wire \port$5516$0 ;
+  input \port$5519$0 ;
+  wire \port$5519$0 ;
+  input \port$5522$0 ;
+  wire \port$5522$0 ;
+  input \port$5525$0 ;
+  wire \port$5525$0 ;
+  input \port$5528$0 ;
+  wire \port$5528$0 ;
+  input [16:0] \port$5535$0 ;
+  wire [16:0] \port$5535$0 ;
   input \soft ;
   wire \soft ;
   input start;
   wire start;
-  input \port$8169$0 ;
-  wire \port$8169$0 ;
+  input \port$8197$0 ;
+  wire \port$8197$0 ;
   output [15:0] a;
   reg [15:0] a = 16'h0000;
-  output [17:0] \port$8190$0 ;
-  wire [17:0] \port$8190$0 ;
+  output [17:0] \port$8218$0 ;
+  wire [17:0] \port$8218$0 ;
   output done;
   reg done = 1'h0;
   input clk;
@@ -46228,7 +46728,7 @@ module \rrt_axi.system.core3.sampler.mul (rst, \port$5475$0 , \port$5478$0 , \po
   assign \$4  = a[1] ? \$2  : { 2'h0, \$3  };
   assign total = acc + \$4 ;
   assign \$5  = ! fsm_state;
-  assign \$8  = { \port$5524$0 [16], \port$5524$0  } + \$7 ;
+  assign \$8  = { \port$5535$0 [16], \port$5535$0  } + \$7 ;
   assign \$10  = count + 1'h1;
   assign \$11  = count == 3'h7;
   always @(posedge clk)
@@ -46246,7 +46746,7 @@ module \rrt_axi.system.core3.sampler.mul (rst, \port$5475$0 , \port$5478$0 , \po
   always @(posedge clk)
     fsm_state <= \$18 ;
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$36 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$40 ) begin end
     busy = 1'h0;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -46257,13 +46757,13 @@ module \rrt_axi.system.core3.sampler.mul (rst, \port$5475$0 , \port$5478$0 , \po
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$36 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$40 ) begin end
     \$12  = a;
     (* full_case = 1 *)
     casez (fsm_state)
       1'h0:
           if (start) begin
-            \$12  = { \port$5517$0 , \port$5514$0 , \port$5511$0 , \port$5508$0 , \port$5505$0 , \port$5502$0 , \port$5499$0 , \port$5496$0 , \port$5493$0 , \port$5490$0 , \port$5487$0 , \port$5484$0 , \port$5481$0 , \port$5478$0 , \port$5475$0 , \port$8169$0  };
+            \$12  = { \port$5528$0 , \port$5525$0 , \port$5522$0 , \port$5519$0 , \port$5516$0 , \port$5513$0 , \port$5510$0 , \port$5507$0 , \port$5504$0 , \port$5501$0 , \port$5498$0 , \port$5495$0 , \port$5492$0 , \port$5489$0 , \port$5486$0 , \port$8197$0  };
           end
       1'h1:
           \$12  = { total[1:0], a[15:2] };
@@ -46276,12 +46776,12 @@ module \rrt_axi.system.core3.sampler.mul (rst, \port$5475$0 , \port$5478$0 , \po
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$36 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$40 ) begin end
     \$13  = b1;
     casez (fsm_state)
       1'h0:
           if (start) begin
-            \$13  = { \port$5524$0 [16], \port$5524$0  };
+            \$13  = { \port$5535$0 [16], \port$5535$0  };
           end
     endcase
     if (\soft ) begin
@@ -46292,7 +46792,7 @@ module \rrt_axi.system.core3.sampler.mul (rst, \port$5475$0 , \port$5478$0 , \po
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$36 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$40 ) begin end
     \$14  = b3;
     casez (fsm_state)
       1'h0:
@@ -46308,7 +46808,7 @@ module \rrt_axi.system.core3.sampler.mul (rst, \port$5475$0 , \port$5478$0 , \po
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$36 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$40 ) begin end
     \$15  = acc;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -46327,7 +46827,7 @@ module \rrt_axi.system.core3.sampler.mul (rst, \port$5475$0 , \port$5478$0 , \po
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$36 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$40 ) begin end
     \$16  = count;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -46346,7 +46846,7 @@ module \rrt_axi.system.core3.sampler.mul (rst, \port$5475$0 , \port$5478$0 , \po
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$36 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$40 ) begin end
     \$17  = done;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -46367,7 +46867,7 @@ module \rrt_axi.system.core3.sampler.mul (rst, \port$5475$0 , \port$5478$0 , \po
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$36 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$40 ) begin end
     \$18  = fsm_state;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -46388,18 +46888,18 @@ module \rrt_axi.system.core3.sampler.mul (rst, \port$5475$0 , \port$5478$0 , \po
     end
   end
   assign p = { acc[17:0], a };
-  assign \a$11  = { \port$5517$0 , \port$5514$0 , \port$5511$0 , \port$5508$0 , \port$5505$0 , \port$5502$0 , \port$5499$0 , \port$5496$0 , \port$5493$0 , \port$5490$0 , \port$5487$0 , \port$5484$0 , \port$5481$0 , \port$5478$0 , \port$5475$0 , \port$8169$0  };
-  assign b = { \port$5524$0 [16], \port$5524$0  };
-  assign \port$8190$0  = acc[17:0];
+  assign \a$11  = { \port$5528$0 , \port$5525$0 , \port$5522$0 , \port$5519$0 , \port$5516$0 , \port$5513$0 , \port$5510$0 , \port$5507$0 , \port$5504$0 , \port$5501$0 , \port$5498$0 , \port$5495$0 , \port$5492$0 , \port$5489$0 , \port$5486$0 , \port$8197$0  };
+  assign b = { \port$5535$0 [16], \port$5535$0  };
+  assign \port$8218$0  = acc[17:0];
   assign \$1  = { b1, 1'h0 };
   assign \$6  = fsm_state;
-  assign \$7  = { \port$5524$0 [16], \port$5524$0 , 1'h0 };
+  assign \$7  = { \port$5535$0 [16], \port$5535$0 , 1'h0 };
   assign \$9  = { 2'h0, total[20:2] };
 endmodule
 
 (* generator = "Amaranth" *)
 module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, clear, ins_state, c_index, q_sample, r_state, c_taken, ready, q_ready, best_idx, count, clk);
-  reg \$auto$verilog_backend.cc:2542:dump_module$37  = 0;
+  reg \$auto$verilog_backend.cc:2542:dump_module$41  = 0;
   input rst;
   wire rst;
   input \soft ;
@@ -48856,91 +49356,91 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     .write__data(write__data)
   );
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     head_rd__addr = r_entry[8:0];
     if (ctl_head_en) begin
       head_rd__addr = ctl_head_addr;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     head_rd__en = pop;
     if (ctl_head_en) begin
       head_rd__en = 1'h1;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     h_arrive = 1'h0;
     if (searching) begin
       h_arrive = \$112 ;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     d1_valid = 1'h0;
     if (searching) begin
       d1_valid = w_node;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     list_end = 1'h0;
     if (searching) begin
       list_end = \$115 ;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     hq_take = 1'h0;
     if (searching) begin
       hq_take = \$116 ;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     bypass = 1'h0;
     if (searching) begin
       bypass = \$119 ;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     node_issue = 1'h0;
     if (searching) begin
       node_issue = \$122 ;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     node_addr = 9'h000;
     if (searching) begin
       node_addr = \$125 ;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     hq_next = 1'h0;
     if (searching) begin
       hq_next = \$130 ;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     pop = 1'h0;
     if (searching) begin
       pop = \$138 ;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     pop_skip = 1'h0;
     if (searching) begin
       pop_skip = \$143 ;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     bo_in = 64'h0000000000000000;
     casez (bo_src)
       2'h0:
@@ -48955,7 +49455,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     c_taken = 1'h0;
     if (\$153 ) begin
       c_taken = 1'h1;
@@ -48972,7 +49472,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     c_data = 1'h0;
     if (\$153 ) begin
     end else if (\$156 ) begin
@@ -48996,7 +49496,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     head_wr__addr = 9'h000;
     casez (fsm_state)
       4'h0:
@@ -49014,7 +49514,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     head_wr__en = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -49032,7 +49532,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     head_wr__data = 13'h0000;
     casez (fsm_state)
       4'h0:
@@ -49050,7 +49550,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     ready = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -49060,7 +49560,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     q_ready = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -49076,7 +49576,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     bo_src = 2'h0;
     casez (fsm_state)
       4'h0:
@@ -49104,7 +49604,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     write__addr = 9'h000;
     casez (fsm_state)
       4'h0:
@@ -49117,7 +49617,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     write__en = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -49130,7 +49630,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     write__data = 46'h000000000000;
     casez (fsm_state)
       4'h0:
@@ -49143,7 +49643,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     ctl_head_addr = 9'h000;
     casez (fsm_state)
       4'h0:
@@ -49162,7 +49662,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     ctl_head_en = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -49181,7 +49681,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     next_wr__addr = 9'h000;
     casez (fsm_state)
       4'h0:
@@ -49199,7 +49699,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     next_wr__en = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -49217,7 +49717,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     next_wr__data = 10'h000;
     casez (fsm_state)
       4'h0:
@@ -49235,7 +49735,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     done = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -49267,7 +49767,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     rb_node_en = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -49281,7 +49781,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     fetch = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -49305,7 +49805,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     direct = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -49331,7 +49831,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     searching = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -49359,7 +49859,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     querying = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -49387,7 +49887,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     decide = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -49415,7 +49915,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     it_init = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -49445,7 +49945,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     flush = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -49478,7 +49978,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     \$458  = it_run;
     if (it_init) begin
       \$458  = 1'h1;
@@ -49525,7 +50025,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     \$459  = it_valid;
     if (it_init) begin
       \$459  = \$314 ;
@@ -49546,7 +50046,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     \$460  = it_box0;
     if (it_init) begin
       \$460  = \$323 [3:0];
@@ -49567,7 +50067,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     \$461  = it_lo0;
     if (it_init) begin
       \$461  = \$332 ;
@@ -49588,7 +50088,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     \$462  = it_box1;
     if (it_init) begin
       \$462  = \$37 [4:0];
@@ -49608,7 +50108,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     \$463  = it_lo1;
     if (it_init) begin
       \$463  = \$40 [17:0];
@@ -49628,7 +50128,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     \$464  = \$371 ;
     if (\soft ) begin
       \$464  = 1'h0;
@@ -49638,7 +50138,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     \$465  = \$373 ;
     if (\soft ) begin
       \$465  = 17'h00000;
@@ -49648,7 +50148,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     \$466  = \$376 [8:0];
     if (\soft ) begin
       \$466  = 9'h000;
@@ -49658,7 +50158,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     \$467  = r[0];
     if (\soft ) begin
       \$467  = 1'h0;
@@ -49668,7 +50168,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     \$468  = \$378 ;
     if (\soft ) begin
       \$468  = 1'h0;
@@ -49678,7 +50178,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     \$469  = \$379 ;
     if (\soft ) begin
       \$469  = 34'h000000000;
@@ -49688,7 +50188,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     \$470  = a_addr;
     if (\soft ) begin
       \$470  = 9'h000;
@@ -49698,7 +50198,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     \$471  = a_par;
     if (\soft ) begin
       \$471  = 1'h0;
@@ -49708,7 +50208,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     \$472  = h_pend;
     if (searching) begin
       \$472  = pop;
@@ -49721,7 +50221,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     \$473  = w_node;
     if (searching) begin
       \$473  = node_issue;
@@ -49734,7 +50234,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     \$474  = hq_valid;
     if (searching) begin
       \$474  = hq_next;
@@ -49747,7 +50247,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     \$475  = hq_idx;
     if (searching) begin
       if (\$381 ) begin
@@ -49762,7 +50262,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     \$476  = walk_idx;
     if (node_issue) begin
       \$476  = node_addr;
@@ -49775,7 +50275,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     \$477  = \$382 ;
     if (\soft ) begin
       \$477  = 1'h0;
@@ -49785,7 +50285,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     \$478  = \$383 ;
     if (\soft ) begin
       \$478  = 9'h000;
@@ -49795,7 +50295,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     \$479  = \$385 [16:0];
     if (\soft ) begin
       \$479  = 17'h00000;
@@ -49805,7 +50305,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     \$480  = \$387 [16:0];
     if (\soft ) begin
       \$480  = 17'h00000;
@@ -49815,7 +50315,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     \$481  = \$signal ;
     if (\soft ) begin
       \$481  = 1'h0;
@@ -49825,7 +50325,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     \$482  = \$signal$177 ;
     if (\soft ) begin
       \$482  = 9'h000;
@@ -49835,7 +50335,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     \$483  = \$388 ;
     if (\soft ) begin
       \$483  = 34'h000000000;
@@ -49845,7 +50345,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     \$484  = \$389 ;
     if (\soft ) begin
       \$484  = 34'h000000000;
@@ -49855,7 +50355,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     \$485  = \$signal$141 ;
     if (\soft ) begin
       \$485  = 1'h0;
@@ -49865,7 +50365,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     \$486  = \$signal$183 ;
     if (\soft ) begin
       \$486  = 9'h000;
@@ -49875,7 +50375,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     \$487  = \$390 [33:0];
     if (\soft ) begin
       \$487  = 34'h000000000;
@@ -49885,7 +50385,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     \$488  = best_valid;
     if (\$394 ) begin
       \$488  = 1'h1;
@@ -49917,7 +50417,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     \$489  = best_d2;
     if (\$394 ) begin
       \$489  = d2;
@@ -49930,7 +50430,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     \$490  = best_idx;
     if (\$394 ) begin
       \$490  = e3_idx;
@@ -49943,7 +50443,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     \$491  = c_pending;
     if (\$395 ) begin
       \$491  = 1'h1;
@@ -49958,7 +50458,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     \$492  = clear_addr;
     casez (fsm_state)
       4'h0:
@@ -49981,7 +50481,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     \$493  = count;
     casez (fsm_state)
       4'h0:
@@ -50001,7 +50501,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     \$494  = level;
     casez (fsm_state)
       4'h0:
@@ -50023,7 +50523,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     \$495  = fsm_state;
     casez (fsm_state)
       4'h0:
@@ -50089,7 +50589,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     \$496  = considered;
     casez (fsm_state)
       4'h0:
@@ -50107,7 +50607,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     \$497  = box_reads;
     casez (fsm_state)
       4'h0:
@@ -50125,7 +50625,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     \$498  = node_reads;
     casez (fsm_state)
       4'h0:
@@ -50143,7 +50643,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     \$499  = rings;
     casez (fsm_state)
       4'h0:
@@ -50161,7 +50661,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     \$500  = rebuild_nodes;
     casez (fsm_state)
       4'h0:
@@ -50179,7 +50679,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     \$501  = sel_addr;
     casez (fsm_state)
       4'h0:
@@ -50204,7 +50704,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     \$502  = sample;
     casez (fsm_state)
       4'h0:
@@ -50233,7 +50733,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     \$503  = r;
     casez (fsm_state)
       4'h0:
@@ -50291,7 +50791,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     \$504  = rB;
     casez (fsm_state)
       4'h0:
@@ -50349,7 +50849,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     \$505  = w_par;
     casez (fsm_state)
       4'h0:
@@ -50401,7 +50901,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     \$506  = ring_best_valid;
     casez (fsm_state)
       4'h0:
@@ -50453,7 +50953,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     \$507  = rel0;
     casez (fsm_state)
       4'h0:
@@ -50482,7 +50982,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     \$508  = cbox0;
     casez (fsm_state)
       4'h0:
@@ -50511,7 +51011,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     \$509  = clo0;
     casez (fsm_state)
       4'h0:
@@ -50540,7 +51040,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     \$510  = rel1;
     casez (fsm_state)
       4'h0:
@@ -50569,7 +51069,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     \$511  = cbox1;
     casez (fsm_state)
       4'h0:
@@ -50598,7 +51098,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     \$512  = clo1;
     casez (fsm_state)
       4'h0:
@@ -50627,7 +51127,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     \$513  = rb_i;
     casez (fsm_state)
       4'h0:
@@ -50653,7 +51153,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     \$514  = bound;
     casez (fsm_state)
       4'h0:
@@ -50689,7 +51189,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     \$515  = sq_sel_bound;
     casez (fsm_state)
       4'h0:
@@ -50728,7 +51228,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     \$516  = sq_dest;
     casez (fsm_state)
       4'h0:
@@ -50764,7 +51264,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     \$517  = bounded_cur;
     casez (fsm_state)
       4'h0:
@@ -50812,7 +51312,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     \$518  = sq_bound_pending;
     casez (fsm_state)
       4'h0:
@@ -50853,7 +51353,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     \$519  = bsq_next;
     casez (fsm_state)
       4'h0:
@@ -50891,7 +51391,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     \$520  = bsq_cur;
     casez (fsm_state)
       4'h0:
@@ -50943,7 +51443,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     \$521  = init_req;
     casez (fsm_state)
       4'h0:
@@ -50991,7 +51491,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     \$522  = bounded_next;
     casez (fsm_state)
       4'h0:
@@ -51029,7 +51529,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     \$523  = ring_best;
     casez (fsm_state)
       4'h0:
@@ -51070,7 +51570,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     dim_max0 = 4'h0;
     casez (level)
       3'h0:
@@ -51088,7 +51588,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     max_lo0 = 17'h00000;
     casez (level)
       3'h0:
@@ -51106,7 +51606,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     dim_max1 = 5'h00;
     casez (level)
       3'h0:
@@ -51124,7 +51624,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     max_lo1 = 17'h00000;
     casez (level)
       3'h0:
@@ -51142,7 +51642,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     B = 17'h00000;
     casez (level)
       3'h0:
@@ -51160,7 +51660,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     lo_mask = 17'h00000;
     casez (level)
       3'h0:
@@ -51311,7 +51811,7 @@ endmodule
 
 (* generator = "Amaranth" *)
 module \rrt_axi.system.core3.tree.fifo (rst, w_en, r_en, r_rdy, r_data, \soft , w_port__data, flush, level, clk);
-  reg \$auto$verilog_backend.cc:2542:dump_module$38  = 0;
+  reg \$auto$verilog_backend.cc:2542:dump_module$42  = 0;
   input rst;
   wire rst;
   input w_en;
@@ -51403,7 +51903,7 @@ module \rrt_axi.system.core3.tree.fifo (rst, w_en, r_en, r_rdy, r_data, \soft , 
   always @(posedge clk)
     level <= \$17 ;
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$38 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$42 ) begin end
     \$15  = w_port__addr;
     if (\$1 ) begin
       \$15  = \$2 [2:0];
@@ -51419,7 +51919,7 @@ module \rrt_axi.system.core3.tree.fifo (rst, w_en, r_en, r_rdy, r_data, \soft , 
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$38 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$42 ) begin end
     \$16  = r_port__addr;
     if (\$3 ) begin
       \$16  = \$4 [2:0];
@@ -51435,7 +51935,7 @@ module \rrt_axi.system.core3.tree.fifo (rst, w_en, r_en, r_rdy, r_data, \soft , 
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$38 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$42 ) begin end
     \$17  = level;
     if (\$8 ) begin
       \$17  = \$9 [3:0];
@@ -52585,35 +53085,45 @@ module \rrt_axi.system.core3.tree.node_mem (rst, read__addr, read__en, wr__addr,
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.map0 (rst, \port$2270$0 , \port$2274$0 , \port$3712$0 , \port$3716$0 , port0__data, port1__data, rd__en, \rd__en$8 , clk);
+module \rrt_axi.system.map0 (rst, load__en, \port$2291$0 , \port$2295$0 , \port$3728$0 , \port$3732$0 , port0__data, port1__data, wr__data, load__addr, rd__en, \rd__en$15 , clk);
   input rst;
   wire rst;
-  input [6:0] \port$2270$0 ;
-  wire [6:0] \port$2270$0 ;
-  input [6:0] \port$2274$0 ;
-  wire [6:0] \port$2274$0 ;
-  input [6:0] \port$3712$0 ;
-  wire [6:0] \port$3712$0 ;
-  input [6:0] \port$3716$0 ;
-  wire [6:0] \port$3716$0 ;
+  input load__en;
+  wire load__en;
+  input [6:0] \port$2291$0 ;
+  wire [6:0] \port$2291$0 ;
+  input [6:0] \port$2295$0 ;
+  wire [6:0] \port$2295$0 ;
+  input [6:0] \port$3728$0 ;
+  wire [6:0] \port$3728$0 ;
+  input [6:0] \port$3732$0 ;
+  wire [6:0] \port$3732$0 ;
   output port0__data;
   wire port0__data;
   output port1__data;
   wire port1__data;
+  input wr__data;
+  wire wr__data;
+  input [13:0] load__addr;
+  wire [13:0] load__addr;
   input rd__en;
   wire rd__en;
-  input \rd__en$8 ;
-  wire \rd__en$8 ;
+  input \rd__en$15 ;
+  wire \rd__en$15 ;
   input clk;
   wire clk;
+  wire load__data;
   wire [13:0] port0__addr;
   wire port0__en;
+  wire [13:0] port0_addr;
   wire [13:0] port1__addr;
   wire port1__en;
   wire [13:0] rd__addr;
-  wire [13:0] \rd__addr$6 ;
+  wire [13:0] \rd__addr$13 ;
   wire rd__data;
-  wire \rd__data$11 ;
+  wire \rd__data$18 ;
+  wire [13:0] wr__addr;
+  wire wr__en;
   reg [0:0] mem [16383:0];
   initial begin
     mem[0] = 1'h0;
@@ -69001,58 +69511,76 @@ module \rrt_axi.system.map0 (rst, \port$2270$0 , \port$2274$0 , \port$3712$0 , \
     mem[16382] = 1'h0;
     mem[16383] = 1'h0;
   end
+  always @(posedge clk) begin
+    if (load__en)
+      mem[port0_addr] <= wr__data;
+  end
   reg [0:0] _0_;
   reg [0:0] _1_;
   always @(posedge clk) begin
     if (rd__en) begin
-      _0_ <= mem[{ \port$2274$0 , \port$2270$0  }];
+      _0_ <= mem[port0_addr];
     end
-    if (\rd__en$8 ) begin
-      _1_ <= mem[{ \port$3716$0 , \port$3712$0  }];
+    if (\rd__en$15 ) begin
+      _1_ <= mem[{ \port$3732$0 , \port$3728$0  }];
     end
   end
   assign port0__data = _0_;
   assign port1__data = _1_;
-  assign rd__addr = { \port$2274$0 , \port$2270$0  };
-  assign port0__addr = { \port$2274$0 , \port$2270$0  };
+  assign port0_addr = load__en ? load__addr : { \port$2295$0 , \port$2291$0  };
+  assign port0__addr = { \port$2295$0 , \port$2291$0  };
+  assign wr__addr = port0_addr;
+  assign load__data = wr__data;
+  assign wr__en = load__en;
+  assign rd__addr = port0_addr;
   assign port0__en = rd__en;
   assign rd__data = port0__data;
-  assign \rd__addr$6  = { \port$3716$0 , \port$3712$0  };
-  assign port1__addr = { \port$3716$0 , \port$3712$0  };
-  assign port1__en = \rd__en$8 ;
-  assign \rd__data$11  = port1__data;
+  assign \rd__addr$13  = { \port$3732$0 , \port$3728$0  };
+  assign port1__addr = { \port$3732$0 , \port$3728$0  };
+  assign port1__en = \rd__en$15 ;
+  assign \rd__data$18  = port1__data;
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.map1 (rst, \port$5154$0 , \port$5158$0 , \port$6596$0 , \port$6600$0 , port0__data, port1__data, rd__en, \rd__en$8 , clk);
+module \rrt_axi.system.map1 (rst, load__en, \port$5165$0 , \port$5169$0 , \port$6602$0 , \port$6606$0 , port0__data, port1__data, wr__data, load__addr, rd__en, \rd__en$15 , clk);
   input rst;
   wire rst;
-  input [6:0] \port$5154$0 ;
-  wire [6:0] \port$5154$0 ;
-  input [6:0] \port$5158$0 ;
-  wire [6:0] \port$5158$0 ;
-  input [6:0] \port$6596$0 ;
-  wire [6:0] \port$6596$0 ;
-  input [6:0] \port$6600$0 ;
-  wire [6:0] \port$6600$0 ;
+  input load__en;
+  wire load__en;
+  input [6:0] \port$5165$0 ;
+  wire [6:0] \port$5165$0 ;
+  input [6:0] \port$5169$0 ;
+  wire [6:0] \port$5169$0 ;
+  input [6:0] \port$6602$0 ;
+  wire [6:0] \port$6602$0 ;
+  input [6:0] \port$6606$0 ;
+  wire [6:0] \port$6606$0 ;
   output port0__data;
   wire port0__data;
   output port1__data;
   wire port1__data;
+  input wr__data;
+  wire wr__data;
+  input [13:0] load__addr;
+  wire [13:0] load__addr;
   input rd__en;
   wire rd__en;
-  input \rd__en$8 ;
-  wire \rd__en$8 ;
+  input \rd__en$15 ;
+  wire \rd__en$15 ;
   input clk;
   wire clk;
+  wire load__data;
   wire [13:0] port0__addr;
   wire port0__en;
+  wire [13:0] port0_addr;
   wire [13:0] port1__addr;
   wire port1__en;
   wire [13:0] rd__addr;
-  wire [13:0] \rd__addr$6 ;
+  wire [13:0] \rd__addr$13 ;
   wire rd__data;
-  wire \rd__data$11 ;
+  wire \rd__data$18 ;
+  wire [13:0] wr__addr;
+  wire wr__en;
   reg [0:0] mem [16383:0];
   initial begin
     mem[0] = 1'h0;
@@ -85440,26 +85968,34 @@ module \rrt_axi.system.map1 (rst, \port$5154$0 , \port$5158$0 , \port$6596$0 , \
     mem[16382] = 1'h0;
     mem[16383] = 1'h0;
   end
+  always @(posedge clk) begin
+    if (load__en)
+      mem[port0_addr] <= wr__data;
+  end
   reg [0:0] _0_;
   reg [0:0] _1_;
   always @(posedge clk) begin
     if (rd__en) begin
-      _0_ <= mem[{ \port$5158$0 , \port$5154$0  }];
+      _0_ <= mem[port0_addr];
     end
-    if (\rd__en$8 ) begin
-      _1_ <= mem[{ \port$6600$0 , \port$6596$0  }];
+    if (\rd__en$15 ) begin
+      _1_ <= mem[{ \port$6606$0 , \port$6602$0  }];
     end
   end
   assign port0__data = _0_;
   assign port1__data = _1_;
-  assign rd__addr = { \port$5158$0 , \port$5154$0  };
-  assign port0__addr = { \port$5158$0 , \port$5154$0  };
+  assign port0_addr = load__en ? load__addr : { \port$5169$0 , \port$5165$0  };
+  assign port0__addr = { \port$5169$0 , \port$5165$0  };
+  assign wr__addr = port0_addr;
+  assign load__data = wr__data;
+  assign wr__en = load__en;
+  assign rd__addr = port0_addr;
   assign port0__en = rd__en;
   assign rd__data = port0__data;
-  assign \rd__addr$6  = { \port$6600$0 , \port$6596$0  };
-  assign port1__addr = { \port$6600$0 , \port$6596$0  };
-  assign port1__en = \rd__en$8 ;
-  assign \rd__data$11  = port1__data;
+  assign \rd__addr$13  = { \port$6606$0 , \port$6602$0  };
+  assign port1__addr = { \port$6606$0 , \port$6602$0  };
+  assign port1__en = \rd__en$15 ;
+  assign \rd__data$18  = port1__data;
 endmodule
 
 (* generator = "Amaranth" *)
@@ -85962,7 +86498,7 @@ endmodule
 
 (* generator = "Amaranth" *)
 module \rrt_axi.system.network.roadmap.arbiter (rst, limit, full, grant, \soft , clear, request, count, writes, clk);
-  reg \$auto$verilog_backend.cc:2542:dump_module$39  = 0;
+  reg \$auto$verilog_backend.cc:2542:dump_module$43  = 0;
   input rst;
   wire rst;
   input [15:0] limit;
@@ -86103,7 +86639,7 @@ module \rrt_axi.system.network.roadmap.arbiter (rst, limit, full, grant, \soft ,
   assign \$35  = rem_left - taken;
   assign \$38  = rem_left == taken;
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$39 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$43 ) begin end
     (* full_case = 1 *)
     casez (request)
       2'h0:
@@ -86117,7 +86653,7 @@ module \rrt_axi.system.network.roadmap.arbiter (rst, limit, full, grant, \soft ,
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$39 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$43 ) begin end
     (* full_case = 1 *)
     casez (request)
       2'h0:
@@ -86131,7 +86667,7 @@ module \rrt_axi.system.network.roadmap.arbiter (rst, limit, full, grant, \soft ,
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$39 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$43 ) begin end
     grant_all = 1'h0;
     casez (mode_state)
       2'h0:
@@ -86147,7 +86683,7 @@ module \rrt_axi.system.network.roadmap.arbiter (rst, limit, full, grant, \soft ,
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$39 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$43 ) begin end
     walking = 1'h0;
     casez (mode_state)
       2'h0:
@@ -86163,7 +86699,7 @@ module \rrt_axi.system.network.roadmap.arbiter (rst, limit, full, grant, \soft ,
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$39 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$43 ) begin end
     (* full_case = 1 *)
     if (clear) begin
       \$40  = 16'h0000;
@@ -86178,7 +86714,7 @@ module \rrt_axi.system.network.roadmap.arbiter (rst, limit, full, grant, \soft ,
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$39 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$43 ) begin end
     (* full_case = 1 *)
     if (clear) begin
       \$41  = 2'h0;
@@ -86193,7 +86729,7 @@ module \rrt_axi.system.network.roadmap.arbiter (rst, limit, full, grant, \soft ,
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$39 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$43 ) begin end
     (* full_case = 1 *)
     if (clear) begin
       \$42  = limit;
@@ -86208,7 +86744,7 @@ module \rrt_axi.system.network.roadmap.arbiter (rst, limit, full, grant, \soft ,
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$39 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$43 ) begin end
     (* full_case = 1 *)
     if (clear) begin
       \$43  = 1'h0;
@@ -86223,7 +86759,7 @@ module \rrt_axi.system.network.roadmap.arbiter (rst, limit, full, grant, \soft ,
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$39 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$43 ) begin end
     \$44  = mode_state;
     (* full_case = 1 *)
     casez (mode_state)
@@ -86267,7 +86803,7 @@ module \rrt_axi.system.network.roadmap.arbiter (rst, limit, full, grant, \soft ,
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$39 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$43 ) begin end
     \$45  = rem_left;
     casez (mode_state)
       2'h0:
@@ -86293,7 +86829,7 @@ module \rrt_axi.system.network.roadmap.arbiter (rst, limit, full, grant, \soft ,
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$39 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$43 ) begin end
     \$46  = snap;
     casez (mode_state)
       2'h0:
@@ -86313,7 +86849,7 @@ module \rrt_axi.system.network.roadmap.arbiter (rst, limit, full, grant, \soft ,
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$39 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$43 ) begin end
     (* full_case = 1 *)
     casez (walk_bits)
       6'h00:
@@ -86447,7 +86983,7 @@ module \rrt_axi.system.network.roadmap.arbiter (rst, limit, full, grant, \soft ,
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$39 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$43 ) begin end
     (* full_case = 1 *)
     casez (walk_bits)
       6'h00:
@@ -86581,7 +87117,7 @@ module \rrt_axi.system.network.roadmap.arbiter (rst, limit, full, grant, \soft ,
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$39 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$43 ) begin end
     (* full_case = 1 *)
     casez (walk_bits)
       6'h00:
@@ -86715,7 +87251,7 @@ module \rrt_axi.system.network.roadmap.arbiter (rst, limit, full, grant, \soft ,
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$39 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$43 ) begin end
     (* full_case = 1 *)
     casez (walk_bits)
       6'h00:
@@ -86849,7 +87385,7 @@ module \rrt_axi.system.network.roadmap.arbiter (rst, limit, full, grant, \soft ,
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$39 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$43 ) begin end
     (* full_case = 1 *)
     casez (walk_bits)
       6'h00:
@@ -86983,7 +87519,7 @@ module \rrt_axi.system.network.roadmap.arbiter (rst, limit, full, grant, \soft ,
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$39 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$43 ) begin end
     (* full_case = 1 *)
     casez (walk_bits)
       6'h00:
@@ -87117,7 +87653,7 @@ module \rrt_axi.system.network.roadmap.arbiter (rst, limit, full, grant, \soft ,
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$39 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$43 ) begin end
     (* full_case = 1 *)
     casez (walk_bits)
       6'h00:
@@ -87251,7 +87787,7 @@ module \rrt_axi.system.network.roadmap.arbiter (rst, limit, full, grant, \soft ,
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$39 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$43 ) begin end
     (* full_case = 1 *)
     casez (request)
       2'h0:
@@ -87279,7 +87815,7 @@ endmodule
 
 (* generator = "Amaranth" *)
 module \rrt_axi.system.network.roadmap.mem (rst, r_data, r_addr, \soft , clear, w_en, w_data, full, settled, clk);
-  reg \$auto$verilog_backend.cc:2542:dump_module$40  = 0;
+  reg \$auto$verilog_backend.cc:2542:dump_module$44  = 0;
   input rst;
   wire rst;
   output [65:0] r_data;
@@ -89485,7 +90021,7 @@ module \rrt_axi.system.network.roadmap.mem (rst, r_data, r_addr, \soft , clear, 
   always @(posedge clk)
     sel_r <= \$28 ;
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$40 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$44 ) begin end
     (* full_case = 1 *)
     casez (bank)
       1'h0:
@@ -89495,7 +90031,7 @@ module \rrt_axi.system.network.roadmap.mem (rst, r_data, r_addr, \soft , clear, 
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$40 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$44 ) begin end
     (* full_case = 1 *)
     casez (q)
       1'h0:
@@ -89505,7 +90041,7 @@ module \rrt_axi.system.network.roadmap.mem (rst, r_data, r_addr, \soft , clear, 
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$40 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$44 ) begin end
     \$21  = fill;
     if (clear) begin
       \$21 [10:0] = 11'h000;
@@ -89525,7 +90061,7 @@ module \rrt_axi.system.network.roadmap.mem (rst, r_data, r_addr, \soft , clear, 
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$40 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$44 ) begin end
     \$22  = full;
     if (clear) begin
       \$22 [0] = 1'h0;
@@ -89545,7 +90081,7 @@ module \rrt_axi.system.network.roadmap.mem (rst, r_data, r_addr, \soft , clear, 
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$40 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$44 ) begin end
     \$23  = base1;
     casez (q)
       1'h0:
@@ -89559,7 +90095,7 @@ module \rrt_axi.system.network.roadmap.mem (rst, r_data, r_addr, \soft , clear, 
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$40 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$44 ) begin end
     (* full_case = 1 *)
     if (\$10 ) begin
       \$24  = 1'h0;
@@ -89574,7 +90110,7 @@ module \rrt_axi.system.network.roadmap.mem (rst, r_data, r_addr, \soft , clear, 
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$40 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$44 ) begin end
     (* full_case = 1 *)
     if (\$10 ) begin
       \$25  = 12'h000;
@@ -89589,7 +90125,7 @@ module \rrt_axi.system.network.roadmap.mem (rst, r_data, r_addr, \soft , clear, 
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$40 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$44 ) begin end
     (* full_case = 1 *)
     if (\$10 ) begin
       \$26  = 1'h0;
@@ -89604,7 +90140,7 @@ module \rrt_axi.system.network.roadmap.mem (rst, r_data, r_addr, \soft , clear, 
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$40 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$44 ) begin end
     \$27  = settled;
     (* full_case = 1 *)
     if (\$10 ) begin
@@ -89622,7 +90158,7 @@ module \rrt_axi.system.network.roadmap.mem (rst, r_data, r_addr, \soft , clear, 
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$40 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$44 ) begin end
     \$28  = { \$20 , \$18  };
     if (\soft ) begin
       \$28  = 2'h0;
@@ -90080,7 +90616,7 @@ endmodule
 
 (* generator = "Amaranth" *)
 module \rrt_axi.system.network.tree.f0_0.fifo (rst, w_rdy, w_level, r_data, r_en, \soft , w_en, w_port__data, r_rdy, clk);
-  reg \$auto$verilog_backend.cc:2542:dump_module$41  = 0;
+  reg \$auto$verilog_backend.cc:2542:dump_module$45  = 0;
   input rst;
   wire rst;
   output w_rdy;
@@ -90220,7 +90756,7 @@ module \rrt_axi.system.network.tree.f0_0.fifo (rst, w_rdy, w_level, r_data, r_en
   always @(posedge clk)
     r_rdy <= \$33 ;
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$45 ) begin end
     \$30  = w_port__addr;
     if (\$3 ) begin
       \$30  = \$6 [3:0];
@@ -90233,7 +90769,7 @@ module \rrt_axi.system.network.tree.f0_0.fifo (rst, w_rdy, w_level, r_data, r_en
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$45 ) begin end
     \$31  = r_port__addr;
     if (\$9 ) begin
       \$31  = \$12 [3:0];
@@ -90246,7 +90782,7 @@ module \rrt_axi.system.network.tree.f0_0.fifo (rst, w_rdy, w_level, r_data, r_en
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$45 ) begin end
     \$32  = inner_level;
     if (\$18 ) begin
       \$32  = \$19 [3:0];
@@ -90262,7 +90798,7 @@ module \rrt_axi.system.network.tree.f0_0.fifo (rst, w_rdy, w_level, r_data, r_en
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$45 ) begin end
     \$33  = r_rdy;
     if (\$29 ) begin
       \$33  = 1'h1;
@@ -90363,7 +90899,7 @@ endmodule
 
 (* generator = "Amaranth" *)
 module \rrt_axi.system.network.tree.f1_0.fifo (rst, r_en, w_rdy, w_level, r_data, \soft , w_en, w_port__data, r_rdy, clk);
-  reg \$auto$verilog_backend.cc:2542:dump_module$42  = 0;
+  reg \$auto$verilog_backend.cc:2542:dump_module$46  = 0;
   input rst;
   wire rst;
   input r_en;
@@ -90503,7 +91039,7 @@ module \rrt_axi.system.network.tree.f1_0.fifo (rst, r_en, w_rdy, w_level, r_data
   always @(posedge clk)
     r_rdy <= \$33 ;
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$42 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$46 ) begin end
     \$30  = w_port__addr;
     if (\$3 ) begin
       \$30  = \$6 [3:0];
@@ -90516,7 +91052,7 @@ module \rrt_axi.system.network.tree.f1_0.fifo (rst, r_en, w_rdy, w_level, r_data
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$42 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$46 ) begin end
     \$31  = r_port__addr;
     if (\$9 ) begin
       \$31  = \$12 [3:0];
@@ -90529,7 +91065,7 @@ module \rrt_axi.system.network.tree.f1_0.fifo (rst, r_en, w_rdy, w_level, r_data
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$42 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$46 ) begin end
     \$32  = inner_level;
     if (\$18 ) begin
       \$32  = \$19 [3:0];
@@ -90545,7 +91081,7 @@ module \rrt_axi.system.network.tree.f1_0.fifo (rst, r_en, w_rdy, w_level, r_data
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$42 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$46 ) begin end
     \$33  = r_rdy;
     if (\$29 ) begin
       \$33  = 1'h1;
@@ -90569,7 +91105,7 @@ endmodule
 
 (* generator = "Amaranth" *)
 module \rrt_axi.system.network.tree.p0_0 (rst, a__ready, b__ready, o__ready, \soft , o__valid, o__payload, a__payload, a__valid, b__payload, b__valid, clk);
-  reg \$auto$verilog_backend.cc:2542:dump_module$43  = 0;
+  reg \$auto$verilog_backend.cc:2542:dump_module$47  = 0;
   input rst;
   wire rst;
   output a__ready;
@@ -90664,7 +91200,7 @@ module \rrt_axi.system.network.tree.p0_0 (rst, a__ready, b__ready, o__ready, \so
   always @(posedge clk)
     turn <= \$21 ;
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$43 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$47 ) begin end
     \$19  = o__valid;
     if (\$10 ) begin
       \$19  = 1'h0;
@@ -90680,7 +91216,7 @@ module \rrt_axi.system.network.tree.p0_0 (rst, a__ready, b__ready, o__ready, \so
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$43 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$47 ) begin end
     \$20  = o__payload;
     if (\$14 ) begin
       \$20  = \$15 ;
@@ -90693,7 +91229,7 @@ module \rrt_axi.system.network.tree.p0_0 (rst, a__ready, b__ready, o__ready, \so
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$43 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$47 ) begin end
     \$21  = turn;
     if (\$17 ) begin
       \$21  = \$18 ;
@@ -90730,7 +91266,7 @@ endmodule
 
 (* generator = "Amaranth" *)
 module \rrt_axi.system.network.tree.p1_0 (rst, a__payload, a__ready, b__ready, o__ready, \soft , a__valid, o__valid, o__payload, b__payload, b__valid, clk);
-  reg \$auto$verilog_backend.cc:2542:dump_module$44  = 0;
+  reg \$auto$verilog_backend.cc:2542:dump_module$48  = 0;
   input rst;
   wire rst;
   input [65:0] a__payload;
@@ -90825,7 +91361,7 @@ module \rrt_axi.system.network.tree.p1_0 (rst, a__payload, a__ready, b__ready, o
   always @(posedge clk)
     turn <= \$21 ;
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$44 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$48 ) begin end
     \$19  = o__valid;
     if (\$10 ) begin
       \$19  = 1'h0;
@@ -90841,7 +91377,7 @@ module \rrt_axi.system.network.tree.p1_0 (rst, a__payload, a__ready, b__ready, o
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$44 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$48 ) begin end
     \$20  = o__payload;
     if (\$14 ) begin
       \$20  = \$15 ;
@@ -90854,7 +91390,7 @@ module \rrt_axi.system.network.tree.p1_0 (rst, a__payload, a__ready, b__ready, o
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$44 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$48 ) begin end
     \$21  = turn;
     if (\$17 ) begin
       \$21  = \$18 ;

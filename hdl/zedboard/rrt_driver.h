@@ -62,6 +62,9 @@ static inline int rrt_access_error(uintptr_t base)
 #define RRT_ERR_REFUSED  (-5)   /* STATUS.REFUSED: a configuration write was refused */
 #define RRT_ERR_TIMEOUT  (-6)   /* rrt_wait_done() polled max_polls times */
 #define RRT_ERR_RANGE    (-7)   /* a core or record index out of range */
+#define RRT_ERR_RUN      (-8)   /* a run file that is malformed or made for another design */
+#define RRT_ERR_NO_MAP   (-9)   /* the design has no map window (RRT_MAP_WORDS is 0) */
+
 
 /* One roadmap record as read from the window (signed fields sign-extended by the slave). */
 typedef struct {
@@ -84,6 +87,15 @@ int rrt_clear_status(uintptr_t base);
  * RRT_ERR_BUSY, before any write, while a run is in progress. */
 int rrt_configure_core(uintptr_t base, uint32_t core, const uint32_t words[RRT_CFG_WORDS]);
 int rrt_read_config(uintptr_t base, uint32_t core, uint32_t words[RRT_CFG_WORDS]);
+/* The map window: count must be RRT_MAP_WORDS; bit j of word w is cell 32 w + j (1 blocked).
+ * RRT_ERR_NO_MAP without a map window, RRT_ERR_BUSY (before any write) during a run. Each
+ * word takes the slave 32 cycles (one cell per cycle); the bus waits meanwhile. */
+int rrt_load_map(uintptr_t base, const uint32_t *words, uint32_t count);
+/* A whole run file of `words` words: checked (magic, version, size, checksum, and N, the
+ * configuration words, the map words, the robot, the grid, the tree capacity and the register
+ * map against rrt_axi.h: RRT_ERR_RUN before any write), then the map, every core's
+ * configuration and TARGET are written (RRT_ERR_BUSY during a run). Then rrt_start. */
+int rrt_load_run(uintptr_t base, const uint32_t *run, uint32_t words);
 /* TARGET (RRT_ERR_BUSY while a run is in progress). */
 int rrt_set_target(uintptr_t base, uint32_t target);
 /* CONTROL = START, with IRQ_EN if irq_enable. */

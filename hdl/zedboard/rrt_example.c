@@ -16,6 +16,10 @@
  *   RRT_EXAMPLE_TARGET    the TARGET written (default RRT_TARGET_RESET)
  *   RRT_EXAMPLE_SEED_XOR  XORed into every core's seed (default 0x5EED; 0: the built-in seeds)
  *   RRT_EXAMPLE_MAX_POLLS polls of STATUS before giving up (default 0: wait for ever)
+ *   RRT_EXAMPLE_RUN       a run file as a C header (hybrid-rrt configure --out run.h), e.g.
+ *                         -DRRT_EXAMPLE_RUN='"run.h"': the example loads it (rrt_load_run: the
+ *                         map, every core's configuration and TARGET) instead of writing the
+ *                         built-in configuration; the seed and target settings do not apply
  */
 #include "rrt_driver.h"
 
@@ -48,7 +52,11 @@ rrt_record_t rrt_example_roadmap[RRT_DEPTH];
 int rrt_example(uintptr_t base, struct rrt_example_result *res);
 int main(void);
 
+#ifdef RRT_EXAMPLE_RUN
+#include RRT_EXAMPLE_RUN
+#else
 static const uint32_t builtin[RRT_N_CORES][RRT_CFG_WORDS] = RRT_BUILTIN_CONFIG;
+#endif
 
 #define TRY(expr)                 \
     do {                          \
@@ -59,11 +67,17 @@ static const uint32_t builtin[RRT_N_CORES][RRT_CFG_WORDS] = RRT_BUILTIN_CONFIG;
 
 static int run(uintptr_t base, struct rrt_example_result *res)
 {
-    uint32_t k, i, seed;
+    uint32_t k, i;
 
     TRY(rrt_probe(base));               /* the bitstream is the design of rrt_axi.h */
     TRY(rrt_clear_status(base));        /* forget earlier interrupts and errors */
+#ifdef RRT_EXAMPLE_RUN
+    TRY(rrt_load_run(base, rrt_run, RRT_RUN_WORDS));   /* map, configuration, TARGET */
+    for (k = 0; k < RRT_N_CORES; k++)
+        TRY(rrt_read(base, RRT_CFG(k, RRT_CFG_SEED), &res->seeds[k]));
+#else
     for (k = 0; k < RRT_N_CORES; k++) {
+        uint32_t seed;
         TRY(rrt_configure_core(base, k, builtin[k]));   /* RRT_ERR_BUSY if a run is on */
         TRY(rrt_read(base, RRT_CFG(k, RRT_CFG_SEED), &seed));
         if ((seed ^ RRT_EXAMPLE_SEED_XOR) != 0)       /* 0 would lock the LFSR up */
@@ -72,6 +86,7 @@ static int run(uintptr_t base, struct rrt_example_result *res)
         res->seeds[k] = seed;
     }
     TRY(rrt_set_target(base, RRT_EXAMPLE_TARGET));
+#endif
     TRY(rrt_start(base, 1));            /* START with IRQ_EN: IRQ_F2P[0] rises at the end */
     TRY(rrt_wait_done(base, RRT_EXAMPLE_MAX_POLLS, &res->status));
     TRY(rrt_cycles(base, &res->cycles));

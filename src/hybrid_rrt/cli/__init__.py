@@ -18,7 +18,8 @@ import sys
 __all__ = ["main", "CliError", "COMMANDS"]
 
 #: Subcommand modules, in help order.
-COMMANDS = ("maps", "explore", "plan", "generate", "simulate", "resources", "bench", "build")
+COMMANDS = ("maps", "explore", "plan", "configure", "generate", "simulate", "resources", "bench",
+            "build")
 
 
 class CliError(Exception):

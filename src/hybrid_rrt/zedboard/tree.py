@@ -98,7 +98,7 @@ class ZedboardDesign:
         m = self.m if self.arch == "hybrid" else None
         acc = RrtAxiLite(plan, arch=self.arch, m=m,
                          comb_cores=self.comb_cores if m is not None else None,
-                         unroll=self.unroll, target=self.scenario.nodes)
+                         unroll=self.unroll, target=self.scenario.nodes, map_load=True)
         if self.base_address % acc.regs.aperture:
             raise ValueError(f"Base address {self.base_address:#010x} is not aligned to the "
                              f"slave's {acc.regs.aperture:#x}-byte aperture")

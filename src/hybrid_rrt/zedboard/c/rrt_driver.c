@@ -40,7 +40,10 @@ int rrt_probe(uintptr_t base)
     RRT_TRY(expect(base, RRT_REG_CFG_BASE, RRT_CFG_BASE, RRT_ERR_DESIGN));
     RRT_TRY(expect(base, RRT_REG_CFG_STRIDE, RRT_CFG_STRIDE, RRT_ERR_DESIGN));
     RRT_TRY(expect(base, RRT_REG_RM_BASE, RRT_RM_BASE, RRT_ERR_DESIGN));
-    return expect(base, RRT_REG_RM_STRIDE, RRT_RM_STRIDE, RRT_ERR_DESIGN);
+    RRT_TRY(expect(base, RRT_REG_RM_STRIDE, RRT_RM_STRIDE, RRT_ERR_DESIGN));
+    RRT_TRY(expect(base, RRT_REG_MAP_BASE, RRT_MAP_BASE, RRT_ERR_DESIGN));
+    RRT_TRY(expect(base, RRT_REG_MAP_WORDS, RRT_MAP_WORDS, RRT_ERR_DESIGN));
+    return expect(base, RRT_REG_MAP_SHAPE, RRT_MAP_SHAPE, RRT_ERR_DESIGN);
 }
 
 int rrt_status(uintptr_t base, uint32_t *status)
@@ -91,6 +94,51 @@ int rrt_read_config(uintptr_t base, uint32_t core, uint32_t words[RRT_CFG_WORDS]
     for (j = 0; j < RRT_CFG_WORDS; j++)
         RRT_TRY(rrt_read(base, RRT_CFG(core, cfg_offsets[j]), &words[j]));
     return RRT_OK;
+}
+
+int rrt_load_map(uintptr_t base, const uint32_t *words, uint32_t count)
+{
+    uint32_t w;
+    if (RRT_MAP_WORDS == 0u)
+        return RRT_ERR_NO_MAP;
+    if (count != RRT_MAP_WORDS)
+        return RRT_ERR_RANGE;
+    RRT_TRY(idle(base));
+    for (w = 0; w < count; w++)
+        RRT_TRY(rrt_write(base, RRT_MAP_BASE + (uint32_t)sizeof(uint32_t) * w, words[w]));
+    return check_sticky(base);
+}
+
+/* A run file's header words (hybrid_rrt.zedboard.runfile). */
+enum { RUN_MAGIC, RUN_VERSION, RUN_HEADER, RUN_TOTAL, RUN_CORES, RUN_CFG_WORDS, RUN_MAP_WORDS,
+       RUN_TARGET, RUN_KINEMATICS, RUN_GRID_X, RUN_GRID_Y, RUN_GRID_Z, RUN_CAPACITY, RUN_ID };
+
+int rrt_load_run(uintptr_t base, const uint32_t *run, uint32_t words)
+{
+    uint32_t i, k, sum = 0;
+    const uint32_t *cfg;
+    if (RRT_MAP_WORDS == 0u)
+        return RRT_ERR_NO_MAP;
+    if (words != RRT_RUN_WORDS_DESIGN)              /* also: every index below is in range */
+        return RRT_ERR_RUN;
+    if (run[RUN_MAGIC] != RRT_RUN_MAGIC || run[RUN_VERSION] != RRT_RUN_VERSION ||
+        run[RUN_HEADER] != RRT_RUN_HEADER || run[RUN_TOTAL] != words)
+        return RRT_ERR_RUN;
+    for (i = 0; i + 1 < words; i++)
+        sum += run[i];
+    if (sum != run[words - 1])                      /* the checksum: a damaged file */
+        return RRT_ERR_RUN;
+    if (run[RUN_CORES] != RRT_N_CORES || run[RUN_CFG_WORDS] != RRT_CFG_WORDS ||
+        run[RUN_MAP_WORDS] != RRT_MAP_WORDS || run[RUN_KINEMATICS] != (RRT_INFO >> 24) ||
+        run[RUN_GRID_X] != RRT_GRID_X || run[RUN_GRID_Y] != RRT_GRID_Y ||
+        run[RUN_GRID_Z] != RRT_GRID_Z || run[RUN_CAPACITY] != RRT_CAPACITY ||
+        run[RUN_ID] != RRT_ID_VALUE)
+        return RRT_ERR_RUN;                         /* made for another design */
+    RRT_TRY(rrt_load_map(base, run + RRT_RUN_HEADER, RRT_MAP_WORDS));
+    cfg = run + RRT_RUN_HEADER + RRT_MAP_WORDS;
+    for (k = 0; k < RRT_N_CORES; k++)
+        RRT_TRY(rrt_configure_core(base, k, cfg + k * RRT_CFG_WORDS));
+    return rrt_set_target(base, run[RUN_TARGET]);
 }
 
 int rrt_set_target(uintptr_t base, uint32_t target)
