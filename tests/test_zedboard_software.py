@@ -210,3 +210,50 @@ def test_driver_and_example_in_cocotb(simulator, tmp_path):
     assert out["cycles"] > 0
     print(f"example: {out['count']} nodes in {out['cycles']} cycles, per core "
           f"{out['nodes_per_core']}, {out['accesses']} bus transactions from the C")
+
+
+def test_arm_build_with_a_run_file(tmp_path):
+    """The example built to load a run file (issue 17): ``hybrid-rrt configure`` of a resampled
+    ROS map for the default design as a C array, compiled in with -DRRT_EXAMPLE_RUN for the
+    Cortex-A9 and linked; the file's size must be the design's (RRT_RUN_WORDS_DESIGN), which a
+    compile-time check shows, and fails for a run made for 8 cores."""
+    from hybrid_rrt.cli import main
+    gcc, nm, _ = _arm_tools()
+    ros = Path(__file__).resolve().parents[2] / "shared" / "maps" / "turtlebot3_world" / "map.yaml"
+    if not ros.exists():
+        if sim.in_ci():
+            pytest.fail(f"{ros} is missing")
+        pytest.skip(f"{ros} is missing")
+    design = default_design()
+    sc = design.scenario
+    for n, name in ((sc.n, "run.h"), (8, "run8.h")):
+        assert main(["configure", "--map", str(ros), "--grid", "128", "--n", str(n),
+                     "--nodes", str(sc.nodes), "--capacity", str(design.plan().configs[0].capacity),
+                     "--seed", "7", "--out", str(tmp_path / name)]) == 0
+    check = tmp_path / "check.c"
+    check.write_text('#include "rrt_axi.h"\n#include RUN\n'
+                     "typedef char size_ok[(RRT_RUN_WORDS == RRT_RUN_WORDS_DESIGN) ? 1 : -1];\n")
+    for name, ok in (("run.h", True), ("run8.h", False)):
+        res = subprocess.run([gcc, *ARM_CFLAGS, "-Wno-unused-variable", "-I", str(HDL), "-I",
+                              str(tmp_path), f'-DRUN="{name}"', "-c", str(check), "-o",
+                              str(tmp_path / "check.o")], capture_output=True, text=True)
+        assert (res.returncode == 0) == ok, (name, res.stderr)
+    (tmp_path / "entry.c").write_text(ENTRY_C)
+    objects = []
+    for src in (HDL / "rrt_driver.c", HDL / "rrt_example.c", tmp_path / "entry.c"):
+        obj = tmp_path / (src.stem + ".o")
+        res = subprocess.run([gcc, *ARM_CFLAGS, "-I", str(HDL), "-I", str(tmp_path),
+                              '-DRRT_EXAMPLE_RUN="run.h"', "-c", str(src), "-o", str(obj)],
+                             capture_output=True, text=True)
+        assert res.returncode == 0 and not res.stderr, f"{src.name}:\n{res.stderr}"
+        objects.append(str(obj))
+    elf = tmp_path / "rrt_example.elf"
+    res = subprocess.run([gcc, *ARM_CFLAGS, "-nostartfiles", *objects, "-o", str(elf)],
+                         capture_output=True, text=True)
+    assert res.returncode == 0 and not res.stderr, res.stderr
+    defined = subprocess.run([nm, "--defined-only", str(elf)], check=True, capture_output=True,
+                             text=True).stdout
+    symbols = {line.split()[-1] for line in defined.splitlines()}
+    assert {"rrt_load_run", "rrt_load_map", "rrt_run", "rrt_example"} <= symbols, symbols
+    assert subprocess.run([nm, "-u", str(elf)], check=True, capture_output=True,
+                          text=True).stdout == ""

@@ -6,6 +6,7 @@ import time
 from .. import sim
 from ..gateware.cordic import DEFAULT_UNROLL
 from ..sim.hdl import system_build
+from . import CliError
 from .common import check_simulator, print_json, progress as cli_progress
 from .design_args import add_design_args, resolve_hybrid, scenario_from
 
@@ -22,6 +23,11 @@ def register(sub):
     p.add_argument("--waves", action="store_true",
                    help="dump the run's switching activity: a VCD with Verilator (Vivado's "
                         "read_vcd takes it for vector-based power analysis), an FST with Icarus")
+    p.add_argument("--via-axi", action="store_true",
+                   help="as on the board: build the system behind the AXI4-Lite slave with a "
+                        "map window and a blank map, write the map, the configuration and "
+                        "TARGET through the bus (cocotbext-axi), start, wait for the interrupt, "
+                        "read the roadmap through the window")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=run)
 
@@ -69,10 +75,57 @@ def simulate(scenario, arch, *, m=None, comb_cores=None, simulator="verilator", 
     return out
 
 
+def simulate_via_axi(scenario, arch, *, m=None, comb_cores=None, simulator="verilator",
+                     unroll=DEFAULT_UNROLL, progress=None):
+    """``scenario`` through the AXI slave (``--via-axi``); returns a dict with ``via_axi``,
+    ``match``, ``cycles``, ``load_cycles`` (bus cycles to write the map, the configuration and
+    TARGET), ``map_cycles``, ``config_cycles`` and the run's counts."""
+    from ..sim.tb_axi_load import simulate_via_axi as via_axi
+    step = progress or (lambda message: contextlib.nullcontext())
+    plan = scenario.plan()
+    t0 = time.perf_counter()
+    with step(f"building the {arch} system (N={plan.n}) behind the AXI slave in "
+              f"{_SIM_NAMES.get(simulator, simulator)}, loading {plan.grid.name} and running it "
+              f"to {scenario.nodes} nodes through the bus"):
+        res, acc = via_axi(scenario, [scenario], arch=arch, m=m, comb_cores=comb_cores,
+                           simulator=simulator, unroll=unroll)
+    r = res["runs"][0]
+    return {"via_axi": True, "match": r["match"], "errors": r["errors"], "cycles": r["cycles"],
+            "load_cycles": r["load_cycles"], "map_cycles": r["map_cycles"],
+            "config_cycles": r["config_cycles"], "map_words": r["map_words"],
+            "config_words": r["config_words"], "nodes": r["count"],
+            "nodes_per_core": r["nodes_per_core"], "incomplete": r["count"] < scenario.nodes,
+            "arch": arch, "n": plan.n, "m": len(acc.comb_cores),
+            "combinatorial_cores": list(acc.comb_cores), "map": plan.grid.name,
+            "kinematics": plan.kinematics.name, "seed": scenario.seed, "sim": simulator,
+            "target": scenario.nodes, "capacity": plan.configs[0].capacity,
+            "seconds_at_100mhz": r["cycles"] / 100e6,
+            "load_seconds_at_100mhz": r["load_cycles"] / 100e6,
+            "wall_seconds": round(time.perf_counter() - t0, 1), "log": res["log"]}
+
+
 def run(args):
     sc = scenario_from(args, system=True)       # even --arch core runs as a one-core system
+    if args.via_axi and args.arch == "core":
+        raise CliError("--via-axi needs a system (--arch hierarchical, combinatorial or "
+                       "hybrid); a single core has no AXI slave")
+    if args.via_axi and args.waves:
+        raise CliError("--waves is not available with --via-axi")
     m, comb = resolve_hybrid(args, sc.plan())
     check_simulator(args.sim)
+    if args.via_axi:
+        out = simulate_via_axi(sc, args.arch, m=m, comb_cores=comb, simulator=args.sim,
+                               unroll=args.unroll, progress=cli_progress)
+        if args.json:
+            print_json(out)
+        else:
+            print(f"{out['arch']} N={out['n']} M={out['m']} via AXI ({out['kinematics']} on "
+                  f"{out['map']}, {out['sim']}): {out['nodes']} of {out['target']} nodes in "
+                  f"{out['cycles']} cycles; load {out['load_cycles']} bus cycles "
+                  f"({out['map_cycles']} map, {out['config_cycles']} configuration)")
+            print("roadmap matches the golden model" if out["match"] else
+                  "roadmap DIFFERS from the golden model: " + "; ".join(out["errors"]))
+        return 1 if args.check and not out["match"] else 0
     out = simulate(sc, args.arch, m=m, comb_cores=comb, simulator=args.sim, check=args.check,
                    unroll=args.unroll, waves=args.waves, progress=cli_progress)
     if args.json:
