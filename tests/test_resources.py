@@ -31,10 +31,11 @@ def test_resources_json_of_a_system_splits_network_and_cores(capsys):
     stdout, stderr = capsys.readouterr()
     out = json.loads(stdout)
     assert out["arch"] == "hierarchical" and out["n"] == 2
-    parts = ("cores", "network", "maps")
+    parts = ("cores", "cordic", "network", "maps")
     for kind in parts:
         assert set(FIGURES) <= set(out[kind]), kind
-    assert (out["cores"]["count"], out["network"]["count"], out["maps"]["count"]) == (2, 1, 1)
+    assert (out["cores"]["count"], out["cordic"]["count"], out["network"]["count"],
+            out["maps"]["count"]) == (2, 1, 1, 1)           # the two cores share a CORDIC
     for k in SUMMED:                                 # the total is the sum of the parts
         assert out[k] == sum(out[kind][k] for kind in parts), k
         for kind in parts:                           # a part is its blocks times their counts
@@ -48,12 +49,12 @@ def test_resources_json_of_a_system_splits_network_and_cores(capsys):
     assert out["method"].startswith("per block") and "x 2" in out["method"]
     assert "Left out" in out["method"] and "approximation" in out["method"]
     blocks = [line for line in stderr.splitlines() if line.startswith("hybrid-rrt: block ")]
-    assert [b.split()[2] for b in blocks] == ["1/3:", "2/3:", "3/3:"]
+    assert [b.split()[2] for b in blocks] == ["1/4:", "2/4:", "3/4:", "4/4:"]
 
     assert main(ARGV) == 0                           # every block now comes from the cache
     again, stderr = capsys.readouterr()
     blocks = [line for line in stderr.splitlines() if line.startswith("hybrid-rrt: block ")]
-    assert len(blocks) == 3 and all("cached result" in b for b in blocks)
+    assert len(blocks) == 4 and all("cached result" in b for b in blocks)
     assert "synthesising" not in stderr
     assert json.loads(again) == out
 
@@ -74,7 +75,8 @@ def test_system_blocks_count_cores_networks_and_maps():
     kinds = {}
     for _name, kind, count, _comp, _what in blocks:
         kinds[kind] = kinds.get(kind, 0) + count
-    assert kinds == {"cores": 3, "network": 1, "maps": 2}
+    assert kinds == {"cores": 3, "cordic": 1, "network": 1, "maps": 2}
+    assert [b[3] for b in blocks if b[1] == "cordic"] == [system.cordic_pipes[0]]
     names = [b[0] for b in blocks]
     assert "map" in names and "map_1port" in names       # one pair and the odd core
     assert [b[3] for b in blocks if b[0] == "network"] == [system.network]
@@ -86,7 +88,8 @@ def test_synthesize_system_sums_blocks_times_counts(monkeypatch):
     figures = {"core": synth.Resources(lut=1000, ff=500, carry4=10, dsp=4, bram18=1, bram36=1,
                                        logic_levels=30, cells={"LUT6": 9}),
                "network": synth.Resources(lut=200, ff=100, bram18=3, logic_levels=12),
-               "map": synth.Resources(bram18=1, logic_levels=1)}
+               "map": synth.Resources(bram18=1, logic_levels=1),
+               "cordic": synth.Resources(lut=300, ff=200, logic_levels=20)}
     seen = []
 
     def fake(text, top, **kw):
@@ -101,7 +104,8 @@ def test_synthesize_system_sums_blocks_times_counts(monkeypatch):
     assert r.parts["cores"].lut == 3000 and r.parts["cores"].dsp == 12
     assert r.parts["cores"].cells == {"LUT6": 27}
     assert r.parts["maps"].bram18 == 2 and r.parts["network"].lut == 200
-    assert (r.total.lut, r.total.ff, r.total.bram18, r.total.bram36) == (3200, 1600, 8, 3)
+    assert r.parts["cordic"].lut == 300                  # one CORDIC shared by the 3 cores
+    assert (r.total.lut, r.total.ff, r.total.bram18, r.total.bram36) == (3500, 1800, 8, 3)
     assert r.total.logic_levels == 30
     d = r.as_dict()
     assert d["parts"]["cores"]["count"] == 3 and d["parts"]["maps"]["count"] == 2

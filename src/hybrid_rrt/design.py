@@ -12,6 +12,7 @@ from amaranth import Shape
 from amaranth.lib import wiring
 
 from .gateware.cordic import DEFAULT_UNROLL
+from .gateware.cordic_pipe import DEFAULT_CORDIC_SHARE
 from .gateware.regmap import layout_fields
 from .planning.models import ARCHS
 from .scenario import Scenario
@@ -41,7 +42,7 @@ def port_list(component):
 
 
 def make_design(arch, scenario, *, m=None, unroll=DEFAULT_UNROLL, core_bits=None,
-                instrument=False, comb_cores=None):
+                instrument=False, comb_cores=None, cordic_share=DEFAULT_CORDIC_SHARE):
     """``(component, module_name, plan)`` of architecture ``arch`` for ``scenario``."""
     if arch not in ARCHITECTURES:
         raise ValueError(f"Architecture must be one of {', '.join(ARCHITECTURES)}, "
@@ -56,7 +57,8 @@ def make_design(arch, scenario, *, m=None, unroll=DEFAULT_UNROLL, core_bits=None
                                    instrument=instrument)
         return comp, "rrt_core", plan
     from .gateware.system import RrtSystem
-    comp = RrtSystem(plan, arch=arch, m=m, unroll=unroll, comb_cores=comb_cores)
+    comp = RrtSystem(plan, arch=arch, m=m, unroll=unroll, comb_cores=comb_cores,
+                     cordic_share=cordic_share)
     return comp, f"rrt_{arch}", plan
 
 

@@ -222,7 +222,7 @@ def synthesize(component, name, *, cache=True, timeout=3600, progress=None):
 SUMMED_FIELDS = ("lut", "ff", "carry4", "dsp", "bram18", "bram36", "lutram", "inv", "muxf")
 
 #: What a system's blocks are summed into: the ``kind`` of each block.
-SYSTEM_PARTS = ("cores", "network", "maps")
+SYSTEM_PARTS = ("cores", "cordic", "network", "maps")
 
 
 def _sum(parts):
@@ -267,7 +267,7 @@ class SystemResources:
 #: The core members :class:`~hybrid_rrt.gateware.system.RrtSystem` connects (its
 #: ``elaborate``); the others (``busy``, ``full``, the ``samples``/``rejections`` counters)
 #: are left open there, so Yosys removes their logic, and so does the core block.
-_SYSTEM_CORE_MEMBERS = ("start", "stop", "done", "nodes", "map")
+_SYSTEM_CORE_MEMBERS = ("start", "stop", "done", "nodes", "map", "cordic")
 
 
 def core_as_built(system, k):
@@ -321,16 +321,25 @@ def system_blocks(system):
     from .gateware.mapmem import MapMemory
     plan = system.plan
     n = plan.n
-    groups = {}                                 # box-grid size -> the cores that have it
+    groups = {}                 # (box-grid size, shared CORDIC) -> the cores that have it
     for k, cfg in enumerate(plan.configs):
-        groups.setdefault((cfg.boxes.shift, tuple(cfg.boxes.dims)), []).append(k)
+        shared = "cordic" in system.cores[k].signature.members
+        groups.setdefault((cfg.boxes.shift, tuple(cfg.boxes.dims), shared), []).append(k)
     blocks = []
-    for (shift, dims), cores in groups.items():
+    for (shift, dims, shared), cores in groups.items():
         k = cores[0]
         boxes = "x".join(str(d) for d in dims)
+        how = "a shared CORDIC's port" if shared else "its own CORDIC"
         blocks.append((f"core{k}" if len(groups) > 1 else "core", "cores", len(cores),
                        core_as_built(system, k),
-                       f"core {k} (box grid {boxes}, boxes of 2^{shift} raw units)"))
+                       f"core {k} (box grid {boxes}, boxes of 2^{shift} raw units, {how})"))
+    pipes = {}                  # ports -> the clusters' pipelined CORDICs of that size
+    for pipe in system.cordic_pipes:
+        if pipe is not None:
+            pipes.setdefault(pipe.ports, []).append(pipe)
+    for ports, same in pipes.items():
+        blocks.append((f"cordic{ports}", "cordic", len(same), same[0],
+                       f"a pipelined CORDIC shared by {ports} cores"))
     blocks.append(("network", "network", 1, system.network,
                    f"the write network ({len(system.comb_cores)} combinatorial, "
                    f"{n - len(system.comb_cores)} hierarchical inputs, roadmap of "

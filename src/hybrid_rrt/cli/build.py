@@ -68,7 +68,7 @@ def run(args):
     sc = scenario_from(args)
     m, comb = resolve_hybrid(args, sc.plan())
     design = ZedboardDesign(scenario=sc, arch=args.arch, m=m if m is not None else 0,
-                            comb_cores=comb, unroll=args.unroll,
+                            comb_cores=comb, unroll=args.unroll, cordic_share=args.cordic_share,
                             base_address=args.base_address, vadj=args.vadj)
     design.accelerator()            # the slave's aperture: the base address must be aligned
     if args.run:

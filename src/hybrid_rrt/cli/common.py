@@ -63,6 +63,12 @@ def core_count(text):
     return _int_between(text, 1, MAX_CORES, " (core ids are 8 bits)")
 
 
+def cordic_share(text):
+    """Cores per shared CORDIC: 1 to 64 (:class:`~hybrid_rrt.gateware.cordic_pipe.PipelinedCordic`
+    ports)."""
+    return _int_between(text, 1, 64, "")
+
+
 def tree_capacity(text):
     """A tree capacity: 1 to :data:`MAX_CAPACITY` (node indices are 16 bits)."""
     return _int_between(text, 1, MAX_CAPACITY, " (node indices are 16 bits)")
@@ -240,6 +246,7 @@ POSITIVE = _type(positive_int, "positive integer")
 NONNEG = _type(nonneg_int, "non-negative integer")
 CORES = _type(core_count, "number of cores")
 CAPACITY = _type(tree_capacity, "tree capacity")
+CORDIC_SHARE = _type(cordic_share, "cores per CORDIC")
 SYSTEM_NODES = _type(system_nodes, "roadmap size")
 POSITIVE_FLOAT = _type(positive_float, "positive number")
 WATTS = _type(watts, "watts")

@@ -3,9 +3,10 @@ scenario. :func:`scenario_from` checks all of them (map, robot, N, nodes, M) bef
 
 from ..design import ARCHITECTURES
 from ..gateware.cordic import DEFAULT_UNROLL
+from ..gateware.cordic_pipe import DEFAULT_CORDIC_SHARE
 from ..scenario import Scenario
 from . import CliError
-from .common import (CAPACITY, CORES, NONNEG, POSITIVE, WATTS, add_kinematics_args,
+from .common import (CAPACITY, CORDIC_SHARE, CORES, NONNEG, POSITIVE, WATTS, add_kinematics_args,
                      add_map_args, check_cores_fit, check_system_nodes, check_tree_share,
                      resolve_kinematics, resolve_map)
 
@@ -33,7 +34,11 @@ def add_design_args(p, *, default_arch="core", default_n=1):
     p.add_argument("--starts", choices=("kmeans", "random"), default="kmeans",
                    help="how the N start nodes are placed (default: %(default)s)")
     p.add_argument("--unroll", type=int, choices=(1, 2), default=DEFAULT_UNROLL,
-                   help="CORDIC micro-rotations per cycle (default: %(default)s)")
+                   help="CORDIC micro-rotations per cycle of a core's own CORDIC (default: "
+                        "%(default)s)")
+    p.add_argument("--cordic-share", type=CORDIC_SHARE, default=DEFAULT_CORDIC_SHARE, metavar="K",
+                   help="a system's cores per shared pipelined CORDIC, 1 to 64; 1: every core "
+                        "its own iterative CORDIC (default: %(default)s)")
 
 
 def scenario_from(args, *, system=None):
@@ -65,7 +70,8 @@ def design_from_args(args):
     from ..design import make_design
     sc = scenario_from(args)
     m, comb = resolve_hybrid(args, sc.plan())
-    comp, name, plan = make_design(args.arch, sc, m=m, comb_cores=comb, unroll=args.unroll)
+    comp, name, plan = make_design(args.arch, sc, m=m, comb_cores=comb, unroll=args.unroll,
+                                   cordic_share=args.cordic_share)
     return sc, m, comb, comp, name, plan
 
 

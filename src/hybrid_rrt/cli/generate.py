@@ -28,6 +28,7 @@ def run(args):
     with open(vpath, "w") as f:
         f.write(text)
     info = manifest(comp, name, plan, args.arch, sc, m=m, unroll=args.unroll,
+                    cordic_share=args.cordic_share,
                     combinatorial_cores=list(comb) if comb is not None else None,
                     verilog=os.path.basename(vpath))
     with open(mpath, "w") as f:

@@ -3,11 +3,12 @@
 A core (``--arch core``) is synthesised whole. A system is synthesised per block
 (:func:`hybrid_rrt.synth.synthesize_system`: a flattened 64-core system runs out of WebAssembly
 Yosys' memory) and the figures summed; the JSON keeps the totals at the top level and adds the
-write network (``network``), the cores (``cores``) and the map memories (``maps``) apart, every
+write network (``network``), the cores (``cores``), the CORDICs clusters of cores share
+(``cordic``) and the map memories (``maps``) apart, every
 block (``blocks``) and how the figures were made (``method``).
 """
 
-from ..synth import XC7Z020, synthesize, synthesize_system
+from ..synth import SYSTEM_PARTS, XC7Z020, synthesize, synthesize_system
 from .common import print_json, progress
 from .design_args import add_design_args, design_from_args
 
@@ -81,7 +82,7 @@ def run(args):
     print(f"  CARRY4 {r.carry4}, LUT-RAM {r.lutram} LUTs, longest path {r.logic_levels} cells "
           f"({r.path_luts} LUT, {r.path_carry4} CARRY4)")
     if system is not None:
-        for kind in ("cores", "network", "maps"):
+        for kind in SYSTEM_PARTS:
             if kind in out:
                 p = out[kind]
                 print(f"  {kind:8s} x{p['count']:<3d} LUT {p['lut']:6d}  FF {p['ff']:6d}  "

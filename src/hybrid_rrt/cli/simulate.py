@@ -5,6 +5,7 @@ import time
 
 from .. import sim
 from ..gateware.cordic import DEFAULT_UNROLL
+from ..gateware.cordic_pipe import DEFAULT_CORDIC_SHARE
 from ..sim.hdl import system_build
 from . import CliError
 from .common import check_simulator, print_json, progress as cli_progress
@@ -33,7 +34,8 @@ def register(sub):
 
 
 def simulate(scenario, arch, *, m=None, comb_cores=None, simulator="verilator", check=False,
-             unroll=DEFAULT_UNROLL, waves=False, opt="fast-run", progress=None):
+             unroll=DEFAULT_UNROLL, waves=False, opt="fast-run", progress=None,
+             cordic_share=DEFAULT_CORDIC_SHARE):
     """Run ``scenario`` (its ``nodes`` is the target) on architecture ``arch``; returns a dict.
 
     ``progress``: a context-manager factory taking a message (e.g.
@@ -47,7 +49,8 @@ def simulate(scenario, arch, *, m=None, comb_cores=None, simulator="verilator", 
     with step(f"building {what} in {_SIM_NAMES.get(simulator, simulator)} (a first build takes a "
               f"minute or more; later ones are cached)"):
         b, system = system_build(plan, arch, sim=simulator, m=m, comb_cores=comb_cores,
-                                 unroll=unroll, opt=opt, waves=waves)
+                                 unroll=unroll, opt=opt, waves=waves,
+                                 cordic_share=cordic_share)
     build_s = time.perf_counter() - t0
     settle = max(c.boxes.count for c in plan.configs) + 16
     t0 = time.perf_counter()
@@ -66,6 +69,7 @@ def simulate(scenario, arch, *, m=None, comb_cores=None, simulator="verilator", 
                              + list((b.directory / "sim_build").glob("*.fst")))]
         out["waves"] = str(found[0]) if found else None
     out.update({"arch": arch, "n": plan.n, "m": len(system.comb_cores),
+                "cordic_share": cordic_share,
                 "combinatorial_cores": list(system.comb_cores), "map": plan.grid.name,
                 "kinematics": plan.kinematics.name, "seed": scenario.seed, "sim": simulator,
                 "target": scenario.nodes, "capacity": plan.configs[0].capacity,
@@ -109,6 +113,9 @@ def run(args):
     if args.via_axi and args.arch == "core":
         raise CliError("--via-axi needs a system (--arch hierarchical, combinatorial or "
                        "hybrid); a single core has no AXI slave")
+    if args.via_axi and args.cordic_share != DEFAULT_CORDIC_SHARE:
+        raise CliError(f"--cordic-share is fixed at {DEFAULT_CORDIC_SHARE} with --via-axi (the "
+                       f"Zedboard design's)")
     if args.via_axi and args.waves:
         raise CliError("--waves is not available with --via-axi")
     m, comb = resolve_hybrid(args, sc.plan())
@@ -127,7 +134,8 @@ def run(args):
                   "roadmap DIFFERS from the golden model: " + "; ".join(out["errors"]))
         return 1 if args.check and not out["match"] else 0
     out = simulate(sc, args.arch, m=m, comb_cores=comb, simulator=args.sim, check=args.check,
-                   unroll=args.unroll, waves=args.waves, progress=cli_progress)
+                   unroll=args.unroll, waves=args.waves, progress=cli_progress,
+                   cordic_share=args.cordic_share)
     if args.json:
         print_json(out)
     else:

@@ -79,6 +79,7 @@ from amaranth.lib.wiring import In, Out
 from ..checks import check_int
 from ..model.explore import ExplorationPlan
 from .cordic import DEFAULT_UNROLL
+from .cordic_pipe import DEFAULT_CORDIC_SHARE
 from .core import config_layout, config_value
 from .regmap import (CFG_BASE, CONTROL_BITS, ID_VALUE, KINEMATICS_CODES, MAP_EDGE_MAX, OKAY,
                      REGISTERS, SLVERR, STATUS_BITS, RegisterMap, layout_fields, register_map,
@@ -97,7 +98,7 @@ class RrtAxiLite(wiring.Component):
     ----------
     plan : ExplorationPlan
         The cores; their configurations are the registers' reset values.
-    arch, m, comb_cores, depth, unroll, fifo_depth :
+    arch, m, comb_cores, depth, unroll, fifo_depth, cordic_share :
         As :class:`~.system.RrtSystem` (``depth``: the roadmap capacity, default the sum of
         the cores' capacities).
     target : int
@@ -121,7 +122,8 @@ class RrtAxiLite(wiring.Component):
     """
 
     def __init__(self, plan, *, arch, m=None, comb_cores=None, depth=None, unroll=DEFAULT_UNROLL,
-                 fifo_depth=16, target=None, map_load=False):
+                 fifo_depth=16, target=None, map_load=False,
+                 cordic_share=DEFAULT_CORDIC_SHARE):
         if not isinstance(plan, ExplorationPlan):
             raise TypeError(f"Plan must be an ExplorationPlan, not {plan!r}")
         if not isinstance(map_load, bool):
@@ -134,7 +136,7 @@ class RrtAxiLite(wiring.Component):
             raise ValueError(f"Architecture must be one of {', '.join(ARCHS)}, not {arch!r}")
         self._system = RrtSystem(plan, arch=arch, m=m, comb_cores=comb_cores, depth=depth,
                                  unroll=unroll, fifo_depth=fifo_depth, runtime_config="all",
-                                 map_load=map_load)
+                                 map_load=map_load, cordic_share=cordic_share)
         self._plan = plan
         self._arch = arch
         depth = self._system.depth

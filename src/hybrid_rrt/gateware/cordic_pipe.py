@@ -29,7 +29,19 @@ from ..model.cordic import Cordic
 from .cordic import VECTOR
 from .cordic_port import CordicPort
 
-__all__ = ["PipelinedCordic"]
+__all__ = ["PipelinedCordic", "DEFAULT_CORDIC_SHARE", "cordic_clusters"]
+
+#: Cores per shared CORDIC in a system unless chosen otherwise (README, "Core v2").
+DEFAULT_CORDIC_SHARE = 8
+
+
+def cordic_clusters(n, share):
+    """How ``n`` cores share CORDICs: consecutive groups of ``share`` cores (the last one
+    smaller), a tuple of tuples of core indices. A group of one keeps its own iterative
+    CORDIC."""
+    n = check_int(n, "Number of cores", lo=1)
+    share = check_int(share, "CORDIC share", lo=1, hi=64)
+    return tuple(tuple(range(i, min(i + share, n))) for i in range(0, n, share))
 
 
 class PipelinedCordic(wiring.Component):

@@ -6,7 +6,7 @@ A :class:`CordicPort.Signature` is two streams seen from the requester (the exte
   ``b = y`` (``|x|, |y| < 2**input_bits``). Rotation: ``a = x0 = prescale(r)`` and
   ``b = theta`` (raw Q3.13 in [-pi, pi]). The stream rules hold: ``valid`` and the payload
   stay until ``ready``.
-* ``resp`` (in, always ready): ``angle`` (vectoring), ``x`` and ``y``
+* ``resp`` (in: ``valid`` and ``payload``, no ``ready``): ``angle`` (vectoring), ``x`` and ``y``
   (``round_shift(x_n, guard)``, ``round_shift(y_n, guard)``), valid for one cycle per
   accepted request, in request order. A requester has one request in flight at a time and
   waits for its response, so it never needs to refuse one.
@@ -66,8 +66,10 @@ class CordicPort:
             self._input_bits = input_bits
             super().__init__({
                 "req": Out(stream.Signature(CordicPort.request_layout(cordic, input_bits))),
-                "resp": In(stream.Signature(CordicPort.response_layout(cordic, input_bits),
-                                            always_ready=True)),
+                # no ready: a stream.Signature(always_ready=True) would make a constant port
+                "resp": In(wiring.Signature({
+                    "valid": Out(1),
+                    "payload": Out(CordicPort.response_layout(cordic, input_bits))})),
             })
 
         @property

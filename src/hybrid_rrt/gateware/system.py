@@ -10,7 +10,9 @@ port of the combinatorial roadmap writer beside the combinatorial inputs. So:
   other two).
 
 :class:`RrtSystem` adds the cores (configured from an exploration plan; two cores share each map
-block RAM, one port each) and the run control: ``start`` clears the roadmap and starts every
+block RAM, one port each; ``cordic_share`` consecutive cores share one
+:class:`~.cordic_pipe.PipelinedCordic`, a lone core keeps an iterative CORDIC of its own) and
+the run control: ``start`` clears the roadmap and starts every
 core; a cycle counter runs until the roadmap holds ``target`` records, then the cores are
 stopped and ``done`` rises as soon as the roadmap's read view has settled (a sweep of its bank
 walker, M + 1 cycles; ``busy`` stays high until then), the paper's interrupt-driven counter. If
@@ -28,6 +30,7 @@ from ..model.explore import ExplorationPlan
 from ..planning import DEFAULT_POWER_BUDGET, combinatorial_cores, resolve_m
 from ..planning.models import ARCHS
 from .cordic import DEFAULT_UNROLL
+from .cordic_pipe import DEFAULT_CORDIC_SHARE, PipelinedCordic, cordic_clusters
 from .core import RrtCore, config_layout, config_value
 from .hierarchy import HierarchicalNetwork
 from .mapmem import MapMemory, map_load_signature
@@ -174,6 +177,10 @@ class RrtSystem(wiring.Component):
     depth : int
         Roadmap capacity (default: the plan's target, at least the largest ``target``).
     fifo_depth, unroll : int
+    cordic_share : int
+        Cores per shared pipelined CORDIC (:func:`~.cordic_pipe.cordic_clusters`; default
+        :data:`~.cordic_pipe.DEFAULT_CORDIC_SHARE`); 1: every core its own iterative CORDIC
+        (``unroll`` applies to those).
     runtime_config : str
         "seeds" (default): each core's configuration is built in from the plan except its LFSR
         seed (``seeds``). "all": every field of every core comes from ``config`` (for a host
@@ -203,7 +210,7 @@ class RrtSystem(wiring.Component):
 
     def __init__(self, plan, *, arch, m=None, comb_cores=None, depth=None, fifo_depth=16,
                  unroll=DEFAULT_UNROLL, runtime_config="seeds", power_budget=DEFAULT_POWER_BUDGET,
-                 map_load=False):
+                 map_load=False, cordic_share=DEFAULT_CORDIC_SHARE):
         if not isinstance(map_load, bool):
             raise TypeError(f"Map load must be a bool, not {map_load!r}")
         self._map_load = map_load
@@ -230,9 +237,15 @@ class RrtSystem(wiring.Component):
         self._coord_bits = coord_bits_for(plan.grid)
         self._record = record_layout(kin, index_bits=self._index_bits, core_bits=self._core_bits,
                                      coord_bits=self._coord_bits)
+        self._clusters = cordic_clusters(n, cordic_share)
+        shared = {k for group in self._clusters if len(group) > 1 for k in group}
         self._cores = [RrtCore(kin, c.grid, capacity=cap, boxes=c.boxes, core_id=c.core_id,
-                               core_bits=self._core_bits, unroll=unroll, map_port="external")
-                       for c in plan.configs]
+                               core_bits=self._core_bits, unroll=unroll, map_port="external",
+                               cordic="external" if k in shared else "internal")
+                       for k, c in enumerate(plan.configs)]
+        self._pipes = [PipelinedCordic(kin.cordic, input_bits=self._coord_bits + 1,
+                                       ports=len(group)) if len(group) > 1 else None
+                       for group in self._clusters]
         caps = [min(c.capacity, 65535) for c in plan.configs]
         self._depth = depth or min(sum(caps), 65535)
         self._network = WriteNetwork(self._record, n, comb=self._comb, depth=self._depth,
@@ -284,6 +297,16 @@ class RrtSystem(wiring.Component):
         return self._comb
 
     @property
+    def cordic_clusters(self):
+        """The cores sharing each CORDIC (:func:`~.cordic_pipe.cordic_clusters`)."""
+        return self._clusters
+
+    @property
+    def cordic_pipes(self):
+        """Each cluster's :class:`~.cordic_pipe.PipelinedCordic` (None for a lone core)."""
+        return tuple(self._pipes)
+
+    @property
     def network(self):
         return self._network
 
@@ -306,6 +329,11 @@ class RrtSystem(wiring.Component):
                     config_value(plan.configs[k])))
                 m.d.comb += core.config.seed.eq(self.seeds[k])
             wiring.connect(m, core.nodes, net.i[k])
+        for c, (group, pipe) in enumerate(zip(self._clusters, self._pipes)):
+            if pipe is not None:
+                m.submodules[f"cordic{c}"] = pipe
+                for j, k in enumerate(group):
+                    wiring.connect(m, cores[k].cordic, pipe.port[j])
         for pair in range(0, n, 2):
             group = cores[pair:pair + 2]
             mem = MapMemory(plan.grid, ports=len(group), writable=self._map_load)

@@ -1,6 +1,7 @@
 """Verilog of this project's designs for simulation, built once per configuration."""
 
 from ..gateware.cordic import DEFAULT_UNROLL
+from ..gateware.cordic_pipe import DEFAULT_CORDIC_SHARE
 from ..gateware.core import RrtCore
 from ..gateware.records import pack
 from . import build, emit_verilog
@@ -70,9 +71,10 @@ class _Tapped:
 
 
 def system_build(plan, arch, *, sim, m=None, comb_cores=None, unroll=DEFAULT_UNROLL, depth=None,
-                 opt="fast-build", waves=False):
+                 opt="fast-build", waves=False, cordic_share=DEFAULT_CORDIC_SHARE):
     """Build an :class:`~hybrid_rrt.gateware.system.RrtSystem`; returns ``(Build, system)``."""
     from ..gateware.system import RrtSystem
-    system = RrtSystem(plan, arch=arch, m=m, comb_cores=comb_cores, unroll=unroll, depth=depth)
+    system = RrtSystem(plan, arch=arch, m=m, comb_cores=comb_cores, unroll=unroll, depth=depth,
+                       cordic_share=cordic_share)
     name = f"rrt_{arch}"
     return build(emit_verilog(system, name), name, sim=sim, opt=opt, waves=waves), system

@@ -9,6 +9,7 @@ from dataclasses import dataclass, field
 from ..checks import check_int
 from ..gateware.axi import RrtAxiLite
 from ..gateware.cordic import DEFAULT_UNROLL
+from ..gateware.cordic_pipe import DEFAULT_CORDIC_SHARE
 from ..gateware.system import ARCHS
 from ..scenario import Scenario
 from .platform import ps_platform
@@ -66,6 +67,7 @@ class ZedboardDesign:
     m: int = 1
     comb_cores: tuple = None
     unroll: int = DEFAULT_UNROLL
+    cordic_share: int = DEFAULT_CORDIC_SHARE
     base_address: int = DEFAULT_BASE_ADDRESS
     vadj: str = "1.8"
 
@@ -98,7 +100,8 @@ class ZedboardDesign:
         m = self.m if self.arch == "hybrid" else None
         acc = RrtAxiLite(plan, arch=self.arch, m=m,
                          comb_cores=self.comb_cores if m is not None else None,
-                         unroll=self.unroll, target=self.scenario.nodes, map_load=True)
+                         unroll=self.unroll, target=self.scenario.nodes, map_load=True,
+                         cordic_share=self.cordic_share)
         if self.base_address % acc.regs.aperture:
             raise ValueError(f"Base address {self.base_address:#010x} is not aligned to the "
                              f"slave's {acc.regs.aperture:#x}-byte aperture")
@@ -133,6 +136,7 @@ def build_files(design):
         acc, ACCELERATOR_NAME, plan, design.arch, design.scenario,
         board="zedboard", part=platform.part, top=TOP_NAME,
         m=len(acc.comb_cores), combinatorial_cores=list(acc.comb_cores), unroll=design.unroll,
+        cordic_share=design.cordic_share,
         target_reset=acc.target, base_address=design.base_address, aperture=regs.aperture,
         design_registers=acc.info_words(), register_map=regs.as_dict(),
         register_table=regs.rows(), files=[name for name, _ in TREE_FILES])
