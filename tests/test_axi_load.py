@@ -130,10 +130,8 @@ def test_configure_cli(tmp_path, capsys):
 def test_two_maps_in_a_row_in_both_simulators():
     """map3 and a real ROS map (turtlebot3_world, resampled to 32 x 32) loaded one after the
     other into one build whose map block RAMs start blank (every cell blocked), in Verilator
-    and Icarus: both roadmaps equal the golden model's, both simulators count the same cycles;
-    a third run whose seeds were changed after the file was made must be reported as a
-    mismatch (so the comparison can fail)."""
-    from hybrid_rrt.cli.simulate import simulate
+    and Icarus: both roadmaps equal the golden model's, both simulators count the same cycles,
+    and map3 takes the cycles the ROM design (map3 built in) takes."""
     from hybrid_rrt.sim.tb_axi_load import simulate_via_axi
     for simulator in sim.SIMULATORS:
         sim.require(simulator)
@@ -152,12 +150,19 @@ def test_two_maps_in_a_row_in_both_simulators():
         assert all(r["map_words"] == 32 and r["map_cycles"] >= 32 * 32 for r in got)
         results[simulator] = [(r["cycles"], r["load_cycles"]) for r in got]
     assert results["verilator"] == results["icarus"], results
-    # the ROM design (the same plan, the map built in) runs map3 in the same cycles: the AXI
-    # counter counts BUSY, which adds the M + 1 cycles the roadmap's view takes to settle
-    rom = simulate(BUILD, "hybrid", m=1, comb_cores=acc.comb_cores, simulator="verilator",
-                   opt="fast-build")
-    assert rom["match"] is not False
-    assert results["verilator"][0][0] == rom["cycles"] + 2, (results, rom["cycles"])
+    # the ROM design (the same plan, map3 built in, no map window) behind the same slave: the
+    # same run, configured through the bus, takes exactly the same cycles
+    plan = BUILD.plan()
+    rom = RrtAxiLite(plan, arch="hybrid", m=1, comb_cores=acc.comb_cores)
+    words = runfile.run_words(runfile.runtime_plan(BUILD, plan.grid.shape), BUILD.nodes)
+    b = sim.build(sim.emit_verilog(rom, "rrt_axi"), "rrt_axi", sim="verilator")
+    res = sim.run(b, "hybrid_rrt.sim.tb_axi_load",
+                  args={"regs": rom.regs.as_dict(),
+                        "runs": [{"words": words, "scenario": BUILD.to_dict(),
+                                  "shape": list(plan.grid.shape)}]})
+    (rom_run,) = res.output["runs"]
+    assert rom_run["match"] is True and rom_run["map_cycles"] == 0
+    assert rom_run["cycles"] == results["verilator"][0][0], (rom_run, results)
 
 
 @pytest.mark.sim

@@ -1044,7 +1044,7 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
     .\config$24 (config__3),
     .\config$8 (config__1),
     .count(count),
-    .\done$95 (done),
+    .\done$135 (done),
     .incomplete(incomplete),
     .load__addr(map_load__addr),
     .load__data(ld_data[0]),
@@ -1053,7 +1053,7 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
     .r_data(r_data),
     .rst(rst),
     .\soft (\soft ),
-    .\start$83 (sys_start),
+    .\start$123 (sys_start),
     .target(target)
   );
   always @* begin
@@ -8169,12 +8169,12 @@ module rrt_axi(s_axi_awprot, s_axi_awvalid, s_axi_wdata, s_axi_wstrb, s_axi_wval
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system (rst, \start$83 , load__en, busy, r_data, r_addr, \soft , load__data, load__addr, target, \config , \config$8 , \config$16 , \config$24 , \done$95 , incomplete, count, clk);
+module \rrt_axi.system (rst, \start$123 , load__en, busy, r_data, r_addr, \soft , load__data, load__addr, target, \config , \config$8 , \config$16 , \config$24 , \done$135 , incomplete, count, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$2  = 0;
   input rst;
   wire rst;
-  input \start$83 ;
-  wire \start$83 ;
+  input \start$123 ;
+  wire \start$123 ;
   input load__en;
   wire load__en;
   output busy;
@@ -8199,8 +8199,8 @@ module \rrt_axi.system (rst, \start$83 , load__en, busy, r_data, r_addr, \soft ,
   wire [399:0] \config$16 ;
   input [399:0] \config$24 ;
   wire [399:0] \config$24 ;
-  output \done$95 ;
-  reg \done$95  = 1'h0;
+  output \done$135 ;
+  reg \done$135  = 1'h0;
   output incomplete;
   reg incomplete = 1'h0;
   output [15:0] count;
@@ -8231,6 +8231,7 @@ module \rrt_axi.system (rst, \start$83 , load__en, busy, r_data, r_addr, \soft ,
   wire [6:0] \$29 ;
   wire \$3 ;
   wire [6:0] \$30 ;
+  wire [3:0] \$31 ;
   wire \$4 ;
   wire \$5 ;
   wire \$6 ;
@@ -8238,7 +8239,7 @@ module \rrt_axi.system (rst, \start$83 , load__en, busy, r_data, r_addr, \soft ,
   wire \$8 ;
   wire \$9 ;
   wire all_done;
-  wire \busy$81 ;
+  wire \busy$121 ;
   reg clear;
   wire [63:0] \config$16.goal ;
   wire signed [31:0] \config$16.goal[0] ;
@@ -8396,12 +8397,56 @@ module \rrt_axi.system (rst, \start$83 , load__en, busy, r_data, r_addr, \soft ,
   wire signed [31:0] \config__3.start.x ;
   wire signed [31:0] \config__3.start.y ;
   wire signed [31:0] \config__3.step ;
-  wire [15:0] \count$77 ;
+  wire [43:0] cordic__req__payload;
+  wire [43:0] \cordic__req__payload$43 ;
+  wire signed [25:0] \cordic__req__payload$43.a ;
+  wire signed [16:0] \cordic__req__payload$43.b ;
+  wire \cordic__req__payload$43.mode ;
+  wire [43:0] \cordic__req__payload$53 ;
+  wire signed [25:0] \cordic__req__payload$53.a ;
+  wire signed [16:0] \cordic__req__payload$53.b ;
+  wire \cordic__req__payload$53.mode ;
+  wire [43:0] \cordic__req__payload$63 ;
+  wire signed [25:0] \cordic__req__payload$63.a ;
+  wire signed [16:0] \cordic__req__payload$63.b ;
+  wire \cordic__req__payload$63.mode ;
+  wire signed [25:0] \cordic__req__payload.a ;
+  wire signed [16:0] \cordic__req__payload.b ;
+  wire \cordic__req__payload.mode ;
+  wire cordic__req__ready;
+  wire \cordic__req__ready$44 ;
+  wire \cordic__req__ready$54 ;
+  wire \cordic__req__ready$64 ;
+  wire cordic__req__valid;
+  wire \cordic__req__valid$47 ;
+  wire \cordic__req__valid$57 ;
+  wire \cordic__req__valid$67 ;
+  wire [55:0] cordic__resp__payload;
+  wire [55:0] \cordic__resp__payload$48 ;
+  wire signed [15:0] \cordic__resp__payload$48.angle ;
+  wire signed [19:0] \cordic__resp__payload$48.x ;
+  wire signed [19:0] \cordic__resp__payload$48.y ;
+  wire [55:0] \cordic__resp__payload$58 ;
+  wire signed [15:0] \cordic__resp__payload$58.angle ;
+  wire signed [19:0] \cordic__resp__payload$58.x ;
+  wire signed [19:0] \cordic__resp__payload$58.y ;
+  wire [55:0] \cordic__resp__payload$68 ;
+  wire signed [15:0] \cordic__resp__payload$68.angle ;
+  wire signed [19:0] \cordic__resp__payload$68.x ;
+  wire signed [19:0] \cordic__resp__payload$68.y ;
+  wire signed [15:0] \cordic__resp__payload.angle ;
+  wire signed [19:0] \cordic__resp__payload.x ;
+  wire signed [19:0] \cordic__resp__payload.y ;
+  wire cordic__resp__valid;
+  wire \cordic__resp__valid$50 ;
+  wire \cordic__resp__valid$60 ;
+  wire \cordic__resp__valid$70 ;
+  wire [15:0] \count$117 ;
   reg [31:0] cycles = 32'd0;
   wire done;
-  wire \done$67 ;
-  wire \done$68 ;
-  wire \done$69 ;
+  wire \done$107 ;
+  wire \done$108 ;
+  wire \done$109 ;
   reg finishing = 1'h0;
   wire full;
   wire [65:0] i__0__payload;
@@ -8445,21 +8490,21 @@ module \rrt_axi.system (rst, \start$83 , load__en, busy, r_data, r_addr, \soft ,
   wire i__3__ready;
   wire i__3__valid;
   reg [6:0] idle_cycles = 7'h00;
-  wire [13:0] \load__addr$50 ;
-  wire \load__data$51 ;
-  wire \load__en$52 ;
+  wire [13:0] \load__addr$90 ;
+  wire \load__data$91 ;
+  wire \load__en$92 ;
   wire [13:0] map__addr;
-  wire [13:0] \map__addr$45 ;
-  wire [13:0] \map__addr$54 ;
-  wire [13:0] \map__addr$60 ;
+  wire [13:0] \map__addr$100 ;
+  wire [13:0] \map__addr$85 ;
+  wire [13:0] \map__addr$94 ;
   wire map__data;
-  wire \map__data$46 ;
-  wire \map__data$55 ;
-  wire \map__data$61 ;
+  wire \map__data$101 ;
+  wire \map__data$86 ;
+  wire \map__data$95 ;
   wire map__en;
-  wire \map__en$49 ;
-  wire \map__en$58 ;
-  wire \map__en$64 ;
+  wire \map__en$104 ;
+  wire \map__en$89 ;
+  wire \map__en$98 ;
   wire [13:0] map_load__addr;
   wire map_load__data;
   wire map_load__en;
@@ -8504,26 +8549,70 @@ module \rrt_axi.system (rst, \start$83 , load__en, busy, r_data, r_addr, \soft ,
   wire \nodes__valid$23 ;
   wire \nodes__valid$31 ;
   wire [13:0] port0__addr;
-  wire [13:0] \port0__addr$53 ;
+  wire [13:0] \port0__addr$93 ;
   wire port0__data;
-  wire \port0__data$56 ;
+  wire \port0__data$96 ;
   wire port0__en;
-  wire \port0__en$57 ;
+  wire \port0__en$97 ;
   wire [13:0] port1__addr;
-  wire [13:0] \port1__addr$59 ;
+  wire [13:0] \port1__addr$99 ;
   wire port1__data;
-  wire \port1__data$62 ;
+  wire \port1__data$102 ;
   wire port1__en;
-  wire \port1__en$63 ;
-  wire [10:0] \r_addr$73 ;
-  wire [65:0] \r_data$75 ;
-  wire [1:0] \r_data$75.core ;
-  wire [8:0] \r_data$75.index ;
-  wire [8:0] \r_data$75.parent ;
-  wire [45:0] \r_data$75.state ;
-  wire signed [15:0] \r_data$75.state.theta ;
-  wire [14:0] \r_data$75.state.x ;
-  wire [14:0] \r_data$75.state.y ;
+  wire \port1__en$103 ;
+  wire [43:0] port__0__req__payload;
+  wire signed [25:0] \port__0__req__payload.a ;
+  wire signed [16:0] \port__0__req__payload.b ;
+  wire \port__0__req__payload.mode ;
+  wire port__0__req__ready;
+  wire port__0__req__valid;
+  wire [55:0] port__0__resp__payload;
+  wire signed [15:0] \port__0__resp__payload.angle ;
+  wire signed [19:0] \port__0__resp__payload.x ;
+  wire signed [19:0] \port__0__resp__payload.y ;
+  wire port__0__resp__valid;
+  wire [43:0] port__1__req__payload;
+  wire signed [25:0] \port__1__req__payload.a ;
+  wire signed [16:0] \port__1__req__payload.b ;
+  wire \port__1__req__payload.mode ;
+  wire port__1__req__ready;
+  wire port__1__req__valid;
+  wire [55:0] port__1__resp__payload;
+  wire signed [15:0] \port__1__resp__payload.angle ;
+  wire signed [19:0] \port__1__resp__payload.x ;
+  wire signed [19:0] \port__1__resp__payload.y ;
+  wire port__1__resp__valid;
+  wire [43:0] port__2__req__payload;
+  wire signed [25:0] \port__2__req__payload.a ;
+  wire signed [16:0] \port__2__req__payload.b ;
+  wire \port__2__req__payload.mode ;
+  wire port__2__req__ready;
+  wire port__2__req__valid;
+  wire [55:0] port__2__resp__payload;
+  wire signed [15:0] \port__2__resp__payload.angle ;
+  wire signed [19:0] \port__2__resp__payload.x ;
+  wire signed [19:0] \port__2__resp__payload.y ;
+  wire port__2__resp__valid;
+  wire [43:0] port__3__req__payload;
+  wire signed [25:0] \port__3__req__payload.a ;
+  wire signed [16:0] \port__3__req__payload.b ;
+  wire \port__3__req__payload.mode ;
+  wire port__3__req__ready;
+  wire port__3__req__valid;
+  wire [55:0] port__3__resp__payload;
+  wire signed [15:0] \port__3__resp__payload.angle ;
+  wire signed [19:0] \port__3__resp__payload.x ;
+  wire signed [19:0] \port__3__resp__payload.y ;
+  wire port__3__resp__valid;
+  wire [10:0] \r_addr$113 ;
+  wire [65:0] \r_data$115 ;
+  wire [1:0] \r_data$115.core ;
+  wire [8:0] \r_data$115.index ;
+  wire [8:0] \r_data$115.parent ;
+  wire [45:0] \r_data$115.state ;
+  wire signed [15:0] \r_data$115.state.theta ;
+  wire [14:0] \r_data$115.state.x ;
+  wire [14:0] \r_data$115.state.y ;
   wire [1:0] \r_data.core ;
   wire [8:0] \r_data.index ;
   wire [8:0] \r_data.parent ;
@@ -8534,36 +8623,36 @@ module \rrt_axi.system (rst, \start$83 , load__en, busy, r_data, r_addr, \soft ,
   reg running = 1'h0;
   wire settled;
   wire start;
-  wire \start$86 ;
-  wire \start$88 ;
-  wire \start$90 ;
+  wire \start$126 ;
+  wire \start$128 ;
+  wire \start$130 ;
   reg stop = 1'h0;
   (* init = 1'h0 *)
-  wire \stop$87 ;
+  wire \stop$127 ;
   (* init = 1'h0 *)
-  wire \stop$89 ;
+  wire \stop$129 ;
   (* init = 1'h0 *)
-  wire \stop$91 ;
+  wire \stop$131 ;
   (* init = 1'h0 *)
   wire stopped;
-  wire [15:0] \target$71 ;
+  wire [15:0] \target$111 ;
   wire [1:0] writes;
-  assign \$1  = done & \done$67 ;
-  assign \$2  = \$1  & \done$68 ;
-  assign all_done = \$2  & \done$69 ;
+  assign \$1  = done & \done$107 ;
+  assign \$2  = \$1  & \done$108 ;
+  assign all_done = \$2  & \done$109 ;
   assign busy = running | finishing;
   assign \$3  = ~ busy;
-  assign start = \start$83  & \$3 ;
+  assign start = \start$123  & \$3 ;
   assign \$4  = ~ busy;
-  assign \start$86  = \start$83  & \$4 ;
+  assign \start$126  = \start$123  & \$4 ;
   assign \$5  = ~ busy;
-  assign \start$88  = \start$83  & \$5 ;
+  assign \start$128  = \start$123  & \$5 ;
   assign \$6  = ~ busy;
-  assign \start$90  = \start$83  & \$6 ;
+  assign \start$130  = \start$123  & \$6 ;
   assign \$7  = ~ busy;
-  assign \$8  = \start$83  & \$7 ;
+  assign \$8  = \start$123  & \$7 ;
   assign \$9  = ~ busy;
-  assign \$10  = \start$83  & \$9 ;
+  assign \$10  = \start$123  & \$9 ;
   assign \$11  = cycles + 1'h1;
   assign \$12  = ! writes;
   assign \$13  = all_done & \$12 ;
@@ -8574,7 +8663,7 @@ module \rrt_axi.system (rst, \start$83 , load__en, busy, r_data, r_addr, \soft ,
   always @(posedge clk)
     stop <= \$17 ;
   always @(posedge clk)
-    \done$95  <= \$18 ;
+    \done$135  <= \$18 ;
   always @(posedge clk)
     incomplete <= \$19 ;
   always @(posedge clk)
@@ -8583,17 +8672,41 @@ module \rrt_axi.system (rst, \start$83 , load__en, busy, r_data, r_addr, \soft ,
     idle_cycles <= \$21 ;
   always @(posedge clk)
     finishing <= \$22 ;
+  \rrt_axi.system.cordic0  cordic0 (
+    .clk(clk),
+    .grant(\$31 ),
+    .port__0__req__payload(port__0__req__payload),
+    .port__0__req__valid(port__0__req__valid),
+    .port__0__resp__payload(cordic__resp__payload),
+    .port__0__resp__valid(cordic__resp__valid),
+    .port__1__req__payload(port__1__req__payload),
+    .port__1__req__valid(port__1__req__valid),
+    .port__1__resp__valid(\cordic__resp__valid$50 ),
+    .port__2__req__payload(port__2__req__payload),
+    .port__2__req__valid(port__2__req__valid),
+    .port__2__resp__valid(\cordic__resp__valid$60 ),
+    .port__3__req__payload(port__3__req__payload),
+    .port__3__req__valid(port__3__req__valid),
+    .port__3__resp__valid(\cordic__resp__valid$70 ),
+    .rst(rst),
+    .\soft (\soft )
+  );
   \rrt_axi.system.core0  core0 (
     .clk(clk),
     .\config (\config ),
-    .\done$81 (done),
+    .cordic__req__payload(port__0__req__payload),
+    .cordic__req__ready(\$31 [0]),
+    .cordic__req__valid(port__0__req__valid),
+    .cordic__resp__payload(cordic__resp__payload),
+    .cordic__resp__valid(cordic__resp__valid),
+    .\done$91 (done),
     .map__en(port0__en),
     .map_data(map__data),
     .nodes__payload(i__0__payload),
     .nodes__ready(nodes__ready),
     .nodes__valid(i__0__valid),
-    .\port$2291$0 (\$23 ),
-    .\port$2295$0 (\$24 ),
+    .\port$2078$0 (\$23 ),
+    .\port$2082$0 (\$24 ),
     .rst(rst),
     .\soft (\soft ),
     .start(start),
@@ -8602,61 +8715,76 @@ module \rrt_axi.system (rst, \start$83 , load__en, busy, r_data, r_addr, \soft ,
   \rrt_axi.system.core1  core1 (
     .clk(clk),
     .\config (\config$8 ),
-    .\done$81 (\done$67 ),
+    .cordic__req__payload(port__1__req__payload),
+    .cordic__req__ready(\$31 [1]),
+    .cordic__req__valid(port__1__req__valid),
+    .cordic__resp__payload(cordic__resp__payload),
+    .cordic__resp__valid(\cordic__resp__valid$50 ),
+    .\done$91 (\done$107 ),
     .map__en(port1__en),
-    .map_data(\map__data$46 ),
+    .map_data(\map__data$86 ),
     .nodes__payload(i__1__payload),
     .nodes__ready(\nodes__ready$12 ),
     .nodes__valid(i__1__valid),
-    .\port$3728$0 (\$25 ),
-    .\port$3732$0 (\$26 ),
+    .\port$3302$0 (\$25 ),
+    .\port$3306$0 (\$26 ),
     .rst(rst),
     .\soft (\soft ),
-    .start(\start$86 ),
+    .start(\start$126 ),
     .stop(stop)
   );
   \rrt_axi.system.core2  core2 (
     .clk(clk),
     .\config (\config$16 ),
-    .\done$81 (\done$68 ),
-    .map__en(\port0__en$57 ),
-    .map_data(\map__data$55 ),
+    .cordic__req__payload(port__2__req__payload),
+    .cordic__req__ready(\$31 [2]),
+    .cordic__req__valid(port__2__req__valid),
+    .cordic__resp__payload(cordic__resp__payload),
+    .cordic__resp__valid(\cordic__resp__valid$60 ),
+    .\done$91 (\done$108 ),
+    .map__en(\port0__en$97 ),
+    .map_data(\map__data$95 ),
     .nodes__payload(i__2__payload),
     .nodes__ready(\nodes__ready$20 ),
     .nodes__valid(i__2__valid),
-    .\port$5165$0 (\$27 ),
-    .\port$5169$0 (\$28 ),
+    .\port$4526$0 (\$27 ),
+    .\port$4530$0 (\$28 ),
     .rst(rst),
     .\soft (\soft ),
-    .start(\start$88 ),
+    .start(\start$128 ),
     .stop(stop)
   );
   \rrt_axi.system.core3  core3 (
     .clk(clk),
     .\config (\config$24 ),
-    .\done$81 (\done$69 ),
-    .map__en(\port1__en$63 ),
-    .map_data(\map__data$61 ),
+    .cordic__req__payload(port__3__req__payload),
+    .cordic__req__ready(\$31 [3]),
+    .cordic__req__valid(port__3__req__valid),
+    .cordic__resp__payload(cordic__resp__payload),
+    .cordic__resp__valid(\cordic__resp__valid$70 ),
+    .\done$91 (\done$109 ),
+    .map__en(\port1__en$103 ),
+    .map_data(\map__data$101 ),
     .nodes__payload(i__3__payload),
     .nodes__ready(\nodes__ready$28 ),
     .nodes__valid(i__3__valid),
-    .\port$6602$0 (\$29 ),
-    .\port$6606$0 (\$30 ),
+    .\port$5750$0 (\$29 ),
+    .\port$5754$0 (\$30 ),
     .rst(rst),
     .\soft (\soft ),
-    .start(\start$90 ),
+    .start(\start$130 ),
     .stop(stop)
   );
   \rrt_axi.system.map0  map0 (
     .clk(clk),
     .load__addr(load__addr),
     .load__en(load__en),
-    .\port$2291$0 (\$23 ),
-    .\port$2295$0 (\$24 ),
-    .\port$3728$0 (\$25 ),
-    .\port$3732$0 (\$26 ),
+    .\port$2078$0 (\$23 ),
+    .\port$2082$0 (\$24 ),
+    .\port$3302$0 (\$25 ),
+    .\port$3306$0 (\$26 ),
     .port0__data(map__data),
-    .port1__data(\map__data$46 ),
+    .port1__data(\map__data$86 ),
     .rd__en(port0__en),
     .\rd__en$15 (port1__en),
     .rst(rst),
@@ -8666,14 +8794,14 @@ module \rrt_axi.system (rst, \start$83 , load__en, busy, r_data, r_addr, \soft ,
     .clk(clk),
     .load__addr(load__addr),
     .load__en(load__en),
-    .\port$5165$0 (\$27 ),
-    .\port$5169$0 (\$28 ),
-    .\port$6602$0 (\$29 ),
-    .\port$6606$0 (\$30 ),
-    .port0__data(\map__data$55 ),
-    .port1__data(\map__data$61 ),
-    .rd__en(\port0__en$57 ),
-    .\rd__en$15 (\port1__en$63 ),
+    .\port$4526$0 (\$27 ),
+    .\port$4530$0 (\$28 ),
+    .\port$5750$0 (\$29 ),
+    .\port$5754$0 (\$30 ),
+    .port0__data(\map__data$95 ),
+    .port1__data(\map__data$101 ),
+    .rd__en(\port0__en$97 ),
+    .\rd__en$15 (\port1__en$103 ),
     .rst(rst),
     .wr__data(load__data)
   );
@@ -8755,7 +8883,7 @@ module \rrt_axi.system (rst, \start$83 , load__en, busy, r_data, r_addr, \soft ,
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$2 ) begin end
-    \$18  = \done$95 ;
+    \$18  = \done$135 ;
     if (\$10 ) begin
       \$18  = 1'h0;
     end else if (finishing) begin
@@ -8873,6 +9001,33 @@ module \rrt_axi.system (rst, \start$83 , load__en, busy, r_data, r_addr, \soft ,
   assign \nodes__payload$27  = i__3__payload;
   assign i__3__ready = \nodes__ready$28 ;
   assign \nodes__valid$31  = i__3__valid;
+  assign cordic__req__payload = port__0__req__payload;
+  assign cordic__req__ready = \$31 [0];
+  assign port__0__req__ready = \$31 [0];
+  assign cordic__req__valid = port__0__req__valid;
+  assign port__0__resp__payload = cordic__resp__payload;
+  assign port__0__resp__valid = cordic__resp__valid;
+  assign \cordic__req__payload$43  = port__1__req__payload;
+  assign \cordic__req__ready$44  = \$31 [1];
+  assign port__1__req__ready = \$31 [1];
+  assign \cordic__req__valid$47  = port__1__req__valid;
+  assign \cordic__resp__payload$48  = cordic__resp__payload;
+  assign port__1__resp__payload = cordic__resp__payload;
+  assign port__1__resp__valid = \cordic__resp__valid$50 ;
+  assign \cordic__req__payload$53  = port__2__req__payload;
+  assign \cordic__req__ready$54  = \$31 [2];
+  assign port__2__req__ready = \$31 [2];
+  assign \cordic__req__valid$57  = port__2__req__valid;
+  assign \cordic__resp__payload$58  = cordic__resp__payload;
+  assign port__2__resp__payload = cordic__resp__payload;
+  assign port__2__resp__valid = \cordic__resp__valid$60 ;
+  assign \cordic__req__payload$63  = port__3__req__payload;
+  assign \cordic__req__ready$64  = \$31 [3];
+  assign port__3__req__ready = \$31 [3];
+  assign \cordic__req__valid$67  = port__3__req__valid;
+  assign \cordic__resp__payload$68  = cordic__resp__payload;
+  assign port__3__resp__payload = cordic__resp__payload;
+  assign port__3__resp__valid = \cordic__resp__valid$70 ;
   assign map_load__addr = load__addr;
   assign map_load__data = load__data;
   assign map_load__en = load__en;
@@ -8881,29 +9036,29 @@ module \rrt_axi.system (rst, \start$83 , load__en, busy, r_data, r_addr, \soft ,
   assign port0__data = map__data;
   assign map__en = port0__en;
   assign port1__addr = { \$26 , \$25  };
-  assign \map__addr$45  = { \$26 , \$25  };
-  assign port1__data = \map__data$46 ;
-  assign \map__en$49  = port1__en;
-  assign \load__addr$50  = load__addr;
-  assign \load__data$51  = load__data;
-  assign \load__en$52  = load__en;
-  assign \port0__addr$53  = { \$28 , \$27  };
-  assign \map__addr$54  = { \$28 , \$27  };
-  assign \port0__data$56  = \map__data$55 ;
-  assign \map__en$58  = \port0__en$57 ;
-  assign \port1__addr$59  = { \$30 , \$29  };
-  assign \map__addr$60  = { \$30 , \$29  };
-  assign \port1__data$62  = \map__data$61 ;
-  assign \map__en$64  = \port1__en$63 ;
-  assign \target$71  = target;
-  assign \r_addr$73  = r_addr;
-  assign \r_data$75  = r_data;
-  assign \count$77  = count;
-  assign \busy$81  = busy;
+  assign \map__addr$85  = { \$26 , \$25  };
+  assign port1__data = \map__data$86 ;
+  assign \map__en$89  = port1__en;
+  assign \load__addr$90  = load__addr;
+  assign \load__data$91  = load__data;
+  assign \load__en$92  = load__en;
+  assign \port0__addr$93  = { \$28 , \$27  };
+  assign \map__addr$94  = { \$28 , \$27  };
+  assign \port0__data$96  = \map__data$95 ;
+  assign \map__en$98  = \port0__en$97 ;
+  assign \port1__addr$99  = { \$30 , \$29  };
+  assign \map__addr$100  = { \$30 , \$29  };
+  assign \port1__data$102  = \map__data$101 ;
+  assign \map__en$104  = \port1__en$103 ;
+  assign \target$111  = target;
+  assign \r_addr$113  = r_addr;
+  assign \r_data$115  = r_data;
+  assign \count$117  = count;
+  assign \busy$121  = busy;
   assign stopped = stop;
-  assign \stop$87  = stop;
-  assign \stop$89  = stop;
-  assign \stop$91  = stop;
+  assign \stop$127  = stop;
+  assign \stop$129  = stop;
+  assign \stop$131  = stop;
   assign \config.seed  = \config [31:0];
   assign \config.start  = \config [111:32];
   assign \config.start.x  = \config [63:32];
@@ -9112,6 +9267,54 @@ module \rrt_axi.system (rst, \start$83 , load__en, busy, r_data, r_addr, \soft ,
   assign \nodes__payload$27.state.x  = i__3__payload[34:20];
   assign \nodes__payload$27.state.y  = i__3__payload[49:35];
   assign \nodes__payload$27.state.theta  = i__3__payload[65:50];
+  assign \port__0__req__payload.mode  = port__0__req__payload[0];
+  assign \port__0__req__payload.a  = port__0__req__payload[26:1];
+  assign \port__0__req__payload.b  = port__0__req__payload[43:27];
+  assign \cordic__req__payload.mode  = port__0__req__payload[0];
+  assign \cordic__req__payload.a  = port__0__req__payload[26:1];
+  assign \cordic__req__payload.b  = port__0__req__payload[43:27];
+  assign \cordic__resp__payload.angle  = cordic__resp__payload[15:0];
+  assign \cordic__resp__payload.x  = cordic__resp__payload[35:16];
+  assign \cordic__resp__payload.y  = cordic__resp__payload[55:36];
+  assign \port__0__resp__payload.angle  = cordic__resp__payload[15:0];
+  assign \port__0__resp__payload.x  = cordic__resp__payload[35:16];
+  assign \port__0__resp__payload.y  = cordic__resp__payload[55:36];
+  assign \port__1__req__payload.mode  = port__1__req__payload[0];
+  assign \port__1__req__payload.a  = port__1__req__payload[26:1];
+  assign \port__1__req__payload.b  = port__1__req__payload[43:27];
+  assign \cordic__req__payload$43.mode  = port__1__req__payload[0];
+  assign \cordic__req__payload$43.a  = port__1__req__payload[26:1];
+  assign \cordic__req__payload$43.b  = port__1__req__payload[43:27];
+  assign \cordic__resp__payload$48.angle  = cordic__resp__payload[15:0];
+  assign \cordic__resp__payload$48.x  = cordic__resp__payload[35:16];
+  assign \cordic__resp__payload$48.y  = cordic__resp__payload[55:36];
+  assign \port__1__resp__payload.angle  = cordic__resp__payload[15:0];
+  assign \port__1__resp__payload.x  = cordic__resp__payload[35:16];
+  assign \port__1__resp__payload.y  = cordic__resp__payload[55:36];
+  assign \port__2__req__payload.mode  = port__2__req__payload[0];
+  assign \port__2__req__payload.a  = port__2__req__payload[26:1];
+  assign \port__2__req__payload.b  = port__2__req__payload[43:27];
+  assign \cordic__req__payload$53.mode  = port__2__req__payload[0];
+  assign \cordic__req__payload$53.a  = port__2__req__payload[26:1];
+  assign \cordic__req__payload$53.b  = port__2__req__payload[43:27];
+  assign \cordic__resp__payload$58.angle  = cordic__resp__payload[15:0];
+  assign \cordic__resp__payload$58.x  = cordic__resp__payload[35:16];
+  assign \cordic__resp__payload$58.y  = cordic__resp__payload[55:36];
+  assign \port__2__resp__payload.angle  = cordic__resp__payload[15:0];
+  assign \port__2__resp__payload.x  = cordic__resp__payload[35:16];
+  assign \port__2__resp__payload.y  = cordic__resp__payload[55:36];
+  assign \port__3__req__payload.mode  = port__3__req__payload[0];
+  assign \port__3__req__payload.a  = port__3__req__payload[26:1];
+  assign \port__3__req__payload.b  = port__3__req__payload[43:27];
+  assign \cordic__req__payload$63.mode  = port__3__req__payload[0];
+  assign \cordic__req__payload$63.a  = port__3__req__payload[26:1];
+  assign \cordic__req__payload$63.b  = port__3__req__payload[43:27];
+  assign \cordic__resp__payload$68.angle  = cordic__resp__payload[15:0];
+  assign \cordic__resp__payload$68.x  = cordic__resp__payload[35:16];
+  assign \cordic__resp__payload$68.y  = cordic__resp__payload[55:36];
+  assign \port__3__resp__payload.angle  = cordic__resp__payload[15:0];
+  assign \port__3__resp__payload.x  = cordic__resp__payload[35:16];
+  assign \port__3__resp__payload.y  = cordic__resp__payload[55:36];
   assign \r_data.core  = r_data[1:0];
   assign \r_data.index  = r_data[10:2];
   assign \r_data.parent  = r_data[19:11];
@@ -9119,28 +9322,2044 @@ module \rrt_axi.system (rst, \start$83 , load__en, busy, r_data, r_addr, \soft ,
   assign \r_data.state.x  = r_data[34:20];
   assign \r_data.state.y  = r_data[49:35];
   assign \r_data.state.theta  = r_data[65:50];
-  assign \r_data$75.core  = r_data[1:0];
-  assign \r_data$75.index  = r_data[10:2];
-  assign \r_data$75.parent  = r_data[19:11];
-  assign \r_data$75.state  = r_data[65:20];
-  assign \r_data$75.state.x  = r_data[34:20];
-  assign \r_data$75.state.y  = r_data[49:35];
-  assign \r_data$75.state.theta  = r_data[65:50];
+  assign \r_data$115.core  = r_data[1:0];
+  assign \r_data$115.index  = r_data[10:2];
+  assign \r_data$115.parent  = r_data[19:11];
+  assign \r_data$115.state  = r_data[65:20];
+  assign \r_data$115.state.x  = r_data[34:20];
+  assign \r_data$115.state.y  = r_data[49:35];
+  assign \r_data$115.state.theta  = r_data[65:50];
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2291$0 , \port$2295$0 , map_data, \soft , \config , stop, nodes__payload, nodes__valid, \done$81 , map__en, clk);
+module \rrt_axi.system.cordic0 (rst, grant, port__0__resp__valid, port__1__resp__valid, port__2__resp__valid, port__3__resp__valid, \soft , port__0__req__valid, port__0__req__payload, port__1__req__valid, port__1__req__payload, port__2__req__valid, port__2__req__payload, port__3__req__valid, port__3__req__payload, port__0__resp__payload, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$3  = 0;
+  input rst;
+  wire rst;
+  output [3:0] grant;
+  wire [3:0] grant;
+  output port__0__resp__valid;
+  wire port__0__resp__valid;
+  output port__1__resp__valid;
+  wire port__1__resp__valid;
+  output port__2__resp__valid;
+  wire port__2__resp__valid;
+  output port__3__resp__valid;
+  wire port__3__resp__valid;
+  input \soft ;
+  wire \soft ;
+  input port__0__req__valid;
+  wire port__0__req__valid;
+  input [43:0] port__0__req__payload;
+  wire [43:0] port__0__req__payload;
+  input port__1__req__valid;
+  wire port__1__req__valid;
+  input [43:0] port__1__req__payload;
+  wire [43:0] port__1__req__payload;
+  input port__2__req__valid;
+  wire port__2__req__valid;
+  input [43:0] port__2__req__payload;
+  wire [43:0] port__2__req__payload;
+  input port__3__req__valid;
+  wire port__3__req__valid;
+  input [43:0] port__3__req__payload;
+  wire [43:0] port__3__req__payload;
+  output [55:0] port__0__resp__payload;
+  reg [55:0] port__0__resp__payload = 56'h00000000000000;
+  input clk;
+  wire clk;
+  wire \$1 ;
+  wire [43:0] \$10 ;
+  wire \$100 ;
+  wire \$101 ;
+  wire [25:0] \$102 ;
+  wire \$103 ;
+  wire \$104 ;
+  wire \$105 ;
+  wire \$106 ;
+  wire [25:0] \$107 ;
+  wire [25:0] \$108 ;
+  wire [25:0] \$109 ;
+  wire [43:0] \$11 ;
+  wire [25:0] \$110 ;
+  wire [26:0] \$111 ;
+  wire \$112 ;
+  wire \$113 ;
+  wire \$114 ;
+  wire \$115 ;
+  wire \$116 ;
+  wire [27:0] \$117 ;
+  wire \$118 ;
+  wire \$119 ;
+  wire [43:0] \$12 ;
+  wire \$120 ;
+  wire \$121 ;
+  wire [25:0] \$122 ;
+  wire [25:0] \$123 ;
+  wire [25:0] \$124 ;
+  wire [25:0] \$125 ;
+  wire [26:0] \$126 ;
+  wire \$127 ;
+  wire \$128 ;
+  wire \$129 ;
+  wire [43:0] \$13 ;
+  wire \$130 ;
+  wire [27:0] \$131 ;
+  wire \$132 ;
+  wire \$133 ;
+  wire \$134 ;
+  wire \$135 ;
+  wire [23:0] \$136 ;
+  wire [23:0] \$137 ;
+  wire [24:0] \$138 ;
+  wire \$139 ;
+  wire [43:0] \$14 ;
+  wire \$140 ;
+  wire \$141 ;
+  wire \$142 ;
+  wire \$143 ;
+  wire [25:0] \$144 ;
+  wire \$145 ;
+  wire \$146 ;
+  wire \$147 ;
+  wire \$148 ;
+  wire [25:0] \$149 ;
+  wire [43:0] \$15 ;
+  wire [25:0] \$150 ;
+  wire [25:0] \$151 ;
+  wire [25:0] \$152 ;
+  wire [26:0] \$153 ;
+  wire \$154 ;
+  wire \$155 ;
+  wire \$156 ;
+  wire \$157 ;
+  wire \$158 ;
+  wire [27:0] \$159 ;
+  wire \$16 ;
+  wire \$160 ;
+  wire \$161 ;
+  wire \$162 ;
+  wire \$163 ;
+  wire [25:0] \$164 ;
+  wire [25:0] \$165 ;
+  wire [25:0] \$166 ;
+  wire [25:0] \$167 ;
+  wire [26:0] \$168 ;
+  wire \$169 ;
+  wire [32:0] \$17 ;
+  wire \$170 ;
+  wire \$171 ;
+  wire \$172 ;
+  wire [27:0] \$173 ;
+  wire \$174 ;
+  wire \$175 ;
+  wire \$176 ;
+  wire \$177 ;
+  wire [23:0] \$178 ;
+  wire [23:0] \$179 ;
+  wire [32:0] \$18 ;
+  wire [24:0] \$180 ;
+  wire \$181 ;
+  wire \$182 ;
+  wire \$183 ;
+  wire \$184 ;
+  wire \$185 ;
+  wire [25:0] \$186 ;
+  wire \$187 ;
+  wire \$188 ;
+  wire \$189 ;
+  wire \$19 ;
+  wire \$190 ;
+  wire [25:0] \$191 ;
+  wire [25:0] \$192 ;
+  wire [25:0] \$193 ;
+  wire [25:0] \$194 ;
+  wire [26:0] \$195 ;
+  wire \$196 ;
+  wire \$197 ;
+  wire \$198 ;
+  wire \$199 ;
+  wire \$2 ;
+  wire \$20 ;
+  wire \$200 ;
+  wire [27:0] \$201 ;
+  wire \$202 ;
+  wire \$203 ;
+  wire \$204 ;
+  wire \$205 ;
+  wire [25:0] \$206 ;
+  wire [25:0] \$207 ;
+  wire [25:0] \$208 ;
+  wire [25:0] \$209 ;
+  wire \$21 ;
+  wire [26:0] \$210 ;
+  wire \$211 ;
+  wire \$212 ;
+  wire \$213 ;
+  wire \$214 ;
+  wire [27:0] \$215 ;
+  wire \$216 ;
+  wire \$217 ;
+  wire \$218 ;
+  wire \$219 ;
+  wire \$22 ;
+  wire [23:0] \$220 ;
+  wire [23:0] \$221 ;
+  wire [24:0] \$222 ;
+  wire \$223 ;
+  wire \$224 ;
+  wire \$225 ;
+  wire \$226 ;
+  wire \$227 ;
+  wire [25:0] \$228 ;
+  wire \$229 ;
+  wire [25:0] \$23 ;
+  wire \$230 ;
+  wire \$231 ;
+  wire \$232 ;
+  wire [25:0] \$233 ;
+  wire [25:0] \$234 ;
+  wire [25:0] \$235 ;
+  wire [25:0] \$236 ;
+  wire [26:0] \$237 ;
+  wire \$238 ;
+  wire \$239 ;
+  wire [25:0] \$24 ;
+  wire \$240 ;
+  wire \$241 ;
+  wire \$242 ;
+  wire [27:0] \$243 ;
+  wire \$244 ;
+  wire \$245 ;
+  wire \$246 ;
+  wire \$247 ;
+  wire [25:0] \$248 ;
+  wire [25:0] \$249 ;
+  wire [25:0] \$25 ;
+  wire [25:0] \$250 ;
+  wire [25:0] \$251 ;
+  wire [26:0] \$252 ;
+  wire \$253 ;
+  wire \$254 ;
+  wire \$255 ;
+  wire \$256 ;
+  wire [27:0] \$257 ;
+  wire \$258 ;
+  wire \$259 ;
+  wire [25:0] \$26 ;
+  wire \$260 ;
+  wire \$261 ;
+  wire [23:0] \$262 ;
+  wire [23:0] \$263 ;
+  wire [24:0] \$264 ;
+  wire \$265 ;
+  wire \$266 ;
+  wire \$267 ;
+  wire \$268 ;
+  wire \$269 ;
+  wire [26:0] \$27 ;
+  wire [25:0] \$270 ;
+  wire \$271 ;
+  wire \$272 ;
+  wire \$273 ;
+  wire \$274 ;
+  wire [25:0] \$275 ;
+  wire [25:0] \$276 ;
+  wire [25:0] \$277 ;
+  wire [25:0] \$278 ;
+  wire [26:0] \$279 ;
+  wire \$28 ;
+  wire \$280 ;
+  wire \$281 ;
+  wire \$282 ;
+  wire \$283 ;
+  wire \$284 ;
+  wire [27:0] \$285 ;
+  wire \$286 ;
+  wire \$287 ;
+  wire \$288 ;
+  wire \$289 ;
+  wire \$29 ;
+  wire [25:0] \$290 ;
+  wire [25:0] \$291 ;
+  wire [25:0] \$292 ;
+  wire [25:0] \$293 ;
+  wire [26:0] \$294 ;
+  wire \$295 ;
+  wire \$296 ;
+  wire \$297 ;
+  wire \$298 ;
+  wire [27:0] \$299 ;
+  wire \$3 ;
+  wire \$30 ;
+  wire \$300 ;
+  wire \$301 ;
+  wire \$302 ;
+  wire \$303 ;
+  wire [23:0] \$304 ;
+  wire [23:0] \$305 ;
+  wire [24:0] \$306 ;
+  wire \$307 ;
+  wire \$308 ;
+  wire \$309 ;
+  wire \$31 ;
+  wire \$310 ;
+  wire \$311 ;
+  wire [25:0] \$312 ;
+  wire \$313 ;
+  wire \$314 ;
+  wire \$315 ;
+  wire \$316 ;
+  wire [25:0] \$317 ;
+  wire [25:0] \$318 ;
+  wire [25:0] \$319 ;
+  wire \$32 ;
+  wire [25:0] \$320 ;
+  wire [26:0] \$321 ;
+  wire \$322 ;
+  wire \$323 ;
+  wire \$324 ;
+  wire \$325 ;
+  wire \$326 ;
+  wire [27:0] \$327 ;
+  wire \$328 ;
+  wire \$329 ;
+  wire [27:0] \$33 ;
+  wire \$330 ;
+  wire \$331 ;
+  wire [25:0] \$332 ;
+  wire [25:0] \$333 ;
+  wire [25:0] \$334 ;
+  wire [25:0] \$335 ;
+  wire [26:0] \$336 ;
+  wire \$337 ;
+  wire \$338 ;
+  wire \$339 ;
+  wire \$34 ;
+  wire \$340 ;
+  wire [27:0] \$341 ;
+  wire \$342 ;
+  wire \$343 ;
+  wire \$344 ;
+  wire \$345 ;
+  wire [23:0] \$346 ;
+  wire [23:0] \$347 ;
+  wire [24:0] \$348 ;
+  wire \$349 ;
+  wire \$35 ;
+  wire \$350 ;
+  wire \$351 ;
+  wire \$352 ;
+  wire \$353 ;
+  wire [25:0] \$354 ;
+  wire \$355 ;
+  wire \$356 ;
+  wire \$357 ;
+  wire \$358 ;
+  wire [25:0] \$359 ;
+  wire \$36 ;
+  wire [25:0] \$360 ;
+  wire [25:0] \$361 ;
+  wire [25:0] \$362 ;
+  wire [26:0] \$363 ;
+  wire \$364 ;
+  wire \$365 ;
+  wire \$366 ;
+  wire \$367 ;
+  wire \$368 ;
+  wire [27:0] \$369 ;
+  wire \$37 ;
+  wire \$370 ;
+  wire \$371 ;
+  wire \$372 ;
+  wire \$373 ;
+  wire [25:0] \$374 ;
+  wire [25:0] \$375 ;
+  wire [25:0] \$376 ;
+  wire [25:0] \$377 ;
+  wire [26:0] \$378 ;
+  wire \$379 ;
+  wire [25:0] \$38 ;
+  wire \$380 ;
+  wire \$381 ;
+  wire \$382 ;
+  wire [27:0] \$383 ;
+  wire \$384 ;
+  wire \$385 ;
+  wire \$386 ;
+  wire \$387 ;
+  wire [23:0] \$388 ;
+  wire [23:0] \$389 ;
+  wire [25:0] \$39 ;
+  wire [24:0] \$390 ;
+  wire \$391 ;
+  wire \$392 ;
+  wire \$393 ;
+  wire \$394 ;
+  wire \$395 ;
+  wire [25:0] \$396 ;
+  wire \$397 ;
+  wire \$398 ;
+  wire \$399 ;
+  wire \$4 ;
+  wire [25:0] \$40 ;
+  wire \$400 ;
+  wire [25:0] \$401 ;
+  wire [25:0] \$402 ;
+  wire [25:0] \$403 ;
+  wire [25:0] \$404 ;
+  wire [26:0] \$405 ;
+  wire \$406 ;
+  wire \$407 ;
+  wire \$408 ;
+  wire \$409 ;
+  wire [25:0] \$41 ;
+  wire \$410 ;
+  wire [27:0] \$411 ;
+  wire \$412 ;
+  wire \$413 ;
+  wire \$414 ;
+  wire \$415 ;
+  wire [25:0] \$416 ;
+  wire [25:0] \$417 ;
+  wire [25:0] \$418 ;
+  wire [25:0] \$419 ;
+  wire [26:0] \$42 ;
+  wire [26:0] \$420 ;
+  wire \$421 ;
+  wire \$422 ;
+  wire \$423 ;
+  wire \$424 ;
+  wire [27:0] \$425 ;
+  wire \$426 ;
+  wire \$427 ;
+  wire \$428 ;
+  wire \$429 ;
+  wire \$43 ;
+  wire [23:0] \$430 ;
+  wire [23:0] \$431 ;
+  wire [24:0] \$432 ;
+  wire \$433 ;
+  wire \$434 ;
+  wire \$435 ;
+  wire \$436 ;
+  wire \$437 ;
+  wire [25:0] \$438 ;
+  wire \$439 ;
+  wire \$44 ;
+  wire \$440 ;
+  wire \$441 ;
+  wire \$442 ;
+  wire [25:0] \$443 ;
+  wire [25:0] \$444 ;
+  wire [25:0] \$445 ;
+  wire [25:0] \$446 ;
+  wire [26:0] \$447 ;
+  wire \$448 ;
+  wire \$449 ;
+  wire \$45 ;
+  wire \$450 ;
+  wire \$451 ;
+  wire \$452 ;
+  wire [27:0] \$453 ;
+  wire \$454 ;
+  wire \$455 ;
+  wire \$456 ;
+  wire \$457 ;
+  wire [25:0] \$458 ;
+  wire [25:0] \$459 ;
+  wire \$46 ;
+  wire [25:0] \$460 ;
+  wire [25:0] \$461 ;
+  wire [26:0] \$462 ;
+  wire \$463 ;
+  wire \$464 ;
+  wire \$465 ;
+  wire \$466 ;
+  wire [27:0] \$467 ;
+  wire \$468 ;
+  wire \$469 ;
+  wire [27:0] \$47 ;
+  wire \$470 ;
+  wire \$471 ;
+  wire [23:0] \$472 ;
+  wire [23:0] \$473 ;
+  wire [24:0] \$474 ;
+  wire \$475 ;
+  wire \$476 ;
+  wire \$477 ;
+  wire \$478 ;
+  wire \$479 ;
+  wire \$48 ;
+  wire [25:0] \$480 ;
+  wire \$481 ;
+  wire \$482 ;
+  wire \$483 ;
+  wire \$484 ;
+  wire [25:0] \$485 ;
+  wire [25:0] \$486 ;
+  wire [25:0] \$487 ;
+  wire [25:0] \$488 ;
+  wire [26:0] \$489 ;
+  wire \$49 ;
+  wire \$490 ;
+  wire \$491 ;
+  wire \$492 ;
+  wire \$493 ;
+  wire \$494 ;
+  wire [27:0] \$495 ;
+  wire \$496 ;
+  wire \$497 ;
+  wire \$498 ;
+  wire \$499 ;
+  wire \$5 ;
+  wire \$50 ;
+  wire [25:0] \$500 ;
+  wire [25:0] \$501 ;
+  wire [25:0] \$502 ;
+  wire [25:0] \$503 ;
+  wire [26:0] \$504 ;
+  wire \$505 ;
+  wire \$506 ;
+  wire \$507 ;
+  wire \$508 ;
+  wire [27:0] \$509 ;
+  wire \$51 ;
+  wire \$510 ;
+  wire \$511 ;
+  wire \$512 ;
+  wire \$513 ;
+  wire [23:0] \$514 ;
+  wire [23:0] \$515 ;
+  wire [24:0] \$516 ;
+  wire \$517 ;
+  wire \$518 ;
+  wire \$519 ;
+  wire [23:0] \$52 ;
+  wire \$520 ;
+  wire \$521 ;
+  wire [25:0] \$522 ;
+  wire [24:0] \$523 ;
+  wire [24:0] \$524 ;
+  wire \$525 ;
+  wire \$526 ;
+  wire \$527 ;
+  wire \$528 ;
+  wire \$529 ;
+  wire [23:0] \$53 ;
+  wire \$530 ;
+  wire [2:0] \$531 ;
+  wire [2:0] \$532 ;
+  wire \$533 ;
+  wire \$534 ;
+  wire \$535 ;
+  wire \$536 ;
+  wire \$537 ;
+  wire \$538 ;
+  wire \$539 ;
+  wire [24:0] \$54 ;
+  wire [26:0] \$540 ;
+  wire [26:0] \$541 ;
+  wire \$542 ;
+  wire \$543 ;
+  wire [17:0] \$544 ;
+  wire [17:0] \$545 ;
+  wire [24:0] \$546 ;
+  wire [24:0] \$547 ;
+  wire \$548 ;
+  wire \$549 ;
+  wire \$55 ;
+  wire \$550 ;
+  wire [24:0] \$551 ;
+  wire [24:0] \$552 ;
+  wire [24:0] \$553 ;
+  wire [22:0] \$554 ;
+  wire \$555 ;
+  wire [24:0] \$556 ;
+  wire \$557 ;
+  wire [23:0] \$558 ;
+  wire [24:0] \$559 ;
+  wire \$56 ;
+  wire [25:0] \$560 ;
+  wire [25:0] \$561 ;
+  wire \$562 ;
+  wire [18:0] \$563 ;
+  wire \$564 ;
+  wire [18:0] \$565 ;
+  wire [18:0] \$566 ;
+  wire [18:0] \$567 ;
+  wire [26:0] \$568 ;
+  wire [26:0] \$569 ;
+  wire \$57 ;
+  wire [26:0] \$570 ;
+  wire [26:0] \$571 ;
+  reg [1:0] \$572 ;
+  reg \$573 ;
+  reg [1:0] \$574 ;
+  reg \$575 ;
+  reg [25:0] \$576 ;
+  reg [25:0] \$577 ;
+  reg [23:0] \$578 ;
+  reg \$579 ;
+  wire \$58 ;
+  reg [1:0] \$580 ;
+  reg \$581 ;
+  reg [25:0] \$582 ;
+  reg [25:0] \$583 ;
+  reg [23:0] \$584 ;
+  reg \$585 ;
+  reg [1:0] \$586 ;
+  reg \$587 ;
+  reg [25:0] \$588 ;
+  reg [25:0] \$589 ;
+  wire \$59 ;
+  reg [23:0] \$590 ;
+  reg \$591 ;
+  reg [1:0] \$592 ;
+  reg \$593 ;
+  reg [25:0] \$594 ;
+  reg [25:0] \$595 ;
+  reg [23:0] \$596 ;
+  reg \$597 ;
+  reg [1:0] \$598 ;
+  reg \$599 ;
+  wire [3:0] \$6 ;
+  wire [25:0] \$60 ;
+  reg [25:0] \$600 ;
+  reg [25:0] \$601 ;
+  reg [23:0] \$602 ;
+  reg \$603 ;
+  reg [1:0] \$604 ;
+  reg \$605 ;
+  reg [25:0] \$606 ;
+  reg [25:0] \$607 ;
+  reg [23:0] \$608 ;
+  reg \$609 ;
+  wire \$61 ;
+  reg [1:0] \$610 ;
+  reg \$611 ;
+  reg [25:0] \$612 ;
+  reg [25:0] \$613 ;
+  reg [23:0] \$614 ;
+  reg \$615 ;
+  reg [1:0] \$616 ;
+  reg [55:0] \$617 ;
+  wire \$62 ;
+  wire \$63 ;
+  wire \$64 ;
+  wire [25:0] \$65 ;
+  wire [25:0] \$66 ;
+  wire [25:0] \$67 ;
+  wire [25:0] \$68 ;
+  wire [26:0] \$69 ;
+  wire [4:0] \$7 ;
+  wire \$70 ;
+  wire \$71 ;
+  wire \$72 ;
+  wire \$73 ;
+  wire \$74 ;
+  wire [27:0] \$75 ;
+  wire \$76 ;
+  wire \$77 ;
+  wire \$78 ;
+  wire \$79 ;
+  wire [4:0] \$8 ;
+  wire [25:0] \$80 ;
+  wire [25:0] \$81 ;
+  wire [25:0] \$82 ;
+  wire [25:0] \$83 ;
+  wire [26:0] \$84 ;
+  wire \$85 ;
+  wire \$86 ;
+  wire \$87 ;
+  wire \$88 ;
+  wire [27:0] \$89 ;
+  wire [43:0] \$9 ;
+  wire \$90 ;
+  wire \$91 ;
+  wire \$92 ;
+  wire \$93 ;
+  wire [23:0] \$94 ;
+  wire [23:0] \$95 ;
+  wire [24:0] \$96 ;
+  wire \$97 ;
+  wire \$98 ;
+  wire \$99 ;
+  wire signed [17:0] ang;
+  wire [3:0] at_or_after;
+  reg mode0 = 1'h0;
+  reg mode1 = 1'h0;
+  reg mode2 = 1'h0;
+  reg mode3 = 1'h0;
+  reg mode4 = 1'h0;
+  reg mode5 = 1'h0;
+  reg mode6 = 1'h0;
+  (* init = 56'h00000000000000 *)
+  wire [55:0] out;
+  wire signed [15:0] \out.angle ;
+  wire signed [19:0] \out.x ;
+  wire signed [19:0] \out.y ;
+  reg [1:0] out_tag = 2'h0;
+  reg out_v = 1'h0;
+  wire [3:0] pick;
+  wire signed [25:0] \port__0__req__payload.a ;
+  wire signed [16:0] \port__0__req__payload.b ;
+  wire \port__0__req__payload.mode ;
+  wire port__0__req__ready;
+  wire signed [15:0] \port__0__resp__payload.angle ;
+  wire signed [19:0] \port__0__resp__payload.x ;
+  wire signed [19:0] \port__0__resp__payload.y ;
+  wire signed [25:0] \port__1__req__payload.a ;
+  wire signed [16:0] \port__1__req__payload.b ;
+  wire \port__1__req__payload.mode ;
+  wire port__1__req__ready;
+  (* init = 56'h00000000000000 *)
+  wire [55:0] port__1__resp__payload;
+  wire signed [15:0] \port__1__resp__payload.angle ;
+  wire signed [19:0] \port__1__resp__payload.x ;
+  wire signed [19:0] \port__1__resp__payload.y ;
+  wire signed [25:0] \port__2__req__payload.a ;
+  wire signed [16:0] \port__2__req__payload.b ;
+  wire \port__2__req__payload.mode ;
+  wire port__2__req__ready;
+  (* init = 56'h00000000000000 *)
+  wire [55:0] port__2__resp__payload;
+  wire signed [15:0] \port__2__resp__payload.angle ;
+  wire signed [19:0] \port__2__resp__payload.x ;
+  wire signed [19:0] \port__2__resp__payload.y ;
+  wire signed [25:0] \port__3__req__payload.a ;
+  wire signed [16:0] \port__3__req__payload.b ;
+  wire \port__3__req__payload.mode ;
+  wire port__3__req__ready;
+  (* init = 56'h00000000000000 *)
+  wire [55:0] port__3__resp__payload;
+  wire signed [15:0] \port__3__resp__payload.angle ;
+  wire signed [19:0] \port__3__resp__payload.x ;
+  wire signed [19:0] \port__3__resp__payload.y ;
+  wire [43:0] req;
+  wire signed [25:0] \req.a ;
+  wire signed [16:0] \req.b ;
+  wire \req.mode ;
+  reg [1:0] tag;
+  reg [1:0] tag0 = 2'h0;
+  reg [1:0] tag1 = 2'h0;
+  reg [1:0] tag2 = 2'h0;
+  reg [1:0] tag3 = 2'h0;
+  reg [1:0] tag4 = 2'h0;
+  reg [1:0] tag5 = 2'h0;
+  reg [1:0] tag6 = 2'h0;
+  reg [1:0] turn = 2'h0;
+  reg v0 = 1'h0;
+  reg v1 = 1'h0;
+  reg v2 = 1'h0;
+  reg v3 = 1'h0;
+  reg v4 = 1'h0;
+  reg v5 = 1'h0;
+  reg v6 = 1'h0;
+  wire [3:0] valid;
+  reg signed [25:0] x0 = 26'h0000000;
+  wire signed [25:0] x0_0;
+  wire signed [25:0] x0_1;
+  reg signed [25:0] x1 = 26'h0000000;
+  wire signed [25:0] x1_0;
+  wire signed [25:0] x1_1;
+  reg signed [25:0] x2 = 26'h0000000;
+  wire signed [25:0] x2_0;
+  wire signed [25:0] x2_1;
+  reg signed [25:0] x3 = 26'h0000000;
+  wire signed [25:0] x3_0;
+  wire signed [25:0] x3_1;
+  reg signed [25:0] x4 = 26'h0000000;
+  wire signed [25:0] x4_0;
+  wire signed [25:0] x4_1;
+  reg signed [25:0] x5 = 26'h0000000;
+  wire signed [25:0] x5_0;
+  wire signed [25:0] x5_1;
+  reg signed [25:0] x6 = 26'h0000000;
+  wire signed [25:0] x_load;
+  reg signed [25:0] y0 = 26'h0000000;
+  wire signed [25:0] y0_0;
+  wire signed [25:0] y0_1;
+  reg signed [25:0] y1 = 26'h0000000;
+  wire signed [25:0] y1_0;
+  wire signed [25:0] y1_1;
+  reg signed [25:0] y2 = 26'h0000000;
+  wire signed [25:0] y2_0;
+  wire signed [25:0] y2_1;
+  reg signed [25:0] y3 = 26'h0000000;
+  wire signed [25:0] y3_0;
+  wire signed [25:0] y3_1;
+  reg signed [25:0] y4 = 26'h0000000;
+  wire signed [25:0] y4_0;
+  wire signed [25:0] y4_1;
+  reg signed [25:0] y5 = 26'h0000000;
+  wire signed [25:0] y5_0;
+  wire signed [25:0] y5_1;
+  reg signed [25:0] y6 = 26'h0000000;
+  reg signed [23:0] z0 = 24'h000000;
+  wire signed [23:0] z0_0;
+  wire signed [23:0] z0_1;
+  reg signed [23:0] z1 = 24'h000000;
+  wire signed [23:0] z1_0;
+  wire signed [23:0] z1_1;
+  reg signed [23:0] z2 = 24'h000000;
+  wire signed [23:0] z2_0;
+  wire signed [23:0] z2_1;
+  reg signed [23:0] z3 = 24'h000000;
+  wire signed [23:0] z3_0;
+  wire signed [23:0] z3_1;
+  reg signed [23:0] z4 = 24'h000000;
+  wire signed [23:0] z4_0;
+  wire signed [23:0] z4_1;
+  reg signed [23:0] z5 = 24'h000000;
+  wire signed [23:0] z5_0;
+  wire signed [23:0] z5_1;
+  reg signed [23:0] z6 = 24'h000000;
+  assign \$380  = $signed(y4) >= $signed(1'h0);
+  assign \$381  = $signed(z4) < $signed(1'h0);
+  assign \$382  = mode4 ? \$381  : \$380 ;
+  assign \$383  = $signed(\$378 ) + $signed({ 1'h0, \$382  });
+  assign \$384  = ! mode4;
+  assign \$385  = $signed(y4) >= $signed(1'h0);
+  assign \$386  = $signed(z4) < $signed(1'h0);
+  assign \$387  = mode4 ? \$386  : \$385 ;
+  assign \$389  = \$387  ? 24'h001000 : 24'hffefff;
+  assign \$390  = $signed(z4) + $signed(\$389 );
+  assign \$391  = ! mode4;
+  assign \$392  = $signed(y4) >= $signed(1'h0);
+  assign \$393  = $signed(z4) < $signed(1'h0);
+  assign \$394  = mode4 ? \$393  : \$392 ;
+  assign \$395  = ~ \$394 ;
+  assign \$396  = $signed(\$390 ) + $signed({ 1'h0, \$395  });
+  assign \$397  = ! mode4;
+  assign \$398  = $signed(\$383 [25:0]) >= $signed(1'h0);
+  assign \$399  = $signed(\$396 [23:0]) < $signed(1'h0);
+  assign \$400  = mode4 ? \$399  : \$398 ;
+  assign \$403  = ~ \$402 ;
+  assign \$404  = \$400  ? \$401  : \$403 ;
+  assign \$405  = $signed(\$369 [25:0]) + $signed(\$404 );
+  assign \$406  = ! mode4;
+  assign \$407  = $signed(\$383 [25:0]) >= $signed(1'h0);
+  assign \$408  = $signed(\$396 [23:0]) < $signed(1'h0);
+  assign \$409  = mode4 ? \$408  : \$407 ;
+  assign \$410  = ~ \$409 ;
+  assign \$411  = $signed(\$405 ) + $signed({ 1'h0, \$410  });
+  assign \$412  = ! mode4;
+  assign \$413  = $signed(\$383 [25:0]) >= $signed(1'h0);
+  assign \$414  = $signed(\$396 [23:0]) < $signed(1'h0);
+  assign \$415  = mode4 ? \$414  : \$413 ;
+  assign \$417  = ~ \$416 ;
+  assign \$419  = \$415  ? \$417  : \$418 ;
+  assign \$420  = $signed(\$383 [25:0]) + $signed(\$419 );
+  assign \$421  = ! mode4;
+  assign \$422  = $signed(\$383 [25:0]) >= $signed(1'h0);
+  assign \$423  = $signed(\$396 [23:0]) < $signed(1'h0);
+  assign \$424  = mode4 ? \$423  : \$422 ;
+  assign \$425  = $signed(\$420 ) + $signed({ 1'h0, \$424  });
+  assign \$426  = ! mode4;
+  assign \$427  = $signed(\$383 [25:0]) >= $signed(1'h0);
+  assign \$428  = $signed(\$396 [23:0]) < $signed(1'h0);
+  assign \$429  = mode4 ? \$428  : \$427 ;
+  assign \$431  = \$429  ? 24'h000800 : 24'hfff7ff;
+  assign \$432  = $signed(\$396 [23:0]) + $signed(\$431 );
+  assign \$433  = ! mode4;
+  assign \$434  = $signed(\$383 [25:0]) >= $signed(1'h0);
+  assign \$435  = $signed(\$396 [23:0]) < $signed(1'h0);
+  assign \$436  = mode4 ? \$435  : \$434 ;
+  assign \$437  = ~ \$436 ;
+  assign \$438  = $signed(\$432 ) + $signed({ 1'h0, \$437  });
+  assign \$439  = ! mode5;
+  assign \$440  = $signed(y5) >= $signed(1'h0);
+  assign \$441  = $signed(z5) < $signed(1'h0);
+  assign \$442  = mode5 ? \$441  : \$440 ;
+  assign \$445  = ~ \$444 ;
+  assign \$446  = \$442  ? \$443  : \$445 ;
+  assign \$447  = $signed(x5) + $signed(\$446 );
+  assign \$448  = ! mode5;
+  assign \$449  = $signed(y5) >= $signed(1'h0);
+  assign \$450  = $signed(z5) < $signed(1'h0);
+  assign \$451  = mode5 ? \$450  : \$449 ;
+  assign \$452  = ~ \$451 ;
+  assign \$453  = $signed(\$447 ) + $signed({ 1'h0, \$452  });
+  assign \$454  = ! mode5;
+  assign \$455  = $signed(y5) >= $signed(1'h0);
+  assign \$456  = $signed(z5) < $signed(1'h0);
+  assign \$457  = mode5 ? \$456  : \$455 ;
+  assign \$459  = ~ \$458 ;
+  assign \$461  = \$457  ? \$459  : \$460 ;
+  assign \$462  = $signed(y5) + $signed(\$461 );
+  assign \$463  = ! mode5;
+  assign \$464  = $signed(y5) >= $signed(1'h0);
+  assign \$465  = $signed(z5) < $signed(1'h0);
+  assign \$466  = mode5 ? \$465  : \$464 ;
+  assign \$467  = $signed(\$462 ) + $signed({ 1'h0, \$466  });
+  assign \$468  = ! mode5;
+  assign \$469  = $signed(y5) >= $signed(1'h0);
+  assign \$470  = $signed(z5) < $signed(1'h0);
+  assign \$471  = mode5 ? \$470  : \$469 ;
+  assign \$473  = \$471  ? 24'h000400 : 24'hfffbff;
+  assign \$474  = $signed(z5) + $signed(\$473 );
+  assign \$475  = ! mode5;
+  assign \$476  = $signed(y5) >= $signed(1'h0);
+  assign \$477  = $signed(z5) < $signed(1'h0);
+  assign \$478  = mode5 ? \$477  : \$476 ;
+  assign \$479  = ~ \$478 ;
+  assign \$480  = $signed(\$474 ) + $signed({ 1'h0, \$479  });
+  assign \$481  = ! mode5;
+  assign \$482  = $signed(\$467 [25:0]) >= $signed(1'h0);
+  assign \$483  = $signed(\$480 [23:0]) < $signed(1'h0);
+  assign \$484  = mode5 ? \$483  : \$482 ;
+  assign \$487  = ~ \$486 ;
+  assign \$488  = \$484  ? \$485  : \$487 ;
+  assign \$489  = $signed(\$453 [25:0]) + $signed(\$488 );
+  assign \$490  = ! mode5;
+  assign \$491  = $signed(\$467 [25:0]) >= $signed(1'h0);
+  assign \$492  = $signed(\$480 [23:0]) < $signed(1'h0);
+  assign \$493  = mode5 ? \$492  : \$491 ;
+  assign \$494  = ~ \$493 ;
+  assign \$495  = $signed(\$489 ) + $signed({ 1'h0, \$494  });
+  assign \$496  = ! mode5;
+  assign \$497  = $signed(\$467 [25:0]) >= $signed(1'h0);
+  assign \$498  = $signed(\$480 [23:0]) < $signed(1'h0);
+  assign \$499  = mode5 ? \$498  : \$497 ;
+  assign \$501  = ~ \$500 ;
+  assign \$503  = \$499  ? \$501  : \$502 ;
+  assign \$504  = $signed(\$467 [25:0]) + $signed(\$503 );
+  assign \$505  = ! mode5;
+  assign \$506  = $signed(\$467 [25:0]) >= $signed(1'h0);
+  assign \$507  = $signed(\$480 [23:0]) < $signed(1'h0);
+  assign \$508  = mode5 ? \$507  : \$506 ;
+  assign \$509  = $signed(\$504 ) + $signed({ 1'h0, \$508  });
+  assign \$510  = ! mode5;
+  assign \$511  = $signed(\$467 [25:0]) >= $signed(1'h0);
+  assign \$512  = $signed(\$480 [23:0]) < $signed(1'h0);
+  assign \$513  = mode5 ? \$512  : \$511 ;
+  assign \$515  = \$513  ? 24'h000200 : 24'hfffdff;
+  assign \$516  = $signed(\$480 [23:0]) + $signed(\$515 );
+  assign \$517  = ! mode5;
+  assign \$518  = $signed(\$467 [25:0]) >= $signed(1'h0);
+  assign \$519  = $signed(\$480 [23:0]) < $signed(1'h0);
+  assign \$520  = mode5 ? \$519  : \$518 ;
+  assign \$521  = ~ \$520 ;
+  assign \$522  = $signed(\$516 ) + $signed({ 1'h0, \$521  });
+  assign \$523  = $signed(z6) + $signed(8'h40);
+  assign \$525  = ! out_tag;
+  assign port__0__resp__valid = out_v & \$525 ;
+  assign \$526  = out_tag == 1'h1;
+  assign port__1__resp__valid = out_v & \$526 ;
+  assign \$527  = out_tag == 2'h2;
+  assign port__2__resp__valid = out_v & \$527 ;
+  assign \$528  = out_tag == 2'h3;
+  assign port__3__resp__valid = out_v & \$528 ;
+  assign \$529  = | { port__3__req__valid, port__2__req__valid, port__1__req__valid, port__0__req__valid };
+  assign \$530  = tag == 2'h3;
+  assign \$531  = tag + 1'h1;
+  assign \$532  = \$530  ? 3'h0 : \$531 ;
+  assign \$533  = | { port__3__req__valid, port__2__req__valid, port__1__req__valid, port__0__req__valid };
+  assign \$534  = ! req[0];
+  assign \$535  = $signed(req[26:1]) < $signed(1'h0);
+  assign \$536  = $signed(req[42:27]) > $signed(15'h3244);
+  assign \$537  = $signed(req[42:27]) < $signed(15'h4dbc);
+  assign \$538  = \$536  | \$537 ;
+  assign \$539  = req[0] ? \$538  : \$535 ;
+  assign \$540  = - $signed(\$18 [25:0]);
+  assign \$541  = \$539  ? \$540  : { \$18 [25], \$18 [25:0] };
+  assign \$542  = ! req[0];
+  assign \$543  = $signed(req[26:1]) < $signed(1'h0);
+  assign \$544  = - $signed(req[43:27]);
+  assign \$545  = \$543  ? \$544  : { req[43], req[43:27] };
+  assign \$547  = req[0] ? 25'h0000000 : \$546 ;
+  assign \$548  = ! req[0];
+  assign \$549  = $signed(req[26:1]) < $signed(1'h0);
+  assign \$550  = $signed(req[43:27]) >= $signed(1'h0);
+  assign \$552  = \$550  ? 25'h03243f7 : 25'h1cdbc09;
+  assign \$553  = \$549  ? \$552  : 25'h0000000;
+  assign \$555  = $signed(req[42:27]) > $signed(15'h3244);
+  assign \$557  = $signed(req[42:27]) < $signed(15'h4dbc);
+  assign \$558  = \$557  ? 24'h3243f7 : 24'h000000;
+  assign \$559  = \$555  ? 25'h1cdbc09 : { \$558 [23], \$558  };
+  assign \$560  = $signed(\$554 ) + $signed(\$559 );
+  assign \$561  = req[0] ? \$560  : { \$553 [24], \$553  };
+  assign \$562  = $signed(\$524 [17:0]) > $signed(16'h6488);
+  assign \$563  = $signed(\$524 [17:0]) - $signed(17'h0c910);
+  assign \$564  = $signed(\$524 [17:0]) < $signed(16'h9b78);
+  assign \$565  = $signed(\$524 [17:0]) + $signed(17'h0c910);
+  assign \$566  = \$564  ? \$565  : { \$524 [17], \$524 [17:0] };
+  assign \$567  = \$562  ? \$563  : \$566 ;
+  assign \$568  = $signed(x6) + $signed(8'h40);
+  assign \$570  = $signed(y6) + $signed(8'h40);
+  always @(posedge clk)
+    turn <= \$572 ;
+  always @(posedge clk)
+    v0 <= \$573 ;
+  always @(posedge clk)
+    tag0 <= \$574 ;
+  always @(posedge clk)
+    mode0 <= \$575 ;
+  always @(posedge clk)
+    x0 <= \$576 ;
+  always @(posedge clk)
+    y0 <= \$577 ;
+  always @(posedge clk)
+    z0 <= \$578 ;
+  always @(posedge clk)
+    v1 <= \$579 ;
+  always @(posedge clk)
+    tag1 <= \$580 ;
+  always @(posedge clk)
+    mode1 <= \$581 ;
+  always @(posedge clk)
+    x1 <= \$582 ;
+  always @(posedge clk)
+    y1 <= \$583 ;
+  always @(posedge clk)
+    z1 <= \$584 ;
+  always @(posedge clk)
+    v2 <= \$585 ;
+  always @(posedge clk)
+    tag2 <= \$586 ;
+  always @(posedge clk)
+    mode2 <= \$587 ;
+  always @(posedge clk)
+    x2 <= \$588 ;
+  always @(posedge clk)
+    y2 <= \$589 ;
+  always @(posedge clk)
+    z2 <= \$590 ;
+  always @(posedge clk)
+    v3 <= \$591 ;
+  always @(posedge clk)
+    tag3 <= \$592 ;
+  always @(posedge clk)
+    mode3 <= \$593 ;
+  always @(posedge clk)
+    x3 <= \$594 ;
+  always @(posedge clk)
+    y3 <= \$595 ;
+  always @(posedge clk)
+    z3 <= \$596 ;
+  always @(posedge clk)
+    v4 <= \$597 ;
+  always @(posedge clk)
+    tag4 <= \$598 ;
+  always @(posedge clk)
+    mode4 <= \$599 ;
+  always @(posedge clk)
+    x4 <= \$600 ;
+  always @(posedge clk)
+    y4 <= \$601 ;
+  always @(posedge clk)
+    z4 <= \$602 ;
+  always @(posedge clk)
+    v5 <= \$603 ;
+  always @(posedge clk)
+    tag5 <= \$604 ;
+  always @(posedge clk)
+    mode5 <= \$605 ;
+  always @(posedge clk)
+    x5 <= \$606 ;
+  always @(posedge clk)
+    y5 <= \$607 ;
+  always @(posedge clk)
+    z5 <= \$608 ;
+  always @(posedge clk)
+    v6 <= \$609 ;
+  always @(posedge clk)
+    tag6 <= \$610 ;
+  always @(posedge clk)
+    mode6 <= \$611 ;
+  always @(posedge clk)
+    x6 <= \$612 ;
+  always @(posedge clk)
+    y6 <= \$613 ;
+  always @(posedge clk)
+    z6 <= \$614 ;
+  always @(posedge clk)
+    out_v <= \$615 ;
+  always @(posedge clk)
+    out_tag <= \$616 ;
+  always @(posedge clk)
+    port__0__resp__payload <= \$617 ;
+  assign \$1  = 1'h0 >= turn;
+  assign \$2  = 1'h1 >= turn;
+  assign \$3  = 2'h2 >= turn;
+  assign \$4  = 2'h3 >= turn;
+  assign at_or_after = { port__3__req__valid, port__2__req__valid, port__1__req__valid, port__0__req__valid } & { \$4 , \$3 , \$2 , \$1  };
+  assign \$5  = | at_or_after;
+  assign pick = \$5  ? at_or_after : { port__3__req__valid, port__2__req__valid, port__1__req__valid, port__0__req__valid };
+  assign \$6  = ~ pick;
+  assign \$7  = \$6  + 1'h1;
+  assign \$8  = { 1'h0, pick } & \$7 ;
+  assign \$9  = \$8 [0] ? port__0__req__payload : 44'h00000000000;
+  assign \$11  = \$8 [1] ? port__1__req__payload : 44'h00000000000;
+  assign \$12  = \$10  | \$11 ;
+  assign \$13  = \$8 [2] ? port__2__req__payload : 44'h00000000000;
+  assign \$14  = \$12  | \$13 ;
+  assign \$15  = \$8 [3] ? port__3__req__payload : 44'h00000000000;
+  assign req = \$14  | \$15 ;
+  assign \$16  = ! req[0];
+  assign \$18  = req[0] ? { req[26], req[26], req[26], req[26], req[26], req[26], req[26], req[26:1] } : \$17 ;
+  assign \$19  = ! mode0;
+  assign \$20  = $signed(y0) >= $signed(1'h0);
+  assign \$21  = $signed(z0) < $signed(1'h0);
+  assign \$22  = mode0 ? \$21  : \$20 ;
+  assign \$25  = ~ \$24 ;
+  assign \$26  = \$22  ? \$23  : \$25 ;
+  assign \$27  = $signed(x0) + $signed(\$26 );
+  assign \$28  = ! mode0;
+  assign \$29  = $signed(y0) >= $signed(1'h0);
+  assign \$30  = $signed(z0) < $signed(1'h0);
+  assign \$31  = mode0 ? \$30  : \$29 ;
+  assign \$32  = ~ \$31 ;
+  assign \$33  = $signed(\$27 ) + $signed({ 1'h0, \$32  });
+  assign \$34  = ! mode0;
+  assign \$35  = $signed(y0) >= $signed(1'h0);
+  assign \$36  = $signed(z0) < $signed(1'h0);
+  assign \$37  = mode0 ? \$36  : \$35 ;
+  assign \$39  = ~ \$38 ;
+  assign \$41  = \$37  ? \$39  : \$40 ;
+  assign \$42  = $signed(y0) + $signed(\$41 );
+  assign \$43  = ! mode0;
+  assign \$44  = $signed(y0) >= $signed(1'h0);
+  assign \$45  = $signed(z0) < $signed(1'h0);
+  assign \$46  = mode0 ? \$45  : \$44 ;
+  assign \$47  = $signed(\$42 ) + $signed({ 1'h0, \$46  });
+  assign \$48  = ! mode0;
+  assign \$49  = $signed(y0) >= $signed(1'h0);
+  assign \$50  = $signed(z0) < $signed(1'h0);
+  assign \$51  = mode0 ? \$50  : \$49 ;
+  assign \$53  = \$51  ? 24'h0c90fe : 24'hf36f01;
+  assign \$54  = $signed(z0) + $signed(\$53 );
+  assign \$55  = ! mode0;
+  assign \$56  = $signed(y0) >= $signed(1'h0);
+  assign \$57  = $signed(z0) < $signed(1'h0);
+  assign \$58  = mode0 ? \$57  : \$56 ;
+  assign \$59  = ~ \$58 ;
+  assign \$60  = $signed(\$54 ) + $signed({ 1'h0, \$59  });
+  assign \$61  = ! mode0;
+  assign \$62  = $signed(\$47 [25:0]) >= $signed(1'h0);
+  assign \$63  = $signed(\$60 [23:0]) < $signed(1'h0);
+  assign \$64  = mode0 ? \$63  : \$62 ;
+  assign \$67  = ~ \$66 ;
+  assign \$68  = \$64  ? \$65  : \$67 ;
+  assign \$69  = $signed(\$33 [25:0]) + $signed(\$68 );
+  assign \$70  = ! mode0;
+  assign \$71  = $signed(\$47 [25:0]) >= $signed(1'h0);
+  assign \$72  = $signed(\$60 [23:0]) < $signed(1'h0);
+  assign \$73  = mode0 ? \$72  : \$71 ;
+  assign \$74  = ~ \$73 ;
+  assign \$75  = $signed(\$69 ) + $signed({ 1'h0, \$74  });
+  assign \$76  = ! mode0;
+  assign \$77  = $signed(\$47 [25:0]) >= $signed(1'h0);
+  assign \$78  = $signed(\$60 [23:0]) < $signed(1'h0);
+  assign \$79  = mode0 ? \$78  : \$77 ;
+  assign \$81  = ~ \$80 ;
+  assign \$83  = \$79  ? \$81  : \$82 ;
+  assign \$84  = $signed(\$47 [25:0]) + $signed(\$83 );
+  assign \$85  = ! mode0;
+  assign \$86  = $signed(\$47 [25:0]) >= $signed(1'h0);
+  assign \$87  = $signed(\$60 [23:0]) < $signed(1'h0);
+  assign \$88  = mode0 ? \$87  : \$86 ;
+  assign \$89  = $signed(\$84 ) + $signed({ 1'h0, \$88  });
+  assign \$90  = ! mode0;
+  assign \$91  = $signed(\$47 [25:0]) >= $signed(1'h0);
+  assign \$92  = $signed(\$60 [23:0]) < $signed(1'h0);
+  assign \$93  = mode0 ? \$92  : \$91 ;
+  assign \$95  = \$93  ? 24'h076b1a : 24'hf894e5;
+  assign \$96  = $signed(\$60 [23:0]) + $signed(\$95 );
+  assign \$97  = ! mode0;
+  assign \$98  = $signed(\$47 [25:0]) >= $signed(1'h0);
+  assign \$99  = $signed(\$60 [23:0]) < $signed(1'h0);
+  assign \$100  = mode0 ? \$99  : \$98 ;
+  assign \$101  = ~ \$100 ;
+  assign \$102  = $signed(\$96 ) + $signed({ 1'h0, \$101  });
+  assign \$103  = ! mode1;
+  assign \$104  = $signed(y1) >= $signed(1'h0);
+  assign \$105  = $signed(z1) < $signed(1'h0);
+  assign \$106  = mode1 ? \$105  : \$104 ;
+  assign \$109  = ~ \$108 ;
+  assign \$110  = \$106  ? \$107  : \$109 ;
+  assign \$111  = $signed(x1) + $signed(\$110 );
+  assign \$112  = ! mode1;
+  assign \$113  = $signed(y1) >= $signed(1'h0);
+  assign \$114  = $signed(z1) < $signed(1'h0);
+  assign \$115  = mode1 ? \$114  : \$113 ;
+  assign \$116  = ~ \$115 ;
+  assign \$117  = $signed(\$111 ) + $signed({ 1'h0, \$116  });
+  assign \$118  = ! mode1;
+  assign \$119  = $signed(y1) >= $signed(1'h0);
+  assign \$120  = $signed(z1) < $signed(1'h0);
+  assign \$121  = mode1 ? \$120  : \$119 ;
+  assign \$123  = ~ \$122 ;
+  assign \$125  = \$121  ? \$123  : \$124 ;
+  assign \$126  = $signed(y1) + $signed(\$125 );
+  assign \$127  = ! mode1;
+  assign \$128  = $signed(y1) >= $signed(1'h0);
+  assign \$129  = $signed(z1) < $signed(1'h0);
+  assign \$130  = mode1 ? \$129  : \$128 ;
+  assign \$131  = $signed(\$126 ) + $signed({ 1'h0, \$130  });
+  assign \$132  = ! mode1;
+  assign \$133  = $signed(y1) >= $signed(1'h0);
+  assign \$134  = $signed(z1) < $signed(1'h0);
+  assign \$135  = mode1 ? \$134  : \$133 ;
+  assign \$137  = \$135  ? 24'h03eb6f : 24'hfc1490;
+  assign \$138  = $signed(z1) + $signed(\$137 );
+  assign \$139  = ! mode1;
+  assign \$140  = $signed(y1) >= $signed(1'h0);
+  assign \$141  = $signed(z1) < $signed(1'h0);
+  assign \$142  = mode1 ? \$141  : \$140 ;
+  assign \$143  = ~ \$142 ;
+  assign \$144  = $signed(\$138 ) + $signed({ 1'h0, \$143  });
+  assign \$145  = ! mode1;
+  assign \$146  = $signed(\$131 [25:0]) >= $signed(1'h0);
+  assign \$147  = $signed(\$144 [23:0]) < $signed(1'h0);
+  assign \$148  = mode1 ? \$147  : \$146 ;
+  assign \$151  = ~ \$150 ;
+  assign \$152  = \$148  ? \$149  : \$151 ;
+  assign \$153  = $signed(\$117 [25:0]) + $signed(\$152 );
+  assign \$154  = ! mode1;
+  assign \$155  = $signed(\$131 [25:0]) >= $signed(1'h0);
+  assign \$156  = $signed(\$144 [23:0]) < $signed(1'h0);
+  assign \$157  = mode1 ? \$156  : \$155 ;
+  assign \$158  = ~ \$157 ;
+  assign \$159  = $signed(\$153 ) + $signed({ 1'h0, \$158  });
+  assign \$160  = ! mode1;
+  assign \$161  = $signed(\$131 [25:0]) >= $signed(1'h0);
+  assign \$162  = $signed(\$144 [23:0]) < $signed(1'h0);
+  assign \$163  = mode1 ? \$162  : \$161 ;
+  assign \$165  = ~ \$164 ;
+  assign \$167  = \$163  ? \$165  : \$166 ;
+  assign \$168  = $signed(\$131 [25:0]) + $signed(\$167 );
+  assign \$169  = ! mode1;
+  assign \$170  = $signed(\$131 [25:0]) >= $signed(1'h0);
+  assign \$171  = $signed(\$144 [23:0]) < $signed(1'h0);
+  assign \$172  = mode1 ? \$171  : \$170 ;
+  assign \$173  = $signed(\$168 ) + $signed({ 1'h0, \$172  });
+  assign \$174  = ! mode1;
+  assign \$175  = $signed(\$131 [25:0]) >= $signed(1'h0);
+  assign \$176  = $signed(\$144 [23:0]) < $signed(1'h0);
+  assign \$177  = mode1 ? \$176  : \$175 ;
+  assign \$179  = \$177  ? 24'h01fd5c : 24'hfe02a3;
+  assign \$180  = $signed(\$144 [23:0]) + $signed(\$179 );
+  assign \$181  = ! mode1;
+  assign \$182  = $signed(\$131 [25:0]) >= $signed(1'h0);
+  assign \$183  = $signed(\$144 [23:0]) < $signed(1'h0);
+  assign \$184  = mode1 ? \$183  : \$182 ;
+  assign \$185  = ~ \$184 ;
+  assign \$186  = $signed(\$180 ) + $signed({ 1'h0, \$185  });
+  assign \$187  = ! mode2;
+  assign \$188  = $signed(y2) >= $signed(1'h0);
+  assign \$189  = $signed(z2) < $signed(1'h0);
+  assign \$190  = mode2 ? \$189  : \$188 ;
+  assign \$193  = ~ \$192 ;
+  assign \$194  = \$190  ? \$191  : \$193 ;
+  assign \$195  = $signed(x2) + $signed(\$194 );
+  assign \$196  = ! mode2;
+  assign \$197  = $signed(y2) >= $signed(1'h0);
+  assign \$198  = $signed(z2) < $signed(1'h0);
+  assign \$199  = mode2 ? \$198  : \$197 ;
+  assign \$200  = ~ \$199 ;
+  assign \$201  = $signed(\$195 ) + $signed({ 1'h0, \$200  });
+  assign \$202  = ! mode2;
+  assign \$203  = $signed(y2) >= $signed(1'h0);
+  assign \$204  = $signed(z2) < $signed(1'h0);
+  assign \$205  = mode2 ? \$204  : \$203 ;
+  assign \$207  = ~ \$206 ;
+  assign \$209  = \$205  ? \$207  : \$208 ;
+  assign \$210  = $signed(y2) + $signed(\$209 );
+  assign \$211  = ! mode2;
+  assign \$212  = $signed(y2) >= $signed(1'h0);
+  assign \$213  = $signed(z2) < $signed(1'h0);
+  assign \$214  = mode2 ? \$213  : \$212 ;
+  assign \$215  = $signed(\$210 ) + $signed({ 1'h0, \$214  });
+  assign \$216  = ! mode2;
+  assign \$217  = $signed(y2) >= $signed(1'h0);
+  assign \$218  = $signed(z2) < $signed(1'h0);
+  assign \$219  = mode2 ? \$218  : \$217 ;
+  assign \$221  = \$219  ? 24'h00ffab : 24'hff0054;
+  assign \$222  = $signed(z2) + $signed(\$221 );
+  assign \$223  = ! mode2;
+  assign \$224  = $signed(y2) >= $signed(1'h0);
+  assign \$225  = $signed(z2) < $signed(1'h0);
+  assign \$226  = mode2 ? \$225  : \$224 ;
+  assign \$227  = ~ \$226 ;
+  assign \$228  = $signed(\$222 ) + $signed({ 1'h0, \$227  });
+  assign \$229  = ! mode2;
+  assign \$230  = $signed(\$215 [25:0]) >= $signed(1'h0);
+  assign \$231  = $signed(\$228 [23:0]) < $signed(1'h0);
+  assign \$232  = mode2 ? \$231  : \$230 ;
+  assign \$235  = ~ \$234 ;
+  assign \$236  = \$232  ? \$233  : \$235 ;
+  assign \$237  = $signed(\$201 [25:0]) + $signed(\$236 );
+  assign \$238  = ! mode2;
+  assign \$239  = $signed(\$215 [25:0]) >= $signed(1'h0);
+  assign \$240  = $signed(\$228 [23:0]) < $signed(1'h0);
+  assign \$241  = mode2 ? \$240  : \$239 ;
+  assign \$242  = ~ \$241 ;
+  assign \$243  = $signed(\$237 ) + $signed({ 1'h0, \$242  });
+  assign \$244  = ! mode2;
+  assign \$245  = $signed(\$215 [25:0]) >= $signed(1'h0);
+  assign \$246  = $signed(\$228 [23:0]) < $signed(1'h0);
+  assign \$247  = mode2 ? \$246  : \$245 ;
+  assign \$249  = ~ \$248 ;
+  assign \$251  = \$247  ? \$249  : \$250 ;
+  assign \$252  = $signed(\$215 [25:0]) + $signed(\$251 );
+  assign \$253  = ! mode2;
+  assign \$254  = $signed(\$215 [25:0]) >= $signed(1'h0);
+  assign \$255  = $signed(\$228 [23:0]) < $signed(1'h0);
+  assign \$256  = mode2 ? \$255  : \$254 ;
+  assign \$257  = $signed(\$252 ) + $signed({ 1'h0, \$256  });
+  assign \$258  = ! mode2;
+  assign \$259  = $signed(\$215 [25:0]) >= $signed(1'h0);
+  assign \$260  = $signed(\$228 [23:0]) < $signed(1'h0);
+  assign \$261  = mode2 ? \$260  : \$259 ;
+  assign \$263  = \$261  ? 24'h007ff5 : 24'hff800a;
+  assign \$264  = $signed(\$228 [23:0]) + $signed(\$263 );
+  assign \$265  = ! mode2;
+  assign \$266  = $signed(\$215 [25:0]) >= $signed(1'h0);
+  assign \$267  = $signed(\$228 [23:0]) < $signed(1'h0);
+  assign \$268  = mode2 ? \$267  : \$266 ;
+  assign \$269  = ~ \$268 ;
+  assign \$270  = $signed(\$264 ) + $signed({ 1'h0, \$269  });
+  assign \$271  = ! mode3;
+  assign \$272  = $signed(y3) >= $signed(1'h0);
+  assign \$273  = $signed(z3) < $signed(1'h0);
+  assign \$274  = mode3 ? \$273  : \$272 ;
+  assign \$277  = ~ \$276 ;
+  assign \$278  = \$274  ? \$275  : \$277 ;
+  assign \$279  = $signed(x3) + $signed(\$278 );
+  assign \$280  = ! mode3;
+  assign \$281  = $signed(y3) >= $signed(1'h0);
+  assign \$282  = $signed(z3) < $signed(1'h0);
+  assign \$283  = mode3 ? \$282  : \$281 ;
+  assign \$284  = ~ \$283 ;
+  assign \$285  = $signed(\$279 ) + $signed({ 1'h0, \$284  });
+  assign \$286  = ! mode3;
+  assign \$287  = $signed(y3) >= $signed(1'h0);
+  assign \$288  = $signed(z3) < $signed(1'h0);
+  assign \$289  = mode3 ? \$288  : \$287 ;
+  assign \$291  = ~ \$290 ;
+  assign \$293  = \$289  ? \$291  : \$292 ;
+  assign \$294  = $signed(y3) + $signed(\$293 );
+  assign \$295  = ! mode3;
+  assign \$296  = $signed(y3) >= $signed(1'h0);
+  assign \$297  = $signed(z3) < $signed(1'h0);
+  assign \$298  = mode3 ? \$297  : \$296 ;
+  assign \$299  = $signed(\$294 ) + $signed({ 1'h0, \$298  });
+  assign \$300  = ! mode3;
+  assign \$301  = $signed(y3) >= $signed(1'h0);
+  assign \$302  = $signed(z3) < $signed(1'h0);
+  assign \$303  = mode3 ? \$302  : \$301 ;
+  assign \$305  = \$303  ? 24'h003fff : 24'hffc000;
+  assign \$306  = $signed(z3) + $signed(\$305 );
+  assign \$307  = ! mode3;
+  assign \$308  = $signed(y3) >= $signed(1'h0);
+  assign \$309  = $signed(z3) < $signed(1'h0);
+  assign \$310  = mode3 ? \$309  : \$308 ;
+  assign \$311  = ~ \$310 ;
+  assign \$312  = $signed(\$306 ) + $signed({ 1'h0, \$311  });
+  assign \$313  = ! mode3;
+  assign \$314  = $signed(\$299 [25:0]) >= $signed(1'h0);
+  assign \$315  = $signed(\$312 [23:0]) < $signed(1'h0);
+  assign \$316  = mode3 ? \$315  : \$314 ;
+  assign \$319  = ~ \$318 ;
+  assign \$320  = \$316  ? \$317  : \$319 ;
+  assign \$321  = $signed(\$285 [25:0]) + $signed(\$320 );
+  assign \$322  = ! mode3;
+  assign \$323  = $signed(\$299 [25:0]) >= $signed(1'h0);
+  assign \$324  = $signed(\$312 [23:0]) < $signed(1'h0);
+  assign \$325  = mode3 ? \$324  : \$323 ;
+  assign \$326  = ~ \$325 ;
+  assign \$327  = $signed(\$321 ) + $signed({ 1'h0, \$326  });
+  assign \$328  = ! mode3;
+  assign \$329  = $signed(\$299 [25:0]) >= $signed(1'h0);
+  assign \$330  = $signed(\$312 [23:0]) < $signed(1'h0);
+  assign \$331  = mode3 ? \$330  : \$329 ;
+  assign \$333  = ~ \$332 ;
+  assign \$335  = \$331  ? \$333  : \$334 ;
+  assign \$336  = $signed(\$299 [25:0]) + $signed(\$335 );
+  assign \$337  = ! mode3;
+  assign \$338  = $signed(\$299 [25:0]) >= $signed(1'h0);
+  assign \$339  = $signed(\$312 [23:0]) < $signed(1'h0);
+  assign \$340  = mode3 ? \$339  : \$338 ;
+  assign \$341  = $signed(\$336 ) + $signed({ 1'h0, \$340  });
+  assign \$342  = ! mode3;
+  assign \$343  = $signed(\$299 [25:0]) >= $signed(1'h0);
+  assign \$344  = $signed(\$312 [23:0]) < $signed(1'h0);
+  assign \$345  = mode3 ? \$344  : \$343 ;
+  assign \$347  = \$345  ? 24'h002000 : 24'hffdfff;
+  assign \$348  = $signed(\$312 [23:0]) + $signed(\$347 );
+  assign \$349  = ! mode3;
+  assign \$350  = $signed(\$299 [25:0]) >= $signed(1'h0);
+  assign \$351  = $signed(\$312 [23:0]) < $signed(1'h0);
+  assign \$352  = mode3 ? \$351  : \$350 ;
+  assign \$353  = ~ \$352 ;
+  assign \$354  = $signed(\$348 ) + $signed({ 1'h0, \$353  });
+  assign \$355  = ! mode4;
+  assign \$356  = $signed(y4) >= $signed(1'h0);
+  assign \$357  = $signed(z4) < $signed(1'h0);
+  assign \$358  = mode4 ? \$357  : \$356 ;
+  assign \$361  = ~ \$360 ;
+  assign \$362  = \$358  ? \$359  : \$361 ;
+  assign \$363  = $signed(x4) + $signed(\$362 );
+  assign \$364  = ! mode4;
+  assign \$365  = $signed(y4) >= $signed(1'h0);
+  assign \$366  = $signed(z4) < $signed(1'h0);
+  assign \$367  = mode4 ? \$366  : \$365 ;
+  assign \$368  = ~ \$367 ;
+  assign \$369  = $signed(\$363 ) + $signed({ 1'h0, \$368  });
+  assign \$370  = ! mode4;
+  assign \$371  = $signed(y4) >= $signed(1'h0);
+  assign \$372  = $signed(z4) < $signed(1'h0);
+  assign \$373  = mode4 ? \$372  : \$371 ;
+  assign \$375  = ~ \$374 ;
+  assign \$377  = \$373  ? \$375  : \$376 ;
+  assign \$378  = $signed(y4) + $signed(\$377 );
+  assign \$379  = ! mode4;
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
+    tag = 2'h0;
+    if (\$8 [1]) begin
+      tag = 2'h1;
+    end
+    if (\$8 [2]) begin
+      tag = 2'h2;
+    end
+    if (\$8 [3]) begin
+      tag = 2'h3;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
+    \$572  = turn;
+    if (\$529 ) begin
+      \$572  = \$532 [1:0];
+    end
+    if (\soft ) begin
+      \$572  = 2'h0;
+    end
+    if (rst) begin
+      \$572  = 2'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
+    \$573  = \$533 ;
+    if (\soft ) begin
+      \$573  = 1'h0;
+    end
+    if (rst) begin
+      \$573  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
+    \$574  = tag;
+    if (\soft ) begin
+      \$574  = 2'h0;
+    end
+    if (rst) begin
+      \$574  = 2'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
+    \$575  = req[0];
+    if (\soft ) begin
+      \$575  = 1'h0;
+    end
+    if (rst) begin
+      \$575  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
+    \$576  = \$541 [25:0];
+    if (\soft ) begin
+      \$576  = 26'h0000000;
+    end
+    if (rst) begin
+      \$576  = 26'h0000000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
+    \$577  = { \$547 [24], \$547  };
+    if (\soft ) begin
+      \$577  = 26'h0000000;
+    end
+    if (rst) begin
+      \$577  = 26'h0000000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
+    \$578  = \$561 [23:0];
+    if (\soft ) begin
+      \$578  = 24'h000000;
+    end
+    if (rst) begin
+      \$578  = 24'h000000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
+    \$579  = v0;
+    if (\soft ) begin
+      \$579  = 1'h0;
+    end
+    if (rst) begin
+      \$579  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
+    \$580  = tag0;
+    if (\soft ) begin
+      \$580  = 2'h0;
+    end
+    if (rst) begin
+      \$580  = 2'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
+    \$581  = mode0;
+    if (\soft ) begin
+      \$581  = 1'h0;
+    end
+    if (rst) begin
+      \$581  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
+    \$582  = \$75 [25:0];
+    if (\soft ) begin
+      \$582  = 26'h0000000;
+    end
+    if (rst) begin
+      \$582  = 26'h0000000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
+    \$583  = \$89 [25:0];
+    if (\soft ) begin
+      \$583  = 26'h0000000;
+    end
+    if (rst) begin
+      \$583  = 26'h0000000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
+    \$584  = \$102 [23:0];
+    if (\soft ) begin
+      \$584  = 24'h000000;
+    end
+    if (rst) begin
+      \$584  = 24'h000000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
+    \$585  = v1;
+    if (\soft ) begin
+      \$585  = 1'h0;
+    end
+    if (rst) begin
+      \$585  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
+    \$586  = tag1;
+    if (\soft ) begin
+      \$586  = 2'h0;
+    end
+    if (rst) begin
+      \$586  = 2'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
+    \$587  = mode1;
+    if (\soft ) begin
+      \$587  = 1'h0;
+    end
+    if (rst) begin
+      \$587  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
+    \$588  = \$159 [25:0];
+    if (\soft ) begin
+      \$588  = 26'h0000000;
+    end
+    if (rst) begin
+      \$588  = 26'h0000000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
+    \$589  = \$173 [25:0];
+    if (\soft ) begin
+      \$589  = 26'h0000000;
+    end
+    if (rst) begin
+      \$589  = 26'h0000000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
+    \$590  = \$186 [23:0];
+    if (\soft ) begin
+      \$590  = 24'h000000;
+    end
+    if (rst) begin
+      \$590  = 24'h000000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
+    \$591  = v2;
+    if (\soft ) begin
+      \$591  = 1'h0;
+    end
+    if (rst) begin
+      \$591  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
+    \$592  = tag2;
+    if (\soft ) begin
+      \$592  = 2'h0;
+    end
+    if (rst) begin
+      \$592  = 2'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
+    \$593  = mode2;
+    if (\soft ) begin
+      \$593  = 1'h0;
+    end
+    if (rst) begin
+      \$593  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
+    \$594  = \$243 [25:0];
+    if (\soft ) begin
+      \$594  = 26'h0000000;
+    end
+    if (rst) begin
+      \$594  = 26'h0000000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
+    \$595  = \$257 [25:0];
+    if (\soft ) begin
+      \$595  = 26'h0000000;
+    end
+    if (rst) begin
+      \$595  = 26'h0000000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
+    \$596  = \$270 [23:0];
+    if (\soft ) begin
+      \$596  = 24'h000000;
+    end
+    if (rst) begin
+      \$596  = 24'h000000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
+    \$597  = v3;
+    if (\soft ) begin
+      \$597  = 1'h0;
+    end
+    if (rst) begin
+      \$597  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
+    \$598  = tag3;
+    if (\soft ) begin
+      \$598  = 2'h0;
+    end
+    if (rst) begin
+      \$598  = 2'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
+    \$599  = mode3;
+    if (\soft ) begin
+      \$599  = 1'h0;
+    end
+    if (rst) begin
+      \$599  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
+    \$600  = \$327 [25:0];
+    if (\soft ) begin
+      \$600  = 26'h0000000;
+    end
+    if (rst) begin
+      \$600  = 26'h0000000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
+    \$601  = \$341 [25:0];
+    if (\soft ) begin
+      \$601  = 26'h0000000;
+    end
+    if (rst) begin
+      \$601  = 26'h0000000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
+    \$602  = \$354 [23:0];
+    if (\soft ) begin
+      \$602  = 24'h000000;
+    end
+    if (rst) begin
+      \$602  = 24'h000000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
+    \$603  = v4;
+    if (\soft ) begin
+      \$603  = 1'h0;
+    end
+    if (rst) begin
+      \$603  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
+    \$604  = tag4;
+    if (\soft ) begin
+      \$604  = 2'h0;
+    end
+    if (rst) begin
+      \$604  = 2'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
+    \$605  = mode4;
+    if (\soft ) begin
+      \$605  = 1'h0;
+    end
+    if (rst) begin
+      \$605  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
+    \$606  = \$411 [25:0];
+    if (\soft ) begin
+      \$606  = 26'h0000000;
+    end
+    if (rst) begin
+      \$606  = 26'h0000000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
+    \$607  = \$425 [25:0];
+    if (\soft ) begin
+      \$607  = 26'h0000000;
+    end
+    if (rst) begin
+      \$607  = 26'h0000000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
+    \$608  = \$438 [23:0];
+    if (\soft ) begin
+      \$608  = 24'h000000;
+    end
+    if (rst) begin
+      \$608  = 24'h000000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
+    \$609  = v5;
+    if (\soft ) begin
+      \$609  = 1'h0;
+    end
+    if (rst) begin
+      \$609  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
+    \$610  = tag5;
+    if (\soft ) begin
+      \$610  = 2'h0;
+    end
+    if (rst) begin
+      \$610  = 2'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
+    \$611  = mode5;
+    if (\soft ) begin
+      \$611  = 1'h0;
+    end
+    if (rst) begin
+      \$611  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
+    \$612  = \$495 [25:0];
+    if (\soft ) begin
+      \$612  = 26'h0000000;
+    end
+    if (rst) begin
+      \$612  = 26'h0000000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
+    \$613  = \$509 [25:0];
+    if (\soft ) begin
+      \$613  = 26'h0000000;
+    end
+    if (rst) begin
+      \$613  = 26'h0000000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
+    \$614  = \$522 [23:0];
+    if (\soft ) begin
+      \$614  = 24'h000000;
+    end
+    if (rst) begin
+      \$614  = 24'h000000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
+    \$615  = v6;
+    if (\soft ) begin
+      \$615  = 1'h0;
+    end
+    if (rst) begin
+      \$615  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
+    \$616  = tag6;
+    if (\soft ) begin
+      \$616  = 2'h0;
+    end
+    if (rst) begin
+      \$616  = 2'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
+    \$617 [15:0] = \$567 [15:0];
+    \$617 [35:16] = \$569 [19:0];
+    \$617 [55:36] = \$571 [19:0];
+    if (\soft ) begin
+      \$617  = 56'h00000000000000;
+    end
+    if (rst) begin
+      \$617  = 56'h00000000000000;
+    end
+  end
+  assign valid = { port__3__req__valid, port__2__req__valid, port__1__req__valid, port__0__req__valid };
+  assign port__0__req__ready = \$8 [0];
+  assign port__1__req__ready = \$8 [1];
+  assign port__2__req__ready = \$8 [2];
+  assign port__3__req__ready = \$8 [3];
+  assign x_load = \$18 [25:0];
+  assign x0_0 = \$33 [25:0];
+  assign y0_0 = \$47 [25:0];
+  assign z0_0 = \$60 [23:0];
+  assign x0_1 = \$75 [25:0];
+  assign y0_1 = \$89 [25:0];
+  assign z0_1 = \$102 [23:0];
+  assign x1_0 = \$117 [25:0];
+  assign y1_0 = \$131 [25:0];
+  assign z1_0 = \$144 [23:0];
+  assign x1_1 = \$159 [25:0];
+  assign y1_1 = \$173 [25:0];
+  assign z1_1 = \$186 [23:0];
+  assign x2_0 = \$201 [25:0];
+  assign y2_0 = \$215 [25:0];
+  assign z2_0 = \$228 [23:0];
+  assign x2_1 = \$243 [25:0];
+  assign y2_1 = \$257 [25:0];
+  assign z2_1 = \$270 [23:0];
+  assign x3_0 = \$285 [25:0];
+  assign y3_0 = \$299 [25:0];
+  assign z3_0 = \$312 [23:0];
+  assign x3_1 = \$327 [25:0];
+  assign y3_1 = \$341 [25:0];
+  assign z3_1 = \$354 [23:0];
+  assign x4_0 = \$369 [25:0];
+  assign y4_0 = \$383 [25:0];
+  assign z4_0 = \$396 [23:0];
+  assign x4_1 = \$411 [25:0];
+  assign y4_1 = \$425 [25:0];
+  assign z4_1 = \$438 [23:0];
+  assign x5_0 = \$453 [25:0];
+  assign y5_0 = \$467 [25:0];
+  assign z5_0 = \$480 [23:0];
+  assign x5_1 = \$495 [25:0];
+  assign y5_1 = \$509 [25:0];
+  assign z5_1 = \$522 [23:0];
+  assign ang = \$524 [17:0];
+  assign out = port__0__resp__payload;
+  assign port__1__resp__payload = port__0__resp__payload;
+  assign port__2__resp__payload = port__0__resp__payload;
+  assign port__3__resp__payload = port__0__resp__payload;
+  assign grant = \$8 [3:0];
+  assign \req.mode  = req[0];
+  assign \req.a  = req[26:1];
+  assign \req.b  = req[43:27];
+  assign \port__0__req__payload.mode  = port__0__req__payload[0];
+  assign \port__0__req__payload.a  = port__0__req__payload[26:1];
+  assign \port__0__req__payload.b  = port__0__req__payload[43:27];
+  assign \port__1__req__payload.mode  = port__1__req__payload[0];
+  assign \port__1__req__payload.a  = port__1__req__payload[26:1];
+  assign \port__1__req__payload.b  = port__1__req__payload[43:27];
+  assign \port__2__req__payload.mode  = port__2__req__payload[0];
+  assign \port__2__req__payload.a  = port__2__req__payload[26:1];
+  assign \port__2__req__payload.b  = port__2__req__payload[43:27];
+  assign \port__3__req__payload.mode  = port__3__req__payload[0];
+  assign \port__3__req__payload.a  = port__3__req__payload[26:1];
+  assign \port__3__req__payload.b  = port__3__req__payload[43:27];
+  assign \port__0__resp__payload.angle  = port__0__resp__payload[15:0];
+  assign \port__0__resp__payload.x  = port__0__resp__payload[35:16];
+  assign \port__0__resp__payload.y  = port__0__resp__payload[55:36];
+  assign \out.angle  = port__0__resp__payload[15:0];
+  assign \out.x  = port__0__resp__payload[35:16];
+  assign \out.y  = port__0__resp__payload[55:36];
+  assign \port__1__resp__payload.angle  = port__0__resp__payload[15:0];
+  assign \port__1__resp__payload.x  = port__0__resp__payload[35:16];
+  assign \port__1__resp__payload.y  = port__0__resp__payload[55:36];
+  assign \port__2__resp__payload.angle  = port__0__resp__payload[15:0];
+  assign \port__2__resp__payload.x  = port__0__resp__payload[35:16];
+  assign \port__2__resp__payload.y  = port__0__resp__payload[55:36];
+  assign \port__3__resp__payload.angle  = port__0__resp__payload[15:0];
+  assign \port__3__resp__payload.x  = port__0__resp__payload[35:16];
+  assign \port__3__resp__payload.y  = port__0__resp__payload[55:36];
+  assign \$10  = \$9 ;
+  assign \$17  = { req[26:1], 7'h00 };
+  assign \$23  = y0;
+  assign \$24  = y0;
+  assign \$38  = x0;
+  assign \$40  = x0;
+  assign \$52  = 24'hf36f01;
+  assign \$65  = { \$47 [25], \$47 [25:1] };
+  assign \$66  = { \$47 [25], \$47 [25:1] };
+  assign \$80  = { \$33 [25], \$33 [25:1] };
+  assign \$82  = { \$33 [25], \$33 [25:1] };
+  assign \$94  = 24'hf894e5;
+  assign \$107  = { y1[25], y1[25], y1[25:2] };
+  assign \$108  = { y1[25], y1[25], y1[25:2] };
+  assign \$122  = { x1[25], x1[25], x1[25:2] };
+  assign \$124  = { x1[25], x1[25], x1[25:2] };
+  assign \$136  = 24'hfc1490;
+  assign \$149  = { \$131 [25], \$131 [25], \$131 [25], \$131 [25:3] };
+  assign \$150  = { \$131 [25], \$131 [25], \$131 [25], \$131 [25:3] };
+  assign \$164  = { \$117 [25], \$117 [25], \$117 [25], \$117 [25:3] };
+  assign \$166  = { \$117 [25], \$117 [25], \$117 [25], \$117 [25:3] };
+  assign \$178  = 24'hfe02a3;
+  assign \$191  = { y2[25], y2[25], y2[25], y2[25], y2[25:4] };
+  assign \$192  = { y2[25], y2[25], y2[25], y2[25], y2[25:4] };
+  assign \$206  = { x2[25], x2[25], x2[25], x2[25], x2[25:4] };
+  assign \$208  = { x2[25], x2[25], x2[25], x2[25], x2[25:4] };
+  assign \$220  = 24'hff0054;
+  assign \$233  = { \$215 [25], \$215 [25], \$215 [25], \$215 [25], \$215 [25], \$215 [25:5] };
+  assign \$234  = { \$215 [25], \$215 [25], \$215 [25], \$215 [25], \$215 [25], \$215 [25:5] };
+  assign \$248  = { \$201 [25], \$201 [25], \$201 [25], \$201 [25], \$201 [25], \$201 [25:5] };
+  assign \$250  = { \$201 [25], \$201 [25], \$201 [25], \$201 [25], \$201 [25], \$201 [25:5] };
+  assign \$262  = 24'hff800a;
+  assign \$275  = { y3[25], y3[25], y3[25], y3[25], y3[25], y3[25], y3[25:6] };
+  assign \$276  = { y3[25], y3[25], y3[25], y3[25], y3[25], y3[25], y3[25:6] };
+  assign \$290  = { x3[25], x3[25], x3[25], x3[25], x3[25], x3[25], x3[25:6] };
+  assign \$292  = { x3[25], x3[25], x3[25], x3[25], x3[25], x3[25], x3[25:6] };
+  assign \$304  = 24'hffc000;
+  assign \$317  = { \$299 [25], \$299 [25], \$299 [25], \$299 [25], \$299 [25], \$299 [25], \$299 [25], \$299 [25:7] };
+  assign \$318  = { \$299 [25], \$299 [25], \$299 [25], \$299 [25], \$299 [25], \$299 [25], \$299 [25], \$299 [25:7] };
+  assign \$332  = { \$285 [25], \$285 [25], \$285 [25], \$285 [25], \$285 [25], \$285 [25], \$285 [25], \$285 [25:7] };
+  assign \$334  = { \$285 [25], \$285 [25], \$285 [25], \$285 [25], \$285 [25], \$285 [25], \$285 [25], \$285 [25:7] };
+  assign \$346  = 24'hffdfff;
+  assign \$359  = { y4[25], y4[25], y4[25], y4[25], y4[25], y4[25], y4[25], y4[25], y4[25:8] };
+  assign \$360  = { y4[25], y4[25], y4[25], y4[25], y4[25], y4[25], y4[25], y4[25], y4[25:8] };
+  assign \$374  = { x4[25], x4[25], x4[25], x4[25], x4[25], x4[25], x4[25], x4[25], x4[25:8] };
+  assign \$376  = { x4[25], x4[25], x4[25], x4[25], x4[25], x4[25], x4[25], x4[25], x4[25:8] };
+  assign \$388  = 24'hffefff;
+  assign \$401  = { \$383 [25], \$383 [25], \$383 [25], \$383 [25], \$383 [25], \$383 [25], \$383 [25], \$383 [25], \$383 [25], \$383 [25:9] };
+  assign \$402  = { \$383 [25], \$383 [25], \$383 [25], \$383 [25], \$383 [25], \$383 [25], \$383 [25], \$383 [25], \$383 [25], \$383 [25:9] };
+  assign \$416  = { \$369 [25], \$369 [25], \$369 [25], \$369 [25], \$369 [25], \$369 [25], \$369 [25], \$369 [25], \$369 [25], \$369 [25:9] };
+  assign \$418  = { \$369 [25], \$369 [25], \$369 [25], \$369 [25], \$369 [25], \$369 [25], \$369 [25], \$369 [25], \$369 [25], \$369 [25:9] };
+  assign \$430  = 24'hfff7ff;
+  assign \$443  = { y5[25], y5[25], y5[25], y5[25], y5[25], y5[25], y5[25], y5[25], y5[25], y5[25], y5[25:10] };
+  assign \$444  = { y5[25], y5[25], y5[25], y5[25], y5[25], y5[25], y5[25], y5[25], y5[25], y5[25], y5[25:10] };
+  assign \$458  = { x5[25], x5[25], x5[25], x5[25], x5[25], x5[25], x5[25], x5[25], x5[25], x5[25], x5[25:10] };
+  assign \$460  = { x5[25], x5[25], x5[25], x5[25], x5[25], x5[25], x5[25], x5[25], x5[25], x5[25], x5[25:10] };
+  assign \$472  = 24'hfffbff;
+  assign \$485  = { \$467 [25], \$467 [25], \$467 [25], \$467 [25], \$467 [25], \$467 [25], \$467 [25], \$467 [25], \$467 [25], \$467 [25], \$467 [25], \$467 [25:11] };
+  assign \$486  = { \$467 [25], \$467 [25], \$467 [25], \$467 [25], \$467 [25], \$467 [25], \$467 [25], \$467 [25], \$467 [25], \$467 [25], \$467 [25], \$467 [25:11] };
+  assign \$500  = { \$453 [25], \$453 [25], \$453 [25], \$453 [25], \$453 [25], \$453 [25], \$453 [25], \$453 [25], \$453 [25], \$453 [25], \$453 [25], \$453 [25:11] };
+  assign \$502  = { \$453 [25], \$453 [25], \$453 [25], \$453 [25], \$453 [25], \$453 [25], \$453 [25], \$453 [25], \$453 [25], \$453 [25], \$453 [25], \$453 [25:11] };
+  assign \$514  = 24'hfffdff;
+  assign \$524  = { \$523 [24], \$523 [24], \$523 [24], \$523 [24], \$523 [24], \$523 [24], \$523 [24], \$523 [24:7] };
+  assign \$546  = { \$545 , 7'h00 };
+  assign \$551  = 25'h1cdbc09;
+  assign \$554  = { req[42:27], 7'h00 };
+  assign \$556  = 25'h1cdbc09;
+  assign \$569  = { \$568 [26], \$568 [26], \$568 [26], \$568 [26], \$568 [26], \$568 [26], \$568 [26], \$568 [26:7] };
+  assign \$571  = { \$570 [26], \$570 [26], \$570 [26], \$570 [26], \$570 [26], \$570 [26], \$570 [26], \$570 [26:7] };
+endmodule
+
+(* generator = "Amaranth" *)
+module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2078$0 , \port$2082$0 , cordic__req__ready, cordic__resp__valid, map_data, \soft , \config , stop, nodes__payload, nodes__valid, \done$91 , cordic__req__valid, cordic__req__payload, map__en, cordic__resp__payload, clk);
+  reg \$auto$verilog_backend.cc:2542:dump_module$4  = 0;
   input rst;
   wire rst;
   input start;
   wire start;
   input nodes__ready;
   wire nodes__ready;
-  output [6:0] \port$2291$0 ;
-  wire [6:0] \port$2291$0 ;
-  output [6:0] \port$2295$0 ;
-  wire [6:0] \port$2295$0 ;
+  output [6:0] \port$2078$0 ;
+  wire [6:0] \port$2078$0 ;
+  output [6:0] \port$2082$0 ;
+  wire [6:0] \port$2082$0 ;
+  input cordic__req__ready;
+  wire cordic__req__ready;
+  input cordic__resp__valid;
+  wire cordic__resp__valid;
   input map_data;
   wire map_data;
   input \soft ;
@@ -9153,10 +11372,16 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2291$0 , \port$229
   wire [65:0] nodes__payload;
   output nodes__valid;
   reg nodes__valid;
-  output \done$81 ;
-  reg \done$81  = 1'h0;
+  output \done$91 ;
+  reg \done$91  = 1'h0;
+  output cordic__req__valid;
+  wire cordic__req__valid;
+  output [43:0] cordic__req__payload;
+  wire [43:0] cordic__req__payload;
   output map__en;
   wire map__en;
+  input [55:0] cordic__resp__payload;
+  wire [55:0] cordic__resp__payload;
   input clk;
   wire clk;
   wire \$1 ;
@@ -9313,9 +11538,26 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2291$0 , \port$229
   wire signed [31:0] \config.start.x ;
   wire signed [31:0] \config.start.y ;
   wire signed [31:0] \config.step ;
+  wire [43:0] \cordic__req__payload$1 ;
+  wire signed [25:0] \cordic__req__payload$1.a ;
+  wire signed [16:0] \cordic__req__payload$1.b ;
+  wire \cordic__req__payload$1.mode ;
+  wire signed [25:0] \cordic__req__payload.a ;
+  wire signed [16:0] \cordic__req__payload.b ;
+  wire \cordic__req__payload.mode ;
+  wire \cordic__req__ready$3 ;
+  wire \cordic__req__valid$5 ;
+  wire [55:0] \cordic__resp__payload$7 ;
+  wire signed [15:0] \cordic__resp__payload$7.angle ;
+  wire signed [19:0] \cordic__resp__payload$7.x ;
+  wire signed [19:0] \cordic__resp__payload$7.y ;
+  wire signed [15:0] \cordic__resp__payload.angle ;
+  wire signed [19:0] \cordic__resp__payload.x ;
+  wire signed [19:0] \cordic__resp__payload.y ;
+  wire \cordic__resp__valid$9 ;
   wire [9:0] count;
   wire done;
-  wire \done$71 ;
+  wire \done$81 ;
   reg [3:0] extend_state = 4'h0;
   wire free;
   wire full;
@@ -9350,10 +11592,10 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2291$0 , \port$229
   wire signed [31:0] \new.y ;
   reg [79:0] node = 80'h00000000000000000000;
   (* init = 80'h00000000000000000000 *)
-  wire [79:0] \node$19 ;
-  wire signed [15:0] \node$19.theta ;
-  wire signed [31:0] \node$19.x ;
-  wire signed [31:0] \node$19.y ;
+  wire [79:0] \node$29 ;
+  wire signed [15:0] \node$29.theta ;
+  wire signed [31:0] \node$29.x ;
+  wire signed [31:0] \node$29.y ;
   wire signed [15:0] \node.theta ;
   wire signed [31:0] \node.x ;
   wire signed [31:0] \node.y ;
@@ -9396,7 +11638,7 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2291$0 , \port$229
   wire signed [31:0] \r_state.x ;
   wire signed [31:0] \r_state.y ;
   wire ready;
-  wire \ready$65 ;
+  wire \ready$75 ;
   wire [65:0] rec;
   wire [1:0] \rec.core ;
   wire [8:0] \rec.index ;
@@ -9418,9 +11660,9 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2291$0 , \port$229
   wire signed [31:0] \s_sample[1] ;
   reg [63:0] sample = 64'h0000000000000000;
   (* init = 64'h0000000000000000 *)
-  wire [63:0] \sample$21 ;
-  wire signed [31:0] \sample$21[0] ;
-  wire signed [31:0] \sample$21[1] ;
+  wire [63:0] \sample$31 ;
+  wire signed [31:0] \sample$31[0] ;
+  wire signed [31:0] \sample$31[1] ;
   wire signed [31:0] \sample[0] ;
   wire signed [31:0] \sample[1] ;
   wire [63:0] sample__payload;
@@ -9432,8 +11674,8 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2291$0 , \port$229
   reg [2:0] search_state = 3'h0;
   wire [31:0] seed;
   reg stale = 1'h0;
-  reg \start$68 ;
-  reg \start$70 ;
+  reg \start$78 ;
+  reg \start$80 ;
   wire signed [31:0] step;
   reg take;
   assign full = accepted == 10'h200;
@@ -9465,11 +11707,11 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2291$0 , \port$229
   assign \$25  = | count;
   assign \$26  = ~ clear;
   assign \$27  = ready & \$26 ;
-  assign \$28  = \$27  & \ready$65 ;
-  assign \$29  = ~ \start$68 ;
+  assign \$28  = \$27  & \ready$75 ;
+  assign \$29  = ~ \start$78 ;
   assign \$30  = done & \$29 ;
-  assign \$31  = ~ \start$70 ;
-  assign \$32  = \done$71  & \$31 ;
+  assign \$31  = ~ \start$80 ;
+  assign \$32  = \done$81  & \$31 ;
   assign \$33  = ~ free;
   assign \$34  = ~ pend;
   assign \$35  = ~ pend;
@@ -9522,12 +11764,12 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2291$0 , \port$229
   assign \$82  = queried | q_issue;
   assign \$83  = ~ clear;
   assign \$84  = ready & \$83 ;
-  assign \$85  = \$84  & \ready$65 ;
+  assign \$85  = \$84  & \ready$75 ;
   assign \$86  = samples + 1'h1;
-  assign \$87  = ~ \start$68 ;
+  assign \$87  = ~ \start$78 ;
   assign \$88  = done & \$87 ;
-  assign \$89  = ~ \start$70 ;
-  assign \$90  = \done$71  & \$89 ;
+  assign \$89  = ~ \start$80 ;
+  assign \$90  = \done$81  & \$89 ;
   assign \$91  = ~ free;
   assign \$92  = ~ pend;
   assign \$93  = rejections + 1'h1;
@@ -9553,7 +11795,7 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2291$0 , \port$229
   always @(posedge clk)
     pend <= \$105 ;
   always @(posedge clk)
-    \done$81  <= \$106 ;
+    \done$91  <= \$106 ;
   always @(posedge clk)
     samples <= \$107 ;
   always @(posedge clk)
@@ -9576,35 +11818,40 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2291$0 , \port$229
     node <= \$116 ;
   \rrt_axi.system.core0.col  col (
     .clk(clk),
-    .done(\done$71 ),
+    .done(\done$81 ),
     .free(free),
     .map_data(map_data),
     .map_en(map__en),
     .p0(p0),
     .p1(p1),
-    .\port$2291$0 (\$117 ),
-    .\port$2295$0 (\$118 ),
+    .\port$2078$0 (\$117 ),
+    .\port$2082$0 (\$118 ),
     .rst(rst),
     .\soft (\soft ),
-    .start(\start$70 )
+    .start(\start$80 )
   );
   \rrt_axi.system.core0.ext  ext (
     .clk(clk),
+    .cordic__req__payload(cordic__req__payload),
+    .cordic__req__ready(cordic__req__ready),
+    .cordic__req__valid(cordic__req__valid),
+    .cordic__resp__payload(cordic__resp__payload),
+    .cordic__resp__valid(cordic__resp__valid),
     .done(done),
     .init(init),
     .\new (\new ),
     .node(node),
-    .\port$6831$320 (\config [367:320]),
-    .ready(\ready$65 ),
+    .\port$6567$320 (\config [367:320]),
+    .ready(\ready$75 ),
     .rst(rst),
     .sample(sample),
     .\soft (\soft ),
-    .start(\start$68 )
+    .start(\start$78 )
   );
   \rrt_axi.system.core0.sampler  sampler (
     .clk(clk),
     .load(load),
-    .\port$6831$112 (\config [319:112]),
+    .\port$6567$112 (\config [319:112]),
     .rst(rst),
     .sample__payload(q_sample),
     .sample__ready(sample__ready),
@@ -9631,7 +11878,7 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2291$0 , \port$229
     .\soft (\soft )
   );
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$4 ) begin end
     ins_start = 1'h0;
     casez (search_state)
       3'h0:
@@ -9657,7 +11904,7 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2291$0 , \port$229
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$4 ) begin end
     sample__ready = 1'h0;
     casez (search_state)
       3'h0:
@@ -9687,7 +11934,7 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2291$0 , \port$229
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$4 ) begin end
     q_start = 1'h0;
     casez (search_state)
       3'h0:
@@ -9717,7 +11964,7 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2291$0 , \port$229
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$4 ) begin end
     q_issue = 1'h0;
     casez (search_state)
       3'h0:
@@ -9747,7 +11994,7 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2291$0 , \port$229
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$4 ) begin end
     linked = 1'h0;
     (* full_case = 1 *)
     casez (search_state)
@@ -9774,7 +12021,7 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2291$0 , \port$229
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$4 ) begin end
     queried = 1'h0;
     (* full_case = 1 *)
     casez (search_state)
@@ -9797,7 +12044,7 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2291$0 , \port$229
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$4 ) begin end
     c_start = 1'h0;
     casez (search_state)
       3'h0:
@@ -9820,7 +12067,7 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2291$0 , \port$229
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$4 ) begin end
     s_hold = 1'h0;
     (* full_case = 1 *)
     casez (search_state)
@@ -9843,7 +12090,7 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2291$0 , \port$229
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$4 ) begin end
     probe_go = 1'h0;
     casez (search_state)
       3'h0:
@@ -9862,7 +12109,7 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2291$0 , \port$229
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$4 ) begin end
     load = 1'h0;
     casez (extend_state)
       4'h0:
@@ -9872,7 +12119,7 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2291$0 , \port$229
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$4 ) begin end
     init = 1'h0;
     casez (extend_state)
       4'h0:
@@ -9882,7 +12129,7 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2291$0 , \port$229
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$4 ) begin end
     busy = 1'h0;
     casez (extend_state)
       4'h0:
@@ -9906,7 +12153,7 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2291$0 , \port$229
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$4 ) begin end
     clear = 1'h0;
     casez (extend_state)
       4'h0:
@@ -9920,7 +12167,7 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2291$0 , \port$229
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$4 ) begin end
     accept = 1'h0;
     casez (extend_state)
       4'h0:
@@ -9951,7 +12198,7 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2291$0 , \port$229
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$4 ) begin end
     take = 1'h0;
     casez (extend_state)
       4'h0:
@@ -9968,8 +12215,8 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2291$0 , \port$229
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
-    \start$68  = 1'h0;
+    if (\$auto$verilog_backend.cc:2542:dump_module$4 ) begin end
+    \start$78  = 1'h0;
     casez (extend_state)
       4'h0:
           /* empty */;
@@ -9980,12 +12227,12 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2291$0 , \port$229
       4'h4:
           /* empty */;
       4'h5:
-          \start$68  = 1'h1;
+          \start$78  = 1'h1;
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
-    \start$70  = 1'h0;
+    if (\$auto$verilog_backend.cc:2542:dump_module$4 ) begin end
+    \start$80  = 1'h0;
     casez (extend_state)
       4'h0:
           /* empty */;
@@ -9999,12 +12246,12 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2291$0 , \port$229
           /* empty */;
       4'h6:
           if (\$30 ) begin
-            \start$70  = 1'h1;
+            \start$80  = 1'h1;
           end
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$4 ) begin end
     probe_req = 1'h0;
     casez (extend_state)
       4'h0:
@@ -10024,7 +12271,7 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2291$0 , \port$229
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$4 ) begin end
     nodes__valid = 1'h0;
     casez (extend_state)
       4'h0:
@@ -10048,7 +12295,7 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2291$0 , \port$229
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$4 ) begin end
     \$97  = search_state;
     (* full_case = 1 *)
     casez (search_state)
@@ -10121,7 +12368,7 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2291$0 , \port$229
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$4 ) begin end
     \$98  = s_sample;
     casez (search_state)
       3'h0:
@@ -10157,7 +12404,7 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2291$0 , \port$229
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$4 ) begin end
     \$99  = s_node;
     casez (search_state)
       3'h0:
@@ -10192,7 +12439,7 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2291$0 , \port$229
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$4 ) begin end
     \$100  = s_parent;
     casez (search_state)
       3'h0:
@@ -10227,7 +12474,7 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2291$0 , \port$229
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$4 ) begin end
     \$101  = c_sent;
     casez (search_state)
       3'h0:
@@ -10255,7 +12502,7 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2291$0 , \port$229
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$4 ) begin end
     \$102  = stale;
     casez (search_state)
       3'h0:
@@ -10299,7 +12546,7 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2291$0 , \port$229
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$4 ) begin end
     \$103  = probed;
     (* full_case = 1 *)
     casez (search_state)
@@ -10344,7 +12591,7 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2291$0 , \port$229
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$4 ) begin end
     \$104  = probe_wins;
     casez (search_state)
       3'h0:
@@ -10370,7 +12617,7 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2291$0 , \port$229
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$4 ) begin end
     \$105  = pend;
     if (accept) begin
       \$105  = 1'h1;
@@ -10391,8 +12638,8 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2291$0 , \port$229
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
-    \$106  = \done$81 ;
+    if (\$auto$verilog_backend.cc:2542:dump_module$4 ) begin end
+    \$106  = \done$91 ;
     casez (extend_state)
       4'h0:
           if (start) begin
@@ -10429,7 +12676,7 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2291$0 , \port$229
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$4 ) begin end
     \$107  = samples;
     casez (extend_state)
       4'h0:
@@ -10454,7 +12701,7 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2291$0 , \port$229
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$4 ) begin end
     \$108  = rejections;
     casez (extend_state)
       4'h0:
@@ -10486,7 +12733,7 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2291$0 , \port$229
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$4 ) begin end
     \$109  = accepted;
     casez (extend_state)
       4'h0:
@@ -10525,7 +12772,7 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2291$0 , \port$229
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$4 ) begin end
     \$110  = extend_state;
     casez (extend_state)
       4'h0:
@@ -10585,7 +12832,7 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2291$0 , \port$229
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$4 ) begin end
     \$111  = parent;
     casez (extend_state)
       4'h0:
@@ -10610,7 +12857,7 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2291$0 , \port$229
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$4 ) begin end
     \$112  = ins_state;
     casez (extend_state)
       4'h0:
@@ -10651,7 +12898,7 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2291$0 , \port$229
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$4 ) begin end
     \$113  = c_index;
     casez (extend_state)
       4'h0:
@@ -10692,7 +12939,7 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2291$0 , \port$229
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$4 ) begin end
     \$114  = running;
     casez (extend_state)
       4'h0:
@@ -10730,7 +12977,7 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2291$0 , \port$229
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$4 ) begin end
     \$115  = sample;
     casez (extend_state)
       4'h0:
@@ -10753,7 +13000,7 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2291$0 , \port$229
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$3 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$4 ) begin end
     \$116  = node;
     casez (extend_state)
       4'h0:
@@ -10775,6 +13022,11 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2291$0 , \port$229
       \$116  = 80'h00000000000000000000;
     end
   end
+  assign \cordic__req__payload$1  = cordic__req__payload;
+  assign \cordic__req__ready$3  = cordic__req__ready;
+  assign \cordic__req__valid$5  = cordic__req__valid;
+  assign \cordic__resp__payload$7  = cordic__resp__payload;
+  assign \cordic__resp__valid$9  = cordic__resp__valid;
   assign map__addr = { \$118 , \$117  };
   assign map_addr = { \$118 , \$117  };
   assign map_en = map__en;
@@ -10789,14 +13041,26 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2291$0 , \port$229
   assign max_climb = \config [383:368];
   assign max_gamma = \config [399:384];
   assign sample__payload = q_sample;
-  assign \node$19  = node;
-  assign \sample$21  = sample;
+  assign \node$29  = node;
+  assign \sample$31  = sample;
   assign rec = nodes__payload;
   assign pend_state = ins_state;
   assign c_state = ins_state;
   assign pend_index = c_index;
-  assign \port$2291$0  = \$117 ;
-  assign \port$2295$0  = \$118 ;
+  assign \port$2078$0  = \$117 ;
+  assign \port$2082$0  = \$118 ;
+  assign \cordic__req__payload.mode  = cordic__req__payload[0];
+  assign \cordic__req__payload.a  = cordic__req__payload[26:1];
+  assign \cordic__req__payload.b  = cordic__req__payload[43:27];
+  assign \cordic__req__payload$1.mode  = cordic__req__payload[0];
+  assign \cordic__req__payload$1.a  = cordic__req__payload[26:1];
+  assign \cordic__req__payload$1.b  = cordic__req__payload[43:27];
+  assign \cordic__resp__payload.angle  = cordic__resp__payload[15:0];
+  assign \cordic__resp__payload.x  = cordic__resp__payload[35:16];
+  assign \cordic__resp__payload.y  = cordic__resp__payload[55:36];
+  assign \cordic__resp__payload$7.angle  = cordic__resp__payload[15:0];
+  assign \cordic__resp__payload$7.x  = cordic__resp__payload[35:16];
+  assign \cordic__resp__payload$7.y  = cordic__resp__payload[55:36];
   assign \config.seed  = \config [31:0];
   assign \config.start  = \config [111:32];
   assign \config.start.x  = \config [63:32];
@@ -10829,13 +13093,13 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2291$0 , \port$229
   assign \node.x  = node[31:0];
   assign \node.y  = node[63:32];
   assign \node.theta  = node[79:64];
-  assign \node$19.x  = node[31:0];
-  assign \node$19.y  = node[63:32];
-  assign \node$19.theta  = node[79:64];
+  assign \node$29.x  = node[31:0];
+  assign \node$29.y  = node[63:32];
+  assign \node$29.theta  = node[79:64];
   assign \sample[0]  = sample[31:0];
   assign \sample[1]  = sample[63:32];
-  assign \sample$21[0]  = sample[31:0];
-  assign \sample$21[1]  = sample[63:32];
+  assign \sample$31[0]  = sample[31:0];
+  assign \sample$31[1]  = sample[63:32];
   assign \nodes__payload.core  = nodes__payload[1:0];
   assign \nodes__payload.index  = nodes__payload[10:2];
   assign \nodes__payload.parent  = nodes__payload[19:11];
@@ -10890,14 +13154,14 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2291$0 , \port$229
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core0.col (rst, \port$2291$0 , \port$2295$0 , map_data, \soft , p0, p1, start, map_en, done, free, clk);
-  reg \$auto$verilog_backend.cc:2542:dump_module$4  = 0;
+module \rrt_axi.system.core0.col (rst, \port$2078$0 , \port$2082$0 , map_data, \soft , p0, p1, start, map_en, done, free, clk);
+  reg \$auto$verilog_backend.cc:2542:dump_module$5  = 0;
   input rst;
   wire rst;
-  output [6:0] \port$2291$0 ;
-  wire [6:0] \port$2291$0 ;
-  output [6:0] \port$2295$0 ;
-  wire [6:0] \port$2295$0 ;
+  output [6:0] \port$2078$0 ;
+  wire [6:0] \port$2078$0 ;
+  output [6:0] \port$2082$0 ;
+  wire [6:0] \port$2082$0 ;
   input map_data;
   wire map_data;
   input \soft ;
@@ -11194,7 +13458,7 @@ module \rrt_axi.system.core0.col (rst, \port$2291$0 , \port$2295$0 , map_data, \
   always @(posedge clk)
     free <= \$118 ;
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$4 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$5 ) begin end
     busy = 1'h0;
     casez (fsm_state)
       2'h0:
@@ -11206,7 +13470,7 @@ module \rrt_axi.system.core0.col (rst, \port$2291$0 , \port$2295$0 , map_data, \
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$4 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$5 ) begin end
     map_en = 1'h0;
     casez (fsm_state)
       2'h0:
@@ -11224,7 +13488,7 @@ module \rrt_axi.system.core0.col (rst, \port$2291$0 , \port$2295$0 , map_data, \
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$4 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$5 ) begin end
     \$102  = c0;
     if (\$46 ) begin
       \$102  = \$1 [8:0];
@@ -11251,7 +13515,7 @@ module \rrt_axi.system.core0.col (rst, \port$2291$0 , \port$2295$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$4 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$5 ) begin end
     \$103  = n0;
     if (\$46 ) begin
       \$103  = \$49 [7:0];
@@ -11278,7 +13542,7 @@ module \rrt_axi.system.core0.col (rst, \port$2291$0 , \port$2295$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$4 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$5 ) begin end
     \$104  = d0;
     if (\$46 ) begin
       \$104  = \$52 [14:0];
@@ -11291,7 +13555,7 @@ module \rrt_axi.system.core0.col (rst, \port$2291$0 , \port$2295$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$4 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$5 ) begin end
     \$105  = up0;
     if (\$46 ) begin
       \$105  = \$53 ;
@@ -11304,7 +13568,7 @@ module \rrt_axi.system.core0.col (rst, \port$2291$0 , \port$2295$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$4 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$5 ) begin end
     \$106  = b0;
     if (\$46 ) begin
       \$106  = \$56 ;
@@ -11323,7 +13587,7 @@ module \rrt_axi.system.core0.col (rst, \port$2291$0 , \port$2295$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$4 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$5 ) begin end
     \$107  = c1;
     if (\$58 ) begin
       \$107  = \$4 [8:0];
@@ -11350,7 +13614,7 @@ module \rrt_axi.system.core0.col (rst, \port$2291$0 , \port$2295$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$4 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$5 ) begin end
     \$108  = n1;
     if (\$58 ) begin
       \$108  = \$61 [7:0];
@@ -11377,7 +13641,7 @@ module \rrt_axi.system.core0.col (rst, \port$2291$0 , \port$2295$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$4 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$5 ) begin end
     \$109  = d1;
     if (\$58 ) begin
       \$109  = \$64 [14:0];
@@ -11390,7 +13654,7 @@ module \rrt_axi.system.core0.col (rst, \port$2291$0 , \port$2295$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$4 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$5 ) begin end
     \$110  = up1;
     if (\$58 ) begin
       \$110  = \$65 ;
@@ -11403,7 +13667,7 @@ module \rrt_axi.system.core0.col (rst, \port$2291$0 , \port$2295$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$4 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$5 ) begin end
     \$111  = b1;
     if (\$58 ) begin
       \$111  = \$68 ;
@@ -11422,7 +13686,7 @@ module \rrt_axi.system.core0.col (rst, \port$2291$0 , \port$2295$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$4 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$5 ) begin end
     \$112  = step;
     casez (fsm_state)
       2'h0:
@@ -11440,7 +13704,7 @@ module \rrt_axi.system.core0.col (rst, \port$2291$0 , \port$2295$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$4 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$5 ) begin end
     \$113  = done;
     casez (fsm_state)
       2'h0:
@@ -11466,7 +13730,7 @@ module \rrt_axi.system.core0.col (rst, \port$2291$0 , \port$2295$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$4 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$5 ) begin end
     \$114  = pending;
     casez (fsm_state)
       2'h0:
@@ -11495,7 +13759,7 @@ module \rrt_axi.system.core0.col (rst, \port$2291$0 , \port$2295$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$4 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$5 ) begin end
     \$115  = E01;
     casez (fsm_state)
       2'h0:
@@ -11526,7 +13790,7 @@ module \rrt_axi.system.core0.col (rst, \port$2291$0 , \port$2295$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$4 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$5 ) begin end
     \$116  = fsm_state;
     casez (fsm_state)
       2'h0:
@@ -11554,7 +13818,7 @@ module \rrt_axi.system.core0.col (rst, \port$2291$0 , \port$2295$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$4 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$5 ) begin end
     \$117  = reads;
     casez (fsm_state)
       2'h0:
@@ -11574,7 +13838,7 @@ module \rrt_axi.system.core0.col (rst, \port$2291$0 , \port$2295$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$4 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$5 ) begin end
     \$118  = free;
     casez (fsm_state)
       2'h0:
@@ -11606,8 +13870,8 @@ module \rrt_axi.system.core0.col (rst, \port$2291$0 , \port$2295$0 , map_data, \
   assign nc0 = \$26 [8:0];
   assign nc1 = \$30 [8:0];
   assign map_addr = { \$30 [6:0], \$26 [6:0] };
-  assign \port$2291$0  = \$26 [6:0];
-  assign \port$2295$0  = \$30 [6:0];
+  assign \port$2078$0  = \$26 [6:0];
+  assign \port$2082$0  = \$30 [6:0];
   assign \p0[0]  = p0[31:0];
   assign \p0[1]  = p0[63:32];
   assign \p1[0]  = p1[31:0];
@@ -11634,14 +13898,18 @@ module \rrt_axi.system.core0.col (rst, \port$2291$0 , \port$2295$0 , map_data, \
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core0.ext (rst, \soft , \port$6831$320 , init, start, sample, node, ready, done, \new , clk);
-  reg \$auto$verilog_backend.cc:2542:dump_module$5  = 0;
+module \rrt_axi.system.core0.ext (rst, cordic__req__ready, cordic__resp__valid, \soft , \port$6567$320 , init, start, sample, node, ready, cordic__req__valid, cordic__req__payload, done, \new , cordic__resp__payload, clk);
+  reg \$auto$verilog_backend.cc:2542:dump_module$6  = 0;
   input rst;
   wire rst;
+  input cordic__req__ready;
+  wire cordic__req__ready;
+  input cordic__resp__valid;
+  wire cordic__resp__valid;
   input \soft ;
   wire \soft ;
-  input [47:0] \port$6831$320 ;
-  wire [47:0] \port$6831$320 ;
+  input [47:0] \port$6567$320 ;
+  wire [47:0] \port$6567$320 ;
   input init;
   wire init;
   input start;
@@ -11652,10 +13920,16 @@ module \rrt_axi.system.core0.ext (rst, \soft , \port$6831$320 , init, start, sam
   wire [79:0] node;
   output ready;
   reg ready;
+  output cordic__req__valid;
+  reg cordic__req__valid;
+  output [43:0] cordic__req__payload;
+  reg [43:0] cordic__req__payload;
   output done;
   reg done = 1'h0;
   output [79:0] \new ;
   reg [79:0] \new  = 80'h00000000000000000000;
+  input [55:0] cordic__resp__payload;
+  wire [55:0] cordic__resp__payload;
   input clk;
   wire clk;
   wire \$1 ;
@@ -11740,6 +14014,12 @@ module \rrt_axi.system.core0.ext (rst, \soft , \port$6831$320 , init, start, sam
   wire [20:0] \$9 ;
   wire [13:0] a;
   wire [16:0] b;
+  wire signed [25:0] \cordic__req__payload.a ;
+  wire signed [16:0] \cordic__req__payload.b ;
+  wire \cordic__req__payload.mode ;
+  wire signed [15:0] \cordic__resp__payload.angle ;
+  wire signed [19:0] \cordic__resp__payload.x ;
+  wire signed [19:0] \cordic__resp__payload.y ;
   reg signed [16:0] d_x;
   reg signed [16:0] \d_x$15 ;
   reg signed [16:0] d_y;
@@ -11758,72 +14038,61 @@ module \rrt_axi.system.core0.ext (rst, \soft , \port$6831$320 , init, start, sam
   wire signed [31:0] \node.x ;
   wire signed [31:0] \node.y ;
   wire [30:0] p;
-  reg [43:0] port__req__payload;
-  wire signed [25:0] \port__req__payload.a ;
-  wire signed [16:0] \port__req__payload.b ;
-  wire \port__req__payload.mode ;
-  wire port__req__ready;
-  reg port__req__valid;
-  wire [55:0] port__resp__payload;
-  wire signed [15:0] \port__resp__payload.angle ;
-  wire signed [19:0] \port__resp__payload.x ;
-  wire signed [19:0] \port__resp__payload.y ;
-  wire port__resp__valid;
   reg signed [15:0] psi = 16'h0000;
   wire signed [31:0] \sample[0] ;
   wire signed [31:0] \sample[1] ;
   reg \start$8 ;
   wire signed [31:0] step;
   reg signed [25:0] x0 = 26'h0000000;
-  assign \$20  = $signed(port__resp__payload[15:0]) - $signed(node[79:64]);
+  assign \$20  = $signed(cordic__resp__payload[15:0]) - $signed(node[79:64]);
   assign \$21  = $signed(\$20 ) > $signed(16'h6488);
-  assign \$22  = $signed(port__resp__payload[15:0]) - $signed(node[79:64]);
+  assign \$22  = $signed(cordic__resp__payload[15:0]) - $signed(node[79:64]);
   assign \$23  = $signed(\$22 ) - $signed(17'h0c910);
-  assign \$24  = $signed(port__resp__payload[15:0]) - $signed(node[79:64]);
+  assign \$24  = $signed(cordic__resp__payload[15:0]) - $signed(node[79:64]);
   assign \$25  = $signed(\$24 ) < $signed(16'h9b78);
-  assign \$26  = $signed(port__resp__payload[15:0]) - $signed(node[79:64]);
+  assign \$26  = $signed(cordic__resp__payload[15:0]) - $signed(node[79:64]);
   assign \$27  = $signed(\$26 ) + $signed(17'h0c910);
-  assign \$28  = $signed(port__resp__payload[15:0]) - $signed(node[79:64]);
+  assign \$28  = $signed(cordic__resp__payload[15:0]) - $signed(node[79:64]);
   assign \$29  = \$25  ? \$27  : { \$28 [16], \$28  };
   assign \$30  = \$21  ? \$23  : \$29 ;
-  assign \$31  = $signed(dth) > $signed(\port$6831$320 [47:32]);
-  assign \$32  = - $signed(\port$6831$320 [47:32]);
+  assign \$31  = $signed(dth) > $signed(\port$6567$320 [47:32]);
+  assign \$32  = - $signed(\port$6567$320 [47:32]);
   assign \$33  = $signed(dth) < $signed(\$32 );
-  assign \$34  = - $signed(\port$6831$320 [47:32]);
+  assign \$34  = - $signed(\port$6567$320 [47:32]);
   assign \$35  = \$33  ? \$34  : { dth[15], dth };
-  assign \$36  = \$31  ? { \port$6831$320 [47], \port$6831$320 [47:32] } : \$35 ;
+  assign \$36  = \$31  ? { \port$6567$320 [47], \port$6567$320 [47:32] } : \$35 ;
   assign \$37  = $signed(node[79:64]) + $signed(\$36 );
   assign \$38  = $signed(\$37 ) > $signed(16'h6488);
-  assign \$39  = $signed(dth) > $signed(\port$6831$320 [47:32]);
-  assign \$40  = - $signed(\port$6831$320 [47:32]);
+  assign \$39  = $signed(dth) > $signed(\port$6567$320 [47:32]);
+  assign \$40  = - $signed(\port$6567$320 [47:32]);
   assign \$41  = $signed(dth) < $signed(\$40 );
-  assign \$42  = - $signed(\port$6831$320 [47:32]);
+  assign \$42  = - $signed(\port$6567$320 [47:32]);
   assign \$43  = \$41  ? \$42  : { dth[15], dth };
-  assign \$44  = \$39  ? { \port$6831$320 [47], \port$6831$320 [47:32] } : \$43 ;
+  assign \$44  = \$39  ? { \port$6567$320 [47], \port$6567$320 [47:32] } : \$43 ;
   assign \$45  = $signed(node[79:64]) + $signed(\$44 );
   assign \$46  = $signed(\$45 ) - $signed(17'h0c910);
-  assign \$47  = $signed(dth) > $signed(\port$6831$320 [47:32]);
-  assign \$48  = - $signed(\port$6831$320 [47:32]);
+  assign \$47  = $signed(dth) > $signed(\port$6567$320 [47:32]);
+  assign \$48  = - $signed(\port$6567$320 [47:32]);
   assign \$49  = $signed(dth) < $signed(\$48 );
-  assign \$50  = - $signed(\port$6831$320 [47:32]);
+  assign \$50  = - $signed(\port$6567$320 [47:32]);
   assign \$51  = \$49  ? \$50  : { dth[15], dth };
-  assign \$52  = \$47  ? { \port$6831$320 [47], \port$6831$320 [47:32] } : \$51 ;
+  assign \$52  = \$47  ? { \port$6567$320 [47], \port$6567$320 [47:32] } : \$51 ;
   assign \$53  = $signed(node[79:64]) + $signed(\$52 );
   assign \$54  = $signed(\$53 ) < $signed(16'h9b78);
-  assign \$55  = $signed(dth) > $signed(\port$6831$320 [47:32]);
-  assign \$56  = - $signed(\port$6831$320 [47:32]);
+  assign \$55  = $signed(dth) > $signed(\port$6567$320 [47:32]);
+  assign \$56  = - $signed(\port$6567$320 [47:32]);
   assign \$57  = $signed(dth) < $signed(\$56 );
-  assign \$58  = - $signed(\port$6831$320 [47:32]);
+  assign \$58  = - $signed(\port$6567$320 [47:32]);
   assign \$59  = \$57  ? \$58  : { dth[15], dth };
-  assign \$60  = \$55  ? { \port$6831$320 [47], \port$6831$320 [47:32] } : \$59 ;
+  assign \$60  = \$55  ? { \port$6567$320 [47], \port$6567$320 [47:32] } : \$59 ;
   assign \$61  = $signed(node[79:64]) + $signed(\$60 );
   assign \$62  = $signed(\$61 ) + $signed(17'h0c910);
-  assign \$63  = $signed(dth) > $signed(\port$6831$320 [47:32]);
-  assign \$64  = - $signed(\port$6831$320 [47:32]);
+  assign \$63  = $signed(dth) > $signed(\port$6567$320 [47:32]);
+  assign \$64  = - $signed(\port$6567$320 [47:32]);
   assign \$65  = $signed(dth) < $signed(\$64 );
-  assign \$66  = - $signed(\port$6831$320 [47:32]);
+  assign \$66  = - $signed(\port$6567$320 [47:32]);
   assign \$67  = \$65  ? \$66  : { dth[15], dth };
-  assign \$68  = \$63  ? { \port$6831$320 [47], \port$6831$320 [47:32] } : \$67 ;
+  assign \$68  = \$63  ? { \port$6567$320 [47], \port$6567$320 [47:32] } : \$67 ;
   assign \$69  = $signed(node[79:64]) + $signed(\$68 );
   assign \$70  = \$54  ? \$62  : { \$69 [17], \$69  };
   assign \$71  = \$38  ? \$46  : \$70 ;
@@ -11848,8 +14117,8 @@ module \rrt_axi.system.core0.ext (rst, \soft , \port$6831$320 , init, start, sam
   assign \$5  = sample[48:32] - node[48:32];
   assign \$6  = sample[16:0] - node[16:0];
   assign \$7  = sample[48:32] - node[48:32];
-  assign \$8  = $signed({ 1'h0, node[17:0] }) + $signed(port__resp__payload[35:16]);
-  assign \$9  = $signed({ 1'h0, node[49:32] }) + $signed(port__resp__payload[55:36]);
+  assign \$8  = $signed({ 1'h0, node[17:0] }) + $signed(cordic__resp__payload[35:16]);
+  assign \$9  = $signed({ 1'h0, node[49:32] }) + $signed(cordic__resp__payload[55:36]);
   assign \$10  = ! fsm_state;
   assign \$11  = fsm_state == 1'h1;
   assign \$12  = fsm_state == 2'h2;
@@ -11859,28 +14128,18 @@ module \rrt_axi.system.core0.ext (rst, \soft , \port$6831$320 , init, start, sam
   assign \$16  = fsm_state == 3'h6;
   assign \$17  = start & initialised;
   assign \$18  = { \$80 , \$79  } + 10'h200;
-  \rrt_axi.system.core0.ext.cordic  cordic (
-    .clk(clk),
-    .port__req__payload(port__req__payload),
-    .port__req__ready(port__req__ready),
-    .port__req__valid(port__req__valid),
-    .port__resp__payload(port__resp__payload),
-    .port__resp__valid(port__resp__valid),
-    .rst(rst),
-    .\soft (\soft )
-  );
   \rrt_axi.system.core0.ext.pre  pre (
     .a(\$79 ),
-    .\a$11 (\port$6831$320 [13:0]),
+    .\a$11 (\port$6567$320 [13:0]),
     .clk(clk),
     .done(\done$27 ),
-    .\port$7300$0 (\$80 ),
+    .\port$7014$0 (\$80 ),
     .rst(rst),
     .\soft (\soft ),
     .start(\start$8 )
   );
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$5 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$6 ) begin end
     ready = 1'h0;
     casez (fsm_state)
       3'h0:
@@ -11888,7 +14147,7 @@ module \rrt_axi.system.core0.ext (rst, \soft , \port$6831$320 , init, start, sam
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$5 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$6 ) begin end
     \start$8  = 1'h0;
     casez (fsm_state)
       3'h0:
@@ -11898,7 +14157,7 @@ module \rrt_axi.system.core0.ext (rst, \soft , \port$6831$320 , init, start, sam
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$5 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$6 ) begin end
     d_x = 17'h00000;
     casez (fsm_state)
       3'h0:
@@ -11909,7 +14168,7 @@ module \rrt_axi.system.core0.ext (rst, \soft , \port$6831$320 , init, start, sam
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$5 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$6 ) begin end
     d_y = 17'h00000;
     casez (fsm_state)
       3'h0:
@@ -11920,16 +14179,16 @@ module \rrt_axi.system.core0.ext (rst, \soft , \port$6831$320 , init, start, sam
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$5 ) begin end
-    port__req__valid = 1'h0;
+    if (\$auto$verilog_backend.cc:2542:dump_module$6 ) begin end
+    cordic__req__valid = 1'h0;
     casez (fsm_state)
       3'h0:
           if (init) begin
           end else if (\$3 ) begin
-            port__req__valid = 1'h1;
+            cordic__req__valid = 1'h1;
           end
       3'h2:
-          port__req__valid = 1'h1;
+          cordic__req__valid = 1'h1;
       3'h1:
           /* empty */;
       3'h3:
@@ -11937,25 +14196,25 @@ module \rrt_axi.system.core0.ext (rst, \soft , \port$6831$320 , init, start, sam
       3'h4:
           /* empty */;
       3'h5:
-          port__req__valid = 1'h1;
+          cordic__req__valid = 1'h1;
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$5 ) begin end
-    port__req__payload = 44'h00000000000;
+    if (\$auto$verilog_backend.cc:2542:dump_module$6 ) begin end
+    cordic__req__payload = 44'h00000000000;
     casez (fsm_state)
       3'h0:
           if (init) begin
           end else if (\$3 ) begin
-            port__req__payload[0] = 1'h0;
-            port__req__payload[26:1] = { d_x[16], d_x[16], d_x[16], d_x[16], d_x[16], d_x[16], d_x[16], d_x[16], d_x[16], d_x };
-            port__req__payload[43:27] = d_y;
+            cordic__req__payload[0] = 1'h0;
+            cordic__req__payload[26:1] = { d_x[16], d_x[16], d_x[16], d_x[16], d_x[16], d_x[16], d_x[16], d_x[16], d_x[16], d_x };
+            cordic__req__payload[43:27] = d_y;
           end
       3'h2:
         begin
-          port__req__payload[0] = 1'h0;
-          port__req__payload[26:1] = { \d_x$15 [16], \d_x$15 [16], \d_x$15 [16], \d_x$15 [16], \d_x$15 [16], \d_x$15 [16], \d_x$15 [16], \d_x$15 [16], \d_x$15 [16], \d_x$15  };
-          port__req__payload[43:27] = \d_y$16 ;
+          cordic__req__payload[0] = 1'h0;
+          cordic__req__payload[26:1] = { \d_x$15 [16], \d_x$15 [16], \d_x$15 [16], \d_x$15 [16], \d_x$15 [16], \d_x$15 [16], \d_x$15 [16], \d_x$15 [16], \d_x$15 [16], \d_x$15  };
+          cordic__req__payload[43:27] = \d_y$16 ;
         end
       3'h1:
           /* empty */;
@@ -11965,14 +14224,14 @@ module \rrt_axi.system.core0.ext (rst, \soft , \port$6831$320 , init, start, sam
           /* empty */;
       3'h5:
         begin
-          port__req__payload[0] = 1'h1;
-          port__req__payload[26:1] = x0;
-          port__req__payload[43:27] = { psi[15], psi };
+          cordic__req__payload[0] = 1'h1;
+          cordic__req__payload[26:1] = x0;
+          cordic__req__payload[43:27] = { psi[15], psi };
         end
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$5 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$6 ) begin end
     \d_x$15  = 17'h00000;
     casez (fsm_state)
       3'h0:
@@ -11982,7 +14241,7 @@ module \rrt_axi.system.core0.ext (rst, \soft , \port$6831$320 , init, start, sam
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$5 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$6 ) begin end
     \d_y$16  = 17'h00000;
     casez (fsm_state)
       3'h0:
@@ -11992,7 +14251,7 @@ module \rrt_axi.system.core0.ext (rst, \soft , \port$6831$320 , init, start, sam
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$5 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$6 ) begin end
     new_x = 18'h00000;
     casez (fsm_state)
       3'h0:
@@ -12008,13 +14267,13 @@ module \rrt_axi.system.core0.ext (rst, \soft , \port$6831$320 , init, start, sam
       3'h5:
           /* empty */;
       3'h6:
-          if (port__resp__valid) begin
+          if (cordic__resp__valid) begin
             new_x = \$8 [17:0];
           end
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$5 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$6 ) begin end
     new_y = 18'h00000;
     casez (fsm_state)
       3'h0:
@@ -12030,13 +14289,13 @@ module \rrt_axi.system.core0.ext (rst, \soft , \port$6831$320 , init, start, sam
       3'h5:
           /* empty */;
       3'h6:
-          if (port__resp__valid) begin
+          if (cordic__resp__valid) begin
             new_y = \$9 [17:0];
           end
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$5 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$6 ) begin end
     \$72  = initialised;
     casez (fsm_state)
       3'h0:
@@ -12058,7 +14317,7 @@ module \rrt_axi.system.core0.ext (rst, \soft , \port$6831$320 , init, start, sam
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$5 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$6 ) begin end
     \$73  = fsm_state;
     casez (fsm_state)
       3'h0:
@@ -12066,12 +14325,12 @@ module \rrt_axi.system.core0.ext (rst, \soft , \port$6831$320 , init, start, sam
             \$73  = 3'h1;
           end else if (\$17 ) begin
             \$73  = 3'h2;
-            if (port__req__ready) begin
+            if (cordic__req__ready) begin
               \$73  = 3'h3;
             end
           end
       3'h2:
-          if (port__req__ready) begin
+          if (cordic__req__ready) begin
             \$73  = 3'h3;
           end
       3'h1:
@@ -12079,17 +14338,17 @@ module \rrt_axi.system.core0.ext (rst, \soft , \port$6831$320 , init, start, sam
             \$73  = 3'h0;
           end
       3'h3:
-          if (port__resp__valid) begin
+          if (cordic__resp__valid) begin
             \$73  = 3'h4;
           end
       3'h4:
           \$73  = 3'h5;
       3'h5:
-          if (port__req__ready) begin
+          if (cordic__req__ready) begin
             \$73  = 3'h6;
           end
       3'h6:
-          if (port__resp__valid) begin
+          if (cordic__resp__valid) begin
             \$73  = 3'h0;
           end
     endcase
@@ -12101,7 +14360,7 @@ module \rrt_axi.system.core0.ext (rst, \soft , \port$6831$320 , init, start, sam
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$5 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$6 ) begin end
     \$74  = done;
     casez (fsm_state)
       3'h0:
@@ -12120,7 +14379,7 @@ module \rrt_axi.system.core0.ext (rst, \soft , \port$6831$320 , init, start, sam
       3'h5:
           /* empty */;
       3'h6:
-          if (port__resp__valid) begin
+          if (cordic__resp__valid) begin
             \$74  = 1'h1;
           end
     endcase
@@ -12132,7 +14391,7 @@ module \rrt_axi.system.core0.ext (rst, \soft , \port$6831$320 , init, start, sam
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$5 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$6 ) begin end
     \$75  = x0;
     casez (fsm_state)
       3'h0:
@@ -12152,7 +14411,7 @@ module \rrt_axi.system.core0.ext (rst, \soft , \port$6831$320 , init, start, sam
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$5 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$6 ) begin end
     \$76  = dth;
     casez (fsm_state)
       3'h0:
@@ -12162,7 +14421,7 @@ module \rrt_axi.system.core0.ext (rst, \soft , \port$6831$320 , init, start, sam
       3'h1:
           /* empty */;
       3'h3:
-          if (port__resp__valid) begin
+          if (cordic__resp__valid) begin
             \$76  = \$30 [15:0];
           end
     endcase
@@ -12174,7 +14433,7 @@ module \rrt_axi.system.core0.ext (rst, \soft , \port$6831$320 , init, start, sam
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$5 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$6 ) begin end
     \$77  = psi;
     casez (fsm_state)
       3'h0:
@@ -12196,7 +14455,7 @@ module \rrt_axi.system.core0.ext (rst, \soft , \port$6831$320 , init, start, sam
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$5 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$6 ) begin end
     \$78  = \new ;
     casez (fsm_state)
       3'h0:
@@ -12212,7 +14471,7 @@ module \rrt_axi.system.core0.ext (rst, \soft , \port$6831$320 , init, start, sam
       3'h5:
           /* empty */;
       3'h6:
-          if (port__resp__valid) begin
+          if (cordic__resp__valid) begin
             \$78 [31:0] = { new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x };
             \$78 [63:32] = { new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y };
             \$78 [79:64] = psi;
@@ -12225,22 +14484,22 @@ module \rrt_axi.system.core0.ext (rst, \soft , \port$6831$320 , init, start, sam
       \$78  = 80'h00000000000000000000;
     end
   end
-  assign a = \port$6831$320 [13:0];
-  assign step = \port$6831$320 [31:0];
+  assign a = \port$6567$320 [13:0];
+  assign step = \port$6567$320 [31:0];
   assign b = 17'h136ea;
   assign p = { \$80 , \$79  };
-  assign max_turn = \port$6831$320 [47:32];
+  assign max_turn = \port$6567$320 [47:32];
   assign \sample[0]  = sample[31:0];
   assign \sample[1]  = sample[63:32];
   assign \node.x  = node[31:0];
   assign \node.y  = node[63:32];
   assign \node.theta  = node[79:64];
-  assign \port__req__payload.mode  = port__req__payload[0];
-  assign \port__req__payload.a  = port__req__payload[26:1];
-  assign \port__req__payload.b  = port__req__payload[43:27];
-  assign \port__resp__payload.angle  = port__resp__payload[15:0];
-  assign \port__resp__payload.x  = port__resp__payload[35:16];
-  assign \port__resp__payload.y  = port__resp__payload[55:36];
+  assign \cordic__req__payload.mode  = cordic__req__payload[0];
+  assign \cordic__req__payload.a  = cordic__req__payload[26:1];
+  assign \cordic__req__payload.b  = cordic__req__payload[43:27];
+  assign \cordic__resp__payload.angle  = cordic__resp__payload[15:0];
+  assign \cordic__resp__payload.x  = cordic__resp__payload[35:16];
+  assign \cordic__resp__payload.y  = cordic__resp__payload[55:36];
   assign \new.x  = \new [31:0];
   assign \new.y  = \new [63:32];
   assign \new.theta  = \new [79:64];
@@ -12248,729 +14507,8 @@ module \rrt_axi.system.core0.ext (rst, \soft , \port$6831$320 , init, start, sam
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core0.ext.cordic (rst, port__req__ready, port__resp__valid, \soft , port__req__valid, port__req__payload, port__resp__payload, clk);
-  reg \$auto$verilog_backend.cc:2542:dump_module$6  = 0;
-  input rst;
-  wire rst;
-  output port__req__ready;
-  wire port__req__ready;
-  output port__resp__valid;
-  wire port__resp__valid;
-  input \soft ;
-  wire \soft ;
-  input port__req__valid;
-  wire port__req__valid;
-  input [43:0] port__req__payload;
-  wire [43:0] port__req__payload;
-  output [55:0] port__resp__payload;
-  wire [55:0] port__resp__payload;
-  input clk;
-  wire clk;
-  wire \$1 ;
-  wire \$2 ;
-  reg \$3 ;
-  wire signed [15:0] angle;
-  wire busy;
-  wire done;
-  wire mode;
-  reg pending = 1'h0;
-  wire signed [25:0] \port__req__payload.a ;
-  wire signed [16:0] \port__req__payload.b ;
-  wire \port__req__payload.mode ;
-  wire signed [15:0] \port__resp__payload.angle ;
-  wire signed [19:0] \port__resp__payload.x ;
-  wire signed [19:0] \port__resp__payload.y ;
-  wire start;
-  wire signed [15:0] theta_in;
-  wire signed [25:0] x0_in;
-  wire signed [16:0] x_in;
-  wire signed [19:0] x_out;
-  wire signed [16:0] y_in;
-  wire signed [19:0] y_out;
-  always @(posedge clk)
-    pending <= \$3 ;
-  assign \$1  = ~ busy;
-  assign \$2  = ~ pending;
-  assign port__req__ready = \$1  & \$2 ;
-  assign start = port__req__valid & port__req__ready;
-  assign port__resp__valid = pending & done;
-  \rrt_axi.system.core0.ext.cordic.unit  unit (
-    .angle(angle),
-    .busy(busy),
-    .clk(clk),
-    .done(done),
-    .\port$7247$0 (port__req__payload),
-    .rst(rst),
-    .\soft (\soft ),
-    .start(start),
-    .x_out(x_out),
-    .y_out(y_out)
-  );
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$6 ) begin end
-    \$3  = pending;
-    if (port__resp__valid) begin
-      \$3  = 1'h0;
-    end
-    if (start) begin
-      \$3  = 1'h1;
-    end
-    if (\soft ) begin
-      \$3  = 1'h0;
-    end
-    if (rst) begin
-      \$3  = 1'h0;
-    end
-  end
-  assign mode = port__req__payload[0];
-  assign x_in = port__req__payload[17:1];
-  assign y_in = port__req__payload[43:27];
-  assign x0_in = port__req__payload[26:1];
-  assign theta_in = port__req__payload[42:27];
-  assign \port__req__payload.mode  = port__req__payload[0];
-  assign \port__req__payload.a  = port__req__payload[26:1];
-  assign \port__req__payload.b  = port__req__payload[43:27];
-  assign \port__resp__payload.angle  = port__resp__payload[15:0];
-  assign \port__resp__payload.x  = port__resp__payload[35:16];
-  assign \port__resp__payload.y  = port__resp__payload[55:36];
-  assign port__resp__payload[55:36] = y_out;
-  assign port__resp__payload[35:16] = x_out;
-  assign port__resp__payload[15:0] = angle;
-endmodule
-
-(* generator = "Amaranth" *)
-module \rrt_axi.system.core0.ext.cordic.unit (rst, start, angle, x_out, y_out, \soft , \port$7247$0 , busy, done, clk);
+module \rrt_axi.system.core0.ext.pre (rst, \soft , \a$11 , start, a, \port$7014$0 , done, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$7  = 0;
-  input rst;
-  wire rst;
-  input start;
-  wire start;
-  output signed [15:0] angle;
-  wire signed [15:0] angle;
-  output signed [19:0] x_out;
-  wire signed [19:0] x_out;
-  output signed [19:0] y_out;
-  wire signed [19:0] y_out;
-  input \soft ;
-  wire \soft ;
-  input [43:0] \port$7247$0 ;
-  wire [43:0] \port$7247$0 ;
-  output busy;
-  reg busy;
-  output done;
-  reg done = 1'h0;
-  input clk;
-  wire clk;
-  wire \$1 ;
-  wire [26:0] \$10 ;
-  wire \$100 ;
-  wire \$101 ;
-  wire [25:0] \$102 ;
-  wire [24:0] \$103 ;
-  wire [24:0] \$104 ;
-  wire \$105 ;
-  wire [18:0] \$106 ;
-  wire \$107 ;
-  wire [18:0] \$108 ;
-  wire [18:0] \$109 ;
-  wire \$11 ;
-  wire [18:0] \$110 ;
-  wire [26:0] \$111 ;
-  wire [26:0] \$112 ;
-  wire [26:0] \$113 ;
-  wire [26:0] \$114 ;
-  wire \$115 ;
-  wire \$116 ;
-  wire \$117 ;
-  wire \$118 ;
-  wire [17:0] \$119 ;
-  wire [23:0] \$12 ;
-  wire [17:0] \$120 ;
-  wire [24:0] \$121 ;
-  wire \$122 ;
-  wire \$123 ;
-  wire [24:0] \$124 ;
-  wire [24:0] \$125 ;
-  wire [24:0] \$126 ;
-  wire [22:0] \$127 ;
-  wire \$128 ;
-  wire [24:0] \$129 ;
-  wire [25:0] \$13 ;
-  wire \$130 ;
-  wire [23:0] \$131 ;
-  wire [24:0] \$132 ;
-  wire [25:0] \$133 ;
-  wire [4:0] \$134 ;
-  wire \$135 ;
-  reg \$136 ;
-  reg [3:0] \$137 ;
-  reg \$138 ;
-  reg [25:0] \$139 ;
-  wire [26:0] \$14 ;
-  reg [25:0] \$140 ;
-  reg [23:0] \$141 ;
-  reg \$142 ;
-  wire [4:0] \$15 ;
-  wire [4:0] \$16 ;
-  wire \$17 ;
-  wire \$18 ;
-  wire \$19 ;
-  wire \$2 ;
-  wire \$20 ;
-  wire [25:0] \$21 ;
-  wire [25:0] \$22 ;
-  wire [26:0] \$23 ;
-  wire \$24 ;
-  wire \$25 ;
-  wire \$26 ;
-  wire \$27 ;
-  wire \$28 ;
-  wire [27:0] \$29 ;
-  wire \$3 ;
-  wire \$30 ;
-  wire \$31 ;
-  wire \$32 ;
-  wire \$33 ;
-  wire [25:0] \$34 ;
-  wire [25:0] \$35 ;
-  wire [26:0] \$36 ;
-  wire \$37 ;
-  wire \$38 ;
-  wire \$39 ;
-  wire \$4 ;
-  wire \$40 ;
-  wire [27:0] \$41 ;
-  wire \$42 ;
-  wire \$43 ;
-  wire \$44 ;
-  wire \$45 ;
-  wire [4:0] \$46 ;
-  reg [23:0] \$47 ;
-  wire [4:0] \$48 ;
-  reg [23:0] \$49 ;
-  wire \$5 ;
-  wire [23:0] \$50 ;
-  wire [23:0] \$51 ;
-  wire [24:0] \$52 ;
-  wire \$53 ;
-  wire \$54 ;
-  wire \$55 ;
-  wire \$56 ;
-  wire \$57 ;
-  wire [25:0] \$58 ;
-  wire [4:0] \$59 ;
-  wire \$6 ;
-  wire [4:0] \$60 ;
-  wire \$61 ;
-  wire \$62 ;
-  wire \$63 ;
-  wire \$64 ;
-  wire [25:0] \$65 ;
-  wire [25:0] \$66 ;
-  wire [26:0] \$67 ;
-  wire \$68 ;
-  wire \$69 ;
-  wire \$7 ;
-  wire \$70 ;
-  wire \$71 ;
-  wire \$72 ;
-  wire [27:0] \$73 ;
-  wire \$74 ;
-  wire \$75 ;
-  wire \$76 ;
-  wire \$77 ;
-  wire [25:0] \$78 ;
-  wire [25:0] \$79 ;
-  wire [23:0] \$8 ;
-  wire [26:0] \$80 ;
-  wire \$81 ;
-  wire \$82 ;
-  wire \$83 ;
-  wire \$84 ;
-  wire [27:0] \$85 ;
-  wire \$86 ;
-  wire \$87 ;
-  wire \$88 ;
-  wire \$89 ;
-  wire [25:0] \$9 ;
-  wire [4:0] \$90 ;
-  reg [23:0] \$91 ;
-  wire [4:0] \$92 ;
-  reg [23:0] \$93 ;
-  wire [23:0] \$94 ;
-  wire [23:0] \$95 ;
-  wire [24:0] \$96 ;
-  wire \$97 ;
-  wire \$98 ;
-  wire \$99 ;
-  wire signed [17:0] ang;
-  reg fsm_state = 1'h0;
-  reg [3:0] it = 4'h0;
-  wire mode;
-  reg \mode$11  = 1'h0;
-  wire signed [15:0] theta_in;
-  reg signed [25:0] x = 26'h0000000;
-  wire signed [25:0] x0;
-  wire signed [25:0] x0_in;
-  wire signed [25:0] x1;
-  wire signed [16:0] x_in;
-  wire signed [25:0] x_load;
-  wire signed [25:0] xsh0;
-  wire signed [25:0] xsh1;
-  reg signed [25:0] y = 26'h0000000;
-  wire signed [25:0] y0;
-  wire signed [25:0] y1;
-  wire signed [16:0] y_in;
-  wire signed [25:0] ysh0;
-  wire signed [25:0] ysh1;
-  reg signed [23:0] z = 24'h000000;
-  wire signed [23:0] z0;
-  wire signed [23:0] z1;
-  assign \$1  = ! \port$7247$0 [0];
-  assign \$2  = $signed(\port$7247$0 [17:1]) < $signed(1'h0);
-  assign \$3  = $signed(\port$7247$0 [42:27]) > $signed(15'h3244);
-  assign \$4  = $signed(\port$7247$0 [42:27]) < $signed(15'h4dbc);
-  assign \$5  = \$3  | \$4 ;
-  assign \$6  = \port$7247$0 [0] ? \$5  : \$2 ;
-  assign \$7  = ! \port$7247$0 [0];
-  assign \$9  = \port$7247$0 [0] ? \port$7247$0 [26:1] : { \$8 [23], \$8 [23], \$8  };
-  assign \$10  = - $signed(\$9 );
-  assign \$11  = ! \port$7247$0 [0];
-  assign \$13  = \port$7247$0 [0] ? \port$7247$0 [26:1] : { \$12 [23], \$12 [23], \$12  };
-  assign \$14  = \$6  ? \$10  : { \$13 [25], \$13  };
-  assign \$15  = it + 1'h0;
-  assign ysh0 = $signed(y) >>> \$15 ;
-  assign \$16  = it + 1'h0;
-  assign xsh0 = $signed(x) >>> \$16 ;
-  assign \$17  = ! \mode$11 ;
-  assign \$18  = $signed(y) >= $signed(1'h0);
-  assign \$19  = $signed(z) < $signed(1'h0);
-  assign \$20  = \mode$11  ? \$19  : \$18 ;
-  assign \$21  = ~ ysh0;
-  assign \$22  = \$20  ? ysh0 : \$21 ;
-  assign \$23  = $signed(x) + $signed(\$22 );
-  assign \$24  = ! \mode$11 ;
-  assign \$25  = $signed(y) >= $signed(1'h0);
-  assign \$26  = $signed(z) < $signed(1'h0);
-  assign \$27  = \mode$11  ? \$26  : \$25 ;
-  assign \$28  = ~ \$27 ;
-  assign \$29  = $signed(\$23 ) + $signed({ 1'h0, \$28  });
-  assign \$30  = ! \mode$11 ;
-  assign \$31  = $signed(y) >= $signed(1'h0);
-  assign \$32  = $signed(z) < $signed(1'h0);
-  assign \$33  = \mode$11  ? \$32  : \$31 ;
-  assign \$34  = ~ xsh0;
-  assign \$35  = \$33  ? \$34  : xsh0;
-  assign \$36  = $signed(y) + $signed(\$35 );
-  assign \$37  = ! \mode$11 ;
-  assign \$38  = $signed(y) >= $signed(1'h0);
-  assign \$39  = $signed(z) < $signed(1'h0);
-  assign \$40  = \mode$11  ? \$39  : \$38 ;
-  assign \$41  = $signed(\$36 ) + $signed({ 1'h0, \$40  });
-  assign \$42  = ! \mode$11 ;
-  assign \$43  = $signed(y) >= $signed(1'h0);
-  assign \$44  = $signed(z) < $signed(1'h0);
-  assign \$45  = \mode$11  ? \$44  : \$43 ;
-  assign \$46  = it + 1'h0;
-  assign \$48  = it + 1'h0;
-  assign \$50  = ~ \$49 ;
-  assign \$51  = \$45  ? \$47  : \$50 ;
-  assign \$52  = $signed(z) + $signed(\$51 );
-  assign \$53  = ! \mode$11 ;
-  assign \$54  = $signed(y) >= $signed(1'h0);
-  assign \$55  = $signed(z) < $signed(1'h0);
-  assign \$56  = \mode$11  ? \$55  : \$54 ;
-  assign \$57  = ~ \$56 ;
-  assign \$58  = $signed(\$52 ) + $signed({ 1'h0, \$57  });
-  assign \$59  = it + 1'h1;
-  assign ysh1 = $signed(\$41 [25:0]) >>> \$59 ;
-  assign \$60  = it + 1'h1;
-  assign xsh1 = $signed(\$29 [25:0]) >>> \$60 ;
-  assign \$61  = ! \mode$11 ;
-  assign \$62  = $signed(\$41 [25:0]) >= $signed(1'h0);
-  assign \$63  = $signed(\$58 [23:0]) < $signed(1'h0);
-  assign \$64  = \mode$11  ? \$63  : \$62 ;
-  assign \$65  = ~ ysh1;
-  assign \$66  = \$64  ? ysh1 : \$65 ;
-  assign \$67  = $signed(\$29 [25:0]) + $signed(\$66 );
-  assign \$68  = ! \mode$11 ;
-  assign \$69  = $signed(\$41 [25:0]) >= $signed(1'h0);
-  assign \$70  = $signed(\$58 [23:0]) < $signed(1'h0);
-  assign \$71  = \mode$11  ? \$70  : \$69 ;
-  assign \$72  = ~ \$71 ;
-  assign \$73  = $signed(\$67 ) + $signed({ 1'h0, \$72  });
-  assign \$74  = ! \mode$11 ;
-  assign \$75  = $signed(\$41 [25:0]) >= $signed(1'h0);
-  assign \$76  = $signed(\$58 [23:0]) < $signed(1'h0);
-  assign \$77  = \mode$11  ? \$76  : \$75 ;
-  assign \$78  = ~ xsh1;
-  assign \$79  = \$77  ? \$78  : xsh1;
-  assign \$80  = $signed(\$41 [25:0]) + $signed(\$79 );
-  assign \$81  = ! \mode$11 ;
-  assign \$82  = $signed(\$41 [25:0]) >= $signed(1'h0);
-  assign \$83  = $signed(\$58 [23:0]) < $signed(1'h0);
-  assign \$84  = \mode$11  ? \$83  : \$82 ;
-  assign \$85  = $signed(\$80 ) + $signed({ 1'h0, \$84  });
-  assign \$86  = ! \mode$11 ;
-  assign \$87  = $signed(\$41 [25:0]) >= $signed(1'h0);
-  assign \$88  = $signed(\$58 [23:0]) < $signed(1'h0);
-  assign \$89  = \mode$11  ? \$88  : \$87 ;
-  assign \$90  = it + 1'h1;
-  assign \$92  = it + 1'h1;
-  assign \$94  = ~ \$93 ;
-  assign \$95  = \$89  ? \$91  : \$94 ;
-  assign \$96  = $signed(\$58 [23:0]) + $signed(\$95 );
-  assign \$97  = ! \mode$11 ;
-  assign \$98  = $signed(\$41 [25:0]) >= $signed(1'h0);
-  assign \$99  = $signed(\$58 [23:0]) < $signed(1'h0);
-  assign \$100  = \mode$11  ? \$99  : \$98 ;
-  assign \$101  = ~ \$100 ;
-  assign \$102  = $signed(\$96 ) + $signed({ 1'h0, \$101  });
-  assign \$103  = $signed(z) + $signed(8'h40);
-  assign \$105  = $signed(\$104 [17:0]) > $signed(16'h6488);
-  assign \$106  = $signed(\$104 [17:0]) - $signed(17'h0c910);
-  assign \$107  = $signed(\$104 [17:0]) < $signed(16'h9b78);
-  assign \$108  = $signed(\$104 [17:0]) + $signed(17'h0c910);
-  assign \$109  = \$107  ? \$108  : { \$104 [17], \$104 [17:0] };
-  assign \$110  = \$105  ? \$106  : \$109 ;
-  assign \$111  = $signed(x) + $signed(8'h40);
-  assign \$113  = $signed(y) + $signed(8'h40);
-  assign \$115  = ! fsm_state;
-  assign \$117  = ! \port$7247$0 [0];
-  assign \$118  = $signed(\port$7247$0 [17:1]) < $signed(1'h0);
-  assign \$119  = - $signed(\port$7247$0 [43:27]);
-  assign \$120  = \$118  ? \$119  : { \port$7247$0 [43], \port$7247$0 [43:27] };
-  assign \$122  = $signed(\port$7247$0 [17:1]) < $signed(1'h0);
-  assign \$123  = $signed(\port$7247$0 [43:27]) >= $signed(1'h0);
-  assign \$125  = \$123  ? 25'h03243f7 : 25'h1cdbc09;
-  assign \$126  = \$122  ? \$125  : 25'h0000000;
-  assign \$128  = $signed(\port$7247$0 [42:27]) > $signed(15'h3244);
-  assign \$130  = $signed(\port$7247$0 [42:27]) < $signed(15'h4dbc);
-  assign \$131  = \$130  ? 24'h3243f7 : 24'h000000;
-  assign \$132  = \$128  ? 25'h1cdbc09 : { \$131 [23], \$131  };
-  assign \$133  = $signed(\$127 ) + $signed(\$132 );
-  assign \$134  = it + 2'h2;
-  assign \$135  = it == 4'ha;
-  always @(posedge clk)
-    \mode$11  <= \$136 ;
-  always @(posedge clk)
-    it <= \$137 ;
-  always @(posedge clk)
-    done <= \$138 ;
-  always @(posedge clk)
-    x <= \$139 ;
-  always @(posedge clk)
-    y <= \$140 ;
-  always @(posedge clk)
-    z <= \$141 ;
-  always @(posedge clk)
-    fsm_state <= \$142 ;
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$7 ) begin end
-    \$47  = 24'h000000;
-    casez (\$46 )
-      5'h00:
-          \$47  = 24'h0c90fe;
-      5'h01:
-          \$47  = 24'h076b1a;
-      5'h02:
-          \$47  = 24'h03eb6f;
-      5'h03:
-          \$47  = 24'h01fd5c;
-      5'h04:
-          \$47  = 24'h00ffab;
-      5'h05:
-          \$47  = 24'h007ff5;
-      5'h06:
-          \$47  = 24'h003fff;
-      5'h07:
-          \$47  = 24'h002000;
-      5'h08:
-          \$47  = 24'h001000;
-      5'h09:
-          \$47  = 24'h000800;
-      5'h0a:
-          \$47  = 24'h000400;
-      5'h0b:
-          \$47  = 24'h000200;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$7 ) begin end
-    \$49  = 24'h000000;
-    casez (\$48 )
-      5'h00:
-          \$49  = 24'h0c90fe;
-      5'h01:
-          \$49  = 24'h076b1a;
-      5'h02:
-          \$49  = 24'h03eb6f;
-      5'h03:
-          \$49  = 24'h01fd5c;
-      5'h04:
-          \$49  = 24'h00ffab;
-      5'h05:
-          \$49  = 24'h007ff5;
-      5'h06:
-          \$49  = 24'h003fff;
-      5'h07:
-          \$49  = 24'h002000;
-      5'h08:
-          \$49  = 24'h001000;
-      5'h09:
-          \$49  = 24'h000800;
-      5'h0a:
-          \$49  = 24'h000400;
-      5'h0b:
-          \$49  = 24'h000200;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$7 ) begin end
-    \$91  = 24'h000000;
-    casez (\$90 )
-      5'h00:
-          \$91  = 24'h0c90fe;
-      5'h01:
-          \$91  = 24'h076b1a;
-      5'h02:
-          \$91  = 24'h03eb6f;
-      5'h03:
-          \$91  = 24'h01fd5c;
-      5'h04:
-          \$91  = 24'h00ffab;
-      5'h05:
-          \$91  = 24'h007ff5;
-      5'h06:
-          \$91  = 24'h003fff;
-      5'h07:
-          \$91  = 24'h002000;
-      5'h08:
-          \$91  = 24'h001000;
-      5'h09:
-          \$91  = 24'h000800;
-      5'h0a:
-          \$91  = 24'h000400;
-      5'h0b:
-          \$91  = 24'h000200;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$7 ) begin end
-    \$93  = 24'h000000;
-    casez (\$92 )
-      5'h00:
-          \$93  = 24'h0c90fe;
-      5'h01:
-          \$93  = 24'h076b1a;
-      5'h02:
-          \$93  = 24'h03eb6f;
-      5'h03:
-          \$93  = 24'h01fd5c;
-      5'h04:
-          \$93  = 24'h00ffab;
-      5'h05:
-          \$93  = 24'h007ff5;
-      5'h06:
-          \$93  = 24'h003fff;
-      5'h07:
-          \$93  = 24'h002000;
-      5'h08:
-          \$93  = 24'h001000;
-      5'h09:
-          \$93  = 24'h000800;
-      5'h0a:
-          \$93  = 24'h000400;
-      5'h0b:
-          \$93  = 24'h000200;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$7 ) begin end
-    busy = 1'h0;
-    (* full_case = 1 *)
-    casez (fsm_state)
-      1'h0:
-          /* empty */;
-      1'h1:
-          busy = 1'h1;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$7 ) begin end
-    \$136  = \mode$11 ;
-    casez (fsm_state)
-      1'h0:
-          if (start) begin
-            \$136  = \port$7247$0 [0];
-          end
-    endcase
-    if (\soft ) begin
-      \$136  = 1'h0;
-    end
-    if (rst) begin
-      \$136  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$7 ) begin end
-    \$137  = it;
-    (* full_case = 1 *)
-    casez (fsm_state)
-      1'h0:
-          if (start) begin
-            \$137  = 4'h0;
-          end
-      1'h1:
-          \$137  = \$134 [3:0];
-    endcase
-    if (\soft ) begin
-      \$137  = 4'h0;
-    end
-    if (rst) begin
-      \$137  = 4'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$7 ) begin end
-    \$138  = done;
-    (* full_case = 1 *)
-    casez (fsm_state)
-      1'h0:
-          if (start) begin
-            \$138  = 1'h0;
-          end
-      1'h1:
-          if (\$135 ) begin
-            \$138  = 1'h1;
-          end
-    endcase
-    if (\soft ) begin
-      \$138  = 1'h0;
-    end
-    if (rst) begin
-      \$138  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$7 ) begin end
-    \$139  = x;
-    (* full_case = 1 *)
-    casez (fsm_state)
-      1'h0:
-          if (start) begin
-            \$139  = \$14 [25:0];
-          end
-      1'h1:
-          \$139  = \$73 [25:0];
-    endcase
-    if (\soft ) begin
-      \$139  = 26'h0000000;
-    end
-    if (rst) begin
-      \$139  = 26'h0000000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$7 ) begin end
-    \$140  = y;
-    (* full_case = 1 *)
-    casez (fsm_state)
-      1'h0:
-          if (start) begin
-            (* full_case = 1 *)
-            if (\$117 ) begin
-              \$140  = { \$121 [24], \$121  };
-            end else begin
-              \$140  = 26'h0000000;
-            end
-          end
-      1'h1:
-          \$140  = \$85 [25:0];
-    endcase
-    if (\soft ) begin
-      \$140  = 26'h0000000;
-    end
-    if (rst) begin
-      \$140  = 26'h0000000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$7 ) begin end
-    \$141  = z;
-    (* full_case = 1 *)
-    casez (fsm_state)
-      1'h0:
-          if (start) begin
-            (* full_case = 1 *)
-            if (\$117 ) begin
-              \$141  = \$126 [23:0];
-            end else begin
-              \$141  = \$133 [23:0];
-            end
-          end
-      1'h1:
-          \$141  = \$102 [23:0];
-    endcase
-    if (\soft ) begin
-      \$141  = 24'h000000;
-    end
-    if (rst) begin
-      \$141  = 24'h000000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$7 ) begin end
-    \$142  = fsm_state;
-    (* full_case = 1 *)
-    casez (fsm_state)
-      1'h0:
-          if (start) begin
-            \$142  = 1'h1;
-          end
-      1'h1:
-          if (\$135 ) begin
-            \$142  = 1'h0;
-          end
-    endcase
-    if (\soft ) begin
-      \$142  = 1'h0;
-    end
-    if (rst) begin
-      \$142  = 1'h0;
-    end
-  end
-  assign x_load = \$14 [25:0];
-  assign mode = \port$7247$0 [0];
-  assign theta_in = \port$7247$0 [42:27];
-  assign x_in = \port$7247$0 [17:1];
-  assign x0_in = \port$7247$0 [26:1];
-  assign x0 = \$29 [25:0];
-  assign y0 = \$41 [25:0];
-  assign z0 = \$58 [23:0];
-  assign x1 = \$73 [25:0];
-  assign y1 = \$85 [25:0];
-  assign z1 = \$102 [23:0];
-  assign ang = \$104 [17:0];
-  assign y_in = \port$7247$0 [43:27];
-  assign angle = \$110 [15:0];
-  assign x_out = \$112 [19:0];
-  assign y_out = \$114 [19:0];
-  assign \$8  = { \port$7247$0 [17:1], 7'h00 };
-  assign \$12  = { \port$7247$0 [17:1], 7'h00 };
-  assign \$104  = { \$103 [24], \$103 [24], \$103 [24], \$103 [24], \$103 [24], \$103 [24], \$103 [24], \$103 [24:7] };
-  assign \$112  = { \$111 [26], \$111 [26], \$111 [26], \$111 [26], \$111 [26], \$111 [26], \$111 [26], \$111 [26:7] };
-  assign \$114  = { \$113 [26], \$113 [26], \$113 [26], \$113 [26], \$113 [26], \$113 [26], \$113 [26], \$113 [26:7] };
-  assign \$116  = fsm_state;
-  assign \$121  = { \$120 , 7'h00 };
-  assign \$124  = 25'h1cdbc09;
-  assign \$127  = { \port$7247$0 [42:27], 7'h00 };
-  assign \$129  = 25'h1cdbc09;
-endmodule
-
-(* generator = "Amaranth" *)
-module \rrt_axi.system.core0.ext.pre (rst, \soft , \a$11 , start, a, \port$7300$0 , done, clk);
-  reg \$auto$verilog_backend.cc:2542:dump_module$8  = 0;
   input rst;
   wire rst;
   input \soft ;
@@ -12981,8 +14519,8 @@ module \rrt_axi.system.core0.ext.pre (rst, \soft , \a$11 , start, a, \port$7300$
   wire start;
   output [13:0] a;
   reg [13:0] a = 14'h0000;
-  output [16:0] \port$7300$0 ;
-  wire [16:0] \port$7300$0 ;
+  output [16:0] \port$7014$0 ;
+  wire [16:0] \port$7014$0 ;
   output done;
   reg done = 1'h0;
   input clk;
@@ -13036,7 +14574,7 @@ module \rrt_axi.system.core0.ext.pre (rst, \soft , \a$11 , start, a, \port$7300$
   always @(posedge clk)
     fsm_state <= \$18 ;
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$8 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$7 ) begin end
     busy = 1'h0;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -13047,7 +14585,7 @@ module \rrt_axi.system.core0.ext.pre (rst, \soft , \a$11 , start, a, \port$7300$
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$8 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$7 ) begin end
     \$12  = a;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -13066,7 +14604,7 @@ module \rrt_axi.system.core0.ext.pre (rst, \soft , \a$11 , start, a, \port$7300$
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$8 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$7 ) begin end
     \$13  = b1;
     casez (fsm_state)
       1'h0:
@@ -13082,7 +14620,7 @@ module \rrt_axi.system.core0.ext.pre (rst, \soft , \a$11 , start, a, \port$7300$
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$8 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$7 ) begin end
     \$14  = b3;
     casez (fsm_state)
       1'h0:
@@ -13098,7 +14636,7 @@ module \rrt_axi.system.core0.ext.pre (rst, \soft , \a$11 , start, a, \port$7300$
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$8 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$7 ) begin end
     \$15  = acc;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -13117,7 +14655,7 @@ module \rrt_axi.system.core0.ext.pre (rst, \soft , \a$11 , start, a, \port$7300$
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$8 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$7 ) begin end
     \$16  = count;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -13136,7 +14674,7 @@ module \rrt_axi.system.core0.ext.pre (rst, \soft , \a$11 , start, a, \port$7300$
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$8 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$7 ) begin end
     \$17  = done;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -13157,7 +14695,7 @@ module \rrt_axi.system.core0.ext.pre (rst, \soft , \a$11 , start, a, \port$7300$
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$8 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$7 ) begin end
     \$18  = fsm_state;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -13179,7 +14717,7 @@ module \rrt_axi.system.core0.ext.pre (rst, \soft , \a$11 , start, a, \port$7300$
   end
   assign p = { acc[16:0], a };
   assign b = 17'h136ea;
-  assign \port$7300$0  = acc[16:0];
+  assign \port$7014$0  = acc[16:0];
   assign \$1  = { b1, 1'h0 };
   assign \$6  = fsm_state;
   assign \$7  = 18'h26dd4;
@@ -13188,16 +14726,16 @@ module \rrt_axi.system.core0.ext.pre (rst, \soft , \a$11 , start, a, \port$7300$
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core0.sampler (rst, \soft , seed, \port$6831$112 , sample__ready, load, sample__payload, sample__valid, clk);
-  reg \$auto$verilog_backend.cc:2542:dump_module$9  = 0;
+module \rrt_axi.system.core0.sampler (rst, \soft , seed, \port$6567$112 , sample__ready, load, sample__payload, sample__valid, clk);
+  reg \$auto$verilog_backend.cc:2542:dump_module$8  = 0;
   input rst;
   wire rst;
   input \soft ;
   wire \soft ;
   input [31:0] seed;
   wire [31:0] seed;
-  input [207:0] \port$6831$112 ;
-  wire [207:0] \port$6831$112 ;
+  input [207:0] \port$6567$112 ;
+  wire [207:0] \port$6567$112 ;
   input sample__ready;
   wire sample__ready;
   input load;
@@ -13308,9 +14846,9 @@ module \rrt_axi.system.core0.sampler (rst, \soft , seed, \port$6831$112 , sample
   assign \$32  = lfsr_step14[0] ? 32'd2149580803 : 32'd0;
   assign lfsr_step15 = \$31  ^ \$32 ;
   assign \$33  = hi - lo;
-  assign use_goal = u < \port$6831$112 [207:192];
-  assign \$34  = use_goal ? \port$6831$112 [142:128] : coord0;
-  assign \$35  = use_goal ? \port$6831$112 [174:160] : coord1;
+  assign use_goal = u < \port$6567$112 [207:192];
+  assign \$34  = use_goal ? \port$6567$112 [142:128] : coord0;
+  assign \$35  = use_goal ? \port$6567$112 [174:160] : coord1;
   assign \$36  = ! fsm_state;
   assign \$37  = fsm_state == 1'h1;
   assign \$38  = fsm_state == 2'h2;
@@ -13381,34 +14919,34 @@ module \rrt_axi.system.core0.sampler (rst, \soft , seed, \port$6831$112 , sample
     .\port$1214$0 (lfsr_step13[0]),
     .\port$1217$0 (lfsr_step14[0]),
     .\port$1224$0 (\$33 ),
-    .\port$7027$0 (state[0]),
-    .\port$7048$0 (\$54 ),
+    .\port$6763$0 (state[0]),
+    .\port$6784$0 (\$54 ),
     .rst(rst),
     .\soft (\soft ),
     .start(start)
   );
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$9 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$8 ) begin end
     (* full_case = 1 *)
     casez (axis)
       1'h0:
-          lo = \port$6831$112 [14:0];
+          lo = \port$6567$112 [14:0];
       1'h1:
-          lo = \port$6831$112 [46:32];
+          lo = \port$6567$112 [46:32];
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$9 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$8 ) begin end
     (* full_case = 1 *)
     casez (axis)
       1'h0:
-          hi = \port$6831$112 [79:64];
+          hi = \port$6567$112 [79:64];
       1'h1:
-          hi = \port$6831$112 [111:96];
+          hi = \port$6567$112 [111:96];
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$9 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$8 ) begin end
     start = 1'h0;
     casez (fsm_state)
       3'h0:
@@ -13424,7 +14962,7 @@ module \rrt_axi.system.core0.sampler (rst, \soft , seed, \port$6831$112 , sample
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$9 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$8 ) begin end
     sample__valid = 1'h0;
     casez (fsm_state)
       3'h0:
@@ -13444,7 +14982,7 @@ module \rrt_axi.system.core0.sampler (rst, \soft , seed, \port$6831$112 , sample
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$9 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$8 ) begin end
     \$47  = state;
     casez (fsm_state)
       3'h0:
@@ -13482,7 +15020,7 @@ module \rrt_axi.system.core0.sampler (rst, \soft , seed, \port$6831$112 , sample
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$9 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$8 ) begin end
     \$48  = fsm_state;
     casez (fsm_state)
       3'h0:
@@ -13532,7 +15070,7 @@ module \rrt_axi.system.core0.sampler (rst, \soft , seed, \port$6831$112 , sample
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$9 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$8 ) begin end
     \$49  = u;
     casez (fsm_state)
       3'h0:
@@ -13552,7 +15090,7 @@ module \rrt_axi.system.core0.sampler (rst, \soft , seed, \port$6831$112 , sample
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$9 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$8 ) begin end
     \$50  = axis;
     casez (fsm_state)
       3'h0:
@@ -13583,7 +15121,7 @@ module \rrt_axi.system.core0.sampler (rst, \soft , seed, \port$6831$112 , sample
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$9 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$8 ) begin end
     \$51  = coord0;
     casez (fsm_state)
       3'h0:
@@ -13609,7 +15147,7 @@ module \rrt_axi.system.core0.sampler (rst, \soft , seed, \port$6831$112 , sample
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$9 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$8 ) begin end
     \$52  = coord1;
     casez (fsm_state)
       3'h0:
@@ -13637,22 +15175,22 @@ module \rrt_axi.system.core0.sampler (rst, \soft , seed, \port$6831$112 , sample
       \$52  = 15'h0000;
     end
   end
-  assign \lo$19  = \port$6831$112 [63:0];
-  assign \hi$21  = \port$6831$112 [127:64];
+  assign \lo$19  = \port$6567$112 [63:0];
+  assign \hi$21  = \port$6567$112 [127:64];
   assign span = { \$33 [16], \$33  };
   assign a = { lfsr_step14[0], lfsr_step13[0], lfsr_step12[0], lfsr_step11[0], lfsr_step10[0], lfsr_step9[0], lfsr_step8[0], lfsr_step7[0], lfsr_step6[0], lfsr_step5[0], lfsr_step4[0], lfsr_step3[0], lfsr_step2[0], lfsr_step1[0], lfsr_step0[0], state[0] };
   assign b = { \$33 [16], \$33  };
-  assign goal_bias = \port$6831$112 [207:192];
-  assign goal = \port$6831$112 [191:128];
+  assign goal_bias = \port$6567$112 [207:192];
+  assign goal = \port$6567$112 [191:128];
   assign p = { \$54 , \$53  };
-  assign \lo$19[0]  = \port$6831$112 [31:0];
-  assign \lo$19[1]  = \port$6831$112 [63:32];
-  assign \hi$21[0]  = \port$6831$112 [95:64];
-  assign \hi$21[1]  = \port$6831$112 [127:96];
+  assign \lo$19[0]  = \port$6567$112 [31:0];
+  assign \lo$19[1]  = \port$6567$112 [63:32];
+  assign \hi$21[0]  = \port$6567$112 [95:64];
+  assign \hi$21[1]  = \port$6567$112 [127:96];
   assign \sample__payload[0]  = sample__payload[31:0];
   assign \sample__payload[1]  = sample__payload[63:32];
-  assign \goal[0]  = \port$6831$112 [159:128];
-  assign \goal[1]  = \port$6831$112 [191:160];
+  assign \goal[0]  = \port$6567$112 [159:128];
+  assign \goal[1]  = \port$6567$112 [191:160];
   assign sample__payload[63:32] = { 17'h00000, \$35  };
   assign sample__payload[31:0] = { 17'h00000, \$34  };
   assign \$1  = { 1'h0, state[31:1] };
@@ -13677,9 +15215,9 @@ module \rrt_axi.system.core0.sampler (rst, \soft , seed, \port$6831$112 , sample
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core0.sampler.mul (rst, \port$1175$0 , \port$1178$0 , \port$1181$0 , \port$1184$0 , \port$1187$0 , \port$1190$0 , \port$1193$0 , \port$1196$0 , \port$1199$0 , \port$1202$0 , \port$1205$0 , \port$1208$0 , \port$1211$0 , \port$1214$0 , \port$1217$0 , \port$1224$0 , \soft , start, \port$7027$0 , a
-, \port$7048$0 , done, clk);
-  reg \$auto$verilog_backend.cc:2542:dump_module$10  = 0;
+module \rrt_axi.system.core0.sampler.mul (rst, \port$1175$0 , \port$1178$0 , \port$1181$0 , \port$1184$0 , \port$1187$0 , \port$1190$0 , \port$1193$0 , \port$1196$0 , \port$1199$0 , \port$1202$0 , \port$1205$0 , \port$1208$0 , \port$1211$0 , \port$1214$0 , \port$1217$0 , \port$1224$0 , \soft , start, \port$6763$0 , a
+, \port$6784$0 , done, clk);
+  reg \$auto$verilog_backend.cc:2542:dump_module$9  = 0;
   input rst;
   wire rst;
   input \port$1175$0 ;
@@ -13718,12 +15256,12 @@ module \rrt_axi.system.core0.sampler.mul (rst, \port$1175$0 , \port$1178$0 , \po
   wire \soft ;
   input start;
   wire start;
-  input \port$7027$0 ;
-  wire \port$7027$0 ;
+  input \port$6763$0 ;
+  wire \port$6763$0 ;
   output [15:0] a;
   reg [15:0] a = 16'h0000;
-  output [17:0] \port$7048$0 ;
-  wire [17:0] \port$7048$0 ;
+  output [17:0] \port$6784$0 ;
+  wire [17:0] \port$6784$0 ;
   output done;
   reg done = 1'h0;
   input clk;
@@ -13779,7 +15317,7 @@ module \rrt_axi.system.core0.sampler.mul (rst, \port$1175$0 , \port$1178$0 , \po
   always @(posedge clk)
     fsm_state <= \$18 ;
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$9 ) begin end
     busy = 1'h0;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -13790,13 +15328,13 @@ module \rrt_axi.system.core0.sampler.mul (rst, \port$1175$0 , \port$1178$0 , \po
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$9 ) begin end
     \$12  = a;
     (* full_case = 1 *)
     casez (fsm_state)
       1'h0:
           if (start) begin
-            \$12  = { \port$1217$0 , \port$1214$0 , \port$1211$0 , \port$1208$0 , \port$1205$0 , \port$1202$0 , \port$1199$0 , \port$1196$0 , \port$1193$0 , \port$1190$0 , \port$1187$0 , \port$1184$0 , \port$1181$0 , \port$1178$0 , \port$1175$0 , \port$7027$0  };
+            \$12  = { \port$1217$0 , \port$1214$0 , \port$1211$0 , \port$1208$0 , \port$1205$0 , \port$1202$0 , \port$1199$0 , \port$1196$0 , \port$1193$0 , \port$1190$0 , \port$1187$0 , \port$1184$0 , \port$1181$0 , \port$1178$0 , \port$1175$0 , \port$6763$0  };
           end
       1'h1:
           \$12  = { total[1:0], a[15:2] };
@@ -13809,7 +15347,7 @@ module \rrt_axi.system.core0.sampler.mul (rst, \port$1175$0 , \port$1178$0 , \po
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$9 ) begin end
     \$13  = b1;
     casez (fsm_state)
       1'h0:
@@ -13825,7 +15363,7 @@ module \rrt_axi.system.core0.sampler.mul (rst, \port$1175$0 , \port$1178$0 , \po
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$9 ) begin end
     \$14  = b3;
     casez (fsm_state)
       1'h0:
@@ -13841,7 +15379,7 @@ module \rrt_axi.system.core0.sampler.mul (rst, \port$1175$0 , \port$1178$0 , \po
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$9 ) begin end
     \$15  = acc;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -13860,7 +15398,7 @@ module \rrt_axi.system.core0.sampler.mul (rst, \port$1175$0 , \port$1178$0 , \po
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$9 ) begin end
     \$16  = count;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -13879,7 +15417,7 @@ module \rrt_axi.system.core0.sampler.mul (rst, \port$1175$0 , \port$1178$0 , \po
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$9 ) begin end
     \$17  = done;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -13900,7 +15438,7 @@ module \rrt_axi.system.core0.sampler.mul (rst, \port$1175$0 , \port$1178$0 , \po
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$9 ) begin end
     \$18  = fsm_state;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -13921,9 +15459,9 @@ module \rrt_axi.system.core0.sampler.mul (rst, \port$1175$0 , \port$1178$0 , \po
     end
   end
   assign p = { acc[17:0], a };
-  assign \a$11  = { \port$1217$0 , \port$1214$0 , \port$1211$0 , \port$1208$0 , \port$1205$0 , \port$1202$0 , \port$1199$0 , \port$1196$0 , \port$1193$0 , \port$1190$0 , \port$1187$0 , \port$1184$0 , \port$1181$0 , \port$1178$0 , \port$1175$0 , \port$7027$0  };
+  assign \a$11  = { \port$1217$0 , \port$1214$0 , \port$1211$0 , \port$1208$0 , \port$1205$0 , \port$1202$0 , \port$1199$0 , \port$1196$0 , \port$1193$0 , \port$1190$0 , \port$1187$0 , \port$1184$0 , \port$1181$0 , \port$1178$0 , \port$1175$0 , \port$6763$0  };
   assign b = { \port$1224$0 [16], \port$1224$0  };
-  assign \port$7048$0  = acc[17:0];
+  assign \port$6784$0  = acc[17:0];
   assign \$1  = { b1, 1'h0 };
   assign \$6  = fsm_state;
   assign \$7  = { \port$1224$0 [16], \port$1224$0 , 1'h0 };
@@ -13932,7 +15470,7 @@ endmodule
 
 (* generator = "Amaranth" *)
 module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, clear, ins_state, c_index, q_sample, r_state, c_taken, ready, q_ready, best_idx, count, clk);
-  reg \$auto$verilog_backend.cc:2542:dump_module$11  = 0;
+  reg \$auto$verilog_backend.cc:2542:dump_module$10  = 0;
   input rst;
   wire rst;
   input \soft ;
@@ -16389,91 +17927,91 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     .write__data(write__data)
   );
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     head_rd__addr = r_entry[8:0];
     if (ctl_head_en) begin
       head_rd__addr = ctl_head_addr;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     head_rd__en = pop;
     if (ctl_head_en) begin
       head_rd__en = 1'h1;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     h_arrive = 1'h0;
     if (searching) begin
       h_arrive = \$112 ;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     d1_valid = 1'h0;
     if (searching) begin
       d1_valid = w_node;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     list_end = 1'h0;
     if (searching) begin
       list_end = \$115 ;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     hq_take = 1'h0;
     if (searching) begin
       hq_take = \$116 ;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     bypass = 1'h0;
     if (searching) begin
       bypass = \$119 ;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     node_issue = 1'h0;
     if (searching) begin
       node_issue = \$122 ;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     node_addr = 9'h000;
     if (searching) begin
       node_addr = \$125 ;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     hq_next = 1'h0;
     if (searching) begin
       hq_next = \$130 ;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     pop = 1'h0;
     if (searching) begin
       pop = \$138 ;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     pop_skip = 1'h0;
     if (searching) begin
       pop_skip = \$143 ;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     bo_in = 64'h0000000000000000;
     casez (bo_src)
       2'h0:
@@ -16488,7 +18026,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     c_taken = 1'h0;
     if (\$153 ) begin
       c_taken = 1'h1;
@@ -16505,7 +18043,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     c_data = 1'h0;
     if (\$153 ) begin
     end else if (\$156 ) begin
@@ -16529,7 +18067,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     head_wr__addr = 9'h000;
     casez (fsm_state)
       4'h0:
@@ -16547,7 +18085,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     head_wr__en = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -16565,7 +18103,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     head_wr__data = 13'h0000;
     casez (fsm_state)
       4'h0:
@@ -16583,7 +18121,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     ready = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -16593,7 +18131,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     q_ready = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -16609,7 +18147,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     bo_src = 2'h0;
     casez (fsm_state)
       4'h0:
@@ -16637,7 +18175,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     write__addr = 9'h000;
     casez (fsm_state)
       4'h0:
@@ -16650,7 +18188,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     write__en = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -16663,7 +18201,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     write__data = 46'h000000000000;
     casez (fsm_state)
       4'h0:
@@ -16676,7 +18214,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     ctl_head_addr = 9'h000;
     casez (fsm_state)
       4'h0:
@@ -16695,7 +18233,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     ctl_head_en = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -16714,7 +18252,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     next_wr__addr = 9'h000;
     casez (fsm_state)
       4'h0:
@@ -16732,7 +18270,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     next_wr__en = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -16750,7 +18288,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     next_wr__data = 10'h000;
     casez (fsm_state)
       4'h0:
@@ -16768,7 +18306,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     done = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -16800,7 +18338,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     rb_node_en = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -16814,7 +18352,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     fetch = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -16838,7 +18376,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     direct = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -16864,7 +18402,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     searching = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -16892,7 +18430,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     querying = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -16920,7 +18458,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     decide = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -16948,7 +18486,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     it_init = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -16978,7 +18516,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     flush = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -17011,7 +18549,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     \$458  = it_run;
     if (it_init) begin
       \$458  = 1'h1;
@@ -17058,7 +18596,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     \$459  = it_valid;
     if (it_init) begin
       \$459  = \$314 ;
@@ -17079,7 +18617,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     \$460  = it_box0;
     if (it_init) begin
       \$460  = \$323 [4:0];
@@ -17100,7 +18638,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     \$461  = it_lo0;
     if (it_init) begin
       \$461  = \$332 ;
@@ -17121,7 +18659,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     \$462  = it_box1;
     if (it_init) begin
       \$462  = \$37 [3:0];
@@ -17141,7 +18679,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     \$463  = it_lo1;
     if (it_init) begin
       \$463  = \$40 [17:0];
@@ -17161,7 +18699,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     \$464  = \$371 ;
     if (\soft ) begin
       \$464  = 1'h0;
@@ -17171,7 +18709,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     \$465  = \$373 ;
     if (\soft ) begin
       \$465  = 17'h00000;
@@ -17181,7 +18719,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     \$466  = \$376 [8:0];
     if (\soft ) begin
       \$466  = 9'h000;
@@ -17191,7 +18729,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     \$467  = r[0];
     if (\soft ) begin
       \$467  = 1'h0;
@@ -17201,7 +18739,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     \$468  = \$378 ;
     if (\soft ) begin
       \$468  = 1'h0;
@@ -17211,7 +18749,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     \$469  = \$379 ;
     if (\soft ) begin
       \$469  = 34'h000000000;
@@ -17221,7 +18759,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     \$470  = a_addr;
     if (\soft ) begin
       \$470  = 9'h000;
@@ -17231,7 +18769,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     \$471  = a_par;
     if (\soft ) begin
       \$471  = 1'h0;
@@ -17241,7 +18779,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     \$472  = h_pend;
     if (searching) begin
       \$472  = pop;
@@ -17254,7 +18792,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     \$473  = w_node;
     if (searching) begin
       \$473  = node_issue;
@@ -17267,7 +18805,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     \$474  = hq_valid;
     if (searching) begin
       \$474  = hq_next;
@@ -17280,7 +18818,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     \$475  = hq_idx;
     if (searching) begin
       if (\$381 ) begin
@@ -17295,7 +18833,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     \$476  = walk_idx;
     if (node_issue) begin
       \$476  = node_addr;
@@ -17308,7 +18846,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     \$477  = \$382 ;
     if (\soft ) begin
       \$477  = 1'h0;
@@ -17318,7 +18856,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     \$478  = \$383 ;
     if (\soft ) begin
       \$478  = 9'h000;
@@ -17328,7 +18866,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     \$479  = \$385 [16:0];
     if (\soft ) begin
       \$479  = 17'h00000;
@@ -17338,7 +18876,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     \$480  = \$387 [16:0];
     if (\soft ) begin
       \$480  = 17'h00000;
@@ -17348,7 +18886,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     \$481  = \$signal ;
     if (\soft ) begin
       \$481  = 1'h0;
@@ -17358,7 +18896,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     \$482  = \$signal$177 ;
     if (\soft ) begin
       \$482  = 9'h000;
@@ -17368,7 +18906,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     \$483  = \$388 ;
     if (\soft ) begin
       \$483  = 34'h000000000;
@@ -17378,7 +18916,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     \$484  = \$389 ;
     if (\soft ) begin
       \$484  = 34'h000000000;
@@ -17388,7 +18926,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     \$485  = \$signal$141 ;
     if (\soft ) begin
       \$485  = 1'h0;
@@ -17398,7 +18936,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     \$486  = \$signal$183 ;
     if (\soft ) begin
       \$486  = 9'h000;
@@ -17408,7 +18946,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     \$487  = \$390 [33:0];
     if (\soft ) begin
       \$487  = 34'h000000000;
@@ -17418,7 +18956,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     \$488  = best_valid;
     if (\$394 ) begin
       \$488  = 1'h1;
@@ -17450,7 +18988,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     \$489  = best_d2;
     if (\$394 ) begin
       \$489  = d2;
@@ -17463,7 +19001,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     \$490  = best_idx;
     if (\$394 ) begin
       \$490  = e3_idx;
@@ -17476,7 +19014,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     \$491  = c_pending;
     if (\$395 ) begin
       \$491  = 1'h1;
@@ -17491,7 +19029,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     \$492  = clear_addr;
     casez (fsm_state)
       4'h0:
@@ -17514,7 +19052,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     \$493  = count;
     casez (fsm_state)
       4'h0:
@@ -17534,7 +19072,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     \$494  = level;
     casez (fsm_state)
       4'h0:
@@ -17556,7 +19094,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     \$495  = fsm_state;
     casez (fsm_state)
       4'h0:
@@ -17622,7 +19160,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     \$496  = considered;
     casez (fsm_state)
       4'h0:
@@ -17640,7 +19178,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     \$497  = box_reads;
     casez (fsm_state)
       4'h0:
@@ -17658,7 +19196,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     \$498  = node_reads;
     casez (fsm_state)
       4'h0:
@@ -17676,7 +19214,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     \$499  = rings;
     casez (fsm_state)
       4'h0:
@@ -17694,7 +19232,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     \$500  = rebuild_nodes;
     casez (fsm_state)
       4'h0:
@@ -17712,7 +19250,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     \$501  = sel_addr;
     casez (fsm_state)
       4'h0:
@@ -17737,7 +19275,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     \$502  = sample;
     casez (fsm_state)
       4'h0:
@@ -17766,7 +19304,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     \$503  = r;
     casez (fsm_state)
       4'h0:
@@ -17824,7 +19362,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     \$504  = rB;
     casez (fsm_state)
       4'h0:
@@ -17882,7 +19420,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     \$505  = w_par;
     casez (fsm_state)
       4'h0:
@@ -17934,7 +19472,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     \$506  = ring_best_valid;
     casez (fsm_state)
       4'h0:
@@ -17986,7 +19524,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     \$507  = rel0;
     casez (fsm_state)
       4'h0:
@@ -18015,7 +19553,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     \$508  = cbox0;
     casez (fsm_state)
       4'h0:
@@ -18044,7 +19582,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     \$509  = clo0;
     casez (fsm_state)
       4'h0:
@@ -18073,7 +19611,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     \$510  = rel1;
     casez (fsm_state)
       4'h0:
@@ -18102,7 +19640,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     \$511  = cbox1;
     casez (fsm_state)
       4'h0:
@@ -18131,7 +19669,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     \$512  = clo1;
     casez (fsm_state)
       4'h0:
@@ -18160,7 +19698,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     \$513  = rb_i;
     casez (fsm_state)
       4'h0:
@@ -18186,7 +19724,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     \$514  = bound;
     casez (fsm_state)
       4'h0:
@@ -18222,7 +19760,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     \$515  = sq_sel_bound;
     casez (fsm_state)
       4'h0:
@@ -18261,7 +19799,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     \$516  = sq_dest;
     casez (fsm_state)
       4'h0:
@@ -18297,7 +19835,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     \$517  = bounded_cur;
     casez (fsm_state)
       4'h0:
@@ -18345,7 +19883,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     \$518  = sq_bound_pending;
     casez (fsm_state)
       4'h0:
@@ -18386,7 +19924,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     \$519  = bsq_next;
     casez (fsm_state)
       4'h0:
@@ -18424,7 +19962,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     \$520  = bsq_cur;
     casez (fsm_state)
       4'h0:
@@ -18476,7 +20014,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     \$521  = init_req;
     casez (fsm_state)
       4'h0:
@@ -18524,7 +20062,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     \$522  = bounded_next;
     casez (fsm_state)
       4'h0:
@@ -18562,7 +20100,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     \$523  = ring_best;
     casez (fsm_state)
       4'h0:
@@ -18603,7 +20141,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     dim_max0 = 5'h00;
     casez (level)
       3'h0:
@@ -18621,7 +20159,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     max_lo0 = 17'h00000;
     casez (level)
       3'h0:
@@ -18639,7 +20177,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     dim_max1 = 4'h0;
     casez (level)
       3'h0:
@@ -18657,7 +20195,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     max_lo1 = 17'h00000;
     casez (level)
       3'h0:
@@ -18675,7 +20213,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     B = 17'h00000;
     casez (level)
       3'h0:
@@ -18693,7 +20231,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     lo_mask = 17'h00000;
     casez (level)
       3'h0:
@@ -18844,7 +20382,7 @@ endmodule
 
 (* generator = "Amaranth" *)
 module \rrt_axi.system.core0.tree.fifo (rst, w_en, r_en, r_rdy, r_data, \soft , w_port__data, flush, level, clk);
-  reg \$auto$verilog_backend.cc:2542:dump_module$12  = 0;
+  reg \$auto$verilog_backend.cc:2542:dump_module$11  = 0;
   input rst;
   wire rst;
   input w_en;
@@ -18936,7 +20474,7 @@ module \rrt_axi.system.core0.tree.fifo (rst, w_en, r_en, r_rdy, r_data, \soft , 
   always @(posedge clk)
     level <= \$17 ;
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     \$15  = w_port__addr;
     if (\$1 ) begin
       \$15  = \$2 [2:0];
@@ -18952,7 +20490,7 @@ module \rrt_axi.system.core0.tree.fifo (rst, w_en, r_en, r_rdy, r_data, \soft , 
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     \$16  = r_port__addr;
     if (\$3 ) begin
       \$16  = \$4 [2:0];
@@ -18968,7 +20506,7 @@ module \rrt_axi.system.core0.tree.fifo (rst, w_en, r_en, r_rdy, r_data, \soft , 
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$11 ) begin end
     \$17  = level;
     if (\$8 ) begin
       \$17  = \$9 [3:0];
@@ -20118,18 +21656,22 @@ module \rrt_axi.system.core0.tree.node_mem (rst, read__addr, read__en, wr__addr,
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3728$0 , \port$3732$0 , map_data, \soft , \config , stop, nodes__payload, nodes__valid, \done$81 , map__en, clk);
-  reg \$auto$verilog_backend.cc:2542:dump_module$13  = 0;
+module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3302$0 , \port$3306$0 , cordic__req__ready, cordic__resp__valid, map_data, \soft , \config , stop, nodes__payload, nodes__valid, \done$91 , cordic__req__valid, cordic__req__payload, map__en, cordic__resp__payload, clk);
+  reg \$auto$verilog_backend.cc:2542:dump_module$12  = 0;
   input rst;
   wire rst;
   input start;
   wire start;
   input nodes__ready;
   wire nodes__ready;
-  output [6:0] \port$3728$0 ;
-  wire [6:0] \port$3728$0 ;
-  output [6:0] \port$3732$0 ;
-  wire [6:0] \port$3732$0 ;
+  output [6:0] \port$3302$0 ;
+  wire [6:0] \port$3302$0 ;
+  output [6:0] \port$3306$0 ;
+  wire [6:0] \port$3306$0 ;
+  input cordic__req__ready;
+  wire cordic__req__ready;
+  input cordic__resp__valid;
+  wire cordic__resp__valid;
   input map_data;
   wire map_data;
   input \soft ;
@@ -20142,10 +21684,16 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3728$0 , \port$373
   wire [65:0] nodes__payload;
   output nodes__valid;
   reg nodes__valid;
-  output \done$81 ;
-  reg \done$81  = 1'h0;
+  output \done$91 ;
+  reg \done$91  = 1'h0;
+  output cordic__req__valid;
+  wire cordic__req__valid;
+  output [43:0] cordic__req__payload;
+  wire [43:0] cordic__req__payload;
   output map__en;
   wire map__en;
+  input [55:0] cordic__resp__payload;
+  wire [55:0] cordic__resp__payload;
   input clk;
   wire clk;
   wire \$1 ;
@@ -20302,9 +21850,26 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3728$0 , \port$373
   wire signed [31:0] \config.start.x ;
   wire signed [31:0] \config.start.y ;
   wire signed [31:0] \config.step ;
+  wire [43:0] \cordic__req__payload$1 ;
+  wire signed [25:0] \cordic__req__payload$1.a ;
+  wire signed [16:0] \cordic__req__payload$1.b ;
+  wire \cordic__req__payload$1.mode ;
+  wire signed [25:0] \cordic__req__payload.a ;
+  wire signed [16:0] \cordic__req__payload.b ;
+  wire \cordic__req__payload.mode ;
+  wire \cordic__req__ready$3 ;
+  wire \cordic__req__valid$5 ;
+  wire [55:0] \cordic__resp__payload$7 ;
+  wire signed [15:0] \cordic__resp__payload$7.angle ;
+  wire signed [19:0] \cordic__resp__payload$7.x ;
+  wire signed [19:0] \cordic__resp__payload$7.y ;
+  wire signed [15:0] \cordic__resp__payload.angle ;
+  wire signed [19:0] \cordic__resp__payload.x ;
+  wire signed [19:0] \cordic__resp__payload.y ;
+  wire \cordic__resp__valid$9 ;
   wire [9:0] count;
   wire done;
-  wire \done$71 ;
+  wire \done$81 ;
   reg [3:0] extend_state = 4'h0;
   wire free;
   wire full;
@@ -20339,10 +21904,10 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3728$0 , \port$373
   wire signed [31:0] \new.y ;
   reg [79:0] node = 80'h00000000000000000000;
   (* init = 80'h00000000000000000000 *)
-  wire [79:0] \node$19 ;
-  wire signed [15:0] \node$19.theta ;
-  wire signed [31:0] \node$19.x ;
-  wire signed [31:0] \node$19.y ;
+  wire [79:0] \node$29 ;
+  wire signed [15:0] \node$29.theta ;
+  wire signed [31:0] \node$29.x ;
+  wire signed [31:0] \node$29.y ;
   wire signed [15:0] \node.theta ;
   wire signed [31:0] \node.x ;
   wire signed [31:0] \node.y ;
@@ -20385,7 +21950,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3728$0 , \port$373
   wire signed [31:0] \r_state.x ;
   wire signed [31:0] \r_state.y ;
   wire ready;
-  wire \ready$65 ;
+  wire \ready$75 ;
   wire [65:0] rec;
   wire [1:0] \rec.core ;
   wire [8:0] \rec.index ;
@@ -20407,9 +21972,9 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3728$0 , \port$373
   wire signed [31:0] \s_sample[1] ;
   reg [63:0] sample = 64'h0000000000000000;
   (* init = 64'h0000000000000000 *)
-  wire [63:0] \sample$21 ;
-  wire signed [31:0] \sample$21[0] ;
-  wire signed [31:0] \sample$21[1] ;
+  wire [63:0] \sample$31 ;
+  wire signed [31:0] \sample$31[0] ;
+  wire signed [31:0] \sample$31[1] ;
   wire signed [31:0] \sample[0] ;
   wire signed [31:0] \sample[1] ;
   wire [63:0] sample__payload;
@@ -20421,8 +21986,8 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3728$0 , \port$373
   reg [2:0] search_state = 3'h0;
   wire [31:0] seed;
   reg stale = 1'h0;
-  reg \start$68 ;
-  reg \start$70 ;
+  reg \start$78 ;
+  reg \start$80 ;
   wire signed [31:0] step;
   reg take;
   assign full = accepted == 10'h200;
@@ -20454,11 +22019,11 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3728$0 , \port$373
   assign \$25  = | count;
   assign \$26  = ~ clear;
   assign \$27  = ready & \$26 ;
-  assign \$28  = \$27  & \ready$65 ;
-  assign \$29  = ~ \start$68 ;
+  assign \$28  = \$27  & \ready$75 ;
+  assign \$29  = ~ \start$78 ;
   assign \$30  = done & \$29 ;
-  assign \$31  = ~ \start$70 ;
-  assign \$32  = \done$71  & \$31 ;
+  assign \$31  = ~ \start$80 ;
+  assign \$32  = \done$81  & \$31 ;
   assign \$33  = ~ free;
   assign \$34  = ~ pend;
   assign \$35  = ~ pend;
@@ -20511,12 +22076,12 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3728$0 , \port$373
   assign \$82  = queried | q_issue;
   assign \$83  = ~ clear;
   assign \$84  = ready & \$83 ;
-  assign \$85  = \$84  & \ready$65 ;
+  assign \$85  = \$84  & \ready$75 ;
   assign \$86  = samples + 1'h1;
-  assign \$87  = ~ \start$68 ;
+  assign \$87  = ~ \start$78 ;
   assign \$88  = done & \$87 ;
-  assign \$89  = ~ \start$70 ;
-  assign \$90  = \done$71  & \$89 ;
+  assign \$89  = ~ \start$80 ;
+  assign \$90  = \done$81  & \$89 ;
   assign \$91  = ~ free;
   assign \$92  = ~ pend;
   assign \$93  = rejections + 1'h1;
@@ -20542,7 +22107,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3728$0 , \port$373
   always @(posedge clk)
     pend <= \$105 ;
   always @(posedge clk)
-    \done$81  <= \$106 ;
+    \done$91  <= \$106 ;
   always @(posedge clk)
     samples <= \$107 ;
   always @(posedge clk)
@@ -20565,35 +22130,40 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3728$0 , \port$373
     node <= \$116 ;
   \rrt_axi.system.core1.col  col (
     .clk(clk),
-    .done(\done$71 ),
+    .done(\done$81 ),
     .free(free),
     .map_data(map_data),
     .map_en(map__en),
     .p0(p0),
     .p1(p1),
-    .\port$3728$0 (\$117 ),
-    .\port$3732$0 (\$118 ),
+    .\port$3302$0 (\$117 ),
+    .\port$3306$0 (\$118 ),
     .rst(rst),
     .\soft (\soft ),
-    .start(\start$70 )
+    .start(\start$80 )
   );
   \rrt_axi.system.core1.ext  ext (
     .clk(clk),
+    .cordic__req__payload(cordic__req__payload),
+    .cordic__req__ready(cordic__req__ready),
+    .cordic__req__valid(cordic__req__valid),
+    .cordic__resp__payload(cordic__resp__payload),
+    .cordic__resp__valid(cordic__resp__valid),
     .done(done),
     .init(init),
     .\new (\new ),
     .node(node),
-    .\port$6833$320 (\config [367:320]),
-    .ready(\ready$65 ),
+    .\port$6569$320 (\config [367:320]),
+    .ready(\ready$75 ),
     .rst(rst),
     .sample(sample),
     .\soft (\soft ),
-    .start(\start$68 )
+    .start(\start$78 )
   );
   \rrt_axi.system.core1.sampler  sampler (
     .clk(clk),
     .load(load),
-    .\port$6833$112 (\config [319:112]),
+    .\port$6569$112 (\config [319:112]),
     .rst(rst),
     .sample__payload(q_sample),
     .sample__ready(sample__ready),
@@ -20620,7 +22190,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3728$0 , \port$373
     .\soft (\soft )
   );
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
     ins_start = 1'h0;
     casez (search_state)
       3'h0:
@@ -20646,7 +22216,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3728$0 , \port$373
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
     sample__ready = 1'h0;
     casez (search_state)
       3'h0:
@@ -20676,7 +22246,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3728$0 , \port$373
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
     q_start = 1'h0;
     casez (search_state)
       3'h0:
@@ -20706,7 +22276,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3728$0 , \port$373
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
     q_issue = 1'h0;
     casez (search_state)
       3'h0:
@@ -20736,7 +22306,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3728$0 , \port$373
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
     linked = 1'h0;
     (* full_case = 1 *)
     casez (search_state)
@@ -20763,7 +22333,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3728$0 , \port$373
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
     queried = 1'h0;
     (* full_case = 1 *)
     casez (search_state)
@@ -20786,7 +22356,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3728$0 , \port$373
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
     c_start = 1'h0;
     casez (search_state)
       3'h0:
@@ -20809,7 +22379,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3728$0 , \port$373
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
     s_hold = 1'h0;
     (* full_case = 1 *)
     casez (search_state)
@@ -20832,7 +22402,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3728$0 , \port$373
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
     probe_go = 1'h0;
     casez (search_state)
       3'h0:
@@ -20851,7 +22421,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3728$0 , \port$373
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
     load = 1'h0;
     casez (extend_state)
       4'h0:
@@ -20861,7 +22431,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3728$0 , \port$373
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
     init = 1'h0;
     casez (extend_state)
       4'h0:
@@ -20871,7 +22441,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3728$0 , \port$373
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
     busy = 1'h0;
     casez (extend_state)
       4'h0:
@@ -20895,7 +22465,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3728$0 , \port$373
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
     clear = 1'h0;
     casez (extend_state)
       4'h0:
@@ -20909,7 +22479,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3728$0 , \port$373
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
     accept = 1'h0;
     casez (extend_state)
       4'h0:
@@ -20940,7 +22510,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3728$0 , \port$373
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
     take = 1'h0;
     casez (extend_state)
       4'h0:
@@ -20957,8 +22527,8 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3728$0 , \port$373
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
-    \start$68  = 1'h0;
+    if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
+    \start$78  = 1'h0;
     casez (extend_state)
       4'h0:
           /* empty */;
@@ -20969,12 +22539,12 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3728$0 , \port$373
       4'h4:
           /* empty */;
       4'h5:
-          \start$68  = 1'h1;
+          \start$78  = 1'h1;
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
-    \start$70  = 1'h0;
+    if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
+    \start$80  = 1'h0;
     casez (extend_state)
       4'h0:
           /* empty */;
@@ -20988,12 +22558,12 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3728$0 , \port$373
           /* empty */;
       4'h6:
           if (\$30 ) begin
-            \start$70  = 1'h1;
+            \start$80  = 1'h1;
           end
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
     probe_req = 1'h0;
     casez (extend_state)
       4'h0:
@@ -21013,7 +22583,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3728$0 , \port$373
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
     nodes__valid = 1'h0;
     casez (extend_state)
       4'h0:
@@ -21037,7 +22607,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3728$0 , \port$373
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
     \$97  = search_state;
     (* full_case = 1 *)
     casez (search_state)
@@ -21110,7 +22680,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3728$0 , \port$373
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
     \$98  = s_sample;
     casez (search_state)
       3'h0:
@@ -21146,7 +22716,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3728$0 , \port$373
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
     \$99  = s_node;
     casez (search_state)
       3'h0:
@@ -21181,7 +22751,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3728$0 , \port$373
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
     \$100  = s_parent;
     casez (search_state)
       3'h0:
@@ -21216,7 +22786,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3728$0 , \port$373
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
     \$101  = c_sent;
     casez (search_state)
       3'h0:
@@ -21244,7 +22814,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3728$0 , \port$373
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
     \$102  = stale;
     casez (search_state)
       3'h0:
@@ -21288,7 +22858,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3728$0 , \port$373
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
     \$103  = probed;
     (* full_case = 1 *)
     casez (search_state)
@@ -21333,7 +22903,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3728$0 , \port$373
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
     \$104  = probe_wins;
     casez (search_state)
       3'h0:
@@ -21359,7 +22929,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3728$0 , \port$373
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
     \$105  = pend;
     if (accept) begin
       \$105  = 1'h1;
@@ -21380,8 +22950,8 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3728$0 , \port$373
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
-    \$106  = \done$81 ;
+    if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
+    \$106  = \done$91 ;
     casez (extend_state)
       4'h0:
           if (start) begin
@@ -21418,7 +22988,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3728$0 , \port$373
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
     \$107  = samples;
     casez (extend_state)
       4'h0:
@@ -21443,7 +23013,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3728$0 , \port$373
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
     \$108  = rejections;
     casez (extend_state)
       4'h0:
@@ -21475,7 +23045,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3728$0 , \port$373
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
     \$109  = accepted;
     casez (extend_state)
       4'h0:
@@ -21514,7 +23084,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3728$0 , \port$373
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
     \$110  = extend_state;
     casez (extend_state)
       4'h0:
@@ -21574,7 +23144,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3728$0 , \port$373
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
     \$111  = parent;
     casez (extend_state)
       4'h0:
@@ -21599,7 +23169,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3728$0 , \port$373
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
     \$112  = ins_state;
     casez (extend_state)
       4'h0:
@@ -21640,7 +23210,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3728$0 , \port$373
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
     \$113  = c_index;
     casez (extend_state)
       4'h0:
@@ -21681,7 +23251,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3728$0 , \port$373
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
     \$114  = running;
     casez (extend_state)
       4'h0:
@@ -21719,7 +23289,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3728$0 , \port$373
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
     \$115  = sample;
     casez (extend_state)
       4'h0:
@@ -21742,7 +23312,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3728$0 , \port$373
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
     \$116  = node;
     casez (extend_state)
       4'h0:
@@ -21764,6 +23334,11 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3728$0 , \port$373
       \$116  = 80'h00000000000000000000;
     end
   end
+  assign \cordic__req__payload$1  = cordic__req__payload;
+  assign \cordic__req__ready$3  = cordic__req__ready;
+  assign \cordic__req__valid$5  = cordic__req__valid;
+  assign \cordic__resp__payload$7  = cordic__resp__payload;
+  assign \cordic__resp__valid$9  = cordic__resp__valid;
   assign map__addr = { \$118 , \$117  };
   assign map_addr = { \$118 , \$117  };
   assign map_en = map__en;
@@ -21778,14 +23353,26 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3728$0 , \port$373
   assign max_climb = \config [383:368];
   assign max_gamma = \config [399:384];
   assign sample__payload = q_sample;
-  assign \node$19  = node;
-  assign \sample$21  = sample;
+  assign \node$29  = node;
+  assign \sample$31  = sample;
   assign rec = nodes__payload;
   assign pend_state = ins_state;
   assign c_state = ins_state;
   assign pend_index = c_index;
-  assign \port$3728$0  = \$117 ;
-  assign \port$3732$0  = \$118 ;
+  assign \port$3302$0  = \$117 ;
+  assign \port$3306$0  = \$118 ;
+  assign \cordic__req__payload.mode  = cordic__req__payload[0];
+  assign \cordic__req__payload.a  = cordic__req__payload[26:1];
+  assign \cordic__req__payload.b  = cordic__req__payload[43:27];
+  assign \cordic__req__payload$1.mode  = cordic__req__payload[0];
+  assign \cordic__req__payload$1.a  = cordic__req__payload[26:1];
+  assign \cordic__req__payload$1.b  = cordic__req__payload[43:27];
+  assign \cordic__resp__payload.angle  = cordic__resp__payload[15:0];
+  assign \cordic__resp__payload.x  = cordic__resp__payload[35:16];
+  assign \cordic__resp__payload.y  = cordic__resp__payload[55:36];
+  assign \cordic__resp__payload$7.angle  = cordic__resp__payload[15:0];
+  assign \cordic__resp__payload$7.x  = cordic__resp__payload[35:16];
+  assign \cordic__resp__payload$7.y  = cordic__resp__payload[55:36];
   assign \config.seed  = \config [31:0];
   assign \config.start  = \config [111:32];
   assign \config.start.x  = \config [63:32];
@@ -21818,13 +23405,13 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3728$0 , \port$373
   assign \node.x  = node[31:0];
   assign \node.y  = node[63:32];
   assign \node.theta  = node[79:64];
-  assign \node$19.x  = node[31:0];
-  assign \node$19.y  = node[63:32];
-  assign \node$19.theta  = node[79:64];
+  assign \node$29.x  = node[31:0];
+  assign \node$29.y  = node[63:32];
+  assign \node$29.theta  = node[79:64];
   assign \sample[0]  = sample[31:0];
   assign \sample[1]  = sample[63:32];
-  assign \sample$21[0]  = sample[31:0];
-  assign \sample$21[1]  = sample[63:32];
+  assign \sample$31[0]  = sample[31:0];
+  assign \sample$31[1]  = sample[63:32];
   assign \nodes__payload.core  = nodes__payload[1:0];
   assign \nodes__payload.index  = nodes__payload[10:2];
   assign \nodes__payload.parent  = nodes__payload[19:11];
@@ -21879,14 +23466,14 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3728$0 , \port$373
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core1.col (rst, \port$3728$0 , \port$3732$0 , map_data, \soft , p0, p1, start, map_en, done, free, clk);
-  reg \$auto$verilog_backend.cc:2542:dump_module$14  = 0;
+module \rrt_axi.system.core1.col (rst, \port$3302$0 , \port$3306$0 , map_data, \soft , p0, p1, start, map_en, done, free, clk);
+  reg \$auto$verilog_backend.cc:2542:dump_module$13  = 0;
   input rst;
   wire rst;
-  output [6:0] \port$3728$0 ;
-  wire [6:0] \port$3728$0 ;
-  output [6:0] \port$3732$0 ;
-  wire [6:0] \port$3732$0 ;
+  output [6:0] \port$3302$0 ;
+  wire [6:0] \port$3302$0 ;
+  output [6:0] \port$3306$0 ;
+  wire [6:0] \port$3306$0 ;
   input map_data;
   wire map_data;
   input \soft ;
@@ -22183,7 +23770,7 @@ module \rrt_axi.system.core1.col (rst, \port$3728$0 , \port$3732$0 , map_data, \
   always @(posedge clk)
     free <= \$118 ;
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$14 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
     busy = 1'h0;
     casez (fsm_state)
       2'h0:
@@ -22195,7 +23782,7 @@ module \rrt_axi.system.core1.col (rst, \port$3728$0 , \port$3732$0 , map_data, \
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$14 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
     map_en = 1'h0;
     casez (fsm_state)
       2'h0:
@@ -22213,7 +23800,7 @@ module \rrt_axi.system.core1.col (rst, \port$3728$0 , \port$3732$0 , map_data, \
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$14 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
     \$102  = c0;
     if (\$46 ) begin
       \$102  = \$1 [8:0];
@@ -22240,7 +23827,7 @@ module \rrt_axi.system.core1.col (rst, \port$3728$0 , \port$3732$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$14 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
     \$103  = n0;
     if (\$46 ) begin
       \$103  = \$49 [7:0];
@@ -22267,7 +23854,7 @@ module \rrt_axi.system.core1.col (rst, \port$3728$0 , \port$3732$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$14 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
     \$104  = d0;
     if (\$46 ) begin
       \$104  = \$52 [14:0];
@@ -22280,7 +23867,7 @@ module \rrt_axi.system.core1.col (rst, \port$3728$0 , \port$3732$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$14 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
     \$105  = up0;
     if (\$46 ) begin
       \$105  = \$53 ;
@@ -22293,7 +23880,7 @@ module \rrt_axi.system.core1.col (rst, \port$3728$0 , \port$3732$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$14 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
     \$106  = b0;
     if (\$46 ) begin
       \$106  = \$56 ;
@@ -22312,7 +23899,7 @@ module \rrt_axi.system.core1.col (rst, \port$3728$0 , \port$3732$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$14 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
     \$107  = c1;
     if (\$58 ) begin
       \$107  = \$4 [8:0];
@@ -22339,7 +23926,7 @@ module \rrt_axi.system.core1.col (rst, \port$3728$0 , \port$3732$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$14 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
     \$108  = n1;
     if (\$58 ) begin
       \$108  = \$61 [7:0];
@@ -22366,7 +23953,7 @@ module \rrt_axi.system.core1.col (rst, \port$3728$0 , \port$3732$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$14 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
     \$109  = d1;
     if (\$58 ) begin
       \$109  = \$64 [14:0];
@@ -22379,7 +23966,7 @@ module \rrt_axi.system.core1.col (rst, \port$3728$0 , \port$3732$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$14 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
     \$110  = up1;
     if (\$58 ) begin
       \$110  = \$65 ;
@@ -22392,7 +23979,7 @@ module \rrt_axi.system.core1.col (rst, \port$3728$0 , \port$3732$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$14 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
     \$111  = b1;
     if (\$58 ) begin
       \$111  = \$68 ;
@@ -22411,7 +23998,7 @@ module \rrt_axi.system.core1.col (rst, \port$3728$0 , \port$3732$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$14 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
     \$112  = step;
     casez (fsm_state)
       2'h0:
@@ -22429,7 +24016,7 @@ module \rrt_axi.system.core1.col (rst, \port$3728$0 , \port$3732$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$14 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
     \$113  = done;
     casez (fsm_state)
       2'h0:
@@ -22455,7 +24042,7 @@ module \rrt_axi.system.core1.col (rst, \port$3728$0 , \port$3732$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$14 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
     \$114  = pending;
     casez (fsm_state)
       2'h0:
@@ -22484,7 +24071,7 @@ module \rrt_axi.system.core1.col (rst, \port$3728$0 , \port$3732$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$14 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
     \$115  = E01;
     casez (fsm_state)
       2'h0:
@@ -22515,7 +24102,7 @@ module \rrt_axi.system.core1.col (rst, \port$3728$0 , \port$3732$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$14 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
     \$116  = fsm_state;
     casez (fsm_state)
       2'h0:
@@ -22543,7 +24130,7 @@ module \rrt_axi.system.core1.col (rst, \port$3728$0 , \port$3732$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$14 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
     \$117  = reads;
     casez (fsm_state)
       2'h0:
@@ -22563,7 +24150,7 @@ module \rrt_axi.system.core1.col (rst, \port$3728$0 , \port$3732$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$14 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
     \$118  = free;
     casez (fsm_state)
       2'h0:
@@ -22595,8 +24182,8 @@ module \rrt_axi.system.core1.col (rst, \port$3728$0 , \port$3732$0 , map_data, \
   assign nc0 = \$26 [8:0];
   assign nc1 = \$30 [8:0];
   assign map_addr = { \$30 [6:0], \$26 [6:0] };
-  assign \port$3728$0  = \$26 [6:0];
-  assign \port$3732$0  = \$30 [6:0];
+  assign \port$3302$0  = \$26 [6:0];
+  assign \port$3306$0  = \$30 [6:0];
   assign \p0[0]  = p0[31:0];
   assign \p0[1]  = p0[63:32];
   assign \p1[0]  = p1[31:0];
@@ -22623,14 +24210,18 @@ module \rrt_axi.system.core1.col (rst, \port$3728$0 , \port$3732$0 , map_data, \
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core1.ext (rst, \soft , \port$6833$320 , init, start, sample, node, ready, done, \new , clk);
-  reg \$auto$verilog_backend.cc:2542:dump_module$15  = 0;
+module \rrt_axi.system.core1.ext (rst, cordic__req__ready, cordic__resp__valid, \soft , \port$6569$320 , init, start, sample, node, ready, cordic__req__valid, cordic__req__payload, done, \new , cordic__resp__payload, clk);
+  reg \$auto$verilog_backend.cc:2542:dump_module$14  = 0;
   input rst;
   wire rst;
+  input cordic__req__ready;
+  wire cordic__req__ready;
+  input cordic__resp__valid;
+  wire cordic__resp__valid;
   input \soft ;
   wire \soft ;
-  input [47:0] \port$6833$320 ;
-  wire [47:0] \port$6833$320 ;
+  input [47:0] \port$6569$320 ;
+  wire [47:0] \port$6569$320 ;
   input init;
   wire init;
   input start;
@@ -22641,10 +24232,16 @@ module \rrt_axi.system.core1.ext (rst, \soft , \port$6833$320 , init, start, sam
   wire [79:0] node;
   output ready;
   reg ready;
+  output cordic__req__valid;
+  reg cordic__req__valid;
+  output [43:0] cordic__req__payload;
+  reg [43:0] cordic__req__payload;
   output done;
   reg done = 1'h0;
   output [79:0] \new ;
   reg [79:0] \new  = 80'h00000000000000000000;
+  input [55:0] cordic__resp__payload;
+  wire [55:0] cordic__resp__payload;
   input clk;
   wire clk;
   wire \$1 ;
@@ -22729,6 +24326,12 @@ module \rrt_axi.system.core1.ext (rst, \soft , \port$6833$320 , init, start, sam
   wire [20:0] \$9 ;
   wire [13:0] a;
   wire [16:0] b;
+  wire signed [25:0] \cordic__req__payload.a ;
+  wire signed [16:0] \cordic__req__payload.b ;
+  wire \cordic__req__payload.mode ;
+  wire signed [15:0] \cordic__resp__payload.angle ;
+  wire signed [19:0] \cordic__resp__payload.x ;
+  wire signed [19:0] \cordic__resp__payload.y ;
   reg signed [16:0] d_x;
   reg signed [16:0] \d_x$15 ;
   reg signed [16:0] d_y;
@@ -22747,72 +24350,61 @@ module \rrt_axi.system.core1.ext (rst, \soft , \port$6833$320 , init, start, sam
   wire signed [31:0] \node.x ;
   wire signed [31:0] \node.y ;
   wire [30:0] p;
-  reg [43:0] port__req__payload;
-  wire signed [25:0] \port__req__payload.a ;
-  wire signed [16:0] \port__req__payload.b ;
-  wire \port__req__payload.mode ;
-  wire port__req__ready;
-  reg port__req__valid;
-  wire [55:0] port__resp__payload;
-  wire signed [15:0] \port__resp__payload.angle ;
-  wire signed [19:0] \port__resp__payload.x ;
-  wire signed [19:0] \port__resp__payload.y ;
-  wire port__resp__valid;
   reg signed [15:0] psi = 16'h0000;
   wire signed [31:0] \sample[0] ;
   wire signed [31:0] \sample[1] ;
   reg \start$8 ;
   wire signed [31:0] step;
   reg signed [25:0] x0 = 26'h0000000;
-  assign \$20  = $signed(port__resp__payload[15:0]) - $signed(node[79:64]);
+  assign \$20  = $signed(cordic__resp__payload[15:0]) - $signed(node[79:64]);
   assign \$21  = $signed(\$20 ) > $signed(16'h6488);
-  assign \$22  = $signed(port__resp__payload[15:0]) - $signed(node[79:64]);
+  assign \$22  = $signed(cordic__resp__payload[15:0]) - $signed(node[79:64]);
   assign \$23  = $signed(\$22 ) - $signed(17'h0c910);
-  assign \$24  = $signed(port__resp__payload[15:0]) - $signed(node[79:64]);
+  assign \$24  = $signed(cordic__resp__payload[15:0]) - $signed(node[79:64]);
   assign \$25  = $signed(\$24 ) < $signed(16'h9b78);
-  assign \$26  = $signed(port__resp__payload[15:0]) - $signed(node[79:64]);
+  assign \$26  = $signed(cordic__resp__payload[15:0]) - $signed(node[79:64]);
   assign \$27  = $signed(\$26 ) + $signed(17'h0c910);
-  assign \$28  = $signed(port__resp__payload[15:0]) - $signed(node[79:64]);
+  assign \$28  = $signed(cordic__resp__payload[15:0]) - $signed(node[79:64]);
   assign \$29  = \$25  ? \$27  : { \$28 [16], \$28  };
   assign \$30  = \$21  ? \$23  : \$29 ;
-  assign \$31  = $signed(dth) > $signed(\port$6833$320 [47:32]);
-  assign \$32  = - $signed(\port$6833$320 [47:32]);
+  assign \$31  = $signed(dth) > $signed(\port$6569$320 [47:32]);
+  assign \$32  = - $signed(\port$6569$320 [47:32]);
   assign \$33  = $signed(dth) < $signed(\$32 );
-  assign \$34  = - $signed(\port$6833$320 [47:32]);
+  assign \$34  = - $signed(\port$6569$320 [47:32]);
   assign \$35  = \$33  ? \$34  : { dth[15], dth };
-  assign \$36  = \$31  ? { \port$6833$320 [47], \port$6833$320 [47:32] } : \$35 ;
+  assign \$36  = \$31  ? { \port$6569$320 [47], \port$6569$320 [47:32] } : \$35 ;
   assign \$37  = $signed(node[79:64]) + $signed(\$36 );
   assign \$38  = $signed(\$37 ) > $signed(16'h6488);
-  assign \$39  = $signed(dth) > $signed(\port$6833$320 [47:32]);
-  assign \$40  = - $signed(\port$6833$320 [47:32]);
+  assign \$39  = $signed(dth) > $signed(\port$6569$320 [47:32]);
+  assign \$40  = - $signed(\port$6569$320 [47:32]);
   assign \$41  = $signed(dth) < $signed(\$40 );
-  assign \$42  = - $signed(\port$6833$320 [47:32]);
+  assign \$42  = - $signed(\port$6569$320 [47:32]);
   assign \$43  = \$41  ? \$42  : { dth[15], dth };
-  assign \$44  = \$39  ? { \port$6833$320 [47], \port$6833$320 [47:32] } : \$43 ;
+  assign \$44  = \$39  ? { \port$6569$320 [47], \port$6569$320 [47:32] } : \$43 ;
   assign \$45  = $signed(node[79:64]) + $signed(\$44 );
   assign \$46  = $signed(\$45 ) - $signed(17'h0c910);
-  assign \$47  = $signed(dth) > $signed(\port$6833$320 [47:32]);
-  assign \$48  = - $signed(\port$6833$320 [47:32]);
+  assign \$47  = $signed(dth) > $signed(\port$6569$320 [47:32]);
+  assign \$48  = - $signed(\port$6569$320 [47:32]);
   assign \$49  = $signed(dth) < $signed(\$48 );
-  assign \$50  = - $signed(\port$6833$320 [47:32]);
+  assign \$50  = - $signed(\port$6569$320 [47:32]);
   assign \$51  = \$49  ? \$50  : { dth[15], dth };
-  assign \$52  = \$47  ? { \port$6833$320 [47], \port$6833$320 [47:32] } : \$51 ;
+  assign \$52  = \$47  ? { \port$6569$320 [47], \port$6569$320 [47:32] } : \$51 ;
   assign \$53  = $signed(node[79:64]) + $signed(\$52 );
   assign \$54  = $signed(\$53 ) < $signed(16'h9b78);
-  assign \$55  = $signed(dth) > $signed(\port$6833$320 [47:32]);
-  assign \$56  = - $signed(\port$6833$320 [47:32]);
+  assign \$55  = $signed(dth) > $signed(\port$6569$320 [47:32]);
+  assign \$56  = - $signed(\port$6569$320 [47:32]);
   assign \$57  = $signed(dth) < $signed(\$56 );
-  assign \$58  = - $signed(\port$6833$320 [47:32]);
+  assign \$58  = - $signed(\port$6569$320 [47:32]);
   assign \$59  = \$57  ? \$58  : { dth[15], dth };
-  assign \$60  = \$55  ? { \port$6833$320 [47], \port$6833$320 [47:32] } : \$59 ;
+  assign \$60  = \$55  ? { \port$6569$320 [47], \port$6569$320 [47:32] } : \$59 ;
   assign \$61  = $signed(node[79:64]) + $signed(\$60 );
   assign \$62  = $signed(\$61 ) + $signed(17'h0c910);
-  assign \$63  = $signed(dth) > $signed(\port$6833$320 [47:32]);
-  assign \$64  = - $signed(\port$6833$320 [47:32]);
+  assign \$63  = $signed(dth) > $signed(\port$6569$320 [47:32]);
+  assign \$64  = - $signed(\port$6569$320 [47:32]);
   assign \$65  = $signed(dth) < $signed(\$64 );
-  assign \$66  = - $signed(\port$6833$320 [47:32]);
+  assign \$66  = - $signed(\port$6569$320 [47:32]);
   assign \$67  = \$65  ? \$66  : { dth[15], dth };
-  assign \$68  = \$63  ? { \port$6833$320 [47], \port$6833$320 [47:32] } : \$67 ;
+  assign \$68  = \$63  ? { \port$6569$320 [47], \port$6569$320 [47:32] } : \$67 ;
   assign \$69  = $signed(node[79:64]) + $signed(\$68 );
   assign \$70  = \$54  ? \$62  : { \$69 [17], \$69  };
   assign \$71  = \$38  ? \$46  : \$70 ;
@@ -22837,8 +24429,8 @@ module \rrt_axi.system.core1.ext (rst, \soft , \port$6833$320 , init, start, sam
   assign \$5  = sample[48:32] - node[48:32];
   assign \$6  = sample[16:0] - node[16:0];
   assign \$7  = sample[48:32] - node[48:32];
-  assign \$8  = $signed({ 1'h0, node[17:0] }) + $signed(port__resp__payload[35:16]);
-  assign \$9  = $signed({ 1'h0, node[49:32] }) + $signed(port__resp__payload[55:36]);
+  assign \$8  = $signed({ 1'h0, node[17:0] }) + $signed(cordic__resp__payload[35:16]);
+  assign \$9  = $signed({ 1'h0, node[49:32] }) + $signed(cordic__resp__payload[55:36]);
   assign \$10  = ! fsm_state;
   assign \$11  = fsm_state == 1'h1;
   assign \$12  = fsm_state == 2'h2;
@@ -22848,28 +24440,18 @@ module \rrt_axi.system.core1.ext (rst, \soft , \port$6833$320 , init, start, sam
   assign \$16  = fsm_state == 3'h6;
   assign \$17  = start & initialised;
   assign \$18  = { \$80 , \$79  } + 10'h200;
-  \rrt_axi.system.core1.ext.cordic  cordic (
-    .clk(clk),
-    .port__req__payload(port__req__payload),
-    .port__req__ready(port__req__ready),
-    .port__req__valid(port__req__valid),
-    .port__resp__payload(port__resp__payload),
-    .port__resp__valid(port__resp__valid),
-    .rst(rst),
-    .\soft (\soft )
-  );
   \rrt_axi.system.core1.ext.pre  pre (
     .a(\$79 ),
-    .\a$11 (\port$6833$320 [13:0]),
+    .\a$11 (\port$6569$320 [13:0]),
     .clk(clk),
     .done(\done$27 ),
-    .\port$7690$0 (\$80 ),
+    .\port$7382$0 (\$80 ),
     .rst(rst),
     .\soft (\soft ),
     .start(\start$8 )
   );
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$15 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$14 ) begin end
     ready = 1'h0;
     casez (fsm_state)
       3'h0:
@@ -22877,7 +24459,7 @@ module \rrt_axi.system.core1.ext (rst, \soft , \port$6833$320 , init, start, sam
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$15 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$14 ) begin end
     \start$8  = 1'h0;
     casez (fsm_state)
       3'h0:
@@ -22887,7 +24469,7 @@ module \rrt_axi.system.core1.ext (rst, \soft , \port$6833$320 , init, start, sam
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$15 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$14 ) begin end
     d_x = 17'h00000;
     casez (fsm_state)
       3'h0:
@@ -22898,7 +24480,7 @@ module \rrt_axi.system.core1.ext (rst, \soft , \port$6833$320 , init, start, sam
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$15 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$14 ) begin end
     d_y = 17'h00000;
     casez (fsm_state)
       3'h0:
@@ -22909,16 +24491,16 @@ module \rrt_axi.system.core1.ext (rst, \soft , \port$6833$320 , init, start, sam
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$15 ) begin end
-    port__req__valid = 1'h0;
+    if (\$auto$verilog_backend.cc:2542:dump_module$14 ) begin end
+    cordic__req__valid = 1'h0;
     casez (fsm_state)
       3'h0:
           if (init) begin
           end else if (\$3 ) begin
-            port__req__valid = 1'h1;
+            cordic__req__valid = 1'h1;
           end
       3'h2:
-          port__req__valid = 1'h1;
+          cordic__req__valid = 1'h1;
       3'h1:
           /* empty */;
       3'h3:
@@ -22926,25 +24508,25 @@ module \rrt_axi.system.core1.ext (rst, \soft , \port$6833$320 , init, start, sam
       3'h4:
           /* empty */;
       3'h5:
-          port__req__valid = 1'h1;
+          cordic__req__valid = 1'h1;
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$15 ) begin end
-    port__req__payload = 44'h00000000000;
+    if (\$auto$verilog_backend.cc:2542:dump_module$14 ) begin end
+    cordic__req__payload = 44'h00000000000;
     casez (fsm_state)
       3'h0:
           if (init) begin
           end else if (\$3 ) begin
-            port__req__payload[0] = 1'h0;
-            port__req__payload[26:1] = { d_x[16], d_x[16], d_x[16], d_x[16], d_x[16], d_x[16], d_x[16], d_x[16], d_x[16], d_x };
-            port__req__payload[43:27] = d_y;
+            cordic__req__payload[0] = 1'h0;
+            cordic__req__payload[26:1] = { d_x[16], d_x[16], d_x[16], d_x[16], d_x[16], d_x[16], d_x[16], d_x[16], d_x[16], d_x };
+            cordic__req__payload[43:27] = d_y;
           end
       3'h2:
         begin
-          port__req__payload[0] = 1'h0;
-          port__req__payload[26:1] = { \d_x$15 [16], \d_x$15 [16], \d_x$15 [16], \d_x$15 [16], \d_x$15 [16], \d_x$15 [16], \d_x$15 [16], \d_x$15 [16], \d_x$15 [16], \d_x$15  };
-          port__req__payload[43:27] = \d_y$16 ;
+          cordic__req__payload[0] = 1'h0;
+          cordic__req__payload[26:1] = { \d_x$15 [16], \d_x$15 [16], \d_x$15 [16], \d_x$15 [16], \d_x$15 [16], \d_x$15 [16], \d_x$15 [16], \d_x$15 [16], \d_x$15 [16], \d_x$15  };
+          cordic__req__payload[43:27] = \d_y$16 ;
         end
       3'h1:
           /* empty */;
@@ -22954,14 +24536,14 @@ module \rrt_axi.system.core1.ext (rst, \soft , \port$6833$320 , init, start, sam
           /* empty */;
       3'h5:
         begin
-          port__req__payload[0] = 1'h1;
-          port__req__payload[26:1] = x0;
-          port__req__payload[43:27] = { psi[15], psi };
+          cordic__req__payload[0] = 1'h1;
+          cordic__req__payload[26:1] = x0;
+          cordic__req__payload[43:27] = { psi[15], psi };
         end
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$15 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$14 ) begin end
     \d_x$15  = 17'h00000;
     casez (fsm_state)
       3'h0:
@@ -22971,7 +24553,7 @@ module \rrt_axi.system.core1.ext (rst, \soft , \port$6833$320 , init, start, sam
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$15 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$14 ) begin end
     \d_y$16  = 17'h00000;
     casez (fsm_state)
       3'h0:
@@ -22981,7 +24563,7 @@ module \rrt_axi.system.core1.ext (rst, \soft , \port$6833$320 , init, start, sam
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$15 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$14 ) begin end
     new_x = 18'h00000;
     casez (fsm_state)
       3'h0:
@@ -22997,13 +24579,13 @@ module \rrt_axi.system.core1.ext (rst, \soft , \port$6833$320 , init, start, sam
       3'h5:
           /* empty */;
       3'h6:
-          if (port__resp__valid) begin
+          if (cordic__resp__valid) begin
             new_x = \$8 [17:0];
           end
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$15 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$14 ) begin end
     new_y = 18'h00000;
     casez (fsm_state)
       3'h0:
@@ -23019,13 +24601,13 @@ module \rrt_axi.system.core1.ext (rst, \soft , \port$6833$320 , init, start, sam
       3'h5:
           /* empty */;
       3'h6:
-          if (port__resp__valid) begin
+          if (cordic__resp__valid) begin
             new_y = \$9 [17:0];
           end
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$15 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$14 ) begin end
     \$72  = initialised;
     casez (fsm_state)
       3'h0:
@@ -23047,7 +24629,7 @@ module \rrt_axi.system.core1.ext (rst, \soft , \port$6833$320 , init, start, sam
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$15 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$14 ) begin end
     \$73  = fsm_state;
     casez (fsm_state)
       3'h0:
@@ -23055,12 +24637,12 @@ module \rrt_axi.system.core1.ext (rst, \soft , \port$6833$320 , init, start, sam
             \$73  = 3'h1;
           end else if (\$17 ) begin
             \$73  = 3'h2;
-            if (port__req__ready) begin
+            if (cordic__req__ready) begin
               \$73  = 3'h3;
             end
           end
       3'h2:
-          if (port__req__ready) begin
+          if (cordic__req__ready) begin
             \$73  = 3'h3;
           end
       3'h1:
@@ -23068,17 +24650,17 @@ module \rrt_axi.system.core1.ext (rst, \soft , \port$6833$320 , init, start, sam
             \$73  = 3'h0;
           end
       3'h3:
-          if (port__resp__valid) begin
+          if (cordic__resp__valid) begin
             \$73  = 3'h4;
           end
       3'h4:
           \$73  = 3'h5;
       3'h5:
-          if (port__req__ready) begin
+          if (cordic__req__ready) begin
             \$73  = 3'h6;
           end
       3'h6:
-          if (port__resp__valid) begin
+          if (cordic__resp__valid) begin
             \$73  = 3'h0;
           end
     endcase
@@ -23090,7 +24672,7 @@ module \rrt_axi.system.core1.ext (rst, \soft , \port$6833$320 , init, start, sam
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$15 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$14 ) begin end
     \$74  = done;
     casez (fsm_state)
       3'h0:
@@ -23109,7 +24691,7 @@ module \rrt_axi.system.core1.ext (rst, \soft , \port$6833$320 , init, start, sam
       3'h5:
           /* empty */;
       3'h6:
-          if (port__resp__valid) begin
+          if (cordic__resp__valid) begin
             \$74  = 1'h1;
           end
     endcase
@@ -23121,7 +24703,7 @@ module \rrt_axi.system.core1.ext (rst, \soft , \port$6833$320 , init, start, sam
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$15 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$14 ) begin end
     \$75  = x0;
     casez (fsm_state)
       3'h0:
@@ -23141,7 +24723,7 @@ module \rrt_axi.system.core1.ext (rst, \soft , \port$6833$320 , init, start, sam
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$15 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$14 ) begin end
     \$76  = dth;
     casez (fsm_state)
       3'h0:
@@ -23151,7 +24733,7 @@ module \rrt_axi.system.core1.ext (rst, \soft , \port$6833$320 , init, start, sam
       3'h1:
           /* empty */;
       3'h3:
-          if (port__resp__valid) begin
+          if (cordic__resp__valid) begin
             \$76  = \$30 [15:0];
           end
     endcase
@@ -23163,7 +24745,7 @@ module \rrt_axi.system.core1.ext (rst, \soft , \port$6833$320 , init, start, sam
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$15 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$14 ) begin end
     \$77  = psi;
     casez (fsm_state)
       3'h0:
@@ -23185,7 +24767,7 @@ module \rrt_axi.system.core1.ext (rst, \soft , \port$6833$320 , init, start, sam
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$15 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$14 ) begin end
     \$78  = \new ;
     casez (fsm_state)
       3'h0:
@@ -23201,7 +24783,7 @@ module \rrt_axi.system.core1.ext (rst, \soft , \port$6833$320 , init, start, sam
       3'h5:
           /* empty */;
       3'h6:
-          if (port__resp__valid) begin
+          if (cordic__resp__valid) begin
             \$78 [31:0] = { new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x };
             \$78 [63:32] = { new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y };
             \$78 [79:64] = psi;
@@ -23214,22 +24796,22 @@ module \rrt_axi.system.core1.ext (rst, \soft , \port$6833$320 , init, start, sam
       \$78  = 80'h00000000000000000000;
     end
   end
-  assign a = \port$6833$320 [13:0];
-  assign step = \port$6833$320 [31:0];
+  assign a = \port$6569$320 [13:0];
+  assign step = \port$6569$320 [31:0];
   assign b = 17'h136ea;
   assign p = { \$80 , \$79  };
-  assign max_turn = \port$6833$320 [47:32];
+  assign max_turn = \port$6569$320 [47:32];
   assign \sample[0]  = sample[31:0];
   assign \sample[1]  = sample[63:32];
   assign \node.x  = node[31:0];
   assign \node.y  = node[63:32];
   assign \node.theta  = node[79:64];
-  assign \port__req__payload.mode  = port__req__payload[0];
-  assign \port__req__payload.a  = port__req__payload[26:1];
-  assign \port__req__payload.b  = port__req__payload[43:27];
-  assign \port__resp__payload.angle  = port__resp__payload[15:0];
-  assign \port__resp__payload.x  = port__resp__payload[35:16];
-  assign \port__resp__payload.y  = port__resp__payload[55:36];
+  assign \cordic__req__payload.mode  = cordic__req__payload[0];
+  assign \cordic__req__payload.a  = cordic__req__payload[26:1];
+  assign \cordic__req__payload.b  = cordic__req__payload[43:27];
+  assign \cordic__resp__payload.angle  = cordic__resp__payload[15:0];
+  assign \cordic__resp__payload.x  = cordic__resp__payload[35:16];
+  assign \cordic__resp__payload.y  = cordic__resp__payload[55:36];
   assign \new.x  = \new [31:0];
   assign \new.y  = \new [63:32];
   assign \new.theta  = \new [79:64];
@@ -23237,729 +24819,8 @@ module \rrt_axi.system.core1.ext (rst, \soft , \port$6833$320 , init, start, sam
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core1.ext.cordic (rst, port__req__ready, port__resp__valid, \soft , port__req__valid, port__req__payload, port__resp__payload, clk);
-  reg \$auto$verilog_backend.cc:2542:dump_module$16  = 0;
-  input rst;
-  wire rst;
-  output port__req__ready;
-  wire port__req__ready;
-  output port__resp__valid;
-  wire port__resp__valid;
-  input \soft ;
-  wire \soft ;
-  input port__req__valid;
-  wire port__req__valid;
-  input [43:0] port__req__payload;
-  wire [43:0] port__req__payload;
-  output [55:0] port__resp__payload;
-  wire [55:0] port__resp__payload;
-  input clk;
-  wire clk;
-  wire \$1 ;
-  wire \$2 ;
-  reg \$3 ;
-  wire signed [15:0] angle;
-  wire busy;
-  wire done;
-  wire mode;
-  reg pending = 1'h0;
-  wire signed [25:0] \port__req__payload.a ;
-  wire signed [16:0] \port__req__payload.b ;
-  wire \port__req__payload.mode ;
-  wire signed [15:0] \port__resp__payload.angle ;
-  wire signed [19:0] \port__resp__payload.x ;
-  wire signed [19:0] \port__resp__payload.y ;
-  wire start;
-  wire signed [15:0] theta_in;
-  wire signed [25:0] x0_in;
-  wire signed [16:0] x_in;
-  wire signed [19:0] x_out;
-  wire signed [16:0] y_in;
-  wire signed [19:0] y_out;
-  always @(posedge clk)
-    pending <= \$3 ;
-  assign \$1  = ~ busy;
-  assign \$2  = ~ pending;
-  assign port__req__ready = \$1  & \$2 ;
-  assign start = port__req__valid & port__req__ready;
-  assign port__resp__valid = pending & done;
-  \rrt_axi.system.core1.ext.cordic.unit  unit (
-    .angle(angle),
-    .busy(busy),
-    .clk(clk),
-    .done(done),
-    .\port$7637$0 (port__req__payload),
-    .rst(rst),
-    .\soft (\soft ),
-    .start(start),
-    .x_out(x_out),
-    .y_out(y_out)
-  );
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$16 ) begin end
-    \$3  = pending;
-    if (port__resp__valid) begin
-      \$3  = 1'h0;
-    end
-    if (start) begin
-      \$3  = 1'h1;
-    end
-    if (\soft ) begin
-      \$3  = 1'h0;
-    end
-    if (rst) begin
-      \$3  = 1'h0;
-    end
-  end
-  assign mode = port__req__payload[0];
-  assign x_in = port__req__payload[17:1];
-  assign y_in = port__req__payload[43:27];
-  assign x0_in = port__req__payload[26:1];
-  assign theta_in = port__req__payload[42:27];
-  assign \port__req__payload.mode  = port__req__payload[0];
-  assign \port__req__payload.a  = port__req__payload[26:1];
-  assign \port__req__payload.b  = port__req__payload[43:27];
-  assign \port__resp__payload.angle  = port__resp__payload[15:0];
-  assign \port__resp__payload.x  = port__resp__payload[35:16];
-  assign \port__resp__payload.y  = port__resp__payload[55:36];
-  assign port__resp__payload[55:36] = y_out;
-  assign port__resp__payload[35:16] = x_out;
-  assign port__resp__payload[15:0] = angle;
-endmodule
-
-(* generator = "Amaranth" *)
-module \rrt_axi.system.core1.ext.cordic.unit (rst, start, angle, x_out, y_out, \soft , \port$7637$0 , busy, done, clk);
-  reg \$auto$verilog_backend.cc:2542:dump_module$17  = 0;
-  input rst;
-  wire rst;
-  input start;
-  wire start;
-  output signed [15:0] angle;
-  wire signed [15:0] angle;
-  output signed [19:0] x_out;
-  wire signed [19:0] x_out;
-  output signed [19:0] y_out;
-  wire signed [19:0] y_out;
-  input \soft ;
-  wire \soft ;
-  input [43:0] \port$7637$0 ;
-  wire [43:0] \port$7637$0 ;
-  output busy;
-  reg busy;
-  output done;
-  reg done = 1'h0;
-  input clk;
-  wire clk;
-  wire \$1 ;
-  wire [26:0] \$10 ;
-  wire \$100 ;
-  wire \$101 ;
-  wire [25:0] \$102 ;
-  wire [24:0] \$103 ;
-  wire [24:0] \$104 ;
-  wire \$105 ;
-  wire [18:0] \$106 ;
-  wire \$107 ;
-  wire [18:0] \$108 ;
-  wire [18:0] \$109 ;
-  wire \$11 ;
-  wire [18:0] \$110 ;
-  wire [26:0] \$111 ;
-  wire [26:0] \$112 ;
-  wire [26:0] \$113 ;
-  wire [26:0] \$114 ;
-  wire \$115 ;
-  wire \$116 ;
-  wire \$117 ;
-  wire \$118 ;
-  wire [17:0] \$119 ;
-  wire [23:0] \$12 ;
-  wire [17:0] \$120 ;
-  wire [24:0] \$121 ;
-  wire \$122 ;
-  wire \$123 ;
-  wire [24:0] \$124 ;
-  wire [24:0] \$125 ;
-  wire [24:0] \$126 ;
-  wire [22:0] \$127 ;
-  wire \$128 ;
-  wire [24:0] \$129 ;
-  wire [25:0] \$13 ;
-  wire \$130 ;
-  wire [23:0] \$131 ;
-  wire [24:0] \$132 ;
-  wire [25:0] \$133 ;
-  wire [4:0] \$134 ;
-  wire \$135 ;
-  reg \$136 ;
-  reg [3:0] \$137 ;
-  reg \$138 ;
-  reg [25:0] \$139 ;
-  wire [26:0] \$14 ;
-  reg [25:0] \$140 ;
-  reg [23:0] \$141 ;
-  reg \$142 ;
-  wire [4:0] \$15 ;
-  wire [4:0] \$16 ;
-  wire \$17 ;
-  wire \$18 ;
-  wire \$19 ;
-  wire \$2 ;
-  wire \$20 ;
-  wire [25:0] \$21 ;
-  wire [25:0] \$22 ;
-  wire [26:0] \$23 ;
-  wire \$24 ;
-  wire \$25 ;
-  wire \$26 ;
-  wire \$27 ;
-  wire \$28 ;
-  wire [27:0] \$29 ;
-  wire \$3 ;
-  wire \$30 ;
-  wire \$31 ;
-  wire \$32 ;
-  wire \$33 ;
-  wire [25:0] \$34 ;
-  wire [25:0] \$35 ;
-  wire [26:0] \$36 ;
-  wire \$37 ;
-  wire \$38 ;
-  wire \$39 ;
-  wire \$4 ;
-  wire \$40 ;
-  wire [27:0] \$41 ;
-  wire \$42 ;
-  wire \$43 ;
-  wire \$44 ;
-  wire \$45 ;
-  wire [4:0] \$46 ;
-  reg [23:0] \$47 ;
-  wire [4:0] \$48 ;
-  reg [23:0] \$49 ;
-  wire \$5 ;
-  wire [23:0] \$50 ;
-  wire [23:0] \$51 ;
-  wire [24:0] \$52 ;
-  wire \$53 ;
-  wire \$54 ;
-  wire \$55 ;
-  wire \$56 ;
-  wire \$57 ;
-  wire [25:0] \$58 ;
-  wire [4:0] \$59 ;
-  wire \$6 ;
-  wire [4:0] \$60 ;
-  wire \$61 ;
-  wire \$62 ;
-  wire \$63 ;
-  wire \$64 ;
-  wire [25:0] \$65 ;
-  wire [25:0] \$66 ;
-  wire [26:0] \$67 ;
-  wire \$68 ;
-  wire \$69 ;
-  wire \$7 ;
-  wire \$70 ;
-  wire \$71 ;
-  wire \$72 ;
-  wire [27:0] \$73 ;
-  wire \$74 ;
-  wire \$75 ;
-  wire \$76 ;
-  wire \$77 ;
-  wire [25:0] \$78 ;
-  wire [25:0] \$79 ;
-  wire [23:0] \$8 ;
-  wire [26:0] \$80 ;
-  wire \$81 ;
-  wire \$82 ;
-  wire \$83 ;
-  wire \$84 ;
-  wire [27:0] \$85 ;
-  wire \$86 ;
-  wire \$87 ;
-  wire \$88 ;
-  wire \$89 ;
-  wire [25:0] \$9 ;
-  wire [4:0] \$90 ;
-  reg [23:0] \$91 ;
-  wire [4:0] \$92 ;
-  reg [23:0] \$93 ;
-  wire [23:0] \$94 ;
-  wire [23:0] \$95 ;
-  wire [24:0] \$96 ;
-  wire \$97 ;
-  wire \$98 ;
-  wire \$99 ;
-  wire signed [17:0] ang;
-  reg fsm_state = 1'h0;
-  reg [3:0] it = 4'h0;
-  wire mode;
-  reg \mode$11  = 1'h0;
-  wire signed [15:0] theta_in;
-  reg signed [25:0] x = 26'h0000000;
-  wire signed [25:0] x0;
-  wire signed [25:0] x0_in;
-  wire signed [25:0] x1;
-  wire signed [16:0] x_in;
-  wire signed [25:0] x_load;
-  wire signed [25:0] xsh0;
-  wire signed [25:0] xsh1;
-  reg signed [25:0] y = 26'h0000000;
-  wire signed [25:0] y0;
-  wire signed [25:0] y1;
-  wire signed [16:0] y_in;
-  wire signed [25:0] ysh0;
-  wire signed [25:0] ysh1;
-  reg signed [23:0] z = 24'h000000;
-  wire signed [23:0] z0;
-  wire signed [23:0] z1;
-  assign \$1  = ! \port$7637$0 [0];
-  assign \$2  = $signed(\port$7637$0 [17:1]) < $signed(1'h0);
-  assign \$3  = $signed(\port$7637$0 [42:27]) > $signed(15'h3244);
-  assign \$4  = $signed(\port$7637$0 [42:27]) < $signed(15'h4dbc);
-  assign \$5  = \$3  | \$4 ;
-  assign \$6  = \port$7637$0 [0] ? \$5  : \$2 ;
-  assign \$7  = ! \port$7637$0 [0];
-  assign \$9  = \port$7637$0 [0] ? \port$7637$0 [26:1] : { \$8 [23], \$8 [23], \$8  };
-  assign \$10  = - $signed(\$9 );
-  assign \$11  = ! \port$7637$0 [0];
-  assign \$13  = \port$7637$0 [0] ? \port$7637$0 [26:1] : { \$12 [23], \$12 [23], \$12  };
-  assign \$14  = \$6  ? \$10  : { \$13 [25], \$13  };
-  assign \$15  = it + 1'h0;
-  assign ysh0 = $signed(y) >>> \$15 ;
-  assign \$16  = it + 1'h0;
-  assign xsh0 = $signed(x) >>> \$16 ;
-  assign \$17  = ! \mode$11 ;
-  assign \$18  = $signed(y) >= $signed(1'h0);
-  assign \$19  = $signed(z) < $signed(1'h0);
-  assign \$20  = \mode$11  ? \$19  : \$18 ;
-  assign \$21  = ~ ysh0;
-  assign \$22  = \$20  ? ysh0 : \$21 ;
-  assign \$23  = $signed(x) + $signed(\$22 );
-  assign \$24  = ! \mode$11 ;
-  assign \$25  = $signed(y) >= $signed(1'h0);
-  assign \$26  = $signed(z) < $signed(1'h0);
-  assign \$27  = \mode$11  ? \$26  : \$25 ;
-  assign \$28  = ~ \$27 ;
-  assign \$29  = $signed(\$23 ) + $signed({ 1'h0, \$28  });
-  assign \$30  = ! \mode$11 ;
-  assign \$31  = $signed(y) >= $signed(1'h0);
-  assign \$32  = $signed(z) < $signed(1'h0);
-  assign \$33  = \mode$11  ? \$32  : \$31 ;
-  assign \$34  = ~ xsh0;
-  assign \$35  = \$33  ? \$34  : xsh0;
-  assign \$36  = $signed(y) + $signed(\$35 );
-  assign \$37  = ! \mode$11 ;
-  assign \$38  = $signed(y) >= $signed(1'h0);
-  assign \$39  = $signed(z) < $signed(1'h0);
-  assign \$40  = \mode$11  ? \$39  : \$38 ;
-  assign \$41  = $signed(\$36 ) + $signed({ 1'h0, \$40  });
-  assign \$42  = ! \mode$11 ;
-  assign \$43  = $signed(y) >= $signed(1'h0);
-  assign \$44  = $signed(z) < $signed(1'h0);
-  assign \$45  = \mode$11  ? \$44  : \$43 ;
-  assign \$46  = it + 1'h0;
-  assign \$48  = it + 1'h0;
-  assign \$50  = ~ \$49 ;
-  assign \$51  = \$45  ? \$47  : \$50 ;
-  assign \$52  = $signed(z) + $signed(\$51 );
-  assign \$53  = ! \mode$11 ;
-  assign \$54  = $signed(y) >= $signed(1'h0);
-  assign \$55  = $signed(z) < $signed(1'h0);
-  assign \$56  = \mode$11  ? \$55  : \$54 ;
-  assign \$57  = ~ \$56 ;
-  assign \$58  = $signed(\$52 ) + $signed({ 1'h0, \$57  });
-  assign \$59  = it + 1'h1;
-  assign ysh1 = $signed(\$41 [25:0]) >>> \$59 ;
-  assign \$60  = it + 1'h1;
-  assign xsh1 = $signed(\$29 [25:0]) >>> \$60 ;
-  assign \$61  = ! \mode$11 ;
-  assign \$62  = $signed(\$41 [25:0]) >= $signed(1'h0);
-  assign \$63  = $signed(\$58 [23:0]) < $signed(1'h0);
-  assign \$64  = \mode$11  ? \$63  : \$62 ;
-  assign \$65  = ~ ysh1;
-  assign \$66  = \$64  ? ysh1 : \$65 ;
-  assign \$67  = $signed(\$29 [25:0]) + $signed(\$66 );
-  assign \$68  = ! \mode$11 ;
-  assign \$69  = $signed(\$41 [25:0]) >= $signed(1'h0);
-  assign \$70  = $signed(\$58 [23:0]) < $signed(1'h0);
-  assign \$71  = \mode$11  ? \$70  : \$69 ;
-  assign \$72  = ~ \$71 ;
-  assign \$73  = $signed(\$67 ) + $signed({ 1'h0, \$72  });
-  assign \$74  = ! \mode$11 ;
-  assign \$75  = $signed(\$41 [25:0]) >= $signed(1'h0);
-  assign \$76  = $signed(\$58 [23:0]) < $signed(1'h0);
-  assign \$77  = \mode$11  ? \$76  : \$75 ;
-  assign \$78  = ~ xsh1;
-  assign \$79  = \$77  ? \$78  : xsh1;
-  assign \$80  = $signed(\$41 [25:0]) + $signed(\$79 );
-  assign \$81  = ! \mode$11 ;
-  assign \$82  = $signed(\$41 [25:0]) >= $signed(1'h0);
-  assign \$83  = $signed(\$58 [23:0]) < $signed(1'h0);
-  assign \$84  = \mode$11  ? \$83  : \$82 ;
-  assign \$85  = $signed(\$80 ) + $signed({ 1'h0, \$84  });
-  assign \$86  = ! \mode$11 ;
-  assign \$87  = $signed(\$41 [25:0]) >= $signed(1'h0);
-  assign \$88  = $signed(\$58 [23:0]) < $signed(1'h0);
-  assign \$89  = \mode$11  ? \$88  : \$87 ;
-  assign \$90  = it + 1'h1;
-  assign \$92  = it + 1'h1;
-  assign \$94  = ~ \$93 ;
-  assign \$95  = \$89  ? \$91  : \$94 ;
-  assign \$96  = $signed(\$58 [23:0]) + $signed(\$95 );
-  assign \$97  = ! \mode$11 ;
-  assign \$98  = $signed(\$41 [25:0]) >= $signed(1'h0);
-  assign \$99  = $signed(\$58 [23:0]) < $signed(1'h0);
-  assign \$100  = \mode$11  ? \$99  : \$98 ;
-  assign \$101  = ~ \$100 ;
-  assign \$102  = $signed(\$96 ) + $signed({ 1'h0, \$101  });
-  assign \$103  = $signed(z) + $signed(8'h40);
-  assign \$105  = $signed(\$104 [17:0]) > $signed(16'h6488);
-  assign \$106  = $signed(\$104 [17:0]) - $signed(17'h0c910);
-  assign \$107  = $signed(\$104 [17:0]) < $signed(16'h9b78);
-  assign \$108  = $signed(\$104 [17:0]) + $signed(17'h0c910);
-  assign \$109  = \$107  ? \$108  : { \$104 [17], \$104 [17:0] };
-  assign \$110  = \$105  ? \$106  : \$109 ;
-  assign \$111  = $signed(x) + $signed(8'h40);
-  assign \$113  = $signed(y) + $signed(8'h40);
-  assign \$115  = ! fsm_state;
-  assign \$117  = ! \port$7637$0 [0];
-  assign \$118  = $signed(\port$7637$0 [17:1]) < $signed(1'h0);
-  assign \$119  = - $signed(\port$7637$0 [43:27]);
-  assign \$120  = \$118  ? \$119  : { \port$7637$0 [43], \port$7637$0 [43:27] };
-  assign \$122  = $signed(\port$7637$0 [17:1]) < $signed(1'h0);
-  assign \$123  = $signed(\port$7637$0 [43:27]) >= $signed(1'h0);
-  assign \$125  = \$123  ? 25'h03243f7 : 25'h1cdbc09;
-  assign \$126  = \$122  ? \$125  : 25'h0000000;
-  assign \$128  = $signed(\port$7637$0 [42:27]) > $signed(15'h3244);
-  assign \$130  = $signed(\port$7637$0 [42:27]) < $signed(15'h4dbc);
-  assign \$131  = \$130  ? 24'h3243f7 : 24'h000000;
-  assign \$132  = \$128  ? 25'h1cdbc09 : { \$131 [23], \$131  };
-  assign \$133  = $signed(\$127 ) + $signed(\$132 );
-  assign \$134  = it + 2'h2;
-  assign \$135  = it == 4'ha;
-  always @(posedge clk)
-    \mode$11  <= \$136 ;
-  always @(posedge clk)
-    it <= \$137 ;
-  always @(posedge clk)
-    done <= \$138 ;
-  always @(posedge clk)
-    x <= \$139 ;
-  always @(posedge clk)
-    y <= \$140 ;
-  always @(posedge clk)
-    z <= \$141 ;
-  always @(posedge clk)
-    fsm_state <= \$142 ;
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$17 ) begin end
-    \$47  = 24'h000000;
-    casez (\$46 )
-      5'h00:
-          \$47  = 24'h0c90fe;
-      5'h01:
-          \$47  = 24'h076b1a;
-      5'h02:
-          \$47  = 24'h03eb6f;
-      5'h03:
-          \$47  = 24'h01fd5c;
-      5'h04:
-          \$47  = 24'h00ffab;
-      5'h05:
-          \$47  = 24'h007ff5;
-      5'h06:
-          \$47  = 24'h003fff;
-      5'h07:
-          \$47  = 24'h002000;
-      5'h08:
-          \$47  = 24'h001000;
-      5'h09:
-          \$47  = 24'h000800;
-      5'h0a:
-          \$47  = 24'h000400;
-      5'h0b:
-          \$47  = 24'h000200;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$17 ) begin end
-    \$49  = 24'h000000;
-    casez (\$48 )
-      5'h00:
-          \$49  = 24'h0c90fe;
-      5'h01:
-          \$49  = 24'h076b1a;
-      5'h02:
-          \$49  = 24'h03eb6f;
-      5'h03:
-          \$49  = 24'h01fd5c;
-      5'h04:
-          \$49  = 24'h00ffab;
-      5'h05:
-          \$49  = 24'h007ff5;
-      5'h06:
-          \$49  = 24'h003fff;
-      5'h07:
-          \$49  = 24'h002000;
-      5'h08:
-          \$49  = 24'h001000;
-      5'h09:
-          \$49  = 24'h000800;
-      5'h0a:
-          \$49  = 24'h000400;
-      5'h0b:
-          \$49  = 24'h000200;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$17 ) begin end
-    \$91  = 24'h000000;
-    casez (\$90 )
-      5'h00:
-          \$91  = 24'h0c90fe;
-      5'h01:
-          \$91  = 24'h076b1a;
-      5'h02:
-          \$91  = 24'h03eb6f;
-      5'h03:
-          \$91  = 24'h01fd5c;
-      5'h04:
-          \$91  = 24'h00ffab;
-      5'h05:
-          \$91  = 24'h007ff5;
-      5'h06:
-          \$91  = 24'h003fff;
-      5'h07:
-          \$91  = 24'h002000;
-      5'h08:
-          \$91  = 24'h001000;
-      5'h09:
-          \$91  = 24'h000800;
-      5'h0a:
-          \$91  = 24'h000400;
-      5'h0b:
-          \$91  = 24'h000200;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$17 ) begin end
-    \$93  = 24'h000000;
-    casez (\$92 )
-      5'h00:
-          \$93  = 24'h0c90fe;
-      5'h01:
-          \$93  = 24'h076b1a;
-      5'h02:
-          \$93  = 24'h03eb6f;
-      5'h03:
-          \$93  = 24'h01fd5c;
-      5'h04:
-          \$93  = 24'h00ffab;
-      5'h05:
-          \$93  = 24'h007ff5;
-      5'h06:
-          \$93  = 24'h003fff;
-      5'h07:
-          \$93  = 24'h002000;
-      5'h08:
-          \$93  = 24'h001000;
-      5'h09:
-          \$93  = 24'h000800;
-      5'h0a:
-          \$93  = 24'h000400;
-      5'h0b:
-          \$93  = 24'h000200;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$17 ) begin end
-    busy = 1'h0;
-    (* full_case = 1 *)
-    casez (fsm_state)
-      1'h0:
-          /* empty */;
-      1'h1:
-          busy = 1'h1;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$17 ) begin end
-    \$136  = \mode$11 ;
-    casez (fsm_state)
-      1'h0:
-          if (start) begin
-            \$136  = \port$7637$0 [0];
-          end
-    endcase
-    if (\soft ) begin
-      \$136  = 1'h0;
-    end
-    if (rst) begin
-      \$136  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$17 ) begin end
-    \$137  = it;
-    (* full_case = 1 *)
-    casez (fsm_state)
-      1'h0:
-          if (start) begin
-            \$137  = 4'h0;
-          end
-      1'h1:
-          \$137  = \$134 [3:0];
-    endcase
-    if (\soft ) begin
-      \$137  = 4'h0;
-    end
-    if (rst) begin
-      \$137  = 4'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$17 ) begin end
-    \$138  = done;
-    (* full_case = 1 *)
-    casez (fsm_state)
-      1'h0:
-          if (start) begin
-            \$138  = 1'h0;
-          end
-      1'h1:
-          if (\$135 ) begin
-            \$138  = 1'h1;
-          end
-    endcase
-    if (\soft ) begin
-      \$138  = 1'h0;
-    end
-    if (rst) begin
-      \$138  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$17 ) begin end
-    \$139  = x;
-    (* full_case = 1 *)
-    casez (fsm_state)
-      1'h0:
-          if (start) begin
-            \$139  = \$14 [25:0];
-          end
-      1'h1:
-          \$139  = \$73 [25:0];
-    endcase
-    if (\soft ) begin
-      \$139  = 26'h0000000;
-    end
-    if (rst) begin
-      \$139  = 26'h0000000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$17 ) begin end
-    \$140  = y;
-    (* full_case = 1 *)
-    casez (fsm_state)
-      1'h0:
-          if (start) begin
-            (* full_case = 1 *)
-            if (\$117 ) begin
-              \$140  = { \$121 [24], \$121  };
-            end else begin
-              \$140  = 26'h0000000;
-            end
-          end
-      1'h1:
-          \$140  = \$85 [25:0];
-    endcase
-    if (\soft ) begin
-      \$140  = 26'h0000000;
-    end
-    if (rst) begin
-      \$140  = 26'h0000000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$17 ) begin end
-    \$141  = z;
-    (* full_case = 1 *)
-    casez (fsm_state)
-      1'h0:
-          if (start) begin
-            (* full_case = 1 *)
-            if (\$117 ) begin
-              \$141  = \$126 [23:0];
-            end else begin
-              \$141  = \$133 [23:0];
-            end
-          end
-      1'h1:
-          \$141  = \$102 [23:0];
-    endcase
-    if (\soft ) begin
-      \$141  = 24'h000000;
-    end
-    if (rst) begin
-      \$141  = 24'h000000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$17 ) begin end
-    \$142  = fsm_state;
-    (* full_case = 1 *)
-    casez (fsm_state)
-      1'h0:
-          if (start) begin
-            \$142  = 1'h1;
-          end
-      1'h1:
-          if (\$135 ) begin
-            \$142  = 1'h0;
-          end
-    endcase
-    if (\soft ) begin
-      \$142  = 1'h0;
-    end
-    if (rst) begin
-      \$142  = 1'h0;
-    end
-  end
-  assign x_load = \$14 [25:0];
-  assign mode = \port$7637$0 [0];
-  assign theta_in = \port$7637$0 [42:27];
-  assign x_in = \port$7637$0 [17:1];
-  assign x0_in = \port$7637$0 [26:1];
-  assign x0 = \$29 [25:0];
-  assign y0 = \$41 [25:0];
-  assign z0 = \$58 [23:0];
-  assign x1 = \$73 [25:0];
-  assign y1 = \$85 [25:0];
-  assign z1 = \$102 [23:0];
-  assign ang = \$104 [17:0];
-  assign y_in = \port$7637$0 [43:27];
-  assign angle = \$110 [15:0];
-  assign x_out = \$112 [19:0];
-  assign y_out = \$114 [19:0];
-  assign \$8  = { \port$7637$0 [17:1], 7'h00 };
-  assign \$12  = { \port$7637$0 [17:1], 7'h00 };
-  assign \$104  = { \$103 [24], \$103 [24], \$103 [24], \$103 [24], \$103 [24], \$103 [24], \$103 [24], \$103 [24:7] };
-  assign \$112  = { \$111 [26], \$111 [26], \$111 [26], \$111 [26], \$111 [26], \$111 [26], \$111 [26], \$111 [26:7] };
-  assign \$114  = { \$113 [26], \$113 [26], \$113 [26], \$113 [26], \$113 [26], \$113 [26], \$113 [26], \$113 [26:7] };
-  assign \$116  = fsm_state;
-  assign \$121  = { \$120 , 7'h00 };
-  assign \$124  = 25'h1cdbc09;
-  assign \$127  = { \port$7637$0 [42:27], 7'h00 };
-  assign \$129  = 25'h1cdbc09;
-endmodule
-
-(* generator = "Amaranth" *)
-module \rrt_axi.system.core1.ext.pre (rst, \soft , \a$11 , start, a, \port$7690$0 , done, clk);
-  reg \$auto$verilog_backend.cc:2542:dump_module$18  = 0;
+module \rrt_axi.system.core1.ext.pre (rst, \soft , \a$11 , start, a, \port$7382$0 , done, clk);
+  reg \$auto$verilog_backend.cc:2542:dump_module$15  = 0;
   input rst;
   wire rst;
   input \soft ;
@@ -23970,8 +24831,8 @@ module \rrt_axi.system.core1.ext.pre (rst, \soft , \a$11 , start, a, \port$7690$
   wire start;
   output [13:0] a;
   reg [13:0] a = 14'h0000;
-  output [16:0] \port$7690$0 ;
-  wire [16:0] \port$7690$0 ;
+  output [16:0] \port$7382$0 ;
+  wire [16:0] \port$7382$0 ;
   output done;
   reg done = 1'h0;
   input clk;
@@ -24025,7 +24886,7 @@ module \rrt_axi.system.core1.ext.pre (rst, \soft , \a$11 , start, a, \port$7690$
   always @(posedge clk)
     fsm_state <= \$18 ;
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$15 ) begin end
     busy = 1'h0;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -24036,7 +24897,7 @@ module \rrt_axi.system.core1.ext.pre (rst, \soft , \a$11 , start, a, \port$7690$
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$15 ) begin end
     \$12  = a;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -24055,7 +24916,7 @@ module \rrt_axi.system.core1.ext.pre (rst, \soft , \a$11 , start, a, \port$7690$
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$15 ) begin end
     \$13  = b1;
     casez (fsm_state)
       1'h0:
@@ -24071,7 +24932,7 @@ module \rrt_axi.system.core1.ext.pre (rst, \soft , \a$11 , start, a, \port$7690$
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$15 ) begin end
     \$14  = b3;
     casez (fsm_state)
       1'h0:
@@ -24087,7 +24948,7 @@ module \rrt_axi.system.core1.ext.pre (rst, \soft , \a$11 , start, a, \port$7690$
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$15 ) begin end
     \$15  = acc;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -24106,7 +24967,7 @@ module \rrt_axi.system.core1.ext.pre (rst, \soft , \a$11 , start, a, \port$7690$
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$15 ) begin end
     \$16  = count;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -24125,7 +24986,7 @@ module \rrt_axi.system.core1.ext.pre (rst, \soft , \a$11 , start, a, \port$7690$
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$15 ) begin end
     \$17  = done;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -24146,7 +25007,7 @@ module \rrt_axi.system.core1.ext.pre (rst, \soft , \a$11 , start, a, \port$7690$
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$15 ) begin end
     \$18  = fsm_state;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -24168,7 +25029,7 @@ module \rrt_axi.system.core1.ext.pre (rst, \soft , \a$11 , start, a, \port$7690$
   end
   assign p = { acc[16:0], a };
   assign b = 17'h136ea;
-  assign \port$7690$0  = acc[16:0];
+  assign \port$7382$0  = acc[16:0];
   assign \$1  = { b1, 1'h0 };
   assign \$6  = fsm_state;
   assign \$7  = 18'h26dd4;
@@ -24177,16 +25038,16 @@ module \rrt_axi.system.core1.ext.pre (rst, \soft , \a$11 , start, a, \port$7690$
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core1.sampler (rst, \soft , seed, \port$6833$112 , sample__ready, load, sample__payload, sample__valid, clk);
-  reg \$auto$verilog_backend.cc:2542:dump_module$19  = 0;
+module \rrt_axi.system.core1.sampler (rst, \soft , seed, \port$6569$112 , sample__ready, load, sample__payload, sample__valid, clk);
+  reg \$auto$verilog_backend.cc:2542:dump_module$16  = 0;
   input rst;
   wire rst;
   input \soft ;
   wire \soft ;
   input [31:0] seed;
   wire [31:0] seed;
-  input [207:0] \port$6833$112 ;
-  wire [207:0] \port$6833$112 ;
+  input [207:0] \port$6569$112 ;
+  wire [207:0] \port$6569$112 ;
   input sample__ready;
   wire sample__ready;
   input load;
@@ -24297,9 +25158,9 @@ module \rrt_axi.system.core1.sampler (rst, \soft , seed, \port$6833$112 , sample
   assign \$32  = lfsr_step14[0] ? 32'd2149580803 : 32'd0;
   assign lfsr_step15 = \$31  ^ \$32 ;
   assign \$33  = hi - lo;
-  assign use_goal = u < \port$6833$112 [207:192];
-  assign \$34  = use_goal ? \port$6833$112 [142:128] : coord0;
-  assign \$35  = use_goal ? \port$6833$112 [174:160] : coord1;
+  assign use_goal = u < \port$6569$112 [207:192];
+  assign \$34  = use_goal ? \port$6569$112 [142:128] : coord0;
+  assign \$35  = use_goal ? \port$6569$112 [174:160] : coord1;
   assign \$36  = ! fsm_state;
   assign \$37  = fsm_state == 1'h1;
   assign \$38  = fsm_state == 2'h2;
@@ -24354,50 +25215,50 @@ module \rrt_axi.system.core1.sampler (rst, \soft , seed, \port$6833$112 , sample
     .a(\$53 ),
     .clk(clk),
     .done(done),
-    .\port$2612$0 (lfsr_step0[0]),
-    .\port$2615$0 (lfsr_step1[0]),
-    .\port$2618$0 (lfsr_step2[0]),
-    .\port$2621$0 (lfsr_step3[0]),
-    .\port$2624$0 (lfsr_step4[0]),
-    .\port$2627$0 (lfsr_step5[0]),
-    .\port$2630$0 (lfsr_step6[0]),
-    .\port$2633$0 (lfsr_step7[0]),
-    .\port$2636$0 (lfsr_step8[0]),
-    .\port$2639$0 (lfsr_step9[0]),
-    .\port$2642$0 (lfsr_step10[0]),
-    .\port$2645$0 (lfsr_step11[0]),
-    .\port$2648$0 (lfsr_step12[0]),
-    .\port$2651$0 (lfsr_step13[0]),
-    .\port$2654$0 (lfsr_step14[0]),
-    .\port$2661$0 (\$33 ),
-    .\port$7417$0 (state[0]),
-    .\port$7438$0 (\$54 ),
+    .\port$2399$0 (lfsr_step0[0]),
+    .\port$2402$0 (lfsr_step1[0]),
+    .\port$2405$0 (lfsr_step2[0]),
+    .\port$2408$0 (lfsr_step3[0]),
+    .\port$2411$0 (lfsr_step4[0]),
+    .\port$2414$0 (lfsr_step5[0]),
+    .\port$2417$0 (lfsr_step6[0]),
+    .\port$2420$0 (lfsr_step7[0]),
+    .\port$2423$0 (lfsr_step8[0]),
+    .\port$2426$0 (lfsr_step9[0]),
+    .\port$2429$0 (lfsr_step10[0]),
+    .\port$2432$0 (lfsr_step11[0]),
+    .\port$2435$0 (lfsr_step12[0]),
+    .\port$2438$0 (lfsr_step13[0]),
+    .\port$2441$0 (lfsr_step14[0]),
+    .\port$2448$0 (\$33 ),
+    .\port$7131$0 (state[0]),
+    .\port$7152$0 (\$54 ),
     .rst(rst),
     .\soft (\soft ),
     .start(start)
   );
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$16 ) begin end
     (* full_case = 1 *)
     casez (axis)
       1'h0:
-          lo = \port$6833$112 [14:0];
+          lo = \port$6569$112 [14:0];
       1'h1:
-          lo = \port$6833$112 [46:32];
+          lo = \port$6569$112 [46:32];
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$16 ) begin end
     (* full_case = 1 *)
     casez (axis)
       1'h0:
-          hi = \port$6833$112 [79:64];
+          hi = \port$6569$112 [79:64];
       1'h1:
-          hi = \port$6833$112 [111:96];
+          hi = \port$6569$112 [111:96];
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$16 ) begin end
     start = 1'h0;
     casez (fsm_state)
       3'h0:
@@ -24413,7 +25274,7 @@ module \rrt_axi.system.core1.sampler (rst, \soft , seed, \port$6833$112 , sample
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$16 ) begin end
     sample__valid = 1'h0;
     casez (fsm_state)
       3'h0:
@@ -24433,7 +25294,7 @@ module \rrt_axi.system.core1.sampler (rst, \soft , seed, \port$6833$112 , sample
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$16 ) begin end
     \$47  = state;
     casez (fsm_state)
       3'h0:
@@ -24471,7 +25332,7 @@ module \rrt_axi.system.core1.sampler (rst, \soft , seed, \port$6833$112 , sample
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$16 ) begin end
     \$48  = fsm_state;
     casez (fsm_state)
       3'h0:
@@ -24521,7 +25382,7 @@ module \rrt_axi.system.core1.sampler (rst, \soft , seed, \port$6833$112 , sample
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$16 ) begin end
     \$49  = u;
     casez (fsm_state)
       3'h0:
@@ -24541,7 +25402,7 @@ module \rrt_axi.system.core1.sampler (rst, \soft , seed, \port$6833$112 , sample
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$16 ) begin end
     \$50  = axis;
     casez (fsm_state)
       3'h0:
@@ -24572,7 +25433,7 @@ module \rrt_axi.system.core1.sampler (rst, \soft , seed, \port$6833$112 , sample
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$16 ) begin end
     \$51  = coord0;
     casez (fsm_state)
       3'h0:
@@ -24598,7 +25459,7 @@ module \rrt_axi.system.core1.sampler (rst, \soft , seed, \port$6833$112 , sample
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$16 ) begin end
     \$52  = coord1;
     casez (fsm_state)
       3'h0:
@@ -24626,22 +25487,22 @@ module \rrt_axi.system.core1.sampler (rst, \soft , seed, \port$6833$112 , sample
       \$52  = 15'h0000;
     end
   end
-  assign \lo$19  = \port$6833$112 [63:0];
-  assign \hi$21  = \port$6833$112 [127:64];
+  assign \lo$19  = \port$6569$112 [63:0];
+  assign \hi$21  = \port$6569$112 [127:64];
   assign span = { \$33 [16], \$33  };
   assign a = { lfsr_step14[0], lfsr_step13[0], lfsr_step12[0], lfsr_step11[0], lfsr_step10[0], lfsr_step9[0], lfsr_step8[0], lfsr_step7[0], lfsr_step6[0], lfsr_step5[0], lfsr_step4[0], lfsr_step3[0], lfsr_step2[0], lfsr_step1[0], lfsr_step0[0], state[0] };
   assign b = { \$33 [16], \$33  };
-  assign goal_bias = \port$6833$112 [207:192];
-  assign goal = \port$6833$112 [191:128];
+  assign goal_bias = \port$6569$112 [207:192];
+  assign goal = \port$6569$112 [191:128];
   assign p = { \$54 , \$53  };
-  assign \lo$19[0]  = \port$6833$112 [31:0];
-  assign \lo$19[1]  = \port$6833$112 [63:32];
-  assign \hi$21[0]  = \port$6833$112 [95:64];
-  assign \hi$21[1]  = \port$6833$112 [127:96];
+  assign \lo$19[0]  = \port$6569$112 [31:0];
+  assign \lo$19[1]  = \port$6569$112 [63:32];
+  assign \hi$21[0]  = \port$6569$112 [95:64];
+  assign \hi$21[1]  = \port$6569$112 [127:96];
   assign \sample__payload[0]  = sample__payload[31:0];
   assign \sample__payload[1]  = sample__payload[63:32];
-  assign \goal[0]  = \port$6833$112 [159:128];
-  assign \goal[1]  = \port$6833$112 [191:160];
+  assign \goal[0]  = \port$6569$112 [159:128];
+  assign \goal[1]  = \port$6569$112 [191:160];
   assign sample__payload[63:32] = { 17'h00000, \$35  };
   assign sample__payload[31:0] = { 17'h00000, \$34  };
   assign \$1  = { 1'h0, state[31:1] };
@@ -24666,53 +25527,53 @@ module \rrt_axi.system.core1.sampler (rst, \soft , seed, \port$6833$112 , sample
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core1.sampler.mul (rst, \port$2612$0 , \port$2615$0 , \port$2618$0 , \port$2621$0 , \port$2624$0 , \port$2627$0 , \port$2630$0 , \port$2633$0 , \port$2636$0 , \port$2639$0 , \port$2642$0 , \port$2645$0 , \port$2648$0 , \port$2651$0 , \port$2654$0 , \port$2661$0 , \soft , start, \port$7417$0 , a
-, \port$7438$0 , done, clk);
-  reg \$auto$verilog_backend.cc:2542:dump_module$20  = 0;
+module \rrt_axi.system.core1.sampler.mul (rst, \port$2399$0 , \port$2402$0 , \port$2405$0 , \port$2408$0 , \port$2411$0 , \port$2414$0 , \port$2417$0 , \port$2420$0 , \port$2423$0 , \port$2426$0 , \port$2429$0 , \port$2432$0 , \port$2435$0 , \port$2438$0 , \port$2441$0 , \port$2448$0 , \soft , start, \port$7131$0 , a
+, \port$7152$0 , done, clk);
+  reg \$auto$verilog_backend.cc:2542:dump_module$17  = 0;
   input rst;
   wire rst;
-  input \port$2612$0 ;
-  wire \port$2612$0 ;
-  input \port$2615$0 ;
-  wire \port$2615$0 ;
-  input \port$2618$0 ;
-  wire \port$2618$0 ;
-  input \port$2621$0 ;
-  wire \port$2621$0 ;
-  input \port$2624$0 ;
-  wire \port$2624$0 ;
-  input \port$2627$0 ;
-  wire \port$2627$0 ;
-  input \port$2630$0 ;
-  wire \port$2630$0 ;
-  input \port$2633$0 ;
-  wire \port$2633$0 ;
-  input \port$2636$0 ;
-  wire \port$2636$0 ;
-  input \port$2639$0 ;
-  wire \port$2639$0 ;
-  input \port$2642$0 ;
-  wire \port$2642$0 ;
-  input \port$2645$0 ;
-  wire \port$2645$0 ;
-  input \port$2648$0 ;
-  wire \port$2648$0 ;
-  input \port$2651$0 ;
-  wire \port$2651$0 ;
-  input \port$2654$0 ;
-  wire \port$2654$0 ;
-  input [16:0] \port$2661$0 ;
-  wire [16:0] \port$2661$0 ;
+  input \port$2399$0 ;
+  wire \port$2399$0 ;
+  input \port$2402$0 ;
+  wire \port$2402$0 ;
+  input \port$2405$0 ;
+  wire \port$2405$0 ;
+  input \port$2408$0 ;
+  wire \port$2408$0 ;
+  input \port$2411$0 ;
+  wire \port$2411$0 ;
+  input \port$2414$0 ;
+  wire \port$2414$0 ;
+  input \port$2417$0 ;
+  wire \port$2417$0 ;
+  input \port$2420$0 ;
+  wire \port$2420$0 ;
+  input \port$2423$0 ;
+  wire \port$2423$0 ;
+  input \port$2426$0 ;
+  wire \port$2426$0 ;
+  input \port$2429$0 ;
+  wire \port$2429$0 ;
+  input \port$2432$0 ;
+  wire \port$2432$0 ;
+  input \port$2435$0 ;
+  wire \port$2435$0 ;
+  input \port$2438$0 ;
+  wire \port$2438$0 ;
+  input \port$2441$0 ;
+  wire \port$2441$0 ;
+  input [16:0] \port$2448$0 ;
+  wire [16:0] \port$2448$0 ;
   input \soft ;
   wire \soft ;
   input start;
   wire start;
-  input \port$7417$0 ;
-  wire \port$7417$0 ;
+  input \port$7131$0 ;
+  wire \port$7131$0 ;
   output [15:0] a;
   reg [15:0] a = 16'h0000;
-  output [17:0] \port$7438$0 ;
-  wire [17:0] \port$7438$0 ;
+  output [17:0] \port$7152$0 ;
+  wire [17:0] \port$7152$0 ;
   output done;
   reg done = 1'h0;
   input clk;
@@ -24750,7 +25611,7 @@ module \rrt_axi.system.core1.sampler.mul (rst, \port$2612$0 , \port$2615$0 , \po
   assign \$4  = a[1] ? \$2  : { 2'h0, \$3  };
   assign total = acc + \$4 ;
   assign \$5  = ! fsm_state;
-  assign \$8  = { \port$2661$0 [16], \port$2661$0  } + \$7 ;
+  assign \$8  = { \port$2448$0 [16], \port$2448$0  } + \$7 ;
   assign \$10  = count + 1'h1;
   assign \$11  = count == 3'h7;
   always @(posedge clk)
@@ -24768,7 +25629,7 @@ module \rrt_axi.system.core1.sampler.mul (rst, \port$2612$0 , \port$2615$0 , \po
   always @(posedge clk)
     fsm_state <= \$18 ;
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$20 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$17 ) begin end
     busy = 1'h0;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -24779,13 +25640,13 @@ module \rrt_axi.system.core1.sampler.mul (rst, \port$2612$0 , \port$2615$0 , \po
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$20 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$17 ) begin end
     \$12  = a;
     (* full_case = 1 *)
     casez (fsm_state)
       1'h0:
           if (start) begin
-            \$12  = { \port$2654$0 , \port$2651$0 , \port$2648$0 , \port$2645$0 , \port$2642$0 , \port$2639$0 , \port$2636$0 , \port$2633$0 , \port$2630$0 , \port$2627$0 , \port$2624$0 , \port$2621$0 , \port$2618$0 , \port$2615$0 , \port$2612$0 , \port$7417$0  };
+            \$12  = { \port$2441$0 , \port$2438$0 , \port$2435$0 , \port$2432$0 , \port$2429$0 , \port$2426$0 , \port$2423$0 , \port$2420$0 , \port$2417$0 , \port$2414$0 , \port$2411$0 , \port$2408$0 , \port$2405$0 , \port$2402$0 , \port$2399$0 , \port$7131$0  };
           end
       1'h1:
           \$12  = { total[1:0], a[15:2] };
@@ -24798,12 +25659,12 @@ module \rrt_axi.system.core1.sampler.mul (rst, \port$2612$0 , \port$2615$0 , \po
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$20 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$17 ) begin end
     \$13  = b1;
     casez (fsm_state)
       1'h0:
           if (start) begin
-            \$13  = { \port$2661$0 [16], \port$2661$0  };
+            \$13  = { \port$2448$0 [16], \port$2448$0  };
           end
     endcase
     if (\soft ) begin
@@ -24814,7 +25675,7 @@ module \rrt_axi.system.core1.sampler.mul (rst, \port$2612$0 , \port$2615$0 , \po
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$20 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$17 ) begin end
     \$14  = b3;
     casez (fsm_state)
       1'h0:
@@ -24830,7 +25691,7 @@ module \rrt_axi.system.core1.sampler.mul (rst, \port$2612$0 , \port$2615$0 , \po
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$20 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$17 ) begin end
     \$15  = acc;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -24849,7 +25710,7 @@ module \rrt_axi.system.core1.sampler.mul (rst, \port$2612$0 , \port$2615$0 , \po
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$20 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$17 ) begin end
     \$16  = count;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -24868,7 +25729,7 @@ module \rrt_axi.system.core1.sampler.mul (rst, \port$2612$0 , \port$2615$0 , \po
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$20 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$17 ) begin end
     \$17  = done;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -24889,7 +25750,7 @@ module \rrt_axi.system.core1.sampler.mul (rst, \port$2612$0 , \port$2615$0 , \po
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$20 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$17 ) begin end
     \$18  = fsm_state;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -24910,18 +25771,18 @@ module \rrt_axi.system.core1.sampler.mul (rst, \port$2612$0 , \port$2615$0 , \po
     end
   end
   assign p = { acc[17:0], a };
-  assign \a$11  = { \port$2654$0 , \port$2651$0 , \port$2648$0 , \port$2645$0 , \port$2642$0 , \port$2639$0 , \port$2636$0 , \port$2633$0 , \port$2630$0 , \port$2627$0 , \port$2624$0 , \port$2621$0 , \port$2618$0 , \port$2615$0 , \port$2612$0 , \port$7417$0  };
-  assign b = { \port$2661$0 [16], \port$2661$0  };
-  assign \port$7438$0  = acc[17:0];
+  assign \a$11  = { \port$2441$0 , \port$2438$0 , \port$2435$0 , \port$2432$0 , \port$2429$0 , \port$2426$0 , \port$2423$0 , \port$2420$0 , \port$2417$0 , \port$2414$0 , \port$2411$0 , \port$2408$0 , \port$2405$0 , \port$2402$0 , \port$2399$0 , \port$7131$0  };
+  assign b = { \port$2448$0 [16], \port$2448$0  };
+  assign \port$7152$0  = acc[17:0];
   assign \$1  = { b1, 1'h0 };
   assign \$6  = fsm_state;
-  assign \$7  = { \port$2661$0 [16], \port$2661$0 , 1'h0 };
+  assign \$7  = { \port$2448$0 [16], \port$2448$0 , 1'h0 };
   assign \$9  = { 2'h0, total[20:2] };
 endmodule
 
 (* generator = "Amaranth" *)
 module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, clear, ins_state, c_index, q_sample, r_state, c_taken, ready, q_ready, best_idx, count, clk);
-  reg \$auto$verilog_backend.cc:2542:dump_module$21  = 0;
+  reg \$auto$verilog_backend.cc:2542:dump_module$18  = 0;
   input rst;
   wire rst;
   input \soft ;
@@ -27378,91 +28239,91 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     .write__data(write__data)
   );
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     head_rd__addr = r_entry[8:0];
     if (ctl_head_en) begin
       head_rd__addr = ctl_head_addr;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     head_rd__en = pop;
     if (ctl_head_en) begin
       head_rd__en = 1'h1;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     h_arrive = 1'h0;
     if (searching) begin
       h_arrive = \$112 ;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     d1_valid = 1'h0;
     if (searching) begin
       d1_valid = w_node;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     list_end = 1'h0;
     if (searching) begin
       list_end = \$115 ;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     hq_take = 1'h0;
     if (searching) begin
       hq_take = \$116 ;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     bypass = 1'h0;
     if (searching) begin
       bypass = \$119 ;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     node_issue = 1'h0;
     if (searching) begin
       node_issue = \$122 ;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     node_addr = 9'h000;
     if (searching) begin
       node_addr = \$125 ;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     hq_next = 1'h0;
     if (searching) begin
       hq_next = \$130 ;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     pop = 1'h0;
     if (searching) begin
       pop = \$138 ;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     pop_skip = 1'h0;
     if (searching) begin
       pop_skip = \$143 ;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     bo_in = 64'h0000000000000000;
     casez (bo_src)
       2'h0:
@@ -27477,7 +28338,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     c_taken = 1'h0;
     if (\$153 ) begin
       c_taken = 1'h1;
@@ -27494,7 +28355,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     c_data = 1'h0;
     if (\$153 ) begin
     end else if (\$156 ) begin
@@ -27518,7 +28379,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     head_wr__addr = 9'h000;
     casez (fsm_state)
       4'h0:
@@ -27536,7 +28397,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     head_wr__en = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -27554,7 +28415,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     head_wr__data = 13'h0000;
     casez (fsm_state)
       4'h0:
@@ -27572,7 +28433,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     ready = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -27582,7 +28443,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     q_ready = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -27598,7 +28459,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     bo_src = 2'h0;
     casez (fsm_state)
       4'h0:
@@ -27626,7 +28487,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     write__addr = 9'h000;
     casez (fsm_state)
       4'h0:
@@ -27639,7 +28500,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     write__en = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -27652,7 +28513,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     write__data = 46'h000000000000;
     casez (fsm_state)
       4'h0:
@@ -27665,7 +28526,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     ctl_head_addr = 9'h000;
     casez (fsm_state)
       4'h0:
@@ -27684,7 +28545,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     ctl_head_en = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -27703,7 +28564,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     next_wr__addr = 9'h000;
     casez (fsm_state)
       4'h0:
@@ -27721,7 +28582,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     next_wr__en = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -27739,7 +28600,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     next_wr__data = 10'h000;
     casez (fsm_state)
       4'h0:
@@ -27757,7 +28618,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     done = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -27789,7 +28650,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     rb_node_en = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -27803,7 +28664,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     fetch = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -27827,7 +28688,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     direct = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -27853,7 +28714,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     searching = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -27881,7 +28742,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     querying = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -27909,7 +28770,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     decide = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -27937,7 +28798,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     it_init = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -27967,7 +28828,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     flush = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -28000,7 +28861,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     \$458  = it_run;
     if (it_init) begin
       \$458  = 1'h1;
@@ -28047,7 +28908,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     \$459  = it_valid;
     if (it_init) begin
       \$459  = \$314 ;
@@ -28068,7 +28929,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     \$460  = it_box0;
     if (it_init) begin
       \$460  = \$323 [4:0];
@@ -28089,7 +28950,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     \$461  = it_lo0;
     if (it_init) begin
       \$461  = \$332 ;
@@ -28110,7 +28971,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     \$462  = it_box1;
     if (it_init) begin
       \$462  = \$37 [3:0];
@@ -28130,7 +28991,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     \$463  = it_lo1;
     if (it_init) begin
       \$463  = \$40 [17:0];
@@ -28150,7 +29011,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     \$464  = \$371 ;
     if (\soft ) begin
       \$464  = 1'h0;
@@ -28160,7 +29021,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     \$465  = \$373 ;
     if (\soft ) begin
       \$465  = 17'h00000;
@@ -28170,7 +29031,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     \$466  = \$376 [8:0];
     if (\soft ) begin
       \$466  = 9'h000;
@@ -28180,7 +29041,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     \$467  = r[0];
     if (\soft ) begin
       \$467  = 1'h0;
@@ -28190,7 +29051,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     \$468  = \$378 ;
     if (\soft ) begin
       \$468  = 1'h0;
@@ -28200,7 +29061,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     \$469  = \$379 ;
     if (\soft ) begin
       \$469  = 34'h000000000;
@@ -28210,7 +29071,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     \$470  = a_addr;
     if (\soft ) begin
       \$470  = 9'h000;
@@ -28220,7 +29081,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     \$471  = a_par;
     if (\soft ) begin
       \$471  = 1'h0;
@@ -28230,7 +29091,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     \$472  = h_pend;
     if (searching) begin
       \$472  = pop;
@@ -28243,7 +29104,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     \$473  = w_node;
     if (searching) begin
       \$473  = node_issue;
@@ -28256,7 +29117,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     \$474  = hq_valid;
     if (searching) begin
       \$474  = hq_next;
@@ -28269,7 +29130,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     \$475  = hq_idx;
     if (searching) begin
       if (\$381 ) begin
@@ -28284,7 +29145,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     \$476  = walk_idx;
     if (node_issue) begin
       \$476  = node_addr;
@@ -28297,7 +29158,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     \$477  = \$382 ;
     if (\soft ) begin
       \$477  = 1'h0;
@@ -28307,7 +29168,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     \$478  = \$383 ;
     if (\soft ) begin
       \$478  = 9'h000;
@@ -28317,7 +29178,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     \$479  = \$385 [16:0];
     if (\soft ) begin
       \$479  = 17'h00000;
@@ -28327,7 +29188,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     \$480  = \$387 [16:0];
     if (\soft ) begin
       \$480  = 17'h00000;
@@ -28337,7 +29198,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     \$481  = \$signal ;
     if (\soft ) begin
       \$481  = 1'h0;
@@ -28347,7 +29208,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     \$482  = \$signal$177 ;
     if (\soft ) begin
       \$482  = 9'h000;
@@ -28357,7 +29218,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     \$483  = \$388 ;
     if (\soft ) begin
       \$483  = 34'h000000000;
@@ -28367,7 +29228,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     \$484  = \$389 ;
     if (\soft ) begin
       \$484  = 34'h000000000;
@@ -28377,7 +29238,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     \$485  = \$signal$141 ;
     if (\soft ) begin
       \$485  = 1'h0;
@@ -28387,7 +29248,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     \$486  = \$signal$183 ;
     if (\soft ) begin
       \$486  = 9'h000;
@@ -28397,7 +29258,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     \$487  = \$390 [33:0];
     if (\soft ) begin
       \$487  = 34'h000000000;
@@ -28407,7 +29268,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     \$488  = best_valid;
     if (\$394 ) begin
       \$488  = 1'h1;
@@ -28439,7 +29300,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     \$489  = best_d2;
     if (\$394 ) begin
       \$489  = d2;
@@ -28452,7 +29313,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     \$490  = best_idx;
     if (\$394 ) begin
       \$490  = e3_idx;
@@ -28465,7 +29326,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     \$491  = c_pending;
     if (\$395 ) begin
       \$491  = 1'h1;
@@ -28480,7 +29341,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     \$492  = clear_addr;
     casez (fsm_state)
       4'h0:
@@ -28503,7 +29364,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     \$493  = count;
     casez (fsm_state)
       4'h0:
@@ -28523,7 +29384,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     \$494  = level;
     casez (fsm_state)
       4'h0:
@@ -28545,7 +29406,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     \$495  = fsm_state;
     casez (fsm_state)
       4'h0:
@@ -28611,7 +29472,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     \$496  = considered;
     casez (fsm_state)
       4'h0:
@@ -28629,7 +29490,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     \$497  = box_reads;
     casez (fsm_state)
       4'h0:
@@ -28647,7 +29508,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     \$498  = node_reads;
     casez (fsm_state)
       4'h0:
@@ -28665,7 +29526,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     \$499  = rings;
     casez (fsm_state)
       4'h0:
@@ -28683,7 +29544,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     \$500  = rebuild_nodes;
     casez (fsm_state)
       4'h0:
@@ -28701,7 +29562,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     \$501  = sel_addr;
     casez (fsm_state)
       4'h0:
@@ -28726,7 +29587,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     \$502  = sample;
     casez (fsm_state)
       4'h0:
@@ -28755,7 +29616,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     \$503  = r;
     casez (fsm_state)
       4'h0:
@@ -28813,7 +29674,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     \$504  = rB;
     casez (fsm_state)
       4'h0:
@@ -28871,7 +29732,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     \$505  = w_par;
     casez (fsm_state)
       4'h0:
@@ -28923,7 +29784,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     \$506  = ring_best_valid;
     casez (fsm_state)
       4'h0:
@@ -28975,7 +29836,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     \$507  = rel0;
     casez (fsm_state)
       4'h0:
@@ -29004,7 +29865,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     \$508  = cbox0;
     casez (fsm_state)
       4'h0:
@@ -29033,7 +29894,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     \$509  = clo0;
     casez (fsm_state)
       4'h0:
@@ -29062,7 +29923,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     \$510  = rel1;
     casez (fsm_state)
       4'h0:
@@ -29091,7 +29952,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     \$511  = cbox1;
     casez (fsm_state)
       4'h0:
@@ -29120,7 +29981,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     \$512  = clo1;
     casez (fsm_state)
       4'h0:
@@ -29149,7 +30010,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     \$513  = rb_i;
     casez (fsm_state)
       4'h0:
@@ -29175,7 +30036,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     \$514  = bound;
     casez (fsm_state)
       4'h0:
@@ -29211,7 +30072,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     \$515  = sq_sel_bound;
     casez (fsm_state)
       4'h0:
@@ -29250,7 +30111,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     \$516  = sq_dest;
     casez (fsm_state)
       4'h0:
@@ -29286,7 +30147,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     \$517  = bounded_cur;
     casez (fsm_state)
       4'h0:
@@ -29334,7 +30195,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     \$518  = sq_bound_pending;
     casez (fsm_state)
       4'h0:
@@ -29375,7 +30236,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     \$519  = bsq_next;
     casez (fsm_state)
       4'h0:
@@ -29413,7 +30274,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     \$520  = bsq_cur;
     casez (fsm_state)
       4'h0:
@@ -29465,7 +30326,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     \$521  = init_req;
     casez (fsm_state)
       4'h0:
@@ -29513,7 +30374,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     \$522  = bounded_next;
     casez (fsm_state)
       4'h0:
@@ -29551,7 +30412,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     \$523  = ring_best;
     casez (fsm_state)
       4'h0:
@@ -29592,7 +30453,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     dim_max0 = 5'h00;
     casez (level)
       3'h0:
@@ -29610,7 +30471,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     max_lo0 = 17'h00000;
     casez (level)
       3'h0:
@@ -29628,7 +30489,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     dim_max1 = 4'h0;
     casez (level)
       3'h0:
@@ -29646,7 +30507,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     max_lo1 = 17'h00000;
     casez (level)
       3'h0:
@@ -29664,7 +30525,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     B = 17'h00000;
     casez (level)
       3'h0:
@@ -29682,7 +30543,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     lo_mask = 17'h00000;
     casez (level)
       3'h0:
@@ -29833,7 +30694,7 @@ endmodule
 
 (* generator = "Amaranth" *)
 module \rrt_axi.system.core1.tree.fifo (rst, w_en, r_en, r_rdy, r_data, \soft , w_port__data, flush, level, clk);
-  reg \$auto$verilog_backend.cc:2542:dump_module$22  = 0;
+  reg \$auto$verilog_backend.cc:2542:dump_module$19  = 0;
   input rst;
   wire rst;
   input w_en;
@@ -29925,7 +30786,7 @@ module \rrt_axi.system.core1.tree.fifo (rst, w_en, r_en, r_rdy, r_data, \soft , 
   always @(posedge clk)
     level <= \$17 ;
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$22 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
     \$15  = w_port__addr;
     if (\$1 ) begin
       \$15  = \$2 [2:0];
@@ -29941,7 +30802,7 @@ module \rrt_axi.system.core1.tree.fifo (rst, w_en, r_en, r_rdy, r_data, \soft , 
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$22 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
     \$16  = r_port__addr;
     if (\$3 ) begin
       \$16  = \$4 [2:0];
@@ -29957,7 +30818,7 @@ module \rrt_axi.system.core1.tree.fifo (rst, w_en, r_en, r_rdy, r_data, \soft , 
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$22 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$19 ) begin end
     \$17  = level;
     if (\$8 ) begin
       \$17  = \$9 [3:0];
@@ -31107,18 +31968,22 @@ module \rrt_axi.system.core1.tree.node_mem (rst, read__addr, read__en, wr__addr,
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5165$0 , \port$5169$0 , map_data, \soft , \config , stop, nodes__payload, nodes__valid, \done$81 , map__en, clk);
-  reg \$auto$verilog_backend.cc:2542:dump_module$23  = 0;
+module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$4526$0 , \port$4530$0 , cordic__req__ready, cordic__resp__valid, map_data, \soft , \config , stop, nodes__payload, nodes__valid, \done$91 , cordic__req__valid, cordic__req__payload, map__en, cordic__resp__payload, clk);
+  reg \$auto$verilog_backend.cc:2542:dump_module$20  = 0;
   input rst;
   wire rst;
   input start;
   wire start;
   input nodes__ready;
   wire nodes__ready;
-  output [6:0] \port$5165$0 ;
-  wire [6:0] \port$5165$0 ;
-  output [6:0] \port$5169$0 ;
-  wire [6:0] \port$5169$0 ;
+  output [6:0] \port$4526$0 ;
+  wire [6:0] \port$4526$0 ;
+  output [6:0] \port$4530$0 ;
+  wire [6:0] \port$4530$0 ;
+  input cordic__req__ready;
+  wire cordic__req__ready;
+  input cordic__resp__valid;
+  wire cordic__resp__valid;
   input map_data;
   wire map_data;
   input \soft ;
@@ -31131,10 +31996,16 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5165$0 , \port$516
   wire [65:0] nodes__payload;
   output nodes__valid;
   reg nodes__valid;
-  output \done$81 ;
-  reg \done$81  = 1'h0;
+  output \done$91 ;
+  reg \done$91  = 1'h0;
+  output cordic__req__valid;
+  wire cordic__req__valid;
+  output [43:0] cordic__req__payload;
+  wire [43:0] cordic__req__payload;
   output map__en;
   wire map__en;
+  input [55:0] cordic__resp__payload;
+  wire [55:0] cordic__resp__payload;
   input clk;
   wire clk;
   wire \$1 ;
@@ -31291,9 +32162,26 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5165$0 , \port$516
   wire signed [31:0] \config.start.x ;
   wire signed [31:0] \config.start.y ;
   wire signed [31:0] \config.step ;
+  wire [43:0] \cordic__req__payload$1 ;
+  wire signed [25:0] \cordic__req__payload$1.a ;
+  wire signed [16:0] \cordic__req__payload$1.b ;
+  wire \cordic__req__payload$1.mode ;
+  wire signed [25:0] \cordic__req__payload.a ;
+  wire signed [16:0] \cordic__req__payload.b ;
+  wire \cordic__req__payload.mode ;
+  wire \cordic__req__ready$3 ;
+  wire \cordic__req__valid$5 ;
+  wire [55:0] \cordic__resp__payload$7 ;
+  wire signed [15:0] \cordic__resp__payload$7.angle ;
+  wire signed [19:0] \cordic__resp__payload$7.x ;
+  wire signed [19:0] \cordic__resp__payload$7.y ;
+  wire signed [15:0] \cordic__resp__payload.angle ;
+  wire signed [19:0] \cordic__resp__payload.x ;
+  wire signed [19:0] \cordic__resp__payload.y ;
+  wire \cordic__resp__valid$9 ;
   wire [9:0] count;
   wire done;
-  wire \done$71 ;
+  wire \done$81 ;
   reg [3:0] extend_state = 4'h0;
   wire free;
   wire full;
@@ -31328,10 +32216,10 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5165$0 , \port$516
   wire signed [31:0] \new.y ;
   reg [79:0] node = 80'h00000000000000000000;
   (* init = 80'h00000000000000000000 *)
-  wire [79:0] \node$19 ;
-  wire signed [15:0] \node$19.theta ;
-  wire signed [31:0] \node$19.x ;
-  wire signed [31:0] \node$19.y ;
+  wire [79:0] \node$29 ;
+  wire signed [15:0] \node$29.theta ;
+  wire signed [31:0] \node$29.x ;
+  wire signed [31:0] \node$29.y ;
   wire signed [15:0] \node.theta ;
   wire signed [31:0] \node.x ;
   wire signed [31:0] \node.y ;
@@ -31374,7 +32262,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5165$0 , \port$516
   wire signed [31:0] \r_state.x ;
   wire signed [31:0] \r_state.y ;
   wire ready;
-  wire \ready$65 ;
+  wire \ready$75 ;
   wire [65:0] rec;
   wire [1:0] \rec.core ;
   wire [8:0] \rec.index ;
@@ -31396,9 +32284,9 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5165$0 , \port$516
   wire signed [31:0] \s_sample[1] ;
   reg [63:0] sample = 64'h0000000000000000;
   (* init = 64'h0000000000000000 *)
-  wire [63:0] \sample$21 ;
-  wire signed [31:0] \sample$21[0] ;
-  wire signed [31:0] \sample$21[1] ;
+  wire [63:0] \sample$31 ;
+  wire signed [31:0] \sample$31[0] ;
+  wire signed [31:0] \sample$31[1] ;
   wire signed [31:0] \sample[0] ;
   wire signed [31:0] \sample[1] ;
   wire [63:0] sample__payload;
@@ -31410,8 +32298,8 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5165$0 , \port$516
   reg [2:0] search_state = 3'h0;
   wire [31:0] seed;
   reg stale = 1'h0;
-  reg \start$68 ;
-  reg \start$70 ;
+  reg \start$78 ;
+  reg \start$80 ;
   wire signed [31:0] step;
   reg take;
   assign full = accepted == 10'h200;
@@ -31443,11 +32331,11 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5165$0 , \port$516
   assign \$25  = | count;
   assign \$26  = ~ clear;
   assign \$27  = ready & \$26 ;
-  assign \$28  = \$27  & \ready$65 ;
-  assign \$29  = ~ \start$68 ;
+  assign \$28  = \$27  & \ready$75 ;
+  assign \$29  = ~ \start$78 ;
   assign \$30  = done & \$29 ;
-  assign \$31  = ~ \start$70 ;
-  assign \$32  = \done$71  & \$31 ;
+  assign \$31  = ~ \start$80 ;
+  assign \$32  = \done$81  & \$31 ;
   assign \$33  = ~ free;
   assign \$34  = ~ pend;
   assign \$35  = ~ pend;
@@ -31500,12 +32388,12 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5165$0 , \port$516
   assign \$82  = queried | q_issue;
   assign \$83  = ~ clear;
   assign \$84  = ready & \$83 ;
-  assign \$85  = \$84  & \ready$65 ;
+  assign \$85  = \$84  & \ready$75 ;
   assign \$86  = samples + 1'h1;
-  assign \$87  = ~ \start$68 ;
+  assign \$87  = ~ \start$78 ;
   assign \$88  = done & \$87 ;
-  assign \$89  = ~ \start$70 ;
-  assign \$90  = \done$71  & \$89 ;
+  assign \$89  = ~ \start$80 ;
+  assign \$90  = \done$81  & \$89 ;
   assign \$91  = ~ free;
   assign \$92  = ~ pend;
   assign \$93  = rejections + 1'h1;
@@ -31531,7 +32419,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5165$0 , \port$516
   always @(posedge clk)
     pend <= \$105 ;
   always @(posedge clk)
-    \done$81  <= \$106 ;
+    \done$91  <= \$106 ;
   always @(posedge clk)
     samples <= \$107 ;
   always @(posedge clk)
@@ -31554,35 +32442,40 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5165$0 , \port$516
     node <= \$116 ;
   \rrt_axi.system.core2.col  col (
     .clk(clk),
-    .done(\done$71 ),
+    .done(\done$81 ),
     .free(free),
     .map_data(map_data),
     .map_en(map__en),
     .p0(p0),
     .p1(p1),
-    .\port$5165$0 (\$117 ),
-    .\port$5169$0 (\$118 ),
+    .\port$4526$0 (\$117 ),
+    .\port$4530$0 (\$118 ),
     .rst(rst),
     .\soft (\soft ),
-    .start(\start$70 )
+    .start(\start$80 )
   );
   \rrt_axi.system.core2.ext  ext (
     .clk(clk),
+    .cordic__req__payload(cordic__req__payload),
+    .cordic__req__ready(cordic__req__ready),
+    .cordic__req__valid(cordic__req__valid),
+    .cordic__resp__payload(cordic__resp__payload),
+    .cordic__resp__valid(cordic__resp__valid),
     .done(done),
     .init(init),
     .\new (\new ),
     .node(node),
-    .\port$6835$320 (\config [367:320]),
-    .ready(\ready$65 ),
+    .\port$6571$320 (\config [367:320]),
+    .ready(\ready$75 ),
     .rst(rst),
     .sample(sample),
     .\soft (\soft ),
-    .start(\start$68 )
+    .start(\start$78 )
   );
   \rrt_axi.system.core2.sampler  sampler (
     .clk(clk),
     .load(load),
-    .\port$6835$112 (\config [319:112]),
+    .\port$6571$112 (\config [319:112]),
     .rst(rst),
     .sample__payload(q_sample),
     .sample__ready(sample__ready),
@@ -31609,7 +32502,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5165$0 , \port$516
     .\soft (\soft )
   );
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$20 ) begin end
     ins_start = 1'h0;
     casez (search_state)
       3'h0:
@@ -31635,7 +32528,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5165$0 , \port$516
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$20 ) begin end
     sample__ready = 1'h0;
     casez (search_state)
       3'h0:
@@ -31665,7 +32558,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5165$0 , \port$516
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$20 ) begin end
     q_start = 1'h0;
     casez (search_state)
       3'h0:
@@ -31695,7 +32588,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5165$0 , \port$516
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$20 ) begin end
     q_issue = 1'h0;
     casez (search_state)
       3'h0:
@@ -31725,7 +32618,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5165$0 , \port$516
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$20 ) begin end
     linked = 1'h0;
     (* full_case = 1 *)
     casez (search_state)
@@ -31752,7 +32645,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5165$0 , \port$516
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$20 ) begin end
     queried = 1'h0;
     (* full_case = 1 *)
     casez (search_state)
@@ -31775,7 +32668,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5165$0 , \port$516
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$20 ) begin end
     c_start = 1'h0;
     casez (search_state)
       3'h0:
@@ -31798,7 +32691,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5165$0 , \port$516
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$20 ) begin end
     s_hold = 1'h0;
     (* full_case = 1 *)
     casez (search_state)
@@ -31821,7 +32714,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5165$0 , \port$516
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$20 ) begin end
     probe_go = 1'h0;
     casez (search_state)
       3'h0:
@@ -31840,7 +32733,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5165$0 , \port$516
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$20 ) begin end
     load = 1'h0;
     casez (extend_state)
       4'h0:
@@ -31850,7 +32743,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5165$0 , \port$516
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$20 ) begin end
     init = 1'h0;
     casez (extend_state)
       4'h0:
@@ -31860,7 +32753,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5165$0 , \port$516
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$20 ) begin end
     busy = 1'h0;
     casez (extend_state)
       4'h0:
@@ -31884,7 +32777,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5165$0 , \port$516
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$20 ) begin end
     clear = 1'h0;
     casez (extend_state)
       4'h0:
@@ -31898,7 +32791,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5165$0 , \port$516
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$20 ) begin end
     accept = 1'h0;
     casez (extend_state)
       4'h0:
@@ -31929,7 +32822,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5165$0 , \port$516
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$20 ) begin end
     take = 1'h0;
     casez (extend_state)
       4'h0:
@@ -31946,8 +32839,8 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5165$0 , \port$516
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
-    \start$68  = 1'h0;
+    if (\$auto$verilog_backend.cc:2542:dump_module$20 ) begin end
+    \start$78  = 1'h0;
     casez (extend_state)
       4'h0:
           /* empty */;
@@ -31958,12 +32851,12 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5165$0 , \port$516
       4'h4:
           /* empty */;
       4'h5:
-          \start$68  = 1'h1;
+          \start$78  = 1'h1;
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
-    \start$70  = 1'h0;
+    if (\$auto$verilog_backend.cc:2542:dump_module$20 ) begin end
+    \start$80  = 1'h0;
     casez (extend_state)
       4'h0:
           /* empty */;
@@ -31977,12 +32870,12 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5165$0 , \port$516
           /* empty */;
       4'h6:
           if (\$30 ) begin
-            \start$70  = 1'h1;
+            \start$80  = 1'h1;
           end
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$20 ) begin end
     probe_req = 1'h0;
     casez (extend_state)
       4'h0:
@@ -32002,7 +32895,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5165$0 , \port$516
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$20 ) begin end
     nodes__valid = 1'h0;
     casez (extend_state)
       4'h0:
@@ -32026,7 +32919,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5165$0 , \port$516
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$20 ) begin end
     \$97  = search_state;
     (* full_case = 1 *)
     casez (search_state)
@@ -32099,7 +32992,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5165$0 , \port$516
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$20 ) begin end
     \$98  = s_sample;
     casez (search_state)
       3'h0:
@@ -32135,7 +33028,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5165$0 , \port$516
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$20 ) begin end
     \$99  = s_node;
     casez (search_state)
       3'h0:
@@ -32170,7 +33063,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5165$0 , \port$516
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$20 ) begin end
     \$100  = s_parent;
     casez (search_state)
       3'h0:
@@ -32205,7 +33098,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5165$0 , \port$516
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$20 ) begin end
     \$101  = c_sent;
     casez (search_state)
       3'h0:
@@ -32233,7 +33126,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5165$0 , \port$516
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$20 ) begin end
     \$102  = stale;
     casez (search_state)
       3'h0:
@@ -32277,7 +33170,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5165$0 , \port$516
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$20 ) begin end
     \$103  = probed;
     (* full_case = 1 *)
     casez (search_state)
@@ -32322,7 +33215,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5165$0 , \port$516
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$20 ) begin end
     \$104  = probe_wins;
     casez (search_state)
       3'h0:
@@ -32348,7 +33241,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5165$0 , \port$516
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$20 ) begin end
     \$105  = pend;
     if (accept) begin
       \$105  = 1'h1;
@@ -32369,8 +33262,8 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5165$0 , \port$516
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
-    \$106  = \done$81 ;
+    if (\$auto$verilog_backend.cc:2542:dump_module$20 ) begin end
+    \$106  = \done$91 ;
     casez (extend_state)
       4'h0:
           if (start) begin
@@ -32407,7 +33300,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5165$0 , \port$516
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$20 ) begin end
     \$107  = samples;
     casez (extend_state)
       4'h0:
@@ -32432,7 +33325,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5165$0 , \port$516
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$20 ) begin end
     \$108  = rejections;
     casez (extend_state)
       4'h0:
@@ -32464,7 +33357,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5165$0 , \port$516
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$20 ) begin end
     \$109  = accepted;
     casez (extend_state)
       4'h0:
@@ -32503,7 +33396,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5165$0 , \port$516
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$20 ) begin end
     \$110  = extend_state;
     casez (extend_state)
       4'h0:
@@ -32563,7 +33456,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5165$0 , \port$516
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$20 ) begin end
     \$111  = parent;
     casez (extend_state)
       4'h0:
@@ -32588,7 +33481,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5165$0 , \port$516
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$20 ) begin end
     \$112  = ins_state;
     casez (extend_state)
       4'h0:
@@ -32629,7 +33522,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5165$0 , \port$516
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$20 ) begin end
     \$113  = c_index;
     casez (extend_state)
       4'h0:
@@ -32670,7 +33563,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5165$0 , \port$516
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$20 ) begin end
     \$114  = running;
     casez (extend_state)
       4'h0:
@@ -32708,7 +33601,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5165$0 , \port$516
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$20 ) begin end
     \$115  = sample;
     casez (extend_state)
       4'h0:
@@ -32731,7 +33624,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5165$0 , \port$516
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$20 ) begin end
     \$116  = node;
     casez (extend_state)
       4'h0:
@@ -32753,6 +33646,11 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5165$0 , \port$516
       \$116  = 80'h00000000000000000000;
     end
   end
+  assign \cordic__req__payload$1  = cordic__req__payload;
+  assign \cordic__req__ready$3  = cordic__req__ready;
+  assign \cordic__req__valid$5  = cordic__req__valid;
+  assign \cordic__resp__payload$7  = cordic__resp__payload;
+  assign \cordic__resp__valid$9  = cordic__resp__valid;
   assign map__addr = { \$118 , \$117  };
   assign map_addr = { \$118 , \$117  };
   assign map_en = map__en;
@@ -32767,14 +33665,26 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5165$0 , \port$516
   assign max_climb = \config [383:368];
   assign max_gamma = \config [399:384];
   assign sample__payload = q_sample;
-  assign \node$19  = node;
-  assign \sample$21  = sample;
+  assign \node$29  = node;
+  assign \sample$31  = sample;
   assign rec = nodes__payload;
   assign pend_state = ins_state;
   assign c_state = ins_state;
   assign pend_index = c_index;
-  assign \port$5165$0  = \$117 ;
-  assign \port$5169$0  = \$118 ;
+  assign \port$4526$0  = \$117 ;
+  assign \port$4530$0  = \$118 ;
+  assign \cordic__req__payload.mode  = cordic__req__payload[0];
+  assign \cordic__req__payload.a  = cordic__req__payload[26:1];
+  assign \cordic__req__payload.b  = cordic__req__payload[43:27];
+  assign \cordic__req__payload$1.mode  = cordic__req__payload[0];
+  assign \cordic__req__payload$1.a  = cordic__req__payload[26:1];
+  assign \cordic__req__payload$1.b  = cordic__req__payload[43:27];
+  assign \cordic__resp__payload.angle  = cordic__resp__payload[15:0];
+  assign \cordic__resp__payload.x  = cordic__resp__payload[35:16];
+  assign \cordic__resp__payload.y  = cordic__resp__payload[55:36];
+  assign \cordic__resp__payload$7.angle  = cordic__resp__payload[15:0];
+  assign \cordic__resp__payload$7.x  = cordic__resp__payload[35:16];
+  assign \cordic__resp__payload$7.y  = cordic__resp__payload[55:36];
   assign \config.seed  = \config [31:0];
   assign \config.start  = \config [111:32];
   assign \config.start.x  = \config [63:32];
@@ -32807,13 +33717,13 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5165$0 , \port$516
   assign \node.x  = node[31:0];
   assign \node.y  = node[63:32];
   assign \node.theta  = node[79:64];
-  assign \node$19.x  = node[31:0];
-  assign \node$19.y  = node[63:32];
-  assign \node$19.theta  = node[79:64];
+  assign \node$29.x  = node[31:0];
+  assign \node$29.y  = node[63:32];
+  assign \node$29.theta  = node[79:64];
   assign \sample[0]  = sample[31:0];
   assign \sample[1]  = sample[63:32];
-  assign \sample$21[0]  = sample[31:0];
-  assign \sample$21[1]  = sample[63:32];
+  assign \sample$31[0]  = sample[31:0];
+  assign \sample$31[1]  = sample[63:32];
   assign \nodes__payload.core  = nodes__payload[1:0];
   assign \nodes__payload.index  = nodes__payload[10:2];
   assign \nodes__payload.parent  = nodes__payload[19:11];
@@ -32868,14 +33778,14 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$5165$0 , \port$516
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core2.col (rst, \port$5165$0 , \port$5169$0 , map_data, \soft , p0, p1, start, map_en, done, free, clk);
-  reg \$auto$verilog_backend.cc:2542:dump_module$24  = 0;
+module \rrt_axi.system.core2.col (rst, \port$4526$0 , \port$4530$0 , map_data, \soft , p0, p1, start, map_en, done, free, clk);
+  reg \$auto$verilog_backend.cc:2542:dump_module$21  = 0;
   input rst;
   wire rst;
-  output [6:0] \port$5165$0 ;
-  wire [6:0] \port$5165$0 ;
-  output [6:0] \port$5169$0 ;
-  wire [6:0] \port$5169$0 ;
+  output [6:0] \port$4526$0 ;
+  wire [6:0] \port$4526$0 ;
+  output [6:0] \port$4530$0 ;
+  wire [6:0] \port$4530$0 ;
   input map_data;
   wire map_data;
   input \soft ;
@@ -33172,7 +34082,7 @@ module \rrt_axi.system.core2.col (rst, \port$5165$0 , \port$5169$0 , map_data, \
   always @(posedge clk)
     free <= \$118 ;
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$24 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     busy = 1'h0;
     casez (fsm_state)
       2'h0:
@@ -33184,7 +34094,7 @@ module \rrt_axi.system.core2.col (rst, \port$5165$0 , \port$5169$0 , map_data, \
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$24 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     map_en = 1'h0;
     casez (fsm_state)
       2'h0:
@@ -33202,7 +34112,7 @@ module \rrt_axi.system.core2.col (rst, \port$5165$0 , \port$5169$0 , map_data, \
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$24 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     \$102  = c0;
     if (\$46 ) begin
       \$102  = \$1 [8:0];
@@ -33229,7 +34139,7 @@ module \rrt_axi.system.core2.col (rst, \port$5165$0 , \port$5169$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$24 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     \$103  = n0;
     if (\$46 ) begin
       \$103  = \$49 [7:0];
@@ -33256,7 +34166,7 @@ module \rrt_axi.system.core2.col (rst, \port$5165$0 , \port$5169$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$24 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     \$104  = d0;
     if (\$46 ) begin
       \$104  = \$52 [14:0];
@@ -33269,7 +34179,7 @@ module \rrt_axi.system.core2.col (rst, \port$5165$0 , \port$5169$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$24 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     \$105  = up0;
     if (\$46 ) begin
       \$105  = \$53 ;
@@ -33282,7 +34192,7 @@ module \rrt_axi.system.core2.col (rst, \port$5165$0 , \port$5169$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$24 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     \$106  = b0;
     if (\$46 ) begin
       \$106  = \$56 ;
@@ -33301,7 +34211,7 @@ module \rrt_axi.system.core2.col (rst, \port$5165$0 , \port$5169$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$24 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     \$107  = c1;
     if (\$58 ) begin
       \$107  = \$4 [8:0];
@@ -33328,7 +34238,7 @@ module \rrt_axi.system.core2.col (rst, \port$5165$0 , \port$5169$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$24 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     \$108  = n1;
     if (\$58 ) begin
       \$108  = \$61 [7:0];
@@ -33355,7 +34265,7 @@ module \rrt_axi.system.core2.col (rst, \port$5165$0 , \port$5169$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$24 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     \$109  = d1;
     if (\$58 ) begin
       \$109  = \$64 [14:0];
@@ -33368,7 +34278,7 @@ module \rrt_axi.system.core2.col (rst, \port$5165$0 , \port$5169$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$24 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     \$110  = up1;
     if (\$58 ) begin
       \$110  = \$65 ;
@@ -33381,7 +34291,7 @@ module \rrt_axi.system.core2.col (rst, \port$5165$0 , \port$5169$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$24 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     \$111  = b1;
     if (\$58 ) begin
       \$111  = \$68 ;
@@ -33400,7 +34310,7 @@ module \rrt_axi.system.core2.col (rst, \port$5165$0 , \port$5169$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$24 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     \$112  = step;
     casez (fsm_state)
       2'h0:
@@ -33418,7 +34328,7 @@ module \rrt_axi.system.core2.col (rst, \port$5165$0 , \port$5169$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$24 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     \$113  = done;
     casez (fsm_state)
       2'h0:
@@ -33444,7 +34354,7 @@ module \rrt_axi.system.core2.col (rst, \port$5165$0 , \port$5169$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$24 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     \$114  = pending;
     casez (fsm_state)
       2'h0:
@@ -33473,7 +34383,7 @@ module \rrt_axi.system.core2.col (rst, \port$5165$0 , \port$5169$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$24 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     \$115  = E01;
     casez (fsm_state)
       2'h0:
@@ -33504,7 +34414,7 @@ module \rrt_axi.system.core2.col (rst, \port$5165$0 , \port$5169$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$24 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     \$116  = fsm_state;
     casez (fsm_state)
       2'h0:
@@ -33532,7 +34442,7 @@ module \rrt_axi.system.core2.col (rst, \port$5165$0 , \port$5169$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$24 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     \$117  = reads;
     casez (fsm_state)
       2'h0:
@@ -33552,7 +34462,7 @@ module \rrt_axi.system.core2.col (rst, \port$5165$0 , \port$5169$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$24 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
     \$118  = free;
     casez (fsm_state)
       2'h0:
@@ -33584,8 +34494,8 @@ module \rrt_axi.system.core2.col (rst, \port$5165$0 , \port$5169$0 , map_data, \
   assign nc0 = \$26 [8:0];
   assign nc1 = \$30 [8:0];
   assign map_addr = { \$30 [6:0], \$26 [6:0] };
-  assign \port$5165$0  = \$26 [6:0];
-  assign \port$5169$0  = \$30 [6:0];
+  assign \port$4526$0  = \$26 [6:0];
+  assign \port$4530$0  = \$30 [6:0];
   assign \p0[0]  = p0[31:0];
   assign \p0[1]  = p0[63:32];
   assign \p1[0]  = p1[31:0];
@@ -33612,14 +34522,18 @@ module \rrt_axi.system.core2.col (rst, \port$5165$0 , \port$5169$0 , map_data, \
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core2.ext (rst, \soft , \port$6835$320 , init, start, sample, node, ready, done, \new , clk);
-  reg \$auto$verilog_backend.cc:2542:dump_module$25  = 0;
+module \rrt_axi.system.core2.ext (rst, cordic__req__ready, cordic__resp__valid, \soft , \port$6571$320 , init, start, sample, node, ready, cordic__req__valid, cordic__req__payload, done, \new , cordic__resp__payload, clk);
+  reg \$auto$verilog_backend.cc:2542:dump_module$22  = 0;
   input rst;
   wire rst;
+  input cordic__req__ready;
+  wire cordic__req__ready;
+  input cordic__resp__valid;
+  wire cordic__resp__valid;
   input \soft ;
   wire \soft ;
-  input [47:0] \port$6835$320 ;
-  wire [47:0] \port$6835$320 ;
+  input [47:0] \port$6571$320 ;
+  wire [47:0] \port$6571$320 ;
   input init;
   wire init;
   input start;
@@ -33630,10 +34544,16 @@ module \rrt_axi.system.core2.ext (rst, \soft , \port$6835$320 , init, start, sam
   wire [79:0] node;
   output ready;
   reg ready;
+  output cordic__req__valid;
+  reg cordic__req__valid;
+  output [43:0] cordic__req__payload;
+  reg [43:0] cordic__req__payload;
   output done;
   reg done = 1'h0;
   output [79:0] \new ;
   reg [79:0] \new  = 80'h00000000000000000000;
+  input [55:0] cordic__resp__payload;
+  wire [55:0] cordic__resp__payload;
   input clk;
   wire clk;
   wire \$1 ;
@@ -33718,6 +34638,12 @@ module \rrt_axi.system.core2.ext (rst, \soft , \port$6835$320 , init, start, sam
   wire [20:0] \$9 ;
   wire [13:0] a;
   wire [16:0] b;
+  wire signed [25:0] \cordic__req__payload.a ;
+  wire signed [16:0] \cordic__req__payload.b ;
+  wire \cordic__req__payload.mode ;
+  wire signed [15:0] \cordic__resp__payload.angle ;
+  wire signed [19:0] \cordic__resp__payload.x ;
+  wire signed [19:0] \cordic__resp__payload.y ;
   reg signed [16:0] d_x;
   reg signed [16:0] \d_x$15 ;
   reg signed [16:0] d_y;
@@ -33736,72 +34662,61 @@ module \rrt_axi.system.core2.ext (rst, \soft , \port$6835$320 , init, start, sam
   wire signed [31:0] \node.x ;
   wire signed [31:0] \node.y ;
   wire [30:0] p;
-  reg [43:0] port__req__payload;
-  wire signed [25:0] \port__req__payload.a ;
-  wire signed [16:0] \port__req__payload.b ;
-  wire \port__req__payload.mode ;
-  wire port__req__ready;
-  reg port__req__valid;
-  wire [55:0] port__resp__payload;
-  wire signed [15:0] \port__resp__payload.angle ;
-  wire signed [19:0] \port__resp__payload.x ;
-  wire signed [19:0] \port__resp__payload.y ;
-  wire port__resp__valid;
   reg signed [15:0] psi = 16'h0000;
   wire signed [31:0] \sample[0] ;
   wire signed [31:0] \sample[1] ;
   reg \start$8 ;
   wire signed [31:0] step;
   reg signed [25:0] x0 = 26'h0000000;
-  assign \$20  = $signed(port__resp__payload[15:0]) - $signed(node[79:64]);
+  assign \$20  = $signed(cordic__resp__payload[15:0]) - $signed(node[79:64]);
   assign \$21  = $signed(\$20 ) > $signed(16'h6488);
-  assign \$22  = $signed(port__resp__payload[15:0]) - $signed(node[79:64]);
+  assign \$22  = $signed(cordic__resp__payload[15:0]) - $signed(node[79:64]);
   assign \$23  = $signed(\$22 ) - $signed(17'h0c910);
-  assign \$24  = $signed(port__resp__payload[15:0]) - $signed(node[79:64]);
+  assign \$24  = $signed(cordic__resp__payload[15:0]) - $signed(node[79:64]);
   assign \$25  = $signed(\$24 ) < $signed(16'h9b78);
-  assign \$26  = $signed(port__resp__payload[15:0]) - $signed(node[79:64]);
+  assign \$26  = $signed(cordic__resp__payload[15:0]) - $signed(node[79:64]);
   assign \$27  = $signed(\$26 ) + $signed(17'h0c910);
-  assign \$28  = $signed(port__resp__payload[15:0]) - $signed(node[79:64]);
+  assign \$28  = $signed(cordic__resp__payload[15:0]) - $signed(node[79:64]);
   assign \$29  = \$25  ? \$27  : { \$28 [16], \$28  };
   assign \$30  = \$21  ? \$23  : \$29 ;
-  assign \$31  = $signed(dth) > $signed(\port$6835$320 [47:32]);
-  assign \$32  = - $signed(\port$6835$320 [47:32]);
+  assign \$31  = $signed(dth) > $signed(\port$6571$320 [47:32]);
+  assign \$32  = - $signed(\port$6571$320 [47:32]);
   assign \$33  = $signed(dth) < $signed(\$32 );
-  assign \$34  = - $signed(\port$6835$320 [47:32]);
+  assign \$34  = - $signed(\port$6571$320 [47:32]);
   assign \$35  = \$33  ? \$34  : { dth[15], dth };
-  assign \$36  = \$31  ? { \port$6835$320 [47], \port$6835$320 [47:32] } : \$35 ;
+  assign \$36  = \$31  ? { \port$6571$320 [47], \port$6571$320 [47:32] } : \$35 ;
   assign \$37  = $signed(node[79:64]) + $signed(\$36 );
   assign \$38  = $signed(\$37 ) > $signed(16'h6488);
-  assign \$39  = $signed(dth) > $signed(\port$6835$320 [47:32]);
-  assign \$40  = - $signed(\port$6835$320 [47:32]);
+  assign \$39  = $signed(dth) > $signed(\port$6571$320 [47:32]);
+  assign \$40  = - $signed(\port$6571$320 [47:32]);
   assign \$41  = $signed(dth) < $signed(\$40 );
-  assign \$42  = - $signed(\port$6835$320 [47:32]);
+  assign \$42  = - $signed(\port$6571$320 [47:32]);
   assign \$43  = \$41  ? \$42  : { dth[15], dth };
-  assign \$44  = \$39  ? { \port$6835$320 [47], \port$6835$320 [47:32] } : \$43 ;
+  assign \$44  = \$39  ? { \port$6571$320 [47], \port$6571$320 [47:32] } : \$43 ;
   assign \$45  = $signed(node[79:64]) + $signed(\$44 );
   assign \$46  = $signed(\$45 ) - $signed(17'h0c910);
-  assign \$47  = $signed(dth) > $signed(\port$6835$320 [47:32]);
-  assign \$48  = - $signed(\port$6835$320 [47:32]);
+  assign \$47  = $signed(dth) > $signed(\port$6571$320 [47:32]);
+  assign \$48  = - $signed(\port$6571$320 [47:32]);
   assign \$49  = $signed(dth) < $signed(\$48 );
-  assign \$50  = - $signed(\port$6835$320 [47:32]);
+  assign \$50  = - $signed(\port$6571$320 [47:32]);
   assign \$51  = \$49  ? \$50  : { dth[15], dth };
-  assign \$52  = \$47  ? { \port$6835$320 [47], \port$6835$320 [47:32] } : \$51 ;
+  assign \$52  = \$47  ? { \port$6571$320 [47], \port$6571$320 [47:32] } : \$51 ;
   assign \$53  = $signed(node[79:64]) + $signed(\$52 );
   assign \$54  = $signed(\$53 ) < $signed(16'h9b78);
-  assign \$55  = $signed(dth) > $signed(\port$6835$320 [47:32]);
-  assign \$56  = - $signed(\port$6835$320 [47:32]);
+  assign \$55  = $signed(dth) > $signed(\port$6571$320 [47:32]);
+  assign \$56  = - $signed(\port$6571$320 [47:32]);
   assign \$57  = $signed(dth) < $signed(\$56 );
-  assign \$58  = - $signed(\port$6835$320 [47:32]);
+  assign \$58  = - $signed(\port$6571$320 [47:32]);
   assign \$59  = \$57  ? \$58  : { dth[15], dth };
-  assign \$60  = \$55  ? { \port$6835$320 [47], \port$6835$320 [47:32] } : \$59 ;
+  assign \$60  = \$55  ? { \port$6571$320 [47], \port$6571$320 [47:32] } : \$59 ;
   assign \$61  = $signed(node[79:64]) + $signed(\$60 );
   assign \$62  = $signed(\$61 ) + $signed(17'h0c910);
-  assign \$63  = $signed(dth) > $signed(\port$6835$320 [47:32]);
-  assign \$64  = - $signed(\port$6835$320 [47:32]);
+  assign \$63  = $signed(dth) > $signed(\port$6571$320 [47:32]);
+  assign \$64  = - $signed(\port$6571$320 [47:32]);
   assign \$65  = $signed(dth) < $signed(\$64 );
-  assign \$66  = - $signed(\port$6835$320 [47:32]);
+  assign \$66  = - $signed(\port$6571$320 [47:32]);
   assign \$67  = \$65  ? \$66  : { dth[15], dth };
-  assign \$68  = \$63  ? { \port$6835$320 [47], \port$6835$320 [47:32] } : \$67 ;
+  assign \$68  = \$63  ? { \port$6571$320 [47], \port$6571$320 [47:32] } : \$67 ;
   assign \$69  = $signed(node[79:64]) + $signed(\$68 );
   assign \$70  = \$54  ? \$62  : { \$69 [17], \$69  };
   assign \$71  = \$38  ? \$46  : \$70 ;
@@ -33826,8 +34741,8 @@ module \rrt_axi.system.core2.ext (rst, \soft , \port$6835$320 , init, start, sam
   assign \$5  = sample[48:32] - node[48:32];
   assign \$6  = sample[16:0] - node[16:0];
   assign \$7  = sample[48:32] - node[48:32];
-  assign \$8  = $signed({ 1'h0, node[17:0] }) + $signed(port__resp__payload[35:16]);
-  assign \$9  = $signed({ 1'h0, node[49:32] }) + $signed(port__resp__payload[55:36]);
+  assign \$8  = $signed({ 1'h0, node[17:0] }) + $signed(cordic__resp__payload[35:16]);
+  assign \$9  = $signed({ 1'h0, node[49:32] }) + $signed(cordic__resp__payload[55:36]);
   assign \$10  = ! fsm_state;
   assign \$11  = fsm_state == 1'h1;
   assign \$12  = fsm_state == 2'h2;
@@ -33837,28 +34752,18 @@ module \rrt_axi.system.core2.ext (rst, \soft , \port$6835$320 , init, start, sam
   assign \$16  = fsm_state == 3'h6;
   assign \$17  = start & initialised;
   assign \$18  = { \$80 , \$79  } + 10'h200;
-  \rrt_axi.system.core2.ext.cordic  cordic (
-    .clk(clk),
-    .port__req__payload(port__req__payload),
-    .port__req__ready(port__req__ready),
-    .port__req__valid(port__req__valid),
-    .port__resp__payload(port__resp__payload),
-    .port__resp__valid(port__resp__valid),
-    .rst(rst),
-    .\soft (\soft )
-  );
   \rrt_axi.system.core2.ext.pre  pre (
     .a(\$79 ),
-    .\a$11 (\port$6835$320 [13:0]),
+    .\a$11 (\port$6571$320 [13:0]),
     .clk(clk),
     .done(\done$27 ),
-    .\port$8080$0 (\$80 ),
+    .\port$7750$0 (\$80 ),
     .rst(rst),
     .\soft (\soft ),
     .start(\start$8 )
   );
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$25 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$22 ) begin end
     ready = 1'h0;
     casez (fsm_state)
       3'h0:
@@ -33866,7 +34771,7 @@ module \rrt_axi.system.core2.ext (rst, \soft , \port$6835$320 , init, start, sam
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$25 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$22 ) begin end
     \start$8  = 1'h0;
     casez (fsm_state)
       3'h0:
@@ -33876,7 +34781,7 @@ module \rrt_axi.system.core2.ext (rst, \soft , \port$6835$320 , init, start, sam
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$25 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$22 ) begin end
     d_x = 17'h00000;
     casez (fsm_state)
       3'h0:
@@ -33887,7 +34792,7 @@ module \rrt_axi.system.core2.ext (rst, \soft , \port$6835$320 , init, start, sam
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$25 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$22 ) begin end
     d_y = 17'h00000;
     casez (fsm_state)
       3'h0:
@@ -33898,16 +34803,16 @@ module \rrt_axi.system.core2.ext (rst, \soft , \port$6835$320 , init, start, sam
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$25 ) begin end
-    port__req__valid = 1'h0;
+    if (\$auto$verilog_backend.cc:2542:dump_module$22 ) begin end
+    cordic__req__valid = 1'h0;
     casez (fsm_state)
       3'h0:
           if (init) begin
           end else if (\$3 ) begin
-            port__req__valid = 1'h1;
+            cordic__req__valid = 1'h1;
           end
       3'h2:
-          port__req__valid = 1'h1;
+          cordic__req__valid = 1'h1;
       3'h1:
           /* empty */;
       3'h3:
@@ -33915,25 +34820,25 @@ module \rrt_axi.system.core2.ext (rst, \soft , \port$6835$320 , init, start, sam
       3'h4:
           /* empty */;
       3'h5:
-          port__req__valid = 1'h1;
+          cordic__req__valid = 1'h1;
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$25 ) begin end
-    port__req__payload = 44'h00000000000;
+    if (\$auto$verilog_backend.cc:2542:dump_module$22 ) begin end
+    cordic__req__payload = 44'h00000000000;
     casez (fsm_state)
       3'h0:
           if (init) begin
           end else if (\$3 ) begin
-            port__req__payload[0] = 1'h0;
-            port__req__payload[26:1] = { d_x[16], d_x[16], d_x[16], d_x[16], d_x[16], d_x[16], d_x[16], d_x[16], d_x[16], d_x };
-            port__req__payload[43:27] = d_y;
+            cordic__req__payload[0] = 1'h0;
+            cordic__req__payload[26:1] = { d_x[16], d_x[16], d_x[16], d_x[16], d_x[16], d_x[16], d_x[16], d_x[16], d_x[16], d_x };
+            cordic__req__payload[43:27] = d_y;
           end
       3'h2:
         begin
-          port__req__payload[0] = 1'h0;
-          port__req__payload[26:1] = { \d_x$15 [16], \d_x$15 [16], \d_x$15 [16], \d_x$15 [16], \d_x$15 [16], \d_x$15 [16], \d_x$15 [16], \d_x$15 [16], \d_x$15 [16], \d_x$15  };
-          port__req__payload[43:27] = \d_y$16 ;
+          cordic__req__payload[0] = 1'h0;
+          cordic__req__payload[26:1] = { \d_x$15 [16], \d_x$15 [16], \d_x$15 [16], \d_x$15 [16], \d_x$15 [16], \d_x$15 [16], \d_x$15 [16], \d_x$15 [16], \d_x$15 [16], \d_x$15  };
+          cordic__req__payload[43:27] = \d_y$16 ;
         end
       3'h1:
           /* empty */;
@@ -33943,14 +34848,14 @@ module \rrt_axi.system.core2.ext (rst, \soft , \port$6835$320 , init, start, sam
           /* empty */;
       3'h5:
         begin
-          port__req__payload[0] = 1'h1;
-          port__req__payload[26:1] = x0;
-          port__req__payload[43:27] = { psi[15], psi };
+          cordic__req__payload[0] = 1'h1;
+          cordic__req__payload[26:1] = x0;
+          cordic__req__payload[43:27] = { psi[15], psi };
         end
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$25 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$22 ) begin end
     \d_x$15  = 17'h00000;
     casez (fsm_state)
       3'h0:
@@ -33960,7 +34865,7 @@ module \rrt_axi.system.core2.ext (rst, \soft , \port$6835$320 , init, start, sam
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$25 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$22 ) begin end
     \d_y$16  = 17'h00000;
     casez (fsm_state)
       3'h0:
@@ -33970,7 +34875,7 @@ module \rrt_axi.system.core2.ext (rst, \soft , \port$6835$320 , init, start, sam
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$25 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$22 ) begin end
     new_x = 18'h00000;
     casez (fsm_state)
       3'h0:
@@ -33986,13 +34891,13 @@ module \rrt_axi.system.core2.ext (rst, \soft , \port$6835$320 , init, start, sam
       3'h5:
           /* empty */;
       3'h6:
-          if (port__resp__valid) begin
+          if (cordic__resp__valid) begin
             new_x = \$8 [17:0];
           end
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$25 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$22 ) begin end
     new_y = 18'h00000;
     casez (fsm_state)
       3'h0:
@@ -34008,13 +34913,13 @@ module \rrt_axi.system.core2.ext (rst, \soft , \port$6835$320 , init, start, sam
       3'h5:
           /* empty */;
       3'h6:
-          if (port__resp__valid) begin
+          if (cordic__resp__valid) begin
             new_y = \$9 [17:0];
           end
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$25 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$22 ) begin end
     \$72  = initialised;
     casez (fsm_state)
       3'h0:
@@ -34036,7 +34941,7 @@ module \rrt_axi.system.core2.ext (rst, \soft , \port$6835$320 , init, start, sam
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$25 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$22 ) begin end
     \$73  = fsm_state;
     casez (fsm_state)
       3'h0:
@@ -34044,12 +34949,12 @@ module \rrt_axi.system.core2.ext (rst, \soft , \port$6835$320 , init, start, sam
             \$73  = 3'h1;
           end else if (\$17 ) begin
             \$73  = 3'h2;
-            if (port__req__ready) begin
+            if (cordic__req__ready) begin
               \$73  = 3'h3;
             end
           end
       3'h2:
-          if (port__req__ready) begin
+          if (cordic__req__ready) begin
             \$73  = 3'h3;
           end
       3'h1:
@@ -34057,17 +34962,17 @@ module \rrt_axi.system.core2.ext (rst, \soft , \port$6835$320 , init, start, sam
             \$73  = 3'h0;
           end
       3'h3:
-          if (port__resp__valid) begin
+          if (cordic__resp__valid) begin
             \$73  = 3'h4;
           end
       3'h4:
           \$73  = 3'h5;
       3'h5:
-          if (port__req__ready) begin
+          if (cordic__req__ready) begin
             \$73  = 3'h6;
           end
       3'h6:
-          if (port__resp__valid) begin
+          if (cordic__resp__valid) begin
             \$73  = 3'h0;
           end
     endcase
@@ -34079,7 +34984,7 @@ module \rrt_axi.system.core2.ext (rst, \soft , \port$6835$320 , init, start, sam
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$25 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$22 ) begin end
     \$74  = done;
     casez (fsm_state)
       3'h0:
@@ -34098,7 +35003,7 @@ module \rrt_axi.system.core2.ext (rst, \soft , \port$6835$320 , init, start, sam
       3'h5:
           /* empty */;
       3'h6:
-          if (port__resp__valid) begin
+          if (cordic__resp__valid) begin
             \$74  = 1'h1;
           end
     endcase
@@ -34110,7 +35015,7 @@ module \rrt_axi.system.core2.ext (rst, \soft , \port$6835$320 , init, start, sam
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$25 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$22 ) begin end
     \$75  = x0;
     casez (fsm_state)
       3'h0:
@@ -34130,7 +35035,7 @@ module \rrt_axi.system.core2.ext (rst, \soft , \port$6835$320 , init, start, sam
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$25 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$22 ) begin end
     \$76  = dth;
     casez (fsm_state)
       3'h0:
@@ -34140,7 +35045,7 @@ module \rrt_axi.system.core2.ext (rst, \soft , \port$6835$320 , init, start, sam
       3'h1:
           /* empty */;
       3'h3:
-          if (port__resp__valid) begin
+          if (cordic__resp__valid) begin
             \$76  = \$30 [15:0];
           end
     endcase
@@ -34152,7 +35057,7 @@ module \rrt_axi.system.core2.ext (rst, \soft , \port$6835$320 , init, start, sam
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$25 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$22 ) begin end
     \$77  = psi;
     casez (fsm_state)
       3'h0:
@@ -34174,7 +35079,7 @@ module \rrt_axi.system.core2.ext (rst, \soft , \port$6835$320 , init, start, sam
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$25 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$22 ) begin end
     \$78  = \new ;
     casez (fsm_state)
       3'h0:
@@ -34190,7 +35095,7 @@ module \rrt_axi.system.core2.ext (rst, \soft , \port$6835$320 , init, start, sam
       3'h5:
           /* empty */;
       3'h6:
-          if (port__resp__valid) begin
+          if (cordic__resp__valid) begin
             \$78 [31:0] = { new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x };
             \$78 [63:32] = { new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y };
             \$78 [79:64] = psi;
@@ -34203,22 +35108,22 @@ module \rrt_axi.system.core2.ext (rst, \soft , \port$6835$320 , init, start, sam
       \$78  = 80'h00000000000000000000;
     end
   end
-  assign a = \port$6835$320 [13:0];
-  assign step = \port$6835$320 [31:0];
+  assign a = \port$6571$320 [13:0];
+  assign step = \port$6571$320 [31:0];
   assign b = 17'h136ea;
   assign p = { \$80 , \$79  };
-  assign max_turn = \port$6835$320 [47:32];
+  assign max_turn = \port$6571$320 [47:32];
   assign \sample[0]  = sample[31:0];
   assign \sample[1]  = sample[63:32];
   assign \node.x  = node[31:0];
   assign \node.y  = node[63:32];
   assign \node.theta  = node[79:64];
-  assign \port__req__payload.mode  = port__req__payload[0];
-  assign \port__req__payload.a  = port__req__payload[26:1];
-  assign \port__req__payload.b  = port__req__payload[43:27];
-  assign \port__resp__payload.angle  = port__resp__payload[15:0];
-  assign \port__resp__payload.x  = port__resp__payload[35:16];
-  assign \port__resp__payload.y  = port__resp__payload[55:36];
+  assign \cordic__req__payload.mode  = cordic__req__payload[0];
+  assign \cordic__req__payload.a  = cordic__req__payload[26:1];
+  assign \cordic__req__payload.b  = cordic__req__payload[43:27];
+  assign \cordic__resp__payload.angle  = cordic__resp__payload[15:0];
+  assign \cordic__resp__payload.x  = cordic__resp__payload[35:16];
+  assign \cordic__resp__payload.y  = cordic__resp__payload[55:36];
   assign \new.x  = \new [31:0];
   assign \new.y  = \new [63:32];
   assign \new.theta  = \new [79:64];
@@ -34226,729 +35131,8 @@ module \rrt_axi.system.core2.ext (rst, \soft , \port$6835$320 , init, start, sam
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core2.ext.cordic (rst, port__req__ready, port__resp__valid, \soft , port__req__valid, port__req__payload, port__resp__payload, clk);
-  reg \$auto$verilog_backend.cc:2542:dump_module$26  = 0;
-  input rst;
-  wire rst;
-  output port__req__ready;
-  wire port__req__ready;
-  output port__resp__valid;
-  wire port__resp__valid;
-  input \soft ;
-  wire \soft ;
-  input port__req__valid;
-  wire port__req__valid;
-  input [43:0] port__req__payload;
-  wire [43:0] port__req__payload;
-  output [55:0] port__resp__payload;
-  wire [55:0] port__resp__payload;
-  input clk;
-  wire clk;
-  wire \$1 ;
-  wire \$2 ;
-  reg \$3 ;
-  wire signed [15:0] angle;
-  wire busy;
-  wire done;
-  wire mode;
-  reg pending = 1'h0;
-  wire signed [25:0] \port__req__payload.a ;
-  wire signed [16:0] \port__req__payload.b ;
-  wire \port__req__payload.mode ;
-  wire signed [15:0] \port__resp__payload.angle ;
-  wire signed [19:0] \port__resp__payload.x ;
-  wire signed [19:0] \port__resp__payload.y ;
-  wire start;
-  wire signed [15:0] theta_in;
-  wire signed [25:0] x0_in;
-  wire signed [16:0] x_in;
-  wire signed [19:0] x_out;
-  wire signed [16:0] y_in;
-  wire signed [19:0] y_out;
-  always @(posedge clk)
-    pending <= \$3 ;
-  assign \$1  = ~ busy;
-  assign \$2  = ~ pending;
-  assign port__req__ready = \$1  & \$2 ;
-  assign start = port__req__valid & port__req__ready;
-  assign port__resp__valid = pending & done;
-  \rrt_axi.system.core2.ext.cordic.unit  unit (
-    .angle(angle),
-    .busy(busy),
-    .clk(clk),
-    .done(done),
-    .\port$8027$0 (port__req__payload),
-    .rst(rst),
-    .\soft (\soft ),
-    .start(start),
-    .x_out(x_out),
-    .y_out(y_out)
-  );
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$3  = pending;
-    if (port__resp__valid) begin
-      \$3  = 1'h0;
-    end
-    if (start) begin
-      \$3  = 1'h1;
-    end
-    if (\soft ) begin
-      \$3  = 1'h0;
-    end
-    if (rst) begin
-      \$3  = 1'h0;
-    end
-  end
-  assign mode = port__req__payload[0];
-  assign x_in = port__req__payload[17:1];
-  assign y_in = port__req__payload[43:27];
-  assign x0_in = port__req__payload[26:1];
-  assign theta_in = port__req__payload[42:27];
-  assign \port__req__payload.mode  = port__req__payload[0];
-  assign \port__req__payload.a  = port__req__payload[26:1];
-  assign \port__req__payload.b  = port__req__payload[43:27];
-  assign \port__resp__payload.angle  = port__resp__payload[15:0];
-  assign \port__resp__payload.x  = port__resp__payload[35:16];
-  assign \port__resp__payload.y  = port__resp__payload[55:36];
-  assign port__resp__payload[55:36] = y_out;
-  assign port__resp__payload[35:16] = x_out;
-  assign port__resp__payload[15:0] = angle;
-endmodule
-
-(* generator = "Amaranth" *)
-module \rrt_axi.system.core2.ext.cordic.unit (rst, start, angle, x_out, y_out, \soft , \port$8027$0 , busy, done, clk);
-  reg \$auto$verilog_backend.cc:2542:dump_module$27  = 0;
-  input rst;
-  wire rst;
-  input start;
-  wire start;
-  output signed [15:0] angle;
-  wire signed [15:0] angle;
-  output signed [19:0] x_out;
-  wire signed [19:0] x_out;
-  output signed [19:0] y_out;
-  wire signed [19:0] y_out;
-  input \soft ;
-  wire \soft ;
-  input [43:0] \port$8027$0 ;
-  wire [43:0] \port$8027$0 ;
-  output busy;
-  reg busy;
-  output done;
-  reg done = 1'h0;
-  input clk;
-  wire clk;
-  wire \$1 ;
-  wire [26:0] \$10 ;
-  wire \$100 ;
-  wire \$101 ;
-  wire [25:0] \$102 ;
-  wire [24:0] \$103 ;
-  wire [24:0] \$104 ;
-  wire \$105 ;
-  wire [18:0] \$106 ;
-  wire \$107 ;
-  wire [18:0] \$108 ;
-  wire [18:0] \$109 ;
-  wire \$11 ;
-  wire [18:0] \$110 ;
-  wire [26:0] \$111 ;
-  wire [26:0] \$112 ;
-  wire [26:0] \$113 ;
-  wire [26:0] \$114 ;
-  wire \$115 ;
-  wire \$116 ;
-  wire \$117 ;
-  wire \$118 ;
-  wire [17:0] \$119 ;
-  wire [23:0] \$12 ;
-  wire [17:0] \$120 ;
-  wire [24:0] \$121 ;
-  wire \$122 ;
-  wire \$123 ;
-  wire [24:0] \$124 ;
-  wire [24:0] \$125 ;
-  wire [24:0] \$126 ;
-  wire [22:0] \$127 ;
-  wire \$128 ;
-  wire [24:0] \$129 ;
-  wire [25:0] \$13 ;
-  wire \$130 ;
-  wire [23:0] \$131 ;
-  wire [24:0] \$132 ;
-  wire [25:0] \$133 ;
-  wire [4:0] \$134 ;
-  wire \$135 ;
-  reg \$136 ;
-  reg [3:0] \$137 ;
-  reg \$138 ;
-  reg [25:0] \$139 ;
-  wire [26:0] \$14 ;
-  reg [25:0] \$140 ;
-  reg [23:0] \$141 ;
-  reg \$142 ;
-  wire [4:0] \$15 ;
-  wire [4:0] \$16 ;
-  wire \$17 ;
-  wire \$18 ;
-  wire \$19 ;
-  wire \$2 ;
-  wire \$20 ;
-  wire [25:0] \$21 ;
-  wire [25:0] \$22 ;
-  wire [26:0] \$23 ;
-  wire \$24 ;
-  wire \$25 ;
-  wire \$26 ;
-  wire \$27 ;
-  wire \$28 ;
-  wire [27:0] \$29 ;
-  wire \$3 ;
-  wire \$30 ;
-  wire \$31 ;
-  wire \$32 ;
-  wire \$33 ;
-  wire [25:0] \$34 ;
-  wire [25:0] \$35 ;
-  wire [26:0] \$36 ;
-  wire \$37 ;
-  wire \$38 ;
-  wire \$39 ;
-  wire \$4 ;
-  wire \$40 ;
-  wire [27:0] \$41 ;
-  wire \$42 ;
-  wire \$43 ;
-  wire \$44 ;
-  wire \$45 ;
-  wire [4:0] \$46 ;
-  reg [23:0] \$47 ;
-  wire [4:0] \$48 ;
-  reg [23:0] \$49 ;
-  wire \$5 ;
-  wire [23:0] \$50 ;
-  wire [23:0] \$51 ;
-  wire [24:0] \$52 ;
-  wire \$53 ;
-  wire \$54 ;
-  wire \$55 ;
-  wire \$56 ;
-  wire \$57 ;
-  wire [25:0] \$58 ;
-  wire [4:0] \$59 ;
-  wire \$6 ;
-  wire [4:0] \$60 ;
-  wire \$61 ;
-  wire \$62 ;
-  wire \$63 ;
-  wire \$64 ;
-  wire [25:0] \$65 ;
-  wire [25:0] \$66 ;
-  wire [26:0] \$67 ;
-  wire \$68 ;
-  wire \$69 ;
-  wire \$7 ;
-  wire \$70 ;
-  wire \$71 ;
-  wire \$72 ;
-  wire [27:0] \$73 ;
-  wire \$74 ;
-  wire \$75 ;
-  wire \$76 ;
-  wire \$77 ;
-  wire [25:0] \$78 ;
-  wire [25:0] \$79 ;
-  wire [23:0] \$8 ;
-  wire [26:0] \$80 ;
-  wire \$81 ;
-  wire \$82 ;
-  wire \$83 ;
-  wire \$84 ;
-  wire [27:0] \$85 ;
-  wire \$86 ;
-  wire \$87 ;
-  wire \$88 ;
-  wire \$89 ;
-  wire [25:0] \$9 ;
-  wire [4:0] \$90 ;
-  reg [23:0] \$91 ;
-  wire [4:0] \$92 ;
-  reg [23:0] \$93 ;
-  wire [23:0] \$94 ;
-  wire [23:0] \$95 ;
-  wire [24:0] \$96 ;
-  wire \$97 ;
-  wire \$98 ;
-  wire \$99 ;
-  wire signed [17:0] ang;
-  reg fsm_state = 1'h0;
-  reg [3:0] it = 4'h0;
-  wire mode;
-  reg \mode$11  = 1'h0;
-  wire signed [15:0] theta_in;
-  reg signed [25:0] x = 26'h0000000;
-  wire signed [25:0] x0;
-  wire signed [25:0] x0_in;
-  wire signed [25:0] x1;
-  wire signed [16:0] x_in;
-  wire signed [25:0] x_load;
-  wire signed [25:0] xsh0;
-  wire signed [25:0] xsh1;
-  reg signed [25:0] y = 26'h0000000;
-  wire signed [25:0] y0;
-  wire signed [25:0] y1;
-  wire signed [16:0] y_in;
-  wire signed [25:0] ysh0;
-  wire signed [25:0] ysh1;
-  reg signed [23:0] z = 24'h000000;
-  wire signed [23:0] z0;
-  wire signed [23:0] z1;
-  assign \$1  = ! \port$8027$0 [0];
-  assign \$2  = $signed(\port$8027$0 [17:1]) < $signed(1'h0);
-  assign \$3  = $signed(\port$8027$0 [42:27]) > $signed(15'h3244);
-  assign \$4  = $signed(\port$8027$0 [42:27]) < $signed(15'h4dbc);
-  assign \$5  = \$3  | \$4 ;
-  assign \$6  = \port$8027$0 [0] ? \$5  : \$2 ;
-  assign \$7  = ! \port$8027$0 [0];
-  assign \$9  = \port$8027$0 [0] ? \port$8027$0 [26:1] : { \$8 [23], \$8 [23], \$8  };
-  assign \$10  = - $signed(\$9 );
-  assign \$11  = ! \port$8027$0 [0];
-  assign \$13  = \port$8027$0 [0] ? \port$8027$0 [26:1] : { \$12 [23], \$12 [23], \$12  };
-  assign \$14  = \$6  ? \$10  : { \$13 [25], \$13  };
-  assign \$15  = it + 1'h0;
-  assign ysh0 = $signed(y) >>> \$15 ;
-  assign \$16  = it + 1'h0;
-  assign xsh0 = $signed(x) >>> \$16 ;
-  assign \$17  = ! \mode$11 ;
-  assign \$18  = $signed(y) >= $signed(1'h0);
-  assign \$19  = $signed(z) < $signed(1'h0);
-  assign \$20  = \mode$11  ? \$19  : \$18 ;
-  assign \$21  = ~ ysh0;
-  assign \$22  = \$20  ? ysh0 : \$21 ;
-  assign \$23  = $signed(x) + $signed(\$22 );
-  assign \$24  = ! \mode$11 ;
-  assign \$25  = $signed(y) >= $signed(1'h0);
-  assign \$26  = $signed(z) < $signed(1'h0);
-  assign \$27  = \mode$11  ? \$26  : \$25 ;
-  assign \$28  = ~ \$27 ;
-  assign \$29  = $signed(\$23 ) + $signed({ 1'h0, \$28  });
-  assign \$30  = ! \mode$11 ;
-  assign \$31  = $signed(y) >= $signed(1'h0);
-  assign \$32  = $signed(z) < $signed(1'h0);
-  assign \$33  = \mode$11  ? \$32  : \$31 ;
-  assign \$34  = ~ xsh0;
-  assign \$35  = \$33  ? \$34  : xsh0;
-  assign \$36  = $signed(y) + $signed(\$35 );
-  assign \$37  = ! \mode$11 ;
-  assign \$38  = $signed(y) >= $signed(1'h0);
-  assign \$39  = $signed(z) < $signed(1'h0);
-  assign \$40  = \mode$11  ? \$39  : \$38 ;
-  assign \$41  = $signed(\$36 ) + $signed({ 1'h0, \$40  });
-  assign \$42  = ! \mode$11 ;
-  assign \$43  = $signed(y) >= $signed(1'h0);
-  assign \$44  = $signed(z) < $signed(1'h0);
-  assign \$45  = \mode$11  ? \$44  : \$43 ;
-  assign \$46  = it + 1'h0;
-  assign \$48  = it + 1'h0;
-  assign \$50  = ~ \$49 ;
-  assign \$51  = \$45  ? \$47  : \$50 ;
-  assign \$52  = $signed(z) + $signed(\$51 );
-  assign \$53  = ! \mode$11 ;
-  assign \$54  = $signed(y) >= $signed(1'h0);
-  assign \$55  = $signed(z) < $signed(1'h0);
-  assign \$56  = \mode$11  ? \$55  : \$54 ;
-  assign \$57  = ~ \$56 ;
-  assign \$58  = $signed(\$52 ) + $signed({ 1'h0, \$57  });
-  assign \$59  = it + 1'h1;
-  assign ysh1 = $signed(\$41 [25:0]) >>> \$59 ;
-  assign \$60  = it + 1'h1;
-  assign xsh1 = $signed(\$29 [25:0]) >>> \$60 ;
-  assign \$61  = ! \mode$11 ;
-  assign \$62  = $signed(\$41 [25:0]) >= $signed(1'h0);
-  assign \$63  = $signed(\$58 [23:0]) < $signed(1'h0);
-  assign \$64  = \mode$11  ? \$63  : \$62 ;
-  assign \$65  = ~ ysh1;
-  assign \$66  = \$64  ? ysh1 : \$65 ;
-  assign \$67  = $signed(\$29 [25:0]) + $signed(\$66 );
-  assign \$68  = ! \mode$11 ;
-  assign \$69  = $signed(\$41 [25:0]) >= $signed(1'h0);
-  assign \$70  = $signed(\$58 [23:0]) < $signed(1'h0);
-  assign \$71  = \mode$11  ? \$70  : \$69 ;
-  assign \$72  = ~ \$71 ;
-  assign \$73  = $signed(\$67 ) + $signed({ 1'h0, \$72  });
-  assign \$74  = ! \mode$11 ;
-  assign \$75  = $signed(\$41 [25:0]) >= $signed(1'h0);
-  assign \$76  = $signed(\$58 [23:0]) < $signed(1'h0);
-  assign \$77  = \mode$11  ? \$76  : \$75 ;
-  assign \$78  = ~ xsh1;
-  assign \$79  = \$77  ? \$78  : xsh1;
-  assign \$80  = $signed(\$41 [25:0]) + $signed(\$79 );
-  assign \$81  = ! \mode$11 ;
-  assign \$82  = $signed(\$41 [25:0]) >= $signed(1'h0);
-  assign \$83  = $signed(\$58 [23:0]) < $signed(1'h0);
-  assign \$84  = \mode$11  ? \$83  : \$82 ;
-  assign \$85  = $signed(\$80 ) + $signed({ 1'h0, \$84  });
-  assign \$86  = ! \mode$11 ;
-  assign \$87  = $signed(\$41 [25:0]) >= $signed(1'h0);
-  assign \$88  = $signed(\$58 [23:0]) < $signed(1'h0);
-  assign \$89  = \mode$11  ? \$88  : \$87 ;
-  assign \$90  = it + 1'h1;
-  assign \$92  = it + 1'h1;
-  assign \$94  = ~ \$93 ;
-  assign \$95  = \$89  ? \$91  : \$94 ;
-  assign \$96  = $signed(\$58 [23:0]) + $signed(\$95 );
-  assign \$97  = ! \mode$11 ;
-  assign \$98  = $signed(\$41 [25:0]) >= $signed(1'h0);
-  assign \$99  = $signed(\$58 [23:0]) < $signed(1'h0);
-  assign \$100  = \mode$11  ? \$99  : \$98 ;
-  assign \$101  = ~ \$100 ;
-  assign \$102  = $signed(\$96 ) + $signed({ 1'h0, \$101  });
-  assign \$103  = $signed(z) + $signed(8'h40);
-  assign \$105  = $signed(\$104 [17:0]) > $signed(16'h6488);
-  assign \$106  = $signed(\$104 [17:0]) - $signed(17'h0c910);
-  assign \$107  = $signed(\$104 [17:0]) < $signed(16'h9b78);
-  assign \$108  = $signed(\$104 [17:0]) + $signed(17'h0c910);
-  assign \$109  = \$107  ? \$108  : { \$104 [17], \$104 [17:0] };
-  assign \$110  = \$105  ? \$106  : \$109 ;
-  assign \$111  = $signed(x) + $signed(8'h40);
-  assign \$113  = $signed(y) + $signed(8'h40);
-  assign \$115  = ! fsm_state;
-  assign \$117  = ! \port$8027$0 [0];
-  assign \$118  = $signed(\port$8027$0 [17:1]) < $signed(1'h0);
-  assign \$119  = - $signed(\port$8027$0 [43:27]);
-  assign \$120  = \$118  ? \$119  : { \port$8027$0 [43], \port$8027$0 [43:27] };
-  assign \$122  = $signed(\port$8027$0 [17:1]) < $signed(1'h0);
-  assign \$123  = $signed(\port$8027$0 [43:27]) >= $signed(1'h0);
-  assign \$125  = \$123  ? 25'h03243f7 : 25'h1cdbc09;
-  assign \$126  = \$122  ? \$125  : 25'h0000000;
-  assign \$128  = $signed(\port$8027$0 [42:27]) > $signed(15'h3244);
-  assign \$130  = $signed(\port$8027$0 [42:27]) < $signed(15'h4dbc);
-  assign \$131  = \$130  ? 24'h3243f7 : 24'h000000;
-  assign \$132  = \$128  ? 25'h1cdbc09 : { \$131 [23], \$131  };
-  assign \$133  = $signed(\$127 ) + $signed(\$132 );
-  assign \$134  = it + 2'h2;
-  assign \$135  = it == 4'ha;
-  always @(posedge clk)
-    \mode$11  <= \$136 ;
-  always @(posedge clk)
-    it <= \$137 ;
-  always @(posedge clk)
-    done <= \$138 ;
-  always @(posedge clk)
-    x <= \$139 ;
-  always @(posedge clk)
-    y <= \$140 ;
-  always @(posedge clk)
-    z <= \$141 ;
-  always @(posedge clk)
-    fsm_state <= \$142 ;
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$27 ) begin end
-    \$47  = 24'h000000;
-    casez (\$46 )
-      5'h00:
-          \$47  = 24'h0c90fe;
-      5'h01:
-          \$47  = 24'h076b1a;
-      5'h02:
-          \$47  = 24'h03eb6f;
-      5'h03:
-          \$47  = 24'h01fd5c;
-      5'h04:
-          \$47  = 24'h00ffab;
-      5'h05:
-          \$47  = 24'h007ff5;
-      5'h06:
-          \$47  = 24'h003fff;
-      5'h07:
-          \$47  = 24'h002000;
-      5'h08:
-          \$47  = 24'h001000;
-      5'h09:
-          \$47  = 24'h000800;
-      5'h0a:
-          \$47  = 24'h000400;
-      5'h0b:
-          \$47  = 24'h000200;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$27 ) begin end
-    \$49  = 24'h000000;
-    casez (\$48 )
-      5'h00:
-          \$49  = 24'h0c90fe;
-      5'h01:
-          \$49  = 24'h076b1a;
-      5'h02:
-          \$49  = 24'h03eb6f;
-      5'h03:
-          \$49  = 24'h01fd5c;
-      5'h04:
-          \$49  = 24'h00ffab;
-      5'h05:
-          \$49  = 24'h007ff5;
-      5'h06:
-          \$49  = 24'h003fff;
-      5'h07:
-          \$49  = 24'h002000;
-      5'h08:
-          \$49  = 24'h001000;
-      5'h09:
-          \$49  = 24'h000800;
-      5'h0a:
-          \$49  = 24'h000400;
-      5'h0b:
-          \$49  = 24'h000200;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$27 ) begin end
-    \$91  = 24'h000000;
-    casez (\$90 )
-      5'h00:
-          \$91  = 24'h0c90fe;
-      5'h01:
-          \$91  = 24'h076b1a;
-      5'h02:
-          \$91  = 24'h03eb6f;
-      5'h03:
-          \$91  = 24'h01fd5c;
-      5'h04:
-          \$91  = 24'h00ffab;
-      5'h05:
-          \$91  = 24'h007ff5;
-      5'h06:
-          \$91  = 24'h003fff;
-      5'h07:
-          \$91  = 24'h002000;
-      5'h08:
-          \$91  = 24'h001000;
-      5'h09:
-          \$91  = 24'h000800;
-      5'h0a:
-          \$91  = 24'h000400;
-      5'h0b:
-          \$91  = 24'h000200;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$27 ) begin end
-    \$93  = 24'h000000;
-    casez (\$92 )
-      5'h00:
-          \$93  = 24'h0c90fe;
-      5'h01:
-          \$93  = 24'h076b1a;
-      5'h02:
-          \$93  = 24'h03eb6f;
-      5'h03:
-          \$93  = 24'h01fd5c;
-      5'h04:
-          \$93  = 24'h00ffab;
-      5'h05:
-          \$93  = 24'h007ff5;
-      5'h06:
-          \$93  = 24'h003fff;
-      5'h07:
-          \$93  = 24'h002000;
-      5'h08:
-          \$93  = 24'h001000;
-      5'h09:
-          \$93  = 24'h000800;
-      5'h0a:
-          \$93  = 24'h000400;
-      5'h0b:
-          \$93  = 24'h000200;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$27 ) begin end
-    busy = 1'h0;
-    (* full_case = 1 *)
-    casez (fsm_state)
-      1'h0:
-          /* empty */;
-      1'h1:
-          busy = 1'h1;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$27 ) begin end
-    \$136  = \mode$11 ;
-    casez (fsm_state)
-      1'h0:
-          if (start) begin
-            \$136  = \port$8027$0 [0];
-          end
-    endcase
-    if (\soft ) begin
-      \$136  = 1'h0;
-    end
-    if (rst) begin
-      \$136  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$27 ) begin end
-    \$137  = it;
-    (* full_case = 1 *)
-    casez (fsm_state)
-      1'h0:
-          if (start) begin
-            \$137  = 4'h0;
-          end
-      1'h1:
-          \$137  = \$134 [3:0];
-    endcase
-    if (\soft ) begin
-      \$137  = 4'h0;
-    end
-    if (rst) begin
-      \$137  = 4'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$27 ) begin end
-    \$138  = done;
-    (* full_case = 1 *)
-    casez (fsm_state)
-      1'h0:
-          if (start) begin
-            \$138  = 1'h0;
-          end
-      1'h1:
-          if (\$135 ) begin
-            \$138  = 1'h1;
-          end
-    endcase
-    if (\soft ) begin
-      \$138  = 1'h0;
-    end
-    if (rst) begin
-      \$138  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$27 ) begin end
-    \$139  = x;
-    (* full_case = 1 *)
-    casez (fsm_state)
-      1'h0:
-          if (start) begin
-            \$139  = \$14 [25:0];
-          end
-      1'h1:
-          \$139  = \$73 [25:0];
-    endcase
-    if (\soft ) begin
-      \$139  = 26'h0000000;
-    end
-    if (rst) begin
-      \$139  = 26'h0000000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$27 ) begin end
-    \$140  = y;
-    (* full_case = 1 *)
-    casez (fsm_state)
-      1'h0:
-          if (start) begin
-            (* full_case = 1 *)
-            if (\$117 ) begin
-              \$140  = { \$121 [24], \$121  };
-            end else begin
-              \$140  = 26'h0000000;
-            end
-          end
-      1'h1:
-          \$140  = \$85 [25:0];
-    endcase
-    if (\soft ) begin
-      \$140  = 26'h0000000;
-    end
-    if (rst) begin
-      \$140  = 26'h0000000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$27 ) begin end
-    \$141  = z;
-    (* full_case = 1 *)
-    casez (fsm_state)
-      1'h0:
-          if (start) begin
-            (* full_case = 1 *)
-            if (\$117 ) begin
-              \$141  = \$126 [23:0];
-            end else begin
-              \$141  = \$133 [23:0];
-            end
-          end
-      1'h1:
-          \$141  = \$102 [23:0];
-    endcase
-    if (\soft ) begin
-      \$141  = 24'h000000;
-    end
-    if (rst) begin
-      \$141  = 24'h000000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$27 ) begin end
-    \$142  = fsm_state;
-    (* full_case = 1 *)
-    casez (fsm_state)
-      1'h0:
-          if (start) begin
-            \$142  = 1'h1;
-          end
-      1'h1:
-          if (\$135 ) begin
-            \$142  = 1'h0;
-          end
-    endcase
-    if (\soft ) begin
-      \$142  = 1'h0;
-    end
-    if (rst) begin
-      \$142  = 1'h0;
-    end
-  end
-  assign x_load = \$14 [25:0];
-  assign mode = \port$8027$0 [0];
-  assign theta_in = \port$8027$0 [42:27];
-  assign x_in = \port$8027$0 [17:1];
-  assign x0_in = \port$8027$0 [26:1];
-  assign x0 = \$29 [25:0];
-  assign y0 = \$41 [25:0];
-  assign z0 = \$58 [23:0];
-  assign x1 = \$73 [25:0];
-  assign y1 = \$85 [25:0];
-  assign z1 = \$102 [23:0];
-  assign ang = \$104 [17:0];
-  assign y_in = \port$8027$0 [43:27];
-  assign angle = \$110 [15:0];
-  assign x_out = \$112 [19:0];
-  assign y_out = \$114 [19:0];
-  assign \$8  = { \port$8027$0 [17:1], 7'h00 };
-  assign \$12  = { \port$8027$0 [17:1], 7'h00 };
-  assign \$104  = { \$103 [24], \$103 [24], \$103 [24], \$103 [24], \$103 [24], \$103 [24], \$103 [24], \$103 [24:7] };
-  assign \$112  = { \$111 [26], \$111 [26], \$111 [26], \$111 [26], \$111 [26], \$111 [26], \$111 [26], \$111 [26:7] };
-  assign \$114  = { \$113 [26], \$113 [26], \$113 [26], \$113 [26], \$113 [26], \$113 [26], \$113 [26], \$113 [26:7] };
-  assign \$116  = fsm_state;
-  assign \$121  = { \$120 , 7'h00 };
-  assign \$124  = 25'h1cdbc09;
-  assign \$127  = { \port$8027$0 [42:27], 7'h00 };
-  assign \$129  = 25'h1cdbc09;
-endmodule
-
-(* generator = "Amaranth" *)
-module \rrt_axi.system.core2.ext.pre (rst, \soft , \a$11 , start, a, \port$8080$0 , done, clk);
-  reg \$auto$verilog_backend.cc:2542:dump_module$28  = 0;
+module \rrt_axi.system.core2.ext.pre (rst, \soft , \a$11 , start, a, \port$7750$0 , done, clk);
+  reg \$auto$verilog_backend.cc:2542:dump_module$23  = 0;
   input rst;
   wire rst;
   input \soft ;
@@ -34959,8 +35143,8 @@ module \rrt_axi.system.core2.ext.pre (rst, \soft , \a$11 , start, a, \port$8080$
   wire start;
   output [13:0] a;
   reg [13:0] a = 14'h0000;
-  output [16:0] \port$8080$0 ;
-  wire [16:0] \port$8080$0 ;
+  output [16:0] \port$7750$0 ;
+  wire [16:0] \port$7750$0 ;
   output done;
   reg done = 1'h0;
   input clk;
@@ -35014,7 +35198,7 @@ module \rrt_axi.system.core2.ext.pre (rst, \soft , \a$11 , start, a, \port$8080$
   always @(posedge clk)
     fsm_state <= \$18 ;
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
     busy = 1'h0;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -35025,7 +35209,7 @@ module \rrt_axi.system.core2.ext.pre (rst, \soft , \a$11 , start, a, \port$8080$
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
     \$12  = a;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -35044,7 +35228,7 @@ module \rrt_axi.system.core2.ext.pre (rst, \soft , \a$11 , start, a, \port$8080$
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
     \$13  = b1;
     casez (fsm_state)
       1'h0:
@@ -35060,7 +35244,7 @@ module \rrt_axi.system.core2.ext.pre (rst, \soft , \a$11 , start, a, \port$8080$
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
     \$14  = b3;
     casez (fsm_state)
       1'h0:
@@ -35076,7 +35260,7 @@ module \rrt_axi.system.core2.ext.pre (rst, \soft , \a$11 , start, a, \port$8080$
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
     \$15  = acc;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -35095,7 +35279,7 @@ module \rrt_axi.system.core2.ext.pre (rst, \soft , \a$11 , start, a, \port$8080$
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
     \$16  = count;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -35114,7 +35298,7 @@ module \rrt_axi.system.core2.ext.pre (rst, \soft , \a$11 , start, a, \port$8080$
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
     \$17  = done;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -35135,7 +35319,7 @@ module \rrt_axi.system.core2.ext.pre (rst, \soft , \a$11 , start, a, \port$8080$
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
     \$18  = fsm_state;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -35157,7 +35341,7 @@ module \rrt_axi.system.core2.ext.pre (rst, \soft , \a$11 , start, a, \port$8080$
   end
   assign p = { acc[16:0], a };
   assign b = 17'h136ea;
-  assign \port$8080$0  = acc[16:0];
+  assign \port$7750$0  = acc[16:0];
   assign \$1  = { b1, 1'h0 };
   assign \$6  = fsm_state;
   assign \$7  = 18'h26dd4;
@@ -35166,16 +35350,16 @@ module \rrt_axi.system.core2.ext.pre (rst, \soft , \a$11 , start, a, \port$8080$
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core2.sampler (rst, \soft , seed, \port$6835$112 , sample__ready, load, sample__payload, sample__valid, clk);
-  reg \$auto$verilog_backend.cc:2542:dump_module$29  = 0;
+module \rrt_axi.system.core2.sampler (rst, \soft , seed, \port$6571$112 , sample__ready, load, sample__payload, sample__valid, clk);
+  reg \$auto$verilog_backend.cc:2542:dump_module$24  = 0;
   input rst;
   wire rst;
   input \soft ;
   wire \soft ;
   input [31:0] seed;
   wire [31:0] seed;
-  input [207:0] \port$6835$112 ;
-  wire [207:0] \port$6835$112 ;
+  input [207:0] \port$6571$112 ;
+  wire [207:0] \port$6571$112 ;
   input sample__ready;
   wire sample__ready;
   input load;
@@ -35286,9 +35470,9 @@ module \rrt_axi.system.core2.sampler (rst, \soft , seed, \port$6835$112 , sample
   assign \$32  = lfsr_step14[0] ? 32'd2149580803 : 32'd0;
   assign lfsr_step15 = \$31  ^ \$32 ;
   assign \$33  = hi - lo;
-  assign use_goal = u < \port$6835$112 [207:192];
-  assign \$34  = use_goal ? \port$6835$112 [142:128] : coord0;
-  assign \$35  = use_goal ? \port$6835$112 [174:160] : coord1;
+  assign use_goal = u < \port$6571$112 [207:192];
+  assign \$34  = use_goal ? \port$6571$112 [142:128] : coord0;
+  assign \$35  = use_goal ? \port$6571$112 [174:160] : coord1;
   assign \$36  = ! fsm_state;
   assign \$37  = fsm_state == 1'h1;
   assign \$38  = fsm_state == 2'h2;
@@ -35343,50 +35527,50 @@ module \rrt_axi.system.core2.sampler (rst, \soft , seed, \port$6835$112 , sample
     .a(\$53 ),
     .clk(clk),
     .done(done),
-    .\port$4049$0 (lfsr_step0[0]),
-    .\port$4052$0 (lfsr_step1[0]),
-    .\port$4055$0 (lfsr_step2[0]),
-    .\port$4058$0 (lfsr_step3[0]),
-    .\port$4061$0 (lfsr_step4[0]),
-    .\port$4064$0 (lfsr_step5[0]),
-    .\port$4067$0 (lfsr_step6[0]),
-    .\port$4070$0 (lfsr_step7[0]),
-    .\port$4073$0 (lfsr_step8[0]),
-    .\port$4076$0 (lfsr_step9[0]),
-    .\port$4079$0 (lfsr_step10[0]),
-    .\port$4082$0 (lfsr_step11[0]),
-    .\port$4085$0 (lfsr_step12[0]),
-    .\port$4088$0 (lfsr_step13[0]),
-    .\port$4091$0 (lfsr_step14[0]),
-    .\port$4098$0 (\$33 ),
-    .\port$7807$0 (state[0]),
-    .\port$7828$0 (\$54 ),
+    .\port$3623$0 (lfsr_step0[0]),
+    .\port$3626$0 (lfsr_step1[0]),
+    .\port$3629$0 (lfsr_step2[0]),
+    .\port$3632$0 (lfsr_step3[0]),
+    .\port$3635$0 (lfsr_step4[0]),
+    .\port$3638$0 (lfsr_step5[0]),
+    .\port$3641$0 (lfsr_step6[0]),
+    .\port$3644$0 (lfsr_step7[0]),
+    .\port$3647$0 (lfsr_step8[0]),
+    .\port$3650$0 (lfsr_step9[0]),
+    .\port$3653$0 (lfsr_step10[0]),
+    .\port$3656$0 (lfsr_step11[0]),
+    .\port$3659$0 (lfsr_step12[0]),
+    .\port$3662$0 (lfsr_step13[0]),
+    .\port$3665$0 (lfsr_step14[0]),
+    .\port$3672$0 (\$33 ),
+    .\port$7499$0 (state[0]),
+    .\port$7520$0 (\$54 ),
     .rst(rst),
     .\soft (\soft ),
     .start(start)
   );
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$29 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$24 ) begin end
     (* full_case = 1 *)
     casez (axis)
       1'h0:
-          lo = \port$6835$112 [14:0];
+          lo = \port$6571$112 [14:0];
       1'h1:
-          lo = \port$6835$112 [46:32];
+          lo = \port$6571$112 [46:32];
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$29 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$24 ) begin end
     (* full_case = 1 *)
     casez (axis)
       1'h0:
-          hi = \port$6835$112 [79:64];
+          hi = \port$6571$112 [79:64];
       1'h1:
-          hi = \port$6835$112 [111:96];
+          hi = \port$6571$112 [111:96];
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$29 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$24 ) begin end
     start = 1'h0;
     casez (fsm_state)
       3'h0:
@@ -35402,7 +35586,7 @@ module \rrt_axi.system.core2.sampler (rst, \soft , seed, \port$6835$112 , sample
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$29 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$24 ) begin end
     sample__valid = 1'h0;
     casez (fsm_state)
       3'h0:
@@ -35422,7 +35606,7 @@ module \rrt_axi.system.core2.sampler (rst, \soft , seed, \port$6835$112 , sample
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$29 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$24 ) begin end
     \$47  = state;
     casez (fsm_state)
       3'h0:
@@ -35460,7 +35644,7 @@ module \rrt_axi.system.core2.sampler (rst, \soft , seed, \port$6835$112 , sample
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$29 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$24 ) begin end
     \$48  = fsm_state;
     casez (fsm_state)
       3'h0:
@@ -35510,7 +35694,7 @@ module \rrt_axi.system.core2.sampler (rst, \soft , seed, \port$6835$112 , sample
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$29 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$24 ) begin end
     \$49  = u;
     casez (fsm_state)
       3'h0:
@@ -35530,7 +35714,7 @@ module \rrt_axi.system.core2.sampler (rst, \soft , seed, \port$6835$112 , sample
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$29 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$24 ) begin end
     \$50  = axis;
     casez (fsm_state)
       3'h0:
@@ -35561,7 +35745,7 @@ module \rrt_axi.system.core2.sampler (rst, \soft , seed, \port$6835$112 , sample
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$29 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$24 ) begin end
     \$51  = coord0;
     casez (fsm_state)
       3'h0:
@@ -35587,7 +35771,7 @@ module \rrt_axi.system.core2.sampler (rst, \soft , seed, \port$6835$112 , sample
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$29 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$24 ) begin end
     \$52  = coord1;
     casez (fsm_state)
       3'h0:
@@ -35615,22 +35799,22 @@ module \rrt_axi.system.core2.sampler (rst, \soft , seed, \port$6835$112 , sample
       \$52  = 15'h0000;
     end
   end
-  assign \lo$19  = \port$6835$112 [63:0];
-  assign \hi$21  = \port$6835$112 [127:64];
+  assign \lo$19  = \port$6571$112 [63:0];
+  assign \hi$21  = \port$6571$112 [127:64];
   assign span = { \$33 [16], \$33  };
   assign a = { lfsr_step14[0], lfsr_step13[0], lfsr_step12[0], lfsr_step11[0], lfsr_step10[0], lfsr_step9[0], lfsr_step8[0], lfsr_step7[0], lfsr_step6[0], lfsr_step5[0], lfsr_step4[0], lfsr_step3[0], lfsr_step2[0], lfsr_step1[0], lfsr_step0[0], state[0] };
   assign b = { \$33 [16], \$33  };
-  assign goal_bias = \port$6835$112 [207:192];
-  assign goal = \port$6835$112 [191:128];
+  assign goal_bias = \port$6571$112 [207:192];
+  assign goal = \port$6571$112 [191:128];
   assign p = { \$54 , \$53  };
-  assign \lo$19[0]  = \port$6835$112 [31:0];
-  assign \lo$19[1]  = \port$6835$112 [63:32];
-  assign \hi$21[0]  = \port$6835$112 [95:64];
-  assign \hi$21[1]  = \port$6835$112 [127:96];
+  assign \lo$19[0]  = \port$6571$112 [31:0];
+  assign \lo$19[1]  = \port$6571$112 [63:32];
+  assign \hi$21[0]  = \port$6571$112 [95:64];
+  assign \hi$21[1]  = \port$6571$112 [127:96];
   assign \sample__payload[0]  = sample__payload[31:0];
   assign \sample__payload[1]  = sample__payload[63:32];
-  assign \goal[0]  = \port$6835$112 [159:128];
-  assign \goal[1]  = \port$6835$112 [191:160];
+  assign \goal[0]  = \port$6571$112 [159:128];
+  assign \goal[1]  = \port$6571$112 [191:160];
   assign sample__payload[63:32] = { 17'h00000, \$35  };
   assign sample__payload[31:0] = { 17'h00000, \$34  };
   assign \$1  = { 1'h0, state[31:1] };
@@ -35655,53 +35839,53 @@ module \rrt_axi.system.core2.sampler (rst, \soft , seed, \port$6835$112 , sample
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core2.sampler.mul (rst, \port$4049$0 , \port$4052$0 , \port$4055$0 , \port$4058$0 , \port$4061$0 , \port$4064$0 , \port$4067$0 , \port$4070$0 , \port$4073$0 , \port$4076$0 , \port$4079$0 , \port$4082$0 , \port$4085$0 , \port$4088$0 , \port$4091$0 , \port$4098$0 , \soft , start, \port$7807$0 , a
-, \port$7828$0 , done, clk);
-  reg \$auto$verilog_backend.cc:2542:dump_module$30  = 0;
+module \rrt_axi.system.core2.sampler.mul (rst, \port$3623$0 , \port$3626$0 , \port$3629$0 , \port$3632$0 , \port$3635$0 , \port$3638$0 , \port$3641$0 , \port$3644$0 , \port$3647$0 , \port$3650$0 , \port$3653$0 , \port$3656$0 , \port$3659$0 , \port$3662$0 , \port$3665$0 , \port$3672$0 , \soft , start, \port$7499$0 , a
+, \port$7520$0 , done, clk);
+  reg \$auto$verilog_backend.cc:2542:dump_module$25  = 0;
   input rst;
   wire rst;
-  input \port$4049$0 ;
-  wire \port$4049$0 ;
-  input \port$4052$0 ;
-  wire \port$4052$0 ;
-  input \port$4055$0 ;
-  wire \port$4055$0 ;
-  input \port$4058$0 ;
-  wire \port$4058$0 ;
-  input \port$4061$0 ;
-  wire \port$4061$0 ;
-  input \port$4064$0 ;
-  wire \port$4064$0 ;
-  input \port$4067$0 ;
-  wire \port$4067$0 ;
-  input \port$4070$0 ;
-  wire \port$4070$0 ;
-  input \port$4073$0 ;
-  wire \port$4073$0 ;
-  input \port$4076$0 ;
-  wire \port$4076$0 ;
-  input \port$4079$0 ;
-  wire \port$4079$0 ;
-  input \port$4082$0 ;
-  wire \port$4082$0 ;
-  input \port$4085$0 ;
-  wire \port$4085$0 ;
-  input \port$4088$0 ;
-  wire \port$4088$0 ;
-  input \port$4091$0 ;
-  wire \port$4091$0 ;
-  input [16:0] \port$4098$0 ;
-  wire [16:0] \port$4098$0 ;
+  input \port$3623$0 ;
+  wire \port$3623$0 ;
+  input \port$3626$0 ;
+  wire \port$3626$0 ;
+  input \port$3629$0 ;
+  wire \port$3629$0 ;
+  input \port$3632$0 ;
+  wire \port$3632$0 ;
+  input \port$3635$0 ;
+  wire \port$3635$0 ;
+  input \port$3638$0 ;
+  wire \port$3638$0 ;
+  input \port$3641$0 ;
+  wire \port$3641$0 ;
+  input \port$3644$0 ;
+  wire \port$3644$0 ;
+  input \port$3647$0 ;
+  wire \port$3647$0 ;
+  input \port$3650$0 ;
+  wire \port$3650$0 ;
+  input \port$3653$0 ;
+  wire \port$3653$0 ;
+  input \port$3656$0 ;
+  wire \port$3656$0 ;
+  input \port$3659$0 ;
+  wire \port$3659$0 ;
+  input \port$3662$0 ;
+  wire \port$3662$0 ;
+  input \port$3665$0 ;
+  wire \port$3665$0 ;
+  input [16:0] \port$3672$0 ;
+  wire [16:0] \port$3672$0 ;
   input \soft ;
   wire \soft ;
   input start;
   wire start;
-  input \port$7807$0 ;
-  wire \port$7807$0 ;
+  input \port$7499$0 ;
+  wire \port$7499$0 ;
   output [15:0] a;
   reg [15:0] a = 16'h0000;
-  output [17:0] \port$7828$0 ;
-  wire [17:0] \port$7828$0 ;
+  output [17:0] \port$7520$0 ;
+  wire [17:0] \port$7520$0 ;
   output done;
   reg done = 1'h0;
   input clk;
@@ -35739,7 +35923,7 @@ module \rrt_axi.system.core2.sampler.mul (rst, \port$4049$0 , \port$4052$0 , \po
   assign \$4  = a[1] ? \$2  : { 2'h0, \$3  };
   assign total = acc + \$4 ;
   assign \$5  = ! fsm_state;
-  assign \$8  = { \port$4098$0 [16], \port$4098$0  } + \$7 ;
+  assign \$8  = { \port$3672$0 [16], \port$3672$0  } + \$7 ;
   assign \$10  = count + 1'h1;
   assign \$11  = count == 3'h7;
   always @(posedge clk)
@@ -35757,7 +35941,7 @@ module \rrt_axi.system.core2.sampler.mul (rst, \port$4049$0 , \port$4052$0 , \po
   always @(posedge clk)
     fsm_state <= \$18 ;
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$25 ) begin end
     busy = 1'h0;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -35768,13 +35952,13 @@ module \rrt_axi.system.core2.sampler.mul (rst, \port$4049$0 , \port$4052$0 , \po
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$25 ) begin end
     \$12  = a;
     (* full_case = 1 *)
     casez (fsm_state)
       1'h0:
           if (start) begin
-            \$12  = { \port$4091$0 , \port$4088$0 , \port$4085$0 , \port$4082$0 , \port$4079$0 , \port$4076$0 , \port$4073$0 , \port$4070$0 , \port$4067$0 , \port$4064$0 , \port$4061$0 , \port$4058$0 , \port$4055$0 , \port$4052$0 , \port$4049$0 , \port$7807$0  };
+            \$12  = { \port$3665$0 , \port$3662$0 , \port$3659$0 , \port$3656$0 , \port$3653$0 , \port$3650$0 , \port$3647$0 , \port$3644$0 , \port$3641$0 , \port$3638$0 , \port$3635$0 , \port$3632$0 , \port$3629$0 , \port$3626$0 , \port$3623$0 , \port$7499$0  };
           end
       1'h1:
           \$12  = { total[1:0], a[15:2] };
@@ -35787,12 +35971,12 @@ module \rrt_axi.system.core2.sampler.mul (rst, \port$4049$0 , \port$4052$0 , \po
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$25 ) begin end
     \$13  = b1;
     casez (fsm_state)
       1'h0:
           if (start) begin
-            \$13  = { \port$4098$0 [16], \port$4098$0  };
+            \$13  = { \port$3672$0 [16], \port$3672$0  };
           end
     endcase
     if (\soft ) begin
@@ -35803,7 +35987,7 @@ module \rrt_axi.system.core2.sampler.mul (rst, \port$4049$0 , \port$4052$0 , \po
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$25 ) begin end
     \$14  = b3;
     casez (fsm_state)
       1'h0:
@@ -35819,7 +36003,7 @@ module \rrt_axi.system.core2.sampler.mul (rst, \port$4049$0 , \port$4052$0 , \po
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$25 ) begin end
     \$15  = acc;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -35838,7 +36022,7 @@ module \rrt_axi.system.core2.sampler.mul (rst, \port$4049$0 , \port$4052$0 , \po
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$25 ) begin end
     \$16  = count;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -35857,7 +36041,7 @@ module \rrt_axi.system.core2.sampler.mul (rst, \port$4049$0 , \port$4052$0 , \po
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$25 ) begin end
     \$17  = done;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -35878,7 +36062,7 @@ module \rrt_axi.system.core2.sampler.mul (rst, \port$4049$0 , \port$4052$0 , \po
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$25 ) begin end
     \$18  = fsm_state;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -35899,18 +36083,18 @@ module \rrt_axi.system.core2.sampler.mul (rst, \port$4049$0 , \port$4052$0 , \po
     end
   end
   assign p = { acc[17:0], a };
-  assign \a$11  = { \port$4091$0 , \port$4088$0 , \port$4085$0 , \port$4082$0 , \port$4079$0 , \port$4076$0 , \port$4073$0 , \port$4070$0 , \port$4067$0 , \port$4064$0 , \port$4061$0 , \port$4058$0 , \port$4055$0 , \port$4052$0 , \port$4049$0 , \port$7807$0  };
-  assign b = { \port$4098$0 [16], \port$4098$0  };
-  assign \port$7828$0  = acc[17:0];
+  assign \a$11  = { \port$3665$0 , \port$3662$0 , \port$3659$0 , \port$3656$0 , \port$3653$0 , \port$3650$0 , \port$3647$0 , \port$3644$0 , \port$3641$0 , \port$3638$0 , \port$3635$0 , \port$3632$0 , \port$3629$0 , \port$3626$0 , \port$3623$0 , \port$7499$0  };
+  assign b = { \port$3672$0 [16], \port$3672$0  };
+  assign \port$7520$0  = acc[17:0];
   assign \$1  = { b1, 1'h0 };
   assign \$6  = fsm_state;
-  assign \$7  = { \port$4098$0 [16], \port$4098$0 , 1'h0 };
+  assign \$7  = { \port$3672$0 [16], \port$3672$0 , 1'h0 };
   assign \$9  = { 2'h0, total[20:2] };
 endmodule
 
 (* generator = "Amaranth" *)
 module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, clear, ins_state, c_index, q_sample, r_state, c_taken, ready, q_ready, best_idx, count, clk);
-  reg \$auto$verilog_backend.cc:2542:dump_module$31  = 0;
+  reg \$auto$verilog_backend.cc:2542:dump_module$26  = 0;
   input rst;
   wire rst;
   input \soft ;
@@ -38367,91 +38551,91 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     .write__data(write__data)
   );
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     head_rd__addr = r_entry[8:0];
     if (ctl_head_en) begin
       head_rd__addr = ctl_head_addr;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     head_rd__en = pop;
     if (ctl_head_en) begin
       head_rd__en = 1'h1;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     h_arrive = 1'h0;
     if (searching) begin
       h_arrive = \$112 ;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     d1_valid = 1'h0;
     if (searching) begin
       d1_valid = w_node;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     list_end = 1'h0;
     if (searching) begin
       list_end = \$115 ;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     hq_take = 1'h0;
     if (searching) begin
       hq_take = \$116 ;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     bypass = 1'h0;
     if (searching) begin
       bypass = \$119 ;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     node_issue = 1'h0;
     if (searching) begin
       node_issue = \$122 ;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     node_addr = 9'h000;
     if (searching) begin
       node_addr = \$125 ;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     hq_next = 1'h0;
     if (searching) begin
       hq_next = \$130 ;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     pop = 1'h0;
     if (searching) begin
       pop = \$138 ;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     pop_skip = 1'h0;
     if (searching) begin
       pop_skip = \$143 ;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     bo_in = 64'h0000000000000000;
     casez (bo_src)
       2'h0:
@@ -38466,7 +38650,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     c_taken = 1'h0;
     if (\$153 ) begin
       c_taken = 1'h1;
@@ -38483,7 +38667,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     c_data = 1'h0;
     if (\$153 ) begin
     end else if (\$156 ) begin
@@ -38507,7 +38691,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     head_wr__addr = 9'h000;
     casez (fsm_state)
       4'h0:
@@ -38525,7 +38709,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     head_wr__en = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -38543,7 +38727,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     head_wr__data = 13'h0000;
     casez (fsm_state)
       4'h0:
@@ -38561,7 +38745,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     ready = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -38571,7 +38755,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     q_ready = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -38587,7 +38771,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     bo_src = 2'h0;
     casez (fsm_state)
       4'h0:
@@ -38615,7 +38799,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     write__addr = 9'h000;
     casez (fsm_state)
       4'h0:
@@ -38628,7 +38812,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     write__en = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -38641,7 +38825,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     write__data = 46'h000000000000;
     casez (fsm_state)
       4'h0:
@@ -38654,7 +38838,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     ctl_head_addr = 9'h000;
     casez (fsm_state)
       4'h0:
@@ -38673,7 +38857,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     ctl_head_en = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -38692,7 +38876,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     next_wr__addr = 9'h000;
     casez (fsm_state)
       4'h0:
@@ -38710,7 +38894,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     next_wr__en = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -38728,7 +38912,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     next_wr__data = 10'h000;
     casez (fsm_state)
       4'h0:
@@ -38746,7 +38930,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     done = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -38778,7 +38962,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     rb_node_en = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -38792,7 +38976,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     fetch = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -38816,7 +39000,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     direct = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -38842,7 +39026,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     searching = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -38870,7 +39054,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     querying = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -38898,7 +39082,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     decide = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -38926,7 +39110,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     it_init = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -38956,7 +39140,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     flush = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -38989,7 +39173,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     \$458  = it_run;
     if (it_init) begin
       \$458  = 1'h1;
@@ -39036,7 +39220,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     \$459  = it_valid;
     if (it_init) begin
       \$459  = \$314 ;
@@ -39057,7 +39241,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     \$460  = it_box0;
     if (it_init) begin
       \$460  = \$323 [4:0];
@@ -39078,7 +39262,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     \$461  = it_lo0;
     if (it_init) begin
       \$461  = \$332 ;
@@ -39099,7 +39283,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     \$462  = it_box1;
     if (it_init) begin
       \$462  = \$37 [3:0];
@@ -39119,7 +39303,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     \$463  = it_lo1;
     if (it_init) begin
       \$463  = \$40 [17:0];
@@ -39139,7 +39323,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     \$464  = \$371 ;
     if (\soft ) begin
       \$464  = 1'h0;
@@ -39149,7 +39333,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     \$465  = \$373 ;
     if (\soft ) begin
       \$465  = 17'h00000;
@@ -39159,7 +39343,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     \$466  = \$376 [8:0];
     if (\soft ) begin
       \$466  = 9'h000;
@@ -39169,7 +39353,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     \$467  = r[0];
     if (\soft ) begin
       \$467  = 1'h0;
@@ -39179,7 +39363,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     \$468  = \$378 ;
     if (\soft ) begin
       \$468  = 1'h0;
@@ -39189,7 +39373,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     \$469  = \$379 ;
     if (\soft ) begin
       \$469  = 34'h000000000;
@@ -39199,7 +39383,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     \$470  = a_addr;
     if (\soft ) begin
       \$470  = 9'h000;
@@ -39209,7 +39393,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     \$471  = a_par;
     if (\soft ) begin
       \$471  = 1'h0;
@@ -39219,7 +39403,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     \$472  = h_pend;
     if (searching) begin
       \$472  = pop;
@@ -39232,7 +39416,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     \$473  = w_node;
     if (searching) begin
       \$473  = node_issue;
@@ -39245,7 +39429,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     \$474  = hq_valid;
     if (searching) begin
       \$474  = hq_next;
@@ -39258,7 +39442,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     \$475  = hq_idx;
     if (searching) begin
       if (\$381 ) begin
@@ -39273,7 +39457,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     \$476  = walk_idx;
     if (node_issue) begin
       \$476  = node_addr;
@@ -39286,7 +39470,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     \$477  = \$382 ;
     if (\soft ) begin
       \$477  = 1'h0;
@@ -39296,7 +39480,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     \$478  = \$383 ;
     if (\soft ) begin
       \$478  = 9'h000;
@@ -39306,7 +39490,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     \$479  = \$385 [16:0];
     if (\soft ) begin
       \$479  = 17'h00000;
@@ -39316,7 +39500,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     \$480  = \$387 [16:0];
     if (\soft ) begin
       \$480  = 17'h00000;
@@ -39326,7 +39510,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     \$481  = \$signal ;
     if (\soft ) begin
       \$481  = 1'h0;
@@ -39336,7 +39520,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     \$482  = \$signal$177 ;
     if (\soft ) begin
       \$482  = 9'h000;
@@ -39346,7 +39530,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     \$483  = \$388 ;
     if (\soft ) begin
       \$483  = 34'h000000000;
@@ -39356,7 +39540,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     \$484  = \$389 ;
     if (\soft ) begin
       \$484  = 34'h000000000;
@@ -39366,7 +39550,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     \$485  = \$signal$141 ;
     if (\soft ) begin
       \$485  = 1'h0;
@@ -39376,7 +39560,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     \$486  = \$signal$183 ;
     if (\soft ) begin
       \$486  = 9'h000;
@@ -39386,7 +39570,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     \$487  = \$390 [33:0];
     if (\soft ) begin
       \$487  = 34'h000000000;
@@ -39396,7 +39580,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     \$488  = best_valid;
     if (\$394 ) begin
       \$488  = 1'h1;
@@ -39428,7 +39612,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     \$489  = best_d2;
     if (\$394 ) begin
       \$489  = d2;
@@ -39441,7 +39625,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     \$490  = best_idx;
     if (\$394 ) begin
       \$490  = e3_idx;
@@ -39454,7 +39638,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     \$491  = c_pending;
     if (\$395 ) begin
       \$491  = 1'h1;
@@ -39469,7 +39653,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     \$492  = clear_addr;
     casez (fsm_state)
       4'h0:
@@ -39492,7 +39676,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     \$493  = count;
     casez (fsm_state)
       4'h0:
@@ -39512,7 +39696,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     \$494  = level;
     casez (fsm_state)
       4'h0:
@@ -39534,7 +39718,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     \$495  = fsm_state;
     casez (fsm_state)
       4'h0:
@@ -39600,7 +39784,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     \$496  = considered;
     casez (fsm_state)
       4'h0:
@@ -39618,7 +39802,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     \$497  = box_reads;
     casez (fsm_state)
       4'h0:
@@ -39636,7 +39820,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     \$498  = node_reads;
     casez (fsm_state)
       4'h0:
@@ -39654,7 +39838,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     \$499  = rings;
     casez (fsm_state)
       4'h0:
@@ -39672,7 +39856,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     \$500  = rebuild_nodes;
     casez (fsm_state)
       4'h0:
@@ -39690,7 +39874,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     \$501  = sel_addr;
     casez (fsm_state)
       4'h0:
@@ -39715,7 +39899,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     \$502  = sample;
     casez (fsm_state)
       4'h0:
@@ -39744,7 +39928,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     \$503  = r;
     casez (fsm_state)
       4'h0:
@@ -39802,7 +39986,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     \$504  = rB;
     casez (fsm_state)
       4'h0:
@@ -39860,7 +40044,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     \$505  = w_par;
     casez (fsm_state)
       4'h0:
@@ -39912,7 +40096,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     \$506  = ring_best_valid;
     casez (fsm_state)
       4'h0:
@@ -39964,7 +40148,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     \$507  = rel0;
     casez (fsm_state)
       4'h0:
@@ -39993,7 +40177,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     \$508  = cbox0;
     casez (fsm_state)
       4'h0:
@@ -40022,7 +40206,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     \$509  = clo0;
     casez (fsm_state)
       4'h0:
@@ -40051,7 +40235,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     \$510  = rel1;
     casez (fsm_state)
       4'h0:
@@ -40080,7 +40264,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     \$511  = cbox1;
     casez (fsm_state)
       4'h0:
@@ -40109,7 +40293,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     \$512  = clo1;
     casez (fsm_state)
       4'h0:
@@ -40138,7 +40322,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     \$513  = rb_i;
     casez (fsm_state)
       4'h0:
@@ -40164,7 +40348,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     \$514  = bound;
     casez (fsm_state)
       4'h0:
@@ -40200,7 +40384,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     \$515  = sq_sel_bound;
     casez (fsm_state)
       4'h0:
@@ -40239,7 +40423,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     \$516  = sq_dest;
     casez (fsm_state)
       4'h0:
@@ -40275,7 +40459,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     \$517  = bounded_cur;
     casez (fsm_state)
       4'h0:
@@ -40323,7 +40507,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     \$518  = sq_bound_pending;
     casez (fsm_state)
       4'h0:
@@ -40364,7 +40548,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     \$519  = bsq_next;
     casez (fsm_state)
       4'h0:
@@ -40402,7 +40586,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     \$520  = bsq_cur;
     casez (fsm_state)
       4'h0:
@@ -40454,7 +40638,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     \$521  = init_req;
     casez (fsm_state)
       4'h0:
@@ -40502,7 +40686,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     \$522  = bounded_next;
     casez (fsm_state)
       4'h0:
@@ -40540,7 +40724,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     \$523  = ring_best;
     casez (fsm_state)
       4'h0:
@@ -40581,7 +40765,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     dim_max0 = 5'h00;
     casez (level)
       3'h0:
@@ -40599,7 +40783,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     max_lo0 = 17'h00000;
     casez (level)
       3'h0:
@@ -40617,7 +40801,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     dim_max1 = 4'h0;
     casez (level)
       3'h0:
@@ -40635,7 +40819,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     max_lo1 = 17'h00000;
     casez (level)
       3'h0:
@@ -40653,7 +40837,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     B = 17'h00000;
     casez (level)
       3'h0:
@@ -40671,7 +40855,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     lo_mask = 17'h00000;
     casez (level)
       3'h0:
@@ -40822,7 +41006,7 @@ endmodule
 
 (* generator = "Amaranth" *)
 module \rrt_axi.system.core2.tree.fifo (rst, w_en, r_en, r_rdy, r_data, \soft , w_port__data, flush, level, clk);
-  reg \$auto$verilog_backend.cc:2542:dump_module$32  = 0;
+  reg \$auto$verilog_backend.cc:2542:dump_module$27  = 0;
   input rst;
   wire rst;
   input w_en;
@@ -40914,7 +41098,7 @@ module \rrt_axi.system.core2.tree.fifo (rst, w_en, r_en, r_rdy, r_data, \soft , 
   always @(posedge clk)
     level <= \$17 ;
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$32 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$27 ) begin end
     \$15  = w_port__addr;
     if (\$1 ) begin
       \$15  = \$2 [2:0];
@@ -40930,7 +41114,7 @@ module \rrt_axi.system.core2.tree.fifo (rst, w_en, r_en, r_rdy, r_data, \soft , 
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$32 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$27 ) begin end
     \$16  = r_port__addr;
     if (\$3 ) begin
       \$16  = \$4 [2:0];
@@ -40946,7 +41130,7 @@ module \rrt_axi.system.core2.tree.fifo (rst, w_en, r_en, r_rdy, r_data, \soft , 
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$32 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$27 ) begin end
     \$17  = level;
     if (\$8 ) begin
       \$17  = \$9 [3:0];
@@ -42096,18 +42280,22 @@ module \rrt_axi.system.core2.tree.node_mem (rst, read__addr, read__en, wr__addr,
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6602$0 , \port$6606$0 , map_data, \soft , \config , stop, nodes__payload, nodes__valid, \done$81 , map__en, clk);
-  reg \$auto$verilog_backend.cc:2542:dump_module$33  = 0;
+module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$5750$0 , \port$5754$0 , cordic__req__ready, cordic__resp__valid, map_data, \soft , \config , stop, nodes__payload, nodes__valid, \done$91 , cordic__req__valid, cordic__req__payload, map__en, cordic__resp__payload, clk);
+  reg \$auto$verilog_backend.cc:2542:dump_module$28  = 0;
   input rst;
   wire rst;
   input start;
   wire start;
   input nodes__ready;
   wire nodes__ready;
-  output [6:0] \port$6602$0 ;
-  wire [6:0] \port$6602$0 ;
-  output [6:0] \port$6606$0 ;
-  wire [6:0] \port$6606$0 ;
+  output [6:0] \port$5750$0 ;
+  wire [6:0] \port$5750$0 ;
+  output [6:0] \port$5754$0 ;
+  wire [6:0] \port$5754$0 ;
+  input cordic__req__ready;
+  wire cordic__req__ready;
+  input cordic__resp__valid;
+  wire cordic__resp__valid;
   input map_data;
   wire map_data;
   input \soft ;
@@ -42120,10 +42308,16 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6602$0 , \port$660
   wire [65:0] nodes__payload;
   output nodes__valid;
   reg nodes__valid;
-  output \done$81 ;
-  reg \done$81  = 1'h0;
+  output \done$91 ;
+  reg \done$91  = 1'h0;
+  output cordic__req__valid;
+  wire cordic__req__valid;
+  output [43:0] cordic__req__payload;
+  wire [43:0] cordic__req__payload;
   output map__en;
   wire map__en;
+  input [55:0] cordic__resp__payload;
+  wire [55:0] cordic__resp__payload;
   input clk;
   wire clk;
   wire \$1 ;
@@ -42280,9 +42474,26 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6602$0 , \port$660
   wire signed [31:0] \config.start.x ;
   wire signed [31:0] \config.start.y ;
   wire signed [31:0] \config.step ;
+  wire [43:0] \cordic__req__payload$1 ;
+  wire signed [25:0] \cordic__req__payload$1.a ;
+  wire signed [16:0] \cordic__req__payload$1.b ;
+  wire \cordic__req__payload$1.mode ;
+  wire signed [25:0] \cordic__req__payload.a ;
+  wire signed [16:0] \cordic__req__payload.b ;
+  wire \cordic__req__payload.mode ;
+  wire \cordic__req__ready$3 ;
+  wire \cordic__req__valid$5 ;
+  wire [55:0] \cordic__resp__payload$7 ;
+  wire signed [15:0] \cordic__resp__payload$7.angle ;
+  wire signed [19:0] \cordic__resp__payload$7.x ;
+  wire signed [19:0] \cordic__resp__payload$7.y ;
+  wire signed [15:0] \cordic__resp__payload.angle ;
+  wire signed [19:0] \cordic__resp__payload.x ;
+  wire signed [19:0] \cordic__resp__payload.y ;
+  wire \cordic__resp__valid$9 ;
   wire [9:0] count;
   wire done;
-  wire \done$71 ;
+  wire \done$81 ;
   reg [3:0] extend_state = 4'h0;
   wire free;
   wire full;
@@ -42317,10 +42528,10 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6602$0 , \port$660
   wire signed [31:0] \new.y ;
   reg [79:0] node = 80'h00000000000000000000;
   (* init = 80'h00000000000000000000 *)
-  wire [79:0] \node$19 ;
-  wire signed [15:0] \node$19.theta ;
-  wire signed [31:0] \node$19.x ;
-  wire signed [31:0] \node$19.y ;
+  wire [79:0] \node$29 ;
+  wire signed [15:0] \node$29.theta ;
+  wire signed [31:0] \node$29.x ;
+  wire signed [31:0] \node$29.y ;
   wire signed [15:0] \node.theta ;
   wire signed [31:0] \node.x ;
   wire signed [31:0] \node.y ;
@@ -42363,7 +42574,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6602$0 , \port$660
   wire signed [31:0] \r_state.x ;
   wire signed [31:0] \r_state.y ;
   wire ready;
-  wire \ready$65 ;
+  wire \ready$75 ;
   wire [65:0] rec;
   wire [1:0] \rec.core ;
   wire [8:0] \rec.index ;
@@ -42385,9 +42596,9 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6602$0 , \port$660
   wire signed [31:0] \s_sample[1] ;
   reg [63:0] sample = 64'h0000000000000000;
   (* init = 64'h0000000000000000 *)
-  wire [63:0] \sample$21 ;
-  wire signed [31:0] \sample$21[0] ;
-  wire signed [31:0] \sample$21[1] ;
+  wire [63:0] \sample$31 ;
+  wire signed [31:0] \sample$31[0] ;
+  wire signed [31:0] \sample$31[1] ;
   wire signed [31:0] \sample[0] ;
   wire signed [31:0] \sample[1] ;
   wire [63:0] sample__payload;
@@ -42399,8 +42610,8 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6602$0 , \port$660
   reg [2:0] search_state = 3'h0;
   wire [31:0] seed;
   reg stale = 1'h0;
-  reg \start$68 ;
-  reg \start$70 ;
+  reg \start$78 ;
+  reg \start$80 ;
   wire signed [31:0] step;
   reg take;
   assign full = accepted == 10'h200;
@@ -42432,11 +42643,11 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6602$0 , \port$660
   assign \$25  = | count;
   assign \$26  = ~ clear;
   assign \$27  = ready & \$26 ;
-  assign \$28  = \$27  & \ready$65 ;
-  assign \$29  = ~ \start$68 ;
+  assign \$28  = \$27  & \ready$75 ;
+  assign \$29  = ~ \start$78 ;
   assign \$30  = done & \$29 ;
-  assign \$31  = ~ \start$70 ;
-  assign \$32  = \done$71  & \$31 ;
+  assign \$31  = ~ \start$80 ;
+  assign \$32  = \done$81  & \$31 ;
   assign \$33  = ~ free;
   assign \$34  = ~ pend;
   assign \$35  = ~ pend;
@@ -42489,12 +42700,12 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6602$0 , \port$660
   assign \$82  = queried | q_issue;
   assign \$83  = ~ clear;
   assign \$84  = ready & \$83 ;
-  assign \$85  = \$84  & \ready$65 ;
+  assign \$85  = \$84  & \ready$75 ;
   assign \$86  = samples + 1'h1;
-  assign \$87  = ~ \start$68 ;
+  assign \$87  = ~ \start$78 ;
   assign \$88  = done & \$87 ;
-  assign \$89  = ~ \start$70 ;
-  assign \$90  = \done$71  & \$89 ;
+  assign \$89  = ~ \start$80 ;
+  assign \$90  = \done$81  & \$89 ;
   assign \$91  = ~ free;
   assign \$92  = ~ pend;
   assign \$93  = rejections + 1'h1;
@@ -42520,7 +42731,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6602$0 , \port$660
   always @(posedge clk)
     pend <= \$105 ;
   always @(posedge clk)
-    \done$81  <= \$106 ;
+    \done$91  <= \$106 ;
   always @(posedge clk)
     samples <= \$107 ;
   always @(posedge clk)
@@ -42543,35 +42754,40 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6602$0 , \port$660
     node <= \$116 ;
   \rrt_axi.system.core3.col  col (
     .clk(clk),
-    .done(\done$71 ),
+    .done(\done$81 ),
     .free(free),
     .map_data(map_data),
     .map_en(map__en),
     .p0(p0),
     .p1(p1),
-    .\port$6602$0 (\$117 ),
-    .\port$6606$0 (\$118 ),
+    .\port$5750$0 (\$117 ),
+    .\port$5754$0 (\$118 ),
     .rst(rst),
     .\soft (\soft ),
-    .start(\start$70 )
+    .start(\start$80 )
   );
   \rrt_axi.system.core3.ext  ext (
     .clk(clk),
+    .cordic__req__payload(cordic__req__payload),
+    .cordic__req__ready(cordic__req__ready),
+    .cordic__req__valid(cordic__req__valid),
+    .cordic__resp__payload(cordic__resp__payload),
+    .cordic__resp__valid(cordic__resp__valid),
     .done(done),
     .init(init),
     .\new (\new ),
     .node(node),
-    .\port$6837$320 (\config [367:320]),
-    .ready(\ready$65 ),
+    .\port$6573$320 (\config [367:320]),
+    .ready(\ready$75 ),
     .rst(rst),
     .sample(sample),
     .\soft (\soft ),
-    .start(\start$68 )
+    .start(\start$78 )
   );
   \rrt_axi.system.core3.sampler  sampler (
     .clk(clk),
     .load(load),
-    .\port$6837$112 (\config [319:112]),
+    .\port$6573$112 (\config [319:112]),
     .rst(rst),
     .sample__payload(q_sample),
     .sample__ready(sample__ready),
@@ -42598,7 +42814,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6602$0 , \port$660
     .\soft (\soft )
   );
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
     ins_start = 1'h0;
     casez (search_state)
       3'h0:
@@ -42624,7 +42840,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6602$0 , \port$660
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
     sample__ready = 1'h0;
     casez (search_state)
       3'h0:
@@ -42654,7 +42870,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6602$0 , \port$660
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
     q_start = 1'h0;
     casez (search_state)
       3'h0:
@@ -42684,7 +42900,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6602$0 , \port$660
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
     q_issue = 1'h0;
     casez (search_state)
       3'h0:
@@ -42714,7 +42930,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6602$0 , \port$660
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
     linked = 1'h0;
     (* full_case = 1 *)
     casez (search_state)
@@ -42741,7 +42957,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6602$0 , \port$660
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
     queried = 1'h0;
     (* full_case = 1 *)
     casez (search_state)
@@ -42764,7 +42980,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6602$0 , \port$660
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
     c_start = 1'h0;
     casez (search_state)
       3'h0:
@@ -42787,7 +43003,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6602$0 , \port$660
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
     s_hold = 1'h0;
     (* full_case = 1 *)
     casez (search_state)
@@ -42810,7 +43026,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6602$0 , \port$660
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
     probe_go = 1'h0;
     casez (search_state)
       3'h0:
@@ -42829,7 +43045,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6602$0 , \port$660
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
     load = 1'h0;
     casez (extend_state)
       4'h0:
@@ -42839,7 +43055,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6602$0 , \port$660
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
     init = 1'h0;
     casez (extend_state)
       4'h0:
@@ -42849,7 +43065,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6602$0 , \port$660
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
     busy = 1'h0;
     casez (extend_state)
       4'h0:
@@ -42873,7 +43089,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6602$0 , \port$660
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
     clear = 1'h0;
     casez (extend_state)
       4'h0:
@@ -42887,7 +43103,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6602$0 , \port$660
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
     accept = 1'h0;
     casez (extend_state)
       4'h0:
@@ -42918,7 +43134,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6602$0 , \port$660
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
     take = 1'h0;
     casez (extend_state)
       4'h0:
@@ -42935,8 +43151,8 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6602$0 , \port$660
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
-    \start$68  = 1'h0;
+    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    \start$78  = 1'h0;
     casez (extend_state)
       4'h0:
           /* empty */;
@@ -42947,12 +43163,12 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6602$0 , \port$660
       4'h4:
           /* empty */;
       4'h5:
-          \start$68  = 1'h1;
+          \start$78  = 1'h1;
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
-    \start$70  = 1'h0;
+    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    \start$80  = 1'h0;
     casez (extend_state)
       4'h0:
           /* empty */;
@@ -42966,12 +43182,12 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6602$0 , \port$660
           /* empty */;
       4'h6:
           if (\$30 ) begin
-            \start$70  = 1'h1;
+            \start$80  = 1'h1;
           end
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
     probe_req = 1'h0;
     casez (extend_state)
       4'h0:
@@ -42991,7 +43207,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6602$0 , \port$660
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
     nodes__valid = 1'h0;
     casez (extend_state)
       4'h0:
@@ -43015,7 +43231,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6602$0 , \port$660
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
     \$97  = search_state;
     (* full_case = 1 *)
     casez (search_state)
@@ -43088,7 +43304,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6602$0 , \port$660
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
     \$98  = s_sample;
     casez (search_state)
       3'h0:
@@ -43124,7 +43340,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6602$0 , \port$660
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
     \$99  = s_node;
     casez (search_state)
       3'h0:
@@ -43159,7 +43375,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6602$0 , \port$660
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
     \$100  = s_parent;
     casez (search_state)
       3'h0:
@@ -43194,7 +43410,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6602$0 , \port$660
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
     \$101  = c_sent;
     casez (search_state)
       3'h0:
@@ -43222,7 +43438,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6602$0 , \port$660
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
     \$102  = stale;
     casez (search_state)
       3'h0:
@@ -43266,7 +43482,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6602$0 , \port$660
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
     \$103  = probed;
     (* full_case = 1 *)
     casez (search_state)
@@ -43311,7 +43527,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6602$0 , \port$660
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
     \$104  = probe_wins;
     casez (search_state)
       3'h0:
@@ -43337,7 +43553,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6602$0 , \port$660
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
     \$105  = pend;
     if (accept) begin
       \$105  = 1'h1;
@@ -43358,8 +43574,8 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6602$0 , \port$660
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
-    \$106  = \done$81 ;
+    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
+    \$106  = \done$91 ;
     casez (extend_state)
       4'h0:
           if (start) begin
@@ -43396,7 +43612,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6602$0 , \port$660
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
     \$107  = samples;
     casez (extend_state)
       4'h0:
@@ -43421,7 +43637,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6602$0 , \port$660
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
     \$108  = rejections;
     casez (extend_state)
       4'h0:
@@ -43453,7 +43669,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6602$0 , \port$660
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
     \$109  = accepted;
     casez (extend_state)
       4'h0:
@@ -43492,7 +43708,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6602$0 , \port$660
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
     \$110  = extend_state;
     casez (extend_state)
       4'h0:
@@ -43552,7 +43768,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6602$0 , \port$660
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
     \$111  = parent;
     casez (extend_state)
       4'h0:
@@ -43577,7 +43793,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6602$0 , \port$660
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
     \$112  = ins_state;
     casez (extend_state)
       4'h0:
@@ -43618,7 +43834,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6602$0 , \port$660
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
     \$113  = c_index;
     casez (extend_state)
       4'h0:
@@ -43659,7 +43875,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6602$0 , \port$660
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
     \$114  = running;
     casez (extend_state)
       4'h0:
@@ -43697,7 +43913,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6602$0 , \port$660
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
     \$115  = sample;
     casez (extend_state)
       4'h0:
@@ -43720,7 +43936,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6602$0 , \port$660
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
     \$116  = node;
     casez (extend_state)
       4'h0:
@@ -43742,6 +43958,11 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6602$0 , \port$660
       \$116  = 80'h00000000000000000000;
     end
   end
+  assign \cordic__req__payload$1  = cordic__req__payload;
+  assign \cordic__req__ready$3  = cordic__req__ready;
+  assign \cordic__req__valid$5  = cordic__req__valid;
+  assign \cordic__resp__payload$7  = cordic__resp__payload;
+  assign \cordic__resp__valid$9  = cordic__resp__valid;
   assign map__addr = { \$118 , \$117  };
   assign map_addr = { \$118 , \$117  };
   assign map_en = map__en;
@@ -43756,14 +43977,26 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6602$0 , \port$660
   assign max_climb = \config [383:368];
   assign max_gamma = \config [399:384];
   assign sample__payload = q_sample;
-  assign \node$19  = node;
-  assign \sample$21  = sample;
+  assign \node$29  = node;
+  assign \sample$31  = sample;
   assign rec = nodes__payload;
   assign pend_state = ins_state;
   assign c_state = ins_state;
   assign pend_index = c_index;
-  assign \port$6602$0  = \$117 ;
-  assign \port$6606$0  = \$118 ;
+  assign \port$5750$0  = \$117 ;
+  assign \port$5754$0  = \$118 ;
+  assign \cordic__req__payload.mode  = cordic__req__payload[0];
+  assign \cordic__req__payload.a  = cordic__req__payload[26:1];
+  assign \cordic__req__payload.b  = cordic__req__payload[43:27];
+  assign \cordic__req__payload$1.mode  = cordic__req__payload[0];
+  assign \cordic__req__payload$1.a  = cordic__req__payload[26:1];
+  assign \cordic__req__payload$1.b  = cordic__req__payload[43:27];
+  assign \cordic__resp__payload.angle  = cordic__resp__payload[15:0];
+  assign \cordic__resp__payload.x  = cordic__resp__payload[35:16];
+  assign \cordic__resp__payload.y  = cordic__resp__payload[55:36];
+  assign \cordic__resp__payload$7.angle  = cordic__resp__payload[15:0];
+  assign \cordic__resp__payload$7.x  = cordic__resp__payload[35:16];
+  assign \cordic__resp__payload$7.y  = cordic__resp__payload[55:36];
   assign \config.seed  = \config [31:0];
   assign \config.start  = \config [111:32];
   assign \config.start.x  = \config [63:32];
@@ -43796,13 +44029,13 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6602$0 , \port$660
   assign \node.x  = node[31:0];
   assign \node.y  = node[63:32];
   assign \node.theta  = node[79:64];
-  assign \node$19.x  = node[31:0];
-  assign \node$19.y  = node[63:32];
-  assign \node$19.theta  = node[79:64];
+  assign \node$29.x  = node[31:0];
+  assign \node$29.y  = node[63:32];
+  assign \node$29.theta  = node[79:64];
   assign \sample[0]  = sample[31:0];
   assign \sample[1]  = sample[63:32];
-  assign \sample$21[0]  = sample[31:0];
-  assign \sample$21[1]  = sample[63:32];
+  assign \sample$31[0]  = sample[31:0];
+  assign \sample$31[1]  = sample[63:32];
   assign \nodes__payload.core  = nodes__payload[1:0];
   assign \nodes__payload.index  = nodes__payload[10:2];
   assign \nodes__payload.parent  = nodes__payload[19:11];
@@ -43857,14 +44090,14 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$6602$0 , \port$660
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core3.col (rst, \port$6602$0 , \port$6606$0 , map_data, \soft , p0, p1, start, map_en, done, free, clk);
-  reg \$auto$verilog_backend.cc:2542:dump_module$34  = 0;
+module \rrt_axi.system.core3.col (rst, \port$5750$0 , \port$5754$0 , map_data, \soft , p0, p1, start, map_en, done, free, clk);
+  reg \$auto$verilog_backend.cc:2542:dump_module$29  = 0;
   input rst;
   wire rst;
-  output [6:0] \port$6602$0 ;
-  wire [6:0] \port$6602$0 ;
-  output [6:0] \port$6606$0 ;
-  wire [6:0] \port$6606$0 ;
+  output [6:0] \port$5750$0 ;
+  wire [6:0] \port$5750$0 ;
+  output [6:0] \port$5754$0 ;
+  wire [6:0] \port$5754$0 ;
   input map_data;
   wire map_data;
   input \soft ;
@@ -44161,7 +44394,7 @@ module \rrt_axi.system.core3.col (rst, \port$6602$0 , \port$6606$0 , map_data, \
   always @(posedge clk)
     free <= \$118 ;
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$29 ) begin end
     busy = 1'h0;
     casez (fsm_state)
       2'h0:
@@ -44173,7 +44406,7 @@ module \rrt_axi.system.core3.col (rst, \port$6602$0 , \port$6606$0 , map_data, \
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$29 ) begin end
     map_en = 1'h0;
     casez (fsm_state)
       2'h0:
@@ -44191,7 +44424,7 @@ module \rrt_axi.system.core3.col (rst, \port$6602$0 , \port$6606$0 , map_data, \
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$29 ) begin end
     \$102  = c0;
     if (\$46 ) begin
       \$102  = \$1 [8:0];
@@ -44218,7 +44451,7 @@ module \rrt_axi.system.core3.col (rst, \port$6602$0 , \port$6606$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$29 ) begin end
     \$103  = n0;
     if (\$46 ) begin
       \$103  = \$49 [7:0];
@@ -44245,7 +44478,7 @@ module \rrt_axi.system.core3.col (rst, \port$6602$0 , \port$6606$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$29 ) begin end
     \$104  = d0;
     if (\$46 ) begin
       \$104  = \$52 [14:0];
@@ -44258,7 +44491,7 @@ module \rrt_axi.system.core3.col (rst, \port$6602$0 , \port$6606$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$29 ) begin end
     \$105  = up0;
     if (\$46 ) begin
       \$105  = \$53 ;
@@ -44271,7 +44504,7 @@ module \rrt_axi.system.core3.col (rst, \port$6602$0 , \port$6606$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$29 ) begin end
     \$106  = b0;
     if (\$46 ) begin
       \$106  = \$56 ;
@@ -44290,7 +44523,7 @@ module \rrt_axi.system.core3.col (rst, \port$6602$0 , \port$6606$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$29 ) begin end
     \$107  = c1;
     if (\$58 ) begin
       \$107  = \$4 [8:0];
@@ -44317,7 +44550,7 @@ module \rrt_axi.system.core3.col (rst, \port$6602$0 , \port$6606$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$29 ) begin end
     \$108  = n1;
     if (\$58 ) begin
       \$108  = \$61 [7:0];
@@ -44344,7 +44577,7 @@ module \rrt_axi.system.core3.col (rst, \port$6602$0 , \port$6606$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$29 ) begin end
     \$109  = d1;
     if (\$58 ) begin
       \$109  = \$64 [14:0];
@@ -44357,7 +44590,7 @@ module \rrt_axi.system.core3.col (rst, \port$6602$0 , \port$6606$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$29 ) begin end
     \$110  = up1;
     if (\$58 ) begin
       \$110  = \$65 ;
@@ -44370,7 +44603,7 @@ module \rrt_axi.system.core3.col (rst, \port$6602$0 , \port$6606$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$29 ) begin end
     \$111  = b1;
     if (\$58 ) begin
       \$111  = \$68 ;
@@ -44389,7 +44622,7 @@ module \rrt_axi.system.core3.col (rst, \port$6602$0 , \port$6606$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$29 ) begin end
     \$112  = step;
     casez (fsm_state)
       2'h0:
@@ -44407,7 +44640,7 @@ module \rrt_axi.system.core3.col (rst, \port$6602$0 , \port$6606$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$29 ) begin end
     \$113  = done;
     casez (fsm_state)
       2'h0:
@@ -44433,7 +44666,7 @@ module \rrt_axi.system.core3.col (rst, \port$6602$0 , \port$6606$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$29 ) begin end
     \$114  = pending;
     casez (fsm_state)
       2'h0:
@@ -44462,7 +44695,7 @@ module \rrt_axi.system.core3.col (rst, \port$6602$0 , \port$6606$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$29 ) begin end
     \$115  = E01;
     casez (fsm_state)
       2'h0:
@@ -44493,7 +44726,7 @@ module \rrt_axi.system.core3.col (rst, \port$6602$0 , \port$6606$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$29 ) begin end
     \$116  = fsm_state;
     casez (fsm_state)
       2'h0:
@@ -44521,7 +44754,7 @@ module \rrt_axi.system.core3.col (rst, \port$6602$0 , \port$6606$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$29 ) begin end
     \$117  = reads;
     casez (fsm_state)
       2'h0:
@@ -44541,7 +44774,7 @@ module \rrt_axi.system.core3.col (rst, \port$6602$0 , \port$6606$0 , map_data, \
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$29 ) begin end
     \$118  = free;
     casez (fsm_state)
       2'h0:
@@ -44573,8 +44806,8 @@ module \rrt_axi.system.core3.col (rst, \port$6602$0 , \port$6606$0 , map_data, \
   assign nc0 = \$26 [8:0];
   assign nc1 = \$30 [8:0];
   assign map_addr = { \$30 [6:0], \$26 [6:0] };
-  assign \port$6602$0  = \$26 [6:0];
-  assign \port$6606$0  = \$30 [6:0];
+  assign \port$5750$0  = \$26 [6:0];
+  assign \port$5754$0  = \$30 [6:0];
   assign \p0[0]  = p0[31:0];
   assign \p0[1]  = p0[63:32];
   assign \p1[0]  = p1[31:0];
@@ -44601,14 +44834,18 @@ module \rrt_axi.system.core3.col (rst, \port$6602$0 , \port$6606$0 , map_data, \
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core3.ext (rst, \soft , \port$6837$320 , init, start, sample, node, ready, done, \new , clk);
-  reg \$auto$verilog_backend.cc:2542:dump_module$35  = 0;
+module \rrt_axi.system.core3.ext (rst, cordic__req__ready, cordic__resp__valid, \soft , \port$6573$320 , init, start, sample, node, ready, cordic__req__valid, cordic__req__payload, done, \new , cordic__resp__payload, clk);
+  reg \$auto$verilog_backend.cc:2542:dump_module$30  = 0;
   input rst;
   wire rst;
+  input cordic__req__ready;
+  wire cordic__req__ready;
+  input cordic__resp__valid;
+  wire cordic__resp__valid;
   input \soft ;
   wire \soft ;
-  input [47:0] \port$6837$320 ;
-  wire [47:0] \port$6837$320 ;
+  input [47:0] \port$6573$320 ;
+  wire [47:0] \port$6573$320 ;
   input init;
   wire init;
   input start;
@@ -44619,10 +44856,16 @@ module \rrt_axi.system.core3.ext (rst, \soft , \port$6837$320 , init, start, sam
   wire [79:0] node;
   output ready;
   reg ready;
+  output cordic__req__valid;
+  reg cordic__req__valid;
+  output [43:0] cordic__req__payload;
+  reg [43:0] cordic__req__payload;
   output done;
   reg done = 1'h0;
   output [79:0] \new ;
   reg [79:0] \new  = 80'h00000000000000000000;
+  input [55:0] cordic__resp__payload;
+  wire [55:0] cordic__resp__payload;
   input clk;
   wire clk;
   wire \$1 ;
@@ -44707,6 +44950,12 @@ module \rrt_axi.system.core3.ext (rst, \soft , \port$6837$320 , init, start, sam
   wire [20:0] \$9 ;
   wire [13:0] a;
   wire [16:0] b;
+  wire signed [25:0] \cordic__req__payload.a ;
+  wire signed [16:0] \cordic__req__payload.b ;
+  wire \cordic__req__payload.mode ;
+  wire signed [15:0] \cordic__resp__payload.angle ;
+  wire signed [19:0] \cordic__resp__payload.x ;
+  wire signed [19:0] \cordic__resp__payload.y ;
   reg signed [16:0] d_x;
   reg signed [16:0] \d_x$15 ;
   reg signed [16:0] d_y;
@@ -44725,72 +44974,61 @@ module \rrt_axi.system.core3.ext (rst, \soft , \port$6837$320 , init, start, sam
   wire signed [31:0] \node.x ;
   wire signed [31:0] \node.y ;
   wire [30:0] p;
-  reg [43:0] port__req__payload;
-  wire signed [25:0] \port__req__payload.a ;
-  wire signed [16:0] \port__req__payload.b ;
-  wire \port__req__payload.mode ;
-  wire port__req__ready;
-  reg port__req__valid;
-  wire [55:0] port__resp__payload;
-  wire signed [15:0] \port__resp__payload.angle ;
-  wire signed [19:0] \port__resp__payload.x ;
-  wire signed [19:0] \port__resp__payload.y ;
-  wire port__resp__valid;
   reg signed [15:0] psi = 16'h0000;
   wire signed [31:0] \sample[0] ;
   wire signed [31:0] \sample[1] ;
   reg \start$8 ;
   wire signed [31:0] step;
   reg signed [25:0] x0 = 26'h0000000;
-  assign \$20  = $signed(port__resp__payload[15:0]) - $signed(node[79:64]);
+  assign \$20  = $signed(cordic__resp__payload[15:0]) - $signed(node[79:64]);
   assign \$21  = $signed(\$20 ) > $signed(16'h6488);
-  assign \$22  = $signed(port__resp__payload[15:0]) - $signed(node[79:64]);
+  assign \$22  = $signed(cordic__resp__payload[15:0]) - $signed(node[79:64]);
   assign \$23  = $signed(\$22 ) - $signed(17'h0c910);
-  assign \$24  = $signed(port__resp__payload[15:0]) - $signed(node[79:64]);
+  assign \$24  = $signed(cordic__resp__payload[15:0]) - $signed(node[79:64]);
   assign \$25  = $signed(\$24 ) < $signed(16'h9b78);
-  assign \$26  = $signed(port__resp__payload[15:0]) - $signed(node[79:64]);
+  assign \$26  = $signed(cordic__resp__payload[15:0]) - $signed(node[79:64]);
   assign \$27  = $signed(\$26 ) + $signed(17'h0c910);
-  assign \$28  = $signed(port__resp__payload[15:0]) - $signed(node[79:64]);
+  assign \$28  = $signed(cordic__resp__payload[15:0]) - $signed(node[79:64]);
   assign \$29  = \$25  ? \$27  : { \$28 [16], \$28  };
   assign \$30  = \$21  ? \$23  : \$29 ;
-  assign \$31  = $signed(dth) > $signed(\port$6837$320 [47:32]);
-  assign \$32  = - $signed(\port$6837$320 [47:32]);
+  assign \$31  = $signed(dth) > $signed(\port$6573$320 [47:32]);
+  assign \$32  = - $signed(\port$6573$320 [47:32]);
   assign \$33  = $signed(dth) < $signed(\$32 );
-  assign \$34  = - $signed(\port$6837$320 [47:32]);
+  assign \$34  = - $signed(\port$6573$320 [47:32]);
   assign \$35  = \$33  ? \$34  : { dth[15], dth };
-  assign \$36  = \$31  ? { \port$6837$320 [47], \port$6837$320 [47:32] } : \$35 ;
+  assign \$36  = \$31  ? { \port$6573$320 [47], \port$6573$320 [47:32] } : \$35 ;
   assign \$37  = $signed(node[79:64]) + $signed(\$36 );
   assign \$38  = $signed(\$37 ) > $signed(16'h6488);
-  assign \$39  = $signed(dth) > $signed(\port$6837$320 [47:32]);
-  assign \$40  = - $signed(\port$6837$320 [47:32]);
+  assign \$39  = $signed(dth) > $signed(\port$6573$320 [47:32]);
+  assign \$40  = - $signed(\port$6573$320 [47:32]);
   assign \$41  = $signed(dth) < $signed(\$40 );
-  assign \$42  = - $signed(\port$6837$320 [47:32]);
+  assign \$42  = - $signed(\port$6573$320 [47:32]);
   assign \$43  = \$41  ? \$42  : { dth[15], dth };
-  assign \$44  = \$39  ? { \port$6837$320 [47], \port$6837$320 [47:32] } : \$43 ;
+  assign \$44  = \$39  ? { \port$6573$320 [47], \port$6573$320 [47:32] } : \$43 ;
   assign \$45  = $signed(node[79:64]) + $signed(\$44 );
   assign \$46  = $signed(\$45 ) - $signed(17'h0c910);
-  assign \$47  = $signed(dth) > $signed(\port$6837$320 [47:32]);
-  assign \$48  = - $signed(\port$6837$320 [47:32]);
+  assign \$47  = $signed(dth) > $signed(\port$6573$320 [47:32]);
+  assign \$48  = - $signed(\port$6573$320 [47:32]);
   assign \$49  = $signed(dth) < $signed(\$48 );
-  assign \$50  = - $signed(\port$6837$320 [47:32]);
+  assign \$50  = - $signed(\port$6573$320 [47:32]);
   assign \$51  = \$49  ? \$50  : { dth[15], dth };
-  assign \$52  = \$47  ? { \port$6837$320 [47], \port$6837$320 [47:32] } : \$51 ;
+  assign \$52  = \$47  ? { \port$6573$320 [47], \port$6573$320 [47:32] } : \$51 ;
   assign \$53  = $signed(node[79:64]) + $signed(\$52 );
   assign \$54  = $signed(\$53 ) < $signed(16'h9b78);
-  assign \$55  = $signed(dth) > $signed(\port$6837$320 [47:32]);
-  assign \$56  = - $signed(\port$6837$320 [47:32]);
+  assign \$55  = $signed(dth) > $signed(\port$6573$320 [47:32]);
+  assign \$56  = - $signed(\port$6573$320 [47:32]);
   assign \$57  = $signed(dth) < $signed(\$56 );
-  assign \$58  = - $signed(\port$6837$320 [47:32]);
+  assign \$58  = - $signed(\port$6573$320 [47:32]);
   assign \$59  = \$57  ? \$58  : { dth[15], dth };
-  assign \$60  = \$55  ? { \port$6837$320 [47], \port$6837$320 [47:32] } : \$59 ;
+  assign \$60  = \$55  ? { \port$6573$320 [47], \port$6573$320 [47:32] } : \$59 ;
   assign \$61  = $signed(node[79:64]) + $signed(\$60 );
   assign \$62  = $signed(\$61 ) + $signed(17'h0c910);
-  assign \$63  = $signed(dth) > $signed(\port$6837$320 [47:32]);
-  assign \$64  = - $signed(\port$6837$320 [47:32]);
+  assign \$63  = $signed(dth) > $signed(\port$6573$320 [47:32]);
+  assign \$64  = - $signed(\port$6573$320 [47:32]);
   assign \$65  = $signed(dth) < $signed(\$64 );
-  assign \$66  = - $signed(\port$6837$320 [47:32]);
+  assign \$66  = - $signed(\port$6573$320 [47:32]);
   assign \$67  = \$65  ? \$66  : { dth[15], dth };
-  assign \$68  = \$63  ? { \port$6837$320 [47], \port$6837$320 [47:32] } : \$67 ;
+  assign \$68  = \$63  ? { \port$6573$320 [47], \port$6573$320 [47:32] } : \$67 ;
   assign \$69  = $signed(node[79:64]) + $signed(\$68 );
   assign \$70  = \$54  ? \$62  : { \$69 [17], \$69  };
   assign \$71  = \$38  ? \$46  : \$70 ;
@@ -44815,8 +45053,8 @@ module \rrt_axi.system.core3.ext (rst, \soft , \port$6837$320 , init, start, sam
   assign \$5  = sample[48:32] - node[48:32];
   assign \$6  = sample[16:0] - node[16:0];
   assign \$7  = sample[48:32] - node[48:32];
-  assign \$8  = $signed({ 1'h0, node[17:0] }) + $signed(port__resp__payload[35:16]);
-  assign \$9  = $signed({ 1'h0, node[49:32] }) + $signed(port__resp__payload[55:36]);
+  assign \$8  = $signed({ 1'h0, node[17:0] }) + $signed(cordic__resp__payload[35:16]);
+  assign \$9  = $signed({ 1'h0, node[49:32] }) + $signed(cordic__resp__payload[55:36]);
   assign \$10  = ! fsm_state;
   assign \$11  = fsm_state == 1'h1;
   assign \$12  = fsm_state == 2'h2;
@@ -44826,28 +45064,18 @@ module \rrt_axi.system.core3.ext (rst, \soft , \port$6837$320 , init, start, sam
   assign \$16  = fsm_state == 3'h6;
   assign \$17  = start & initialised;
   assign \$18  = { \$80 , \$79  } + 10'h200;
-  \rrt_axi.system.core3.ext.cordic  cordic (
-    .clk(clk),
-    .port__req__payload(port__req__payload),
-    .port__req__ready(port__req__ready),
-    .port__req__valid(port__req__valid),
-    .port__resp__payload(port__resp__payload),
-    .port__resp__valid(port__resp__valid),
-    .rst(rst),
-    .\soft (\soft )
-  );
   \rrt_axi.system.core3.ext.pre  pre (
     .a(\$79 ),
-    .\a$11 (\port$6837$320 [13:0]),
+    .\a$11 (\port$6573$320 [13:0]),
     .clk(clk),
     .done(\done$27 ),
-    .\port$8470$0 (\$80 ),
+    .\port$8118$0 (\$80 ),
     .rst(rst),
     .\soft (\soft ),
     .start(\start$8 )
   );
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$35 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
     ready = 1'h0;
     casez (fsm_state)
       3'h0:
@@ -44855,7 +45083,7 @@ module \rrt_axi.system.core3.ext (rst, \soft , \port$6837$320 , init, start, sam
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$35 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
     \start$8  = 1'h0;
     casez (fsm_state)
       3'h0:
@@ -44865,7 +45093,7 @@ module \rrt_axi.system.core3.ext (rst, \soft , \port$6837$320 , init, start, sam
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$35 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
     d_x = 17'h00000;
     casez (fsm_state)
       3'h0:
@@ -44876,7 +45104,7 @@ module \rrt_axi.system.core3.ext (rst, \soft , \port$6837$320 , init, start, sam
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$35 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
     d_y = 17'h00000;
     casez (fsm_state)
       3'h0:
@@ -44887,16 +45115,16 @@ module \rrt_axi.system.core3.ext (rst, \soft , \port$6837$320 , init, start, sam
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$35 ) begin end
-    port__req__valid = 1'h0;
+    if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
+    cordic__req__valid = 1'h0;
     casez (fsm_state)
       3'h0:
           if (init) begin
           end else if (\$3 ) begin
-            port__req__valid = 1'h1;
+            cordic__req__valid = 1'h1;
           end
       3'h2:
-          port__req__valid = 1'h1;
+          cordic__req__valid = 1'h1;
       3'h1:
           /* empty */;
       3'h3:
@@ -44904,25 +45132,25 @@ module \rrt_axi.system.core3.ext (rst, \soft , \port$6837$320 , init, start, sam
       3'h4:
           /* empty */;
       3'h5:
-          port__req__valid = 1'h1;
+          cordic__req__valid = 1'h1;
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$35 ) begin end
-    port__req__payload = 44'h00000000000;
+    if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
+    cordic__req__payload = 44'h00000000000;
     casez (fsm_state)
       3'h0:
           if (init) begin
           end else if (\$3 ) begin
-            port__req__payload[0] = 1'h0;
-            port__req__payload[26:1] = { d_x[16], d_x[16], d_x[16], d_x[16], d_x[16], d_x[16], d_x[16], d_x[16], d_x[16], d_x };
-            port__req__payload[43:27] = d_y;
+            cordic__req__payload[0] = 1'h0;
+            cordic__req__payload[26:1] = { d_x[16], d_x[16], d_x[16], d_x[16], d_x[16], d_x[16], d_x[16], d_x[16], d_x[16], d_x };
+            cordic__req__payload[43:27] = d_y;
           end
       3'h2:
         begin
-          port__req__payload[0] = 1'h0;
-          port__req__payload[26:1] = { \d_x$15 [16], \d_x$15 [16], \d_x$15 [16], \d_x$15 [16], \d_x$15 [16], \d_x$15 [16], \d_x$15 [16], \d_x$15 [16], \d_x$15 [16], \d_x$15  };
-          port__req__payload[43:27] = \d_y$16 ;
+          cordic__req__payload[0] = 1'h0;
+          cordic__req__payload[26:1] = { \d_x$15 [16], \d_x$15 [16], \d_x$15 [16], \d_x$15 [16], \d_x$15 [16], \d_x$15 [16], \d_x$15 [16], \d_x$15 [16], \d_x$15 [16], \d_x$15  };
+          cordic__req__payload[43:27] = \d_y$16 ;
         end
       3'h1:
           /* empty */;
@@ -44932,14 +45160,14 @@ module \rrt_axi.system.core3.ext (rst, \soft , \port$6837$320 , init, start, sam
           /* empty */;
       3'h5:
         begin
-          port__req__payload[0] = 1'h1;
-          port__req__payload[26:1] = x0;
-          port__req__payload[43:27] = { psi[15], psi };
+          cordic__req__payload[0] = 1'h1;
+          cordic__req__payload[26:1] = x0;
+          cordic__req__payload[43:27] = { psi[15], psi };
         end
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$35 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
     \d_x$15  = 17'h00000;
     casez (fsm_state)
       3'h0:
@@ -44949,7 +45177,7 @@ module \rrt_axi.system.core3.ext (rst, \soft , \port$6837$320 , init, start, sam
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$35 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
     \d_y$16  = 17'h00000;
     casez (fsm_state)
       3'h0:
@@ -44959,7 +45187,7 @@ module \rrt_axi.system.core3.ext (rst, \soft , \port$6837$320 , init, start, sam
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$35 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
     new_x = 18'h00000;
     casez (fsm_state)
       3'h0:
@@ -44975,13 +45203,13 @@ module \rrt_axi.system.core3.ext (rst, \soft , \port$6837$320 , init, start, sam
       3'h5:
           /* empty */;
       3'h6:
-          if (port__resp__valid) begin
+          if (cordic__resp__valid) begin
             new_x = \$8 [17:0];
           end
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$35 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
     new_y = 18'h00000;
     casez (fsm_state)
       3'h0:
@@ -44997,13 +45225,13 @@ module \rrt_axi.system.core3.ext (rst, \soft , \port$6837$320 , init, start, sam
       3'h5:
           /* empty */;
       3'h6:
-          if (port__resp__valid) begin
+          if (cordic__resp__valid) begin
             new_y = \$9 [17:0];
           end
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$35 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
     \$72  = initialised;
     casez (fsm_state)
       3'h0:
@@ -45025,7 +45253,7 @@ module \rrt_axi.system.core3.ext (rst, \soft , \port$6837$320 , init, start, sam
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$35 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
     \$73  = fsm_state;
     casez (fsm_state)
       3'h0:
@@ -45033,12 +45261,12 @@ module \rrt_axi.system.core3.ext (rst, \soft , \port$6837$320 , init, start, sam
             \$73  = 3'h1;
           end else if (\$17 ) begin
             \$73  = 3'h2;
-            if (port__req__ready) begin
+            if (cordic__req__ready) begin
               \$73  = 3'h3;
             end
           end
       3'h2:
-          if (port__req__ready) begin
+          if (cordic__req__ready) begin
             \$73  = 3'h3;
           end
       3'h1:
@@ -45046,17 +45274,17 @@ module \rrt_axi.system.core3.ext (rst, \soft , \port$6837$320 , init, start, sam
             \$73  = 3'h0;
           end
       3'h3:
-          if (port__resp__valid) begin
+          if (cordic__resp__valid) begin
             \$73  = 3'h4;
           end
       3'h4:
           \$73  = 3'h5;
       3'h5:
-          if (port__req__ready) begin
+          if (cordic__req__ready) begin
             \$73  = 3'h6;
           end
       3'h6:
-          if (port__resp__valid) begin
+          if (cordic__resp__valid) begin
             \$73  = 3'h0;
           end
     endcase
@@ -45068,7 +45296,7 @@ module \rrt_axi.system.core3.ext (rst, \soft , \port$6837$320 , init, start, sam
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$35 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
     \$74  = done;
     casez (fsm_state)
       3'h0:
@@ -45087,7 +45315,7 @@ module \rrt_axi.system.core3.ext (rst, \soft , \port$6837$320 , init, start, sam
       3'h5:
           /* empty */;
       3'h6:
-          if (port__resp__valid) begin
+          if (cordic__resp__valid) begin
             \$74  = 1'h1;
           end
     endcase
@@ -45099,7 +45327,7 @@ module \rrt_axi.system.core3.ext (rst, \soft , \port$6837$320 , init, start, sam
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$35 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
     \$75  = x0;
     casez (fsm_state)
       3'h0:
@@ -45119,7 +45347,7 @@ module \rrt_axi.system.core3.ext (rst, \soft , \port$6837$320 , init, start, sam
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$35 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
     \$76  = dth;
     casez (fsm_state)
       3'h0:
@@ -45129,7 +45357,7 @@ module \rrt_axi.system.core3.ext (rst, \soft , \port$6837$320 , init, start, sam
       3'h1:
           /* empty */;
       3'h3:
-          if (port__resp__valid) begin
+          if (cordic__resp__valid) begin
             \$76  = \$30 [15:0];
           end
     endcase
@@ -45141,7 +45369,7 @@ module \rrt_axi.system.core3.ext (rst, \soft , \port$6837$320 , init, start, sam
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$35 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
     \$77  = psi;
     casez (fsm_state)
       3'h0:
@@ -45163,7 +45391,7 @@ module \rrt_axi.system.core3.ext (rst, \soft , \port$6837$320 , init, start, sam
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$35 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
     \$78  = \new ;
     casez (fsm_state)
       3'h0:
@@ -45179,7 +45407,7 @@ module \rrt_axi.system.core3.ext (rst, \soft , \port$6837$320 , init, start, sam
       3'h5:
           /* empty */;
       3'h6:
-          if (port__resp__valid) begin
+          if (cordic__resp__valid) begin
             \$78 [31:0] = { new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x };
             \$78 [63:32] = { new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y };
             \$78 [79:64] = psi;
@@ -45192,22 +45420,22 @@ module \rrt_axi.system.core3.ext (rst, \soft , \port$6837$320 , init, start, sam
       \$78  = 80'h00000000000000000000;
     end
   end
-  assign a = \port$6837$320 [13:0];
-  assign step = \port$6837$320 [31:0];
+  assign a = \port$6573$320 [13:0];
+  assign step = \port$6573$320 [31:0];
   assign b = 17'h136ea;
   assign p = { \$80 , \$79  };
-  assign max_turn = \port$6837$320 [47:32];
+  assign max_turn = \port$6573$320 [47:32];
   assign \sample[0]  = sample[31:0];
   assign \sample[1]  = sample[63:32];
   assign \node.x  = node[31:0];
   assign \node.y  = node[63:32];
   assign \node.theta  = node[79:64];
-  assign \port__req__payload.mode  = port__req__payload[0];
-  assign \port__req__payload.a  = port__req__payload[26:1];
-  assign \port__req__payload.b  = port__req__payload[43:27];
-  assign \port__resp__payload.angle  = port__resp__payload[15:0];
-  assign \port__resp__payload.x  = port__resp__payload[35:16];
-  assign \port__resp__payload.y  = port__resp__payload[55:36];
+  assign \cordic__req__payload.mode  = cordic__req__payload[0];
+  assign \cordic__req__payload.a  = cordic__req__payload[26:1];
+  assign \cordic__req__payload.b  = cordic__req__payload[43:27];
+  assign \cordic__resp__payload.angle  = cordic__resp__payload[15:0];
+  assign \cordic__resp__payload.x  = cordic__resp__payload[35:16];
+  assign \cordic__resp__payload.y  = cordic__resp__payload[55:36];
   assign \new.x  = \new [31:0];
   assign \new.y  = \new [63:32];
   assign \new.theta  = \new [79:64];
@@ -45215,729 +45443,8 @@ module \rrt_axi.system.core3.ext (rst, \soft , \port$6837$320 , init, start, sam
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core3.ext.cordic (rst, port__req__ready, port__resp__valid, \soft , port__req__valid, port__req__payload, port__resp__payload, clk);
-  reg \$auto$verilog_backend.cc:2542:dump_module$36  = 0;
-  input rst;
-  wire rst;
-  output port__req__ready;
-  wire port__req__ready;
-  output port__resp__valid;
-  wire port__resp__valid;
-  input \soft ;
-  wire \soft ;
-  input port__req__valid;
-  wire port__req__valid;
-  input [43:0] port__req__payload;
-  wire [43:0] port__req__payload;
-  output [55:0] port__resp__payload;
-  wire [55:0] port__resp__payload;
-  input clk;
-  wire clk;
-  wire \$1 ;
-  wire \$2 ;
-  reg \$3 ;
-  wire signed [15:0] angle;
-  wire busy;
-  wire done;
-  wire mode;
-  reg pending = 1'h0;
-  wire signed [25:0] \port__req__payload.a ;
-  wire signed [16:0] \port__req__payload.b ;
-  wire \port__req__payload.mode ;
-  wire signed [15:0] \port__resp__payload.angle ;
-  wire signed [19:0] \port__resp__payload.x ;
-  wire signed [19:0] \port__resp__payload.y ;
-  wire start;
-  wire signed [15:0] theta_in;
-  wire signed [25:0] x0_in;
-  wire signed [16:0] x_in;
-  wire signed [19:0] x_out;
-  wire signed [16:0] y_in;
-  wire signed [19:0] y_out;
-  always @(posedge clk)
-    pending <= \$3 ;
-  assign \$1  = ~ busy;
-  assign \$2  = ~ pending;
-  assign port__req__ready = \$1  & \$2 ;
-  assign start = port__req__valid & port__req__ready;
-  assign port__resp__valid = pending & done;
-  \rrt_axi.system.core3.ext.cordic.unit  unit (
-    .angle(angle),
-    .busy(busy),
-    .clk(clk),
-    .done(done),
-    .\port$8417$0 (port__req__payload),
-    .rst(rst),
-    .\soft (\soft ),
-    .start(start),
-    .x_out(x_out),
-    .y_out(y_out)
-  );
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$36 ) begin end
-    \$3  = pending;
-    if (port__resp__valid) begin
-      \$3  = 1'h0;
-    end
-    if (start) begin
-      \$3  = 1'h1;
-    end
-    if (\soft ) begin
-      \$3  = 1'h0;
-    end
-    if (rst) begin
-      \$3  = 1'h0;
-    end
-  end
-  assign mode = port__req__payload[0];
-  assign x_in = port__req__payload[17:1];
-  assign y_in = port__req__payload[43:27];
-  assign x0_in = port__req__payload[26:1];
-  assign theta_in = port__req__payload[42:27];
-  assign \port__req__payload.mode  = port__req__payload[0];
-  assign \port__req__payload.a  = port__req__payload[26:1];
-  assign \port__req__payload.b  = port__req__payload[43:27];
-  assign \port__resp__payload.angle  = port__resp__payload[15:0];
-  assign \port__resp__payload.x  = port__resp__payload[35:16];
-  assign \port__resp__payload.y  = port__resp__payload[55:36];
-  assign port__resp__payload[55:36] = y_out;
-  assign port__resp__payload[35:16] = x_out;
-  assign port__resp__payload[15:0] = angle;
-endmodule
-
-(* generator = "Amaranth" *)
-module \rrt_axi.system.core3.ext.cordic.unit (rst, start, angle, x_out, y_out, \soft , \port$8417$0 , busy, done, clk);
-  reg \$auto$verilog_backend.cc:2542:dump_module$37  = 0;
-  input rst;
-  wire rst;
-  input start;
-  wire start;
-  output signed [15:0] angle;
-  wire signed [15:0] angle;
-  output signed [19:0] x_out;
-  wire signed [19:0] x_out;
-  output signed [19:0] y_out;
-  wire signed [19:0] y_out;
-  input \soft ;
-  wire \soft ;
-  input [43:0] \port$8417$0 ;
-  wire [43:0] \port$8417$0 ;
-  output busy;
-  reg busy;
-  output done;
-  reg done = 1'h0;
-  input clk;
-  wire clk;
-  wire \$1 ;
-  wire [26:0] \$10 ;
-  wire \$100 ;
-  wire \$101 ;
-  wire [25:0] \$102 ;
-  wire [24:0] \$103 ;
-  wire [24:0] \$104 ;
-  wire \$105 ;
-  wire [18:0] \$106 ;
-  wire \$107 ;
-  wire [18:0] \$108 ;
-  wire [18:0] \$109 ;
-  wire \$11 ;
-  wire [18:0] \$110 ;
-  wire [26:0] \$111 ;
-  wire [26:0] \$112 ;
-  wire [26:0] \$113 ;
-  wire [26:0] \$114 ;
-  wire \$115 ;
-  wire \$116 ;
-  wire \$117 ;
-  wire \$118 ;
-  wire [17:0] \$119 ;
-  wire [23:0] \$12 ;
-  wire [17:0] \$120 ;
-  wire [24:0] \$121 ;
-  wire \$122 ;
-  wire \$123 ;
-  wire [24:0] \$124 ;
-  wire [24:0] \$125 ;
-  wire [24:0] \$126 ;
-  wire [22:0] \$127 ;
-  wire \$128 ;
-  wire [24:0] \$129 ;
-  wire [25:0] \$13 ;
-  wire \$130 ;
-  wire [23:0] \$131 ;
-  wire [24:0] \$132 ;
-  wire [25:0] \$133 ;
-  wire [4:0] \$134 ;
-  wire \$135 ;
-  reg \$136 ;
-  reg [3:0] \$137 ;
-  reg \$138 ;
-  reg [25:0] \$139 ;
-  wire [26:0] \$14 ;
-  reg [25:0] \$140 ;
-  reg [23:0] \$141 ;
-  reg \$142 ;
-  wire [4:0] \$15 ;
-  wire [4:0] \$16 ;
-  wire \$17 ;
-  wire \$18 ;
-  wire \$19 ;
-  wire \$2 ;
-  wire \$20 ;
-  wire [25:0] \$21 ;
-  wire [25:0] \$22 ;
-  wire [26:0] \$23 ;
-  wire \$24 ;
-  wire \$25 ;
-  wire \$26 ;
-  wire \$27 ;
-  wire \$28 ;
-  wire [27:0] \$29 ;
-  wire \$3 ;
-  wire \$30 ;
-  wire \$31 ;
-  wire \$32 ;
-  wire \$33 ;
-  wire [25:0] \$34 ;
-  wire [25:0] \$35 ;
-  wire [26:0] \$36 ;
-  wire \$37 ;
-  wire \$38 ;
-  wire \$39 ;
-  wire \$4 ;
-  wire \$40 ;
-  wire [27:0] \$41 ;
-  wire \$42 ;
-  wire \$43 ;
-  wire \$44 ;
-  wire \$45 ;
-  wire [4:0] \$46 ;
-  reg [23:0] \$47 ;
-  wire [4:0] \$48 ;
-  reg [23:0] \$49 ;
-  wire \$5 ;
-  wire [23:0] \$50 ;
-  wire [23:0] \$51 ;
-  wire [24:0] \$52 ;
-  wire \$53 ;
-  wire \$54 ;
-  wire \$55 ;
-  wire \$56 ;
-  wire \$57 ;
-  wire [25:0] \$58 ;
-  wire [4:0] \$59 ;
-  wire \$6 ;
-  wire [4:0] \$60 ;
-  wire \$61 ;
-  wire \$62 ;
-  wire \$63 ;
-  wire \$64 ;
-  wire [25:0] \$65 ;
-  wire [25:0] \$66 ;
-  wire [26:0] \$67 ;
-  wire \$68 ;
-  wire \$69 ;
-  wire \$7 ;
-  wire \$70 ;
-  wire \$71 ;
-  wire \$72 ;
-  wire [27:0] \$73 ;
-  wire \$74 ;
-  wire \$75 ;
-  wire \$76 ;
-  wire \$77 ;
-  wire [25:0] \$78 ;
-  wire [25:0] \$79 ;
-  wire [23:0] \$8 ;
-  wire [26:0] \$80 ;
-  wire \$81 ;
-  wire \$82 ;
-  wire \$83 ;
-  wire \$84 ;
-  wire [27:0] \$85 ;
-  wire \$86 ;
-  wire \$87 ;
-  wire \$88 ;
-  wire \$89 ;
-  wire [25:0] \$9 ;
-  wire [4:0] \$90 ;
-  reg [23:0] \$91 ;
-  wire [4:0] \$92 ;
-  reg [23:0] \$93 ;
-  wire [23:0] \$94 ;
-  wire [23:0] \$95 ;
-  wire [24:0] \$96 ;
-  wire \$97 ;
-  wire \$98 ;
-  wire \$99 ;
-  wire signed [17:0] ang;
-  reg fsm_state = 1'h0;
-  reg [3:0] it = 4'h0;
-  wire mode;
-  reg \mode$11  = 1'h0;
-  wire signed [15:0] theta_in;
-  reg signed [25:0] x = 26'h0000000;
-  wire signed [25:0] x0;
-  wire signed [25:0] x0_in;
-  wire signed [25:0] x1;
-  wire signed [16:0] x_in;
-  wire signed [25:0] x_load;
-  wire signed [25:0] xsh0;
-  wire signed [25:0] xsh1;
-  reg signed [25:0] y = 26'h0000000;
-  wire signed [25:0] y0;
-  wire signed [25:0] y1;
-  wire signed [16:0] y_in;
-  wire signed [25:0] ysh0;
-  wire signed [25:0] ysh1;
-  reg signed [23:0] z = 24'h000000;
-  wire signed [23:0] z0;
-  wire signed [23:0] z1;
-  assign \$1  = ! \port$8417$0 [0];
-  assign \$2  = $signed(\port$8417$0 [17:1]) < $signed(1'h0);
-  assign \$3  = $signed(\port$8417$0 [42:27]) > $signed(15'h3244);
-  assign \$4  = $signed(\port$8417$0 [42:27]) < $signed(15'h4dbc);
-  assign \$5  = \$3  | \$4 ;
-  assign \$6  = \port$8417$0 [0] ? \$5  : \$2 ;
-  assign \$7  = ! \port$8417$0 [0];
-  assign \$9  = \port$8417$0 [0] ? \port$8417$0 [26:1] : { \$8 [23], \$8 [23], \$8  };
-  assign \$10  = - $signed(\$9 );
-  assign \$11  = ! \port$8417$0 [0];
-  assign \$13  = \port$8417$0 [0] ? \port$8417$0 [26:1] : { \$12 [23], \$12 [23], \$12  };
-  assign \$14  = \$6  ? \$10  : { \$13 [25], \$13  };
-  assign \$15  = it + 1'h0;
-  assign ysh0 = $signed(y) >>> \$15 ;
-  assign \$16  = it + 1'h0;
-  assign xsh0 = $signed(x) >>> \$16 ;
-  assign \$17  = ! \mode$11 ;
-  assign \$18  = $signed(y) >= $signed(1'h0);
-  assign \$19  = $signed(z) < $signed(1'h0);
-  assign \$20  = \mode$11  ? \$19  : \$18 ;
-  assign \$21  = ~ ysh0;
-  assign \$22  = \$20  ? ysh0 : \$21 ;
-  assign \$23  = $signed(x) + $signed(\$22 );
-  assign \$24  = ! \mode$11 ;
-  assign \$25  = $signed(y) >= $signed(1'h0);
-  assign \$26  = $signed(z) < $signed(1'h0);
-  assign \$27  = \mode$11  ? \$26  : \$25 ;
-  assign \$28  = ~ \$27 ;
-  assign \$29  = $signed(\$23 ) + $signed({ 1'h0, \$28  });
-  assign \$30  = ! \mode$11 ;
-  assign \$31  = $signed(y) >= $signed(1'h0);
-  assign \$32  = $signed(z) < $signed(1'h0);
-  assign \$33  = \mode$11  ? \$32  : \$31 ;
-  assign \$34  = ~ xsh0;
-  assign \$35  = \$33  ? \$34  : xsh0;
-  assign \$36  = $signed(y) + $signed(\$35 );
-  assign \$37  = ! \mode$11 ;
-  assign \$38  = $signed(y) >= $signed(1'h0);
-  assign \$39  = $signed(z) < $signed(1'h0);
-  assign \$40  = \mode$11  ? \$39  : \$38 ;
-  assign \$41  = $signed(\$36 ) + $signed({ 1'h0, \$40  });
-  assign \$42  = ! \mode$11 ;
-  assign \$43  = $signed(y) >= $signed(1'h0);
-  assign \$44  = $signed(z) < $signed(1'h0);
-  assign \$45  = \mode$11  ? \$44  : \$43 ;
-  assign \$46  = it + 1'h0;
-  assign \$48  = it + 1'h0;
-  assign \$50  = ~ \$49 ;
-  assign \$51  = \$45  ? \$47  : \$50 ;
-  assign \$52  = $signed(z) + $signed(\$51 );
-  assign \$53  = ! \mode$11 ;
-  assign \$54  = $signed(y) >= $signed(1'h0);
-  assign \$55  = $signed(z) < $signed(1'h0);
-  assign \$56  = \mode$11  ? \$55  : \$54 ;
-  assign \$57  = ~ \$56 ;
-  assign \$58  = $signed(\$52 ) + $signed({ 1'h0, \$57  });
-  assign \$59  = it + 1'h1;
-  assign ysh1 = $signed(\$41 [25:0]) >>> \$59 ;
-  assign \$60  = it + 1'h1;
-  assign xsh1 = $signed(\$29 [25:0]) >>> \$60 ;
-  assign \$61  = ! \mode$11 ;
-  assign \$62  = $signed(\$41 [25:0]) >= $signed(1'h0);
-  assign \$63  = $signed(\$58 [23:0]) < $signed(1'h0);
-  assign \$64  = \mode$11  ? \$63  : \$62 ;
-  assign \$65  = ~ ysh1;
-  assign \$66  = \$64  ? ysh1 : \$65 ;
-  assign \$67  = $signed(\$29 [25:0]) + $signed(\$66 );
-  assign \$68  = ! \mode$11 ;
-  assign \$69  = $signed(\$41 [25:0]) >= $signed(1'h0);
-  assign \$70  = $signed(\$58 [23:0]) < $signed(1'h0);
-  assign \$71  = \mode$11  ? \$70  : \$69 ;
-  assign \$72  = ~ \$71 ;
-  assign \$73  = $signed(\$67 ) + $signed({ 1'h0, \$72  });
-  assign \$74  = ! \mode$11 ;
-  assign \$75  = $signed(\$41 [25:0]) >= $signed(1'h0);
-  assign \$76  = $signed(\$58 [23:0]) < $signed(1'h0);
-  assign \$77  = \mode$11  ? \$76  : \$75 ;
-  assign \$78  = ~ xsh1;
-  assign \$79  = \$77  ? \$78  : xsh1;
-  assign \$80  = $signed(\$41 [25:0]) + $signed(\$79 );
-  assign \$81  = ! \mode$11 ;
-  assign \$82  = $signed(\$41 [25:0]) >= $signed(1'h0);
-  assign \$83  = $signed(\$58 [23:0]) < $signed(1'h0);
-  assign \$84  = \mode$11  ? \$83  : \$82 ;
-  assign \$85  = $signed(\$80 ) + $signed({ 1'h0, \$84  });
-  assign \$86  = ! \mode$11 ;
-  assign \$87  = $signed(\$41 [25:0]) >= $signed(1'h0);
-  assign \$88  = $signed(\$58 [23:0]) < $signed(1'h0);
-  assign \$89  = \mode$11  ? \$88  : \$87 ;
-  assign \$90  = it + 1'h1;
-  assign \$92  = it + 1'h1;
-  assign \$94  = ~ \$93 ;
-  assign \$95  = \$89  ? \$91  : \$94 ;
-  assign \$96  = $signed(\$58 [23:0]) + $signed(\$95 );
-  assign \$97  = ! \mode$11 ;
-  assign \$98  = $signed(\$41 [25:0]) >= $signed(1'h0);
-  assign \$99  = $signed(\$58 [23:0]) < $signed(1'h0);
-  assign \$100  = \mode$11  ? \$99  : \$98 ;
-  assign \$101  = ~ \$100 ;
-  assign \$102  = $signed(\$96 ) + $signed({ 1'h0, \$101  });
-  assign \$103  = $signed(z) + $signed(8'h40);
-  assign \$105  = $signed(\$104 [17:0]) > $signed(16'h6488);
-  assign \$106  = $signed(\$104 [17:0]) - $signed(17'h0c910);
-  assign \$107  = $signed(\$104 [17:0]) < $signed(16'h9b78);
-  assign \$108  = $signed(\$104 [17:0]) + $signed(17'h0c910);
-  assign \$109  = \$107  ? \$108  : { \$104 [17], \$104 [17:0] };
-  assign \$110  = \$105  ? \$106  : \$109 ;
-  assign \$111  = $signed(x) + $signed(8'h40);
-  assign \$113  = $signed(y) + $signed(8'h40);
-  assign \$115  = ! fsm_state;
-  assign \$117  = ! \port$8417$0 [0];
-  assign \$118  = $signed(\port$8417$0 [17:1]) < $signed(1'h0);
-  assign \$119  = - $signed(\port$8417$0 [43:27]);
-  assign \$120  = \$118  ? \$119  : { \port$8417$0 [43], \port$8417$0 [43:27] };
-  assign \$122  = $signed(\port$8417$0 [17:1]) < $signed(1'h0);
-  assign \$123  = $signed(\port$8417$0 [43:27]) >= $signed(1'h0);
-  assign \$125  = \$123  ? 25'h03243f7 : 25'h1cdbc09;
-  assign \$126  = \$122  ? \$125  : 25'h0000000;
-  assign \$128  = $signed(\port$8417$0 [42:27]) > $signed(15'h3244);
-  assign \$130  = $signed(\port$8417$0 [42:27]) < $signed(15'h4dbc);
-  assign \$131  = \$130  ? 24'h3243f7 : 24'h000000;
-  assign \$132  = \$128  ? 25'h1cdbc09 : { \$131 [23], \$131  };
-  assign \$133  = $signed(\$127 ) + $signed(\$132 );
-  assign \$134  = it + 2'h2;
-  assign \$135  = it == 4'ha;
-  always @(posedge clk)
-    \mode$11  <= \$136 ;
-  always @(posedge clk)
-    it <= \$137 ;
-  always @(posedge clk)
-    done <= \$138 ;
-  always @(posedge clk)
-    x <= \$139 ;
-  always @(posedge clk)
-    y <= \$140 ;
-  always @(posedge clk)
-    z <= \$141 ;
-  always @(posedge clk)
-    fsm_state <= \$142 ;
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
-    \$47  = 24'h000000;
-    casez (\$46 )
-      5'h00:
-          \$47  = 24'h0c90fe;
-      5'h01:
-          \$47  = 24'h076b1a;
-      5'h02:
-          \$47  = 24'h03eb6f;
-      5'h03:
-          \$47  = 24'h01fd5c;
-      5'h04:
-          \$47  = 24'h00ffab;
-      5'h05:
-          \$47  = 24'h007ff5;
-      5'h06:
-          \$47  = 24'h003fff;
-      5'h07:
-          \$47  = 24'h002000;
-      5'h08:
-          \$47  = 24'h001000;
-      5'h09:
-          \$47  = 24'h000800;
-      5'h0a:
-          \$47  = 24'h000400;
-      5'h0b:
-          \$47  = 24'h000200;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
-    \$49  = 24'h000000;
-    casez (\$48 )
-      5'h00:
-          \$49  = 24'h0c90fe;
-      5'h01:
-          \$49  = 24'h076b1a;
-      5'h02:
-          \$49  = 24'h03eb6f;
-      5'h03:
-          \$49  = 24'h01fd5c;
-      5'h04:
-          \$49  = 24'h00ffab;
-      5'h05:
-          \$49  = 24'h007ff5;
-      5'h06:
-          \$49  = 24'h003fff;
-      5'h07:
-          \$49  = 24'h002000;
-      5'h08:
-          \$49  = 24'h001000;
-      5'h09:
-          \$49  = 24'h000800;
-      5'h0a:
-          \$49  = 24'h000400;
-      5'h0b:
-          \$49  = 24'h000200;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
-    \$91  = 24'h000000;
-    casez (\$90 )
-      5'h00:
-          \$91  = 24'h0c90fe;
-      5'h01:
-          \$91  = 24'h076b1a;
-      5'h02:
-          \$91  = 24'h03eb6f;
-      5'h03:
-          \$91  = 24'h01fd5c;
-      5'h04:
-          \$91  = 24'h00ffab;
-      5'h05:
-          \$91  = 24'h007ff5;
-      5'h06:
-          \$91  = 24'h003fff;
-      5'h07:
-          \$91  = 24'h002000;
-      5'h08:
-          \$91  = 24'h001000;
-      5'h09:
-          \$91  = 24'h000800;
-      5'h0a:
-          \$91  = 24'h000400;
-      5'h0b:
-          \$91  = 24'h000200;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
-    \$93  = 24'h000000;
-    casez (\$92 )
-      5'h00:
-          \$93  = 24'h0c90fe;
-      5'h01:
-          \$93  = 24'h076b1a;
-      5'h02:
-          \$93  = 24'h03eb6f;
-      5'h03:
-          \$93  = 24'h01fd5c;
-      5'h04:
-          \$93  = 24'h00ffab;
-      5'h05:
-          \$93  = 24'h007ff5;
-      5'h06:
-          \$93  = 24'h003fff;
-      5'h07:
-          \$93  = 24'h002000;
-      5'h08:
-          \$93  = 24'h001000;
-      5'h09:
-          \$93  = 24'h000800;
-      5'h0a:
-          \$93  = 24'h000400;
-      5'h0b:
-          \$93  = 24'h000200;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
-    busy = 1'h0;
-    (* full_case = 1 *)
-    casez (fsm_state)
-      1'h0:
-          /* empty */;
-      1'h1:
-          busy = 1'h1;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
-    \$136  = \mode$11 ;
-    casez (fsm_state)
-      1'h0:
-          if (start) begin
-            \$136  = \port$8417$0 [0];
-          end
-    endcase
-    if (\soft ) begin
-      \$136  = 1'h0;
-    end
-    if (rst) begin
-      \$136  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
-    \$137  = it;
-    (* full_case = 1 *)
-    casez (fsm_state)
-      1'h0:
-          if (start) begin
-            \$137  = 4'h0;
-          end
-      1'h1:
-          \$137  = \$134 [3:0];
-    endcase
-    if (\soft ) begin
-      \$137  = 4'h0;
-    end
-    if (rst) begin
-      \$137  = 4'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
-    \$138  = done;
-    (* full_case = 1 *)
-    casez (fsm_state)
-      1'h0:
-          if (start) begin
-            \$138  = 1'h0;
-          end
-      1'h1:
-          if (\$135 ) begin
-            \$138  = 1'h1;
-          end
-    endcase
-    if (\soft ) begin
-      \$138  = 1'h0;
-    end
-    if (rst) begin
-      \$138  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
-    \$139  = x;
-    (* full_case = 1 *)
-    casez (fsm_state)
-      1'h0:
-          if (start) begin
-            \$139  = \$14 [25:0];
-          end
-      1'h1:
-          \$139  = \$73 [25:0];
-    endcase
-    if (\soft ) begin
-      \$139  = 26'h0000000;
-    end
-    if (rst) begin
-      \$139  = 26'h0000000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
-    \$140  = y;
-    (* full_case = 1 *)
-    casez (fsm_state)
-      1'h0:
-          if (start) begin
-            (* full_case = 1 *)
-            if (\$117 ) begin
-              \$140  = { \$121 [24], \$121  };
-            end else begin
-              \$140  = 26'h0000000;
-            end
-          end
-      1'h1:
-          \$140  = \$85 [25:0];
-    endcase
-    if (\soft ) begin
-      \$140  = 26'h0000000;
-    end
-    if (rst) begin
-      \$140  = 26'h0000000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
-    \$141  = z;
-    (* full_case = 1 *)
-    casez (fsm_state)
-      1'h0:
-          if (start) begin
-            (* full_case = 1 *)
-            if (\$117 ) begin
-              \$141  = \$126 [23:0];
-            end else begin
-              \$141  = \$133 [23:0];
-            end
-          end
-      1'h1:
-          \$141  = \$102 [23:0];
-    endcase
-    if (\soft ) begin
-      \$141  = 24'h000000;
-    end
-    if (rst) begin
-      \$141  = 24'h000000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
-    \$142  = fsm_state;
-    (* full_case = 1 *)
-    casez (fsm_state)
-      1'h0:
-          if (start) begin
-            \$142  = 1'h1;
-          end
-      1'h1:
-          if (\$135 ) begin
-            \$142  = 1'h0;
-          end
-    endcase
-    if (\soft ) begin
-      \$142  = 1'h0;
-    end
-    if (rst) begin
-      \$142  = 1'h0;
-    end
-  end
-  assign x_load = \$14 [25:0];
-  assign mode = \port$8417$0 [0];
-  assign theta_in = \port$8417$0 [42:27];
-  assign x_in = \port$8417$0 [17:1];
-  assign x0_in = \port$8417$0 [26:1];
-  assign x0 = \$29 [25:0];
-  assign y0 = \$41 [25:0];
-  assign z0 = \$58 [23:0];
-  assign x1 = \$73 [25:0];
-  assign y1 = \$85 [25:0];
-  assign z1 = \$102 [23:0];
-  assign ang = \$104 [17:0];
-  assign y_in = \port$8417$0 [43:27];
-  assign angle = \$110 [15:0];
-  assign x_out = \$112 [19:0];
-  assign y_out = \$114 [19:0];
-  assign \$8  = { \port$8417$0 [17:1], 7'h00 };
-  assign \$12  = { \port$8417$0 [17:1], 7'h00 };
-  assign \$104  = { \$103 [24], \$103 [24], \$103 [24], \$103 [24], \$103 [24], \$103 [24], \$103 [24], \$103 [24:7] };
-  assign \$112  = { \$111 [26], \$111 [26], \$111 [26], \$111 [26], \$111 [26], \$111 [26], \$111 [26], \$111 [26:7] };
-  assign \$114  = { \$113 [26], \$113 [26], \$113 [26], \$113 [26], \$113 [26], \$113 [26], \$113 [26], \$113 [26:7] };
-  assign \$116  = fsm_state;
-  assign \$121  = { \$120 , 7'h00 };
-  assign \$124  = 25'h1cdbc09;
-  assign \$127  = { \port$8417$0 [42:27], 7'h00 };
-  assign \$129  = 25'h1cdbc09;
-endmodule
-
-(* generator = "Amaranth" *)
-module \rrt_axi.system.core3.ext.pre (rst, \soft , \a$11 , start, a, \port$8470$0 , done, clk);
-  reg \$auto$verilog_backend.cc:2542:dump_module$38  = 0;
+module \rrt_axi.system.core3.ext.pre (rst, \soft , \a$11 , start, a, \port$8118$0 , done, clk);
+  reg \$auto$verilog_backend.cc:2542:dump_module$31  = 0;
   input rst;
   wire rst;
   input \soft ;
@@ -45948,8 +45455,8 @@ module \rrt_axi.system.core3.ext.pre (rst, \soft , \a$11 , start, a, \port$8470$
   wire start;
   output [13:0] a;
   reg [13:0] a = 14'h0000;
-  output [16:0] \port$8470$0 ;
-  wire [16:0] \port$8470$0 ;
+  output [16:0] \port$8118$0 ;
+  wire [16:0] \port$8118$0 ;
   output done;
   reg done = 1'h0;
   input clk;
@@ -46003,7 +45510,7 @@ module \rrt_axi.system.core3.ext.pre (rst, \soft , \a$11 , start, a, \port$8470$
   always @(posedge clk)
     fsm_state <= \$18 ;
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$38 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     busy = 1'h0;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -46014,7 +45521,7 @@ module \rrt_axi.system.core3.ext.pre (rst, \soft , \a$11 , start, a, \port$8470$
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$38 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     \$12  = a;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -46033,7 +45540,7 @@ module \rrt_axi.system.core3.ext.pre (rst, \soft , \a$11 , start, a, \port$8470$
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$38 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     \$13  = b1;
     casez (fsm_state)
       1'h0:
@@ -46049,7 +45556,7 @@ module \rrt_axi.system.core3.ext.pre (rst, \soft , \a$11 , start, a, \port$8470$
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$38 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     \$14  = b3;
     casez (fsm_state)
       1'h0:
@@ -46065,7 +45572,7 @@ module \rrt_axi.system.core3.ext.pre (rst, \soft , \a$11 , start, a, \port$8470$
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$38 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     \$15  = acc;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -46084,7 +45591,7 @@ module \rrt_axi.system.core3.ext.pre (rst, \soft , \a$11 , start, a, \port$8470$
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$38 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     \$16  = count;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -46103,7 +45610,7 @@ module \rrt_axi.system.core3.ext.pre (rst, \soft , \a$11 , start, a, \port$8470$
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$38 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     \$17  = done;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -46124,7 +45631,7 @@ module \rrt_axi.system.core3.ext.pre (rst, \soft , \a$11 , start, a, \port$8470$
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$38 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
     \$18  = fsm_state;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -46146,7 +45653,7 @@ module \rrt_axi.system.core3.ext.pre (rst, \soft , \a$11 , start, a, \port$8470$
   end
   assign p = { acc[16:0], a };
   assign b = 17'h136ea;
-  assign \port$8470$0  = acc[16:0];
+  assign \port$8118$0  = acc[16:0];
   assign \$1  = { b1, 1'h0 };
   assign \$6  = fsm_state;
   assign \$7  = 18'h26dd4;
@@ -46155,16 +45662,16 @@ module \rrt_axi.system.core3.ext.pre (rst, \soft , \a$11 , start, a, \port$8470$
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core3.sampler (rst, \soft , seed, \port$6837$112 , sample__ready, load, sample__payload, sample__valid, clk);
-  reg \$auto$verilog_backend.cc:2542:dump_module$39  = 0;
+module \rrt_axi.system.core3.sampler (rst, \soft , seed, \port$6573$112 , sample__ready, load, sample__payload, sample__valid, clk);
+  reg \$auto$verilog_backend.cc:2542:dump_module$32  = 0;
   input rst;
   wire rst;
   input \soft ;
   wire \soft ;
   input [31:0] seed;
   wire [31:0] seed;
-  input [207:0] \port$6837$112 ;
-  wire [207:0] \port$6837$112 ;
+  input [207:0] \port$6573$112 ;
+  wire [207:0] \port$6573$112 ;
   input sample__ready;
   wire sample__ready;
   input load;
@@ -46275,9 +45782,9 @@ module \rrt_axi.system.core3.sampler (rst, \soft , seed, \port$6837$112 , sample
   assign \$32  = lfsr_step14[0] ? 32'd2149580803 : 32'd0;
   assign lfsr_step15 = \$31  ^ \$32 ;
   assign \$33  = hi - lo;
-  assign use_goal = u < \port$6837$112 [207:192];
-  assign \$34  = use_goal ? \port$6837$112 [142:128] : coord0;
-  assign \$35  = use_goal ? \port$6837$112 [174:160] : coord1;
+  assign use_goal = u < \port$6573$112 [207:192];
+  assign \$34  = use_goal ? \port$6573$112 [142:128] : coord0;
+  assign \$35  = use_goal ? \port$6573$112 [174:160] : coord1;
   assign \$36  = ! fsm_state;
   assign \$37  = fsm_state == 1'h1;
   assign \$38  = fsm_state == 2'h2;
@@ -46332,50 +45839,50 @@ module \rrt_axi.system.core3.sampler (rst, \soft , seed, \port$6837$112 , sample
     .a(\$53 ),
     .clk(clk),
     .done(done),
-    .\port$5486$0 (lfsr_step0[0]),
-    .\port$5489$0 (lfsr_step1[0]),
-    .\port$5492$0 (lfsr_step2[0]),
-    .\port$5495$0 (lfsr_step3[0]),
-    .\port$5498$0 (lfsr_step4[0]),
-    .\port$5501$0 (lfsr_step5[0]),
-    .\port$5504$0 (lfsr_step6[0]),
-    .\port$5507$0 (lfsr_step7[0]),
-    .\port$5510$0 (lfsr_step8[0]),
-    .\port$5513$0 (lfsr_step9[0]),
-    .\port$5516$0 (lfsr_step10[0]),
-    .\port$5519$0 (lfsr_step11[0]),
-    .\port$5522$0 (lfsr_step12[0]),
-    .\port$5525$0 (lfsr_step13[0]),
-    .\port$5528$0 (lfsr_step14[0]),
-    .\port$5535$0 (\$33 ),
-    .\port$8197$0 (state[0]),
-    .\port$8218$0 (\$54 ),
+    .\port$4847$0 (lfsr_step0[0]),
+    .\port$4850$0 (lfsr_step1[0]),
+    .\port$4853$0 (lfsr_step2[0]),
+    .\port$4856$0 (lfsr_step3[0]),
+    .\port$4859$0 (lfsr_step4[0]),
+    .\port$4862$0 (lfsr_step5[0]),
+    .\port$4865$0 (lfsr_step6[0]),
+    .\port$4868$0 (lfsr_step7[0]),
+    .\port$4871$0 (lfsr_step8[0]),
+    .\port$4874$0 (lfsr_step9[0]),
+    .\port$4877$0 (lfsr_step10[0]),
+    .\port$4880$0 (lfsr_step11[0]),
+    .\port$4883$0 (lfsr_step12[0]),
+    .\port$4886$0 (lfsr_step13[0]),
+    .\port$4889$0 (lfsr_step14[0]),
+    .\port$4896$0 (\$33 ),
+    .\port$7867$0 (state[0]),
+    .\port$7888$0 (\$54 ),
     .rst(rst),
     .\soft (\soft ),
     .start(start)
   );
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$39 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$32 ) begin end
     (* full_case = 1 *)
     casez (axis)
       1'h0:
-          lo = \port$6837$112 [14:0];
+          lo = \port$6573$112 [14:0];
       1'h1:
-          lo = \port$6837$112 [46:32];
+          lo = \port$6573$112 [46:32];
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$39 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$32 ) begin end
     (* full_case = 1 *)
     casez (axis)
       1'h0:
-          hi = \port$6837$112 [79:64];
+          hi = \port$6573$112 [79:64];
       1'h1:
-          hi = \port$6837$112 [111:96];
+          hi = \port$6573$112 [111:96];
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$39 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$32 ) begin end
     start = 1'h0;
     casez (fsm_state)
       3'h0:
@@ -46391,7 +45898,7 @@ module \rrt_axi.system.core3.sampler (rst, \soft , seed, \port$6837$112 , sample
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$39 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$32 ) begin end
     sample__valid = 1'h0;
     casez (fsm_state)
       3'h0:
@@ -46411,7 +45918,7 @@ module \rrt_axi.system.core3.sampler (rst, \soft , seed, \port$6837$112 , sample
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$39 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$32 ) begin end
     \$47  = state;
     casez (fsm_state)
       3'h0:
@@ -46449,7 +45956,7 @@ module \rrt_axi.system.core3.sampler (rst, \soft , seed, \port$6837$112 , sample
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$39 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$32 ) begin end
     \$48  = fsm_state;
     casez (fsm_state)
       3'h0:
@@ -46499,7 +46006,7 @@ module \rrt_axi.system.core3.sampler (rst, \soft , seed, \port$6837$112 , sample
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$39 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$32 ) begin end
     \$49  = u;
     casez (fsm_state)
       3'h0:
@@ -46519,7 +46026,7 @@ module \rrt_axi.system.core3.sampler (rst, \soft , seed, \port$6837$112 , sample
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$39 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$32 ) begin end
     \$50  = axis;
     casez (fsm_state)
       3'h0:
@@ -46550,7 +46057,7 @@ module \rrt_axi.system.core3.sampler (rst, \soft , seed, \port$6837$112 , sample
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$39 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$32 ) begin end
     \$51  = coord0;
     casez (fsm_state)
       3'h0:
@@ -46576,7 +46083,7 @@ module \rrt_axi.system.core3.sampler (rst, \soft , seed, \port$6837$112 , sample
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$39 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$32 ) begin end
     \$52  = coord1;
     casez (fsm_state)
       3'h0:
@@ -46604,22 +46111,22 @@ module \rrt_axi.system.core3.sampler (rst, \soft , seed, \port$6837$112 , sample
       \$52  = 15'h0000;
     end
   end
-  assign \lo$19  = \port$6837$112 [63:0];
-  assign \hi$21  = \port$6837$112 [127:64];
+  assign \lo$19  = \port$6573$112 [63:0];
+  assign \hi$21  = \port$6573$112 [127:64];
   assign span = { \$33 [16], \$33  };
   assign a = { lfsr_step14[0], lfsr_step13[0], lfsr_step12[0], lfsr_step11[0], lfsr_step10[0], lfsr_step9[0], lfsr_step8[0], lfsr_step7[0], lfsr_step6[0], lfsr_step5[0], lfsr_step4[0], lfsr_step3[0], lfsr_step2[0], lfsr_step1[0], lfsr_step0[0], state[0] };
   assign b = { \$33 [16], \$33  };
-  assign goal_bias = \port$6837$112 [207:192];
-  assign goal = \port$6837$112 [191:128];
+  assign goal_bias = \port$6573$112 [207:192];
+  assign goal = \port$6573$112 [191:128];
   assign p = { \$54 , \$53  };
-  assign \lo$19[0]  = \port$6837$112 [31:0];
-  assign \lo$19[1]  = \port$6837$112 [63:32];
-  assign \hi$21[0]  = \port$6837$112 [95:64];
-  assign \hi$21[1]  = \port$6837$112 [127:96];
+  assign \lo$19[0]  = \port$6573$112 [31:0];
+  assign \lo$19[1]  = \port$6573$112 [63:32];
+  assign \hi$21[0]  = \port$6573$112 [95:64];
+  assign \hi$21[1]  = \port$6573$112 [127:96];
   assign \sample__payload[0]  = sample__payload[31:0];
   assign \sample__payload[1]  = sample__payload[63:32];
-  assign \goal[0]  = \port$6837$112 [159:128];
-  assign \goal[1]  = \port$6837$112 [191:160];
+  assign \goal[0]  = \port$6573$112 [159:128];
+  assign \goal[1]  = \port$6573$112 [191:160];
   assign sample__payload[63:32] = { 17'h00000, \$35  };
   assign sample__payload[31:0] = { 17'h00000, \$34  };
   assign \$1  = { 1'h0, state[31:1] };
@@ -46644,53 +46151,53 @@ module \rrt_axi.system.core3.sampler (rst, \soft , seed, \port$6837$112 , sample
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core3.sampler.mul (rst, \port$5486$0 , \port$5489$0 , \port$5492$0 , \port$5495$0 , \port$5498$0 , \port$5501$0 , \port$5504$0 , \port$5507$0 , \port$5510$0 , \port$5513$0 , \port$5516$0 , \port$5519$0 , \port$5522$0 , \port$5525$0 , \port$5528$0 , \port$5535$0 , \soft , start, \port$8197$0 , a
-, \port$8218$0 , done, clk);
-  reg \$auto$verilog_backend.cc:2542:dump_module$40  = 0;
+module \rrt_axi.system.core3.sampler.mul (rst, \port$4847$0 , \port$4850$0 , \port$4853$0 , \port$4856$0 , \port$4859$0 , \port$4862$0 , \port$4865$0 , \port$4868$0 , \port$4871$0 , \port$4874$0 , \port$4877$0 , \port$4880$0 , \port$4883$0 , \port$4886$0 , \port$4889$0 , \port$4896$0 , \soft , start, \port$7867$0 , a
+, \port$7888$0 , done, clk);
+  reg \$auto$verilog_backend.cc:2542:dump_module$33  = 0;
   input rst;
   wire rst;
-  input \port$5486$0 ;
-  wire \port$5486$0 ;
-  input \port$5489$0 ;
-  wire \port$5489$0 ;
-  input \port$5492$0 ;
-  wire \port$5492$0 ;
-  input \port$5495$0 ;
-  wire \port$5495$0 ;
-  input \port$5498$0 ;
-  wire \port$5498$0 ;
-  input \port$5501$0 ;
-  wire \port$5501$0 ;
-  input \port$5504$0 ;
-  wire \port$5504$0 ;
-  input \port$5507$0 ;
-  wire \port$5507$0 ;
-  input \port$5510$0 ;
-  wire \port$5510$0 ;
-  input \port$5513$0 ;
-  wire \port$5513$0 ;
-  input \port$5516$0 ;
-  wire \port$5516$0 ;
-  input \port$5519$0 ;
-  wire \port$5519$0 ;
-  input \port$5522$0 ;
-  wire \port$5522$0 ;
-  input \port$5525$0 ;
-  wire \port$5525$0 ;
-  input \port$5528$0 ;
-  wire \port$5528$0 ;
-  input [16:0] \port$5535$0 ;
-  wire [16:0] \port$5535$0 ;
+  input \port$4847$0 ;
+  wire \port$4847$0 ;
+  input \port$4850$0 ;
+  wire \port$4850$0 ;
+  input \port$4853$0 ;
+  wire \port$4853$0 ;
+  input \port$4856$0 ;
+  wire \port$4856$0 ;
+  input \port$4859$0 ;
+  wire \port$4859$0 ;
+  input \port$4862$0 ;
+  wire \port$4862$0 ;
+  input \port$4865$0 ;
+  wire \port$4865$0 ;
+  input \port$4868$0 ;
+  wire \port$4868$0 ;
+  input \port$4871$0 ;
+  wire \port$4871$0 ;
+  input \port$4874$0 ;
+  wire \port$4874$0 ;
+  input \port$4877$0 ;
+  wire \port$4877$0 ;
+  input \port$4880$0 ;
+  wire \port$4880$0 ;
+  input \port$4883$0 ;
+  wire \port$4883$0 ;
+  input \port$4886$0 ;
+  wire \port$4886$0 ;
+  input \port$4889$0 ;
+  wire \port$4889$0 ;
+  input [16:0] \port$4896$0 ;
+  wire [16:0] \port$4896$0 ;
   input \soft ;
   wire \soft ;
   input start;
   wire start;
-  input \port$8197$0 ;
-  wire \port$8197$0 ;
+  input \port$7867$0 ;
+  wire \port$7867$0 ;
   output [15:0] a;
   reg [15:0] a = 16'h0000;
-  output [17:0] \port$8218$0 ;
-  wire [17:0] \port$8218$0 ;
+  output [17:0] \port$7888$0 ;
+  wire [17:0] \port$7888$0 ;
   output done;
   reg done = 1'h0;
   input clk;
@@ -46728,7 +46235,7 @@ module \rrt_axi.system.core3.sampler.mul (rst, \port$5486$0 , \port$5489$0 , \po
   assign \$4  = a[1] ? \$2  : { 2'h0, \$3  };
   assign total = acc + \$4 ;
   assign \$5  = ! fsm_state;
-  assign \$8  = { \port$5535$0 [16], \port$5535$0  } + \$7 ;
+  assign \$8  = { \port$4896$0 [16], \port$4896$0  } + \$7 ;
   assign \$10  = count + 1'h1;
   assign \$11  = count == 3'h7;
   always @(posedge clk)
@@ -46746,7 +46253,7 @@ module \rrt_axi.system.core3.sampler.mul (rst, \port$5486$0 , \port$5489$0 , \po
   always @(posedge clk)
     fsm_state <= \$18 ;
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$40 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
     busy = 1'h0;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -46757,13 +46264,13 @@ module \rrt_axi.system.core3.sampler.mul (rst, \port$5486$0 , \port$5489$0 , \po
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$40 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
     \$12  = a;
     (* full_case = 1 *)
     casez (fsm_state)
       1'h0:
           if (start) begin
-            \$12  = { \port$5528$0 , \port$5525$0 , \port$5522$0 , \port$5519$0 , \port$5516$0 , \port$5513$0 , \port$5510$0 , \port$5507$0 , \port$5504$0 , \port$5501$0 , \port$5498$0 , \port$5495$0 , \port$5492$0 , \port$5489$0 , \port$5486$0 , \port$8197$0  };
+            \$12  = { \port$4889$0 , \port$4886$0 , \port$4883$0 , \port$4880$0 , \port$4877$0 , \port$4874$0 , \port$4871$0 , \port$4868$0 , \port$4865$0 , \port$4862$0 , \port$4859$0 , \port$4856$0 , \port$4853$0 , \port$4850$0 , \port$4847$0 , \port$7867$0  };
           end
       1'h1:
           \$12  = { total[1:0], a[15:2] };
@@ -46776,12 +46283,12 @@ module \rrt_axi.system.core3.sampler.mul (rst, \port$5486$0 , \port$5489$0 , \po
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$40 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
     \$13  = b1;
     casez (fsm_state)
       1'h0:
           if (start) begin
-            \$13  = { \port$5535$0 [16], \port$5535$0  };
+            \$13  = { \port$4896$0 [16], \port$4896$0  };
           end
     endcase
     if (\soft ) begin
@@ -46792,7 +46299,7 @@ module \rrt_axi.system.core3.sampler.mul (rst, \port$5486$0 , \port$5489$0 , \po
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$40 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
     \$14  = b3;
     casez (fsm_state)
       1'h0:
@@ -46808,7 +46315,7 @@ module \rrt_axi.system.core3.sampler.mul (rst, \port$5486$0 , \port$5489$0 , \po
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$40 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
     \$15  = acc;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -46827,7 +46334,7 @@ module \rrt_axi.system.core3.sampler.mul (rst, \port$5486$0 , \port$5489$0 , \po
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$40 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
     \$16  = count;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -46846,7 +46353,7 @@ module \rrt_axi.system.core3.sampler.mul (rst, \port$5486$0 , \port$5489$0 , \po
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$40 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
     \$17  = done;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -46867,7 +46374,7 @@ module \rrt_axi.system.core3.sampler.mul (rst, \port$5486$0 , \port$5489$0 , \po
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$40 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
     \$18  = fsm_state;
     (* full_case = 1 *)
     casez (fsm_state)
@@ -46888,18 +46395,18 @@ module \rrt_axi.system.core3.sampler.mul (rst, \port$5486$0 , \port$5489$0 , \po
     end
   end
   assign p = { acc[17:0], a };
-  assign \a$11  = { \port$5528$0 , \port$5525$0 , \port$5522$0 , \port$5519$0 , \port$5516$0 , \port$5513$0 , \port$5510$0 , \port$5507$0 , \port$5504$0 , \port$5501$0 , \port$5498$0 , \port$5495$0 , \port$5492$0 , \port$5489$0 , \port$5486$0 , \port$8197$0  };
-  assign b = { \port$5535$0 [16], \port$5535$0  };
-  assign \port$8218$0  = acc[17:0];
+  assign \a$11  = { \port$4889$0 , \port$4886$0 , \port$4883$0 , \port$4880$0 , \port$4877$0 , \port$4874$0 , \port$4871$0 , \port$4868$0 , \port$4865$0 , \port$4862$0 , \port$4859$0 , \port$4856$0 , \port$4853$0 , \port$4850$0 , \port$4847$0 , \port$7867$0  };
+  assign b = { \port$4896$0 [16], \port$4896$0  };
+  assign \port$7888$0  = acc[17:0];
   assign \$1  = { b1, 1'h0 };
   assign \$6  = fsm_state;
-  assign \$7  = { \port$5535$0 [16], \port$5535$0 , 1'h0 };
+  assign \$7  = { \port$4896$0 [16], \port$4896$0 , 1'h0 };
   assign \$9  = { 2'h0, total[20:2] };
 endmodule
 
 (* generator = "Amaranth" *)
 module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, clear, ins_state, c_index, q_sample, r_state, c_taken, ready, q_ready, best_idx, count, clk);
-  reg \$auto$verilog_backend.cc:2542:dump_module$41  = 0;
+  reg \$auto$verilog_backend.cc:2542:dump_module$34  = 0;
   input rst;
   wire rst;
   input \soft ;
@@ -49356,91 +48863,91 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     .write__data(write__data)
   );
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     head_rd__addr = r_entry[8:0];
     if (ctl_head_en) begin
       head_rd__addr = ctl_head_addr;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     head_rd__en = pop;
     if (ctl_head_en) begin
       head_rd__en = 1'h1;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     h_arrive = 1'h0;
     if (searching) begin
       h_arrive = \$112 ;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     d1_valid = 1'h0;
     if (searching) begin
       d1_valid = w_node;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     list_end = 1'h0;
     if (searching) begin
       list_end = \$115 ;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     hq_take = 1'h0;
     if (searching) begin
       hq_take = \$116 ;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     bypass = 1'h0;
     if (searching) begin
       bypass = \$119 ;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     node_issue = 1'h0;
     if (searching) begin
       node_issue = \$122 ;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     node_addr = 9'h000;
     if (searching) begin
       node_addr = \$125 ;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     hq_next = 1'h0;
     if (searching) begin
       hq_next = \$130 ;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     pop = 1'h0;
     if (searching) begin
       pop = \$138 ;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     pop_skip = 1'h0;
     if (searching) begin
       pop_skip = \$143 ;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     bo_in = 64'h0000000000000000;
     casez (bo_src)
       2'h0:
@@ -49455,7 +48962,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     c_taken = 1'h0;
     if (\$153 ) begin
       c_taken = 1'h1;
@@ -49472,7 +48979,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     c_data = 1'h0;
     if (\$153 ) begin
     end else if (\$156 ) begin
@@ -49496,7 +49003,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     head_wr__addr = 9'h000;
     casez (fsm_state)
       4'h0:
@@ -49514,7 +49021,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     head_wr__en = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -49532,7 +49039,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     head_wr__data = 13'h0000;
     casez (fsm_state)
       4'h0:
@@ -49550,7 +49057,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     ready = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -49560,7 +49067,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     q_ready = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -49576,7 +49083,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     bo_src = 2'h0;
     casez (fsm_state)
       4'h0:
@@ -49604,7 +49111,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     write__addr = 9'h000;
     casez (fsm_state)
       4'h0:
@@ -49617,7 +49124,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     write__en = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -49630,7 +49137,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     write__data = 46'h000000000000;
     casez (fsm_state)
       4'h0:
@@ -49643,7 +49150,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     ctl_head_addr = 9'h000;
     casez (fsm_state)
       4'h0:
@@ -49662,7 +49169,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     ctl_head_en = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -49681,7 +49188,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     next_wr__addr = 9'h000;
     casez (fsm_state)
       4'h0:
@@ -49699,7 +49206,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     next_wr__en = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -49717,7 +49224,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     next_wr__data = 10'h000;
     casez (fsm_state)
       4'h0:
@@ -49735,7 +49242,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     done = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -49767,7 +49274,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     rb_node_en = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -49781,7 +49288,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     fetch = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -49805,7 +49312,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     direct = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -49831,7 +49338,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     searching = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -49859,7 +49366,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     querying = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -49887,7 +49394,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     decide = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -49915,7 +49422,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     it_init = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -49945,7 +49452,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     flush = 1'h0;
     casez (fsm_state)
       4'h0:
@@ -49978,7 +49485,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     \$458  = it_run;
     if (it_init) begin
       \$458  = 1'h1;
@@ -50025,7 +49532,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     \$459  = it_valid;
     if (it_init) begin
       \$459  = \$314 ;
@@ -50046,7 +49553,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     \$460  = it_box0;
     if (it_init) begin
       \$460  = \$323 [3:0];
@@ -50067,7 +49574,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     \$461  = it_lo0;
     if (it_init) begin
       \$461  = \$332 ;
@@ -50088,7 +49595,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     \$462  = it_box1;
     if (it_init) begin
       \$462  = \$37 [4:0];
@@ -50108,7 +49615,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     \$463  = it_lo1;
     if (it_init) begin
       \$463  = \$40 [17:0];
@@ -50128,7 +49635,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     \$464  = \$371 ;
     if (\soft ) begin
       \$464  = 1'h0;
@@ -50138,7 +49645,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     \$465  = \$373 ;
     if (\soft ) begin
       \$465  = 17'h00000;
@@ -50148,7 +49655,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     \$466  = \$376 [8:0];
     if (\soft ) begin
       \$466  = 9'h000;
@@ -50158,7 +49665,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     \$467  = r[0];
     if (\soft ) begin
       \$467  = 1'h0;
@@ -50168,7 +49675,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     \$468  = \$378 ;
     if (\soft ) begin
       \$468  = 1'h0;
@@ -50178,7 +49685,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     \$469  = \$379 ;
     if (\soft ) begin
       \$469  = 34'h000000000;
@@ -50188,7 +49695,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     \$470  = a_addr;
     if (\soft ) begin
       \$470  = 9'h000;
@@ -50198,7 +49705,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     \$471  = a_par;
     if (\soft ) begin
       \$471  = 1'h0;
@@ -50208,7 +49715,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     \$472  = h_pend;
     if (searching) begin
       \$472  = pop;
@@ -50221,7 +49728,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     \$473  = w_node;
     if (searching) begin
       \$473  = node_issue;
@@ -50234,7 +49741,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     \$474  = hq_valid;
     if (searching) begin
       \$474  = hq_next;
@@ -50247,7 +49754,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     \$475  = hq_idx;
     if (searching) begin
       if (\$381 ) begin
@@ -50262,7 +49769,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     \$476  = walk_idx;
     if (node_issue) begin
       \$476  = node_addr;
@@ -50275,7 +49782,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     \$477  = \$382 ;
     if (\soft ) begin
       \$477  = 1'h0;
@@ -50285,7 +49792,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     \$478  = \$383 ;
     if (\soft ) begin
       \$478  = 9'h000;
@@ -50295,7 +49802,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     \$479  = \$385 [16:0];
     if (\soft ) begin
       \$479  = 17'h00000;
@@ -50305,7 +49812,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     \$480  = \$387 [16:0];
     if (\soft ) begin
       \$480  = 17'h00000;
@@ -50315,7 +49822,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     \$481  = \$signal ;
     if (\soft ) begin
       \$481  = 1'h0;
@@ -50325,7 +49832,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     \$482  = \$signal$177 ;
     if (\soft ) begin
       \$482  = 9'h000;
@@ -50335,7 +49842,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     \$483  = \$388 ;
     if (\soft ) begin
       \$483  = 34'h000000000;
@@ -50345,7 +49852,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     \$484  = \$389 ;
     if (\soft ) begin
       \$484  = 34'h000000000;
@@ -50355,7 +49862,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     \$485  = \$signal$141 ;
     if (\soft ) begin
       \$485  = 1'h0;
@@ -50365,7 +49872,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     \$486  = \$signal$183 ;
     if (\soft ) begin
       \$486  = 9'h000;
@@ -50375,7 +49882,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     \$487  = \$390 [33:0];
     if (\soft ) begin
       \$487  = 34'h000000000;
@@ -50385,7 +49892,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     \$488  = best_valid;
     if (\$394 ) begin
       \$488  = 1'h1;
@@ -50417,7 +49924,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     \$489  = best_d2;
     if (\$394 ) begin
       \$489  = d2;
@@ -50430,7 +49937,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     \$490  = best_idx;
     if (\$394 ) begin
       \$490  = e3_idx;
@@ -50443,7 +49950,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     \$491  = c_pending;
     if (\$395 ) begin
       \$491  = 1'h1;
@@ -50458,7 +49965,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     \$492  = clear_addr;
     casez (fsm_state)
       4'h0:
@@ -50481,7 +49988,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     \$493  = count;
     casez (fsm_state)
       4'h0:
@@ -50501,7 +50008,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     \$494  = level;
     casez (fsm_state)
       4'h0:
@@ -50523,7 +50030,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     \$495  = fsm_state;
     casez (fsm_state)
       4'h0:
@@ -50589,7 +50096,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     \$496  = considered;
     casez (fsm_state)
       4'h0:
@@ -50607,7 +50114,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     \$497  = box_reads;
     casez (fsm_state)
       4'h0:
@@ -50625,7 +50132,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     \$498  = node_reads;
     casez (fsm_state)
       4'h0:
@@ -50643,7 +50150,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     \$499  = rings;
     casez (fsm_state)
       4'h0:
@@ -50661,7 +50168,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     \$500  = rebuild_nodes;
     casez (fsm_state)
       4'h0:
@@ -50679,7 +50186,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     \$501  = sel_addr;
     casez (fsm_state)
       4'h0:
@@ -50704,7 +50211,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     \$502  = sample;
     casez (fsm_state)
       4'h0:
@@ -50733,7 +50240,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     \$503  = r;
     casez (fsm_state)
       4'h0:
@@ -50791,7 +50298,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     \$504  = rB;
     casez (fsm_state)
       4'h0:
@@ -50849,7 +50356,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     \$505  = w_par;
     casez (fsm_state)
       4'h0:
@@ -50901,7 +50408,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     \$506  = ring_best_valid;
     casez (fsm_state)
       4'h0:
@@ -50953,7 +50460,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     \$507  = rel0;
     casez (fsm_state)
       4'h0:
@@ -50982,7 +50489,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     \$508  = cbox0;
     casez (fsm_state)
       4'h0:
@@ -51011,7 +50518,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     \$509  = clo0;
     casez (fsm_state)
       4'h0:
@@ -51040,7 +50547,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     \$510  = rel1;
     casez (fsm_state)
       4'h0:
@@ -51069,7 +50576,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     \$511  = cbox1;
     casez (fsm_state)
       4'h0:
@@ -51098,7 +50605,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     \$512  = clo1;
     casez (fsm_state)
       4'h0:
@@ -51127,7 +50634,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     \$513  = rb_i;
     casez (fsm_state)
       4'h0:
@@ -51153,7 +50660,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     \$514  = bound;
     casez (fsm_state)
       4'h0:
@@ -51189,7 +50696,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     \$515  = sq_sel_bound;
     casez (fsm_state)
       4'h0:
@@ -51228,7 +50735,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     \$516  = sq_dest;
     casez (fsm_state)
       4'h0:
@@ -51264,7 +50771,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     \$517  = bounded_cur;
     casez (fsm_state)
       4'h0:
@@ -51312,7 +50819,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     \$518  = sq_bound_pending;
     casez (fsm_state)
       4'h0:
@@ -51353,7 +50860,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     \$519  = bsq_next;
     casez (fsm_state)
       4'h0:
@@ -51391,7 +50898,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     \$520  = bsq_cur;
     casez (fsm_state)
       4'h0:
@@ -51443,7 +50950,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     \$521  = init_req;
     casez (fsm_state)
       4'h0:
@@ -51491,7 +50998,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     \$522  = bounded_next;
     casez (fsm_state)
       4'h0:
@@ -51529,7 +51036,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     \$523  = ring_best;
     casez (fsm_state)
       4'h0:
@@ -51570,7 +51077,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     dim_max0 = 4'h0;
     casez (level)
       3'h0:
@@ -51588,7 +51095,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     max_lo0 = 17'h00000;
     casez (level)
       3'h0:
@@ -51606,7 +51113,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     dim_max1 = 5'h00;
     casez (level)
       3'h0:
@@ -51624,7 +51131,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     max_lo1 = 17'h00000;
     casez (level)
       3'h0:
@@ -51642,7 +51149,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     B = 17'h00000;
     casez (level)
       3'h0:
@@ -51660,7 +51167,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     lo_mask = 17'h00000;
     casez (level)
       3'h0:
@@ -51811,7 +51318,7 @@ endmodule
 
 (* generator = "Amaranth" *)
 module \rrt_axi.system.core3.tree.fifo (rst, w_en, r_en, r_rdy, r_data, \soft , w_port__data, flush, level, clk);
-  reg \$auto$verilog_backend.cc:2542:dump_module$42  = 0;
+  reg \$auto$verilog_backend.cc:2542:dump_module$35  = 0;
   input rst;
   wire rst;
   input w_en;
@@ -51903,7 +51410,7 @@ module \rrt_axi.system.core3.tree.fifo (rst, w_en, r_en, r_rdy, r_data, \soft , 
   always @(posedge clk)
     level <= \$17 ;
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$42 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$35 ) begin end
     \$15  = w_port__addr;
     if (\$1 ) begin
       \$15  = \$2 [2:0];
@@ -51919,7 +51426,7 @@ module \rrt_axi.system.core3.tree.fifo (rst, w_en, r_en, r_rdy, r_data, \soft , 
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$42 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$35 ) begin end
     \$16  = r_port__addr;
     if (\$3 ) begin
       \$16  = \$4 [2:0];
@@ -51935,7 +51442,7 @@ module \rrt_axi.system.core3.tree.fifo (rst, w_en, r_en, r_rdy, r_data, \soft , 
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$42 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$35 ) begin end
     \$17  = level;
     if (\$8 ) begin
       \$17  = \$9 [3:0];
@@ -53085,19 +52592,19 @@ module \rrt_axi.system.core3.tree.node_mem (rst, read__addr, read__en, wr__addr,
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.map0 (rst, load__en, \port$2291$0 , \port$2295$0 , \port$3728$0 , \port$3732$0 , port0__data, port1__data, wr__data, load__addr, rd__en, \rd__en$15 , clk);
+module \rrt_axi.system.map0 (rst, load__en, \port$2078$0 , \port$2082$0 , \port$3302$0 , \port$3306$0 , port0__data, port1__data, wr__data, load__addr, rd__en, \rd__en$15 , clk);
   input rst;
   wire rst;
   input load__en;
   wire load__en;
-  input [6:0] \port$2291$0 ;
-  wire [6:0] \port$2291$0 ;
-  input [6:0] \port$2295$0 ;
-  wire [6:0] \port$2295$0 ;
-  input [6:0] \port$3728$0 ;
-  wire [6:0] \port$3728$0 ;
-  input [6:0] \port$3732$0 ;
-  wire [6:0] \port$3732$0 ;
+  input [6:0] \port$2078$0 ;
+  wire [6:0] \port$2078$0 ;
+  input [6:0] \port$2082$0 ;
+  wire [6:0] \port$2082$0 ;
+  input [6:0] \port$3302$0 ;
+  wire [6:0] \port$3302$0 ;
+  input [6:0] \port$3306$0 ;
+  wire [6:0] \port$3306$0 ;
   output port0__data;
   wire port0__data;
   output port1__data;
@@ -69522,39 +69029,39 @@ module \rrt_axi.system.map0 (rst, load__en, \port$2291$0 , \port$2295$0 , \port$
       _0_ <= mem[port0_addr];
     end
     if (\rd__en$15 ) begin
-      _1_ <= mem[{ \port$3732$0 , \port$3728$0  }];
+      _1_ <= mem[{ \port$3306$0 , \port$3302$0  }];
     end
   end
   assign port0__data = _0_;
   assign port1__data = _1_;
-  assign port0_addr = load__en ? load__addr : { \port$2295$0 , \port$2291$0  };
-  assign port0__addr = { \port$2295$0 , \port$2291$0  };
+  assign port0_addr = load__en ? load__addr : { \port$2082$0 , \port$2078$0  };
+  assign port0__addr = { \port$2082$0 , \port$2078$0  };
   assign wr__addr = port0_addr;
   assign load__data = wr__data;
   assign wr__en = load__en;
   assign rd__addr = port0_addr;
   assign port0__en = rd__en;
   assign rd__data = port0__data;
-  assign \rd__addr$13  = { \port$3732$0 , \port$3728$0  };
-  assign port1__addr = { \port$3732$0 , \port$3728$0  };
+  assign \rd__addr$13  = { \port$3306$0 , \port$3302$0  };
+  assign port1__addr = { \port$3306$0 , \port$3302$0  };
   assign port1__en = \rd__en$15 ;
   assign \rd__data$18  = port1__data;
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.map1 (rst, load__en, \port$5165$0 , \port$5169$0 , \port$6602$0 , \port$6606$0 , port0__data, port1__data, wr__data, load__addr, rd__en, \rd__en$15 , clk);
+module \rrt_axi.system.map1 (rst, load__en, \port$4526$0 , \port$4530$0 , \port$5750$0 , \port$5754$0 , port0__data, port1__data, wr__data, load__addr, rd__en, \rd__en$15 , clk);
   input rst;
   wire rst;
   input load__en;
   wire load__en;
-  input [6:0] \port$5165$0 ;
-  wire [6:0] \port$5165$0 ;
-  input [6:0] \port$5169$0 ;
-  wire [6:0] \port$5169$0 ;
-  input [6:0] \port$6602$0 ;
-  wire [6:0] \port$6602$0 ;
-  input [6:0] \port$6606$0 ;
-  wire [6:0] \port$6606$0 ;
+  input [6:0] \port$4526$0 ;
+  wire [6:0] \port$4526$0 ;
+  input [6:0] \port$4530$0 ;
+  wire [6:0] \port$4530$0 ;
+  input [6:0] \port$5750$0 ;
+  wire [6:0] \port$5750$0 ;
+  input [6:0] \port$5754$0 ;
+  wire [6:0] \port$5754$0 ;
   output port0__data;
   wire port0__data;
   output port1__data;
@@ -85979,21 +85486,21 @@ module \rrt_axi.system.map1 (rst, load__en, \port$5165$0 , \port$5169$0 , \port$
       _0_ <= mem[port0_addr];
     end
     if (\rd__en$15 ) begin
-      _1_ <= mem[{ \port$6606$0 , \port$6602$0  }];
+      _1_ <= mem[{ \port$5754$0 , \port$5750$0  }];
     end
   end
   assign port0__data = _0_;
   assign port1__data = _1_;
-  assign port0_addr = load__en ? load__addr : { \port$5169$0 , \port$5165$0  };
-  assign port0__addr = { \port$5169$0 , \port$5165$0  };
+  assign port0_addr = load__en ? load__addr : { \port$4530$0 , \port$4526$0  };
+  assign port0__addr = { \port$4530$0 , \port$4526$0  };
   assign wr__addr = port0_addr;
   assign load__data = wr__data;
   assign wr__en = load__en;
   assign rd__addr = port0_addr;
   assign port0__en = rd__en;
   assign rd__data = port0__data;
-  assign \rd__addr$13  = { \port$6606$0 , \port$6602$0  };
-  assign port1__addr = { \port$6606$0 , \port$6602$0  };
+  assign \rd__addr$13  = { \port$5754$0 , \port$5750$0  };
+  assign port1__addr = { \port$5754$0 , \port$5750$0  };
   assign port1__en = \rd__en$15 ;
   assign \rd__data$18  = port1__data;
 endmodule
@@ -86498,7 +86005,7 @@ endmodule
 
 (* generator = "Amaranth" *)
 module \rrt_axi.system.network.roadmap.arbiter (rst, limit, full, grant, \soft , clear, request, count, writes, clk);
-  reg \$auto$verilog_backend.cc:2542:dump_module$43  = 0;
+  reg \$auto$verilog_backend.cc:2542:dump_module$36  = 0;
   input rst;
   wire rst;
   input [15:0] limit;
@@ -86639,7 +86146,7 @@ module \rrt_axi.system.network.roadmap.arbiter (rst, limit, full, grant, \soft ,
   assign \$35  = rem_left - taken;
   assign \$38  = rem_left == taken;
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$43 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$36 ) begin end
     (* full_case = 1 *)
     casez (request)
       2'h0:
@@ -86653,7 +86160,7 @@ module \rrt_axi.system.network.roadmap.arbiter (rst, limit, full, grant, \soft ,
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$43 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$36 ) begin end
     (* full_case = 1 *)
     casez (request)
       2'h0:
@@ -86667,7 +86174,7 @@ module \rrt_axi.system.network.roadmap.arbiter (rst, limit, full, grant, \soft ,
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$43 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$36 ) begin end
     grant_all = 1'h0;
     casez (mode_state)
       2'h0:
@@ -86683,7 +86190,7 @@ module \rrt_axi.system.network.roadmap.arbiter (rst, limit, full, grant, \soft ,
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$43 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$36 ) begin end
     walking = 1'h0;
     casez (mode_state)
       2'h0:
@@ -86699,7 +86206,7 @@ module \rrt_axi.system.network.roadmap.arbiter (rst, limit, full, grant, \soft ,
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$43 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$36 ) begin end
     (* full_case = 1 *)
     if (clear) begin
       \$40  = 16'h0000;
@@ -86714,7 +86221,7 @@ module \rrt_axi.system.network.roadmap.arbiter (rst, limit, full, grant, \soft ,
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$43 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$36 ) begin end
     (* full_case = 1 *)
     if (clear) begin
       \$41  = 2'h0;
@@ -86729,7 +86236,7 @@ module \rrt_axi.system.network.roadmap.arbiter (rst, limit, full, grant, \soft ,
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$43 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$36 ) begin end
     (* full_case = 1 *)
     if (clear) begin
       \$42  = limit;
@@ -86744,7 +86251,7 @@ module \rrt_axi.system.network.roadmap.arbiter (rst, limit, full, grant, \soft ,
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$43 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$36 ) begin end
     (* full_case = 1 *)
     if (clear) begin
       \$43  = 1'h0;
@@ -86759,7 +86266,7 @@ module \rrt_axi.system.network.roadmap.arbiter (rst, limit, full, grant, \soft ,
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$43 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$36 ) begin end
     \$44  = mode_state;
     (* full_case = 1 *)
     casez (mode_state)
@@ -86803,7 +86310,7 @@ module \rrt_axi.system.network.roadmap.arbiter (rst, limit, full, grant, \soft ,
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$43 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$36 ) begin end
     \$45  = rem_left;
     casez (mode_state)
       2'h0:
@@ -86829,7 +86336,7 @@ module \rrt_axi.system.network.roadmap.arbiter (rst, limit, full, grant, \soft ,
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$43 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$36 ) begin end
     \$46  = snap;
     casez (mode_state)
       2'h0:
@@ -86849,7 +86356,7 @@ module \rrt_axi.system.network.roadmap.arbiter (rst, limit, full, grant, \soft ,
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$43 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$36 ) begin end
     (* full_case = 1 *)
     casez (walk_bits)
       6'h00:
@@ -86983,7 +86490,7 @@ module \rrt_axi.system.network.roadmap.arbiter (rst, limit, full, grant, \soft ,
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$43 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$36 ) begin end
     (* full_case = 1 *)
     casez (walk_bits)
       6'h00:
@@ -87117,7 +86624,7 @@ module \rrt_axi.system.network.roadmap.arbiter (rst, limit, full, grant, \soft ,
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$43 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$36 ) begin end
     (* full_case = 1 *)
     casez (walk_bits)
       6'h00:
@@ -87251,7 +86758,7 @@ module \rrt_axi.system.network.roadmap.arbiter (rst, limit, full, grant, \soft ,
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$43 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$36 ) begin end
     (* full_case = 1 *)
     casez (walk_bits)
       6'h00:
@@ -87385,7 +86892,7 @@ module \rrt_axi.system.network.roadmap.arbiter (rst, limit, full, grant, \soft ,
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$43 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$36 ) begin end
     (* full_case = 1 *)
     casez (walk_bits)
       6'h00:
@@ -87519,7 +87026,7 @@ module \rrt_axi.system.network.roadmap.arbiter (rst, limit, full, grant, \soft ,
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$43 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$36 ) begin end
     (* full_case = 1 *)
     casez (walk_bits)
       6'h00:
@@ -87653,7 +87160,7 @@ module \rrt_axi.system.network.roadmap.arbiter (rst, limit, full, grant, \soft ,
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$43 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$36 ) begin end
     (* full_case = 1 *)
     casez (walk_bits)
       6'h00:
@@ -87787,7 +87294,7 @@ module \rrt_axi.system.network.roadmap.arbiter (rst, limit, full, grant, \soft ,
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$43 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$36 ) begin end
     (* full_case = 1 *)
     casez (request)
       2'h0:
@@ -87815,7 +87322,7 @@ endmodule
 
 (* generator = "Amaranth" *)
 module \rrt_axi.system.network.roadmap.mem (rst, r_data, r_addr, \soft , clear, w_en, w_data, full, settled, clk);
-  reg \$auto$verilog_backend.cc:2542:dump_module$44  = 0;
+  reg \$auto$verilog_backend.cc:2542:dump_module$37  = 0;
   input rst;
   wire rst;
   output [65:0] r_data;
@@ -90021,7 +89528,7 @@ module \rrt_axi.system.network.roadmap.mem (rst, r_data, r_addr, \soft , clear, 
   always @(posedge clk)
     sel_r <= \$28 ;
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$44 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
     (* full_case = 1 *)
     casez (bank)
       1'h0:
@@ -90031,7 +89538,7 @@ module \rrt_axi.system.network.roadmap.mem (rst, r_data, r_addr, \soft , clear, 
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$44 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
     (* full_case = 1 *)
     casez (q)
       1'h0:
@@ -90041,7 +89548,7 @@ module \rrt_axi.system.network.roadmap.mem (rst, r_data, r_addr, \soft , clear, 
     endcase
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$44 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
     \$21  = fill;
     if (clear) begin
       \$21 [10:0] = 11'h000;
@@ -90061,7 +89568,7 @@ module \rrt_axi.system.network.roadmap.mem (rst, r_data, r_addr, \soft , clear, 
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$44 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
     \$22  = full;
     if (clear) begin
       \$22 [0] = 1'h0;
@@ -90081,7 +89588,7 @@ module \rrt_axi.system.network.roadmap.mem (rst, r_data, r_addr, \soft , clear, 
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$44 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
     \$23  = base1;
     casez (q)
       1'h0:
@@ -90095,7 +89602,7 @@ module \rrt_axi.system.network.roadmap.mem (rst, r_data, r_addr, \soft , clear, 
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$44 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
     (* full_case = 1 *)
     if (\$10 ) begin
       \$24  = 1'h0;
@@ -90110,7 +89617,7 @@ module \rrt_axi.system.network.roadmap.mem (rst, r_data, r_addr, \soft , clear, 
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$44 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
     (* full_case = 1 *)
     if (\$10 ) begin
       \$25  = 12'h000;
@@ -90125,7 +89632,7 @@ module \rrt_axi.system.network.roadmap.mem (rst, r_data, r_addr, \soft , clear, 
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$44 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
     (* full_case = 1 *)
     if (\$10 ) begin
       \$26  = 1'h0;
@@ -90140,7 +89647,7 @@ module \rrt_axi.system.network.roadmap.mem (rst, r_data, r_addr, \soft , clear, 
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$44 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
     \$27  = settled;
     (* full_case = 1 *)
     if (\$10 ) begin
@@ -90158,7 +89665,7 @@ module \rrt_axi.system.network.roadmap.mem (rst, r_data, r_addr, \soft , clear, 
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$44 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
     \$28  = { \$20 , \$18  };
     if (\soft ) begin
       \$28  = 2'h0;
@@ -90616,7 +90123,7 @@ endmodule
 
 (* generator = "Amaranth" *)
 module \rrt_axi.system.network.tree.f0_0.fifo (rst, w_rdy, w_level, r_data, r_en, \soft , w_en, w_port__data, r_rdy, clk);
-  reg \$auto$verilog_backend.cc:2542:dump_module$45  = 0;
+  reg \$auto$verilog_backend.cc:2542:dump_module$38  = 0;
   input rst;
   wire rst;
   output w_rdy;
@@ -90756,7 +90263,7 @@ module \rrt_axi.system.network.tree.f0_0.fifo (rst, w_rdy, w_level, r_data, r_en
   always @(posedge clk)
     r_rdy <= \$33 ;
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$45 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$38 ) begin end
     \$30  = w_port__addr;
     if (\$3 ) begin
       \$30  = \$6 [3:0];
@@ -90769,7 +90276,7 @@ module \rrt_axi.system.network.tree.f0_0.fifo (rst, w_rdy, w_level, r_data, r_en
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$45 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$38 ) begin end
     \$31  = r_port__addr;
     if (\$9 ) begin
       \$31  = \$12 [3:0];
@@ -90782,7 +90289,7 @@ module \rrt_axi.system.network.tree.f0_0.fifo (rst, w_rdy, w_level, r_data, r_en
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$45 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$38 ) begin end
     \$32  = inner_level;
     if (\$18 ) begin
       \$32  = \$19 [3:0];
@@ -90798,7 +90305,7 @@ module \rrt_axi.system.network.tree.f0_0.fifo (rst, w_rdy, w_level, r_data, r_en
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$45 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$38 ) begin end
     \$33  = r_rdy;
     if (\$29 ) begin
       \$33  = 1'h1;
@@ -90899,7 +90406,7 @@ endmodule
 
 (* generator = "Amaranth" *)
 module \rrt_axi.system.network.tree.f1_0.fifo (rst, r_en, w_rdy, w_level, r_data, \soft , w_en, w_port__data, r_rdy, clk);
-  reg \$auto$verilog_backend.cc:2542:dump_module$46  = 0;
+  reg \$auto$verilog_backend.cc:2542:dump_module$39  = 0;
   input rst;
   wire rst;
   input r_en;
@@ -91039,7 +90546,7 @@ module \rrt_axi.system.network.tree.f1_0.fifo (rst, r_en, w_rdy, w_level, r_data
   always @(posedge clk)
     r_rdy <= \$33 ;
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$46 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$39 ) begin end
     \$30  = w_port__addr;
     if (\$3 ) begin
       \$30  = \$6 [3:0];
@@ -91052,7 +90559,7 @@ module \rrt_axi.system.network.tree.f1_0.fifo (rst, r_en, w_rdy, w_level, r_data
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$46 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$39 ) begin end
     \$31  = r_port__addr;
     if (\$9 ) begin
       \$31  = \$12 [3:0];
@@ -91065,7 +90572,7 @@ module \rrt_axi.system.network.tree.f1_0.fifo (rst, r_en, w_rdy, w_level, r_data
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$46 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$39 ) begin end
     \$32  = inner_level;
     if (\$18 ) begin
       \$32  = \$19 [3:0];
@@ -91081,7 +90588,7 @@ module \rrt_axi.system.network.tree.f1_0.fifo (rst, r_en, w_rdy, w_level, r_data
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$46 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$39 ) begin end
     \$33  = r_rdy;
     if (\$29 ) begin
       \$33  = 1'h1;
@@ -91105,7 +90612,7 @@ endmodule
 
 (* generator = "Amaranth" *)
 module \rrt_axi.system.network.tree.p0_0 (rst, a__ready, b__ready, o__ready, \soft , o__valid, o__payload, a__payload, a__valid, b__payload, b__valid, clk);
-  reg \$auto$verilog_backend.cc:2542:dump_module$47  = 0;
+  reg \$auto$verilog_backend.cc:2542:dump_module$40  = 0;
   input rst;
   wire rst;
   output a__ready;
@@ -91200,7 +90707,7 @@ module \rrt_axi.system.network.tree.p0_0 (rst, a__ready, b__ready, o__ready, \so
   always @(posedge clk)
     turn <= \$21 ;
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$47 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$40 ) begin end
     \$19  = o__valid;
     if (\$10 ) begin
       \$19  = 1'h0;
@@ -91216,7 +90723,7 @@ module \rrt_axi.system.network.tree.p0_0 (rst, a__ready, b__ready, o__ready, \so
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$47 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$40 ) begin end
     \$20  = o__payload;
     if (\$14 ) begin
       \$20  = \$15 ;
@@ -91229,7 +90736,7 @@ module \rrt_axi.system.network.tree.p0_0 (rst, a__ready, b__ready, o__ready, \so
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$47 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$40 ) begin end
     \$21  = turn;
     if (\$17 ) begin
       \$21  = \$18 ;
@@ -91266,7 +90773,7 @@ endmodule
 
 (* generator = "Amaranth" *)
 module \rrt_axi.system.network.tree.p1_0 (rst, a__payload, a__ready, b__ready, o__ready, \soft , a__valid, o__valid, o__payload, b__payload, b__valid, clk);
-  reg \$auto$verilog_backend.cc:2542:dump_module$48  = 0;
+  reg \$auto$verilog_backend.cc:2542:dump_module$41  = 0;
   input rst;
   wire rst;
   input [65:0] a__payload;
@@ -91361,7 +90868,7 @@ module \rrt_axi.system.network.tree.p1_0 (rst, a__payload, a__ready, b__ready, o
   always @(posedge clk)
     turn <= \$21 ;
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$48 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     \$19  = o__valid;
     if (\$10 ) begin
       \$19  = 1'h0;
@@ -91377,7 +90884,7 @@ module \rrt_axi.system.network.tree.p1_0 (rst, a__payload, a__ready, b__ready, o
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$48 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     \$20  = o__payload;
     if (\$14 ) begin
       \$20  = \$15 ;
@@ -91390,7 +90897,7 @@ module \rrt_axi.system.network.tree.p1_0 (rst, a__payload, a__ready, b__ready, o
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$48 ) begin end
+    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
     \$21  = turn;
     if (\$17 ) begin
       \$21  = \$18 ;

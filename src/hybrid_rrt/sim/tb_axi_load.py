@@ -4,13 +4,16 @@ The design is an :class:`~hybrid_rrt.gateware.axi.RrtAxiLite` built with ``map_l
 For each run file in ``runs`` (:mod:`hybrid_rrt.zedboard.runfile`, as ``hybrid-rrt configure``
 writes them), one after the other in the same build and without a reset in between, exactly as
 the C driver's ``rrt_load_run`` and the example do on the board: the file is checked against the
-design registers (N, configuration words, MAP_WORDS, MAP_SHAPE), every map word is written to
-the map window, every core's configuration words and TARGET to their registers, then START with
+design registers (N, configuration words, MAP_WORDS, MAP_SHAPE), the accelerator is soft-reset
+(a START alone would continue the cores' trees of the previous run), every map word is written
+to the map window, every core's configuration words and TARGET to their registers, then START with
 IRQ_EN; the bench waits for the interrupt, reads CYCLES, COUNT and the whole roadmap through the
 window, clears the interrupt, and checks the roadmap against the golden model of the file's
 plan (:func:`~hybrid_rrt.zedboard.runfile.runtime_plan` of the run's scenario).
 
-During the first run a map write is made while BUSY: it must answer SLVERR and set
+A design without a map window (the ROM design, its map built in: the same bench measures its
+cycles for comparison) gets the configuration and TARGET only. During the first run of a design
+with the window a map write is made while BUSY: it must answer SLVERR and set
 STATUS.REFUSED (cleared afterwards); a read of the map window must answer SLVERR.
 
 Arguments: ``regs`` (``RegisterMap.as_dict()``), ``runs`` (a list of ``{"words": run file
@@ -33,7 +36,7 @@ from ..model import check_roadmap
 from ..scenario import Scenario
 from ..zedboard.runfile import parse_run, runtime_plan
 from . import tb_args, tb_output
-from .tb_axi import BUSY, DONE, IRQ, IRQ_EN, REFUSED, START, AxiBus
+from .tb_axi import BUSY, DONE, IRQ, IRQ_EN, REFUSED, SOFT_RESET, START, AxiBus
 
 REQUIRED = ("regs", "runs")
 OPTIONAL = {"settle": 100, "max_cycles": 4_000_000, "assert_match": True}
@@ -60,6 +63,9 @@ class LoadBench(AxiBus):
         info = await self.read_ok(self.R["INFO"])
         assert info & 0xFF == run["n"], f"INFO says {info & 0xFF} cores, the file {run['n']}"
         assert info >> 8 & 0xFF == run["cfg_words"], "configuration words differ"
+        if not regs["map_words"]:               # the ROM design: the map is built in
+            assert await self.read_ok(self.R["MAP_WORDS"]) == 0
+            return
         assert await self.read_ok(self.R["MAP_WORDS"]) == run["map_words"], "MAP_WORDS differs"
         shape = await self.read_ok(self.R["MAP_SHAPE"])
         assert shape == regs["map_shape_word"], f"MAP_SHAPE {shape:#x}"
@@ -69,8 +75,9 @@ class LoadBench(AxiBus):
         regs = self.regs
         s = await self.read_ok(self.R["STATUS"])
         assert not s & BUSY, f"STATUS {s:#x}: busy before loading"
+        await self.write_ok(self.R["CONTROL"], SOFT_RESET | IRQ_EN)    # a new exploration
         t0 = self.now()
-        for w, word in enumerate(run["map"]):
+        for w, word in enumerate(run["map"] if regs["map_words"] else ()):
             await self.write_ok(regs["map_base"] + 4 * w, word)
         t1 = self.now()
         offsets = [4 * f["word"] for f in regs["config_fields"]]
@@ -118,7 +125,7 @@ async def load_and_run(dut):
         await b.check_design(run)
         map_cycles, config_cycles = await b.load(run)
         await b.write_ok(b.R["CONTROL"], START | IRQ_EN)
-        if j == 0:
+        if j == 0 and b.regs["map_words"]:
             resp = await b.write(b.regs["map_base"], 0)
             s = await b.read_ok(b.R["STATUS"])
             assert resp == SLVERR and s & REFUSED, \
@@ -154,6 +161,8 @@ async def load_and_run(dut):
 
 
 def _shape_word(shape):
+    if not shape:
+        return 0
     x, y, z = (tuple(shape) + (1,))[:3]
     return x | y << 10 | z << 20
 

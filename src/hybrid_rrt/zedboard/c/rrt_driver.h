@@ -93,8 +93,10 @@ int rrt_read_config(uintptr_t base, uint32_t core, uint32_t words[RRT_CFG_WORDS]
 int rrt_load_map(uintptr_t base, const uint32_t *words, uint32_t count);
 /* A whole run file of `words` words: checked (magic, version, size, checksum, and N, the
  * configuration words, the map words, the robot, the grid, the tree capacity and the register
- * map against rrt_axi.h: RRT_ERR_RUN before any write), then the map, every core's
- * configuration and TARGET are written (RRT_ERR_BUSY during a run). Then rrt_start. */
+ * map against rrt_axi.h: RRT_ERR_RUN before any write), then the accelerator is soft-reset
+ * (a new exploration: a START alone continues the cores' trees of the last run; IRQ_EN kept)
+ * and the map, every core's configuration and TARGET are written (RRT_ERR_BUSY during a run).
+ * Then rrt_start. */
 int rrt_load_run(uintptr_t base, const uint32_t *run, uint32_t words);
 /* TARGET (RRT_ERR_BUSY while a run is in progress). */
 int rrt_set_target(uintptr_t base, uint32_t target);
