@@ -52,7 +52,7 @@ Interrupt (``irq``): STATUS.IRQ is set when DONE rises (the end of a run) and st
 software writes 1 to it, a run starts, or a soft reset; ``irq`` is STATUS.IRQ and CONTROL.IRQ_EN
 (level-high, for the PS's IRQ_F2P). The cycle counter is 64 bits wide: it is cleared when a run
 starts and counts every cycle the system is busy: the system's own 32-bit ``cycles`` plus the
-M + 1 cycles its roadmap's read view takes to settle after the target. Reading CYCLES_LO
+M + 1 or M + 2 cycles its roadmap's read view takes to settle after the target. Reading CYCLES_LO
 copies the high word into CYCLES_HI, so read LO first and then HI
 for a consistent 64-bit value during a run.
 

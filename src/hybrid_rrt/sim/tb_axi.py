@@ -133,7 +133,8 @@ class Bench(AxiBus):
         d = args["regs"]
         self.regs = RegisterMap(self.builtin.kinematics, n=d["n"], depth=d["depth"],
                                 index_bits=d["index_bits"], core_bits=d["core_bits"],
-                                coord_bits=d["coord_bits"])
+                                coord_bits=d["coord_bits"],
+                                map_shape=d.get("map_shape"))
         self.addr = Documented(args["addresses"])
         self.R = self.addr.R
         names = [f["name"] for f in self.regs.config_fields]

@@ -266,7 +266,8 @@ class Traffic(AxiBus):
         d = args["regs"]
         self.regs = RegisterMap(builtin.kinematics, n=d["n"], depth=d["depth"],
                                 index_bits=d["index_bits"], core_bits=d["core_bits"],
-                                coord_bits=d["coord_bits"])
+                                coord_bits=d["coord_bits"],
+                                map_shape=d.get("map_shape"))
         assert self.regs.as_dict() == d, "the register map differs from the design's"
         self.model = Model(self.regs, args["info"], builtin, args["target_builtin"],
                            args["mutant"])

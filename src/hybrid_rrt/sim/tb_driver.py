@@ -203,7 +203,8 @@ class Bench(AxiBus):
         d = args["regs"]
         self.regs = RegisterMap(self.plan.kinematics, n=d["n"], depth=d["depth"],
                                 index_bits=d["index_bits"], core_bits=d["core_bits"],
-                                coord_bits=d["coord_bits"])
+                                coord_bits=d["coord_bits"],
+                                map_shape=d.get("map_shape"))
         self.codes = driver_error_codes(Path(args["driver_header"]).read_text())
         self.base = args["base"]
         self.master = None
