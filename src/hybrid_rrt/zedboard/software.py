@@ -208,6 +208,12 @@ your BSP, e.g. `arm-none-eabi-gcc -mcpu=cortex-a9 -ffreestanding -O2 -c rrt_driv
 rrt_example.c`. Register access is `rrt_read32`/`rrt_write32` (volatile pointer accesses);
 define `RRT_USER_ACCESS` to supply your own (the comment in `rrt_driver.h` says how).
 
+Run-time maps: MAP_WORDS words at MAP_BASE hold the map (one bit per cell, 1 blocked), written
+while idle. `hybrid-rrt configure --map FILE.yaml --grid {plan.grid.shape[0]} --cells {plan.grid.shape[0]}
+--kinematics {plan.kinematics.name} --n {plan.n} --nodes {sc.nodes} --out run.h` makes a run file (map, every core's configuration, TARGET) for this design;
+`rrt_load_run` checks and writes it, and `rrt_example.c` compiled with
+`-DRRT_EXAMPLE_RUN='"run.h"'` loads it instead of the built-in configuration.
+
 Design registers: INFO = 0x{info['INFO']:08X}, ARCH = 0x{info['ARCH']:08X},
 DEPTH = {regs.depth}, CFG_BASE = 0x1000, CFG_STRIDE = 0x{regs.cfg_stride:X},
 RM_BASE = 0x{regs.rm_base:X}, RM_STRIDE = 0x{regs.rm_stride:X}.
