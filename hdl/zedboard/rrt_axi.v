@@ -8705,8 +8705,8 @@ module \rrt_axi.system (rst, \start$123 , load__en, busy, r_data, r_addr, \soft 
     .nodes__payload(i__0__payload),
     .nodes__ready(nodes__ready),
     .nodes__valid(i__0__valid),
-    .\port$2062$0 (\$23 ),
-    .\port$2066$0 (\$24 ),
+    .\port$2078$0 (\$23 ),
+    .\port$2082$0 (\$24 ),
     .rst(rst),
     .\soft (\soft ),
     .start(start),
@@ -8726,8 +8726,8 @@ module \rrt_axi.system (rst, \start$123 , load__en, busy, r_data, r_addr, \soft 
     .nodes__payload(i__1__payload),
     .nodes__ready(\nodes__ready$12 ),
     .nodes__valid(i__1__valid),
-    .\port$3270$0 (\$25 ),
-    .\port$3274$0 (\$26 ),
+    .\port$3302$0 (\$25 ),
+    .\port$3306$0 (\$26 ),
     .rst(rst),
     .\soft (\soft ),
     .start(\start$126 ),
@@ -8747,8 +8747,8 @@ module \rrt_axi.system (rst, \start$123 , load__en, busy, r_data, r_addr, \soft 
     .nodes__payload(i__2__payload),
     .nodes__ready(\nodes__ready$20 ),
     .nodes__valid(i__2__valid),
-    .\port$4478$0 (\$27 ),
-    .\port$4482$0 (\$28 ),
+    .\port$4526$0 (\$27 ),
+    .\port$4530$0 (\$28 ),
     .rst(rst),
     .\soft (\soft ),
     .start(\start$128 ),
@@ -8768,8 +8768,8 @@ module \rrt_axi.system (rst, \start$123 , load__en, busy, r_data, r_addr, \soft 
     .nodes__payload(i__3__payload),
     .nodes__ready(\nodes__ready$28 ),
     .nodes__valid(i__3__valid),
-    .\port$5686$0 (\$29 ),
-    .\port$5690$0 (\$30 ),
+    .\port$5750$0 (\$29 ),
+    .\port$5754$0 (\$30 ),
     .rst(rst),
     .\soft (\soft ),
     .start(\start$130 ),
@@ -8779,10 +8779,10 @@ module \rrt_axi.system (rst, \start$123 , load__en, busy, r_data, r_addr, \soft 
     .clk(clk),
     .load__addr(load__addr),
     .load__en(load__en),
-    .\port$2062$0 (\$23 ),
-    .\port$2066$0 (\$24 ),
-    .\port$3270$0 (\$25 ),
-    .\port$3274$0 (\$26 ),
+    .\port$2078$0 (\$23 ),
+    .\port$2082$0 (\$24 ),
+    .\port$3302$0 (\$25 ),
+    .\port$3306$0 (\$26 ),
     .port0__data(map__data),
     .port1__data(\map__data$86 ),
     .rd__en(port0__en),
@@ -8794,10 +8794,10 @@ module \rrt_axi.system (rst, \start$123 , load__en, busy, r_data, r_addr, \soft 
     .clk(clk),
     .load__addr(load__addr),
     .load__en(load__en),
-    .\port$4478$0 (\$27 ),
-    .\port$4482$0 (\$28 ),
-    .\port$5686$0 (\$29 ),
-    .\port$5690$0 (\$30 ),
+    .\port$4526$0 (\$27 ),
+    .\port$4530$0 (\$28 ),
+    .\port$5750$0 (\$29 ),
+    .\port$5754$0 (\$30 ),
     .port0__data(\map__data$95 ),
     .port1__data(\map__data$101 ),
     .rd__en(\port0__en$97 ),
@@ -11344,7 +11344,7 @@ module \rrt_axi.system.cordic0 (rst, grant, port__0__resp__valid, port__1__resp_
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2062$0 , \port$2066$0 , cordic__req__ready, cordic__resp__valid, map_data, \soft , \config , stop, nodes__payload, nodes__valid, \done$91 , cordic__req__valid, cordic__req__payload, map__en, cordic__resp__payload, clk);
+module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2078$0 , \port$2082$0 , cordic__req__ready, cordic__resp__valid, map_data, \soft , \config , stop, nodes__payload, nodes__valid, \done$91 , cordic__req__valid, cordic__req__payload, map__en, cordic__resp__payload, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$4  = 0;
   input rst;
   wire rst;
@@ -11352,10 +11352,10 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2062$0 , \port$206
   wire start;
   input nodes__ready;
   wire nodes__ready;
-  output [6:0] \port$2062$0 ;
-  wire [6:0] \port$2062$0 ;
-  output [6:0] \port$2066$0 ;
-  wire [6:0] \port$2066$0 ;
+  output [6:0] \port$2078$0 ;
+  wire [6:0] \port$2078$0 ;
+  output [6:0] \port$2082$0 ;
+  wire [6:0] \port$2082$0 ;
   input cordic__req__ready;
   wire cordic__req__ready;
   input cordic__resp__valid;
@@ -11824,8 +11824,8 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2062$0 , \port$206
     .map_en(map__en),
     .p0(p0),
     .p1(p1),
-    .\port$2062$0 (\$117 ),
-    .\port$2066$0 (\$118 ),
+    .\port$2078$0 (\$117 ),
+    .\port$2082$0 (\$118 ),
     .rst(rst),
     .\soft (\soft ),
     .start(\start$80 )
@@ -11841,7 +11841,7 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2062$0 , \port$206
     .init(init),
     .\new (\new ),
     .node(node),
-    .\port$6503$320 (\config [367:320]),
+    .\port$6567$320 (\config [367:320]),
     .ready(\ready$75 ),
     .rst(rst),
     .sample(sample),
@@ -11851,7 +11851,7 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2062$0 , \port$206
   \rrt_axi.system.core0.sampler  sampler (
     .clk(clk),
     .load(load),
-    .\port$6503$112 (\config [319:112]),
+    .\port$6567$112 (\config [319:112]),
     .rst(rst),
     .sample__payload(q_sample),
     .sample__ready(sample__ready),
@@ -13047,8 +13047,8 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2062$0 , \port$206
   assign pend_state = ins_state;
   assign c_state = ins_state;
   assign pend_index = c_index;
-  assign \port$2062$0  = \$117 ;
-  assign \port$2066$0  = \$118 ;
+  assign \port$2078$0  = \$117 ;
+  assign \port$2082$0  = \$118 ;
   assign \cordic__req__payload.mode  = cordic__req__payload[0];
   assign \cordic__req__payload.a  = cordic__req__payload[26:1];
   assign \cordic__req__payload.b  = cordic__req__payload[43:27];
@@ -13154,14 +13154,14 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2062$0 , \port$206
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core0.col (rst, \port$2062$0 , \port$2066$0 , map_data, \soft , p0, p1, start, map_en, done, free, clk);
+module \rrt_axi.system.core0.col (rst, \port$2078$0 , \port$2082$0 , map_data, \soft , p0, p1, start, map_en, done, free, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$5  = 0;
   input rst;
   wire rst;
-  output [6:0] \port$2062$0 ;
-  wire [6:0] \port$2062$0 ;
-  output [6:0] \port$2066$0 ;
-  wire [6:0] \port$2066$0 ;
+  output [6:0] \port$2078$0 ;
+  wire [6:0] \port$2078$0 ;
+  output [6:0] \port$2082$0 ;
+  wire [6:0] \port$2082$0 ;
   input map_data;
   wire map_data;
   input \soft ;
@@ -13870,8 +13870,8 @@ module \rrt_axi.system.core0.col (rst, \port$2062$0 , \port$2066$0 , map_data, \
   assign nc0 = \$26 [8:0];
   assign nc1 = \$30 [8:0];
   assign map_addr = { \$30 [6:0], \$26 [6:0] };
-  assign \port$2062$0  = \$26 [6:0];
-  assign \port$2066$0  = \$30 [6:0];
+  assign \port$2078$0  = \$26 [6:0];
+  assign \port$2082$0  = \$30 [6:0];
   assign \p0[0]  = p0[31:0];
   assign \p0[1]  = p0[63:32];
   assign \p1[0]  = p1[31:0];
@@ -13898,7 +13898,7 @@ module \rrt_axi.system.core0.col (rst, \port$2062$0 , \port$2066$0 , map_data, \
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core0.ext (rst, cordic__req__ready, cordic__resp__valid, \soft , \port$6503$320 , init, start, sample, node, ready, cordic__req__valid, cordic__req__payload, done, \new , cordic__resp__payload, clk);
+module \rrt_axi.system.core0.ext (rst, cordic__req__ready, cordic__resp__valid, \soft , \port$6567$320 , init, start, sample, node, ready, cordic__req__valid, cordic__req__payload, done, \new , cordic__resp__payload, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$6  = 0;
   input rst;
   wire rst;
@@ -13908,8 +13908,8 @@ module \rrt_axi.system.core0.ext (rst, cordic__req__ready, cordic__resp__valid, 
   wire cordic__resp__valid;
   input \soft ;
   wire \soft ;
-  input [47:0] \port$6503$320 ;
-  wire [47:0] \port$6503$320 ;
+  input [47:0] \port$6567$320 ;
+  wire [47:0] \port$6567$320 ;
   input init;
   wire init;
   input start;
@@ -14055,44 +14055,44 @@ module \rrt_axi.system.core0.ext (rst, cordic__req__ready, cordic__resp__valid, 
   assign \$28  = $signed(cordic__resp__payload[15:0]) - $signed(node[79:64]);
   assign \$29  = \$25  ? \$27  : { \$28 [16], \$28  };
   assign \$30  = \$21  ? \$23  : \$29 ;
-  assign \$31  = $signed(dth) > $signed(\port$6503$320 [47:32]);
-  assign \$32  = - $signed(\port$6503$320 [47:32]);
+  assign \$31  = $signed(dth) > $signed(\port$6567$320 [47:32]);
+  assign \$32  = - $signed(\port$6567$320 [47:32]);
   assign \$33  = $signed(dth) < $signed(\$32 );
-  assign \$34  = - $signed(\port$6503$320 [47:32]);
+  assign \$34  = - $signed(\port$6567$320 [47:32]);
   assign \$35  = \$33  ? \$34  : { dth[15], dth };
-  assign \$36  = \$31  ? { \port$6503$320 [47], \port$6503$320 [47:32] } : \$35 ;
+  assign \$36  = \$31  ? { \port$6567$320 [47], \port$6567$320 [47:32] } : \$35 ;
   assign \$37  = $signed(node[79:64]) + $signed(\$36 );
   assign \$38  = $signed(\$37 ) > $signed(16'h6488);
-  assign \$39  = $signed(dth) > $signed(\port$6503$320 [47:32]);
-  assign \$40  = - $signed(\port$6503$320 [47:32]);
+  assign \$39  = $signed(dth) > $signed(\port$6567$320 [47:32]);
+  assign \$40  = - $signed(\port$6567$320 [47:32]);
   assign \$41  = $signed(dth) < $signed(\$40 );
-  assign \$42  = - $signed(\port$6503$320 [47:32]);
+  assign \$42  = - $signed(\port$6567$320 [47:32]);
   assign \$43  = \$41  ? \$42  : { dth[15], dth };
-  assign \$44  = \$39  ? { \port$6503$320 [47], \port$6503$320 [47:32] } : \$43 ;
+  assign \$44  = \$39  ? { \port$6567$320 [47], \port$6567$320 [47:32] } : \$43 ;
   assign \$45  = $signed(node[79:64]) + $signed(\$44 );
   assign \$46  = $signed(\$45 ) - $signed(17'h0c910);
-  assign \$47  = $signed(dth) > $signed(\port$6503$320 [47:32]);
-  assign \$48  = - $signed(\port$6503$320 [47:32]);
+  assign \$47  = $signed(dth) > $signed(\port$6567$320 [47:32]);
+  assign \$48  = - $signed(\port$6567$320 [47:32]);
   assign \$49  = $signed(dth) < $signed(\$48 );
-  assign \$50  = - $signed(\port$6503$320 [47:32]);
+  assign \$50  = - $signed(\port$6567$320 [47:32]);
   assign \$51  = \$49  ? \$50  : { dth[15], dth };
-  assign \$52  = \$47  ? { \port$6503$320 [47], \port$6503$320 [47:32] } : \$51 ;
+  assign \$52  = \$47  ? { \port$6567$320 [47], \port$6567$320 [47:32] } : \$51 ;
   assign \$53  = $signed(node[79:64]) + $signed(\$52 );
   assign \$54  = $signed(\$53 ) < $signed(16'h9b78);
-  assign \$55  = $signed(dth) > $signed(\port$6503$320 [47:32]);
-  assign \$56  = - $signed(\port$6503$320 [47:32]);
+  assign \$55  = $signed(dth) > $signed(\port$6567$320 [47:32]);
+  assign \$56  = - $signed(\port$6567$320 [47:32]);
   assign \$57  = $signed(dth) < $signed(\$56 );
-  assign \$58  = - $signed(\port$6503$320 [47:32]);
+  assign \$58  = - $signed(\port$6567$320 [47:32]);
   assign \$59  = \$57  ? \$58  : { dth[15], dth };
-  assign \$60  = \$55  ? { \port$6503$320 [47], \port$6503$320 [47:32] } : \$59 ;
+  assign \$60  = \$55  ? { \port$6567$320 [47], \port$6567$320 [47:32] } : \$59 ;
   assign \$61  = $signed(node[79:64]) + $signed(\$60 );
   assign \$62  = $signed(\$61 ) + $signed(17'h0c910);
-  assign \$63  = $signed(dth) > $signed(\port$6503$320 [47:32]);
-  assign \$64  = - $signed(\port$6503$320 [47:32]);
+  assign \$63  = $signed(dth) > $signed(\port$6567$320 [47:32]);
+  assign \$64  = - $signed(\port$6567$320 [47:32]);
   assign \$65  = $signed(dth) < $signed(\$64 );
-  assign \$66  = - $signed(\port$6503$320 [47:32]);
+  assign \$66  = - $signed(\port$6567$320 [47:32]);
   assign \$67  = \$65  ? \$66  : { dth[15], dth };
-  assign \$68  = \$63  ? { \port$6503$320 [47], \port$6503$320 [47:32] } : \$67 ;
+  assign \$68  = \$63  ? { \port$6567$320 [47], \port$6567$320 [47:32] } : \$67 ;
   assign \$69  = $signed(node[79:64]) + $signed(\$68 );
   assign \$70  = \$54  ? \$62  : { \$69 [17], \$69  };
   assign \$71  = \$38  ? \$46  : \$70 ;
@@ -14130,10 +14130,10 @@ module \rrt_axi.system.core0.ext (rst, cordic__req__ready, cordic__resp__valid, 
   assign \$18  = { \$80 , \$79  } + 10'h200;
   \rrt_axi.system.core0.ext.pre  pre (
     .a(\$79 ),
-    .\a$11 (\port$6503$320 [13:0]),
+    .\a$11 (\port$6567$320 [13:0]),
     .clk(clk),
     .done(\done$27 ),
-    .\port$6958$0 (\$80 ),
+    .\port$7014$0 (\$80 ),
     .rst(rst),
     .\soft (\soft ),
     .start(\start$8 )
@@ -14484,11 +14484,11 @@ module \rrt_axi.system.core0.ext (rst, cordic__req__ready, cordic__resp__valid, 
       \$78  = 80'h00000000000000000000;
     end
   end
-  assign a = \port$6503$320 [13:0];
-  assign step = \port$6503$320 [31:0];
+  assign a = \port$6567$320 [13:0];
+  assign step = \port$6567$320 [31:0];
   assign b = 17'h136ea;
   assign p = { \$80 , \$79  };
-  assign max_turn = \port$6503$320 [47:32];
+  assign max_turn = \port$6567$320 [47:32];
   assign \sample[0]  = sample[31:0];
   assign \sample[1]  = sample[63:32];
   assign \node.x  = node[31:0];
@@ -14507,7 +14507,7 @@ module \rrt_axi.system.core0.ext (rst, cordic__req__ready, cordic__resp__valid, 
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core0.ext.pre (rst, \soft , \a$11 , start, a, \port$6958$0 , done, clk);
+module \rrt_axi.system.core0.ext.pre (rst, \soft , \a$11 , start, a, \port$7014$0 , done, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$7  = 0;
   input rst;
   wire rst;
@@ -14519,8 +14519,8 @@ module \rrt_axi.system.core0.ext.pre (rst, \soft , \a$11 , start, a, \port$6958$
   wire start;
   output [13:0] a;
   reg [13:0] a = 14'h0000;
-  output [16:0] \port$6958$0 ;
-  wire [16:0] \port$6958$0 ;
+  output [16:0] \port$7014$0 ;
+  wire [16:0] \port$7014$0 ;
   output done;
   reg done = 1'h0;
   input clk;
@@ -14717,7 +14717,7 @@ module \rrt_axi.system.core0.ext.pre (rst, \soft , \a$11 , start, a, \port$6958$
   end
   assign p = { acc[16:0], a };
   assign b = 17'h136ea;
-  assign \port$6958$0  = acc[16:0];
+  assign \port$7014$0  = acc[16:0];
   assign \$1  = { b1, 1'h0 };
   assign \$6  = fsm_state;
   assign \$7  = 18'h26dd4;
@@ -14726,7 +14726,7 @@ module \rrt_axi.system.core0.ext.pre (rst, \soft , \a$11 , start, a, \port$6958$
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core0.sampler (rst, \soft , seed, \port$6503$112 , sample__ready, load, sample__payload, sample__valid, clk);
+module \rrt_axi.system.core0.sampler (rst, \soft , seed, \port$6567$112 , sample__ready, load, sample__payload, sample__valid, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$8  = 0;
   input rst;
   wire rst;
@@ -14734,8 +14734,8 @@ module \rrt_axi.system.core0.sampler (rst, \soft , seed, \port$6503$112 , sample
   wire \soft ;
   input [31:0] seed;
   wire [31:0] seed;
-  input [207:0] \port$6503$112 ;
-  wire [207:0] \port$6503$112 ;
+  input [207:0] \port$6567$112 ;
+  wire [207:0] \port$6567$112 ;
   input sample__ready;
   wire sample__ready;
   input load;
@@ -14846,9 +14846,9 @@ module \rrt_axi.system.core0.sampler (rst, \soft , seed, \port$6503$112 , sample
   assign \$32  = lfsr_step14[0] ? 32'd2149580803 : 32'd0;
   assign lfsr_step15 = \$31  ^ \$32 ;
   assign \$33  = hi - lo;
-  assign use_goal = u < \port$6503$112 [207:192];
-  assign \$34  = use_goal ? \port$6503$112 [142:128] : coord0;
-  assign \$35  = use_goal ? \port$6503$112 [174:160] : coord1;
+  assign use_goal = u < \port$6567$112 [207:192];
+  assign \$34  = use_goal ? \port$6567$112 [142:128] : coord0;
+  assign \$35  = use_goal ? \port$6567$112 [174:160] : coord1;
   assign \$36  = ! fsm_state;
   assign \$37  = fsm_state == 1'h1;
   assign \$38  = fsm_state == 2'h2;
@@ -14919,8 +14919,8 @@ module \rrt_axi.system.core0.sampler (rst, \soft , seed, \port$6503$112 , sample
     .\port$1214$0 (lfsr_step13[0]),
     .\port$1217$0 (lfsr_step14[0]),
     .\port$1224$0 (\$33 ),
-    .\port$6699$0 (state[0]),
-    .\port$6720$0 (\$54 ),
+    .\port$6763$0 (state[0]),
+    .\port$6784$0 (\$54 ),
     .rst(rst),
     .\soft (\soft ),
     .start(start)
@@ -14930,9 +14930,9 @@ module \rrt_axi.system.core0.sampler (rst, \soft , seed, \port$6503$112 , sample
     (* full_case = 1 *)
     casez (axis)
       1'h0:
-          lo = \port$6503$112 [14:0];
+          lo = \port$6567$112 [14:0];
       1'h1:
-          lo = \port$6503$112 [46:32];
+          lo = \port$6567$112 [46:32];
     endcase
   end
   always @* begin
@@ -14940,9 +14940,9 @@ module \rrt_axi.system.core0.sampler (rst, \soft , seed, \port$6503$112 , sample
     (* full_case = 1 *)
     casez (axis)
       1'h0:
-          hi = \port$6503$112 [79:64];
+          hi = \port$6567$112 [79:64];
       1'h1:
-          hi = \port$6503$112 [111:96];
+          hi = \port$6567$112 [111:96];
     endcase
   end
   always @* begin
@@ -15175,22 +15175,22 @@ module \rrt_axi.system.core0.sampler (rst, \soft , seed, \port$6503$112 , sample
       \$52  = 15'h0000;
     end
   end
-  assign \lo$19  = \port$6503$112 [63:0];
-  assign \hi$21  = \port$6503$112 [127:64];
+  assign \lo$19  = \port$6567$112 [63:0];
+  assign \hi$21  = \port$6567$112 [127:64];
   assign span = { \$33 [16], \$33  };
   assign a = { lfsr_step14[0], lfsr_step13[0], lfsr_step12[0], lfsr_step11[0], lfsr_step10[0], lfsr_step9[0], lfsr_step8[0], lfsr_step7[0], lfsr_step6[0], lfsr_step5[0], lfsr_step4[0], lfsr_step3[0], lfsr_step2[0], lfsr_step1[0], lfsr_step0[0], state[0] };
   assign b = { \$33 [16], \$33  };
-  assign goal_bias = \port$6503$112 [207:192];
-  assign goal = \port$6503$112 [191:128];
+  assign goal_bias = \port$6567$112 [207:192];
+  assign goal = \port$6567$112 [191:128];
   assign p = { \$54 , \$53  };
-  assign \lo$19[0]  = \port$6503$112 [31:0];
-  assign \lo$19[1]  = \port$6503$112 [63:32];
-  assign \hi$21[0]  = \port$6503$112 [95:64];
-  assign \hi$21[1]  = \port$6503$112 [127:96];
+  assign \lo$19[0]  = \port$6567$112 [31:0];
+  assign \lo$19[1]  = \port$6567$112 [63:32];
+  assign \hi$21[0]  = \port$6567$112 [95:64];
+  assign \hi$21[1]  = \port$6567$112 [127:96];
   assign \sample__payload[0]  = sample__payload[31:0];
   assign \sample__payload[1]  = sample__payload[63:32];
-  assign \goal[0]  = \port$6503$112 [159:128];
-  assign \goal[1]  = \port$6503$112 [191:160];
+  assign \goal[0]  = \port$6567$112 [159:128];
+  assign \goal[1]  = \port$6567$112 [191:160];
   assign sample__payload[63:32] = { 17'h00000, \$35  };
   assign sample__payload[31:0] = { 17'h00000, \$34  };
   assign \$1  = { 1'h0, state[31:1] };
@@ -15215,8 +15215,8 @@ module \rrt_axi.system.core0.sampler (rst, \soft , seed, \port$6503$112 , sample
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core0.sampler.mul (rst, \port$1175$0 , \port$1178$0 , \port$1181$0 , \port$1184$0 , \port$1187$0 , \port$1190$0 , \port$1193$0 , \port$1196$0 , \port$1199$0 , \port$1202$0 , \port$1205$0 , \port$1208$0 , \port$1211$0 , \port$1214$0 , \port$1217$0 , \port$1224$0 , \soft , start, \port$6699$0 , a
-, \port$6720$0 , done, clk);
+module \rrt_axi.system.core0.sampler.mul (rst, \port$1175$0 , \port$1178$0 , \port$1181$0 , \port$1184$0 , \port$1187$0 , \port$1190$0 , \port$1193$0 , \port$1196$0 , \port$1199$0 , \port$1202$0 , \port$1205$0 , \port$1208$0 , \port$1211$0 , \port$1214$0 , \port$1217$0 , \port$1224$0 , \soft , start, \port$6763$0 , a
+, \port$6784$0 , done, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$9  = 0;
   input rst;
   wire rst;
@@ -15256,12 +15256,12 @@ module \rrt_axi.system.core0.sampler.mul (rst, \port$1175$0 , \port$1178$0 , \po
   wire \soft ;
   input start;
   wire start;
-  input \port$6699$0 ;
-  wire \port$6699$0 ;
+  input \port$6763$0 ;
+  wire \port$6763$0 ;
   output [15:0] a;
   reg [15:0] a = 16'h0000;
-  output [17:0] \port$6720$0 ;
-  wire [17:0] \port$6720$0 ;
+  output [17:0] \port$6784$0 ;
+  wire [17:0] \port$6784$0 ;
   output done;
   reg done = 1'h0;
   input clk;
@@ -15334,7 +15334,7 @@ module \rrt_axi.system.core0.sampler.mul (rst, \port$1175$0 , \port$1178$0 , \po
     casez (fsm_state)
       1'h0:
           if (start) begin
-            \$12  = { \port$1217$0 , \port$1214$0 , \port$1211$0 , \port$1208$0 , \port$1205$0 , \port$1202$0 , \port$1199$0 , \port$1196$0 , \port$1193$0 , \port$1190$0 , \port$1187$0 , \port$1184$0 , \port$1181$0 , \port$1178$0 , \port$1175$0 , \port$6699$0  };
+            \$12  = { \port$1217$0 , \port$1214$0 , \port$1211$0 , \port$1208$0 , \port$1205$0 , \port$1202$0 , \port$1199$0 , \port$1196$0 , \port$1193$0 , \port$1190$0 , \port$1187$0 , \port$1184$0 , \port$1181$0 , \port$1178$0 , \port$1175$0 , \port$6763$0  };
           end
       1'h1:
           \$12  = { total[1:0], a[15:2] };
@@ -15459,9 +15459,9 @@ module \rrt_axi.system.core0.sampler.mul (rst, \port$1175$0 , \port$1178$0 , \po
     end
   end
   assign p = { acc[17:0], a };
-  assign \a$11  = { \port$1217$0 , \port$1214$0 , \port$1211$0 , \port$1208$0 , \port$1205$0 , \port$1202$0 , \port$1199$0 , \port$1196$0 , \port$1193$0 , \port$1190$0 , \port$1187$0 , \port$1184$0 , \port$1181$0 , \port$1178$0 , \port$1175$0 , \port$6699$0  };
+  assign \a$11  = { \port$1217$0 , \port$1214$0 , \port$1211$0 , \port$1208$0 , \port$1205$0 , \port$1202$0 , \port$1199$0 , \port$1196$0 , \port$1193$0 , \port$1190$0 , \port$1187$0 , \port$1184$0 , \port$1181$0 , \port$1178$0 , \port$1175$0 , \port$6763$0  };
   assign b = { \port$1224$0 [16], \port$1224$0  };
-  assign \port$6720$0  = acc[17:0];
+  assign \port$6784$0  = acc[17:0];
   assign \$1  = { b1, 1'h0 };
   assign \$6  = fsm_state;
   assign \$7  = { \port$1224$0 [16], \port$1224$0 , 1'h0 };
@@ -15595,74 +15595,74 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire \$18 ;
   wire \$180 ;
   wire \$181 ;
-  wire [17:0] \$182 ;
-  wire [16:0] \$183 ;
-  wire [17:0] \$184 ;
+  wire \$182 ;
+  wire \$183 ;
+  wire \$184 ;
   wire \$185 ;
   wire \$186 ;
-  wire [18:0] \$187 ;
-  wire [18:0] \$188 ;
+  wire \$187 ;
+  wire [20:0] \$188 ;
   wire \$189 ;
   wire \$19 ;
-  wire [18:0] \$190 ;
+  wire \$190 ;
   wire \$191 ;
-  wire [19:0] \$192 ;
-  wire [19:0] \$193 ;
-  wire [19:0] \$194 ;
-  wire [17:0] \$195 ;
-  wire [16:0] \$196 ;
-  wire [17:0] \$197 ;
+  wire \$192 ;
+  wire \$193 ;
+  wire [20:0] \$194 ;
+  wire [20:0] \$195 ;
+  wire \$196 ;
+  wire \$197 ;
   wire \$198 ;
   wire \$199 ;
   wire [17:0] \$2 ;
   wire [17:0] \$20 ;
-  wire [18:0] \$200 ;
-  wire [18:0] \$201 ;
-  wire \$202 ;
-  wire [18:0] \$203 ;
+  wire \$200 ;
+  wire \$201 ;
+  wire [20:0] \$202 ;
+  wire \$203 ;
   wire \$204 ;
-  wire [19:0] \$205 ;
-  wire [19:0] \$206 ;
-  wire [19:0] \$207 ;
-  wire \$208 ;
-  wire \$209 ;
+  wire \$205 ;
+  wire \$206 ;
+  wire \$207 ;
+  wire [20:0] \$208 ;
+  wire [20:0] \$209 ;
   wire [17:0] \$21 ;
-  wire \$210 ;
+  wire [20:0] \$210 ;
   wire \$211 ;
   wire \$212 ;
   wire \$213 ;
   wire \$214 ;
-  wire [21:0] \$215 ;
+  wire \$215 ;
   wire \$216 ;
   wire \$217 ;
-  wire \$218 ;
+  wire [20:0] \$218 ;
   wire \$219 ;
   wire [17:0] \$22 ;
   wire \$220 ;
   wire \$221 ;
   wire \$222 ;
-  wire [10:0] \$223 ;
-  wire \$224 ;
-  wire [10:0] \$225 ;
+  wire \$223 ;
+  wire [20:0] \$224 ;
+  wire [20:0] \$225 ;
   wire \$226 ;
-  wire [10:0] \$227 ;
+  wire \$227 ;
   wire \$228 ;
-  wire [10:0] \$229 ;
+  wire \$229 ;
   wire [5:0] \$23 ;
   wire \$230 ;
-  wire [10:0] \$231 ;
-  wire \$232 ;
-  wire [10:0] \$233 ;
+  wire \$231 ;
+  wire [20:0] \$232 ;
+  wire \$233 ;
   wire \$234 ;
-  wire [2:0] \$235 ;
-  wire [2:0] \$236 ;
-  wire [2:0] \$237 ;
-  wire [2:0] \$238 ;
-  wire [2:0] \$239 ;
+  wire \$235 ;
+  wire \$236 ;
+  wire \$237 ;
+  wire [20:0] \$238 ;
+  wire [20:0] \$239 ;
   wire [10:0] \$24 ;
-  wire [2:0] \$240 ;
-  wire \$241 ;
-  wire [10:0] \$242 ;
+  wire [20:0] \$240 ;
+  wire [20:0] \$241 ;
+  wire [21:0] \$242 ;
   wire \$243 ;
   wire \$244 ;
   wire \$245 ;
@@ -15671,27 +15671,27 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire \$248 ;
   wire \$249 ;
   wire [10:0] \$25 ;
-  wire \$250 ;
+  wire [10:0] \$250 ;
   wire \$251 ;
-  wire \$252 ;
+  wire [10:0] \$252 ;
   wire \$253 ;
-  wire \$254 ;
+  wire [10:0] \$254 ;
   wire \$255 ;
-  wire \$256 ;
+  wire [10:0] \$256 ;
   wire \$257 ;
-  wire \$258 ;
+  wire [10:0] \$258 ;
   wire \$259 ;
   wire [5:0] \$26 ;
-  wire \$260 ;
+  wire [10:0] \$260 ;
   wire \$261 ;
-  wire \$262 ;
-  wire \$263 ;
-  wire \$264 ;
-  wire \$265 ;
-  wire \$266 ;
-  wire \$267 ;
+  wire [2:0] \$262 ;
+  wire [2:0] \$263 ;
+  wire [2:0] \$264 ;
+  wire [2:0] \$265 ;
+  wire [2:0] \$266 ;
+  wire [2:0] \$267 ;
   wire \$268 ;
-  wire \$269 ;
+  wire [10:0] \$269 ;
   wire [5:0] \$27 ;
   wire \$270 ;
   wire \$271 ;
@@ -15721,7 +15721,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire \$293 ;
   wire \$294 ;
   wire \$295 ;
-  wire [6:0] \$296 ;
+  wire \$296 ;
   wire \$297 ;
   wire \$298 ;
   wire \$299 ;
@@ -15732,13 +15732,13 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire \$302 ;
   wire \$303 ;
   wire \$304 ;
-  wire [17:0] \$305 ;
+  wire \$305 ;
   wire \$306 ;
-  wire [4:0] \$307 ;
+  wire \$307 ;
   wire \$308 ;
   wire \$309 ;
   wire [18:0] \$31 ;
-  wire [4:0] \$310 ;
+  wire \$310 ;
   wire \$311 ;
   wire \$312 ;
   wire \$313 ;
@@ -15747,211 +15747,234 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire \$316 ;
   wire \$317 ;
   wire \$318 ;
-  wire [4:0] \$319 ;
+  wire \$319 ;
   wire [18:0] \$32 ;
   wire \$320 ;
   wire \$321 ;
-  wire [4:0] \$322 ;
-  wire \$323 ;
+  wire \$322 ;
+  wire [6:0] \$323 ;
   wire \$324 ;
   wire \$325 ;
   wire \$326 ;
   wire \$327 ;
   wire \$328 ;
-  wire [6:0] \$329 ;
+  wire \$329 ;
   wire \$33 ;
-  wire [4:0] \$330 ;
+  wire \$330 ;
   wire \$331 ;
-  wire \$332 ;
-  wire [4:0] \$333 ;
-  wire \$334 ;
+  wire [17:0] \$332 ;
+  wire \$333 ;
+  wire [4:0] \$334 ;
   wire \$335 ;
   wire \$336 ;
-  wire \$337 ;
+  wire [4:0] \$337 ;
   wire \$338 ;
   wire \$339 ;
   wire [6:0] \$34 ;
-  wire [17:0] \$340 ;
-  wire [4:0] \$341 ;
-  wire [18:0] \$342 ;
+  wire \$340 ;
+  wire \$341 ;
+  wire \$342 ;
   wire \$343 ;
   wire \$344 ;
   wire \$345 ;
-  wire [16:0] \$346 ;
-  wire [5:0] \$347 ;
-  wire [10:0] \$348 ;
-  wire [10:0] \$349 ;
+  wire [4:0] \$346 ;
+  wire \$347 ;
+  wire \$348 ;
+  wire [4:0] \$349 ;
   wire [18:0] \$35 ;
   wire \$350 ;
   wire \$351 ;
-  wire [33:0] \$352 ;
+  wire \$352 ;
   wire \$353 ;
   wire \$354 ;
   wire \$355 ;
-  wire [8:0] \$356 ;
-  wire [31:0] \$357 ;
-  wire [32:0] \$358 ;
-  wire [31:0] \$359 ;
+  wire [6:0] \$356 ;
+  wire [4:0] \$357 ;
+  wire \$358 ;
+  wire \$359 ;
   wire \$36 ;
-  wire [32:0] \$360 ;
-  wire [33:0] \$361 ;
-  wire [33:0] \$362 ;
-  wire [34:0] \$363 ;
+  wire [4:0] \$360 ;
+  wire \$361 ;
+  wire \$362 ;
+  wire \$363 ;
   wire \$364 ;
   wire \$365 ;
   wire \$366 ;
-  wire \$367 ;
-  wire \$368 ;
-  wire \$369 ;
+  wire [17:0] \$367 ;
+  wire [4:0] \$368 ;
+  wire [18:0] \$369 ;
   wire [5:0] \$37 ;
   wire \$370 ;
   wire \$371 ;
-  wire [9:0] \$372 ;
-  wire \$373 ;
-  wire [10:0] \$374 ;
+  wire \$372 ;
+  wire [16:0] \$373 ;
+  wire [5:0] \$374 ;
   wire [10:0] \$375 ;
-  wire \$376 ;
-  wire [10:0] \$377 ;
+  wire [10:0] \$376 ;
+  wire \$377 ;
   wire \$378 ;
-  wire [10:0] \$379 ;
+  wire [33:0] \$379 ;
   wire \$38 ;
   wire \$380 ;
-  wire [10:0] \$381 ;
+  wire \$381 ;
   wire \$382 ;
-  wire [10:0] \$383 ;
-  wire \$384 ;
-  wire [10:0] \$385 ;
-  wire \$386 ;
-  wire [2:0] \$387 ;
-  wire [2:0] \$388 ;
-  wire [2:0] \$389 ;
+  wire [8:0] \$383 ;
+  wire [31:0] \$384 ;
+  wire [32:0] \$385 ;
+  wire [31:0] \$386 ;
+  wire [32:0] \$387 ;
+  wire [33:0] \$388 ;
+  wire [33:0] \$389 ;
   wire [18:0] \$39 ;
-  wire [2:0] \$390 ;
-  wire [2:0] \$391 ;
-  wire [2:0] \$392 ;
+  wire [34:0] \$390 ;
+  wire \$391 ;
+  wire \$392 ;
   wire \$393 ;
-  wire [10:0] \$394 ;
+  wire \$394 ;
   wire \$395 ;
-  wire [10:0] \$396 ;
+  wire \$396 ;
   wire \$397 ;
-  wire [10:0] \$398 ;
-  wire \$399 ;
+  wire \$398 ;
+  wire [9:0] \$399 ;
   wire \$4 ;
   wire [18:0] \$40 ;
-  wire [10:0] \$400 ;
-  wire \$401 ;
+  wire \$400 ;
+  wire [10:0] \$401 ;
   wire [10:0] \$402 ;
   wire \$403 ;
   wire [10:0] \$404 ;
   wire \$405 ;
-  wire [2:0] \$406 ;
-  wire [2:0] \$407 ;
-  wire [2:0] \$408 ;
-  wire [2:0] \$409 ;
+  wire [10:0] \$406 ;
+  wire \$407 ;
+  wire [10:0] \$408 ;
+  wire \$409 ;
   wire \$41 ;
-  wire [2:0] \$410 ;
-  wire [2:0] \$411 ;
+  wire [10:0] \$410 ;
+  wire \$411 ;
   wire [10:0] \$412 ;
-  wire [10:0] \$413 ;
-  wire \$414 ;
-  wire \$415 ;
-  wire \$416 ;
-  wire \$417 ;
-  wire \$418 ;
-  wire \$419 ;
+  wire \$413 ;
+  wire [2:0] \$414 ;
+  wire [2:0] \$415 ;
+  wire [2:0] \$416 ;
+  wire [2:0] \$417 ;
+  wire [2:0] \$418 ;
+  wire [2:0] \$419 ;
   wire [6:0] \$42 ;
   wire \$420 ;
-  wire \$421 ;
+  wire [10:0] \$421 ;
   wire \$422 ;
-  wire \$423 ;
+  wire [10:0] \$423 ;
   wire \$424 ;
-  wire \$425 ;
+  wire [10:0] \$425 ;
   wire \$426 ;
-  wire [5:0] \$427 ;
-  wire [18:0] \$428 ;
-  wire [5:0] \$429 ;
+  wire [10:0] \$427 ;
+  wire \$428 ;
+  wire [10:0] \$429 ;
   wire [18:0] \$43 ;
-  wire [18:0] \$430 ;
-  reg \$431 ;
-  reg \$432 ;
-  reg [4:0] \$433 ;
-  reg [17:0] \$434 ;
-  reg [3:0] \$435 ;
-  reg [17:0] \$436 ;
-  reg \$437 ;
-  reg [16:0] \$438 ;
-  reg [8:0] \$439 ;
+  wire \$430 ;
+  wire [10:0] \$431 ;
+  wire \$432 ;
+  wire [2:0] \$433 ;
+  wire [2:0] \$434 ;
+  wire [2:0] \$435 ;
+  wire [2:0] \$436 ;
+  wire [2:0] \$437 ;
+  wire [2:0] \$438 ;
+  wire [10:0] \$439 ;
   wire \$44 ;
-  reg \$440 ;
-  reg \$441 ;
-  reg [33:0] \$442 ;
-  reg [8:0] \$443 ;
-  reg \$444 ;
-  reg \$445 ;
-  reg \$446 ;
-  reg \$447 ;
-  reg [8:0] \$448 ;
-  reg [8:0] \$449 ;
+  wire [10:0] \$440 ;
+  wire \$441 ;
+  wire \$442 ;
+  wire \$443 ;
+  wire \$444 ;
+  wire \$445 ;
+  wire \$446 ;
+  wire \$447 ;
+  wire \$448 ;
+  wire \$449 ;
   wire \$45 ;
-  reg \$450 ;
-  reg [8:0] \$451 ;
-  reg [16:0] \$452 ;
-  reg [16:0] \$453 ;
-  reg \$454 ;
-  reg [8:0] \$455 ;
-  reg [33:0] \$456 ;
-  reg [33:0] \$457 ;
+  wire \$450 ;
+  wire \$451 ;
+  wire \$452 ;
+  wire \$453 ;
+  wire [5:0] \$454 ;
+  wire [18:0] \$455 ;
+  wire [5:0] \$456 ;
+  wire [18:0] \$457 ;
   reg \$458 ;
-  reg [8:0] \$459 ;
+  reg \$459 ;
   wire \$46 ;
-  reg [33:0] \$460 ;
-  reg \$461 ;
-  reg [33:0] \$462 ;
-  reg [8:0] \$463 ;
+  reg [4:0] \$460 ;
+  reg [17:0] \$461 ;
+  reg [3:0] \$462 ;
+  reg [17:0] \$463 ;
   reg \$464 ;
-  reg [8:0] \$465 ;
-  reg [9:0] \$466 ;
-  reg [2:0] \$467 ;
-  reg [3:0] \$468 ;
-  reg [31:0] \$469 ;
+  reg [16:0] \$465 ;
+  reg [8:0] \$466 ;
+  reg \$467 ;
+  reg \$468 ;
+  reg [33:0] \$469 ;
   wire \$47 ;
-  reg [31:0] \$470 ;
-  reg [31:0] \$471 ;
-  reg [31:0] \$472 ;
-  reg [31:0] \$473 ;
-  reg [8:0] \$474 ;
-  reg [63:0] \$475 ;
-  reg [4:0] \$476 ;
-  reg [17:0] \$477 ;
-  reg \$478 ;
-  reg \$479 ;
+  reg [8:0] \$470 ;
+  reg \$471 ;
+  reg \$472 ;
+  reg \$473 ;
+  reg \$474 ;
+  reg [8:0] \$475 ;
+  reg [8:0] \$476 ;
+  reg \$477 ;
+  reg [8:0] \$478 ;
+  reg [16:0] \$479 ;
   wire \$48 ;
-  reg [17:0] \$480 ;
-  reg [4:0] \$481 ;
-  reg [16:0] \$482 ;
-  reg [18:0] \$483 ;
-  reg [19:0] \$484 ;
-  reg [17:0] \$485 ;
-  reg [3:0] \$486 ;
-  reg [16:0] \$487 ;
-  reg [18:0] \$488 ;
-  reg [19:0] \$489 ;
+  reg [16:0] \$480 ;
+  reg \$481 ;
+  reg [8:0] \$482 ;
+  reg [33:0] \$483 ;
+  reg [33:0] \$484 ;
+  reg \$485 ;
+  reg [8:0] \$486 ;
+  reg [33:0] \$487 ;
+  reg \$488 ;
+  reg [33:0] \$489 ;
   wire \$49 ;
-  reg [9:0] \$490 ;
-  reg [18:0] \$491 ;
-  reg \$492 ;
-  reg \$493 ;
-  reg \$494 ;
-  reg \$495 ;
-  reg [33:0] \$496 ;
-  reg [33:0] \$497 ;
-  reg \$498 ;
-  reg \$499 ;
+  reg [8:0] \$490 ;
+  reg \$491 ;
+  reg [8:0] \$492 ;
+  reg [9:0] \$493 ;
+  reg [2:0] \$494 ;
+  reg [3:0] \$495 ;
+  reg [31:0] \$496 ;
+  reg [31:0] \$497 ;
+  reg [31:0] \$498 ;
+  reg [31:0] \$499 ;
   wire [17:0] \$5 ;
   wire \$50 ;
-  reg [33:0] \$500 ;
+  reg [31:0] \$500 ;
+  reg [8:0] \$501 ;
+  reg [63:0] \$502 ;
+  reg [4:0] \$503 ;
+  reg [17:0] \$504 ;
+  reg \$505 ;
+  reg \$506 ;
+  reg [17:0] \$507 ;
+  reg [4:0] \$508 ;
+  reg [16:0] \$509 ;
   wire \$51 ;
+  reg [17:0] \$510 ;
+  reg [3:0] \$511 ;
+  reg [16:0] \$512 ;
+  reg [9:0] \$513 ;
+  reg [18:0] \$514 ;
+  reg \$515 ;
+  reg \$516 ;
+  reg \$517 ;
+  reg \$518 ;
+  reg [33:0] \$519 ;
   wire \$52 ;
+  reg [33:0] \$520 ;
+  reg \$521 ;
+  reg \$522 ;
+  reg [33:0] \$523 ;
   wire \$53 ;
   wire \$54 ;
   wire \$55 ;
@@ -16005,8 +16028,8 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire [18:0] \$99 ;
   reg \$signal  = 1'h0;
   reg \$signal$141  = 1'h0;
-  reg [8:0] \$signal$194  = 9'h000;
-  reg [8:0] \$signal$200  = 9'h000;
+  reg [8:0] \$signal$177  = 9'h000;
+  reg [8:0] \$signal$183  = 9'h000;
   reg [16:0] B;
   reg [8:0] a_addr = 9'h000;
   reg [16:0] a_gap = 17'h00000;
@@ -16015,20 +16038,11 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire ahead;
   wire any_bounded;
   reg [8:0] b_addr = 9'h000;
-  wire [17:0] b_max_lo0;
-  wire [17:0] b_max_lo1;
   reg b_par = 1'h0;
   reg [33:0] b_sq = 34'h000000000;
   reg b_valid = 1'h0;
-  wire signed [20:0] bcand0;
-  wire signed [20:0] bcand1;
-  wire signed [20:0] bcand2;
-  wire signed [20:0] bcand3;
   reg [33:0] best_d2 = 34'h000000000;
   reg best_valid = 1'h0;
-  wire signed [20:0] bmin2_0;
-  wire signed [20:0] bmin4_0;
-  wire signed [20:0] bmin4_2;
   wire [18:0] bnd;
   wire [8:0] bo_addr;
   wire [4:0] bo_box0;
@@ -16038,12 +16052,8 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire signed [31:0] \bo_in[1] ;
   wire [16:0] bo_lo0;
   wire [16:0] bo_lo1;
-  wire signed [18:0] bo_off0;
-  wire signed [18:0] bo_off1;
   wire signed [17:0] bo_q0;
   wire signed [17:0] bo_q1;
-  wire signed [17:0] bo_qu0;
-  wire signed [17:0] bo_qu1;
   wire signed [17:0] bo_rel0;
   wire signed [17:0] bo_rel1;
   reg [1:0] bo_src;
@@ -16112,10 +16122,8 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire \head_wr__data.ptr.valid ;
   wire [2:0] \head_wr__data.tag ;
   reg head_wr__en;
-  reg signed [19:0] hi_u0 = 20'h00000;
-  reg signed [19:0] hi_u1 = 20'h00000;
-  wire signed [19:0] hi_u_next0;
-  wire signed [19:0] hi_u_next1;
+  wire signed [19:0] hi_u0;
+  wire signed [19:0] hi_u1;
   reg [8:0] hq_idx = 9'h000;
   reg hq_next;
   reg hq_take;
@@ -16237,10 +16245,8 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire [9:0] stored;
   wire [8:0] \stored.idx ;
   wire \stored.valid ;
-  reg signed [18:0] u0 = 19'h00000;
-  reg signed [18:0] u1 = 19'h00000;
-  wire signed [18:0] u_next0;
-  wire signed [18:0] u_next1;
+  wire signed [18:0] u0;
+  wire signed [18:0] u1;
   wire [43:0] w_data;
   wire w_en;
   wire [43:0] w_entry;
@@ -17309,146 +17315,148 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   assign next_rd__data = _1_;
+  assign \$448  = \$447  & bounded_cur;
+  assign \$449  = ~ bounded_cur;
+  assign \$450  = nb_d2 < bsq_cur;
+  assign \$451  = nb_valid & \$450 ;
+  assign \$452  = \$449  | \$451 ;
+  assign \$453  = ~ w_par;
+  assign \$454  = r + 1'h1;
+  assign \$455  = rB + B;
+  assign \$456  = r + 1'h1;
+  assign \$457  = rB + B;
   always @(posedge clk)
-    it_run <= \$431 ;
+    it_run <= \$458 ;
   always @(posedge clk)
-    it_valid <= \$432 ;
+    it_valid <= \$459 ;
   always @(posedge clk)
-    it_box0 <= \$433 ;
+    it_box0 <= \$460 ;
   always @(posedge clk)
-    it_lo0 <= \$434 ;
+    it_lo0 <= \$461 ;
   always @(posedge clk)
-    it_box1 <= \$435 ;
+    it_box1 <= \$462 ;
   always @(posedge clk)
-    it_lo1 <= \$436 ;
+    it_lo1 <= \$463 ;
   always @(posedge clk)
-    a_valid <= \$437 ;
+    a_valid <= \$464 ;
   always @(posedge clk)
-    a_gap <= \$438 ;
+    a_gap <= \$465 ;
   always @(posedge clk)
-    a_addr <= \$439 ;
+    a_addr <= \$466 ;
   always @(posedge clk)
-    a_par <= \$440 ;
+    a_par <= \$467 ;
   always @(posedge clk)
-    b_valid <= \$441 ;
+    b_valid <= \$468 ;
   always @(posedge clk)
-    b_sq <= \$442 ;
+    b_sq <= \$469 ;
   always @(posedge clk)
-    b_addr <= \$443 ;
+    b_addr <= \$470 ;
   always @(posedge clk)
-    b_par <= \$444 ;
+    b_par <= \$471 ;
   always @(posedge clk)
-    h_pend <= \$445 ;
+    h_pend <= \$472 ;
   always @(posedge clk)
-    w_node <= \$446 ;
+    w_node <= \$473 ;
   always @(posedge clk)
-    hq_valid <= \$447 ;
+    hq_valid <= \$474 ;
   always @(posedge clk)
-    hq_idx <= \$448 ;
+    hq_idx <= \$475 ;
   always @(posedge clk)
-    walk_idx <= \$449 ;
+    walk_idx <= \$476 ;
   always @(posedge clk)
-    \$signal  <= \$450 ;
+    \$signal  <= \$477 ;
   always @(posedge clk)
-    \$signal$194  <= \$451 ;
+    \$signal$177  <= \$478 ;
   always @(posedge clk)
-    diff0 <= \$452 ;
+    diff0 <= \$479 ;
   always @(posedge clk)
-    diff1 <= \$453 ;
+    diff1 <= \$480 ;
   always @(posedge clk)
-    \$signal$141  <= \$454 ;
+    \$signal$141  <= \$481 ;
   always @(posedge clk)
-    \$signal$200  <= \$455 ;
+    \$signal$183  <= \$482 ;
   always @(posedge clk)
-    sq0 <= \$456 ;
+    sq0 <= \$483 ;
   always @(posedge clk)
-    sq1 <= \$457 ;
+    sq1 <= \$484 ;
   always @(posedge clk)
-    e3_valid <= \$458 ;
+    e3_valid <= \$485 ;
   always @(posedge clk)
-    e3_idx <= \$459 ;
+    e3_idx <= \$486 ;
   always @(posedge clk)
-    d2 <= \$460 ;
+    d2 <= \$487 ;
   always @(posedge clk)
-    best_valid <= \$461 ;
+    best_valid <= \$488 ;
   always @(posedge clk)
-    best_d2 <= \$462 ;
+    best_d2 <= \$489 ;
   always @(posedge clk)
-    best_idx <= \$463 ;
+    best_idx <= \$490 ;
   always @(posedge clk)
-    c_pending <= \$464 ;
+    c_pending <= \$491 ;
   always @(posedge clk)
-    clear_addr <= \$465 ;
+    clear_addr <= \$492 ;
   always @(posedge clk)
-    count <= \$466 ;
+    count <= \$493 ;
   always @(posedge clk)
-    level <= \$467 ;
+    level <= \$494 ;
   always @(posedge clk)
-    fsm_state <= \$468 ;
+    fsm_state <= \$495 ;
   always @(posedge clk)
-    considered <= \$469 ;
+    considered <= \$496 ;
   always @(posedge clk)
-    box_reads <= \$470 ;
+    box_reads <= \$497 ;
   always @(posedge clk)
-    node_reads <= \$471 ;
+    node_reads <= \$498 ;
   always @(posedge clk)
-    rings <= \$472 ;
+    rings <= \$499 ;
   always @(posedge clk)
-    rebuild_nodes <= \$473 ;
+    rebuild_nodes <= \$500 ;
   always @(posedge clk)
-    sel_addr <= \$474 ;
+    sel_addr <= \$501 ;
   always @(posedge clk)
-    sample <= \$475 ;
+    sample <= \$502 ;
   always @(posedge clk)
-    r <= \$476 ;
+    r <= \$503 ;
   always @(posedge clk)
-    rB <= \$477 ;
+    rB <= \$504 ;
   always @(posedge clk)
-    w_par <= \$478 ;
+    w_par <= \$505 ;
   always @(posedge clk)
-    ring_best_valid <= \$479 ;
+    ring_best_valid <= \$506 ;
   always @(posedge clk)
-    rel0 <= \$480 ;
+    rel0 <= \$507 ;
   always @(posedge clk)
-    cbox0 <= \$481 ;
+    cbox0 <= \$508 ;
   always @(posedge clk)
-    clo0 <= \$482 ;
+    clo0 <= \$509 ;
   always @(posedge clk)
-    u0 <= \$483 ;
+    rel1 <= \$510 ;
   always @(posedge clk)
-    hi_u0 <= \$484 ;
+    cbox1 <= \$511 ;
   always @(posedge clk)
-    rel1 <= \$485 ;
+    clo1 <= \$512 ;
   always @(posedge clk)
-    cbox1 <= \$486 ;
+    rb_i <= \$513 ;
   always @(posedge clk)
-    clo1 <= \$487 ;
+    bound <= \$514 ;
   always @(posedge clk)
-    u1 <= \$488 ;
+    sq_sel_bound <= \$515 ;
   always @(posedge clk)
-    hi_u1 <= \$489 ;
+    sq_dest <= \$516 ;
   always @(posedge clk)
-    rb_i <= \$490 ;
+    bounded_cur <= \$517 ;
   always @(posedge clk)
-    bound <= \$491 ;
+    sq_bound_pending <= \$518 ;
   always @(posedge clk)
-    sq_sel_bound <= \$492 ;
+    bsq_next <= \$519 ;
   always @(posedge clk)
-    sq_dest <= \$493 ;
+    bsq_cur <= \$520 ;
   always @(posedge clk)
-    bounded_cur <= \$494 ;
+    init_req <= \$521 ;
   always @(posedge clk)
-    sq_bound_pending <= \$495 ;
+    bounded_next <= \$522 ;
   always @(posedge clk)
-    bsq_next <= \$496 ;
-  always @(posedge clk)
-    bsq_cur <= \$497 ;
-  always @(posedge clk)
-    init_req <= \$498 ;
-  always @(posedge clk)
-    bounded_next <= \$499 ;
-  always @(posedge clk)
-    ring_best <= \$500 ;
+    ring_best <= \$523 ;
   assign full = count == 10'h200;
   assign \$1  = $signed(bo_in[17:0]) - $signed(16'h4100);
   assign bo_q0 = $signed(\$2 ) >>> level;
@@ -17637,257 +17645,265 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign \$180  = \$178  & \$179 ;
   assign \$181  = ~ \$signal$141 ;
   assign ring_done = \$180  & \$181 ;
-  assign bo_qu0 = $signed(\$182 ) >>> level;
-  assign \$183  = ~ lo_mask;
-  assign \$184  = \$1 [17:0] & { 1'h0, \$183  };
-  assign b_max_lo0 = B + max_lo0;
-  assign \$185  = $signed(bo_qu0) < $signed(1'h0);
-  assign \$186  = $signed(bo_qu0) > $signed({ 1'h0, dim_max0 });
-  assign \$187  = $signed(\$1 [17:0]) - $signed({ 1'h0, max_lo0 });
-  assign \$188  = \$186  ? \$187  : { \$184 [17], \$184  };
-  assign u_next0 = \$185  ? { \$1 [17], \$1 [17:0] } : \$188 ;
-  assign \$189  = $signed(bo_qu0) < $signed(1'h0);
-  assign \$190  = $signed({ 1'h0, B }) - $signed(\$1 [17:0]);
-  assign \$191  = $signed(bo_qu0) > $signed({ 1'h0, dim_max0 });
-  assign \$192  = $signed({ 1'h0, b_max_lo0 }) - $signed(\$1 [17:0]);
-  assign \$193  = $signed({ 1'h0, B }) - $signed(\$184 );
-  assign \$194  = \$191  ? \$192  : \$193 ;
-  assign hi_u_next0 = \$189  ? { \$190 [18], \$190  } : \$194 ;
-  assign bo_qu1 = $signed(\$195 ) >>> level;
-  assign \$196  = ~ lo_mask;
-  assign \$197  = \$12 [17:0] & { 1'h0, \$196  };
-  assign b_max_lo1 = B + max_lo1;
-  assign \$198  = $signed(bo_qu1) < $signed(1'h0);
-  assign \$199  = $signed(bo_qu1) > $signed({ 1'h0, dim_max1 });
-  assign \$200  = $signed(\$12 [17:0]) - $signed({ 1'h0, max_lo1 });
-  assign \$201  = \$199  ? \$200  : { \$197 [17], \$197  };
-  assign u_next1 = \$198  ? { \$12 [17], \$12 [17:0] } : \$201 ;
-  assign \$202  = $signed(bo_qu1) < $signed(1'h0);
-  assign \$203  = $signed({ 1'h0, B }) - $signed(\$12 [17:0]);
-  assign \$204  = $signed(bo_qu1) > $signed({ 1'h0, dim_max1 });
-  assign \$205  = $signed({ 1'h0, b_max_lo1 }) - $signed(\$12 [17:0]);
-  assign \$206  = $signed({ 1'h0, B }) - $signed(\$197 );
-  assign \$207  = \$204  ? \$205  : \$206 ;
-  assign hi_u_next1 = \$202  ? { \$203 [18], \$203  } : \$207 ;
-  assign \$208  = $signed(rlo0) > $signed(1'h0);
-  assign bcand0 = \$208  ? { u0[18], u0[18], u0 } : 21'h07ffff;
-  assign \$209  = $signed({ 1'h0, \$26  }) < $signed({ 1'h0, dim_max0 });
-  assign bcand1 = \$209  ? { hi_u0[19], hi_u0 } : 21'h07ffff;
-  assign \$210  = $signed(rlo1) > $signed(1'h0);
-  assign bcand2 = \$210  ? { u1[18], u1[18], u1 } : 21'h07ffff;
-  assign \$211  = $signed({ 1'h0, \$27  }) < $signed({ 1'h0, dim_max1 });
-  assign bcand3 = \$211  ? { hi_u1[19], hi_u1 } : 21'h07ffff;
-  assign \$212  = $signed(bcand1) < $signed(bcand0);
-  assign bmin4_0 = \$212  ? bcand1 : bcand0;
-  assign \$213  = $signed(bcand3) < $signed(bcand2);
-  assign bmin4_2 = \$213  ? bcand3 : bcand2;
-  assign \$214  = $signed(bmin4_2) < $signed(bmin4_0);
-  assign bmin2_0 = \$214  ? bmin4_2 : bmin4_0;
-  assign \$215  = $signed(bmin2_0) + $signed({ 1'h0, rB });
-  assign \$216  = $signed(rlo0) > $signed(1'h0);
-  assign \$218  = $signed({ 1'h0, \$26  }) < $signed({ 1'h0, dim_max0 });
-  assign \$219  = \$217  | \$218 ;
-  assign \$220  = $signed(rlo1) > $signed(1'h0);
-  assign \$221  = \$219  | \$220 ;
-  assign \$222  = $signed({ 1'h0, \$27  }) < $signed({ 1'h0, dim_max1 });
-  assign any_bounded = \$221  | \$222 ;
-  assign \$223  = count + 1'h1;
-  assign \$224  = \$223  >= 10'h200;
-  assign \$225  = count + 1'h1;
-  assign \$226  = \$225  >= 8'h80;
-  assign \$227  = count + 1'h1;
-  assign \$228  = \$227  >= 6'h20;
-  assign \$229  = count + 1'h1;
-  assign \$230  = \$229  >= 4'h8;
-  assign \$231  = count + 1'h1;
-  assign \$232  = \$231  >= 2'h2;
-  assign \$233  = count + 1'h1;
-  assign \$234  = \$233  >= 1'h1;
-  assign \$236  = \$232  ? 3'h4 : 3'h5;
-  assign \$237  = \$230  ? 3'h3 : \$236 ;
-  assign \$238  = \$228  ? 3'h2 : \$237 ;
-  assign \$239  = \$226  ? 3'h1 : \$238 ;
-  assign \$240  = \$224  ? 3'h0 : \$239 ;
-  assign \$241  = \$240  < level;
-  assign \$242  = count - 1'h1;
-  assign \$243  = rb_i == \$242 ;
-  assign \$244  = ~ \$signal ;
-  assign \$245  = ~ \$signal$141 ;
-  assign \$246  = \$244  & \$245 ;
-  assign \$247  = ~ init_req;
-  assign \$248  = ring_done & \$247 ;
-  assign \$249  = ~ c_pending;
-  assign \$250  = \$248  & \$249 ;
-  assign \$251  = ~ c_start;
-  assign \$252  = \$250  & \$251 ;
-  assign \$253  = ~ sq_sel_bound;
-  assign \$254  = \$252  & \$253 ;
-  assign \$255  = ~ sq_bound_pending;
-  assign \$256  = \$254  & \$255 ;
-  assign \$257  = ~ it_run;
-  assign \$258  = ~ ahead;
-  assign \$259  = \$257  & \$258 ;
-  assign \$260  = \$259  & bounded_cur;
-  assign \$261  = ~ bounded_cur;
-  assign \$262  = nb_d2 < bsq_cur;
-  assign \$263  = nb_valid & \$262 ;
-  assign \$264  = \$261  | \$263 ;
-  assign \$265  = ! fsm_state;
-  assign \$266  = fsm_state == 1'h1;
-  assign \$267  = fsm_state == 2'h2;
-  assign \$268  = fsm_state == 2'h3;
-  assign \$269  = fsm_state == 3'h4;
-  assign \$270  = fsm_state == 3'h5;
-  assign \$271  = fsm_state == 3'h6;
-  assign \$272  = fsm_state == 3'h7;
-  assign \$273  = fsm_state == 4'h8;
-  assign \$274  = fsm_state == 4'h9;
-  assign \$275  = fsm_state == 4'ha;
-  assign \$276  = ~ it_stall;
-  assign \$277  = it_run & \$276 ;
-  assign \$278  = \$37 [3:0] == rlo1;
-  assign \$280  = \$37 [3:0] == \$27 ;
-  assign \$281  = \$279  | \$280 ;
-  assign \$282  = ! r;
-  assign \$283  = \$281  | \$282 ;
-  assign \$284  = $signed(rlo0) >= $signed(1'h0);
-  assign \$285  = \$283  | \$284 ;
-  assign \$286  = $signed({ 1'h0, \$26  }) <= $signed({ 1'h0, dim_max0 });
-  assign \$287  = \$285  | \$286 ;
-  assign \$288  = \$37 [3:0] == rlo1;
-  assign \$290  = \$37 [3:0] == \$27 ;
-  assign \$291  = \$289  | \$290 ;
-  assign \$292  = ! r;
-  assign \$293  = \$291  | \$292 ;
-  assign \$294  = $signed(rlo0) >= $signed(1'h0);
-  assign \$295  = \$293  | \$294 ;
-  assign \$296  = \$295  ? { 2'h0, \$29 [4:0] } : { 1'h0, \$26  };
-  assign \$297  = \$37 [3:0] == rlo1;
-  assign \$299  = \$37 [3:0] == \$27 ;
-  assign \$300  = \$298  | \$299 ;
-  assign \$301  = ! r;
-  assign \$302  = \$300  | \$301 ;
-  assign \$303  = $signed(rlo0) >= $signed(1'h0);
-  assign \$304  = \$302  | \$303 ;
-  assign \$305  = \$304  ? \$32 [17:0] : \$35 [17:0];
-  assign \$306  = it_valid & in_row_has_next;
-  assign \$307  = it_box1 + 1'h1;
-  assign \$308  = \$307  == rlo1;
-  assign \$310  = it_box1 + 1'h1;
-  assign \$311  = \$310  == \$27 ;
-  assign \$312  = \$309  | \$311 ;
-  assign \$313  = ! r;
+  assign u0 = $signed(rel0) - $signed({ 1'h0, clo0 });
+  assign hi_u0 = $signed({ 1'h0, B }) - $signed(u0);
+  assign u1 = $signed(rel1) - $signed({ 1'h0, clo1 });
+  assign hi_u1 = $signed({ 1'h0, B }) - $signed(u1);
+  assign \$182  = $signed({ 1'h0, \$27  }) < $signed({ 1'h0, dim_max1 });
+  assign \$183  = $signed(rlo1) > $signed(1'h0);
+  assign \$184  = $signed({ 1'h0, \$26  }) < $signed({ 1'h0, dim_max0 });
+  assign \$185  = $signed(rlo0) > $signed(1'h0);
+  assign \$186  = $signed(u0) < $signed(20'h7ffff);
+  assign \$187  = \$185  & \$186 ;
+  assign \$188  = \$187  ? { u0[18], u0[18], u0 } : 21'h07ffff;
+  assign \$189  = $signed(hi_u0) < $signed(\$188 );
+  assign \$190  = \$184  & \$189 ;
+  assign \$191  = $signed(rlo0) > $signed(1'h0);
+  assign \$192  = $signed(u0) < $signed(20'h7ffff);
+  assign \$193  = \$191  & \$192 ;
+  assign \$194  = \$193  ? { u0[18], u0[18], u0 } : 21'h07ffff;
+  assign \$195  = \$190  ? { hi_u0[19], hi_u0 } : \$194 ;
+  assign \$196  = $signed(u1) < $signed(\$195 );
+  assign \$197  = \$183  & \$196 ;
+  assign \$198  = $signed({ 1'h0, \$26  }) < $signed({ 1'h0, dim_max0 });
+  assign \$199  = $signed(rlo0) > $signed(1'h0);
+  assign \$200  = $signed(u0) < $signed(20'h7ffff);
+  assign \$201  = \$199  & \$200 ;
+  assign \$202  = \$201  ? { u0[18], u0[18], u0 } : 21'h07ffff;
+  assign \$203  = $signed(hi_u0) < $signed(\$202 );
+  assign \$204  = \$198  & \$203 ;
+  assign \$205  = $signed(rlo0) > $signed(1'h0);
+  assign \$206  = $signed(u0) < $signed(20'h7ffff);
+  assign \$207  = \$205  & \$206 ;
+  assign \$208  = \$207  ? { u0[18], u0[18], u0 } : 21'h07ffff;
+  assign \$209  = \$204  ? { hi_u0[19], hi_u0 } : \$208 ;
+  assign \$210  = \$197  ? { u1[18], u1[18], u1 } : \$209 ;
+  assign \$211  = $signed(hi_u1) < $signed(\$210 );
+  assign \$212  = \$182  & \$211 ;
+  assign \$213  = $signed(rlo1) > $signed(1'h0);
+  assign \$214  = $signed({ 1'h0, \$26  }) < $signed({ 1'h0, dim_max0 });
+  assign \$215  = $signed(rlo0) > $signed(1'h0);
+  assign \$216  = $signed(u0) < $signed(20'h7ffff);
+  assign \$217  = \$215  & \$216 ;
+  assign \$218  = \$217  ? { u0[18], u0[18], u0 } : 21'h07ffff;
+  assign \$219  = $signed(hi_u0) < $signed(\$218 );
+  assign \$220  = \$214  & \$219 ;
+  assign \$221  = $signed(rlo0) > $signed(1'h0);
+  assign \$222  = $signed(u0) < $signed(20'h7ffff);
+  assign \$223  = \$221  & \$222 ;
+  assign \$224  = \$223  ? { u0[18], u0[18], u0 } : 21'h07ffff;
+  assign \$225  = \$220  ? { hi_u0[19], hi_u0 } : \$224 ;
+  assign \$226  = $signed(u1) < $signed(\$225 );
+  assign \$227  = \$213  & \$226 ;
+  assign \$228  = $signed({ 1'h0, \$26  }) < $signed({ 1'h0, dim_max0 });
+  assign \$229  = $signed(rlo0) > $signed(1'h0);
+  assign \$230  = $signed(u0) < $signed(20'h7ffff);
+  assign \$231  = \$229  & \$230 ;
+  assign \$232  = \$231  ? { u0[18], u0[18], u0 } : 21'h07ffff;
+  assign \$233  = $signed(hi_u0) < $signed(\$232 );
+  assign \$234  = \$228  & \$233 ;
+  assign \$235  = $signed(rlo0) > $signed(1'h0);
+  assign \$236  = $signed(u0) < $signed(20'h7ffff);
+  assign \$237  = \$235  & \$236 ;
+  assign \$238  = \$237  ? { u0[18], u0[18], u0 } : 21'h07ffff;
+  assign \$239  = \$234  ? { hi_u0[19], hi_u0 } : \$238 ;
+  assign \$240  = \$227  ? { u1[18], u1[18], u1 } : \$239 ;
+  assign \$241  = \$212  ? { hi_u1[19], hi_u1 } : \$240 ;
+  assign \$242  = $signed(\$241 ) + $signed({ 1'h0, rB });
+  assign \$243  = $signed(rlo0) > $signed(1'h0);
+  assign \$245  = $signed({ 1'h0, \$26  }) < $signed({ 1'h0, dim_max0 });
+  assign \$246  = \$244  | \$245 ;
+  assign \$247  = $signed(rlo1) > $signed(1'h0);
+  assign \$248  = \$246  | \$247 ;
+  assign \$249  = $signed({ 1'h0, \$27  }) < $signed({ 1'h0, dim_max1 });
+  assign any_bounded = \$248  | \$249 ;
+  assign \$250  = count + 1'h1;
+  assign \$251  = \$250  >= 10'h200;
+  assign \$252  = count + 1'h1;
+  assign \$253  = \$252  >= 8'h80;
+  assign \$254  = count + 1'h1;
+  assign \$255  = \$254  >= 6'h20;
+  assign \$256  = count + 1'h1;
+  assign \$257  = \$256  >= 4'h8;
+  assign \$258  = count + 1'h1;
+  assign \$259  = \$258  >= 2'h2;
+  assign \$260  = count + 1'h1;
+  assign \$261  = \$260  >= 1'h1;
+  assign \$263  = \$259  ? 3'h4 : 3'h5;
+  assign \$264  = \$257  ? 3'h3 : \$263 ;
+  assign \$265  = \$255  ? 3'h2 : \$264 ;
+  assign \$266  = \$253  ? 3'h1 : \$265 ;
+  assign \$267  = \$251  ? 3'h0 : \$266 ;
+  assign \$268  = \$267  < level;
+  assign \$269  = count - 1'h1;
+  assign \$270  = rb_i == \$269 ;
+  assign \$271  = ~ \$signal ;
+  assign \$272  = ~ \$signal$141 ;
+  assign \$273  = \$271  & \$272 ;
+  assign \$274  = ~ init_req;
+  assign \$275  = ring_done & \$274 ;
+  assign \$276  = ~ c_pending;
+  assign \$277  = \$275  & \$276 ;
+  assign \$278  = ~ c_start;
+  assign \$279  = \$277  & \$278 ;
+  assign \$280  = ~ sq_sel_bound;
+  assign \$281  = \$279  & \$280 ;
+  assign \$282  = ~ sq_bound_pending;
+  assign \$283  = \$281  & \$282 ;
+  assign \$284  = ~ it_run;
+  assign \$285  = ~ ahead;
+  assign \$286  = \$284  & \$285 ;
+  assign \$287  = \$286  & bounded_cur;
+  assign \$288  = ~ bounded_cur;
+  assign \$289  = nb_d2 < bsq_cur;
+  assign \$290  = nb_valid & \$289 ;
+  assign \$291  = \$288  | \$290 ;
+  assign \$292  = ! fsm_state;
+  assign \$293  = fsm_state == 1'h1;
+  assign \$294  = fsm_state == 2'h2;
+  assign \$295  = fsm_state == 2'h3;
+  assign \$296  = fsm_state == 3'h4;
+  assign \$297  = fsm_state == 3'h5;
+  assign \$298  = fsm_state == 3'h6;
+  assign \$299  = fsm_state == 3'h7;
+  assign \$300  = fsm_state == 4'h8;
+  assign \$301  = fsm_state == 4'h9;
+  assign \$302  = fsm_state == 4'ha;
+  assign \$303  = ~ it_stall;
+  assign \$304  = it_run & \$303 ;
+  assign \$305  = \$37 [3:0] == rlo1;
+  assign \$307  = \$37 [3:0] == \$27 ;
+  assign \$308  = \$306  | \$307 ;
+  assign \$309  = ! r;
+  assign \$310  = \$308  | \$309 ;
+  assign \$311  = $signed(rlo0) >= $signed(1'h0);
+  assign \$312  = \$310  | \$311 ;
+  assign \$313  = $signed({ 1'h0, \$26  }) <= $signed({ 1'h0, dim_max0 });
   assign \$314  = \$312  | \$313 ;
-  assign \$315  = $signed(rlo0) >= $signed(1'h0);
-  assign \$316  = \$314  | \$315 ;
-  assign \$317  = $signed({ 1'h0, \$26  }) <= $signed({ 1'h0, dim_max0 });
+  assign \$315  = \$37 [3:0] == rlo1;
+  assign \$317  = \$37 [3:0] == \$27 ;
   assign \$318  = \$316  | \$317 ;
-  assign \$319  = it_box1 + 1'h1;
-  assign \$320  = \$319  == rlo1;
-  assign \$322  = it_box1 + 1'h1;
-  assign \$323  = \$322  == \$27 ;
-  assign \$324  = \$321  | \$323 ;
-  assign \$325  = ! r;
-  assign \$326  = \$324  | \$325 ;
-  assign \$327  = $signed(rlo0) >= $signed(1'h0);
-  assign \$328  = \$326  | \$327 ;
-  assign \$329  = \$328  ? { 2'h0, \$29 [4:0] } : { 1'h0, \$26  };
-  assign \$330  = it_box1 + 1'h1;
-  assign \$331  = \$330  == rlo1;
-  assign \$333  = it_box1 + 1'h1;
-  assign \$334  = \$333  == \$27 ;
-  assign \$335  = \$332  | \$334 ;
-  assign \$336  = ! r;
-  assign \$337  = \$335  | \$336 ;
-  assign \$338  = $signed(rlo0) >= $signed(1'h0);
-  assign \$339  = \$337  | \$338 ;
-  assign \$340  = \$339  ? \$32 [17:0] : \$35 [17:0];
-  assign \$341  = it_box1 + 1'h1;
-  assign \$342  = $signed(it_lo1) + $signed({ 1'h0, B });
-  assign \$343  = ~ flush;
-  assign \$344  = it_emit & \$343 ;
-  assign \$345  = \$98 [16:0] > \$87 [16:0];
-  assign \$346  = \$345  ? \$98 [16:0] : \$87 [16:0];
-  assign \$349  = { 5'h00, \$347  } | \$348 ;
-  assign \$350  = ~ flush;
-  assign \$351  = a_valid & \$350 ;
-  assign \$352  = \$103 [16:0] * \$103 [16:0];
-  assign \$353  = ~ bypass;
-  assign \$354  = h_arrive & \$353 ;
-  assign \$355  = d1_valid | c_data;
-  assign \$356  = c_data ? c_index : walk_idx;
-  assign \$357  = c_data ? ins_state[31:0] : { 17'h00000, d_word[14:0] };
-  assign \$358  = $signed(sample[31:0]) - $signed(\$357 );
-  assign \$359  = c_data ? ins_state[63:32] : { 17'h00000, d_word[29:15] };
-  assign \$360  = $signed(sample[63:32]) - $signed(\$359 );
-  assign \$361  = $signed(diff0) * $signed(diff0);
-  assign \$362  = $signed(diff1) * $signed(diff1);
-  assign \$363  = sq0 + sq1;
-  assign \$364  = ~ best_valid;
-  assign \$365  = { d2, e3_idx } < { best_d2, best_idx };
+  assign \$319  = ! r;
+  assign \$320  = \$318  | \$319 ;
+  assign \$321  = $signed(rlo0) >= $signed(1'h0);
+  assign \$322  = \$320  | \$321 ;
+  assign \$323  = \$322  ? { 2'h0, \$29 [4:0] } : { 1'h0, \$26  };
+  assign \$324  = \$37 [3:0] == rlo1;
+  assign \$326  = \$37 [3:0] == \$27 ;
+  assign \$327  = \$325  | \$326 ;
+  assign \$328  = ! r;
+  assign \$329  = \$327  | \$328 ;
+  assign \$330  = $signed(rlo0) >= $signed(1'h0);
+  assign \$331  = \$329  | \$330 ;
+  assign \$332  = \$331  ? \$32 [17:0] : \$35 [17:0];
+  assign \$333  = it_valid & in_row_has_next;
+  assign \$334  = it_box1 + 1'h1;
+  assign \$335  = \$334  == rlo1;
+  assign \$337  = it_box1 + 1'h1;
+  assign \$338  = \$337  == \$27 ;
+  assign \$339  = \$336  | \$338 ;
+  assign \$340  = ! r;
+  assign \$341  = \$339  | \$340 ;
+  assign \$342  = $signed(rlo0) >= $signed(1'h0);
+  assign \$343  = \$341  | \$342 ;
+  assign \$344  = $signed({ 1'h0, \$26  }) <= $signed({ 1'h0, dim_max0 });
+  assign \$345  = \$343  | \$344 ;
+  assign \$346  = it_box1 + 1'h1;
+  assign \$347  = \$346  == rlo1;
+  assign \$349  = it_box1 + 1'h1;
+  assign \$350  = \$349  == \$27 ;
+  assign \$351  = \$348  | \$350 ;
+  assign \$352  = ! r;
+  assign \$353  = \$351  | \$352 ;
+  assign \$354  = $signed(rlo0) >= $signed(1'h0);
+  assign \$355  = \$353  | \$354 ;
+  assign \$356  = \$355  ? { 2'h0, \$29 [4:0] } : { 1'h0, \$26  };
+  assign \$357  = it_box1 + 1'h1;
+  assign \$358  = \$357  == rlo1;
+  assign \$360  = it_box1 + 1'h1;
+  assign \$361  = \$360  == \$27 ;
+  assign \$362  = \$359  | \$361 ;
+  assign \$363  = ! r;
+  assign \$364  = \$362  | \$363 ;
+  assign \$365  = $signed(rlo0) >= $signed(1'h0);
   assign \$366  = \$364  | \$365 ;
-  assign \$367  = e3_valid & \$366 ;
-  assign \$368  = querying & c_start;
-  assign \$369  = querying & c_pending;
-  assign \$370  = ~ d1_valid;
-  assign \$371  = \$369  & \$370 ;
-  assign \$372  = clear_addr + 1'h1;
-  assign \$373  = clear_addr == 9'h1ff;
-  assign \$374  = count + 1'h1;
-  assign \$375  = count + 1'h1;
-  assign \$376  = \$375  >= 10'h200;
-  assign \$377  = count + 1'h1;
-  assign \$378  = \$377  >= 8'h80;
-  assign \$379  = count + 1'h1;
-  assign \$380  = \$379  >= 6'h20;
-  assign \$381  = count + 1'h1;
-  assign \$382  = \$381  >= 4'h8;
-  assign \$383  = count + 1'h1;
-  assign \$384  = \$383  >= 2'h2;
-  assign \$385  = count + 1'h1;
-  assign \$386  = \$385  >= 1'h1;
-  assign \$388  = \$384  ? 3'h4 : 3'h5;
-  assign \$389  = \$382  ? 3'h3 : \$388 ;
-  assign \$390  = \$380  ? 3'h2 : \$389 ;
-  assign \$391  = \$378  ? 3'h1 : \$390 ;
-  assign \$392  = \$376  ? 3'h0 : \$391 ;
-  assign \$393  = \$392  < level;
-  assign \$394  = count + 1'h1;
-  assign \$395  = \$394  >= 10'h200;
-  assign \$396  = count + 1'h1;
-  assign \$397  = \$396  >= 8'h80;
-  assign \$398  = count + 1'h1;
-  assign \$399  = \$398  >= 6'h20;
-  assign \$400  = count + 1'h1;
-  assign \$401  = \$400  >= 4'h8;
+  assign \$367  = \$366  ? \$32 [17:0] : \$35 [17:0];
+  assign \$368  = it_box1 + 1'h1;
+  assign \$369  = $signed(it_lo1) + $signed({ 1'h0, B });
+  assign \$370  = ~ flush;
+  assign \$371  = it_emit & \$370 ;
+  assign \$372  = \$98 [16:0] > \$87 [16:0];
+  assign \$373  = \$372  ? \$98 [16:0] : \$87 [16:0];
+  assign \$376  = { 5'h00, \$374  } | \$375 ;
+  assign \$377  = ~ flush;
+  assign \$378  = a_valid & \$377 ;
+  assign \$379  = \$103 [16:0] * \$103 [16:0];
+  assign \$380  = ~ bypass;
+  assign \$381  = h_arrive & \$380 ;
+  assign \$382  = d1_valid | c_data;
+  assign \$383  = c_data ? c_index : walk_idx;
+  assign \$384  = c_data ? ins_state[31:0] : { 17'h00000, d_word[14:0] };
+  assign \$385  = $signed(sample[31:0]) - $signed(\$384 );
+  assign \$386  = c_data ? ins_state[63:32] : { 17'h00000, d_word[29:15] };
+  assign \$387  = $signed(sample[63:32]) - $signed(\$386 );
+  assign \$388  = $signed(diff0) * $signed(diff0);
+  assign \$389  = $signed(diff1) * $signed(diff1);
+  assign \$390  = sq0 + sq1;
+  assign \$391  = ~ best_valid;
+  assign \$392  = { d2, e3_idx } < { best_d2, best_idx };
+  assign \$393  = \$391  | \$392 ;
+  assign \$394  = e3_valid & \$393 ;
+  assign \$395  = querying & c_start;
+  assign \$396  = querying & c_pending;
+  assign \$397  = ~ d1_valid;
+  assign \$398  = \$396  & \$397 ;
+  assign \$399  = clear_addr + 1'h1;
+  assign \$400  = clear_addr == 9'h1ff;
+  assign \$401  = count + 1'h1;
   assign \$402  = count + 1'h1;
-  assign \$403  = \$402  >= 2'h2;
+  assign \$403  = \$402  >= 10'h200;
   assign \$404  = count + 1'h1;
-  assign \$405  = \$404  >= 1'h1;
-  assign \$407  = \$403  ? 3'h4 : 3'h5;
-  assign \$408  = \$401  ? 3'h3 : \$407 ;
-  assign \$409  = \$399  ? 3'h2 : \$408 ;
-  assign \$410  = \$397  ? 3'h1 : \$409 ;
-  assign \$411  = \$395  ? 3'h0 : \$410 ;
-  assign \$412  = rb_i + 1'h1;
-  assign \$413  = count - 1'h1;
-  assign \$414  = rb_i == \$413 ;
-  assign \$415  = ~ \$signal ;
-  assign \$416  = ~ \$signal$141 ;
-  assign \$417  = \$415  & \$416 ;
-  assign \$418  = ~ it_run;
-  assign \$419  = ~ ahead;
-  assign \$420  = \$418  & \$419 ;
-  assign \$421  = \$420  & bounded_cur;
-  assign \$422  = ~ bounded_cur;
-  assign \$423  = nb_d2 < bsq_cur;
-  assign \$424  = nb_valid & \$423 ;
-  assign \$425  = \$422  | \$424 ;
-  assign \$426  = ~ w_par;
-  assign \$427  = r + 1'h1;
-  assign \$428  = rB + B;
-  assign \$429  = r + 1'h1;
-  assign \$430  = rB + B;
+  assign \$405  = \$404  >= 8'h80;
+  assign \$406  = count + 1'h1;
+  assign \$407  = \$406  >= 6'h20;
+  assign \$408  = count + 1'h1;
+  assign \$409  = \$408  >= 4'h8;
+  assign \$410  = count + 1'h1;
+  assign \$411  = \$410  >= 2'h2;
+  assign \$412  = count + 1'h1;
+  assign \$413  = \$412  >= 1'h1;
+  assign \$415  = \$411  ? 3'h4 : 3'h5;
+  assign \$416  = \$409  ? 3'h3 : \$415 ;
+  assign \$417  = \$407  ? 3'h2 : \$416 ;
+  assign \$418  = \$405  ? 3'h1 : \$417 ;
+  assign \$419  = \$403  ? 3'h0 : \$418 ;
+  assign \$420  = \$419  < level;
+  assign \$421  = count + 1'h1;
+  assign \$422  = \$421  >= 10'h200;
+  assign \$423  = count + 1'h1;
+  assign \$424  = \$423  >= 8'h80;
+  assign \$425  = count + 1'h1;
+  assign \$426  = \$425  >= 6'h20;
+  assign \$427  = count + 1'h1;
+  assign \$428  = \$427  >= 4'h8;
+  assign \$429  = count + 1'h1;
+  assign \$430  = \$429  >= 2'h2;
+  assign \$431  = count + 1'h1;
+  assign \$432  = \$431  >= 1'h1;
+  assign \$434  = \$430  ? 3'h4 : 3'h5;
+  assign \$435  = \$428  ? 3'h3 : \$434 ;
+  assign \$436  = \$426  ? 3'h2 : \$435 ;
+  assign \$437  = \$424  ? 3'h1 : \$436 ;
+  assign \$438  = \$422  ? 3'h0 : \$437 ;
+  assign \$439  = rb_i + 1'h1;
+  assign \$440  = count - 1'h1;
+  assign \$441  = rb_i == \$440 ;
+  assign \$442  = ~ \$signal ;
+  assign \$443  = ~ \$signal$141 ;
+  assign \$444  = \$442  & \$443 ;
+  assign \$445  = ~ it_run;
+  assign \$446  = ~ ahead;
+  assign \$447  = \$445  & \$446 ;
   \rrt_axi.system.core0.tree.fifo  fifo (
     .clk(clk),
     .flush(flush),
@@ -17910,2250 +17926,6 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     .wr__en(write__en),
     .write__data(write__data)
   );
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    ready = 1'h0;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          ready = 1'h1;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    q_ready = 1'h0;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          q_ready = 1'h1;
-      4'h2:
-          (* full_case = 1 *)
-          if (\$241 ) begin
-          end else begin
-            q_ready = 1'h1;
-          end
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    bo_src = 2'h0;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-            bo_src = 2'h1;
-          end else if (c_start) begin
-          end else if (q_start) begin
-            bo_src = 2'h0;
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$241 ) begin
-          end else begin
-            if (q_start) begin
-              bo_src = 2'h0;
-            end
-          end
-      4'h5:
-          /* empty */;
-      4'h6:
-          bo_src = 2'h2;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    write__addr = 9'h000;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-            write__addr = count[8:0];
-          end
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    write__en = 1'h0;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-            write__en = 1'h1;
-          end
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    write__data = 46'h000000000000;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-            write__data = ins_word;
-          end
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    ctl_head_addr = 9'h000;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-            ctl_head_addr = \$25 [8:0];
-          end
-      4'h2:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          ctl_head_addr = \$25 [8:0];
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    ctl_head_en = 1'h0;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-            ctl_head_en = 1'h1;
-          end
-      4'h2:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          ctl_head_en = 1'h1;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    next_wr__addr = 9'h000;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          next_wr__addr = count[8:0];
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          next_wr__addr = rb_i[8:0];
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    next_wr__en = 1'h0;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          next_wr__en = 1'h1;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          next_wr__en = 1'h1;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    next_wr__data = 10'h000;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          next_wr__data = stored;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          next_wr__data = stored;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    done = 1'h0;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          (* full_case = 1 *)
-          if (\$241 ) begin
-          end else begin
-            done = 1'h1;
-          end
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          if (\$243 ) begin
-            done = 1'h1;
-          end
-      4'h3:
-          /* empty */;
-      4'h8:
-          if (\$246 ) begin
-            done = 1'h1;
-          end
-      4'h9:
-          done = 1'h1;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    rb_node_en = 1'h0;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          /* empty */;
-      4'h5:
-          rb_node_en = 1'h1;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    fetch = 1'h0;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          /* empty */;
-      4'h3:
-          /* empty */;
-      4'h8:
-          /* empty */;
-      4'h9:
-          fetch = 1'h1;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    direct = 1'h0;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          /* empty */;
-      4'h3:
-          /* empty */;
-      4'h8:
-          /* empty */;
-      4'h9:
-          /* empty */;
-      4'h4:
-          direct = 1'h1;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    searching = 1'h0;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          /* empty */;
-      4'h3:
-          /* empty */;
-      4'h8:
-          /* empty */;
-      4'h9:
-          /* empty */;
-      4'h4:
-          searching = 1'h1;
-      4'ha:
-          searching = 1'h1;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    querying = 1'h0;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          /* empty */;
-      4'h3:
-          /* empty */;
-      4'h8:
-          /* empty */;
-      4'h9:
-          /* empty */;
-      4'h4:
-          querying = 1'h1;
-      4'ha:
-          querying = 1'h1;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    decide = 1'h0;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          /* empty */;
-      4'h3:
-          /* empty */;
-      4'h8:
-          /* empty */;
-      4'h9:
-          /* empty */;
-      4'h4:
-          /* empty */;
-      4'ha:
-          decide = \$256 ;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    it_init = 1'h0;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          /* empty */;
-      4'h3:
-          /* empty */;
-      4'h8:
-          /* empty */;
-      4'h9:
-          /* empty */;
-      4'h4:
-          /* empty */;
-      4'ha:
-          if (init_req) begin
-            it_init = 1'h1;
-          end
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    flush = 1'h0;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          /* empty */;
-      4'h3:
-          /* empty */;
-      4'h8:
-          /* empty */;
-      4'h9:
-          /* empty */;
-      4'h4:
-          /* empty */;
-      4'ha:
-          if (init_req) begin
-          end else if (decide) begin
-            if (\$264 ) begin
-              flush = 1'h1;
-            end
-          end
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$431  = it_run;
-    if (it_init) begin
-      \$431  = 1'h1;
-    end else if (\$277 ) begin
-      if (\$306 ) begin
-      end else if (outer_done) begin
-        \$431  = 1'h0;
-      end
-    end
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          /* empty */;
-      4'h3:
-          /* empty */;
-      4'h8:
-          /* empty */;
-      4'h9:
-          /* empty */;
-      4'h4:
-          /* empty */;
-      4'ha:
-          if (init_req) begin
-          end else if (decide) begin
-            if (\$425 ) begin
-              \$431  = 1'h0;
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$431  = 1'h0;
-    end
-    if (rst) begin
-      \$431  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$432  = it_valid;
-    if (it_init) begin
-      \$432  = \$287 ;
-    end else if (\$277 ) begin
-      (* full_case = 1 *)
-      if (\$306 ) begin
-      end else if (outer_done) begin
-        \$432  = 1'h0;
-      end else begin
-        \$432  = \$318 ;
-      end
-    end
-    if (\soft ) begin
-      \$432  = 1'h0;
-    end
-    if (rst) begin
-      \$432  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$433  = it_box0;
-    if (it_init) begin
-      \$433  = \$296 [4:0];
-    end else if (\$277 ) begin
-      (* full_case = 1 *)
-      if (\$306 ) begin
-        \$433  = \$65 [4:0];
-      end else if (outer_done) begin
-      end else begin
-        \$433  = \$329 [4:0];
-      end
-    end
-    if (\soft ) begin
-      \$433  = 5'h00;
-    end
-    if (rst) begin
-      \$433  = 5'h00;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$434  = it_lo0;
-    if (it_init) begin
-      \$434  = \$305 ;
-    end else if (\$277 ) begin
-      (* full_case = 1 *)
-      if (\$306 ) begin
-        \$434  = \$74 [17:0];
-      end else if (outer_done) begin
-      end else begin
-        \$434  = \$340 ;
-      end
-    end
-    if (\soft ) begin
-      \$434  = 18'h00000;
-    end
-    if (rst) begin
-      \$434  = 18'h00000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$435  = it_box1;
-    if (it_init) begin
-      \$435  = \$37 [3:0];
-    end else if (\$277 ) begin
-      (* full_case = 1 *)
-      if (\$306 ) begin
-      end else if (outer_done) begin
-      end else begin
-        \$435  = \$341 [3:0];
-      end
-    end
-    if (\soft ) begin
-      \$435  = 4'h0;
-    end
-    if (rst) begin
-      \$435  = 4'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$436  = it_lo1;
-    if (it_init) begin
-      \$436  = \$40 [17:0];
-    end else if (\$277 ) begin
-      (* full_case = 1 *)
-      if (\$306 ) begin
-      end else if (outer_done) begin
-      end else begin
-        \$436  = \$342 [17:0];
-      end
-    end
-    if (\soft ) begin
-      \$436  = 18'h00000;
-    end
-    if (rst) begin
-      \$436  = 18'h00000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$437  = \$344 ;
-    if (\soft ) begin
-      \$437  = 1'h0;
-    end
-    if (rst) begin
-      \$437  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$438  = \$346 ;
-    if (\soft ) begin
-      \$438  = 17'h00000;
-    end
-    if (rst) begin
-      \$438  = 17'h00000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$439  = \$349 [8:0];
-    if (\soft ) begin
-      \$439  = 9'h000;
-    end
-    if (rst) begin
-      \$439  = 9'h000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$440  = r[0];
-    if (\soft ) begin
-      \$440  = 1'h0;
-    end
-    if (rst) begin
-      \$440  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$441  = \$351 ;
-    if (\soft ) begin
-      \$441  = 1'h0;
-    end
-    if (rst) begin
-      \$441  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$442  = \$352 ;
-    if (\soft ) begin
-      \$442  = 34'h000000000;
-    end
-    if (rst) begin
-      \$442  = 34'h000000000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$443  = a_addr;
-    if (\soft ) begin
-      \$443  = 9'h000;
-    end
-    if (rst) begin
-      \$443  = 9'h000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$444  = a_par;
-    if (\soft ) begin
-      \$444  = 1'h0;
-    end
-    if (rst) begin
-      \$444  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$445  = h_pend;
-    if (searching) begin
-      \$445  = pop;
-    end
-    if (\soft ) begin
-      \$445  = 1'h0;
-    end
-    if (rst) begin
-      \$445  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$446  = w_node;
-    if (searching) begin
-      \$446  = node_issue;
-    end
-    if (\soft ) begin
-      \$446  = 1'h0;
-    end
-    if (rst) begin
-      \$446  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$447  = hq_valid;
-    if (searching) begin
-      \$447  = hq_next;
-    end
-    if (\soft ) begin
-      \$447  = 1'h0;
-    end
-    if (rst) begin
-      \$447  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$448  = hq_idx;
-    if (searching) begin
-      if (\$354 ) begin
-        \$448  = head_entry[8:0];
-      end
-    end
-    if (\soft ) begin
-      \$448  = 9'h000;
-    end
-    if (rst) begin
-      \$448  = 9'h000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$449  = walk_idx;
-    if (node_issue) begin
-      \$449  = node_addr;
-    end
-    if (\soft ) begin
-      \$449  = 9'h000;
-    end
-    if (rst) begin
-      \$449  = 9'h000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$450  = \$355 ;
-    if (\soft ) begin
-      \$450  = 1'h0;
-    end
-    if (rst) begin
-      \$450  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$451  = \$356 ;
-    if (\soft ) begin
-      \$451  = 9'h000;
-    end
-    if (rst) begin
-      \$451  = 9'h000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$452  = \$358 [16:0];
-    if (\soft ) begin
-      \$452  = 17'h00000;
-    end
-    if (rst) begin
-      \$452  = 17'h00000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$453  = \$360 [16:0];
-    if (\soft ) begin
-      \$453  = 17'h00000;
-    end
-    if (rst) begin
-      \$453  = 17'h00000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$454  = \$signal ;
-    if (\soft ) begin
-      \$454  = 1'h0;
-    end
-    if (rst) begin
-      \$454  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$455  = \$signal$194 ;
-    if (\soft ) begin
-      \$455  = 9'h000;
-    end
-    if (rst) begin
-      \$455  = 9'h000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$456  = \$361 ;
-    if (\soft ) begin
-      \$456  = 34'h000000000;
-    end
-    if (rst) begin
-      \$456  = 34'h000000000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$457  = \$362 ;
-    if (\soft ) begin
-      \$457  = 34'h000000000;
-    end
-    if (rst) begin
-      \$457  = 34'h000000000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$458  = \$signal$141 ;
-    if (\soft ) begin
-      \$458  = 1'h0;
-    end
-    if (rst) begin
-      \$458  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$459  = \$signal$200 ;
-    if (\soft ) begin
-      \$459  = 9'h000;
-    end
-    if (rst) begin
-      \$459  = 9'h000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$460  = \$363 [33:0];
-    if (\soft ) begin
-      \$460  = 34'h000000000;
-    end
-    if (rst) begin
-      \$460  = 34'h000000000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$461  = best_valid;
-    if (\$367 ) begin
-      \$461  = 1'h1;
-    end
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$461  = 1'h0;
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$393 ) begin
-          end else begin
-            if (q_start) begin
-              \$461  = 1'h0;
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$461  = 1'h0;
-    end
-    if (rst) begin
-      \$461  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$462  = best_d2;
-    if (\$367 ) begin
-      \$462  = d2;
-    end
-    if (\soft ) begin
-      \$462  = 34'h000000000;
-    end
-    if (rst) begin
-      \$462  = 34'h000000000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$463  = best_idx;
-    if (\$367 ) begin
-      \$463  = e3_idx;
-    end
-    if (\soft ) begin
-      \$463  = 9'h000;
-    end
-    if (rst) begin
-      \$463  = 9'h000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$464  = c_pending;
-    if (\$368 ) begin
-      \$464  = 1'h1;
-    end else if (\$371 ) begin
-      \$464  = 1'h0;
-    end
-    if (\soft ) begin
-      \$464  = 1'h0;
-    end
-    if (rst) begin
-      \$464  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$465  = clear_addr;
-    casez (fsm_state)
-      4'h0:
-        begin
-          \$465  = \$372 [8:0];
-          if (\$373 ) begin
-            \$465  = 9'h000;
-          end
-        end
-      4'h1:
-          if (clear) begin
-            \$465  = 9'h000;
-          end
-    endcase
-    if (\soft ) begin
-      \$465  = 9'h000;
-    end
-    if (rst) begin
-      \$465  = 9'h000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$466  = count;
-    casez (fsm_state)
-      4'h0:
-          if (\$373 ) begin
-            \$466  = 10'h000;
-          end
-      4'h1:
-          /* empty */;
-      4'h2:
-          \$466  = \$374 [9:0];
-    endcase
-    if (\soft ) begin
-      \$466  = 10'h000;
-    end
-    if (rst) begin
-      \$466  = 10'h000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$467  = level;
-    casez (fsm_state)
-      4'h0:
-          if (\$373 ) begin
-            \$467  = 3'h5;
-          end
-      4'h1:
-          /* empty */;
-      4'h2:
-          if (\$393 ) begin
-            \$467  = \$411 ;
-          end
-    endcase
-    if (\soft ) begin
-      \$467  = 3'h5;
-    end
-    if (rst) begin
-      \$467  = 3'h5;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$468  = fsm_state;
-    casez (fsm_state)
-      4'h0:
-          if (\$373 ) begin
-            \$468  = 4'h1;
-          end
-      4'h1:
-          if (clear) begin
-            \$468  = 4'h0;
-          end else if (ins_start) begin
-            \$468  = 4'h2;
-          end else if (c_start) begin
-            \$468  = 4'h3;
-          end else if (q_start) begin
-            \$468  = 4'h4;
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$393 ) begin
-            \$468  = 4'h5;
-          end else begin
-            (* full_case = 1 *)
-            if (q_start) begin
-              \$468  = 4'h4;
-            end else begin
-              \$468  = 4'h1;
-            end
-          end
-      4'h5:
-          \$468  = 4'h6;
-      4'h6:
-          \$468  = 4'h7;
-      4'h7:
-          (* full_case = 1 *)
-          if (\$414 ) begin
-            \$468  = 4'h1;
-          end else begin
-            \$468  = 4'h5;
-          end
-      4'h3:
-          \$468  = 4'h8;
-      4'h8:
-          if (\$417 ) begin
-            \$468  = 4'h1;
-          end
-      4'h9:
-          \$468  = 4'h1;
-      4'h4:
-          \$468  = 4'ha;
-      4'ha:
-          if (init_req) begin
-          end else if (decide) begin
-            if (\$425 ) begin
-              \$468  = 4'h9;
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$468  = 4'h0;
-    end
-    if (rst) begin
-      \$468  = 4'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$469  = considered;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-            \$469  = 32'd0;
-          end
-    endcase
-    if (\soft ) begin
-      \$469  = 32'd0;
-    end
-    if (rst) begin
-      \$469  = 32'd0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$470  = box_reads;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-            \$470  = 32'd0;
-          end
-    endcase
-    if (\soft ) begin
-      \$470  = 32'd0;
-    end
-    if (rst) begin
-      \$470  = 32'd0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$471  = node_reads;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-            \$471  = 32'd0;
-          end
-    endcase
-    if (\soft ) begin
-      \$471  = 32'd0;
-    end
-    if (rst) begin
-      \$471  = 32'd0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$472  = rings;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-            \$472  = 32'd0;
-          end
-    endcase
-    if (\soft ) begin
-      \$472  = 32'd0;
-    end
-    if (rst) begin
-      \$472  = 32'd0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$473  = rebuild_nodes;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-            \$473  = 32'd0;
-          end
-    endcase
-    if (\soft ) begin
-      \$473  = 32'd0;
-    end
-    if (rst) begin
-      \$473  = 32'd0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$474  = sel_addr;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-            \$474  = \$25 [8:0];
-          end
-      4'h2:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          \$474  = \$25 [8:0];
-    endcase
-    if (\soft ) begin
-      \$474  = 9'h000;
-    end
-    if (rst) begin
-      \$474  = 9'h000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$475  = sample;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$475  = q_sample;
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$393 ) begin
-          end else begin
-            if (q_start) begin
-              \$475  = q_sample;
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$475  = 64'h0000000000000000;
-    end
-    if (rst) begin
-      \$475  = 64'h0000000000000000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$476  = r;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$476  = 5'h00;
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$393 ) begin
-          end else begin
-            if (q_start) begin
-              \$476  = 5'h00;
-            end
-          end
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          /* empty */;
-      4'h3:
-          /* empty */;
-      4'h8:
-          /* empty */;
-      4'h9:
-          /* empty */;
-      4'h4:
-          /* empty */;
-      4'ha:
-          if (init_req) begin
-          end else if (decide) begin
-            (* full_case = 1 *)
-            if (\$425 ) begin
-            end else begin
-              (* full_case = 1 *)
-              if (ahead) begin
-              end else begin
-                \$476  = \$427 [4:0];
-              end
-            end
-          end else if (\$421 ) begin
-            \$476  = \$429 [4:0];
-          end
-    endcase
-    if (\soft ) begin
-      \$476  = 5'h00;
-    end
-    if (rst) begin
-      \$476  = 5'h00;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$477  = rB;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$477  = 18'h00000;
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$393 ) begin
-          end else begin
-            if (q_start) begin
-              \$477  = 18'h00000;
-            end
-          end
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          /* empty */;
-      4'h3:
-          /* empty */;
-      4'h8:
-          /* empty */;
-      4'h9:
-          /* empty */;
-      4'h4:
-          /* empty */;
-      4'ha:
-          if (init_req) begin
-          end else if (decide) begin
-            (* full_case = 1 *)
-            if (\$425 ) begin
-            end else begin
-              (* full_case = 1 *)
-              if (ahead) begin
-              end else begin
-                \$477  = \$428 [17:0];
-              end
-            end
-          end else if (\$421 ) begin
-            \$477  = \$430 [17:0];
-          end
-    endcase
-    if (\soft ) begin
-      \$477  = 18'h00000;
-    end
-    if (rst) begin
-      \$477  = 18'h00000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$478  = w_par;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$478  = 1'h0;
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$393 ) begin
-          end else begin
-            if (q_start) begin
-              \$478  = 1'h0;
-            end
-          end
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          /* empty */;
-      4'h3:
-          /* empty */;
-      4'h8:
-          /* empty */;
-      4'h9:
-          /* empty */;
-      4'h4:
-          /* empty */;
-      4'ha:
-          if (init_req) begin
-          end else if (decide) begin
-            (* full_case = 1 *)
-            if (\$425 ) begin
-            end else begin
-              \$478  = \$426 ;
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$478  = 1'h0;
-    end
-    if (rst) begin
-      \$478  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$479  = ring_best_valid;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$479  = 1'h0;
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$393 ) begin
-          end else begin
-            if (q_start) begin
-              \$479  = 1'h0;
-            end
-          end
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          /* empty */;
-      4'h3:
-          /* empty */;
-      4'h8:
-          /* empty */;
-      4'h9:
-          /* empty */;
-      4'h4:
-          /* empty */;
-      4'ha:
-          if (init_req) begin
-          end else if (decide) begin
-            (* full_case = 1 *)
-            if (\$425 ) begin
-            end else begin
-              \$479  = nb_valid;
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$479  = 1'h0;
-    end
-    if (rst) begin
-      \$479  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$480  = rel0;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$480  = \$1 [17:0];
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$393 ) begin
-          end else begin
-            if (q_start) begin
-              \$480  = \$1 [17:0];
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$480  = 18'h00000;
-    end
-    if (rst) begin
-      \$480  = 18'h00000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$481  = cbox0;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$481  = \$6 [4:0];
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$393 ) begin
-          end else begin
-            if (q_start) begin
-              \$481  = \$6 [4:0];
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$481  = 5'h00;
-    end
-    if (rst) begin
-      \$481  = 5'h00;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$482  = clo0;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$482  = \$11 [16:0];
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$393 ) begin
-          end else begin
-            if (q_start) begin
-              \$482  = \$11 [16:0];
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$482  = 17'h00000;
-    end
-    if (rst) begin
-      \$482  = 17'h00000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$483  = u0;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$483  = u_next0;
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$393 ) begin
-          end else begin
-            if (q_start) begin
-              \$483  = u_next0;
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$483  = 19'h00000;
-    end
-    if (rst) begin
-      \$483  = 19'h00000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$484  = hi_u0;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$484  = hi_u_next0;
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$393 ) begin
-          end else begin
-            if (q_start) begin
-              \$484  = hi_u_next0;
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$484  = 20'h00000;
-    end
-    if (rst) begin
-      \$484  = 20'h00000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$485  = rel1;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$485  = \$12 [17:0];
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$393 ) begin
-          end else begin
-            if (q_start) begin
-              \$485  = \$12 [17:0];
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$485  = 18'h00000;
-    end
-    if (rst) begin
-      \$485  = 18'h00000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$486  = cbox1;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$486  = \$17 [3:0];
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$393 ) begin
-          end else begin
-            if (q_start) begin
-              \$486  = \$17 [3:0];
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$486  = 4'h0;
-    end
-    if (rst) begin
-      \$486  = 4'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$487  = clo1;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$487  = \$22 [16:0];
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$393 ) begin
-          end else begin
-            if (q_start) begin
-              \$487  = \$22 [16:0];
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$487  = 17'h00000;
-    end
-    if (rst) begin
-      \$487  = 17'h00000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$488  = u1;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$488  = u_next1;
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$393 ) begin
-          end else begin
-            if (q_start) begin
-              \$488  = u_next1;
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$488  = 19'h00000;
-    end
-    if (rst) begin
-      \$488  = 19'h00000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$489  = hi_u1;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$489  = hi_u_next1;
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$393 ) begin
-          end else begin
-            if (q_start) begin
-              \$489  = hi_u_next1;
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$489  = 20'h00000;
-    end
-    if (rst) begin
-      \$489  = 20'h00000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$490  = rb_i;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          if (\$393 ) begin
-            \$490  = 10'h000;
-          end
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          \$490  = \$412 [9:0];
-    endcase
-    if (\soft ) begin
-      \$490  = 10'h000;
-    end
-    if (rst) begin
-      \$490  = 10'h000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$491  = bound;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          /* empty */;
-      4'h3:
-          /* empty */;
-      4'h8:
-          /* empty */;
-      4'h9:
-          /* empty */;
-      4'h4:
-          \$491  = \$215 [18:0];
-      4'ha:
-          if (init_req) begin
-            \$491  = \$215 [18:0];
-          end
-    endcase
-    if (\soft ) begin
-      \$491  = 19'h00000;
-    end
-    if (rst) begin
-      \$491  = 19'h00000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$492  = sq_sel_bound;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          /* empty */;
-      4'h3:
-          /* empty */;
-      4'h8:
-          /* empty */;
-      4'h9:
-          /* empty */;
-      4'h4:
-          \$492  = 1'h1;
-      4'ha:
-        begin
-          \$492  = 1'h0;
-          if (init_req) begin
-            \$492  = 1'h1;
-          end
-        end
-    endcase
-    if (\soft ) begin
-      \$492  = 1'h0;
-    end
-    if (rst) begin
-      \$492  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$493  = sq_dest;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          /* empty */;
-      4'h3:
-          /* empty */;
-      4'h8:
-          /* empty */;
-      4'h9:
-          /* empty */;
-      4'h4:
-          \$493  = 1'h0;
-      4'ha:
-          if (init_req) begin
-            \$493  = ahead;
-          end
-    endcase
-    if (\soft ) begin
-      \$493  = 1'h0;
-    end
-    if (rst) begin
-      \$493  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$494  = bounded_cur;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          /* empty */;
-      4'h3:
-          /* empty */;
-      4'h8:
-          /* empty */;
-      4'h9:
-          /* empty */;
-      4'h4:
-          \$494  = any_bounded;
-      4'ha:
-          if (init_req) begin
-            (* full_case = 1 *)
-            if (ahead) begin
-            end else begin
-              \$494  = any_bounded;
-            end
-          end else if (decide) begin
-            (* full_case = 1 *)
-            if (\$425 ) begin
-            end else begin
-              if (ahead) begin
-                \$494  = bounded_next;
-              end
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$494  = 1'h0;
-    end
-    if (rst) begin
-      \$494  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$495  = sq_bound_pending;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          /* empty */;
-      4'h3:
-          /* empty */;
-      4'h8:
-          /* empty */;
-      4'h9:
-          /* empty */;
-      4'h4:
-          /* empty */;
-      4'ha:
-        begin
-          if (sq_sel_bound) begin
-            \$495  = 1'h1;
-          end
-          if (sq_bound_pending) begin
-            \$495  = 1'h0;
-          end
-        end
-    endcase
-    if (\soft ) begin
-      \$495  = 1'h0;
-    end
-    if (rst) begin
-      \$495  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$496  = bsq_next;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          /* empty */;
-      4'h3:
-          /* empty */;
-      4'h8:
-          /* empty */;
-      4'h9:
-          /* empty */;
-      4'h4:
-          /* empty */;
-      4'ha:
-          if (sq_bound_pending) begin
-            if (sq_dest) begin
-              \$496  = b_sq;
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$496  = 34'h000000000;
-    end
-    if (rst) begin
-      \$496  = 34'h000000000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$497  = bsq_cur;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          /* empty */;
-      4'h3:
-          /* empty */;
-      4'h8:
-          /* empty */;
-      4'h9:
-          /* empty */;
-      4'h4:
-          /* empty */;
-      4'ha:
-        begin
-          if (sq_bound_pending) begin
-            (* full_case = 1 *)
-            if (sq_dest) begin
-            end else begin
-              \$497  = b_sq;
-            end
-          end
-          if (init_req) begin
-          end else if (decide) begin
-            (* full_case = 1 *)
-            if (\$425 ) begin
-            end else begin
-              if (ahead) begin
-                \$497  = bsq_next;
-              end
-            end
-          end
-        end
-    endcase
-    if (\soft ) begin
-      \$497  = 34'h000000000;
-    end
-    if (rst) begin
-      \$497  = 34'h000000000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$498  = init_req;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          /* empty */;
-      4'h3:
-          /* empty */;
-      4'h8:
-          /* empty */;
-      4'h9:
-          /* empty */;
-      4'h4:
-          /* empty */;
-      4'ha:
-          if (init_req) begin
-            \$498  = 1'h0;
-          end else if (decide) begin
-            (* full_case = 1 *)
-            if (\$425 ) begin
-            end else begin
-              (* full_case = 1 *)
-              if (ahead) begin
-              end else begin
-                \$498  = 1'h1;
-              end
-            end
-          end else if (\$421 ) begin
-            \$498  = 1'h1;
-          end
-    endcase
-    if (\soft ) begin
-      \$498  = 1'h0;
-    end
-    if (rst) begin
-      \$498  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$499  = bounded_next;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          /* empty */;
-      4'h3:
-          /* empty */;
-      4'h8:
-          /* empty */;
-      4'h9:
-          /* empty */;
-      4'h4:
-          /* empty */;
-      4'ha:
-          if (init_req) begin
-            if (ahead) begin
-              \$499  = any_bounded;
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$499  = 1'h0;
-    end
-    if (rst) begin
-      \$499  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$500  = ring_best;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          /* empty */;
-      4'h3:
-          /* empty */;
-      4'h8:
-          /* empty */;
-      4'h9:
-          /* empty */;
-      4'h4:
-          /* empty */;
-      4'ha:
-          if (init_req) begin
-          end else if (decide) begin
-            (* full_case = 1 *)
-            if (\$425 ) begin
-            end else begin
-              \$500  = nb_d2;
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$500  = 34'h000000000;
-    end
-    if (rst) begin
-      \$500  = 34'h000000000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    dim_max0 = 5'h00;
-    casez (level)
-      3'h0:
-          dim_max0 = 5'h1f;
-      3'h1:
-          dim_max0 = 5'h0f;
-      3'h2:
-          dim_max0 = 5'h07;
-      3'h3:
-          dim_max0 = 5'h03;
-      3'h4:
-          dim_max0 = 5'h01;
-      3'h5:
-          dim_max0 = 5'h00;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    max_lo0 = 17'h00000;
-    casez (level)
-      3'h0:
-          max_lo0 = 17'h07c00;
-      3'h1:
-          max_lo0 = 17'h07800;
-      3'h2:
-          max_lo0 = 17'h07000;
-      3'h3:
-          max_lo0 = 17'h06000;
-      3'h4:
-          max_lo0 = 17'h04000;
-      3'h5:
-          max_lo0 = 17'h00000;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    dim_max1 = 4'h0;
-    casez (level)
-      3'h0:
-          dim_max1 = 4'hf;
-      3'h1:
-          dim_max1 = 4'h7;
-      3'h2:
-          dim_max1 = 4'h3;
-      3'h3:
-          dim_max1 = 4'h1;
-      3'h4:
-          dim_max1 = 4'h0;
-      3'h5:
-          dim_max1 = 4'h0;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    max_lo1 = 17'h00000;
-    casez (level)
-      3'h0:
-          max_lo1 = 17'h03c00;
-      3'h1:
-          max_lo1 = 17'h03800;
-      3'h2:
-          max_lo1 = 17'h03000;
-      3'h3:
-          max_lo1 = 17'h02000;
-      3'h4:
-          max_lo1 = 17'h00000;
-      3'h5:
-          max_lo1 = 17'h00000;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    B = 17'h00000;
-    casez (level)
-      3'h0:
-          B = 17'h00400;
-      3'h1:
-          B = 17'h00800;
-      3'h2:
-          B = 17'h01000;
-      3'h3:
-          B = 17'h02000;
-      3'h4:
-          B = 17'h04000;
-      3'h5:
-          B = 17'h08000;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    lo_mask = 17'h00000;
-    casez (level)
-      3'h0:
-          lo_mask = 17'h1fc00;
-      3'h1:
-          lo_mask = 17'h1f800;
-      3'h2:
-          lo_mask = 17'h1f000;
-      3'h3:
-          lo_mask = 17'h1e000;
-      3'h4:
-          lo_mask = 17'h1c000;
-      3'h5:
-          lo_mask = 17'h18000;
-    endcase
-  end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     head_rd__addr = r_entry[8:0];
@@ -20348,6 +18120,2134 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
           head_wr__data = { level, 1'h1, rb_i[8:0] };
     endcase
   end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    ready = 1'h0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          ready = 1'h1;
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    q_ready = 1'h0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          q_ready = 1'h1;
+      4'h2:
+          (* full_case = 1 *)
+          if (\$268 ) begin
+          end else begin
+            q_ready = 1'h1;
+          end
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    bo_src = 2'h0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+            bo_src = 2'h1;
+          end else if (c_start) begin
+          end else if (q_start) begin
+            bo_src = 2'h0;
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$268 ) begin
+          end else begin
+            if (q_start) begin
+              bo_src = 2'h0;
+            end
+          end
+      4'h5:
+          /* empty */;
+      4'h6:
+          bo_src = 2'h2;
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    write__addr = 9'h000;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+            write__addr = count[8:0];
+          end
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    write__en = 1'h0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+            write__en = 1'h1;
+          end
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    write__data = 46'h000000000000;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+            write__data = ins_word;
+          end
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    ctl_head_addr = 9'h000;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+            ctl_head_addr = \$25 [8:0];
+          end
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          ctl_head_addr = \$25 [8:0];
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    ctl_head_en = 1'h0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+            ctl_head_en = 1'h1;
+          end
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          ctl_head_en = 1'h1;
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    next_wr__addr = 9'h000;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          next_wr__addr = count[8:0];
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          next_wr__addr = rb_i[8:0];
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    next_wr__en = 1'h0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          next_wr__en = 1'h1;
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          next_wr__en = 1'h1;
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    next_wr__data = 10'h000;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          next_wr__data = stored;
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          next_wr__data = stored;
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    done = 1'h0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          (* full_case = 1 *)
+          if (\$268 ) begin
+          end else begin
+            done = 1'h1;
+          end
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          if (\$270 ) begin
+            done = 1'h1;
+          end
+      4'h3:
+          /* empty */;
+      4'h8:
+          if (\$273 ) begin
+            done = 1'h1;
+          end
+      4'h9:
+          done = 1'h1;
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    rb_node_en = 1'h0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          /* empty */;
+      4'h5:
+          rb_node_en = 1'h1;
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    fetch = 1'h0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          fetch = 1'h1;
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    direct = 1'h0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          direct = 1'h1;
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    searching = 1'h0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          searching = 1'h1;
+      4'ha:
+          searching = 1'h1;
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    querying = 1'h0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          querying = 1'h1;
+      4'ha:
+          querying = 1'h1;
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    decide = 1'h0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          /* empty */;
+      4'ha:
+          decide = \$283 ;
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    it_init = 1'h0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          /* empty */;
+      4'ha:
+          if (init_req) begin
+            it_init = 1'h1;
+          end
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    flush = 1'h0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          /* empty */;
+      4'ha:
+          if (init_req) begin
+          end else if (decide) begin
+            if (\$291 ) begin
+              flush = 1'h1;
+            end
+          end
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$458  = it_run;
+    if (it_init) begin
+      \$458  = 1'h1;
+    end else if (\$304 ) begin
+      if (\$333 ) begin
+      end else if (outer_done) begin
+        \$458  = 1'h0;
+      end
+    end
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          /* empty */;
+      4'ha:
+          if (init_req) begin
+          end else if (decide) begin
+            if (\$452 ) begin
+              \$458  = 1'h0;
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$458  = 1'h0;
+    end
+    if (rst) begin
+      \$458  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$459  = it_valid;
+    if (it_init) begin
+      \$459  = \$314 ;
+    end else if (\$304 ) begin
+      (* full_case = 1 *)
+      if (\$333 ) begin
+      end else if (outer_done) begin
+        \$459  = 1'h0;
+      end else begin
+        \$459  = \$345 ;
+      end
+    end
+    if (\soft ) begin
+      \$459  = 1'h0;
+    end
+    if (rst) begin
+      \$459  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$460  = it_box0;
+    if (it_init) begin
+      \$460  = \$323 [4:0];
+    end else if (\$304 ) begin
+      (* full_case = 1 *)
+      if (\$333 ) begin
+        \$460  = \$65 [4:0];
+      end else if (outer_done) begin
+      end else begin
+        \$460  = \$356 [4:0];
+      end
+    end
+    if (\soft ) begin
+      \$460  = 5'h00;
+    end
+    if (rst) begin
+      \$460  = 5'h00;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$461  = it_lo0;
+    if (it_init) begin
+      \$461  = \$332 ;
+    end else if (\$304 ) begin
+      (* full_case = 1 *)
+      if (\$333 ) begin
+        \$461  = \$74 [17:0];
+      end else if (outer_done) begin
+      end else begin
+        \$461  = \$367 ;
+      end
+    end
+    if (\soft ) begin
+      \$461  = 18'h00000;
+    end
+    if (rst) begin
+      \$461  = 18'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$462  = it_box1;
+    if (it_init) begin
+      \$462  = \$37 [3:0];
+    end else if (\$304 ) begin
+      (* full_case = 1 *)
+      if (\$333 ) begin
+      end else if (outer_done) begin
+      end else begin
+        \$462  = \$368 [3:0];
+      end
+    end
+    if (\soft ) begin
+      \$462  = 4'h0;
+    end
+    if (rst) begin
+      \$462  = 4'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$463  = it_lo1;
+    if (it_init) begin
+      \$463  = \$40 [17:0];
+    end else if (\$304 ) begin
+      (* full_case = 1 *)
+      if (\$333 ) begin
+      end else if (outer_done) begin
+      end else begin
+        \$463  = \$369 [17:0];
+      end
+    end
+    if (\soft ) begin
+      \$463  = 18'h00000;
+    end
+    if (rst) begin
+      \$463  = 18'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$464  = \$371 ;
+    if (\soft ) begin
+      \$464  = 1'h0;
+    end
+    if (rst) begin
+      \$464  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$465  = \$373 ;
+    if (\soft ) begin
+      \$465  = 17'h00000;
+    end
+    if (rst) begin
+      \$465  = 17'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$466  = \$376 [8:0];
+    if (\soft ) begin
+      \$466  = 9'h000;
+    end
+    if (rst) begin
+      \$466  = 9'h000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$467  = r[0];
+    if (\soft ) begin
+      \$467  = 1'h0;
+    end
+    if (rst) begin
+      \$467  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$468  = \$378 ;
+    if (\soft ) begin
+      \$468  = 1'h0;
+    end
+    if (rst) begin
+      \$468  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$469  = \$379 ;
+    if (\soft ) begin
+      \$469  = 34'h000000000;
+    end
+    if (rst) begin
+      \$469  = 34'h000000000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$470  = a_addr;
+    if (\soft ) begin
+      \$470  = 9'h000;
+    end
+    if (rst) begin
+      \$470  = 9'h000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$471  = a_par;
+    if (\soft ) begin
+      \$471  = 1'h0;
+    end
+    if (rst) begin
+      \$471  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$472  = h_pend;
+    if (searching) begin
+      \$472  = pop;
+    end
+    if (\soft ) begin
+      \$472  = 1'h0;
+    end
+    if (rst) begin
+      \$472  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$473  = w_node;
+    if (searching) begin
+      \$473  = node_issue;
+    end
+    if (\soft ) begin
+      \$473  = 1'h0;
+    end
+    if (rst) begin
+      \$473  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$474  = hq_valid;
+    if (searching) begin
+      \$474  = hq_next;
+    end
+    if (\soft ) begin
+      \$474  = 1'h0;
+    end
+    if (rst) begin
+      \$474  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$475  = hq_idx;
+    if (searching) begin
+      if (\$381 ) begin
+        \$475  = head_entry[8:0];
+      end
+    end
+    if (\soft ) begin
+      \$475  = 9'h000;
+    end
+    if (rst) begin
+      \$475  = 9'h000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$476  = walk_idx;
+    if (node_issue) begin
+      \$476  = node_addr;
+    end
+    if (\soft ) begin
+      \$476  = 9'h000;
+    end
+    if (rst) begin
+      \$476  = 9'h000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$477  = \$382 ;
+    if (\soft ) begin
+      \$477  = 1'h0;
+    end
+    if (rst) begin
+      \$477  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$478  = \$383 ;
+    if (\soft ) begin
+      \$478  = 9'h000;
+    end
+    if (rst) begin
+      \$478  = 9'h000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$479  = \$385 [16:0];
+    if (\soft ) begin
+      \$479  = 17'h00000;
+    end
+    if (rst) begin
+      \$479  = 17'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$480  = \$387 [16:0];
+    if (\soft ) begin
+      \$480  = 17'h00000;
+    end
+    if (rst) begin
+      \$480  = 17'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$481  = \$signal ;
+    if (\soft ) begin
+      \$481  = 1'h0;
+    end
+    if (rst) begin
+      \$481  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$482  = \$signal$177 ;
+    if (\soft ) begin
+      \$482  = 9'h000;
+    end
+    if (rst) begin
+      \$482  = 9'h000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$483  = \$388 ;
+    if (\soft ) begin
+      \$483  = 34'h000000000;
+    end
+    if (rst) begin
+      \$483  = 34'h000000000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$484  = \$389 ;
+    if (\soft ) begin
+      \$484  = 34'h000000000;
+    end
+    if (rst) begin
+      \$484  = 34'h000000000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$485  = \$signal$141 ;
+    if (\soft ) begin
+      \$485  = 1'h0;
+    end
+    if (rst) begin
+      \$485  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$486  = \$signal$183 ;
+    if (\soft ) begin
+      \$486  = 9'h000;
+    end
+    if (rst) begin
+      \$486  = 9'h000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$487  = \$390 [33:0];
+    if (\soft ) begin
+      \$487  = 34'h000000000;
+    end
+    if (rst) begin
+      \$487  = 34'h000000000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$488  = best_valid;
+    if (\$394 ) begin
+      \$488  = 1'h1;
+    end
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$488  = 1'h0;
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$420 ) begin
+          end else begin
+            if (q_start) begin
+              \$488  = 1'h0;
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$488  = 1'h0;
+    end
+    if (rst) begin
+      \$488  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$489  = best_d2;
+    if (\$394 ) begin
+      \$489  = d2;
+    end
+    if (\soft ) begin
+      \$489  = 34'h000000000;
+    end
+    if (rst) begin
+      \$489  = 34'h000000000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$490  = best_idx;
+    if (\$394 ) begin
+      \$490  = e3_idx;
+    end
+    if (\soft ) begin
+      \$490  = 9'h000;
+    end
+    if (rst) begin
+      \$490  = 9'h000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$491  = c_pending;
+    if (\$395 ) begin
+      \$491  = 1'h1;
+    end else if (\$398 ) begin
+      \$491  = 1'h0;
+    end
+    if (\soft ) begin
+      \$491  = 1'h0;
+    end
+    if (rst) begin
+      \$491  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$492  = clear_addr;
+    casez (fsm_state)
+      4'h0:
+        begin
+          \$492  = \$399 [8:0];
+          if (\$400 ) begin
+            \$492  = 9'h000;
+          end
+        end
+      4'h1:
+          if (clear) begin
+            \$492  = 9'h000;
+          end
+    endcase
+    if (\soft ) begin
+      \$492  = 9'h000;
+    end
+    if (rst) begin
+      \$492  = 9'h000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$493  = count;
+    casez (fsm_state)
+      4'h0:
+          if (\$400 ) begin
+            \$493  = 10'h000;
+          end
+      4'h1:
+          /* empty */;
+      4'h2:
+          \$493  = \$401 [9:0];
+    endcase
+    if (\soft ) begin
+      \$493  = 10'h000;
+    end
+    if (rst) begin
+      \$493  = 10'h000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$494  = level;
+    casez (fsm_state)
+      4'h0:
+          if (\$400 ) begin
+            \$494  = 3'h5;
+          end
+      4'h1:
+          /* empty */;
+      4'h2:
+          if (\$420 ) begin
+            \$494  = \$438 ;
+          end
+    endcase
+    if (\soft ) begin
+      \$494  = 3'h5;
+    end
+    if (rst) begin
+      \$494  = 3'h5;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$495  = fsm_state;
+    casez (fsm_state)
+      4'h0:
+          if (\$400 ) begin
+            \$495  = 4'h1;
+          end
+      4'h1:
+          if (clear) begin
+            \$495  = 4'h0;
+          end else if (ins_start) begin
+            \$495  = 4'h2;
+          end else if (c_start) begin
+            \$495  = 4'h3;
+          end else if (q_start) begin
+            \$495  = 4'h4;
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$420 ) begin
+            \$495  = 4'h5;
+          end else begin
+            (* full_case = 1 *)
+            if (q_start) begin
+              \$495  = 4'h4;
+            end else begin
+              \$495  = 4'h1;
+            end
+          end
+      4'h5:
+          \$495  = 4'h6;
+      4'h6:
+          \$495  = 4'h7;
+      4'h7:
+          (* full_case = 1 *)
+          if (\$441 ) begin
+            \$495  = 4'h1;
+          end else begin
+            \$495  = 4'h5;
+          end
+      4'h3:
+          \$495  = 4'h8;
+      4'h8:
+          if (\$444 ) begin
+            \$495  = 4'h1;
+          end
+      4'h9:
+          \$495  = 4'h1;
+      4'h4:
+          \$495  = 4'ha;
+      4'ha:
+          if (init_req) begin
+          end else if (decide) begin
+            if (\$452 ) begin
+              \$495  = 4'h9;
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$495  = 4'h0;
+    end
+    if (rst) begin
+      \$495  = 4'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$496  = considered;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+            \$496  = 32'd0;
+          end
+    endcase
+    if (\soft ) begin
+      \$496  = 32'd0;
+    end
+    if (rst) begin
+      \$496  = 32'd0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$497  = box_reads;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+            \$497  = 32'd0;
+          end
+    endcase
+    if (\soft ) begin
+      \$497  = 32'd0;
+    end
+    if (rst) begin
+      \$497  = 32'd0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$498  = node_reads;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+            \$498  = 32'd0;
+          end
+    endcase
+    if (\soft ) begin
+      \$498  = 32'd0;
+    end
+    if (rst) begin
+      \$498  = 32'd0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$499  = rings;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+            \$499  = 32'd0;
+          end
+    endcase
+    if (\soft ) begin
+      \$499  = 32'd0;
+    end
+    if (rst) begin
+      \$499  = 32'd0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$500  = rebuild_nodes;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+            \$500  = 32'd0;
+          end
+    endcase
+    if (\soft ) begin
+      \$500  = 32'd0;
+    end
+    if (rst) begin
+      \$500  = 32'd0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$501  = sel_addr;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+            \$501  = \$25 [8:0];
+          end
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          \$501  = \$25 [8:0];
+    endcase
+    if (\soft ) begin
+      \$501  = 9'h000;
+    end
+    if (rst) begin
+      \$501  = 9'h000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$502  = sample;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$502  = q_sample;
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$420 ) begin
+          end else begin
+            if (q_start) begin
+              \$502  = q_sample;
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$502  = 64'h0000000000000000;
+    end
+    if (rst) begin
+      \$502  = 64'h0000000000000000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$503  = r;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$503  = 5'h00;
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$420 ) begin
+          end else begin
+            if (q_start) begin
+              \$503  = 5'h00;
+            end
+          end
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          /* empty */;
+      4'ha:
+          if (init_req) begin
+          end else if (decide) begin
+            (* full_case = 1 *)
+            if (\$452 ) begin
+            end else begin
+              (* full_case = 1 *)
+              if (ahead) begin
+              end else begin
+                \$503  = \$454 [4:0];
+              end
+            end
+          end else if (\$448 ) begin
+            \$503  = \$456 [4:0];
+          end
+    endcase
+    if (\soft ) begin
+      \$503  = 5'h00;
+    end
+    if (rst) begin
+      \$503  = 5'h00;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$504  = rB;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$504  = 18'h00000;
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$420 ) begin
+          end else begin
+            if (q_start) begin
+              \$504  = 18'h00000;
+            end
+          end
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          /* empty */;
+      4'ha:
+          if (init_req) begin
+          end else if (decide) begin
+            (* full_case = 1 *)
+            if (\$452 ) begin
+            end else begin
+              (* full_case = 1 *)
+              if (ahead) begin
+              end else begin
+                \$504  = \$455 [17:0];
+              end
+            end
+          end else if (\$448 ) begin
+            \$504  = \$457 [17:0];
+          end
+    endcase
+    if (\soft ) begin
+      \$504  = 18'h00000;
+    end
+    if (rst) begin
+      \$504  = 18'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$505  = w_par;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$505  = 1'h0;
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$420 ) begin
+          end else begin
+            if (q_start) begin
+              \$505  = 1'h0;
+            end
+          end
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          /* empty */;
+      4'ha:
+          if (init_req) begin
+          end else if (decide) begin
+            (* full_case = 1 *)
+            if (\$452 ) begin
+            end else begin
+              \$505  = \$453 ;
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$505  = 1'h0;
+    end
+    if (rst) begin
+      \$505  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$506  = ring_best_valid;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$506  = 1'h0;
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$420 ) begin
+          end else begin
+            if (q_start) begin
+              \$506  = 1'h0;
+            end
+          end
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          /* empty */;
+      4'ha:
+          if (init_req) begin
+          end else if (decide) begin
+            (* full_case = 1 *)
+            if (\$452 ) begin
+            end else begin
+              \$506  = nb_valid;
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$506  = 1'h0;
+    end
+    if (rst) begin
+      \$506  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$507  = rel0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$507  = \$1 [17:0];
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$420 ) begin
+          end else begin
+            if (q_start) begin
+              \$507  = \$1 [17:0];
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$507  = 18'h00000;
+    end
+    if (rst) begin
+      \$507  = 18'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$508  = cbox0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$508  = \$6 [4:0];
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$420 ) begin
+          end else begin
+            if (q_start) begin
+              \$508  = \$6 [4:0];
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$508  = 5'h00;
+    end
+    if (rst) begin
+      \$508  = 5'h00;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$509  = clo0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$509  = \$11 [16:0];
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$420 ) begin
+          end else begin
+            if (q_start) begin
+              \$509  = \$11 [16:0];
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$509  = 17'h00000;
+    end
+    if (rst) begin
+      \$509  = 17'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$510  = rel1;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$510  = \$12 [17:0];
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$420 ) begin
+          end else begin
+            if (q_start) begin
+              \$510  = \$12 [17:0];
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$510  = 18'h00000;
+    end
+    if (rst) begin
+      \$510  = 18'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$511  = cbox1;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$511  = \$17 [3:0];
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$420 ) begin
+          end else begin
+            if (q_start) begin
+              \$511  = \$17 [3:0];
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$511  = 4'h0;
+    end
+    if (rst) begin
+      \$511  = 4'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$512  = clo1;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$512  = \$22 [16:0];
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$420 ) begin
+          end else begin
+            if (q_start) begin
+              \$512  = \$22 [16:0];
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$512  = 17'h00000;
+    end
+    if (rst) begin
+      \$512  = 17'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$513  = rb_i;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          if (\$420 ) begin
+            \$513  = 10'h000;
+          end
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          \$513  = \$439 [9:0];
+    endcase
+    if (\soft ) begin
+      \$513  = 10'h000;
+    end
+    if (rst) begin
+      \$513  = 10'h000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$514  = bound;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          \$514  = \$242 [18:0];
+      4'ha:
+          if (init_req) begin
+            \$514  = \$242 [18:0];
+          end
+    endcase
+    if (\soft ) begin
+      \$514  = 19'h00000;
+    end
+    if (rst) begin
+      \$514  = 19'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$515  = sq_sel_bound;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          \$515  = 1'h1;
+      4'ha:
+        begin
+          \$515  = 1'h0;
+          if (init_req) begin
+            \$515  = 1'h1;
+          end
+        end
+    endcase
+    if (\soft ) begin
+      \$515  = 1'h0;
+    end
+    if (rst) begin
+      \$515  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$516  = sq_dest;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          \$516  = 1'h0;
+      4'ha:
+          if (init_req) begin
+            \$516  = ahead;
+          end
+    endcase
+    if (\soft ) begin
+      \$516  = 1'h0;
+    end
+    if (rst) begin
+      \$516  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$517  = bounded_cur;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          \$517  = any_bounded;
+      4'ha:
+          if (init_req) begin
+            (* full_case = 1 *)
+            if (ahead) begin
+            end else begin
+              \$517  = any_bounded;
+            end
+          end else if (decide) begin
+            (* full_case = 1 *)
+            if (\$452 ) begin
+            end else begin
+              if (ahead) begin
+                \$517  = bounded_next;
+              end
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$517  = 1'h0;
+    end
+    if (rst) begin
+      \$517  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$518  = sq_bound_pending;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          /* empty */;
+      4'ha:
+        begin
+          if (sq_sel_bound) begin
+            \$518  = 1'h1;
+          end
+          if (sq_bound_pending) begin
+            \$518  = 1'h0;
+          end
+        end
+    endcase
+    if (\soft ) begin
+      \$518  = 1'h0;
+    end
+    if (rst) begin
+      \$518  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$519  = bsq_next;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          /* empty */;
+      4'ha:
+          if (sq_bound_pending) begin
+            if (sq_dest) begin
+              \$519  = b_sq;
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$519  = 34'h000000000;
+    end
+    if (rst) begin
+      \$519  = 34'h000000000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$520  = bsq_cur;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          /* empty */;
+      4'ha:
+        begin
+          if (sq_bound_pending) begin
+            (* full_case = 1 *)
+            if (sq_dest) begin
+            end else begin
+              \$520  = b_sq;
+            end
+          end
+          if (init_req) begin
+          end else if (decide) begin
+            (* full_case = 1 *)
+            if (\$452 ) begin
+            end else begin
+              if (ahead) begin
+                \$520  = bsq_next;
+              end
+            end
+          end
+        end
+    endcase
+    if (\soft ) begin
+      \$520  = 34'h000000000;
+    end
+    if (rst) begin
+      \$520  = 34'h000000000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$521  = init_req;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          /* empty */;
+      4'ha:
+          if (init_req) begin
+            \$521  = 1'h0;
+          end else if (decide) begin
+            (* full_case = 1 *)
+            if (\$452 ) begin
+            end else begin
+              (* full_case = 1 *)
+              if (ahead) begin
+              end else begin
+                \$521  = 1'h1;
+              end
+            end
+          end else if (\$448 ) begin
+            \$521  = 1'h1;
+          end
+    endcase
+    if (\soft ) begin
+      \$521  = 1'h0;
+    end
+    if (rst) begin
+      \$521  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$522  = bounded_next;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          /* empty */;
+      4'ha:
+          if (init_req) begin
+            if (ahead) begin
+              \$522  = any_bounded;
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$522  = 1'h0;
+    end
+    if (rst) begin
+      \$522  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$523  = ring_best;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          /* empty */;
+      4'ha:
+          if (init_req) begin
+          end else if (decide) begin
+            (* full_case = 1 *)
+            if (\$452 ) begin
+            end else begin
+              \$523  = nb_d2;
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$523  = 34'h000000000;
+    end
+    if (rst) begin
+      \$523  = 34'h000000000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    dim_max0 = 5'h00;
+    casez (level)
+      3'h0:
+          dim_max0 = 5'h1f;
+      3'h1:
+          dim_max0 = 5'h0f;
+      3'h2:
+          dim_max0 = 5'h07;
+      3'h3:
+          dim_max0 = 5'h03;
+      3'h4:
+          dim_max0 = 5'h01;
+      3'h5:
+          dim_max0 = 5'h00;
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    max_lo0 = 17'h00000;
+    casez (level)
+      3'h0:
+          max_lo0 = 17'h07c00;
+      3'h1:
+          max_lo0 = 17'h07800;
+      3'h2:
+          max_lo0 = 17'h07000;
+      3'h3:
+          max_lo0 = 17'h06000;
+      3'h4:
+          max_lo0 = 17'h04000;
+      3'h5:
+          max_lo0 = 17'h00000;
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    dim_max1 = 4'h0;
+    casez (level)
+      3'h0:
+          dim_max1 = 4'hf;
+      3'h1:
+          dim_max1 = 4'h7;
+      3'h2:
+          dim_max1 = 4'h3;
+      3'h3:
+          dim_max1 = 4'h1;
+      3'h4:
+          dim_max1 = 4'h0;
+      3'h5:
+          dim_max1 = 4'h0;
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    max_lo1 = 17'h00000;
+    casez (level)
+      3'h0:
+          max_lo1 = 17'h03c00;
+      3'h1:
+          max_lo1 = 17'h03800;
+      3'h2:
+          max_lo1 = 17'h03000;
+      3'h3:
+          max_lo1 = 17'h02000;
+      3'h4:
+          max_lo1 = 17'h00000;
+      3'h5:
+          max_lo1 = 17'h00000;
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    B = 17'h00000;
+    casez (level)
+      3'h0:
+          B = 17'h00400;
+      3'h1:
+          B = 17'h00800;
+      3'h2:
+          B = 17'h01000;
+      3'h3:
+          B = 17'h02000;
+      3'h4:
+          B = 17'h04000;
+      3'h5:
+          B = 17'h08000;
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    lo_mask = 17'h00000;
+    casez (level)
+      3'h0:
+          lo_mask = 17'h1fc00;
+      3'h1:
+          lo_mask = 17'h1f800;
+      3'h2:
+          lo_mask = 17'h1f000;
+      3'h3:
+          lo_mask = 17'h1e000;
+      3'h4:
+          lo_mask = 17'h1c000;
+      3'h5:
+          lo_mask = 17'h18000;
+    endcase
+  end
   assign \count$1  = count;
   assign \level$3  = level;
   assign bo_rel0 = \$1 [17:0];
@@ -20387,9 +20287,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign read__addr = \$149 [8:0];
   assign next_rd__addr = node_addr;
   assign next_rd__en = node_issue;
-  assign bo_off0 = { \$184 [17], \$184  };
-  assign bo_off1 = { \$197 [17], \$197  };
-  assign bnd = \$215 [18:0];
+  assign bnd = \$242 [18:0];
   assign c_state = ins_state;
   assign \bo_in[0]  = bo_in[31:0];
   assign \bo_in[1]  = bo_in[63:32];
@@ -20468,20 +20366,18 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign \$100  = { 17'h00000, \$99 [18:17] };
   assign \$104  = { 1'h0, cbox0 };
   assign \$105  = { 2'h0, cbox1, 5'h00 };
-  assign \$182  = { \$1 [17], \$1 [17], \$1 [17], \$1 [17], \$1 [17], \$1 [17], \$1 [17], \$1 [17], \$1 [17], \$1 [17], \$1 [17:10] };
-  assign \$195  = { \$12 [17], \$12 [17], \$12 [17], \$12 [17], \$12 [17], \$12 [17], \$12 [17], \$12 [17], \$12 [17], \$12 [17], \$12 [17:10] };
-  assign \$217  = \$216 ;
-  assign \$235  = 3'h5;
-  assign \$279  = \$278 ;
-  assign \$289  = \$288 ;
-  assign \$298  = \$297 ;
-  assign \$309  = \$308 ;
-  assign \$321  = \$320 ;
-  assign \$332  = \$331 ;
-  assign \$347  = { 1'h0, it_box0 };
-  assign \$348  = { 2'h0, it_box1, 5'h00 };
-  assign \$387  = 3'h5;
-  assign \$406  = 3'h5;
+  assign \$244  = \$243 ;
+  assign \$262  = 3'h5;
+  assign \$306  = \$305 ;
+  assign \$316  = \$315 ;
+  assign \$325  = \$324 ;
+  assign \$336  = \$335 ;
+  assign \$348  = \$347 ;
+  assign \$359  = \$358 ;
+  assign \$374  = { 1'h0, it_box0 };
+  assign \$375  = { 2'h0, it_box1, 5'h00 };
+  assign \$414  = 3'h5;
+  assign \$433  = 3'h5;
 endmodule
 
 (* generator = "Amaranth" *)
@@ -21760,7 +21656,7 @@ module \rrt_axi.system.core0.tree.node_mem (rst, read__addr, read__en, wr__addr,
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3270$0 , \port$3274$0 , cordic__req__ready, cordic__resp__valid, map_data, \soft , \config , stop, nodes__payload, nodes__valid, \done$91 , cordic__req__valid, cordic__req__payload, map__en, cordic__resp__payload, clk);
+module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3302$0 , \port$3306$0 , cordic__req__ready, cordic__resp__valid, map_data, \soft , \config , stop, nodes__payload, nodes__valid, \done$91 , cordic__req__valid, cordic__req__payload, map__en, cordic__resp__payload, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$12  = 0;
   input rst;
   wire rst;
@@ -21768,10 +21664,10 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3270$0 , \port$327
   wire start;
   input nodes__ready;
   wire nodes__ready;
-  output [6:0] \port$3270$0 ;
-  wire [6:0] \port$3270$0 ;
-  output [6:0] \port$3274$0 ;
-  wire [6:0] \port$3274$0 ;
+  output [6:0] \port$3302$0 ;
+  wire [6:0] \port$3302$0 ;
+  output [6:0] \port$3306$0 ;
+  wire [6:0] \port$3306$0 ;
   input cordic__req__ready;
   wire cordic__req__ready;
   input cordic__resp__valid;
@@ -22240,8 +22136,8 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3270$0 , \port$327
     .map_en(map__en),
     .p0(p0),
     .p1(p1),
-    .\port$3270$0 (\$117 ),
-    .\port$3274$0 (\$118 ),
+    .\port$3302$0 (\$117 ),
+    .\port$3306$0 (\$118 ),
     .rst(rst),
     .\soft (\soft ),
     .start(\start$80 )
@@ -22257,7 +22153,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3270$0 , \port$327
     .init(init),
     .\new (\new ),
     .node(node),
-    .\port$6505$320 (\config [367:320]),
+    .\port$6569$320 (\config [367:320]),
     .ready(\ready$75 ),
     .rst(rst),
     .sample(sample),
@@ -22267,7 +22163,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3270$0 , \port$327
   \rrt_axi.system.core1.sampler  sampler (
     .clk(clk),
     .load(load),
-    .\port$6505$112 (\config [319:112]),
+    .\port$6569$112 (\config [319:112]),
     .rst(rst),
     .sample__payload(q_sample),
     .sample__ready(sample__ready),
@@ -23463,8 +23359,8 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3270$0 , \port$327
   assign pend_state = ins_state;
   assign c_state = ins_state;
   assign pend_index = c_index;
-  assign \port$3270$0  = \$117 ;
-  assign \port$3274$0  = \$118 ;
+  assign \port$3302$0  = \$117 ;
+  assign \port$3306$0  = \$118 ;
   assign \cordic__req__payload.mode  = cordic__req__payload[0];
   assign \cordic__req__payload.a  = cordic__req__payload[26:1];
   assign \cordic__req__payload.b  = cordic__req__payload[43:27];
@@ -23570,14 +23466,14 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3270$0 , \port$327
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core1.col (rst, \port$3270$0 , \port$3274$0 , map_data, \soft , p0, p1, start, map_en, done, free, clk);
+module \rrt_axi.system.core1.col (rst, \port$3302$0 , \port$3306$0 , map_data, \soft , p0, p1, start, map_en, done, free, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$13  = 0;
   input rst;
   wire rst;
-  output [6:0] \port$3270$0 ;
-  wire [6:0] \port$3270$0 ;
-  output [6:0] \port$3274$0 ;
-  wire [6:0] \port$3274$0 ;
+  output [6:0] \port$3302$0 ;
+  wire [6:0] \port$3302$0 ;
+  output [6:0] \port$3306$0 ;
+  wire [6:0] \port$3306$0 ;
   input map_data;
   wire map_data;
   input \soft ;
@@ -24286,8 +24182,8 @@ module \rrt_axi.system.core1.col (rst, \port$3270$0 , \port$3274$0 , map_data, \
   assign nc0 = \$26 [8:0];
   assign nc1 = \$30 [8:0];
   assign map_addr = { \$30 [6:0], \$26 [6:0] };
-  assign \port$3270$0  = \$26 [6:0];
-  assign \port$3274$0  = \$30 [6:0];
+  assign \port$3302$0  = \$26 [6:0];
+  assign \port$3306$0  = \$30 [6:0];
   assign \p0[0]  = p0[31:0];
   assign \p0[1]  = p0[63:32];
   assign \p1[0]  = p1[31:0];
@@ -24314,7 +24210,7 @@ module \rrt_axi.system.core1.col (rst, \port$3270$0 , \port$3274$0 , map_data, \
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core1.ext (rst, cordic__req__ready, cordic__resp__valid, \soft , \port$6505$320 , init, start, sample, node, ready, cordic__req__valid, cordic__req__payload, done, \new , cordic__resp__payload, clk);
+module \rrt_axi.system.core1.ext (rst, cordic__req__ready, cordic__resp__valid, \soft , \port$6569$320 , init, start, sample, node, ready, cordic__req__valid, cordic__req__payload, done, \new , cordic__resp__payload, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$14  = 0;
   input rst;
   wire rst;
@@ -24324,8 +24220,8 @@ module \rrt_axi.system.core1.ext (rst, cordic__req__ready, cordic__resp__valid, 
   wire cordic__resp__valid;
   input \soft ;
   wire \soft ;
-  input [47:0] \port$6505$320 ;
-  wire [47:0] \port$6505$320 ;
+  input [47:0] \port$6569$320 ;
+  wire [47:0] \port$6569$320 ;
   input init;
   wire init;
   input start;
@@ -24471,44 +24367,44 @@ module \rrt_axi.system.core1.ext (rst, cordic__req__ready, cordic__resp__valid, 
   assign \$28  = $signed(cordic__resp__payload[15:0]) - $signed(node[79:64]);
   assign \$29  = \$25  ? \$27  : { \$28 [16], \$28  };
   assign \$30  = \$21  ? \$23  : \$29 ;
-  assign \$31  = $signed(dth) > $signed(\port$6505$320 [47:32]);
-  assign \$32  = - $signed(\port$6505$320 [47:32]);
+  assign \$31  = $signed(dth) > $signed(\port$6569$320 [47:32]);
+  assign \$32  = - $signed(\port$6569$320 [47:32]);
   assign \$33  = $signed(dth) < $signed(\$32 );
-  assign \$34  = - $signed(\port$6505$320 [47:32]);
+  assign \$34  = - $signed(\port$6569$320 [47:32]);
   assign \$35  = \$33  ? \$34  : { dth[15], dth };
-  assign \$36  = \$31  ? { \port$6505$320 [47], \port$6505$320 [47:32] } : \$35 ;
+  assign \$36  = \$31  ? { \port$6569$320 [47], \port$6569$320 [47:32] } : \$35 ;
   assign \$37  = $signed(node[79:64]) + $signed(\$36 );
   assign \$38  = $signed(\$37 ) > $signed(16'h6488);
-  assign \$39  = $signed(dth) > $signed(\port$6505$320 [47:32]);
-  assign \$40  = - $signed(\port$6505$320 [47:32]);
+  assign \$39  = $signed(dth) > $signed(\port$6569$320 [47:32]);
+  assign \$40  = - $signed(\port$6569$320 [47:32]);
   assign \$41  = $signed(dth) < $signed(\$40 );
-  assign \$42  = - $signed(\port$6505$320 [47:32]);
+  assign \$42  = - $signed(\port$6569$320 [47:32]);
   assign \$43  = \$41  ? \$42  : { dth[15], dth };
-  assign \$44  = \$39  ? { \port$6505$320 [47], \port$6505$320 [47:32] } : \$43 ;
+  assign \$44  = \$39  ? { \port$6569$320 [47], \port$6569$320 [47:32] } : \$43 ;
   assign \$45  = $signed(node[79:64]) + $signed(\$44 );
   assign \$46  = $signed(\$45 ) - $signed(17'h0c910);
-  assign \$47  = $signed(dth) > $signed(\port$6505$320 [47:32]);
-  assign \$48  = - $signed(\port$6505$320 [47:32]);
+  assign \$47  = $signed(dth) > $signed(\port$6569$320 [47:32]);
+  assign \$48  = - $signed(\port$6569$320 [47:32]);
   assign \$49  = $signed(dth) < $signed(\$48 );
-  assign \$50  = - $signed(\port$6505$320 [47:32]);
+  assign \$50  = - $signed(\port$6569$320 [47:32]);
   assign \$51  = \$49  ? \$50  : { dth[15], dth };
-  assign \$52  = \$47  ? { \port$6505$320 [47], \port$6505$320 [47:32] } : \$51 ;
+  assign \$52  = \$47  ? { \port$6569$320 [47], \port$6569$320 [47:32] } : \$51 ;
   assign \$53  = $signed(node[79:64]) + $signed(\$52 );
   assign \$54  = $signed(\$53 ) < $signed(16'h9b78);
-  assign \$55  = $signed(dth) > $signed(\port$6505$320 [47:32]);
-  assign \$56  = - $signed(\port$6505$320 [47:32]);
+  assign \$55  = $signed(dth) > $signed(\port$6569$320 [47:32]);
+  assign \$56  = - $signed(\port$6569$320 [47:32]);
   assign \$57  = $signed(dth) < $signed(\$56 );
-  assign \$58  = - $signed(\port$6505$320 [47:32]);
+  assign \$58  = - $signed(\port$6569$320 [47:32]);
   assign \$59  = \$57  ? \$58  : { dth[15], dth };
-  assign \$60  = \$55  ? { \port$6505$320 [47], \port$6505$320 [47:32] } : \$59 ;
+  assign \$60  = \$55  ? { \port$6569$320 [47], \port$6569$320 [47:32] } : \$59 ;
   assign \$61  = $signed(node[79:64]) + $signed(\$60 );
   assign \$62  = $signed(\$61 ) + $signed(17'h0c910);
-  assign \$63  = $signed(dth) > $signed(\port$6505$320 [47:32]);
-  assign \$64  = - $signed(\port$6505$320 [47:32]);
+  assign \$63  = $signed(dth) > $signed(\port$6569$320 [47:32]);
+  assign \$64  = - $signed(\port$6569$320 [47:32]);
   assign \$65  = $signed(dth) < $signed(\$64 );
-  assign \$66  = - $signed(\port$6505$320 [47:32]);
+  assign \$66  = - $signed(\port$6569$320 [47:32]);
   assign \$67  = \$65  ? \$66  : { dth[15], dth };
-  assign \$68  = \$63  ? { \port$6505$320 [47], \port$6505$320 [47:32] } : \$67 ;
+  assign \$68  = \$63  ? { \port$6569$320 [47], \port$6569$320 [47:32] } : \$67 ;
   assign \$69  = $signed(node[79:64]) + $signed(\$68 );
   assign \$70  = \$54  ? \$62  : { \$69 [17], \$69  };
   assign \$71  = \$38  ? \$46  : \$70 ;
@@ -24546,10 +24442,10 @@ module \rrt_axi.system.core1.ext (rst, cordic__req__ready, cordic__resp__valid, 
   assign \$18  = { \$80 , \$79  } + 10'h200;
   \rrt_axi.system.core1.ext.pre  pre (
     .a(\$79 ),
-    .\a$11 (\port$6505$320 [13:0]),
+    .\a$11 (\port$6569$320 [13:0]),
     .clk(clk),
     .done(\done$27 ),
-    .\port$7334$0 (\$80 ),
+    .\port$7382$0 (\$80 ),
     .rst(rst),
     .\soft (\soft ),
     .start(\start$8 )
@@ -24900,11 +24796,11 @@ module \rrt_axi.system.core1.ext (rst, cordic__req__ready, cordic__resp__valid, 
       \$78  = 80'h00000000000000000000;
     end
   end
-  assign a = \port$6505$320 [13:0];
-  assign step = \port$6505$320 [31:0];
+  assign a = \port$6569$320 [13:0];
+  assign step = \port$6569$320 [31:0];
   assign b = 17'h136ea;
   assign p = { \$80 , \$79  };
-  assign max_turn = \port$6505$320 [47:32];
+  assign max_turn = \port$6569$320 [47:32];
   assign \sample[0]  = sample[31:0];
   assign \sample[1]  = sample[63:32];
   assign \node.x  = node[31:0];
@@ -24923,7 +24819,7 @@ module \rrt_axi.system.core1.ext (rst, cordic__req__ready, cordic__resp__valid, 
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core1.ext.pre (rst, \soft , \a$11 , start, a, \port$7334$0 , done, clk);
+module \rrt_axi.system.core1.ext.pre (rst, \soft , \a$11 , start, a, \port$7382$0 , done, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$15  = 0;
   input rst;
   wire rst;
@@ -24935,8 +24831,8 @@ module \rrt_axi.system.core1.ext.pre (rst, \soft , \a$11 , start, a, \port$7334$
   wire start;
   output [13:0] a;
   reg [13:0] a = 14'h0000;
-  output [16:0] \port$7334$0 ;
-  wire [16:0] \port$7334$0 ;
+  output [16:0] \port$7382$0 ;
+  wire [16:0] \port$7382$0 ;
   output done;
   reg done = 1'h0;
   input clk;
@@ -25133,7 +25029,7 @@ module \rrt_axi.system.core1.ext.pre (rst, \soft , \a$11 , start, a, \port$7334$
   end
   assign p = { acc[16:0], a };
   assign b = 17'h136ea;
-  assign \port$7334$0  = acc[16:0];
+  assign \port$7382$0  = acc[16:0];
   assign \$1  = { b1, 1'h0 };
   assign \$6  = fsm_state;
   assign \$7  = 18'h26dd4;
@@ -25142,7 +25038,7 @@ module \rrt_axi.system.core1.ext.pre (rst, \soft , \a$11 , start, a, \port$7334$
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core1.sampler (rst, \soft , seed, \port$6505$112 , sample__ready, load, sample__payload, sample__valid, clk);
+module \rrt_axi.system.core1.sampler (rst, \soft , seed, \port$6569$112 , sample__ready, load, sample__payload, sample__valid, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$16  = 0;
   input rst;
   wire rst;
@@ -25150,8 +25046,8 @@ module \rrt_axi.system.core1.sampler (rst, \soft , seed, \port$6505$112 , sample
   wire \soft ;
   input [31:0] seed;
   wire [31:0] seed;
-  input [207:0] \port$6505$112 ;
-  wire [207:0] \port$6505$112 ;
+  input [207:0] \port$6569$112 ;
+  wire [207:0] \port$6569$112 ;
   input sample__ready;
   wire sample__ready;
   input load;
@@ -25262,9 +25158,9 @@ module \rrt_axi.system.core1.sampler (rst, \soft , seed, \port$6505$112 , sample
   assign \$32  = lfsr_step14[0] ? 32'd2149580803 : 32'd0;
   assign lfsr_step15 = \$31  ^ \$32 ;
   assign \$33  = hi - lo;
-  assign use_goal = u < \port$6505$112 [207:192];
-  assign \$34  = use_goal ? \port$6505$112 [142:128] : coord0;
-  assign \$35  = use_goal ? \port$6505$112 [174:160] : coord1;
+  assign use_goal = u < \port$6569$112 [207:192];
+  assign \$34  = use_goal ? \port$6569$112 [142:128] : coord0;
+  assign \$35  = use_goal ? \port$6569$112 [174:160] : coord1;
   assign \$36  = ! fsm_state;
   assign \$37  = fsm_state == 1'h1;
   assign \$38  = fsm_state == 2'h2;
@@ -25319,24 +25215,24 @@ module \rrt_axi.system.core1.sampler (rst, \soft , seed, \port$6505$112 , sample
     .a(\$53 ),
     .clk(clk),
     .done(done),
-    .\port$2383$0 (lfsr_step0[0]),
-    .\port$2386$0 (lfsr_step1[0]),
-    .\port$2389$0 (lfsr_step2[0]),
-    .\port$2392$0 (lfsr_step3[0]),
-    .\port$2395$0 (lfsr_step4[0]),
-    .\port$2398$0 (lfsr_step5[0]),
-    .\port$2401$0 (lfsr_step6[0]),
-    .\port$2404$0 (lfsr_step7[0]),
-    .\port$2407$0 (lfsr_step8[0]),
-    .\port$2410$0 (lfsr_step9[0]),
-    .\port$2413$0 (lfsr_step10[0]),
-    .\port$2416$0 (lfsr_step11[0]),
-    .\port$2419$0 (lfsr_step12[0]),
-    .\port$2422$0 (lfsr_step13[0]),
-    .\port$2425$0 (lfsr_step14[0]),
-    .\port$2432$0 (\$33 ),
-    .\port$7075$0 (state[0]),
-    .\port$7096$0 (\$54 ),
+    .\port$2399$0 (lfsr_step0[0]),
+    .\port$2402$0 (lfsr_step1[0]),
+    .\port$2405$0 (lfsr_step2[0]),
+    .\port$2408$0 (lfsr_step3[0]),
+    .\port$2411$0 (lfsr_step4[0]),
+    .\port$2414$0 (lfsr_step5[0]),
+    .\port$2417$0 (lfsr_step6[0]),
+    .\port$2420$0 (lfsr_step7[0]),
+    .\port$2423$0 (lfsr_step8[0]),
+    .\port$2426$0 (lfsr_step9[0]),
+    .\port$2429$0 (lfsr_step10[0]),
+    .\port$2432$0 (lfsr_step11[0]),
+    .\port$2435$0 (lfsr_step12[0]),
+    .\port$2438$0 (lfsr_step13[0]),
+    .\port$2441$0 (lfsr_step14[0]),
+    .\port$2448$0 (\$33 ),
+    .\port$7131$0 (state[0]),
+    .\port$7152$0 (\$54 ),
     .rst(rst),
     .\soft (\soft ),
     .start(start)
@@ -25346,9 +25242,9 @@ module \rrt_axi.system.core1.sampler (rst, \soft , seed, \port$6505$112 , sample
     (* full_case = 1 *)
     casez (axis)
       1'h0:
-          lo = \port$6505$112 [14:0];
+          lo = \port$6569$112 [14:0];
       1'h1:
-          lo = \port$6505$112 [46:32];
+          lo = \port$6569$112 [46:32];
     endcase
   end
   always @* begin
@@ -25356,9 +25252,9 @@ module \rrt_axi.system.core1.sampler (rst, \soft , seed, \port$6505$112 , sample
     (* full_case = 1 *)
     casez (axis)
       1'h0:
-          hi = \port$6505$112 [79:64];
+          hi = \port$6569$112 [79:64];
       1'h1:
-          hi = \port$6505$112 [111:96];
+          hi = \port$6569$112 [111:96];
     endcase
   end
   always @* begin
@@ -25591,22 +25487,22 @@ module \rrt_axi.system.core1.sampler (rst, \soft , seed, \port$6505$112 , sample
       \$52  = 15'h0000;
     end
   end
-  assign \lo$19  = \port$6505$112 [63:0];
-  assign \hi$21  = \port$6505$112 [127:64];
+  assign \lo$19  = \port$6569$112 [63:0];
+  assign \hi$21  = \port$6569$112 [127:64];
   assign span = { \$33 [16], \$33  };
   assign a = { lfsr_step14[0], lfsr_step13[0], lfsr_step12[0], lfsr_step11[0], lfsr_step10[0], lfsr_step9[0], lfsr_step8[0], lfsr_step7[0], lfsr_step6[0], lfsr_step5[0], lfsr_step4[0], lfsr_step3[0], lfsr_step2[0], lfsr_step1[0], lfsr_step0[0], state[0] };
   assign b = { \$33 [16], \$33  };
-  assign goal_bias = \port$6505$112 [207:192];
-  assign goal = \port$6505$112 [191:128];
+  assign goal_bias = \port$6569$112 [207:192];
+  assign goal = \port$6569$112 [191:128];
   assign p = { \$54 , \$53  };
-  assign \lo$19[0]  = \port$6505$112 [31:0];
-  assign \lo$19[1]  = \port$6505$112 [63:32];
-  assign \hi$21[0]  = \port$6505$112 [95:64];
-  assign \hi$21[1]  = \port$6505$112 [127:96];
+  assign \lo$19[0]  = \port$6569$112 [31:0];
+  assign \lo$19[1]  = \port$6569$112 [63:32];
+  assign \hi$21[0]  = \port$6569$112 [95:64];
+  assign \hi$21[1]  = \port$6569$112 [127:96];
   assign \sample__payload[0]  = sample__payload[31:0];
   assign \sample__payload[1]  = sample__payload[63:32];
-  assign \goal[0]  = \port$6505$112 [159:128];
-  assign \goal[1]  = \port$6505$112 [191:160];
+  assign \goal[0]  = \port$6569$112 [159:128];
+  assign \goal[1]  = \port$6569$112 [191:160];
   assign sample__payload[63:32] = { 17'h00000, \$35  };
   assign sample__payload[31:0] = { 17'h00000, \$34  };
   assign \$1  = { 1'h0, state[31:1] };
@@ -25631,53 +25527,53 @@ module \rrt_axi.system.core1.sampler (rst, \soft , seed, \port$6505$112 , sample
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core1.sampler.mul (rst, \port$2383$0 , \port$2386$0 , \port$2389$0 , \port$2392$0 , \port$2395$0 , \port$2398$0 , \port$2401$0 , \port$2404$0 , \port$2407$0 , \port$2410$0 , \port$2413$0 , \port$2416$0 , \port$2419$0 , \port$2422$0 , \port$2425$0 , \port$2432$0 , \soft , start, \port$7075$0 , a
-, \port$7096$0 , done, clk);
+module \rrt_axi.system.core1.sampler.mul (rst, \port$2399$0 , \port$2402$0 , \port$2405$0 , \port$2408$0 , \port$2411$0 , \port$2414$0 , \port$2417$0 , \port$2420$0 , \port$2423$0 , \port$2426$0 , \port$2429$0 , \port$2432$0 , \port$2435$0 , \port$2438$0 , \port$2441$0 , \port$2448$0 , \soft , start, \port$7131$0 , a
+, \port$7152$0 , done, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$17  = 0;
   input rst;
   wire rst;
-  input \port$2383$0 ;
-  wire \port$2383$0 ;
-  input \port$2386$0 ;
-  wire \port$2386$0 ;
-  input \port$2389$0 ;
-  wire \port$2389$0 ;
-  input \port$2392$0 ;
-  wire \port$2392$0 ;
-  input \port$2395$0 ;
-  wire \port$2395$0 ;
-  input \port$2398$0 ;
-  wire \port$2398$0 ;
-  input \port$2401$0 ;
-  wire \port$2401$0 ;
-  input \port$2404$0 ;
-  wire \port$2404$0 ;
-  input \port$2407$0 ;
-  wire \port$2407$0 ;
-  input \port$2410$0 ;
-  wire \port$2410$0 ;
-  input \port$2413$0 ;
-  wire \port$2413$0 ;
-  input \port$2416$0 ;
-  wire \port$2416$0 ;
-  input \port$2419$0 ;
-  wire \port$2419$0 ;
-  input \port$2422$0 ;
-  wire \port$2422$0 ;
-  input \port$2425$0 ;
-  wire \port$2425$0 ;
-  input [16:0] \port$2432$0 ;
-  wire [16:0] \port$2432$0 ;
+  input \port$2399$0 ;
+  wire \port$2399$0 ;
+  input \port$2402$0 ;
+  wire \port$2402$0 ;
+  input \port$2405$0 ;
+  wire \port$2405$0 ;
+  input \port$2408$0 ;
+  wire \port$2408$0 ;
+  input \port$2411$0 ;
+  wire \port$2411$0 ;
+  input \port$2414$0 ;
+  wire \port$2414$0 ;
+  input \port$2417$0 ;
+  wire \port$2417$0 ;
+  input \port$2420$0 ;
+  wire \port$2420$0 ;
+  input \port$2423$0 ;
+  wire \port$2423$0 ;
+  input \port$2426$0 ;
+  wire \port$2426$0 ;
+  input \port$2429$0 ;
+  wire \port$2429$0 ;
+  input \port$2432$0 ;
+  wire \port$2432$0 ;
+  input \port$2435$0 ;
+  wire \port$2435$0 ;
+  input \port$2438$0 ;
+  wire \port$2438$0 ;
+  input \port$2441$0 ;
+  wire \port$2441$0 ;
+  input [16:0] \port$2448$0 ;
+  wire [16:0] \port$2448$0 ;
   input \soft ;
   wire \soft ;
   input start;
   wire start;
-  input \port$7075$0 ;
-  wire \port$7075$0 ;
+  input \port$7131$0 ;
+  wire \port$7131$0 ;
   output [15:0] a;
   reg [15:0] a = 16'h0000;
-  output [17:0] \port$7096$0 ;
-  wire [17:0] \port$7096$0 ;
+  output [17:0] \port$7152$0 ;
+  wire [17:0] \port$7152$0 ;
   output done;
   reg done = 1'h0;
   input clk;
@@ -25715,7 +25611,7 @@ module \rrt_axi.system.core1.sampler.mul (rst, \port$2383$0 , \port$2386$0 , \po
   assign \$4  = a[1] ? \$2  : { 2'h0, \$3  };
   assign total = acc + \$4 ;
   assign \$5  = ! fsm_state;
-  assign \$8  = { \port$2432$0 [16], \port$2432$0  } + \$7 ;
+  assign \$8  = { \port$2448$0 [16], \port$2448$0  } + \$7 ;
   assign \$10  = count + 1'h1;
   assign \$11  = count == 3'h7;
   always @(posedge clk)
@@ -25750,7 +25646,7 @@ module \rrt_axi.system.core1.sampler.mul (rst, \port$2383$0 , \port$2386$0 , \po
     casez (fsm_state)
       1'h0:
           if (start) begin
-            \$12  = { \port$2425$0 , \port$2422$0 , \port$2419$0 , \port$2416$0 , \port$2413$0 , \port$2410$0 , \port$2407$0 , \port$2404$0 , \port$2401$0 , \port$2398$0 , \port$2395$0 , \port$2392$0 , \port$2389$0 , \port$2386$0 , \port$2383$0 , \port$7075$0  };
+            \$12  = { \port$2441$0 , \port$2438$0 , \port$2435$0 , \port$2432$0 , \port$2429$0 , \port$2426$0 , \port$2423$0 , \port$2420$0 , \port$2417$0 , \port$2414$0 , \port$2411$0 , \port$2408$0 , \port$2405$0 , \port$2402$0 , \port$2399$0 , \port$7131$0  };
           end
       1'h1:
           \$12  = { total[1:0], a[15:2] };
@@ -25768,7 +25664,7 @@ module \rrt_axi.system.core1.sampler.mul (rst, \port$2383$0 , \port$2386$0 , \po
     casez (fsm_state)
       1'h0:
           if (start) begin
-            \$13  = { \port$2432$0 [16], \port$2432$0  };
+            \$13  = { \port$2448$0 [16], \port$2448$0  };
           end
     endcase
     if (\soft ) begin
@@ -25875,12 +25771,12 @@ module \rrt_axi.system.core1.sampler.mul (rst, \port$2383$0 , \port$2386$0 , \po
     end
   end
   assign p = { acc[17:0], a };
-  assign \a$11  = { \port$2425$0 , \port$2422$0 , \port$2419$0 , \port$2416$0 , \port$2413$0 , \port$2410$0 , \port$2407$0 , \port$2404$0 , \port$2401$0 , \port$2398$0 , \port$2395$0 , \port$2392$0 , \port$2389$0 , \port$2386$0 , \port$2383$0 , \port$7075$0  };
-  assign b = { \port$2432$0 [16], \port$2432$0  };
-  assign \port$7096$0  = acc[17:0];
+  assign \a$11  = { \port$2441$0 , \port$2438$0 , \port$2435$0 , \port$2432$0 , \port$2429$0 , \port$2426$0 , \port$2423$0 , \port$2420$0 , \port$2417$0 , \port$2414$0 , \port$2411$0 , \port$2408$0 , \port$2405$0 , \port$2402$0 , \port$2399$0 , \port$7131$0  };
+  assign b = { \port$2448$0 [16], \port$2448$0  };
+  assign \port$7152$0  = acc[17:0];
   assign \$1  = { b1, 1'h0 };
   assign \$6  = fsm_state;
-  assign \$7  = { \port$2432$0 [16], \port$2432$0 , 1'h0 };
+  assign \$7  = { \port$2448$0 [16], \port$2448$0 , 1'h0 };
   assign \$9  = { 2'h0, total[20:2] };
 endmodule
 
@@ -26011,74 +25907,74 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire \$18 ;
   wire \$180 ;
   wire \$181 ;
-  wire [17:0] \$182 ;
-  wire [16:0] \$183 ;
-  wire [17:0] \$184 ;
+  wire \$182 ;
+  wire \$183 ;
+  wire \$184 ;
   wire \$185 ;
   wire \$186 ;
-  wire [18:0] \$187 ;
-  wire [18:0] \$188 ;
+  wire \$187 ;
+  wire [20:0] \$188 ;
   wire \$189 ;
   wire \$19 ;
-  wire [18:0] \$190 ;
+  wire \$190 ;
   wire \$191 ;
-  wire [19:0] \$192 ;
-  wire [19:0] \$193 ;
-  wire [19:0] \$194 ;
-  wire [17:0] \$195 ;
-  wire [16:0] \$196 ;
-  wire [17:0] \$197 ;
+  wire \$192 ;
+  wire \$193 ;
+  wire [20:0] \$194 ;
+  wire [20:0] \$195 ;
+  wire \$196 ;
+  wire \$197 ;
   wire \$198 ;
   wire \$199 ;
   wire [17:0] \$2 ;
   wire [17:0] \$20 ;
-  wire [18:0] \$200 ;
-  wire [18:0] \$201 ;
-  wire \$202 ;
-  wire [18:0] \$203 ;
+  wire \$200 ;
+  wire \$201 ;
+  wire [20:0] \$202 ;
+  wire \$203 ;
   wire \$204 ;
-  wire [19:0] \$205 ;
-  wire [19:0] \$206 ;
-  wire [19:0] \$207 ;
-  wire \$208 ;
-  wire \$209 ;
+  wire \$205 ;
+  wire \$206 ;
+  wire \$207 ;
+  wire [20:0] \$208 ;
+  wire [20:0] \$209 ;
   wire [17:0] \$21 ;
-  wire \$210 ;
+  wire [20:0] \$210 ;
   wire \$211 ;
   wire \$212 ;
   wire \$213 ;
   wire \$214 ;
-  wire [21:0] \$215 ;
+  wire \$215 ;
   wire \$216 ;
   wire \$217 ;
-  wire \$218 ;
+  wire [20:0] \$218 ;
   wire \$219 ;
   wire [17:0] \$22 ;
   wire \$220 ;
   wire \$221 ;
   wire \$222 ;
-  wire [10:0] \$223 ;
-  wire \$224 ;
-  wire [10:0] \$225 ;
+  wire \$223 ;
+  wire [20:0] \$224 ;
+  wire [20:0] \$225 ;
   wire \$226 ;
-  wire [10:0] \$227 ;
+  wire \$227 ;
   wire \$228 ;
-  wire [10:0] \$229 ;
+  wire \$229 ;
   wire [5:0] \$23 ;
   wire \$230 ;
-  wire [10:0] \$231 ;
-  wire \$232 ;
-  wire [10:0] \$233 ;
+  wire \$231 ;
+  wire [20:0] \$232 ;
+  wire \$233 ;
   wire \$234 ;
-  wire [2:0] \$235 ;
-  wire [2:0] \$236 ;
-  wire [2:0] \$237 ;
-  wire [2:0] \$238 ;
-  wire [2:0] \$239 ;
+  wire \$235 ;
+  wire \$236 ;
+  wire \$237 ;
+  wire [20:0] \$238 ;
+  wire [20:0] \$239 ;
   wire [10:0] \$24 ;
-  wire [2:0] \$240 ;
-  wire \$241 ;
-  wire [10:0] \$242 ;
+  wire [20:0] \$240 ;
+  wire [20:0] \$241 ;
+  wire [21:0] \$242 ;
   wire \$243 ;
   wire \$244 ;
   wire \$245 ;
@@ -26087,27 +25983,27 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire \$248 ;
   wire \$249 ;
   wire [10:0] \$25 ;
-  wire \$250 ;
+  wire [10:0] \$250 ;
   wire \$251 ;
-  wire \$252 ;
+  wire [10:0] \$252 ;
   wire \$253 ;
-  wire \$254 ;
+  wire [10:0] \$254 ;
   wire \$255 ;
-  wire \$256 ;
+  wire [10:0] \$256 ;
   wire \$257 ;
-  wire \$258 ;
+  wire [10:0] \$258 ;
   wire \$259 ;
   wire [5:0] \$26 ;
-  wire \$260 ;
+  wire [10:0] \$260 ;
   wire \$261 ;
-  wire \$262 ;
-  wire \$263 ;
-  wire \$264 ;
-  wire \$265 ;
-  wire \$266 ;
-  wire \$267 ;
+  wire [2:0] \$262 ;
+  wire [2:0] \$263 ;
+  wire [2:0] \$264 ;
+  wire [2:0] \$265 ;
+  wire [2:0] \$266 ;
+  wire [2:0] \$267 ;
   wire \$268 ;
-  wire \$269 ;
+  wire [10:0] \$269 ;
   wire [5:0] \$27 ;
   wire \$270 ;
   wire \$271 ;
@@ -26137,7 +26033,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire \$293 ;
   wire \$294 ;
   wire \$295 ;
-  wire [6:0] \$296 ;
+  wire \$296 ;
   wire \$297 ;
   wire \$298 ;
   wire \$299 ;
@@ -26148,13 +26044,13 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire \$302 ;
   wire \$303 ;
   wire \$304 ;
-  wire [17:0] \$305 ;
+  wire \$305 ;
   wire \$306 ;
-  wire [4:0] \$307 ;
+  wire \$307 ;
   wire \$308 ;
   wire \$309 ;
   wire [18:0] \$31 ;
-  wire [4:0] \$310 ;
+  wire \$310 ;
   wire \$311 ;
   wire \$312 ;
   wire \$313 ;
@@ -26163,211 +26059,234 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire \$316 ;
   wire \$317 ;
   wire \$318 ;
-  wire [4:0] \$319 ;
+  wire \$319 ;
   wire [18:0] \$32 ;
   wire \$320 ;
   wire \$321 ;
-  wire [4:0] \$322 ;
-  wire \$323 ;
+  wire \$322 ;
+  wire [6:0] \$323 ;
   wire \$324 ;
   wire \$325 ;
   wire \$326 ;
   wire \$327 ;
   wire \$328 ;
-  wire [6:0] \$329 ;
+  wire \$329 ;
   wire \$33 ;
-  wire [4:0] \$330 ;
+  wire \$330 ;
   wire \$331 ;
-  wire \$332 ;
-  wire [4:0] \$333 ;
-  wire \$334 ;
+  wire [17:0] \$332 ;
+  wire \$333 ;
+  wire [4:0] \$334 ;
   wire \$335 ;
   wire \$336 ;
-  wire \$337 ;
+  wire [4:0] \$337 ;
   wire \$338 ;
   wire \$339 ;
   wire [6:0] \$34 ;
-  wire [17:0] \$340 ;
-  wire [4:0] \$341 ;
-  wire [18:0] \$342 ;
+  wire \$340 ;
+  wire \$341 ;
+  wire \$342 ;
   wire \$343 ;
   wire \$344 ;
   wire \$345 ;
-  wire [16:0] \$346 ;
-  wire [5:0] \$347 ;
-  wire [10:0] \$348 ;
-  wire [10:0] \$349 ;
+  wire [4:0] \$346 ;
+  wire \$347 ;
+  wire \$348 ;
+  wire [4:0] \$349 ;
   wire [18:0] \$35 ;
   wire \$350 ;
   wire \$351 ;
-  wire [33:0] \$352 ;
+  wire \$352 ;
   wire \$353 ;
   wire \$354 ;
   wire \$355 ;
-  wire [8:0] \$356 ;
-  wire [31:0] \$357 ;
-  wire [32:0] \$358 ;
-  wire [31:0] \$359 ;
+  wire [6:0] \$356 ;
+  wire [4:0] \$357 ;
+  wire \$358 ;
+  wire \$359 ;
   wire \$36 ;
-  wire [32:0] \$360 ;
-  wire [33:0] \$361 ;
-  wire [33:0] \$362 ;
-  wire [34:0] \$363 ;
+  wire [4:0] \$360 ;
+  wire \$361 ;
+  wire \$362 ;
+  wire \$363 ;
   wire \$364 ;
   wire \$365 ;
   wire \$366 ;
-  wire \$367 ;
-  wire \$368 ;
-  wire \$369 ;
+  wire [17:0] \$367 ;
+  wire [4:0] \$368 ;
+  wire [18:0] \$369 ;
   wire [5:0] \$37 ;
   wire \$370 ;
   wire \$371 ;
-  wire [9:0] \$372 ;
-  wire \$373 ;
-  wire [10:0] \$374 ;
+  wire \$372 ;
+  wire [16:0] \$373 ;
+  wire [5:0] \$374 ;
   wire [10:0] \$375 ;
-  wire \$376 ;
-  wire [10:0] \$377 ;
+  wire [10:0] \$376 ;
+  wire \$377 ;
   wire \$378 ;
-  wire [10:0] \$379 ;
+  wire [33:0] \$379 ;
   wire \$38 ;
   wire \$380 ;
-  wire [10:0] \$381 ;
+  wire \$381 ;
   wire \$382 ;
-  wire [10:0] \$383 ;
-  wire \$384 ;
-  wire [10:0] \$385 ;
-  wire \$386 ;
-  wire [2:0] \$387 ;
-  wire [2:0] \$388 ;
-  wire [2:0] \$389 ;
+  wire [8:0] \$383 ;
+  wire [31:0] \$384 ;
+  wire [32:0] \$385 ;
+  wire [31:0] \$386 ;
+  wire [32:0] \$387 ;
+  wire [33:0] \$388 ;
+  wire [33:0] \$389 ;
   wire [18:0] \$39 ;
-  wire [2:0] \$390 ;
-  wire [2:0] \$391 ;
-  wire [2:0] \$392 ;
+  wire [34:0] \$390 ;
+  wire \$391 ;
+  wire \$392 ;
   wire \$393 ;
-  wire [10:0] \$394 ;
+  wire \$394 ;
   wire \$395 ;
-  wire [10:0] \$396 ;
+  wire \$396 ;
   wire \$397 ;
-  wire [10:0] \$398 ;
-  wire \$399 ;
+  wire \$398 ;
+  wire [9:0] \$399 ;
   wire \$4 ;
   wire [18:0] \$40 ;
-  wire [10:0] \$400 ;
-  wire \$401 ;
+  wire \$400 ;
+  wire [10:0] \$401 ;
   wire [10:0] \$402 ;
   wire \$403 ;
   wire [10:0] \$404 ;
   wire \$405 ;
-  wire [2:0] \$406 ;
-  wire [2:0] \$407 ;
-  wire [2:0] \$408 ;
-  wire [2:0] \$409 ;
+  wire [10:0] \$406 ;
+  wire \$407 ;
+  wire [10:0] \$408 ;
+  wire \$409 ;
   wire \$41 ;
-  wire [2:0] \$410 ;
-  wire [2:0] \$411 ;
+  wire [10:0] \$410 ;
+  wire \$411 ;
   wire [10:0] \$412 ;
-  wire [10:0] \$413 ;
-  wire \$414 ;
-  wire \$415 ;
-  wire \$416 ;
-  wire \$417 ;
-  wire \$418 ;
-  wire \$419 ;
+  wire \$413 ;
+  wire [2:0] \$414 ;
+  wire [2:0] \$415 ;
+  wire [2:0] \$416 ;
+  wire [2:0] \$417 ;
+  wire [2:0] \$418 ;
+  wire [2:0] \$419 ;
   wire [6:0] \$42 ;
   wire \$420 ;
-  wire \$421 ;
+  wire [10:0] \$421 ;
   wire \$422 ;
-  wire \$423 ;
+  wire [10:0] \$423 ;
   wire \$424 ;
-  wire \$425 ;
+  wire [10:0] \$425 ;
   wire \$426 ;
-  wire [5:0] \$427 ;
-  wire [18:0] \$428 ;
-  wire [5:0] \$429 ;
+  wire [10:0] \$427 ;
+  wire \$428 ;
+  wire [10:0] \$429 ;
   wire [18:0] \$43 ;
-  wire [18:0] \$430 ;
-  reg \$431 ;
-  reg \$432 ;
-  reg [4:0] \$433 ;
-  reg [17:0] \$434 ;
-  reg [3:0] \$435 ;
-  reg [17:0] \$436 ;
-  reg \$437 ;
-  reg [16:0] \$438 ;
-  reg [8:0] \$439 ;
+  wire \$430 ;
+  wire [10:0] \$431 ;
+  wire \$432 ;
+  wire [2:0] \$433 ;
+  wire [2:0] \$434 ;
+  wire [2:0] \$435 ;
+  wire [2:0] \$436 ;
+  wire [2:0] \$437 ;
+  wire [2:0] \$438 ;
+  wire [10:0] \$439 ;
   wire \$44 ;
-  reg \$440 ;
-  reg \$441 ;
-  reg [33:0] \$442 ;
-  reg [8:0] \$443 ;
-  reg \$444 ;
-  reg \$445 ;
-  reg \$446 ;
-  reg \$447 ;
-  reg [8:0] \$448 ;
-  reg [8:0] \$449 ;
+  wire [10:0] \$440 ;
+  wire \$441 ;
+  wire \$442 ;
+  wire \$443 ;
+  wire \$444 ;
+  wire \$445 ;
+  wire \$446 ;
+  wire \$447 ;
+  wire \$448 ;
+  wire \$449 ;
   wire \$45 ;
-  reg \$450 ;
-  reg [8:0] \$451 ;
-  reg [16:0] \$452 ;
-  reg [16:0] \$453 ;
-  reg \$454 ;
-  reg [8:0] \$455 ;
-  reg [33:0] \$456 ;
-  reg [33:0] \$457 ;
+  wire \$450 ;
+  wire \$451 ;
+  wire \$452 ;
+  wire \$453 ;
+  wire [5:0] \$454 ;
+  wire [18:0] \$455 ;
+  wire [5:0] \$456 ;
+  wire [18:0] \$457 ;
   reg \$458 ;
-  reg [8:0] \$459 ;
+  reg \$459 ;
   wire \$46 ;
-  reg [33:0] \$460 ;
-  reg \$461 ;
-  reg [33:0] \$462 ;
-  reg [8:0] \$463 ;
+  reg [4:0] \$460 ;
+  reg [17:0] \$461 ;
+  reg [3:0] \$462 ;
+  reg [17:0] \$463 ;
   reg \$464 ;
-  reg [8:0] \$465 ;
-  reg [9:0] \$466 ;
-  reg [2:0] \$467 ;
-  reg [3:0] \$468 ;
-  reg [31:0] \$469 ;
+  reg [16:0] \$465 ;
+  reg [8:0] \$466 ;
+  reg \$467 ;
+  reg \$468 ;
+  reg [33:0] \$469 ;
   wire \$47 ;
-  reg [31:0] \$470 ;
-  reg [31:0] \$471 ;
-  reg [31:0] \$472 ;
-  reg [31:0] \$473 ;
-  reg [8:0] \$474 ;
-  reg [63:0] \$475 ;
-  reg [4:0] \$476 ;
-  reg [17:0] \$477 ;
-  reg \$478 ;
-  reg \$479 ;
+  reg [8:0] \$470 ;
+  reg \$471 ;
+  reg \$472 ;
+  reg \$473 ;
+  reg \$474 ;
+  reg [8:0] \$475 ;
+  reg [8:0] \$476 ;
+  reg \$477 ;
+  reg [8:0] \$478 ;
+  reg [16:0] \$479 ;
   wire \$48 ;
-  reg [17:0] \$480 ;
-  reg [4:0] \$481 ;
-  reg [16:0] \$482 ;
-  reg [18:0] \$483 ;
-  reg [19:0] \$484 ;
-  reg [17:0] \$485 ;
-  reg [3:0] \$486 ;
-  reg [16:0] \$487 ;
-  reg [18:0] \$488 ;
-  reg [19:0] \$489 ;
+  reg [16:0] \$480 ;
+  reg \$481 ;
+  reg [8:0] \$482 ;
+  reg [33:0] \$483 ;
+  reg [33:0] \$484 ;
+  reg \$485 ;
+  reg [8:0] \$486 ;
+  reg [33:0] \$487 ;
+  reg \$488 ;
+  reg [33:0] \$489 ;
   wire \$49 ;
-  reg [9:0] \$490 ;
-  reg [18:0] \$491 ;
-  reg \$492 ;
-  reg \$493 ;
-  reg \$494 ;
-  reg \$495 ;
-  reg [33:0] \$496 ;
-  reg [33:0] \$497 ;
-  reg \$498 ;
-  reg \$499 ;
+  reg [8:0] \$490 ;
+  reg \$491 ;
+  reg [8:0] \$492 ;
+  reg [9:0] \$493 ;
+  reg [2:0] \$494 ;
+  reg [3:0] \$495 ;
+  reg [31:0] \$496 ;
+  reg [31:0] \$497 ;
+  reg [31:0] \$498 ;
+  reg [31:0] \$499 ;
   wire [17:0] \$5 ;
   wire \$50 ;
-  reg [33:0] \$500 ;
+  reg [31:0] \$500 ;
+  reg [8:0] \$501 ;
+  reg [63:0] \$502 ;
+  reg [4:0] \$503 ;
+  reg [17:0] \$504 ;
+  reg \$505 ;
+  reg \$506 ;
+  reg [17:0] \$507 ;
+  reg [4:0] \$508 ;
+  reg [16:0] \$509 ;
   wire \$51 ;
+  reg [17:0] \$510 ;
+  reg [3:0] \$511 ;
+  reg [16:0] \$512 ;
+  reg [9:0] \$513 ;
+  reg [18:0] \$514 ;
+  reg \$515 ;
+  reg \$516 ;
+  reg \$517 ;
+  reg \$518 ;
+  reg [33:0] \$519 ;
   wire \$52 ;
+  reg [33:0] \$520 ;
+  reg \$521 ;
+  reg \$522 ;
+  reg [33:0] \$523 ;
   wire \$53 ;
   wire \$54 ;
   wire \$55 ;
@@ -26421,8 +26340,8 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire [18:0] \$99 ;
   reg \$signal  = 1'h0;
   reg \$signal$141  = 1'h0;
-  reg [8:0] \$signal$194  = 9'h000;
-  reg [8:0] \$signal$200  = 9'h000;
+  reg [8:0] \$signal$177  = 9'h000;
+  reg [8:0] \$signal$183  = 9'h000;
   reg [16:0] B;
   reg [8:0] a_addr = 9'h000;
   reg [16:0] a_gap = 17'h00000;
@@ -26431,20 +26350,11 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire ahead;
   wire any_bounded;
   reg [8:0] b_addr = 9'h000;
-  wire [17:0] b_max_lo0;
-  wire [17:0] b_max_lo1;
   reg b_par = 1'h0;
   reg [33:0] b_sq = 34'h000000000;
   reg b_valid = 1'h0;
-  wire signed [20:0] bcand0;
-  wire signed [20:0] bcand1;
-  wire signed [20:0] bcand2;
-  wire signed [20:0] bcand3;
   reg [33:0] best_d2 = 34'h000000000;
   reg best_valid = 1'h0;
-  wire signed [20:0] bmin2_0;
-  wire signed [20:0] bmin4_0;
-  wire signed [20:0] bmin4_2;
   wire [18:0] bnd;
   wire [8:0] bo_addr;
   wire [4:0] bo_box0;
@@ -26454,12 +26364,8 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire signed [31:0] \bo_in[1] ;
   wire [16:0] bo_lo0;
   wire [16:0] bo_lo1;
-  wire signed [18:0] bo_off0;
-  wire signed [18:0] bo_off1;
   wire signed [17:0] bo_q0;
   wire signed [17:0] bo_q1;
-  wire signed [17:0] bo_qu0;
-  wire signed [17:0] bo_qu1;
   wire signed [17:0] bo_rel0;
   wire signed [17:0] bo_rel1;
   reg [1:0] bo_src;
@@ -26528,10 +26434,8 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire \head_wr__data.ptr.valid ;
   wire [2:0] \head_wr__data.tag ;
   reg head_wr__en;
-  reg signed [19:0] hi_u0 = 20'h00000;
-  reg signed [19:0] hi_u1 = 20'h00000;
-  wire signed [19:0] hi_u_next0;
-  wire signed [19:0] hi_u_next1;
+  wire signed [19:0] hi_u0;
+  wire signed [19:0] hi_u1;
   reg [8:0] hq_idx = 9'h000;
   reg hq_next;
   reg hq_take;
@@ -26653,10 +26557,8 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire [9:0] stored;
   wire [8:0] \stored.idx ;
   wire \stored.valid ;
-  reg signed [18:0] u0 = 19'h00000;
-  reg signed [18:0] u1 = 19'h00000;
-  wire signed [18:0] u_next0;
-  wire signed [18:0] u_next1;
+  wire signed [18:0] u0;
+  wire signed [18:0] u1;
   wire [43:0] w_data;
   wire w_en;
   wire [43:0] w_entry;
@@ -27725,146 +27627,148 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   assign next_rd__data = _1_;
+  assign \$448  = \$447  & bounded_cur;
+  assign \$449  = ~ bounded_cur;
+  assign \$450  = nb_d2 < bsq_cur;
+  assign \$451  = nb_valid & \$450 ;
+  assign \$452  = \$449  | \$451 ;
+  assign \$453  = ~ w_par;
+  assign \$454  = r + 1'h1;
+  assign \$455  = rB + B;
+  assign \$456  = r + 1'h1;
+  assign \$457  = rB + B;
   always @(posedge clk)
-    it_run <= \$431 ;
+    it_run <= \$458 ;
   always @(posedge clk)
-    it_valid <= \$432 ;
+    it_valid <= \$459 ;
   always @(posedge clk)
-    it_box0 <= \$433 ;
+    it_box0 <= \$460 ;
   always @(posedge clk)
-    it_lo0 <= \$434 ;
+    it_lo0 <= \$461 ;
   always @(posedge clk)
-    it_box1 <= \$435 ;
+    it_box1 <= \$462 ;
   always @(posedge clk)
-    it_lo1 <= \$436 ;
+    it_lo1 <= \$463 ;
   always @(posedge clk)
-    a_valid <= \$437 ;
+    a_valid <= \$464 ;
   always @(posedge clk)
-    a_gap <= \$438 ;
+    a_gap <= \$465 ;
   always @(posedge clk)
-    a_addr <= \$439 ;
+    a_addr <= \$466 ;
   always @(posedge clk)
-    a_par <= \$440 ;
+    a_par <= \$467 ;
   always @(posedge clk)
-    b_valid <= \$441 ;
+    b_valid <= \$468 ;
   always @(posedge clk)
-    b_sq <= \$442 ;
+    b_sq <= \$469 ;
   always @(posedge clk)
-    b_addr <= \$443 ;
+    b_addr <= \$470 ;
   always @(posedge clk)
-    b_par <= \$444 ;
+    b_par <= \$471 ;
   always @(posedge clk)
-    h_pend <= \$445 ;
+    h_pend <= \$472 ;
   always @(posedge clk)
-    w_node <= \$446 ;
+    w_node <= \$473 ;
   always @(posedge clk)
-    hq_valid <= \$447 ;
+    hq_valid <= \$474 ;
   always @(posedge clk)
-    hq_idx <= \$448 ;
+    hq_idx <= \$475 ;
   always @(posedge clk)
-    walk_idx <= \$449 ;
+    walk_idx <= \$476 ;
   always @(posedge clk)
-    \$signal  <= \$450 ;
+    \$signal  <= \$477 ;
   always @(posedge clk)
-    \$signal$194  <= \$451 ;
+    \$signal$177  <= \$478 ;
   always @(posedge clk)
-    diff0 <= \$452 ;
+    diff0 <= \$479 ;
   always @(posedge clk)
-    diff1 <= \$453 ;
+    diff1 <= \$480 ;
   always @(posedge clk)
-    \$signal$141  <= \$454 ;
+    \$signal$141  <= \$481 ;
   always @(posedge clk)
-    \$signal$200  <= \$455 ;
+    \$signal$183  <= \$482 ;
   always @(posedge clk)
-    sq0 <= \$456 ;
+    sq0 <= \$483 ;
   always @(posedge clk)
-    sq1 <= \$457 ;
+    sq1 <= \$484 ;
   always @(posedge clk)
-    e3_valid <= \$458 ;
+    e3_valid <= \$485 ;
   always @(posedge clk)
-    e3_idx <= \$459 ;
+    e3_idx <= \$486 ;
   always @(posedge clk)
-    d2 <= \$460 ;
+    d2 <= \$487 ;
   always @(posedge clk)
-    best_valid <= \$461 ;
+    best_valid <= \$488 ;
   always @(posedge clk)
-    best_d2 <= \$462 ;
+    best_d2 <= \$489 ;
   always @(posedge clk)
-    best_idx <= \$463 ;
+    best_idx <= \$490 ;
   always @(posedge clk)
-    c_pending <= \$464 ;
+    c_pending <= \$491 ;
   always @(posedge clk)
-    clear_addr <= \$465 ;
+    clear_addr <= \$492 ;
   always @(posedge clk)
-    count <= \$466 ;
+    count <= \$493 ;
   always @(posedge clk)
-    level <= \$467 ;
+    level <= \$494 ;
   always @(posedge clk)
-    fsm_state <= \$468 ;
+    fsm_state <= \$495 ;
   always @(posedge clk)
-    considered <= \$469 ;
+    considered <= \$496 ;
   always @(posedge clk)
-    box_reads <= \$470 ;
+    box_reads <= \$497 ;
   always @(posedge clk)
-    node_reads <= \$471 ;
+    node_reads <= \$498 ;
   always @(posedge clk)
-    rings <= \$472 ;
+    rings <= \$499 ;
   always @(posedge clk)
-    rebuild_nodes <= \$473 ;
+    rebuild_nodes <= \$500 ;
   always @(posedge clk)
-    sel_addr <= \$474 ;
+    sel_addr <= \$501 ;
   always @(posedge clk)
-    sample <= \$475 ;
+    sample <= \$502 ;
   always @(posedge clk)
-    r <= \$476 ;
+    r <= \$503 ;
   always @(posedge clk)
-    rB <= \$477 ;
+    rB <= \$504 ;
   always @(posedge clk)
-    w_par <= \$478 ;
+    w_par <= \$505 ;
   always @(posedge clk)
-    ring_best_valid <= \$479 ;
+    ring_best_valid <= \$506 ;
   always @(posedge clk)
-    rel0 <= \$480 ;
+    rel0 <= \$507 ;
   always @(posedge clk)
-    cbox0 <= \$481 ;
+    cbox0 <= \$508 ;
   always @(posedge clk)
-    clo0 <= \$482 ;
+    clo0 <= \$509 ;
   always @(posedge clk)
-    u0 <= \$483 ;
+    rel1 <= \$510 ;
   always @(posedge clk)
-    hi_u0 <= \$484 ;
+    cbox1 <= \$511 ;
   always @(posedge clk)
-    rel1 <= \$485 ;
+    clo1 <= \$512 ;
   always @(posedge clk)
-    cbox1 <= \$486 ;
+    rb_i <= \$513 ;
   always @(posedge clk)
-    clo1 <= \$487 ;
+    bound <= \$514 ;
   always @(posedge clk)
-    u1 <= \$488 ;
+    sq_sel_bound <= \$515 ;
   always @(posedge clk)
-    hi_u1 <= \$489 ;
+    sq_dest <= \$516 ;
   always @(posedge clk)
-    rb_i <= \$490 ;
+    bounded_cur <= \$517 ;
   always @(posedge clk)
-    bound <= \$491 ;
+    sq_bound_pending <= \$518 ;
   always @(posedge clk)
-    sq_sel_bound <= \$492 ;
+    bsq_next <= \$519 ;
   always @(posedge clk)
-    sq_dest <= \$493 ;
+    bsq_cur <= \$520 ;
   always @(posedge clk)
-    bounded_cur <= \$494 ;
+    init_req <= \$521 ;
   always @(posedge clk)
-    sq_bound_pending <= \$495 ;
+    bounded_next <= \$522 ;
   always @(posedge clk)
-    bsq_next <= \$496 ;
-  always @(posedge clk)
-    bsq_cur <= \$497 ;
-  always @(posedge clk)
-    init_req <= \$498 ;
-  always @(posedge clk)
-    bounded_next <= \$499 ;
-  always @(posedge clk)
-    ring_best <= \$500 ;
+    ring_best <= \$523 ;
   assign full = count == 10'h200;
   assign \$1  = $signed(bo_in[17:0]) - $signed(1'h0);
   assign bo_q0 = $signed(\$2 ) >>> level;
@@ -28053,257 +27957,265 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign \$180  = \$178  & \$179 ;
   assign \$181  = ~ \$signal$141 ;
   assign ring_done = \$180  & \$181 ;
-  assign bo_qu0 = $signed(\$182 ) >>> level;
-  assign \$183  = ~ lo_mask;
-  assign \$184  = \$1 [17:0] & { 1'h0, \$183  };
-  assign b_max_lo0 = B + max_lo0;
-  assign \$185  = $signed(bo_qu0) < $signed(1'h0);
-  assign \$186  = $signed(bo_qu0) > $signed({ 1'h0, dim_max0 });
-  assign \$187  = $signed(\$1 [17:0]) - $signed({ 1'h0, max_lo0 });
-  assign \$188  = \$186  ? \$187  : { \$184 [17], \$184  };
-  assign u_next0 = \$185  ? { \$1 [17], \$1 [17:0] } : \$188 ;
-  assign \$189  = $signed(bo_qu0) < $signed(1'h0);
-  assign \$190  = $signed({ 1'h0, B }) - $signed(\$1 [17:0]);
-  assign \$191  = $signed(bo_qu0) > $signed({ 1'h0, dim_max0 });
-  assign \$192  = $signed({ 1'h0, b_max_lo0 }) - $signed(\$1 [17:0]);
-  assign \$193  = $signed({ 1'h0, B }) - $signed(\$184 );
-  assign \$194  = \$191  ? \$192  : \$193 ;
-  assign hi_u_next0 = \$189  ? { \$190 [18], \$190  } : \$194 ;
-  assign bo_qu1 = $signed(\$195 ) >>> level;
-  assign \$196  = ~ lo_mask;
-  assign \$197  = \$12 [17:0] & { 1'h0, \$196  };
-  assign b_max_lo1 = B + max_lo1;
-  assign \$198  = $signed(bo_qu1) < $signed(1'h0);
-  assign \$199  = $signed(bo_qu1) > $signed({ 1'h0, dim_max1 });
-  assign \$200  = $signed(\$12 [17:0]) - $signed({ 1'h0, max_lo1 });
-  assign \$201  = \$199  ? \$200  : { \$197 [17], \$197  };
-  assign u_next1 = \$198  ? { \$12 [17], \$12 [17:0] } : \$201 ;
-  assign \$202  = $signed(bo_qu1) < $signed(1'h0);
-  assign \$203  = $signed({ 1'h0, B }) - $signed(\$12 [17:0]);
-  assign \$204  = $signed(bo_qu1) > $signed({ 1'h0, dim_max1 });
-  assign \$205  = $signed({ 1'h0, b_max_lo1 }) - $signed(\$12 [17:0]);
-  assign \$206  = $signed({ 1'h0, B }) - $signed(\$197 );
-  assign \$207  = \$204  ? \$205  : \$206 ;
-  assign hi_u_next1 = \$202  ? { \$203 [18], \$203  } : \$207 ;
-  assign \$208  = $signed(rlo0) > $signed(1'h0);
-  assign bcand0 = \$208  ? { u0[18], u0[18], u0 } : 21'h07ffff;
-  assign \$209  = $signed({ 1'h0, \$26  }) < $signed({ 1'h0, dim_max0 });
-  assign bcand1 = \$209  ? { hi_u0[19], hi_u0 } : 21'h07ffff;
-  assign \$210  = $signed(rlo1) > $signed(1'h0);
-  assign bcand2 = \$210  ? { u1[18], u1[18], u1 } : 21'h07ffff;
-  assign \$211  = $signed({ 1'h0, \$27  }) < $signed({ 1'h0, dim_max1 });
-  assign bcand3 = \$211  ? { hi_u1[19], hi_u1 } : 21'h07ffff;
-  assign \$212  = $signed(bcand1) < $signed(bcand0);
-  assign bmin4_0 = \$212  ? bcand1 : bcand0;
-  assign \$213  = $signed(bcand3) < $signed(bcand2);
-  assign bmin4_2 = \$213  ? bcand3 : bcand2;
-  assign \$214  = $signed(bmin4_2) < $signed(bmin4_0);
-  assign bmin2_0 = \$214  ? bmin4_2 : bmin4_0;
-  assign \$215  = $signed(bmin2_0) + $signed({ 1'h0, rB });
-  assign \$216  = $signed(rlo0) > $signed(1'h0);
-  assign \$218  = $signed({ 1'h0, \$26  }) < $signed({ 1'h0, dim_max0 });
-  assign \$219  = \$217  | \$218 ;
-  assign \$220  = $signed(rlo1) > $signed(1'h0);
-  assign \$221  = \$219  | \$220 ;
-  assign \$222  = $signed({ 1'h0, \$27  }) < $signed({ 1'h0, dim_max1 });
-  assign any_bounded = \$221  | \$222 ;
-  assign \$223  = count + 1'h1;
-  assign \$224  = \$223  >= 10'h200;
-  assign \$225  = count + 1'h1;
-  assign \$226  = \$225  >= 8'h80;
-  assign \$227  = count + 1'h1;
-  assign \$228  = \$227  >= 6'h20;
-  assign \$229  = count + 1'h1;
-  assign \$230  = \$229  >= 4'h8;
-  assign \$231  = count + 1'h1;
-  assign \$232  = \$231  >= 2'h2;
-  assign \$233  = count + 1'h1;
-  assign \$234  = \$233  >= 1'h1;
-  assign \$236  = \$232  ? 3'h4 : 3'h5;
-  assign \$237  = \$230  ? 3'h3 : \$236 ;
-  assign \$238  = \$228  ? 3'h2 : \$237 ;
-  assign \$239  = \$226  ? 3'h1 : \$238 ;
-  assign \$240  = \$224  ? 3'h0 : \$239 ;
-  assign \$241  = \$240  < level;
-  assign \$242  = count - 1'h1;
-  assign \$243  = rb_i == \$242 ;
-  assign \$244  = ~ \$signal ;
-  assign \$245  = ~ \$signal$141 ;
-  assign \$246  = \$244  & \$245 ;
-  assign \$247  = ~ init_req;
-  assign \$248  = ring_done & \$247 ;
-  assign \$249  = ~ c_pending;
-  assign \$250  = \$248  & \$249 ;
-  assign \$251  = ~ c_start;
-  assign \$252  = \$250  & \$251 ;
-  assign \$253  = ~ sq_sel_bound;
-  assign \$254  = \$252  & \$253 ;
-  assign \$255  = ~ sq_bound_pending;
-  assign \$256  = \$254  & \$255 ;
-  assign \$257  = ~ it_run;
-  assign \$258  = ~ ahead;
-  assign \$259  = \$257  & \$258 ;
-  assign \$260  = \$259  & bounded_cur;
-  assign \$261  = ~ bounded_cur;
-  assign \$262  = nb_d2 < bsq_cur;
-  assign \$263  = nb_valid & \$262 ;
-  assign \$264  = \$261  | \$263 ;
-  assign \$265  = ! fsm_state;
-  assign \$266  = fsm_state == 1'h1;
-  assign \$267  = fsm_state == 2'h2;
-  assign \$268  = fsm_state == 2'h3;
-  assign \$269  = fsm_state == 3'h4;
-  assign \$270  = fsm_state == 3'h5;
-  assign \$271  = fsm_state == 3'h6;
-  assign \$272  = fsm_state == 3'h7;
-  assign \$273  = fsm_state == 4'h8;
-  assign \$274  = fsm_state == 4'h9;
-  assign \$275  = fsm_state == 4'ha;
-  assign \$276  = ~ it_stall;
-  assign \$277  = it_run & \$276 ;
-  assign \$278  = \$37 [3:0] == rlo1;
-  assign \$280  = \$37 [3:0] == \$27 ;
-  assign \$281  = \$279  | \$280 ;
-  assign \$282  = ! r;
-  assign \$283  = \$281  | \$282 ;
-  assign \$284  = $signed(rlo0) >= $signed(1'h0);
-  assign \$285  = \$283  | \$284 ;
-  assign \$286  = $signed({ 1'h0, \$26  }) <= $signed({ 1'h0, dim_max0 });
-  assign \$287  = \$285  | \$286 ;
-  assign \$288  = \$37 [3:0] == rlo1;
-  assign \$290  = \$37 [3:0] == \$27 ;
-  assign \$291  = \$289  | \$290 ;
-  assign \$292  = ! r;
-  assign \$293  = \$291  | \$292 ;
-  assign \$294  = $signed(rlo0) >= $signed(1'h0);
-  assign \$295  = \$293  | \$294 ;
-  assign \$296  = \$295  ? { 2'h0, \$29 [4:0] } : { 1'h0, \$26  };
-  assign \$297  = \$37 [3:0] == rlo1;
-  assign \$299  = \$37 [3:0] == \$27 ;
-  assign \$300  = \$298  | \$299 ;
-  assign \$301  = ! r;
-  assign \$302  = \$300  | \$301 ;
-  assign \$303  = $signed(rlo0) >= $signed(1'h0);
-  assign \$304  = \$302  | \$303 ;
-  assign \$305  = \$304  ? \$32 [17:0] : \$35 [17:0];
-  assign \$306  = it_valid & in_row_has_next;
-  assign \$307  = it_box1 + 1'h1;
-  assign \$308  = \$307  == rlo1;
-  assign \$310  = it_box1 + 1'h1;
-  assign \$311  = \$310  == \$27 ;
-  assign \$312  = \$309  | \$311 ;
-  assign \$313  = ! r;
+  assign u0 = $signed(rel0) - $signed({ 1'h0, clo0 });
+  assign hi_u0 = $signed({ 1'h0, B }) - $signed(u0);
+  assign u1 = $signed(rel1) - $signed({ 1'h0, clo1 });
+  assign hi_u1 = $signed({ 1'h0, B }) - $signed(u1);
+  assign \$182  = $signed({ 1'h0, \$27  }) < $signed({ 1'h0, dim_max1 });
+  assign \$183  = $signed(rlo1) > $signed(1'h0);
+  assign \$184  = $signed({ 1'h0, \$26  }) < $signed({ 1'h0, dim_max0 });
+  assign \$185  = $signed(rlo0) > $signed(1'h0);
+  assign \$186  = $signed(u0) < $signed(20'h7ffff);
+  assign \$187  = \$185  & \$186 ;
+  assign \$188  = \$187  ? { u0[18], u0[18], u0 } : 21'h07ffff;
+  assign \$189  = $signed(hi_u0) < $signed(\$188 );
+  assign \$190  = \$184  & \$189 ;
+  assign \$191  = $signed(rlo0) > $signed(1'h0);
+  assign \$192  = $signed(u0) < $signed(20'h7ffff);
+  assign \$193  = \$191  & \$192 ;
+  assign \$194  = \$193  ? { u0[18], u0[18], u0 } : 21'h07ffff;
+  assign \$195  = \$190  ? { hi_u0[19], hi_u0 } : \$194 ;
+  assign \$196  = $signed(u1) < $signed(\$195 );
+  assign \$197  = \$183  & \$196 ;
+  assign \$198  = $signed({ 1'h0, \$26  }) < $signed({ 1'h0, dim_max0 });
+  assign \$199  = $signed(rlo0) > $signed(1'h0);
+  assign \$200  = $signed(u0) < $signed(20'h7ffff);
+  assign \$201  = \$199  & \$200 ;
+  assign \$202  = \$201  ? { u0[18], u0[18], u0 } : 21'h07ffff;
+  assign \$203  = $signed(hi_u0) < $signed(\$202 );
+  assign \$204  = \$198  & \$203 ;
+  assign \$205  = $signed(rlo0) > $signed(1'h0);
+  assign \$206  = $signed(u0) < $signed(20'h7ffff);
+  assign \$207  = \$205  & \$206 ;
+  assign \$208  = \$207  ? { u0[18], u0[18], u0 } : 21'h07ffff;
+  assign \$209  = \$204  ? { hi_u0[19], hi_u0 } : \$208 ;
+  assign \$210  = \$197  ? { u1[18], u1[18], u1 } : \$209 ;
+  assign \$211  = $signed(hi_u1) < $signed(\$210 );
+  assign \$212  = \$182  & \$211 ;
+  assign \$213  = $signed(rlo1) > $signed(1'h0);
+  assign \$214  = $signed({ 1'h0, \$26  }) < $signed({ 1'h0, dim_max0 });
+  assign \$215  = $signed(rlo0) > $signed(1'h0);
+  assign \$216  = $signed(u0) < $signed(20'h7ffff);
+  assign \$217  = \$215  & \$216 ;
+  assign \$218  = \$217  ? { u0[18], u0[18], u0 } : 21'h07ffff;
+  assign \$219  = $signed(hi_u0) < $signed(\$218 );
+  assign \$220  = \$214  & \$219 ;
+  assign \$221  = $signed(rlo0) > $signed(1'h0);
+  assign \$222  = $signed(u0) < $signed(20'h7ffff);
+  assign \$223  = \$221  & \$222 ;
+  assign \$224  = \$223  ? { u0[18], u0[18], u0 } : 21'h07ffff;
+  assign \$225  = \$220  ? { hi_u0[19], hi_u0 } : \$224 ;
+  assign \$226  = $signed(u1) < $signed(\$225 );
+  assign \$227  = \$213  & \$226 ;
+  assign \$228  = $signed({ 1'h0, \$26  }) < $signed({ 1'h0, dim_max0 });
+  assign \$229  = $signed(rlo0) > $signed(1'h0);
+  assign \$230  = $signed(u0) < $signed(20'h7ffff);
+  assign \$231  = \$229  & \$230 ;
+  assign \$232  = \$231  ? { u0[18], u0[18], u0 } : 21'h07ffff;
+  assign \$233  = $signed(hi_u0) < $signed(\$232 );
+  assign \$234  = \$228  & \$233 ;
+  assign \$235  = $signed(rlo0) > $signed(1'h0);
+  assign \$236  = $signed(u0) < $signed(20'h7ffff);
+  assign \$237  = \$235  & \$236 ;
+  assign \$238  = \$237  ? { u0[18], u0[18], u0 } : 21'h07ffff;
+  assign \$239  = \$234  ? { hi_u0[19], hi_u0 } : \$238 ;
+  assign \$240  = \$227  ? { u1[18], u1[18], u1 } : \$239 ;
+  assign \$241  = \$212  ? { hi_u1[19], hi_u1 } : \$240 ;
+  assign \$242  = $signed(\$241 ) + $signed({ 1'h0, rB });
+  assign \$243  = $signed(rlo0) > $signed(1'h0);
+  assign \$245  = $signed({ 1'h0, \$26  }) < $signed({ 1'h0, dim_max0 });
+  assign \$246  = \$244  | \$245 ;
+  assign \$247  = $signed(rlo1) > $signed(1'h0);
+  assign \$248  = \$246  | \$247 ;
+  assign \$249  = $signed({ 1'h0, \$27  }) < $signed({ 1'h0, dim_max1 });
+  assign any_bounded = \$248  | \$249 ;
+  assign \$250  = count + 1'h1;
+  assign \$251  = \$250  >= 10'h200;
+  assign \$252  = count + 1'h1;
+  assign \$253  = \$252  >= 8'h80;
+  assign \$254  = count + 1'h1;
+  assign \$255  = \$254  >= 6'h20;
+  assign \$256  = count + 1'h1;
+  assign \$257  = \$256  >= 4'h8;
+  assign \$258  = count + 1'h1;
+  assign \$259  = \$258  >= 2'h2;
+  assign \$260  = count + 1'h1;
+  assign \$261  = \$260  >= 1'h1;
+  assign \$263  = \$259  ? 3'h4 : 3'h5;
+  assign \$264  = \$257  ? 3'h3 : \$263 ;
+  assign \$265  = \$255  ? 3'h2 : \$264 ;
+  assign \$266  = \$253  ? 3'h1 : \$265 ;
+  assign \$267  = \$251  ? 3'h0 : \$266 ;
+  assign \$268  = \$267  < level;
+  assign \$269  = count - 1'h1;
+  assign \$270  = rb_i == \$269 ;
+  assign \$271  = ~ \$signal ;
+  assign \$272  = ~ \$signal$141 ;
+  assign \$273  = \$271  & \$272 ;
+  assign \$274  = ~ init_req;
+  assign \$275  = ring_done & \$274 ;
+  assign \$276  = ~ c_pending;
+  assign \$277  = \$275  & \$276 ;
+  assign \$278  = ~ c_start;
+  assign \$279  = \$277  & \$278 ;
+  assign \$280  = ~ sq_sel_bound;
+  assign \$281  = \$279  & \$280 ;
+  assign \$282  = ~ sq_bound_pending;
+  assign \$283  = \$281  & \$282 ;
+  assign \$284  = ~ it_run;
+  assign \$285  = ~ ahead;
+  assign \$286  = \$284  & \$285 ;
+  assign \$287  = \$286  & bounded_cur;
+  assign \$288  = ~ bounded_cur;
+  assign \$289  = nb_d2 < bsq_cur;
+  assign \$290  = nb_valid & \$289 ;
+  assign \$291  = \$288  | \$290 ;
+  assign \$292  = ! fsm_state;
+  assign \$293  = fsm_state == 1'h1;
+  assign \$294  = fsm_state == 2'h2;
+  assign \$295  = fsm_state == 2'h3;
+  assign \$296  = fsm_state == 3'h4;
+  assign \$297  = fsm_state == 3'h5;
+  assign \$298  = fsm_state == 3'h6;
+  assign \$299  = fsm_state == 3'h7;
+  assign \$300  = fsm_state == 4'h8;
+  assign \$301  = fsm_state == 4'h9;
+  assign \$302  = fsm_state == 4'ha;
+  assign \$303  = ~ it_stall;
+  assign \$304  = it_run & \$303 ;
+  assign \$305  = \$37 [3:0] == rlo1;
+  assign \$307  = \$37 [3:0] == \$27 ;
+  assign \$308  = \$306  | \$307 ;
+  assign \$309  = ! r;
+  assign \$310  = \$308  | \$309 ;
+  assign \$311  = $signed(rlo0) >= $signed(1'h0);
+  assign \$312  = \$310  | \$311 ;
+  assign \$313  = $signed({ 1'h0, \$26  }) <= $signed({ 1'h0, dim_max0 });
   assign \$314  = \$312  | \$313 ;
-  assign \$315  = $signed(rlo0) >= $signed(1'h0);
-  assign \$316  = \$314  | \$315 ;
-  assign \$317  = $signed({ 1'h0, \$26  }) <= $signed({ 1'h0, dim_max0 });
+  assign \$315  = \$37 [3:0] == rlo1;
+  assign \$317  = \$37 [3:0] == \$27 ;
   assign \$318  = \$316  | \$317 ;
-  assign \$319  = it_box1 + 1'h1;
-  assign \$320  = \$319  == rlo1;
-  assign \$322  = it_box1 + 1'h1;
-  assign \$323  = \$322  == \$27 ;
-  assign \$324  = \$321  | \$323 ;
-  assign \$325  = ! r;
-  assign \$326  = \$324  | \$325 ;
-  assign \$327  = $signed(rlo0) >= $signed(1'h0);
-  assign \$328  = \$326  | \$327 ;
-  assign \$329  = \$328  ? { 2'h0, \$29 [4:0] } : { 1'h0, \$26  };
-  assign \$330  = it_box1 + 1'h1;
-  assign \$331  = \$330  == rlo1;
-  assign \$333  = it_box1 + 1'h1;
-  assign \$334  = \$333  == \$27 ;
-  assign \$335  = \$332  | \$334 ;
-  assign \$336  = ! r;
-  assign \$337  = \$335  | \$336 ;
-  assign \$338  = $signed(rlo0) >= $signed(1'h0);
-  assign \$339  = \$337  | \$338 ;
-  assign \$340  = \$339  ? \$32 [17:0] : \$35 [17:0];
-  assign \$341  = it_box1 + 1'h1;
-  assign \$342  = $signed(it_lo1) + $signed({ 1'h0, B });
-  assign \$343  = ~ flush;
-  assign \$344  = it_emit & \$343 ;
-  assign \$345  = \$98 [16:0] > \$87 [16:0];
-  assign \$346  = \$345  ? \$98 [16:0] : \$87 [16:0];
-  assign \$349  = { 5'h00, \$347  } | \$348 ;
-  assign \$350  = ~ flush;
-  assign \$351  = a_valid & \$350 ;
-  assign \$352  = \$103 [16:0] * \$103 [16:0];
-  assign \$353  = ~ bypass;
-  assign \$354  = h_arrive & \$353 ;
-  assign \$355  = d1_valid | c_data;
-  assign \$356  = c_data ? c_index : walk_idx;
-  assign \$357  = c_data ? ins_state[31:0] : { 17'h00000, d_word[14:0] };
-  assign \$358  = $signed(sample[31:0]) - $signed(\$357 );
-  assign \$359  = c_data ? ins_state[63:32] : { 17'h00000, d_word[29:15] };
-  assign \$360  = $signed(sample[63:32]) - $signed(\$359 );
-  assign \$361  = $signed(diff0) * $signed(diff0);
-  assign \$362  = $signed(diff1) * $signed(diff1);
-  assign \$363  = sq0 + sq1;
-  assign \$364  = ~ best_valid;
-  assign \$365  = { d2, e3_idx } < { best_d2, best_idx };
+  assign \$319  = ! r;
+  assign \$320  = \$318  | \$319 ;
+  assign \$321  = $signed(rlo0) >= $signed(1'h0);
+  assign \$322  = \$320  | \$321 ;
+  assign \$323  = \$322  ? { 2'h0, \$29 [4:0] } : { 1'h0, \$26  };
+  assign \$324  = \$37 [3:0] == rlo1;
+  assign \$326  = \$37 [3:0] == \$27 ;
+  assign \$327  = \$325  | \$326 ;
+  assign \$328  = ! r;
+  assign \$329  = \$327  | \$328 ;
+  assign \$330  = $signed(rlo0) >= $signed(1'h0);
+  assign \$331  = \$329  | \$330 ;
+  assign \$332  = \$331  ? \$32 [17:0] : \$35 [17:0];
+  assign \$333  = it_valid & in_row_has_next;
+  assign \$334  = it_box1 + 1'h1;
+  assign \$335  = \$334  == rlo1;
+  assign \$337  = it_box1 + 1'h1;
+  assign \$338  = \$337  == \$27 ;
+  assign \$339  = \$336  | \$338 ;
+  assign \$340  = ! r;
+  assign \$341  = \$339  | \$340 ;
+  assign \$342  = $signed(rlo0) >= $signed(1'h0);
+  assign \$343  = \$341  | \$342 ;
+  assign \$344  = $signed({ 1'h0, \$26  }) <= $signed({ 1'h0, dim_max0 });
+  assign \$345  = \$343  | \$344 ;
+  assign \$346  = it_box1 + 1'h1;
+  assign \$347  = \$346  == rlo1;
+  assign \$349  = it_box1 + 1'h1;
+  assign \$350  = \$349  == \$27 ;
+  assign \$351  = \$348  | \$350 ;
+  assign \$352  = ! r;
+  assign \$353  = \$351  | \$352 ;
+  assign \$354  = $signed(rlo0) >= $signed(1'h0);
+  assign \$355  = \$353  | \$354 ;
+  assign \$356  = \$355  ? { 2'h0, \$29 [4:0] } : { 1'h0, \$26  };
+  assign \$357  = it_box1 + 1'h1;
+  assign \$358  = \$357  == rlo1;
+  assign \$360  = it_box1 + 1'h1;
+  assign \$361  = \$360  == \$27 ;
+  assign \$362  = \$359  | \$361 ;
+  assign \$363  = ! r;
+  assign \$364  = \$362  | \$363 ;
+  assign \$365  = $signed(rlo0) >= $signed(1'h0);
   assign \$366  = \$364  | \$365 ;
-  assign \$367  = e3_valid & \$366 ;
-  assign \$368  = querying & c_start;
-  assign \$369  = querying & c_pending;
-  assign \$370  = ~ d1_valid;
-  assign \$371  = \$369  & \$370 ;
-  assign \$372  = clear_addr + 1'h1;
-  assign \$373  = clear_addr == 9'h1ff;
-  assign \$374  = count + 1'h1;
-  assign \$375  = count + 1'h1;
-  assign \$376  = \$375  >= 10'h200;
-  assign \$377  = count + 1'h1;
-  assign \$378  = \$377  >= 8'h80;
-  assign \$379  = count + 1'h1;
-  assign \$380  = \$379  >= 6'h20;
-  assign \$381  = count + 1'h1;
-  assign \$382  = \$381  >= 4'h8;
-  assign \$383  = count + 1'h1;
-  assign \$384  = \$383  >= 2'h2;
-  assign \$385  = count + 1'h1;
-  assign \$386  = \$385  >= 1'h1;
-  assign \$388  = \$384  ? 3'h4 : 3'h5;
-  assign \$389  = \$382  ? 3'h3 : \$388 ;
-  assign \$390  = \$380  ? 3'h2 : \$389 ;
-  assign \$391  = \$378  ? 3'h1 : \$390 ;
-  assign \$392  = \$376  ? 3'h0 : \$391 ;
-  assign \$393  = \$392  < level;
-  assign \$394  = count + 1'h1;
-  assign \$395  = \$394  >= 10'h200;
-  assign \$396  = count + 1'h1;
-  assign \$397  = \$396  >= 8'h80;
-  assign \$398  = count + 1'h1;
-  assign \$399  = \$398  >= 6'h20;
-  assign \$400  = count + 1'h1;
-  assign \$401  = \$400  >= 4'h8;
+  assign \$367  = \$366  ? \$32 [17:0] : \$35 [17:0];
+  assign \$368  = it_box1 + 1'h1;
+  assign \$369  = $signed(it_lo1) + $signed({ 1'h0, B });
+  assign \$370  = ~ flush;
+  assign \$371  = it_emit & \$370 ;
+  assign \$372  = \$98 [16:0] > \$87 [16:0];
+  assign \$373  = \$372  ? \$98 [16:0] : \$87 [16:0];
+  assign \$376  = { 5'h00, \$374  } | \$375 ;
+  assign \$377  = ~ flush;
+  assign \$378  = a_valid & \$377 ;
+  assign \$379  = \$103 [16:0] * \$103 [16:0];
+  assign \$380  = ~ bypass;
+  assign \$381  = h_arrive & \$380 ;
+  assign \$382  = d1_valid | c_data;
+  assign \$383  = c_data ? c_index : walk_idx;
+  assign \$384  = c_data ? ins_state[31:0] : { 17'h00000, d_word[14:0] };
+  assign \$385  = $signed(sample[31:0]) - $signed(\$384 );
+  assign \$386  = c_data ? ins_state[63:32] : { 17'h00000, d_word[29:15] };
+  assign \$387  = $signed(sample[63:32]) - $signed(\$386 );
+  assign \$388  = $signed(diff0) * $signed(diff0);
+  assign \$389  = $signed(diff1) * $signed(diff1);
+  assign \$390  = sq0 + sq1;
+  assign \$391  = ~ best_valid;
+  assign \$392  = { d2, e3_idx } < { best_d2, best_idx };
+  assign \$393  = \$391  | \$392 ;
+  assign \$394  = e3_valid & \$393 ;
+  assign \$395  = querying & c_start;
+  assign \$396  = querying & c_pending;
+  assign \$397  = ~ d1_valid;
+  assign \$398  = \$396  & \$397 ;
+  assign \$399  = clear_addr + 1'h1;
+  assign \$400  = clear_addr == 9'h1ff;
+  assign \$401  = count + 1'h1;
   assign \$402  = count + 1'h1;
-  assign \$403  = \$402  >= 2'h2;
+  assign \$403  = \$402  >= 10'h200;
   assign \$404  = count + 1'h1;
-  assign \$405  = \$404  >= 1'h1;
-  assign \$407  = \$403  ? 3'h4 : 3'h5;
-  assign \$408  = \$401  ? 3'h3 : \$407 ;
-  assign \$409  = \$399  ? 3'h2 : \$408 ;
-  assign \$410  = \$397  ? 3'h1 : \$409 ;
-  assign \$411  = \$395  ? 3'h0 : \$410 ;
-  assign \$412  = rb_i + 1'h1;
-  assign \$413  = count - 1'h1;
-  assign \$414  = rb_i == \$413 ;
-  assign \$415  = ~ \$signal ;
-  assign \$416  = ~ \$signal$141 ;
-  assign \$417  = \$415  & \$416 ;
-  assign \$418  = ~ it_run;
-  assign \$419  = ~ ahead;
-  assign \$420  = \$418  & \$419 ;
-  assign \$421  = \$420  & bounded_cur;
-  assign \$422  = ~ bounded_cur;
-  assign \$423  = nb_d2 < bsq_cur;
-  assign \$424  = nb_valid & \$423 ;
-  assign \$425  = \$422  | \$424 ;
-  assign \$426  = ~ w_par;
-  assign \$427  = r + 1'h1;
-  assign \$428  = rB + B;
-  assign \$429  = r + 1'h1;
-  assign \$430  = rB + B;
+  assign \$405  = \$404  >= 8'h80;
+  assign \$406  = count + 1'h1;
+  assign \$407  = \$406  >= 6'h20;
+  assign \$408  = count + 1'h1;
+  assign \$409  = \$408  >= 4'h8;
+  assign \$410  = count + 1'h1;
+  assign \$411  = \$410  >= 2'h2;
+  assign \$412  = count + 1'h1;
+  assign \$413  = \$412  >= 1'h1;
+  assign \$415  = \$411  ? 3'h4 : 3'h5;
+  assign \$416  = \$409  ? 3'h3 : \$415 ;
+  assign \$417  = \$407  ? 3'h2 : \$416 ;
+  assign \$418  = \$405  ? 3'h1 : \$417 ;
+  assign \$419  = \$403  ? 3'h0 : \$418 ;
+  assign \$420  = \$419  < level;
+  assign \$421  = count + 1'h1;
+  assign \$422  = \$421  >= 10'h200;
+  assign \$423  = count + 1'h1;
+  assign \$424  = \$423  >= 8'h80;
+  assign \$425  = count + 1'h1;
+  assign \$426  = \$425  >= 6'h20;
+  assign \$427  = count + 1'h1;
+  assign \$428  = \$427  >= 4'h8;
+  assign \$429  = count + 1'h1;
+  assign \$430  = \$429  >= 2'h2;
+  assign \$431  = count + 1'h1;
+  assign \$432  = \$431  >= 1'h1;
+  assign \$434  = \$430  ? 3'h4 : 3'h5;
+  assign \$435  = \$428  ? 3'h3 : \$434 ;
+  assign \$436  = \$426  ? 3'h2 : \$435 ;
+  assign \$437  = \$424  ? 3'h1 : \$436 ;
+  assign \$438  = \$422  ? 3'h0 : \$437 ;
+  assign \$439  = rb_i + 1'h1;
+  assign \$440  = count - 1'h1;
+  assign \$441  = rb_i == \$440 ;
+  assign \$442  = ~ \$signal ;
+  assign \$443  = ~ \$signal$141 ;
+  assign \$444  = \$442  & \$443 ;
+  assign \$445  = ~ it_run;
+  assign \$446  = ~ ahead;
+  assign \$447  = \$445  & \$446 ;
   \rrt_axi.system.core1.tree.fifo  fifo (
     .clk(clk),
     .flush(flush),
@@ -28326,2250 +28238,6 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     .wr__en(write__en),
     .write__data(write__data)
   );
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    ready = 1'h0;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          ready = 1'h1;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    q_ready = 1'h0;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          q_ready = 1'h1;
-      4'h2:
-          (* full_case = 1 *)
-          if (\$241 ) begin
-          end else begin
-            q_ready = 1'h1;
-          end
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    bo_src = 2'h0;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-            bo_src = 2'h1;
-          end else if (c_start) begin
-          end else if (q_start) begin
-            bo_src = 2'h0;
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$241 ) begin
-          end else begin
-            if (q_start) begin
-              bo_src = 2'h0;
-            end
-          end
-      4'h5:
-          /* empty */;
-      4'h6:
-          bo_src = 2'h2;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    write__addr = 9'h000;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-            write__addr = count[8:0];
-          end
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    write__en = 1'h0;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-            write__en = 1'h1;
-          end
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    write__data = 46'h000000000000;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-            write__data = ins_word;
-          end
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    ctl_head_addr = 9'h000;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-            ctl_head_addr = \$25 [8:0];
-          end
-      4'h2:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          ctl_head_addr = \$25 [8:0];
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    ctl_head_en = 1'h0;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-            ctl_head_en = 1'h1;
-          end
-      4'h2:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          ctl_head_en = 1'h1;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    next_wr__addr = 9'h000;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          next_wr__addr = count[8:0];
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          next_wr__addr = rb_i[8:0];
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    next_wr__en = 1'h0;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          next_wr__en = 1'h1;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          next_wr__en = 1'h1;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    next_wr__data = 10'h000;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          next_wr__data = stored;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          next_wr__data = stored;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    done = 1'h0;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          (* full_case = 1 *)
-          if (\$241 ) begin
-          end else begin
-            done = 1'h1;
-          end
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          if (\$243 ) begin
-            done = 1'h1;
-          end
-      4'h3:
-          /* empty */;
-      4'h8:
-          if (\$246 ) begin
-            done = 1'h1;
-          end
-      4'h9:
-          done = 1'h1;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    rb_node_en = 1'h0;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          /* empty */;
-      4'h5:
-          rb_node_en = 1'h1;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    fetch = 1'h0;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          /* empty */;
-      4'h3:
-          /* empty */;
-      4'h8:
-          /* empty */;
-      4'h9:
-          fetch = 1'h1;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    direct = 1'h0;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          /* empty */;
-      4'h3:
-          /* empty */;
-      4'h8:
-          /* empty */;
-      4'h9:
-          /* empty */;
-      4'h4:
-          direct = 1'h1;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    searching = 1'h0;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          /* empty */;
-      4'h3:
-          /* empty */;
-      4'h8:
-          /* empty */;
-      4'h9:
-          /* empty */;
-      4'h4:
-          searching = 1'h1;
-      4'ha:
-          searching = 1'h1;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    querying = 1'h0;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          /* empty */;
-      4'h3:
-          /* empty */;
-      4'h8:
-          /* empty */;
-      4'h9:
-          /* empty */;
-      4'h4:
-          querying = 1'h1;
-      4'ha:
-          querying = 1'h1;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    decide = 1'h0;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          /* empty */;
-      4'h3:
-          /* empty */;
-      4'h8:
-          /* empty */;
-      4'h9:
-          /* empty */;
-      4'h4:
-          /* empty */;
-      4'ha:
-          decide = \$256 ;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    it_init = 1'h0;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          /* empty */;
-      4'h3:
-          /* empty */;
-      4'h8:
-          /* empty */;
-      4'h9:
-          /* empty */;
-      4'h4:
-          /* empty */;
-      4'ha:
-          if (init_req) begin
-            it_init = 1'h1;
-          end
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    flush = 1'h0;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          /* empty */;
-      4'h3:
-          /* empty */;
-      4'h8:
-          /* empty */;
-      4'h9:
-          /* empty */;
-      4'h4:
-          /* empty */;
-      4'ha:
-          if (init_req) begin
-          end else if (decide) begin
-            if (\$264 ) begin
-              flush = 1'h1;
-            end
-          end
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$431  = it_run;
-    if (it_init) begin
-      \$431  = 1'h1;
-    end else if (\$277 ) begin
-      if (\$306 ) begin
-      end else if (outer_done) begin
-        \$431  = 1'h0;
-      end
-    end
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          /* empty */;
-      4'h3:
-          /* empty */;
-      4'h8:
-          /* empty */;
-      4'h9:
-          /* empty */;
-      4'h4:
-          /* empty */;
-      4'ha:
-          if (init_req) begin
-          end else if (decide) begin
-            if (\$425 ) begin
-              \$431  = 1'h0;
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$431  = 1'h0;
-    end
-    if (rst) begin
-      \$431  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$432  = it_valid;
-    if (it_init) begin
-      \$432  = \$287 ;
-    end else if (\$277 ) begin
-      (* full_case = 1 *)
-      if (\$306 ) begin
-      end else if (outer_done) begin
-        \$432  = 1'h0;
-      end else begin
-        \$432  = \$318 ;
-      end
-    end
-    if (\soft ) begin
-      \$432  = 1'h0;
-    end
-    if (rst) begin
-      \$432  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$433  = it_box0;
-    if (it_init) begin
-      \$433  = \$296 [4:0];
-    end else if (\$277 ) begin
-      (* full_case = 1 *)
-      if (\$306 ) begin
-        \$433  = \$65 [4:0];
-      end else if (outer_done) begin
-      end else begin
-        \$433  = \$329 [4:0];
-      end
-    end
-    if (\soft ) begin
-      \$433  = 5'h00;
-    end
-    if (rst) begin
-      \$433  = 5'h00;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$434  = it_lo0;
-    if (it_init) begin
-      \$434  = \$305 ;
-    end else if (\$277 ) begin
-      (* full_case = 1 *)
-      if (\$306 ) begin
-        \$434  = \$74 [17:0];
-      end else if (outer_done) begin
-      end else begin
-        \$434  = \$340 ;
-      end
-    end
-    if (\soft ) begin
-      \$434  = 18'h00000;
-    end
-    if (rst) begin
-      \$434  = 18'h00000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$435  = it_box1;
-    if (it_init) begin
-      \$435  = \$37 [3:0];
-    end else if (\$277 ) begin
-      (* full_case = 1 *)
-      if (\$306 ) begin
-      end else if (outer_done) begin
-      end else begin
-        \$435  = \$341 [3:0];
-      end
-    end
-    if (\soft ) begin
-      \$435  = 4'h0;
-    end
-    if (rst) begin
-      \$435  = 4'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$436  = it_lo1;
-    if (it_init) begin
-      \$436  = \$40 [17:0];
-    end else if (\$277 ) begin
-      (* full_case = 1 *)
-      if (\$306 ) begin
-      end else if (outer_done) begin
-      end else begin
-        \$436  = \$342 [17:0];
-      end
-    end
-    if (\soft ) begin
-      \$436  = 18'h00000;
-    end
-    if (rst) begin
-      \$436  = 18'h00000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$437  = \$344 ;
-    if (\soft ) begin
-      \$437  = 1'h0;
-    end
-    if (rst) begin
-      \$437  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$438  = \$346 ;
-    if (\soft ) begin
-      \$438  = 17'h00000;
-    end
-    if (rst) begin
-      \$438  = 17'h00000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$439  = \$349 [8:0];
-    if (\soft ) begin
-      \$439  = 9'h000;
-    end
-    if (rst) begin
-      \$439  = 9'h000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$440  = r[0];
-    if (\soft ) begin
-      \$440  = 1'h0;
-    end
-    if (rst) begin
-      \$440  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$441  = \$351 ;
-    if (\soft ) begin
-      \$441  = 1'h0;
-    end
-    if (rst) begin
-      \$441  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$442  = \$352 ;
-    if (\soft ) begin
-      \$442  = 34'h000000000;
-    end
-    if (rst) begin
-      \$442  = 34'h000000000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$443  = a_addr;
-    if (\soft ) begin
-      \$443  = 9'h000;
-    end
-    if (rst) begin
-      \$443  = 9'h000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$444  = a_par;
-    if (\soft ) begin
-      \$444  = 1'h0;
-    end
-    if (rst) begin
-      \$444  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$445  = h_pend;
-    if (searching) begin
-      \$445  = pop;
-    end
-    if (\soft ) begin
-      \$445  = 1'h0;
-    end
-    if (rst) begin
-      \$445  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$446  = w_node;
-    if (searching) begin
-      \$446  = node_issue;
-    end
-    if (\soft ) begin
-      \$446  = 1'h0;
-    end
-    if (rst) begin
-      \$446  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$447  = hq_valid;
-    if (searching) begin
-      \$447  = hq_next;
-    end
-    if (\soft ) begin
-      \$447  = 1'h0;
-    end
-    if (rst) begin
-      \$447  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$448  = hq_idx;
-    if (searching) begin
-      if (\$354 ) begin
-        \$448  = head_entry[8:0];
-      end
-    end
-    if (\soft ) begin
-      \$448  = 9'h000;
-    end
-    if (rst) begin
-      \$448  = 9'h000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$449  = walk_idx;
-    if (node_issue) begin
-      \$449  = node_addr;
-    end
-    if (\soft ) begin
-      \$449  = 9'h000;
-    end
-    if (rst) begin
-      \$449  = 9'h000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$450  = \$355 ;
-    if (\soft ) begin
-      \$450  = 1'h0;
-    end
-    if (rst) begin
-      \$450  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$451  = \$356 ;
-    if (\soft ) begin
-      \$451  = 9'h000;
-    end
-    if (rst) begin
-      \$451  = 9'h000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$452  = \$358 [16:0];
-    if (\soft ) begin
-      \$452  = 17'h00000;
-    end
-    if (rst) begin
-      \$452  = 17'h00000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$453  = \$360 [16:0];
-    if (\soft ) begin
-      \$453  = 17'h00000;
-    end
-    if (rst) begin
-      \$453  = 17'h00000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$454  = \$signal ;
-    if (\soft ) begin
-      \$454  = 1'h0;
-    end
-    if (rst) begin
-      \$454  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$455  = \$signal$194 ;
-    if (\soft ) begin
-      \$455  = 9'h000;
-    end
-    if (rst) begin
-      \$455  = 9'h000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$456  = \$361 ;
-    if (\soft ) begin
-      \$456  = 34'h000000000;
-    end
-    if (rst) begin
-      \$456  = 34'h000000000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$457  = \$362 ;
-    if (\soft ) begin
-      \$457  = 34'h000000000;
-    end
-    if (rst) begin
-      \$457  = 34'h000000000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$458  = \$signal$141 ;
-    if (\soft ) begin
-      \$458  = 1'h0;
-    end
-    if (rst) begin
-      \$458  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$459  = \$signal$200 ;
-    if (\soft ) begin
-      \$459  = 9'h000;
-    end
-    if (rst) begin
-      \$459  = 9'h000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$460  = \$363 [33:0];
-    if (\soft ) begin
-      \$460  = 34'h000000000;
-    end
-    if (rst) begin
-      \$460  = 34'h000000000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$461  = best_valid;
-    if (\$367 ) begin
-      \$461  = 1'h1;
-    end
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$461  = 1'h0;
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$393 ) begin
-          end else begin
-            if (q_start) begin
-              \$461  = 1'h0;
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$461  = 1'h0;
-    end
-    if (rst) begin
-      \$461  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$462  = best_d2;
-    if (\$367 ) begin
-      \$462  = d2;
-    end
-    if (\soft ) begin
-      \$462  = 34'h000000000;
-    end
-    if (rst) begin
-      \$462  = 34'h000000000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$463  = best_idx;
-    if (\$367 ) begin
-      \$463  = e3_idx;
-    end
-    if (\soft ) begin
-      \$463  = 9'h000;
-    end
-    if (rst) begin
-      \$463  = 9'h000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$464  = c_pending;
-    if (\$368 ) begin
-      \$464  = 1'h1;
-    end else if (\$371 ) begin
-      \$464  = 1'h0;
-    end
-    if (\soft ) begin
-      \$464  = 1'h0;
-    end
-    if (rst) begin
-      \$464  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$465  = clear_addr;
-    casez (fsm_state)
-      4'h0:
-        begin
-          \$465  = \$372 [8:0];
-          if (\$373 ) begin
-            \$465  = 9'h000;
-          end
-        end
-      4'h1:
-          if (clear) begin
-            \$465  = 9'h000;
-          end
-    endcase
-    if (\soft ) begin
-      \$465  = 9'h000;
-    end
-    if (rst) begin
-      \$465  = 9'h000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$466  = count;
-    casez (fsm_state)
-      4'h0:
-          if (\$373 ) begin
-            \$466  = 10'h000;
-          end
-      4'h1:
-          /* empty */;
-      4'h2:
-          \$466  = \$374 [9:0];
-    endcase
-    if (\soft ) begin
-      \$466  = 10'h000;
-    end
-    if (rst) begin
-      \$466  = 10'h000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$467  = level;
-    casez (fsm_state)
-      4'h0:
-          if (\$373 ) begin
-            \$467  = 3'h5;
-          end
-      4'h1:
-          /* empty */;
-      4'h2:
-          if (\$393 ) begin
-            \$467  = \$411 ;
-          end
-    endcase
-    if (\soft ) begin
-      \$467  = 3'h5;
-    end
-    if (rst) begin
-      \$467  = 3'h5;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$468  = fsm_state;
-    casez (fsm_state)
-      4'h0:
-          if (\$373 ) begin
-            \$468  = 4'h1;
-          end
-      4'h1:
-          if (clear) begin
-            \$468  = 4'h0;
-          end else if (ins_start) begin
-            \$468  = 4'h2;
-          end else if (c_start) begin
-            \$468  = 4'h3;
-          end else if (q_start) begin
-            \$468  = 4'h4;
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$393 ) begin
-            \$468  = 4'h5;
-          end else begin
-            (* full_case = 1 *)
-            if (q_start) begin
-              \$468  = 4'h4;
-            end else begin
-              \$468  = 4'h1;
-            end
-          end
-      4'h5:
-          \$468  = 4'h6;
-      4'h6:
-          \$468  = 4'h7;
-      4'h7:
-          (* full_case = 1 *)
-          if (\$414 ) begin
-            \$468  = 4'h1;
-          end else begin
-            \$468  = 4'h5;
-          end
-      4'h3:
-          \$468  = 4'h8;
-      4'h8:
-          if (\$417 ) begin
-            \$468  = 4'h1;
-          end
-      4'h9:
-          \$468  = 4'h1;
-      4'h4:
-          \$468  = 4'ha;
-      4'ha:
-          if (init_req) begin
-          end else if (decide) begin
-            if (\$425 ) begin
-              \$468  = 4'h9;
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$468  = 4'h0;
-    end
-    if (rst) begin
-      \$468  = 4'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$469  = considered;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-            \$469  = 32'd0;
-          end
-    endcase
-    if (\soft ) begin
-      \$469  = 32'd0;
-    end
-    if (rst) begin
-      \$469  = 32'd0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$470  = box_reads;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-            \$470  = 32'd0;
-          end
-    endcase
-    if (\soft ) begin
-      \$470  = 32'd0;
-    end
-    if (rst) begin
-      \$470  = 32'd0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$471  = node_reads;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-            \$471  = 32'd0;
-          end
-    endcase
-    if (\soft ) begin
-      \$471  = 32'd0;
-    end
-    if (rst) begin
-      \$471  = 32'd0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$472  = rings;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-            \$472  = 32'd0;
-          end
-    endcase
-    if (\soft ) begin
-      \$472  = 32'd0;
-    end
-    if (rst) begin
-      \$472  = 32'd0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$473  = rebuild_nodes;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-            \$473  = 32'd0;
-          end
-    endcase
-    if (\soft ) begin
-      \$473  = 32'd0;
-    end
-    if (rst) begin
-      \$473  = 32'd0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$474  = sel_addr;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-            \$474  = \$25 [8:0];
-          end
-      4'h2:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          \$474  = \$25 [8:0];
-    endcase
-    if (\soft ) begin
-      \$474  = 9'h000;
-    end
-    if (rst) begin
-      \$474  = 9'h000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$475  = sample;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$475  = q_sample;
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$393 ) begin
-          end else begin
-            if (q_start) begin
-              \$475  = q_sample;
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$475  = 64'h0000000000000000;
-    end
-    if (rst) begin
-      \$475  = 64'h0000000000000000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$476  = r;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$476  = 5'h00;
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$393 ) begin
-          end else begin
-            if (q_start) begin
-              \$476  = 5'h00;
-            end
-          end
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          /* empty */;
-      4'h3:
-          /* empty */;
-      4'h8:
-          /* empty */;
-      4'h9:
-          /* empty */;
-      4'h4:
-          /* empty */;
-      4'ha:
-          if (init_req) begin
-          end else if (decide) begin
-            (* full_case = 1 *)
-            if (\$425 ) begin
-            end else begin
-              (* full_case = 1 *)
-              if (ahead) begin
-              end else begin
-                \$476  = \$427 [4:0];
-              end
-            end
-          end else if (\$421 ) begin
-            \$476  = \$429 [4:0];
-          end
-    endcase
-    if (\soft ) begin
-      \$476  = 5'h00;
-    end
-    if (rst) begin
-      \$476  = 5'h00;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$477  = rB;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$477  = 18'h00000;
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$393 ) begin
-          end else begin
-            if (q_start) begin
-              \$477  = 18'h00000;
-            end
-          end
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          /* empty */;
-      4'h3:
-          /* empty */;
-      4'h8:
-          /* empty */;
-      4'h9:
-          /* empty */;
-      4'h4:
-          /* empty */;
-      4'ha:
-          if (init_req) begin
-          end else if (decide) begin
-            (* full_case = 1 *)
-            if (\$425 ) begin
-            end else begin
-              (* full_case = 1 *)
-              if (ahead) begin
-              end else begin
-                \$477  = \$428 [17:0];
-              end
-            end
-          end else if (\$421 ) begin
-            \$477  = \$430 [17:0];
-          end
-    endcase
-    if (\soft ) begin
-      \$477  = 18'h00000;
-    end
-    if (rst) begin
-      \$477  = 18'h00000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$478  = w_par;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$478  = 1'h0;
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$393 ) begin
-          end else begin
-            if (q_start) begin
-              \$478  = 1'h0;
-            end
-          end
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          /* empty */;
-      4'h3:
-          /* empty */;
-      4'h8:
-          /* empty */;
-      4'h9:
-          /* empty */;
-      4'h4:
-          /* empty */;
-      4'ha:
-          if (init_req) begin
-          end else if (decide) begin
-            (* full_case = 1 *)
-            if (\$425 ) begin
-            end else begin
-              \$478  = \$426 ;
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$478  = 1'h0;
-    end
-    if (rst) begin
-      \$478  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$479  = ring_best_valid;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$479  = 1'h0;
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$393 ) begin
-          end else begin
-            if (q_start) begin
-              \$479  = 1'h0;
-            end
-          end
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          /* empty */;
-      4'h3:
-          /* empty */;
-      4'h8:
-          /* empty */;
-      4'h9:
-          /* empty */;
-      4'h4:
-          /* empty */;
-      4'ha:
-          if (init_req) begin
-          end else if (decide) begin
-            (* full_case = 1 *)
-            if (\$425 ) begin
-            end else begin
-              \$479  = nb_valid;
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$479  = 1'h0;
-    end
-    if (rst) begin
-      \$479  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$480  = rel0;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$480  = \$1 [17:0];
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$393 ) begin
-          end else begin
-            if (q_start) begin
-              \$480  = \$1 [17:0];
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$480  = 18'h00000;
-    end
-    if (rst) begin
-      \$480  = 18'h00000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$481  = cbox0;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$481  = \$6 [4:0];
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$393 ) begin
-          end else begin
-            if (q_start) begin
-              \$481  = \$6 [4:0];
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$481  = 5'h00;
-    end
-    if (rst) begin
-      \$481  = 5'h00;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$482  = clo0;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$482  = \$11 [16:0];
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$393 ) begin
-          end else begin
-            if (q_start) begin
-              \$482  = \$11 [16:0];
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$482  = 17'h00000;
-    end
-    if (rst) begin
-      \$482  = 17'h00000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$483  = u0;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$483  = u_next0;
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$393 ) begin
-          end else begin
-            if (q_start) begin
-              \$483  = u_next0;
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$483  = 19'h00000;
-    end
-    if (rst) begin
-      \$483  = 19'h00000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$484  = hi_u0;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$484  = hi_u_next0;
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$393 ) begin
-          end else begin
-            if (q_start) begin
-              \$484  = hi_u_next0;
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$484  = 20'h00000;
-    end
-    if (rst) begin
-      \$484  = 20'h00000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$485  = rel1;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$485  = \$12 [17:0];
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$393 ) begin
-          end else begin
-            if (q_start) begin
-              \$485  = \$12 [17:0];
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$485  = 18'h00000;
-    end
-    if (rst) begin
-      \$485  = 18'h00000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$486  = cbox1;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$486  = \$17 [3:0];
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$393 ) begin
-          end else begin
-            if (q_start) begin
-              \$486  = \$17 [3:0];
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$486  = 4'h0;
-    end
-    if (rst) begin
-      \$486  = 4'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$487  = clo1;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$487  = \$22 [16:0];
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$393 ) begin
-          end else begin
-            if (q_start) begin
-              \$487  = \$22 [16:0];
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$487  = 17'h00000;
-    end
-    if (rst) begin
-      \$487  = 17'h00000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$488  = u1;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$488  = u_next1;
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$393 ) begin
-          end else begin
-            if (q_start) begin
-              \$488  = u_next1;
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$488  = 19'h00000;
-    end
-    if (rst) begin
-      \$488  = 19'h00000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$489  = hi_u1;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$489  = hi_u_next1;
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$393 ) begin
-          end else begin
-            if (q_start) begin
-              \$489  = hi_u_next1;
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$489  = 20'h00000;
-    end
-    if (rst) begin
-      \$489  = 20'h00000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$490  = rb_i;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          if (\$393 ) begin
-            \$490  = 10'h000;
-          end
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          \$490  = \$412 [9:0];
-    endcase
-    if (\soft ) begin
-      \$490  = 10'h000;
-    end
-    if (rst) begin
-      \$490  = 10'h000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$491  = bound;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          /* empty */;
-      4'h3:
-          /* empty */;
-      4'h8:
-          /* empty */;
-      4'h9:
-          /* empty */;
-      4'h4:
-          \$491  = \$215 [18:0];
-      4'ha:
-          if (init_req) begin
-            \$491  = \$215 [18:0];
-          end
-    endcase
-    if (\soft ) begin
-      \$491  = 19'h00000;
-    end
-    if (rst) begin
-      \$491  = 19'h00000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$492  = sq_sel_bound;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          /* empty */;
-      4'h3:
-          /* empty */;
-      4'h8:
-          /* empty */;
-      4'h9:
-          /* empty */;
-      4'h4:
-          \$492  = 1'h1;
-      4'ha:
-        begin
-          \$492  = 1'h0;
-          if (init_req) begin
-            \$492  = 1'h1;
-          end
-        end
-    endcase
-    if (\soft ) begin
-      \$492  = 1'h0;
-    end
-    if (rst) begin
-      \$492  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$493  = sq_dest;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          /* empty */;
-      4'h3:
-          /* empty */;
-      4'h8:
-          /* empty */;
-      4'h9:
-          /* empty */;
-      4'h4:
-          \$493  = 1'h0;
-      4'ha:
-          if (init_req) begin
-            \$493  = ahead;
-          end
-    endcase
-    if (\soft ) begin
-      \$493  = 1'h0;
-    end
-    if (rst) begin
-      \$493  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$494  = bounded_cur;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          /* empty */;
-      4'h3:
-          /* empty */;
-      4'h8:
-          /* empty */;
-      4'h9:
-          /* empty */;
-      4'h4:
-          \$494  = any_bounded;
-      4'ha:
-          if (init_req) begin
-            (* full_case = 1 *)
-            if (ahead) begin
-            end else begin
-              \$494  = any_bounded;
-            end
-          end else if (decide) begin
-            (* full_case = 1 *)
-            if (\$425 ) begin
-            end else begin
-              if (ahead) begin
-                \$494  = bounded_next;
-              end
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$494  = 1'h0;
-    end
-    if (rst) begin
-      \$494  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$495  = sq_bound_pending;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          /* empty */;
-      4'h3:
-          /* empty */;
-      4'h8:
-          /* empty */;
-      4'h9:
-          /* empty */;
-      4'h4:
-          /* empty */;
-      4'ha:
-        begin
-          if (sq_sel_bound) begin
-            \$495  = 1'h1;
-          end
-          if (sq_bound_pending) begin
-            \$495  = 1'h0;
-          end
-        end
-    endcase
-    if (\soft ) begin
-      \$495  = 1'h0;
-    end
-    if (rst) begin
-      \$495  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$496  = bsq_next;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          /* empty */;
-      4'h3:
-          /* empty */;
-      4'h8:
-          /* empty */;
-      4'h9:
-          /* empty */;
-      4'h4:
-          /* empty */;
-      4'ha:
-          if (sq_bound_pending) begin
-            if (sq_dest) begin
-              \$496  = b_sq;
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$496  = 34'h000000000;
-    end
-    if (rst) begin
-      \$496  = 34'h000000000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$497  = bsq_cur;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          /* empty */;
-      4'h3:
-          /* empty */;
-      4'h8:
-          /* empty */;
-      4'h9:
-          /* empty */;
-      4'h4:
-          /* empty */;
-      4'ha:
-        begin
-          if (sq_bound_pending) begin
-            (* full_case = 1 *)
-            if (sq_dest) begin
-            end else begin
-              \$497  = b_sq;
-            end
-          end
-          if (init_req) begin
-          end else if (decide) begin
-            (* full_case = 1 *)
-            if (\$425 ) begin
-            end else begin
-              if (ahead) begin
-                \$497  = bsq_next;
-              end
-            end
-          end
-        end
-    endcase
-    if (\soft ) begin
-      \$497  = 34'h000000000;
-    end
-    if (rst) begin
-      \$497  = 34'h000000000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$498  = init_req;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          /* empty */;
-      4'h3:
-          /* empty */;
-      4'h8:
-          /* empty */;
-      4'h9:
-          /* empty */;
-      4'h4:
-          /* empty */;
-      4'ha:
-          if (init_req) begin
-            \$498  = 1'h0;
-          end else if (decide) begin
-            (* full_case = 1 *)
-            if (\$425 ) begin
-            end else begin
-              (* full_case = 1 *)
-              if (ahead) begin
-              end else begin
-                \$498  = 1'h1;
-              end
-            end
-          end else if (\$421 ) begin
-            \$498  = 1'h1;
-          end
-    endcase
-    if (\soft ) begin
-      \$498  = 1'h0;
-    end
-    if (rst) begin
-      \$498  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$499  = bounded_next;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          /* empty */;
-      4'h3:
-          /* empty */;
-      4'h8:
-          /* empty */;
-      4'h9:
-          /* empty */;
-      4'h4:
-          /* empty */;
-      4'ha:
-          if (init_req) begin
-            if (ahead) begin
-              \$499  = any_bounded;
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$499  = 1'h0;
-    end
-    if (rst) begin
-      \$499  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$500  = ring_best;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          /* empty */;
-      4'h3:
-          /* empty */;
-      4'h8:
-          /* empty */;
-      4'h9:
-          /* empty */;
-      4'h4:
-          /* empty */;
-      4'ha:
-          if (init_req) begin
-          end else if (decide) begin
-            (* full_case = 1 *)
-            if (\$425 ) begin
-            end else begin
-              \$500  = nb_d2;
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$500  = 34'h000000000;
-    end
-    if (rst) begin
-      \$500  = 34'h000000000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    dim_max0 = 5'h00;
-    casez (level)
-      3'h0:
-          dim_max0 = 5'h1f;
-      3'h1:
-          dim_max0 = 5'h0f;
-      3'h2:
-          dim_max0 = 5'h07;
-      3'h3:
-          dim_max0 = 5'h03;
-      3'h4:
-          dim_max0 = 5'h01;
-      3'h5:
-          dim_max0 = 5'h00;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    max_lo0 = 17'h00000;
-    casez (level)
-      3'h0:
-          max_lo0 = 17'h07c00;
-      3'h1:
-          max_lo0 = 17'h07800;
-      3'h2:
-          max_lo0 = 17'h07000;
-      3'h3:
-          max_lo0 = 17'h06000;
-      3'h4:
-          max_lo0 = 17'h04000;
-      3'h5:
-          max_lo0 = 17'h00000;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    dim_max1 = 4'h0;
-    casez (level)
-      3'h0:
-          dim_max1 = 4'hf;
-      3'h1:
-          dim_max1 = 4'h7;
-      3'h2:
-          dim_max1 = 4'h3;
-      3'h3:
-          dim_max1 = 4'h1;
-      3'h4:
-          dim_max1 = 4'h0;
-      3'h5:
-          dim_max1 = 4'h0;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    max_lo1 = 17'h00000;
-    casez (level)
-      3'h0:
-          max_lo1 = 17'h03c00;
-      3'h1:
-          max_lo1 = 17'h03800;
-      3'h2:
-          max_lo1 = 17'h03000;
-      3'h3:
-          max_lo1 = 17'h02000;
-      3'h4:
-          max_lo1 = 17'h00000;
-      3'h5:
-          max_lo1 = 17'h00000;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    B = 17'h00000;
-    casez (level)
-      3'h0:
-          B = 17'h00400;
-      3'h1:
-          B = 17'h00800;
-      3'h2:
-          B = 17'h01000;
-      3'h3:
-          B = 17'h02000;
-      3'h4:
-          B = 17'h04000;
-      3'h5:
-          B = 17'h08000;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    lo_mask = 17'h00000;
-    casez (level)
-      3'h0:
-          lo_mask = 17'h1fc00;
-      3'h1:
-          lo_mask = 17'h1f800;
-      3'h2:
-          lo_mask = 17'h1f000;
-      3'h3:
-          lo_mask = 17'h1e000;
-      3'h4:
-          lo_mask = 17'h1c000;
-      3'h5:
-          lo_mask = 17'h18000;
-    endcase
-  end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     head_rd__addr = r_entry[8:0];
@@ -30764,6 +28432,2134 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
           head_wr__data = { level, 1'h1, rb_i[8:0] };
     endcase
   end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    ready = 1'h0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          ready = 1'h1;
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    q_ready = 1'h0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          q_ready = 1'h1;
+      4'h2:
+          (* full_case = 1 *)
+          if (\$268 ) begin
+          end else begin
+            q_ready = 1'h1;
+          end
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    bo_src = 2'h0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+            bo_src = 2'h1;
+          end else if (c_start) begin
+          end else if (q_start) begin
+            bo_src = 2'h0;
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$268 ) begin
+          end else begin
+            if (q_start) begin
+              bo_src = 2'h0;
+            end
+          end
+      4'h5:
+          /* empty */;
+      4'h6:
+          bo_src = 2'h2;
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    write__addr = 9'h000;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+            write__addr = count[8:0];
+          end
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    write__en = 1'h0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+            write__en = 1'h1;
+          end
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    write__data = 46'h000000000000;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+            write__data = ins_word;
+          end
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    ctl_head_addr = 9'h000;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+            ctl_head_addr = \$25 [8:0];
+          end
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          ctl_head_addr = \$25 [8:0];
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    ctl_head_en = 1'h0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+            ctl_head_en = 1'h1;
+          end
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          ctl_head_en = 1'h1;
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    next_wr__addr = 9'h000;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          next_wr__addr = count[8:0];
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          next_wr__addr = rb_i[8:0];
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    next_wr__en = 1'h0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          next_wr__en = 1'h1;
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          next_wr__en = 1'h1;
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    next_wr__data = 10'h000;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          next_wr__data = stored;
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          next_wr__data = stored;
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    done = 1'h0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          (* full_case = 1 *)
+          if (\$268 ) begin
+          end else begin
+            done = 1'h1;
+          end
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          if (\$270 ) begin
+            done = 1'h1;
+          end
+      4'h3:
+          /* empty */;
+      4'h8:
+          if (\$273 ) begin
+            done = 1'h1;
+          end
+      4'h9:
+          done = 1'h1;
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    rb_node_en = 1'h0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          /* empty */;
+      4'h5:
+          rb_node_en = 1'h1;
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    fetch = 1'h0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          fetch = 1'h1;
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    direct = 1'h0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          direct = 1'h1;
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    searching = 1'h0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          searching = 1'h1;
+      4'ha:
+          searching = 1'h1;
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    querying = 1'h0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          querying = 1'h1;
+      4'ha:
+          querying = 1'h1;
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    decide = 1'h0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          /* empty */;
+      4'ha:
+          decide = \$283 ;
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    it_init = 1'h0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          /* empty */;
+      4'ha:
+          if (init_req) begin
+            it_init = 1'h1;
+          end
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    flush = 1'h0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          /* empty */;
+      4'ha:
+          if (init_req) begin
+          end else if (decide) begin
+            if (\$291 ) begin
+              flush = 1'h1;
+            end
+          end
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$458  = it_run;
+    if (it_init) begin
+      \$458  = 1'h1;
+    end else if (\$304 ) begin
+      if (\$333 ) begin
+      end else if (outer_done) begin
+        \$458  = 1'h0;
+      end
+    end
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          /* empty */;
+      4'ha:
+          if (init_req) begin
+          end else if (decide) begin
+            if (\$452 ) begin
+              \$458  = 1'h0;
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$458  = 1'h0;
+    end
+    if (rst) begin
+      \$458  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$459  = it_valid;
+    if (it_init) begin
+      \$459  = \$314 ;
+    end else if (\$304 ) begin
+      (* full_case = 1 *)
+      if (\$333 ) begin
+      end else if (outer_done) begin
+        \$459  = 1'h0;
+      end else begin
+        \$459  = \$345 ;
+      end
+    end
+    if (\soft ) begin
+      \$459  = 1'h0;
+    end
+    if (rst) begin
+      \$459  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$460  = it_box0;
+    if (it_init) begin
+      \$460  = \$323 [4:0];
+    end else if (\$304 ) begin
+      (* full_case = 1 *)
+      if (\$333 ) begin
+        \$460  = \$65 [4:0];
+      end else if (outer_done) begin
+      end else begin
+        \$460  = \$356 [4:0];
+      end
+    end
+    if (\soft ) begin
+      \$460  = 5'h00;
+    end
+    if (rst) begin
+      \$460  = 5'h00;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$461  = it_lo0;
+    if (it_init) begin
+      \$461  = \$332 ;
+    end else if (\$304 ) begin
+      (* full_case = 1 *)
+      if (\$333 ) begin
+        \$461  = \$74 [17:0];
+      end else if (outer_done) begin
+      end else begin
+        \$461  = \$367 ;
+      end
+    end
+    if (\soft ) begin
+      \$461  = 18'h00000;
+    end
+    if (rst) begin
+      \$461  = 18'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$462  = it_box1;
+    if (it_init) begin
+      \$462  = \$37 [3:0];
+    end else if (\$304 ) begin
+      (* full_case = 1 *)
+      if (\$333 ) begin
+      end else if (outer_done) begin
+      end else begin
+        \$462  = \$368 [3:0];
+      end
+    end
+    if (\soft ) begin
+      \$462  = 4'h0;
+    end
+    if (rst) begin
+      \$462  = 4'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$463  = it_lo1;
+    if (it_init) begin
+      \$463  = \$40 [17:0];
+    end else if (\$304 ) begin
+      (* full_case = 1 *)
+      if (\$333 ) begin
+      end else if (outer_done) begin
+      end else begin
+        \$463  = \$369 [17:0];
+      end
+    end
+    if (\soft ) begin
+      \$463  = 18'h00000;
+    end
+    if (rst) begin
+      \$463  = 18'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$464  = \$371 ;
+    if (\soft ) begin
+      \$464  = 1'h0;
+    end
+    if (rst) begin
+      \$464  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$465  = \$373 ;
+    if (\soft ) begin
+      \$465  = 17'h00000;
+    end
+    if (rst) begin
+      \$465  = 17'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$466  = \$376 [8:0];
+    if (\soft ) begin
+      \$466  = 9'h000;
+    end
+    if (rst) begin
+      \$466  = 9'h000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$467  = r[0];
+    if (\soft ) begin
+      \$467  = 1'h0;
+    end
+    if (rst) begin
+      \$467  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$468  = \$378 ;
+    if (\soft ) begin
+      \$468  = 1'h0;
+    end
+    if (rst) begin
+      \$468  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$469  = \$379 ;
+    if (\soft ) begin
+      \$469  = 34'h000000000;
+    end
+    if (rst) begin
+      \$469  = 34'h000000000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$470  = a_addr;
+    if (\soft ) begin
+      \$470  = 9'h000;
+    end
+    if (rst) begin
+      \$470  = 9'h000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$471  = a_par;
+    if (\soft ) begin
+      \$471  = 1'h0;
+    end
+    if (rst) begin
+      \$471  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$472  = h_pend;
+    if (searching) begin
+      \$472  = pop;
+    end
+    if (\soft ) begin
+      \$472  = 1'h0;
+    end
+    if (rst) begin
+      \$472  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$473  = w_node;
+    if (searching) begin
+      \$473  = node_issue;
+    end
+    if (\soft ) begin
+      \$473  = 1'h0;
+    end
+    if (rst) begin
+      \$473  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$474  = hq_valid;
+    if (searching) begin
+      \$474  = hq_next;
+    end
+    if (\soft ) begin
+      \$474  = 1'h0;
+    end
+    if (rst) begin
+      \$474  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$475  = hq_idx;
+    if (searching) begin
+      if (\$381 ) begin
+        \$475  = head_entry[8:0];
+      end
+    end
+    if (\soft ) begin
+      \$475  = 9'h000;
+    end
+    if (rst) begin
+      \$475  = 9'h000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$476  = walk_idx;
+    if (node_issue) begin
+      \$476  = node_addr;
+    end
+    if (\soft ) begin
+      \$476  = 9'h000;
+    end
+    if (rst) begin
+      \$476  = 9'h000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$477  = \$382 ;
+    if (\soft ) begin
+      \$477  = 1'h0;
+    end
+    if (rst) begin
+      \$477  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$478  = \$383 ;
+    if (\soft ) begin
+      \$478  = 9'h000;
+    end
+    if (rst) begin
+      \$478  = 9'h000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$479  = \$385 [16:0];
+    if (\soft ) begin
+      \$479  = 17'h00000;
+    end
+    if (rst) begin
+      \$479  = 17'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$480  = \$387 [16:0];
+    if (\soft ) begin
+      \$480  = 17'h00000;
+    end
+    if (rst) begin
+      \$480  = 17'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$481  = \$signal ;
+    if (\soft ) begin
+      \$481  = 1'h0;
+    end
+    if (rst) begin
+      \$481  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$482  = \$signal$177 ;
+    if (\soft ) begin
+      \$482  = 9'h000;
+    end
+    if (rst) begin
+      \$482  = 9'h000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$483  = \$388 ;
+    if (\soft ) begin
+      \$483  = 34'h000000000;
+    end
+    if (rst) begin
+      \$483  = 34'h000000000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$484  = \$389 ;
+    if (\soft ) begin
+      \$484  = 34'h000000000;
+    end
+    if (rst) begin
+      \$484  = 34'h000000000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$485  = \$signal$141 ;
+    if (\soft ) begin
+      \$485  = 1'h0;
+    end
+    if (rst) begin
+      \$485  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$486  = \$signal$183 ;
+    if (\soft ) begin
+      \$486  = 9'h000;
+    end
+    if (rst) begin
+      \$486  = 9'h000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$487  = \$390 [33:0];
+    if (\soft ) begin
+      \$487  = 34'h000000000;
+    end
+    if (rst) begin
+      \$487  = 34'h000000000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$488  = best_valid;
+    if (\$394 ) begin
+      \$488  = 1'h1;
+    end
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$488  = 1'h0;
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$420 ) begin
+          end else begin
+            if (q_start) begin
+              \$488  = 1'h0;
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$488  = 1'h0;
+    end
+    if (rst) begin
+      \$488  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$489  = best_d2;
+    if (\$394 ) begin
+      \$489  = d2;
+    end
+    if (\soft ) begin
+      \$489  = 34'h000000000;
+    end
+    if (rst) begin
+      \$489  = 34'h000000000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$490  = best_idx;
+    if (\$394 ) begin
+      \$490  = e3_idx;
+    end
+    if (\soft ) begin
+      \$490  = 9'h000;
+    end
+    if (rst) begin
+      \$490  = 9'h000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$491  = c_pending;
+    if (\$395 ) begin
+      \$491  = 1'h1;
+    end else if (\$398 ) begin
+      \$491  = 1'h0;
+    end
+    if (\soft ) begin
+      \$491  = 1'h0;
+    end
+    if (rst) begin
+      \$491  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$492  = clear_addr;
+    casez (fsm_state)
+      4'h0:
+        begin
+          \$492  = \$399 [8:0];
+          if (\$400 ) begin
+            \$492  = 9'h000;
+          end
+        end
+      4'h1:
+          if (clear) begin
+            \$492  = 9'h000;
+          end
+    endcase
+    if (\soft ) begin
+      \$492  = 9'h000;
+    end
+    if (rst) begin
+      \$492  = 9'h000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$493  = count;
+    casez (fsm_state)
+      4'h0:
+          if (\$400 ) begin
+            \$493  = 10'h000;
+          end
+      4'h1:
+          /* empty */;
+      4'h2:
+          \$493  = \$401 [9:0];
+    endcase
+    if (\soft ) begin
+      \$493  = 10'h000;
+    end
+    if (rst) begin
+      \$493  = 10'h000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$494  = level;
+    casez (fsm_state)
+      4'h0:
+          if (\$400 ) begin
+            \$494  = 3'h5;
+          end
+      4'h1:
+          /* empty */;
+      4'h2:
+          if (\$420 ) begin
+            \$494  = \$438 ;
+          end
+    endcase
+    if (\soft ) begin
+      \$494  = 3'h5;
+    end
+    if (rst) begin
+      \$494  = 3'h5;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$495  = fsm_state;
+    casez (fsm_state)
+      4'h0:
+          if (\$400 ) begin
+            \$495  = 4'h1;
+          end
+      4'h1:
+          if (clear) begin
+            \$495  = 4'h0;
+          end else if (ins_start) begin
+            \$495  = 4'h2;
+          end else if (c_start) begin
+            \$495  = 4'h3;
+          end else if (q_start) begin
+            \$495  = 4'h4;
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$420 ) begin
+            \$495  = 4'h5;
+          end else begin
+            (* full_case = 1 *)
+            if (q_start) begin
+              \$495  = 4'h4;
+            end else begin
+              \$495  = 4'h1;
+            end
+          end
+      4'h5:
+          \$495  = 4'h6;
+      4'h6:
+          \$495  = 4'h7;
+      4'h7:
+          (* full_case = 1 *)
+          if (\$441 ) begin
+            \$495  = 4'h1;
+          end else begin
+            \$495  = 4'h5;
+          end
+      4'h3:
+          \$495  = 4'h8;
+      4'h8:
+          if (\$444 ) begin
+            \$495  = 4'h1;
+          end
+      4'h9:
+          \$495  = 4'h1;
+      4'h4:
+          \$495  = 4'ha;
+      4'ha:
+          if (init_req) begin
+          end else if (decide) begin
+            if (\$452 ) begin
+              \$495  = 4'h9;
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$495  = 4'h0;
+    end
+    if (rst) begin
+      \$495  = 4'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$496  = considered;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+            \$496  = 32'd0;
+          end
+    endcase
+    if (\soft ) begin
+      \$496  = 32'd0;
+    end
+    if (rst) begin
+      \$496  = 32'd0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$497  = box_reads;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+            \$497  = 32'd0;
+          end
+    endcase
+    if (\soft ) begin
+      \$497  = 32'd0;
+    end
+    if (rst) begin
+      \$497  = 32'd0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$498  = node_reads;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+            \$498  = 32'd0;
+          end
+    endcase
+    if (\soft ) begin
+      \$498  = 32'd0;
+    end
+    if (rst) begin
+      \$498  = 32'd0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$499  = rings;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+            \$499  = 32'd0;
+          end
+    endcase
+    if (\soft ) begin
+      \$499  = 32'd0;
+    end
+    if (rst) begin
+      \$499  = 32'd0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$500  = rebuild_nodes;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+            \$500  = 32'd0;
+          end
+    endcase
+    if (\soft ) begin
+      \$500  = 32'd0;
+    end
+    if (rst) begin
+      \$500  = 32'd0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$501  = sel_addr;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+            \$501  = \$25 [8:0];
+          end
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          \$501  = \$25 [8:0];
+    endcase
+    if (\soft ) begin
+      \$501  = 9'h000;
+    end
+    if (rst) begin
+      \$501  = 9'h000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$502  = sample;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$502  = q_sample;
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$420 ) begin
+          end else begin
+            if (q_start) begin
+              \$502  = q_sample;
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$502  = 64'h0000000000000000;
+    end
+    if (rst) begin
+      \$502  = 64'h0000000000000000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$503  = r;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$503  = 5'h00;
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$420 ) begin
+          end else begin
+            if (q_start) begin
+              \$503  = 5'h00;
+            end
+          end
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          /* empty */;
+      4'ha:
+          if (init_req) begin
+          end else if (decide) begin
+            (* full_case = 1 *)
+            if (\$452 ) begin
+            end else begin
+              (* full_case = 1 *)
+              if (ahead) begin
+              end else begin
+                \$503  = \$454 [4:0];
+              end
+            end
+          end else if (\$448 ) begin
+            \$503  = \$456 [4:0];
+          end
+    endcase
+    if (\soft ) begin
+      \$503  = 5'h00;
+    end
+    if (rst) begin
+      \$503  = 5'h00;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$504  = rB;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$504  = 18'h00000;
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$420 ) begin
+          end else begin
+            if (q_start) begin
+              \$504  = 18'h00000;
+            end
+          end
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          /* empty */;
+      4'ha:
+          if (init_req) begin
+          end else if (decide) begin
+            (* full_case = 1 *)
+            if (\$452 ) begin
+            end else begin
+              (* full_case = 1 *)
+              if (ahead) begin
+              end else begin
+                \$504  = \$455 [17:0];
+              end
+            end
+          end else if (\$448 ) begin
+            \$504  = \$457 [17:0];
+          end
+    endcase
+    if (\soft ) begin
+      \$504  = 18'h00000;
+    end
+    if (rst) begin
+      \$504  = 18'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$505  = w_par;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$505  = 1'h0;
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$420 ) begin
+          end else begin
+            if (q_start) begin
+              \$505  = 1'h0;
+            end
+          end
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          /* empty */;
+      4'ha:
+          if (init_req) begin
+          end else if (decide) begin
+            (* full_case = 1 *)
+            if (\$452 ) begin
+            end else begin
+              \$505  = \$453 ;
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$505  = 1'h0;
+    end
+    if (rst) begin
+      \$505  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$506  = ring_best_valid;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$506  = 1'h0;
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$420 ) begin
+          end else begin
+            if (q_start) begin
+              \$506  = 1'h0;
+            end
+          end
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          /* empty */;
+      4'ha:
+          if (init_req) begin
+          end else if (decide) begin
+            (* full_case = 1 *)
+            if (\$452 ) begin
+            end else begin
+              \$506  = nb_valid;
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$506  = 1'h0;
+    end
+    if (rst) begin
+      \$506  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$507  = rel0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$507  = \$1 [17:0];
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$420 ) begin
+          end else begin
+            if (q_start) begin
+              \$507  = \$1 [17:0];
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$507  = 18'h00000;
+    end
+    if (rst) begin
+      \$507  = 18'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$508  = cbox0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$508  = \$6 [4:0];
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$420 ) begin
+          end else begin
+            if (q_start) begin
+              \$508  = \$6 [4:0];
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$508  = 5'h00;
+    end
+    if (rst) begin
+      \$508  = 5'h00;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$509  = clo0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$509  = \$11 [16:0];
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$420 ) begin
+          end else begin
+            if (q_start) begin
+              \$509  = \$11 [16:0];
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$509  = 17'h00000;
+    end
+    if (rst) begin
+      \$509  = 17'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$510  = rel1;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$510  = \$12 [17:0];
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$420 ) begin
+          end else begin
+            if (q_start) begin
+              \$510  = \$12 [17:0];
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$510  = 18'h00000;
+    end
+    if (rst) begin
+      \$510  = 18'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$511  = cbox1;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$511  = \$17 [3:0];
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$420 ) begin
+          end else begin
+            if (q_start) begin
+              \$511  = \$17 [3:0];
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$511  = 4'h0;
+    end
+    if (rst) begin
+      \$511  = 4'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$512  = clo1;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$512  = \$22 [16:0];
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$420 ) begin
+          end else begin
+            if (q_start) begin
+              \$512  = \$22 [16:0];
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$512  = 17'h00000;
+    end
+    if (rst) begin
+      \$512  = 17'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$513  = rb_i;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          if (\$420 ) begin
+            \$513  = 10'h000;
+          end
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          \$513  = \$439 [9:0];
+    endcase
+    if (\soft ) begin
+      \$513  = 10'h000;
+    end
+    if (rst) begin
+      \$513  = 10'h000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$514  = bound;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          \$514  = \$242 [18:0];
+      4'ha:
+          if (init_req) begin
+            \$514  = \$242 [18:0];
+          end
+    endcase
+    if (\soft ) begin
+      \$514  = 19'h00000;
+    end
+    if (rst) begin
+      \$514  = 19'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$515  = sq_sel_bound;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          \$515  = 1'h1;
+      4'ha:
+        begin
+          \$515  = 1'h0;
+          if (init_req) begin
+            \$515  = 1'h1;
+          end
+        end
+    endcase
+    if (\soft ) begin
+      \$515  = 1'h0;
+    end
+    if (rst) begin
+      \$515  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$516  = sq_dest;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          \$516  = 1'h0;
+      4'ha:
+          if (init_req) begin
+            \$516  = ahead;
+          end
+    endcase
+    if (\soft ) begin
+      \$516  = 1'h0;
+    end
+    if (rst) begin
+      \$516  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$517  = bounded_cur;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          \$517  = any_bounded;
+      4'ha:
+          if (init_req) begin
+            (* full_case = 1 *)
+            if (ahead) begin
+            end else begin
+              \$517  = any_bounded;
+            end
+          end else if (decide) begin
+            (* full_case = 1 *)
+            if (\$452 ) begin
+            end else begin
+              if (ahead) begin
+                \$517  = bounded_next;
+              end
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$517  = 1'h0;
+    end
+    if (rst) begin
+      \$517  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$518  = sq_bound_pending;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          /* empty */;
+      4'ha:
+        begin
+          if (sq_sel_bound) begin
+            \$518  = 1'h1;
+          end
+          if (sq_bound_pending) begin
+            \$518  = 1'h0;
+          end
+        end
+    endcase
+    if (\soft ) begin
+      \$518  = 1'h0;
+    end
+    if (rst) begin
+      \$518  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$519  = bsq_next;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          /* empty */;
+      4'ha:
+          if (sq_bound_pending) begin
+            if (sq_dest) begin
+              \$519  = b_sq;
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$519  = 34'h000000000;
+    end
+    if (rst) begin
+      \$519  = 34'h000000000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$520  = bsq_cur;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          /* empty */;
+      4'ha:
+        begin
+          if (sq_bound_pending) begin
+            (* full_case = 1 *)
+            if (sq_dest) begin
+            end else begin
+              \$520  = b_sq;
+            end
+          end
+          if (init_req) begin
+          end else if (decide) begin
+            (* full_case = 1 *)
+            if (\$452 ) begin
+            end else begin
+              if (ahead) begin
+                \$520  = bsq_next;
+              end
+            end
+          end
+        end
+    endcase
+    if (\soft ) begin
+      \$520  = 34'h000000000;
+    end
+    if (rst) begin
+      \$520  = 34'h000000000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$521  = init_req;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          /* empty */;
+      4'ha:
+          if (init_req) begin
+            \$521  = 1'h0;
+          end else if (decide) begin
+            (* full_case = 1 *)
+            if (\$452 ) begin
+            end else begin
+              (* full_case = 1 *)
+              if (ahead) begin
+              end else begin
+                \$521  = 1'h1;
+              end
+            end
+          end else if (\$448 ) begin
+            \$521  = 1'h1;
+          end
+    endcase
+    if (\soft ) begin
+      \$521  = 1'h0;
+    end
+    if (rst) begin
+      \$521  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$522  = bounded_next;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          /* empty */;
+      4'ha:
+          if (init_req) begin
+            if (ahead) begin
+              \$522  = any_bounded;
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$522  = 1'h0;
+    end
+    if (rst) begin
+      \$522  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$523  = ring_best;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          /* empty */;
+      4'ha:
+          if (init_req) begin
+          end else if (decide) begin
+            (* full_case = 1 *)
+            if (\$452 ) begin
+            end else begin
+              \$523  = nb_d2;
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$523  = 34'h000000000;
+    end
+    if (rst) begin
+      \$523  = 34'h000000000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    dim_max0 = 5'h00;
+    casez (level)
+      3'h0:
+          dim_max0 = 5'h1f;
+      3'h1:
+          dim_max0 = 5'h0f;
+      3'h2:
+          dim_max0 = 5'h07;
+      3'h3:
+          dim_max0 = 5'h03;
+      3'h4:
+          dim_max0 = 5'h01;
+      3'h5:
+          dim_max0 = 5'h00;
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    max_lo0 = 17'h00000;
+    casez (level)
+      3'h0:
+          max_lo0 = 17'h07c00;
+      3'h1:
+          max_lo0 = 17'h07800;
+      3'h2:
+          max_lo0 = 17'h07000;
+      3'h3:
+          max_lo0 = 17'h06000;
+      3'h4:
+          max_lo0 = 17'h04000;
+      3'h5:
+          max_lo0 = 17'h00000;
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    dim_max1 = 4'h0;
+    casez (level)
+      3'h0:
+          dim_max1 = 4'hf;
+      3'h1:
+          dim_max1 = 4'h7;
+      3'h2:
+          dim_max1 = 4'h3;
+      3'h3:
+          dim_max1 = 4'h1;
+      3'h4:
+          dim_max1 = 4'h0;
+      3'h5:
+          dim_max1 = 4'h0;
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    max_lo1 = 17'h00000;
+    casez (level)
+      3'h0:
+          max_lo1 = 17'h03c00;
+      3'h1:
+          max_lo1 = 17'h03800;
+      3'h2:
+          max_lo1 = 17'h03000;
+      3'h3:
+          max_lo1 = 17'h02000;
+      3'h4:
+          max_lo1 = 17'h00000;
+      3'h5:
+          max_lo1 = 17'h00000;
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    B = 17'h00000;
+    casez (level)
+      3'h0:
+          B = 17'h00400;
+      3'h1:
+          B = 17'h00800;
+      3'h2:
+          B = 17'h01000;
+      3'h3:
+          B = 17'h02000;
+      3'h4:
+          B = 17'h04000;
+      3'h5:
+          B = 17'h08000;
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    lo_mask = 17'h00000;
+    casez (level)
+      3'h0:
+          lo_mask = 17'h1fc00;
+      3'h1:
+          lo_mask = 17'h1f800;
+      3'h2:
+          lo_mask = 17'h1f000;
+      3'h3:
+          lo_mask = 17'h1e000;
+      3'h4:
+          lo_mask = 17'h1c000;
+      3'h5:
+          lo_mask = 17'h18000;
+    endcase
+  end
   assign \count$1  = count;
   assign \level$3  = level;
   assign bo_rel0 = \$1 [17:0];
@@ -30803,9 +30599,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign read__addr = \$149 [8:0];
   assign next_rd__addr = node_addr;
   assign next_rd__en = node_issue;
-  assign bo_off0 = { \$184 [17], \$184  };
-  assign bo_off1 = { \$197 [17], \$197  };
-  assign bnd = \$215 [18:0];
+  assign bnd = \$242 [18:0];
   assign c_state = ins_state;
   assign \bo_in[0]  = bo_in[31:0];
   assign \bo_in[1]  = bo_in[63:32];
@@ -30884,20 +30678,18 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign \$100  = { 17'h00000, \$99 [18:17] };
   assign \$104  = { 1'h0, cbox0 };
   assign \$105  = { 2'h0, cbox1, 5'h00 };
-  assign \$182  = { \$1 [17], \$1 [17], \$1 [17], \$1 [17], \$1 [17], \$1 [17], \$1 [17], \$1 [17], \$1 [17], \$1 [17], \$1 [17:10] };
-  assign \$195  = { \$12 [17], \$12 [17], \$12 [17], \$12 [17], \$12 [17], \$12 [17], \$12 [17], \$12 [17], \$12 [17], \$12 [17], \$12 [17:10] };
-  assign \$217  = \$216 ;
-  assign \$235  = 3'h5;
-  assign \$279  = \$278 ;
-  assign \$289  = \$288 ;
-  assign \$298  = \$297 ;
-  assign \$309  = \$308 ;
-  assign \$321  = \$320 ;
-  assign \$332  = \$331 ;
-  assign \$347  = { 1'h0, it_box0 };
-  assign \$348  = { 2'h0, it_box1, 5'h00 };
-  assign \$387  = 3'h5;
-  assign \$406  = 3'h5;
+  assign \$244  = \$243 ;
+  assign \$262  = 3'h5;
+  assign \$306  = \$305 ;
+  assign \$316  = \$315 ;
+  assign \$325  = \$324 ;
+  assign \$336  = \$335 ;
+  assign \$348  = \$347 ;
+  assign \$359  = \$358 ;
+  assign \$374  = { 1'h0, it_box0 };
+  assign \$375  = { 2'h0, it_box1, 5'h00 };
+  assign \$414  = 3'h5;
+  assign \$433  = 3'h5;
 endmodule
 
 (* generator = "Amaranth" *)
@@ -32176,7 +31968,7 @@ module \rrt_axi.system.core1.tree.node_mem (rst, read__addr, read__en, wr__addr,
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$4478$0 , \port$4482$0 , cordic__req__ready, cordic__resp__valid, map_data, \soft , \config , stop, nodes__payload, nodes__valid, \done$91 , cordic__req__valid, cordic__req__payload, map__en, cordic__resp__payload, clk);
+module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$4526$0 , \port$4530$0 , cordic__req__ready, cordic__resp__valid, map_data, \soft , \config , stop, nodes__payload, nodes__valid, \done$91 , cordic__req__valid, cordic__req__payload, map__en, cordic__resp__payload, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$20  = 0;
   input rst;
   wire rst;
@@ -32184,10 +31976,10 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$4478$0 , \port$448
   wire start;
   input nodes__ready;
   wire nodes__ready;
-  output [6:0] \port$4478$0 ;
-  wire [6:0] \port$4478$0 ;
-  output [6:0] \port$4482$0 ;
-  wire [6:0] \port$4482$0 ;
+  output [6:0] \port$4526$0 ;
+  wire [6:0] \port$4526$0 ;
+  output [6:0] \port$4530$0 ;
+  wire [6:0] \port$4530$0 ;
   input cordic__req__ready;
   wire cordic__req__ready;
   input cordic__resp__valid;
@@ -32656,8 +32448,8 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$4478$0 , \port$448
     .map_en(map__en),
     .p0(p0),
     .p1(p1),
-    .\port$4478$0 (\$117 ),
-    .\port$4482$0 (\$118 ),
+    .\port$4526$0 (\$117 ),
+    .\port$4530$0 (\$118 ),
     .rst(rst),
     .\soft (\soft ),
     .start(\start$80 )
@@ -32673,7 +32465,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$4478$0 , \port$448
     .init(init),
     .\new (\new ),
     .node(node),
-    .\port$6507$320 (\config [367:320]),
+    .\port$6571$320 (\config [367:320]),
     .ready(\ready$75 ),
     .rst(rst),
     .sample(sample),
@@ -32683,7 +32475,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$4478$0 , \port$448
   \rrt_axi.system.core2.sampler  sampler (
     .clk(clk),
     .load(load),
-    .\port$6507$112 (\config [319:112]),
+    .\port$6571$112 (\config [319:112]),
     .rst(rst),
     .sample__payload(q_sample),
     .sample__ready(sample__ready),
@@ -33879,8 +33671,8 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$4478$0 , \port$448
   assign pend_state = ins_state;
   assign c_state = ins_state;
   assign pend_index = c_index;
-  assign \port$4478$0  = \$117 ;
-  assign \port$4482$0  = \$118 ;
+  assign \port$4526$0  = \$117 ;
+  assign \port$4530$0  = \$118 ;
   assign \cordic__req__payload.mode  = cordic__req__payload[0];
   assign \cordic__req__payload.a  = cordic__req__payload[26:1];
   assign \cordic__req__payload.b  = cordic__req__payload[43:27];
@@ -33986,14 +33778,14 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$4478$0 , \port$448
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core2.col (rst, \port$4478$0 , \port$4482$0 , map_data, \soft , p0, p1, start, map_en, done, free, clk);
+module \rrt_axi.system.core2.col (rst, \port$4526$0 , \port$4530$0 , map_data, \soft , p0, p1, start, map_en, done, free, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$21  = 0;
   input rst;
   wire rst;
-  output [6:0] \port$4478$0 ;
-  wire [6:0] \port$4478$0 ;
-  output [6:0] \port$4482$0 ;
-  wire [6:0] \port$4482$0 ;
+  output [6:0] \port$4526$0 ;
+  wire [6:0] \port$4526$0 ;
+  output [6:0] \port$4530$0 ;
+  wire [6:0] \port$4530$0 ;
   input map_data;
   wire map_data;
   input \soft ;
@@ -34702,8 +34494,8 @@ module \rrt_axi.system.core2.col (rst, \port$4478$0 , \port$4482$0 , map_data, \
   assign nc0 = \$26 [8:0];
   assign nc1 = \$30 [8:0];
   assign map_addr = { \$30 [6:0], \$26 [6:0] };
-  assign \port$4478$0  = \$26 [6:0];
-  assign \port$4482$0  = \$30 [6:0];
+  assign \port$4526$0  = \$26 [6:0];
+  assign \port$4530$0  = \$30 [6:0];
   assign \p0[0]  = p0[31:0];
   assign \p0[1]  = p0[63:32];
   assign \p1[0]  = p1[31:0];
@@ -34730,7 +34522,7 @@ module \rrt_axi.system.core2.col (rst, \port$4478$0 , \port$4482$0 , map_data, \
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core2.ext (rst, cordic__req__ready, cordic__resp__valid, \soft , \port$6507$320 , init, start, sample, node, ready, cordic__req__valid, cordic__req__payload, done, \new , cordic__resp__payload, clk);
+module \rrt_axi.system.core2.ext (rst, cordic__req__ready, cordic__resp__valid, \soft , \port$6571$320 , init, start, sample, node, ready, cordic__req__valid, cordic__req__payload, done, \new , cordic__resp__payload, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$22  = 0;
   input rst;
   wire rst;
@@ -34740,8 +34532,8 @@ module \rrt_axi.system.core2.ext (rst, cordic__req__ready, cordic__resp__valid, 
   wire cordic__resp__valid;
   input \soft ;
   wire \soft ;
-  input [47:0] \port$6507$320 ;
-  wire [47:0] \port$6507$320 ;
+  input [47:0] \port$6571$320 ;
+  wire [47:0] \port$6571$320 ;
   input init;
   wire init;
   input start;
@@ -34887,44 +34679,44 @@ module \rrt_axi.system.core2.ext (rst, cordic__req__ready, cordic__resp__valid, 
   assign \$28  = $signed(cordic__resp__payload[15:0]) - $signed(node[79:64]);
   assign \$29  = \$25  ? \$27  : { \$28 [16], \$28  };
   assign \$30  = \$21  ? \$23  : \$29 ;
-  assign \$31  = $signed(dth) > $signed(\port$6507$320 [47:32]);
-  assign \$32  = - $signed(\port$6507$320 [47:32]);
+  assign \$31  = $signed(dth) > $signed(\port$6571$320 [47:32]);
+  assign \$32  = - $signed(\port$6571$320 [47:32]);
   assign \$33  = $signed(dth) < $signed(\$32 );
-  assign \$34  = - $signed(\port$6507$320 [47:32]);
+  assign \$34  = - $signed(\port$6571$320 [47:32]);
   assign \$35  = \$33  ? \$34  : { dth[15], dth };
-  assign \$36  = \$31  ? { \port$6507$320 [47], \port$6507$320 [47:32] } : \$35 ;
+  assign \$36  = \$31  ? { \port$6571$320 [47], \port$6571$320 [47:32] } : \$35 ;
   assign \$37  = $signed(node[79:64]) + $signed(\$36 );
   assign \$38  = $signed(\$37 ) > $signed(16'h6488);
-  assign \$39  = $signed(dth) > $signed(\port$6507$320 [47:32]);
-  assign \$40  = - $signed(\port$6507$320 [47:32]);
+  assign \$39  = $signed(dth) > $signed(\port$6571$320 [47:32]);
+  assign \$40  = - $signed(\port$6571$320 [47:32]);
   assign \$41  = $signed(dth) < $signed(\$40 );
-  assign \$42  = - $signed(\port$6507$320 [47:32]);
+  assign \$42  = - $signed(\port$6571$320 [47:32]);
   assign \$43  = \$41  ? \$42  : { dth[15], dth };
-  assign \$44  = \$39  ? { \port$6507$320 [47], \port$6507$320 [47:32] } : \$43 ;
+  assign \$44  = \$39  ? { \port$6571$320 [47], \port$6571$320 [47:32] } : \$43 ;
   assign \$45  = $signed(node[79:64]) + $signed(\$44 );
   assign \$46  = $signed(\$45 ) - $signed(17'h0c910);
-  assign \$47  = $signed(dth) > $signed(\port$6507$320 [47:32]);
-  assign \$48  = - $signed(\port$6507$320 [47:32]);
+  assign \$47  = $signed(dth) > $signed(\port$6571$320 [47:32]);
+  assign \$48  = - $signed(\port$6571$320 [47:32]);
   assign \$49  = $signed(dth) < $signed(\$48 );
-  assign \$50  = - $signed(\port$6507$320 [47:32]);
+  assign \$50  = - $signed(\port$6571$320 [47:32]);
   assign \$51  = \$49  ? \$50  : { dth[15], dth };
-  assign \$52  = \$47  ? { \port$6507$320 [47], \port$6507$320 [47:32] } : \$51 ;
+  assign \$52  = \$47  ? { \port$6571$320 [47], \port$6571$320 [47:32] } : \$51 ;
   assign \$53  = $signed(node[79:64]) + $signed(\$52 );
   assign \$54  = $signed(\$53 ) < $signed(16'h9b78);
-  assign \$55  = $signed(dth) > $signed(\port$6507$320 [47:32]);
-  assign \$56  = - $signed(\port$6507$320 [47:32]);
+  assign \$55  = $signed(dth) > $signed(\port$6571$320 [47:32]);
+  assign \$56  = - $signed(\port$6571$320 [47:32]);
   assign \$57  = $signed(dth) < $signed(\$56 );
-  assign \$58  = - $signed(\port$6507$320 [47:32]);
+  assign \$58  = - $signed(\port$6571$320 [47:32]);
   assign \$59  = \$57  ? \$58  : { dth[15], dth };
-  assign \$60  = \$55  ? { \port$6507$320 [47], \port$6507$320 [47:32] } : \$59 ;
+  assign \$60  = \$55  ? { \port$6571$320 [47], \port$6571$320 [47:32] } : \$59 ;
   assign \$61  = $signed(node[79:64]) + $signed(\$60 );
   assign \$62  = $signed(\$61 ) + $signed(17'h0c910);
-  assign \$63  = $signed(dth) > $signed(\port$6507$320 [47:32]);
-  assign \$64  = - $signed(\port$6507$320 [47:32]);
+  assign \$63  = $signed(dth) > $signed(\port$6571$320 [47:32]);
+  assign \$64  = - $signed(\port$6571$320 [47:32]);
   assign \$65  = $signed(dth) < $signed(\$64 );
-  assign \$66  = - $signed(\port$6507$320 [47:32]);
+  assign \$66  = - $signed(\port$6571$320 [47:32]);
   assign \$67  = \$65  ? \$66  : { dth[15], dth };
-  assign \$68  = \$63  ? { \port$6507$320 [47], \port$6507$320 [47:32] } : \$67 ;
+  assign \$68  = \$63  ? { \port$6571$320 [47], \port$6571$320 [47:32] } : \$67 ;
   assign \$69  = $signed(node[79:64]) + $signed(\$68 );
   assign \$70  = \$54  ? \$62  : { \$69 [17], \$69  };
   assign \$71  = \$38  ? \$46  : \$70 ;
@@ -34962,10 +34754,10 @@ module \rrt_axi.system.core2.ext (rst, cordic__req__ready, cordic__resp__valid, 
   assign \$18  = { \$80 , \$79  } + 10'h200;
   \rrt_axi.system.core2.ext.pre  pre (
     .a(\$79 ),
-    .\a$11 (\port$6507$320 [13:0]),
+    .\a$11 (\port$6571$320 [13:0]),
     .clk(clk),
     .done(\done$27 ),
-    .\port$7710$0 (\$80 ),
+    .\port$7750$0 (\$80 ),
     .rst(rst),
     .\soft (\soft ),
     .start(\start$8 )
@@ -35316,11 +35108,11 @@ module \rrt_axi.system.core2.ext (rst, cordic__req__ready, cordic__resp__valid, 
       \$78  = 80'h00000000000000000000;
     end
   end
-  assign a = \port$6507$320 [13:0];
-  assign step = \port$6507$320 [31:0];
+  assign a = \port$6571$320 [13:0];
+  assign step = \port$6571$320 [31:0];
   assign b = 17'h136ea;
   assign p = { \$80 , \$79  };
-  assign max_turn = \port$6507$320 [47:32];
+  assign max_turn = \port$6571$320 [47:32];
   assign \sample[0]  = sample[31:0];
   assign \sample[1]  = sample[63:32];
   assign \node.x  = node[31:0];
@@ -35339,7 +35131,7 @@ module \rrt_axi.system.core2.ext (rst, cordic__req__ready, cordic__resp__valid, 
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core2.ext.pre (rst, \soft , \a$11 , start, a, \port$7710$0 , done, clk);
+module \rrt_axi.system.core2.ext.pre (rst, \soft , \a$11 , start, a, \port$7750$0 , done, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$23  = 0;
   input rst;
   wire rst;
@@ -35351,8 +35143,8 @@ module \rrt_axi.system.core2.ext.pre (rst, \soft , \a$11 , start, a, \port$7710$
   wire start;
   output [13:0] a;
   reg [13:0] a = 14'h0000;
-  output [16:0] \port$7710$0 ;
-  wire [16:0] \port$7710$0 ;
+  output [16:0] \port$7750$0 ;
+  wire [16:0] \port$7750$0 ;
   output done;
   reg done = 1'h0;
   input clk;
@@ -35549,7 +35341,7 @@ module \rrt_axi.system.core2.ext.pre (rst, \soft , \a$11 , start, a, \port$7710$
   end
   assign p = { acc[16:0], a };
   assign b = 17'h136ea;
-  assign \port$7710$0  = acc[16:0];
+  assign \port$7750$0  = acc[16:0];
   assign \$1  = { b1, 1'h0 };
   assign \$6  = fsm_state;
   assign \$7  = 18'h26dd4;
@@ -35558,7 +35350,7 @@ module \rrt_axi.system.core2.ext.pre (rst, \soft , \a$11 , start, a, \port$7710$
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core2.sampler (rst, \soft , seed, \port$6507$112 , sample__ready, load, sample__payload, sample__valid, clk);
+module \rrt_axi.system.core2.sampler (rst, \soft , seed, \port$6571$112 , sample__ready, load, sample__payload, sample__valid, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$24  = 0;
   input rst;
   wire rst;
@@ -35566,8 +35358,8 @@ module \rrt_axi.system.core2.sampler (rst, \soft , seed, \port$6507$112 , sample
   wire \soft ;
   input [31:0] seed;
   wire [31:0] seed;
-  input [207:0] \port$6507$112 ;
-  wire [207:0] \port$6507$112 ;
+  input [207:0] \port$6571$112 ;
+  wire [207:0] \port$6571$112 ;
   input sample__ready;
   wire sample__ready;
   input load;
@@ -35678,9 +35470,9 @@ module \rrt_axi.system.core2.sampler (rst, \soft , seed, \port$6507$112 , sample
   assign \$32  = lfsr_step14[0] ? 32'd2149580803 : 32'd0;
   assign lfsr_step15 = \$31  ^ \$32 ;
   assign \$33  = hi - lo;
-  assign use_goal = u < \port$6507$112 [207:192];
-  assign \$34  = use_goal ? \port$6507$112 [142:128] : coord0;
-  assign \$35  = use_goal ? \port$6507$112 [174:160] : coord1;
+  assign use_goal = u < \port$6571$112 [207:192];
+  assign \$34  = use_goal ? \port$6571$112 [142:128] : coord0;
+  assign \$35  = use_goal ? \port$6571$112 [174:160] : coord1;
   assign \$36  = ! fsm_state;
   assign \$37  = fsm_state == 1'h1;
   assign \$38  = fsm_state == 2'h2;
@@ -35735,24 +35527,24 @@ module \rrt_axi.system.core2.sampler (rst, \soft , seed, \port$6507$112 , sample
     .a(\$53 ),
     .clk(clk),
     .done(done),
-    .\port$3591$0 (lfsr_step0[0]),
-    .\port$3594$0 (lfsr_step1[0]),
-    .\port$3597$0 (lfsr_step2[0]),
-    .\port$3600$0 (lfsr_step3[0]),
-    .\port$3603$0 (lfsr_step4[0]),
-    .\port$3606$0 (lfsr_step5[0]),
-    .\port$3609$0 (lfsr_step6[0]),
-    .\port$3612$0 (lfsr_step7[0]),
-    .\port$3615$0 (lfsr_step8[0]),
-    .\port$3618$0 (lfsr_step9[0]),
-    .\port$3621$0 (lfsr_step10[0]),
-    .\port$3624$0 (lfsr_step11[0]),
-    .\port$3627$0 (lfsr_step12[0]),
-    .\port$3630$0 (lfsr_step13[0]),
-    .\port$3633$0 (lfsr_step14[0]),
-    .\port$3640$0 (\$33 ),
-    .\port$7451$0 (state[0]),
-    .\port$7472$0 (\$54 ),
+    .\port$3623$0 (lfsr_step0[0]),
+    .\port$3626$0 (lfsr_step1[0]),
+    .\port$3629$0 (lfsr_step2[0]),
+    .\port$3632$0 (lfsr_step3[0]),
+    .\port$3635$0 (lfsr_step4[0]),
+    .\port$3638$0 (lfsr_step5[0]),
+    .\port$3641$0 (lfsr_step6[0]),
+    .\port$3644$0 (lfsr_step7[0]),
+    .\port$3647$0 (lfsr_step8[0]),
+    .\port$3650$0 (lfsr_step9[0]),
+    .\port$3653$0 (lfsr_step10[0]),
+    .\port$3656$0 (lfsr_step11[0]),
+    .\port$3659$0 (lfsr_step12[0]),
+    .\port$3662$0 (lfsr_step13[0]),
+    .\port$3665$0 (lfsr_step14[0]),
+    .\port$3672$0 (\$33 ),
+    .\port$7499$0 (state[0]),
+    .\port$7520$0 (\$54 ),
     .rst(rst),
     .\soft (\soft ),
     .start(start)
@@ -35762,9 +35554,9 @@ module \rrt_axi.system.core2.sampler (rst, \soft , seed, \port$6507$112 , sample
     (* full_case = 1 *)
     casez (axis)
       1'h0:
-          lo = \port$6507$112 [14:0];
+          lo = \port$6571$112 [14:0];
       1'h1:
-          lo = \port$6507$112 [46:32];
+          lo = \port$6571$112 [46:32];
     endcase
   end
   always @* begin
@@ -35772,9 +35564,9 @@ module \rrt_axi.system.core2.sampler (rst, \soft , seed, \port$6507$112 , sample
     (* full_case = 1 *)
     casez (axis)
       1'h0:
-          hi = \port$6507$112 [79:64];
+          hi = \port$6571$112 [79:64];
       1'h1:
-          hi = \port$6507$112 [111:96];
+          hi = \port$6571$112 [111:96];
     endcase
   end
   always @* begin
@@ -36007,22 +35799,22 @@ module \rrt_axi.system.core2.sampler (rst, \soft , seed, \port$6507$112 , sample
       \$52  = 15'h0000;
     end
   end
-  assign \lo$19  = \port$6507$112 [63:0];
-  assign \hi$21  = \port$6507$112 [127:64];
+  assign \lo$19  = \port$6571$112 [63:0];
+  assign \hi$21  = \port$6571$112 [127:64];
   assign span = { \$33 [16], \$33  };
   assign a = { lfsr_step14[0], lfsr_step13[0], lfsr_step12[0], lfsr_step11[0], lfsr_step10[0], lfsr_step9[0], lfsr_step8[0], lfsr_step7[0], lfsr_step6[0], lfsr_step5[0], lfsr_step4[0], lfsr_step3[0], lfsr_step2[0], lfsr_step1[0], lfsr_step0[0], state[0] };
   assign b = { \$33 [16], \$33  };
-  assign goal_bias = \port$6507$112 [207:192];
-  assign goal = \port$6507$112 [191:128];
+  assign goal_bias = \port$6571$112 [207:192];
+  assign goal = \port$6571$112 [191:128];
   assign p = { \$54 , \$53  };
-  assign \lo$19[0]  = \port$6507$112 [31:0];
-  assign \lo$19[1]  = \port$6507$112 [63:32];
-  assign \hi$21[0]  = \port$6507$112 [95:64];
-  assign \hi$21[1]  = \port$6507$112 [127:96];
+  assign \lo$19[0]  = \port$6571$112 [31:0];
+  assign \lo$19[1]  = \port$6571$112 [63:32];
+  assign \hi$21[0]  = \port$6571$112 [95:64];
+  assign \hi$21[1]  = \port$6571$112 [127:96];
   assign \sample__payload[0]  = sample__payload[31:0];
   assign \sample__payload[1]  = sample__payload[63:32];
-  assign \goal[0]  = \port$6507$112 [159:128];
-  assign \goal[1]  = \port$6507$112 [191:160];
+  assign \goal[0]  = \port$6571$112 [159:128];
+  assign \goal[1]  = \port$6571$112 [191:160];
   assign sample__payload[63:32] = { 17'h00000, \$35  };
   assign sample__payload[31:0] = { 17'h00000, \$34  };
   assign \$1  = { 1'h0, state[31:1] };
@@ -36047,53 +35839,53 @@ module \rrt_axi.system.core2.sampler (rst, \soft , seed, \port$6507$112 , sample
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core2.sampler.mul (rst, \port$3591$0 , \port$3594$0 , \port$3597$0 , \port$3600$0 , \port$3603$0 , \port$3606$0 , \port$3609$0 , \port$3612$0 , \port$3615$0 , \port$3618$0 , \port$3621$0 , \port$3624$0 , \port$3627$0 , \port$3630$0 , \port$3633$0 , \port$3640$0 , \soft , start, \port$7451$0 , a
-, \port$7472$0 , done, clk);
+module \rrt_axi.system.core2.sampler.mul (rst, \port$3623$0 , \port$3626$0 , \port$3629$0 , \port$3632$0 , \port$3635$0 , \port$3638$0 , \port$3641$0 , \port$3644$0 , \port$3647$0 , \port$3650$0 , \port$3653$0 , \port$3656$0 , \port$3659$0 , \port$3662$0 , \port$3665$0 , \port$3672$0 , \soft , start, \port$7499$0 , a
+, \port$7520$0 , done, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$25  = 0;
   input rst;
   wire rst;
-  input \port$3591$0 ;
-  wire \port$3591$0 ;
-  input \port$3594$0 ;
-  wire \port$3594$0 ;
-  input \port$3597$0 ;
-  wire \port$3597$0 ;
-  input \port$3600$0 ;
-  wire \port$3600$0 ;
-  input \port$3603$0 ;
-  wire \port$3603$0 ;
-  input \port$3606$0 ;
-  wire \port$3606$0 ;
-  input \port$3609$0 ;
-  wire \port$3609$0 ;
-  input \port$3612$0 ;
-  wire \port$3612$0 ;
-  input \port$3615$0 ;
-  wire \port$3615$0 ;
-  input \port$3618$0 ;
-  wire \port$3618$0 ;
-  input \port$3621$0 ;
-  wire \port$3621$0 ;
-  input \port$3624$0 ;
-  wire \port$3624$0 ;
-  input \port$3627$0 ;
-  wire \port$3627$0 ;
-  input \port$3630$0 ;
-  wire \port$3630$0 ;
-  input \port$3633$0 ;
-  wire \port$3633$0 ;
-  input [16:0] \port$3640$0 ;
-  wire [16:0] \port$3640$0 ;
+  input \port$3623$0 ;
+  wire \port$3623$0 ;
+  input \port$3626$0 ;
+  wire \port$3626$0 ;
+  input \port$3629$0 ;
+  wire \port$3629$0 ;
+  input \port$3632$0 ;
+  wire \port$3632$0 ;
+  input \port$3635$0 ;
+  wire \port$3635$0 ;
+  input \port$3638$0 ;
+  wire \port$3638$0 ;
+  input \port$3641$0 ;
+  wire \port$3641$0 ;
+  input \port$3644$0 ;
+  wire \port$3644$0 ;
+  input \port$3647$0 ;
+  wire \port$3647$0 ;
+  input \port$3650$0 ;
+  wire \port$3650$0 ;
+  input \port$3653$0 ;
+  wire \port$3653$0 ;
+  input \port$3656$0 ;
+  wire \port$3656$0 ;
+  input \port$3659$0 ;
+  wire \port$3659$0 ;
+  input \port$3662$0 ;
+  wire \port$3662$0 ;
+  input \port$3665$0 ;
+  wire \port$3665$0 ;
+  input [16:0] \port$3672$0 ;
+  wire [16:0] \port$3672$0 ;
   input \soft ;
   wire \soft ;
   input start;
   wire start;
-  input \port$7451$0 ;
-  wire \port$7451$0 ;
+  input \port$7499$0 ;
+  wire \port$7499$0 ;
   output [15:0] a;
   reg [15:0] a = 16'h0000;
-  output [17:0] \port$7472$0 ;
-  wire [17:0] \port$7472$0 ;
+  output [17:0] \port$7520$0 ;
+  wire [17:0] \port$7520$0 ;
   output done;
   reg done = 1'h0;
   input clk;
@@ -36131,7 +35923,7 @@ module \rrt_axi.system.core2.sampler.mul (rst, \port$3591$0 , \port$3594$0 , \po
   assign \$4  = a[1] ? \$2  : { 2'h0, \$3  };
   assign total = acc + \$4 ;
   assign \$5  = ! fsm_state;
-  assign \$8  = { \port$3640$0 [16], \port$3640$0  } + \$7 ;
+  assign \$8  = { \port$3672$0 [16], \port$3672$0  } + \$7 ;
   assign \$10  = count + 1'h1;
   assign \$11  = count == 3'h7;
   always @(posedge clk)
@@ -36166,7 +35958,7 @@ module \rrt_axi.system.core2.sampler.mul (rst, \port$3591$0 , \port$3594$0 , \po
     casez (fsm_state)
       1'h0:
           if (start) begin
-            \$12  = { \port$3633$0 , \port$3630$0 , \port$3627$0 , \port$3624$0 , \port$3621$0 , \port$3618$0 , \port$3615$0 , \port$3612$0 , \port$3609$0 , \port$3606$0 , \port$3603$0 , \port$3600$0 , \port$3597$0 , \port$3594$0 , \port$3591$0 , \port$7451$0  };
+            \$12  = { \port$3665$0 , \port$3662$0 , \port$3659$0 , \port$3656$0 , \port$3653$0 , \port$3650$0 , \port$3647$0 , \port$3644$0 , \port$3641$0 , \port$3638$0 , \port$3635$0 , \port$3632$0 , \port$3629$0 , \port$3626$0 , \port$3623$0 , \port$7499$0  };
           end
       1'h1:
           \$12  = { total[1:0], a[15:2] };
@@ -36184,7 +35976,7 @@ module \rrt_axi.system.core2.sampler.mul (rst, \port$3591$0 , \port$3594$0 , \po
     casez (fsm_state)
       1'h0:
           if (start) begin
-            \$13  = { \port$3640$0 [16], \port$3640$0  };
+            \$13  = { \port$3672$0 [16], \port$3672$0  };
           end
     endcase
     if (\soft ) begin
@@ -36291,12 +36083,12 @@ module \rrt_axi.system.core2.sampler.mul (rst, \port$3591$0 , \port$3594$0 , \po
     end
   end
   assign p = { acc[17:0], a };
-  assign \a$11  = { \port$3633$0 , \port$3630$0 , \port$3627$0 , \port$3624$0 , \port$3621$0 , \port$3618$0 , \port$3615$0 , \port$3612$0 , \port$3609$0 , \port$3606$0 , \port$3603$0 , \port$3600$0 , \port$3597$0 , \port$3594$0 , \port$3591$0 , \port$7451$0  };
-  assign b = { \port$3640$0 [16], \port$3640$0  };
-  assign \port$7472$0  = acc[17:0];
+  assign \a$11  = { \port$3665$0 , \port$3662$0 , \port$3659$0 , \port$3656$0 , \port$3653$0 , \port$3650$0 , \port$3647$0 , \port$3644$0 , \port$3641$0 , \port$3638$0 , \port$3635$0 , \port$3632$0 , \port$3629$0 , \port$3626$0 , \port$3623$0 , \port$7499$0  };
+  assign b = { \port$3672$0 [16], \port$3672$0  };
+  assign \port$7520$0  = acc[17:0];
   assign \$1  = { b1, 1'h0 };
   assign \$6  = fsm_state;
-  assign \$7  = { \port$3640$0 [16], \port$3640$0 , 1'h0 };
+  assign \$7  = { \port$3672$0 [16], \port$3672$0 , 1'h0 };
   assign \$9  = { 2'h0, total[20:2] };
 endmodule
 
@@ -36427,74 +36219,74 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire \$18 ;
   wire \$180 ;
   wire \$181 ;
-  wire [17:0] \$182 ;
-  wire [16:0] \$183 ;
-  wire [17:0] \$184 ;
+  wire \$182 ;
+  wire \$183 ;
+  wire \$184 ;
   wire \$185 ;
   wire \$186 ;
-  wire [18:0] \$187 ;
-  wire [18:0] \$188 ;
+  wire \$187 ;
+  wire [20:0] \$188 ;
   wire \$189 ;
   wire \$19 ;
-  wire [18:0] \$190 ;
+  wire \$190 ;
   wire \$191 ;
-  wire [19:0] \$192 ;
-  wire [19:0] \$193 ;
-  wire [19:0] \$194 ;
-  wire [17:0] \$195 ;
-  wire [16:0] \$196 ;
-  wire [17:0] \$197 ;
+  wire \$192 ;
+  wire \$193 ;
+  wire [20:0] \$194 ;
+  wire [20:0] \$195 ;
+  wire \$196 ;
+  wire \$197 ;
   wire \$198 ;
   wire \$199 ;
   wire [17:0] \$2 ;
   wire [17:0] \$20 ;
-  wire [18:0] \$200 ;
-  wire [18:0] \$201 ;
-  wire \$202 ;
-  wire [18:0] \$203 ;
+  wire \$200 ;
+  wire \$201 ;
+  wire [20:0] \$202 ;
+  wire \$203 ;
   wire \$204 ;
-  wire [19:0] \$205 ;
-  wire [19:0] \$206 ;
-  wire [19:0] \$207 ;
-  wire \$208 ;
-  wire \$209 ;
+  wire \$205 ;
+  wire \$206 ;
+  wire \$207 ;
+  wire [20:0] \$208 ;
+  wire [20:0] \$209 ;
   wire [17:0] \$21 ;
-  wire \$210 ;
+  wire [20:0] \$210 ;
   wire \$211 ;
   wire \$212 ;
   wire \$213 ;
   wire \$214 ;
-  wire [21:0] \$215 ;
+  wire \$215 ;
   wire \$216 ;
   wire \$217 ;
-  wire \$218 ;
+  wire [20:0] \$218 ;
   wire \$219 ;
   wire [17:0] \$22 ;
   wire \$220 ;
   wire \$221 ;
   wire \$222 ;
-  wire [10:0] \$223 ;
-  wire \$224 ;
-  wire [10:0] \$225 ;
+  wire \$223 ;
+  wire [20:0] \$224 ;
+  wire [20:0] \$225 ;
   wire \$226 ;
-  wire [10:0] \$227 ;
+  wire \$227 ;
   wire \$228 ;
-  wire [10:0] \$229 ;
+  wire \$229 ;
   wire [5:0] \$23 ;
   wire \$230 ;
-  wire [10:0] \$231 ;
-  wire \$232 ;
-  wire [10:0] \$233 ;
+  wire \$231 ;
+  wire [20:0] \$232 ;
+  wire \$233 ;
   wire \$234 ;
-  wire [2:0] \$235 ;
-  wire [2:0] \$236 ;
-  wire [2:0] \$237 ;
-  wire [2:0] \$238 ;
-  wire [2:0] \$239 ;
+  wire \$235 ;
+  wire \$236 ;
+  wire \$237 ;
+  wire [20:0] \$238 ;
+  wire [20:0] \$239 ;
   wire [10:0] \$24 ;
-  wire [2:0] \$240 ;
-  wire \$241 ;
-  wire [10:0] \$242 ;
+  wire [20:0] \$240 ;
+  wire [20:0] \$241 ;
+  wire [21:0] \$242 ;
   wire \$243 ;
   wire \$244 ;
   wire \$245 ;
@@ -36503,27 +36295,27 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire \$248 ;
   wire \$249 ;
   wire [10:0] \$25 ;
-  wire \$250 ;
+  wire [10:0] \$250 ;
   wire \$251 ;
-  wire \$252 ;
+  wire [10:0] \$252 ;
   wire \$253 ;
-  wire \$254 ;
+  wire [10:0] \$254 ;
   wire \$255 ;
-  wire \$256 ;
+  wire [10:0] \$256 ;
   wire \$257 ;
-  wire \$258 ;
+  wire [10:0] \$258 ;
   wire \$259 ;
   wire [5:0] \$26 ;
-  wire \$260 ;
+  wire [10:0] \$260 ;
   wire \$261 ;
-  wire \$262 ;
-  wire \$263 ;
-  wire \$264 ;
-  wire \$265 ;
-  wire \$266 ;
-  wire \$267 ;
+  wire [2:0] \$262 ;
+  wire [2:0] \$263 ;
+  wire [2:0] \$264 ;
+  wire [2:0] \$265 ;
+  wire [2:0] \$266 ;
+  wire [2:0] \$267 ;
   wire \$268 ;
-  wire \$269 ;
+  wire [10:0] \$269 ;
   wire [5:0] \$27 ;
   wire \$270 ;
   wire \$271 ;
@@ -36553,7 +36345,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire \$293 ;
   wire \$294 ;
   wire \$295 ;
-  wire [6:0] \$296 ;
+  wire \$296 ;
   wire \$297 ;
   wire \$298 ;
   wire \$299 ;
@@ -36564,13 +36356,13 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire \$302 ;
   wire \$303 ;
   wire \$304 ;
-  wire [17:0] \$305 ;
+  wire \$305 ;
   wire \$306 ;
-  wire [4:0] \$307 ;
+  wire \$307 ;
   wire \$308 ;
   wire \$309 ;
   wire [18:0] \$31 ;
-  wire [4:0] \$310 ;
+  wire \$310 ;
   wire \$311 ;
   wire \$312 ;
   wire \$313 ;
@@ -36579,211 +36371,234 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire \$316 ;
   wire \$317 ;
   wire \$318 ;
-  wire [4:0] \$319 ;
+  wire \$319 ;
   wire [18:0] \$32 ;
   wire \$320 ;
   wire \$321 ;
-  wire [4:0] \$322 ;
-  wire \$323 ;
+  wire \$322 ;
+  wire [6:0] \$323 ;
   wire \$324 ;
   wire \$325 ;
   wire \$326 ;
   wire \$327 ;
   wire \$328 ;
-  wire [6:0] \$329 ;
+  wire \$329 ;
   wire \$33 ;
-  wire [4:0] \$330 ;
+  wire \$330 ;
   wire \$331 ;
-  wire \$332 ;
-  wire [4:0] \$333 ;
-  wire \$334 ;
+  wire [17:0] \$332 ;
+  wire \$333 ;
+  wire [4:0] \$334 ;
   wire \$335 ;
   wire \$336 ;
-  wire \$337 ;
+  wire [4:0] \$337 ;
   wire \$338 ;
   wire \$339 ;
   wire [6:0] \$34 ;
-  wire [17:0] \$340 ;
-  wire [4:0] \$341 ;
-  wire [18:0] \$342 ;
+  wire \$340 ;
+  wire \$341 ;
+  wire \$342 ;
   wire \$343 ;
   wire \$344 ;
   wire \$345 ;
-  wire [16:0] \$346 ;
-  wire [5:0] \$347 ;
-  wire [10:0] \$348 ;
-  wire [10:0] \$349 ;
+  wire [4:0] \$346 ;
+  wire \$347 ;
+  wire \$348 ;
+  wire [4:0] \$349 ;
   wire [18:0] \$35 ;
   wire \$350 ;
   wire \$351 ;
-  wire [33:0] \$352 ;
+  wire \$352 ;
   wire \$353 ;
   wire \$354 ;
   wire \$355 ;
-  wire [8:0] \$356 ;
-  wire [31:0] \$357 ;
-  wire [32:0] \$358 ;
-  wire [31:0] \$359 ;
+  wire [6:0] \$356 ;
+  wire [4:0] \$357 ;
+  wire \$358 ;
+  wire \$359 ;
   wire \$36 ;
-  wire [32:0] \$360 ;
-  wire [33:0] \$361 ;
-  wire [33:0] \$362 ;
-  wire [34:0] \$363 ;
+  wire [4:0] \$360 ;
+  wire \$361 ;
+  wire \$362 ;
+  wire \$363 ;
   wire \$364 ;
   wire \$365 ;
   wire \$366 ;
-  wire \$367 ;
-  wire \$368 ;
-  wire \$369 ;
+  wire [17:0] \$367 ;
+  wire [4:0] \$368 ;
+  wire [18:0] \$369 ;
   wire [5:0] \$37 ;
   wire \$370 ;
   wire \$371 ;
-  wire [9:0] \$372 ;
-  wire \$373 ;
-  wire [10:0] \$374 ;
+  wire \$372 ;
+  wire [16:0] \$373 ;
+  wire [5:0] \$374 ;
   wire [10:0] \$375 ;
-  wire \$376 ;
-  wire [10:0] \$377 ;
+  wire [10:0] \$376 ;
+  wire \$377 ;
   wire \$378 ;
-  wire [10:0] \$379 ;
+  wire [33:0] \$379 ;
   wire \$38 ;
   wire \$380 ;
-  wire [10:0] \$381 ;
+  wire \$381 ;
   wire \$382 ;
-  wire [10:0] \$383 ;
-  wire \$384 ;
-  wire [10:0] \$385 ;
-  wire \$386 ;
-  wire [2:0] \$387 ;
-  wire [2:0] \$388 ;
-  wire [2:0] \$389 ;
+  wire [8:0] \$383 ;
+  wire [31:0] \$384 ;
+  wire [32:0] \$385 ;
+  wire [31:0] \$386 ;
+  wire [32:0] \$387 ;
+  wire [33:0] \$388 ;
+  wire [33:0] \$389 ;
   wire [18:0] \$39 ;
-  wire [2:0] \$390 ;
-  wire [2:0] \$391 ;
-  wire [2:0] \$392 ;
+  wire [34:0] \$390 ;
+  wire \$391 ;
+  wire \$392 ;
   wire \$393 ;
-  wire [10:0] \$394 ;
+  wire \$394 ;
   wire \$395 ;
-  wire [10:0] \$396 ;
+  wire \$396 ;
   wire \$397 ;
-  wire [10:0] \$398 ;
-  wire \$399 ;
+  wire \$398 ;
+  wire [9:0] \$399 ;
   wire \$4 ;
   wire [18:0] \$40 ;
-  wire [10:0] \$400 ;
-  wire \$401 ;
+  wire \$400 ;
+  wire [10:0] \$401 ;
   wire [10:0] \$402 ;
   wire \$403 ;
   wire [10:0] \$404 ;
   wire \$405 ;
-  wire [2:0] \$406 ;
-  wire [2:0] \$407 ;
-  wire [2:0] \$408 ;
-  wire [2:0] \$409 ;
+  wire [10:0] \$406 ;
+  wire \$407 ;
+  wire [10:0] \$408 ;
+  wire \$409 ;
   wire \$41 ;
-  wire [2:0] \$410 ;
-  wire [2:0] \$411 ;
+  wire [10:0] \$410 ;
+  wire \$411 ;
   wire [10:0] \$412 ;
-  wire [10:0] \$413 ;
-  wire \$414 ;
-  wire \$415 ;
-  wire \$416 ;
-  wire \$417 ;
-  wire \$418 ;
-  wire \$419 ;
+  wire \$413 ;
+  wire [2:0] \$414 ;
+  wire [2:0] \$415 ;
+  wire [2:0] \$416 ;
+  wire [2:0] \$417 ;
+  wire [2:0] \$418 ;
+  wire [2:0] \$419 ;
   wire [6:0] \$42 ;
   wire \$420 ;
-  wire \$421 ;
+  wire [10:0] \$421 ;
   wire \$422 ;
-  wire \$423 ;
+  wire [10:0] \$423 ;
   wire \$424 ;
-  wire \$425 ;
+  wire [10:0] \$425 ;
   wire \$426 ;
-  wire [5:0] \$427 ;
-  wire [18:0] \$428 ;
-  wire [5:0] \$429 ;
+  wire [10:0] \$427 ;
+  wire \$428 ;
+  wire [10:0] \$429 ;
   wire [18:0] \$43 ;
-  wire [18:0] \$430 ;
-  reg \$431 ;
-  reg \$432 ;
-  reg [4:0] \$433 ;
-  reg [17:0] \$434 ;
-  reg [3:0] \$435 ;
-  reg [17:0] \$436 ;
-  reg \$437 ;
-  reg [16:0] \$438 ;
-  reg [8:0] \$439 ;
+  wire \$430 ;
+  wire [10:0] \$431 ;
+  wire \$432 ;
+  wire [2:0] \$433 ;
+  wire [2:0] \$434 ;
+  wire [2:0] \$435 ;
+  wire [2:0] \$436 ;
+  wire [2:0] \$437 ;
+  wire [2:0] \$438 ;
+  wire [10:0] \$439 ;
   wire \$44 ;
-  reg \$440 ;
-  reg \$441 ;
-  reg [33:0] \$442 ;
-  reg [8:0] \$443 ;
-  reg \$444 ;
-  reg \$445 ;
-  reg \$446 ;
-  reg \$447 ;
-  reg [8:0] \$448 ;
-  reg [8:0] \$449 ;
+  wire [10:0] \$440 ;
+  wire \$441 ;
+  wire \$442 ;
+  wire \$443 ;
+  wire \$444 ;
+  wire \$445 ;
+  wire \$446 ;
+  wire \$447 ;
+  wire \$448 ;
+  wire \$449 ;
   wire \$45 ;
-  reg \$450 ;
-  reg [8:0] \$451 ;
-  reg [16:0] \$452 ;
-  reg [16:0] \$453 ;
-  reg \$454 ;
-  reg [8:0] \$455 ;
-  reg [33:0] \$456 ;
-  reg [33:0] \$457 ;
+  wire \$450 ;
+  wire \$451 ;
+  wire \$452 ;
+  wire \$453 ;
+  wire [5:0] \$454 ;
+  wire [18:0] \$455 ;
+  wire [5:0] \$456 ;
+  wire [18:0] \$457 ;
   reg \$458 ;
-  reg [8:0] \$459 ;
+  reg \$459 ;
   wire \$46 ;
-  reg [33:0] \$460 ;
-  reg \$461 ;
-  reg [33:0] \$462 ;
-  reg [8:0] \$463 ;
+  reg [4:0] \$460 ;
+  reg [17:0] \$461 ;
+  reg [3:0] \$462 ;
+  reg [17:0] \$463 ;
   reg \$464 ;
-  reg [8:0] \$465 ;
-  reg [9:0] \$466 ;
-  reg [2:0] \$467 ;
-  reg [3:0] \$468 ;
-  reg [31:0] \$469 ;
+  reg [16:0] \$465 ;
+  reg [8:0] \$466 ;
+  reg \$467 ;
+  reg \$468 ;
+  reg [33:0] \$469 ;
   wire \$47 ;
-  reg [31:0] \$470 ;
-  reg [31:0] \$471 ;
-  reg [31:0] \$472 ;
-  reg [31:0] \$473 ;
-  reg [8:0] \$474 ;
-  reg [63:0] \$475 ;
-  reg [4:0] \$476 ;
-  reg [17:0] \$477 ;
-  reg \$478 ;
-  reg \$479 ;
+  reg [8:0] \$470 ;
+  reg \$471 ;
+  reg \$472 ;
+  reg \$473 ;
+  reg \$474 ;
+  reg [8:0] \$475 ;
+  reg [8:0] \$476 ;
+  reg \$477 ;
+  reg [8:0] \$478 ;
+  reg [16:0] \$479 ;
   wire \$48 ;
-  reg [17:0] \$480 ;
-  reg [4:0] \$481 ;
-  reg [16:0] \$482 ;
-  reg [18:0] \$483 ;
-  reg [19:0] \$484 ;
-  reg [17:0] \$485 ;
-  reg [3:0] \$486 ;
-  reg [16:0] \$487 ;
-  reg [18:0] \$488 ;
-  reg [19:0] \$489 ;
+  reg [16:0] \$480 ;
+  reg \$481 ;
+  reg [8:0] \$482 ;
+  reg [33:0] \$483 ;
+  reg [33:0] \$484 ;
+  reg \$485 ;
+  reg [8:0] \$486 ;
+  reg [33:0] \$487 ;
+  reg \$488 ;
+  reg [33:0] \$489 ;
   wire \$49 ;
-  reg [9:0] \$490 ;
-  reg [18:0] \$491 ;
-  reg \$492 ;
-  reg \$493 ;
-  reg \$494 ;
-  reg \$495 ;
-  reg [33:0] \$496 ;
-  reg [33:0] \$497 ;
-  reg \$498 ;
-  reg \$499 ;
+  reg [8:0] \$490 ;
+  reg \$491 ;
+  reg [8:0] \$492 ;
+  reg [9:0] \$493 ;
+  reg [2:0] \$494 ;
+  reg [3:0] \$495 ;
+  reg [31:0] \$496 ;
+  reg [31:0] \$497 ;
+  reg [31:0] \$498 ;
+  reg [31:0] \$499 ;
   wire [17:0] \$5 ;
   wire \$50 ;
-  reg [33:0] \$500 ;
+  reg [31:0] \$500 ;
+  reg [8:0] \$501 ;
+  reg [63:0] \$502 ;
+  reg [4:0] \$503 ;
+  reg [17:0] \$504 ;
+  reg \$505 ;
+  reg \$506 ;
+  reg [17:0] \$507 ;
+  reg [4:0] \$508 ;
+  reg [16:0] \$509 ;
   wire \$51 ;
+  reg [17:0] \$510 ;
+  reg [3:0] \$511 ;
+  reg [16:0] \$512 ;
+  reg [9:0] \$513 ;
+  reg [18:0] \$514 ;
+  reg \$515 ;
+  reg \$516 ;
+  reg \$517 ;
+  reg \$518 ;
+  reg [33:0] \$519 ;
   wire \$52 ;
+  reg [33:0] \$520 ;
+  reg \$521 ;
+  reg \$522 ;
+  reg [33:0] \$523 ;
   wire \$53 ;
   wire \$54 ;
   wire \$55 ;
@@ -36837,8 +36652,8 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire [18:0] \$99 ;
   reg \$signal  = 1'h0;
   reg \$signal$141  = 1'h0;
-  reg [8:0] \$signal$194  = 9'h000;
-  reg [8:0] \$signal$200  = 9'h000;
+  reg [8:0] \$signal$177  = 9'h000;
+  reg [8:0] \$signal$183  = 9'h000;
   reg [16:0] B;
   reg [8:0] a_addr = 9'h000;
   reg [16:0] a_gap = 17'h00000;
@@ -36847,20 +36662,11 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire ahead;
   wire any_bounded;
   reg [8:0] b_addr = 9'h000;
-  wire [17:0] b_max_lo0;
-  wire [17:0] b_max_lo1;
   reg b_par = 1'h0;
   reg [33:0] b_sq = 34'h000000000;
   reg b_valid = 1'h0;
-  wire signed [20:0] bcand0;
-  wire signed [20:0] bcand1;
-  wire signed [20:0] bcand2;
-  wire signed [20:0] bcand3;
   reg [33:0] best_d2 = 34'h000000000;
   reg best_valid = 1'h0;
-  wire signed [20:0] bmin2_0;
-  wire signed [20:0] bmin4_0;
-  wire signed [20:0] bmin4_2;
   wire [18:0] bnd;
   wire [8:0] bo_addr;
   wire [4:0] bo_box0;
@@ -36870,12 +36676,8 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire signed [31:0] \bo_in[1] ;
   wire [16:0] bo_lo0;
   wire [16:0] bo_lo1;
-  wire signed [18:0] bo_off0;
-  wire signed [18:0] bo_off1;
   wire signed [17:0] bo_q0;
   wire signed [17:0] bo_q1;
-  wire signed [17:0] bo_qu0;
-  wire signed [17:0] bo_qu1;
   wire signed [17:0] bo_rel0;
   wire signed [17:0] bo_rel1;
   reg [1:0] bo_src;
@@ -36944,10 +36746,8 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire \head_wr__data.ptr.valid ;
   wire [2:0] \head_wr__data.tag ;
   reg head_wr__en;
-  reg signed [19:0] hi_u0 = 20'h00000;
-  reg signed [19:0] hi_u1 = 20'h00000;
-  wire signed [19:0] hi_u_next0;
-  wire signed [19:0] hi_u_next1;
+  wire signed [19:0] hi_u0;
+  wire signed [19:0] hi_u1;
   reg [8:0] hq_idx = 9'h000;
   reg hq_next;
   reg hq_take;
@@ -37069,10 +36869,8 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire [9:0] stored;
   wire [8:0] \stored.idx ;
   wire \stored.valid ;
-  reg signed [18:0] u0 = 19'h00000;
-  reg signed [18:0] u1 = 19'h00000;
-  wire signed [18:0] u_next0;
-  wire signed [18:0] u_next1;
+  wire signed [18:0] u0;
+  wire signed [18:0] u1;
   wire [43:0] w_data;
   wire w_en;
   wire [43:0] w_entry;
@@ -38141,146 +37939,148 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   assign next_rd__data = _1_;
+  assign \$448  = \$447  & bounded_cur;
+  assign \$449  = ~ bounded_cur;
+  assign \$450  = nb_d2 < bsq_cur;
+  assign \$451  = nb_valid & \$450 ;
+  assign \$452  = \$449  | \$451 ;
+  assign \$453  = ~ w_par;
+  assign \$454  = r + 1'h1;
+  assign \$455  = rB + B;
+  assign \$456  = r + 1'h1;
+  assign \$457  = rB + B;
   always @(posedge clk)
-    it_run <= \$431 ;
+    it_run <= \$458 ;
   always @(posedge clk)
-    it_valid <= \$432 ;
+    it_valid <= \$459 ;
   always @(posedge clk)
-    it_box0 <= \$433 ;
+    it_box0 <= \$460 ;
   always @(posedge clk)
-    it_lo0 <= \$434 ;
+    it_lo0 <= \$461 ;
   always @(posedge clk)
-    it_box1 <= \$435 ;
+    it_box1 <= \$462 ;
   always @(posedge clk)
-    it_lo1 <= \$436 ;
+    it_lo1 <= \$463 ;
   always @(posedge clk)
-    a_valid <= \$437 ;
+    a_valid <= \$464 ;
   always @(posedge clk)
-    a_gap <= \$438 ;
+    a_gap <= \$465 ;
   always @(posedge clk)
-    a_addr <= \$439 ;
+    a_addr <= \$466 ;
   always @(posedge clk)
-    a_par <= \$440 ;
+    a_par <= \$467 ;
   always @(posedge clk)
-    b_valid <= \$441 ;
+    b_valid <= \$468 ;
   always @(posedge clk)
-    b_sq <= \$442 ;
+    b_sq <= \$469 ;
   always @(posedge clk)
-    b_addr <= \$443 ;
+    b_addr <= \$470 ;
   always @(posedge clk)
-    b_par <= \$444 ;
+    b_par <= \$471 ;
   always @(posedge clk)
-    h_pend <= \$445 ;
+    h_pend <= \$472 ;
   always @(posedge clk)
-    w_node <= \$446 ;
+    w_node <= \$473 ;
   always @(posedge clk)
-    hq_valid <= \$447 ;
+    hq_valid <= \$474 ;
   always @(posedge clk)
-    hq_idx <= \$448 ;
+    hq_idx <= \$475 ;
   always @(posedge clk)
-    walk_idx <= \$449 ;
+    walk_idx <= \$476 ;
   always @(posedge clk)
-    \$signal  <= \$450 ;
+    \$signal  <= \$477 ;
   always @(posedge clk)
-    \$signal$194  <= \$451 ;
+    \$signal$177  <= \$478 ;
   always @(posedge clk)
-    diff0 <= \$452 ;
+    diff0 <= \$479 ;
   always @(posedge clk)
-    diff1 <= \$453 ;
+    diff1 <= \$480 ;
   always @(posedge clk)
-    \$signal$141  <= \$454 ;
+    \$signal$141  <= \$481 ;
   always @(posedge clk)
-    \$signal$200  <= \$455 ;
+    \$signal$183  <= \$482 ;
   always @(posedge clk)
-    sq0 <= \$456 ;
+    sq0 <= \$483 ;
   always @(posedge clk)
-    sq1 <= \$457 ;
+    sq1 <= \$484 ;
   always @(posedge clk)
-    e3_valid <= \$458 ;
+    e3_valid <= \$485 ;
   always @(posedge clk)
-    e3_idx <= \$459 ;
+    e3_idx <= \$486 ;
   always @(posedge clk)
-    d2 <= \$460 ;
+    d2 <= \$487 ;
   always @(posedge clk)
-    best_valid <= \$461 ;
+    best_valid <= \$488 ;
   always @(posedge clk)
-    best_d2 <= \$462 ;
+    best_d2 <= \$489 ;
   always @(posedge clk)
-    best_idx <= \$463 ;
+    best_idx <= \$490 ;
   always @(posedge clk)
-    c_pending <= \$464 ;
+    c_pending <= \$491 ;
   always @(posedge clk)
-    clear_addr <= \$465 ;
+    clear_addr <= \$492 ;
   always @(posedge clk)
-    count <= \$466 ;
+    count <= \$493 ;
   always @(posedge clk)
-    level <= \$467 ;
+    level <= \$494 ;
   always @(posedge clk)
-    fsm_state <= \$468 ;
+    fsm_state <= \$495 ;
   always @(posedge clk)
-    considered <= \$469 ;
+    considered <= \$496 ;
   always @(posedge clk)
-    box_reads <= \$470 ;
+    box_reads <= \$497 ;
   always @(posedge clk)
-    node_reads <= \$471 ;
+    node_reads <= \$498 ;
   always @(posedge clk)
-    rings <= \$472 ;
+    rings <= \$499 ;
   always @(posedge clk)
-    rebuild_nodes <= \$473 ;
+    rebuild_nodes <= \$500 ;
   always @(posedge clk)
-    sel_addr <= \$474 ;
+    sel_addr <= \$501 ;
   always @(posedge clk)
-    sample <= \$475 ;
+    sample <= \$502 ;
   always @(posedge clk)
-    r <= \$476 ;
+    r <= \$503 ;
   always @(posedge clk)
-    rB <= \$477 ;
+    rB <= \$504 ;
   always @(posedge clk)
-    w_par <= \$478 ;
+    w_par <= \$505 ;
   always @(posedge clk)
-    ring_best_valid <= \$479 ;
+    ring_best_valid <= \$506 ;
   always @(posedge clk)
-    rel0 <= \$480 ;
+    rel0 <= \$507 ;
   always @(posedge clk)
-    cbox0 <= \$481 ;
+    cbox0 <= \$508 ;
   always @(posedge clk)
-    clo0 <= \$482 ;
+    clo0 <= \$509 ;
   always @(posedge clk)
-    u0 <= \$483 ;
+    rel1 <= \$510 ;
   always @(posedge clk)
-    hi_u0 <= \$484 ;
+    cbox1 <= \$511 ;
   always @(posedge clk)
-    rel1 <= \$485 ;
+    clo1 <= \$512 ;
   always @(posedge clk)
-    cbox1 <= \$486 ;
+    rb_i <= \$513 ;
   always @(posedge clk)
-    clo1 <= \$487 ;
+    bound <= \$514 ;
   always @(posedge clk)
-    u1 <= \$488 ;
+    sq_sel_bound <= \$515 ;
   always @(posedge clk)
-    hi_u1 <= \$489 ;
+    sq_dest <= \$516 ;
   always @(posedge clk)
-    rb_i <= \$490 ;
+    bounded_cur <= \$517 ;
   always @(posedge clk)
-    bound <= \$491 ;
+    sq_bound_pending <= \$518 ;
   always @(posedge clk)
-    sq_sel_bound <= \$492 ;
+    bsq_next <= \$519 ;
   always @(posedge clk)
-    sq_dest <= \$493 ;
+    bsq_cur <= \$520 ;
   always @(posedge clk)
-    bounded_cur <= \$494 ;
+    init_req <= \$521 ;
   always @(posedge clk)
-    sq_bound_pending <= \$495 ;
+    bounded_next <= \$522 ;
   always @(posedge clk)
-    bsq_next <= \$496 ;
-  always @(posedge clk)
-    bsq_cur <= \$497 ;
-  always @(posedge clk)
-    init_req <= \$498 ;
-  always @(posedge clk)
-    bounded_next <= \$499 ;
-  always @(posedge clk)
-    ring_best <= \$500 ;
+    ring_best <= \$523 ;
   assign full = count == 10'h200;
   assign \$1  = $signed(bo_in[17:0]) - $signed(1'h0);
   assign bo_q0 = $signed(\$2 ) >>> level;
@@ -38469,257 +38269,265 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign \$180  = \$178  & \$179 ;
   assign \$181  = ~ \$signal$141 ;
   assign ring_done = \$180  & \$181 ;
-  assign bo_qu0 = $signed(\$182 ) >>> level;
-  assign \$183  = ~ lo_mask;
-  assign \$184  = \$1 [17:0] & { 1'h0, \$183  };
-  assign b_max_lo0 = B + max_lo0;
-  assign \$185  = $signed(bo_qu0) < $signed(1'h0);
-  assign \$186  = $signed(bo_qu0) > $signed({ 1'h0, dim_max0 });
-  assign \$187  = $signed(\$1 [17:0]) - $signed({ 1'h0, max_lo0 });
-  assign \$188  = \$186  ? \$187  : { \$184 [17], \$184  };
-  assign u_next0 = \$185  ? { \$1 [17], \$1 [17:0] } : \$188 ;
-  assign \$189  = $signed(bo_qu0) < $signed(1'h0);
-  assign \$190  = $signed({ 1'h0, B }) - $signed(\$1 [17:0]);
-  assign \$191  = $signed(bo_qu0) > $signed({ 1'h0, dim_max0 });
-  assign \$192  = $signed({ 1'h0, b_max_lo0 }) - $signed(\$1 [17:0]);
-  assign \$193  = $signed({ 1'h0, B }) - $signed(\$184 );
-  assign \$194  = \$191  ? \$192  : \$193 ;
-  assign hi_u_next0 = \$189  ? { \$190 [18], \$190  } : \$194 ;
-  assign bo_qu1 = $signed(\$195 ) >>> level;
-  assign \$196  = ~ lo_mask;
-  assign \$197  = \$12 [17:0] & { 1'h0, \$196  };
-  assign b_max_lo1 = B + max_lo1;
-  assign \$198  = $signed(bo_qu1) < $signed(1'h0);
-  assign \$199  = $signed(bo_qu1) > $signed({ 1'h0, dim_max1 });
-  assign \$200  = $signed(\$12 [17:0]) - $signed({ 1'h0, max_lo1 });
-  assign \$201  = \$199  ? \$200  : { \$197 [17], \$197  };
-  assign u_next1 = \$198  ? { \$12 [17], \$12 [17:0] } : \$201 ;
-  assign \$202  = $signed(bo_qu1) < $signed(1'h0);
-  assign \$203  = $signed({ 1'h0, B }) - $signed(\$12 [17:0]);
-  assign \$204  = $signed(bo_qu1) > $signed({ 1'h0, dim_max1 });
-  assign \$205  = $signed({ 1'h0, b_max_lo1 }) - $signed(\$12 [17:0]);
-  assign \$206  = $signed({ 1'h0, B }) - $signed(\$197 );
-  assign \$207  = \$204  ? \$205  : \$206 ;
-  assign hi_u_next1 = \$202  ? { \$203 [18], \$203  } : \$207 ;
-  assign \$208  = $signed(rlo0) > $signed(1'h0);
-  assign bcand0 = \$208  ? { u0[18], u0[18], u0 } : 21'h07ffff;
-  assign \$209  = $signed({ 1'h0, \$26  }) < $signed({ 1'h0, dim_max0 });
-  assign bcand1 = \$209  ? { hi_u0[19], hi_u0 } : 21'h07ffff;
-  assign \$210  = $signed(rlo1) > $signed(1'h0);
-  assign bcand2 = \$210  ? { u1[18], u1[18], u1 } : 21'h07ffff;
-  assign \$211  = $signed({ 1'h0, \$27  }) < $signed({ 1'h0, dim_max1 });
-  assign bcand3 = \$211  ? { hi_u1[19], hi_u1 } : 21'h07ffff;
-  assign \$212  = $signed(bcand1) < $signed(bcand0);
-  assign bmin4_0 = \$212  ? bcand1 : bcand0;
-  assign \$213  = $signed(bcand3) < $signed(bcand2);
-  assign bmin4_2 = \$213  ? bcand3 : bcand2;
-  assign \$214  = $signed(bmin4_2) < $signed(bmin4_0);
-  assign bmin2_0 = \$214  ? bmin4_2 : bmin4_0;
-  assign \$215  = $signed(bmin2_0) + $signed({ 1'h0, rB });
-  assign \$216  = $signed(rlo0) > $signed(1'h0);
-  assign \$218  = $signed({ 1'h0, \$26  }) < $signed({ 1'h0, dim_max0 });
-  assign \$219  = \$217  | \$218 ;
-  assign \$220  = $signed(rlo1) > $signed(1'h0);
-  assign \$221  = \$219  | \$220 ;
-  assign \$222  = $signed({ 1'h0, \$27  }) < $signed({ 1'h0, dim_max1 });
-  assign any_bounded = \$221  | \$222 ;
-  assign \$223  = count + 1'h1;
-  assign \$224  = \$223  >= 10'h200;
-  assign \$225  = count + 1'h1;
-  assign \$226  = \$225  >= 8'h80;
-  assign \$227  = count + 1'h1;
-  assign \$228  = \$227  >= 6'h20;
-  assign \$229  = count + 1'h1;
-  assign \$230  = \$229  >= 4'h8;
-  assign \$231  = count + 1'h1;
-  assign \$232  = \$231  >= 2'h2;
-  assign \$233  = count + 1'h1;
-  assign \$234  = \$233  >= 1'h1;
-  assign \$236  = \$232  ? 3'h4 : 3'h5;
-  assign \$237  = \$230  ? 3'h3 : \$236 ;
-  assign \$238  = \$228  ? 3'h2 : \$237 ;
-  assign \$239  = \$226  ? 3'h1 : \$238 ;
-  assign \$240  = \$224  ? 3'h0 : \$239 ;
-  assign \$241  = \$240  < level;
-  assign \$242  = count - 1'h1;
-  assign \$243  = rb_i == \$242 ;
-  assign \$244  = ~ \$signal ;
-  assign \$245  = ~ \$signal$141 ;
-  assign \$246  = \$244  & \$245 ;
-  assign \$247  = ~ init_req;
-  assign \$248  = ring_done & \$247 ;
-  assign \$249  = ~ c_pending;
-  assign \$250  = \$248  & \$249 ;
-  assign \$251  = ~ c_start;
-  assign \$252  = \$250  & \$251 ;
-  assign \$253  = ~ sq_sel_bound;
-  assign \$254  = \$252  & \$253 ;
-  assign \$255  = ~ sq_bound_pending;
-  assign \$256  = \$254  & \$255 ;
-  assign \$257  = ~ it_run;
-  assign \$258  = ~ ahead;
-  assign \$259  = \$257  & \$258 ;
-  assign \$260  = \$259  & bounded_cur;
-  assign \$261  = ~ bounded_cur;
-  assign \$262  = nb_d2 < bsq_cur;
-  assign \$263  = nb_valid & \$262 ;
-  assign \$264  = \$261  | \$263 ;
-  assign \$265  = ! fsm_state;
-  assign \$266  = fsm_state == 1'h1;
-  assign \$267  = fsm_state == 2'h2;
-  assign \$268  = fsm_state == 2'h3;
-  assign \$269  = fsm_state == 3'h4;
-  assign \$270  = fsm_state == 3'h5;
-  assign \$271  = fsm_state == 3'h6;
-  assign \$272  = fsm_state == 3'h7;
-  assign \$273  = fsm_state == 4'h8;
-  assign \$274  = fsm_state == 4'h9;
-  assign \$275  = fsm_state == 4'ha;
-  assign \$276  = ~ it_stall;
-  assign \$277  = it_run & \$276 ;
-  assign \$278  = \$37 [3:0] == rlo1;
-  assign \$280  = \$37 [3:0] == \$27 ;
-  assign \$281  = \$279  | \$280 ;
-  assign \$282  = ! r;
-  assign \$283  = \$281  | \$282 ;
-  assign \$284  = $signed(rlo0) >= $signed(1'h0);
-  assign \$285  = \$283  | \$284 ;
-  assign \$286  = $signed({ 1'h0, \$26  }) <= $signed({ 1'h0, dim_max0 });
-  assign \$287  = \$285  | \$286 ;
-  assign \$288  = \$37 [3:0] == rlo1;
-  assign \$290  = \$37 [3:0] == \$27 ;
-  assign \$291  = \$289  | \$290 ;
-  assign \$292  = ! r;
-  assign \$293  = \$291  | \$292 ;
-  assign \$294  = $signed(rlo0) >= $signed(1'h0);
-  assign \$295  = \$293  | \$294 ;
-  assign \$296  = \$295  ? { 2'h0, \$29 [4:0] } : { 1'h0, \$26  };
-  assign \$297  = \$37 [3:0] == rlo1;
-  assign \$299  = \$37 [3:0] == \$27 ;
-  assign \$300  = \$298  | \$299 ;
-  assign \$301  = ! r;
-  assign \$302  = \$300  | \$301 ;
-  assign \$303  = $signed(rlo0) >= $signed(1'h0);
-  assign \$304  = \$302  | \$303 ;
-  assign \$305  = \$304  ? \$32 [17:0] : \$35 [17:0];
-  assign \$306  = it_valid & in_row_has_next;
-  assign \$307  = it_box1 + 1'h1;
-  assign \$308  = \$307  == rlo1;
-  assign \$310  = it_box1 + 1'h1;
-  assign \$311  = \$310  == \$27 ;
-  assign \$312  = \$309  | \$311 ;
-  assign \$313  = ! r;
+  assign u0 = $signed(rel0) - $signed({ 1'h0, clo0 });
+  assign hi_u0 = $signed({ 1'h0, B }) - $signed(u0);
+  assign u1 = $signed(rel1) - $signed({ 1'h0, clo1 });
+  assign hi_u1 = $signed({ 1'h0, B }) - $signed(u1);
+  assign \$182  = $signed({ 1'h0, \$27  }) < $signed({ 1'h0, dim_max1 });
+  assign \$183  = $signed(rlo1) > $signed(1'h0);
+  assign \$184  = $signed({ 1'h0, \$26  }) < $signed({ 1'h0, dim_max0 });
+  assign \$185  = $signed(rlo0) > $signed(1'h0);
+  assign \$186  = $signed(u0) < $signed(20'h7ffff);
+  assign \$187  = \$185  & \$186 ;
+  assign \$188  = \$187  ? { u0[18], u0[18], u0 } : 21'h07ffff;
+  assign \$189  = $signed(hi_u0) < $signed(\$188 );
+  assign \$190  = \$184  & \$189 ;
+  assign \$191  = $signed(rlo0) > $signed(1'h0);
+  assign \$192  = $signed(u0) < $signed(20'h7ffff);
+  assign \$193  = \$191  & \$192 ;
+  assign \$194  = \$193  ? { u0[18], u0[18], u0 } : 21'h07ffff;
+  assign \$195  = \$190  ? { hi_u0[19], hi_u0 } : \$194 ;
+  assign \$196  = $signed(u1) < $signed(\$195 );
+  assign \$197  = \$183  & \$196 ;
+  assign \$198  = $signed({ 1'h0, \$26  }) < $signed({ 1'h0, dim_max0 });
+  assign \$199  = $signed(rlo0) > $signed(1'h0);
+  assign \$200  = $signed(u0) < $signed(20'h7ffff);
+  assign \$201  = \$199  & \$200 ;
+  assign \$202  = \$201  ? { u0[18], u0[18], u0 } : 21'h07ffff;
+  assign \$203  = $signed(hi_u0) < $signed(\$202 );
+  assign \$204  = \$198  & \$203 ;
+  assign \$205  = $signed(rlo0) > $signed(1'h0);
+  assign \$206  = $signed(u0) < $signed(20'h7ffff);
+  assign \$207  = \$205  & \$206 ;
+  assign \$208  = \$207  ? { u0[18], u0[18], u0 } : 21'h07ffff;
+  assign \$209  = \$204  ? { hi_u0[19], hi_u0 } : \$208 ;
+  assign \$210  = \$197  ? { u1[18], u1[18], u1 } : \$209 ;
+  assign \$211  = $signed(hi_u1) < $signed(\$210 );
+  assign \$212  = \$182  & \$211 ;
+  assign \$213  = $signed(rlo1) > $signed(1'h0);
+  assign \$214  = $signed({ 1'h0, \$26  }) < $signed({ 1'h0, dim_max0 });
+  assign \$215  = $signed(rlo0) > $signed(1'h0);
+  assign \$216  = $signed(u0) < $signed(20'h7ffff);
+  assign \$217  = \$215  & \$216 ;
+  assign \$218  = \$217  ? { u0[18], u0[18], u0 } : 21'h07ffff;
+  assign \$219  = $signed(hi_u0) < $signed(\$218 );
+  assign \$220  = \$214  & \$219 ;
+  assign \$221  = $signed(rlo0) > $signed(1'h0);
+  assign \$222  = $signed(u0) < $signed(20'h7ffff);
+  assign \$223  = \$221  & \$222 ;
+  assign \$224  = \$223  ? { u0[18], u0[18], u0 } : 21'h07ffff;
+  assign \$225  = \$220  ? { hi_u0[19], hi_u0 } : \$224 ;
+  assign \$226  = $signed(u1) < $signed(\$225 );
+  assign \$227  = \$213  & \$226 ;
+  assign \$228  = $signed({ 1'h0, \$26  }) < $signed({ 1'h0, dim_max0 });
+  assign \$229  = $signed(rlo0) > $signed(1'h0);
+  assign \$230  = $signed(u0) < $signed(20'h7ffff);
+  assign \$231  = \$229  & \$230 ;
+  assign \$232  = \$231  ? { u0[18], u0[18], u0 } : 21'h07ffff;
+  assign \$233  = $signed(hi_u0) < $signed(\$232 );
+  assign \$234  = \$228  & \$233 ;
+  assign \$235  = $signed(rlo0) > $signed(1'h0);
+  assign \$236  = $signed(u0) < $signed(20'h7ffff);
+  assign \$237  = \$235  & \$236 ;
+  assign \$238  = \$237  ? { u0[18], u0[18], u0 } : 21'h07ffff;
+  assign \$239  = \$234  ? { hi_u0[19], hi_u0 } : \$238 ;
+  assign \$240  = \$227  ? { u1[18], u1[18], u1 } : \$239 ;
+  assign \$241  = \$212  ? { hi_u1[19], hi_u1 } : \$240 ;
+  assign \$242  = $signed(\$241 ) + $signed({ 1'h0, rB });
+  assign \$243  = $signed(rlo0) > $signed(1'h0);
+  assign \$245  = $signed({ 1'h0, \$26  }) < $signed({ 1'h0, dim_max0 });
+  assign \$246  = \$244  | \$245 ;
+  assign \$247  = $signed(rlo1) > $signed(1'h0);
+  assign \$248  = \$246  | \$247 ;
+  assign \$249  = $signed({ 1'h0, \$27  }) < $signed({ 1'h0, dim_max1 });
+  assign any_bounded = \$248  | \$249 ;
+  assign \$250  = count + 1'h1;
+  assign \$251  = \$250  >= 10'h200;
+  assign \$252  = count + 1'h1;
+  assign \$253  = \$252  >= 8'h80;
+  assign \$254  = count + 1'h1;
+  assign \$255  = \$254  >= 6'h20;
+  assign \$256  = count + 1'h1;
+  assign \$257  = \$256  >= 4'h8;
+  assign \$258  = count + 1'h1;
+  assign \$259  = \$258  >= 2'h2;
+  assign \$260  = count + 1'h1;
+  assign \$261  = \$260  >= 1'h1;
+  assign \$263  = \$259  ? 3'h4 : 3'h5;
+  assign \$264  = \$257  ? 3'h3 : \$263 ;
+  assign \$265  = \$255  ? 3'h2 : \$264 ;
+  assign \$266  = \$253  ? 3'h1 : \$265 ;
+  assign \$267  = \$251  ? 3'h0 : \$266 ;
+  assign \$268  = \$267  < level;
+  assign \$269  = count - 1'h1;
+  assign \$270  = rb_i == \$269 ;
+  assign \$271  = ~ \$signal ;
+  assign \$272  = ~ \$signal$141 ;
+  assign \$273  = \$271  & \$272 ;
+  assign \$274  = ~ init_req;
+  assign \$275  = ring_done & \$274 ;
+  assign \$276  = ~ c_pending;
+  assign \$277  = \$275  & \$276 ;
+  assign \$278  = ~ c_start;
+  assign \$279  = \$277  & \$278 ;
+  assign \$280  = ~ sq_sel_bound;
+  assign \$281  = \$279  & \$280 ;
+  assign \$282  = ~ sq_bound_pending;
+  assign \$283  = \$281  & \$282 ;
+  assign \$284  = ~ it_run;
+  assign \$285  = ~ ahead;
+  assign \$286  = \$284  & \$285 ;
+  assign \$287  = \$286  & bounded_cur;
+  assign \$288  = ~ bounded_cur;
+  assign \$289  = nb_d2 < bsq_cur;
+  assign \$290  = nb_valid & \$289 ;
+  assign \$291  = \$288  | \$290 ;
+  assign \$292  = ! fsm_state;
+  assign \$293  = fsm_state == 1'h1;
+  assign \$294  = fsm_state == 2'h2;
+  assign \$295  = fsm_state == 2'h3;
+  assign \$296  = fsm_state == 3'h4;
+  assign \$297  = fsm_state == 3'h5;
+  assign \$298  = fsm_state == 3'h6;
+  assign \$299  = fsm_state == 3'h7;
+  assign \$300  = fsm_state == 4'h8;
+  assign \$301  = fsm_state == 4'h9;
+  assign \$302  = fsm_state == 4'ha;
+  assign \$303  = ~ it_stall;
+  assign \$304  = it_run & \$303 ;
+  assign \$305  = \$37 [3:0] == rlo1;
+  assign \$307  = \$37 [3:0] == \$27 ;
+  assign \$308  = \$306  | \$307 ;
+  assign \$309  = ! r;
+  assign \$310  = \$308  | \$309 ;
+  assign \$311  = $signed(rlo0) >= $signed(1'h0);
+  assign \$312  = \$310  | \$311 ;
+  assign \$313  = $signed({ 1'h0, \$26  }) <= $signed({ 1'h0, dim_max0 });
   assign \$314  = \$312  | \$313 ;
-  assign \$315  = $signed(rlo0) >= $signed(1'h0);
-  assign \$316  = \$314  | \$315 ;
-  assign \$317  = $signed({ 1'h0, \$26  }) <= $signed({ 1'h0, dim_max0 });
+  assign \$315  = \$37 [3:0] == rlo1;
+  assign \$317  = \$37 [3:0] == \$27 ;
   assign \$318  = \$316  | \$317 ;
-  assign \$319  = it_box1 + 1'h1;
-  assign \$320  = \$319  == rlo1;
-  assign \$322  = it_box1 + 1'h1;
-  assign \$323  = \$322  == \$27 ;
-  assign \$324  = \$321  | \$323 ;
-  assign \$325  = ! r;
-  assign \$326  = \$324  | \$325 ;
-  assign \$327  = $signed(rlo0) >= $signed(1'h0);
-  assign \$328  = \$326  | \$327 ;
-  assign \$329  = \$328  ? { 2'h0, \$29 [4:0] } : { 1'h0, \$26  };
-  assign \$330  = it_box1 + 1'h1;
-  assign \$331  = \$330  == rlo1;
-  assign \$333  = it_box1 + 1'h1;
-  assign \$334  = \$333  == \$27 ;
-  assign \$335  = \$332  | \$334 ;
-  assign \$336  = ! r;
-  assign \$337  = \$335  | \$336 ;
-  assign \$338  = $signed(rlo0) >= $signed(1'h0);
-  assign \$339  = \$337  | \$338 ;
-  assign \$340  = \$339  ? \$32 [17:0] : \$35 [17:0];
-  assign \$341  = it_box1 + 1'h1;
-  assign \$342  = $signed(it_lo1) + $signed({ 1'h0, B });
-  assign \$343  = ~ flush;
-  assign \$344  = it_emit & \$343 ;
-  assign \$345  = \$98 [16:0] > \$87 [16:0];
-  assign \$346  = \$345  ? \$98 [16:0] : \$87 [16:0];
-  assign \$349  = { 5'h00, \$347  } | \$348 ;
-  assign \$350  = ~ flush;
-  assign \$351  = a_valid & \$350 ;
-  assign \$352  = \$103 [16:0] * \$103 [16:0];
-  assign \$353  = ~ bypass;
-  assign \$354  = h_arrive & \$353 ;
-  assign \$355  = d1_valid | c_data;
-  assign \$356  = c_data ? c_index : walk_idx;
-  assign \$357  = c_data ? ins_state[31:0] : { 17'h00000, d_word[14:0] };
-  assign \$358  = $signed(sample[31:0]) - $signed(\$357 );
-  assign \$359  = c_data ? ins_state[63:32] : { 17'h00000, d_word[29:15] };
-  assign \$360  = $signed(sample[63:32]) - $signed(\$359 );
-  assign \$361  = $signed(diff0) * $signed(diff0);
-  assign \$362  = $signed(diff1) * $signed(diff1);
-  assign \$363  = sq0 + sq1;
-  assign \$364  = ~ best_valid;
-  assign \$365  = { d2, e3_idx } < { best_d2, best_idx };
+  assign \$319  = ! r;
+  assign \$320  = \$318  | \$319 ;
+  assign \$321  = $signed(rlo0) >= $signed(1'h0);
+  assign \$322  = \$320  | \$321 ;
+  assign \$323  = \$322  ? { 2'h0, \$29 [4:0] } : { 1'h0, \$26  };
+  assign \$324  = \$37 [3:0] == rlo1;
+  assign \$326  = \$37 [3:0] == \$27 ;
+  assign \$327  = \$325  | \$326 ;
+  assign \$328  = ! r;
+  assign \$329  = \$327  | \$328 ;
+  assign \$330  = $signed(rlo0) >= $signed(1'h0);
+  assign \$331  = \$329  | \$330 ;
+  assign \$332  = \$331  ? \$32 [17:0] : \$35 [17:0];
+  assign \$333  = it_valid & in_row_has_next;
+  assign \$334  = it_box1 + 1'h1;
+  assign \$335  = \$334  == rlo1;
+  assign \$337  = it_box1 + 1'h1;
+  assign \$338  = \$337  == \$27 ;
+  assign \$339  = \$336  | \$338 ;
+  assign \$340  = ! r;
+  assign \$341  = \$339  | \$340 ;
+  assign \$342  = $signed(rlo0) >= $signed(1'h0);
+  assign \$343  = \$341  | \$342 ;
+  assign \$344  = $signed({ 1'h0, \$26  }) <= $signed({ 1'h0, dim_max0 });
+  assign \$345  = \$343  | \$344 ;
+  assign \$346  = it_box1 + 1'h1;
+  assign \$347  = \$346  == rlo1;
+  assign \$349  = it_box1 + 1'h1;
+  assign \$350  = \$349  == \$27 ;
+  assign \$351  = \$348  | \$350 ;
+  assign \$352  = ! r;
+  assign \$353  = \$351  | \$352 ;
+  assign \$354  = $signed(rlo0) >= $signed(1'h0);
+  assign \$355  = \$353  | \$354 ;
+  assign \$356  = \$355  ? { 2'h0, \$29 [4:0] } : { 1'h0, \$26  };
+  assign \$357  = it_box1 + 1'h1;
+  assign \$358  = \$357  == rlo1;
+  assign \$360  = it_box1 + 1'h1;
+  assign \$361  = \$360  == \$27 ;
+  assign \$362  = \$359  | \$361 ;
+  assign \$363  = ! r;
+  assign \$364  = \$362  | \$363 ;
+  assign \$365  = $signed(rlo0) >= $signed(1'h0);
   assign \$366  = \$364  | \$365 ;
-  assign \$367  = e3_valid & \$366 ;
-  assign \$368  = querying & c_start;
-  assign \$369  = querying & c_pending;
-  assign \$370  = ~ d1_valid;
-  assign \$371  = \$369  & \$370 ;
-  assign \$372  = clear_addr + 1'h1;
-  assign \$373  = clear_addr == 9'h1ff;
-  assign \$374  = count + 1'h1;
-  assign \$375  = count + 1'h1;
-  assign \$376  = \$375  >= 10'h200;
-  assign \$377  = count + 1'h1;
-  assign \$378  = \$377  >= 8'h80;
-  assign \$379  = count + 1'h1;
-  assign \$380  = \$379  >= 6'h20;
-  assign \$381  = count + 1'h1;
-  assign \$382  = \$381  >= 4'h8;
-  assign \$383  = count + 1'h1;
-  assign \$384  = \$383  >= 2'h2;
-  assign \$385  = count + 1'h1;
-  assign \$386  = \$385  >= 1'h1;
-  assign \$388  = \$384  ? 3'h4 : 3'h5;
-  assign \$389  = \$382  ? 3'h3 : \$388 ;
-  assign \$390  = \$380  ? 3'h2 : \$389 ;
-  assign \$391  = \$378  ? 3'h1 : \$390 ;
-  assign \$392  = \$376  ? 3'h0 : \$391 ;
-  assign \$393  = \$392  < level;
-  assign \$394  = count + 1'h1;
-  assign \$395  = \$394  >= 10'h200;
-  assign \$396  = count + 1'h1;
-  assign \$397  = \$396  >= 8'h80;
-  assign \$398  = count + 1'h1;
-  assign \$399  = \$398  >= 6'h20;
-  assign \$400  = count + 1'h1;
-  assign \$401  = \$400  >= 4'h8;
+  assign \$367  = \$366  ? \$32 [17:0] : \$35 [17:0];
+  assign \$368  = it_box1 + 1'h1;
+  assign \$369  = $signed(it_lo1) + $signed({ 1'h0, B });
+  assign \$370  = ~ flush;
+  assign \$371  = it_emit & \$370 ;
+  assign \$372  = \$98 [16:0] > \$87 [16:0];
+  assign \$373  = \$372  ? \$98 [16:0] : \$87 [16:0];
+  assign \$376  = { 5'h00, \$374  } | \$375 ;
+  assign \$377  = ~ flush;
+  assign \$378  = a_valid & \$377 ;
+  assign \$379  = \$103 [16:0] * \$103 [16:0];
+  assign \$380  = ~ bypass;
+  assign \$381  = h_arrive & \$380 ;
+  assign \$382  = d1_valid | c_data;
+  assign \$383  = c_data ? c_index : walk_idx;
+  assign \$384  = c_data ? ins_state[31:0] : { 17'h00000, d_word[14:0] };
+  assign \$385  = $signed(sample[31:0]) - $signed(\$384 );
+  assign \$386  = c_data ? ins_state[63:32] : { 17'h00000, d_word[29:15] };
+  assign \$387  = $signed(sample[63:32]) - $signed(\$386 );
+  assign \$388  = $signed(diff0) * $signed(diff0);
+  assign \$389  = $signed(diff1) * $signed(diff1);
+  assign \$390  = sq0 + sq1;
+  assign \$391  = ~ best_valid;
+  assign \$392  = { d2, e3_idx } < { best_d2, best_idx };
+  assign \$393  = \$391  | \$392 ;
+  assign \$394  = e3_valid & \$393 ;
+  assign \$395  = querying & c_start;
+  assign \$396  = querying & c_pending;
+  assign \$397  = ~ d1_valid;
+  assign \$398  = \$396  & \$397 ;
+  assign \$399  = clear_addr + 1'h1;
+  assign \$400  = clear_addr == 9'h1ff;
+  assign \$401  = count + 1'h1;
   assign \$402  = count + 1'h1;
-  assign \$403  = \$402  >= 2'h2;
+  assign \$403  = \$402  >= 10'h200;
   assign \$404  = count + 1'h1;
-  assign \$405  = \$404  >= 1'h1;
-  assign \$407  = \$403  ? 3'h4 : 3'h5;
-  assign \$408  = \$401  ? 3'h3 : \$407 ;
-  assign \$409  = \$399  ? 3'h2 : \$408 ;
-  assign \$410  = \$397  ? 3'h1 : \$409 ;
-  assign \$411  = \$395  ? 3'h0 : \$410 ;
-  assign \$412  = rb_i + 1'h1;
-  assign \$413  = count - 1'h1;
-  assign \$414  = rb_i == \$413 ;
-  assign \$415  = ~ \$signal ;
-  assign \$416  = ~ \$signal$141 ;
-  assign \$417  = \$415  & \$416 ;
-  assign \$418  = ~ it_run;
-  assign \$419  = ~ ahead;
-  assign \$420  = \$418  & \$419 ;
-  assign \$421  = \$420  & bounded_cur;
-  assign \$422  = ~ bounded_cur;
-  assign \$423  = nb_d2 < bsq_cur;
-  assign \$424  = nb_valid & \$423 ;
-  assign \$425  = \$422  | \$424 ;
-  assign \$426  = ~ w_par;
-  assign \$427  = r + 1'h1;
-  assign \$428  = rB + B;
-  assign \$429  = r + 1'h1;
-  assign \$430  = rB + B;
+  assign \$405  = \$404  >= 8'h80;
+  assign \$406  = count + 1'h1;
+  assign \$407  = \$406  >= 6'h20;
+  assign \$408  = count + 1'h1;
+  assign \$409  = \$408  >= 4'h8;
+  assign \$410  = count + 1'h1;
+  assign \$411  = \$410  >= 2'h2;
+  assign \$412  = count + 1'h1;
+  assign \$413  = \$412  >= 1'h1;
+  assign \$415  = \$411  ? 3'h4 : 3'h5;
+  assign \$416  = \$409  ? 3'h3 : \$415 ;
+  assign \$417  = \$407  ? 3'h2 : \$416 ;
+  assign \$418  = \$405  ? 3'h1 : \$417 ;
+  assign \$419  = \$403  ? 3'h0 : \$418 ;
+  assign \$420  = \$419  < level;
+  assign \$421  = count + 1'h1;
+  assign \$422  = \$421  >= 10'h200;
+  assign \$423  = count + 1'h1;
+  assign \$424  = \$423  >= 8'h80;
+  assign \$425  = count + 1'h1;
+  assign \$426  = \$425  >= 6'h20;
+  assign \$427  = count + 1'h1;
+  assign \$428  = \$427  >= 4'h8;
+  assign \$429  = count + 1'h1;
+  assign \$430  = \$429  >= 2'h2;
+  assign \$431  = count + 1'h1;
+  assign \$432  = \$431  >= 1'h1;
+  assign \$434  = \$430  ? 3'h4 : 3'h5;
+  assign \$435  = \$428  ? 3'h3 : \$434 ;
+  assign \$436  = \$426  ? 3'h2 : \$435 ;
+  assign \$437  = \$424  ? 3'h1 : \$436 ;
+  assign \$438  = \$422  ? 3'h0 : \$437 ;
+  assign \$439  = rb_i + 1'h1;
+  assign \$440  = count - 1'h1;
+  assign \$441  = rb_i == \$440 ;
+  assign \$442  = ~ \$signal ;
+  assign \$443  = ~ \$signal$141 ;
+  assign \$444  = \$442  & \$443 ;
+  assign \$445  = ~ it_run;
+  assign \$446  = ~ ahead;
+  assign \$447  = \$445  & \$446 ;
   \rrt_axi.system.core2.tree.fifo  fifo (
     .clk(clk),
     .flush(flush),
@@ -38742,2250 +38550,6 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     .wr__en(write__en),
     .write__data(write__data)
   );
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    ready = 1'h0;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          ready = 1'h1;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    q_ready = 1'h0;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          q_ready = 1'h1;
-      4'h2:
-          (* full_case = 1 *)
-          if (\$241 ) begin
-          end else begin
-            q_ready = 1'h1;
-          end
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    bo_src = 2'h0;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-            bo_src = 2'h1;
-          end else if (c_start) begin
-          end else if (q_start) begin
-            bo_src = 2'h0;
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$241 ) begin
-          end else begin
-            if (q_start) begin
-              bo_src = 2'h0;
-            end
-          end
-      4'h5:
-          /* empty */;
-      4'h6:
-          bo_src = 2'h2;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    write__addr = 9'h000;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-            write__addr = count[8:0];
-          end
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    write__en = 1'h0;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-            write__en = 1'h1;
-          end
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    write__data = 46'h000000000000;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-            write__data = ins_word;
-          end
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    ctl_head_addr = 9'h000;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-            ctl_head_addr = \$25 [8:0];
-          end
-      4'h2:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          ctl_head_addr = \$25 [8:0];
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    ctl_head_en = 1'h0;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-            ctl_head_en = 1'h1;
-          end
-      4'h2:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          ctl_head_en = 1'h1;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    next_wr__addr = 9'h000;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          next_wr__addr = count[8:0];
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          next_wr__addr = rb_i[8:0];
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    next_wr__en = 1'h0;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          next_wr__en = 1'h1;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          next_wr__en = 1'h1;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    next_wr__data = 10'h000;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          next_wr__data = stored;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          next_wr__data = stored;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    done = 1'h0;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          (* full_case = 1 *)
-          if (\$241 ) begin
-          end else begin
-            done = 1'h1;
-          end
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          if (\$243 ) begin
-            done = 1'h1;
-          end
-      4'h3:
-          /* empty */;
-      4'h8:
-          if (\$246 ) begin
-            done = 1'h1;
-          end
-      4'h9:
-          done = 1'h1;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    rb_node_en = 1'h0;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          /* empty */;
-      4'h5:
-          rb_node_en = 1'h1;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    fetch = 1'h0;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          /* empty */;
-      4'h3:
-          /* empty */;
-      4'h8:
-          /* empty */;
-      4'h9:
-          fetch = 1'h1;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    direct = 1'h0;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          /* empty */;
-      4'h3:
-          /* empty */;
-      4'h8:
-          /* empty */;
-      4'h9:
-          /* empty */;
-      4'h4:
-          direct = 1'h1;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    searching = 1'h0;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          /* empty */;
-      4'h3:
-          /* empty */;
-      4'h8:
-          /* empty */;
-      4'h9:
-          /* empty */;
-      4'h4:
-          searching = 1'h1;
-      4'ha:
-          searching = 1'h1;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    querying = 1'h0;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          /* empty */;
-      4'h3:
-          /* empty */;
-      4'h8:
-          /* empty */;
-      4'h9:
-          /* empty */;
-      4'h4:
-          querying = 1'h1;
-      4'ha:
-          querying = 1'h1;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    decide = 1'h0;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          /* empty */;
-      4'h3:
-          /* empty */;
-      4'h8:
-          /* empty */;
-      4'h9:
-          /* empty */;
-      4'h4:
-          /* empty */;
-      4'ha:
-          decide = \$256 ;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    it_init = 1'h0;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          /* empty */;
-      4'h3:
-          /* empty */;
-      4'h8:
-          /* empty */;
-      4'h9:
-          /* empty */;
-      4'h4:
-          /* empty */;
-      4'ha:
-          if (init_req) begin
-            it_init = 1'h1;
-          end
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    flush = 1'h0;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          /* empty */;
-      4'h3:
-          /* empty */;
-      4'h8:
-          /* empty */;
-      4'h9:
-          /* empty */;
-      4'h4:
-          /* empty */;
-      4'ha:
-          if (init_req) begin
-          end else if (decide) begin
-            if (\$264 ) begin
-              flush = 1'h1;
-            end
-          end
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$431  = it_run;
-    if (it_init) begin
-      \$431  = 1'h1;
-    end else if (\$277 ) begin
-      if (\$306 ) begin
-      end else if (outer_done) begin
-        \$431  = 1'h0;
-      end
-    end
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          /* empty */;
-      4'h3:
-          /* empty */;
-      4'h8:
-          /* empty */;
-      4'h9:
-          /* empty */;
-      4'h4:
-          /* empty */;
-      4'ha:
-          if (init_req) begin
-          end else if (decide) begin
-            if (\$425 ) begin
-              \$431  = 1'h0;
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$431  = 1'h0;
-    end
-    if (rst) begin
-      \$431  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$432  = it_valid;
-    if (it_init) begin
-      \$432  = \$287 ;
-    end else if (\$277 ) begin
-      (* full_case = 1 *)
-      if (\$306 ) begin
-      end else if (outer_done) begin
-        \$432  = 1'h0;
-      end else begin
-        \$432  = \$318 ;
-      end
-    end
-    if (\soft ) begin
-      \$432  = 1'h0;
-    end
-    if (rst) begin
-      \$432  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$433  = it_box0;
-    if (it_init) begin
-      \$433  = \$296 [4:0];
-    end else if (\$277 ) begin
-      (* full_case = 1 *)
-      if (\$306 ) begin
-        \$433  = \$65 [4:0];
-      end else if (outer_done) begin
-      end else begin
-        \$433  = \$329 [4:0];
-      end
-    end
-    if (\soft ) begin
-      \$433  = 5'h00;
-    end
-    if (rst) begin
-      \$433  = 5'h00;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$434  = it_lo0;
-    if (it_init) begin
-      \$434  = \$305 ;
-    end else if (\$277 ) begin
-      (* full_case = 1 *)
-      if (\$306 ) begin
-        \$434  = \$74 [17:0];
-      end else if (outer_done) begin
-      end else begin
-        \$434  = \$340 ;
-      end
-    end
-    if (\soft ) begin
-      \$434  = 18'h00000;
-    end
-    if (rst) begin
-      \$434  = 18'h00000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$435  = it_box1;
-    if (it_init) begin
-      \$435  = \$37 [3:0];
-    end else if (\$277 ) begin
-      (* full_case = 1 *)
-      if (\$306 ) begin
-      end else if (outer_done) begin
-      end else begin
-        \$435  = \$341 [3:0];
-      end
-    end
-    if (\soft ) begin
-      \$435  = 4'h0;
-    end
-    if (rst) begin
-      \$435  = 4'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$436  = it_lo1;
-    if (it_init) begin
-      \$436  = \$40 [17:0];
-    end else if (\$277 ) begin
-      (* full_case = 1 *)
-      if (\$306 ) begin
-      end else if (outer_done) begin
-      end else begin
-        \$436  = \$342 [17:0];
-      end
-    end
-    if (\soft ) begin
-      \$436  = 18'h00000;
-    end
-    if (rst) begin
-      \$436  = 18'h00000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$437  = \$344 ;
-    if (\soft ) begin
-      \$437  = 1'h0;
-    end
-    if (rst) begin
-      \$437  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$438  = \$346 ;
-    if (\soft ) begin
-      \$438  = 17'h00000;
-    end
-    if (rst) begin
-      \$438  = 17'h00000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$439  = \$349 [8:0];
-    if (\soft ) begin
-      \$439  = 9'h000;
-    end
-    if (rst) begin
-      \$439  = 9'h000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$440  = r[0];
-    if (\soft ) begin
-      \$440  = 1'h0;
-    end
-    if (rst) begin
-      \$440  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$441  = \$351 ;
-    if (\soft ) begin
-      \$441  = 1'h0;
-    end
-    if (rst) begin
-      \$441  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$442  = \$352 ;
-    if (\soft ) begin
-      \$442  = 34'h000000000;
-    end
-    if (rst) begin
-      \$442  = 34'h000000000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$443  = a_addr;
-    if (\soft ) begin
-      \$443  = 9'h000;
-    end
-    if (rst) begin
-      \$443  = 9'h000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$444  = a_par;
-    if (\soft ) begin
-      \$444  = 1'h0;
-    end
-    if (rst) begin
-      \$444  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$445  = h_pend;
-    if (searching) begin
-      \$445  = pop;
-    end
-    if (\soft ) begin
-      \$445  = 1'h0;
-    end
-    if (rst) begin
-      \$445  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$446  = w_node;
-    if (searching) begin
-      \$446  = node_issue;
-    end
-    if (\soft ) begin
-      \$446  = 1'h0;
-    end
-    if (rst) begin
-      \$446  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$447  = hq_valid;
-    if (searching) begin
-      \$447  = hq_next;
-    end
-    if (\soft ) begin
-      \$447  = 1'h0;
-    end
-    if (rst) begin
-      \$447  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$448  = hq_idx;
-    if (searching) begin
-      if (\$354 ) begin
-        \$448  = head_entry[8:0];
-      end
-    end
-    if (\soft ) begin
-      \$448  = 9'h000;
-    end
-    if (rst) begin
-      \$448  = 9'h000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$449  = walk_idx;
-    if (node_issue) begin
-      \$449  = node_addr;
-    end
-    if (\soft ) begin
-      \$449  = 9'h000;
-    end
-    if (rst) begin
-      \$449  = 9'h000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$450  = \$355 ;
-    if (\soft ) begin
-      \$450  = 1'h0;
-    end
-    if (rst) begin
-      \$450  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$451  = \$356 ;
-    if (\soft ) begin
-      \$451  = 9'h000;
-    end
-    if (rst) begin
-      \$451  = 9'h000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$452  = \$358 [16:0];
-    if (\soft ) begin
-      \$452  = 17'h00000;
-    end
-    if (rst) begin
-      \$452  = 17'h00000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$453  = \$360 [16:0];
-    if (\soft ) begin
-      \$453  = 17'h00000;
-    end
-    if (rst) begin
-      \$453  = 17'h00000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$454  = \$signal ;
-    if (\soft ) begin
-      \$454  = 1'h0;
-    end
-    if (rst) begin
-      \$454  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$455  = \$signal$194 ;
-    if (\soft ) begin
-      \$455  = 9'h000;
-    end
-    if (rst) begin
-      \$455  = 9'h000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$456  = \$361 ;
-    if (\soft ) begin
-      \$456  = 34'h000000000;
-    end
-    if (rst) begin
-      \$456  = 34'h000000000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$457  = \$362 ;
-    if (\soft ) begin
-      \$457  = 34'h000000000;
-    end
-    if (rst) begin
-      \$457  = 34'h000000000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$458  = \$signal$141 ;
-    if (\soft ) begin
-      \$458  = 1'h0;
-    end
-    if (rst) begin
-      \$458  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$459  = \$signal$200 ;
-    if (\soft ) begin
-      \$459  = 9'h000;
-    end
-    if (rst) begin
-      \$459  = 9'h000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$460  = \$363 [33:0];
-    if (\soft ) begin
-      \$460  = 34'h000000000;
-    end
-    if (rst) begin
-      \$460  = 34'h000000000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$461  = best_valid;
-    if (\$367 ) begin
-      \$461  = 1'h1;
-    end
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$461  = 1'h0;
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$393 ) begin
-          end else begin
-            if (q_start) begin
-              \$461  = 1'h0;
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$461  = 1'h0;
-    end
-    if (rst) begin
-      \$461  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$462  = best_d2;
-    if (\$367 ) begin
-      \$462  = d2;
-    end
-    if (\soft ) begin
-      \$462  = 34'h000000000;
-    end
-    if (rst) begin
-      \$462  = 34'h000000000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$463  = best_idx;
-    if (\$367 ) begin
-      \$463  = e3_idx;
-    end
-    if (\soft ) begin
-      \$463  = 9'h000;
-    end
-    if (rst) begin
-      \$463  = 9'h000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$464  = c_pending;
-    if (\$368 ) begin
-      \$464  = 1'h1;
-    end else if (\$371 ) begin
-      \$464  = 1'h0;
-    end
-    if (\soft ) begin
-      \$464  = 1'h0;
-    end
-    if (rst) begin
-      \$464  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$465  = clear_addr;
-    casez (fsm_state)
-      4'h0:
-        begin
-          \$465  = \$372 [8:0];
-          if (\$373 ) begin
-            \$465  = 9'h000;
-          end
-        end
-      4'h1:
-          if (clear) begin
-            \$465  = 9'h000;
-          end
-    endcase
-    if (\soft ) begin
-      \$465  = 9'h000;
-    end
-    if (rst) begin
-      \$465  = 9'h000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$466  = count;
-    casez (fsm_state)
-      4'h0:
-          if (\$373 ) begin
-            \$466  = 10'h000;
-          end
-      4'h1:
-          /* empty */;
-      4'h2:
-          \$466  = \$374 [9:0];
-    endcase
-    if (\soft ) begin
-      \$466  = 10'h000;
-    end
-    if (rst) begin
-      \$466  = 10'h000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$467  = level;
-    casez (fsm_state)
-      4'h0:
-          if (\$373 ) begin
-            \$467  = 3'h5;
-          end
-      4'h1:
-          /* empty */;
-      4'h2:
-          if (\$393 ) begin
-            \$467  = \$411 ;
-          end
-    endcase
-    if (\soft ) begin
-      \$467  = 3'h5;
-    end
-    if (rst) begin
-      \$467  = 3'h5;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$468  = fsm_state;
-    casez (fsm_state)
-      4'h0:
-          if (\$373 ) begin
-            \$468  = 4'h1;
-          end
-      4'h1:
-          if (clear) begin
-            \$468  = 4'h0;
-          end else if (ins_start) begin
-            \$468  = 4'h2;
-          end else if (c_start) begin
-            \$468  = 4'h3;
-          end else if (q_start) begin
-            \$468  = 4'h4;
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$393 ) begin
-            \$468  = 4'h5;
-          end else begin
-            (* full_case = 1 *)
-            if (q_start) begin
-              \$468  = 4'h4;
-            end else begin
-              \$468  = 4'h1;
-            end
-          end
-      4'h5:
-          \$468  = 4'h6;
-      4'h6:
-          \$468  = 4'h7;
-      4'h7:
-          (* full_case = 1 *)
-          if (\$414 ) begin
-            \$468  = 4'h1;
-          end else begin
-            \$468  = 4'h5;
-          end
-      4'h3:
-          \$468  = 4'h8;
-      4'h8:
-          if (\$417 ) begin
-            \$468  = 4'h1;
-          end
-      4'h9:
-          \$468  = 4'h1;
-      4'h4:
-          \$468  = 4'ha;
-      4'ha:
-          if (init_req) begin
-          end else if (decide) begin
-            if (\$425 ) begin
-              \$468  = 4'h9;
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$468  = 4'h0;
-    end
-    if (rst) begin
-      \$468  = 4'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$469  = considered;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-            \$469  = 32'd0;
-          end
-    endcase
-    if (\soft ) begin
-      \$469  = 32'd0;
-    end
-    if (rst) begin
-      \$469  = 32'd0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$470  = box_reads;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-            \$470  = 32'd0;
-          end
-    endcase
-    if (\soft ) begin
-      \$470  = 32'd0;
-    end
-    if (rst) begin
-      \$470  = 32'd0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$471  = node_reads;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-            \$471  = 32'd0;
-          end
-    endcase
-    if (\soft ) begin
-      \$471  = 32'd0;
-    end
-    if (rst) begin
-      \$471  = 32'd0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$472  = rings;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-            \$472  = 32'd0;
-          end
-    endcase
-    if (\soft ) begin
-      \$472  = 32'd0;
-    end
-    if (rst) begin
-      \$472  = 32'd0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$473  = rebuild_nodes;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-            \$473  = 32'd0;
-          end
-    endcase
-    if (\soft ) begin
-      \$473  = 32'd0;
-    end
-    if (rst) begin
-      \$473  = 32'd0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$474  = sel_addr;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-            \$474  = \$25 [8:0];
-          end
-      4'h2:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          \$474  = \$25 [8:0];
-    endcase
-    if (\soft ) begin
-      \$474  = 9'h000;
-    end
-    if (rst) begin
-      \$474  = 9'h000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$475  = sample;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$475  = q_sample;
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$393 ) begin
-          end else begin
-            if (q_start) begin
-              \$475  = q_sample;
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$475  = 64'h0000000000000000;
-    end
-    if (rst) begin
-      \$475  = 64'h0000000000000000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$476  = r;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$476  = 5'h00;
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$393 ) begin
-          end else begin
-            if (q_start) begin
-              \$476  = 5'h00;
-            end
-          end
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          /* empty */;
-      4'h3:
-          /* empty */;
-      4'h8:
-          /* empty */;
-      4'h9:
-          /* empty */;
-      4'h4:
-          /* empty */;
-      4'ha:
-          if (init_req) begin
-          end else if (decide) begin
-            (* full_case = 1 *)
-            if (\$425 ) begin
-            end else begin
-              (* full_case = 1 *)
-              if (ahead) begin
-              end else begin
-                \$476  = \$427 [4:0];
-              end
-            end
-          end else if (\$421 ) begin
-            \$476  = \$429 [4:0];
-          end
-    endcase
-    if (\soft ) begin
-      \$476  = 5'h00;
-    end
-    if (rst) begin
-      \$476  = 5'h00;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$477  = rB;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$477  = 18'h00000;
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$393 ) begin
-          end else begin
-            if (q_start) begin
-              \$477  = 18'h00000;
-            end
-          end
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          /* empty */;
-      4'h3:
-          /* empty */;
-      4'h8:
-          /* empty */;
-      4'h9:
-          /* empty */;
-      4'h4:
-          /* empty */;
-      4'ha:
-          if (init_req) begin
-          end else if (decide) begin
-            (* full_case = 1 *)
-            if (\$425 ) begin
-            end else begin
-              (* full_case = 1 *)
-              if (ahead) begin
-              end else begin
-                \$477  = \$428 [17:0];
-              end
-            end
-          end else if (\$421 ) begin
-            \$477  = \$430 [17:0];
-          end
-    endcase
-    if (\soft ) begin
-      \$477  = 18'h00000;
-    end
-    if (rst) begin
-      \$477  = 18'h00000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$478  = w_par;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$478  = 1'h0;
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$393 ) begin
-          end else begin
-            if (q_start) begin
-              \$478  = 1'h0;
-            end
-          end
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          /* empty */;
-      4'h3:
-          /* empty */;
-      4'h8:
-          /* empty */;
-      4'h9:
-          /* empty */;
-      4'h4:
-          /* empty */;
-      4'ha:
-          if (init_req) begin
-          end else if (decide) begin
-            (* full_case = 1 *)
-            if (\$425 ) begin
-            end else begin
-              \$478  = \$426 ;
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$478  = 1'h0;
-    end
-    if (rst) begin
-      \$478  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$479  = ring_best_valid;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$479  = 1'h0;
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$393 ) begin
-          end else begin
-            if (q_start) begin
-              \$479  = 1'h0;
-            end
-          end
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          /* empty */;
-      4'h3:
-          /* empty */;
-      4'h8:
-          /* empty */;
-      4'h9:
-          /* empty */;
-      4'h4:
-          /* empty */;
-      4'ha:
-          if (init_req) begin
-          end else if (decide) begin
-            (* full_case = 1 *)
-            if (\$425 ) begin
-            end else begin
-              \$479  = nb_valid;
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$479  = 1'h0;
-    end
-    if (rst) begin
-      \$479  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$480  = rel0;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$480  = \$1 [17:0];
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$393 ) begin
-          end else begin
-            if (q_start) begin
-              \$480  = \$1 [17:0];
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$480  = 18'h00000;
-    end
-    if (rst) begin
-      \$480  = 18'h00000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$481  = cbox0;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$481  = \$6 [4:0];
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$393 ) begin
-          end else begin
-            if (q_start) begin
-              \$481  = \$6 [4:0];
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$481  = 5'h00;
-    end
-    if (rst) begin
-      \$481  = 5'h00;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$482  = clo0;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$482  = \$11 [16:0];
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$393 ) begin
-          end else begin
-            if (q_start) begin
-              \$482  = \$11 [16:0];
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$482  = 17'h00000;
-    end
-    if (rst) begin
-      \$482  = 17'h00000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$483  = u0;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$483  = u_next0;
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$393 ) begin
-          end else begin
-            if (q_start) begin
-              \$483  = u_next0;
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$483  = 19'h00000;
-    end
-    if (rst) begin
-      \$483  = 19'h00000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$484  = hi_u0;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$484  = hi_u_next0;
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$393 ) begin
-          end else begin
-            if (q_start) begin
-              \$484  = hi_u_next0;
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$484  = 20'h00000;
-    end
-    if (rst) begin
-      \$484  = 20'h00000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$485  = rel1;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$485  = \$12 [17:0];
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$393 ) begin
-          end else begin
-            if (q_start) begin
-              \$485  = \$12 [17:0];
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$485  = 18'h00000;
-    end
-    if (rst) begin
-      \$485  = 18'h00000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$486  = cbox1;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$486  = \$17 [3:0];
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$393 ) begin
-          end else begin
-            if (q_start) begin
-              \$486  = \$17 [3:0];
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$486  = 4'h0;
-    end
-    if (rst) begin
-      \$486  = 4'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$487  = clo1;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$487  = \$22 [16:0];
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$393 ) begin
-          end else begin
-            if (q_start) begin
-              \$487  = \$22 [16:0];
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$487  = 17'h00000;
-    end
-    if (rst) begin
-      \$487  = 17'h00000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$488  = u1;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$488  = u_next1;
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$393 ) begin
-          end else begin
-            if (q_start) begin
-              \$488  = u_next1;
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$488  = 19'h00000;
-    end
-    if (rst) begin
-      \$488  = 19'h00000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$489  = hi_u1;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$489  = hi_u_next1;
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$393 ) begin
-          end else begin
-            if (q_start) begin
-              \$489  = hi_u_next1;
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$489  = 20'h00000;
-    end
-    if (rst) begin
-      \$489  = 20'h00000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$490  = rb_i;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          if (\$393 ) begin
-            \$490  = 10'h000;
-          end
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          \$490  = \$412 [9:0];
-    endcase
-    if (\soft ) begin
-      \$490  = 10'h000;
-    end
-    if (rst) begin
-      \$490  = 10'h000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$491  = bound;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          /* empty */;
-      4'h3:
-          /* empty */;
-      4'h8:
-          /* empty */;
-      4'h9:
-          /* empty */;
-      4'h4:
-          \$491  = \$215 [18:0];
-      4'ha:
-          if (init_req) begin
-            \$491  = \$215 [18:0];
-          end
-    endcase
-    if (\soft ) begin
-      \$491  = 19'h00000;
-    end
-    if (rst) begin
-      \$491  = 19'h00000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$492  = sq_sel_bound;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          /* empty */;
-      4'h3:
-          /* empty */;
-      4'h8:
-          /* empty */;
-      4'h9:
-          /* empty */;
-      4'h4:
-          \$492  = 1'h1;
-      4'ha:
-        begin
-          \$492  = 1'h0;
-          if (init_req) begin
-            \$492  = 1'h1;
-          end
-        end
-    endcase
-    if (\soft ) begin
-      \$492  = 1'h0;
-    end
-    if (rst) begin
-      \$492  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$493  = sq_dest;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          /* empty */;
-      4'h3:
-          /* empty */;
-      4'h8:
-          /* empty */;
-      4'h9:
-          /* empty */;
-      4'h4:
-          \$493  = 1'h0;
-      4'ha:
-          if (init_req) begin
-            \$493  = ahead;
-          end
-    endcase
-    if (\soft ) begin
-      \$493  = 1'h0;
-    end
-    if (rst) begin
-      \$493  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$494  = bounded_cur;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          /* empty */;
-      4'h3:
-          /* empty */;
-      4'h8:
-          /* empty */;
-      4'h9:
-          /* empty */;
-      4'h4:
-          \$494  = any_bounded;
-      4'ha:
-          if (init_req) begin
-            (* full_case = 1 *)
-            if (ahead) begin
-            end else begin
-              \$494  = any_bounded;
-            end
-          end else if (decide) begin
-            (* full_case = 1 *)
-            if (\$425 ) begin
-            end else begin
-              if (ahead) begin
-                \$494  = bounded_next;
-              end
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$494  = 1'h0;
-    end
-    if (rst) begin
-      \$494  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$495  = sq_bound_pending;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          /* empty */;
-      4'h3:
-          /* empty */;
-      4'h8:
-          /* empty */;
-      4'h9:
-          /* empty */;
-      4'h4:
-          /* empty */;
-      4'ha:
-        begin
-          if (sq_sel_bound) begin
-            \$495  = 1'h1;
-          end
-          if (sq_bound_pending) begin
-            \$495  = 1'h0;
-          end
-        end
-    endcase
-    if (\soft ) begin
-      \$495  = 1'h0;
-    end
-    if (rst) begin
-      \$495  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$496  = bsq_next;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          /* empty */;
-      4'h3:
-          /* empty */;
-      4'h8:
-          /* empty */;
-      4'h9:
-          /* empty */;
-      4'h4:
-          /* empty */;
-      4'ha:
-          if (sq_bound_pending) begin
-            if (sq_dest) begin
-              \$496  = b_sq;
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$496  = 34'h000000000;
-    end
-    if (rst) begin
-      \$496  = 34'h000000000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$497  = bsq_cur;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          /* empty */;
-      4'h3:
-          /* empty */;
-      4'h8:
-          /* empty */;
-      4'h9:
-          /* empty */;
-      4'h4:
-          /* empty */;
-      4'ha:
-        begin
-          if (sq_bound_pending) begin
-            (* full_case = 1 *)
-            if (sq_dest) begin
-            end else begin
-              \$497  = b_sq;
-            end
-          end
-          if (init_req) begin
-          end else if (decide) begin
-            (* full_case = 1 *)
-            if (\$425 ) begin
-            end else begin
-              if (ahead) begin
-                \$497  = bsq_next;
-              end
-            end
-          end
-        end
-    endcase
-    if (\soft ) begin
-      \$497  = 34'h000000000;
-    end
-    if (rst) begin
-      \$497  = 34'h000000000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$498  = init_req;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          /* empty */;
-      4'h3:
-          /* empty */;
-      4'h8:
-          /* empty */;
-      4'h9:
-          /* empty */;
-      4'h4:
-          /* empty */;
-      4'ha:
-          if (init_req) begin
-            \$498  = 1'h0;
-          end else if (decide) begin
-            (* full_case = 1 *)
-            if (\$425 ) begin
-            end else begin
-              (* full_case = 1 *)
-              if (ahead) begin
-              end else begin
-                \$498  = 1'h1;
-              end
-            end
-          end else if (\$421 ) begin
-            \$498  = 1'h1;
-          end
-    endcase
-    if (\soft ) begin
-      \$498  = 1'h0;
-    end
-    if (rst) begin
-      \$498  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$499  = bounded_next;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          /* empty */;
-      4'h3:
-          /* empty */;
-      4'h8:
-          /* empty */;
-      4'h9:
-          /* empty */;
-      4'h4:
-          /* empty */;
-      4'ha:
-          if (init_req) begin
-            if (ahead) begin
-              \$499  = any_bounded;
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$499  = 1'h0;
-    end
-    if (rst) begin
-      \$499  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$500  = ring_best;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          /* empty */;
-      4'h3:
-          /* empty */;
-      4'h8:
-          /* empty */;
-      4'h9:
-          /* empty */;
-      4'h4:
-          /* empty */;
-      4'ha:
-          if (init_req) begin
-          end else if (decide) begin
-            (* full_case = 1 *)
-            if (\$425 ) begin
-            end else begin
-              \$500  = nb_d2;
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$500  = 34'h000000000;
-    end
-    if (rst) begin
-      \$500  = 34'h000000000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    dim_max0 = 5'h00;
-    casez (level)
-      3'h0:
-          dim_max0 = 5'h1f;
-      3'h1:
-          dim_max0 = 5'h0f;
-      3'h2:
-          dim_max0 = 5'h07;
-      3'h3:
-          dim_max0 = 5'h03;
-      3'h4:
-          dim_max0 = 5'h01;
-      3'h5:
-          dim_max0 = 5'h00;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    max_lo0 = 17'h00000;
-    casez (level)
-      3'h0:
-          max_lo0 = 17'h07c00;
-      3'h1:
-          max_lo0 = 17'h07800;
-      3'h2:
-          max_lo0 = 17'h07000;
-      3'h3:
-          max_lo0 = 17'h06000;
-      3'h4:
-          max_lo0 = 17'h04000;
-      3'h5:
-          max_lo0 = 17'h00000;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    dim_max1 = 4'h0;
-    casez (level)
-      3'h0:
-          dim_max1 = 4'hf;
-      3'h1:
-          dim_max1 = 4'h7;
-      3'h2:
-          dim_max1 = 4'h3;
-      3'h3:
-          dim_max1 = 4'h1;
-      3'h4:
-          dim_max1 = 4'h0;
-      3'h5:
-          dim_max1 = 4'h0;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    max_lo1 = 17'h00000;
-    casez (level)
-      3'h0:
-          max_lo1 = 17'h03c00;
-      3'h1:
-          max_lo1 = 17'h03800;
-      3'h2:
-          max_lo1 = 17'h03000;
-      3'h3:
-          max_lo1 = 17'h02000;
-      3'h4:
-          max_lo1 = 17'h00000;
-      3'h5:
-          max_lo1 = 17'h00000;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    B = 17'h00000;
-    casez (level)
-      3'h0:
-          B = 17'h00400;
-      3'h1:
-          B = 17'h00800;
-      3'h2:
-          B = 17'h01000;
-      3'h3:
-          B = 17'h02000;
-      3'h4:
-          B = 17'h04000;
-      3'h5:
-          B = 17'h08000;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    lo_mask = 17'h00000;
-    casez (level)
-      3'h0:
-          lo_mask = 17'h1fc00;
-      3'h1:
-          lo_mask = 17'h1f800;
-      3'h2:
-          lo_mask = 17'h1f000;
-      3'h3:
-          lo_mask = 17'h1e000;
-      3'h4:
-          lo_mask = 17'h1c000;
-      3'h5:
-          lo_mask = 17'h18000;
-    endcase
-  end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     head_rd__addr = r_entry[8:0];
@@ -41180,6 +38744,2134 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
           head_wr__data = { level, 1'h1, rb_i[8:0] };
     endcase
   end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    ready = 1'h0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          ready = 1'h1;
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    q_ready = 1'h0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          q_ready = 1'h1;
+      4'h2:
+          (* full_case = 1 *)
+          if (\$268 ) begin
+          end else begin
+            q_ready = 1'h1;
+          end
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    bo_src = 2'h0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+            bo_src = 2'h1;
+          end else if (c_start) begin
+          end else if (q_start) begin
+            bo_src = 2'h0;
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$268 ) begin
+          end else begin
+            if (q_start) begin
+              bo_src = 2'h0;
+            end
+          end
+      4'h5:
+          /* empty */;
+      4'h6:
+          bo_src = 2'h2;
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    write__addr = 9'h000;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+            write__addr = count[8:0];
+          end
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    write__en = 1'h0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+            write__en = 1'h1;
+          end
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    write__data = 46'h000000000000;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+            write__data = ins_word;
+          end
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    ctl_head_addr = 9'h000;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+            ctl_head_addr = \$25 [8:0];
+          end
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          ctl_head_addr = \$25 [8:0];
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    ctl_head_en = 1'h0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+            ctl_head_en = 1'h1;
+          end
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          ctl_head_en = 1'h1;
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    next_wr__addr = 9'h000;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          next_wr__addr = count[8:0];
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          next_wr__addr = rb_i[8:0];
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    next_wr__en = 1'h0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          next_wr__en = 1'h1;
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          next_wr__en = 1'h1;
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    next_wr__data = 10'h000;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          next_wr__data = stored;
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          next_wr__data = stored;
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    done = 1'h0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          (* full_case = 1 *)
+          if (\$268 ) begin
+          end else begin
+            done = 1'h1;
+          end
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          if (\$270 ) begin
+            done = 1'h1;
+          end
+      4'h3:
+          /* empty */;
+      4'h8:
+          if (\$273 ) begin
+            done = 1'h1;
+          end
+      4'h9:
+          done = 1'h1;
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    rb_node_en = 1'h0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          /* empty */;
+      4'h5:
+          rb_node_en = 1'h1;
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    fetch = 1'h0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          fetch = 1'h1;
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    direct = 1'h0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          direct = 1'h1;
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    searching = 1'h0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          searching = 1'h1;
+      4'ha:
+          searching = 1'h1;
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    querying = 1'h0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          querying = 1'h1;
+      4'ha:
+          querying = 1'h1;
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    decide = 1'h0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          /* empty */;
+      4'ha:
+          decide = \$283 ;
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    it_init = 1'h0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          /* empty */;
+      4'ha:
+          if (init_req) begin
+            it_init = 1'h1;
+          end
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    flush = 1'h0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          /* empty */;
+      4'ha:
+          if (init_req) begin
+          end else if (decide) begin
+            if (\$291 ) begin
+              flush = 1'h1;
+            end
+          end
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$458  = it_run;
+    if (it_init) begin
+      \$458  = 1'h1;
+    end else if (\$304 ) begin
+      if (\$333 ) begin
+      end else if (outer_done) begin
+        \$458  = 1'h0;
+      end
+    end
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          /* empty */;
+      4'ha:
+          if (init_req) begin
+          end else if (decide) begin
+            if (\$452 ) begin
+              \$458  = 1'h0;
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$458  = 1'h0;
+    end
+    if (rst) begin
+      \$458  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$459  = it_valid;
+    if (it_init) begin
+      \$459  = \$314 ;
+    end else if (\$304 ) begin
+      (* full_case = 1 *)
+      if (\$333 ) begin
+      end else if (outer_done) begin
+        \$459  = 1'h0;
+      end else begin
+        \$459  = \$345 ;
+      end
+    end
+    if (\soft ) begin
+      \$459  = 1'h0;
+    end
+    if (rst) begin
+      \$459  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$460  = it_box0;
+    if (it_init) begin
+      \$460  = \$323 [4:0];
+    end else if (\$304 ) begin
+      (* full_case = 1 *)
+      if (\$333 ) begin
+        \$460  = \$65 [4:0];
+      end else if (outer_done) begin
+      end else begin
+        \$460  = \$356 [4:0];
+      end
+    end
+    if (\soft ) begin
+      \$460  = 5'h00;
+    end
+    if (rst) begin
+      \$460  = 5'h00;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$461  = it_lo0;
+    if (it_init) begin
+      \$461  = \$332 ;
+    end else if (\$304 ) begin
+      (* full_case = 1 *)
+      if (\$333 ) begin
+        \$461  = \$74 [17:0];
+      end else if (outer_done) begin
+      end else begin
+        \$461  = \$367 ;
+      end
+    end
+    if (\soft ) begin
+      \$461  = 18'h00000;
+    end
+    if (rst) begin
+      \$461  = 18'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$462  = it_box1;
+    if (it_init) begin
+      \$462  = \$37 [3:0];
+    end else if (\$304 ) begin
+      (* full_case = 1 *)
+      if (\$333 ) begin
+      end else if (outer_done) begin
+      end else begin
+        \$462  = \$368 [3:0];
+      end
+    end
+    if (\soft ) begin
+      \$462  = 4'h0;
+    end
+    if (rst) begin
+      \$462  = 4'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$463  = it_lo1;
+    if (it_init) begin
+      \$463  = \$40 [17:0];
+    end else if (\$304 ) begin
+      (* full_case = 1 *)
+      if (\$333 ) begin
+      end else if (outer_done) begin
+      end else begin
+        \$463  = \$369 [17:0];
+      end
+    end
+    if (\soft ) begin
+      \$463  = 18'h00000;
+    end
+    if (rst) begin
+      \$463  = 18'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$464  = \$371 ;
+    if (\soft ) begin
+      \$464  = 1'h0;
+    end
+    if (rst) begin
+      \$464  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$465  = \$373 ;
+    if (\soft ) begin
+      \$465  = 17'h00000;
+    end
+    if (rst) begin
+      \$465  = 17'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$466  = \$376 [8:0];
+    if (\soft ) begin
+      \$466  = 9'h000;
+    end
+    if (rst) begin
+      \$466  = 9'h000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$467  = r[0];
+    if (\soft ) begin
+      \$467  = 1'h0;
+    end
+    if (rst) begin
+      \$467  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$468  = \$378 ;
+    if (\soft ) begin
+      \$468  = 1'h0;
+    end
+    if (rst) begin
+      \$468  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$469  = \$379 ;
+    if (\soft ) begin
+      \$469  = 34'h000000000;
+    end
+    if (rst) begin
+      \$469  = 34'h000000000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$470  = a_addr;
+    if (\soft ) begin
+      \$470  = 9'h000;
+    end
+    if (rst) begin
+      \$470  = 9'h000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$471  = a_par;
+    if (\soft ) begin
+      \$471  = 1'h0;
+    end
+    if (rst) begin
+      \$471  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$472  = h_pend;
+    if (searching) begin
+      \$472  = pop;
+    end
+    if (\soft ) begin
+      \$472  = 1'h0;
+    end
+    if (rst) begin
+      \$472  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$473  = w_node;
+    if (searching) begin
+      \$473  = node_issue;
+    end
+    if (\soft ) begin
+      \$473  = 1'h0;
+    end
+    if (rst) begin
+      \$473  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$474  = hq_valid;
+    if (searching) begin
+      \$474  = hq_next;
+    end
+    if (\soft ) begin
+      \$474  = 1'h0;
+    end
+    if (rst) begin
+      \$474  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$475  = hq_idx;
+    if (searching) begin
+      if (\$381 ) begin
+        \$475  = head_entry[8:0];
+      end
+    end
+    if (\soft ) begin
+      \$475  = 9'h000;
+    end
+    if (rst) begin
+      \$475  = 9'h000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$476  = walk_idx;
+    if (node_issue) begin
+      \$476  = node_addr;
+    end
+    if (\soft ) begin
+      \$476  = 9'h000;
+    end
+    if (rst) begin
+      \$476  = 9'h000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$477  = \$382 ;
+    if (\soft ) begin
+      \$477  = 1'h0;
+    end
+    if (rst) begin
+      \$477  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$478  = \$383 ;
+    if (\soft ) begin
+      \$478  = 9'h000;
+    end
+    if (rst) begin
+      \$478  = 9'h000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$479  = \$385 [16:0];
+    if (\soft ) begin
+      \$479  = 17'h00000;
+    end
+    if (rst) begin
+      \$479  = 17'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$480  = \$387 [16:0];
+    if (\soft ) begin
+      \$480  = 17'h00000;
+    end
+    if (rst) begin
+      \$480  = 17'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$481  = \$signal ;
+    if (\soft ) begin
+      \$481  = 1'h0;
+    end
+    if (rst) begin
+      \$481  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$482  = \$signal$177 ;
+    if (\soft ) begin
+      \$482  = 9'h000;
+    end
+    if (rst) begin
+      \$482  = 9'h000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$483  = \$388 ;
+    if (\soft ) begin
+      \$483  = 34'h000000000;
+    end
+    if (rst) begin
+      \$483  = 34'h000000000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$484  = \$389 ;
+    if (\soft ) begin
+      \$484  = 34'h000000000;
+    end
+    if (rst) begin
+      \$484  = 34'h000000000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$485  = \$signal$141 ;
+    if (\soft ) begin
+      \$485  = 1'h0;
+    end
+    if (rst) begin
+      \$485  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$486  = \$signal$183 ;
+    if (\soft ) begin
+      \$486  = 9'h000;
+    end
+    if (rst) begin
+      \$486  = 9'h000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$487  = \$390 [33:0];
+    if (\soft ) begin
+      \$487  = 34'h000000000;
+    end
+    if (rst) begin
+      \$487  = 34'h000000000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$488  = best_valid;
+    if (\$394 ) begin
+      \$488  = 1'h1;
+    end
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$488  = 1'h0;
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$420 ) begin
+          end else begin
+            if (q_start) begin
+              \$488  = 1'h0;
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$488  = 1'h0;
+    end
+    if (rst) begin
+      \$488  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$489  = best_d2;
+    if (\$394 ) begin
+      \$489  = d2;
+    end
+    if (\soft ) begin
+      \$489  = 34'h000000000;
+    end
+    if (rst) begin
+      \$489  = 34'h000000000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$490  = best_idx;
+    if (\$394 ) begin
+      \$490  = e3_idx;
+    end
+    if (\soft ) begin
+      \$490  = 9'h000;
+    end
+    if (rst) begin
+      \$490  = 9'h000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$491  = c_pending;
+    if (\$395 ) begin
+      \$491  = 1'h1;
+    end else if (\$398 ) begin
+      \$491  = 1'h0;
+    end
+    if (\soft ) begin
+      \$491  = 1'h0;
+    end
+    if (rst) begin
+      \$491  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$492  = clear_addr;
+    casez (fsm_state)
+      4'h0:
+        begin
+          \$492  = \$399 [8:0];
+          if (\$400 ) begin
+            \$492  = 9'h000;
+          end
+        end
+      4'h1:
+          if (clear) begin
+            \$492  = 9'h000;
+          end
+    endcase
+    if (\soft ) begin
+      \$492  = 9'h000;
+    end
+    if (rst) begin
+      \$492  = 9'h000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$493  = count;
+    casez (fsm_state)
+      4'h0:
+          if (\$400 ) begin
+            \$493  = 10'h000;
+          end
+      4'h1:
+          /* empty */;
+      4'h2:
+          \$493  = \$401 [9:0];
+    endcase
+    if (\soft ) begin
+      \$493  = 10'h000;
+    end
+    if (rst) begin
+      \$493  = 10'h000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$494  = level;
+    casez (fsm_state)
+      4'h0:
+          if (\$400 ) begin
+            \$494  = 3'h5;
+          end
+      4'h1:
+          /* empty */;
+      4'h2:
+          if (\$420 ) begin
+            \$494  = \$438 ;
+          end
+    endcase
+    if (\soft ) begin
+      \$494  = 3'h5;
+    end
+    if (rst) begin
+      \$494  = 3'h5;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$495  = fsm_state;
+    casez (fsm_state)
+      4'h0:
+          if (\$400 ) begin
+            \$495  = 4'h1;
+          end
+      4'h1:
+          if (clear) begin
+            \$495  = 4'h0;
+          end else if (ins_start) begin
+            \$495  = 4'h2;
+          end else if (c_start) begin
+            \$495  = 4'h3;
+          end else if (q_start) begin
+            \$495  = 4'h4;
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$420 ) begin
+            \$495  = 4'h5;
+          end else begin
+            (* full_case = 1 *)
+            if (q_start) begin
+              \$495  = 4'h4;
+            end else begin
+              \$495  = 4'h1;
+            end
+          end
+      4'h5:
+          \$495  = 4'h6;
+      4'h6:
+          \$495  = 4'h7;
+      4'h7:
+          (* full_case = 1 *)
+          if (\$441 ) begin
+            \$495  = 4'h1;
+          end else begin
+            \$495  = 4'h5;
+          end
+      4'h3:
+          \$495  = 4'h8;
+      4'h8:
+          if (\$444 ) begin
+            \$495  = 4'h1;
+          end
+      4'h9:
+          \$495  = 4'h1;
+      4'h4:
+          \$495  = 4'ha;
+      4'ha:
+          if (init_req) begin
+          end else if (decide) begin
+            if (\$452 ) begin
+              \$495  = 4'h9;
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$495  = 4'h0;
+    end
+    if (rst) begin
+      \$495  = 4'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$496  = considered;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+            \$496  = 32'd0;
+          end
+    endcase
+    if (\soft ) begin
+      \$496  = 32'd0;
+    end
+    if (rst) begin
+      \$496  = 32'd0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$497  = box_reads;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+            \$497  = 32'd0;
+          end
+    endcase
+    if (\soft ) begin
+      \$497  = 32'd0;
+    end
+    if (rst) begin
+      \$497  = 32'd0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$498  = node_reads;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+            \$498  = 32'd0;
+          end
+    endcase
+    if (\soft ) begin
+      \$498  = 32'd0;
+    end
+    if (rst) begin
+      \$498  = 32'd0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$499  = rings;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+            \$499  = 32'd0;
+          end
+    endcase
+    if (\soft ) begin
+      \$499  = 32'd0;
+    end
+    if (rst) begin
+      \$499  = 32'd0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$500  = rebuild_nodes;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+            \$500  = 32'd0;
+          end
+    endcase
+    if (\soft ) begin
+      \$500  = 32'd0;
+    end
+    if (rst) begin
+      \$500  = 32'd0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$501  = sel_addr;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+            \$501  = \$25 [8:0];
+          end
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          \$501  = \$25 [8:0];
+    endcase
+    if (\soft ) begin
+      \$501  = 9'h000;
+    end
+    if (rst) begin
+      \$501  = 9'h000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$502  = sample;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$502  = q_sample;
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$420 ) begin
+          end else begin
+            if (q_start) begin
+              \$502  = q_sample;
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$502  = 64'h0000000000000000;
+    end
+    if (rst) begin
+      \$502  = 64'h0000000000000000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$503  = r;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$503  = 5'h00;
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$420 ) begin
+          end else begin
+            if (q_start) begin
+              \$503  = 5'h00;
+            end
+          end
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          /* empty */;
+      4'ha:
+          if (init_req) begin
+          end else if (decide) begin
+            (* full_case = 1 *)
+            if (\$452 ) begin
+            end else begin
+              (* full_case = 1 *)
+              if (ahead) begin
+              end else begin
+                \$503  = \$454 [4:0];
+              end
+            end
+          end else if (\$448 ) begin
+            \$503  = \$456 [4:0];
+          end
+    endcase
+    if (\soft ) begin
+      \$503  = 5'h00;
+    end
+    if (rst) begin
+      \$503  = 5'h00;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$504  = rB;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$504  = 18'h00000;
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$420 ) begin
+          end else begin
+            if (q_start) begin
+              \$504  = 18'h00000;
+            end
+          end
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          /* empty */;
+      4'ha:
+          if (init_req) begin
+          end else if (decide) begin
+            (* full_case = 1 *)
+            if (\$452 ) begin
+            end else begin
+              (* full_case = 1 *)
+              if (ahead) begin
+              end else begin
+                \$504  = \$455 [17:0];
+              end
+            end
+          end else if (\$448 ) begin
+            \$504  = \$457 [17:0];
+          end
+    endcase
+    if (\soft ) begin
+      \$504  = 18'h00000;
+    end
+    if (rst) begin
+      \$504  = 18'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$505  = w_par;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$505  = 1'h0;
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$420 ) begin
+          end else begin
+            if (q_start) begin
+              \$505  = 1'h0;
+            end
+          end
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          /* empty */;
+      4'ha:
+          if (init_req) begin
+          end else if (decide) begin
+            (* full_case = 1 *)
+            if (\$452 ) begin
+            end else begin
+              \$505  = \$453 ;
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$505  = 1'h0;
+    end
+    if (rst) begin
+      \$505  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$506  = ring_best_valid;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$506  = 1'h0;
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$420 ) begin
+          end else begin
+            if (q_start) begin
+              \$506  = 1'h0;
+            end
+          end
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          /* empty */;
+      4'ha:
+          if (init_req) begin
+          end else if (decide) begin
+            (* full_case = 1 *)
+            if (\$452 ) begin
+            end else begin
+              \$506  = nb_valid;
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$506  = 1'h0;
+    end
+    if (rst) begin
+      \$506  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$507  = rel0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$507  = \$1 [17:0];
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$420 ) begin
+          end else begin
+            if (q_start) begin
+              \$507  = \$1 [17:0];
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$507  = 18'h00000;
+    end
+    if (rst) begin
+      \$507  = 18'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$508  = cbox0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$508  = \$6 [4:0];
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$420 ) begin
+          end else begin
+            if (q_start) begin
+              \$508  = \$6 [4:0];
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$508  = 5'h00;
+    end
+    if (rst) begin
+      \$508  = 5'h00;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$509  = clo0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$509  = \$11 [16:0];
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$420 ) begin
+          end else begin
+            if (q_start) begin
+              \$509  = \$11 [16:0];
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$509  = 17'h00000;
+    end
+    if (rst) begin
+      \$509  = 17'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$510  = rel1;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$510  = \$12 [17:0];
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$420 ) begin
+          end else begin
+            if (q_start) begin
+              \$510  = \$12 [17:0];
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$510  = 18'h00000;
+    end
+    if (rst) begin
+      \$510  = 18'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$511  = cbox1;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$511  = \$17 [3:0];
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$420 ) begin
+          end else begin
+            if (q_start) begin
+              \$511  = \$17 [3:0];
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$511  = 4'h0;
+    end
+    if (rst) begin
+      \$511  = 4'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$512  = clo1;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$512  = \$22 [16:0];
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$420 ) begin
+          end else begin
+            if (q_start) begin
+              \$512  = \$22 [16:0];
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$512  = 17'h00000;
+    end
+    if (rst) begin
+      \$512  = 17'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$513  = rb_i;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          if (\$420 ) begin
+            \$513  = 10'h000;
+          end
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          \$513  = \$439 [9:0];
+    endcase
+    if (\soft ) begin
+      \$513  = 10'h000;
+    end
+    if (rst) begin
+      \$513  = 10'h000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$514  = bound;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          \$514  = \$242 [18:0];
+      4'ha:
+          if (init_req) begin
+            \$514  = \$242 [18:0];
+          end
+    endcase
+    if (\soft ) begin
+      \$514  = 19'h00000;
+    end
+    if (rst) begin
+      \$514  = 19'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$515  = sq_sel_bound;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          \$515  = 1'h1;
+      4'ha:
+        begin
+          \$515  = 1'h0;
+          if (init_req) begin
+            \$515  = 1'h1;
+          end
+        end
+    endcase
+    if (\soft ) begin
+      \$515  = 1'h0;
+    end
+    if (rst) begin
+      \$515  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$516  = sq_dest;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          \$516  = 1'h0;
+      4'ha:
+          if (init_req) begin
+            \$516  = ahead;
+          end
+    endcase
+    if (\soft ) begin
+      \$516  = 1'h0;
+    end
+    if (rst) begin
+      \$516  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$517  = bounded_cur;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          \$517  = any_bounded;
+      4'ha:
+          if (init_req) begin
+            (* full_case = 1 *)
+            if (ahead) begin
+            end else begin
+              \$517  = any_bounded;
+            end
+          end else if (decide) begin
+            (* full_case = 1 *)
+            if (\$452 ) begin
+            end else begin
+              if (ahead) begin
+                \$517  = bounded_next;
+              end
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$517  = 1'h0;
+    end
+    if (rst) begin
+      \$517  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$518  = sq_bound_pending;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          /* empty */;
+      4'ha:
+        begin
+          if (sq_sel_bound) begin
+            \$518  = 1'h1;
+          end
+          if (sq_bound_pending) begin
+            \$518  = 1'h0;
+          end
+        end
+    endcase
+    if (\soft ) begin
+      \$518  = 1'h0;
+    end
+    if (rst) begin
+      \$518  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$519  = bsq_next;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          /* empty */;
+      4'ha:
+          if (sq_bound_pending) begin
+            if (sq_dest) begin
+              \$519  = b_sq;
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$519  = 34'h000000000;
+    end
+    if (rst) begin
+      \$519  = 34'h000000000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$520  = bsq_cur;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          /* empty */;
+      4'ha:
+        begin
+          if (sq_bound_pending) begin
+            (* full_case = 1 *)
+            if (sq_dest) begin
+            end else begin
+              \$520  = b_sq;
+            end
+          end
+          if (init_req) begin
+          end else if (decide) begin
+            (* full_case = 1 *)
+            if (\$452 ) begin
+            end else begin
+              if (ahead) begin
+                \$520  = bsq_next;
+              end
+            end
+          end
+        end
+    endcase
+    if (\soft ) begin
+      \$520  = 34'h000000000;
+    end
+    if (rst) begin
+      \$520  = 34'h000000000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$521  = init_req;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          /* empty */;
+      4'ha:
+          if (init_req) begin
+            \$521  = 1'h0;
+          end else if (decide) begin
+            (* full_case = 1 *)
+            if (\$452 ) begin
+            end else begin
+              (* full_case = 1 *)
+              if (ahead) begin
+              end else begin
+                \$521  = 1'h1;
+              end
+            end
+          end else if (\$448 ) begin
+            \$521  = 1'h1;
+          end
+    endcase
+    if (\soft ) begin
+      \$521  = 1'h0;
+    end
+    if (rst) begin
+      \$521  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$522  = bounded_next;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          /* empty */;
+      4'ha:
+          if (init_req) begin
+            if (ahead) begin
+              \$522  = any_bounded;
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$522  = 1'h0;
+    end
+    if (rst) begin
+      \$522  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$523  = ring_best;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          /* empty */;
+      4'ha:
+          if (init_req) begin
+          end else if (decide) begin
+            (* full_case = 1 *)
+            if (\$452 ) begin
+            end else begin
+              \$523  = nb_d2;
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$523  = 34'h000000000;
+    end
+    if (rst) begin
+      \$523  = 34'h000000000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    dim_max0 = 5'h00;
+    casez (level)
+      3'h0:
+          dim_max0 = 5'h1f;
+      3'h1:
+          dim_max0 = 5'h0f;
+      3'h2:
+          dim_max0 = 5'h07;
+      3'h3:
+          dim_max0 = 5'h03;
+      3'h4:
+          dim_max0 = 5'h01;
+      3'h5:
+          dim_max0 = 5'h00;
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    max_lo0 = 17'h00000;
+    casez (level)
+      3'h0:
+          max_lo0 = 17'h07c00;
+      3'h1:
+          max_lo0 = 17'h07800;
+      3'h2:
+          max_lo0 = 17'h07000;
+      3'h3:
+          max_lo0 = 17'h06000;
+      3'h4:
+          max_lo0 = 17'h04000;
+      3'h5:
+          max_lo0 = 17'h00000;
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    dim_max1 = 4'h0;
+    casez (level)
+      3'h0:
+          dim_max1 = 4'hf;
+      3'h1:
+          dim_max1 = 4'h7;
+      3'h2:
+          dim_max1 = 4'h3;
+      3'h3:
+          dim_max1 = 4'h1;
+      3'h4:
+          dim_max1 = 4'h0;
+      3'h5:
+          dim_max1 = 4'h0;
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    max_lo1 = 17'h00000;
+    casez (level)
+      3'h0:
+          max_lo1 = 17'h03c00;
+      3'h1:
+          max_lo1 = 17'h03800;
+      3'h2:
+          max_lo1 = 17'h03000;
+      3'h3:
+          max_lo1 = 17'h02000;
+      3'h4:
+          max_lo1 = 17'h00000;
+      3'h5:
+          max_lo1 = 17'h00000;
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    B = 17'h00000;
+    casez (level)
+      3'h0:
+          B = 17'h00400;
+      3'h1:
+          B = 17'h00800;
+      3'h2:
+          B = 17'h01000;
+      3'h3:
+          B = 17'h02000;
+      3'h4:
+          B = 17'h04000;
+      3'h5:
+          B = 17'h08000;
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    lo_mask = 17'h00000;
+    casez (level)
+      3'h0:
+          lo_mask = 17'h1fc00;
+      3'h1:
+          lo_mask = 17'h1f800;
+      3'h2:
+          lo_mask = 17'h1f000;
+      3'h3:
+          lo_mask = 17'h1e000;
+      3'h4:
+          lo_mask = 17'h1c000;
+      3'h5:
+          lo_mask = 17'h18000;
+    endcase
+  end
   assign \count$1  = count;
   assign \level$3  = level;
   assign bo_rel0 = \$1 [17:0];
@@ -41219,9 +40911,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign read__addr = \$149 [8:0];
   assign next_rd__addr = node_addr;
   assign next_rd__en = node_issue;
-  assign bo_off0 = { \$184 [17], \$184  };
-  assign bo_off1 = { \$197 [17], \$197  };
-  assign bnd = \$215 [18:0];
+  assign bnd = \$242 [18:0];
   assign c_state = ins_state;
   assign \bo_in[0]  = bo_in[31:0];
   assign \bo_in[1]  = bo_in[63:32];
@@ -41300,20 +40990,18 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign \$100  = { 17'h00000, \$99 [18:17] };
   assign \$104  = { 1'h0, cbox0 };
   assign \$105  = { 2'h0, cbox1, 5'h00 };
-  assign \$182  = { \$1 [17], \$1 [17], \$1 [17], \$1 [17], \$1 [17], \$1 [17], \$1 [17], \$1 [17], \$1 [17], \$1 [17], \$1 [17:10] };
-  assign \$195  = { \$12 [17], \$12 [17], \$12 [17], \$12 [17], \$12 [17], \$12 [17], \$12 [17], \$12 [17], \$12 [17], \$12 [17], \$12 [17:10] };
-  assign \$217  = \$216 ;
-  assign \$235  = 3'h5;
-  assign \$279  = \$278 ;
-  assign \$289  = \$288 ;
-  assign \$298  = \$297 ;
-  assign \$309  = \$308 ;
-  assign \$321  = \$320 ;
-  assign \$332  = \$331 ;
-  assign \$347  = { 1'h0, it_box0 };
-  assign \$348  = { 2'h0, it_box1, 5'h00 };
-  assign \$387  = 3'h5;
-  assign \$406  = 3'h5;
+  assign \$244  = \$243 ;
+  assign \$262  = 3'h5;
+  assign \$306  = \$305 ;
+  assign \$316  = \$315 ;
+  assign \$325  = \$324 ;
+  assign \$336  = \$335 ;
+  assign \$348  = \$347 ;
+  assign \$359  = \$358 ;
+  assign \$374  = { 1'h0, it_box0 };
+  assign \$375  = { 2'h0, it_box1, 5'h00 };
+  assign \$414  = 3'h5;
+  assign \$433  = 3'h5;
 endmodule
 
 (* generator = "Amaranth" *)
@@ -42592,7 +42280,7 @@ module \rrt_axi.system.core2.tree.node_mem (rst, read__addr, read__en, wr__addr,
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$5686$0 , \port$5690$0 , cordic__req__ready, cordic__resp__valid, map_data, \soft , \config , stop, nodes__payload, nodes__valid, \done$91 , cordic__req__valid, cordic__req__payload, map__en, cordic__resp__payload, clk);
+module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$5750$0 , \port$5754$0 , cordic__req__ready, cordic__resp__valid, map_data, \soft , \config , stop, nodes__payload, nodes__valid, \done$91 , cordic__req__valid, cordic__req__payload, map__en, cordic__resp__payload, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$28  = 0;
   input rst;
   wire rst;
@@ -42600,10 +42288,10 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$5686$0 , \port$569
   wire start;
   input nodes__ready;
   wire nodes__ready;
-  output [6:0] \port$5686$0 ;
-  wire [6:0] \port$5686$0 ;
-  output [6:0] \port$5690$0 ;
-  wire [6:0] \port$5690$0 ;
+  output [6:0] \port$5750$0 ;
+  wire [6:0] \port$5750$0 ;
+  output [6:0] \port$5754$0 ;
+  wire [6:0] \port$5754$0 ;
   input cordic__req__ready;
   wire cordic__req__ready;
   input cordic__resp__valid;
@@ -43072,8 +42760,8 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$5686$0 , \port$569
     .map_en(map__en),
     .p0(p0),
     .p1(p1),
-    .\port$5686$0 (\$117 ),
-    .\port$5690$0 (\$118 ),
+    .\port$5750$0 (\$117 ),
+    .\port$5754$0 (\$118 ),
     .rst(rst),
     .\soft (\soft ),
     .start(\start$80 )
@@ -43089,7 +42777,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$5686$0 , \port$569
     .init(init),
     .\new (\new ),
     .node(node),
-    .\port$6509$320 (\config [367:320]),
+    .\port$6573$320 (\config [367:320]),
     .ready(\ready$75 ),
     .rst(rst),
     .sample(sample),
@@ -43099,7 +42787,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$5686$0 , \port$569
   \rrt_axi.system.core3.sampler  sampler (
     .clk(clk),
     .load(load),
-    .\port$6509$112 (\config [319:112]),
+    .\port$6573$112 (\config [319:112]),
     .rst(rst),
     .sample__payload(q_sample),
     .sample__ready(sample__ready),
@@ -44295,8 +43983,8 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$5686$0 , \port$569
   assign pend_state = ins_state;
   assign c_state = ins_state;
   assign pend_index = c_index;
-  assign \port$5686$0  = \$117 ;
-  assign \port$5690$0  = \$118 ;
+  assign \port$5750$0  = \$117 ;
+  assign \port$5754$0  = \$118 ;
   assign \cordic__req__payload.mode  = cordic__req__payload[0];
   assign \cordic__req__payload.a  = cordic__req__payload[26:1];
   assign \cordic__req__payload.b  = cordic__req__payload[43:27];
@@ -44402,14 +44090,14 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$5686$0 , \port$569
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core3.col (rst, \port$5686$0 , \port$5690$0 , map_data, \soft , p0, p1, start, map_en, done, free, clk);
+module \rrt_axi.system.core3.col (rst, \port$5750$0 , \port$5754$0 , map_data, \soft , p0, p1, start, map_en, done, free, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$29  = 0;
   input rst;
   wire rst;
-  output [6:0] \port$5686$0 ;
-  wire [6:0] \port$5686$0 ;
-  output [6:0] \port$5690$0 ;
-  wire [6:0] \port$5690$0 ;
+  output [6:0] \port$5750$0 ;
+  wire [6:0] \port$5750$0 ;
+  output [6:0] \port$5754$0 ;
+  wire [6:0] \port$5754$0 ;
   input map_data;
   wire map_data;
   input \soft ;
@@ -45118,8 +44806,8 @@ module \rrt_axi.system.core3.col (rst, \port$5686$0 , \port$5690$0 , map_data, \
   assign nc0 = \$26 [8:0];
   assign nc1 = \$30 [8:0];
   assign map_addr = { \$30 [6:0], \$26 [6:0] };
-  assign \port$5686$0  = \$26 [6:0];
-  assign \port$5690$0  = \$30 [6:0];
+  assign \port$5750$0  = \$26 [6:0];
+  assign \port$5754$0  = \$30 [6:0];
   assign \p0[0]  = p0[31:0];
   assign \p0[1]  = p0[63:32];
   assign \p1[0]  = p1[31:0];
@@ -45146,7 +44834,7 @@ module \rrt_axi.system.core3.col (rst, \port$5686$0 , \port$5690$0 , map_data, \
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core3.ext (rst, cordic__req__ready, cordic__resp__valid, \soft , \port$6509$320 , init, start, sample, node, ready, cordic__req__valid, cordic__req__payload, done, \new , cordic__resp__payload, clk);
+module \rrt_axi.system.core3.ext (rst, cordic__req__ready, cordic__resp__valid, \soft , \port$6573$320 , init, start, sample, node, ready, cordic__req__valid, cordic__req__payload, done, \new , cordic__resp__payload, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$30  = 0;
   input rst;
   wire rst;
@@ -45156,8 +44844,8 @@ module \rrt_axi.system.core3.ext (rst, cordic__req__ready, cordic__resp__valid, 
   wire cordic__resp__valid;
   input \soft ;
   wire \soft ;
-  input [47:0] \port$6509$320 ;
-  wire [47:0] \port$6509$320 ;
+  input [47:0] \port$6573$320 ;
+  wire [47:0] \port$6573$320 ;
   input init;
   wire init;
   input start;
@@ -45303,44 +44991,44 @@ module \rrt_axi.system.core3.ext (rst, cordic__req__ready, cordic__resp__valid, 
   assign \$28  = $signed(cordic__resp__payload[15:0]) - $signed(node[79:64]);
   assign \$29  = \$25  ? \$27  : { \$28 [16], \$28  };
   assign \$30  = \$21  ? \$23  : \$29 ;
-  assign \$31  = $signed(dth) > $signed(\port$6509$320 [47:32]);
-  assign \$32  = - $signed(\port$6509$320 [47:32]);
+  assign \$31  = $signed(dth) > $signed(\port$6573$320 [47:32]);
+  assign \$32  = - $signed(\port$6573$320 [47:32]);
   assign \$33  = $signed(dth) < $signed(\$32 );
-  assign \$34  = - $signed(\port$6509$320 [47:32]);
+  assign \$34  = - $signed(\port$6573$320 [47:32]);
   assign \$35  = \$33  ? \$34  : { dth[15], dth };
-  assign \$36  = \$31  ? { \port$6509$320 [47], \port$6509$320 [47:32] } : \$35 ;
+  assign \$36  = \$31  ? { \port$6573$320 [47], \port$6573$320 [47:32] } : \$35 ;
   assign \$37  = $signed(node[79:64]) + $signed(\$36 );
   assign \$38  = $signed(\$37 ) > $signed(16'h6488);
-  assign \$39  = $signed(dth) > $signed(\port$6509$320 [47:32]);
-  assign \$40  = - $signed(\port$6509$320 [47:32]);
+  assign \$39  = $signed(dth) > $signed(\port$6573$320 [47:32]);
+  assign \$40  = - $signed(\port$6573$320 [47:32]);
   assign \$41  = $signed(dth) < $signed(\$40 );
-  assign \$42  = - $signed(\port$6509$320 [47:32]);
+  assign \$42  = - $signed(\port$6573$320 [47:32]);
   assign \$43  = \$41  ? \$42  : { dth[15], dth };
-  assign \$44  = \$39  ? { \port$6509$320 [47], \port$6509$320 [47:32] } : \$43 ;
+  assign \$44  = \$39  ? { \port$6573$320 [47], \port$6573$320 [47:32] } : \$43 ;
   assign \$45  = $signed(node[79:64]) + $signed(\$44 );
   assign \$46  = $signed(\$45 ) - $signed(17'h0c910);
-  assign \$47  = $signed(dth) > $signed(\port$6509$320 [47:32]);
-  assign \$48  = - $signed(\port$6509$320 [47:32]);
+  assign \$47  = $signed(dth) > $signed(\port$6573$320 [47:32]);
+  assign \$48  = - $signed(\port$6573$320 [47:32]);
   assign \$49  = $signed(dth) < $signed(\$48 );
-  assign \$50  = - $signed(\port$6509$320 [47:32]);
+  assign \$50  = - $signed(\port$6573$320 [47:32]);
   assign \$51  = \$49  ? \$50  : { dth[15], dth };
-  assign \$52  = \$47  ? { \port$6509$320 [47], \port$6509$320 [47:32] } : \$51 ;
+  assign \$52  = \$47  ? { \port$6573$320 [47], \port$6573$320 [47:32] } : \$51 ;
   assign \$53  = $signed(node[79:64]) + $signed(\$52 );
   assign \$54  = $signed(\$53 ) < $signed(16'h9b78);
-  assign \$55  = $signed(dth) > $signed(\port$6509$320 [47:32]);
-  assign \$56  = - $signed(\port$6509$320 [47:32]);
+  assign \$55  = $signed(dth) > $signed(\port$6573$320 [47:32]);
+  assign \$56  = - $signed(\port$6573$320 [47:32]);
   assign \$57  = $signed(dth) < $signed(\$56 );
-  assign \$58  = - $signed(\port$6509$320 [47:32]);
+  assign \$58  = - $signed(\port$6573$320 [47:32]);
   assign \$59  = \$57  ? \$58  : { dth[15], dth };
-  assign \$60  = \$55  ? { \port$6509$320 [47], \port$6509$320 [47:32] } : \$59 ;
+  assign \$60  = \$55  ? { \port$6573$320 [47], \port$6573$320 [47:32] } : \$59 ;
   assign \$61  = $signed(node[79:64]) + $signed(\$60 );
   assign \$62  = $signed(\$61 ) + $signed(17'h0c910);
-  assign \$63  = $signed(dth) > $signed(\port$6509$320 [47:32]);
-  assign \$64  = - $signed(\port$6509$320 [47:32]);
+  assign \$63  = $signed(dth) > $signed(\port$6573$320 [47:32]);
+  assign \$64  = - $signed(\port$6573$320 [47:32]);
   assign \$65  = $signed(dth) < $signed(\$64 );
-  assign \$66  = - $signed(\port$6509$320 [47:32]);
+  assign \$66  = - $signed(\port$6573$320 [47:32]);
   assign \$67  = \$65  ? \$66  : { dth[15], dth };
-  assign \$68  = \$63  ? { \port$6509$320 [47], \port$6509$320 [47:32] } : \$67 ;
+  assign \$68  = \$63  ? { \port$6573$320 [47], \port$6573$320 [47:32] } : \$67 ;
   assign \$69  = $signed(node[79:64]) + $signed(\$68 );
   assign \$70  = \$54  ? \$62  : { \$69 [17], \$69  };
   assign \$71  = \$38  ? \$46  : \$70 ;
@@ -45378,10 +45066,10 @@ module \rrt_axi.system.core3.ext (rst, cordic__req__ready, cordic__resp__valid, 
   assign \$18  = { \$80 , \$79  } + 10'h200;
   \rrt_axi.system.core3.ext.pre  pre (
     .a(\$79 ),
-    .\a$11 (\port$6509$320 [13:0]),
+    .\a$11 (\port$6573$320 [13:0]),
     .clk(clk),
     .done(\done$27 ),
-    .\port$8086$0 (\$80 ),
+    .\port$8118$0 (\$80 ),
     .rst(rst),
     .\soft (\soft ),
     .start(\start$8 )
@@ -45732,11 +45420,11 @@ module \rrt_axi.system.core3.ext (rst, cordic__req__ready, cordic__resp__valid, 
       \$78  = 80'h00000000000000000000;
     end
   end
-  assign a = \port$6509$320 [13:0];
-  assign step = \port$6509$320 [31:0];
+  assign a = \port$6573$320 [13:0];
+  assign step = \port$6573$320 [31:0];
   assign b = 17'h136ea;
   assign p = { \$80 , \$79  };
-  assign max_turn = \port$6509$320 [47:32];
+  assign max_turn = \port$6573$320 [47:32];
   assign \sample[0]  = sample[31:0];
   assign \sample[1]  = sample[63:32];
   assign \node.x  = node[31:0];
@@ -45755,7 +45443,7 @@ module \rrt_axi.system.core3.ext (rst, cordic__req__ready, cordic__resp__valid, 
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core3.ext.pre (rst, \soft , \a$11 , start, a, \port$8086$0 , done, clk);
+module \rrt_axi.system.core3.ext.pre (rst, \soft , \a$11 , start, a, \port$8118$0 , done, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$31  = 0;
   input rst;
   wire rst;
@@ -45767,8 +45455,8 @@ module \rrt_axi.system.core3.ext.pre (rst, \soft , \a$11 , start, a, \port$8086$
   wire start;
   output [13:0] a;
   reg [13:0] a = 14'h0000;
-  output [16:0] \port$8086$0 ;
-  wire [16:0] \port$8086$0 ;
+  output [16:0] \port$8118$0 ;
+  wire [16:0] \port$8118$0 ;
   output done;
   reg done = 1'h0;
   input clk;
@@ -45965,7 +45653,7 @@ module \rrt_axi.system.core3.ext.pre (rst, \soft , \a$11 , start, a, \port$8086$
   end
   assign p = { acc[16:0], a };
   assign b = 17'h136ea;
-  assign \port$8086$0  = acc[16:0];
+  assign \port$8118$0  = acc[16:0];
   assign \$1  = { b1, 1'h0 };
   assign \$6  = fsm_state;
   assign \$7  = 18'h26dd4;
@@ -45974,7 +45662,7 @@ module \rrt_axi.system.core3.ext.pre (rst, \soft , \a$11 , start, a, \port$8086$
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core3.sampler (rst, \soft , seed, \port$6509$112 , sample__ready, load, sample__payload, sample__valid, clk);
+module \rrt_axi.system.core3.sampler (rst, \soft , seed, \port$6573$112 , sample__ready, load, sample__payload, sample__valid, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$32  = 0;
   input rst;
   wire rst;
@@ -45982,8 +45670,8 @@ module \rrt_axi.system.core3.sampler (rst, \soft , seed, \port$6509$112 , sample
   wire \soft ;
   input [31:0] seed;
   wire [31:0] seed;
-  input [207:0] \port$6509$112 ;
-  wire [207:0] \port$6509$112 ;
+  input [207:0] \port$6573$112 ;
+  wire [207:0] \port$6573$112 ;
   input sample__ready;
   wire sample__ready;
   input load;
@@ -46094,9 +45782,9 @@ module \rrt_axi.system.core3.sampler (rst, \soft , seed, \port$6509$112 , sample
   assign \$32  = lfsr_step14[0] ? 32'd2149580803 : 32'd0;
   assign lfsr_step15 = \$31  ^ \$32 ;
   assign \$33  = hi - lo;
-  assign use_goal = u < \port$6509$112 [207:192];
-  assign \$34  = use_goal ? \port$6509$112 [142:128] : coord0;
-  assign \$35  = use_goal ? \port$6509$112 [174:160] : coord1;
+  assign use_goal = u < \port$6573$112 [207:192];
+  assign \$34  = use_goal ? \port$6573$112 [142:128] : coord0;
+  assign \$35  = use_goal ? \port$6573$112 [174:160] : coord1;
   assign \$36  = ! fsm_state;
   assign \$37  = fsm_state == 1'h1;
   assign \$38  = fsm_state == 2'h2;
@@ -46151,24 +45839,24 @@ module \rrt_axi.system.core3.sampler (rst, \soft , seed, \port$6509$112 , sample
     .a(\$53 ),
     .clk(clk),
     .done(done),
-    .\port$4799$0 (lfsr_step0[0]),
-    .\port$4802$0 (lfsr_step1[0]),
-    .\port$4805$0 (lfsr_step2[0]),
-    .\port$4808$0 (lfsr_step3[0]),
-    .\port$4811$0 (lfsr_step4[0]),
-    .\port$4814$0 (lfsr_step5[0]),
-    .\port$4817$0 (lfsr_step6[0]),
-    .\port$4820$0 (lfsr_step7[0]),
-    .\port$4823$0 (lfsr_step8[0]),
-    .\port$4826$0 (lfsr_step9[0]),
-    .\port$4829$0 (lfsr_step10[0]),
-    .\port$4832$0 (lfsr_step11[0]),
-    .\port$4835$0 (lfsr_step12[0]),
-    .\port$4838$0 (lfsr_step13[0]),
-    .\port$4841$0 (lfsr_step14[0]),
-    .\port$4848$0 (\$33 ),
-    .\port$7827$0 (state[0]),
-    .\port$7848$0 (\$54 ),
+    .\port$4847$0 (lfsr_step0[0]),
+    .\port$4850$0 (lfsr_step1[0]),
+    .\port$4853$0 (lfsr_step2[0]),
+    .\port$4856$0 (lfsr_step3[0]),
+    .\port$4859$0 (lfsr_step4[0]),
+    .\port$4862$0 (lfsr_step5[0]),
+    .\port$4865$0 (lfsr_step6[0]),
+    .\port$4868$0 (lfsr_step7[0]),
+    .\port$4871$0 (lfsr_step8[0]),
+    .\port$4874$0 (lfsr_step9[0]),
+    .\port$4877$0 (lfsr_step10[0]),
+    .\port$4880$0 (lfsr_step11[0]),
+    .\port$4883$0 (lfsr_step12[0]),
+    .\port$4886$0 (lfsr_step13[0]),
+    .\port$4889$0 (lfsr_step14[0]),
+    .\port$4896$0 (\$33 ),
+    .\port$7867$0 (state[0]),
+    .\port$7888$0 (\$54 ),
     .rst(rst),
     .\soft (\soft ),
     .start(start)
@@ -46178,9 +45866,9 @@ module \rrt_axi.system.core3.sampler (rst, \soft , seed, \port$6509$112 , sample
     (* full_case = 1 *)
     casez (axis)
       1'h0:
-          lo = \port$6509$112 [14:0];
+          lo = \port$6573$112 [14:0];
       1'h1:
-          lo = \port$6509$112 [46:32];
+          lo = \port$6573$112 [46:32];
     endcase
   end
   always @* begin
@@ -46188,9 +45876,9 @@ module \rrt_axi.system.core3.sampler (rst, \soft , seed, \port$6509$112 , sample
     (* full_case = 1 *)
     casez (axis)
       1'h0:
-          hi = \port$6509$112 [79:64];
+          hi = \port$6573$112 [79:64];
       1'h1:
-          hi = \port$6509$112 [111:96];
+          hi = \port$6573$112 [111:96];
     endcase
   end
   always @* begin
@@ -46423,22 +46111,22 @@ module \rrt_axi.system.core3.sampler (rst, \soft , seed, \port$6509$112 , sample
       \$52  = 15'h0000;
     end
   end
-  assign \lo$19  = \port$6509$112 [63:0];
-  assign \hi$21  = \port$6509$112 [127:64];
+  assign \lo$19  = \port$6573$112 [63:0];
+  assign \hi$21  = \port$6573$112 [127:64];
   assign span = { \$33 [16], \$33  };
   assign a = { lfsr_step14[0], lfsr_step13[0], lfsr_step12[0], lfsr_step11[0], lfsr_step10[0], lfsr_step9[0], lfsr_step8[0], lfsr_step7[0], lfsr_step6[0], lfsr_step5[0], lfsr_step4[0], lfsr_step3[0], lfsr_step2[0], lfsr_step1[0], lfsr_step0[0], state[0] };
   assign b = { \$33 [16], \$33  };
-  assign goal_bias = \port$6509$112 [207:192];
-  assign goal = \port$6509$112 [191:128];
+  assign goal_bias = \port$6573$112 [207:192];
+  assign goal = \port$6573$112 [191:128];
   assign p = { \$54 , \$53  };
-  assign \lo$19[0]  = \port$6509$112 [31:0];
-  assign \lo$19[1]  = \port$6509$112 [63:32];
-  assign \hi$21[0]  = \port$6509$112 [95:64];
-  assign \hi$21[1]  = \port$6509$112 [127:96];
+  assign \lo$19[0]  = \port$6573$112 [31:0];
+  assign \lo$19[1]  = \port$6573$112 [63:32];
+  assign \hi$21[0]  = \port$6573$112 [95:64];
+  assign \hi$21[1]  = \port$6573$112 [127:96];
   assign \sample__payload[0]  = sample__payload[31:0];
   assign \sample__payload[1]  = sample__payload[63:32];
-  assign \goal[0]  = \port$6509$112 [159:128];
-  assign \goal[1]  = \port$6509$112 [191:160];
+  assign \goal[0]  = \port$6573$112 [159:128];
+  assign \goal[1]  = \port$6573$112 [191:160];
   assign sample__payload[63:32] = { 17'h00000, \$35  };
   assign sample__payload[31:0] = { 17'h00000, \$34  };
   assign \$1  = { 1'h0, state[31:1] };
@@ -46463,53 +46151,53 @@ module \rrt_axi.system.core3.sampler (rst, \soft , seed, \port$6509$112 , sample
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core3.sampler.mul (rst, \port$4799$0 , \port$4802$0 , \port$4805$0 , \port$4808$0 , \port$4811$0 , \port$4814$0 , \port$4817$0 , \port$4820$0 , \port$4823$0 , \port$4826$0 , \port$4829$0 , \port$4832$0 , \port$4835$0 , \port$4838$0 , \port$4841$0 , \port$4848$0 , \soft , start, \port$7827$0 , a
-, \port$7848$0 , done, clk);
+module \rrt_axi.system.core3.sampler.mul (rst, \port$4847$0 , \port$4850$0 , \port$4853$0 , \port$4856$0 , \port$4859$0 , \port$4862$0 , \port$4865$0 , \port$4868$0 , \port$4871$0 , \port$4874$0 , \port$4877$0 , \port$4880$0 , \port$4883$0 , \port$4886$0 , \port$4889$0 , \port$4896$0 , \soft , start, \port$7867$0 , a
+, \port$7888$0 , done, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$33  = 0;
   input rst;
   wire rst;
-  input \port$4799$0 ;
-  wire \port$4799$0 ;
-  input \port$4802$0 ;
-  wire \port$4802$0 ;
-  input \port$4805$0 ;
-  wire \port$4805$0 ;
-  input \port$4808$0 ;
-  wire \port$4808$0 ;
-  input \port$4811$0 ;
-  wire \port$4811$0 ;
-  input \port$4814$0 ;
-  wire \port$4814$0 ;
-  input \port$4817$0 ;
-  wire \port$4817$0 ;
-  input \port$4820$0 ;
-  wire \port$4820$0 ;
-  input \port$4823$0 ;
-  wire \port$4823$0 ;
-  input \port$4826$0 ;
-  wire \port$4826$0 ;
-  input \port$4829$0 ;
-  wire \port$4829$0 ;
-  input \port$4832$0 ;
-  wire \port$4832$0 ;
-  input \port$4835$0 ;
-  wire \port$4835$0 ;
-  input \port$4838$0 ;
-  wire \port$4838$0 ;
-  input \port$4841$0 ;
-  wire \port$4841$0 ;
-  input [16:0] \port$4848$0 ;
-  wire [16:0] \port$4848$0 ;
+  input \port$4847$0 ;
+  wire \port$4847$0 ;
+  input \port$4850$0 ;
+  wire \port$4850$0 ;
+  input \port$4853$0 ;
+  wire \port$4853$0 ;
+  input \port$4856$0 ;
+  wire \port$4856$0 ;
+  input \port$4859$0 ;
+  wire \port$4859$0 ;
+  input \port$4862$0 ;
+  wire \port$4862$0 ;
+  input \port$4865$0 ;
+  wire \port$4865$0 ;
+  input \port$4868$0 ;
+  wire \port$4868$0 ;
+  input \port$4871$0 ;
+  wire \port$4871$0 ;
+  input \port$4874$0 ;
+  wire \port$4874$0 ;
+  input \port$4877$0 ;
+  wire \port$4877$0 ;
+  input \port$4880$0 ;
+  wire \port$4880$0 ;
+  input \port$4883$0 ;
+  wire \port$4883$0 ;
+  input \port$4886$0 ;
+  wire \port$4886$0 ;
+  input \port$4889$0 ;
+  wire \port$4889$0 ;
+  input [16:0] \port$4896$0 ;
+  wire [16:0] \port$4896$0 ;
   input \soft ;
   wire \soft ;
   input start;
   wire start;
-  input \port$7827$0 ;
-  wire \port$7827$0 ;
+  input \port$7867$0 ;
+  wire \port$7867$0 ;
   output [15:0] a;
   reg [15:0] a = 16'h0000;
-  output [17:0] \port$7848$0 ;
-  wire [17:0] \port$7848$0 ;
+  output [17:0] \port$7888$0 ;
+  wire [17:0] \port$7888$0 ;
   output done;
   reg done = 1'h0;
   input clk;
@@ -46547,7 +46235,7 @@ module \rrt_axi.system.core3.sampler.mul (rst, \port$4799$0 , \port$4802$0 , \po
   assign \$4  = a[1] ? \$2  : { 2'h0, \$3  };
   assign total = acc + \$4 ;
   assign \$5  = ! fsm_state;
-  assign \$8  = { \port$4848$0 [16], \port$4848$0  } + \$7 ;
+  assign \$8  = { \port$4896$0 [16], \port$4896$0  } + \$7 ;
   assign \$10  = count + 1'h1;
   assign \$11  = count == 3'h7;
   always @(posedge clk)
@@ -46582,7 +46270,7 @@ module \rrt_axi.system.core3.sampler.mul (rst, \port$4799$0 , \port$4802$0 , \po
     casez (fsm_state)
       1'h0:
           if (start) begin
-            \$12  = { \port$4841$0 , \port$4838$0 , \port$4835$0 , \port$4832$0 , \port$4829$0 , \port$4826$0 , \port$4823$0 , \port$4820$0 , \port$4817$0 , \port$4814$0 , \port$4811$0 , \port$4808$0 , \port$4805$0 , \port$4802$0 , \port$4799$0 , \port$7827$0  };
+            \$12  = { \port$4889$0 , \port$4886$0 , \port$4883$0 , \port$4880$0 , \port$4877$0 , \port$4874$0 , \port$4871$0 , \port$4868$0 , \port$4865$0 , \port$4862$0 , \port$4859$0 , \port$4856$0 , \port$4853$0 , \port$4850$0 , \port$4847$0 , \port$7867$0  };
           end
       1'h1:
           \$12  = { total[1:0], a[15:2] };
@@ -46600,7 +46288,7 @@ module \rrt_axi.system.core3.sampler.mul (rst, \port$4799$0 , \port$4802$0 , \po
     casez (fsm_state)
       1'h0:
           if (start) begin
-            \$13  = { \port$4848$0 [16], \port$4848$0  };
+            \$13  = { \port$4896$0 [16], \port$4896$0  };
           end
     endcase
     if (\soft ) begin
@@ -46707,12 +46395,12 @@ module \rrt_axi.system.core3.sampler.mul (rst, \port$4799$0 , \port$4802$0 , \po
     end
   end
   assign p = { acc[17:0], a };
-  assign \a$11  = { \port$4841$0 , \port$4838$0 , \port$4835$0 , \port$4832$0 , \port$4829$0 , \port$4826$0 , \port$4823$0 , \port$4820$0 , \port$4817$0 , \port$4814$0 , \port$4811$0 , \port$4808$0 , \port$4805$0 , \port$4802$0 , \port$4799$0 , \port$7827$0  };
-  assign b = { \port$4848$0 [16], \port$4848$0  };
-  assign \port$7848$0  = acc[17:0];
+  assign \a$11  = { \port$4889$0 , \port$4886$0 , \port$4883$0 , \port$4880$0 , \port$4877$0 , \port$4874$0 , \port$4871$0 , \port$4868$0 , \port$4865$0 , \port$4862$0 , \port$4859$0 , \port$4856$0 , \port$4853$0 , \port$4850$0 , \port$4847$0 , \port$7867$0  };
+  assign b = { \port$4896$0 [16], \port$4896$0  };
+  assign \port$7888$0  = acc[17:0];
   assign \$1  = { b1, 1'h0 };
   assign \$6  = fsm_state;
-  assign \$7  = { \port$4848$0 [16], \port$4848$0 , 1'h0 };
+  assign \$7  = { \port$4896$0 [16], \port$4896$0 , 1'h0 };
   assign \$9  = { 2'h0, total[20:2] };
 endmodule
 
@@ -46843,74 +46531,74 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire \$18 ;
   wire \$180 ;
   wire \$181 ;
-  wire [17:0] \$182 ;
-  wire [16:0] \$183 ;
-  wire [17:0] \$184 ;
+  wire \$182 ;
+  wire \$183 ;
+  wire \$184 ;
   wire \$185 ;
   wire \$186 ;
-  wire [18:0] \$187 ;
-  wire [18:0] \$188 ;
+  wire \$187 ;
+  wire [20:0] \$188 ;
   wire \$189 ;
   wire \$19 ;
-  wire [18:0] \$190 ;
+  wire \$190 ;
   wire \$191 ;
-  wire [19:0] \$192 ;
-  wire [19:0] \$193 ;
-  wire [19:0] \$194 ;
-  wire [17:0] \$195 ;
-  wire [16:0] \$196 ;
-  wire [17:0] \$197 ;
+  wire \$192 ;
+  wire \$193 ;
+  wire [20:0] \$194 ;
+  wire [20:0] \$195 ;
+  wire \$196 ;
+  wire \$197 ;
   wire \$198 ;
   wire \$199 ;
   wire [17:0] \$2 ;
   wire [17:0] \$20 ;
-  wire [18:0] \$200 ;
-  wire [18:0] \$201 ;
-  wire \$202 ;
-  wire [18:0] \$203 ;
+  wire \$200 ;
+  wire \$201 ;
+  wire [20:0] \$202 ;
+  wire \$203 ;
   wire \$204 ;
-  wire [19:0] \$205 ;
-  wire [19:0] \$206 ;
-  wire [19:0] \$207 ;
-  wire \$208 ;
-  wire \$209 ;
+  wire \$205 ;
+  wire \$206 ;
+  wire \$207 ;
+  wire [20:0] \$208 ;
+  wire [20:0] \$209 ;
   wire [17:0] \$21 ;
-  wire \$210 ;
+  wire [20:0] \$210 ;
   wire \$211 ;
   wire \$212 ;
   wire \$213 ;
   wire \$214 ;
-  wire [21:0] \$215 ;
+  wire \$215 ;
   wire \$216 ;
   wire \$217 ;
-  wire \$218 ;
+  wire [20:0] \$218 ;
   wire \$219 ;
   wire [17:0] \$22 ;
   wire \$220 ;
   wire \$221 ;
   wire \$222 ;
-  wire [10:0] \$223 ;
-  wire \$224 ;
-  wire [10:0] \$225 ;
+  wire \$223 ;
+  wire [20:0] \$224 ;
+  wire [20:0] \$225 ;
   wire \$226 ;
-  wire [10:0] \$227 ;
+  wire \$227 ;
   wire \$228 ;
-  wire [10:0] \$229 ;
+  wire \$229 ;
   wire [4:0] \$23 ;
   wire \$230 ;
-  wire [10:0] \$231 ;
-  wire \$232 ;
-  wire [10:0] \$233 ;
+  wire \$231 ;
+  wire [20:0] \$232 ;
+  wire \$233 ;
   wire \$234 ;
-  wire [2:0] \$235 ;
-  wire [2:0] \$236 ;
-  wire [2:0] \$237 ;
-  wire [2:0] \$238 ;
-  wire [2:0] \$239 ;
+  wire \$235 ;
+  wire \$236 ;
+  wire \$237 ;
+  wire [20:0] \$238 ;
+  wire [20:0] \$239 ;
   wire [11:0] \$24 ;
-  wire [2:0] \$240 ;
-  wire \$241 ;
-  wire [10:0] \$242 ;
+  wire [20:0] \$240 ;
+  wire [20:0] \$241 ;
+  wire [21:0] \$242 ;
   wire \$243 ;
   wire \$244 ;
   wire \$245 ;
@@ -46919,27 +46607,27 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire \$248 ;
   wire \$249 ;
   wire [11:0] \$25 ;
-  wire \$250 ;
+  wire [10:0] \$250 ;
   wire \$251 ;
-  wire \$252 ;
+  wire [10:0] \$252 ;
   wire \$253 ;
-  wire \$254 ;
+  wire [10:0] \$254 ;
   wire \$255 ;
-  wire \$256 ;
+  wire [10:0] \$256 ;
   wire \$257 ;
-  wire \$258 ;
+  wire [10:0] \$258 ;
   wire \$259 ;
   wire [5:0] \$26 ;
-  wire \$260 ;
+  wire [10:0] \$260 ;
   wire \$261 ;
-  wire \$262 ;
-  wire \$263 ;
-  wire \$264 ;
-  wire \$265 ;
-  wire \$266 ;
-  wire \$267 ;
+  wire [2:0] \$262 ;
+  wire [2:0] \$263 ;
+  wire [2:0] \$264 ;
+  wire [2:0] \$265 ;
+  wire [2:0] \$266 ;
+  wire [2:0] \$267 ;
   wire \$268 ;
-  wire \$269 ;
+  wire [10:0] \$269 ;
   wire [5:0] \$27 ;
   wire \$270 ;
   wire \$271 ;
@@ -46969,7 +46657,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire \$293 ;
   wire \$294 ;
   wire \$295 ;
-  wire [6:0] \$296 ;
+  wire \$296 ;
   wire \$297 ;
   wire \$298 ;
   wire \$299 ;
@@ -46980,13 +46668,13 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire \$302 ;
   wire \$303 ;
   wire \$304 ;
-  wire [17:0] \$305 ;
+  wire \$305 ;
   wire \$306 ;
-  wire [5:0] \$307 ;
+  wire \$307 ;
   wire \$308 ;
   wire \$309 ;
   wire [18:0] \$31 ;
-  wire [5:0] \$310 ;
+  wire \$310 ;
   wire \$311 ;
   wire \$312 ;
   wire \$313 ;
@@ -46995,211 +46683,234 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire \$316 ;
   wire \$317 ;
   wire \$318 ;
-  wire [5:0] \$319 ;
+  wire \$319 ;
   wire [18:0] \$32 ;
   wire \$320 ;
   wire \$321 ;
-  wire [5:0] \$322 ;
-  wire \$323 ;
+  wire \$322 ;
+  wire [6:0] \$323 ;
   wire \$324 ;
   wire \$325 ;
   wire \$326 ;
   wire \$327 ;
   wire \$328 ;
-  wire [6:0] \$329 ;
+  wire \$329 ;
   wire \$33 ;
-  wire [5:0] \$330 ;
+  wire \$330 ;
   wire \$331 ;
-  wire \$332 ;
-  wire [5:0] \$333 ;
-  wire \$334 ;
+  wire [17:0] \$332 ;
+  wire \$333 ;
+  wire [5:0] \$334 ;
   wire \$335 ;
   wire \$336 ;
-  wire \$337 ;
+  wire [5:0] \$337 ;
   wire \$338 ;
   wire \$339 ;
   wire [6:0] \$34 ;
-  wire [17:0] \$340 ;
-  wire [5:0] \$341 ;
-  wire [18:0] \$342 ;
+  wire \$340 ;
+  wire \$341 ;
+  wire \$342 ;
   wire \$343 ;
   wire \$344 ;
   wire \$345 ;
-  wire [16:0] \$346 ;
-  wire [4:0] \$347 ;
-  wire [11:0] \$348 ;
-  wire [11:0] \$349 ;
+  wire [5:0] \$346 ;
+  wire \$347 ;
+  wire \$348 ;
+  wire [5:0] \$349 ;
   wire [18:0] \$35 ;
   wire \$350 ;
   wire \$351 ;
-  wire [33:0] \$352 ;
+  wire \$352 ;
   wire \$353 ;
   wire \$354 ;
   wire \$355 ;
-  wire [8:0] \$356 ;
-  wire [31:0] \$357 ;
-  wire [32:0] \$358 ;
-  wire [31:0] \$359 ;
+  wire [6:0] \$356 ;
+  wire [5:0] \$357 ;
+  wire \$358 ;
+  wire \$359 ;
   wire \$36 ;
-  wire [32:0] \$360 ;
-  wire [33:0] \$361 ;
-  wire [33:0] \$362 ;
-  wire [34:0] \$363 ;
+  wire [5:0] \$360 ;
+  wire \$361 ;
+  wire \$362 ;
+  wire \$363 ;
   wire \$364 ;
   wire \$365 ;
   wire \$366 ;
-  wire \$367 ;
-  wire \$368 ;
-  wire \$369 ;
+  wire [17:0] \$367 ;
+  wire [5:0] \$368 ;
+  wire [18:0] \$369 ;
   wire [5:0] \$37 ;
   wire \$370 ;
   wire \$371 ;
-  wire [9:0] \$372 ;
-  wire \$373 ;
-  wire [10:0] \$374 ;
-  wire [10:0] \$375 ;
-  wire \$376 ;
-  wire [10:0] \$377 ;
+  wire \$372 ;
+  wire [16:0] \$373 ;
+  wire [4:0] \$374 ;
+  wire [11:0] \$375 ;
+  wire [11:0] \$376 ;
+  wire \$377 ;
   wire \$378 ;
-  wire [10:0] \$379 ;
+  wire [33:0] \$379 ;
   wire \$38 ;
   wire \$380 ;
-  wire [10:0] \$381 ;
+  wire \$381 ;
   wire \$382 ;
-  wire [10:0] \$383 ;
-  wire \$384 ;
-  wire [10:0] \$385 ;
-  wire \$386 ;
-  wire [2:0] \$387 ;
-  wire [2:0] \$388 ;
-  wire [2:0] \$389 ;
+  wire [8:0] \$383 ;
+  wire [31:0] \$384 ;
+  wire [32:0] \$385 ;
+  wire [31:0] \$386 ;
+  wire [32:0] \$387 ;
+  wire [33:0] \$388 ;
+  wire [33:0] \$389 ;
   wire [18:0] \$39 ;
-  wire [2:0] \$390 ;
-  wire [2:0] \$391 ;
-  wire [2:0] \$392 ;
+  wire [34:0] \$390 ;
+  wire \$391 ;
+  wire \$392 ;
   wire \$393 ;
-  wire [10:0] \$394 ;
+  wire \$394 ;
   wire \$395 ;
-  wire [10:0] \$396 ;
+  wire \$396 ;
   wire \$397 ;
-  wire [10:0] \$398 ;
-  wire \$399 ;
+  wire \$398 ;
+  wire [9:0] \$399 ;
   wire \$4 ;
   wire [18:0] \$40 ;
-  wire [10:0] \$400 ;
-  wire \$401 ;
+  wire \$400 ;
+  wire [10:0] \$401 ;
   wire [10:0] \$402 ;
   wire \$403 ;
   wire [10:0] \$404 ;
   wire \$405 ;
-  wire [2:0] \$406 ;
-  wire [2:0] \$407 ;
-  wire [2:0] \$408 ;
-  wire [2:0] \$409 ;
+  wire [10:0] \$406 ;
+  wire \$407 ;
+  wire [10:0] \$408 ;
+  wire \$409 ;
   wire \$41 ;
-  wire [2:0] \$410 ;
-  wire [2:0] \$411 ;
+  wire [10:0] \$410 ;
+  wire \$411 ;
   wire [10:0] \$412 ;
-  wire [10:0] \$413 ;
-  wire \$414 ;
-  wire \$415 ;
-  wire \$416 ;
-  wire \$417 ;
-  wire \$418 ;
-  wire \$419 ;
+  wire \$413 ;
+  wire [2:0] \$414 ;
+  wire [2:0] \$415 ;
+  wire [2:0] \$416 ;
+  wire [2:0] \$417 ;
+  wire [2:0] \$418 ;
+  wire [2:0] \$419 ;
   wire [6:0] \$42 ;
   wire \$420 ;
-  wire \$421 ;
+  wire [10:0] \$421 ;
   wire \$422 ;
-  wire \$423 ;
+  wire [10:0] \$423 ;
   wire \$424 ;
-  wire \$425 ;
+  wire [10:0] \$425 ;
   wire \$426 ;
-  wire [5:0] \$427 ;
-  wire [18:0] \$428 ;
-  wire [5:0] \$429 ;
+  wire [10:0] \$427 ;
+  wire \$428 ;
+  wire [10:0] \$429 ;
   wire [18:0] \$43 ;
-  wire [18:0] \$430 ;
-  reg \$431 ;
-  reg \$432 ;
-  reg [3:0] \$433 ;
-  reg [17:0] \$434 ;
-  reg [4:0] \$435 ;
-  reg [17:0] \$436 ;
-  reg \$437 ;
-  reg [16:0] \$438 ;
-  reg [8:0] \$439 ;
+  wire \$430 ;
+  wire [10:0] \$431 ;
+  wire \$432 ;
+  wire [2:0] \$433 ;
+  wire [2:0] \$434 ;
+  wire [2:0] \$435 ;
+  wire [2:0] \$436 ;
+  wire [2:0] \$437 ;
+  wire [2:0] \$438 ;
+  wire [10:0] \$439 ;
   wire \$44 ;
-  reg \$440 ;
-  reg \$441 ;
-  reg [33:0] \$442 ;
-  reg [8:0] \$443 ;
-  reg \$444 ;
-  reg \$445 ;
-  reg \$446 ;
-  reg \$447 ;
-  reg [8:0] \$448 ;
-  reg [8:0] \$449 ;
+  wire [10:0] \$440 ;
+  wire \$441 ;
+  wire \$442 ;
+  wire \$443 ;
+  wire \$444 ;
+  wire \$445 ;
+  wire \$446 ;
+  wire \$447 ;
+  wire \$448 ;
+  wire \$449 ;
   wire \$45 ;
-  reg \$450 ;
-  reg [8:0] \$451 ;
-  reg [16:0] \$452 ;
-  reg [16:0] \$453 ;
-  reg \$454 ;
-  reg [8:0] \$455 ;
-  reg [33:0] \$456 ;
-  reg [33:0] \$457 ;
+  wire \$450 ;
+  wire \$451 ;
+  wire \$452 ;
+  wire \$453 ;
+  wire [5:0] \$454 ;
+  wire [18:0] \$455 ;
+  wire [5:0] \$456 ;
+  wire [18:0] \$457 ;
   reg \$458 ;
-  reg [8:0] \$459 ;
+  reg \$459 ;
   wire \$46 ;
-  reg [33:0] \$460 ;
-  reg \$461 ;
-  reg [33:0] \$462 ;
-  reg [8:0] \$463 ;
+  reg [3:0] \$460 ;
+  reg [17:0] \$461 ;
+  reg [4:0] \$462 ;
+  reg [17:0] \$463 ;
   reg \$464 ;
-  reg [8:0] \$465 ;
-  reg [9:0] \$466 ;
-  reg [2:0] \$467 ;
-  reg [3:0] \$468 ;
-  reg [31:0] \$469 ;
+  reg [16:0] \$465 ;
+  reg [8:0] \$466 ;
+  reg \$467 ;
+  reg \$468 ;
+  reg [33:0] \$469 ;
   wire \$47 ;
-  reg [31:0] \$470 ;
-  reg [31:0] \$471 ;
-  reg [31:0] \$472 ;
-  reg [31:0] \$473 ;
-  reg [8:0] \$474 ;
-  reg [63:0] \$475 ;
-  reg [4:0] \$476 ;
-  reg [17:0] \$477 ;
-  reg \$478 ;
-  reg \$479 ;
+  reg [8:0] \$470 ;
+  reg \$471 ;
+  reg \$472 ;
+  reg \$473 ;
+  reg \$474 ;
+  reg [8:0] \$475 ;
+  reg [8:0] \$476 ;
+  reg \$477 ;
+  reg [8:0] \$478 ;
+  reg [16:0] \$479 ;
   wire \$48 ;
-  reg [17:0] \$480 ;
-  reg [3:0] \$481 ;
-  reg [16:0] \$482 ;
-  reg [18:0] \$483 ;
-  reg [19:0] \$484 ;
-  reg [17:0] \$485 ;
-  reg [4:0] \$486 ;
-  reg [16:0] \$487 ;
-  reg [18:0] \$488 ;
-  reg [19:0] \$489 ;
+  reg [16:0] \$480 ;
+  reg \$481 ;
+  reg [8:0] \$482 ;
+  reg [33:0] \$483 ;
+  reg [33:0] \$484 ;
+  reg \$485 ;
+  reg [8:0] \$486 ;
+  reg [33:0] \$487 ;
+  reg \$488 ;
+  reg [33:0] \$489 ;
   wire \$49 ;
-  reg [9:0] \$490 ;
-  reg [18:0] \$491 ;
-  reg \$492 ;
-  reg \$493 ;
-  reg \$494 ;
-  reg \$495 ;
-  reg [33:0] \$496 ;
-  reg [33:0] \$497 ;
-  reg \$498 ;
-  reg \$499 ;
+  reg [8:0] \$490 ;
+  reg \$491 ;
+  reg [8:0] \$492 ;
+  reg [9:0] \$493 ;
+  reg [2:0] \$494 ;
+  reg [3:0] \$495 ;
+  reg [31:0] \$496 ;
+  reg [31:0] \$497 ;
+  reg [31:0] \$498 ;
+  reg [31:0] \$499 ;
   wire [17:0] \$5 ;
   wire \$50 ;
-  reg [33:0] \$500 ;
+  reg [31:0] \$500 ;
+  reg [8:0] \$501 ;
+  reg [63:0] \$502 ;
+  reg [4:0] \$503 ;
+  reg [17:0] \$504 ;
+  reg \$505 ;
+  reg \$506 ;
+  reg [17:0] \$507 ;
+  reg [3:0] \$508 ;
+  reg [16:0] \$509 ;
   wire \$51 ;
+  reg [17:0] \$510 ;
+  reg [4:0] \$511 ;
+  reg [16:0] \$512 ;
+  reg [9:0] \$513 ;
+  reg [18:0] \$514 ;
+  reg \$515 ;
+  reg \$516 ;
+  reg \$517 ;
+  reg \$518 ;
+  reg [33:0] \$519 ;
   wire \$52 ;
+  reg [33:0] \$520 ;
+  reg \$521 ;
+  reg \$522 ;
+  reg [33:0] \$523 ;
   wire \$53 ;
   wire \$54 ;
   wire \$55 ;
@@ -47253,8 +46964,8 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire [18:0] \$99 ;
   reg \$signal  = 1'h0;
   reg \$signal$141  = 1'h0;
-  reg [8:0] \$signal$194  = 9'h000;
-  reg [8:0] \$signal$200  = 9'h000;
+  reg [8:0] \$signal$177  = 9'h000;
+  reg [8:0] \$signal$183  = 9'h000;
   reg [16:0] B;
   reg [8:0] a_addr = 9'h000;
   reg [16:0] a_gap = 17'h00000;
@@ -47263,20 +46974,11 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire ahead;
   wire any_bounded;
   reg [8:0] b_addr = 9'h000;
-  wire [17:0] b_max_lo0;
-  wire [17:0] b_max_lo1;
   reg b_par = 1'h0;
   reg [33:0] b_sq = 34'h000000000;
   reg b_valid = 1'h0;
-  wire signed [20:0] bcand0;
-  wire signed [20:0] bcand1;
-  wire signed [20:0] bcand2;
-  wire signed [20:0] bcand3;
   reg [33:0] best_d2 = 34'h000000000;
   reg best_valid = 1'h0;
-  wire signed [20:0] bmin2_0;
-  wire signed [20:0] bmin4_0;
-  wire signed [20:0] bmin4_2;
   wire [18:0] bnd;
   wire [8:0] bo_addr;
   wire [3:0] bo_box0;
@@ -47286,12 +46988,8 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire signed [31:0] \bo_in[1] ;
   wire [16:0] bo_lo0;
   wire [16:0] bo_lo1;
-  wire signed [18:0] bo_off0;
-  wire signed [18:0] bo_off1;
   wire signed [17:0] bo_q0;
   wire signed [17:0] bo_q1;
-  wire signed [17:0] bo_qu0;
-  wire signed [17:0] bo_qu1;
   wire signed [17:0] bo_rel0;
   wire signed [17:0] bo_rel1;
   reg [1:0] bo_src;
@@ -47360,10 +47058,8 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire \head_wr__data.ptr.valid ;
   wire [2:0] \head_wr__data.tag ;
   reg head_wr__en;
-  reg signed [19:0] hi_u0 = 20'h00000;
-  reg signed [19:0] hi_u1 = 20'h00000;
-  wire signed [19:0] hi_u_next0;
-  wire signed [19:0] hi_u_next1;
+  wire signed [19:0] hi_u0;
+  wire signed [19:0] hi_u1;
   reg [8:0] hq_idx = 9'h000;
   reg hq_next;
   reg hq_take;
@@ -47485,10 +47181,8 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire [9:0] stored;
   wire [8:0] \stored.idx ;
   wire \stored.valid ;
-  reg signed [18:0] u0 = 19'h00000;
-  reg signed [18:0] u1 = 19'h00000;
-  wire signed [18:0] u_next0;
-  wire signed [18:0] u_next1;
+  wire signed [18:0] u0;
+  wire signed [18:0] u1;
   wire [43:0] w_data;
   wire w_en;
   wire [43:0] w_entry;
@@ -48557,146 +48251,148 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   assign next_rd__data = _1_;
+  assign \$448  = \$447  & bounded_cur;
+  assign \$449  = ~ bounded_cur;
+  assign \$450  = nb_d2 < bsq_cur;
+  assign \$451  = nb_valid & \$450 ;
+  assign \$452  = \$449  | \$451 ;
+  assign \$453  = ~ w_par;
+  assign \$454  = r + 1'h1;
+  assign \$455  = rB + B;
+  assign \$456  = r + 1'h1;
+  assign \$457  = rB + B;
   always @(posedge clk)
-    it_run <= \$431 ;
+    it_run <= \$458 ;
   always @(posedge clk)
-    it_valid <= \$432 ;
+    it_valid <= \$459 ;
   always @(posedge clk)
-    it_box0 <= \$433 ;
+    it_box0 <= \$460 ;
   always @(posedge clk)
-    it_lo0 <= \$434 ;
+    it_lo0 <= \$461 ;
   always @(posedge clk)
-    it_box1 <= \$435 ;
+    it_box1 <= \$462 ;
   always @(posedge clk)
-    it_lo1 <= \$436 ;
+    it_lo1 <= \$463 ;
   always @(posedge clk)
-    a_valid <= \$437 ;
+    a_valid <= \$464 ;
   always @(posedge clk)
-    a_gap <= \$438 ;
+    a_gap <= \$465 ;
   always @(posedge clk)
-    a_addr <= \$439 ;
+    a_addr <= \$466 ;
   always @(posedge clk)
-    a_par <= \$440 ;
+    a_par <= \$467 ;
   always @(posedge clk)
-    b_valid <= \$441 ;
+    b_valid <= \$468 ;
   always @(posedge clk)
-    b_sq <= \$442 ;
+    b_sq <= \$469 ;
   always @(posedge clk)
-    b_addr <= \$443 ;
+    b_addr <= \$470 ;
   always @(posedge clk)
-    b_par <= \$444 ;
+    b_par <= \$471 ;
   always @(posedge clk)
-    h_pend <= \$445 ;
+    h_pend <= \$472 ;
   always @(posedge clk)
-    w_node <= \$446 ;
+    w_node <= \$473 ;
   always @(posedge clk)
-    hq_valid <= \$447 ;
+    hq_valid <= \$474 ;
   always @(posedge clk)
-    hq_idx <= \$448 ;
+    hq_idx <= \$475 ;
   always @(posedge clk)
-    walk_idx <= \$449 ;
+    walk_idx <= \$476 ;
   always @(posedge clk)
-    \$signal  <= \$450 ;
+    \$signal  <= \$477 ;
   always @(posedge clk)
-    \$signal$194  <= \$451 ;
+    \$signal$177  <= \$478 ;
   always @(posedge clk)
-    diff0 <= \$452 ;
+    diff0 <= \$479 ;
   always @(posedge clk)
-    diff1 <= \$453 ;
+    diff1 <= \$480 ;
   always @(posedge clk)
-    \$signal$141  <= \$454 ;
+    \$signal$141  <= \$481 ;
   always @(posedge clk)
-    \$signal$200  <= \$455 ;
+    \$signal$183  <= \$482 ;
   always @(posedge clk)
-    sq0 <= \$456 ;
+    sq0 <= \$483 ;
   always @(posedge clk)
-    sq1 <= \$457 ;
+    sq1 <= \$484 ;
   always @(posedge clk)
-    e3_valid <= \$458 ;
+    e3_valid <= \$485 ;
   always @(posedge clk)
-    e3_idx <= \$459 ;
+    e3_idx <= \$486 ;
   always @(posedge clk)
-    d2 <= \$460 ;
+    d2 <= \$487 ;
   always @(posedge clk)
-    best_valid <= \$461 ;
+    best_valid <= \$488 ;
   always @(posedge clk)
-    best_d2 <= \$462 ;
+    best_d2 <= \$489 ;
   always @(posedge clk)
-    best_idx <= \$463 ;
+    best_idx <= \$490 ;
   always @(posedge clk)
-    c_pending <= \$464 ;
+    c_pending <= \$491 ;
   always @(posedge clk)
-    clear_addr <= \$465 ;
+    clear_addr <= \$492 ;
   always @(posedge clk)
-    count <= \$466 ;
+    count <= \$493 ;
   always @(posedge clk)
-    level <= \$467 ;
+    level <= \$494 ;
   always @(posedge clk)
-    fsm_state <= \$468 ;
+    fsm_state <= \$495 ;
   always @(posedge clk)
-    considered <= \$469 ;
+    considered <= \$496 ;
   always @(posedge clk)
-    box_reads <= \$470 ;
+    box_reads <= \$497 ;
   always @(posedge clk)
-    node_reads <= \$471 ;
+    node_reads <= \$498 ;
   always @(posedge clk)
-    rings <= \$472 ;
+    rings <= \$499 ;
   always @(posedge clk)
-    rebuild_nodes <= \$473 ;
+    rebuild_nodes <= \$500 ;
   always @(posedge clk)
-    sel_addr <= \$474 ;
+    sel_addr <= \$501 ;
   always @(posedge clk)
-    sample <= \$475 ;
+    sample <= \$502 ;
   always @(posedge clk)
-    r <= \$476 ;
+    r <= \$503 ;
   always @(posedge clk)
-    rB <= \$477 ;
+    rB <= \$504 ;
   always @(posedge clk)
-    w_par <= \$478 ;
+    w_par <= \$505 ;
   always @(posedge clk)
-    ring_best_valid <= \$479 ;
+    ring_best_valid <= \$506 ;
   always @(posedge clk)
-    rel0 <= \$480 ;
+    rel0 <= \$507 ;
   always @(posedge clk)
-    cbox0 <= \$481 ;
+    cbox0 <= \$508 ;
   always @(posedge clk)
-    clo0 <= \$482 ;
+    clo0 <= \$509 ;
   always @(posedge clk)
-    u0 <= \$483 ;
+    rel1 <= \$510 ;
   always @(posedge clk)
-    hi_u0 <= \$484 ;
+    cbox1 <= \$511 ;
   always @(posedge clk)
-    rel1 <= \$485 ;
+    clo1 <= \$512 ;
   always @(posedge clk)
-    cbox1 <= \$486 ;
+    rb_i <= \$513 ;
   always @(posedge clk)
-    clo1 <= \$487 ;
+    bound <= \$514 ;
   always @(posedge clk)
-    u1 <= \$488 ;
+    sq_sel_bound <= \$515 ;
   always @(posedge clk)
-    hi_u1 <= \$489 ;
+    sq_dest <= \$516 ;
   always @(posedge clk)
-    rb_i <= \$490 ;
+    bounded_cur <= \$517 ;
   always @(posedge clk)
-    bound <= \$491 ;
+    sq_bound_pending <= \$518 ;
   always @(posedge clk)
-    sq_sel_bound <= \$492 ;
+    bsq_next <= \$519 ;
   always @(posedge clk)
-    sq_dest <= \$493 ;
+    bsq_cur <= \$520 ;
   always @(posedge clk)
-    bounded_cur <= \$494 ;
+    init_req <= \$521 ;
   always @(posedge clk)
-    sq_bound_pending <= \$495 ;
+    bounded_next <= \$522 ;
   always @(posedge clk)
-    bsq_next <= \$496 ;
-  always @(posedge clk)
-    bsq_cur <= \$497 ;
-  always @(posedge clk)
-    init_req <= \$498 ;
-  always @(posedge clk)
-    bounded_next <= \$499 ;
-  always @(posedge clk)
-    ring_best <= \$500 ;
+    ring_best <= \$523 ;
   assign full = count == 10'h200;
   assign \$1  = $signed(bo_in[17:0]) - $signed(16'h4000);
   assign bo_q0 = $signed(\$2 ) >>> level;
@@ -48885,257 +48581,265 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign \$180  = \$178  & \$179 ;
   assign \$181  = ~ \$signal$141 ;
   assign ring_done = \$180  & \$181 ;
-  assign bo_qu0 = $signed(\$182 ) >>> level;
-  assign \$183  = ~ lo_mask;
-  assign \$184  = \$1 [17:0] & { 1'h0, \$183  };
-  assign b_max_lo0 = B + max_lo0;
-  assign \$185  = $signed(bo_qu0) < $signed(1'h0);
-  assign \$186  = $signed(bo_qu0) > $signed({ 1'h0, dim_max0 });
-  assign \$187  = $signed(\$1 [17:0]) - $signed({ 1'h0, max_lo0 });
-  assign \$188  = \$186  ? \$187  : { \$184 [17], \$184  };
-  assign u_next0 = \$185  ? { \$1 [17], \$1 [17:0] } : \$188 ;
-  assign \$189  = $signed(bo_qu0) < $signed(1'h0);
-  assign \$190  = $signed({ 1'h0, B }) - $signed(\$1 [17:0]);
-  assign \$191  = $signed(bo_qu0) > $signed({ 1'h0, dim_max0 });
-  assign \$192  = $signed({ 1'h0, b_max_lo0 }) - $signed(\$1 [17:0]);
-  assign \$193  = $signed({ 1'h0, B }) - $signed(\$184 );
-  assign \$194  = \$191  ? \$192  : \$193 ;
-  assign hi_u_next0 = \$189  ? { \$190 [18], \$190  } : \$194 ;
-  assign bo_qu1 = $signed(\$195 ) >>> level;
-  assign \$196  = ~ lo_mask;
-  assign \$197  = \$12 [17:0] & { 1'h0, \$196  };
-  assign b_max_lo1 = B + max_lo1;
-  assign \$198  = $signed(bo_qu1) < $signed(1'h0);
-  assign \$199  = $signed(bo_qu1) > $signed({ 1'h0, dim_max1 });
-  assign \$200  = $signed(\$12 [17:0]) - $signed({ 1'h0, max_lo1 });
-  assign \$201  = \$199  ? \$200  : { \$197 [17], \$197  };
-  assign u_next1 = \$198  ? { \$12 [17], \$12 [17:0] } : \$201 ;
-  assign \$202  = $signed(bo_qu1) < $signed(1'h0);
-  assign \$203  = $signed({ 1'h0, B }) - $signed(\$12 [17:0]);
-  assign \$204  = $signed(bo_qu1) > $signed({ 1'h0, dim_max1 });
-  assign \$205  = $signed({ 1'h0, b_max_lo1 }) - $signed(\$12 [17:0]);
-  assign \$206  = $signed({ 1'h0, B }) - $signed(\$197 );
-  assign \$207  = \$204  ? \$205  : \$206 ;
-  assign hi_u_next1 = \$202  ? { \$203 [18], \$203  } : \$207 ;
-  assign \$208  = $signed(rlo0) > $signed(1'h0);
-  assign bcand0 = \$208  ? { u0[18], u0[18], u0 } : 21'h07ffff;
-  assign \$209  = $signed({ 1'h0, \$26  }) < $signed({ 1'h0, dim_max0 });
-  assign bcand1 = \$209  ? { hi_u0[19], hi_u0 } : 21'h07ffff;
-  assign \$210  = $signed(rlo1) > $signed(1'h0);
-  assign bcand2 = \$210  ? { u1[18], u1[18], u1 } : 21'h07ffff;
-  assign \$211  = $signed({ 1'h0, \$27  }) < $signed({ 1'h0, dim_max1 });
-  assign bcand3 = \$211  ? { hi_u1[19], hi_u1 } : 21'h07ffff;
-  assign \$212  = $signed(bcand1) < $signed(bcand0);
-  assign bmin4_0 = \$212  ? bcand1 : bcand0;
-  assign \$213  = $signed(bcand3) < $signed(bcand2);
-  assign bmin4_2 = \$213  ? bcand3 : bcand2;
-  assign \$214  = $signed(bmin4_2) < $signed(bmin4_0);
-  assign bmin2_0 = \$214  ? bmin4_2 : bmin4_0;
-  assign \$215  = $signed(bmin2_0) + $signed({ 1'h0, rB });
-  assign \$216  = $signed(rlo0) > $signed(1'h0);
-  assign \$218  = $signed({ 1'h0, \$26  }) < $signed({ 1'h0, dim_max0 });
-  assign \$219  = \$217  | \$218 ;
-  assign \$220  = $signed(rlo1) > $signed(1'h0);
-  assign \$221  = \$219  | \$220 ;
-  assign \$222  = $signed({ 1'h0, \$27  }) < $signed({ 1'h0, dim_max1 });
-  assign any_bounded = \$221  | \$222 ;
-  assign \$223  = count + 1'h1;
-  assign \$224  = \$223  >= 10'h200;
-  assign \$225  = count + 1'h1;
-  assign \$226  = \$225  >= 8'h80;
-  assign \$227  = count + 1'h1;
-  assign \$228  = \$227  >= 6'h20;
-  assign \$229  = count + 1'h1;
-  assign \$230  = \$229  >= 4'h8;
-  assign \$231  = count + 1'h1;
-  assign \$232  = \$231  >= 2'h2;
-  assign \$233  = count + 1'h1;
-  assign \$234  = \$233  >= 1'h1;
-  assign \$236  = \$232  ? 3'h4 : 3'h5;
-  assign \$237  = \$230  ? 3'h3 : \$236 ;
-  assign \$238  = \$228  ? 3'h2 : \$237 ;
-  assign \$239  = \$226  ? 3'h1 : \$238 ;
-  assign \$240  = \$224  ? 3'h0 : \$239 ;
-  assign \$241  = \$240  < level;
-  assign \$242  = count - 1'h1;
-  assign \$243  = rb_i == \$242 ;
-  assign \$244  = ~ \$signal ;
-  assign \$245  = ~ \$signal$141 ;
-  assign \$246  = \$244  & \$245 ;
-  assign \$247  = ~ init_req;
-  assign \$248  = ring_done & \$247 ;
-  assign \$249  = ~ c_pending;
-  assign \$250  = \$248  & \$249 ;
-  assign \$251  = ~ c_start;
-  assign \$252  = \$250  & \$251 ;
-  assign \$253  = ~ sq_sel_bound;
-  assign \$254  = \$252  & \$253 ;
-  assign \$255  = ~ sq_bound_pending;
-  assign \$256  = \$254  & \$255 ;
-  assign \$257  = ~ it_run;
-  assign \$258  = ~ ahead;
-  assign \$259  = \$257  & \$258 ;
-  assign \$260  = \$259  & bounded_cur;
-  assign \$261  = ~ bounded_cur;
-  assign \$262  = nb_d2 < bsq_cur;
-  assign \$263  = nb_valid & \$262 ;
-  assign \$264  = \$261  | \$263 ;
-  assign \$265  = ! fsm_state;
-  assign \$266  = fsm_state == 1'h1;
-  assign \$267  = fsm_state == 2'h2;
-  assign \$268  = fsm_state == 2'h3;
-  assign \$269  = fsm_state == 3'h4;
-  assign \$270  = fsm_state == 3'h5;
-  assign \$271  = fsm_state == 3'h6;
-  assign \$272  = fsm_state == 3'h7;
-  assign \$273  = fsm_state == 4'h8;
-  assign \$274  = fsm_state == 4'h9;
-  assign \$275  = fsm_state == 4'ha;
-  assign \$276  = ~ it_stall;
-  assign \$277  = it_run & \$276 ;
-  assign \$278  = \$37 [4:0] == rlo1;
-  assign \$280  = \$37 [4:0] == \$27 ;
-  assign \$281  = \$279  | \$280 ;
-  assign \$282  = ! r;
-  assign \$283  = \$281  | \$282 ;
-  assign \$284  = $signed(rlo0) >= $signed(1'h0);
-  assign \$285  = \$283  | \$284 ;
-  assign \$286  = $signed({ 1'h0, \$26  }) <= $signed({ 1'h0, dim_max0 });
-  assign \$287  = \$285  | \$286 ;
-  assign \$288  = \$37 [4:0] == rlo1;
-  assign \$290  = \$37 [4:0] == \$27 ;
-  assign \$291  = \$289  | \$290 ;
-  assign \$292  = ! r;
-  assign \$293  = \$291  | \$292 ;
-  assign \$294  = $signed(rlo0) >= $signed(1'h0);
-  assign \$295  = \$293  | \$294 ;
-  assign \$296  = \$295  ? { 3'h0, \$29 [3:0] } : { 1'h0, \$26  };
-  assign \$297  = \$37 [4:0] == rlo1;
-  assign \$299  = \$37 [4:0] == \$27 ;
-  assign \$300  = \$298  | \$299 ;
-  assign \$301  = ! r;
-  assign \$302  = \$300  | \$301 ;
-  assign \$303  = $signed(rlo0) >= $signed(1'h0);
-  assign \$304  = \$302  | \$303 ;
-  assign \$305  = \$304  ? \$32 [17:0] : \$35 [17:0];
-  assign \$306  = it_valid & in_row_has_next;
-  assign \$307  = it_box1 + 1'h1;
-  assign \$308  = $signed({ 1'h0, \$307  }) == $signed(rlo1);
-  assign \$310  = it_box1 + 1'h1;
-  assign \$311  = \$310  == \$27 ;
-  assign \$312  = \$309  | \$311 ;
-  assign \$313  = ! r;
+  assign u0 = $signed(rel0) - $signed({ 1'h0, clo0 });
+  assign hi_u0 = $signed({ 1'h0, B }) - $signed(u0);
+  assign u1 = $signed(rel1) - $signed({ 1'h0, clo1 });
+  assign hi_u1 = $signed({ 1'h0, B }) - $signed(u1);
+  assign \$182  = $signed({ 1'h0, \$27  }) < $signed({ 1'h0, dim_max1 });
+  assign \$183  = $signed(rlo1) > $signed(1'h0);
+  assign \$184  = $signed({ 1'h0, \$26  }) < $signed({ 1'h0, dim_max0 });
+  assign \$185  = $signed(rlo0) > $signed(1'h0);
+  assign \$186  = $signed(u0) < $signed(20'h7ffff);
+  assign \$187  = \$185  & \$186 ;
+  assign \$188  = \$187  ? { u0[18], u0[18], u0 } : 21'h07ffff;
+  assign \$189  = $signed(hi_u0) < $signed(\$188 );
+  assign \$190  = \$184  & \$189 ;
+  assign \$191  = $signed(rlo0) > $signed(1'h0);
+  assign \$192  = $signed(u0) < $signed(20'h7ffff);
+  assign \$193  = \$191  & \$192 ;
+  assign \$194  = \$193  ? { u0[18], u0[18], u0 } : 21'h07ffff;
+  assign \$195  = \$190  ? { hi_u0[19], hi_u0 } : \$194 ;
+  assign \$196  = $signed(u1) < $signed(\$195 );
+  assign \$197  = \$183  & \$196 ;
+  assign \$198  = $signed({ 1'h0, \$26  }) < $signed({ 1'h0, dim_max0 });
+  assign \$199  = $signed(rlo0) > $signed(1'h0);
+  assign \$200  = $signed(u0) < $signed(20'h7ffff);
+  assign \$201  = \$199  & \$200 ;
+  assign \$202  = \$201  ? { u0[18], u0[18], u0 } : 21'h07ffff;
+  assign \$203  = $signed(hi_u0) < $signed(\$202 );
+  assign \$204  = \$198  & \$203 ;
+  assign \$205  = $signed(rlo0) > $signed(1'h0);
+  assign \$206  = $signed(u0) < $signed(20'h7ffff);
+  assign \$207  = \$205  & \$206 ;
+  assign \$208  = \$207  ? { u0[18], u0[18], u0 } : 21'h07ffff;
+  assign \$209  = \$204  ? { hi_u0[19], hi_u0 } : \$208 ;
+  assign \$210  = \$197  ? { u1[18], u1[18], u1 } : \$209 ;
+  assign \$211  = $signed(hi_u1) < $signed(\$210 );
+  assign \$212  = \$182  & \$211 ;
+  assign \$213  = $signed(rlo1) > $signed(1'h0);
+  assign \$214  = $signed({ 1'h0, \$26  }) < $signed({ 1'h0, dim_max0 });
+  assign \$215  = $signed(rlo0) > $signed(1'h0);
+  assign \$216  = $signed(u0) < $signed(20'h7ffff);
+  assign \$217  = \$215  & \$216 ;
+  assign \$218  = \$217  ? { u0[18], u0[18], u0 } : 21'h07ffff;
+  assign \$219  = $signed(hi_u0) < $signed(\$218 );
+  assign \$220  = \$214  & \$219 ;
+  assign \$221  = $signed(rlo0) > $signed(1'h0);
+  assign \$222  = $signed(u0) < $signed(20'h7ffff);
+  assign \$223  = \$221  & \$222 ;
+  assign \$224  = \$223  ? { u0[18], u0[18], u0 } : 21'h07ffff;
+  assign \$225  = \$220  ? { hi_u0[19], hi_u0 } : \$224 ;
+  assign \$226  = $signed(u1) < $signed(\$225 );
+  assign \$227  = \$213  & \$226 ;
+  assign \$228  = $signed({ 1'h0, \$26  }) < $signed({ 1'h0, dim_max0 });
+  assign \$229  = $signed(rlo0) > $signed(1'h0);
+  assign \$230  = $signed(u0) < $signed(20'h7ffff);
+  assign \$231  = \$229  & \$230 ;
+  assign \$232  = \$231  ? { u0[18], u0[18], u0 } : 21'h07ffff;
+  assign \$233  = $signed(hi_u0) < $signed(\$232 );
+  assign \$234  = \$228  & \$233 ;
+  assign \$235  = $signed(rlo0) > $signed(1'h0);
+  assign \$236  = $signed(u0) < $signed(20'h7ffff);
+  assign \$237  = \$235  & \$236 ;
+  assign \$238  = \$237  ? { u0[18], u0[18], u0 } : 21'h07ffff;
+  assign \$239  = \$234  ? { hi_u0[19], hi_u0 } : \$238 ;
+  assign \$240  = \$227  ? { u1[18], u1[18], u1 } : \$239 ;
+  assign \$241  = \$212  ? { hi_u1[19], hi_u1 } : \$240 ;
+  assign \$242  = $signed(\$241 ) + $signed({ 1'h0, rB });
+  assign \$243  = $signed(rlo0) > $signed(1'h0);
+  assign \$245  = $signed({ 1'h0, \$26  }) < $signed({ 1'h0, dim_max0 });
+  assign \$246  = \$244  | \$245 ;
+  assign \$247  = $signed(rlo1) > $signed(1'h0);
+  assign \$248  = \$246  | \$247 ;
+  assign \$249  = $signed({ 1'h0, \$27  }) < $signed({ 1'h0, dim_max1 });
+  assign any_bounded = \$248  | \$249 ;
+  assign \$250  = count + 1'h1;
+  assign \$251  = \$250  >= 10'h200;
+  assign \$252  = count + 1'h1;
+  assign \$253  = \$252  >= 8'h80;
+  assign \$254  = count + 1'h1;
+  assign \$255  = \$254  >= 6'h20;
+  assign \$256  = count + 1'h1;
+  assign \$257  = \$256  >= 4'h8;
+  assign \$258  = count + 1'h1;
+  assign \$259  = \$258  >= 2'h2;
+  assign \$260  = count + 1'h1;
+  assign \$261  = \$260  >= 1'h1;
+  assign \$263  = \$259  ? 3'h4 : 3'h5;
+  assign \$264  = \$257  ? 3'h3 : \$263 ;
+  assign \$265  = \$255  ? 3'h2 : \$264 ;
+  assign \$266  = \$253  ? 3'h1 : \$265 ;
+  assign \$267  = \$251  ? 3'h0 : \$266 ;
+  assign \$268  = \$267  < level;
+  assign \$269  = count - 1'h1;
+  assign \$270  = rb_i == \$269 ;
+  assign \$271  = ~ \$signal ;
+  assign \$272  = ~ \$signal$141 ;
+  assign \$273  = \$271  & \$272 ;
+  assign \$274  = ~ init_req;
+  assign \$275  = ring_done & \$274 ;
+  assign \$276  = ~ c_pending;
+  assign \$277  = \$275  & \$276 ;
+  assign \$278  = ~ c_start;
+  assign \$279  = \$277  & \$278 ;
+  assign \$280  = ~ sq_sel_bound;
+  assign \$281  = \$279  & \$280 ;
+  assign \$282  = ~ sq_bound_pending;
+  assign \$283  = \$281  & \$282 ;
+  assign \$284  = ~ it_run;
+  assign \$285  = ~ ahead;
+  assign \$286  = \$284  & \$285 ;
+  assign \$287  = \$286  & bounded_cur;
+  assign \$288  = ~ bounded_cur;
+  assign \$289  = nb_d2 < bsq_cur;
+  assign \$290  = nb_valid & \$289 ;
+  assign \$291  = \$288  | \$290 ;
+  assign \$292  = ! fsm_state;
+  assign \$293  = fsm_state == 1'h1;
+  assign \$294  = fsm_state == 2'h2;
+  assign \$295  = fsm_state == 2'h3;
+  assign \$296  = fsm_state == 3'h4;
+  assign \$297  = fsm_state == 3'h5;
+  assign \$298  = fsm_state == 3'h6;
+  assign \$299  = fsm_state == 3'h7;
+  assign \$300  = fsm_state == 4'h8;
+  assign \$301  = fsm_state == 4'h9;
+  assign \$302  = fsm_state == 4'ha;
+  assign \$303  = ~ it_stall;
+  assign \$304  = it_run & \$303 ;
+  assign \$305  = \$37 [4:0] == rlo1;
+  assign \$307  = \$37 [4:0] == \$27 ;
+  assign \$308  = \$306  | \$307 ;
+  assign \$309  = ! r;
+  assign \$310  = \$308  | \$309 ;
+  assign \$311  = $signed(rlo0) >= $signed(1'h0);
+  assign \$312  = \$310  | \$311 ;
+  assign \$313  = $signed({ 1'h0, \$26  }) <= $signed({ 1'h0, dim_max0 });
   assign \$314  = \$312  | \$313 ;
-  assign \$315  = $signed(rlo0) >= $signed(1'h0);
-  assign \$316  = \$314  | \$315 ;
-  assign \$317  = $signed({ 1'h0, \$26  }) <= $signed({ 1'h0, dim_max0 });
+  assign \$315  = \$37 [4:0] == rlo1;
+  assign \$317  = \$37 [4:0] == \$27 ;
   assign \$318  = \$316  | \$317 ;
-  assign \$319  = it_box1 + 1'h1;
-  assign \$320  = $signed({ 1'h0, \$319  }) == $signed(rlo1);
-  assign \$322  = it_box1 + 1'h1;
-  assign \$323  = \$322  == \$27 ;
-  assign \$324  = \$321  | \$323 ;
-  assign \$325  = ! r;
-  assign \$326  = \$324  | \$325 ;
-  assign \$327  = $signed(rlo0) >= $signed(1'h0);
-  assign \$328  = \$326  | \$327 ;
-  assign \$329  = \$328  ? { 3'h0, \$29 [3:0] } : { 1'h0, \$26  };
-  assign \$330  = it_box1 + 1'h1;
-  assign \$331  = $signed({ 1'h0, \$330  }) == $signed(rlo1);
-  assign \$333  = it_box1 + 1'h1;
-  assign \$334  = \$333  == \$27 ;
-  assign \$335  = \$332  | \$334 ;
-  assign \$336  = ! r;
-  assign \$337  = \$335  | \$336 ;
-  assign \$338  = $signed(rlo0) >= $signed(1'h0);
-  assign \$339  = \$337  | \$338 ;
-  assign \$340  = \$339  ? \$32 [17:0] : \$35 [17:0];
-  assign \$341  = it_box1 + 1'h1;
-  assign \$342  = $signed(it_lo1) + $signed({ 1'h0, B });
-  assign \$343  = ~ flush;
-  assign \$344  = it_emit & \$343 ;
-  assign \$345  = \$98 [16:0] > \$87 [16:0];
-  assign \$346  = \$345  ? \$98 [16:0] : \$87 [16:0];
-  assign \$349  = { 7'h00, \$347  } | \$348 ;
-  assign \$350  = ~ flush;
-  assign \$351  = a_valid & \$350 ;
-  assign \$352  = \$103 [16:0] * \$103 [16:0];
-  assign \$353  = ~ bypass;
-  assign \$354  = h_arrive & \$353 ;
-  assign \$355  = d1_valid | c_data;
-  assign \$356  = c_data ? c_index : walk_idx;
-  assign \$357  = c_data ? ins_state[31:0] : { 17'h00000, d_word[14:0] };
-  assign \$358  = $signed(sample[31:0]) - $signed(\$357 );
-  assign \$359  = c_data ? ins_state[63:32] : { 17'h00000, d_word[29:15] };
-  assign \$360  = $signed(sample[63:32]) - $signed(\$359 );
-  assign \$361  = $signed(diff0) * $signed(diff0);
-  assign \$362  = $signed(diff1) * $signed(diff1);
-  assign \$363  = sq0 + sq1;
-  assign \$364  = ~ best_valid;
-  assign \$365  = { d2, e3_idx } < { best_d2, best_idx };
+  assign \$319  = ! r;
+  assign \$320  = \$318  | \$319 ;
+  assign \$321  = $signed(rlo0) >= $signed(1'h0);
+  assign \$322  = \$320  | \$321 ;
+  assign \$323  = \$322  ? { 3'h0, \$29 [3:0] } : { 1'h0, \$26  };
+  assign \$324  = \$37 [4:0] == rlo1;
+  assign \$326  = \$37 [4:0] == \$27 ;
+  assign \$327  = \$325  | \$326 ;
+  assign \$328  = ! r;
+  assign \$329  = \$327  | \$328 ;
+  assign \$330  = $signed(rlo0) >= $signed(1'h0);
+  assign \$331  = \$329  | \$330 ;
+  assign \$332  = \$331  ? \$32 [17:0] : \$35 [17:0];
+  assign \$333  = it_valid & in_row_has_next;
+  assign \$334  = it_box1 + 1'h1;
+  assign \$335  = $signed({ 1'h0, \$334  }) == $signed(rlo1);
+  assign \$337  = it_box1 + 1'h1;
+  assign \$338  = \$337  == \$27 ;
+  assign \$339  = \$336  | \$338 ;
+  assign \$340  = ! r;
+  assign \$341  = \$339  | \$340 ;
+  assign \$342  = $signed(rlo0) >= $signed(1'h0);
+  assign \$343  = \$341  | \$342 ;
+  assign \$344  = $signed({ 1'h0, \$26  }) <= $signed({ 1'h0, dim_max0 });
+  assign \$345  = \$343  | \$344 ;
+  assign \$346  = it_box1 + 1'h1;
+  assign \$347  = $signed({ 1'h0, \$346  }) == $signed(rlo1);
+  assign \$349  = it_box1 + 1'h1;
+  assign \$350  = \$349  == \$27 ;
+  assign \$351  = \$348  | \$350 ;
+  assign \$352  = ! r;
+  assign \$353  = \$351  | \$352 ;
+  assign \$354  = $signed(rlo0) >= $signed(1'h0);
+  assign \$355  = \$353  | \$354 ;
+  assign \$356  = \$355  ? { 3'h0, \$29 [3:0] } : { 1'h0, \$26  };
+  assign \$357  = it_box1 + 1'h1;
+  assign \$358  = $signed({ 1'h0, \$357  }) == $signed(rlo1);
+  assign \$360  = it_box1 + 1'h1;
+  assign \$361  = \$360  == \$27 ;
+  assign \$362  = \$359  | \$361 ;
+  assign \$363  = ! r;
+  assign \$364  = \$362  | \$363 ;
+  assign \$365  = $signed(rlo0) >= $signed(1'h0);
   assign \$366  = \$364  | \$365 ;
-  assign \$367  = e3_valid & \$366 ;
-  assign \$368  = querying & c_start;
-  assign \$369  = querying & c_pending;
-  assign \$370  = ~ d1_valid;
-  assign \$371  = \$369  & \$370 ;
-  assign \$372  = clear_addr + 1'h1;
-  assign \$373  = clear_addr == 9'h1ff;
-  assign \$374  = count + 1'h1;
-  assign \$375  = count + 1'h1;
-  assign \$376  = \$375  >= 10'h200;
-  assign \$377  = count + 1'h1;
-  assign \$378  = \$377  >= 8'h80;
-  assign \$379  = count + 1'h1;
-  assign \$380  = \$379  >= 6'h20;
-  assign \$381  = count + 1'h1;
-  assign \$382  = \$381  >= 4'h8;
-  assign \$383  = count + 1'h1;
-  assign \$384  = \$383  >= 2'h2;
-  assign \$385  = count + 1'h1;
-  assign \$386  = \$385  >= 1'h1;
-  assign \$388  = \$384  ? 3'h4 : 3'h5;
-  assign \$389  = \$382  ? 3'h3 : \$388 ;
-  assign \$390  = \$380  ? 3'h2 : \$389 ;
-  assign \$391  = \$378  ? 3'h1 : \$390 ;
-  assign \$392  = \$376  ? 3'h0 : \$391 ;
-  assign \$393  = \$392  < level;
-  assign \$394  = count + 1'h1;
-  assign \$395  = \$394  >= 10'h200;
-  assign \$396  = count + 1'h1;
-  assign \$397  = \$396  >= 8'h80;
-  assign \$398  = count + 1'h1;
-  assign \$399  = \$398  >= 6'h20;
-  assign \$400  = count + 1'h1;
-  assign \$401  = \$400  >= 4'h8;
+  assign \$367  = \$366  ? \$32 [17:0] : \$35 [17:0];
+  assign \$368  = it_box1 + 1'h1;
+  assign \$369  = $signed(it_lo1) + $signed({ 1'h0, B });
+  assign \$370  = ~ flush;
+  assign \$371  = it_emit & \$370 ;
+  assign \$372  = \$98 [16:0] > \$87 [16:0];
+  assign \$373  = \$372  ? \$98 [16:0] : \$87 [16:0];
+  assign \$376  = { 7'h00, \$374  } | \$375 ;
+  assign \$377  = ~ flush;
+  assign \$378  = a_valid & \$377 ;
+  assign \$379  = \$103 [16:0] * \$103 [16:0];
+  assign \$380  = ~ bypass;
+  assign \$381  = h_arrive & \$380 ;
+  assign \$382  = d1_valid | c_data;
+  assign \$383  = c_data ? c_index : walk_idx;
+  assign \$384  = c_data ? ins_state[31:0] : { 17'h00000, d_word[14:0] };
+  assign \$385  = $signed(sample[31:0]) - $signed(\$384 );
+  assign \$386  = c_data ? ins_state[63:32] : { 17'h00000, d_word[29:15] };
+  assign \$387  = $signed(sample[63:32]) - $signed(\$386 );
+  assign \$388  = $signed(diff0) * $signed(diff0);
+  assign \$389  = $signed(diff1) * $signed(diff1);
+  assign \$390  = sq0 + sq1;
+  assign \$391  = ~ best_valid;
+  assign \$392  = { d2, e3_idx } < { best_d2, best_idx };
+  assign \$393  = \$391  | \$392 ;
+  assign \$394  = e3_valid & \$393 ;
+  assign \$395  = querying & c_start;
+  assign \$396  = querying & c_pending;
+  assign \$397  = ~ d1_valid;
+  assign \$398  = \$396  & \$397 ;
+  assign \$399  = clear_addr + 1'h1;
+  assign \$400  = clear_addr == 9'h1ff;
+  assign \$401  = count + 1'h1;
   assign \$402  = count + 1'h1;
-  assign \$403  = \$402  >= 2'h2;
+  assign \$403  = \$402  >= 10'h200;
   assign \$404  = count + 1'h1;
-  assign \$405  = \$404  >= 1'h1;
-  assign \$407  = \$403  ? 3'h4 : 3'h5;
-  assign \$408  = \$401  ? 3'h3 : \$407 ;
-  assign \$409  = \$399  ? 3'h2 : \$408 ;
-  assign \$410  = \$397  ? 3'h1 : \$409 ;
-  assign \$411  = \$395  ? 3'h0 : \$410 ;
-  assign \$412  = rb_i + 1'h1;
-  assign \$413  = count - 1'h1;
-  assign \$414  = rb_i == \$413 ;
-  assign \$415  = ~ \$signal ;
-  assign \$416  = ~ \$signal$141 ;
-  assign \$417  = \$415  & \$416 ;
-  assign \$418  = ~ it_run;
-  assign \$419  = ~ ahead;
-  assign \$420  = \$418  & \$419 ;
-  assign \$421  = \$420  & bounded_cur;
-  assign \$422  = ~ bounded_cur;
-  assign \$423  = nb_d2 < bsq_cur;
-  assign \$424  = nb_valid & \$423 ;
-  assign \$425  = \$422  | \$424 ;
-  assign \$426  = ~ w_par;
-  assign \$427  = r + 1'h1;
-  assign \$428  = rB + B;
-  assign \$429  = r + 1'h1;
-  assign \$430  = rB + B;
+  assign \$405  = \$404  >= 8'h80;
+  assign \$406  = count + 1'h1;
+  assign \$407  = \$406  >= 6'h20;
+  assign \$408  = count + 1'h1;
+  assign \$409  = \$408  >= 4'h8;
+  assign \$410  = count + 1'h1;
+  assign \$411  = \$410  >= 2'h2;
+  assign \$412  = count + 1'h1;
+  assign \$413  = \$412  >= 1'h1;
+  assign \$415  = \$411  ? 3'h4 : 3'h5;
+  assign \$416  = \$409  ? 3'h3 : \$415 ;
+  assign \$417  = \$407  ? 3'h2 : \$416 ;
+  assign \$418  = \$405  ? 3'h1 : \$417 ;
+  assign \$419  = \$403  ? 3'h0 : \$418 ;
+  assign \$420  = \$419  < level;
+  assign \$421  = count + 1'h1;
+  assign \$422  = \$421  >= 10'h200;
+  assign \$423  = count + 1'h1;
+  assign \$424  = \$423  >= 8'h80;
+  assign \$425  = count + 1'h1;
+  assign \$426  = \$425  >= 6'h20;
+  assign \$427  = count + 1'h1;
+  assign \$428  = \$427  >= 4'h8;
+  assign \$429  = count + 1'h1;
+  assign \$430  = \$429  >= 2'h2;
+  assign \$431  = count + 1'h1;
+  assign \$432  = \$431  >= 1'h1;
+  assign \$434  = \$430  ? 3'h4 : 3'h5;
+  assign \$435  = \$428  ? 3'h3 : \$434 ;
+  assign \$436  = \$426  ? 3'h2 : \$435 ;
+  assign \$437  = \$424  ? 3'h1 : \$436 ;
+  assign \$438  = \$422  ? 3'h0 : \$437 ;
+  assign \$439  = rb_i + 1'h1;
+  assign \$440  = count - 1'h1;
+  assign \$441  = rb_i == \$440 ;
+  assign \$442  = ~ \$signal ;
+  assign \$443  = ~ \$signal$141 ;
+  assign \$444  = \$442  & \$443 ;
+  assign \$445  = ~ it_run;
+  assign \$446  = ~ ahead;
+  assign \$447  = \$445  & \$446 ;
   \rrt_axi.system.core3.tree.fifo  fifo (
     .clk(clk),
     .flush(flush),
@@ -49158,2250 +48862,6 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     .wr__en(write__en),
     .write__data(write__data)
   );
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    ready = 1'h0;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          ready = 1'h1;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    q_ready = 1'h0;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          q_ready = 1'h1;
-      4'h2:
-          (* full_case = 1 *)
-          if (\$241 ) begin
-          end else begin
-            q_ready = 1'h1;
-          end
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    bo_src = 2'h0;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-            bo_src = 2'h1;
-          end else if (c_start) begin
-          end else if (q_start) begin
-            bo_src = 2'h0;
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$241 ) begin
-          end else begin
-            if (q_start) begin
-              bo_src = 2'h0;
-            end
-          end
-      4'h5:
-          /* empty */;
-      4'h6:
-          bo_src = 2'h2;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    write__addr = 9'h000;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-            write__addr = count[8:0];
-          end
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    write__en = 1'h0;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-            write__en = 1'h1;
-          end
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    write__data = 46'h000000000000;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-            write__data = ins_word;
-          end
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    ctl_head_addr = 9'h000;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-            ctl_head_addr = \$25 [8:0];
-          end
-      4'h2:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          ctl_head_addr = \$25 [8:0];
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    ctl_head_en = 1'h0;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-            ctl_head_en = 1'h1;
-          end
-      4'h2:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          ctl_head_en = 1'h1;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    next_wr__addr = 9'h000;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          next_wr__addr = count[8:0];
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          next_wr__addr = rb_i[8:0];
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    next_wr__en = 1'h0;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          next_wr__en = 1'h1;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          next_wr__en = 1'h1;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    next_wr__data = 10'h000;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          next_wr__data = stored;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          next_wr__data = stored;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    done = 1'h0;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          (* full_case = 1 *)
-          if (\$241 ) begin
-          end else begin
-            done = 1'h1;
-          end
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          if (\$243 ) begin
-            done = 1'h1;
-          end
-      4'h3:
-          /* empty */;
-      4'h8:
-          if (\$246 ) begin
-            done = 1'h1;
-          end
-      4'h9:
-          done = 1'h1;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    rb_node_en = 1'h0;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          /* empty */;
-      4'h5:
-          rb_node_en = 1'h1;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    fetch = 1'h0;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          /* empty */;
-      4'h3:
-          /* empty */;
-      4'h8:
-          /* empty */;
-      4'h9:
-          fetch = 1'h1;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    direct = 1'h0;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          /* empty */;
-      4'h3:
-          /* empty */;
-      4'h8:
-          /* empty */;
-      4'h9:
-          /* empty */;
-      4'h4:
-          direct = 1'h1;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    searching = 1'h0;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          /* empty */;
-      4'h3:
-          /* empty */;
-      4'h8:
-          /* empty */;
-      4'h9:
-          /* empty */;
-      4'h4:
-          searching = 1'h1;
-      4'ha:
-          searching = 1'h1;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    querying = 1'h0;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          /* empty */;
-      4'h3:
-          /* empty */;
-      4'h8:
-          /* empty */;
-      4'h9:
-          /* empty */;
-      4'h4:
-          querying = 1'h1;
-      4'ha:
-          querying = 1'h1;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    decide = 1'h0;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          /* empty */;
-      4'h3:
-          /* empty */;
-      4'h8:
-          /* empty */;
-      4'h9:
-          /* empty */;
-      4'h4:
-          /* empty */;
-      4'ha:
-          decide = \$256 ;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    it_init = 1'h0;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          /* empty */;
-      4'h3:
-          /* empty */;
-      4'h8:
-          /* empty */;
-      4'h9:
-          /* empty */;
-      4'h4:
-          /* empty */;
-      4'ha:
-          if (init_req) begin
-            it_init = 1'h1;
-          end
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    flush = 1'h0;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          /* empty */;
-      4'h3:
-          /* empty */;
-      4'h8:
-          /* empty */;
-      4'h9:
-          /* empty */;
-      4'h4:
-          /* empty */;
-      4'ha:
-          if (init_req) begin
-          end else if (decide) begin
-            if (\$264 ) begin
-              flush = 1'h1;
-            end
-          end
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$431  = it_run;
-    if (it_init) begin
-      \$431  = 1'h1;
-    end else if (\$277 ) begin
-      if (\$306 ) begin
-      end else if (outer_done) begin
-        \$431  = 1'h0;
-      end
-    end
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          /* empty */;
-      4'h3:
-          /* empty */;
-      4'h8:
-          /* empty */;
-      4'h9:
-          /* empty */;
-      4'h4:
-          /* empty */;
-      4'ha:
-          if (init_req) begin
-          end else if (decide) begin
-            if (\$425 ) begin
-              \$431  = 1'h0;
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$431  = 1'h0;
-    end
-    if (rst) begin
-      \$431  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$432  = it_valid;
-    if (it_init) begin
-      \$432  = \$287 ;
-    end else if (\$277 ) begin
-      (* full_case = 1 *)
-      if (\$306 ) begin
-      end else if (outer_done) begin
-        \$432  = 1'h0;
-      end else begin
-        \$432  = \$318 ;
-      end
-    end
-    if (\soft ) begin
-      \$432  = 1'h0;
-    end
-    if (rst) begin
-      \$432  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$433  = it_box0;
-    if (it_init) begin
-      \$433  = \$296 [3:0];
-    end else if (\$277 ) begin
-      (* full_case = 1 *)
-      if (\$306 ) begin
-        \$433  = \$65 [3:0];
-      end else if (outer_done) begin
-      end else begin
-        \$433  = \$329 [3:0];
-      end
-    end
-    if (\soft ) begin
-      \$433  = 4'h0;
-    end
-    if (rst) begin
-      \$433  = 4'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$434  = it_lo0;
-    if (it_init) begin
-      \$434  = \$305 ;
-    end else if (\$277 ) begin
-      (* full_case = 1 *)
-      if (\$306 ) begin
-        \$434  = \$74 [17:0];
-      end else if (outer_done) begin
-      end else begin
-        \$434  = \$340 ;
-      end
-    end
-    if (\soft ) begin
-      \$434  = 18'h00000;
-    end
-    if (rst) begin
-      \$434  = 18'h00000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$435  = it_box1;
-    if (it_init) begin
-      \$435  = \$37 [4:0];
-    end else if (\$277 ) begin
-      (* full_case = 1 *)
-      if (\$306 ) begin
-      end else if (outer_done) begin
-      end else begin
-        \$435  = \$341 [4:0];
-      end
-    end
-    if (\soft ) begin
-      \$435  = 5'h00;
-    end
-    if (rst) begin
-      \$435  = 5'h00;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$436  = it_lo1;
-    if (it_init) begin
-      \$436  = \$40 [17:0];
-    end else if (\$277 ) begin
-      (* full_case = 1 *)
-      if (\$306 ) begin
-      end else if (outer_done) begin
-      end else begin
-        \$436  = \$342 [17:0];
-      end
-    end
-    if (\soft ) begin
-      \$436  = 18'h00000;
-    end
-    if (rst) begin
-      \$436  = 18'h00000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$437  = \$344 ;
-    if (\soft ) begin
-      \$437  = 1'h0;
-    end
-    if (rst) begin
-      \$437  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$438  = \$346 ;
-    if (\soft ) begin
-      \$438  = 17'h00000;
-    end
-    if (rst) begin
-      \$438  = 17'h00000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$439  = \$349 [8:0];
-    if (\soft ) begin
-      \$439  = 9'h000;
-    end
-    if (rst) begin
-      \$439  = 9'h000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$440  = r[0];
-    if (\soft ) begin
-      \$440  = 1'h0;
-    end
-    if (rst) begin
-      \$440  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$441  = \$351 ;
-    if (\soft ) begin
-      \$441  = 1'h0;
-    end
-    if (rst) begin
-      \$441  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$442  = \$352 ;
-    if (\soft ) begin
-      \$442  = 34'h000000000;
-    end
-    if (rst) begin
-      \$442  = 34'h000000000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$443  = a_addr;
-    if (\soft ) begin
-      \$443  = 9'h000;
-    end
-    if (rst) begin
-      \$443  = 9'h000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$444  = a_par;
-    if (\soft ) begin
-      \$444  = 1'h0;
-    end
-    if (rst) begin
-      \$444  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$445  = h_pend;
-    if (searching) begin
-      \$445  = pop;
-    end
-    if (\soft ) begin
-      \$445  = 1'h0;
-    end
-    if (rst) begin
-      \$445  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$446  = w_node;
-    if (searching) begin
-      \$446  = node_issue;
-    end
-    if (\soft ) begin
-      \$446  = 1'h0;
-    end
-    if (rst) begin
-      \$446  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$447  = hq_valid;
-    if (searching) begin
-      \$447  = hq_next;
-    end
-    if (\soft ) begin
-      \$447  = 1'h0;
-    end
-    if (rst) begin
-      \$447  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$448  = hq_idx;
-    if (searching) begin
-      if (\$354 ) begin
-        \$448  = head_entry[8:0];
-      end
-    end
-    if (\soft ) begin
-      \$448  = 9'h000;
-    end
-    if (rst) begin
-      \$448  = 9'h000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$449  = walk_idx;
-    if (node_issue) begin
-      \$449  = node_addr;
-    end
-    if (\soft ) begin
-      \$449  = 9'h000;
-    end
-    if (rst) begin
-      \$449  = 9'h000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$450  = \$355 ;
-    if (\soft ) begin
-      \$450  = 1'h0;
-    end
-    if (rst) begin
-      \$450  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$451  = \$356 ;
-    if (\soft ) begin
-      \$451  = 9'h000;
-    end
-    if (rst) begin
-      \$451  = 9'h000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$452  = \$358 [16:0];
-    if (\soft ) begin
-      \$452  = 17'h00000;
-    end
-    if (rst) begin
-      \$452  = 17'h00000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$453  = \$360 [16:0];
-    if (\soft ) begin
-      \$453  = 17'h00000;
-    end
-    if (rst) begin
-      \$453  = 17'h00000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$454  = \$signal ;
-    if (\soft ) begin
-      \$454  = 1'h0;
-    end
-    if (rst) begin
-      \$454  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$455  = \$signal$194 ;
-    if (\soft ) begin
-      \$455  = 9'h000;
-    end
-    if (rst) begin
-      \$455  = 9'h000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$456  = \$361 ;
-    if (\soft ) begin
-      \$456  = 34'h000000000;
-    end
-    if (rst) begin
-      \$456  = 34'h000000000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$457  = \$362 ;
-    if (\soft ) begin
-      \$457  = 34'h000000000;
-    end
-    if (rst) begin
-      \$457  = 34'h000000000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$458  = \$signal$141 ;
-    if (\soft ) begin
-      \$458  = 1'h0;
-    end
-    if (rst) begin
-      \$458  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$459  = \$signal$200 ;
-    if (\soft ) begin
-      \$459  = 9'h000;
-    end
-    if (rst) begin
-      \$459  = 9'h000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$460  = \$363 [33:0];
-    if (\soft ) begin
-      \$460  = 34'h000000000;
-    end
-    if (rst) begin
-      \$460  = 34'h000000000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$461  = best_valid;
-    if (\$367 ) begin
-      \$461  = 1'h1;
-    end
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$461  = 1'h0;
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$393 ) begin
-          end else begin
-            if (q_start) begin
-              \$461  = 1'h0;
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$461  = 1'h0;
-    end
-    if (rst) begin
-      \$461  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$462  = best_d2;
-    if (\$367 ) begin
-      \$462  = d2;
-    end
-    if (\soft ) begin
-      \$462  = 34'h000000000;
-    end
-    if (rst) begin
-      \$462  = 34'h000000000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$463  = best_idx;
-    if (\$367 ) begin
-      \$463  = e3_idx;
-    end
-    if (\soft ) begin
-      \$463  = 9'h000;
-    end
-    if (rst) begin
-      \$463  = 9'h000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$464  = c_pending;
-    if (\$368 ) begin
-      \$464  = 1'h1;
-    end else if (\$371 ) begin
-      \$464  = 1'h0;
-    end
-    if (\soft ) begin
-      \$464  = 1'h0;
-    end
-    if (rst) begin
-      \$464  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$465  = clear_addr;
-    casez (fsm_state)
-      4'h0:
-        begin
-          \$465  = \$372 [8:0];
-          if (\$373 ) begin
-            \$465  = 9'h000;
-          end
-        end
-      4'h1:
-          if (clear) begin
-            \$465  = 9'h000;
-          end
-    endcase
-    if (\soft ) begin
-      \$465  = 9'h000;
-    end
-    if (rst) begin
-      \$465  = 9'h000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$466  = count;
-    casez (fsm_state)
-      4'h0:
-          if (\$373 ) begin
-            \$466  = 10'h000;
-          end
-      4'h1:
-          /* empty */;
-      4'h2:
-          \$466  = \$374 [9:0];
-    endcase
-    if (\soft ) begin
-      \$466  = 10'h000;
-    end
-    if (rst) begin
-      \$466  = 10'h000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$467  = level;
-    casez (fsm_state)
-      4'h0:
-          if (\$373 ) begin
-            \$467  = 3'h5;
-          end
-      4'h1:
-          /* empty */;
-      4'h2:
-          if (\$393 ) begin
-            \$467  = \$411 ;
-          end
-    endcase
-    if (\soft ) begin
-      \$467  = 3'h5;
-    end
-    if (rst) begin
-      \$467  = 3'h5;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$468  = fsm_state;
-    casez (fsm_state)
-      4'h0:
-          if (\$373 ) begin
-            \$468  = 4'h1;
-          end
-      4'h1:
-          if (clear) begin
-            \$468  = 4'h0;
-          end else if (ins_start) begin
-            \$468  = 4'h2;
-          end else if (c_start) begin
-            \$468  = 4'h3;
-          end else if (q_start) begin
-            \$468  = 4'h4;
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$393 ) begin
-            \$468  = 4'h5;
-          end else begin
-            (* full_case = 1 *)
-            if (q_start) begin
-              \$468  = 4'h4;
-            end else begin
-              \$468  = 4'h1;
-            end
-          end
-      4'h5:
-          \$468  = 4'h6;
-      4'h6:
-          \$468  = 4'h7;
-      4'h7:
-          (* full_case = 1 *)
-          if (\$414 ) begin
-            \$468  = 4'h1;
-          end else begin
-            \$468  = 4'h5;
-          end
-      4'h3:
-          \$468  = 4'h8;
-      4'h8:
-          if (\$417 ) begin
-            \$468  = 4'h1;
-          end
-      4'h9:
-          \$468  = 4'h1;
-      4'h4:
-          \$468  = 4'ha;
-      4'ha:
-          if (init_req) begin
-          end else if (decide) begin
-            if (\$425 ) begin
-              \$468  = 4'h9;
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$468  = 4'h0;
-    end
-    if (rst) begin
-      \$468  = 4'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$469  = considered;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-            \$469  = 32'd0;
-          end
-    endcase
-    if (\soft ) begin
-      \$469  = 32'd0;
-    end
-    if (rst) begin
-      \$469  = 32'd0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$470  = box_reads;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-            \$470  = 32'd0;
-          end
-    endcase
-    if (\soft ) begin
-      \$470  = 32'd0;
-    end
-    if (rst) begin
-      \$470  = 32'd0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$471  = node_reads;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-            \$471  = 32'd0;
-          end
-    endcase
-    if (\soft ) begin
-      \$471  = 32'd0;
-    end
-    if (rst) begin
-      \$471  = 32'd0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$472  = rings;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-            \$472  = 32'd0;
-          end
-    endcase
-    if (\soft ) begin
-      \$472  = 32'd0;
-    end
-    if (rst) begin
-      \$472  = 32'd0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$473  = rebuild_nodes;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-            \$473  = 32'd0;
-          end
-    endcase
-    if (\soft ) begin
-      \$473  = 32'd0;
-    end
-    if (rst) begin
-      \$473  = 32'd0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$474  = sel_addr;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-            \$474  = \$25 [8:0];
-          end
-      4'h2:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          \$474  = \$25 [8:0];
-    endcase
-    if (\soft ) begin
-      \$474  = 9'h000;
-    end
-    if (rst) begin
-      \$474  = 9'h000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$475  = sample;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$475  = q_sample;
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$393 ) begin
-          end else begin
-            if (q_start) begin
-              \$475  = q_sample;
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$475  = 64'h0000000000000000;
-    end
-    if (rst) begin
-      \$475  = 64'h0000000000000000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$476  = r;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$476  = 5'h00;
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$393 ) begin
-          end else begin
-            if (q_start) begin
-              \$476  = 5'h00;
-            end
-          end
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          /* empty */;
-      4'h3:
-          /* empty */;
-      4'h8:
-          /* empty */;
-      4'h9:
-          /* empty */;
-      4'h4:
-          /* empty */;
-      4'ha:
-          if (init_req) begin
-          end else if (decide) begin
-            (* full_case = 1 *)
-            if (\$425 ) begin
-            end else begin
-              (* full_case = 1 *)
-              if (ahead) begin
-              end else begin
-                \$476  = \$427 [4:0];
-              end
-            end
-          end else if (\$421 ) begin
-            \$476  = \$429 [4:0];
-          end
-    endcase
-    if (\soft ) begin
-      \$476  = 5'h00;
-    end
-    if (rst) begin
-      \$476  = 5'h00;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$477  = rB;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$477  = 18'h00000;
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$393 ) begin
-          end else begin
-            if (q_start) begin
-              \$477  = 18'h00000;
-            end
-          end
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          /* empty */;
-      4'h3:
-          /* empty */;
-      4'h8:
-          /* empty */;
-      4'h9:
-          /* empty */;
-      4'h4:
-          /* empty */;
-      4'ha:
-          if (init_req) begin
-          end else if (decide) begin
-            (* full_case = 1 *)
-            if (\$425 ) begin
-            end else begin
-              (* full_case = 1 *)
-              if (ahead) begin
-              end else begin
-                \$477  = \$428 [17:0];
-              end
-            end
-          end else if (\$421 ) begin
-            \$477  = \$430 [17:0];
-          end
-    endcase
-    if (\soft ) begin
-      \$477  = 18'h00000;
-    end
-    if (rst) begin
-      \$477  = 18'h00000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$478  = w_par;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$478  = 1'h0;
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$393 ) begin
-          end else begin
-            if (q_start) begin
-              \$478  = 1'h0;
-            end
-          end
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          /* empty */;
-      4'h3:
-          /* empty */;
-      4'h8:
-          /* empty */;
-      4'h9:
-          /* empty */;
-      4'h4:
-          /* empty */;
-      4'ha:
-          if (init_req) begin
-          end else if (decide) begin
-            (* full_case = 1 *)
-            if (\$425 ) begin
-            end else begin
-              \$478  = \$426 ;
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$478  = 1'h0;
-    end
-    if (rst) begin
-      \$478  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$479  = ring_best_valid;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$479  = 1'h0;
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$393 ) begin
-          end else begin
-            if (q_start) begin
-              \$479  = 1'h0;
-            end
-          end
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          /* empty */;
-      4'h3:
-          /* empty */;
-      4'h8:
-          /* empty */;
-      4'h9:
-          /* empty */;
-      4'h4:
-          /* empty */;
-      4'ha:
-          if (init_req) begin
-          end else if (decide) begin
-            (* full_case = 1 *)
-            if (\$425 ) begin
-            end else begin
-              \$479  = nb_valid;
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$479  = 1'h0;
-    end
-    if (rst) begin
-      \$479  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$480  = rel0;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$480  = \$1 [17:0];
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$393 ) begin
-          end else begin
-            if (q_start) begin
-              \$480  = \$1 [17:0];
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$480  = 18'h00000;
-    end
-    if (rst) begin
-      \$480  = 18'h00000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$481  = cbox0;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$481  = \$6 [3:0];
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$393 ) begin
-          end else begin
-            if (q_start) begin
-              \$481  = \$6 [3:0];
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$481  = 4'h0;
-    end
-    if (rst) begin
-      \$481  = 4'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$482  = clo0;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$482  = \$11 [16:0];
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$393 ) begin
-          end else begin
-            if (q_start) begin
-              \$482  = \$11 [16:0];
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$482  = 17'h00000;
-    end
-    if (rst) begin
-      \$482  = 17'h00000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$483  = u0;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$483  = u_next0;
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$393 ) begin
-          end else begin
-            if (q_start) begin
-              \$483  = u_next0;
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$483  = 19'h00000;
-    end
-    if (rst) begin
-      \$483  = 19'h00000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$484  = hi_u0;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$484  = hi_u_next0;
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$393 ) begin
-          end else begin
-            if (q_start) begin
-              \$484  = hi_u_next0;
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$484  = 20'h00000;
-    end
-    if (rst) begin
-      \$484  = 20'h00000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$485  = rel1;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$485  = \$12 [17:0];
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$393 ) begin
-          end else begin
-            if (q_start) begin
-              \$485  = \$12 [17:0];
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$485  = 18'h00000;
-    end
-    if (rst) begin
-      \$485  = 18'h00000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$486  = cbox1;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$486  = \$17 [4:0];
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$393 ) begin
-          end else begin
-            if (q_start) begin
-              \$486  = \$17 [4:0];
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$486  = 5'h00;
-    end
-    if (rst) begin
-      \$486  = 5'h00;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$487  = clo1;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$487  = \$22 [16:0];
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$393 ) begin
-          end else begin
-            if (q_start) begin
-              \$487  = \$22 [16:0];
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$487  = 17'h00000;
-    end
-    if (rst) begin
-      \$487  = 17'h00000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$488  = u1;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$488  = u_next1;
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$393 ) begin
-          end else begin
-            if (q_start) begin
-              \$488  = u_next1;
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$488  = 19'h00000;
-    end
-    if (rst) begin
-      \$488  = 19'h00000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$489  = hi_u1;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$489  = hi_u_next1;
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$393 ) begin
-          end else begin
-            if (q_start) begin
-              \$489  = hi_u_next1;
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$489  = 20'h00000;
-    end
-    if (rst) begin
-      \$489  = 20'h00000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$490  = rb_i;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          if (\$393 ) begin
-            \$490  = 10'h000;
-          end
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          \$490  = \$412 [9:0];
-    endcase
-    if (\soft ) begin
-      \$490  = 10'h000;
-    end
-    if (rst) begin
-      \$490  = 10'h000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$491  = bound;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          /* empty */;
-      4'h3:
-          /* empty */;
-      4'h8:
-          /* empty */;
-      4'h9:
-          /* empty */;
-      4'h4:
-          \$491  = \$215 [18:0];
-      4'ha:
-          if (init_req) begin
-            \$491  = \$215 [18:0];
-          end
-    endcase
-    if (\soft ) begin
-      \$491  = 19'h00000;
-    end
-    if (rst) begin
-      \$491  = 19'h00000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$492  = sq_sel_bound;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          /* empty */;
-      4'h3:
-          /* empty */;
-      4'h8:
-          /* empty */;
-      4'h9:
-          /* empty */;
-      4'h4:
-          \$492  = 1'h1;
-      4'ha:
-        begin
-          \$492  = 1'h0;
-          if (init_req) begin
-            \$492  = 1'h1;
-          end
-        end
-    endcase
-    if (\soft ) begin
-      \$492  = 1'h0;
-    end
-    if (rst) begin
-      \$492  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$493  = sq_dest;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          /* empty */;
-      4'h3:
-          /* empty */;
-      4'h8:
-          /* empty */;
-      4'h9:
-          /* empty */;
-      4'h4:
-          \$493  = 1'h0;
-      4'ha:
-          if (init_req) begin
-            \$493  = ahead;
-          end
-    endcase
-    if (\soft ) begin
-      \$493  = 1'h0;
-    end
-    if (rst) begin
-      \$493  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$494  = bounded_cur;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          /* empty */;
-      4'h3:
-          /* empty */;
-      4'h8:
-          /* empty */;
-      4'h9:
-          /* empty */;
-      4'h4:
-          \$494  = any_bounded;
-      4'ha:
-          if (init_req) begin
-            (* full_case = 1 *)
-            if (ahead) begin
-            end else begin
-              \$494  = any_bounded;
-            end
-          end else if (decide) begin
-            (* full_case = 1 *)
-            if (\$425 ) begin
-            end else begin
-              if (ahead) begin
-                \$494  = bounded_next;
-              end
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$494  = 1'h0;
-    end
-    if (rst) begin
-      \$494  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$495  = sq_bound_pending;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          /* empty */;
-      4'h3:
-          /* empty */;
-      4'h8:
-          /* empty */;
-      4'h9:
-          /* empty */;
-      4'h4:
-          /* empty */;
-      4'ha:
-        begin
-          if (sq_sel_bound) begin
-            \$495  = 1'h1;
-          end
-          if (sq_bound_pending) begin
-            \$495  = 1'h0;
-          end
-        end
-    endcase
-    if (\soft ) begin
-      \$495  = 1'h0;
-    end
-    if (rst) begin
-      \$495  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$496  = bsq_next;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          /* empty */;
-      4'h3:
-          /* empty */;
-      4'h8:
-          /* empty */;
-      4'h9:
-          /* empty */;
-      4'h4:
-          /* empty */;
-      4'ha:
-          if (sq_bound_pending) begin
-            if (sq_dest) begin
-              \$496  = b_sq;
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$496  = 34'h000000000;
-    end
-    if (rst) begin
-      \$496  = 34'h000000000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$497  = bsq_cur;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          /* empty */;
-      4'h3:
-          /* empty */;
-      4'h8:
-          /* empty */;
-      4'h9:
-          /* empty */;
-      4'h4:
-          /* empty */;
-      4'ha:
-        begin
-          if (sq_bound_pending) begin
-            (* full_case = 1 *)
-            if (sq_dest) begin
-            end else begin
-              \$497  = b_sq;
-            end
-          end
-          if (init_req) begin
-          end else if (decide) begin
-            (* full_case = 1 *)
-            if (\$425 ) begin
-            end else begin
-              if (ahead) begin
-                \$497  = bsq_next;
-              end
-            end
-          end
-        end
-    endcase
-    if (\soft ) begin
-      \$497  = 34'h000000000;
-    end
-    if (rst) begin
-      \$497  = 34'h000000000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$498  = init_req;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          /* empty */;
-      4'h3:
-          /* empty */;
-      4'h8:
-          /* empty */;
-      4'h9:
-          /* empty */;
-      4'h4:
-          /* empty */;
-      4'ha:
-          if (init_req) begin
-            \$498  = 1'h0;
-          end else if (decide) begin
-            (* full_case = 1 *)
-            if (\$425 ) begin
-            end else begin
-              (* full_case = 1 *)
-              if (ahead) begin
-              end else begin
-                \$498  = 1'h1;
-              end
-            end
-          end else if (\$421 ) begin
-            \$498  = 1'h1;
-          end
-    endcase
-    if (\soft ) begin
-      \$498  = 1'h0;
-    end
-    if (rst) begin
-      \$498  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$499  = bounded_next;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          /* empty */;
-      4'h3:
-          /* empty */;
-      4'h8:
-          /* empty */;
-      4'h9:
-          /* empty */;
-      4'h4:
-          /* empty */;
-      4'ha:
-          if (init_req) begin
-            if (ahead) begin
-              \$499  = any_bounded;
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$499  = 1'h0;
-    end
-    if (rst) begin
-      \$499  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$500  = ring_best;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          /* empty */;
-      4'h3:
-          /* empty */;
-      4'h8:
-          /* empty */;
-      4'h9:
-          /* empty */;
-      4'h4:
-          /* empty */;
-      4'ha:
-          if (init_req) begin
-          end else if (decide) begin
-            (* full_case = 1 *)
-            if (\$425 ) begin
-            end else begin
-              \$500  = nb_d2;
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$500  = 34'h000000000;
-    end
-    if (rst) begin
-      \$500  = 34'h000000000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    dim_max0 = 4'h0;
-    casez (level)
-      3'h0:
-          dim_max0 = 4'hf;
-      3'h1:
-          dim_max0 = 4'h7;
-      3'h2:
-          dim_max0 = 4'h3;
-      3'h3:
-          dim_max0 = 4'h1;
-      3'h4:
-          dim_max0 = 4'h0;
-      3'h5:
-          dim_max0 = 4'h0;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    max_lo0 = 17'h00000;
-    casez (level)
-      3'h0:
-          max_lo0 = 17'h03c00;
-      3'h1:
-          max_lo0 = 17'h03800;
-      3'h2:
-          max_lo0 = 17'h03000;
-      3'h3:
-          max_lo0 = 17'h02000;
-      3'h4:
-          max_lo0 = 17'h00000;
-      3'h5:
-          max_lo0 = 17'h00000;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    dim_max1 = 5'h00;
-    casez (level)
-      3'h0:
-          dim_max1 = 5'h1f;
-      3'h1:
-          dim_max1 = 5'h0f;
-      3'h2:
-          dim_max1 = 5'h07;
-      3'h3:
-          dim_max1 = 5'h03;
-      3'h4:
-          dim_max1 = 5'h01;
-      3'h5:
-          dim_max1 = 5'h00;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    max_lo1 = 17'h00000;
-    casez (level)
-      3'h0:
-          max_lo1 = 17'h07c00;
-      3'h1:
-          max_lo1 = 17'h07800;
-      3'h2:
-          max_lo1 = 17'h07000;
-      3'h3:
-          max_lo1 = 17'h06000;
-      3'h4:
-          max_lo1 = 17'h04000;
-      3'h5:
-          max_lo1 = 17'h00000;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    B = 17'h00000;
-    casez (level)
-      3'h0:
-          B = 17'h00400;
-      3'h1:
-          B = 17'h00800;
-      3'h2:
-          B = 17'h01000;
-      3'h3:
-          B = 17'h02000;
-      3'h4:
-          B = 17'h04000;
-      3'h5:
-          B = 17'h08000;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    lo_mask = 17'h00000;
-    casez (level)
-      3'h0:
-          lo_mask = 17'h1fc00;
-      3'h1:
-          lo_mask = 17'h1f800;
-      3'h2:
-          lo_mask = 17'h1f000;
-      3'h3:
-          lo_mask = 17'h1e000;
-      3'h4:
-          lo_mask = 17'h1c000;
-      3'h5:
-          lo_mask = 17'h18000;
-    endcase
-  end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     head_rd__addr = r_entry[8:0];
@@ -51596,6 +49056,2134 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
           head_wr__data = { level, 1'h1, rb_i[8:0] };
     endcase
   end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    ready = 1'h0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          ready = 1'h1;
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    q_ready = 1'h0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          q_ready = 1'h1;
+      4'h2:
+          (* full_case = 1 *)
+          if (\$268 ) begin
+          end else begin
+            q_ready = 1'h1;
+          end
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    bo_src = 2'h0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+            bo_src = 2'h1;
+          end else if (c_start) begin
+          end else if (q_start) begin
+            bo_src = 2'h0;
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$268 ) begin
+          end else begin
+            if (q_start) begin
+              bo_src = 2'h0;
+            end
+          end
+      4'h5:
+          /* empty */;
+      4'h6:
+          bo_src = 2'h2;
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    write__addr = 9'h000;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+            write__addr = count[8:0];
+          end
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    write__en = 1'h0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+            write__en = 1'h1;
+          end
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    write__data = 46'h000000000000;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+            write__data = ins_word;
+          end
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    ctl_head_addr = 9'h000;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+            ctl_head_addr = \$25 [8:0];
+          end
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          ctl_head_addr = \$25 [8:0];
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    ctl_head_en = 1'h0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+            ctl_head_en = 1'h1;
+          end
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          ctl_head_en = 1'h1;
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    next_wr__addr = 9'h000;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          next_wr__addr = count[8:0];
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          next_wr__addr = rb_i[8:0];
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    next_wr__en = 1'h0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          next_wr__en = 1'h1;
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          next_wr__en = 1'h1;
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    next_wr__data = 10'h000;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          next_wr__data = stored;
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          next_wr__data = stored;
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    done = 1'h0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          (* full_case = 1 *)
+          if (\$268 ) begin
+          end else begin
+            done = 1'h1;
+          end
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          if (\$270 ) begin
+            done = 1'h1;
+          end
+      4'h3:
+          /* empty */;
+      4'h8:
+          if (\$273 ) begin
+            done = 1'h1;
+          end
+      4'h9:
+          done = 1'h1;
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    rb_node_en = 1'h0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          /* empty */;
+      4'h5:
+          rb_node_en = 1'h1;
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    fetch = 1'h0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          fetch = 1'h1;
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    direct = 1'h0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          direct = 1'h1;
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    searching = 1'h0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          searching = 1'h1;
+      4'ha:
+          searching = 1'h1;
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    querying = 1'h0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          querying = 1'h1;
+      4'ha:
+          querying = 1'h1;
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    decide = 1'h0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          /* empty */;
+      4'ha:
+          decide = \$283 ;
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    it_init = 1'h0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          /* empty */;
+      4'ha:
+          if (init_req) begin
+            it_init = 1'h1;
+          end
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    flush = 1'h0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          /* empty */;
+      4'ha:
+          if (init_req) begin
+          end else if (decide) begin
+            if (\$291 ) begin
+              flush = 1'h1;
+            end
+          end
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$458  = it_run;
+    if (it_init) begin
+      \$458  = 1'h1;
+    end else if (\$304 ) begin
+      if (\$333 ) begin
+      end else if (outer_done) begin
+        \$458  = 1'h0;
+      end
+    end
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          /* empty */;
+      4'ha:
+          if (init_req) begin
+          end else if (decide) begin
+            if (\$452 ) begin
+              \$458  = 1'h0;
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$458  = 1'h0;
+    end
+    if (rst) begin
+      \$458  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$459  = it_valid;
+    if (it_init) begin
+      \$459  = \$314 ;
+    end else if (\$304 ) begin
+      (* full_case = 1 *)
+      if (\$333 ) begin
+      end else if (outer_done) begin
+        \$459  = 1'h0;
+      end else begin
+        \$459  = \$345 ;
+      end
+    end
+    if (\soft ) begin
+      \$459  = 1'h0;
+    end
+    if (rst) begin
+      \$459  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$460  = it_box0;
+    if (it_init) begin
+      \$460  = \$323 [3:0];
+    end else if (\$304 ) begin
+      (* full_case = 1 *)
+      if (\$333 ) begin
+        \$460  = \$65 [3:0];
+      end else if (outer_done) begin
+      end else begin
+        \$460  = \$356 [3:0];
+      end
+    end
+    if (\soft ) begin
+      \$460  = 4'h0;
+    end
+    if (rst) begin
+      \$460  = 4'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$461  = it_lo0;
+    if (it_init) begin
+      \$461  = \$332 ;
+    end else if (\$304 ) begin
+      (* full_case = 1 *)
+      if (\$333 ) begin
+        \$461  = \$74 [17:0];
+      end else if (outer_done) begin
+      end else begin
+        \$461  = \$367 ;
+      end
+    end
+    if (\soft ) begin
+      \$461  = 18'h00000;
+    end
+    if (rst) begin
+      \$461  = 18'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$462  = it_box1;
+    if (it_init) begin
+      \$462  = \$37 [4:0];
+    end else if (\$304 ) begin
+      (* full_case = 1 *)
+      if (\$333 ) begin
+      end else if (outer_done) begin
+      end else begin
+        \$462  = \$368 [4:0];
+      end
+    end
+    if (\soft ) begin
+      \$462  = 5'h00;
+    end
+    if (rst) begin
+      \$462  = 5'h00;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$463  = it_lo1;
+    if (it_init) begin
+      \$463  = \$40 [17:0];
+    end else if (\$304 ) begin
+      (* full_case = 1 *)
+      if (\$333 ) begin
+      end else if (outer_done) begin
+      end else begin
+        \$463  = \$369 [17:0];
+      end
+    end
+    if (\soft ) begin
+      \$463  = 18'h00000;
+    end
+    if (rst) begin
+      \$463  = 18'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$464  = \$371 ;
+    if (\soft ) begin
+      \$464  = 1'h0;
+    end
+    if (rst) begin
+      \$464  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$465  = \$373 ;
+    if (\soft ) begin
+      \$465  = 17'h00000;
+    end
+    if (rst) begin
+      \$465  = 17'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$466  = \$376 [8:0];
+    if (\soft ) begin
+      \$466  = 9'h000;
+    end
+    if (rst) begin
+      \$466  = 9'h000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$467  = r[0];
+    if (\soft ) begin
+      \$467  = 1'h0;
+    end
+    if (rst) begin
+      \$467  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$468  = \$378 ;
+    if (\soft ) begin
+      \$468  = 1'h0;
+    end
+    if (rst) begin
+      \$468  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$469  = \$379 ;
+    if (\soft ) begin
+      \$469  = 34'h000000000;
+    end
+    if (rst) begin
+      \$469  = 34'h000000000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$470  = a_addr;
+    if (\soft ) begin
+      \$470  = 9'h000;
+    end
+    if (rst) begin
+      \$470  = 9'h000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$471  = a_par;
+    if (\soft ) begin
+      \$471  = 1'h0;
+    end
+    if (rst) begin
+      \$471  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$472  = h_pend;
+    if (searching) begin
+      \$472  = pop;
+    end
+    if (\soft ) begin
+      \$472  = 1'h0;
+    end
+    if (rst) begin
+      \$472  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$473  = w_node;
+    if (searching) begin
+      \$473  = node_issue;
+    end
+    if (\soft ) begin
+      \$473  = 1'h0;
+    end
+    if (rst) begin
+      \$473  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$474  = hq_valid;
+    if (searching) begin
+      \$474  = hq_next;
+    end
+    if (\soft ) begin
+      \$474  = 1'h0;
+    end
+    if (rst) begin
+      \$474  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$475  = hq_idx;
+    if (searching) begin
+      if (\$381 ) begin
+        \$475  = head_entry[8:0];
+      end
+    end
+    if (\soft ) begin
+      \$475  = 9'h000;
+    end
+    if (rst) begin
+      \$475  = 9'h000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$476  = walk_idx;
+    if (node_issue) begin
+      \$476  = node_addr;
+    end
+    if (\soft ) begin
+      \$476  = 9'h000;
+    end
+    if (rst) begin
+      \$476  = 9'h000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$477  = \$382 ;
+    if (\soft ) begin
+      \$477  = 1'h0;
+    end
+    if (rst) begin
+      \$477  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$478  = \$383 ;
+    if (\soft ) begin
+      \$478  = 9'h000;
+    end
+    if (rst) begin
+      \$478  = 9'h000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$479  = \$385 [16:0];
+    if (\soft ) begin
+      \$479  = 17'h00000;
+    end
+    if (rst) begin
+      \$479  = 17'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$480  = \$387 [16:0];
+    if (\soft ) begin
+      \$480  = 17'h00000;
+    end
+    if (rst) begin
+      \$480  = 17'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$481  = \$signal ;
+    if (\soft ) begin
+      \$481  = 1'h0;
+    end
+    if (rst) begin
+      \$481  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$482  = \$signal$177 ;
+    if (\soft ) begin
+      \$482  = 9'h000;
+    end
+    if (rst) begin
+      \$482  = 9'h000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$483  = \$388 ;
+    if (\soft ) begin
+      \$483  = 34'h000000000;
+    end
+    if (rst) begin
+      \$483  = 34'h000000000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$484  = \$389 ;
+    if (\soft ) begin
+      \$484  = 34'h000000000;
+    end
+    if (rst) begin
+      \$484  = 34'h000000000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$485  = \$signal$141 ;
+    if (\soft ) begin
+      \$485  = 1'h0;
+    end
+    if (rst) begin
+      \$485  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$486  = \$signal$183 ;
+    if (\soft ) begin
+      \$486  = 9'h000;
+    end
+    if (rst) begin
+      \$486  = 9'h000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$487  = \$390 [33:0];
+    if (\soft ) begin
+      \$487  = 34'h000000000;
+    end
+    if (rst) begin
+      \$487  = 34'h000000000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$488  = best_valid;
+    if (\$394 ) begin
+      \$488  = 1'h1;
+    end
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$488  = 1'h0;
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$420 ) begin
+          end else begin
+            if (q_start) begin
+              \$488  = 1'h0;
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$488  = 1'h0;
+    end
+    if (rst) begin
+      \$488  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$489  = best_d2;
+    if (\$394 ) begin
+      \$489  = d2;
+    end
+    if (\soft ) begin
+      \$489  = 34'h000000000;
+    end
+    if (rst) begin
+      \$489  = 34'h000000000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$490  = best_idx;
+    if (\$394 ) begin
+      \$490  = e3_idx;
+    end
+    if (\soft ) begin
+      \$490  = 9'h000;
+    end
+    if (rst) begin
+      \$490  = 9'h000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$491  = c_pending;
+    if (\$395 ) begin
+      \$491  = 1'h1;
+    end else if (\$398 ) begin
+      \$491  = 1'h0;
+    end
+    if (\soft ) begin
+      \$491  = 1'h0;
+    end
+    if (rst) begin
+      \$491  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$492  = clear_addr;
+    casez (fsm_state)
+      4'h0:
+        begin
+          \$492  = \$399 [8:0];
+          if (\$400 ) begin
+            \$492  = 9'h000;
+          end
+        end
+      4'h1:
+          if (clear) begin
+            \$492  = 9'h000;
+          end
+    endcase
+    if (\soft ) begin
+      \$492  = 9'h000;
+    end
+    if (rst) begin
+      \$492  = 9'h000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$493  = count;
+    casez (fsm_state)
+      4'h0:
+          if (\$400 ) begin
+            \$493  = 10'h000;
+          end
+      4'h1:
+          /* empty */;
+      4'h2:
+          \$493  = \$401 [9:0];
+    endcase
+    if (\soft ) begin
+      \$493  = 10'h000;
+    end
+    if (rst) begin
+      \$493  = 10'h000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$494  = level;
+    casez (fsm_state)
+      4'h0:
+          if (\$400 ) begin
+            \$494  = 3'h5;
+          end
+      4'h1:
+          /* empty */;
+      4'h2:
+          if (\$420 ) begin
+            \$494  = \$438 ;
+          end
+    endcase
+    if (\soft ) begin
+      \$494  = 3'h5;
+    end
+    if (rst) begin
+      \$494  = 3'h5;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$495  = fsm_state;
+    casez (fsm_state)
+      4'h0:
+          if (\$400 ) begin
+            \$495  = 4'h1;
+          end
+      4'h1:
+          if (clear) begin
+            \$495  = 4'h0;
+          end else if (ins_start) begin
+            \$495  = 4'h2;
+          end else if (c_start) begin
+            \$495  = 4'h3;
+          end else if (q_start) begin
+            \$495  = 4'h4;
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$420 ) begin
+            \$495  = 4'h5;
+          end else begin
+            (* full_case = 1 *)
+            if (q_start) begin
+              \$495  = 4'h4;
+            end else begin
+              \$495  = 4'h1;
+            end
+          end
+      4'h5:
+          \$495  = 4'h6;
+      4'h6:
+          \$495  = 4'h7;
+      4'h7:
+          (* full_case = 1 *)
+          if (\$441 ) begin
+            \$495  = 4'h1;
+          end else begin
+            \$495  = 4'h5;
+          end
+      4'h3:
+          \$495  = 4'h8;
+      4'h8:
+          if (\$444 ) begin
+            \$495  = 4'h1;
+          end
+      4'h9:
+          \$495  = 4'h1;
+      4'h4:
+          \$495  = 4'ha;
+      4'ha:
+          if (init_req) begin
+          end else if (decide) begin
+            if (\$452 ) begin
+              \$495  = 4'h9;
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$495  = 4'h0;
+    end
+    if (rst) begin
+      \$495  = 4'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$496  = considered;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+            \$496  = 32'd0;
+          end
+    endcase
+    if (\soft ) begin
+      \$496  = 32'd0;
+    end
+    if (rst) begin
+      \$496  = 32'd0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$497  = box_reads;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+            \$497  = 32'd0;
+          end
+    endcase
+    if (\soft ) begin
+      \$497  = 32'd0;
+    end
+    if (rst) begin
+      \$497  = 32'd0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$498  = node_reads;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+            \$498  = 32'd0;
+          end
+    endcase
+    if (\soft ) begin
+      \$498  = 32'd0;
+    end
+    if (rst) begin
+      \$498  = 32'd0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$499  = rings;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+            \$499  = 32'd0;
+          end
+    endcase
+    if (\soft ) begin
+      \$499  = 32'd0;
+    end
+    if (rst) begin
+      \$499  = 32'd0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$500  = rebuild_nodes;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+            \$500  = 32'd0;
+          end
+    endcase
+    if (\soft ) begin
+      \$500  = 32'd0;
+    end
+    if (rst) begin
+      \$500  = 32'd0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$501  = sel_addr;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+            \$501  = \$25 [8:0];
+          end
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          \$501  = \$25 [8:0];
+    endcase
+    if (\soft ) begin
+      \$501  = 9'h000;
+    end
+    if (rst) begin
+      \$501  = 9'h000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$502  = sample;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$502  = q_sample;
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$420 ) begin
+          end else begin
+            if (q_start) begin
+              \$502  = q_sample;
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$502  = 64'h0000000000000000;
+    end
+    if (rst) begin
+      \$502  = 64'h0000000000000000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$503  = r;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$503  = 5'h00;
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$420 ) begin
+          end else begin
+            if (q_start) begin
+              \$503  = 5'h00;
+            end
+          end
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          /* empty */;
+      4'ha:
+          if (init_req) begin
+          end else if (decide) begin
+            (* full_case = 1 *)
+            if (\$452 ) begin
+            end else begin
+              (* full_case = 1 *)
+              if (ahead) begin
+              end else begin
+                \$503  = \$454 [4:0];
+              end
+            end
+          end else if (\$448 ) begin
+            \$503  = \$456 [4:0];
+          end
+    endcase
+    if (\soft ) begin
+      \$503  = 5'h00;
+    end
+    if (rst) begin
+      \$503  = 5'h00;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$504  = rB;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$504  = 18'h00000;
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$420 ) begin
+          end else begin
+            if (q_start) begin
+              \$504  = 18'h00000;
+            end
+          end
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          /* empty */;
+      4'ha:
+          if (init_req) begin
+          end else if (decide) begin
+            (* full_case = 1 *)
+            if (\$452 ) begin
+            end else begin
+              (* full_case = 1 *)
+              if (ahead) begin
+              end else begin
+                \$504  = \$455 [17:0];
+              end
+            end
+          end else if (\$448 ) begin
+            \$504  = \$457 [17:0];
+          end
+    endcase
+    if (\soft ) begin
+      \$504  = 18'h00000;
+    end
+    if (rst) begin
+      \$504  = 18'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$505  = w_par;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$505  = 1'h0;
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$420 ) begin
+          end else begin
+            if (q_start) begin
+              \$505  = 1'h0;
+            end
+          end
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          /* empty */;
+      4'ha:
+          if (init_req) begin
+          end else if (decide) begin
+            (* full_case = 1 *)
+            if (\$452 ) begin
+            end else begin
+              \$505  = \$453 ;
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$505  = 1'h0;
+    end
+    if (rst) begin
+      \$505  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$506  = ring_best_valid;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$506  = 1'h0;
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$420 ) begin
+          end else begin
+            if (q_start) begin
+              \$506  = 1'h0;
+            end
+          end
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          /* empty */;
+      4'ha:
+          if (init_req) begin
+          end else if (decide) begin
+            (* full_case = 1 *)
+            if (\$452 ) begin
+            end else begin
+              \$506  = nb_valid;
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$506  = 1'h0;
+    end
+    if (rst) begin
+      \$506  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$507  = rel0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$507  = \$1 [17:0];
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$420 ) begin
+          end else begin
+            if (q_start) begin
+              \$507  = \$1 [17:0];
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$507  = 18'h00000;
+    end
+    if (rst) begin
+      \$507  = 18'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$508  = cbox0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$508  = \$6 [3:0];
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$420 ) begin
+          end else begin
+            if (q_start) begin
+              \$508  = \$6 [3:0];
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$508  = 4'h0;
+    end
+    if (rst) begin
+      \$508  = 4'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$509  = clo0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$509  = \$11 [16:0];
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$420 ) begin
+          end else begin
+            if (q_start) begin
+              \$509  = \$11 [16:0];
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$509  = 17'h00000;
+    end
+    if (rst) begin
+      \$509  = 17'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$510  = rel1;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$510  = \$12 [17:0];
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$420 ) begin
+          end else begin
+            if (q_start) begin
+              \$510  = \$12 [17:0];
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$510  = 18'h00000;
+    end
+    if (rst) begin
+      \$510  = 18'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$511  = cbox1;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$511  = \$17 [4:0];
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$420 ) begin
+          end else begin
+            if (q_start) begin
+              \$511  = \$17 [4:0];
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$511  = 5'h00;
+    end
+    if (rst) begin
+      \$511  = 5'h00;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$512  = clo1;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$512  = \$22 [16:0];
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$420 ) begin
+          end else begin
+            if (q_start) begin
+              \$512  = \$22 [16:0];
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$512  = 17'h00000;
+    end
+    if (rst) begin
+      \$512  = 17'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$513  = rb_i;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          if (\$420 ) begin
+            \$513  = 10'h000;
+          end
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          \$513  = \$439 [9:0];
+    endcase
+    if (\soft ) begin
+      \$513  = 10'h000;
+    end
+    if (rst) begin
+      \$513  = 10'h000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$514  = bound;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          \$514  = \$242 [18:0];
+      4'ha:
+          if (init_req) begin
+            \$514  = \$242 [18:0];
+          end
+    endcase
+    if (\soft ) begin
+      \$514  = 19'h00000;
+    end
+    if (rst) begin
+      \$514  = 19'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$515  = sq_sel_bound;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          \$515  = 1'h1;
+      4'ha:
+        begin
+          \$515  = 1'h0;
+          if (init_req) begin
+            \$515  = 1'h1;
+          end
+        end
+    endcase
+    if (\soft ) begin
+      \$515  = 1'h0;
+    end
+    if (rst) begin
+      \$515  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$516  = sq_dest;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          \$516  = 1'h0;
+      4'ha:
+          if (init_req) begin
+            \$516  = ahead;
+          end
+    endcase
+    if (\soft ) begin
+      \$516  = 1'h0;
+    end
+    if (rst) begin
+      \$516  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$517  = bounded_cur;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          \$517  = any_bounded;
+      4'ha:
+          if (init_req) begin
+            (* full_case = 1 *)
+            if (ahead) begin
+            end else begin
+              \$517  = any_bounded;
+            end
+          end else if (decide) begin
+            (* full_case = 1 *)
+            if (\$452 ) begin
+            end else begin
+              if (ahead) begin
+                \$517  = bounded_next;
+              end
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$517  = 1'h0;
+    end
+    if (rst) begin
+      \$517  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$518  = sq_bound_pending;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          /* empty */;
+      4'ha:
+        begin
+          if (sq_sel_bound) begin
+            \$518  = 1'h1;
+          end
+          if (sq_bound_pending) begin
+            \$518  = 1'h0;
+          end
+        end
+    endcase
+    if (\soft ) begin
+      \$518  = 1'h0;
+    end
+    if (rst) begin
+      \$518  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$519  = bsq_next;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          /* empty */;
+      4'ha:
+          if (sq_bound_pending) begin
+            if (sq_dest) begin
+              \$519  = b_sq;
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$519  = 34'h000000000;
+    end
+    if (rst) begin
+      \$519  = 34'h000000000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$520  = bsq_cur;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          /* empty */;
+      4'ha:
+        begin
+          if (sq_bound_pending) begin
+            (* full_case = 1 *)
+            if (sq_dest) begin
+            end else begin
+              \$520  = b_sq;
+            end
+          end
+          if (init_req) begin
+          end else if (decide) begin
+            (* full_case = 1 *)
+            if (\$452 ) begin
+            end else begin
+              if (ahead) begin
+                \$520  = bsq_next;
+              end
+            end
+          end
+        end
+    endcase
+    if (\soft ) begin
+      \$520  = 34'h000000000;
+    end
+    if (rst) begin
+      \$520  = 34'h000000000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$521  = init_req;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          /* empty */;
+      4'ha:
+          if (init_req) begin
+            \$521  = 1'h0;
+          end else if (decide) begin
+            (* full_case = 1 *)
+            if (\$452 ) begin
+            end else begin
+              (* full_case = 1 *)
+              if (ahead) begin
+              end else begin
+                \$521  = 1'h1;
+              end
+            end
+          end else if (\$448 ) begin
+            \$521  = 1'h1;
+          end
+    endcase
+    if (\soft ) begin
+      \$521  = 1'h0;
+    end
+    if (rst) begin
+      \$521  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$522  = bounded_next;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          /* empty */;
+      4'ha:
+          if (init_req) begin
+            if (ahead) begin
+              \$522  = any_bounded;
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$522  = 1'h0;
+    end
+    if (rst) begin
+      \$522  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$523  = ring_best;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          /* empty */;
+      4'ha:
+          if (init_req) begin
+          end else if (decide) begin
+            (* full_case = 1 *)
+            if (\$452 ) begin
+            end else begin
+              \$523  = nb_d2;
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$523  = 34'h000000000;
+    end
+    if (rst) begin
+      \$523  = 34'h000000000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    dim_max0 = 4'h0;
+    casez (level)
+      3'h0:
+          dim_max0 = 4'hf;
+      3'h1:
+          dim_max0 = 4'h7;
+      3'h2:
+          dim_max0 = 4'h3;
+      3'h3:
+          dim_max0 = 4'h1;
+      3'h4:
+          dim_max0 = 4'h0;
+      3'h5:
+          dim_max0 = 4'h0;
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    max_lo0 = 17'h00000;
+    casez (level)
+      3'h0:
+          max_lo0 = 17'h03c00;
+      3'h1:
+          max_lo0 = 17'h03800;
+      3'h2:
+          max_lo0 = 17'h03000;
+      3'h3:
+          max_lo0 = 17'h02000;
+      3'h4:
+          max_lo0 = 17'h00000;
+      3'h5:
+          max_lo0 = 17'h00000;
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    dim_max1 = 5'h00;
+    casez (level)
+      3'h0:
+          dim_max1 = 5'h1f;
+      3'h1:
+          dim_max1 = 5'h0f;
+      3'h2:
+          dim_max1 = 5'h07;
+      3'h3:
+          dim_max1 = 5'h03;
+      3'h4:
+          dim_max1 = 5'h01;
+      3'h5:
+          dim_max1 = 5'h00;
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    max_lo1 = 17'h00000;
+    casez (level)
+      3'h0:
+          max_lo1 = 17'h07c00;
+      3'h1:
+          max_lo1 = 17'h07800;
+      3'h2:
+          max_lo1 = 17'h07000;
+      3'h3:
+          max_lo1 = 17'h06000;
+      3'h4:
+          max_lo1 = 17'h04000;
+      3'h5:
+          max_lo1 = 17'h00000;
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    B = 17'h00000;
+    casez (level)
+      3'h0:
+          B = 17'h00400;
+      3'h1:
+          B = 17'h00800;
+      3'h2:
+          B = 17'h01000;
+      3'h3:
+          B = 17'h02000;
+      3'h4:
+          B = 17'h04000;
+      3'h5:
+          B = 17'h08000;
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    lo_mask = 17'h00000;
+    casez (level)
+      3'h0:
+          lo_mask = 17'h1fc00;
+      3'h1:
+          lo_mask = 17'h1f800;
+      3'h2:
+          lo_mask = 17'h1f000;
+      3'h3:
+          lo_mask = 17'h1e000;
+      3'h4:
+          lo_mask = 17'h1c000;
+      3'h5:
+          lo_mask = 17'h18000;
+    endcase
+  end
   assign \count$1  = count;
   assign \level$3  = level;
   assign bo_rel0 = \$1 [17:0];
@@ -51635,9 +51223,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign read__addr = \$149 [8:0];
   assign next_rd__addr = node_addr;
   assign next_rd__en = node_issue;
-  assign bo_off0 = { \$184 [17], \$184  };
-  assign bo_off1 = { \$197 [17], \$197  };
-  assign bnd = \$215 [18:0];
+  assign bnd = \$242 [18:0];
   assign c_state = ins_state;
   assign \bo_in[0]  = bo_in[31:0];
   assign \bo_in[1]  = bo_in[63:32];
@@ -51716,20 +51302,18 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign \$100  = { 17'h00000, \$99 [18:17] };
   assign \$104  = { 1'h0, cbox0 };
   assign \$105  = { 3'h0, cbox1, 4'h0 };
-  assign \$182  = { \$1 [17], \$1 [17], \$1 [17], \$1 [17], \$1 [17], \$1 [17], \$1 [17], \$1 [17], \$1 [17], \$1 [17], \$1 [17:10] };
-  assign \$195  = { \$12 [17], \$12 [17], \$12 [17], \$12 [17], \$12 [17], \$12 [17], \$12 [17], \$12 [17], \$12 [17], \$12 [17], \$12 [17:10] };
-  assign \$217  = \$216 ;
-  assign \$235  = 3'h5;
-  assign \$279  = \$278 ;
-  assign \$289  = \$288 ;
-  assign \$298  = \$297 ;
-  assign \$309  = \$308 ;
-  assign \$321  = \$320 ;
-  assign \$332  = \$331 ;
-  assign \$347  = { 1'h0, it_box0 };
-  assign \$348  = { 3'h0, it_box1, 4'h0 };
-  assign \$387  = 3'h5;
-  assign \$406  = 3'h5;
+  assign \$244  = \$243 ;
+  assign \$262  = 3'h5;
+  assign \$306  = \$305 ;
+  assign \$316  = \$315 ;
+  assign \$325  = \$324 ;
+  assign \$336  = \$335 ;
+  assign \$348  = \$347 ;
+  assign \$359  = \$358 ;
+  assign \$374  = { 1'h0, it_box0 };
+  assign \$375  = { 3'h0, it_box1, 4'h0 };
+  assign \$414  = 3'h5;
+  assign \$433  = 3'h5;
 endmodule
 
 (* generator = "Amaranth" *)
@@ -53008,19 +52592,19 @@ module \rrt_axi.system.core3.tree.node_mem (rst, read__addr, read__en, wr__addr,
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.map0 (rst, load__en, \port$2062$0 , \port$2066$0 , \port$3270$0 , \port$3274$0 , port0__data, port1__data, wr__data, load__addr, rd__en, \rd__en$15 , clk);
+module \rrt_axi.system.map0 (rst, load__en, \port$2078$0 , \port$2082$0 , \port$3302$0 , \port$3306$0 , port0__data, port1__data, wr__data, load__addr, rd__en, \rd__en$15 , clk);
   input rst;
   wire rst;
   input load__en;
   wire load__en;
-  input [6:0] \port$2062$0 ;
-  wire [6:0] \port$2062$0 ;
-  input [6:0] \port$2066$0 ;
-  wire [6:0] \port$2066$0 ;
-  input [6:0] \port$3270$0 ;
-  wire [6:0] \port$3270$0 ;
-  input [6:0] \port$3274$0 ;
-  wire [6:0] \port$3274$0 ;
+  input [6:0] \port$2078$0 ;
+  wire [6:0] \port$2078$0 ;
+  input [6:0] \port$2082$0 ;
+  wire [6:0] \port$2082$0 ;
+  input [6:0] \port$3302$0 ;
+  wire [6:0] \port$3302$0 ;
+  input [6:0] \port$3306$0 ;
+  wire [6:0] \port$3306$0 ;
   output port0__data;
   wire port0__data;
   output port1__data;
@@ -69445,39 +69029,39 @@ module \rrt_axi.system.map0 (rst, load__en, \port$2062$0 , \port$2066$0 , \port$
       _0_ <= mem[port0_addr];
     end
     if (\rd__en$15 ) begin
-      _1_ <= mem[{ \port$3274$0 , \port$3270$0  }];
+      _1_ <= mem[{ \port$3306$0 , \port$3302$0  }];
     end
   end
   assign port0__data = _0_;
   assign port1__data = _1_;
-  assign port0_addr = load__en ? load__addr : { \port$2066$0 , \port$2062$0  };
-  assign port0__addr = { \port$2066$0 , \port$2062$0  };
+  assign port0_addr = load__en ? load__addr : { \port$2082$0 , \port$2078$0  };
+  assign port0__addr = { \port$2082$0 , \port$2078$0  };
   assign wr__addr = port0_addr;
   assign load__data = wr__data;
   assign wr__en = load__en;
   assign rd__addr = port0_addr;
   assign port0__en = rd__en;
   assign rd__data = port0__data;
-  assign \rd__addr$13  = { \port$3274$0 , \port$3270$0  };
-  assign port1__addr = { \port$3274$0 , \port$3270$0  };
+  assign \rd__addr$13  = { \port$3306$0 , \port$3302$0  };
+  assign port1__addr = { \port$3306$0 , \port$3302$0  };
   assign port1__en = \rd__en$15 ;
   assign \rd__data$18  = port1__data;
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.map1 (rst, load__en, \port$4478$0 , \port$4482$0 , \port$5686$0 , \port$5690$0 , port0__data, port1__data, wr__data, load__addr, rd__en, \rd__en$15 , clk);
+module \rrt_axi.system.map1 (rst, load__en, \port$4526$0 , \port$4530$0 , \port$5750$0 , \port$5754$0 , port0__data, port1__data, wr__data, load__addr, rd__en, \rd__en$15 , clk);
   input rst;
   wire rst;
   input load__en;
   wire load__en;
-  input [6:0] \port$4478$0 ;
-  wire [6:0] \port$4478$0 ;
-  input [6:0] \port$4482$0 ;
-  wire [6:0] \port$4482$0 ;
-  input [6:0] \port$5686$0 ;
-  wire [6:0] \port$5686$0 ;
-  input [6:0] \port$5690$0 ;
-  wire [6:0] \port$5690$0 ;
+  input [6:0] \port$4526$0 ;
+  wire [6:0] \port$4526$0 ;
+  input [6:0] \port$4530$0 ;
+  wire [6:0] \port$4530$0 ;
+  input [6:0] \port$5750$0 ;
+  wire [6:0] \port$5750$0 ;
+  input [6:0] \port$5754$0 ;
+  wire [6:0] \port$5754$0 ;
   output port0__data;
   wire port0__data;
   output port1__data;
@@ -85902,21 +85486,21 @@ module \rrt_axi.system.map1 (rst, load__en, \port$4478$0 , \port$4482$0 , \port$
       _0_ <= mem[port0_addr];
     end
     if (\rd__en$15 ) begin
-      _1_ <= mem[{ \port$5690$0 , \port$5686$0  }];
+      _1_ <= mem[{ \port$5754$0 , \port$5750$0  }];
     end
   end
   assign port0__data = _0_;
   assign port1__data = _1_;
-  assign port0_addr = load__en ? load__addr : { \port$4482$0 , \port$4478$0  };
-  assign port0__addr = { \port$4482$0 , \port$4478$0  };
+  assign port0_addr = load__en ? load__addr : { \port$4530$0 , \port$4526$0  };
+  assign port0__addr = { \port$4530$0 , \port$4526$0  };
   assign wr__addr = port0_addr;
   assign load__data = wr__data;
   assign wr__en = load__en;
   assign rd__addr = port0_addr;
   assign port0__en = rd__en;
   assign rd__data = port0__data;
-  assign \rd__addr$13  = { \port$5690$0 , \port$5686$0  };
-  assign port1__addr = { \port$5690$0 , \port$5686$0  };
+  assign \rd__addr$13  = { \port$5754$0 , \port$5750$0  };
+  assign port1__addr = { \port$5754$0 , \port$5750$0  };
   assign port1__en = \rd__en$15 ;
   assign \rd__data$18  = port1__data;
 endmodule
