@@ -168,11 +168,13 @@ def test_two_maps_in_a_row_in_both_simulators():
 @pytest.mark.sim
 def test_a_wrong_run_is_reported():
     """The bench's comparison can fail: a run file whose seeds differ from the plan the
-    model checks against (Verilator only)."""
+    model checks against (Verilator; the build of the test above, so it is cached)."""
+    from hybrid_rrt.planning import combinatorial_cores
     from hybrid_rrt.sim import tb_axi_load
     sim.require("verilator")
     plan = BUILD.plan()
-    acc = RrtAxiLite(tb_axi_load.blank_plan(plan), arch="hierarchical", map_load=True)
+    acc = RrtAxiLite(tb_axi_load.blank_plan(plan), arch="hybrid", m=1,
+                     comb_cores=combinatorial_cores(plan, 1), map_load=True)
     words = runfile.run_words(runfile.runtime_plan(BUILD, plan.grid.shape), BUILD.nodes)
     h, w = runfile.HEADER_WORDS, words[6]
     for k in range(4):                          # seed is each core's word 0
