@@ -253,8 +253,17 @@ class BoxTreeUnit(wiring.Component):
         # Ring extent per axis (in-grid box range and the lo edge of its first box).
         rlo = [Signal(signed(rw + 1), name=f"rlo{a}") for a in range(ndim)]   # cbox - r
         rhi = [Signal(signed(rw + 2), name=f"rhi{a}") for a in range(ndim)]   # cbox + r
-        for a in range(ndim):
-            m.d.comb += [rlo[a].eq(cbox[a] - r), rhi[a].eq(cbox[a] + r)]
+        # registers, stepped with r (set at a query's start, moved at each r + 1): the stop
+        # test's bound starts from them, not from a subtraction
+        # and whether the ring has a box below / above it in the grid (rlo > 0, rhi < max)
+        lo_open = [Signal(name=f"lo_open{a}") for a in range(ndim)]
+        hi_open = [Signal(name=f"hi_open{a}") for a in range(ndim)]
+
+        def next_ring():
+            m.d.sync += [r.eq(r + 1), rB.eq(rB + B), init_req.eq(1)]
+            for a in range(ndim):
+                m.d.sync += [rlo[a].eq(rlo[a] - 1), rhi[a].eq(rhi[a] + 1),
+                             lo_open[a].eq(rlo[a] > 1), hi_open[a].eq(rhi[a] + 1 < dim_max[a])]
 
         # -- box iterator -------------------------------------------------------------------
         it_run = Signal()                     # iterating the current ring
@@ -579,18 +588,52 @@ class BoxTreeUnit(wiring.Component):
         # The low side of ring r is u + rB away and the high side (B - u) + rB, with
         # u = rel - clo the sample's offset in its box: the minimum of the bounded sides' per-query
         # offsets, plus rB.
+        # u and B - u are per-query constants: registered when the query starts, from the
+        # box_of unit's outputs (u = rel - lo edge, without the subtraction: rel itself left of
+        # the grid, rel - max_lo right of it, else rel's offset bits in its box), so the stop
+        # test's bound is a minimum of registers plus rB (its path was 25 cells through the two
+        # subtractions).
+        u_q = [Signal(signed(pw + 1), name=f"u{a}") for a in range(ndim)]
+        hi_u_q = [Signal(signed(pw + 2), name=f"hi_u{a}") for a in range(ndim)]
+        u_next, hi_u_next = [], []
         for a in range(ndim):
-            u = Signal(signed(pw + 1), name=f"u{a}")     # negative for a sample left of the grid
-            hi_u = Signal(signed(pw + 2), name=f"hi_u{a}")
-            m.d.comb += [u.eq(rel[a] - clo[a]), hi_u.eq(B - u)]
-            cand.append((rlo[a] > 0, u))
-            cand.append((rhi[a] < dim_max[a], hi_u))
-        bmin = Const((1 << (pw + 1)) - 1, signed(pw + 3))
-        anyb = Const(0)
+            q = Signal(signed(pw), name=f"bo_qu{a}")
+            m.d.comb += q.eq((bo_rel[a] >> grid.shift) >> level)
+            left_of, right_of = q < 0, q > dim_max[a]
+            off = Signal(signed(pw + 1), name=f"bo_off{a}")
+            m.d.comb += off.eq(bo_rel[a] & ~lo_mask)
+            b_max = Signal(ew + 1, name=f"b_max_lo{a}")     # B + max_lo: from the level only
+            m.d.comb += b_max.eq(B + max_lo[a])
+            un = Signal(signed(pw + 1), name=f"u_next{a}")
+            hn = Signal(signed(pw + 2), name=f"hi_u_next{a}")
+            # each case's B - u computed beside its u, the compares only select
+            m.d.comb += [
+                un.eq(Mux(left_of, bo_rel[a], Mux(right_of, bo_rel[a] - max_lo[a], off))),
+                hn.eq(Mux(left_of, B - bo_rel[a], Mux(right_of, b_max - bo_rel[a], B - off))),
+            ]
+            u_next.append(un)
+            hi_u_next.append(hn)
+            cand.append((lo_open[a], u_q[a]))
+            cand.append((hi_open[a], hi_u_q[a]))
+        none = Const((1 << (pw + 1)) - 1, signed(pw + 3))
+        vals = []
         for ok, v in cand:
-            bmin = Mux(ok & (v < bmin), v, bmin)
+            val = Signal(signed(pw + 3), name=f"bcand{len(vals)}")
+            m.d.comb += val.eq(Mux(ok, v, none))
+            vals.append(val)
+        while len(vals) > 1:                  # a tree of minima, not a chain
+            nxt = []
+            for i in range(0, len(vals) - 1, 2):
+                lo_v = Signal(signed(pw + 3), name=f"bmin{len(vals)}_{i}")
+                m.d.comb += lo_v.eq(Mux(vals[i + 1] < vals[i], vals[i + 1], vals[i]))
+                nxt.append(lo_v)
+            if len(vals) % 2:
+                nxt.append(vals[-1])
+            vals = nxt
+        anyb = Const(0)
+        for ok, _ in cand:
             anyb = anyb | ok
-        m.d.comb += [bnd.eq(bmin + rB), any_bounded.eq(anyb)]
+        m.d.comb += [bnd.eq(vals[0] + rB), any_bounded.eq(anyb)]
         # Stop-test operands of the walker's ring (cur) and of the iterator's ring when it is
         # ahead (next).
         bsq_cur = Signal.like(b_sq)
@@ -606,7 +649,10 @@ class BoxTreeUnit(wiring.Component):
             m.d.sync += [sample.eq(self.q_sample), r.eq(0), rB.eq(0), w_par.eq(0),
                          best_valid.eq(0), ring_best_valid.eq(0)]
             for a in range(ndim):
-                m.d.sync += [rel[a].eq(bo_rel[a]), cbox[a].eq(bo_box[a]), clo[a].eq(bo_lo[a])]
+                m.d.sync += [rel[a].eq(bo_rel[a]), cbox[a].eq(bo_box[a]), clo[a].eq(bo_lo[a]),
+                             rlo[a].eq(bo_box[a]), rhi[a].eq(bo_box[a]),
+                             lo_open[a].eq(bo_box[a] > 0), hi_open[a].eq(bo_box[a] < dim_max[a]),
+                             u_q[a].eq(u_next[a]), hi_u_q[a].eq(hi_u_next[a])]
             m.next = "Q_START"
 
         with m.FSM():
@@ -725,9 +771,9 @@ class BoxTreeUnit(wiring.Component):
                         with m.If(ahead):
                             m.d.sync += [bsq_cur.eq(bsq_next), bounded_cur.eq(bounded_next)]
                         with m.Else():
-                            m.d.sync += [r.eq(r + 1), rB.eq(rB + B), init_req.eq(1)]
+                            next_ring()
                 with m.Elif(~it_run & ~ahead & bounded_cur):
                     # The iterator has finished the walker's ring and there is a next one:
                     # iterate it while the walker finishes (its boxes wait in the FIFO).
-                    m.d.sync += [r.eq(r + 1), rB.eq(rB + B), init_req.eq(1)]
+                    next_ring()
         return m
