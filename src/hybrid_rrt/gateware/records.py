@@ -18,15 +18,11 @@ from amaranth.lib import data
 
 from ..fixed import ANGLE, COORD
 from ..model.core import NodeRecord
+from ..util import bits_for
 
 __all__ = ["coord_shape", "angle_shape", "position_layout", "state_layout", "record_layout",
            "record_state_layout", "coord_bits_for", "state_fields", "record_from_const",
            "record_to_value", "record_to_int", "record_from_int", "pack", "bits_for"]
-
-
-def bits_for(n):
-    """Unsigned bits needed for values 0 .. n - 1 (at least 1)."""
-    return max(1, (int(n) - 1).bit_length())
 
 
 def coord_shape():

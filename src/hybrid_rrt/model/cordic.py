@@ -77,18 +77,18 @@ def _round_shift(v, bits):
 class Cordic:
     """A CORDIC definition (see the module docstring for the exact algorithm).
 
+    The default (12, 7) was 16 iterations and 10 guard bits until the core v2 work: 12
+    iterations leave a residual angle of atan(2**-11) = 4 LSB, measured atan2 within 5.03 LSB
+    of Q3.13 (0.035 degrees), rotation within 2.46 LSB of Q24.8 for steps up to 16 units,
+    magnitude within 1.28 LSB (``tests/test_cordic.py``; 16/10 measured 0.81, 0.63, 1.28),
+    and save 2 cycles per operation at unroll 2 and 3 bits of every x, y, z register.
+
     Parameters
     ----------
     iterations : int
         Micro-rotations per operation, 1 to 30 (default 12).
     guard : int
         Extra fraction bits of x, y and z, 1 to 16 (default 7).
-
-    The default (12, 7) was 16 iterations and 10 guard bits until the core v2 work: 12
-    iterations leave a residual angle of atan(2**-11) = 4 LSB, measured atan2 within 5.03 LSB
-    of Q3.13 (0.035 degrees), rotation within 2.46 LSB of Q24.8 for steps up to 16 units,
-    magnitude within 1.28 LSB (``tests/test_cordic.py``; 16/10 measured 0.81, 0.63, 1.28),
-    and save 2 cycles per operation at unroll 2 and 3 bits of every x, y, z register.
     input_bits : int
         Vectoring inputs must satisfy ``|x|, |y| < 2**input_bits`` (default 18: coordinate
         differences within a 512-cell map).
@@ -157,7 +157,7 @@ class Cordic:
 
     @property
     def z_width(self):
-        """Signed width holding every z intermediate (|z| < pi + sum(atan) < 8)."""
+        """Signed width holding every z intermediate (``|z| < pi + sum(atan) < 8``)."""
         return ANGLE.width + 1 + self._guard
 
     def __repr__(self):
