@@ -29,17 +29,32 @@ def register(sub):
                         "map window and a blank map, write the map, the configuration and "
                         "TARGET through the bus (cocotbext-axi), start, wait for the interrupt, "
                         "read the roadmap through the window")
+    p.add_argument("--fast", action="store_true",
+                   help="the fast co-simulation path (Verilator only): the system runs free "
+                        "from start to done, then the roadmap is read through the read port "
+                        "and checked; no stream rules or in-flight checks (see "
+                        "hybrid_rrt.sim.tb_system_fast)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=run)
 
 
 def simulate(scenario, arch, *, m=None, comb_cores=None, simulator="verilator", check=False,
              unroll=DEFAULT_UNROLL, waves=False, opt="fast-run", progress=None,
-             cordic_share=DEFAULT_CORDIC_SHARE):
+             cordic_share=DEFAULT_CORDIC_SHARE, fast=False, check_scenario=None):
     """Run ``scenario`` (its ``nodes`` is the target) on architecture ``arch``; returns a dict.
+
+    ``fast``: the fast path (:mod:`hybrid_rrt.sim.tb_system_fast`, Verilator only) instead of
+    :mod:`hybrid_rrt.sim.tb_system`; ``check_scenario`` (fast path only, default the run's
+    own): the scenario the checker compares with. ``simulated_cycles_per_second`` in the result
+    is the counter's cycles over the simulator run's wall time (``run_seconds``: the process,
+    reset, the run, the read-back and the check).
 
     ``progress``: a context-manager factory taking a message (e.g.
     :func:`hybrid_rrt.cli.common.progress`) wrapped around the build and the run."""
+    if fast and simulator != "verilator":
+        raise ValueError("The fast path runs in Verilator only")
+    if check_scenario is not None and not fast:
+        raise ValueError("check_scenario is for the fast path")
     plan = scenario.plan()
     if arch == "core":
         arch, m, comb_cores = "hierarchical", None, None      # one core into the roadmap
@@ -55,11 +70,14 @@ def simulate(scenario, arch, *, m=None, comb_cores=None, simulator="verilator", 
     settle = max(c.boxes.count for c in plan.configs) + 16
     t0 = time.perf_counter()
     with step(f"simulating {what} to {scenario.nodes} roadmap nodes"):
-        res = sim.run(b, "hybrid_rrt.sim.tb_system", check=False,
-                      args={"scenario": scenario.to_dict(), "arch": arch, "m": m,
-                            "target": scenario.nodes, "record_widths": system.record_widths,
-                            "settle": settle, "check": check,
-                            "assert_match": False, "assert_complete": False})
+        tb_args = {"scenario": scenario.to_dict(), "arch": arch, "m": m,
+                   "target": scenario.nodes, "record_widths": system.record_widths,
+                   "settle": settle, "check": check,
+                   "assert_match": False, "assert_complete": False}
+        if check_scenario is not None:
+            tb_args["check_scenario"] = check_scenario.to_dict()
+        res = sim.run(b, "hybrid_rrt.sim.tb_system_fast" if fast else "hybrid_rrt.sim.tb_system",
+                      check=False, args=tb_args)
     run_s = time.perf_counter() - t0
     out = dict(res.output)
     if not out:
@@ -75,6 +93,8 @@ def simulate(scenario, arch, *, m=None, comb_cores=None, simulator="verilator", 
                 "target": scenario.nodes, "capacity": plan.configs[0].capacity,
                 "seconds_at_100mhz": out["cycles"] / 100e6,
                 "build_seconds": round(build_s, 1), "run_seconds": round(run_s, 1),
+                "fast": fast,
+                "simulated_cycles_per_second": round(out["cycles"] / run_s) if run_s > 0 else None,
                 "log": str(res.log)})
     return out
 
@@ -118,6 +138,10 @@ def run(args):
                        f"Zedboard design's)")
     if args.via_axi and args.waves:
         raise CliError("--waves is not available with --via-axi")
+    if args.fast and args.via_axi:
+        raise CliError("--fast and --via-axi are two different harnesses; give one")
+    if args.fast and args.sim != "verilator":
+        raise CliError("--fast runs in Verilator only (--sim verilator)")
     m, comb = resolve_hybrid(args, sc.plan())
     check_simulator(args.sim)
     if args.via_axi:
@@ -135,13 +159,15 @@ def run(args):
         return 1 if args.check and not out["match"] else 0
     out = simulate(sc, args.arch, m=m, comb_cores=comb, simulator=args.sim, check=args.check,
                    unroll=args.unroll, waves=args.waves, progress=cli_progress,
-                   cordic_share=args.cordic_share)
+                   cordic_share=args.cordic_share, fast=args.fast)
     if args.json:
         print_json(out)
     else:
         print(f"{out['arch']} N={out['n']} M={out['m']} ({out['kinematics']} on {out['map']}, "
               f"{out['sim']}): {out['nodes']} of {out['target']} nodes in {out['cycles']} cycles "
-              f"({1e3 * out['seconds_at_100mhz']:.3f} ms at 100 MHz)")
+              f"({1e3 * out['seconds_at_100mhz']:.3f} ms at 100 MHz; "
+              f"{out['simulated_cycles_per_second']} simulated cycles/s"
+              f"{', fast path' if out['fast'] else ''})")
         print("nodes per core: " + " ".join(map(str, out["nodes_per_core"])))
         if out.get("waves"):
             print(f"waves: {out['waves']}")
