@@ -14133,7 +14133,7 @@ module \rrt_axi.system.core0.ext (rst, cordic__req__ready, cordic__resp__valid, 
     .\a$11 (\port$6567$320 [13:0]),
     .clk(clk),
     .done(\done$27 ),
-    .\port$7014$0 (\$80 ),
+    .\port$7038$0 (\$80 ),
     .rst(rst),
     .\soft (\soft ),
     .start(\start$8 )
@@ -14507,7 +14507,7 @@ module \rrt_axi.system.core0.ext (rst, cordic__req__ready, cordic__resp__valid, 
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core0.ext.pre (rst, \soft , \a$11 , start, a, \port$7014$0 , done, clk);
+module \rrt_axi.system.core0.ext.pre (rst, \soft , \a$11 , start, a, \port$7038$0 , done, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$7  = 0;
   input rst;
   wire rst;
@@ -14519,8 +14519,8 @@ module \rrt_axi.system.core0.ext.pre (rst, \soft , \a$11 , start, a, \port$7014$
   wire start;
   output [13:0] a;
   reg [13:0] a = 14'h0000;
-  output [16:0] \port$7014$0 ;
-  wire [16:0] \port$7014$0 ;
+  output [16:0] \port$7038$0 ;
+  wire [16:0] \port$7038$0 ;
   output done;
   reg done = 1'h0;
   input clk;
@@ -14717,7 +14717,7 @@ module \rrt_axi.system.core0.ext.pre (rst, \soft , \a$11 , start, a, \port$7014$
   end
   assign p = { acc[16:0], a };
   assign b = 17'h136ea;
-  assign \port$7014$0  = acc[16:0];
+  assign \port$7038$0  = acc[16:0];
   assign \$1  = { b1, 1'h0 };
   assign \$6  = fsm_state;
   assign \$7  = 18'h26dd4;
@@ -15506,14 +15506,14 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire [18:0] \$1 ;
   wire [17:0] \$10 ;
   wire [18:0] \$100 ;
-  wire \$101 ;
-  wire [18:0] \$102 ;
-  wire [18:0] \$103 ;
-  wire [5:0] \$104 ;
+  wire [18:0] \$101 ;
+  wire [5:0] \$102 ;
+  wire [10:0] \$103 ;
+  wire [10:0] \$104 ;
   wire [10:0] \$105 ;
-  wire [10:0] \$106 ;
-  wire [10:0] \$107 ;
-  wire [33:0] \$108 ;
+  wire [33:0] \$106 ;
+  wire \$107 ;
+  wire \$108 ;
   wire \$109 ;
   wire [17:0] \$11 ;
   wire \$110 ;
@@ -15529,10 +15529,10 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire [18:0] \$12 ;
   wire \$120 ;
   wire \$121 ;
-  wire \$122 ;
-  wire \$123 ;
-  wire [8:0] \$124 ;
-  wire [8:0] \$125 ;
+  wire [8:0] \$122 ;
+  wire [8:0] \$123 ;
+  wire \$124 ;
+  wire \$125 ;
   wire \$126 ;
   wire \$127 ;
   wire \$128 ;
@@ -15555,10 +15555,10 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire \$143 ;
   wire \$144 ;
   wire \$145 ;
-  wire \$146 ;
-  wire \$147 ;
-  wire [8:0] \$148 ;
-  wire [9:0] \$149 ;
+  wire [8:0] \$146 ;
+  wire [9:0] \$147 ;
+  wire \$148 ;
+  wire \$149 ;
   wire \$15 ;
   wire \$150 ;
   wire \$151 ;
@@ -15593,76 +15593,76 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire \$178 ;
   wire \$179 ;
   wire \$18 ;
-  wire \$180 ;
-  wire \$181 ;
-  wire \$182 ;
+  wire [17:0] \$180 ;
+  wire [16:0] \$181 ;
+  wire [17:0] \$182 ;
   wire \$183 ;
   wire \$184 ;
-  wire \$185 ;
-  wire \$186 ;
+  wire [18:0] \$185 ;
+  wire [18:0] \$186 ;
   wire \$187 ;
-  wire [20:0] \$188 ;
+  wire [18:0] \$188 ;
   wire \$189 ;
   wire \$19 ;
-  wire \$190 ;
-  wire \$191 ;
-  wire \$192 ;
-  wire \$193 ;
-  wire [20:0] \$194 ;
-  wire [20:0] \$195 ;
+  wire [19:0] \$190 ;
+  wire [19:0] \$191 ;
+  wire [19:0] \$192 ;
+  wire [17:0] \$193 ;
+  wire [16:0] \$194 ;
+  wire [17:0] \$195 ;
   wire \$196 ;
   wire \$197 ;
-  wire \$198 ;
-  wire \$199 ;
+  wire [18:0] \$198 ;
+  wire [18:0] \$199 ;
   wire [17:0] \$2 ;
   wire [17:0] \$20 ;
   wire \$200 ;
-  wire \$201 ;
-  wire [20:0] \$202 ;
-  wire \$203 ;
-  wire \$204 ;
-  wire \$205 ;
+  wire [18:0] \$201 ;
+  wire \$202 ;
+  wire [19:0] \$203 ;
+  wire [19:0] \$204 ;
+  wire [19:0] \$205 ;
   wire \$206 ;
   wire \$207 ;
-  wire [20:0] \$208 ;
-  wire [20:0] \$209 ;
+  wire \$208 ;
+  wire [21:0] \$209 ;
   wire [17:0] \$21 ;
-  wire [20:0] \$210 ;
+  wire \$210 ;
   wire \$211 ;
   wire \$212 ;
-  wire \$213 ;
+  wire [10:0] \$213 ;
   wire \$214 ;
-  wire \$215 ;
+  wire [10:0] \$215 ;
   wire \$216 ;
-  wire \$217 ;
-  wire [20:0] \$218 ;
-  wire \$219 ;
+  wire [10:0] \$217 ;
+  wire \$218 ;
+  wire [10:0] \$219 ;
   wire [17:0] \$22 ;
   wire \$220 ;
-  wire \$221 ;
+  wire [10:0] \$221 ;
   wire \$222 ;
-  wire \$223 ;
-  wire [20:0] \$224 ;
-  wire [20:0] \$225 ;
-  wire \$226 ;
-  wire \$227 ;
-  wire \$228 ;
-  wire \$229 ;
+  wire [10:0] \$223 ;
+  wire \$224 ;
+  wire [2:0] \$225 ;
+  wire [2:0] \$226 ;
+  wire [2:0] \$227 ;
+  wire [2:0] \$228 ;
+  wire [2:0] \$229 ;
   wire [5:0] \$23 ;
-  wire \$230 ;
+  wire [2:0] \$230 ;
   wire \$231 ;
-  wire [20:0] \$232 ;
+  wire [10:0] \$232 ;
   wire \$233 ;
   wire \$234 ;
   wire \$235 ;
   wire \$236 ;
   wire \$237 ;
-  wire [20:0] \$238 ;
-  wire [20:0] \$239 ;
+  wire \$238 ;
+  wire \$239 ;
   wire [10:0] \$24 ;
-  wire [20:0] \$240 ;
-  wire [20:0] \$241 ;
-  wire [21:0] \$242 ;
+  wire \$240 ;
+  wire \$241 ;
+  wire \$242 ;
   wire \$243 ;
   wire \$244 ;
   wire \$245 ;
@@ -15671,27 +15671,27 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire \$248 ;
   wire \$249 ;
   wire [10:0] \$25 ;
-  wire [10:0] \$250 ;
+  wire \$250 ;
   wire \$251 ;
-  wire [10:0] \$252 ;
+  wire \$252 ;
   wire \$253 ;
-  wire [10:0] \$254 ;
+  wire \$254 ;
   wire \$255 ;
-  wire [10:0] \$256 ;
+  wire \$256 ;
   wire \$257 ;
-  wire [10:0] \$258 ;
+  wire \$258 ;
   wire \$259 ;
-  wire [5:0] \$26 ;
-  wire [10:0] \$260 ;
+  wire \$26 ;
+  wire \$260 ;
   wire \$261 ;
-  wire [2:0] \$262 ;
-  wire [2:0] \$263 ;
-  wire [2:0] \$264 ;
-  wire [2:0] \$265 ;
-  wire [2:0] \$266 ;
-  wire [2:0] \$267 ;
+  wire \$262 ;
+  wire \$263 ;
+  wire \$264 ;
+  wire \$265 ;
+  wire \$266 ;
+  wire \$267 ;
   wire \$268 ;
-  wire [10:0] \$269 ;
+  wire \$269 ;
   wire [5:0] \$27 ;
   wire \$270 ;
   wire \$271 ;
@@ -15710,24 +15710,24 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire \$283 ;
   wire \$284 ;
   wire \$285 ;
-  wire \$286 ;
+  wire [6:0] \$286 ;
   wire \$287 ;
   wire \$288 ;
   wire \$289 ;
-  wire [5:0] \$29 ;
+  wire [18:0] \$29 ;
   wire \$290 ;
   wire \$291 ;
   wire \$292 ;
   wire \$293 ;
   wire \$294 ;
-  wire \$295 ;
+  wire [17:0] \$295 ;
   wire \$296 ;
-  wire \$297 ;
+  wire [4:0] \$297 ;
   wire \$298 ;
   wire \$299 ;
   wire \$3 ;
-  wire \$30 ;
-  wire \$300 ;
+  wire [18:0] \$30 ;
+  wire [4:0] \$300 ;
   wire \$301 ;
   wire \$302 ;
   wire \$303 ;
@@ -15736,245 +15736,248 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire \$306 ;
   wire \$307 ;
   wire \$308 ;
-  wire \$309 ;
-  wire [18:0] \$31 ;
+  wire [4:0] \$309 ;
+  wire \$31 ;
   wire \$310 ;
   wire \$311 ;
-  wire \$312 ;
+  wire [4:0] \$312 ;
   wire \$313 ;
   wire \$314 ;
   wire \$315 ;
   wire \$316 ;
   wire \$317 ;
   wire \$318 ;
-  wire \$319 ;
-  wire [18:0] \$32 ;
-  wire \$320 ;
+  wire [6:0] \$319 ;
+  wire [6:0] \$32 ;
+  wire [4:0] \$320 ;
   wire \$321 ;
   wire \$322 ;
-  wire [6:0] \$323 ;
+  wire [4:0] \$323 ;
   wire \$324 ;
   wire \$325 ;
   wire \$326 ;
   wire \$327 ;
   wire \$328 ;
   wire \$329 ;
-  wire \$33 ;
-  wire \$330 ;
-  wire \$331 ;
-  wire [17:0] \$332 ;
+  wire [18:0] \$33 ;
+  wire [17:0] \$330 ;
+  wire [4:0] \$331 ;
+  wire [18:0] \$332 ;
   wire \$333 ;
-  wire [4:0] \$334 ;
+  wire \$334 ;
   wire \$335 ;
-  wire \$336 ;
-  wire [4:0] \$337 ;
-  wire \$338 ;
-  wire \$339 ;
-  wire [6:0] \$34 ;
+  wire [16:0] \$336 ;
+  wire [5:0] \$337 ;
+  wire [10:0] \$338 ;
+  wire [10:0] \$339 ;
+  wire \$34 ;
   wire \$340 ;
   wire \$341 ;
-  wire \$342 ;
+  wire [33:0] \$342 ;
   wire \$343 ;
   wire \$344 ;
   wire \$345 ;
-  wire [4:0] \$346 ;
-  wire \$347 ;
-  wire \$348 ;
-  wire [4:0] \$349 ;
-  wire [18:0] \$35 ;
-  wire \$350 ;
-  wire \$351 ;
-  wire \$352 ;
-  wire \$353 ;
+  wire [8:0] \$346 ;
+  wire [31:0] \$347 ;
+  wire [32:0] \$348 ;
+  wire [31:0] \$349 ;
+  wire [5:0] \$35 ;
+  wire [32:0] \$350 ;
+  wire [33:0] \$351 ;
+  wire [33:0] \$352 ;
+  wire [34:0] \$353 ;
   wire \$354 ;
   wire \$355 ;
-  wire [6:0] \$356 ;
-  wire [4:0] \$357 ;
+  wire \$356 ;
+  wire \$357 ;
   wire \$358 ;
   wire \$359 ;
   wire \$36 ;
-  wire [4:0] \$360 ;
+  wire \$360 ;
   wire \$361 ;
-  wire \$362 ;
+  wire [9:0] \$362 ;
   wire \$363 ;
   wire \$364 ;
   wire \$365 ;
   wire \$366 ;
-  wire [17:0] \$367 ;
-  wire [4:0] \$368 ;
-  wire [18:0] \$369 ;
-  wire [5:0] \$37 ;
+  wire \$367 ;
+  wire [10:0] \$368 ;
+  wire [10:0] \$369 ;
+  wire [18:0] \$37 ;
   wire \$370 ;
-  wire \$371 ;
+  wire [10:0] \$371 ;
   wire \$372 ;
-  wire [16:0] \$373 ;
-  wire [5:0] \$374 ;
+  wire [10:0] \$373 ;
+  wire \$374 ;
   wire [10:0] \$375 ;
-  wire [10:0] \$376 ;
-  wire \$377 ;
+  wire \$376 ;
+  wire [10:0] \$377 ;
   wire \$378 ;
-  wire [33:0] \$379 ;
-  wire \$38 ;
+  wire [10:0] \$379 ;
+  wire [18:0] \$38 ;
   wire \$380 ;
-  wire \$381 ;
-  wire \$382 ;
-  wire [8:0] \$383 ;
-  wire [31:0] \$384 ;
-  wire [32:0] \$385 ;
-  wire [31:0] \$386 ;
-  wire [32:0] \$387 ;
-  wire [33:0] \$388 ;
-  wire [33:0] \$389 ;
-  wire [18:0] \$39 ;
-  wire [34:0] \$390 ;
+  wire [2:0] \$381 ;
+  wire [2:0] \$382 ;
+  wire [2:0] \$383 ;
+  wire [2:0] \$384 ;
+  wire [2:0] \$385 ;
+  wire [2:0] \$386 ;
+  wire \$387 ;
+  wire [10:0] \$388 ;
+  wire \$389 ;
+  wire \$39 ;
+  wire [10:0] \$390 ;
   wire \$391 ;
-  wire \$392 ;
+  wire [10:0] \$392 ;
   wire \$393 ;
-  wire \$394 ;
+  wire [10:0] \$394 ;
   wire \$395 ;
-  wire \$396 ;
+  wire [10:0] \$396 ;
   wire \$397 ;
-  wire \$398 ;
-  wire [9:0] \$399 ;
+  wire [10:0] \$398 ;
+  wire \$399 ;
   wire \$4 ;
-  wire [18:0] \$40 ;
-  wire \$400 ;
-  wire [10:0] \$401 ;
-  wire [10:0] \$402 ;
-  wire \$403 ;
-  wire [10:0] \$404 ;
-  wire \$405 ;
-  wire [10:0] \$406 ;
+  wire [6:0] \$40 ;
+  wire [2:0] \$400 ;
+  wire [2:0] \$401 ;
+  wire [2:0] \$402 ;
+  wire [2:0] \$403 ;
+  wire [2:0] \$404 ;
+  wire [2:0] \$405 ;
+  wire \$406 ;
   wire \$407 ;
-  wire [10:0] \$408 ;
+  wire \$408 ;
   wire \$409 ;
-  wire \$41 ;
+  wire [18:0] \$41 ;
   wire [10:0] \$410 ;
-  wire \$411 ;
-  wire [10:0] \$412 ;
+  wire [10:0] \$411 ;
+  wire \$412 ;
   wire \$413 ;
-  wire [2:0] \$414 ;
-  wire [2:0] \$415 ;
-  wire [2:0] \$416 ;
-  wire [2:0] \$417 ;
-  wire [2:0] \$418 ;
-  wire [2:0] \$419 ;
-  wire [6:0] \$42 ;
+  wire \$414 ;
+  wire \$415 ;
+  wire \$416 ;
+  wire \$417 ;
+  wire \$418 ;
+  wire \$419 ;
+  wire \$42 ;
   wire \$420 ;
-  wire [10:0] \$421 ;
+  wire \$421 ;
   wire \$422 ;
-  wire [10:0] \$423 ;
+  wire \$423 ;
   wire \$424 ;
-  wire [10:0] \$425 ;
-  wire \$426 ;
-  wire [10:0] \$427 ;
-  wire \$428 ;
-  wire [10:0] \$429 ;
-  wire [18:0] \$43 ;
-  wire \$430 ;
-  wire [10:0] \$431 ;
-  wire \$432 ;
-  wire [2:0] \$433 ;
-  wire [2:0] \$434 ;
-  wire [2:0] \$435 ;
-  wire [2:0] \$436 ;
-  wire [2:0] \$437 ;
-  wire [2:0] \$438 ;
-  wire [10:0] \$439 ;
+  wire [5:0] \$425 ;
+  wire [18:0] \$426 ;
+  wire [6:0] \$427 ;
+  wire [7:0] \$428 ;
+  wire \$429 ;
+  wire \$43 ;
+  wire [7:0] \$430 ;
+  wire \$431 ;
+  wire [6:0] \$432 ;
+  wire [7:0] \$433 ;
+  wire \$434 ;
+  wire [7:0] \$435 ;
+  wire \$436 ;
+  wire [5:0] \$437 ;
+  wire [18:0] \$438 ;
+  wire [6:0] \$439 ;
   wire \$44 ;
-  wire [10:0] \$440 ;
+  wire [7:0] \$440 ;
   wire \$441 ;
-  wire \$442 ;
+  wire [7:0] \$442 ;
   wire \$443 ;
-  wire \$444 ;
-  wire \$445 ;
+  wire [6:0] \$444 ;
+  wire [7:0] \$445 ;
   wire \$446 ;
-  wire \$447 ;
+  wire [7:0] \$447 ;
   wire \$448 ;
-  wire \$449 ;
+  reg \$449 ;
   wire \$45 ;
-  wire \$450 ;
-  wire \$451 ;
-  wire \$452 ;
-  wire \$453 ;
-  wire [5:0] \$454 ;
-  wire [18:0] \$455 ;
-  wire [5:0] \$456 ;
-  wire [18:0] \$457 ;
+  reg \$450 ;
+  reg [4:0] \$451 ;
+  reg [17:0] \$452 ;
+  reg [3:0] \$453 ;
+  reg [17:0] \$454 ;
+  reg \$455 ;
+  reg [16:0] \$456 ;
+  reg [8:0] \$457 ;
   reg \$458 ;
   reg \$459 ;
   wire \$46 ;
-  reg [4:0] \$460 ;
-  reg [17:0] \$461 ;
-  reg [3:0] \$462 ;
-  reg [17:0] \$463 ;
+  reg [33:0] \$460 ;
+  reg [8:0] \$461 ;
+  reg \$462 ;
+  reg \$463 ;
   reg \$464 ;
-  reg [16:0] \$465 ;
+  reg \$465 ;
   reg [8:0] \$466 ;
-  reg \$467 ;
+  reg [8:0] \$467 ;
   reg \$468 ;
-  reg [33:0] \$469 ;
+  reg [8:0] \$469 ;
   wire \$47 ;
-  reg [8:0] \$470 ;
-  reg \$471 ;
+  reg [16:0] \$470 ;
+  reg [16:0] \$471 ;
   reg \$472 ;
-  reg \$473 ;
-  reg \$474 ;
-  reg [8:0] \$475 ;
-  reg [8:0] \$476 ;
-  reg \$477 ;
-  reg [8:0] \$478 ;
-  reg [16:0] \$479 ;
+  reg [8:0] \$473 ;
+  reg [33:0] \$474 ;
+  reg [33:0] \$475 ;
+  reg \$476 ;
+  reg [8:0] \$477 ;
+  reg [33:0] \$478 ;
+  reg \$479 ;
   wire \$48 ;
-  reg [16:0] \$480 ;
-  reg \$481 ;
-  reg [8:0] \$482 ;
-  reg [33:0] \$483 ;
-  reg [33:0] \$484 ;
-  reg \$485 ;
-  reg [8:0] \$486 ;
-  reg [33:0] \$487 ;
-  reg \$488 ;
-  reg [33:0] \$489 ;
+  reg [33:0] \$480 ;
+  reg [8:0] \$481 ;
+  reg \$482 ;
+  reg [8:0] \$483 ;
+  reg [9:0] \$484 ;
+  reg [2:0] \$485 ;
+  reg [3:0] \$486 ;
+  reg [31:0] \$487 ;
+  reg [31:0] \$488 ;
+  reg [31:0] \$489 ;
   wire \$49 ;
-  reg [8:0] \$490 ;
-  reg \$491 ;
+  reg [31:0] \$490 ;
+  reg [31:0] \$491 ;
   reg [8:0] \$492 ;
-  reg [9:0] \$493 ;
-  reg [2:0] \$494 ;
-  reg [3:0] \$495 ;
-  reg [31:0] \$496 ;
-  reg [31:0] \$497 ;
-  reg [31:0] \$498 ;
-  reg [31:0] \$499 ;
+  reg [63:0] \$493 ;
+  reg [4:0] \$494 ;
+  reg [17:0] \$495 ;
+  reg \$496 ;
+  reg \$497 ;
+  reg [17:0] \$498 ;
+  reg [4:0] \$499 ;
   wire [17:0] \$5 ;
   wire \$50 ;
-  reg [31:0] \$500 ;
-  reg [8:0] \$501 ;
-  reg [63:0] \$502 ;
-  reg [4:0] \$503 ;
-  reg [17:0] \$504 ;
-  reg \$505 ;
-  reg \$506 ;
+  reg [16:0] \$500 ;
+  reg [5:0] \$501 ;
+  reg [6:0] \$502 ;
+  reg \$503 ;
+  reg \$504 ;
+  reg [18:0] \$505 ;
+  reg [19:0] \$506 ;
   reg [17:0] \$507 ;
-  reg [4:0] \$508 ;
+  reg [3:0] \$508 ;
   reg [16:0] \$509 ;
   wire \$51 ;
-  reg [17:0] \$510 ;
-  reg [3:0] \$511 ;
-  reg [16:0] \$512 ;
-  reg [9:0] \$513 ;
+  reg [5:0] \$510 ;
+  reg [6:0] \$511 ;
+  reg \$512 ;
+  reg \$513 ;
   reg [18:0] \$514 ;
-  reg \$515 ;
-  reg \$516 ;
-  reg \$517 ;
+  reg [19:0] \$515 ;
+  reg [9:0] \$516 ;
+  reg [18:0] \$517 ;
   reg \$518 ;
-  reg [33:0] \$519 ;
+  reg \$519 ;
   wire \$52 ;
-  reg [33:0] \$520 ;
+  reg \$520 ;
   reg \$521 ;
-  reg \$522 ;
+  reg [33:0] \$522 ;
   reg [33:0] \$523 ;
+  reg \$524 ;
+  reg \$525 ;
+  reg [33:0] \$526 ;
   wire \$53 ;
   wire \$54 ;
   wire \$55 ;
@@ -15985,51 +15988,51 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire [17:0] \$6 ;
   wire \$60 ;
   wire \$61 ;
-  wire \$62 ;
-  wire \$63 ;
-  wire [5:0] \$64 ;
-  wire [6:0] \$65 ;
+  wire [5:0] \$62 ;
+  wire [6:0] \$63 ;
+  wire \$64 ;
+  wire \$65 ;
   wire \$66 ;
   wire \$67 ;
   wire \$68 ;
   wire \$69 ;
   wire \$7 ;
-  wire \$70 ;
-  wire \$71 ;
-  wire [18:0] \$72 ;
-  wire [18:0] \$73 ;
-  wire [20:0] \$74 ;
-  wire \$75 ;
-  wire \$76 ;
-  wire [18:0] \$77 ;
-  wire [19:0] \$78 ;
-  wire [19:0] \$79 ;
+  wire [18:0] \$70 ;
+  wire [18:0] \$71 ;
+  wire [20:0] \$72 ;
+  wire \$73 ;
+  wire \$74 ;
+  wire [18:0] \$75 ;
+  wire [19:0] \$76 ;
+  wire [19:0] \$77 ;
+  wire \$78 ;
+  wire \$79 ;
   wire \$8 ;
   wire \$80 ;
   wire \$81 ;
   wire \$82 ;
   wire \$83 ;
-  wire \$84 ;
-  wire \$85 ;
+  wire [18:0] \$84 ;
+  wire [18:0] \$85 ;
   wire [18:0] \$86 ;
-  wire [18:0] \$87 ;
-  wire [18:0] \$88 ;
-  wire [19:0] \$89 ;
+  wire [19:0] \$87 ;
+  wire [19:0] \$88 ;
+  wire \$89 ;
   wire [17:0] \$9 ;
-  wire [19:0] \$90 ;
+  wire \$90 ;
   wire \$91 ;
   wire \$92 ;
   wire \$93 ;
   wire \$94 ;
-  wire \$95 ;
-  wire \$96 ;
+  wire [18:0] \$95 ;
+  wire [18:0] \$96 ;
   wire [18:0] \$97 ;
   wire [18:0] \$98 ;
-  wire [18:0] \$99 ;
+  wire \$99 ;
   reg \$signal  = 1'h0;
   reg \$signal$141  = 1'h0;
-  reg [8:0] \$signal$177  = 9'h000;
-  reg [8:0] \$signal$183  = 9'h000;
+  reg [8:0] \$signal$198  = 9'h000;
+  reg [8:0] \$signal$204  = 9'h000;
   reg [16:0] B;
   reg [8:0] a_addr = 9'h000;
   reg [16:0] a_gap = 17'h00000;
@@ -16038,11 +16041,20 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire ahead;
   wire any_bounded;
   reg [8:0] b_addr = 9'h000;
+  wire [17:0] b_max_lo0;
+  wire [17:0] b_max_lo1;
   reg b_par = 1'h0;
   reg [33:0] b_sq = 34'h000000000;
   reg b_valid = 1'h0;
+  wire signed [20:0] bcand0;
+  wire signed [20:0] bcand1;
+  wire signed [20:0] bcand2;
+  wire signed [20:0] bcand3;
   reg [33:0] best_d2 = 34'h000000000;
   reg best_valid = 1'h0;
+  wire signed [20:0] bmin2_0;
+  wire signed [20:0] bmin4_0;
+  wire signed [20:0] bmin4_2;
   wire [18:0] bnd;
   wire [8:0] bo_addr;
   wire [4:0] bo_box0;
@@ -16052,8 +16064,12 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire signed [31:0] \bo_in[1] ;
   wire [16:0] bo_lo0;
   wire [16:0] bo_lo1;
+  wire signed [18:0] bo_off0;
+  wire signed [18:0] bo_off1;
   wire signed [17:0] bo_q0;
   wire signed [17:0] bo_q1;
+  wire signed [17:0] bo_qu0;
+  wire signed [17:0] bo_qu1;
   wire signed [17:0] bo_rel0;
   wire signed [17:0] bo_rel1;
   reg [1:0] bo_src;
@@ -16122,8 +16138,12 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire \head_wr__data.ptr.valid ;
   wire [2:0] \head_wr__data.tag ;
   reg head_wr__en;
-  wire signed [19:0] hi_u0;
-  wire signed [19:0] hi_u1;
+  reg hi_open0 = 1'h0;
+  reg hi_open1 = 1'h0;
+  reg signed [19:0] hi_u0 = 20'h00000;
+  reg signed [19:0] hi_u1 = 20'h00000;
+  wire signed [19:0] hi_u_next0;
+  wire signed [19:0] hi_u_next1;
   reg [8:0] hq_idx = 9'h000;
   reg hq_next;
   reg hq_take;
@@ -16153,9 +16173,11 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
   reg [2:0] level = 3'h5;
   (* init = 3'h5 *)
   wire [2:0] \level$3 ;
-  wire [3:0] \level$50 ;
+  wire [3:0] \level$48 ;
   reg list_end;
   reg [16:0] lo_mask;
+  reg lo_open0 = 1'h0;
+  reg lo_open1 = 1'h0;
   reg [16:0] max_lo0;
   reg [16:0] max_lo1;
   wire [33:0] nb_d2;
@@ -16213,8 +16235,8 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
   reg signed [17:0] rel1 = 18'h00000;
   wire signed [18:0] rel_m0;
   wire signed [18:0] rel_m1;
-  wire signed [6:0] rhi0;
-  wire signed [6:0] rhi1;
+  reg signed [6:0] rhi0 = 7'h00;
+  reg signed [6:0] rhi1 = 7'h00;
   wire signed [18:0] right0;
   wire signed [18:0] right1;
   reg [33:0] ring_best = 34'h000000000;
@@ -16229,8 +16251,8 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire [4:0] ring_last0;
   wire [3:0] ring_last1;
   reg [31:0] rings = 32'd0;
-  wire signed [5:0] rlo0;
-  wire signed [5:0] rlo1;
+  reg signed [5:0] rlo0 = 6'h00;
+  reg signed [5:0] rlo1 = 6'h00;
   reg [63:0] sample = 64'h0000000000000000;
   wire signed [31:0] \sample[0] ;
   wire signed [31:0] \sample[1] ;
@@ -16245,8 +16267,10 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire [9:0] stored;
   wire [8:0] \stored.idx ;
   wire \stored.valid ;
-  wire signed [18:0] u0;
-  wire signed [18:0] u1;
+  reg signed [18:0] u0 = 19'h00000;
+  reg signed [18:0] u1 = 19'h00000;
+  wire signed [18:0] u_next0;
+  wire signed [18:0] u_next1;
   wire [43:0] w_data;
   wire w_en;
   wire [43:0] w_entry;
@@ -17315,148 +17339,175 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   assign next_rd__data = _1_;
-  assign \$448  = \$447  & bounded_cur;
-  assign \$449  = ~ bounded_cur;
-  assign \$450  = nb_d2 < bsq_cur;
-  assign \$451  = nb_valid & \$450 ;
-  assign \$452  = \$449  | \$451 ;
-  assign \$453  = ~ w_par;
-  assign \$454  = r + 1'h1;
-  assign \$455  = rB + B;
-  assign \$456  = r + 1'h1;
-  assign \$457  = rB + B;
+  assign \$436  = $signed(\$435 ) < $signed({ 1'h0, dim_max1 });
+  assign \$437  = r + 1'h1;
+  assign \$438  = rB + B;
+  assign \$439  = $signed(rlo0) - $signed(2'h1);
+  assign \$440  = $signed(rhi0) + $signed(2'h1);
+  assign \$441  = $signed(rlo0) > $signed(2'h1);
+  assign \$442  = $signed(rhi0) + $signed(2'h1);
+  assign \$443  = $signed(\$442 ) < $signed({ 1'h0, dim_max0 });
+  assign \$444  = $signed(rlo1) - $signed(2'h1);
+  assign \$445  = $signed(rhi1) + $signed(2'h1);
+  assign \$446  = $signed(rlo1) > $signed(2'h1);
+  assign \$447  = $signed(rhi1) + $signed(2'h1);
+  assign \$448  = $signed(\$447 ) < $signed({ 1'h0, dim_max1 });
   always @(posedge clk)
-    it_run <= \$458 ;
+    it_run <= \$449 ;
   always @(posedge clk)
-    it_valid <= \$459 ;
+    it_valid <= \$450 ;
   always @(posedge clk)
-    it_box0 <= \$460 ;
+    it_box0 <= \$451 ;
   always @(posedge clk)
-    it_lo0 <= \$461 ;
+    it_lo0 <= \$452 ;
   always @(posedge clk)
-    it_box1 <= \$462 ;
+    it_box1 <= \$453 ;
   always @(posedge clk)
-    it_lo1 <= \$463 ;
+    it_lo1 <= \$454 ;
   always @(posedge clk)
-    a_valid <= \$464 ;
+    a_valid <= \$455 ;
   always @(posedge clk)
-    a_gap <= \$465 ;
+    a_gap <= \$456 ;
   always @(posedge clk)
-    a_addr <= \$466 ;
+    a_addr <= \$457 ;
   always @(posedge clk)
-    a_par <= \$467 ;
+    a_par <= \$458 ;
   always @(posedge clk)
-    b_valid <= \$468 ;
+    b_valid <= \$459 ;
   always @(posedge clk)
-    b_sq <= \$469 ;
+    b_sq <= \$460 ;
   always @(posedge clk)
-    b_addr <= \$470 ;
+    b_addr <= \$461 ;
   always @(posedge clk)
-    b_par <= \$471 ;
+    b_par <= \$462 ;
   always @(posedge clk)
-    h_pend <= \$472 ;
+    h_pend <= \$463 ;
   always @(posedge clk)
-    w_node <= \$473 ;
+    w_node <= \$464 ;
   always @(posedge clk)
-    hq_valid <= \$474 ;
+    hq_valid <= \$465 ;
   always @(posedge clk)
-    hq_idx <= \$475 ;
+    hq_idx <= \$466 ;
   always @(posedge clk)
-    walk_idx <= \$476 ;
+    walk_idx <= \$467 ;
   always @(posedge clk)
-    \$signal  <= \$477 ;
+    \$signal  <= \$468 ;
   always @(posedge clk)
-    \$signal$177  <= \$478 ;
+    \$signal$198  <= \$469 ;
   always @(posedge clk)
-    diff0 <= \$479 ;
+    diff0 <= \$470 ;
   always @(posedge clk)
-    diff1 <= \$480 ;
+    diff1 <= \$471 ;
   always @(posedge clk)
-    \$signal$141  <= \$481 ;
+    \$signal$141  <= \$472 ;
   always @(posedge clk)
-    \$signal$183  <= \$482 ;
+    \$signal$204  <= \$473 ;
   always @(posedge clk)
-    sq0 <= \$483 ;
+    sq0 <= \$474 ;
   always @(posedge clk)
-    sq1 <= \$484 ;
+    sq1 <= \$475 ;
   always @(posedge clk)
-    e3_valid <= \$485 ;
+    e3_valid <= \$476 ;
   always @(posedge clk)
-    e3_idx <= \$486 ;
+    e3_idx <= \$477 ;
   always @(posedge clk)
-    d2 <= \$487 ;
+    d2 <= \$478 ;
   always @(posedge clk)
-    best_valid <= \$488 ;
+    best_valid <= \$479 ;
   always @(posedge clk)
-    best_d2 <= \$489 ;
+    best_d2 <= \$480 ;
   always @(posedge clk)
-    best_idx <= \$490 ;
+    best_idx <= \$481 ;
   always @(posedge clk)
-    c_pending <= \$491 ;
+    c_pending <= \$482 ;
   always @(posedge clk)
-    clear_addr <= \$492 ;
+    clear_addr <= \$483 ;
   always @(posedge clk)
-    count <= \$493 ;
+    count <= \$484 ;
   always @(posedge clk)
-    level <= \$494 ;
+    level <= \$485 ;
   always @(posedge clk)
-    fsm_state <= \$495 ;
+    fsm_state <= \$486 ;
   always @(posedge clk)
-    considered <= \$496 ;
+    considered <= \$487 ;
   always @(posedge clk)
-    box_reads <= \$497 ;
+    box_reads <= \$488 ;
   always @(posedge clk)
-    node_reads <= \$498 ;
+    node_reads <= \$489 ;
   always @(posedge clk)
-    rings <= \$499 ;
+    rings <= \$490 ;
   always @(posedge clk)
-    rebuild_nodes <= \$500 ;
+    rebuild_nodes <= \$491 ;
   always @(posedge clk)
-    sel_addr <= \$501 ;
+    sel_addr <= \$492 ;
   always @(posedge clk)
-    sample <= \$502 ;
+    sample <= \$493 ;
   always @(posedge clk)
-    r <= \$503 ;
+    r <= \$494 ;
   always @(posedge clk)
-    rB <= \$504 ;
+    rB <= \$495 ;
   always @(posedge clk)
-    w_par <= \$505 ;
+    w_par <= \$496 ;
   always @(posedge clk)
-    ring_best_valid <= \$506 ;
+    ring_best_valid <= \$497 ;
   always @(posedge clk)
-    rel0 <= \$507 ;
+    rel0 <= \$498 ;
   always @(posedge clk)
-    cbox0 <= \$508 ;
+    cbox0 <= \$499 ;
   always @(posedge clk)
-    clo0 <= \$509 ;
+    clo0 <= \$500 ;
   always @(posedge clk)
-    rel1 <= \$510 ;
+    rlo0 <= \$501 ;
   always @(posedge clk)
-    cbox1 <= \$511 ;
+    rhi0 <= \$502 ;
   always @(posedge clk)
-    clo1 <= \$512 ;
+    lo_open0 <= \$503 ;
   always @(posedge clk)
-    rb_i <= \$513 ;
+    hi_open0 <= \$504 ;
   always @(posedge clk)
-    bound <= \$514 ;
+    u0 <= \$505 ;
   always @(posedge clk)
-    sq_sel_bound <= \$515 ;
+    hi_u0 <= \$506 ;
   always @(posedge clk)
-    sq_dest <= \$516 ;
+    rel1 <= \$507 ;
   always @(posedge clk)
-    bounded_cur <= \$517 ;
+    cbox1 <= \$508 ;
   always @(posedge clk)
-    sq_bound_pending <= \$518 ;
+    clo1 <= \$509 ;
   always @(posedge clk)
-    bsq_next <= \$519 ;
+    rlo1 <= \$510 ;
   always @(posedge clk)
-    bsq_cur <= \$520 ;
+    rhi1 <= \$511 ;
   always @(posedge clk)
-    init_req <= \$521 ;
+    lo_open1 <= \$512 ;
   always @(posedge clk)
-    bounded_next <= \$522 ;
+    hi_open1 <= \$513 ;
   always @(posedge clk)
-    ring_best <= \$523 ;
+    u1 <= \$514 ;
+  always @(posedge clk)
+    hi_u1 <= \$515 ;
+  always @(posedge clk)
+    rb_i <= \$516 ;
+  always @(posedge clk)
+    bound <= \$517 ;
+  always @(posedge clk)
+    sq_sel_bound <= \$518 ;
+  always @(posedge clk)
+    sq_dest <= \$519 ;
+  always @(posedge clk)
+    bounded_cur <= \$520 ;
+  always @(posedge clk)
+    sq_bound_pending <= \$521 ;
+  always @(posedge clk)
+    bsq_next <= \$522 ;
+  always @(posedge clk)
+    bsq_cur <= \$523 ;
+  always @(posedge clk)
+    init_req <= \$524 ;
+  always @(posedge clk)
+    bounded_next <= \$525 ;
+  always @(posedge clk)
+    ring_best <= \$526 ;
   assign full = count == 10'h200;
   assign \$1  = $signed(bo_in[17:0]) - $signed(16'h4100);
   assign bo_q0 = $signed(\$2 ) >>> level;
@@ -17481,433 +17532,428 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign \$21  = \$19  ? { 1'h0, max_lo1 } : \$20 ;
   assign \$22  = \$18  ? 18'h00000 : \$21 ;
   assign \$25  = { 5'h00, \$23  } | \$24 ;
-  assign rlo0 = cbox0 - r;
-  assign \$26  = cbox0 + r;
-  assign rlo1 = cbox1 - r;
-  assign \$27  = cbox1 + r;
+  assign \$26  = $signed(rlo0) < $signed(1'h0);
+  assign \$27  = \$26  ? 6'h00 : rlo0;
   assign \$28  = $signed(rlo0) < $signed(1'h0);
-  assign \$29  = \$28  ? 6'h00 : rlo0;
-  assign \$30  = $signed(rlo0) < $signed(1'h0);
-  assign \$31  = clo0 - rB;
-  assign \$32  = \$30  ? 19'h00000 : \$31 ;
-  assign \$33  = $signed({ 1'h0, \$26  }) > $signed({ 1'h0, dim_max0 });
-  assign \$34  = \$33  ? { 2'h0, dim_max0 } : { 1'h0, \$26  };
-  assign \$35  = clo0 + rB;
+  assign \$29  = clo0 - rB;
+  assign \$30  = \$28  ? 19'h00000 : \$29 ;
+  assign \$31  = $signed(rhi0) > $signed({ 1'h0, dim_max0 });
+  assign \$32  = \$31  ? { 2'h0, dim_max0 } : rhi0;
+  assign \$33  = clo0 + rB;
+  assign \$34  = $signed(rlo1) < $signed(1'h0);
+  assign \$35  = \$34  ? 6'h00 : rlo1;
   assign \$36  = $signed(rlo1) < $signed(1'h0);
-  assign \$37  = \$36  ? 6'h00 : rlo1;
-  assign \$38  = $signed(rlo1) < $signed(1'h0);
-  assign \$39  = clo1 - rB;
-  assign \$40  = \$38  ? 19'h00000 : \$39 ;
-  assign \$41  = $signed({ 1'h0, \$27  }) > $signed({ 1'h0, dim_max1 });
-  assign \$42  = \$41  ? { 3'h0, dim_max1 } : { 1'h0, \$27  };
-  assign \$43  = clo1 + rB;
-  assign \$44  = it_box1 == rlo1;
-  assign \$46  = it_box1 == \$27 ;
+  assign \$37  = clo1 - rB;
+  assign \$38  = \$36  ? 19'h00000 : \$37 ;
+  assign \$39  = $signed(rhi1) > $signed({ 1'h0, dim_max1 });
+  assign \$40  = \$39  ? { 3'h0, dim_max1 } : rhi1;
+  assign \$41  = clo1 + rB;
+  assign \$42  = it_box1 == rlo1;
+  assign \$44  = it_box1 == rhi1;
+  assign \$45  = \$43  | \$44 ;
+  assign \$46  = ! r;
   assign \$47  = \$45  | \$46 ;
-  assign \$48  = ! r;
-  assign \$49  = \$47  | \$48 ;
-  assign \$50  = it_box0 < \$34 [4:0];
-  assign \$51  = it_box0 == rlo0;
-  assign \$52  = $signed(rlo0) >= $signed(1'h0);
+  assign \$48  = it_box0 < \$32 [4:0];
+  assign \$49  = it_box0 == rlo0;
+  assign \$50  = $signed(rlo0) >= $signed(1'h0);
+  assign \$51  = \$49  & \$50 ;
+  assign \$52  = $signed(rhi0) <= $signed({ 1'h0, dim_max0 });
   assign \$53  = \$51  & \$52 ;
-  assign \$54  = $signed({ 1'h0, \$26  }) <= $signed({ 1'h0, dim_max0 });
+  assign \$54  = | r;
   assign \$55  = \$53  & \$54 ;
-  assign \$56  = | r;
-  assign \$57  = \$55  & \$56 ;
-  assign in_row_has_next = \$49  ? \$50  : \$57 ;
-  assign \$58  = it_box1 == rlo1;
-  assign \$60  = it_box1 == \$27 ;
+  assign in_row_has_next = \$47  ? \$48  : \$55 ;
+  assign \$56  = it_box1 == rlo1;
+  assign \$58  = it_box1 == rhi1;
+  assign \$59  = \$57  | \$58 ;
+  assign \$60  = ! r;
   assign \$61  = \$59  | \$60 ;
-  assign \$62  = ! r;
-  assign \$63  = \$61  | \$62 ;
-  assign \$64  = it_box0 + 1'h1;
-  assign \$65  = \$63  ? { 1'h0, \$64  } : { 1'h0, \$26  };
-  assign \$66  = it_box1 == rlo1;
-  assign \$68  = it_box1 == \$27 ;
+  assign \$62  = it_box0 + 1'h1;
+  assign \$63  = \$61  ? { 1'h0, \$62  } : rhi0;
+  assign \$64  = it_box1 == rlo1;
+  assign \$66  = it_box1 == rhi1;
+  assign \$67  = \$65  | \$66 ;
+  assign \$68  = ! r;
   assign \$69  = \$67  | \$68 ;
-  assign \$70  = ! r;
-  assign \$71  = \$69  | \$70 ;
-  assign \$73  = \$71  ? { 2'h0, B } : \$72 ;
-  assign \$74  = $signed(it_lo0) + $signed({ 1'h0, \$73  });
-  assign outer_done = it_box1 >= \$42 [3:0];
-  assign \$75  = it_run & it_valid;
-  assign \$76  = ~ it_stall;
-  assign it_emit = \$75  & \$76 ;
-  assign it_stall = \level$50  >= 3'h4;
+  assign \$71  = \$69  ? { 2'h0, B } : \$70 ;
+  assign \$72  = $signed(it_lo0) + $signed({ 1'h0, \$71  });
+  assign outer_done = it_box1 >= \$40 [3:0];
+  assign \$73  = it_run & it_valid;
+  assign \$74  = ~ it_stall;
+  assign it_emit = \$73  & \$74 ;
+  assign it_stall = \level$48  >= 3'h4;
   assign ahead = r[0] != w_par;
-  assign \$77  = $signed(rel0) + $signed(2'h1);
-  assign \$78  = $signed(\$77 ) - $signed({ 1'h0, B });
+  assign \$75  = $signed(rel0) + $signed(2'h1);
+  assign \$76  = $signed(\$75 ) - $signed({ 1'h0, B });
   assign right0 = $signed(it_lo0) - $signed(rel0);
-  assign \$79  = $signed(\$78 [18:0]) - $signed(it_lo0);
-  assign \$80  = it_box0 > 1'h0;
-  assign \$81  = $signed(right0) > $signed(1'h0);
-  assign \$82  = \$80  & \$81 ;
-  assign \$83  = it_box0 < dim_max0;
-  assign \$84  = $signed(\$79 [18:0]) > $signed(1'h0);
-  assign \$85  = \$83  & \$84 ;
-  assign \$86  = \$85  ? \$79 [18:0] : 19'h00000;
-  assign \$87  = \$82  ? right0 : \$86 ;
-  assign \$88  = $signed(rel1) + $signed(2'h1);
-  assign \$89  = $signed(\$88 ) - $signed({ 1'h0, B });
+  assign \$77  = $signed(\$76 [18:0]) - $signed(it_lo0);
+  assign \$78  = it_box0 > 1'h0;
+  assign \$79  = $signed(right0) > $signed(1'h0);
+  assign \$80  = \$78  & \$79 ;
+  assign \$81  = it_box0 < dim_max0;
+  assign \$82  = $signed(\$77 [18:0]) > $signed(1'h0);
+  assign \$83  = \$81  & \$82 ;
+  assign \$84  = \$83  ? \$77 [18:0] : 19'h00000;
+  assign \$85  = \$80  ? right0 : \$84 ;
+  assign \$86  = $signed(rel1) + $signed(2'h1);
+  assign \$87  = $signed(\$86 ) - $signed({ 1'h0, B });
   assign right1 = $signed(it_lo1) - $signed(rel1);
-  assign \$90  = $signed(\$89 [18:0]) - $signed(it_lo1);
-  assign \$91  = it_box1 > 1'h0;
-  assign \$92  = $signed(right1) > $signed(1'h0);
-  assign \$93  = \$91  & \$92 ;
-  assign \$94  = it_box1 < dim_max1;
-  assign \$95  = $signed(\$90 [18:0]) > $signed(1'h0);
-  assign \$96  = \$94  & \$95 ;
-  assign \$97  = \$96  ? \$90 [18:0] : 19'h00000;
-  assign \$98  = \$93  ? right1 : \$97 ;
-  assign \$99  = sq_sel_bound ? bound : { 2'h0, a_gap };
-  assign \$101  = | \$100 ;
-  assign \$102  = sq_sel_bound ? bound : { 2'h0, a_gap };
-  assign \$103  = \$101  ? 19'h1ffff : \$102 ;
-  assign \$106  = { 5'h00, \$104  } | \$105 ;
-  assign \$107  = direct ? \$106  : { 2'h0, b_addr };
-  assign \$108  = direct ? 34'h000000000 : b_sq;
-  assign \$109  = direct ? 1'h0 : b_par;
+  assign \$88  = $signed(\$87 [18:0]) - $signed(it_lo1);
+  assign \$89  = it_box1 > 1'h0;
+  assign \$90  = $signed(right1) > $signed(1'h0);
+  assign \$91  = \$89  & \$90 ;
+  assign \$92  = it_box1 < dim_max1;
+  assign \$93  = $signed(\$88 [18:0]) > $signed(1'h0);
+  assign \$94  = \$92  & \$93 ;
+  assign \$95  = \$94  ? \$88 [18:0] : 19'h00000;
+  assign \$96  = \$91  ? right1 : \$95 ;
+  assign \$97  = sq_sel_bound ? bound : { 2'h0, a_gap };
+  assign \$99  = | \$98 ;
+  assign \$100  = sq_sel_bound ? bound : { 2'h0, a_gap };
+  assign \$101  = \$99  ? 19'h1ffff : \$100 ;
+  assign \$104  = { 5'h00, \$102  } | \$103 ;
+  assign \$105  = direct ? \$104  : { 2'h0, b_addr };
+  assign \$106  = direct ? 34'h000000000 : b_sq;
+  assign \$107  = direct ? 1'h0 : b_par;
   assign w_en = b_valid | direct;
   assign r_en = pop | pop_skip;
-  assign \$110  = head_entry[12:10] == level;
-  assign \$111  = head_entry[9] & \$110 ;
-  assign \$112  = h_pend & \$111 ;
-  assign \$113  = ~ w_node;
-  assign \$114  = ~ next_rd__data[9];
-  assign \$115  = \$113  | \$114 ;
-  assign \$116  = list_end & hq_valid;
-  assign \$117  = ~ hq_valid;
-  assign \$118  = list_end & \$117 ;
-  assign \$119  = \$118  & h_arrive;
-  assign \$120  = w_node & next_rd__data[9];
-  assign \$121  = \$120  | hq_take;
-  assign \$122  = \$121  | bypass;
-  assign \$123  = w_node & next_rd__data[9];
-  assign \$124  = hq_valid ? hq_idx : head_entry[8:0];
-  assign \$125  = \$123  ? next_rd__data[8:0] : \$124 ;
-  assign \$126  = ~ hq_take;
-  assign \$127  = hq_valid & \$126 ;
-  assign \$128  = ~ bypass;
-  assign \$129  = h_arrive & \$128 ;
-  assign \$130  = \$127  | \$129 ;
-  assign \$131  = r_entry[43] == w_par;
-  assign \$132  = r_rdy & \$131 ;
-  assign \$133  = ring_best < r_entry[42:9];
-  assign \$134  = ring_best_valid & \$133 ;
-  assign \$135  = ~ \$134 ;
-  assign \$136  = \$132  & \$135 ;
-  assign \$137  = ~ hq_next;
-  assign \$138  = \$136  & \$137 ;
-  assign \$139  = r_entry[43] == w_par;
-  assign \$140  = r_rdy & \$139 ;
-  assign \$141  = ring_best < r_entry[42:9];
-  assign \$142  = ring_best_valid & \$141 ;
-  assign \$143  = \$140  & \$142 ;
+  assign \$108  = head_entry[12:10] == level;
+  assign \$109  = head_entry[9] & \$108 ;
+  assign \$110  = h_pend & \$109 ;
+  assign \$111  = ~ w_node;
+  assign \$112  = ~ next_rd__data[9];
+  assign \$113  = \$111  | \$112 ;
+  assign \$114  = list_end & hq_valid;
+  assign \$115  = ~ hq_valid;
+  assign \$116  = list_end & \$115 ;
+  assign \$117  = \$116  & h_arrive;
+  assign \$118  = w_node & next_rd__data[9];
+  assign \$119  = \$118  | hq_take;
+  assign \$120  = \$119  | bypass;
+  assign \$121  = w_node & next_rd__data[9];
+  assign \$122  = hq_valid ? hq_idx : head_entry[8:0];
+  assign \$123  = \$121  ? next_rd__data[8:0] : \$122 ;
+  assign \$124  = ~ hq_take;
+  assign \$125  = hq_valid & \$124 ;
+  assign \$126  = ~ bypass;
+  assign \$127  = h_arrive & \$126 ;
+  assign \$128  = \$125  | \$127 ;
+  assign \$129  = r_entry[43] == w_par;
+  assign \$130  = r_rdy & \$129 ;
+  assign \$131  = ring_best < r_entry[42:9];
+  assign \$132  = ring_best_valid & \$131 ;
+  assign \$133  = ~ \$132 ;
+  assign \$134  = \$130  & \$133 ;
+  assign \$135  = ~ hq_next;
+  assign \$136  = \$134  & \$135 ;
+  assign \$137  = r_entry[43] == w_par;
+  assign \$138  = r_rdy & \$137 ;
+  assign \$139  = ring_best < r_entry[42:9];
+  assign \$140  = ring_best_valid & \$139 ;
+  assign \$141  = \$138  & \$140 ;
   assign nb_valid = best_valid | e3_valid;
-  assign \$144  = ~ best_valid;
-  assign \$145  = { d2, e3_idx } < { best_d2, best_idx };
-  assign \$146  = \$144  | \$145 ;
-  assign \$147  = e3_valid & \$146 ;
-  assign nb_d2 = \$147  ? d2 : best_d2;
-  assign \$148  = fetch ? best_idx : node_addr;
-  assign \$149  = rb_node_en ? rb_i : { 1'h0, \$148  };
-  assign \$150  = rb_node_en | node_issue;
-  assign read__en = \$150  | fetch;
-  assign \$151  = head_entry[12:10] == level;
-  assign \$152  = head_entry[9] & \$151 ;
-  assign \$153  = querying & c_start;
-  assign \$154  = querying & c_pending;
-  assign \$155  = ~ d1_valid;
-  assign \$156  = \$154  & \$155 ;
-  assign \$157  = ~ it_run;
-  assign \$158  = \$157  | ahead;
-  assign \$159  = a_par == w_par;
-  assign \$160  = a_valid & \$159 ;
-  assign \$161  = ~ \$160 ;
-  assign \$162  = \$158  & \$161 ;
-  assign \$163  = b_par == w_par;
-  assign \$164  = b_valid & \$163 ;
-  assign \$165  = ~ \$164 ;
-  assign \$166  = \$162  & \$165 ;
-  assign \$167  = r_entry[43] == w_par;
-  assign \$168  = r_rdy & \$167 ;
-  assign \$169  = ~ \$168 ;
-  assign \$170  = \$166  & \$169 ;
-  assign \$171  = ~ h_pend;
+  assign \$142  = ~ best_valid;
+  assign \$143  = { d2, e3_idx } < { best_d2, best_idx };
+  assign \$144  = \$142  | \$143 ;
+  assign \$145  = e3_valid & \$144 ;
+  assign nb_d2 = \$145  ? d2 : best_d2;
+  assign \$146  = fetch ? best_idx : node_addr;
+  assign \$147  = rb_node_en ? rb_i : { 1'h0, \$146  };
+  assign \$148  = rb_node_en | node_issue;
+  assign read__en = \$148  | fetch;
+  assign \$149  = head_entry[12:10] == level;
+  assign \$150  = head_entry[9] & \$149 ;
+  assign \$151  = querying & c_start;
+  assign \$152  = querying & c_pending;
+  assign \$153  = ~ d1_valid;
+  assign \$154  = \$152  & \$153 ;
+  assign \$155  = ~ it_run;
+  assign \$156  = \$155  | ahead;
+  assign \$157  = a_par == w_par;
+  assign \$158  = a_valid & \$157 ;
+  assign \$159  = ~ \$158 ;
+  assign \$160  = \$156  & \$159 ;
+  assign \$161  = b_par == w_par;
+  assign \$162  = b_valid & \$161 ;
+  assign \$163  = ~ \$162 ;
+  assign \$164  = \$160  & \$163 ;
+  assign \$165  = r_entry[43] == w_par;
+  assign \$166  = r_rdy & \$165 ;
+  assign \$167  = ~ \$166 ;
+  assign \$168  = \$164  & \$167 ;
+  assign \$169  = ~ h_pend;
+  assign \$170  = \$168  & \$169 ;
+  assign \$171  = ~ hq_valid;
   assign \$172  = \$170  & \$171 ;
-  assign \$173  = ~ hq_valid;
+  assign \$173  = ~ w_node;
   assign \$174  = \$172  & \$173 ;
-  assign \$175  = ~ w_node;
+  assign \$175  = ~ d1_valid;
   assign \$176  = \$174  & \$175 ;
-  assign \$177  = ~ d1_valid;
+  assign \$177  = ~ \$signal ;
   assign \$178  = \$176  & \$177 ;
-  assign \$179  = ~ \$signal ;
-  assign \$180  = \$178  & \$179 ;
-  assign \$181  = ~ \$signal$141 ;
-  assign ring_done = \$180  & \$181 ;
-  assign u0 = $signed(rel0) - $signed({ 1'h0, clo0 });
-  assign hi_u0 = $signed({ 1'h0, B }) - $signed(u0);
-  assign u1 = $signed(rel1) - $signed({ 1'h0, clo1 });
-  assign hi_u1 = $signed({ 1'h0, B }) - $signed(u1);
-  assign \$182  = $signed({ 1'h0, \$27  }) < $signed({ 1'h0, dim_max1 });
-  assign \$183  = $signed(rlo1) > $signed(1'h0);
-  assign \$184  = $signed({ 1'h0, \$26  }) < $signed({ 1'h0, dim_max0 });
-  assign \$185  = $signed(rlo0) > $signed(1'h0);
-  assign \$186  = $signed(u0) < $signed(20'h7ffff);
-  assign \$187  = \$185  & \$186 ;
-  assign \$188  = \$187  ? { u0[18], u0[18], u0 } : 21'h07ffff;
-  assign \$189  = $signed(hi_u0) < $signed(\$188 );
-  assign \$190  = \$184  & \$189 ;
-  assign \$191  = $signed(rlo0) > $signed(1'h0);
-  assign \$192  = $signed(u0) < $signed(20'h7ffff);
-  assign \$193  = \$191  & \$192 ;
-  assign \$194  = \$193  ? { u0[18], u0[18], u0 } : 21'h07ffff;
-  assign \$195  = \$190  ? { hi_u0[19], hi_u0 } : \$194 ;
-  assign \$196  = $signed(u1) < $signed(\$195 );
-  assign \$197  = \$183  & \$196 ;
-  assign \$198  = $signed({ 1'h0, \$26  }) < $signed({ 1'h0, dim_max0 });
-  assign \$199  = $signed(rlo0) > $signed(1'h0);
-  assign \$200  = $signed(u0) < $signed(20'h7ffff);
-  assign \$201  = \$199  & \$200 ;
-  assign \$202  = \$201  ? { u0[18], u0[18], u0 } : 21'h07ffff;
-  assign \$203  = $signed(hi_u0) < $signed(\$202 );
-  assign \$204  = \$198  & \$203 ;
-  assign \$205  = $signed(rlo0) > $signed(1'h0);
-  assign \$206  = $signed(u0) < $signed(20'h7ffff);
-  assign \$207  = \$205  & \$206 ;
-  assign \$208  = \$207  ? { u0[18], u0[18], u0 } : 21'h07ffff;
-  assign \$209  = \$204  ? { hi_u0[19], hi_u0 } : \$208 ;
-  assign \$210  = \$197  ? { u1[18], u1[18], u1 } : \$209 ;
-  assign \$211  = $signed(hi_u1) < $signed(\$210 );
-  assign \$212  = \$182  & \$211 ;
-  assign \$213  = $signed(rlo1) > $signed(1'h0);
-  assign \$214  = $signed({ 1'h0, \$26  }) < $signed({ 1'h0, dim_max0 });
-  assign \$215  = $signed(rlo0) > $signed(1'h0);
-  assign \$216  = $signed(u0) < $signed(20'h7ffff);
-  assign \$217  = \$215  & \$216 ;
-  assign \$218  = \$217  ? { u0[18], u0[18], u0 } : 21'h07ffff;
-  assign \$219  = $signed(hi_u0) < $signed(\$218 );
-  assign \$220  = \$214  & \$219 ;
-  assign \$221  = $signed(rlo0) > $signed(1'h0);
-  assign \$222  = $signed(u0) < $signed(20'h7ffff);
-  assign \$223  = \$221  & \$222 ;
-  assign \$224  = \$223  ? { u0[18], u0[18], u0 } : 21'h07ffff;
-  assign \$225  = \$220  ? { hi_u0[19], hi_u0 } : \$224 ;
-  assign \$226  = $signed(u1) < $signed(\$225 );
-  assign \$227  = \$213  & \$226 ;
-  assign \$228  = $signed({ 1'h0, \$26  }) < $signed({ 1'h0, dim_max0 });
-  assign \$229  = $signed(rlo0) > $signed(1'h0);
-  assign \$230  = $signed(u0) < $signed(20'h7ffff);
-  assign \$231  = \$229  & \$230 ;
-  assign \$232  = \$231  ? { u0[18], u0[18], u0 } : 21'h07ffff;
-  assign \$233  = $signed(hi_u0) < $signed(\$232 );
-  assign \$234  = \$228  & \$233 ;
-  assign \$235  = $signed(rlo0) > $signed(1'h0);
-  assign \$236  = $signed(u0) < $signed(20'h7ffff);
-  assign \$237  = \$235  & \$236 ;
-  assign \$238  = \$237  ? { u0[18], u0[18], u0 } : 21'h07ffff;
-  assign \$239  = \$234  ? { hi_u0[19], hi_u0 } : \$238 ;
-  assign \$240  = \$227  ? { u1[18], u1[18], u1 } : \$239 ;
-  assign \$241  = \$212  ? { hi_u1[19], hi_u1 } : \$240 ;
-  assign \$242  = $signed(\$241 ) + $signed({ 1'h0, rB });
-  assign \$243  = $signed(rlo0) > $signed(1'h0);
-  assign \$245  = $signed({ 1'h0, \$26  }) < $signed({ 1'h0, dim_max0 });
-  assign \$246  = \$244  | \$245 ;
-  assign \$247  = $signed(rlo1) > $signed(1'h0);
-  assign \$248  = \$246  | \$247 ;
-  assign \$249  = $signed({ 1'h0, \$27  }) < $signed({ 1'h0, dim_max1 });
-  assign any_bounded = \$248  | \$249 ;
-  assign \$250  = count + 1'h1;
-  assign \$251  = \$250  >= 10'h200;
-  assign \$252  = count + 1'h1;
-  assign \$253  = \$252  >= 8'h80;
-  assign \$254  = count + 1'h1;
-  assign \$255  = \$254  >= 6'h20;
-  assign \$256  = count + 1'h1;
-  assign \$257  = \$256  >= 4'h8;
-  assign \$258  = count + 1'h1;
-  assign \$259  = \$258  >= 2'h2;
-  assign \$260  = count + 1'h1;
-  assign \$261  = \$260  >= 1'h1;
-  assign \$263  = \$259  ? 3'h4 : 3'h5;
-  assign \$264  = \$257  ? 3'h3 : \$263 ;
-  assign \$265  = \$255  ? 3'h2 : \$264 ;
-  assign \$266  = \$253  ? 3'h1 : \$265 ;
-  assign \$267  = \$251  ? 3'h0 : \$266 ;
-  assign \$268  = \$267  < level;
-  assign \$269  = count - 1'h1;
-  assign \$270  = rb_i == \$269 ;
-  assign \$271  = ~ \$signal ;
-  assign \$272  = ~ \$signal$141 ;
-  assign \$273  = \$271  & \$272 ;
-  assign \$274  = ~ init_req;
-  assign \$275  = ring_done & \$274 ;
-  assign \$276  = ~ c_pending;
-  assign \$277  = \$275  & \$276 ;
-  assign \$278  = ~ c_start;
-  assign \$279  = \$277  & \$278 ;
-  assign \$280  = ~ sq_sel_bound;
-  assign \$281  = \$279  & \$280 ;
-  assign \$282  = ~ sq_bound_pending;
-  assign \$283  = \$281  & \$282 ;
-  assign \$284  = ~ it_run;
-  assign \$285  = ~ ahead;
-  assign \$286  = \$284  & \$285 ;
-  assign \$287  = \$286  & bounded_cur;
-  assign \$288  = ~ bounded_cur;
-  assign \$289  = nb_d2 < bsq_cur;
-  assign \$290  = nb_valid & \$289 ;
-  assign \$291  = \$288  | \$290 ;
-  assign \$292  = ! fsm_state;
-  assign \$293  = fsm_state == 1'h1;
-  assign \$294  = fsm_state == 2'h2;
-  assign \$295  = fsm_state == 2'h3;
-  assign \$296  = fsm_state == 3'h4;
-  assign \$297  = fsm_state == 3'h5;
-  assign \$298  = fsm_state == 3'h6;
-  assign \$299  = fsm_state == 3'h7;
-  assign \$300  = fsm_state == 4'h8;
-  assign \$301  = fsm_state == 4'h9;
-  assign \$302  = fsm_state == 4'ha;
-  assign \$303  = ~ it_stall;
-  assign \$304  = it_run & \$303 ;
-  assign \$305  = \$37 [3:0] == rlo1;
-  assign \$307  = \$37 [3:0] == \$27 ;
+  assign \$179  = ~ \$signal$141 ;
+  assign ring_done = \$178  & \$179 ;
+  assign bo_qu0 = $signed(\$180 ) >>> level;
+  assign \$181  = ~ lo_mask;
+  assign \$182  = \$1 [17:0] & { 1'h0, \$181  };
+  assign b_max_lo0 = B + max_lo0;
+  assign \$183  = $signed(bo_qu0) < $signed(1'h0);
+  assign \$184  = $signed(bo_qu0) > $signed({ 1'h0, dim_max0 });
+  assign \$185  = $signed(\$1 [17:0]) - $signed({ 1'h0, max_lo0 });
+  assign \$186  = \$184  ? \$185  : { \$182 [17], \$182  };
+  assign u_next0 = \$183  ? { \$1 [17], \$1 [17:0] } : \$186 ;
+  assign \$187  = $signed(bo_qu0) < $signed(1'h0);
+  assign \$188  = $signed({ 1'h0, B }) - $signed(\$1 [17:0]);
+  assign \$189  = $signed(bo_qu0) > $signed({ 1'h0, dim_max0 });
+  assign \$190  = $signed({ 1'h0, b_max_lo0 }) - $signed(\$1 [17:0]);
+  assign \$191  = $signed({ 1'h0, B }) - $signed(\$182 );
+  assign \$192  = \$189  ? \$190  : \$191 ;
+  assign hi_u_next0 = \$187  ? { \$188 [18], \$188  } : \$192 ;
+  assign bo_qu1 = $signed(\$193 ) >>> level;
+  assign \$194  = ~ lo_mask;
+  assign \$195  = \$12 [17:0] & { 1'h0, \$194  };
+  assign b_max_lo1 = B + max_lo1;
+  assign \$196  = $signed(bo_qu1) < $signed(1'h0);
+  assign \$197  = $signed(bo_qu1) > $signed({ 1'h0, dim_max1 });
+  assign \$198  = $signed(\$12 [17:0]) - $signed({ 1'h0, max_lo1 });
+  assign \$199  = \$197  ? \$198  : { \$195 [17], \$195  };
+  assign u_next1 = \$196  ? { \$12 [17], \$12 [17:0] } : \$199 ;
+  assign \$200  = $signed(bo_qu1) < $signed(1'h0);
+  assign \$201  = $signed({ 1'h0, B }) - $signed(\$12 [17:0]);
+  assign \$202  = $signed(bo_qu1) > $signed({ 1'h0, dim_max1 });
+  assign \$203  = $signed({ 1'h0, b_max_lo1 }) - $signed(\$12 [17:0]);
+  assign \$204  = $signed({ 1'h0, B }) - $signed(\$195 );
+  assign \$205  = \$202  ? \$203  : \$204 ;
+  assign hi_u_next1 = \$200  ? { \$201 [18], \$201  } : \$205 ;
+  assign bcand0 = lo_open0 ? { u0[18], u0[18], u0 } : 21'h07ffff;
+  assign bcand1 = hi_open0 ? { hi_u0[19], hi_u0 } : 21'h07ffff;
+  assign bcand2 = lo_open1 ? { u1[18], u1[18], u1 } : 21'h07ffff;
+  assign bcand3 = hi_open1 ? { hi_u1[19], hi_u1 } : 21'h07ffff;
+  assign \$206  = $signed(bcand1) < $signed(bcand0);
+  assign bmin4_0 = \$206  ? bcand1 : bcand0;
+  assign \$207  = $signed(bcand3) < $signed(bcand2);
+  assign bmin4_2 = \$207  ? bcand3 : bcand2;
+  assign \$208  = $signed(bmin4_2) < $signed(bmin4_0);
+  assign bmin2_0 = \$208  ? bmin4_2 : bmin4_0;
+  assign \$209  = $signed(bmin2_0) + $signed({ 1'h0, rB });
+  assign \$211  = \$210  | hi_open0;
+  assign \$212  = \$211  | lo_open1;
+  assign any_bounded = \$212  | hi_open1;
+  assign \$213  = count + 1'h1;
+  assign \$214  = \$213  >= 10'h200;
+  assign \$215  = count + 1'h1;
+  assign \$216  = \$215  >= 8'h80;
+  assign \$217  = count + 1'h1;
+  assign \$218  = \$217  >= 6'h20;
+  assign \$219  = count + 1'h1;
+  assign \$220  = \$219  >= 4'h8;
+  assign \$221  = count + 1'h1;
+  assign \$222  = \$221  >= 2'h2;
+  assign \$223  = count + 1'h1;
+  assign \$224  = \$223  >= 1'h1;
+  assign \$226  = \$222  ? 3'h4 : 3'h5;
+  assign \$227  = \$220  ? 3'h3 : \$226 ;
+  assign \$228  = \$218  ? 3'h2 : \$227 ;
+  assign \$229  = \$216  ? 3'h1 : \$228 ;
+  assign \$230  = \$214  ? 3'h0 : \$229 ;
+  assign \$231  = \$230  < level;
+  assign \$232  = count - 1'h1;
+  assign \$233  = rb_i == \$232 ;
+  assign \$234  = ~ \$signal ;
+  assign \$235  = ~ \$signal$141 ;
+  assign \$236  = \$234  & \$235 ;
+  assign \$237  = ~ init_req;
+  assign \$238  = ring_done & \$237 ;
+  assign \$239  = ~ c_pending;
+  assign \$240  = \$238  & \$239 ;
+  assign \$241  = ~ c_start;
+  assign \$242  = \$240  & \$241 ;
+  assign \$243  = ~ sq_sel_bound;
+  assign \$244  = \$242  & \$243 ;
+  assign \$245  = ~ sq_bound_pending;
+  assign \$246  = \$244  & \$245 ;
+  assign \$247  = ~ it_run;
+  assign \$248  = ~ ahead;
+  assign \$249  = \$247  & \$248 ;
+  assign \$250  = \$249  & bounded_cur;
+  assign \$251  = ~ bounded_cur;
+  assign \$252  = nb_d2 < bsq_cur;
+  assign \$253  = nb_valid & \$252 ;
+  assign \$254  = \$251  | \$253 ;
+  assign \$255  = ! fsm_state;
+  assign \$256  = fsm_state == 1'h1;
+  assign \$257  = fsm_state == 2'h2;
+  assign \$258  = fsm_state == 2'h3;
+  assign \$259  = fsm_state == 3'h4;
+  assign \$260  = fsm_state == 3'h5;
+  assign \$261  = fsm_state == 3'h6;
+  assign \$262  = fsm_state == 3'h7;
+  assign \$263  = fsm_state == 4'h8;
+  assign \$264  = fsm_state == 4'h9;
+  assign \$265  = fsm_state == 4'ha;
+  assign \$266  = ~ it_stall;
+  assign \$267  = it_run & \$266 ;
+  assign \$268  = \$35 [3:0] == rlo1;
+  assign \$270  = \$35 [3:0] == rhi1;
+  assign \$271  = \$269  | \$270 ;
+  assign \$272  = ! r;
+  assign \$273  = \$271  | \$272 ;
+  assign \$274  = $signed(rlo0) >= $signed(1'h0);
+  assign \$275  = \$273  | \$274 ;
+  assign \$276  = $signed(rhi0) <= $signed({ 1'h0, dim_max0 });
+  assign \$277  = \$275  | \$276 ;
+  assign \$278  = \$35 [3:0] == rlo1;
+  assign \$280  = \$35 [3:0] == rhi1;
+  assign \$281  = \$279  | \$280 ;
+  assign \$282  = ! r;
+  assign \$283  = \$281  | \$282 ;
+  assign \$284  = $signed(rlo0) >= $signed(1'h0);
+  assign \$285  = \$283  | \$284 ;
+  assign \$286  = \$285  ? { 2'h0, \$27 [4:0] } : rhi0;
+  assign \$287  = \$35 [3:0] == rlo1;
+  assign \$289  = \$35 [3:0] == rhi1;
+  assign \$290  = \$288  | \$289 ;
+  assign \$291  = ! r;
+  assign \$292  = \$290  | \$291 ;
+  assign \$293  = $signed(rlo0) >= $signed(1'h0);
+  assign \$294  = \$292  | \$293 ;
+  assign \$295  = \$294  ? \$30 [17:0] : \$33 [17:0];
+  assign \$296  = it_valid & in_row_has_next;
+  assign \$297  = it_box1 + 1'h1;
+  assign \$298  = \$297  == rlo1;
+  assign \$300  = it_box1 + 1'h1;
+  assign \$301  = \$300  == rhi1;
+  assign \$302  = \$299  | \$301 ;
+  assign \$303  = ! r;
+  assign \$304  = \$302  | \$303 ;
+  assign \$305  = $signed(rlo0) >= $signed(1'h0);
+  assign \$306  = \$304  | \$305 ;
+  assign \$307  = $signed(rhi0) <= $signed({ 1'h0, dim_max0 });
   assign \$308  = \$306  | \$307 ;
-  assign \$309  = ! r;
-  assign \$310  = \$308  | \$309 ;
-  assign \$311  = $signed(rlo0) >= $signed(1'h0);
-  assign \$312  = \$310  | \$311 ;
-  assign \$313  = $signed({ 1'h0, \$26  }) <= $signed({ 1'h0, dim_max0 });
-  assign \$314  = \$312  | \$313 ;
-  assign \$315  = \$37 [3:0] == rlo1;
-  assign \$317  = \$37 [3:0] == \$27 ;
+  assign \$309  = it_box1 + 1'h1;
+  assign \$310  = \$309  == rlo1;
+  assign \$312  = it_box1 + 1'h1;
+  assign \$313  = \$312  == rhi1;
+  assign \$314  = \$311  | \$313 ;
+  assign \$315  = ! r;
+  assign \$316  = \$314  | \$315 ;
+  assign \$317  = $signed(rlo0) >= $signed(1'h0);
   assign \$318  = \$316  | \$317 ;
-  assign \$319  = ! r;
-  assign \$320  = \$318  | \$319 ;
-  assign \$321  = $signed(rlo0) >= $signed(1'h0);
-  assign \$322  = \$320  | \$321 ;
-  assign \$323  = \$322  ? { 2'h0, \$29 [4:0] } : { 1'h0, \$26  };
-  assign \$324  = \$37 [3:0] == rlo1;
-  assign \$326  = \$37 [3:0] == \$27 ;
+  assign \$319  = \$318  ? { 2'h0, \$27 [4:0] } : rhi0;
+  assign \$320  = it_box1 + 1'h1;
+  assign \$321  = \$320  == rlo1;
+  assign \$323  = it_box1 + 1'h1;
+  assign \$324  = \$323  == rhi1;
+  assign \$325  = \$322  | \$324 ;
+  assign \$326  = ! r;
   assign \$327  = \$325  | \$326 ;
-  assign \$328  = ! r;
+  assign \$328  = $signed(rlo0) >= $signed(1'h0);
   assign \$329  = \$327  | \$328 ;
-  assign \$330  = $signed(rlo0) >= $signed(1'h0);
-  assign \$331  = \$329  | \$330 ;
-  assign \$332  = \$331  ? \$32 [17:0] : \$35 [17:0];
-  assign \$333  = it_valid & in_row_has_next;
-  assign \$334  = it_box1 + 1'h1;
-  assign \$335  = \$334  == rlo1;
-  assign \$337  = it_box1 + 1'h1;
-  assign \$338  = \$337  == \$27 ;
-  assign \$339  = \$336  | \$338 ;
-  assign \$340  = ! r;
-  assign \$341  = \$339  | \$340 ;
-  assign \$342  = $signed(rlo0) >= $signed(1'h0);
-  assign \$343  = \$341  | \$342 ;
-  assign \$344  = $signed({ 1'h0, \$26  }) <= $signed({ 1'h0, dim_max0 });
-  assign \$345  = \$343  | \$344 ;
-  assign \$346  = it_box1 + 1'h1;
-  assign \$347  = \$346  == rlo1;
-  assign \$349  = it_box1 + 1'h1;
-  assign \$350  = \$349  == \$27 ;
-  assign \$351  = \$348  | \$350 ;
-  assign \$352  = ! r;
-  assign \$353  = \$351  | \$352 ;
-  assign \$354  = $signed(rlo0) >= $signed(1'h0);
-  assign \$355  = \$353  | \$354 ;
-  assign \$356  = \$355  ? { 2'h0, \$29 [4:0] } : { 1'h0, \$26  };
-  assign \$357  = it_box1 + 1'h1;
-  assign \$358  = \$357  == rlo1;
-  assign \$360  = it_box1 + 1'h1;
-  assign \$361  = \$360  == \$27 ;
-  assign \$362  = \$359  | \$361 ;
-  assign \$363  = ! r;
-  assign \$364  = \$362  | \$363 ;
-  assign \$365  = $signed(rlo0) >= $signed(1'h0);
-  assign \$366  = \$364  | \$365 ;
-  assign \$367  = \$366  ? \$32 [17:0] : \$35 [17:0];
-  assign \$368  = it_box1 + 1'h1;
-  assign \$369  = $signed(it_lo1) + $signed({ 1'h0, B });
-  assign \$370  = ~ flush;
-  assign \$371  = it_emit & \$370 ;
-  assign \$372  = \$98 [16:0] > \$87 [16:0];
-  assign \$373  = \$372  ? \$98 [16:0] : \$87 [16:0];
-  assign \$376  = { 5'h00, \$374  } | \$375 ;
-  assign \$377  = ~ flush;
-  assign \$378  = a_valid & \$377 ;
-  assign \$379  = \$103 [16:0] * \$103 [16:0];
-  assign \$380  = ~ bypass;
-  assign \$381  = h_arrive & \$380 ;
-  assign \$382  = d1_valid | c_data;
-  assign \$383  = c_data ? c_index : walk_idx;
-  assign \$384  = c_data ? ins_state[31:0] : { 17'h00000, d_word[14:0] };
-  assign \$385  = $signed(sample[31:0]) - $signed(\$384 );
-  assign \$386  = c_data ? ins_state[63:32] : { 17'h00000, d_word[29:15] };
-  assign \$387  = $signed(sample[63:32]) - $signed(\$386 );
-  assign \$388  = $signed(diff0) * $signed(diff0);
-  assign \$389  = $signed(diff1) * $signed(diff1);
-  assign \$390  = sq0 + sq1;
-  assign \$391  = ~ best_valid;
-  assign \$392  = { d2, e3_idx } < { best_d2, best_idx };
-  assign \$393  = \$391  | \$392 ;
-  assign \$394  = e3_valid & \$393 ;
-  assign \$395  = querying & c_start;
-  assign \$396  = querying & c_pending;
-  assign \$397  = ~ d1_valid;
-  assign \$398  = \$396  & \$397 ;
-  assign \$399  = clear_addr + 1'h1;
-  assign \$400  = clear_addr == 9'h1ff;
-  assign \$401  = count + 1'h1;
-  assign \$402  = count + 1'h1;
-  assign \$403  = \$402  >= 10'h200;
-  assign \$404  = count + 1'h1;
-  assign \$405  = \$404  >= 8'h80;
-  assign \$406  = count + 1'h1;
-  assign \$407  = \$406  >= 6'h20;
-  assign \$408  = count + 1'h1;
-  assign \$409  = \$408  >= 4'h8;
-  assign \$410  = count + 1'h1;
-  assign \$411  = \$410  >= 2'h2;
-  assign \$412  = count + 1'h1;
-  assign \$413  = \$412  >= 1'h1;
-  assign \$415  = \$411  ? 3'h4 : 3'h5;
-  assign \$416  = \$409  ? 3'h3 : \$415 ;
-  assign \$417  = \$407  ? 3'h2 : \$416 ;
-  assign \$418  = \$405  ? 3'h1 : \$417 ;
-  assign \$419  = \$403  ? 3'h0 : \$418 ;
-  assign \$420  = \$419  < level;
-  assign \$421  = count + 1'h1;
-  assign \$422  = \$421  >= 10'h200;
-  assign \$423  = count + 1'h1;
-  assign \$424  = \$423  >= 8'h80;
-  assign \$425  = count + 1'h1;
-  assign \$426  = \$425  >= 6'h20;
-  assign \$427  = count + 1'h1;
-  assign \$428  = \$427  >= 4'h8;
-  assign \$429  = count + 1'h1;
-  assign \$430  = \$429  >= 2'h2;
-  assign \$431  = count + 1'h1;
-  assign \$432  = \$431  >= 1'h1;
-  assign \$434  = \$430  ? 3'h4 : 3'h5;
-  assign \$435  = \$428  ? 3'h3 : \$434 ;
-  assign \$436  = \$426  ? 3'h2 : \$435 ;
-  assign \$437  = \$424  ? 3'h1 : \$436 ;
-  assign \$438  = \$422  ? 3'h0 : \$437 ;
-  assign \$439  = rb_i + 1'h1;
-  assign \$440  = count - 1'h1;
-  assign \$441  = rb_i == \$440 ;
-  assign \$442  = ~ \$signal ;
-  assign \$443  = ~ \$signal$141 ;
-  assign \$444  = \$442  & \$443 ;
-  assign \$445  = ~ it_run;
-  assign \$446  = ~ ahead;
-  assign \$447  = \$445  & \$446 ;
+  assign \$330  = \$329  ? \$30 [17:0] : \$33 [17:0];
+  assign \$331  = it_box1 + 1'h1;
+  assign \$332  = $signed(it_lo1) + $signed({ 1'h0, B });
+  assign \$333  = ~ flush;
+  assign \$334  = it_emit & \$333 ;
+  assign \$335  = \$96 [16:0] > \$85 [16:0];
+  assign \$336  = \$335  ? \$96 [16:0] : \$85 [16:0];
+  assign \$339  = { 5'h00, \$337  } | \$338 ;
+  assign \$340  = ~ flush;
+  assign \$341  = a_valid & \$340 ;
+  assign \$342  = \$101 [16:0] * \$101 [16:0];
+  assign \$343  = ~ bypass;
+  assign \$344  = h_arrive & \$343 ;
+  assign \$345  = d1_valid | c_data;
+  assign \$346  = c_data ? c_index : walk_idx;
+  assign \$347  = c_data ? ins_state[31:0] : { 17'h00000, d_word[14:0] };
+  assign \$348  = $signed(sample[31:0]) - $signed(\$347 );
+  assign \$349  = c_data ? ins_state[63:32] : { 17'h00000, d_word[29:15] };
+  assign \$350  = $signed(sample[63:32]) - $signed(\$349 );
+  assign \$351  = $signed(diff0) * $signed(diff0);
+  assign \$352  = $signed(diff1) * $signed(diff1);
+  assign \$353  = sq0 + sq1;
+  assign \$354  = ~ best_valid;
+  assign \$355  = { d2, e3_idx } < { best_d2, best_idx };
+  assign \$356  = \$354  | \$355 ;
+  assign \$357  = e3_valid & \$356 ;
+  assign \$358  = querying & c_start;
+  assign \$359  = querying & c_pending;
+  assign \$360  = ~ d1_valid;
+  assign \$361  = \$359  & \$360 ;
+  assign \$362  = clear_addr + 1'h1;
+  assign \$363  = clear_addr == 9'h1ff;
+  assign \$364  = \$6 [4:0] > 1'h0;
+  assign \$365  = \$6 [4:0] < dim_max0;
+  assign \$366  = \$17 [3:0] > 1'h0;
+  assign \$367  = \$17 [3:0] < dim_max1;
+  assign \$368  = count + 1'h1;
+  assign \$369  = count + 1'h1;
+  assign \$370  = \$369  >= 10'h200;
+  assign \$371  = count + 1'h1;
+  assign \$372  = \$371  >= 8'h80;
+  assign \$373  = count + 1'h1;
+  assign \$374  = \$373  >= 6'h20;
+  assign \$375  = count + 1'h1;
+  assign \$376  = \$375  >= 4'h8;
+  assign \$377  = count + 1'h1;
+  assign \$378  = \$377  >= 2'h2;
+  assign \$379  = count + 1'h1;
+  assign \$380  = \$379  >= 1'h1;
+  assign \$382  = \$378  ? 3'h4 : 3'h5;
+  assign \$383  = \$376  ? 3'h3 : \$382 ;
+  assign \$384  = \$374  ? 3'h2 : \$383 ;
+  assign \$385  = \$372  ? 3'h1 : \$384 ;
+  assign \$386  = \$370  ? 3'h0 : \$385 ;
+  assign \$387  = \$386  < level;
+  assign \$388  = count + 1'h1;
+  assign \$389  = \$388  >= 10'h200;
+  assign \$390  = count + 1'h1;
+  assign \$391  = \$390  >= 8'h80;
+  assign \$392  = count + 1'h1;
+  assign \$393  = \$392  >= 6'h20;
+  assign \$394  = count + 1'h1;
+  assign \$395  = \$394  >= 4'h8;
+  assign \$396  = count + 1'h1;
+  assign \$397  = \$396  >= 2'h2;
+  assign \$398  = count + 1'h1;
+  assign \$399  = \$398  >= 1'h1;
+  assign \$401  = \$397  ? 3'h4 : 3'h5;
+  assign \$402  = \$395  ? 3'h3 : \$401 ;
+  assign \$403  = \$393  ? 3'h2 : \$402 ;
+  assign \$404  = \$391  ? 3'h1 : \$403 ;
+  assign \$405  = \$389  ? 3'h0 : \$404 ;
+  assign \$406  = \$6 [4:0] > 1'h0;
+  assign \$407  = \$6 [4:0] < dim_max0;
+  assign \$408  = \$17 [3:0] > 1'h0;
+  assign \$409  = \$17 [3:0] < dim_max1;
+  assign \$410  = rb_i + 1'h1;
+  assign \$411  = count - 1'h1;
+  assign \$412  = rb_i == \$411 ;
+  assign \$413  = ~ \$signal ;
+  assign \$414  = ~ \$signal$141 ;
+  assign \$415  = \$413  & \$414 ;
+  assign \$416  = ~ it_run;
+  assign \$417  = ~ ahead;
+  assign \$418  = \$416  & \$417 ;
+  assign \$419  = \$418  & bounded_cur;
+  assign \$420  = ~ bounded_cur;
+  assign \$421  = nb_d2 < bsq_cur;
+  assign \$422  = nb_valid & \$421 ;
+  assign \$423  = \$420  | \$422 ;
+  assign \$424  = ~ w_par;
+  assign \$425  = r + 1'h1;
+  assign \$426  = rB + B;
+  assign \$427  = $signed(rlo0) - $signed(2'h1);
+  assign \$428  = $signed(rhi0) + $signed(2'h1);
+  assign \$429  = $signed(rlo0) > $signed(2'h1);
+  assign \$430  = $signed(rhi0) + $signed(2'h1);
+  assign \$431  = $signed(\$430 ) < $signed({ 1'h0, dim_max0 });
+  assign \$432  = $signed(rlo1) - $signed(2'h1);
+  assign \$433  = $signed(rhi1) + $signed(2'h1);
+  assign \$434  = $signed(rlo1) > $signed(2'h1);
+  assign \$435  = $signed(rhi1) + $signed(2'h1);
   \rrt_axi.system.core0.tree.fifo  fifo (
     .clk(clk),
     .flush(flush),
-    .level(\level$50 ),
+    .level(\level$48 ),
     .r_data(r_entry),
     .r_en(r_en),
     .r_rdy(r_rdy),
@@ -17918,7 +17964,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
   );
   \rrt_axi.system.core0.tree.node_mem  node_mem (
     .clk(clk),
-    .read__addr(\$149 [8:0]),
+    .read__addr(\$147 [8:0]),
     .read__data(d_word),
     .read__en(read__en),
     .rst(rst),
@@ -17944,7 +17990,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     h_arrive = 1'h0;
     if (searching) begin
-      h_arrive = \$112 ;
+      h_arrive = \$110 ;
     end
   end
   always @* begin
@@ -17958,56 +18004,56 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     list_end = 1'h0;
     if (searching) begin
-      list_end = \$115 ;
+      list_end = \$113 ;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     hq_take = 1'h0;
     if (searching) begin
-      hq_take = \$116 ;
+      hq_take = \$114 ;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     bypass = 1'h0;
     if (searching) begin
-      bypass = \$119 ;
+      bypass = \$117 ;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     node_issue = 1'h0;
     if (searching) begin
-      node_issue = \$122 ;
+      node_issue = \$120 ;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     node_addr = 9'h000;
     if (searching) begin
-      node_addr = \$125 ;
+      node_addr = \$123 ;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     hq_next = 1'h0;
     if (searching) begin
-      hq_next = \$130 ;
+      hq_next = \$128 ;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     pop = 1'h0;
     if (searching) begin
-      pop = \$138 ;
+      pop = \$136 ;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     pop_skip = 1'h0;
     if (searching) begin
-      pop_skip = \$143 ;
+      pop_skip = \$141 ;
     end
   end
   always @* begin
@@ -18028,7 +18074,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     c_taken = 1'h0;
-    if (\$153 ) begin
+    if (\$151 ) begin
       c_taken = 1'h1;
     end
     casez (fsm_state)
@@ -18045,8 +18091,8 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
     c_data = 1'h0;
-    if (\$153 ) begin
-    end else if (\$156 ) begin
+    if (\$151 ) begin
+    end else if (\$154 ) begin
       c_data = 1'h1;
     end
     casez (fsm_state)
@@ -18140,7 +18186,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
           q_ready = 1'h1;
       4'h2:
           (* full_case = 1 *)
-          if (\$268 ) begin
+          if (\$231 ) begin
           end else begin
             q_ready = 1'h1;
           end
@@ -18162,7 +18208,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
           end
       4'h2:
           (* full_case = 1 *)
-          if (\$268 ) begin
+          if (\$231 ) begin
           end else begin
             if (q_start) begin
               bo_src = 2'h0;
@@ -18315,7 +18361,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h2:
           (* full_case = 1 *)
-          if (\$268 ) begin
+          if (\$231 ) begin
           end else begin
             done = 1'h1;
           end
@@ -18324,13 +18370,13 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
       4'h6:
           /* empty */;
       4'h7:
-          if (\$270 ) begin
+          if (\$233 ) begin
             done = 1'h1;
           end
       4'h3:
           /* empty */;
       4'h8:
-          if (\$273 ) begin
+          if (\$236 ) begin
             done = 1'h1;
           end
       4'h9:
@@ -18482,7 +18528,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
       4'h4:
           /* empty */;
       4'ha:
-          decide = \$283 ;
+          decide = \$246 ;
     endcase
   end
   always @* begin
@@ -18542,7 +18588,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
       4'ha:
           if (init_req) begin
           end else if (decide) begin
-            if (\$291 ) begin
+            if (\$254 ) begin
               flush = 1'h1;
             end
           end
@@ -18550,13 +18596,13 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$458  = it_run;
+    \$449  = it_run;
     if (it_init) begin
-      \$458  = 1'h1;
-    end else if (\$304 ) begin
-      if (\$333 ) begin
+      \$449  = 1'h1;
+    end else if (\$267 ) begin
+      if (\$296 ) begin
       end else if (outer_done) begin
-        \$458  = 1'h0;
+        \$449  = 1'h0;
       end
     end
     casez (fsm_state)
@@ -18583,12 +18629,155 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
       4'ha:
           if (init_req) begin
           end else if (decide) begin
-            if (\$452 ) begin
-              \$458  = 1'h0;
+            if (\$423 ) begin
+              \$449  = 1'h0;
             end
           end
     endcase
     if (\soft ) begin
+      \$449  = 1'h0;
+    end
+    if (rst) begin
+      \$449  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$450  = it_valid;
+    if (it_init) begin
+      \$450  = \$277 ;
+    end else if (\$267 ) begin
+      (* full_case = 1 *)
+      if (\$296 ) begin
+      end else if (outer_done) begin
+        \$450  = 1'h0;
+      end else begin
+        \$450  = \$308 ;
+      end
+    end
+    if (\soft ) begin
+      \$450  = 1'h0;
+    end
+    if (rst) begin
+      \$450  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$451  = it_box0;
+    if (it_init) begin
+      \$451  = \$286 [4:0];
+    end else if (\$267 ) begin
+      (* full_case = 1 *)
+      if (\$296 ) begin
+        \$451  = \$63 [4:0];
+      end else if (outer_done) begin
+      end else begin
+        \$451  = \$319 [4:0];
+      end
+    end
+    if (\soft ) begin
+      \$451  = 5'h00;
+    end
+    if (rst) begin
+      \$451  = 5'h00;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$452  = it_lo0;
+    if (it_init) begin
+      \$452  = \$295 ;
+    end else if (\$267 ) begin
+      (* full_case = 1 *)
+      if (\$296 ) begin
+        \$452  = \$72 [17:0];
+      end else if (outer_done) begin
+      end else begin
+        \$452  = \$330 ;
+      end
+    end
+    if (\soft ) begin
+      \$452  = 18'h00000;
+    end
+    if (rst) begin
+      \$452  = 18'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$453  = it_box1;
+    if (it_init) begin
+      \$453  = \$35 [3:0];
+    end else if (\$267 ) begin
+      (* full_case = 1 *)
+      if (\$296 ) begin
+      end else if (outer_done) begin
+      end else begin
+        \$453  = \$331 [3:0];
+      end
+    end
+    if (\soft ) begin
+      \$453  = 4'h0;
+    end
+    if (rst) begin
+      \$453  = 4'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$454  = it_lo1;
+    if (it_init) begin
+      \$454  = \$38 [17:0];
+    end else if (\$267 ) begin
+      (* full_case = 1 *)
+      if (\$296 ) begin
+      end else if (outer_done) begin
+      end else begin
+        \$454  = \$332 [17:0];
+      end
+    end
+    if (\soft ) begin
+      \$454  = 18'h00000;
+    end
+    if (rst) begin
+      \$454  = 18'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$455  = \$334 ;
+    if (\soft ) begin
+      \$455  = 1'h0;
+    end
+    if (rst) begin
+      \$455  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$456  = \$336 ;
+    if (\soft ) begin
+      \$456  = 17'h00000;
+    end
+    if (rst) begin
+      \$456  = 17'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$457  = \$339 [8:0];
+    if (\soft ) begin
+      \$457  = 9'h000;
+    end
+    if (rst) begin
+      \$457  = 9'h000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$458  = r[0];
+    if (\soft ) begin
       \$458  = 1'h0;
     end
     if (rst) begin
@@ -18597,18 +18786,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$459  = it_valid;
-    if (it_init) begin
-      \$459  = \$314 ;
-    end else if (\$304 ) begin
-      (* full_case = 1 *)
-      if (\$333 ) begin
-      end else if (outer_done) begin
-        \$459  = 1'h0;
-      end else begin
-        \$459  = \$345 ;
-      end
-    end
+    \$459  = \$341 ;
     if (\soft ) begin
       \$459  = 1'h0;
     end
@@ -18618,89 +18796,53 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$460  = it_box0;
-    if (it_init) begin
-      \$460  = \$323 [4:0];
-    end else if (\$304 ) begin
-      (* full_case = 1 *)
-      if (\$333 ) begin
-        \$460  = \$65 [4:0];
-      end else if (outer_done) begin
-      end else begin
-        \$460  = \$356 [4:0];
-      end
-    end
+    \$460  = \$342 ;
     if (\soft ) begin
-      \$460  = 5'h00;
+      \$460  = 34'h000000000;
     end
     if (rst) begin
-      \$460  = 5'h00;
+      \$460  = 34'h000000000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$461  = it_lo0;
-    if (it_init) begin
-      \$461  = \$332 ;
-    end else if (\$304 ) begin
-      (* full_case = 1 *)
-      if (\$333 ) begin
-        \$461  = \$74 [17:0];
-      end else if (outer_done) begin
-      end else begin
-        \$461  = \$367 ;
-      end
-    end
+    \$461  = a_addr;
     if (\soft ) begin
-      \$461  = 18'h00000;
+      \$461  = 9'h000;
     end
     if (rst) begin
-      \$461  = 18'h00000;
+      \$461  = 9'h000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$462  = it_box1;
-    if (it_init) begin
-      \$462  = \$37 [3:0];
-    end else if (\$304 ) begin
-      (* full_case = 1 *)
-      if (\$333 ) begin
-      end else if (outer_done) begin
-      end else begin
-        \$462  = \$368 [3:0];
-      end
-    end
+    \$462  = a_par;
     if (\soft ) begin
-      \$462  = 4'h0;
+      \$462  = 1'h0;
     end
     if (rst) begin
-      \$462  = 4'h0;
+      \$462  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$463  = it_lo1;
-    if (it_init) begin
-      \$463  = \$40 [17:0];
-    end else if (\$304 ) begin
-      (* full_case = 1 *)
-      if (\$333 ) begin
-      end else if (outer_done) begin
-      end else begin
-        \$463  = \$369 [17:0];
-      end
+    \$463  = h_pend;
+    if (searching) begin
+      \$463  = pop;
     end
     if (\soft ) begin
-      \$463  = 18'h00000;
+      \$463  = 1'h0;
     end
     if (rst) begin
-      \$463  = 18'h00000;
+      \$463  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$464  = \$371 ;
+    \$464  = w_node;
+    if (searching) begin
+      \$464  = node_issue;
+    end
     if (\soft ) begin
       \$464  = 1'h0;
     end
@@ -18710,256 +18852,160 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$465  = \$373 ;
-    if (\soft ) begin
-      \$465  = 17'h00000;
-    end
-    if (rst) begin
-      \$465  = 17'h00000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$466  = \$376 [8:0];
-    if (\soft ) begin
-      \$466  = 9'h000;
-    end
-    if (rst) begin
-      \$466  = 9'h000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$467  = r[0];
-    if (\soft ) begin
-      \$467  = 1'h0;
-    end
-    if (rst) begin
-      \$467  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$468  = \$378 ;
-    if (\soft ) begin
-      \$468  = 1'h0;
-    end
-    if (rst) begin
-      \$468  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$469  = \$379 ;
-    if (\soft ) begin
-      \$469  = 34'h000000000;
-    end
-    if (rst) begin
-      \$469  = 34'h000000000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$470  = a_addr;
-    if (\soft ) begin
-      \$470  = 9'h000;
-    end
-    if (rst) begin
-      \$470  = 9'h000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$471  = a_par;
-    if (\soft ) begin
-      \$471  = 1'h0;
-    end
-    if (rst) begin
-      \$471  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$472  = h_pend;
+    \$465  = hq_valid;
     if (searching) begin
-      \$472  = pop;
+      \$465  = hq_next;
     end
     if (\soft ) begin
-      \$472  = 1'h0;
+      \$465  = 1'h0;
     end
     if (rst) begin
-      \$472  = 1'h0;
+      \$465  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$473  = w_node;
+    \$466  = hq_idx;
     if (searching) begin
-      \$473  = node_issue;
-    end
-    if (\soft ) begin
-      \$473  = 1'h0;
-    end
-    if (rst) begin
-      \$473  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$474  = hq_valid;
-    if (searching) begin
-      \$474  = hq_next;
-    end
-    if (\soft ) begin
-      \$474  = 1'h0;
-    end
-    if (rst) begin
-      \$474  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$475  = hq_idx;
-    if (searching) begin
-      if (\$381 ) begin
-        \$475  = head_entry[8:0];
+      if (\$344 ) begin
+        \$466  = head_entry[8:0];
       end
     end
     if (\soft ) begin
-      \$475  = 9'h000;
+      \$466  = 9'h000;
     end
     if (rst) begin
-      \$475  = 9'h000;
+      \$466  = 9'h000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$476  = walk_idx;
+    \$467  = walk_idx;
     if (node_issue) begin
-      \$476  = node_addr;
+      \$467  = node_addr;
     end
     if (\soft ) begin
-      \$476  = 9'h000;
+      \$467  = 9'h000;
     end
     if (rst) begin
-      \$476  = 9'h000;
+      \$467  = 9'h000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$477  = \$382 ;
+    \$468  = \$345 ;
     if (\soft ) begin
-      \$477  = 1'h0;
+      \$468  = 1'h0;
     end
     if (rst) begin
-      \$477  = 1'h0;
+      \$468  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$478  = \$383 ;
+    \$469  = \$346 ;
     if (\soft ) begin
-      \$478  = 9'h000;
+      \$469  = 9'h000;
     end
     if (rst) begin
-      \$478  = 9'h000;
+      \$469  = 9'h000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$479  = \$385 [16:0];
+    \$470  = \$348 [16:0];
     if (\soft ) begin
-      \$479  = 17'h00000;
+      \$470  = 17'h00000;
     end
     if (rst) begin
-      \$479  = 17'h00000;
+      \$470  = 17'h00000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$480  = \$387 [16:0];
+    \$471  = \$350 [16:0];
     if (\soft ) begin
-      \$480  = 17'h00000;
+      \$471  = 17'h00000;
     end
     if (rst) begin
-      \$480  = 17'h00000;
+      \$471  = 17'h00000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$481  = \$signal ;
+    \$472  = \$signal ;
     if (\soft ) begin
-      \$481  = 1'h0;
+      \$472  = 1'h0;
     end
     if (rst) begin
-      \$481  = 1'h0;
+      \$472  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$482  = \$signal$177 ;
+    \$473  = \$signal$198 ;
     if (\soft ) begin
-      \$482  = 9'h000;
+      \$473  = 9'h000;
     end
     if (rst) begin
-      \$482  = 9'h000;
+      \$473  = 9'h000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$483  = \$388 ;
+    \$474  = \$351 ;
     if (\soft ) begin
-      \$483  = 34'h000000000;
+      \$474  = 34'h000000000;
     end
     if (rst) begin
-      \$483  = 34'h000000000;
+      \$474  = 34'h000000000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$484  = \$389 ;
+    \$475  = \$352 ;
     if (\soft ) begin
-      \$484  = 34'h000000000;
+      \$475  = 34'h000000000;
     end
     if (rst) begin
-      \$484  = 34'h000000000;
+      \$475  = 34'h000000000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$485  = \$signal$141 ;
+    \$476  = \$signal$141 ;
     if (\soft ) begin
-      \$485  = 1'h0;
+      \$476  = 1'h0;
     end
     if (rst) begin
-      \$485  = 1'h0;
+      \$476  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$486  = \$signal$183 ;
+    \$477  = \$signal$204 ;
     if (\soft ) begin
-      \$486  = 9'h000;
+      \$477  = 9'h000;
     end
     if (rst) begin
-      \$486  = 9'h000;
+      \$477  = 9'h000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$487  = \$390 [33:0];
+    \$478  = \$353 [33:0];
     if (\soft ) begin
-      \$487  = 34'h000000000;
+      \$478  = 34'h000000000;
     end
     if (rst) begin
-      \$487  = 34'h000000000;
+      \$478  = 34'h000000000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$488  = best_valid;
-    if (\$394 ) begin
-      \$488  = 1'h1;
+    \$479  = best_valid;
+    if (\$357 ) begin
+      \$479  = 1'h1;
     end
     casez (fsm_state)
       4'h0:
@@ -18969,80 +19015,303 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
           end else if (ins_start) begin
           end else if (c_start) begin
           end else if (q_start) begin
-            \$488  = 1'h0;
+            \$479  = 1'h0;
           end
       4'h2:
           (* full_case = 1 *)
-          if (\$420 ) begin
+          if (\$387 ) begin
           end else begin
             if (q_start) begin
-              \$488  = 1'h0;
+              \$479  = 1'h0;
             end
           end
     endcase
     if (\soft ) begin
-      \$488  = 1'h0;
+      \$479  = 1'h0;
     end
     if (rst) begin
-      \$488  = 1'h0;
+      \$479  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$489  = best_d2;
-    if (\$394 ) begin
-      \$489  = d2;
+    \$480  = best_d2;
+    if (\$357 ) begin
+      \$480  = d2;
     end
     if (\soft ) begin
-      \$489  = 34'h000000000;
+      \$480  = 34'h000000000;
     end
     if (rst) begin
-      \$489  = 34'h000000000;
+      \$480  = 34'h000000000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$490  = best_idx;
-    if (\$394 ) begin
-      \$490  = e3_idx;
+    \$481  = best_idx;
+    if (\$357 ) begin
+      \$481  = e3_idx;
     end
     if (\soft ) begin
-      \$490  = 9'h000;
+      \$481  = 9'h000;
     end
     if (rst) begin
-      \$490  = 9'h000;
+      \$481  = 9'h000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$491  = c_pending;
-    if (\$395 ) begin
-      \$491  = 1'h1;
-    end else if (\$398 ) begin
-      \$491  = 1'h0;
+    \$482  = c_pending;
+    if (\$358 ) begin
+      \$482  = 1'h1;
+    end else if (\$361 ) begin
+      \$482  = 1'h0;
     end
     if (\soft ) begin
-      \$491  = 1'h0;
+      \$482  = 1'h0;
     end
     if (rst) begin
-      \$491  = 1'h0;
+      \$482  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$492  = clear_addr;
+    \$483  = clear_addr;
     casez (fsm_state)
       4'h0:
         begin
-          \$492  = \$399 [8:0];
-          if (\$400 ) begin
-            \$492  = 9'h000;
+          \$483  = \$362 [8:0];
+          if (\$363 ) begin
+            \$483  = 9'h000;
           end
         end
       4'h1:
           if (clear) begin
-            \$492  = 9'h000;
+            \$483  = 9'h000;
           end
+    endcase
+    if (\soft ) begin
+      \$483  = 9'h000;
+    end
+    if (rst) begin
+      \$483  = 9'h000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$484  = count;
+    casez (fsm_state)
+      4'h0:
+          if (\$363 ) begin
+            \$484  = 10'h000;
+          end
+      4'h1:
+          /* empty */;
+      4'h2:
+          \$484  = \$368 [9:0];
+    endcase
+    if (\soft ) begin
+      \$484  = 10'h000;
+    end
+    if (rst) begin
+      \$484  = 10'h000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$485  = level;
+    casez (fsm_state)
+      4'h0:
+          if (\$363 ) begin
+            \$485  = 3'h5;
+          end
+      4'h1:
+          /* empty */;
+      4'h2:
+          if (\$387 ) begin
+            \$485  = \$405 ;
+          end
+    endcase
+    if (\soft ) begin
+      \$485  = 3'h5;
+    end
+    if (rst) begin
+      \$485  = 3'h5;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$486  = fsm_state;
+    casez (fsm_state)
+      4'h0:
+          if (\$363 ) begin
+            \$486  = 4'h1;
+          end
+      4'h1:
+          if (clear) begin
+            \$486  = 4'h0;
+          end else if (ins_start) begin
+            \$486  = 4'h2;
+          end else if (c_start) begin
+            \$486  = 4'h3;
+          end else if (q_start) begin
+            \$486  = 4'h4;
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$387 ) begin
+            \$486  = 4'h5;
+          end else begin
+            (* full_case = 1 *)
+            if (q_start) begin
+              \$486  = 4'h4;
+            end else begin
+              \$486  = 4'h1;
+            end
+          end
+      4'h5:
+          \$486  = 4'h6;
+      4'h6:
+          \$486  = 4'h7;
+      4'h7:
+          (* full_case = 1 *)
+          if (\$412 ) begin
+            \$486  = 4'h1;
+          end else begin
+            \$486  = 4'h5;
+          end
+      4'h3:
+          \$486  = 4'h8;
+      4'h8:
+          if (\$415 ) begin
+            \$486  = 4'h1;
+          end
+      4'h9:
+          \$486  = 4'h1;
+      4'h4:
+          \$486  = 4'ha;
+      4'ha:
+          if (init_req) begin
+          end else if (decide) begin
+            if (\$423 ) begin
+              \$486  = 4'h9;
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$486  = 4'h0;
+    end
+    if (rst) begin
+      \$486  = 4'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$487  = considered;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+            \$487  = 32'd0;
+          end
+    endcase
+    if (\soft ) begin
+      \$487  = 32'd0;
+    end
+    if (rst) begin
+      \$487  = 32'd0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$488  = box_reads;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+            \$488  = 32'd0;
+          end
+    endcase
+    if (\soft ) begin
+      \$488  = 32'd0;
+    end
+    if (rst) begin
+      \$488  = 32'd0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$489  = node_reads;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+            \$489  = 32'd0;
+          end
+    endcase
+    if (\soft ) begin
+      \$489  = 32'd0;
+    end
+    if (rst) begin
+      \$489  = 32'd0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$490  = rings;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+            \$490  = 32'd0;
+          end
+    endcase
+    if (\soft ) begin
+      \$490  = 32'd0;
+    end
+    if (rst) begin
+      \$490  = 32'd0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$491  = rebuild_nodes;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+            \$491  = 32'd0;
+          end
+    endcase
+    if (\soft ) begin
+      \$491  = 32'd0;
+    end
+    if (rst) begin
+      \$491  = 32'd0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$492  = sel_addr;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+            \$492  = \$25 [8:0];
+          end
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          \$492  = \$25 [8:0];
     endcase
     if (\soft ) begin
       \$492  = 9'h000;
@@ -19053,230 +19322,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$493  = count;
-    casez (fsm_state)
-      4'h0:
-          if (\$400 ) begin
-            \$493  = 10'h000;
-          end
-      4'h1:
-          /* empty */;
-      4'h2:
-          \$493  = \$401 [9:0];
-    endcase
-    if (\soft ) begin
-      \$493  = 10'h000;
-    end
-    if (rst) begin
-      \$493  = 10'h000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$494  = level;
-    casez (fsm_state)
-      4'h0:
-          if (\$400 ) begin
-            \$494  = 3'h5;
-          end
-      4'h1:
-          /* empty */;
-      4'h2:
-          if (\$420 ) begin
-            \$494  = \$438 ;
-          end
-    endcase
-    if (\soft ) begin
-      \$494  = 3'h5;
-    end
-    if (rst) begin
-      \$494  = 3'h5;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$495  = fsm_state;
-    casez (fsm_state)
-      4'h0:
-          if (\$400 ) begin
-            \$495  = 4'h1;
-          end
-      4'h1:
-          if (clear) begin
-            \$495  = 4'h0;
-          end else if (ins_start) begin
-            \$495  = 4'h2;
-          end else if (c_start) begin
-            \$495  = 4'h3;
-          end else if (q_start) begin
-            \$495  = 4'h4;
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$420 ) begin
-            \$495  = 4'h5;
-          end else begin
-            (* full_case = 1 *)
-            if (q_start) begin
-              \$495  = 4'h4;
-            end else begin
-              \$495  = 4'h1;
-            end
-          end
-      4'h5:
-          \$495  = 4'h6;
-      4'h6:
-          \$495  = 4'h7;
-      4'h7:
-          (* full_case = 1 *)
-          if (\$441 ) begin
-            \$495  = 4'h1;
-          end else begin
-            \$495  = 4'h5;
-          end
-      4'h3:
-          \$495  = 4'h8;
-      4'h8:
-          if (\$444 ) begin
-            \$495  = 4'h1;
-          end
-      4'h9:
-          \$495  = 4'h1;
-      4'h4:
-          \$495  = 4'ha;
-      4'ha:
-          if (init_req) begin
-          end else if (decide) begin
-            if (\$452 ) begin
-              \$495  = 4'h9;
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$495  = 4'h0;
-    end
-    if (rst) begin
-      \$495  = 4'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$496  = considered;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-            \$496  = 32'd0;
-          end
-    endcase
-    if (\soft ) begin
-      \$496  = 32'd0;
-    end
-    if (rst) begin
-      \$496  = 32'd0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$497  = box_reads;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-            \$497  = 32'd0;
-          end
-    endcase
-    if (\soft ) begin
-      \$497  = 32'd0;
-    end
-    if (rst) begin
-      \$497  = 32'd0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$498  = node_reads;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-            \$498  = 32'd0;
-          end
-    endcase
-    if (\soft ) begin
-      \$498  = 32'd0;
-    end
-    if (rst) begin
-      \$498  = 32'd0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$499  = rings;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-            \$499  = 32'd0;
-          end
-    endcase
-    if (\soft ) begin
-      \$499  = 32'd0;
-    end
-    if (rst) begin
-      \$499  = 32'd0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$500  = rebuild_nodes;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-            \$500  = 32'd0;
-          end
-    endcase
-    if (\soft ) begin
-      \$500  = 32'd0;
-    end
-    if (rst) begin
-      \$500  = 32'd0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$501  = sel_addr;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-            \$501  = \$25 [8:0];
-          end
-      4'h2:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          \$501  = \$25 [8:0];
-    endcase
-    if (\soft ) begin
-      \$501  = 9'h000;
-    end
-    if (rst) begin
-      \$501  = 9'h000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$502  = sample;
+    \$493  = sample;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -19285,27 +19331,27 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
           end else if (ins_start) begin
           end else if (c_start) begin
           end else if (q_start) begin
-            \$502  = q_sample;
+            \$493  = q_sample;
           end
       4'h2:
           (* full_case = 1 *)
-          if (\$420 ) begin
+          if (\$387 ) begin
           end else begin
             if (q_start) begin
-              \$502  = q_sample;
+              \$493  = q_sample;
             end
           end
     endcase
     if (\soft ) begin
-      \$502  = 64'h0000000000000000;
+      \$493  = 64'h0000000000000000;
     end
     if (rst) begin
-      \$502  = 64'h0000000000000000;
+      \$493  = 64'h0000000000000000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$503  = r;
+    \$494  = r;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -19314,14 +19360,14 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
           end else if (ins_start) begin
           end else if (c_start) begin
           end else if (q_start) begin
-            \$503  = 5'h00;
+            \$494  = 5'h00;
           end
       4'h2:
           (* full_case = 1 *)
-          if (\$420 ) begin
+          if (\$387 ) begin
           end else begin
             if (q_start) begin
-              \$503  = 5'h00;
+              \$494  = 5'h00;
             end
           end
       4'h5:
@@ -19342,28 +19388,28 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
           if (init_req) begin
           end else if (decide) begin
             (* full_case = 1 *)
-            if (\$452 ) begin
+            if (\$423 ) begin
             end else begin
               (* full_case = 1 *)
               if (ahead) begin
               end else begin
-                \$503  = \$454 [4:0];
+                \$494  = \$425 [4:0];
               end
             end
-          end else if (\$448 ) begin
-            \$503  = \$456 [4:0];
+          end else if (\$419 ) begin
+            \$494  = \$437 [4:0];
           end
     endcase
     if (\soft ) begin
-      \$503  = 5'h00;
+      \$494  = 5'h00;
     end
     if (rst) begin
-      \$503  = 5'h00;
+      \$494  = 5'h00;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$504  = rB;
+    \$495  = rB;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -19372,14 +19418,14 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
           end else if (ins_start) begin
           end else if (c_start) begin
           end else if (q_start) begin
-            \$504  = 18'h00000;
+            \$495  = 18'h00000;
           end
       4'h2:
           (* full_case = 1 *)
-          if (\$420 ) begin
+          if (\$387 ) begin
           end else begin
             if (q_start) begin
-              \$504  = 18'h00000;
+              \$495  = 18'h00000;
             end
           end
       4'h5:
@@ -19400,28 +19446,28 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
           if (init_req) begin
           end else if (decide) begin
             (* full_case = 1 *)
-            if (\$452 ) begin
+            if (\$423 ) begin
             end else begin
               (* full_case = 1 *)
               if (ahead) begin
               end else begin
-                \$504  = \$455 [17:0];
+                \$495  = \$426 [17:0];
               end
             end
-          end else if (\$448 ) begin
-            \$504  = \$457 [17:0];
+          end else if (\$419 ) begin
+            \$495  = \$438 [17:0];
           end
     endcase
     if (\soft ) begin
-      \$504  = 18'h00000;
+      \$495  = 18'h00000;
     end
     if (rst) begin
-      \$504  = 18'h00000;
+      \$495  = 18'h00000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$505  = w_par;
+    \$496  = w_par;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -19430,14 +19476,14 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
           end else if (ins_start) begin
           end else if (c_start) begin
           end else if (q_start) begin
-            \$505  = 1'h0;
+            \$496  = 1'h0;
           end
       4'h2:
           (* full_case = 1 *)
-          if (\$420 ) begin
+          if (\$387 ) begin
           end else begin
             if (q_start) begin
-              \$505  = 1'h0;
+              \$496  = 1'h0;
             end
           end
       4'h5:
@@ -19458,22 +19504,22 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
           if (init_req) begin
           end else if (decide) begin
             (* full_case = 1 *)
-            if (\$452 ) begin
+            if (\$423 ) begin
             end else begin
-              \$505  = \$453 ;
+              \$496  = \$424 ;
             end
           end
     endcase
     if (\soft ) begin
-      \$505  = 1'h0;
+      \$496  = 1'h0;
     end
     if (rst) begin
-      \$505  = 1'h0;
+      \$496  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$506  = ring_best_valid;
+    \$497  = ring_best_valid;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -19482,14 +19528,14 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
           end else if (ins_start) begin
           end else if (c_start) begin
           end else if (q_start) begin
-            \$506  = 1'h0;
+            \$497  = 1'h0;
           end
       4'h2:
           (* full_case = 1 *)
-          if (\$420 ) begin
+          if (\$387 ) begin
           end else begin
             if (q_start) begin
-              \$506  = 1'h0;
+              \$497  = 1'h0;
             end
           end
       4'h5:
@@ -19510,22 +19556,22 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
           if (init_req) begin
           end else if (decide) begin
             (* full_case = 1 *)
-            if (\$452 ) begin
+            if (\$423 ) begin
             end else begin
-              \$506  = nb_valid;
+              \$497  = nb_valid;
             end
           end
     endcase
     if (\soft ) begin
-      \$506  = 1'h0;
+      \$497  = 1'h0;
     end
     if (rst) begin
-      \$506  = 1'h0;
+      \$497  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$507  = rel0;
+    \$498  = rel0;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -19534,14 +19580,391 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
           end else if (ins_start) begin
           end else if (c_start) begin
           end else if (q_start) begin
-            \$507  = \$1 [17:0];
+            \$498  = \$1 [17:0];
           end
       4'h2:
           (* full_case = 1 *)
-          if (\$420 ) begin
+          if (\$387 ) begin
           end else begin
             if (q_start) begin
-              \$507  = \$1 [17:0];
+              \$498  = \$1 [17:0];
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$498  = 18'h00000;
+    end
+    if (rst) begin
+      \$498  = 18'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$499  = cbox0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$499  = \$6 [4:0];
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$387 ) begin
+          end else begin
+            if (q_start) begin
+              \$499  = \$6 [4:0];
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$499  = 5'h00;
+    end
+    if (rst) begin
+      \$499  = 5'h00;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$500  = clo0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$500  = \$11 [16:0];
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$387 ) begin
+          end else begin
+            if (q_start) begin
+              \$500  = \$11 [16:0];
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$500  = 17'h00000;
+    end
+    if (rst) begin
+      \$500  = 17'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$501  = rlo0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$501  = { 1'h0, \$6 [4:0] };
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$387 ) begin
+          end else begin
+            if (q_start) begin
+              \$501  = { 1'h0, \$6 [4:0] };
+            end
+          end
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          /* empty */;
+      4'ha:
+          if (init_req) begin
+          end else if (decide) begin
+            (* full_case = 1 *)
+            if (\$423 ) begin
+            end else begin
+              (* full_case = 1 *)
+              if (ahead) begin
+              end else begin
+                \$501  = \$427 [5:0];
+              end
+            end
+          end else if (\$419 ) begin
+            \$501  = \$439 [5:0];
+          end
+    endcase
+    if (\soft ) begin
+      \$501  = 6'h00;
+    end
+    if (rst) begin
+      \$501  = 6'h00;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$502  = rhi0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$502  = { 2'h0, \$6 [4:0] };
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$387 ) begin
+          end else begin
+            if (q_start) begin
+              \$502  = { 2'h0, \$6 [4:0] };
+            end
+          end
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          /* empty */;
+      4'ha:
+          if (init_req) begin
+          end else if (decide) begin
+            (* full_case = 1 *)
+            if (\$423 ) begin
+            end else begin
+              (* full_case = 1 *)
+              if (ahead) begin
+              end else begin
+                \$502  = \$428 [6:0];
+              end
+            end
+          end else if (\$419 ) begin
+            \$502  = \$440 [6:0];
+          end
+    endcase
+    if (\soft ) begin
+      \$502  = 7'h00;
+    end
+    if (rst) begin
+      \$502  = 7'h00;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$503  = lo_open0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$503  = \$364 ;
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$387 ) begin
+          end else begin
+            if (q_start) begin
+              \$503  = \$406 ;
+            end
+          end
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          /* empty */;
+      4'ha:
+          if (init_req) begin
+          end else if (decide) begin
+            (* full_case = 1 *)
+            if (\$423 ) begin
+            end else begin
+              (* full_case = 1 *)
+              if (ahead) begin
+              end else begin
+                \$503  = \$429 ;
+              end
+            end
+          end else if (\$419 ) begin
+            \$503  = \$441 ;
+          end
+    endcase
+    if (\soft ) begin
+      \$503  = 1'h0;
+    end
+    if (rst) begin
+      \$503  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$504  = hi_open0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$504  = \$365 ;
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$387 ) begin
+          end else begin
+            if (q_start) begin
+              \$504  = \$407 ;
+            end
+          end
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          /* empty */;
+      4'ha:
+          if (init_req) begin
+          end else if (decide) begin
+            (* full_case = 1 *)
+            if (\$423 ) begin
+            end else begin
+              (* full_case = 1 *)
+              if (ahead) begin
+              end else begin
+                \$504  = \$431 ;
+              end
+            end
+          end else if (\$419 ) begin
+            \$504  = \$443 ;
+          end
+    endcase
+    if (\soft ) begin
+      \$504  = 1'h0;
+    end
+    if (rst) begin
+      \$504  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$505  = u0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$505  = u_next0;
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$387 ) begin
+          end else begin
+            if (q_start) begin
+              \$505  = u_next0;
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$505  = 19'h00000;
+    end
+    if (rst) begin
+      \$505  = 19'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$506  = hi_u0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$506  = hi_u_next0;
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$387 ) begin
+          end else begin
+            if (q_start) begin
+              \$506  = hi_u_next0;
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$506  = 20'h00000;
+    end
+    if (rst) begin
+      \$506  = 20'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$507  = rel1;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$507  = \$12 [17:0];
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$387 ) begin
+          end else begin
+            if (q_start) begin
+              \$507  = \$12 [17:0];
             end
           end
     endcase
@@ -19554,7 +19977,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$508  = cbox0;
+    \$508  = cbox1;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -19563,27 +19986,27 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
           end else if (ins_start) begin
           end else if (c_start) begin
           end else if (q_start) begin
-            \$508  = \$6 [4:0];
+            \$508  = \$17 [3:0];
           end
       4'h2:
           (* full_case = 1 *)
-          if (\$420 ) begin
+          if (\$387 ) begin
           end else begin
             if (q_start) begin
-              \$508  = \$6 [4:0];
+              \$508  = \$17 [3:0];
             end
           end
     endcase
     if (\soft ) begin
-      \$508  = 5'h00;
+      \$508  = 4'h0;
     end
     if (rst) begin
-      \$508  = 5'h00;
+      \$508  = 4'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$509  = clo0;
+    \$509  = clo1;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -19592,14 +20015,14 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
           end else if (ins_start) begin
           end else if (c_start) begin
           end else if (q_start) begin
-            \$509  = \$11 [16:0];
+            \$509  = \$22 [16:0];
           end
       4'h2:
           (* full_case = 1 *)
-          if (\$420 ) begin
+          if (\$387 ) begin
           end else begin
             if (q_start) begin
-              \$509  = \$11 [16:0];
+              \$509  = \$22 [16:0];
             end
           end
     endcase
@@ -19612,7 +20035,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$510  = rel1;
+    \$510  = rlo1;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -19621,118 +20044,16 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
           end else if (ins_start) begin
           end else if (c_start) begin
           end else if (q_start) begin
-            \$510  = \$12 [17:0];
+            \$510  = { 2'h0, \$17 [3:0] };
           end
       4'h2:
           (* full_case = 1 *)
-          if (\$420 ) begin
+          if (\$387 ) begin
           end else begin
             if (q_start) begin
-              \$510  = \$12 [17:0];
+              \$510  = { 2'h0, \$17 [3:0] };
             end
           end
-    endcase
-    if (\soft ) begin
-      \$510  = 18'h00000;
-    end
-    if (rst) begin
-      \$510  = 18'h00000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$511  = cbox1;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$511  = \$17 [3:0];
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$420 ) begin
-          end else begin
-            if (q_start) begin
-              \$511  = \$17 [3:0];
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$511  = 4'h0;
-    end
-    if (rst) begin
-      \$511  = 4'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$512  = clo1;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$512  = \$22 [16:0];
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$420 ) begin
-          end else begin
-            if (q_start) begin
-              \$512  = \$22 [16:0];
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$512  = 17'h00000;
-    end
-    if (rst) begin
-      \$512  = 17'h00000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$513  = rb_i;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          if (\$420 ) begin
-            \$513  = 10'h000;
-          end
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          \$513  = \$439 [9:0];
-    endcase
-    if (\soft ) begin
-      \$513  = 10'h000;
-    end
-    if (rst) begin
-      \$513  = 10'h000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$514  = bound;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          /* empty */;
       4'h5:
           /* empty */;
       4'h6:
@@ -19746,10 +20067,224 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
       4'h9:
           /* empty */;
       4'h4:
-          \$514  = \$242 [18:0];
+          /* empty */;
       4'ha:
           if (init_req) begin
-            \$514  = \$242 [18:0];
+          end else if (decide) begin
+            (* full_case = 1 *)
+            if (\$423 ) begin
+            end else begin
+              (* full_case = 1 *)
+              if (ahead) begin
+              end else begin
+                \$510  = \$432 [5:0];
+              end
+            end
+          end else if (\$419 ) begin
+            \$510  = \$444 [5:0];
+          end
+    endcase
+    if (\soft ) begin
+      \$510  = 6'h00;
+    end
+    if (rst) begin
+      \$510  = 6'h00;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$511  = rhi1;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$511  = { 3'h0, \$17 [3:0] };
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$387 ) begin
+          end else begin
+            if (q_start) begin
+              \$511  = { 3'h0, \$17 [3:0] };
+            end
+          end
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          /* empty */;
+      4'ha:
+          if (init_req) begin
+          end else if (decide) begin
+            (* full_case = 1 *)
+            if (\$423 ) begin
+            end else begin
+              (* full_case = 1 *)
+              if (ahead) begin
+              end else begin
+                \$511  = \$433 [6:0];
+              end
+            end
+          end else if (\$419 ) begin
+            \$511  = \$445 [6:0];
+          end
+    endcase
+    if (\soft ) begin
+      \$511  = 7'h00;
+    end
+    if (rst) begin
+      \$511  = 7'h00;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$512  = lo_open1;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$512  = \$366 ;
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$387 ) begin
+          end else begin
+            if (q_start) begin
+              \$512  = \$408 ;
+            end
+          end
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          /* empty */;
+      4'ha:
+          if (init_req) begin
+          end else if (decide) begin
+            (* full_case = 1 *)
+            if (\$423 ) begin
+            end else begin
+              (* full_case = 1 *)
+              if (ahead) begin
+              end else begin
+                \$512  = \$434 ;
+              end
+            end
+          end else if (\$419 ) begin
+            \$512  = \$446 ;
+          end
+    endcase
+    if (\soft ) begin
+      \$512  = 1'h0;
+    end
+    if (rst) begin
+      \$512  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$513  = hi_open1;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$513  = \$367 ;
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$387 ) begin
+          end else begin
+            if (q_start) begin
+              \$513  = \$409 ;
+            end
+          end
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          /* empty */;
+      4'ha:
+          if (init_req) begin
+          end else if (decide) begin
+            (* full_case = 1 *)
+            if (\$423 ) begin
+            end else begin
+              (* full_case = 1 *)
+              if (ahead) begin
+              end else begin
+                \$513  = \$436 ;
+              end
+            end
+          end else if (\$419 ) begin
+            \$513  = \$448 ;
+          end
+    endcase
+    if (\soft ) begin
+      \$513  = 1'h0;
+    end
+    if (rst) begin
+      \$513  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$514  = u1;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$514  = u_next1;
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$387 ) begin
+          end else begin
+            if (q_start) begin
+              \$514  = u_next1;
+            end
           end
     endcase
     if (\soft ) begin
@@ -19761,7 +20296,62 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$515  = sq_sel_bound;
+    \$515  = hi_u1;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$515  = hi_u_next1;
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$387 ) begin
+          end else begin
+            if (q_start) begin
+              \$515  = hi_u_next1;
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$515  = 20'h00000;
+    end
+    if (rst) begin
+      \$515  = 20'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$516  = rb_i;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          if (\$387 ) begin
+            \$516  = 10'h000;
+          end
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          \$516  = \$410 [9:0];
+    endcase
+    if (\soft ) begin
+      \$516  = 10'h000;
+    end
+    if (rst) begin
+      \$516  = 10'h000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$517  = bound;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -19782,25 +20372,61 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
       4'h9:
           /* empty */;
       4'h4:
-          \$515  = 1'h1;
+          \$517  = \$209 [18:0];
+      4'ha:
+          if (init_req) begin
+            \$517  = \$209 [18:0];
+          end
+    endcase
+    if (\soft ) begin
+      \$517  = 19'h00000;
+    end
+    if (rst) begin
+      \$517  = 19'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
+    \$518  = sq_sel_bound;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          \$518  = 1'h1;
       4'ha:
         begin
-          \$515  = 1'h0;
+          \$518  = 1'h0;
           if (init_req) begin
-            \$515  = 1'h1;
+            \$518  = 1'h1;
           end
         end
     endcase
     if (\soft ) begin
-      \$515  = 1'h0;
+      \$518  = 1'h0;
     end
     if (rst) begin
-      \$515  = 1'h0;
+      \$518  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$516  = sq_dest;
+    \$519  = sq_dest;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -19821,22 +20447,22 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
       4'h9:
           /* empty */;
       4'h4:
-          \$516  = 1'h0;
+          \$519  = 1'h0;
       4'ha:
           if (init_req) begin
-            \$516  = ahead;
+            \$519  = ahead;
           end
     endcase
     if (\soft ) begin
-      \$516  = 1'h0;
+      \$519  = 1'h0;
     end
     if (rst) begin
-      \$516  = 1'h0;
+      \$519  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$517  = bounded_cur;
+    \$520  = bounded_cur;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -19857,34 +20483,34 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
       4'h9:
           /* empty */;
       4'h4:
-          \$517  = any_bounded;
+          \$520  = any_bounded;
       4'ha:
           if (init_req) begin
             (* full_case = 1 *)
             if (ahead) begin
             end else begin
-              \$517  = any_bounded;
+              \$520  = any_bounded;
             end
           end else if (decide) begin
             (* full_case = 1 *)
-            if (\$452 ) begin
+            if (\$423 ) begin
             end else begin
               if (ahead) begin
-                \$517  = bounded_next;
+                \$520  = bounded_next;
               end
             end
           end
     endcase
     if (\soft ) begin
-      \$517  = 1'h0;
+      \$520  = 1'h0;
     end
     if (rst) begin
-      \$517  = 1'h0;
+      \$520  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$518  = sq_bound_pending;
+    \$521  = sq_bound_pending;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -19909,23 +20535,23 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
       4'ha:
         begin
           if (sq_sel_bound) begin
-            \$518  = 1'h1;
+            \$521  = 1'h1;
           end
           if (sq_bound_pending) begin
-            \$518  = 1'h0;
+            \$521  = 1'h0;
           end
         end
     endcase
     if (\soft ) begin
-      \$518  = 1'h0;
+      \$521  = 1'h0;
     end
     if (rst) begin
-      \$518  = 1'h0;
+      \$521  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$519  = bsq_next;
+    \$522  = bsq_next;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -19950,20 +20576,20 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
       4'ha:
           if (sq_bound_pending) begin
             if (sq_dest) begin
-              \$519  = b_sq;
+              \$522  = b_sq;
             end
           end
     endcase
     if (\soft ) begin
-      \$519  = 34'h000000000;
+      \$522  = 34'h000000000;
     end
     if (rst) begin
-      \$519  = 34'h000000000;
+      \$522  = 34'h000000000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$520  = bsq_cur;
+    \$523  = bsq_cur;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -19991,31 +20617,31 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
             (* full_case = 1 *)
             if (sq_dest) begin
             end else begin
-              \$520  = b_sq;
+              \$523  = b_sq;
             end
           end
           if (init_req) begin
           end else if (decide) begin
             (* full_case = 1 *)
-            if (\$452 ) begin
+            if (\$423 ) begin
             end else begin
               if (ahead) begin
-                \$520  = bsq_next;
+                \$523  = bsq_next;
               end
             end
           end
         end
     endcase
     if (\soft ) begin
-      \$520  = 34'h000000000;
+      \$523  = 34'h000000000;
     end
     if (rst) begin
-      \$520  = 34'h000000000;
+      \$523  = 34'h000000000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$521  = init_req;
+    \$524  = init_req;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -20039,31 +20665,31 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'ha:
           if (init_req) begin
-            \$521  = 1'h0;
+            \$524  = 1'h0;
           end else if (decide) begin
             (* full_case = 1 *)
-            if (\$452 ) begin
+            if (\$423 ) begin
             end else begin
               (* full_case = 1 *)
               if (ahead) begin
               end else begin
-                \$521  = 1'h1;
+                \$524  = 1'h1;
               end
             end
-          end else if (\$448 ) begin
-            \$521  = 1'h1;
+          end else if (\$419 ) begin
+            \$524  = 1'h1;
           end
     endcase
     if (\soft ) begin
-      \$521  = 1'h0;
+      \$524  = 1'h0;
     end
     if (rst) begin
-      \$521  = 1'h0;
+      \$524  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$522  = bounded_next;
+    \$525  = bounded_next;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -20088,20 +20714,20 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
       4'ha:
           if (init_req) begin
             if (ahead) begin
-              \$522  = any_bounded;
+              \$525  = any_bounded;
             end
           end
     endcase
     if (\soft ) begin
-      \$522  = 1'h0;
+      \$525  = 1'h0;
     end
     if (rst) begin
-      \$522  = 1'h0;
+      \$525  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    \$523  = ring_best;
+    \$526  = ring_best;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -20127,17 +20753,17 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
           if (init_req) begin
           end else if (decide) begin
             (* full_case = 1 *)
-            if (\$452 ) begin
+            if (\$423 ) begin
             end else begin
-              \$523  = nb_d2;
+              \$526  = nb_d2;
             end
           end
     endcase
     if (\soft ) begin
-      \$523  = 34'h000000000;
+      \$526  = 34'h000000000;
     end
     if (rst) begin
-      \$523  = 34'h000000000;
+      \$526  = 34'h000000000;
     end
   end
   always @* begin
@@ -20257,25 +20883,23 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign bo_box1 = \$17 [3:0];
   assign bo_lo1 = \$22 [16:0];
   assign bo_addr = \$25 [8:0];
-  assign rhi0 = { 1'h0, \$26  };
-  assign rhi1 = { 1'h0, \$27  };
-  assign ring_first0 = \$29 [4:0];
-  assign ring_first_lo0 = \$32 [17:0];
-  assign ring_last0 = \$34 [4:0];
-  assign ring_hi_lo0 = \$35 [17:0];
-  assign ring_first1 = \$37 [3:0];
-  assign ring_first_lo1 = \$40 [17:0];
-  assign ring_last1 = \$42 [3:0];
-  assign ring_hi_lo1 = \$43 [17:0];
-  assign in_row_next_x = \$65 [4:0];
-  assign in_row_next_lo = \$74 [17:0];
-  assign rel_m0 = \$78 [18:0];
-  assign left0 = \$79 [18:0];
-  assign gap0 = \$87 [16:0];
-  assign rel_m1 = \$89 [18:0];
-  assign left1 = \$90 [18:0];
-  assign gap1 = \$98 [16:0];
-  assign sq_in = \$103 [16:0];
+  assign ring_first0 = \$27 [4:0];
+  assign ring_first_lo0 = \$30 [17:0];
+  assign ring_last0 = \$32 [4:0];
+  assign ring_hi_lo0 = \$33 [17:0];
+  assign ring_first1 = \$35 [3:0];
+  assign ring_first_lo1 = \$38 [17:0];
+  assign ring_last1 = \$40 [3:0];
+  assign ring_hi_lo1 = \$41 [17:0];
+  assign in_row_next_x = \$63 [4:0];
+  assign in_row_next_lo = \$72 [17:0];
+  assign rel_m0 = \$76 [18:0];
+  assign left0 = \$77 [18:0];
+  assign gap0 = \$85 [16:0];
+  assign rel_m1 = \$87 [18:0];
+  assign left1 = \$88 [18:0];
+  assign gap1 = \$96 [16:0];
+  assign sq_in = \$101 [16:0];
   assign w_data = w_entry;
   assign r_data = r_entry;
   assign head_rd__data = head_entry;
@@ -20284,10 +20908,12 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign read__data = d_word;
   assign r_index = best_idx;
   assign r_d2 = best_d2;
-  assign read__addr = \$149 [8:0];
+  assign read__addr = \$147 [8:0];
   assign next_rd__addr = node_addr;
   assign next_rd__en = node_issue;
-  assign bnd = \$242 [18:0];
+  assign bo_off0 = { \$182 [17], \$182  };
+  assign bo_off1 = { \$195 [17], \$195  };
+  assign bnd = \$209 [18:0];
   assign c_state = ins_state;
   assign \bo_in[0]  = bo_in[31:0];
   assign \bo_in[1]  = bo_in[63:32];
@@ -20343,7 +20969,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign \c_state.y  = ins_state[63:32];
   assign \c_state.theta  = ins_state[79:64];
   assign stored[8:0] = head_entry[8:0];
-  assign stored[9] = \$152 ;
+  assign stored[9] = \$150 ;
   assign rb_pos[63:32] = { 17'h00000, d_word[29:15] };
   assign rb_pos[31:0] = { 17'h00000, d_word[14:0] };
   assign ins_word[45:30] = ins_state[79:64];
@@ -20352,32 +20978,34 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign r_state[79:64] = d_word[45:30];
   assign r_state[63:32] = { 17'h00000, d_word[29:15] };
   assign r_state[31:0] = { 17'h00000, d_word[14:0] };
-  assign w_entry[43] = \$109 ;
-  assign w_entry[42:9] = \$108 ;
-  assign w_entry[8:0] = \$107 [8:0];
+  assign w_entry[43] = \$107 ;
+  assign w_entry[42:9] = \$106 ;
+  assign w_entry[8:0] = \$105 [8:0];
   assign \$2  = { \$1 [17], \$1 [17], \$1 [17], \$1 [17], \$1 [17], \$1 [17], \$1 [17], \$1 [17], \$1 [17], \$1 [17], \$1 [17:10] };
   assign \$13  = { \$12 [17], \$12 [17], \$12 [17], \$12 [17], \$12 [17], \$12 [17], \$12 [17], \$12 [17], \$12 [17], \$12 [17], \$12 [17:10] };
   assign \$23  = { 1'h0, \$6 [4:0] };
   assign \$24  = { 2'h0, \$17 [3:0], 5'h00 };
-  assign \$45  = \$44 ;
-  assign \$59  = \$58 ;
-  assign \$67  = \$66 ;
-  assign \$72  = { rB, 1'h0 };
-  assign \$100  = { 17'h00000, \$99 [18:17] };
-  assign \$104  = { 1'h0, cbox0 };
-  assign \$105  = { 2'h0, cbox1, 5'h00 };
-  assign \$244  = \$243 ;
-  assign \$262  = 3'h5;
-  assign \$306  = \$305 ;
-  assign \$316  = \$315 ;
-  assign \$325  = \$324 ;
-  assign \$336  = \$335 ;
-  assign \$348  = \$347 ;
-  assign \$359  = \$358 ;
-  assign \$374  = { 1'h0, it_box0 };
-  assign \$375  = { 2'h0, it_box1, 5'h00 };
-  assign \$414  = 3'h5;
-  assign \$433  = 3'h5;
+  assign \$43  = \$42 ;
+  assign \$57  = \$56 ;
+  assign \$65  = \$64 ;
+  assign \$70  = { rB, 1'h0 };
+  assign \$98  = { 17'h00000, \$97 [18:17] };
+  assign \$102  = { 1'h0, cbox0 };
+  assign \$103  = { 2'h0, cbox1, 5'h00 };
+  assign \$180  = { \$1 [17], \$1 [17], \$1 [17], \$1 [17], \$1 [17], \$1 [17], \$1 [17], \$1 [17], \$1 [17], \$1 [17], \$1 [17:10] };
+  assign \$193  = { \$12 [17], \$12 [17], \$12 [17], \$12 [17], \$12 [17], \$12 [17], \$12 [17], \$12 [17], \$12 [17], \$12 [17], \$12 [17:10] };
+  assign \$210  = lo_open0;
+  assign \$225  = 3'h5;
+  assign \$269  = \$268 ;
+  assign \$279  = \$278 ;
+  assign \$288  = \$287 ;
+  assign \$299  = \$298 ;
+  assign \$311  = \$310 ;
+  assign \$322  = \$321 ;
+  assign \$337  = { 1'h0, it_box0 };
+  assign \$338  = { 2'h0, it_box1, 5'h00 };
+  assign \$381  = 3'h5;
+  assign \$400  = 3'h5;
 endmodule
 
 (* generator = "Amaranth" *)
@@ -24445,7 +25073,7 @@ module \rrt_axi.system.core1.ext (rst, cordic__req__ready, cordic__resp__valid, 
     .\a$11 (\port$6569$320 [13:0]),
     .clk(clk),
     .done(\done$27 ),
-    .\port$7382$0 (\$80 ),
+    .\port$7430$0 (\$80 ),
     .rst(rst),
     .\soft (\soft ),
     .start(\start$8 )
@@ -24819,7 +25447,7 @@ module \rrt_axi.system.core1.ext (rst, cordic__req__ready, cordic__resp__valid, 
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core1.ext.pre (rst, \soft , \a$11 , start, a, \port$7382$0 , done, clk);
+module \rrt_axi.system.core1.ext.pre (rst, \soft , \a$11 , start, a, \port$7430$0 , done, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$15  = 0;
   input rst;
   wire rst;
@@ -24831,8 +25459,8 @@ module \rrt_axi.system.core1.ext.pre (rst, \soft , \a$11 , start, a, \port$7382$
   wire start;
   output [13:0] a;
   reg [13:0] a = 14'h0000;
-  output [16:0] \port$7382$0 ;
-  wire [16:0] \port$7382$0 ;
+  output [16:0] \port$7430$0 ;
+  wire [16:0] \port$7430$0 ;
   output done;
   reg done = 1'h0;
   input clk;
@@ -25029,7 +25657,7 @@ module \rrt_axi.system.core1.ext.pre (rst, \soft , \a$11 , start, a, \port$7382$
   end
   assign p = { acc[16:0], a };
   assign b = 17'h136ea;
-  assign \port$7382$0  = acc[16:0];
+  assign \port$7430$0  = acc[16:0];
   assign \$1  = { b1, 1'h0 };
   assign \$6  = fsm_state;
   assign \$7  = 18'h26dd4;
@@ -25231,8 +25859,8 @@ module \rrt_axi.system.core1.sampler (rst, \soft , seed, \port$6569$112 , sample
     .\port$2438$0 (lfsr_step13[0]),
     .\port$2441$0 (lfsr_step14[0]),
     .\port$2448$0 (\$33 ),
-    .\port$7131$0 (state[0]),
-    .\port$7152$0 (\$54 ),
+    .\port$7155$0 (state[0]),
+    .\port$7176$0 (\$54 ),
     .rst(rst),
     .\soft (\soft ),
     .start(start)
@@ -25527,8 +26155,8 @@ module \rrt_axi.system.core1.sampler (rst, \soft , seed, \port$6569$112 , sample
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core1.sampler.mul (rst, \port$2399$0 , \port$2402$0 , \port$2405$0 , \port$2408$0 , \port$2411$0 , \port$2414$0 , \port$2417$0 , \port$2420$0 , \port$2423$0 , \port$2426$0 , \port$2429$0 , \port$2432$0 , \port$2435$0 , \port$2438$0 , \port$2441$0 , \port$2448$0 , \soft , start, \port$7131$0 , a
-, \port$7152$0 , done, clk);
+module \rrt_axi.system.core1.sampler.mul (rst, \port$2399$0 , \port$2402$0 , \port$2405$0 , \port$2408$0 , \port$2411$0 , \port$2414$0 , \port$2417$0 , \port$2420$0 , \port$2423$0 , \port$2426$0 , \port$2429$0 , \port$2432$0 , \port$2435$0 , \port$2438$0 , \port$2441$0 , \port$2448$0 , \soft , start, \port$7155$0 , a
+, \port$7176$0 , done, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$17  = 0;
   input rst;
   wire rst;
@@ -25568,12 +26196,12 @@ module \rrt_axi.system.core1.sampler.mul (rst, \port$2399$0 , \port$2402$0 , \po
   wire \soft ;
   input start;
   wire start;
-  input \port$7131$0 ;
-  wire \port$7131$0 ;
+  input \port$7155$0 ;
+  wire \port$7155$0 ;
   output [15:0] a;
   reg [15:0] a = 16'h0000;
-  output [17:0] \port$7152$0 ;
-  wire [17:0] \port$7152$0 ;
+  output [17:0] \port$7176$0 ;
+  wire [17:0] \port$7176$0 ;
   output done;
   reg done = 1'h0;
   input clk;
@@ -25646,7 +26274,7 @@ module \rrt_axi.system.core1.sampler.mul (rst, \port$2399$0 , \port$2402$0 , \po
     casez (fsm_state)
       1'h0:
           if (start) begin
-            \$12  = { \port$2441$0 , \port$2438$0 , \port$2435$0 , \port$2432$0 , \port$2429$0 , \port$2426$0 , \port$2423$0 , \port$2420$0 , \port$2417$0 , \port$2414$0 , \port$2411$0 , \port$2408$0 , \port$2405$0 , \port$2402$0 , \port$2399$0 , \port$7131$0  };
+            \$12  = { \port$2441$0 , \port$2438$0 , \port$2435$0 , \port$2432$0 , \port$2429$0 , \port$2426$0 , \port$2423$0 , \port$2420$0 , \port$2417$0 , \port$2414$0 , \port$2411$0 , \port$2408$0 , \port$2405$0 , \port$2402$0 , \port$2399$0 , \port$7155$0  };
           end
       1'h1:
           \$12  = { total[1:0], a[15:2] };
@@ -25771,9 +26399,9 @@ module \rrt_axi.system.core1.sampler.mul (rst, \port$2399$0 , \port$2402$0 , \po
     end
   end
   assign p = { acc[17:0], a };
-  assign \a$11  = { \port$2441$0 , \port$2438$0 , \port$2435$0 , \port$2432$0 , \port$2429$0 , \port$2426$0 , \port$2423$0 , \port$2420$0 , \port$2417$0 , \port$2414$0 , \port$2411$0 , \port$2408$0 , \port$2405$0 , \port$2402$0 , \port$2399$0 , \port$7131$0  };
+  assign \a$11  = { \port$2441$0 , \port$2438$0 , \port$2435$0 , \port$2432$0 , \port$2429$0 , \port$2426$0 , \port$2423$0 , \port$2420$0 , \port$2417$0 , \port$2414$0 , \port$2411$0 , \port$2408$0 , \port$2405$0 , \port$2402$0 , \port$2399$0 , \port$7155$0  };
   assign b = { \port$2448$0 [16], \port$2448$0  };
-  assign \port$7152$0  = acc[17:0];
+  assign \port$7176$0  = acc[17:0];
   assign \$1  = { b1, 1'h0 };
   assign \$6  = fsm_state;
   assign \$7  = { \port$2448$0 [16], \port$2448$0 , 1'h0 };
@@ -25818,14 +26446,14 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire [18:0] \$1 ;
   wire [17:0] \$10 ;
   wire [18:0] \$100 ;
-  wire \$101 ;
-  wire [18:0] \$102 ;
-  wire [18:0] \$103 ;
-  wire [5:0] \$104 ;
+  wire [18:0] \$101 ;
+  wire [5:0] \$102 ;
+  wire [10:0] \$103 ;
+  wire [10:0] \$104 ;
   wire [10:0] \$105 ;
-  wire [10:0] \$106 ;
-  wire [10:0] \$107 ;
-  wire [33:0] \$108 ;
+  wire [33:0] \$106 ;
+  wire \$107 ;
+  wire \$108 ;
   wire \$109 ;
   wire [17:0] \$11 ;
   wire \$110 ;
@@ -25841,10 +26469,10 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire [18:0] \$12 ;
   wire \$120 ;
   wire \$121 ;
-  wire \$122 ;
-  wire \$123 ;
-  wire [8:0] \$124 ;
-  wire [8:0] \$125 ;
+  wire [8:0] \$122 ;
+  wire [8:0] \$123 ;
+  wire \$124 ;
+  wire \$125 ;
   wire \$126 ;
   wire \$127 ;
   wire \$128 ;
@@ -25867,10 +26495,10 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire \$143 ;
   wire \$144 ;
   wire \$145 ;
-  wire \$146 ;
-  wire \$147 ;
-  wire [8:0] \$148 ;
-  wire [9:0] \$149 ;
+  wire [8:0] \$146 ;
+  wire [9:0] \$147 ;
+  wire \$148 ;
+  wire \$149 ;
   wire \$15 ;
   wire \$150 ;
   wire \$151 ;
@@ -25905,76 +26533,76 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire \$178 ;
   wire \$179 ;
   wire \$18 ;
-  wire \$180 ;
-  wire \$181 ;
-  wire \$182 ;
+  wire [17:0] \$180 ;
+  wire [16:0] \$181 ;
+  wire [17:0] \$182 ;
   wire \$183 ;
   wire \$184 ;
-  wire \$185 ;
-  wire \$186 ;
+  wire [18:0] \$185 ;
+  wire [18:0] \$186 ;
   wire \$187 ;
-  wire [20:0] \$188 ;
+  wire [18:0] \$188 ;
   wire \$189 ;
   wire \$19 ;
-  wire \$190 ;
-  wire \$191 ;
-  wire \$192 ;
-  wire \$193 ;
-  wire [20:0] \$194 ;
-  wire [20:0] \$195 ;
+  wire [19:0] \$190 ;
+  wire [19:0] \$191 ;
+  wire [19:0] \$192 ;
+  wire [17:0] \$193 ;
+  wire [16:0] \$194 ;
+  wire [17:0] \$195 ;
   wire \$196 ;
   wire \$197 ;
-  wire \$198 ;
-  wire \$199 ;
+  wire [18:0] \$198 ;
+  wire [18:0] \$199 ;
   wire [17:0] \$2 ;
   wire [17:0] \$20 ;
   wire \$200 ;
-  wire \$201 ;
-  wire [20:0] \$202 ;
-  wire \$203 ;
-  wire \$204 ;
-  wire \$205 ;
+  wire [18:0] \$201 ;
+  wire \$202 ;
+  wire [19:0] \$203 ;
+  wire [19:0] \$204 ;
+  wire [19:0] \$205 ;
   wire \$206 ;
   wire \$207 ;
-  wire [20:0] \$208 ;
-  wire [20:0] \$209 ;
+  wire \$208 ;
+  wire [21:0] \$209 ;
   wire [17:0] \$21 ;
-  wire [20:0] \$210 ;
+  wire \$210 ;
   wire \$211 ;
   wire \$212 ;
-  wire \$213 ;
+  wire [10:0] \$213 ;
   wire \$214 ;
-  wire \$215 ;
+  wire [10:0] \$215 ;
   wire \$216 ;
-  wire \$217 ;
-  wire [20:0] \$218 ;
-  wire \$219 ;
+  wire [10:0] \$217 ;
+  wire \$218 ;
+  wire [10:0] \$219 ;
   wire [17:0] \$22 ;
   wire \$220 ;
-  wire \$221 ;
+  wire [10:0] \$221 ;
   wire \$222 ;
-  wire \$223 ;
-  wire [20:0] \$224 ;
-  wire [20:0] \$225 ;
-  wire \$226 ;
-  wire \$227 ;
-  wire \$228 ;
-  wire \$229 ;
+  wire [10:0] \$223 ;
+  wire \$224 ;
+  wire [2:0] \$225 ;
+  wire [2:0] \$226 ;
+  wire [2:0] \$227 ;
+  wire [2:0] \$228 ;
+  wire [2:0] \$229 ;
   wire [5:0] \$23 ;
-  wire \$230 ;
+  wire [2:0] \$230 ;
   wire \$231 ;
-  wire [20:0] \$232 ;
+  wire [10:0] \$232 ;
   wire \$233 ;
   wire \$234 ;
   wire \$235 ;
   wire \$236 ;
   wire \$237 ;
-  wire [20:0] \$238 ;
-  wire [20:0] \$239 ;
+  wire \$238 ;
+  wire \$239 ;
   wire [10:0] \$24 ;
-  wire [20:0] \$240 ;
-  wire [20:0] \$241 ;
-  wire [21:0] \$242 ;
+  wire \$240 ;
+  wire \$241 ;
+  wire \$242 ;
   wire \$243 ;
   wire \$244 ;
   wire \$245 ;
@@ -25983,27 +26611,27 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire \$248 ;
   wire \$249 ;
   wire [10:0] \$25 ;
-  wire [10:0] \$250 ;
+  wire \$250 ;
   wire \$251 ;
-  wire [10:0] \$252 ;
+  wire \$252 ;
   wire \$253 ;
-  wire [10:0] \$254 ;
+  wire \$254 ;
   wire \$255 ;
-  wire [10:0] \$256 ;
+  wire \$256 ;
   wire \$257 ;
-  wire [10:0] \$258 ;
+  wire \$258 ;
   wire \$259 ;
-  wire [5:0] \$26 ;
-  wire [10:0] \$260 ;
+  wire \$26 ;
+  wire \$260 ;
   wire \$261 ;
-  wire [2:0] \$262 ;
-  wire [2:0] \$263 ;
-  wire [2:0] \$264 ;
-  wire [2:0] \$265 ;
-  wire [2:0] \$266 ;
-  wire [2:0] \$267 ;
+  wire \$262 ;
+  wire \$263 ;
+  wire \$264 ;
+  wire \$265 ;
+  wire \$266 ;
+  wire \$267 ;
   wire \$268 ;
-  wire [10:0] \$269 ;
+  wire \$269 ;
   wire [5:0] \$27 ;
   wire \$270 ;
   wire \$271 ;
@@ -26022,24 +26650,24 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire \$283 ;
   wire \$284 ;
   wire \$285 ;
-  wire \$286 ;
+  wire [6:0] \$286 ;
   wire \$287 ;
   wire \$288 ;
   wire \$289 ;
-  wire [5:0] \$29 ;
+  wire [18:0] \$29 ;
   wire \$290 ;
   wire \$291 ;
   wire \$292 ;
   wire \$293 ;
   wire \$294 ;
-  wire \$295 ;
+  wire [17:0] \$295 ;
   wire \$296 ;
-  wire \$297 ;
+  wire [4:0] \$297 ;
   wire \$298 ;
   wire \$299 ;
   wire \$3 ;
-  wire \$30 ;
-  wire \$300 ;
+  wire [18:0] \$30 ;
+  wire [4:0] \$300 ;
   wire \$301 ;
   wire \$302 ;
   wire \$303 ;
@@ -26048,245 +26676,248 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire \$306 ;
   wire \$307 ;
   wire \$308 ;
-  wire \$309 ;
-  wire [18:0] \$31 ;
+  wire [4:0] \$309 ;
+  wire \$31 ;
   wire \$310 ;
   wire \$311 ;
-  wire \$312 ;
+  wire [4:0] \$312 ;
   wire \$313 ;
   wire \$314 ;
   wire \$315 ;
   wire \$316 ;
   wire \$317 ;
   wire \$318 ;
-  wire \$319 ;
-  wire [18:0] \$32 ;
-  wire \$320 ;
+  wire [6:0] \$319 ;
+  wire [6:0] \$32 ;
+  wire [4:0] \$320 ;
   wire \$321 ;
   wire \$322 ;
-  wire [6:0] \$323 ;
+  wire [4:0] \$323 ;
   wire \$324 ;
   wire \$325 ;
   wire \$326 ;
   wire \$327 ;
   wire \$328 ;
   wire \$329 ;
-  wire \$33 ;
-  wire \$330 ;
-  wire \$331 ;
-  wire [17:0] \$332 ;
+  wire [18:0] \$33 ;
+  wire [17:0] \$330 ;
+  wire [4:0] \$331 ;
+  wire [18:0] \$332 ;
   wire \$333 ;
-  wire [4:0] \$334 ;
+  wire \$334 ;
   wire \$335 ;
-  wire \$336 ;
-  wire [4:0] \$337 ;
-  wire \$338 ;
-  wire \$339 ;
-  wire [6:0] \$34 ;
+  wire [16:0] \$336 ;
+  wire [5:0] \$337 ;
+  wire [10:0] \$338 ;
+  wire [10:0] \$339 ;
+  wire \$34 ;
   wire \$340 ;
   wire \$341 ;
-  wire \$342 ;
+  wire [33:0] \$342 ;
   wire \$343 ;
   wire \$344 ;
   wire \$345 ;
-  wire [4:0] \$346 ;
-  wire \$347 ;
-  wire \$348 ;
-  wire [4:0] \$349 ;
-  wire [18:0] \$35 ;
-  wire \$350 ;
-  wire \$351 ;
-  wire \$352 ;
-  wire \$353 ;
+  wire [8:0] \$346 ;
+  wire [31:0] \$347 ;
+  wire [32:0] \$348 ;
+  wire [31:0] \$349 ;
+  wire [5:0] \$35 ;
+  wire [32:0] \$350 ;
+  wire [33:0] \$351 ;
+  wire [33:0] \$352 ;
+  wire [34:0] \$353 ;
   wire \$354 ;
   wire \$355 ;
-  wire [6:0] \$356 ;
-  wire [4:0] \$357 ;
+  wire \$356 ;
+  wire \$357 ;
   wire \$358 ;
   wire \$359 ;
   wire \$36 ;
-  wire [4:0] \$360 ;
+  wire \$360 ;
   wire \$361 ;
-  wire \$362 ;
+  wire [9:0] \$362 ;
   wire \$363 ;
   wire \$364 ;
   wire \$365 ;
   wire \$366 ;
-  wire [17:0] \$367 ;
-  wire [4:0] \$368 ;
-  wire [18:0] \$369 ;
-  wire [5:0] \$37 ;
+  wire \$367 ;
+  wire [10:0] \$368 ;
+  wire [10:0] \$369 ;
+  wire [18:0] \$37 ;
   wire \$370 ;
-  wire \$371 ;
+  wire [10:0] \$371 ;
   wire \$372 ;
-  wire [16:0] \$373 ;
-  wire [5:0] \$374 ;
+  wire [10:0] \$373 ;
+  wire \$374 ;
   wire [10:0] \$375 ;
-  wire [10:0] \$376 ;
-  wire \$377 ;
+  wire \$376 ;
+  wire [10:0] \$377 ;
   wire \$378 ;
-  wire [33:0] \$379 ;
-  wire \$38 ;
+  wire [10:0] \$379 ;
+  wire [18:0] \$38 ;
   wire \$380 ;
-  wire \$381 ;
-  wire \$382 ;
-  wire [8:0] \$383 ;
-  wire [31:0] \$384 ;
-  wire [32:0] \$385 ;
-  wire [31:0] \$386 ;
-  wire [32:0] \$387 ;
-  wire [33:0] \$388 ;
-  wire [33:0] \$389 ;
-  wire [18:0] \$39 ;
-  wire [34:0] \$390 ;
+  wire [2:0] \$381 ;
+  wire [2:0] \$382 ;
+  wire [2:0] \$383 ;
+  wire [2:0] \$384 ;
+  wire [2:0] \$385 ;
+  wire [2:0] \$386 ;
+  wire \$387 ;
+  wire [10:0] \$388 ;
+  wire \$389 ;
+  wire \$39 ;
+  wire [10:0] \$390 ;
   wire \$391 ;
-  wire \$392 ;
+  wire [10:0] \$392 ;
   wire \$393 ;
-  wire \$394 ;
+  wire [10:0] \$394 ;
   wire \$395 ;
-  wire \$396 ;
+  wire [10:0] \$396 ;
   wire \$397 ;
-  wire \$398 ;
-  wire [9:0] \$399 ;
+  wire [10:0] \$398 ;
+  wire \$399 ;
   wire \$4 ;
-  wire [18:0] \$40 ;
-  wire \$400 ;
-  wire [10:0] \$401 ;
-  wire [10:0] \$402 ;
-  wire \$403 ;
-  wire [10:0] \$404 ;
-  wire \$405 ;
-  wire [10:0] \$406 ;
+  wire [6:0] \$40 ;
+  wire [2:0] \$400 ;
+  wire [2:0] \$401 ;
+  wire [2:0] \$402 ;
+  wire [2:0] \$403 ;
+  wire [2:0] \$404 ;
+  wire [2:0] \$405 ;
+  wire \$406 ;
   wire \$407 ;
-  wire [10:0] \$408 ;
+  wire \$408 ;
   wire \$409 ;
-  wire \$41 ;
+  wire [18:0] \$41 ;
   wire [10:0] \$410 ;
-  wire \$411 ;
-  wire [10:0] \$412 ;
+  wire [10:0] \$411 ;
+  wire \$412 ;
   wire \$413 ;
-  wire [2:0] \$414 ;
-  wire [2:0] \$415 ;
-  wire [2:0] \$416 ;
-  wire [2:0] \$417 ;
-  wire [2:0] \$418 ;
-  wire [2:0] \$419 ;
-  wire [6:0] \$42 ;
+  wire \$414 ;
+  wire \$415 ;
+  wire \$416 ;
+  wire \$417 ;
+  wire \$418 ;
+  wire \$419 ;
+  wire \$42 ;
   wire \$420 ;
-  wire [10:0] \$421 ;
+  wire \$421 ;
   wire \$422 ;
-  wire [10:0] \$423 ;
+  wire \$423 ;
   wire \$424 ;
-  wire [10:0] \$425 ;
-  wire \$426 ;
-  wire [10:0] \$427 ;
-  wire \$428 ;
-  wire [10:0] \$429 ;
-  wire [18:0] \$43 ;
-  wire \$430 ;
-  wire [10:0] \$431 ;
-  wire \$432 ;
-  wire [2:0] \$433 ;
-  wire [2:0] \$434 ;
-  wire [2:0] \$435 ;
-  wire [2:0] \$436 ;
-  wire [2:0] \$437 ;
-  wire [2:0] \$438 ;
-  wire [10:0] \$439 ;
+  wire [5:0] \$425 ;
+  wire [18:0] \$426 ;
+  wire [6:0] \$427 ;
+  wire [7:0] \$428 ;
+  wire \$429 ;
+  wire \$43 ;
+  wire [7:0] \$430 ;
+  wire \$431 ;
+  wire [6:0] \$432 ;
+  wire [7:0] \$433 ;
+  wire \$434 ;
+  wire [7:0] \$435 ;
+  wire \$436 ;
+  wire [5:0] \$437 ;
+  wire [18:0] \$438 ;
+  wire [6:0] \$439 ;
   wire \$44 ;
-  wire [10:0] \$440 ;
+  wire [7:0] \$440 ;
   wire \$441 ;
-  wire \$442 ;
+  wire [7:0] \$442 ;
   wire \$443 ;
-  wire \$444 ;
-  wire \$445 ;
+  wire [6:0] \$444 ;
+  wire [7:0] \$445 ;
   wire \$446 ;
-  wire \$447 ;
+  wire [7:0] \$447 ;
   wire \$448 ;
-  wire \$449 ;
+  reg \$449 ;
   wire \$45 ;
-  wire \$450 ;
-  wire \$451 ;
-  wire \$452 ;
-  wire \$453 ;
-  wire [5:0] \$454 ;
-  wire [18:0] \$455 ;
-  wire [5:0] \$456 ;
-  wire [18:0] \$457 ;
+  reg \$450 ;
+  reg [4:0] \$451 ;
+  reg [17:0] \$452 ;
+  reg [3:0] \$453 ;
+  reg [17:0] \$454 ;
+  reg \$455 ;
+  reg [16:0] \$456 ;
+  reg [8:0] \$457 ;
   reg \$458 ;
   reg \$459 ;
   wire \$46 ;
-  reg [4:0] \$460 ;
-  reg [17:0] \$461 ;
-  reg [3:0] \$462 ;
-  reg [17:0] \$463 ;
+  reg [33:0] \$460 ;
+  reg [8:0] \$461 ;
+  reg \$462 ;
+  reg \$463 ;
   reg \$464 ;
-  reg [16:0] \$465 ;
+  reg \$465 ;
   reg [8:0] \$466 ;
-  reg \$467 ;
+  reg [8:0] \$467 ;
   reg \$468 ;
-  reg [33:0] \$469 ;
+  reg [8:0] \$469 ;
   wire \$47 ;
-  reg [8:0] \$470 ;
-  reg \$471 ;
+  reg [16:0] \$470 ;
+  reg [16:0] \$471 ;
   reg \$472 ;
-  reg \$473 ;
-  reg \$474 ;
-  reg [8:0] \$475 ;
-  reg [8:0] \$476 ;
-  reg \$477 ;
-  reg [8:0] \$478 ;
-  reg [16:0] \$479 ;
+  reg [8:0] \$473 ;
+  reg [33:0] \$474 ;
+  reg [33:0] \$475 ;
+  reg \$476 ;
+  reg [8:0] \$477 ;
+  reg [33:0] \$478 ;
+  reg \$479 ;
   wire \$48 ;
-  reg [16:0] \$480 ;
-  reg \$481 ;
-  reg [8:0] \$482 ;
-  reg [33:0] \$483 ;
-  reg [33:0] \$484 ;
-  reg \$485 ;
-  reg [8:0] \$486 ;
-  reg [33:0] \$487 ;
-  reg \$488 ;
-  reg [33:0] \$489 ;
+  reg [33:0] \$480 ;
+  reg [8:0] \$481 ;
+  reg \$482 ;
+  reg [8:0] \$483 ;
+  reg [9:0] \$484 ;
+  reg [2:0] \$485 ;
+  reg [3:0] \$486 ;
+  reg [31:0] \$487 ;
+  reg [31:0] \$488 ;
+  reg [31:0] \$489 ;
   wire \$49 ;
-  reg [8:0] \$490 ;
-  reg \$491 ;
+  reg [31:0] \$490 ;
+  reg [31:0] \$491 ;
   reg [8:0] \$492 ;
-  reg [9:0] \$493 ;
-  reg [2:0] \$494 ;
-  reg [3:0] \$495 ;
-  reg [31:0] \$496 ;
-  reg [31:0] \$497 ;
-  reg [31:0] \$498 ;
-  reg [31:0] \$499 ;
+  reg [63:0] \$493 ;
+  reg [4:0] \$494 ;
+  reg [17:0] \$495 ;
+  reg \$496 ;
+  reg \$497 ;
+  reg [17:0] \$498 ;
+  reg [4:0] \$499 ;
   wire [17:0] \$5 ;
   wire \$50 ;
-  reg [31:0] \$500 ;
-  reg [8:0] \$501 ;
-  reg [63:0] \$502 ;
-  reg [4:0] \$503 ;
-  reg [17:0] \$504 ;
-  reg \$505 ;
-  reg \$506 ;
+  reg [16:0] \$500 ;
+  reg [5:0] \$501 ;
+  reg [6:0] \$502 ;
+  reg \$503 ;
+  reg \$504 ;
+  reg [18:0] \$505 ;
+  reg [19:0] \$506 ;
   reg [17:0] \$507 ;
-  reg [4:0] \$508 ;
+  reg [3:0] \$508 ;
   reg [16:0] \$509 ;
   wire \$51 ;
-  reg [17:0] \$510 ;
-  reg [3:0] \$511 ;
-  reg [16:0] \$512 ;
-  reg [9:0] \$513 ;
+  reg [5:0] \$510 ;
+  reg [6:0] \$511 ;
+  reg \$512 ;
+  reg \$513 ;
   reg [18:0] \$514 ;
-  reg \$515 ;
-  reg \$516 ;
-  reg \$517 ;
+  reg [19:0] \$515 ;
+  reg [9:0] \$516 ;
+  reg [18:0] \$517 ;
   reg \$518 ;
-  reg [33:0] \$519 ;
+  reg \$519 ;
   wire \$52 ;
-  reg [33:0] \$520 ;
+  reg \$520 ;
   reg \$521 ;
-  reg \$522 ;
+  reg [33:0] \$522 ;
   reg [33:0] \$523 ;
+  reg \$524 ;
+  reg \$525 ;
+  reg [33:0] \$526 ;
   wire \$53 ;
   wire \$54 ;
   wire \$55 ;
@@ -26297,51 +26928,51 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire [17:0] \$6 ;
   wire \$60 ;
   wire \$61 ;
-  wire \$62 ;
-  wire \$63 ;
-  wire [5:0] \$64 ;
-  wire [6:0] \$65 ;
+  wire [5:0] \$62 ;
+  wire [6:0] \$63 ;
+  wire \$64 ;
+  wire \$65 ;
   wire \$66 ;
   wire \$67 ;
   wire \$68 ;
   wire \$69 ;
   wire \$7 ;
-  wire \$70 ;
-  wire \$71 ;
-  wire [18:0] \$72 ;
-  wire [18:0] \$73 ;
-  wire [20:0] \$74 ;
-  wire \$75 ;
-  wire \$76 ;
-  wire [18:0] \$77 ;
-  wire [19:0] \$78 ;
-  wire [19:0] \$79 ;
+  wire [18:0] \$70 ;
+  wire [18:0] \$71 ;
+  wire [20:0] \$72 ;
+  wire \$73 ;
+  wire \$74 ;
+  wire [18:0] \$75 ;
+  wire [19:0] \$76 ;
+  wire [19:0] \$77 ;
+  wire \$78 ;
+  wire \$79 ;
   wire \$8 ;
   wire \$80 ;
   wire \$81 ;
   wire \$82 ;
   wire \$83 ;
-  wire \$84 ;
-  wire \$85 ;
+  wire [18:0] \$84 ;
+  wire [18:0] \$85 ;
   wire [18:0] \$86 ;
-  wire [18:0] \$87 ;
-  wire [18:0] \$88 ;
-  wire [19:0] \$89 ;
+  wire [19:0] \$87 ;
+  wire [19:0] \$88 ;
+  wire \$89 ;
   wire [17:0] \$9 ;
-  wire [19:0] \$90 ;
+  wire \$90 ;
   wire \$91 ;
   wire \$92 ;
   wire \$93 ;
   wire \$94 ;
-  wire \$95 ;
-  wire \$96 ;
+  wire [18:0] \$95 ;
+  wire [18:0] \$96 ;
   wire [18:0] \$97 ;
   wire [18:0] \$98 ;
-  wire [18:0] \$99 ;
+  wire \$99 ;
   reg \$signal  = 1'h0;
   reg \$signal$141  = 1'h0;
-  reg [8:0] \$signal$177  = 9'h000;
-  reg [8:0] \$signal$183  = 9'h000;
+  reg [8:0] \$signal$198  = 9'h000;
+  reg [8:0] \$signal$204  = 9'h000;
   reg [16:0] B;
   reg [8:0] a_addr = 9'h000;
   reg [16:0] a_gap = 17'h00000;
@@ -26350,11 +26981,20 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire ahead;
   wire any_bounded;
   reg [8:0] b_addr = 9'h000;
+  wire [17:0] b_max_lo0;
+  wire [17:0] b_max_lo1;
   reg b_par = 1'h0;
   reg [33:0] b_sq = 34'h000000000;
   reg b_valid = 1'h0;
+  wire signed [20:0] bcand0;
+  wire signed [20:0] bcand1;
+  wire signed [20:0] bcand2;
+  wire signed [20:0] bcand3;
   reg [33:0] best_d2 = 34'h000000000;
   reg best_valid = 1'h0;
+  wire signed [20:0] bmin2_0;
+  wire signed [20:0] bmin4_0;
+  wire signed [20:0] bmin4_2;
   wire [18:0] bnd;
   wire [8:0] bo_addr;
   wire [4:0] bo_box0;
@@ -26364,8 +27004,12 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire signed [31:0] \bo_in[1] ;
   wire [16:0] bo_lo0;
   wire [16:0] bo_lo1;
+  wire signed [18:0] bo_off0;
+  wire signed [18:0] bo_off1;
   wire signed [17:0] bo_q0;
   wire signed [17:0] bo_q1;
+  wire signed [17:0] bo_qu0;
+  wire signed [17:0] bo_qu1;
   wire signed [17:0] bo_rel0;
   wire signed [17:0] bo_rel1;
   reg [1:0] bo_src;
@@ -26434,8 +27078,12 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire \head_wr__data.ptr.valid ;
   wire [2:0] \head_wr__data.tag ;
   reg head_wr__en;
-  wire signed [19:0] hi_u0;
-  wire signed [19:0] hi_u1;
+  reg hi_open0 = 1'h0;
+  reg hi_open1 = 1'h0;
+  reg signed [19:0] hi_u0 = 20'h00000;
+  reg signed [19:0] hi_u1 = 20'h00000;
+  wire signed [19:0] hi_u_next0;
+  wire signed [19:0] hi_u_next1;
   reg [8:0] hq_idx = 9'h000;
   reg hq_next;
   reg hq_take;
@@ -26465,9 +27113,11 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
   reg [2:0] level = 3'h5;
   (* init = 3'h5 *)
   wire [2:0] \level$3 ;
-  wire [3:0] \level$50 ;
+  wire [3:0] \level$48 ;
   reg list_end;
   reg [16:0] lo_mask;
+  reg lo_open0 = 1'h0;
+  reg lo_open1 = 1'h0;
   reg [16:0] max_lo0;
   reg [16:0] max_lo1;
   wire [33:0] nb_d2;
@@ -26525,8 +27175,8 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
   reg signed [17:0] rel1 = 18'h00000;
   wire signed [18:0] rel_m0;
   wire signed [18:0] rel_m1;
-  wire signed [6:0] rhi0;
-  wire signed [6:0] rhi1;
+  reg signed [6:0] rhi0 = 7'h00;
+  reg signed [6:0] rhi1 = 7'h00;
   wire signed [18:0] right0;
   wire signed [18:0] right1;
   reg [33:0] ring_best = 34'h000000000;
@@ -26541,8 +27191,8 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire [4:0] ring_last0;
   wire [3:0] ring_last1;
   reg [31:0] rings = 32'd0;
-  wire signed [5:0] rlo0;
-  wire signed [5:0] rlo1;
+  reg signed [5:0] rlo0 = 6'h00;
+  reg signed [5:0] rlo1 = 6'h00;
   reg [63:0] sample = 64'h0000000000000000;
   wire signed [31:0] \sample[0] ;
   wire signed [31:0] \sample[1] ;
@@ -26557,8 +27207,10 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire [9:0] stored;
   wire [8:0] \stored.idx ;
   wire \stored.valid ;
-  wire signed [18:0] u0;
-  wire signed [18:0] u1;
+  reg signed [18:0] u0 = 19'h00000;
+  reg signed [18:0] u1 = 19'h00000;
+  wire signed [18:0] u_next0;
+  wire signed [18:0] u_next1;
   wire [43:0] w_data;
   wire w_en;
   wire [43:0] w_entry;
@@ -27627,148 +28279,175 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   assign next_rd__data = _1_;
-  assign \$448  = \$447  & bounded_cur;
-  assign \$449  = ~ bounded_cur;
-  assign \$450  = nb_d2 < bsq_cur;
-  assign \$451  = nb_valid & \$450 ;
-  assign \$452  = \$449  | \$451 ;
-  assign \$453  = ~ w_par;
-  assign \$454  = r + 1'h1;
-  assign \$455  = rB + B;
-  assign \$456  = r + 1'h1;
-  assign \$457  = rB + B;
+  assign \$436  = $signed(\$435 ) < $signed({ 1'h0, dim_max1 });
+  assign \$437  = r + 1'h1;
+  assign \$438  = rB + B;
+  assign \$439  = $signed(rlo0) - $signed(2'h1);
+  assign \$440  = $signed(rhi0) + $signed(2'h1);
+  assign \$441  = $signed(rlo0) > $signed(2'h1);
+  assign \$442  = $signed(rhi0) + $signed(2'h1);
+  assign \$443  = $signed(\$442 ) < $signed({ 1'h0, dim_max0 });
+  assign \$444  = $signed(rlo1) - $signed(2'h1);
+  assign \$445  = $signed(rhi1) + $signed(2'h1);
+  assign \$446  = $signed(rlo1) > $signed(2'h1);
+  assign \$447  = $signed(rhi1) + $signed(2'h1);
+  assign \$448  = $signed(\$447 ) < $signed({ 1'h0, dim_max1 });
   always @(posedge clk)
-    it_run <= \$458 ;
+    it_run <= \$449 ;
   always @(posedge clk)
-    it_valid <= \$459 ;
+    it_valid <= \$450 ;
   always @(posedge clk)
-    it_box0 <= \$460 ;
+    it_box0 <= \$451 ;
   always @(posedge clk)
-    it_lo0 <= \$461 ;
+    it_lo0 <= \$452 ;
   always @(posedge clk)
-    it_box1 <= \$462 ;
+    it_box1 <= \$453 ;
   always @(posedge clk)
-    it_lo1 <= \$463 ;
+    it_lo1 <= \$454 ;
   always @(posedge clk)
-    a_valid <= \$464 ;
+    a_valid <= \$455 ;
   always @(posedge clk)
-    a_gap <= \$465 ;
+    a_gap <= \$456 ;
   always @(posedge clk)
-    a_addr <= \$466 ;
+    a_addr <= \$457 ;
   always @(posedge clk)
-    a_par <= \$467 ;
+    a_par <= \$458 ;
   always @(posedge clk)
-    b_valid <= \$468 ;
+    b_valid <= \$459 ;
   always @(posedge clk)
-    b_sq <= \$469 ;
+    b_sq <= \$460 ;
   always @(posedge clk)
-    b_addr <= \$470 ;
+    b_addr <= \$461 ;
   always @(posedge clk)
-    b_par <= \$471 ;
+    b_par <= \$462 ;
   always @(posedge clk)
-    h_pend <= \$472 ;
+    h_pend <= \$463 ;
   always @(posedge clk)
-    w_node <= \$473 ;
+    w_node <= \$464 ;
   always @(posedge clk)
-    hq_valid <= \$474 ;
+    hq_valid <= \$465 ;
   always @(posedge clk)
-    hq_idx <= \$475 ;
+    hq_idx <= \$466 ;
   always @(posedge clk)
-    walk_idx <= \$476 ;
+    walk_idx <= \$467 ;
   always @(posedge clk)
-    \$signal  <= \$477 ;
+    \$signal  <= \$468 ;
   always @(posedge clk)
-    \$signal$177  <= \$478 ;
+    \$signal$198  <= \$469 ;
   always @(posedge clk)
-    diff0 <= \$479 ;
+    diff0 <= \$470 ;
   always @(posedge clk)
-    diff1 <= \$480 ;
+    diff1 <= \$471 ;
   always @(posedge clk)
-    \$signal$141  <= \$481 ;
+    \$signal$141  <= \$472 ;
   always @(posedge clk)
-    \$signal$183  <= \$482 ;
+    \$signal$204  <= \$473 ;
   always @(posedge clk)
-    sq0 <= \$483 ;
+    sq0 <= \$474 ;
   always @(posedge clk)
-    sq1 <= \$484 ;
+    sq1 <= \$475 ;
   always @(posedge clk)
-    e3_valid <= \$485 ;
+    e3_valid <= \$476 ;
   always @(posedge clk)
-    e3_idx <= \$486 ;
+    e3_idx <= \$477 ;
   always @(posedge clk)
-    d2 <= \$487 ;
+    d2 <= \$478 ;
   always @(posedge clk)
-    best_valid <= \$488 ;
+    best_valid <= \$479 ;
   always @(posedge clk)
-    best_d2 <= \$489 ;
+    best_d2 <= \$480 ;
   always @(posedge clk)
-    best_idx <= \$490 ;
+    best_idx <= \$481 ;
   always @(posedge clk)
-    c_pending <= \$491 ;
+    c_pending <= \$482 ;
   always @(posedge clk)
-    clear_addr <= \$492 ;
+    clear_addr <= \$483 ;
   always @(posedge clk)
-    count <= \$493 ;
+    count <= \$484 ;
   always @(posedge clk)
-    level <= \$494 ;
+    level <= \$485 ;
   always @(posedge clk)
-    fsm_state <= \$495 ;
+    fsm_state <= \$486 ;
   always @(posedge clk)
-    considered <= \$496 ;
+    considered <= \$487 ;
   always @(posedge clk)
-    box_reads <= \$497 ;
+    box_reads <= \$488 ;
   always @(posedge clk)
-    node_reads <= \$498 ;
+    node_reads <= \$489 ;
   always @(posedge clk)
-    rings <= \$499 ;
+    rings <= \$490 ;
   always @(posedge clk)
-    rebuild_nodes <= \$500 ;
+    rebuild_nodes <= \$491 ;
   always @(posedge clk)
-    sel_addr <= \$501 ;
+    sel_addr <= \$492 ;
   always @(posedge clk)
-    sample <= \$502 ;
+    sample <= \$493 ;
   always @(posedge clk)
-    r <= \$503 ;
+    r <= \$494 ;
   always @(posedge clk)
-    rB <= \$504 ;
+    rB <= \$495 ;
   always @(posedge clk)
-    w_par <= \$505 ;
+    w_par <= \$496 ;
   always @(posedge clk)
-    ring_best_valid <= \$506 ;
+    ring_best_valid <= \$497 ;
   always @(posedge clk)
-    rel0 <= \$507 ;
+    rel0 <= \$498 ;
   always @(posedge clk)
-    cbox0 <= \$508 ;
+    cbox0 <= \$499 ;
   always @(posedge clk)
-    clo0 <= \$509 ;
+    clo0 <= \$500 ;
   always @(posedge clk)
-    rel1 <= \$510 ;
+    rlo0 <= \$501 ;
   always @(posedge clk)
-    cbox1 <= \$511 ;
+    rhi0 <= \$502 ;
   always @(posedge clk)
-    clo1 <= \$512 ;
+    lo_open0 <= \$503 ;
   always @(posedge clk)
-    rb_i <= \$513 ;
+    hi_open0 <= \$504 ;
   always @(posedge clk)
-    bound <= \$514 ;
+    u0 <= \$505 ;
   always @(posedge clk)
-    sq_sel_bound <= \$515 ;
+    hi_u0 <= \$506 ;
   always @(posedge clk)
-    sq_dest <= \$516 ;
+    rel1 <= \$507 ;
   always @(posedge clk)
-    bounded_cur <= \$517 ;
+    cbox1 <= \$508 ;
   always @(posedge clk)
-    sq_bound_pending <= \$518 ;
+    clo1 <= \$509 ;
   always @(posedge clk)
-    bsq_next <= \$519 ;
+    rlo1 <= \$510 ;
   always @(posedge clk)
-    bsq_cur <= \$520 ;
+    rhi1 <= \$511 ;
   always @(posedge clk)
-    init_req <= \$521 ;
+    lo_open1 <= \$512 ;
   always @(posedge clk)
-    bounded_next <= \$522 ;
+    hi_open1 <= \$513 ;
   always @(posedge clk)
-    ring_best <= \$523 ;
+    u1 <= \$514 ;
+  always @(posedge clk)
+    hi_u1 <= \$515 ;
+  always @(posedge clk)
+    rb_i <= \$516 ;
+  always @(posedge clk)
+    bound <= \$517 ;
+  always @(posedge clk)
+    sq_sel_bound <= \$518 ;
+  always @(posedge clk)
+    sq_dest <= \$519 ;
+  always @(posedge clk)
+    bounded_cur <= \$520 ;
+  always @(posedge clk)
+    sq_bound_pending <= \$521 ;
+  always @(posedge clk)
+    bsq_next <= \$522 ;
+  always @(posedge clk)
+    bsq_cur <= \$523 ;
+  always @(posedge clk)
+    init_req <= \$524 ;
+  always @(posedge clk)
+    bounded_next <= \$525 ;
+  always @(posedge clk)
+    ring_best <= \$526 ;
   assign full = count == 10'h200;
   assign \$1  = $signed(bo_in[17:0]) - $signed(1'h0);
   assign bo_q0 = $signed(\$2 ) >>> level;
@@ -27793,433 +28472,428 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign \$21  = \$19  ? { 1'h0, max_lo1 } : \$20 ;
   assign \$22  = \$18  ? 18'h00000 : \$21 ;
   assign \$25  = { 5'h00, \$23  } | \$24 ;
-  assign rlo0 = cbox0 - r;
-  assign \$26  = cbox0 + r;
-  assign rlo1 = cbox1 - r;
-  assign \$27  = cbox1 + r;
+  assign \$26  = $signed(rlo0) < $signed(1'h0);
+  assign \$27  = \$26  ? 6'h00 : rlo0;
   assign \$28  = $signed(rlo0) < $signed(1'h0);
-  assign \$29  = \$28  ? 6'h00 : rlo0;
-  assign \$30  = $signed(rlo0) < $signed(1'h0);
-  assign \$31  = clo0 - rB;
-  assign \$32  = \$30  ? 19'h00000 : \$31 ;
-  assign \$33  = $signed({ 1'h0, \$26  }) > $signed({ 1'h0, dim_max0 });
-  assign \$34  = \$33  ? { 2'h0, dim_max0 } : { 1'h0, \$26  };
-  assign \$35  = clo0 + rB;
+  assign \$29  = clo0 - rB;
+  assign \$30  = \$28  ? 19'h00000 : \$29 ;
+  assign \$31  = $signed(rhi0) > $signed({ 1'h0, dim_max0 });
+  assign \$32  = \$31  ? { 2'h0, dim_max0 } : rhi0;
+  assign \$33  = clo0 + rB;
+  assign \$34  = $signed(rlo1) < $signed(1'h0);
+  assign \$35  = \$34  ? 6'h00 : rlo1;
   assign \$36  = $signed(rlo1) < $signed(1'h0);
-  assign \$37  = \$36  ? 6'h00 : rlo1;
-  assign \$38  = $signed(rlo1) < $signed(1'h0);
-  assign \$39  = clo1 - rB;
-  assign \$40  = \$38  ? 19'h00000 : \$39 ;
-  assign \$41  = $signed({ 1'h0, \$27  }) > $signed({ 1'h0, dim_max1 });
-  assign \$42  = \$41  ? { 3'h0, dim_max1 } : { 1'h0, \$27  };
-  assign \$43  = clo1 + rB;
-  assign \$44  = it_box1 == rlo1;
-  assign \$46  = it_box1 == \$27 ;
+  assign \$37  = clo1 - rB;
+  assign \$38  = \$36  ? 19'h00000 : \$37 ;
+  assign \$39  = $signed(rhi1) > $signed({ 1'h0, dim_max1 });
+  assign \$40  = \$39  ? { 3'h0, dim_max1 } : rhi1;
+  assign \$41  = clo1 + rB;
+  assign \$42  = it_box1 == rlo1;
+  assign \$44  = it_box1 == rhi1;
+  assign \$45  = \$43  | \$44 ;
+  assign \$46  = ! r;
   assign \$47  = \$45  | \$46 ;
-  assign \$48  = ! r;
-  assign \$49  = \$47  | \$48 ;
-  assign \$50  = it_box0 < \$34 [4:0];
-  assign \$51  = it_box0 == rlo0;
-  assign \$52  = $signed(rlo0) >= $signed(1'h0);
+  assign \$48  = it_box0 < \$32 [4:0];
+  assign \$49  = it_box0 == rlo0;
+  assign \$50  = $signed(rlo0) >= $signed(1'h0);
+  assign \$51  = \$49  & \$50 ;
+  assign \$52  = $signed(rhi0) <= $signed({ 1'h0, dim_max0 });
   assign \$53  = \$51  & \$52 ;
-  assign \$54  = $signed({ 1'h0, \$26  }) <= $signed({ 1'h0, dim_max0 });
+  assign \$54  = | r;
   assign \$55  = \$53  & \$54 ;
-  assign \$56  = | r;
-  assign \$57  = \$55  & \$56 ;
-  assign in_row_has_next = \$49  ? \$50  : \$57 ;
-  assign \$58  = it_box1 == rlo1;
-  assign \$60  = it_box1 == \$27 ;
+  assign in_row_has_next = \$47  ? \$48  : \$55 ;
+  assign \$56  = it_box1 == rlo1;
+  assign \$58  = it_box1 == rhi1;
+  assign \$59  = \$57  | \$58 ;
+  assign \$60  = ! r;
   assign \$61  = \$59  | \$60 ;
-  assign \$62  = ! r;
-  assign \$63  = \$61  | \$62 ;
-  assign \$64  = it_box0 + 1'h1;
-  assign \$65  = \$63  ? { 1'h0, \$64  } : { 1'h0, \$26  };
-  assign \$66  = it_box1 == rlo1;
-  assign \$68  = it_box1 == \$27 ;
+  assign \$62  = it_box0 + 1'h1;
+  assign \$63  = \$61  ? { 1'h0, \$62  } : rhi0;
+  assign \$64  = it_box1 == rlo1;
+  assign \$66  = it_box1 == rhi1;
+  assign \$67  = \$65  | \$66 ;
+  assign \$68  = ! r;
   assign \$69  = \$67  | \$68 ;
-  assign \$70  = ! r;
-  assign \$71  = \$69  | \$70 ;
-  assign \$73  = \$71  ? { 2'h0, B } : \$72 ;
-  assign \$74  = $signed(it_lo0) + $signed({ 1'h0, \$73  });
-  assign outer_done = it_box1 >= \$42 [3:0];
-  assign \$75  = it_run & it_valid;
-  assign \$76  = ~ it_stall;
-  assign it_emit = \$75  & \$76 ;
-  assign it_stall = \level$50  >= 3'h4;
+  assign \$71  = \$69  ? { 2'h0, B } : \$70 ;
+  assign \$72  = $signed(it_lo0) + $signed({ 1'h0, \$71  });
+  assign outer_done = it_box1 >= \$40 [3:0];
+  assign \$73  = it_run & it_valid;
+  assign \$74  = ~ it_stall;
+  assign it_emit = \$73  & \$74 ;
+  assign it_stall = \level$48  >= 3'h4;
   assign ahead = r[0] != w_par;
-  assign \$77  = $signed(rel0) + $signed(2'h1);
-  assign \$78  = $signed(\$77 ) - $signed({ 1'h0, B });
+  assign \$75  = $signed(rel0) + $signed(2'h1);
+  assign \$76  = $signed(\$75 ) - $signed({ 1'h0, B });
   assign right0 = $signed(it_lo0) - $signed(rel0);
-  assign \$79  = $signed(\$78 [18:0]) - $signed(it_lo0);
-  assign \$80  = it_box0 > 1'h0;
-  assign \$81  = $signed(right0) > $signed(1'h0);
-  assign \$82  = \$80  & \$81 ;
-  assign \$83  = it_box0 < dim_max0;
-  assign \$84  = $signed(\$79 [18:0]) > $signed(1'h0);
-  assign \$85  = \$83  & \$84 ;
-  assign \$86  = \$85  ? \$79 [18:0] : 19'h00000;
-  assign \$87  = \$82  ? right0 : \$86 ;
-  assign \$88  = $signed(rel1) + $signed(2'h1);
-  assign \$89  = $signed(\$88 ) - $signed({ 1'h0, B });
+  assign \$77  = $signed(\$76 [18:0]) - $signed(it_lo0);
+  assign \$78  = it_box0 > 1'h0;
+  assign \$79  = $signed(right0) > $signed(1'h0);
+  assign \$80  = \$78  & \$79 ;
+  assign \$81  = it_box0 < dim_max0;
+  assign \$82  = $signed(\$77 [18:0]) > $signed(1'h0);
+  assign \$83  = \$81  & \$82 ;
+  assign \$84  = \$83  ? \$77 [18:0] : 19'h00000;
+  assign \$85  = \$80  ? right0 : \$84 ;
+  assign \$86  = $signed(rel1) + $signed(2'h1);
+  assign \$87  = $signed(\$86 ) - $signed({ 1'h0, B });
   assign right1 = $signed(it_lo1) - $signed(rel1);
-  assign \$90  = $signed(\$89 [18:0]) - $signed(it_lo1);
-  assign \$91  = it_box1 > 1'h0;
-  assign \$92  = $signed(right1) > $signed(1'h0);
-  assign \$93  = \$91  & \$92 ;
-  assign \$94  = it_box1 < dim_max1;
-  assign \$95  = $signed(\$90 [18:0]) > $signed(1'h0);
-  assign \$96  = \$94  & \$95 ;
-  assign \$97  = \$96  ? \$90 [18:0] : 19'h00000;
-  assign \$98  = \$93  ? right1 : \$97 ;
-  assign \$99  = sq_sel_bound ? bound : { 2'h0, a_gap };
-  assign \$101  = | \$100 ;
-  assign \$102  = sq_sel_bound ? bound : { 2'h0, a_gap };
-  assign \$103  = \$101  ? 19'h1ffff : \$102 ;
-  assign \$106  = { 5'h00, \$104  } | \$105 ;
-  assign \$107  = direct ? \$106  : { 2'h0, b_addr };
-  assign \$108  = direct ? 34'h000000000 : b_sq;
-  assign \$109  = direct ? 1'h0 : b_par;
+  assign \$88  = $signed(\$87 [18:0]) - $signed(it_lo1);
+  assign \$89  = it_box1 > 1'h0;
+  assign \$90  = $signed(right1) > $signed(1'h0);
+  assign \$91  = \$89  & \$90 ;
+  assign \$92  = it_box1 < dim_max1;
+  assign \$93  = $signed(\$88 [18:0]) > $signed(1'h0);
+  assign \$94  = \$92  & \$93 ;
+  assign \$95  = \$94  ? \$88 [18:0] : 19'h00000;
+  assign \$96  = \$91  ? right1 : \$95 ;
+  assign \$97  = sq_sel_bound ? bound : { 2'h0, a_gap };
+  assign \$99  = | \$98 ;
+  assign \$100  = sq_sel_bound ? bound : { 2'h0, a_gap };
+  assign \$101  = \$99  ? 19'h1ffff : \$100 ;
+  assign \$104  = { 5'h00, \$102  } | \$103 ;
+  assign \$105  = direct ? \$104  : { 2'h0, b_addr };
+  assign \$106  = direct ? 34'h000000000 : b_sq;
+  assign \$107  = direct ? 1'h0 : b_par;
   assign w_en = b_valid | direct;
   assign r_en = pop | pop_skip;
-  assign \$110  = head_entry[12:10] == level;
-  assign \$111  = head_entry[9] & \$110 ;
-  assign \$112  = h_pend & \$111 ;
-  assign \$113  = ~ w_node;
-  assign \$114  = ~ next_rd__data[9];
-  assign \$115  = \$113  | \$114 ;
-  assign \$116  = list_end & hq_valid;
-  assign \$117  = ~ hq_valid;
-  assign \$118  = list_end & \$117 ;
-  assign \$119  = \$118  & h_arrive;
-  assign \$120  = w_node & next_rd__data[9];
-  assign \$121  = \$120  | hq_take;
-  assign \$122  = \$121  | bypass;
-  assign \$123  = w_node & next_rd__data[9];
-  assign \$124  = hq_valid ? hq_idx : head_entry[8:0];
-  assign \$125  = \$123  ? next_rd__data[8:0] : \$124 ;
-  assign \$126  = ~ hq_take;
-  assign \$127  = hq_valid & \$126 ;
-  assign \$128  = ~ bypass;
-  assign \$129  = h_arrive & \$128 ;
-  assign \$130  = \$127  | \$129 ;
-  assign \$131  = r_entry[43] == w_par;
-  assign \$132  = r_rdy & \$131 ;
-  assign \$133  = ring_best < r_entry[42:9];
-  assign \$134  = ring_best_valid & \$133 ;
-  assign \$135  = ~ \$134 ;
-  assign \$136  = \$132  & \$135 ;
-  assign \$137  = ~ hq_next;
-  assign \$138  = \$136  & \$137 ;
-  assign \$139  = r_entry[43] == w_par;
-  assign \$140  = r_rdy & \$139 ;
-  assign \$141  = ring_best < r_entry[42:9];
-  assign \$142  = ring_best_valid & \$141 ;
-  assign \$143  = \$140  & \$142 ;
+  assign \$108  = head_entry[12:10] == level;
+  assign \$109  = head_entry[9] & \$108 ;
+  assign \$110  = h_pend & \$109 ;
+  assign \$111  = ~ w_node;
+  assign \$112  = ~ next_rd__data[9];
+  assign \$113  = \$111  | \$112 ;
+  assign \$114  = list_end & hq_valid;
+  assign \$115  = ~ hq_valid;
+  assign \$116  = list_end & \$115 ;
+  assign \$117  = \$116  & h_arrive;
+  assign \$118  = w_node & next_rd__data[9];
+  assign \$119  = \$118  | hq_take;
+  assign \$120  = \$119  | bypass;
+  assign \$121  = w_node & next_rd__data[9];
+  assign \$122  = hq_valid ? hq_idx : head_entry[8:0];
+  assign \$123  = \$121  ? next_rd__data[8:0] : \$122 ;
+  assign \$124  = ~ hq_take;
+  assign \$125  = hq_valid & \$124 ;
+  assign \$126  = ~ bypass;
+  assign \$127  = h_arrive & \$126 ;
+  assign \$128  = \$125  | \$127 ;
+  assign \$129  = r_entry[43] == w_par;
+  assign \$130  = r_rdy & \$129 ;
+  assign \$131  = ring_best < r_entry[42:9];
+  assign \$132  = ring_best_valid & \$131 ;
+  assign \$133  = ~ \$132 ;
+  assign \$134  = \$130  & \$133 ;
+  assign \$135  = ~ hq_next;
+  assign \$136  = \$134  & \$135 ;
+  assign \$137  = r_entry[43] == w_par;
+  assign \$138  = r_rdy & \$137 ;
+  assign \$139  = ring_best < r_entry[42:9];
+  assign \$140  = ring_best_valid & \$139 ;
+  assign \$141  = \$138  & \$140 ;
   assign nb_valid = best_valid | e3_valid;
-  assign \$144  = ~ best_valid;
-  assign \$145  = { d2, e3_idx } < { best_d2, best_idx };
-  assign \$146  = \$144  | \$145 ;
-  assign \$147  = e3_valid & \$146 ;
-  assign nb_d2 = \$147  ? d2 : best_d2;
-  assign \$148  = fetch ? best_idx : node_addr;
-  assign \$149  = rb_node_en ? rb_i : { 1'h0, \$148  };
-  assign \$150  = rb_node_en | node_issue;
-  assign read__en = \$150  | fetch;
-  assign \$151  = head_entry[12:10] == level;
-  assign \$152  = head_entry[9] & \$151 ;
-  assign \$153  = querying & c_start;
-  assign \$154  = querying & c_pending;
-  assign \$155  = ~ d1_valid;
-  assign \$156  = \$154  & \$155 ;
-  assign \$157  = ~ it_run;
-  assign \$158  = \$157  | ahead;
-  assign \$159  = a_par == w_par;
-  assign \$160  = a_valid & \$159 ;
-  assign \$161  = ~ \$160 ;
-  assign \$162  = \$158  & \$161 ;
-  assign \$163  = b_par == w_par;
-  assign \$164  = b_valid & \$163 ;
-  assign \$165  = ~ \$164 ;
-  assign \$166  = \$162  & \$165 ;
-  assign \$167  = r_entry[43] == w_par;
-  assign \$168  = r_rdy & \$167 ;
-  assign \$169  = ~ \$168 ;
-  assign \$170  = \$166  & \$169 ;
-  assign \$171  = ~ h_pend;
+  assign \$142  = ~ best_valid;
+  assign \$143  = { d2, e3_idx } < { best_d2, best_idx };
+  assign \$144  = \$142  | \$143 ;
+  assign \$145  = e3_valid & \$144 ;
+  assign nb_d2 = \$145  ? d2 : best_d2;
+  assign \$146  = fetch ? best_idx : node_addr;
+  assign \$147  = rb_node_en ? rb_i : { 1'h0, \$146  };
+  assign \$148  = rb_node_en | node_issue;
+  assign read__en = \$148  | fetch;
+  assign \$149  = head_entry[12:10] == level;
+  assign \$150  = head_entry[9] & \$149 ;
+  assign \$151  = querying & c_start;
+  assign \$152  = querying & c_pending;
+  assign \$153  = ~ d1_valid;
+  assign \$154  = \$152  & \$153 ;
+  assign \$155  = ~ it_run;
+  assign \$156  = \$155  | ahead;
+  assign \$157  = a_par == w_par;
+  assign \$158  = a_valid & \$157 ;
+  assign \$159  = ~ \$158 ;
+  assign \$160  = \$156  & \$159 ;
+  assign \$161  = b_par == w_par;
+  assign \$162  = b_valid & \$161 ;
+  assign \$163  = ~ \$162 ;
+  assign \$164  = \$160  & \$163 ;
+  assign \$165  = r_entry[43] == w_par;
+  assign \$166  = r_rdy & \$165 ;
+  assign \$167  = ~ \$166 ;
+  assign \$168  = \$164  & \$167 ;
+  assign \$169  = ~ h_pend;
+  assign \$170  = \$168  & \$169 ;
+  assign \$171  = ~ hq_valid;
   assign \$172  = \$170  & \$171 ;
-  assign \$173  = ~ hq_valid;
+  assign \$173  = ~ w_node;
   assign \$174  = \$172  & \$173 ;
-  assign \$175  = ~ w_node;
+  assign \$175  = ~ d1_valid;
   assign \$176  = \$174  & \$175 ;
-  assign \$177  = ~ d1_valid;
+  assign \$177  = ~ \$signal ;
   assign \$178  = \$176  & \$177 ;
-  assign \$179  = ~ \$signal ;
-  assign \$180  = \$178  & \$179 ;
-  assign \$181  = ~ \$signal$141 ;
-  assign ring_done = \$180  & \$181 ;
-  assign u0 = $signed(rel0) - $signed({ 1'h0, clo0 });
-  assign hi_u0 = $signed({ 1'h0, B }) - $signed(u0);
-  assign u1 = $signed(rel1) - $signed({ 1'h0, clo1 });
-  assign hi_u1 = $signed({ 1'h0, B }) - $signed(u1);
-  assign \$182  = $signed({ 1'h0, \$27  }) < $signed({ 1'h0, dim_max1 });
-  assign \$183  = $signed(rlo1) > $signed(1'h0);
-  assign \$184  = $signed({ 1'h0, \$26  }) < $signed({ 1'h0, dim_max0 });
-  assign \$185  = $signed(rlo0) > $signed(1'h0);
-  assign \$186  = $signed(u0) < $signed(20'h7ffff);
-  assign \$187  = \$185  & \$186 ;
-  assign \$188  = \$187  ? { u0[18], u0[18], u0 } : 21'h07ffff;
-  assign \$189  = $signed(hi_u0) < $signed(\$188 );
-  assign \$190  = \$184  & \$189 ;
-  assign \$191  = $signed(rlo0) > $signed(1'h0);
-  assign \$192  = $signed(u0) < $signed(20'h7ffff);
-  assign \$193  = \$191  & \$192 ;
-  assign \$194  = \$193  ? { u0[18], u0[18], u0 } : 21'h07ffff;
-  assign \$195  = \$190  ? { hi_u0[19], hi_u0 } : \$194 ;
-  assign \$196  = $signed(u1) < $signed(\$195 );
-  assign \$197  = \$183  & \$196 ;
-  assign \$198  = $signed({ 1'h0, \$26  }) < $signed({ 1'h0, dim_max0 });
-  assign \$199  = $signed(rlo0) > $signed(1'h0);
-  assign \$200  = $signed(u0) < $signed(20'h7ffff);
-  assign \$201  = \$199  & \$200 ;
-  assign \$202  = \$201  ? { u0[18], u0[18], u0 } : 21'h07ffff;
-  assign \$203  = $signed(hi_u0) < $signed(\$202 );
-  assign \$204  = \$198  & \$203 ;
-  assign \$205  = $signed(rlo0) > $signed(1'h0);
-  assign \$206  = $signed(u0) < $signed(20'h7ffff);
-  assign \$207  = \$205  & \$206 ;
-  assign \$208  = \$207  ? { u0[18], u0[18], u0 } : 21'h07ffff;
-  assign \$209  = \$204  ? { hi_u0[19], hi_u0 } : \$208 ;
-  assign \$210  = \$197  ? { u1[18], u1[18], u1 } : \$209 ;
-  assign \$211  = $signed(hi_u1) < $signed(\$210 );
-  assign \$212  = \$182  & \$211 ;
-  assign \$213  = $signed(rlo1) > $signed(1'h0);
-  assign \$214  = $signed({ 1'h0, \$26  }) < $signed({ 1'h0, dim_max0 });
-  assign \$215  = $signed(rlo0) > $signed(1'h0);
-  assign \$216  = $signed(u0) < $signed(20'h7ffff);
-  assign \$217  = \$215  & \$216 ;
-  assign \$218  = \$217  ? { u0[18], u0[18], u0 } : 21'h07ffff;
-  assign \$219  = $signed(hi_u0) < $signed(\$218 );
-  assign \$220  = \$214  & \$219 ;
-  assign \$221  = $signed(rlo0) > $signed(1'h0);
-  assign \$222  = $signed(u0) < $signed(20'h7ffff);
-  assign \$223  = \$221  & \$222 ;
-  assign \$224  = \$223  ? { u0[18], u0[18], u0 } : 21'h07ffff;
-  assign \$225  = \$220  ? { hi_u0[19], hi_u0 } : \$224 ;
-  assign \$226  = $signed(u1) < $signed(\$225 );
-  assign \$227  = \$213  & \$226 ;
-  assign \$228  = $signed({ 1'h0, \$26  }) < $signed({ 1'h0, dim_max0 });
-  assign \$229  = $signed(rlo0) > $signed(1'h0);
-  assign \$230  = $signed(u0) < $signed(20'h7ffff);
-  assign \$231  = \$229  & \$230 ;
-  assign \$232  = \$231  ? { u0[18], u0[18], u0 } : 21'h07ffff;
-  assign \$233  = $signed(hi_u0) < $signed(\$232 );
-  assign \$234  = \$228  & \$233 ;
-  assign \$235  = $signed(rlo0) > $signed(1'h0);
-  assign \$236  = $signed(u0) < $signed(20'h7ffff);
-  assign \$237  = \$235  & \$236 ;
-  assign \$238  = \$237  ? { u0[18], u0[18], u0 } : 21'h07ffff;
-  assign \$239  = \$234  ? { hi_u0[19], hi_u0 } : \$238 ;
-  assign \$240  = \$227  ? { u1[18], u1[18], u1 } : \$239 ;
-  assign \$241  = \$212  ? { hi_u1[19], hi_u1 } : \$240 ;
-  assign \$242  = $signed(\$241 ) + $signed({ 1'h0, rB });
-  assign \$243  = $signed(rlo0) > $signed(1'h0);
-  assign \$245  = $signed({ 1'h0, \$26  }) < $signed({ 1'h0, dim_max0 });
-  assign \$246  = \$244  | \$245 ;
-  assign \$247  = $signed(rlo1) > $signed(1'h0);
-  assign \$248  = \$246  | \$247 ;
-  assign \$249  = $signed({ 1'h0, \$27  }) < $signed({ 1'h0, dim_max1 });
-  assign any_bounded = \$248  | \$249 ;
-  assign \$250  = count + 1'h1;
-  assign \$251  = \$250  >= 10'h200;
-  assign \$252  = count + 1'h1;
-  assign \$253  = \$252  >= 8'h80;
-  assign \$254  = count + 1'h1;
-  assign \$255  = \$254  >= 6'h20;
-  assign \$256  = count + 1'h1;
-  assign \$257  = \$256  >= 4'h8;
-  assign \$258  = count + 1'h1;
-  assign \$259  = \$258  >= 2'h2;
-  assign \$260  = count + 1'h1;
-  assign \$261  = \$260  >= 1'h1;
-  assign \$263  = \$259  ? 3'h4 : 3'h5;
-  assign \$264  = \$257  ? 3'h3 : \$263 ;
-  assign \$265  = \$255  ? 3'h2 : \$264 ;
-  assign \$266  = \$253  ? 3'h1 : \$265 ;
-  assign \$267  = \$251  ? 3'h0 : \$266 ;
-  assign \$268  = \$267  < level;
-  assign \$269  = count - 1'h1;
-  assign \$270  = rb_i == \$269 ;
-  assign \$271  = ~ \$signal ;
-  assign \$272  = ~ \$signal$141 ;
-  assign \$273  = \$271  & \$272 ;
-  assign \$274  = ~ init_req;
-  assign \$275  = ring_done & \$274 ;
-  assign \$276  = ~ c_pending;
-  assign \$277  = \$275  & \$276 ;
-  assign \$278  = ~ c_start;
-  assign \$279  = \$277  & \$278 ;
-  assign \$280  = ~ sq_sel_bound;
-  assign \$281  = \$279  & \$280 ;
-  assign \$282  = ~ sq_bound_pending;
-  assign \$283  = \$281  & \$282 ;
-  assign \$284  = ~ it_run;
-  assign \$285  = ~ ahead;
-  assign \$286  = \$284  & \$285 ;
-  assign \$287  = \$286  & bounded_cur;
-  assign \$288  = ~ bounded_cur;
-  assign \$289  = nb_d2 < bsq_cur;
-  assign \$290  = nb_valid & \$289 ;
-  assign \$291  = \$288  | \$290 ;
-  assign \$292  = ! fsm_state;
-  assign \$293  = fsm_state == 1'h1;
-  assign \$294  = fsm_state == 2'h2;
-  assign \$295  = fsm_state == 2'h3;
-  assign \$296  = fsm_state == 3'h4;
-  assign \$297  = fsm_state == 3'h5;
-  assign \$298  = fsm_state == 3'h6;
-  assign \$299  = fsm_state == 3'h7;
-  assign \$300  = fsm_state == 4'h8;
-  assign \$301  = fsm_state == 4'h9;
-  assign \$302  = fsm_state == 4'ha;
-  assign \$303  = ~ it_stall;
-  assign \$304  = it_run & \$303 ;
-  assign \$305  = \$37 [3:0] == rlo1;
-  assign \$307  = \$37 [3:0] == \$27 ;
+  assign \$179  = ~ \$signal$141 ;
+  assign ring_done = \$178  & \$179 ;
+  assign bo_qu0 = $signed(\$180 ) >>> level;
+  assign \$181  = ~ lo_mask;
+  assign \$182  = \$1 [17:0] & { 1'h0, \$181  };
+  assign b_max_lo0 = B + max_lo0;
+  assign \$183  = $signed(bo_qu0) < $signed(1'h0);
+  assign \$184  = $signed(bo_qu0) > $signed({ 1'h0, dim_max0 });
+  assign \$185  = $signed(\$1 [17:0]) - $signed({ 1'h0, max_lo0 });
+  assign \$186  = \$184  ? \$185  : { \$182 [17], \$182  };
+  assign u_next0 = \$183  ? { \$1 [17], \$1 [17:0] } : \$186 ;
+  assign \$187  = $signed(bo_qu0) < $signed(1'h0);
+  assign \$188  = $signed({ 1'h0, B }) - $signed(\$1 [17:0]);
+  assign \$189  = $signed(bo_qu0) > $signed({ 1'h0, dim_max0 });
+  assign \$190  = $signed({ 1'h0, b_max_lo0 }) - $signed(\$1 [17:0]);
+  assign \$191  = $signed({ 1'h0, B }) - $signed(\$182 );
+  assign \$192  = \$189  ? \$190  : \$191 ;
+  assign hi_u_next0 = \$187  ? { \$188 [18], \$188  } : \$192 ;
+  assign bo_qu1 = $signed(\$193 ) >>> level;
+  assign \$194  = ~ lo_mask;
+  assign \$195  = \$12 [17:0] & { 1'h0, \$194  };
+  assign b_max_lo1 = B + max_lo1;
+  assign \$196  = $signed(bo_qu1) < $signed(1'h0);
+  assign \$197  = $signed(bo_qu1) > $signed({ 1'h0, dim_max1 });
+  assign \$198  = $signed(\$12 [17:0]) - $signed({ 1'h0, max_lo1 });
+  assign \$199  = \$197  ? \$198  : { \$195 [17], \$195  };
+  assign u_next1 = \$196  ? { \$12 [17], \$12 [17:0] } : \$199 ;
+  assign \$200  = $signed(bo_qu1) < $signed(1'h0);
+  assign \$201  = $signed({ 1'h0, B }) - $signed(\$12 [17:0]);
+  assign \$202  = $signed(bo_qu1) > $signed({ 1'h0, dim_max1 });
+  assign \$203  = $signed({ 1'h0, b_max_lo1 }) - $signed(\$12 [17:0]);
+  assign \$204  = $signed({ 1'h0, B }) - $signed(\$195 );
+  assign \$205  = \$202  ? \$203  : \$204 ;
+  assign hi_u_next1 = \$200  ? { \$201 [18], \$201  } : \$205 ;
+  assign bcand0 = lo_open0 ? { u0[18], u0[18], u0 } : 21'h07ffff;
+  assign bcand1 = hi_open0 ? { hi_u0[19], hi_u0 } : 21'h07ffff;
+  assign bcand2 = lo_open1 ? { u1[18], u1[18], u1 } : 21'h07ffff;
+  assign bcand3 = hi_open1 ? { hi_u1[19], hi_u1 } : 21'h07ffff;
+  assign \$206  = $signed(bcand1) < $signed(bcand0);
+  assign bmin4_0 = \$206  ? bcand1 : bcand0;
+  assign \$207  = $signed(bcand3) < $signed(bcand2);
+  assign bmin4_2 = \$207  ? bcand3 : bcand2;
+  assign \$208  = $signed(bmin4_2) < $signed(bmin4_0);
+  assign bmin2_0 = \$208  ? bmin4_2 : bmin4_0;
+  assign \$209  = $signed(bmin2_0) + $signed({ 1'h0, rB });
+  assign \$211  = \$210  | hi_open0;
+  assign \$212  = \$211  | lo_open1;
+  assign any_bounded = \$212  | hi_open1;
+  assign \$213  = count + 1'h1;
+  assign \$214  = \$213  >= 10'h200;
+  assign \$215  = count + 1'h1;
+  assign \$216  = \$215  >= 8'h80;
+  assign \$217  = count + 1'h1;
+  assign \$218  = \$217  >= 6'h20;
+  assign \$219  = count + 1'h1;
+  assign \$220  = \$219  >= 4'h8;
+  assign \$221  = count + 1'h1;
+  assign \$222  = \$221  >= 2'h2;
+  assign \$223  = count + 1'h1;
+  assign \$224  = \$223  >= 1'h1;
+  assign \$226  = \$222  ? 3'h4 : 3'h5;
+  assign \$227  = \$220  ? 3'h3 : \$226 ;
+  assign \$228  = \$218  ? 3'h2 : \$227 ;
+  assign \$229  = \$216  ? 3'h1 : \$228 ;
+  assign \$230  = \$214  ? 3'h0 : \$229 ;
+  assign \$231  = \$230  < level;
+  assign \$232  = count - 1'h1;
+  assign \$233  = rb_i == \$232 ;
+  assign \$234  = ~ \$signal ;
+  assign \$235  = ~ \$signal$141 ;
+  assign \$236  = \$234  & \$235 ;
+  assign \$237  = ~ init_req;
+  assign \$238  = ring_done & \$237 ;
+  assign \$239  = ~ c_pending;
+  assign \$240  = \$238  & \$239 ;
+  assign \$241  = ~ c_start;
+  assign \$242  = \$240  & \$241 ;
+  assign \$243  = ~ sq_sel_bound;
+  assign \$244  = \$242  & \$243 ;
+  assign \$245  = ~ sq_bound_pending;
+  assign \$246  = \$244  & \$245 ;
+  assign \$247  = ~ it_run;
+  assign \$248  = ~ ahead;
+  assign \$249  = \$247  & \$248 ;
+  assign \$250  = \$249  & bounded_cur;
+  assign \$251  = ~ bounded_cur;
+  assign \$252  = nb_d2 < bsq_cur;
+  assign \$253  = nb_valid & \$252 ;
+  assign \$254  = \$251  | \$253 ;
+  assign \$255  = ! fsm_state;
+  assign \$256  = fsm_state == 1'h1;
+  assign \$257  = fsm_state == 2'h2;
+  assign \$258  = fsm_state == 2'h3;
+  assign \$259  = fsm_state == 3'h4;
+  assign \$260  = fsm_state == 3'h5;
+  assign \$261  = fsm_state == 3'h6;
+  assign \$262  = fsm_state == 3'h7;
+  assign \$263  = fsm_state == 4'h8;
+  assign \$264  = fsm_state == 4'h9;
+  assign \$265  = fsm_state == 4'ha;
+  assign \$266  = ~ it_stall;
+  assign \$267  = it_run & \$266 ;
+  assign \$268  = \$35 [3:0] == rlo1;
+  assign \$270  = \$35 [3:0] == rhi1;
+  assign \$271  = \$269  | \$270 ;
+  assign \$272  = ! r;
+  assign \$273  = \$271  | \$272 ;
+  assign \$274  = $signed(rlo0) >= $signed(1'h0);
+  assign \$275  = \$273  | \$274 ;
+  assign \$276  = $signed(rhi0) <= $signed({ 1'h0, dim_max0 });
+  assign \$277  = \$275  | \$276 ;
+  assign \$278  = \$35 [3:0] == rlo1;
+  assign \$280  = \$35 [3:0] == rhi1;
+  assign \$281  = \$279  | \$280 ;
+  assign \$282  = ! r;
+  assign \$283  = \$281  | \$282 ;
+  assign \$284  = $signed(rlo0) >= $signed(1'h0);
+  assign \$285  = \$283  | \$284 ;
+  assign \$286  = \$285  ? { 2'h0, \$27 [4:0] } : rhi0;
+  assign \$287  = \$35 [3:0] == rlo1;
+  assign \$289  = \$35 [3:0] == rhi1;
+  assign \$290  = \$288  | \$289 ;
+  assign \$291  = ! r;
+  assign \$292  = \$290  | \$291 ;
+  assign \$293  = $signed(rlo0) >= $signed(1'h0);
+  assign \$294  = \$292  | \$293 ;
+  assign \$295  = \$294  ? \$30 [17:0] : \$33 [17:0];
+  assign \$296  = it_valid & in_row_has_next;
+  assign \$297  = it_box1 + 1'h1;
+  assign \$298  = \$297  == rlo1;
+  assign \$300  = it_box1 + 1'h1;
+  assign \$301  = \$300  == rhi1;
+  assign \$302  = \$299  | \$301 ;
+  assign \$303  = ! r;
+  assign \$304  = \$302  | \$303 ;
+  assign \$305  = $signed(rlo0) >= $signed(1'h0);
+  assign \$306  = \$304  | \$305 ;
+  assign \$307  = $signed(rhi0) <= $signed({ 1'h0, dim_max0 });
   assign \$308  = \$306  | \$307 ;
-  assign \$309  = ! r;
-  assign \$310  = \$308  | \$309 ;
-  assign \$311  = $signed(rlo0) >= $signed(1'h0);
-  assign \$312  = \$310  | \$311 ;
-  assign \$313  = $signed({ 1'h0, \$26  }) <= $signed({ 1'h0, dim_max0 });
-  assign \$314  = \$312  | \$313 ;
-  assign \$315  = \$37 [3:0] == rlo1;
-  assign \$317  = \$37 [3:0] == \$27 ;
+  assign \$309  = it_box1 + 1'h1;
+  assign \$310  = \$309  == rlo1;
+  assign \$312  = it_box1 + 1'h1;
+  assign \$313  = \$312  == rhi1;
+  assign \$314  = \$311  | \$313 ;
+  assign \$315  = ! r;
+  assign \$316  = \$314  | \$315 ;
+  assign \$317  = $signed(rlo0) >= $signed(1'h0);
   assign \$318  = \$316  | \$317 ;
-  assign \$319  = ! r;
-  assign \$320  = \$318  | \$319 ;
-  assign \$321  = $signed(rlo0) >= $signed(1'h0);
-  assign \$322  = \$320  | \$321 ;
-  assign \$323  = \$322  ? { 2'h0, \$29 [4:0] } : { 1'h0, \$26  };
-  assign \$324  = \$37 [3:0] == rlo1;
-  assign \$326  = \$37 [3:0] == \$27 ;
+  assign \$319  = \$318  ? { 2'h0, \$27 [4:0] } : rhi0;
+  assign \$320  = it_box1 + 1'h1;
+  assign \$321  = \$320  == rlo1;
+  assign \$323  = it_box1 + 1'h1;
+  assign \$324  = \$323  == rhi1;
+  assign \$325  = \$322  | \$324 ;
+  assign \$326  = ! r;
   assign \$327  = \$325  | \$326 ;
-  assign \$328  = ! r;
+  assign \$328  = $signed(rlo0) >= $signed(1'h0);
   assign \$329  = \$327  | \$328 ;
-  assign \$330  = $signed(rlo0) >= $signed(1'h0);
-  assign \$331  = \$329  | \$330 ;
-  assign \$332  = \$331  ? \$32 [17:0] : \$35 [17:0];
-  assign \$333  = it_valid & in_row_has_next;
-  assign \$334  = it_box1 + 1'h1;
-  assign \$335  = \$334  == rlo1;
-  assign \$337  = it_box1 + 1'h1;
-  assign \$338  = \$337  == \$27 ;
-  assign \$339  = \$336  | \$338 ;
-  assign \$340  = ! r;
-  assign \$341  = \$339  | \$340 ;
-  assign \$342  = $signed(rlo0) >= $signed(1'h0);
-  assign \$343  = \$341  | \$342 ;
-  assign \$344  = $signed({ 1'h0, \$26  }) <= $signed({ 1'h0, dim_max0 });
-  assign \$345  = \$343  | \$344 ;
-  assign \$346  = it_box1 + 1'h1;
-  assign \$347  = \$346  == rlo1;
-  assign \$349  = it_box1 + 1'h1;
-  assign \$350  = \$349  == \$27 ;
-  assign \$351  = \$348  | \$350 ;
-  assign \$352  = ! r;
-  assign \$353  = \$351  | \$352 ;
-  assign \$354  = $signed(rlo0) >= $signed(1'h0);
-  assign \$355  = \$353  | \$354 ;
-  assign \$356  = \$355  ? { 2'h0, \$29 [4:0] } : { 1'h0, \$26  };
-  assign \$357  = it_box1 + 1'h1;
-  assign \$358  = \$357  == rlo1;
-  assign \$360  = it_box1 + 1'h1;
-  assign \$361  = \$360  == \$27 ;
-  assign \$362  = \$359  | \$361 ;
-  assign \$363  = ! r;
-  assign \$364  = \$362  | \$363 ;
-  assign \$365  = $signed(rlo0) >= $signed(1'h0);
-  assign \$366  = \$364  | \$365 ;
-  assign \$367  = \$366  ? \$32 [17:0] : \$35 [17:0];
-  assign \$368  = it_box1 + 1'h1;
-  assign \$369  = $signed(it_lo1) + $signed({ 1'h0, B });
-  assign \$370  = ~ flush;
-  assign \$371  = it_emit & \$370 ;
-  assign \$372  = \$98 [16:0] > \$87 [16:0];
-  assign \$373  = \$372  ? \$98 [16:0] : \$87 [16:0];
-  assign \$376  = { 5'h00, \$374  } | \$375 ;
-  assign \$377  = ~ flush;
-  assign \$378  = a_valid & \$377 ;
-  assign \$379  = \$103 [16:0] * \$103 [16:0];
-  assign \$380  = ~ bypass;
-  assign \$381  = h_arrive & \$380 ;
-  assign \$382  = d1_valid | c_data;
-  assign \$383  = c_data ? c_index : walk_idx;
-  assign \$384  = c_data ? ins_state[31:0] : { 17'h00000, d_word[14:0] };
-  assign \$385  = $signed(sample[31:0]) - $signed(\$384 );
-  assign \$386  = c_data ? ins_state[63:32] : { 17'h00000, d_word[29:15] };
-  assign \$387  = $signed(sample[63:32]) - $signed(\$386 );
-  assign \$388  = $signed(diff0) * $signed(diff0);
-  assign \$389  = $signed(diff1) * $signed(diff1);
-  assign \$390  = sq0 + sq1;
-  assign \$391  = ~ best_valid;
-  assign \$392  = { d2, e3_idx } < { best_d2, best_idx };
-  assign \$393  = \$391  | \$392 ;
-  assign \$394  = e3_valid & \$393 ;
-  assign \$395  = querying & c_start;
-  assign \$396  = querying & c_pending;
-  assign \$397  = ~ d1_valid;
-  assign \$398  = \$396  & \$397 ;
-  assign \$399  = clear_addr + 1'h1;
-  assign \$400  = clear_addr == 9'h1ff;
-  assign \$401  = count + 1'h1;
-  assign \$402  = count + 1'h1;
-  assign \$403  = \$402  >= 10'h200;
-  assign \$404  = count + 1'h1;
-  assign \$405  = \$404  >= 8'h80;
-  assign \$406  = count + 1'h1;
-  assign \$407  = \$406  >= 6'h20;
-  assign \$408  = count + 1'h1;
-  assign \$409  = \$408  >= 4'h8;
-  assign \$410  = count + 1'h1;
-  assign \$411  = \$410  >= 2'h2;
-  assign \$412  = count + 1'h1;
-  assign \$413  = \$412  >= 1'h1;
-  assign \$415  = \$411  ? 3'h4 : 3'h5;
-  assign \$416  = \$409  ? 3'h3 : \$415 ;
-  assign \$417  = \$407  ? 3'h2 : \$416 ;
-  assign \$418  = \$405  ? 3'h1 : \$417 ;
-  assign \$419  = \$403  ? 3'h0 : \$418 ;
-  assign \$420  = \$419  < level;
-  assign \$421  = count + 1'h1;
-  assign \$422  = \$421  >= 10'h200;
-  assign \$423  = count + 1'h1;
-  assign \$424  = \$423  >= 8'h80;
-  assign \$425  = count + 1'h1;
-  assign \$426  = \$425  >= 6'h20;
-  assign \$427  = count + 1'h1;
-  assign \$428  = \$427  >= 4'h8;
-  assign \$429  = count + 1'h1;
-  assign \$430  = \$429  >= 2'h2;
-  assign \$431  = count + 1'h1;
-  assign \$432  = \$431  >= 1'h1;
-  assign \$434  = \$430  ? 3'h4 : 3'h5;
-  assign \$435  = \$428  ? 3'h3 : \$434 ;
-  assign \$436  = \$426  ? 3'h2 : \$435 ;
-  assign \$437  = \$424  ? 3'h1 : \$436 ;
-  assign \$438  = \$422  ? 3'h0 : \$437 ;
-  assign \$439  = rb_i + 1'h1;
-  assign \$440  = count - 1'h1;
-  assign \$441  = rb_i == \$440 ;
-  assign \$442  = ~ \$signal ;
-  assign \$443  = ~ \$signal$141 ;
-  assign \$444  = \$442  & \$443 ;
-  assign \$445  = ~ it_run;
-  assign \$446  = ~ ahead;
-  assign \$447  = \$445  & \$446 ;
+  assign \$330  = \$329  ? \$30 [17:0] : \$33 [17:0];
+  assign \$331  = it_box1 + 1'h1;
+  assign \$332  = $signed(it_lo1) + $signed({ 1'h0, B });
+  assign \$333  = ~ flush;
+  assign \$334  = it_emit & \$333 ;
+  assign \$335  = \$96 [16:0] > \$85 [16:0];
+  assign \$336  = \$335  ? \$96 [16:0] : \$85 [16:0];
+  assign \$339  = { 5'h00, \$337  } | \$338 ;
+  assign \$340  = ~ flush;
+  assign \$341  = a_valid & \$340 ;
+  assign \$342  = \$101 [16:0] * \$101 [16:0];
+  assign \$343  = ~ bypass;
+  assign \$344  = h_arrive & \$343 ;
+  assign \$345  = d1_valid | c_data;
+  assign \$346  = c_data ? c_index : walk_idx;
+  assign \$347  = c_data ? ins_state[31:0] : { 17'h00000, d_word[14:0] };
+  assign \$348  = $signed(sample[31:0]) - $signed(\$347 );
+  assign \$349  = c_data ? ins_state[63:32] : { 17'h00000, d_word[29:15] };
+  assign \$350  = $signed(sample[63:32]) - $signed(\$349 );
+  assign \$351  = $signed(diff0) * $signed(diff0);
+  assign \$352  = $signed(diff1) * $signed(diff1);
+  assign \$353  = sq0 + sq1;
+  assign \$354  = ~ best_valid;
+  assign \$355  = { d2, e3_idx } < { best_d2, best_idx };
+  assign \$356  = \$354  | \$355 ;
+  assign \$357  = e3_valid & \$356 ;
+  assign \$358  = querying & c_start;
+  assign \$359  = querying & c_pending;
+  assign \$360  = ~ d1_valid;
+  assign \$361  = \$359  & \$360 ;
+  assign \$362  = clear_addr + 1'h1;
+  assign \$363  = clear_addr == 9'h1ff;
+  assign \$364  = \$6 [4:0] > 1'h0;
+  assign \$365  = \$6 [4:0] < dim_max0;
+  assign \$366  = \$17 [3:0] > 1'h0;
+  assign \$367  = \$17 [3:0] < dim_max1;
+  assign \$368  = count + 1'h1;
+  assign \$369  = count + 1'h1;
+  assign \$370  = \$369  >= 10'h200;
+  assign \$371  = count + 1'h1;
+  assign \$372  = \$371  >= 8'h80;
+  assign \$373  = count + 1'h1;
+  assign \$374  = \$373  >= 6'h20;
+  assign \$375  = count + 1'h1;
+  assign \$376  = \$375  >= 4'h8;
+  assign \$377  = count + 1'h1;
+  assign \$378  = \$377  >= 2'h2;
+  assign \$379  = count + 1'h1;
+  assign \$380  = \$379  >= 1'h1;
+  assign \$382  = \$378  ? 3'h4 : 3'h5;
+  assign \$383  = \$376  ? 3'h3 : \$382 ;
+  assign \$384  = \$374  ? 3'h2 : \$383 ;
+  assign \$385  = \$372  ? 3'h1 : \$384 ;
+  assign \$386  = \$370  ? 3'h0 : \$385 ;
+  assign \$387  = \$386  < level;
+  assign \$388  = count + 1'h1;
+  assign \$389  = \$388  >= 10'h200;
+  assign \$390  = count + 1'h1;
+  assign \$391  = \$390  >= 8'h80;
+  assign \$392  = count + 1'h1;
+  assign \$393  = \$392  >= 6'h20;
+  assign \$394  = count + 1'h1;
+  assign \$395  = \$394  >= 4'h8;
+  assign \$396  = count + 1'h1;
+  assign \$397  = \$396  >= 2'h2;
+  assign \$398  = count + 1'h1;
+  assign \$399  = \$398  >= 1'h1;
+  assign \$401  = \$397  ? 3'h4 : 3'h5;
+  assign \$402  = \$395  ? 3'h3 : \$401 ;
+  assign \$403  = \$393  ? 3'h2 : \$402 ;
+  assign \$404  = \$391  ? 3'h1 : \$403 ;
+  assign \$405  = \$389  ? 3'h0 : \$404 ;
+  assign \$406  = \$6 [4:0] > 1'h0;
+  assign \$407  = \$6 [4:0] < dim_max0;
+  assign \$408  = \$17 [3:0] > 1'h0;
+  assign \$409  = \$17 [3:0] < dim_max1;
+  assign \$410  = rb_i + 1'h1;
+  assign \$411  = count - 1'h1;
+  assign \$412  = rb_i == \$411 ;
+  assign \$413  = ~ \$signal ;
+  assign \$414  = ~ \$signal$141 ;
+  assign \$415  = \$413  & \$414 ;
+  assign \$416  = ~ it_run;
+  assign \$417  = ~ ahead;
+  assign \$418  = \$416  & \$417 ;
+  assign \$419  = \$418  & bounded_cur;
+  assign \$420  = ~ bounded_cur;
+  assign \$421  = nb_d2 < bsq_cur;
+  assign \$422  = nb_valid & \$421 ;
+  assign \$423  = \$420  | \$422 ;
+  assign \$424  = ~ w_par;
+  assign \$425  = r + 1'h1;
+  assign \$426  = rB + B;
+  assign \$427  = $signed(rlo0) - $signed(2'h1);
+  assign \$428  = $signed(rhi0) + $signed(2'h1);
+  assign \$429  = $signed(rlo0) > $signed(2'h1);
+  assign \$430  = $signed(rhi0) + $signed(2'h1);
+  assign \$431  = $signed(\$430 ) < $signed({ 1'h0, dim_max0 });
+  assign \$432  = $signed(rlo1) - $signed(2'h1);
+  assign \$433  = $signed(rhi1) + $signed(2'h1);
+  assign \$434  = $signed(rlo1) > $signed(2'h1);
+  assign \$435  = $signed(rhi1) + $signed(2'h1);
   \rrt_axi.system.core1.tree.fifo  fifo (
     .clk(clk),
     .flush(flush),
-    .level(\level$50 ),
+    .level(\level$48 ),
     .r_data(r_entry),
     .r_en(r_en),
     .r_rdy(r_rdy),
@@ -28230,7 +28904,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
   );
   \rrt_axi.system.core1.tree.node_mem  node_mem (
     .clk(clk),
-    .read__addr(\$149 [8:0]),
+    .read__addr(\$147 [8:0]),
     .read__data(d_word),
     .read__en(read__en),
     .rst(rst),
@@ -28256,7 +28930,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     h_arrive = 1'h0;
     if (searching) begin
-      h_arrive = \$112 ;
+      h_arrive = \$110 ;
     end
   end
   always @* begin
@@ -28270,56 +28944,56 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     list_end = 1'h0;
     if (searching) begin
-      list_end = \$115 ;
+      list_end = \$113 ;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     hq_take = 1'h0;
     if (searching) begin
-      hq_take = \$116 ;
+      hq_take = \$114 ;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     bypass = 1'h0;
     if (searching) begin
-      bypass = \$119 ;
+      bypass = \$117 ;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     node_issue = 1'h0;
     if (searching) begin
-      node_issue = \$122 ;
+      node_issue = \$120 ;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     node_addr = 9'h000;
     if (searching) begin
-      node_addr = \$125 ;
+      node_addr = \$123 ;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     hq_next = 1'h0;
     if (searching) begin
-      hq_next = \$130 ;
+      hq_next = \$128 ;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     pop = 1'h0;
     if (searching) begin
-      pop = \$138 ;
+      pop = \$136 ;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     pop_skip = 1'h0;
     if (searching) begin
-      pop_skip = \$143 ;
+      pop_skip = \$141 ;
     end
   end
   always @* begin
@@ -28340,7 +29014,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     c_taken = 1'h0;
-    if (\$153 ) begin
+    if (\$151 ) begin
       c_taken = 1'h1;
     end
     casez (fsm_state)
@@ -28357,8 +29031,8 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
     c_data = 1'h0;
-    if (\$153 ) begin
-    end else if (\$156 ) begin
+    if (\$151 ) begin
+    end else if (\$154 ) begin
       c_data = 1'h1;
     end
     casez (fsm_state)
@@ -28452,7 +29126,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
           q_ready = 1'h1;
       4'h2:
           (* full_case = 1 *)
-          if (\$268 ) begin
+          if (\$231 ) begin
           end else begin
             q_ready = 1'h1;
           end
@@ -28474,7 +29148,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
           end
       4'h2:
           (* full_case = 1 *)
-          if (\$268 ) begin
+          if (\$231 ) begin
           end else begin
             if (q_start) begin
               bo_src = 2'h0;
@@ -28627,7 +29301,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h2:
           (* full_case = 1 *)
-          if (\$268 ) begin
+          if (\$231 ) begin
           end else begin
             done = 1'h1;
           end
@@ -28636,13 +29310,13 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
       4'h6:
           /* empty */;
       4'h7:
-          if (\$270 ) begin
+          if (\$233 ) begin
             done = 1'h1;
           end
       4'h3:
           /* empty */;
       4'h8:
-          if (\$273 ) begin
+          if (\$236 ) begin
             done = 1'h1;
           end
       4'h9:
@@ -28794,7 +29468,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
       4'h4:
           /* empty */;
       4'ha:
-          decide = \$283 ;
+          decide = \$246 ;
     endcase
   end
   always @* begin
@@ -28854,7 +29528,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
       4'ha:
           if (init_req) begin
           end else if (decide) begin
-            if (\$291 ) begin
+            if (\$254 ) begin
               flush = 1'h1;
             end
           end
@@ -28862,13 +29536,13 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$458  = it_run;
+    \$449  = it_run;
     if (it_init) begin
-      \$458  = 1'h1;
-    end else if (\$304 ) begin
-      if (\$333 ) begin
+      \$449  = 1'h1;
+    end else if (\$267 ) begin
+      if (\$296 ) begin
       end else if (outer_done) begin
-        \$458  = 1'h0;
+        \$449  = 1'h0;
       end
     end
     casez (fsm_state)
@@ -28895,12 +29569,155 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
       4'ha:
           if (init_req) begin
           end else if (decide) begin
-            if (\$452 ) begin
-              \$458  = 1'h0;
+            if (\$423 ) begin
+              \$449  = 1'h0;
             end
           end
     endcase
     if (\soft ) begin
+      \$449  = 1'h0;
+    end
+    if (rst) begin
+      \$449  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$450  = it_valid;
+    if (it_init) begin
+      \$450  = \$277 ;
+    end else if (\$267 ) begin
+      (* full_case = 1 *)
+      if (\$296 ) begin
+      end else if (outer_done) begin
+        \$450  = 1'h0;
+      end else begin
+        \$450  = \$308 ;
+      end
+    end
+    if (\soft ) begin
+      \$450  = 1'h0;
+    end
+    if (rst) begin
+      \$450  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$451  = it_box0;
+    if (it_init) begin
+      \$451  = \$286 [4:0];
+    end else if (\$267 ) begin
+      (* full_case = 1 *)
+      if (\$296 ) begin
+        \$451  = \$63 [4:0];
+      end else if (outer_done) begin
+      end else begin
+        \$451  = \$319 [4:0];
+      end
+    end
+    if (\soft ) begin
+      \$451  = 5'h00;
+    end
+    if (rst) begin
+      \$451  = 5'h00;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$452  = it_lo0;
+    if (it_init) begin
+      \$452  = \$295 ;
+    end else if (\$267 ) begin
+      (* full_case = 1 *)
+      if (\$296 ) begin
+        \$452  = \$72 [17:0];
+      end else if (outer_done) begin
+      end else begin
+        \$452  = \$330 ;
+      end
+    end
+    if (\soft ) begin
+      \$452  = 18'h00000;
+    end
+    if (rst) begin
+      \$452  = 18'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$453  = it_box1;
+    if (it_init) begin
+      \$453  = \$35 [3:0];
+    end else if (\$267 ) begin
+      (* full_case = 1 *)
+      if (\$296 ) begin
+      end else if (outer_done) begin
+      end else begin
+        \$453  = \$331 [3:0];
+      end
+    end
+    if (\soft ) begin
+      \$453  = 4'h0;
+    end
+    if (rst) begin
+      \$453  = 4'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$454  = it_lo1;
+    if (it_init) begin
+      \$454  = \$38 [17:0];
+    end else if (\$267 ) begin
+      (* full_case = 1 *)
+      if (\$296 ) begin
+      end else if (outer_done) begin
+      end else begin
+        \$454  = \$332 [17:0];
+      end
+    end
+    if (\soft ) begin
+      \$454  = 18'h00000;
+    end
+    if (rst) begin
+      \$454  = 18'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$455  = \$334 ;
+    if (\soft ) begin
+      \$455  = 1'h0;
+    end
+    if (rst) begin
+      \$455  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$456  = \$336 ;
+    if (\soft ) begin
+      \$456  = 17'h00000;
+    end
+    if (rst) begin
+      \$456  = 17'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$457  = \$339 [8:0];
+    if (\soft ) begin
+      \$457  = 9'h000;
+    end
+    if (rst) begin
+      \$457  = 9'h000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$458  = r[0];
+    if (\soft ) begin
       \$458  = 1'h0;
     end
     if (rst) begin
@@ -28909,18 +29726,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$459  = it_valid;
-    if (it_init) begin
-      \$459  = \$314 ;
-    end else if (\$304 ) begin
-      (* full_case = 1 *)
-      if (\$333 ) begin
-      end else if (outer_done) begin
-        \$459  = 1'h0;
-      end else begin
-        \$459  = \$345 ;
-      end
-    end
+    \$459  = \$341 ;
     if (\soft ) begin
       \$459  = 1'h0;
     end
@@ -28930,89 +29736,53 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$460  = it_box0;
-    if (it_init) begin
-      \$460  = \$323 [4:0];
-    end else if (\$304 ) begin
-      (* full_case = 1 *)
-      if (\$333 ) begin
-        \$460  = \$65 [4:0];
-      end else if (outer_done) begin
-      end else begin
-        \$460  = \$356 [4:0];
-      end
-    end
+    \$460  = \$342 ;
     if (\soft ) begin
-      \$460  = 5'h00;
+      \$460  = 34'h000000000;
     end
     if (rst) begin
-      \$460  = 5'h00;
+      \$460  = 34'h000000000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$461  = it_lo0;
-    if (it_init) begin
-      \$461  = \$332 ;
-    end else if (\$304 ) begin
-      (* full_case = 1 *)
-      if (\$333 ) begin
-        \$461  = \$74 [17:0];
-      end else if (outer_done) begin
-      end else begin
-        \$461  = \$367 ;
-      end
-    end
+    \$461  = a_addr;
     if (\soft ) begin
-      \$461  = 18'h00000;
+      \$461  = 9'h000;
     end
     if (rst) begin
-      \$461  = 18'h00000;
+      \$461  = 9'h000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$462  = it_box1;
-    if (it_init) begin
-      \$462  = \$37 [3:0];
-    end else if (\$304 ) begin
-      (* full_case = 1 *)
-      if (\$333 ) begin
-      end else if (outer_done) begin
-      end else begin
-        \$462  = \$368 [3:0];
-      end
-    end
+    \$462  = a_par;
     if (\soft ) begin
-      \$462  = 4'h0;
+      \$462  = 1'h0;
     end
     if (rst) begin
-      \$462  = 4'h0;
+      \$462  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$463  = it_lo1;
-    if (it_init) begin
-      \$463  = \$40 [17:0];
-    end else if (\$304 ) begin
-      (* full_case = 1 *)
-      if (\$333 ) begin
-      end else if (outer_done) begin
-      end else begin
-        \$463  = \$369 [17:0];
-      end
+    \$463  = h_pend;
+    if (searching) begin
+      \$463  = pop;
     end
     if (\soft ) begin
-      \$463  = 18'h00000;
+      \$463  = 1'h0;
     end
     if (rst) begin
-      \$463  = 18'h00000;
+      \$463  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$464  = \$371 ;
+    \$464  = w_node;
+    if (searching) begin
+      \$464  = node_issue;
+    end
     if (\soft ) begin
       \$464  = 1'h0;
     end
@@ -29022,256 +29792,160 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$465  = \$373 ;
-    if (\soft ) begin
-      \$465  = 17'h00000;
-    end
-    if (rst) begin
-      \$465  = 17'h00000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$466  = \$376 [8:0];
-    if (\soft ) begin
-      \$466  = 9'h000;
-    end
-    if (rst) begin
-      \$466  = 9'h000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$467  = r[0];
-    if (\soft ) begin
-      \$467  = 1'h0;
-    end
-    if (rst) begin
-      \$467  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$468  = \$378 ;
-    if (\soft ) begin
-      \$468  = 1'h0;
-    end
-    if (rst) begin
-      \$468  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$469  = \$379 ;
-    if (\soft ) begin
-      \$469  = 34'h000000000;
-    end
-    if (rst) begin
-      \$469  = 34'h000000000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$470  = a_addr;
-    if (\soft ) begin
-      \$470  = 9'h000;
-    end
-    if (rst) begin
-      \$470  = 9'h000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$471  = a_par;
-    if (\soft ) begin
-      \$471  = 1'h0;
-    end
-    if (rst) begin
-      \$471  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$472  = h_pend;
+    \$465  = hq_valid;
     if (searching) begin
-      \$472  = pop;
+      \$465  = hq_next;
     end
     if (\soft ) begin
-      \$472  = 1'h0;
+      \$465  = 1'h0;
     end
     if (rst) begin
-      \$472  = 1'h0;
+      \$465  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$473  = w_node;
+    \$466  = hq_idx;
     if (searching) begin
-      \$473  = node_issue;
-    end
-    if (\soft ) begin
-      \$473  = 1'h0;
-    end
-    if (rst) begin
-      \$473  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$474  = hq_valid;
-    if (searching) begin
-      \$474  = hq_next;
-    end
-    if (\soft ) begin
-      \$474  = 1'h0;
-    end
-    if (rst) begin
-      \$474  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$475  = hq_idx;
-    if (searching) begin
-      if (\$381 ) begin
-        \$475  = head_entry[8:0];
+      if (\$344 ) begin
+        \$466  = head_entry[8:0];
       end
     end
     if (\soft ) begin
-      \$475  = 9'h000;
+      \$466  = 9'h000;
     end
     if (rst) begin
-      \$475  = 9'h000;
+      \$466  = 9'h000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$476  = walk_idx;
+    \$467  = walk_idx;
     if (node_issue) begin
-      \$476  = node_addr;
+      \$467  = node_addr;
     end
     if (\soft ) begin
-      \$476  = 9'h000;
+      \$467  = 9'h000;
     end
     if (rst) begin
-      \$476  = 9'h000;
+      \$467  = 9'h000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$477  = \$382 ;
+    \$468  = \$345 ;
     if (\soft ) begin
-      \$477  = 1'h0;
+      \$468  = 1'h0;
     end
     if (rst) begin
-      \$477  = 1'h0;
+      \$468  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$478  = \$383 ;
+    \$469  = \$346 ;
     if (\soft ) begin
-      \$478  = 9'h000;
+      \$469  = 9'h000;
     end
     if (rst) begin
-      \$478  = 9'h000;
+      \$469  = 9'h000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$479  = \$385 [16:0];
+    \$470  = \$348 [16:0];
     if (\soft ) begin
-      \$479  = 17'h00000;
+      \$470  = 17'h00000;
     end
     if (rst) begin
-      \$479  = 17'h00000;
+      \$470  = 17'h00000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$480  = \$387 [16:0];
+    \$471  = \$350 [16:0];
     if (\soft ) begin
-      \$480  = 17'h00000;
+      \$471  = 17'h00000;
     end
     if (rst) begin
-      \$480  = 17'h00000;
+      \$471  = 17'h00000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$481  = \$signal ;
+    \$472  = \$signal ;
     if (\soft ) begin
-      \$481  = 1'h0;
+      \$472  = 1'h0;
     end
     if (rst) begin
-      \$481  = 1'h0;
+      \$472  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$482  = \$signal$177 ;
+    \$473  = \$signal$198 ;
     if (\soft ) begin
-      \$482  = 9'h000;
+      \$473  = 9'h000;
     end
     if (rst) begin
-      \$482  = 9'h000;
+      \$473  = 9'h000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$483  = \$388 ;
+    \$474  = \$351 ;
     if (\soft ) begin
-      \$483  = 34'h000000000;
+      \$474  = 34'h000000000;
     end
     if (rst) begin
-      \$483  = 34'h000000000;
+      \$474  = 34'h000000000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$484  = \$389 ;
+    \$475  = \$352 ;
     if (\soft ) begin
-      \$484  = 34'h000000000;
+      \$475  = 34'h000000000;
     end
     if (rst) begin
-      \$484  = 34'h000000000;
+      \$475  = 34'h000000000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$485  = \$signal$141 ;
+    \$476  = \$signal$141 ;
     if (\soft ) begin
-      \$485  = 1'h0;
+      \$476  = 1'h0;
     end
     if (rst) begin
-      \$485  = 1'h0;
+      \$476  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$486  = \$signal$183 ;
+    \$477  = \$signal$204 ;
     if (\soft ) begin
-      \$486  = 9'h000;
+      \$477  = 9'h000;
     end
     if (rst) begin
-      \$486  = 9'h000;
+      \$477  = 9'h000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$487  = \$390 [33:0];
+    \$478  = \$353 [33:0];
     if (\soft ) begin
-      \$487  = 34'h000000000;
+      \$478  = 34'h000000000;
     end
     if (rst) begin
-      \$487  = 34'h000000000;
+      \$478  = 34'h000000000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$488  = best_valid;
-    if (\$394 ) begin
-      \$488  = 1'h1;
+    \$479  = best_valid;
+    if (\$357 ) begin
+      \$479  = 1'h1;
     end
     casez (fsm_state)
       4'h0:
@@ -29281,80 +29955,303 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
           end else if (ins_start) begin
           end else if (c_start) begin
           end else if (q_start) begin
-            \$488  = 1'h0;
+            \$479  = 1'h0;
           end
       4'h2:
           (* full_case = 1 *)
-          if (\$420 ) begin
+          if (\$387 ) begin
           end else begin
             if (q_start) begin
-              \$488  = 1'h0;
+              \$479  = 1'h0;
             end
           end
     endcase
     if (\soft ) begin
-      \$488  = 1'h0;
+      \$479  = 1'h0;
     end
     if (rst) begin
-      \$488  = 1'h0;
+      \$479  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$489  = best_d2;
-    if (\$394 ) begin
-      \$489  = d2;
+    \$480  = best_d2;
+    if (\$357 ) begin
+      \$480  = d2;
     end
     if (\soft ) begin
-      \$489  = 34'h000000000;
+      \$480  = 34'h000000000;
     end
     if (rst) begin
-      \$489  = 34'h000000000;
+      \$480  = 34'h000000000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$490  = best_idx;
-    if (\$394 ) begin
-      \$490  = e3_idx;
+    \$481  = best_idx;
+    if (\$357 ) begin
+      \$481  = e3_idx;
     end
     if (\soft ) begin
-      \$490  = 9'h000;
+      \$481  = 9'h000;
     end
     if (rst) begin
-      \$490  = 9'h000;
+      \$481  = 9'h000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$491  = c_pending;
-    if (\$395 ) begin
-      \$491  = 1'h1;
-    end else if (\$398 ) begin
-      \$491  = 1'h0;
+    \$482  = c_pending;
+    if (\$358 ) begin
+      \$482  = 1'h1;
+    end else if (\$361 ) begin
+      \$482  = 1'h0;
     end
     if (\soft ) begin
-      \$491  = 1'h0;
+      \$482  = 1'h0;
     end
     if (rst) begin
-      \$491  = 1'h0;
+      \$482  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$492  = clear_addr;
+    \$483  = clear_addr;
     casez (fsm_state)
       4'h0:
         begin
-          \$492  = \$399 [8:0];
-          if (\$400 ) begin
-            \$492  = 9'h000;
+          \$483  = \$362 [8:0];
+          if (\$363 ) begin
+            \$483  = 9'h000;
           end
         end
       4'h1:
           if (clear) begin
-            \$492  = 9'h000;
+            \$483  = 9'h000;
           end
+    endcase
+    if (\soft ) begin
+      \$483  = 9'h000;
+    end
+    if (rst) begin
+      \$483  = 9'h000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$484  = count;
+    casez (fsm_state)
+      4'h0:
+          if (\$363 ) begin
+            \$484  = 10'h000;
+          end
+      4'h1:
+          /* empty */;
+      4'h2:
+          \$484  = \$368 [9:0];
+    endcase
+    if (\soft ) begin
+      \$484  = 10'h000;
+    end
+    if (rst) begin
+      \$484  = 10'h000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$485  = level;
+    casez (fsm_state)
+      4'h0:
+          if (\$363 ) begin
+            \$485  = 3'h5;
+          end
+      4'h1:
+          /* empty */;
+      4'h2:
+          if (\$387 ) begin
+            \$485  = \$405 ;
+          end
+    endcase
+    if (\soft ) begin
+      \$485  = 3'h5;
+    end
+    if (rst) begin
+      \$485  = 3'h5;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$486  = fsm_state;
+    casez (fsm_state)
+      4'h0:
+          if (\$363 ) begin
+            \$486  = 4'h1;
+          end
+      4'h1:
+          if (clear) begin
+            \$486  = 4'h0;
+          end else if (ins_start) begin
+            \$486  = 4'h2;
+          end else if (c_start) begin
+            \$486  = 4'h3;
+          end else if (q_start) begin
+            \$486  = 4'h4;
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$387 ) begin
+            \$486  = 4'h5;
+          end else begin
+            (* full_case = 1 *)
+            if (q_start) begin
+              \$486  = 4'h4;
+            end else begin
+              \$486  = 4'h1;
+            end
+          end
+      4'h5:
+          \$486  = 4'h6;
+      4'h6:
+          \$486  = 4'h7;
+      4'h7:
+          (* full_case = 1 *)
+          if (\$412 ) begin
+            \$486  = 4'h1;
+          end else begin
+            \$486  = 4'h5;
+          end
+      4'h3:
+          \$486  = 4'h8;
+      4'h8:
+          if (\$415 ) begin
+            \$486  = 4'h1;
+          end
+      4'h9:
+          \$486  = 4'h1;
+      4'h4:
+          \$486  = 4'ha;
+      4'ha:
+          if (init_req) begin
+          end else if (decide) begin
+            if (\$423 ) begin
+              \$486  = 4'h9;
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$486  = 4'h0;
+    end
+    if (rst) begin
+      \$486  = 4'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$487  = considered;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+            \$487  = 32'd0;
+          end
+    endcase
+    if (\soft ) begin
+      \$487  = 32'd0;
+    end
+    if (rst) begin
+      \$487  = 32'd0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$488  = box_reads;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+            \$488  = 32'd0;
+          end
+    endcase
+    if (\soft ) begin
+      \$488  = 32'd0;
+    end
+    if (rst) begin
+      \$488  = 32'd0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$489  = node_reads;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+            \$489  = 32'd0;
+          end
+    endcase
+    if (\soft ) begin
+      \$489  = 32'd0;
+    end
+    if (rst) begin
+      \$489  = 32'd0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$490  = rings;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+            \$490  = 32'd0;
+          end
+    endcase
+    if (\soft ) begin
+      \$490  = 32'd0;
+    end
+    if (rst) begin
+      \$490  = 32'd0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$491  = rebuild_nodes;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+            \$491  = 32'd0;
+          end
+    endcase
+    if (\soft ) begin
+      \$491  = 32'd0;
+    end
+    if (rst) begin
+      \$491  = 32'd0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$492  = sel_addr;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+            \$492  = \$25 [8:0];
+          end
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          \$492  = \$25 [8:0];
     endcase
     if (\soft ) begin
       \$492  = 9'h000;
@@ -29365,230 +30262,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$493  = count;
-    casez (fsm_state)
-      4'h0:
-          if (\$400 ) begin
-            \$493  = 10'h000;
-          end
-      4'h1:
-          /* empty */;
-      4'h2:
-          \$493  = \$401 [9:0];
-    endcase
-    if (\soft ) begin
-      \$493  = 10'h000;
-    end
-    if (rst) begin
-      \$493  = 10'h000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$494  = level;
-    casez (fsm_state)
-      4'h0:
-          if (\$400 ) begin
-            \$494  = 3'h5;
-          end
-      4'h1:
-          /* empty */;
-      4'h2:
-          if (\$420 ) begin
-            \$494  = \$438 ;
-          end
-    endcase
-    if (\soft ) begin
-      \$494  = 3'h5;
-    end
-    if (rst) begin
-      \$494  = 3'h5;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$495  = fsm_state;
-    casez (fsm_state)
-      4'h0:
-          if (\$400 ) begin
-            \$495  = 4'h1;
-          end
-      4'h1:
-          if (clear) begin
-            \$495  = 4'h0;
-          end else if (ins_start) begin
-            \$495  = 4'h2;
-          end else if (c_start) begin
-            \$495  = 4'h3;
-          end else if (q_start) begin
-            \$495  = 4'h4;
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$420 ) begin
-            \$495  = 4'h5;
-          end else begin
-            (* full_case = 1 *)
-            if (q_start) begin
-              \$495  = 4'h4;
-            end else begin
-              \$495  = 4'h1;
-            end
-          end
-      4'h5:
-          \$495  = 4'h6;
-      4'h6:
-          \$495  = 4'h7;
-      4'h7:
-          (* full_case = 1 *)
-          if (\$441 ) begin
-            \$495  = 4'h1;
-          end else begin
-            \$495  = 4'h5;
-          end
-      4'h3:
-          \$495  = 4'h8;
-      4'h8:
-          if (\$444 ) begin
-            \$495  = 4'h1;
-          end
-      4'h9:
-          \$495  = 4'h1;
-      4'h4:
-          \$495  = 4'ha;
-      4'ha:
-          if (init_req) begin
-          end else if (decide) begin
-            if (\$452 ) begin
-              \$495  = 4'h9;
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$495  = 4'h0;
-    end
-    if (rst) begin
-      \$495  = 4'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$496  = considered;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-            \$496  = 32'd0;
-          end
-    endcase
-    if (\soft ) begin
-      \$496  = 32'd0;
-    end
-    if (rst) begin
-      \$496  = 32'd0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$497  = box_reads;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-            \$497  = 32'd0;
-          end
-    endcase
-    if (\soft ) begin
-      \$497  = 32'd0;
-    end
-    if (rst) begin
-      \$497  = 32'd0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$498  = node_reads;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-            \$498  = 32'd0;
-          end
-    endcase
-    if (\soft ) begin
-      \$498  = 32'd0;
-    end
-    if (rst) begin
-      \$498  = 32'd0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$499  = rings;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-            \$499  = 32'd0;
-          end
-    endcase
-    if (\soft ) begin
-      \$499  = 32'd0;
-    end
-    if (rst) begin
-      \$499  = 32'd0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$500  = rebuild_nodes;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-            \$500  = 32'd0;
-          end
-    endcase
-    if (\soft ) begin
-      \$500  = 32'd0;
-    end
-    if (rst) begin
-      \$500  = 32'd0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$501  = sel_addr;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-            \$501  = \$25 [8:0];
-          end
-      4'h2:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          \$501  = \$25 [8:0];
-    endcase
-    if (\soft ) begin
-      \$501  = 9'h000;
-    end
-    if (rst) begin
-      \$501  = 9'h000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$502  = sample;
+    \$493  = sample;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -29597,27 +30271,27 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
           end else if (ins_start) begin
           end else if (c_start) begin
           end else if (q_start) begin
-            \$502  = q_sample;
+            \$493  = q_sample;
           end
       4'h2:
           (* full_case = 1 *)
-          if (\$420 ) begin
+          if (\$387 ) begin
           end else begin
             if (q_start) begin
-              \$502  = q_sample;
+              \$493  = q_sample;
             end
           end
     endcase
     if (\soft ) begin
-      \$502  = 64'h0000000000000000;
+      \$493  = 64'h0000000000000000;
     end
     if (rst) begin
-      \$502  = 64'h0000000000000000;
+      \$493  = 64'h0000000000000000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$503  = r;
+    \$494  = r;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -29626,14 +30300,14 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
           end else if (ins_start) begin
           end else if (c_start) begin
           end else if (q_start) begin
-            \$503  = 5'h00;
+            \$494  = 5'h00;
           end
       4'h2:
           (* full_case = 1 *)
-          if (\$420 ) begin
+          if (\$387 ) begin
           end else begin
             if (q_start) begin
-              \$503  = 5'h00;
+              \$494  = 5'h00;
             end
           end
       4'h5:
@@ -29654,28 +30328,28 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
           if (init_req) begin
           end else if (decide) begin
             (* full_case = 1 *)
-            if (\$452 ) begin
+            if (\$423 ) begin
             end else begin
               (* full_case = 1 *)
               if (ahead) begin
               end else begin
-                \$503  = \$454 [4:0];
+                \$494  = \$425 [4:0];
               end
             end
-          end else if (\$448 ) begin
-            \$503  = \$456 [4:0];
+          end else if (\$419 ) begin
+            \$494  = \$437 [4:0];
           end
     endcase
     if (\soft ) begin
-      \$503  = 5'h00;
+      \$494  = 5'h00;
     end
     if (rst) begin
-      \$503  = 5'h00;
+      \$494  = 5'h00;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$504  = rB;
+    \$495  = rB;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -29684,14 +30358,14 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
           end else if (ins_start) begin
           end else if (c_start) begin
           end else if (q_start) begin
-            \$504  = 18'h00000;
+            \$495  = 18'h00000;
           end
       4'h2:
           (* full_case = 1 *)
-          if (\$420 ) begin
+          if (\$387 ) begin
           end else begin
             if (q_start) begin
-              \$504  = 18'h00000;
+              \$495  = 18'h00000;
             end
           end
       4'h5:
@@ -29712,28 +30386,28 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
           if (init_req) begin
           end else if (decide) begin
             (* full_case = 1 *)
-            if (\$452 ) begin
+            if (\$423 ) begin
             end else begin
               (* full_case = 1 *)
               if (ahead) begin
               end else begin
-                \$504  = \$455 [17:0];
+                \$495  = \$426 [17:0];
               end
             end
-          end else if (\$448 ) begin
-            \$504  = \$457 [17:0];
+          end else if (\$419 ) begin
+            \$495  = \$438 [17:0];
           end
     endcase
     if (\soft ) begin
-      \$504  = 18'h00000;
+      \$495  = 18'h00000;
     end
     if (rst) begin
-      \$504  = 18'h00000;
+      \$495  = 18'h00000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$505  = w_par;
+    \$496  = w_par;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -29742,14 +30416,14 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
           end else if (ins_start) begin
           end else if (c_start) begin
           end else if (q_start) begin
-            \$505  = 1'h0;
+            \$496  = 1'h0;
           end
       4'h2:
           (* full_case = 1 *)
-          if (\$420 ) begin
+          if (\$387 ) begin
           end else begin
             if (q_start) begin
-              \$505  = 1'h0;
+              \$496  = 1'h0;
             end
           end
       4'h5:
@@ -29770,22 +30444,22 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
           if (init_req) begin
           end else if (decide) begin
             (* full_case = 1 *)
-            if (\$452 ) begin
+            if (\$423 ) begin
             end else begin
-              \$505  = \$453 ;
+              \$496  = \$424 ;
             end
           end
     endcase
     if (\soft ) begin
-      \$505  = 1'h0;
+      \$496  = 1'h0;
     end
     if (rst) begin
-      \$505  = 1'h0;
+      \$496  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$506  = ring_best_valid;
+    \$497  = ring_best_valid;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -29794,14 +30468,14 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
           end else if (ins_start) begin
           end else if (c_start) begin
           end else if (q_start) begin
-            \$506  = 1'h0;
+            \$497  = 1'h0;
           end
       4'h2:
           (* full_case = 1 *)
-          if (\$420 ) begin
+          if (\$387 ) begin
           end else begin
             if (q_start) begin
-              \$506  = 1'h0;
+              \$497  = 1'h0;
             end
           end
       4'h5:
@@ -29822,22 +30496,22 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
           if (init_req) begin
           end else if (decide) begin
             (* full_case = 1 *)
-            if (\$452 ) begin
+            if (\$423 ) begin
             end else begin
-              \$506  = nb_valid;
+              \$497  = nb_valid;
             end
           end
     endcase
     if (\soft ) begin
-      \$506  = 1'h0;
+      \$497  = 1'h0;
     end
     if (rst) begin
-      \$506  = 1'h0;
+      \$497  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$507  = rel0;
+    \$498  = rel0;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -29846,14 +30520,391 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
           end else if (ins_start) begin
           end else if (c_start) begin
           end else if (q_start) begin
-            \$507  = \$1 [17:0];
+            \$498  = \$1 [17:0];
           end
       4'h2:
           (* full_case = 1 *)
-          if (\$420 ) begin
+          if (\$387 ) begin
           end else begin
             if (q_start) begin
-              \$507  = \$1 [17:0];
+              \$498  = \$1 [17:0];
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$498  = 18'h00000;
+    end
+    if (rst) begin
+      \$498  = 18'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$499  = cbox0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$499  = \$6 [4:0];
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$387 ) begin
+          end else begin
+            if (q_start) begin
+              \$499  = \$6 [4:0];
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$499  = 5'h00;
+    end
+    if (rst) begin
+      \$499  = 5'h00;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$500  = clo0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$500  = \$11 [16:0];
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$387 ) begin
+          end else begin
+            if (q_start) begin
+              \$500  = \$11 [16:0];
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$500  = 17'h00000;
+    end
+    if (rst) begin
+      \$500  = 17'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$501  = rlo0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$501  = { 1'h0, \$6 [4:0] };
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$387 ) begin
+          end else begin
+            if (q_start) begin
+              \$501  = { 1'h0, \$6 [4:0] };
+            end
+          end
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          /* empty */;
+      4'ha:
+          if (init_req) begin
+          end else if (decide) begin
+            (* full_case = 1 *)
+            if (\$423 ) begin
+            end else begin
+              (* full_case = 1 *)
+              if (ahead) begin
+              end else begin
+                \$501  = \$427 [5:0];
+              end
+            end
+          end else if (\$419 ) begin
+            \$501  = \$439 [5:0];
+          end
+    endcase
+    if (\soft ) begin
+      \$501  = 6'h00;
+    end
+    if (rst) begin
+      \$501  = 6'h00;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$502  = rhi0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$502  = { 2'h0, \$6 [4:0] };
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$387 ) begin
+          end else begin
+            if (q_start) begin
+              \$502  = { 2'h0, \$6 [4:0] };
+            end
+          end
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          /* empty */;
+      4'ha:
+          if (init_req) begin
+          end else if (decide) begin
+            (* full_case = 1 *)
+            if (\$423 ) begin
+            end else begin
+              (* full_case = 1 *)
+              if (ahead) begin
+              end else begin
+                \$502  = \$428 [6:0];
+              end
+            end
+          end else if (\$419 ) begin
+            \$502  = \$440 [6:0];
+          end
+    endcase
+    if (\soft ) begin
+      \$502  = 7'h00;
+    end
+    if (rst) begin
+      \$502  = 7'h00;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$503  = lo_open0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$503  = \$364 ;
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$387 ) begin
+          end else begin
+            if (q_start) begin
+              \$503  = \$406 ;
+            end
+          end
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          /* empty */;
+      4'ha:
+          if (init_req) begin
+          end else if (decide) begin
+            (* full_case = 1 *)
+            if (\$423 ) begin
+            end else begin
+              (* full_case = 1 *)
+              if (ahead) begin
+              end else begin
+                \$503  = \$429 ;
+              end
+            end
+          end else if (\$419 ) begin
+            \$503  = \$441 ;
+          end
+    endcase
+    if (\soft ) begin
+      \$503  = 1'h0;
+    end
+    if (rst) begin
+      \$503  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$504  = hi_open0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$504  = \$365 ;
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$387 ) begin
+          end else begin
+            if (q_start) begin
+              \$504  = \$407 ;
+            end
+          end
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          /* empty */;
+      4'ha:
+          if (init_req) begin
+          end else if (decide) begin
+            (* full_case = 1 *)
+            if (\$423 ) begin
+            end else begin
+              (* full_case = 1 *)
+              if (ahead) begin
+              end else begin
+                \$504  = \$431 ;
+              end
+            end
+          end else if (\$419 ) begin
+            \$504  = \$443 ;
+          end
+    endcase
+    if (\soft ) begin
+      \$504  = 1'h0;
+    end
+    if (rst) begin
+      \$504  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$505  = u0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$505  = u_next0;
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$387 ) begin
+          end else begin
+            if (q_start) begin
+              \$505  = u_next0;
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$505  = 19'h00000;
+    end
+    if (rst) begin
+      \$505  = 19'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$506  = hi_u0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$506  = hi_u_next0;
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$387 ) begin
+          end else begin
+            if (q_start) begin
+              \$506  = hi_u_next0;
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$506  = 20'h00000;
+    end
+    if (rst) begin
+      \$506  = 20'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$507  = rel1;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$507  = \$12 [17:0];
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$387 ) begin
+          end else begin
+            if (q_start) begin
+              \$507  = \$12 [17:0];
             end
           end
     endcase
@@ -29866,7 +30917,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$508  = cbox0;
+    \$508  = cbox1;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -29875,27 +30926,27 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
           end else if (ins_start) begin
           end else if (c_start) begin
           end else if (q_start) begin
-            \$508  = \$6 [4:0];
+            \$508  = \$17 [3:0];
           end
       4'h2:
           (* full_case = 1 *)
-          if (\$420 ) begin
+          if (\$387 ) begin
           end else begin
             if (q_start) begin
-              \$508  = \$6 [4:0];
+              \$508  = \$17 [3:0];
             end
           end
     endcase
     if (\soft ) begin
-      \$508  = 5'h00;
+      \$508  = 4'h0;
     end
     if (rst) begin
-      \$508  = 5'h00;
+      \$508  = 4'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$509  = clo0;
+    \$509  = clo1;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -29904,14 +30955,14 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
           end else if (ins_start) begin
           end else if (c_start) begin
           end else if (q_start) begin
-            \$509  = \$11 [16:0];
+            \$509  = \$22 [16:0];
           end
       4'h2:
           (* full_case = 1 *)
-          if (\$420 ) begin
+          if (\$387 ) begin
           end else begin
             if (q_start) begin
-              \$509  = \$11 [16:0];
+              \$509  = \$22 [16:0];
             end
           end
     endcase
@@ -29924,7 +30975,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$510  = rel1;
+    \$510  = rlo1;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -29933,118 +30984,16 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
           end else if (ins_start) begin
           end else if (c_start) begin
           end else if (q_start) begin
-            \$510  = \$12 [17:0];
+            \$510  = { 2'h0, \$17 [3:0] };
           end
       4'h2:
           (* full_case = 1 *)
-          if (\$420 ) begin
+          if (\$387 ) begin
           end else begin
             if (q_start) begin
-              \$510  = \$12 [17:0];
+              \$510  = { 2'h0, \$17 [3:0] };
             end
           end
-    endcase
-    if (\soft ) begin
-      \$510  = 18'h00000;
-    end
-    if (rst) begin
-      \$510  = 18'h00000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$511  = cbox1;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$511  = \$17 [3:0];
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$420 ) begin
-          end else begin
-            if (q_start) begin
-              \$511  = \$17 [3:0];
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$511  = 4'h0;
-    end
-    if (rst) begin
-      \$511  = 4'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$512  = clo1;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$512  = \$22 [16:0];
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$420 ) begin
-          end else begin
-            if (q_start) begin
-              \$512  = \$22 [16:0];
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$512  = 17'h00000;
-    end
-    if (rst) begin
-      \$512  = 17'h00000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$513  = rb_i;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          if (\$420 ) begin
-            \$513  = 10'h000;
-          end
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          \$513  = \$439 [9:0];
-    endcase
-    if (\soft ) begin
-      \$513  = 10'h000;
-    end
-    if (rst) begin
-      \$513  = 10'h000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$514  = bound;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          /* empty */;
       4'h5:
           /* empty */;
       4'h6:
@@ -30058,10 +31007,224 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
       4'h9:
           /* empty */;
       4'h4:
-          \$514  = \$242 [18:0];
+          /* empty */;
       4'ha:
           if (init_req) begin
-            \$514  = \$242 [18:0];
+          end else if (decide) begin
+            (* full_case = 1 *)
+            if (\$423 ) begin
+            end else begin
+              (* full_case = 1 *)
+              if (ahead) begin
+              end else begin
+                \$510  = \$432 [5:0];
+              end
+            end
+          end else if (\$419 ) begin
+            \$510  = \$444 [5:0];
+          end
+    endcase
+    if (\soft ) begin
+      \$510  = 6'h00;
+    end
+    if (rst) begin
+      \$510  = 6'h00;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$511  = rhi1;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$511  = { 3'h0, \$17 [3:0] };
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$387 ) begin
+          end else begin
+            if (q_start) begin
+              \$511  = { 3'h0, \$17 [3:0] };
+            end
+          end
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          /* empty */;
+      4'ha:
+          if (init_req) begin
+          end else if (decide) begin
+            (* full_case = 1 *)
+            if (\$423 ) begin
+            end else begin
+              (* full_case = 1 *)
+              if (ahead) begin
+              end else begin
+                \$511  = \$433 [6:0];
+              end
+            end
+          end else if (\$419 ) begin
+            \$511  = \$445 [6:0];
+          end
+    endcase
+    if (\soft ) begin
+      \$511  = 7'h00;
+    end
+    if (rst) begin
+      \$511  = 7'h00;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$512  = lo_open1;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$512  = \$366 ;
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$387 ) begin
+          end else begin
+            if (q_start) begin
+              \$512  = \$408 ;
+            end
+          end
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          /* empty */;
+      4'ha:
+          if (init_req) begin
+          end else if (decide) begin
+            (* full_case = 1 *)
+            if (\$423 ) begin
+            end else begin
+              (* full_case = 1 *)
+              if (ahead) begin
+              end else begin
+                \$512  = \$434 ;
+              end
+            end
+          end else if (\$419 ) begin
+            \$512  = \$446 ;
+          end
+    endcase
+    if (\soft ) begin
+      \$512  = 1'h0;
+    end
+    if (rst) begin
+      \$512  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$513  = hi_open1;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$513  = \$367 ;
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$387 ) begin
+          end else begin
+            if (q_start) begin
+              \$513  = \$409 ;
+            end
+          end
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          /* empty */;
+      4'ha:
+          if (init_req) begin
+          end else if (decide) begin
+            (* full_case = 1 *)
+            if (\$423 ) begin
+            end else begin
+              (* full_case = 1 *)
+              if (ahead) begin
+              end else begin
+                \$513  = \$436 ;
+              end
+            end
+          end else if (\$419 ) begin
+            \$513  = \$448 ;
+          end
+    endcase
+    if (\soft ) begin
+      \$513  = 1'h0;
+    end
+    if (rst) begin
+      \$513  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$514  = u1;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$514  = u_next1;
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$387 ) begin
+          end else begin
+            if (q_start) begin
+              \$514  = u_next1;
+            end
           end
     endcase
     if (\soft ) begin
@@ -30073,7 +31236,62 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$515  = sq_sel_bound;
+    \$515  = hi_u1;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$515  = hi_u_next1;
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$387 ) begin
+          end else begin
+            if (q_start) begin
+              \$515  = hi_u_next1;
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$515  = 20'h00000;
+    end
+    if (rst) begin
+      \$515  = 20'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$516  = rb_i;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          if (\$387 ) begin
+            \$516  = 10'h000;
+          end
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          \$516  = \$410 [9:0];
+    endcase
+    if (\soft ) begin
+      \$516  = 10'h000;
+    end
+    if (rst) begin
+      \$516  = 10'h000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$517  = bound;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -30094,25 +31312,61 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
       4'h9:
           /* empty */;
       4'h4:
-          \$515  = 1'h1;
+          \$517  = \$209 [18:0];
+      4'ha:
+          if (init_req) begin
+            \$517  = \$209 [18:0];
+          end
+    endcase
+    if (\soft ) begin
+      \$517  = 19'h00000;
+    end
+    if (rst) begin
+      \$517  = 19'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
+    \$518  = sq_sel_bound;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          \$518  = 1'h1;
       4'ha:
         begin
-          \$515  = 1'h0;
+          \$518  = 1'h0;
           if (init_req) begin
-            \$515  = 1'h1;
+            \$518  = 1'h1;
           end
         end
     endcase
     if (\soft ) begin
-      \$515  = 1'h0;
+      \$518  = 1'h0;
     end
     if (rst) begin
-      \$515  = 1'h0;
+      \$518  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$516  = sq_dest;
+    \$519  = sq_dest;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -30133,22 +31387,22 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
       4'h9:
           /* empty */;
       4'h4:
-          \$516  = 1'h0;
+          \$519  = 1'h0;
       4'ha:
           if (init_req) begin
-            \$516  = ahead;
+            \$519  = ahead;
           end
     endcase
     if (\soft ) begin
-      \$516  = 1'h0;
+      \$519  = 1'h0;
     end
     if (rst) begin
-      \$516  = 1'h0;
+      \$519  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$517  = bounded_cur;
+    \$520  = bounded_cur;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -30169,34 +31423,34 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
       4'h9:
           /* empty */;
       4'h4:
-          \$517  = any_bounded;
+          \$520  = any_bounded;
       4'ha:
           if (init_req) begin
             (* full_case = 1 *)
             if (ahead) begin
             end else begin
-              \$517  = any_bounded;
+              \$520  = any_bounded;
             end
           end else if (decide) begin
             (* full_case = 1 *)
-            if (\$452 ) begin
+            if (\$423 ) begin
             end else begin
               if (ahead) begin
-                \$517  = bounded_next;
+                \$520  = bounded_next;
               end
             end
           end
     endcase
     if (\soft ) begin
-      \$517  = 1'h0;
+      \$520  = 1'h0;
     end
     if (rst) begin
-      \$517  = 1'h0;
+      \$520  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$518  = sq_bound_pending;
+    \$521  = sq_bound_pending;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -30221,23 +31475,23 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
       4'ha:
         begin
           if (sq_sel_bound) begin
-            \$518  = 1'h1;
+            \$521  = 1'h1;
           end
           if (sq_bound_pending) begin
-            \$518  = 1'h0;
+            \$521  = 1'h0;
           end
         end
     endcase
     if (\soft ) begin
-      \$518  = 1'h0;
+      \$521  = 1'h0;
     end
     if (rst) begin
-      \$518  = 1'h0;
+      \$521  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$519  = bsq_next;
+    \$522  = bsq_next;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -30262,20 +31516,20 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
       4'ha:
           if (sq_bound_pending) begin
             if (sq_dest) begin
-              \$519  = b_sq;
+              \$522  = b_sq;
             end
           end
     endcase
     if (\soft ) begin
-      \$519  = 34'h000000000;
+      \$522  = 34'h000000000;
     end
     if (rst) begin
-      \$519  = 34'h000000000;
+      \$522  = 34'h000000000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$520  = bsq_cur;
+    \$523  = bsq_cur;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -30303,31 +31557,31 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
             (* full_case = 1 *)
             if (sq_dest) begin
             end else begin
-              \$520  = b_sq;
+              \$523  = b_sq;
             end
           end
           if (init_req) begin
           end else if (decide) begin
             (* full_case = 1 *)
-            if (\$452 ) begin
+            if (\$423 ) begin
             end else begin
               if (ahead) begin
-                \$520  = bsq_next;
+                \$523  = bsq_next;
               end
             end
           end
         end
     endcase
     if (\soft ) begin
-      \$520  = 34'h000000000;
+      \$523  = 34'h000000000;
     end
     if (rst) begin
-      \$520  = 34'h000000000;
+      \$523  = 34'h000000000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$521  = init_req;
+    \$524  = init_req;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -30351,31 +31605,31 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'ha:
           if (init_req) begin
-            \$521  = 1'h0;
+            \$524  = 1'h0;
           end else if (decide) begin
             (* full_case = 1 *)
-            if (\$452 ) begin
+            if (\$423 ) begin
             end else begin
               (* full_case = 1 *)
               if (ahead) begin
               end else begin
-                \$521  = 1'h1;
+                \$524  = 1'h1;
               end
             end
-          end else if (\$448 ) begin
-            \$521  = 1'h1;
+          end else if (\$419 ) begin
+            \$524  = 1'h1;
           end
     endcase
     if (\soft ) begin
-      \$521  = 1'h0;
+      \$524  = 1'h0;
     end
     if (rst) begin
-      \$521  = 1'h0;
+      \$524  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$522  = bounded_next;
+    \$525  = bounded_next;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -30400,20 +31654,20 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
       4'ha:
           if (init_req) begin
             if (ahead) begin
-              \$522  = any_bounded;
+              \$525  = any_bounded;
             end
           end
     endcase
     if (\soft ) begin
-      \$522  = 1'h0;
+      \$525  = 1'h0;
     end
     if (rst) begin
-      \$522  = 1'h0;
+      \$525  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    \$523  = ring_best;
+    \$526  = ring_best;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -30439,17 +31693,17 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
           if (init_req) begin
           end else if (decide) begin
             (* full_case = 1 *)
-            if (\$452 ) begin
+            if (\$423 ) begin
             end else begin
-              \$523  = nb_d2;
+              \$526  = nb_d2;
             end
           end
     endcase
     if (\soft ) begin
-      \$523  = 34'h000000000;
+      \$526  = 34'h000000000;
     end
     if (rst) begin
-      \$523  = 34'h000000000;
+      \$526  = 34'h000000000;
     end
   end
   always @* begin
@@ -30569,25 +31823,23 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign bo_box1 = \$17 [3:0];
   assign bo_lo1 = \$22 [16:0];
   assign bo_addr = \$25 [8:0];
-  assign rhi0 = { 1'h0, \$26  };
-  assign rhi1 = { 1'h0, \$27  };
-  assign ring_first0 = \$29 [4:0];
-  assign ring_first_lo0 = \$32 [17:0];
-  assign ring_last0 = \$34 [4:0];
-  assign ring_hi_lo0 = \$35 [17:0];
-  assign ring_first1 = \$37 [3:0];
-  assign ring_first_lo1 = \$40 [17:0];
-  assign ring_last1 = \$42 [3:0];
-  assign ring_hi_lo1 = \$43 [17:0];
-  assign in_row_next_x = \$65 [4:0];
-  assign in_row_next_lo = \$74 [17:0];
-  assign rel_m0 = \$78 [18:0];
-  assign left0 = \$79 [18:0];
-  assign gap0 = \$87 [16:0];
-  assign rel_m1 = \$89 [18:0];
-  assign left1 = \$90 [18:0];
-  assign gap1 = \$98 [16:0];
-  assign sq_in = \$103 [16:0];
+  assign ring_first0 = \$27 [4:0];
+  assign ring_first_lo0 = \$30 [17:0];
+  assign ring_last0 = \$32 [4:0];
+  assign ring_hi_lo0 = \$33 [17:0];
+  assign ring_first1 = \$35 [3:0];
+  assign ring_first_lo1 = \$38 [17:0];
+  assign ring_last1 = \$40 [3:0];
+  assign ring_hi_lo1 = \$41 [17:0];
+  assign in_row_next_x = \$63 [4:0];
+  assign in_row_next_lo = \$72 [17:0];
+  assign rel_m0 = \$76 [18:0];
+  assign left0 = \$77 [18:0];
+  assign gap0 = \$85 [16:0];
+  assign rel_m1 = \$87 [18:0];
+  assign left1 = \$88 [18:0];
+  assign gap1 = \$96 [16:0];
+  assign sq_in = \$101 [16:0];
   assign w_data = w_entry;
   assign r_data = r_entry;
   assign head_rd__data = head_entry;
@@ -30596,10 +31848,12 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign read__data = d_word;
   assign r_index = best_idx;
   assign r_d2 = best_d2;
-  assign read__addr = \$149 [8:0];
+  assign read__addr = \$147 [8:0];
   assign next_rd__addr = node_addr;
   assign next_rd__en = node_issue;
-  assign bnd = \$242 [18:0];
+  assign bo_off0 = { \$182 [17], \$182  };
+  assign bo_off1 = { \$195 [17], \$195  };
+  assign bnd = \$209 [18:0];
   assign c_state = ins_state;
   assign \bo_in[0]  = bo_in[31:0];
   assign \bo_in[1]  = bo_in[63:32];
@@ -30655,7 +31909,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign \c_state.y  = ins_state[63:32];
   assign \c_state.theta  = ins_state[79:64];
   assign stored[8:0] = head_entry[8:0];
-  assign stored[9] = \$152 ;
+  assign stored[9] = \$150 ;
   assign rb_pos[63:32] = { 17'h00000, d_word[29:15] };
   assign rb_pos[31:0] = { 17'h00000, d_word[14:0] };
   assign ins_word[45:30] = ins_state[79:64];
@@ -30664,32 +31918,34 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign r_state[79:64] = d_word[45:30];
   assign r_state[63:32] = { 17'h00000, d_word[29:15] };
   assign r_state[31:0] = { 17'h00000, d_word[14:0] };
-  assign w_entry[43] = \$109 ;
-  assign w_entry[42:9] = \$108 ;
-  assign w_entry[8:0] = \$107 [8:0];
+  assign w_entry[43] = \$107 ;
+  assign w_entry[42:9] = \$106 ;
+  assign w_entry[8:0] = \$105 [8:0];
   assign \$2  = { \$1 [17], \$1 [17], \$1 [17], \$1 [17], \$1 [17], \$1 [17], \$1 [17], \$1 [17], \$1 [17], \$1 [17], \$1 [17:10] };
   assign \$13  = { \$12 [17], \$12 [17], \$12 [17], \$12 [17], \$12 [17], \$12 [17], \$12 [17], \$12 [17], \$12 [17], \$12 [17], \$12 [17:10] };
   assign \$23  = { 1'h0, \$6 [4:0] };
   assign \$24  = { 2'h0, \$17 [3:0], 5'h00 };
-  assign \$45  = \$44 ;
-  assign \$59  = \$58 ;
-  assign \$67  = \$66 ;
-  assign \$72  = { rB, 1'h0 };
-  assign \$100  = { 17'h00000, \$99 [18:17] };
-  assign \$104  = { 1'h0, cbox0 };
-  assign \$105  = { 2'h0, cbox1, 5'h00 };
-  assign \$244  = \$243 ;
-  assign \$262  = 3'h5;
-  assign \$306  = \$305 ;
-  assign \$316  = \$315 ;
-  assign \$325  = \$324 ;
-  assign \$336  = \$335 ;
-  assign \$348  = \$347 ;
-  assign \$359  = \$358 ;
-  assign \$374  = { 1'h0, it_box0 };
-  assign \$375  = { 2'h0, it_box1, 5'h00 };
-  assign \$414  = 3'h5;
-  assign \$433  = 3'h5;
+  assign \$43  = \$42 ;
+  assign \$57  = \$56 ;
+  assign \$65  = \$64 ;
+  assign \$70  = { rB, 1'h0 };
+  assign \$98  = { 17'h00000, \$97 [18:17] };
+  assign \$102  = { 1'h0, cbox0 };
+  assign \$103  = { 2'h0, cbox1, 5'h00 };
+  assign \$180  = { \$1 [17], \$1 [17], \$1 [17], \$1 [17], \$1 [17], \$1 [17], \$1 [17], \$1 [17], \$1 [17], \$1 [17], \$1 [17:10] };
+  assign \$193  = { \$12 [17], \$12 [17], \$12 [17], \$12 [17], \$12 [17], \$12 [17], \$12 [17], \$12 [17], \$12 [17], \$12 [17], \$12 [17:10] };
+  assign \$210  = lo_open0;
+  assign \$225  = 3'h5;
+  assign \$269  = \$268 ;
+  assign \$279  = \$278 ;
+  assign \$288  = \$287 ;
+  assign \$299  = \$298 ;
+  assign \$311  = \$310 ;
+  assign \$322  = \$321 ;
+  assign \$337  = { 1'h0, it_box0 };
+  assign \$338  = { 2'h0, it_box1, 5'h00 };
+  assign \$381  = 3'h5;
+  assign \$400  = 3'h5;
 endmodule
 
 (* generator = "Amaranth" *)
@@ -34757,7 +36013,7 @@ module \rrt_axi.system.core2.ext (rst, cordic__req__ready, cordic__resp__valid, 
     .\a$11 (\port$6571$320 [13:0]),
     .clk(clk),
     .done(\done$27 ),
-    .\port$7750$0 (\$80 ),
+    .\port$7822$0 (\$80 ),
     .rst(rst),
     .\soft (\soft ),
     .start(\start$8 )
@@ -35131,7 +36387,7 @@ module \rrt_axi.system.core2.ext (rst, cordic__req__ready, cordic__resp__valid, 
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core2.ext.pre (rst, \soft , \a$11 , start, a, \port$7750$0 , done, clk);
+module \rrt_axi.system.core2.ext.pre (rst, \soft , \a$11 , start, a, \port$7822$0 , done, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$23  = 0;
   input rst;
   wire rst;
@@ -35143,8 +36399,8 @@ module \rrt_axi.system.core2.ext.pre (rst, \soft , \a$11 , start, a, \port$7750$
   wire start;
   output [13:0] a;
   reg [13:0] a = 14'h0000;
-  output [16:0] \port$7750$0 ;
-  wire [16:0] \port$7750$0 ;
+  output [16:0] \port$7822$0 ;
+  wire [16:0] \port$7822$0 ;
   output done;
   reg done = 1'h0;
   input clk;
@@ -35341,7 +36597,7 @@ module \rrt_axi.system.core2.ext.pre (rst, \soft , \a$11 , start, a, \port$7750$
   end
   assign p = { acc[16:0], a };
   assign b = 17'h136ea;
-  assign \port$7750$0  = acc[16:0];
+  assign \port$7822$0  = acc[16:0];
   assign \$1  = { b1, 1'h0 };
   assign \$6  = fsm_state;
   assign \$7  = 18'h26dd4;
@@ -35543,8 +36799,8 @@ module \rrt_axi.system.core2.sampler (rst, \soft , seed, \port$6571$112 , sample
     .\port$3662$0 (lfsr_step13[0]),
     .\port$3665$0 (lfsr_step14[0]),
     .\port$3672$0 (\$33 ),
-    .\port$7499$0 (state[0]),
-    .\port$7520$0 (\$54 ),
+    .\port$7547$0 (state[0]),
+    .\port$7568$0 (\$54 ),
     .rst(rst),
     .\soft (\soft ),
     .start(start)
@@ -35839,8 +37095,8 @@ module \rrt_axi.system.core2.sampler (rst, \soft , seed, \port$6571$112 , sample
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core2.sampler.mul (rst, \port$3623$0 , \port$3626$0 , \port$3629$0 , \port$3632$0 , \port$3635$0 , \port$3638$0 , \port$3641$0 , \port$3644$0 , \port$3647$0 , \port$3650$0 , \port$3653$0 , \port$3656$0 , \port$3659$0 , \port$3662$0 , \port$3665$0 , \port$3672$0 , \soft , start, \port$7499$0 , a
-, \port$7520$0 , done, clk);
+module \rrt_axi.system.core2.sampler.mul (rst, \port$3623$0 , \port$3626$0 , \port$3629$0 , \port$3632$0 , \port$3635$0 , \port$3638$0 , \port$3641$0 , \port$3644$0 , \port$3647$0 , \port$3650$0 , \port$3653$0 , \port$3656$0 , \port$3659$0 , \port$3662$0 , \port$3665$0 , \port$3672$0 , \soft , start, \port$7547$0 , a
+, \port$7568$0 , done, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$25  = 0;
   input rst;
   wire rst;
@@ -35880,12 +37136,12 @@ module \rrt_axi.system.core2.sampler.mul (rst, \port$3623$0 , \port$3626$0 , \po
   wire \soft ;
   input start;
   wire start;
-  input \port$7499$0 ;
-  wire \port$7499$0 ;
+  input \port$7547$0 ;
+  wire \port$7547$0 ;
   output [15:0] a;
   reg [15:0] a = 16'h0000;
-  output [17:0] \port$7520$0 ;
-  wire [17:0] \port$7520$0 ;
+  output [17:0] \port$7568$0 ;
+  wire [17:0] \port$7568$0 ;
   output done;
   reg done = 1'h0;
   input clk;
@@ -35958,7 +37214,7 @@ module \rrt_axi.system.core2.sampler.mul (rst, \port$3623$0 , \port$3626$0 , \po
     casez (fsm_state)
       1'h0:
           if (start) begin
-            \$12  = { \port$3665$0 , \port$3662$0 , \port$3659$0 , \port$3656$0 , \port$3653$0 , \port$3650$0 , \port$3647$0 , \port$3644$0 , \port$3641$0 , \port$3638$0 , \port$3635$0 , \port$3632$0 , \port$3629$0 , \port$3626$0 , \port$3623$0 , \port$7499$0  };
+            \$12  = { \port$3665$0 , \port$3662$0 , \port$3659$0 , \port$3656$0 , \port$3653$0 , \port$3650$0 , \port$3647$0 , \port$3644$0 , \port$3641$0 , \port$3638$0 , \port$3635$0 , \port$3632$0 , \port$3629$0 , \port$3626$0 , \port$3623$0 , \port$7547$0  };
           end
       1'h1:
           \$12  = { total[1:0], a[15:2] };
@@ -36083,9 +37339,9 @@ module \rrt_axi.system.core2.sampler.mul (rst, \port$3623$0 , \port$3626$0 , \po
     end
   end
   assign p = { acc[17:0], a };
-  assign \a$11  = { \port$3665$0 , \port$3662$0 , \port$3659$0 , \port$3656$0 , \port$3653$0 , \port$3650$0 , \port$3647$0 , \port$3644$0 , \port$3641$0 , \port$3638$0 , \port$3635$0 , \port$3632$0 , \port$3629$0 , \port$3626$0 , \port$3623$0 , \port$7499$0  };
+  assign \a$11  = { \port$3665$0 , \port$3662$0 , \port$3659$0 , \port$3656$0 , \port$3653$0 , \port$3650$0 , \port$3647$0 , \port$3644$0 , \port$3641$0 , \port$3638$0 , \port$3635$0 , \port$3632$0 , \port$3629$0 , \port$3626$0 , \port$3623$0 , \port$7547$0  };
   assign b = { \port$3672$0 [16], \port$3672$0  };
-  assign \port$7520$0  = acc[17:0];
+  assign \port$7568$0  = acc[17:0];
   assign \$1  = { b1, 1'h0 };
   assign \$6  = fsm_state;
   assign \$7  = { \port$3672$0 [16], \port$3672$0 , 1'h0 };
@@ -36130,14 +37386,14 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire [18:0] \$1 ;
   wire [17:0] \$10 ;
   wire [18:0] \$100 ;
-  wire \$101 ;
-  wire [18:0] \$102 ;
-  wire [18:0] \$103 ;
-  wire [5:0] \$104 ;
+  wire [18:0] \$101 ;
+  wire [5:0] \$102 ;
+  wire [10:0] \$103 ;
+  wire [10:0] \$104 ;
   wire [10:0] \$105 ;
-  wire [10:0] \$106 ;
-  wire [10:0] \$107 ;
-  wire [33:0] \$108 ;
+  wire [33:0] \$106 ;
+  wire \$107 ;
+  wire \$108 ;
   wire \$109 ;
   wire [17:0] \$11 ;
   wire \$110 ;
@@ -36153,10 +37409,10 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire [18:0] \$12 ;
   wire \$120 ;
   wire \$121 ;
-  wire \$122 ;
-  wire \$123 ;
-  wire [8:0] \$124 ;
-  wire [8:0] \$125 ;
+  wire [8:0] \$122 ;
+  wire [8:0] \$123 ;
+  wire \$124 ;
+  wire \$125 ;
   wire \$126 ;
   wire \$127 ;
   wire \$128 ;
@@ -36179,10 +37435,10 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire \$143 ;
   wire \$144 ;
   wire \$145 ;
-  wire \$146 ;
-  wire \$147 ;
-  wire [8:0] \$148 ;
-  wire [9:0] \$149 ;
+  wire [8:0] \$146 ;
+  wire [9:0] \$147 ;
+  wire \$148 ;
+  wire \$149 ;
   wire \$15 ;
   wire \$150 ;
   wire \$151 ;
@@ -36217,76 +37473,76 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire \$178 ;
   wire \$179 ;
   wire \$18 ;
-  wire \$180 ;
-  wire \$181 ;
-  wire \$182 ;
+  wire [17:0] \$180 ;
+  wire [16:0] \$181 ;
+  wire [17:0] \$182 ;
   wire \$183 ;
   wire \$184 ;
-  wire \$185 ;
-  wire \$186 ;
+  wire [18:0] \$185 ;
+  wire [18:0] \$186 ;
   wire \$187 ;
-  wire [20:0] \$188 ;
+  wire [18:0] \$188 ;
   wire \$189 ;
   wire \$19 ;
-  wire \$190 ;
-  wire \$191 ;
-  wire \$192 ;
-  wire \$193 ;
-  wire [20:0] \$194 ;
-  wire [20:0] \$195 ;
+  wire [19:0] \$190 ;
+  wire [19:0] \$191 ;
+  wire [19:0] \$192 ;
+  wire [17:0] \$193 ;
+  wire [16:0] \$194 ;
+  wire [17:0] \$195 ;
   wire \$196 ;
   wire \$197 ;
-  wire \$198 ;
-  wire \$199 ;
+  wire [18:0] \$198 ;
+  wire [18:0] \$199 ;
   wire [17:0] \$2 ;
   wire [17:0] \$20 ;
   wire \$200 ;
-  wire \$201 ;
-  wire [20:0] \$202 ;
-  wire \$203 ;
-  wire \$204 ;
-  wire \$205 ;
+  wire [18:0] \$201 ;
+  wire \$202 ;
+  wire [19:0] \$203 ;
+  wire [19:0] \$204 ;
+  wire [19:0] \$205 ;
   wire \$206 ;
   wire \$207 ;
-  wire [20:0] \$208 ;
-  wire [20:0] \$209 ;
+  wire \$208 ;
+  wire [21:0] \$209 ;
   wire [17:0] \$21 ;
-  wire [20:0] \$210 ;
+  wire \$210 ;
   wire \$211 ;
   wire \$212 ;
-  wire \$213 ;
+  wire [10:0] \$213 ;
   wire \$214 ;
-  wire \$215 ;
+  wire [10:0] \$215 ;
   wire \$216 ;
-  wire \$217 ;
-  wire [20:0] \$218 ;
-  wire \$219 ;
+  wire [10:0] \$217 ;
+  wire \$218 ;
+  wire [10:0] \$219 ;
   wire [17:0] \$22 ;
   wire \$220 ;
-  wire \$221 ;
+  wire [10:0] \$221 ;
   wire \$222 ;
-  wire \$223 ;
-  wire [20:0] \$224 ;
-  wire [20:0] \$225 ;
-  wire \$226 ;
-  wire \$227 ;
-  wire \$228 ;
-  wire \$229 ;
+  wire [10:0] \$223 ;
+  wire \$224 ;
+  wire [2:0] \$225 ;
+  wire [2:0] \$226 ;
+  wire [2:0] \$227 ;
+  wire [2:0] \$228 ;
+  wire [2:0] \$229 ;
   wire [5:0] \$23 ;
-  wire \$230 ;
+  wire [2:0] \$230 ;
   wire \$231 ;
-  wire [20:0] \$232 ;
+  wire [10:0] \$232 ;
   wire \$233 ;
   wire \$234 ;
   wire \$235 ;
   wire \$236 ;
   wire \$237 ;
-  wire [20:0] \$238 ;
-  wire [20:0] \$239 ;
+  wire \$238 ;
+  wire \$239 ;
   wire [10:0] \$24 ;
-  wire [20:0] \$240 ;
-  wire [20:0] \$241 ;
-  wire [21:0] \$242 ;
+  wire \$240 ;
+  wire \$241 ;
+  wire \$242 ;
   wire \$243 ;
   wire \$244 ;
   wire \$245 ;
@@ -36295,27 +37551,27 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire \$248 ;
   wire \$249 ;
   wire [10:0] \$25 ;
-  wire [10:0] \$250 ;
+  wire \$250 ;
   wire \$251 ;
-  wire [10:0] \$252 ;
+  wire \$252 ;
   wire \$253 ;
-  wire [10:0] \$254 ;
+  wire \$254 ;
   wire \$255 ;
-  wire [10:0] \$256 ;
+  wire \$256 ;
   wire \$257 ;
-  wire [10:0] \$258 ;
+  wire \$258 ;
   wire \$259 ;
-  wire [5:0] \$26 ;
-  wire [10:0] \$260 ;
+  wire \$26 ;
+  wire \$260 ;
   wire \$261 ;
-  wire [2:0] \$262 ;
-  wire [2:0] \$263 ;
-  wire [2:0] \$264 ;
-  wire [2:0] \$265 ;
-  wire [2:0] \$266 ;
-  wire [2:0] \$267 ;
+  wire \$262 ;
+  wire \$263 ;
+  wire \$264 ;
+  wire \$265 ;
+  wire \$266 ;
+  wire \$267 ;
   wire \$268 ;
-  wire [10:0] \$269 ;
+  wire \$269 ;
   wire [5:0] \$27 ;
   wire \$270 ;
   wire \$271 ;
@@ -36334,24 +37590,24 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire \$283 ;
   wire \$284 ;
   wire \$285 ;
-  wire \$286 ;
+  wire [6:0] \$286 ;
   wire \$287 ;
   wire \$288 ;
   wire \$289 ;
-  wire [5:0] \$29 ;
+  wire [18:0] \$29 ;
   wire \$290 ;
   wire \$291 ;
   wire \$292 ;
   wire \$293 ;
   wire \$294 ;
-  wire \$295 ;
+  wire [17:0] \$295 ;
   wire \$296 ;
-  wire \$297 ;
+  wire [4:0] \$297 ;
   wire \$298 ;
   wire \$299 ;
   wire \$3 ;
-  wire \$30 ;
-  wire \$300 ;
+  wire [18:0] \$30 ;
+  wire [4:0] \$300 ;
   wire \$301 ;
   wire \$302 ;
   wire \$303 ;
@@ -36360,245 +37616,248 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire \$306 ;
   wire \$307 ;
   wire \$308 ;
-  wire \$309 ;
-  wire [18:0] \$31 ;
+  wire [4:0] \$309 ;
+  wire \$31 ;
   wire \$310 ;
   wire \$311 ;
-  wire \$312 ;
+  wire [4:0] \$312 ;
   wire \$313 ;
   wire \$314 ;
   wire \$315 ;
   wire \$316 ;
   wire \$317 ;
   wire \$318 ;
-  wire \$319 ;
-  wire [18:0] \$32 ;
-  wire \$320 ;
+  wire [6:0] \$319 ;
+  wire [6:0] \$32 ;
+  wire [4:0] \$320 ;
   wire \$321 ;
   wire \$322 ;
-  wire [6:0] \$323 ;
+  wire [4:0] \$323 ;
   wire \$324 ;
   wire \$325 ;
   wire \$326 ;
   wire \$327 ;
   wire \$328 ;
   wire \$329 ;
-  wire \$33 ;
-  wire \$330 ;
-  wire \$331 ;
-  wire [17:0] \$332 ;
+  wire [18:0] \$33 ;
+  wire [17:0] \$330 ;
+  wire [4:0] \$331 ;
+  wire [18:0] \$332 ;
   wire \$333 ;
-  wire [4:0] \$334 ;
+  wire \$334 ;
   wire \$335 ;
-  wire \$336 ;
-  wire [4:0] \$337 ;
-  wire \$338 ;
-  wire \$339 ;
-  wire [6:0] \$34 ;
+  wire [16:0] \$336 ;
+  wire [5:0] \$337 ;
+  wire [10:0] \$338 ;
+  wire [10:0] \$339 ;
+  wire \$34 ;
   wire \$340 ;
   wire \$341 ;
-  wire \$342 ;
+  wire [33:0] \$342 ;
   wire \$343 ;
   wire \$344 ;
   wire \$345 ;
-  wire [4:0] \$346 ;
-  wire \$347 ;
-  wire \$348 ;
-  wire [4:0] \$349 ;
-  wire [18:0] \$35 ;
-  wire \$350 ;
-  wire \$351 ;
-  wire \$352 ;
-  wire \$353 ;
+  wire [8:0] \$346 ;
+  wire [31:0] \$347 ;
+  wire [32:0] \$348 ;
+  wire [31:0] \$349 ;
+  wire [5:0] \$35 ;
+  wire [32:0] \$350 ;
+  wire [33:0] \$351 ;
+  wire [33:0] \$352 ;
+  wire [34:0] \$353 ;
   wire \$354 ;
   wire \$355 ;
-  wire [6:0] \$356 ;
-  wire [4:0] \$357 ;
+  wire \$356 ;
+  wire \$357 ;
   wire \$358 ;
   wire \$359 ;
   wire \$36 ;
-  wire [4:0] \$360 ;
+  wire \$360 ;
   wire \$361 ;
-  wire \$362 ;
+  wire [9:0] \$362 ;
   wire \$363 ;
   wire \$364 ;
   wire \$365 ;
   wire \$366 ;
-  wire [17:0] \$367 ;
-  wire [4:0] \$368 ;
-  wire [18:0] \$369 ;
-  wire [5:0] \$37 ;
+  wire \$367 ;
+  wire [10:0] \$368 ;
+  wire [10:0] \$369 ;
+  wire [18:0] \$37 ;
   wire \$370 ;
-  wire \$371 ;
+  wire [10:0] \$371 ;
   wire \$372 ;
-  wire [16:0] \$373 ;
-  wire [5:0] \$374 ;
+  wire [10:0] \$373 ;
+  wire \$374 ;
   wire [10:0] \$375 ;
-  wire [10:0] \$376 ;
-  wire \$377 ;
+  wire \$376 ;
+  wire [10:0] \$377 ;
   wire \$378 ;
-  wire [33:0] \$379 ;
-  wire \$38 ;
+  wire [10:0] \$379 ;
+  wire [18:0] \$38 ;
   wire \$380 ;
-  wire \$381 ;
-  wire \$382 ;
-  wire [8:0] \$383 ;
-  wire [31:0] \$384 ;
-  wire [32:0] \$385 ;
-  wire [31:0] \$386 ;
-  wire [32:0] \$387 ;
-  wire [33:0] \$388 ;
-  wire [33:0] \$389 ;
-  wire [18:0] \$39 ;
-  wire [34:0] \$390 ;
+  wire [2:0] \$381 ;
+  wire [2:0] \$382 ;
+  wire [2:0] \$383 ;
+  wire [2:0] \$384 ;
+  wire [2:0] \$385 ;
+  wire [2:0] \$386 ;
+  wire \$387 ;
+  wire [10:0] \$388 ;
+  wire \$389 ;
+  wire \$39 ;
+  wire [10:0] \$390 ;
   wire \$391 ;
-  wire \$392 ;
+  wire [10:0] \$392 ;
   wire \$393 ;
-  wire \$394 ;
+  wire [10:0] \$394 ;
   wire \$395 ;
-  wire \$396 ;
+  wire [10:0] \$396 ;
   wire \$397 ;
-  wire \$398 ;
-  wire [9:0] \$399 ;
+  wire [10:0] \$398 ;
+  wire \$399 ;
   wire \$4 ;
-  wire [18:0] \$40 ;
-  wire \$400 ;
-  wire [10:0] \$401 ;
-  wire [10:0] \$402 ;
-  wire \$403 ;
-  wire [10:0] \$404 ;
-  wire \$405 ;
-  wire [10:0] \$406 ;
+  wire [6:0] \$40 ;
+  wire [2:0] \$400 ;
+  wire [2:0] \$401 ;
+  wire [2:0] \$402 ;
+  wire [2:0] \$403 ;
+  wire [2:0] \$404 ;
+  wire [2:0] \$405 ;
+  wire \$406 ;
   wire \$407 ;
-  wire [10:0] \$408 ;
+  wire \$408 ;
   wire \$409 ;
-  wire \$41 ;
+  wire [18:0] \$41 ;
   wire [10:0] \$410 ;
-  wire \$411 ;
-  wire [10:0] \$412 ;
+  wire [10:0] \$411 ;
+  wire \$412 ;
   wire \$413 ;
-  wire [2:0] \$414 ;
-  wire [2:0] \$415 ;
-  wire [2:0] \$416 ;
-  wire [2:0] \$417 ;
-  wire [2:0] \$418 ;
-  wire [2:0] \$419 ;
-  wire [6:0] \$42 ;
+  wire \$414 ;
+  wire \$415 ;
+  wire \$416 ;
+  wire \$417 ;
+  wire \$418 ;
+  wire \$419 ;
+  wire \$42 ;
   wire \$420 ;
-  wire [10:0] \$421 ;
+  wire \$421 ;
   wire \$422 ;
-  wire [10:0] \$423 ;
+  wire \$423 ;
   wire \$424 ;
-  wire [10:0] \$425 ;
-  wire \$426 ;
-  wire [10:0] \$427 ;
-  wire \$428 ;
-  wire [10:0] \$429 ;
-  wire [18:0] \$43 ;
-  wire \$430 ;
-  wire [10:0] \$431 ;
-  wire \$432 ;
-  wire [2:0] \$433 ;
-  wire [2:0] \$434 ;
-  wire [2:0] \$435 ;
-  wire [2:0] \$436 ;
-  wire [2:0] \$437 ;
-  wire [2:0] \$438 ;
-  wire [10:0] \$439 ;
+  wire [5:0] \$425 ;
+  wire [18:0] \$426 ;
+  wire [6:0] \$427 ;
+  wire [7:0] \$428 ;
+  wire \$429 ;
+  wire \$43 ;
+  wire [7:0] \$430 ;
+  wire \$431 ;
+  wire [6:0] \$432 ;
+  wire [7:0] \$433 ;
+  wire \$434 ;
+  wire [7:0] \$435 ;
+  wire \$436 ;
+  wire [5:0] \$437 ;
+  wire [18:0] \$438 ;
+  wire [6:0] \$439 ;
   wire \$44 ;
-  wire [10:0] \$440 ;
+  wire [7:0] \$440 ;
   wire \$441 ;
-  wire \$442 ;
+  wire [7:0] \$442 ;
   wire \$443 ;
-  wire \$444 ;
-  wire \$445 ;
+  wire [6:0] \$444 ;
+  wire [7:0] \$445 ;
   wire \$446 ;
-  wire \$447 ;
+  wire [7:0] \$447 ;
   wire \$448 ;
-  wire \$449 ;
+  reg \$449 ;
   wire \$45 ;
-  wire \$450 ;
-  wire \$451 ;
-  wire \$452 ;
-  wire \$453 ;
-  wire [5:0] \$454 ;
-  wire [18:0] \$455 ;
-  wire [5:0] \$456 ;
-  wire [18:0] \$457 ;
+  reg \$450 ;
+  reg [4:0] \$451 ;
+  reg [17:0] \$452 ;
+  reg [3:0] \$453 ;
+  reg [17:0] \$454 ;
+  reg \$455 ;
+  reg [16:0] \$456 ;
+  reg [8:0] \$457 ;
   reg \$458 ;
   reg \$459 ;
   wire \$46 ;
-  reg [4:0] \$460 ;
-  reg [17:0] \$461 ;
-  reg [3:0] \$462 ;
-  reg [17:0] \$463 ;
+  reg [33:0] \$460 ;
+  reg [8:0] \$461 ;
+  reg \$462 ;
+  reg \$463 ;
   reg \$464 ;
-  reg [16:0] \$465 ;
+  reg \$465 ;
   reg [8:0] \$466 ;
-  reg \$467 ;
+  reg [8:0] \$467 ;
   reg \$468 ;
-  reg [33:0] \$469 ;
+  reg [8:0] \$469 ;
   wire \$47 ;
-  reg [8:0] \$470 ;
-  reg \$471 ;
+  reg [16:0] \$470 ;
+  reg [16:0] \$471 ;
   reg \$472 ;
-  reg \$473 ;
-  reg \$474 ;
-  reg [8:0] \$475 ;
-  reg [8:0] \$476 ;
-  reg \$477 ;
-  reg [8:0] \$478 ;
-  reg [16:0] \$479 ;
+  reg [8:0] \$473 ;
+  reg [33:0] \$474 ;
+  reg [33:0] \$475 ;
+  reg \$476 ;
+  reg [8:0] \$477 ;
+  reg [33:0] \$478 ;
+  reg \$479 ;
   wire \$48 ;
-  reg [16:0] \$480 ;
-  reg \$481 ;
-  reg [8:0] \$482 ;
-  reg [33:0] \$483 ;
-  reg [33:0] \$484 ;
-  reg \$485 ;
-  reg [8:0] \$486 ;
-  reg [33:0] \$487 ;
-  reg \$488 ;
-  reg [33:0] \$489 ;
+  reg [33:0] \$480 ;
+  reg [8:0] \$481 ;
+  reg \$482 ;
+  reg [8:0] \$483 ;
+  reg [9:0] \$484 ;
+  reg [2:0] \$485 ;
+  reg [3:0] \$486 ;
+  reg [31:0] \$487 ;
+  reg [31:0] \$488 ;
+  reg [31:0] \$489 ;
   wire \$49 ;
-  reg [8:0] \$490 ;
-  reg \$491 ;
+  reg [31:0] \$490 ;
+  reg [31:0] \$491 ;
   reg [8:0] \$492 ;
-  reg [9:0] \$493 ;
-  reg [2:0] \$494 ;
-  reg [3:0] \$495 ;
-  reg [31:0] \$496 ;
-  reg [31:0] \$497 ;
-  reg [31:0] \$498 ;
-  reg [31:0] \$499 ;
+  reg [63:0] \$493 ;
+  reg [4:0] \$494 ;
+  reg [17:0] \$495 ;
+  reg \$496 ;
+  reg \$497 ;
+  reg [17:0] \$498 ;
+  reg [4:0] \$499 ;
   wire [17:0] \$5 ;
   wire \$50 ;
-  reg [31:0] \$500 ;
-  reg [8:0] \$501 ;
-  reg [63:0] \$502 ;
-  reg [4:0] \$503 ;
-  reg [17:0] \$504 ;
-  reg \$505 ;
-  reg \$506 ;
+  reg [16:0] \$500 ;
+  reg [5:0] \$501 ;
+  reg [6:0] \$502 ;
+  reg \$503 ;
+  reg \$504 ;
+  reg [18:0] \$505 ;
+  reg [19:0] \$506 ;
   reg [17:0] \$507 ;
-  reg [4:0] \$508 ;
+  reg [3:0] \$508 ;
   reg [16:0] \$509 ;
   wire \$51 ;
-  reg [17:0] \$510 ;
-  reg [3:0] \$511 ;
-  reg [16:0] \$512 ;
-  reg [9:0] \$513 ;
+  reg [5:0] \$510 ;
+  reg [6:0] \$511 ;
+  reg \$512 ;
+  reg \$513 ;
   reg [18:0] \$514 ;
-  reg \$515 ;
-  reg \$516 ;
-  reg \$517 ;
+  reg [19:0] \$515 ;
+  reg [9:0] \$516 ;
+  reg [18:0] \$517 ;
   reg \$518 ;
-  reg [33:0] \$519 ;
+  reg \$519 ;
   wire \$52 ;
-  reg [33:0] \$520 ;
+  reg \$520 ;
   reg \$521 ;
-  reg \$522 ;
+  reg [33:0] \$522 ;
   reg [33:0] \$523 ;
+  reg \$524 ;
+  reg \$525 ;
+  reg [33:0] \$526 ;
   wire \$53 ;
   wire \$54 ;
   wire \$55 ;
@@ -36609,51 +37868,51 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire [17:0] \$6 ;
   wire \$60 ;
   wire \$61 ;
-  wire \$62 ;
-  wire \$63 ;
-  wire [5:0] \$64 ;
-  wire [6:0] \$65 ;
+  wire [5:0] \$62 ;
+  wire [6:0] \$63 ;
+  wire \$64 ;
+  wire \$65 ;
   wire \$66 ;
   wire \$67 ;
   wire \$68 ;
   wire \$69 ;
   wire \$7 ;
-  wire \$70 ;
-  wire \$71 ;
-  wire [18:0] \$72 ;
-  wire [18:0] \$73 ;
-  wire [20:0] \$74 ;
-  wire \$75 ;
-  wire \$76 ;
-  wire [18:0] \$77 ;
-  wire [19:0] \$78 ;
-  wire [19:0] \$79 ;
+  wire [18:0] \$70 ;
+  wire [18:0] \$71 ;
+  wire [20:0] \$72 ;
+  wire \$73 ;
+  wire \$74 ;
+  wire [18:0] \$75 ;
+  wire [19:0] \$76 ;
+  wire [19:0] \$77 ;
+  wire \$78 ;
+  wire \$79 ;
   wire \$8 ;
   wire \$80 ;
   wire \$81 ;
   wire \$82 ;
   wire \$83 ;
-  wire \$84 ;
-  wire \$85 ;
+  wire [18:0] \$84 ;
+  wire [18:0] \$85 ;
   wire [18:0] \$86 ;
-  wire [18:0] \$87 ;
-  wire [18:0] \$88 ;
-  wire [19:0] \$89 ;
+  wire [19:0] \$87 ;
+  wire [19:0] \$88 ;
+  wire \$89 ;
   wire [17:0] \$9 ;
-  wire [19:0] \$90 ;
+  wire \$90 ;
   wire \$91 ;
   wire \$92 ;
   wire \$93 ;
   wire \$94 ;
-  wire \$95 ;
-  wire \$96 ;
+  wire [18:0] \$95 ;
+  wire [18:0] \$96 ;
   wire [18:0] \$97 ;
   wire [18:0] \$98 ;
-  wire [18:0] \$99 ;
+  wire \$99 ;
   reg \$signal  = 1'h0;
   reg \$signal$141  = 1'h0;
-  reg [8:0] \$signal$177  = 9'h000;
-  reg [8:0] \$signal$183  = 9'h000;
+  reg [8:0] \$signal$198  = 9'h000;
+  reg [8:0] \$signal$204  = 9'h000;
   reg [16:0] B;
   reg [8:0] a_addr = 9'h000;
   reg [16:0] a_gap = 17'h00000;
@@ -36662,11 +37921,20 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire ahead;
   wire any_bounded;
   reg [8:0] b_addr = 9'h000;
+  wire [17:0] b_max_lo0;
+  wire [17:0] b_max_lo1;
   reg b_par = 1'h0;
   reg [33:0] b_sq = 34'h000000000;
   reg b_valid = 1'h0;
+  wire signed [20:0] bcand0;
+  wire signed [20:0] bcand1;
+  wire signed [20:0] bcand2;
+  wire signed [20:0] bcand3;
   reg [33:0] best_d2 = 34'h000000000;
   reg best_valid = 1'h0;
+  wire signed [20:0] bmin2_0;
+  wire signed [20:0] bmin4_0;
+  wire signed [20:0] bmin4_2;
   wire [18:0] bnd;
   wire [8:0] bo_addr;
   wire [4:0] bo_box0;
@@ -36676,8 +37944,12 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire signed [31:0] \bo_in[1] ;
   wire [16:0] bo_lo0;
   wire [16:0] bo_lo1;
+  wire signed [18:0] bo_off0;
+  wire signed [18:0] bo_off1;
   wire signed [17:0] bo_q0;
   wire signed [17:0] bo_q1;
+  wire signed [17:0] bo_qu0;
+  wire signed [17:0] bo_qu1;
   wire signed [17:0] bo_rel0;
   wire signed [17:0] bo_rel1;
   reg [1:0] bo_src;
@@ -36746,8 +38018,12 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire \head_wr__data.ptr.valid ;
   wire [2:0] \head_wr__data.tag ;
   reg head_wr__en;
-  wire signed [19:0] hi_u0;
-  wire signed [19:0] hi_u1;
+  reg hi_open0 = 1'h0;
+  reg hi_open1 = 1'h0;
+  reg signed [19:0] hi_u0 = 20'h00000;
+  reg signed [19:0] hi_u1 = 20'h00000;
+  wire signed [19:0] hi_u_next0;
+  wire signed [19:0] hi_u_next1;
   reg [8:0] hq_idx = 9'h000;
   reg hq_next;
   reg hq_take;
@@ -36777,9 +38053,11 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
   reg [2:0] level = 3'h5;
   (* init = 3'h5 *)
   wire [2:0] \level$3 ;
-  wire [3:0] \level$50 ;
+  wire [3:0] \level$48 ;
   reg list_end;
   reg [16:0] lo_mask;
+  reg lo_open0 = 1'h0;
+  reg lo_open1 = 1'h0;
   reg [16:0] max_lo0;
   reg [16:0] max_lo1;
   wire [33:0] nb_d2;
@@ -36837,8 +38115,8 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
   reg signed [17:0] rel1 = 18'h00000;
   wire signed [18:0] rel_m0;
   wire signed [18:0] rel_m1;
-  wire signed [6:0] rhi0;
-  wire signed [6:0] rhi1;
+  reg signed [6:0] rhi0 = 7'h00;
+  reg signed [6:0] rhi1 = 7'h00;
   wire signed [18:0] right0;
   wire signed [18:0] right1;
   reg [33:0] ring_best = 34'h000000000;
@@ -36853,8 +38131,8 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire [4:0] ring_last0;
   wire [3:0] ring_last1;
   reg [31:0] rings = 32'd0;
-  wire signed [5:0] rlo0;
-  wire signed [5:0] rlo1;
+  reg signed [5:0] rlo0 = 6'h00;
+  reg signed [5:0] rlo1 = 6'h00;
   reg [63:0] sample = 64'h0000000000000000;
   wire signed [31:0] \sample[0] ;
   wire signed [31:0] \sample[1] ;
@@ -36869,8 +38147,10 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire [9:0] stored;
   wire [8:0] \stored.idx ;
   wire \stored.valid ;
-  wire signed [18:0] u0;
-  wire signed [18:0] u1;
+  reg signed [18:0] u0 = 19'h00000;
+  reg signed [18:0] u1 = 19'h00000;
+  wire signed [18:0] u_next0;
+  wire signed [18:0] u_next1;
   wire [43:0] w_data;
   wire w_en;
   wire [43:0] w_entry;
@@ -37939,148 +39219,175 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   assign next_rd__data = _1_;
-  assign \$448  = \$447  & bounded_cur;
-  assign \$449  = ~ bounded_cur;
-  assign \$450  = nb_d2 < bsq_cur;
-  assign \$451  = nb_valid & \$450 ;
-  assign \$452  = \$449  | \$451 ;
-  assign \$453  = ~ w_par;
-  assign \$454  = r + 1'h1;
-  assign \$455  = rB + B;
-  assign \$456  = r + 1'h1;
-  assign \$457  = rB + B;
+  assign \$436  = $signed(\$435 ) < $signed({ 1'h0, dim_max1 });
+  assign \$437  = r + 1'h1;
+  assign \$438  = rB + B;
+  assign \$439  = $signed(rlo0) - $signed(2'h1);
+  assign \$440  = $signed(rhi0) + $signed(2'h1);
+  assign \$441  = $signed(rlo0) > $signed(2'h1);
+  assign \$442  = $signed(rhi0) + $signed(2'h1);
+  assign \$443  = $signed(\$442 ) < $signed({ 1'h0, dim_max0 });
+  assign \$444  = $signed(rlo1) - $signed(2'h1);
+  assign \$445  = $signed(rhi1) + $signed(2'h1);
+  assign \$446  = $signed(rlo1) > $signed(2'h1);
+  assign \$447  = $signed(rhi1) + $signed(2'h1);
+  assign \$448  = $signed(\$447 ) < $signed({ 1'h0, dim_max1 });
   always @(posedge clk)
-    it_run <= \$458 ;
+    it_run <= \$449 ;
   always @(posedge clk)
-    it_valid <= \$459 ;
+    it_valid <= \$450 ;
   always @(posedge clk)
-    it_box0 <= \$460 ;
+    it_box0 <= \$451 ;
   always @(posedge clk)
-    it_lo0 <= \$461 ;
+    it_lo0 <= \$452 ;
   always @(posedge clk)
-    it_box1 <= \$462 ;
+    it_box1 <= \$453 ;
   always @(posedge clk)
-    it_lo1 <= \$463 ;
+    it_lo1 <= \$454 ;
   always @(posedge clk)
-    a_valid <= \$464 ;
+    a_valid <= \$455 ;
   always @(posedge clk)
-    a_gap <= \$465 ;
+    a_gap <= \$456 ;
   always @(posedge clk)
-    a_addr <= \$466 ;
+    a_addr <= \$457 ;
   always @(posedge clk)
-    a_par <= \$467 ;
+    a_par <= \$458 ;
   always @(posedge clk)
-    b_valid <= \$468 ;
+    b_valid <= \$459 ;
   always @(posedge clk)
-    b_sq <= \$469 ;
+    b_sq <= \$460 ;
   always @(posedge clk)
-    b_addr <= \$470 ;
+    b_addr <= \$461 ;
   always @(posedge clk)
-    b_par <= \$471 ;
+    b_par <= \$462 ;
   always @(posedge clk)
-    h_pend <= \$472 ;
+    h_pend <= \$463 ;
   always @(posedge clk)
-    w_node <= \$473 ;
+    w_node <= \$464 ;
   always @(posedge clk)
-    hq_valid <= \$474 ;
+    hq_valid <= \$465 ;
   always @(posedge clk)
-    hq_idx <= \$475 ;
+    hq_idx <= \$466 ;
   always @(posedge clk)
-    walk_idx <= \$476 ;
+    walk_idx <= \$467 ;
   always @(posedge clk)
-    \$signal  <= \$477 ;
+    \$signal  <= \$468 ;
   always @(posedge clk)
-    \$signal$177  <= \$478 ;
+    \$signal$198  <= \$469 ;
   always @(posedge clk)
-    diff0 <= \$479 ;
+    diff0 <= \$470 ;
   always @(posedge clk)
-    diff1 <= \$480 ;
+    diff1 <= \$471 ;
   always @(posedge clk)
-    \$signal$141  <= \$481 ;
+    \$signal$141  <= \$472 ;
   always @(posedge clk)
-    \$signal$183  <= \$482 ;
+    \$signal$204  <= \$473 ;
   always @(posedge clk)
-    sq0 <= \$483 ;
+    sq0 <= \$474 ;
   always @(posedge clk)
-    sq1 <= \$484 ;
+    sq1 <= \$475 ;
   always @(posedge clk)
-    e3_valid <= \$485 ;
+    e3_valid <= \$476 ;
   always @(posedge clk)
-    e3_idx <= \$486 ;
+    e3_idx <= \$477 ;
   always @(posedge clk)
-    d2 <= \$487 ;
+    d2 <= \$478 ;
   always @(posedge clk)
-    best_valid <= \$488 ;
+    best_valid <= \$479 ;
   always @(posedge clk)
-    best_d2 <= \$489 ;
+    best_d2 <= \$480 ;
   always @(posedge clk)
-    best_idx <= \$490 ;
+    best_idx <= \$481 ;
   always @(posedge clk)
-    c_pending <= \$491 ;
+    c_pending <= \$482 ;
   always @(posedge clk)
-    clear_addr <= \$492 ;
+    clear_addr <= \$483 ;
   always @(posedge clk)
-    count <= \$493 ;
+    count <= \$484 ;
   always @(posedge clk)
-    level <= \$494 ;
+    level <= \$485 ;
   always @(posedge clk)
-    fsm_state <= \$495 ;
+    fsm_state <= \$486 ;
   always @(posedge clk)
-    considered <= \$496 ;
+    considered <= \$487 ;
   always @(posedge clk)
-    box_reads <= \$497 ;
+    box_reads <= \$488 ;
   always @(posedge clk)
-    node_reads <= \$498 ;
+    node_reads <= \$489 ;
   always @(posedge clk)
-    rings <= \$499 ;
+    rings <= \$490 ;
   always @(posedge clk)
-    rebuild_nodes <= \$500 ;
+    rebuild_nodes <= \$491 ;
   always @(posedge clk)
-    sel_addr <= \$501 ;
+    sel_addr <= \$492 ;
   always @(posedge clk)
-    sample <= \$502 ;
+    sample <= \$493 ;
   always @(posedge clk)
-    r <= \$503 ;
+    r <= \$494 ;
   always @(posedge clk)
-    rB <= \$504 ;
+    rB <= \$495 ;
   always @(posedge clk)
-    w_par <= \$505 ;
+    w_par <= \$496 ;
   always @(posedge clk)
-    ring_best_valid <= \$506 ;
+    ring_best_valid <= \$497 ;
   always @(posedge clk)
-    rel0 <= \$507 ;
+    rel0 <= \$498 ;
   always @(posedge clk)
-    cbox0 <= \$508 ;
+    cbox0 <= \$499 ;
   always @(posedge clk)
-    clo0 <= \$509 ;
+    clo0 <= \$500 ;
   always @(posedge clk)
-    rel1 <= \$510 ;
+    rlo0 <= \$501 ;
   always @(posedge clk)
-    cbox1 <= \$511 ;
+    rhi0 <= \$502 ;
   always @(posedge clk)
-    clo1 <= \$512 ;
+    lo_open0 <= \$503 ;
   always @(posedge clk)
-    rb_i <= \$513 ;
+    hi_open0 <= \$504 ;
   always @(posedge clk)
-    bound <= \$514 ;
+    u0 <= \$505 ;
   always @(posedge clk)
-    sq_sel_bound <= \$515 ;
+    hi_u0 <= \$506 ;
   always @(posedge clk)
-    sq_dest <= \$516 ;
+    rel1 <= \$507 ;
   always @(posedge clk)
-    bounded_cur <= \$517 ;
+    cbox1 <= \$508 ;
   always @(posedge clk)
-    sq_bound_pending <= \$518 ;
+    clo1 <= \$509 ;
   always @(posedge clk)
-    bsq_next <= \$519 ;
+    rlo1 <= \$510 ;
   always @(posedge clk)
-    bsq_cur <= \$520 ;
+    rhi1 <= \$511 ;
   always @(posedge clk)
-    init_req <= \$521 ;
+    lo_open1 <= \$512 ;
   always @(posedge clk)
-    bounded_next <= \$522 ;
+    hi_open1 <= \$513 ;
   always @(posedge clk)
-    ring_best <= \$523 ;
+    u1 <= \$514 ;
+  always @(posedge clk)
+    hi_u1 <= \$515 ;
+  always @(posedge clk)
+    rb_i <= \$516 ;
+  always @(posedge clk)
+    bound <= \$517 ;
+  always @(posedge clk)
+    sq_sel_bound <= \$518 ;
+  always @(posedge clk)
+    sq_dest <= \$519 ;
+  always @(posedge clk)
+    bounded_cur <= \$520 ;
+  always @(posedge clk)
+    sq_bound_pending <= \$521 ;
+  always @(posedge clk)
+    bsq_next <= \$522 ;
+  always @(posedge clk)
+    bsq_cur <= \$523 ;
+  always @(posedge clk)
+    init_req <= \$524 ;
+  always @(posedge clk)
+    bounded_next <= \$525 ;
+  always @(posedge clk)
+    ring_best <= \$526 ;
   assign full = count == 10'h200;
   assign \$1  = $signed(bo_in[17:0]) - $signed(1'h0);
   assign bo_q0 = $signed(\$2 ) >>> level;
@@ -38105,433 +39412,428 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign \$21  = \$19  ? { 1'h0, max_lo1 } : \$20 ;
   assign \$22  = \$18  ? 18'h00000 : \$21 ;
   assign \$25  = { 5'h00, \$23  } | \$24 ;
-  assign rlo0 = cbox0 - r;
-  assign \$26  = cbox0 + r;
-  assign rlo1 = cbox1 - r;
-  assign \$27  = cbox1 + r;
+  assign \$26  = $signed(rlo0) < $signed(1'h0);
+  assign \$27  = \$26  ? 6'h00 : rlo0;
   assign \$28  = $signed(rlo0) < $signed(1'h0);
-  assign \$29  = \$28  ? 6'h00 : rlo0;
-  assign \$30  = $signed(rlo0) < $signed(1'h0);
-  assign \$31  = clo0 - rB;
-  assign \$32  = \$30  ? 19'h00000 : \$31 ;
-  assign \$33  = $signed({ 1'h0, \$26  }) > $signed({ 1'h0, dim_max0 });
-  assign \$34  = \$33  ? { 2'h0, dim_max0 } : { 1'h0, \$26  };
-  assign \$35  = clo0 + rB;
+  assign \$29  = clo0 - rB;
+  assign \$30  = \$28  ? 19'h00000 : \$29 ;
+  assign \$31  = $signed(rhi0) > $signed({ 1'h0, dim_max0 });
+  assign \$32  = \$31  ? { 2'h0, dim_max0 } : rhi0;
+  assign \$33  = clo0 + rB;
+  assign \$34  = $signed(rlo1) < $signed(1'h0);
+  assign \$35  = \$34  ? 6'h00 : rlo1;
   assign \$36  = $signed(rlo1) < $signed(1'h0);
-  assign \$37  = \$36  ? 6'h00 : rlo1;
-  assign \$38  = $signed(rlo1) < $signed(1'h0);
-  assign \$39  = clo1 - rB;
-  assign \$40  = \$38  ? 19'h00000 : \$39 ;
-  assign \$41  = $signed({ 1'h0, \$27  }) > $signed({ 1'h0, dim_max1 });
-  assign \$42  = \$41  ? { 3'h0, dim_max1 } : { 1'h0, \$27  };
-  assign \$43  = clo1 + rB;
-  assign \$44  = it_box1 == rlo1;
-  assign \$46  = it_box1 == \$27 ;
+  assign \$37  = clo1 - rB;
+  assign \$38  = \$36  ? 19'h00000 : \$37 ;
+  assign \$39  = $signed(rhi1) > $signed({ 1'h0, dim_max1 });
+  assign \$40  = \$39  ? { 3'h0, dim_max1 } : rhi1;
+  assign \$41  = clo1 + rB;
+  assign \$42  = it_box1 == rlo1;
+  assign \$44  = it_box1 == rhi1;
+  assign \$45  = \$43  | \$44 ;
+  assign \$46  = ! r;
   assign \$47  = \$45  | \$46 ;
-  assign \$48  = ! r;
-  assign \$49  = \$47  | \$48 ;
-  assign \$50  = it_box0 < \$34 [4:0];
-  assign \$51  = it_box0 == rlo0;
-  assign \$52  = $signed(rlo0) >= $signed(1'h0);
+  assign \$48  = it_box0 < \$32 [4:0];
+  assign \$49  = it_box0 == rlo0;
+  assign \$50  = $signed(rlo0) >= $signed(1'h0);
+  assign \$51  = \$49  & \$50 ;
+  assign \$52  = $signed(rhi0) <= $signed({ 1'h0, dim_max0 });
   assign \$53  = \$51  & \$52 ;
-  assign \$54  = $signed({ 1'h0, \$26  }) <= $signed({ 1'h0, dim_max0 });
+  assign \$54  = | r;
   assign \$55  = \$53  & \$54 ;
-  assign \$56  = | r;
-  assign \$57  = \$55  & \$56 ;
-  assign in_row_has_next = \$49  ? \$50  : \$57 ;
-  assign \$58  = it_box1 == rlo1;
-  assign \$60  = it_box1 == \$27 ;
+  assign in_row_has_next = \$47  ? \$48  : \$55 ;
+  assign \$56  = it_box1 == rlo1;
+  assign \$58  = it_box1 == rhi1;
+  assign \$59  = \$57  | \$58 ;
+  assign \$60  = ! r;
   assign \$61  = \$59  | \$60 ;
-  assign \$62  = ! r;
-  assign \$63  = \$61  | \$62 ;
-  assign \$64  = it_box0 + 1'h1;
-  assign \$65  = \$63  ? { 1'h0, \$64  } : { 1'h0, \$26  };
-  assign \$66  = it_box1 == rlo1;
-  assign \$68  = it_box1 == \$27 ;
+  assign \$62  = it_box0 + 1'h1;
+  assign \$63  = \$61  ? { 1'h0, \$62  } : rhi0;
+  assign \$64  = it_box1 == rlo1;
+  assign \$66  = it_box1 == rhi1;
+  assign \$67  = \$65  | \$66 ;
+  assign \$68  = ! r;
   assign \$69  = \$67  | \$68 ;
-  assign \$70  = ! r;
-  assign \$71  = \$69  | \$70 ;
-  assign \$73  = \$71  ? { 2'h0, B } : \$72 ;
-  assign \$74  = $signed(it_lo0) + $signed({ 1'h0, \$73  });
-  assign outer_done = it_box1 >= \$42 [3:0];
-  assign \$75  = it_run & it_valid;
-  assign \$76  = ~ it_stall;
-  assign it_emit = \$75  & \$76 ;
-  assign it_stall = \level$50  >= 3'h4;
+  assign \$71  = \$69  ? { 2'h0, B } : \$70 ;
+  assign \$72  = $signed(it_lo0) + $signed({ 1'h0, \$71  });
+  assign outer_done = it_box1 >= \$40 [3:0];
+  assign \$73  = it_run & it_valid;
+  assign \$74  = ~ it_stall;
+  assign it_emit = \$73  & \$74 ;
+  assign it_stall = \level$48  >= 3'h4;
   assign ahead = r[0] != w_par;
-  assign \$77  = $signed(rel0) + $signed(2'h1);
-  assign \$78  = $signed(\$77 ) - $signed({ 1'h0, B });
+  assign \$75  = $signed(rel0) + $signed(2'h1);
+  assign \$76  = $signed(\$75 ) - $signed({ 1'h0, B });
   assign right0 = $signed(it_lo0) - $signed(rel0);
-  assign \$79  = $signed(\$78 [18:0]) - $signed(it_lo0);
-  assign \$80  = it_box0 > 1'h0;
-  assign \$81  = $signed(right0) > $signed(1'h0);
-  assign \$82  = \$80  & \$81 ;
-  assign \$83  = it_box0 < dim_max0;
-  assign \$84  = $signed(\$79 [18:0]) > $signed(1'h0);
-  assign \$85  = \$83  & \$84 ;
-  assign \$86  = \$85  ? \$79 [18:0] : 19'h00000;
-  assign \$87  = \$82  ? right0 : \$86 ;
-  assign \$88  = $signed(rel1) + $signed(2'h1);
-  assign \$89  = $signed(\$88 ) - $signed({ 1'h0, B });
+  assign \$77  = $signed(\$76 [18:0]) - $signed(it_lo0);
+  assign \$78  = it_box0 > 1'h0;
+  assign \$79  = $signed(right0) > $signed(1'h0);
+  assign \$80  = \$78  & \$79 ;
+  assign \$81  = it_box0 < dim_max0;
+  assign \$82  = $signed(\$77 [18:0]) > $signed(1'h0);
+  assign \$83  = \$81  & \$82 ;
+  assign \$84  = \$83  ? \$77 [18:0] : 19'h00000;
+  assign \$85  = \$80  ? right0 : \$84 ;
+  assign \$86  = $signed(rel1) + $signed(2'h1);
+  assign \$87  = $signed(\$86 ) - $signed({ 1'h0, B });
   assign right1 = $signed(it_lo1) - $signed(rel1);
-  assign \$90  = $signed(\$89 [18:0]) - $signed(it_lo1);
-  assign \$91  = it_box1 > 1'h0;
-  assign \$92  = $signed(right1) > $signed(1'h0);
-  assign \$93  = \$91  & \$92 ;
-  assign \$94  = it_box1 < dim_max1;
-  assign \$95  = $signed(\$90 [18:0]) > $signed(1'h0);
-  assign \$96  = \$94  & \$95 ;
-  assign \$97  = \$96  ? \$90 [18:0] : 19'h00000;
-  assign \$98  = \$93  ? right1 : \$97 ;
-  assign \$99  = sq_sel_bound ? bound : { 2'h0, a_gap };
-  assign \$101  = | \$100 ;
-  assign \$102  = sq_sel_bound ? bound : { 2'h0, a_gap };
-  assign \$103  = \$101  ? 19'h1ffff : \$102 ;
-  assign \$106  = { 5'h00, \$104  } | \$105 ;
-  assign \$107  = direct ? \$106  : { 2'h0, b_addr };
-  assign \$108  = direct ? 34'h000000000 : b_sq;
-  assign \$109  = direct ? 1'h0 : b_par;
+  assign \$88  = $signed(\$87 [18:0]) - $signed(it_lo1);
+  assign \$89  = it_box1 > 1'h0;
+  assign \$90  = $signed(right1) > $signed(1'h0);
+  assign \$91  = \$89  & \$90 ;
+  assign \$92  = it_box1 < dim_max1;
+  assign \$93  = $signed(\$88 [18:0]) > $signed(1'h0);
+  assign \$94  = \$92  & \$93 ;
+  assign \$95  = \$94  ? \$88 [18:0] : 19'h00000;
+  assign \$96  = \$91  ? right1 : \$95 ;
+  assign \$97  = sq_sel_bound ? bound : { 2'h0, a_gap };
+  assign \$99  = | \$98 ;
+  assign \$100  = sq_sel_bound ? bound : { 2'h0, a_gap };
+  assign \$101  = \$99  ? 19'h1ffff : \$100 ;
+  assign \$104  = { 5'h00, \$102  } | \$103 ;
+  assign \$105  = direct ? \$104  : { 2'h0, b_addr };
+  assign \$106  = direct ? 34'h000000000 : b_sq;
+  assign \$107  = direct ? 1'h0 : b_par;
   assign w_en = b_valid | direct;
   assign r_en = pop | pop_skip;
-  assign \$110  = head_entry[12:10] == level;
-  assign \$111  = head_entry[9] & \$110 ;
-  assign \$112  = h_pend & \$111 ;
-  assign \$113  = ~ w_node;
-  assign \$114  = ~ next_rd__data[9];
-  assign \$115  = \$113  | \$114 ;
-  assign \$116  = list_end & hq_valid;
-  assign \$117  = ~ hq_valid;
-  assign \$118  = list_end & \$117 ;
-  assign \$119  = \$118  & h_arrive;
-  assign \$120  = w_node & next_rd__data[9];
-  assign \$121  = \$120  | hq_take;
-  assign \$122  = \$121  | bypass;
-  assign \$123  = w_node & next_rd__data[9];
-  assign \$124  = hq_valid ? hq_idx : head_entry[8:0];
-  assign \$125  = \$123  ? next_rd__data[8:0] : \$124 ;
-  assign \$126  = ~ hq_take;
-  assign \$127  = hq_valid & \$126 ;
-  assign \$128  = ~ bypass;
-  assign \$129  = h_arrive & \$128 ;
-  assign \$130  = \$127  | \$129 ;
-  assign \$131  = r_entry[43] == w_par;
-  assign \$132  = r_rdy & \$131 ;
-  assign \$133  = ring_best < r_entry[42:9];
-  assign \$134  = ring_best_valid & \$133 ;
-  assign \$135  = ~ \$134 ;
-  assign \$136  = \$132  & \$135 ;
-  assign \$137  = ~ hq_next;
-  assign \$138  = \$136  & \$137 ;
-  assign \$139  = r_entry[43] == w_par;
-  assign \$140  = r_rdy & \$139 ;
-  assign \$141  = ring_best < r_entry[42:9];
-  assign \$142  = ring_best_valid & \$141 ;
-  assign \$143  = \$140  & \$142 ;
+  assign \$108  = head_entry[12:10] == level;
+  assign \$109  = head_entry[9] & \$108 ;
+  assign \$110  = h_pend & \$109 ;
+  assign \$111  = ~ w_node;
+  assign \$112  = ~ next_rd__data[9];
+  assign \$113  = \$111  | \$112 ;
+  assign \$114  = list_end & hq_valid;
+  assign \$115  = ~ hq_valid;
+  assign \$116  = list_end & \$115 ;
+  assign \$117  = \$116  & h_arrive;
+  assign \$118  = w_node & next_rd__data[9];
+  assign \$119  = \$118  | hq_take;
+  assign \$120  = \$119  | bypass;
+  assign \$121  = w_node & next_rd__data[9];
+  assign \$122  = hq_valid ? hq_idx : head_entry[8:0];
+  assign \$123  = \$121  ? next_rd__data[8:0] : \$122 ;
+  assign \$124  = ~ hq_take;
+  assign \$125  = hq_valid & \$124 ;
+  assign \$126  = ~ bypass;
+  assign \$127  = h_arrive & \$126 ;
+  assign \$128  = \$125  | \$127 ;
+  assign \$129  = r_entry[43] == w_par;
+  assign \$130  = r_rdy & \$129 ;
+  assign \$131  = ring_best < r_entry[42:9];
+  assign \$132  = ring_best_valid & \$131 ;
+  assign \$133  = ~ \$132 ;
+  assign \$134  = \$130  & \$133 ;
+  assign \$135  = ~ hq_next;
+  assign \$136  = \$134  & \$135 ;
+  assign \$137  = r_entry[43] == w_par;
+  assign \$138  = r_rdy & \$137 ;
+  assign \$139  = ring_best < r_entry[42:9];
+  assign \$140  = ring_best_valid & \$139 ;
+  assign \$141  = \$138  & \$140 ;
   assign nb_valid = best_valid | e3_valid;
-  assign \$144  = ~ best_valid;
-  assign \$145  = { d2, e3_idx } < { best_d2, best_idx };
-  assign \$146  = \$144  | \$145 ;
-  assign \$147  = e3_valid & \$146 ;
-  assign nb_d2 = \$147  ? d2 : best_d2;
-  assign \$148  = fetch ? best_idx : node_addr;
-  assign \$149  = rb_node_en ? rb_i : { 1'h0, \$148  };
-  assign \$150  = rb_node_en | node_issue;
-  assign read__en = \$150  | fetch;
-  assign \$151  = head_entry[12:10] == level;
-  assign \$152  = head_entry[9] & \$151 ;
-  assign \$153  = querying & c_start;
-  assign \$154  = querying & c_pending;
-  assign \$155  = ~ d1_valid;
-  assign \$156  = \$154  & \$155 ;
-  assign \$157  = ~ it_run;
-  assign \$158  = \$157  | ahead;
-  assign \$159  = a_par == w_par;
-  assign \$160  = a_valid & \$159 ;
-  assign \$161  = ~ \$160 ;
-  assign \$162  = \$158  & \$161 ;
-  assign \$163  = b_par == w_par;
-  assign \$164  = b_valid & \$163 ;
-  assign \$165  = ~ \$164 ;
-  assign \$166  = \$162  & \$165 ;
-  assign \$167  = r_entry[43] == w_par;
-  assign \$168  = r_rdy & \$167 ;
-  assign \$169  = ~ \$168 ;
-  assign \$170  = \$166  & \$169 ;
-  assign \$171  = ~ h_pend;
+  assign \$142  = ~ best_valid;
+  assign \$143  = { d2, e3_idx } < { best_d2, best_idx };
+  assign \$144  = \$142  | \$143 ;
+  assign \$145  = e3_valid & \$144 ;
+  assign nb_d2 = \$145  ? d2 : best_d2;
+  assign \$146  = fetch ? best_idx : node_addr;
+  assign \$147  = rb_node_en ? rb_i : { 1'h0, \$146  };
+  assign \$148  = rb_node_en | node_issue;
+  assign read__en = \$148  | fetch;
+  assign \$149  = head_entry[12:10] == level;
+  assign \$150  = head_entry[9] & \$149 ;
+  assign \$151  = querying & c_start;
+  assign \$152  = querying & c_pending;
+  assign \$153  = ~ d1_valid;
+  assign \$154  = \$152  & \$153 ;
+  assign \$155  = ~ it_run;
+  assign \$156  = \$155  | ahead;
+  assign \$157  = a_par == w_par;
+  assign \$158  = a_valid & \$157 ;
+  assign \$159  = ~ \$158 ;
+  assign \$160  = \$156  & \$159 ;
+  assign \$161  = b_par == w_par;
+  assign \$162  = b_valid & \$161 ;
+  assign \$163  = ~ \$162 ;
+  assign \$164  = \$160  & \$163 ;
+  assign \$165  = r_entry[43] == w_par;
+  assign \$166  = r_rdy & \$165 ;
+  assign \$167  = ~ \$166 ;
+  assign \$168  = \$164  & \$167 ;
+  assign \$169  = ~ h_pend;
+  assign \$170  = \$168  & \$169 ;
+  assign \$171  = ~ hq_valid;
   assign \$172  = \$170  & \$171 ;
-  assign \$173  = ~ hq_valid;
+  assign \$173  = ~ w_node;
   assign \$174  = \$172  & \$173 ;
-  assign \$175  = ~ w_node;
+  assign \$175  = ~ d1_valid;
   assign \$176  = \$174  & \$175 ;
-  assign \$177  = ~ d1_valid;
+  assign \$177  = ~ \$signal ;
   assign \$178  = \$176  & \$177 ;
-  assign \$179  = ~ \$signal ;
-  assign \$180  = \$178  & \$179 ;
-  assign \$181  = ~ \$signal$141 ;
-  assign ring_done = \$180  & \$181 ;
-  assign u0 = $signed(rel0) - $signed({ 1'h0, clo0 });
-  assign hi_u0 = $signed({ 1'h0, B }) - $signed(u0);
-  assign u1 = $signed(rel1) - $signed({ 1'h0, clo1 });
-  assign hi_u1 = $signed({ 1'h0, B }) - $signed(u1);
-  assign \$182  = $signed({ 1'h0, \$27  }) < $signed({ 1'h0, dim_max1 });
-  assign \$183  = $signed(rlo1) > $signed(1'h0);
-  assign \$184  = $signed({ 1'h0, \$26  }) < $signed({ 1'h0, dim_max0 });
-  assign \$185  = $signed(rlo0) > $signed(1'h0);
-  assign \$186  = $signed(u0) < $signed(20'h7ffff);
-  assign \$187  = \$185  & \$186 ;
-  assign \$188  = \$187  ? { u0[18], u0[18], u0 } : 21'h07ffff;
-  assign \$189  = $signed(hi_u0) < $signed(\$188 );
-  assign \$190  = \$184  & \$189 ;
-  assign \$191  = $signed(rlo0) > $signed(1'h0);
-  assign \$192  = $signed(u0) < $signed(20'h7ffff);
-  assign \$193  = \$191  & \$192 ;
-  assign \$194  = \$193  ? { u0[18], u0[18], u0 } : 21'h07ffff;
-  assign \$195  = \$190  ? { hi_u0[19], hi_u0 } : \$194 ;
-  assign \$196  = $signed(u1) < $signed(\$195 );
-  assign \$197  = \$183  & \$196 ;
-  assign \$198  = $signed({ 1'h0, \$26  }) < $signed({ 1'h0, dim_max0 });
-  assign \$199  = $signed(rlo0) > $signed(1'h0);
-  assign \$200  = $signed(u0) < $signed(20'h7ffff);
-  assign \$201  = \$199  & \$200 ;
-  assign \$202  = \$201  ? { u0[18], u0[18], u0 } : 21'h07ffff;
-  assign \$203  = $signed(hi_u0) < $signed(\$202 );
-  assign \$204  = \$198  & \$203 ;
-  assign \$205  = $signed(rlo0) > $signed(1'h0);
-  assign \$206  = $signed(u0) < $signed(20'h7ffff);
-  assign \$207  = \$205  & \$206 ;
-  assign \$208  = \$207  ? { u0[18], u0[18], u0 } : 21'h07ffff;
-  assign \$209  = \$204  ? { hi_u0[19], hi_u0 } : \$208 ;
-  assign \$210  = \$197  ? { u1[18], u1[18], u1 } : \$209 ;
-  assign \$211  = $signed(hi_u1) < $signed(\$210 );
-  assign \$212  = \$182  & \$211 ;
-  assign \$213  = $signed(rlo1) > $signed(1'h0);
-  assign \$214  = $signed({ 1'h0, \$26  }) < $signed({ 1'h0, dim_max0 });
-  assign \$215  = $signed(rlo0) > $signed(1'h0);
-  assign \$216  = $signed(u0) < $signed(20'h7ffff);
-  assign \$217  = \$215  & \$216 ;
-  assign \$218  = \$217  ? { u0[18], u0[18], u0 } : 21'h07ffff;
-  assign \$219  = $signed(hi_u0) < $signed(\$218 );
-  assign \$220  = \$214  & \$219 ;
-  assign \$221  = $signed(rlo0) > $signed(1'h0);
-  assign \$222  = $signed(u0) < $signed(20'h7ffff);
-  assign \$223  = \$221  & \$222 ;
-  assign \$224  = \$223  ? { u0[18], u0[18], u0 } : 21'h07ffff;
-  assign \$225  = \$220  ? { hi_u0[19], hi_u0 } : \$224 ;
-  assign \$226  = $signed(u1) < $signed(\$225 );
-  assign \$227  = \$213  & \$226 ;
-  assign \$228  = $signed({ 1'h0, \$26  }) < $signed({ 1'h0, dim_max0 });
-  assign \$229  = $signed(rlo0) > $signed(1'h0);
-  assign \$230  = $signed(u0) < $signed(20'h7ffff);
-  assign \$231  = \$229  & \$230 ;
-  assign \$232  = \$231  ? { u0[18], u0[18], u0 } : 21'h07ffff;
-  assign \$233  = $signed(hi_u0) < $signed(\$232 );
-  assign \$234  = \$228  & \$233 ;
-  assign \$235  = $signed(rlo0) > $signed(1'h0);
-  assign \$236  = $signed(u0) < $signed(20'h7ffff);
-  assign \$237  = \$235  & \$236 ;
-  assign \$238  = \$237  ? { u0[18], u0[18], u0 } : 21'h07ffff;
-  assign \$239  = \$234  ? { hi_u0[19], hi_u0 } : \$238 ;
-  assign \$240  = \$227  ? { u1[18], u1[18], u1 } : \$239 ;
-  assign \$241  = \$212  ? { hi_u1[19], hi_u1 } : \$240 ;
-  assign \$242  = $signed(\$241 ) + $signed({ 1'h0, rB });
-  assign \$243  = $signed(rlo0) > $signed(1'h0);
-  assign \$245  = $signed({ 1'h0, \$26  }) < $signed({ 1'h0, dim_max0 });
-  assign \$246  = \$244  | \$245 ;
-  assign \$247  = $signed(rlo1) > $signed(1'h0);
-  assign \$248  = \$246  | \$247 ;
-  assign \$249  = $signed({ 1'h0, \$27  }) < $signed({ 1'h0, dim_max1 });
-  assign any_bounded = \$248  | \$249 ;
-  assign \$250  = count + 1'h1;
-  assign \$251  = \$250  >= 10'h200;
-  assign \$252  = count + 1'h1;
-  assign \$253  = \$252  >= 8'h80;
-  assign \$254  = count + 1'h1;
-  assign \$255  = \$254  >= 6'h20;
-  assign \$256  = count + 1'h1;
-  assign \$257  = \$256  >= 4'h8;
-  assign \$258  = count + 1'h1;
-  assign \$259  = \$258  >= 2'h2;
-  assign \$260  = count + 1'h1;
-  assign \$261  = \$260  >= 1'h1;
-  assign \$263  = \$259  ? 3'h4 : 3'h5;
-  assign \$264  = \$257  ? 3'h3 : \$263 ;
-  assign \$265  = \$255  ? 3'h2 : \$264 ;
-  assign \$266  = \$253  ? 3'h1 : \$265 ;
-  assign \$267  = \$251  ? 3'h0 : \$266 ;
-  assign \$268  = \$267  < level;
-  assign \$269  = count - 1'h1;
-  assign \$270  = rb_i == \$269 ;
-  assign \$271  = ~ \$signal ;
-  assign \$272  = ~ \$signal$141 ;
-  assign \$273  = \$271  & \$272 ;
-  assign \$274  = ~ init_req;
-  assign \$275  = ring_done & \$274 ;
-  assign \$276  = ~ c_pending;
-  assign \$277  = \$275  & \$276 ;
-  assign \$278  = ~ c_start;
-  assign \$279  = \$277  & \$278 ;
-  assign \$280  = ~ sq_sel_bound;
-  assign \$281  = \$279  & \$280 ;
-  assign \$282  = ~ sq_bound_pending;
-  assign \$283  = \$281  & \$282 ;
-  assign \$284  = ~ it_run;
-  assign \$285  = ~ ahead;
-  assign \$286  = \$284  & \$285 ;
-  assign \$287  = \$286  & bounded_cur;
-  assign \$288  = ~ bounded_cur;
-  assign \$289  = nb_d2 < bsq_cur;
-  assign \$290  = nb_valid & \$289 ;
-  assign \$291  = \$288  | \$290 ;
-  assign \$292  = ! fsm_state;
-  assign \$293  = fsm_state == 1'h1;
-  assign \$294  = fsm_state == 2'h2;
-  assign \$295  = fsm_state == 2'h3;
-  assign \$296  = fsm_state == 3'h4;
-  assign \$297  = fsm_state == 3'h5;
-  assign \$298  = fsm_state == 3'h6;
-  assign \$299  = fsm_state == 3'h7;
-  assign \$300  = fsm_state == 4'h8;
-  assign \$301  = fsm_state == 4'h9;
-  assign \$302  = fsm_state == 4'ha;
-  assign \$303  = ~ it_stall;
-  assign \$304  = it_run & \$303 ;
-  assign \$305  = \$37 [3:0] == rlo1;
-  assign \$307  = \$37 [3:0] == \$27 ;
+  assign \$179  = ~ \$signal$141 ;
+  assign ring_done = \$178  & \$179 ;
+  assign bo_qu0 = $signed(\$180 ) >>> level;
+  assign \$181  = ~ lo_mask;
+  assign \$182  = \$1 [17:0] & { 1'h0, \$181  };
+  assign b_max_lo0 = B + max_lo0;
+  assign \$183  = $signed(bo_qu0) < $signed(1'h0);
+  assign \$184  = $signed(bo_qu0) > $signed({ 1'h0, dim_max0 });
+  assign \$185  = $signed(\$1 [17:0]) - $signed({ 1'h0, max_lo0 });
+  assign \$186  = \$184  ? \$185  : { \$182 [17], \$182  };
+  assign u_next0 = \$183  ? { \$1 [17], \$1 [17:0] } : \$186 ;
+  assign \$187  = $signed(bo_qu0) < $signed(1'h0);
+  assign \$188  = $signed({ 1'h0, B }) - $signed(\$1 [17:0]);
+  assign \$189  = $signed(bo_qu0) > $signed({ 1'h0, dim_max0 });
+  assign \$190  = $signed({ 1'h0, b_max_lo0 }) - $signed(\$1 [17:0]);
+  assign \$191  = $signed({ 1'h0, B }) - $signed(\$182 );
+  assign \$192  = \$189  ? \$190  : \$191 ;
+  assign hi_u_next0 = \$187  ? { \$188 [18], \$188  } : \$192 ;
+  assign bo_qu1 = $signed(\$193 ) >>> level;
+  assign \$194  = ~ lo_mask;
+  assign \$195  = \$12 [17:0] & { 1'h0, \$194  };
+  assign b_max_lo1 = B + max_lo1;
+  assign \$196  = $signed(bo_qu1) < $signed(1'h0);
+  assign \$197  = $signed(bo_qu1) > $signed({ 1'h0, dim_max1 });
+  assign \$198  = $signed(\$12 [17:0]) - $signed({ 1'h0, max_lo1 });
+  assign \$199  = \$197  ? \$198  : { \$195 [17], \$195  };
+  assign u_next1 = \$196  ? { \$12 [17], \$12 [17:0] } : \$199 ;
+  assign \$200  = $signed(bo_qu1) < $signed(1'h0);
+  assign \$201  = $signed({ 1'h0, B }) - $signed(\$12 [17:0]);
+  assign \$202  = $signed(bo_qu1) > $signed({ 1'h0, dim_max1 });
+  assign \$203  = $signed({ 1'h0, b_max_lo1 }) - $signed(\$12 [17:0]);
+  assign \$204  = $signed({ 1'h0, B }) - $signed(\$195 );
+  assign \$205  = \$202  ? \$203  : \$204 ;
+  assign hi_u_next1 = \$200  ? { \$201 [18], \$201  } : \$205 ;
+  assign bcand0 = lo_open0 ? { u0[18], u0[18], u0 } : 21'h07ffff;
+  assign bcand1 = hi_open0 ? { hi_u0[19], hi_u0 } : 21'h07ffff;
+  assign bcand2 = lo_open1 ? { u1[18], u1[18], u1 } : 21'h07ffff;
+  assign bcand3 = hi_open1 ? { hi_u1[19], hi_u1 } : 21'h07ffff;
+  assign \$206  = $signed(bcand1) < $signed(bcand0);
+  assign bmin4_0 = \$206  ? bcand1 : bcand0;
+  assign \$207  = $signed(bcand3) < $signed(bcand2);
+  assign bmin4_2 = \$207  ? bcand3 : bcand2;
+  assign \$208  = $signed(bmin4_2) < $signed(bmin4_0);
+  assign bmin2_0 = \$208  ? bmin4_2 : bmin4_0;
+  assign \$209  = $signed(bmin2_0) + $signed({ 1'h0, rB });
+  assign \$211  = \$210  | hi_open0;
+  assign \$212  = \$211  | lo_open1;
+  assign any_bounded = \$212  | hi_open1;
+  assign \$213  = count + 1'h1;
+  assign \$214  = \$213  >= 10'h200;
+  assign \$215  = count + 1'h1;
+  assign \$216  = \$215  >= 8'h80;
+  assign \$217  = count + 1'h1;
+  assign \$218  = \$217  >= 6'h20;
+  assign \$219  = count + 1'h1;
+  assign \$220  = \$219  >= 4'h8;
+  assign \$221  = count + 1'h1;
+  assign \$222  = \$221  >= 2'h2;
+  assign \$223  = count + 1'h1;
+  assign \$224  = \$223  >= 1'h1;
+  assign \$226  = \$222  ? 3'h4 : 3'h5;
+  assign \$227  = \$220  ? 3'h3 : \$226 ;
+  assign \$228  = \$218  ? 3'h2 : \$227 ;
+  assign \$229  = \$216  ? 3'h1 : \$228 ;
+  assign \$230  = \$214  ? 3'h0 : \$229 ;
+  assign \$231  = \$230  < level;
+  assign \$232  = count - 1'h1;
+  assign \$233  = rb_i == \$232 ;
+  assign \$234  = ~ \$signal ;
+  assign \$235  = ~ \$signal$141 ;
+  assign \$236  = \$234  & \$235 ;
+  assign \$237  = ~ init_req;
+  assign \$238  = ring_done & \$237 ;
+  assign \$239  = ~ c_pending;
+  assign \$240  = \$238  & \$239 ;
+  assign \$241  = ~ c_start;
+  assign \$242  = \$240  & \$241 ;
+  assign \$243  = ~ sq_sel_bound;
+  assign \$244  = \$242  & \$243 ;
+  assign \$245  = ~ sq_bound_pending;
+  assign \$246  = \$244  & \$245 ;
+  assign \$247  = ~ it_run;
+  assign \$248  = ~ ahead;
+  assign \$249  = \$247  & \$248 ;
+  assign \$250  = \$249  & bounded_cur;
+  assign \$251  = ~ bounded_cur;
+  assign \$252  = nb_d2 < bsq_cur;
+  assign \$253  = nb_valid & \$252 ;
+  assign \$254  = \$251  | \$253 ;
+  assign \$255  = ! fsm_state;
+  assign \$256  = fsm_state == 1'h1;
+  assign \$257  = fsm_state == 2'h2;
+  assign \$258  = fsm_state == 2'h3;
+  assign \$259  = fsm_state == 3'h4;
+  assign \$260  = fsm_state == 3'h5;
+  assign \$261  = fsm_state == 3'h6;
+  assign \$262  = fsm_state == 3'h7;
+  assign \$263  = fsm_state == 4'h8;
+  assign \$264  = fsm_state == 4'h9;
+  assign \$265  = fsm_state == 4'ha;
+  assign \$266  = ~ it_stall;
+  assign \$267  = it_run & \$266 ;
+  assign \$268  = \$35 [3:0] == rlo1;
+  assign \$270  = \$35 [3:0] == rhi1;
+  assign \$271  = \$269  | \$270 ;
+  assign \$272  = ! r;
+  assign \$273  = \$271  | \$272 ;
+  assign \$274  = $signed(rlo0) >= $signed(1'h0);
+  assign \$275  = \$273  | \$274 ;
+  assign \$276  = $signed(rhi0) <= $signed({ 1'h0, dim_max0 });
+  assign \$277  = \$275  | \$276 ;
+  assign \$278  = \$35 [3:0] == rlo1;
+  assign \$280  = \$35 [3:0] == rhi1;
+  assign \$281  = \$279  | \$280 ;
+  assign \$282  = ! r;
+  assign \$283  = \$281  | \$282 ;
+  assign \$284  = $signed(rlo0) >= $signed(1'h0);
+  assign \$285  = \$283  | \$284 ;
+  assign \$286  = \$285  ? { 2'h0, \$27 [4:0] } : rhi0;
+  assign \$287  = \$35 [3:0] == rlo1;
+  assign \$289  = \$35 [3:0] == rhi1;
+  assign \$290  = \$288  | \$289 ;
+  assign \$291  = ! r;
+  assign \$292  = \$290  | \$291 ;
+  assign \$293  = $signed(rlo0) >= $signed(1'h0);
+  assign \$294  = \$292  | \$293 ;
+  assign \$295  = \$294  ? \$30 [17:0] : \$33 [17:0];
+  assign \$296  = it_valid & in_row_has_next;
+  assign \$297  = it_box1 + 1'h1;
+  assign \$298  = \$297  == rlo1;
+  assign \$300  = it_box1 + 1'h1;
+  assign \$301  = \$300  == rhi1;
+  assign \$302  = \$299  | \$301 ;
+  assign \$303  = ! r;
+  assign \$304  = \$302  | \$303 ;
+  assign \$305  = $signed(rlo0) >= $signed(1'h0);
+  assign \$306  = \$304  | \$305 ;
+  assign \$307  = $signed(rhi0) <= $signed({ 1'h0, dim_max0 });
   assign \$308  = \$306  | \$307 ;
-  assign \$309  = ! r;
-  assign \$310  = \$308  | \$309 ;
-  assign \$311  = $signed(rlo0) >= $signed(1'h0);
-  assign \$312  = \$310  | \$311 ;
-  assign \$313  = $signed({ 1'h0, \$26  }) <= $signed({ 1'h0, dim_max0 });
-  assign \$314  = \$312  | \$313 ;
-  assign \$315  = \$37 [3:0] == rlo1;
-  assign \$317  = \$37 [3:0] == \$27 ;
+  assign \$309  = it_box1 + 1'h1;
+  assign \$310  = \$309  == rlo1;
+  assign \$312  = it_box1 + 1'h1;
+  assign \$313  = \$312  == rhi1;
+  assign \$314  = \$311  | \$313 ;
+  assign \$315  = ! r;
+  assign \$316  = \$314  | \$315 ;
+  assign \$317  = $signed(rlo0) >= $signed(1'h0);
   assign \$318  = \$316  | \$317 ;
-  assign \$319  = ! r;
-  assign \$320  = \$318  | \$319 ;
-  assign \$321  = $signed(rlo0) >= $signed(1'h0);
-  assign \$322  = \$320  | \$321 ;
-  assign \$323  = \$322  ? { 2'h0, \$29 [4:0] } : { 1'h0, \$26  };
-  assign \$324  = \$37 [3:0] == rlo1;
-  assign \$326  = \$37 [3:0] == \$27 ;
+  assign \$319  = \$318  ? { 2'h0, \$27 [4:0] } : rhi0;
+  assign \$320  = it_box1 + 1'h1;
+  assign \$321  = \$320  == rlo1;
+  assign \$323  = it_box1 + 1'h1;
+  assign \$324  = \$323  == rhi1;
+  assign \$325  = \$322  | \$324 ;
+  assign \$326  = ! r;
   assign \$327  = \$325  | \$326 ;
-  assign \$328  = ! r;
+  assign \$328  = $signed(rlo0) >= $signed(1'h0);
   assign \$329  = \$327  | \$328 ;
-  assign \$330  = $signed(rlo0) >= $signed(1'h0);
-  assign \$331  = \$329  | \$330 ;
-  assign \$332  = \$331  ? \$32 [17:0] : \$35 [17:0];
-  assign \$333  = it_valid & in_row_has_next;
-  assign \$334  = it_box1 + 1'h1;
-  assign \$335  = \$334  == rlo1;
-  assign \$337  = it_box1 + 1'h1;
-  assign \$338  = \$337  == \$27 ;
-  assign \$339  = \$336  | \$338 ;
-  assign \$340  = ! r;
-  assign \$341  = \$339  | \$340 ;
-  assign \$342  = $signed(rlo0) >= $signed(1'h0);
-  assign \$343  = \$341  | \$342 ;
-  assign \$344  = $signed({ 1'h0, \$26  }) <= $signed({ 1'h0, dim_max0 });
-  assign \$345  = \$343  | \$344 ;
-  assign \$346  = it_box1 + 1'h1;
-  assign \$347  = \$346  == rlo1;
-  assign \$349  = it_box1 + 1'h1;
-  assign \$350  = \$349  == \$27 ;
-  assign \$351  = \$348  | \$350 ;
-  assign \$352  = ! r;
-  assign \$353  = \$351  | \$352 ;
-  assign \$354  = $signed(rlo0) >= $signed(1'h0);
-  assign \$355  = \$353  | \$354 ;
-  assign \$356  = \$355  ? { 2'h0, \$29 [4:0] } : { 1'h0, \$26  };
-  assign \$357  = it_box1 + 1'h1;
-  assign \$358  = \$357  == rlo1;
-  assign \$360  = it_box1 + 1'h1;
-  assign \$361  = \$360  == \$27 ;
-  assign \$362  = \$359  | \$361 ;
-  assign \$363  = ! r;
-  assign \$364  = \$362  | \$363 ;
-  assign \$365  = $signed(rlo0) >= $signed(1'h0);
-  assign \$366  = \$364  | \$365 ;
-  assign \$367  = \$366  ? \$32 [17:0] : \$35 [17:0];
-  assign \$368  = it_box1 + 1'h1;
-  assign \$369  = $signed(it_lo1) + $signed({ 1'h0, B });
-  assign \$370  = ~ flush;
-  assign \$371  = it_emit & \$370 ;
-  assign \$372  = \$98 [16:0] > \$87 [16:0];
-  assign \$373  = \$372  ? \$98 [16:0] : \$87 [16:0];
-  assign \$376  = { 5'h00, \$374  } | \$375 ;
-  assign \$377  = ~ flush;
-  assign \$378  = a_valid & \$377 ;
-  assign \$379  = \$103 [16:0] * \$103 [16:0];
-  assign \$380  = ~ bypass;
-  assign \$381  = h_arrive & \$380 ;
-  assign \$382  = d1_valid | c_data;
-  assign \$383  = c_data ? c_index : walk_idx;
-  assign \$384  = c_data ? ins_state[31:0] : { 17'h00000, d_word[14:0] };
-  assign \$385  = $signed(sample[31:0]) - $signed(\$384 );
-  assign \$386  = c_data ? ins_state[63:32] : { 17'h00000, d_word[29:15] };
-  assign \$387  = $signed(sample[63:32]) - $signed(\$386 );
-  assign \$388  = $signed(diff0) * $signed(diff0);
-  assign \$389  = $signed(diff1) * $signed(diff1);
-  assign \$390  = sq0 + sq1;
-  assign \$391  = ~ best_valid;
-  assign \$392  = { d2, e3_idx } < { best_d2, best_idx };
-  assign \$393  = \$391  | \$392 ;
-  assign \$394  = e3_valid & \$393 ;
-  assign \$395  = querying & c_start;
-  assign \$396  = querying & c_pending;
-  assign \$397  = ~ d1_valid;
-  assign \$398  = \$396  & \$397 ;
-  assign \$399  = clear_addr + 1'h1;
-  assign \$400  = clear_addr == 9'h1ff;
-  assign \$401  = count + 1'h1;
-  assign \$402  = count + 1'h1;
-  assign \$403  = \$402  >= 10'h200;
-  assign \$404  = count + 1'h1;
-  assign \$405  = \$404  >= 8'h80;
-  assign \$406  = count + 1'h1;
-  assign \$407  = \$406  >= 6'h20;
-  assign \$408  = count + 1'h1;
-  assign \$409  = \$408  >= 4'h8;
-  assign \$410  = count + 1'h1;
-  assign \$411  = \$410  >= 2'h2;
-  assign \$412  = count + 1'h1;
-  assign \$413  = \$412  >= 1'h1;
-  assign \$415  = \$411  ? 3'h4 : 3'h5;
-  assign \$416  = \$409  ? 3'h3 : \$415 ;
-  assign \$417  = \$407  ? 3'h2 : \$416 ;
-  assign \$418  = \$405  ? 3'h1 : \$417 ;
-  assign \$419  = \$403  ? 3'h0 : \$418 ;
-  assign \$420  = \$419  < level;
-  assign \$421  = count + 1'h1;
-  assign \$422  = \$421  >= 10'h200;
-  assign \$423  = count + 1'h1;
-  assign \$424  = \$423  >= 8'h80;
-  assign \$425  = count + 1'h1;
-  assign \$426  = \$425  >= 6'h20;
-  assign \$427  = count + 1'h1;
-  assign \$428  = \$427  >= 4'h8;
-  assign \$429  = count + 1'h1;
-  assign \$430  = \$429  >= 2'h2;
-  assign \$431  = count + 1'h1;
-  assign \$432  = \$431  >= 1'h1;
-  assign \$434  = \$430  ? 3'h4 : 3'h5;
-  assign \$435  = \$428  ? 3'h3 : \$434 ;
-  assign \$436  = \$426  ? 3'h2 : \$435 ;
-  assign \$437  = \$424  ? 3'h1 : \$436 ;
-  assign \$438  = \$422  ? 3'h0 : \$437 ;
-  assign \$439  = rb_i + 1'h1;
-  assign \$440  = count - 1'h1;
-  assign \$441  = rb_i == \$440 ;
-  assign \$442  = ~ \$signal ;
-  assign \$443  = ~ \$signal$141 ;
-  assign \$444  = \$442  & \$443 ;
-  assign \$445  = ~ it_run;
-  assign \$446  = ~ ahead;
-  assign \$447  = \$445  & \$446 ;
+  assign \$330  = \$329  ? \$30 [17:0] : \$33 [17:0];
+  assign \$331  = it_box1 + 1'h1;
+  assign \$332  = $signed(it_lo1) + $signed({ 1'h0, B });
+  assign \$333  = ~ flush;
+  assign \$334  = it_emit & \$333 ;
+  assign \$335  = \$96 [16:0] > \$85 [16:0];
+  assign \$336  = \$335  ? \$96 [16:0] : \$85 [16:0];
+  assign \$339  = { 5'h00, \$337  } | \$338 ;
+  assign \$340  = ~ flush;
+  assign \$341  = a_valid & \$340 ;
+  assign \$342  = \$101 [16:0] * \$101 [16:0];
+  assign \$343  = ~ bypass;
+  assign \$344  = h_arrive & \$343 ;
+  assign \$345  = d1_valid | c_data;
+  assign \$346  = c_data ? c_index : walk_idx;
+  assign \$347  = c_data ? ins_state[31:0] : { 17'h00000, d_word[14:0] };
+  assign \$348  = $signed(sample[31:0]) - $signed(\$347 );
+  assign \$349  = c_data ? ins_state[63:32] : { 17'h00000, d_word[29:15] };
+  assign \$350  = $signed(sample[63:32]) - $signed(\$349 );
+  assign \$351  = $signed(diff0) * $signed(diff0);
+  assign \$352  = $signed(diff1) * $signed(diff1);
+  assign \$353  = sq0 + sq1;
+  assign \$354  = ~ best_valid;
+  assign \$355  = { d2, e3_idx } < { best_d2, best_idx };
+  assign \$356  = \$354  | \$355 ;
+  assign \$357  = e3_valid & \$356 ;
+  assign \$358  = querying & c_start;
+  assign \$359  = querying & c_pending;
+  assign \$360  = ~ d1_valid;
+  assign \$361  = \$359  & \$360 ;
+  assign \$362  = clear_addr + 1'h1;
+  assign \$363  = clear_addr == 9'h1ff;
+  assign \$364  = \$6 [4:0] > 1'h0;
+  assign \$365  = \$6 [4:0] < dim_max0;
+  assign \$366  = \$17 [3:0] > 1'h0;
+  assign \$367  = \$17 [3:0] < dim_max1;
+  assign \$368  = count + 1'h1;
+  assign \$369  = count + 1'h1;
+  assign \$370  = \$369  >= 10'h200;
+  assign \$371  = count + 1'h1;
+  assign \$372  = \$371  >= 8'h80;
+  assign \$373  = count + 1'h1;
+  assign \$374  = \$373  >= 6'h20;
+  assign \$375  = count + 1'h1;
+  assign \$376  = \$375  >= 4'h8;
+  assign \$377  = count + 1'h1;
+  assign \$378  = \$377  >= 2'h2;
+  assign \$379  = count + 1'h1;
+  assign \$380  = \$379  >= 1'h1;
+  assign \$382  = \$378  ? 3'h4 : 3'h5;
+  assign \$383  = \$376  ? 3'h3 : \$382 ;
+  assign \$384  = \$374  ? 3'h2 : \$383 ;
+  assign \$385  = \$372  ? 3'h1 : \$384 ;
+  assign \$386  = \$370  ? 3'h0 : \$385 ;
+  assign \$387  = \$386  < level;
+  assign \$388  = count + 1'h1;
+  assign \$389  = \$388  >= 10'h200;
+  assign \$390  = count + 1'h1;
+  assign \$391  = \$390  >= 8'h80;
+  assign \$392  = count + 1'h1;
+  assign \$393  = \$392  >= 6'h20;
+  assign \$394  = count + 1'h1;
+  assign \$395  = \$394  >= 4'h8;
+  assign \$396  = count + 1'h1;
+  assign \$397  = \$396  >= 2'h2;
+  assign \$398  = count + 1'h1;
+  assign \$399  = \$398  >= 1'h1;
+  assign \$401  = \$397  ? 3'h4 : 3'h5;
+  assign \$402  = \$395  ? 3'h3 : \$401 ;
+  assign \$403  = \$393  ? 3'h2 : \$402 ;
+  assign \$404  = \$391  ? 3'h1 : \$403 ;
+  assign \$405  = \$389  ? 3'h0 : \$404 ;
+  assign \$406  = \$6 [4:0] > 1'h0;
+  assign \$407  = \$6 [4:0] < dim_max0;
+  assign \$408  = \$17 [3:0] > 1'h0;
+  assign \$409  = \$17 [3:0] < dim_max1;
+  assign \$410  = rb_i + 1'h1;
+  assign \$411  = count - 1'h1;
+  assign \$412  = rb_i == \$411 ;
+  assign \$413  = ~ \$signal ;
+  assign \$414  = ~ \$signal$141 ;
+  assign \$415  = \$413  & \$414 ;
+  assign \$416  = ~ it_run;
+  assign \$417  = ~ ahead;
+  assign \$418  = \$416  & \$417 ;
+  assign \$419  = \$418  & bounded_cur;
+  assign \$420  = ~ bounded_cur;
+  assign \$421  = nb_d2 < bsq_cur;
+  assign \$422  = nb_valid & \$421 ;
+  assign \$423  = \$420  | \$422 ;
+  assign \$424  = ~ w_par;
+  assign \$425  = r + 1'h1;
+  assign \$426  = rB + B;
+  assign \$427  = $signed(rlo0) - $signed(2'h1);
+  assign \$428  = $signed(rhi0) + $signed(2'h1);
+  assign \$429  = $signed(rlo0) > $signed(2'h1);
+  assign \$430  = $signed(rhi0) + $signed(2'h1);
+  assign \$431  = $signed(\$430 ) < $signed({ 1'h0, dim_max0 });
+  assign \$432  = $signed(rlo1) - $signed(2'h1);
+  assign \$433  = $signed(rhi1) + $signed(2'h1);
+  assign \$434  = $signed(rlo1) > $signed(2'h1);
+  assign \$435  = $signed(rhi1) + $signed(2'h1);
   \rrt_axi.system.core2.tree.fifo  fifo (
     .clk(clk),
     .flush(flush),
-    .level(\level$50 ),
+    .level(\level$48 ),
     .r_data(r_entry),
     .r_en(r_en),
     .r_rdy(r_rdy),
@@ -38542,7 +39844,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
   );
   \rrt_axi.system.core2.tree.node_mem  node_mem (
     .clk(clk),
-    .read__addr(\$149 [8:0]),
+    .read__addr(\$147 [8:0]),
     .read__data(d_word),
     .read__en(read__en),
     .rst(rst),
@@ -38568,7 +39870,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     h_arrive = 1'h0;
     if (searching) begin
-      h_arrive = \$112 ;
+      h_arrive = \$110 ;
     end
   end
   always @* begin
@@ -38582,56 +39884,56 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     list_end = 1'h0;
     if (searching) begin
-      list_end = \$115 ;
+      list_end = \$113 ;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     hq_take = 1'h0;
     if (searching) begin
-      hq_take = \$116 ;
+      hq_take = \$114 ;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     bypass = 1'h0;
     if (searching) begin
-      bypass = \$119 ;
+      bypass = \$117 ;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     node_issue = 1'h0;
     if (searching) begin
-      node_issue = \$122 ;
+      node_issue = \$120 ;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     node_addr = 9'h000;
     if (searching) begin
-      node_addr = \$125 ;
+      node_addr = \$123 ;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     hq_next = 1'h0;
     if (searching) begin
-      hq_next = \$130 ;
+      hq_next = \$128 ;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     pop = 1'h0;
     if (searching) begin
-      pop = \$138 ;
+      pop = \$136 ;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     pop_skip = 1'h0;
     if (searching) begin
-      pop_skip = \$143 ;
+      pop_skip = \$141 ;
     end
   end
   always @* begin
@@ -38652,7 +39954,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     c_taken = 1'h0;
-    if (\$153 ) begin
+    if (\$151 ) begin
       c_taken = 1'h1;
     end
     casez (fsm_state)
@@ -38669,8 +39971,8 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
     c_data = 1'h0;
-    if (\$153 ) begin
-    end else if (\$156 ) begin
+    if (\$151 ) begin
+    end else if (\$154 ) begin
       c_data = 1'h1;
     end
     casez (fsm_state)
@@ -38764,7 +40066,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
           q_ready = 1'h1;
       4'h2:
           (* full_case = 1 *)
-          if (\$268 ) begin
+          if (\$231 ) begin
           end else begin
             q_ready = 1'h1;
           end
@@ -38786,7 +40088,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
           end
       4'h2:
           (* full_case = 1 *)
-          if (\$268 ) begin
+          if (\$231 ) begin
           end else begin
             if (q_start) begin
               bo_src = 2'h0;
@@ -38939,7 +40241,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h2:
           (* full_case = 1 *)
-          if (\$268 ) begin
+          if (\$231 ) begin
           end else begin
             done = 1'h1;
           end
@@ -38948,13 +40250,13 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
       4'h6:
           /* empty */;
       4'h7:
-          if (\$270 ) begin
+          if (\$233 ) begin
             done = 1'h1;
           end
       4'h3:
           /* empty */;
       4'h8:
-          if (\$273 ) begin
+          if (\$236 ) begin
             done = 1'h1;
           end
       4'h9:
@@ -39106,7 +40408,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
       4'h4:
           /* empty */;
       4'ha:
-          decide = \$283 ;
+          decide = \$246 ;
     endcase
   end
   always @* begin
@@ -39166,7 +40468,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
       4'ha:
           if (init_req) begin
           end else if (decide) begin
-            if (\$291 ) begin
+            if (\$254 ) begin
               flush = 1'h1;
             end
           end
@@ -39174,13 +40476,13 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$458  = it_run;
+    \$449  = it_run;
     if (it_init) begin
-      \$458  = 1'h1;
-    end else if (\$304 ) begin
-      if (\$333 ) begin
+      \$449  = 1'h1;
+    end else if (\$267 ) begin
+      if (\$296 ) begin
       end else if (outer_done) begin
-        \$458  = 1'h0;
+        \$449  = 1'h0;
       end
     end
     casez (fsm_state)
@@ -39207,12 +40509,155 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
       4'ha:
           if (init_req) begin
           end else if (decide) begin
-            if (\$452 ) begin
-              \$458  = 1'h0;
+            if (\$423 ) begin
+              \$449  = 1'h0;
             end
           end
     endcase
     if (\soft ) begin
+      \$449  = 1'h0;
+    end
+    if (rst) begin
+      \$449  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$450  = it_valid;
+    if (it_init) begin
+      \$450  = \$277 ;
+    end else if (\$267 ) begin
+      (* full_case = 1 *)
+      if (\$296 ) begin
+      end else if (outer_done) begin
+        \$450  = 1'h0;
+      end else begin
+        \$450  = \$308 ;
+      end
+    end
+    if (\soft ) begin
+      \$450  = 1'h0;
+    end
+    if (rst) begin
+      \$450  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$451  = it_box0;
+    if (it_init) begin
+      \$451  = \$286 [4:0];
+    end else if (\$267 ) begin
+      (* full_case = 1 *)
+      if (\$296 ) begin
+        \$451  = \$63 [4:0];
+      end else if (outer_done) begin
+      end else begin
+        \$451  = \$319 [4:0];
+      end
+    end
+    if (\soft ) begin
+      \$451  = 5'h00;
+    end
+    if (rst) begin
+      \$451  = 5'h00;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$452  = it_lo0;
+    if (it_init) begin
+      \$452  = \$295 ;
+    end else if (\$267 ) begin
+      (* full_case = 1 *)
+      if (\$296 ) begin
+        \$452  = \$72 [17:0];
+      end else if (outer_done) begin
+      end else begin
+        \$452  = \$330 ;
+      end
+    end
+    if (\soft ) begin
+      \$452  = 18'h00000;
+    end
+    if (rst) begin
+      \$452  = 18'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$453  = it_box1;
+    if (it_init) begin
+      \$453  = \$35 [3:0];
+    end else if (\$267 ) begin
+      (* full_case = 1 *)
+      if (\$296 ) begin
+      end else if (outer_done) begin
+      end else begin
+        \$453  = \$331 [3:0];
+      end
+    end
+    if (\soft ) begin
+      \$453  = 4'h0;
+    end
+    if (rst) begin
+      \$453  = 4'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$454  = it_lo1;
+    if (it_init) begin
+      \$454  = \$38 [17:0];
+    end else if (\$267 ) begin
+      (* full_case = 1 *)
+      if (\$296 ) begin
+      end else if (outer_done) begin
+      end else begin
+        \$454  = \$332 [17:0];
+      end
+    end
+    if (\soft ) begin
+      \$454  = 18'h00000;
+    end
+    if (rst) begin
+      \$454  = 18'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$455  = \$334 ;
+    if (\soft ) begin
+      \$455  = 1'h0;
+    end
+    if (rst) begin
+      \$455  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$456  = \$336 ;
+    if (\soft ) begin
+      \$456  = 17'h00000;
+    end
+    if (rst) begin
+      \$456  = 17'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$457  = \$339 [8:0];
+    if (\soft ) begin
+      \$457  = 9'h000;
+    end
+    if (rst) begin
+      \$457  = 9'h000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$458  = r[0];
+    if (\soft ) begin
       \$458  = 1'h0;
     end
     if (rst) begin
@@ -39221,18 +40666,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$459  = it_valid;
-    if (it_init) begin
-      \$459  = \$314 ;
-    end else if (\$304 ) begin
-      (* full_case = 1 *)
-      if (\$333 ) begin
-      end else if (outer_done) begin
-        \$459  = 1'h0;
-      end else begin
-        \$459  = \$345 ;
-      end
-    end
+    \$459  = \$341 ;
     if (\soft ) begin
       \$459  = 1'h0;
     end
@@ -39242,89 +40676,53 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$460  = it_box0;
-    if (it_init) begin
-      \$460  = \$323 [4:0];
-    end else if (\$304 ) begin
-      (* full_case = 1 *)
-      if (\$333 ) begin
-        \$460  = \$65 [4:0];
-      end else if (outer_done) begin
-      end else begin
-        \$460  = \$356 [4:0];
-      end
-    end
+    \$460  = \$342 ;
     if (\soft ) begin
-      \$460  = 5'h00;
+      \$460  = 34'h000000000;
     end
     if (rst) begin
-      \$460  = 5'h00;
+      \$460  = 34'h000000000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$461  = it_lo0;
-    if (it_init) begin
-      \$461  = \$332 ;
-    end else if (\$304 ) begin
-      (* full_case = 1 *)
-      if (\$333 ) begin
-        \$461  = \$74 [17:0];
-      end else if (outer_done) begin
-      end else begin
-        \$461  = \$367 ;
-      end
-    end
+    \$461  = a_addr;
     if (\soft ) begin
-      \$461  = 18'h00000;
+      \$461  = 9'h000;
     end
     if (rst) begin
-      \$461  = 18'h00000;
+      \$461  = 9'h000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$462  = it_box1;
-    if (it_init) begin
-      \$462  = \$37 [3:0];
-    end else if (\$304 ) begin
-      (* full_case = 1 *)
-      if (\$333 ) begin
-      end else if (outer_done) begin
-      end else begin
-        \$462  = \$368 [3:0];
-      end
-    end
+    \$462  = a_par;
     if (\soft ) begin
-      \$462  = 4'h0;
+      \$462  = 1'h0;
     end
     if (rst) begin
-      \$462  = 4'h0;
+      \$462  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$463  = it_lo1;
-    if (it_init) begin
-      \$463  = \$40 [17:0];
-    end else if (\$304 ) begin
-      (* full_case = 1 *)
-      if (\$333 ) begin
-      end else if (outer_done) begin
-      end else begin
-        \$463  = \$369 [17:0];
-      end
+    \$463  = h_pend;
+    if (searching) begin
+      \$463  = pop;
     end
     if (\soft ) begin
-      \$463  = 18'h00000;
+      \$463  = 1'h0;
     end
     if (rst) begin
-      \$463  = 18'h00000;
+      \$463  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$464  = \$371 ;
+    \$464  = w_node;
+    if (searching) begin
+      \$464  = node_issue;
+    end
     if (\soft ) begin
       \$464  = 1'h0;
     end
@@ -39334,256 +40732,160 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$465  = \$373 ;
-    if (\soft ) begin
-      \$465  = 17'h00000;
-    end
-    if (rst) begin
-      \$465  = 17'h00000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$466  = \$376 [8:0];
-    if (\soft ) begin
-      \$466  = 9'h000;
-    end
-    if (rst) begin
-      \$466  = 9'h000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$467  = r[0];
-    if (\soft ) begin
-      \$467  = 1'h0;
-    end
-    if (rst) begin
-      \$467  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$468  = \$378 ;
-    if (\soft ) begin
-      \$468  = 1'h0;
-    end
-    if (rst) begin
-      \$468  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$469  = \$379 ;
-    if (\soft ) begin
-      \$469  = 34'h000000000;
-    end
-    if (rst) begin
-      \$469  = 34'h000000000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$470  = a_addr;
-    if (\soft ) begin
-      \$470  = 9'h000;
-    end
-    if (rst) begin
-      \$470  = 9'h000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$471  = a_par;
-    if (\soft ) begin
-      \$471  = 1'h0;
-    end
-    if (rst) begin
-      \$471  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$472  = h_pend;
+    \$465  = hq_valid;
     if (searching) begin
-      \$472  = pop;
+      \$465  = hq_next;
     end
     if (\soft ) begin
-      \$472  = 1'h0;
+      \$465  = 1'h0;
     end
     if (rst) begin
-      \$472  = 1'h0;
+      \$465  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$473  = w_node;
+    \$466  = hq_idx;
     if (searching) begin
-      \$473  = node_issue;
-    end
-    if (\soft ) begin
-      \$473  = 1'h0;
-    end
-    if (rst) begin
-      \$473  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$474  = hq_valid;
-    if (searching) begin
-      \$474  = hq_next;
-    end
-    if (\soft ) begin
-      \$474  = 1'h0;
-    end
-    if (rst) begin
-      \$474  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$475  = hq_idx;
-    if (searching) begin
-      if (\$381 ) begin
-        \$475  = head_entry[8:0];
+      if (\$344 ) begin
+        \$466  = head_entry[8:0];
       end
     end
     if (\soft ) begin
-      \$475  = 9'h000;
+      \$466  = 9'h000;
     end
     if (rst) begin
-      \$475  = 9'h000;
+      \$466  = 9'h000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$476  = walk_idx;
+    \$467  = walk_idx;
     if (node_issue) begin
-      \$476  = node_addr;
+      \$467  = node_addr;
     end
     if (\soft ) begin
-      \$476  = 9'h000;
+      \$467  = 9'h000;
     end
     if (rst) begin
-      \$476  = 9'h000;
+      \$467  = 9'h000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$477  = \$382 ;
+    \$468  = \$345 ;
     if (\soft ) begin
-      \$477  = 1'h0;
+      \$468  = 1'h0;
     end
     if (rst) begin
-      \$477  = 1'h0;
+      \$468  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$478  = \$383 ;
+    \$469  = \$346 ;
     if (\soft ) begin
-      \$478  = 9'h000;
+      \$469  = 9'h000;
     end
     if (rst) begin
-      \$478  = 9'h000;
+      \$469  = 9'h000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$479  = \$385 [16:0];
+    \$470  = \$348 [16:0];
     if (\soft ) begin
-      \$479  = 17'h00000;
+      \$470  = 17'h00000;
     end
     if (rst) begin
-      \$479  = 17'h00000;
+      \$470  = 17'h00000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$480  = \$387 [16:0];
+    \$471  = \$350 [16:0];
     if (\soft ) begin
-      \$480  = 17'h00000;
+      \$471  = 17'h00000;
     end
     if (rst) begin
-      \$480  = 17'h00000;
+      \$471  = 17'h00000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$481  = \$signal ;
+    \$472  = \$signal ;
     if (\soft ) begin
-      \$481  = 1'h0;
+      \$472  = 1'h0;
     end
     if (rst) begin
-      \$481  = 1'h0;
+      \$472  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$482  = \$signal$177 ;
+    \$473  = \$signal$198 ;
     if (\soft ) begin
-      \$482  = 9'h000;
+      \$473  = 9'h000;
     end
     if (rst) begin
-      \$482  = 9'h000;
+      \$473  = 9'h000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$483  = \$388 ;
+    \$474  = \$351 ;
     if (\soft ) begin
-      \$483  = 34'h000000000;
+      \$474  = 34'h000000000;
     end
     if (rst) begin
-      \$483  = 34'h000000000;
+      \$474  = 34'h000000000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$484  = \$389 ;
+    \$475  = \$352 ;
     if (\soft ) begin
-      \$484  = 34'h000000000;
+      \$475  = 34'h000000000;
     end
     if (rst) begin
-      \$484  = 34'h000000000;
+      \$475  = 34'h000000000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$485  = \$signal$141 ;
+    \$476  = \$signal$141 ;
     if (\soft ) begin
-      \$485  = 1'h0;
+      \$476  = 1'h0;
     end
     if (rst) begin
-      \$485  = 1'h0;
+      \$476  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$486  = \$signal$183 ;
+    \$477  = \$signal$204 ;
     if (\soft ) begin
-      \$486  = 9'h000;
+      \$477  = 9'h000;
     end
     if (rst) begin
-      \$486  = 9'h000;
+      \$477  = 9'h000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$487  = \$390 [33:0];
+    \$478  = \$353 [33:0];
     if (\soft ) begin
-      \$487  = 34'h000000000;
+      \$478  = 34'h000000000;
     end
     if (rst) begin
-      \$487  = 34'h000000000;
+      \$478  = 34'h000000000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$488  = best_valid;
-    if (\$394 ) begin
-      \$488  = 1'h1;
+    \$479  = best_valid;
+    if (\$357 ) begin
+      \$479  = 1'h1;
     end
     casez (fsm_state)
       4'h0:
@@ -39593,80 +40895,303 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
           end else if (ins_start) begin
           end else if (c_start) begin
           end else if (q_start) begin
-            \$488  = 1'h0;
+            \$479  = 1'h0;
           end
       4'h2:
           (* full_case = 1 *)
-          if (\$420 ) begin
+          if (\$387 ) begin
           end else begin
             if (q_start) begin
-              \$488  = 1'h0;
+              \$479  = 1'h0;
             end
           end
     endcase
     if (\soft ) begin
-      \$488  = 1'h0;
+      \$479  = 1'h0;
     end
     if (rst) begin
-      \$488  = 1'h0;
+      \$479  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$489  = best_d2;
-    if (\$394 ) begin
-      \$489  = d2;
+    \$480  = best_d2;
+    if (\$357 ) begin
+      \$480  = d2;
     end
     if (\soft ) begin
-      \$489  = 34'h000000000;
+      \$480  = 34'h000000000;
     end
     if (rst) begin
-      \$489  = 34'h000000000;
+      \$480  = 34'h000000000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$490  = best_idx;
-    if (\$394 ) begin
-      \$490  = e3_idx;
+    \$481  = best_idx;
+    if (\$357 ) begin
+      \$481  = e3_idx;
     end
     if (\soft ) begin
-      \$490  = 9'h000;
+      \$481  = 9'h000;
     end
     if (rst) begin
-      \$490  = 9'h000;
+      \$481  = 9'h000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$491  = c_pending;
-    if (\$395 ) begin
-      \$491  = 1'h1;
-    end else if (\$398 ) begin
-      \$491  = 1'h0;
+    \$482  = c_pending;
+    if (\$358 ) begin
+      \$482  = 1'h1;
+    end else if (\$361 ) begin
+      \$482  = 1'h0;
     end
     if (\soft ) begin
-      \$491  = 1'h0;
+      \$482  = 1'h0;
     end
     if (rst) begin
-      \$491  = 1'h0;
+      \$482  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$492  = clear_addr;
+    \$483  = clear_addr;
     casez (fsm_state)
       4'h0:
         begin
-          \$492  = \$399 [8:0];
-          if (\$400 ) begin
-            \$492  = 9'h000;
+          \$483  = \$362 [8:0];
+          if (\$363 ) begin
+            \$483  = 9'h000;
           end
         end
       4'h1:
           if (clear) begin
-            \$492  = 9'h000;
+            \$483  = 9'h000;
           end
+    endcase
+    if (\soft ) begin
+      \$483  = 9'h000;
+    end
+    if (rst) begin
+      \$483  = 9'h000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$484  = count;
+    casez (fsm_state)
+      4'h0:
+          if (\$363 ) begin
+            \$484  = 10'h000;
+          end
+      4'h1:
+          /* empty */;
+      4'h2:
+          \$484  = \$368 [9:0];
+    endcase
+    if (\soft ) begin
+      \$484  = 10'h000;
+    end
+    if (rst) begin
+      \$484  = 10'h000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$485  = level;
+    casez (fsm_state)
+      4'h0:
+          if (\$363 ) begin
+            \$485  = 3'h5;
+          end
+      4'h1:
+          /* empty */;
+      4'h2:
+          if (\$387 ) begin
+            \$485  = \$405 ;
+          end
+    endcase
+    if (\soft ) begin
+      \$485  = 3'h5;
+    end
+    if (rst) begin
+      \$485  = 3'h5;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$486  = fsm_state;
+    casez (fsm_state)
+      4'h0:
+          if (\$363 ) begin
+            \$486  = 4'h1;
+          end
+      4'h1:
+          if (clear) begin
+            \$486  = 4'h0;
+          end else if (ins_start) begin
+            \$486  = 4'h2;
+          end else if (c_start) begin
+            \$486  = 4'h3;
+          end else if (q_start) begin
+            \$486  = 4'h4;
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$387 ) begin
+            \$486  = 4'h5;
+          end else begin
+            (* full_case = 1 *)
+            if (q_start) begin
+              \$486  = 4'h4;
+            end else begin
+              \$486  = 4'h1;
+            end
+          end
+      4'h5:
+          \$486  = 4'h6;
+      4'h6:
+          \$486  = 4'h7;
+      4'h7:
+          (* full_case = 1 *)
+          if (\$412 ) begin
+            \$486  = 4'h1;
+          end else begin
+            \$486  = 4'h5;
+          end
+      4'h3:
+          \$486  = 4'h8;
+      4'h8:
+          if (\$415 ) begin
+            \$486  = 4'h1;
+          end
+      4'h9:
+          \$486  = 4'h1;
+      4'h4:
+          \$486  = 4'ha;
+      4'ha:
+          if (init_req) begin
+          end else if (decide) begin
+            if (\$423 ) begin
+              \$486  = 4'h9;
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$486  = 4'h0;
+    end
+    if (rst) begin
+      \$486  = 4'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$487  = considered;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+            \$487  = 32'd0;
+          end
+    endcase
+    if (\soft ) begin
+      \$487  = 32'd0;
+    end
+    if (rst) begin
+      \$487  = 32'd0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$488  = box_reads;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+            \$488  = 32'd0;
+          end
+    endcase
+    if (\soft ) begin
+      \$488  = 32'd0;
+    end
+    if (rst) begin
+      \$488  = 32'd0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$489  = node_reads;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+            \$489  = 32'd0;
+          end
+    endcase
+    if (\soft ) begin
+      \$489  = 32'd0;
+    end
+    if (rst) begin
+      \$489  = 32'd0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$490  = rings;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+            \$490  = 32'd0;
+          end
+    endcase
+    if (\soft ) begin
+      \$490  = 32'd0;
+    end
+    if (rst) begin
+      \$490  = 32'd0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$491  = rebuild_nodes;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+            \$491  = 32'd0;
+          end
+    endcase
+    if (\soft ) begin
+      \$491  = 32'd0;
+    end
+    if (rst) begin
+      \$491  = 32'd0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$492  = sel_addr;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+            \$492  = \$25 [8:0];
+          end
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          \$492  = \$25 [8:0];
     endcase
     if (\soft ) begin
       \$492  = 9'h000;
@@ -39677,230 +41202,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$493  = count;
-    casez (fsm_state)
-      4'h0:
-          if (\$400 ) begin
-            \$493  = 10'h000;
-          end
-      4'h1:
-          /* empty */;
-      4'h2:
-          \$493  = \$401 [9:0];
-    endcase
-    if (\soft ) begin
-      \$493  = 10'h000;
-    end
-    if (rst) begin
-      \$493  = 10'h000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$494  = level;
-    casez (fsm_state)
-      4'h0:
-          if (\$400 ) begin
-            \$494  = 3'h5;
-          end
-      4'h1:
-          /* empty */;
-      4'h2:
-          if (\$420 ) begin
-            \$494  = \$438 ;
-          end
-    endcase
-    if (\soft ) begin
-      \$494  = 3'h5;
-    end
-    if (rst) begin
-      \$494  = 3'h5;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$495  = fsm_state;
-    casez (fsm_state)
-      4'h0:
-          if (\$400 ) begin
-            \$495  = 4'h1;
-          end
-      4'h1:
-          if (clear) begin
-            \$495  = 4'h0;
-          end else if (ins_start) begin
-            \$495  = 4'h2;
-          end else if (c_start) begin
-            \$495  = 4'h3;
-          end else if (q_start) begin
-            \$495  = 4'h4;
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$420 ) begin
-            \$495  = 4'h5;
-          end else begin
-            (* full_case = 1 *)
-            if (q_start) begin
-              \$495  = 4'h4;
-            end else begin
-              \$495  = 4'h1;
-            end
-          end
-      4'h5:
-          \$495  = 4'h6;
-      4'h6:
-          \$495  = 4'h7;
-      4'h7:
-          (* full_case = 1 *)
-          if (\$441 ) begin
-            \$495  = 4'h1;
-          end else begin
-            \$495  = 4'h5;
-          end
-      4'h3:
-          \$495  = 4'h8;
-      4'h8:
-          if (\$444 ) begin
-            \$495  = 4'h1;
-          end
-      4'h9:
-          \$495  = 4'h1;
-      4'h4:
-          \$495  = 4'ha;
-      4'ha:
-          if (init_req) begin
-          end else if (decide) begin
-            if (\$452 ) begin
-              \$495  = 4'h9;
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$495  = 4'h0;
-    end
-    if (rst) begin
-      \$495  = 4'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$496  = considered;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-            \$496  = 32'd0;
-          end
-    endcase
-    if (\soft ) begin
-      \$496  = 32'd0;
-    end
-    if (rst) begin
-      \$496  = 32'd0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$497  = box_reads;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-            \$497  = 32'd0;
-          end
-    endcase
-    if (\soft ) begin
-      \$497  = 32'd0;
-    end
-    if (rst) begin
-      \$497  = 32'd0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$498  = node_reads;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-            \$498  = 32'd0;
-          end
-    endcase
-    if (\soft ) begin
-      \$498  = 32'd0;
-    end
-    if (rst) begin
-      \$498  = 32'd0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$499  = rings;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-            \$499  = 32'd0;
-          end
-    endcase
-    if (\soft ) begin
-      \$499  = 32'd0;
-    end
-    if (rst) begin
-      \$499  = 32'd0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$500  = rebuild_nodes;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-            \$500  = 32'd0;
-          end
-    endcase
-    if (\soft ) begin
-      \$500  = 32'd0;
-    end
-    if (rst) begin
-      \$500  = 32'd0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$501  = sel_addr;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-            \$501  = \$25 [8:0];
-          end
-      4'h2:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          \$501  = \$25 [8:0];
-    endcase
-    if (\soft ) begin
-      \$501  = 9'h000;
-    end
-    if (rst) begin
-      \$501  = 9'h000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$502  = sample;
+    \$493  = sample;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -39909,27 +41211,27 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
           end else if (ins_start) begin
           end else if (c_start) begin
           end else if (q_start) begin
-            \$502  = q_sample;
+            \$493  = q_sample;
           end
       4'h2:
           (* full_case = 1 *)
-          if (\$420 ) begin
+          if (\$387 ) begin
           end else begin
             if (q_start) begin
-              \$502  = q_sample;
+              \$493  = q_sample;
             end
           end
     endcase
     if (\soft ) begin
-      \$502  = 64'h0000000000000000;
+      \$493  = 64'h0000000000000000;
     end
     if (rst) begin
-      \$502  = 64'h0000000000000000;
+      \$493  = 64'h0000000000000000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$503  = r;
+    \$494  = r;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -39938,14 +41240,14 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
           end else if (ins_start) begin
           end else if (c_start) begin
           end else if (q_start) begin
-            \$503  = 5'h00;
+            \$494  = 5'h00;
           end
       4'h2:
           (* full_case = 1 *)
-          if (\$420 ) begin
+          if (\$387 ) begin
           end else begin
             if (q_start) begin
-              \$503  = 5'h00;
+              \$494  = 5'h00;
             end
           end
       4'h5:
@@ -39966,28 +41268,28 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
           if (init_req) begin
           end else if (decide) begin
             (* full_case = 1 *)
-            if (\$452 ) begin
+            if (\$423 ) begin
             end else begin
               (* full_case = 1 *)
               if (ahead) begin
               end else begin
-                \$503  = \$454 [4:0];
+                \$494  = \$425 [4:0];
               end
             end
-          end else if (\$448 ) begin
-            \$503  = \$456 [4:0];
+          end else if (\$419 ) begin
+            \$494  = \$437 [4:0];
           end
     endcase
     if (\soft ) begin
-      \$503  = 5'h00;
+      \$494  = 5'h00;
     end
     if (rst) begin
-      \$503  = 5'h00;
+      \$494  = 5'h00;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$504  = rB;
+    \$495  = rB;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -39996,14 +41298,14 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
           end else if (ins_start) begin
           end else if (c_start) begin
           end else if (q_start) begin
-            \$504  = 18'h00000;
+            \$495  = 18'h00000;
           end
       4'h2:
           (* full_case = 1 *)
-          if (\$420 ) begin
+          if (\$387 ) begin
           end else begin
             if (q_start) begin
-              \$504  = 18'h00000;
+              \$495  = 18'h00000;
             end
           end
       4'h5:
@@ -40024,28 +41326,28 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
           if (init_req) begin
           end else if (decide) begin
             (* full_case = 1 *)
-            if (\$452 ) begin
+            if (\$423 ) begin
             end else begin
               (* full_case = 1 *)
               if (ahead) begin
               end else begin
-                \$504  = \$455 [17:0];
+                \$495  = \$426 [17:0];
               end
             end
-          end else if (\$448 ) begin
-            \$504  = \$457 [17:0];
+          end else if (\$419 ) begin
+            \$495  = \$438 [17:0];
           end
     endcase
     if (\soft ) begin
-      \$504  = 18'h00000;
+      \$495  = 18'h00000;
     end
     if (rst) begin
-      \$504  = 18'h00000;
+      \$495  = 18'h00000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$505  = w_par;
+    \$496  = w_par;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -40054,14 +41356,14 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
           end else if (ins_start) begin
           end else if (c_start) begin
           end else if (q_start) begin
-            \$505  = 1'h0;
+            \$496  = 1'h0;
           end
       4'h2:
           (* full_case = 1 *)
-          if (\$420 ) begin
+          if (\$387 ) begin
           end else begin
             if (q_start) begin
-              \$505  = 1'h0;
+              \$496  = 1'h0;
             end
           end
       4'h5:
@@ -40082,22 +41384,22 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
           if (init_req) begin
           end else if (decide) begin
             (* full_case = 1 *)
-            if (\$452 ) begin
+            if (\$423 ) begin
             end else begin
-              \$505  = \$453 ;
+              \$496  = \$424 ;
             end
           end
     endcase
     if (\soft ) begin
-      \$505  = 1'h0;
+      \$496  = 1'h0;
     end
     if (rst) begin
-      \$505  = 1'h0;
+      \$496  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$506  = ring_best_valid;
+    \$497  = ring_best_valid;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -40106,14 +41408,14 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
           end else if (ins_start) begin
           end else if (c_start) begin
           end else if (q_start) begin
-            \$506  = 1'h0;
+            \$497  = 1'h0;
           end
       4'h2:
           (* full_case = 1 *)
-          if (\$420 ) begin
+          if (\$387 ) begin
           end else begin
             if (q_start) begin
-              \$506  = 1'h0;
+              \$497  = 1'h0;
             end
           end
       4'h5:
@@ -40134,22 +41436,22 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
           if (init_req) begin
           end else if (decide) begin
             (* full_case = 1 *)
-            if (\$452 ) begin
+            if (\$423 ) begin
             end else begin
-              \$506  = nb_valid;
+              \$497  = nb_valid;
             end
           end
     endcase
     if (\soft ) begin
-      \$506  = 1'h0;
+      \$497  = 1'h0;
     end
     if (rst) begin
-      \$506  = 1'h0;
+      \$497  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$507  = rel0;
+    \$498  = rel0;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -40158,14 +41460,391 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
           end else if (ins_start) begin
           end else if (c_start) begin
           end else if (q_start) begin
-            \$507  = \$1 [17:0];
+            \$498  = \$1 [17:0];
           end
       4'h2:
           (* full_case = 1 *)
-          if (\$420 ) begin
+          if (\$387 ) begin
           end else begin
             if (q_start) begin
-              \$507  = \$1 [17:0];
+              \$498  = \$1 [17:0];
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$498  = 18'h00000;
+    end
+    if (rst) begin
+      \$498  = 18'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$499  = cbox0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$499  = \$6 [4:0];
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$387 ) begin
+          end else begin
+            if (q_start) begin
+              \$499  = \$6 [4:0];
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$499  = 5'h00;
+    end
+    if (rst) begin
+      \$499  = 5'h00;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$500  = clo0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$500  = \$11 [16:0];
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$387 ) begin
+          end else begin
+            if (q_start) begin
+              \$500  = \$11 [16:0];
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$500  = 17'h00000;
+    end
+    if (rst) begin
+      \$500  = 17'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$501  = rlo0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$501  = { 1'h0, \$6 [4:0] };
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$387 ) begin
+          end else begin
+            if (q_start) begin
+              \$501  = { 1'h0, \$6 [4:0] };
+            end
+          end
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          /* empty */;
+      4'ha:
+          if (init_req) begin
+          end else if (decide) begin
+            (* full_case = 1 *)
+            if (\$423 ) begin
+            end else begin
+              (* full_case = 1 *)
+              if (ahead) begin
+              end else begin
+                \$501  = \$427 [5:0];
+              end
+            end
+          end else if (\$419 ) begin
+            \$501  = \$439 [5:0];
+          end
+    endcase
+    if (\soft ) begin
+      \$501  = 6'h00;
+    end
+    if (rst) begin
+      \$501  = 6'h00;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$502  = rhi0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$502  = { 2'h0, \$6 [4:0] };
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$387 ) begin
+          end else begin
+            if (q_start) begin
+              \$502  = { 2'h0, \$6 [4:0] };
+            end
+          end
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          /* empty */;
+      4'ha:
+          if (init_req) begin
+          end else if (decide) begin
+            (* full_case = 1 *)
+            if (\$423 ) begin
+            end else begin
+              (* full_case = 1 *)
+              if (ahead) begin
+              end else begin
+                \$502  = \$428 [6:0];
+              end
+            end
+          end else if (\$419 ) begin
+            \$502  = \$440 [6:0];
+          end
+    endcase
+    if (\soft ) begin
+      \$502  = 7'h00;
+    end
+    if (rst) begin
+      \$502  = 7'h00;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$503  = lo_open0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$503  = \$364 ;
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$387 ) begin
+          end else begin
+            if (q_start) begin
+              \$503  = \$406 ;
+            end
+          end
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          /* empty */;
+      4'ha:
+          if (init_req) begin
+          end else if (decide) begin
+            (* full_case = 1 *)
+            if (\$423 ) begin
+            end else begin
+              (* full_case = 1 *)
+              if (ahead) begin
+              end else begin
+                \$503  = \$429 ;
+              end
+            end
+          end else if (\$419 ) begin
+            \$503  = \$441 ;
+          end
+    endcase
+    if (\soft ) begin
+      \$503  = 1'h0;
+    end
+    if (rst) begin
+      \$503  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$504  = hi_open0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$504  = \$365 ;
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$387 ) begin
+          end else begin
+            if (q_start) begin
+              \$504  = \$407 ;
+            end
+          end
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          /* empty */;
+      4'ha:
+          if (init_req) begin
+          end else if (decide) begin
+            (* full_case = 1 *)
+            if (\$423 ) begin
+            end else begin
+              (* full_case = 1 *)
+              if (ahead) begin
+              end else begin
+                \$504  = \$431 ;
+              end
+            end
+          end else if (\$419 ) begin
+            \$504  = \$443 ;
+          end
+    endcase
+    if (\soft ) begin
+      \$504  = 1'h0;
+    end
+    if (rst) begin
+      \$504  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$505  = u0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$505  = u_next0;
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$387 ) begin
+          end else begin
+            if (q_start) begin
+              \$505  = u_next0;
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$505  = 19'h00000;
+    end
+    if (rst) begin
+      \$505  = 19'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$506  = hi_u0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$506  = hi_u_next0;
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$387 ) begin
+          end else begin
+            if (q_start) begin
+              \$506  = hi_u_next0;
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$506  = 20'h00000;
+    end
+    if (rst) begin
+      \$506  = 20'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$507  = rel1;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$507  = \$12 [17:0];
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$387 ) begin
+          end else begin
+            if (q_start) begin
+              \$507  = \$12 [17:0];
             end
           end
     endcase
@@ -40178,7 +41857,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$508  = cbox0;
+    \$508  = cbox1;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -40187,27 +41866,27 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
           end else if (ins_start) begin
           end else if (c_start) begin
           end else if (q_start) begin
-            \$508  = \$6 [4:0];
+            \$508  = \$17 [3:0];
           end
       4'h2:
           (* full_case = 1 *)
-          if (\$420 ) begin
+          if (\$387 ) begin
           end else begin
             if (q_start) begin
-              \$508  = \$6 [4:0];
+              \$508  = \$17 [3:0];
             end
           end
     endcase
     if (\soft ) begin
-      \$508  = 5'h00;
+      \$508  = 4'h0;
     end
     if (rst) begin
-      \$508  = 5'h00;
+      \$508  = 4'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$509  = clo0;
+    \$509  = clo1;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -40216,14 +41895,14 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
           end else if (ins_start) begin
           end else if (c_start) begin
           end else if (q_start) begin
-            \$509  = \$11 [16:0];
+            \$509  = \$22 [16:0];
           end
       4'h2:
           (* full_case = 1 *)
-          if (\$420 ) begin
+          if (\$387 ) begin
           end else begin
             if (q_start) begin
-              \$509  = \$11 [16:0];
+              \$509  = \$22 [16:0];
             end
           end
     endcase
@@ -40236,7 +41915,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$510  = rel1;
+    \$510  = rlo1;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -40245,118 +41924,16 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
           end else if (ins_start) begin
           end else if (c_start) begin
           end else if (q_start) begin
-            \$510  = \$12 [17:0];
+            \$510  = { 2'h0, \$17 [3:0] };
           end
       4'h2:
           (* full_case = 1 *)
-          if (\$420 ) begin
+          if (\$387 ) begin
           end else begin
             if (q_start) begin
-              \$510  = \$12 [17:0];
+              \$510  = { 2'h0, \$17 [3:0] };
             end
           end
-    endcase
-    if (\soft ) begin
-      \$510  = 18'h00000;
-    end
-    if (rst) begin
-      \$510  = 18'h00000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$511  = cbox1;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$511  = \$17 [3:0];
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$420 ) begin
-          end else begin
-            if (q_start) begin
-              \$511  = \$17 [3:0];
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$511  = 4'h0;
-    end
-    if (rst) begin
-      \$511  = 4'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$512  = clo1;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$512  = \$22 [16:0];
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$420 ) begin
-          end else begin
-            if (q_start) begin
-              \$512  = \$22 [16:0];
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$512  = 17'h00000;
-    end
-    if (rst) begin
-      \$512  = 17'h00000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$513  = rb_i;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          if (\$420 ) begin
-            \$513  = 10'h000;
-          end
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          \$513  = \$439 [9:0];
-    endcase
-    if (\soft ) begin
-      \$513  = 10'h000;
-    end
-    if (rst) begin
-      \$513  = 10'h000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$514  = bound;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          /* empty */;
       4'h5:
           /* empty */;
       4'h6:
@@ -40370,10 +41947,224 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
       4'h9:
           /* empty */;
       4'h4:
-          \$514  = \$242 [18:0];
+          /* empty */;
       4'ha:
           if (init_req) begin
-            \$514  = \$242 [18:0];
+          end else if (decide) begin
+            (* full_case = 1 *)
+            if (\$423 ) begin
+            end else begin
+              (* full_case = 1 *)
+              if (ahead) begin
+              end else begin
+                \$510  = \$432 [5:0];
+              end
+            end
+          end else if (\$419 ) begin
+            \$510  = \$444 [5:0];
+          end
+    endcase
+    if (\soft ) begin
+      \$510  = 6'h00;
+    end
+    if (rst) begin
+      \$510  = 6'h00;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$511  = rhi1;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$511  = { 3'h0, \$17 [3:0] };
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$387 ) begin
+          end else begin
+            if (q_start) begin
+              \$511  = { 3'h0, \$17 [3:0] };
+            end
+          end
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          /* empty */;
+      4'ha:
+          if (init_req) begin
+          end else if (decide) begin
+            (* full_case = 1 *)
+            if (\$423 ) begin
+            end else begin
+              (* full_case = 1 *)
+              if (ahead) begin
+              end else begin
+                \$511  = \$433 [6:0];
+              end
+            end
+          end else if (\$419 ) begin
+            \$511  = \$445 [6:0];
+          end
+    endcase
+    if (\soft ) begin
+      \$511  = 7'h00;
+    end
+    if (rst) begin
+      \$511  = 7'h00;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$512  = lo_open1;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$512  = \$366 ;
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$387 ) begin
+          end else begin
+            if (q_start) begin
+              \$512  = \$408 ;
+            end
+          end
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          /* empty */;
+      4'ha:
+          if (init_req) begin
+          end else if (decide) begin
+            (* full_case = 1 *)
+            if (\$423 ) begin
+            end else begin
+              (* full_case = 1 *)
+              if (ahead) begin
+              end else begin
+                \$512  = \$434 ;
+              end
+            end
+          end else if (\$419 ) begin
+            \$512  = \$446 ;
+          end
+    endcase
+    if (\soft ) begin
+      \$512  = 1'h0;
+    end
+    if (rst) begin
+      \$512  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$513  = hi_open1;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$513  = \$367 ;
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$387 ) begin
+          end else begin
+            if (q_start) begin
+              \$513  = \$409 ;
+            end
+          end
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          /* empty */;
+      4'ha:
+          if (init_req) begin
+          end else if (decide) begin
+            (* full_case = 1 *)
+            if (\$423 ) begin
+            end else begin
+              (* full_case = 1 *)
+              if (ahead) begin
+              end else begin
+                \$513  = \$436 ;
+              end
+            end
+          end else if (\$419 ) begin
+            \$513  = \$448 ;
+          end
+    endcase
+    if (\soft ) begin
+      \$513  = 1'h0;
+    end
+    if (rst) begin
+      \$513  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$514  = u1;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$514  = u_next1;
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$387 ) begin
+          end else begin
+            if (q_start) begin
+              \$514  = u_next1;
+            end
           end
     endcase
     if (\soft ) begin
@@ -40385,7 +42176,62 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$515  = sq_sel_bound;
+    \$515  = hi_u1;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$515  = hi_u_next1;
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$387 ) begin
+          end else begin
+            if (q_start) begin
+              \$515  = hi_u_next1;
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$515  = 20'h00000;
+    end
+    if (rst) begin
+      \$515  = 20'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$516  = rb_i;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          if (\$387 ) begin
+            \$516  = 10'h000;
+          end
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          \$516  = \$410 [9:0];
+    endcase
+    if (\soft ) begin
+      \$516  = 10'h000;
+    end
+    if (rst) begin
+      \$516  = 10'h000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$517  = bound;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -40406,25 +42252,61 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
       4'h9:
           /* empty */;
       4'h4:
-          \$515  = 1'h1;
+          \$517  = \$209 [18:0];
+      4'ha:
+          if (init_req) begin
+            \$517  = \$209 [18:0];
+          end
+    endcase
+    if (\soft ) begin
+      \$517  = 19'h00000;
+    end
+    if (rst) begin
+      \$517  = 19'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
+    \$518  = sq_sel_bound;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          \$518  = 1'h1;
       4'ha:
         begin
-          \$515  = 1'h0;
+          \$518  = 1'h0;
           if (init_req) begin
-            \$515  = 1'h1;
+            \$518  = 1'h1;
           end
         end
     endcase
     if (\soft ) begin
-      \$515  = 1'h0;
+      \$518  = 1'h0;
     end
     if (rst) begin
-      \$515  = 1'h0;
+      \$518  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$516  = sq_dest;
+    \$519  = sq_dest;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -40445,22 +42327,22 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
       4'h9:
           /* empty */;
       4'h4:
-          \$516  = 1'h0;
+          \$519  = 1'h0;
       4'ha:
           if (init_req) begin
-            \$516  = ahead;
+            \$519  = ahead;
           end
     endcase
     if (\soft ) begin
-      \$516  = 1'h0;
+      \$519  = 1'h0;
     end
     if (rst) begin
-      \$516  = 1'h0;
+      \$519  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$517  = bounded_cur;
+    \$520  = bounded_cur;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -40481,34 +42363,34 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
       4'h9:
           /* empty */;
       4'h4:
-          \$517  = any_bounded;
+          \$520  = any_bounded;
       4'ha:
           if (init_req) begin
             (* full_case = 1 *)
             if (ahead) begin
             end else begin
-              \$517  = any_bounded;
+              \$520  = any_bounded;
             end
           end else if (decide) begin
             (* full_case = 1 *)
-            if (\$452 ) begin
+            if (\$423 ) begin
             end else begin
               if (ahead) begin
-                \$517  = bounded_next;
+                \$520  = bounded_next;
               end
             end
           end
     endcase
     if (\soft ) begin
-      \$517  = 1'h0;
+      \$520  = 1'h0;
     end
     if (rst) begin
-      \$517  = 1'h0;
+      \$520  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$518  = sq_bound_pending;
+    \$521  = sq_bound_pending;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -40533,23 +42415,23 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
       4'ha:
         begin
           if (sq_sel_bound) begin
-            \$518  = 1'h1;
+            \$521  = 1'h1;
           end
           if (sq_bound_pending) begin
-            \$518  = 1'h0;
+            \$521  = 1'h0;
           end
         end
     endcase
     if (\soft ) begin
-      \$518  = 1'h0;
+      \$521  = 1'h0;
     end
     if (rst) begin
-      \$518  = 1'h0;
+      \$521  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$519  = bsq_next;
+    \$522  = bsq_next;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -40574,20 +42456,20 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
       4'ha:
           if (sq_bound_pending) begin
             if (sq_dest) begin
-              \$519  = b_sq;
+              \$522  = b_sq;
             end
           end
     endcase
     if (\soft ) begin
-      \$519  = 34'h000000000;
+      \$522  = 34'h000000000;
     end
     if (rst) begin
-      \$519  = 34'h000000000;
+      \$522  = 34'h000000000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$520  = bsq_cur;
+    \$523  = bsq_cur;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -40615,31 +42497,31 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
             (* full_case = 1 *)
             if (sq_dest) begin
             end else begin
-              \$520  = b_sq;
+              \$523  = b_sq;
             end
           end
           if (init_req) begin
           end else if (decide) begin
             (* full_case = 1 *)
-            if (\$452 ) begin
+            if (\$423 ) begin
             end else begin
               if (ahead) begin
-                \$520  = bsq_next;
+                \$523  = bsq_next;
               end
             end
           end
         end
     endcase
     if (\soft ) begin
-      \$520  = 34'h000000000;
+      \$523  = 34'h000000000;
     end
     if (rst) begin
-      \$520  = 34'h000000000;
+      \$523  = 34'h000000000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$521  = init_req;
+    \$524  = init_req;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -40663,31 +42545,31 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'ha:
           if (init_req) begin
-            \$521  = 1'h0;
+            \$524  = 1'h0;
           end else if (decide) begin
             (* full_case = 1 *)
-            if (\$452 ) begin
+            if (\$423 ) begin
             end else begin
               (* full_case = 1 *)
               if (ahead) begin
               end else begin
-                \$521  = 1'h1;
+                \$524  = 1'h1;
               end
             end
-          end else if (\$448 ) begin
-            \$521  = 1'h1;
+          end else if (\$419 ) begin
+            \$524  = 1'h1;
           end
     endcase
     if (\soft ) begin
-      \$521  = 1'h0;
+      \$524  = 1'h0;
     end
     if (rst) begin
-      \$521  = 1'h0;
+      \$524  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$522  = bounded_next;
+    \$525  = bounded_next;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -40712,20 +42594,20 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
       4'ha:
           if (init_req) begin
             if (ahead) begin
-              \$522  = any_bounded;
+              \$525  = any_bounded;
             end
           end
     endcase
     if (\soft ) begin
-      \$522  = 1'h0;
+      \$525  = 1'h0;
     end
     if (rst) begin
-      \$522  = 1'h0;
+      \$525  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    \$523  = ring_best;
+    \$526  = ring_best;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -40751,17 +42633,17 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
           if (init_req) begin
           end else if (decide) begin
             (* full_case = 1 *)
-            if (\$452 ) begin
+            if (\$423 ) begin
             end else begin
-              \$523  = nb_d2;
+              \$526  = nb_d2;
             end
           end
     endcase
     if (\soft ) begin
-      \$523  = 34'h000000000;
+      \$526  = 34'h000000000;
     end
     if (rst) begin
-      \$523  = 34'h000000000;
+      \$526  = 34'h000000000;
     end
   end
   always @* begin
@@ -40881,25 +42763,23 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign bo_box1 = \$17 [3:0];
   assign bo_lo1 = \$22 [16:0];
   assign bo_addr = \$25 [8:0];
-  assign rhi0 = { 1'h0, \$26  };
-  assign rhi1 = { 1'h0, \$27  };
-  assign ring_first0 = \$29 [4:0];
-  assign ring_first_lo0 = \$32 [17:0];
-  assign ring_last0 = \$34 [4:0];
-  assign ring_hi_lo0 = \$35 [17:0];
-  assign ring_first1 = \$37 [3:0];
-  assign ring_first_lo1 = \$40 [17:0];
-  assign ring_last1 = \$42 [3:0];
-  assign ring_hi_lo1 = \$43 [17:0];
-  assign in_row_next_x = \$65 [4:0];
-  assign in_row_next_lo = \$74 [17:0];
-  assign rel_m0 = \$78 [18:0];
-  assign left0 = \$79 [18:0];
-  assign gap0 = \$87 [16:0];
-  assign rel_m1 = \$89 [18:0];
-  assign left1 = \$90 [18:0];
-  assign gap1 = \$98 [16:0];
-  assign sq_in = \$103 [16:0];
+  assign ring_first0 = \$27 [4:0];
+  assign ring_first_lo0 = \$30 [17:0];
+  assign ring_last0 = \$32 [4:0];
+  assign ring_hi_lo0 = \$33 [17:0];
+  assign ring_first1 = \$35 [3:0];
+  assign ring_first_lo1 = \$38 [17:0];
+  assign ring_last1 = \$40 [3:0];
+  assign ring_hi_lo1 = \$41 [17:0];
+  assign in_row_next_x = \$63 [4:0];
+  assign in_row_next_lo = \$72 [17:0];
+  assign rel_m0 = \$76 [18:0];
+  assign left0 = \$77 [18:0];
+  assign gap0 = \$85 [16:0];
+  assign rel_m1 = \$87 [18:0];
+  assign left1 = \$88 [18:0];
+  assign gap1 = \$96 [16:0];
+  assign sq_in = \$101 [16:0];
   assign w_data = w_entry;
   assign r_data = r_entry;
   assign head_rd__data = head_entry;
@@ -40908,10 +42788,12 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign read__data = d_word;
   assign r_index = best_idx;
   assign r_d2 = best_d2;
-  assign read__addr = \$149 [8:0];
+  assign read__addr = \$147 [8:0];
   assign next_rd__addr = node_addr;
   assign next_rd__en = node_issue;
-  assign bnd = \$242 [18:0];
+  assign bo_off0 = { \$182 [17], \$182  };
+  assign bo_off1 = { \$195 [17], \$195  };
+  assign bnd = \$209 [18:0];
   assign c_state = ins_state;
   assign \bo_in[0]  = bo_in[31:0];
   assign \bo_in[1]  = bo_in[63:32];
@@ -40967,7 +42849,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign \c_state.y  = ins_state[63:32];
   assign \c_state.theta  = ins_state[79:64];
   assign stored[8:0] = head_entry[8:0];
-  assign stored[9] = \$152 ;
+  assign stored[9] = \$150 ;
   assign rb_pos[63:32] = { 17'h00000, d_word[29:15] };
   assign rb_pos[31:0] = { 17'h00000, d_word[14:0] };
   assign ins_word[45:30] = ins_state[79:64];
@@ -40976,32 +42858,34 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign r_state[79:64] = d_word[45:30];
   assign r_state[63:32] = { 17'h00000, d_word[29:15] };
   assign r_state[31:0] = { 17'h00000, d_word[14:0] };
-  assign w_entry[43] = \$109 ;
-  assign w_entry[42:9] = \$108 ;
-  assign w_entry[8:0] = \$107 [8:0];
+  assign w_entry[43] = \$107 ;
+  assign w_entry[42:9] = \$106 ;
+  assign w_entry[8:0] = \$105 [8:0];
   assign \$2  = { \$1 [17], \$1 [17], \$1 [17], \$1 [17], \$1 [17], \$1 [17], \$1 [17], \$1 [17], \$1 [17], \$1 [17], \$1 [17:10] };
   assign \$13  = { \$12 [17], \$12 [17], \$12 [17], \$12 [17], \$12 [17], \$12 [17], \$12 [17], \$12 [17], \$12 [17], \$12 [17], \$12 [17:10] };
   assign \$23  = { 1'h0, \$6 [4:0] };
   assign \$24  = { 2'h0, \$17 [3:0], 5'h00 };
-  assign \$45  = \$44 ;
-  assign \$59  = \$58 ;
-  assign \$67  = \$66 ;
-  assign \$72  = { rB, 1'h0 };
-  assign \$100  = { 17'h00000, \$99 [18:17] };
-  assign \$104  = { 1'h0, cbox0 };
-  assign \$105  = { 2'h0, cbox1, 5'h00 };
-  assign \$244  = \$243 ;
-  assign \$262  = 3'h5;
-  assign \$306  = \$305 ;
-  assign \$316  = \$315 ;
-  assign \$325  = \$324 ;
-  assign \$336  = \$335 ;
-  assign \$348  = \$347 ;
-  assign \$359  = \$358 ;
-  assign \$374  = { 1'h0, it_box0 };
-  assign \$375  = { 2'h0, it_box1, 5'h00 };
-  assign \$414  = 3'h5;
-  assign \$433  = 3'h5;
+  assign \$43  = \$42 ;
+  assign \$57  = \$56 ;
+  assign \$65  = \$64 ;
+  assign \$70  = { rB, 1'h0 };
+  assign \$98  = { 17'h00000, \$97 [18:17] };
+  assign \$102  = { 1'h0, cbox0 };
+  assign \$103  = { 2'h0, cbox1, 5'h00 };
+  assign \$180  = { \$1 [17], \$1 [17], \$1 [17], \$1 [17], \$1 [17], \$1 [17], \$1 [17], \$1 [17], \$1 [17], \$1 [17], \$1 [17:10] };
+  assign \$193  = { \$12 [17], \$12 [17], \$12 [17], \$12 [17], \$12 [17], \$12 [17], \$12 [17], \$12 [17], \$12 [17], \$12 [17], \$12 [17:10] };
+  assign \$210  = lo_open0;
+  assign \$225  = 3'h5;
+  assign \$269  = \$268 ;
+  assign \$279  = \$278 ;
+  assign \$288  = \$287 ;
+  assign \$299  = \$298 ;
+  assign \$311  = \$310 ;
+  assign \$322  = \$321 ;
+  assign \$337  = { 1'h0, it_box0 };
+  assign \$338  = { 2'h0, it_box1, 5'h00 };
+  assign \$381  = 3'h5;
+  assign \$400  = 3'h5;
 endmodule
 
 (* generator = "Amaranth" *)
@@ -45069,7 +46953,7 @@ module \rrt_axi.system.core3.ext (rst, cordic__req__ready, cordic__resp__valid, 
     .\a$11 (\port$6573$320 [13:0]),
     .clk(clk),
     .done(\done$27 ),
-    .\port$8118$0 (\$80 ),
+    .\port$8214$0 (\$80 ),
     .rst(rst),
     .\soft (\soft ),
     .start(\start$8 )
@@ -45443,7 +47327,7 @@ module \rrt_axi.system.core3.ext (rst, cordic__req__ready, cordic__resp__valid, 
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core3.ext.pre (rst, \soft , \a$11 , start, a, \port$8118$0 , done, clk);
+module \rrt_axi.system.core3.ext.pre (rst, \soft , \a$11 , start, a, \port$8214$0 , done, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$31  = 0;
   input rst;
   wire rst;
@@ -45455,8 +47339,8 @@ module \rrt_axi.system.core3.ext.pre (rst, \soft , \a$11 , start, a, \port$8118$
   wire start;
   output [13:0] a;
   reg [13:0] a = 14'h0000;
-  output [16:0] \port$8118$0 ;
-  wire [16:0] \port$8118$0 ;
+  output [16:0] \port$8214$0 ;
+  wire [16:0] \port$8214$0 ;
   output done;
   reg done = 1'h0;
   input clk;
@@ -45653,7 +47537,7 @@ module \rrt_axi.system.core3.ext.pre (rst, \soft , \a$11 , start, a, \port$8118$
   end
   assign p = { acc[16:0], a };
   assign b = 17'h136ea;
-  assign \port$8118$0  = acc[16:0];
+  assign \port$8214$0  = acc[16:0];
   assign \$1  = { b1, 1'h0 };
   assign \$6  = fsm_state;
   assign \$7  = 18'h26dd4;
@@ -45855,8 +47739,8 @@ module \rrt_axi.system.core3.sampler (rst, \soft , seed, \port$6573$112 , sample
     .\port$4886$0 (lfsr_step13[0]),
     .\port$4889$0 (lfsr_step14[0]),
     .\port$4896$0 (\$33 ),
-    .\port$7867$0 (state[0]),
-    .\port$7888$0 (\$54 ),
+    .\port$7939$0 (state[0]),
+    .\port$7960$0 (\$54 ),
     .rst(rst),
     .\soft (\soft ),
     .start(start)
@@ -46151,8 +48035,8 @@ module \rrt_axi.system.core3.sampler (rst, \soft , seed, \port$6573$112 , sample
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core3.sampler.mul (rst, \port$4847$0 , \port$4850$0 , \port$4853$0 , \port$4856$0 , \port$4859$0 , \port$4862$0 , \port$4865$0 , \port$4868$0 , \port$4871$0 , \port$4874$0 , \port$4877$0 , \port$4880$0 , \port$4883$0 , \port$4886$0 , \port$4889$0 , \port$4896$0 , \soft , start, \port$7867$0 , a
-, \port$7888$0 , done, clk);
+module \rrt_axi.system.core3.sampler.mul (rst, \port$4847$0 , \port$4850$0 , \port$4853$0 , \port$4856$0 , \port$4859$0 , \port$4862$0 , \port$4865$0 , \port$4868$0 , \port$4871$0 , \port$4874$0 , \port$4877$0 , \port$4880$0 , \port$4883$0 , \port$4886$0 , \port$4889$0 , \port$4896$0 , \soft , start, \port$7939$0 , a
+, \port$7960$0 , done, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$33  = 0;
   input rst;
   wire rst;
@@ -46192,12 +48076,12 @@ module \rrt_axi.system.core3.sampler.mul (rst, \port$4847$0 , \port$4850$0 , \po
   wire \soft ;
   input start;
   wire start;
-  input \port$7867$0 ;
-  wire \port$7867$0 ;
+  input \port$7939$0 ;
+  wire \port$7939$0 ;
   output [15:0] a;
   reg [15:0] a = 16'h0000;
-  output [17:0] \port$7888$0 ;
-  wire [17:0] \port$7888$0 ;
+  output [17:0] \port$7960$0 ;
+  wire [17:0] \port$7960$0 ;
   output done;
   reg done = 1'h0;
   input clk;
@@ -46270,7 +48154,7 @@ module \rrt_axi.system.core3.sampler.mul (rst, \port$4847$0 , \port$4850$0 , \po
     casez (fsm_state)
       1'h0:
           if (start) begin
-            \$12  = { \port$4889$0 , \port$4886$0 , \port$4883$0 , \port$4880$0 , \port$4877$0 , \port$4874$0 , \port$4871$0 , \port$4868$0 , \port$4865$0 , \port$4862$0 , \port$4859$0 , \port$4856$0 , \port$4853$0 , \port$4850$0 , \port$4847$0 , \port$7867$0  };
+            \$12  = { \port$4889$0 , \port$4886$0 , \port$4883$0 , \port$4880$0 , \port$4877$0 , \port$4874$0 , \port$4871$0 , \port$4868$0 , \port$4865$0 , \port$4862$0 , \port$4859$0 , \port$4856$0 , \port$4853$0 , \port$4850$0 , \port$4847$0 , \port$7939$0  };
           end
       1'h1:
           \$12  = { total[1:0], a[15:2] };
@@ -46395,9 +48279,9 @@ module \rrt_axi.system.core3.sampler.mul (rst, \port$4847$0 , \port$4850$0 , \po
     end
   end
   assign p = { acc[17:0], a };
-  assign \a$11  = { \port$4889$0 , \port$4886$0 , \port$4883$0 , \port$4880$0 , \port$4877$0 , \port$4874$0 , \port$4871$0 , \port$4868$0 , \port$4865$0 , \port$4862$0 , \port$4859$0 , \port$4856$0 , \port$4853$0 , \port$4850$0 , \port$4847$0 , \port$7867$0  };
+  assign \a$11  = { \port$4889$0 , \port$4886$0 , \port$4883$0 , \port$4880$0 , \port$4877$0 , \port$4874$0 , \port$4871$0 , \port$4868$0 , \port$4865$0 , \port$4862$0 , \port$4859$0 , \port$4856$0 , \port$4853$0 , \port$4850$0 , \port$4847$0 , \port$7939$0  };
   assign b = { \port$4896$0 [16], \port$4896$0  };
-  assign \port$7888$0  = acc[17:0];
+  assign \port$7960$0  = acc[17:0];
   assign \$1  = { b1, 1'h0 };
   assign \$6  = fsm_state;
   assign \$7  = { \port$4896$0 [16], \port$4896$0 , 1'h0 };
@@ -46442,14 +48326,14 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire [18:0] \$1 ;
   wire [17:0] \$10 ;
   wire [18:0] \$100 ;
-  wire \$101 ;
-  wire [18:0] \$102 ;
-  wire [18:0] \$103 ;
-  wire [4:0] \$104 ;
+  wire [18:0] \$101 ;
+  wire [4:0] \$102 ;
+  wire [11:0] \$103 ;
+  wire [11:0] \$104 ;
   wire [11:0] \$105 ;
-  wire [11:0] \$106 ;
-  wire [11:0] \$107 ;
-  wire [33:0] \$108 ;
+  wire [33:0] \$106 ;
+  wire \$107 ;
+  wire \$108 ;
   wire \$109 ;
   wire [17:0] \$11 ;
   wire \$110 ;
@@ -46465,10 +48349,10 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire [18:0] \$12 ;
   wire \$120 ;
   wire \$121 ;
-  wire \$122 ;
-  wire \$123 ;
-  wire [8:0] \$124 ;
-  wire [8:0] \$125 ;
+  wire [8:0] \$122 ;
+  wire [8:0] \$123 ;
+  wire \$124 ;
+  wire \$125 ;
   wire \$126 ;
   wire \$127 ;
   wire \$128 ;
@@ -46491,10 +48375,10 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire \$143 ;
   wire \$144 ;
   wire \$145 ;
-  wire \$146 ;
-  wire \$147 ;
-  wire [8:0] \$148 ;
-  wire [9:0] \$149 ;
+  wire [8:0] \$146 ;
+  wire [9:0] \$147 ;
+  wire \$148 ;
+  wire \$149 ;
   wire \$15 ;
   wire \$150 ;
   wire \$151 ;
@@ -46529,76 +48413,76 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire \$178 ;
   wire \$179 ;
   wire \$18 ;
-  wire \$180 ;
-  wire \$181 ;
-  wire \$182 ;
+  wire [17:0] \$180 ;
+  wire [16:0] \$181 ;
+  wire [17:0] \$182 ;
   wire \$183 ;
   wire \$184 ;
-  wire \$185 ;
-  wire \$186 ;
+  wire [18:0] \$185 ;
+  wire [18:0] \$186 ;
   wire \$187 ;
-  wire [20:0] \$188 ;
+  wire [18:0] \$188 ;
   wire \$189 ;
   wire \$19 ;
-  wire \$190 ;
-  wire \$191 ;
-  wire \$192 ;
-  wire \$193 ;
-  wire [20:0] \$194 ;
-  wire [20:0] \$195 ;
+  wire [19:0] \$190 ;
+  wire [19:0] \$191 ;
+  wire [19:0] \$192 ;
+  wire [17:0] \$193 ;
+  wire [16:0] \$194 ;
+  wire [17:0] \$195 ;
   wire \$196 ;
   wire \$197 ;
-  wire \$198 ;
-  wire \$199 ;
+  wire [18:0] \$198 ;
+  wire [18:0] \$199 ;
   wire [17:0] \$2 ;
   wire [17:0] \$20 ;
   wire \$200 ;
-  wire \$201 ;
-  wire [20:0] \$202 ;
-  wire \$203 ;
-  wire \$204 ;
-  wire \$205 ;
+  wire [18:0] \$201 ;
+  wire \$202 ;
+  wire [19:0] \$203 ;
+  wire [19:0] \$204 ;
+  wire [19:0] \$205 ;
   wire \$206 ;
   wire \$207 ;
-  wire [20:0] \$208 ;
-  wire [20:0] \$209 ;
+  wire \$208 ;
+  wire [21:0] \$209 ;
   wire [17:0] \$21 ;
-  wire [20:0] \$210 ;
+  wire \$210 ;
   wire \$211 ;
   wire \$212 ;
-  wire \$213 ;
+  wire [10:0] \$213 ;
   wire \$214 ;
-  wire \$215 ;
+  wire [10:0] \$215 ;
   wire \$216 ;
-  wire \$217 ;
-  wire [20:0] \$218 ;
-  wire \$219 ;
+  wire [10:0] \$217 ;
+  wire \$218 ;
+  wire [10:0] \$219 ;
   wire [17:0] \$22 ;
   wire \$220 ;
-  wire \$221 ;
+  wire [10:0] \$221 ;
   wire \$222 ;
-  wire \$223 ;
-  wire [20:0] \$224 ;
-  wire [20:0] \$225 ;
-  wire \$226 ;
-  wire \$227 ;
-  wire \$228 ;
-  wire \$229 ;
+  wire [10:0] \$223 ;
+  wire \$224 ;
+  wire [2:0] \$225 ;
+  wire [2:0] \$226 ;
+  wire [2:0] \$227 ;
+  wire [2:0] \$228 ;
+  wire [2:0] \$229 ;
   wire [4:0] \$23 ;
-  wire \$230 ;
+  wire [2:0] \$230 ;
   wire \$231 ;
-  wire [20:0] \$232 ;
+  wire [10:0] \$232 ;
   wire \$233 ;
   wire \$234 ;
   wire \$235 ;
   wire \$236 ;
   wire \$237 ;
-  wire [20:0] \$238 ;
-  wire [20:0] \$239 ;
+  wire \$238 ;
+  wire \$239 ;
   wire [11:0] \$24 ;
-  wire [20:0] \$240 ;
-  wire [20:0] \$241 ;
-  wire [21:0] \$242 ;
+  wire \$240 ;
+  wire \$241 ;
+  wire \$242 ;
   wire \$243 ;
   wire \$244 ;
   wire \$245 ;
@@ -46607,27 +48491,27 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire \$248 ;
   wire \$249 ;
   wire [11:0] \$25 ;
-  wire [10:0] \$250 ;
+  wire \$250 ;
   wire \$251 ;
-  wire [10:0] \$252 ;
+  wire \$252 ;
   wire \$253 ;
-  wire [10:0] \$254 ;
+  wire \$254 ;
   wire \$255 ;
-  wire [10:0] \$256 ;
+  wire \$256 ;
   wire \$257 ;
-  wire [10:0] \$258 ;
+  wire \$258 ;
   wire \$259 ;
-  wire [5:0] \$26 ;
-  wire [10:0] \$260 ;
+  wire \$26 ;
+  wire \$260 ;
   wire \$261 ;
-  wire [2:0] \$262 ;
-  wire [2:0] \$263 ;
-  wire [2:0] \$264 ;
-  wire [2:0] \$265 ;
-  wire [2:0] \$266 ;
-  wire [2:0] \$267 ;
+  wire \$262 ;
+  wire \$263 ;
+  wire \$264 ;
+  wire \$265 ;
+  wire \$266 ;
+  wire \$267 ;
   wire \$268 ;
-  wire [10:0] \$269 ;
+  wire \$269 ;
   wire [5:0] \$27 ;
   wire \$270 ;
   wire \$271 ;
@@ -46646,24 +48530,24 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire \$283 ;
   wire \$284 ;
   wire \$285 ;
-  wire \$286 ;
+  wire [6:0] \$286 ;
   wire \$287 ;
   wire \$288 ;
   wire \$289 ;
-  wire [5:0] \$29 ;
+  wire [18:0] \$29 ;
   wire \$290 ;
   wire \$291 ;
   wire \$292 ;
   wire \$293 ;
   wire \$294 ;
-  wire \$295 ;
+  wire [17:0] \$295 ;
   wire \$296 ;
-  wire \$297 ;
+  wire [5:0] \$297 ;
   wire \$298 ;
   wire \$299 ;
   wire \$3 ;
-  wire \$30 ;
-  wire \$300 ;
+  wire [18:0] \$30 ;
+  wire [5:0] \$300 ;
   wire \$301 ;
   wire \$302 ;
   wire \$303 ;
@@ -46672,245 +48556,248 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire \$306 ;
   wire \$307 ;
   wire \$308 ;
-  wire \$309 ;
-  wire [18:0] \$31 ;
+  wire [5:0] \$309 ;
+  wire \$31 ;
   wire \$310 ;
   wire \$311 ;
-  wire \$312 ;
+  wire [5:0] \$312 ;
   wire \$313 ;
   wire \$314 ;
   wire \$315 ;
   wire \$316 ;
   wire \$317 ;
   wire \$318 ;
-  wire \$319 ;
-  wire [18:0] \$32 ;
-  wire \$320 ;
+  wire [6:0] \$319 ;
+  wire [6:0] \$32 ;
+  wire [5:0] \$320 ;
   wire \$321 ;
   wire \$322 ;
-  wire [6:0] \$323 ;
+  wire [5:0] \$323 ;
   wire \$324 ;
   wire \$325 ;
   wire \$326 ;
   wire \$327 ;
   wire \$328 ;
   wire \$329 ;
-  wire \$33 ;
-  wire \$330 ;
-  wire \$331 ;
-  wire [17:0] \$332 ;
+  wire [18:0] \$33 ;
+  wire [17:0] \$330 ;
+  wire [5:0] \$331 ;
+  wire [18:0] \$332 ;
   wire \$333 ;
-  wire [5:0] \$334 ;
+  wire \$334 ;
   wire \$335 ;
-  wire \$336 ;
-  wire [5:0] \$337 ;
-  wire \$338 ;
-  wire \$339 ;
-  wire [6:0] \$34 ;
+  wire [16:0] \$336 ;
+  wire [4:0] \$337 ;
+  wire [11:0] \$338 ;
+  wire [11:0] \$339 ;
+  wire \$34 ;
   wire \$340 ;
   wire \$341 ;
-  wire \$342 ;
+  wire [33:0] \$342 ;
   wire \$343 ;
   wire \$344 ;
   wire \$345 ;
-  wire [5:0] \$346 ;
-  wire \$347 ;
-  wire \$348 ;
-  wire [5:0] \$349 ;
-  wire [18:0] \$35 ;
-  wire \$350 ;
-  wire \$351 ;
-  wire \$352 ;
-  wire \$353 ;
+  wire [8:0] \$346 ;
+  wire [31:0] \$347 ;
+  wire [32:0] \$348 ;
+  wire [31:0] \$349 ;
+  wire [5:0] \$35 ;
+  wire [32:0] \$350 ;
+  wire [33:0] \$351 ;
+  wire [33:0] \$352 ;
+  wire [34:0] \$353 ;
   wire \$354 ;
   wire \$355 ;
-  wire [6:0] \$356 ;
-  wire [5:0] \$357 ;
+  wire \$356 ;
+  wire \$357 ;
   wire \$358 ;
   wire \$359 ;
   wire \$36 ;
-  wire [5:0] \$360 ;
+  wire \$360 ;
   wire \$361 ;
-  wire \$362 ;
+  wire [9:0] \$362 ;
   wire \$363 ;
   wire \$364 ;
   wire \$365 ;
   wire \$366 ;
-  wire [17:0] \$367 ;
-  wire [5:0] \$368 ;
-  wire [18:0] \$369 ;
-  wire [5:0] \$37 ;
+  wire \$367 ;
+  wire [10:0] \$368 ;
+  wire [10:0] \$369 ;
+  wire [18:0] \$37 ;
   wire \$370 ;
-  wire \$371 ;
+  wire [10:0] \$371 ;
   wire \$372 ;
-  wire [16:0] \$373 ;
-  wire [4:0] \$374 ;
-  wire [11:0] \$375 ;
-  wire [11:0] \$376 ;
-  wire \$377 ;
+  wire [10:0] \$373 ;
+  wire \$374 ;
+  wire [10:0] \$375 ;
+  wire \$376 ;
+  wire [10:0] \$377 ;
   wire \$378 ;
-  wire [33:0] \$379 ;
-  wire \$38 ;
+  wire [10:0] \$379 ;
+  wire [18:0] \$38 ;
   wire \$380 ;
-  wire \$381 ;
-  wire \$382 ;
-  wire [8:0] \$383 ;
-  wire [31:0] \$384 ;
-  wire [32:0] \$385 ;
-  wire [31:0] \$386 ;
-  wire [32:0] \$387 ;
-  wire [33:0] \$388 ;
-  wire [33:0] \$389 ;
-  wire [18:0] \$39 ;
-  wire [34:0] \$390 ;
+  wire [2:0] \$381 ;
+  wire [2:0] \$382 ;
+  wire [2:0] \$383 ;
+  wire [2:0] \$384 ;
+  wire [2:0] \$385 ;
+  wire [2:0] \$386 ;
+  wire \$387 ;
+  wire [10:0] \$388 ;
+  wire \$389 ;
+  wire \$39 ;
+  wire [10:0] \$390 ;
   wire \$391 ;
-  wire \$392 ;
+  wire [10:0] \$392 ;
   wire \$393 ;
-  wire \$394 ;
+  wire [10:0] \$394 ;
   wire \$395 ;
-  wire \$396 ;
+  wire [10:0] \$396 ;
   wire \$397 ;
-  wire \$398 ;
-  wire [9:0] \$399 ;
+  wire [10:0] \$398 ;
+  wire \$399 ;
   wire \$4 ;
-  wire [18:0] \$40 ;
-  wire \$400 ;
-  wire [10:0] \$401 ;
-  wire [10:0] \$402 ;
-  wire \$403 ;
-  wire [10:0] \$404 ;
-  wire \$405 ;
-  wire [10:0] \$406 ;
+  wire [6:0] \$40 ;
+  wire [2:0] \$400 ;
+  wire [2:0] \$401 ;
+  wire [2:0] \$402 ;
+  wire [2:0] \$403 ;
+  wire [2:0] \$404 ;
+  wire [2:0] \$405 ;
+  wire \$406 ;
   wire \$407 ;
-  wire [10:0] \$408 ;
+  wire \$408 ;
   wire \$409 ;
-  wire \$41 ;
+  wire [18:0] \$41 ;
   wire [10:0] \$410 ;
-  wire \$411 ;
-  wire [10:0] \$412 ;
+  wire [10:0] \$411 ;
+  wire \$412 ;
   wire \$413 ;
-  wire [2:0] \$414 ;
-  wire [2:0] \$415 ;
-  wire [2:0] \$416 ;
-  wire [2:0] \$417 ;
-  wire [2:0] \$418 ;
-  wire [2:0] \$419 ;
-  wire [6:0] \$42 ;
+  wire \$414 ;
+  wire \$415 ;
+  wire \$416 ;
+  wire \$417 ;
+  wire \$418 ;
+  wire \$419 ;
+  wire \$42 ;
   wire \$420 ;
-  wire [10:0] \$421 ;
+  wire \$421 ;
   wire \$422 ;
-  wire [10:0] \$423 ;
+  wire \$423 ;
   wire \$424 ;
-  wire [10:0] \$425 ;
-  wire \$426 ;
-  wire [10:0] \$427 ;
-  wire \$428 ;
-  wire [10:0] \$429 ;
-  wire [18:0] \$43 ;
-  wire \$430 ;
-  wire [10:0] \$431 ;
-  wire \$432 ;
-  wire [2:0] \$433 ;
-  wire [2:0] \$434 ;
-  wire [2:0] \$435 ;
-  wire [2:0] \$436 ;
-  wire [2:0] \$437 ;
-  wire [2:0] \$438 ;
-  wire [10:0] \$439 ;
+  wire [5:0] \$425 ;
+  wire [18:0] \$426 ;
+  wire [6:0] \$427 ;
+  wire [7:0] \$428 ;
+  wire \$429 ;
+  wire \$43 ;
+  wire [7:0] \$430 ;
+  wire \$431 ;
+  wire [6:0] \$432 ;
+  wire [7:0] \$433 ;
+  wire \$434 ;
+  wire [7:0] \$435 ;
+  wire \$436 ;
+  wire [5:0] \$437 ;
+  wire [18:0] \$438 ;
+  wire [6:0] \$439 ;
   wire \$44 ;
-  wire [10:0] \$440 ;
+  wire [7:0] \$440 ;
   wire \$441 ;
-  wire \$442 ;
+  wire [7:0] \$442 ;
   wire \$443 ;
-  wire \$444 ;
-  wire \$445 ;
+  wire [6:0] \$444 ;
+  wire [7:0] \$445 ;
   wire \$446 ;
-  wire \$447 ;
+  wire [7:0] \$447 ;
   wire \$448 ;
-  wire \$449 ;
+  reg \$449 ;
   wire \$45 ;
-  wire \$450 ;
-  wire \$451 ;
-  wire \$452 ;
-  wire \$453 ;
-  wire [5:0] \$454 ;
-  wire [18:0] \$455 ;
-  wire [5:0] \$456 ;
-  wire [18:0] \$457 ;
+  reg \$450 ;
+  reg [3:0] \$451 ;
+  reg [17:0] \$452 ;
+  reg [4:0] \$453 ;
+  reg [17:0] \$454 ;
+  reg \$455 ;
+  reg [16:0] \$456 ;
+  reg [8:0] \$457 ;
   reg \$458 ;
   reg \$459 ;
   wire \$46 ;
-  reg [3:0] \$460 ;
-  reg [17:0] \$461 ;
-  reg [4:0] \$462 ;
-  reg [17:0] \$463 ;
+  reg [33:0] \$460 ;
+  reg [8:0] \$461 ;
+  reg \$462 ;
+  reg \$463 ;
   reg \$464 ;
-  reg [16:0] \$465 ;
+  reg \$465 ;
   reg [8:0] \$466 ;
-  reg \$467 ;
+  reg [8:0] \$467 ;
   reg \$468 ;
-  reg [33:0] \$469 ;
+  reg [8:0] \$469 ;
   wire \$47 ;
-  reg [8:0] \$470 ;
-  reg \$471 ;
+  reg [16:0] \$470 ;
+  reg [16:0] \$471 ;
   reg \$472 ;
-  reg \$473 ;
-  reg \$474 ;
-  reg [8:0] \$475 ;
-  reg [8:0] \$476 ;
-  reg \$477 ;
-  reg [8:0] \$478 ;
-  reg [16:0] \$479 ;
+  reg [8:0] \$473 ;
+  reg [33:0] \$474 ;
+  reg [33:0] \$475 ;
+  reg \$476 ;
+  reg [8:0] \$477 ;
+  reg [33:0] \$478 ;
+  reg \$479 ;
   wire \$48 ;
-  reg [16:0] \$480 ;
-  reg \$481 ;
-  reg [8:0] \$482 ;
-  reg [33:0] \$483 ;
-  reg [33:0] \$484 ;
-  reg \$485 ;
-  reg [8:0] \$486 ;
-  reg [33:0] \$487 ;
-  reg \$488 ;
-  reg [33:0] \$489 ;
+  reg [33:0] \$480 ;
+  reg [8:0] \$481 ;
+  reg \$482 ;
+  reg [8:0] \$483 ;
+  reg [9:0] \$484 ;
+  reg [2:0] \$485 ;
+  reg [3:0] \$486 ;
+  reg [31:0] \$487 ;
+  reg [31:0] \$488 ;
+  reg [31:0] \$489 ;
   wire \$49 ;
-  reg [8:0] \$490 ;
-  reg \$491 ;
+  reg [31:0] \$490 ;
+  reg [31:0] \$491 ;
   reg [8:0] \$492 ;
-  reg [9:0] \$493 ;
-  reg [2:0] \$494 ;
-  reg [3:0] \$495 ;
-  reg [31:0] \$496 ;
-  reg [31:0] \$497 ;
-  reg [31:0] \$498 ;
-  reg [31:0] \$499 ;
+  reg [63:0] \$493 ;
+  reg [4:0] \$494 ;
+  reg [17:0] \$495 ;
+  reg \$496 ;
+  reg \$497 ;
+  reg [17:0] \$498 ;
+  reg [3:0] \$499 ;
   wire [17:0] \$5 ;
   wire \$50 ;
-  reg [31:0] \$500 ;
-  reg [8:0] \$501 ;
-  reg [63:0] \$502 ;
-  reg [4:0] \$503 ;
-  reg [17:0] \$504 ;
-  reg \$505 ;
-  reg \$506 ;
+  reg [16:0] \$500 ;
+  reg [5:0] \$501 ;
+  reg [6:0] \$502 ;
+  reg \$503 ;
+  reg \$504 ;
+  reg [18:0] \$505 ;
+  reg [19:0] \$506 ;
   reg [17:0] \$507 ;
-  reg [3:0] \$508 ;
+  reg [4:0] \$508 ;
   reg [16:0] \$509 ;
   wire \$51 ;
-  reg [17:0] \$510 ;
-  reg [4:0] \$511 ;
-  reg [16:0] \$512 ;
-  reg [9:0] \$513 ;
+  reg [5:0] \$510 ;
+  reg [6:0] \$511 ;
+  reg \$512 ;
+  reg \$513 ;
   reg [18:0] \$514 ;
-  reg \$515 ;
-  reg \$516 ;
-  reg \$517 ;
+  reg [19:0] \$515 ;
+  reg [9:0] \$516 ;
+  reg [18:0] \$517 ;
   reg \$518 ;
-  reg [33:0] \$519 ;
+  reg \$519 ;
   wire \$52 ;
-  reg [33:0] \$520 ;
+  reg \$520 ;
   reg \$521 ;
-  reg \$522 ;
+  reg [33:0] \$522 ;
   reg [33:0] \$523 ;
+  reg \$524 ;
+  reg \$525 ;
+  reg [33:0] \$526 ;
   wire \$53 ;
   wire \$54 ;
   wire \$55 ;
@@ -46921,51 +48808,51 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire [17:0] \$6 ;
   wire \$60 ;
   wire \$61 ;
-  wire \$62 ;
-  wire \$63 ;
-  wire [4:0] \$64 ;
-  wire [6:0] \$65 ;
+  wire [4:0] \$62 ;
+  wire [6:0] \$63 ;
+  wire \$64 ;
+  wire \$65 ;
   wire \$66 ;
   wire \$67 ;
   wire \$68 ;
   wire \$69 ;
   wire \$7 ;
-  wire \$70 ;
-  wire \$71 ;
-  wire [18:0] \$72 ;
-  wire [18:0] \$73 ;
-  wire [20:0] \$74 ;
-  wire \$75 ;
-  wire \$76 ;
-  wire [18:0] \$77 ;
-  wire [19:0] \$78 ;
-  wire [19:0] \$79 ;
+  wire [18:0] \$70 ;
+  wire [18:0] \$71 ;
+  wire [20:0] \$72 ;
+  wire \$73 ;
+  wire \$74 ;
+  wire [18:0] \$75 ;
+  wire [19:0] \$76 ;
+  wire [19:0] \$77 ;
+  wire \$78 ;
+  wire \$79 ;
   wire \$8 ;
   wire \$80 ;
   wire \$81 ;
   wire \$82 ;
   wire \$83 ;
-  wire \$84 ;
-  wire \$85 ;
+  wire [18:0] \$84 ;
+  wire [18:0] \$85 ;
   wire [18:0] \$86 ;
-  wire [18:0] \$87 ;
-  wire [18:0] \$88 ;
-  wire [19:0] \$89 ;
+  wire [19:0] \$87 ;
+  wire [19:0] \$88 ;
+  wire \$89 ;
   wire [17:0] \$9 ;
-  wire [19:0] \$90 ;
+  wire \$90 ;
   wire \$91 ;
   wire \$92 ;
   wire \$93 ;
   wire \$94 ;
-  wire \$95 ;
-  wire \$96 ;
+  wire [18:0] \$95 ;
+  wire [18:0] \$96 ;
   wire [18:0] \$97 ;
   wire [18:0] \$98 ;
-  wire [18:0] \$99 ;
+  wire \$99 ;
   reg \$signal  = 1'h0;
   reg \$signal$141  = 1'h0;
-  reg [8:0] \$signal$177  = 9'h000;
-  reg [8:0] \$signal$183  = 9'h000;
+  reg [8:0] \$signal$198  = 9'h000;
+  reg [8:0] \$signal$204  = 9'h000;
   reg [16:0] B;
   reg [8:0] a_addr = 9'h000;
   reg [16:0] a_gap = 17'h00000;
@@ -46974,11 +48861,20 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire ahead;
   wire any_bounded;
   reg [8:0] b_addr = 9'h000;
+  wire [17:0] b_max_lo0;
+  wire [17:0] b_max_lo1;
   reg b_par = 1'h0;
   reg [33:0] b_sq = 34'h000000000;
   reg b_valid = 1'h0;
+  wire signed [20:0] bcand0;
+  wire signed [20:0] bcand1;
+  wire signed [20:0] bcand2;
+  wire signed [20:0] bcand3;
   reg [33:0] best_d2 = 34'h000000000;
   reg best_valid = 1'h0;
+  wire signed [20:0] bmin2_0;
+  wire signed [20:0] bmin4_0;
+  wire signed [20:0] bmin4_2;
   wire [18:0] bnd;
   wire [8:0] bo_addr;
   wire [3:0] bo_box0;
@@ -46988,8 +48884,12 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire signed [31:0] \bo_in[1] ;
   wire [16:0] bo_lo0;
   wire [16:0] bo_lo1;
+  wire signed [18:0] bo_off0;
+  wire signed [18:0] bo_off1;
   wire signed [17:0] bo_q0;
   wire signed [17:0] bo_q1;
+  wire signed [17:0] bo_qu0;
+  wire signed [17:0] bo_qu1;
   wire signed [17:0] bo_rel0;
   wire signed [17:0] bo_rel1;
   reg [1:0] bo_src;
@@ -47058,8 +48958,12 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire \head_wr__data.ptr.valid ;
   wire [2:0] \head_wr__data.tag ;
   reg head_wr__en;
-  wire signed [19:0] hi_u0;
-  wire signed [19:0] hi_u1;
+  reg hi_open0 = 1'h0;
+  reg hi_open1 = 1'h0;
+  reg signed [19:0] hi_u0 = 20'h00000;
+  reg signed [19:0] hi_u1 = 20'h00000;
+  wire signed [19:0] hi_u_next0;
+  wire signed [19:0] hi_u_next1;
   reg [8:0] hq_idx = 9'h000;
   reg hq_next;
   reg hq_take;
@@ -47089,9 +48993,11 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
   reg [2:0] level = 3'h5;
   (* init = 3'h5 *)
   wire [2:0] \level$3 ;
-  wire [3:0] \level$50 ;
+  wire [3:0] \level$48 ;
   reg list_end;
   reg [16:0] lo_mask;
+  reg lo_open0 = 1'h0;
+  reg lo_open1 = 1'h0;
   reg [16:0] max_lo0;
   reg [16:0] max_lo1;
   wire [33:0] nb_d2;
@@ -47149,8 +49055,8 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
   reg signed [17:0] rel1 = 18'h00000;
   wire signed [18:0] rel_m0;
   wire signed [18:0] rel_m1;
-  wire signed [6:0] rhi0;
-  wire signed [6:0] rhi1;
+  reg signed [6:0] rhi0 = 7'h00;
+  reg signed [6:0] rhi1 = 7'h00;
   wire signed [18:0] right0;
   wire signed [18:0] right1;
   reg [33:0] ring_best = 34'h000000000;
@@ -47165,8 +49071,8 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire [3:0] ring_last0;
   wire [4:0] ring_last1;
   reg [31:0] rings = 32'd0;
-  wire signed [5:0] rlo0;
-  wire signed [5:0] rlo1;
+  reg signed [5:0] rlo0 = 6'h00;
+  reg signed [5:0] rlo1 = 6'h00;
   reg [63:0] sample = 64'h0000000000000000;
   wire signed [31:0] \sample[0] ;
   wire signed [31:0] \sample[1] ;
@@ -47181,8 +49087,10 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire [9:0] stored;
   wire [8:0] \stored.idx ;
   wire \stored.valid ;
-  wire signed [18:0] u0;
-  wire signed [18:0] u1;
+  reg signed [18:0] u0 = 19'h00000;
+  reg signed [18:0] u1 = 19'h00000;
+  wire signed [18:0] u_next0;
+  wire signed [18:0] u_next1;
   wire [43:0] w_data;
   wire w_en;
   wire [43:0] w_entry;
@@ -48251,148 +50159,175 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     end
   end
   assign next_rd__data = _1_;
-  assign \$448  = \$447  & bounded_cur;
-  assign \$449  = ~ bounded_cur;
-  assign \$450  = nb_d2 < bsq_cur;
-  assign \$451  = nb_valid & \$450 ;
-  assign \$452  = \$449  | \$451 ;
-  assign \$453  = ~ w_par;
-  assign \$454  = r + 1'h1;
-  assign \$455  = rB + B;
-  assign \$456  = r + 1'h1;
-  assign \$457  = rB + B;
+  assign \$436  = $signed(\$435 ) < $signed({ 1'h0, dim_max1 });
+  assign \$437  = r + 1'h1;
+  assign \$438  = rB + B;
+  assign \$439  = $signed(rlo0) - $signed(2'h1);
+  assign \$440  = $signed(rhi0) + $signed(2'h1);
+  assign \$441  = $signed(rlo0) > $signed(2'h1);
+  assign \$442  = $signed(rhi0) + $signed(2'h1);
+  assign \$443  = $signed(\$442 ) < $signed({ 1'h0, dim_max0 });
+  assign \$444  = $signed(rlo1) - $signed(2'h1);
+  assign \$445  = $signed(rhi1) + $signed(2'h1);
+  assign \$446  = $signed(rlo1) > $signed(2'h1);
+  assign \$447  = $signed(rhi1) + $signed(2'h1);
+  assign \$448  = $signed(\$447 ) < $signed({ 1'h0, dim_max1 });
   always @(posedge clk)
-    it_run <= \$458 ;
+    it_run <= \$449 ;
   always @(posedge clk)
-    it_valid <= \$459 ;
+    it_valid <= \$450 ;
   always @(posedge clk)
-    it_box0 <= \$460 ;
+    it_box0 <= \$451 ;
   always @(posedge clk)
-    it_lo0 <= \$461 ;
+    it_lo0 <= \$452 ;
   always @(posedge clk)
-    it_box1 <= \$462 ;
+    it_box1 <= \$453 ;
   always @(posedge clk)
-    it_lo1 <= \$463 ;
+    it_lo1 <= \$454 ;
   always @(posedge clk)
-    a_valid <= \$464 ;
+    a_valid <= \$455 ;
   always @(posedge clk)
-    a_gap <= \$465 ;
+    a_gap <= \$456 ;
   always @(posedge clk)
-    a_addr <= \$466 ;
+    a_addr <= \$457 ;
   always @(posedge clk)
-    a_par <= \$467 ;
+    a_par <= \$458 ;
   always @(posedge clk)
-    b_valid <= \$468 ;
+    b_valid <= \$459 ;
   always @(posedge clk)
-    b_sq <= \$469 ;
+    b_sq <= \$460 ;
   always @(posedge clk)
-    b_addr <= \$470 ;
+    b_addr <= \$461 ;
   always @(posedge clk)
-    b_par <= \$471 ;
+    b_par <= \$462 ;
   always @(posedge clk)
-    h_pend <= \$472 ;
+    h_pend <= \$463 ;
   always @(posedge clk)
-    w_node <= \$473 ;
+    w_node <= \$464 ;
   always @(posedge clk)
-    hq_valid <= \$474 ;
+    hq_valid <= \$465 ;
   always @(posedge clk)
-    hq_idx <= \$475 ;
+    hq_idx <= \$466 ;
   always @(posedge clk)
-    walk_idx <= \$476 ;
+    walk_idx <= \$467 ;
   always @(posedge clk)
-    \$signal  <= \$477 ;
+    \$signal  <= \$468 ;
   always @(posedge clk)
-    \$signal$177  <= \$478 ;
+    \$signal$198  <= \$469 ;
   always @(posedge clk)
-    diff0 <= \$479 ;
+    diff0 <= \$470 ;
   always @(posedge clk)
-    diff1 <= \$480 ;
+    diff1 <= \$471 ;
   always @(posedge clk)
-    \$signal$141  <= \$481 ;
+    \$signal$141  <= \$472 ;
   always @(posedge clk)
-    \$signal$183  <= \$482 ;
+    \$signal$204  <= \$473 ;
   always @(posedge clk)
-    sq0 <= \$483 ;
+    sq0 <= \$474 ;
   always @(posedge clk)
-    sq1 <= \$484 ;
+    sq1 <= \$475 ;
   always @(posedge clk)
-    e3_valid <= \$485 ;
+    e3_valid <= \$476 ;
   always @(posedge clk)
-    e3_idx <= \$486 ;
+    e3_idx <= \$477 ;
   always @(posedge clk)
-    d2 <= \$487 ;
+    d2 <= \$478 ;
   always @(posedge clk)
-    best_valid <= \$488 ;
+    best_valid <= \$479 ;
   always @(posedge clk)
-    best_d2 <= \$489 ;
+    best_d2 <= \$480 ;
   always @(posedge clk)
-    best_idx <= \$490 ;
+    best_idx <= \$481 ;
   always @(posedge clk)
-    c_pending <= \$491 ;
+    c_pending <= \$482 ;
   always @(posedge clk)
-    clear_addr <= \$492 ;
+    clear_addr <= \$483 ;
   always @(posedge clk)
-    count <= \$493 ;
+    count <= \$484 ;
   always @(posedge clk)
-    level <= \$494 ;
+    level <= \$485 ;
   always @(posedge clk)
-    fsm_state <= \$495 ;
+    fsm_state <= \$486 ;
   always @(posedge clk)
-    considered <= \$496 ;
+    considered <= \$487 ;
   always @(posedge clk)
-    box_reads <= \$497 ;
+    box_reads <= \$488 ;
   always @(posedge clk)
-    node_reads <= \$498 ;
+    node_reads <= \$489 ;
   always @(posedge clk)
-    rings <= \$499 ;
+    rings <= \$490 ;
   always @(posedge clk)
-    rebuild_nodes <= \$500 ;
+    rebuild_nodes <= \$491 ;
   always @(posedge clk)
-    sel_addr <= \$501 ;
+    sel_addr <= \$492 ;
   always @(posedge clk)
-    sample <= \$502 ;
+    sample <= \$493 ;
   always @(posedge clk)
-    r <= \$503 ;
+    r <= \$494 ;
   always @(posedge clk)
-    rB <= \$504 ;
+    rB <= \$495 ;
   always @(posedge clk)
-    w_par <= \$505 ;
+    w_par <= \$496 ;
   always @(posedge clk)
-    ring_best_valid <= \$506 ;
+    ring_best_valid <= \$497 ;
   always @(posedge clk)
-    rel0 <= \$507 ;
+    rel0 <= \$498 ;
   always @(posedge clk)
-    cbox0 <= \$508 ;
+    cbox0 <= \$499 ;
   always @(posedge clk)
-    clo0 <= \$509 ;
+    clo0 <= \$500 ;
   always @(posedge clk)
-    rel1 <= \$510 ;
+    rlo0 <= \$501 ;
   always @(posedge clk)
-    cbox1 <= \$511 ;
+    rhi0 <= \$502 ;
   always @(posedge clk)
-    clo1 <= \$512 ;
+    lo_open0 <= \$503 ;
   always @(posedge clk)
-    rb_i <= \$513 ;
+    hi_open0 <= \$504 ;
   always @(posedge clk)
-    bound <= \$514 ;
+    u0 <= \$505 ;
   always @(posedge clk)
-    sq_sel_bound <= \$515 ;
+    hi_u0 <= \$506 ;
   always @(posedge clk)
-    sq_dest <= \$516 ;
+    rel1 <= \$507 ;
   always @(posedge clk)
-    bounded_cur <= \$517 ;
+    cbox1 <= \$508 ;
   always @(posedge clk)
-    sq_bound_pending <= \$518 ;
+    clo1 <= \$509 ;
   always @(posedge clk)
-    bsq_next <= \$519 ;
+    rlo1 <= \$510 ;
   always @(posedge clk)
-    bsq_cur <= \$520 ;
+    rhi1 <= \$511 ;
   always @(posedge clk)
-    init_req <= \$521 ;
+    lo_open1 <= \$512 ;
   always @(posedge clk)
-    bounded_next <= \$522 ;
+    hi_open1 <= \$513 ;
   always @(posedge clk)
-    ring_best <= \$523 ;
+    u1 <= \$514 ;
+  always @(posedge clk)
+    hi_u1 <= \$515 ;
+  always @(posedge clk)
+    rb_i <= \$516 ;
+  always @(posedge clk)
+    bound <= \$517 ;
+  always @(posedge clk)
+    sq_sel_bound <= \$518 ;
+  always @(posedge clk)
+    sq_dest <= \$519 ;
+  always @(posedge clk)
+    bounded_cur <= \$520 ;
+  always @(posedge clk)
+    sq_bound_pending <= \$521 ;
+  always @(posedge clk)
+    bsq_next <= \$522 ;
+  always @(posedge clk)
+    bsq_cur <= \$523 ;
+  always @(posedge clk)
+    init_req <= \$524 ;
+  always @(posedge clk)
+    bounded_next <= \$525 ;
+  always @(posedge clk)
+    ring_best <= \$526 ;
   assign full = count == 10'h200;
   assign \$1  = $signed(bo_in[17:0]) - $signed(16'h4000);
   assign bo_q0 = $signed(\$2 ) >>> level;
@@ -48417,433 +50352,428 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign \$21  = \$19  ? { 1'h0, max_lo1 } : \$20 ;
   assign \$22  = \$18  ? 18'h00000 : \$21 ;
   assign \$25  = { 7'h00, \$23  } | \$24 ;
-  assign rlo0 = cbox0 - r;
-  assign \$26  = cbox0 + r;
-  assign rlo1 = cbox1 - r;
-  assign \$27  = cbox1 + r;
+  assign \$26  = $signed(rlo0) < $signed(1'h0);
+  assign \$27  = \$26  ? 6'h00 : rlo0;
   assign \$28  = $signed(rlo0) < $signed(1'h0);
-  assign \$29  = \$28  ? 6'h00 : rlo0;
-  assign \$30  = $signed(rlo0) < $signed(1'h0);
-  assign \$31  = clo0 - rB;
-  assign \$32  = \$30  ? 19'h00000 : \$31 ;
-  assign \$33  = $signed({ 1'h0, \$26  }) > $signed({ 1'h0, dim_max0 });
-  assign \$34  = \$33  ? { 3'h0, dim_max0 } : { 1'h0, \$26  };
-  assign \$35  = clo0 + rB;
+  assign \$29  = clo0 - rB;
+  assign \$30  = \$28  ? 19'h00000 : \$29 ;
+  assign \$31  = $signed(rhi0) > $signed({ 1'h0, dim_max0 });
+  assign \$32  = \$31  ? { 3'h0, dim_max0 } : rhi0;
+  assign \$33  = clo0 + rB;
+  assign \$34  = $signed(rlo1) < $signed(1'h0);
+  assign \$35  = \$34  ? 6'h00 : rlo1;
   assign \$36  = $signed(rlo1) < $signed(1'h0);
-  assign \$37  = \$36  ? 6'h00 : rlo1;
-  assign \$38  = $signed(rlo1) < $signed(1'h0);
-  assign \$39  = clo1 - rB;
-  assign \$40  = \$38  ? 19'h00000 : \$39 ;
-  assign \$41  = $signed({ 1'h0, \$27  }) > $signed({ 1'h0, dim_max1 });
-  assign \$42  = \$41  ? { 2'h0, dim_max1 } : { 1'h0, \$27  };
-  assign \$43  = clo1 + rB;
-  assign \$44  = it_box1 == rlo1;
-  assign \$46  = it_box1 == \$27 ;
+  assign \$37  = clo1 - rB;
+  assign \$38  = \$36  ? 19'h00000 : \$37 ;
+  assign \$39  = $signed(rhi1) > $signed({ 1'h0, dim_max1 });
+  assign \$40  = \$39  ? { 2'h0, dim_max1 } : rhi1;
+  assign \$41  = clo1 + rB;
+  assign \$42  = it_box1 == rlo1;
+  assign \$44  = it_box1 == rhi1;
+  assign \$45  = \$43  | \$44 ;
+  assign \$46  = ! r;
   assign \$47  = \$45  | \$46 ;
-  assign \$48  = ! r;
-  assign \$49  = \$47  | \$48 ;
-  assign \$50  = it_box0 < \$34 [3:0];
-  assign \$51  = it_box0 == rlo0;
-  assign \$52  = $signed(rlo0) >= $signed(1'h0);
+  assign \$48  = it_box0 < \$32 [3:0];
+  assign \$49  = it_box0 == rlo0;
+  assign \$50  = $signed(rlo0) >= $signed(1'h0);
+  assign \$51  = \$49  & \$50 ;
+  assign \$52  = $signed(rhi0) <= $signed({ 1'h0, dim_max0 });
   assign \$53  = \$51  & \$52 ;
-  assign \$54  = $signed({ 1'h0, \$26  }) <= $signed({ 1'h0, dim_max0 });
+  assign \$54  = | r;
   assign \$55  = \$53  & \$54 ;
-  assign \$56  = | r;
-  assign \$57  = \$55  & \$56 ;
-  assign in_row_has_next = \$49  ? \$50  : \$57 ;
-  assign \$58  = it_box1 == rlo1;
-  assign \$60  = it_box1 == \$27 ;
+  assign in_row_has_next = \$47  ? \$48  : \$55 ;
+  assign \$56  = it_box1 == rlo1;
+  assign \$58  = it_box1 == rhi1;
+  assign \$59  = \$57  | \$58 ;
+  assign \$60  = ! r;
   assign \$61  = \$59  | \$60 ;
-  assign \$62  = ! r;
-  assign \$63  = \$61  | \$62 ;
-  assign \$64  = it_box0 + 1'h1;
-  assign \$65  = \$63  ? { 2'h0, \$64  } : { 1'h0, \$26  };
-  assign \$66  = it_box1 == rlo1;
-  assign \$68  = it_box1 == \$27 ;
+  assign \$62  = it_box0 + 1'h1;
+  assign \$63  = \$61  ? { 2'h0, \$62  } : rhi0;
+  assign \$64  = it_box1 == rlo1;
+  assign \$66  = it_box1 == rhi1;
+  assign \$67  = \$65  | \$66 ;
+  assign \$68  = ! r;
   assign \$69  = \$67  | \$68 ;
-  assign \$70  = ! r;
-  assign \$71  = \$69  | \$70 ;
-  assign \$73  = \$71  ? { 2'h0, B } : \$72 ;
-  assign \$74  = $signed(it_lo0) + $signed({ 1'h0, \$73  });
-  assign outer_done = it_box1 >= \$42 [4:0];
-  assign \$75  = it_run & it_valid;
-  assign \$76  = ~ it_stall;
-  assign it_emit = \$75  & \$76 ;
-  assign it_stall = \level$50  >= 3'h4;
+  assign \$71  = \$69  ? { 2'h0, B } : \$70 ;
+  assign \$72  = $signed(it_lo0) + $signed({ 1'h0, \$71  });
+  assign outer_done = it_box1 >= \$40 [4:0];
+  assign \$73  = it_run & it_valid;
+  assign \$74  = ~ it_stall;
+  assign it_emit = \$73  & \$74 ;
+  assign it_stall = \level$48  >= 3'h4;
   assign ahead = r[0] != w_par;
-  assign \$77  = $signed(rel0) + $signed(2'h1);
-  assign \$78  = $signed(\$77 ) - $signed({ 1'h0, B });
+  assign \$75  = $signed(rel0) + $signed(2'h1);
+  assign \$76  = $signed(\$75 ) - $signed({ 1'h0, B });
   assign right0 = $signed(it_lo0) - $signed(rel0);
-  assign \$79  = $signed(\$78 [18:0]) - $signed(it_lo0);
-  assign \$80  = it_box0 > 1'h0;
-  assign \$81  = $signed(right0) > $signed(1'h0);
-  assign \$82  = \$80  & \$81 ;
-  assign \$83  = it_box0 < dim_max0;
-  assign \$84  = $signed(\$79 [18:0]) > $signed(1'h0);
-  assign \$85  = \$83  & \$84 ;
-  assign \$86  = \$85  ? \$79 [18:0] : 19'h00000;
-  assign \$87  = \$82  ? right0 : \$86 ;
-  assign \$88  = $signed(rel1) + $signed(2'h1);
-  assign \$89  = $signed(\$88 ) - $signed({ 1'h0, B });
+  assign \$77  = $signed(\$76 [18:0]) - $signed(it_lo0);
+  assign \$78  = it_box0 > 1'h0;
+  assign \$79  = $signed(right0) > $signed(1'h0);
+  assign \$80  = \$78  & \$79 ;
+  assign \$81  = it_box0 < dim_max0;
+  assign \$82  = $signed(\$77 [18:0]) > $signed(1'h0);
+  assign \$83  = \$81  & \$82 ;
+  assign \$84  = \$83  ? \$77 [18:0] : 19'h00000;
+  assign \$85  = \$80  ? right0 : \$84 ;
+  assign \$86  = $signed(rel1) + $signed(2'h1);
+  assign \$87  = $signed(\$86 ) - $signed({ 1'h0, B });
   assign right1 = $signed(it_lo1) - $signed(rel1);
-  assign \$90  = $signed(\$89 [18:0]) - $signed(it_lo1);
-  assign \$91  = it_box1 > 1'h0;
-  assign \$92  = $signed(right1) > $signed(1'h0);
-  assign \$93  = \$91  & \$92 ;
-  assign \$94  = it_box1 < dim_max1;
-  assign \$95  = $signed(\$90 [18:0]) > $signed(1'h0);
-  assign \$96  = \$94  & \$95 ;
-  assign \$97  = \$96  ? \$90 [18:0] : 19'h00000;
-  assign \$98  = \$93  ? right1 : \$97 ;
-  assign \$99  = sq_sel_bound ? bound : { 2'h0, a_gap };
-  assign \$101  = | \$100 ;
-  assign \$102  = sq_sel_bound ? bound : { 2'h0, a_gap };
-  assign \$103  = \$101  ? 19'h1ffff : \$102 ;
-  assign \$106  = { 7'h00, \$104  } | \$105 ;
-  assign \$107  = direct ? \$106  : { 3'h0, b_addr };
-  assign \$108  = direct ? 34'h000000000 : b_sq;
-  assign \$109  = direct ? 1'h0 : b_par;
+  assign \$88  = $signed(\$87 [18:0]) - $signed(it_lo1);
+  assign \$89  = it_box1 > 1'h0;
+  assign \$90  = $signed(right1) > $signed(1'h0);
+  assign \$91  = \$89  & \$90 ;
+  assign \$92  = it_box1 < dim_max1;
+  assign \$93  = $signed(\$88 [18:0]) > $signed(1'h0);
+  assign \$94  = \$92  & \$93 ;
+  assign \$95  = \$94  ? \$88 [18:0] : 19'h00000;
+  assign \$96  = \$91  ? right1 : \$95 ;
+  assign \$97  = sq_sel_bound ? bound : { 2'h0, a_gap };
+  assign \$99  = | \$98 ;
+  assign \$100  = sq_sel_bound ? bound : { 2'h0, a_gap };
+  assign \$101  = \$99  ? 19'h1ffff : \$100 ;
+  assign \$104  = { 7'h00, \$102  } | \$103 ;
+  assign \$105  = direct ? \$104  : { 3'h0, b_addr };
+  assign \$106  = direct ? 34'h000000000 : b_sq;
+  assign \$107  = direct ? 1'h0 : b_par;
   assign w_en = b_valid | direct;
   assign r_en = pop | pop_skip;
-  assign \$110  = head_entry[12:10] == level;
-  assign \$111  = head_entry[9] & \$110 ;
-  assign \$112  = h_pend & \$111 ;
-  assign \$113  = ~ w_node;
-  assign \$114  = ~ next_rd__data[9];
-  assign \$115  = \$113  | \$114 ;
-  assign \$116  = list_end & hq_valid;
-  assign \$117  = ~ hq_valid;
-  assign \$118  = list_end & \$117 ;
-  assign \$119  = \$118  & h_arrive;
-  assign \$120  = w_node & next_rd__data[9];
-  assign \$121  = \$120  | hq_take;
-  assign \$122  = \$121  | bypass;
-  assign \$123  = w_node & next_rd__data[9];
-  assign \$124  = hq_valid ? hq_idx : head_entry[8:0];
-  assign \$125  = \$123  ? next_rd__data[8:0] : \$124 ;
-  assign \$126  = ~ hq_take;
-  assign \$127  = hq_valid & \$126 ;
-  assign \$128  = ~ bypass;
-  assign \$129  = h_arrive & \$128 ;
-  assign \$130  = \$127  | \$129 ;
-  assign \$131  = r_entry[43] == w_par;
-  assign \$132  = r_rdy & \$131 ;
-  assign \$133  = ring_best < r_entry[42:9];
-  assign \$134  = ring_best_valid & \$133 ;
-  assign \$135  = ~ \$134 ;
-  assign \$136  = \$132  & \$135 ;
-  assign \$137  = ~ hq_next;
-  assign \$138  = \$136  & \$137 ;
-  assign \$139  = r_entry[43] == w_par;
-  assign \$140  = r_rdy & \$139 ;
-  assign \$141  = ring_best < r_entry[42:9];
-  assign \$142  = ring_best_valid & \$141 ;
-  assign \$143  = \$140  & \$142 ;
+  assign \$108  = head_entry[12:10] == level;
+  assign \$109  = head_entry[9] & \$108 ;
+  assign \$110  = h_pend & \$109 ;
+  assign \$111  = ~ w_node;
+  assign \$112  = ~ next_rd__data[9];
+  assign \$113  = \$111  | \$112 ;
+  assign \$114  = list_end & hq_valid;
+  assign \$115  = ~ hq_valid;
+  assign \$116  = list_end & \$115 ;
+  assign \$117  = \$116  & h_arrive;
+  assign \$118  = w_node & next_rd__data[9];
+  assign \$119  = \$118  | hq_take;
+  assign \$120  = \$119  | bypass;
+  assign \$121  = w_node & next_rd__data[9];
+  assign \$122  = hq_valid ? hq_idx : head_entry[8:0];
+  assign \$123  = \$121  ? next_rd__data[8:0] : \$122 ;
+  assign \$124  = ~ hq_take;
+  assign \$125  = hq_valid & \$124 ;
+  assign \$126  = ~ bypass;
+  assign \$127  = h_arrive & \$126 ;
+  assign \$128  = \$125  | \$127 ;
+  assign \$129  = r_entry[43] == w_par;
+  assign \$130  = r_rdy & \$129 ;
+  assign \$131  = ring_best < r_entry[42:9];
+  assign \$132  = ring_best_valid & \$131 ;
+  assign \$133  = ~ \$132 ;
+  assign \$134  = \$130  & \$133 ;
+  assign \$135  = ~ hq_next;
+  assign \$136  = \$134  & \$135 ;
+  assign \$137  = r_entry[43] == w_par;
+  assign \$138  = r_rdy & \$137 ;
+  assign \$139  = ring_best < r_entry[42:9];
+  assign \$140  = ring_best_valid & \$139 ;
+  assign \$141  = \$138  & \$140 ;
   assign nb_valid = best_valid | e3_valid;
-  assign \$144  = ~ best_valid;
-  assign \$145  = { d2, e3_idx } < { best_d2, best_idx };
-  assign \$146  = \$144  | \$145 ;
-  assign \$147  = e3_valid & \$146 ;
-  assign nb_d2 = \$147  ? d2 : best_d2;
-  assign \$148  = fetch ? best_idx : node_addr;
-  assign \$149  = rb_node_en ? rb_i : { 1'h0, \$148  };
-  assign \$150  = rb_node_en | node_issue;
-  assign read__en = \$150  | fetch;
-  assign \$151  = head_entry[12:10] == level;
-  assign \$152  = head_entry[9] & \$151 ;
-  assign \$153  = querying & c_start;
-  assign \$154  = querying & c_pending;
-  assign \$155  = ~ d1_valid;
-  assign \$156  = \$154  & \$155 ;
-  assign \$157  = ~ it_run;
-  assign \$158  = \$157  | ahead;
-  assign \$159  = a_par == w_par;
-  assign \$160  = a_valid & \$159 ;
-  assign \$161  = ~ \$160 ;
-  assign \$162  = \$158  & \$161 ;
-  assign \$163  = b_par == w_par;
-  assign \$164  = b_valid & \$163 ;
-  assign \$165  = ~ \$164 ;
-  assign \$166  = \$162  & \$165 ;
-  assign \$167  = r_entry[43] == w_par;
-  assign \$168  = r_rdy & \$167 ;
-  assign \$169  = ~ \$168 ;
-  assign \$170  = \$166  & \$169 ;
-  assign \$171  = ~ h_pend;
+  assign \$142  = ~ best_valid;
+  assign \$143  = { d2, e3_idx } < { best_d2, best_idx };
+  assign \$144  = \$142  | \$143 ;
+  assign \$145  = e3_valid & \$144 ;
+  assign nb_d2 = \$145  ? d2 : best_d2;
+  assign \$146  = fetch ? best_idx : node_addr;
+  assign \$147  = rb_node_en ? rb_i : { 1'h0, \$146  };
+  assign \$148  = rb_node_en | node_issue;
+  assign read__en = \$148  | fetch;
+  assign \$149  = head_entry[12:10] == level;
+  assign \$150  = head_entry[9] & \$149 ;
+  assign \$151  = querying & c_start;
+  assign \$152  = querying & c_pending;
+  assign \$153  = ~ d1_valid;
+  assign \$154  = \$152  & \$153 ;
+  assign \$155  = ~ it_run;
+  assign \$156  = \$155  | ahead;
+  assign \$157  = a_par == w_par;
+  assign \$158  = a_valid & \$157 ;
+  assign \$159  = ~ \$158 ;
+  assign \$160  = \$156  & \$159 ;
+  assign \$161  = b_par == w_par;
+  assign \$162  = b_valid & \$161 ;
+  assign \$163  = ~ \$162 ;
+  assign \$164  = \$160  & \$163 ;
+  assign \$165  = r_entry[43] == w_par;
+  assign \$166  = r_rdy & \$165 ;
+  assign \$167  = ~ \$166 ;
+  assign \$168  = \$164  & \$167 ;
+  assign \$169  = ~ h_pend;
+  assign \$170  = \$168  & \$169 ;
+  assign \$171  = ~ hq_valid;
   assign \$172  = \$170  & \$171 ;
-  assign \$173  = ~ hq_valid;
+  assign \$173  = ~ w_node;
   assign \$174  = \$172  & \$173 ;
-  assign \$175  = ~ w_node;
+  assign \$175  = ~ d1_valid;
   assign \$176  = \$174  & \$175 ;
-  assign \$177  = ~ d1_valid;
+  assign \$177  = ~ \$signal ;
   assign \$178  = \$176  & \$177 ;
-  assign \$179  = ~ \$signal ;
-  assign \$180  = \$178  & \$179 ;
-  assign \$181  = ~ \$signal$141 ;
-  assign ring_done = \$180  & \$181 ;
-  assign u0 = $signed(rel0) - $signed({ 1'h0, clo0 });
-  assign hi_u0 = $signed({ 1'h0, B }) - $signed(u0);
-  assign u1 = $signed(rel1) - $signed({ 1'h0, clo1 });
-  assign hi_u1 = $signed({ 1'h0, B }) - $signed(u1);
-  assign \$182  = $signed({ 1'h0, \$27  }) < $signed({ 1'h0, dim_max1 });
-  assign \$183  = $signed(rlo1) > $signed(1'h0);
-  assign \$184  = $signed({ 1'h0, \$26  }) < $signed({ 1'h0, dim_max0 });
-  assign \$185  = $signed(rlo0) > $signed(1'h0);
-  assign \$186  = $signed(u0) < $signed(20'h7ffff);
-  assign \$187  = \$185  & \$186 ;
-  assign \$188  = \$187  ? { u0[18], u0[18], u0 } : 21'h07ffff;
-  assign \$189  = $signed(hi_u0) < $signed(\$188 );
-  assign \$190  = \$184  & \$189 ;
-  assign \$191  = $signed(rlo0) > $signed(1'h0);
-  assign \$192  = $signed(u0) < $signed(20'h7ffff);
-  assign \$193  = \$191  & \$192 ;
-  assign \$194  = \$193  ? { u0[18], u0[18], u0 } : 21'h07ffff;
-  assign \$195  = \$190  ? { hi_u0[19], hi_u0 } : \$194 ;
-  assign \$196  = $signed(u1) < $signed(\$195 );
-  assign \$197  = \$183  & \$196 ;
-  assign \$198  = $signed({ 1'h0, \$26  }) < $signed({ 1'h0, dim_max0 });
-  assign \$199  = $signed(rlo0) > $signed(1'h0);
-  assign \$200  = $signed(u0) < $signed(20'h7ffff);
-  assign \$201  = \$199  & \$200 ;
-  assign \$202  = \$201  ? { u0[18], u0[18], u0 } : 21'h07ffff;
-  assign \$203  = $signed(hi_u0) < $signed(\$202 );
-  assign \$204  = \$198  & \$203 ;
-  assign \$205  = $signed(rlo0) > $signed(1'h0);
-  assign \$206  = $signed(u0) < $signed(20'h7ffff);
-  assign \$207  = \$205  & \$206 ;
-  assign \$208  = \$207  ? { u0[18], u0[18], u0 } : 21'h07ffff;
-  assign \$209  = \$204  ? { hi_u0[19], hi_u0 } : \$208 ;
-  assign \$210  = \$197  ? { u1[18], u1[18], u1 } : \$209 ;
-  assign \$211  = $signed(hi_u1) < $signed(\$210 );
-  assign \$212  = \$182  & \$211 ;
-  assign \$213  = $signed(rlo1) > $signed(1'h0);
-  assign \$214  = $signed({ 1'h0, \$26  }) < $signed({ 1'h0, dim_max0 });
-  assign \$215  = $signed(rlo0) > $signed(1'h0);
-  assign \$216  = $signed(u0) < $signed(20'h7ffff);
-  assign \$217  = \$215  & \$216 ;
-  assign \$218  = \$217  ? { u0[18], u0[18], u0 } : 21'h07ffff;
-  assign \$219  = $signed(hi_u0) < $signed(\$218 );
-  assign \$220  = \$214  & \$219 ;
-  assign \$221  = $signed(rlo0) > $signed(1'h0);
-  assign \$222  = $signed(u0) < $signed(20'h7ffff);
-  assign \$223  = \$221  & \$222 ;
-  assign \$224  = \$223  ? { u0[18], u0[18], u0 } : 21'h07ffff;
-  assign \$225  = \$220  ? { hi_u0[19], hi_u0 } : \$224 ;
-  assign \$226  = $signed(u1) < $signed(\$225 );
-  assign \$227  = \$213  & \$226 ;
-  assign \$228  = $signed({ 1'h0, \$26  }) < $signed({ 1'h0, dim_max0 });
-  assign \$229  = $signed(rlo0) > $signed(1'h0);
-  assign \$230  = $signed(u0) < $signed(20'h7ffff);
-  assign \$231  = \$229  & \$230 ;
-  assign \$232  = \$231  ? { u0[18], u0[18], u0 } : 21'h07ffff;
-  assign \$233  = $signed(hi_u0) < $signed(\$232 );
-  assign \$234  = \$228  & \$233 ;
-  assign \$235  = $signed(rlo0) > $signed(1'h0);
-  assign \$236  = $signed(u0) < $signed(20'h7ffff);
-  assign \$237  = \$235  & \$236 ;
-  assign \$238  = \$237  ? { u0[18], u0[18], u0 } : 21'h07ffff;
-  assign \$239  = \$234  ? { hi_u0[19], hi_u0 } : \$238 ;
-  assign \$240  = \$227  ? { u1[18], u1[18], u1 } : \$239 ;
-  assign \$241  = \$212  ? { hi_u1[19], hi_u1 } : \$240 ;
-  assign \$242  = $signed(\$241 ) + $signed({ 1'h0, rB });
-  assign \$243  = $signed(rlo0) > $signed(1'h0);
-  assign \$245  = $signed({ 1'h0, \$26  }) < $signed({ 1'h0, dim_max0 });
-  assign \$246  = \$244  | \$245 ;
-  assign \$247  = $signed(rlo1) > $signed(1'h0);
-  assign \$248  = \$246  | \$247 ;
-  assign \$249  = $signed({ 1'h0, \$27  }) < $signed({ 1'h0, dim_max1 });
-  assign any_bounded = \$248  | \$249 ;
-  assign \$250  = count + 1'h1;
-  assign \$251  = \$250  >= 10'h200;
-  assign \$252  = count + 1'h1;
-  assign \$253  = \$252  >= 8'h80;
-  assign \$254  = count + 1'h1;
-  assign \$255  = \$254  >= 6'h20;
-  assign \$256  = count + 1'h1;
-  assign \$257  = \$256  >= 4'h8;
-  assign \$258  = count + 1'h1;
-  assign \$259  = \$258  >= 2'h2;
-  assign \$260  = count + 1'h1;
-  assign \$261  = \$260  >= 1'h1;
-  assign \$263  = \$259  ? 3'h4 : 3'h5;
-  assign \$264  = \$257  ? 3'h3 : \$263 ;
-  assign \$265  = \$255  ? 3'h2 : \$264 ;
-  assign \$266  = \$253  ? 3'h1 : \$265 ;
-  assign \$267  = \$251  ? 3'h0 : \$266 ;
-  assign \$268  = \$267  < level;
-  assign \$269  = count - 1'h1;
-  assign \$270  = rb_i == \$269 ;
-  assign \$271  = ~ \$signal ;
-  assign \$272  = ~ \$signal$141 ;
-  assign \$273  = \$271  & \$272 ;
-  assign \$274  = ~ init_req;
-  assign \$275  = ring_done & \$274 ;
-  assign \$276  = ~ c_pending;
-  assign \$277  = \$275  & \$276 ;
-  assign \$278  = ~ c_start;
-  assign \$279  = \$277  & \$278 ;
-  assign \$280  = ~ sq_sel_bound;
-  assign \$281  = \$279  & \$280 ;
-  assign \$282  = ~ sq_bound_pending;
-  assign \$283  = \$281  & \$282 ;
-  assign \$284  = ~ it_run;
-  assign \$285  = ~ ahead;
-  assign \$286  = \$284  & \$285 ;
-  assign \$287  = \$286  & bounded_cur;
-  assign \$288  = ~ bounded_cur;
-  assign \$289  = nb_d2 < bsq_cur;
-  assign \$290  = nb_valid & \$289 ;
-  assign \$291  = \$288  | \$290 ;
-  assign \$292  = ! fsm_state;
-  assign \$293  = fsm_state == 1'h1;
-  assign \$294  = fsm_state == 2'h2;
-  assign \$295  = fsm_state == 2'h3;
-  assign \$296  = fsm_state == 3'h4;
-  assign \$297  = fsm_state == 3'h5;
-  assign \$298  = fsm_state == 3'h6;
-  assign \$299  = fsm_state == 3'h7;
-  assign \$300  = fsm_state == 4'h8;
-  assign \$301  = fsm_state == 4'h9;
-  assign \$302  = fsm_state == 4'ha;
-  assign \$303  = ~ it_stall;
-  assign \$304  = it_run & \$303 ;
-  assign \$305  = \$37 [4:0] == rlo1;
-  assign \$307  = \$37 [4:0] == \$27 ;
+  assign \$179  = ~ \$signal$141 ;
+  assign ring_done = \$178  & \$179 ;
+  assign bo_qu0 = $signed(\$180 ) >>> level;
+  assign \$181  = ~ lo_mask;
+  assign \$182  = \$1 [17:0] & { 1'h0, \$181  };
+  assign b_max_lo0 = B + max_lo0;
+  assign \$183  = $signed(bo_qu0) < $signed(1'h0);
+  assign \$184  = $signed(bo_qu0) > $signed({ 1'h0, dim_max0 });
+  assign \$185  = $signed(\$1 [17:0]) - $signed({ 1'h0, max_lo0 });
+  assign \$186  = \$184  ? \$185  : { \$182 [17], \$182  };
+  assign u_next0 = \$183  ? { \$1 [17], \$1 [17:0] } : \$186 ;
+  assign \$187  = $signed(bo_qu0) < $signed(1'h0);
+  assign \$188  = $signed({ 1'h0, B }) - $signed(\$1 [17:0]);
+  assign \$189  = $signed(bo_qu0) > $signed({ 1'h0, dim_max0 });
+  assign \$190  = $signed({ 1'h0, b_max_lo0 }) - $signed(\$1 [17:0]);
+  assign \$191  = $signed({ 1'h0, B }) - $signed(\$182 );
+  assign \$192  = \$189  ? \$190  : \$191 ;
+  assign hi_u_next0 = \$187  ? { \$188 [18], \$188  } : \$192 ;
+  assign bo_qu1 = $signed(\$193 ) >>> level;
+  assign \$194  = ~ lo_mask;
+  assign \$195  = \$12 [17:0] & { 1'h0, \$194  };
+  assign b_max_lo1 = B + max_lo1;
+  assign \$196  = $signed(bo_qu1) < $signed(1'h0);
+  assign \$197  = $signed(bo_qu1) > $signed({ 1'h0, dim_max1 });
+  assign \$198  = $signed(\$12 [17:0]) - $signed({ 1'h0, max_lo1 });
+  assign \$199  = \$197  ? \$198  : { \$195 [17], \$195  };
+  assign u_next1 = \$196  ? { \$12 [17], \$12 [17:0] } : \$199 ;
+  assign \$200  = $signed(bo_qu1) < $signed(1'h0);
+  assign \$201  = $signed({ 1'h0, B }) - $signed(\$12 [17:0]);
+  assign \$202  = $signed(bo_qu1) > $signed({ 1'h0, dim_max1 });
+  assign \$203  = $signed({ 1'h0, b_max_lo1 }) - $signed(\$12 [17:0]);
+  assign \$204  = $signed({ 1'h0, B }) - $signed(\$195 );
+  assign \$205  = \$202  ? \$203  : \$204 ;
+  assign hi_u_next1 = \$200  ? { \$201 [18], \$201  } : \$205 ;
+  assign bcand0 = lo_open0 ? { u0[18], u0[18], u0 } : 21'h07ffff;
+  assign bcand1 = hi_open0 ? { hi_u0[19], hi_u0 } : 21'h07ffff;
+  assign bcand2 = lo_open1 ? { u1[18], u1[18], u1 } : 21'h07ffff;
+  assign bcand3 = hi_open1 ? { hi_u1[19], hi_u1 } : 21'h07ffff;
+  assign \$206  = $signed(bcand1) < $signed(bcand0);
+  assign bmin4_0 = \$206  ? bcand1 : bcand0;
+  assign \$207  = $signed(bcand3) < $signed(bcand2);
+  assign bmin4_2 = \$207  ? bcand3 : bcand2;
+  assign \$208  = $signed(bmin4_2) < $signed(bmin4_0);
+  assign bmin2_0 = \$208  ? bmin4_2 : bmin4_0;
+  assign \$209  = $signed(bmin2_0) + $signed({ 1'h0, rB });
+  assign \$211  = \$210  | hi_open0;
+  assign \$212  = \$211  | lo_open1;
+  assign any_bounded = \$212  | hi_open1;
+  assign \$213  = count + 1'h1;
+  assign \$214  = \$213  >= 10'h200;
+  assign \$215  = count + 1'h1;
+  assign \$216  = \$215  >= 8'h80;
+  assign \$217  = count + 1'h1;
+  assign \$218  = \$217  >= 6'h20;
+  assign \$219  = count + 1'h1;
+  assign \$220  = \$219  >= 4'h8;
+  assign \$221  = count + 1'h1;
+  assign \$222  = \$221  >= 2'h2;
+  assign \$223  = count + 1'h1;
+  assign \$224  = \$223  >= 1'h1;
+  assign \$226  = \$222  ? 3'h4 : 3'h5;
+  assign \$227  = \$220  ? 3'h3 : \$226 ;
+  assign \$228  = \$218  ? 3'h2 : \$227 ;
+  assign \$229  = \$216  ? 3'h1 : \$228 ;
+  assign \$230  = \$214  ? 3'h0 : \$229 ;
+  assign \$231  = \$230  < level;
+  assign \$232  = count - 1'h1;
+  assign \$233  = rb_i == \$232 ;
+  assign \$234  = ~ \$signal ;
+  assign \$235  = ~ \$signal$141 ;
+  assign \$236  = \$234  & \$235 ;
+  assign \$237  = ~ init_req;
+  assign \$238  = ring_done & \$237 ;
+  assign \$239  = ~ c_pending;
+  assign \$240  = \$238  & \$239 ;
+  assign \$241  = ~ c_start;
+  assign \$242  = \$240  & \$241 ;
+  assign \$243  = ~ sq_sel_bound;
+  assign \$244  = \$242  & \$243 ;
+  assign \$245  = ~ sq_bound_pending;
+  assign \$246  = \$244  & \$245 ;
+  assign \$247  = ~ it_run;
+  assign \$248  = ~ ahead;
+  assign \$249  = \$247  & \$248 ;
+  assign \$250  = \$249  & bounded_cur;
+  assign \$251  = ~ bounded_cur;
+  assign \$252  = nb_d2 < bsq_cur;
+  assign \$253  = nb_valid & \$252 ;
+  assign \$254  = \$251  | \$253 ;
+  assign \$255  = ! fsm_state;
+  assign \$256  = fsm_state == 1'h1;
+  assign \$257  = fsm_state == 2'h2;
+  assign \$258  = fsm_state == 2'h3;
+  assign \$259  = fsm_state == 3'h4;
+  assign \$260  = fsm_state == 3'h5;
+  assign \$261  = fsm_state == 3'h6;
+  assign \$262  = fsm_state == 3'h7;
+  assign \$263  = fsm_state == 4'h8;
+  assign \$264  = fsm_state == 4'h9;
+  assign \$265  = fsm_state == 4'ha;
+  assign \$266  = ~ it_stall;
+  assign \$267  = it_run & \$266 ;
+  assign \$268  = \$35 [4:0] == rlo1;
+  assign \$270  = \$35 [4:0] == rhi1;
+  assign \$271  = \$269  | \$270 ;
+  assign \$272  = ! r;
+  assign \$273  = \$271  | \$272 ;
+  assign \$274  = $signed(rlo0) >= $signed(1'h0);
+  assign \$275  = \$273  | \$274 ;
+  assign \$276  = $signed(rhi0) <= $signed({ 1'h0, dim_max0 });
+  assign \$277  = \$275  | \$276 ;
+  assign \$278  = \$35 [4:0] == rlo1;
+  assign \$280  = \$35 [4:0] == rhi1;
+  assign \$281  = \$279  | \$280 ;
+  assign \$282  = ! r;
+  assign \$283  = \$281  | \$282 ;
+  assign \$284  = $signed(rlo0) >= $signed(1'h0);
+  assign \$285  = \$283  | \$284 ;
+  assign \$286  = \$285  ? { 3'h0, \$27 [3:0] } : rhi0;
+  assign \$287  = \$35 [4:0] == rlo1;
+  assign \$289  = \$35 [4:0] == rhi1;
+  assign \$290  = \$288  | \$289 ;
+  assign \$291  = ! r;
+  assign \$292  = \$290  | \$291 ;
+  assign \$293  = $signed(rlo0) >= $signed(1'h0);
+  assign \$294  = \$292  | \$293 ;
+  assign \$295  = \$294  ? \$30 [17:0] : \$33 [17:0];
+  assign \$296  = it_valid & in_row_has_next;
+  assign \$297  = it_box1 + 1'h1;
+  assign \$298  = $signed({ 1'h0, \$297  }) == $signed(rlo1);
+  assign \$300  = it_box1 + 1'h1;
+  assign \$301  = \$300  == rhi1;
+  assign \$302  = \$299  | \$301 ;
+  assign \$303  = ! r;
+  assign \$304  = \$302  | \$303 ;
+  assign \$305  = $signed(rlo0) >= $signed(1'h0);
+  assign \$306  = \$304  | \$305 ;
+  assign \$307  = $signed(rhi0) <= $signed({ 1'h0, dim_max0 });
   assign \$308  = \$306  | \$307 ;
-  assign \$309  = ! r;
-  assign \$310  = \$308  | \$309 ;
-  assign \$311  = $signed(rlo0) >= $signed(1'h0);
-  assign \$312  = \$310  | \$311 ;
-  assign \$313  = $signed({ 1'h0, \$26  }) <= $signed({ 1'h0, dim_max0 });
-  assign \$314  = \$312  | \$313 ;
-  assign \$315  = \$37 [4:0] == rlo1;
-  assign \$317  = \$37 [4:0] == \$27 ;
+  assign \$309  = it_box1 + 1'h1;
+  assign \$310  = $signed({ 1'h0, \$309  }) == $signed(rlo1);
+  assign \$312  = it_box1 + 1'h1;
+  assign \$313  = \$312  == rhi1;
+  assign \$314  = \$311  | \$313 ;
+  assign \$315  = ! r;
+  assign \$316  = \$314  | \$315 ;
+  assign \$317  = $signed(rlo0) >= $signed(1'h0);
   assign \$318  = \$316  | \$317 ;
-  assign \$319  = ! r;
-  assign \$320  = \$318  | \$319 ;
-  assign \$321  = $signed(rlo0) >= $signed(1'h0);
-  assign \$322  = \$320  | \$321 ;
-  assign \$323  = \$322  ? { 3'h0, \$29 [3:0] } : { 1'h0, \$26  };
-  assign \$324  = \$37 [4:0] == rlo1;
-  assign \$326  = \$37 [4:0] == \$27 ;
+  assign \$319  = \$318  ? { 3'h0, \$27 [3:0] } : rhi0;
+  assign \$320  = it_box1 + 1'h1;
+  assign \$321  = $signed({ 1'h0, \$320  }) == $signed(rlo1);
+  assign \$323  = it_box1 + 1'h1;
+  assign \$324  = \$323  == rhi1;
+  assign \$325  = \$322  | \$324 ;
+  assign \$326  = ! r;
   assign \$327  = \$325  | \$326 ;
-  assign \$328  = ! r;
+  assign \$328  = $signed(rlo0) >= $signed(1'h0);
   assign \$329  = \$327  | \$328 ;
-  assign \$330  = $signed(rlo0) >= $signed(1'h0);
-  assign \$331  = \$329  | \$330 ;
-  assign \$332  = \$331  ? \$32 [17:0] : \$35 [17:0];
-  assign \$333  = it_valid & in_row_has_next;
-  assign \$334  = it_box1 + 1'h1;
-  assign \$335  = $signed({ 1'h0, \$334  }) == $signed(rlo1);
-  assign \$337  = it_box1 + 1'h1;
-  assign \$338  = \$337  == \$27 ;
-  assign \$339  = \$336  | \$338 ;
-  assign \$340  = ! r;
-  assign \$341  = \$339  | \$340 ;
-  assign \$342  = $signed(rlo0) >= $signed(1'h0);
-  assign \$343  = \$341  | \$342 ;
-  assign \$344  = $signed({ 1'h0, \$26  }) <= $signed({ 1'h0, dim_max0 });
-  assign \$345  = \$343  | \$344 ;
-  assign \$346  = it_box1 + 1'h1;
-  assign \$347  = $signed({ 1'h0, \$346  }) == $signed(rlo1);
-  assign \$349  = it_box1 + 1'h1;
-  assign \$350  = \$349  == \$27 ;
-  assign \$351  = \$348  | \$350 ;
-  assign \$352  = ! r;
-  assign \$353  = \$351  | \$352 ;
-  assign \$354  = $signed(rlo0) >= $signed(1'h0);
-  assign \$355  = \$353  | \$354 ;
-  assign \$356  = \$355  ? { 3'h0, \$29 [3:0] } : { 1'h0, \$26  };
-  assign \$357  = it_box1 + 1'h1;
-  assign \$358  = $signed({ 1'h0, \$357  }) == $signed(rlo1);
-  assign \$360  = it_box1 + 1'h1;
-  assign \$361  = \$360  == \$27 ;
-  assign \$362  = \$359  | \$361 ;
-  assign \$363  = ! r;
-  assign \$364  = \$362  | \$363 ;
-  assign \$365  = $signed(rlo0) >= $signed(1'h0);
-  assign \$366  = \$364  | \$365 ;
-  assign \$367  = \$366  ? \$32 [17:0] : \$35 [17:0];
-  assign \$368  = it_box1 + 1'h1;
-  assign \$369  = $signed(it_lo1) + $signed({ 1'h0, B });
-  assign \$370  = ~ flush;
-  assign \$371  = it_emit & \$370 ;
-  assign \$372  = \$98 [16:0] > \$87 [16:0];
-  assign \$373  = \$372  ? \$98 [16:0] : \$87 [16:0];
-  assign \$376  = { 7'h00, \$374  } | \$375 ;
-  assign \$377  = ~ flush;
-  assign \$378  = a_valid & \$377 ;
-  assign \$379  = \$103 [16:0] * \$103 [16:0];
-  assign \$380  = ~ bypass;
-  assign \$381  = h_arrive & \$380 ;
-  assign \$382  = d1_valid | c_data;
-  assign \$383  = c_data ? c_index : walk_idx;
-  assign \$384  = c_data ? ins_state[31:0] : { 17'h00000, d_word[14:0] };
-  assign \$385  = $signed(sample[31:0]) - $signed(\$384 );
-  assign \$386  = c_data ? ins_state[63:32] : { 17'h00000, d_word[29:15] };
-  assign \$387  = $signed(sample[63:32]) - $signed(\$386 );
-  assign \$388  = $signed(diff0) * $signed(diff0);
-  assign \$389  = $signed(diff1) * $signed(diff1);
-  assign \$390  = sq0 + sq1;
-  assign \$391  = ~ best_valid;
-  assign \$392  = { d2, e3_idx } < { best_d2, best_idx };
-  assign \$393  = \$391  | \$392 ;
-  assign \$394  = e3_valid & \$393 ;
-  assign \$395  = querying & c_start;
-  assign \$396  = querying & c_pending;
-  assign \$397  = ~ d1_valid;
-  assign \$398  = \$396  & \$397 ;
-  assign \$399  = clear_addr + 1'h1;
-  assign \$400  = clear_addr == 9'h1ff;
-  assign \$401  = count + 1'h1;
-  assign \$402  = count + 1'h1;
-  assign \$403  = \$402  >= 10'h200;
-  assign \$404  = count + 1'h1;
-  assign \$405  = \$404  >= 8'h80;
-  assign \$406  = count + 1'h1;
-  assign \$407  = \$406  >= 6'h20;
-  assign \$408  = count + 1'h1;
-  assign \$409  = \$408  >= 4'h8;
-  assign \$410  = count + 1'h1;
-  assign \$411  = \$410  >= 2'h2;
-  assign \$412  = count + 1'h1;
-  assign \$413  = \$412  >= 1'h1;
-  assign \$415  = \$411  ? 3'h4 : 3'h5;
-  assign \$416  = \$409  ? 3'h3 : \$415 ;
-  assign \$417  = \$407  ? 3'h2 : \$416 ;
-  assign \$418  = \$405  ? 3'h1 : \$417 ;
-  assign \$419  = \$403  ? 3'h0 : \$418 ;
-  assign \$420  = \$419  < level;
-  assign \$421  = count + 1'h1;
-  assign \$422  = \$421  >= 10'h200;
-  assign \$423  = count + 1'h1;
-  assign \$424  = \$423  >= 8'h80;
-  assign \$425  = count + 1'h1;
-  assign \$426  = \$425  >= 6'h20;
-  assign \$427  = count + 1'h1;
-  assign \$428  = \$427  >= 4'h8;
-  assign \$429  = count + 1'h1;
-  assign \$430  = \$429  >= 2'h2;
-  assign \$431  = count + 1'h1;
-  assign \$432  = \$431  >= 1'h1;
-  assign \$434  = \$430  ? 3'h4 : 3'h5;
-  assign \$435  = \$428  ? 3'h3 : \$434 ;
-  assign \$436  = \$426  ? 3'h2 : \$435 ;
-  assign \$437  = \$424  ? 3'h1 : \$436 ;
-  assign \$438  = \$422  ? 3'h0 : \$437 ;
-  assign \$439  = rb_i + 1'h1;
-  assign \$440  = count - 1'h1;
-  assign \$441  = rb_i == \$440 ;
-  assign \$442  = ~ \$signal ;
-  assign \$443  = ~ \$signal$141 ;
-  assign \$444  = \$442  & \$443 ;
-  assign \$445  = ~ it_run;
-  assign \$446  = ~ ahead;
-  assign \$447  = \$445  & \$446 ;
+  assign \$330  = \$329  ? \$30 [17:0] : \$33 [17:0];
+  assign \$331  = it_box1 + 1'h1;
+  assign \$332  = $signed(it_lo1) + $signed({ 1'h0, B });
+  assign \$333  = ~ flush;
+  assign \$334  = it_emit & \$333 ;
+  assign \$335  = \$96 [16:0] > \$85 [16:0];
+  assign \$336  = \$335  ? \$96 [16:0] : \$85 [16:0];
+  assign \$339  = { 7'h00, \$337  } | \$338 ;
+  assign \$340  = ~ flush;
+  assign \$341  = a_valid & \$340 ;
+  assign \$342  = \$101 [16:0] * \$101 [16:0];
+  assign \$343  = ~ bypass;
+  assign \$344  = h_arrive & \$343 ;
+  assign \$345  = d1_valid | c_data;
+  assign \$346  = c_data ? c_index : walk_idx;
+  assign \$347  = c_data ? ins_state[31:0] : { 17'h00000, d_word[14:0] };
+  assign \$348  = $signed(sample[31:0]) - $signed(\$347 );
+  assign \$349  = c_data ? ins_state[63:32] : { 17'h00000, d_word[29:15] };
+  assign \$350  = $signed(sample[63:32]) - $signed(\$349 );
+  assign \$351  = $signed(diff0) * $signed(diff0);
+  assign \$352  = $signed(diff1) * $signed(diff1);
+  assign \$353  = sq0 + sq1;
+  assign \$354  = ~ best_valid;
+  assign \$355  = { d2, e3_idx } < { best_d2, best_idx };
+  assign \$356  = \$354  | \$355 ;
+  assign \$357  = e3_valid & \$356 ;
+  assign \$358  = querying & c_start;
+  assign \$359  = querying & c_pending;
+  assign \$360  = ~ d1_valid;
+  assign \$361  = \$359  & \$360 ;
+  assign \$362  = clear_addr + 1'h1;
+  assign \$363  = clear_addr == 9'h1ff;
+  assign \$364  = \$6 [3:0] > 1'h0;
+  assign \$365  = \$6 [3:0] < dim_max0;
+  assign \$366  = \$17 [4:0] > 1'h0;
+  assign \$367  = \$17 [4:0] < dim_max1;
+  assign \$368  = count + 1'h1;
+  assign \$369  = count + 1'h1;
+  assign \$370  = \$369  >= 10'h200;
+  assign \$371  = count + 1'h1;
+  assign \$372  = \$371  >= 8'h80;
+  assign \$373  = count + 1'h1;
+  assign \$374  = \$373  >= 6'h20;
+  assign \$375  = count + 1'h1;
+  assign \$376  = \$375  >= 4'h8;
+  assign \$377  = count + 1'h1;
+  assign \$378  = \$377  >= 2'h2;
+  assign \$379  = count + 1'h1;
+  assign \$380  = \$379  >= 1'h1;
+  assign \$382  = \$378  ? 3'h4 : 3'h5;
+  assign \$383  = \$376  ? 3'h3 : \$382 ;
+  assign \$384  = \$374  ? 3'h2 : \$383 ;
+  assign \$385  = \$372  ? 3'h1 : \$384 ;
+  assign \$386  = \$370  ? 3'h0 : \$385 ;
+  assign \$387  = \$386  < level;
+  assign \$388  = count + 1'h1;
+  assign \$389  = \$388  >= 10'h200;
+  assign \$390  = count + 1'h1;
+  assign \$391  = \$390  >= 8'h80;
+  assign \$392  = count + 1'h1;
+  assign \$393  = \$392  >= 6'h20;
+  assign \$394  = count + 1'h1;
+  assign \$395  = \$394  >= 4'h8;
+  assign \$396  = count + 1'h1;
+  assign \$397  = \$396  >= 2'h2;
+  assign \$398  = count + 1'h1;
+  assign \$399  = \$398  >= 1'h1;
+  assign \$401  = \$397  ? 3'h4 : 3'h5;
+  assign \$402  = \$395  ? 3'h3 : \$401 ;
+  assign \$403  = \$393  ? 3'h2 : \$402 ;
+  assign \$404  = \$391  ? 3'h1 : \$403 ;
+  assign \$405  = \$389  ? 3'h0 : \$404 ;
+  assign \$406  = \$6 [3:0] > 1'h0;
+  assign \$407  = \$6 [3:0] < dim_max0;
+  assign \$408  = \$17 [4:0] > 1'h0;
+  assign \$409  = \$17 [4:0] < dim_max1;
+  assign \$410  = rb_i + 1'h1;
+  assign \$411  = count - 1'h1;
+  assign \$412  = rb_i == \$411 ;
+  assign \$413  = ~ \$signal ;
+  assign \$414  = ~ \$signal$141 ;
+  assign \$415  = \$413  & \$414 ;
+  assign \$416  = ~ it_run;
+  assign \$417  = ~ ahead;
+  assign \$418  = \$416  & \$417 ;
+  assign \$419  = \$418  & bounded_cur;
+  assign \$420  = ~ bounded_cur;
+  assign \$421  = nb_d2 < bsq_cur;
+  assign \$422  = nb_valid & \$421 ;
+  assign \$423  = \$420  | \$422 ;
+  assign \$424  = ~ w_par;
+  assign \$425  = r + 1'h1;
+  assign \$426  = rB + B;
+  assign \$427  = $signed(rlo0) - $signed(2'h1);
+  assign \$428  = $signed(rhi0) + $signed(2'h1);
+  assign \$429  = $signed(rlo0) > $signed(2'h1);
+  assign \$430  = $signed(rhi0) + $signed(2'h1);
+  assign \$431  = $signed(\$430 ) < $signed({ 1'h0, dim_max0 });
+  assign \$432  = $signed(rlo1) - $signed(2'h1);
+  assign \$433  = $signed(rhi1) + $signed(2'h1);
+  assign \$434  = $signed(rlo1) > $signed(2'h1);
+  assign \$435  = $signed(rhi1) + $signed(2'h1);
   \rrt_axi.system.core3.tree.fifo  fifo (
     .clk(clk),
     .flush(flush),
-    .level(\level$50 ),
+    .level(\level$48 ),
     .r_data(r_entry),
     .r_en(r_en),
     .r_rdy(r_rdy),
@@ -48854,7 +50784,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
   );
   \rrt_axi.system.core3.tree.node_mem  node_mem (
     .clk(clk),
-    .read__addr(\$149 [8:0]),
+    .read__addr(\$147 [8:0]),
     .read__data(d_word),
     .read__en(read__en),
     .rst(rst),
@@ -48880,7 +50810,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     h_arrive = 1'h0;
     if (searching) begin
-      h_arrive = \$112 ;
+      h_arrive = \$110 ;
     end
   end
   always @* begin
@@ -48894,56 +50824,56 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     list_end = 1'h0;
     if (searching) begin
-      list_end = \$115 ;
+      list_end = \$113 ;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     hq_take = 1'h0;
     if (searching) begin
-      hq_take = \$116 ;
+      hq_take = \$114 ;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     bypass = 1'h0;
     if (searching) begin
-      bypass = \$119 ;
+      bypass = \$117 ;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     node_issue = 1'h0;
     if (searching) begin
-      node_issue = \$122 ;
+      node_issue = \$120 ;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     node_addr = 9'h000;
     if (searching) begin
-      node_addr = \$125 ;
+      node_addr = \$123 ;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     hq_next = 1'h0;
     if (searching) begin
-      hq_next = \$130 ;
+      hq_next = \$128 ;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     pop = 1'h0;
     if (searching) begin
-      pop = \$138 ;
+      pop = \$136 ;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     pop_skip = 1'h0;
     if (searching) begin
-      pop_skip = \$143 ;
+      pop_skip = \$141 ;
     end
   end
   always @* begin
@@ -48964,7 +50894,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     c_taken = 1'h0;
-    if (\$153 ) begin
+    if (\$151 ) begin
       c_taken = 1'h1;
     end
     casez (fsm_state)
@@ -48981,8 +50911,8 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
     c_data = 1'h0;
-    if (\$153 ) begin
-    end else if (\$156 ) begin
+    if (\$151 ) begin
+    end else if (\$154 ) begin
       c_data = 1'h1;
     end
     casez (fsm_state)
@@ -49076,7 +51006,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
           q_ready = 1'h1;
       4'h2:
           (* full_case = 1 *)
-          if (\$268 ) begin
+          if (\$231 ) begin
           end else begin
             q_ready = 1'h1;
           end
@@ -49098,7 +51028,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
           end
       4'h2:
           (* full_case = 1 *)
-          if (\$268 ) begin
+          if (\$231 ) begin
           end else begin
             if (q_start) begin
               bo_src = 2'h0;
@@ -49251,7 +51181,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h2:
           (* full_case = 1 *)
-          if (\$268 ) begin
+          if (\$231 ) begin
           end else begin
             done = 1'h1;
           end
@@ -49260,13 +51190,13 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
       4'h6:
           /* empty */;
       4'h7:
-          if (\$270 ) begin
+          if (\$233 ) begin
             done = 1'h1;
           end
       4'h3:
           /* empty */;
       4'h8:
-          if (\$273 ) begin
+          if (\$236 ) begin
             done = 1'h1;
           end
       4'h9:
@@ -49418,7 +51348,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
       4'h4:
           /* empty */;
       4'ha:
-          decide = \$283 ;
+          decide = \$246 ;
     endcase
   end
   always @* begin
@@ -49478,7 +51408,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
       4'ha:
           if (init_req) begin
           end else if (decide) begin
-            if (\$291 ) begin
+            if (\$254 ) begin
               flush = 1'h1;
             end
           end
@@ -49486,13 +51416,13 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$458  = it_run;
+    \$449  = it_run;
     if (it_init) begin
-      \$458  = 1'h1;
-    end else if (\$304 ) begin
-      if (\$333 ) begin
+      \$449  = 1'h1;
+    end else if (\$267 ) begin
+      if (\$296 ) begin
       end else if (outer_done) begin
-        \$458  = 1'h0;
+        \$449  = 1'h0;
       end
     end
     casez (fsm_state)
@@ -49519,12 +51449,155 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
       4'ha:
           if (init_req) begin
           end else if (decide) begin
-            if (\$452 ) begin
-              \$458  = 1'h0;
+            if (\$423 ) begin
+              \$449  = 1'h0;
             end
           end
     endcase
     if (\soft ) begin
+      \$449  = 1'h0;
+    end
+    if (rst) begin
+      \$449  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$450  = it_valid;
+    if (it_init) begin
+      \$450  = \$277 ;
+    end else if (\$267 ) begin
+      (* full_case = 1 *)
+      if (\$296 ) begin
+      end else if (outer_done) begin
+        \$450  = 1'h0;
+      end else begin
+        \$450  = \$308 ;
+      end
+    end
+    if (\soft ) begin
+      \$450  = 1'h0;
+    end
+    if (rst) begin
+      \$450  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$451  = it_box0;
+    if (it_init) begin
+      \$451  = \$286 [3:0];
+    end else if (\$267 ) begin
+      (* full_case = 1 *)
+      if (\$296 ) begin
+        \$451  = \$63 [3:0];
+      end else if (outer_done) begin
+      end else begin
+        \$451  = \$319 [3:0];
+      end
+    end
+    if (\soft ) begin
+      \$451  = 4'h0;
+    end
+    if (rst) begin
+      \$451  = 4'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$452  = it_lo0;
+    if (it_init) begin
+      \$452  = \$295 ;
+    end else if (\$267 ) begin
+      (* full_case = 1 *)
+      if (\$296 ) begin
+        \$452  = \$72 [17:0];
+      end else if (outer_done) begin
+      end else begin
+        \$452  = \$330 ;
+      end
+    end
+    if (\soft ) begin
+      \$452  = 18'h00000;
+    end
+    if (rst) begin
+      \$452  = 18'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$453  = it_box1;
+    if (it_init) begin
+      \$453  = \$35 [4:0];
+    end else if (\$267 ) begin
+      (* full_case = 1 *)
+      if (\$296 ) begin
+      end else if (outer_done) begin
+      end else begin
+        \$453  = \$331 [4:0];
+      end
+    end
+    if (\soft ) begin
+      \$453  = 5'h00;
+    end
+    if (rst) begin
+      \$453  = 5'h00;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$454  = it_lo1;
+    if (it_init) begin
+      \$454  = \$38 [17:0];
+    end else if (\$267 ) begin
+      (* full_case = 1 *)
+      if (\$296 ) begin
+      end else if (outer_done) begin
+      end else begin
+        \$454  = \$332 [17:0];
+      end
+    end
+    if (\soft ) begin
+      \$454  = 18'h00000;
+    end
+    if (rst) begin
+      \$454  = 18'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$455  = \$334 ;
+    if (\soft ) begin
+      \$455  = 1'h0;
+    end
+    if (rst) begin
+      \$455  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$456  = \$336 ;
+    if (\soft ) begin
+      \$456  = 17'h00000;
+    end
+    if (rst) begin
+      \$456  = 17'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$457  = \$339 [8:0];
+    if (\soft ) begin
+      \$457  = 9'h000;
+    end
+    if (rst) begin
+      \$457  = 9'h000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$458  = r[0];
+    if (\soft ) begin
       \$458  = 1'h0;
     end
     if (rst) begin
@@ -49533,18 +51606,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$459  = it_valid;
-    if (it_init) begin
-      \$459  = \$314 ;
-    end else if (\$304 ) begin
-      (* full_case = 1 *)
-      if (\$333 ) begin
-      end else if (outer_done) begin
-        \$459  = 1'h0;
-      end else begin
-        \$459  = \$345 ;
-      end
-    end
+    \$459  = \$341 ;
     if (\soft ) begin
       \$459  = 1'h0;
     end
@@ -49554,89 +51616,53 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$460  = it_box0;
-    if (it_init) begin
-      \$460  = \$323 [3:0];
-    end else if (\$304 ) begin
-      (* full_case = 1 *)
-      if (\$333 ) begin
-        \$460  = \$65 [3:0];
-      end else if (outer_done) begin
-      end else begin
-        \$460  = \$356 [3:0];
-      end
-    end
+    \$460  = \$342 ;
     if (\soft ) begin
-      \$460  = 4'h0;
+      \$460  = 34'h000000000;
     end
     if (rst) begin
-      \$460  = 4'h0;
+      \$460  = 34'h000000000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$461  = it_lo0;
-    if (it_init) begin
-      \$461  = \$332 ;
-    end else if (\$304 ) begin
-      (* full_case = 1 *)
-      if (\$333 ) begin
-        \$461  = \$74 [17:0];
-      end else if (outer_done) begin
-      end else begin
-        \$461  = \$367 ;
-      end
-    end
+    \$461  = a_addr;
     if (\soft ) begin
-      \$461  = 18'h00000;
+      \$461  = 9'h000;
     end
     if (rst) begin
-      \$461  = 18'h00000;
+      \$461  = 9'h000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$462  = it_box1;
-    if (it_init) begin
-      \$462  = \$37 [4:0];
-    end else if (\$304 ) begin
-      (* full_case = 1 *)
-      if (\$333 ) begin
-      end else if (outer_done) begin
-      end else begin
-        \$462  = \$368 [4:0];
-      end
-    end
+    \$462  = a_par;
     if (\soft ) begin
-      \$462  = 5'h00;
+      \$462  = 1'h0;
     end
     if (rst) begin
-      \$462  = 5'h00;
+      \$462  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$463  = it_lo1;
-    if (it_init) begin
-      \$463  = \$40 [17:0];
-    end else if (\$304 ) begin
-      (* full_case = 1 *)
-      if (\$333 ) begin
-      end else if (outer_done) begin
-      end else begin
-        \$463  = \$369 [17:0];
-      end
+    \$463  = h_pend;
+    if (searching) begin
+      \$463  = pop;
     end
     if (\soft ) begin
-      \$463  = 18'h00000;
+      \$463  = 1'h0;
     end
     if (rst) begin
-      \$463  = 18'h00000;
+      \$463  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$464  = \$371 ;
+    \$464  = w_node;
+    if (searching) begin
+      \$464  = node_issue;
+    end
     if (\soft ) begin
       \$464  = 1'h0;
     end
@@ -49646,256 +51672,160 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$465  = \$373 ;
-    if (\soft ) begin
-      \$465  = 17'h00000;
-    end
-    if (rst) begin
-      \$465  = 17'h00000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$466  = \$376 [8:0];
-    if (\soft ) begin
-      \$466  = 9'h000;
-    end
-    if (rst) begin
-      \$466  = 9'h000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$467  = r[0];
-    if (\soft ) begin
-      \$467  = 1'h0;
-    end
-    if (rst) begin
-      \$467  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$468  = \$378 ;
-    if (\soft ) begin
-      \$468  = 1'h0;
-    end
-    if (rst) begin
-      \$468  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$469  = \$379 ;
-    if (\soft ) begin
-      \$469  = 34'h000000000;
-    end
-    if (rst) begin
-      \$469  = 34'h000000000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$470  = a_addr;
-    if (\soft ) begin
-      \$470  = 9'h000;
-    end
-    if (rst) begin
-      \$470  = 9'h000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$471  = a_par;
-    if (\soft ) begin
-      \$471  = 1'h0;
-    end
-    if (rst) begin
-      \$471  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$472  = h_pend;
+    \$465  = hq_valid;
     if (searching) begin
-      \$472  = pop;
+      \$465  = hq_next;
     end
     if (\soft ) begin
-      \$472  = 1'h0;
+      \$465  = 1'h0;
     end
     if (rst) begin
-      \$472  = 1'h0;
+      \$465  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$473  = w_node;
+    \$466  = hq_idx;
     if (searching) begin
-      \$473  = node_issue;
-    end
-    if (\soft ) begin
-      \$473  = 1'h0;
-    end
-    if (rst) begin
-      \$473  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$474  = hq_valid;
-    if (searching) begin
-      \$474  = hq_next;
-    end
-    if (\soft ) begin
-      \$474  = 1'h0;
-    end
-    if (rst) begin
-      \$474  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$475  = hq_idx;
-    if (searching) begin
-      if (\$381 ) begin
-        \$475  = head_entry[8:0];
+      if (\$344 ) begin
+        \$466  = head_entry[8:0];
       end
     end
     if (\soft ) begin
-      \$475  = 9'h000;
+      \$466  = 9'h000;
     end
     if (rst) begin
-      \$475  = 9'h000;
+      \$466  = 9'h000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$476  = walk_idx;
+    \$467  = walk_idx;
     if (node_issue) begin
-      \$476  = node_addr;
+      \$467  = node_addr;
     end
     if (\soft ) begin
-      \$476  = 9'h000;
+      \$467  = 9'h000;
     end
     if (rst) begin
-      \$476  = 9'h000;
+      \$467  = 9'h000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$477  = \$382 ;
+    \$468  = \$345 ;
     if (\soft ) begin
-      \$477  = 1'h0;
+      \$468  = 1'h0;
     end
     if (rst) begin
-      \$477  = 1'h0;
+      \$468  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$478  = \$383 ;
+    \$469  = \$346 ;
     if (\soft ) begin
-      \$478  = 9'h000;
+      \$469  = 9'h000;
     end
     if (rst) begin
-      \$478  = 9'h000;
+      \$469  = 9'h000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$479  = \$385 [16:0];
+    \$470  = \$348 [16:0];
     if (\soft ) begin
-      \$479  = 17'h00000;
+      \$470  = 17'h00000;
     end
     if (rst) begin
-      \$479  = 17'h00000;
+      \$470  = 17'h00000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$480  = \$387 [16:0];
+    \$471  = \$350 [16:0];
     if (\soft ) begin
-      \$480  = 17'h00000;
+      \$471  = 17'h00000;
     end
     if (rst) begin
-      \$480  = 17'h00000;
+      \$471  = 17'h00000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$481  = \$signal ;
+    \$472  = \$signal ;
     if (\soft ) begin
-      \$481  = 1'h0;
+      \$472  = 1'h0;
     end
     if (rst) begin
-      \$481  = 1'h0;
+      \$472  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$482  = \$signal$177 ;
+    \$473  = \$signal$198 ;
     if (\soft ) begin
-      \$482  = 9'h000;
+      \$473  = 9'h000;
     end
     if (rst) begin
-      \$482  = 9'h000;
+      \$473  = 9'h000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$483  = \$388 ;
+    \$474  = \$351 ;
     if (\soft ) begin
-      \$483  = 34'h000000000;
+      \$474  = 34'h000000000;
     end
     if (rst) begin
-      \$483  = 34'h000000000;
+      \$474  = 34'h000000000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$484  = \$389 ;
+    \$475  = \$352 ;
     if (\soft ) begin
-      \$484  = 34'h000000000;
+      \$475  = 34'h000000000;
     end
     if (rst) begin
-      \$484  = 34'h000000000;
+      \$475  = 34'h000000000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$485  = \$signal$141 ;
+    \$476  = \$signal$141 ;
     if (\soft ) begin
-      \$485  = 1'h0;
+      \$476  = 1'h0;
     end
     if (rst) begin
-      \$485  = 1'h0;
+      \$476  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$486  = \$signal$183 ;
+    \$477  = \$signal$204 ;
     if (\soft ) begin
-      \$486  = 9'h000;
+      \$477  = 9'h000;
     end
     if (rst) begin
-      \$486  = 9'h000;
+      \$477  = 9'h000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$487  = \$390 [33:0];
+    \$478  = \$353 [33:0];
     if (\soft ) begin
-      \$487  = 34'h000000000;
+      \$478  = 34'h000000000;
     end
     if (rst) begin
-      \$487  = 34'h000000000;
+      \$478  = 34'h000000000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$488  = best_valid;
-    if (\$394 ) begin
-      \$488  = 1'h1;
+    \$479  = best_valid;
+    if (\$357 ) begin
+      \$479  = 1'h1;
     end
     casez (fsm_state)
       4'h0:
@@ -49905,80 +51835,303 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
           end else if (ins_start) begin
           end else if (c_start) begin
           end else if (q_start) begin
-            \$488  = 1'h0;
+            \$479  = 1'h0;
           end
       4'h2:
           (* full_case = 1 *)
-          if (\$420 ) begin
+          if (\$387 ) begin
           end else begin
             if (q_start) begin
-              \$488  = 1'h0;
+              \$479  = 1'h0;
             end
           end
     endcase
     if (\soft ) begin
-      \$488  = 1'h0;
+      \$479  = 1'h0;
     end
     if (rst) begin
-      \$488  = 1'h0;
+      \$479  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$489  = best_d2;
-    if (\$394 ) begin
-      \$489  = d2;
+    \$480  = best_d2;
+    if (\$357 ) begin
+      \$480  = d2;
     end
     if (\soft ) begin
-      \$489  = 34'h000000000;
+      \$480  = 34'h000000000;
     end
     if (rst) begin
-      \$489  = 34'h000000000;
+      \$480  = 34'h000000000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$490  = best_idx;
-    if (\$394 ) begin
-      \$490  = e3_idx;
+    \$481  = best_idx;
+    if (\$357 ) begin
+      \$481  = e3_idx;
     end
     if (\soft ) begin
-      \$490  = 9'h000;
+      \$481  = 9'h000;
     end
     if (rst) begin
-      \$490  = 9'h000;
+      \$481  = 9'h000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$491  = c_pending;
-    if (\$395 ) begin
-      \$491  = 1'h1;
-    end else if (\$398 ) begin
-      \$491  = 1'h0;
+    \$482  = c_pending;
+    if (\$358 ) begin
+      \$482  = 1'h1;
+    end else if (\$361 ) begin
+      \$482  = 1'h0;
     end
     if (\soft ) begin
-      \$491  = 1'h0;
+      \$482  = 1'h0;
     end
     if (rst) begin
-      \$491  = 1'h0;
+      \$482  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$492  = clear_addr;
+    \$483  = clear_addr;
     casez (fsm_state)
       4'h0:
         begin
-          \$492  = \$399 [8:0];
-          if (\$400 ) begin
-            \$492  = 9'h000;
+          \$483  = \$362 [8:0];
+          if (\$363 ) begin
+            \$483  = 9'h000;
           end
         end
       4'h1:
           if (clear) begin
-            \$492  = 9'h000;
+            \$483  = 9'h000;
           end
+    endcase
+    if (\soft ) begin
+      \$483  = 9'h000;
+    end
+    if (rst) begin
+      \$483  = 9'h000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$484  = count;
+    casez (fsm_state)
+      4'h0:
+          if (\$363 ) begin
+            \$484  = 10'h000;
+          end
+      4'h1:
+          /* empty */;
+      4'h2:
+          \$484  = \$368 [9:0];
+    endcase
+    if (\soft ) begin
+      \$484  = 10'h000;
+    end
+    if (rst) begin
+      \$484  = 10'h000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$485  = level;
+    casez (fsm_state)
+      4'h0:
+          if (\$363 ) begin
+            \$485  = 3'h5;
+          end
+      4'h1:
+          /* empty */;
+      4'h2:
+          if (\$387 ) begin
+            \$485  = \$405 ;
+          end
+    endcase
+    if (\soft ) begin
+      \$485  = 3'h5;
+    end
+    if (rst) begin
+      \$485  = 3'h5;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$486  = fsm_state;
+    casez (fsm_state)
+      4'h0:
+          if (\$363 ) begin
+            \$486  = 4'h1;
+          end
+      4'h1:
+          if (clear) begin
+            \$486  = 4'h0;
+          end else if (ins_start) begin
+            \$486  = 4'h2;
+          end else if (c_start) begin
+            \$486  = 4'h3;
+          end else if (q_start) begin
+            \$486  = 4'h4;
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$387 ) begin
+            \$486  = 4'h5;
+          end else begin
+            (* full_case = 1 *)
+            if (q_start) begin
+              \$486  = 4'h4;
+            end else begin
+              \$486  = 4'h1;
+            end
+          end
+      4'h5:
+          \$486  = 4'h6;
+      4'h6:
+          \$486  = 4'h7;
+      4'h7:
+          (* full_case = 1 *)
+          if (\$412 ) begin
+            \$486  = 4'h1;
+          end else begin
+            \$486  = 4'h5;
+          end
+      4'h3:
+          \$486  = 4'h8;
+      4'h8:
+          if (\$415 ) begin
+            \$486  = 4'h1;
+          end
+      4'h9:
+          \$486  = 4'h1;
+      4'h4:
+          \$486  = 4'ha;
+      4'ha:
+          if (init_req) begin
+          end else if (decide) begin
+            if (\$423 ) begin
+              \$486  = 4'h9;
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$486  = 4'h0;
+    end
+    if (rst) begin
+      \$486  = 4'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$487  = considered;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+            \$487  = 32'd0;
+          end
+    endcase
+    if (\soft ) begin
+      \$487  = 32'd0;
+    end
+    if (rst) begin
+      \$487  = 32'd0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$488  = box_reads;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+            \$488  = 32'd0;
+          end
+    endcase
+    if (\soft ) begin
+      \$488  = 32'd0;
+    end
+    if (rst) begin
+      \$488  = 32'd0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$489  = node_reads;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+            \$489  = 32'd0;
+          end
+    endcase
+    if (\soft ) begin
+      \$489  = 32'd0;
+    end
+    if (rst) begin
+      \$489  = 32'd0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$490  = rings;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+            \$490  = 32'd0;
+          end
+    endcase
+    if (\soft ) begin
+      \$490  = 32'd0;
+    end
+    if (rst) begin
+      \$490  = 32'd0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$491  = rebuild_nodes;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+            \$491  = 32'd0;
+          end
+    endcase
+    if (\soft ) begin
+      \$491  = 32'd0;
+    end
+    if (rst) begin
+      \$491  = 32'd0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$492  = sel_addr;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+            \$492  = \$25 [8:0];
+          end
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          \$492  = \$25 [8:0];
     endcase
     if (\soft ) begin
       \$492  = 9'h000;
@@ -49989,230 +52142,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$493  = count;
-    casez (fsm_state)
-      4'h0:
-          if (\$400 ) begin
-            \$493  = 10'h000;
-          end
-      4'h1:
-          /* empty */;
-      4'h2:
-          \$493  = \$401 [9:0];
-    endcase
-    if (\soft ) begin
-      \$493  = 10'h000;
-    end
-    if (rst) begin
-      \$493  = 10'h000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$494  = level;
-    casez (fsm_state)
-      4'h0:
-          if (\$400 ) begin
-            \$494  = 3'h5;
-          end
-      4'h1:
-          /* empty */;
-      4'h2:
-          if (\$420 ) begin
-            \$494  = \$438 ;
-          end
-    endcase
-    if (\soft ) begin
-      \$494  = 3'h5;
-    end
-    if (rst) begin
-      \$494  = 3'h5;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$495  = fsm_state;
-    casez (fsm_state)
-      4'h0:
-          if (\$400 ) begin
-            \$495  = 4'h1;
-          end
-      4'h1:
-          if (clear) begin
-            \$495  = 4'h0;
-          end else if (ins_start) begin
-            \$495  = 4'h2;
-          end else if (c_start) begin
-            \$495  = 4'h3;
-          end else if (q_start) begin
-            \$495  = 4'h4;
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$420 ) begin
-            \$495  = 4'h5;
-          end else begin
-            (* full_case = 1 *)
-            if (q_start) begin
-              \$495  = 4'h4;
-            end else begin
-              \$495  = 4'h1;
-            end
-          end
-      4'h5:
-          \$495  = 4'h6;
-      4'h6:
-          \$495  = 4'h7;
-      4'h7:
-          (* full_case = 1 *)
-          if (\$441 ) begin
-            \$495  = 4'h1;
-          end else begin
-            \$495  = 4'h5;
-          end
-      4'h3:
-          \$495  = 4'h8;
-      4'h8:
-          if (\$444 ) begin
-            \$495  = 4'h1;
-          end
-      4'h9:
-          \$495  = 4'h1;
-      4'h4:
-          \$495  = 4'ha;
-      4'ha:
-          if (init_req) begin
-          end else if (decide) begin
-            if (\$452 ) begin
-              \$495  = 4'h9;
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$495  = 4'h0;
-    end
-    if (rst) begin
-      \$495  = 4'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$496  = considered;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-            \$496  = 32'd0;
-          end
-    endcase
-    if (\soft ) begin
-      \$496  = 32'd0;
-    end
-    if (rst) begin
-      \$496  = 32'd0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$497  = box_reads;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-            \$497  = 32'd0;
-          end
-    endcase
-    if (\soft ) begin
-      \$497  = 32'd0;
-    end
-    if (rst) begin
-      \$497  = 32'd0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$498  = node_reads;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-            \$498  = 32'd0;
-          end
-    endcase
-    if (\soft ) begin
-      \$498  = 32'd0;
-    end
-    if (rst) begin
-      \$498  = 32'd0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$499  = rings;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-            \$499  = 32'd0;
-          end
-    endcase
-    if (\soft ) begin
-      \$499  = 32'd0;
-    end
-    if (rst) begin
-      \$499  = 32'd0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$500  = rebuild_nodes;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-            \$500  = 32'd0;
-          end
-    endcase
-    if (\soft ) begin
-      \$500  = 32'd0;
-    end
-    if (rst) begin
-      \$500  = 32'd0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$501  = sel_addr;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-            \$501  = \$25 [8:0];
-          end
-      4'h2:
-          /* empty */;
-      4'h5:
-          /* empty */;
-      4'h6:
-          \$501  = \$25 [8:0];
-    endcase
-    if (\soft ) begin
-      \$501  = 9'h000;
-    end
-    if (rst) begin
-      \$501  = 9'h000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$502  = sample;
+    \$493  = sample;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -50221,27 +52151,27 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
           end else if (ins_start) begin
           end else if (c_start) begin
           end else if (q_start) begin
-            \$502  = q_sample;
+            \$493  = q_sample;
           end
       4'h2:
           (* full_case = 1 *)
-          if (\$420 ) begin
+          if (\$387 ) begin
           end else begin
             if (q_start) begin
-              \$502  = q_sample;
+              \$493  = q_sample;
             end
           end
     endcase
     if (\soft ) begin
-      \$502  = 64'h0000000000000000;
+      \$493  = 64'h0000000000000000;
     end
     if (rst) begin
-      \$502  = 64'h0000000000000000;
+      \$493  = 64'h0000000000000000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$503  = r;
+    \$494  = r;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -50250,14 +52180,14 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
           end else if (ins_start) begin
           end else if (c_start) begin
           end else if (q_start) begin
-            \$503  = 5'h00;
+            \$494  = 5'h00;
           end
       4'h2:
           (* full_case = 1 *)
-          if (\$420 ) begin
+          if (\$387 ) begin
           end else begin
             if (q_start) begin
-              \$503  = 5'h00;
+              \$494  = 5'h00;
             end
           end
       4'h5:
@@ -50278,28 +52208,28 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
           if (init_req) begin
           end else if (decide) begin
             (* full_case = 1 *)
-            if (\$452 ) begin
+            if (\$423 ) begin
             end else begin
               (* full_case = 1 *)
               if (ahead) begin
               end else begin
-                \$503  = \$454 [4:0];
+                \$494  = \$425 [4:0];
               end
             end
-          end else if (\$448 ) begin
-            \$503  = \$456 [4:0];
+          end else if (\$419 ) begin
+            \$494  = \$437 [4:0];
           end
     endcase
     if (\soft ) begin
-      \$503  = 5'h00;
+      \$494  = 5'h00;
     end
     if (rst) begin
-      \$503  = 5'h00;
+      \$494  = 5'h00;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$504  = rB;
+    \$495  = rB;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -50308,14 +52238,14 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
           end else if (ins_start) begin
           end else if (c_start) begin
           end else if (q_start) begin
-            \$504  = 18'h00000;
+            \$495  = 18'h00000;
           end
       4'h2:
           (* full_case = 1 *)
-          if (\$420 ) begin
+          if (\$387 ) begin
           end else begin
             if (q_start) begin
-              \$504  = 18'h00000;
+              \$495  = 18'h00000;
             end
           end
       4'h5:
@@ -50336,28 +52266,28 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
           if (init_req) begin
           end else if (decide) begin
             (* full_case = 1 *)
-            if (\$452 ) begin
+            if (\$423 ) begin
             end else begin
               (* full_case = 1 *)
               if (ahead) begin
               end else begin
-                \$504  = \$455 [17:0];
+                \$495  = \$426 [17:0];
               end
             end
-          end else if (\$448 ) begin
-            \$504  = \$457 [17:0];
+          end else if (\$419 ) begin
+            \$495  = \$438 [17:0];
           end
     endcase
     if (\soft ) begin
-      \$504  = 18'h00000;
+      \$495  = 18'h00000;
     end
     if (rst) begin
-      \$504  = 18'h00000;
+      \$495  = 18'h00000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$505  = w_par;
+    \$496  = w_par;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -50366,14 +52296,14 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
           end else if (ins_start) begin
           end else if (c_start) begin
           end else if (q_start) begin
-            \$505  = 1'h0;
+            \$496  = 1'h0;
           end
       4'h2:
           (* full_case = 1 *)
-          if (\$420 ) begin
+          if (\$387 ) begin
           end else begin
             if (q_start) begin
-              \$505  = 1'h0;
+              \$496  = 1'h0;
             end
           end
       4'h5:
@@ -50394,22 +52324,22 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
           if (init_req) begin
           end else if (decide) begin
             (* full_case = 1 *)
-            if (\$452 ) begin
+            if (\$423 ) begin
             end else begin
-              \$505  = \$453 ;
+              \$496  = \$424 ;
             end
           end
     endcase
     if (\soft ) begin
-      \$505  = 1'h0;
+      \$496  = 1'h0;
     end
     if (rst) begin
-      \$505  = 1'h0;
+      \$496  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$506  = ring_best_valid;
+    \$497  = ring_best_valid;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -50418,14 +52348,14 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
           end else if (ins_start) begin
           end else if (c_start) begin
           end else if (q_start) begin
-            \$506  = 1'h0;
+            \$497  = 1'h0;
           end
       4'h2:
           (* full_case = 1 *)
-          if (\$420 ) begin
+          if (\$387 ) begin
           end else begin
             if (q_start) begin
-              \$506  = 1'h0;
+              \$497  = 1'h0;
             end
           end
       4'h5:
@@ -50446,22 +52376,22 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
           if (init_req) begin
           end else if (decide) begin
             (* full_case = 1 *)
-            if (\$452 ) begin
+            if (\$423 ) begin
             end else begin
-              \$506  = nb_valid;
+              \$497  = nb_valid;
             end
           end
     endcase
     if (\soft ) begin
-      \$506  = 1'h0;
+      \$497  = 1'h0;
     end
     if (rst) begin
-      \$506  = 1'h0;
+      \$497  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$507  = rel0;
+    \$498  = rel0;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -50470,14 +52400,391 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
           end else if (ins_start) begin
           end else if (c_start) begin
           end else if (q_start) begin
-            \$507  = \$1 [17:0];
+            \$498  = \$1 [17:0];
           end
       4'h2:
           (* full_case = 1 *)
-          if (\$420 ) begin
+          if (\$387 ) begin
           end else begin
             if (q_start) begin
-              \$507  = \$1 [17:0];
+              \$498  = \$1 [17:0];
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$498  = 18'h00000;
+    end
+    if (rst) begin
+      \$498  = 18'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$499  = cbox0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$499  = \$6 [3:0];
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$387 ) begin
+          end else begin
+            if (q_start) begin
+              \$499  = \$6 [3:0];
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$499  = 4'h0;
+    end
+    if (rst) begin
+      \$499  = 4'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$500  = clo0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$500  = \$11 [16:0];
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$387 ) begin
+          end else begin
+            if (q_start) begin
+              \$500  = \$11 [16:0];
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$500  = 17'h00000;
+    end
+    if (rst) begin
+      \$500  = 17'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$501  = rlo0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$501  = { 2'h0, \$6 [3:0] };
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$387 ) begin
+          end else begin
+            if (q_start) begin
+              \$501  = { 2'h0, \$6 [3:0] };
+            end
+          end
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          /* empty */;
+      4'ha:
+          if (init_req) begin
+          end else if (decide) begin
+            (* full_case = 1 *)
+            if (\$423 ) begin
+            end else begin
+              (* full_case = 1 *)
+              if (ahead) begin
+              end else begin
+                \$501  = \$427 [5:0];
+              end
+            end
+          end else if (\$419 ) begin
+            \$501  = \$439 [5:0];
+          end
+    endcase
+    if (\soft ) begin
+      \$501  = 6'h00;
+    end
+    if (rst) begin
+      \$501  = 6'h00;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$502  = rhi0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$502  = { 3'h0, \$6 [3:0] };
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$387 ) begin
+          end else begin
+            if (q_start) begin
+              \$502  = { 3'h0, \$6 [3:0] };
+            end
+          end
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          /* empty */;
+      4'ha:
+          if (init_req) begin
+          end else if (decide) begin
+            (* full_case = 1 *)
+            if (\$423 ) begin
+            end else begin
+              (* full_case = 1 *)
+              if (ahead) begin
+              end else begin
+                \$502  = \$428 [6:0];
+              end
+            end
+          end else if (\$419 ) begin
+            \$502  = \$440 [6:0];
+          end
+    endcase
+    if (\soft ) begin
+      \$502  = 7'h00;
+    end
+    if (rst) begin
+      \$502  = 7'h00;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$503  = lo_open0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$503  = \$364 ;
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$387 ) begin
+          end else begin
+            if (q_start) begin
+              \$503  = \$406 ;
+            end
+          end
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          /* empty */;
+      4'ha:
+          if (init_req) begin
+          end else if (decide) begin
+            (* full_case = 1 *)
+            if (\$423 ) begin
+            end else begin
+              (* full_case = 1 *)
+              if (ahead) begin
+              end else begin
+                \$503  = \$429 ;
+              end
+            end
+          end else if (\$419 ) begin
+            \$503  = \$441 ;
+          end
+    endcase
+    if (\soft ) begin
+      \$503  = 1'h0;
+    end
+    if (rst) begin
+      \$503  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$504  = hi_open0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$504  = \$365 ;
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$387 ) begin
+          end else begin
+            if (q_start) begin
+              \$504  = \$407 ;
+            end
+          end
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          /* empty */;
+      4'ha:
+          if (init_req) begin
+          end else if (decide) begin
+            (* full_case = 1 *)
+            if (\$423 ) begin
+            end else begin
+              (* full_case = 1 *)
+              if (ahead) begin
+              end else begin
+                \$504  = \$431 ;
+              end
+            end
+          end else if (\$419 ) begin
+            \$504  = \$443 ;
+          end
+    endcase
+    if (\soft ) begin
+      \$504  = 1'h0;
+    end
+    if (rst) begin
+      \$504  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$505  = u0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$505  = u_next0;
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$387 ) begin
+          end else begin
+            if (q_start) begin
+              \$505  = u_next0;
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$505  = 19'h00000;
+    end
+    if (rst) begin
+      \$505  = 19'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$506  = hi_u0;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$506  = hi_u_next0;
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$387 ) begin
+          end else begin
+            if (q_start) begin
+              \$506  = hi_u_next0;
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$506  = 20'h00000;
+    end
+    if (rst) begin
+      \$506  = 20'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$507  = rel1;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$507  = \$12 [17:0];
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$387 ) begin
+          end else begin
+            if (q_start) begin
+              \$507  = \$12 [17:0];
             end
           end
     endcase
@@ -50490,7 +52797,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$508  = cbox0;
+    \$508  = cbox1;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -50499,27 +52806,27 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
           end else if (ins_start) begin
           end else if (c_start) begin
           end else if (q_start) begin
-            \$508  = \$6 [3:0];
+            \$508  = \$17 [4:0];
           end
       4'h2:
           (* full_case = 1 *)
-          if (\$420 ) begin
+          if (\$387 ) begin
           end else begin
             if (q_start) begin
-              \$508  = \$6 [3:0];
+              \$508  = \$17 [4:0];
             end
           end
     endcase
     if (\soft ) begin
-      \$508  = 4'h0;
+      \$508  = 5'h00;
     end
     if (rst) begin
-      \$508  = 4'h0;
+      \$508  = 5'h00;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$509  = clo0;
+    \$509  = clo1;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -50528,14 +52835,14 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
           end else if (ins_start) begin
           end else if (c_start) begin
           end else if (q_start) begin
-            \$509  = \$11 [16:0];
+            \$509  = \$22 [16:0];
           end
       4'h2:
           (* full_case = 1 *)
-          if (\$420 ) begin
+          if (\$387 ) begin
           end else begin
             if (q_start) begin
-              \$509  = \$11 [16:0];
+              \$509  = \$22 [16:0];
             end
           end
     endcase
@@ -50548,7 +52855,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$510  = rel1;
+    \$510  = rlo1;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -50557,118 +52864,16 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
           end else if (ins_start) begin
           end else if (c_start) begin
           end else if (q_start) begin
-            \$510  = \$12 [17:0];
+            \$510  = { 1'h0, \$17 [4:0] };
           end
       4'h2:
           (* full_case = 1 *)
-          if (\$420 ) begin
+          if (\$387 ) begin
           end else begin
             if (q_start) begin
-              \$510  = \$12 [17:0];
+              \$510  = { 1'h0, \$17 [4:0] };
             end
           end
-    endcase
-    if (\soft ) begin
-      \$510  = 18'h00000;
-    end
-    if (rst) begin
-      \$510  = 18'h00000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$511  = cbox1;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$511  = \$17 [4:0];
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$420 ) begin
-          end else begin
-            if (q_start) begin
-              \$511  = \$17 [4:0];
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$511  = 5'h00;
-    end
-    if (rst) begin
-      \$511  = 5'h00;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$512  = clo1;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$512  = \$22 [16:0];
-          end
-      4'h2:
-          (* full_case = 1 *)
-          if (\$420 ) begin
-          end else begin
-            if (q_start) begin
-              \$512  = \$22 [16:0];
-            end
-          end
-    endcase
-    if (\soft ) begin
-      \$512  = 17'h00000;
-    end
-    if (rst) begin
-      \$512  = 17'h00000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$513  = rb_i;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          if (\$420 ) begin
-            \$513  = 10'h000;
-          end
-      4'h5:
-          /* empty */;
-      4'h6:
-          /* empty */;
-      4'h7:
-          \$513  = \$439 [9:0];
-    endcase
-    if (\soft ) begin
-      \$513  = 10'h000;
-    end
-    if (rst) begin
-      \$513  = 10'h000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$514  = bound;
-    casez (fsm_state)
-      4'h0:
-          /* empty */;
-      4'h1:
-          /* empty */;
-      4'h2:
-          /* empty */;
       4'h5:
           /* empty */;
       4'h6:
@@ -50682,10 +52887,224 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
       4'h9:
           /* empty */;
       4'h4:
-          \$514  = \$242 [18:0];
+          /* empty */;
       4'ha:
           if (init_req) begin
-            \$514  = \$242 [18:0];
+          end else if (decide) begin
+            (* full_case = 1 *)
+            if (\$423 ) begin
+            end else begin
+              (* full_case = 1 *)
+              if (ahead) begin
+              end else begin
+                \$510  = \$432 [5:0];
+              end
+            end
+          end else if (\$419 ) begin
+            \$510  = \$444 [5:0];
+          end
+    endcase
+    if (\soft ) begin
+      \$510  = 6'h00;
+    end
+    if (rst) begin
+      \$510  = 6'h00;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$511  = rhi1;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$511  = { 2'h0, \$17 [4:0] };
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$387 ) begin
+          end else begin
+            if (q_start) begin
+              \$511  = { 2'h0, \$17 [4:0] };
+            end
+          end
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          /* empty */;
+      4'ha:
+          if (init_req) begin
+          end else if (decide) begin
+            (* full_case = 1 *)
+            if (\$423 ) begin
+            end else begin
+              (* full_case = 1 *)
+              if (ahead) begin
+              end else begin
+                \$511  = \$433 [6:0];
+              end
+            end
+          end else if (\$419 ) begin
+            \$511  = \$445 [6:0];
+          end
+    endcase
+    if (\soft ) begin
+      \$511  = 7'h00;
+    end
+    if (rst) begin
+      \$511  = 7'h00;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$512  = lo_open1;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$512  = \$366 ;
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$387 ) begin
+          end else begin
+            if (q_start) begin
+              \$512  = \$408 ;
+            end
+          end
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          /* empty */;
+      4'ha:
+          if (init_req) begin
+          end else if (decide) begin
+            (* full_case = 1 *)
+            if (\$423 ) begin
+            end else begin
+              (* full_case = 1 *)
+              if (ahead) begin
+              end else begin
+                \$512  = \$434 ;
+              end
+            end
+          end else if (\$419 ) begin
+            \$512  = \$446 ;
+          end
+    endcase
+    if (\soft ) begin
+      \$512  = 1'h0;
+    end
+    if (rst) begin
+      \$512  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$513  = hi_open1;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$513  = \$367 ;
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$387 ) begin
+          end else begin
+            if (q_start) begin
+              \$513  = \$409 ;
+            end
+          end
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          /* empty */;
+      4'ha:
+          if (init_req) begin
+          end else if (decide) begin
+            (* full_case = 1 *)
+            if (\$423 ) begin
+            end else begin
+              (* full_case = 1 *)
+              if (ahead) begin
+              end else begin
+                \$513  = \$436 ;
+              end
+            end
+          end else if (\$419 ) begin
+            \$513  = \$448 ;
+          end
+    endcase
+    if (\soft ) begin
+      \$513  = 1'h0;
+    end
+    if (rst) begin
+      \$513  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$514  = u1;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$514  = u_next1;
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$387 ) begin
+          end else begin
+            if (q_start) begin
+              \$514  = u_next1;
+            end
           end
     endcase
     if (\soft ) begin
@@ -50697,7 +53116,62 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$515  = sq_sel_bound;
+    \$515  = hi_u1;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          if (clear) begin
+          end else if (ins_start) begin
+          end else if (c_start) begin
+          end else if (q_start) begin
+            \$515  = hi_u_next1;
+          end
+      4'h2:
+          (* full_case = 1 *)
+          if (\$387 ) begin
+          end else begin
+            if (q_start) begin
+              \$515  = hi_u_next1;
+            end
+          end
+    endcase
+    if (\soft ) begin
+      \$515  = 20'h00000;
+    end
+    if (rst) begin
+      \$515  = 20'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$516  = rb_i;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          if (\$387 ) begin
+            \$516  = 10'h000;
+          end
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          \$516  = \$410 [9:0];
+    endcase
+    if (\soft ) begin
+      \$516  = 10'h000;
+    end
+    if (rst) begin
+      \$516  = 10'h000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$517  = bound;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -50718,25 +53192,61 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
       4'h9:
           /* empty */;
       4'h4:
-          \$515  = 1'h1;
+          \$517  = \$209 [18:0];
+      4'ha:
+          if (init_req) begin
+            \$517  = \$209 [18:0];
+          end
+    endcase
+    if (\soft ) begin
+      \$517  = 19'h00000;
+    end
+    if (rst) begin
+      \$517  = 19'h00000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
+    \$518  = sq_sel_bound;
+    casez (fsm_state)
+      4'h0:
+          /* empty */;
+      4'h1:
+          /* empty */;
+      4'h2:
+          /* empty */;
+      4'h5:
+          /* empty */;
+      4'h6:
+          /* empty */;
+      4'h7:
+          /* empty */;
+      4'h3:
+          /* empty */;
+      4'h8:
+          /* empty */;
+      4'h9:
+          /* empty */;
+      4'h4:
+          \$518  = 1'h1;
       4'ha:
         begin
-          \$515  = 1'h0;
+          \$518  = 1'h0;
           if (init_req) begin
-            \$515  = 1'h1;
+            \$518  = 1'h1;
           end
         end
     endcase
     if (\soft ) begin
-      \$515  = 1'h0;
+      \$518  = 1'h0;
     end
     if (rst) begin
-      \$515  = 1'h0;
+      \$518  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$516  = sq_dest;
+    \$519  = sq_dest;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -50757,22 +53267,22 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
       4'h9:
           /* empty */;
       4'h4:
-          \$516  = 1'h0;
+          \$519  = 1'h0;
       4'ha:
           if (init_req) begin
-            \$516  = ahead;
+            \$519  = ahead;
           end
     endcase
     if (\soft ) begin
-      \$516  = 1'h0;
+      \$519  = 1'h0;
     end
     if (rst) begin
-      \$516  = 1'h0;
+      \$519  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$517  = bounded_cur;
+    \$520  = bounded_cur;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -50793,34 +53303,34 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
       4'h9:
           /* empty */;
       4'h4:
-          \$517  = any_bounded;
+          \$520  = any_bounded;
       4'ha:
           if (init_req) begin
             (* full_case = 1 *)
             if (ahead) begin
             end else begin
-              \$517  = any_bounded;
+              \$520  = any_bounded;
             end
           end else if (decide) begin
             (* full_case = 1 *)
-            if (\$452 ) begin
+            if (\$423 ) begin
             end else begin
               if (ahead) begin
-                \$517  = bounded_next;
+                \$520  = bounded_next;
               end
             end
           end
     endcase
     if (\soft ) begin
-      \$517  = 1'h0;
+      \$520  = 1'h0;
     end
     if (rst) begin
-      \$517  = 1'h0;
+      \$520  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$518  = sq_bound_pending;
+    \$521  = sq_bound_pending;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -50845,23 +53355,23 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
       4'ha:
         begin
           if (sq_sel_bound) begin
-            \$518  = 1'h1;
+            \$521  = 1'h1;
           end
           if (sq_bound_pending) begin
-            \$518  = 1'h0;
+            \$521  = 1'h0;
           end
         end
     endcase
     if (\soft ) begin
-      \$518  = 1'h0;
+      \$521  = 1'h0;
     end
     if (rst) begin
-      \$518  = 1'h0;
+      \$521  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$519  = bsq_next;
+    \$522  = bsq_next;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -50886,20 +53396,20 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
       4'ha:
           if (sq_bound_pending) begin
             if (sq_dest) begin
-              \$519  = b_sq;
+              \$522  = b_sq;
             end
           end
     endcase
     if (\soft ) begin
-      \$519  = 34'h000000000;
+      \$522  = 34'h000000000;
     end
     if (rst) begin
-      \$519  = 34'h000000000;
+      \$522  = 34'h000000000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$520  = bsq_cur;
+    \$523  = bsq_cur;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -50927,31 +53437,31 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
             (* full_case = 1 *)
             if (sq_dest) begin
             end else begin
-              \$520  = b_sq;
+              \$523  = b_sq;
             end
           end
           if (init_req) begin
           end else if (decide) begin
             (* full_case = 1 *)
-            if (\$452 ) begin
+            if (\$423 ) begin
             end else begin
               if (ahead) begin
-                \$520  = bsq_next;
+                \$523  = bsq_next;
               end
             end
           end
         end
     endcase
     if (\soft ) begin
-      \$520  = 34'h000000000;
+      \$523  = 34'h000000000;
     end
     if (rst) begin
-      \$520  = 34'h000000000;
+      \$523  = 34'h000000000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$521  = init_req;
+    \$524  = init_req;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -50975,31 +53485,31 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'ha:
           if (init_req) begin
-            \$521  = 1'h0;
+            \$524  = 1'h0;
           end else if (decide) begin
             (* full_case = 1 *)
-            if (\$452 ) begin
+            if (\$423 ) begin
             end else begin
               (* full_case = 1 *)
               if (ahead) begin
               end else begin
-                \$521  = 1'h1;
+                \$524  = 1'h1;
               end
             end
-          end else if (\$448 ) begin
-            \$521  = 1'h1;
+          end else if (\$419 ) begin
+            \$524  = 1'h1;
           end
     endcase
     if (\soft ) begin
-      \$521  = 1'h0;
+      \$524  = 1'h0;
     end
     if (rst) begin
-      \$521  = 1'h0;
+      \$524  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$522  = bounded_next;
+    \$525  = bounded_next;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -51024,20 +53534,20 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
       4'ha:
           if (init_req) begin
             if (ahead) begin
-              \$522  = any_bounded;
+              \$525  = any_bounded;
             end
           end
     endcase
     if (\soft ) begin
-      \$522  = 1'h0;
+      \$525  = 1'h0;
     end
     if (rst) begin
-      \$522  = 1'h0;
+      \$525  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    \$523  = ring_best;
+    \$526  = ring_best;
     casez (fsm_state)
       4'h0:
           /* empty */;
@@ -51063,17 +53573,17 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
           if (init_req) begin
           end else if (decide) begin
             (* full_case = 1 *)
-            if (\$452 ) begin
+            if (\$423 ) begin
             end else begin
-              \$523  = nb_d2;
+              \$526  = nb_d2;
             end
           end
     endcase
     if (\soft ) begin
-      \$523  = 34'h000000000;
+      \$526  = 34'h000000000;
     end
     if (rst) begin
-      \$523  = 34'h000000000;
+      \$526  = 34'h000000000;
     end
   end
   always @* begin
@@ -51193,25 +53703,23 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign bo_box1 = \$17 [4:0];
   assign bo_lo1 = \$22 [16:0];
   assign bo_addr = \$25 [8:0];
-  assign rhi0 = { 1'h0, \$26  };
-  assign rhi1 = { 1'h0, \$27  };
-  assign ring_first0 = \$29 [3:0];
-  assign ring_first_lo0 = \$32 [17:0];
-  assign ring_last0 = \$34 [3:0];
-  assign ring_hi_lo0 = \$35 [17:0];
-  assign ring_first1 = \$37 [4:0];
-  assign ring_first_lo1 = \$40 [17:0];
-  assign ring_last1 = \$42 [4:0];
-  assign ring_hi_lo1 = \$43 [17:0];
-  assign in_row_next_x = \$65 [3:0];
-  assign in_row_next_lo = \$74 [17:0];
-  assign rel_m0 = \$78 [18:0];
-  assign left0 = \$79 [18:0];
-  assign gap0 = \$87 [16:0];
-  assign rel_m1 = \$89 [18:0];
-  assign left1 = \$90 [18:0];
-  assign gap1 = \$98 [16:0];
-  assign sq_in = \$103 [16:0];
+  assign ring_first0 = \$27 [3:0];
+  assign ring_first_lo0 = \$30 [17:0];
+  assign ring_last0 = \$32 [3:0];
+  assign ring_hi_lo0 = \$33 [17:0];
+  assign ring_first1 = \$35 [4:0];
+  assign ring_first_lo1 = \$38 [17:0];
+  assign ring_last1 = \$40 [4:0];
+  assign ring_hi_lo1 = \$41 [17:0];
+  assign in_row_next_x = \$63 [3:0];
+  assign in_row_next_lo = \$72 [17:0];
+  assign rel_m0 = \$76 [18:0];
+  assign left0 = \$77 [18:0];
+  assign gap0 = \$85 [16:0];
+  assign rel_m1 = \$87 [18:0];
+  assign left1 = \$88 [18:0];
+  assign gap1 = \$96 [16:0];
+  assign sq_in = \$101 [16:0];
   assign w_data = w_entry;
   assign r_data = r_entry;
   assign head_rd__data = head_entry;
@@ -51220,10 +53728,12 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign read__data = d_word;
   assign r_index = best_idx;
   assign r_d2 = best_d2;
-  assign read__addr = \$149 [8:0];
+  assign read__addr = \$147 [8:0];
   assign next_rd__addr = node_addr;
   assign next_rd__en = node_issue;
-  assign bnd = \$242 [18:0];
+  assign bo_off0 = { \$182 [17], \$182  };
+  assign bo_off1 = { \$195 [17], \$195  };
+  assign bnd = \$209 [18:0];
   assign c_state = ins_state;
   assign \bo_in[0]  = bo_in[31:0];
   assign \bo_in[1]  = bo_in[63:32];
@@ -51279,7 +53789,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign \c_state.y  = ins_state[63:32];
   assign \c_state.theta  = ins_state[79:64];
   assign stored[8:0] = head_entry[8:0];
-  assign stored[9] = \$152 ;
+  assign stored[9] = \$150 ;
   assign rb_pos[63:32] = { 17'h00000, d_word[29:15] };
   assign rb_pos[31:0] = { 17'h00000, d_word[14:0] };
   assign ins_word[45:30] = ins_state[79:64];
@@ -51288,32 +53798,34 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign r_state[79:64] = d_word[45:30];
   assign r_state[63:32] = { 17'h00000, d_word[29:15] };
   assign r_state[31:0] = { 17'h00000, d_word[14:0] };
-  assign w_entry[43] = \$109 ;
-  assign w_entry[42:9] = \$108 ;
-  assign w_entry[8:0] = \$107 [8:0];
+  assign w_entry[43] = \$107 ;
+  assign w_entry[42:9] = \$106 ;
+  assign w_entry[8:0] = \$105 [8:0];
   assign \$2  = { \$1 [17], \$1 [17], \$1 [17], \$1 [17], \$1 [17], \$1 [17], \$1 [17], \$1 [17], \$1 [17], \$1 [17], \$1 [17:10] };
   assign \$13  = { \$12 [17], \$12 [17], \$12 [17], \$12 [17], \$12 [17], \$12 [17], \$12 [17], \$12 [17], \$12 [17], \$12 [17], \$12 [17:10] };
   assign \$23  = { 1'h0, \$6 [3:0] };
   assign \$24  = { 3'h0, \$17 [4:0], 4'h0 };
-  assign \$45  = \$44 ;
-  assign \$59  = \$58 ;
-  assign \$67  = \$66 ;
-  assign \$72  = { rB, 1'h0 };
-  assign \$100  = { 17'h00000, \$99 [18:17] };
-  assign \$104  = { 1'h0, cbox0 };
-  assign \$105  = { 3'h0, cbox1, 4'h0 };
-  assign \$244  = \$243 ;
-  assign \$262  = 3'h5;
-  assign \$306  = \$305 ;
-  assign \$316  = \$315 ;
-  assign \$325  = \$324 ;
-  assign \$336  = \$335 ;
-  assign \$348  = \$347 ;
-  assign \$359  = \$358 ;
-  assign \$374  = { 1'h0, it_box0 };
-  assign \$375  = { 3'h0, it_box1, 4'h0 };
-  assign \$414  = 3'h5;
-  assign \$433  = 3'h5;
+  assign \$43  = \$42 ;
+  assign \$57  = \$56 ;
+  assign \$65  = \$64 ;
+  assign \$70  = { rB, 1'h0 };
+  assign \$98  = { 17'h00000, \$97 [18:17] };
+  assign \$102  = { 1'h0, cbox0 };
+  assign \$103  = { 3'h0, cbox1, 4'h0 };
+  assign \$180  = { \$1 [17], \$1 [17], \$1 [17], \$1 [17], \$1 [17], \$1 [17], \$1 [17], \$1 [17], \$1 [17], \$1 [17], \$1 [17:10] };
+  assign \$193  = { \$12 [17], \$12 [17], \$12 [17], \$12 [17], \$12 [17], \$12 [17], \$12 [17], \$12 [17], \$12 [17], \$12 [17], \$12 [17:10] };
+  assign \$210  = lo_open0;
+  assign \$225  = 3'h5;
+  assign \$269  = \$268 ;
+  assign \$279  = \$278 ;
+  assign \$288  = \$287 ;
+  assign \$299  = \$298 ;
+  assign \$311  = \$310 ;
+  assign \$322  = \$321 ;
+  assign \$337  = { 1'h0, it_box0 };
+  assign \$338  = { 3'h0, it_box1, 4'h0 };
+  assign \$381  = 3'h5;
+  assign \$400  = 3'h5;
 endmodule
 
 (* generator = "Amaranth" *)
