@@ -165,9 +165,10 @@ def run(args):
     else:
         print(f"{out['arch']} N={out['n']} M={out['m']} ({out['kinematics']} on {out['map']}, "
               f"{out['sim']}): {out['nodes']} of {out['target']} nodes in {out['cycles']} cycles "
-              f"({1e3 * out['seconds_at_100mhz']:.3f} ms at 100 MHz; "
-              f"{out['simulated_cycles_per_second']} simulated cycles/s"
-              f"{', fast path' if out['fast'] else ''})")
+              f"({1e3 * out['seconds_at_100mhz']:.3f} ms at 100 MHz)")
+        if out.get("simulated_cycles_per_second"):
+            print(f"{out['simulated_cycles_per_second']} simulated cycles/s"
+                  f"{' (fast path)' if out.get('fast') else ''}")
         print("nodes per core: " + " ".join(map(str, out["nodes_per_core"])))
         if out.get("waves"):
             print(f"waves: {out['waves']}")
