@@ -64,6 +64,30 @@ def test_system_roadmap_matches_model_in_both_simulators(arch, m, n, target):
         f"Verilator and Icarus disagree on the cycle count: {cycles}"
 
 
+@pytest.mark.sim
+def test_3d_system_mixing_a_shared_and_an_own_cordic_matches_model():
+    """Fixed-wing (four CORDIC operations per extension, the 3-D datapath): three cores share a
+    pipelined CORDIC and the fourth has its own iterative one (``cordic_share=3``), bit-exact
+    with the model and cycle-exact between the simulators."""
+    for simulator in sim.SIMULATORS:
+        sim.require(simulator)
+    sc = Scenario(map="map1-3d", kinematics="fixedwing", n=4, seed=2, nodes=160, capacity=64)
+    plan = sc.plan()
+    cycles = {}
+    for simulator in sim.SIMULATORS:
+        b, system = system_build(plan, "hybrid", sim=simulator, m=1, cordic_share=3)
+        assert system.cordic_clusters == ((0, 1, 2), (3,))
+        assert [p is None for p in system.cordic_pipes] == [False, True]
+        res = sim.run(b, "hybrid_rrt.sim.tb_system",
+                      args={"scenario": sc.to_dict(), "target": 160,
+                            "record_widths": system.record_widths, "settle": 300})
+        out = res.output
+        assert out["match"] and out["nodes"] == 160, simulator
+        assert min(out["nodes_per_core"]) > 0
+        cycles[simulator] = out["cycles"]
+    assert cycles["verilator"] == cycles["icarus"], cycles
+
+
 SOAK = {"n": 16, "m": 4, "seed": 7, "stall": 24, "depth": 256, "chunk": 2_000,
         "opt": "fast-build"}
 
