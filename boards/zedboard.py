@@ -90,51 +90,52 @@ ZEDBOARD_PART = "xc7z020clg484-1"
 
 #: The J18 (VADJ) settings the master XDC allows for banks 34/35, and their IOSTANDARDs.
 VADJ_IOSTANDARDS = {
-    "1.8": "LVCMOS18",   # master XDC default
+    "1.8": "LVCMOS18",  # master XDC default
     "2.5": "LVCMOS25",
     "3.3": "LVCMOS33",
 }
 
 
 def _resources(vadj_iostandard):
-    bank13 = Attrs(IOSTANDARD="LVCMOS33")   # fixed 3.3 V on ZedBoard
-    bank33 = Attrs(IOSTANDARD="LVCMOS33")   # fixed 3.3 V on ZedBoard
+    bank13 = Attrs(IOSTANDARD="LVCMOS33")  # fixed 3.3 V on ZedBoard
+    bank33 = Attrs(IOSTANDARD="LVCMOS33")  # fixed 3.3 V on ZedBoard
     vadj = Attrs(IOSTANDARD=vadj_iostandard)  # banks 34/35, set by J18
 
     return [
         # "Clock Source - Bank 13": GCLK, 100 MHz oscillator.
         Resource("clk100", 0, Pins("Y9", dir="i"), Clock(100e6), bank13),
-
         # "User LEDs - Bank 33": LD0..LD7.
         *LEDResources(pins="T22 T21 U22 U21 V22 W22 U19 U14", attrs=bank33),
-
         # "User DIP Switches - Bank 35": SW0..SW7.
         *SwitchResources(pins="F22 G22 H22 F21 H19 H18 H17 M15", attrs=vadj),
-
         # "User Push Buttons - Bank 34".
-        Resource("button_center", 0, Pins("P16", dir="i"), vadj),   # BTNC
-        Resource("button_down",   0, Pins("R16", dir="i"), vadj),   # BTND
-        Resource("button_left",   0, Pins("N15", dir="i"), vadj),   # BTNL
-        Resource("button_right",  0, Pins("R18", dir="i"), vadj),   # BTNR
-        Resource("button_up",     0, Pins("T18", dir="i"), vadj),   # BTNU
-
+        Resource("button_center", 0, Pins("P16", dir="i"), vadj),  # BTNC
+        Resource("button_down", 0, Pins("R16", dir="i"), vadj),  # BTND
+        Resource("button_left", 0, Pins("N15", dir="i"), vadj),  # BTNL
+        Resource("button_right", 0, Pins("R18", dir="i"), vadj),  # BTNR
+        Resource("button_up", 0, Pins("T18", dir="i"), vadj),  # BTNU
         # "OLED Display - Bank 13" (raw net levels, see module docstring).
-        Resource("oled", 0,
-            Subsignal("dc",   Pins("U10",  dir="o")),   # OLED-DC
-            Subsignal("res",  Pins("U9",   dir="o")),   # OLED-RES
-            Subsignal("sclk", Pins("AB12", dir="o")),   # OLED-SCLK
-            Subsignal("sdin", Pins("AA12", dir="o")),   # OLED-SDIN
-            Subsignal("vbat", Pins("U11",  dir="o")),   # OLED-VBAT
-            Subsignal("vdd",  Pins("U12",  dir="o")),   # OLED-VDD
-            bank13),
-
+        Resource(
+            "oled",
+            0,
+            Subsignal("dc", Pins("U10", dir="o")),  # OLED-DC
+            Subsignal("res", Pins("U9", dir="o")),  # OLED-RES
+            Subsignal("sclk", Pins("AB12", dir="o")),  # OLED-SCLK
+            Subsignal("sdin", Pins("AA12", dir="o")),  # OLED-SDIN
+            Subsignal("vbat", Pins("U11", dir="o")),  # OLED-VBAT
+            Subsignal("vdd", Pins("U12", dir="o")),  # OLED-VDD
+            bank13,
+        ),
         # "VGA Output - Bank 33": bit 0 = VGA-x1 (as in Digilent's Pcam demo XDC).
-        VGAResource(0,
+        VGAResource(
+            0,
             r="V20 U20 V19 V18",
             g="AB22 AA22 AB21 AA21",
             b="Y21 Y20 AB20 AB19",
-            hs="AA19", vs="Y19",
-            attrs=bank33),
+            hs="AA19",
+            vs="Y19",
+            attrs=bank33,
+        ),
     ]
 
 
@@ -150,16 +151,16 @@ class ZedBoardPlatform(XilinxPlatform):
         slide switches: ``"1.8"`` (the master XDC default), ``"2.5"`` or ``"3.3"``.
     """
 
-    device      = "xc7z020"
-    package     = "clg484"
-    speed       = "1"
+    device = "xc7z020"
+    package = "clg484"
+    speed = "1"
     default_clk = "clk100"
-    resources   = _resources(VADJ_IOSTANDARDS["1.8"])
-    connectors  = [
-        Connector("pmod", 0, "Y11 AA11 Y10 AA9 - - AB11 AB10 AB9 AA8 - -"),   # JA
-        Connector("pmod", 1, "W12 W11  V10 W8  - - V12  W10  V9  V8  - -"),   # JB
-        Connector("pmod", 2, "AB7 AB6  Y4  AA4 - - R6   T6   T4  U4  - -"),   # JC
-        Connector("pmod", 3, "V7  W7   V5  V4  - - W6   W5   U6  U5  - -"),   # JD
+    resources = _resources(VADJ_IOSTANDARDS["1.8"])
+    connectors = [
+        Connector("pmod", 0, "Y11 AA11 Y10 AA9 - - AB11 AB10 AB9 AA8 - -"),  # JA
+        Connector("pmod", 1, "W12 W11  V10 W8  - - V12  W10  V9  V8  - -"),  # JB
+        Connector("pmod", 2, "AB7 AB6  Y4  AA4 - - R6   T6   T4  U4  - -"),  # JC
+        Connector("pmod", 3, "V7  W7   V5  V4  - - W6   W5   U6  U5  - -"),  # JD
     ]
 
     def __init__(self, *, toolchain="Vivado", vadj="1.8"):
@@ -167,7 +168,8 @@ class ZedBoardPlatform(XilinxPlatform):
         if vadj not in VADJ_IOSTANDARDS:
             raise ValueError(
                 f"vadj must be one of {sorted(VADJ_IOSTANDARDS)} (ZedBoard J18 settings), "
-                f"not {vadj!r}")
+                f"not {vadj!r}"
+            )
         self.vadj = vadj
         if vadj != "1.8":
             # Shadow the class-level list before Platform.__init__ registers resources.

@@ -24,7 +24,7 @@ version = release
 extensions = [
     "myst_parser",
     "sphinx.ext.autodoc",
-    "sphinx.ext.napoleon",          # the NumPy-style "Parameters" sections of the docstrings
+    "sphinx.ext.napoleon",  # the NumPy-style "Parameters" sections of the docstrings
     "sphinx.ext.viewcode",
 ]
 source_suffix = {".md": "markdown"}
@@ -55,6 +55,7 @@ class HybridRrtHelp(SphinxDirective):
 
     def run(self):
         from hybrid_rrt.cli import build_parser
+
         parser = build_parser()
         out = []
         for words, sub in _walk(parser, ["hybrid-rrt"]):
@@ -75,7 +76,7 @@ def _walk(parser, words):
 
 def _help(parser):
     saved = os.environ.get("COLUMNS")
-    os.environ["COLUMNS"] = "96"        # argparse wraps to $COLUMNS: a fixed, readable width
+    os.environ["COLUMNS"] = "96"  # argparse wraps to $COLUMNS: a fixed, readable width
     try:
         buf = io.StringIO()
         with contextlib.redirect_stdout(buf):
@@ -91,4 +92,3 @@ def _help(parser):
 def setup(app):
     app.add_directive("hybrid-rrt-help", HybridRrtHelp)
     return {"parallel_read_safe": True}
-

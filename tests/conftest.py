@@ -19,7 +19,7 @@ from hybrid_rrt import sim
 REPO = Path(__file__).resolve().parents[1]
 SHARED_MAPS = REPO.parent / "shared" / "maps"
 
-if str(REPO) not in sys.path:           # boards/ and bench/ live at the repository root
+if str(REPO) not in sys.path:  # boards/ and bench/ live at the repository root
     sys.path.insert(0, str(REPO))
 
 
@@ -34,10 +34,14 @@ def shared_map(folder, name):
 
 def _check_sim_marker(item, before):
     if sim.usage != before and item.get_closest_marker("sim") is None:
-        used = ", ".join(f"{k} {sim.usage[k] - before[k]}" for k in sim.usage
-                         if sim.usage[k] != before[k])
-        pytest.fail(f"{item.nodeid} uses a simulator through hybrid_rrt.sim ({used}) but has "
-                    "no @pytest.mark.sim", pytrace=False)
+        used = ", ".join(
+            f"{k} {sim.usage[k] - before[k]}" for k in sim.usage if sim.usage[k] != before[k]
+        )
+        pytest.fail(
+            f"{item.nodeid} uses a simulator through hybrid_rrt.sim ({used}) but has "
+            "no @pytest.mark.sim",
+            pytrace=False,
+        )
 
 
 @pytest.hookimpl(wrapper=True)

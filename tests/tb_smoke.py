@@ -42,6 +42,7 @@ async def stream_monitor(dut):
     import random
 
     from hybrid_rrt.sim.streams import StreamRuleError, StreamRules, cocotb_monitor
+
     args = tb_args(required=("obey", "seed"))
     rng = random.Random(args["seed"])
     cocotb.start_soon(Clock(dut.clk, 10, unit="ns").start())
@@ -53,10 +54,12 @@ async def stream_monitor(dut):
 
     async def guarded():
         try:
-            await cocotb_monitor(dut.clk, dut.valid, dut.ready, dut.payload, "smoke", rst=dut.rst,
-                                 rules=rules)
+            await cocotb_monitor(
+                dut.clk, dut.valid, dut.ready, dut.payload, "smoke", rst=dut.rst, rules=rules
+            )
         except StreamRuleError as exc:
             caught.append(str(exc))
+
     cocotb.start_soon(guarded())
     for _ in range(3):
         await RisingEdge(dut.clk)
@@ -65,8 +68,7 @@ async def stream_monitor(dut):
         await RisingEdge(dut.clk)
         dut.ready.value = int(rng.random() < 0.3)
     await RisingEdge(dut.clk)
-    tb_output(caught=caught[0] if caught else None, transfers=rules.transfers,
-              stalls=rules.stalls)
+    tb_output(caught=caught[0] if caught else None, transfers=rules.transfers, stalls=rules.stalls)
 
 
 @cocotb.test()

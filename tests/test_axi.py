@@ -14,8 +14,14 @@ import pytest
 from hybrid_rrt import sim
 from hybrid_rrt.design import layout_fields
 from hybrid_rrt.gateware import regmap
-from hybrid_rrt.gateware.axi import (CFG_BASE, REGISTERS, RegisterMap, RrtAxiLite,
-                                     register_map, register_table)
+from hybrid_rrt.gateware.axi import (
+    CFG_BASE,
+    REGISTERS,
+    RegisterMap,
+    RrtAxiLite,
+    register_map,
+    register_table,
+)
 from hybrid_rrt.gateware.core import config_layout, config_value
 from hybrid_rrt.model.core import NodeRecord
 from hybrid_rrt.model.kinematics import make_kinematics
@@ -28,19 +34,54 @@ HEADER = Path(__file__).resolve().parents[1] / "hdl" / "zedboard" / "rrt_axi.h"
 # literals. RM_BASE depends on the design: 0x2000 for the cocotb design below (4 cores' blocks
 # end at 0x1100 and 200 records need 256 slots of 0x20 bytes: both round up to 0x2000).
 DOCUMENTED = {
-    "registers": {"ID": 0x0000, "INFO": 0x0004, "ARCH": 0x0008, "DEPTH": 0x000C,
-                  "CFG_BASE": 0x0010, "CFG_STRIDE": 0x0014, "RM_BASE": 0x0018,
-                  "RM_STRIDE": 0x001C, "CONTROL": 0x0020, "STATUS": 0x0024, "TARGET": 0x0028,
-                  "COUNT": 0x002C, "CYCLES_LO": 0x0030, "CYCLES_HI": 0x0034,
-                  "MAP_BASE": 0x0038, "MAP_WORDS": 0x003C, "MAP_SHAPE": 0x0040},
-    "cfg_base": 0x1000, "cfg_stride": 0x40,
-    "cfg_fields": {"seed": 0x00, "start.x": 0x04, "start.y": 0x08, "start.theta": 0x0C,
-                   "lo[0]": 0x10, "lo[1]": 0x14, "hi[0]": 0x18, "hi[1]": 0x1C,
-                   "goal[0]": 0x20, "goal[1]": 0x24, "goal_bias": 0x28, "step": 0x2C,
-                   "max_turn": 0x30, "max_climb": 0x34, "max_gamma": 0x38},
-    "rm_base": 0x2000, "rm_stride": 0x20,
-    "rm_fields": {"core": 0x00, "index": 0x04, "parent": 0x08, "state.x": 0x0C,
-                  "state.y": 0x10, "state.theta": 0x14},
+    "registers": {
+        "ID": 0x0000,
+        "INFO": 0x0004,
+        "ARCH": 0x0008,
+        "DEPTH": 0x000C,
+        "CFG_BASE": 0x0010,
+        "CFG_STRIDE": 0x0014,
+        "RM_BASE": 0x0018,
+        "RM_STRIDE": 0x001C,
+        "CONTROL": 0x0020,
+        "STATUS": 0x0024,
+        "TARGET": 0x0028,
+        "COUNT": 0x002C,
+        "CYCLES_LO": 0x0030,
+        "CYCLES_HI": 0x0034,
+        "MAP_BASE": 0x0038,
+        "MAP_WORDS": 0x003C,
+        "MAP_SHAPE": 0x0040,
+    },
+    "cfg_base": 0x1000,
+    "cfg_stride": 0x40,
+    "cfg_fields": {
+        "seed": 0x00,
+        "start.x": 0x04,
+        "start.y": 0x08,
+        "start.theta": 0x0C,
+        "lo[0]": 0x10,
+        "lo[1]": 0x14,
+        "hi[0]": 0x18,
+        "hi[1]": 0x1C,
+        "goal[0]": 0x20,
+        "goal[1]": 0x24,
+        "goal_bias": 0x28,
+        "step": 0x2C,
+        "max_turn": 0x30,
+        "max_climb": 0x34,
+        "max_gamma": 0x38,
+    },
+    "rm_base": 0x2000,
+    "rm_stride": 0x20,
+    "rm_fields": {
+        "core": 0x00,
+        "index": 0x04,
+        "parent": 0x08,
+        "state.x": 0x0C,
+        "state.y": 0x10,
+        "state.theta": 0x14,
+    },
 }
 
 # The cocotb design: 4 cores (hybrid, M = 1), 64 nodes each, a roadmap of 200 records (so
@@ -68,19 +109,24 @@ def test_documented_literals_match_the_docs_table():
         assert doc[f"CFG[k].{name}"] == f"0x1000 + 0x40*k + 0x{off:02X}", name
     for name, off in DOCUMENTED["rm_fields"].items():
         assert doc[f"RM[i].{name}"] == f"RM_BASE + 0x20*i + 0x{off:02X}", name
-    documented = {n for n, o in doc.items()
-                  if re.fullmatch(r"0x[0-9A-F]{4}|0x1000 \+ .+|RM_BASE \+ .+", o)}
-    assert documented == (set(DOCUMENTED["registers"]) |
-                          {f"CFG[k].{n}" for n in DOCUMENTED["cfg_fields"]} |
-                          {f"RM[i].{n}" for n in DOCUMENTED["rm_fields"]})
+    documented = {
+        n for n, o in doc.items() if re.fullmatch(r"0x[0-9A-F]{4}|0x1000 \+ .+|RM_BASE \+ .+", o)
+    }
+    assert documented == (
+        set(DOCUMENTED["registers"])
+        | {f"CFG[k].{n}" for n in DOCUMENTED["cfg_fields"]}
+        | {f"RM[i].{n}" for n in DOCUMENTED["rm_fields"]}
+    )
 
 
 def test_documented_literals_match_the_c_header():
-    defs = dict(re.findall(r"^#define (RRT_\w+)\s+(0x[0-9A-Fa-f]+)u", HEADER.read_text(),
-                           re.MULTILINE))
+    defs = dict(
+        re.findall(r"^#define (RRT_\w+)\s+(0x[0-9A-Fa-f]+)u", HEADER.read_text(), re.MULTILINE)
+    )
 
     def macro(name):
         return name.upper().replace(".", "_").replace("[", "").replace("]", "")
+
     for name, off in DOCUMENTED["registers"].items():
         assert int(defs[f"RRT_REG_{name}"], 16) == off, name
     for name, off in DOCUMENTED["cfg_fields"].items():
@@ -97,14 +143,15 @@ def test_register_rows_follow_the_layouts(kin):
     k = make_kinematics(kin)
     rows = register_map(k)
     names = [r["name"] for r in rows]
-    assert names[:len(REGISTERS)] == list(REGISTERS)
-    assert [int(r["offset"], 16) for r in rows[:len(REGISTERS)]] == list(REGISTERS.values())
+    assert names[: len(REGISTERS)] == list(REGISTERS)
+    assert [int(r["offset"], 16) for r in rows[: len(REGISTERS)]] == list(REGISTERS.values())
     cfg = layout_fields(config_layout(k))
     cfg_rows = [r for r in rows if r["name"].startswith("CFG[k].")]
     assert [r["name"][7:] for r in cfg_rows] == [f["name"] for f in cfg]
     stride = 4 * (1 << (len(cfg) - 1).bit_length())
-    assert [r["offset"] for r in cfg_rows] == [f"0x1000 + 0x{stride:X}*k + 0x{4 * j:02X}"
-                                               for j in range(len(cfg))]
+    assert [r["offset"] for r in cfg_rows] == [
+        f"0x1000 + 0x{stride:X}*k + 0x{4 * j:02X}" for j in range(len(cfg))
+    ]
     rm_rows = [r["name"][6:] for r in rows if r["name"].startswith("RM[i].")]
     assert rm_rows == ["core", "index", "parent"] + [f"state.{f}" for f in k.fields]
     assert len(names) == len(set(names))
@@ -123,8 +170,9 @@ def test_register_map_geometry():
     # the configuration block ends below the window, the window below the aperture's end
     assert CFG_BASE + small.n * small.cfg_stride <= small.rm_base
     assert small.rm_base + small.window_slots * small.rm_stride <= small.aperture
-    wing = RegisterMap(make_kinematics("fixedwing"), n=16, depth=65536, index_bits=12,
-                       core_bits=4, coord_bits=14)
+    wing = RegisterMap(
+        make_kinematics("fixedwing"), n=16, depth=65536, index_bits=12, core_bits=4, coord_bits=14
+    )
     assert (wing.cfg_stride, wing.rm_stride) == (0x80, 0x20)
     assert (wing.rm_base, wing.aperture) == (0x200000, 0x400000)
 
@@ -133,8 +181,11 @@ def test_register_map_errors():
     k = make_kinematics("differential")
     with pytest.raises(ValueError, match=r"^Cores must be an integer from 1 to 255, not 0$"):
         RegisterMap(k, n=0, depth=10, index_bits=4, core_bits=1, coord_bits=15)
-    with pytest.raises(ValueError, match=r"^Depth must be an integer from 1 to 65536, "
-                                         r"not 65537$"):
+    with pytest.raises(
+        ValueError,
+        match=r"^Depth must be an integer from 1 to 65536, "
+        r"not 65537$",
+    ):
         RegisterMap(k, n=1, depth=65537, index_bits=4, core_bits=1, coord_bits=15)
     regs = RegisterMap(k, n=4, depth=200, index_bits=6, core_bits=2, coord_bits=15)
     with pytest.raises(ValueError, match=r"^Core must be from 0 to 3, not 4$"):
@@ -157,8 +208,11 @@ def test_config_words_and_record_decoding():
     assert words[names.index("hi[1]")] == cfg.region.hi[1]
     assert words[names.index("step")] == kin.params["step"]
     # positions are unsigned coord_bits-bit fields (every node lies on the map), angles signed
-    assert [(f["width"], f["signed"]) for f in regs.record_fields[3:]] == \
-        [(15, False), (15, False), (16, True)]
+    assert [(f["width"], f["signed"]) for f in regs.record_fields[3:]] == [
+        (15, False),
+        (15, False),
+        (16, True),
+    ]
     rec = NodeRecord(3, 45, 17, (1234, 32767, -25000))
     raw = [3, 45, 17, 1234, 32767, -25000 & 0xFFFF]
     assert regs.decode_record(raw) == (rec.core, rec.index, rec.parent, rec.state)
@@ -174,14 +228,20 @@ def test_accelerator_parameters():
     info = dut.info_words()
     assert info["INFO"] == 4 | 15 << 8 | 6 << 16 | 0 << 24
     assert info["ARCH"] == 2 | 1 << 8
-    assert RrtAxiLite(plan, arch="hierarchical").target == 256          # default: the depth
+    assert RrtAxiLite(plan, arch="hierarchical").target == 256  # default: the depth
     with pytest.raises(TypeError, match=r"^Plan must be an ExplorationPlan, not 'map1'$"):
         RrtAxiLite("map1", arch="hybrid", m=1)
-    with pytest.raises(ValueError, match=r"^Architecture must be one of hierarchical, "
-                                         r"combinatorial, hybrid, not 'core'$"):
+    with pytest.raises(
+        ValueError,
+        match=r"^Architecture must be one of hierarchical, "
+        r"combinatorial, hybrid, not 'core'$",
+    ):
         RrtAxiLite(plan, arch="core")
-    with pytest.raises(ValueError, match=r"^Target must be an integer from 0 to 65535, "
-                                         r"not -1$"):
+    with pytest.raises(
+        ValueError,
+        match=r"^Target must be an integer from 0 to 65535, "
+        r"not -1$",
+    ):
         RrtAxiLite(plan, arch="hybrid", m=1, target=-1)
     with pytest.raises(TypeError, match=r"^Target must be an integer, not True$"):
         RrtAxiLite(plan, arch="hybrid", m=1, target=True)
@@ -192,7 +252,7 @@ def test_axi_slave_in_both_simulators():
     """configure_and_run, bus_errors, handshakes, busy_refusal_soft_reset (tb_axi) in Verilator
     and in Icarus, at the documented addresses; both must count the same cycles."""
     for simulator in sim.SIMULATORS:
-        sim.require(simulator)                  # in CI a missing simulator fails the test
+        sim.require(simulator)  # in CI a missing simulator fails the test
     plan = BUILTIN.plan()
     dut = RrtAxiLite(plan, arch="hybrid", m=1, depth=DEPTH, target=K_BUILTIN)
     assert dut.regs.rm_base == DOCUMENTED["rm_base"]
@@ -200,21 +260,30 @@ def test_axi_slave_in_both_simulators():
     cycles = {}
     for simulator in sim.SIMULATORS:
         b = sim.build(verilog, "rrt_axi", sim=simulator)
-        res = sim.run(b, "hybrid_rrt.sim.tb_axi",
-                      args={"builtin": BUILTIN.to_dict(), "runtime": RUNTIME.to_dict(),
-                            "target_builtin": K_BUILTIN, "target": K_RUNTIME,
-                            "regs": dut.regs.as_dict(), "info": dut.info_words(),
-                            "addresses": DOCUMENTED, "settle": 100})
+        res = sim.run(
+            b,
+            "hybrid_rrt.sim.tb_axi",
+            args={
+                "builtin": BUILTIN.to_dict(),
+                "runtime": RUNTIME.to_dict(),
+                "target_builtin": K_BUILTIN,
+                "target": K_RUNTIME,
+                "regs": dut.regs.as_dict(),
+                "info": dut.info_words(),
+                "addresses": DOCUMENTED,
+                "settle": 100,
+            },
+        )
         out = res.output
         assert res.tests == 4, simulator
-        for test in ("configure_and_run", "bus_errors", "handshakes",
-                     "busy_refusal_soft_reset"):
+        for test in ("configure_and_run", "bus_errors", "handshakes", "busy_refusal_soft_reset"):
             assert out.get(f"{test}_ok") is True, (simulator, test)
         assert sum(out["nodes_per_core"]) == K_RUNTIME
         cycles[simulator] = (out["cycles"], out["button_cycles"], out["after_reset_cycles"])
         assert min(cycles[simulator]) > 0, simulator
-    assert cycles["verilator"] == cycles["icarus"], \
+    assert cycles["verilator"] == cycles["icarus"], (
         f"Verilator and Icarus disagree on the cycle counts: {cycles}"
+    )
 
 
 @pytest.mark.sim
@@ -228,6 +297,7 @@ def test_axi_random_traffic_against_the_model():
     for the pauses must fail the run, so the hang check is shown to fire."""
     from hybrid_rrt.bench.soak_axi import BUILTIN as AXI_BUILTIN
     from hybrid_rrt.bench.soak_axi import soak_axi
+
     assert AXI_BUILTIN == BUILTIN
     for simulator in sim.SIMULATORS:
         sim.require(simulator)
@@ -239,11 +309,16 @@ def test_axi_random_traffic_against_the_model():
         for kind in ("refused", "misaligned", "unmapped", "runs", "soft_resets", "slverr"):
             assert out[kind] > 0, (simulator, kind)
     for mutant in ("refusal", "misaligned"):
-        out = soak_axi(transactions=500, seed=7, sim="verilator", mutant=mutant,
-                       opt="fast-build")
+        out = soak_axi(transactions=500, seed=7, sim="verilator", mutant=mutant, opt="fast-build")
         assert out["mismatches"] > 0 and not out["ok"], mutant
     # the watchdog can fire: with 2 cycles allowed per access and every channel paused most
     # of the time, an access takes longer and the cocotb test fails
     with pytest.raises(sim.SimulationFailed):
-        soak_axi(transactions=200, seed=7, sim="verilator", pause=250, tx_timeout_cycles=2,
-                 opt="fast-build")
+        soak_axi(
+            transactions=200,
+            seed=7,
+            sim="verilator",
+            pause=250,
+            tx_timeout_cycles=2,
+            opt="fast-build",
+        )

@@ -33,17 +33,29 @@ def _ros_map():
 
 def test_map_window_geometry():
     kin = make_kinematics("differential")
-    regs = RegisterMap(kin, n=4, depth=2048, index_bits=9, core_bits=2, coord_bits=15,
-                       map_shape=(128, 128))
+    regs = RegisterMap(
+        kin, n=4, depth=2048, index_bits=9, core_bits=2, coord_bits=15, map_shape=(128, 128)
+    )
     assert (regs.map_base, regs.map_words, regs.rm_base) == (0x2000, 512, 0x10000)
     assert regs.map_address(511) == 0x27FC and regs.map_shape_word == 128 | 128 << 10 | 1 << 20
-    n64 = RegisterMap(kin, n=64, depth=4096, index_bits=6, core_bits=6, coord_bits=15,
-                      map_shape=(128, 128))
-    assert (n64.map_base, n64.rm_base) == (0x2000, 0x20000)      # configuration ends at 0x2000
-    three = RegisterMap(make_kinematics("quadcopter"), n=4, depth=256, index_bits=6,
-                        core_bits=2, coord_bits=14, map_shape=(64, 64, 8))
-    assert (three.map_words, three.map_base, three.map_shape_word) == \
-        (1024, 0x2000, 64 | 64 << 10 | 8 << 20)
+    n64 = RegisterMap(
+        kin, n=64, depth=4096, index_bits=6, core_bits=6, coord_bits=15, map_shape=(128, 128)
+    )
+    assert (n64.map_base, n64.rm_base) == (0x2000, 0x20000)  # configuration ends at 0x2000
+    three = RegisterMap(
+        make_kinematics("quadcopter"),
+        n=4,
+        depth=256,
+        index_bits=6,
+        core_bits=2,
+        coord_bits=14,
+        map_shape=(64, 64, 8),
+    )
+    assert (three.map_words, three.map_base, three.map_shape_word) == (
+        1024,
+        0x2000,
+        64 | 64 << 10 | 8 << 20,
+    )
     assert three.map_base % (4 * three.map_words) == 0
     none = RegisterMap(kin, n=4, depth=200, index_bits=6, core_bits=2, coord_bits=15)
     assert (none.map_words, none.map_base, none.map_shape_word, none.rm_base) == (0, 0, 0, 0x2000)
@@ -51,10 +63,12 @@ def test_map_window_geometry():
         none.map_address(0)
     with pytest.raises(ValueError, match=r"^Map word must be from 0 to 511, not 512$"):
         regs.map_address(512)
-    with pytest.raises(ValueError, match=r"^Map shape must be 2 or 3 powers of two, not "
-                                         r"\(128, 96\)$"):
-        RegisterMap(kin, n=4, depth=1, index_bits=1, core_bits=1, coord_bits=8,
-                    map_shape=(128, 96))
+    with pytest.raises(
+        ValueError,
+        match=r"^Map shape must be 2 or 3 powers of two, not "
+        r"\(128, 96\)$",
+    ):
+        RegisterMap(kin, n=4, depth=1, index_bits=1, core_bits=1, coord_bits=8, map_shape=(128, 96))
     assert REGISTERS["MAP_BASE"] == 0x38 and REGISTERS["MAP_SHAPE"] == 0x40
     assert pack_map([1, 0, 1] + [0] * 28 + [1, 1]) == [0x80000005, 1]
 
@@ -99,8 +113,11 @@ def test_map_fitted_to_the_grid_or_rejected():
     assert fitted.shape == (32, 32)
     assert fitted.blocked[20:, :].all() and fitted.blocked[:, 20:].all()
     assert (fitted.blocked[:20, :20] == small.blocked).all()
-    with pytest.raises(MapError, match=r"^Map 'map3' is 128x128 cells, larger than the "
-                                       r"design's 32x32 grid \(resample it with --grid 32\)$"):
+    with pytest.raises(
+        MapError,
+        match=r"^Map 'map3' is 128x128 cells, larger than the "
+        r"design's 32x32 grid \(resample it with --grid 32\)$",
+    ):
         runfile.fit_to_grid(Scenario(map="map3").make_grid(2), (32, 32))
 
 
@@ -110,20 +127,25 @@ def test_configure_cli(tmp_path, capsys):
     # too large for the default 128 x 128 grid without --grid: one line, exit 2, nothing written
     assert main(["configure", "--map", ros, "--n", "4", "--out", str(out)]) == 2
     err = capsys.readouterr().err.splitlines()
-    assert err[-1] == ("hybrid-rrt: error: Map 'map' is 384x384 cells, larger than the "
-                       "design's 128x128 grid (resample it with --grid 128)")
+    assert err[-1] == (
+        "hybrid-rrt: error: Map 'map' is 384x384 cells, larger than the "
+        "design's 128x128 grid (resample it with --grid 128)"
+    )
     assert [line for line in err if line.startswith("hybrid-rrt: error")] == err[-1:]
     assert not out.exists()
-    assert main(["configure", "--map", ros, "--grid", "128", "--n", "64", "--out", str(out),
-                 "--json"]) == 0
-    words = [int.from_bytes(out.read_bytes()[i:i + 4], "little")
-             for i in range(0, len(out.read_bytes()), 4)]
+    assert (
+        main(["configure", "--map", ros, "--grid", "128", "--n", "64", "--out", str(out), "--json"])
+        == 0
+    )
+    words = [
+        int.from_bytes(out.read_bytes()[i : i + 4], "little")
+        for i in range(0, len(out.read_bytes()), 4)
+    ]
     run = runfile.parse_run(words)
     assert (run["n"], run["map_words"], run["cfg_words"], run["target"]) == (64, 512, 15, 1000)
     sc = Scenario(map=ros, grid=128, n=64, nodes=1000)
     assert words == runfile.run_words(runfile.runtime_plan(sc, (128, 128)), 1000)
-    assert main(["configure", "--map", "map3", "--n", "4", "--nodes", "0",
-                 "--out", str(out)]) == 2
+    assert main(["configure", "--map", "map3", "--n", "4", "--nodes", "0", "--out", str(out)]) == 2
 
 
 @pytest.mark.sim
@@ -133,14 +155,22 @@ def test_two_maps_in_a_row_in_both_simulators():
     and Icarus: both roadmaps equal the golden model's, both simulators count the same cycles,
     and map3 takes the cycles the ROM design (map3 built in) takes."""
     from hybrid_rrt.sim.tb_axi_load import simulate_via_axi
+
     for simulator in sim.SIMULATORS:
         sim.require(simulator)
     ros = Scenario(map=_ros_map(), grid=32, n=4, nodes=60, seed=2)
     runs = [BUILD, ros]
     results = {}
     for simulator in sim.SIMULATORS:
-        out, acc = simulate_via_axi(BUILD, runs, arch="hybrid", m=1, simulator=simulator,
-                                    opt="fast-build", assert_match=False)
+        out, acc = simulate_via_axi(
+            BUILD,
+            runs,
+            arch="hybrid",
+            m=1,
+            simulator=simulator,
+            opt="fast-build",
+            assert_match=False,
+        )
         assert out["via_axi"] is True and out["refused_map_write_ok"] is True
         got = out["runs"]
         assert [r["match"] for r in got] == [True, True], (simulator, got)
@@ -156,10 +186,14 @@ def test_two_maps_in_a_row_in_both_simulators():
     rom = RrtAxiLite(plan, arch="hybrid", m=1, comb_cores=acc.comb_cores)
     words = runfile.run_words(runfile.runtime_plan(BUILD, plan.grid.shape), BUILD.nodes)
     b = sim.build(sim.emit_verilog(rom, "rrt_axi"), "rrt_axi", sim="verilator")
-    res = sim.run(b, "hybrid_rrt.sim.tb_axi_load",
-                  args={"regs": rom.regs.as_dict(),
-                        "runs": [{"words": words, "scenario": BUILD.to_dict(),
-                                  "shape": list(plan.grid.shape)}]})
+    res = sim.run(
+        b,
+        "hybrid_rrt.sim.tb_axi_load",
+        args={
+            "regs": rom.regs.as_dict(),
+            "runs": [{"words": words, "scenario": BUILD.to_dict(), "shape": list(plan.grid.shape)}],
+        },
+    )
     (rom_run,) = res.output["runs"]
     assert rom_run["match"] is True and rom_run["map_cycles"] == 0
     assert rom_run["cycles"] == results["verilator"][0][0], (rom_run, results)
@@ -171,19 +205,31 @@ def test_a_wrong_run_is_reported():
     model checks against (Verilator; the build of the test above, so it is cached)."""
     from hybrid_rrt.planning import combinatorial_cores
     from hybrid_rrt.sim import tb_axi_load
+
     sim.require("verilator")
     plan = BUILD.plan()
-    acc = RrtAxiLite(tb_axi_load.blank_plan(plan), arch="hybrid", m=1,
-                     comb_cores=combinatorial_cores(plan, 1), map_load=True)
+    acc = RrtAxiLite(
+        tb_axi_load.blank_plan(plan),
+        arch="hybrid",
+        m=1,
+        comb_cores=combinatorial_cores(plan, 1),
+        map_load=True,
+    )
     words = runfile.run_words(runfile.runtime_plan(BUILD, plan.grid.shape), BUILD.nodes)
     h, w = runfile.HEADER_WORDS, words[6]
-    for k in range(4):                          # seed is each core's word 0
+    for k in range(4):  # seed is each core's word 0
         words[h + w + 15 * k] ^= 0x5EED
     words[-1] = sum(words[:-1]) & 0xFFFFFFFF
     b = sim.build(sim.emit_verilog(acc, "rrt_axi"), "rrt_axi", sim="verilator")
-    res = sim.run(b, "hybrid_rrt.sim.tb_axi_load", check=False,
-                  args={"regs": acc.regs.as_dict(), "assert_match": False,
-                        "runs": [{"words": words, "scenario": BUILD.to_dict(),
-                                  "shape": list(plan.grid.shape)}]})
+    res = sim.run(
+        b,
+        "hybrid_rrt.sim.tb_axi_load",
+        check=False,
+        args={
+            "regs": acc.regs.as_dict(),
+            "assert_match": False,
+            "runs": [{"words": words, "scenario": BUILD.to_dict(), "shape": list(plan.grid.shape)}],
+        },
+    )
     (run,) = res.output["runs"]
     assert run["match"] is False and run["errors"], run

@@ -19,8 +19,8 @@ def test_system_core_cycles_measures_each_core_at_its_share():
     plan = sc.plan()
     assert [r["core"] for r in out["runs"]] == [0, 1]
     for r in out["runs"]:
-        assert r["nodes"] == 20                         # ceil(80 / 4), root included
-        model = ModelCore(plan.configs[r["core"]])      # the testbench scored every record
+        assert r["nodes"] == 20  # ceil(80 / 4), root included
+        model = ModelCore(plan.configs[r["core"]])  # the testbench scored every record
         model.grow(20)
         assert (r["samples"], r["rejections"]) == (model.stats.samples, model.stats.rejections)
     cycles = sum(r["cycles"] for r in out["runs"])
@@ -31,8 +31,24 @@ def test_system_core_cycles_measures_each_core_at_its_share():
 @pytest.mark.sim
 def test_bench_core_cli_writes_the_system_size_result(tmp_path, capsys):
     sim.require("verilator")
-    assert main(["bench", "core", "--n", "4", "--cores", "1", "--nodes", "40", "--json",
-                 "--out", str(tmp_path)]) == 0
+    assert (
+        main(
+            [
+                "bench",
+                "core",
+                "--n",
+                "4",
+                "--cores",
+                "1",
+                "--nodes",
+                "40",
+                "--json",
+                "--out",
+                str(tmp_path),
+            ]
+        )
+        == 0
+    )
     printed = json.loads(capsys.readouterr().out)
     saved = json.loads((tmp_path / "core-map1-differential-verilator-u2-n4.json").read_text())
     assert printed == saved

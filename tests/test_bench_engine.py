@@ -12,16 +12,32 @@ from hybrid_rrt.bench.sweep import RunSpec, load_runs, sweep
 
 
 def _fake_result(spec, cycles):
-    return {"key": spec.key, "spec": spec.to_dict(), "cycles": cycles, "arch": spec.arch,
-            "n": spec.n, "m": spec.m, "match": True, "nodes": spec.nodes,
-            "combinatorial_cores": []}
+    return {
+        "key": spec.key,
+        "spec": spec.to_dict(),
+        "cycles": cycles,
+        "arch": spec.arch,
+        "n": spec.n,
+        "m": spec.m,
+        "match": True,
+        "nodes": spec.nodes,
+        "combinatorial_cores": [],
+    }
 
 
-SPECS = [RunSpec("map1", "differential", "core", 1, None, seed, 100) for seed in (1, 2)] + \
-        [RunSpec("map1", "differential", arch, 4, None, seed, 100)
-         for arch in ("combinatorial", "hierarchical") for seed in (1, 2)]
-CYCLES = {("core", 1): 4000, ("core", 2): 4400, ("combinatorial", 1): 1000,
-          ("combinatorial", 2): 1100, ("hierarchical", 1): 2000, ("hierarchical", 2): 2000}
+SPECS = [RunSpec("map1", "differential", "core", 1, None, seed, 100) for seed in (1, 2)] + [
+    RunSpec("map1", "differential", arch, 4, None, seed, 100)
+    for arch in ("combinatorial", "hierarchical")
+    for seed in (1, 2)
+]
+CYCLES = {
+    ("core", 1): 4000,
+    ("core", 2): 4400,
+    ("combinatorial", 1): 1000,
+    ("combinatorial", 2): 1100,
+    ("hierarchical", 1): 2000,
+    ("hierarchical", 2): 2000,
+}
 
 
 def test_sweep_resumes_and_retries_failures(tmp_path, monkeypatch):
@@ -41,15 +57,20 @@ def test_sweep_resumes_and_retries_failures(tmp_path, monkeypatch):
     assert [r["key"] for r in runs] == [s.key for s in SPECS]
     assert "error" in runs[-1]
     with open(tmp_path / "runs.jsonl", "a") as f:
-        f.write('{"key": "torn')                      # an interrupted write
+        f.write('{"key": "torn')  # an interrupted write
     assert len(load_runs(tmp_path)) == 6
 
     calls.clear()
-    monkeypatch.setattr(sweep_mod, "run_one", lambda spec: (
-        calls.append(spec.key), _fake_result(spec, CYCLES[(spec.arch, spec.seed)]))[1])
+    monkeypatch.setattr(
+        sweep_mod,
+        "run_one",
+        lambda spec: (calls.append(spec.key), _fake_result(spec, CYCLES[(spec.arch, spec.seed)]))[
+            1
+        ],
+    )
     with ThreadPoolExecutor(2) as ex:
         runs, failures = sweep(SPECS, tmp_path, executor=ex, progress=False)
-    assert calls == [SPECS[-1].key] and failures == []      # only the failed run again
+    assert calls == [SPECS[-1].key] and failures == []  # only the failed run again
     assert all("error" not in r for r in runs)
     assert [r["cycles"] for r in runs] == [CYCLES[(s.arch, s.seed)] for s in SPECS]
 
@@ -58,7 +79,7 @@ def test_speedup_is_t1_over_tn_per_seed():
     runs = [_fake_result(s, CYCLES[(s.arch, s.seed)]) for s in SPECS]
     rows = {(r["arch"], r["n"]): r for r in summarize(runs) if r["arch"] != "single"}
     comb = rows[("combinatorial", 4)]
-    assert comb["speedup_mean"] == pytest.approx(4.0)           # 4000/1000 and 4400/1100
+    assert comb["speedup_mean"] == pytest.approx(4.0)  # 4000/1000 and 4400/1100
     assert comb["speedup_std"] == 0.0 and comb["reps"] == 2
     hier = rows[("hierarchical", 4)]
     assert hier["speedup_mean"] == pytest.approx((2.0 + 2.2) / 2, abs=1e-3)
@@ -73,15 +94,23 @@ def test_design_resources_lists_a_timed_out_design(tmp_path, monkeypatch):
             raise subprocess.TimeoutExpired("yosys", kw["timeout"])
         if n == 1:
             raise RuntimeError("Yosys failed on write_network twice; last log lines:\n...")
-        total = {"lut": 1000 * n, "ff": 500 * n, "carry4": 10, "dsp": 4 * n, "bram18": n,
-                 "bram36": 0, "lutram": 0, "fits_xc7z020": True}
+        total = {
+            "lut": 1000 * n,
+            "ff": 500 * n,
+            "carry4": 10,
+            "dsp": 4 * n,
+            "bram18": n,
+            "bram36": 0,
+            "lutram": 0,
+            "fits_xc7z020": True,
+        }
         return {"blocks": {"core": {**total, "count": n}}, "total": total, "comb_cores": []}
 
     monkeypatch.setattr(report, "resources_system", fake)
     runs = [_fake_result(s, 1) for s in SPECS]
     out = figures.design_resources(runs, tmp_path, timeout=5)
     by_arch = {d["arch"]: d for d in out}
-    assert set(by_arch) == {"core", "combinatorial", "hierarchical"}   # one per design
+    assert set(by_arch) == {"core", "combinatorial", "hierarchical"}  # one per design
     assert by_arch["combinatorial"]["error"] == "Yosys did not finish within 5 s"
     assert by_arch["combinatorial"]["power_w"] is None
     assert by_arch["hierarchical"]["resources"]["lut"] == 4000
@@ -93,19 +122,56 @@ def test_design_resources_lists_a_timed_out_design(tmp_path, monkeypatch):
 def test_measurements_csv_feeds_plan_fit(tmp_path):
     from hybrid_rrt.bench.report import write_measurements
     from hybrid_rrt.planning.measurements import read_measurements
-    rows = [{"map": "map1", "kinematics": "differential", "arch": a, "n": n, "m": None,
-             "speedup_mean": s, "reps": 1}
-            for a, pts in (("combinatorial", ((4, 4.1), (16, 16.3), (32, 34.3))),
-                           ("hierarchical", ((4, 4.0), (16, 16.2), (32, 34.1))))
-            for n, s in pts]
-    rows.append({"map": "map1", "kinematics": "differential", "arch": "single", "n": 1,
-                 "m": None, "speedup_mean": 1.0, "reps": 1})
-    designs = [{"map": "map1", "kinematics": "differential", "arch": r["arch"], "n": r["n"],
-                "m": None, "power_w": 0.1 * r["n"] if r["n"] != 32 else None} for r in rows]
+
+    rows = [
+        {
+            "map": "map1",
+            "kinematics": "differential",
+            "arch": a,
+            "n": n,
+            "m": None,
+            "speedup_mean": s,
+            "reps": 1,
+        }
+        for a, pts in (
+            ("combinatorial", ((4, 4.1), (16, 16.3), (32, 34.3))),
+            ("hierarchical", ((4, 4.0), (16, 16.2), (32, 34.1))),
+        )
+        for n, s in pts
+    ]
+    rows.append(
+        {
+            "map": "map1",
+            "kinematics": "differential",
+            "arch": "single",
+            "n": 1,
+            "m": None,
+            "speedup_mean": 1.0,
+            "reps": 1,
+        }
+    )
+    designs = [
+        {
+            "map": "map1",
+            "kinematics": "differential",
+            "arch": r["arch"],
+            "n": r["n"],
+            "m": None,
+            "power_w": 0.1 * r["n"] if r["n"] != 32 else None,
+        }
+        for r in rows
+    ]
     written = write_measurements(rows, designs, tmp_path)
-    assert [(w["arch"], w["n"]) for w in written] == [("combinatorial", 4), ("combinatorial", 16),
-                                                      ("hierarchical", 4), ("hierarchical", 16)]
+    assert [(w["arch"], w["n"]) for w in written] == [
+        ("combinatorial", 4),
+        ("combinatorial", 16),
+        ("hierarchical", 4),
+        ("hierarchical", 16),
+    ]
     got = read_measurements(tmp_path / "measurements.csv")
     assert [(g.arch, g.n, g.speedup, g.power) for g in got] == [
-        ("combinatorial", 4, 4.1, 0.4), ("combinatorial", 16, 16.3, 1.6),
-        ("hierarchical", 4, 4.0, 0.4), ("hierarchical", 16, 16.2, 1.6)]
+        ("combinatorial", 4, 4.1, 0.4),
+        ("combinatorial", 16, 16.3, 1.6),
+        ("hierarchical", 4, 4.0, 0.4),
+        ("hierarchical", 16, 16.2, 1.6),
+    ]

@@ -20,23 +20,37 @@ from hybrid_rrt.boards.zedboard import ZedBoardPlatform
 
 
 # ---- Independent table, from Zedboard-Master.xdc ----------------------------------------
-XDC_GCLK = "Y9"                                                    # "GCLK", bank 13
+XDC_GCLK = "Y9"  # "GCLK", bank 13
 XDC_LD = ["T22", "T21", "U22", "U21", "V22", "W22", "U19", "U14"]  # "LD0".."LD7", bank 33
 XDC_SW = ["F22", "G22", "H22", "F21", "H19", "H18", "H17", "M15"]  # "SW0".."SW7", bank 35
-XDC_BTN = {"center": "P16", "down": "R16", "left": "N15",          # BTNC/D/L/R/U, bank 34
-           "right": "R18", "up": "T18"}
-XDC_OLED = {"dc": "U10", "res": "U9", "sclk": "AB12",              # "OLED-*", bank 13
-            "sdin": "AA12", "vbat": "U11", "vdd": "U12"}
-XDC_VGA = {"r": ["V20", "U20", "V19", "V18"],                      # "VGA-R1".."R4", bank 33
-           "g": ["AB22", "AA22", "AB21", "AA21"],
-           "b": ["Y21", "Y20", "AB20", "AB19"],
-           "hs": ["AA19"], "vs": ["Y19"]}
+XDC_BTN = {
+    "center": "P16",
+    "down": "R16",
+    "left": "N15",  # BTNC/D/L/R/U, bank 34
+    "right": "R18",
+    "up": "T18",
+}
+XDC_OLED = {
+    "dc": "U10",
+    "res": "U9",
+    "sclk": "AB12",  # "OLED-*", bank 13
+    "sdin": "AA12",
+    "vbat": "U11",
+    "vdd": "U12",
+}
+XDC_VGA = {
+    "r": ["V20", "U20", "V19", "V18"],  # "VGA-R1".."R4", bank 33
+    "g": ["AB22", "AA22", "AB21", "AA21"],
+    "b": ["Y21", "Y20", "AB20", "AB19"],
+    "hs": ["AA19"],
+    "vs": ["Y19"],
+}
 # Pmod header pins 1 2 3 4 7 8 9 10 (JA/JB: "JA1".."JA10"; JC/JD: x1_P x1_N x2_P x2_N ...).
 XDC_PMOD = {
-    0: ["Y11", "AA11", "Y10", "AA9", "AB11", "AB10", "AB9", "AA8"],   # JA
-    1: ["W12", "W11", "V10", "W8", "V12", "W10", "V9", "V8"],         # JB
-    2: ["AB7", "AB6", "Y4", "AA4", "R6", "T6", "T4", "U4"],           # JC
-    3: ["V7", "W7", "V5", "V4", "W6", "W5", "U6", "U5"],              # JD
+    0: ["Y11", "AA11", "Y10", "AA9", "AB11", "AB10", "AB9", "AA8"],  # JA
+    1: ["W12", "W11", "V10", "W8", "V12", "W10", "V9", "V8"],  # JB
+    2: ["AB7", "AB6", "Y4", "AA4", "R6", "T6", "T4", "U4"],  # JC
+    3: ["V7", "W7", "V5", "V4", "W6", "W5", "U6", "U5"],  # JD
 }
 # Bank voltages per the XDC's IOSTANDARD section: 13 and 33 fixed 3.3 V; 34/35 = VADJ (1.8 V default).
 FIXED_IOSTD = "LVCMOS33"
@@ -44,6 +58,7 @@ VADJ_DEFAULT_IOSTD = "LVCMOS18"
 
 
 # ---- Helpers --------------------------------------------------------------------------
+
 
 class Blinky(Elaboratable):
     """LED0 blinks from the default clock; SW0 drives LED1."""
@@ -90,12 +105,17 @@ class AllUserIO(Elaboratable):
 
 
 def _add_pmod_test_resources(platform):
-    platform.add_resources([
-        Resource(f"test_pmod{n}", 0,
-                 Pins("1 2 3 4 7 8 9 10", dir="o", conn=("pmod", n)),
-                 Attrs(IOSTANDARD="LVCMOS33"))
-        for n in XDC_PMOD
-    ])
+    platform.add_resources(
+        [
+            Resource(
+                f"test_pmod{n}",
+                0,
+                Pins("1 2 3 4 7 8 9 10", dir="o", conn=("pmod", n)),
+                Attrs(IOSTANDARD="LVCMOS33"),
+            )
+            for n in XDC_PMOD
+        ]
+    )
 
 
 _LOC_RE = re.compile(r'^set_property LOC (\S+) \[get_ports "(.+)"\]$')
@@ -136,8 +156,10 @@ def _check_port(ports, port, pin, iostd):
 
 # ---- Tests ----------------------------------------------------------------------------
 
+
 def test_import_from_package_root():
     import hybrid_rrt.boards as boards
+
     assert boards.ZedBoardPlatform is ZedBoardPlatform
 
 
@@ -145,6 +167,7 @@ def test_the_installed_platform_is_the_design_card():
     """hybrid_rrt.boards is boards/ at the repository root, shipped (pyproject's package-dir)."""
     import hybrid_rrt.boards.zedboard as module
     from hybrid_rrt.zedboard.platform import ps_platform, zedboard_platform_class
+
     assert Path(module.__file__).read_bytes() == (REPO / "boards" / "zedboard.py").read_bytes()
     assert zedboard_platform_class() is ZedBoardPlatform
     assert isinstance(ps_platform(), ZedBoardPlatform)
@@ -222,12 +245,13 @@ def test_pmod_connector_shape():
         assert [mapping[k] for k in ("1", "2", "3", "4", "7", "8", "9", "10")] == pins
 
 
-@pytest.mark.parametrize("vadj, iostd", [("1.8", "LVCMOS18"), ("2.5", "LVCMOS25"),
-                                         ("3.3", "LVCMOS33")])
+@pytest.mark.parametrize(
+    "vadj, iostd", [("1.8", "LVCMOS18"), ("2.5", "LVCMOS25"), ("3.3", "LVCMOS33")]
+)
 def test_vadj_selects_bank_34_35_iostandard(vadj, iostd):
     _, _, (ports, _) = _build(Blinky(), ZedBoardPlatform(vadj=vadj))
-    _check_port(ports, "switch_0__io", XDC_SW[0], iostd)      # bank 35 follows VADJ
-    _check_port(ports, "led_0__io", XDC_LD[0], FIXED_IOSTD)    # bank 33 does not
+    _check_port(ports, "switch_0__io", XDC_SW[0], iostd)  # bank 35 follows VADJ
+    _check_port(ports, "led_0__io", XDC_LD[0], FIXED_IOSTD)  # bank 33 does not
     _check_port(ports, "clk100_0__io", XDC_GCLK, FIXED_IOSTD)  # bank 13 does not
 
 

@@ -29,9 +29,25 @@ def test_maps_show_draws_a_png(tmp_path, capsys):
 
 
 def test_explore_json_and_plot(tmp_path, capsys):
-    out = _json(capsys, ["explore", "--map", "map1", "--kinematics", "differential", "--n", "4",
-                         "--nodes", "300", "--seed", "1", "--json", "--plot",
-                         str(tmp_path / "r.png")])
+    out = _json(
+        capsys,
+        [
+            "explore",
+            "--map",
+            "map1",
+            "--kinematics",
+            "differential",
+            "--n",
+            "4",
+            "--nodes",
+            "300",
+            "--seed",
+            "1",
+            "--json",
+            "--plot",
+            str(tmp_path / "r.png"),
+        ],
+    )
     assert out["nodes"] == 300 and sum(out["nodes_per_core"]) == 300
     assert len(out["nodes_per_core"]) == 4 and min(out["nodes_per_core"]) > 1
     assert out["samples"] >= 296 and out["rejections"] == out["samples"] - 296
@@ -42,20 +58,26 @@ def test_explore_json_and_plot(tmp_path, capsys):
 
 
 def test_explore_aerial_uses_the_3d_map(capsys):
-    out = _json(capsys, ["explore", "--kinematics", "quadcopter", "--n", "2", "--nodes", "80",
-                         "--json"])
+    out = _json(
+        capsys, ["explore", "--kinematics", "quadcopter", "--n", "2", "--nodes", "80", "--json"]
+    )
     assert out["map"] == "map1-3d" and out["nodes"] == 80
 
 
-@pytest.mark.parametrize("argv,message", [
-    (["explore", "--map", "nosuch"], "is neither a built-in map"),
-    (["explore", "--n", "0"], "argument --n: expected a positive integer, not '0'"),
-    (["explore", "--kinematics", "quadcopter", "--max-turn", "0.3"],
-     "--max-turn does not apply to quadcopter kinematics"),
-    (["explore", "--step", "-1"], "Step must be between 0.00390625 and 63.9961"),
-    (["explore", "--map", "map1-3d"], "Map 'map1-3d' is 3-D, but a 2-D map is needed"),
-    (["maps", "--out", "x.png"], "--out needs --show MAP"),
-])
+@pytest.mark.parametrize(
+    "argv,message",
+    [
+        (["explore", "--map", "nosuch"], "is neither a built-in map"),
+        (["explore", "--n", "0"], "argument --n: expected a positive integer, not '0'"),
+        (
+            ["explore", "--kinematics", "quadcopter", "--max-turn", "0.3"],
+            "--max-turn does not apply to quadcopter kinematics",
+        ),
+        (["explore", "--step", "-1"], "Step must be between 0.00390625 and 63.9961"),
+        (["explore", "--map", "map1-3d"], "Map 'map1-3d' is 3-D, but a 2-D map is needed"),
+        (["maps", "--out", "x.png"], "--out needs --show MAP"),
+    ],
+)
 def test_bad_input_exits_2_with_one_line(capsys, argv, message):
     assert main(argv) == 2
     err = capsys.readouterr().err

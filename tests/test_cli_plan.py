@@ -5,8 +5,7 @@ import json
 import pytest
 
 from hybrid_rrt.cli import main
-from hybrid_rrt.planning import (ModelSet, fit_models, paper_measurements, solve_m,
-                                 tag_cores)
+from hybrid_rrt.planning import ModelSet, fit_models, paper_measurements, solve_m, tag_cores
 from hybrid_rrt.maps import builtin_map
 from hybrid_rrt.maps.starts import decompose
 
@@ -14,7 +13,7 @@ from hybrid_rrt.maps.starts import decompose
 def run(capsys, *argv):
     try:
         code = main(list(argv))
-    except SystemExit as exc:                       # argparse usage errors
+    except SystemExit as exc:  # argparse usage errors
         code = exc.code
     out, err = capsys.readouterr()
     return code, out, err
@@ -23,7 +22,7 @@ def run(capsys, *argv):
 def run_json(capsys, *argv):
     code, out, err = run(capsys, *argv, "--json")
     assert code == 0, err
-    assert out.count("\n") == 1                      # exactly one JSON object
+    assert out.count("\n") == 1  # exactly one JSON object
     return json.loads(out)
 
 
@@ -43,8 +42,22 @@ def test_json_keys_without_map(capsys):
 
 
 def test_json_with_map_matches_library(capsys):
-    d = run_json(capsys, "plan", "--n", "16", "--power-budget", "12", "--map", "map1",
-                 "--starts", "random", "--seed", "4", "--alpha", "0.011")
+    d = run_json(
+        capsys,
+        "plan",
+        "--n",
+        "16",
+        "--power-budget",
+        "12",
+        "--map",
+        "map1",
+        "--starts",
+        "random",
+        "--seed",
+        "4",
+        "--alpha",
+        "0.011",
+    )
     g = builtin_map("map1")
     starts = decompose(g, 16, seed=4, starts="random").starts
     t = tag_cores(g, starts, solve_m(16, 12).m, alpha=0.011)
@@ -63,8 +76,9 @@ def test_3d_map_by_name(capsys):
 
 
 def test_text_with_map_and_unmet_alpha(capsys):
-    code, out, _ = run(capsys, "plan", "--n", "8", "--power-budget", "25", "--map", "map2",
-                       "--alpha", "0.5")
+    code, out, _ = run(
+        capsys, "plan", "--n", "8", "--power-budget", "25", "--map", "map2", "--alpha", "0.5"
+    )
     assert code == 0
     assert "4-connected BFS" in out and "combinatorial cores: 0 1 2 3 4 5 6 7" in out
     assert "alpha 0.5: NOT met; at most 0 cores reach a mean A_comb of 0.5" in out
@@ -73,19 +87,28 @@ def test_text_with_map_and_unmet_alpha(capsys):
 def test_infeasible_budget_exit_2(capsys):
     code, out, err = run(capsys, "plan", "--n", "64", "--power-budget", "10")
     assert code == 2 and out == ""
-    assert err == ("hybrid-rrt: error: No M from 1 to 64 meets the power budget of 10 W: the "
-                   "smallest achievable P_total is 15.0709 W, at M=1\n")
+    assert err == (
+        "hybrid-rrt: error: No M from 1 to 64 meets the power budget of 10 W: the "
+        "smallest achievable P_total is 15.0709 W, at M=1\n"
+    )
 
 
-@pytest.mark.parametrize("argv, message", [
-    (["plan", "--n", "8"], "plan needs --n and --power-budget (or --fit DATA)"),
-    (["plan", "--n", "8", "--power-budget", "9", "--alpha", "0.1"], "--alpha needs --map"),
-    (["plan", "--n", "8", "--power-budget", "9", "--starts", "random"], "--starts needs --map"),
-    (["plan", "--n", "8", "--power-budget", "9", "--out", "x.json"],
-     "--out applies to --fit only"),
-    (["plan", "--fit", "r.csv", "--n", "8"],
-     "--fit does not take --n; fit first, then plan with --models FILE.json"),
-])
+@pytest.mark.parametrize(
+    "argv, message",
+    [
+        (["plan", "--n", "8"], "plan needs --n and --power-budget (or --fit DATA)"),
+        (["plan", "--n", "8", "--power-budget", "9", "--alpha", "0.1"], "--alpha needs --map"),
+        (["plan", "--n", "8", "--power-budget", "9", "--starts", "random"], "--starts needs --map"),
+        (
+            ["plan", "--n", "8", "--power-budget", "9", "--out", "x.json"],
+            "--out applies to --fit only",
+        ),
+        (
+            ["plan", "--fit", "r.csv", "--n", "8"],
+            "--fit does not take --n; fit first, then plan with --models FILE.json",
+        ),
+    ],
+)
 def test_bad_input_exit_2(capsys, argv, message):
     code, out, err = run(capsys, *argv)
     assert code == 2 and out == ""
@@ -99,17 +122,28 @@ def test_unknown_map_exit_2(capsys):
     assert err.startswith("hybrid-rrt: error: ") and "nowhere" in err and err.count("\n") == 1
 
 
-@pytest.mark.parametrize("argv, message", [
-    (["--n", "0", "--power-budget", "5"], "argument --n: expected a positive integer, not '0'"),
-    (["--n", "4", "--power-budget", "-5"],
-     "argument --power-budget: expected a positive number of watts, not '-5'"),
-    (["--n", "4", "--power-budget", "nan"],
-     "argument --power-budget: expected a positive number of watts, not 'nan'"),
-    (["--n", "4", "--power-budget", "many"],
-     "argument --power-budget: expected a number of watts, not 'many'"),
-    (["--fit", "x", "--degree", "two"],
-     "argument --degree: expected auto or a non-negative integer, not 'two'"),
-])
+@pytest.mark.parametrize(
+    "argv, message",
+    [
+        (["--n", "0", "--power-budget", "5"], "argument --n: expected a positive integer, not '0'"),
+        (
+            ["--n", "4", "--power-budget", "-5"],
+            "argument --power-budget: expected a positive number of watts, not '-5'",
+        ),
+        (
+            ["--n", "4", "--power-budget", "nan"],
+            "argument --power-budget: expected a positive number of watts, not 'nan'",
+        ),
+        (
+            ["--n", "4", "--power-budget", "many"],
+            "argument --power-budget: expected a number of watts, not 'many'",
+        ),
+        (
+            ["--fit", "x", "--degree", "two"],
+            "argument --degree: expected auto or a non-negative integer, not 'two'",
+        ),
+    ],
+)
 def test_argparse_errors_exit_2(capsys, argv, message):
     code, out, err = run(capsys, "plan", *argv)
     assert code == 2 and out == ""
@@ -118,8 +152,10 @@ def test_argparse_errors_exit_2(capsys, argv, message):
 
 def test_fit_then_plan_with_models(capsys, tmp_path):
     data = tmp_path / "results.csv"
-    data.write_text("arch,n,speedup,power,map\n" + "".join(
-        f"{r.arch},{r.n},{r.speedup},{r.power},map1\n" for r in paper_measurements()))
+    data.write_text(
+        "arch,n,speedup,power,map\n"
+        + "".join(f"{r.arch},{r.n},{r.speedup},{r.power},map1\n" for r in paper_measurements())
+    )
     out_file = tmp_path / "models.json"
     code, out, err = run(capsys, "plan", "--fit", str(data), "--out", str(out_file))
     assert code == 0, err
@@ -127,15 +163,20 @@ def test_fit_then_plan_with_models(capsys, tmp_path):
     assert f"written: {out_file}" in out
     saved = ModelSet.load(out_file)
     assert saved == fit_models(paper_measurements()).models
-    d = run_json(capsys, "plan", "--n", "64", "--power-budget", "25", "--models",
-                 str(out_file))
+    d = run_json(capsys, "plan", "--n", "64", "--power-budget", "25", "--models", str(out_file))
     assert d["m"] == 29 and d["models"] == "results.csv"
 
 
 def test_fit_json_and_degree(capsys, tmp_path):
     data = tmp_path / "r.json"
-    data.write_text(json.dumps([{"arch": r.arch, "n": r.n, "speedup": r.speedup, "power": r.power}
-                                for r in paper_measurements()]))
+    data.write_text(
+        json.dumps(
+            [
+                {"arch": r.arch, "n": r.n, "speedup": r.speedup, "power": r.power}
+                for r in paper_measurements()
+            ]
+        )
+    )
     d = run_json(capsys, "plan", "--fit", str(data), "--degree", "2")
     assert [len(d[k]) for k in ("S_hier", "P_hier", "S_comb", "P_comb")] == [3, 3, 3, 3]
     assert all(d["fit"][k]["degree"] == 2 for k in ("S_hier", "P_hier", "S_comb", "P_comb"))
@@ -147,8 +188,10 @@ def test_fit_bad_file_exit_2(capsys, tmp_path):
     data.write_text("arch,n,speed\nhybrid,1,2\n")
     code, out, err = run(capsys, "plan", "--fit", str(data))
     assert code == 2
-    assert err == (f"hybrid-rrt: error: {data}: CSV header has no 'speedup' column "
-                   f"(needs arch, n, speedup, power)\n")
+    assert err == (
+        f"hybrid-rrt: error: {data}: CSV header has no 'speedup' column "
+        f"(needs arch, n, speedup, power)\n"
+    )
 
 
 def test_bad_models_file_exit_2(capsys, tmp_path):

@@ -23,8 +23,11 @@ def _run(simulator, name, core=1, **args):
     sc = SCENARIOS[name]
     cfg = sc.plan().configs[core]
     b, dut = core_build(cfg, sim=simulator, core_bits=2)
-    res = sim.run(b, "hybrid_rrt.sim.tb_core",
-                  args={"scenario": sc.to_dict(), "core": core, "core_bits": 2, **args})
+    res = sim.run(
+        b,
+        "hybrid_rrt.sim.tb_core",
+        args={"scenario": sc.to_dict(), "core": core, "core_bits": 2, **args},
+    )
     return res
 
 
@@ -73,8 +76,18 @@ def test_core_2000_nodes_on_a_128_grid(mp):
     cfg = sc.plan().configs[0]
     assert cfg.grid.shape == (128, 128) and cfg.capacity == capacity
     b, _ = core_build(cfg, sim="verilator", core_bits=1)
-    res = sim.run(b, "hybrid_rrt.sim.tb_core",
-                  args={"scenario": sc.to_dict(), "core": 0, "core_bits": 1, "mode": "records",
-                        "nodes": nodes, "ready_prob": 0.6, "seed": 2000})
+    res = sim.run(
+        b,
+        "hybrid_rrt.sim.tb_core",
+        args={
+            "scenario": sc.to_dict(),
+            "core": 0,
+            "core_bits": 1,
+            "mode": "records",
+            "nodes": nodes,
+            "ready_prob": 0.6,
+            "seed": 2000,
+        },
+    )
     assert res.output["nodes"] == nodes == res.output["transfers"]
     assert res.output["stalls"] > 0

@@ -26,9 +26,11 @@ def test_network_synthetic_producers(simulator, name, target):
     n, comb = NETWORKS[name]
     b, net = network_build(n, comb, sim=simulator, depth=512, fifo_depth=4)
     per = 60
-    res = sim.run(b, "hybrid_rrt.sim.tb_network",
-                  args={"n": n, "ports": net.ports, "target": target, "per_producer": per,
-                        "seed": n})
+    res = sim.run(
+        b,
+        "hybrid_rrt.sim.tb_network",
+        args={"n": n, "ports": net.ports, "target": target, "per_producer": per, "seed": n},
+    )
     want = min(target, n * per)
     assert res.output["count"] == want
     assert sum(res.output["per_producer"]) == want
@@ -44,24 +46,37 @@ SYSTEMS = [("hierarchical", None), ("combinatorial", None), ("hybrid", "half")]
 @pytest.mark.parametrize("arch,m", SYSTEMS)
 def test_system_roadmap_matches_model_in_both_simulators(arch, m, n, target):
     for simulator in sim.SIMULATORS:
-        sim.require(simulator)                  # in CI a missing simulator fails the test
+        sim.require(simulator)  # in CI a missing simulator fails the test
     m = n // 4 if m == "half" else m
-    sc = Scenario(map="map1", kinematics="differential", n=n, seed=4, nodes=target,
-                  capacity=128 if n == 4 else 64)
+    sc = Scenario(
+        map="map1",
+        kinematics="differential",
+        n=n,
+        seed=4,
+        nodes=target,
+        capacity=128 if n == 4 else 64,
+    )
     plan = sc.plan()
     cycles = {}
     for simulator in sim.SIMULATORS:
         b, system = system_build(plan, arch, sim=simulator, m=m)
-        res = sim.run(b, "hybrid_rrt.sim.tb_system",
-                      args={"scenario": sc.to_dict(), "target": target,
-                            "record_widths": system.record_widths,
-                            "settle": 300})
+        res = sim.run(
+            b,
+            "hybrid_rrt.sim.tb_system",
+            args={
+                "scenario": sc.to_dict(),
+                "target": target,
+                "record_widths": system.record_widths,
+                "settle": 300,
+            },
+        )
         out = res.output
         assert out["match"] and out["nodes"] == target and out["cycles"] > 0, simulator
         assert sum(out["nodes_per_core"]) == target and min(out["nodes_per_core"]) > 0
         cycles[simulator] = out["cycles"]
-    assert cycles["verilator"] == cycles["icarus"], \
+    assert cycles["verilator"] == cycles["icarus"], (
         f"Verilator and Icarus disagree on the cycle count: {cycles}"
+    )
 
 
 @pytest.mark.sim
@@ -78,9 +93,16 @@ def test_3d_system_mixing_a_shared_and_an_own_cordic_matches_model():
         b, system = system_build(plan, "hybrid", sim=simulator, m=1, cordic_share=3)
         assert system.cordic_clusters == ((0, 1, 2), (3,))
         assert [p is None for p in system.cordic_pipes] == [False, True]
-        res = sim.run(b, "hybrid_rrt.sim.tb_system",
-                      args={"scenario": sc.to_dict(), "target": 160,
-                            "record_widths": system.record_widths, "settle": 300})
+        res = sim.run(
+            b,
+            "hybrid_rrt.sim.tb_system",
+            args={
+                "scenario": sc.to_dict(),
+                "target": 160,
+                "record_widths": system.record_widths,
+                "settle": 300,
+            },
+        )
         out = res.output
         assert out["match"] and out["nodes"] == 160, simulator
         assert min(out["nodes_per_core"]) > 0
@@ -88,8 +110,7 @@ def test_3d_system_mixing_a_shared_and_an_own_cordic_matches_model():
     assert cycles["verilator"] == cycles["icarus"], cycles
 
 
-SOAK = {"n": 16, "m": 4, "seed": 7, "stall": 24, "depth": 256, "chunk": 2_000,
-        "opt": "fast-build"}
+SOAK = {"n": 16, "m": 4, "seed": 7, "stall": 24, "depth": 256, "chunk": 2_000, "opt": "fast-build"}
 
 
 @pytest.mark.sim
@@ -100,9 +121,14 @@ def test_soak_scoreboard_is_exact(simulator, network):
     delivers 10^4 records exactly once and in order under idle gaps, target stalls and roadmap
     restarts, with the stream rule held on every roadmap input."""
     from hybrid_rrt.bench.soak import soak
+
     sim.require(simulator)
-    good = soak(network, records=10_000, sim=simulator,
-                **{**SOAK, "m": SOAK["m"] if network == "hybrid" else None})
+    good = soak(
+        network,
+        records=10_000,
+        sim=simulator,
+        **{**SOAK, "m": SOAK["m"] if network == "hybrid" else None},
+    )
     assert good["ok"], {k: v for k, v in good.items() if k != "per_core"}
     assert good["records"] == good["sent"] == 10_000 and good["fills"] >= 30
     assert good["lost"] == good["duplicated"] == good["reordered"] == 0
@@ -117,6 +143,7 @@ def test_soak_scoreboard_catches_each_mutant(simulator):
     record, a duplicated one and a producer that changes its payload while waiting are each
     caught, so the zero counts above can fail."""
     from hybrid_rrt.bench.soak import soak
+
     sim.require(simulator)
     kw = {"records": 2_000, "sim": simulator, **SOAK}
     dropped = soak("hybrid", mutant=1, **kw)
@@ -141,6 +168,7 @@ def test_soak_catches_a_broken_network(simulator):
 
     from hybrid_rrt.bench.soak import soak
     from hybrid_rrt.gateware import hierarchy
+
     sim.require(simulator)
     with mock.patch.object(hierarchy, "Poll", DroppingPoll):
         broken = soak("hierarchical", records=2_000, sim=simulator, **{**SOAK, "m": None})

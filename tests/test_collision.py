@@ -42,14 +42,14 @@ def _random_segment(rng, dims, max_len=16):
 
 
 NAMED_2D = [
-    ((128, 128), (640, 640)),              # diagonal through corners (1, 1) and (2, 2)
-    ((256, 256), (1024, 256)),             # along a cell boundary line
-    ((300, 300), (300, 1300)),             # vertical
-    ((1000, 1000), (1000, 1000)),          # zero length
-    ((512, 700), (100, 700)),              # starts on a boundary moving down in x
-    ((100, 100), (512, 100)),              # ends exactly on a boundary
-    ((257, 511), (1279, 1535)),            # near-corner grazing
-    ((0, 0), (-300, -300)),                # leaves the grid
+    ((128, 128), (640, 640)),  # diagonal through corners (1, 1) and (2, 2)
+    ((256, 256), (1024, 256)),  # along a cell boundary line
+    ((300, 300), (300, 1300)),  # vertical
+    ((1000, 1000), (1000, 1000)),  # zero length
+    ((512, 700), (100, 700)),  # starts on a boundary moving down in x
+    ((100, 100), (512, 100)),  # ends exactly on a boundary
+    ((257, 511), (1279, 1535)),  # near-corner grazing
+    ((0, 0), (-300, -300)),  # leaves the grid
 ]
 
 
@@ -68,9 +68,9 @@ def test_random_edges_exact_supercover(dims):
         p0, p1 = _random_segment(rng, dims)
         cells = edge_cells(p0, p1)
         start = tuple(v >> 8 for v in p0)
-        assert cells[-1:] in ([], [tuple(v >> 8 for v in p1)])   # ends in the end cell
+        assert cells[-1:] in ([], [tuple(v >> 8 for v in p1)])  # ends in the end cell
         assert len(cells) == sum(abs((b >> 8) - (a >> 8)) for a, b in zip(p0, p1))
-        for prev, cur in zip([start] + cells, cells):              # one face at a time
+        for prev, cur in zip([start] + cells, cells):  # one face at a time
             assert sum(abs(x - y) for x, y in zip(prev, cur)) == 1
         assert supersampled_cells(p0, p1, 4001) <= set(cells) | {start}
         for c in cells:
@@ -90,18 +90,22 @@ def test_check_edge_never_passes_through_a_blocked_cell(dims):
             continue
         free, reads = check_edge(blocked, shape, p0, p1)
         ref = supersampled_cells(p0, p1, 2001)
-        ref_bad = [c for c in ref if not all(0 <= v < n for v, n in zip(c, shape))
-                   or blocked[c[::-1]]]
+        ref_bad = [
+            c for c in ref if not all(0 <= v < n for v, n in zip(c, shape)) or blocked[c[::-1]]
+        ]
         if free:
             assert not ref_bad, f"{p0}->{p1} passes {ref_bad[0]}"
             assert reads == len(edge_cells(p0, p1))
         else:
             rejected += 1
             cells = edge_cells(p0, p1)
-            k = next(k for k, c in enumerate(cells)
-                     if not all(0 <= v < n for v, n in zip(c, shape)) or blocked[c[::-1]])
+            k = next(
+                k
+                for k, c in enumerate(cells)
+                if not all(0 <= v < n for v, n in zip(c, shape)) or blocked[c[::-1]]
+            )
             inside = all(0 <= v < n for v, n in zip(cells[k], shape))
-            assert reads == k + (1 if inside else 0)       # out-of-grid costs no read
+            assert reads == k + (1 if inside else 0)  # out-of-grid costs no read
             assert touches(p0, p1, cells[k])
     assert rejected > 50
 
@@ -114,4 +118,4 @@ def test_parent_cell_costs_no_read():
     assert check_edge(blocked, (4, 4), (300, 300), (700, 300)) == (False, 1)
     # (0,1) read, then out
     assert check_edge(blocked, (4, 4), (300, 300), (-10, 300)) == (False, 1)
-    assert check_edge(blocked, (4, 4), (100, 300), (-10, 300)) == (False, 0)   # straight out
+    assert check_edge(blocked, (4, 4), (100, 300), (-10, 300)) == (False, 0)  # straight out

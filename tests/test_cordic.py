@@ -31,9 +31,9 @@ from hybrid_rrt.sim import scale, stimulus_rng
 C = Cordic()
 
 # (the 100,000-input default run's measured maximum, the documented bound), rounded up
-ATAN2_LSB = (4.76, 5.03)         # Q3.13, vectors of length 1 to 1024 units (4.7508; 5.0298)
-MAGNITUDE_LSB = (1.24, 1.28)     # Q24.8, the same vectors (1.2364; 1.2726)
-ROTATION_LSB = (2.35, 2.46)      # Q24.8, steps up to 16 units (2.3497; 2.4565)
+ATAN2_LSB = (4.76, 5.03)  # Q3.13, vectors of length 1 to 1024 units (4.7508; 5.0298)
+MAGNITUDE_LSB = (1.24, 1.28)  # Q24.8, the same vectors (1.2364; 1.2726)
+ROTATION_LSB = (2.35, 2.46)  # Q24.8, steps up to 16 units (2.3497; 2.4565)
 
 
 def _angle_error_lsb(raw, ref_rad):
@@ -46,10 +46,10 @@ def _vectors(rng, n):
     """``n`` random vectors, uniform in angle, log-uniform in length from 1 unit (256) to the
     vectoring input limit (2**18, exclusive), rounded to integers."""
     ang = rng.uniform(-math.pi, math.pi, n)
-    length = np.exp(rng.uniform(math.log(256), math.log(2 ** 18), n))
+    length = np.exp(rng.uniform(math.log(256), math.log(2**18), n))
     x = np.round(length * np.cos(ang)).astype(np.int64)
     y = np.round(length * np.sin(ang)).astype(np.int64)
-    keep = (np.hypot(x, y) >= 256) & (np.abs(x) < 2 ** 18) & (np.abs(y) < 2 ** 18)
+    keep = (np.hypot(x, y) >= 256) & (np.abs(x) < 2**18) & (np.abs(y) < 2**18)
     return x[keep], y[keep]
 
 
@@ -85,10 +85,9 @@ def test_atan2_exhaustive_for_short_vectors():
     a, _ = C.vector(x, y)
     err = _angle_error_lsb(a, np.arctan2(y, x))
     worst = int(err.argmax())
-    print(f"{len(x)} vectors: atan2 max error {err[worst]:.4f} LSB at "
-          f"({x[worst]}, {y[worst]})")
+    print(f"{len(x)} vectors: atan2 max error {err[worst]:.4f} LSB at ({x[worst]}, {y[worst]})")
     assert err[worst] <= ATAN2_LSB[1]
-    assert err[worst] > ATAN2_LSB[1] - 0.01                # the bound is tight
+    assert err[worst] > ATAN2_LSB[1] - 0.01  # the bound is tight
 
 
 @pytest.mark.slow
@@ -98,10 +97,10 @@ def test_magnitude_near_the_input_limit():
     rng = stimulus_rng(5, numpy=True)
     n = 1_000_000 * scale()
     ang = rng.uniform(-math.pi, math.pi, n)
-    length = rng.uniform(2 ** 18 * 0.93, 2 ** 18 - 2, n)
+    length = rng.uniform(2**18 * 0.93, 2**18 - 2, n)
     x = np.round(length * np.cos(ang)).astype(np.int64)
     y = np.round(length * np.sin(ang)).astype(np.int64)
-    keep = (np.abs(x) < 2 ** 18) & (np.abs(y) < 2 ** 18)
+    keep = (np.abs(x) < 2**18) & (np.abs(y) < 2**18)
     _, magnitude = _vector_errors(x[keep], y[keep])
     print(f"{keep.sum()} vectors: magnitude max error {magnitude:.4f} LSB")
     assert magnitude <= MAGNITUDE_LSB[1], f"magnitude max error {magnitude:.4f} LSB"
@@ -118,8 +117,20 @@ def test_atan2_and_magnitude_sweep():
     assert magnitude <= MAGNITUDE_LSB[1], f"magnitude max error {magnitude:.4f} LSB"
 
 
-@pytest.mark.parametrize("x,y", [(256, 0), (0, 256), (-256, 0), (0, -256), (256, 256),
-                                 (-181, -181), (2 ** 18 - 1, 1), (-(2 ** 18) + 1, 0), (1, 255)])
+@pytest.mark.parametrize(
+    "x,y",
+    [
+        (256, 0),
+        (0, 256),
+        (-256, 0),
+        (0, -256),
+        (256, 256),
+        (-181, -181),
+        (2**18 - 1, 1),
+        (-(2**18) + 1, 0),
+        (1, 255),
+    ],
+)
 def test_atan2_named_cases(x, y):
     a, mag = C.vector(x, y)
     assert _angle_error_lsb(a, math.atan2(y, x)) <= ATAN2_LSB[0]
@@ -163,30 +174,35 @@ def test_scalar_and_array_paths_are_one_definition():
 
 
 def test_constants():
-    assert C.atan_table[0] == round(math.pi / 4 * 2 ** 20)
+    assert C.atan_table[0] == round(math.pi / 4 * 2**20)
     assert len(C.atan_table) == 12
     assert abs(C.gain - 1.6467601927) < 1e-9
-    assert C.inv_gain == round(2 ** 17 / C.gain) and C.inv_gain < 2 ** 17   # 18-bit signed
+    assert C.inv_gain == round(2**17 / C.gain) and C.inv_gain < 2**17  # 18-bit signed
     assert C.xy_width() == 28 and C.xy_width(17) == 27 and C.z_width == 24
-    for r in (1, 256, 4096, 2 ** 14 - 1):          # r / K in guard units, constant rounded
-        bound = 0.5 + r * 2 ** 7 * 0.5 / 2 ** 17
-        assert abs(C.prescale(r) - r / C.gain * 2 ** 7) <= bound
+    for r in (1, 256, 4096, 2**14 - 1):  # r / K in guard units, constant rounded
+        bound = 0.5 + r * 2**7 * 0.5 / 2**17
+        assert abs(C.prescale(r) - r / C.gain * 2**7) <= bound
     assert Cordic(12, 2) != C and Cordic(16, 7) != C and Cordic() == C
 
 
 def test_validation_messages():
-    with pytest.raises(ValueError, match=re.escape(
-            "Iterations must be an integer from 1 to 30, not 0")):
+    with pytest.raises(
+        ValueError, match=re.escape("Iterations must be an integer from 1 to 30, not 0")
+    ):
         Cordic(0)
-    with pytest.raises(ValueError, match=re.escape(
-            "Guard bits must be an integer from 1 to 16, not 0")):
+    with pytest.raises(
+        ValueError, match=re.escape("Guard bits must be an integer from 1 to 16, not 0")
+    ):
         Cordic(16, 0)
-    with pytest.raises(ValueError, match=re.escape(
-            "CORDIC vectoring input magnitude must be below 262144")):
+    with pytest.raises(
+        ValueError, match=re.escape("CORDIC vectoring input magnitude must be below 262144")
+    ):
         C.vector(1 << 18, 0)
-    with pytest.raises(ValueError, match=re.escape(
-            "CORDIC rotation input magnitude must be below 16384")):
+    with pytest.raises(
+        ValueError, match=re.escape("CORDIC rotation input magnitude must be below 16384")
+    ):
         C.rotate(1 << 14, 0)
-    with pytest.raises(ValueError, match=re.escape(
-            "CORDIC rotation angle must lie in [-PI, PI] (raw Q3.13)")):
+    with pytest.raises(
+        ValueError, match=re.escape("CORDIC rotation angle must lie in [-PI, PI] (raw Q3.13)")
+    ):
         C.rotate(256, PI + 1)

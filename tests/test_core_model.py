@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from hybrid_rrt.maps import MapError, builtin_map
-from hybrid_rrt.model import (RrtCore, Region, make_kinematics, plan_exploration)
+from hybrid_rrt.model import RrtCore, Region, make_kinematics, plan_exploration
 from test_collision import supersampled_cells
 
 
@@ -15,8 +15,15 @@ def _config(kin="differential", mp="map1", **kw):
     return plan.configs[0].replace(**kw) if kw else plan.configs[0]
 
 
-@pytest.mark.parametrize("kin,mp", [("differential", "map1"), ("differential", "map3"),
-                                    ("quadcopter", "map2"), ("fixedwing", "map1")])
+@pytest.mark.parametrize(
+    "kin,mp",
+    [
+        ("differential", "map1"),
+        ("differential", "map3"),
+        ("quadcopter", "map2"),
+        ("fixedwing", "map1"),
+    ],
+)
 def test_edges_are_collision_free_and_parents_older(kin, mp):
     cfg = _config(kin, mp)
     core = RrtCore(cfg)
@@ -53,19 +60,22 @@ def test_capacity_is_reported_never_wraps():
 
 def test_goal_bias_samples_the_goal():
     from hybrid_rrt.model import Sampler
+
     cfg = _config(nodes=50)
     goal = tuple(v + 3 * 256 for v in cfg.start[:2])
-    sampler = Sampler(cfg.seed, cfg.region, goal=goal, goal_bias=16384)     # p = 1/4
+    sampler = Sampler(cfg.seed, cfg.region, goal=goal, goal_bias=16384)  # p = 1/4
     hits = sum(sampler.next() == goal for _ in range(4000))
     assert 900 < hits < 1100
-    free_goal = next((int(x) * 256 + 128, int(y) * 256 + 128)
-                     for y, x in np.argwhere(~cfg.grid.blocked)
-                     if 8 * 256 < np.hypot(x * 256 - cfg.start[0], y * 256 - cfg.start[1])
-                     < 12 * 256)
+    free_goal = next(
+        (int(x) * 256 + 128, int(y) * 256 + 128)
+        for y, x in np.argwhere(~cfg.grid.blocked)
+        if 8 * 256 < np.hypot(x * 256 - cfg.start[0], y * 256 - cfg.start[1]) < 12 * 256
+    )
     biased = RrtCore(cfg.replace(goal=free_goal, goal_bias=32768))
     biased.grow(600)
-    closest = min(np.hypot(r.state[0] - free_goal[0], r.state[1] - free_goal[1])
-                  for r in biased.records)
+    closest = min(
+        np.hypot(r.state[0] - free_goal[0], r.state[1] - free_goal[1]) for r in biased.records
+    )
     assert closest <= 256
 
 

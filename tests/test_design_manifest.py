@@ -21,14 +21,17 @@ from hybrid_rrt.design import make_design, manifest, port_list
 from hybrid_rrt.planning import combinatorial_cores, resolve_m
 from hybrid_rrt.sim import emit_verilog
 
-_DECL = re.compile(r"^\s*(input|output)\s+(?:wire\s+|reg\s+)?(?:signed\s+)?"
-                   r"(?:\[(\d+):0\]\s+)?\\?([A-Za-z_][\w$]*)\s*;", re.M)
+_DECL = re.compile(
+    r"^\s*(input|output)\s+(?:wire\s+|reg\s+)?(?:signed\s+)?"
+    r"(?:\[(\d+):0\]\s+)?\\?([A-Za-z_][\w$]*)\s*;",
+    re.M,
+)
 
 
 def verilog_ports(text, name):
     """``{port: (direction, width)}`` of module ``name`` in Verilog ``text``."""
     start = text.index(f"module {name}(")
-    body = text[start:text.index("endmodule", start)]
+    body = text[start : text.index("endmodule", start)]
     return {p: (d, int(msb) + 1 if msb else 1) for d, msb, p in _DECL.findall(body)}
 
 
@@ -36,16 +39,18 @@ def manifest_ports(comp):
     return {p["name"]: (p["direction"], p["width"]) for p in port_list(comp)}
 
 
-@pytest.mark.parametrize("arch,runtime", [("core", None), ("hierarchical", "seeds"),
-                                          ("combinatorial", "all"), ("hybrid", "seeds")])
+@pytest.mark.parametrize(
+    "arch,runtime",
+    [("core", None), ("hierarchical", "seeds"), ("combinatorial", "all"), ("hybrid", "seeds")],
+)
 def test_manifest_ports_are_the_verilog_ports(arch, runtime):
-    sc = hr.Scenario(map="map1", kinematics="differential", n=4 if arch != "core" else 1,
-                     nodes=200)
+    sc = hr.Scenario(map="map1", kinematics="differential", n=4 if arch != "core" else 1, nodes=200)
     if arch == "core":
         comp, name, _ = make_design("core", sc)
     else:
-        comp = hr.RrtSystem(sc.plan(), arch=arch, m=1 if arch == "hybrid" else None,
-                            runtime_config=runtime)
+        comp = hr.RrtSystem(
+            sc.plan(), arch=arch, m=1 if arch == "hybrid" else None, runtime_config=runtime
+        )
         name = f"rrt_{arch}"
     ports = verilog_ports(emit_verilog(comp, name), name)
     assert manifest_ports(comp) == ports
@@ -53,6 +58,7 @@ def test_manifest_ports_are_the_verilog_ports(arch, runtime):
         assert {f"seeds__{k}" for k in range(4)} <= set(ports) and "seeds" not in ports
     if arch == "combinatorial":
         from hybrid_rrt.gateware.core import config_layout
+
         assert ports["config__3"] == ("input", config_layout(sc.plan().kinematics).size)
 
 
@@ -63,11 +69,14 @@ def test_one_function_picks_the_combinatorial_cores():
     assert combinatorial_cores(plan, 1) == (1,)
     assert hr.RrtSystem(plan, arch="hybrid", m=1).comb_cores == (1,)
     assert combinatorial_cores(plan, 0) == () and combinatorial_cores(plan, 4) == (0, 1, 2, 3)
-    t = hr.tag_cores(plan.grid, [tuple(v >> 8 for v in c.kinematics.position(c.start))
-                                 for c in plan.configs], 2)
+    t = hr.tag_cores(
+        plan.grid, [tuple(v >> 8 for v in c.kinematics.position(c.start)) for c in plan.configs], 2
+    )
     assert combinatorial_cores(plan, 2) == tuple(sorted(t.combinatorial))
-    with pytest.raises(ValueError, match=re.escape(
-            "Number of combinatorial cores must be an integer from 0 to 4, not 5")):
+    with pytest.raises(
+        ValueError,
+        match=re.escape("Number of combinatorial cores must be an integer from 0 to 4, not 5"),
+    ):
         combinatorial_cores(plan, 5)
 
 
@@ -77,8 +86,9 @@ def test_library_accepts_m_auto_like_the_cli():
     m = hr.solve_m(16, 10.0).m
     assert len(sys_auto.comb_cores) == m == resolve_m(16, "auto", 10.0)
     assert sys_auto.comb_cores == combinatorial_cores(plan, m)
-    with pytest.raises(ValueError, match=re.escape(
-            "M must be an integer from 0 to 16 or 'auto', not 'many'")):
+    with pytest.raises(
+        ValueError, match=re.escape("M must be an integer from 0 to 16 or 'auto', not 'many'")
+    ):
         resolve_m(16, "many")
     with pytest.raises(ValueError, match=re.escape("M must be an integer from 0 to 16, not 17")):
         resolve_m(16, 17)

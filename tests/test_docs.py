@@ -15,9 +15,14 @@ def _sphinx(src, out):
     pytest.importorskip("sphinx")
     pytest.importorskip("myst_parser")
     pytest.importorskip("furo")
-    return subprocess.run([sys.executable, "-m", "sphinx", "-W", "-b", "html", str(src),
-                           str(out)], cwd=ROOT, capture_output=True, text=True, timeout=600,
-                          check=False)
+    return subprocess.run(
+        [sys.executable, "-m", "sphinx", "-W", "-b", "html", str(src), str(out)],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        timeout=600,
+        check=False,
+    )
 
 
 def test_docs_build_without_warnings(tmp_path):
@@ -29,8 +34,10 @@ def test_docs_build_without_warnings(tmp_path):
     cli = (html / "cli.html").read_text()
     for name in COMMANDS:
         assert f"hybrid-rrt {name}" in cli, name
-    api = {p: (html / "api" / f"{p}.html").read_text()
-           for p in ("gateware", "model", "maps", "planning", "sim")}
+    api = {
+        p: (html / "api" / f"{p}.html").read_text()
+        for p in ("gateware", "model", "maps", "planning", "sim")
+    }
     assert 'id="hybrid_rrt.gateware.system.RrtSystem"' in api["gateware"]
     assert 'id="hybrid_rrt.model.core.RrtCore"' in api["model"]
     assert 'id="hybrid_rrt.maps.grid.OccupancyGrid"' in api["maps"]

@@ -17,13 +17,15 @@ TARGET = 200
 
 
 def _scenario(seed=4):
-    return Scenario(map="map1", kinematics="differential", n=4, seed=seed, nodes=TARGET,
-                    capacity=128)
+    return Scenario(
+        map="map1", kinematics="differential", n=4, seed=seed, nodes=TARGET, capacity=128
+    )
 
 
 def _run(sc, fast, **kw):
-    return simulate(sc, "hybrid", m=1, simulator="verilator", check=True, opt="fast-build",
-                    fast=fast, **kw)
+    return simulate(
+        sc, "hybrid", m=1, simulator="verilator", check=True, opt="fast-build", fast=fast, **kw
+    )
 
 
 @pytest.mark.sim
@@ -52,10 +54,13 @@ def test_fast_path_reports_a_wrong_roadmap():
     assert out["match"] is False and out["errors"], out
 
 
-@pytest.mark.parametrize("argv,message", [
-    (["--sim", "icarus"], "--fast runs in Verilator only"),
-    (["--via-axi"], "--fast and --via-axi are two different harnesses"),
-])
+@pytest.mark.parametrize(
+    "argv,message",
+    [
+        (["--sim", "icarus"], "--fast runs in Verilator only"),
+        (["--via-axi"], "--fast and --via-axi are two different harnesses"),
+    ],
+)
 def test_fast_flag_bad_combinations_exit_2(capsys, argv, message):
     code = main(["simulate", "--m", "1", "--fast", *argv])
     out, err = capsys.readouterr()

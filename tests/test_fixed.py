@@ -4,8 +4,7 @@ import re
 import numpy as np
 import pytest
 
-from hybrid_rrt.fixed import (ANGLE, COORD, HALF_PI, PI, TWO_PI, QFormat, angle, coord,
-                              wrap_angle)
+from hybrid_rrt.fixed import ANGLE, COORD, HALF_PI, PI, TWO_PI, QFormat, angle, coord, wrap_angle
 
 
 def test_formats_match_the_paper():
@@ -13,17 +12,25 @@ def test_formats_match_the_paper():
     assert (ANGLE.width, ANGLE.int_bits, ANGLE.frac_bits) == (16, 3, 13)
     assert COORD.lsb == 0.00390625
     assert abs(ANGLE.lsb - 0.00012207) < 1e-8
-    assert (COORD.min_raw, COORD.max_raw) == (-2**31, 2**31 - 1)
-    assert (ANGLE.min_raw, ANGLE.max_raw) == (-2**15, 2**15 - 1)
+    assert (COORD.min_raw, COORD.max_raw) == (-(2**31), 2**31 - 1)
+    assert (ANGLE.min_raw, ANGLE.max_raw) == (-(2**15), 2**15 - 1)
     assert PI == 25736 and HALF_PI == 12868 and TWO_PI == 51472
     assert ANGLE.fits(PI) and ANGLE.fits(-PI) and not ANGLE.fits(TWO_PI)
 
 
-@pytest.mark.parametrize("value,rounding,raw", [
-    (1.0, "nearest", 256), (0.001953125, "nearest", 0), (0.005859375, "nearest", 2),
-    (-0.001953125, "nearest", 0), (1.999, "floor", 511), (-1.999, "floor", -512),
-    (-1.999, "trunc", -511), (1.999, "trunc", 511),
-])
+@pytest.mark.parametrize(
+    "value,rounding,raw",
+    [
+        (1.0, "nearest", 256),
+        (0.001953125, "nearest", 0),
+        (0.005859375, "nearest", 2),
+        (-0.001953125, "nearest", 0),
+        (1.999, "floor", 511),
+        (-1.999, "floor", -512),
+        (-1.999, "trunc", -511),
+        (1.999, "trunc", 511),
+    ],
+)
 def test_rounding(value, rounding, raw):
     assert COORD.to_raw(value, rounding=rounding) == raw
 
@@ -37,11 +44,15 @@ def test_round_trip_and_arrays():
 
 
 def test_overflow_modes():
-    with pytest.raises(ValueError, match=re.escape(
-            "Coordinate 8388608.0 does not fit Q24.8 (range -8388608.0 to 8388607.99609375)")):
+    with pytest.raises(
+        ValueError,
+        match=re.escape(
+            "Coordinate 8388608.0 does not fit Q24.8 (range -8388608.0 to 8388607.99609375)"
+        ),
+    ):
         coord(8388608.0)
     assert COORD.to_raw(1e12, overflow="saturate") == 2**31 - 1
-    assert COORD.to_raw(-1e12, overflow="saturate") == -2**31
+    assert COORD.to_raw(-1e12, overflow="saturate") == -(2**31)
     assert ANGLE.to_raw(4.0, overflow="wrap") == -32768
     assert ANGLE.wrap(32768) == -32768 and ANGLE.wrap(-32769) == 32767
     assert ANGLE.saturate(40000) == 32767
@@ -53,13 +64,18 @@ def test_overflow_modes():
 
 def test_check_and_validation_messages():
     assert COORD.check(5, "step") == 5
-    with pytest.raises(ValueError, match=re.escape(
-            "Start x 2147483648 does not fit Q24.8 (raw range -2147483648 to 2147483647)")):
+    with pytest.raises(
+        ValueError,
+        match=re.escape(
+            "Start x 2147483648 does not fit Q24.8 (raw range -2147483648 to 2147483647)"
+        ),
+    ):
         COORD.check(2**31, "start x")
     with pytest.raises(TypeError, match=re.escape("Step must be a raw integer, not 1.5")):
         COORD.check(1.5, "step")
-    with pytest.raises(ValueError, match=re.escape(
-            "Integer bits must be a non-negative integer, not -1")):
+    with pytest.raises(
+        ValueError, match=re.escape("Integer bits must be a non-negative integer, not -1")
+    ):
         QFormat(-1, 8)
     with pytest.raises(ValueError, match="Signed format needs at least 1 integer bit"):
         QFormat(0, 8)

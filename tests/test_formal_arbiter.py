@@ -31,15 +31,20 @@ def induction_depth(spec):
 
 
 def test_group_tables_are_the_reference(tmp_path):
-    check(GroupTableSpec(), name="tables", mode="bmc", depth=1, cover_depth=1,
-          workdir=tmp_path)
+    check(GroupTableSpec(), name="tables", mode="bmc", depth=1, cover_depth=1, workdir=tmp_path)
 
 
 @pytest.mark.parametrize("m", [4, 8, 12, 16])
 def test_arbiter_contract_is_proved(m, tmp_path):
     spec = ArbiterSpec(m=m, count_bits=16)
-    check(spec, name=f"arbiter{m}", mode="prove", depth=induction_depth(spec),
-          cover_depth=bmc_depth(spec) + 6, workdir=tmp_path)
+    check(
+        spec,
+        name=f"arbiter{m}",
+        mode="prove",
+        depth=induction_depth(spec),
+        cover_depth=bmc_depth(spec) + 6,
+        workdir=tmp_path,
+    )
 
 
 class OffByOneArbiter(WriteArbiter):
@@ -52,6 +57,7 @@ class OffByOneArbiter(WriteArbiter):
             low = [Signal.like(o, name=f"{name}_low{i}") for i, o in enumerate(offs)]
             mod.d.comb += [lo.eq(o - (o != 0)) for lo, o in zip(low, offs)]
             return low, cnt
+
         with mock.patch.object(arbiter, "group_table", table):
             return super().elaborate(platform)
 
@@ -59,6 +65,5 @@ class OffByOneArbiter(WriteArbiter):
 def test_arbiter_with_an_off_by_one_offset_is_rejected(tmp_path):
     spec = ArbiterSpec(OffByOneArbiter(4, count_bits=16))
     with pytest.raises(FormalFailed) as err:
-        check(spec, name="arbiter_off_by_one", mode="bmc", depth=bmc_depth(spec),
-              workdir=tmp_path)
+        check(spec, name="arbiter_off_by_one", mode="bmc", depth=bmc_depth(spec), workdir=tmp_path)
     assert "the grants never exceed the limit" in err.value.properties

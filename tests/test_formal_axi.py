@@ -19,8 +19,7 @@ def slave(cls=FreeSystemAxi):
 
 
 def test_axi_contract_is_proved(tmp_path):
-    check(AxiSpec(slave()), name="axi", mode="prove", depth=4, cover_depth=10,
-          workdir=tmp_path)
+    check(AxiSpec(slave()), name="axi", mode="prove", depth=4, cover_depth=10, workdir=tmp_path)
 
 
 class ImpatientAxi(FreeSystemAxi):
@@ -42,13 +41,17 @@ class OkayAxi(FreeSystemAxi):
         return m
 
 
-@pytest.mark.parametrize("mutant,broken", [
-    (ImpatientAxi, "VALID held until READY"),
-    (OkayAxi, "a read answers SLVERR exactly if unmapped")], ids=["impatient", "okay"])
+@pytest.mark.parametrize(
+    "mutant,broken",
+    [
+        (ImpatientAxi, "VALID held until READY"),
+        (OkayAxi, "a read answers SLVERR exactly if unmapped"),
+    ],
+    ids=["impatient", "okay"],
+)
 def test_broken_axi_slave_is_rejected(mutant, broken, tmp_path):
     with pytest.raises(FormalFailed) as err:
         # BMC deep enough for a write and a read to be answered (the induction's base case
         # of 4 cycles is not)
-        check(AxiSpec(slave(mutant)), name=mutant.__name__, mode="bmc", depth=8,
-              workdir=tmp_path)
+        check(AxiSpec(slave(mutant)), name=mutant.__name__, mode="bmc", depth=8, workdir=tmp_path)
     assert broken in err.value.properties

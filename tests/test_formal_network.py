@@ -23,8 +23,15 @@ FIFO_LAYOUT = tagged_layout(1, 5, 2)
 def fifo_spec(dut):
     # a record waits for the records ahead of it (depth - 1) in ready cycles; a full FIFO
     # takes a record by the first ready cycle; both bounds are covered exactly
-    return NetworkSpec(dut, layout=FIFO_LAYOUT, inputs=lambda d: [d.i], capacity=FIFO_DEPTH,
-                       latency=FIFO_DEPTH - 1, wait=1, level=lambda d: d.level)
+    return NetworkSpec(
+        dut,
+        layout=FIFO_LAYOUT,
+        inputs=lambda d: [d.i],
+        capacity=FIFO_DEPTH,
+        latency=FIFO_DEPTH - 1,
+        wait=1,
+        level=lambda d: d.level,
+    )
 
 
 #: a fill of the FIFO (depth + 1 cycles), its drain, and the bounds after it
@@ -40,14 +47,26 @@ def tree_spec(n, dut=None):
     layout = tagged_layout((n - 1).bit_length(), 4, 1)
     dut = dut if dut is not None else HierarchicalNetwork(layout, n, fifo_depth=fifo_depth)
     levels = len(dut.levels)
-    return NetworkSpec(dut, layout=layout, inputs=lambda d: list(d.i),
-                       capacity=levels * (fifo_depth + 1), latency=latency, wait=wait,
-                       tight=("capacity", "latency", "wait") if n == 4 else ("latency", "wait"))
+    return NetworkSpec(
+        dut,
+        layout=layout,
+        inputs=lambda d: list(d.i),
+        capacity=levels * (fifo_depth + 1),
+        latency=latency,
+        wait=wait,
+        tight=("capacity", "latency", "wait") if n == 4 else ("latency", "wait"),
+    )
 
 
 def test_fifo_contract(tmp_path):
-    check(fifo_spec(StreamFifo(FIFO_LAYOUT, FIFO_DEPTH)), name="fifo", mode="bmc",
-          depth=FIFO_BMC, cover_depth=FIFO_BMC, workdir=tmp_path)
+    check(
+        fifo_spec(StreamFifo(FIFO_LAYOUT, FIFO_DEPTH)),
+        name="fifo",
+        mode="bmc",
+        depth=FIFO_BMC,
+        cover_depth=FIFO_BMC,
+        workdir=tmp_path,
+    )
 
 
 class OverfullFifo(StreamFifo):
@@ -61,16 +80,22 @@ class OverfullFifo(StreamFifo):
 
 def test_fifo_that_takes_a_record_while_full_is_rejected(tmp_path):
     with pytest.raises(FormalFailed) as err:
-        check(fifo_spec(OverfullFifo(FIFO_LAYOUT, FIFO_DEPTH)), name="fifo_overfull",
-              mode="bmc", depth=FIFO_BMC, workdir=tmp_path)
+        check(
+            fifo_spec(OverfullFifo(FIFO_LAYOUT, FIFO_DEPTH)),
+            name="fifo_overfull",
+            mode="bmc",
+            depth=FIFO_BMC,
+            workdir=tmp_path,
+        )
     assert "records in flight: the level" in err.value.properties
 
 
 @pytest.mark.parametrize("n", sorted(TREES))
 def test_tree_contract(n, tmp_path):
     depth = TREES[n][1]
-    check(tree_spec(n), name=f"tree{n}", mode="bmc", depth=depth, cover_depth=depth,
-          workdir=tmp_path)
+    check(
+        tree_spec(n), name=f"tree{n}", mode="bmc", depth=depth, cover_depth=depth, workdir=tmp_path
+    )
 
 
 class DroppingTree(HierarchicalNetwork):

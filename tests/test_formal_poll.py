@@ -24,8 +24,10 @@ class DroppingPoll(Poll):
         with m.If(self.o.valid & self.o.ready):
             m.d.sync += self.o.valid.eq(0)
         with m.If(take):
-            m.d.sync += [self.o.valid.eq(1),
-                         self.o.payload.eq(Mux(turn, self.b.payload, self.a.payload))]
+            m.d.sync += [
+                self.o.valid.eq(1),
+                self.o.payload.eq(Mux(turn, self.b.payload, self.a.payload)),
+            ]
         with m.If(free):
             m.d.sync += turn.eq(~turn)
         return m
@@ -37,6 +39,11 @@ def test_poll_contract_is_proved(tmp_path):
 
 def test_poll_that_drops_on_a_collision_is_rejected(tmp_path):
     with pytest.raises(FormalFailed) as err:
-        check(PollSpec(DroppingPoll(poll_layout())), name="poll_drop", mode="prove", depth=3,
-              workdir=tmp_path)
+        check(
+            PollSpec(DroppingPoll(poll_layout())),
+            name="poll_drop",
+            mode="prove",
+            depth=3,
+            workdir=tmp_path,
+        )
     assert "the polled child is acknowledged when the output is free" in err.value.properties

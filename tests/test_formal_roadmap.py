@@ -16,8 +16,14 @@ BMC = 16
 
 
 def test_roadmap_contract(tmp_path):
-    check(RoadmapSpec(ports=PORTS, depth=DEPTH), name="roadmap", mode="bmc", depth=BMC,
-          cover_depth=BMC, workdir=tmp_path)
+    check(
+        RoadmapSpec(ports=PORTS, depth=DEPTH),
+        name="roadmap",
+        mode="bmc",
+        depth=BMC,
+        cover_depth=BMC,
+        workdir=tmp_path,
+    )
 
 
 class LeakyRoadmap(Roadmap):

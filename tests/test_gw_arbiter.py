@@ -62,6 +62,7 @@ def test_tight_round_is_the_table_exhaustive(m):
                 got = await _round(ctx, dut, m, vector, room, _round_cycles(m))
                 assert got == want, (vector, room)
                 assert ctx.get(dut.count) == count and ctx.get(dut.full) == (count >= room)
+
     simulate(dut, tb)
 
 
@@ -78,6 +79,7 @@ def test_tight_round_random_large(m):
             want, count = _reference(m, vector, room)
             got = await _round(ctx, dut, m, vector, room, _round_cycles(m))
             assert got == want and ctx.get(dut.count) == count
+
     simulate(dut, tb)
 
 
@@ -99,7 +101,8 @@ def test_saturation_every_request_every_cycle(m):
             full_rate += n == m
             await ctx.tick()
         assert granted == limit and ctx.get(dut.count) == limit and ctx.get(dut.full)
-        assert full_rate >= limit // m - 4        # M per cycle but the last few rounds
+        assert full_rate >= limit // m - 4  # M per cycle but the last few rounds
+
     simulate(dut, tb)
 
 
@@ -116,7 +119,7 @@ def test_random_requesters_hold_valid_and_limit_holds(m, seed):
         pending = 0
         total = 0
         for cycle in range(m * per * 4 + 200):
-            for i in range(m):                 # raise valid at random; hold it once raised
+            for i in range(m):  # raise valid at random; hold it once raised
                 if not pending >> i & 1 and left[i] and rng.random() < 0.3:
                     pending |= 1 << i
             ctx.set(dut.request, pending)
@@ -130,4 +133,5 @@ def test_random_requesters_hold_valid_and_limit_holds(m, seed):
             assert ctx.get(dut.count) <= total <= limit
             await ctx.tick()
         assert total == min(limit, m * per) == ctx.get(dut.count)
+
     simulate(dut, tb)

@@ -18,8 +18,9 @@ async def _op(ctx, dut, start, **inputs):
     return await wait_for(ctx, dut.ready)
 
 
-def _scenario(kin, grid, capacity, nodes, queries_per_insert, rng, extent, cluster=None,
-              lattice=None):
+def _scenario(
+    kin, grid, capacity, nodes, queries_per_insert, rng, extent, cluster=None, lattice=None
+):
     model = BoxTree(grid, capacity)
     dut = BoxTreeUnit(kin, boxes=grid, capacity=capacity, coord_bits=extent.bit_length())
     ndim = kin.dims
@@ -30,7 +31,7 @@ def _scenario(kin, grid, capacity, nodes, queries_per_insert, rng, extent, clust
         return tuple(rng.randrange(0, extent, step) for _ in range(ndim))
 
     async def tb(ctx):
-        await wait_for(ctx, dut.ready, timeout=grid.count + 10)   # the reset-time clear
+        await wait_for(ctx, dut.ready, timeout=grid.count + 10)  # the reset-time clear
         cost = [0, 0, 0, 0]
         for k in range(nodes):
             pos = point(cluster is not None, lattice or 1)
@@ -41,22 +42,28 @@ def _scenario(kin, grid, capacity, nodes, queries_per_insert, rng, extent, clust
             assert ctx.get(dut.level) == model.level, k
             assert ctx.get(dut.rebuild_nodes) == model.rebuild_reads
             for _ in range(queries_per_insert):
-                if lattice:                   # on or between lattice points: many exact ties
+                if lattice:  # on or between lattice points: many exact ties
                     s = point(False, lattice // 2)
                 else:
-                    s = point(False) if rng.random() < 0.7 else tuple(
-                        rng.randrange(-300, extent + 300) for _ in range(ndim))
+                    s = (
+                        point(False)
+                        if rng.random() < 0.7
+                        else tuple(rng.randrange(-300, extent + 300) for _ in range(ndim))
+                    )
                 i, d2, c = model.nearest(s)
                 await _op(ctx, dut, "q_start", q_sample=list(s))
                 assert (ctx.get(dut.r_index), ctx.get(dut.r_d2)) == (i, d2), (k, s)
                 got_state = ctx.get(dut.r_state)
-                assert tuple(getattr(got_state, f) for f in kin.fields[:ndim]) == \
-                    model.position(i)
-                for n, (field, delta) in enumerate(zip(
+                assert tuple(getattr(got_state, f) for f in kin.fields[:ndim]) == model.position(i)
+                for n, (field, delta) in enumerate(
+                    zip(
                         ("considered", "box_reads", "node_reads", "rings"),
-                        (c.considered, c.box_reads, c.node_reads, c.rings))):
+                        (c.considered, c.box_reads, c.node_reads, c.rings),
+                    )
+                ):
                     cost[n] += delta
                     assert ctx.get(getattr(dut, field)) == cost[n], (field, k, s)
+
     return dut, tb
 
 
@@ -64,7 +71,7 @@ def _scenario(kin, grid, capacity, nodes, queries_per_insert, rng, extent, clust
 def test_boxtree_2d_against_model(seed):
     rng = stimulus_rng(seed)
     kin = make_kinematics("differential")
-    grid = BoxGrid((256 * 3, 256 * 5), 8, (16, 8))       # offset origin, non-square grid
+    grid = BoxGrid((256 * 3, 256 * 5), 8, (16, 8))  # offset origin, non-square grid
     dut, tb = _scenario(kin, grid, 200, 140, 2, rng, extent=40 * 256)
     simulate(dut, tb)
 
@@ -112,14 +119,16 @@ def test_consider_adds_a_node_to_the_last_result():
                 await _op(ctx, dut, "q_start", q_sample=list(s))
             p = (rng.randrange(0, 8 * 256), rng.randrange(0, 8 * 256))
             if k % 5 == 0:
-                p = s                               # the new node sits on the sample
+                p = s  # the new node sits on the sample
             model.insert(p)
             await _op(ctx, dut, "ins_start", ins_state={"x": p[0], "y": p[1], "theta": 0})
             if k:
-                await _op(ctx, dut, "c_start", c_index=k,
-                          c_state={"x": p[0], "y": p[1], "theta": 0})
+                await _op(
+                    ctx, dut, "c_start", c_index=k, c_state={"x": p[0], "y": p[1], "theta": 0}
+                )
                 i, d2, _ = model.nearest(s)
                 assert (ctx.get(dut.r_index), ctx.get(dut.r_d2)) == (i, d2), k
+
     simulate(dut, tb)
 
 
@@ -162,12 +171,13 @@ def test_consider_during_a_query(late):
                 await ctx.tick()
                 ctx.set(dut.c_start, 0)
                 await wait_for(ctx, dut.ready)
-            if not was_taken:                     # the query had ended: consider after it
+            if not was_taken:  # the query had ended: consider after it
                 await _op(ctx, dut, "c_start", c_index=k)
             taken.append(was_taken)
             i, d2, _ = model.nearest(s)
             assert (ctx.get(dut.r_index), ctx.get(dut.r_d2)) == (i, d2), k
             await _op(ctx, dut, "ins_start", ins_state={"x": p[0], "y": p[1], "theta": 0})
+
     simulate(dut, tb)
     if late:
         assert not all(taken)

@@ -41,11 +41,11 @@ def test_checker_matches_model(shape, seed):
         cell = rng.choice(free_cells)
         p0 = tuple(cc * 256 + rng.randrange(256) for cc in cell)
         if k % 11 == 0:
-            p0 = tuple(cc * 256 for cc in cell)                 # on a cell corner
+            p0 = tuple(cc * 256 for cc in cell)  # on a cell corner
         step = rng.choice([64, 256, 700, 1500])
         p1 = tuple(v + rng.randrange(-step, step + 1) for v in p0)
         if k % 13 == 0:
-            p1 = tuple(v + 256 * rng.choice([-2, 0, 2]) for v in p0)   # through corners
+            p1 = tuple(v + 256 * rng.choice([-2, 0, 2]) for v in p0)  # through corners
         cases.append((p0, p1))
 
     async def tb(ctx):
@@ -61,4 +61,5 @@ def test_checker_matches_model(shape, seed):
             total += reads
             assert ctx.get(h.checker.free) == free, (p0, p1)
             assert ctx.get(h.checker.reads) == total, (p0, p1)
+
     simulate(h, tb)

@@ -12,10 +12,31 @@ from hybrid_rrt.model.cordic import Cordic
 from hybrid_rrt.sim import scale, stimulus_rng
 from hybrid_rrt.sim.amsim import simulate, wait_for
 
-NAMED_VECTORS = [(256, 0), (0, 256), (-256, 0), (0, -256), (-256, 1), (-256, -1), (0, 0),
-                 (1, 0), (-1, 0), (2 ** 15, -2 ** 15), (-(2 ** 15), 2 ** 15 - 1), (181, 181)]
-NAMED_ROTATIONS = [(256, 0), (256, PI), (256, -PI), (4096, HALF_PI), (4096, HALF_PI + 1),
-                   (4096, -HALF_PI), (4096, -HALF_PI - 1), (0, 1234), (2 ** 14 - 1, 7)]
+NAMED_VECTORS = [
+    (256, 0),
+    (0, 256),
+    (-256, 0),
+    (0, -256),
+    (-256, 1),
+    (-256, -1),
+    (0, 0),
+    (1, 0),
+    (-1, 0),
+    (2**15, -(2**15)),
+    (-(2**15), 2**15 - 1),
+    (181, 181),
+]
+NAMED_ROTATIONS = [
+    (256, 0),
+    (256, PI),
+    (256, -PI),
+    (4096, HALF_PI),
+    (4096, HALF_PI + 1),
+    (4096, -HALF_PI),
+    (4096, -HALF_PI - 1),
+    (0, 1234),
+    (2**14 - 1, 7),
+]
 
 
 @pytest.mark.parametrize("unroll", [1, 2])
@@ -34,9 +55,11 @@ def _check(unroll, count, seed, named=False):
     dut = CordicUnit(model, input_bits=17, unroll=unroll)
     rng = stimulus_rng(seed, f"unroll {unroll}")
     vecs = (NAMED_VECTORS if named else []) + [
-        (rng.randrange(-2 ** 16, 2 ** 16), rng.randrange(-2 ** 16, 2 ** 16)) for _ in range(count)]
+        (rng.randrange(-(2**16), 2**16), rng.randrange(-(2**16), 2**16)) for _ in range(count)
+    ]
     rots = (NAMED_ROTATIONS if named else []) + [
-        (rng.randrange(0, 2 ** 14), rng.randrange(-PI, PI + 1)) for _ in range(count)]
+        (rng.randrange(0, 2**14), rng.randrange(-PI, PI + 1)) for _ in range(count)
+    ]
 
     async def run(ctx, mode, **inputs):
         ctx.set(dut.mode, mode)
@@ -55,13 +78,17 @@ def _check(unroll, count, seed, named=False):
         for r, th in rots:
             await run(ctx, ROTATE, x0_in=model.prescale(r), theta_in=th)
             assert (ctx.get(dut.x_out), ctx.get(dut.y_out)) == model.rotate(r, th), (r, th)
+
     simulate(dut, tb)
 
 
 def test_cordic_unit_parameters():
     with pytest.raises(ValueError, match="Unroll must be 1 or 2, not 3"):
         CordicUnit(Cordic(), unroll=3)
-    with pytest.raises(ValueError, match=r"Iterations \(15\) must be a multiple of the unroll "
-                                         r"factor \(2\)"):
+    with pytest.raises(
+        ValueError,
+        match=r"Iterations \(15\) must be a multiple of the unroll "
+        r"factor \(2\)",
+    ):
         CordicUnit(Cordic(15), unroll=2)
     assert CordicUnit(Cordic(), unroll=2).latency == 7

@@ -22,20 +22,31 @@ from hybrid_rrt.sim import stimulus_rng
 from hybrid_rrt.sim.amsim import simulate, stream_put
 
 MODEL = Cordic()
-NAMED = [(VECTOR, 256, 0), (VECTOR, -256, 0), (VECTOR, -256, -1), (VECTOR, 0, 0),
-         (VECTOR, 2 ** 15, -2 ** 15), (VECTOR, -(2 ** 16) + 1, 2 ** 16 - 1),
-         (ROTATE, 256, PI), (ROTATE, 256, -PI), (ROTATE, 4096, HALF_PI + 1),
-         (ROTATE, 4096, -HALF_PI - 1), (ROTATE, 2 ** 14 - 1, 7), (ROTATE, 0, 1234)]
+NAMED = [
+    (VECTOR, 256, 0),
+    (VECTOR, -256, 0),
+    (VECTOR, -256, -1),
+    (VECTOR, 0, 0),
+    (VECTOR, 2**15, -(2**15)),
+    (VECTOR, -(2**16) + 1, 2**16 - 1),
+    (ROTATE, 256, PI),
+    (ROTATE, 256, -PI),
+    (ROTATE, 4096, HALF_PI + 1),
+    (ROTATE, 4096, -HALF_PI - 1),
+    (ROTATE, 2**14 - 1, 7),
+    (ROTATE, 0, 1234),
+]
 
 
 def _ops(rng, count):
     ops = []
     for _ in range(count):
         if rng.random() < 0.5:
-            ops.append((VECTOR, rng.randrange(-2 ** 16 + 1, 2 ** 16),
-                        rng.randrange(-2 ** 16 + 1, 2 ** 16)))
+            ops.append(
+                (VECTOR, rng.randrange(-(2**16) + 1, 2**16), rng.randrange(-(2**16) + 1, 2**16))
+            )
         else:
-            ops.append((ROTATE, rng.randrange(0, 2 ** 14), rng.randrange(-PI, PI + 1)))
+            ops.append((ROTATE, rng.randrange(0, 2**14), rng.randrange(-PI, PI + 1)))
     return ops
 
 
@@ -64,8 +75,7 @@ def _run(dut, ports, latency, op_lists, *, model=MODEL, idle=0.5, seed=1):
         async def tb(ctx):
             for op in op_lists[k]:
                 mode, a, b = op
-                payload = {"mode": mode, "b": b,
-                           "a": model.prescale(a) if mode == ROTATE else a}
+                payload = {"mode": mode, "b": b, "a": model.prescale(a) if mode == ROTATE else a}
                 await stream_put(ctx, port.req, payload, valid_prob=1 - idle, rng=rng)
                 sent = cycle[0]
                 for _ in range(200):
@@ -80,6 +90,7 @@ def _run(dut, ports, latency, op_lists, *, model=MODEL, idle=0.5, seed=1):
                 await ctx.tick()
                 # exactly one response per request
                 assert not ctx.get(port.resp.valid), f"port {k}: a second response to {op}"
+
         return tb
 
     simulate(dut, *[requester(k) for k in range(len(ports))], processes=[clock])
@@ -119,8 +130,10 @@ def test_pipelined_cordic_contention_is_fair():
                 if pending[k]:
                     mode, a, b = pending[k][0]
                     ctx.set(port.req.valid, 1)
-                    ctx.set(port.req.payload, {"mode": mode, "b": b, "a": a if mode == VECTOR
-                                               else MODEL.prescale(a)})
+                    ctx.set(
+                        port.req.payload,
+                        {"mode": mode, "b": b, "a": a if mode == VECTOR else MODEL.prescale(a)},
+                    )
                 else:
                     ctx.set(port.req.valid, 0)
             await ctx.delay(1e-10)
@@ -135,7 +148,7 @@ def test_pipelined_cordic_contention_is_fair():
             await ctx.tick()
             if not any(pending):
                 break
-        assert busy_cycles == sum(len(x) for x in lists)   # a start in every offered cycle
+        assert busy_cycles == sum(len(x) for x in lists)  # a start in every offered cycle
 
     simulate(dut, tb)
     # round robin: between two grants of a port that keeps asking, every other asking port
@@ -189,9 +202,13 @@ def test_served_by_either_the_same_extension():
     top = Top()
     ext = top.ext
     rng = stimulus_rng(9, "extend")
-    cases = [((rng.randrange(0, 2 ** 15), rng.randrange(0, 2 ** 15),
-               rng.randrange(-PI, PI + 1)), (rng.randrange(0, 2 ** 15), rng.randrange(0, 2 ** 15)))
-             for _ in range(25)]
+    cases = [
+        (
+            (rng.randrange(0, 2**15), rng.randrange(0, 2**15), rng.randrange(-PI, PI + 1)),
+            (rng.randrange(0, 2**15), rng.randrange(0, 2**15)),
+        )
+        for _ in range(25)
+    ]
     step, turn = kin.params["step"], kin.params["max_turn"]
 
     async def tb(ctx):
@@ -211,20 +228,25 @@ def test_served_by_either_the_same_extension():
             while not ctx.get(ext.done):
                 await ctx.tick()
             new = ctx.get(ext.new)
-            assert tuple(getattr(new, f) for f in kin.fields) == kin.extend(node, sample), \
-                (node, sample)
+            assert tuple(getattr(new, f) for f in kin.fields) == kin.extend(node, sample), (
+                node,
+                sample,
+            )
+
     simulate(top, tb)
 
 
 def test_validation_messages():
-    with pytest.raises(ValueError, match=re.escape(
-            "Ports must be an integer from 1 to 64, not 0")):
+    with pytest.raises(ValueError, match=re.escape("Ports must be an integer from 1 to 64, not 0")):
         PipelinedCordic(ports=0)
-    with pytest.raises(ValueError, match=re.escape(
-            "Micro-rotations per stage must be 1 or 2, not 3")):
+    with pytest.raises(
+        ValueError, match=re.escape("Micro-rotations per stage must be 1 or 2, not 3")
+    ):
         PipelinedCordic(ports=2, per_stage=3)
-    with pytest.raises(ValueError, match=re.escape(
-            "Iterations (15) must be a multiple of the micro-rotations per stage (2)")):
+    with pytest.raises(
+        ValueError,
+        match=re.escape("Iterations (15) must be a multiple of the micro-rotations per stage (2)"),
+    ):
         PipelinedCordic(Cordic(15), ports=2)
     with pytest.raises(TypeError, match=re.escape("CORDIC must be a Cordic, not 12")):
         CordicPort.Signature(12, 16)

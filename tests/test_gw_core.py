@@ -17,8 +17,9 @@ def _config(kin_name, mp, n=4, core=1, capacity=64, seed=3):
     return plan.configs[core]
 
 
-@pytest.mark.parametrize("kin_name,mp", [("differential", "map1"), ("quadcopter", "map2"),
-                                         ("fixedwing", "map3")])
+@pytest.mark.parametrize(
+    "kin_name,mp", [("differential", "map1"), ("quadcopter", "map2"), ("fixedwing", "map3")]
+)
 def test_core_matches_model_until_full(kin_name, mp):
     cfg = _config(kin_name, mp, capacity=48)
     want = ModelCore(cfg).grow(cfg.capacity)
@@ -28,14 +29,15 @@ def test_core_matches_model_until_full(kin_name, mp):
 
     async def tb(ctx):
         ctx.set(dut.config, config_value(cfg))
-        for run in range(2):                  # a second run repeats the sequence from scratch
+        for run in range(2):  # a second run repeats the sequence from scratch
             ctx.set(dut.start, 1)
             await ctx.tick()
             ctx.set(dut.start, 0)
             got = []
             for _ in range(cfg.capacity):
-                rec = await stream_get(ctx, dut.nodes, ready_prob=0.4 if run else 1.0, rng=rng,
-                                       timeout=200_000)
+                rec = await stream_get(
+                    ctx, dut.nodes, ready_prob=0.4 if run else 1.0, rng=rng, timeout=200_000
+                )
                 got.append(record_from_const(rec, cfg.kinematics))
             assert got == want
             await wait_for(ctx, dut.done)
@@ -44,6 +46,7 @@ def test_core_matches_model_until_full(kin_name, mp):
             model.grow(cfg.capacity)
             assert ctx.get(dut.samples) == model.stats.samples
             assert ctx.get(dut.rejections) == model.stats.rejections
+
     (rules,) = simulate(dut, tb, watch=[(dut.nodes, "nodes")])
     assert rules.transfers == 2 * cfg.capacity and rules.stalls > 0
 
@@ -65,4 +68,5 @@ def test_core_stop_between_samples():
         await wait_for(ctx, dut.done, timeout=5000)
         ctx.set(dut.stop, 0)
         assert got == want and not ctx.get(dut.full)
+
     simulate(dut, tb, watch=[(dut.nodes, "nodes")])

@@ -13,7 +13,7 @@ from hybrid_rrt.sim import scale, stimulus_rng
 from hybrid_rrt.sim.amsim import simulate, wait_for
 
 ROBOTS = ["differential", "quadcopter", "fixedwing"]
-SEEDS = {name: 1000 + 10 * k for k, name in enumerate(ROBOTS)}    # + unroll; + 5 for the sweep
+SEEDS = {name: 1000 + 10 * k for k, name in enumerate(ROBOTS)}  # + unroll; + 5 for the sweep
 
 
 @pytest.mark.parametrize("name", ROBOTS)
@@ -43,7 +43,7 @@ def _check(name, unroll, count, seed):
         node = pos + tuple(angles)
         sample = tuple(v + rng.randrange(-20 * 256, 20 * 256) for v in pos)
         if k == 0:
-            sample = pos                                      # atan2(0, 0)
+            sample = pos  # atan2(0, 0)
         cases.append((node, sample))
 
     async def tb(ctx):
@@ -64,6 +64,9 @@ def _check(name, unroll, count, seed):
             ctx.set(dut.start, 0)
             await wait_for(ctx, dut.done)
             got = ctx.get(dut.new)
-            assert tuple(getattr(got, f) for f in kin.fields) == kin.extend(node, sample), \
-                (node, sample)
+            assert tuple(getattr(got, f) for f in kin.fields) == kin.extend(node, sample), (
+                node,
+                sample,
+            )
+
     simulate(dut, tb)

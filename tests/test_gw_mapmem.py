@@ -12,7 +12,7 @@ from hybrid_rrt.sim.amsim import simulate
 
 
 def test_load_port_writes_every_copy_cell_and_ports_read_it():
-    grid = OccupancyGrid(np.zeros((8, 16), dtype=bool))         # 128 cells, all free
+    grid = OccupancyGrid(np.zeros((8, 16), dtype=bool))  # 128 cells, all free
     dut = MapMemory(grid, ports=2, writable=True)
     rng = np.random.default_rng(17)
     new = rng.integers(0, 2, size=dut.depth).tolist()
@@ -23,7 +23,7 @@ def test_load_port_writes_every_copy_cell_and_ports_read_it():
             ctx.set(dut.load.addr, addr)
             ctx.set(dut.load.data, bit)
             ctx.set(dut.load.en, 1)
-            ctx.set(dut.port0.addr, (addr + 5) % dut.depth)     # ignored while loading
+            ctx.set(dut.port0.addr, (addr + 5) % dut.depth)  # ignored while loading
             await ctx.tick()
         ctx.set(dut.load.en, 0)
         for addr in range(dut.depth):
@@ -67,6 +67,9 @@ def test_load_port_signature_and_errors():
     assert isinstance(mem.load, wiring.PureInterface) or hasattr(mem.load, "en")
     with pytest.raises(TypeError, match=r"^Writable must be a bool, not 1$"):
         MapMemory(grid, writable=1)
-    with pytest.raises(ValueError, match=r"^Ports must be 1 or 2 \(a block RAM has two\), "
-                                         r"not 3$"):
+    with pytest.raises(
+        ValueError,
+        match=r"^Ports must be 1 or 2 \(a block RAM has two\), "
+        r"not 3$",
+    ):
         MapMemory(grid, ports=3, writable=True)

@@ -19,7 +19,7 @@ def test_tree_shape():
     assert tree_shape(5) == [[(0, 1), (2, 3)], [(5, 6)], [(7, 4)]]
     for n in range(1, 70):
         polls = sum(len(lv) for lv in tree_shape(n))
-        assert polls == n - 1                      # a binary tree: N - 1 POLLs and FIFOs
+        assert polls == n - 1  # a binary tree: N - 1 POLLs and FIFOs
     with pytest.raises(ValueError, match="Number of inputs must be a positive integer, not 0"):
         tree_shape(0)
 
@@ -30,14 +30,14 @@ async def _produce(ctx, s, items, rng, p_valid, stop=None):
     ``valid`` and the payload held until the transfer. ``stop`` (the consumer is full and takes
     nothing more) ends the producer, which leaves its offer standing."""
     for item in items:
-        while rng.random() >= p_valid:                   # idle before raising valid
+        while rng.random() >= p_valid:  # idle before raising valid
             if stop is not None and ctx.get(stop):
                 return
             await ctx.tick()
         ctx.set(s.payload, item)
         ctx.set(s.valid, 1)
         while True:
-            if stop is not None and ctx.get(stop):       # never taken: keep valid, give up
+            if stop is not None and ctx.get(stop):  # never taken: keep valid, give up
                 return
             await ctx.delay(1e-10)
             ready = ctx.get(s.ready)
@@ -58,14 +58,16 @@ def test_hierarchy_delivers_everything_in_order(n):
 
     def producer(k):
         async def tb(ctx):
-            await _produce(ctx, dut.i[k], items[k], stimulus_rng(k, f"producer {k}"),
-                           0.6 if k % 2 else 1.0)
+            await _produce(
+                ctx, dut.i[k], items[k], stimulus_rng(k, f"producer {k}"), 0.6 if k % 2 else 1.0
+            )
+
         return tb
 
     async def consumer(ctx):
         cycles = 0
         while len(got) < n * per and cycles < 20000:
-            ready = rng.random() < 0.5                 # backpressure: FIFOs fill up
+            ready = rng.random() < 0.5  # backpressure: FIFOs fill up
             ctx.set(dut.o.ready, ready)
             await ctx.delay(1e-10)
             if ready and ctx.get(dut.o.valid):
@@ -74,11 +76,11 @@ def test_hierarchy_delivers_everything_in_order(n):
             cycles += 1
         assert len(got) == n * per
         for k in range(n):
-            assert [v for v in got if v >> 8 == k] == items[k]      # each producer's order
-        assert sorted(got) == sorted(sum(items.values(), []))     # exactly once
-    (rules,) = simulate(dut, consumer, *[producer(k) for k in range(n)],
-                        watch=[(dut.o, "o")])
-    assert rules.transfers == n * per and rules.stalls > 0    # backpressure was exercised
+            assert [v for v in got if v >> 8 == k] == items[k]  # each producer's order
+        assert sorted(got) == sorted(sum(items.values(), []))  # exactly once
+
+    (rules,) = simulate(dut, consumer, *[producer(k) for k in range(n)], watch=[(dut.o, "o")])
+    assert rules.transfers == n * per and rules.stalls > 0  # backpressure was exercised
 
 
 def test_poll_alternates_and_fifo_depth_validation():
@@ -95,7 +97,8 @@ def test_poll_alternates_and_fifo_depth_validation():
             await ctx.tick()
             if ctx.get(dut.o.valid):
                 seen.append(ctx.get(dut.o.payload))
-        assert seen[:6] == [1, 2, 1, 2, 1, 2]           # one child per cycle, cyclically
+        assert seen[:6] == [1, 2, 1, 2, 1, 2]  # one child per cycle, cyclically
+
     simulate(dut, tb, watch=[(dut.o, "o")])
     with pytest.raises(ValueError, match="Depth must be a positive integer, not 0"):
         StreamFifo(unsigned(8), 0)
@@ -109,8 +112,15 @@ def test_roadmap_all_ports_at_once_and_target(ports, target):
 
     def producer(p):
         async def tb(ctx):
-            await _produce(ctx, dut.i[p], items[p], stimulus_rng(p, f"producer {p}"),
-                           1.0 if p < 2 else 0.7, stop=dut.full)
+            await _produce(
+                ctx,
+                dut.i[p],
+                items[p],
+                stimulus_rng(p, f"producer {p}"),
+                1.0 if p < 2 else 0.7,
+                stop=dut.full,
+            )
+
         return tb
 
     async def reader(ctx):
@@ -130,14 +140,16 @@ def test_roadmap_all_ports_at_once_and_target(ports, target):
         assert len(set(got)) == n
         for p in range(ports):
             mine = [v for v in got if v >> 8 == p]
-            assert mine == items[p][:len(mine)]          # prefixes, in order
-        assert got == sorted(got)                        # bank-major: port 0's records first
+            assert mine == items[p][: len(mine)]  # prefixes, in order
+        assert got == sorted(got)  # bank-major: port 0's records first
+
     simulate(dut, reader, *[producer(p) for p in range(ports)])
 
 
 def test_banked_memory_validation_and_paper_size():
-    with pytest.raises(ValueError, match=re.escape("Bank depths must name at least one bank, "
-                                                   "not ()")):
+    with pytest.raises(
+        ValueError, match=re.escape("Bank depths must name at least one bank, not ()")
+    ):
         BankedMemory(unsigned(8), depths=())
     with pytest.raises(ValueError, match=re.escape("4 port depths given for 3 ports")):
         Roadmap(unsigned(8), ports=3, depth=16, port_depths=[4, 4, 4, 4])

@@ -26,11 +26,13 @@ def test_serial_multiplier(a_width, b_width):
             n = await wait_for(ctx, dut.done)
             assert n + 1 == dut.cycles
             assert ctx.get(dut.p) == a * b, (a, b)
+
     simulate(dut, tb)
 
 
-@pytest.mark.parametrize("dims,seed,bias", [(2, 1, 0), (2, 0xDEADBEEF, 20000), (3, 12345, 0),
-                                            (3, 0xFFFFFFFF, 65535)])
+@pytest.mark.parametrize(
+    "dims,seed,bias", [(2, 1, 0), (2, 0xDEADBEEF, 20000), (3, 12345, 0), (3, 0xFFFFFFFF, 65535)]
+)
 def test_sampler_matches_model(dims, seed, bias):
     rng = stimulus_rng(seed, "region and backpressure")
     lo = tuple(rng.randrange(0, 40 * 256) for _ in range(dims))
@@ -60,5 +62,6 @@ def test_sampler_matches_model(dims, seed, bias):
         ctx.set(dut.load, 0)
         p = await stream_get(ctx, dut.sample)
         assert tuple(p[a] for a in range(dims)) == want[0]
+
     (rules,) = simulate(dut, tb, watch=[(dut.sample, "sample", dut.load)])
     assert rules.transfers == 61 and rules.stalls > 0

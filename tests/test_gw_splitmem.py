@@ -24,11 +24,14 @@ def test_reads_what_was_written(distributed):
     ref = {}
 
     def word():
-        return {"x": rng.getrandbits(15), "y": rng.getrandbits(15),
-                "theta": rng.randrange(-1 << 15, 1 << 15)}
+        return {
+            "x": rng.getrandbits(15),
+            "y": rng.getrandbits(15),
+            "theta": rng.randrange(-1 << 15, 1 << 15),
+        }
 
     async def tb(ctx):
-        for a in (0, depth - 1, 5):                       # named edges first
+        for a in (0, depth - 1, 5):  # named edges first
             ctx.set(dut.write.addr, a)
             ctx.set(dut.write.data, ref.setdefault(a, word()))
             ctx.set(dut.write.en, 1)
@@ -53,13 +56,14 @@ def test_reads_what_was_written(distributed):
             if expect is not None:
                 got = ctx.get(dut.read.data)
                 assert {f: int(getattr(got, f)) for f in expect} == expect
+
     simulate(dut, tb)
 
 
 def test_lut_half_carries_the_distributed_attribute():
     text = rtlil.convert(SplitMemory(NODE, 256, distributed=("theta",)))
     assert text.count('attribute \\ram_style "distributed"') == 1
-    assert 'attribute \\ram_style' not in rtlil.convert(SplitMemory(NODE, 256))
+    assert "attribute \\ram_style" not in rtlil.convert(SplitMemory(NODE, 256))
 
 
 def test_yosys_maps_the_positions_to_one_ramb18():
@@ -78,8 +82,11 @@ def test_errors():
         SplitMemory(NODE, 2.5)
     with pytest.raises(ValueError, match=r"^Depth must be a positive integer, not 0$"):
         SplitMemory(NODE, 0)
-    with pytest.raises(ValueError, match=r"^Distributed field 'z' is not a field of the layout "
-                                         r"\(x, y, theta\)$"):
+    with pytest.raises(
+        ValueError,
+        match=r"^Distributed field 'z' is not a field of the layout "
+        r"\(x, y, theta\)$",
+    ):
         SplitMemory(NODE, 8, distributed=("z",))
     with pytest.raises(ValueError, match=r"^At least one field must stay out of LUT RAM$"):
         SplitMemory(NODE, 8, distributed=("x", "y", "theta"))

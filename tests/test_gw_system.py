@@ -11,8 +11,7 @@ from hybrid_rrt.scenario import Scenario
 from hybrid_rrt.sim.amsim import simulate, wait_for
 
 
-@pytest.mark.parametrize("arch,m", [("hierarchical", None), ("combinatorial", None),
-                                    ("hybrid", 2)])
+@pytest.mark.parametrize("arch,m", [("hierarchical", None), ("combinatorial", None), ("hybrid", 2)])
 def test_system_roadmap_passes_check(arch, m):
     sc = Scenario(map="map1", kinematics="differential", n=4, seed=2, nodes=120, capacity=64)
     plan = sc.plan()
@@ -23,7 +22,7 @@ def test_system_roadmap_passes_check(arch, m):
         ctx.set(dut.target, target)
         for k, cfg in enumerate(plan.configs):
             ctx.set(dut.seeds[k], cfg.seed)
-        await ctx.tick().repeat(300)              # cores clear their box tables after reset
+        await ctx.tick().repeat(300)  # cores clear their box tables after reset
         ctx.set(dut.start, 1)
         await ctx.tick()
         ctx.set(dut.start, 0)
@@ -41,12 +40,14 @@ def test_system_roadmap_passes_check(arch, m):
         res = check_roadmap(recs, plan)
         assert res.ok, res.errors
         assert sum(res.nodes_per_core) == target and min(res.nodes_per_core) >= 1
+
     simulate(dut, tb)
 
 
 def test_runtime_config_all():
     """Every field from the config inputs: the same roadmap as the built-in configuration."""
     from hybrid_rrt.gateware.core import config_value
+
     sc = Scenario(map="map1", kinematics="differential", n=2, seed=9, nodes=60, capacity=64)
     plan = sc.plan()
     dut = RrtSystem(plan, arch="combinatorial", runtime_config="all")
@@ -66,6 +67,7 @@ def test_runtime_config_all():
             await ctx.tick()
             recs.append(record_from_const(ctx.get(dut.r_data), plan.kinematics))
         assert len(recs) == 60 and check_roadmap(recs, plan).ok
+
     simulate(dut, tb)
     with pytest.raises(ValueError, match="Runtime config must be seeds or all, not 'some'"):
         RrtSystem(plan, arch="combinatorial", runtime_config="some")
@@ -76,9 +78,13 @@ def test_split_cores():
     assert split_cores("combinatorial", 3) == (0, 1, 2)
     assert split_cores("hybrid", 6, 0) == () and split_cores("hybrid", 6, 6) == tuple(range(6))
     assert split_cores("hybrid", 6, comb_cores=[4, 1]) == (1, 4)
-    with pytest.raises(ValueError, match=re.escape(
+    with pytest.raises(
+        ValueError,
+        match=re.escape(
             "A hybrid with M = 2 of N = 6 needs its combinatorial cores (comb_cores; "
-            "hybrid_rrt.planning.combinatorial_cores picks them)")):
+            "hybrid_rrt.planning.combinatorial_cores picks them)"
+        ),
+    ):
         split_cores("hybrid", 6, 2)
     with pytest.raises(ValueError, match="A hybrid system needs M"):
         split_cores("hybrid", 4)

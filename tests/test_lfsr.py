@@ -42,7 +42,7 @@ def test_polynomial_is_primitive_so_the_period_is_maximal():
     identity = [1 << j for j in range(WIDTH)]
     order = (1 << 32) - 1
     assert _power(m, order) == identity
-    for p in (3, 5, 17, 257, 65537):            # the prime factors of 2**32 - 1
+    for p in (3, 5, 17, 257, 65537):  # the prime factors of 2**32 - 1
         assert _power(m, order // p) != identity
 
 
@@ -78,8 +78,9 @@ def test_no_short_cycle_and_balanced_bits():
 def test_seed_validation():
     with pytest.raises(ValueError, match=re.escape("Seed must be non-zero (0 locks the LFSR up)")):
         Lfsr(0)
-    with pytest.raises(ValueError, match=re.escape(
-            "Seed must be in the range 1 to 4294967295, not 4294967296")):
+    with pytest.raises(
+        ValueError, match=re.escape("Seed must be in the range 1 to 4294967295, not 4294967296")
+    ):
         Lfsr(1 << 32)
     with pytest.raises(TypeError, match=re.escape("Seed must be an integer, not '7'")):
         Lfsr("7")

@@ -1,4 +1,5 @@
-"""Static checks CI runs through pytest: the import layers (import-linter) and ruff.
+"""Static checks CI runs through pytest: the import layers (import-linter), ruff check and
+ruff format --check.
 
 Each takes seconds. The layer test also runs a contract this code base must break, so a
 linter that analysed nothing (a wrong root package, an empty graph) cannot pass unnoticed.
@@ -24,8 +25,7 @@ def _tool(name):
 
 
 def _run(*argv, cwd=ROOT):
-    return subprocess.run(argv, cwd=cwd, capture_output=True, text=True, timeout=300,
-                          check=False)
+    return subprocess.run(argv, cwd=cwd, capture_output=True, text=True, timeout=300, check=False)
 
 
 def test_import_layers():
@@ -40,9 +40,11 @@ def test_import_layers_catch_a_broken_contract(tmp_path):
     """The same tool on a contract that is false here (cli below checks: every command
     imports the argument checks) reports it broken, naming an import."""
     cfg = tmp_path / "contracts.toml"
-    cfg.write_text('[tool.importlinter]\nroot_package = "hybrid_rrt"\n\n'
-                   '[[tool.importlinter.contracts]]\nname = "upside down"\ntype = "layers"\n'
-                   'containers = ["hybrid_rrt"]\nlayers = ["checks", "cli"]\n')
+    cfg.write_text(
+        '[tool.importlinter]\nroot_package = "hybrid_rrt"\n\n'
+        '[[tool.importlinter.contracts]]\nname = "upside down"\ntype = "layers"\n'
+        'containers = ["hybrid_rrt"]\nlayers = ["checks", "cli"]\n'
+    )
     out = _run(_tool("lint-imports"), "--no-logo", "--no-cache", str(cfg))
     assert out.returncode == 1, out.stdout + out.stderr
     assert "hybrid_rrt.cli is not allowed to import hybrid_rrt.checks" in out.stdout
@@ -61,6 +63,29 @@ def test_ruff_reports_a_finding(tmp_path, rule):
     clean check above is not clean because nothing was checked."""
     bad = tmp_path / "bad.py"
     bad.write_text("import os\n")
-    out = _run(_tool("ruff"), "check", "--no-cache", "--config", str(ROOT / "pyproject.toml"),
-               str(bad))
+    out = _run(
+        _tool("ruff"), "check", "--no-cache", "--config", str(ROOT / "pyproject.toml"), str(bad)
+    )
     assert out.returncode == 1 and rule in out.stdout, out.stdout + out.stderr
+
+
+def test_ruff_format_check():
+    """The code is as ``ruff format`` (pyproject.toml's [tool.ruff.format]) writes it."""
+    out = _run(_tool("ruff"), "format", "--check", "--no-cache", "src", "tests", "boards", "docs")
+    assert out.returncode == 0, out.stdout + out.stderr
+
+
+def test_ruff_format_check_reports_a_difference(tmp_path):
+    """... and the check does fail on code it would reformat."""
+    bad = tmp_path / "bad.py"
+    bad.write_text("x = [1,2,\n  3]\n")
+    out = _run(
+        _tool("ruff"),
+        "format",
+        "--check",
+        "--no-cache",
+        "--config",
+        str(ROOT / "pyproject.toml"),
+        str(bad),
+    )
+    assert out.returncode == 1 and "bad.py" in out.stdout, out.stdout + out.stderr

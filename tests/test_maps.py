@@ -7,7 +7,7 @@ import pytest
 from PIL import Image
 
 from conftest import shared_map
-from hybrid_rrt.maps import (MapError, OccupancyGrid, builtin_map, load_map, load_ros_map)
+from hybrid_rrt.maps import MapError, OccupancyGrid, builtin_map, load_map, load_ros_map
 from hybrid_rrt.maps.io import interpret_pixels
 
 
@@ -22,13 +22,17 @@ def test_builtin_maps_fit_one_bram(family):
     assert builtin_map(family + "-3d") is g3
 
 
-@pytest.mark.parametrize("folder,yaml_name,shape", [
-    ("turtlebot3_world", "map.yaml", (384, 384)),
-    ("nav2_depot", "depot.yaml", (604, 307)),
-    ("nav2_warehouse", "warehouse.yaml", (1006, 1674)),
-])
+@pytest.mark.parametrize(
+    "folder,yaml_name,shape",
+    [
+        ("turtlebot3_world", "map.yaml", (384, 384)),
+        ("nav2_depot", "depot.yaml", (604, 307)),
+        ("nav2_warehouse", "warehouse.yaml", (1006, 1674)),
+    ],
+)
 def test_real_ros_maps_load_resample_and_explore(folder, yaml_name, shape):
     from hybrid_rrt.model import explore, make_kinematics, plan_exploration
+
     grid = load_map(shared_map(folder, yaml_name))
     assert grid.shape == shape
     assert 0.05 < grid.free_fraction < 0.99
@@ -54,7 +58,7 @@ def test_resample_is_conservative():
         fine = OccupancyGrid(rng.random(shape[::-1]) < 0.05)
         for cells in (16, 33, 50):
             coarse = fine.resample(cells)
-            s = max(Fraction(n, cells) for n in fine.shape)          # exact scale
+            s = max(Fraction(n, cells) for n in fine.shape)  # exact scale
             assert max(coarse.shape) == cells
             assert coarse.resolution == pytest.approx(float(s))
             want = np.zeros(coarse.blocked.shape, dtype=bool)
@@ -65,7 +69,7 @@ def test_resample_is_conservative():
                     past = x1 > fine.shape[0] or y1 > fine.shape[1]
                     want[cy, cx] = past or fine.blocked[y0:y1, x0:x1].any()
             assert np.array_equal(coarse.blocked, want)
-            for y, x in np.argwhere(fine.blocked):          # nothing blocked is lost
+            for y, x in np.argwhere(fine.blocked):  # nothing blocked is lost
                 assert coarse.blocked[math.floor(int(y) / s), math.floor(int(x) / s)]
 
 
@@ -80,8 +84,10 @@ def test_ros_semantics(tmp_path):
     raw = interpret_pixels(np.array([[0, 10, 100, 255]]), mode="raw", free_thresh=0.196)
     assert raw.tolist() == [[False, False, True, True]]
     Image.fromarray(np.array([[255, 0], [255, 255]], dtype=np.uint8)).save(tmp_path / "m.png")
-    (tmp_path / "m.yaml").write_text("image: m.png\nresolution: 0.5\norigin: [1.0, 2.0, 0.0]\n"
-                                     "negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n")
+    (tmp_path / "m.yaml").write_text(
+        "image: m.png\nresolution: 0.5\norigin: [1.0, 2.0, 0.0]\n"
+        "negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n"
+    )
     g = load_ros_map(tmp_path / "m.yaml")
     # the image's top row is the map's top row: blocked pixel (col 1, row 0) is cell (1, 1)
     assert g.blocked.tolist() == [[False, False], [False, True]]
@@ -98,19 +104,28 @@ def test_save_load_round_trip(tmp_path):
     assert np.array_equal(load_map(tmp_path / "copy.npy").blocked, g3.blocked)
 
 
-@pytest.mark.parametrize("content,message", [
-    ("image: m.png\nresolution: 0.05\n", "lacks the required key 'origin'"),
-    ("image: m.png\nresolution: -1\norigin: [0, 0, 0]\n",
-     "Resolution must be between 0.0001 and 1000 metres per cell, not -1.0"),
-    ("image: none.png\nresolution: 0.05\norigin: [0, 0, 0]\n", "none.png does not exist"),
-    ("image: m.png\nresolution: 0.05\norigin: [0, 0, 0]\nmode: fancy\n",
-     "Map mode must be one of trinary, scale, raw, not 'fancy'"),
-    ("image: m.png\nresolution: 0.05\norigin: [0, 0, 0]\nfree_thresh: 0.9\n",
-     "free_thresh (0.9) must not exceed occupied_thresh (0.65)"),
-    ("[1, 2", "is not valid YAML"),
-    ("- a\n- b\n", "must be a YAML mapping"),
-    ("image: m.png\nresolution: 0.05\norigin: 7\n", "origin must be [x, y, yaw], not 7"),
-])
+@pytest.mark.parametrize(
+    "content,message",
+    [
+        ("image: m.png\nresolution: 0.05\n", "lacks the required key 'origin'"),
+        (
+            "image: m.png\nresolution: -1\norigin: [0, 0, 0]\n",
+            "Resolution must be between 0.0001 and 1000 metres per cell, not -1.0",
+        ),
+        ("image: none.png\nresolution: 0.05\norigin: [0, 0, 0]\n", "none.png does not exist"),
+        (
+            "image: m.png\nresolution: 0.05\norigin: [0, 0, 0]\nmode: fancy\n",
+            "Map mode must be one of trinary, scale, raw, not 'fancy'",
+        ),
+        (
+            "image: m.png\nresolution: 0.05\norigin: [0, 0, 0]\nfree_thresh: 0.9\n",
+            "free_thresh (0.9) must not exceed occupied_thresh (0.65)",
+        ),
+        ("[1, 2", "is not valid YAML"),
+        ("- a\n- b\n", "must be a YAML mapping"),
+        ("image: m.png\nresolution: 0.05\norigin: 7\n", "origin must be [x, y, yaw], not 7"),
+    ],
+)
 def test_bad_map_files(tmp_path, content, message):
     Image.fromarray(np.full((4, 4), 255, dtype=np.uint8)).save(tmp_path / "m.png")
     (tmp_path / "bad.yaml").write_text(content)
@@ -122,8 +137,9 @@ def test_bad_images_and_arrays(tmp_path):
     (tmp_path / "x.png").write_bytes(b"not an image")
     with pytest.raises(MapError, match="is not a readable image"):
         load_map(tmp_path / "x.png")
-    with pytest.raises(MapError, match=re.escape(
-            "Map 'array' must be a 2-D or 3-D array, not 1-D with shape (5,)")):
+    with pytest.raises(
+        MapError, match=re.escape("Map 'array' must be a 2-D or 3-D array, not 1-D with shape (5,)")
+    ):
         load_map(np.zeros(5))
     with pytest.raises(MapError, match=re.escape("Map 'array' must not be empty")):
         load_map(np.zeros((0, 4)))
@@ -132,5 +148,6 @@ def test_bad_images_and_arrays(tmp_path):
     with pytest.raises(MapError, match="Only a 2-D map can be extruded"):
         builtin_map("map1-3d").extrude(4)
     g3 = builtin_map("map1").extrude(6)
-    assert g3.shape == (128, 128, 6) and g3.blocked[3].tolist() == builtin_map("map1") \
-        .blocked.tolist()
+    assert (
+        g3.shape == (128, 128, 6) and g3.blocked[3].tolist() == builtin_map("map1").blocked.tolist()
+    )

@@ -25,7 +25,7 @@ def _tree(grid, points, capacity=None):
 @pytest.mark.parametrize("n", [1, 2, 3, 10, 100, 1000, 10000])
 def test_random_trees_2d(n):
     rng = np.random.default_rng(n)
-    grid = BoxGrid((0, 0), 9, (64, 64))              # 64 x 64 boxes of 2 cells
+    grid = BoxGrid((0, 0), 9, (64, 64))  # 64 x 64 boxes of 2 cells
     pts = [tuple(int(v) for v in p) for p in rng.integers(0, 128 * 256, size=(n, 2))]
     t = _tree(grid, pts, capacity=16384)
     for _ in range(200 if n < 10000 else 60):
@@ -41,7 +41,7 @@ def test_sparse_clustered_tree_and_empty_boxes():
     grid = BoxGrid((0, 0), 8, (128, 128))
     pts = [tuple(int(v) for v in p) for p in rng.integers(0, 3 * 256, size=(40, 2))]
     t = _tree(grid, pts, capacity=16384)
-    assert t.grid.count <= 40                        # the tree uses a coarse level
+    assert t.grid.count <= 40  # the tree uses a coarse level
     for _ in range(300):
         s = tuple(int(v) for v in rng.integers(0, 128 * 256, size=2))
         i, d2, _ = t.nearest(s)
@@ -52,8 +52,8 @@ def test_ties_go_to_the_lowest_index():
     grid = BoxGrid((0, 0), 8, (16, 16))
     pts = [(1000, 1000), (1200, 1000), (1000, 1000), (800, 1000), (1000, 800)]
     t = _tree(grid, pts)
-    assert t.nearest((1000, 1000))[:2] == (0, 0)          # nodes 0 and 2 coincide
-    assert t.nearest((1100, 1000))[:2] == (0, 10000)      # nodes 0, 1 and 2 at 100
+    assert t.nearest((1000, 1000))[:2] == (0, 0)  # nodes 0 and 2 coincide
+    assert t.nearest((1100, 1000))[:2] == (0, 10000)  # nodes 0, 1 and 2 at 100
     assert t.nearest((1100, 1000))[:2] == brute(pts, (1100, 1000))
 
 
@@ -79,9 +79,9 @@ def test_random_trees_3d_with_offset_origin(n):
 
 def test_duplicate_positions_and_nodes_outside_the_grid():
     rng = np.random.default_rng(9)
-    grid = BoxGrid((8192, 8192), 8, (8, 8))          # covers cells 32..40 only
+    grid = BoxGrid((8192, 8192), 8, (8, 8))  # covers cells 32..40 only
     pts = [tuple(int(v) for v in rng.integers(0, 80 * 256, size=2)) for _ in range(300)]
-    pts += pts[:50]                                  # duplicates with higher indices
+    pts += pts[:50]  # duplicates with higher indices
     t = _tree(grid, pts)
     for _ in range(300):
         s = tuple(int(v) for v in rng.integers(0, 80 * 256, size=2))
@@ -97,10 +97,10 @@ def test_levels_refine_with_tree_size_and_rebuild():
         t.insert(tuple(int(v) for v in rng.integers(0, 64 * 256, size=2)))
         levels.append(t.grid.count)
     assert levels[0] == 1 and levels[-1] == 4096
-    assert all(c <= n + 1 for n, c in enumerate(levels))         # at most one box per node
-    assert t.rebuilds == 6                                        # 4, 16, ..., 4096 boxes
+    assert all(c <= n + 1 for n, c in enumerate(levels))  # at most one box per node
+    assert t.rebuilds == 6  # 4, 16, ..., 4096 boxes
     assert t.rebuild_reads == 4 + 16 + 64 + 256 + 1024 + 4096
-    for a in range(0, t.grid.count, 97):                          # lists are by current box
+    for a in range(0, t.grid.count, 97):  # lists are by current box
         for i in t.box_list(a):
             assert t.grid.address(t.grid.box_of(t.position(i))) == a
 
@@ -126,8 +126,7 @@ def test_read_counts_of_a_small_case():
 
 
 def test_validation():
-    with pytest.raises(ValueError, match="Boxes per axis must be a power of two up to 1024, "
-                                         "not 3"):
+    with pytest.raises(ValueError, match="Boxes per axis must be a power of two up to 1024, not 3"):
         BoxGrid((0, 0), 8, (3, 4))
     with pytest.raises(ValueError, match="Capacity must be a positive integer, not 0"):
         BoxTree(BoxGrid((0, 0), 8, (4, 4)), 0)

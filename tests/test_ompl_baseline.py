@@ -28,10 +28,11 @@ def test_compare_ratio():
     assert c["ours_seconds"] == pytest.approx(0.01)
     assert c["time_ratio"] == pytest.approx(0.1)
     assert c["speedup"] == pytest.approx(10.0)
-    for args, message in [((0, 0.1), "ours_cycles must be a positive finite number, not 0"),
-                          ((10, -1.0), "ompl_seconds must be a positive finite number, not -1.0"),
-                          ((10, 1.0, math.nan), "clock_hz must be a positive finite number, "
-                                                "not nan")]:
+    for args, message in [
+        ((0, 0.1), "ours_cycles must be a positive finite number, not 0"),
+        ((10, -1.0), "ompl_seconds must be a positive finite number, not -1.0"),
+        ((10, 1.0, math.nan), "clock_hz must be a positive finite number, not nan"),
+    ]:
         with pytest.raises(ValueError) as exc:
             compare(*args)
         assert str(exc.value) == message
@@ -54,16 +55,18 @@ def _blocked(grid, cells):
     return b[cells[..., 2], cells[..., 1], cells[..., 0]]
 
 
-@pytest.mark.parametrize("mapname, kin, dims", [("map1", "differential", 2),
-                                                ("map2", "quadcopter", 3)])
+@pytest.mark.parametrize(
+    "mapname, kin, dims", [("map1", "differential", 2), ("map2", "quadcopter", 3)]
+)
 def test_tree_reaches_count_in_free_space(mapname, kin, dims):
     _require_ompl()
     from hybrid_rrt.bench.ompl_baseline import ompl_tree
+
     grid = builtin_map(mapname, dims=dims)
     tree = ompl_tree(grid, kin, nodes=500, seed=3)
     verts, edges = tree["vertices"], tree["edges"]
     assert verts.shape == (500, dims)
-    assert edges.shape == (499, 2)          # a tree: one parent edge per non-root vertex
+    assert edges.shape == (499, 2)  # a tree: one parent edge per non-root vertex
     assert sorted(set(edges[:, 1].tolist()) | {tree["start_index"]}) == list(range(500))
     # every vertex in a free cell inside the map
     cells = np.floor(verts).astype(np.int64)
@@ -82,6 +85,7 @@ def test_tree_reaches_count_in_free_space(mapname, kin, dims):
 def test_time_to_nodes_result():
     _require_ompl()
     from hybrid_rrt.bench.ompl_baseline import ompl_time_to_nodes
+
     grid = builtin_map("map1", dims=2)
     r = ompl_time_to_nodes(grid, "differential", nodes=300, reps=2, seed=5)
     assert r["vertices"] == [300, 300] and r["reached"]
@@ -92,7 +96,7 @@ def test_time_to_nodes_result():
     assert s["range"] == 1.0 and s["goal_bias"] == 0.0
     assert s["state_space"] == "RealVectorStateSpace" and s["motion"] == "exact"
     assert [run["seed"] for run in r["runs"]] == [5, 6]
-    json.dumps(r)                            # serialisable
+    json.dumps(r)  # serialisable
     # the same seed gives the same tree
     again = ompl_time_to_nodes(grid, "differential", nodes=300, reps=1, seed=5)
     assert again["runs"][0]["iterations"] == r["runs"][0]["iterations"]
@@ -107,11 +111,13 @@ def test_time_to_nodes_result():
 def test_bad_arguments():
     _require_ompl()
     from hybrid_rrt.bench.ompl_baseline import ompl_time_to_nodes
+
     grid = builtin_map("map1", dims=2)
     with pytest.raises(ValueError) as exc:
         ompl_time_to_nodes(grid, "differential", space="vanaowen")
-    assert str(exc.value) == ("space 'vanaowen' does not fit differential kinematics; choose "
-                              "from realvector, se2, dubins")
+    assert str(exc.value) == (
+        "space 'vanaowen' does not fit differential kinematics; choose from realvector, se2, dubins"
+    )
     with pytest.raises(ValueError) as exc:
         ompl_time_to_nodes(grid, "differential", nodes=1)
     assert str(exc.value) == "nodes must be an integer of at least 2, not 1"
@@ -123,8 +129,25 @@ def test_bad_arguments():
 def test_main_prints_json(capsys):
     _require_ompl()
     from hybrid_rrt.bench.ompl_cli import main
-    assert main(["--map", "map1", "--kinematics", "quadcopter", "--nodes", "200", "--reps",
-                 "1", "--cycles", "20000", "--json"]) == 0
+
+    assert (
+        main(
+            [
+                "--map",
+                "map1",
+                "--kinematics",
+                "quadcopter",
+                "--nodes",
+                "200",
+                "--reps",
+                "1",
+                "--cycles",
+                "20000",
+                "--json",
+            ]
+        )
+        == 0
+    )
     out = json.loads(capsys.readouterr().out)
     assert out["vertices"] == [200] and out["kinematics"] == "quadcopter"
     assert out["map"] == "map1-3d"
@@ -135,8 +158,10 @@ def test_cli_bench_ompl(capsys):
     _require_ompl()
     import json
     from hybrid_rrt.cli import main
-    assert main(["bench", "ompl", "--nodes", "300", "--reps", "1", "--cycles", "30000",
-                 "--json"]) == 0
+
+    assert (
+        main(["bench", "ompl", "--nodes", "300", "--reps", "1", "--cycles", "30000", "--json"]) == 0
+    )
     out = json.loads(capsys.readouterr().out)
     assert out["vertices"] == [300] and out["kinematics"] == "differential"
     c = out["compare"]
@@ -146,6 +171,7 @@ def test_cli_bench_ompl(capsys):
 
 def test_cli_bench_ompl_bad_input(capsys):
     from hybrid_rrt.cli import main
+
     assert main(["bench", "ompl", "--nodes", "1"]) == 2
     err = capsys.readouterr().err
     assert err.startswith("hybrid-rrt: error: ") and err.count("\n") == 1

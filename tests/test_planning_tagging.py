@@ -17,9 +17,7 @@ def grid(rows, name="m"):
 
 
 # 5 x 3 cells: a ring of 10 free cells around two blocked ones, and a spur (4, 0).
-SPUR = grid([".....",
-             ".##.#",
-             "....#"])
+SPUR = grid([".....", ".##.#", "....#"])
 
 
 def brute_bfs(blocked, start_xyz):
@@ -49,12 +47,8 @@ def brute_bfs(blocked, start_xyz):
 def test_hand_checked_distances():
     d = bfs_distances(SPUR, [(4, 0), (0, 0)])
     assert d.shape == (2, 3, 5)
-    assert d[0].tolist() == [[4, 3, 2, 1, 0],
-                             [5, -1, -1, 2, -1],
-                             [6, 5, 4, 3, -1]]
-    assert d[1].tolist() == [[0, 1, 2, 3, 4],
-                             [1, -1, -1, 4, -1],
-                             [2, 3, 4, 5, -1]]
+    assert d[0].tolist() == [[4, 3, 2, 1, 0], [5, -1, -1, 2, -1], [6, 5, 4, 3, -1]]
+    assert d[1].tolist() == [[0, 1, 2, 3, 4], [1, -1, -1, 4, -1], [2, 3, 4, 5, -1]]
 
 
 def test_hand_checked_a_comb():
@@ -74,8 +68,9 @@ def random_map(rng, shape, density):
     return g
 
 
-@pytest.mark.parametrize("shape, density", [((7, 9), 0.3), ((6, 6), 0.45), ((3, 4, 5), 0.3),
-                                            ((4, 4, 4), 0.4)])
+@pytest.mark.parametrize(
+    "shape, density", [((7, 9), 0.3), ((6, 6), 0.45), ((3, 4, 5), 0.3), ((4, 4, 4), 0.4)]
+)
 def test_against_brute_force_on_random_maps(shape, density):
     rng = np.random.default_rng(sum(shape))
     checked = 0
@@ -117,24 +112,28 @@ def test_3d_face_connectivity_on_extruded_map():
 
 
 def test_unreachable_cells_excluded_and_counted():
-    g = grid(["..#.",
-              "..##",
-              "..#."])
+    g = grid(["..#.", "..##", "..#."])
     t = tag_cores(g, [(0, 0), (1, 2)], 1)
     assert t.a_map == 8
     assert t.reachable == (6, 6) and t.unreachable == (2, 2)
     assert t.distance_sums == (9, 9)
     assert t.a_comb == (8 / 9, 8 / 9)
-    assert t.combinatorial == (0,)                        # tie: the lower index
-    with pytest.raises(MapError, match=re.escape(
-            "Start 1 (3, 0) is free but cut off from the map's main free area")):
+    assert t.combinatorial == (0,)  # tie: the lower index
+    with pytest.raises(
+        MapError,
+        match=re.escape("Start 1 (3, 0) is free but cut off from the map's main free area"),
+    ):
         tag_cores(g, [(0, 0), (3, 0)], 1)
 
 
 def test_isolated_start_refused():
     g = grid(["#.#", "###"])
-    with pytest.raises(MapError, match=re.escape(
-            "Start 0 (1, 0) reaches no other free cell of map 'm', so its A_comb is undefined")):
+    with pytest.raises(
+        MapError,
+        match=re.escape(
+            "Start 0 (1, 0) reaches no other free cell of map 'm', so its A_comb is undefined"
+        ),
+    ):
         tag_cores(g, [(1, 0)], 1)
 
 
@@ -147,9 +146,10 @@ def test_ties_go_to_lower_index():
     assert t.combinatorial == (0, 1) and t.hierarchical == (2, 3)
 
 
-@pytest.mark.parametrize("alpha, met, max_m", [(None, None, None), (0.39, True, 2),
-                                               (0.40, False, 1), (0.5, False, 0),
-                                               (0.0, True, 3)])
+@pytest.mark.parametrize(
+    "alpha, met, max_m",
+    [(None, None, None), (0.39, True, 2), (0.40, False, 1), (0.5, False, 0), (0.0, True, 3)],
+)
 def test_alpha_reporting(alpha, met, max_m):
     t = tag_cores(SPUR, [(4, 0), (0, 0), (3, 1)], 2, alpha=alpha)
     assert t.mean_area == pytest.approx(0.39336, abs=1e-5)
@@ -159,26 +159,31 @@ def test_alpha_reporting(alpha, met, max_m):
     assert (d["alpha_met"], d["alpha_max_m"], d["combinatorial_cores"]) == (met, max_m, [1, 2])
 
 
-@pytest.mark.parametrize("m, alpha, message", [
-    (0, None, "Number of combinatorial cores must be an integer from 1 to 3, not 0"),
-    (4, None, "Number of combinatorial cores must be an integer from 1 to 3, not 4"),
-    (1, -0.1, "Alpha must be a non-negative finite number, not -0.1"),
-    (1, float("nan"), "Alpha must be a non-negative finite number, not nan"),
-    (1, "0.3", "Alpha must be a non-negative finite number, not '0.3'"),
-])
+@pytest.mark.parametrize(
+    "m, alpha, message",
+    [
+        (0, None, "Number of combinatorial cores must be an integer from 1 to 3, not 0"),
+        (4, None, "Number of combinatorial cores must be an integer from 1 to 3, not 4"),
+        (1, -0.1, "Alpha must be a non-negative finite number, not -0.1"),
+        (1, float("nan"), "Alpha must be a non-negative finite number, not nan"),
+        (1, "0.3", "Alpha must be a non-negative finite number, not '0.3'"),
+    ],
+)
 def test_argument_errors(m, alpha, message):
     with pytest.raises(ValueError, match="^" + re.escape(message) + "$"):
         tag_cores(SPUR, [(4, 0), (0, 0), (3, 1)], m, alpha=alpha)
 
 
 def test_start_errors():
-    with pytest.raises(MapError, match=re.escape(
-            "Start 1 (1, 1) lies inside an obstacle of map 'm'")):
+    with pytest.raises(
+        MapError, match=re.escape("Start 1 (1, 1) lies inside an obstacle of map 'm'")
+    ):
         tag_cores(SPUR, [(0, 0), (1, 1)], 1)
     with pytest.raises(MapError, match=re.escape("Two starts share a cell")):
         tag_cores(SPUR, [(0, 0), (0, 0)], 1)
-    with pytest.raises(ValueError, match=re.escape("Starts must be a sequence of cells, "
-                                                   "not 'kmeans'")):
+    with pytest.raises(
+        ValueError, match=re.escape("Starts must be a sequence of cells, not 'kmeans'")
+    ):
         tag_cores(SPUR, "kmeans", 1)
     with pytest.raises(ValueError, match=re.escape("Map must be an OccupancyGrid, not None")):
         tag_cores(None, [(0, 0)], 1)

@@ -5,13 +5,23 @@ import math
 import pytest
 from vcd import VCDWriter
 
-from hybrid_rrt.power import (CALIBRATION, COEFFICIENTS, PS7_DYNAMIC_W, STATIC_W_PL,
-                              STATIC_W_PS, activity_from_vcd, efficiency, estimate_power,
-                              parse_vivado_power, read_vivado_power)
+from hybrid_rrt.power import (
+    CALIBRATION,
+    COEFFICIENTS,
+    PS7_DYNAMIC_W,
+    STATIC_W_PL,
+    STATIC_W_PS,
+    activity_from_vcd,
+    efficiency,
+    estimate_power,
+    parse_vivado_power,
+    read_vivado_power,
+)
 from hybrid_rrt.synth import Resources
 
 
 # ------------------------------------------------------------------------- coefficients
+
 
 def test_coefficients_are_the_calibration_report_rows_per_unit_per_mhz():
     assert COEFFICIENTS["lut"] == pytest.approx(0.074 / 19349 / 100)
@@ -28,8 +38,7 @@ def test_coefficients_are_the_calibration_report_rows_per_unit_per_mhz():
 
 def test_calibration_design_reproduces_its_report():
     # The calibration design's counts at its 100 MHz give back its reported 0.276 W dynamic.
-    r = Resources(lut=19349 + 517 + 632, lutram=517 + 632, ff=15010, carry4=2920, dsp=58,
-                  bram36=9)
+    r = Resources(lut=19349 + 517 + 632, lutram=517 + 632, ff=15010, carry4=2920, dsp=58, bram36=9)
     e = estimate_power(r, 100e6)
     assert e["dynamic_total_w"] == pytest.approx(0.276)
     assert e["dynamic_w"]["logic"] == pytest.approx(0.074)
@@ -80,11 +89,10 @@ def test_include_ps_adds_ps7_and_uses_the_running_static_figure():
 
 @pytest.mark.parametrize("name", ["lut", "ff", "carry4", "dsp", "bram18", "bram36", "lutram"])
 def test_monotonic_in_each_resource(name):
-    base = {"lut": 500, "ff": 500, "carry4": 50, "dsp": 2, "bram18": 2, "bram36": 1,
-            "lutram": 20}
+    base = {"lut": 500, "ff": 500, "carry4": 50, "dsp": 2, "bram18": 2, "bram36": 1, "lutram": 20}
     lo = estimate_power(base)["total_w"]
     more = dict(base, **{name: base[name] + 10})
-    if name == "lutram":        # LUT-RAM costs less than logic, so add LUTs with it
+    if name == "lutram":  # LUT-RAM costs less than logic, so add LUTs with it
         more["lut"] += 10
     assert estimate_power(more)["total_w"] > lo
 
@@ -98,28 +106,38 @@ def test_monotonic_and_linear_in_clock_and_activity():
     assert t[0] < t[1] < t[2]
     # at zero activity only the clock tree and the block RAM remain
     z = estimate_power(r, 100e6, toggle_rate=0.0)
-    assert z["dynamic_total_w"] == pytest.approx(z["dynamic_w"]["clocks"]
-                                                 + z["dynamic_w"]["bram"])
+    assert z["dynamic_total_w"] == pytest.approx(z["dynamic_w"]["clocks"] + z["dynamic_w"]["bram"])
     b = [estimate_power(r, 100e6, bram_enable=x)["dynamic_w"]["bram"] for x in (0.0, 0.5, 1.0)]
     assert b[0] == 0.0 and b[2] == pytest.approx(2 * b[1])
 
 
 # ------------------------------------------------------------------------- bad input
 
-@pytest.mark.parametrize("kwargs, message", [
-    ({"clock_hz": 0}, "Clock must be a positive frequency in Hz, not 0"),
-    ({"clock_hz": float("nan")}, "Clock must be a positive frequency in Hz, not nan"),
-    ({"toggle_rate": 1.5}, "Toggle rate must be a number between 0 and 1, not 1.5"),
-    ({"toggle_rate": -0.1}, "Toggle rate must be a number between 0 and 1, not -0.1"),
-    ({"bram_enable": 2}, "Block RAM enable rate must be a number between 0 and 1, not 2"),
-    ({"toggle_rate": {"rate": 0.1}},
-     "toggle_rate must be a number or the dict activity_from_vcd returns (with a "
-     "'toggle_rate' key)"),
-    ({"coefficients": {"lut": -1.0}}, "Coefficient 'lut' must be a non-negative number, not -1.0"),
-    ({"coefficients": {"luts": 1e-8}},
-     "Unknown coefficient(s) luts; known: bram18, bram36, carry4, clocks, dsp, ff, lut, lutram, "
-     "signals"),
-])
+
+@pytest.mark.parametrize(
+    "kwargs, message",
+    [
+        ({"clock_hz": 0}, "Clock must be a positive frequency in Hz, not 0"),
+        ({"clock_hz": float("nan")}, "Clock must be a positive frequency in Hz, not nan"),
+        ({"toggle_rate": 1.5}, "Toggle rate must be a number between 0 and 1, not 1.5"),
+        ({"toggle_rate": -0.1}, "Toggle rate must be a number between 0 and 1, not -0.1"),
+        ({"bram_enable": 2}, "Block RAM enable rate must be a number between 0 and 1, not 2"),
+        (
+            {"toggle_rate": {"rate": 0.1}},
+            "toggle_rate must be a number or the dict activity_from_vcd returns (with a "
+            "'toggle_rate' key)",
+        ),
+        (
+            {"coefficients": {"lut": -1.0}},
+            "Coefficient 'lut' must be a non-negative number, not -1.0",
+        ),
+        (
+            {"coefficients": {"luts": 1e-8}},
+            "Unknown coefficient(s) luts; known: bram18, bram36, carry4, clocks, dsp, ff, lut, lutram, "
+            "signals",
+        ),
+    ],
+)
 def test_bad_arguments(kwargs, message):
     with pytest.raises(ValueError) as exc:
         estimate_power(Resources(lut=10), **kwargs)
@@ -140,6 +158,7 @@ def test_bad_resources():
 
 # ------------------------------------------------------------------------- VCD activity
 
+
 def _write_vcd(path, cycles=8, clock_name="clk"):
     with open(path, "w") as f:
         with VCDWriter(f, timescale="1 ns", date="today") as w:
@@ -150,8 +169,8 @@ def _write_vcd(path, cycles=8, clock_name="clk"):
             for c in range(cycles):
                 w.change(clk, 10 * c, 0)
                 w.change(clk, 10 * c + 5, 1)
-                w.change(a, 10 * c + 5, c % 2)                         # toggles every cycle
-                w.change(b, 10 * c + 5, 0b1111 if c % 4 == 1 else 0)   # 4 bits, twice per 4
+                w.change(a, 10 * c + 5, c % 2)  # toggles every cycle
+                w.change(b, 10 * c + 5, 0b1111 if c % 4 == 1 else 0)  # 4 bits, twice per 4
             del idle
 
 
@@ -175,28 +194,40 @@ def test_vcd_of_verilator_with_rootio_and_dollar_names(tmp_path):
     """Verilator 5 writes a ``$rootio`` scope repeating the top's ports, and Amaranth's names
     contain ``$``: both parse, and the ports count once."""
     p = tmp_path / "v.vcd"
-    lines = ["$version Generated by VerilatedVcd $end", "$timescale 1ps $end",
-             " $scope module $rootio $end", "  $var wire 1 # clk $end",
-             "  $var wire 2 $ q [1:0] $end", " $upscope $end",
-             " $scope module top $end", "  $var wire 1 % clk $end",
-             "  $var wire 2 & q [1:0] $end",
-             "  $var wire 1 ' $auto$verilog_backend.cc:2542:dump_module$1 $end",
-             " $upscope $end", "$enddefinitions $end", "#0", "0#", "b00 $", "0%", "b00 &", "0'"]
+    lines = [
+        "$version Generated by VerilatedVcd $end",
+        "$timescale 1ps $end",
+        " $scope module $rootio $end",
+        "  $var wire 1 # clk $end",
+        "  $var wire 2 $ q [1:0] $end",
+        " $upscope $end",
+        " $scope module top $end",
+        "  $var wire 1 % clk $end",
+        "  $var wire 2 & q [1:0] $end",
+        "  $var wire 1 ' $auto$verilog_backend.cc:2542:dump_module$1 $end",
+        " $upscope $end",
+        "$enddefinitions $end",
+        "#0",
+        "0#",
+        "b00 $",
+        "0%",
+        "b00 &",
+        "0'",
+    ]
     for c in range(4):
         v = "b11" if c % 2 == 0 else "b00"
-        lines += [f"#{10 * c + 5}", "1#", f"{v} $", "1%", f"{v} &",
-                  f"#{10 * c + 10}", "0#", "0%"]
+        lines += [f"#{10 * c + 5}", "1#", f"{v} $", "1%", f"{v} &", f"#{10 * c + 10}", "0#", "0%"]
     p.write_text("\n".join(lines) + "\n")
     act = activity_from_vcd(p)
     assert act["clock"] == "top.clk" and act["cycles"] == 4
-    assert act["bits"] == 3 and act["signals"] == 2          # q and the $auto kick, once each
-    assert act["toggles"] == 2 * 4                            # q: both bits change every cycle
+    assert act["bits"] == 3 and act["signals"] == 2  # q and the $auto kick, once each
+    assert act["toggles"] == 2 * 4  # q: both bits change every cycle
 
 
 def test_vcd_named_clock_and_errors(tmp_path):
     p = tmp_path / "t.vcd"
     _write_vcd(p, clock_name="ap_clk")
-    assert activity_from_vcd(str(p))["clock"] == "top.ap_clk"   # ends in clk
+    assert activity_from_vcd(str(p))["clock"] == "top.ap_clk"  # ends in clk
     assert activity_from_vcd(str(p), clock="ap_clk")["cycles"] == 8
     with pytest.raises(ValueError) as exc:
         activity_from_vcd(str(p), clock="sysclk")
@@ -212,8 +243,9 @@ def test_vcd_named_clock_and_errors(tmp_path):
     junk.write_text("$var wire 1 ! a $end\n$enddefinitions $end\n#0\n0!\n")
     with pytest.raises(ValueError) as exc:
         activity_from_vcd(str(junk))
-    assert str(exc.value) == ("No clock found in the VCD (no 1-bit variable named clk or *clk); "
-                              "name it with clock=")
+    assert str(exc.value) == (
+        "No clock found in the VCD (no 1-bit variable named clk or *clk); name it with clock="
+    )
 
 
 # ------------------------------------------------------------------------- report_power
@@ -335,29 +367,38 @@ def test_parse_report_power_summary_and_components(tmp_path):
     c = r["components"]
     assert list(c)[:3] == ["Clocks", "Slice Logic", "LUT as Logic"]
     assert c["Clocks"]["power_w"] == 0.024 and c["Clocks"]["used"] == 2
-    assert c["LUT as Logic"] == {"power_w": 0.035, "power_below_w": None, "used": 9012.0,
-                                 "available": 53200.0, "utilization_pct": 16.94,
-                                 "power_text": "0.035", "parent": "Slice Logic"}
+    assert c["LUT as Logic"] == {
+        "power_w": 0.035,
+        "power_below_w": None,
+        "used": 9012.0,
+        "available": 53200.0,
+        "utilization_pct": 16.94,
+        "power_text": "0.035",
+        "parent": "Slice Logic",
+    }
     assert c["LUT as Distributed RAM"]["power_w"] is None
     assert c["LUT as Distributed RAM"]["power_below_w"] == 0.001
     assert c["Block RAM"]["used"] == 16.5
     assert "parent" not in c["Signals"]
     assert c["Static Power"]["power_w"] == 0.108
     assert c["Total"]["power_w"] == 0.245
-    assert "Vccint" not in c        # the supply table is not part of the components
+    assert "Vccint" not in c  # the supply table is not part of the components
     assert efficiency(49.0, r) == pytest.approx(200.0)
 
 
 def test_parse_report_errors(tmp_path):
     with pytest.raises(ValueError) as exc:
         parse_vivado_power("hello\nworld\n", name="x.rpt")
-    assert str(exc.value) == ("x.rpt: not a Vivado report_power text report (no 'Total On-Chip "
-                              "Power (W)' line with a number)")
+    assert str(exc.value) == (
+        "x.rpt: not a Vivado report_power text report (no 'Total On-Chip "
+        "Power (W)' line with a number)"
+    )
     text = SAMPLE_REPORT.replace("| Dynamic (W)              | 0.137        |\n", "")
     with pytest.raises(ValueError) as exc:
         parse_vivado_power(text)
-    assert str(exc.value) == ("report: the report has no 'Dynamic (W)' or 'Device Static (W)' "
-                              "line with a number")
+    assert str(exc.value) == (
+        "report: the report has no 'Dynamic (W)' or 'Device Static (W)' line with a number"
+    )
     missing = tmp_path / "none.rpt"
     with pytest.raises(ValueError) as exc:
         read_vivado_power(str(missing))
@@ -366,15 +407,17 @@ def test_parse_report_errors(tmp_path):
 
 # ------------------------------------------------------------------------- efficiency
 
+
 def test_efficiency():
     assert efficiency(10.0, 0.5) == 20.0
     e = estimate_power(Resources(lut=1000))
     assert efficiency(3.0, e) == pytest.approx(3.0 / e["total_w"])
-    for args, message in [((0, 1.0), "Speed-up must be a positive finite number, not 0"),
-                          ((1.0, -2), "Power must be a positive finite number, not -2"),
-                          ((1.0, math.inf), "Power must be a positive finite number, not inf"),
-                          ((1.0, {"watts": 1}),
-                           "power_w must be a number of watts or a dict with 'total_w'")]:
+    for args, message in [
+        ((0, 1.0), "Speed-up must be a positive finite number, not 0"),
+        ((1.0, -2), "Power must be a positive finite number, not -2"),
+        ((1.0, math.inf), "Power must be a positive finite number, not inf"),
+        ((1.0, {"watts": 1}), "power_w must be a number of watts or a dict with 'total_w'"),
+    ]:
         with pytest.raises(ValueError) as exc:
             efficiency(*args)
         assert str(exc.value) == message

@@ -16,8 +16,20 @@ from hybrid_rrt.scenario import Scenario
 
 SUMMED = ("lut", "ff", "carry4", "dsp", "bram18", "bram36", "bram18_equivalent", "lutram")
 FIGURES = SUMMED + ("logic_levels", "path_luts", "path_carry4")
-ARGV = ["resources", "--arch", "hierarchical", "--n", "2", "--map", "map1", "--kinematics",
-        "differential", "--nodes", "200", "--json"]
+ARGV = [
+    "resources",
+    "--arch",
+    "hierarchical",
+    "--n",
+    "2",
+    "--map",
+    "map1",
+    "--kinematics",
+    "differential",
+    "--nodes",
+    "200",
+    "--json",
+]
 
 
 def _system(n, arch="hierarchical", **kw):
@@ -34,13 +46,18 @@ def test_resources_json_of_a_system_splits_network_and_cores(capsys):
     parts = ("cores", "cordic", "network", "maps")
     for kind in parts:
         assert set(FIGURES) <= set(out[kind]), kind
-    assert (out["cores"]["count"], out["cordic"]["count"], out["network"]["count"],
-            out["maps"]["count"]) == (2, 1, 1, 1)           # the two cores share a CORDIC
-    for k in SUMMED:                                 # the total is the sum of the parts
+    assert (
+        out["cores"]["count"],
+        out["cordic"]["count"],
+        out["network"]["count"],
+        out["maps"]["count"],
+    ) == (2, 1, 1, 1)  # the two cores share a CORDIC
+    for k in SUMMED:  # the total is the sum of the parts
         assert out[k] == sum(out[kind][k] for kind in parts), k
-        for kind in parts:                           # a part is its blocks times their counts
-            assert out[kind][k] == sum(b[k] * b["count"] for b in out["blocks"].values()
-                                       if b["kind"] == kind), (kind, k)
+        for kind in parts:  # a part is its blocks times their counts
+            assert out[kind][k] == sum(
+                b[k] * b["count"] for b in out["blocks"].values() if b["kind"] == kind
+            ), (kind, k)
     assert out["logic_levels"] == max(out[kind]["logic_levels"] for kind in parts)
     assert out["cores"]["dsp"] > 0 and out["cores"]["lut"] > out["network"]["lut"] > 0
     assert out["network"]["ff"] > 0 and out["maps"]["bram18_equivalent"] > 0
@@ -51,7 +68,7 @@ def test_resources_json_of_a_system_splits_network_and_cores(capsys):
     blocks = [line for line in stderr.splitlines() if line.startswith("hybrid-rrt: block ")]
     assert [b.split()[2] for b in blocks] == ["1/4:", "2/4:", "3/4:", "4/4:"]
 
-    assert main(ARGV) == 0                           # every block now comes from the cache
+    assert main(ARGV) == 0  # every block now comes from the cache
     again, stderr = capsys.readouterr()
     blocks = [line for line in stderr.splitlines() if line.startswith("hybrid-rrt: block ")]
     assert len(blocks) == 4 and all("cached result" in b for b in blocks)
@@ -61,8 +78,14 @@ def test_resources_json_of_a_system_splits_network_and_cores(capsys):
 
 def test_resources_text_of_a_core_is_unchanged_by_the_system_keys(monkeypatch, capsys):
     import hybrid_rrt.cli.resources as res
-    monkeypatch.setattr(res, "synthesize", lambda comp, name, **kw: synth.Resources(
-        lut=100, ff=50, dsp=4, bram18=1, logic_levels=9, path_luts=5))
+
+    monkeypatch.setattr(
+        res,
+        "synthesize",
+        lambda comp, name, **kw: synth.Resources(
+            lut=100, ff=50, dsp=4, bram18=1, logic_levels=9, path_luts=5
+        ),
+    )
     assert main(["resources", "--arch", "core", "--nodes", "200", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
     assert out["lut"] == 100 and out["dsp"] == 4
@@ -78,33 +101,44 @@ def test_system_blocks_count_cores_networks_and_maps():
     assert kinds == {"cores": 3, "cordic": 1, "network": 1, "maps": 2}
     assert [b[3] for b in blocks if b[1] == "cordic"] == [system.cordic_pipes[0]]
     names = [b[0] for b in blocks]
-    assert "map" in names and "map_1port" in names       # one pair and the odd core
+    assert "map" in names and "map_1port" in names  # one pair and the odd core
     assert [b[3] for b in blocks if b[0] == "network"] == [system.network]
     synth.mark_used(system)
 
 
 def test_synthesize_system_sums_blocks_times_counts(monkeypatch):
     """The summing, with each block's Yosys result replaced by figures made from its kind."""
-    figures = {"core": synth.Resources(lut=1000, ff=500, carry4=10, dsp=4, bram18=1, bram36=1,
-                                       logic_levels=30, cells={"LUT6": 9}),
-               "network": synth.Resources(lut=200, ff=100, bram18=3, logic_levels=12),
-               "map": synth.Resources(bram18=1, logic_levels=1),
-               "cordic": synth.Resources(lut=300, ff=200, logic_levels=20)}
+    figures = {
+        "core": synth.Resources(
+            lut=1000,
+            ff=500,
+            carry4=10,
+            dsp=4,
+            bram18=1,
+            bram36=1,
+            logic_levels=30,
+            cells={"LUT6": 9},
+        ),
+        "network": synth.Resources(lut=200, ff=100, bram18=3, logic_levels=12),
+        "map": synth.Resources(bram18=1, logic_levels=1),
+        "cordic": synth.Resources(lut=300, ff=200, logic_levels=20),
+    }
     seen = []
 
     def fake(text, top, **kw):
         assert f"module {top}(" in text
         seen.append(top)
         return figures[top.removeprefix("rrt_block_").rstrip("0123456789").split("_")[0]]
+
     monkeypatch.setattr(synth, "synthesize_verilog", fake)
     system = _system(3)
     r = synth.synthesize_system(system)
     assert sorted(seen) == sorted(f"rrt_block_{b}" for b in r.blocks)
-    assert "rrt_block_map_1port" in seen                 # the odd core's map memory
+    assert "rrt_block_map_1port" in seen  # the odd core's map memory
     assert r.parts["cores"].lut == 3000 and r.parts["cores"].dsp == 12
     assert r.parts["cores"].cells == {"LUT6": 27}
     assert r.parts["maps"].bram18 == 2 and r.parts["network"].lut == 200
-    assert r.parts["cordic"].lut == 300                  # one CORDIC shared by the 3 cores
+    assert r.parts["cordic"].lut == 300  # one CORDIC shared by the 3 cores
     assert (r.total.lut, r.total.ff, r.total.bram18, r.total.bram36) == (3500, 1800, 8, 3)
     assert r.total.logic_levels == 30
     d = r.as_dict()

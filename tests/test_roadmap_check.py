@@ -3,14 +3,14 @@
 import pytest
 
 from hybrid_rrt.maps import builtin_map
-from hybrid_rrt.model import NodeRecord, check_roadmap, explore, make_kinematics, \
-    plan_exploration
+from hybrid_rrt.model import NodeRecord, check_roadmap, explore, make_kinematics, plan_exploration
 
 
 @pytest.fixture(scope="module")
 def run():
-    plan = plan_exploration(builtin_map("map1"), make_kinematics("differential"), 4, seed=5,
-                            nodes=600)
+    plan = plan_exploration(
+        builtin_map("map1"), make_kinematics("differential"), 4, seed=5, nodes=600
+    )
     return plan, explore(plan, 600)
 
 
@@ -41,8 +41,9 @@ def test_corruptions_are_caught(run):
     assert not check_roadmap(missing, plan).ok
     bad = rm[:]
     rec = bad[200]
-    bad[200] = NodeRecord(rec.core, rec.index, rec.parent,
-                          (rec.state[0] + 1,) + tuple(rec.state[1:]))
+    bad[200] = NodeRecord(
+        rec.core, rec.index, rec.parent, (rec.state[0] + 1,) + tuple(rec.state[1:])
+    )
     assert "the model says" in check_roadmap(bad, plan).errors[0]
     wrong_core = rm[:10] + [NodeRecord(9, 0, 0, rm[0].state)]
     assert "core 9 does not exist" in check_roadmap(wrong_core, plan).errors[0]

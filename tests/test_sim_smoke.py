@@ -17,6 +17,7 @@ from hybrid_rrt.sim.streams import StreamRuleError, StreamRules
 
 class Smoke(wiring.Component):
     """`y` is a pure function of a register whose reset value is 1: y = 7 when state else 2."""
+
     a: In(1)
     y: Out(8)
     count: Out(8)
@@ -37,6 +38,7 @@ class Smoke(wiring.Component):
 class StreamSmoke(wiring.Component):
     """Offers a counter on a stream; with ``obey`` it holds valid and payload until ready,
     without it it redraws them every cycle (what a producer must not do)."""
+
     obey: In(1)
     ready: In(1)
     valid: Out(1)
@@ -68,8 +70,7 @@ def test_smoke_runs(simulator, smoke_verilog):
 
 
 def test_fix_rewrites_every_kick(smoke_verilog):
-    kicks = [line for line in smoke_verilog.splitlines()
-             if "reg \\$auto$verilog_backend" in line]
+    kicks = [line for line in smoke_verilog.splitlines() if "reg \\$auto$verilog_backend" in line]
     assert kicks and all(line.rstrip().endswith("= 0;") for line in kicks)
     fixed = sim.fix_time0(smoke_verilog)
     assert fixed.count("initial #0 \\$auto$verilog_backend") == len(kicks)
@@ -84,8 +85,9 @@ def test_icarus_needs_the_fix():
     sim.require("icarus")
     raw = sim.emit_verilog(Smoke(), "smoke")
     b = sim.build(raw, "smoke", sim="icarus", tag="unfixed", time0_fix=False)
-    res = sim.run(b, "tb_smoke", testcase="comb_defined_after_reset",
-                  args={"expect_defined": False})
+    res = sim.run(
+        b, "tb_smoke", testcase="comb_defined_after_reset", args={"expect_defined": False}
+    )
     assert res.output["defined_at_start"] is False
 
 
@@ -110,8 +112,7 @@ def test_testbench_arguments_are_checked(smoke_verilog):
     sim.require("icarus")
     b = sim.build(smoke_verilog, "smoke", sim="icarus")
     with pytest.raises(sim.SimulationFailed, match="unknown expect_defind"):
-        sim.run(b, "tb_smoke", testcase="comb_defined_after_reset",
-                args={"expect_defind": False})
+        sim.run(b, "tb_smoke", testcase="comb_defined_after_reset", args={"expect_defind": False})
 
 
 @pytest.mark.sim
@@ -139,9 +140,18 @@ def test_tb_args(tmp_path, monkeypatch):
         sim.tb_args()
 
 
-@pytest.mark.parametrize("value,expected", [("true", True), ("TRUE", True), ("1", True),
-                                            ("yes", True), ("", False), ("false", False),
-                                            ("0", False)])
+@pytest.mark.parametrize(
+    "value,expected",
+    [
+        ("true", True),
+        ("TRUE", True),
+        ("1", True),
+        ("yes", True),
+        ("", False),
+        ("false", False),
+        ("0", False),
+    ],
+)
 def test_in_ci(monkeypatch, value, expected):
     monkeypatch.setenv("CI", value)
     assert sim.in_ci() is expected
@@ -160,14 +170,22 @@ def test_unavailable_skips_without_pytest():
     """Outside pytest the library raises unittest's SkipTest and never imports pytest."""
     import subprocess
     import sys
-    code = ("import sys, unittest\n"
-            "from hybrid_rrt import sim\n"
-            "try:\n"
-            "    sim.unavailable('thing', 'gone')\n"
-            "except unittest.SkipTest as exc:\n"
-            "    print(exc, 'pytest' in sys.modules)\n")
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                         env={**os.environ, "CI": ""}, check=True)
+
+    code = (
+        "import sys, unittest\n"
+        "from hybrid_rrt import sim\n"
+        "try:\n"
+        "    sim.unavailable('thing', 'gone')\n"
+        "except unittest.SkipTest as exc:\n"
+        "    print(exc, 'pytest' in sys.modules)\n"
+    )
+    out = subprocess.run(
+        [sys.executable, "-c", code],
+        capture_output=True,
+        text=True,
+        env={**os.environ, "CI": ""},
+        check=True,
+    )
     assert out.stdout == "thing not available: gone False\n"
 
 
@@ -184,13 +202,24 @@ def test_scale(monkeypatch):
 
 def test_stream_rules():
     r = StreamRules("s")
-    for valid, ready, payload in [(0, 0, 1), (1, 0, 7), (1, 0, 7), (1, 1, 7), (1, 1, 8),
-                                  (0, 0, 9), (1, 0, 9), (1, 1, 9)]:
+    for valid, ready, payload in [
+        (0, 0, 1),
+        (1, 0, 7),
+        (1, 0, 7),
+        (1, 1, 7),
+        (1, 1, 8),
+        (0, 0, 9),
+        (1, 0, 9),
+        (1, 1, 9),
+    ]:
         r.step(valid, ready, payload)
     assert (r.transfers, r.stalls) == (3, 3)
     r.step(1, 0, 4)
-    with pytest.raises(StreamRuleError, match=r"^s: valid fell in cycle 9 before the transfer "
-                                              r"of the payload 0x4 offered since cycle 8$"):
+    with pytest.raises(
+        StreamRuleError,
+        match=r"^s: valid fell in cycle 9 before the transfer "
+        r"of the payload 0x4 offered since cycle 8$",
+    ):
         r.step(0, 0, 4)
     r = StreamRules("s")
     r.step(1, 0, 4)
@@ -198,26 +227,30 @@ def test_stream_rules():
         r.step(1, 0, 5)
     r = StreamRules("s")
     r.step(1, 0, 4)
-    r.reset()                                      # a reset abandons the offer
+    r.reset()  # a reset abandons the offer
     r.step(0, 0, 0)
 
 
 def test_amaranth_monitor_catches_a_producer_that_drops_valid():
     dut = StreamFifo(unsigned(8), 2)
 
-    async def tb(ctx):                             # fill the FIFO, then break the rule
+    async def tb(ctx):  # fill the FIFO, then break the rule
         ctx.set(dut.o.ready, 0)
         ctx.set(dut.i.valid, 1)
         for value in range(1, 10):
             ctx.set(dut.i.payload, value)
             await ctx.delay(1e-10)
-            if not ctx.get(dut.i.ready):           # full: this one waits for ready ...
+            if not ctx.get(dut.i.ready):  # full: this one waits for ready ...
                 await ctx.tick()
                 break
             await ctx.tick()
-        ctx.set(dut.i.valid, 0)                    # ... and the producer drops it
+        ctx.set(dut.i.valid, 0)  # ... and the producer drops it
         await ctx.tick()
         await ctx.tick()
-    with pytest.raises(StreamRuleError, match=r"^i: valid fell in cycle \d+ before the "
-                                              r"transfer of the payload 0x\d offered since"):
+
+    with pytest.raises(
+        StreamRuleError,
+        match=r"^i: valid fell in cycle \d+ before the "
+        r"transfer of the payload 0x\d offered since",
+    ):
         simulate(dut, tb, watch=[(dut.i, "i")])

@@ -20,10 +20,12 @@ def test_kmeans_starts_are_distinct_reachable_and_deterministic(mp, dims, n):
 
 def test_kmeans_spreads_starts_better_than_chance():
     g = builtin_map("map1")
+
     def spread(starts):
         p = np.asarray(starts, float)
         d = np.hypot(*(p[:, None, :] - p[None, :, :]).transpose(2, 0, 1))
         return np.min(d + np.eye(len(p)) * 1e9)
+
     assert spread(kmeans_starts(g, 16, 1)) > spread(random_starts(g, 16, 1))
 
 
@@ -35,15 +37,17 @@ def test_regions_are_voronoi_bounding_boxes():
         assert all(0 <= a < b <= n for a, b, n in zip(lo, hi, g.shape))
     covered = np.zeros(g.blocked.shape, bool)
     for lo, hi in dec.regions:
-        covered[lo[1]:hi[1], lo[0]:hi[0]] = True
+        covered[lo[1] : hi[1], lo[0] : hi[0]] = True
     assert covered[reachable_free(g)].all()
 
 
 def test_explicit_starts_errors():
     g = builtin_map("map1")
     y, x = np.argwhere(g.blocked)[0]
-    with pytest.raises(MapError, match=re.escape(
-            f"Start 0 ({x + 0.5}, {y + 0.5}) lies inside an obstacle of map 'map1'")):
+    with pytest.raises(
+        MapError,
+        match=re.escape(f"Start 0 ({x + 0.5}, {y + 0.5}) lies inside an obstacle of map 'map1'"),
+    ):
         decompose(g, 1, starts=[(x + 0.5, y + 0.5)])
     with pytest.raises(MapError, match="lies outside map 'map1' \\(128x128 cells\\)"):
         decompose(g, 1, starts=[(130, 5)])

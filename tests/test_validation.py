@@ -38,8 +38,14 @@ from hybrid_rrt.model.cordic import Cordic
 from hybrid_rrt.model.lfsr import Lfsr
 from hybrid_rrt.model.nearest import BoxGrid, BoxTree
 from hybrid_rrt.model.sampler import Region, Sampler
-from hybrid_rrt.planning import (DEFAULT_POWER_BUDGET, combinatorial_cores, objective,
-                                 resolve_m, solve_m, tag_cores)
+from hybrid_rrt.planning import (
+    DEFAULT_POWER_BUDGET,
+    combinatorial_cores,
+    objective,
+    resolve_m,
+    solve_m,
+    tag_cores,
+)
 from hybrid_rrt.power import estimate_power
 from hybrid_rrt.scenario import Scenario
 from hybrid_rrt.zedboard import ZedboardDesign
@@ -61,32 +67,44 @@ def raises(exc, message):
 
 # --- the helper ---------------------------------------------------------------------------------
 
+
 def test_check_int_returns_a_python_int():
     assert check_int(5, "Depth") == 5
     assert check_int(0, "Depth", lo=0, hi=0) == 0
     v = check_int(np.int64(7), "Depth", lo=1, hi=7)
-    assert v == 7 and type(v) is int                    # NumPy scalars never leak on
+    assert v == 7 and type(v) is int  # NumPy scalars never leak on
 
 
-@pytest.mark.parametrize("value, shown", [
-    (1.5, "1.5"), (2.0, "2.0"), ("3", "'3'"), (None, "None"), (True, "True"), (False, "False"),
-    ([1], "[1]"),
-])
+@pytest.mark.parametrize(
+    "value, shown",
+    [
+        (1.5, "1.5"),
+        (2.0, "2.0"),
+        ("3", "'3'"),
+        (None, "None"),
+        (True, "True"),
+        (False, "False"),
+        ([1], "[1]"),
+    ],
+)
 def test_check_int_type_errors(value, shown):
     with raises(TypeError, f"Depth must be an integer, not {shown}"):
         check_int(value, "Depth", lo=1)
 
 
-@pytest.mark.parametrize("lo, hi, value, message", [
-    (0, None, -1, "Depth must be a non-negative integer, not -1"),
-    (1, None, 0, "Depth must be a positive integer, not 0"),
-    (2, None, 1, "Depth must be an integer of at least 2, not 1"),
-    (-4, None, -5, "Depth must be an integer of at least -4, not -5"),
-    (None, 7, 8, "Depth must be an integer of at most 7, not 8"),
-    (1, 30, 31, "Depth must be an integer from 1 to 30, not 31"),
-    (1, 30, 0, "Depth must be an integer from 1 to 30, not 0"),
-    (1, 30, np.int32(40), "Depth must be an integer from 1 to 30, not 40"),
-])
+@pytest.mark.parametrize(
+    "lo, hi, value, message",
+    [
+        (0, None, -1, "Depth must be a non-negative integer, not -1"),
+        (1, None, 0, "Depth must be a positive integer, not 0"),
+        (2, None, 1, "Depth must be an integer of at least 2, not 1"),
+        (-4, None, -5, "Depth must be an integer of at least -4, not -5"),
+        (None, 7, 8, "Depth must be an integer of at most 7, not 8"),
+        (1, 30, 31, "Depth must be an integer from 1 to 30, not 31"),
+        (1, 30, 0, "Depth must be an integer from 1 to 30, not 0"),
+        (1, 30, np.int32(40), "Depth must be an integer from 1 to 30, not 40"),
+    ],
+)
 def test_check_int_range_errors(lo, hi, value, message):
     with raises(ValueError, message):
         check_int(value, "Depth", lo=lo, hi=hi)
@@ -95,7 +113,7 @@ def test_check_int_range_errors(lo, hi, value, message):
 def test_check_int_error_class():
     with raises(MapError, "Levels must be an integer from 1 to 512, not 0"):
         check_int(0, "Levels", lo=1, hi=512, error=MapError)
-    with raises(TypeError, "Levels must be an integer, not 0.5"):    # a type error stays one
+    with raises(TypeError, "Levels must be an integer, not 0.5"):  # a type error stays one
         check_int(0.5, "Levels", lo=1, hi=512, error=MapError)
 
 
@@ -123,10 +141,15 @@ def test_checks_is_a_bottom_layer():
 def test_no_inline_integer_checks_left():
     """The inline pattern the helper replaced is gone from the layers it serves."""
     src = Path(hybrid_rrt.checks.__file__).parent
-    pattern = re.compile(r"isinstance\((\w+), bool\) or not isinstance\(\1, "
-                         r"(int\b|\(int, np\.integer\)|numbers\.Integral)")
-    files = [f for sub in ("model", "gateware", "maps", "zedboard", "planning", "power", "bench")
-             for f in sorted((src / sub).glob("*.py"))]
+    pattern = re.compile(
+        r"isinstance\((\w+), bool\) or not isinstance\(\1, "
+        r"(int\b|\(int, np\.integer\)|numbers\.Integral)"
+    )
+    files = [
+        f
+        for sub in ("model", "gateware", "maps", "zedboard", "planning", "power", "bench")
+        for f in sorted((src / sub).glob("*.py"))
+    ]
     files += [src / "fixed.py"]
     # Not parameter checks of one integer: raw Q-format values ("must be a raw integer") and
     # the M of a hybrid, an integer or "auto".
@@ -137,17 +160,21 @@ def test_no_inline_integer_checks_left():
 
 # --- write network ------------------------------------------------------------------------------
 
-@pytest.mark.parametrize("kwargs, exc, message", [
-    ({"depths": ()}, ValueError, "Bank depths must name at least one bank, not ()"),
-    ({"depths": (4, 0)}, ValueError, "Bank depth must be a positive integer, not 0"),
-    ({"depths": (4, -5)}, ValueError, "Bank depth must be a positive integer, not -5"),
-    ({"depths": (4, 1.5)}, TypeError, "Bank depth must be an integer, not 1.5"),
-    ({"depths": (True,)}, TypeError, "Bank depth must be an integer, not True"),
-    ({"depths": 16}, TypeError, "Bank depths must be a sequence of integers, not 16"),
-    ({"depths": "16"}, TypeError, "Bank depths must be a sequence of integers, not '16'"),
-    ({"depths": (4, 4), "depth": 0}, ValueError, "Depth must be a positive integer, not 0"),
-    ({"depths": (4, 4), "depth": "8"}, TypeError, "Depth must be an integer, not '8'"),
-])
+
+@pytest.mark.parametrize(
+    "kwargs, exc, message",
+    [
+        ({"depths": ()}, ValueError, "Bank depths must name at least one bank, not ()"),
+        ({"depths": (4, 0)}, ValueError, "Bank depth must be a positive integer, not 0"),
+        ({"depths": (4, -5)}, ValueError, "Bank depth must be a positive integer, not -5"),
+        ({"depths": (4, 1.5)}, TypeError, "Bank depth must be an integer, not 1.5"),
+        ({"depths": (True,)}, TypeError, "Bank depth must be an integer, not True"),
+        ({"depths": 16}, TypeError, "Bank depths must be a sequence of integers, not 16"),
+        ({"depths": "16"}, TypeError, "Bank depths must be a sequence of integers, not '16'"),
+        ({"depths": (4, 4), "depth": 0}, ValueError, "Depth must be a positive integer, not 0"),
+        ({"depths": (4, 4), "depth": "8"}, TypeError, "Depth must be an integer, not '8'"),
+    ],
+)
 def test_banked_memory(kwargs, exc, message):
     with raises(exc, message):
         BankedMemory(SHAPE, **kwargs)
@@ -181,7 +208,7 @@ def test_roadmap_and_arbiter():
 
 def test_poll_fifo_and_hierarchy():
     with raises(TypeError, "Object 'x' cannot be converted to an Amaranth shape"):
-        Poll("x")                                  # Amaranth's own check of the shape
+        Poll("x")  # Amaranth's own check of the shape
     with raises(ValueError, "Depth must be a positive integer, not 0"):
         StreamFifo(SHAPE, 0)
     with raises(TypeError, "Depth must be an integer, not 2.5"):
@@ -205,11 +232,10 @@ def test_write_network():
     with raises(TypeError, "Number of inputs must be an integer, not 4.0"):
         WriteNetwork(SHAPE, 4.0, depth=16)
     with raises(ValueError, "FIFO depth must be a positive integer, not 0"):
-        WriteNetwork(SHAPE, 4, depth=16, fifo_depth=0)   # checked even without a tree
+        WriteNetwork(SHAPE, 4, depth=16, fifo_depth=0)  # checked even without a tree
     with raises(TypeError, "Combinatorial input must be an integer, not 'a'"):
         WriteNetwork(SHAPE, 4, comb=["a"], depth=16)
-    with raises(ValueError, "Combinatorial inputs must be distinct indices below 4, "
-                            "not (1, 4)"):
+    with raises(ValueError, "Combinatorial inputs must be distinct indices below 4, not (1, 4)"):
         WriteNetwork(SHAPE, 4, comb=[4, 1], depth=16)
     with raises(ValueError, "Depth must be a positive integer, not 0"):
         WriteNetwork(SHAPE, 4, depth=0)
@@ -224,6 +250,7 @@ def test_write_network():
 
 # --- cores and systems --------------------------------------------------------------------------
 
+
 def _core(plan, **kwargs):
     cfg = plan.configs[0]
     args = {"capacity": 64, "boxes": cfg.boxes}
@@ -231,19 +258,22 @@ def _core(plan, **kwargs):
     return RrtCore(plan.kinematics, cfg.grid, **args)
 
 
-@pytest.mark.parametrize("kwargs, exc, message", [
-    ({"core_id": 1.5}, TypeError, "Core id must be an integer, not 1.5"),
-    ({"core_id": True}, TypeError, "Core id must be an integer, not True"),
-    ({"core_id": -1}, ValueError, "Core id must be an integer from 0 to 255, not -1"),
-    ({"core_id": 256}, ValueError, "Core id must be an integer from 0 to 255, not 256"),
-    ({"core_id": 5, "core_bits": 2}, ValueError, "Core id 5 does not fit 2 bits"),
-    ({"core_bits": 0}, ValueError, "Core bits must be a positive integer, not 0"),
-    ({"core_bits": 2.0}, TypeError, "Core bits must be an integer, not 2.0"),
-    ({"capacity": 0}, ValueError, "Capacity must be an integer from 1 to 65536, not 0"),
-    ({"capacity": 64.0}, TypeError, "Capacity must be an integer, not 64.0"),
-    ({"unroll": 1.0}, TypeError, "Unroll must be an integer, not 1.0"),
-    ({"unroll": 3}, ValueError, "Unroll must be 1 or 2, not 3"),
-])
+@pytest.mark.parametrize(
+    "kwargs, exc, message",
+    [
+        ({"core_id": 1.5}, TypeError, "Core id must be an integer, not 1.5"),
+        ({"core_id": True}, TypeError, "Core id must be an integer, not True"),
+        ({"core_id": -1}, ValueError, "Core id must be an integer from 0 to 255, not -1"),
+        ({"core_id": 256}, ValueError, "Core id must be an integer from 0 to 255, not 256"),
+        ({"core_id": 5, "core_bits": 2}, ValueError, "Core id 5 does not fit 2 bits"),
+        ({"core_bits": 0}, ValueError, "Core bits must be a positive integer, not 0"),
+        ({"core_bits": 2.0}, TypeError, "Core bits must be an integer, not 2.0"),
+        ({"capacity": 0}, ValueError, "Capacity must be an integer from 1 to 65536, not 0"),
+        ({"capacity": 64.0}, TypeError, "Capacity must be an integer, not 64.0"),
+        ({"unroll": 1.0}, TypeError, "Unroll must be an integer, not 1.0"),
+        ({"unroll": 3}, ValueError, "Unroll must be 1 or 2, not 3"),
+    ],
+)
 def test_rrt_core(plan, kwargs, exc, message):
     with raises(exc, message):
         _core(plan, **kwargs)
@@ -259,22 +289,25 @@ def test_rrt_core_types(plan):
     assert core.core_bits == 2
 
 
-@pytest.mark.parametrize("kwargs, exc, message", [
-    ({"depth": 0}, ValueError, "Depth must be a positive integer, not 0"),
-    ({"depth": -1}, ValueError, "Depth must be a positive integer, not -1"),
-    ({"depth": 100.0}, TypeError, "Depth must be an integer, not 100.0"),
-    ({"depth": True}, TypeError, "Depth must be an integer, not True"),
-    ({"fifo_depth": 0}, ValueError, "FIFO depth must be a positive integer, not 0"),
-    ({"fifo_depth": None}, TypeError, "FIFO depth must be an integer, not None"),
-    ({"unroll": 0.5}, TypeError, "Unroll must be an integer, not 0.5"),
-])
+@pytest.mark.parametrize(
+    "kwargs, exc, message",
+    [
+        ({"depth": 0}, ValueError, "Depth must be a positive integer, not 0"),
+        ({"depth": -1}, ValueError, "Depth must be a positive integer, not -1"),
+        ({"depth": 100.0}, TypeError, "Depth must be an integer, not 100.0"),
+        ({"depth": True}, TypeError, "Depth must be an integer, not True"),
+        ({"fifo_depth": 0}, ValueError, "FIFO depth must be a positive integer, not 0"),
+        ({"fifo_depth": None}, TypeError, "FIFO depth must be an integer, not None"),
+        ({"unroll": 0.5}, TypeError, "Unroll must be an integer, not 0.5"),
+    ],
+)
 def test_rrt_system(plan, kwargs, exc, message):
     with raises(exc, message):
         RrtSystem(plan, arch="hierarchical", **kwargs)
 
 
 def test_rrt_system_depth(plan):
-    assert RrtSystem(plan, arch="hierarchical").depth == 256       # default: the cores' sum
+    assert RrtSystem(plan, arch="hierarchical").depth == 256  # default: the cores' sum
     assert RrtSystem(plan, arch="hierarchical", depth=100).depth == 100
 
 
@@ -289,8 +322,11 @@ def test_rrt_system_m_auto(plan):
         assert solve_m(plan.n, budget).m == m
         system = RrtSystem(plan, arch="hybrid", m="auto", power_budget=budget)
         assert system.comb_cores == combinatorial_cores(plan, m)
-    with raises(ValueError, "No M from 1 to 4 meets the power budget of 1.5 W: the smallest "
-                            "achievable P_total is 4.8709 W, at M=1"):
+    with raises(
+        ValueError,
+        "No M from 1 to 4 meets the power budget of 1.5 W: the smallest "
+        "achievable P_total is 4.8709 W, at M=1",
+    ):
         RrtSystem(plan, arch="hybrid", m="auto", power_budget=1.5)
     with raises(ValueError, "M must be an integer from 0 to 4 or 'auto', not 'many'"):
         RrtSystem(plan, arch="hybrid", m="many")
@@ -355,12 +391,16 @@ def test_zedboard():
         ZedboardTop(14, heartbeat_bits=65)
     with raises(TypeError, "Base address must be an integer, not '0x40000000'"):
         ZedboardDesign(scenario=SMALL, base_address="0x40000000")
-    with raises(ValueError, "Base address must be a 4 KiB-aligned address in M_AXI_GP0's "
-                            "range 0x40000000 to 0x7FFFFFFF, not 1073741825"):
+    with raises(
+        ValueError,
+        "Base address must be a 4 KiB-aligned address in M_AXI_GP0's "
+        "range 0x40000000 to 0x7FFFFFFF, not 1073741825",
+    ):
         ZedboardDesign(scenario=SMALL, base_address=0x4000_0001)
 
 
 # --- golden model, maps, planning, power --------------------------------------------------------
+
 
 def test_model(plan):
     cfg = plan.configs[0]
@@ -444,19 +484,18 @@ def test_planning(plan):
     cells = [tuple(v >> 8 for v in plan.kinematics.position(c.start)) for c in plan.configs]
     with raises(TypeError, "Number of combinatorial cores must be an integer, not 1.0"):
         tag_cores(plan.grid, cells, 1.0)
-    with raises(ValueError, "Number of combinatorial cores must be an integer from 1 to 4, "
-                            "not 0"):
+    with raises(ValueError, "Number of combinatorial cores must be an integer from 1 to 4, not 0"):
         tag_cores(plan.grid, cells, 0)
     with raises(TypeError, "Number of combinatorial cores must be an integer, not 2.0"):
         combinatorial_cores(plan, 2.0)
-    with raises(ValueError, "Number of combinatorial cores must be an integer from 0 to 4, "
-                            "not 5"):
+    with raises(ValueError, "Number of combinatorial cores must be an integer from 0 to 4, not 5"):
         combinatorial_cores(plan, 5)
 
 
 def test_ompl_baseline_arguments():
     """Checked before OMPL is imported, so this runs without it."""
     from hybrid_rrt.bench.ompl_baseline import ompl_time_to_nodes
+
     grid = builtin_map("map1", dims=2)
     with raises(TypeError, "nodes must be an integer, not 10.0"):
         ompl_time_to_nodes(grid, "differential", nodes=10.0)

@@ -35,8 +35,9 @@ SOURCES = {"hybrid_rrt": REPO / "src" / "hybrid_rrt", "hybrid_rrt/boards": REPO 
 
 def _run(cmd, **kw):
     done = subprocess.run(cmd, capture_output=True, text=True, **kw)
-    assert done.returncode == 0, (f"{' '.join(map(str, cmd))} exited {done.returncode}\n"
-                                  f"{done.stdout}\n{done.stderr}")
+    assert done.returncode == 0, (
+        f"{' '.join(map(str, cmd))} exited {done.returncode}\n{done.stdout}\n{done.stderr}"
+    )
     return done
 
 
@@ -44,8 +45,9 @@ def _files(folder):
     """The files of ``folder``: the tracked ones (``git ls-files``: a file someone is still
     writing is not part of the project yet), or all of them without git; no bytecode."""
     try:
-        listed = subprocess.run(["git", "ls-files", "-z", "."], cwd=folder, check=True,
-                                capture_output=True, text=True).stdout.split("\0")
+        listed = subprocess.run(
+            ["git", "ls-files", "-z", "."], cwd=folder, check=True, capture_output=True, text=True
+        ).stdout.split("\0")
         files = [folder / name for name in listed if name and (folder / name).is_file()]
     except (OSError, subprocess.CalledProcessError):
         files = [p for p in folder.rglob("*") if p.is_file()]
@@ -71,8 +73,10 @@ def wheel(tmp_path_factory):
     except ImportError:
         sim.unavailable("setuptools", "not installed (pip install -e '.[test]')")
     if int(setuptools.__version__.split(".")[0]) < 77:
-        sim.unavailable("setuptools>=77", f"setuptools {setuptools.__version__} is installed "
-                        "(pip install -e '.[test]')")
+        sim.unavailable(
+            "setuptools>=77",
+            f"setuptools {setuptools.__version__} is installed (pip install -e '.[test]')",
+        )
     # Built from a copy of what the build reads, so that setuptools' build/ and egg-info never
     # land in the checkout (where build/zedboard is the main job's output).
     source = tmp_path_factory.mktemp("source")
@@ -82,8 +86,21 @@ def wheel(tmp_path_factory):
             copy.parent.mkdir(parents=True, exist_ok=True)
             shutil.copy2(path, copy)
     out = tmp_path_factory.mktemp("wheel")
-    _run([sys.executable, "-m", "pip", "wheel", "--no-deps", "--no-build-isolation",
-          "--no-index", "--wheel-dir", str(out), str(source)], cwd=out)
+    _run(
+        [
+            sys.executable,
+            "-m",
+            "pip",
+            "wheel",
+            "--no-deps",
+            "--no-build-isolation",
+            "--no-index",
+            "--wheel-dir",
+            str(out),
+            str(source),
+        ],
+        cwd=out,
+    )
     (path,) = out.glob("hybrid_rrt-*.whl")
     return path
 
@@ -98,14 +115,20 @@ def installed(wheel, tmp_path_factory):
         sim.unavailable("venv with pip", str(err))
     bindir = root / ("Scripts" if os.name == "nt" else "bin")
     python = bindir / ("python.exe" if os.name == "nt" else "python")
-    purelib = Path(_run([python, "-c", "import sysconfig; print(sysconfig.get_path('purelib'))"])
-                   .stdout.strip())
+    purelib = Path(
+        _run(
+            [python, "-c", "import sysconfig; print(sysconfig.get_path('purelib'))"]
+        ).stdout.strip()
+    )
     outer = {sysconfig.get_path("purelib"), sysconfig.get_path("platlib")}
     outer |= {p for p in sys.path if Path(p).name in ("site-packages", "dist-packages")}
     outer = sorted(p for p in outer if Path(p).is_dir() and Path(p) != purelib)
     (purelib / "zz_outer_environment.pth").write_text("".join(p + "\n" for p in outer))
-    env = {k: v for k, v in os.environ.items()
-           if k not in ("PYTHONPATH", "PYTHONHOME", "PYTHONSTARTUP", "VIRTUAL_ENV")}
+    env = {
+        k: v
+        for k, v in os.environ.items()
+        if k not in ("PYTHONPATH", "PYTHONHOME", "PYTHONSTARTUP", "VIRTUAL_ENV")
+    }
     env["PATH"] = str(bindir) + os.pathsep + env.get("PATH", "")
     env["VIRTUAL_ENV"] = str(root)
     _run([python, "-m", "pip", "install", "--no-deps", "--no-index", str(wheel)], env=env)
@@ -118,34 +141,51 @@ def test_wheel_holds_every_package_and_data_file(wheel):
     info = f"hybrid_rrt-{__version__}.dist-info"
     assert f"{info}/licenses/LICENSE" in names
     assert (REPO / "LICENSE").read_bytes() == zipfile.ZipFile(wheel).read(
-        f"{info}/licenses/LICENSE")
+        f"{info}/licenses/LICENSE"
+    )
     shipped = {n for n in names if not n.startswith(info)}
     want = _checkout_files()
-    assert not want - shipped, ("missing from the wheel (a new package goes into "
-                                "pyproject.toml's packages, a data file into package-data): "
-                                f"{sorted(want - shipped)}")
+    assert not want - shipped, (
+        "missing from the wheel (a new package goes into "
+        "pyproject.toml's packages, a data file into package-data): "
+        f"{sorted(want - shipped)}"
+    )
     assert not shipped - want, f"in the wheel but not in the checkout: {sorted(shipped - want)}"
 
 
-def test_main_job_from_the_wheel_writes_what_the_editable_install_writes(installed, tmp_path,
-                                                                          capsys):
+def test_main_job_from_the_wheel_writes_what_the_editable_install_writes(
+    installed, tmp_path, capsys
+):
     python, bindir, env = installed
-    where = _run([python, "-c", "import hybrid_rrt, hybrid_rrt.boards as b; "
-                  "print(hybrid_rrt.__file__); print(b.__file__); print(hybrid_rrt.__version__)"],
-                 cwd=tmp_path, env=env).stdout.split()
+    where = _run(
+        [
+            python,
+            "-c",
+            "import hybrid_rrt, hybrid_rrt.boards as b; "
+            "print(hybrid_rrt.__file__); print(b.__file__); print(hybrid_rrt.__version__)",
+        ],
+        cwd=tmp_path,
+        env=env,
+    ).stdout.split()
     venv_root = bindir.parent.resolve()
     for path in where[:2]:
-        assert Path(path).resolve().is_relative_to(venv_root), \
+        assert Path(path).resolve().is_relative_to(venv_root), (
             f"{path} is not from the wheel installed in {venv_root}"
+        )
     assert where[2] == __version__
 
     # The README's main job, by the console script the wheel installed, outside the checkout.
     cli = shutil.which("hybrid-rrt", path=str(bindir))
     assert cli is not None and Path(cli).resolve().is_relative_to(venv_root)
     # (in the background: the editable install builds the same tree meanwhile, on the other core)
-    wheel_job = subprocess.Popen([cli, "build", "zedboard", "--out", "build/zedboard"],
-                                 cwd=tmp_path, env=env, stdout=subprocess.PIPE,
-                                 stderr=subprocess.PIPE, text=True)
+    wheel_job = subprocess.Popen(
+        [cli, "build", "zedboard", "--out", "build/zedboard"],
+        cwd=tmp_path,
+        env=env,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
     from_checkout = tmp_path / "editable"
     try:
         assert main(["build", "zedboard", "--out", str(from_checkout)]) == 0
@@ -166,8 +206,9 @@ def test_library_from_the_wheel(installed, tmp_path):
     """The README's library example and every public name, imported from the wheel."""
     python, bindir, env = installed
     text = (REPO / "README.md").read_text()
-    (example,) = [b for b in re.findall(r"```python\n(.*?)```", text, flags=re.S)
-                  if "RrtSystem" in b]
+    (example,) = [
+        b for b in re.findall(r"```python\n(.*?)```", text, flags=re.S) if "RrtSystem" in b
+    ]
     probe = example + textwrap.dedent("""
         import hybrid_rrt
         for name in hybrid_rrt.__all__:
@@ -180,12 +221,15 @@ def test_library_from_the_wheel(installed, tmp_path):
     assert Path(done.stdout.split()[-1]).resolve().is_relative_to(bindir.parent.resolve())
 
 
-@pytest.mark.parametrize("args, expect", [
-    (["maps"], "map3-3d"),                                          # the built-in maps' data
-    (["maps", "--show", "map2", "--out", "m.png"], "picture: m.png"),
-    (["explore", "--n", "2", "--nodes", "100", "--plot", "e.png"], "100 of 100 nodes"),
-    (["generate", "--n", "2", "--nodes", "50", "--out", "g"], "manifest g/rrt_core.json"),
-])
+@pytest.mark.parametrize(
+    "args, expect",
+    [
+        (["maps"], "map3-3d"),  # the built-in maps' data
+        (["maps", "--show", "map2", "--out", "m.png"], "picture: m.png"),
+        (["explore", "--n", "2", "--nodes", "100", "--plot", "e.png"], "100 of 100 nodes"),
+        (["generate", "--n", "2", "--nodes", "50", "--out", "g"], "manifest g/rrt_core.json"),
+    ],
+)
 def test_commands_from_the_wheel(installed, tmp_path, args, expect):
     python, bindir, env = installed
     done = _run([bindir / "hybrid-rrt", *args], cwd=tmp_path, env=env)
@@ -194,8 +238,13 @@ def test_commands_from_the_wheel(installed, tmp_path, args, expect):
 
 def test_bad_input_from_the_wheel_is_one_error_line(installed, tmp_path):
     python, bindir, env = installed
-    done = subprocess.run([bindir / "hybrid-rrt", "build", "zedboard", "--n", "0"],
-                          cwd=tmp_path, env=env, capture_output=True, text=True)
+    done = subprocess.run(
+        [bindir / "hybrid-rrt", "build", "zedboard", "--n", "0"],
+        cwd=tmp_path,
+        env=env,
+        capture_output=True,
+        text=True,
+    )
     assert done.returncode == 2
     lines = done.stderr.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith("hybrid-rrt: error: "), done.stderr

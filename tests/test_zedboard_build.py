@@ -84,17 +84,23 @@ def test_tcl_part_clock_and_ps(small):
     bd = files["system_bd.tcl"]
     assert "create_bd_cell -type ip -vlnv xilinx.com:ip:processing_system7:5.5" in bd
     assert "CONFIG.preset {ZedBoard}" in bd
-    for prop in ("PCW_FPGA0_PERIPHERAL_FREQMHZ {100}", "PCW_USE_M_AXI_GP0 {1}",
-                 "PCW_USE_FABRIC_INTERRUPT {1}", "PCW_IRQ_F2P_INTR {1}"):
+    for prop in (
+        "PCW_FPGA0_PERIPHERAL_FREQMHZ {100}",
+        "PCW_USE_M_AXI_GP0 {1}",
+        "PCW_USE_FABRIC_INTERRUPT {1}",
+        "PCW_IRQ_F2P_INTR {1}",
+    ):
         assert f"CONFIG.{prop}" in bd, prop
     assert "apply_bd_automation -rule xilinx.com:bd_rule:processing_system7" in bd
-    assert bd.count("CONFIG.FREQ_HZ {100000000}") == 2          # M_AXI and FCLK_CLK0: 100 MHz
+    assert bd.count("CONFIG.FREQ_HZ {100000000}") == 2  # M_AXI and FCLK_CLK0: 100 MHz
     assert "CONFIG.PROTOCOL {AXI4LITE}" in bd
     assert "CONFIG.SENSITIVITY {LEVEL_HIGH}" in bd
     assert ("connect_bd_net $irq [get_bd_pins processing_system7_0/IRQ_F2P]") in bd
-    assert ("assign_bd_address -offset 0x43c00000 -range 0x00008000 \\\n"
-            "        -target_address_space [get_bd_addr_spaces processing_system7_0/Data] \\\n"
-            "        [get_bd_addr_segs M_AXI/Reg] -force") in bd
+    assert (
+        "assign_bd_address -offset 0x43c00000 -range 0x00008000 \\\n"
+        "        -target_address_space [get_bd_addr_spaces processing_system7_0/Data] \\\n"
+        "        [get_bd_addr_segs M_AXI/Reg] -force"
+    ) in bd
     # every port the top expects from the block design is created in it
     for port in ("M_AXI", "FCLK_CLK0", "peripheral_reset", "IRQ_F2P"):
         assert re.search(rf"create_bd_(intf_)?port .*\b{port}\]", bd), port
@@ -117,8 +123,9 @@ def test_xdc_pins_and_clock_from_the_platform(small, vadj):
     for port, res in want.items():
         assert ports[port]["LOC"] == res.ios[0].names[0], port
         assert ports[port]["IOSTANDARD"] == res.attrs["IOSTANDARD"], port
-    assert ports["button_center_0__io"]["IOSTANDARD"] == {"1.8": "LVCMOS18",
-                                                          "3.3": "LVCMOS33"}[vadj]
+    assert (
+        ports["button_center_0__io"]["IOSTANDARD"] == {"1.8": "LVCMOS18", "3.3": "LVCMOS33"}[vadj]
+    )
     assert ports["clk100_0__io"]["LOC"] == "Y9"
     assert len(clocks) == 1
     name, period, net = clocks[0]
@@ -138,22 +145,32 @@ def test_c_header(small, tmp_path):
     checks = {f"RRT_REG_{k}": v for k, v in REGISTERS.items()}
     checks.update({f"RRT_CONTROL_{k}": 1 << v for k, v in CONTROL_BITS.items()})
     checks.update({f"RRT_STATUS_{k}": 1 << v for k, v in STATUS_BITS.items()})
-    checks.update({"RRT_ID_VALUE": ID_VALUE, "RRT_BASE_ADDRESS": 0x43C00000,
-                   "RRT_APERTURE": regs.aperture, "RRT_N_CORES": 2, "RRT_DEPTH": regs.depth,
-                   "RRT_INFO": acc.info_words()["INFO"], "RRT_ARCH": acc.info_words()["ARCH"],
-                   "RRT_TARGET_RESET": 60,
-                   "RRT_CFG(1, RRT_CFG_START_THETA)": regs.config_address(1, "start.theta"),
-                   "RRT_CFG(0, RRT_CFG_MAX_GAMMA)": regs.config_address(0, "max_gamma"),
-                   "RRT_RM(5, RRT_RM_STATE_Y)": regs.record_address(5, "state.y"),
-                   "RRT_RM(0, RRT_RM_PARENT)": regs.record_address(0, "parent")})
-    body = "\n".join(f'    printf("%s %lu\\n", "{k}", (unsigned long)({k}));'
-                     for k in checks)
-    (tmp_path / "t.c").write_text('#include <stdio.h>\n#include "rrt_axi.h"\n'
-                                  f"int main(void) {{\n{body}\n    return 0;\n}}\n")
-    subprocess.run([cc, "-std=c99", "-Wall", "-Werror", "-o", str(tmp_path / "t"),
-                    str(tmp_path / "t.c")], check=True, cwd=tmp_path)
-    out = subprocess.run([str(tmp_path / "t")], check=True, capture_output=True,
-                         text=True).stdout
+    checks.update(
+        {
+            "RRT_ID_VALUE": ID_VALUE,
+            "RRT_BASE_ADDRESS": 0x43C00000,
+            "RRT_APERTURE": regs.aperture,
+            "RRT_N_CORES": 2,
+            "RRT_DEPTH": regs.depth,
+            "RRT_INFO": acc.info_words()["INFO"],
+            "RRT_ARCH": acc.info_words()["ARCH"],
+            "RRT_TARGET_RESET": 60,
+            "RRT_CFG(1, RRT_CFG_START_THETA)": regs.config_address(1, "start.theta"),
+            "RRT_CFG(0, RRT_CFG_MAX_GAMMA)": regs.config_address(0, "max_gamma"),
+            "RRT_RM(5, RRT_RM_STATE_Y)": regs.record_address(5, "state.y"),
+            "RRT_RM(0, RRT_RM_PARENT)": regs.record_address(0, "parent"),
+        }
+    )
+    body = "\n".join(f'    printf("%s %lu\\n", "{k}", (unsigned long)({k}));' for k in checks)
+    (tmp_path / "t.c").write_text(
+        f'#include <stdio.h>\n#include "rrt_axi.h"\nint main(void) {{\n{body}\n    return 0;\n}}\n'
+    )
+    subprocess.run(
+        [cc, "-std=c99", "-Wall", "-Werror", "-o", str(tmp_path / "t"), str(tmp_path / "t.c")],
+        check=True,
+        cwd=tmp_path,
+    )
+    out = subprocess.run([str(tmp_path / "t")], check=True, capture_output=True, text=True).stdout
     got = {line.rsplit(" ", 1)[0]: int(line.rsplit(" ", 1)[1]) for line in out.splitlines()}
     assert got == checks
 
@@ -175,27 +192,39 @@ def test_cli_build_errors(tmp_path, capsys):
     assert main(["build", "zedboard", "--arch", "core", "--out", out]) == 2
     assert capsys.readouterr().err == (
         "hybrid-rrt: error: --arch core is one core without a roadmap; the Zedboard build "
-        "needs a system: hierarchical, combinatorial or hybrid\n")
-    assert main(["build", "zedboard", *SMALL_ARGS, "--base-address", "0x43C01000",
-                 "--out", out]) == 2
+        "needs a system: hierarchical, combinatorial or hybrid\n"
+    )
+    assert (
+        main(["build", "zedboard", *SMALL_ARGS, "--base-address", "0x43C01000", "--out", out]) == 2
+    )
     assert capsys.readouterr().err == (
         "hybrid-rrt: error: Base address 0x43c01000 is not aligned to the slave's "
-        "0x8000-byte aperture\n")
-    assert main(["build", "zedboard", *SMALL_ARGS, "--base-address", "0x10000000",
-                 "--out", out]) == 2
+        "0x8000-byte aperture\n"
+    )
+    assert (
+        main(["build", "zedboard", *SMALL_ARGS, "--base-address", "0x10000000", "--out", out]) == 2
+    )
     assert capsys.readouterr().err == (
         "hybrid-rrt: error: argument --base-address: expected a 4 KiB-aligned address in "
-        "M_AXI_GP0's range 0x40000000 to 0x7FFFFFFF, not '0x10000000'\n")
+        "M_AXI_GP0's range 0x40000000 to 0x7FFFFFFF, not '0x10000000'\n"
+    )
     assert main(["build", "zedboard", "--arch", "hybrid", "--m", "5", "--out", out]) == 2
     assert capsys.readouterr().err == (
-        "hybrid-rrt: error: --m must be between 0 and --n (4), not 5\n")
+        "hybrid-rrt: error: --m must be between 0 and --n (4), not 5\n"
+    )
     assert main(["build", "pynq", "--out", out]) == 2
     assert "invalid choice: 'pynq'" in capsys.readouterr().err
-    with pytest.raises(ValueError, match=r"^The Zedboard design needs a system: hierarchical, "
-                                         r"combinatorial or hybrid, not 'core'$"):
+    with pytest.raises(
+        ValueError,
+        match=r"^The Zedboard design needs a system: hierarchical, "
+        r"combinatorial or hybrid, not 'core'$",
+    ):
         ZedboardDesign(scenario=SMALL, arch="core")
-    with pytest.raises(ValueError, match=r"^Nodes must be from 1 to 65535 \(the TARGET "
-                                         r"register\), not 70000$"):
+    with pytest.raises(
+        ValueError,
+        match=r"^Nodes must be from 1 to 65535 \(the TARGET "
+        r"register\), not 70000$",
+    ):
         ZedboardDesign(scenario=Scenario(nodes=70000, n=4))
 
 
@@ -207,24 +236,32 @@ def test_cli_run_needs_vivado(tmp_path, capsys, monkeypatch):
     assert main(["build", "zedboard", *SMALL_ARGS, "--out", str(out), "--run"]) == 2
     assert capsys.readouterr().err == (
         "hybrid-rrt: error: --run needs Vivado, and vivado is not on PATH: build the tree "
-        "without --run and run its build.sh where Vivado is installed\n")
-    assert not out.exists()                    # found before any work: nothing written
+        "without --run and run its build.sh where Vivado is installed\n"
+    )
+    assert not out.exists()  # found before any work: nothing written
     # a stand-in vivado: --run calls it in the tree with build.tcl, and passes its exit code on
     fake = empty / "vivado"
     fake.write_text('#!/bin/sh\necho "$PWD $*" > vivado.args\nexit 3\n')
     fake.chmod(0o755)
     assert main(["build", "zedboard", *SMALL_ARGS, "--out", str(out), "--run"]) == 1
     assert (out / "vivado.args").read_text() == (
-        f"{out} -mode batch -nojournal -log vivado.log -source build.tcl\n")
+        f"{out} -mode batch -nojournal -log vivado.log -source build.tcl\n"
+    )
     assert "vivado exited with 3" in capsys.readouterr().out
 
 
 def test_top_parameters():
-    with pytest.raises(ValueError, match=r"^Address bits must be an integer from 12 to 32, "
-                                         r"not 40$"):
+    with pytest.raises(
+        ValueError,
+        match=r"^Address bits must be an integer from 12 to 32, "
+        r"not 40$",
+    ):
         ZedboardTop(40)
-    with pytest.raises(ValueError, match=r"^Debounce bits must be an integer from 1 to 32, "
-                                         r"not 0$"):
+    with pytest.raises(
+        ValueError,
+        match=r"^Debounce bits must be an integer from 1 to 32, "
+        r"not 0$",
+    ):
         ZedboardTop(14, debounce_bits=0)
     assert len(LEDS) == 8
 
@@ -339,22 +376,38 @@ def test_top_simulated_with_a_block_design_stand_in(tmp_path, small):
     the aperture are dropped), BTNC starts a run with the built-in configuration, LEDs, IRQ."""
     sim.require("icarus")
     design, acc, files = small
-    top = ps_platform().build(ZedboardTop(acc.regs.addr_bits, debounce_bits=3,
-                                          heartbeat_bits=4),
-                              name="zedboard_top", do_build=False, emit_src=False)
+    top = ps_platform().build(
+        ZedboardTop(acc.regs.addr_bits, debounce_bits=3, heartbeat_bits=4),
+        name="zedboard_top",
+        do_build=False,
+        emit_src=False,
+    )
     (tmp_path / "top.v").write_text(sim.fix_time0(top.files["zedboard_top.v"]))
     (tmp_path / "acc.v").write_text(sim.fix_time0(files["rrt_axi.v"]))
-    params = {"BASE": 0x43C00000, "ID_VALUE": ID_VALUE, "K": 60, "ID": REGISTERS["ID"],
-              "TARGET": REGISTERS["TARGET"], "COUNT": REGISTERS["COUNT"],
-              "STATUS": REGISTERS["STATUS"], "BUSY": 1 << STATUS_BITS["BUSY"],
-              "DONE": 1 << STATUS_BITS["DONE"], "IRQ": 1 << STATUS_BITS["IRQ"]}
+    params = {
+        "BASE": 0x43C00000,
+        "ID_VALUE": ID_VALUE,
+        "K": 60,
+        "ID": REGISTERS["ID"],
+        "TARGET": REGISTERS["TARGET"],
+        "COUNT": REGISTERS["COUNT"],
+        "STATUS": REGISTERS["STATUS"],
+        "BUSY": 1 << STATUS_BITS["BUSY"],
+        "DONE": 1 << STATUS_BITS["DONE"],
+        "IRQ": 1 << STATUS_BITS["IRQ"],
+    }
     defs = "".join(f"  localparam [31:0] {k} = 32'h{v:08X};\n" for k, v in params.items())
     stub = _STUB.replace("  reg clk = 0;\n", defs + "  reg clk = 0;\n", 1)
     (tmp_path / "stub.v").write_text(stub)
-    comp = subprocess.run(["iverilog", "-g2012", "-o", "tb.vvp", "-s", "tb", "stub.v",
-                           "top.v", "acc.v"], cwd=tmp_path, capture_output=True, text=True)
+    comp = subprocess.run(
+        ["iverilog", "-g2012", "-o", "tb.vvp", "-s", "tb", "stub.v", "top.v", "acc.v"],
+        cwd=tmp_path,
+        capture_output=True,
+        text=True,
+    )
     assert comp.returncode == 0, comp.stderr
-    assert "Port" not in comp.stderr, comp.stderr            # no port width mismatches
-    run = subprocess.run(["vvp", "-n", "tb.vvp"], cwd=tmp_path, capture_output=True, text=True,
-                         timeout=300)
+    assert "Port" not in comp.stderr, comp.stderr  # no port width mismatches
+    run = subprocess.run(
+        ["vvp", "-n", "tb.vvp"], cwd=tmp_path, capture_output=True, text=True, timeout=300
+    )
     assert "ZEDBOARD TOP OK" in run.stdout, run.stdout[-2000:]

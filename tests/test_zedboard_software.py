@@ -35,27 +35,44 @@ from hybrid_rrt.zedboard.software import C_SOURCES, c_header, c_sources
 HDL = Path(__file__).resolve().parents[1] / "hdl" / "zedboard"
 
 #: How CI compiles the tree's C for the PS (objects; the link adds -nostartfiles).
-ARM_CFLAGS = ["-mcpu=cortex-a9", "-ffreestanding", "-nostdlib", "-std=c99", "-pedantic", "-O2",
-              "-Wall", "-Wextra", "-Werror", "-Wshadow", "-Wconversion", "-Wstrict-prototypes",
-              "-Wmissing-prototypes"]
+ARM_CFLAGS = [
+    "-mcpu=cortex-a9",
+    "-ffreestanding",
+    "-nostdlib",
+    "-std=c99",
+    "-pedantic",
+    "-O2",
+    "-Wall",
+    "-Wextra",
+    "-Werror",
+    "-Wshadow",
+    "-Wconversion",
+    "-Wstrict-prototypes",
+    "-Wmissing-prototypes",
+]
 #: A trivial entry for the link check (no stack or .bss setup: the ELF is linked, never run).
-ENTRY_C = "int main(void);\nvoid _start(void);\n\nvoid _start(void)\n{\n    main();\n" \
-          "    for (;;)\n        ;\n}\n"
+ENTRY_C = (
+    "int main(void);\nvoid _start(void);\n\nvoid _start(void)\n{\n    main();\n"
+    "    for (;;)\n        ;\n}\n"
+)
 
 #: Other designs the generic driver must compile for (header only: no Verilog needed).
 OTHER_DESIGNS = {
     "quadcopter-hierarchical": ZedboardDesign(
-        scenario=Scenario(map="map1", kinematics="quadcopter", n=3, seed=2, nodes=100,
-                          capacity=64), arch="hierarchical"),
+        scenario=Scenario(map="map1", kinematics="quadcopter", n=3, seed=2, nodes=100, capacity=64),
+        arch="hierarchical",
+    ),
     "fixedwing-combinatorial": ZedboardDesign(
-        scenario=Scenario(map="map1", kinematics="fixedwing", n=2, seed=4, nodes=50,
-                          capacity=32), arch="combinatorial"),
+        scenario=Scenario(map="map1", kinematics="fixedwing", n=2, seed=4, nodes=50, capacity=32),
+        arch="combinatorial",
+    ),
 }
 
 #: The cocotb design: 4 cores of 64 nodes (a 256-record roadmap), hybrid M = 1, TARGET resets
 #: to 200; the example is compiled to write TARGET = 150.
-COCOTB_SCENARIO = Scenario(map="map1", kinematics="differential", n=4, seed=3, nodes=200,
-                           capacity=64)
+COCOTB_SCENARIO = Scenario(
+    map="map1", kinematics="differential", n=4, seed=3, nodes=200, capacity=64
+)
 COCOTB_TARGET = 150
 
 
@@ -64,8 +81,10 @@ def _arm_tools():
     gcc-arm-none-eabi)."""
     tools = [shutil.which(f"arm-none-eabi-{t}") for t in ("gcc", "nm", "readelf")]
     if None in tools:
-        sim.unavailable("arm-none-eabi-gcc", "arm-none-eabi-gcc, -nm or -readelf is not on "
-                                             "PATH (apt-get install gcc-arm-none-eabi)")
+        sim.unavailable(
+            "arm-none-eabi-gcc",
+            "arm-none-eabi-gcc, -nm or -readelf is not on PATH (apt-get install gcc-arm-none-eabi)",
+        )
     return tools
 
 
@@ -137,18 +156,35 @@ int main(void)
 }
 """
     (tmp_path / "t.c").write_text(prog)
-    subprocess.run([cc, "-std=c99", "-Wall", "-Wextra", "-Werror", "-I", str(HDL), "-o",
-                    str(tmp_path / "t"), str(tmp_path / "t.c")], check=True)
-    out = subprocess.run([str(tmp_path / "t")], check=True, capture_output=True,
-                         text=True).stdout.splitlines()
+    subprocess.run(
+        [
+            cc,
+            "-std=c99",
+            "-Wall",
+            "-Wextra",
+            "-Werror",
+            "-I",
+            str(HDL),
+            "-o",
+            str(tmp_path / "t"),
+            str(tmp_path / "t.c"),
+        ],
+        check=True,
+    )
+    out = subprocess.run(
+        [str(tmp_path / "t")], check=True, capture_output=True, text=True
+    ).stdout.splitlines()
     n_cfg, n_state = len(regs.config_fields), len(regs.record_fields) - 3
     assert out[0] == f"{n_cfg} {n_cfg}" and out[1] == f"{n_state} {n_state}"
     assert [int(v) for v in out[2].split()] == [
-        regs.config_address(0, f["name"]) - CFG_BASE for f in regs.config_fields]
+        regs.config_address(0, f["name"]) - CFG_BASE for f in regs.config_fields
+    ]
     assert [int(v) for v in out[3].split()] == [
-        regs.record_address(0, f["name"]) - regs.rm_base for f in regs.record_fields[3:]]
+        regs.record_address(0, f["name"]) - regs.rm_base for f in regs.record_fields[3:]
+    ]
     assert [[int(v) for v in line.split()] for line in out[4:]] == [
-        regs.config_words(config_value(c)) for c in acc.plan.configs]
+        regs.config_words(config_value(c)) for c in acc.plan.configs
+    ]
 
 
 @pytest.mark.parametrize("which", ["default", *OTHER_DESIGNS])
@@ -160,24 +196,42 @@ def test_arm_build(which, tmp_path):
     objects = []
     for src in (tree / "rrt_driver.c", tree / "rrt_example.c", tmp_path / "entry.c"):
         obj = tmp_path / (src.stem + ".o")
-        res = subprocess.run([gcc, *ARM_CFLAGS, "-I", str(tree), "-c", str(src), "-o", str(obj)],
-                             capture_output=True, text=True)
+        res = subprocess.run(
+            [gcc, *ARM_CFLAGS, "-I", str(tree), "-c", str(src), "-o", str(obj)],
+            capture_output=True,
+            text=True,
+        )
         assert res.returncode == 0 and not res.stderr, f"{src.name}:\n{res.stderr}"
         objects.append(str(obj))
     elf = tmp_path / "rrt_example.elf"
-    res = subprocess.run([gcc, *ARM_CFLAGS, "-nostartfiles", *objects, "-o", str(elf)],
-                         capture_output=True, text=True)
+    res = subprocess.run(
+        [gcc, *ARM_CFLAGS, "-nostartfiles", *objects, "-o", str(elf)],
+        capture_output=True,
+        text=True,
+    )
     assert res.returncode == 0 and not res.stderr, res.stderr
-    undefined = subprocess.run([nm, "-u", str(elf)], check=True, capture_output=True,
-                               text=True).stdout
+    undefined = subprocess.run(
+        [nm, "-u", str(elf)], check=True, capture_output=True, text=True
+    ).stdout
     assert undefined == "", f"the example needs symbols nothing defines:\n{undefined}"
-    defined = subprocess.run([nm, "--defined-only", str(elf)], check=True, capture_output=True,
-                             text=True).stdout
+    defined = subprocess.run(
+        [nm, "--defined-only", str(elf)], check=True, capture_output=True, text=True
+    ).stdout
     symbols = {line.split()[-1] for line in defined.splitlines()}
-    assert {"_start", "main", "rrt_example", "rrt_example_result", "rrt_example_roadmap",
-            "rrt_probe", "rrt_configure_core", "rrt_wait_done", "rrt_read_roadmap"} <= symbols
-    head = subprocess.run([readelf, "-h", str(elf)], check=True, capture_output=True,
-                          text=True).stdout
+    assert {
+        "_start",
+        "main",
+        "rrt_example",
+        "rrt_example_result",
+        "rrt_example_roadmap",
+        "rrt_probe",
+        "rrt_configure_core",
+        "rrt_wait_done",
+        "rrt_read_roadmap",
+    } <= symbols
+    head = subprocess.run(
+        [readelf, "-h", str(elf)], check=True, capture_output=True, text=True
+    ).stdout
     assert re.search(r"Class:\s+ELF32", head) and re.search(r"Machine:\s+ARM", head), head
 
 
@@ -194,22 +248,36 @@ def test_driver_and_example_in_cocotb(simulator, tmp_path):
     acc = design.accelerator()
     example = (tree / "rrt_example.c").read_text()
     seed_xor = int(re.search(r"#define RRT_EXAMPLE_SEED_XOR (0x[0-9A-F]+)u", example)[1], 16)
-    lib = build_host_library(tree, tmp_path / "host", cc=cc,
-                             defines={"RRT_EXAMPLE_TARGET": f"{COCOTB_TARGET}u",
-                                      "RRT_EXAMPLE_MAX_POLLS": "100000u"})
+    lib = build_host_library(
+        tree,
+        tmp_path / "host",
+        cc=cc,
+        defines={"RRT_EXAMPLE_TARGET": f"{COCOTB_TARGET}u", "RRT_EXAMPLE_MAX_POLLS": "100000u"},
+    )
     b = sim.build((tree / "rrt_axi.v").read_text(), "rrt_axi", sim=simulator)
-    res = sim.run(b, "hybrid_rrt.sim.tb_driver", timeout_s=900,
-                  args={"library": str(lib), "driver_header": str(tree / "rrt_driver.h"),
-                        "scenario": COCOTB_SCENARIO.to_dict(), "regs": acc.regs.as_dict(),
-                        "base": design.base_address, "target": COCOTB_TARGET,
-                        "seed_xor": seed_xor})
+    res = sim.run(
+        b,
+        "hybrid_rrt.sim.tb_driver",
+        timeout_s=900,
+        args={
+            "library": str(lib),
+            "driver_header": str(tree / "rrt_driver.h"),
+            "scenario": COCOTB_SCENARIO.to_dict(),
+            "regs": acc.regs.as_dict(),
+            "base": design.base_address,
+            "target": COCOTB_TARGET,
+            "seed_xor": seed_xor,
+        },
+    )
     out = res.output
     assert res.tests == 2
     assert out.get("example_main_ok") is True and out.get("driver_errors_ok") is True, out
     assert out["count"] == COCOTB_TARGET and sum(out["nodes_per_core"]) == COCOTB_TARGET
     assert out["cycles"] > 0
-    print(f"example: {out['count']} nodes in {out['cycles']} cycles, per core "
-          f"{out['nodes_per_core']}, {out['accesses']} bus transactions from the C")
+    print(
+        f"example: {out['count']} nodes in {out['cycles']} cycles, per core "
+        f"{out['nodes_per_core']}, {out['accesses']} bus transactions from the C"
+    )
 
 
 def test_arm_build_with_a_run_file(tmp_path):
@@ -218,6 +286,7 @@ def test_arm_build_with_a_run_file(tmp_path):
     Cortex-A9 and linked; the file's size must be the design's (RRT_RUN_WORDS_DESIGN), which a
     compile-time check shows, and fails for a run made for 8 cores."""
     from hybrid_rrt.cli import main
+
     gcc, nm, _ = _arm_tools()
     ros = Path(__file__).resolve().parents[2] / "shared" / "maps" / "turtlebot3_world" / "map.yaml"
     if not ros.exists():
@@ -227,33 +296,89 @@ def test_arm_build_with_a_run_file(tmp_path):
     design = default_design()
     sc = design.scenario
     for n, name in ((sc.n, "run.h"), (8, "run8.h")):
-        assert main(["configure", "--map", str(ros), "--grid", "128", "--n", str(n),
-                     "--nodes", str(sc.nodes), "--capacity", str(design.plan().configs[0].capacity),
-                     "--seed", "7", "--out", str(tmp_path / name)]) == 0
+        assert (
+            main(
+                [
+                    "configure",
+                    "--map",
+                    str(ros),
+                    "--grid",
+                    "128",
+                    "--n",
+                    str(n),
+                    "--nodes",
+                    str(sc.nodes),
+                    "--capacity",
+                    str(design.plan().configs[0].capacity),
+                    "--seed",
+                    "7",
+                    "--out",
+                    str(tmp_path / name),
+                ]
+            )
+            == 0
+        )
     check = tmp_path / "check.c"
-    check.write_text('#include "rrt_axi.h"\n#include RUN\n'
-                     "typedef char size_ok[(RRT_RUN_WORDS == RRT_RUN_WORDS_DESIGN) ? 1 : -1];\n")
+    check.write_text(
+        '#include "rrt_axi.h"\n#include RUN\n'
+        "typedef char size_ok[(RRT_RUN_WORDS == RRT_RUN_WORDS_DESIGN) ? 1 : -1];\n"
+    )
     for name, ok in (("run.h", True), ("run8.h", False)):
-        res = subprocess.run([gcc, *ARM_CFLAGS, "-Wno-unused-variable", "-I", str(HDL), "-I",
-                              str(tmp_path), f'-DRUN="{name}"', "-c", str(check), "-o",
-                              str(tmp_path / "check.o")], capture_output=True, text=True)
+        res = subprocess.run(
+            [
+                gcc,
+                *ARM_CFLAGS,
+                "-Wno-unused-variable",
+                "-I",
+                str(HDL),
+                "-I",
+                str(tmp_path),
+                f'-DRUN="{name}"',
+                "-c",
+                str(check),
+                "-o",
+                str(tmp_path / "check.o"),
+            ],
+            capture_output=True,
+            text=True,
+        )
         assert (res.returncode == 0) == ok, (name, res.stderr)
     (tmp_path / "entry.c").write_text(ENTRY_C)
     objects = []
     for src in (HDL / "rrt_driver.c", HDL / "rrt_example.c", tmp_path / "entry.c"):
         obj = tmp_path / (src.stem + ".o")
-        res = subprocess.run([gcc, *ARM_CFLAGS, "-I", str(HDL), "-I", str(tmp_path),
-                              '-DRRT_EXAMPLE_RUN="run.h"', "-c", str(src), "-o", str(obj)],
-                             capture_output=True, text=True)
+        res = subprocess.run(
+            [
+                gcc,
+                *ARM_CFLAGS,
+                "-I",
+                str(HDL),
+                "-I",
+                str(tmp_path),
+                '-DRRT_EXAMPLE_RUN="run.h"',
+                "-c",
+                str(src),
+                "-o",
+                str(obj),
+            ],
+            capture_output=True,
+            text=True,
+        )
         assert res.returncode == 0 and not res.stderr, f"{src.name}:\n{res.stderr}"
         objects.append(str(obj))
     elf = tmp_path / "rrt_example.elf"
-    res = subprocess.run([gcc, *ARM_CFLAGS, "-nostartfiles", *objects, "-o", str(elf)],
-                         capture_output=True, text=True)
+    res = subprocess.run(
+        [gcc, *ARM_CFLAGS, "-nostartfiles", *objects, "-o", str(elf)],
+        capture_output=True,
+        text=True,
+    )
     assert res.returncode == 0 and not res.stderr, res.stderr
-    defined = subprocess.run([nm, "--defined-only", str(elf)], check=True, capture_output=True,
-                             text=True).stdout
+    defined = subprocess.run(
+        [nm, "--defined-only", str(elf)], check=True, capture_output=True, text=True
+    ).stdout
     symbols = {line.split()[-1] for line in defined.splitlines()}
     assert {"rrt_load_run", "rrt_load_map", "rrt_run", "rrt_example"} <= symbols, symbols
-    assert subprocess.run([nm, "-u", str(elf)], check=True, capture_output=True,
-                          text=True).stdout == ""
+    assert (
+        subprocess.run([nm, "-u", str(elf)], check=True, capture_output=True, text=True).stdout
+        == ""
+    )

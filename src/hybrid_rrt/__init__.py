@@ -19,8 +19,16 @@ The public names, by layer (each documented in its module):
 
 from .fixed import ANGLE, COORD, QFormat
 from .maps import MapError, OccupancyGrid, builtin_map, load_map
-from .model import (BoxTree, CoreConfig, Cordic, RrtCore, check_roadmap, explore,
-                    make_kinematics, plan_exploration)
+from .model import (
+    BoxTree,
+    CoreConfig,
+    Cordic,
+    RrtCore,
+    check_roadmap,
+    explore,
+    make_kinematics,
+    plan_exploration,
+)
 from .scenario import Scenario
 from .gateware.arbiter import WriteArbiter
 from .gateware.boxtree import BoxTreeUnit
@@ -41,10 +49,39 @@ from .synth import synthesize
 __version__ = "0.1.0"
 
 __all__ = [
-    "ANGLE", "COORD", "QFormat", "MapError", "OccupancyGrid", "builtin_map", "load_map",
-    "BoxTree", "CoreConfig", "Cordic", "RrtCore", "check_roadmap", "explore", "make_kinematics",
-    "plan_exploration", "Scenario", "WriteArbiter", "BoxTreeUnit", "CollisionChecker",
-    "CordicUnit", "RrtCoreGateware", "Extender", "HierarchicalNetwork", "MapMemory", "Poll",
-    "BankedMemory", "Roadmap", "Sampler", "StreamFifo", "RrtSystem", "WriteNetwork", "ModelSet",
-    "solve_m", "tag_cores", "synthesize",
+    "ANGLE",
+    "COORD",
+    "QFormat",
+    "MapError",
+    "OccupancyGrid",
+    "builtin_map",
+    "load_map",
+    "BoxTree",
+    "CoreConfig",
+    "Cordic",
+    "RrtCore",
+    "check_roadmap",
+    "explore",
+    "make_kinematics",
+    "plan_exploration",
+    "Scenario",
+    "WriteArbiter",
+    "BoxTreeUnit",
+    "CollisionChecker",
+    "CordicUnit",
+    "RrtCoreGateware",
+    "Extender",
+    "HierarchicalNetwork",
+    "MapMemory",
+    "Poll",
+    "BankedMemory",
+    "Roadmap",
+    "Sampler",
+    "StreamFifo",
+    "RrtSystem",
+    "WriteNetwork",
+    "ModelSet",
+    "solve_m",
+    "tag_cores",
+    "synthesize",
 ]

@@ -41,8 +41,14 @@ def int_range_text(lo: int | None = None, hi: int | None = None) -> str:
     return f"an integer from {lo} to {hi}"
 
 
-def check_int(value: object, name: str, *, lo: int | None = None, hi: int | None = None,
-              error: type[Exception] = ValueError) -> int:
+def check_int(
+    value: object,
+    name: str,
+    *,
+    lo: int | None = None,
+    hi: int | None = None,
+    error: type[Exception] = ValueError,
+) -> int:
     """Return ``value`` as an ``int`` if it is an integer with ``lo <= value <= hi``.
 
     Parameters

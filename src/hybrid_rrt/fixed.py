@@ -32,9 +32,15 @@ import numpy as np
 from .checks import check_int
 
 __all__ = [
-    "QFormat", "COORD", "ANGLE",
-    "PI", "HALF_PI", "TWO_PI", "wrap_angle",
-    "coord", "angle",
+    "QFormat",
+    "COORD",
+    "ANGLE",
+    "PI",
+    "HALF_PI",
+    "TWO_PI",
+    "wrap_angle",
+    "coord",
+    "angle",
 ]
 
 _ROUNDINGS = ("nearest", "floor", "trunc")
@@ -115,8 +121,12 @@ class QFormat:
         return f"{sign}Q{self._int_bits}.{self._frac_bits}"
 
     def __eq__(self, other):
-        return (isinstance(other, QFormat) and other.int_bits == self.int_bits
-                and other.frac_bits == self.frac_bits and other.signed == self.signed)
+        return (
+            isinstance(other, QFormat)
+            and other.int_bits == self.int_bits
+            and other.frac_bits == self.frac_bits
+            and other.signed == self.signed
+        )
 
     def __hash__(self):
         return hash((self._int_bits, self._frac_bits, self._signed))
@@ -147,7 +157,8 @@ class QFormat:
                 first = float(np.asarray(value, dtype=np.float64).ravel()[np.flatnonzero(bad)[0]])
                 raise ValueError(
                     f"{what.capitalize()} {first!r} does not fit {self!r} "
-                    f"(range {self.min_value!r} to {self.max_value!r})")
+                    f"(range {self.min_value!r} to {self.max_value!r})"
+                )
             raw = r.astype(np.int64)
         elif overflow == "saturate":
             raw = np.clip(r, self.min_raw, self.max_raw).astype(np.int64)
@@ -195,8 +206,10 @@ class QFormat:
             raise TypeError(f"{what.capitalize()} must be a raw integer, not {raw!r}")
         raw = int(raw)
         if not self.fits(raw):
-            raise ValueError(f"{what.capitalize()} {raw} does not fit {self!r} "
-                             f"(raw range {self.min_raw} to {self.max_raw})")
+            raise ValueError(
+                f"{what.capitalize()} {raw} does not fit {self!r} "
+                f"(raw range {self.min_raw} to {self.max_raw})"
+            )
         return raw
 
     def to_unsigned(self, raw):
@@ -211,9 +224,9 @@ ANGLE = QFormat(3, 13)
 
 #: pi, pi/2 and 2*pi as raw Q3.13 (rounded to nearest). 2*pi does not fit Q3.13 itself; it is
 #: used only in 17-bit intermediate sums (see :func:`wrap_angle`).
-PI = round(math.pi * ANGLE.scale)          # 25736
+PI = round(math.pi * ANGLE.scale)  # 25736
 HALF_PI = round(math.pi / 2 * ANGLE.scale)  # 12868
-TWO_PI = 2 * PI                             # 51472
+TWO_PI = 2 * PI  # 51472
 
 
 def wrap_angle(raw):

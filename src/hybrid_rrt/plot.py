@@ -7,13 +7,22 @@ __all__ = ["draw_map", "draw_roadmap"]
 
 def _figure(grid, title):
     import matplotlib
+
     matplotlib.use("Agg", force=False)
     import matplotlib.pyplot as plt
+
     nx, ny = grid.shape[:2]
     fig, ax = plt.subplots(figsize=(6.4, 6.4 * ny / nx + 0.4))
     img = grid.blocked if grid.ndim == 2 else grid.blocked.mean(axis=0)
-    ax.imshow(img, origin="lower", cmap="Greys", vmin=0, vmax=1,
-              extent=(0, nx, 0, ny), interpolation="nearest")
+    ax.imshow(
+        img,
+        origin="lower",
+        cmap="Greys",
+        vmin=0,
+        vmax=1,
+        extent=(0, nx, 0, ny),
+        interpolation="nearest",
+    )
     ax.set_xlim(0, nx)
     ax.set_ylim(0, ny)
     ax.set_xlabel("x (cells)")
@@ -38,6 +47,7 @@ def draw_roadmap(grid, records, path, *, n_cores=None, title=None, colours=None,
     ``labels`` maps a colour to a legend label.
     """
     from matplotlib.collections import LineCollection
+
     recs = list(records)
     n = n_cores or (1 + max((r[0] for r in recs), default=0))
     fig, ax, plt = _figure(grid, title or f"{len(recs)} nodes, {n} cores on {grid.name}")
@@ -52,8 +62,9 @@ def draw_roadmap(grid, records, path, *, n_cores=None, title=None, colours=None,
         c = colours(core) if colours else cmap(core % cmap.N)
         segs.setdefault(c, []).append([pos[(core, parent)], pos[(core, index)]])
     for c, s in segs.items():
-        ax.add_collection(LineCollection(s, colors=[c], linewidths=0.6,
-                                         label=labels.get(c) if labels else None))
+        ax.add_collection(
+            LineCollection(s, colors=[c], linewidths=0.6, label=labels.get(c) if labels else None)
+        )
     roots = np.array([p for (core, i), p in pos.items() if i == 0])
     if len(roots):
         ax.plot(roots[:, 0], roots[:, 1], "k*", markersize=7, label="starts")

@@ -30,6 +30,7 @@ class Scenario:
     ``seed`` drives the cores' random streams and ``starts_seed`` (default: ``seed``) the
     placement of starts and regions.
     """
+
     map: str = "map1"
     kinematics: str = "differential"
     n: int = 1
@@ -71,9 +72,17 @@ class Scenario:
         """The exploration plan (deterministic)."""
         kin = self.make_kinematics()
         grid = self.make_grid(kin.dims)
-        return plan_exploration(grid, kin, self.n, seed=self.seed, starts=self.starts,
-                                regions=self.regions, capacity=self.capacity, nodes=self.nodes,
-                                starts_seed=self.starts_seed)
+        return plan_exploration(
+            grid,
+            kin,
+            self.n,
+            seed=self.seed,
+            starts=self.starts,
+            regions=self.regions,
+            capacity=self.capacity,
+            nodes=self.nodes,
+            starts_seed=self.starts_seed,
+        )
 
     @property
     def kinematics_defaults(self):

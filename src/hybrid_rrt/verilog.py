@@ -11,4 +11,5 @@ def emit_verilog(top, name: str) -> str:
     """Verilog text of Amaranth component ``top`` as module ``name`` (no source attributes, so
     the text does not depend on where the code lives)."""
     from amaranth.back import verilog
+
     return verilog.convert(top, name=name, emit_src=False)

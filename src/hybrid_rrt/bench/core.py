@@ -17,8 +17,9 @@ from ..sim.hdl import core_build
 __all__ = ["core_cycles", "system_core_cycles", "core_resources"]
 
 
-def core_cycles(scenario, *, simulator="verilator", nodes=None, unroll=DEFAULT_UNROLL,
-                window=1000, core=0):
+def core_cycles(
+    scenario, *, simulator="verilator", nodes=None, unroll=DEFAULT_UNROLL, window=1000, core=0
+):
     """Measure one core of ``scenario``. Returns a dict.
 
     With ``scenario.n == 1`` the core explores the whole map; otherwise core ``core`` of the
@@ -35,9 +36,17 @@ def core_cycles(scenario, *, simulator="verilator", nodes=None, unroll=DEFAULT_U
     b, _ = core_build(cfg, sim=simulator, unroll=unroll, opt="fast-run")
     build_s = time.perf_counter() - t0
     t0 = time.perf_counter()
-    res = sim.run(b, "hybrid_rrt.sim.tb_core",
-                  args={"scenario": sc.to_dict(), "core": core, "mode": "cycles",
-                        "nodes": nodes, "unroll": unroll})
+    res = sim.run(
+        b,
+        "hybrid_rrt.sim.tb_core",
+        args={
+            "scenario": sc.to_dict(),
+            "core": core,
+            "mode": "cycles",
+            "nodes": nodes,
+            "unroll": unroll,
+        },
+    )
     run_s = time.perf_counter() - t0
     out = res.output
     stamps = np.asarray(out["stamps"], dtype=np.int64)
@@ -49,20 +58,32 @@ def core_cycles(scenario, *, simulator="verilator", nodes=None, unroll=DEFAULT_U
     for lo in range(1, nodes, window):
         hi = min(nodes, lo + window)
         seg = per_node[lo:hi]
-        windows.append({"tree_size_from": lo, "tree_size_to": hi,
-                        "mean_cycles_per_node": round(float(seg.mean()), 2)})
+        windows.append(
+            {
+                "tree_size_from": lo,
+                "tree_size_to": hi,
+                "mean_cycles_per_node": round(float(seg.mean()), 2),
+            }
+        )
     total_cycles = int(stamps[-1] - start)
     return {
-        "map": cfg.grid.name, "kinematics": cfg.kinematics.name, "simulator": simulator,
-        "unroll": unroll, "system_cores": sc.n, "core": core, "nodes": nodes,
+        "map": cfg.grid.name,
+        "kinematics": cfg.kinematics.name,
+        "simulator": simulator,
+        "unroll": unroll,
+        "system_cores": sc.n,
+        "core": core,
+        "nodes": nodes,
         "capacity": cfg.capacity,
         "cycles": total_cycles,
         "cycles_per_accepted_node": round(float(grow.mean()), 2),
         "median_cycles_per_node": float(np.median(grow)),
-        "samples": out["samples"], "rejections": out["rejections"],
+        "samples": out["samples"],
+        "rejections": out["rejections"],
         "cycles_per_sample": round(total_cycles / max(1, out["samples"]), 2),
         "growth": windows,
-        "build_seconds": round(build_s, 1), "run_seconds": round(run_s, 1),
+        "build_seconds": round(build_s, 1),
+        "run_seconds": round(run_s, 1),
         "simulated_cycles_per_second": round(total_cycles / run_s) if run_s else None,
     }
 
@@ -70,19 +91,39 @@ def core_cycles(scenario, *, simulator="verilator", nodes=None, unroll=DEFAULT_U
 def system_core_cycles(scenario, *, cores=8, simulator="verilator", unroll=DEFAULT_UNROLL):
     """Cores ``0 .. cores-1`` of ``scenario``'s plan, each at its system tree size: the per-core
     results and their mean cycles per accepted node and per sample."""
-    runs = [core_cycles(scenario, simulator=simulator, unroll=unroll, core=k,
-                        window=1 << 16) for k in range(min(cores, scenario.n))]
+    runs = [
+        core_cycles(scenario, simulator=simulator, unroll=unroll, core=k, window=1 << 16)
+        for k in range(min(cores, scenario.n))
+    ]
     nodes = sum(r["nodes"] - 1 for r in runs)
     samples = sum(r["samples"] for r in runs)
     cycles = sum(r["cycles"] for r in runs)
-    return {"map": runs[0]["map"], "kinematics": runs[0]["kinematics"],
-            "simulator": simulator, "unroll": unroll, "system_cores": scenario.n,
-            "cores_measured": len(runs), "nodes_per_core": runs[0]["nodes"],
-            "cycles_per_accepted_node": round(cycles / nodes, 2),
-            "cycles_per_sample": round(cycles / samples, 2),
-            "runs": [{k: r[k] for k in ("core", "nodes", "capacity", "cycles", "samples",
-                                        "rejections", "cycles_per_accepted_node")}
-                     for r in runs]}
+    return {
+        "map": runs[0]["map"],
+        "kinematics": runs[0]["kinematics"],
+        "simulator": simulator,
+        "unroll": unroll,
+        "system_cores": scenario.n,
+        "cores_measured": len(runs),
+        "nodes_per_core": runs[0]["nodes"],
+        "cycles_per_accepted_node": round(cycles / nodes, 2),
+        "cycles_per_sample": round(cycles / samples, 2),
+        "runs": [
+            {
+                k: r[k]
+                for k in (
+                    "core",
+                    "nodes",
+                    "capacity",
+                    "cycles",
+                    "samples",
+                    "rejections",
+                    "cycles_per_accepted_node",
+                )
+            }
+            for r in runs
+        ],
+    }
 
 
 def core_resources(scenario, *, unroll=DEFAULT_UNROLL, core=0, progress=None):
@@ -93,7 +134,8 @@ def core_resources(scenario, *, unroll=DEFAULT_UNROLL, core=0, progress=None):
     measured by ``hybrid-rrt resources`` (their ``cores`` and ``cordic`` parts)."""
     from ..design import make_design
     from ..synth import core_as_built, mark_used, synthesize
+
     system, _, _ = make_design("hierarchical", scenario, unroll=unroll, cordic_share=1)
     res = synthesize(core_as_built(system, core), "rrt_core_as_built", progress=progress)
-    mark_used(system)                         # the other cores are measured through core 0
+    mark_used(system)  # the other cores are measured through core 0
     return res.as_dict()

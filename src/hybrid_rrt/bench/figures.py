@@ -20,8 +20,16 @@ __all__ = ["design_resources", "write_report", "power_of"]
 
 def _design_key(r):
     spec = r["spec"]
-    return (spec["map"], spec["kinematics"], spec["arch"], spec["n"], r.get("m"),
-            tuple(r.get("combinatorial_cores") or ()), spec["nodes"], spec["starts_seed"])
+    return (
+        spec["map"],
+        spec["kinematics"],
+        spec["arch"],
+        spec["n"],
+        r.get("m"),
+        tuple(r.get("combinatorial_cores") or ()),
+        spec["nodes"],
+        spec["starts_seed"],
+    )
 
 
 def power_of(resources_total, clock_hz=100e6):
@@ -31,8 +39,11 @@ def power_of(resources_total, clock_hz=100e6):
         from ..synth import Resources
     except ImportError:
         return None
-    fields = {k: resources_total[k] for k in ("lut", "ff", "carry4", "dsp", "bram18", "bram36",
-                                               "lutram") if k in resources_total}
+    fields = {
+        k: resources_total[k]
+        for k in ("lut", "ff", "carry4", "dsp", "bram18", "bram36", "lutram")
+        if k in resources_total
+    }
     est = estimate_power(Resources(**fields), clock_hz=clock_hz)
     for key in ("total_w", "total"):
         if isinstance(est, dict) and key in est:
@@ -47,6 +58,7 @@ def design_resources(runs, out_dir, *, timeout=3600):
     with an ``error`` and no resources or power, and the others go on."""
     import subprocess
     from .report import resources_system
+
     seen = {}
     for r in runs:
         if "error" in r:
@@ -55,25 +67,49 @@ def design_resources(runs, out_dir, *, timeout=3600):
         if key in seen:
             continue
         mp, kin, arch, n, m, comb, nodes, starts_seed = key
-        entry = {"map": mp, "kinematics": kin, "arch": arch, "n": n, "m": m,
-                 "comb_cores": list(comb)}
+        entry = {
+            "map": mp,
+            "kinematics": kin,
+            "arch": arch,
+            "n": n,
+            "m": m,
+            "comb_cores": list(comb),
+        }
         try:
-            res = resources_system(mp, kin, arch if n > 1 else "hierarchical", n,
-                                   m if arch == "hybrid" else None, nodes=nodes,
-                                   starts_seed=starts_seed,
-                                   comb_cores=comb if arch == "hybrid" else None,
-                                   timeout=timeout)
+            res = resources_system(
+                mp,
+                kin,
+                arch if n > 1 else "hierarchical",
+                n,
+                m if arch == "hybrid" else None,
+                nodes=nodes,
+                starts_seed=starts_seed,
+                comb_cores=comb if arch == "hybrid" else None,
+                timeout=timeout,
+            )
         except (subprocess.TimeoutExpired, RuntimeError) as exc:
-            why = (f"Yosys did not finish within {timeout:g} s"
-                   if isinstance(exc, subprocess.TimeoutExpired)
-                   else str(exc).splitlines()[0])      # e.g. out of WebAssembly memory
-            seen[key] = {**entry, "error": why,
-                         "resources": None, "blocks": None, "fits_xc7z020": None,
-                         "power_w": None}
+            why = (
+                f"Yosys did not finish within {timeout:g} s"
+                if isinstance(exc, subprocess.TimeoutExpired)
+                else str(exc).splitlines()[0]
+            )  # e.g. out of WebAssembly memory
+            seen[key] = {
+                **entry,
+                "error": why,
+                "resources": None,
+                "blocks": None,
+                "fits_xc7z020": None,
+                "power_w": None,
+            }
             continue
         total = res["total"]
-        seen[key] = {**entry, "resources": total, "blocks": res["blocks"],
-                     "fits_xc7z020": total["fits_xc7z020"], "power_w": power_of(total)}
+        seen[key] = {
+            **entry,
+            "resources": total,
+            "blocks": res["blocks"],
+            "fits_xc7z020": total["fits_xc7z020"],
+            "power_w": power_of(total),
+        }
     out = list(seen.values())
     with open(os.path.join(out_dir, "designs.json"), "w") as f:
         json.dump(out, f, indent=1)
@@ -82,6 +118,7 @@ def design_resources(runs, out_dir, *, timeout=3600):
 
 def write_report(runs, rows, out_dir, *, preset="sweep", extra=None):
     from .report import paper_table_markdown
+
     designs = (extra or {}).get("designs") or []
     power = {}
     for d in designs:
@@ -90,35 +127,50 @@ def write_report(runs, rows, out_dir, *, preset="sweep", extra=None):
     maps = sorted({r["map"] for r in rows})
     ns = sorted({r["n"] for r in rows if r["n"] > 1})
     with open(os.path.join(out_dir, "table.md"), "w") as f:
-        f.write(f"# Benchmark: {preset}\n\nT = cycles from start until the roadmap holds the "
-                f"target; speed-up T(1)/T(N); \"ours / paper\" (the paper's Table).\n")
+        f.write(
+            f"# Benchmark: {preset}\n\nT = cycles from start until the roadmap holds the "
+            f'target; speed-up T(1)/T(N); "ours / paper" (the paper\'s Table).\n'
+        )
         f.write(paper_table_markdown(rows, maps=maps, ns=ns, power=power or None))
         if extra:
-            f.write(f"\n{extra.get('runs')} runs, {extra.get('failed')} failed, sweep time "
-                    f"{extra.get('sweep_seconds')} s.\n")
+            f.write(
+                f"\n{extra.get('runs')} runs, {extra.get('failed')} failed, sweep time "
+                f"{extra.get('sweep_seconds')} s.\n"
+            )
     _grid_figure(rows, power, os.path.join(out_dir, "grid.png"))
     _roadmap_figure(runs, os.path.join(out_dir, "roadmap.png"))
 
 
 def _grid_figure(rows, power, path):
     import matplotlib
+
     matplotlib.use("Agg", force=False)
     import matplotlib.pyplot as plt
+
     maps = sorted({r["map"] for r in rows})
-    kins = [k for k in ("differential", "quadcopter", "fixedwing")
-            if any(r["kinematics"] == k for r in rows)]
+    kins = [
+        k
+        for k in ("differential", "quadcopter", "fixedwing")
+        if any(r["kinematics"] == k for r in rows)
+    ]
     if not maps or not kins:
         return
-    fig, axes = plt.subplots(len(kins), len(maps), figsize=(4.2 * len(maps), 3.3 * len(kins)),
-                             squeeze=False)
+    fig, axes = plt.subplots(
+        len(kins), len(maps), figsize=(4.2 * len(maps), 3.3 * len(kins)), squeeze=False
+    )
     colours = {"combinatorial": "tab:blue", "hierarchical": "tab:orange", "hybrid": "tab:green"}
     for i, kin in enumerate(kins):
         for j, mp in enumerate(maps):
             ax = axes[i][j]
             for arch, colour in colours.items():
-                pts = sorted((r["n"], r["speedup_mean"]) for r in rows
-                             if r["map"] == mp and r["kinematics"] == kin and r["arch"] == arch
-                             and r["speedup_mean"] is not None)
+                pts = sorted(
+                    (r["n"], r["speedup_mean"])
+                    for r in rows
+                    if r["map"] == mp
+                    and r["kinematics"] == kin
+                    and r["arch"] == arch
+                    and r["speedup_mean"] is not None
+                )
                 if not pts:
                     continue
                 xs = [p[0] for p in pts]
@@ -133,8 +185,7 @@ def _grid_figure(rows, power, path):
                     labels = [f"{p[1]:.1f}" for p in pts]
                 ax.plot(xs, ys, "o-", color=colour, label=arch)
                 for x, y, lab in zip(xs, ys, labels):
-                    ax.annotate(lab, (x, y), fontsize=6, textcoords="offset points",
-                                xytext=(2, 3))
+                    ax.annotate(lab, (x, y), fontsize=6, textcoords="offset points", xytext=(2, 3))
             ax.set_title(f"{mp}, {kin}", fontsize=9)
             ax.set_xlabel("N (RRT cores)")
             ax.set_ylabel("efficiency S/P (1/W)" if power else "speed-up T(1)/T(N)")
@@ -147,25 +198,44 @@ def _grid_figure(rows, power, path):
 
 
 def _roadmap_figure(runs, path):
-    hybrid = [r for r in runs if "error" not in r and r["spec"]["arch"] == "hybrid"
-              and r.get("match") and r["spec"]["n"] > 1]
+    hybrid = [
+        r
+        for r in runs
+        if "error" not in r
+        and r["spec"]["arch"] == "hybrid"
+        and r.get("match")
+        and r["spec"]["n"] > 1
+    ]
     if not hybrid:
         return
     r = max(hybrid, key=lambda x: (x["spec"]["map"] == "map1", x["spec"]["n"]))
     from ..model import RrtCore
     from ..plot import draw_roadmap
     from ..scenario import Scenario
+
     spec = r["spec"]
-    plan = Scenario(map=spec["map"], kinematics=spec["kinematics"], n=spec["n"],
-                    seed=spec["seed"], nodes=spec["nodes"],
-                    starts_seed=spec["starts_seed"]).plan()
+    plan = Scenario(
+        map=spec["map"],
+        kinematics=spec["kinematics"],
+        n=spec["n"],
+        seed=spec["seed"],
+        nodes=spec["nodes"],
+        starts_seed=spec["starts_seed"],
+    ).plan()
     records = []
     for cfg, count in zip(plan.configs, r["nodes_per_core"]):
         records += RrtCore(cfg).grow(count)[:count]
     comb = set(r.get("combinatorial_cores") or ())
     green, pink = "#2a9d3f", "#d6337f"
-    draw_roadmap(plan.grid, records, path, n_cores=plan.n,
-                 colours=lambda core: green if core in comb else pink,
-                 labels={green: f"combinatorial ({len(comb)} cores)",
-                         pink: f"hierarchical ({plan.n - len(comb)} cores)"},
-                 title=f"hybrid N={plan.n}, M={len(comb)}: {sum(r['nodes_per_core'])} nodes")
+    draw_roadmap(
+        plan.grid,
+        records,
+        path,
+        n_cores=plan.n,
+        colours=lambda core: green if core in comb else pink,
+        labels={
+            green: f"combinatorial ({len(comb)} cores)",
+            pink: f"hierarchical ({plan.n - len(comb)} cores)",
+        },
+        title=f"hybrid N={plan.n}, M={len(comb)}: {sum(r['nodes_per_core'])} nodes",
+    )

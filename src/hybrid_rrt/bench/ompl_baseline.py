@@ -93,8 +93,17 @@ from ..checks import check_int
 if TYPE_CHECKING:
     from ..maps.grid import OccupancyGrid
 
-__all__ = ["OMPL_VERSION_WANTED", "SPACES", "MOTIONS", "ompl_version", "ompl_time_to_nodes",
-           "ompl_tree", "compare", "check_problem", "robot_name"]
+__all__ = [
+    "OMPL_VERSION_WANTED",
+    "SPACES",
+    "MOTIONS",
+    "ompl_version",
+    "ompl_time_to_nodes",
+    "ompl_tree",
+    "compare",
+    "check_problem",
+    "robot_name",
+]
 
 OMPL_VERSION_WANTED = "2.0.1"
 
@@ -112,14 +121,17 @@ def _import_ompl():
     try:
         from ompl import base as ob, geometric as og, util as ou
     except ImportError as exc:
-        raise ImportError("The OMPL baseline needs the 'ompl' package: pip install "
-                          f"'hybrid_rrt[baseline]' (ompl=={OMPL_VERSION_WANTED})") from exc
+        raise ImportError(
+            "The OMPL baseline needs the 'ompl' package: pip install "
+            f"'hybrid_rrt[baseline]' (ompl=={OMPL_VERSION_WANTED})"
+        ) from exc
     return ob, og, ou
 
 
 def ompl_version() -> str | None:
     """The installed ``ompl`` distribution's version (``None`` if it is not installed)."""
     from importlib import metadata
+
     try:
         return metadata.version("ompl")
     except metadata.PackageNotFoundError:
@@ -130,6 +142,7 @@ def robot_name(name: str) -> str:
     """The canonical name of the robot ``name`` (an alias or a kinematics name); raises
     :class:`ValueError` for an unknown one."""
     from ..model.kinematics import make_kinematics
+
     return make_kinematics(name).name
 
 
@@ -138,6 +151,7 @@ class _Cells:
 
     def __init__(self, grid):
         import numpy as np
+
         self.dims = grid.ndim
         self.shape = tuple(int(v) for v in grid.shape)
         # blocked is [y, x] or [z, y, x]: C order flattens to x + X * (y + Y * z)
@@ -238,7 +252,7 @@ class _Problem:
             counter[0] += 1
             return free(position(state))
 
-        self._is_valid = is_valid       # keep the callables alive as long as the problem
+        self._is_valid = is_valid  # keep the callables alive as long as the problem
         si.setStateValidityChecker(is_valid)
         extent = ss.getMaximumExtent()
         if motion == "exact":
@@ -253,23 +267,27 @@ class _Problem:
                 self.mv = ob.VanaOwenMotionValidator(si)
                 si.setMotionValidator(self.mv)
             else:
-                self.mv = None          # OMPL's default DiscreteMotionValidator
+                self.mv = None  # OMPL's default DiscreteMotionValidator
         si.setup()
         if self.mv is None:
             self.mv = si.getMotionValidator()
-        self.motion_validator = type(self.mv).__name__ if motion == "discrete" \
+        self.motion_validator = (
+            type(self.mv).__name__
+            if motion == "discrete"
             else "exact cell traversal (Python MotionValidator)"
+        )
         self.resolution_fraction = si.getStateValidityCheckingResolution()
 
         s0 = si.allocState()
         self._set_state(s0, start, dims)
         if not si.isValid(s0):
-            raise ValueError(f"The start {tuple(round(v, 3) for v in start[:dims])} is not in "
-                             f"a free cell of map {grid.name!r}")
+            raise ValueError(
+                f"The start {tuple(round(v, 3) for v in start[:dims])} is not in "
+                f"a free cell of map {grid.name!r}"
+            )
         goal_cell = _blocked_cell(grid)
         g = si.allocState()
-        self._set_state(g, tuple(c + 0.5 for c in goal_cell) + (0.0,) * (len(start) - dims),
-                        dims)
+        self._set_state(g, tuple(c + 0.5 for c in goal_cell) + (0.0,) * (len(start) - dims), dims)
         self.goal_cell = goal_cell
         self.pdef = ob.ProblemDefinition(si)
         self.pdef.setStartAndGoalStates(s0, g, 1e-9)
@@ -318,9 +336,11 @@ class _Problem:
                 iterations[0] += 1
                 return mv.valid >= target
         else:
+
             def done():
                 iterations[0] += 1
                 return count() >= target
+
         ptc = self.ob.PlannerTerminationCondition(done)
         t0 = time.perf_counter()
         status = self.planner.solve(ptc)
@@ -337,6 +357,7 @@ class _Problem:
 def kin_float(kin, name):
     """A kinematics parameter in float units (cells, radians)."""
     from ..fixed import ANGLE, COORD
+
     raw = kin.params[name]
     return (COORD if name == "step" else ANGLE).to_float(raw)
 
@@ -373,7 +394,7 @@ def _make_exact_validator_class():
 _EXACT_CLASS = None
 
 
-def _ExactMotionValidator(si, cells, position):     # noqa: N802 - acts as the class
+def _ExactMotionValidator(si, cells, position):  # noqa: N802 - acts as the class
     global _EXACT_CLASS
     if _EXACT_CLASS is None:
         _EXACT_CLASS = _make_exact_validator_class()
@@ -388,9 +409,10 @@ def _blocked_cell(grid):
     """A blocked cell (x, y[, z]) to put the unreachable goal in: the one nearest the far
     corner, or (if nothing is blocked) a cell outside the grid."""
     import numpy as np
+
     idx = np.argwhere(grid.blocked)
     if len(idx) == 0:
-        return tuple(int(s) for s in grid.shape)     # outside: never valid
+        return tuple(int(s) for s in grid.shape)  # outside: never valid
     xyz = idx[:, ::-1]
     far = np.asarray(grid.shape) - 1
     k = int(np.argmin(((xyz - far) ** 2).sum(axis=1)))
@@ -401,23 +423,30 @@ def check_problem(grid, kinematics_name, nodes, step, seed, reps, space, motion,
     """Check one baseline problem before OMPL is imported; returns ``(robot, space, motion)``
     with the defaults filled in. Raises :class:`TypeError` or :class:`ValueError`."""
     from ..maps.grid import OccupancyGrid
+
     if not isinstance(grid, OccupancyGrid):
         raise TypeError(f"grid must be an OccupancyGrid, not {type(grid).__name__}")
     kin_name = robot_name(kinematics_name)
     check_int(nodes, "nodes", lo=2)
     check_int(reps, "reps", lo=1)
     check_int(seed, "seed", lo=0)
-    if not isinstance(step, (int, float)) or isinstance(step, bool) or not step > 0 \
-            or not math.isfinite(step):
+    if (
+        not isinstance(step, (int, float))
+        or isinstance(step, bool)
+        or not step > 0
+        or not math.isfinite(step)
+    ):
         raise ValueError(f"step must be a positive number of cells, not {step!r}")
     space = SPACES[kin_name][0] if space is None else str(space).lower()
     if space not in SPACES[kin_name]:
-        raise ValueError(f"space {space!r} does not fit {kin_name} kinematics; choose from "
-                         f"{', '.join(SPACES[kin_name])}")
+        raise ValueError(
+            f"space {space!r} does not fit {kin_name} kinematics; choose from "
+            f"{', '.join(SPACES[kin_name])}"
+        )
     if motion not in MOTIONS:
         raise ValueError(f"motion must be one of {', '.join(MOTIONS)}, not {motion!r}")
     if space in _CURVED and motion == "exact":
-        motion = "discrete"             # curved edges: OMPL's own discrete validator
+        motion = "discrete"  # curved edges: OMPL's own discrete validator
     if not isinstance(resolution, (int, float)) or not 0 < resolution <= 1:
         raise ValueError(f"resolution must be in (0, 1] cells, not {resolution!r}")
     return kin_name, space, motion
@@ -426,6 +455,7 @@ def check_problem(grid, kinematics_name, nodes, step, seed, reps, space, motion,
 def _start_state(grid, kin):
     """Our one-core start (K-means start cell centre, start heading) as floats."""
     from ..model.explore import plan_exploration
+
     cfg = plan_exploration(grid, kin, 1, seed=1, nodes=2).configs[0]
     return tuple(f.to_float(v) for f, v in zip(kin.formats(), cfg.start))
 
@@ -442,7 +472,7 @@ def _ompl_start(kin_name, space, start):
 
 def _seed(ou, seed):
     level = ou.getLogLevel()
-    ou.setLogLevel(ou.LOG_NONE)     # mute "Random number generation already started"
+    ou.setLogLevel(ou.LOG_NONE)  # mute "Random number generation already started"
     try:
         ou.RNG.setSeed(seed)
     finally:
@@ -451,27 +481,47 @@ def _seed(ou, seed):
 
 def _run(grid, kin_name, nodes, step, seed, space, motion, resolution, start):
     from ..model.kinematics import make_kinematics
+
     ob, og, ou = _import_ompl()
     kin = make_kinematics(kin_name, step=step)
     if grid.ndim != kin.dims:
         from ..maps.grid import MapError
-        raise MapError(f"{kin_name} kinematics needs a {kin.dims}-D map; {grid.name!r} is "
-                       f"{grid.ndim}-D")
+
+        raise MapError(
+            f"{kin_name} kinematics needs a {kin.dims}-D map; {grid.name!r} is {grid.ndim}-D"
+        )
     if start is None:
         start = _start_state(grid, kin)
     _seed(ou, seed)
     t0 = time.perf_counter()
-    prob = _Problem(grid, kin, space=space, motion=motion, resolution=resolution, step=step,
-                    start=_ompl_start(kin_name, space, start))
+    prob = _Problem(
+        grid,
+        kin,
+        space=space,
+        motion=motion,
+        resolution=resolution,
+        step=step,
+        start=_ompl_start(kin_name, space, start),
+    )
     setup_s = time.perf_counter() - t0
     seconds, status = prob.solve(nodes)
     return prob, seconds, setup_s, status, start
 
 
-def ompl_time_to_nodes(grid: OccupancyGrid, kinematics_name: str, nodes: int = 10000,
-                       step: float = 1.0, seed: int = 1, reps: int = 3, *,
-                       space: str | None = None, motion: str = "exact",
-                       resolution: float = 0.5, start=None, log: bool = False) -> dict:
+def ompl_time_to_nodes(
+    grid: OccupancyGrid,
+    kinematics_name: str,
+    nodes: int = 10000,
+    step: float = 1.0,
+    seed: int = 1,
+    reps: int = 3,
+    *,
+    space: str | None = None,
+    motion: str = "exact",
+    resolution: float = 0.5,
+    start=None,
+    log: bool = False,
+) -> dict:
     """Wall time of OMPL's geometric RRT to grow a tree of ``nodes`` vertices on ``grid``.
 
     Parameters: ``grid`` an :class:`~hybrid_rrt.maps.OccupancyGrid` of the robot's dimension;
@@ -486,8 +536,9 @@ def ompl_time_to_nodes(grid: OccupancyGrid, kinematics_name: str, nodes: int = 1
     ``min_seconds``, ``vertices`` (per repetition, from ``getPlannerData``), counts of the work
     done, the OMPL version, the planner and its settings (see the module docstring).
     """
-    kin_name, space, motion = check_problem(grid, kinematics_name, nodes, step, seed, reps,
-                                          space, motion, resolution)
+    kin_name, space, motion = check_problem(
+        grid, kinematics_name, nodes, step, seed, reps, space, motion, resolution
+    )
     _, _, ou = _import_ompl()
     level = ou.getLogLevel()
     if not log:
@@ -495,76 +546,119 @@ def ompl_time_to_nodes(grid: OccupancyGrid, kinematics_name: str, nodes: int = 1
     reps_out = []
     try:
         for r in range(reps):
-            prob, seconds, setup_s, status, start = _run(grid, kin_name, nodes, step, seed + r,
-                                                         space, motion, resolution, start)
+            prob, seconds, setup_s, status, start = _run(
+                grid, kin_name, nodes, step, seed + r, space, motion, resolution, start
+            )
             pd = prob.planner_data()
             checked, valid = prob.checked_motions(), prob.valid_motions()
-            reps_out.append({
-                "seed": seed + r, "seconds": seconds, "setup_seconds": setup_s,
-                "vertices": pd.numVertices(), "edges": pd.numEdges(),
-                "iterations": prob.iterations - 1, "motion_checks": checked,
-                "motions_rejected": checked - valid, "state_checks": prob.state_checks,
-                "status": str(status.asString()),
-            })
+            reps_out.append(
+                {
+                    "seed": seed + r,
+                    "seconds": seconds,
+                    "setup_seconds": setup_s,
+                    "vertices": pd.numVertices(),
+                    "edges": pd.numEdges(),
+                    "iterations": prob.iterations - 1,
+                    "motion_checks": checked,
+                    "motions_rejected": checked - valid,
+                    "state_checks": prob.state_checks,
+                    "status": str(status.asString()),
+                }
+            )
             settings = {
                 "state_space": type(prob.space).__name__,
-                "space": space, "bounds": [[0.0, float(s)] for s in grid.shape],
-                "range": prob.planner.getRange(), "goal_bias": prob.planner.getGoalBias(),
+                "space": space,
+                "bounds": [[0.0, float(s)] for s in grid.shape],
+                "range": prob.planner.getRange(),
+                "goal_bias": prob.planner.getGoalBias(),
                 "intermediate_states": prob.planner.getIntermediateStates(),
-                "goal": {"cell": list(prob.goal_cell), "threshold": 1e-9,
-                         "note": "centre of a blocked cell: unreachable"},
-                "motion": motion, "motion_validator": prob.motion_validator,
-                "state_validity_checking_resolution":
-                    prob.resolution_fraction if motion == "discrete" else None,
+                "goal": {
+                    "cell": list(prob.goal_cell),
+                    "threshold": 1e-9,
+                    "note": "centre of a blocked cell: unreachable",
+                },
+                "motion": motion,
+                "motion_validator": prob.motion_validator,
+                "state_validity_checking_resolution": prob.resolution_fraction
+                if motion == "discrete"
+                else None,
                 "check_spacing_cells": resolution if motion == "discrete" else 0.0,
                 "turning_radius": prob.turn_radius,
-                "nearest_neighbors": "OMPL default (GNAT for metric spaces, SqrtApprox "
-                                     "otherwise)",
+                "nearest_neighbors": "OMPL default (GNAT for metric spaces, SqrtApprox otherwise)",
                 "termination": "PlannerTerminationCondition(1 + valid motions >= nodes), "
-                               "checked every iteration",
+                "checked every iteration",
                 "start": [round(v, 6) for v in _ompl_start(kin_name, space, start)],
             }
             del prob, pd
     finally:
         ou.setLogLevel(level)
     secs = [r["seconds"] for r in reps_out]
-    python_calls = [r["iterations"] + 1 + r["motion_checks"] * (motion == "exact")
-                    + r["state_checks"] for r in reps_out]
+    python_calls = [
+        r["iterations"] + 1 + r["motion_checks"] * (motion == "exact") + r["state_checks"]
+        for r in reps_out
+    ]
     return {
-        "ompl_version": ompl_version(), "planner": "ompl.geometric.RRT",
-        "map": grid.name, "map_shape": list(grid.shape), "kinematics": kin_name,
-        "nodes": nodes, "step": float(step), "reps": reps, "seed": seed,
-        "seconds": secs, "mean_seconds": sum(secs) / len(secs), "min_seconds": min(secs),
+        "ompl_version": ompl_version(),
+        "planner": "ompl.geometric.RRT",
+        "map": grid.name,
+        "map_shape": list(grid.shape),
+        "kinematics": kin_name,
+        "nodes": nodes,
+        "step": float(step),
+        "reps": reps,
+        "seed": seed,
+        "seconds": secs,
+        "mean_seconds": sum(secs) / len(secs),
+        "min_seconds": min(secs),
         "vertices": [r["vertices"] for r in reps_out],
         "reached": all(r["vertices"] == nodes for r in reps_out),
         "python_calls": python_calls,
-        "runs": reps_out, "settings": settings,
+        "runs": reps_out,
+        "settings": settings,
         "comparable": _COMPARABLE[(kin_name, space)],
     }
 
 
 _COMPARABLE = {
-    ("differential", "realvector"):
-        "step 1 cell towards the sample, Euclidean nearest on position; OMPL has no heading "
-        "or turn bound",
-    ("differential", "se2"):
-        "heading carried but unconstrained; SE2 metric mixes heading into nearest search "
-        "and range",
-    ("differential", "dubins"):
-        "bounded curvature (radius step/max_turn), forward only; non-metric nearest search; "
-        "curved edges checked discretely",
+    (
+        "differential",
+        "realvector",
+    ): "step 1 cell towards the sample, Euclidean nearest on position; OMPL has no heading "
+    "or turn bound",
+    (
+        "differential",
+        "se2",
+    ): "heading carried but unconstrained; SE2 metric mixes heading into nearest search and range",
+    (
+        "differential",
+        "dubins",
+    ): "bounded curvature (radius step/max_turn), forward only; non-metric nearest search; "
+    "curved edges checked discretely",
     ("quadcopter", "realvector"): "the same model: a 3-D step of 1 cell towards the sample",
-    ("fixedwing", "realvector"):
-        "position only: no heading, turn, climb or flight-path bounds (approximation)",
-    ("fixedwing", "vanaowen"):
-        "Dubins airplane: turning radius step/max_turn, pitch within max_gamma; no pitch-rate "
-        "bound; curved edges checked discretely",
+    (
+        "fixedwing",
+        "realvector",
+    ): "position only: no heading, turn, climb or flight-path bounds (approximation)",
+    (
+        "fixedwing",
+        "vanaowen",
+    ): "Dubins airplane: turning radius step/max_turn, pitch within max_gamma; no pitch-rate "
+    "bound; curved edges checked discretely",
 }
 
 
-def ompl_tree(grid: OccupancyGrid, kinematics_name: str, nodes: int = 500, step: float = 1.0,
-              seed: int = 1, *, space: str | None = None, motion: str = "exact",
-              resolution: float = 0.5, start=None) -> dict:
+def ompl_tree(
+    grid: OccupancyGrid,
+    kinematics_name: str,
+    nodes: int = 500,
+    step: float = 1.0,
+    seed: int = 1,
+    *,
+    space: str | None = None,
+    motion: str = "exact",
+    resolution: float = 0.5,
+    start=None,
+) -> dict:
     """Grow one tree as :func:`ompl_time_to_nodes` does and return it.
 
     Returns a dict: ``vertices`` (an ``(n, dims)`` float array of positions), ``edges`` (an
@@ -572,25 +666,35 @@ def ompl_tree(grid: OccupancyGrid, kinematics_name: str, nodes: int = 500, step:
     (space, motion).
     """
     import numpy as np
-    kin_name, space, motion = check_problem(grid, kinematics_name, nodes, step, seed, 1,
-                                          space, motion, resolution)
+
+    kin_name, space, motion = check_problem(
+        grid, kinematics_name, nodes, step, seed, 1, space, motion, resolution
+    )
     _, _, ou = _import_ompl()
     level = ou.getLogLevel()
     ou.setLogLevel(ou.LOG_WARN)
     try:
-        prob, seconds, _, _, _ = _run(grid, kin_name, nodes, step, seed, space, motion,
-                                      resolution, start)
+        prob, seconds, _, _, _ = _run(
+            grid, kin_name, nodes, step, seed, space, motion, resolution, start
+        )
         pd = prob.planner_data()
         n = pd.numVertices()
-        verts = np.array([prob.position(pd.getVertex(i).getState()) for i in range(n)],
-                         dtype=np.float64)
+        verts = np.array(
+            [prob.position(pd.getVertex(i).getState()) for i in range(n)], dtype=np.float64
+        )
         edges = [(i, j) for i in range(n) for j in pd.getEdges(i)]
         edges = np.array(edges, dtype=np.int64).reshape(-1, 2)
         start_index = pd.getStartIndex(0)
     finally:
         ou.setLogLevel(level)
-    return {"vertices": verts, "edges": edges, "start_index": start_index,
-            "seconds": seconds, "space": space, "motion": motion}
+    return {
+        "vertices": verts,
+        "edges": edges,
+        "start_index": start_index,
+        "seconds": seconds,
+        "space": space,
+        "motion": motion,
+    }
 
 
 def compare(ours_cycles: float, ompl_seconds: float, clock_hz: float = 100e6) -> dict:
@@ -600,12 +704,19 @@ def compare(ours_cycles: float, ompl_seconds: float, clock_hz: float = 100e6) ->
     ``time_ratio = ours_seconds / ompl_seconds`` (below 1: we are faster) and ``speedup =
     ompl_seconds / ours_seconds`` (how many times faster the accelerator is).
     """
-    for what, v in (("ours_cycles", ours_cycles), ("ompl_seconds", ompl_seconds),
-                    ("clock_hz", clock_hz)):
-        if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) \
-                or v <= 0:
+    for what, v in (
+        ("ours_cycles", ours_cycles),
+        ("ompl_seconds", ompl_seconds),
+        ("clock_hz", clock_hz),
+    ):
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or v <= 0:
             raise ValueError(f"{what} must be a positive finite number, not {v!r}")
     ours_s = ours_cycles / clock_hz
-    return {"ours_cycles": ours_cycles, "clock_hz": float(clock_hz), "ours_seconds": ours_s,
-            "ompl_seconds": float(ompl_seconds), "time_ratio": ours_s / ompl_seconds,
-            "speedup": ompl_seconds / ours_s}
+    return {
+        "ours_cycles": ours_cycles,
+        "clock_hz": float(clock_hz),
+        "ours_seconds": ours_s,
+        "ompl_seconds": float(ompl_seconds),
+        "time_ratio": ours_s / ompl_seconds,
+        "speedup": ompl_seconds / ours_s,
+    }

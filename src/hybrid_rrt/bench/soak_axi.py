@@ -21,31 +21,59 @@ def axi_design():
     """The slave under test: an :class:`~hybrid_rrt.gateware.axi.RrtAxiLite` of
     :data:`BUILTIN`."""
     from ..gateware.axi import RrtAxiLite
+
     return RrtAxiLite(BUILTIN.plan(), arch="hybrid", m=1, depth=DEPTH, target=TARGET)
 
 
-def soak_axi(*, transactions, seed, sim, pause=48, mutant="", opt="fast-run",
-             timeout_s=None, tx_timeout_cycles=5_000):
+def soak_axi(
+    *,
+    transactions,
+    seed,
+    sim,
+    pause=48,
+    mutant="",
+    opt="fast-run",
+    timeout_s=None,
+    tx_timeout_cycles=5_000,
+):
     """Run ``transactions`` random accesses in ``sim``; returns the testbench's counts plus
     ``ok`` (no mismatch), wall times and ``transactions_per_second`` (over the run's wall time,
     simulator start-up included). ``tx_timeout_cycles``: the watchdog's limit per access (a
     hang fails the cocotb test: :class:`~hybrid_rrt.sim.SimulationFailed`)."""
     from .. import sim as simmod
+
     t0 = time.perf_counter()
     dut = axi_design()
     verilog = simmod.emit_verilog(dut, "rrt_axi")
     b = simmod.build(verilog, "rrt_axi", sim=sim, opt=opt)
     t1 = time.perf_counter()
-    res = simmod.run(b, "hybrid_rrt.sim.tb_axi_traffic", timeout_s=timeout_s,
-                     args={"regs": dut.regs.as_dict(), "info": dut.info_words(),
-                           "builtin": BUILTIN.to_dict(), "target_builtin": TARGET,
-                           "transactions": transactions, "seed": seed, "pause": pause,
-                           "mutant": mutant, "tx_timeout_cycles": tx_timeout_cycles})
+    res = simmod.run(
+        b,
+        "hybrid_rrt.sim.tb_axi_traffic",
+        timeout_s=timeout_s,
+        args={
+            "regs": dut.regs.as_dict(),
+            "info": dut.info_words(),
+            "builtin": BUILTIN.to_dict(),
+            "target_builtin": TARGET,
+            "transactions": transactions,
+            "seed": seed,
+            "pause": pause,
+            "mutant": mutant,
+            "tx_timeout_cycles": tx_timeout_cycles,
+        },
+    )
     t2 = time.perf_counter()
     out = dict(res.output)
-    out.update(ok=out["mismatches"] == 0 and out["transactions"] == transactions,
-               simulator=sim, seed=seed, pause_per_256=pause, mutant=mutant,
-               build_seconds=round(t1 - t0, 1), run_seconds=round(t2 - t1, 1),
-               transactions_per_second=round(out["transactions"] / (t2 - t1)),
-               cycles_per_transaction=round(out["cycles"] / max(1, out["transactions"]), 2))
+    out.update(
+        ok=out["mismatches"] == 0 and out["transactions"] == transactions,
+        simulator=sim,
+        seed=seed,
+        pause_per_256=pause,
+        mutant=mutant,
+        build_seconds=round(t1 - t0, 1),
+        run_seconds=round(t2 - t1, 1),
+        transactions_per_second=round(out["transactions"] / (t2 - t1)),
+        cycles_per_transaction=round(out["cycles"] / max(1, out["transactions"]), 2),
+    )
     return out

@@ -31,7 +31,7 @@ class RunSpec:
     kinematics: str
     arch: str
     n: int
-    m: object = None            # int, "auto" or None
+    m: object = None  # int, "auto" or None
     seed: int = 1
     nodes: int = 10000
     starts_seed: int = 1
@@ -42,9 +42,22 @@ class RunSpec:
 
     @property
     def key(self):
-        return "|".join(str(v) for v in (self.map, self.kinematics, self.arch, self.n, self.m,
-                                         self.seed, self.nodes, self.starts_seed, self.unroll,
-                                         self.power_budget, self.simulator))
+        return "|".join(
+            str(v)
+            for v in (
+                self.map,
+                self.kinematics,
+                self.arch,
+                self.n,
+                self.m,
+                self.seed,
+                self.nodes,
+                self.starts_seed,
+                self.unroll,
+                self.power_budget,
+                self.simulator,
+            )
+        )
 
     def to_dict(self):
         return asdict(self)
@@ -55,6 +68,7 @@ def resolve_run_m(spec, plan):
     if spec.arch != "hybrid":
         return spec.arch, None, None
     from ..planning import combinatorial_cores, resolve_m
+
     m = resolve_m(spec.n, spec.m, spec.power_budget)
     return spec.arch, m, combinatorial_cores(plan, m)
 
@@ -63,15 +77,30 @@ def run_one(spec):
     """Run one spec (in a worker process); returns its result dict."""
     from ..cli.simulate import simulate
     from ..scenario import Scenario
-    sc = Scenario(map=spec.map, kinematics=spec.kinematics, n=spec.n, seed=spec.seed,
-                  nodes=spec.nodes, starts_seed=spec.starts_seed)
+
+    sc = Scenario(
+        map=spec.map,
+        kinematics=spec.kinematics,
+        n=spec.n,
+        seed=spec.seed,
+        nodes=spec.nodes,
+        starts_seed=spec.starts_seed,
+    )
     plan = sc.plan()
     arch, m, comb = resolve_run_m(spec, plan)
     t0 = time.perf_counter()
     # Large systems build for minutes at -Os; their runs are short, so favour the build.
     opt = "fast-run" if spec.n <= 4 else "fast-build"
-    out = simulate(sc, "core" if spec.n == 1 else arch, m=m, comb_cores=comb,
-                   simulator=spec.simulator, check=spec.check, unroll=spec.unroll, opt=opt)
+    out = simulate(
+        sc,
+        "core" if spec.n == 1 else arch,
+        m=m,
+        comb_cores=comb,
+        simulator=spec.simulator,
+        check=spec.check,
+        unroll=spec.unroll,
+        opt=opt,
+    )
     out.pop("log", None)
     out["spec"] = spec.to_dict()
     out["key"] = spec.key
@@ -112,6 +141,7 @@ def sweep(specs, out_dir, *, executor=None, jobs=1, progress=True):
     bar = None
     if progress and todo:
         from tqdm import tqdm
+
         bar = tqdm(total=len(todo), unit="run", desc="sweep", dynamic_ncols=True)
     failures = []
     try:
@@ -123,7 +153,7 @@ def sweep(specs, out_dir, *, executor=None, jobs=1, progress=True):
                 spec = futures[fut]
                 try:
                     result = fut.result()
-                except Exception as exc:            # a failed run is recorded, not fatal
+                except Exception as exc:  # a failed run is recorded, not fatal
                     failures.append((spec, exc))
                     result = {"key": spec.key, "spec": spec.to_dict(), "error": str(exc)[:500]}
                 f.write(json.dumps(result) + "\n")
@@ -152,33 +182,45 @@ def check_specs(specs):
     from ..planning import resolve_m
     from ..planning.models import ARCHS
     from ..scenario import MAX_CORES, MAX_SYSTEM_NODES, Scenario
+
     free = {}
     for s in specs:
         what = f"{s.arch} N={s.n} on {s.map} ({s.kinematics})"
         if s.arch not in ("core",) + ARCHS:
-            raise ValueError(f"Unknown architecture {s.arch!r} in {what}; choose from "
-                             f"{', '.join(ARCHS)}")
+            raise ValueError(
+                f"Unknown architecture {s.arch!r} in {what}; choose from {', '.join(ARCHS)}"
+            )
         key = (s.map, s.kinematics)
         if key not in free:
             sc = Scenario(map=s.map, kinematics=s.kinematics)
             kin = sc.make_kinematics()
             grid = sc.make_grid(kin.dims)
             if grid.ndim != kin.dims:
-                raise MapError(f"{kin.name} kinematics needs a {kin.dims}-D map; {s.map!r} is "
-                               f"{grid.ndim}-D")
+                raise MapError(
+                    f"{kin.name} kinematics needs a {kin.dims}-D map; {s.map!r} is {grid.ndim}-D"
+                )
             grid.check_on_chip()
             free[key] = (grid.name, int(reachable_free(grid).sum()))
         name, cells = free[key]
         if isinstance(s.n, bool) or not isinstance(s.n, int) or not 1 <= s.n <= MAX_CORES:
-            raise ValueError(f"N must be an integer from 1 to {MAX_CORES} (core ids are 8 "
-                             f"bits), not {s.n!r}, in {what}")
+            raise ValueError(
+                f"N must be an integer from 1 to {MAX_CORES} (core ids are 8 "
+                f"bits), not {s.n!r}, in {what}"
+            )
         if s.n > cells:
-            raise ValueError(f"Map {name!r} has {cells} reachable free cells, fewer than the "
-                             f"{s.n} cores of {what}")
-        if isinstance(s.nodes, bool) or not isinstance(s.nodes, int) or \
-                not 1 <= s.nodes <= MAX_SYSTEM_NODES:
-            raise ValueError(f"Nodes must be an integer from 1 to {MAX_SYSTEM_NODES} (a "
-                             f"system's 16-bit count), not {s.nodes!r}, in {what}")
+            raise ValueError(
+                f"Map {name!r} has {cells} reachable free cells, fewer than the "
+                f"{s.n} cores of {what}"
+            )
+        if (
+            isinstance(s.nodes, bool)
+            or not isinstance(s.nodes, int)
+            or not 1 <= s.nodes <= MAX_SYSTEM_NODES
+        ):
+            raise ValueError(
+                f"Nodes must be an integer from 1 to {MAX_SYSTEM_NODES} (a "
+                f"system's 16-bit count), not {s.nodes!r}, in {what}"
+            )
         if s.arch == "hybrid":
             try:
                 resolve_m(s.n, s.m, s.power_budget)

@@ -18,8 +18,17 @@ import sys
 __all__ = ["main", "CliError", "COMMANDS"]
 
 #: Subcommand modules, in help order.
-COMMANDS = ("maps", "explore", "plan", "configure", "generate", "simulate", "resources", "bench",
-            "build")
+COMMANDS = (
+    "maps",
+    "explore",
+    "plan",
+    "configure",
+    "generate",
+    "simulate",
+    "resources",
+    "bench",
+    "build",
+)
 
 
 class CliError(Exception):
@@ -32,8 +41,9 @@ class _Parser(argparse.ArgumentParser):
 
 
 def build_parser():
-    parser = _Parser(prog="hybrid-rrt",
-                     description="Parallel RRT accelerators in Amaranth for the Zedboard.")
+    parser = _Parser(
+        prog="hybrid-rrt", description="Parallel RRT accelerators in Amaranth for the Zedboard."
+    )
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     sub.required = True
     for name in COMMANDS:
@@ -45,15 +55,23 @@ def main(argv=None):
     parser = build_parser()
     try:
         args = parser.parse_args(argv)
-    except SystemExit as exc:          # usage errors (2) and --help (0)
+    except SystemExit as exc:  # usage errors (2) and --help (0)
         return exc.code if isinstance(exc.code, int) else 2
     try:
         return int(args.func(args) or 0)
-    except (CliError, ValueError, OverflowError, FileNotFoundError, IsADirectoryError,
-            PermissionError) as exc:
+    except (
+        CliError,
+        ValueError,
+        OverflowError,
+        FileNotFoundError,
+        IsADirectoryError,
+        PermissionError,
+    ) as exc:
         msg = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
-        if isinstance(exc, (FileNotFoundError, IsADirectoryError, PermissionError)) \
-                and exc.filename:
+        if (
+            isinstance(exc, (FileNotFoundError, IsADirectoryError, PermissionError))
+            and exc.filename
+        ):
             msg = f"{exc.strerror}: {exc.filename}"
         print(f"hybrid-rrt: error: {msg}", file=sys.stderr)
         return 2

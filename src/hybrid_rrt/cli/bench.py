@@ -7,10 +7,28 @@ import time
 from ..gateware.cordic import DEFAULT_UNROLL
 from ..planning.models import ARCHS
 from . import CliError
-from .common import (CORES, KINEMATICS_NAME, MAX_CAPACITY, NONNEG, OUTPUT_FOLDER, POSITIVE,
-                     SYSTEM_NODES, _int_between, _type, add_kinematics_args, add_map_args,
-                     check_simulator, core_count, kinematics_name, list_of, m_value,
-                     print_json, progress, resolve_kinematics, resolve_map)
+from .common import (
+    CORES,
+    KINEMATICS_NAME,
+    MAX_CAPACITY,
+    NONNEG,
+    OUTPUT_FOLDER,
+    POSITIVE,
+    SYSTEM_NODES,
+    _int_between,
+    _type,
+    add_kinematics_args,
+    add_map_args,
+    check_simulator,
+    core_count,
+    kinematics_name,
+    list_of,
+    m_value,
+    print_json,
+    progress,
+    resolve_kinematics,
+    resolve_map,
+)
 
 #: The bench commands, in help order, with their one-line help.
 BENCH_COMMANDS = {
@@ -31,12 +49,16 @@ def _arch(text):
 
 
 def _map_name(text):
-    return text            # loaded, for its robot, when the runs are checked (check_specs)
+    return text  # loaded, for its robot, when the runs are checked (check_specs)
 
 
 def _core_nodes(text):
-    return _int_between(text, 2, MAX_CAPACITY, " (a root and at least one node; a tree holds "
-                        f"at most {MAX_CAPACITY})")
+    return _int_between(
+        text,
+        2,
+        MAX_CAPACITY,
+        f" (a root and at least one node; a tree holds at most {MAX_CAPACITY})",
+    )
 
 
 ARCH_LIST = list_of(_arch, "architectures")
@@ -49,6 +71,7 @@ CORE_NODES = _type(_core_nodes, "tree size")
 
 def _soak_network(text):
     from ..bench.soak import NETWORKS
+
     if text not in NETWORKS:
         raise CliError(f"unknown network {text!r}; choose from {', '.join(NETWORKS)}")
     return text
@@ -90,97 +113,178 @@ AXI_PAUSE = _type(_axi_pause, "pause rate")
 
 
 def register(sub):
-    p = sub.add_parser("bench", help="benchmarks: " + ", ".join(BENCH_COMMANDS),
-                       description="Benchmarks: " + "; ".join(
-                           f"{k}: {v}" for k, v in BENCH_COMMANDS.items()) + ".")
+    p = sub.add_parser(
+        "bench",
+        help="benchmarks: " + ", ".join(BENCH_COMMANDS),
+        description="Benchmarks: "
+        + "; ".join(f"{k}: {v}" for k, v in BENCH_COMMANDS.items())
+        + ".",
+    )
     bsub = p.add_subparsers(dest="bench", metavar="BENCH")
     bsub.required = True
 
     c = bsub.add_parser("core", help=BENCH_COMMANDS["core"])
     add_map_args(c)
     add_kinematics_args(c)
-    c.add_argument("--nodes", type=CORE_NODES, default=10000,
-                   help="tree size to grow, root included, 2 to 65536 (default: %(default)s)")
-    c.add_argument("--sim", choices=("verilator", "icarus"), default="verilator",
-                   help="simulator (default: %(default)s)")
-    c.add_argument("--unroll", type=int, choices=(1, 2), default=DEFAULT_UNROLL,
-                   help="CORDIC micro-rotations per cycle (default: %(default)s)")
-    c.add_argument("--n", type=CORES, default=1,
-                   help="plan N cores and measure the first --cores of them, each growing its "
-                        "share ceil(nodes / N) in its region: the tree size of an N-core "
-                        "system (default: 1, one core exploring the whole map)")
-    c.add_argument("--cores", type=POSITIVE, default=8,
-                   help="with --n: how many of the plan's cores to measure (default: 8)")
-    c.add_argument("--resources", action="store_true",
-                   help="also synthesise core 0 as the N-core system builds it (Yosys) and "
-                        "report LUT x cycles per node")
-    c.add_argument("--out", metavar="DIR", type=OUTPUT_FOLDER,
-                   help="also write the result as JSON into this folder")
+    c.add_argument(
+        "--nodes",
+        type=CORE_NODES,
+        default=10000,
+        help="tree size to grow, root included, 2 to 65536 (default: %(default)s)",
+    )
+    c.add_argument(
+        "--sim",
+        choices=("verilator", "icarus"),
+        default="verilator",
+        help="simulator (default: %(default)s)",
+    )
+    c.add_argument(
+        "--unroll",
+        type=int,
+        choices=(1, 2),
+        default=DEFAULT_UNROLL,
+        help="CORDIC micro-rotations per cycle (default: %(default)s)",
+    )
+    c.add_argument(
+        "--n",
+        type=CORES,
+        default=1,
+        help="plan N cores and measure the first --cores of them, each growing its "
+        "share ceil(nodes / N) in its region: the tree size of an N-core "
+        "system (default: 1, one core exploring the whole map)",
+    )
+    c.add_argument(
+        "--cores",
+        type=POSITIVE,
+        default=8,
+        help="with --n: how many of the plan's cores to measure (default: 8)",
+    )
+    c.add_argument(
+        "--resources",
+        action="store_true",
+        help="also synthesise core 0 as the N-core system builds it (Yosys) and "
+        "report LUT x cycles per node",
+    )
+    c.add_argument(
+        "--out",
+        metavar="DIR",
+        type=OUTPUT_FOLDER,
+        help="also write the result as JSON into this folder",
+    )
     c.add_argument("--json", action="store_true", help="print one JSON object")
     c.set_defaults(func=run_core)
 
-    o = bsub.add_parser("ompl", help=BENCH_COMMANDS["ompl"],
-                        description="Wall time of OMPL's geometric RRT to grow a tree of N "
-                                    "nodes on a hybrid_rrt map (needs the optional 'ompl' "
-                                    "package: pip install 'hybrid_rrt[baseline]'); with "
-                                    "--cycles, next to our cycle count at the accelerator "
-                                    "clock.")
+    o = bsub.add_parser(
+        "ompl",
+        help=BENCH_COMMANDS["ompl"],
+        description="Wall time of OMPL's geometric RRT to grow a tree of N "
+        "nodes on a hybrid_rrt map (needs the optional 'ompl' "
+        "package: pip install 'hybrid_rrt[baseline]'); with "
+        "--cycles, next to our cycle count at the accelerator "
+        "clock.",
+    )
     from ..bench.ompl_cli import add_arguments as add_ompl_arguments
+
     add_ompl_arguments(o)
     o.set_defaults(func=run_ompl)
 
     k = bsub.add_parser(
-        "soak", help=BENCH_COMMANDS["soak"],
+        "soak",
+        help=BENCH_COMMANDS["soak"],
         description="Push records through each write network in the simulator, with "
-                    "stream-rule producers (random idle gaps and bursts), random backpressure "
-                    "from the roadmap's target, a roadmap that restarts (clear) at every fill, "
-                    "and a scoreboard per core in the simulated design; reports lost, "
-                    "duplicated and reordered records and the records per second simulated. "
-                    "Exit status 1 if any count is not zero.")
-    k.add_argument("--network", type=SOAK_NETWORKS, default=["hierarchical", "combinatorial",
-                                                             "hybrid"],
-                   help="networks, comma-separated (default: "
-                        "hierarchical,combinatorial,hybrid)")
-    k.add_argument("--n", type=SOAK_INPUTS, default=16,
-                   help="inputs (cores), 2 to 63 (default: %(default)s)")
-    k.add_argument("--m", type=POSITIVE, default=None,
-                   help="the hybrid's combinatorial inputs, 1 to N - 1, spread evenly "
-                        "(default: N / 4)")
-    k.add_argument("--records", type=SOAK_RECORDS, default=1_000_000,
-                   help="records per network, split evenly over the cores "
-                        "(default: %(default)s)")
-    k.add_argument("--stall", type=SOAK_STALL, default=16,
-                   help="backpressure: in how many cycles of 256 a stall of 1-16 cycles "
-                        "starts, 0 to 255 (default: %(default)s)")
-    k.add_argument("--depth", type=SOAK_DEPTH, default=1024,
-                   help="roadmap depth: records per fill (default: %(default)s)")
+        "stream-rule producers (random idle gaps and bursts), random backpressure "
+        "from the roadmap's target, a roadmap that restarts (clear) at every fill, "
+        "and a scoreboard per core in the simulated design; reports lost, "
+        "duplicated and reordered records and the records per second simulated. "
+        "Exit status 1 if any count is not zero.",
+    )
+    k.add_argument(
+        "--network",
+        type=SOAK_NETWORKS,
+        default=["hierarchical", "combinatorial", "hybrid"],
+        help="networks, comma-separated (default: hierarchical,combinatorial,hybrid)",
+    )
+    k.add_argument(
+        "--n", type=SOAK_INPUTS, default=16, help="inputs (cores), 2 to 63 (default: %(default)s)"
+    )
+    k.add_argument(
+        "--m",
+        type=POSITIVE,
+        default=None,
+        help="the hybrid's combinatorial inputs, 1 to N - 1, spread evenly (default: N / 4)",
+    )
+    k.add_argument(
+        "--records",
+        type=SOAK_RECORDS,
+        default=1_000_000,
+        help="records per network, split evenly over the cores (default: %(default)s)",
+    )
+    k.add_argument(
+        "--stall",
+        type=SOAK_STALL,
+        default=16,
+        help="backpressure: in how many cycles of 256 a stall of 1-16 cycles "
+        "starts, 0 to 255 (default: %(default)s)",
+    )
+    k.add_argument(
+        "--depth",
+        type=SOAK_DEPTH,
+        default=1024,
+        help="roadmap depth: records per fill (default: %(default)s)",
+    )
     k.add_argument("--seed", type=NONNEG, default=1, help="stimulus seed (default: 1)")
-    k.add_argument("--sim", choices=("verilator", "icarus"), default="verilator",
-                   help="simulator (default: %(default)s)")
-    k.add_argument("--out", metavar="DIR", type=OUTPUT_FOLDER,
-                   help="also write the result as JSON into this folder")
+    k.add_argument(
+        "--sim",
+        choices=("verilator", "icarus"),
+        default="verilator",
+        help="simulator (default: %(default)s)",
+    )
+    k.add_argument(
+        "--out",
+        metavar="DIR",
+        type=OUTPUT_FOLDER,
+        help="also write the result as JSON into this folder",
+    )
     k.add_argument("--json", action="store_true", help="print one JSON object")
     k.set_defaults(func=run_soak)
 
     a = bsub.add_parser(
-        "soak-axi", help=BENCH_COMMANDS["soak-axi"],
+        "soak-axi",
+        help=BENCH_COMMANDS["soak-axi"],
         description="Random AXI4-Lite traffic from cocotbext-axi's AxiLiteMaster against the "
-                    "accelerator's slave (the tests' design: 4 cores, depth 200) in the "
-                    "simulator: reads and writes mixed, unmapped, misaligned and partial "
-                    "accesses, runs started and soft resets so configuration writes are "
-                    "refused, pause generators (idle and backpressure) on all five channels; "
-                    "every response and read value checked against a register model, a "
-                    "watchdog on every access. Exit status 1 on any mismatch.")
-    a.add_argument("--transactions", type=AXI_TRANSACTIONS, default=100_000,
-                   help="bus accesses (default: %(default)s)")
-    a.add_argument("--pause", type=AXI_PAUSE, default=48,
-                   help="in how many cycles of 256 a pause of 1-8 cycles starts on each "
-                        "channel, 0 to 255 (default: %(default)s)")
+        "accelerator's slave (the tests' design: 4 cores, depth 200) in the "
+        "simulator: reads and writes mixed, unmapped, misaligned and partial "
+        "accesses, runs started and soft resets so configuration writes are "
+        "refused, pause generators (idle and backpressure) on all five channels; "
+        "every response and read value checked against a register model, a "
+        "watchdog on every access. Exit status 1 on any mismatch.",
+    )
+    a.add_argument(
+        "--transactions",
+        type=AXI_TRANSACTIONS,
+        default=100_000,
+        help="bus accesses (default: %(default)s)",
+    )
+    a.add_argument(
+        "--pause",
+        type=AXI_PAUSE,
+        default=48,
+        help="in how many cycles of 256 a pause of 1-8 cycles starts on each "
+        "channel, 0 to 255 (default: %(default)s)",
+    )
     a.add_argument("--seed", type=NONNEG, default=1, help="stimulus seed (default: 1)")
-    a.add_argument("--sim", choices=("verilator", "icarus"), default="verilator",
-                   help="simulator (default: %(default)s)")
-    a.add_argument("--out", metavar="DIR", type=OUTPUT_FOLDER,
-                   help="also write the result as JSON into this folder")
+    a.add_argument(
+        "--sim",
+        choices=("verilator", "icarus"),
+        default="verilator",
+        help="simulator (default: %(default)s)",
+    )
+    a.add_argument(
+        "--out",
+        metavar="DIR",
+        type=OUTPUT_FOLDER,
+        help="also write the result as JSON into this folder",
+    )
     a.add_argument("--json", action="store_true", help="print one JSON object")
     a.set_defaults(func=run_soak_axi)
 
@@ -188,65 +292,137 @@ def register(sub):
         s = bsub.add_parser(name, help=BENCH_COMMANDS[name])
         if name == "sweep":
             s.add_argument("--map", required=True, help="map (built-in name or file)")
-            s.add_argument("--kinematics", type=KINEMATICS_NAME, default="differential",
-                           help="robot (default: %(default)s)")
-            s.add_argument("--arch", type=ARCH_LIST, default=list(ARCHS),
-                           help="architectures, comma-separated (default: "
-                                f"{','.join(ARCHS)})")
-            s.add_argument("--n", type=CORES_LIST, default=[4, 16],
-                           help="core counts, comma-separated, each 1 to 256 (default: 4,16)")
-            s.add_argument("--m", type=M_LIST, default=["auto"],
-                           help="hybrid M values, comma-separated: integers from 0 to every "
-                                "N, or 'auto' (default: auto)")
+            s.add_argument(
+                "--kinematics",
+                type=KINEMATICS_NAME,
+                default="differential",
+                help="robot (default: %(default)s)",
+            )
+            s.add_argument(
+                "--arch",
+                type=ARCH_LIST,
+                default=list(ARCHS),
+                help=f"architectures, comma-separated (default: {','.join(ARCHS)})",
+            )
+            s.add_argument(
+                "--n",
+                type=CORES_LIST,
+                default=[4, 16],
+                help="core counts, comma-separated, each 1 to 256 (default: 4,16)",
+            )
+            s.add_argument(
+                "--m",
+                type=M_LIST,
+                default=["auto"],
+                help="hybrid M values, comma-separated: integers from 0 to every "
+                "N, or 'auto' (default: auto)",
+            )
         elif name == "networks":
             s.add_argument("--map", default="map1", help="map (default: map1)")
-            s.add_argument("--kinematics", type=KINEMATICS_NAME, default="differential",
-                           help="robot (default: differential)")
-            s.add_argument("--n", type=CORES_LIST, default=[4, 16, 32, 64],
-                           help="core counts, comma-separated (default: 4,16,32,64)")
-            s.add_argument("--m", type=M_LIST, default=["auto"],
-                           help="hybrid M values, comma-separated: integers from 0 to every "
-                                "N, or 'auto' (default: auto)")
+            s.add_argument(
+                "--kinematics",
+                type=KINEMATICS_NAME,
+                default="differential",
+                help="robot (default: differential)",
+            )
+            s.add_argument(
+                "--n",
+                type=CORES_LIST,
+                default=[4, 16, 32, 64],
+                help="core counts, comma-separated (default: 4,16,32,64)",
+            )
+            s.add_argument(
+                "--m",
+                type=M_LIST,
+                default=["auto"],
+                help="hybrid M values, comma-separated: integers from 0 to every "
+                "N, or 'auto' (default: auto)",
+            )
         else:
-            s.add_argument("--maps", type=MAP_LIST, default=["map1", "map2", "map3"],
-                           help="maps, comma-separated (default: map1,map2,map3)")
-            s.add_argument("--kinematics", type=KINEMATICS_LIST,
-                           default=["differential", "quadcopter", "fixedwing"],
-                           help="robots, comma-separated (default: "
-                                "differential,quadcopter,fixedwing)")
-            s.add_argument("--n", type=CORES_LIST, default=[4, 16, 32, 64],
-                           help="core counts, comma-separated (default: 4,16,32,64)")
-        s.add_argument("--nodes", type=SYSTEM_NODES, default=10000,
-                       help="roadmap target K of every run, at most 65535 (default: 10000)")
-        s.add_argument("--reps", type=POSITIVE, default=1,
-                       help="seeds per design: seed, seed+1, ... (default: 1)")
+            s.add_argument(
+                "--maps",
+                type=MAP_LIST,
+                default=["map1", "map2", "map3"],
+                help="maps, comma-separated (default: map1,map2,map3)",
+            )
+            s.add_argument(
+                "--kinematics",
+                type=KINEMATICS_LIST,
+                default=["differential", "quadcopter", "fixedwing"],
+                help="robots, comma-separated (default: differential,quadcopter,fixedwing)",
+            )
+            s.add_argument(
+                "--n",
+                type=CORES_LIST,
+                default=[4, 16, 32, 64],
+                help="core counts, comma-separated (default: 4,16,32,64)",
+            )
+        s.add_argument(
+            "--nodes",
+            type=SYSTEM_NODES,
+            default=10000,
+            help="roadmap target K of every run, at most 65535 (default: 10000)",
+        )
+        s.add_argument(
+            "--reps",
+            type=POSITIVE,
+            default=1,
+            help="seeds per design: seed, seed+1, ... (default: 1)",
+        )
         s.add_argument("--seed", type=NONNEG, default=1, help="first seed (default: 1)")
-        s.add_argument("--starts-seed", type=NONNEG, default=1,
-                       help="seed of the K-means start placement (default: 1)")
-        s.add_argument("--jobs", type=POSITIVE, default=1,
-                       help="runs in parallel, one process each (default: 1)")
-        s.add_argument("--no-check", action="store_true",
-                       help="skip comparing each roadmap with the golden model")
-        s.add_argument("--resources", action="store_true",
-                       help="also synthesise each design (Yosys) and estimate power")
-        s.add_argument("--synth-timeout", type=POSITIVE, default=3600, metavar="SECONDS",
-                       help="give up a design whose synthesis takes longer; it is listed "
-                            "with an error (default: 3600)")
-        s.add_argument("--out", required=True, metavar="DIR", type=OUTPUT_FOLDER,
-                       help="results folder (created; an existing one is resumed: runs "
-                            "already in its runs.jsonl are not run again)")
+        s.add_argument(
+            "--starts-seed",
+            type=NONNEG,
+            default=1,
+            help="seed of the K-means start placement (default: 1)",
+        )
+        s.add_argument(
+            "--jobs",
+            type=POSITIVE,
+            default=1,
+            help="runs in parallel, one process each (default: 1)",
+        )
+        s.add_argument(
+            "--no-check",
+            action="store_true",
+            help="skip comparing each roadmap with the golden model",
+        )
+        s.add_argument(
+            "--resources",
+            action="store_true",
+            help="also synthesise each design (Yosys) and estimate power",
+        )
+        s.add_argument(
+            "--synth-timeout",
+            type=POSITIVE,
+            default=3600,
+            metavar="SECONDS",
+            help="give up a design whose synthesis takes longer; it is listed "
+            "with an error (default: 3600)",
+        )
+        s.add_argument(
+            "--out",
+            required=True,
+            metavar="DIR",
+            type=OUTPUT_FOLDER,
+            help="results folder (created; an existing one is resumed: runs "
+            "already in its runs.jsonl are not run again)",
+        )
         s.add_argument("--json", action="store_true", help="print one JSON object")
         s.set_defaults(func=run_sweep, preset=name)
 
 
 def run_ompl(args):
     from ..bench import ompl_cli
-    ompl_cli.check_arguments(args)         # before OMPL is imported or anything runs
+
+    ompl_cli.check_arguments(args)  # before OMPL is imported or anything runs
     try:
         ompl_cli.run(args)
     except ImportError as exc:
-        raise CliError(f"the OMPL baseline needs the 'ompl' package (pip install "
-                       f"'hybrid_rrt[baseline]'): {exc}") from None
+        raise CliError(
+            f"the OMPL baseline needs the 'ompl' package (pip install "
+            f"'hybrid_rrt[baseline]'): {exc}"
+        ) from None
     except TypeError as exc:
         raise CliError(str(exc)) from None
     return 0
@@ -255,29 +431,47 @@ def run_ompl(args):
 def run_core(args):
     from ..bench.core import core_cycles, core_resources, system_core_cycles
     from ..scenario import Scenario
-    params = {k: getattr(args, k) for k in ("step", "max_turn", "max_climb", "max_gamma")
-              if getattr(args, k, None) is not None}
-    kin = resolve_kinematics(args)          # every option is checked before the build
+
+    params = {
+        k: getattr(args, k)
+        for k in ("step", "max_turn", "max_climb", "max_gamma")
+        if getattr(args, k, None) is not None
+    }
+    kin = resolve_kinematics(args)  # every option is checked before the build
     resolve_map(args, kin.dims)
     if args.n > 1 and args.cores > args.n:
         raise CliError(f"--cores {args.cores} exceeds --n {args.n}")
     check_simulator(args.sim)
-    sc = Scenario(map=args.map, kinematics=args.kinematics, nodes=args.nodes, grid=args.grid,
-                  levels=args.levels, kinematics_params=params, n=args.n)
+    sc = Scenario(
+        map=args.map,
+        kinematics=args.kinematics,
+        nodes=args.nodes,
+        grid=args.grid,
+        levels=args.levels,
+        kinematics_params=params,
+        n=args.n,
+    )
     if args.n > 1:
         per_core = -(-args.nodes // args.n)
         if per_core < 2:
-            raise CliError(f"--nodes {args.nodes} over --n {args.n} cores leaves "
-                           f"{per_core} node per core; a core needs a root and one node")
-        with progress(f"building {args.cores} {kin.name} cores of a {args.n}-core plan in "
-                      f"{args.sim}, each growing {per_core} nodes"):
-            out = system_core_cycles(sc, cores=args.cores, simulator=args.sim,
-                                     unroll=args.unroll)
-        name = (f"core-{out['map']}-{out['kinematics']}-{out['simulator']}-u{args.unroll}-"
-                f"n{args.n}.json")
+            raise CliError(
+                f"--nodes {args.nodes} over --n {args.n} cores leaves "
+                f"{per_core} node per core; a core needs a root and one node"
+            )
+        with progress(
+            f"building {args.cores} {kin.name} cores of a {args.n}-core plan in "
+            f"{args.sim}, each growing {per_core} nodes"
+        ):
+            out = system_core_cycles(sc, cores=args.cores, simulator=args.sim, unroll=args.unroll)
+        name = (
+            f"core-{out['map']}-{out['kinematics']}-{out['simulator']}-u{args.unroll}-"
+            f"n{args.n}.json"
+        )
     else:
-        with progress(f"building one {kin.name} core in {args.sim} and growing {args.nodes} "
-                      f"nodes (a first build takes a minute or more)"):
+        with progress(
+            f"building one {kin.name} core in {args.sim} and growing {args.nodes} "
+            f"nodes (a first build takes a minute or more)"
+        ):
             out = core_cycles(sc, simulator=args.sim, unroll=args.unroll)
         name = f"core-{out['map']}-{out['kinematics']}-{out['simulator']}-u{args.unroll}.json"
     if args.resources:
@@ -291,46 +485,72 @@ def run_core(args):
     if args.json:
         print_json(out)
     elif args.n > 1:
-        print(f"{out['kinematics']} on {out['map']} ({out['simulator']}, unroll {args.unroll}): "
-              f"{out['cycles_per_accepted_node']} cycles per accepted node per core at the "
-              f"{args.n}-core tree size ({out['nodes_per_core']} nodes; "
-              f"{out['cycles_per_sample']} per sample; cores 0-{out['cores_measured'] - 1})")
+        print(
+            f"{out['kinematics']} on {out['map']} ({out['simulator']}, unroll {args.unroll}): "
+            f"{out['cycles_per_accepted_node']} cycles per accepted node per core at the "
+            f"{args.n}-core tree size ({out['nodes_per_core']} nodes; "
+            f"{out['cycles_per_sample']} per sample; cores 0-{out['cores_measured'] - 1})"
+        )
     else:
-        print(f"{out['kinematics']} on {out['map']} ({out['simulator']}, unroll {args.unroll}): "
-              f"{out['cycles_per_accepted_node']} cycles per accepted node over {out['nodes']} "
-              f"nodes ({out['cycles_per_sample']} per sample, {out['rejections']} rejections)")
-        print("by tree size: " + ", ".join(
-            f"{w['tree_size_from']}-{w['tree_size_to']}: {w['mean_cycles_per_node']}"
-            for w in out["growth"]))
+        print(
+            f"{out['kinematics']} on {out['map']} ({out['simulator']}, unroll {args.unroll}): "
+            f"{out['cycles_per_accepted_node']} cycles per accepted node over {out['nodes']} "
+            f"nodes ({out['cycles_per_sample']} per sample, {out['rejections']} rejections)"
+        )
+        print(
+            "by tree size: "
+            + ", ".join(
+                f"{w['tree_size_from']}-{w['tree_size_to']}: {w['mean_cycles_per_node']}"
+                for w in out["growth"]
+            )
+        )
         print(f"simulator: {out['simulated_cycles_per_second']} cycles/s")
     if args.resources and not args.json:
         r = out["resources"]
-        print(f"core 0 as built: {r['lut']} LUT, {r['ff']} FF, {r['dsp']} DSP48E1, "
-              f"{r['bram18']} RAMB18 + {r['bram36']} RAMB36, longest path {r['logic_levels']} "
-              f"cells; LUT x cycles per node {out['lut_x_cycles_per_node']}")
+        print(
+            f"core 0 as built: {r['lut']} LUT, {r['ff']} FF, {r['dsp']} DSP48E1, "
+            f"{r['bram18']} RAMB18 + {r['bram36']} RAMB36, longest path {r['logic_levels']} "
+            f"cells; LUT x cycles per node {out['lut_x_cycles_per_node']}"
+        )
     return 0
 
 
 def run_soak(args):
     from ..bench.soak import soak
+
     m = args.m if args.m is not None else max(1, args.n // 4)
     if "hybrid" in args.network and not 0 < m < args.n:
         raise CliError(f"--m {m} must be between 1 and --n {args.n} - 1 for the hybrid")
     if args.records < args.n:
-        raise CliError(f"--records {args.records} is fewer than --n {args.n}: every core "
-                       "needs a record")
+        raise CliError(
+            f"--records {args.records} is fewer than --n {args.n}: every core needs a record"
+        )
     check_simulator(args.sim)
     t0 = time.perf_counter()
     runs = []
     for arch in args.network:
-        with progress(f"soak: {args.records} records through the {arch} network, "
-                      f"N = {args.n}{f', M = {m}' if arch == 'hybrid' else ''}, in "
-                      f"{args.sim}"):
-            runs.append(soak(arch, n=args.n, m=m if arch == "hybrid" else None,
-                             records=args.records, seed=args.seed, stall=args.stall,
-                             sim=args.sim, depth=args.depth))
-    out = {"runs": runs, "ok": all(r["ok"] for r in runs),
-           "wall_seconds": round(time.perf_counter() - t0, 1)}
+        with progress(
+            f"soak: {args.records} records through the {arch} network, "
+            f"N = {args.n}{f', M = {m}' if arch == 'hybrid' else ''}, in "
+            f"{args.sim}"
+        ):
+            runs.append(
+                soak(
+                    arch,
+                    n=args.n,
+                    m=m if arch == "hybrid" else None,
+                    records=args.records,
+                    seed=args.seed,
+                    stall=args.stall,
+                    sim=args.sim,
+                    depth=args.depth,
+                )
+            )
+    out = {
+        "runs": runs,
+        "ok": all(r["ok"] for r in runs),
+        "wall_seconds": round(time.perf_counter() - t0, 1),
+    }
     if args.out:
         os.makedirs(args.out, exist_ok=True)
         with open(os.path.join(args.out, f"soak-n{args.n}-{args.sim}.json"), "w") as f:
@@ -339,23 +559,27 @@ def run_soak(args):
         print_json(out)
     else:
         for r in runs:
-            print(f"{r['network']:13s} N={r['n']} M={r['m']:<2d} {r['records']} records in "
-                  f"{r['cycles']} cycles ({r['fills']} fills): lost {r['lost']}, duplicated "
-                  f"{r['duplicated']}, reordered {r['reordered']}, misrouted "
-                  f"{r['misrouted']}, stream-rule errors {r['stream_rule_errors']}; "
-                  f"{r['records_per_second']} records/s in {r['run_seconds']} s "
-                  f"(build {r['build_seconds']} s)")
+            print(
+                f"{r['network']:13s} N={r['n']} M={r['m']:<2d} {r['records']} records in "
+                f"{r['cycles']} cycles ({r['fills']} fills): lost {r['lost']}, duplicated "
+                f"{r['duplicated']}, reordered {r['reordered']}, misrouted "
+                f"{r['misrouted']}, stream-rule errors {r['stream_rule_errors']}; "
+                f"{r['records_per_second']} records/s in {r['run_seconds']} s "
+                f"(build {r['build_seconds']} s)"
+            )
         print(f"{'all exact' if out['ok'] else 'FAILED'} in {out['wall_seconds']} s")
     return 0 if out["ok"] else 1
 
 
 def run_soak_axi(args):
     from ..bench.soak_axi import soak_axi
+
     check_simulator(args.sim)
     t0 = time.perf_counter()
     with progress(f"soak-axi: {args.transactions} AXI4-Lite accesses in {args.sim}"):
-        out = soak_axi(transactions=args.transactions, seed=args.seed, sim=args.sim,
-                       pause=args.pause)
+        out = soak_axi(
+            transactions=args.transactions, seed=args.seed, sim=args.sim, pause=args.pause
+        )
     out["wall_seconds"] = round(time.perf_counter() - t0, 1)
     if args.out:
         os.makedirs(args.out, exist_ok=True)
@@ -364,12 +588,14 @@ def run_soak_axi(args):
     if args.json:
         print_json(out)
     else:
-        print(f"{out['transactions']} accesses ({out['reads']} reads, {out['writes']} writes; "
-              f"{out['slverr']} SLVERR, {out['refused']} refused while busy, "
-              f"{out['unmapped']} unmapped, {out['misaligned']} misaligned; {out['runs']} runs, "
-              f"{out['soft_resets']} soft resets) in {out['cycles']} cycles: "
-              f"{out['mismatches']} mismatches; {out['transactions_per_second']} accesses/s "
-              f"in {out['run_seconds']} s (build {out['build_seconds']} s)")
+        print(
+            f"{out['transactions']} accesses ({out['reads']} reads, {out['writes']} writes; "
+            f"{out['slverr']} SLVERR, {out['refused']} refused while busy, "
+            f"{out['unmapped']} unmapped, {out['misaligned']} misaligned; {out['runs']} runs, "
+            f"{out['soft_resets']} soft resets) in {out['cycles']} cycles: "
+            f"{out['mismatches']} mismatches; {out['transactions_per_second']} accesses/s "
+            f"in {out['run_seconds']} s (build {out['build_seconds']} s)"
+        )
         for e in out["examples"]:
             print(f"  {e}")
         print(f"{'all as modelled' if out['ok'] else 'FAILED'} in {out['wall_seconds']} s")
@@ -379,6 +605,7 @@ def run_soak_axi(args):
 def _specs(args):
     """Every run of a bench preset, checked (:func:`hybrid_rrt.bench.sweep.check_specs`)."""
     from ..bench.sweep import RunSpec, check_specs
+
     seeds = range(args.seed, args.seed + args.reps)
     check = not args.no_check
     specs = []
@@ -392,18 +619,34 @@ def _specs(args):
         for m in ms:
             for n in args.n:
                 if m != "auto" and m > n:
-                    raise CliError(f"--m {m} is larger than --n {n}: every M must be at most "
-                                   f"every N (run other Ns separately)")
+                    raise CliError(
+                        f"--m {m} is larger than --n {n}: every M must be at most "
+                        f"every N (run other Ns separately)"
+                    )
     for mp in maps:
         for kin in kins:
             for seed in seeds:
-                specs.append(RunSpec(mp, kin, "core", 1, None, seed, args.nodes,
-                                     args.starts_seed, check=check))
+                specs.append(
+                    RunSpec(
+                        mp, kin, "core", 1, None, seed, args.nodes, args.starts_seed, check=check
+                    )
+                )
                 for n in args.n:
                     for arch in archs:
-                        for m in (ms if arch == "hybrid" else [None]):
-                            specs.append(RunSpec(mp, kin, arch, n, m, seed, args.nodes,
-                                                 args.starts_seed, check=check))
+                        for m in ms if arch == "hybrid" else [None]:
+                            specs.append(
+                                RunSpec(
+                                    mp,
+                                    kin,
+                                    arch,
+                                    n,
+                                    m,
+                                    seed,
+                                    args.nodes,
+                                    args.starts_seed,
+                                    check=check,
+                                )
+                            )
     check_specs(specs)
     return specs
 
@@ -411,20 +654,23 @@ def _specs(args):
 def run_sweep(args):
     from ..bench.report import summarize, write_outputs
     from ..bench.sweep import sweep
+
     specs = _specs(args)
     t0 = time.perf_counter()
-    runs, failures = sweep(specs, args.out, jobs=args.jobs, progress=True)   # on stderr
+    runs, failures = sweep(specs, args.out, jobs=args.jobs, progress=True)  # on stderr
     seconds = time.perf_counter() - t0
     rows = summarize(runs)
     extra = {"sweep_seconds": round(seconds, 1), "runs": len(runs), "failed": len(failures)}
     if args.resources:
         from ..bench.figures import design_resources
         from ..bench.report import write_measurements
+
         with progress("synthesising every design with Yosys (minutes per design; cached)"):
             extra["designs"] = design_resources(runs, args.out, timeout=args.synth_timeout)
-        write_measurements(rows, extra["designs"], args.out)     # for plan --fit
+        write_measurements(rows, extra["designs"], args.out)  # for plan --fit
     write_outputs(runs, args.out, rows=rows, extra=extra)
     from ..bench.figures import write_report
+
     write_report(runs, rows, args.out, preset=args.preset, extra=extra)
     if args.json:
         print_json({"out": args.out, **extra, "rows": rows})
@@ -432,8 +678,10 @@ def run_sweep(args):
         for r in rows:
             if r["arch"] == "single":
                 continue
-            print(f"{r['map']:6s} {r['kinematics']:12s} {r['arch']:13s} N={r['n']:<3d} "
-                  f"M={str(r['m']):4s} cycles {r['cycles_mean']:>10} speed-up "
-                  f"{r['speedup_mean']} (+-{r['speedup_std']}, {r['reps']} reps)")
+            print(
+                f"{r['map']:6s} {r['kinematics']:12s} {r['arch']:13s} N={r['n']:<3d} "
+                f"M={str(r['m']):4s} cycles {r['cycles_mean']:>10} speed-up "
+                f"{r['speedup_mean']} (+-{r['speedup_std']}, {r['reps']} reps)"
+            )
         print(f"{len(runs)} runs in {args.out} ({len(failures)} failed), {seconds:.0f} s")
     return 1 if failures else 0

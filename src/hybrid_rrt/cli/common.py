@@ -20,12 +20,35 @@ from ..model.kinematics import KINEMATICS, make_kinematics
 from ..scenario import MAX_CORES, MAX_SYSTEM_NODES
 from . import CliError
 
-__all__ = ["add_map_args", "add_kinematics_args", "resolve_map", "resolve_kinematics",
-           "print_json", "positive_int", "nonneg_int", "core_count", "list_of", "output_folder",
-           "output_file", "picture_file", "positive_float", "watts", "kinematics_name",
-           "m_value", "system_nodes", "tree_capacity", "check_cores_fit", "check_tree_share",
-           "check_system_nodes", "progress",
-           "read_map", "MAX_CORES", "MAX_SYSTEM_NODES", "MAX_CAPACITY", "PICTURE_SUFFIXES"]
+__all__ = [
+    "add_map_args",
+    "add_kinematics_args",
+    "resolve_map",
+    "resolve_kinematics",
+    "print_json",
+    "positive_int",
+    "nonneg_int",
+    "core_count",
+    "list_of",
+    "output_folder",
+    "output_file",
+    "picture_file",
+    "positive_float",
+    "watts",
+    "kinematics_name",
+    "m_value",
+    "system_nodes",
+    "tree_capacity",
+    "check_cores_fit",
+    "check_tree_share",
+    "check_system_nodes",
+    "progress",
+    "read_map",
+    "MAX_CORES",
+    "MAX_SYSTEM_NODES",
+    "MAX_CAPACITY",
+    "PICTURE_SUFFIXES",
+]
 
 #: Picture formats ``--out``/``--plot`` write (matplotlib picks the format by the suffix).
 PICTURE_SUFFIXES = (".png", ".pdf", ".svg")
@@ -51,7 +74,8 @@ def nonneg_int(text):
 
 def _int_between(text, lowest, highest, why=""):
     what = {0: "non-negative integer", 1: "positive integer"}.get(
-        lowest, f"integer of at least {lowest}")
+        lowest, f"integer of at least {lowest}"
+    )
     v = _int_at_least(text, lowest, what)
     if v > highest:
         raise CliError(f"expected an integer from {lowest} to {highest}{why}, not {text!r}")
@@ -119,11 +143,13 @@ def m_value(text):
 def list_of(item, what):
     """An argparse type for a comma-separated list whose items ``item`` converts (raising
     :class:`CliError` or :class:`ValueError` on a bad one); empty items and repeats are errors."""
+
     def conv(text):
         parts = [p.strip() for p in text.split(",")]
         if not any(parts):
-            raise argparse.ArgumentTypeError(f"expected a comma-separated list of {what}, "
-                                             f"not {text!r}")
+            raise argparse.ArgumentTypeError(
+                f"expected a comma-separated list of {what}, not {text!r}"
+            )
         out = []
         for p in parts:
             if not p:
@@ -136,6 +162,7 @@ def list_of(item, what):
                 raise argparse.ArgumentTypeError(f"{p!r} is repeated in the list {text!r}")
             out.append(v)
         return out
+
     conv.__name__ = f"list of {what}"
     return conv
 
@@ -190,30 +217,38 @@ def picture_file(text):
 def check_cores_fit(grid, n):
     """Each of ``n`` cores needs its own reachable free cell of ``grid`` as its start."""
     from ..maps.starts import reachable_free
+
     free = int(reachable_free(grid).sum())
     if n > free:
-        raise CliError(f"--n {n} is more cores than map {grid.name!r} has reachable free cells "
-                       f"for their starts ({free})")
+        raise CliError(
+            f"--n {n} is more cores than map {grid.name!r} has reachable free cells "
+            f"for their starts ({free})"
+        )
 
 
 def check_tree_share(nodes, n, capacity=None):
     """With the default capacity, every core's share of ``nodes`` must fit a tree of at most
     :data:`MAX_CAPACITY` nodes (it would be clamped)."""
     if capacity is None and -(-nodes // n) > MAX_CAPACITY:
-        raise CliError(f"--nodes {nodes} over {n} cores needs more than {MAX_CAPACITY} nodes "
-                       f"per tree, the most a core can index; use more cores or fewer nodes")
+        raise CliError(
+            f"--nodes {nodes} over {n} cores needs more than {MAX_CAPACITY} nodes "
+            f"per tree, the most a core can index; use more cores or fewer nodes"
+        )
 
 
 def check_system_nodes(nodes):
     """A system counts roadmap nodes in 16 bits."""
     if nodes > MAX_SYSTEM_NODES:
-        raise CliError(f"--nodes {nodes} is more than a system can count (its target and "
-                       f"count are 16 bits: at most {MAX_SYSTEM_NODES})")
+        raise CliError(
+            f"--nodes {nodes} is more than a system can count (its target and "
+            f"count are 16 bits: at most {MAX_SYSTEM_NODES})"
+        )
 
 
 def check_simulator(name):
     """The simulator a command runs must be installed (checked before any work starts)."""
     from .. import sim
+
     ok, reason = sim.available(name)
     if not ok:
         raise CliError(f"--sim {name} cannot run here: {reason}")
@@ -238,6 +273,7 @@ def _type(fn, what):
             return fn(text)
         except CliError as exc:
             raise argparse.ArgumentTypeError(str(exc)) from None
+
     conv.__name__ = what
     return conv
 
@@ -257,25 +293,45 @@ PICTURE = _type(picture_file, "picture")
 
 
 def add_map_args(p, *, default="map1"):
-    p.add_argument("--map", default=default,
-                   help="built-in map (map1, map2, map3; -2d/-3d picks one) or a map_server "
-                        ".yaml, .png/.pgm or .npy file (default: %(default)s)")
-    p.add_argument("--grid", type=POSITIVE, default=None, metavar="CELLS",
-                   help="resample the map conservatively to at most CELLS cells per axis")
-    p.add_argument("--levels", type=POSITIVE, default=8,
-                   help="height in cells when a 2-D map is extruded for a 3-D robot "
-                        "(default: %(default)s)")
+    p.add_argument(
+        "--map",
+        default=default,
+        help="built-in map (map1, map2, map3; -2d/-3d picks one) or a map_server "
+        ".yaml, .png/.pgm or .npy file (default: %(default)s)",
+    )
+    p.add_argument(
+        "--grid",
+        type=POSITIVE,
+        default=None,
+        metavar="CELLS",
+        help="resample the map conservatively to at most CELLS cells per axis",
+    )
+    p.add_argument(
+        "--levels",
+        type=POSITIVE,
+        default=8,
+        help="height in cells when a 2-D map is extruded for a 3-D robot (default: %(default)s)",
+    )
 
 
 def add_kinematics_args(p, *, default="differential"):
-    p.add_argument("--kinematics", default=default, choices=sorted(KINEMATICS),
-                   help="robot model (default: %(default)s)")
+    p.add_argument(
+        "--kinematics",
+        default=default,
+        choices=sorted(KINEMATICS),
+        help="robot model (default: %(default)s)",
+    )
     p.add_argument("--step", type=float, default=None, help="step length in cells")
     p.add_argument("--max-turn", type=float, default=None, help="turn bound per step (rad)")
-    p.add_argument("--max-climb", type=float, default=None,
-                   help="fixed-wing flight-path change bound per step (rad)")
-    p.add_argument("--max-gamma", type=float, default=None,
-                   help="fixed-wing flight-path angle bound (rad)")
+    p.add_argument(
+        "--max-climb",
+        type=float,
+        default=None,
+        help="fixed-wing flight-path change bound per step (rad)",
+    )
+    p.add_argument(
+        "--max-gamma", type=float, default=None, help="fixed-wing flight-path angle bound (rad)"
+    )
 
 
 def resolve_kinematics(args):
@@ -297,6 +353,7 @@ def read_map(spec, dims=None):
     """The map ``spec`` names: a built-in (the family member with ``dims`` dimensions) or a
     file; a file that cannot be read (e.g. an empty ``.npy``) is a :class:`MapError`."""
     from ..maps.builtin import BUILTIN_NAMES, builtin_map
+
     if spec.lower() in BUILTIN_NAMES:
         return builtin_map(spec, dims=dims) if dims else builtin_map(spec)
     return load_map(spec)

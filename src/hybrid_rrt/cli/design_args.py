@@ -6,39 +6,87 @@ from ..gateware.cordic import DEFAULT_UNROLL
 from ..gateware.cordic_pipe import DEFAULT_CORDIC_SHARE
 from ..scenario import Scenario
 from . import CliError
-from .common import (CAPACITY, CORDIC_SHARE, CORES, NONNEG, POSITIVE, WATTS, add_kinematics_args,
-                     add_map_args, check_cores_fit, check_system_nodes, check_tree_share,
-                     resolve_kinematics, resolve_map)
+from .common import (
+    CAPACITY,
+    CORDIC_SHARE,
+    CORES,
+    NONNEG,
+    POSITIVE,
+    WATTS,
+    add_kinematics_args,
+    add_map_args,
+    check_cores_fit,
+    check_system_nodes,
+    check_tree_share,
+    resolve_kinematics,
+    resolve_map,
+)
 
 
 def add_design_args(p, *, default_arch="core", default_n=1):
-    p.add_argument("--arch", choices=ARCHITECTURES, default=default_arch,
-                   help="design: one RRT core, or a system of N cores with a write network "
-                        "(default: %(default)s)")
-    p.add_argument("--n", type=CORES, default=default_n,
-                   help="number of cores the design is for, at most 256 (default: "
-                        "%(default)s)")
-    p.add_argument("--m", default=None,
-                   help="hybrid: combinatorial cores, an integer from 0 to N or 'auto' "
-                        "(the planner's M under --power-budget)")
-    p.add_argument("--power-budget", type=WATTS, default=None, metavar="WATTS",
-                   help="power budget for --m auto, in watts (default: 25)")
+    p.add_argument(
+        "--arch",
+        choices=ARCHITECTURES,
+        default=default_arch,
+        help="design: one RRT core, or a system of N cores with a write network "
+        "(default: %(default)s)",
+    )
+    p.add_argument(
+        "--n",
+        type=CORES,
+        default=default_n,
+        help="number of cores the design is for, at most 256 (default: %(default)s)",
+    )
+    p.add_argument(
+        "--m",
+        default=None,
+        help="hybrid: combinatorial cores, an integer from 0 to N or 'auto' "
+        "(the planner's M under --power-budget)",
+    )
+    p.add_argument(
+        "--power-budget",
+        type=WATTS,
+        default=None,
+        metavar="WATTS",
+        help="power budget for --m auto, in watts (default: 25)",
+    )
     add_map_args(p)
     add_kinematics_args(p)
-    p.add_argument("--nodes", type=POSITIVE, default=10000,
-                   help="roadmap size the design targets, at most 65535 for a system; sets "
-                        "the tree capacity (default: %(default)s)")
-    p.add_argument("--capacity", type=CAPACITY, default=None,
-                   help="tree capacity per core, at most 65536 (default: from --nodes and --n)")
+    p.add_argument(
+        "--nodes",
+        type=POSITIVE,
+        default=10000,
+        help="roadmap size the design targets, at most 65535 for a system; sets "
+        "the tree capacity (default: %(default)s)",
+    )
+    p.add_argument(
+        "--capacity",
+        type=CAPACITY,
+        default=None,
+        help="tree capacity per core, at most 65536 (default: from --nodes and --n)",
+    )
     p.add_argument("--seed", type=NONNEG, default=1, help="run seed (default: %(default)s)")
-    p.add_argument("--starts", choices=("kmeans", "random"), default="kmeans",
-                   help="how the N start nodes are placed (default: %(default)s)")
-    p.add_argument("--unroll", type=int, choices=(1, 2), default=DEFAULT_UNROLL,
-                   help="CORDIC micro-rotations per cycle of a core's own CORDIC (default: "
-                        "%(default)s)")
-    p.add_argument("--cordic-share", type=CORDIC_SHARE, default=DEFAULT_CORDIC_SHARE, metavar="K",
-                   help="a system's cores per shared pipelined CORDIC, 1 to 64; 1: every core "
-                        "its own iterative CORDIC (default: %(default)s)")
+    p.add_argument(
+        "--starts",
+        choices=("kmeans", "random"),
+        default="kmeans",
+        help="how the N start nodes are placed (default: %(default)s)",
+    )
+    p.add_argument(
+        "--unroll",
+        type=int,
+        choices=(1, 2),
+        default=DEFAULT_UNROLL,
+        help="CORDIC micro-rotations per cycle of a core's own CORDIC (default: %(default)s)",
+    )
+    p.add_argument(
+        "--cordic-share",
+        type=CORDIC_SHARE,
+        default=DEFAULT_CORDIC_SHARE,
+        metavar="K",
+        help="a system's cores per shared pipelined CORDIC, 1 to 64; 1: every core "
+        "its own iterative CORDIC (default: %(default)s)",
+    )
 
 
 def scenario_from(args, *, system=None):
@@ -46,7 +94,7 @@ def scenario_from(args, *, system=None):
     robot and its parameters, the map (for the robot), N against the map's free cells, the
     node count against what the design can count (``system``: whether the design is a system
     with a 16-bit roadmap counter; default: unless ``--arch core``) and the hybrid's M."""
-    kin = resolve_kinematics(args)        # validates combinations (--max-turn for a quad...)
+    kin = resolve_kinematics(args)  # validates combinations (--max-turn for a quad...)
     grid = resolve_map(args, kin.dims)
     check_cores_fit(grid, args.n)
     if system is None:
@@ -60,18 +108,29 @@ def scenario_from(args, *, system=None):
         v = getattr(args, k, None)
         if v is not None:
             params[k] = v
-    return Scenario(map=args.map, kinematics=args.kinematics, n=args.n, seed=args.seed,
-                    nodes=args.nodes, capacity=args.capacity, starts=args.starts,
-                    grid=args.grid, levels=args.levels, kinematics_params=params)
+    return Scenario(
+        map=args.map,
+        kinematics=args.kinematics,
+        n=args.n,
+        seed=args.seed,
+        nodes=args.nodes,
+        capacity=args.capacity,
+        starts=args.starts,
+        grid=args.grid,
+        levels=args.levels,
+        kinematics_params=params,
+    )
 
 
 def design_from_args(args):
     """``(scenario, m, comb_cores, component, module_name, plan)`` of the design options."""
     from ..design import make_design
+
     sc = scenario_from(args)
     m, comb = resolve_hybrid(args, sc.plan())
-    comp, name, plan = make_design(args.arch, sc, m=m, comb_cores=comb, unroll=args.unroll,
-                                   cordic_share=args.cordic_share)
+    comp, name, plan = make_design(
+        args.arch, sc, m=m, comb_cores=comb, unroll=args.unroll, cordic_share=args.cordic_share
+    )
     return sc, m, comb, comp, name, plan
 
 
@@ -82,6 +141,7 @@ def resolve_hybrid(args, plan):
     if m is None:
         return None, None
     from ..planning import combinatorial_cores
+
     return m, combinatorial_cores(plan, m)
 
 
@@ -89,6 +149,7 @@ def resolve_m(args, scenario=None):
     """The hybrid's M: an integer, or 'auto' through the planner. None for other archs."""
     from ..planning import DEFAULT_POWER_BUDGET
     from ..planning import resolve_m as planning_resolve_m
+
     if args.arch != "hybrid":
         if args.m is not None:
             raise CliError("--m applies to --arch hybrid only")

@@ -14,20 +14,29 @@ import argparse
 import math
 
 from . import CliError
-from .common import (NONNEG, OUTPUT_FILE, add_map_args, check_cores_fit, positive_int,
-                     print_json, resolve_map)
+from .common import (
+    NONNEG,
+    OUTPUT_FILE,
+    add_map_args,
+    check_cores_fit,
+    positive_int,
+    print_json,
+    resolve_map,
+)
 
 
 def _modules(text):
     """N for the planner: 1 to its MAX_N."""
     from ..planning import MAX_N
+
     try:
         v = positive_int(text)
     except CliError as exc:
         raise argparse.ArgumentTypeError(str(exc)) from None
     if v > MAX_N:
-        raise argparse.ArgumentTypeError(f"expected an integer from 1 to {MAX_N} (the "
-                                         f"planner's largest N), not {text!r}")
+        raise argparse.ArgumentTypeError(
+            f"expected an integer from 1 to {MAX_N} (the planner's largest N), not {text!r}"
+        )
     return v
 
 
@@ -59,8 +68,7 @@ def _degree(text):
     except ValueError:
         v = -1
     if v < 0:
-        raise argparse.ArgumentTypeError(f"expected auto or a non-negative integer, "
-                                         f"not {text!r}")
+        raise argparse.ArgumentTypeError(f"expected auto or a non-negative integer, not {text!r}")
     return v
 
 
@@ -71,32 +79,67 @@ _degree.__name__ = "degree"
 
 
 def register(sub):
-    p = sub.add_parser("plan", help="choose M (branch and bound), tag the cores, fit models",
-                       description="Choose the number M of combinatorial modules of an N-module "
-                                   "hybrid under a power budget, optionally tag which cores "
-                                   "of a map are combinatorial, or fit speed-up/power models "
-                                   "to benchmark data.")
-    p.add_argument("--n", type=_modules, default=None,
-                   help="number of RRT modules N (with --map, at most its free cells)")
-    p.add_argument("--power-budget", type=_budget, default=None, metavar="WATTS",
-                   help="power budget omega in watts")
-    p.add_argument("--models", default="paper", metavar="paper|FILE.json",
-                   help="model set: the paper's polynomials or a file written by --fit "
-                        "(default: %(default)s)")
+    p = sub.add_parser(
+        "plan",
+        help="choose M (branch and bound), tag the cores, fit models",
+        description="Choose the number M of combinatorial modules of an N-module "
+        "hybrid under a power budget, optionally tag which cores "
+        "of a map are combinatorial, or fit speed-up/power models "
+        "to benchmark data.",
+    )
+    p.add_argument(
+        "--n",
+        type=_modules,
+        default=None,
+        help="number of RRT modules N (with --map, at most its free cells)",
+    )
+    p.add_argument(
+        "--power-budget",
+        type=_budget,
+        default=None,
+        metavar="WATTS",
+        help="power budget omega in watts",
+    )
+    p.add_argument(
+        "--models",
+        default="paper",
+        metavar="paper|FILE.json",
+        help="model set: the paper's polynomials or a file written by --fit (default: %(default)s)",
+    )
     add_map_args(p, default=None)
-    p.add_argument("--starts", choices=("kmeans", "random"), default=None,
-                   help="start nodes on the map (default: kmeans)")
+    p.add_argument(
+        "--starts",
+        choices=("kmeans", "random"),
+        default=None,
+        help="start nodes on the map (default: kmeans)",
+    )
     p.add_argument("--seed", type=NONNEG, default=1, help="start-node seed (default: %(default)s)")
-    p.add_argument("--alpha", type=_alpha, default=None,
-                   help="required mean A_comb of the combinatorial cores (reported, not "
-                        "enforced)")
-    p.add_argument("--fit", metavar="DATA", default=None,
-                   help="fit models to benchmark rows (CSV with arch,n,speedup,power columns, "
-                        "or JSON)")
-    p.add_argument("--degree", type=_degree, default=None, metavar="auto|D",
-                   help="polynomial degree for --fit (default: auto, by leave-one-out error)")
-    p.add_argument("--out", metavar="FILE.json", type=OUTPUT_FILE, default=None,
-                   help="where --fit writes the model set (in an existing folder)")
+    p.add_argument(
+        "--alpha",
+        type=_alpha,
+        default=None,
+        help="required mean A_comb of the combinatorial cores (reported, not enforced)",
+    )
+    p.add_argument(
+        "--fit",
+        metavar="DATA",
+        default=None,
+        help="fit models to benchmark rows (CSV with arch,n,speedup,power columns, or JSON)",
+    )
+    p.add_argument(
+        "--degree",
+        type=_degree,
+        default=None,
+        metavar="auto|D",
+        help="polynomial degree for --fit (default: auto, by leave-one-out error)",
+    )
+    p.add_argument(
+        "--out",
+        metavar="FILE.json",
+        type=OUTPUT_FILE,
+        default=None,
+        help="where --fit writes the model set (in an existing folder)",
+    )
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=run)
 
@@ -110,11 +153,15 @@ def run(args):
     if args.n is None or args.power_budget is None:
         raise CliError("plan needs --n and --power-budget (or --fit DATA)")
     if args.map is None:
-        for flag, value in (("--starts", args.starts), ("--alpha", args.alpha),
-                            ("--grid", args.grid)):
+        for flag, value in (
+            ("--starts", args.starts),
+            ("--alpha", args.alpha),
+            ("--grid", args.grid),
+        ):
             if value is not None:
                 raise CliError(f"{flag} needs --map")
     from ..planning import ModelSet, PAPER_MODELS, plan
+
     models = PAPER_MODELS if args.models == "paper" else ModelSet.load(args.models)
     grid = None
     if args.map is not None:
@@ -122,9 +169,15 @@ def run(args):
         dims = 3 if spec.endswith(("-3d", ".npy")) else 2
         grid = resolve_map(args, dims)
         check_cores_fit(grid, args.n)
-    result = plan(args.n, args.power_budget, models=models, grid=grid,
-                  starts=(args.starts or "kmeans") if grid is not None else None,
-                  alpha=args.alpha, seed=args.seed)
+    result = plan(
+        args.n,
+        args.power_budget,
+        models=models,
+        grid=grid,
+        starts=(args.starts or "kmeans") if grid is not None else None,
+        alpha=args.alpha,
+        seed=args.seed,
+    )
     sol, tag = result.solution, result.tagging
     if args.json:
         out = result.as_dict()
@@ -134,16 +187,22 @@ def run(args):
             out["seed"] = args.seed
         print_json(out)
         return 0
-    print(f"N={sol.n} modules, power budget {sol.power_budget:g} W, models: "
-          f"{models.source or args.models}")
+    print(
+        f"N={sol.n} modules, power budget {sol.power_budget:g} W, models: "
+        f"{models.source or args.models}"
+    )
     print(f"M={sol.m} combinatorial, {sol.hierarchical} hierarchical")
     print(f"J={sol.objective:.6g}  S_total={sol.speedup:.6g}  P_total={sol.power:.4f} W")
-    print(f"branch and bound: {sol.explored} nodes explored, {sol.pruned} pruned "
-          f"(exhaustive search evaluates {sol.n})")
+    print(
+        f"branch and bound: {sol.explored} nodes explored, {sol.pruned} pruned "
+        f"(exhaustive search evaluates {sol.n})"
+    )
     if tag is not None:
-        print(f"map {grid.name} ({'x'.join(map(str, grid.shape))} cells, "
-              f"{tag.connectivity}-connected BFS, {tag.a_map} free cells), "
-              f"{args.starts or 'kmeans'} starts, seed {args.seed}")
+        print(
+            f"map {grid.name} ({'x'.join(map(str, grid.shape))} cells, "
+            f"{tag.connectivity}-connected BFS, {tag.a_map} free cells), "
+            f"{args.starts or 'kmeans'} starts, seed {args.seed}"
+        )
         print("combinatorial cores: " + " ".join(str(i) for i in tag.combinatorial))
         print("A_comb by core: " + " ".join(f"{i}:{a:.5f}" for i, a in enumerate(tag.a_comb)))
         print(f"mean A_comb of the combinatorial cores: {tag.mean_area:.5f}")
@@ -153,21 +212,28 @@ def run(args):
             if tag.alpha_met:
                 print(f"alpha {tag.alpha:g}: met")
             else:
-                print(f"alpha {tag.alpha:g}: NOT met; at most {tag.alpha_max_m} cores reach a "
-                      f"mean A_comb of {tag.alpha:g}")
+                print(
+                    f"alpha {tag.alpha:g}: NOT met; at most {tag.alpha_max_m} cores reach a "
+                    f"mean A_comb of {tag.alpha:g}"
+                )
     return 0
 
 
 def _run_fit(args):
-    for flag, given in (("--n", args.n is not None),
-                        ("--power-budget", args.power_budget is not None),
-                        ("--map", args.map is not None), ("--alpha", args.alpha is not None),
-                        ("--starts", args.starts is not None),
-                        ("--models", args.models != "paper")):
+    for flag, given in (
+        ("--n", args.n is not None),
+        ("--power-budget", args.power_budget is not None),
+        ("--map", args.map is not None),
+        ("--alpha", args.alpha is not None),
+        ("--starts", args.starts is not None),
+        ("--models", args.models != "paper"),
+    ):
         if given:
-            raise CliError(f"--fit does not take {flag}; fit first, then plan with "
-                           f"--models FILE.json")
+            raise CliError(
+                f"--fit does not take {flag}; fit first, then plan with --models FILE.json"
+            )
     from ..planning import SERIES, fit_models
+
     report = fit_models(args.fit, degree=args.degree)
     if args.out is not None:
         report.models.save(args.out)
@@ -181,8 +247,10 @@ def _run_fit(args):
     how = "auto" if args.degree is None else "given"
     for name in SERIES:
         f = report.series[name]
-        print(f"{name}(N) = {_poly_text(report.models.coefficients(name))}   "
-              f"[degree {f.degree} ({how}), {f.points} points, rms {f.rms:.4g}]")
+        print(
+            f"{name}(N) = {_poly_text(report.models.coefficients(name))}   "
+            f"[degree {f.degree} ({how}), {f.points} points, rms {f.rms:.4g}]"
+        )
     if args.out is not None:
         print(f"written: {args.out}")
     return 0

@@ -77,8 +77,7 @@ class GroupTableSpec(Elaboratable):
             _, ref = reference_grants(bits, 0)
             for i in range(k):
                 m.d.comb += Assert(offs[i] == ref[i], "offset: the requests below")
-            m.d.comb += [Assert(cnt == popcount(bits), "count: the requests"),
-                         Cover(cnt == k)]
+            m.d.comb += [Assert(cnt == popcount(bits), "count: the requests"), Cover(cnt == k)]
         return m
 
 
@@ -117,18 +116,20 @@ class ArbiterSpec(Elaboratable):
 
         # 2. the count, from the grants
         prev = Signal(range(n + 1))
-        total = Signal(cb + 1)                  # grants up to two cycles ago
+        total = Signal(cb + 1)  # grants up to two cycles ago
         mod.d.sync += prev.eq(ngrant)
         with mod.If(clear):
             mod.d.sync += total.eq(0)
         with mod.Else():
             mod.d.sync += total.eq(total + prev)
-        mod.d.comb += [Assert(dut.writes == prev, "writes: the previous cycle's grants"),
-                       Assert(dut.count == total, "count: the grants up to two cycles ago"),
-                       Assert(dut.full == (dut.count >= limit), "full")]
+        mod.d.comb += [
+            Assert(dut.writes == prev, "writes: the previous cycle's grants"),
+            Assert(dut.count == total, "count: the grants up to two cycles ago"),
+            Assert(dut.full == (dut.count >= limit), "full"),
+        ]
 
         # 3. never past the limit
-        granted = Signal(cb + 2)                # every grant, this cycle's too
+        granted = Signal(cb + 2)  # every grant, this cycle's too
         mod.d.comb += granted.eq(total + prev + ngrant)
         mod.d.comb += Assert(granted <= limit, "the grants never exceed the limit")
 
@@ -144,13 +145,14 @@ class ArbiterSpec(Elaboratable):
         start = walking & ~was_walking
         ref_now, _ = reference_grants([snap[i] for i in range(n)], rem)
         with mod.If(start):
-            mod.d.comb += [Assert(rem == limit - (total + prev), "the walk's room is exact"),
-                           Assert((snap & ~req) == 0, "the walk's snapshot is pending requests")]
-            mod.d.sync += [in_round.eq(~clear), ref.eq(ref_now), acc.eq(dut.grant),
-                           asked.eq(snap)]
+            mod.d.comb += [
+                Assert(rem == limit - (total + prev), "the walk's room is exact"),
+                Assert((snap & ~req) == 0, "the walk's snapshot is pending requests"),
+            ]
+            mod.d.sync += [in_round.eq(~clear), ref.eq(ref_now), acc.eq(dut.grant), asked.eq(snap)]
         with mod.Elif(walking):
             mod.d.sync += acc.eq(acc | dut.grant)
-        with mod.Elif(was_walking & in_round & ~clear):     # a clear ends a walk early
+        with mod.Elif(was_walking & in_round & ~clear):  # a clear ends a walk early
             mod.d.comb += Assert(acc == ref, "a walk grants the reference's requesters")
             mod.d.sync += in_round.eq(0)
         with mod.If(clear):
@@ -165,15 +167,18 @@ class ArbiterSpec(Elaboratable):
                 mod.d.sync += wait.eq(0)
             with mod.Elif(wait <= bound):
                 mod.d.sync += wait.eq(wait + 1)
-            mod.d.comb += Assert((wait <= bound) | (granted == limit),
-                                 "a request is granted in time while there is room")
+            mod.d.comb += Assert(
+                (wait <= bound) | (granted == limit),
+                "a request is granted in time while there is room",
+            )
             waits.append(wait)
 
         # proof invariants (the design's room registers are the exact room)
         remaining = probed.signal("remaining")
-        with mod.If(~Initial()):                # remaining is set in the first cycle
-            mod.d.comb += Assert(remaining == Mux(dut.count < limit, limit - dut.count, 0),
-                                 "invariant: remaining")
+        with mod.If(~Initial()):  # remaining is set in the first cycle
+            mod.d.comb += Assert(
+                remaining == Mux(dut.count < limit, limit - dut.count, 0), "invariant: remaining"
+            )
         roomy = probed.signal("roomy")
         group = probed.signal("group")
         mod.d.comb += Assert(~roomy | (dut.count + 2 * n < limit), "invariant: roomy")
@@ -181,9 +186,11 @@ class ArbiterSpec(Elaboratable):
         with mod.If(probed.in_state("mode", "GRANT")):
             mod.d.comb += Assert(prev == 0, "invariant: nothing in flight in GRANT")
         with mod.If(probed.in_state("mode", "WALK")):
-            mod.d.comb += [Assert(rem == limit - (total + prev), "invariant: the walk's room"),
-                           Assert(group < dut.groups, "invariant: the walk's group"),
-                           Assert(rem != 0, "invariant: a walk has room")]
+            mod.d.comb += [
+                Assert(rem == limit - (total + prev), "invariant: the walk's room"),
+                Assert(group < dut.groups, "invariant: the walk's group"),
+                Assert(rem != 0, "invariant: a walk has room"),
+            ]
             for i in range(n):
                 with mod.If(group <= i // TABLE_INPUTS):
                     mod.d.comb += Assert(~snap[i] | req[i], "invariant: snapshot pending")
@@ -191,15 +198,21 @@ class ArbiterSpec(Elaboratable):
                 mod.d.comb += Assert(snap == asked, "invariant: the snapshot kept")
                 for i in range(n):
                     g = i // TABLE_INPUTS
-                    mod.d.comb += Assert(acc[i] == ((group > g) & ref[i]),
-                                         "invariant: the walk so far")
+                    mod.d.comb += Assert(
+                        acc[i] == ((group > g) & ref[i]), "invariant: the walk so far"
+                    )
 
         # covers
         done_round = was_walking & ~walking & in_round
         mod.d.comb += [
             Cover(done_round & (acc != asked) & (acc != 0)),
-            Cover(done_round & (popcount([asked[i] for i in range(n)]) > dut.groups)
-                  & (acc == asked) & asked[n - 1] & asked[0]),
+            Cover(
+                done_round
+                & (popcount([asked[i] for i in range(n)]) > dut.groups)
+                & (acc == asked)
+                & asked[n - 1]
+                & asked[0]
+            ),
             Cover((dut.grant == req) & req.all()),
             Cover((granted == limit) & (limit > n)),
             Cover(waits[n - 1] >= bound - 2),

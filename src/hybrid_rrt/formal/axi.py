@@ -39,7 +39,7 @@ class FreeSystem(wiring.Component):
     output free (``AnySeq``) in every cycle; its Python properties are ``system``'s."""
 
     def __init__(self, system):
-        self._real = None                       # no delegation while the ports are made
+        self._real = None  # no delegation while the ports are made
         super().__init__(system.signature)
         self._real = system
 
@@ -110,14 +110,20 @@ class AxiSpec(Elaboratable):
         sysm = dut.system
         a = regs.addr_bits
 
-        aw = _master_channel(m, dut.s_axi_awvalid, dut.s_axi_awready,
-                             [dut.s_axi_awaddr, dut.s_axi_awprot], "aw")
-        w = _master_channel(m, dut.s_axi_wvalid, dut.s_axi_wready,
-                            [dut.s_axi_wdata, dut.s_axi_wstrb], "w")
-        ar = _master_channel(m, dut.s_axi_arvalid, dut.s_axi_arready,
-                             [dut.s_axi_araddr, dut.s_axi_arprot], "ar")
-        m.d.comb += [dut.s_axi_bready.eq(AnySeq(1)), dut.s_axi_rready.eq(AnySeq(1)),
-                     dut.ext_start.eq(AnySeq(1))]
+        aw = _master_channel(
+            m, dut.s_axi_awvalid, dut.s_axi_awready, [dut.s_axi_awaddr, dut.s_axi_awprot], "aw"
+        )
+        w = _master_channel(
+            m, dut.s_axi_wvalid, dut.s_axi_wready, [dut.s_axi_wdata, dut.s_axi_wstrb], "w"
+        )
+        ar = _master_channel(
+            m, dut.s_axi_arvalid, dut.s_axi_arready, [dut.s_axi_araddr, dut.s_axi_arprot], "ar"
+        )
+        m.d.comb += [
+            dut.s_axi_bready.eq(AnySeq(1)),
+            dut.s_axi_rready.eq(AnySeq(1)),
+            dut.ext_start.eq(AnySeq(1)),
+        ]
         b = dut.s_axi_bvalid & dut.s_axi_bready
         r = dut.s_axi_rvalid & dut.s_axi_rready
 
@@ -125,9 +131,11 @@ class AxiSpec(Elaboratable):
         n_aw, n_w, n_b = (_count(m, e, 3, k) for e, k in ((aw, "n_aw"), (w, "n_w"), (b, "n_b")))
         n_ar, n_r = _count(m, ar, 3, "n_ar"), _count(m, r, 3, "n_r")
         out_aw, out_w, out_ar = (n_aw - n_b)[:3], (n_w - n_b)[:3], (n_ar - n_r)[:3]
-        m.d.comb += [Assert(out_aw <= 1, "at most one write address outstanding"),
-                     Assert(out_w <= 1, "at most one write data outstanding"),
-                     Assert(out_ar <= 1, "at most one read outstanding")]
+        m.d.comb += [
+            Assert(out_aw <= 1, "at most one write address outstanding"),
+            Assert(out_w <= 1, "at most one write data outstanding"),
+            Assert(out_ar <= 1, "at most one read outstanding"),
+        ]
         with m.If(dut.s_axi_bvalid):
             m.d.comb += Assert((out_aw == 1) & (out_w == 1), "BVALID answers a write")
         with m.If(dut.s_axi_rvalid):
@@ -136,13 +144,17 @@ class AxiSpec(Elaboratable):
         # proof invariants: the outstanding requests are the slave's held ones
         aw_full, w_full = probed.signal("aw_full"), probed.signal("w_full")
         idle = probed.in_state("read", "IDLE")
-        m.d.comb += [Assert(out_aw == (aw_full | dut.s_axi_bvalid), "invariant: AW held"),
-                     Assert(out_w == (w_full | dut.s_axi_bvalid), "invariant: W held"),
-                     Assert(~(dut.s_axi_bvalid & (aw_full | w_full)),
-                            "invariant: nothing held while BVALID"),
-                     Assert(out_ar == ~idle, "invariant: a read in progress"),
-                     Assert(dut.s_axi_rvalid == probed.in_state("read", "RESP"),
-                            "invariant: RVALID in RESP")]
+        m.d.comb += [
+            Assert(out_aw == (aw_full | dut.s_axi_bvalid), "invariant: AW held"),
+            Assert(out_w == (w_full | dut.s_axi_bvalid), "invariant: W held"),
+            Assert(
+                ~(dut.s_axi_bvalid & (aw_full | w_full)), "invariant: nothing held while BVALID"
+            ),
+            Assert(out_ar == ~idle, "invariant: a read in progress"),
+            Assert(
+                dut.s_axi_rvalid == probed.in_state("read", "RESP"), "invariant: RVALID in RESP"
+            ),
+        ]
 
         # 2. bounded response
         w_wait = Signal(2)
@@ -155,13 +167,14 @@ class AxiSpec(Elaboratable):
             m.d.sync += r_wait.eq(r_wait + 1)
         with m.Else():
             m.d.sync += r_wait.eq(0)
-        m.d.comb += [Assert(w_wait <= 1, "BVALID within 2 cycles of a write"),
-                     Assert(r_wait <= 1, "RVALID within 2 cycles of a read")]
+        m.d.comb += [
+            Assert(w_wait <= 1, "BVALID within 2 cycles of a write"),
+            Assert(r_wait <= 1, "RVALID within 2 cycles of a read"),
+        ]
 
         # 3. held until READY
         _hold(m, dut.s_axi_bvalid, dut.s_axi_bready, dut.s_axi_bresp, "B")
-        _hold(m, dut.s_axi_rvalid, dut.s_axi_rready,
-              Cat(dut.s_axi_rdata, dut.s_axi_rresp), "R")
+        _hold(m, dut.s_axi_rvalid, dut.s_axi_rready, Cat(dut.s_axi_rdata, dut.s_axi_rresp), "R")
 
         # 4. responses, from the register map
         wr_addr = Signal(a)
@@ -170,12 +183,15 @@ class AxiSpec(Elaboratable):
             m.d.sync += wr_addr.eq(dut.s_axi_awaddr)
         with m.If(ar):
             m.d.sync += rd_addr.eq(dut.s_axi_araddr)
-        cfg_words = [regs.config_address(k, f["name"]) >> 2
-                     for k in range(regs.n) for f in regs.config_fields]
+        cfg_words = [
+            regs.config_address(k, f["name"]) >> 2
+            for k in range(regs.n)
+            for f in regs.config_fields
+        ]
         always = [REGISTERS["CONTROL"] >> 2, REGISTERS["STATUS"] >> 2]
         refusable = [REGISTERS["TARGET"] >> 2] + cfg_words
         wword = wr_addr[2:]
-        locked = sysm.busy | sysm.start        # configuration writes are refused
+        locked = sysm.busy | sysm.start  # configuration writes are refused
         refused = _one_of(wword, refusable) & locked
         w_ok = _one_of(wword, always) | (_one_of(wword, refusable) & ~locked)
         # the response expected, as of the cycle before BVALID rises (the write's cycle)
@@ -183,21 +199,28 @@ class AxiSpec(Elaboratable):
         with m.If(~dut.s_axi_bvalid):
             m.d.sync += [exp_b.eq(Mux(w_ok, OKAY, SLVERR)), was_refused.eq(refused)]
         with m.If(dut.s_axi_bvalid):
-            m.d.comb += Assert(dut.s_axi_bresp == exp_b,
-                               "a write answers SLVERR exactly if unmapped, read-only or refused")
+            m.d.comb += Assert(
+                dut.s_axi_bresp == exp_b,
+                "a write answers SLVERR exactly if unmapped, read-only or refused",
+            )
         rword = rd_addr[2:]
         in_window = rd_addr[a - 1]
         sh = regs.rm_stride.bit_length() - 1
-        slot = rd_addr[sh:a - 1]
+        slot = rd_addr[sh : a - 1]
         field = rd_addr[2:sh]
         r_ok = Signal()
         m.d.comb += r_ok.eq(
-            (in_window & (slot < regs.depth) & (field < len(regs.record_fields))) |
-            (~in_window & (_one_of(rword, [v >> 2 for v in REGISTERS.values()]) |
-                           _one_of(rword, cfg_words))))
+            (in_window & (slot < regs.depth) & (field < len(regs.record_fields)))
+            | (
+                ~in_window
+                & (_one_of(rword, [v >> 2 for v in REGISTERS.values()]) | _one_of(rword, cfg_words))
+            )
+        )
         with m.If(dut.s_axi_rvalid):
-            m.d.comb += Assert(dut.s_axi_rresp == Mux(r_ok, OKAY, SLVERR),
-                               "a read answers SLVERR exactly if unmapped")
+            m.d.comb += Assert(
+                dut.s_axi_rresp == Mux(r_ok, OKAY, SLVERR),
+                "a read answers SLVERR exactly if unmapped",
+            )
             with m.If(~in_window & (rword == REGISTERS["ID"] >> 2)):
                 m.d.comb += Assert(dut.s_axi_rdata == ID_VALUE, "ID reads its value")
         # proof invariants: the addresses held are the slave's

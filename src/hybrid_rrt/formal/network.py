@@ -33,8 +33,18 @@ class NetworkSpec(Elaboratable):
     ``layout`` (:func:`~.streams.tagged_layout`, enough ``seq`` bits that no input wraps within
     the proof's depth)."""
 
-    def __init__(self, dut, *, layout, inputs, capacity, latency, wait, level=None,
-                 tight=("capacity", "latency", "wait")):
+    def __init__(
+        self,
+        dut,
+        *,
+        layout,
+        inputs,
+        capacity,
+        latency,
+        wait,
+        level=None,
+        tight=("capacity", "latency", "wait"),
+    ):
         self.dut = dut
         self.layout = layout
         self.inputs = inputs
@@ -98,8 +108,9 @@ class NetworkSpec(Elaboratable):
         if "capacity" in self.tight:
             m.d.comb += Cover(flights[0] == self.capacity)
         if "latency" in self.tight:
-            m.d.comb += Cover(board.fire & (p.tag == watch.tag) & (p.seq == watch.seq) &
-                              (age == self.latency))
+            m.d.comb += Cover(
+                board.fire & (p.tag == watch.tag) & (p.seq == watch.seq) & (age == self.latency)
+            )
         if "wait" in self.tight:
             m.d.comb += Cover(Cat(*(w == self.wait for w in waits)).any())
         return m

@@ -46,8 +46,10 @@ class PollSpec(Elaboratable):
         probed = elaborate(dut, platform)
         m.submodules.dut = probed.fragment
         watch = Watch(self.layout)
-        sent = [producer(m, dut.a, tag=0, watch=watch, name="a"),
-                producer(m, dut.b, tag=1, watch=watch, name="b")]
+        sent = [
+            producer(m, dut.a, tag=0, watch=watch, name="a"),
+            producer(m, dut.b, tag=1, watch=watch, name="b"),
+        ]
         m.d.comb += dut.o.ready.eq(AnySeq(1))
         board = Scoreboard(m, dut.o, tags=2, watch=watch)
         stalled = stream_rule(m, dut.o, name="o")
@@ -55,16 +57,22 @@ class PollSpec(Elaboratable):
         # 1. in flight: exactly the output register's record
         for t in range(2):
             holds = dut.o.valid & (dut.o.payload.tag == t)
-            m.d.comb += Assert((sent[t] - board.got[t])[:len(sent[t])] == holds,
-                               "a child's records in flight are the output register's")
+            m.d.comb += Assert(
+                (sent[t] - board.got[t])[: len(sent[t])] == holds,
+                "a child's records in flight are the output register's",
+            )
             with m.If(holds):
-                m.d.comb += Assert(dut.o.payload.seq == board.got[t],
-                                   "invariant: the register holds the next record")
+                m.d.comb += Assert(
+                    dut.o.payload.seq == board.got[t],
+                    "invariant: the register holds the next record",
+                )
         # the watched record, while in the register, still has its data
-        with m.If(dut.o.valid & (dut.o.payload.tag == watch.tag) &
-                  (dut.o.payload.seq == watch.seq)):
-            m.d.comb += Assert(dut.o.payload.data == watch.data,
-                               "invariant: the register keeps the watched data")
+        with m.If(
+            dut.o.valid & (dut.o.payload.tag == watch.tag) & (dut.o.payload.seq == watch.seq)
+        ):
+            m.d.comb += Assert(
+                dut.o.payload.data == watch.data, "invariant: the register keeps the watched data"
+            )
 
         # 3. the schedule: the polled child (the turn passes on every cycle the output
         # register is free) is acknowledged if it has a record and the register is free, the
@@ -75,8 +83,10 @@ class PollSpec(Elaboratable):
             m.d.sync += turn.eq(~turn)
         waits = []
         for t, child in enumerate((dut.a, dut.b)):
-            m.d.comb += Assert((child.valid & child.ready) == (child.valid & free & (turn == t)),
-                               "the polled child is acknowledged when the output is free")
+            m.d.comb += Assert(
+                (child.valid & child.ready) == (child.valid & free & (turn == t)),
+                "the polled child is acknowledged when the output is free",
+            )
             missed = Signal(2, name=f"missed{t}")
             with m.If(child.valid & child.ready):
                 m.d.sync += missed.eq(0)

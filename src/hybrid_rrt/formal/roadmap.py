@@ -47,13 +47,17 @@ class RoadmapSpec(Elaboratable):
         ports = len(dut.i)
         mem = dut.memory
         cb = len(dut.count)
-        watch = Watch(self.layout)          # only its data is used: positions are below
+        watch = Watch(self.layout)  # only its data is used: positions are below
         for p in range(ports):
             producer(m, dut.i[p], tag=p, watch=watch, name=f"port{p}")
         target = AnyConst(cb)
         clear = Signal()
-        m.d.comb += [dut.target.eq(target), clear.eq(AnySeq(1)), dut.clear.eq(clear),
-                     dut.r_addr.eq(AnySeq(len(dut.r_addr)))]
+        m.d.comb += [
+            dut.target.eq(target),
+            clear.eq(AnySeq(1)),
+            dut.clear.eq(clear),
+            dut.r_addr.eq(AnySeq(len(dut.r_addr))),
+        ]
         limit = Mux(target > mem.depth, mem.depth, target)
 
         # 1. stored once, in its bank
@@ -71,9 +75,11 @@ class RoadmapSpec(Elaboratable):
         m.d.comb += total.eq(sum(stored))
 
         # 2. the target
-        m.d.comb += [Assert(dut.count <= limit, "count never exceeds the target"),
-                     Assert(total <= limit, "records stored never exceed the target"),
-                     Assert(dut.full == (dut.count >= limit), "full exactly at the target")]
+        m.d.comb += [
+            Assert(dut.count <= limit, "count never exceeds the target"),
+            Assert(total <= limit, "records stored never exceed the target"),
+            Assert(dut.full == (dut.count >= limit), "full exactly at the target"),
+        ]
         with m.If(dut.settled):
             m.d.comb += Assert(dut.count == total, "settled: count is the records stored")
 
@@ -91,12 +97,14 @@ class RoadmapSpec(Elaboratable):
         asked = Signal()
         m.d.sync += asked.eq(have & dut.settled & ~clear & (dut.r_addr == below + w_pos))
         with m.If(asked):
-            m.d.comb += Assert(dut.r_data.as_value() == w_data.as_value(),
-                               "a record is read back at its address")
+            m.d.comb += Assert(
+                dut.r_data.as_value() == w_data.as_value(), "a record is read back at its address"
+            )
 
         m.d.comb += [
-            Cover(dut.full & dut.settled & (limit == mem.depth) &
-                  Cat(*(s != 0 for s in stored)).all()),
+            Cover(
+                dut.full & dut.settled & (limit == mem.depth) & Cat(*(s != 0 for s in stored)).all()
+            ),
             Cover(asked & (w_port == ports - 1) & (w_pos == 1)),
         ]
         return m

@@ -25,8 +25,9 @@ __all__ = ["Scoreboard", "Watch", "producer", "stream_rule", "tagged_layout"]
 
 
 def tagged_layout(tag_bits, seq_bits, data_bits):
-    return data.StructLayout({"tag": unsigned(tag_bits), "seq": unsigned(seq_bits),
-                              "data": unsigned(data_bits)})
+    return data.StructLayout(
+        {"tag": unsigned(tag_bits), "seq": unsigned(seq_bits), "data": unsigned(data_bits)}
+    )
 
 
 class Watch:
@@ -51,8 +52,12 @@ def producer(m, stream, *, tag, watch, valid=None, name):
     data_r = Signal(fields["data"].shape, name=f"{name}_data")
     free_data = AnySeq(fields["data"].shape)
     want = AnySeq(1) if valid is None else valid
-    m.d.comb += [stream.valid.eq(valid_r), stream.payload.tag.eq(tag),
-                 stream.payload.seq.eq(sent), stream.payload.data.eq(data_r)]
+    m.d.comb += [
+        stream.valid.eq(valid_r),
+        stream.payload.tag.eq(tag),
+        stream.payload.seq.eq(sent),
+        stream.payload.data.eq(data_r),
+    ]
     with m.If(stream.valid & stream.ready):
         m.d.sync += sent.eq(sent + 1)
     with m.If(~stream.valid | stream.ready):
@@ -79,8 +84,9 @@ class Scoreboard:
                 m.d.comb += Assert(p.tag < tags, "the output tag is a producer's")
             for t in range(tags):
                 with m.If(p.tag == t):
-                    m.d.comb += Assert(p.seq == self.got[t],
-                                       "each tag's records come out once each, in order")
+                    m.d.comb += Assert(
+                        p.seq == self.got[t], "each tag's records come out once each, in order"
+                    )
                     m.d.sync += self.got[t].eq(self.got[t] + 1)
             with m.If((p.tag == watch.tag) & (p.seq == watch.seq)):
                 m.d.comb += Assert(p.data == watch.data, "a record's data is kept")
@@ -93,6 +99,8 @@ def stream_rule(m, stream, *, name):
     held = Signal.like(stream.payload, name=f"{name}_held")
     m.d.sync += [stalled.eq(stream.valid & ~stream.ready), held.eq(stream.payload)]
     with m.If(stalled):
-        m.d.comb += Assert(stream.valid & (stream.payload.as_value() == held.as_value()),
-                           "valid and payload held until ready")
+        m.d.comb += Assert(
+            stream.valid & (stream.payload.as_value() == held.as_value()),
+            "valid and payload held until ready",
+        )
     return stalled

@@ -77,8 +77,10 @@ def _tree_sum(values):
     """A balanced adder tree (log depth)."""
     values = list(values)
     while len(values) > 1:
-        values = [values[i] + values[i + 1] if i + 1 < len(values) else values[i]
-                  for i in range(0, len(values), 2)]
+        values = [
+            values[i] + values[i + 1] if i + 1 < len(values) else values[i]
+            for i in range(0, len(values), 2)
+        ]
     return values[0]
 
 
@@ -109,11 +111,17 @@ class WriteArbiter(wiring.Component):
         count_bits = check_int(count_bits, "Counter bits", lo=1)
         self._m = m
         self._count_bits = count_bits
-        super().__init__({
-            "request": In(m), "limit": In(count_bits), "clear": In(1),
-            "grant": Out(m), "count": Out(count_bits), "writes": Out(range(m + 1)),
-            "full": Out(1),
-        })
+        super().__init__(
+            {
+                "request": In(m),
+                "limit": In(count_bits),
+                "clear": In(1),
+                "grant": Out(m),
+                "count": Out(count_bits),
+                "writes": Out(range(m + 1)),
+                "full": Out(1),
+            }
+        )
 
     @property
     def m(self):
@@ -132,12 +140,12 @@ class WriteArbiter(wiring.Component):
         mod = Module()
         m, cb, G = self._m, self._count_bits, self.groups
         req = self.request
-        remaining = Signal(cb)                  # limit - count - writes (registered)
-        roomy = Signal()                        # remaining > margin, a cycle ago
-        rem_left = Signal(range(m + 1))         # tight walk: room left in this round
+        remaining = Signal(cb)  # limit - count - writes (registered)
+        roomy = Signal()  # remaining > margin, a cycle ago
+        rem_left = Signal(range(m + 1))  # tight walk: room left in this round
         group = Signal(range(G))
-        snap = Signal(m)                        # tight walk: the requests it walks
-        grant_all = Signal()                    # every request is granted in this cycle
+        snap = Signal(m)  # tight walk: the requests it walks
+        grant_all = Signal()  # every request is granted in this cycle
         walking = Signal()
 
         # the node count and the room, from registers only
@@ -152,11 +160,12 @@ class WriteArbiter(wiring.Component):
             for g in range(G):
                 with mod.Case(g):
                     lo, hi = g * TABLE_INPUTS, min(m, (g + 1) * TABLE_INPUTS)
-                    mod.d.comb += walk_bits[:hi - lo].eq(snap[lo:hi])
+                    mod.d.comb += walk_bits[: hi - lo].eq(snap[lo:hi])
         offs, cnt = group_table(mod, [walk_bits[i] for i in range(TABLE_INPUTS)], "walk")
         walk_grant = Signal(TABLE_INPUTS)
-        mod.d.comb += walk_grant.eq(Cat(*(walk_bits[i] & (offs[i] < rem_left)
-                                          for i in range(TABLE_INPUTS))))
+        mod.d.comb += walk_grant.eq(
+            Cat(*(walk_bits[i] & (offs[i] < rem_left) for i in range(TABLE_INPUTS)))
+        )
         taken = Signal(range(TABLE_INPUTS + 1))
         mod.d.comb += taken.eq(Mux(cnt < rem_left, cnt, rem_left))
 
@@ -166,7 +175,7 @@ class WriteArbiter(wiring.Component):
             for g in range(G):
                 with mod.Case(g):
                     lo, hi = g * TABLE_INPUTS, min(m, (g + 1) * TABLE_INPUTS)
-                    mod.d.comb += walk_vec[lo:hi].eq(walk_grant[:hi - lo])
+                    mod.d.comb += walk_vec[lo:hi].eq(walk_grant[: hi - lo])
         mod.d.comb += self.grant.eq(Mux(grant_all, req, 0) | Mux(walking, walk_vec & req, 0))
 
         # every grant is counted: the group tables' counts of the requests, summed by a tree
@@ -176,14 +185,19 @@ class WriteArbiter(wiring.Component):
             bits = [req[i] for i in range(g * TABLE_INPUTS, min(m, (g + 1) * TABLE_INPUTS))]
             counts.append(group_table(mod, bits, f"cnt{g}")[1])
         with mod.If(self.clear):
-            mod.d.sync += [self.count.eq(0), self.writes.eq(0), remaining.eq(self.limit),
-                           roomy.eq(0)]
+            mod.d.sync += [
+                self.count.eq(0),
+                self.writes.eq(0),
+                remaining.eq(self.limit),
+                roomy.eq(0),
+            ]
         with mod.Else():
-            mod.d.sync += [self.count.eq(nxt),
-                           self.writes.eq(Mux(grant_all, _tree_sum(counts),
-                                              Mux(walking, taken, 0))),
-                           remaining.eq(Mux(nxt < self.limit, self.limit - nxt, 0)),
-                           roomy.eq(remaining > self.margin)]
+            mod.d.sync += [
+                self.count.eq(nxt),
+                self.writes.eq(Mux(grant_all, _tree_sum(counts), Mux(walking, taken, 0))),
+                remaining.eq(Mux(nxt < self.limit, self.limit - nxt, 0)),
+                roomy.eq(remaining > self.margin),
+            ]
 
         with mod.FSM(name="mode"):
             with mod.State("ROOMY"):
@@ -193,7 +207,7 @@ class WriteArbiter(wiring.Component):
                     mod.d.comb += grant_all.eq(1)
                 with mod.Else():
                     mod.next = "GRANT"
-            with mod.State("GRANT"):            # the room is exact: nothing in flight
+            with mod.State("GRANT"):  # the room is exact: nothing in flight
                 with mod.If(self.clear | (remaining > self.margin)):
                     mod.next = "ROOMY"
                 with mod.Elif(remaining >= m):
@@ -210,7 +224,7 @@ class WriteArbiter(wiring.Component):
                     mod.d.sync += [rem_left.eq(rem_left - taken), group.eq(group + 1)]
                     with mod.If((group == G - 1) | (rem_left == taken)):
                         mod.next = "WAIT"
-            with mod.State("WAIT"):             # let the last grants reach the count
+            with mod.State("WAIT"):  # let the last grants reach the count
                 mod.next = "GRANT"
                 with mod.If(self.clear):
                     mod.next = "ROOMY"

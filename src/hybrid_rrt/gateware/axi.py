@@ -72,6 +72,7 @@ data.
 The register map (offsets, fields, the documented table) is :mod:`.regmap`; this module
 re-exports it, so ``from hybrid_rrt.gateware.axi import RegisterMap, REGISTERS, ...`` works.
 """
+
 from amaranth import Cat, Const, Module, Mux, ResetInserter, Signal, Value
 from amaranth.lib import wiring
 from amaranth.lib.wiring import In, Out
@@ -81,14 +82,39 @@ from ..model.explore import ExplorationPlan
 from .cordic import DEFAULT_UNROLL
 from .cordic_pipe import DEFAULT_CORDIC_SHARE
 from .core import config_layout, config_value
-from .regmap import (CFG_BASE, CONTROL_BITS, ID_VALUE, KINEMATICS_CODES, MAP_EDGE_MAX, OKAY,
-                     REGISTERS, SLVERR, STATUS_BITS, RegisterMap, layout_fields, register_map,
-                     register_table)
+from .regmap import (
+    CFG_BASE,
+    CONTROL_BITS,
+    ID_VALUE,
+    KINEMATICS_CODES,
+    MAP_EDGE_MAX,
+    OKAY,
+    REGISTERS,
+    SLVERR,
+    STATUS_BITS,
+    RegisterMap,
+    layout_fields,
+    register_map,
+    register_table,
+)
 from .system import ARCHS, RrtSystem
 
-__all__ = ["RrtAxiLite", "RegisterMap", "register_map", "register_table", "layout_fields",
-           "ID_VALUE", "KINEMATICS_CODES", "REGISTERS", "CONTROL_BITS", "STATUS_BITS",
-           "CFG_BASE", "MAP_EDGE_MAX", "OKAY", "SLVERR"]
+__all__ = [
+    "RrtAxiLite",
+    "RegisterMap",
+    "register_map",
+    "register_table",
+    "layout_fields",
+    "ID_VALUE",
+    "KINEMATICS_CODES",
+    "REGISTERS",
+    "CONTROL_BITS",
+    "STATUS_BITS",
+    "CFG_BASE",
+    "MAP_EDGE_MAX",
+    "OKAY",
+    "SLVERR",
+]
 
 
 class RrtAxiLite(wiring.Component):
@@ -121,47 +147,89 @@ class RrtAxiLite(wiring.Component):
         STATUS.REFUSED or STATUS.BUS_ERROR.
     """
 
-    def __init__(self, plan, *, arch, m=None, comb_cores=None, depth=None, unroll=DEFAULT_UNROLL,
-                 fifo_depth=16, target=None, map_load=False,
-                 cordic_share=DEFAULT_CORDIC_SHARE):
+    def __init__(
+        self,
+        plan,
+        *,
+        arch,
+        m=None,
+        comb_cores=None,
+        depth=None,
+        unroll=DEFAULT_UNROLL,
+        fifo_depth=16,
+        target=None,
+        map_load=False,
+        cordic_share=DEFAULT_CORDIC_SHARE,
+    ):
         if not isinstance(plan, ExplorationPlan):
             raise TypeError(f"Plan must be an ExplorationPlan, not {plan!r}")
         if not isinstance(map_load, bool):
             raise TypeError(f"Map load must be a bool, not {map_load!r}")
         if map_load and max(plan.grid.storage_shape) > MAP_EDGE_MAX:
-            raise ValueError(f"A loadable map's storage edges must be at most {MAP_EDGE_MAX}, "
-                             f"not {plan.grid.storage_shape!r}")
+            raise ValueError(
+                f"A loadable map's storage edges must be at most {MAP_EDGE_MAX}, "
+                f"not {plan.grid.storage_shape!r}"
+            )
         self._map_load = map_load
         if arch not in ARCHS:
             raise ValueError(f"Architecture must be one of {', '.join(ARCHS)}, not {arch!r}")
-        self._system = RrtSystem(plan, arch=arch, m=m, comb_cores=comb_cores, depth=depth,
-                                 unroll=unroll, fifo_depth=fifo_depth, runtime_config="all",
-                                 map_load=map_load, cordic_share=cordic_share)
+        self._system = RrtSystem(
+            plan,
+            arch=arch,
+            m=m,
+            comb_cores=comb_cores,
+            depth=depth,
+            unroll=unroll,
+            fifo_depth=fifo_depth,
+            runtime_config="all",
+            map_load=map_load,
+            cordic_share=cordic_share,
+        )
         self._plan = plan
         self._arch = arch
         depth = self._system.depth
         if target is None:
             target = min(depth, 65535)
         self._target = check_int(target, "Target", lo=0, hi=65535)
-        self._regs = RegisterMap(plan.kinematics, n=plan.n, depth=depth,
-                                 index_bits=self._system.index_bits,
-                                 core_bits=self._system.core_bits,
-                                 coord_bits=self._system.coord_bits,
-                                 map_shape=plan.grid.storage_shape if map_load else None)
+        self._regs = RegisterMap(
+            plan.kinematics,
+            n=plan.n,
+            depth=depth,
+            index_bits=self._system.index_bits,
+            core_bits=self._system.core_bits,
+            coord_bits=self._system.coord_bits,
+            map_shape=plan.grid.storage_shape if map_load else None,
+        )
         a = self._regs.addr_bits
-        super().__init__({
-            "s_axi_awaddr": In(a), "s_axi_awprot": In(3), "s_axi_awvalid": In(1),
-            "s_axi_awready": Out(1),
-            "s_axi_wdata": In(32), "s_axi_wstrb": In(4), "s_axi_wvalid": In(1),
-            "s_axi_wready": Out(1),
-            "s_axi_bresp": Out(2), "s_axi_bvalid": Out(1), "s_axi_bready": In(1),
-            "s_axi_araddr": In(a), "s_axi_arprot": In(3), "s_axi_arvalid": In(1),
-            "s_axi_arready": Out(1),
-            "s_axi_rdata": Out(32), "s_axi_rresp": Out(2), "s_axi_rvalid": Out(1),
-            "s_axi_rready": In(1),
-            "irq": Out(1), "ext_start": In(1),
-            "busy": Out(1), "done": Out(1), "incomplete": Out(1), "error": Out(1),
-        })
+        super().__init__(
+            {
+                "s_axi_awaddr": In(a),
+                "s_axi_awprot": In(3),
+                "s_axi_awvalid": In(1),
+                "s_axi_awready": Out(1),
+                "s_axi_wdata": In(32),
+                "s_axi_wstrb": In(4),
+                "s_axi_wvalid": In(1),
+                "s_axi_wready": Out(1),
+                "s_axi_bresp": Out(2),
+                "s_axi_bvalid": Out(1),
+                "s_axi_bready": In(1),
+                "s_axi_araddr": In(a),
+                "s_axi_arprot": In(3),
+                "s_axi_arvalid": In(1),
+                "s_axi_arready": Out(1),
+                "s_axi_rdata": Out(32),
+                "s_axi_rresp": Out(2),
+                "s_axi_rvalid": Out(1),
+                "s_axi_rready": In(1),
+                "irq": Out(1),
+                "ext_start": In(1),
+                "busy": Out(1),
+                "done": Out(1),
+                "incomplete": Out(1),
+                "error": Out(1),
+            }
+        )
 
     @property
     def regs(self):
@@ -197,12 +265,18 @@ class RrtAxiLite(wiring.Component):
         regs = self._regs
         return {
             "ID": ID_VALUE,
-            "INFO": regs.n | len(regs.config_fields) << 8 | len(regs.record_fields) << 16 |
-            KINEMATICS_CODES.index(regs.kinematics.name) << 24,
+            "INFO": regs.n
+            | len(regs.config_fields) << 8
+            | len(regs.record_fields) << 16
+            | KINEMATICS_CODES.index(regs.kinematics.name) << 24,
             "ARCH": ARCHS.index(self._arch) | len(self._system.comb_cores) << 8,
-            "DEPTH": regs.depth, "CFG_BASE": CFG_BASE, "CFG_STRIDE": regs.cfg_stride,
-            "RM_BASE": regs.rm_base, "RM_STRIDE": regs.rm_stride,
-            "MAP_BASE": regs.map_base, "MAP_WORDS": regs.map_words,
+            "DEPTH": regs.depth,
+            "CFG_BASE": CFG_BASE,
+            "CFG_STRIDE": regs.cfg_stride,
+            "RM_BASE": regs.rm_base,
+            "RM_STRIDE": regs.rm_stride,
+            "MAP_BASE": regs.map_base,
+            "MAP_WORDS": regs.map_words,
             "MAP_SHAPE": regs.map_shape_word,
         }
 
@@ -212,41 +286,44 @@ class RrtAxiLite(wiring.Component):
         plan = self._plan
         a = regs.addr_bits
         sysm = self._system
-        soft = Signal()                       # one-cycle soft reset of the accelerator
+        soft = Signal()  # one-cycle soft reset of the accelerator
         m.submodules.system = ResetInserter(soft)(sysm)
 
         # -- configuration registers (reset: the plan) -------------------------------------
         layout = config_layout(plan.kinematics)
-        cfgs = [Signal(layout, init=config_value(c), name=f"cfg{k}")
-                for k, c in enumerate(plan.configs)]
+        cfgs = [
+            Signal(layout, init=config_value(c), name=f"cfg{k}") for k, c in enumerate(plan.configs)
+        ]
         for k, cfg in enumerate(cfgs):
             m.d.comb += sysm.config[k].eq(cfg)
         target = Signal(16, init=self._target)
         m.d.comb += sysm.target.eq(target)
 
         # -- run control, counters, interrupt ----------------------------------------------
-        start_req = Signal()                  # CONTROL.START, one cycle
+        start_req = Signal()  # CONTROL.START, one cycle
         irq_en = Signal(init=1)
         irq_pending = Signal()
         refused = Signal()
         bus_error = Signal()
         cycles = Signal(64)
-        cycles_hi = Signal(32)                # latched by a CYCLES_LO read
+        cycles_hi = Signal(32)  # latched by a CYCLES_LO read
         done_q = Signal()
         sys_start = Signal()
         start_accept = Signal()
-        loading = Signal()                    # the map loader is writing a word's cells
-        m.d.comb += [sys_start.eq((start_req | self.ext_start) & ~loading),
-                     sysm.start.eq(sys_start),
-                     start_accept.eq(sys_start & ~sysm.busy & ~soft)]
-        locked = Signal()                     # configuration writes are refused
+        loading = Signal()  # the map loader is writing a word's cells
+        m.d.comb += [
+            sys_start.eq((start_req | self.ext_start) & ~loading),
+            sysm.start.eq(sys_start),
+            start_accept.eq(sys_start & ~sysm.busy & ~soft),
+        ]
+        locked = Signal()  # configuration writes are refused
         m.d.comb += locked.eq(sysm.busy | sys_start)
         with m.If(soft | start_accept):
             m.d.sync += cycles.eq(0)
         with m.Elif(sysm.busy):
             m.d.sync += cycles.eq(cycles + 1)
 
-        w1c = Signal(3)                       # STATUS bits IRQ, REFUSED, BUS_ERROR written 1
+        w1c = Signal(3)  # STATUS bits IRQ, REFUSED, BUS_ERROR written 1
         ctl_start = Signal()
         ctl_soft = Signal()
         wr_bus_err = Signal()
@@ -258,14 +335,20 @@ class RrtAxiLite(wiring.Component):
             m.d.sync += irq_pending.eq(0)
         with m.Else():
             m.d.sync += irq_pending.eq((irq_pending & ~(w1c[0] | start_accept)) | done_rise)
-        m.d.sync += [refused.eq((refused & ~w1c[1]) | wr_refused),
-                     bus_error.eq((bus_error & ~w1c[2]) | wr_bus_err | rd_bus_err)]
+        m.d.sync += [
+            refused.eq((refused & ~w1c[1]) | wr_refused),
+            bus_error.eq((bus_error & ~w1c[2]) | wr_bus_err | rd_bus_err),
+        ]
         # STATUS.IRQ (and the line) from the cycle DONE rises, so no read sees DONE without it
         irq_now = Signal()
         m.d.comb += irq_now.eq(irq_pending | (done_rise & ~soft))
-        m.d.comb += [self.irq.eq(irq_now & irq_en), self.busy.eq(sysm.busy),
-                     self.done.eq(sysm.done), self.incomplete.eq(sysm.incomplete),
-                     self.error.eq(refused | bus_error)]
+        m.d.comb += [
+            self.irq.eq(irq_now & irq_en),
+            self.busy.eq(sysm.busy),
+            self.done.eq(sysm.done),
+            self.incomplete.eq(sysm.incomplete),
+            self.error.eq(refused | bus_error),
+        ]
         status = Cat(sysm.busy, sysm.done, sysm.incomplete, irq_now, refused, bus_error)
 
         info = self.info_words()
@@ -278,8 +361,10 @@ class RrtAxiLite(wiring.Component):
         w_data = Signal(32)
         w_strb = Signal(4)
         bvalid = self.s_axi_bvalid
-        m.d.comb += [self.s_axi_awready.eq(~aw_full & ~bvalid),
-                     self.s_axi_wready.eq(~w_full & ~bvalid)]
+        m.d.comb += [
+            self.s_axi_awready.eq(~aw_full & ~bvalid),
+            self.s_axi_wready.eq(~w_full & ~bvalid),
+        ]
         with m.If(self.s_axi_awvalid & self.s_axi_awready):
             m.d.sync += [aw_full.eq(1), aw_addr.eq(self.s_axi_awaddr)]
         with m.If(self.s_axi_wvalid & self.s_axi_wready):
@@ -294,7 +379,7 @@ class RrtAxiLite(wiring.Component):
             return ((cur & ~mask) | (w_data & mask))[:width]
 
         # -- map loader: one word's 32 cells, one per cycle, into every map copy -----------
-        map_start = Signal()                  # a map word write taken this cycle
+        map_start = Signal()  # a map word write taken this cycle
         if self._map_load:
             cells = regs.map_cells
             cell_bits = max(1, (cells - 1).bit_length())
@@ -303,48 +388,69 @@ class RrtAxiLite(wiring.Component):
             ld_cell = Signal(cell_bits)
             ld_left = Signal(range(33))
             m.d.comb += loading.eq(ld_left != 0)
-            m.d.comb += [sysm.map_load.addr.eq(ld_cell), sysm.map_load.data.eq(ld_data[0]),
-                         sysm.map_load.en.eq(loading & ld_mask[0])]
+            m.d.comb += [
+                sysm.map_load.addr.eq(ld_cell),
+                sysm.map_load.data.eq(ld_data[0]),
+                sysm.map_load.en.eq(loading & ld_mask[0]),
+            ]
             with m.If(loading):
-                m.d.sync += [ld_data.eq(ld_data >> 1), ld_mask.eq(ld_mask >> 1),
-                             ld_cell.eq(ld_cell + 1), ld_left.eq(ld_left - 1)]
+                m.d.sync += [
+                    ld_data.eq(ld_data >> 1),
+                    ld_mask.eq(ld_mask >> 1),
+                    ld_cell.eq(ld_cell + 1),
+                    ld_left.eq(ld_left - 1),
+                ]
             word_bits = max(0, (regs.map_words - 1).bit_length())
             in_map = Signal()
-            m.d.comb += in_map.eq(~aw_addr[a - 1] &
-                                  (aw_addr[2:a - 1] >= (regs.map_base >> 2)) &
-                                  (aw_addr[2:a - 1] < (regs.map_base >> 2) + regs.map_words))
-            valid_cells = (1 << min(cells, 32)) - 1       # a map under 32 cells: its bits only
+            m.d.comb += in_map.eq(
+                ~aw_addr[a - 1]
+                & (aw_addr[2 : a - 1] >= (regs.map_base >> 2))
+                & (aw_addr[2 : a - 1] < (regs.map_base >> 2) + regs.map_words)
+            )
+            valid_cells = (1 << min(cells, 32)) - 1  # a map under 32 cells: its bits only
             with m.If(map_start):
-                m.d.sync += [ld_data.eq(w_data), ld_mask.eq(mask & valid_cells),
-                             ld_cell.eq(Cat(Const(0, 5), aw_addr[2:2 + word_bits])
-                                        if word_bits else 0),
-                             ld_left.eq(32)]
+                m.d.sync += [
+                    ld_data.eq(w_data),
+                    ld_mask.eq(mask & valid_cells),
+                    ld_cell.eq(Cat(Const(0, 5), aw_addr[2 : 2 + word_bits]) if word_bits else 0),
+                    ld_left.eq(32),
+                ]
         else:
             in_map = Const(0)
 
         do_write = Signal()
         m.d.comb += do_write.eq(aw_full & w_full & ~bvalid & ~loading)
         with m.If(do_write):
-            m.d.sync += [bvalid.eq(1), aw_full.eq(0), w_full.eq(0),
-                         self.s_axi_bresp.eq(Mux(wr_bus_err | wr_refused, SLVERR, OKAY))]
-            with m.If(aw_addr[a - 1]):                      # the roadmap window: read-only
+            m.d.sync += [
+                bvalid.eq(1),
+                aw_full.eq(0),
+                w_full.eq(0),
+                self.s_axi_bresp.eq(Mux(wr_bus_err | wr_refused, SLVERR, OKAY)),
+            ]
+            with m.If(aw_addr[a - 1]):  # the roadmap window: read-only
                 m.d.comb += wr_bus_err.eq(1)
-            with m.Elif(in_map):                            # the map window: write-only
+            with m.Elif(in_map):  # the map window: write-only
                 with m.If(locked):
                     m.d.comb += wr_refused.eq(1)
                 with m.Else():
                     m.d.comb += map_start.eq(1)
             with m.Else():
-                with m.Switch(aw_addr[2:a - 1]):
+                with m.Switch(aw_addr[2 : a - 1]):
                     with m.Case(REGISTERS["CONTROL"] >> 2):
                         with m.If(w_strb[0]):
-                            m.d.comb += [ctl_start.eq(w_data[CONTROL_BITS["START"]] &
-                                                      ~w_data[CONTROL_BITS["SOFT_RESET"]]),
-                                         ctl_soft.eq(w_data[CONTROL_BITS["SOFT_RESET"]])]
+                            m.d.comb += [
+                                ctl_start.eq(
+                                    w_data[CONTROL_BITS["START"]]
+                                    & ~w_data[CONTROL_BITS["SOFT_RESET"]]
+                                ),
+                                ctl_soft.eq(w_data[CONTROL_BITS["SOFT_RESET"]]),
+                            ]
                             m.d.sync += irq_en.eq(w_data[CONTROL_BITS["IRQ_EN"]])
                     with m.Case(REGISTERS["STATUS"] >> 2):
                         with m.If(w_strb[0]):
-                            m.d.comb += w1c.eq(w_data[STATUS_BITS["IRQ"]:STATUS_BITS["BUS_ERROR"] + 1])
+                            m.d.comb += w1c.eq(
+                                w_data[STATUS_BITS["IRQ"] : STATUS_BITS["BUS_ERROR"] + 1]
+                            )
                     with m.Case(REGISTERS["TARGET"] >> 2):
                         with m.If(locked):
                             m.d.comb += wr_refused.eq(1)
@@ -357,29 +463,31 @@ class RrtAxiLite(wiring.Component):
                                 with m.If(locked):
                                     m.d.comb += wr_refused.eq(1)
                                 with m.Else():
-                                    sl = raw[f["offset"]:f["offset"] + f["width"]]
+                                    sl = raw[f["offset"] : f["offset"] + f["width"]]
                                     m.d.sync += sl.eq(merged(sl, f["width"], f["signed"]))
-                    with m.Default():                       # read-only or unmapped
+                    with m.Default():  # read-only or unmapped
                         m.d.comb += wr_bus_err.eq(1)
 
         # -- read channel ------------------------------------------------------------------
         rd_addr = Signal(a)
         rvalid = self.s_axi_rvalid
-        sh = regs.rm_stride.bit_length() - 1                # record index starts at bit sh
+        sh = regs.rm_stride.bit_length() - 1  # record index starts at bit sh
         rb = len(sysm.r_addr)
         with m.FSM(name="read"):
             with m.State("IDLE"):
-                m.d.comb += [self.s_axi_arready.eq(1),
-                             sysm.r_addr.eq(self.s_axi_araddr[sh:sh + rb])]
+                m.d.comb += [
+                    self.s_axi_arready.eq(1),
+                    sysm.r_addr.eq(self.s_axi_araddr[sh : sh + rb]),
+                ]
                 with m.If(self.s_axi_arvalid):
                     m.d.sync += rd_addr.eq(self.s_axi_araddr)
                     m.next = "DATA"
-            with m.State("DATA"):                           # the roadmap port's data is here
-                m.d.comb += sysm.r_addr.eq(rd_addr[sh:sh + rb])
+            with m.State("DATA"):  # the roadmap port's data is here
+                m.d.comb += sysm.r_addr.eq(rd_addr[sh : sh + rb])
                 rdata = Signal(32)
                 rd_err = Signal()
                 with m.If(rd_addr[a - 1]):
-                    index = rd_addr[sh:a - 1]
+                    index = rd_addr[sh : a - 1]
                     rec = Value.cast(sysm.r_data)
                     with m.If(index >= regs.depth):
                         m.d.comb += rd_err.eq(1)
@@ -387,12 +495,12 @@ class RrtAxiLite(wiring.Component):
                         with m.Switch(rd_addr[2:sh]):
                             for f in regs.record_fields:
                                 with m.Case(f["word"]):
-                                    v = rec[f["offset"]:f["offset"] + f["width"]]
+                                    v = rec[f["offset"] : f["offset"] + f["width"]]
                                     m.d.comb += rdata.eq(v.as_signed() if f["signed"] else v)
                             with m.Default():
                                 m.d.comb += rd_err.eq(1)
                 with m.Else():
-                    with m.Switch(rd_addr[2:a - 1]):
+                    with m.Switch(rd_addr[2 : a - 1]):
                         for off, value in ro_words.items():
                             with m.Case(off >> 2):
                                 m.d.comb += rdata.eq(value)
@@ -413,16 +521,19 @@ class RrtAxiLite(wiring.Component):
                             raw = Value.cast(cfg)
                             for f in regs.config_fields:
                                 with m.Case(regs.config_address(k, f["name"]) >> 2):
-                                    v = raw[f["offset"]:f["offset"] + f["width"]]
+                                    v = raw[f["offset"] : f["offset"] + f["width"]]
                                     m.d.comb += rdata.eq(v.as_signed() if f["signed"] else v)
                         with m.Default():
                             m.d.comb += rd_err.eq(1)
                 m.d.comb += rd_bus_err.eq(rd_err)
-                m.d.sync += [self.s_axi_rdata.eq(Mux(rd_err, 0, rdata)),
-                             self.s_axi_rresp.eq(Mux(rd_err, SLVERR, OKAY)), rvalid.eq(1)]
+                m.d.sync += [
+                    self.s_axi_rdata.eq(Mux(rd_err, 0, rdata)),
+                    self.s_axi_rresp.eq(Mux(rd_err, SLVERR, OKAY)),
+                    rvalid.eq(1),
+                ]
                 m.next = "RESP"
             with m.State("RESP"):
-                m.d.comb += sysm.r_addr.eq(rd_addr[sh:sh + rb])
+                m.d.comb += sysm.r_addr.eq(rd_addr[sh : sh + rb])
                 with m.If(self.s_axi_rready):
                     m.d.sync += rvalid.eq(0)
                     m.next = "IDLE"

@@ -56,7 +56,7 @@ from .splitmem import DISTRIBUTED, SplitMemory
 __all__ = ["BoxTreeUnit"]
 
 _FIFO_DEPTH = 8
-_FIFO_SLACK = 4          # boxes that can be in flight in the bound pipeline
+_FIFO_SLACK = 4  # boxes that can be in flight in the bound pipeline
 
 
 def _log2(n):
@@ -100,19 +100,33 @@ class BoxTreeUnit(wiring.Component):
         self._tag_bits = bits_for(self._levels)
         ndim = self._dims
         d2_bits = 2 * (coord_bits + 1) + 2
-        super().__init__({
-            "clear": In(1), "ready": Out(1), "q_ready": Out(1), "done": Out(1),
-            "count": Out(self._idx_bits + 1), "full": Out(1),
-            "level": Out(self._tag_bits),
-            "ins_start": In(1), "ins_state": In(state_layout(kinematics)),
-            "q_start": In(1), "q_sample": In(position_layout(ndim)),
-            "c_start": In(1), "c_index": In(self._idx_bits), "c_state": In(state_layout(kinematics)),
-            "c_taken": Out(1),
-            "r_index": Out(self._idx_bits), "r_state": Out(state_layout(kinematics)),
-            "r_d2": Out(d2_bits),
-            "considered": Out(32), "box_reads": Out(32), "node_reads": Out(32),
-            "rings": Out(32), "rebuild_nodes": Out(32),
-        })
+        super().__init__(
+            {
+                "clear": In(1),
+                "ready": Out(1),
+                "q_ready": Out(1),
+                "done": Out(1),
+                "count": Out(self._idx_bits + 1),
+                "full": Out(1),
+                "level": Out(self._tag_bits),
+                "ins_start": In(1),
+                "ins_state": In(state_layout(kinematics)),
+                "q_start": In(1),
+                "q_sample": In(position_layout(ndim)),
+                "c_start": In(1),
+                "c_index": In(self._idx_bits),
+                "c_state": In(state_layout(kinematics)),
+                "c_taken": Out(1),
+                "r_index": Out(self._idx_bits),
+                "r_state": Out(state_layout(kinematics)),
+                "r_d2": Out(d2_bits),
+                "considered": Out(32),
+                "box_reads": Out(32),
+                "node_reads": Out(32),
+                "rings": Out(32),
+                "rebuild_nodes": Out(32),
+            }
+        )
 
     @property
     def capacity(self):
@@ -126,8 +140,7 @@ class BoxTreeUnit(wiring.Component):
     def word_layout(self):
         fields = {}
         for f in self._kin.fields:
-            fields[f] = signed(16) if f in self._kin.angle_fields else \
-                unsigned(self._coord_bits)
+            fields[f] = signed(16) if f in self._kin.angle_fields else unsigned(self._coord_bits)
         return data.StructLayout(fields)
 
     def elaborate(self, platform):
@@ -160,10 +173,12 @@ class BoxTreeUnit(wiring.Component):
         # heads take the core's second RAMB18. Measured on the N = 64 core (Yosys): 1 RAMB18 +
         # 1 RAMB36 and 3,158 LUT before, 2 RAMB18 and 3,289 LUT now; heads in LUT RAM as well
         # would be 1 RAMB18 and 3,403 LUT, and LUTs are the scarcer resource.
-        m.submodules.node_mem = node_mem = SplitMemory(word, self._capacity,
-                                                       distributed=kin.angle_fields)
-        m.submodules.next_mem = next_mem = Memory(shape=ptr, depth=self._capacity, init=[],
-                                                  attrs=DISTRIBUTED)
+        m.submodules.node_mem = node_mem = SplitMemory(
+            word, self._capacity, distributed=kin.angle_fields
+        )
+        m.submodules.next_mem = next_mem = Memory(
+            shape=ptr, depth=self._capacity, init=[], attrs=DISTRIBUTED
+        )
         m.submodules.head_mem = head_mem = Memory(shape=head, depth=n_boxes, init=[])
         node_rd = node_mem.read
         next_rd = next_mem.read_port()
@@ -175,12 +190,16 @@ class BoxTreeUnit(wiring.Component):
         # -- state ----------------------------------------------------------------------------
         count = Signal(idx_bits + 1)
         level = Signal(tag_bits, init=L)
-        m.d.comb += [self.count.eq(count), self.level.eq(level),
-                     self.full.eq(count == self._capacity)]
+        m.d.comb += [
+            self.count.eq(count),
+            self.level.eq(level),
+            self.full.eq(count == self._capacity),
+        ]
 
         # Per-level constants, indexed by `level`.
         def level_table(fn, shape):
             return Array(Const(fn(j), shape) for j in range(L + 1))
+
         # Relative coordinates (p - origin) and box edges stay within +-2**(cb+1): the map,
         # and a power-of-two box grid over a region of it.
         pw = cb_bits + 3
@@ -192,8 +211,11 @@ class BoxTreeUnit(wiring.Component):
             mlo = Signal(ew, name=f"max_lo{a}")
             m.d.comb += [
                 dmax.eq(level_table(lambda j, a=a: max(1, g0[a] >> j) - 1, unsigned(bw[a]))[level]),
-                mlo.eq(level_table(lambda j, a=a: (max(1, g0[a] >> j) - 1) << (grid.shift + j),
-                                   unsigned(ew))[level]),
+                mlo.eq(
+                    level_table(
+                        lambda j, a=a: (max(1, g0[a] >> j) - 1) << (grid.shift + j), unsigned(ew)
+                    )[level]
+                ),
             ]
             dim_max.append(dmax)
             max_lo.append(mlo)
@@ -201,8 +223,11 @@ class BoxTreeUnit(wiring.Component):
         lo_mask = Signal(ew)
         m.d.comb += [
             B.eq(level_table(lambda j: 1 << (grid.shift + j), unsigned(ew))[level]),
-            lo_mask.eq(level_table(lambda j: ~((1 << (grid.shift + j)) - 1) & ((1 << ew) - 1),
-                                   unsigned(ew))[level]),
+            lo_mask.eq(
+                level_table(
+                    lambda j: ~((1 << (grid.shift + j)) - 1) & ((1 << ew) - 1), unsigned(ew)
+                )[level]
+            ),
         ]
 
         # -- box_of: one shared combinational unit ---------------------------------------------
@@ -215,8 +240,10 @@ class BoxTreeUnit(wiring.Component):
         shifted = []
         for a in range(ndim):
             q = Signal(signed(pw), name=f"bo_q{a}")
-            m.d.comb += [bo_rel[a].eq(bo_in[a][:pw].as_signed() - grid.origin[a]),
-                         q.eq((bo_rel[a] >> grid.shift) >> level)]
+            m.d.comb += [
+                bo_rel[a].eq(bo_in[a][:pw].as_signed() - grid.origin[a]),
+                q.eq((bo_rel[a] >> grid.shift) >> level),
+            ]
             m.d.comb += [
                 bo_box[a].eq(Mux(q < 0, 0, Mux(q > dim_max[a], dim_max[a], q))),
                 bo_lo[a].eq(Mux(q < 0, 0, Mux(q > dim_max[a], max_lo[a], bo_rel[a] & lo_mask))),
@@ -243,7 +270,7 @@ class BoxTreeUnit(wiring.Component):
         cbox = [Signal(bw[a], name=f"cbox{a}") for a in range(ndim)]
         clo = [Signal(ew, name=f"clo{a}") for a in range(ndim)]
         r = Signal(rw)
-        rB = Signal(ew + 1)                   # r * B
+        rB = Signal(ew + 1)  # r * B
         best_valid = Signal()
         best_d2 = Signal(len(self.r_d2))
         best_idx = Signal(idx_bits)
@@ -251,8 +278,8 @@ class BoxTreeUnit(wiring.Component):
         ring_best = Signal(len(self.r_d2))
 
         # Ring extent per axis (in-grid box range and the lo edge of its first box).
-        rlo = [Signal(signed(rw + 1), name=f"rlo{a}") for a in range(ndim)]   # cbox - r
-        rhi = [Signal(signed(rw + 2), name=f"rhi{a}") for a in range(ndim)]   # cbox + r
+        rlo = [Signal(signed(rw + 1), name=f"rlo{a}") for a in range(ndim)]  # cbox - r
+        rhi = [Signal(signed(rw + 2), name=f"rhi{a}") for a in range(ndim)]  # cbox + r
         # registers, stepped with r (set at a query's start, moved at each r + 1): the stop
         # test's bound starts from them, not from a subtraction
         # and whether the ring has a box below / above it in the grid (rlo > 0, rhi < max)
@@ -262,11 +289,15 @@ class BoxTreeUnit(wiring.Component):
         def next_ring():
             m.d.sync += [r.eq(r + 1), rB.eq(rB + B), init_req.eq(1)]
             for a in range(ndim):
-                m.d.sync += [rlo[a].eq(rlo[a] - 1), rhi[a].eq(rhi[a] + 1),
-                             lo_open[a].eq(rlo[a] > 1), hi_open[a].eq(rhi[a] + 1 < dim_max[a])]
+                m.d.sync += [
+                    rlo[a].eq(rlo[a] - 1),
+                    rhi[a].eq(rhi[a] + 1),
+                    lo_open[a].eq(rlo[a] > 1),
+                    hi_open[a].eq(rhi[a] + 1 < dim_max[a]),
+                ]
 
         # -- box iterator -------------------------------------------------------------------
-        it_run = Signal()                     # iterating the current ring
+        it_run = Signal()  # iterating the current ring
         it_box = [Signal(bw[a], name=f"it_box{a}") for a in range(ndim)]
         it_lo = [Signal(signed(pw), name=f"it_lo{a}") for a in range(ndim)]
         it_emit = Signal()
@@ -316,7 +347,7 @@ class BoxTreeUnit(wiring.Component):
         outer_first = [None] + [first_full(a) for a in range(1, ndim)]
         outer_last = [None] + [last_full(a) for a in range(1, ndim)]
 
-        it_init = Signal()                    # load the iterator for ring r
+        it_init = Signal()  # load the iterator for ring r
         it_next = Signal()
         # Candidate next position within the row.
         full_now = row_full([None] + it_box[1:])
@@ -324,8 +355,13 @@ class BoxTreeUnit(wiring.Component):
         in_row_next_lo = Signal(signed(pw))
         in_row_has_next = Signal()
         m.d.comb += [
-            in_row_has_next.eq(Mux(full_now, it_box[0] < last_full(0),
-                                   (it_box[0] == rlo[0]) & x_lo_ok & x_hi_ok & (r != 0))),
+            in_row_has_next.eq(
+                Mux(
+                    full_now,
+                    it_box[0] < last_full(0),
+                    (it_box[0] == rlo[0]) & x_lo_ok & x_hi_ok & (r != 0),
+                )
+            ),
             in_row_next_x.eq(Mux(full_now, it_box[0] + 1, rhi[0])),
             in_row_next_lo.eq(it_lo[0] + Mux(full_now, B, rB << 1)),
         ]
@@ -348,7 +384,7 @@ class BoxTreeUnit(wiring.Component):
 
         # A row may have no in-grid box (a middle row whose two x extremes are both outside):
         # the iterator then spends one cycle on it without emitting.
-        it_valid = Signal()                   # it_box holds a box to emit
+        it_valid = Signal()  # it_box holds a box to emit
         with m.If(it_init):
             starts = [first_full(a) for a in range(ndim)]
             outer = [None] + [s[0] for s in starts[1:]]
@@ -370,7 +406,7 @@ class BoxTreeUnit(wiring.Component):
         m.d.comb += it_emit.eq(it_run & it_valid & ~it_stall)
 
         # -- bound pipeline: A (gaps), B (square on a DSP), C (skip test, push) -------------------
-        sq_bits = ew                          # gaps and bounds are below 2**(cb+2)
+        sq_bits = ew  # gaps and bounds are below 2**(cb+2)
         a_valid = Signal()
         a_gap = Signal(ew)
         a_addr = Signal.like(bo_addr)
@@ -382,16 +418,18 @@ class BoxTreeUnit(wiring.Component):
         bound = Signal(pw + 1)
         # Boxes wait for the walker with their squared gap and ring parity: the skip test is
         # made when the walker takes a box, so the next ring can be iterated ahead.
-        entry = data.StructLayout({"addr": unsigned(len(bo_addr)), "sq": unsigned(2 * sq_bits),
-                                   "par": unsigned(1)})
+        entry = data.StructLayout(
+            {"addr": unsigned(len(bo_addr)), "sq": unsigned(2 * sq_bits), "par": unsigned(1)}
+        )
         flush = Signal()
         m.submodules.fifo = fifo = ResetInserter(flush)(
-            SyncFIFO(width=entry.size, depth=_FIFO_DEPTH))
+            SyncFIFO(width=entry.size, depth=_FIFO_DEPTH)
+        )
         m.d.comb += it_stall.eq(fifo.level >= _FIFO_DEPTH - _FIFO_SLACK)
         a_par = Signal()
         b_par = Signal()
-        w_par = Signal()                      # parity of the ring the walker is on
-        ahead = Signal()                      # the iterator is on the walker's next ring
+        w_par = Signal()  # parity of the ring the walker is on
+        ahead = Signal()  # the iterator is on the walker's next ring
         m.d.comb += ahead.eq(r[0] != w_par)
 
         # gap to a box right of the sample: lo - rel; left of it: rel - (lo + B - 1), with
@@ -404,8 +442,13 @@ class BoxTreeUnit(wiring.Component):
             left = Signal(signed(pw + 1), name=f"left{a}")
             m.d.comb += [right.eq(it_lo[a] - rel[a]), left.eq(rel_m[a] - it_lo[a])]
             gap = Signal(ew, name=f"gap{a}")
-            m.d.comb += gap.eq(Mux((it_box[a] > 0) & (right > 0), right,
-                                   Mux((it_box[a] < dim_max[a]) & (left > 0), left, 0)))
+            m.d.comb += gap.eq(
+                Mux(
+                    (it_box[a] > 0) & (right > 0),
+                    right,
+                    Mux((it_box[a] < dim_max[a]) & (left > 0), left, 0),
+                )
+            )
             gaps.append(gap)
         mgap = gaps[0]
         for gp in gaps[1:]:
@@ -413,12 +456,20 @@ class BoxTreeUnit(wiring.Component):
         box_addr = it_box[0] << addr_shift[0]
         for a in range(1, ndim):
             box_addr = box_addr | (it_box[a] << addr_shift[a])
-        m.d.sync += [a_valid.eq(it_emit & ~flush), a_gap.eq(mgap), a_addr.eq(box_addr),
-                     a_par.eq(r[0])]
+        m.d.sync += [
+            a_valid.eq(it_emit & ~flush),
+            a_gap.eq(mgap),
+            a_addr.eq(box_addr),
+            a_par.eq(r[0]),
+        ]
         sq_src = Mux(sq_sel_bound, bound, a_gap)
         m.d.comb += sq_in.eq(Mux(sq_src >> sq_bits != 0, (1 << sq_bits) - 1, sq_src))
-        m.d.sync += [b_valid.eq(a_valid & ~flush), b_sq.eq(sq_in * sq_in), b_addr.eq(a_addr),
-                     b_par.eq(a_par)]
+        m.d.sync += [
+            b_valid.eq(a_valid & ~flush),
+            b_sq.eq(sq_in * sq_in),
+            b_addr.eq(a_addr),
+            b_par.eq(a_par),
+        ]
         # The centre box (ring 0) goes straight in at the query's start: it is never skipped.
         direct = Signal()
         centre_addr = cbox[0] << addr_shift[0]
@@ -428,24 +479,26 @@ class BoxTreeUnit(wiring.Component):
         r_entry = Signal(entry)
         m.d.comb += [
             w_entry.addr.eq(Mux(direct, centre_addr, b_addr)),
-            w_entry.sq.eq(Mux(direct, 0, b_sq)), w_entry.par.eq(Mux(direct, 0, b_par)),
-            fifo.w_data.eq(w_entry), fifo.w_en.eq(b_valid | direct),
+            w_entry.sq.eq(Mux(direct, 0, b_sq)),
+            w_entry.par.eq(Mux(direct, 0, b_par)),
+            fifo.w_data.eq(w_entry),
+            fifo.w_en.eq(b_valid | direct),
             r_entry.eq(fifo.r_data),
         ]
         skip = ring_best_valid & (ring_best < r_entry.sq)
-        f_mine = fifo.r_rdy & (r_entry.par == w_par)       # a box of the walker's ring waits
+        f_mine = fifo.r_rdy & (r_entry.par == w_par)  # a box of the walker's ring waits
 
         # -- walker -----------------------------------------------------------------------------
         # Heads are read ahead of the list walk: a non-empty head waits in `hq` while the
         # walker follows the current list, so consecutive lists are walked with one node read
         # per cycle (a box costs a cycle of its own only when the walker has nothing else).
-        h_pend = Signal()                     # a head read was issued last cycle
-        hq_valid = Signal()                   # a non-empty head waits for the walker
+        h_pend = Signal()  # a head read was issued last cycle
+        hq_valid = Signal()  # a non-empty head waits for the walker
         hq_idx = Signal(idx_bits)
-        w_node = Signal()                     # node data (and its next pointer) is here
+        w_node = Signal()  # node data (and its next pointer) is here
         walk_idx = Signal(idx_bits)
-        c_data = Signal()                     # consider: the candidate enters the pipeline
-        c_pending = Signal()                  # a candidate taken during a query waits
+        c_data = Signal()  # consider: the candidate enters the pipeline
+        c_pending = Signal()  # a candidate taken during a query waits
         d1_valid = Signal()
         head_entry = Signal(head)
         m.d.comb += head_entry.eq(head_rd.data)
@@ -453,18 +506,21 @@ class BoxTreeUnit(wiring.Component):
         next_ok = next_rd.data.valid
         pop = Signal()
         pop_skip = Signal()
-        m.d.comb += [fifo.r_en.eq(pop | pop_skip), head_rd.addr.eq(r_entry.addr),
-                     head_rd.en.eq(pop)]
+        m.d.comb += [
+            fifo.r_en.eq(pop | pop_skip),
+            head_rd.addr.eq(r_entry.addr),
+            head_rd.en.eq(pop),
+        ]
         node_issue = Signal()
         node_addr = Signal(idx_bits)
         # the node/next read ports are shared with insert's and rebuild's reads
         q_node_addr = Signal(idx_bits)
         q_node_en = Signal()
         searching = Signal()
-        h_arrive = Signal()                   # a non-empty head arrives this cycle
-        list_end = Signal()                   # the walker may start a list this cycle
+        h_arrive = Signal()  # a non-empty head arrives this cycle
+        list_end = Signal()  # the walker may start a list this cycle
         hq_take = Signal()
-        bypass = Signal()                     # the arriving head starts its list at once
+        bypass = Signal()  # the arriving head starts its list at once
         hq_next = Signal()
         with m.If(searching):
             m.d.comb += [
@@ -474,8 +530,13 @@ class BoxTreeUnit(wiring.Component):
                 hq_take.eq(list_end & hq_valid),
                 bypass.eq(list_end & ~hq_valid & h_arrive),
                 node_issue.eq((w_node & next_ok) | hq_take | bypass),
-                node_addr.eq(Mux(w_node & next_ok, next_rd.data.idx,
-                                 Mux(hq_valid, hq_idx, head_entry.ptr.idx))),
+                node_addr.eq(
+                    Mux(
+                        w_node & next_ok,
+                        next_rd.data.idx,
+                        Mux(hq_valid, hq_idx, head_entry.ptr.idx),
+                    )
+                ),
                 hq_next.eq((hq_valid & ~hq_take) | (h_arrive & ~bypass)),
                 pop.eq(f_mine & ~skip & ~hq_next),
                 pop_skip.eq(f_mine & skip),
@@ -497,8 +558,9 @@ class BoxTreeUnit(wiring.Component):
         d2 = Signal(len(self.r_d2))
         m.d.sync += [e1_valid.eq(d1_valid | c_data), e1_idx.eq(Mux(c_data, self.c_index, walk_idx))]
         for a, f in enumerate(pos_fields):
-            m.d.sync += diffs[a].eq(sample[a] - Mux(c_data, getattr(self.c_state, f),
-                                                    getattr(d_word, f)))
+            m.d.sync += diffs[a].eq(
+                sample[a] - Mux(c_data, getattr(self.c_state, f), getattr(d_word, f))
+            )
         m.d.sync += [e2_valid.eq(e1_valid), e2_idx.eq(e1_idx)]
         for a in range(ndim):
             m.d.sync += squares[a].eq(diffs[a] * diffs[a])
@@ -506,15 +568,17 @@ class BoxTreeUnit(wiring.Component):
         for s in squares[1:]:
             total = total + s
         m.d.sync += [e3_valid.eq(e2_valid), e3_idx.eq(e2_idx), d2.eq(total)]
-        better = ~best_valid | (Cat(e3_idx, d2) < Cat(best_idx, best_d2))   # (d2, index) order
+        better = ~best_valid | (Cat(e3_idx, d2) < Cat(best_idx, best_d2))  # (d2, index) order
         with m.If(e3_valid & better):
             m.d.sync += [best_valid.eq(1), best_d2.eq(d2), best_idx.eq(e3_idx)]
         # The best including the distance leaving the pipeline this cycle: the ring's stop test
         # is decided in the same cycle as its last distance.
         nb_valid = Signal()
         nb_d2 = Signal.like(best_d2)
-        m.d.comb += [nb_valid.eq(best_valid | e3_valid),
-                     nb_d2.eq(Mux(e3_valid & better, d2, best_d2))]
+        m.d.comb += [
+            nb_valid.eq(best_valid | e3_valid),
+            nb_d2.eq(Mux(e3_valid & better, d2, best_d2)),
+        ]
 
         # -- outputs: the best node's word is read back from node_mem after the search ---------
         m.d.comb += [self.r_index.eq(best_idx), self.r_d2.eq(best_d2)]
@@ -540,11 +604,12 @@ class BoxTreeUnit(wiring.Component):
         rb_node_en = Signal()
         ctl_head_addr = Signal.like(bo_addr)
         ctl_head_en = Signal()
-        fetch = Signal()                      # read the best node back after a query
+        fetch = Signal()  # read the best node back after a query
         m.d.comb += [
             node_rd.addr.eq(Mux(rb_node_en, rb_i, Mux(fetch, best_idx, q_node_addr))),
             node_rd.en.eq(rb_node_en | q_node_en | fetch),
-            next_rd.addr.eq(q_node_addr), next_rd.en.eq(q_node_en),
+            next_rd.addr.eq(q_node_addr),
+            next_rd.en.eq(q_node_en),
         ]
         with m.If(ctl_head_en):
             m.d.comb += [head_rd.addr.eq(ctl_head_addr), head_rd.en.eq(1)]
@@ -564,11 +629,11 @@ class BoxTreeUnit(wiring.Component):
             with m.Case(2):
                 m.d.comb += bo_in.eq(rb_pos)
 
-        stored = Signal(ptr)          # the next pointer to store for the node being linked
+        stored = Signal(ptr)  # the next pointer to store for the node being linked
         m.d.comb += [stored.valid.eq(head_ok), stored.idx.eq(head_entry.ptr.idx)]
         clear_addr = Signal.like(bo_addr)
         ring_done = Signal()
-        querying = Signal()                   # Q_START or Q_RING
+        querying = Signal()  # Q_START or Q_RING
         with m.If(querying & self.c_start):
             m.d.comb += self.c_taken.eq(1)
             m.d.sync += c_pending.eq(1)
@@ -576,10 +641,18 @@ class BoxTreeUnit(wiring.Component):
             m.d.comb += c_data.eq(1)
             m.d.sync += c_pending.eq(0)
         # No box of the walker's ring is left anywhere (the iterator may be on the next ring).
-        m.d.comb += ring_done.eq((~it_run | ahead) & ~(a_valid & (a_par == w_par))
-                                 & ~(b_valid & (b_par == w_par)) & ~f_mine
-                                 & ~h_pend & ~hq_valid & ~w_node
-                                 & ~d1_valid & ~e1_valid & ~e2_valid)
+        m.d.comb += ring_done.eq(
+            (~it_run | ahead)
+            & ~(a_valid & (a_par == w_par))
+            & ~(b_valid & (b_par == w_par))
+            & ~f_mine
+            & ~h_pend
+            & ~hq_valid
+            & ~w_node
+            & ~d1_valid
+            & ~e1_valid
+            & ~e2_valid
+        )
 
         # Stop test operands.
         bnd = Signal(pw + 1)
@@ -602,7 +675,7 @@ class BoxTreeUnit(wiring.Component):
             left_of, right_of = q < 0, q > dim_max[a]
             off = Signal(signed(pw + 1), name=f"bo_off{a}")
             m.d.comb += off.eq(bo_rel[a] & ~lo_mask)
-            b_max = Signal(ew + 1, name=f"b_max_lo{a}")     # B + max_lo: from the level only
+            b_max = Signal(ew + 1, name=f"b_max_lo{a}")  # B + max_lo: from the level only
             m.d.comb += b_max.eq(B + max_lo[a])
             un = Signal(signed(pw + 1), name=f"u_next{a}")
             hn = Signal(signed(pw + 2), name=f"hi_u_next{a}")
@@ -621,7 +694,7 @@ class BoxTreeUnit(wiring.Component):
             val = Signal(signed(pw + 3), name=f"bcand{len(vals)}")
             m.d.comb += val.eq(Mux(ok, v, none))
             vals.append(val)
-        while len(vals) > 1:                  # a tree of minima, not a chain
+        while len(vals) > 1:  # a tree of minima, not a chain
             nxt = []
             for i in range(0, len(vals) - 1, 2):
                 lo_v = Signal(signed(pw + 3), name=f"bmin{len(vals)}_{i}")
@@ -640,19 +713,32 @@ class BoxTreeUnit(wiring.Component):
         bsq_next = Signal.like(b_sq)
         bounded_cur = Signal()
         bounded_next = Signal()
-        sq_bound_pending = Signal()           # capture the bound's square next cycle
-        sq_dest = Signal()                    # ... into bsq_next
-        init_req = Signal()                   # start the iterator on ring r
+        sq_bound_pending = Signal()  # capture the bound's square next cycle
+        sq_dest = Signal()  # ... into bsq_next
+        init_req = Signal()  # start the iterator on ring r
 
         def start_query():
             m.d.comb += bo_src.eq(0)
-            m.d.sync += [sample.eq(self.q_sample), r.eq(0), rB.eq(0), w_par.eq(0),
-                         best_valid.eq(0), ring_best_valid.eq(0)]
+            m.d.sync += [
+                sample.eq(self.q_sample),
+                r.eq(0),
+                rB.eq(0),
+                w_par.eq(0),
+                best_valid.eq(0),
+                ring_best_valid.eq(0),
+            ]
             for a in range(ndim):
-                m.d.sync += [rel[a].eq(bo_rel[a]), cbox[a].eq(bo_box[a]), clo[a].eq(bo_lo[a]),
-                             rlo[a].eq(bo_box[a]), rhi[a].eq(bo_box[a]),
-                             lo_open[a].eq(bo_box[a] > 0), hi_open[a].eq(bo_box[a] < dim_max[a]),
-                             u_q[a].eq(u_next[a]), hi_u_q[a].eq(hi_u_next[a])]
+                m.d.sync += [
+                    rel[a].eq(bo_rel[a]),
+                    cbox[a].eq(bo_box[a]),
+                    clo[a].eq(bo_lo[a]),
+                    rlo[a].eq(bo_box[a]),
+                    rhi[a].eq(bo_box[a]),
+                    lo_open[a].eq(bo_box[a] > 0),
+                    hi_open[a].eq(bo_box[a] < dim_max[a]),
+                    u_q[a].eq(u_next[a]),
+                    hi_u_q[a].eq(hi_u_next[a]),
+                ]
             m.next = "Q_START"
 
         with m.FSM():
@@ -665,14 +751,24 @@ class BoxTreeUnit(wiring.Component):
             with m.State("IDLE"):
                 m.d.comb += [self.ready.eq(1), self.q_ready.eq(1)]
                 with m.If(self.clear):
-                    m.d.sync += [clear_addr.eq(0), self.considered.eq(0),
-                                 self.box_reads.eq(0), self.node_reads.eq(0),
-                                 self.rings.eq(0), self.rebuild_nodes.eq(0)]
+                    m.d.sync += [
+                        clear_addr.eq(0),
+                        self.considered.eq(0),
+                        self.box_reads.eq(0),
+                        self.node_reads.eq(0),
+                        self.rings.eq(0),
+                        self.rebuild_nodes.eq(0),
+                    ]
                     m.next = "CLEAR"
                 with m.Elif(self.ins_start):
-                    m.d.comb += [bo_src.eq(1), node_wr.addr.eq(count), node_wr.en.eq(1),
-                                 node_wr.data.eq(ins_word), ctl_head_addr.eq(bo_addr),
-                                 ctl_head_en.eq(1)]
+                    m.d.comb += [
+                        bo_src.eq(1),
+                        node_wr.addr.eq(count),
+                        node_wr.en.eq(1),
+                        node_wr.data.eq(ins_word),
+                        ctl_head_addr.eq(bo_addr),
+                        ctl_head_en.eq(1),
+                    ]
                     m.d.sync += sel_addr.eq(bo_addr)
                     m.next = "INS_LINK"
                 with m.Elif(self.c_start):
@@ -681,10 +777,14 @@ class BoxTreeUnit(wiring.Component):
                 with m.Elif(self.q_start):
                     start_query()
             with m.State("INS_LINK"):
-                m.d.comb += [next_wr.addr.eq(count), next_wr.en.eq(1), next_wr.data.eq(stored),
-                             head_wr.addr.eq(sel_addr), head_wr.en.eq(1),
-                             head_wr.data.eq(Cat(count[:idx_bits], Const(1, 1),
-                                                 level))]
+                m.d.comb += [
+                    next_wr.addr.eq(count),
+                    next_wr.en.eq(1),
+                    next_wr.data.eq(stored),
+                    head_wr.addr.eq(sel_addr),
+                    head_wr.en.eq(1),
+                    head_wr.data.eq(Cat(count[:idx_bits], Const(1, 1), level)),
+                ]
                 new_level = level_for(count + 1)
                 m.d.sync += count.eq(count + 1)
                 with m.If(new_level < level):
@@ -706,9 +806,14 @@ class BoxTreeUnit(wiring.Component):
                 m.d.sync += sel_addr.eq(bo_addr)
                 m.next = "RB_LINK"
             with m.State("RB_LINK"):
-                m.d.comb += [next_wr.addr.eq(rb_i), next_wr.en.eq(1), next_wr.data.eq(stored),
-                             head_wr.addr.eq(sel_addr), head_wr.en.eq(1),
-                             head_wr.data.eq(Cat(rb_i[:idx_bits], Const(1, 1), level))]
+                m.d.comb += [
+                    next_wr.addr.eq(rb_i),
+                    next_wr.en.eq(1),
+                    next_wr.data.eq(stored),
+                    head_wr.addr.eq(sel_addr),
+                    head_wr.en.eq(1),
+                    head_wr.data.eq(Cat(rb_i[:idx_bits], Const(1, 1), level)),
+                ]
                 m.d.sync += rb_i.eq(rb_i + 1)
                 if counters:
                     m.d.sync += self.rebuild_nodes.eq(self.rebuild_nodes + 1)
@@ -717,10 +822,10 @@ class BoxTreeUnit(wiring.Component):
                     m.next = "IDLE"
                 with m.Else():
                     m.next = "RB_READ"
-            with m.State("C_DATA"):     # a cycle apart from c_start: no control path into the DSPs
+            with m.State("C_DATA"):  # a cycle apart from c_start: no control path into the DSPs
                 m.d.comb += c_data.eq(1)
                 m.next = "C_DRAIN"
-            with m.State("C_DRAIN"):                # done as the candidate's distance is compared
+            with m.State("C_DRAIN"):  # done as the candidate's distance is compared
                 with m.If(~e1_valid & ~e2_valid):
                     m.d.comb += self.done.eq(1)
                     m.next = "IDLE"
@@ -731,8 +836,12 @@ class BoxTreeUnit(wiring.Component):
                 # Ring 0 is the centre box: straight into the FIFO. Its bound depends on r
                 # only: square it in stage B's free slot and keep it.
                 m.d.comb += [direct.eq(1), searching.eq(1), querying.eq(1)]
-                m.d.sync += [bound.eq(bnd), sq_sel_bound.eq(1), sq_dest.eq(0),
-                             bounded_cur.eq(any_bounded)]
+                m.d.sync += [
+                    bound.eq(bnd),
+                    sq_sel_bound.eq(1),
+                    sq_dest.eq(0),
+                    bounded_cur.eq(any_bounded),
+                ]
                 m.next = "Q_RING"
             with m.State("Q_RING"):
                 m.d.comb += [searching.eq(1), querying.eq(1)]
@@ -746,14 +855,24 @@ class BoxTreeUnit(wiring.Component):
                     with m.Else():
                         m.d.sync += bsq_cur.eq(b_sq)
                 decide = Signal()
-                m.d.comb += decide.eq(ring_done & ~init_req & ~c_pending & ~self.c_start
-                                      & ~sq_sel_bound & ~sq_bound_pending)
+                m.d.comb += decide.eq(
+                    ring_done
+                    & ~init_req
+                    & ~c_pending
+                    & ~self.c_start
+                    & ~sq_sel_bound
+                    & ~sq_bound_pending
+                )
                 with m.If(init_req):
                     # The iterator starts ring r (the walker's next one when it runs ahead); the
                     # iterator's first box reaches stage B two cycles later.
                     m.d.comb += it_init.eq(1)
-                    m.d.sync += [init_req.eq(0), bound.eq(bnd), sq_sel_bound.eq(1),
-                                 sq_dest.eq(ahead)]
+                    m.d.sync += [
+                        init_req.eq(0),
+                        bound.eq(bnd),
+                        sq_sel_bound.eq(1),
+                        sq_dest.eq(ahead),
+                    ]
                     with m.If(ahead):
                         m.d.sync += bounded_next.eq(any_bounded)
                     with m.Else():
@@ -766,8 +885,11 @@ class BoxTreeUnit(wiring.Component):
                         m.d.sync += it_run.eq(0)
                         m.next = "Q_FETCH"
                     with m.Else():
-                        m.d.sync += [w_par.eq(~w_par), ring_best.eq(nb_d2),
-                                     ring_best_valid.eq(nb_valid)]
+                        m.d.sync += [
+                            w_par.eq(~w_par),
+                            ring_best.eq(nb_d2),
+                            ring_best_valid.eq(nb_valid),
+                        ]
                         with m.If(ahead):
                             m.d.sync += [bsq_cur.eq(bsq_next), bounded_cur.eq(bounded_next)]
                         with m.Else():

@@ -62,12 +62,20 @@ class CollisionChecker(wiring.Component):
         self._step_bits = step_bits
         dims = len(shape)
         addr_bits = sum(max(0, (s - 1).bit_length()) for s in self._storage) or 1
-        super().__init__({
-            "start": In(1), "p0": In(position_layout(dims)), "p1": In(position_layout(dims)),
-            "busy": Out(1), "done": Out(1), "free": Out(1),
-            "map_addr": Out(addr_bits), "map_en": Out(1), "map_data": In(1),
-            "reads": Out(32),
-        })
+        super().__init__(
+            {
+                "start": In(1),
+                "p0": In(position_layout(dims)),
+                "p1": In(position_layout(dims)),
+                "busy": Out(1),
+                "done": Out(1),
+                "free": Out(1),
+                "map_addr": Out(addr_bits),
+                "map_en": Out(1),
+                "map_data": In(1),
+                "reads": Out(32),
+            }
+        )
 
     @property
     def storage_shape(self):
@@ -85,7 +93,7 @@ class CollisionChecker(wiring.Component):
         n = [Signal(sb - CELL_SHIFT + 2, name=f"n{a}") for a in range(dims)]
         d = [Signal(sb + 1, name=f"d{a}") for a in range(dims)]
         up = [Signal(name=f"up{a}") for a in range(dims)]
-        b = [Signal(CELL_SHIFT + 2, name=f"b{a}") for a in range(dims)]     # <= 256, 10 bits
+        b = [Signal(CELL_SHIFT + 2, name=f"b{a}") for a in range(dims)]  # <= 256, 10 bits
         pairs = [(a, q) for a in range(dims) for q in range(a + 1, dims)]
         e_bits = CELL_SHIFT + sb + 4
         E = {pq: Signal(signed(e_bits), name=f"E{pq[0]}{pq[1]}") for pq in pairs}
@@ -96,10 +104,14 @@ class CollisionChecker(wiring.Component):
             c0 = Signal(signed(cell_bits), name=f"c0_{a}")
             e0 = Signal(signed(cell_bits), name=f"e0_{a}")
             frac = p0[:CELL_SHIFT]
-            diff = Signal(signed(sb + 2), name=f"diff{a}")     # exact modulo 2**(sb+2)
+            diff = Signal(signed(sb + 2), name=f"diff{a}")  # exact modulo 2**(sb+2)
             cdiff = Signal(signed(cell_bits + 1), name=f"cdiff{a}")
-            m.d.comb += [c0.eq(p0 >> CELL_SHIFT), e0.eq(p1 >> CELL_SHIFT),
-                         diff.eq(p1[:sb + 2] - p0[:sb + 2]), cdiff.eq(e0 - c0)]
+            m.d.comb += [
+                c0.eq(p0 >> CELL_SHIFT),
+                e0.eq(p1 >> CELL_SHIFT),
+                diff.eq(p1[: sb + 2] - p0[: sb + 2]),
+                cdiff.eq(e0 - c0),
+            ]
             with m.If(self.start & ~self.busy):
                 m.d.sync += [
                     c[a].eq(c0),
@@ -115,7 +127,7 @@ class CollisionChecker(wiring.Component):
         digits = (CELL_SHIFT + 2) // 2
         bw = 2 * digits
         step = Signal(range(digits + 1))
-        top = [b[a][bw - 2:bw] for a in range(dims)]
+        top = [b[a][bw - 2 : bw] for a in range(dims)]
         d3 = [Signal(sb + 3, name=f"d3_{a}") for a in range(dims)]
         for a in range(dims):
             m.d.comb += d3[a].eq(d[a] + (d[a] << 1))
@@ -134,6 +146,7 @@ class CollisionChecker(wiring.Component):
                 else:
                     ok = ok & ((n[q] == 0) | (E[(q, a)] > 0))
             return ok
+
         pick = [Signal(name=f"pick{a}") for a in range(dims)]
         taken = Const(0)
         for a in range(dims):
@@ -156,7 +169,7 @@ class CollisionChecker(wiring.Component):
                 addr_parts.append(nc[a][:w])
         m.d.comb += self.map_addr.eq(Cat(*addr_parts) if addr_parts else 0)
 
-        pending = Signal()                    # a read was issued last cycle
+        pending = Signal()  # a read was issued last cycle
         with m.FSM():
             with m.State("IDLE"):
                 with m.If(self.start):
@@ -166,10 +179,12 @@ class CollisionChecker(wiring.Component):
             if pairs:
                 with m.State("PRODUCTS"):
                     m.d.comb += self.busy.eq(1)
-                    for (a, q) in pairs:
-                        m.d.sync += E[(a, q)].eq((E[(a, q)] << 2)
-                                                 + times(top[a], d[q], d3[q])
-                                                 - times(top[q], d[a], d3[a]))
+                    for a, q in pairs:
+                        m.d.sync += E[(a, q)].eq(
+                            (E[(a, q)] << 2)
+                            + times(top[a], d[q], d3[q])
+                            - times(top[q], d[a], d3[a])
+                        )
                     m.d.sync += [b[a].eq(b[a] << 2) for a in range(dims)]
                     m.d.sync += step.eq(step + 1)
                     with m.If(step == digits - 1):
@@ -193,7 +208,7 @@ class CollisionChecker(wiring.Component):
                     m.d.sync += pending.eq(1)
                     for a in range(dims):
                         m.d.sync += [c[a].eq(nc[a]), n[a].eq(n[a] - pick[a])]
-                    for (a, q) in pairs:
+                    for a, q in pairs:
                         with m.If(pick[a]):
                             m.d.sync += E[(a, q)].eq(E[(a, q)] + (d[q] << CELL_SHIFT))
                         with m.If(pick[q]):

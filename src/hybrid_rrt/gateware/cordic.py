@@ -77,23 +77,31 @@ class CordicUnit(wiring.Component):
         if unroll not in (1, 2):
             raise ValueError(f"Unroll must be 1 or 2, not {unroll!r}")
         if cordic.iterations % unroll:
-            raise ValueError(f"Iterations ({cordic.iterations}) must be a multiple of the "
-                             f"unroll factor ({unroll})")
+            raise ValueError(
+                f"Iterations ({cordic.iterations}) must be a multiple of the "
+                f"unroll factor ({unroll})"
+            )
         input_bits = check_int(input_bits, "Input bits", lo=1, hi=cordic.input_bits)
         self._cordic = cordic
         self._input_bits = input_bits
         self._unroll = unroll
         xy = cordic.xy_width(input_bits)
         self._xy_width = xy
-        super().__init__({
-            "start": In(1), "mode": In(1),
-            "x_in": In(signed(input_bits + 1)), "y_in": In(signed(input_bits + 1)),
-            "x0_in": In(signed(xy)), "theta_in": In(signed(ANGLE.width)),
-            "busy": Out(1), "done": Out(1),
-            "angle": Out(signed(ANGLE.width)),
-            "x_out": Out(signed(xy - cordic.guard + 1)),
-            "y_out": Out(signed(xy - cordic.guard + 1)),
-        })
+        super().__init__(
+            {
+                "start": In(1),
+                "mode": In(1),
+                "x_in": In(signed(input_bits + 1)),
+                "y_in": In(signed(input_bits + 1)),
+                "x0_in": In(signed(xy)),
+                "theta_in": In(signed(ANGLE.width)),
+                "busy": Out(1),
+                "done": Out(1),
+                "angle": Out(signed(ANGLE.width)),
+                "x_out": Out(signed(xy - cordic.guard + 1)),
+                "y_out": Out(signed(xy - cordic.guard + 1)),
+            }
+        )
 
     @property
     def cordic(self):

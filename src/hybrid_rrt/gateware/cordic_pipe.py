@@ -71,16 +71,20 @@ class PipelinedCordic(wiring.Component):
         if per_stage not in (1, 2):
             raise ValueError(f"Micro-rotations per stage must be 1 or 2, not {per_stage!r}")
         if cordic.iterations % per_stage:
-            raise ValueError(f"Iterations ({cordic.iterations}) must be a multiple of the "
-                             f"micro-rotations per stage ({per_stage})")
+            raise ValueError(
+                f"Iterations ({cordic.iterations}) must be a multiple of the "
+                f"micro-rotations per stage ({per_stage})"
+            )
         input_bits = check_int(input_bits, "Input bits", lo=1, hi=cordic.input_bits)
         self._cordic = cordic
         self._input_bits = input_bits
         self._ports = ports
         self._per_stage = per_stage
-        super().__init__({
-            "port": In(CordicPort.Signature(cordic, input_bits)).array(ports),
-        })
+        super().__init__(
+            {
+                "port": In(CordicPort.Signature(cordic, input_bits)).array(ports),
+            }
+        )
 
     @property
     def cordic(self):
@@ -113,7 +117,7 @@ class PipelinedCordic(wiring.Component):
         pick = Signal(k)
         m.d.comb += pick.eq(Mux(at_or_after.any(), at_or_after, valid))
         grant = Signal(k)
-        m.d.comb += grant.eq(pick & (~pick + 1))           # its lowest set bit
+        m.d.comb += grant.eq(pick & (~pick + 1))  # its lowest set bit
         tag = Signal(tag_w)
         for i in range(k):
             if i:
@@ -133,7 +137,7 @@ class PipelinedCordic(wiring.Component):
 
         # -- load: fold into the right half plane (as CordicUnit) ----------------------------------
         a, b = req.a, req.b
-        theta = b[:ANGLE.width].as_signed()
+        theta = b[: ANGLE.width].as_signed()
         vec = req.mode == VECTOR
         neg = a < 0
         hi = theta > HALF_PI
@@ -148,11 +152,18 @@ class PipelinedCordic(wiring.Component):
         z = Signal(signed(z_w), name="z0")
         mode = Signal(name="mode0")
         m.d.sync += [
-            stage_v.eq(valid.any()), stage_tag.eq(tag), mode.eq(req.mode),
+            stage_v.eq(valid.any()),
+            stage_tag.eq(tag),
+            mode.eq(req.mode),
             x.eq(Mux(flip, -x_load, x_load)),
             y.eq(Mux(vec, Mux(neg, -b, b) << g, 0)),
-            z.eq(Mux(vec, Mux(neg, Mux(b >= 0, pi_g, -pi_g), 0),
-                     (theta << g) + Mux(hi, -pi_g, Mux(lo, pi_g, 0)))),
+            z.eq(
+                Mux(
+                    vec,
+                    Mux(neg, Mux(b >= 0, pi_g, -pi_g), 0),
+                    (theta << g) + Mux(hi, -pi_g, Mux(lo, pi_g, 0)),
+                )
+            ),
         ]
 
         # -- micro-rotations, `per_stage` per register stage ---------------------------------------
@@ -178,8 +189,14 @@ class PipelinedCordic(wiring.Component):
             y2 = Signal(signed(xy_w), name=f"y{s + 1}")
             z2 = Signal(signed(z_w), name=f"z{s + 1}")
             mode2 = Signal(name=f"mode{s + 1}")
-            m.d.sync += [v2.eq(stage_v), t2.eq(stage_tag), mode2.eq(mode),
-                         x2.eq(xs), y2.eq(ys), z2.eq(zs)]
+            m.d.sync += [
+                v2.eq(stage_v),
+                t2.eq(stage_tag),
+                mode2.eq(mode),
+                x2.eq(xs),
+                y2.eq(ys),
+                z2.eq(zs),
+            ]
             stage_v, stage_tag, mode, x, y, z = v2, t2, mode2, x2, y2, z2
 
         # -- round and answer ----------------------------------------------------------------------
@@ -190,11 +207,15 @@ class PipelinedCordic(wiring.Component):
         out_v = Signal()
         out_tag = Signal(tag_w)
         m.d.sync += [
-            out_v.eq(stage_v), out_tag.eq(stage_tag),
+            out_v.eq(stage_v),
+            out_tag.eq(stage_tag),
             out.angle.eq(Mux(ang > PI, ang - TWO_PI, Mux(ang < -PI, ang + TWO_PI, ang))),
-            out.x.eq((x + half) >> g), out.y.eq((y + half) >> g),
+            out.x.eq((x + half) >> g),
+            out.y.eq((y + half) >> g),
         ]
         for i in range(k):
-            m.d.comb += [self.port[i].resp.valid.eq(out_v & (out_tag == i)),
-                         self.port[i].resp.payload.eq(out)]
+            m.d.comb += [
+                self.port[i].resp.valid.eq(out_v & (out_tag == i)),
+                self.port[i].resp.payload.eq(out),
+            ]
         return m

@@ -34,18 +34,19 @@ class CordicPort:
     @staticmethod
     def request_layout(cordic, input_bits):
         """``mode``, ``a`` (``x`` or ``x0``), ``b`` (``y`` or ``theta``)."""
-        return data.StructLayout({
-            "mode": 1,
-            "a": signed(cordic.xy_width(input_bits)),
-            "b": signed(max(input_bits + 1, ANGLE.width)),
-        })
+        return data.StructLayout(
+            {
+                "mode": 1,
+                "a": signed(cordic.xy_width(input_bits)),
+                "b": signed(max(input_bits + 1, ANGLE.width)),
+            }
+        )
 
     @staticmethod
     def response_layout(cordic, input_bits):
         """``angle``, ``x``, ``y``."""
         out = cordic.xy_width(input_bits) - cordic.guard + 1
-        return data.StructLayout({"angle": signed(ANGLE.width), "x": signed(out),
-                                  "y": signed(out)})
+        return data.StructLayout({"angle": signed(ANGLE.width), "x": signed(out), "y": signed(out)})
 
     class Signature(wiring.Signature):
         """A CORDIC port, seen from the requester.
@@ -64,13 +65,20 @@ class CordicPort:
             input_bits = check_int(input_bits, "Input bits", lo=1, hi=cordic.input_bits)
             self._cordic = cordic
             self._input_bits = input_bits
-            super().__init__({
-                "req": Out(stream.Signature(CordicPort.request_layout(cordic, input_bits))),
-                # no ready: a stream.Signature(always_ready=True) would make a constant port
-                "resp": In(wiring.Signature({
-                    "valid": Out(1),
-                    "payload": Out(CordicPort.response_layout(cordic, input_bits))})),
-            })
+            super().__init__(
+                {
+                    "req": Out(stream.Signature(CordicPort.request_layout(cordic, input_bits))),
+                    # no ready: a stream.Signature(always_ready=True) would make a constant port
+                    "resp": In(
+                        wiring.Signature(
+                            {
+                                "valid": Out(1),
+                                "payload": Out(CordicPort.response_layout(cordic, input_bits)),
+                            }
+                        )
+                    ),
+                }
+            )
 
         @property
         def cordic(self):
@@ -81,8 +89,11 @@ class CordicPort:
             return self._input_bits
 
         def __eq__(self, other):
-            return (type(other) is type(self) and other.cordic == self.cordic
-                    and other.input_bits == self.input_bits)
+            return (
+                type(other) is type(self)
+                and other.cordic == self.cordic
+                and other.input_bits == self.input_bits
+            )
 
         def __hash__(self):
             return hash((self._cordic, self._input_bits))
@@ -128,14 +139,18 @@ class IterativeCordic(wiring.Component):
         m.submodules.unit = cu = self._unit
         req, resp = self.port.req, self.port.resp
         width = len(cu.x_in)
-        pending = Signal()                 # a request was taken and is not answered yet
+        pending = Signal()  # a request was taken and is not answered yet
         m.d.comb += [
             req.ready.eq(~cu.busy & ~pending),
-            cu.start.eq(req.valid & req.ready), cu.mode.eq(req.payload.mode),
-            cu.x_in.eq(req.payload.a[:width]), cu.y_in.eq(req.payload.b[:width]),
-            cu.x0_in.eq(req.payload.a), cu.theta_in.eq(req.payload.b[:ANGLE.width]),
+            cu.start.eq(req.valid & req.ready),
+            cu.mode.eq(req.payload.mode),
+            cu.x_in.eq(req.payload.a[:width]),
+            cu.y_in.eq(req.payload.b[:width]),
+            cu.x0_in.eq(req.payload.a),
+            cu.theta_in.eq(req.payload.b[: ANGLE.width]),
             resp.valid.eq(pending & cu.done),
-            resp.payload.angle.eq(cu.angle), resp.payload.x.eq(cu.x_out),
+            resp.payload.angle.eq(cu.angle),
+            resp.payload.x.eq(cu.x_out),
             resp.payload.y.eq(cu.y_out),
         ]
         with m.If(resp.valid):

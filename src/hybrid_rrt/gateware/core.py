@@ -51,14 +51,20 @@ __all__ = ["RrtCore", "config_layout", "config_value"]
 def config_layout(kinematics):
     """Run-time configuration of a core."""
     dims = kinematics.dims
-    return data.StructLayout({
-        "seed": 32,
-        "start": state_layout(kinematics),
-        "lo": position_layout(dims), "hi": position_layout(dims),
-        "goal": position_layout(dims), "goal_bias": 16,
-        "step": signed(COORD.width), "max_turn": signed(ANGLE.width),
-        "max_climb": signed(ANGLE.width), "max_gamma": signed(ANGLE.width),
-    })
+    return data.StructLayout(
+        {
+            "seed": 32,
+            "start": state_layout(kinematics),
+            "lo": position_layout(dims),
+            "hi": position_layout(dims),
+            "goal": position_layout(dims),
+            "goal_bias": 16,
+            "step": signed(COORD.width),
+            "max_turn": signed(ANGLE.width),
+            "max_climb": signed(ANGLE.width),
+            "max_gamma": signed(ANGLE.width),
+        }
+    )
 
 
 def config_value(cfg):
@@ -69,11 +75,14 @@ def config_value(cfg):
     return {
         "seed": cfg.seed,
         "start": dict(zip(k.fields, cfg.start)),
-        "lo": list(cfg.region.lo), "hi": list(cfg.region.hi),
+        "lo": list(cfg.region.lo),
+        "hi": list(cfg.region.hi),
         "goal": list(cfg.goal) if cfg.goal is not None else [0] * dims,
         "goal_bias": cfg.goal_bias,
-        "step": p["step"], "max_turn": p.get("max_turn", 0),
-        "max_climb": p.get("max_climb", 0), "max_gamma": p.get("max_gamma", 0),
+        "step": p["step"],
+        "max_turn": p.get("max_turn", 0),
+        "max_climb": p.get("max_climb", 0),
+        "max_gamma": p.get("max_gamma", 0),
     }
 
 
@@ -117,9 +126,20 @@ class RrtCore(wiring.Component):
     cordic : Out(CordicPort.Signature) (only with ``cordic="external"``)
     """
 
-    def __init__(self, kinematics, grid, *, capacity, boxes, core_id=0, core_bits=None,
-                 unroll=DEFAULT_UNROLL, map_port="internal", cordic="internal",
-                 instrument=False):
+    def __init__(
+        self,
+        kinematics,
+        grid,
+        *,
+        capacity,
+        boxes,
+        core_id=0,
+        core_bits=None,
+        unroll=DEFAULT_UNROLL,
+        map_port="internal",
+        cordic="internal",
+        instrument=False,
+    ):
         if not isinstance(kinematics, Kinematics):
             raise TypeError(f"Kinematics must be a Kinematics, not {kinematics!r}")
         if not isinstance(grid, OccupancyGrid):
@@ -134,8 +154,9 @@ class RrtCore(wiring.Component):
         if cordic not in ("internal", "external"):
             raise ValueError(f"CORDIC must be internal or external, not {cordic!r}")
         if grid.ndim != kinematics.dims:
-            raise ValueError(f"{kinematics.name} kinematics needs a {kinematics.dims}-D map, "
-                             f"not {grid.ndim}-D")
+            raise ValueError(
+                f"{kinematics.name} kinematics needs a {kinematics.dims}-D map, not {grid.ndim}-D"
+            )
         grid.check_on_chip()
         core_bits = core_bits if core_bits is not None else max(1, core_id.bit_length())
         if not 0 <= core_id < 1 << core_bits:
@@ -150,18 +171,28 @@ class RrtCore(wiring.Component):
         self._map_port = map_port
         self._coord_bits = coord_bits_for(grid)
         self._index_bits = bits_for(capacity)
-        self._tree = BoxTreeUnit(kinematics, boxes=boxes, capacity=capacity,
-                                 coord_bits=self._coord_bits, instrument=instrument)
-        self._ext = Extender(kinematics, input_bits=self._coord_bits + 1, unroll=unroll,
-                             cordic=cordic)
+        self._tree = BoxTreeUnit(
+            kinematics,
+            boxes=boxes,
+            capacity=capacity,
+            coord_bits=self._coord_bits,
+            instrument=instrument,
+        )
+        self._ext = Extender(
+            kinematics, input_bits=self._coord_bits + 1, unroll=unroll, cordic=cordic
+        )
         self._col = CollisionChecker(grid.shape)
         self._map_addr_bits = len(self._col.map_addr)
         members = {
             "config": In(config_layout(kinematics)),
-            "start": In(1), "stop": In(1),
-            "busy": Out(1), "done": Out(1), "full": Out(1),
+            "start": In(1),
+            "stop": In(1),
+            "busy": Out(1),
+            "done": Out(1),
+            "full": Out(1),
             "nodes": Out(stream.Signature(self.record_layout)),
-            "samples": Out(32), "rejections": Out(32),
+            "samples": Out(32),
+            "rejections": Out(32),
         }
         if map_port == "external":
             members["map"] = Out(map_port_signature(self._map_addr_bits))
@@ -204,8 +235,12 @@ class RrtCore(wiring.Component):
 
     @property
     def record_layout(self):
-        return record_layout(self._kin, index_bits=self._index_bits, core_bits=self._core_bits,
-                             coord_bits=self._coord_bits)
+        return record_layout(
+            self._kin,
+            index_bits=self._index_bits,
+            core_bits=self._core_bits,
+            coord_bits=self._coord_bits,
+        )
 
     def elaborate(self, platform):
         m = Module()
@@ -221,17 +256,28 @@ class RrtCore(wiring.Component):
         if self._map_port == "internal":
             m.submodules.mapmem = mapmem = MapMemory(self._grid)
             port = mapmem.port0
-            m.d.comb += [port.addr.eq(col.map_addr), port.en.eq(col.map_en),
-                         col.map_data.eq(port.data)]
+            m.d.comb += [
+                port.addr.eq(col.map_addr),
+                port.en.eq(col.map_en),
+                col.map_data.eq(port.data),
+            ]
         else:
-            m.d.comb += [self.map.addr.eq(col.map_addr), self.map.en.eq(col.map_en),
-                         col.map_data.eq(self.map.data)]
+            m.d.comb += [
+                self.map.addr.eq(col.map_addr),
+                self.map.en.eq(col.map_en),
+                col.map_data.eq(self.map.data),
+            ]
 
         m.d.comb += [
-            smp.seed.eq(cfg.seed), smp.lo.eq(cfg.lo), smp.hi.eq(cfg.hi), smp.goal.eq(cfg.goal),
+            smp.seed.eq(cfg.seed),
+            smp.lo.eq(cfg.lo),
+            smp.hi.eq(cfg.hi),
+            smp.goal.eq(cfg.goal),
             smp.goal_bias.eq(cfg.goal_bias),
-            ext.step.eq(cfg.step), ext.max_turn.eq(cfg.max_turn),
-            ext.max_climb.eq(cfg.max_climb), ext.max_gamma.eq(cfg.max_gamma),
+            ext.step.eq(cfg.step),
+            ext.max_turn.eq(cfg.max_turn),
+            ext.max_climb.eq(cfg.max_climb),
+            ext.max_gamma.eq(cfg.max_gamma),
         ]
         # Search side: the held result.
         s_sample = Signal(position_layout(dims))
@@ -247,30 +293,31 @@ class RrtCore(wiring.Component):
         pend = Signal()
         pend_state = Signal(state_layout(kin))
         pend_index = Signal(self._index_bits)
-        accepted = Signal(self._index_bits + 1)   # nodes of this run so far: the next index
+        accepted = Signal(self._index_bits + 1)  # nodes of this run so far: the next index
         m.d.comb += [
             tree.q_sample.eq(smp.sample.payload),
-            ext.node.eq(node), ext.sample.eq(sample),
+            ext.node.eq(node),
+            ext.sample.eq(sample),
             self.nodes.payload.eq(rec),
             self.full.eq(accepted == self._capacity),
-            tree.ins_state.eq(pend_state), tree.c_state.eq(pend_state),
+            tree.ins_state.eq(pend_state),
+            tree.c_state.eq(pend_state),
             tree.c_index.eq(pend_index),
         ]
         for a, f in enumerate(kin.fields[:dims]):
             m.d.comb += [col.p0[a].eq(getattr(node, f)), col.p1[a].eq(getattr(ext.new, f))]
-        m.d.comb += [rec.core.eq(self._core_id), rec.index.eq(pend_index),
-                     rec.parent.eq(parent)]
+        m.d.comb += [rec.core.eq(self._core_id), rec.index.eq(pend_index), rec.parent.eq(parent)]
         m.d.comb += [rec.state[f].eq(pend_state[f]) for f in kin.fields]
 
-        running = Signal()                        # between the root and done
-        stale = Signal()                          # the query started before `pend` was
-                                                  # accepted: its result must consider it
-        queried = Signal()                        # a query is in flight or its result held
-        q_issue = Signal()                        # a query starts this cycle
-        s_hold = Signal()                         # the search side holds an exact result
-        take = Signal()                           # the extend side takes the held result
-        accept = Signal()                         # the extend side accepts a node
-        linked = Signal()                         # `pend` is in the tree (this cycle)
+        running = Signal()  # between the root and done
+        stale = Signal()  # the query started before `pend` was
+        # accepted: its result must consider it
+        queried = Signal()  # a query is in flight or its result held
+        q_issue = Signal()  # a query starts this cycle
+        s_hold = Signal()  # the search side holds an exact result
+        take = Signal()  # the extend side takes the held result
+        accept = Signal()  # the extend side accepts a node
+        linked = Signal()  # `pend` is in the tree (this cycle)
 
         # -- search side: the tree's operations (link, query, consider) -----------------------
         # A query starts only when every accepted node is linked, so a held result lacks at
@@ -281,12 +328,13 @@ class RrtCore(wiring.Component):
         # new node is *probed* while its edge is checked: considered as if accepted, the outcome
         # kept aside (`probe_wins`) and applied only if the edge is free.
         c_sent = Signal()
-        probe_req = Signal()                      # the extend side has a new node to check
-        probe_go = Signal()                       # ... and it is probed (pend_* take it)
-        probed = Signal()                         # the held result's probe is done
+        probe_req = Signal()  # the extend side has a new node to check
+        probe_go = Signal()  # ... and it is probed (pend_* take it)
+        probed = Signal()  # the held result's probe is done
         probe_wins = Signal()
-        best_state = Signal(state_layout(kin))    # the result's state: the candidate's if it won
+        best_state = Signal(state_layout(kin))  # the result's state: the candidate's if it won
         m.d.comb += best_state.eq(Mux(tree.r_index == pend_index, pend_state, tree.r_state))
+
         def query():
             m.d.comb += [smp.sample.ready.eq(1), tree.q_start.eq(1), q_issue.eq(1)]
             m.d.sync += s_sample.eq(smp.sample.payload)
@@ -299,7 +347,7 @@ class RrtCore(wiring.Component):
                     m.next = "S_LINK"
                 with m.Elif(running & smp.sample.valid & tree.ready & ~pend):
                     query()
-            with m.State("S_LINK"):               # the next query starts as the link ends
+            with m.State("S_LINK"):  # the next query starts as the link ends
                 with m.If(tree.q_ready):
                     m.d.comb += linked.eq(1)
                     with m.If(running & smp.sample.valid):
@@ -309,8 +357,7 @@ class RrtCore(wiring.Component):
             with m.State("S_QUERY"):
                 m.d.comb += queried.eq(1)
                 with m.If(tree.ready & ~tree.q_start):
-                    m.d.sync += [s_node.eq(best_state), s_parent.eq(tree.r_index),
-                                 c_sent.eq(0)]
+                    m.d.sync += [s_node.eq(best_state), s_parent.eq(tree.r_index), c_sent.eq(0)]
                     with m.If(c_sent):
                         m.d.sync += stale.eq(0)
                     m.next = "S_HOLD"
@@ -321,7 +368,7 @@ class RrtCore(wiring.Component):
                 m.d.comb += [queried.eq(1), s_hold.eq(~stale)]
                 with m.If(~running):
                     m.next = "S_IDLE"
-                with m.Elif(stale & probed):      # the probed node was accepted
+                with m.Elif(stale & probed):  # the probed node was accepted
                     with m.If(probe_wins):
                         m.d.sync += [s_node.eq(pend_state), s_parent.eq(pend_index)]
                     m.d.sync += stale.eq(0)
@@ -331,7 +378,7 @@ class RrtCore(wiring.Component):
                 with m.Elif(probe_req & ~pend & tree.ready):
                     m.d.comb += probe_go.eq(1)
                     m.next = "S_PROBE_ISSUE"
-                with m.Elif(take):                # go on at once: link, or the next query
+                with m.Elif(take):  # go on at once: link, or the next query
                     m.d.sync += probed.eq(0)
                     with m.If(pend & tree.ready):
                         m.d.comb += tree.ins_start.eq(1)
@@ -343,7 +390,7 @@ class RrtCore(wiring.Component):
                 with m.Elif(pend):
                     m.d.comb += tree.ins_start.eq(1)
                     m.next = "S_HOLD_LINK"
-            with m.State("S_PROBE_ISSUE"):        # pend_* hold the candidate now
+            with m.State("S_PROBE_ISSUE"):  # pend_* hold the candidate now
                 m.d.comb += [queried.eq(1), tree.c_start.eq(1)]
                 m.next = "S_PROBE"
             with m.State("S_PROBE"):
@@ -354,10 +401,9 @@ class RrtCore(wiring.Component):
             with m.State("S_CONSIDER"):
                 m.d.comb += queried.eq(1)
                 with m.If(tree.ready & ~tree.c_start):
-                    m.d.sync += [s_node.eq(best_state), s_parent.eq(tree.r_index),
-                                 stale.eq(0)]
+                    m.d.sync += [s_node.eq(best_state), s_parent.eq(tree.r_index), stale.eq(0)]
                     m.next = "S_HOLD"
-            with m.State("S_HOLD_LINK"):          # link while the result is held
+            with m.State("S_HOLD_LINK"):  # link while the result is held
                 m.d.comb += [queried.eq(1), s_hold.eq(1)]
                 with m.If(tree.q_ready):
                     m.d.comb += linked.eq(1)
@@ -379,23 +425,35 @@ class RrtCore(wiring.Component):
         with m.FSM(name="extend"):
             with m.State("IDLE"):
                 with m.If(self.start):
-                    m.d.sync += [self.done.eq(0), self.samples.eq(0), self.rejections.eq(0),
-                                 accepted.eq(0), pend.eq(0), stale.eq(0), c_sent.eq(0),
-                                 probed.eq(0)]
+                    m.d.sync += [
+                        self.done.eq(0),
+                        self.samples.eq(0),
+                        self.rejections.eq(0),
+                        accepted.eq(0),
+                        pend.eq(0),
+                        stale.eq(0),
+                        c_sent.eq(0),
+                        probed.eq(0),
+                    ]
                     m.d.comb += [smp.load.eq(1), ext.init.eq(1)]
                     m.next = "PREP"
-            with m.State("PREP"):                 # empty the tree of the previous run
+            with m.State("PREP"):  # empty the tree of the previous run
                 m.d.comb += self.busy.eq(1)
                 with m.If(tree.ready):
                     with m.If(tree.count != 0):
                         m.d.comb += tree.clear.eq(1)
                     m.next = "INIT"
-            with m.State("INIT"):                 # the root: emitted now, linked first
+            with m.State("INIT"):  # the root: emitted now, linked first
                 m.d.comb += self.busy.eq(1)
                 with m.If(tree.ready & ~tree.clear & ext.ready):
                     m.d.comb += accept.eq(1)
-                    m.d.sync += [parent.eq(0), pend_state.eq(cfg.start), pend_index.eq(0),
-                                 accepted.eq(1), running.eq(1)]
+                    m.d.sync += [
+                        parent.eq(0),
+                        pend_state.eq(cfg.start),
+                        pend_index.eq(0),
+                        accepted.eq(1),
+                        running.eq(1),
+                    ]
                     m.next = "EMIT"
             with m.State("WAIT"):
                 m.d.comb += self.busy.eq(1)
@@ -404,10 +462,14 @@ class RrtCore(wiring.Component):
                     m.next = "IDLE"
                 with m.Elif(s_hold):
                     m.d.comb += take.eq(1)
-                    m.d.sync += [sample.eq(s_sample), node.eq(s_node), parent.eq(s_parent),
-                                 self.samples.eq(self.samples + 1)]
+                    m.d.sync += [
+                        sample.eq(s_sample),
+                        node.eq(s_node),
+                        parent.eq(s_parent),
+                        self.samples.eq(self.samples + 1),
+                    ]
                     m.next = "EXTEND_START"
-            with m.State("EXTEND_START"):         # the operands are registered now
+            with m.State("EXTEND_START"):  # the operands are registered now
                 m.d.comb += [self.busy.eq(1), ext.start.eq(1)]
                 m.next = "EXTEND"
             with m.State("EXTEND"):
@@ -429,7 +491,7 @@ class RrtCore(wiring.Component):
                         m.next = "EMIT"
                     with m.Else():
                         m.next = "ACCEPT"
-            with m.State("ACCEPT"):               # the previous node is still being linked
+            with m.State("ACCEPT"):  # the previous node is still being linked
                 m.d.comb += self.busy.eq(1)
                 with m.If(~pend):
                     m.d.comb += accept.eq(1)

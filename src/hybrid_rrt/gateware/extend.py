@@ -70,19 +70,33 @@ class Extender(wiring.Component):
         if cordic not in ("internal", "external"):
             raise ValueError(f"CORDIC must be internal or external, not {cordic!r}")
         self._kin = kinematics
-        self._server = (IterativeCordic(kinematics.cordic, input_bits=input_bits, unroll=unroll)
-                        if cordic == "internal" else None)
+        self._server = (
+            IterativeCordic(kinematics.cordic, input_bits=input_bits, unroll=unroll)
+            if cordic == "internal"
+            else None
+        )
         self._input_bits = input_bits
-        port = {"cordic": Out(CordicPort.Signature(kinematics.cordic, input_bits))} \
-            if cordic == "external" else {}
-        super().__init__({
-            **port,
-            "init": In(1), "step": In(signed(COORD.width)), "max_turn": In(signed(ANGLE.width)),
-            "max_climb": In(signed(ANGLE.width)), "max_gamma": In(signed(ANGLE.width)),
-            "start": In(1), "node": In(state_layout(kinematics)),
-            "sample": In(position_layout(kinematics.dims)),
-            "ready": Out(1), "done": Out(1), "new": Out(state_layout(kinematics)),
-        })
+        port = (
+            {"cordic": Out(CordicPort.Signature(kinematics.cordic, input_bits))}
+            if cordic == "external"
+            else {}
+        )
+        super().__init__(
+            {
+                **port,
+                "init": In(1),
+                "step": In(signed(COORD.width)),
+                "max_turn": In(signed(ANGLE.width)),
+                "max_climb": In(signed(ANGLE.width)),
+                "max_gamma": In(signed(ANGLE.width)),
+                "start": In(1),
+                "node": In(state_layout(kinematics)),
+                "sample": In(position_layout(kinematics.dims)),
+                "ready": Out(1),
+                "done": Out(1),
+                "new": Out(state_layout(kinematics)),
+            }
+        )
 
     @property
     def cordic_unit(self):
@@ -101,7 +115,7 @@ class Extender(wiring.Component):
             port = self.cordic
         req, resp = port.req, port.resp
         m.submodules.pre = pre = SerialMultiplier(ROTATE_INPUT_BITS, INV_GAIN_BITS)
-        x0 = Signal(signed(c.xy_width(self._input_bits)))       # prescale(step)
+        x0 = Signal(signed(c.xy_width(self._input_bits)))  # prescale(step)
         initialised = Signal()
         node = self.node
         smp = self.sample
@@ -112,14 +126,14 @@ class Extender(wiring.Component):
         pre_shift = INV_GAIN_BITS - g
         new = self.new
         angle = resp.payload.angle
-        got = resp.valid                       # the response to the request in flight
+        got = resp.valid  # the response to the request in flight
 
         # Registers between CORDIC operations.
-        psi = Signal(signed(ANGLE.width))     # azimuth (3-D) / new heading
-        dth = Signal(signed(ANGLE.width))     # heading to the sample minus the heading (2-D)
-        gam = Signal(signed(ANGLE.width))     # elevation / new flight-path angle
+        psi = Signal(signed(ANGLE.width))  # azimuth (3-D) / new heading
+        dth = Signal(signed(ANGLE.width))  # heading to the sample minus the heading (2-D)
+        gam = Signal(signed(ANGLE.width))  # elevation / new flight-path angle
         h = Signal(signed(c.xy_width(self._input_bits)))
-        v = Signal(signed(ROTATE_INPUT_BITS + 2))     # the vertical step, |v| <= step
+        v = Signal(signed(ROTATE_INPUT_BITS + 2))  # the vertical step, |v| <= step
         rxy = Signal(signed(self._input_bits + 1))
 
         if three_d:
@@ -145,8 +159,12 @@ class Extender(wiring.Component):
 
         def go(mode, a, b, then):
             """Request an operation (held until taken), then wait in state ``then``."""
-            m.d.comb += [req.valid.eq(1), req.payload.mode.eq(mode), req.payload.a.eq(a),
-                         req.payload.b.eq(b)]
+            m.d.comb += [
+                req.valid.eq(1),
+                req.payload.mode.eq(mode),
+                req.payload.a.eq(a),
+                req.payload.b.eq(b),
+            ]
             with m.If(req.ready):
                 m.next = then
 
@@ -161,12 +179,14 @@ class Extender(wiring.Component):
                     m.d.sync += self.done.eq(0)
                     m.next = "VEC1_START"
                     go(VECTOR, diff(0, "x"), diff(1, "y"), "VEC1")
-            with m.State("VEC1_START"):           # the request was not taken at once
+            with m.State("VEC1_START"):  # the request was not taken at once
                 go(VECTOR, diff(0, "x"), diff(1, "y"), "VEC1")
             with m.State("PRESCALE"):
                 with m.If(pre.done):
-                    m.d.sync += [x0.eq((pre.p + (1 << (pre_shift - 1))) >> pre_shift),
-                                 initialised.eq(1)]
+                    m.d.sync += [
+                        x0.eq((pre.p + (1 << (pre_shift - 1))) >> pre_shift),
+                        initialised.eq(1),
+                    ]
                     m.next = "IDLE"
             if not three_d:
                 with m.State("VEC1"):
@@ -182,17 +202,21 @@ class Extender(wiring.Component):
                     go(ROTATE, x0, psi, "ROT")
                 with m.State("ROT"):
                     with m.If(got):
-                        m.d.sync += [new.x.eq(moved("x", resp.payload.x)),
-                                     new.y.eq(moved("y", resp.payload.y)),
-                                     new.theta.eq(psi), self.done.eq(1)]
+                        m.d.sync += [
+                            new.x.eq(moved("x", resp.payload.x)),
+                            new.y.eq(moved("y", resp.payload.y)),
+                            new.theta.eq(psi),
+                            self.done.eq(1),
+                        ]
                         m.next = "IDLE"
             else:
                 with m.State("VEC1"):
                     with m.If(got):
                         m.d.comb += mul_in.eq(resp.payload.x)
-                        m.d.sync += [psi.eq(angle),
-                                     rxy.eq((product + (1 << (INV_GAIN_BITS - 1)))
-                                            >> INV_GAIN_BITS)]
+                        m.d.sync += [
+                            psi.eq(angle),
+                            rxy.eq((product + (1 << (INV_GAIN_BITS - 1))) >> INV_GAIN_BITS),
+                        ]
                         m.next = "VEC2_START"
                 with m.State("VEC2_START"):
                     go(VECTOR, rxy, diff(2, "z"), "VEC2")
@@ -202,8 +226,7 @@ class Extender(wiring.Component):
                             turn = _clamp(_wrap(psi - node.psi), self.max_turn)
                             target = _clamp(angle, self.max_gamma)
                             climb = _clamp(target - node.gamma, self.max_climb)
-                            m.d.sync += [psi.eq(_wrap(node.psi + turn)),
-                                         gam.eq(node.gamma + climb)]
+                            m.d.sync += [psi.eq(_wrap(node.psi + turn)), gam.eq(node.gamma + climb)]
                         else:
                             m.d.sync += gam.eq(angle)
                         m.next = "ROT1_START"
@@ -212,16 +235,21 @@ class Extender(wiring.Component):
                 with m.State("ROT1"):
                     with m.If(got):
                         m.d.comb += mul_in.eq(resp.payload.x)
-                        m.d.sync += [h.eq((product + (1 << (pre_shift - 1))) >> pre_shift),
-                                     v.eq(resp.payload.y)]
+                        m.d.sync += [
+                            h.eq((product + (1 << (pre_shift - 1))) >> pre_shift),
+                            v.eq(resp.payload.y),
+                        ]
                         m.next = "ROT2_START"
                 with m.State("ROT2_START"):
                     go(ROTATE, h, psi, "ROT2")
                 with m.State("ROT2"):
                     with m.If(got):
-                        m.d.sync += [new.x.eq(moved("x", resp.payload.x)),
-                                     new.y.eq(moved("y", resp.payload.y)),
-                                     new.z.eq(moved("z", v)), self.done.eq(1)]
+                        m.d.sync += [
+                            new.x.eq(moved("x", resp.payload.x)),
+                            new.y.eq(moved("y", resp.payload.y)),
+                            new.z.eq(moved("z", v)),
+                            self.done.eq(1),
+                        ]
                         if fixed_wing:
                             m.d.sync += [new.psi.eq(psi), new.gamma.eq(gam)]
                         m.next = "IDLE"

@@ -62,10 +62,12 @@ class HierarchicalNetwork(wiring.Component):
         self._shape = shape
         self._n = n
         self._depth = fifo_depth
-        super().__init__({
-            "i": In(stream.Signature(shape)).array(n),
-            "o": Out(stream.Signature(shape)),
-        })
+        super().__init__(
+            {
+                "i": In(stream.Signature(shape)).array(n),
+                "o": Out(stream.Signature(shape)),
+            }
+        )
 
     @property
     def levels(self):

@@ -71,8 +71,7 @@ class MapMemory(wiring.Component):
 
     def elaborate(self, platform):
         m = Module()
-        m.submodules.mem = mem = Memory(shape=1, depth=self._depth,
-                                        init=self._grid.storage_words())
+        m.submodules.mem = mem = Memory(shape=1, depth=self._depth, init=self._grid.storage_words())
         for k in range(self._ports):
             port = getattr(self, f"port{k}")
             rd = mem.read_port()
@@ -81,7 +80,6 @@ class MapMemory(wiring.Component):
                 addr = Signal(self._addr_bits, name="port0_addr")
                 m.d.comb += addr.eq(Mux(self.load.en, self.load.addr, port.addr))
                 wr = mem.write_port()
-                m.d.comb += [wr.addr.eq(addr), wr.data.eq(self.load.data),
-                             wr.en.eq(self.load.en)]
+                m.d.comb += [wr.addr.eq(addr), wr.data.eq(self.load.data), wr.en.eq(self.load.en)]
             m.d.comb += [rd.addr.eq(addr), rd.en.eq(port.en), port.data.eq(rd.data)]
         return m

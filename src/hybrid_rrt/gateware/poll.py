@@ -34,24 +34,28 @@ class Poll(wiring.Component):
 
     def __init__(self, shape):
         self._shape = shape
-        super().__init__({
-            "a": In(stream.Signature(shape)),
-            "b": In(stream.Signature(shape)),
-            "o": Out(stream.Signature(shape)),
-        })
+        super().__init__(
+            {
+                "a": In(stream.Signature(shape)),
+                "b": In(stream.Signature(shape)),
+                "o": Out(stream.Signature(shape)),
+            }
+        )
 
     def elaborate(self, platform):
         m = Module()
-        turn = Signal()                       # 0: poll a, 1: poll b
-        free = ~self.o.valid | self.o.ready   # the output register can take a record
+        turn = Signal()  # 0: poll a, 1: poll b
+        free = ~self.o.valid | self.o.ready  # the output register can take a record
         sel_valid = Mux(turn, self.b.valid, self.a.valid)
         take = free & sel_valid
         m.d.comb += [self.a.ready.eq(take & ~turn), self.b.ready.eq(take & turn)]
         with m.If(self.o.valid & self.o.ready):
             m.d.sync += self.o.valid.eq(0)
         with m.If(take):
-            m.d.sync += [self.o.valid.eq(1),
-                         self.o.payload.eq(Mux(turn, self.b.payload, self.a.payload))]
-        with m.If(free):                      # a blocked output keeps the turn (no starvation)
+            m.d.sync += [
+                self.o.valid.eq(1),
+                self.o.payload.eq(Mux(turn, self.b.payload, self.a.payload)),
+            ]
+        with m.If(free):  # a blocked output keeps the turn (no starvation)
             m.d.sync += turn.eq(~turn)
         return m

@@ -20,9 +20,22 @@ from ..fixed import ANGLE, COORD
 from ..model.core import NodeRecord
 from ..util import bits_for
 
-__all__ = ["coord_shape", "angle_shape", "position_layout", "state_layout", "record_layout",
-           "record_state_layout", "coord_bits_for", "state_fields", "record_from_const",
-           "record_to_value", "record_to_int", "record_from_int", "pack", "bits_for"]
+__all__ = [
+    "coord_shape",
+    "angle_shape",
+    "position_layout",
+    "state_layout",
+    "record_layout",
+    "record_state_layout",
+    "coord_bits_for",
+    "state_fields",
+    "record_from_const",
+    "record_to_value",
+    "record_to_int",
+    "record_from_int",
+    "pack",
+    "bits_for",
+]
 
 
 def coord_shape():
@@ -39,8 +52,10 @@ def position_layout(dims):
 
 def state_fields(kinematics):
     """``(name, shape)`` of each state component."""
-    return [(f, angle_shape() if f in kinematics.angle_fields else coord_shape())
-            for f in kinematics.fields]
+    return [
+        (f, angle_shape() if f in kinematics.angle_fields else coord_shape())
+        for f in kinematics.fields
+    ]
 
 
 def state_layout(kinematics):
@@ -56,17 +71,23 @@ def coord_bits_for(grid):
 
 def record_state_layout(kinematics, coord_bits):
     """A state as a record stores it: positions ``unsigned(coord_bits)``, angles 16-bit."""
-    return data.StructLayout({f: angle_shape() if f in kinematics.angle_fields
-                              else unsigned(coord_bits) for f in kinematics.fields})
+    return data.StructLayout(
+        {
+            f: angle_shape() if f in kinematics.angle_fields else unsigned(coord_bits)
+            for f in kinematics.fields
+        }
+    )
 
 
 def record_layout(kinematics, *, index_bits, core_bits, coord_bits):
-    return data.StructLayout({
-        "core": unsigned(core_bits),
-        "index": unsigned(index_bits),
-        "parent": unsigned(index_bits),
-        "state": record_state_layout(kinematics, coord_bits),
-    })
+    return data.StructLayout(
+        {
+            "core": unsigned(core_bits),
+            "index": unsigned(index_bits),
+            "parent": unsigned(index_bits),
+            "state": record_state_layout(kinematics, coord_bits),
+        }
+    )
 
 
 def record_from_const(const, kinematics):
@@ -77,8 +98,12 @@ def record_from_const(const, kinematics):
 
 def record_to_value(rec, kinematics):
     """A dict for ``ctx.set`` / ``Layout.const`` from a NodeRecord."""
-    return {"core": rec.core, "index": rec.index, "parent": rec.parent,
-            "state": dict(zip(kinematics.fields, rec.state))}
+    return {
+        "core": rec.core,
+        "index": rec.index,
+        "parent": rec.parent,
+        "state": dict(zip(kinematics.fields, rec.state)),
+    }
 
 
 def pack(layout, value):
@@ -89,12 +114,14 @@ def pack(layout, value):
 
 def record_to_int(rec, kinematics, *, index_bits, core_bits, coord_bits):
     """The record's bit pattern as an integer (what a cocotb handle of the payload reads)."""
-    layout = record_layout(kinematics, index_bits=index_bits, core_bits=core_bits,
-                           coord_bits=coord_bits)
+    layout = record_layout(
+        kinematics, index_bits=index_bits, core_bits=core_bits, coord_bits=coord_bits
+    )
     return pack(layout, record_to_value(rec, kinematics))
 
 
 def record_from_int(value, kinematics, *, index_bits, core_bits, coord_bits):
-    layout = record_layout(kinematics, index_bits=index_bits, core_bits=core_bits,
-                           coord_bits=coord_bits)
+    layout = record_layout(
+        kinematics, index_bits=index_bits, core_bits=core_bits, coord_bits=coord_bits
+    )
     return record_from_const(layout.from_bits(value), kinematics)

@@ -60,10 +60,24 @@ from ..maps.grid import pow2_ceil
 from .core import config_layout
 from .records import record_layout
 
-__all__ = ["RegisterMap", "register_map", "register_table", "layout_fields", "config_words",
-           "config_fields", "pack_map", "ID_VALUE",
-           "KINEMATICS_CODES", "REGISTERS", "CONTROL_BITS", "STATUS_BITS", "CFG_BASE",
-           "MAP_EDGE_MAX", "OKAY", "SLVERR"]
+__all__ = [
+    "RegisterMap",
+    "register_map",
+    "register_table",
+    "layout_fields",
+    "config_words",
+    "config_fields",
+    "pack_map",
+    "ID_VALUE",
+    "KINEMATICS_CODES",
+    "REGISTERS",
+    "CONTROL_BITS",
+    "STATUS_BITS",
+    "CFG_BASE",
+    "MAP_EDGE_MAX",
+    "OKAY",
+    "SLVERR",
+]
 
 #: The largest storage edge MAP_SHAPE can describe (10 bits per axis).
 MAP_EDGE_MAX = 512
@@ -74,8 +88,9 @@ def layout_fields(layout, prefix="", offset=0):
     out = []
     if isinstance(layout, data.StructLayout):
         for name, f in layout:
-            out += layout_fields(f.shape, f"{prefix}{name}" if not prefix else
-                                 f"{prefix}.{name}", offset + f.offset)
+            out += layout_fields(
+                f.shape, f"{prefix}{name}" if not prefix else f"{prefix}.{name}", offset + f.offset
+            )
     elif isinstance(layout, data.ArrayLayout):
         elem = layout.elem_shape
         size = Shape.cast(elem).width
@@ -83,8 +98,7 @@ def layout_fields(layout, prefix="", offset=0):
             out += layout_fields(elem, f"{prefix}[{i}]", offset + i * size)
     else:
         shape = Shape.cast(layout)
-        out.append({"name": prefix, "offset": offset, "width": shape.width,
-                    "signed": shape.signed})
+        out.append({"name": prefix, "offset": offset, "width": shape.width, "signed": shape.signed})
     return out
 
 
@@ -99,11 +113,23 @@ OKAY, SLVERR = 0b00, 0b10
 
 #: Fixed registers: name -> byte offset.
 REGISTERS = {
-    "ID": 0x000, "INFO": 0x004, "ARCH": 0x008, "DEPTH": 0x00C,
-    "CFG_BASE": 0x010, "CFG_STRIDE": 0x014, "RM_BASE": 0x018, "RM_STRIDE": 0x01C,
-    "CONTROL": 0x020, "STATUS": 0x024, "TARGET": 0x028, "COUNT": 0x02C,
-    "CYCLES_LO": 0x030, "CYCLES_HI": 0x034,
-    "MAP_BASE": 0x038, "MAP_WORDS": 0x03C, "MAP_SHAPE": 0x040,
+    "ID": 0x000,
+    "INFO": 0x004,
+    "ARCH": 0x008,
+    "DEPTH": 0x00C,
+    "CFG_BASE": 0x010,
+    "CFG_STRIDE": 0x014,
+    "RM_BASE": 0x018,
+    "RM_STRIDE": 0x01C,
+    "CONTROL": 0x020,
+    "STATUS": 0x024,
+    "TARGET": 0x028,
+    "COUNT": 0x02C,
+    "CYCLES_LO": 0x030,
+    "CYCLES_HI": 0x034,
+    "MAP_BASE": 0x038,
+    "MAP_WORDS": 0x03C,
+    "MAP_SHAPE": 0x040,
 }
 #: Bit numbers in CONTROL and STATUS.
 CONTROL_BITS = {"START": 0, "SOFT_RESET": 1, "IRQ_EN": 2}
@@ -112,13 +138,21 @@ STATUS_BITS = {"BUSY": 0, "DONE": 1, "INCOMPLETE": 2, "IRQ": 3, "REFUSED": 4, "B
 _REFUSABLE = "RW, refused while busy"
 
 _FIELD_TEXT = {
-    "seed": "LFSR seed", "goal_bias": "goal bias, in 1/65536", "step": "step length",
-    "max_turn": "turn bound per step", "max_climb": "flight-path change bound per step",
-    "max_gamma": "flight-path angle bound", "core": "core",
-    "index": "node index in its core's tree", "parent": "parent's node index",
+    "seed": "LFSR seed",
+    "goal_bias": "goal bias, in 1/65536",
+    "step": "step length",
+    "max_turn": "turn bound per step",
+    "max_climb": "flight-path change bound per step",
+    "max_gamma": "flight-path angle bound",
+    "core": "core",
+    "index": "node index in its core's tree",
+    "parent": "parent's node index",
 }
-_ARRAY_TEXT = {"lo": "sampling region low corner", "hi": "sampling region high corner",
-               "goal": "goal position"}
+_ARRAY_TEXT = {
+    "lo": "sampling region low corner",
+    "hi": "sampling region high corner",
+    "goal": "goal position",
+}
 
 
 def _field_text(name, width, signed, design_width=False):
@@ -156,16 +190,16 @@ class RegisterMap:
         map window (:class:`~.axi.RrtAxiLite` with ``map_load=True``), else None.
     """
 
-    def __init__(self, kinematics, *, n, depth, index_bits, core_bits, coord_bits,
-                 map_shape=None):
+    def __init__(self, kinematics, *, n, depth, index_bits, core_bits, coord_bits, map_shape=None):
         n = check_int(n, "Cores", lo=1, hi=255)
         depth = check_int(depth, "Depth", lo=1, hi=1 << 16)
         index_bits = check_int(index_bits, "Index bits", lo=1)
         core_bits = check_int(core_bits, "Core bits", lo=1)
         coord_bits = check_int(coord_bits, "Coordinate bits", lo=1, hi=32)
         if kinematics.name not in KINEMATICS_CODES:
-            raise ValueError(f"Kinematics must be one of {', '.join(KINEMATICS_CODES)}, "
-                             f"not {kinematics.name!r}")
+            raise ValueError(
+                f"Kinematics must be one of {', '.join(KINEMATICS_CODES)}, not {kinematics.name!r}"
+            )
         self.kinematics = kinematics
         self.n = n
         self.depth = depth
@@ -173,15 +207,21 @@ class RegisterMap:
         self.core_bits = core_bits
         self.coord_bits = coord_bits
         self.config_fields = _with_words(layout_fields(config_layout(kinematics)))
-        self.record_fields = _with_words(layout_fields(record_layout(
-            kinematics, index_bits=index_bits, core_bits=core_bits, coord_bits=coord_bits)))
+        self.record_fields = _with_words(
+            layout_fields(
+                record_layout(
+                    kinematics, index_bits=index_bits, core_bits=core_bits, coord_bits=coord_bits
+                )
+            )
+        )
         self.cfg_stride = 4 * pow2_ceil(len(self.config_fields))
         self.rm_stride = 4 * pow2_ceil(len(self.record_fields))
         self.window_slots = pow2_ceil(depth)
         cfg_end = CFG_BASE + n * self.cfg_stride
         if map_shape is not None:
-            map_shape = tuple(check_int(s, "Map storage edge", lo=1, hi=MAP_EDGE_MAX)
-                              for s in map_shape)
+            map_shape = tuple(
+                check_int(s, "Map storage edge", lo=1, hi=MAP_EDGE_MAX) for s in map_shape
+            )
             if len(map_shape) not in (2, 3) or any(s & (s - 1) for s in map_shape):
                 raise ValueError(f"Map shape must be 2 or 3 powers of two, not {map_shape!r}")
             cells = 1
@@ -238,9 +278,11 @@ class RegisterMap:
         if self.map_shape is None:
             raise ValueError("This design has no map window")
         if tuple(grid.storage_shape) != self.map_shape:
-            raise ValueError(f"Map {grid.name!r} has storage shape "
-                             f"{'x'.join(map(str, grid.storage_shape))}; this design's is "
-                             f"{'x'.join(map(str, self.map_shape))}")
+            raise ValueError(
+                f"Map {grid.name!r} has storage shape "
+                f"{'x'.join(map(str, grid.storage_shape))}; this design's is "
+                f"{'x'.join(map(str, self.map_shape))}"
+            )
         return pack_map(grid.storage_words())
 
     def record_address(self, index, field):
@@ -261,15 +303,24 @@ class RegisterMap:
     def as_dict(self):
         """A JSON-able description (what software needs to drive the slave)."""
         return {
-            "kinematics": self.kinematics.name, "n": self.n, "depth": self.depth,
-            "index_bits": self.index_bits, "core_bits": self.core_bits,
+            "kinematics": self.kinematics.name,
+            "n": self.n,
+            "depth": self.depth,
+            "index_bits": self.index_bits,
+            "core_bits": self.core_bits,
             "coord_bits": self.coord_bits,
-            "registers": dict(REGISTERS), "control_bits": dict(CONTROL_BITS),
-            "status_bits": dict(STATUS_BITS), "id": ID_VALUE,
-            "cfg_base": CFG_BASE, "cfg_stride": self.cfg_stride,
-            "rm_base": self.rm_base, "rm_stride": self.rm_stride,
-            "addr_bits": self.addr_bits, "aperture": self.aperture,
-            "map_base": self.map_base, "map_words": self.map_words,
+            "registers": dict(REGISTERS),
+            "control_bits": dict(CONTROL_BITS),
+            "status_bits": dict(STATUS_BITS),
+            "id": ID_VALUE,
+            "cfg_base": CFG_BASE,
+            "cfg_stride": self.cfg_stride,
+            "rm_base": self.rm_base,
+            "rm_stride": self.rm_stride,
+            "addr_bits": self.addr_bits,
+            "aperture": self.aperture,
+            "map_base": self.map_base,
+            "map_words": self.map_words,
             "map_shape": list(self.map_shape) if self.map_shape else None,
             "config_fields": [dict(f) for f in self.config_fields],
             "record_fields": [dict(f) for f in self.record_fields],
@@ -309,7 +360,7 @@ def pack_map(bits):
     words = []
     for w in range(-(-len(bits) // 32)):
         v = 0
-        for j, bit in enumerate(bits[32 * w:32 * w + 32]):
+        for j, bit in enumerate(bits[32 * w : 32 * w + 32]):
             v |= int(bit) << j
         words.append(v)
     return words
@@ -345,74 +396,169 @@ def register_map(kinematics):
     of the window are expressions in ``k`` (core) and ``i`` (record)."""
     if isinstance(kinematics, str):
         from ..model.kinematics import make_kinematics
+
         kinematics = make_kinematics(kinematics)
     cfg = _with_words(layout_fields(config_layout(kinematics)))
     # the record's field names and words do not depend on the design widths' values
-    rec = _with_words(layout_fields(record_layout(kinematics, index_bits=1, core_bits=1,
-                                                  coord_bits=1)))
+    rec = _with_words(
+        layout_fields(record_layout(kinematics, index_bits=1, core_bits=1, coord_bits=1))
+    )
     cfg_stride = 4 * pow2_ceil(len(cfg))
     rm_stride = 4 * pow2_ceil(len(rec))
     r = REGISTERS
     rows = [
-        (r["ID"], "ID", "R", _hex(ID_VALUE, 8),
-         '"RRT" (0x525254) and register-map version 2 in bits 7:0'),
-        (r["INFO"], "INFO", "R", "design",
-         "N cores [7:0], configuration words per core [15:8], record words [23:16], "
-         "kinematics [31:24] (0 differential, 1 quadcopter, 2 fixedwing)"),
-        (r["ARCH"], "ARCH", "R", "design",
-         "write network [1:0] (0 hierarchical, 1 combinatorial, 2 hybrid), "
-         "M combinatorial cores [15:8]"),
-        (r["DEPTH"], "DEPTH", "R", "design",
-         "roadmap capacity in records: window slots 0 to DEPTH - 1"),
+        (
+            r["ID"],
+            "ID",
+            "R",
+            _hex(ID_VALUE, 8),
+            '"RRT" (0x525254) and register-map version 2 in bits 7:0',
+        ),
+        (
+            r["INFO"],
+            "INFO",
+            "R",
+            "design",
+            "N cores [7:0], configuration words per core [15:8], record words [23:16], "
+            "kinematics [31:24] (0 differential, 1 quadcopter, 2 fixedwing)",
+        ),
+        (
+            r["ARCH"],
+            "ARCH",
+            "R",
+            "design",
+            "write network [1:0] (0 hierarchical, 1 combinatorial, 2 hybrid), "
+            "M combinatorial cores [15:8]",
+        ),
+        (
+            r["DEPTH"],
+            "DEPTH",
+            "R",
+            "design",
+            "roadmap capacity in records: window slots 0 to DEPTH - 1",
+        ),
         (r["CFG_BASE"], "CFG_BASE", "R", _hex(CFG_BASE), "offset of core 0's configuration"),
-        (r["CFG_STRIDE"], "CFG_STRIDE", "R", f"0x{cfg_stride:X}",
-         "bytes from one core's configuration to the next"),
-        (r["RM_BASE"], "RM_BASE", "R", "design",
-         "offset of the roadmap window (a power of two; the slave decodes 2 * RM_BASE bytes)"),
-        (r["RM_STRIDE"], "RM_STRIDE", "R", f"0x{rm_stride:X}",
-         "bytes from one roadmap record to the next"),
-        (r["CONTROL"], "CONTROL", "RW", "0x4",
-         "bit 0 START (write 1: start a run; reads 0), bit 1 SOFT_RESET (write 1: reset the "
-         "accelerator; reads 0), bit 2 IRQ_EN (interrupt enable)"),
-        (r["STATUS"], "STATUS", "R/W1C", "0x0",
-         "bit 0 BUSY, bit 1 DONE, bit 2 INCOMPLETE (every core full before the target), "
-         "bit 3 IRQ (pending; write 1 to clear), bit 4 REFUSED (a configuration or map write "
-         "while busy; W1C), bit 5 BUS_ERROR (an unmapped or read-only access; W1C)"),
-        (r["TARGET"], "TARGET", _REFUSABLE, "plan",
-         "K: the run ends when the roadmap holds K records [15:0] (K above DEPTH acts as "
-         "DEPTH)"),
+        (
+            r["CFG_STRIDE"],
+            "CFG_STRIDE",
+            "R",
+            f"0x{cfg_stride:X}",
+            "bytes from one core's configuration to the next",
+        ),
+        (
+            r["RM_BASE"],
+            "RM_BASE",
+            "R",
+            "design",
+            "offset of the roadmap window (a power of two; the slave decodes 2 * RM_BASE bytes)",
+        ),
+        (
+            r["RM_STRIDE"],
+            "RM_STRIDE",
+            "R",
+            f"0x{rm_stride:X}",
+            "bytes from one roadmap record to the next",
+        ),
+        (
+            r["CONTROL"],
+            "CONTROL",
+            "RW",
+            "0x4",
+            "bit 0 START (write 1: start a run; reads 0), bit 1 SOFT_RESET (write 1: reset the "
+            "accelerator; reads 0), bit 2 IRQ_EN (interrupt enable)",
+        ),
+        (
+            r["STATUS"],
+            "STATUS",
+            "R/W1C",
+            "0x0",
+            "bit 0 BUSY, bit 1 DONE, bit 2 INCOMPLETE (every core full before the target), "
+            "bit 3 IRQ (pending; write 1 to clear), bit 4 REFUSED (a configuration or map write "
+            "while busy; W1C), bit 5 BUS_ERROR (an unmapped or read-only access; W1C)",
+        ),
+        (
+            r["TARGET"],
+            "TARGET",
+            _REFUSABLE,
+            "plan",
+            "K: the run ends when the roadmap holds K records [15:0] (K above DEPTH acts as DEPTH)",
+        ),
         (r["COUNT"], "COUNT", "R", "0x0", "records in the roadmap (the node counter)"),
-        (r["CYCLES_LO"], "CYCLES_LO", "R", "0x0",
-         "cycle counter bits 31:0 (cycles busy in the last or current run); reading it "
-         "latches CYCLES_HI"),
-        (r["CYCLES_HI"], "CYCLES_HI", "R", "0x0",
-         "cycle counter bits 63:32, as latched by the last CYCLES_LO read"),
-        (r["MAP_BASE"], "MAP_BASE", "R", "design",
-         "offset of the map window (0: the design has none; aligned to the window's size)"),
-        (r["MAP_WORDS"], "MAP_WORDS", "R", "design",
-         "32-bit words in the map window (cells / 32; 0: no map window)"),
-        (r["MAP_SHAPE"], "MAP_SHAPE", "R", "design",
-         "map storage shape: x [9:0], y [19:10], z [29:20] (z = 1 for 2-D; 0: no map window)"),
+        (
+            r["CYCLES_LO"],
+            "CYCLES_LO",
+            "R",
+            "0x0",
+            "cycle counter bits 31:0 (cycles busy in the last or current run); reading it "
+            "latches CYCLES_HI",
+        ),
+        (
+            r["CYCLES_HI"],
+            "CYCLES_HI",
+            "R",
+            "0x0",
+            "cycle counter bits 63:32, as latched by the last CYCLES_LO read",
+        ),
+        (
+            r["MAP_BASE"],
+            "MAP_BASE",
+            "R",
+            "design",
+            "offset of the map window (0: the design has none; aligned to the window's size)",
+        ),
+        (
+            r["MAP_WORDS"],
+            "MAP_WORDS",
+            "R",
+            "design",
+            "32-bit words in the map window (cells / 32; 0: no map window)",
+        ),
+        (
+            r["MAP_SHAPE"],
+            "MAP_SHAPE",
+            "R",
+            "design",
+            "map storage shape: x [9:0], y [19:10], z [29:20] (z = 1 for 2-D; 0: no map window)",
+        ),
     ]
-    out = [{"offset": _hex(off), "name": name, "access": acc, "reset": reset,
-            "description": desc} for off, name, acc, reset, desc in rows]
+    out = [
+        {"offset": _hex(off), "name": name, "access": acc, "reset": reset, "description": desc}
+        for off, name, acc, reset, desc in rows
+    ]
     for f in cfg:
-        out.append({"offset": f"0x{CFG_BASE:X} + 0x{cfg_stride:X}*k + 0x{4 * f['word']:02X}",
-                    "name": f"CFG[k].{f['name']}", "access": _REFUSABLE, "reset": "plan",
-                    "description": "core k: " + _field_text(f["name"], f["width"],
-                                                           f["signed"])})
-    out.append({"offset": "MAP_BASE + 0x4*w", "name": "MAP[w]", "access": "W, refused while busy",
+        out.append(
+            {
+                "offset": f"0x{CFG_BASE:X} + 0x{cfg_stride:X}*k + 0x{4 * f['word']:02X}",
+                "name": f"CFG[k].{f['name']}",
+                "access": _REFUSABLE,
                 "reset": "plan",
-                "description": "map cells 32w to 32w + 31 in storage order x + X*(y + Y*z), bit j "
-                               "cell 32w + j, 1 blocked; written one cell per cycle (32 cycles), "
-                               "WSTRB selects the bytes' cells; reads answer SLVERR"})
+                "description": "core k: " + _field_text(f["name"], f["width"], f["signed"]),
+            }
+        )
+    out.append(
+        {
+            "offset": "MAP_BASE + 0x4*w",
+            "name": "MAP[w]",
+            "access": "W, refused while busy",
+            "reset": "plan",
+            "description": "map cells 32w to 32w + 31 in storage order x + X*(y + Y*z), bit j "
+            "cell 32w + j, 1 blocked; written one cell per cycle (32 cycles), "
+            "WSTRB selects the bytes' cells; reads answer SLVERR",
+        }
+    )
     for f in rec:
         # sized to the design: core and index to N and the capacity, positions to the map
         design_width = f["name"].removeprefix("state.") not in kinematics.angle_fields
-        out.append({"offset": f"RM_BASE + 0x{rm_stride:X}*i + 0x{4 * f['word']:02X}",
-                    "name": f"RM[i].{f['name']}", "access": "R", "reset": "-",
-                    "description": "roadmap record i: " + _field_text(
-                        f["name"], f["width"], f["signed"], design_width)})
+        out.append(
+            {
+                "offset": f"RM_BASE + 0x{rm_stride:X}*i + 0x{4 * f['word']:02X}",
+                "name": f"RM[i].{f['name']}",
+                "access": "R",
+                "reset": "-",
+                "description": "roadmap record i: "
+                + _field_text(f["name"], f["width"], f["signed"], design_width),
+            }
+        )
     return out
 
 
@@ -421,8 +567,8 @@ def register_table(kinematics):
     differential drive)."""
     lines = ["| Offset | Name | Access | Reset | Description |", "|---|---|---|---|---|"]
     for row in register_map(kinematics):
-        lines.append(f"| {row['offset']} | {row['name']} | {row['access']} | {row['reset']} | "
-                     f"{row['description']} |")
+        lines.append(
+            f"| {row['offset']} | {row['name']} | {row['access']} | {row['reset']} | "
+            f"{row['description']} |"
+        )
     return "\n".join(lines)
-
-

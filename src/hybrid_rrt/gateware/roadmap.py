@@ -101,12 +101,18 @@ class BankedMemory(wiring.Component):
         self._addr_bits = bits_for(depth)
         self._fill_bits = bits_for(max(depths) + 1)
         ports = len(depths)
-        super().__init__({
-            "w_en": In(ports), "w_data": In(data.ArrayLayout(shape, ports)), "clear": In(1),
-            "fill": Out(data.ArrayLayout(unsigned(self._fill_bits), ports)),
-            "full": Out(ports),
-            "r_addr": In(self._addr_bits), "r_data": Out(shape), "settled": Out(1),
-        })
+        super().__init__(
+            {
+                "w_en": In(ports),
+                "w_data": In(data.ArrayLayout(shape, ports)),
+                "clear": In(1),
+                "fill": Out(data.ArrayLayout(unsigned(self._fill_bits), ports)),
+                "full": Out(ports),
+                "r_addr": In(self._addr_bits),
+                "r_data": Out(shape),
+                "settled": Out(1),
+            }
+        )
 
     @property
     def depth(self):
@@ -143,8 +149,11 @@ class BankedMemory(wiring.Component):
             rd = mem.read_port()
             fill = self.fill[p]
             lb = bits_for(d)
-            m.d.comb += [wr.en.eq(self.w_en[p] & ~self.full[p]), wr.addr.eq(fill[:lb]),
-                         wr.data.eq(Value.cast(self.w_data[p]))]
+            m.d.comb += [
+                wr.en.eq(self.w_en[p] & ~self.full[p]),
+                wr.addr.eq(fill[:lb]),
+                wr.data.eq(Value.cast(self.w_data[p])),
+            ]
             # full is a register (fill == d next cycle), so it starts no long path
             with m.If(self.clear):
                 m.d.sync += [fill.eq(0), self.full[p].eq(0)]
@@ -169,8 +178,7 @@ class BankedMemory(wiring.Component):
                         if k + 1 < ports:
                             m.d.sync += bases[k + 1].eq(acc + fill_q)
             with m.If(q == ports - 1):
-                m.d.sync += [q.eq(0), acc.eq(0), dirty.eq(0),
-                             self.settled.eq(~dirty & ~wrote)]
+                m.d.sync += [q.eq(0), acc.eq(0), dirty.eq(0), self.settled.eq(~dirty & ~wrote)]
             with m.Else():
                 m.d.sync += [q.eq(q + 1), acc.eq(acc + fill_q), dirty.eq(dirty | wrote)]
                 with m.If(wrote):
@@ -198,8 +206,9 @@ class BankedMemory(wiring.Component):
         sel_r = Signal(ports)
         m.d.sync += sel_r.eq(Cat(*(ge[q] & ~ge[q + 1] for q in range(ports))))
         bank = Signal(range(ports))
-        m.d.comb += bank.eq(Cat(*(_any(sel_r[q] for q in range(ports) if q >> k & 1)
-                                  for k in range(len(bank)))))
+        m.d.comb += bank.eq(
+            Cat(*(_any(sel_r[q] for q in range(ports) if q >> k & 1) for k in range(len(bank))))
+        )
         m.d.comb += self.r_data.eq(Array(rd.data for rd, _ in datas)[bank])
         return m
 
@@ -247,12 +256,18 @@ class Roadmap(wiring.Component):
         self._mem = BankedMemory(shape, depths=port_depths, depth=depth)
         self._count_bits = count_bits
         self._arbiter = WriteArbiter(ports, count_bits=count_bits)
-        super().__init__({
-            "i": In(stream.Signature(shape)).array(ports),
-            "target": In(count_bits), "clear": In(1),
-            "count": Out(count_bits), "full": Out(1),
-            "r_addr": In(self._mem._addr_bits), "r_data": Out(shape), "settled": Out(1),
-        })
+        super().__init__(
+            {
+                "i": In(stream.Signature(shape)).array(ports),
+                "target": In(count_bits),
+                "clear": In(1),
+                "count": Out(count_bits),
+                "full": Out(1),
+                "r_addr": In(self._mem._addr_bits),
+                "r_data": Out(shape),
+                "settled": Out(1),
+            }
+        )
 
     @property
     def memory(self):
@@ -268,12 +283,24 @@ class Roadmap(wiring.Component):
         m.submodules.arbiter = arb = self._arbiter
         limit = Signal(self._count_bits)
         m.d.comb += limit.eq(Mux(self.target > mem.depth, mem.depth, self.target))
-        m.d.comb += [arb.limit.eq(limit), arb.clear.eq(self.clear), mem.clear.eq(self.clear),
-                     self.count.eq(arb.count), self.full.eq(arb.full)]
+        m.d.comb += [
+            arb.limit.eq(limit),
+            arb.clear.eq(self.clear),
+            mem.clear.eq(self.clear),
+            self.count.eq(arb.count),
+            self.full.eq(arb.full),
+        ]
         for p in range(self._ports):
             s = self.i[p]
-            m.d.comb += [arb.request[p].eq(s.valid & ~mem.full[p]), s.ready.eq(arb.grant[p]),
-                         mem.w_en[p].eq(arb.grant[p]), mem.w_data[p].eq(s.payload)]
-        m.d.comb += [mem.r_addr.eq(self.r_addr), self.r_data.eq(mem.r_data),
-                     self.settled.eq(mem.settled & (arb.writes == 0))]
+            m.d.comb += [
+                arb.request[p].eq(s.valid & ~mem.full[p]),
+                s.ready.eq(arb.grant[p]),
+                mem.w_en[p].eq(arb.grant[p]),
+                mem.w_data[p].eq(s.payload),
+            ]
+        m.d.comb += [
+            mem.r_addr.eq(self.r_addr),
+            self.r_data.eq(mem.r_data),
+            self.settled.eq(mem.settled & (arb.writes == 0)),
+        ]
         return m

@@ -71,10 +71,17 @@ class Sampler(wiring.Component):
         self._dims = dims
         self._cb = coord_bits
         pos = position_layout(dims)
-        super().__init__({
-            "load": In(1), "seed": In(WIDTH), "lo": In(pos), "hi": In(pos), "goal": In(pos),
-            "goal_bias": In(DRAW_BITS), "sample": Out(stream.Signature(pos)),
-        })
+        super().__init__(
+            {
+                "load": In(1),
+                "seed": In(WIDTH),
+                "lo": In(pos),
+                "hi": In(pos),
+                "goal": In(pos),
+                "goal_bias": In(DRAW_BITS),
+                "sample": Out(stream.Signature(pos)),
+            }
+        )
 
     @property
     def dims(self):
@@ -95,7 +102,7 @@ class Sampler(wiring.Component):
         with m.Switch(axis):
             for a in range(dims):
                 with m.Case(a):
-                    m.d.comb += [lo.eq(self.lo[a][:cb]), hi.eq(self.hi[a][:cb + 1])]
+                    m.d.comb += [lo.eq(self.lo[a][:cb]), hi.eq(self.hi[a][: cb + 1])]
         span = Signal(SPAN_BITS)
         m.d.comb += [span.eq(hi - lo), mul.a.eq(value), mul.b.eq(span)]
         use_goal = Signal()

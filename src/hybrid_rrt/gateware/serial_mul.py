@@ -41,10 +41,16 @@ class SerialMultiplier(wiring.Component):
         b_width = check_int(b_width, "B width", lo=1)
         self._a_width = a_width
         self._b_width = b_width
-        super().__init__({
-            "start": In(1), "a": In(a_width), "b": In(b_width),
-            "busy": Out(1), "done": Out(1), "p": Out(a_width + b_width),
-        })
+        super().__init__(
+            {
+                "start": In(1),
+                "a": In(a_width),
+                "b": In(b_width),
+                "busy": Out(1),
+                "done": Out(1),
+                "p": Out(a_width + b_width),
+            }
+        )
 
     @property
     def a_width(self):
@@ -62,26 +68,30 @@ class SerialMultiplier(wiring.Component):
     def elaborate(self, platform):
         m = Module()
         steps = (self._a_width + 1) // 2
-        a = Signal(2 * steps)               # multiplier bits, then the product's low bits
+        a = Signal(2 * steps)  # multiplier bits, then the product's low bits
         b1 = Signal(self._b_width)
         b3 = Signal(self._b_width + 2)
-        acc = Signal(self._b_width + 2)     # the product's high part
+        acc = Signal(self._b_width + 2)  # the product's high part
         count = Signal(range(steps + 1))
         digit = a[:2]
         addend = Mux(digit[1], Mux(digit[0], b3, b1 << 1), Mux(digit[0], b1, 0))
         total = Signal(self._b_width + 3)
-        m.d.comb += [total.eq(acc + addend),
-                     self.p.eq(Cat(a, acc)[:len(self.p)])]
+        m.d.comb += [total.eq(acc + addend), self.p.eq(Cat(a, acc)[: len(self.p)])]
         with m.FSM():
             with m.State("IDLE"):
                 with m.If(self.start):
-                    m.d.sync += [a.eq(self.a), b1.eq(self.b), b3.eq(self.b + (self.b << 1)),
-                                 acc.eq(0), count.eq(0), self.done.eq(0)]
+                    m.d.sync += [
+                        a.eq(self.a),
+                        b1.eq(self.b),
+                        b3.eq(self.b + (self.b << 1)),
+                        acc.eq(0),
+                        count.eq(0),
+                        self.done.eq(0),
+                    ]
                     m.next = "RUN"
             with m.State("RUN"):
                 m.d.comb += self.busy.eq(1)
-                m.d.sync += [acc.eq(total >> 2), a.eq(Cat(a[2:], total[:2])),
-                             count.eq(count + 1)]
+                m.d.sync += [acc.eq(total >> 2), a.eq(Cat(a[2:], total[:2])), count.eq(count + 1)]
                 with m.If(count == steps - 1):
                     m.d.sync += self.done.eq(1)
                     m.next = "IDLE"

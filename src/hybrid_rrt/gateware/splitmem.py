@@ -52,8 +52,9 @@ class SplitMemory(wiring.Component):
         distributed = tuple(distributed)
         for f in distributed:
             if f not in names:
-                raise ValueError(f"Distributed field {f!r} is not a field of the layout "
-                                 f"({', '.join(names)})")
+                raise ValueError(
+                    f"Distributed field {f!r} is not a field of the layout ({', '.join(names)})"
+                )
         if len(distributed) == len(names):
             raise ValueError("At least one field must stay out of LUT RAM")
         self._layout = layout
@@ -61,10 +62,12 @@ class SplitMemory(wiring.Component):
         self._lut = [f for f in names if f in distributed]
         self._block = [f for f in names if f not in distributed]
         addr = max(1, (depth - 1).bit_length())
-        super().__init__({
-            "read": Out(ReadPort.Signature(addr_width=addr, shape=layout)),
-            "write": Out(WritePort.Signature(addr_width=addr, shape=layout)),
-        })
+        super().__init__(
+            {
+                "read": Out(ReadPort.Signature(addr_width=addr, shape=layout)),
+                "write": Out(WritePort.Signature(addr_width=addr, shape=layout)),
+            }
+        )
 
     def _part(self, fields):
         return data.StructLayout({f: self._layout[f].shape for f in fields})
@@ -78,8 +81,12 @@ class SplitMemory(wiring.Component):
             mem = Memory(shape=self._part(fields), depth=self._depth, init=[], attrs=attrs)
             m.submodules[name] = mem
             rd, wr = mem.read_port(), mem.write_port()
-            m.d.comb += [rd.addr.eq(self.read.addr), rd.en.eq(self.read.en),
-                         wr.addr.eq(self.write.addr), wr.en.eq(self.write.en)]
+            m.d.comb += [
+                rd.addr.eq(self.read.addr),
+                rd.en.eq(self.read.en),
+                wr.addr.eq(self.write.addr),
+                wr.en.eq(self.write.en),
+            ]
             for f in fields:
                 m.d.comb += [self.read.data[f].eq(rd.data[f]), wr.data[f].eq(self.write.data[f])]
         return m

@@ -31,11 +31,13 @@ class StreamFifo(wiring.Component):
         depth = check_int(depth, "Depth", lo=1)
         self._shape = shape
         self._depth = depth
-        super().__init__({
-            "i": In(stream.Signature(shape)),
-            "o": Out(stream.Signature(shape)),
-            "level": Out(range(depth + 1)),
-        })
+        super().__init__(
+            {
+                "i": In(stream.Signature(shape)),
+                "o": Out(stream.Signature(shape)),
+                "level": Out(range(depth + 1)),
+            }
+        )
 
     @property
     def depth(self):
@@ -46,9 +48,12 @@ class StreamFifo(wiring.Component):
         width = Shape.cast(self._shape).width
         m.submodules.fifo = fifo = SyncFIFOBuffered(width=width, depth=self._depth)
         m.d.comb += [
-            fifo.w_data.eq(self.i.payload), fifo.w_en.eq(self.i.valid),
+            fifo.w_data.eq(self.i.payload),
+            fifo.w_en.eq(self.i.valid),
             self.i.ready.eq(fifo.w_rdy),
-            self.o.payload.eq(fifo.r_data), self.o.valid.eq(fifo.r_rdy),
-            fifo.r_en.eq(self.o.ready), self.level.eq(fifo.level),
+            self.o.payload.eq(fifo.r_data),
+            self.o.valid.eq(fifo.r_rdy),
+            fifo.r_en.eq(self.o.ready),
+            self.level.eq(fifo.level),
         ]
         return m

@@ -67,8 +67,10 @@ def split_cores(arch, n, m=None, comb_cores=None):
         raise ValueError("A hybrid system needs M (or the list of combinatorial cores)")
     m = check_int(m, "M", lo=0, hi=n)
     if m not in (0, n):
-        raise ValueError(f"A hybrid with M = {m} of N = {n} needs its combinatorial cores "
-                         f"(comb_cores; hybrid_rrt.planning.combinatorial_cores picks them)")
+        raise ValueError(
+            f"A hybrid with M = {m} of N = {n} needs its combinatorial cores "
+            f"(comb_cores; hybrid_rrt.planning.combinatorial_cores picks them)"
+        )
     return tuple(range(m))
 
 
@@ -87,15 +89,17 @@ class WriteNetwork(wiring.Component):
         Records granted in the previous cycle.
     """
 
-    def __init__(self, shape, n, *, comb=(), depth, fifo_depth=16, count_bits=16,
-                 input_depths=None):
+    def __init__(
+        self, shape, n, *, comb=(), depth, fifo_depth=16, count_bits=16, input_depths=None
+    ):
         n = check_int(n, "Number of inputs", lo=1)
         depth = check_int(depth, "Depth", lo=1)
         fifo_depth = check_int(fifo_depth, "FIFO depth", lo=1)
         comb = tuple(sorted(check_int(c, "Combinatorial input") for c in comb))
         if any(not 0 <= c < n for c in comb) or len(set(comb)) != len(comb):
-            raise ValueError(f"Combinatorial inputs must be distinct indices below {n}, "
-                             f"not {comb!r}")
+            raise ValueError(
+                f"Combinatorial inputs must be distinct indices below {n}, not {comb!r}"
+            )
         self._shape = shape
         self._n = n
         self._comb = comb
@@ -110,18 +114,32 @@ class WriteNetwork(wiring.Component):
         port_depths = [input_depths[k] for k in comb]
         if self._hier:
             port_depths.append(sum(input_depths[k] for k in self._hier))
-        self._roadmap = Roadmap(shape, ports=self._ports, depth=depth, count_bits=count_bits,
-                                port_depths=[min(d, depth) for d in port_depths])
-        self._tree = (HierarchicalNetwork(shape, len(self._hier), fifo_depth=fifo_depth)
-                      if self._hier else None)
+        self._roadmap = Roadmap(
+            shape,
+            ports=self._ports,
+            depth=depth,
+            count_bits=count_bits,
+            port_depths=[min(d, depth) for d in port_depths],
+        )
+        self._tree = (
+            HierarchicalNetwork(shape, len(self._hier), fifo_depth=fifo_depth)
+            if self._hier
+            else None
+        )
         rm = self._roadmap
-        super().__init__({
-            "i": In(stream.Signature(shape)).array(n),
-            "target": In(count_bits), "clear": In(1),
-            "count": Out(count_bits), "full": Out(1),
-            "r_addr": In(len(rm.r_addr)), "r_data": Out(shape), "settled": Out(1),
-            "writes": Out(range(self._ports + 1)),
-        })
+        super().__init__(
+            {
+                "i": In(stream.Signature(shape)).array(n),
+                "target": In(count_bits),
+                "clear": In(1),
+                "count": Out(count_bits),
+                "full": Out(1),
+                "r_addr": In(len(rm.r_addr)),
+                "r_data": Out(shape),
+                "settled": Out(1),
+                "writes": Out(range(self._ports + 1)),
+            }
+        )
 
     @property
     def ports(self):
@@ -151,10 +169,16 @@ class WriteNetwork(wiring.Component):
             for j, k in enumerate(self._hier):
                 wiring.connect(m, wiring.flipped(self.i[k]), tree.i[j])
             wiring.connect(m, tree.o, rm.i[port])
-        m.d.comb += [rm.target.eq(self.target), rm.clear.eq(self.clear),
-                     self.count.eq(rm.count), self.full.eq(rm.full),
-                     rm.r_addr.eq(self.r_addr), self.r_data.eq(rm.r_data),
-                     self.settled.eq(rm.settled), self.writes.eq(rm.arbiter.writes)]
+        m.d.comb += [
+            rm.target.eq(self.target),
+            rm.clear.eq(self.clear),
+            self.count.eq(rm.count),
+            self.full.eq(rm.full),
+            rm.r_addr.eq(self.r_addr),
+            self.r_data.eq(rm.r_data),
+            self.settled.eq(rm.settled),
+            self.writes.eq(rm.arbiter.writes),
+        ]
         return m
 
 
@@ -208,9 +232,21 @@ class RrtSystem(wiring.Component):
         ``addr`` (a cell's storage address), ``data``, ``en``: written to every map copy.
     """
 
-    def __init__(self, plan, *, arch, m=None, comb_cores=None, depth=None, fifo_depth=16,
-                 unroll=DEFAULT_UNROLL, runtime_config="seeds", power_budget=DEFAULT_POWER_BUDGET,
-                 map_load=False, cordic_share=DEFAULT_CORDIC_SHARE):
+    def __init__(
+        self,
+        plan,
+        *,
+        arch,
+        m=None,
+        comb_cores=None,
+        depth=None,
+        fifo_depth=16,
+        unroll=DEFAULT_UNROLL,
+        runtime_config="seeds",
+        power_budget=DEFAULT_POWER_BUDGET,
+        map_load=False,
+        cordic_share=DEFAULT_CORDIC_SHARE,
+    ):
         if not isinstance(map_load, bool):
             raise TypeError(f"Map load must be a bool, not {map_load!r}")
         self._map_load = map_load
@@ -235,31 +271,66 @@ class RrtSystem(wiring.Component):
         self._core_bits = bits_for(n)
         self._index_bits = bits_for(cap)
         self._coord_bits = coord_bits_for(plan.grid)
-        self._record = record_layout(kin, index_bits=self._index_bits, core_bits=self._core_bits,
-                                     coord_bits=self._coord_bits)
+        self._record = record_layout(
+            kin, index_bits=self._index_bits, core_bits=self._core_bits, coord_bits=self._coord_bits
+        )
         self._clusters = cordic_clusters(n, cordic_share)
         shared = {k for group in self._clusters if len(group) > 1 for k in group}
-        self._cores = [RrtCore(kin, c.grid, capacity=cap, boxes=c.boxes, core_id=c.core_id,
-                               core_bits=self._core_bits, unroll=unroll, map_port="external",
-                               cordic="external" if k in shared else "internal")
-                       for k, c in enumerate(plan.configs)]
-        self._pipes = [PipelinedCordic(kin.cordic, input_bits=self._coord_bits + 1,
-                                       ports=len(group)) if len(group) > 1 else None
-                       for group in self._clusters]
+        self._cores = [
+            RrtCore(
+                kin,
+                c.grid,
+                capacity=cap,
+                boxes=c.boxes,
+                core_id=c.core_id,
+                core_bits=self._core_bits,
+                unroll=unroll,
+                map_port="external",
+                cordic="external" if k in shared else "internal",
+            )
+            for k, c in enumerate(plan.configs)
+        ]
+        self._pipes = [
+            PipelinedCordic(kin.cordic, input_bits=self._coord_bits + 1, ports=len(group))
+            if len(group) > 1
+            else None
+            for group in self._clusters
+        ]
         caps = [min(c.capacity, 65535) for c in plan.configs]
         self._depth = depth or min(sum(caps), 65535)
-        self._network = WriteNetwork(self._record, n, comb=self._comb, depth=self._depth,
-                                     fifo_depth=fifo_depth, input_depths=caps)
-        cfg_member = ({"seeds": In(32).array(n)} if runtime_config == "seeds" else
-                      {"config": In(config_layout(kin)).array(n)})
-        load_member = ({"map_load": In(map_load_signature(
-            max(1, (plan.grid.storage_bits - 1).bit_length())))} if map_load else {})
-        super().__init__({
-            "start": In(1), "target": In(16), **cfg_member, **load_member,
-            "busy": Out(1), "done": Out(1), "incomplete": Out(1),
-            "cycles": Out(32), "count": Out(16),
-            "r_addr": In(len(self._network.r_addr)), "r_data": Out(self._record),
-        })
+        self._network = WriteNetwork(
+            self._record,
+            n,
+            comb=self._comb,
+            depth=self._depth,
+            fifo_depth=fifo_depth,
+            input_depths=caps,
+        )
+        cfg_member = (
+            {"seeds": In(32).array(n)}
+            if runtime_config == "seeds"
+            else {"config": In(config_layout(kin)).array(n)}
+        )
+        load_member = (
+            {"map_load": In(map_load_signature(max(1, (plan.grid.storage_bits - 1).bit_length())))}
+            if map_load
+            else {}
+        )
+        super().__init__(
+            {
+                "start": In(1),
+                "target": In(16),
+                **cfg_member,
+                **load_member,
+                "busy": Out(1),
+                "done": Out(1),
+                "incomplete": Out(1),
+                "cycles": Out(32),
+                "count": Out(16),
+                "r_addr": In(len(self._network.r_addr)),
+                "r_data": Out(self._record),
+            }
+        )
 
     @property
     def record_layout(self):
@@ -289,8 +360,11 @@ class RrtSystem(wiring.Component):
     def record_widths(self):
         """``{index_bits, core_bits, coord_bits}``: the record's design widths (the keyword
         arguments of :func:`~.records.record_layout` and :func:`~.records.record_from_int`)."""
-        return {"index_bits": self._index_bits, "core_bits": self._core_bits,
-                "coord_bits": self._coord_bits}
+        return {
+            "index_bits": self._index_bits,
+            "core_bits": self._core_bits,
+            "coord_bits": self._coord_bits,
+        }
 
     @property
     def comb_cores(self):
@@ -325,8 +399,9 @@ class RrtSystem(wiring.Component):
             if self._runtime == "all":
                 m.d.comb += core.config.eq(self.config[k])
             else:
-                m.d.comb += core.config.eq(config_layout(plan.kinematics).const(
-                    config_value(plan.configs[k])))
+                m.d.comb += core.config.eq(
+                    config_layout(plan.kinematics).const(config_value(plan.configs[k]))
+                )
                 m.d.comb += core.config.seed.eq(self.seeds[k])
             wiring.connect(m, core.nodes, net.i[k])
         for c, (group, pipe) in enumerate(zip(self._clusters, self._pipes)):
@@ -335,33 +410,45 @@ class RrtSystem(wiring.Component):
                 for j, k in enumerate(group):
                     wiring.connect(m, cores[k].cordic, pipe.port[j])
         for pair in range(0, n, 2):
-            group = cores[pair:pair + 2]
+            group = cores[pair : pair + 2]
             mem = MapMemory(plan.grid, ports=len(group), writable=self._map_load)
             m.submodules[f"map{pair // 2}"] = mem
             if self._map_load:
-                m.d.comb += [mem.load.addr.eq(self.map_load.addr),
-                             mem.load.data.eq(self.map_load.data),
-                             mem.load.en.eq(self.map_load.en)]
+                m.d.comb += [
+                    mem.load.addr.eq(self.map_load.addr),
+                    mem.load.data.eq(self.map_load.data),
+                    mem.load.en.eq(self.map_load.en),
+                ]
             for j, core in enumerate(group):
                 wiring.connect(m, core.map, getattr(mem, f"port{j}"))
 
         running = Signal()
-        finishing = Signal()        # the cores are stopped; done waits for the roadmap's view
+        finishing = Signal()  # the cores are stopped; done waits for the roadmap's view
         busy = Signal()
         stopped = Signal()
         idle_cycles = Signal(range(_IDLE_LIMIT + 1))
         all_done = Signal()
-        m.d.comb += all_done.eq(Const(1) if not cores else
-                                _all([c.done for c in cores]))
-        m.d.comb += [net.target.eq(self.target), net.r_addr.eq(self.r_addr),
-                     self.r_data.eq(net.r_data), self.count.eq(net.count),
-                     busy.eq(running | finishing), self.busy.eq(busy)]
+        m.d.comb += all_done.eq(Const(1) if not cores else _all([c.done for c in cores]))
+        m.d.comb += [
+            net.target.eq(self.target),
+            net.r_addr.eq(self.r_addr),
+            self.r_data.eq(net.r_data),
+            self.count.eq(net.count),
+            busy.eq(running | finishing),
+            self.busy.eq(busy),
+        ]
         for core in cores:
             m.d.comb += [core.start.eq(self.start & ~busy), core.stop.eq(stopped)]
         with m.If(self.start & ~busy):
             m.d.comb += net.clear.eq(1)
-            m.d.sync += [running.eq(1), stopped.eq(0), self.done.eq(0),
-                         self.incomplete.eq(0), self.cycles.eq(0), idle_cycles.eq(0)]
+            m.d.sync += [
+                running.eq(1),
+                stopped.eq(0),
+                self.done.eq(0),
+                self.incomplete.eq(0),
+                self.cycles.eq(0),
+                idle_cycles.eq(0),
+            ]
         with m.Elif(finishing):
             with m.If(net.settled):
                 m.d.sync += [finishing.eq(0), self.done.eq(1)]
@@ -371,8 +458,12 @@ class RrtSystem(wiring.Component):
                 m.d.sync += [running.eq(0), stopped.eq(1), finishing.eq(1)]
             with m.Elif(all_done & (net.writes == 0)):
                 with m.If(idle_cycles == _IDLE_LIMIT):
-                    m.d.sync += [running.eq(0), stopped.eq(1), finishing.eq(1),
-                                 self.incomplete.eq(1)]
+                    m.d.sync += [
+                        running.eq(0),
+                        stopped.eq(1),
+                        finishing.eq(1),
+                        self.incomplete.eq(1),
+                    ]
                 with m.Else():
                     m.d.sync += idle_cycles.eq(idle_cycles + 1)
             with m.Else():

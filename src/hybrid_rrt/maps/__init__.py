@@ -5,5 +5,15 @@ from .io import load_ros_map, load_image, load_array, save_map
 from .builtin import BUILTIN_NAMES, BUILTIN_FAMILIES, builtin_map
 from .load import load_map
 
-__all__ = ["MapError", "OccupancyGrid", "load_map", "load_ros_map", "load_image", "load_array",
-           "save_map", "BUILTIN_NAMES", "BUILTIN_FAMILIES", "builtin_map"]
+__all__ = [
+    "MapError",
+    "OccupancyGrid",
+    "load_map",
+    "load_ros_map",
+    "load_image",
+    "load_array",
+    "save_map",
+    "BUILTIN_NAMES",
+    "BUILTIN_FAMILIES",
+    "builtin_map",
+]

@@ -23,8 +23,7 @@ _DESCRIPTIONS = {
     "map2": "narrow passages",
     "map3": "rooms joined by doors",
 }
-BUILTIN_NAMES = BUILTIN_FAMILIES + tuple(f"{f}-{d}" for f in BUILTIN_FAMILIES
-                                         for d in ("2d", "3d"))
+BUILTIN_NAMES = BUILTIN_FAMILIES + tuple(f"{f}-{d}" for f in BUILTIN_FAMILIES for d in ("2d", "3d"))
 
 
 @functools.cache
@@ -32,8 +31,7 @@ def _load(family, dims):
     if dims == 2:
         grid = load_ros_map(os.path.join(_DATA, family + ".yaml"))
         return grid.with_name(family)
-    grid = load_array(os.path.join(_DATA, family + "-3d.npy"), resolution=0.1,
-                      name=family + "-3d")
+    grid = load_array(os.path.join(_DATA, family + "-3d.npy"), resolution=0.1, name=family + "-3d")
     return grid
 
 

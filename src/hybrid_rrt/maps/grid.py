@@ -68,33 +68,38 @@ class OccupancyGrid:
     def __init__(self, blocked, *, resolution=1.0, origin=None, name="map"):
         arr = np.asarray(blocked)
         if arr.dtype != np.bool_:
-            if not np.issubdtype(arr.dtype, np.integer) and not np.issubdtype(arr.dtype,
-                                                                                np.floating):
-                raise MapError(f"Map {name!r} must be a boolean or numeric array, "
-                               f"not {arr.dtype}")
+            if not np.issubdtype(arr.dtype, np.integer) and not np.issubdtype(
+                arr.dtype, np.floating
+            ):
+                raise MapError(f"Map {name!r} must be a boolean or numeric array, not {arr.dtype}")
             if np.issubdtype(arr.dtype, np.floating) and not np.all(np.isfinite(arr)):
                 raise MapError(f"Map {name!r} contains non-finite values")
             arr = arr != 0
         if arr.ndim not in (2, 3):
-            raise MapError(f"Map {name!r} must be a 2-D or 3-D array, not {arr.ndim}-D "
-                           f"with shape {arr.shape}")
+            raise MapError(
+                f"Map {name!r} must be a 2-D or 3-D array, not {arr.ndim}-D with shape {arr.shape}"
+            )
         if min(arr.shape) < 1:
             raise MapError(f"Map {name!r} must not be empty (shape {arr.shape})")
         if max(arr.shape) > MAX_FILE_EDGE:
-            raise MapError(f"Map {name!r} has shape {arr.shape[::-1]} cells, more than "
-                           f"{MAX_FILE_EDGE} per axis")
+            raise MapError(
+                f"Map {name!r} has shape {arr.shape[::-1]} cells, more than "
+                f"{MAX_FILE_EDGE} per axis"
+            )
         res = _as_float(resolution, "Resolution")
         if not 1e-4 <= res <= 1e3:
-            raise MapError(f"Resolution must be between 0.0001 and 1000 metres per cell, "
-                           f"not {res!r}")
+            raise MapError(
+                f"Resolution must be between 0.0001 and 1000 metres per cell, not {res!r}"
+            )
         if origin is None:
             origin = (0.0,) * arr.ndim
         origin = tuple(_as_float(o, "Origin coordinate") for o in origin)
         if arr.ndim == 2 and len(origin) == 3:
             origin = origin[:2]
         if len(origin) != arr.ndim:
-            raise MapError(f"Origin of a {arr.ndim}-D map needs {arr.ndim} numbers, "
-                           f"not {len(origin)}")
+            raise MapError(
+                f"Origin of a {arr.ndim}-D map needs {arr.ndim} numbers, not {len(origin)}"
+            )
         self._blocked = np.ascontiguousarray(arr, dtype=np.bool_)
         self._blocked.setflags(write=False)
         self._resolution = res
@@ -157,8 +162,10 @@ class OccupancyGrid:
         """Raise :class:`MapError` unless the gateware can address this grid."""
         if max(self.shape) > MAX_EDGE:
             dims = "x".join(str(n) for n in self.shape)
-            raise MapError(f"Map {self._name!r} is {dims} cells; the gateware addresses at most "
-                           f"{MAX_EDGE} cells per axis (resample it, e.g. --grid 128)")
+            raise MapError(
+                f"Map {self._name!r} is {dims} cells; the gateware addresses at most "
+                f"{MAX_EDGE} cells per axis (resample it, e.g. --grid 128)"
+            )
         return self
 
     @property
@@ -167,13 +174,19 @@ class OccupancyGrid:
 
     def __repr__(self):
         dims = "x".join(str(n) for n in self.shape)
-        return (f"OccupancyGrid({self._name!r}, {dims} cells, {self._resolution:g} m/cell, "
-                f"{100 * self.free_fraction:.1f}% free)")
+        return (
+            f"OccupancyGrid({self._name!r}, {dims} cells, {self._resolution:g} m/cell, "
+            f"{100 * self.free_fraction:.1f}% free)"
+        )
 
     def __eq__(self, other):
-        return (isinstance(other, OccupancyGrid) and other.shape == self.shape
-                and bool(np.array_equal(other.blocked, self._blocked))
-                and other.resolution == self.resolution and other.origin == self.origin)
+        return (
+            isinstance(other, OccupancyGrid)
+            and other.shape == self.shape
+            and bool(np.array_equal(other.blocked, self._blocked))
+            and other.resolution == self.resolution
+            and other.origin == self.origin
+        )
 
     __hash__ = None
 
@@ -185,8 +198,9 @@ class OccupancyGrid:
     def is_blocked(self, cell):
         """Blocked test of one integer cell; outside the grid counts as blocked."""
         if len(cell) != self.ndim:
-            raise MapError(f"A cell of a {self.ndim}-D map has {self.ndim} coordinates, "
-                           f"not {len(cell)}")
+            raise MapError(
+                f"A cell of a {self.ndim}-D map has {self.ndim} coordinates, not {len(cell)}"
+            )
         if not self.in_bounds(cell):
             return True
         return bool(self._blocked[tuple(int(c) for c in cell[::-1])])
@@ -208,10 +222,13 @@ class OccupancyGrid:
     def world_to_cell(self, point):
         """Cell coordinates (floats) of a world point in metres."""
         if len(point) != self.ndim:
-            raise MapError(f"A point of a {self.ndim}-D map has {self.ndim} coordinates, "
-                           f"not {len(point)}")
-        return tuple((_as_float(p, "Point coordinate") - o) / self._resolution
-                     for p, o in zip(point, self._origin))
+            raise MapError(
+                f"A point of a {self.ndim}-D map has {self.ndim} coordinates, not {len(point)}"
+            )
+        return tuple(
+            (_as_float(p, "Point coordinate") - o) / self._resolution
+            for p, o in zip(point, self._origin)
+        )
 
     # -- transformations ------------------------------------------------------------------------
     def resample(self, cells):
@@ -227,8 +244,9 @@ class OccupancyGrid:
             cells = (cells,) * self.ndim
         cells = tuple(cells)
         if len(cells) != self.ndim:
-            raise MapError(f"Resampling a {self.ndim}-D map needs {self.ndim} sizes, "
-                           f"not {len(cells)}")
+            raise MapError(
+                f"Resampling a {self.ndim}-D map needs {self.ndim} sizes, not {len(cells)}"
+            )
         cells = tuple(check_int(c, "Grid size", lo=1, error=MapError) for c in cells)
         for c in cells:
             if c > MAX_EDGE:
@@ -252,12 +270,12 @@ class OccupancyGrid:
         rs = []
         for n_fine, n_coarse in zip(self.shape[::-1], new_shape[::-1]):
             i = np.arange(n_coarse, dtype=np.int64)
-            lo = (i * p) // q                       # floor(i * s)
-            hi = -((-(i + 1) * p) // q)             # ceil((i + 1) * s)
+            lo = (i * p) // q  # floor(i * s)
+            hi = -((-(i + 1) * p) // q)  # ceil((i + 1) * s)
             rs.append((np.minimum(lo, n_fine), np.minimum(hi, n_fine), hi > n_fine))
         grids = np.meshgrid(*[np.arange(len(r[0])) for r in rs], indexing="ij")
         total = np.zeros(grids[0].shape, dtype=np.int64)
-        for corner in range(1 << self.ndim):          # inclusion-exclusion over box corners
+        for corner in range(1 << self.ndim):  # inclusion-exclusion over box corners
             idx, sign = [], 1
             for ax, (lo, hi, _) in enumerate(rs):
                 if corner >> ax & 1:
@@ -272,8 +290,9 @@ class OccupancyGrid:
             sl = [np.newaxis] * self.ndim
             sl[ax] = slice(None)
             coarse |= outside[tuple(sl)]
-        return OccupancyGrid(coarse, resolution=self._resolution * scale, origin=self._origin,
-                             name=self._name)
+        return OccupancyGrid(
+            coarse, resolution=self._resolution * scale, origin=self._origin, name=self._name
+        )
 
     def extrude(self, levels):
         """A 3-D map from a 2-D one: obstacles become full-height columns over ``levels`` cells.
@@ -284,12 +303,14 @@ class OccupancyGrid:
             raise MapError(f"Only a 2-D map can be extruded, {self._name!r} is {self.ndim}-D")
         levels = check_int(levels, "Levels", lo=1, hi=MAX_EDGE, error=MapError)
         vol = np.broadcast_to(self._blocked, (levels,) + self._blocked.shape).copy()
-        return OccupancyGrid(vol, resolution=self._resolution, origin=self._origin + (0.0,),
-                             name=self._name)
+        return OccupancyGrid(
+            vol, resolution=self._resolution, origin=self._origin + (0.0,), name=self._name
+        )
 
     def with_name(self, name):
-        return OccupancyGrid(self._blocked, resolution=self._resolution, origin=self._origin,
-                             name=name)
+        return OccupancyGrid(
+            self._blocked, resolution=self._resolution, origin=self._origin, name=name
+        )
 
     # -- persistence ----------------------------------------------------------------------------
     def save(self, path):
@@ -304,21 +325,31 @@ class OccupancyGrid:
         if not path.endswith((".yaml", ".yml")):
             raise MapError("A 2-D map is saved as a map_server .yaml (with a .pgm beside it)")
         from PIL import Image
+
         pgm = os.path.splitext(path)[0] + ".pgm"
         img = np.where(self.blocked[::-1], 0, 254).astype(np.uint8)
         Image.fromarray(img, mode="L").save(pgm)
         ox, oy = self.origin
         with open(path, "w", encoding="utf-8") as f:
-            f.write(f"image: {os.path.basename(pgm)}\nmode: trinary\n"
-                    f"resolution: {self.resolution!r}\norigin: [{ox!r}, {oy!r}, 0.0]\n"
-                    f"negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n")
+            f.write(
+                f"image: {os.path.basename(pgm)}\nmode: trinary\n"
+                f"resolution: {self.resolution!r}\norigin: [{ox!r}, {oy!r}, 0.0]\n"
+                f"negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n"
+            )
         return path
 
     def __getstate__(self):
-        return {"blocked": np.array(self._blocked), "resolution": self._resolution,
-                "origin": self._origin, "name": self._name}
+        return {
+            "blocked": np.array(self._blocked),
+            "resolution": self._resolution,
+            "origin": self._origin,
+            "name": self._name,
+        }
 
     def __setstate__(self, state):
-        self.__init__(state["blocked"], resolution=state["resolution"], origin=state["origin"],
-                      name=state["name"])
-
+        self.__init__(
+            state["blocked"],
+            resolution=state["resolution"],
+            origin=state["origin"],
+            name=state["name"],
+        )

@@ -24,14 +24,14 @@ import numpy as np
 
 from .grid import MapError, OccupancyGrid
 
-__all__ = ["load_ros_map", "load_image", "load_array", "save_map",
-           "interpret_pixels"]
+__all__ = ["load_ros_map", "load_image", "load_array", "save_map", "interpret_pixels"]
 
 _MODES = ("trinary", "scale", "raw")
 
 
 def _read_image(path):
     from PIL import Image, UnidentifiedImageError
+
     try:
         with Image.open(path) as img:
             img.load()
@@ -44,8 +44,9 @@ def _read_image(path):
                     arr = np.asarray(img, dtype=np.float64)
                     if mode in ("I", "I;16", "F"):
                         if arr.size and arr.max() > 255:
-                            raise MapError(f"Image {path} has {mode} pixels above 255; "
-                                           f"map images are 8-bit")
+                            raise MapError(
+                                f"Image {path} has {mode} pixels above 255; map images are 8-bit"
+                            )
                     if mode == "1":
                         arr = arr * 255.0
                     return arr, None
@@ -64,8 +65,9 @@ def _read_image(path):
         raise MapError(f"Map image {path} cannot be read: {exc}") from None
 
 
-def interpret_pixels(colour, alpha=None, *, mode="trinary", negate=False,
-                     occupied_thresh=0.65, free_thresh=0.196):
+def interpret_pixels(
+    colour, alpha=None, *, mode="trinary", negate=False, occupied_thresh=0.65, free_thresh=0.196
+):
     """Blocked mask (True = blocked) of map_server pixels, image row order kept."""
     if mode not in _MODES:
         raise MapError(f"Map mode must be one of {', '.join(_MODES)}, not {mode!r}")
@@ -99,6 +101,7 @@ def _as_thresh(value, what):
 def load_ros_map(path: str | os.PathLike) -> OccupancyGrid:
     """Load a map_server map from its YAML file."""
     import yaml
+
     try:
         with open(path, encoding="utf-8") as f:
             meta = yaml.safe_load(f)
@@ -113,8 +116,7 @@ def load_ros_map(path: str | os.PathLike) -> OccupancyGrid:
         where = f" at line {mark.line + 1}" if mark is not None else ""
         raise MapError(f"Map file {path} is not valid YAML{where}") from None
     if not isinstance(meta, dict):
-        raise MapError(f"Map file {path} must be a YAML mapping with image, resolution and "
-                       f"origin")
+        raise MapError(f"Map file {path} must be a YAML mapping with image, resolution and origin")
     for key in ("image", "resolution", "origin"):
         if key not in meta:
             raise MapError(f"Map file {path} lacks the required key {key!r}")
@@ -133,21 +135,32 @@ def load_ros_map(path: str | os.PathLike) -> OccupancyGrid:
     image_path = image if os.path.isabs(image) else os.path.join(os.path.dirname(path), image)
     colour, alpha = _read_image(image_path)
     try:
-        blocked = interpret_pixels(colour, alpha, mode=mode, negate=bool(negate),
-                                   occupied_thresh=meta.get("occupied_thresh", 0.65),
-                                   free_thresh=meta.get("free_thresh", 0.196))
+        blocked = interpret_pixels(
+            colour,
+            alpha,
+            mode=mode,
+            negate=bool(negate),
+            occupied_thresh=meta.get("occupied_thresh", 0.65),
+            free_thresh=meta.get("free_thresh", 0.196),
+        )
     except MapError as exc:
         raise MapError(f"Map file {path}: {exc}") from None
     name = os.path.splitext(os.path.basename(path))[0]
     try:
-        return OccupancyGrid(blocked[::-1], resolution=meta["resolution"],
-                             origin=tuple(origin[:2]), name=name)
+        return OccupancyGrid(
+            blocked[::-1], resolution=meta["resolution"], origin=tuple(origin[:2]), name=name
+        )
     except MapError as exc:
         raise MapError(f"Map file {path}: {exc}") from None
 
 
-def load_image(path: str | os.PathLike, *, resolution: float = 1.0,
-               origin: tuple[float, float] = (0.0, 0.0), **interpretation) -> OccupancyGrid:
+def load_image(
+    path: str | os.PathLike,
+    *,
+    resolution: float = 1.0,
+    origin: tuple[float, float] = (0.0, 0.0),
+    **interpretation,
+) -> OccupancyGrid:
     """Load a PNG/PGM/... image with map_server's trinary interpretation (or as given)."""
     colour, alpha = _read_image(path)
     blocked = interpret_pixels(colour, alpha, **interpretation)
@@ -155,8 +168,9 @@ def load_image(path: str | os.PathLike, *, resolution: float = 1.0,
     return OccupancyGrid(blocked[::-1], resolution=resolution, origin=origin, name=name)
 
 
-def load_array(path_or_array, *, resolution: float = 1.0, origin=None,
-               name: str | None = None) -> OccupancyGrid:
+def load_array(
+    path_or_array, *, resolution: float = 1.0, origin=None, name: str | None = None
+) -> OccupancyGrid:
     """Load a NumPy ``.npy`` file or array: nonzero/True = blocked, row 0 at the bottom."""
     if isinstance(path_or_array, (str, os.PathLike)):
         path = os.fspath(path_or_array)
@@ -164,9 +178,10 @@ def load_array(path_or_array, *, resolution: float = 1.0, origin=None,
             arr = np.load(path, allow_pickle=False)
         except FileNotFoundError:
             raise MapError(f"Map array {path} does not exist") from None
-        except (ValueError, OSError, EOFError) as exc:     # EOFError: an empty file
-            raise MapError(f"Map array {path} is not a readable .npy file "
-                           f"({exc or 'it is empty'})") from None
+        except (ValueError, OSError, EOFError) as exc:  # EOFError: an empty file
+            raise MapError(
+                f"Map array {path} is not a readable .npy file ({exc or 'it is empty'})"
+            ) from None
         name = name or os.path.splitext(os.path.basename(path))[0]
     else:
         arr = np.asarray(path_or_array)

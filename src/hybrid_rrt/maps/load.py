@@ -41,7 +41,10 @@ def load_map(spec: str | os.PathLike | np.ndarray | OccupancyGrid, **kwargs) -> 
     if ext in (".png", ".pgm", ".ppm", ".bmp", ".gif", ".tif", ".tiff"):
         return load_image(spec, **kwargs)
     if not os.path.exists(spec):
-        raise MapError(f"Map {spec!r} is neither a built-in map ({', '.join(BUILTIN_NAMES)}) "
-                       f"nor an existing file")
-    raise MapError(f"Map file {spec} has an unknown type; use .yaml (map_server), .png/.pgm "
-                   f"or .npy")
+        raise MapError(
+            f"Map {spec!r} is neither a built-in map ({', '.join(BUILTIN_NAMES)}) "
+            f"nor an existing file"
+        )
+    raise MapError(
+        f"Map file {spec} has an unknown type; use .yaml (map_server), .png/.pgm or .npy"
+    )

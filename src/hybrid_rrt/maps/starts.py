@@ -25,15 +25,22 @@ from scipy.spatial import cKDTree
 from ..checks import check_int
 from .grid import MapError
 
-__all__ = ["Decomposition", "reachable_free", "kmeans_starts", "random_starts",
-           "decompose", "explicit_starts"]
+__all__ = [
+    "Decomposition",
+    "reachable_free",
+    "kmeans_starts",
+    "random_starts",
+    "decompose",
+    "explicit_starts",
+]
 
 
 @dataclass(frozen=True)
 class Decomposition:
     """Start cells and sampling regions (cell bounds ``[lo, hi)``) of N cores."""
-    starts: tuple           # N tuples of ints (x, y[, z])
-    regions: tuple          # N pairs (lo, hi) of int tuples
+
+    starts: tuple  # N tuples of ints (x, y[, z])
+    regions: tuple  # N pairs (lo, hi) of int tuples
     method: str
 
     @property
@@ -60,8 +67,9 @@ def _cells_xyz(mask):
 def _check_n(n, available, grid):
     n = check_int(n, "Number of cores", lo=1, error=MapError)
     if n > available:
-        raise MapError(f"Map {grid.name!r} has {available} reachable free cells, "
-                       f"fewer than {n} cores")
+        raise MapError(
+            f"Map {grid.name!r} has {available} reachable free cells, fewer than {n} cores"
+        )
     return n
 
 
@@ -121,8 +129,10 @@ def explicit_starts(grid, starts):
         except (TypeError, ValueError):
             raise MapError(f"Start {i} must be numbers, not {s!r}") from None
         if not grid.in_bounds(cell):
-            raise MapError(f"Start {i} {s} lies outside map {grid.name!r} "
-                           f"({'x'.join(map(str, grid.shape))} cells)")
+            raise MapError(
+                f"Start {i} {s} lies outside map {grid.name!r} "
+                f"({'x'.join(map(str, grid.shape))} cells)"
+            )
         if grid.is_blocked(cell):
             raise MapError(f"Start {i} {s} lies inside an obstacle of map {grid.name!r}")
         if not reach[cell[::-1]]:
@@ -141,7 +151,7 @@ def voronoi_regions(grid, starts):
     regions = []
     for i, s in enumerate(starts):
         mine = cells[owner == i]
-        if len(mine) == 0:                 # cannot happen (a start owns its own cell); guard
+        if len(mine) == 0:  # cannot happen (a start owns its own cell); guard
             mine = np.asarray([s])
         lo = tuple(int(v) for v in mine.min(axis=0))
         hi = tuple(int(v) + 1 for v in mine.max(axis=0))

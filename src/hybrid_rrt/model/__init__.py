@@ -12,13 +12,43 @@ from .nearest import BoxGrid, BoxTree, SearchCost
 from .collision import check_edge, edge_cells
 from .kinematics import Differential, Quadcopter, FixedWing, KINEMATICS, make_kinematics
 from .core import CoreConfig, CoreStats, NodeRecord, RrtCore
-from .explore import (ExplorationPlan, Exploration, RoadmapCheck, plan_exploration, explore,
-                      check_roadmap, derive_seed, default_capacity)
+from .explore import (
+    ExplorationPlan,
+    Exploration,
+    RoadmapCheck,
+    plan_exploration,
+    explore,
+    check_roadmap,
+    derive_seed,
+    default_capacity,
+)
 
 __all__ = [
-    "Lfsr", "TAPS", "Region", "Sampler", "Cordic", "BoxGrid", "BoxTree", "SearchCost",
-    "check_edge", "edge_cells", "Differential", "Quadcopter", "FixedWing", "KINEMATICS",
-    "make_kinematics", "CoreConfig", "CoreStats", "NodeRecord", "RrtCore", "ExplorationPlan",
-    "Exploration", "RoadmapCheck", "plan_exploration", "explore", "check_roadmap", "derive_seed",
+    "Lfsr",
+    "TAPS",
+    "Region",
+    "Sampler",
+    "Cordic",
+    "BoxGrid",
+    "BoxTree",
+    "SearchCost",
+    "check_edge",
+    "edge_cells",
+    "Differential",
+    "Quadcopter",
+    "FixedWing",
+    "KINEMATICS",
+    "make_kinematics",
+    "CoreConfig",
+    "CoreStats",
+    "NodeRecord",
+    "RrtCore",
+    "ExplorationPlan",
+    "Exploration",
+    "RoadmapCheck",
+    "plan_exploration",
+    "explore",
+    "check_roadmap",
+    "derive_seed",
     "default_capacity",
 ]

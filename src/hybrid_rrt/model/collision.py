@@ -61,9 +61,9 @@ def edge_cells(p0, p1):
             for q in range(dims):
                 if q == a or n[q] == 0:
                     continue
-                if q > a and E[(a, q)] > 0:        # t_a > t_q
+                if q > a and E[(a, q)] > 0:  # t_a > t_q
                     earliest = False
-                elif q < a and E[(q, a)] <= 0:     # t_q <= t_a: the lower axis wins ties
+                elif q < a and E[(q, a)] <= 0:  # t_q <= t_a: the lower axis wins ties
                     earliest = False
             if earliest:
                 pick = a

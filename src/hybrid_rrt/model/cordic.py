@@ -102,7 +102,7 @@ class Cordic:
         self._guard = guard
         self._input_bits = input_bits
         zscale = 1 << (ANGLE.frac_bits + guard)
-        self._atan = tuple(round(math.atan(2.0 ** -i) * zscale) for i in range(iterations))
+        self._atan = tuple(round(math.atan(2.0**-i) * zscale) for i in range(iterations))
         self._pi = round(math.pi * zscale)
         gain = 1.0
         for i in range(iterations):
@@ -164,8 +164,12 @@ class Cordic:
         return f"Cordic(iterations={self._iterations}, guard={self._guard})"
 
     def __eq__(self, other):
-        return (isinstance(other, Cordic) and other.iterations == self.iterations
-                and other.guard == self.guard and other.input_bits == self.input_bits)
+        return (
+            isinstance(other, Cordic)
+            and other.iterations == self.iterations
+            and other.guard == self.guard
+            and other.input_bits == self.input_bits
+        )
 
     def __hash__(self):
         return hash((self._iterations, self._guard, self._input_bits))
@@ -208,7 +212,7 @@ class Cordic:
         x = (x * sign) << g
         y = (y * sign) << g
         for i, a in enumerate(self._atan):
-            d = 1 - 2 * _lt0(y)                 # +1 when y >= 0
+            d = 1 - 2 * _lt0(y)  # +1 when y >= 0
             x, y, z = x + d * (y >> i), y - d * (x >> i), z + d * a
         ang = _round_shift(z, g)
         ang = ang - TWO_PI * (ang > PI) + TWO_PI * (ang < -PI)
@@ -238,7 +242,7 @@ class Cordic:
         z = (theta << g) - hi * self._pi + lo * self._pi
         y = x * 0
         for i, a in enumerate(self._atan):
-            d = 1 - 2 * _lt0(z)                 # +1 when z >= 0
+            d = 1 - 2 * _lt0(z)  # +1 when z >= 0
             x, y, z = x - d * (y >> i), y + d * (x >> i), z - d * a
         if isinstance(x, np.ndarray):
             return _round_shift(x, g), _round_shift(y, g)

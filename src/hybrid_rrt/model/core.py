@@ -28,8 +28,7 @@ from .lfsr import check_seed
 from .nearest import BoxGrid, BoxTree
 from .sampler import Region, Sampler
 
-__all__ = ["NodeRecord", "CoreConfig", "CoreStats", "RrtCore", "default_box_dims",
-           "MAX_CAPACITY"]
+__all__ = ["NodeRecord", "CoreConfig", "CoreStats", "RrtCore", "default_box_dims", "MAX_CAPACITY"]
 
 NodeRecord = namedtuple("NodeRecord", "core index parent state")
 
@@ -69,6 +68,7 @@ class CoreConfig:
     ``start`` is a raw state of ``kinematics``; ``region`` where it samples; ``boxes`` the box
     grid of its nearest search (by default :func:`default_box_dims` boxes covering the region).
     """
+
     kinematics: Kinematics
     grid: OccupancyGrid
     seed: int
@@ -87,32 +87,40 @@ class CoreConfig:
         if not isinstance(self.grid, OccupancyGrid):
             raise TypeError(f"Map must be an OccupancyGrid, not {self.grid!r}")
         if self.grid.ndim != k.dims:
-            raise MapError(f"{k.name} kinematics needs a {k.dims}-D map; "
-                           f"{self.grid.name!r} is {self.grid.ndim}-D")
+            raise MapError(
+                f"{k.name} kinematics needs a {k.dims}-D map; "
+                f"{self.grid.name!r} is {self.grid.ndim}-D"
+            )
         self.grid.check_on_chip()
         object.__setattr__(self, "seed", check_seed(self.seed))
-        object.__setattr__(self, "capacity",
-                           check_int(self.capacity, "Capacity", lo=1, hi=MAX_CAPACITY))
+        object.__setattr__(
+            self, "capacity", check_int(self.capacity, "Capacity", lo=1, hi=MAX_CAPACITY)
+        )
         object.__setattr__(self, "core_id", check_int(self.core_id, "Core id", lo=0, hi=255))
         start = k.check_state(tuple(self.start), "start state")
         object.__setattr__(self, "start", start)
         cell = tuple(v >> 8 for v in k.position(start))
         if self.grid.is_blocked(cell):
             where = ", ".join(f"{COORD.to_float(v):g}" for v in k.position(start))
-            raise MapError(f"Start ({where}) of core {self.core_id} lies in a blocked cell "
-                           f"of {self.grid.name!r} or outside it")
+            raise MapError(
+                f"Start ({where}) of core {self.core_id} lies in a blocked cell "
+                f"of {self.grid.name!r} or outside it"
+            )
         if not isinstance(self.region, Region) or self.region.ndim != k.dims:
             raise ValueError(f"Region must be a {k.dims}-D Region, not {self.region!r}")
         extent = tuple(n << 8 for n in self.grid.shape)
         for a, (lo, hi, e) in enumerate(zip(self.region.lo, self.region.hi, extent)):
             if lo < 0 or hi > e:
-                raise MapError(f"Region of core {self.core_id} on axis {'xyz'[a]} "
-                               f"({COORD.to_float(lo):g} to {COORD.to_float(hi):g} cells) "
-                               f"leaves the map (0 to {COORD.to_float(e):g})")
+                raise MapError(
+                    f"Region of core {self.core_id} on axis {'xyz'[a]} "
+                    f"({COORD.to_float(lo):g} to {COORD.to_float(hi):g} cells) "
+                    f"leaves the map (0 to {COORD.to_float(e):g})"
+                )
         if self.boxes is None:
             dims = default_box_dims(self.capacity, self.region.span)
-            object.__setattr__(self, "boxes",
-                               BoxGrid.covering(self.region.lo, self.region.hi, dims))
+            object.__setattr__(
+                self, "boxes", BoxGrid.covering(self.region.lo, self.region.hi, dims)
+            )
         elif not isinstance(self.boxes, BoxGrid) or self.boxes.ndim != k.dims:
             raise ValueError(f"Boxes must be a {k.dims}-D BoxGrid, not {self.boxes!r}")
         # The sampler validates goal and bias.
@@ -120,12 +128,14 @@ class CoreConfig:
 
     def replace(self, **changes):
         from dataclasses import replace
+
         return replace(self, **changes)
 
 
 @dataclass
 class CoreStats:
     """Counters of one core's run (reads are memory reads; each costs the gateware a cycle)."""
+
     samples: int = 0
     rejections: int = 0
     boxes_considered: int = 0
@@ -151,8 +161,9 @@ class RrtCore:
         self._cfg = config
         k = config.kinematics
         self._kin = k
-        self._sampler = Sampler(config.seed, config.region, goal=config.goal,
-                                goal_bias=config.goal_bias)
+        self._sampler = Sampler(
+            config.seed, config.region, goal=config.goal, goal_bias=config.goal_bias
+        )
         self._tree = BoxTree(config.boxes, config.capacity)
         self._blocked = config.grid.blocked
         self._shape = config.grid.shape
@@ -199,8 +210,7 @@ class RrtCore:
     def step(self):
         """One sample: returns the new :class:`NodeRecord`, or None when it was rejected."""
         if self._tree.full:
-            raise OverflowError(f"Core {self._cfg.core_id} is full "
-                                f"({self._cfg.capacity} nodes)")
+            raise OverflowError(f"Core {self._cfg.core_id} is full ({self._cfg.capacity} nodes)")
         st = self.stats
         k = self._kin
         s = self._sampler.next()
@@ -214,8 +224,7 @@ class RrtCore:
         node = self._states[n]
         new = k.extend(node, s)
         st.cordic_ops += k.cordic_ops
-        ok, map_reads = check_edge(self._blocked, self._shape, k.position(node),
-                                   k.position(new))
+        ok, map_reads = check_edge(self._blocked, self._shape, k.position(node), k.position(new))
         st.map_reads += map_reads
         self.last_cost = (cost, map_reads)
         if self._trace is not None:

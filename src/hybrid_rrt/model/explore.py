@@ -22,8 +22,17 @@ from ..maps.starts import decompose
 from .core import MAX_CAPACITY, CoreConfig, RrtCore
 from .sampler import Region
 
-__all__ = ["ExplorationPlan", "plan_exploration", "derive_seed", "explore", "Exploration",
-           "check_roadmap", "RoadmapCheck", "estimate_cycles", "default_capacity"]
+__all__ = [
+    "ExplorationPlan",
+    "plan_exploration",
+    "derive_seed",
+    "explore",
+    "Exploration",
+    "check_roadmap",
+    "RoadmapCheck",
+    "estimate_cycles",
+    "default_capacity",
+]
 
 _M64 = (1 << 64) - 1
 
@@ -49,6 +58,7 @@ def default_capacity(nodes, n):
 @dataclass(frozen=True)
 class ExplorationPlan:
     """The configuration of N cores on one map."""
+
     grid: OccupancyGrid
     kinematics: object
     configs: tuple
@@ -60,8 +70,20 @@ class ExplorationPlan:
         return len(self.configs)
 
 
-def plan_exploration(grid, kinematics, n, *, seed=1, starts="kmeans", regions="voronoi",
-                     capacity=None, nodes=10000, goal=None, goal_bias=0, starts_seed=None):
+def plan_exploration(
+    grid,
+    kinematics,
+    n,
+    *,
+    seed=1,
+    starts="kmeans",
+    regions="voronoi",
+    capacity=None,
+    nodes=10000,
+    goal=None,
+    goal_bias=0,
+    starts_seed=None,
+):
     """Configs of ``n`` cores: LFSR seeds from :func:`derive_seed` of ``seed``, starts and
     regions from :func:`hybrid_rrt.maps.starts.decompose` seeded with ``starts_seed`` (default:
     ``seed``), capacity from :func:`default_capacity`. Repetitions that keep ``starts_seed``
@@ -69,22 +91,35 @@ def plan_exploration(grid, kinematics, n, *, seed=1, starts="kmeans", regions="v
     so one build serves them all."""
     if grid.ndim != kinematics.dims:
         from ..maps.grid import MapError
-        raise MapError(f"{kinematics.name} kinematics needs a {kinematics.dims}-D map; "
-                       f"{grid.name!r} is {grid.ndim}-D")
+
+        raise MapError(
+            f"{kinematics.name} kinematics needs a {kinematics.dims}-D map; "
+            f"{grid.name!r} is {grid.ndim}-D"
+        )
     grid.check_on_chip()
     seed = check_int(seed, "Seed", lo=0)
-    dec = decompose(grid, n, seed=seed if starts_seed is None else starts_seed, starts=starts,
-                    regions=regions)
+    dec = decompose(
+        grid, n, seed=seed if starts_seed is None else starts_seed, starts=starts, regions=regions
+    )
     cap = default_capacity(nodes, n) if capacity is None else capacity
     configs = []
     for i, (cell, (lo, hi)) in enumerate(zip(dec.starts, dec.regions)):
         pos = tuple((c << 8) + 128 for c in cell)
         region = Region.cells(lo, hi)
         heading = start_heading(grid, kinematics, pos, region)
-        configs.append(CoreConfig(
-            kinematics=kinematics, grid=grid, seed=derive_seed(seed, i),
-            start=kinematics.initial_state(pos, heading), region=region, capacity=cap,
-            goal=goal, goal_bias=goal_bias, core_id=i))
+        configs.append(
+            CoreConfig(
+                kinematics=kinematics,
+                grid=grid,
+                seed=derive_seed(seed, i),
+                start=kinematics.initial_state(pos, heading),
+                region=region,
+                capacity=cap,
+                goal=goal,
+                goal_bias=goal_bias,
+                core_id=i,
+            )
+        )
     return ExplorationPlan(grid, kinematics, tuple(configs), seed, dec.method)
 
 
@@ -96,6 +131,7 @@ def start_heading(grid, kinematics, pos, region):
         return 0
     from ..fixed import PI, wrap_angle
     from .collision import check_edge
+
     c = kinematics.cordic
     centre = [(l + h) // 2 for l, h in zip(region.lo, region.hi)]
     toward, _ = c.vector(centre[0] - pos[0], centre[1] - pos[1])
@@ -115,16 +151,24 @@ def estimate_cycles(cost, map_reads, kinematics):
     considered and per read, three per ring for the stop test, ``iterations + 2`` per CORDIC
     operation, and four for sampling and the write."""
     it = kinematics.cordic.iterations + 2
-    return (cost.considered + cost.box_reads + cost.node_reads + 3 * cost.rings
-            + kinematics.cordic_ops * it + map_reads + 4)
+    return (
+        cost.considered
+        + cost.box_reads
+        + cost.node_reads
+        + 3 * cost.rings
+        + kinematics.cordic_ops * it
+        + map_reads
+        + 4
+    )
 
 
 @dataclass
 class Exploration:
     """What :func:`explore` produced."""
+
     plan: ExplorationPlan
     cores: list
-    roadmap: list = field(default_factory=list)      # NodeRecords in roadmap order
+    roadmap: list = field(default_factory=list)  # NodeRecords in roadmap order
 
     @property
     def nodes_per_core(self):
@@ -140,7 +184,7 @@ def explore(plan, nodes):
     nodes = check_int(nodes, "Nodes", lo=1)
     cores = [RrtCore(c) for c in plan.configs]
     result = Exploration(plan, cores)
-    for core in cores:                      # every root is written first
+    for core in cores:  # every root is written first
         if len(result.roadmap) < nodes:
             result.roadmap.append(core.records[0])
     clocks = [(0, i) for i in range(len(cores))]
@@ -162,6 +206,7 @@ def explore(plan, nodes):
 @dataclass
 class RoadmapCheck:
     """Result of :func:`check_roadmap`."""
+
     ok: bool
     errors: list
     nodes_per_core: list
@@ -197,21 +242,27 @@ def check_roadmap(records, plan, *, max_errors=10):
             if index < expected[core]:
                 err(f"record {pos}: core {core} node {index} appears again")
             else:
-                err(f"record {pos}: core {core} node {index} arrives before node "
-                    f"{expected[core]} (order lost or nodes missing)")
+                err(
+                    f"record {pos}: core {core} node {index} arrives before node "
+                    f"{expected[core]} (order lost or nodes missing)"
+                )
             continue
         if models[core] is None:
             models[core] = RrtCore(configs[core])
         model = models[core]
         model.grow(index + 1)
         if index >= len(model.records):
-            err(f"record {pos}: core {core} node {index} beyond the model's "
-                f"{len(model.records)} nodes (capacity {configs[core].capacity})")
+            err(
+                f"record {pos}: core {core} node {index} beyond the model's "
+                f"{len(model.records)} nodes (capacity {configs[core].capacity})"
+            )
             expected[core] += 1
             continue
         want = model.records[index]
         if (int(parent), state) != (want.parent, tuple(want.state)):
-            err(f"record {pos}: core {core} node {index} is (parent {parent}, state "
-                f"{state}), the model says (parent {want.parent}, state {tuple(want.state)})")
+            err(
+                f"record {pos}: core {core} node {index} is (parent {parent}, state "
+                f"{state}), the model says (parent {want.parent}, state {tuple(want.state)})"
+            )
         expected[core] += 1
     return RoadmapCheck(not errors, errors, expected)

@@ -38,8 +38,7 @@ gateware's iterative CORDIC spends cycles on.
 from ..fixed import ANGLE, COORD, HALF_PI, PI, wrap_angle
 from .cordic import Cordic
 
-__all__ = ["Kinematics", "Differential", "Quadcopter", "FixedWing", "KINEMATICS",
-           "make_kinematics"]
+__all__ = ["Kinematics", "Differential", "Quadcopter", "FixedWing", "KINEMATICS", "make_kinematics"]
 
 
 def _clamp(v, a):
@@ -50,8 +49,10 @@ def _raw_param(value, fmt, what, lo, hi):
     if isinstance(value, bool) or not isinstance(value, int):
         raise TypeError(f"{what.capitalize()} must be a raw {fmt!r} integer, not {value!r}")
     if not lo <= value <= hi:
-        raise ValueError(f"{what.capitalize()} must be between {fmt.to_float(lo):g} and "
-                         f"{fmt.to_float(hi):g} ({lo} to {hi} raw {fmt!r}), not {value}")
+        raise ValueError(
+            f"{what.capitalize()} must be between {fmt.to_float(lo):g} and "
+            f"{fmt.to_float(hi):g} ({lo} to {hi} raw {fmt!r}), not {value}"
+        )
     return value
 
 
@@ -96,7 +97,7 @@ class Kinematics:
         return {"step": self._step}
 
     def position(self, state):
-        return tuple(state[:self.dims])
+        return tuple(state[: self.dims])
 
     def formats(self):
         """Fixed-point format of each state component."""
@@ -104,14 +105,18 @@ class Kinematics:
 
     def check_state(self, state, what="state"):
         if len(state) != len(self.fields):
-            raise ValueError(f"A {self.name} {what} has {len(self.fields)} components "
-                             f"({', '.join(self.fields)}), not {len(state)}")
+            raise ValueError(
+                f"A {self.name} {what} has {len(self.fields)} components "
+                f"({', '.join(self.fields)}), not {len(state)}"
+            )
         out = []
         for v, f, fmt in zip(state, self.fields, self.formats()):
             v = fmt.check(v, f"{what} {f}")
             if fmt is ANGLE and not -PI <= v <= PI:
-                raise ValueError(f"{what.capitalize()} {f} must lie in [-pi, pi], not "
-                                 f"{ANGLE.to_float(v):.5f} rad")
+                raise ValueError(
+                    f"{what.capitalize()} {f} must lie in [-pi, pi], not "
+                    f"{ANGLE.to_float(v):.5f} rad"
+                )
             out.append(v)
         return tuple(out)
 
@@ -126,8 +131,11 @@ class Kinematics:
         raise NotImplementedError
 
     def __eq__(self, other):
-        return type(other) is type(self) and other.params == self.params \
+        return (
+            type(other) is type(self)
+            and other.params == self.params
             and other.cordic == self.cordic
+        )
 
     def __hash__(self):
         return hash((type(self), tuple(sorted(self.params.items())), self._cordic))
@@ -215,15 +223,21 @@ class FixedWing(Kinematics):
 
     @property
     def params(self):
-        return {"step": self._step, "max_turn": self._max_turn, "max_climb": self._max_climb,
-                "max_gamma": self._max_gamma}
+        return {
+            "step": self._step,
+            "max_turn": self._max_turn,
+            "max_climb": self._max_climb,
+            "max_gamma": self._max_gamma,
+        }
 
     def check_state(self, state, what="state"):
         state = super().check_state(state, what)
         if abs(state[4]) > self._max_gamma:
-            raise ValueError(f"{what.capitalize()} gamma {ANGLE.to_float(state[4]):.5f} rad "
-                             f"exceeds the flight-path bound "
-                             f"{ANGLE.to_float(self._max_gamma):.5f} rad")
+            raise ValueError(
+                f"{what.capitalize()} gamma {ANGLE.to_float(state[4]):.5f} rad "
+                f"exceeds the flight-path bound "
+                f"{ANGLE.to_float(self._max_gamma):.5f} rad"
+            )
         return state
 
     def extend(self, node, sample):
@@ -251,10 +265,17 @@ DEFAULTS = {
 def make_kinematics(name, *, cordic=None, **overrides):
     """A robot by name with float parameters (cells, radians); missing ones take defaults."""
     from ..fixed import angle, coord
+
     key = str(name).lower().replace("-", "").replace("_", "")
-    aliases = {"diff": "differential", "differentialdrive": "differential", "quad": "quadcopter",
-               "quadrotor": "quadcopter", "fixedwingaircraft": "fixedwing", "fwa": "fixedwing",
-               "plane": "fixedwing"}
+    aliases = {
+        "diff": "differential",
+        "differentialdrive": "differential",
+        "quad": "quadcopter",
+        "quadrotor": "quadcopter",
+        "fixedwingaircraft": "fixedwing",
+        "fwa": "fixedwing",
+        "plane": "fixedwing",
+    }
     key = aliases.get(key, key)
     if key not in KINEMATICS:
         raise ValueError(f"Unknown kinematics {name!r}; choose from {', '.join(KINEMATICS)}")
@@ -263,11 +284,14 @@ def make_kinematics(name, *, cordic=None, **overrides):
         if v is None:
             continue
         if k not in params:
-            raise ValueError(f"{key} kinematics has no parameter {k!r} "
-                             f"(it has {', '.join(params)})")
+            raise ValueError(
+                f"{key} kinematics has no parameter {k!r} (it has {', '.join(params)})"
+            )
         params[k] = v
-    raw = {k: (coord(v, what=k) if k == "step" else angle(v, what=k.replace("_", " ")))
-           for k, v in params.items()}
+    raw = {
+        k: (coord(v, what=k) if k == "step" else angle(v, what=k.replace("_", " ")))
+        for k, v in params.items()
+    }
     cls = KINEMATICS[key]
     if key == "quadcopter":
         return cls(raw["step"], cordic=cordic)

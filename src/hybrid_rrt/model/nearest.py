@@ -62,14 +62,17 @@ _INF = float("inf")
 @dataclass(frozen=True)
 class BoxGrid:
     """Geometry of one box grid (all raw Q24.8 integers)."""
+
     origin: tuple
     shift: int
     dims: tuple
 
     def __post_init__(self):
         if len(self.origin) != len(self.dims) or len(self.dims) not in (2, 3):
-            raise ValueError(f"Box grid needs 2 or 3 axes with one origin each, not origin "
-                             f"{self.origin!r} and dims {self.dims!r}")
+            raise ValueError(
+                f"Box grid needs 2 or 3 axes with one origin each, not origin "
+                f"{self.origin!r} and dims {self.dims!r}"
+            )
         for g in self.dims:
             g = check_int(g, "Boxes per axis")
             if g < 1 or g & (g - 1) or g > 1024:
@@ -192,10 +195,11 @@ class BoxGrid:
 @dataclass
 class SearchCost:
     """What one nearest query (or a sum of them) cost."""
-    considered: int = 0     # boxes whose bound was tested
-    box_reads: int = 0      # box-table reads (heads of boxes not skipped)
-    node_reads: int = 0     # tree-memory reads while walking lists
-    rings: int = 0          # rings searched
+
+    considered: int = 0  # boxes whose bound was tested
+    box_reads: int = 0  # box-table reads (heads of boxes not skipped)
+    node_reads: int = 0  # tree-memory reads while walking lists
+    rings: int = 0  # rings searched
 
     def __iadd__(self, other):
         self.considered += other.considered

@@ -29,22 +29,29 @@ MAX_SPAN = 1 << 17
 @dataclass(frozen=True)
 class Region:
     """An axis-aligned box ``[lo, hi)`` in raw Q24.8 units."""
+
     lo: tuple
     hi: tuple
 
     def __post_init__(self):
         if len(self.lo) != len(self.hi) or len(self.lo) not in (2, 3):
-            raise ValueError(f"Region needs 2 or 3 axes with lo and hi each, not lo {self.lo!r} "
-                             f"and hi {self.hi!r}")
+            raise ValueError(
+                f"Region needs 2 or 3 axes with lo and hi each, not lo {self.lo!r} "
+                f"and hi {self.hi!r}"
+            )
         lo = tuple(COORD.check(v, "region lower bound") for v in self.lo)
         hi = tuple(COORD.check(v, "region upper bound") for v in self.hi)
         for a, (l, h) in enumerate(zip(lo, hi)):
             if h <= l:
-                raise ValueError(f"Region is empty on axis {'xyz'[a]}: "
-                                 f"{COORD.to_float(l):g} to {COORD.to_float(h):g} cells")
+                raise ValueError(
+                    f"Region is empty on axis {'xyz'[a]}: "
+                    f"{COORD.to_float(l):g} to {COORD.to_float(h):g} cells"
+                )
             if h - l > MAX_SPAN:
-                raise ValueError(f"Region spans {COORD.to_float(h - l):g} cells on axis "
-                                 f"{'xyz'[a]}; at most {COORD.to_float(MAX_SPAN):g}")
+                raise ValueError(
+                    f"Region spans {COORD.to_float(h - l):g} cells on axis "
+                    f"{'xyz'[a]}; at most {COORD.to_float(MAX_SPAN):g}"
+                )
         object.__setattr__(self, "lo", lo)
         object.__setattr__(self, "hi", hi)
 
@@ -89,8 +96,10 @@ class Sampler:
 
     def next(self):
         u = self._lfsr.draw(DRAW_BITS)
-        s = tuple(lo + ((self._lfsr.draw(DRAW_BITS) * span) >> DRAW_BITS)
-                  for lo, span in zip(self._region.lo, self._region.span))
+        s = tuple(
+            lo + ((self._lfsr.draw(DRAW_BITS) * span) >> DRAW_BITS)
+            for lo, span in zip(self._region.lo, self._region.span)
+        )
         if self._goal is not None and u < self._goal_bias:
             return self._goal
         return s

@@ -17,18 +17,58 @@
 from ..maps.starts import Decomposition, decompose
 from .fitting import FitReport, SeriesFit, fit_models
 from .measurements import Measurement, paper_measurements, read_measurements
-from .models import (SERIES, ModelSet, PAPER_MODELS, objective, paper_models, total_power,
-                     total_speedup)
-from .solver import (DEFAULT_POWER_BUDGET, InfeasibleBudget, MAX_N, Solution, exhaustive_m,
-                     midpoint_budget, resolve_m, smallest_power, solve_m)
+from .models import (
+    SERIES,
+    ModelSet,
+    PAPER_MODELS,
+    objective,
+    paper_models,
+    total_power,
+    total_speedup,
+)
+from .solver import (
+    DEFAULT_POWER_BUDGET,
+    InfeasibleBudget,
+    MAX_N,
+    Solution,
+    exhaustive_m,
+    midpoint_budget,
+    resolve_m,
+    smallest_power,
+    solve_m,
+)
 from .tagging import Tagging, bfs_distances, combinatorial_cores, tag_cores
 
-__all__ = ["SERIES", "ModelSet", "PAPER_MODELS", "paper_models", "Measurement",
-           "read_measurements", "paper_measurements", "SeriesFit", "FitReport", "fit_models",
-           "objective", "total_speedup", "total_power", "InfeasibleBudget", "MAX_N", "Solution",
-           "solve_m", "exhaustive_m", "smallest_power", "DEFAULT_POWER_BUDGET", "midpoint_budget",
-           "resolve_m", "Tagging", "bfs_distances", "tag_cores", "combinatorial_cores",
-           "Plan", "plan"]
+__all__ = [
+    "SERIES",
+    "ModelSet",
+    "PAPER_MODELS",
+    "paper_models",
+    "Measurement",
+    "read_measurements",
+    "paper_measurements",
+    "SeriesFit",
+    "FitReport",
+    "fit_models",
+    "objective",
+    "total_speedup",
+    "total_power",
+    "InfeasibleBudget",
+    "MAX_N",
+    "Solution",
+    "solve_m",
+    "exhaustive_m",
+    "smallest_power",
+    "DEFAULT_POWER_BUDGET",
+    "midpoint_budget",
+    "resolve_m",
+    "Tagging",
+    "bfs_distances",
+    "tag_cores",
+    "combinatorial_cores",
+    "Plan",
+    "plan",
+]
 
 
 class Plan:
@@ -49,8 +89,7 @@ class Plan:
     def as_dict(self):
         out = self._solution.as_dict()
         if self._tagging is not None:
-            out.update({k: v for k, v in self._tagging.as_dict().items()
-                        if k not in ("n", "m")})
+            out.update({k: v for k, v in self._tagging.as_dict().items() if k not in ("n", "m")})
         return out
 
     def __repr__(self):

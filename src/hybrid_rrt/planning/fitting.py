@@ -17,8 +17,14 @@ from ..checks import check_int
 from .measurements import _from_mapping, _row, read_measurements
 from .models import ARCHS, SERIES, ModelSet
 
-__all__ = ["SeriesFit", "FitReport", "fit_models", "MAX_AUTO_DEGREE", "LOO_TOLERANCE",
-           "ARCHITECTURES"]
+__all__ = [
+    "SeriesFit",
+    "FitReport",
+    "fit_models",
+    "MAX_AUTO_DEGREE",
+    "LOO_TOLERANCE",
+    "ARCHITECTURES",
+]
 
 #: Architecture names of measured rows that are fitted; ``hybrid`` rows are read but not fitted.
 ARCHITECTURES = ARCHS[:2]
@@ -54,12 +60,19 @@ class SeriesFit:
         return dict(self._loo)
 
     def as_dict(self):
-        return {"degree": self._degree, "points": self._points, "distinct_n": self._distinct,
-                "rms": self._rms, "loo_rms": {str(k): v for k, v in self._loo.items()}}
+        return {
+            "degree": self._degree,
+            "points": self._points,
+            "distinct_n": self._distinct,
+            "rms": self._rms,
+            "loo_rms": {str(k): v for k, v in self._loo.items()},
+        }
 
     def __repr__(self):
-        return (f"SeriesFit({self._name}, degree {self._degree}, {self._points} points, "
-                f"rms {self._rms:.4g})")
+        return (
+            f"SeriesFit({self._name}, degree {self._degree}, {self._points} points, "
+            f"rms {self._rms:.4g})"
+        )
 
 
 class FitReport:
@@ -111,7 +124,7 @@ def _fit_series(name, x, y, degree):
     if degree is None:
         top = min(MAX_AUTO_DEGREE, distinct - 2)
         if top < 1:
-            chosen = distinct - 1            # 1 or 2 N values: the interpolating polynomial
+            chosen = distinct - 1  # 1 or 2 N values: the interpolating polynomial
         else:
             loo = {d: _loo_rms(x, y, d) for d in range(top + 1)}
             floor = 1e-9 * float(np.max(np.abs(y)))
@@ -120,8 +133,10 @@ def _fit_series(name, x, y, degree):
     else:
         degree = check_int(degree, f"Degree of {name}", lo=0)
         if degree > distinct - 1:
-            raise ValueError(f"Degree {degree} of {name} needs at least {degree + 1} distinct N "
-                             f"values, the data has {distinct}")
+            raise ValueError(
+                f"Degree {degree} of {name} needs at least {degree + 1} distinct N "
+                f"values, the data has {distinct}"
+            )
         chosen = int(degree)
     coef = _lsq(x, y, chosen)
     rms = float(np.sqrt(np.mean((_poly.polyval(x, coef) - y) ** 2)))
@@ -170,8 +185,9 @@ def fit_models(data, *, degree: int | dict | None = None, source: str | None = N
                 try:
                     arch, n, speedup, power = r
                 except (TypeError, ValueError):
-                    raise ValueError(f"Measurement {i} must be (arch, n, speedup, power), "
-                                     f"not {r!r}") from None
+                    raise ValueError(
+                        f"Measurement {i} must be (arch, n, speedup, power), not {r!r}"
+                    ) from None
                 rows.append(_row(f"Measurement {i}", arch, n, speedup, power))
         default_source = "fit"
     if isinstance(degree, dict):
@@ -192,6 +208,7 @@ def fit_models(data, *, degree: int | dict | None = None, source: str | None = N
         for name, col in zip(_ARCH_SERIES[arch], (2, 3)):
             y = np.array([r[col] for r in mine], dtype=np.float64)
             polys[name], fits[name] = _fit_series(name, x, y, degrees[name])
-    models = ModelSet(*(polys[k] for k in SERIES),
-                      source=source if source is not None else default_source)
+    models = ModelSet(
+        *(polys[k] for k in SERIES), source=source if source is not None else default_source
+    )
     return FitReport(models, {k: fits[k] for k in SERIES}, len(used), skipped)

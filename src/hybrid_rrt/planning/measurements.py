@@ -21,6 +21,7 @@ __all__ = ["Measurement", "read_measurements", "paper_measurements"]
 class Measurement(tuple):
     """One measured row ``(arch, n, speedup, power)``; ``arch`` is ``"hierarchical"``,
     ``"combinatorial"`` or ``"hybrid"``."""
+
     __slots__ = ()
 
     def __new__(cls, arch: str, n: int, speedup: float, power: float) -> Measurement:
@@ -35,8 +36,9 @@ class Measurement(tuple):
 def _row(where, arch, n, speedup, power):
     """A validated :class:`Measurement`; ``where`` prefixes messages ("results.csv line 3")."""
     if not isinstance(arch, str) or arch.strip().lower() not in ARCHS:
-        raise ValueError(f"{where}: architecture must be hierarchical, combinatorial or hybrid, "
-                         f"not {arch!r}")
+        raise ValueError(
+            f"{where}: architecture must be hierarchical, combinatorial or hybrid, not {arch!r}"
+        )
     arch = arch.strip().lower()
     try:
         nv = float(n) if not isinstance(n, bool) else math.nan
@@ -89,8 +91,7 @@ def read_measurements(path: str | os.PathLike) -> list[Measurement]:
         try:
             items = json.loads(text)
         except json.JSONDecodeError as exc:
-            raise ValueError(f"{name}: not valid JSON: {exc.msg} at line {exc.lineno}") \
-                from None
+            raise ValueError(f"{name}: not valid JSON: {exc.msg} at line {exc.lineno}") from None
         if not isinstance(items, list):
             raise ValueError(f"{name}: expected a JSON list of measurements")
         for i, obj in enumerate(items):
@@ -109,20 +110,23 @@ def read_measurements(path: str | os.PathLike) -> list[Measurement]:
         try:
             header = next(reader)
         except StopIteration:
-            raise ValueError(f"{name}: empty file, expected a CSV header with columns "
-                             f"{', '.join(_COLUMNS)}") from None
+            raise ValueError(
+                f"{name}: empty file, expected a CSV header with columns {', '.join(_COLUMNS)}"
+            ) from None
         cols = [h.strip().lower() for h in header]
         missing = [c for c in _COLUMNS if c not in cols]
         if missing:
-            raise ValueError(f"{name}: CSV header has no {missing[0]!r} column "
-                             f"(needs {', '.join(_COLUMNS)})")
+            raise ValueError(
+                f"{name}: CSV header has no {missing[0]!r} column (needs {', '.join(_COLUMNS)})"
+            )
         idx = [cols.index(c) for c in _COLUMNS]
         for lineno, rec in enumerate(reader, 2):
             if not rec or all(not v.strip() for v in rec):
                 continue
             if len(rec) < len(cols):
-                raise ValueError(f"{name} line {lineno}: {len(rec)} fields, the header has "
-                                 f"{len(cols)}")
+                raise ValueError(
+                    f"{name} line {lineno}: {len(rec)} fields, the header has {len(cols)}"
+                )
             rows.append(_row(f"{name} line {lineno}", *(rec[i].strip() for i in idx)))
     if not rows:
         raise ValueError(f"{name}: no measurements")
@@ -134,28 +138,52 @@ def read_measurements(path: str | os.PathLike) -> list[Measurement]:
 _TABLE_N = (4, 16, 32, 64)
 _TABLE = {
     "combinatorial": {
-        "speedup": {1: ((27, 20.8, 20.4), (97.6, 82.0, 82.3), (189.6, 191.3, 190.5),
-                        (424.1, 441.3, 440.1)),
-                    2: ((28.9, 21.8, 22.3), (99.4, 85.9, 87.6), (213.7, 197.0, 198.2),
-                        (472.5, 455.6, 459.1)),
-                    3: ((21.5, 18.8, 18.5), (79.0, 77.5, 77.2), (162.3, 182.1, 182.3),
-                        (423.2, 420.4, 421.3))},
+        "speedup": {
+            1: ((27, 20.8, 20.4), (97.6, 82.0, 82.3), (189.6, 191.3, 190.5), (424.1, 441.3, 440.1)),
+            2: (
+                (28.9, 21.8, 22.3),
+                (99.4, 85.9, 87.6),
+                (213.7, 197.0, 198.2),
+                (472.5, 455.6, 459.1),
+            ),
+            3: (
+                (21.5, 18.8, 18.5),
+                (79.0, 77.5, 77.2),
+                (162.3, 182.1, 182.3),
+                (423.2, 420.4, 421.3),
+            ),
+        },
         "power": ((6.2, 6.2, 6.3), (13.4, 13.5, 13.5), (22.7, 22.4, 22.4), (34.3, 33.1, 33.3)),
     },
     "hierarchical": {
-        "speedup": {1: ((2.2, 3.4, 3.5), (9.7, 6.8, 6.9), (12.1, 8.5, 8.4), (17.0, 14.6, 14.5)),
-                    2: ((5.2, 3.7, 3.8), (11.9, 8.2, 8.5), (13.4, 9.8, 10.1), (21, 16.6, 17.3)),
-                    3: ((2.3, 3.1, 3.2), (8.6, 6.1, 6.0), (11.3, 6.8, 6.7),
-                        (14.2, 11.8, 12.0))},
+        "speedup": {
+            1: ((2.2, 3.4, 3.5), (9.7, 6.8, 6.9), (12.1, 8.5, 8.4), (17.0, 14.6, 14.5)),
+            2: ((5.2, 3.7, 3.8), (11.9, 8.2, 8.5), (13.4, 9.8, 10.1), (21, 16.6, 17.3)),
+            3: ((2.3, 3.1, 3.2), (8.6, 6.1, 6.0), (11.3, 6.8, 6.7), (14.2, 11.8, 12.0)),
+        },
         "power": ((2.1, 2.4, 2.4), (3.0, 3.2, 3.3), (3.4, 3.2, 3.1), (4.4, 4.2, 4.3)),
     },
     "hybrid": {
-        "speedup": {1: ((20.0, 15.6, 15.6), (65.2, 58.5, 58.4), (142.0, 122.7, 122.3),
-                        (323.6, 315.7, 315.6)),
-                    2: ((21.3, 17.5, 17.8), (70.1, 62.0, 62.9), (144.6, 132.0, 131.8),
-                        (342.6, 322.8, 321.8)),
-                    3: ((19.5, 12.7, 12.8), (61.7, 54.2, 54.0), (127.5, 111.0, 110.4),
-                        (317.4, 302.1, 302.4))},
+        "speedup": {
+            1: (
+                (20.0, 15.6, 15.6),
+                (65.2, 58.5, 58.4),
+                (142.0, 122.7, 122.3),
+                (323.6, 315.7, 315.6),
+            ),
+            2: (
+                (21.3, 17.5, 17.8),
+                (70.1, 62.0, 62.9),
+                (144.6, 132.0, 131.8),
+                (342.6, 322.8, 321.8),
+            ),
+            3: (
+                (19.5, 12.7, 12.8),
+                (61.7, 54.2, 54.0),
+                (127.5, 111.0, 110.4),
+                (317.4, 302.1, 302.4),
+            ),
+        },
         "power": ((2.8, 3.0, 3.0), (5.3, 5.7, 5.8), (8.9, 8.4, 8.5), (17.0, 17.4, 17.3)),
     },
 }
@@ -169,12 +197,17 @@ def paper_measurements(map_index: int = 1, kinematics: str = "differential") -> 
     if map_index not in (1, 2, 3) or isinstance(map_index, bool):
         raise ValueError(f"Map index must be 1, 2 or 3, not {map_index!r}")
     if kinematics not in _KINEMATICS:
-        raise ValueError(f"Kinematics must be one of {', '.join(_KINEMATICS)}, "
-                         f"not {kinematics!r}")
+        raise ValueError(f"Kinematics must be one of {', '.join(_KINEMATICS)}, not {kinematics!r}")
     k = _KINEMATICS.index(kinematics)
     rows = []
     for arch in ARCHS:
         for i, n in enumerate(_TABLE_N):
-            rows.append(Measurement(arch, n, float(_TABLE[arch]["speedup"][map_index][i][k]),
-                                    float(_TABLE[arch]["power"][i][k])))
+            rows.append(
+                Measurement(
+                    arch,
+                    n,
+                    float(_TABLE[arch]["speedup"][map_index][i][k]),
+                    float(_TABLE[arch]["power"][i][k]),
+                )
+            )
     return rows

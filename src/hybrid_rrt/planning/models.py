@@ -49,8 +49,16 @@ from numpy.polynomial import polynomial as _poly
 
 from ..checks import check_int
 
-__all__ = ["SERIES", "ARCHS", "ModelSet", "PAPER_MODELS", "paper_models", "total_speedup",
-           "total_power", "objective"]
+__all__ = [
+    "SERIES",
+    "ARCHS",
+    "ModelSet",
+    "PAPER_MODELS",
+    "paper_models",
+    "total_speedup",
+    "total_power",
+    "objective",
+]
 
 #: Names of the four series, in constructor order.
 SERIES = ("S_hier", "P_hier", "S_comb", "P_comb")
@@ -83,7 +91,7 @@ def _check_polynomial(name, poly):
     if not np.all(np.isfinite(coef)):
         raise ValueError(f"{what} has a domain or window that makes its coefficients infinite")
     nz = np.flatnonzero(coef)
-    coef = coef[:nz[-1] + 1] if nz.size else coef[:1]
+    coef = coef[: nz[-1] + 1] if nz.size else coef[:1]
     coef = np.array(coef, dtype=np.float64)
     coef.setflags(write=False)
     return coef
@@ -97,7 +105,7 @@ def _format_poly(coef):
             continue
         mono = "" if k == 0 else ("N" if k == 1 else f"N^{k}")
         mag = f"{abs(c):g}"
-        body = (mag if mono == "" else (mono if mag == "1" else f"{mag}*{mono}"))
+        body = mag if mono == "" else (mono if mag == "1" else f"{mag}*{mono}")
         if not terms:
             terms.append(("-" if c < 0 else "") + body)
         else:
@@ -123,8 +131,15 @@ class ModelSet:
     A model set is immutable: the properties return fresh copies.
     """
 
-    def __init__(self, s_hier: Polynomial, p_hier: Polynomial, s_comb: Polynomial,
-                 p_comb: Polynomial, *, source: str | None = None) -> None:
+    def __init__(
+        self,
+        s_hier: Polynomial,
+        p_hier: Polynomial,
+        s_comb: Polynomial,
+        p_comb: Polynomial,
+        *,
+        source: str | None = None,
+    ) -> None:
         coefs = {}
         for name, poly in zip(SERIES, (s_hier, p_hier, s_comb, p_comb)):
             coefs[name] = _check_polynomial(name, poly)
@@ -179,8 +194,7 @@ class ModelSet:
         m = np.asarray(m, dtype=np.float64)
         h = float(n) - m
         s = _poly.polyval(h, self._coef["S_hier"]) + _poly.polyval(m, self._coef["S_comb"])
-        p = _poly.polyval(h, self._coef["P_hier"]) + _poly.polyval(m + 1.0,
-                                                                   self._coef["P_comb"])
+        p = _poly.polyval(h, self._coef["P_hier"]) + _poly.polyval(m + 1.0, self._coef["P_comb"])
         with np.errstate(divide="ignore", over="ignore", invalid="ignore"):
             j = s + 1.0 / p
         return s, p, j
@@ -213,11 +227,14 @@ class ModelSet:
             if name not in obj:
                 raise ValueError(f"{where} has no {name} coefficients")
             coef = obj[name]
-            if (not isinstance(coef, list) or not coef
-                    or not all(isinstance(c, (int, float)) and not isinstance(c, bool)
-                               for c in coef)):
-                raise ValueError(f"{where}: {name} must be a non-empty list of numbers, "
-                                 f"not {coef!r}")
+            if (
+                not isinstance(coef, list)
+                or not coef
+                or not all(isinstance(c, (int, float)) and not isinstance(c, bool) for c in coef)
+            ):
+                raise ValueError(
+                    f"{where}: {name} must be a non-empty list of numbers, not {coef!r}"
+                )
             polys.append(Polynomial([float(c) for c in coef]))
         source = obj.get("source")
         if source is not None and not isinstance(source, str):
@@ -230,8 +247,7 @@ class ModelSet:
         try:
             obj = json.loads(text)
         except json.JSONDecodeError as exc:
-            raise ValueError(f"{where} is not valid JSON: {exc.msg} at line {exc.lineno}") \
-                from None
+            raise ValueError(f"{where} is not valid JSON: {exc.msg} at line {exc.lineno}") from None
         return cls.from_dict(obj, where=where)
 
     def save(self, path):
@@ -251,7 +267,8 @@ class ModelSet:
     def fit(cls, data, *, degree=None, source=None):
         """Least-squares fit of the four series to measurements; see
         :func:`~.fitting.fit_models`."""
-        from .fitting import fit_models     # fitting builds ModelSets: imported when used
+        from .fitting import fit_models  # fitting builds ModelSets: imported when used
+
         return fit_models(data, degree=degree, source=source).models
 
     # -- comparison -------------------------------------------------------------------------
@@ -319,8 +336,10 @@ def _check_power(p, arr):
     if bad.size:
         k = int(bad[0])
         mm = int(np.atleast_1d(arr)[k])
-        raise ValueError(f"Total power P_total({mm}) = {float(np.atleast_1d(p)[k]):.6g} W is "
-                         f"not positive; the models are not physical there")
+        raise ValueError(
+            f"Total power P_total({mm}) = {float(np.atleast_1d(p)[k]):.6g} W is "
+            f"not positive; the models are not physical there"
+        )
 
 
 def total_power(n: int, m, *, models: ModelSet | None = None):

@@ -78,8 +78,17 @@ from ..checks import check_int
 from .models import _check_models, _check_n as _check_modules
 from .models import ModelSet
 
-__all__ = ["MAX_N", "DEFAULT_POWER_BUDGET", "InfeasibleBudget", "Solution", "solve_m",
-           "exhaustive_m", "smallest_power", "midpoint_budget", "resolve_m"]
+__all__ = [
+    "MAX_N",
+    "DEFAULT_POWER_BUDGET",
+    "InfeasibleBudget",
+    "Solution",
+    "solve_m",
+    "exhaustive_m",
+    "smallest_power",
+    "midpoint_budget",
+    "resolve_m",
+]
 
 #: Largest number of modules accepted.
 MAX_N = 1 << 20
@@ -101,8 +110,10 @@ class InfeasibleBudget(ValueError):
         self.power_budget = power_budget
         self.min_power = min_power
         self.min_m = min_m
-        super().__init__(f"No M from 1 to {n} meets the power budget of {power_budget:g} W: "
-                         f"the smallest achievable P_total is {min_power:.4f} W, at M={min_m}")
+        super().__init__(
+            f"No M from 1 to {n} meets the power budget of {power_budget:g} W: "
+            f"the smallest achievable P_total is {min_power:.4f} W, at M={min_m}"
+        )
 
 
 class Solution:
@@ -114,8 +125,9 @@ class Solution:
     ``"exhaustive"``) and ``models``.
     """
 
-    def __init__(self, *, n, power_budget, m, objective, speedup, power, explored, pruned,
-                 method, models):
+    def __init__(
+        self, *, n, power_budget, m, objective, speedup, power, explored, pruned, method, models
+    ):
         self._n = n
         self._power_budget = power_budget
         self._m = m
@@ -144,16 +156,26 @@ class Solution:
         return self._n - self._m
 
     def as_dict(self):
-        return {"n": self._n, "power_budget": self._power_budget, "m": self._m,
-                "hierarchical": self.hierarchical, "objective": self._objective,
-                "speedup": self._speedup, "power": self._power, "explored": self._explored,
-                "pruned": self._pruned, "method": self._method,
-                "models": self._models.source}
+        return {
+            "n": self._n,
+            "power_budget": self._power_budget,
+            "m": self._m,
+            "hierarchical": self.hierarchical,
+            "objective": self._objective,
+            "speedup": self._speedup,
+            "power": self._power,
+            "explored": self._explored,
+            "pruned": self._pruned,
+            "method": self._method,
+            "models": self._models.source,
+        }
 
     def __repr__(self):
-        return (f"Solution(N={self._n}, M={self._m}, J={self._objective:.6g}, "
-                f"S_total={self._speedup:.6g}, P_total={self._power:.6g} W, {self._method}, "
-                f"{self._explored} explored, {self._pruned} pruned)")
+        return (
+            f"Solution(N={self._n}, M={self._m}, J={self._objective:.6g}, "
+            f"S_total={self._speedup:.6g}, P_total={self._power:.6g} W, {self._method}, "
+            f"{self._explored} explored, {self._pruned} pruned)"
+        )
 
 
 def _check_n(n):
@@ -165,12 +187,14 @@ def _check_n(n):
 
 def _check_budget(power_budget):
     if isinstance(power_budget, bool) or not isinstance(power_budget, numbers.Real):
-        raise ValueError(f"Power budget must be a positive finite number of watts, "
-                         f"not {power_budget!r}")
+        raise ValueError(
+            f"Power budget must be a positive finite number of watts, not {power_budget!r}"
+        )
     w = float(power_budget)
     if not (math.isfinite(w) and w > 0):
-        raise ValueError(f"Power budget must be a positive finite number of watts, "
-                         f"not {power_budget!r}")
+        raise ValueError(
+            f"Power budget must be a positive finite number of watts, not {power_budget!r}"
+        )
     return w
 
 
@@ -199,8 +223,10 @@ class _Problem:
         self.p_coef = p_tot.coef
         self.s_crit = _critical_points(s_tot)
         self.p_crit = _critical_points(p_tot)
-        self.abs = {k: np.abs(np.asarray(models.coefficients(k))) for k in
-                    ("S_hier", "S_comb", "P_hier", "P_comb")}
+        self.abs = {
+            k: np.abs(np.asarray(models.coefficients(k)))
+            for k in ("S_hier", "S_comb", "P_hier", "P_comb")
+        }
 
     def exact(self, m):
         """``(S_total, P_total, J)`` of one integer M, as exhaustive search computes them."""
@@ -217,14 +243,18 @@ class _Problem:
 
     def power_low(self, a, b):
         """``P_lo`` of the integer interval ``[a, b]``: at most every float ``P_total(M)``."""
-        e_p = _MARGIN * (_poly.polyval(self.n + float(b), self.abs["P_hier"])
-                         + _poly.polyval(b + 1.0, self.abs["P_comb"]))
+        e_p = _MARGIN * (
+            _poly.polyval(self.n + float(b), self.abs["P_hier"])
+            + _poly.polyval(b + 1.0, self.abs["P_comb"])
+        )
         return self._range(self.p_coef, self.p_crit, a, b)[0] - e_p
 
     def bounds(self, a, b):
         """``(J_hi, P_lo)`` of the integer interval ``[a, b]`` (see the module docstring)."""
-        e_s = _MARGIN * (_poly.polyval(self.n + float(b), self.abs["S_hier"])
-                         + _poly.polyval(float(b), self.abs["S_comb"]))
+        e_s = _MARGIN * (
+            _poly.polyval(self.n + float(b), self.abs["S_hier"])
+            + _poly.polyval(float(b), self.abs["S_comb"])
+        )
         s_hi = self._range(self.s_coef, self.s_crit, a, b)[1] + e_s
         p_lo = self.power_low(a, b)
         j_hi = s_hi + 1.0 / p_lo if p_lo > 0 else math.inf
@@ -244,7 +274,7 @@ class _Problem:
                 cand.update(k for k in range(base - 1, base + 3) if 1 <= k <= self.n)
         ms = sorted(cand)
         _, p, _ = self.models.evaluate(self.n, np.array(ms, dtype=np.float64))
-        k = int(np.argmin(p))                 # first minimum: the smallest M
+        k = int(np.argmin(p))  # first minimum: the smallest M
         best = (float(p[k]), ms[k])
 
         def beaten(p_lo, a):
@@ -272,15 +302,19 @@ def _check_range(n, models):
     """Refuse models whose values could overflow float64 for M in 0..N: every evaluation is
     bounded by ``sum |c_k| (2N + 1)^k`` summed over the four series."""
     with np.errstate(over="ignore"):
-        bound = sum(float(_poly.polyval(2.0 * n + 1.0, np.abs(models.coefficients(k))))
-                    for k in ("S_hier", "S_comb", "P_hier", "P_comb"))
+        bound = sum(
+            float(_poly.polyval(2.0 * n + 1.0, np.abs(models.coefficients(k))))
+            for k in ("S_hier", "S_comb", "P_hier", "P_comb")
+        )
     if not bound < 1e300:
         raise ValueError(f"The models overflow float64 for N={n}")
 
 
 def _non_physical(n, p_min, m_min):
-    return ValueError(f"The models give a non-positive total power, P_total({m_min}) = "
-                      f"{p_min:.6g} W (the smallest for M from 1 to {n})")
+    return ValueError(
+        f"The models give a non-positive total power, P_total({m_min}) = "
+        f"{p_min:.6g} W (the smallest for M from 1 to {n})"
+    )
 
 
 def smallest_power(n: int, *, models: ModelSet | None = None):
@@ -323,7 +357,7 @@ def solve_m(n: int, power_budget: float, models: ModelSet | None = None) -> Solu
     _check_range(n, models)
     prob = _Problem(n, models)
 
-    best = None                       # (J, M, S, P)
+    best = None  # (J, M, S, P)
     explored = pruned = 0
 
     def beaten(j_hi, a):
@@ -367,8 +401,18 @@ def solve_m(n: int, power_budget: float, models: ModelSet | None = None) -> Solu
     if best is None:
         raise InfeasibleBudget(n, omega, *prob.smallest_power())
     j, m, s, p = best
-    return Solution(n=n, power_budget=omega, m=m, objective=j, speedup=s, power=p,
-                    explored=explored, pruned=pruned, method="branch-and-bound", models=models)
+    return Solution(
+        n=n,
+        power_budget=omega,
+        m=m,
+        objective=j,
+        speedup=s,
+        power=p,
+        explored=explored,
+        pruned=pruned,
+        method="branch-and-bound",
+        models=models,
+    )
 
 
 def exhaustive_m(n: int, power_budget: float, models: ModelSet | None = None) -> Solution:
@@ -380,16 +424,25 @@ def exhaustive_m(n: int, power_budget: float, models: ModelSet | None = None) ->
     _check_range(n, models)
     m = np.arange(1, n + 1, dtype=np.float64)
     s, p, j = models.evaluate(n, m)
-    k = int(np.argmin(p))                                    # first minimum: smallest M
+    k = int(np.argmin(p))  # first minimum: smallest M
     if not p[k] > 0:
         raise _non_physical(n, float(p[k]), k + 1)
     feasible = p <= omega
     if not feasible.any():
         raise InfeasibleBudget(n, omega, float(p[k]), k + 1)
-    i = int(np.argmax(np.where(feasible, j, -np.inf)))      # first maximum: smallest M
-    return Solution(n=n, power_budget=omega, m=i + 1, objective=float(j[i]),
-                    speedup=float(s[i]), power=float(p[i]), explored=n, pruned=0,
-                    method="exhaustive", models=models)
+    i = int(np.argmax(np.where(feasible, j, -np.inf)))  # first maximum: smallest M
+    return Solution(
+        n=n,
+        power_budget=omega,
+        m=i + 1,
+        objective=float(j[i]),
+        speedup=float(s[i]),
+        power=float(p[i]),
+        explored=n,
+        pruned=0,
+        method="exhaustive",
+        models=models,
+    )
 
 
 def midpoint_budget(n: int, models: ModelSet | None = None) -> float:
@@ -397,6 +450,7 @@ def midpoint_budget(n: int, models: ModelSet | None = None) -> float:
     that gives an interior M (with one fixed budget the paper's models give M = N for small N
     and no feasible M for large N). The benchmarks' ``"mid"`` budget."""
     from .models import total_power
+
     return 0.5 * (total_power(n, 0, models=models) + total_power(n, n, models=models))
 
 

@@ -91,7 +91,7 @@ def _free_graph(grid):
 def _distances(graph, ids):
     """Float distances (inf when unreachable) from nodes ``ids``, in chunks."""
     for k in range(0, len(ids), _CHUNK):
-        yield shortest_path(graph, directed=False, unweighted=True, indices=ids[k:k + _CHUNK])
+        yield shortest_path(graph, directed=False, unweighted=True, indices=ids[k : k + _CHUNK])
 
 
 def bfs_distances(grid: OccupancyGrid, starts):
@@ -126,8 +126,9 @@ class Tagging:
     (None without alpha) and ``alpha_max_m`` (None without alpha).
     """
 
-    def __init__(self, *, starts, distance_sums, reachable, unreachable, a_map, connectivity, m,
-                 alpha):
+    def __init__(
+        self, *, starts, distance_sums, reachable, unreachable, a_map, connectivity, m, alpha
+    ):
         self._starts = tuple(tuple(s) for s in starts)
         self._sums = tuple(int(v) for v in distance_sums)
         self._reachable = tuple(int(v) for v in reachable)
@@ -173,25 +174,39 @@ class Tagging:
         return len(self._starts)
 
     def as_dict(self):
-        return {"n": self.n, "m": self._m, "connectivity": self._connectivity,
-                "a_map": self._a_map, "starts": [list(s) for s in self._starts],
-                "a_comb": list(self._a_comb), "distance_sums": list(self._sums),
-                "unreachable": list(self._unreachable),
-                "combinatorial_cores": list(self._combinatorial),
-                "hierarchical_cores": list(self._hierarchical),
-                "mean_a_comb": self._mean_area, "alpha": self._alpha,
-                "alpha_met": self._alpha_met, "alpha_max_m": self._alpha_max_m}
+        return {
+            "n": self.n,
+            "m": self._m,
+            "connectivity": self._connectivity,
+            "a_map": self._a_map,
+            "starts": [list(s) for s in self._starts],
+            "a_comb": list(self._a_comb),
+            "distance_sums": list(self._sums),
+            "unreachable": list(self._unreachable),
+            "combinatorial_cores": list(self._combinatorial),
+            "hierarchical_cores": list(self._hierarchical),
+            "mean_a_comb": self._mean_area,
+            "alpha": self._alpha,
+            "alpha_met": self._alpha_met,
+            "alpha_max_m": self._alpha_max_m,
+        }
 
     def __repr__(self):
-        return (f"Tagging(N={self.n}, M={self._m}, combinatorial={list(self._combinatorial)}, "
-                f"mean A_comb {self._mean_area:.4g})")
+        return (
+            f"Tagging(N={self.n}, M={self._m}, combinatorial={list(self._combinatorial)}, "
+            f"mean A_comb {self._mean_area:.4g})"
+        )
 
 
 def _check_alpha(alpha):
     if alpha is None:
         return None
-    if isinstance(alpha, bool) or not isinstance(alpha, numbers.Real) \
-            or not math.isfinite(float(alpha)) or alpha < 0:
+    if (
+        isinstance(alpha, bool)
+        or not isinstance(alpha, numbers.Real)
+        or not math.isfinite(float(alpha))
+        or alpha < 0
+    ):
         raise ValueError(f"Alpha must be a non-negative finite number, not {alpha!r}")
     return float(alpha)
 
@@ -232,11 +247,20 @@ def tag_cores(grid: OccupancyGrid, starts, m: int, alpha: float | None = None) -
         reach.extend(ok.sum(axis=1).tolist())
     for i, s in enumerate(sums):
         if s == 0:
-            raise MapError(f"Start {i} {cells[i]} reaches no other free cell of map "
-                           f"{grid.name!r}, so its A_comb is undefined")
-    return Tagging(starts=cells, distance_sums=sums, reachable=reach,
-                   unreachable=[a_map - r for r in reach], a_map=a_map,
-                   connectivity=4 if grid.ndim == 2 else 6, m=int(m), alpha=alpha)
+            raise MapError(
+                f"Start {i} {cells[i]} reaches no other free cell of map "
+                f"{grid.name!r}, so its A_comb is undefined"
+            )
+    return Tagging(
+        starts=cells,
+        distance_sums=sums,
+        reachable=reach,
+        unreachable=[a_map - r for r in reach],
+        a_map=a_map,
+        connectivity=4 if grid.ndim == 2 else 6,
+        m=int(m),
+        alpha=alpha,
+    )
 
 
 def combinatorial_cores(plan, m: int) -> tuple[int, ...]:

@@ -19,14 +19,35 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 
-from .estimate import (CALIBRATION, COEFFICIENTS, PS7_DYNAMIC_W, REFERENCE_BRAM_ENABLE,
-                       REFERENCE_TOGGLE_RATE, SOURCES, STATIC_W_PL, STATIC_W_PS, estimate_power)
+from .estimate import (
+    CALIBRATION,
+    COEFFICIENTS,
+    PS7_DYNAMIC_W,
+    REFERENCE_BRAM_ENABLE,
+    REFERENCE_TOGGLE_RATE,
+    SOURCES,
+    STATIC_W_PL,
+    STATIC_W_PS,
+    estimate_power,
+)
 from .vcd import activity_from_vcd
 from .vivado import parse_vivado_power, read_vivado_power
 
-__all__ = ["CALIBRATION", "COEFFICIENTS", "REFERENCE_TOGGLE_RATE", "REFERENCE_BRAM_ENABLE",
-           "STATIC_W_PL", "STATIC_W_PS", "PS7_DYNAMIC_W", "SOURCES", "estimate_power",
-           "activity_from_vcd", "read_vivado_power", "parse_vivado_power", "efficiency"]
+__all__ = [
+    "CALIBRATION",
+    "COEFFICIENTS",
+    "REFERENCE_TOGGLE_RATE",
+    "REFERENCE_BRAM_ENABLE",
+    "STATIC_W_PL",
+    "STATIC_W_PS",
+    "PS7_DYNAMIC_W",
+    "SOURCES",
+    "estimate_power",
+    "activity_from_vcd",
+    "read_vivado_power",
+    "parse_vivado_power",
+    "efficiency",
+]
 
 
 def efficiency(speedup: float, power_w: float | Mapping) -> float:
@@ -37,7 +58,6 @@ def efficiency(speedup: float, power_w: float | Mapping) -> float:
             raise ValueError("power_w must be a number of watts or a dict with 'total_w'")
         power_w = power_w["total_w"]
     for what, v in (("Speed-up", speedup), ("Power", power_w)):
-        if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) \
-                or v <= 0:
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or v <= 0:
             raise ValueError(f"{what} must be a positive finite number, not {v!r}")
     return speedup / power_w

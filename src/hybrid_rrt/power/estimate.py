@@ -63,8 +63,17 @@ from collections.abc import Mapping
 
 from ..checks import check_int
 
-__all__ = ["CALIBRATION", "COEFFICIENTS", "REFERENCE_TOGGLE_RATE", "REFERENCE_BRAM_ENABLE",
-           "STATIC_W_PL", "STATIC_W_PS", "PS7_DYNAMIC_W", "SOURCES", "estimate_power"]
+__all__ = [
+    "CALIBRATION",
+    "COEFFICIENTS",
+    "REFERENCE_TOGGLE_RATE",
+    "REFERENCE_BRAM_ENABLE",
+    "STATIC_W_PL",
+    "STATIC_W_PS",
+    "PS7_DYNAMIC_W",
+    "SOURCES",
+    "estimate_power",
+]
 
 #: Vivado's and XPE's default toggle rate (UG907, UG440): the activity the coefficients hold at.
 REFERENCE_TOGGLE_RATE = 0.125
@@ -74,25 +83,26 @@ REFERENCE_BRAM_ENABLE = 0.5
 #: The public report the dynamic coefficients come from: (watts, units used) per class at
 #: ``clock_mhz``. See the module docstring.
 CALIBRATION = {
-    "source": ("Crinstaniev/ParticleCoverHLS: impl/verilog/project.runs/impl_1/"
-               "bd_0_wrapper_power_routed.rpt (Vivado 2020.2 report_power, vector-less, "
-               "xc7z030sbg485-3, ap_clk 10.0 ns)"),
+    "source": (
+        "Crinstaniev/ParticleCoverHLS: impl/verilog/project.runs/impl_1/"
+        "bd_0_wrapper_power_routed.rpt (Vivado 2020.2 report_power, vector-less, "
+        "xc7z030sbg485-3, ap_clk 10.0 ns)"
+    ),
     "clock_mhz": 100.0,
-    "lut": (0.074, 19349),              # LUT as Logic
+    "lut": (0.074, 19349),  # LUT as Logic
     "lutram": (0.002 + 0.001, 517 + 632),  # LUT as Distributed RAM + LUT as Shift Register
-    "ff": (0.004, 15010),               # Register
-    "carry4": (0.007, 2920),            # CARRY4
+    "ff": (0.004, 15010),  # Register
+    "carry4": (0.007, 2920),  # CARRY4
     "signals": (0.088, 19349 + 517 + 632 + 15010 + 2920),  # per LUT + FF + CARRY4 cell
-    "clocks": (0.055, 15010),           # per flip-flop
-    "bram36": (0.007, 9),               # Block RAM, in RAMB36 tiles
-    "dsp": (0.038, 58),                 # DSPs
+    "clocks": (0.055, 15010),  # per flip-flop
+    "bram36": (0.007, 9),  # Block RAM, in RAMB36 tiles
+    "dsp": (0.038, 58),  # DSPs
 }
 
 
 def _coefficients(cal):
     mhz = cal["clock_mhz"]
-    k = {name: v[0] / v[1] / mhz for name, v in cal.items()
-         if name not in ("source", "clock_mhz")}
+    k = {name: v[0] / v[1] / mhz for name, v in cal.items() if name not in ("source", "clock_mhz")}
     k["bram18"] = k["bram36"] / 2
     return k
 
@@ -108,14 +118,20 @@ PS7_DYNAMIC_W = 1.529
 
 SOURCES = {
     "coefficients": CALIBRATION["source"],
-    "cross_check": ("diamondIPP/TriggerLogic: project_1.runs/impl_1/"
-                    "design_1_wrapper_power_routed.rpt (xc7a200t, Vivado 2015.2)"),
-    "static_pl": ("Shivang-UHM/vivado_ex: project_1.runs/impl_1/"
-                  "design_1_wrapper_power_routed.rpt (xc7z020clg400-1, Vivado 2020.2, "
-                  "Device Static 0.108 W at Tj 27.6 C)"),
-    "static_ps_and_ps7": ("vipinkizheppatt/aes_test: project_1.runs/impl_1/"
-                          "design_1_wrapper_power_routed.rpt (xc7z020clg484-1, Vivado 2015.4, "
-                          "Device Static 0.158 W at Tj 44.5 C, PS7 1.529 W)"),
+    "cross_check": (
+        "diamondIPP/TriggerLogic: project_1.runs/impl_1/"
+        "design_1_wrapper_power_routed.rpt (xc7a200t, Vivado 2015.2)"
+    ),
+    "static_pl": (
+        "Shivang-UHM/vivado_ex: project_1.runs/impl_1/"
+        "design_1_wrapper_power_routed.rpt (xc7z020clg400-1, Vivado 2020.2, "
+        "Device Static 0.108 W at Tj 27.6 C)"
+    ),
+    "static_ps_and_ps7": (
+        "vipinkizheppatt/aes_test: project_1.runs/impl_1/"
+        "design_1_wrapper_power_routed.rpt (xc7z020clg484-1, Vivado 2015.4, "
+        "Device Static 0.158 W at Tj 44.5 C, PS7 1.529 W)"
+    ),
     "default_toggle_rate": "UG907 (Default toggle rate 12.5), UG440 (Toggle Rate 12.5%)",
 }
 
@@ -131,17 +147,26 @@ def _count(res, name):
 
 
 def _fraction(value, what, hi=1.0):
-    if isinstance(value, bool) or not isinstance(value, (int, float)) \
-            or not math.isfinite(value) or not 0 <= value <= hi:
+    if (
+        isinstance(value, bool)
+        or not isinstance(value, (int, float))
+        or not math.isfinite(value)
+        or not 0 <= value <= hi
+    ):
         raise ValueError(f"{what} must be a number between 0 and {hi:g}, not {value!r}")
     return float(value)
 
 
-def estimate_power(resources, clock_hz: float = 100e6,
-                   toggle_rate: float = REFERENCE_TOGGLE_RATE,
-                   bram_enable: float = REFERENCE_BRAM_ENABLE, *, include_ps: bool = False,
-                   static_w: float | None = None,
-                   coefficients: Mapping[str, float] | None = None) -> dict:
+def estimate_power(
+    resources,
+    clock_hz: float = 100e6,
+    toggle_rate: float = REFERENCE_TOGGLE_RATE,
+    bram_enable: float = REFERENCE_BRAM_ENABLE,
+    *,
+    include_ps: bool = False,
+    static_w: float | None = None,
+    coefficients: Mapping[str, float] | None = None,
+) -> dict:
     """Estimated power (W) of a design with ``resources`` at ``clock_hz`` on the xc7z020.
 
     ``resources``: a :class:`hybrid_rrt.synth.Resources` or a mapping with its counts
@@ -157,29 +182,41 @@ def estimate_power(resources, clock_hz: float = 100e6,
     """
     if isinstance(toggle_rate, Mapping):
         if "toggle_rate" not in toggle_rate:
-            raise ValueError("toggle_rate must be a number or the dict activity_from_vcd "
-                             "returns (with a 'toggle_rate' key)")
+            raise ValueError(
+                "toggle_rate must be a number or the dict activity_from_vcd "
+                "returns (with a 'toggle_rate' key)"
+            )
         toggle_rate = toggle_rate["toggle_rate"]
     toggle_rate = _fraction(toggle_rate, "Toggle rate")
     bram_enable = _fraction(bram_enable, "Block RAM enable rate")
-    if isinstance(clock_hz, bool) or not isinstance(clock_hz, (int, float)) \
-            or not math.isfinite(clock_hz) or clock_hz <= 0:
+    if (
+        isinstance(clock_hz, bool)
+        or not isinstance(clock_hz, (int, float))
+        or not math.isfinite(clock_hz)
+        or clock_hz <= 0
+    ):
         raise ValueError(f"Clock must be a positive frequency in Hz, not {clock_hz!r}")
     n = {name: _count(resources, name) for name in _COUNTS}
     if n["lutram"] > n["lut"]:
-        raise ValueError(f"lutram ({n['lutram']}) cannot exceed lut ({n['lut']}): lut counts "
-                         "the LUT-RAM too")
+        raise ValueError(
+            f"lutram ({n['lutram']}) cannot exceed lut ({n['lut']}): lut counts the LUT-RAM too"
+        )
     k = dict(COEFFICIENTS)
     if coefficients is not None:
         unknown = set(coefficients) - set(k)
         if unknown:
-            raise ValueError(f"Unknown coefficient(s) {', '.join(sorted(unknown))}; known: "
-                             f"{', '.join(sorted(k))}")
+            raise ValueError(
+                f"Unknown coefficient(s) {', '.join(sorted(unknown))}; known: "
+                f"{', '.join(sorted(k))}"
+            )
         for name, v in coefficients.items():
-            if isinstance(v, bool) or not isinstance(v, (int, float)) or not v >= 0 \
-                    or not math.isfinite(v):
-                raise ValueError(f"Coefficient {name!r} must be a non-negative number, "
-                                 f"not {v!r}")
+            if (
+                isinstance(v, bool)
+                or not isinstance(v, (int, float))
+                or not v >= 0
+                or not math.isfinite(v)
+            ):
+                raise ValueError(f"Coefficient {name!r} must be a non-negative number, not {v!r}")
         k.update(coefficients)
     if static_w is None:
         static = STATIC_W_PS if include_ps else STATIC_W_PL
@@ -203,10 +240,17 @@ def estimate_power(resources, clock_hz: float = 100e6,
     }
     dyn_total = sum(dyn.values())
     return {
-        "device": "xc7z020", "clock_hz": float(clock_hz), "toggle_rate": toggle_rate,
-        "bram_enable": bram_enable, "include_ps": bool(include_ps), "resources": n,
-        "dynamic_w": dyn, "dynamic_total_w": dyn_total, "static_w": static,
-        "total_w": dyn_total + static, "coefficients_w_per_mhz": k,
+        "device": "xc7z020",
+        "clock_hz": float(clock_hz),
+        "toggle_rate": toggle_rate,
+        "bram_enable": bram_enable,
+        "include_ps": bool(include_ps),
+        "resources": n,
+        "dynamic_w": dyn,
+        "dynamic_total_w": dyn_total,
+        "static_w": static,
+        "total_w": dyn_total + static,
+        "coefficients_w_per_mhz": k,
         "model": "linear in count, clock and activity; Vivado vector-less calibration",
         "sources": dict(SOURCES),
     }

@@ -18,27 +18,41 @@ def _find_clock(vars_, clock):
     """The identifier code of the clock variable (see :func:`activity_from_vcd`)."""
     if clock is not None:
         want = str(clock)
-        hits = [ident for ident, (size, names) in vars_.items()
-                if any(n == want or n.rsplit(".", 1)[-1] == want for n in names)]
+        hits = [
+            ident
+            for ident, (size, names) in vars_.items()
+            if any(n == want or n.rsplit(".", 1)[-1] == want for n in names)
+        ]
         if not hits:
             raise ValueError(f"No variable named {want!r} in the VCD")
         if len(hits) > 1:
-            raise ValueError(f"{len(hits)} variables are named {want!r} in the VCD; give the "
-                             "full dotted name")
+            raise ValueError(
+                f"{len(hits)} variables are named {want!r} in the VCD; give the full dotted name"
+            )
         if vars_[hits[0]][0] != 1:
-            raise ValueError(f"Clock {want!r} must be a 1-bit variable, not "
-                             f"{vars_[hits[0]][0]} bits")
+            raise ValueError(
+                f"Clock {want!r} must be a 1-bit variable, not {vars_[hits[0]][0]} bits"
+            )
         return hits[0]
     for exact in (True, False):
-        hits = [ident for ident, (size, names) in vars_.items() if size == 1 and any(
-            (n.rsplit(".", 1)[-1].lower() == "clk") if exact
-            else n.rsplit(".", 1)[-1].lower().endswith("clk") for n in names)]
+        hits = [
+            ident
+            for ident, (size, names) in vars_.items()
+            if size == 1
+            and any(
+                (n.rsplit(".", 1)[-1].lower() == "clk")
+                if exact
+                else n.rsplit(".", 1)[-1].lower().endswith("clk")
+                for n in names
+            )
+        ]
         if len(hits) == 1:
             return hits[0]
         if len(hits) > 1:
             raise ValueError(f"{len(hits)} candidate clocks in the VCD; name one with clock=")
-    raise ValueError("No clock found in the VCD (no 1-bit variable named clk or *clk); name "
-                     "it with clock=")
+    raise ValueError(
+        "No clock found in the VCD (no 1-bit variable named clk or *clk); name it with clock="
+    )
 
 
 #: Verilator 5's ``$rootio`` scope (after :class:`_VcdStream`), which repeats the top module's
@@ -60,7 +74,7 @@ class _VcdStream:
             if not line:
                 break
             head += line
-        out, expect = [], None            # expect: how many tokens until the name to fix
+        out, expect = [], None  # expect: how many tokens until the name to fix
         for tok in bytes(head).split():
             if expect is not None:
                 if expect == 0:
@@ -69,9 +83,9 @@ class _VcdStream:
                 else:
                     expect -= 1
             elif tok == b"$scope":
-                expect = 1                # $scope TYPE NAME
+                expect = 1  # $scope TYPE NAME
             elif tok == b"$var":
-                expect = 3                # $var TYPE SIZE ID NAME
+                expect = 3  # $var TYPE SIZE ID NAME
             out.append(tok)
         self._head = memoryview(b" ".join(out) + b"\n")
         self._pos = 0
@@ -79,7 +93,7 @@ class _VcdStream:
     def readinto(self, buf):
         if self._pos < len(self._head):
             n = min(len(buf), len(self._head) - self._pos)
-            buf[:n] = self._head[self._pos:self._pos + n]
+            buf[:n] = self._head[self._pos : self._pos + n]
             self._pos += n
             return n
         return self._raw.readinto(buf)
@@ -100,11 +114,12 @@ def activity_from_vcd(path: str | os.PathLike, clock: str | None = None) -> dict
     ``signals`` (variables), ``cycles``, ``clock`` (its name).
     """
     from vcd.reader import TokenKind, tokenize
+
     if not isinstance(path, (str, os.PathLike)) or not os.path.isfile(path):
         raise ValueError(f"No VCD file at {path!r}")
-    vars_ = {}          # id_code -> (size, [dotted names])
+    vars_ = {}  # id_code -> (size, [dotted names])
     scope = []
-    values = {}         # id_code -> bits as a str, MSB first
+    values = {}  # id_code -> bits as a str, MSB first
     toggles = {}
     clock_id = None
     cycles = 0
@@ -121,7 +136,7 @@ def activity_from_vcd(path: str | os.PathLike, clock: str | None = None) -> dict
                 elif kind is TokenKind.VAR:
                     v = tok.var
                     if scope[:1] == [_VERILATOR_ROOTIO]:
-                        continue        # Verilator's copy of the top's ports: counted once
+                        continue  # Verilator's copy of the top's ports: counted once
                     name = ".".join(scope + [v.reference])
                     if v.id_code in vars_:
                         vars_[v.id_code][1].append(name)
@@ -143,12 +158,11 @@ def activity_from_vcd(path: str | os.PathLike, clock: str | None = None) -> dict
                         continue
                     n = toggles.get(ident, 0)
                     if old is not None:
-                        n += sum(1 for a, b in zip(old, new)
-                                 if a != b and a in "01" and b in "01")
+                        n += sum(1 for a, b in zip(old, new) if a != b and a in "01" and b in "01")
                     toggles[ident] = n
     except ValueError:
         raise
-    except Exception as exc:       # pyvcd's own parse errors
+    except Exception as exc:  # pyvcd's own parse errors
         raise ValueError(f"{os.fspath(path)}: not a readable VCD file ({exc})") from None
     if clock_id is None:
         raise ValueError(f"{os.fspath(path)}: not a VCD file (no $enddefinitions)")
@@ -159,8 +173,14 @@ def activity_from_vcd(path: str | os.PathLike, clock: str | None = None) -> dict
     if bits == 0:
         raise ValueError(f"{os.fspath(path)}: no signals besides the clock")
     total = sum(toggles.values())
-    return {"toggle_rate": total / (bits * cycles), "toggles": total, "bits": bits,
-            "signals": len(data), "cycles": cycles, "clock": vars_[clock_id][1][0]}
+    return {
+        "toggle_rate": total / (bits * cycles),
+        "toggles": total,
+        "bits": bits,
+        "signals": len(data),
+        "cycles": cycles,
+        "clock": vars_[clock_id][1][0],
+    }
 
 
 def _bits(value, size):

@@ -24,8 +24,13 @@ _SUMMARY_KEYS = {
     "Confidence Level": "confidence",
     "Simulation Activity File": "simulation_activity_file",
 }
-_HEADER_KEYS = {"Tool Version": "tool_version", "Design": "design", "Device": "device",
-                "Design State": "design_state", "Command": "command"}
+_HEADER_KEYS = {
+    "Tool Version": "tool_version",
+    "Design": "design",
+    "Device": "device",
+    "Design State": "design_state",
+    "Command": "command",
+}
 
 
 def _number(text):
@@ -65,16 +70,23 @@ def parse_vivado_power(text: str, *, name: str = "report") -> dict:
             else:
                 out[key] = cells[1]
     if out.get("total_w") is None:
-        raise ValueError(f"{name}: not a Vivado report_power text report (no "
-                         "'Total On-Chip Power (W)' line with a number)")
+        raise ValueError(
+            f"{name}: not a Vivado report_power text report (no "
+            "'Total On-Chip Power (W)' line with a number)"
+        )
     # "1.1 On-Chip Components": the section header followed by a dashed underline
-    start = next((i for i, line in enumerate(lines[:-1])
-                  if line.strip() == "1.1 On-Chip Components"
-                  and lines[i + 1].strip().startswith("---")), None)
+    start = next(
+        (
+            i
+            for i, line in enumerate(lines[:-1])
+            if line.strip() == "1.1 On-Chip Components" and lines[i + 1].strip().startswith("---")
+        ),
+        None,
+    )
     if start is not None:
         parent = None
         seen_header = False
-        for line in lines[start + 2:]:
+        for line in lines[start + 2 :]:
             s = line.rstrip()
             if not s:
                 if seen_header and out["components"]:
@@ -96,9 +108,14 @@ def parse_vivado_power(text: str, *, name: str = "report") -> dict:
             used, _ = _number(cells[2]) if len(cells) > 2 else (None, None)
             avail, _ = _number(cells[3]) if len(cells) > 3 else (None, None)
             util, _ = _number(cells[4]) if len(cells) > 4 else (None, None)
-            row = {"power_w": power, "power_below_w": upper, "used": used,
-                   "available": avail, "utilization_pct": util,
-                   "power_text": cells[1] if len(cells) > 1 else ""}
+            row = {
+                "power_w": power,
+                "power_below_w": upper,
+                "used": used,
+                "available": avail,
+                "utilization_pct": util,
+                "power_text": cells[1] if len(cells) > 1 else "",
+            }
             if indent > 1 and parent is not None:
                 row["parent"] = parent
             else:
@@ -106,8 +123,9 @@ def parse_vivado_power(text: str, *, name: str = "report") -> dict:
             key = comp if comp not in out["components"] else f"{parent}/{comp}"
             out["components"][key] = row
     if out.get("dynamic_w") is None or out.get("static_w") is None:
-        raise ValueError(f"{name}: the report has no 'Dynamic (W)' or 'Device Static (W)' "
-                         "line with a number")
+        raise ValueError(
+            f"{name}: the report has no 'Dynamic (W)' or 'Device Static (W)' line with a number"
+        )
     return out
 
 

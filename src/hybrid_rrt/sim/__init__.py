@@ -20,14 +20,53 @@ and the design builds (:mod:`~hybrid_rrt.sim.hdl`) are modules of their own.
 
 from . import runner as _runner_module  # noqa: F401  (arms the watchdog in a simulator process)
 from .cache import TIMESCALE, Build, build
-from .env import (SIMULATORS, SimulatorMissing, ToolMissing, available, build_root, in_ci,
-                  require, scale, stimulus_rng, unavailable, usage)
-from .runner import (RunResult, SimulationFailed, TestbenchArgumentError, read_roadmap, run,
-                     tb_args, tb_output)
+from .env import (
+    SIMULATORS,
+    SimulatorMissing,
+    ToolMissing,
+    available,
+    build_root,
+    in_ci,
+    require,
+    scale,
+    stimulus_rng,
+    unavailable,
+    usage,
+)
+from .runner import (
+    RunResult,
+    SimulationFailed,
+    TestbenchArgumentError,
+    read_roadmap,
+    run,
+    tb_args,
+    tb_output,
+)
 from .verilog import compact_inits, emit_verilog, fix_time0
 
-__all__ = ["SIMULATORS", "ToolMissing", "SimulatorMissing", "SimulationFailed",
-           "TestbenchArgumentError", "available", "require", "unavailable", "in_ci", "scale",
-           "stimulus_rng", "read_roadmap", "emit_verilog", "fix_time0", "build", "Build", "run",
-           "RunResult", "build_root", "tb_args", "tb_output", "TIMESCALE", "usage",
-           "compact_inits"]
+__all__ = [
+    "SIMULATORS",
+    "ToolMissing",
+    "SimulatorMissing",
+    "SimulationFailed",
+    "TestbenchArgumentError",
+    "available",
+    "require",
+    "unavailable",
+    "in_ci",
+    "scale",
+    "stimulus_rng",
+    "read_roadmap",
+    "emit_verilog",
+    "fix_time0",
+    "build",
+    "Build",
+    "run",
+    "RunResult",
+    "build_root",
+    "tb_args",
+    "tb_output",
+    "TIMESCALE",
+    "usage",
+    "compact_inits",
+]

@@ -34,6 +34,7 @@ def simulate(dut, *testbenches, vcd=None, clock=1e-8, processes=(), watch=()):
     except NameError:
         # A purely combinational design has no sync domain; give the testbench one to tick.
         from amaranth import ClockDomain, Module
+
         top = Module()
         top.submodules.dut = dut
         top.domains.sync = ClockDomain()
@@ -45,16 +46,18 @@ def simulate(dut, *testbenches, vcd=None, clock=1e-8, processes=(), watch=()):
         sim.add_process(p)
     checkers = []
     for w in watch:
-        stream, name, restart = (tuple(w) + (None, None))[:3] if isinstance(w, tuple) else \
-            (w, None, None)
+        stream, name, restart = (
+            (tuple(w) + (None, None))[:3] if isinstance(w, tuple) else (w, None, None)
+        )
         process, rules = amaranth_monitor(stream, name, restart=restart)
         sim.add_process(process)
         checkers.append(rules)
     if vcd is None and os.environ.get("HYBRID_RRT_VCD"):
         os.makedirs(os.environ["HYBRID_RRT_VCD"], exist_ok=True)
         name = os.environ.get("PYTEST_CURRENT_TEST", "sim").split(" ")[0]
-        vcd = os.path.join(os.environ["HYBRID_RRT_VCD"],
-                           "".join(c if c.isalnum() else "_" for c in name) + ".vcd")
+        vcd = os.path.join(
+            os.environ["HYBRID_RRT_VCD"], "".join(c if c.isalnum() else "_" for c in name) + ".vcd"
+        )
     if vcd:
         with sim.write_vcd(vcd):
             sim.run()
@@ -78,7 +81,7 @@ async def stream_get(ctx, stream, *, ready_prob=1.0, rng=None, timeout=100_000):
     for _ in range(timeout):
         ready = ready_prob >= 1.0 or rng.random() < ready_prob
         ctx.set(stream.ready, ready)
-        await ctx.delay(1e-10)          # let combinational valid/payload settle
+        await ctx.delay(1e-10)  # let combinational valid/payload settle
         if ready and ctx.get(stream.valid):
             payload = ctx.get(stream.payload)
             await ctx.tick()

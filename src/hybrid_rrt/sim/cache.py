@@ -29,6 +29,7 @@ TIMESCALE = ("1ns", "1ps")
 @dataclass(frozen=True)
 class Build:
     """A compiled simulation model."""
+
     sim: str
     toplevel: str
     directory: Path
@@ -45,6 +46,7 @@ def _runner(sim):
     ``--public-depth 1`` is enough.
     """
     from cocotb_tools.runner import Verilator, get_runner
+
     if sim != "verilator":
         return get_runner(sim)
 
@@ -55,19 +57,36 @@ def _runner(sim):
             at = first.index("--vpi") + 1
             cmds[0] = first[:at] + ["--public-depth", "1"] + first[at:]
             return cmds
+
     return PortsOnlyVerilator()
 
 
 def _build_args(sim):
     if sim == "verilator":
-        return ["-Wno-fatal", "-Wno-lint", "-Wno-style", "-O3", "--x-assign", "fast",
-                "--x-initial", "fast"]
+        return [
+            "-Wno-fatal",
+            "-Wno-lint",
+            "-Wno-style",
+            "-O3",
+            "--x-assign",
+            "fast",
+            "--x-initial",
+            "fast",
+        ]
     return []
 
 
-def build(verilog_text: str, toplevel: str, *, sim: str, waves: bool = False,
-          extra_sources: Iterable[str | os.PathLike] = (), tag: str = "",
-          time0_fix: bool = True, opt: str = "fast-build") -> Build:
+def build(
+    verilog_text: str,
+    toplevel: str,
+    *,
+    sim: str,
+    waves: bool = False,
+    extra_sources: Iterable[str | os.PathLike] = (),
+    tag: str = "",
+    time0_fix: bool = True,
+    opt: str = "fast-build",
+) -> Build:
     """Compile ``verilog_text`` (module ``toplevel``) for ``sim``, cached by content.
 
     ``extra_sources`` are Verilog file paths added to the build (their contents are hashed).
@@ -88,8 +107,20 @@ def build(verilog_text: str, toplevel: str, *, sim: str, waves: bool = False,
     h.update(verilog_text.encode())
     for src in extra_sources:
         h.update(Path(src).read_bytes())
-    h.update(json.dumps([sim, toplevel, bool(waves), _build_args(sim), TIMESCALE,
-                         sys.version_info[:2], opt, "ports-public"]).encode())
+    h.update(
+        json.dumps(
+            [
+                sim,
+                toplevel,
+                bool(waves),
+                _build_args(sim),
+                TIMESCALE,
+                sys.version_info[:2],
+                opt,
+                "ports-public",
+            ]
+        ).encode()
+    )
     digest = h.hexdigest()[:16]
     label = f"{toplevel}{'-' + tag if tag else ''}-{sim}{'-waves' if waves else ''}-{digest}"
     directory = build_root() / label
@@ -104,17 +135,26 @@ def build(verilog_text: str, toplevel: str, *, sim: str, waves: bool = False,
             runner.env = _sim_env()
             saved = os.environ.get("MAKEFLAGS")
             if sim == "verilator" and opt == "fast-build":
-                os.environ["MAKEFLAGS"] = (os.environ.get("MAKEFLAGS", "") +
-                                           " OPT_FAST=-O0 OPT_SLOW=-O0 OPT_GLOBAL=-O0").strip()
+                os.environ["MAKEFLAGS"] = (
+                    os.environ.get("MAKEFLAGS", "") + " OPT_FAST=-O0 OPT_SLOW=-O0 OPT_GLOBAL=-O0"
+                ).strip()
             log = directory / "build.log"
             try:
-                runner.build(sources=[src, *map(Path, extra_sources)], hdl_toplevel=toplevel,
-                             build_dir=directory / "sim_build", build_args=_build_args(sim),
-                             timescale=TIMESCALE, waves=waves, always=True, log_file=log)
+                runner.build(
+                    sources=[src, *map(Path, extra_sources)],
+                    hdl_toplevel=toplevel,
+                    build_dir=directory / "sim_build",
+                    build_args=_build_args(sim),
+                    timescale=TIMESCALE,
+                    waves=waves,
+                    always=True,
+                    log_file=log,
+                )
             except (RuntimeError, SystemExit) as exc:
                 tail = log.read_text(errors="replace")[-2000:] if log.exists() else ""
-                raise SimulationFailed(f"{sim} build of {toplevel} failed ({exc}); "
-                                       f"log {log}\n{tail}") from None
+                raise SimulationFailed(
+                    f"{sim} build of {toplevel} failed ({exc}); log {log}\n{tail}"
+                ) from None
             finally:
                 if saved is None:
                     os.environ.pop("MAKEFLAGS", None)

@@ -22,8 +22,19 @@ import unittest
 from typing import NoReturn
 from pathlib import Path
 
-__all__ = ["SIMULATORS", "ToolMissing", "SimulatorMissing", "available", "require",
-           "unavailable", "in_ci", "scale", "stimulus_rng", "build_root", "usage"]
+__all__ = [
+    "SIMULATORS",
+    "ToolMissing",
+    "SimulatorMissing",
+    "available",
+    "require",
+    "unavailable",
+    "in_ci",
+    "scale",
+    "stimulus_rng",
+    "build_root",
+    "usage",
+]
 
 SIMULATORS = ("verilator", "icarus")
 
@@ -71,8 +82,10 @@ def stimulus_rng(seed: int, label: str = "stimulus", *, numpy: bool = False):
     print(f"{label} seed: {seed}")
     if numpy:
         import numpy as np
+
         return np.random.default_rng(seed)
     import random
+
     return random.Random(seed)
 
 

@@ -11,8 +11,7 @@ __all__ = ["core_build", "network_build", "system_build", "pack", "CORE_TOP"]
 CORE_TOP = "rrt_core"
 
 
-def core_build(cfg, *, sim, unroll=DEFAULT_UNROLL, core_bits=None, waves=False,
-               opt="fast-build"):
+def core_build(cfg, *, sim, unroll=DEFAULT_UNROLL, core_bits=None, waves=False, opt="fast-build"):
     """Build the core of model config ``cfg`` for ``sim``; returns ``(Build, RrtCore)``."""
     core = RrtCore.from_config(cfg, unroll=unroll, core_bits=core_bits)
     text = emit_verilog(core, CORE_TOP)
@@ -27,8 +26,8 @@ def network_build(n, comb, *, sim, depth, fifo_depth=16, payload_bits=32):
     from amaranth import unsigned
 
     from ..gateware.system import WriteNetwork
-    net = WriteNetwork(unsigned(payload_bits), n, comb=comb, depth=depth,
-                       fifo_depth=fifo_depth)
+
+    net = WriteNetwork(unsigned(payload_bits), n, comb=comb, depth=depth, fifo_depth=fifo_depth)
     name = "write_network"
     return build(emit_verilog(_Tapped(net, payload_bits), name), name, sim=sim), net
 
@@ -54,27 +53,51 @@ class _Tapped:
                 m = Module()
                 m.submodules.net = net
                 for k in range(len(net.i)):
-                    m.d.comb += [net.i[k].valid.eq(self.i[k].valid),
-                                 net.i[k].payload.eq(self.i[k].payload),
-                                 self.i[k].ready.eq(net.i[k].ready)]
+                    m.d.comb += [
+                        net.i[k].valid.eq(self.i[k].valid),
+                        net.i[k].payload.eq(self.i[k].payload),
+                        self.i[k].ready.eq(net.i[k].ready),
+                    ]
                 for name in ("target", "clear", "r_addr"):
                     m.d.comb += getattr(net, name).eq(getattr(self, name))
                 for name in ("count", "full", "r_data", "settled", "writes"):
                     m.d.comb += getattr(self, name).eq(getattr(net, name))
                 for p in range(net.ports):
                     s = net.roadmap.i[p]
-                    m.d.comb += [getattr(self, f"tap{p}_valid").eq(s.valid),
-                                 getattr(self, f"tap{p}_ready").eq(s.ready),
-                                 getattr(self, f"tap{p}_payload").eq(s.payload)]
+                    m.d.comb += [
+                        getattr(self, f"tap{p}_valid").eq(s.valid),
+                        getattr(self, f"tap{p}_ready").eq(s.ready),
+                        getattr(self, f"tap{p}_payload").eq(s.payload),
+                    ]
                 return m
+
         return Tapped()
 
 
-def system_build(plan, arch, *, sim, m=None, comb_cores=None, unroll=DEFAULT_UNROLL, depth=None,
-                 opt="fast-build", waves=False, cordic_share=DEFAULT_CORDIC_SHARE):
+def system_build(
+    plan,
+    arch,
+    *,
+    sim,
+    m=None,
+    comb_cores=None,
+    unroll=DEFAULT_UNROLL,
+    depth=None,
+    opt="fast-build",
+    waves=False,
+    cordic_share=DEFAULT_CORDIC_SHARE,
+):
     """Build an :class:`~hybrid_rrt.gateware.system.RrtSystem`; returns ``(Build, system)``."""
     from ..gateware.system import RrtSystem
-    system = RrtSystem(plan, arch=arch, m=m, comb_cores=comb_cores, unroll=unroll, depth=depth,
-                       cordic_share=cordic_share)
+
+    system = RrtSystem(
+        plan,
+        arch=arch,
+        m=m,
+        comb_cores=comb_cores,
+        unroll=unroll,
+        depth=depth,
+        cordic_share=cordic_share,
+    )
     name = f"rrt_{arch}"
     return build(emit_verilog(system, name), name, sim=sim, opt=opt, waves=waves), system

@@ -27,8 +27,15 @@ from .env import _sim_env, usage
 if TYPE_CHECKING:
     from .cache import Build
 
-__all__ = ["SimulationFailed", "TestbenchArgumentError", "RunResult", "run", "tb_args",
-           "tb_output", "read_roadmap"]
+__all__ = [
+    "SimulationFailed",
+    "TestbenchArgumentError",
+    "RunResult",
+    "run",
+    "tb_args",
+    "tb_output",
+    "read_roadmap",
+]
 
 
 class SimulationFailed(RuntimeError):
@@ -37,12 +44,14 @@ class SimulationFailed(RuntimeError):
 
 class TestbenchArgumentError(ValueError):
     """A testbench was given an argument it does not know, or not one it needs."""
-    __test__ = False                    # not a pytest test class
+
+    __test__ = False  # not a pytest test class
 
 
 @dataclass
 class RunResult:
     """What a cocotb run produced."""
+
     tests: int
     failed: int
     output: dict
@@ -58,6 +67,7 @@ async def read_roadmap(dut, count: int) -> list[int]:
     """The first ``count`` words of a roadmap through its synchronous read port (``r_addr``,
     ``r_data``; one address per cycle), for cocotb testbenches; returns a list of ints."""
     from cocotb.triggers import ReadOnly, RisingEdge
+
     await RisingEdge(dut.clk)
     words = []
     for a in range(count):
@@ -83,8 +93,10 @@ def tb_args(required: Iterable[str] = (), optional: Mapping[str, Any] | None = N
         raise TestbenchArgumentError(f"Keys both required and optional: {', '.join(sorted(both))}")
     path = os.environ.get("HYBRID_RRT_TB_ARGS")
     if not path:
-        raise TestbenchArgumentError("No testbench arguments: HYBRID_RRT_TB_ARGS is unset "
-                                     "(start cocotb runs with hybrid_rrt.sim.run)")
+        raise TestbenchArgumentError(
+            "No testbench arguments: HYBRID_RRT_TB_ARGS is unset "
+            "(start cocotb runs with hybrid_rrt.sim.run)"
+        )
     with open(path) as f:
         given = json.load(f)
     if not isinstance(given, dict):
@@ -98,8 +110,9 @@ def tb_args(required: Iterable[str] = (), optional: Mapping[str, Any] | None = N
         problems.append(f"unknown {', '.join(unknown)}")
     if problems:
         known = ", ".join(list(required) + list(optional)) or "none"
-        raise TestbenchArgumentError(f"Testbench arguments: {'; '.join(problems)} "
-                                     f"(accepted: {known})")
+        raise TestbenchArgumentError(
+            f"Testbench arguments: {'; '.join(problems)} (accepted: {known})"
+        )
     return {**optional, **given}
 
 
@@ -107,8 +120,10 @@ def tb_output(**values: Any) -> None:
     """Inside a cocotb test: merge ``values`` into the output :func:`run` returns."""
     path = os.environ.get("HYBRID_RRT_TB_OUT")
     if not path:
-        raise TestbenchArgumentError("No testbench output file: HYBRID_RRT_TB_OUT is unset "
-                                     "(start cocotb runs with hybrid_rrt.sim.run)")
+        raise TestbenchArgumentError(
+            "No testbench output file: HYBRID_RRT_TB_OUT is unset "
+            "(start cocotb runs with hybrid_rrt.sim.run)"
+        )
     data = {}
     if os.path.exists(path):
         with open(path) as f:
@@ -118,7 +133,7 @@ def tb_output(**values: Any) -> None:
         json.dump(data, f)
 
 
-_TIMEOUT_EXIT = 124                     # the exit status of timeout(1)
+_TIMEOUT_EXIT = 124  # the exit status of timeout(1)
 
 
 def _arm_watchdog():
@@ -135,21 +150,31 @@ def _arm_watchdog():
     seconds = float(text)
 
     def fire():
-        sys.stderr.write(f"\nhybrid_rrt.sim: wall-clock timeout of {seconds:g} s, "
-                         "ending the simulation\n")
+        sys.stderr.write(
+            f"\nhybrid_rrt.sim: wall-clock timeout of {seconds:g} s, ending the simulation\n"
+        )
         sys.stderr.flush()
         os._exit(_TIMEOUT_EXIT)
+
     timer = threading.Timer(seconds, fire)
     timer.daemon = True
     timer.start()
 
 
-_arm_watchdog()                         # a no-op except in a simulator started by run()
+_arm_watchdog()  # a no-op except in a simulator started by run()
 
 
-def run(b: Build, test_module: str, *, testcase: str | None = None, args: Any = None,
-        seed: int | None = None, waves: bool | None = None, check: bool = True,
-        timeout_s: float | None = None) -> RunResult:
+def run(
+    b: Build,
+    test_module: str,
+    *,
+    testcase: str | None = None,
+    args: Any = None,
+    seed: int | None = None,
+    waves: bool | None = None,
+    check: bool = True,
+    timeout_s: float | None = None,
+) -> RunResult:
     """Run cocotb ``test_module`` (an importable module name) on build ``b``.
 
     ``args`` (JSON-serialisable) reaches the test through :func:`tb_args`; what the test passes
@@ -159,11 +184,13 @@ def run(b: Build, test_module: str, *, testcase: str | None = None, args: Any = 
     wall-clock time, default none) ends a run that takes longer: :class:`SimulationFailed`,
     whatever ``check`` says.
     """
-    if timeout_s is not None and not (isinstance(timeout_s, (int, float)) and
-                                      not isinstance(timeout_s, bool) and timeout_s > 0):
+    if timeout_s is not None and not (
+        isinstance(timeout_s, (int, float)) and not isinstance(timeout_s, bool) and timeout_s > 0
+    ):
         raise ValueError(f"Timeout must be a positive number of seconds, not {timeout_s!r}")
     usage["runs"] += 1
     from cocotb_tools.runner import get_results, get_runner
+
     run_dir = Path(tempfile.mkdtemp(prefix="run-", dir=b.directory))
     args_path = run_dir / "args.json"
     out_path = run_dir / "out.json"
@@ -172,19 +199,30 @@ def run(b: Build, test_module: str, *, testcase: str | None = None, args: Any = 
     runner.env = _sim_env()
     results = run_dir / "results.xml"
     log = run_dir / "sim.log"
-    env = {"HYBRID_RRT_TB_ARGS": str(args_path), "HYBRID_RRT_TB_OUT": str(out_path),
-           "PYTHONPATH": os.pathsep.join(p for p in sys.path if p)}
+    env = {
+        "HYBRID_RRT_TB_ARGS": str(args_path),
+        "HYBRID_RRT_TB_OUT": str(out_path),
+        "PYTHONPATH": os.pathsep.join(p for p in sys.path if p),
+    }
     if timeout_s is not None:
         env["HYBRID_RRT_TB_TIMEOUT"] = str(timeout_s)
     t0 = time.monotonic()
     try:
-        runner.test(test_module=test_module, hdl_toplevel=b.toplevel, testcase=testcase,
-                    hdl_toplevel_lang="verilog",
-                    test_dir=run_dir, build_dir=b.directory / "sim_build",
-                    extra_env=env, seed=seed, results_xml=str(results), log_file=log,
-                    waves=b.waves if waves is None else waves)
+        runner.test(
+            test_module=test_module,
+            hdl_toplevel=b.toplevel,
+            testcase=testcase,
+            hdl_toplevel_lang="verilog",
+            test_dir=run_dir,
+            build_dir=b.directory / "sim_build",
+            extra_env=env,
+            seed=seed,
+            results_xml=str(results),
+            log_file=log,
+            waves=b.waves if waves is None else waves,
+        )
     except (SystemExit, RuntimeError):
-        pass        # a failed test or a simulator that exits non-zero: the results and log say why
+        pass  # a failed test or a simulator that exits non-zero: the results and log say why
     try:
         tests, failed = get_results(results)
     except RuntimeError:
@@ -192,12 +230,15 @@ def run(b: Build, test_module: str, *, testcase: str | None = None, args: Any = 
     output = json.loads(out_path.read_text()) if out_path.exists() else {}
     result = RunResult(tests, failed, output, log, run_dir)
     if timeout_s is not None and "wall-clock timeout" in _tail(log, 400):
-        raise SimulationFailed(f"{b.sim} run of {test_module} timed out after {timeout_s:g} s "
-                               f"({time.monotonic() - t0:.1f} s elapsed); log {log}")
+        raise SimulationFailed(
+            f"{b.sim} run of {test_module} timed out after {timeout_s:g} s "
+            f"({time.monotonic() - t0:.1f} s elapsed); log {log}"
+        )
     if check and not result.ok:
         tail = _tail(log, 3000)
-        raise SimulationFailed(f"{failed} of {tests} cocotb tests failed in {b.sim}; "
-                               f"log {log}\n{tail}")
+        raise SimulationFailed(
+            f"{failed} of {tests} cocotb tests failed in {b.sim}; log {log}\n{tail}"
+        )
     return result
 
 

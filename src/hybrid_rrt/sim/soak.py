@@ -49,7 +49,7 @@ __all__ = ["CORE_BITS", "SEQ_BITS", "TOP", "SoakHarness", "soak_build"]
 SEQ_BITS = 26
 CORE_BITS = 6
 TOP = "soak_harness"
-_TAPS = 0x80200003                    # x^32 + x^22 + x^2 + x + 1: a maximal-length LFSR
+_TAPS = 0x80200003  # x^32 + x^22 + x^2 + x + 1: a maximal-length LFSR
 _MODE_THRESHOLDS = (16, 128, 230, 256)  # offer probability per idle cycle, in 1/256
 
 
@@ -63,11 +63,13 @@ class SoakHarness(wiring.Component):
 
     def __init__(self, n, comb=(), *, depth=1024, fifo_depth=16):
         from ..gateware.system import WriteNetwork
-        if not 1 <= n < 2 ** CORE_BITS:
-            raise ValueError(f"A soak has 1 to {2 ** CORE_BITS - 1} inputs, not {n}")
+
+        if not 1 <= n < 2**CORE_BITS:
+            raise ValueError(f"A soak has 1 to {2**CORE_BITS - 1} inputs, not {n}")
         self._n = n
-        self._net = WriteNetwork(unsigned(SEQ_BITS + CORE_BITS), n, comb=comb, depth=depth,
-                                 fifo_depth=fifo_depth)
+        self._net = WriteNetwork(
+            unsigned(SEQ_BITS + CORE_BITS), n, comb=comb, depth=depth, fifo_depth=fifo_depth
+        )
         self._depth = depth
         # core -> roadmap port
         ports = {k: i for i, k in enumerate(self._net.comb)}
@@ -75,10 +77,18 @@ class SoakHarness(wiring.Component):
             ports[k] = len(self._net.comb)
         self.port_of = tuple(ports[k] for k in range(n))
         members = {
-            "start": In(1), "seed": In(32), "quota": In(32), "stall": In(8), "mutant": In(2),
-            "finished": Out(1), "cycles": Out(40), "last_store": Out(40), "fills": Out(32),
+            "start": In(1),
+            "seed": In(32),
+            "quota": In(32),
+            "stall": In(8),
+            "mutant": In(2),
+            "finished": Out(1),
+            "cycles": Out(40),
+            "last_store": Out(40),
+            "fills": Out(32),
             "stall_cycles": Out(40),
-            "misrouted": Out(32), "rule_errors": Out(32),
+            "misrouted": Out(32),
+            "rule_errors": Out(32),
         }
         for k in range(n):
             for what in ("sent", "issued", "received", "in_order", "ahead", "behind"):
@@ -128,20 +138,23 @@ class SoakHarness(wiring.Component):
             m.d.comb += shown.eq(seq)
             if core0:
                 with m.If((self.mutant == 3) & lfsr[20]):
-                    m.d.comb += shown.eq(seq ^ 1)               # payload changes while waiting
+                    m.d.comb += shown.eq(seq ^ 1)  # payload changes while waiting
             m.d.comb += [inp.valid.eq(valid), inp.payload.eq(Cat(shown, Const(k, CORE_BITS)))]
             xfer = valid & inp.ready
             step = Signal(2, name=f"step{k}")
             m.d.comb += step.eq(1)
             if core0:
                 with m.If((self.mutant == 1) & (seq == at[:SEQ_BITS])):
-                    m.d.comb += step.eq(2)                      # a record never offered
+                    m.d.comb += step.eq(2)  # a record never offered
                 with m.If((self.mutant == 2) & (seq == at[:SEQ_BITS]) & ~twice):
-                    m.d.comb += step.eq(0)                      # the same record again
+                    m.d.comb += step.eq(0)  # the same record again
             with m.If(started):
                 with m.If(xfer):
-                    m.d.sync += [sent.eq(sent + 1), seq.eq(seq + step),
-                                 valid.eq((sent + 1 < self.quota) & draw)]
+                    m.d.sync += [
+                        sent.eq(sent + 1),
+                        seq.eq(seq + step),
+                        valid.eq((sent + 1 < self.quota) & draw),
+                    ]
                     if core0:
                         with m.If(step == 0):
                             m.d.sync += twice.eq(1)
@@ -164,12 +177,16 @@ class SoakHarness(wiring.Component):
             m.d.sync += stall_left.eq(g[8:12] + 1)
         restart = Signal()
         m.d.comb += restart.eq(net.count >= depth)
-        m.d.comb += [net.clear.eq(restart),
-                     net.target.eq(Mux((stall_left != 0) & ~restart, net.count, depth)),
-                     net.r_addr.eq(0)]
-        m.d.sync += [self.fills.eq(self.fills + restart),
-                     self.stall_cycles.eq(self.stall_cycles + (stall_left != 0)),
-                     self.cycles.eq(self.cycles + started)]
+        m.d.comb += [
+            net.clear.eq(restart),
+            net.target.eq(Mux((stall_left != 0) & ~restart, net.count, depth)),
+            net.r_addr.eq(0),
+        ]
+        m.d.sync += [
+            self.fills.eq(self.fills + restart),
+            self.stall_cycles.eq(self.stall_cycles + (stall_left != 0)),
+            self.cycles.eq(self.cycles + started),
+        ]
 
         # scoreboard on the banks' writes, and the stream rule on the roadmap's inputs
         rm = net.roadmap
@@ -194,16 +211,19 @@ class SoakHarness(wiring.Component):
                     rec = getattr(self, f"received_{k}")
                     m.d.sync += rec.eq(rec + 1)
                     with m.If(seqv == expect):
-                        m.d.sync += [expect.eq(expect + 1),
-                                     getattr(self, f"in_order_{k}").eq(
-                                         getattr(self, f"in_order_{k}") + 1)]
+                        m.d.sync += [
+                            expect.eq(expect + 1),
+                            getattr(self, f"in_order_{k}").eq(getattr(self, f"in_order_{k}") + 1),
+                        ]
                     with m.Elif(seqv > expect):
-                        m.d.sync += [expect.eq(seqv + 1),
-                                     getattr(self, f"ahead_{k}").eq(
-                                         getattr(self, f"ahead_{k}") + 1)]
+                        m.d.sync += [
+                            expect.eq(seqv + 1),
+                            getattr(self, f"ahead_{k}").eq(getattr(self, f"ahead_{k}") + 1),
+                        ]
                     with m.Else():
                         m.d.sync += getattr(self, f"behind_{k}").eq(
-                            getattr(self, f"behind_{k}") + 1)
+                            getattr(self, f"behind_{k}") + 1
+                        )
         stores = [mem.w_en[p] & ~mem.full[p] for p in range(net.ports)]
         with m.If(Cat(*stores).any()):
             m.d.sync += self.last_store.eq(self.cycles + 1)
@@ -218,5 +238,6 @@ class SoakHarness(wiring.Component):
 def soak_build(n, comb, *, sim, depth=1024, fifo_depth=16, opt="fast-run"):
     """Build a :class:`SoakHarness`; returns ``(Build, harness)``."""
     from . import build, emit_verilog
+
     h = SoakHarness(n, comb, depth=depth, fifo_depth=fifo_depth)
     return build(emit_verilog(h, TOP), TOP, sim=sim, opt=opt, tag=f"n{n}c{len(comb)}"), h

@@ -35,7 +35,7 @@ class StreamRules:
         self.cycle = 0
         self.transfers = 0
         self.stalls = 0
-        self._pending = None             # (payload, cycle offered) while valid waits for ready
+        self._pending = None  # (payload, cycle offered) while valid waits for ready
 
     def reset(self):
         """A reset: the producer may drop what it offered."""
@@ -53,11 +53,13 @@ class StreamRules:
             if not valid:
                 raise StreamRuleError(
                     f"{self.name}: valid fell in cycle {cycle} before the transfer of the "
-                    f"payload {_show(held)} offered since cycle {since}")
+                    f"payload {_show(held)} offered since cycle {since}"
+                )
             if payload != held:
                 raise StreamRuleError(
                     f"{self.name}: payload changed from {_show(held)} to {_show(payload)} in "
-                    f"cycle {cycle} while valid waited for ready (since cycle {since})")
+                    f"cycle {cycle} while valid waited for ready (since cycle {since})"
+                )
         if valid and ready:
             self.transfers += 1
             self._pending = None
@@ -88,17 +90,20 @@ def amaranth_monitor(stream, name=None, *, restart=None, rules=None):
     ``(process, rules)``.
     """
     from amaranth.hdl import Const, Value
+
     rules = rules or StreamRules(name or repr(stream))
     payload = Value.cast(stream.payload)
     restart = Const(0) if restart is None else restart
 
     async def process(ctx):
         async for _, rst, valid, ready, value, again in ctx.tick().sample(
-                stream.valid, stream.ready, payload, restart):
+            stream.valid, stream.ready, payload, restart
+        ):
             if rst or again:
                 rules.reset()
             else:
                 rules.step(valid, ready, value)
+
     return process, rules
 
 
@@ -114,6 +119,7 @@ def cocotb_monitor(clk, valid, ready, payload, name, *, rst=None, rules=None):
     """
     from cocotb.triggers import FallingEdge, ReadOnly, RisingEdge
     from cocotb.utils import get_sim_time
+
     rules = rules or StreamRules(name)
     handles = list(payload) if isinstance(payload, (list, tuple)) else [payload]
 
@@ -130,10 +136,15 @@ def cocotb_monitor(clk, valid, ready, payload, name, *, rst=None, rules=None):
                 continue
             v = valid.value
             if not v.is_resolvable:
-                rules.reset()            # X before the design's reset: nothing offered
+                rules.reset()  # X before the design's reset: nothing offered
                 continue
-            rules.step(int(v), int(ready.value) if ready.value.is_resolvable else 0,
-                       tuple(value(h) for h in handles), when=f"{get_sim_time('ns'):g} ns")
+            rules.step(
+                int(v),
+                int(ready.value) if ready.value.is_resolvable else 0,
+                tuple(value(h) for h in handles),
+                when=f"{get_sim_time('ns'):g} ns",
+            )
             if not int(v) and rules.idle and (rst is None or str(rst.value) == "0"):
                 await RisingEdge(valid)
+
     return monitor()

@@ -73,6 +73,8 @@ class Documented:
 
     def record_address(self, index, field):
         return self.rm_base + index * self.rm_stride + self.rm_fields[field]
+
+
 START = 1 << CONTROL_BITS["START"]
 SOFT_RESET = 1 << CONTROL_BITS["SOFT_RESET"]
 IRQ_EN = 1 << CONTROL_BITS["IRQ_EN"]
@@ -95,10 +97,21 @@ class AxiBus:
         dut.ext_start.value = 0
         for name in ("awvalid", "wvalid", "bready", "arvalid", "rready"):
             getattr(dut, f"s_axi_{name}").value = 0
-        cocotb.start_soon(cocotb_monitor(dut.clk, dut.s_axi_bvalid, dut.s_axi_bready,
-                                         dut.s_axi_bresp, "B", rst=dut.rst))
-        cocotb.start_soon(cocotb_monitor(dut.clk, dut.s_axi_rvalid, dut.s_axi_rready,
-                                         [dut.s_axi_rdata, dut.s_axi_rresp], "R", rst=dut.rst))
+        cocotb.start_soon(
+            cocotb_monitor(
+                dut.clk, dut.s_axi_bvalid, dut.s_axi_bready, dut.s_axi_bresp, "B", rst=dut.rst
+            )
+        )
+        cocotb.start_soon(
+            cocotb_monitor(
+                dut.clk,
+                dut.s_axi_rvalid,
+                dut.s_axi_rready,
+                [dut.s_axi_rdata, dut.s_axi_rresp],
+                "R",
+                rst=dut.rst,
+            )
+        )
         await ClockCycles(dut.clk, 3)
         dut.rst.value = 0
         if master:
@@ -121,7 +134,6 @@ class AxiBus:
         return value
 
 
-
 class Bench(AxiBus):
     """The DUT, its clock and reset, an AxiLiteMaster and the register map."""
 
@@ -131,18 +143,25 @@ class Bench(AxiBus):
         self.builtin = Scenario.from_dict(args["builtin"]).plan()
         self.runtime = Scenario.from_dict(args["runtime"]).plan()
         d = args["regs"]
-        self.regs = RegisterMap(self.builtin.kinematics, n=d["n"], depth=d["depth"],
-                                index_bits=d["index_bits"], core_bits=d["core_bits"],
-                                coord_bits=d["coord_bits"],
-                                map_shape=d.get("map_shape"))
+        self.regs = RegisterMap(
+            self.builtin.kinematics,
+            n=d["n"],
+            depth=d["depth"],
+            index_bits=d["index_bits"],
+            core_bits=d["core_bits"],
+            coord_bits=d["coord_bits"],
+            map_shape=d.get("map_shape"),
+        )
         self.addr = Documented(args["addresses"])
         self.R = self.addr.R
         names = [f["name"] for f in self.regs.config_fields]
-        assert sorted(names) == sorted(self.addr.cfg_fields), \
+        assert sorted(names) == sorted(self.addr.cfg_fields), (
             f"configuration fields {names} are not the documented {sorted(self.addr.cfg_fields)}"
+        )
         names = [f["name"] for f in self.regs.record_fields]
-        assert sorted(names) == sorted(self.addr.rm_fields), \
+        assert sorted(names) == sorted(self.addr.rm_fields), (
             f"record fields {names} are not the documented {sorted(self.addr.rm_fields)}"
+        )
         self.master = None
 
     async def write_ok(self, addr, value):
@@ -158,14 +177,17 @@ class Bench(AxiBus):
                 await self.write_ok(self.addr.config_address(k, f["name"]), word)
 
     async def read_config(self, k):
-        return [await self.read_ok(self.addr.config_address(k, f["name"]))
-                for f in self.regs.config_fields]
+        return [
+            await self.read_ok(self.addr.config_address(k, f["name"]))
+            for f in self.regs.config_fields
+        ]
 
     def expected_config(self, plan, k):
         """Config words as a read returns them: sign- or zero-extended to 32 bits."""
         out = []
-        for f, w in zip(self.regs.config_fields,
-                        self.regs.config_words(config_value(plan.configs[k]))):
+        for f, w in zip(
+            self.regs.config_fields, self.regs.config_words(config_value(plan.configs[k]))
+        ):
             v = w & ((1 << f["width"]) - 1)
             if f["signed"] and v >> (f["width"] - 1):
                 v |= 0xFFFFFFFF ^ ((1 << f["width"]) - 1)
@@ -175,8 +197,10 @@ class Bench(AxiBus):
     async def read_roadmap(self, count):
         records = []
         for i in range(count):
-            words = [await self.read_ok(self.addr.record_address(i, f["name"]))
-                     for f in self.regs.record_fields]
+            words = [
+                await self.read_ok(self.addr.record_address(i, f["name"]))
+                for f in self.regs.record_fields
+            ]
             records.append(self.regs.decode_record(words))
         return records
 
@@ -216,14 +240,18 @@ async def configure_and_run(dut):
         got = await b.read_ok(b.R[name])
         assert got == value, f"{name} reads {got:#x}, not {value:#x}"
     assert await b.read_ok(b.R["ID"]) == ID_VALUE
-    for name, want in (("CFG_BASE", b.addr.cfg_base), ("CFG_STRIDE", b.addr.cfg_stride),
-                       ("RM_BASE", b.addr.rm_base), ("RM_STRIDE", b.addr.rm_stride)):
+    for name, want in (
+        ("CFG_BASE", b.addr.cfg_base),
+        ("CFG_STRIDE", b.addr.cfg_stride),
+        ("RM_BASE", b.addr.rm_base),
+        ("RM_STRIDE", b.addr.rm_stride),
+    ):
         got = await b.read_ok(b.R[name])
         assert got == want, f"{name} reads {got:#x}; the documented value is {want:#x}"
-    assert await b.read_ok(b.R["CONTROL"]) == IRQ_EN          # reset value: interrupts enabled
+    assert await b.read_ok(b.R["CONTROL"]) == IRQ_EN  # reset value: interrupts enabled
     assert await b.status() == 0
     assert await b.read_ok(b.R["TARGET"]) == b.args["target_builtin"]
-    for k in range(regs.n):                                  # reset: the built-in plan
+    for k in range(regs.n):  # reset: the built-in plan
         assert await b.read_config(k) == b.expected_config(b.builtin, k), f"core {k} reset"
 
     await b.configure(b.runtime)
@@ -240,7 +268,7 @@ async def configure_and_run(dut):
     busy = [0]
     monitor = cocotb.start_soon(count_busy(dut, busy))
     await b.write_ok(b.R["CONTROL"], START | IRQ_EN)
-    assert await b.read_ok(b.R["CONTROL"]) == IRQ_EN          # START reads 0
+    assert await b.read_ok(b.R["CONTROL"]) == IRQ_EN  # START reads 0
     await b.wait_irq()
     await RisingEdge(dut.clk)
     monitor.cancel()
@@ -272,23 +300,38 @@ async def bus_errors(dut):
     regs = b.regs
     last_cfg = b.addr.config_address(regs.n - 1, b.addr.last_cfg_field)
     unmapped = [
-        0x044,                                              # after MAP_SHAPE
-        0xFFC,                                              # below CFG_BASE
-        b.addr.config_address(0, b.addr.last_cfg_field) + 4,   # past core 0's fields
-        last_cfg + 4 if b.addr.cfg_fields[b.addr.last_cfg_field] + 4 < b.addr.cfg_stride
-        else None,
-        b.addr.cfg_base + regs.n * b.addr.cfg_stride,       # past the last core
-        b.addr.rm_base - 4,                                 # just below the window
-        b.addr.rm_base + b.addr.rm_fields[b.addr.last_rm_field] + 4,   # record 0, past its last
+        0x044,  # after MAP_SHAPE
+        0xFFC,  # below CFG_BASE
+        b.addr.config_address(0, b.addr.last_cfg_field) + 4,  # past core 0's fields
+        last_cfg + 4 if b.addr.cfg_fields[b.addr.last_cfg_field] + 4 < b.addr.cfg_stride else None,
+        b.addr.cfg_base + regs.n * b.addr.cfg_stride,  # past the last core
+        b.addr.rm_base - 4,  # just below the window
+        b.addr.rm_base + b.addr.rm_fields[b.addr.last_rm_field] + 4,  # record 0, past its last
     ]
     slots = b.addr.rm_base // b.addr.rm_stride
-    if regs.depth < slots:                                  # slots at or beyond DEPTH exist
+    if regs.depth < slots:  # slots at or beyond DEPTH exist
         unmapped.append(b.addr.rm_base + regs.depth * b.addr.rm_stride)
         unmapped.append(b.addr.rm_base + (slots - 1) * b.addr.rm_stride)
     unmapped = [u for u in unmapped if u is not None]
-    read_only = [b.R[k] for k in ("ID", "INFO", "ARCH", "DEPTH", "CFG_BASE", "CFG_STRIDE",
-                                "RM_BASE", "RM_STRIDE", "COUNT", "CYCLES_LO", "CYCLES_HI",
-                                "MAP_BASE", "MAP_WORDS", "MAP_SHAPE")]
+    read_only = [
+        b.R[k]
+        for k in (
+            "ID",
+            "INFO",
+            "ARCH",
+            "DEPTH",
+            "CFG_BASE",
+            "CFG_STRIDE",
+            "RM_BASE",
+            "RM_STRIDE",
+            "COUNT",
+            "CYCLES_LO",
+            "CYCLES_HI",
+            "MAP_BASE",
+            "MAP_WORDS",
+            "MAP_SHAPE",
+        )
+    ]
     window = [b.addr.record_address(0, "core"), b.addr.record_address(regs.depth - 1, "state.x")]
     # valid accesses leave BUS_ERROR clear
     await b.write_ok(b.R["TARGET"], 7)
@@ -395,13 +438,27 @@ async def _raw_write(dut, addr, data, *, order):
     clk = dut.clk
     d_aw, d_w = {"aw": (0, 4), "w": (4, 0), "both": (0, 0)}[order]
     aw_taken, w_taken = [], []
-    aw = cocotb.start_soon(_handshake(clk, dut.s_axi_awvalid, dut.s_axi_awready,
-                                      [(dut.s_axi_awaddr, addr), (dut.s_axi_awprot, 0)], d_aw,
-                                      aw_taken))
-    w = cocotb.start_soon(_handshake(clk, dut.s_axi_wvalid, dut.s_axi_wready,
-                                     [(dut.s_axi_wdata, data), (dut.s_axi_wstrb, 0xF)], d_w,
-                                     w_taken))
-    for _ in range(8 + max(d_aw, d_w)):          # BVALID only once both were taken
+    aw = cocotb.start_soon(
+        _handshake(
+            clk,
+            dut.s_axi_awvalid,
+            dut.s_axi_awready,
+            [(dut.s_axi_awaddr, addr), (dut.s_axi_awprot, 0)],
+            d_aw,
+            aw_taken,
+        )
+    )
+    w = cocotb.start_soon(
+        _handshake(
+            clk,
+            dut.s_axi_wvalid,
+            dut.s_axi_wready,
+            [(dut.s_axi_wdata, data), (dut.s_axi_wstrb, 0xF)],
+            d_w,
+            w_taken,
+        )
+    )
+    for _ in range(8 + max(d_aw, d_w)):  # BVALID only once both were taken
         await FallingEdge(clk)
         await ReadOnly()
         if int(dut.s_axi_bvalid.value):
@@ -413,8 +470,7 @@ async def _raw_write(dut, addr, data, *, order):
     await _wait_high(clk, dut.s_axi_bvalid)
     assert int(dut.s_axi_awready.value) == 0 and int(dut.s_axi_wready.value) == 0
     await FallingEdge(clk)
-    (resp,) = await _hold_then_take(clk, dut.s_axi_bvalid, dut.s_axi_bready,
-                                    [dut.s_axi_bresp])
+    (resp,) = await _hold_then_take(clk, dut.s_axi_bvalid, dut.s_axi_bready, [dut.s_axi_bresp])
     return resp
 
 
@@ -422,13 +478,20 @@ async def _raw_read(dut, addr):
     """Drive one read by hand (from a falling edge); returns ``(RDATA, RRESP)``."""
     clk = dut.clk
     taken = []
-    await _handshake(clk, dut.s_axi_arvalid, dut.s_axi_arready,
-                     [(dut.s_axi_araddr, addr), (dut.s_axi_arprot, 0)], 0, taken)
+    await _handshake(
+        clk,
+        dut.s_axi_arvalid,
+        dut.s_axi_arready,
+        [(dut.s_axi_araddr, addr), (dut.s_axi_arprot, 0)],
+        0,
+        taken,
+    )
     await _wait_high(clk, dut.s_axi_rvalid)
     assert int(dut.s_axi_arready.value) == 0
     await FallingEdge(clk)
-    data, resp = await _hold_then_take(clk, dut.s_axi_rvalid, dut.s_axi_rready,
-                                       [dut.s_axi_rdata, dut.s_axi_rresp])
+    data, resp = await _hold_then_take(
+        clk, dut.s_axi_rvalid, dut.s_axi_rready, [dut.s_axi_rdata, dut.s_axi_rresp]
+    )
     return data, resp
 
 
@@ -470,7 +533,7 @@ async def busy_refusal_soft_reset(dut):
     assert s & REFUSED and not s & BUS_ERROR and int(dut.error.value) == 1, f"STATUS {s:#x}"
     assert await b.write(b.R["TARGET"], target + 1) == SLVERR
     assert await b.read_ok(b.R["TARGET"]) == target
-    await b.write_ok(b.R["CONTROL"], START | IRQ_EN)        # ignored: a run is in progress
+    await b.write_ok(b.R["CONTROL"], START | IRQ_EN)  # ignored: a run is in progress
     await b.wait_irq()
     s = await b.status()
     assert s == DONE | IRQ | REFUSED, f"STATUS {s:#x}"
@@ -482,23 +545,23 @@ async def busy_refusal_soft_reset(dut):
 
     # a soft reset in the middle of a run
     await b.write_ok(b.R["CONTROL"], START | IRQ_EN)
-    assert await b.status() & (BUSY | IRQ) == BUSY                 # START clears IRQ
+    assert await b.status() & (BUSY | IRQ) == BUSY  # START clears IRQ
     await ClockCycles(dut.clk, 500)
     assert await b.read_ok(b.R["COUNT"]) > 0
     await b.write_ok(b.R["CONTROL"], SOFT_RESET | IRQ_EN)
     s = await b.status()
-    assert s == REFUSED, f"STATUS {s:#x} after the soft reset"      # REFUSED is sticky
+    assert s == REFUSED, f"STATUS {s:#x} after the soft reset"  # REFUSED is sticky
     assert await b.read_ok(b.R["COUNT"]) == 0
     assert await b.cycles() == 0
     assert await b.read_ok(b.R["ID"]) == ID_VALUE
-    assert await b.read_ok(addr) == seed                           # configuration kept
+    assert await b.read_ok(addr) == seed  # configuration kept
     await b.write_ok(b.R["STATUS"], REFUSED)
     assert await b.status() == 0 and int(dut.error.value) == 0
     # a run after the soft reset, with the interrupt line masked
     await b.write_ok(b.R["CONTROL"], START)
     s = await b.wait_status(DONE, DONE)
     assert s == DONE | IRQ, f"STATUS {s:#x}"
-    assert int(dut.irq.value) == 0                                 # masked by IRQ_EN = 0
+    assert int(dut.irq.value) == 0  # masked by IRQ_EN = 0
     await b.write_ok(b.R["CONTROL"], IRQ_EN)
     await RisingEdge(dut.clk)
     assert int(dut.irq.value) == 1
@@ -510,5 +573,8 @@ async def busy_refusal_soft_reset(dut):
     assert count == target
     res = check_roadmap(await b.read_roadmap(count), b.builtin)
     assert res.ok, f"run after the soft reset differs from the model: {res.errors[:3]}"
-    tb_output(button_cycles=button_cycles, after_reset_cycles=after_cycles,
-              busy_refusal_soft_reset_ok=True)
+    tb_output(
+        button_cycles=button_cycles,
+        after_reset_cycles=after_cycles,
+        busy_refusal_soft_reset_ok=True,
+    )

@@ -63,7 +63,7 @@ class LoadBench(AxiBus):
         info = await self.read_ok(self.R["INFO"])
         assert info & 0xFF == run["n"], f"INFO says {info & 0xFF} cores, the file {run['n']}"
         assert info >> 8 & 0xFF == run["cfg_words"], "configuration words differ"
-        if not regs["map_words"]:               # the ROM design: the map is built in
+        if not regs["map_words"]:  # the ROM design: the map is built in
             assert await self.read_ok(self.R["MAP_WORDS"]) == 0
             return
         assert await self.read_ok(self.R["MAP_WORDS"]) == run["map_words"], "MAP_WORDS differs"
@@ -75,7 +75,7 @@ class LoadBench(AxiBus):
         regs = self.regs
         s = await self.read_ok(self.R["STATUS"])
         assert not s & BUSY, f"STATUS {s:#x}: busy before loading"
-        await self.write_ok(self.R["CONTROL"], SOFT_RESET | IRQ_EN)    # a new exploration
+        await self.write_ok(self.R["CONTROL"], SOFT_RESET | IRQ_EN)  # a new exploration
         t0 = self.now()
         for w, word in enumerate(run["map"] if regs["map_words"] else ()):
             await self.write_ok(regs["map_base"] + 4 * w, word)
@@ -106,8 +106,9 @@ def _decode(regs, words):
         if f["signed"] and v >> (f["width"] - 1):
             v -= 1 << f["width"]
         values[f["name"]] = v
-    state = tuple(values[n] for n in (f["name"] for f in regs["record_fields"])
-                  if n.startswith("state."))
+    state = tuple(
+        values[n] for n in (f["name"] for f in regs["record_fields"]) if n.startswith("state.")
+    )
     return values["core"], values["index"], values["parent"], state
 
 
@@ -128,8 +129,9 @@ async def load_and_run(dut):
         if j == 0 and b.regs["map_words"]:
             resp = await b.write(b.regs["map_base"], 0)
             s = await b.read_ok(b.R["STATUS"])
-            assert resp == SLVERR and s & REFUSED, \
+            assert resp == SLVERR and s & REFUSED, (
                 f"map write while busy: {resp:#04b}, STATUS {s:#x}"
+            )
             value, resp = await b.read(b.regs["map_base"])
             assert resp == SLVERR and value == 0, f"map read: {resp:#04b}, {value:#x}"
             await b.write_ok(b.R["STATUS"], REFUSED | (1 << 5))
@@ -149,12 +151,21 @@ async def load_and_run(dut):
         await b.write_ok(b.R["STATUS"], IRQ)
         per_core = [sum(1 for r in records if r[0] == k) for k in range(run["n"])]
         ok = res.ok and count == min(run["target"], b.regs["depth"])
-        results.append({"map": plan.grid.name, "cycles": cycles,
-                        "load_cycles": map_cycles + config_cycles, "map_cycles": map_cycles,
-                        "config_cycles": config_cycles, "map_words": run["map_words"],
-                        "config_words": run["n"] * run["cfg_words"] + 1, "count": count,
-                        "nodes_per_core": per_core, "match": ok,
-                        "errors": list(res.errors[:5])})
+        results.append(
+            {
+                "map": plan.grid.name,
+                "cycles": cycles,
+                "load_cycles": map_cycles + config_cycles,
+                "map_cycles": map_cycles,
+                "config_cycles": config_cycles,
+                "map_words": run["map_words"],
+                "config_words": run["n"] * run["cfg_words"] + 1,
+                "count": count,
+                "nodes_per_core": per_core,
+                "match": ok,
+                "errors": list(res.errors[:5]),
+            }
+        )
         if args["assert_match"]:
             assert ok, f"run {j} ({plan.grid.name}): {count} records, {res.errors[:3]}"
     tb_output(via_axi=True, runs=results, refused_map_write_ok=refused_ok)
@@ -169,6 +180,7 @@ def _shape_word(shape):
 
 # -- host side ----------------------------------------------------------------------------------
 
+
 def blank_plan(plan):
     """``plan`` with its map replaced by one of the same shape with every cell blocked: the
     content of the map block RAMs of a build that must be loaded before it can run (so a run
@@ -178,14 +190,26 @@ def blank_plan(plan):
     import numpy as np
 
     from ..maps.grid import OccupancyGrid
+
     g = plan.grid
-    blank = OccupancyGrid(np.ones(g.blocked.shape, dtype=bool), resolution=g.resolution,
-                          origin=g.origin, name="blank")
+    blank = OccupancyGrid(
+        np.ones(g.blocked.shape, dtype=bool), resolution=g.resolution, origin=g.origin, name="blank"
+    )
     return dataclasses.replace(plan, grid=blank)
 
 
-def simulate_via_axi(build_scenario, run_scenarios, *, arch, m=None, comb_cores=None,
-                     simulator="verilator", unroll=None, opt="fast-run", assert_match=False):
+def simulate_via_axi(
+    build_scenario,
+    run_scenarios,
+    *,
+    arch,
+    m=None,
+    comb_cores=None,
+    simulator="verilator",
+    unroll=None,
+    opt="fast-run",
+    assert_match=False,
+):
     """Build ``build_scenario``'s system behind the AXI slave with a map window and a blank
     map (:func:`blank_plan`; its box grids and tree sizes are the scenario's), then load and run
     each of ``run_scenarios`` through the bus (:func:`load_and_run`). Returns ``(output of the
@@ -200,17 +224,33 @@ def simulate_via_axi(build_scenario, run_scenarios, *, arch, m=None, comb_cores=
     shape = tuple(plan.grid.shape)
     if arch == "hybrid" and comb_cores is None and m is not None:
         from ..planning import combinatorial_cores, resolve_m
+
         m = resolve_m(plan.n, m)
-        if 0 < m < plan.n:                  # picked on the build's real map, as a ROM build
+        if 0 < m < plan.n:  # picked on the build's real map, as a ROM build
             comb_cores = combinatorial_cores(plan, m)
-    acc = RrtAxiLite(blank_plan(plan), arch=arch, m=m, comb_cores=comb_cores,
-                     unroll=DEFAULT_UNROLL if unroll is None else unroll, map_load=True)
-    runs = [{"words": run_words(runtime_plan(sc, shape), sc.nodes), "scenario": sc.to_dict(),
-             "shape": list(shape)} for sc in run_scenarios]
+    acc = RrtAxiLite(
+        blank_plan(plan),
+        arch=arch,
+        m=m,
+        comb_cores=comb_cores,
+        unroll=DEFAULT_UNROLL if unroll is None else unroll,
+        map_load=True,
+    )
+    runs = [
+        {
+            "words": run_words(runtime_plan(sc, shape), sc.nodes),
+            "scenario": sc.to_dict(),
+            "shape": list(shape),
+        }
+        for sc in run_scenarios
+    ]
     b = sim.build(sim.emit_verilog(acc, "rrt_axi"), "rrt_axi", sim=simulator, opt=opt)
-    res = sim.run(b, "hybrid_rrt.sim.tb_axi_load", check=assert_match,
-                  args={"regs": acc.regs.as_dict(), "runs": runs,
-                        "assert_match": assert_match})
+    res = sim.run(
+        b,
+        "hybrid_rrt.sim.tb_axi_load",
+        check=assert_match,
+        args={"regs": acc.regs.as_dict(), "runs": runs, "assert_match": assert_match},
+    )
     out = dict(res.output)
     if not out.get("runs"):
         raise sim.SimulationFailed(f"the AXI load bench produced no result; log {res.log}")

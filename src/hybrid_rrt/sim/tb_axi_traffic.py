@@ -79,8 +79,7 @@ START = 1 << CONTROL_BITS["START"]
 SOFT_RESET = 1 << CONTROL_BITS["SOFT_RESET"]
 IRQ_EN = 1 << CONTROL_BITS["IRQ_EN"]
 BUSY = 1 << STATUS_BITS["BUSY"]
-RUN_BITS = (1 << STATUS_BITS["DONE"]) | (1 << STATUS_BITS["INCOMPLETE"]) | \
-    (1 << STATUS_BITS["IRQ"])
+RUN_BITS = (1 << STATUS_BITS["DONE"]) | (1 << STATUS_BITS["INCOMPLETE"]) | (1 << STATUS_BITS["IRQ"])
 REFUSED = 1 << STATUS_BITS["REFUSED"]
 BUS_ERROR = 1 << STATUS_BITS["BUS_ERROR"]
 W1C = (1 << STATUS_BITS["IRQ"]) | REFUSED | BUS_ERROR
@@ -109,27 +108,32 @@ class Model:
 
     def __init__(self, regs, info, builtin, target, mutant=""):
         self.regs = regs
-        self.fixed = {REGISTERS["ID"]: ID_VALUE, REGISTERS["CFG_BASE"]: CFG_BASE,
-                      REGISTERS["CFG_STRIDE"]: regs.cfg_stride,
-                      REGISTERS["RM_BASE"]: regs.rm_base,
-                      REGISTERS["RM_STRIDE"]: regs.rm_stride, REGISTERS["DEPTH"]: regs.depth,
-                      REGISTERS["MAP_BASE"]: regs.map_base,
-                      REGISTERS["MAP_WORDS"]: regs.map_words,
-                      REGISTERS["MAP_SHAPE"]: regs.map_shape_word}
+        self.fixed = {
+            REGISTERS["ID"]: ID_VALUE,
+            REGISTERS["CFG_BASE"]: CFG_BASE,
+            REGISTERS["CFG_STRIDE"]: regs.cfg_stride,
+            REGISTERS["RM_BASE"]: regs.rm_base,
+            REGISTERS["RM_STRIDE"]: regs.rm_stride,
+            REGISTERS["DEPTH"]: regs.depth,
+            REGISTERS["MAP_BASE"]: regs.map_base,
+            REGISTERS["MAP_WORDS"]: regs.map_words,
+            REGISTERS["MAP_SHAPE"]: regs.map_shape_word,
+        }
         if regs.map_words:
-            raise ValueError("The traffic model does not model a map window: build the "
-                             "design without map_load (tb_axi_load tests the window)")
+            raise ValueError(
+                "The traffic model does not model a map window: build the "
+                "design without map_load (tb_axi_load tests the window)"
+            )
         for name in ("INFO", "ARCH"):
             self.fixed[REGISTERS[name]] = info[name]
-        self.cfg = {}                                   # word address -> (field, raw value)
+        self.cfg = {}  # word address -> (field, raw value)
         for k, c in enumerate(builtin.configs):
             for f, w in zip(regs.config_fields, regs.config_words(config_value(c))):
-                self.cfg[regs.config_address(k, f["name"])] = \
-                    [f, w & ((1 << f["width"]) - 1)]
+                self.cfg[regs.config_address(k, f["name"])] = [f, w & ((1 << f["width"]) - 1)]
         self.target = target & 0xFFFF
         self.irq_en = 1
         self.refused = self.bus_error = 0
-        self.fresh = True                               # no run started since the last reset
+        self.fresh = True  # no run started since the last reset
         self.mutant = mutant
 
     def kind(self, word):
@@ -138,8 +142,11 @@ class Model:
         regs = self.regs
         if word >= regs.rm_base:
             index, off = divmod(word - regs.rm_base, regs.rm_stride)
-            return "window" if index < regs.depth and off // 4 < len(regs.record_fields) \
+            return (
+                "window"
+                if index < regs.depth and off // 4 < len(regs.record_fields)
                 else "unmapped"
+            )
         if word in self.fixed:
             return "fixed"
         if word in self.cfg:
@@ -174,8 +181,10 @@ class Model:
                     f = entry[0]
                     cur = _extend(entry[1], f["width"], f["signed"])
                     entry[1] = ((cur & ~mask) | (data & mask)) & ((1 << f["width"]) - 1)
+
             return allowed, apply
         if kind == "control":
+
             def apply(resp):
                 if strb & 1:
                     self.irq_en = data >> CONTROL_BITS["IRQ_EN"] & 1
@@ -183,18 +192,22 @@ class Model:
                         self.fresh = True
                     elif data & START:
                         self.fresh = False
+
             return (OKAY,), apply
         if kind == "status":
+
             def apply(resp):
                 if strb & 1:
                     if data & REFUSED:
                         self.refused = 0
                     if data & BUS_ERROR:
                         self.bus_error = 0
+
             return (OKAY,), apply
 
         def apply(resp):
             self.bus_error = 1
+
         return (SLVERR,), apply
 
     def read(self, word, busy):
@@ -203,8 +216,10 @@ class Model:
         kind = self.kind(word)
 
         def exact(expected):
-            return lambda v, keep: None if (v ^ expected) & keep == 0 else \
-                f"expected 0x{expected & keep:08X}"
+            return lambda v, keep: (
+                None if (v ^ expected) & keep == 0 else f"expected 0x{expected & keep:08X}"
+            )
+
         if kind == "unmapped":
             self.bus_error = 1
             return SLVERR, exact(0)
@@ -222,8 +237,11 @@ class Model:
 
             def form(v, keep):
                 if keep == MASK32 and _extend(v, f["width"], f["signed"]) != v:
-                    return f"not a {f['width']}-bit {'signed' if f['signed'] else 'unsigned'} " \
-                           f"field {f['name']}"
+                    return (
+                        f"not a {f['width']}-bit {'signed' if f['signed'] else 'unsigned'} "
+                        f"field {f['name']}"
+                    )
+
             return OKAY, form
         if kind == "cycles_hi":
             return OKAY, exact(0)
@@ -232,8 +250,12 @@ class Model:
                 return OKAY, exact(0)
             depth = self.regs.depth
             if kind == "count":
-                return OKAY, lambda v, keep: None if keep != MASK32 or v <= depth else \
-                    f"COUNT above DEPTH {depth}"
+                return (
+                    OKAY,
+                    lambda v, keep: (
+                        None if keep != MASK32 or v <= depth else f"COUNT above DEPTH {depth}"
+                    ),
+                )
             return OKAY, lambda v, keep: None
         # STATUS
         sticky = self.refused * REFUSED | self.bus_error * BUS_ERROR
@@ -244,12 +266,15 @@ class Model:
             if v >> 6:
                 return "bits 31:6 set"
             if v & (REFUSED | BUS_ERROR) != sticky & keep:
-                return f"REFUSED/BUS_ERROR 0x{v & (REFUSED | BUS_ERROR):02X}, expected " \
-                       f"0x{sticky & keep:02X}"
+                return (
+                    f"REFUSED/BUS_ERROR 0x{v & (REFUSED | BUS_ERROR):02X}, expected "
+                    f"0x{sticky & keep:02X}"
+                )
             if busy is not None and keep & BUSY and bool(v & BUSY) != busy:
                 return f"BUSY {v & BUSY}, but the busy port was {int(busy)}"
             if fresh and v & (RUN_BITS | BUSY):
                 return "BUSY/DONE/INCOMPLETE/IRQ set with no run since the reset"
+
         return OKAY, status
 
 
@@ -264,16 +289,20 @@ class Traffic(AxiBus):
             raise ValueError(f"Mutant must be one of {MUTANTS}, not {args['mutant']!r}")
         builtin = Scenario.from_dict(args["builtin"]).plan()
         d = args["regs"]
-        self.regs = RegisterMap(builtin.kinematics, n=d["n"], depth=d["depth"],
-                                index_bits=d["index_bits"], core_bits=d["core_bits"],
-                                coord_bits=d["coord_bits"],
-                                map_shape=d.get("map_shape"))
+        self.regs = RegisterMap(
+            builtin.kinematics,
+            n=d["n"],
+            depth=d["depth"],
+            index_bits=d["index_bits"],
+            core_bits=d["core_bits"],
+            coord_bits=d["coord_bits"],
+            map_shape=d.get("map_shape"),
+        )
         assert self.regs.as_dict() == d, "the register map differs from the design's"
-        self.model = Model(self.regs, args["info"], builtin, args["target_builtin"],
-                           args["mutant"])
+        self.model = Model(self.regs, args["info"], builtin, args["target_builtin"], args["mutant"])
         self.rng = random.Random(args["seed"])
         self.cycle = 0
-        self.busy_changed = 0                           # cycle of the last change of busy
+        self.busy_changed = 0  # cycle of the last change of busy
         self.busy_now = 0
 
     async def monitor_busy(self):
@@ -287,36 +316,46 @@ class Traffic(AxiBus):
 
     def set_pauses(self):
         m = self.master
-        chans = (m.write_if.aw_channel, m.write_if.w_channel, m.write_if.b_channel,
-                 m.read_if.ar_channel, m.read_if.r_channel)
+        chans = (
+            m.write_if.aw_channel,
+            m.write_if.w_channel,
+            m.write_if.b_channel,
+            m.read_if.ar_channel,
+            m.read_if.r_channel,
+        )
         for i, ch in enumerate(chans):
-            ch.set_pause_generator(pauses(random.Random(self.args["seed"] * 8 + i),
-                                          self.args["pause"]))
+            ch.set_pause_generator(
+                pauses(random.Random(self.args["seed"] * 8 + i), self.args["pause"])
+            )
 
     def address(self):
         """A word address from the whole aperture, weighted towards the interesting ones."""
         rng, regs, model = self.rng, self.regs, self.model
         r = rng.random()
-        if r < 0.08:                                    # runs and soft resets
+        if r < 0.08:  # runs and soft resets
             return REGISTERS["CONTROL"]
         if r < 0.30:
             return REGISTERS[rng.choice(list(REGISTERS))]
         if r < 0.55:
             return rng.choice(list(model.cfg))
-        if r < 0.62:                                    # holes and past the fixed registers
+        if r < 0.62:  # holes and past the fixed registers
             return 4 * rng.randrange(len(REGISTERS), CFG_BASE // 4)
-        if r < 0.70:                                    # configuration words past the fields
+        if r < 0.70:  # configuration words past the fields
             k = rng.randrange(regs.n)
-            return CFG_BASE + k * regs.cfg_stride + 4 * rng.randrange(
-                len(regs.config_fields), regs.cfg_stride // 4)
-        if r < 0.75:                                    # blocks of cores that do not exist
-            return 4 * rng.randrange((CFG_BASE + regs.n * regs.cfg_stride) // 4,
-                                     regs.rm_base // 4)
-        if r < 0.90:                                    # window slots below DEPTH
-            return regs.rm_base + rng.randrange(regs.depth) * regs.rm_stride + \
-                4 * rng.randrange(regs.rm_stride // 4)
-        return regs.rm_base + 4 * rng.randrange(regs.depth * regs.rm_stride // 4,
-                                                regs.rm_base // 4)
+            return (
+                CFG_BASE
+                + k * regs.cfg_stride
+                + 4 * rng.randrange(len(regs.config_fields), regs.cfg_stride // 4)
+            )
+        if r < 0.75:  # blocks of cores that do not exist
+            return 4 * rng.randrange((CFG_BASE + regs.n * regs.cfg_stride) // 4, regs.rm_base // 4)
+        if r < 0.90:  # window slots below DEPTH
+            return (
+                regs.rm_base
+                + rng.randrange(regs.depth) * regs.rm_stride
+                + 4 * rng.randrange(regs.rm_stride // 4)
+            )
+        return regs.rm_base + 4 * rng.randrange(regs.depth * regs.rm_stride // 4, regs.rm_base // 4)
 
     def write_value(self, word):
         rng = self.rng
@@ -337,10 +376,10 @@ class Traffic(AxiBus):
         word = self.address()
         offset, length = 0, 4
         r = rng.random()
-        if r < 0.15:                                    # misaligned
+        if r < 0.15:  # misaligned
             offset = rng.randint(1, 3)
             length = rng.randint(1, 4 - offset)
-        elif r < 0.22:                                  # aligned, partial
+        elif r < 0.22:  # aligned, partial
             length = rng.randint(1, 3)
         addr = word + offset
         strb = ((1 << length) - 1) << offset
@@ -353,10 +392,14 @@ class Traffic(AxiBus):
         if rng.random() < 0.5:
             out["writes"] += 1
             data = self.write_value(word)
-            busy_idle = model.kind(word) == "control" and strb & 1 and data & START and \
-                not data & SOFT_RESET and not self.busy_now
-            payload = (data >> (8 * offset) & ((1 << (8 * length)) - 1)).to_bytes(length,
-                                                                                   "little")
+            busy_idle = (
+                model.kind(word) == "control"
+                and strb & 1
+                and data & START
+                and not data & SOFT_RESET
+                and not self.busy_now
+            )
+            payload = (data >> (8 * offset) & ((1 << (8 * length)) - 1)).to_bytes(length, "little")
             r = await with_timeout(self.master.write(addr, payload), *timeout)
             resp = int(r.resp)
             busy = None if self.busy_changed >= c0 else bool(self.busy_now)
@@ -364,15 +407,19 @@ class Traffic(AxiBus):
             if model.mutant == "misaligned" and misaligned:
                 allowed = (SLVERR,)
             if resp not in allowed:
-                self.mismatch(out, f"write 0x{addr:X} [{length}] = 0x{data:08X} answered "
-                                   f"{resp:#04b}, expected {' or '.join(map(str, allowed))}")
+                self.mismatch(
+                    out,
+                    f"write 0x{addr:X} [{length}] = 0x{data:08X} answered "
+                    f"{resp:#04b}, expected {' or '.join(map(str, allowed))}",
+                )
             apply(resp)
             if model.kind(word) in ("cfg", "target"):
                 out["ambiguous"] += busy is None
                 out["refused"] += resp == SLVERR
             out["runs"] += bool(busy_idle)
-            out["soft_resets"] += bool(model.kind(word) == "control" and strb & 1 and
-                                       data & SOFT_RESET)
+            out["soft_resets"] += bool(
+                model.kind(word) == "control" and strb & 1 and data & SOFT_RESET
+            )
         else:
             out["reads"] += 1
             r = await with_timeout(self.master.read(addr, length), *timeout)
@@ -383,8 +430,10 @@ class Traffic(AxiBus):
                 expected = SLVERR
             got = bytes(r.data)
             if resp != expected:
-                self.mismatch(out, f"read 0x{addr:X} [{length}] answered {resp:#04b}, "
-                                   f"expected {expected:#04b}")
+                self.mismatch(
+                    out,
+                    f"read 0x{addr:X} [{length}] answered {resp:#04b}, expected {expected:#04b}",
+                )
             elif len(got) != length:
                 self.mismatch(out, f"read 0x{addr:X} returned {len(got)} bytes, not {length}")
             else:
@@ -414,16 +463,29 @@ async def random_traffic(dut):
     await b.reset()
     cocotb.start_soon(b.monitor_busy())
     b.set_pauses()
-    out = {k: 0 for k in ("transactions", "reads", "writes", "slverr", "refused",
-                          "misaligned", "unmapped", "ambiguous", "runs", "soft_resets",
-                          "mismatches")}
+    out = {
+        k: 0
+        for k in (
+            "transactions",
+            "reads",
+            "writes",
+            "slverr",
+            "refused",
+            "misaligned",
+            "unmapped",
+            "ambiguous",
+            "runs",
+            "soft_resets",
+            "mismatches",
+        )
+    }
     out["examples"] = []
     limit = max(100_000, 400 * b.args["transactions"]) * 10
     out["hang"] = False
     try:
         await with_timeout(b.traffic(out), limit, "ns")
     except SimTimeoutError:
-        out["hang"] = True                  # the watchdog: report, then fail the test
+        out["hang"] = True  # the watchdog: report, then fail the test
         raise
     finally:
         out["cycles"] = b.cycle

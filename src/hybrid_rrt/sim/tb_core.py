@@ -33,9 +33,15 @@ from . import tb_args, tb_output
 from .hdl import pack
 from .streams import StreamRules, cocotb_monitor
 
-ARGS = {"core": 0, "core_bits": None, "unroll": DEFAULT_UNROLL, "mode": "records",
-        "nodes": 64,
-        "ready_prob": 1.0, "seed": 1}
+ARGS = {
+    "core": 0,
+    "core_bits": None,
+    "unroll": DEFAULT_UNROLL,
+    "mode": "records",
+    "nodes": 64,
+    "ready_prob": 1.0,
+    "seed": 1,
+}
 
 PERIOD_NS = 10
 
@@ -47,8 +53,9 @@ class CoreTB:
         plan = Scenario.from_dict(args["scenario"]).plan()
         self.cfg = plan.configs[args["core"]]
         self.kin = self.cfg.kinematics
-        self.core = RrtCore.from_config(self.cfg, core_bits=args["core_bits"],
-                                        unroll=args["unroll"])
+        self.core = RrtCore.from_config(
+            self.cfg, core_bits=args["core_bits"], unroll=args["unroll"]
+        )
         self.model = ModelCore(self.cfg)
         dut._log.info(f"backpressure seed: {args['seed']}")
         self.rng = random.Random(args["seed"])
@@ -65,9 +72,17 @@ class CoreTB:
         dut = self.dut
         cocotb.start_soon(Clock(dut.clk, PERIOD_NS, unit="ns").start())
         cocotb.start_soon(self._count())
-        cocotb.start_soon(cocotb_monitor(dut.clk, dut.nodes__valid, dut.nodes__ready,
-                                         dut.nodes__payload, "nodes", rst=dut.rst,
-                                         rules=self.rules))
+        cocotb.start_soon(
+            cocotb_monitor(
+                dut.clk,
+                dut.nodes__valid,
+                dut.nodes__ready,
+                dut.nodes__payload,
+                "nodes",
+                rst=dut.rst,
+                rules=self.rules,
+            )
+        )
         dut.start.value = 0
         dut.stop.value = 0
         dut.nodes__ready.value = 0
@@ -87,8 +102,13 @@ class CoreTB:
         return self.cycle
 
     def decode(self, value):
-        return record_from_int(value, self.kin, index_bits=self.core.index_bits,
-                               core_bits=self.core.core_bits, coord_bits=self.core.coord_bits)
+        return record_from_int(
+            value,
+            self.kin,
+            index_bits=self.core.index_bits,
+            core_bits=self.core.core_bits,
+            coord_bits=self.core.coord_bits,
+        )
 
     def score(self, rec):
         """The scoreboard: the record must be the model's record of the same index."""
@@ -117,7 +137,7 @@ class CoreTB:
         while len(stamps) < count:
             ready = self.rng.random() < ready_prob
             dut.nodes__ready.value = int(ready)
-            await ReadOnly()                     # this cycle's handshake, before the edge
+            await ReadOnly()  # this cycle's handshake, before the edge
             if ready and dut.nodes__valid.value == 1:
                 self.score(self.decode(int(dut.nodes__payload.value)))
                 stamps.append(self.cycle + 1)
@@ -140,8 +160,13 @@ async def core(dut):
     t0 = await tb.start()
     if mode == "records":
         stamps = await tb.collect(nodes, ready_prob)
-        tb_output(nodes=len(tb.records), start_cycle=t0, stamps=stamps,
-                  transfers=tb.rules.transfers, stalls=tb.rules.stalls)
+        tb_output(
+            nodes=len(tb.records),
+            start_cycle=t0,
+            stamps=stamps,
+            transfers=tb.rules.transfers,
+            stalls=tb.rules.stalls,
+        )
     elif mode == "full":
         cap = tb.cfg.capacity
         await tb.collect(cap, ready_prob)
@@ -155,19 +180,28 @@ async def core(dut):
         tb.model.grow(cap)
         assert int(dut.samples.value) == tb.model.stats.samples
         assert int(dut.rejections.value) == tb.model.stats.rejections
-        tb_output(nodes=len(tb.records), samples=int(dut.samples.value),
-                  transfers=tb.rules.transfers, stalls=tb.rules.stalls)
+        tb_output(
+            nodes=len(tb.records),
+            samples=int(dut.samples.value),
+            transfers=tb.rules.transfers,
+            stalls=tb.rules.stalls,
+        )
     elif mode == "reset":
         half = max(1, nodes // 2)
         await tb.collect(half, ready_prob)
-        await tb.reset(cycles=5)                 # in the middle of a run
+        await tb.reset(cycles=5)  # in the middle of a run
         assert dut.busy.value == 0 and dut.done.value == 0
         tb.records = []
         tb.model = ModelCore(tb.cfg)
         await tb.start()
-        await tb.collect(nodes, ready_prob)      # the sequence starts over, from the root
+        await tb.collect(nodes, ready_prob)  # the sequence starts over, from the root
         tb_output(nodes=len(tb.records))
     elif mode == "cycles":
         stamps = await tb.collect(nodes, 1.0, timeout_cycles=2000 * nodes + 200_000)
-        tb_output(nodes=len(tb.records), start_cycle=t0, stamps=stamps,
-                  samples=int(dut.samples.value), rejections=int(dut.rejections.value))
+        tb_output(
+            nodes=len(tb.records),
+            start_cycle=t0,
+            stamps=stamps,
+            samples=int(dut.samples.value),
+            rejections=int(dut.rejections.value),
+        )

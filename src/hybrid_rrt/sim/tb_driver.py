@@ -67,8 +67,13 @@ from ..scenario import Scenario
 from . import tb_args, tb_output
 from .tb_axi import AxiBus
 
-__all__ = ["HOST_ACCESS_H", "HOST_ACCESS_C", "HOST_CFLAGS", "build_host_library",
-           "driver_error_codes"]
+__all__ = [
+    "HOST_ACCESS_H",
+    "HOST_ACCESS_C",
+    "HOST_CFLAGS",
+    "build_host_library",
+    "driver_error_codes",
+]
 
 #: Forced into every host compilation of the driver (``-include``).
 HOST_ACCESS_H = """\
@@ -156,11 +161,24 @@ def build_host_library(tree, out, *, defines=None, cc=None):
     (out / "rrt_host_access.h").write_text(HOST_ACCESS_H)
     (out / "rrt_host_access.c").write_text(HOST_ACCESS_C)
     lib = out / "librrt_host.so"
-    cmd = [cc, *HOST_CFLAGS, "-include", str(out / "rrt_host_access.h"), "-I", str(tree),
-           "-I", str(out)]
+    cmd = [
+        cc,
+        *HOST_CFLAGS,
+        "-include",
+        str(out / "rrt_host_access.h"),
+        "-I",
+        str(tree),
+        "-I",
+        str(out),
+    ]
     cmd += [f"-D{k}={v}" for k, v in (defines or {}).items()]
-    cmd += [str(tree / "rrt_driver.c"), str(tree / "rrt_example.c"),
-            str(out / "rrt_host_access.c"), "-o", str(lib)]
+    cmd += [
+        str(tree / "rrt_driver.c"),
+        str(tree / "rrt_example.c"),
+        str(out / "rrt_host_access.c"),
+        "-o",
+        str(lib),
+    ]
     subprocess.run(cmd, check=True, capture_output=True, text=True)
     return lib
 
@@ -185,9 +203,8 @@ REFUSED = 1 << STATUS_BITS["REFUSED"]
 BUS_ERROR = 1 << STATUS_BITS["BUS_ERROR"]
 IRQ_EN = 1 << CONTROL_BITS["IRQ_EN"]
 
-UPTR = ctypes.c_size_t                                  # uintptr_t
-READ_FN = ctypes.CFUNCTYPE(ctypes.c_int, UPTR, ctypes.c_uint32,
-                           ctypes.POINTER(ctypes.c_uint32))
+UPTR = ctypes.c_size_t  # uintptr_t
+READ_FN = ctypes.CFUNCTYPE(ctypes.c_int, UPTR, ctypes.c_uint32, ctypes.POINTER(ctypes.c_uint32))
 WRITE_FN = ctypes.CFUNCTYPE(ctypes.c_int, UPTR, ctypes.c_uint32, ctypes.c_uint32)
 IDLE_FN = ctypes.CFUNCTYPE(None, UPTR)
 
@@ -201,29 +218,39 @@ class Bench(AxiBus):
         self.args = args
         self.plan = Scenario.from_dict(args["scenario"]).plan()
         d = args["regs"]
-        self.regs = RegisterMap(self.plan.kinematics, n=d["n"], depth=d["depth"],
-                                index_bits=d["index_bits"], core_bits=d["core_bits"],
-                                coord_bits=d["coord_bits"],
-                                map_shape=d.get("map_shape"))
+        self.regs = RegisterMap(
+            self.plan.kinematics,
+            n=d["n"],
+            depth=d["depth"],
+            index_bits=d["index_bits"],
+            core_bits=d["core_bits"],
+            coord_bits=d["coord_bits"],
+            map_shape=d.get("map_shape"),
+        )
         self.codes = driver_error_codes(Path(args["driver_header"]).read_text())
         self.base = args["base"]
         self.master = None
-        self.log = []                   # (kind, offset, value, resp) of every C access
-        self.error = None               # the first exception inside a callback
+        self.log = []  # (kind, offset, value, resp) of every C access
+        self.error = None  # the first exception inside a callback
         self.lib = ctypes.CDLL(args["library"])
         self._declare()
-        self._callbacks = (READ_FN(self._c_read), WRITE_FN(self._c_write),
-                           IDLE_FN(self._c_idle))
+        self._callbacks = (READ_FN(self._c_read), WRITE_FN(self._c_write), IDLE_FN(self._c_idle))
         self.lib.rrt_host_connect(*self._callbacks)
 
     def _declare(self):
         lib, u32, p32 = self.lib, ctypes.c_uint32, ctypes.POINTER(ctypes.c_uint32)
         sigs = {
-            "main": [], "rrt_read": [UPTR, u32, p32], "rrt_write": [UPTR, u32, u32],
-            "rrt_probe": [UPTR], "rrt_status": [UPTR, p32], "rrt_clear_status": [UPTR],
-            "rrt_configure_core": [UPTR, u32, p32], "rrt_set_target": [UPTR, u32],
+            "main": [],
+            "rrt_read": [UPTR, u32, p32],
+            "rrt_write": [UPTR, u32, u32],
+            "rrt_probe": [UPTR],
+            "rrt_status": [UPTR, p32],
+            "rrt_clear_status": [UPTR],
+            "rrt_configure_core": [UPTR, u32, p32],
+            "rrt_set_target": [UPTR, u32],
             "rrt_start": [UPTR, ctypes.c_int],
-            "rrt_wait_done": [UPTR, u32, p32], "rrt_count": [UPTR, p32],
+            "rrt_wait_done": [UPTR, u32, p32],
+            "rrt_count": [UPTR, p32],
             "rrt_soft_reset": [UPTR, ctypes.c_int],
         }
         for name, argtypes in sigs.items():
@@ -234,13 +261,24 @@ class Bench(AxiBus):
         n, s = self.regs.n, len(self.regs.record_fields) - 3
 
         class Result(ctypes.Structure):
-            _fields_ = [("error", ctypes.c_int32), ("status", u32),
-                        ("cycles", ctypes.c_uint64), ("count", u32), ("read", u32),
-                        ("seeds", u32 * n), ("nodes_per_core", u32 * n)]
+            _fields_ = [
+                ("error", ctypes.c_int32),
+                ("status", u32),
+                ("cycles", ctypes.c_uint64),
+                ("count", u32),
+                ("read", u32),
+                ("seeds", u32 * n),
+                ("nodes_per_core", u32 * n),
+            ]
 
         class Record(ctypes.Structure):
-            _fields_ = [("core", u32), ("index", u32), ("parent", u32),
-                        ("state", ctypes.c_int32 * s)]
+            _fields_ = [
+                ("core", u32),
+                ("index", u32),
+                ("parent", u32),
+                ("state", ctypes.c_int32 * s),
+            ]
+
         self.Record = Record
         lib.rrt_read_record.argtypes = [UPTR, u32, ctypes.POINTER(Record)]
         lib.rrt_read_record.restype = ctypes.c_int
@@ -258,7 +296,7 @@ class Bench(AxiBus):
             value_p[0] = value
             self.log.append(("R", off, value, resp))
             return resp
-        except BaseException as exc:                        # noqa: BLE001
+        except BaseException as exc:  # noqa: BLE001
             self.error = self.error or exc
             return -1
 
@@ -268,14 +306,14 @@ class Bench(AxiBus):
             resp = resume(self.write)(off, value)
             self.log.append(("W", off, value, resp))
             return resp
-        except BaseException as exc:                        # noqa: BLE001
+        except BaseException as exc:  # noqa: BLE001
             self.error = self.error or exc
             return -1
 
     def _c_idle(self, base):
         try:
             resume(self._idle)()
-        except BaseException as exc:                        # noqa: BLE001
+        except BaseException as exc:  # noqa: BLE001
             self.error = self.error or exc
 
     async def call(self, name, *args):
@@ -284,6 +322,7 @@ class Bench(AxiBus):
 
         def blocking():
             return fn(*args)
+
         blocking.__qualname__ = f"c_{name}"
         limit = 10 * self.args["max_cycles"]
         rc = await with_timeout(bridge(blocking)(), limit, "ns")
@@ -294,6 +333,7 @@ class Bench(AxiBus):
     def code(self, name):
         return self.codes[name]
 
+
 async def count_busy(dut, box):
     """Count the clock periods ``busy`` is high (what the cycle counter must equal)."""
     while True:
@@ -302,9 +342,11 @@ async def count_busy(dut, box):
         if int(dut.busy.value):
             box[0] += 1
 
+
 async def watch_irq(dut, box):
     await RisingEdge(dut.irq)
     box[0] = True
+
 
 @cocotb.test()
 async def example_main(dut):
@@ -312,8 +354,7 @@ async def example_main(dut):
     await b.reset()
     regs = b.regs
     busy, irq = [0], [False]
-    monitors = [cocotb.start_soon(count_busy(dut, busy)),
-                cocotb.start_soon(watch_irq(dut, irq))]
+    monitors = [cocotb.start_soon(count_busy(dut, busy)), cocotb.start_soon(watch_irq(dut, irq))]
     rc = await b.call("main")
     for m in monitors:
         m.cancel()
@@ -329,13 +370,14 @@ async def example_main(dut):
         assert got == want[k], f"core {k}'s seed register holds {got:#x}"
     assert await b.read_ok(REGISTERS["TARGET"]) == target
     assert res.count == target and res.read == target, (res.count, res.read)
-    assert res.cycles == busy[0] and res.cycles > 0, \
+    assert res.cycles == busy[0] and res.cycles > 0, (
         f"the C read {res.cycles} cycles, BUSY was high {busy[0]}"
+    )
     assert res.status == DONE, f"STATUS {res.status:#x} after the example"
     assert irq[0], "the interrupt line never rose"
     assert int(dut.irq.value) == 0, "the example's STATUS.IRQ write did not drop the line"
     assert await b.read_ok(REGISTERS["CONTROL"]) == IRQ_EN
-    records = [(r.core, r.index, r.parent, tuple(r.state)) for r in b.roadmap[:res.read]]
+    records = [(r.core, r.index, r.parent, tuple(r.state)) for r in b.roadmap[: res.read]]
     per_core = [sum(1 for r in records if r[0] == k) for k in range(regs.n)]
     assert list(res.nodes_per_core) == per_core, (list(res.nodes_per_core), per_core)
     assert min(per_core) > 0, per_core
@@ -344,14 +386,19 @@ async def example_main(dut):
     assert check.ok, f"the roadmap the C read differs from the model: {check.errors[:3]}"
     # the records the C read are the window's (read here through cocotbext-axi)
     for i in (0, res.read // 2, res.read - 1):
-        words = [await b.read_ok(regs.record_address(i, f["name"]))
-                 for f in regs.record_fields]
+        words = [await b.read_ok(regs.record_address(i, f["name"])) for f in regs.record_fields]
         assert regs.decode_record(words) == records[i], f"record {i}"
     writes = [e for e in b.log if e[0] == "W"]
     assert all(e[3] == OKAY for e in b.log), [e for e in b.log if e[3] != OKAY][:3]
     assert len(writes) >= regs.n * (len(regs.config_fields) + 1) + 3, len(writes)
-    tb_output(cycles=res.cycles, count=res.count, nodes_per_core=per_core,
-              accesses=len(b.log), example_main_ok=True)
+    tb_output(
+        cycles=res.cycles,
+        count=res.count,
+        nodes_per_core=per_core,
+        accesses=len(b.log),
+        example_main_ok=True,
+    )
+
 
 @cocotb.test()
 async def driver_errors(dut):
@@ -375,8 +422,7 @@ async def driver_errors(dut):
     # beyond DEPTH: refused by the driver, no access
     n_log = len(b.log)
     rec = b.Record()
-    assert await b.call("rrt_read_record", base, regs.depth,
-                        ctypes.byref(rec)) == b.code("RANGE")
+    assert await b.call("rrt_read_record", base, regs.depth, ctypes.byref(rec)) == b.code("RANGE")
     assert len(b.log) == n_log
     # a run in progress: the driver refuses configuration before the slave would
     assert await b.call("rrt_start", base, 1) == b.code("OK")

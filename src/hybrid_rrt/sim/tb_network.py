@@ -39,12 +39,12 @@ class Producer:
         self.count = count
         self.rng = rng
         self.sent = 0
-        self.holding = False            # valid is high with a record not yet taken
+        self.holding = False  # valid is high with a record not yet taken
 
     def offer(self, cycle, all_at_once):
         """Drive this cycle's valid and payload (before the edge); returns valid."""
         if self.holding:
-            return True                 # the stream rule: keep valid and the record
+            return True  # the stream rule: keep valid and the record
         if self.sent >= self.count:
             self.valid.value = 0
             return False
@@ -72,14 +72,29 @@ async def network(dut):
     dut._log.info(f"producer seed: {seed}")
     cocotb.start_soon(Clock(dut.clk, 10, unit="ns").start())
     for k in range(n):
-        cocotb.start_soon(cocotb_monitor(
-            dut.clk, getattr(dut, f"i__{k}__valid"), getattr(dut, f"i__{k}__ready"),
-            getattr(dut, f"i__{k}__payload"), f"producer {k}", rst=dut.rst))
+        cocotb.start_soon(
+            cocotb_monitor(
+                dut.clk,
+                getattr(dut, f"i__{k}__valid"),
+                getattr(dut, f"i__{k}__ready"),
+                getattr(dut, f"i__{k}__payload"),
+                f"producer {k}",
+                rst=dut.rst,
+            )
+        )
     taps = [StreamRules(f"roadmap input {p}") for p in range(args["ports"])]
     for p, rules in enumerate(taps):
-        cocotb.start_soon(cocotb_monitor(
-            dut.clk, getattr(dut, f"tap{p}_valid"), getattr(dut, f"tap{p}_ready"),
-            getattr(dut, f"tap{p}_payload"), rules.name, rst=dut.rst, rules=rules))
+        cocotb.start_soon(
+            cocotb_monitor(
+                dut.clk,
+                getattr(dut, f"tap{p}_valid"),
+                getattr(dut, f"tap{p}_ready"),
+                getattr(dut, f"tap{p}_payload"),
+                rules.name,
+                rst=dut.rst,
+                rules=rules,
+            )
+        )
     dut.rst.value = 1
     dut.clear.value = 0
     dut.r_addr.value = 0
@@ -93,7 +108,7 @@ async def network(dut):
     cycle = 0
     limit = 50 * n * per + 2000
     while cycle < limit:
-        everyone = 200 <= cycle < 260                     # all producers request at once
+        everyone = 200 <= cycle < 260  # all producers request at once
         offered = [p.offer(cycle, everyone) for p in producers]
         await ReadOnly()
         for p, o in zip(producers, offered):
@@ -105,9 +120,9 @@ async def network(dut):
         if full or all(p.sent >= p.count for p in producers):
             break
     for p in producers:
-        if not p.holding:               # an offer the full network never took stays up
+        if not p.holding:  # an offer the full network never took stays up
             p.valid.value = 0
-    await ClockCycles(dut.clk, 40)                       # let the tree drain into the roadmap
+    await ClockCycles(dut.clk, 40)  # let the tree drain into the roadmap
     await ReadOnly()
     count = int(dut.count.value)
     sent = sum(p.sent for p in producers)
@@ -121,5 +136,11 @@ async def network(dut):
             assert len(mine) == p.sent, f"producer {p.k}: {p.sent} sent, {len(mine)} stored"
     monitored = [r.transfers for r in taps]
     assert sum(monitored) == count, f"the monitors saw {monitored} transfers, count {count}"
-    tb_output(count=count, sent=sent, cycles=cycle, seed=seed, monitored=monitored,
-              per_producer=[sum(1 for v in got if v >> 16 == p.k) for p in producers])
+    tb_output(
+        count=count,
+        sent=sent,
+        cycles=cycle,
+        seed=seed,
+        monitored=monitored,
+        per_producer=[sum(1 for v in got if v >> 16 == p.k) for p in producers],
+    )

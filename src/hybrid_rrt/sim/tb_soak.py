@@ -23,8 +23,7 @@ PER_CORE = ("sent", "issued", "received", "in_order", "ahead", "behind")
 
 
 def _read(dut, n):
-    out = {what: [int(getattr(dut, f"{what}_{k}").value) for k in range(n)]
-           for what in PER_CORE}
+    out = {what: [int(getattr(dut, f"{what}_{k}").value) for k in range(n)] for what in PER_CORE}
     for what in ("cycles", "last_store", "fills", "stall_cycles", "misrouted", "rule_errors"):
         out[what] = int(getattr(dut, what).value)
     return out

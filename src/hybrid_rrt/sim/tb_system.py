@@ -20,16 +20,26 @@ from ..model import check_roadmap
 from ..scenario import Scenario
 from . import read_roadmap, tb_args, tb_output
 
-OPTIONAL = {"settle": 20000, "max_cycles": 50_000_000, "check": True, "assert_match": True,
-            "assert_complete": True, "arch": None, "m": None, "comb_cores": None, "unroll": None}
+OPTIONAL = {
+    "settle": 20000,
+    "max_cycles": 50_000_000,
+    "check": True,
+    "assert_match": True,
+    "assert_complete": True,
+    "arch": None,
+    "m": None,
+    "comb_cores": None,
+    "unroll": None,
+}
 
 
 @cocotb.test()
 async def system(dut):
-    args = tb_args(required=("scenario", "target", "record_widths"),
-                   optional=OPTIONAL)
-    dut._log.info(f"design: arch {args['arch']}, M {args['m']}, comb_cores "
-                  f"{args['comb_cores']}, unroll {args['unroll']}")
+    args = tb_args(required=("scenario", "target", "record_widths"), optional=OPTIONAL)
+    dut._log.info(
+        f"design: arch {args['arch']}, M {args['m']}, comb_cores "
+        f"{args['comb_cores']}, unroll {args['unroll']}"
+    )
     plan = Scenario.from_dict(args["scenario"]).plan()
     kin = plan.kinematics
     target = args["target"]
@@ -43,7 +53,7 @@ async def system(dut):
         getattr(dut, f"seeds__{k}").value = cfg.seed
     await ClockCycles(dut.clk, 3)
     dut.rst.value = 0
-    await ClockCycles(dut.clk, args["settle"])   # cores clear their box tables
+    await ClockCycles(dut.clk, args["settle"])  # cores clear their box tables
     dut.start.value = 1
     await RisingEdge(dut.clk)
     dut.start.value = 0
@@ -53,14 +63,12 @@ async def system(dut):
     cycles = int(dut.cycles.value)
     count = int(dut.count.value)
     incomplete = bool(int(dut.incomplete.value))
-    records = [record_from_int(w, kin, **widths)
-               for w in await read_roadmap(dut, count)]
+    records = [record_from_int(w, kin, **widths) for w in await read_roadmap(dut, count)]
     per_core = [0] * plan.n
     for r in records:
         if 0 <= r.core < plan.n:
             per_core[r.core] += 1
-    out = {"cycles": cycles, "nodes": count, "nodes_per_core": per_core,
-           "incomplete": incomplete}
+    out = {"cycles": cycles, "nodes": count, "nodes_per_core": per_core, "incomplete": incomplete}
     if args["check"]:
         res = check_roadmap(records, plan)
         out["match"] = res.ok

@@ -54,7 +54,7 @@ async def read_roadmap_pipelined(dut, count: int) -> list[int]:
     dut.r_addr.value = 0
     words = []
     for a in range(1, count + 1):
-        await RisingEdge(dut.clk)            # the port registers address a - 1 here
+        await RisingEdge(dut.clk)  # the port registers address a - 1 here
         if a < count:
             dut.r_addr.value = a
         await ReadOnly()
@@ -65,11 +65,16 @@ async def read_roadmap_pipelined(dut, count: int) -> list[int]:
 @cocotb.test()
 async def system_fast(dut):
     args = tb_args(required=("scenario", "target", "record_widths"), optional=OPTIONAL)
-    dut._log.info(f"design: arch {args['arch']}, M {args['m']}, comb_cores "
-                  f"{args['comb_cores']}, unroll {args['unroll']} (fast path)")
+    dut._log.info(
+        f"design: arch {args['arch']}, M {args['m']}, comb_cores "
+        f"{args['comb_cores']}, unroll {args['unroll']} (fast path)"
+    )
     plan = Scenario.from_dict(args["scenario"]).plan()
-    check_plan = (plan if args["check_scenario"] is None
-                  else Scenario.from_dict(args["check_scenario"]).plan())
+    check_plan = (
+        plan
+        if args["check_scenario"] is None
+        else Scenario.from_dict(args["check_scenario"]).plan()
+    )
     kin = plan.kinematics
     target = args["target"]
     widths = args["record_widths"]
@@ -85,7 +90,7 @@ async def system_fast(dut):
     await ClockCycles(dut.clk, 3)
     dut.rst.value = 0
     # the settle-th edge from here, as tb_system's ClockCycles(settle), without a wake-up per edge
-    await Timer(args["settle"] * PERIOD_NS - 1, "ns")   # cores clear their box tables
+    await Timer(args["settle"] * PERIOD_NS - 1, "ns")  # cores clear their box tables
     await RisingEdge(dut.clk)
     dut.start.value = 1
     await RisingEdge(dut.clk)
@@ -101,16 +106,14 @@ async def system_fast(dut):
     count = int(dut.count.value)
     incomplete = bool(int(dut.incomplete.value))
     t2 = time.perf_counter()
-    records = [record_from_int(w, kin, **widths)
-               for w in await read_roadmap_pipelined(dut, count)]
+    records = [record_from_int(w, kin, **widths) for w in await read_roadmap_pipelined(dut, count)]
     t3 = time.perf_counter()
     wall["read"] = t3 - t2
     per_core = [0] * plan.n
     for r in records:
         if 0 <= r.core < plan.n:
             per_core[r.core] += 1
-    out = {"cycles": cycles, "nodes": count, "nodes_per_core": per_core,
-           "incomplete": incomplete}
+    out = {"cycles": cycles, "nodes": count, "nodes_per_core": per_core, "incomplete": incomplete}
     if args["check"]:
         res = check_roadmap(records, check_plan)
         out["match"] = res.ok

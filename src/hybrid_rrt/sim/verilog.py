@@ -24,8 +24,9 @@ from ..verilog import emit_verilog
 
 __all__ = ["emit_verilog", "fix_time0", "compact_inits"]
 
-_KICK = re.compile(r"^(\s*)reg (\\\$auto\$verilog_backend\.cc:\d+:dump_module\$\d+)\s+= 0;$",
-                   re.MULTILINE)
+_KICK = re.compile(
+    r"^(\s*)reg (\\\$auto\$verilog_backend\.cc:\d+:dump_module\$\d+)\s+= 0;$", re.MULTILINE
+)
 
 
 def fix_time0(text: str) -> str:
@@ -35,9 +36,12 @@ def fix_time0(text: str) -> str:
 
 _INIT_BLOCK = re.compile(
     r"^(?P<indent>[ \t]*)initial begin\n(?P<body>(?:[ \t]*(?:\\\S+ |[A-Za-z_][\w$]*)"
-    r"\[\d+\] = \d+'h[0-9a-fA-F]+;\n)+)[ \t]*end\n", re.MULTILINE)
-_INIT_LINE = re.compile(r"^[ \t]*(\\\S+ |[A-Za-z_][\w$]*)\[(\d+)\] = \d+'h([0-9a-fA-F]+);$",
-                        re.MULTILINE)
+    r"\[\d+\] = \d+'h[0-9a-fA-F]+;\n)+)[ \t]*end\n",
+    re.MULTILINE,
+)
+_INIT_LINE = re.compile(
+    r"^[ \t]*(\\\S+ |[A-Za-z_][\w$]*)\[(\d+)\] = \d+'h([0-9a-fA-F]+);$", re.MULTILINE
+)
 
 
 def compact_inits(text: str, directory: str | os.PathLike) -> str:
@@ -52,13 +56,15 @@ def compact_inits(text: str, directory: str | os.PathLike) -> str:
     def repl(mt):
         words = _INIT_LINE.findall(mt.group("body"))
         name = words[0][0]
-        if any(w[0] != name for w in words) or \
-                [int(w[1]) for w in words] != list(range(len(words))):
-            return mt.group(0)                  # not a plain 0..N-1 initialiser: keep it
+        if any(w[0] != name for w in words) or [int(w[1]) for w in words] != list(
+            range(len(words))
+        ):
+            return mt.group(0)  # not a plain 0..N-1 initialiser: keep it
         data = "\n".join(w[2] for w in words) + "\n"
         digest = hashlib.sha1(data.encode()).hexdigest()[:16]
         path = directory / f"init_{digest}.hex"
         if not path.exists():
             path.write_text(data)
         return f'{mt.group("indent")}initial $readmemh("{path}", {name});\n'
+
     return _INIT_BLOCK.sub(repl, text)

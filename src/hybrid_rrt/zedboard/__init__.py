@@ -18,10 +18,28 @@
 The repository's ``hdl/zedboard/`` is this tree for :func:`default_design`.
 """
 
-from .tree import (DEFAULT_BASE_ADDRESS, DEFAULT_SCENARIO, TREE_FILES, VivadoMissing,
-                   ZedboardDesign, build_files, check_vivado, default_design, run_vivado,
-                   write_tree)
+from .tree import (
+    DEFAULT_BASE_ADDRESS,
+    DEFAULT_SCENARIO,
+    TREE_FILES,
+    VivadoMissing,
+    ZedboardDesign,
+    build_files,
+    check_vivado,
+    default_design,
+    run_vivado,
+    write_tree,
+)
 
-__all__ = ["ZedboardDesign", "default_design", "build_files", "write_tree", "check_vivado",
-           "run_vivado", "VivadoMissing", "DEFAULT_BASE_ADDRESS", "DEFAULT_SCENARIO",
-           "TREE_FILES"]
+__all__ = [
+    "ZedboardDesign",
+    "default_design",
+    "build_files",
+    "write_tree",
+    "check_vivado",
+    "run_vivado",
+    "VivadoMissing",
+    "DEFAULT_BASE_ADDRESS",
+    "DEFAULT_SCENARIO",
+    "TREE_FILES",
+]

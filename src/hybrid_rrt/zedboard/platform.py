@@ -20,6 +20,7 @@ _cache = {}
 def zedboard_platform_class():
     """``ZedBoardPlatform`` of ``boards/zedboard.py`` (the installed :mod:`hybrid_rrt.boards`)."""
     from ..boards import ZedBoardPlatform
+
     return ZedBoardPlatform
 
 
@@ -28,6 +29,7 @@ def ps_platform(vadj="1.8"):
     PS's DDR and FIXED_IO pins of the block design)."""
     base = zedboard_platform_class()
     if "ps_class" not in _cache:
+
         class ZedBoardPsPlatform(base):
             """:class:`ZedBoardPlatform` for a top with Zynq PS ports (no package pins here)."""
 
@@ -35,11 +37,12 @@ def ps_platform(vadj="1.8"):
                 for name, port, _dir in self._design.ports:
                     metas = port.metadata
                     if all(meta is None for meta in metas):
-                        continue                # a PS pin: the PS7 IP places it
+                        continue  # a PS pin: the PS7 IP places it
                     if len(port) == 1:
                         yield name, metas[0].name, metas[0].attrs
                     else:
                         for bit, meta in enumerate(metas):
                             yield f"{name}[{bit}]", meta.name, meta.attrs
+
         _cache["ps_class"] = ZedBoardPsPlatform
     return _cache["ps_class"](vadj=vadj)

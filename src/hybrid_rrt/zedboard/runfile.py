@@ -48,8 +48,17 @@ from ..gateware.regmap import ID_VALUE, KINEMATICS_CODES, config_fields, config_
 from ..maps.grid import MapError, OccupancyGrid
 from ..model.explore import plan_exploration
 
-__all__ = ["MAGIC", "VERSION", "HEADER_WORDS", "runtime_plan", "run_words", "parse_run",
-           "write_run", "c_array", "fit_to_grid"]
+__all__ = [
+    "MAGIC",
+    "VERSION",
+    "HEADER_WORDS",
+    "runtime_plan",
+    "run_words",
+    "parse_run",
+    "write_run",
+    "c_array",
+    "fit_to_grid",
+]
 
 MAGIC = int.from_bytes(b"RRUN", "little")
 VERSION = 1
@@ -61,18 +70,21 @@ def fit_to_grid(grid, shape):
     larger than ``shape`` on any axis is a :class:`MapError`."""
     shape = tuple(int(s) for s in shape)
     if grid.ndim != len(shape):
-        raise MapError(f"Map {grid.name!r} is {grid.ndim}-D; the design's grid "
-                       f"{'x'.join(map(str, shape))} is {len(shape)}-D")
+        raise MapError(
+            f"Map {grid.name!r} is {grid.ndim}-D; the design's grid "
+            f"{'x'.join(map(str, shape))} is {len(shape)}-D"
+        )
     if any(g > s for g, s in zip(grid.shape, shape)):
-        raise MapError(f"Map {grid.name!r} is {'x'.join(map(str, grid.shape))} cells, larger "
-                       f"than the design's {'x'.join(map(str, shape))} grid (resample it with "
-                       f"--grid {min(shape[:2])})")
+        raise MapError(
+            f"Map {grid.name!r} is {'x'.join(map(str, grid.shape))} cells, larger "
+            f"than the design's {'x'.join(map(str, shape))} grid (resample it with "
+            f"--grid {min(shape[:2])})"
+        )
     if tuple(grid.shape) == shape:
         return grid
     blocked = np.ones(shape[::-1], dtype=bool)
     blocked[tuple(slice(0, n) for n in grid.blocked.shape)] = grid.blocked
-    return OccupancyGrid(blocked, resolution=grid.resolution, origin=grid.origin,
-                         name=grid.name)
+    return OccupancyGrid(blocked, resolution=grid.resolution, origin=grid.origin, name=grid.name)
 
 
 def runtime_plan(scenario, shape):
@@ -81,9 +93,17 @@ def runtime_plan(scenario, shape):
     ``scenario.plan()``."""
     kin = scenario.make_kinematics()
     grid = fit_to_grid(scenario.make_grid(kin.dims), shape)
-    return plan_exploration(grid, kin, scenario.n, seed=scenario.seed, starts=scenario.starts,
-                            regions=scenario.regions, capacity=scenario.capacity,
-                            nodes=scenario.nodes, starts_seed=scenario.starts_seed)
+    return plan_exploration(
+        grid,
+        kin,
+        scenario.n,
+        seed=scenario.seed,
+        starts=scenario.starts,
+        regions=scenario.regions,
+        capacity=scenario.capacity,
+        nodes=scenario.nodes,
+        starts_seed=scenario.starts_seed,
+    )
 
 
 def run_words(plan, target):
@@ -97,9 +117,24 @@ def run_words(plan, target):
     for c in plan.configs:
         cfg += config_words(fields, config_value(c))
     total = HEADER_WORDS + len(map_words) + len(cfg) + 1
-    header = [MAGIC, VERSION, HEADER_WORDS, total, plan.n, len(fields), len(map_words),
-              int(target), KINEMATICS_CODES.index(kin.name), x, y, z,
-              plan.configs[0].capacity, ID_VALUE, 0, 0]
+    header = [
+        MAGIC,
+        VERSION,
+        HEADER_WORDS,
+        total,
+        plan.n,
+        len(fields),
+        len(map_words),
+        int(target),
+        KINEMATICS_CODES.index(kin.name),
+        x,
+        y,
+        z,
+        plan.configs[0].capacity,
+        ID_VALUE,
+        0,
+        0,
+    ]
     words = header + map_words + cfg
     return words + [sum(words) & 0xFFFFFFFF]
 
@@ -112,8 +147,10 @@ def parse_run(words):
     if len(words) < HEADER_WORDS + 1 or words[0] != MAGIC:
         raise ValueError("Not a run file (no RRUN magic)")
     if words[1] != VERSION or words[2] != HEADER_WORDS:
-        raise ValueError(f"Run file version {words[1]} with {words[2]} header words; "
-                         f"this reads version {VERSION}")
+        raise ValueError(
+            f"Run file version {words[1]} with {words[2]} header words; "
+            f"this reads version {VERSION}"
+        )
     if words[3] != len(words):
         raise ValueError(f"Run file has {len(words)} words; its header says {words[3]}")
     if sum(words[:-1]) & 0xFFFFFFFF != words[-1]:
@@ -123,21 +160,37 @@ def parse_run(words):
         raise ValueError("Run file sizes do not add up")
     body = words[HEADER_WORDS:-1]
     cfg = body[w:]
-    return {"n": n, "cfg_words": c, "map_words": w, "target": words[7],
-            "kinematics": KINEMATICS_CODES[words[8]], "shape": tuple(words[9:12]),
-            "capacity": words[12], "id": words[13], "map": body[:w],
-            "configs": [cfg[k * c:(k + 1) * c] for k in range(n)]}
+    return {
+        "n": n,
+        "cfg_words": c,
+        "map_words": w,
+        "target": words[7],
+        "kinematics": KINEMATICS_CODES[words[8]],
+        "shape": tuple(words[9:12]),
+        "capacity": words[12],
+        "id": words[13],
+        "map": body[:w],
+        "configs": [cfg[k * c : (k + 1) * c] for k in range(n)],
+    }
 
 
 def c_array(words, comment=""):
     """The words as a C header: ``RRT_RUN_WORDS`` and ``static const uint32_t rrt_run[]``."""
-    lines = ["/* Generated by hybrid-rrt configure. Do not edit. A run file for rrt_load_run.",
-             f" * {comment}" if comment else " *", " */",
-             "#ifndef RRT_RUN_H", "#define RRT_RUN_H", "", "#include <stdint.h>", "",
-             f"#define RRT_RUN_WORDS {len(words)}u", "",
-             "static const uint32_t rrt_run[RRT_RUN_WORDS] = {"]
+    lines = [
+        "/* Generated by hybrid-rrt configure. Do not edit. A run file for rrt_load_run.",
+        f" * {comment}" if comment else " *",
+        " */",
+        "#ifndef RRT_RUN_H",
+        "#define RRT_RUN_H",
+        "",
+        "#include <stdint.h>",
+        "",
+        f"#define RRT_RUN_WORDS {len(words)}u",
+        "",
+        "static const uint32_t rrt_run[RRT_RUN_WORDS] = {",
+    ]
     for j in range(0, len(words), 6):
-        row = ", ".join(f"0x{v:08X}u" for v in words[j:j + 6])
+        row = ", ".join(f"0x{v:08X}u" for v in words[j : j + 6])
         lines.append(f"    {row}{',' if j + 6 < len(words) else ''}")
     lines += ["};", "", "#endif /* RRT_RUN_H */", ""]
     return "\n".join(lines)

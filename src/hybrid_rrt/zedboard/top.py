@@ -27,16 +27,32 @@ BTNC       starts a run (``ext_start``): synchronised, debounced (2**20 cycles, 
 =========  =================================================================================
 """
 
-from amaranth import (ClockDomain, ClockSignal, Const, Elaboratable, Instance, Module,
-                      ResetSignal, Signal)
+from amaranth import (
+    ClockDomain,
+    ClockSignal,
+    Const,
+    Elaboratable,
+    Instance,
+    Module,
+    ResetSignal,
+    Signal,
+)
 from amaranth.hdl import IOPort
 from amaranth.lib import io
 from amaranth.lib.cdc import FFSynchronizer
 
 from ..checks import check_int
 
-__all__ = ["ZedboardTop", "PS_PORTS", "AXI_MASTER_OUT", "AXI_MASTER_IN", "TOP_NAME",
-           "ACCELERATOR_NAME", "BD_WRAPPER_NAME", "LEDS"]
+__all__ = [
+    "ZedboardTop",
+    "PS_PORTS",
+    "AXI_MASTER_OUT",
+    "AXI_MASTER_IN",
+    "TOP_NAME",
+    "ACCELERATOR_NAME",
+    "BD_WRAPPER_NAME",
+    "LEDS",
+]
 
 TOP_NAME = "zedboard_top"
 ACCELERATOR_NAME = "rrt_axi"
@@ -44,20 +60,52 @@ BD_WRAPPER_NAME = "system_wrapper"
 
 #: The PS pins of the block design wrapper (``make_external "FIXED_IO, DDR"``): name, width.
 PS_PORTS = (
-    ("DDR_addr", 15), ("DDR_ba", 3), ("DDR_cas_n", 1), ("DDR_ck_n", 1), ("DDR_ck_p", 1),
-    ("DDR_cke", 1), ("DDR_cs_n", 1), ("DDR_dm", 4), ("DDR_dq", 32), ("DDR_dqs_n", 4),
-    ("DDR_dqs_p", 4), ("DDR_odt", 1), ("DDR_ras_n", 1), ("DDR_reset_n", 1), ("DDR_we_n", 1),
-    ("FIXED_IO_ddr_vrn", 1), ("FIXED_IO_ddr_vrp", 1), ("FIXED_IO_mio", 54),
-    ("FIXED_IO_ps_clk", 1), ("FIXED_IO_ps_porb", 1), ("FIXED_IO_ps_srstb", 1),
+    ("DDR_addr", 15),
+    ("DDR_ba", 3),
+    ("DDR_cas_n", 1),
+    ("DDR_ck_n", 1),
+    ("DDR_ck_p", 1),
+    ("DDR_cke", 1),
+    ("DDR_cs_n", 1),
+    ("DDR_dm", 4),
+    ("DDR_dq", 32),
+    ("DDR_dqs_n", 4),
+    ("DDR_dqs_p", 4),
+    ("DDR_odt", 1),
+    ("DDR_ras_n", 1),
+    ("DDR_reset_n", 1),
+    ("DDR_we_n", 1),
+    ("FIXED_IO_ddr_vrn", 1),
+    ("FIXED_IO_ddr_vrp", 1),
+    ("FIXED_IO_mio", 54),
+    ("FIXED_IO_ps_clk", 1),
+    ("FIXED_IO_ps_porb", 1),
+    ("FIXED_IO_ps_srstb", 1),
 )
 #: The wrapper's AXI4-Lite master (interface port ``M_AXI``): signals it drives, and reads.
-AXI_MASTER_OUT = (("awaddr", 32), ("awvalid", 1), ("wdata", 32), ("wstrb", 4), ("wvalid", 1),
-                  ("bready", 1), ("araddr", 32), ("arvalid", 1), ("rready", 1))
-AXI_MASTER_IN = (("awready", 1), ("wready", 1), ("bresp", 2), ("bvalid", 1), ("arready", 1),
-                 ("rdata", 32), ("rresp", 2), ("rvalid", 1))
+AXI_MASTER_OUT = (
+    ("awaddr", 32),
+    ("awvalid", 1),
+    ("wdata", 32),
+    ("wstrb", 4),
+    ("wvalid", 1),
+    ("bready", 1),
+    ("araddr", 32),
+    ("arvalid", 1),
+    ("rready", 1),
+)
+AXI_MASTER_IN = (
+    ("awready", 1),
+    ("wready", 1),
+    ("bresp", 2),
+    ("bvalid", 1),
+    ("arready", 1),
+    ("rdata", 32),
+    ("rresp", 2),
+    ("rvalid", 1),
+)
 #: What each LED shows (LD0 .. LD7).
-LEDS = ("busy", "done", "incomplete", "irq", "error", "fclk heartbeat", "reset",
-        "gclk heartbeat")
+LEDS = ("busy", "done", "incomplete", "irq", "error", "fclk heartbeat", "reset", "gclk heartbeat")
 
 
 class ZedboardTop(Elaboratable):
@@ -84,13 +132,16 @@ class ZedboardTop(Elaboratable):
         fclk = Signal()
         periph_reset = Signal()
         irq = Signal()
-        axi = {name: Signal(width, name=f"axi_{name}")
-               for name, width in AXI_MASTER_OUT + AXI_MASTER_IN}
+        axi = {
+            name: Signal(width, name=f"axi_{name}")
+            for name, width in AXI_MASTER_OUT + AXI_MASTER_IN
+        }
         ps = {f"io_{name}": IOPort(width, name=name) for name, width in PS_PORTS}
         ps.update({f"o_M_AXI_{name}": axi[name] for name, _ in AXI_MASTER_OUT})
         ps.update({f"i_M_AXI_{name}": axi[name] for name, _ in AXI_MASTER_IN})
-        m.submodules.ps = Instance(BD_WRAPPER_NAME, o_FCLK_CLK0=fclk,
-                                   o_peripheral_reset=periph_reset, i_IRQ_F2P=irq, **ps)
+        m.submodules.ps = Instance(
+            BD_WRAPPER_NAME, o_FCLK_CLK0=fclk, o_peripheral_reset=periph_reset, i_IRQ_F2P=irq, **ps
+        )
 
         m.domains.sync = ClockDomain("sync")
         m.d.comb += [ClockSignal("sync").eq(fclk), ResetSignal("sync").eq(periph_reset)]
@@ -110,25 +161,39 @@ class ZedboardTop(Elaboratable):
         with m.Else():
             m.d.sync += bounce.eq(bounce + 1)
 
-        busy, done, incomplete, irq_out, error = (Signal(name=n) for n in
-                                                  ("busy", "done", "incomplete", "irq_out",
-                                                   "error"))
+        busy, done, incomplete, irq_out, error = (
+            Signal(name=n) for n in ("busy", "done", "incomplete", "irq_out", "error")
+        )
         a = self.addr_bits
         m.submodules.rrt = Instance(
             ACCELERATOR_NAME,
-            i_clk=ClockSignal("sync"), i_rst=ResetSignal("sync"),
-            i_s_axi_awaddr=axi["awaddr"][:a], i_s_axi_awprot=Const(0, 3), i_s_axi_awvalid=axi["awvalid"],
+            i_clk=ClockSignal("sync"),
+            i_rst=ResetSignal("sync"),
+            i_s_axi_awaddr=axi["awaddr"][:a],
+            i_s_axi_awprot=Const(0, 3),
+            i_s_axi_awvalid=axi["awvalid"],
             o_s_axi_awready=axi["awready"],
-            i_s_axi_wdata=axi["wdata"], i_s_axi_wstrb=axi["wstrb"], i_s_axi_wvalid=axi["wvalid"],
+            i_s_axi_wdata=axi["wdata"],
+            i_s_axi_wstrb=axi["wstrb"],
+            i_s_axi_wvalid=axi["wvalid"],
             o_s_axi_wready=axi["wready"],
-            o_s_axi_bresp=axi["bresp"], o_s_axi_bvalid=axi["bvalid"],
+            o_s_axi_bresp=axi["bresp"],
+            o_s_axi_bvalid=axi["bvalid"],
             i_s_axi_bready=axi["bready"],
-            i_s_axi_araddr=axi["araddr"][:a], i_s_axi_arprot=Const(0, 3), i_s_axi_arvalid=axi["arvalid"],
+            i_s_axi_araddr=axi["araddr"][:a],
+            i_s_axi_arprot=Const(0, 3),
+            i_s_axi_arvalid=axi["arvalid"],
             o_s_axi_arready=axi["arready"],
-            o_s_axi_rdata=axi["rdata"], o_s_axi_rresp=axi["rresp"], o_s_axi_rvalid=axi["rvalid"],
+            o_s_axi_rdata=axi["rdata"],
+            o_s_axi_rresp=axi["rresp"],
+            o_s_axi_rvalid=axi["rvalid"],
             i_s_axi_rready=axi["rready"],
-            o_irq=irq_out, i_ext_start=ext_start,
-            o_busy=busy, o_done=done, o_incomplete=incomplete, o_error=error,
+            o_irq=irq_out,
+            i_ext_start=ext_start,
+            o_busy=busy,
+            o_done=done,
+            o_incomplete=incomplete,
+            o_error=error,
         )
         m.d.comb += irq.eq(irq_out)
 
@@ -141,8 +206,7 @@ class ZedboardTop(Elaboratable):
         gclk_beat = Signal(self.heartbeat_bits)
         m.d.gclk += gclk_beat.eq(gclk_beat + 1)
 
-        shown = (busy, done, incomplete, irq_out, error, fclk_beat[-1], periph_reset,
-                 gclk_beat[-1])
+        shown = (busy, done, incomplete, irq_out, error, fclk_beat[-1], periph_reset, gclk_beat[-1])
         for k, value in enumerate(shown):
             m.submodules[f"led{k}"] = led = io.Buffer("o", platform.request("led", k, dir="-"))
             m.d.comb += led.o.eq(value)

@@ -17,9 +17,18 @@ from .software import c_header, c_sources, readme
 from .top import ACCELERATOR_NAME, TOP_NAME, ZedboardTop
 from .vivado import build_sh, build_tcl, system_bd_tcl
 
-__all__ = ["ZedboardDesign", "default_design", "build_files", "write_tree", "check_vivado",
-           "run_vivado", "VivadoMissing", "DEFAULT_BASE_ADDRESS", "DEFAULT_SCENARIO",
-           "TREE_FILES"]
+__all__ = [
+    "ZedboardDesign",
+    "default_design",
+    "build_files",
+    "write_tree",
+    "check_vivado",
+    "run_vivado",
+    "VivadoMissing",
+    "DEFAULT_BASE_ADDRESS",
+    "DEFAULT_SCENARIO",
+    "TREE_FILES",
+]
 
 #: Where Vivado's address editor puts the first PL peripheral on M_AXI_GP0.
 DEFAULT_BASE_ADDRESS = 0x43C0_0000
@@ -29,23 +38,34 @@ DEFAULT_SCENARIO = Scenario(map="map1", kinematics="differential", n=4, seed=1, 
 #: The tree's files, in order, and what each is.
 TREE_FILES = (
     ("README.md", "this file"),
-    (f"{ACCELERATOR_NAME}.v", "the accelerator: RRT cores, write network, roadmap, AXI4-Lite "
-                              "slave (Amaranth)"),
-    (f"{TOP_NAME}.v", "the top level: block design wrapper, accelerator, LEDs, button "
-                      "(Amaranth)"),
+    (
+        f"{ACCELERATOR_NAME}.v",
+        "the accelerator: RRT cores, write network, roadmap, AXI4-Lite slave (Amaranth)",
+    ),
+    (f"{TOP_NAME}.v", "the top level: block design wrapper, accelerator, LEDs, button (Amaranth)"),
     (f"{TOP_NAME}.xdc", "pins and the GCLK clock, from boards/zedboard.py (Amaranth)"),
     ("system_bd.tcl", "the Zynq PS block design (processing_system7, interconnect, reset)"),
     ("build.tcl", "the Vivado project: sources, block design, synthesis to bitstream and XSA"),
     ("build.sh", "runs build.tcl in Vivado's batch mode"),
-    (f"{ACCELERATOR_NAME}.h", "register offsets, design constants and the built-in "
-                              "configuration for C on the PS"),
-    ("rrt_driver.h", "a small bare-metal C driver: its API and the register access it uses "
-                     "(generic: all from rrt_axi.h)"),
+    (
+        f"{ACCELERATOR_NAME}.h",
+        "register offsets, design constants and the built-in configuration for C on the PS",
+    ),
+    (
+        "rrt_driver.h",
+        "a small bare-metal C driver: its API and the register access it uses "
+        "(generic: all from rrt_axi.h)",
+    ),
     ("rrt_driver.c", "the driver"),
-    ("rrt_example.c", "a bare-metal example: configure, start, wait for the interrupt, read "
-                      "the cycles and the roadmap"),
-    (f"{ACCELERATOR_NAME}.json", "manifest: parameters, ports, layouts, register map, "
-                                 "built-in configuration"),
+    (
+        "rrt_example.c",
+        "a bare-metal example: configure, start, wait for the interrupt, read "
+        "the cycles and the roadmap",
+    ),
+    (
+        f"{ACCELERATOR_NAME}.json",
+        "manifest: parameters, ports, layouts, register map, built-in configuration",
+    ),
 )
 
 
@@ -62,6 +82,7 @@ class ZedboardDesign:
     :func:`hybrid_rrt.planning.combinatorial_cores`, as every other design); ``base_address``
     the slave's address on M_AXI_GP0 (aligned to its aperture); ``vadj`` the J18 setting (the button's bank).
     """
+
     scenario: Scenario = field(default_factory=lambda: DEFAULT_SCENARIO)
     arch: str = "hybrid"
     m: int = 1
@@ -75,15 +96,20 @@ class ZedboardDesign:
         if not isinstance(self.scenario, Scenario):
             raise TypeError(f"Scenario must be a Scenario, not {self.scenario!r}")
         if self.arch not in ARCHS:
-            raise ValueError(f"The Zedboard design needs a system: "
-                             f"{', '.join(ARCHS[:-1])} or {ARCHS[-1]}, not {self.arch!r}")
+            raise ValueError(
+                f"The Zedboard design needs a system: "
+                f"{', '.join(ARCHS[:-1])} or {ARCHS[-1]}, not {self.arch!r}"
+            )
         if not 1 <= self.scenario.nodes <= 65535:
-            raise ValueError(f"Nodes must be from 1 to 65535 (the TARGET register), "
-                             f"not {self.scenario.nodes!r}")
+            raise ValueError(
+                f"Nodes must be from 1 to 65535 (the TARGET register), not {self.scenario.nodes!r}"
+            )
         b = check_int(self.base_address, "Base address")
         if not 0x4000_0000 <= b <= 0x7FFF_FFFF or b & 0xFFF:
-            raise ValueError(f"Base address must be a 4 KiB-aligned address in M_AXI_GP0's "
-                             f"range 0x40000000 to 0x7FFFFFFF, not {b!r}")
+            raise ValueError(
+                f"Base address must be a 4 KiB-aligned address in M_AXI_GP0's "
+                f"range 0x40000000 to 0x7FFFFFFF, not {b!r}"
+            )
 
     def plan(self):
         return self.scenario.plan()
@@ -91,20 +117,27 @@ class ZedboardDesign:
     def summary(self):
         sc = self.scenario
         m = f", M={self.m}" if self.arch == "hybrid" else ""
-        return (f"{self.arch} N={sc.n}{m}, {sc.kinematics} on {sc.map}, "
-                f"{sc.nodes} nodes")
+        return f"{self.arch} N={sc.n}{m}, {sc.kinematics} on {sc.map}, {sc.nodes} nodes"
 
     def accelerator(self, plan=None):
         """The :class:`~hybrid_rrt.gateware.axi.RrtAxiLite` (checks the address alignment)."""
         plan = plan or self.plan()
         m = self.m if self.arch == "hybrid" else None
-        acc = RrtAxiLite(plan, arch=self.arch, m=m,
-                         comb_cores=self.comb_cores if m is not None else None,
-                         unroll=self.unroll, target=self.scenario.nodes, map_load=True,
-                         cordic_share=self.cordic_share)
+        acc = RrtAxiLite(
+            plan,
+            arch=self.arch,
+            m=m,
+            comb_cores=self.comb_cores if m is not None else None,
+            unroll=self.unroll,
+            target=self.scenario.nodes,
+            map_load=True,
+            cordic_share=self.cordic_share,
+        )
         if self.base_address % acc.regs.aperture:
-            raise ValueError(f"Base address {self.base_address:#010x} is not aligned to the "
-                             f"slave's {acc.regs.aperture:#x}-byte aperture")
+            raise ValueError(
+                f"Base address {self.base_address:#010x} is not aligned to the "
+                f"slave's {acc.regs.aperture:#x}-byte aperture"
+            )
         return acc
 
 
@@ -120,26 +153,47 @@ def build_files(design):
     from amaranth.back import verilog
 
     from .. import design as design_mod
+
     plan = design.plan()
     acc = design.accelerator(plan)
     regs = acc.regs
     files = {}
     accel_v = verilog.convert(acc, name=ACCELERATOR_NAME, emit_src=False)
     platform = ps_platform(vadj=design.vadj)
-    note = ("# FCLK_CLK0 (the accelerator's clock) is constrained by the processing_system7 IP "
-            "from\n# PCW_FPGA0_PERIPHERAL_FREQMHZ; the PS's DDR and MIO pins are placed by it "
-            "too.\n")
-    bplan = platform.build(ZedboardTop(regs.addr_bits), name=TOP_NAME, do_build=False,
-                           emit_src=False, add_constraints=note)
+    note = (
+        "# FCLK_CLK0 (the accelerator's clock) is constrained by the processing_system7 IP "
+        "from\n# PCW_FPGA0_PERIPHERAL_FREQMHZ; the PS's DDR and MIO pins are placed by it "
+        "too.\n"
+    )
+    bplan = platform.build(
+        ZedboardTop(regs.addr_bits),
+        name=TOP_NAME,
+        do_build=False,
+        emit_src=False,
+        add_constraints=note,
+    )
     sources = [f"{ACCELERATOR_NAME}.v", f"{TOP_NAME}.v"]
     manifest = design_mod.manifest(
-        acc, ACCELERATOR_NAME, plan, design.arch, design.scenario,
-        board="zedboard", part=platform.part, top=TOP_NAME,
-        m=len(acc.comb_cores), combinatorial_cores=list(acc.comb_cores), unroll=design.unroll,
+        acc,
+        ACCELERATOR_NAME,
+        plan,
+        design.arch,
+        design.scenario,
+        board="zedboard",
+        part=platform.part,
+        top=TOP_NAME,
+        m=len(acc.comb_cores),
+        combinatorial_cores=list(acc.comb_cores),
+        unroll=design.unroll,
         cordic_share=design.cordic_share,
-        target_reset=acc.target, base_address=design.base_address, aperture=regs.aperture,
-        design_registers=acc.info_words(), register_map=regs.as_dict(),
-        register_table=regs.rows(), files=[name for name, _ in TREE_FILES])
+        target_reset=acc.target,
+        base_address=design.base_address,
+        aperture=regs.aperture,
+        design_registers=acc.info_words(),
+        register_map=regs.as_dict(),
+        register_table=regs.rows(),
+        files=[name for name, _ in TREE_FILES],
+    )
     manifest["design"] = design.arch
     manifest["top"] = TOP_NAME
     manifest["accelerator"] = ACCELERATOR_NAME
@@ -147,10 +201,10 @@ def build_files(design):
     files[f"{ACCELERATOR_NAME}.v"] = accel_v
     files[f"{TOP_NAME}.v"] = bplan.files[f"{TOP_NAME}.v"]
     files[f"{TOP_NAME}.xdc"] = bplan.files[f"{TOP_NAME}.xdc"]
-    files["system_bd.tcl"] = system_bd_tcl(base_address=design.base_address,
-                                           aperture=regs.aperture)
-    files["build.tcl"] = build_tcl(part=platform.part, top=TOP_NAME, sources=sources,
-                                   constraints=[f"{TOP_NAME}.xdc"])
+    files["system_bd.tcl"] = system_bd_tcl(base_address=design.base_address, aperture=regs.aperture)
+    files["build.tcl"] = build_tcl(
+        part=platform.part, top=TOP_NAME, sources=sources, constraints=[f"{TOP_NAME}.xdc"]
+    )
     files["build.sh"] = build_sh()
     files[f"{ACCELERATOR_NAME}.h"] = c_header(design, acc)
     files.update(c_sources())
@@ -178,8 +232,10 @@ def check_vivado():
     """The path of ``vivado``; :class:`VivadoMissing` when it is not on PATH."""
     exe = shutil.which("vivado")
     if exe is None:
-        raise VivadoMissing("--run needs Vivado, and vivado is not on PATH: build the tree "
-                            "without --run and run its build.sh where Vivado is installed")
+        raise VivadoMissing(
+            "--run needs Vivado, and vivado is not on PATH: build the tree "
+            "without --run and run its build.sh where Vivado is installed"
+        )
     return exe
 
 
@@ -187,6 +243,6 @@ def run_vivado(out):
     """Run ``build.tcl`` of the tree in ``out`` with Vivado; returns Vivado's exit code.
     Raises :class:`VivadoMissing` when ``vivado`` is not on PATH."""
     exe = check_vivado()
-    return subprocess.call([exe, "-mode", "batch", "-nojournal", "-log", "vivado.log",
-                            "-source", "build.tcl"], cwd=out)
-
+    return subprocess.call(
+        [exe, "-mode", "batch", "-nojournal", "-log", "vivado.log", "-source", "build.tcl"], cwd=out
+    )
