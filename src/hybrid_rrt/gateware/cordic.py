@@ -25,10 +25,31 @@ from ..checks import check_int
 from ..fixed import ANGLE, HALF_PI, PI, TWO_PI
 from ..model.cordic import Cordic
 
-__all__ = ["CordicUnit", "VECTOR", "ROTATE", "DEFAULT_UNROLL"]
+__all__ = ["CordicUnit", "VECTOR", "ROTATE", "DEFAULT_UNROLL", "micro_rotation", "wrap_angle"]
 
 VECTOR = 0
 ROTATE = 1
+
+
+def wrap_angle(v):
+    """The model's wrap into [-pi, pi] of a sum of two angles (raw Q3.13): one conditional add
+    or subtract of 2*pi."""
+    return Mux(v > PI, v - TWO_PI, Mux(v < -PI, v + TWO_PI, v))
+
+
+def micro_rotation(mode, x, y, z, x_shifted, y_shifted, atan):
+    """One CORDIC micro-rotation ``(x', y', z')`` of the model, as expressions:
+    ``sigma = +1`` when (vector and y >= 0) or (rotate and z < 0), then
+    ``x' = x + sigma (y >> i)``, ``y' = y - sigma (x >> i)``, ``z' = z + sigma atan[i]`` with
+    the shifted values and ``atan[i]`` given (a barrel shifter's output or fixed wiring). One
+    adder-subtractor each: a - b = a + ~b + 1 (the XOR folds into the carry LUTs)."""
+    sigma = Mux(mode == VECTOR, y >= 0, z < 0)
+    return (
+        x + Mux(sigma, y_shifted, ~y_shifted) + ~sigma,
+        y + Mux(sigma, ~x_shifted, x_shifted) + sigma,
+        z + Mux(sigma, atan, ~atan) + ~sigma,
+    )
+
 
 #: Micro-rotations per clock of every design unless chosen otherwise. 2: at 1 a 2-D extension
 #: (about 40 cycles) is the core's bottleneck, at 2 the search side (about 30 cycles per sample)
@@ -143,31 +164,25 @@ class CordicUnit(wiring.Component):
         vy = Mux(neg, -self.y_in, self.y_in) << g
         rz = (self.theta_in << g) + Mux(hi, -pi_g, Mux(lo, pi_g, 0))
 
-        # Micro-rotations: sigma = +1 when (vector and y >= 0) or (rotate and z < 0):
-        #   x' = x + sigma (y >> i),  y' = y - sigma (x >> i),  z' = z + sigma atan[i]
+        # Micro-rotations (barrel-shifted operands)
         xs, ys, zs = x, y, z
         for u in range(self._unroll):
             i = it + u
-            sigma = Mux(mode == VECTOR, ys >= 0, zs < 0)
             ysh = Signal(signed(xy_w), name=f"ysh{u}")
             xsh = Signal(signed(xy_w), name=f"xsh{u}")
             m.d.comb += [ysh.eq(ys >> i), xsh.eq(xs >> i)]
             nx = Signal(signed(xy_w), name=f"x{u}")
             ny = Signal(signed(xy_w), name=f"y{u}")
             nz = Signal(signed(z_w), name=f"z{u}")
-            # One adder-subtractor each: a - b = a + ~b + 1 (the XOR folds into the carry LUTs).
-            m.d.comb += [
-                nx.eq(xs + Mux(sigma, ysh, ~ysh) + ~sigma),
-                ny.eq(ys + Mux(sigma, ~xsh, xsh) + sigma),
-                nz.eq(zs + Mux(sigma, atan[i], ~atan[i]) + ~sigma),
-            ]
+            ex, ey, ez = micro_rotation(mode, xs, ys, zs, xsh, ysh, atan[i])
+            m.d.comb += [nx.eq(ex), ny.eq(ey), nz.eq(ez)]
             xs, ys, zs = nx, ny, nz
 
         half = 1 << (g - 1)
         ang = Signal(signed(z_w - g + 1))
         m.d.comb += ang.eq((z + half) >> g)
         m.d.comb += [
-            self.angle.eq(Mux(ang > PI, ang - TWO_PI, Mux(ang < -PI, ang + TWO_PI, ang))),
+            self.angle.eq(wrap_angle(ang)),
             self.x_out.eq((x + half) >> g),
             self.y_out.eq((y + half) >> g),
         ]

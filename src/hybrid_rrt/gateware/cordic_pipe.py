@@ -24,9 +24,9 @@ from amaranth.lib import wiring
 from amaranth.lib.wiring import In
 
 from ..checks import check_int
-from ..fixed import ANGLE, HALF_PI, PI, TWO_PI
+from ..fixed import ANGLE, HALF_PI
 from ..model.cordic import Cordic
-from .cordic import VECTOR
+from .cordic import VECTOR, micro_rotation, wrap_angle
 from .cordic_port import CordicPort
 
 __all__ = ["PipelinedCordic", "DEFAULT_CORDIC_SHARE", "cordic_clusters"]
@@ -171,17 +171,12 @@ class PipelinedCordic(wiring.Component):
             xs, ys, zs = x, y, z
             for u in range(self._per_stage):
                 i = s * self._per_stage + u
-                sigma = Mux(mode == VECTOR, ys >= 0, zs < 0)
                 nx = Signal(signed(xy_w), name=f"x{s}_{u}")
                 ny = Signal(signed(xy_w), name=f"y{s}_{u}")
                 nz = Signal(signed(z_w), name=f"z{s}_{u}")
-                ysh, xsh, at = ys >> i, xs >> i, Const(c.atan_table[i], signed(z_w))
-                # one adder-subtractor each: a - b = a + ~b + 1 (as CordicUnit)
-                m.d.comb += [
-                    nx.eq(xs + Mux(sigma, ysh, ~ysh) + ~sigma),
-                    ny.eq(ys + Mux(sigma, ~xsh, xsh) + sigma),
-                    nz.eq(zs + Mux(sigma, at, ~at) + ~sigma),
-                ]
+                at = Const(c.atan_table[i], signed(z_w))
+                ex, ey, ez = micro_rotation(mode, xs, ys, zs, xs >> i, ys >> i, at)
+                m.d.comb += [nx.eq(ex), ny.eq(ey), nz.eq(ez)]
                 xs, ys, zs = nx, ny, nz
             v2 = Signal(name=f"v{s + 1}")
             t2 = Signal(tag_w, name=f"tag{s + 1}")
@@ -209,7 +204,7 @@ class PipelinedCordic(wiring.Component):
         m.d.sync += [
             out_v.eq(stage_v),
             out_tag.eq(stage_tag),
-            out.angle.eq(Mux(ang > PI, ang - TWO_PI, Mux(ang < -PI, ang + TWO_PI, ang))),
+            out.angle.eq(wrap_angle(ang)),
             out.x.eq((x + half) >> g),
             out.y.eq((y + half) >> g),
         ]

@@ -18,19 +18,14 @@ from amaranth import Module, Mux, Signal, signed
 from amaranth.lib import wiring
 from amaranth.lib.wiring import In, Out
 
-from ..fixed import ANGLE, COORD, PI, TWO_PI
+from ..fixed import ANGLE, COORD
 from ..model.cordic import INV_GAIN_BITS, ROTATE_INPUT_BITS
-from .cordic import DEFAULT_UNROLL, ROTATE, VECTOR
+from .cordic import DEFAULT_UNROLL, ROTATE, VECTOR, wrap_angle
 from .cordic_port import CordicPort, IterativeCordic
 from .records import position_layout, state_layout
 from .serial_mul import SerialMultiplier
 
 __all__ = ["Extender"]
-
-
-def _wrap(v):
-    """wrap_angle of a 17/18-bit sum: one conditional add or subtract of 2*pi."""
-    return Mux(v > PI, v - TWO_PI, Mux(v < -PI, v + TWO_PI, v))
 
 
 def _clamp(v, a):
@@ -193,10 +188,10 @@ class Extender(wiring.Component):
                     # The heading change is split over two registered steps (wrap the
                     # difference; clamp, add, wrap) so no path chains four adders.
                     with m.If(got):
-                        m.d.sync += dth.eq(_wrap(angle - node.theta))
+                        m.d.sync += dth.eq(wrap_angle(angle - node.theta))
                         m.next = "TURN"
                 with m.State("TURN"):
-                    m.d.sync += psi.eq(_wrap(node.theta + _clamp(dth, self.max_turn)))
+                    m.d.sync += psi.eq(wrap_angle(node.theta + _clamp(dth, self.max_turn)))
                     m.next = "ROT_START"
                 with m.State("ROT_START"):
                     go(ROTATE, x0, psi, "ROT")
@@ -223,10 +218,13 @@ class Extender(wiring.Component):
                 with m.State("VEC2"):
                     with m.If(got):
                         if fixed_wing:
-                            turn = _clamp(_wrap(psi - node.psi), self.max_turn)
+                            turn = _clamp(wrap_angle(psi - node.psi), self.max_turn)
                             target = _clamp(angle, self.max_gamma)
                             climb = _clamp(target - node.gamma, self.max_climb)
-                            m.d.sync += [psi.eq(_wrap(node.psi + turn)), gam.eq(node.gamma + climb)]
+                            m.d.sync += [
+                                psi.eq(wrap_angle(node.psi + turn)),
+                                gam.eq(node.gamma + climb),
+                            ]
                         else:
                             m.d.sync += gam.eq(angle)
                         m.next = "ROT1_START"
