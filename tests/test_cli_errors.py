@@ -487,12 +487,12 @@ def workdir(tmp_path, monkeypatch):
     import hybrid_rrt.cli.explore
     import hybrid_rrt.cli.generate
     import hybrid_rrt.cli.resources
-    import hybrid_rrt.cli.simulate
     import hybrid_rrt.plot
+    import hybrid_rrt.sim.system_run
     import hybrid_rrt.zedboard
 
     for mod, name in (
-        (hybrid_rrt.cli.simulate, "system_build"),
+        (hybrid_rrt.sim.system_run, "system_build"),
         (hybrid_rrt.cli.resources, "synthesize"),
         (hybrid_rrt.cli.generate, "emit_verilog"),
         (hybrid_rrt.cli.explore, "explore"),
@@ -653,7 +653,7 @@ def test_simulate_json_stays_clean_with_progress(monkeypatch, capsys):
     """simulate --json: progress lines on stderr around the build and the run, one JSON
     object on stdout (the build and run are stand-ins; the real run is in
     test_cli_designs.py)."""
-    import hybrid_rrt.cli.simulate as s
+    import hybrid_rrt.sim.system_run as s
     from types import SimpleNamespace
 
     class System:
@@ -664,7 +664,7 @@ def test_simulate_json_stays_clean_with_progress(monkeypatch, capsys):
         s, "system_build", lambda plan, arch, **kw: (SimpleNamespace(directory=None), System())
     )
     monkeypatch.setattr(
-        s.sim,
+        s,
         "run",
         lambda b, tb, **kw: SimpleNamespace(
             output={"cycles": 100, "nodes": 30, "nodes_per_core": [10, 10, 5, 5]},
@@ -751,7 +751,7 @@ def test_a_missing_simulator_is_bad_input_before_any_work(monkeypatch, capsys, a
     """No simulator: one error line naming it and why, exit 2, and nothing built."""
     import hybrid_rrt.bench.core as bench_core
     import hybrid_rrt.bench.soak as bench_soak
-    import hybrid_rrt.cli.simulate as s
+    import hybrid_rrt.sim.system_run as s
     from hybrid_rrt import sim
 
     def no_work(*args, **kwargs):

@@ -10,8 +10,8 @@ import pytest
 
 from hybrid_rrt import sim
 from hybrid_rrt.cli import main
-from hybrid_rrt.cli.simulate import simulate
 from hybrid_rrt.scenario import Scenario
+from hybrid_rrt.sim.system_run import simulate
 
 TARGET = 200
 

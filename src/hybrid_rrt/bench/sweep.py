@@ -75,7 +75,7 @@ def resolve_run_m(spec, plan):
 
 def run_one(spec):
     """Run one spec (in a worker process); returns its result dict."""
-    from ..cli.simulate import simulate
+    from ..sim.system_run import simulate
     from ..scenario import Scenario
 
     sc = Scenario(

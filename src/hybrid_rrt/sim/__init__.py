@@ -14,8 +14,10 @@ The package re-exports the public names of its modules, one job each:
   timeouts) and the testbench side (:func:`tb_args`, :func:`tb_output`, :func:`read_roadmap`).
 
 The testbenches (``tb_*``), the Amaranth simulator helpers (:mod:`~hybrid_rrt.sim.amsim`), the
-stream monitors (:mod:`~hybrid_rrt.sim.streams`), the soak harness (:mod:`~hybrid_rrt.sim.soak`)
-and the design builds (:mod:`~hybrid_rrt.sim.hdl`) are modules of their own.
+stream monitors (:mod:`~hybrid_rrt.sim.streams`), the soak harness (:mod:`~hybrid_rrt.sim.soak`),
+the design builds (:mod:`~hybrid_rrt.sim.hdl`) and a system run to K roadmap nodes
+(:mod:`~hybrid_rrt.sim.system_run`, what ``hybrid-rrt simulate`` and the sweep run) are modules
+of their own.
 """
 
 from . import runner as _runner_module  # noqa: F401  (arms the watchdog in a simulator process)
