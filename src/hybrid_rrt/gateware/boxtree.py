@@ -145,26 +145,67 @@ class BoxTreeUnit(wiring.Component):
 
     def elaborate(self, platform):
         m = Module()
+        s = _Parts()
+        self._constants(s)
+        self._memories(m, s)
+        self._tree_state(m, s)
+        self._level_constants(m, s)
+        self._box_of(m, s)
+        self._query_state(m, s)
+        self._ring_iterator(m, s)
+        self._bound_pipeline(m, s)
+        self._list_walker(m, s)
+        self._distance_pipeline(m, s)
+        self._result(m, s)
+        self._counters(m, s)
+        self._memory_ports(m, s)
+        self._consider_during_query(m, s)
+        self._ring_done(m, s)
+        self._stop_test(m, s)
+        self._control(m, s)
+        return m
+
+    # The parts of the elaboration, in the order they add their statements (the order fixes
+    # the emitted Verilog). Each part reads what earlier parts put into `s` and adds its own
+    # signals there; the control FSM (:meth:`_control`) drives them.
+
+    def _constants(self, s):
+        """Elaboration constants: widths, the finest box grid's shape and address layout."""
         kin = self._kin
         ndim = self._dims
         grid = self._boxes
-        cb_bits = self._coord_bits
-        idx_bits = self._idx_bits
-        tag_bits = self._tag_bits
-        L = self._levels - 1
-        pos_fields = kin.fields[:ndim]
         g0 = grid.dims
         addr_shift = [0]
         for gd in g0[:-1]:
             addr_shift.append(addr_shift[-1] + _log2(gd))
-        n_boxes = grid.count
         # Box coordinates are sized to the finest grid: axis a has g0[a] boxes, and the ring
         # radius never exceeds the largest axis' last box (the search stops when no side of
         # the ring is bounded).
         bw = [max(1, _log2(gd)) for gd in g0]
-        rw = max(bw)
+        cb_bits = self._coord_bits
+        s.add(
+            kin=kin,
+            ndim=ndim,
+            grid=grid,
+            cb_bits=cb_bits,
+            idx_bits=self._idx_bits,
+            tag_bits=self._tag_bits,
+            L=self._levels - 1,
+            pos_fields=kin.fields[:ndim],
+            g0=g0,
+            addr_shift=addr_shift,
+            n_boxes=grid.count,
+            bw=bw,
+            rw=max(bw),
+            # Relative coordinates (p - origin) and box edges stay within +-2**(cb+1): the
+            # map, and a power-of-two box grid over a region of it.
+            pw=cb_bits + 3,
+            ew=cb_bits + 2,
+        )
 
-        # -- memories -----------------------------------------------------------------------
+    def _memories(self, m, s):
+        """``node_mem``, ``next_mem`` and ``head_mem`` and their ports."""
+        idx_bits, tag_bits, kin, n_boxes = s.idx_bits, s.tag_bits, s.kin, s.n_boxes
         word = self.word_layout
         ptr = data.StructLayout({"idx": unsigned(idx_bits), "valid": unsigned(1)})
         head = data.StructLayout({"ptr": ptr, "tag": unsigned(tag_bits)})
@@ -180,30 +221,42 @@ class BoxTreeUnit(wiring.Component):
             shape=ptr, depth=self._capacity, init=[], attrs=DISTRIBUTED
         )
         m.submodules.head_mem = head_mem = Memory(shape=head, depth=n_boxes, init=[])
-        node_rd = node_mem.read
+        # The ports' signals are named after the variables they are assigned to.
         next_rd = next_mem.read_port()
         head_rd = head_mem.read_port()
-        node_wr = node_mem.write
         next_wr = next_mem.write_port()
         head_wr = head_mem.write_port()
+        s.add(
+            word=word,
+            ptr=ptr,
+            head=head,
+            node_rd=node_mem.read,
+            next_rd=next_rd,
+            head_rd=head_rd,
+            node_wr=node_mem.write,
+            next_wr=next_wr,
+            head_wr=head_wr,
+        )
 
-        # -- state ----------------------------------------------------------------------------
-        count = Signal(idx_bits + 1)
-        level = Signal(tag_bits, init=L)
+    def _tree_state(self, m, s):
+        """The node count and the grid level, and the outputs that show them."""
+        count = Signal(s.idx_bits + 1)
+        level = Signal(s.tag_bits, init=s.L)
         m.d.comb += [
             self.count.eq(count),
             self.level.eq(level),
             self.full.eq(count == self._capacity),
         ]
+        s.add(count=count, level=level)
 
-        # Per-level constants, indexed by `level`.
+    def _level_constants(self, m, s):
+        """Per-level constants, indexed by ``level``: the last box of each axis (``dim_max``)
+        and its lo edge (``max_lo``), the box size ``B`` and the mask of a box's lo edge."""
+        ndim, g0, bw, ew, grid, level = s.ndim, s.g0, s.bw, s.ew, s.grid, s.level
+
         def level_table(fn, shape):
-            return Array(Const(fn(j), shape) for j in range(L + 1))
+            return Array(Const(fn(j), shape) for j in range(s.L + 1))
 
-        # Relative coordinates (p - origin) and box edges stay within +-2**(cb+1): the map,
-        # and a power-of-two box grid over a region of it.
-        pw = cb_bits + 3
-        ew = cb_bits + 2
         dim_max = []
         max_lo = []
         for a in range(ndim):
@@ -229,9 +282,14 @@ class BoxTreeUnit(wiring.Component):
                 )[level]
             ),
         ]
+        s.add(dim_max=dim_max, max_lo=max_lo, B=B, lo_mask=lo_mask)
 
-        # -- box_of: one shared combinational unit ---------------------------------------------
-        # rel = p - origin; box = clamp(rel >> shift_j); lo edge = box << shift_j.
+    def _box_of(self, m, s):
+        """box_of, one shared combinational unit: rel = p - origin; box = clamp(rel >> shift_j);
+        lo edge = box << shift_j; the box's head address. Its input ``bo_in`` is chosen by
+        :meth:`_memory_ports`."""
+        ndim, pw, bw, ew, grid, level = s.ndim, s.pw, s.bw, s.ew, s.grid, s.level
+        dim_max, max_lo, lo_mask, n_boxes = s.dim_max, s.max_lo, s.lo_mask, s.n_boxes
         bo_in = Signal(position_layout(ndim))
         bo_rel = [Signal(signed(pw), name=f"bo_rel{a}") for a in range(ndim)]
         bo_box = [Signal(bw[a], name=f"bo_box{a}") for a in range(ndim)]
@@ -248,23 +306,28 @@ class BoxTreeUnit(wiring.Component):
                 bo_box[a].eq(Mux(q < 0, 0, Mux(q > dim_max[a], dim_max[a], q))),
                 bo_lo[a].eq(Mux(q < 0, 0, Mux(q > dim_max[a], max_lo[a], bo_rel[a] & lo_mask))),
             ]
-            shifted.append(bo_box[a] << addr_shift[a])
+            shifted.append(bo_box[a] << s.addr_shift[a])
         addr_sum = shifted[0]
-        for s in shifted[1:]:
-            addr_sum = addr_sum | s
+        for sh in shifted[1:]:
+            addr_sum = addr_sum | sh
         m.d.comb += bo_addr.eq(addr_sum)
+        s.add(bo_in=bo_in, bo_rel=bo_rel, bo_box=bo_box, bo_lo=bo_lo, bo_addr=bo_addr)
 
-        def level_for(n):
-            """The finest level with at most max(n, 1) boxes (a priority over constants)."""
-            lvl = Const(L, tag_bits)
-            for j in range(L, -1, -1):
-                c = 1
-                for gd in g0:
-                    c *= max(1, gd >> j)
-                lvl = Mux(n >= c, j, lvl)
-            return lvl
+    @staticmethod
+    def _level_for(s, n):
+        """The finest level with at most max(n, 1) boxes (a priority over constants)."""
+        lvl = Const(s.L, s.tag_bits)
+        for j in range(s.L, -1, -1):
+            c = 1
+            for gd in s.g0:
+                c *= max(1, gd >> j)
+            lvl = Mux(n >= c, j, lvl)
+        return lvl
 
-        # -- query state ----------------------------------------------------------------------
+    def _query_state(self, m, s):
+        """A query's registers: the sample, its box and offset, the ring radius ``r`` (and
+        ``r * B``), the best so far and at the ring's start, the ring's extent per axis."""
+        ndim, pw, bw, ew, rw = s.ndim, s.pw, s.bw, s.ew, s.rw
         sample = Signal(position_layout(ndim))
         rel = [Signal(signed(pw), name=f"rel{a}") for a in range(ndim)]
         cbox = [Signal(bw[a], name=f"cbox{a}") for a in range(ndim)]
@@ -273,7 +336,7 @@ class BoxTreeUnit(wiring.Component):
         rB = Signal(ew + 1)  # r * B
         best_valid = Signal()
         best_d2 = Signal(len(self.r_d2))
-        best_idx = Signal(idx_bits)
+        best_idx = Signal(s.idx_bits)
         ring_best_valid = Signal()
         ring_best = Signal(len(self.r_d2))
 
@@ -285,18 +348,40 @@ class BoxTreeUnit(wiring.Component):
         # and whether the ring has a box below / above it in the grid (rlo > 0, rhi < max)
         lo_open = [Signal(name=f"lo_open{a}") for a in range(ndim)]
         hi_open = [Signal(name=f"hi_open{a}") for a in range(ndim)]
+        s.add(
+            sample=sample,
+            rel=rel,
+            cbox=cbox,
+            clo=clo,
+            r=r,
+            rB=rB,
+            best_valid=best_valid,
+            best_d2=best_d2,
+            best_idx=best_idx,
+            ring_best_valid=ring_best_valid,
+            ring_best=ring_best,
+            rlo=rlo,
+            rhi=rhi,
+            lo_open=lo_open,
+            hi_open=hi_open,
+        )
 
-        def next_ring():
-            m.d.sync += [r.eq(r + 1), rB.eq(rB + B), init_req.eq(1)]
-            for a in range(ndim):
-                m.d.sync += [
-                    rlo[a].eq(rlo[a] - 1),
-                    rhi[a].eq(rhi[a] + 1),
-                    lo_open[a].eq(rlo[a] > 1),
-                    hi_open[a].eq(rhi[a] + 1 < dim_max[a]),
-                ]
+    @staticmethod
+    def _next_ring(m, s):
+        """Step the query to ring r + 1 and ask the iterator to start it."""
+        m.d.sync += [s.r.eq(s.r + 1), s.rB.eq(s.rB + s.B), s.init_req.eq(1)]
+        for a in range(s.ndim):
+            m.d.sync += [
+                s.rlo[a].eq(s.rlo[a] - 1),
+                s.rhi[a].eq(s.rhi[a] + 1),
+                s.lo_open[a].eq(s.rlo[a] > 1),
+                s.hi_open[a].eq(s.rhi[a] + 1 < s.dim_max[a]),
+            ]
 
-        # -- box iterator -------------------------------------------------------------------
+    def _ring_iterator(self, m, s):
+        """The box iterator: the boxes of ring r, row by row, one per cycle (``it_emit``)."""
+        ndim, pw, bw, B, rB, r = s.ndim, s.pw, s.bw, s.B, s.rB, s.r
+        rlo, rhi, clo, dim_max = s.rlo, s.rhi, s.clo, s.dim_max
         it_run = Signal()  # iterating the current ring
         it_box = [Signal(bw[a], name=f"it_box{a}") for a in range(ndim)]
         it_lo = [Signal(signed(pw), name=f"it_lo{a}") for a in range(ndim)]
@@ -387,7 +472,7 @@ class BoxTreeUnit(wiring.Component):
         it_valid = Signal()  # it_box holds a box to emit
         with m.If(it_init):
             starts = [first_full(a) for a in range(ndim)]
-            outer = [None] + [s[0] for s in starts[1:]]
+            outer = [None] + [st[0] for st in starts[1:]]
             exists, x, lox = row_start(outer)
             m.d.sync += [it_run.eq(1), it_valid.eq(exists), it_box[0].eq(x), it_lo[0].eq(lox)]
             for a in range(1, ndim):
@@ -404,8 +489,22 @@ class BoxTreeUnit(wiring.Component):
                 for a in range(1, ndim):
                     m.d.sync += [it_box[a].eq(next_outer[a]), it_lo[a].eq(next_outer_lo[a])]
         m.d.comb += it_emit.eq(it_run & it_valid & ~it_stall)
+        s.add(
+            it_run=it_run,
+            it_box=it_box,
+            it_lo=it_lo,
+            it_emit=it_emit,
+            it_stall=it_stall,
+            it_init=it_init,
+        )
 
-        # -- bound pipeline: A (gaps), B (square on a DSP), C (skip test, push) -------------------
+    def _bound_pipeline(self, m, s):
+        """The bound pipeline: A (gaps), B (square on a DSP), C (into the FIFO, with the
+        squared gap and the ring's parity; the skip test is made when the walker takes the
+        box, so the next ring can be iterated ahead)."""
+        ndim, pw, ew, B, r = s.ndim, s.pw, s.ew, s.B, s.r
+        rel, it_box, it_lo, dim_max, cbox = s.rel, s.it_box, s.it_lo, s.dim_max, s.cbox
+        addr_shift, bo_addr = s.addr_shift, s.bo_addr
         sq_bits = ew  # gaps and bounds are below 2**(cb+2)
         a_valid = Signal()
         a_gap = Signal(ew)
@@ -425,7 +524,7 @@ class BoxTreeUnit(wiring.Component):
         m.submodules.fifo = fifo = ResetInserter(flush)(
             SyncFIFO(width=entry.size, depth=_FIFO_DEPTH)
         )
-        m.d.comb += it_stall.eq(fifo.level >= _FIFO_DEPTH - _FIFO_SLACK)
+        m.d.comb += s.it_stall.eq(fifo.level >= _FIFO_DEPTH - _FIFO_SLACK)
         a_par = Signal()
         b_par = Signal()
         w_par = Signal()  # parity of the ring the walker is on
@@ -457,7 +556,7 @@ class BoxTreeUnit(wiring.Component):
         for a in range(1, ndim):
             box_addr = box_addr | (it_box[a] << addr_shift[a])
         m.d.sync += [
-            a_valid.eq(it_emit & ~flush),
+            a_valid.eq(s.it_emit & ~flush),
             a_gap.eq(mgap),
             a_addr.eq(box_addr),
             a_par.eq(r[0]),
@@ -485,13 +584,33 @@ class BoxTreeUnit(wiring.Component):
             fifo.w_en.eq(b_valid | direct),
             r_entry.eq(fifo.r_data),
         ]
-        skip = ring_best_valid & (ring_best < r_entry.sq)
+        skip = s.ring_best_valid & (s.ring_best < r_entry.sq)
         f_mine = fifo.r_rdy & (r_entry.par == w_par)  # a box of the walker's ring waits
+        s.add(
+            a_valid=a_valid,
+            a_par=a_par,
+            b_valid=b_valid,
+            b_par=b_par,
+            b_sq=b_sq,
+            sq_sel_bound=sq_sel_bound,
+            bound=bound,
+            flush=flush,
+            fifo=fifo,
+            w_par=w_par,
+            ahead=ahead,
+            direct=direct,
+            r_entry=r_entry,
+            skip=skip,
+            f_mine=f_mine,
+        )
 
-        # -- walker -----------------------------------------------------------------------------
-        # Heads are read ahead of the list walk: a non-empty head waits in `hq` while the
-        # walker follows the current list, so consecutive lists are walked with one node read
-        # per cycle (a box costs a cycle of its own only when the walker has nothing else).
+    def _list_walker(self, m, s):
+        """The list walker: reads one head or one node per cycle.
+
+        Heads are read ahead of the list walk: a non-empty head waits in ``hq`` while the
+        walker follows the current list, so consecutive lists are walked with one node read
+        per cycle (a box costs a cycle of its own only when the walker has nothing else)."""
+        idx_bits, head_rd, next_rd = s.idx_bits, s.head_rd, s.next_rd
         h_pend = Signal()  # a head read was issued last cycle
         hq_valid = Signal()  # a non-empty head waits for the walker
         hq_idx = Signal(idx_bits)
@@ -500,15 +619,15 @@ class BoxTreeUnit(wiring.Component):
         c_data = Signal()  # consider: the candidate enters the pipeline
         c_pending = Signal()  # a candidate taken during a query waits
         d1_valid = Signal()
-        head_entry = Signal(head)
+        head_entry = Signal(s.head)
         m.d.comb += head_entry.eq(head_rd.data)
-        head_ok = head_entry.ptr.valid & (head_entry.tag == level)
+        head_ok = head_entry.ptr.valid & (head_entry.tag == s.level)
         next_ok = next_rd.data.valid
         pop = Signal()
         pop_skip = Signal()
         m.d.comb += [
-            fifo.r_en.eq(pop | pop_skip),
-            head_rd.addr.eq(r_entry.addr),
+            s.fifo.r_en.eq(pop | pop_skip),
+            head_rd.addr.eq(s.r_entry.addr),
             head_rd.en.eq(pop),
         ]
         node_issue = Signal()
@@ -538,8 +657,8 @@ class BoxTreeUnit(wiring.Component):
                     )
                 ),
                 hq_next.eq((hq_valid & ~hq_take) | (h_arrive & ~bypass)),
-                pop.eq(f_mine & ~skip & ~hq_next),
-                pop_skip.eq(f_mine & skip),
+                pop.eq(s.f_mine & ~s.skip & ~hq_next),
+                pop_skip.eq(s.f_mine & s.skip),
             ]
             m.d.sync += [h_pend.eq(pop), w_node.eq(node_issue), hq_valid.eq(hq_next)]
             with m.If(h_arrive & ~bypass):
@@ -547,17 +666,42 @@ class BoxTreeUnit(wiring.Component):
         m.d.comb += [q_node_addr.eq(node_addr), q_node_en.eq(node_issue)]
         with m.If(node_issue):
             m.d.sync += walk_idx.eq(node_addr)
+        s.add(
+            h_pend=h_pend,
+            hq_valid=hq_valid,
+            w_node=w_node,
+            walk_idx=walk_idx,
+            c_data=c_data,
+            c_pending=c_pending,
+            d1_valid=d1_valid,
+            head_entry=head_entry,
+            head_ok=head_ok,
+            pop=pop,
+            pop_skip=pop_skip,
+            node_issue=node_issue,
+            q_node_addr=q_node_addr,
+            q_node_en=q_node_en,
+            searching=searching,
+        )
 
-        # -- distance pipeline: D1 differences, D2 squares (DSP), D3 sum, then compare -----------
-        d_word = Signal(word)
-        m.d.comb += d_word.eq(node_rd.data)
+    def _distance_pipeline(self, m, s):
+        """The distance pipeline: D1 differences, D2 squares (DSP), D3 sum, then the compare
+        with the best under the (d2, index) order; ``nb_*`` is the best including the distance
+        leaving the pipeline this cycle."""
+        ndim, cb_bits, idx_bits, sample = s.ndim, s.cb_bits, s.idx_bits, s.sample
+        best_valid, best_d2, best_idx, c_data = s.best_valid, s.best_d2, s.best_idx, s.c_data
+        d_word = Signal(s.word)
+        m.d.comb += d_word.eq(s.node_rd.data)
         e1_valid, e2_valid, e3_valid = Signal(), Signal(), Signal()
         e1_idx, e2_idx, e3_idx = Signal(idx_bits), Signal(idx_bits), Signal(idx_bits)
         diffs = [Signal(signed(cb_bits + 2), name=f"diff{a}") for a in range(ndim)]
         squares = [Signal(2 * (cb_bits + 2), name=f"sq{a}") for a in range(ndim)]
         d2 = Signal(len(self.r_d2))
-        m.d.sync += [e1_valid.eq(d1_valid | c_data), e1_idx.eq(Mux(c_data, self.c_index, walk_idx))]
-        for a, f in enumerate(pos_fields):
+        m.d.sync += [
+            e1_valid.eq(s.d1_valid | c_data),
+            e1_idx.eq(Mux(c_data, self.c_index, s.walk_idx)),
+        ]
+        for a, f in enumerate(s.pos_fields):
             m.d.sync += diffs[a].eq(
                 sample[a] - Mux(c_data, getattr(self.c_state, f), getattr(d_word, f))
             )
@@ -565,8 +709,8 @@ class BoxTreeUnit(wiring.Component):
         for a in range(ndim):
             m.d.sync += squares[a].eq(diffs[a] * diffs[a])
         total = squares[0]
-        for s in squares[1:]:
-            total = total + s
+        for sq in squares[1:]:
+            total = total + sq
         m.d.sync += [e3_valid.eq(e2_valid), e3_idx.eq(e2_idx), d2.eq(total)]
         better = ~best_valid | (Cat(e3_idx, d2) < Cat(best_idx, best_d2))  # (d2, index) order
         with m.If(e3_valid & better):
@@ -579,25 +723,34 @@ class BoxTreeUnit(wiring.Component):
             nb_valid.eq(best_valid | e3_valid),
             nb_d2.eq(Mux(e3_valid & better, d2, best_d2)),
         ]
+        s.add(d_word=d_word, e1_valid=e1_valid, e2_valid=e2_valid, nb_valid=nb_valid, nb_d2=nb_d2)
 
-        # -- outputs: the best node's word is read back from node_mem after the search ---------
-        m.d.comb += [self.r_index.eq(best_idx), self.r_d2.eq(best_d2)]
-        for f in kin.fields:
-            m.d.comb += getattr(self.r_state, f).eq(getattr(d_word, f))
+    def _result(self, m, s):
+        """The outputs: the best node's word is read back from node_mem after the search."""
+        m.d.comb += [self.r_index.eq(s.best_idx), self.r_d2.eq(s.best_d2)]
+        for f in s.kin.fields:
+            m.d.comb += getattr(self.r_state, f).eq(getattr(s.d_word, f))
 
-        # -- counters (instrumented builds only) ------------------------------------------------
-        counters = self._instrument
-        if counters:
-            with m.If(pop | pop_skip):
+    def _counters(self, m, s):
+        """The boxes considered, box and node reads (instrumented builds only; the rings and
+        the rebuilt nodes are counted by :meth:`_control`)."""
+        if self._instrument:
+            with m.If(s.pop | s.pop_skip):
                 m.d.sync += self.considered.eq(self.considered + 1)
-            with m.If(pop):
+            with m.If(s.pop):
                 m.d.sync += self.box_reads.eq(self.box_reads + 1)
-            with m.If(node_issue):
+            with m.If(s.node_issue):
                 m.d.sync += self.node_reads.eq(self.node_reads + 1)
 
-        # -- insert / rebuild datapath -------------------------------------------------------
-        ins_word = Signal(word)
-        for f in kin.fields:
+    def _memory_ports(self, m, s):
+        """The insert and rebuild datapath: the node word to write, the read addresses of the
+        node, next and head memories (shared by the search, the rebuild and the read-back of
+        the result), the position box_of looks at and the next pointer to store."""
+        idx_bits, bo_addr, d_word = s.idx_bits, s.bo_addr, s.d_word
+        node_rd, next_rd, head_rd = s.node_rd, s.next_rd, s.head_rd
+        q_node_addr, q_node_en, bo_in = s.q_node_addr, s.q_node_en, s.bo_in
+        ins_word = Signal(s.word)
+        for f in s.kin.fields:
             m.d.comb += getattr(ins_word, f).eq(getattr(self.ins_state, f))
         sel_addr = Signal.like(bo_addr)
         rb_i = Signal(idx_bits + 1)
@@ -606,7 +759,7 @@ class BoxTreeUnit(wiring.Component):
         ctl_head_en = Signal()
         fetch = Signal()  # read the best node back after a query
         m.d.comb += [
-            node_rd.addr.eq(Mux(rb_node_en, rb_i, Mux(fetch, best_idx, q_node_addr))),
+            node_rd.addr.eq(Mux(rb_node_en, rb_i, Mux(fetch, s.best_idx, q_node_addr))),
             node_rd.en.eq(rb_node_en | q_node_en | fetch),
             next_rd.addr.eq(q_node_addr),
             next_rd.en.eq(q_node_en),
@@ -617,44 +770,69 @@ class BoxTreeUnit(wiring.Component):
         # The position box_of looks at: the sample (query setup), the new node (insert) or the
         # node being re-inserted (rebuild, from node_mem).
         bo_src = Signal(2)
-        rb_pos = Signal(position_layout(ndim))
-        for a, f in enumerate(pos_fields):
+        rb_pos = Signal(position_layout(s.ndim))
+        for a, f in enumerate(s.pos_fields):
             m.d.comb += rb_pos[a].eq(getattr(d_word, f))
         with m.Switch(bo_src):
             with m.Case(0):
                 m.d.comb += bo_in.eq(self.q_sample)
             with m.Case(1):
-                for a, f in enumerate(pos_fields):
+                for a, f in enumerate(s.pos_fields):
                     m.d.comb += bo_in[a].eq(getattr(self.ins_state, f))
             with m.Case(2):
                 m.d.comb += bo_in.eq(rb_pos)
 
-        stored = Signal(ptr)  # the next pointer to store for the node being linked
-        m.d.comb += [stored.valid.eq(head_ok), stored.idx.eq(head_entry.ptr.idx)]
-        clear_addr = Signal.like(bo_addr)
-        ring_done = Signal()
+        stored = Signal(s.ptr)  # the next pointer to store for the node being linked
+        m.d.comb += [stored.valid.eq(s.head_ok), stored.idx.eq(s.head_entry.ptr.idx)]
+        s.add(
+            ins_word=ins_word,
+            sel_addr=sel_addr,
+            rb_i=rb_i,
+            rb_node_en=rb_node_en,
+            ctl_head_addr=ctl_head_addr,
+            ctl_head_en=ctl_head_en,
+            fetch=fetch,
+            bo_src=bo_src,
+            stored=stored,
+        )
+
+    def _consider_during_query(self, m, s):
+        """A candidate offered during a query (``querying``: Q_START or Q_RING) is taken at
+        once and enters the distance pipeline in the first cycle no list node does."""
         querying = Signal()  # Q_START or Q_RING
         with m.If(querying & self.c_start):
             m.d.comb += self.c_taken.eq(1)
-            m.d.sync += c_pending.eq(1)
-        with m.Elif(querying & c_pending & ~d1_valid):
-            m.d.comb += c_data.eq(1)
-            m.d.sync += c_pending.eq(0)
-        # No box of the walker's ring is left anywhere (the iterator may be on the next ring).
-        m.d.comb += ring_done.eq(
-            (~it_run | ahead)
-            & ~(a_valid & (a_par == w_par))
-            & ~(b_valid & (b_par == w_par))
-            & ~f_mine
-            & ~h_pend
-            & ~hq_valid
-            & ~w_node
-            & ~d1_valid
-            & ~e1_valid
-            & ~e2_valid
-        )
+            m.d.sync += s.c_pending.eq(1)
+        with m.Elif(querying & s.c_pending & ~s.d1_valid):
+            m.d.comb += s.c_data.eq(1)
+            m.d.sync += s.c_pending.eq(0)
+        s.add(querying=querying)
 
-        # Stop test operands.
+    def _ring_done(self, m, s):
+        """No box of the walker's ring is left anywhere (the iterator may be on the next
+        ring)."""
+        w_par = s.w_par
+        ring_done = Signal()
+        m.d.comb += ring_done.eq(
+            (~s.it_run | s.ahead)
+            & ~(s.a_valid & (s.a_par == w_par))
+            & ~(s.b_valid & (s.b_par == w_par))
+            & ~s.f_mine
+            & ~s.h_pend
+            & ~s.hq_valid
+            & ~s.w_node
+            & ~s.d1_valid
+            & ~s.e1_valid
+            & ~s.e2_valid
+        )
+        s.add(ring_done=ring_done)
+
+    def _stop_test(self, m, s):
+        """The stop test's operands: the ring bound ``bnd`` (the distance from the sample to
+        the nearest bounded side of ring r) and whether any side is bounded; the registers the
+        bound's square (on the bound pipeline's DSP) lands in."""
+        ndim, pw, ew, grid, level, B = s.ndim, s.pw, s.ew, s.grid, s.level, s.B
+        bo_rel, dim_max, max_lo, lo_mask = s.bo_rel, s.dim_max, s.max_lo, s.lo_mask
         bnd = Signal(pw + 1)
         any_bounded = Signal()
         cand = []
@@ -686,8 +864,8 @@ class BoxTreeUnit(wiring.Component):
             ]
             u_next.append(un)
             hi_u_next.append(hn)
-            cand.append((lo_open[a], u_q[a]))
-            cand.append((hi_open[a], hi_u_q[a]))
+            cand.append((s.lo_open[a], u_q[a]))
+            cand.append((s.hi_open[a], hi_u_q[a]))
         none = Const((1 << (pw + 1)) - 1, signed(pw + 3))
         vals = []
         for ok, v in cand:
@@ -706,196 +884,260 @@ class BoxTreeUnit(wiring.Component):
         anyb = Const(0)
         for ok, _ in cand:
             anyb = anyb | ok
-        m.d.comb += [bnd.eq(vals[0] + rB), any_bounded.eq(anyb)]
+        m.d.comb += [bnd.eq(vals[0] + s.rB), any_bounded.eq(anyb)]
         # Stop-test operands of the walker's ring (cur) and of the iterator's ring when it is
         # ahead (next).
-        bsq_cur = Signal.like(b_sq)
-        bsq_next = Signal.like(b_sq)
+        bsq_cur = Signal.like(s.b_sq)
+        bsq_next = Signal.like(s.b_sq)
         bounded_cur = Signal()
         bounded_next = Signal()
         sq_bound_pending = Signal()  # capture the bound's square next cycle
         sq_dest = Signal()  # ... into bsq_next
         init_req = Signal()  # start the iterator on ring r
+        s.add(
+            bnd=bnd,
+            any_bounded=any_bounded,
+            u_q=u_q,
+            hi_u_q=hi_u_q,
+            u_next=u_next,
+            hi_u_next=hi_u_next,
+            bsq_cur=bsq_cur,
+            bsq_next=bsq_next,
+            bounded_cur=bounded_cur,
+            bounded_next=bounded_next,
+            sq_bound_pending=sq_bound_pending,
+            sq_dest=sq_dest,
+            init_req=init_req,
+        )
 
-        def start_query():
-            m.d.comb += bo_src.eq(0)
+    def _start_query(self, m, s):
+        """Register the sample, its box and offsets from box_of, and go to Q_START."""
+        m.d.comb += s.bo_src.eq(0)
+        m.d.sync += [
+            s.sample.eq(self.q_sample),
+            s.r.eq(0),
+            s.rB.eq(0),
+            s.w_par.eq(0),
+            s.best_valid.eq(0),
+            s.ring_best_valid.eq(0),
+        ]
+        for a in range(s.ndim):
             m.d.sync += [
-                sample.eq(self.q_sample),
-                r.eq(0),
-                rB.eq(0),
-                w_par.eq(0),
-                best_valid.eq(0),
-                ring_best_valid.eq(0),
+                s.rel[a].eq(s.bo_rel[a]),
+                s.cbox[a].eq(s.bo_box[a]),
+                s.clo[a].eq(s.bo_lo[a]),
+                s.rlo[a].eq(s.bo_box[a]),
+                s.rhi[a].eq(s.bo_box[a]),
+                s.lo_open[a].eq(s.bo_box[a] > 0),
+                s.hi_open[a].eq(s.bo_box[a] < s.dim_max[a]),
+                s.u_q[a].eq(s.u_next[a]),
+                s.hi_u_q[a].eq(s.hi_u_next[a]),
             ]
-            for a in range(ndim):
-                m.d.sync += [
-                    rel[a].eq(bo_rel[a]),
-                    cbox[a].eq(bo_box[a]),
-                    clo[a].eq(bo_lo[a]),
-                    rlo[a].eq(bo_box[a]),
-                    rhi[a].eq(bo_box[a]),
-                    lo_open[a].eq(bo_box[a] > 0),
-                    hi_open[a].eq(bo_box[a] < dim_max[a]),
-                    u_q[a].eq(u_next[a]),
-                    hi_u_q[a].eq(hi_u_next[a]),
-                ]
-            m.next = "Q_START"
+        m.next = "Q_START"
 
+    def _control(self, m, s):
+        """The control FSM: one operation at a time (clear, insert and rebuild, consider,
+        query)."""
         with m.FSM():
-            with m.State("CLEAR"):
-                m.d.comb += [head_wr.addr.eq(clear_addr), head_wr.en.eq(1), head_wr.data.eq(0)]
-                m.d.sync += clear_addr.eq(clear_addr + 1)
-                with m.If(clear_addr == n_boxes - 1):
-                    m.d.sync += [count.eq(0), level.eq(L), clear_addr.eq(0)]
-                    m.next = "IDLE"
-            with m.State("IDLE"):
-                m.d.comb += [self.ready.eq(1), self.q_ready.eq(1)]
-                with m.If(self.clear):
-                    m.d.sync += [
-                        clear_addr.eq(0),
-                        self.considered.eq(0),
-                        self.box_reads.eq(0),
-                        self.node_reads.eq(0),
-                        self.rings.eq(0),
-                        self.rebuild_nodes.eq(0),
-                    ]
-                    m.next = "CLEAR"
-                with m.Elif(self.ins_start):
-                    m.d.comb += [
-                        bo_src.eq(1),
-                        node_wr.addr.eq(count),
-                        node_wr.en.eq(1),
-                        node_wr.data.eq(ins_word),
-                        ctl_head_addr.eq(bo_addr),
-                        ctl_head_en.eq(1),
-                    ]
-                    m.d.sync += sel_addr.eq(bo_addr)
-                    m.next = "INS_LINK"
-                with m.Elif(self.c_start):
-                    m.d.comb += self.c_taken.eq(1)
-                    m.next = "C_DATA"
-                with m.Elif(self.q_start):
-                    start_query()
-            with m.State("INS_LINK"):
-                m.d.comb += [
-                    next_wr.addr.eq(count),
-                    next_wr.en.eq(1),
-                    next_wr.data.eq(stored),
-                    head_wr.addr.eq(sel_addr),
-                    head_wr.en.eq(1),
-                    head_wr.data.eq(Cat(count[:idx_bits], Const(1, 1), level)),
-                ]
-                new_level = level_for(count + 1)
-                m.d.sync += count.eq(count + 1)
-                with m.If(new_level < level):
-                    m.d.sync += [level.eq(new_level), rb_i.eq(0)]
-                    m.next = "RB_READ"
-                with m.Else():
-                    # No rebuild: a query may start now (its first head read comes after the
-                    # head write of this cycle).
-                    m.d.comb += [self.done.eq(1), self.q_ready.eq(1)]
-                    with m.If(self.q_start):
-                        start_query()
-                    with m.Else():
-                        m.next = "IDLE"
-            with m.State("RB_READ"):
-                m.d.comb += rb_node_en.eq(1)
-                m.next = "RB_HEAD"
-            with m.State("RB_HEAD"):
-                m.d.comb += [bo_src.eq(2), ctl_head_addr.eq(bo_addr), ctl_head_en.eq(1)]
-                m.d.sync += sel_addr.eq(bo_addr)
-                m.next = "RB_LINK"
-            with m.State("RB_LINK"):
-                m.d.comb += [
-                    next_wr.addr.eq(rb_i),
-                    next_wr.en.eq(1),
-                    next_wr.data.eq(stored),
-                    head_wr.addr.eq(sel_addr),
-                    head_wr.en.eq(1),
-                    head_wr.data.eq(Cat(rb_i[:idx_bits], Const(1, 1), level)),
-                ]
-                m.d.sync += rb_i.eq(rb_i + 1)
-                if counters:
-                    m.d.sync += self.rebuild_nodes.eq(self.rebuild_nodes + 1)
-                with m.If(rb_i == count - 1):
-                    m.d.comb += self.done.eq(1)
-                    m.next = "IDLE"
-                with m.Else():
-                    m.next = "RB_READ"
-            with m.State("C_DATA"):  # a cycle apart from c_start: no control path into the DSPs
-                m.d.comb += c_data.eq(1)
-                m.next = "C_DRAIN"
-            with m.State("C_DRAIN"):  # done as the candidate's distance is compared
-                with m.If(~e1_valid & ~e2_valid):
-                    m.d.comb += self.done.eq(1)
-                    m.next = "IDLE"
-            with m.State("Q_FETCH"):
-                m.d.comb += [fetch.eq(1), self.done.eq(1)]
+            self._clear_states(m, s)
+            self._idle_state(m, s)
+            self._insert_states(m, s)
+            self._consider_states(m, s)
+            self._query_states(m, s)
+
+    def _clear_states(self, m, s):
+        """Write every head entry empty, one a cycle (IDLE starts it at address 0)."""
+        clear_addr = Signal.like(s.bo_addr)
+        s.add(clear_addr=clear_addr)
+        with m.State("CLEAR"):
+            m.d.comb += [
+                s.head_wr.addr.eq(clear_addr),
+                s.head_wr.en.eq(1),
+                s.head_wr.data.eq(0),
+            ]
+            m.d.sync += clear_addr.eq(clear_addr + 1)
+            with m.If(clear_addr == s.n_boxes - 1):
+                m.d.sync += [s.count.eq(0), s.level.eq(s.L), clear_addr.eq(0)]
                 m.next = "IDLE"
-            with m.State("Q_START"):
-                # Ring 0 is the centre box: straight into the FIFO. Its bound depends on r
-                # only: square it in stage B's free slot and keep it.
-                m.d.comb += [direct.eq(1), searching.eq(1), querying.eq(1)]
+
+    def _idle_state(self, m, s):
+        with m.State("IDLE"):
+            m.d.comb += [self.ready.eq(1), self.q_ready.eq(1)]
+            with m.If(self.clear):
                 m.d.sync += [
-                    bound.eq(bnd),
-                    sq_sel_bound.eq(1),
-                    sq_dest.eq(0),
-                    bounded_cur.eq(any_bounded),
+                    s.clear_addr.eq(0),
+                    self.considered.eq(0),
+                    self.box_reads.eq(0),
+                    self.node_reads.eq(0),
+                    self.rings.eq(0),
+                    self.rebuild_nodes.eq(0),
                 ]
-                m.next = "Q_RING"
-            with m.State("Q_RING"):
-                m.d.comb += [searching.eq(1), querying.eq(1)]
-                m.d.sync += sq_sel_bound.eq(0)
-                with m.If(sq_sel_bound):
-                    m.d.sync += sq_bound_pending.eq(1)
-                with m.If(sq_bound_pending):
-                    m.d.sync += sq_bound_pending.eq(0)
-                    with m.If(sq_dest):
-                        m.d.sync += bsq_next.eq(b_sq)
-                    with m.Else():
-                        m.d.sync += bsq_cur.eq(b_sq)
-                decide = Signal()
-                m.d.comb += decide.eq(
-                    ring_done
-                    & ~init_req
-                    & ~c_pending
-                    & ~self.c_start
-                    & ~sq_sel_bound
-                    & ~sq_bound_pending
-                )
-                with m.If(init_req):
-                    # The iterator starts ring r (the walker's next one when it runs ahead); the
-                    # iterator's first box reaches stage B two cycles later.
-                    m.d.comb += it_init.eq(1)
-                    m.d.sync += [
-                        init_req.eq(0),
-                        bound.eq(bnd),
-                        sq_sel_bound.eq(1),
-                        sq_dest.eq(ahead),
-                    ]
-                    with m.If(ahead):
-                        m.d.sync += bounded_next.eq(any_bounded)
-                    with m.Else():
-                        m.d.sync += bounded_cur.eq(any_bounded)
-                with m.Elif(decide):
-                    if counters:
-                        m.d.sync += self.rings.eq(self.rings + 1)
-                    with m.If(~bounded_cur | (nb_valid & (nb_d2 < bsq_cur))):
-                        m.d.comb += flush.eq(1)
-                        m.d.sync += it_run.eq(0)
-                        m.next = "Q_FETCH"
-                    with m.Else():
-                        m.d.sync += [
-                            w_par.eq(~w_par),
-                            ring_best.eq(nb_d2),
-                            ring_best_valid.eq(nb_valid),
-                        ]
-                        with m.If(ahead):
-                            m.d.sync += [bsq_cur.eq(bsq_next), bounded_cur.eq(bounded_next)]
-                        with m.Else():
-                            next_ring()
-                with m.Elif(~it_run & ~ahead & bounded_cur):
-                    # The iterator has finished the walker's ring and there is a next one:
-                    # iterate it while the walker finishes (its boxes wait in the FIFO).
-                    next_ring()
-        return m
+                m.next = "CLEAR"
+            with m.Elif(self.ins_start):
+                m.d.comb += [
+                    s.bo_src.eq(1),
+                    s.node_wr.addr.eq(s.count),
+                    s.node_wr.en.eq(1),
+                    s.node_wr.data.eq(s.ins_word),
+                    s.ctl_head_addr.eq(s.bo_addr),
+                    s.ctl_head_en.eq(1),
+                ]
+                m.d.sync += s.sel_addr.eq(s.bo_addr)
+                m.next = "INS_LINK"
+            with m.Elif(self.c_start):
+                m.d.comb += self.c_taken.eq(1)
+                m.next = "C_DATA"
+            with m.Elif(self.q_start):
+                self._start_query(m, s)
+
+    def _insert_states(self, m, s):
+        """Link a new node into its box's list; rebuild the lists at a finer level when the
+        tree reaches the next level's size (3 cycles per node)."""
+        count, level, rb_i, idx_bits = s.count, s.level, s.rb_i, s.idx_bits
+        next_wr, head_wr = s.next_wr, s.head_wr
+        with m.State("INS_LINK"):
+            m.d.comb += [
+                next_wr.addr.eq(count),
+                next_wr.en.eq(1),
+                next_wr.data.eq(s.stored),
+                head_wr.addr.eq(s.sel_addr),
+                head_wr.en.eq(1),
+                head_wr.data.eq(Cat(count[:idx_bits], Const(1, 1), level)),
+            ]
+            new_level = self._level_for(s, count + 1)
+            m.d.sync += count.eq(count + 1)
+            with m.If(new_level < level):
+                m.d.sync += [level.eq(new_level), rb_i.eq(0)]
+                m.next = "RB_READ"
+            with m.Else():
+                # No rebuild: a query may start now (its first head read comes after the
+                # head write of this cycle).
+                m.d.comb += [self.done.eq(1), self.q_ready.eq(1)]
+                with m.If(self.q_start):
+                    self._start_query(m, s)
+                with m.Else():
+                    m.next = "IDLE"
+        with m.State("RB_READ"):
+            m.d.comb += s.rb_node_en.eq(1)
+            m.next = "RB_HEAD"
+        with m.State("RB_HEAD"):
+            m.d.comb += [s.bo_src.eq(2), s.ctl_head_addr.eq(s.bo_addr), s.ctl_head_en.eq(1)]
+            m.d.sync += s.sel_addr.eq(s.bo_addr)
+            m.next = "RB_LINK"
+        with m.State("RB_LINK"):
+            m.d.comb += [
+                next_wr.addr.eq(rb_i),
+                next_wr.en.eq(1),
+                next_wr.data.eq(s.stored),
+                head_wr.addr.eq(s.sel_addr),
+                head_wr.en.eq(1),
+                head_wr.data.eq(Cat(rb_i[:idx_bits], Const(1, 1), level)),
+            ]
+            m.d.sync += rb_i.eq(rb_i + 1)
+            if self._instrument:
+                m.d.sync += self.rebuild_nodes.eq(self.rebuild_nodes + 1)
+            with m.If(rb_i == count - 1):
+                m.d.comb += self.done.eq(1)
+                m.next = "IDLE"
+            with m.Else():
+                m.next = "RB_READ"
+
+    def _consider_states(self, m, s):
+        """A consider between operations: the candidate through the distance pipeline."""
+        with m.State("C_DATA"):  # a cycle apart from c_start: no control path into the DSPs
+            m.d.comb += s.c_data.eq(1)
+            m.next = "C_DRAIN"
+        with m.State("C_DRAIN"):  # done as the candidate's distance is compared
+            with m.If(~s.e1_valid & ~s.e2_valid):
+                m.d.comb += self.done.eq(1)
+                m.next = "IDLE"
+
+    def _query_states(self, m, s):
+        """The query: ring by ring until the stop test holds, then the best node's read-back."""
+        with m.State("Q_FETCH"):
+            m.d.comb += [s.fetch.eq(1), self.done.eq(1)]
+            m.next = "IDLE"
+        with m.State("Q_START"):
+            # Ring 0 is the centre box: straight into the FIFO. Its bound depends on r
+            # only: square it in stage B's free slot and keep it.
+            m.d.comb += [s.direct.eq(1), s.searching.eq(1), s.querying.eq(1)]
+            m.d.sync += [
+                s.bound.eq(s.bnd),
+                s.sq_sel_bound.eq(1),
+                s.sq_dest.eq(0),
+                s.bounded_cur.eq(s.any_bounded),
+            ]
+            m.next = "Q_RING"
+        with m.State("Q_RING"):
+            self._ring_step(m, s)
+
+    def _ring_step(self, m, s):
+        """A cycle of Q_RING: capture the ring bound's square, start the iterator on a new
+        ring, or decide the stop test once the walker's ring is done."""
+        sq_sel_bound, sq_bound_pending, ahead = s.sq_sel_bound, s.sq_bound_pending, s.ahead
+        bsq_cur, bsq_next, init_req = s.bsq_cur, s.bsq_next, s.init_req
+        m.d.comb += [s.searching.eq(1), s.querying.eq(1)]
+        m.d.sync += sq_sel_bound.eq(0)
+        with m.If(sq_sel_bound):
+            m.d.sync += sq_bound_pending.eq(1)
+        with m.If(sq_bound_pending):
+            m.d.sync += sq_bound_pending.eq(0)
+            with m.If(s.sq_dest):
+                m.d.sync += bsq_next.eq(s.b_sq)
+            with m.Else():
+                m.d.sync += bsq_cur.eq(s.b_sq)
+        decide = Signal()
+        m.d.comb += decide.eq(
+            s.ring_done
+            & ~init_req
+            & ~s.c_pending
+            & ~self.c_start
+            & ~sq_sel_bound
+            & ~sq_bound_pending
+        )
+        with m.If(init_req):
+            # The iterator starts ring r (the walker's next one when it runs ahead); the
+            # iterator's first box reaches stage B two cycles later.
+            m.d.comb += s.it_init.eq(1)
+            m.d.sync += [
+                init_req.eq(0),
+                s.bound.eq(s.bnd),
+                sq_sel_bound.eq(1),
+                s.sq_dest.eq(ahead),
+            ]
+            with m.If(ahead):
+                m.d.sync += s.bounded_next.eq(s.any_bounded)
+            with m.Else():
+                m.d.sync += s.bounded_cur.eq(s.any_bounded)
+        with m.Elif(decide):
+            if self._instrument:
+                m.d.sync += self.rings.eq(self.rings + 1)
+            with m.If(~s.bounded_cur | (s.nb_valid & (s.nb_d2 < bsq_cur))):
+                m.d.comb += s.flush.eq(1)
+                m.d.sync += s.it_run.eq(0)
+                m.next = "Q_FETCH"
+            with m.Else():
+                m.d.sync += [
+                    s.w_par.eq(~s.w_par),
+                    s.ring_best.eq(s.nb_d2),
+                    s.ring_best_valid.eq(s.nb_valid),
+                ]
+                with m.If(ahead):
+                    m.d.sync += [bsq_cur.eq(bsq_next), s.bounded_cur.eq(s.bounded_next)]
+                with m.Else():
+                    self._next_ring(m, s)
+        with m.Elif(~s.it_run & ~ahead & s.bounded_cur):
+            # The iterator has finished the walker's ring and there is a next one:
+            # iterate it while the walker finishes (its boxes wait in the FIFO).
+            self._next_ring(m, s)
+
+
+class _Parts:
+    """The signals and constants one elaboration of a :class:`BoxTreeUnit` shares between its
+    parts: each part adds what it makes (:meth:`add` refuses a name already taken)."""
+
+    def add(self, **parts):
+        for name, value in parts.items():
+            if name in self.__dict__:
+                raise AssertionError(f"{name} is already a part")
+            setattr(self, name, value)
