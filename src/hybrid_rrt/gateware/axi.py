@@ -23,9 +23,10 @@ the bus. Responses are OKAY (0b00) or SLVERR (0b10):
   writes, and so do writes to read-only registers and to the roadmap window; each sets the sticky
   STATUS.BUS_ERROR;
 * **writes to the configuration or the map while busy** (TARGET, every CFG word and every MAP
-  word, while STATUS.BUSY or in the cycle a start is taken) are refused: the register keeps its value, the response is SLVERR
-  and the sticky STATUS.REFUSED is set. (On the Zynq an SLVERR is a bus fault for the CPU: check
-  BUSY before configuring.) CONTROL and STATUS can always be written.
+  word, while STATUS.BUSY or in the cycle a start is taken) are refused: the register keeps its
+  value, the response is SLVERR and the sticky STATUS.REFUSED is set. (On the Zynq an SLVERR is
+  a bus fault for the CPU: check BUSY before configuring.) CONTROL and STATUS can always be
+  written.
 
 Map window (``map_load=True``)
 ------------------------------

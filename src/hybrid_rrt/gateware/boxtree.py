@@ -433,7 +433,6 @@ class BoxTreeUnit(wiring.Component):
         outer_last = [None] + [last_full(a) for a in range(1, ndim)]
 
         it_init = Signal()  # load the iterator for ring r
-        it_next = Signal()
         # Candidate next position within the row.
         full_now = row_full([None] + it_box[1:])
         in_row_next_x = Signal(bw[0])

@@ -14,13 +14,13 @@ The map is read through ``map_addr``/``map_en``/``map_data``: a synchronous read
 core's map memory (one bit per cell at ``x + X * (y + Y * z)``, ``X, Y`` powers of two).
 """
 
-from amaranth import Cat, Const, Module, Mux, Signal, signed, unsigned
+from amaranth import Cat, Const, Module, Mux, Signal, signed
 from amaranth.lib import wiring
 from amaranth.lib.wiring import In, Out
 
 from ..checks import check_int
 from ..model.collision import CELL_SHIFT
-from .records import bits_for, position_layout
+from .records import position_layout
 
 __all__ = ["CollisionChecker"]
 

@@ -22,7 +22,8 @@ the core: no record is dropped or reordered.
 
 Cycles (Map 1, differential, CORDIC unroll 2, the N = 64 tree size of 157 nodes): about 48 per
 accepted node; the two sides are about equally busy (the search about 30 cycles of list reads
-and ring latency per sample plus links, the extension about 32 with the collision check). ``hybrid-rrt bench core --n 64`` measures it.
+and ring latency per sample plus links, the extension about 32 with the collision check).
+``hybrid-rrt bench core --n 64`` measures it.
 
 Configuration (``config``) is read during the whole run and must be held stable while ``busy``.
 The box grid, map, capacity and kinematics are elaboration parameters.

@@ -133,7 +133,7 @@ def start_heading(grid, kinematics, pos, region):
     from .collision import check_edge
 
     c = kinematics.cordic
-    centre = [(l + h) // 2 for l, h in zip(region.lo, region.hi)]
+    centre = [(lo + hi) // 2 for lo, hi in zip(region.lo, region.hi)]
     toward, _ = c.vector(centre[0] - pos[0], centre[1] - pos[1])
     candidates = sorted((wrap_angle(k * PI // 8), k) for k in range(-7, 9))
     candidates.sort(key=lambda hk: (abs(wrap_angle(hk[0] - toward)), hk[1]))

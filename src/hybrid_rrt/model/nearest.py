@@ -121,7 +121,7 @@ class BoxGrid:
     def covering(cls, lo, hi, dims):
         """The grid with the smallest boxes whose ``dims`` boxes span ``[lo, hi)`` per axis."""
         shift = 0
-        while any((g << shift) < (h - l) for l, h, g in zip(lo, hi, dims)):
+        while any((g << shift) < (top - bottom) for bottom, top, g in zip(lo, hi, dims)):
             shift += 1
         return cls(tuple(lo), shift, tuple(dims))
 

@@ -41,15 +41,15 @@ class Region:
             )
         lo = tuple(COORD.check(v, "region lower bound") for v in self.lo)
         hi = tuple(COORD.check(v, "region upper bound") for v in self.hi)
-        for a, (l, h) in enumerate(zip(lo, hi)):
-            if h <= l:
+        for a, (low, high) in enumerate(zip(lo, hi)):
+            if high <= low:
                 raise ValueError(
                     f"Region is empty on axis {'xyz'[a]}: "
-                    f"{COORD.to_float(l):g} to {COORD.to_float(h):g} cells"
+                    f"{COORD.to_float(low):g} to {COORD.to_float(high):g} cells"
                 )
-            if h - l > MAX_SPAN:
+            if high - low > MAX_SPAN:
                 raise ValueError(
-                    f"Region spans {COORD.to_float(h - l):g} cells on axis "
+                    f"Region spans {COORD.to_float(high - low):g} cells on axis "
                     f"{'xyz'[a]}; at most {COORD.to_float(MAX_SPAN):g}"
                 )
         object.__setattr__(self, "lo", lo)
@@ -61,10 +61,10 @@ class Region:
 
     @property
     def span(self):
-        return tuple(h - l for l, h in zip(self.lo, self.hi))
+        return tuple(high - low for low, high in zip(self.lo, self.hi))
 
     def contains(self, p):
-        return all(l <= v < h for v, l, h in zip(p, self.lo, self.hi))
+        return all(low <= v < high for v, low, high in zip(p, self.lo, self.hi))
 
     @classmethod
     def cells(cls, lo, hi):

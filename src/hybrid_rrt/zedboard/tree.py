@@ -80,7 +80,8 @@ class ZedboardDesign:
     ``scenario`` fixes the cores (its ``nodes`` is TARGET's reset value and sizes the trees);
     ``arch``/``m``/``comb_cores`` the write network (``comb_cores`` default:
     :func:`hybrid_rrt.planning.combinatorial_cores`, as every other design); ``base_address``
-    the slave's address on M_AXI_GP0 (aligned to its aperture); ``vadj`` the J18 setting (the button's bank).
+    the slave's address on M_AXI_GP0 (aligned to its aperture); ``vadj`` the J18 setting (the
+    button's bank).
     """
 
     scenario: Scenario = field(default_factory=lambda: DEFAULT_SCENARIO)
