@@ -94,10 +94,16 @@ K_RUNTIME = 120
 
 
 def test_register_table_in_docstring_and_docs():
+    """docs/zedboard.md has the Markdown table, the module docstring (the API reference) the
+    same map as a reStructuredText list table: a header and five cells per register."""
     table = register_table("differential")
-    assert table in regmap.__doc__
     assert table in DOCS.read_text()
     assert table.count("\n") + 1 == 2 + len(register_map("differential"))
+    rst = regmap.register_list_table("differential")
+    assert regmap.__doc__.endswith(rst + "\n")
+    assert rst.count("\n   * - ") == 1 + len(register_map("differential"))
+    assert "\n   * - 0x0024\n     - STATUS\n     - R/W1C\n     - 0x0\n     - bit 0 BUSY" in rst
+    assert "\n   * - 0x1000 + 0x40\\*k + 0x28\n     - CFG[k].goal_bias\n" in rst
 
 
 def test_documented_literals_match_the_docs_table():

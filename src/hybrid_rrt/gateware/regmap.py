@@ -6,50 +6,10 @@ Layout: the fixed registers from 0x0000; core k's configuration at CFG_BASE + k 
 of two at or above the configuration's end and the window's size, MAP_WORDS words; the roadmap
 window at RM_BASE, the power of two above both, so the slave decodes ``2 * RM_BASE`` bytes.
 
-Register map (differential drive, :func:`register_table`; other robots have other fields, and
-:class:`RegisterMap` gives any design's map):
-
-| Offset | Name | Access | Reset | Description |
-|---|---|---|---|---|
-| 0x0000 | ID | R | 0x52525402 | "RRT" (0x525254) and register-map version 2 in bits 7:0 |
-| 0x0004 | INFO | R | design | N cores [7:0], configuration words per core [15:8], record words [23:16], kinematics [31:24] (0 differential, 1 quadcopter, 2 fixedwing) |
-| 0x0008 | ARCH | R | design | write network [1:0] (0 hierarchical, 1 combinatorial, 2 hybrid), M combinatorial cores [15:8] |
-| 0x000C | DEPTH | R | design | roadmap capacity in records: window slots 0 to DEPTH - 1 |
-| 0x0010 | CFG_BASE | R | 0x1000 | offset of core 0's configuration |
-| 0x0014 | CFG_STRIDE | R | 0x40 | bytes from one core's configuration to the next |
-| 0x0018 | RM_BASE | R | design | offset of the roadmap window (a power of two; the slave decodes 2 * RM_BASE bytes) |
-| 0x001C | RM_STRIDE | R | 0x20 | bytes from one roadmap record to the next |
-| 0x0020 | CONTROL | RW | 0x4 | bit 0 START (write 1: start a run; reads 0), bit 1 SOFT_RESET (write 1: reset the accelerator; reads 0), bit 2 IRQ_EN (interrupt enable) |
-| 0x0024 | STATUS | R/W1C | 0x0 | bit 0 BUSY, bit 1 DONE, bit 2 INCOMPLETE (every core full before the target), bit 3 IRQ (pending; write 1 to clear), bit 4 REFUSED (a configuration or map write while busy; W1C), bit 5 BUS_ERROR (an unmapped or read-only access; W1C) |
-| 0x0028 | TARGET | RW, refused while busy | plan | K: the run ends when the roadmap holds K records [15:0] (K above DEPTH acts as DEPTH) |
-| 0x002C | COUNT | R | 0x0 | records in the roadmap (the node counter) |
-| 0x0030 | CYCLES_LO | R | 0x0 | cycle counter bits 31:0 (cycles busy in the last or current run); reading it latches CYCLES_HI |
-| 0x0034 | CYCLES_HI | R | 0x0 | cycle counter bits 63:32, as latched by the last CYCLES_LO read |
-| 0x0038 | MAP_BASE | R | design | offset of the map window (0: the design has none; aligned to the window's size) |
-| 0x003C | MAP_WORDS | R | design | 32-bit words in the map window (cells / 32; 0: no map window) |
-| 0x0040 | MAP_SHAPE | R | design | map storage shape: x [9:0], y [19:10], z [29:20] (z = 1 for 2-D; 0: no map window) |
-| 0x1000 + 0x40*k + 0x00 | CFG[k].seed | RW, refused while busy | plan | core k: LFSR seed (unsigned 32-bit) |
-| 0x1000 + 0x40*k + 0x04 | CFG[k].start.x | RW, refused while busy | plan | core k: start state x (signed 32-bit) |
-| 0x1000 + 0x40*k + 0x08 | CFG[k].start.y | RW, refused while busy | plan | core k: start state y (signed 32-bit) |
-| 0x1000 + 0x40*k + 0x0C | CFG[k].start.theta | RW, refused while busy | plan | core k: start state theta (signed 16-bit) |
-| 0x1000 + 0x40*k + 0x10 | CFG[k].lo[0] | RW, refused while busy | plan | core k: sampling region low corner, axis 0 (signed 32-bit) |
-| 0x1000 + 0x40*k + 0x14 | CFG[k].lo[1] | RW, refused while busy | plan | core k: sampling region low corner, axis 1 (signed 32-bit) |
-| 0x1000 + 0x40*k + 0x18 | CFG[k].hi[0] | RW, refused while busy | plan | core k: sampling region high corner, axis 0 (signed 32-bit) |
-| 0x1000 + 0x40*k + 0x1C | CFG[k].hi[1] | RW, refused while busy | plan | core k: sampling region high corner, axis 1 (signed 32-bit) |
-| 0x1000 + 0x40*k + 0x20 | CFG[k].goal[0] | RW, refused while busy | plan | core k: goal position, axis 0 (signed 32-bit) |
-| 0x1000 + 0x40*k + 0x24 | CFG[k].goal[1] | RW, refused while busy | plan | core k: goal position, axis 1 (signed 32-bit) |
-| 0x1000 + 0x40*k + 0x28 | CFG[k].goal_bias | RW, refused while busy | plan | core k: goal bias, in 1/65536 (unsigned 16-bit) |
-| 0x1000 + 0x40*k + 0x2C | CFG[k].step | RW, refused while busy | plan | core k: step length (signed 32-bit) |
-| 0x1000 + 0x40*k + 0x30 | CFG[k].max_turn | RW, refused while busy | plan | core k: turn bound per step (signed 16-bit) |
-| 0x1000 + 0x40*k + 0x34 | CFG[k].max_climb | RW, refused while busy | plan | core k: flight-path change bound per step (signed 16-bit) |
-| 0x1000 + 0x40*k + 0x38 | CFG[k].max_gamma | RW, refused while busy | plan | core k: flight-path angle bound (signed 16-bit) |
-| MAP_BASE + 0x4*w | MAP[w] | W, refused while busy | plan | map cells 32w to 32w + 31 in storage order x + X*(y + Y*z), bit j cell 32w + j, 1 blocked; written one cell per cycle (32 cycles), WSTRB selects the bytes' cells; reads answer SLVERR |
-| RM_BASE + 0x20*i + 0x00 | RM[i].core | R | - | roadmap record i: core (unsigned, design width) |
-| RM_BASE + 0x20*i + 0x04 | RM[i].index | R | - | roadmap record i: node index in its core's tree (unsigned, design width) |
-| RM_BASE + 0x20*i + 0x08 | RM[i].parent | R | - | roadmap record i: parent's node index (unsigned, design width) |
-| RM_BASE + 0x20*i + 0x0C | RM[i].state.x | R | - | roadmap record i: state x (unsigned, design width) |
-| RM_BASE + 0x20*i + 0x10 | RM[i].state.y | R | - | roadmap record i: state y (unsigned, design width) |
-| RM_BASE + 0x20*i + 0x14 | RM[i].state.theta | R | - | roadmap record i: state theta (signed 16-bit) |
+Register map of the differential drive (other robots have other fields, and
+:class:`RegisterMap` gives any design's map; :func:`register_table` is the same map as the
+Markdown table of ``docs/zedboard.md`` and each build tree's ``README.md``). The table is made
+from :func:`register_map` when the module is imported, so it is the code's map:
 """
 
 from amaranth import Shape
@@ -64,6 +24,7 @@ __all__ = [
     "RegisterMap",
     "register_map",
     "register_table",
+    "register_list_table",
     "layout_fields",
     "config_words",
     "config_fields",
@@ -563,8 +524,8 @@ def register_map(kinematics):
 
 
 def register_table(kinematics):
-    """:func:`register_map` as a Markdown table (the one in this module's docstring, for the
-    differential drive)."""
+    """:func:`register_map` as a Markdown table (``docs/zedboard.md`` has the differential
+    drive's, each build tree's ``README.md`` its design's)."""
     lines = ["| Offset | Name | Access | Reset | Description |", "|---|---|---|---|---|"]
     for row in register_map(kinematics):
         lines.append(
@@ -572,3 +533,27 @@ def register_table(kinematics):
             f"{row['description']} |"
         )
     return "\n".join(lines)
+
+
+def _rst_text(text):
+    """``text`` as reStructuredText: inline markup characters escaped (``_`` only ends a
+    reference at the end of a word, and no cell has one there), a lone dash kept."""
+    for c in "\\*`|":
+        text = text.replace(c, "\\" + c)
+    return "\\-" if text == "-" else text
+
+
+def register_list_table(kinematics):
+    """:func:`register_map` as a reStructuredText list table (this module's docstring has the
+    differential drive's)."""
+    lines = [".. list-table::", "   :header-rows: 1", ""]
+    rows = [("Offset", "Name", "Access", "Reset", "Description")]
+    keys = ("offset", "name", "access", "reset", "description")
+    rows += [tuple(row[k] for k in keys) for row in register_map(kinematics)]
+    for row in rows:
+        lines.append(f"   * - {_rst_text(row[0])}")
+        lines += [f"     - {_rst_text(cell)}" for cell in row[1:]]
+    return "\n".join(lines)
+
+
+__doc__ += "\n" + register_list_table("differential") + "\n"
