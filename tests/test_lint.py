@@ -1,5 +1,5 @@
-"""Static checks CI runs through pytest: the import layers (import-linter), ruff check and
-ruff format --check.
+"""Static checks CI runs through pytest: the import layers (import-linter), ruff check,
+ruff format --check and mypy.
 
 Each takes seconds. The layer test also runs a contract this code base must break, so a
 linter that analysed nothing (a wrong root package, an empty graph) cannot pass unnoticed.
@@ -89,3 +89,26 @@ def test_ruff_format_check_reports_a_difference(tmp_path):
         str(bad),
     )
     assert out.returncode == 1 and "bad.py" in out.stdout, out.stdout + out.stderr
+
+
+def test_mypy():
+    """mypy with pyproject.toml's [tool.mypy] configuration (the package, annotated functions,
+    untyped dependencies skipped) finds nothing."""
+    out = _run(_tool("mypy"), "--no-incremental")
+    assert out.returncode == 0, out.stdout + out.stderr
+    assert "Success: no issues found" in out.stdout
+
+
+def test_mypy_reports_an_error(tmp_path):
+    """... and the same configuration does report a wrong type, so the clean run above checked
+    something."""
+    bad = tmp_path / "bad.py"
+    bad.write_text('def f(n: int) -> int:\n    return n\n\n\nf("one")\n')
+    out = _run(
+        _tool("mypy"),
+        "--no-incremental",
+        "--config-file",
+        str(ROOT / "pyproject.toml"),
+        str(bad),
+    )
+    assert out.returncode == 1 and "arg-type" in out.stdout, out.stdout + out.stderr

@@ -36,13 +36,13 @@ class Scenario:
     n: int = 1
     seed: int = 1
     nodes: int = 10000
-    capacity: int = None
+    capacity: int | None = None
     starts: str = "kmeans"
     regions: str = "voronoi"
-    grid: int = None
+    grid: int | None = None
     levels: int = 8
     kinematics_params: dict = field(default_factory=dict)
-    starts_seed: int = None
+    starts_seed: int | None = None
 
     def to_dict(self):
         return asdict(self)

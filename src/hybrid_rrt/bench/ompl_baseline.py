@@ -682,8 +682,8 @@ def ompl_tree(
         verts = np.array(
             [prob.position(pd.getVertex(i).getState()) for i in range(n)], dtype=np.float64
         )
-        edges = [(i, j) for i in range(n) for j in pd.getEdges(i)]
-        edges = np.array(edges, dtype=np.int64).reshape(-1, 2)
+        pairs = [(i, j) for i in range(n) for j in pd.getEdges(i)]
+        edges = np.array(pairs, dtype=np.int64).reshape(-1, 2)
         start_index = pd.getStartIndex(0)
     finally:
         ou.setLogLevel(level)

@@ -188,7 +188,7 @@ class OccupancyGrid:
             and other.origin == self.origin
         )
 
-    __hash__ = None
+    __hash__ = None  # type: ignore[assignment]  # equal grids compare by value: unhashable
 
     # -- queries --------------------------------------------------------------------------------
     def in_bounds(self, cell):

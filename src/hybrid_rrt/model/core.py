@@ -75,8 +75,8 @@ class CoreConfig:
     start: tuple
     region: Region
     capacity: int
-    boxes: BoxGrid = None
-    goal: tuple = None
+    boxes: BoxGrid | None = None
+    goal: tuple | None = None
     goal_bias: int = 0
     core_id: int = 0
 

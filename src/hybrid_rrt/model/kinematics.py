@@ -63,9 +63,9 @@ class Kinematics:
     and :attr:`dims` (2 or 3 spatial axes).
     """
 
-    name = None
-    fields = ()
-    angle_fields = ()
+    name: str | None = None
+    fields: tuple[str, ...] = ()
+    angle_fields: tuple[str, ...] = ()
     dims = 2
     cordic_ops = 0
 

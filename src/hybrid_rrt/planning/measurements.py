@@ -12,6 +12,7 @@ import io
 import json
 import math
 import os
+from typing import Any
 
 from .models import ARCHS
 
@@ -136,7 +137,7 @@ def read_measurements(path: str | os.PathLike) -> list[Measurement]:
 # The paper's Table: speed-up per map and kinematics (differential, quad-copter, fixed wing),
 # power per kinematics, for N = 4, 16, 32, 64.
 _TABLE_N = (4, 16, 32, 64)
-_TABLE = {
+_TABLE: dict[str, dict[str, Any]] = {
     "combinatorial": {
         "speedup": {
             1: ((27, 20.8, 20.4), (97.6, 82.0, 82.3), (189.6, 191.3, 190.5), (424.1, 441.3, 440.1)),

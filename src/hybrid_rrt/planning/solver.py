@@ -363,7 +363,7 @@ def solve_m(n: int, power_budget: float, models: ModelSet | None = None) -> Solu
     def beaten(j_hi, a):
         return best is not None and (j_hi < best[0] or (j_hi == best[0] and a > best[1]))
 
-    heap = []
+    heap: list[tuple] = []
 
     def visit(a, b):
         nonlocal best, explored, pruned

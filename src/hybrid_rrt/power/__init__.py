@@ -56,8 +56,10 @@ def efficiency(speedup: float, power_w: float | Mapping) -> float:
     if isinstance(power_w, Mapping):
         if "total_w" not in power_w:
             raise ValueError("power_w must be a number of watts or a dict with 'total_w'")
-        power_w = power_w["total_w"]
-    for what, v in (("Speed-up", speedup), ("Power", power_w)):
+        watts = power_w["total_w"]
+    else:
+        watts = power_w
+    for what, v in (("Speed-up", speedup), ("Power", watts)):
         if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or v <= 0:
             raise ValueError(f"{what} must be a positive finite number, not {v!r}")
-    return speedup / power_w
+    return speedup / watts

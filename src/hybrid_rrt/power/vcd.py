@@ -9,7 +9,9 @@ rate rescales the activity-dependent classes.
 
 from __future__ import annotations
 
+import io
 import os
+from typing import cast
 
 __all__ = ["activity_from_vcd"]
 
@@ -117,16 +119,17 @@ def activity_from_vcd(path: str | os.PathLike, clock: str | None = None) -> dict
 
     if not isinstance(path, (str, os.PathLike)) or not os.path.isfile(path):
         raise ValueError(f"No VCD file at {path!r}")
-    vars_ = {}  # id_code -> (size, [dotted names])
+    vars_: dict[str, tuple[int, list[str]]] = {}  # id_code -> (size, [dotted names])
     scope = []
-    values = {}  # id_code -> bits as a str, MSB first
-    toggles = {}
+    values: dict[str, str] = {}  # id_code -> bits as a str, MSB first
+    toggles: dict[str, int] = {}
     clock_id = None
     cycles = 0
     try:
         with open(path, "rb") as raw:
             f = _VcdStream(raw)
-            for tok in tokenize(f):
+            # pyvcd reads the stream through read/readinto only, which _VcdStream has
+            for tok in tokenize(cast(io.BufferedIOBase, f)):
                 kind = tok.kind
                 if kind is TokenKind.SCOPE:
                     scope.append(tok.scope.ident)
@@ -145,11 +148,14 @@ def activity_from_vcd(path: str | os.PathLike, clock: str | None = None) -> dict
                 elif kind is TokenKind.ENDDEFINITIONS:
                     clock_id = _find_clock(vars_, clock)
                 elif kind is TokenKind.CHANGE_SCALAR or kind is TokenKind.CHANGE_VECTOR:
-                    ident = tok.data.id_code
+                    change = (
+                        tok.scalar_change if kind is TokenKind.CHANGE_SCALAR else tok.vector_change
+                    )
+                    ident = change.id_code
                     if ident not in vars_:
                         continue
                     size = vars_[ident][0]
-                    new = _bits(tok.data.value, size)
+                    new = _bits(change.value, size)
                     old = values.get(ident)
                     values[ident] = new
                     if ident == clock_id:

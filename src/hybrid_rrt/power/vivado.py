@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import os
 import re
+from typing import Any
 
 __all__ = ["read_vivado_power", "parse_vivado_power"]
 
@@ -53,7 +54,7 @@ def parse_vivado_power(text: str, *, name: str = "report") -> dict:
     if not isinstance(text, str):
         raise ValueError(f"{name}: the report must be text, not {type(text).__name__}")
     lines = text.splitlines()
-    out = {"components": {}}
+    out: dict[str, Any] = {"components": {}}
     for line in lines:
         m = re.match(r"^\|\s*([A-Za-z][A-Za-z ]*?)\s*:\s*(.*?)\s*$", line)
         if m and m.group(1) in _HEADER_KEYS and _HEADER_KEYS[m.group(1)] not in out:

@@ -14,7 +14,7 @@ left out of the XDC.
 
 __all__ = ["zedboard_platform_class", "ps_platform"]
 
-_cache = {}
+_cache: dict[str, type] = {}
 
 
 def zedboard_platform_class():

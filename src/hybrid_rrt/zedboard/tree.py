@@ -87,7 +87,7 @@ class ZedboardDesign:
     scenario: Scenario = field(default_factory=lambda: DEFAULT_SCENARIO)
     arch: str = "hybrid"
     m: int = 1
-    comb_cores: tuple = None
+    comb_cores: tuple | None = None
     unroll: int = DEFAULT_UNROLL
     cordic_share: int = DEFAULT_CORDIC_SHARE
     base_address: int = DEFAULT_BASE_ADDRESS
