@@ -5,7 +5,7 @@ import json
 import pytest
 
 from hybrid_rrt import sim
-from hybrid_rrt.bench.core import system_core_cycles
+from hybrid_rrt.bench.core import core_cycles, system_core_cycles
 from hybrid_rrt.cli import main
 from hybrid_rrt.model import RrtCore as ModelCore
 from hybrid_rrt.scenario import Scenario
@@ -54,3 +54,21 @@ def test_bench_core_cli_writes_the_system_size_result(tmp_path, capsys):
     assert printed == saved
     assert saved["system_cores"] == 4 and saved["cores_measured"] == 1
     assert saved["nodes_per_core"] == 10 and saved["runs"][0]["cycles"] > 0
+
+
+@pytest.mark.sim
+@pytest.mark.parametrize("simulator", ["verilator", "icarus"])
+def test_free_running_core_gives_the_per_cycle_harness_cycles(simulator):
+    """The free-running core (clock in the simulator, records captured by the Verilog wrapper)
+    against the per-cycle harness: the same cycle for every record (window 1: per node), the
+    same sample and rejection counts; both scored every record against the model."""
+    sim.require(simulator)
+    sc = Scenario(map="map1", kinematics="differential", nodes=120)
+    free, slow = (
+        core_cycles(sc, simulator=simulator, window=1, per_cycle=p) for p in (False, True)
+    )
+    assert free["harness"] == "free-running" and slow["harness"] == "per-cycle"
+    for k in ("cycles", "samples", "rejections", "growth", "cycles_per_accepted_node"):
+        assert free[k] == slow[k], k
+    assert len(free["growth"]) == 119 and free["cycles"] > 119
+    assert free["simulated_cycles_per_second"] > 0 and free["process_cycles_per_second"] > 0

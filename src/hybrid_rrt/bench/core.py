@@ -4,6 +4,14 @@ One core explores the whole map (a one-core decomposition) until its tree holds 
 nodes; the cocotb testbench stamps the cycle of every record. Reported: mean cycles per accepted
 node, the mean in windows of the tree's size (how the cost grows), the core's sample and
 rejection counts, and the simulator's speed in simulated cycles per wall-clock second.
+
+By default the core runs free (:mod:`~hybrid_rrt.sim.tb_core`'s ``"free"`` mode: the clock in
+the simulator, the records captured by the Verilog wrapper with their cycles and scored against
+the model after the run); ``per_cycle=True`` uses the per-cycle harness (``"cycles"`` mode,
+Python at every edge). Both give the same stamps (tests/test_bench_core.py compares them).
+``simulated_cycles_per_second`` is the cycles over the wall time of the run phase (start to the
+last record); ``process_cycles_per_second`` over the whole simulator process (start-up, reset,
+the model's scoring).
 """
 
 import time
@@ -18,7 +26,14 @@ __all__ = ["core_cycles", "system_core_cycles", "core_resources"]
 
 
 def core_cycles(
-    scenario, *, simulator="verilator", nodes=None, unroll=DEFAULT_UNROLL, window=1000, core=0
+    scenario,
+    *,
+    simulator="verilator",
+    nodes=None,
+    unroll=DEFAULT_UNROLL,
+    window=1000,
+    core=0,
+    per_cycle=False,
 ):
     """Measure one core of ``scenario``. Returns a dict.
 
@@ -33,7 +48,7 @@ def core_cycles(
     if nodes > cfg.capacity:
         raise ValueError(f"{nodes} nodes exceed the tree capacity {cfg.capacity}")
     t0 = time.perf_counter()
-    b, _ = core_build(cfg, sim=simulator, unroll=unroll, opt="fast-run")
+    b, _ = core_build(cfg, sim=simulator, unroll=unroll, opt="fast-run", free_running=not per_cycle)
     build_s = time.perf_counter() - t0
     t0 = time.perf_counter()
     res = sim.run(
@@ -42,7 +57,7 @@ def core_cycles(
         args={
             "scenario": sc.to_dict(),
             "core": core,
-            "mode": "cycles",
+            "mode": "cycles" if per_cycle else "free",
             "nodes": nodes,
             "unroll": unroll,
         },
@@ -82,17 +97,33 @@ def core_cycles(
         "rejections": out["rejections"],
         "cycles_per_sample": round(total_cycles / max(1, out["samples"]), 2),
         "growth": windows,
+        "harness": "per-cycle" if per_cycle else "free-running",
         "build_seconds": round(build_s, 1),
         "run_seconds": round(run_s, 1),
-        "simulated_cycles_per_second": round(total_cycles / run_s) if run_s else None,
+        "run_phase_seconds": out["run_wall_seconds"],
+        "simulated_cycles_per_second": _rate(total_cycles, out["run_wall_seconds"]),
+        "process_cycles_per_second": _rate(total_cycles, run_s),
     }
 
 
-def system_core_cycles(scenario, *, cores=8, simulator="verilator", unroll=DEFAULT_UNROLL):
+def _rate(cycles, seconds):
+    return round(cycles / seconds) if seconds > 0 else None
+
+
+def system_core_cycles(
+    scenario, *, cores=8, simulator="verilator", unroll=DEFAULT_UNROLL, per_cycle=False
+):
     """Cores ``0 .. cores-1`` of ``scenario``'s plan, each at its system tree size: the per-core
     results and their mean cycles per accepted node and per sample."""
     runs = [
-        core_cycles(scenario, simulator=simulator, unroll=unroll, core=k, window=1 << 16)
+        core_cycles(
+            scenario,
+            simulator=simulator,
+            unroll=unroll,
+            core=k,
+            window=1 << 16,
+            per_cycle=per_cycle,
+        )
         for k in range(min(cores, scenario.n))
     ]
     nodes = sum(r["nodes"] - 1 for r in runs)
@@ -108,6 +139,7 @@ def system_core_cycles(scenario, *, cores=8, simulator="verilator", unroll=DEFAU
         "nodes_per_core": runs[0]["nodes"],
         "cycles_per_accepted_node": round(cycles / nodes, 2),
         "cycles_per_sample": round(cycles / samples, 2),
+        "harness": runs[0]["harness"],
         "runs": [
             {
                 k: r[k]
@@ -119,6 +151,7 @@ def system_core_cycles(scenario, *, cores=8, simulator="verilator", unroll=DEFAU
                     "samples",
                     "rejections",
                     "cycles_per_accepted_node",
+                    "simulated_cycles_per_second",
                 )
             }
             for r in runs

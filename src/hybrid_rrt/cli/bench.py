@@ -166,6 +166,13 @@ def register(sub):
         "report LUT x cycles per node",
     )
     c.add_argument(
+        "--per-cycle",
+        action="store_true",
+        help="the per-cycle cocotb harness (Python at every clock edge) instead of the "
+        "free-running core (clock in the simulator, records captured by the Verilog "
+        "wrapper); both give the same cycles",
+    )
+    c.add_argument(
         "--out",
         metavar="DIR",
         type=OUTPUT_FOLDER,
@@ -462,7 +469,13 @@ def run_core(args):
             f"building {args.cores} {kin.name} cores of a {args.n}-core plan in "
             f"{args.sim}, each growing {per_core} nodes"
         ):
-            out = system_core_cycles(sc, cores=args.cores, simulator=args.sim, unroll=args.unroll)
+            out = system_core_cycles(
+                sc,
+                cores=args.cores,
+                simulator=args.sim,
+                unroll=args.unroll,
+                per_cycle=args.per_cycle,
+            )
         name = (
             f"core-{out['map']}-{out['kinematics']}-{out['simulator']}-u{args.unroll}-"
             f"n{args.n}.json"
@@ -472,7 +485,7 @@ def run_core(args):
             f"building one {kin.name} core in {args.sim} and growing {args.nodes} "
             f"nodes (a first build takes a minute or more)"
         ):
-            out = core_cycles(sc, simulator=args.sim, unroll=args.unroll)
+            out = core_cycles(sc, simulator=args.sim, unroll=args.unroll, per_cycle=args.per_cycle)
         name = f"core-{out['map']}-{out['kinematics']}-{out['simulator']}-u{args.unroll}.json"
     if args.resources:
         res = core_resources(sc, unroll=args.unroll, progress=progress)
@@ -504,7 +517,10 @@ def run_core(args):
                 for w in out["growth"]
             )
         )
-        print(f"simulator: {out['simulated_cycles_per_second']} cycles/s")
+        print(
+            f"simulator ({out['harness']}): {out['simulated_cycles_per_second']} cycles/s "
+            f"while the core ran, {out['process_cycles_per_second']} over the whole process"
+        )
     if args.resources and not args.json:
         r = out["resources"]
         print(

@@ -5,17 +5,43 @@ from ..gateware.cordic_pipe import DEFAULT_CORDIC_SHARE
 from ..gateware.core import RrtCore
 from ..gateware.records import pack
 from . import build, emit_verilog
+from .verilog import free_running as _free_running
 
-__all__ = ["core_build", "network_build", "system_build", "pack", "CORE_TOP"]
+__all__ = ["core_build", "network_build", "system_build", "pack", "CORE_TOP", "FREE_SUFFIX"]
 
 CORE_TOP = "rrt_core"
+FREE_SUFFIX = "_free"  # the top of a free-running build: the design's name plus this
 
 
-def core_build(cfg, *, sim, unroll=DEFAULT_UNROLL, core_bits=None, waves=False, opt="fast-build"):
-    """Build the core of model config ``cfg`` for ``sim``; returns ``(Build, RrtCore)``."""
+def _build(text, top, *, sim, waves, opt, free_running, capture=None):
+    if not free_running:
+        return build(text, top, sim=sim, waves=waves, opt=opt)
+    name = top + FREE_SUFFIX
+    text = _free_running(text, top, name=name, capture=capture)
+    return build(text, name, sim=sim, waves=waves, opt=opt, timing=True)
+
+
+def core_build(
+    cfg,
+    *,
+    sim,
+    unroll=DEFAULT_UNROLL,
+    core_bits=None,
+    waves=False,
+    opt="fast-build",
+    free_running=False,
+):
+    """Build the core of model config ``cfg`` for ``sim``; returns ``(Build, RrtCore)``.
+
+    ``free_running``: the top is the :func:`~hybrid_rrt.sim.verilog.free_running` wrapper (the
+    clock runs in the simulator; the ``nodes`` stream is captured to a file), for
+    :mod:`~hybrid_rrt.sim.tb_core`'s ``"free"`` mode."""
     core = RrtCore.from_config(cfg, unroll=unroll, core_bits=core_bits)
     text = emit_verilog(core, CORE_TOP)
-    return build(text, CORE_TOP, sim=sim, waves=waves, opt=opt), core
+    b = _build(
+        text, CORE_TOP, sim=sim, waves=waves, opt=opt, free_running=free_running, capture="nodes"
+    )
+    return b, core
 
 
 def network_build(n, comb, *, sim, depth, fifo_depth=16, payload_bits=32):
@@ -86,8 +112,12 @@ def system_build(
     opt="fast-build",
     waves=False,
     cordic_share=DEFAULT_CORDIC_SHARE,
+    free_running=False,
 ):
-    """Build an :class:`~hybrid_rrt.gateware.system.RrtSystem`; returns ``(Build, system)``."""
+    """Build an :class:`~hybrid_rrt.gateware.system.RrtSystem`; returns ``(Build, system)``.
+
+    ``free_running``: the top is the :func:`~hybrid_rrt.sim.verilog.free_running` wrapper (the
+    clock runs in the simulator), for :mod:`~hybrid_rrt.sim.tb_system_fast`."""
     from ..gateware.system import RrtSystem
 
     system = RrtSystem(
@@ -100,4 +130,6 @@ def system_build(
         cordic_share=cordic_share,
     )
     name = f"rrt_{arch}"
-    return build(emit_verilog(system, name), name, sim=sim, opt=opt, waves=waves), system
+    text = emit_verilog(system, name)
+    b = _build(text, name, sim=sim, waves=waves, opt=opt, free_running=free_running)
+    return b, system

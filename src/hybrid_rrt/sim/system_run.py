@@ -73,6 +73,7 @@ def simulate(
             opt=opt,
             waves=waves,
             cordic_share=cordic_share,
+            free_running=fast,
         )
     build_s = time.perf_counter() - t0
     settle = max(c.boxes.count for c in plan.configs) + 16

@@ -7,8 +7,9 @@ the model's record of the same index as it arrives. Arguments (``tb_args()``):
 * ``scenario`` (a :class:`~hybrid_rrt.scenario.Scenario` dict), ``core`` (which of its cores),
   ``core_bits``, ``unroll``;
 * ``mode``: ``"records"`` (the first ``nodes`` records), ``"full"`` (run until the tree is full
-  and check the status), ``"reset"`` (reset in the middle of a run, then rerun from scratch) or
-  ``"cycles"`` (no backpressure; report the cycle of every record);
+  and check the status), ``"reset"`` (reset in the middle of a run, then rerun from scratch),
+  ``"cycles"`` (no backpressure; report the cycle of every record) or ``"free"`` (the same
+  report as ``"cycles"`` from a free-running build: see below);
 * ``nodes``, ``ready_prob`` (backpressure: probability that ``ready`` is high), ``seed`` (of
   the backpressure pattern).
 
@@ -16,13 +17,27 @@ Only ``scenario`` is required; an unknown key is an error (:func:`~hybrid_rrt.si
 The ``nodes`` stream is checked against the stream rule for the whole run
 (:func:`~hybrid_rrt.sim.streams.cocotb_monitor`): once the core raises ``valid`` it must hold it
 and the record until ``ready``.
+
+``"free"`` mode runs on a ``core_build(..., free_running=True)`` build (the
+:func:`~hybrid_rrt.sim.verilog.free_running` wrapper): the clock runs inside the simulator,
+``ready`` is high throughout, and the wrapper writes every transfer with its cycle to a file.
+Python wakes for reset and start, then once when the wrapper has captured ``nodes`` records;
+every record is then scored against the model as in the other modes, and the stamps equal
+``"cycles"`` mode's (a test compares them). What it does not do: no backpressure and no
+per-cycle stream-rule monitor (with ``ready`` always high a transfer happens in every cycle
+``valid`` is high, so the rule cannot be broken in a way the capture would not show as a
+missing or repeated record). The output of both adds ``run_wall_seconds`` (start to the last
+record; in ``"cycles"`` mode it includes the scoring) and ``check_wall_seconds`` (the scoring
+after the run; 0 in ``"cycles"`` mode).
 """
 
 import random
+import time
+from pathlib import Path
 
 import cocotb
 from cocotb.clock import Clock
-from cocotb.triggers import ClockCycles, ReadOnly, RisingEdge
+from cocotb.triggers import ClockCycles, First, ReadOnly, RisingEdge, Timer
 
 from ..gateware.cordic import DEFAULT_UNROLL
 from ..gateware.core import RrtCore, config_layout, config_value
@@ -32,6 +47,7 @@ from ..scenario import Scenario
 from . import tb_args, tb_output
 from .hdl import pack
 from .streams import StreamRules, cocotb_monitor
+from .verilog import CAPTURE_FILE
 
 ARGS = {
     "core": 0,
@@ -62,6 +78,7 @@ class CoreTB:
         self.rules = StreamRules("nodes")
         self.cycle = 0
         self.records = []
+        self.free = args["mode"] == "free"
 
     async def _count(self):
         while True:
@@ -70,6 +87,15 @@ class CoreTB:
 
     async def setup(self):
         dut = self.dut
+        dut.start.value = 0
+        dut.stop.value = 0
+        dut.config.value = pack(config_layout(self.kin), config_value(self.cfg))
+        if self.free:  # the wrapper's clock; the capture takes every record
+            dut.nodes__ready.value = 1
+            dut.tb_want.value = self.args["nodes"]
+            await self.reset()
+            return
+        dut.nodes__ready.value = 0
         cocotb.start_soon(Clock(dut.clk, PERIOD_NS, unit="ns").start())
         cocotb.start_soon(self._count())
         cocotb.start_soon(
@@ -83,10 +109,6 @@ class CoreTB:
                 rules=self.rules,
             )
         )
-        dut.start.value = 0
-        dut.stop.value = 0
-        dut.nodes__ready.value = 0
-        dut.config.value = pack(config_layout(self.kin), config_value(self.cfg))
         await self.reset()
 
     async def reset(self, cycles=3):
@@ -99,6 +121,9 @@ class CoreTB:
         self.dut.start.value = 1
         await RisingEdge(self.dut.clk)
         self.dut.start.value = 0
+        if self.free:
+            await ReadOnly()
+            return int(self.dut.tb_cycle.value)
         return self.cycle
 
     def decode(self, value):
@@ -117,6 +142,23 @@ class CoreTB:
         want = self.model.records[len(self.records)]
         assert rec == want, f"record {len(self.records)}: got {rec}, the model says {want}"
         self.records.append(rec)
+
+    async def collect_free(self, count, timeout_cycles):
+        """Wait until the wrapper has captured ``count`` records (at most ``timeout_cycles``),
+        then score the captured records; returns their cycles (the number of the rising edge
+        of each transfer, as ``tb_cycle`` counts) and the wall-clock seconds of the wait."""
+        dut = self.dut
+        t = time.perf_counter()
+        await First(RisingEdge(dut.tb_enough), Timer(PERIOD_NS * timeout_cycles, "ns"))
+        await ReadOnly()
+        wall = time.perf_counter() - t
+        captured = Path(CAPTURE_FILE).read_text().split()  # flushed at the count-th record
+        assert dut.tb_enough.value == 1, f"only about {len(captured) // 2} of {count} records"
+        assert len(captured) == 2 * count, f"{len(captured) // 2} records captured, not {count}"
+        stamps = [int(c) for c in captured[0::2]]
+        for word in captured[1::2]:
+            self.score(self.decode(int(word, 16)))
+        return stamps, wall
 
     async def collect(self, count, ready_prob=1.0, timeout_cycles=None):
         """Take ``count`` records, scoring each; returns the cycle of each transfer."""
@@ -153,7 +195,7 @@ async def core(dut):
     tb = CoreTB(dut, args)
     await tb.setup()
     mode = args["mode"]
-    if mode not in ("records", "full", "reset", "cycles"):
+    if mode not in ("records", "full", "reset", "cycles", "free"):
         raise ValueError(f"unknown mode {mode!r}")
     nodes = args["nodes"]
     ready_prob = args["ready_prob"]
@@ -196,9 +238,17 @@ async def core(dut):
         await tb.start()
         await tb.collect(nodes, ready_prob)  # the sequence starts over, from the root
         tb_output(nodes=len(tb.records))
-    elif mode == "cycles":
-        stamps = await tb.collect(nodes, 1.0, timeout_cycles=2000 * nodes + 200_000)
+    elif mode in ("cycles", "free"):
+        timeout = 2000 * nodes + 200_000
+        t = time.perf_counter()
+        if mode == "free":
+            stamps, run = await tb.collect_free(nodes, timeout_cycles=timeout)
+        else:
+            stamps = await tb.collect(nodes, 1.0, timeout_cycles=timeout)
+            run = time.perf_counter() - t  # the model scores each record on the way
         tb_output(
+            run_wall_seconds=round(run, 3),
+            check_wall_seconds=round(time.perf_counter() - t - run, 3),
             nodes=len(tb.records),
             start_cycle=t0,
             stamps=stamps,

@@ -1,14 +1,17 @@
 """cocotb testbench of a whole system, the fast path: the design runs free between start and
 ``done``, then the roadmap is read back and checked.
 
-Python wakes up only a handful of times while the system plans: the clock is cocotb's GPI clock
-(no Python per edge), the settling time after reset is one :class:`~cocotb.triggers.Timer`
-(not a count of clock edges), and the run itself is one
-``First(RisingEdge(dut.done), Timer(max_cycles))``. After ``done`` the testbench reads the cycle
-counter, the node count and ``incomplete``, then the whole roadmap through the system's read port
-(``r_addr`` / ``r_data``, the port the AXI slave uses; one cycle of read latency), pipelined: one
-address per cycle, where :mod:`~hybrid_rrt.sim.tb_system` takes two. The records are checked bit
-for bit with :func:`~hybrid_rrt.model.check_roadmap` exactly as the per-cycle testbench does.
+Python wakes up only a handful of times while the system plans: the design is the
+:func:`~hybrid_rrt.sim.verilog.free_running` wrapper (``system_build(..., free_running=True)``),
+whose clock runs inside the simulator (no Python and no VPI call per edge; cocotb's GPI clock,
+used before, drives each edge through VPI and was half as fast on one core), the settling time
+after reset is one :class:`~cocotb.triggers.Timer` (not a count of clock edges), and the run
+itself is one ``First(RisingEdge(dut.done), Timer(max_cycles))``. After ``done`` the testbench
+reads the cycle counter, the node count and ``incomplete``, then the whole roadmap through the
+system's read port (``r_addr`` / ``r_data``, the port the AXI slave uses; one cycle of read
+latency), pipelined: one address per cycle, where :mod:`~hybrid_rrt.sim.tb_system` takes two.
+The records are checked bit for bit with :func:`~hybrid_rrt.model.check_roadmap` exactly as the
+per-cycle testbench does.
 
 Limits -- what this path does *not* check (the per-cycle :mod:`~hybrid_rrt.sim.tb_system`, the
 core and network testbenches do):
@@ -32,7 +35,6 @@ and ``run_cycles_per_second`` (the counter's cycles over the ``run`` phase's wal
 import time
 
 import cocotb
-from cocotb.clock import Clock
 from cocotb.triggers import ClockCycles, First, ReadOnly, RisingEdge, Timer
 
 from ..gateware.records import record_from_int
@@ -80,7 +82,6 @@ async def system_fast(dut):
     widths = args["record_widths"]
     wall = {}
     t0 = time.perf_counter()
-    cocotb.start_soon(Clock(dut.clk, PERIOD_NS, unit="ns").start())
     dut.rst.value = 1
     dut.start.value = 0
     dut.r_addr.value = 0

@@ -9,6 +9,9 @@
   evaluates all logic at time 0 by itself and refuses ``#0`` without ``--timing``, so it gets the
   Verilog unchanged.)
 * :func:`compact_inits`: memory initialisers become ``$readmemh`` files.
+* :func:`free_running`: a wrapper module whose clock runs inside the simulator (a delay loop,
+  so Verilator builds it with ``--timing``), optionally capturing one output stream to a text
+  file, for testbenches that let a design run free instead of driving every clock edge.
 * :func:`emit_verilog` (from :mod:`hybrid_rrt.verilog`, shared with :mod:`hybrid_rrt.synth`)
   converts an Amaranth component.
 """
@@ -22,7 +25,7 @@ from pathlib import Path
 
 from ..verilog import emit_verilog
 
-__all__ = ["emit_verilog", "fix_time0", "compact_inits"]
+__all__ = ["emit_verilog", "fix_time0", "compact_inits", "free_running", "CAPTURE_FILE"]
 
 _KICK = re.compile(
     r"^(\s*)reg (\\\$auto\$verilog_backend\.cc:\d+:dump_module\$\d+)\s+= 0;$", re.MULTILINE
@@ -68,3 +71,95 @@ def compact_inits(text: str, directory: str | os.PathLike) -> str:
         return f'{mt.group("indent")}initial $readmemh("{path}", {name});\n'
 
     return _INIT_BLOCK.sub(repl, text)
+
+
+_PORT = re.compile(
+    r"^\s*(input|output)\s+(?:wire\s+|reg\s+)?(\[\d+:\d+\]\s*)?(\S+)\s*;", re.MULTILINE
+)
+
+CAPTURE_FILE = "capture.txt"
+
+
+def ports(text: str, top: str) -> list[tuple[str, str, str]]:
+    """The ports of module ``top`` in Amaranth's (Yosys') Verilog: ``(direction, range, name)``
+    per port in declaration order, ``range`` as written (``"[7:0]"`` or ``""``)."""
+    start = text.find(f"module {top}(")
+    if start < 0:
+        raise ValueError(f"No module {top!r} in the Verilog")
+    end = text.index("endmodule", start)
+    return [(d, (w or "").strip(), n) for d, w, n in _PORT.findall(text[start:end])]
+
+
+def _ident(name):
+    """``name`` as a Verilog identifier: an escaped one (``\\config``, a keyword) needs the
+    white space that ends it."""
+    return name + " " if name.startswith("\\") else name
+
+
+def free_running(
+    text: str,
+    top: str,
+    *,
+    name: str,
+    half_period_ns: int = 5,
+    capture: str | None = None,
+) -> str:
+    """Module ``name`` (Verilog text) around module ``top`` of ``text``: the same ports except
+    that ``clk`` is an output driven by ``always #half_period_ns clk = ~clk`` (first rising edge
+    at ``half_period_ns``), so the simulator runs the clock by itself and a testbench wakes only
+    on the events it awaits. Returns ``text`` with the wrapper appended.
+
+    Extra ports: ``tb_cycle`` (32 bits, output): rising edges of ``clk`` so far. With
+    ``capture`` (a stream member of ``top``: ports ``<capture>__valid``, ``__ready``,
+    ``__payload``): every transfer (valid and ready at a rising edge) appends a line
+    ``"<number of that rising edge, the first is 1> <payload in hex>"`` to
+    :data:`CAPTURE_FILE` in the simulator's working directory; ``tb_want`` (32 bits, input)
+    and ``tb_enough`` (output, high once ``tb_want`` transfers were captured; the file is
+    flushed at that transfer).
+    """
+    if half_period_ns < 1:
+        raise ValueError(f"Half period must be at least 1 ns, not {half_period_ns}")
+    ps = ports(text, top)
+    names = [n for _, _, n in ps]
+    if "clk" not in names:
+        raise ValueError(f"Module {top!r} has no clk port")
+    for extra in ("tb_cycle", "tb_want", "tb_enough"):
+        if extra in names:
+            raise ValueError(f"Module {top!r} already has a port {extra!r}")
+    if capture is not None:
+        missing = [
+            f"{capture}__{s}"
+            for s in ("valid", "ready", "payload")
+            if f"{capture}__{s}" not in names
+        ]
+        if missing:
+            raise ValueError(f"Module {top!r} has no stream {capture!r} (missing {missing})")
+    decl = ["  output reg clk", "  output reg [31:0] tb_cycle"]
+    if capture is not None:
+        decl += ["  input [31:0] tb_want", "  output tb_enough"]
+    decl += [f"  {d} {w + ' ' if w else ''}{_ident(n)}" for d, w, n in ps if n != "clk"]
+    body = [
+        "  initial clk = 1'b0;",
+        "  initial tb_cycle = 32'd0;",
+        f"  always #{half_period_ns} clk = ~clk;",
+        "  always @(posedge clk) tb_cycle <= tb_cycle + 32'd1;",
+    ]
+    if capture is not None:
+        v, r, p = (f"{capture}__{s}" for s in ("valid", "ready", "payload"))
+        body += [
+            "  integer tb_fd;",
+            "  reg [31:0] tb_captured;",
+            f'  initial begin tb_captured = 32\'d0; tb_fd = $fopen("{CAPTURE_FILE}", "w"); end',
+            "  assign tb_enough = tb_captured >= tb_want;",
+            "  always @(posedge clk)",
+            f"    if ({v} && {r}) begin",
+            f'      $fwrite(tb_fd, "%0d %h\\n", tb_cycle + 32\'d1, {p});',
+            "      tb_captured <= tb_captured + 32'd1;",
+            "      if (tb_captured + 32'd1 == tb_want) $fflush(tb_fd);",
+            "    end",
+        ]
+    conns = ",\n".join(f"    .{_ident(n)}({_ident(n)})" for n in names)
+    return (
+        f"{text}\nmodule {name} (\n" + ",\n".join(decl) + "\n);\n" + "\n".join(body) + "\n"
+        f"  {top} dut (\n{conns}\n  );\nendmodule\n"
+    )

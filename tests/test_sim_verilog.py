@@ -1,0 +1,82 @@
+"""The free-running wrapper (:func:`hybrid_rrt.sim.verilog.free_running`) as text: its ports,
+its clock and capture, and the errors it raises. Simulated in tests/test_bench_core.py and
+tests/test_fast_sim.py."""
+
+import pytest
+
+from hybrid_rrt.sim.verilog import CAPTURE_FILE, free_running, ports
+
+TOP = """module inner(clk, rst, \\config , s__valid, s__ready, s__payload, n);
+  input clk;
+  wire clk;
+  input rst;
+  wire rst;
+  input [3:0] \\config ;
+  wire [3:0] \\config ;
+  output s__valid;
+  wire s__valid;
+  input s__ready;
+  wire s__ready;
+  output [7:0] s__payload;
+  wire [7:0] s__payload;
+  output [15:0] n;
+  wire [15:0] n;
+endmodule
+"""
+
+
+def test_ports_in_declaration_order_with_ranges():
+    assert ports(TOP, "inner") == [
+        ("input", "", "clk"),
+        ("input", "", "rst"),
+        ("input", "[3:0]", "\\config"),
+        ("output", "", "s__valid"),
+        ("input", "", "s__ready"),
+        ("output", "[7:0]", "s__payload"),
+        ("output", "[15:0]", "n"),
+    ]
+
+
+def test_wrapper_drives_clk_and_connects_every_port():
+    text = free_running(TOP, "inner", name="outer", half_period_ns=7)
+    assert text.startswith(TOP)
+    wrapper = text[len(TOP) :]
+    assert "module outer (" in wrapper and "always #7 clk = ~clk;" in wrapper
+    assert "output reg clk" in wrapper and "input clk" not in wrapper
+    assert "input [3:0] \\config ," in wrapper  # an escaped name keeps its ending space
+    for name in ("clk", "rst", "s__valid", "s__ready", "s__payload", "n"):
+        assert f".{name}({name})" in wrapper
+    assert ".\\config (\\config )" in wrapper
+    assert "$fwrite" not in wrapper and "tb_want" not in wrapper
+
+
+def test_wrapper_captures_a_stream():
+    wrapper = free_running(TOP, "inner", name="outer", capture="s")
+    assert f'$fopen("{CAPTURE_FILE}", "w")' in wrapper
+    assert "if (s__valid && s__ready) begin" in wrapper
+    assert '$fwrite(tb_fd, "%0d %h\\n", tb_cycle + 32\'d1, s__payload);' in wrapper
+    assert "input [31:0] tb_want" in wrapper and "output tb_enough" in wrapper
+
+
+@pytest.mark.parametrize(
+    "kwargs,message",
+    [
+        ({"top": "nothere"}, "No module 'nothere' in the Verilog"),
+        ({"capture": "q"}, "Module 'inner' has no stream 'q' (missing ['q__valid', "),
+        ({"half_period_ns": 0}, "Half period must be at least 1 ns, not 0"),
+    ],
+)
+def test_wrapper_errors(kwargs, message):
+    kw = {"top": "inner", **kwargs}
+    with pytest.raises(ValueError) as info:
+        free_running(TOP, kw.pop("top"), name="outer", **kw)
+    assert str(info.value).startswith(message)
+
+
+def test_wrapper_refuses_a_design_without_clk_or_with_its_ports():
+    no_clk = TOP.replace("clk, ", "").replace("  input clk;\n  wire clk;\n", "")
+    with pytest.raises(ValueError, match="^Module 'inner' has no clk port$"):
+        free_running(no_clk, "inner", name="outer")
+    taken = TOP.replace("n);", "tb_cycle);").replace(" n;", " tb_cycle;")
+    with pytest.raises(ValueError, match="^Module 'inner' already has a port 'tb_cycle'$"):
+        free_running(taken, "inner", name="outer")
