@@ -49,6 +49,7 @@ from amaranth.lib.wiring import In, Out
 
 from ..checks import check_int
 from ..model.core import MAX_CAPACITY
+from ..model.kinematics import Kinematics
 from ..model.nearest import BoxGrid
 from .records import bits_for, position_layout, state_layout
 from .splitmem import DISTRIBUTED, SplitMemory
@@ -84,7 +85,15 @@ class BoxTreeUnit(wiring.Component):
     (a consider leaves it alone).
     """
 
-    def __init__(self, kinematics, *, boxes, capacity, coord_bits, instrument=True):
+    def __init__(
+        self,
+        kinematics: Kinematics,
+        *,
+        boxes: BoxGrid,
+        capacity: int,
+        coord_bits: int,
+        instrument: bool = True,
+    ) -> None:
         if not isinstance(boxes, BoxGrid) or boxes.ndim != kinematics.dims:
             raise ValueError(f"Boxes must be a {kinematics.dims}-D BoxGrid, not {boxes!r}")
         capacity = check_int(capacity, "Capacity", lo=1, hi=MAX_CAPACITY)

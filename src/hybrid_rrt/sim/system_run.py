@@ -9,36 +9,48 @@ slave as on the board (:mod:`hybrid_rrt.sim.tb_axi_load`). Both return a dict, t
 object ``hybrid-rrt simulate --json`` prints.
 """
 
+from __future__ import annotations
+
 import contextlib
 import time
+from collections.abc import Callable, Sequence
+from contextlib import AbstractContextManager
+from typing import TYPE_CHECKING, Any
 
 from ..gateware.cordic import DEFAULT_UNROLL
 from ..gateware.cordic_pipe import DEFAULT_CORDIC_SHARE
 from .hdl import system_build
 from .runner import SimulationFailed, run
 
-__all__ = ["simulate", "simulate_via_axi", "SIMULATOR_NAMES"]
+if TYPE_CHECKING:
+    from ..scenario import Scenario
+
+__all__ = ["simulate", "simulate_via_axi", "SIMULATOR_NAMES", "Progress"]
+
+#: A context-manager factory taking a message, wrapped around a long step (e.g.
+#: :func:`hybrid_rrt.cli.common.progress`).
+Progress = Callable[[str], AbstractContextManager[object]]
 
 #: The simulators' names in progress messages.
 SIMULATOR_NAMES = {"verilator": "Verilator", "icarus": "Icarus Verilog"}
 
 
 def simulate(
-    scenario,
-    arch,
+    scenario: Scenario,
+    arch: str,
     *,
-    m=None,
-    comb_cores=None,
-    simulator="verilator",
-    check=False,
-    unroll=DEFAULT_UNROLL,
-    waves=False,
-    opt="fast-run",
-    progress=None,
-    cordic_share=DEFAULT_CORDIC_SHARE,
-    fast=False,
-    check_scenario=None,
-):
+    m: int | None = None,
+    comb_cores: Sequence[int] | None = None,
+    simulator: str = "verilator",
+    check: bool = False,
+    unroll: int = DEFAULT_UNROLL,
+    waves: bool = False,
+    opt: str = "fast-run",
+    progress: Progress | None = None,
+    cordic_share: int = DEFAULT_CORDIC_SHARE,
+    fast: bool = False,
+    check_scenario: Scenario | None = None,
+) -> dict[str, Any]:
     """Run ``scenario`` (its ``nodes`` is the target) on architecture ``arch``; returns a dict.
 
     ``fast``: the fast path (:mod:`hybrid_rrt.sim.tb_system_fast`, Verilator only) instead of
@@ -134,15 +146,15 @@ def simulate(
 
 
 def simulate_via_axi(
-    scenario,
-    arch,
+    scenario: Scenario,
+    arch: str,
     *,
-    m=None,
-    comb_cores=None,
-    simulator="verilator",
-    unroll=DEFAULT_UNROLL,
-    progress=None,
-):
+    m: int | None = None,
+    comb_cores: Sequence[int] | None = None,
+    simulator: str = "verilator",
+    unroll: int = DEFAULT_UNROLL,
+    progress: Progress | None = None,
+) -> dict[str, Any]:
     """``scenario`` through the AXI slave (``--via-axi``); returns a dict with ``via_axi``,
     ``match``, ``cycles``, ``load_cycles`` (bus cycles to write the map, the configuration and
     TARGET), ``map_cycles``, ``config_cycles`` and the run's counts."""
