@@ -281,6 +281,15 @@ CATALOGUE = [
     ("bench-core-unknown-map", ["bench", "core", "--map", "nosuch"], "'nosuch'"),
     ("bench-core-n-zero", ["bench", "core", "--n", "0"], "'0'"),
     ("bench-core-cores-zero", ["bench", "core", "--n", "4", "--cores", "0"], "'0'"),
+    ("bench-throughput-m-beyond-n", ["bench", "throughput", "--m", "9"], "--m: M must be"),
+    ("bench-throughput-m-word", ["bench", "throughput", "--m", "some"], "'some'"),
+    ("bench-throughput-n-zero", ["bench", "throughput", "--n", "0"], "'0'"),
+    ("bench-throughput-unknown-map", ["bench", "throughput", "--map", "nosuch"], "'nosuch'"),
+    (
+        "bench-throughput-too-many-cores",
+        ["bench", "throughput", "--map", "map1", "--grid", "4", "--n", "64"],
+        "more cores than map",
+    ),
     (
         "bench-core-cores-beyond-n",
         ["bench", "core", "--n", "4", "--cores", "5"],

@@ -22,7 +22,7 @@ from .. import sim
 from ..gateware.cordic import DEFAULT_UNROLL
 from ..sim.hdl import core_build
 
-__all__ = ["core_cycles", "system_core_cycles", "core_resources"]
+__all__ = ["core_cycles", "system_core_cycles", "core_resources", "core_stamps", "throughput"]
 
 
 def core_cycles(
@@ -34,12 +34,14 @@ def core_cycles(
     window=1000,
     core=0,
     per_cycle=False,
+    keep_stamps=False,
 ):
     """Measure one core of ``scenario``. Returns a dict.
 
     With ``scenario.n == 1`` the core explores the whole map; otherwise core ``core`` of the
     ``n``-core plan grows its share of the roadmap (``ceil(nodes / n)`` nodes by default) in its
-    own region: the tree size of a system of ``n`` cores.
+    own region: the tree size of a system of ``n`` cores. ``keep_stamps``: the result's
+    ``stamps`` lists the cycle after start of every record (the root first).
     """
     sc = scenario
     cfg = sc.plan().configs[core]
@@ -103,6 +105,7 @@ def core_cycles(
         "run_phase_seconds": out["run_wall_seconds"],
         "simulated_cycles_per_second": _rate(total_cycles, out["run_wall_seconds"]),
         "process_cycles_per_second": _rate(total_cycles, run_s),
+        **({"stamps": [int(t) - start for t in stamps]} if keep_stamps else {}),
     }
 
 
@@ -172,3 +175,56 @@ def core_resources(scenario, *, unroll=DEFAULT_UNROLL, core=0, progress=None):
     res = synthesize(core_as_built(system, core), "rrt_core_as_built", progress=progress)
     mark_used(system)  # the other cores are measured through core 0
     return res.as_dict()
+
+
+def core_stamps(scenario, *, simulator="verilator", unroll=DEFAULT_UNROLL, progress=None):
+    """Every core of ``scenario``'s plan run alone on the free-running harness: a list (one per
+    core) of the cycles after start at which it emits its records, up to twice its share of the
+    target (``ceil(nodes / n)``) or its capacity: what :mod:`hybrid_rrt.planning.throughput`
+    predicts from. One build per core (a core's box grid and id are built in)."""
+    plan = scenario.plan()
+    share = -(-scenario.nodes // scenario.n)
+    out = []
+    for k, cfg in enumerate(plan.configs):
+        nodes = min(cfg.capacity, 2 * share)
+        if progress is not None:
+            progress(f"core {k} of {plan.n}: {nodes} records")
+        r = core_cycles(
+            scenario,
+            simulator=simulator,
+            unroll=unroll,
+            core=k,
+            nodes=nodes,
+            window=1 << 20,
+            keep_stamps=True,
+        )
+        out.append(r["stamps"])
+    return out
+
+
+def throughput(scenario, stamps, *, measured=None, m=None, comb_cores=None):
+    """Predictions of :func:`hybrid_rrt.planning.throughput.predict_cycles` for the three
+    architectures (the hybrid at ``comb_cores``, i.e. the planner's M) from ``stamps``
+    (:func:`core_stamps`), with their bounds; ``measured`` (``{arch: cycles}``, optional)
+    adds the measured T and the prediction's error in per cent."""
+    from ..planning.throughput import bounds, predict_cycles
+
+    rows = []
+    for arch in ("combinatorial", "hybrid", "hierarchical"):
+        comb = list(comb_cores) if arch == "hybrid" else None
+        row = {
+            "arch": arch,
+            "m": {"combinatorial": scenario.n, "hierarchical": 0}.get(arch, m),
+            "predicted_cycles": predict_cycles(stamps, scenario.nodes, arch, comb_cores=comb),
+            **{
+                f"bound_{k}": v
+                for k, v in bounds(stamps, scenario.nodes, arch, comb_cores=comb).items()
+            },
+        }
+        if measured and arch in measured:
+            row["measured_cycles"] = measured[arch]
+            row["error_percent"] = round(
+                100.0 * (row["predicted_cycles"] - measured[arch]) / measured[arch], 1
+            )
+        rows.append(row)
+    return rows

@@ -2,6 +2,7 @@
 
 import json
 import os
+import sys
 import time
 
 from ..gateware.cordic import DEFAULT_UNROLL
@@ -19,7 +20,9 @@ from .common import (
     _type,
     add_kinematics_args,
     add_map_args,
+    check_cores_fit,
     check_simulator,
+    check_tree_share,
     core_count,
     kinematics_name,
     list_of,
@@ -39,6 +42,7 @@ BENCH_COMMANDS = {
     "paper-table": "the paper's table: 3 maps x 3 robots x N x archs",
     "soak": "10^6 records through each write network: 0 lost, duplicated, reordered",
     "soak-axi": "10^5 random AXI4-Lite accesses, every response checked against the model",
+    "throughput": "T(N) of each architecture predicted from the cores alone (and measured)",
 }
 
 
@@ -64,6 +68,7 @@ def _core_nodes(text):
 ARCH_LIST = list_of(_arch, "architectures")
 CORES_LIST = list_of(core_count, "core counts")
 M_LIST = list_of(m_value, "M values")
+M_VALUE = _type(m_value, "M")
 MAP_LIST = list_of(_map_name, "maps")
 KINEMATICS_LIST = list_of(kinematics_name, "robots")
 CORE_NODES = _type(_core_nodes, "tree size")
@@ -295,6 +300,44 @@ def register(sub):
     a.add_argument("--json", action="store_true", help="print one JSON object")
     a.set_defaults(func=run_soak_axi)
 
+    t = bsub.add_parser(
+        "throughput",
+        help=BENCH_COMMANDS["throughput"],
+        description="Run every core of an N-core plan alone (free-running, Verilator; one "
+        "build per core) and predict the cycles to the target for the combinatorial, hybrid "
+        "and hierarchical systems from when the cores emit their records and what each "
+        "network carries per cycle (hybrid_rrt.planning.throughput); with --measure, also "
+        "simulate the three systems (simulate --fast --check) and give the error.",
+    )
+    add_map_args(t)
+    add_kinematics_args(t)
+    t.add_argument("--n", type=CORES, default=4, help="cores (default: %(default)s)")
+    t.add_argument(
+        "--nodes",
+        type=SYSTEM_NODES,
+        default=10000,
+        help="roadmap target (default: %(default)s)",
+    )
+    t.add_argument(
+        "--m",
+        type=M_VALUE,
+        default="auto",
+        help="the hybrid's M: an integer or auto (the planner's, default)",
+    )
+    t.add_argument(
+        "--measure",
+        action="store_true",
+        help="also simulate the three systems and compare",
+    )
+    t.add_argument(
+        "--out",
+        metavar="DIR",
+        type=OUTPUT_FOLDER,
+        help="also write the result as JSON into this folder",
+    )
+    t.add_argument("--json", action="store_true", help="print one JSON object")
+    t.set_defaults(func=run_throughput)
+
     for name in ("sweep", "networks", "paper-table"):
         s = bsub.add_parser(name, help=BENCH_COMMANDS[name])
         if name == "sweep":
@@ -435,8 +478,8 @@ def run_ompl(args):
     return 0
 
 
-def run_core(args):
-    from ..bench.core import core_cycles, core_resources, system_core_cycles
+def _scenario(args):
+    """The Scenario of a bench command's map, kinematics, --n and --nodes arguments."""
     from ..scenario import Scenario
 
     params = {
@@ -444,12 +487,7 @@ def run_core(args):
         for k in ("step", "max_turn", "max_climb", "max_gamma")
         if getattr(args, k, None) is not None
     }
-    kin = resolve_kinematics(args)  # every option is checked before the build
-    resolve_map(args, kin.dims)
-    if args.n > 1 and args.cores > args.n:
-        raise CliError(f"--cores {args.cores} exceeds --n {args.n}")
-    check_simulator(args.sim)
-    sc = Scenario(
+    return Scenario(
         map=args.map,
         kinematics=args.kinematics,
         nodes=args.nodes,
@@ -458,6 +496,17 @@ def run_core(args):
         kinematics_params=params,
         n=args.n,
     )
+
+
+def run_core(args):
+    from ..bench.core import core_cycles, core_resources, system_core_cycles
+
+    kin = resolve_kinematics(args)  # every option is checked before the build
+    resolve_map(args, kin.dims)
+    if args.n > 1 and args.cores > args.n:
+        raise CliError(f"--cores {args.cores} exceeds --n {args.n}")
+    check_simulator(args.sim)
+    sc = _scenario(args)
     if args.n > 1:
         per_core = -(-args.nodes // args.n)
         if per_core < 2:
@@ -528,6 +577,74 @@ def run_core(args):
             f"{r['bram18']} RAMB18 + {r['bram36']} RAMB36, longest path {r['logic_levels']} "
             f"cells; LUT x cycles per node {out['lut_x_cycles_per_node']}"
         )
+    return 0
+
+
+def run_throughput(args):
+    from ..bench.core import core_stamps, throughput
+    from ..planning import combinatorial_cores, resolve_m
+
+    kin = resolve_kinematics(args)  # every option is checked before the first build
+    grid = resolve_map(args, kin.dims)
+    check_cores_fit(grid, args.n)
+    check_tree_share(args.nodes, args.n)
+    check_simulator("verilator")
+    try:
+        m = resolve_m(args.n, args.m)
+    except ValueError as exc:
+        raise CliError(f"--m: {exc}") from None
+    sc = _scenario(args)
+    plan = sc.plan()
+    comb = combinatorial_cores(plan, m)
+    t0 = time.perf_counter()
+    with progress(f"running each of the {args.n} cores alone in Verilator"):
+        stamps = core_stamps(sc, progress=lambda msg: print(f"hybrid-rrt: {msg}", file=sys.stderr))
+    measured = None
+    if args.measure:
+        from ..sim.system_run import simulate
+
+        measured = {}
+        for arch in ("combinatorial", "hybrid", "hierarchical"):
+            with progress(f"simulating the {arch} system (N={args.n}, fast path)"):
+                out = simulate(
+                    sc,
+                    arch,
+                    m=m if arch == "hybrid" else None,
+                    comb_cores=comb if arch == "hybrid" else None,
+                    simulator="verilator",
+                    check=True,
+                    fast=True,
+                )
+            if not out["match"]:
+                raise CliError(f"the {arch} system's roadmap differs from the model")
+            measured[arch] = out["cycles"]
+    result = {
+        "map": plan.grid.name,
+        "kinematics": plan.kinematics.name,
+        "n": args.n,
+        "target": args.nodes,
+        "m": m,
+        "combinatorial_cores": list(comb),
+        "records_per_core": [len(st) for st in stamps],
+        "rows": throughput(sc, stamps, measured=measured, m=m, comb_cores=comb),
+        "seconds": round(time.perf_counter() - t0, 1),
+    }
+    name = f"throughput-{result['map']}-{result['kinematics']}-n{args.n}.json"
+    if args.out:
+        os.makedirs(args.out, exist_ok=True)
+        with open(os.path.join(args.out, name), "w") as f:
+            json.dump(result, f, indent=1)
+    if args.json:
+        print_json(result)
+    else:
+        for r in result["rows"]:
+            line = (
+                f"{r['arch']:13s} M={r['m']:<3d} predicted {r['predicted_cycles']} cycles "
+                f"(cores alone {r['bound_cores']}, {r['bound_root']} records through the root)"
+            )
+            if "measured_cycles" in r:
+                line += f"; measured {r['measured_cycles']} ({r['error_percent']:+.1f} %)"
+            print(line)
     return 0
 
 
