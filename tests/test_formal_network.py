@@ -1,6 +1,8 @@
 """The stream-network contract (hybrid_rrt.formal.network) by BMC: the FWFT FIFO wrapper and the
-hierarchical tree at N = 4 and 8 with small records; a FIFO that takes a record while full (and
-so loses one) and a tree whose POLL drops a record on a collision are rejected."""
+hierarchical tree with small records (the paper's binary tree at N = 4; the default 4-way tree
+at N = 8, two P blocks under an F root, and at N = 5, where one input passes straight to the F
+root); a FIFO that takes a record while full (and so loses one) and trees whose POLLs drop a
+record on a collision are rejected."""
 
 from unittest import mock
 
@@ -37,24 +39,29 @@ def fifo_spec(dut):
 #: a fill of the FIFO (depth + 1 cycles), its drain, and the bounds after it
 FIFO_BMC = 2 * FIFO_DEPTH + 6
 
-#: N -> (FIFO depth, BMC depth, latency and wait bounds reached within that depth); the depth
-#: covers the deepest pipeline (a POLL register and a FIFO per level) plus a FIFO fill
-TREES = {4: (2, 14, 10, 6), 8: (1, 12, 9, 8)}
+#: name -> (N, radix, FIFO depth, BMC depth, latency and wait bounds reached within that
+#: depth); the depth covers the pipeline (a P register, an F FIFO) plus a FIFO fill. The
+#: capacity is the tree's (a P register and a FIFO per F level), reached too. The bounds were
+#: found as the largest latency and wait the covers reach at depths 14 and 18 (the same).
+TREES = {
+    "4-binary": (4, 2, 2, 14, 3, 4),
+    "8-quad": (8, 4, 2, 14, 3, 8),
+    "5-quad": (5, 4, 2, 14, 3, 8),
+}
 
 
-def tree_spec(n, dut=None):
-    fifo_depth, _, latency, wait = TREES[n]
+def tree_spec(name, dut=None):
+    n, radix, fifo_depth, _, latency, wait = TREES[name]
     layout = tagged_layout((n - 1).bit_length(), 4, 1)
-    dut = dut if dut is not None else HierarchicalNetwork(layout, n, fifo_depth=fifo_depth)
-    levels = len(dut.levels)
+    if dut is None:
+        dut = HierarchicalNetwork(layout, n, fifo_depth=fifo_depth, radix=radix)
     return NetworkSpec(
         dut,
         layout=layout,
         inputs=lambda d: list(d.i),
-        capacity=levels * (fifo_depth + 1),
+        capacity=dut.capacity,
         latency=latency,
         wait=wait,
-        tight=("capacity", "latency", "wait") if n == 4 else ("latency", "wait"),
     )
 
 
@@ -90,11 +97,16 @@ def test_fifo_that_takes_a_record_while_full_is_rejected(tmp_path):
     assert "records in flight: the level" in err.value.properties
 
 
-@pytest.mark.parametrize("n", sorted(TREES))
-def test_tree_contract(n, tmp_path):
-    depth = TREES[n][1]
+@pytest.mark.parametrize("name", sorted(TREES))
+def test_tree_contract(name, tmp_path):
+    depth = TREES[name][3]
     check(
-        tree_spec(n), name=f"tree{n}", mode="bmc", depth=depth, cover_depth=depth, workdir=tmp_path
+        tree_spec(name),
+        name=f"tree{name}",
+        mode="bmc",
+        depth=depth,
+        cover_depth=depth,
+        workdir=tmp_path,
     )
 
 
@@ -106,10 +118,11 @@ class DroppingTree(HierarchicalNetwork):
             return super().elaborate(platform)
 
 
-def test_tree_whose_poll_drops_on_a_collision_is_rejected(tmp_path):
-    fifo_depth, depth, _, _ = TREES[4]
-    layout = tagged_layout(2, 4, 1)
-    spec = tree_spec(4, DroppingTree(layout, 4, fifo_depth=fifo_depth))
+@pytest.mark.parametrize("name", ["4-binary", "8-quad"])
+def test_tree_whose_poll_drops_on_a_collision_is_rejected(name, tmp_path):
+    n, radix, fifo_depth, depth, _, _ = TREES[name]
+    layout = tagged_layout((n - 1).bit_length(), 4, 1)
+    spec = tree_spec(name, DroppingTree(layout, n, fifo_depth=fifo_depth, radix=radix))
     with pytest.raises(FormalFailed) as err:
         check(spec, name="tree_drop", mode="bmc", depth=depth, workdir=tmp_path)
     assert "each tag's records come out once each, in order" in err.value.properties

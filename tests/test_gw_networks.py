@@ -15,13 +15,29 @@ from hybrid_rrt.sim.amsim import simulate, wait_for
 
 def test_tree_shape():
     assert tree_shape(1) == []
-    assert tree_shape(4) == [[(0, 1), (2, 3)], [(4, 5)]]
-    assert tree_shape(5) == [[(0, 1), (2, 3)], [(5, 6)], [(7, 4)]]
+    # the paper's binary tree
+    assert tree_shape(4, 2) == [[(0, 1), (2, 3)], [(4, 5)]]
+    assert tree_shape(5, 2) == [[(0, 1), (2, 3)], [(5, 6)], [(7, 4)]]
+    # the default: 4-way POLLs, a short last group, a lone stream passed up
+    assert tree_shape(4) == [[(0, 1, 2, 3)]]
+    assert tree_shape(6) == [[(0, 1, 2, 3), (4, 5)], [(6, 7)]]
+    assert tree_shape(9) == [[(0, 1, 2, 3), (4, 5, 6, 7)], [(9, 10, 8)]]
     for n in range(1, 70):
-        polls = sum(len(lv) for lv in tree_shape(n))
-        assert polls == n - 1  # a binary tree: N - 1 POLLs and FIFOs
+        binary = tree_shape(n, 2)
+        assert sum(len(lv) for lv in binary) == n - 1  # a binary tree: N - 1 POLLs
+        quad = tree_shape(n)
+        assert sum(len(g) - 1 for lv in quad for g in lv) == n - 1  # every stream merged once
+        assert all(2 <= len(g) <= 4 for lv in quad for g in lv)
+    assert [len(lv) for lv in tree_shape(64)] == [16, 4, 1]  # 21 nodes, 5 of them FIFOs
+    net = HierarchicalNetwork(unsigned(8), 64)
+    assert (net.polls, net.fifos, net.capacity) == (21, 5, 1 + 2 * 16)
+    net = HierarchicalNetwork(unsigned(8), 64, radix=2, fifo_depth=4)
+    assert (net.polls, net.fifos, net.capacity) == (63, 31, 1 + 5 * 4)
+    assert HierarchicalNetwork(unsigned(8), 1).capacity == 0
     with pytest.raises(ValueError, match="Number of inputs must be a positive integer, not 0"):
         tree_shape(0)
+    with pytest.raises(ValueError, match="Tree radix must be an integer from 2 to 16, not 1"):
+        tree_shape(4, 1)
 
 
 async def _produce(ctx, s, items, rng, p_valid, stop=None):
@@ -47,10 +63,12 @@ async def _produce(ctx, s, items, rng, p_valid, stop=None):
         ctx.set(s.valid, 0)
 
 
-@pytest.mark.parametrize("n", [1, 2, 3, 5, 8])
-def test_hierarchy_delivers_everything_in_order(n):
+@pytest.mark.parametrize(
+    "n,radix", [(1, 4), (2, 4), (3, 4), (5, 4), (8, 4), (17, 4), (3, 2), (5, 2), (8, 2)]
+)
+def test_hierarchy_delivers_everything_in_order(n, radix):
     shape = unsigned(16)
-    dut = HierarchicalNetwork(shape, n, fifo_depth=4)
+    dut = HierarchicalNetwork(shape, n, fifo_depth=4, radix=radix)
     rng = stimulus_rng(n)
     per = 40
     items = {k: [(k << 8) | j for j in range(per)] for k in range(n)}
@@ -102,6 +120,40 @@ def test_poll_alternates_and_fifo_depth_validation():
     simulate(dut, tb, watch=[(dut.o, "o")])
     with pytest.raises(ValueError, match="Depth must be a positive integer, not 0"):
         StreamFifo(unsigned(8), 0)
+
+
+@pytest.mark.parametrize("registered", [True, False])
+def test_four_way_poll_visits_each_child_in_turn(registered):
+    """Children 0, 1, 3 always valid, child 2 never: the turn still visits child 2 (isochronal
+    polling), so the output runs 0, 1, -, 3, 0, 1, -, 3; a stall keeps the turn."""
+    dut = Poll(unsigned(8), 4, registered=registered)
+
+    async def tb(ctx):
+        for k in (0, 1, 3):
+            ctx.set(dut.i[k].valid, 1)
+            ctx.set(dut.i[k].payload, 10 + k)
+        ctx.set(dut.o.ready, 1)
+        seen = []
+        for cycle in range(12):
+            if cycle == 5:
+                ctx.set(dut.o.ready, 0)
+            if cycle == 7:
+                ctx.set(dut.o.ready, 1)
+            await ctx.delay(1e-10)
+            if ctx.get(dut.o.valid) and ctx.get(dut.o.ready):
+                seen.append(ctx.get(dut.o.payload))
+            await ctx.tick()
+        return seen
+
+    async def check(ctx):
+        seen = await tb(ctx)
+        assert seen.count(10) >= 2 and seen.count(11) >= 2 and seen.count(13) >= 2
+        # in polling order, never two records of one child in a row while the others wait
+        assert all(a != b for a, b in zip(seen, seen[1:]))
+
+    simulate(dut, check, watch=[(dut.o, "o")])
+    with pytest.raises(ValueError, match="POLL ways must be an integer from 2 to 16, not 1"):
+        Poll(unsigned(8), 1)
 
 
 @pytest.mark.parametrize("ports,target", [(1, 50), (3, 70), (4, 33), (7, 100)])

@@ -1,24 +1,28 @@
 """The contract of :class:`~hybrid_rrt.gateware.poll.Poll`, for k-induction.
 
-Children ``a`` (tag 0) and ``b`` (tag 1) are :func:`~.streams.producer` s that obey the stream
-rules and offer records at will; the output's ``ready`` is free. Asserted in every cycle:
+The children ``i[k]`` (tag ``k``; ``a`` and ``b`` of a 2-way POLL) are
+:func:`~.streams.producer` s that obey the stream rules and offer records at will; the output's
+``ready`` is free. Asserted in every cycle:
 
 1. *exactly once, in order*: every output record carries the next sequence number of its child
    (:class:`~.streams.Scoreboard`), and each child's records in flight (offered and taken, not
    yet delivered) are exactly the output register's: ``sent - got`` is 1 for the child whose
-   record the register holds, else 0. Together: nothing lost, duplicated or reordered.
+   record the register holds, else 0 (an unregistered POLL: always 0, a record taken is
+   delivered in its cycle). Together: nothing lost, duplicated or reordered.
 2. *data kept*: the watched record (any child, any sequence number) comes out with its data.
-3. *cyclic polling, no starvation*: the turn passes on every cycle in which the output register
-   is free (``~o.valid | o.ready``); the polled child is acknowledged then if it has a record,
-   the other never; so a child with a record is acknowledged by its second free cycle, however
-   busy the other child is and whatever the backpressure.
+3. *cyclic polling, no starvation*: the turn passes to the next child (0, 1, ..., ways - 1, 0)
+   on every cycle in which the output is free (registered: ``~o.valid | o.ready``; else
+   ``o.ready``); the polled child is acknowledged then if it has a record, the others never; so
+   a child with a record is acknowledged by its ``ways``-th free cycle, however busy the others
+   are and whatever the backpressure.
 4. *stream rule* on ``o``: a record offered and not taken is held, unchanged.
 
 Covers: each child's record delivered, two records delivered on consecutive cycles from
-different children, a child waiting a free cycle for its turn, and an output stall.
+different children, a child waiting the longest (``ways`` - 1 free cycles) for its turn, and an
+output stall.
 """
 
-from amaranth import Elaboratable, Module, Signal
+from amaranth import Elaboratable, Module, Mux, Signal
 from amaranth.asserts import AnySeq
 from amaranth.hdl import Assert, Cover
 
@@ -29,16 +33,20 @@ from .streams import Scoreboard, Watch, producer, stream_rule, tagged_layout
 __all__ = ["PollSpec", "poll_layout"]
 
 
-def poll_layout(seq_bits=3, data_bits=2):
-    return tagged_layout(1, seq_bits, data_bits)
+def poll_layout(seq_bits=3, data_bits=2, ways=2):
+    return tagged_layout(max(1, (ways - 1).bit_length()), seq_bits, data_bits)
 
 
 class PollSpec(Elaboratable):
-    """``dut``: a :class:`Poll` of :func:`poll_layout` records (default: a new one)."""
+    """``dut``: a :class:`Poll` of :func:`poll_layout` records (default: a new 2-way one, or
+    one of ``ways`` children, ``registered`` or not)."""
 
-    def __init__(self, dut=None, *, layout=None):
-        self.layout = layout if layout is not None else poll_layout()
-        self.dut = dut if dut is not None else Poll(self.layout)
+    def __init__(self, dut=None, *, layout=None, ways=2, registered=True):
+        if dut is not None:
+            ways = dut.ways
+        self.layout = layout if layout is not None else poll_layout(ways=ways)
+        self.dut = dut if dut is not None else Poll(self.layout, ways, registered=registered)
+        self.ways = ways
 
     def elaborate(self, platform):
         m = Module()
@@ -46,26 +54,27 @@ class PollSpec(Elaboratable):
         probed = elaborate(dut, platform)
         m.submodules.dut = probed.fragment
         watch = Watch(self.layout)
-        sent = [
-            producer(m, dut.a, tag=0, watch=watch, name="a"),
-            producer(m, dut.b, tag=1, watch=watch, name="b"),
-        ]
+        ways = self.ways
+        registered = dut.registered
+        children = list(dut.i)
+        sent = [producer(m, c, tag=t, watch=watch, name=f"c{t}") for t, c in enumerate(children)]
         m.d.comb += dut.o.ready.eq(AnySeq(1))
-        board = Scoreboard(m, dut.o, tags=2, watch=watch)
+        board = Scoreboard(m, dut.o, tags=ways, watch=watch)
         stalled = stream_rule(m, dut.o, name="o")
 
-        # 1. in flight: exactly the output register's record
-        for t in range(2):
-            holds = dut.o.valid & (dut.o.payload.tag == t)
+        # 1. in flight: exactly the output register's record (none without a register)
+        for t in range(ways):
+            holds = dut.o.valid & (dut.o.payload.tag == t) if registered else 0
             m.d.comb += Assert(
                 (sent[t] - board.got[t])[: len(sent[t])] == holds,
                 "a child's records in flight are the output register's",
             )
-            with m.If(holds):
-                m.d.comb += Assert(
-                    dut.o.payload.seq == board.got[t],
-                    "invariant: the register holds the next record",
-                )
+            if registered:
+                with m.If(holds):
+                    m.d.comb += Assert(
+                        dut.o.payload.seq == board.got[t],
+                        "invariant: the register holds the next record",
+                    )
         # the watched record, while in the register, still has its data
         with m.If(
             dut.o.valid & (dut.o.payload.tag == watch.tag) & (dut.o.payload.seq == watch.seq)
@@ -74,42 +83,51 @@ class PollSpec(Elaboratable):
                 dut.o.payload.data == watch.data, "invariant: the register keeps the watched data"
             )
 
-        # 3. the schedule: the polled child (the turn passes on every cycle the output
-        # register is free) is acknowledged if it has a record and the register is free, the
-        # other one is not; so a child waits at most one free cycle
-        free = ~dut.o.valid | dut.o.ready
-        turn = Signal()
+        # 3. the schedule: the polled child (the turn passes to the next on every cycle the
+        # output is free) is acknowledged if it has a record and the output is free, the
+        # others are not; so a child waits at most ways - 1 free cycles
+        free = (~dut.o.valid | dut.o.ready) if registered else dut.o.ready
+        turn = Signal(range(ways))
         with m.If(free):
-            m.d.sync += turn.eq(~turn)
+            m.d.sync += turn.eq(Mux(turn == ways - 1, 0, turn + 1))
         waits = []
-        for t, child in enumerate((dut.a, dut.b)):
+        for t, child in enumerate(children):
             m.d.comb += Assert(
                 (child.valid & child.ready) == (child.valid & free & (turn == t)),
                 "the polled child is acknowledged when the output is free",
             )
-            missed = Signal(2, name=f"missed{t}")
+            missed = Signal(range(ways + 1), name=f"missed{t}")
             with m.If(child.valid & child.ready):
                 m.d.sync += missed.eq(0)
             with m.Elif(child.valid & free):
                 m.d.sync += missed.eq(missed + 1)
-            m.d.comb += Assert(missed <= 1, "a child is served by its second free cycle")
-            with m.If(missed == 1):
-                m.d.comb += Assert(child.valid & (turn == t), "invariant: a missed child is next")
+            m.d.comb += Assert(missed <= ways - 1, "a child is served by its ways-th free cycle")
+            # invariant: a child that missed j free cycles has its turn within ways - 1 - j
+            ahead = Signal(range(ways), name=f"ahead{t}")  # free cycles until its turn
+            m.d.comb += ahead.eq(Mux(turn <= t, t - turn, t + ways - turn))
+            with m.If(missed != 0):
+                m.d.comb += Assert(
+                    child.valid & (ahead + missed <= ways - 1),
+                    "invariant: a missed child's turn comes round",
+                )
             waits.append(missed)
-        # proof invariant: the design's turn is the schedule's
+        # proof invariants: the design's turn is the schedule's, one of the children
         m.d.comb += Assert(probed.signal("turn") == turn, "invariant: the design's turn")
+        if ways & (ways - 1):
+            m.d.comb += Assert(turn < ways, "invariant: the turn is a child's")
 
         # covers: reachability of every case the properties speak of
         fire = board.fire
-        last_tag = Signal()
         fired = Signal()
+        last_tag = Signal(range(ways))
         m.d.sync += [fired.eq(fire), last_tag.eq(dut.o.payload.tag)]
+        for t, child in enumerate(children):
+            m.d.comb += [
+                Cover(fire & (dut.o.payload.tag == t) & (board.got[t] == 2)),
+                Cover((waits[t] == ways - 1) & child.valid & child.ready),
+            ]
         m.d.comb += [
-            Cover(fire & (dut.o.payload.tag == 0) & (board.got[0] == 2)),
-            Cover(fire & (dut.o.payload.tag == 1) & (board.got[1] == 2)),
             Cover(fired & fire & (last_tag != dut.o.payload.tag)),
-            Cover((waits[0] == 1) & dut.a.valid & dut.a.ready),
-            Cover((waits[1] == 1) & dut.b.valid & dut.b.ready),
             Cover(stalled & fire),
         ]
         return m

@@ -1,15 +1,21 @@
 """A first-word-fall-through FIFO with stream interfaces.
 
 amaranth 0.5's FIFOs are plain Elaboratables with ``w_*``/``r_*`` signals; this wraps
-:class:`amaranth.lib.fifo.SyncFIFOBuffered` (first-word-fall-through, output registered, block
-RAM or LUT-RAM storage) as a component with ``i`` and ``o`` streams, so it composes with
-``wiring.connect``.
+:class:`amaranth.lib.fifo.SyncFIFO` as a component with ``i`` and ``o`` streams, so it composes
+with ``wiring.connect``. It is first-word-fall-through: the head record is on ``o.payload``
+straight from the storage's asynchronous read (distributed LUT-RAM, RAM32M: 6 bits of 32
+words per 4 LUTs), with no output register. The reader of a FIFO in the hierarchical network
+is a POLL, which has its own register (or is the next FIFO's write port), so an output
+register here would store every record twice: the earlier
+:class:`~amaranth.lib.fifo.SyncFIFOBuffered` cost one flip-flop per record bit and a clock
+enable per FIFO more, and a cycle of latency. A record written in one cycle can be read in the
+next; ``level`` counts every record held.
 """
 
 from amaranth import Module, unsigned
 from amaranth.hdl import Shape
 from amaranth.lib import data, stream, wiring
-from amaranth.lib.fifo import SyncFIFOBuffered
+from amaranth.lib.fifo import SyncFIFO
 from amaranth.lib.wiring import In, Out
 
 from ..checks import check_int
@@ -46,7 +52,7 @@ class StreamFifo(wiring.Component):
     def elaborate(self, platform):
         m = Module()
         width = Shape.cast(self._shape).width
-        m.submodules.fifo = fifo = SyncFIFOBuffered(width=width, depth=self._depth)
+        m.submodules.fifo = fifo = SyncFIFO(width=width, depth=self._depth)
         m.d.comb += [
             fifo.w_data.eq(self.i.payload),
             fifo.w_en.eq(self.i.valid),

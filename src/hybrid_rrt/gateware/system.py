@@ -32,7 +32,7 @@ from ..planning.models import ARCHS
 from .cordic import DEFAULT_UNROLL
 from .cordic_pipe import DEFAULT_CORDIC_SHARE, PipelinedCordic, cordic_clusters
 from .core import RrtCore, config_layout, config_value
-from .hierarchy import HierarchicalNetwork
+from .hierarchy import DEFAULT_RADIX, HierarchicalNetwork
 from .mapmem import MapMemory, map_load_signature
 from .records import bits_for, coord_bits_for, record_layout
 from .roadmap import Roadmap
@@ -79,7 +79,8 @@ class WriteNetwork(wiring.Component):
 
     ``input_depths`` (one per input, default ``depth`` each) are the records each input can
     deliver (a core's tree capacity): a combinatorial input's bank holds that many, the tree's
-    bank their sum (each at most ``depth``).
+    bank their sum (each at most ``depth``). ``fifo_depth`` and ``radix`` shape the tree
+    (:class:`~.hierarchy.HierarchicalNetwork`).
 
     Members
     -------
@@ -90,7 +91,16 @@ class WriteNetwork(wiring.Component):
     """
 
     def __init__(
-        self, shape, n, *, comb=(), depth, fifo_depth=16, count_bits=16, input_depths=None
+        self,
+        shape,
+        n,
+        *,
+        comb=(),
+        depth,
+        fifo_depth=16,
+        count_bits=16,
+        input_depths=None,
+        radix=DEFAULT_RADIX,
     ):
         n = check_int(n, "Number of inputs", lo=1)
         depth = check_int(depth, "Depth", lo=1)
@@ -122,7 +132,7 @@ class WriteNetwork(wiring.Component):
             port_depths=[min(d, depth) for d in port_depths],
         )
         self._tree = (
-            HierarchicalNetwork(shape, len(self._hier), fifo_depth=fifo_depth)
+            HierarchicalNetwork(shape, len(self._hier), fifo_depth=fifo_depth, radix=radix)
             if self._hier
             else None
         )
@@ -156,6 +166,12 @@ class WriteNetwork(wiring.Component):
     @property
     def roadmap(self):
         return self._roadmap
+
+    @property
+    def tree(self):
+        """The :class:`~.hierarchy.HierarchicalNetwork` of the hierarchical inputs (None if
+        every input is combinatorial)."""
+        return self._tree
 
     def elaborate(self, platform):
         m = Module()
@@ -201,6 +217,9 @@ class RrtSystem(wiring.Component):
     depth : int
         Roadmap capacity (default: the plan's target, at least the largest ``target``).
     fifo_depth, unroll : int
+    radix : int
+        Children per POLL of the hierarchical tree (:class:`~.hierarchy.HierarchicalNetwork`;
+        default 4, 2 for the paper's binary tree).
     cordic_share : int
         Cores per shared pipelined CORDIC (:func:`~.cordic_pipe.cordic_clusters`; default
         :data:`~.cordic_pipe.DEFAULT_CORDIC_SHARE`); 1: every core its own iterative CORDIC
@@ -246,6 +265,7 @@ class RrtSystem(wiring.Component):
         power_budget=DEFAULT_POWER_BUDGET,
         map_load=False,
         cordic_share=DEFAULT_CORDIC_SHARE,
+        radix=DEFAULT_RADIX,
     ):
         if not isinstance(map_load, bool):
             raise TypeError(f"Map load must be a bool, not {map_load!r}")
@@ -305,6 +325,7 @@ class RrtSystem(wiring.Component):
             depth=self._depth,
             fifo_depth=fifo_depth,
             input_depths=caps,
+            radix=radix,
         )
         cfg_member = (
             {"seeds": In(32).array(n)}
