@@ -8705,8 +8705,8 @@ module \rrt_axi.system (rst, \start$123 , load__en, busy, r_data, r_addr, \soft 
     .nodes__payload(i__0__payload),
     .nodes__ready(nodes__ready),
     .nodes__valid(i__0__valid),
-    .\port$2078$0 (\$23 ),
-    .\port$2082$0 (\$24 ),
+    .\port$1961$0 (\$23 ),
+    .\port$1965$0 (\$24 ),
     .rst(rst),
     .\soft (\soft ),
     .start(start),
@@ -8726,8 +8726,8 @@ module \rrt_axi.system (rst, \start$123 , load__en, busy, r_data, r_addr, \soft 
     .nodes__payload(i__1__payload),
     .nodes__ready(\nodes__ready$12 ),
     .nodes__valid(i__1__valid),
-    .\port$3302$0 (\$25 ),
-    .\port$3306$0 (\$26 ),
+    .\port$3185$0 (\$25 ),
+    .\port$3189$0 (\$26 ),
     .rst(rst),
     .\soft (\soft ),
     .start(\start$126 ),
@@ -8747,8 +8747,8 @@ module \rrt_axi.system (rst, \start$123 , load__en, busy, r_data, r_addr, \soft 
     .nodes__payload(i__2__payload),
     .nodes__ready(\nodes__ready$20 ),
     .nodes__valid(i__2__valid),
-    .\port$4526$0 (\$27 ),
-    .\port$4530$0 (\$28 ),
+    .\port$4409$0 (\$27 ),
+    .\port$4413$0 (\$28 ),
     .rst(rst),
     .\soft (\soft ),
     .start(\start$128 ),
@@ -8768,8 +8768,8 @@ module \rrt_axi.system (rst, \start$123 , load__en, busy, r_data, r_addr, \soft 
     .nodes__payload(i__3__payload),
     .nodes__ready(\nodes__ready$28 ),
     .nodes__valid(i__3__valid),
-    .\port$5750$0 (\$29 ),
-    .\port$5754$0 (\$30 ),
+    .\port$5633$0 (\$29 ),
+    .\port$5637$0 (\$30 ),
     .rst(rst),
     .\soft (\soft ),
     .start(\start$130 ),
@@ -8779,10 +8779,10 @@ module \rrt_axi.system (rst, \start$123 , load__en, busy, r_data, r_addr, \soft 
     .clk(clk),
     .load__addr(load__addr),
     .load__en(load__en),
-    .\port$2078$0 (\$23 ),
-    .\port$2082$0 (\$24 ),
-    .\port$3302$0 (\$25 ),
-    .\port$3306$0 (\$26 ),
+    .\port$1961$0 (\$23 ),
+    .\port$1965$0 (\$24 ),
+    .\port$3185$0 (\$25 ),
+    .\port$3189$0 (\$26 ),
     .port0__data(map__data),
     .port1__data(\map__data$86 ),
     .rd__en(port0__en),
@@ -8794,10 +8794,10 @@ module \rrt_axi.system (rst, \start$123 , load__en, busy, r_data, r_addr, \soft 
     .clk(clk),
     .load__addr(load__addr),
     .load__en(load__en),
-    .\port$4526$0 (\$27 ),
-    .\port$4530$0 (\$28 ),
-    .\port$5750$0 (\$29 ),
-    .\port$5754$0 (\$30 ),
+    .\port$4409$0 (\$27 ),
+    .\port$4413$0 (\$28 ),
+    .\port$5633$0 (\$29 ),
+    .\port$5637$0 (\$30 ),
     .port0__data(\map__data$95 ),
     .port1__data(\map__data$101 ),
     .rd__en(\port0__en$97 ),
@@ -11344,7 +11344,7 @@ module \rrt_axi.system.cordic0 (rst, grant, port__0__resp__valid, port__1__resp_
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2078$0 , \port$2082$0 , cordic__req__ready, cordic__resp__valid, map_data, \soft , \config , stop, nodes__payload, nodes__valid, \done$91 , cordic__req__valid, cordic__req__payload, map__en, cordic__resp__payload, clk);
+module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$1961$0 , \port$1965$0 , cordic__req__ready, cordic__resp__valid, map_data, \soft , \config , stop, nodes__payload, nodes__valid, \done$91 , cordic__req__valid, cordic__req__payload, map__en, cordic__resp__payload, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$4  = 0;
   input rst;
   wire rst;
@@ -11352,10 +11352,10 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2078$0 , \port$208
   wire start;
   input nodes__ready;
   wire nodes__ready;
-  output [6:0] \port$2078$0 ;
-  wire [6:0] \port$2078$0 ;
-  output [6:0] \port$2082$0 ;
-  wire [6:0] \port$2082$0 ;
+  output [6:0] \port$1961$0 ;
+  wire [6:0] \port$1961$0 ;
+  output [6:0] \port$1965$0 ;
+  wire [6:0] \port$1965$0 ;
   input cordic__req__ready;
   wire cordic__req__ready;
   input cordic__resp__valid;
@@ -11824,8 +11824,8 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2078$0 , \port$208
     .map_en(map__en),
     .p0(p0),
     .p1(p1),
-    .\port$2078$0 (\$117 ),
-    .\port$2082$0 (\$118 ),
+    .\port$1961$0 (\$117 ),
+    .\port$1965$0 (\$118 ),
     .rst(rst),
     .\soft (\soft ),
     .start(\start$80 )
@@ -11841,7 +11841,7 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2078$0 , \port$208
     .init(init),
     .\new (\new ),
     .node(node),
-    .\port$6567$320 (\config [367:320]),
+    .\port$6450$320 (\config [367:320]),
     .ready(\ready$75 ),
     .rst(rst),
     .sample(sample),
@@ -11851,7 +11851,7 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2078$0 , \port$208
   \rrt_axi.system.core0.sampler  sampler (
     .clk(clk),
     .load(load),
-    .\port$6567$112 (\config [319:112]),
+    .\port$6450$112 (\config [319:112]),
     .rst(rst),
     .sample__payload(q_sample),
     .sample__ready(sample__ready),
@@ -13047,8 +13047,8 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2078$0 , \port$208
   assign pend_state = ins_state;
   assign c_state = ins_state;
   assign pend_index = c_index;
-  assign \port$2078$0  = \$117 ;
-  assign \port$2082$0  = \$118 ;
+  assign \port$1961$0  = \$117 ;
+  assign \port$1965$0  = \$118 ;
   assign \cordic__req__payload.mode  = cordic__req__payload[0];
   assign \cordic__req__payload.a  = cordic__req__payload[26:1];
   assign \cordic__req__payload.b  = cordic__req__payload[43:27];
@@ -13154,14 +13154,14 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$2078$0 , \port$208
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core0.col (rst, \port$2078$0 , \port$2082$0 , map_data, \soft , p0, p1, start, map_en, done, free, clk);
+module \rrt_axi.system.core0.col (rst, \port$1961$0 , \port$1965$0 , map_data, \soft , p0, p1, start, map_en, done, free, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$5  = 0;
   input rst;
   wire rst;
-  output [6:0] \port$2078$0 ;
-  wire [6:0] \port$2078$0 ;
-  output [6:0] \port$2082$0 ;
-  wire [6:0] \port$2082$0 ;
+  output [6:0] \port$1961$0 ;
+  wire [6:0] \port$1961$0 ;
+  output [6:0] \port$1965$0 ;
+  wire [6:0] \port$1965$0 ;
   input map_data;
   wire map_data;
   input \soft ;
@@ -13870,8 +13870,8 @@ module \rrt_axi.system.core0.col (rst, \port$2078$0 , \port$2082$0 , map_data, \
   assign nc0 = \$26 [8:0];
   assign nc1 = \$30 [8:0];
   assign map_addr = { \$30 [6:0], \$26 [6:0] };
-  assign \port$2078$0  = \$26 [6:0];
-  assign \port$2082$0  = \$30 [6:0];
+  assign \port$1961$0  = \$26 [6:0];
+  assign \port$1965$0  = \$30 [6:0];
   assign \p0[0]  = p0[31:0];
   assign \p0[1]  = p0[63:32];
   assign \p1[0]  = p1[31:0];
@@ -13898,7 +13898,7 @@ module \rrt_axi.system.core0.col (rst, \port$2078$0 , \port$2082$0 , map_data, \
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core0.ext (rst, cordic__req__ready, cordic__resp__valid, \soft , \port$6567$320 , init, start, sample, node, ready, cordic__req__valid, cordic__req__payload, done, \new , cordic__resp__payload, clk);
+module \rrt_axi.system.core0.ext (rst, cordic__req__ready, cordic__resp__valid, \soft , \port$6450$320 , init, start, sample, node, ready, cordic__req__valid, cordic__req__payload, done, \new , cordic__resp__payload, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$6  = 0;
   input rst;
   wire rst;
@@ -13908,8 +13908,8 @@ module \rrt_axi.system.core0.ext (rst, cordic__req__ready, cordic__resp__valid, 
   wire cordic__resp__valid;
   input \soft ;
   wire \soft ;
-  input [47:0] \port$6567$320 ;
-  wire [47:0] \port$6567$320 ;
+  input [47:0] \port$6450$320 ;
+  wire [47:0] \port$6450$320 ;
   input init;
   wire init;
   input start;
@@ -14055,44 +14055,44 @@ module \rrt_axi.system.core0.ext (rst, cordic__req__ready, cordic__resp__valid, 
   assign \$28  = $signed(cordic__resp__payload[15:0]) - $signed(node[79:64]);
   assign \$29  = \$25  ? \$27  : { \$28 [16], \$28  };
   assign \$30  = \$21  ? \$23  : \$29 ;
-  assign \$31  = $signed(dth) > $signed(\port$6567$320 [47:32]);
-  assign \$32  = - $signed(\port$6567$320 [47:32]);
+  assign \$31  = $signed(dth) > $signed(\port$6450$320 [47:32]);
+  assign \$32  = - $signed(\port$6450$320 [47:32]);
   assign \$33  = $signed(dth) < $signed(\$32 );
-  assign \$34  = - $signed(\port$6567$320 [47:32]);
+  assign \$34  = - $signed(\port$6450$320 [47:32]);
   assign \$35  = \$33  ? \$34  : { dth[15], dth };
-  assign \$36  = \$31  ? { \port$6567$320 [47], \port$6567$320 [47:32] } : \$35 ;
+  assign \$36  = \$31  ? { \port$6450$320 [47], \port$6450$320 [47:32] } : \$35 ;
   assign \$37  = $signed(node[79:64]) + $signed(\$36 );
   assign \$38  = $signed(\$37 ) > $signed(16'h6488);
-  assign \$39  = $signed(dth) > $signed(\port$6567$320 [47:32]);
-  assign \$40  = - $signed(\port$6567$320 [47:32]);
+  assign \$39  = $signed(dth) > $signed(\port$6450$320 [47:32]);
+  assign \$40  = - $signed(\port$6450$320 [47:32]);
   assign \$41  = $signed(dth) < $signed(\$40 );
-  assign \$42  = - $signed(\port$6567$320 [47:32]);
+  assign \$42  = - $signed(\port$6450$320 [47:32]);
   assign \$43  = \$41  ? \$42  : { dth[15], dth };
-  assign \$44  = \$39  ? { \port$6567$320 [47], \port$6567$320 [47:32] } : \$43 ;
+  assign \$44  = \$39  ? { \port$6450$320 [47], \port$6450$320 [47:32] } : \$43 ;
   assign \$45  = $signed(node[79:64]) + $signed(\$44 );
   assign \$46  = $signed(\$45 ) - $signed(17'h0c910);
-  assign \$47  = $signed(dth) > $signed(\port$6567$320 [47:32]);
-  assign \$48  = - $signed(\port$6567$320 [47:32]);
+  assign \$47  = $signed(dth) > $signed(\port$6450$320 [47:32]);
+  assign \$48  = - $signed(\port$6450$320 [47:32]);
   assign \$49  = $signed(dth) < $signed(\$48 );
-  assign \$50  = - $signed(\port$6567$320 [47:32]);
+  assign \$50  = - $signed(\port$6450$320 [47:32]);
   assign \$51  = \$49  ? \$50  : { dth[15], dth };
-  assign \$52  = \$47  ? { \port$6567$320 [47], \port$6567$320 [47:32] } : \$51 ;
+  assign \$52  = \$47  ? { \port$6450$320 [47], \port$6450$320 [47:32] } : \$51 ;
   assign \$53  = $signed(node[79:64]) + $signed(\$52 );
   assign \$54  = $signed(\$53 ) < $signed(16'h9b78);
-  assign \$55  = $signed(dth) > $signed(\port$6567$320 [47:32]);
-  assign \$56  = - $signed(\port$6567$320 [47:32]);
+  assign \$55  = $signed(dth) > $signed(\port$6450$320 [47:32]);
+  assign \$56  = - $signed(\port$6450$320 [47:32]);
   assign \$57  = $signed(dth) < $signed(\$56 );
-  assign \$58  = - $signed(\port$6567$320 [47:32]);
+  assign \$58  = - $signed(\port$6450$320 [47:32]);
   assign \$59  = \$57  ? \$58  : { dth[15], dth };
-  assign \$60  = \$55  ? { \port$6567$320 [47], \port$6567$320 [47:32] } : \$59 ;
+  assign \$60  = \$55  ? { \port$6450$320 [47], \port$6450$320 [47:32] } : \$59 ;
   assign \$61  = $signed(node[79:64]) + $signed(\$60 );
   assign \$62  = $signed(\$61 ) + $signed(17'h0c910);
-  assign \$63  = $signed(dth) > $signed(\port$6567$320 [47:32]);
-  assign \$64  = - $signed(\port$6567$320 [47:32]);
+  assign \$63  = $signed(dth) > $signed(\port$6450$320 [47:32]);
+  assign \$64  = - $signed(\port$6450$320 [47:32]);
   assign \$65  = $signed(dth) < $signed(\$64 );
-  assign \$66  = - $signed(\port$6567$320 [47:32]);
+  assign \$66  = - $signed(\port$6450$320 [47:32]);
   assign \$67  = \$65  ? \$66  : { dth[15], dth };
-  assign \$68  = \$63  ? { \port$6567$320 [47], \port$6567$320 [47:32] } : \$67 ;
+  assign \$68  = \$63  ? { \port$6450$320 [47], \port$6450$320 [47:32] } : \$67 ;
   assign \$69  = $signed(node[79:64]) + $signed(\$68 );
   assign \$70  = \$54  ? \$62  : { \$69 [17], \$69  };
   assign \$71  = \$38  ? \$46  : \$70 ;
@@ -14130,10 +14130,10 @@ module \rrt_axi.system.core0.ext (rst, cordic__req__ready, cordic__resp__valid, 
   assign \$18  = { \$80 , \$79  } + 10'h200;
   \rrt_axi.system.core0.ext.pre  pre (
     .a(\$79 ),
-    .\a$11 (\port$6567$320 [13:0]),
+    .\a$11 (\port$6450$320 [13:0]),
     .clk(clk),
     .done(\done$27 ),
-    .\port$7038$0 (\$80 ),
+    .\port$6893$0 (\$80 ),
     .rst(rst),
     .\soft (\soft ),
     .start(\start$8 )
@@ -14484,11 +14484,11 @@ module \rrt_axi.system.core0.ext (rst, cordic__req__ready, cordic__resp__valid, 
       \$78  = 80'h00000000000000000000;
     end
   end
-  assign a = \port$6567$320 [13:0];
-  assign step = \port$6567$320 [31:0];
+  assign a = \port$6450$320 [13:0];
+  assign step = \port$6450$320 [31:0];
   assign b = 17'h136ea;
   assign p = { \$80 , \$79  };
-  assign max_turn = \port$6567$320 [47:32];
+  assign max_turn = \port$6450$320 [47:32];
   assign \sample[0]  = sample[31:0];
   assign \sample[1]  = sample[63:32];
   assign \node.x  = node[31:0];
@@ -14507,7 +14507,7 @@ module \rrt_axi.system.core0.ext (rst, cordic__req__ready, cordic__resp__valid, 
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core0.ext.pre (rst, \soft , \a$11 , start, a, \port$7038$0 , done, clk);
+module \rrt_axi.system.core0.ext.pre (rst, \soft , \a$11 , start, a, \port$6893$0 , done, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$7  = 0;
   input rst;
   wire rst;
@@ -14519,8 +14519,8 @@ module \rrt_axi.system.core0.ext.pre (rst, \soft , \a$11 , start, a, \port$7038$
   wire start;
   output [13:0] a;
   reg [13:0] a = 14'h0000;
-  output [16:0] \port$7038$0 ;
-  wire [16:0] \port$7038$0 ;
+  output [16:0] \port$6893$0 ;
+  wire [16:0] \port$6893$0 ;
   output done;
   reg done = 1'h0;
   input clk;
@@ -14717,7 +14717,7 @@ module \rrt_axi.system.core0.ext.pre (rst, \soft , \a$11 , start, a, \port$7038$
   end
   assign p = { acc[16:0], a };
   assign b = 17'h136ea;
-  assign \port$7038$0  = acc[16:0];
+  assign \port$6893$0  = acc[16:0];
   assign \$1  = { b1, 1'h0 };
   assign \$6  = fsm_state;
   assign \$7  = 18'h26dd4;
@@ -14726,7 +14726,7 @@ module \rrt_axi.system.core0.ext.pre (rst, \soft , \a$11 , start, a, \port$7038$
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core0.sampler (rst, \soft , seed, \port$6567$112 , sample__ready, load, sample__payload, sample__valid, clk);
+module \rrt_axi.system.core0.sampler (rst, \soft , seed, \port$6450$112 , sample__ready, load, sample__payload, sample__valid, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$8  = 0;
   input rst;
   wire rst;
@@ -14734,8 +14734,8 @@ module \rrt_axi.system.core0.sampler (rst, \soft , seed, \port$6567$112 , sample
   wire \soft ;
   input [31:0] seed;
   wire [31:0] seed;
-  input [207:0] \port$6567$112 ;
-  wire [207:0] \port$6567$112 ;
+  input [207:0] \port$6450$112 ;
+  wire [207:0] \port$6450$112 ;
   input sample__ready;
   wire sample__ready;
   input load;
@@ -14846,9 +14846,9 @@ module \rrt_axi.system.core0.sampler (rst, \soft , seed, \port$6567$112 , sample
   assign \$32  = lfsr_step14[0] ? 32'd2149580803 : 32'd0;
   assign lfsr_step15 = \$31  ^ \$32 ;
   assign \$33  = hi - lo;
-  assign use_goal = u < \port$6567$112 [207:192];
-  assign \$34  = use_goal ? \port$6567$112 [142:128] : coord0;
-  assign \$35  = use_goal ? \port$6567$112 [174:160] : coord1;
+  assign use_goal = u < \port$6450$112 [207:192];
+  assign \$34  = use_goal ? \port$6450$112 [142:128] : coord0;
+  assign \$35  = use_goal ? \port$6450$112 [174:160] : coord1;
   assign \$36  = ! fsm_state;
   assign \$37  = fsm_state == 1'h1;
   assign \$38  = fsm_state == 2'h2;
@@ -14903,24 +14903,24 @@ module \rrt_axi.system.core0.sampler (rst, \soft , seed, \port$6567$112 , sample
     .a(\$53 ),
     .clk(clk),
     .done(done),
-    .\port$1175$0 (lfsr_step0[0]),
-    .\port$1178$0 (lfsr_step1[0]),
-    .\port$1181$0 (lfsr_step2[0]),
-    .\port$1184$0 (lfsr_step3[0]),
-    .\port$1187$0 (lfsr_step4[0]),
-    .\port$1190$0 (lfsr_step5[0]),
-    .\port$1193$0 (lfsr_step6[0]),
-    .\port$1196$0 (lfsr_step7[0]),
-    .\port$1199$0 (lfsr_step8[0]),
-    .\port$1202$0 (lfsr_step9[0]),
-    .\port$1205$0 (lfsr_step10[0]),
-    .\port$1208$0 (lfsr_step11[0]),
-    .\port$1211$0 (lfsr_step12[0]),
-    .\port$1214$0 (lfsr_step13[0]),
-    .\port$1217$0 (lfsr_step14[0]),
-    .\port$1224$0 (\$33 ),
-    .\port$6763$0 (state[0]),
-    .\port$6784$0 (\$54 ),
+    .\port$1058$0 (lfsr_step0[0]),
+    .\port$1061$0 (lfsr_step1[0]),
+    .\port$1064$0 (lfsr_step2[0]),
+    .\port$1067$0 (lfsr_step3[0]),
+    .\port$1070$0 (lfsr_step4[0]),
+    .\port$1073$0 (lfsr_step5[0]),
+    .\port$1076$0 (lfsr_step6[0]),
+    .\port$1079$0 (lfsr_step7[0]),
+    .\port$1082$0 (lfsr_step8[0]),
+    .\port$1085$0 (lfsr_step9[0]),
+    .\port$1088$0 (lfsr_step10[0]),
+    .\port$1091$0 (lfsr_step11[0]),
+    .\port$1094$0 (lfsr_step12[0]),
+    .\port$1097$0 (lfsr_step13[0]),
+    .\port$1100$0 (lfsr_step14[0]),
+    .\port$1107$0 (\$33 ),
+    .\port$6618$0 (state[0]),
+    .\port$6639$0 (\$54 ),
     .rst(rst),
     .\soft (\soft ),
     .start(start)
@@ -14930,9 +14930,9 @@ module \rrt_axi.system.core0.sampler (rst, \soft , seed, \port$6567$112 , sample
     (* full_case = 1 *)
     casez (axis)
       1'h0:
-          lo = \port$6567$112 [14:0];
+          lo = \port$6450$112 [14:0];
       1'h1:
-          lo = \port$6567$112 [46:32];
+          lo = \port$6450$112 [46:32];
     endcase
   end
   always @* begin
@@ -14940,9 +14940,9 @@ module \rrt_axi.system.core0.sampler (rst, \soft , seed, \port$6567$112 , sample
     (* full_case = 1 *)
     casez (axis)
       1'h0:
-          hi = \port$6567$112 [79:64];
+          hi = \port$6450$112 [79:64];
       1'h1:
-          hi = \port$6567$112 [111:96];
+          hi = \port$6450$112 [111:96];
     endcase
   end
   always @* begin
@@ -15175,22 +15175,22 @@ module \rrt_axi.system.core0.sampler (rst, \soft , seed, \port$6567$112 , sample
       \$52  = 15'h0000;
     end
   end
-  assign \lo$19  = \port$6567$112 [63:0];
-  assign \hi$21  = \port$6567$112 [127:64];
+  assign \lo$19  = \port$6450$112 [63:0];
+  assign \hi$21  = \port$6450$112 [127:64];
   assign span = { \$33 [16], \$33  };
   assign a = { lfsr_step14[0], lfsr_step13[0], lfsr_step12[0], lfsr_step11[0], lfsr_step10[0], lfsr_step9[0], lfsr_step8[0], lfsr_step7[0], lfsr_step6[0], lfsr_step5[0], lfsr_step4[0], lfsr_step3[0], lfsr_step2[0], lfsr_step1[0], lfsr_step0[0], state[0] };
   assign b = { \$33 [16], \$33  };
-  assign goal_bias = \port$6567$112 [207:192];
-  assign goal = \port$6567$112 [191:128];
+  assign goal_bias = \port$6450$112 [207:192];
+  assign goal = \port$6450$112 [191:128];
   assign p = { \$54 , \$53  };
-  assign \lo$19[0]  = \port$6567$112 [31:0];
-  assign \lo$19[1]  = \port$6567$112 [63:32];
-  assign \hi$21[0]  = \port$6567$112 [95:64];
-  assign \hi$21[1]  = \port$6567$112 [127:96];
+  assign \lo$19[0]  = \port$6450$112 [31:0];
+  assign \lo$19[1]  = \port$6450$112 [63:32];
+  assign \hi$21[0]  = \port$6450$112 [95:64];
+  assign \hi$21[1]  = \port$6450$112 [127:96];
   assign \sample__payload[0]  = sample__payload[31:0];
   assign \sample__payload[1]  = sample__payload[63:32];
-  assign \goal[0]  = \port$6567$112 [159:128];
-  assign \goal[1]  = \port$6567$112 [191:160];
+  assign \goal[0]  = \port$6450$112 [159:128];
+  assign \goal[1]  = \port$6450$112 [191:160];
   assign sample__payload[63:32] = { 17'h00000, \$35  };
   assign sample__payload[31:0] = { 17'h00000, \$34  };
   assign \$1  = { 1'h0, state[31:1] };
@@ -15215,53 +15215,53 @@ module \rrt_axi.system.core0.sampler (rst, \soft , seed, \port$6567$112 , sample
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core0.sampler.mul (rst, \port$1175$0 , \port$1178$0 , \port$1181$0 , \port$1184$0 , \port$1187$0 , \port$1190$0 , \port$1193$0 , \port$1196$0 , \port$1199$0 , \port$1202$0 , \port$1205$0 , \port$1208$0 , \port$1211$0 , \port$1214$0 , \port$1217$0 , \port$1224$0 , \soft , start, \port$6763$0 , a
-, \port$6784$0 , done, clk);
+module \rrt_axi.system.core0.sampler.mul (rst, \port$1058$0 , \port$1061$0 , \port$1064$0 , \port$1067$0 , \port$1070$0 , \port$1073$0 , \port$1076$0 , \port$1079$0 , \port$1082$0 , \port$1085$0 , \port$1088$0 , \port$1091$0 , \port$1094$0 , \port$1097$0 , \port$1100$0 , \port$1107$0 , \soft , start, \port$6618$0 , a
+, \port$6639$0 , done, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$9  = 0;
   input rst;
   wire rst;
-  input \port$1175$0 ;
-  wire \port$1175$0 ;
-  input \port$1178$0 ;
-  wire \port$1178$0 ;
-  input \port$1181$0 ;
-  wire \port$1181$0 ;
-  input \port$1184$0 ;
-  wire \port$1184$0 ;
-  input \port$1187$0 ;
-  wire \port$1187$0 ;
-  input \port$1190$0 ;
-  wire \port$1190$0 ;
-  input \port$1193$0 ;
-  wire \port$1193$0 ;
-  input \port$1196$0 ;
-  wire \port$1196$0 ;
-  input \port$1199$0 ;
-  wire \port$1199$0 ;
-  input \port$1202$0 ;
-  wire \port$1202$0 ;
-  input \port$1205$0 ;
-  wire \port$1205$0 ;
-  input \port$1208$0 ;
-  wire \port$1208$0 ;
-  input \port$1211$0 ;
-  wire \port$1211$0 ;
-  input \port$1214$0 ;
-  wire \port$1214$0 ;
-  input \port$1217$0 ;
-  wire \port$1217$0 ;
-  input [16:0] \port$1224$0 ;
-  wire [16:0] \port$1224$0 ;
+  input \port$1058$0 ;
+  wire \port$1058$0 ;
+  input \port$1061$0 ;
+  wire \port$1061$0 ;
+  input \port$1064$0 ;
+  wire \port$1064$0 ;
+  input \port$1067$0 ;
+  wire \port$1067$0 ;
+  input \port$1070$0 ;
+  wire \port$1070$0 ;
+  input \port$1073$0 ;
+  wire \port$1073$0 ;
+  input \port$1076$0 ;
+  wire \port$1076$0 ;
+  input \port$1079$0 ;
+  wire \port$1079$0 ;
+  input \port$1082$0 ;
+  wire \port$1082$0 ;
+  input \port$1085$0 ;
+  wire \port$1085$0 ;
+  input \port$1088$0 ;
+  wire \port$1088$0 ;
+  input \port$1091$0 ;
+  wire \port$1091$0 ;
+  input \port$1094$0 ;
+  wire \port$1094$0 ;
+  input \port$1097$0 ;
+  wire \port$1097$0 ;
+  input \port$1100$0 ;
+  wire \port$1100$0 ;
+  input [16:0] \port$1107$0 ;
+  wire [16:0] \port$1107$0 ;
   input \soft ;
   wire \soft ;
   input start;
   wire start;
-  input \port$6763$0 ;
-  wire \port$6763$0 ;
+  input \port$6618$0 ;
+  wire \port$6618$0 ;
   output [15:0] a;
   reg [15:0] a = 16'h0000;
-  output [17:0] \port$6784$0 ;
-  wire [17:0] \port$6784$0 ;
+  output [17:0] \port$6639$0 ;
+  wire [17:0] \port$6639$0 ;
   output done;
   reg done = 1'h0;
   input clk;
@@ -15299,7 +15299,7 @@ module \rrt_axi.system.core0.sampler.mul (rst, \port$1175$0 , \port$1178$0 , \po
   assign \$4  = a[1] ? \$2  : { 2'h0, \$3  };
   assign total = acc + \$4 ;
   assign \$5  = ! fsm_state;
-  assign \$8  = { \port$1224$0 [16], \port$1224$0  } + \$7 ;
+  assign \$8  = { \port$1107$0 [16], \port$1107$0  } + \$7 ;
   assign \$10  = count + 1'h1;
   assign \$11  = count == 3'h7;
   always @(posedge clk)
@@ -15334,7 +15334,7 @@ module \rrt_axi.system.core0.sampler.mul (rst, \port$1175$0 , \port$1178$0 , \po
     casez (fsm_state)
       1'h0:
           if (start) begin
-            \$12  = { \port$1217$0 , \port$1214$0 , \port$1211$0 , \port$1208$0 , \port$1205$0 , \port$1202$0 , \port$1199$0 , \port$1196$0 , \port$1193$0 , \port$1190$0 , \port$1187$0 , \port$1184$0 , \port$1181$0 , \port$1178$0 , \port$1175$0 , \port$6763$0  };
+            \$12  = { \port$1100$0 , \port$1097$0 , \port$1094$0 , \port$1091$0 , \port$1088$0 , \port$1085$0 , \port$1082$0 , \port$1079$0 , \port$1076$0 , \port$1073$0 , \port$1070$0 , \port$1067$0 , \port$1064$0 , \port$1061$0 , \port$1058$0 , \port$6618$0  };
           end
       1'h1:
           \$12  = { total[1:0], a[15:2] };
@@ -15352,7 +15352,7 @@ module \rrt_axi.system.core0.sampler.mul (rst, \port$1175$0 , \port$1178$0 , \po
     casez (fsm_state)
       1'h0:
           if (start) begin
-            \$13  = { \port$1224$0 [16], \port$1224$0  };
+            \$13  = { \port$1107$0 [16], \port$1107$0  };
           end
     endcase
     if (\soft ) begin
@@ -15459,12 +15459,12 @@ module \rrt_axi.system.core0.sampler.mul (rst, \port$1175$0 , \port$1178$0 , \po
     end
   end
   assign p = { acc[17:0], a };
-  assign \a$11  = { \port$1217$0 , \port$1214$0 , \port$1211$0 , \port$1208$0 , \port$1205$0 , \port$1202$0 , \port$1199$0 , \port$1196$0 , \port$1193$0 , \port$1190$0 , \port$1187$0 , \port$1184$0 , \port$1181$0 , \port$1178$0 , \port$1175$0 , \port$6763$0  };
-  assign b = { \port$1224$0 [16], \port$1224$0  };
-  assign \port$6784$0  = acc[17:0];
+  assign \a$11  = { \port$1100$0 , \port$1097$0 , \port$1094$0 , \port$1091$0 , \port$1088$0 , \port$1085$0 , \port$1082$0 , \port$1079$0 , \port$1076$0 , \port$1073$0 , \port$1070$0 , \port$1067$0 , \port$1064$0 , \port$1061$0 , \port$1058$0 , \port$6618$0  };
+  assign b = { \port$1107$0 [16], \port$1107$0  };
+  assign \port$6639$0  = acc[17:0];
   assign \$1  = { b1, 1'h0 };
   assign \$6  = fsm_state;
-  assign \$7  = { \port$1224$0 [16], \port$1224$0 , 1'h0 };
+  assign \$7  = { \port$1107$0 [16], \port$1107$0 , 1'h0 };
   assign \$9  = { 2'h0, total[20:2] };
 endmodule
 
@@ -22284,7 +22284,7 @@ module \rrt_axi.system.core0.tree.node_mem (rst, read__addr, read__en, wr__addr,
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3302$0 , \port$3306$0 , cordic__req__ready, cordic__resp__valid, map_data, \soft , \config , stop, nodes__payload, nodes__valid, \done$91 , cordic__req__valid, cordic__req__payload, map__en, cordic__resp__payload, clk);
+module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3185$0 , \port$3189$0 , cordic__req__ready, cordic__resp__valid, map_data, \soft , \config , stop, nodes__payload, nodes__valid, \done$91 , cordic__req__valid, cordic__req__payload, map__en, cordic__resp__payload, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$12  = 0;
   input rst;
   wire rst;
@@ -22292,10 +22292,10 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3302$0 , \port$330
   wire start;
   input nodes__ready;
   wire nodes__ready;
-  output [6:0] \port$3302$0 ;
-  wire [6:0] \port$3302$0 ;
-  output [6:0] \port$3306$0 ;
-  wire [6:0] \port$3306$0 ;
+  output [6:0] \port$3185$0 ;
+  wire [6:0] \port$3185$0 ;
+  output [6:0] \port$3189$0 ;
+  wire [6:0] \port$3189$0 ;
   input cordic__req__ready;
   wire cordic__req__ready;
   input cordic__resp__valid;
@@ -22764,8 +22764,8 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3302$0 , \port$330
     .map_en(map__en),
     .p0(p0),
     .p1(p1),
-    .\port$3302$0 (\$117 ),
-    .\port$3306$0 (\$118 ),
+    .\port$3185$0 (\$117 ),
+    .\port$3189$0 (\$118 ),
     .rst(rst),
     .\soft (\soft ),
     .start(\start$80 )
@@ -22781,7 +22781,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3302$0 , \port$330
     .init(init),
     .\new (\new ),
     .node(node),
-    .\port$6569$320 (\config [367:320]),
+    .\port$6452$320 (\config [367:320]),
     .ready(\ready$75 ),
     .rst(rst),
     .sample(sample),
@@ -22791,7 +22791,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3302$0 , \port$330
   \rrt_axi.system.core1.sampler  sampler (
     .clk(clk),
     .load(load),
-    .\port$6569$112 (\config [319:112]),
+    .\port$6452$112 (\config [319:112]),
     .rst(rst),
     .sample__payload(q_sample),
     .sample__ready(sample__ready),
@@ -23987,8 +23987,8 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3302$0 , \port$330
   assign pend_state = ins_state;
   assign c_state = ins_state;
   assign pend_index = c_index;
-  assign \port$3302$0  = \$117 ;
-  assign \port$3306$0  = \$118 ;
+  assign \port$3185$0  = \$117 ;
+  assign \port$3189$0  = \$118 ;
   assign \cordic__req__payload.mode  = cordic__req__payload[0];
   assign \cordic__req__payload.a  = cordic__req__payload[26:1];
   assign \cordic__req__payload.b  = cordic__req__payload[43:27];
@@ -24094,14 +24094,14 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3302$0 , \port$330
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core1.col (rst, \port$3302$0 , \port$3306$0 , map_data, \soft , p0, p1, start, map_en, done, free, clk);
+module \rrt_axi.system.core1.col (rst, \port$3185$0 , \port$3189$0 , map_data, \soft , p0, p1, start, map_en, done, free, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$13  = 0;
   input rst;
   wire rst;
-  output [6:0] \port$3302$0 ;
-  wire [6:0] \port$3302$0 ;
-  output [6:0] \port$3306$0 ;
-  wire [6:0] \port$3306$0 ;
+  output [6:0] \port$3185$0 ;
+  wire [6:0] \port$3185$0 ;
+  output [6:0] \port$3189$0 ;
+  wire [6:0] \port$3189$0 ;
   input map_data;
   wire map_data;
   input \soft ;
@@ -24810,8 +24810,8 @@ module \rrt_axi.system.core1.col (rst, \port$3302$0 , \port$3306$0 , map_data, \
   assign nc0 = \$26 [8:0];
   assign nc1 = \$30 [8:0];
   assign map_addr = { \$30 [6:0], \$26 [6:0] };
-  assign \port$3302$0  = \$26 [6:0];
-  assign \port$3306$0  = \$30 [6:0];
+  assign \port$3185$0  = \$26 [6:0];
+  assign \port$3189$0  = \$30 [6:0];
   assign \p0[0]  = p0[31:0];
   assign \p0[1]  = p0[63:32];
   assign \p1[0]  = p1[31:0];
@@ -24838,7 +24838,7 @@ module \rrt_axi.system.core1.col (rst, \port$3302$0 , \port$3306$0 , map_data, \
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core1.ext (rst, cordic__req__ready, cordic__resp__valid, \soft , \port$6569$320 , init, start, sample, node, ready, cordic__req__valid, cordic__req__payload, done, \new , cordic__resp__payload, clk);
+module \rrt_axi.system.core1.ext (rst, cordic__req__ready, cordic__resp__valid, \soft , \port$6452$320 , init, start, sample, node, ready, cordic__req__valid, cordic__req__payload, done, \new , cordic__resp__payload, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$14  = 0;
   input rst;
   wire rst;
@@ -24848,8 +24848,8 @@ module \rrt_axi.system.core1.ext (rst, cordic__req__ready, cordic__resp__valid, 
   wire cordic__resp__valid;
   input \soft ;
   wire \soft ;
-  input [47:0] \port$6569$320 ;
-  wire [47:0] \port$6569$320 ;
+  input [47:0] \port$6452$320 ;
+  wire [47:0] \port$6452$320 ;
   input init;
   wire init;
   input start;
@@ -24995,44 +24995,44 @@ module \rrt_axi.system.core1.ext (rst, cordic__req__ready, cordic__resp__valid, 
   assign \$28  = $signed(cordic__resp__payload[15:0]) - $signed(node[79:64]);
   assign \$29  = \$25  ? \$27  : { \$28 [16], \$28  };
   assign \$30  = \$21  ? \$23  : \$29 ;
-  assign \$31  = $signed(dth) > $signed(\port$6569$320 [47:32]);
-  assign \$32  = - $signed(\port$6569$320 [47:32]);
+  assign \$31  = $signed(dth) > $signed(\port$6452$320 [47:32]);
+  assign \$32  = - $signed(\port$6452$320 [47:32]);
   assign \$33  = $signed(dth) < $signed(\$32 );
-  assign \$34  = - $signed(\port$6569$320 [47:32]);
+  assign \$34  = - $signed(\port$6452$320 [47:32]);
   assign \$35  = \$33  ? \$34  : { dth[15], dth };
-  assign \$36  = \$31  ? { \port$6569$320 [47], \port$6569$320 [47:32] } : \$35 ;
+  assign \$36  = \$31  ? { \port$6452$320 [47], \port$6452$320 [47:32] } : \$35 ;
   assign \$37  = $signed(node[79:64]) + $signed(\$36 );
   assign \$38  = $signed(\$37 ) > $signed(16'h6488);
-  assign \$39  = $signed(dth) > $signed(\port$6569$320 [47:32]);
-  assign \$40  = - $signed(\port$6569$320 [47:32]);
+  assign \$39  = $signed(dth) > $signed(\port$6452$320 [47:32]);
+  assign \$40  = - $signed(\port$6452$320 [47:32]);
   assign \$41  = $signed(dth) < $signed(\$40 );
-  assign \$42  = - $signed(\port$6569$320 [47:32]);
+  assign \$42  = - $signed(\port$6452$320 [47:32]);
   assign \$43  = \$41  ? \$42  : { dth[15], dth };
-  assign \$44  = \$39  ? { \port$6569$320 [47], \port$6569$320 [47:32] } : \$43 ;
+  assign \$44  = \$39  ? { \port$6452$320 [47], \port$6452$320 [47:32] } : \$43 ;
   assign \$45  = $signed(node[79:64]) + $signed(\$44 );
   assign \$46  = $signed(\$45 ) - $signed(17'h0c910);
-  assign \$47  = $signed(dth) > $signed(\port$6569$320 [47:32]);
-  assign \$48  = - $signed(\port$6569$320 [47:32]);
+  assign \$47  = $signed(dth) > $signed(\port$6452$320 [47:32]);
+  assign \$48  = - $signed(\port$6452$320 [47:32]);
   assign \$49  = $signed(dth) < $signed(\$48 );
-  assign \$50  = - $signed(\port$6569$320 [47:32]);
+  assign \$50  = - $signed(\port$6452$320 [47:32]);
   assign \$51  = \$49  ? \$50  : { dth[15], dth };
-  assign \$52  = \$47  ? { \port$6569$320 [47], \port$6569$320 [47:32] } : \$51 ;
+  assign \$52  = \$47  ? { \port$6452$320 [47], \port$6452$320 [47:32] } : \$51 ;
   assign \$53  = $signed(node[79:64]) + $signed(\$52 );
   assign \$54  = $signed(\$53 ) < $signed(16'h9b78);
-  assign \$55  = $signed(dth) > $signed(\port$6569$320 [47:32]);
-  assign \$56  = - $signed(\port$6569$320 [47:32]);
+  assign \$55  = $signed(dth) > $signed(\port$6452$320 [47:32]);
+  assign \$56  = - $signed(\port$6452$320 [47:32]);
   assign \$57  = $signed(dth) < $signed(\$56 );
-  assign \$58  = - $signed(\port$6569$320 [47:32]);
+  assign \$58  = - $signed(\port$6452$320 [47:32]);
   assign \$59  = \$57  ? \$58  : { dth[15], dth };
-  assign \$60  = \$55  ? { \port$6569$320 [47], \port$6569$320 [47:32] } : \$59 ;
+  assign \$60  = \$55  ? { \port$6452$320 [47], \port$6452$320 [47:32] } : \$59 ;
   assign \$61  = $signed(node[79:64]) + $signed(\$60 );
   assign \$62  = $signed(\$61 ) + $signed(17'h0c910);
-  assign \$63  = $signed(dth) > $signed(\port$6569$320 [47:32]);
-  assign \$64  = - $signed(\port$6569$320 [47:32]);
+  assign \$63  = $signed(dth) > $signed(\port$6452$320 [47:32]);
+  assign \$64  = - $signed(\port$6452$320 [47:32]);
   assign \$65  = $signed(dth) < $signed(\$64 );
-  assign \$66  = - $signed(\port$6569$320 [47:32]);
+  assign \$66  = - $signed(\port$6452$320 [47:32]);
   assign \$67  = \$65  ? \$66  : { dth[15], dth };
-  assign \$68  = \$63  ? { \port$6569$320 [47], \port$6569$320 [47:32] } : \$67 ;
+  assign \$68  = \$63  ? { \port$6452$320 [47], \port$6452$320 [47:32] } : \$67 ;
   assign \$69  = $signed(node[79:64]) + $signed(\$68 );
   assign \$70  = \$54  ? \$62  : { \$69 [17], \$69  };
   assign \$71  = \$38  ? \$46  : \$70 ;
@@ -25070,10 +25070,10 @@ module \rrt_axi.system.core1.ext (rst, cordic__req__ready, cordic__resp__valid, 
   assign \$18  = { \$80 , \$79  } + 10'h200;
   \rrt_axi.system.core1.ext.pre  pre (
     .a(\$79 ),
-    .\a$11 (\port$6569$320 [13:0]),
+    .\a$11 (\port$6452$320 [13:0]),
     .clk(clk),
     .done(\done$27 ),
-    .\port$7430$0 (\$80 ),
+    .\port$7285$0 (\$80 ),
     .rst(rst),
     .\soft (\soft ),
     .start(\start$8 )
@@ -25424,11 +25424,11 @@ module \rrt_axi.system.core1.ext (rst, cordic__req__ready, cordic__resp__valid, 
       \$78  = 80'h00000000000000000000;
     end
   end
-  assign a = \port$6569$320 [13:0];
-  assign step = \port$6569$320 [31:0];
+  assign a = \port$6452$320 [13:0];
+  assign step = \port$6452$320 [31:0];
   assign b = 17'h136ea;
   assign p = { \$80 , \$79  };
-  assign max_turn = \port$6569$320 [47:32];
+  assign max_turn = \port$6452$320 [47:32];
   assign \sample[0]  = sample[31:0];
   assign \sample[1]  = sample[63:32];
   assign \node.x  = node[31:0];
@@ -25447,7 +25447,7 @@ module \rrt_axi.system.core1.ext (rst, cordic__req__ready, cordic__resp__valid, 
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core1.ext.pre (rst, \soft , \a$11 , start, a, \port$7430$0 , done, clk);
+module \rrt_axi.system.core1.ext.pre (rst, \soft , \a$11 , start, a, \port$7285$0 , done, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$15  = 0;
   input rst;
   wire rst;
@@ -25459,8 +25459,8 @@ module \rrt_axi.system.core1.ext.pre (rst, \soft , \a$11 , start, a, \port$7430$
   wire start;
   output [13:0] a;
   reg [13:0] a = 14'h0000;
-  output [16:0] \port$7430$0 ;
-  wire [16:0] \port$7430$0 ;
+  output [16:0] \port$7285$0 ;
+  wire [16:0] \port$7285$0 ;
   output done;
   reg done = 1'h0;
   input clk;
@@ -25657,7 +25657,7 @@ module \rrt_axi.system.core1.ext.pre (rst, \soft , \a$11 , start, a, \port$7430$
   end
   assign p = { acc[16:0], a };
   assign b = 17'h136ea;
-  assign \port$7430$0  = acc[16:0];
+  assign \port$7285$0  = acc[16:0];
   assign \$1  = { b1, 1'h0 };
   assign \$6  = fsm_state;
   assign \$7  = 18'h26dd4;
@@ -25666,7 +25666,7 @@ module \rrt_axi.system.core1.ext.pre (rst, \soft , \a$11 , start, a, \port$7430$
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core1.sampler (rst, \soft , seed, \port$6569$112 , sample__ready, load, sample__payload, sample__valid, clk);
+module \rrt_axi.system.core1.sampler (rst, \soft , seed, \port$6452$112 , sample__ready, load, sample__payload, sample__valid, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$16  = 0;
   input rst;
   wire rst;
@@ -25674,8 +25674,8 @@ module \rrt_axi.system.core1.sampler (rst, \soft , seed, \port$6569$112 , sample
   wire \soft ;
   input [31:0] seed;
   wire [31:0] seed;
-  input [207:0] \port$6569$112 ;
-  wire [207:0] \port$6569$112 ;
+  input [207:0] \port$6452$112 ;
+  wire [207:0] \port$6452$112 ;
   input sample__ready;
   wire sample__ready;
   input load;
@@ -25786,9 +25786,9 @@ module \rrt_axi.system.core1.sampler (rst, \soft , seed, \port$6569$112 , sample
   assign \$32  = lfsr_step14[0] ? 32'd2149580803 : 32'd0;
   assign lfsr_step15 = \$31  ^ \$32 ;
   assign \$33  = hi - lo;
-  assign use_goal = u < \port$6569$112 [207:192];
-  assign \$34  = use_goal ? \port$6569$112 [142:128] : coord0;
-  assign \$35  = use_goal ? \port$6569$112 [174:160] : coord1;
+  assign use_goal = u < \port$6452$112 [207:192];
+  assign \$34  = use_goal ? \port$6452$112 [142:128] : coord0;
+  assign \$35  = use_goal ? \port$6452$112 [174:160] : coord1;
   assign \$36  = ! fsm_state;
   assign \$37  = fsm_state == 1'h1;
   assign \$38  = fsm_state == 2'h2;
@@ -25843,24 +25843,24 @@ module \rrt_axi.system.core1.sampler (rst, \soft , seed, \port$6569$112 , sample
     .a(\$53 ),
     .clk(clk),
     .done(done),
-    .\port$2399$0 (lfsr_step0[0]),
-    .\port$2402$0 (lfsr_step1[0]),
-    .\port$2405$0 (lfsr_step2[0]),
-    .\port$2408$0 (lfsr_step3[0]),
-    .\port$2411$0 (lfsr_step4[0]),
-    .\port$2414$0 (lfsr_step5[0]),
-    .\port$2417$0 (lfsr_step6[0]),
-    .\port$2420$0 (lfsr_step7[0]),
-    .\port$2423$0 (lfsr_step8[0]),
-    .\port$2426$0 (lfsr_step9[0]),
-    .\port$2429$0 (lfsr_step10[0]),
-    .\port$2432$0 (lfsr_step11[0]),
-    .\port$2435$0 (lfsr_step12[0]),
-    .\port$2438$0 (lfsr_step13[0]),
-    .\port$2441$0 (lfsr_step14[0]),
-    .\port$2448$0 (\$33 ),
-    .\port$7155$0 (state[0]),
-    .\port$7176$0 (\$54 ),
+    .\port$2282$0 (lfsr_step0[0]),
+    .\port$2285$0 (lfsr_step1[0]),
+    .\port$2288$0 (lfsr_step2[0]),
+    .\port$2291$0 (lfsr_step3[0]),
+    .\port$2294$0 (lfsr_step4[0]),
+    .\port$2297$0 (lfsr_step5[0]),
+    .\port$2300$0 (lfsr_step6[0]),
+    .\port$2303$0 (lfsr_step7[0]),
+    .\port$2306$0 (lfsr_step8[0]),
+    .\port$2309$0 (lfsr_step9[0]),
+    .\port$2312$0 (lfsr_step10[0]),
+    .\port$2315$0 (lfsr_step11[0]),
+    .\port$2318$0 (lfsr_step12[0]),
+    .\port$2321$0 (lfsr_step13[0]),
+    .\port$2324$0 (lfsr_step14[0]),
+    .\port$2331$0 (\$33 ),
+    .\port$7010$0 (state[0]),
+    .\port$7031$0 (\$54 ),
     .rst(rst),
     .\soft (\soft ),
     .start(start)
@@ -25870,9 +25870,9 @@ module \rrt_axi.system.core1.sampler (rst, \soft , seed, \port$6569$112 , sample
     (* full_case = 1 *)
     casez (axis)
       1'h0:
-          lo = \port$6569$112 [14:0];
+          lo = \port$6452$112 [14:0];
       1'h1:
-          lo = \port$6569$112 [46:32];
+          lo = \port$6452$112 [46:32];
     endcase
   end
   always @* begin
@@ -25880,9 +25880,9 @@ module \rrt_axi.system.core1.sampler (rst, \soft , seed, \port$6569$112 , sample
     (* full_case = 1 *)
     casez (axis)
       1'h0:
-          hi = \port$6569$112 [79:64];
+          hi = \port$6452$112 [79:64];
       1'h1:
-          hi = \port$6569$112 [111:96];
+          hi = \port$6452$112 [111:96];
     endcase
   end
   always @* begin
@@ -26115,22 +26115,22 @@ module \rrt_axi.system.core1.sampler (rst, \soft , seed, \port$6569$112 , sample
       \$52  = 15'h0000;
     end
   end
-  assign \lo$19  = \port$6569$112 [63:0];
-  assign \hi$21  = \port$6569$112 [127:64];
+  assign \lo$19  = \port$6452$112 [63:0];
+  assign \hi$21  = \port$6452$112 [127:64];
   assign span = { \$33 [16], \$33  };
   assign a = { lfsr_step14[0], lfsr_step13[0], lfsr_step12[0], lfsr_step11[0], lfsr_step10[0], lfsr_step9[0], lfsr_step8[0], lfsr_step7[0], lfsr_step6[0], lfsr_step5[0], lfsr_step4[0], lfsr_step3[0], lfsr_step2[0], lfsr_step1[0], lfsr_step0[0], state[0] };
   assign b = { \$33 [16], \$33  };
-  assign goal_bias = \port$6569$112 [207:192];
-  assign goal = \port$6569$112 [191:128];
+  assign goal_bias = \port$6452$112 [207:192];
+  assign goal = \port$6452$112 [191:128];
   assign p = { \$54 , \$53  };
-  assign \lo$19[0]  = \port$6569$112 [31:0];
-  assign \lo$19[1]  = \port$6569$112 [63:32];
-  assign \hi$21[0]  = \port$6569$112 [95:64];
-  assign \hi$21[1]  = \port$6569$112 [127:96];
+  assign \lo$19[0]  = \port$6452$112 [31:0];
+  assign \lo$19[1]  = \port$6452$112 [63:32];
+  assign \hi$21[0]  = \port$6452$112 [95:64];
+  assign \hi$21[1]  = \port$6452$112 [127:96];
   assign \sample__payload[0]  = sample__payload[31:0];
   assign \sample__payload[1]  = sample__payload[63:32];
-  assign \goal[0]  = \port$6569$112 [159:128];
-  assign \goal[1]  = \port$6569$112 [191:160];
+  assign \goal[0]  = \port$6452$112 [159:128];
+  assign \goal[1]  = \port$6452$112 [191:160];
   assign sample__payload[63:32] = { 17'h00000, \$35  };
   assign sample__payload[31:0] = { 17'h00000, \$34  };
   assign \$1  = { 1'h0, state[31:1] };
@@ -26155,53 +26155,53 @@ module \rrt_axi.system.core1.sampler (rst, \soft , seed, \port$6569$112 , sample
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core1.sampler.mul (rst, \port$2399$0 , \port$2402$0 , \port$2405$0 , \port$2408$0 , \port$2411$0 , \port$2414$0 , \port$2417$0 , \port$2420$0 , \port$2423$0 , \port$2426$0 , \port$2429$0 , \port$2432$0 , \port$2435$0 , \port$2438$0 , \port$2441$0 , \port$2448$0 , \soft , start, \port$7155$0 , a
-, \port$7176$0 , done, clk);
+module \rrt_axi.system.core1.sampler.mul (rst, \port$2282$0 , \port$2285$0 , \port$2288$0 , \port$2291$0 , \port$2294$0 , \port$2297$0 , \port$2300$0 , \port$2303$0 , \port$2306$0 , \port$2309$0 , \port$2312$0 , \port$2315$0 , \port$2318$0 , \port$2321$0 , \port$2324$0 , \port$2331$0 , \soft , start, \port$7010$0 , a
+, \port$7031$0 , done, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$17  = 0;
   input rst;
   wire rst;
-  input \port$2399$0 ;
-  wire \port$2399$0 ;
-  input \port$2402$0 ;
-  wire \port$2402$0 ;
-  input \port$2405$0 ;
-  wire \port$2405$0 ;
-  input \port$2408$0 ;
-  wire \port$2408$0 ;
-  input \port$2411$0 ;
-  wire \port$2411$0 ;
-  input \port$2414$0 ;
-  wire \port$2414$0 ;
-  input \port$2417$0 ;
-  wire \port$2417$0 ;
-  input \port$2420$0 ;
-  wire \port$2420$0 ;
-  input \port$2423$0 ;
-  wire \port$2423$0 ;
-  input \port$2426$0 ;
-  wire \port$2426$0 ;
-  input \port$2429$0 ;
-  wire \port$2429$0 ;
-  input \port$2432$0 ;
-  wire \port$2432$0 ;
-  input \port$2435$0 ;
-  wire \port$2435$0 ;
-  input \port$2438$0 ;
-  wire \port$2438$0 ;
-  input \port$2441$0 ;
-  wire \port$2441$0 ;
-  input [16:0] \port$2448$0 ;
-  wire [16:0] \port$2448$0 ;
+  input \port$2282$0 ;
+  wire \port$2282$0 ;
+  input \port$2285$0 ;
+  wire \port$2285$0 ;
+  input \port$2288$0 ;
+  wire \port$2288$0 ;
+  input \port$2291$0 ;
+  wire \port$2291$0 ;
+  input \port$2294$0 ;
+  wire \port$2294$0 ;
+  input \port$2297$0 ;
+  wire \port$2297$0 ;
+  input \port$2300$0 ;
+  wire \port$2300$0 ;
+  input \port$2303$0 ;
+  wire \port$2303$0 ;
+  input \port$2306$0 ;
+  wire \port$2306$0 ;
+  input \port$2309$0 ;
+  wire \port$2309$0 ;
+  input \port$2312$0 ;
+  wire \port$2312$0 ;
+  input \port$2315$0 ;
+  wire \port$2315$0 ;
+  input \port$2318$0 ;
+  wire \port$2318$0 ;
+  input \port$2321$0 ;
+  wire \port$2321$0 ;
+  input \port$2324$0 ;
+  wire \port$2324$0 ;
+  input [16:0] \port$2331$0 ;
+  wire [16:0] \port$2331$0 ;
   input \soft ;
   wire \soft ;
   input start;
   wire start;
-  input \port$7155$0 ;
-  wire \port$7155$0 ;
+  input \port$7010$0 ;
+  wire \port$7010$0 ;
   output [15:0] a;
   reg [15:0] a = 16'h0000;
-  output [17:0] \port$7176$0 ;
-  wire [17:0] \port$7176$0 ;
+  output [17:0] \port$7031$0 ;
+  wire [17:0] \port$7031$0 ;
   output done;
   reg done = 1'h0;
   input clk;
@@ -26239,7 +26239,7 @@ module \rrt_axi.system.core1.sampler.mul (rst, \port$2399$0 , \port$2402$0 , \po
   assign \$4  = a[1] ? \$2  : { 2'h0, \$3  };
   assign total = acc + \$4 ;
   assign \$5  = ! fsm_state;
-  assign \$8  = { \port$2448$0 [16], \port$2448$0  } + \$7 ;
+  assign \$8  = { \port$2331$0 [16], \port$2331$0  } + \$7 ;
   assign \$10  = count + 1'h1;
   assign \$11  = count == 3'h7;
   always @(posedge clk)
@@ -26274,7 +26274,7 @@ module \rrt_axi.system.core1.sampler.mul (rst, \port$2399$0 , \port$2402$0 , \po
     casez (fsm_state)
       1'h0:
           if (start) begin
-            \$12  = { \port$2441$0 , \port$2438$0 , \port$2435$0 , \port$2432$0 , \port$2429$0 , \port$2426$0 , \port$2423$0 , \port$2420$0 , \port$2417$0 , \port$2414$0 , \port$2411$0 , \port$2408$0 , \port$2405$0 , \port$2402$0 , \port$2399$0 , \port$7155$0  };
+            \$12  = { \port$2324$0 , \port$2321$0 , \port$2318$0 , \port$2315$0 , \port$2312$0 , \port$2309$0 , \port$2306$0 , \port$2303$0 , \port$2300$0 , \port$2297$0 , \port$2294$0 , \port$2291$0 , \port$2288$0 , \port$2285$0 , \port$2282$0 , \port$7010$0  };
           end
       1'h1:
           \$12  = { total[1:0], a[15:2] };
@@ -26292,7 +26292,7 @@ module \rrt_axi.system.core1.sampler.mul (rst, \port$2399$0 , \port$2402$0 , \po
     casez (fsm_state)
       1'h0:
           if (start) begin
-            \$13  = { \port$2448$0 [16], \port$2448$0  };
+            \$13  = { \port$2331$0 [16], \port$2331$0  };
           end
     endcase
     if (\soft ) begin
@@ -26399,12 +26399,12 @@ module \rrt_axi.system.core1.sampler.mul (rst, \port$2399$0 , \port$2402$0 , \po
     end
   end
   assign p = { acc[17:0], a };
-  assign \a$11  = { \port$2441$0 , \port$2438$0 , \port$2435$0 , \port$2432$0 , \port$2429$0 , \port$2426$0 , \port$2423$0 , \port$2420$0 , \port$2417$0 , \port$2414$0 , \port$2411$0 , \port$2408$0 , \port$2405$0 , \port$2402$0 , \port$2399$0 , \port$7155$0  };
-  assign b = { \port$2448$0 [16], \port$2448$0  };
-  assign \port$7176$0  = acc[17:0];
+  assign \a$11  = { \port$2324$0 , \port$2321$0 , \port$2318$0 , \port$2315$0 , \port$2312$0 , \port$2309$0 , \port$2306$0 , \port$2303$0 , \port$2300$0 , \port$2297$0 , \port$2294$0 , \port$2291$0 , \port$2288$0 , \port$2285$0 , \port$2282$0 , \port$7010$0  };
+  assign b = { \port$2331$0 [16], \port$2331$0  };
+  assign \port$7031$0  = acc[17:0];
   assign \$1  = { b1, 1'h0 };
   assign \$6  = fsm_state;
-  assign \$7  = { \port$2448$0 [16], \port$2448$0 , 1'h0 };
+  assign \$7  = { \port$2331$0 [16], \port$2331$0 , 1'h0 };
   assign \$9  = { 2'h0, total[20:2] };
 endmodule
 
@@ -33224,7 +33224,7 @@ module \rrt_axi.system.core1.tree.node_mem (rst, read__addr, read__en, wr__addr,
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$4526$0 , \port$4530$0 , cordic__req__ready, cordic__resp__valid, map_data, \soft , \config , stop, nodes__payload, nodes__valid, \done$91 , cordic__req__valid, cordic__req__payload, map__en, cordic__resp__payload, clk);
+module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$4409$0 , \port$4413$0 , cordic__req__ready, cordic__resp__valid, map_data, \soft , \config , stop, nodes__payload, nodes__valid, \done$91 , cordic__req__valid, cordic__req__payload, map__en, cordic__resp__payload, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$20  = 0;
   input rst;
   wire rst;
@@ -33232,10 +33232,10 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$4526$0 , \port$453
   wire start;
   input nodes__ready;
   wire nodes__ready;
-  output [6:0] \port$4526$0 ;
-  wire [6:0] \port$4526$0 ;
-  output [6:0] \port$4530$0 ;
-  wire [6:0] \port$4530$0 ;
+  output [6:0] \port$4409$0 ;
+  wire [6:0] \port$4409$0 ;
+  output [6:0] \port$4413$0 ;
+  wire [6:0] \port$4413$0 ;
   input cordic__req__ready;
   wire cordic__req__ready;
   input cordic__resp__valid;
@@ -33704,8 +33704,8 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$4526$0 , \port$453
     .map_en(map__en),
     .p0(p0),
     .p1(p1),
-    .\port$4526$0 (\$117 ),
-    .\port$4530$0 (\$118 ),
+    .\port$4409$0 (\$117 ),
+    .\port$4413$0 (\$118 ),
     .rst(rst),
     .\soft (\soft ),
     .start(\start$80 )
@@ -33721,7 +33721,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$4526$0 , \port$453
     .init(init),
     .\new (\new ),
     .node(node),
-    .\port$6571$320 (\config [367:320]),
+    .\port$6454$320 (\config [367:320]),
     .ready(\ready$75 ),
     .rst(rst),
     .sample(sample),
@@ -33731,7 +33731,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$4526$0 , \port$453
   \rrt_axi.system.core2.sampler  sampler (
     .clk(clk),
     .load(load),
-    .\port$6571$112 (\config [319:112]),
+    .\port$6454$112 (\config [319:112]),
     .rst(rst),
     .sample__payload(q_sample),
     .sample__ready(sample__ready),
@@ -34927,8 +34927,8 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$4526$0 , \port$453
   assign pend_state = ins_state;
   assign c_state = ins_state;
   assign pend_index = c_index;
-  assign \port$4526$0  = \$117 ;
-  assign \port$4530$0  = \$118 ;
+  assign \port$4409$0  = \$117 ;
+  assign \port$4413$0  = \$118 ;
   assign \cordic__req__payload.mode  = cordic__req__payload[0];
   assign \cordic__req__payload.a  = cordic__req__payload[26:1];
   assign \cordic__req__payload.b  = cordic__req__payload[43:27];
@@ -35034,14 +35034,14 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$4526$0 , \port$453
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core2.col (rst, \port$4526$0 , \port$4530$0 , map_data, \soft , p0, p1, start, map_en, done, free, clk);
+module \rrt_axi.system.core2.col (rst, \port$4409$0 , \port$4413$0 , map_data, \soft , p0, p1, start, map_en, done, free, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$21  = 0;
   input rst;
   wire rst;
-  output [6:0] \port$4526$0 ;
-  wire [6:0] \port$4526$0 ;
-  output [6:0] \port$4530$0 ;
-  wire [6:0] \port$4530$0 ;
+  output [6:0] \port$4409$0 ;
+  wire [6:0] \port$4409$0 ;
+  output [6:0] \port$4413$0 ;
+  wire [6:0] \port$4413$0 ;
   input map_data;
   wire map_data;
   input \soft ;
@@ -35750,8 +35750,8 @@ module \rrt_axi.system.core2.col (rst, \port$4526$0 , \port$4530$0 , map_data, \
   assign nc0 = \$26 [8:0];
   assign nc1 = \$30 [8:0];
   assign map_addr = { \$30 [6:0], \$26 [6:0] };
-  assign \port$4526$0  = \$26 [6:0];
-  assign \port$4530$0  = \$30 [6:0];
+  assign \port$4409$0  = \$26 [6:0];
+  assign \port$4413$0  = \$30 [6:0];
   assign \p0[0]  = p0[31:0];
   assign \p0[1]  = p0[63:32];
   assign \p1[0]  = p1[31:0];
@@ -35778,7 +35778,7 @@ module \rrt_axi.system.core2.col (rst, \port$4526$0 , \port$4530$0 , map_data, \
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core2.ext (rst, cordic__req__ready, cordic__resp__valid, \soft , \port$6571$320 , init, start, sample, node, ready, cordic__req__valid, cordic__req__payload, done, \new , cordic__resp__payload, clk);
+module \rrt_axi.system.core2.ext (rst, cordic__req__ready, cordic__resp__valid, \soft , \port$6454$320 , init, start, sample, node, ready, cordic__req__valid, cordic__req__payload, done, \new , cordic__resp__payload, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$22  = 0;
   input rst;
   wire rst;
@@ -35788,8 +35788,8 @@ module \rrt_axi.system.core2.ext (rst, cordic__req__ready, cordic__resp__valid, 
   wire cordic__resp__valid;
   input \soft ;
   wire \soft ;
-  input [47:0] \port$6571$320 ;
-  wire [47:0] \port$6571$320 ;
+  input [47:0] \port$6454$320 ;
+  wire [47:0] \port$6454$320 ;
   input init;
   wire init;
   input start;
@@ -35935,44 +35935,44 @@ module \rrt_axi.system.core2.ext (rst, cordic__req__ready, cordic__resp__valid, 
   assign \$28  = $signed(cordic__resp__payload[15:0]) - $signed(node[79:64]);
   assign \$29  = \$25  ? \$27  : { \$28 [16], \$28  };
   assign \$30  = \$21  ? \$23  : \$29 ;
-  assign \$31  = $signed(dth) > $signed(\port$6571$320 [47:32]);
-  assign \$32  = - $signed(\port$6571$320 [47:32]);
+  assign \$31  = $signed(dth) > $signed(\port$6454$320 [47:32]);
+  assign \$32  = - $signed(\port$6454$320 [47:32]);
   assign \$33  = $signed(dth) < $signed(\$32 );
-  assign \$34  = - $signed(\port$6571$320 [47:32]);
+  assign \$34  = - $signed(\port$6454$320 [47:32]);
   assign \$35  = \$33  ? \$34  : { dth[15], dth };
-  assign \$36  = \$31  ? { \port$6571$320 [47], \port$6571$320 [47:32] } : \$35 ;
+  assign \$36  = \$31  ? { \port$6454$320 [47], \port$6454$320 [47:32] } : \$35 ;
   assign \$37  = $signed(node[79:64]) + $signed(\$36 );
   assign \$38  = $signed(\$37 ) > $signed(16'h6488);
-  assign \$39  = $signed(dth) > $signed(\port$6571$320 [47:32]);
-  assign \$40  = - $signed(\port$6571$320 [47:32]);
+  assign \$39  = $signed(dth) > $signed(\port$6454$320 [47:32]);
+  assign \$40  = - $signed(\port$6454$320 [47:32]);
   assign \$41  = $signed(dth) < $signed(\$40 );
-  assign \$42  = - $signed(\port$6571$320 [47:32]);
+  assign \$42  = - $signed(\port$6454$320 [47:32]);
   assign \$43  = \$41  ? \$42  : { dth[15], dth };
-  assign \$44  = \$39  ? { \port$6571$320 [47], \port$6571$320 [47:32] } : \$43 ;
+  assign \$44  = \$39  ? { \port$6454$320 [47], \port$6454$320 [47:32] } : \$43 ;
   assign \$45  = $signed(node[79:64]) + $signed(\$44 );
   assign \$46  = $signed(\$45 ) - $signed(17'h0c910);
-  assign \$47  = $signed(dth) > $signed(\port$6571$320 [47:32]);
-  assign \$48  = - $signed(\port$6571$320 [47:32]);
+  assign \$47  = $signed(dth) > $signed(\port$6454$320 [47:32]);
+  assign \$48  = - $signed(\port$6454$320 [47:32]);
   assign \$49  = $signed(dth) < $signed(\$48 );
-  assign \$50  = - $signed(\port$6571$320 [47:32]);
+  assign \$50  = - $signed(\port$6454$320 [47:32]);
   assign \$51  = \$49  ? \$50  : { dth[15], dth };
-  assign \$52  = \$47  ? { \port$6571$320 [47], \port$6571$320 [47:32] } : \$51 ;
+  assign \$52  = \$47  ? { \port$6454$320 [47], \port$6454$320 [47:32] } : \$51 ;
   assign \$53  = $signed(node[79:64]) + $signed(\$52 );
   assign \$54  = $signed(\$53 ) < $signed(16'h9b78);
-  assign \$55  = $signed(dth) > $signed(\port$6571$320 [47:32]);
-  assign \$56  = - $signed(\port$6571$320 [47:32]);
+  assign \$55  = $signed(dth) > $signed(\port$6454$320 [47:32]);
+  assign \$56  = - $signed(\port$6454$320 [47:32]);
   assign \$57  = $signed(dth) < $signed(\$56 );
-  assign \$58  = - $signed(\port$6571$320 [47:32]);
+  assign \$58  = - $signed(\port$6454$320 [47:32]);
   assign \$59  = \$57  ? \$58  : { dth[15], dth };
-  assign \$60  = \$55  ? { \port$6571$320 [47], \port$6571$320 [47:32] } : \$59 ;
+  assign \$60  = \$55  ? { \port$6454$320 [47], \port$6454$320 [47:32] } : \$59 ;
   assign \$61  = $signed(node[79:64]) + $signed(\$60 );
   assign \$62  = $signed(\$61 ) + $signed(17'h0c910);
-  assign \$63  = $signed(dth) > $signed(\port$6571$320 [47:32]);
-  assign \$64  = - $signed(\port$6571$320 [47:32]);
+  assign \$63  = $signed(dth) > $signed(\port$6454$320 [47:32]);
+  assign \$64  = - $signed(\port$6454$320 [47:32]);
   assign \$65  = $signed(dth) < $signed(\$64 );
-  assign \$66  = - $signed(\port$6571$320 [47:32]);
+  assign \$66  = - $signed(\port$6454$320 [47:32]);
   assign \$67  = \$65  ? \$66  : { dth[15], dth };
-  assign \$68  = \$63  ? { \port$6571$320 [47], \port$6571$320 [47:32] } : \$67 ;
+  assign \$68  = \$63  ? { \port$6454$320 [47], \port$6454$320 [47:32] } : \$67 ;
   assign \$69  = $signed(node[79:64]) + $signed(\$68 );
   assign \$70  = \$54  ? \$62  : { \$69 [17], \$69  };
   assign \$71  = \$38  ? \$46  : \$70 ;
@@ -36010,10 +36010,10 @@ module \rrt_axi.system.core2.ext (rst, cordic__req__ready, cordic__resp__valid, 
   assign \$18  = { \$80 , \$79  } + 10'h200;
   \rrt_axi.system.core2.ext.pre  pre (
     .a(\$79 ),
-    .\a$11 (\port$6571$320 [13:0]),
+    .\a$11 (\port$6454$320 [13:0]),
     .clk(clk),
     .done(\done$27 ),
-    .\port$7822$0 (\$80 ),
+    .\port$7677$0 (\$80 ),
     .rst(rst),
     .\soft (\soft ),
     .start(\start$8 )
@@ -36364,11 +36364,11 @@ module \rrt_axi.system.core2.ext (rst, cordic__req__ready, cordic__resp__valid, 
       \$78  = 80'h00000000000000000000;
     end
   end
-  assign a = \port$6571$320 [13:0];
-  assign step = \port$6571$320 [31:0];
+  assign a = \port$6454$320 [13:0];
+  assign step = \port$6454$320 [31:0];
   assign b = 17'h136ea;
   assign p = { \$80 , \$79  };
-  assign max_turn = \port$6571$320 [47:32];
+  assign max_turn = \port$6454$320 [47:32];
   assign \sample[0]  = sample[31:0];
   assign \sample[1]  = sample[63:32];
   assign \node.x  = node[31:0];
@@ -36387,7 +36387,7 @@ module \rrt_axi.system.core2.ext (rst, cordic__req__ready, cordic__resp__valid, 
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core2.ext.pre (rst, \soft , \a$11 , start, a, \port$7822$0 , done, clk);
+module \rrt_axi.system.core2.ext.pre (rst, \soft , \a$11 , start, a, \port$7677$0 , done, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$23  = 0;
   input rst;
   wire rst;
@@ -36399,8 +36399,8 @@ module \rrt_axi.system.core2.ext.pre (rst, \soft , \a$11 , start, a, \port$7822$
   wire start;
   output [13:0] a;
   reg [13:0] a = 14'h0000;
-  output [16:0] \port$7822$0 ;
-  wire [16:0] \port$7822$0 ;
+  output [16:0] \port$7677$0 ;
+  wire [16:0] \port$7677$0 ;
   output done;
   reg done = 1'h0;
   input clk;
@@ -36597,7 +36597,7 @@ module \rrt_axi.system.core2.ext.pre (rst, \soft , \a$11 , start, a, \port$7822$
   end
   assign p = { acc[16:0], a };
   assign b = 17'h136ea;
-  assign \port$7822$0  = acc[16:0];
+  assign \port$7677$0  = acc[16:0];
   assign \$1  = { b1, 1'h0 };
   assign \$6  = fsm_state;
   assign \$7  = 18'h26dd4;
@@ -36606,7 +36606,7 @@ module \rrt_axi.system.core2.ext.pre (rst, \soft , \a$11 , start, a, \port$7822$
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core2.sampler (rst, \soft , seed, \port$6571$112 , sample__ready, load, sample__payload, sample__valid, clk);
+module \rrt_axi.system.core2.sampler (rst, \soft , seed, \port$6454$112 , sample__ready, load, sample__payload, sample__valid, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$24  = 0;
   input rst;
   wire rst;
@@ -36614,8 +36614,8 @@ module \rrt_axi.system.core2.sampler (rst, \soft , seed, \port$6571$112 , sample
   wire \soft ;
   input [31:0] seed;
   wire [31:0] seed;
-  input [207:0] \port$6571$112 ;
-  wire [207:0] \port$6571$112 ;
+  input [207:0] \port$6454$112 ;
+  wire [207:0] \port$6454$112 ;
   input sample__ready;
   wire sample__ready;
   input load;
@@ -36726,9 +36726,9 @@ module \rrt_axi.system.core2.sampler (rst, \soft , seed, \port$6571$112 , sample
   assign \$32  = lfsr_step14[0] ? 32'd2149580803 : 32'd0;
   assign lfsr_step15 = \$31  ^ \$32 ;
   assign \$33  = hi - lo;
-  assign use_goal = u < \port$6571$112 [207:192];
-  assign \$34  = use_goal ? \port$6571$112 [142:128] : coord0;
-  assign \$35  = use_goal ? \port$6571$112 [174:160] : coord1;
+  assign use_goal = u < \port$6454$112 [207:192];
+  assign \$34  = use_goal ? \port$6454$112 [142:128] : coord0;
+  assign \$35  = use_goal ? \port$6454$112 [174:160] : coord1;
   assign \$36  = ! fsm_state;
   assign \$37  = fsm_state == 1'h1;
   assign \$38  = fsm_state == 2'h2;
@@ -36783,24 +36783,24 @@ module \rrt_axi.system.core2.sampler (rst, \soft , seed, \port$6571$112 , sample
     .a(\$53 ),
     .clk(clk),
     .done(done),
-    .\port$3623$0 (lfsr_step0[0]),
-    .\port$3626$0 (lfsr_step1[0]),
-    .\port$3629$0 (lfsr_step2[0]),
-    .\port$3632$0 (lfsr_step3[0]),
-    .\port$3635$0 (lfsr_step4[0]),
-    .\port$3638$0 (lfsr_step5[0]),
-    .\port$3641$0 (lfsr_step6[0]),
-    .\port$3644$0 (lfsr_step7[0]),
-    .\port$3647$0 (lfsr_step8[0]),
-    .\port$3650$0 (lfsr_step9[0]),
-    .\port$3653$0 (lfsr_step10[0]),
-    .\port$3656$0 (lfsr_step11[0]),
-    .\port$3659$0 (lfsr_step12[0]),
-    .\port$3662$0 (lfsr_step13[0]),
-    .\port$3665$0 (lfsr_step14[0]),
-    .\port$3672$0 (\$33 ),
-    .\port$7547$0 (state[0]),
-    .\port$7568$0 (\$54 ),
+    .\port$3506$0 (lfsr_step0[0]),
+    .\port$3509$0 (lfsr_step1[0]),
+    .\port$3512$0 (lfsr_step2[0]),
+    .\port$3515$0 (lfsr_step3[0]),
+    .\port$3518$0 (lfsr_step4[0]),
+    .\port$3521$0 (lfsr_step5[0]),
+    .\port$3524$0 (lfsr_step6[0]),
+    .\port$3527$0 (lfsr_step7[0]),
+    .\port$3530$0 (lfsr_step8[0]),
+    .\port$3533$0 (lfsr_step9[0]),
+    .\port$3536$0 (lfsr_step10[0]),
+    .\port$3539$0 (lfsr_step11[0]),
+    .\port$3542$0 (lfsr_step12[0]),
+    .\port$3545$0 (lfsr_step13[0]),
+    .\port$3548$0 (lfsr_step14[0]),
+    .\port$3555$0 (\$33 ),
+    .\port$7402$0 (state[0]),
+    .\port$7423$0 (\$54 ),
     .rst(rst),
     .\soft (\soft ),
     .start(start)
@@ -36810,9 +36810,9 @@ module \rrt_axi.system.core2.sampler (rst, \soft , seed, \port$6571$112 , sample
     (* full_case = 1 *)
     casez (axis)
       1'h0:
-          lo = \port$6571$112 [14:0];
+          lo = \port$6454$112 [14:0];
       1'h1:
-          lo = \port$6571$112 [46:32];
+          lo = \port$6454$112 [46:32];
     endcase
   end
   always @* begin
@@ -36820,9 +36820,9 @@ module \rrt_axi.system.core2.sampler (rst, \soft , seed, \port$6571$112 , sample
     (* full_case = 1 *)
     casez (axis)
       1'h0:
-          hi = \port$6571$112 [79:64];
+          hi = \port$6454$112 [79:64];
       1'h1:
-          hi = \port$6571$112 [111:96];
+          hi = \port$6454$112 [111:96];
     endcase
   end
   always @* begin
@@ -37055,22 +37055,22 @@ module \rrt_axi.system.core2.sampler (rst, \soft , seed, \port$6571$112 , sample
       \$52  = 15'h0000;
     end
   end
-  assign \lo$19  = \port$6571$112 [63:0];
-  assign \hi$21  = \port$6571$112 [127:64];
+  assign \lo$19  = \port$6454$112 [63:0];
+  assign \hi$21  = \port$6454$112 [127:64];
   assign span = { \$33 [16], \$33  };
   assign a = { lfsr_step14[0], lfsr_step13[0], lfsr_step12[0], lfsr_step11[0], lfsr_step10[0], lfsr_step9[0], lfsr_step8[0], lfsr_step7[0], lfsr_step6[0], lfsr_step5[0], lfsr_step4[0], lfsr_step3[0], lfsr_step2[0], lfsr_step1[0], lfsr_step0[0], state[0] };
   assign b = { \$33 [16], \$33  };
-  assign goal_bias = \port$6571$112 [207:192];
-  assign goal = \port$6571$112 [191:128];
+  assign goal_bias = \port$6454$112 [207:192];
+  assign goal = \port$6454$112 [191:128];
   assign p = { \$54 , \$53  };
-  assign \lo$19[0]  = \port$6571$112 [31:0];
-  assign \lo$19[1]  = \port$6571$112 [63:32];
-  assign \hi$21[0]  = \port$6571$112 [95:64];
-  assign \hi$21[1]  = \port$6571$112 [127:96];
+  assign \lo$19[0]  = \port$6454$112 [31:0];
+  assign \lo$19[1]  = \port$6454$112 [63:32];
+  assign \hi$21[0]  = \port$6454$112 [95:64];
+  assign \hi$21[1]  = \port$6454$112 [127:96];
   assign \sample__payload[0]  = sample__payload[31:0];
   assign \sample__payload[1]  = sample__payload[63:32];
-  assign \goal[0]  = \port$6571$112 [159:128];
-  assign \goal[1]  = \port$6571$112 [191:160];
+  assign \goal[0]  = \port$6454$112 [159:128];
+  assign \goal[1]  = \port$6454$112 [191:160];
   assign sample__payload[63:32] = { 17'h00000, \$35  };
   assign sample__payload[31:0] = { 17'h00000, \$34  };
   assign \$1  = { 1'h0, state[31:1] };
@@ -37095,53 +37095,53 @@ module \rrt_axi.system.core2.sampler (rst, \soft , seed, \port$6571$112 , sample
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core2.sampler.mul (rst, \port$3623$0 , \port$3626$0 , \port$3629$0 , \port$3632$0 , \port$3635$0 , \port$3638$0 , \port$3641$0 , \port$3644$0 , \port$3647$0 , \port$3650$0 , \port$3653$0 , \port$3656$0 , \port$3659$0 , \port$3662$0 , \port$3665$0 , \port$3672$0 , \soft , start, \port$7547$0 , a
-, \port$7568$0 , done, clk);
+module \rrt_axi.system.core2.sampler.mul (rst, \port$3506$0 , \port$3509$0 , \port$3512$0 , \port$3515$0 , \port$3518$0 , \port$3521$0 , \port$3524$0 , \port$3527$0 , \port$3530$0 , \port$3533$0 , \port$3536$0 , \port$3539$0 , \port$3542$0 , \port$3545$0 , \port$3548$0 , \port$3555$0 , \soft , start, \port$7402$0 , a
+, \port$7423$0 , done, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$25  = 0;
   input rst;
   wire rst;
-  input \port$3623$0 ;
-  wire \port$3623$0 ;
-  input \port$3626$0 ;
-  wire \port$3626$0 ;
-  input \port$3629$0 ;
-  wire \port$3629$0 ;
-  input \port$3632$0 ;
-  wire \port$3632$0 ;
-  input \port$3635$0 ;
-  wire \port$3635$0 ;
-  input \port$3638$0 ;
-  wire \port$3638$0 ;
-  input \port$3641$0 ;
-  wire \port$3641$0 ;
-  input \port$3644$0 ;
-  wire \port$3644$0 ;
-  input \port$3647$0 ;
-  wire \port$3647$0 ;
-  input \port$3650$0 ;
-  wire \port$3650$0 ;
-  input \port$3653$0 ;
-  wire \port$3653$0 ;
-  input \port$3656$0 ;
-  wire \port$3656$0 ;
-  input \port$3659$0 ;
-  wire \port$3659$0 ;
-  input \port$3662$0 ;
-  wire \port$3662$0 ;
-  input \port$3665$0 ;
-  wire \port$3665$0 ;
-  input [16:0] \port$3672$0 ;
-  wire [16:0] \port$3672$0 ;
+  input \port$3506$0 ;
+  wire \port$3506$0 ;
+  input \port$3509$0 ;
+  wire \port$3509$0 ;
+  input \port$3512$0 ;
+  wire \port$3512$0 ;
+  input \port$3515$0 ;
+  wire \port$3515$0 ;
+  input \port$3518$0 ;
+  wire \port$3518$0 ;
+  input \port$3521$0 ;
+  wire \port$3521$0 ;
+  input \port$3524$0 ;
+  wire \port$3524$0 ;
+  input \port$3527$0 ;
+  wire \port$3527$0 ;
+  input \port$3530$0 ;
+  wire \port$3530$0 ;
+  input \port$3533$0 ;
+  wire \port$3533$0 ;
+  input \port$3536$0 ;
+  wire \port$3536$0 ;
+  input \port$3539$0 ;
+  wire \port$3539$0 ;
+  input \port$3542$0 ;
+  wire \port$3542$0 ;
+  input \port$3545$0 ;
+  wire \port$3545$0 ;
+  input \port$3548$0 ;
+  wire \port$3548$0 ;
+  input [16:0] \port$3555$0 ;
+  wire [16:0] \port$3555$0 ;
   input \soft ;
   wire \soft ;
   input start;
   wire start;
-  input \port$7547$0 ;
-  wire \port$7547$0 ;
+  input \port$7402$0 ;
+  wire \port$7402$0 ;
   output [15:0] a;
   reg [15:0] a = 16'h0000;
-  output [17:0] \port$7568$0 ;
-  wire [17:0] \port$7568$0 ;
+  output [17:0] \port$7423$0 ;
+  wire [17:0] \port$7423$0 ;
   output done;
   reg done = 1'h0;
   input clk;
@@ -37179,7 +37179,7 @@ module \rrt_axi.system.core2.sampler.mul (rst, \port$3623$0 , \port$3626$0 , \po
   assign \$4  = a[1] ? \$2  : { 2'h0, \$3  };
   assign total = acc + \$4 ;
   assign \$5  = ! fsm_state;
-  assign \$8  = { \port$3672$0 [16], \port$3672$0  } + \$7 ;
+  assign \$8  = { \port$3555$0 [16], \port$3555$0  } + \$7 ;
   assign \$10  = count + 1'h1;
   assign \$11  = count == 3'h7;
   always @(posedge clk)
@@ -37214,7 +37214,7 @@ module \rrt_axi.system.core2.sampler.mul (rst, \port$3623$0 , \port$3626$0 , \po
     casez (fsm_state)
       1'h0:
           if (start) begin
-            \$12  = { \port$3665$0 , \port$3662$0 , \port$3659$0 , \port$3656$0 , \port$3653$0 , \port$3650$0 , \port$3647$0 , \port$3644$0 , \port$3641$0 , \port$3638$0 , \port$3635$0 , \port$3632$0 , \port$3629$0 , \port$3626$0 , \port$3623$0 , \port$7547$0  };
+            \$12  = { \port$3548$0 , \port$3545$0 , \port$3542$0 , \port$3539$0 , \port$3536$0 , \port$3533$0 , \port$3530$0 , \port$3527$0 , \port$3524$0 , \port$3521$0 , \port$3518$0 , \port$3515$0 , \port$3512$0 , \port$3509$0 , \port$3506$0 , \port$7402$0  };
           end
       1'h1:
           \$12  = { total[1:0], a[15:2] };
@@ -37232,7 +37232,7 @@ module \rrt_axi.system.core2.sampler.mul (rst, \port$3623$0 , \port$3626$0 , \po
     casez (fsm_state)
       1'h0:
           if (start) begin
-            \$13  = { \port$3672$0 [16], \port$3672$0  };
+            \$13  = { \port$3555$0 [16], \port$3555$0  };
           end
     endcase
     if (\soft ) begin
@@ -37339,12 +37339,12 @@ module \rrt_axi.system.core2.sampler.mul (rst, \port$3623$0 , \port$3626$0 , \po
     end
   end
   assign p = { acc[17:0], a };
-  assign \a$11  = { \port$3665$0 , \port$3662$0 , \port$3659$0 , \port$3656$0 , \port$3653$0 , \port$3650$0 , \port$3647$0 , \port$3644$0 , \port$3641$0 , \port$3638$0 , \port$3635$0 , \port$3632$0 , \port$3629$0 , \port$3626$0 , \port$3623$0 , \port$7547$0  };
-  assign b = { \port$3672$0 [16], \port$3672$0  };
-  assign \port$7568$0  = acc[17:0];
+  assign \a$11  = { \port$3548$0 , \port$3545$0 , \port$3542$0 , \port$3539$0 , \port$3536$0 , \port$3533$0 , \port$3530$0 , \port$3527$0 , \port$3524$0 , \port$3521$0 , \port$3518$0 , \port$3515$0 , \port$3512$0 , \port$3509$0 , \port$3506$0 , \port$7402$0  };
+  assign b = { \port$3555$0 [16], \port$3555$0  };
+  assign \port$7423$0  = acc[17:0];
   assign \$1  = { b1, 1'h0 };
   assign \$6  = fsm_state;
-  assign \$7  = { \port$3672$0 [16], \port$3672$0 , 1'h0 };
+  assign \$7  = { \port$3555$0 [16], \port$3555$0 , 1'h0 };
   assign \$9  = { 2'h0, total[20:2] };
 endmodule
 
@@ -44164,7 +44164,7 @@ module \rrt_axi.system.core2.tree.node_mem (rst, read__addr, read__en, wr__addr,
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$5750$0 , \port$5754$0 , cordic__req__ready, cordic__resp__valid, map_data, \soft , \config , stop, nodes__payload, nodes__valid, \done$91 , cordic__req__valid, cordic__req__payload, map__en, cordic__resp__payload, clk);
+module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$5633$0 , \port$5637$0 , cordic__req__ready, cordic__resp__valid, map_data, \soft , \config , stop, nodes__payload, nodes__valid, \done$91 , cordic__req__valid, cordic__req__payload, map__en, cordic__resp__payload, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$28  = 0;
   input rst;
   wire rst;
@@ -44172,10 +44172,10 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$5750$0 , \port$575
   wire start;
   input nodes__ready;
   wire nodes__ready;
-  output [6:0] \port$5750$0 ;
-  wire [6:0] \port$5750$0 ;
-  output [6:0] \port$5754$0 ;
-  wire [6:0] \port$5754$0 ;
+  output [6:0] \port$5633$0 ;
+  wire [6:0] \port$5633$0 ;
+  output [6:0] \port$5637$0 ;
+  wire [6:0] \port$5637$0 ;
   input cordic__req__ready;
   wire cordic__req__ready;
   input cordic__resp__valid;
@@ -44644,8 +44644,8 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$5750$0 , \port$575
     .map_en(map__en),
     .p0(p0),
     .p1(p1),
-    .\port$5750$0 (\$117 ),
-    .\port$5754$0 (\$118 ),
+    .\port$5633$0 (\$117 ),
+    .\port$5637$0 (\$118 ),
     .rst(rst),
     .\soft (\soft ),
     .start(\start$80 )
@@ -44661,7 +44661,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$5750$0 , \port$575
     .init(init),
     .\new (\new ),
     .node(node),
-    .\port$6573$320 (\config [367:320]),
+    .\port$6456$320 (\config [367:320]),
     .ready(\ready$75 ),
     .rst(rst),
     .sample(sample),
@@ -44671,7 +44671,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$5750$0 , \port$575
   \rrt_axi.system.core3.sampler  sampler (
     .clk(clk),
     .load(load),
-    .\port$6573$112 (\config [319:112]),
+    .\port$6456$112 (\config [319:112]),
     .rst(rst),
     .sample__payload(q_sample),
     .sample__ready(sample__ready),
@@ -45867,8 +45867,8 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$5750$0 , \port$575
   assign pend_state = ins_state;
   assign c_state = ins_state;
   assign pend_index = c_index;
-  assign \port$5750$0  = \$117 ;
-  assign \port$5754$0  = \$118 ;
+  assign \port$5633$0  = \$117 ;
+  assign \port$5637$0  = \$118 ;
   assign \cordic__req__payload.mode  = cordic__req__payload[0];
   assign \cordic__req__payload.a  = cordic__req__payload[26:1];
   assign \cordic__req__payload.b  = cordic__req__payload[43:27];
@@ -45974,14 +45974,14 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$5750$0 , \port$575
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core3.col (rst, \port$5750$0 , \port$5754$0 , map_data, \soft , p0, p1, start, map_en, done, free, clk);
+module \rrt_axi.system.core3.col (rst, \port$5633$0 , \port$5637$0 , map_data, \soft , p0, p1, start, map_en, done, free, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$29  = 0;
   input rst;
   wire rst;
-  output [6:0] \port$5750$0 ;
-  wire [6:0] \port$5750$0 ;
-  output [6:0] \port$5754$0 ;
-  wire [6:0] \port$5754$0 ;
+  output [6:0] \port$5633$0 ;
+  wire [6:0] \port$5633$0 ;
+  output [6:0] \port$5637$0 ;
+  wire [6:0] \port$5637$0 ;
   input map_data;
   wire map_data;
   input \soft ;
@@ -46690,8 +46690,8 @@ module \rrt_axi.system.core3.col (rst, \port$5750$0 , \port$5754$0 , map_data, \
   assign nc0 = \$26 [8:0];
   assign nc1 = \$30 [8:0];
   assign map_addr = { \$30 [6:0], \$26 [6:0] };
-  assign \port$5750$0  = \$26 [6:0];
-  assign \port$5754$0  = \$30 [6:0];
+  assign \port$5633$0  = \$26 [6:0];
+  assign \port$5637$0  = \$30 [6:0];
   assign \p0[0]  = p0[31:0];
   assign \p0[1]  = p0[63:32];
   assign \p1[0]  = p1[31:0];
@@ -46718,7 +46718,7 @@ module \rrt_axi.system.core3.col (rst, \port$5750$0 , \port$5754$0 , map_data, \
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core3.ext (rst, cordic__req__ready, cordic__resp__valid, \soft , \port$6573$320 , init, start, sample, node, ready, cordic__req__valid, cordic__req__payload, done, \new , cordic__resp__payload, clk);
+module \rrt_axi.system.core3.ext (rst, cordic__req__ready, cordic__resp__valid, \soft , \port$6456$320 , init, start, sample, node, ready, cordic__req__valid, cordic__req__payload, done, \new , cordic__resp__payload, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$30  = 0;
   input rst;
   wire rst;
@@ -46728,8 +46728,8 @@ module \rrt_axi.system.core3.ext (rst, cordic__req__ready, cordic__resp__valid, 
   wire cordic__resp__valid;
   input \soft ;
   wire \soft ;
-  input [47:0] \port$6573$320 ;
-  wire [47:0] \port$6573$320 ;
+  input [47:0] \port$6456$320 ;
+  wire [47:0] \port$6456$320 ;
   input init;
   wire init;
   input start;
@@ -46875,44 +46875,44 @@ module \rrt_axi.system.core3.ext (rst, cordic__req__ready, cordic__resp__valid, 
   assign \$28  = $signed(cordic__resp__payload[15:0]) - $signed(node[79:64]);
   assign \$29  = \$25  ? \$27  : { \$28 [16], \$28  };
   assign \$30  = \$21  ? \$23  : \$29 ;
-  assign \$31  = $signed(dth) > $signed(\port$6573$320 [47:32]);
-  assign \$32  = - $signed(\port$6573$320 [47:32]);
+  assign \$31  = $signed(dth) > $signed(\port$6456$320 [47:32]);
+  assign \$32  = - $signed(\port$6456$320 [47:32]);
   assign \$33  = $signed(dth) < $signed(\$32 );
-  assign \$34  = - $signed(\port$6573$320 [47:32]);
+  assign \$34  = - $signed(\port$6456$320 [47:32]);
   assign \$35  = \$33  ? \$34  : { dth[15], dth };
-  assign \$36  = \$31  ? { \port$6573$320 [47], \port$6573$320 [47:32] } : \$35 ;
+  assign \$36  = \$31  ? { \port$6456$320 [47], \port$6456$320 [47:32] } : \$35 ;
   assign \$37  = $signed(node[79:64]) + $signed(\$36 );
   assign \$38  = $signed(\$37 ) > $signed(16'h6488);
-  assign \$39  = $signed(dth) > $signed(\port$6573$320 [47:32]);
-  assign \$40  = - $signed(\port$6573$320 [47:32]);
+  assign \$39  = $signed(dth) > $signed(\port$6456$320 [47:32]);
+  assign \$40  = - $signed(\port$6456$320 [47:32]);
   assign \$41  = $signed(dth) < $signed(\$40 );
-  assign \$42  = - $signed(\port$6573$320 [47:32]);
+  assign \$42  = - $signed(\port$6456$320 [47:32]);
   assign \$43  = \$41  ? \$42  : { dth[15], dth };
-  assign \$44  = \$39  ? { \port$6573$320 [47], \port$6573$320 [47:32] } : \$43 ;
+  assign \$44  = \$39  ? { \port$6456$320 [47], \port$6456$320 [47:32] } : \$43 ;
   assign \$45  = $signed(node[79:64]) + $signed(\$44 );
   assign \$46  = $signed(\$45 ) - $signed(17'h0c910);
-  assign \$47  = $signed(dth) > $signed(\port$6573$320 [47:32]);
-  assign \$48  = - $signed(\port$6573$320 [47:32]);
+  assign \$47  = $signed(dth) > $signed(\port$6456$320 [47:32]);
+  assign \$48  = - $signed(\port$6456$320 [47:32]);
   assign \$49  = $signed(dth) < $signed(\$48 );
-  assign \$50  = - $signed(\port$6573$320 [47:32]);
+  assign \$50  = - $signed(\port$6456$320 [47:32]);
   assign \$51  = \$49  ? \$50  : { dth[15], dth };
-  assign \$52  = \$47  ? { \port$6573$320 [47], \port$6573$320 [47:32] } : \$51 ;
+  assign \$52  = \$47  ? { \port$6456$320 [47], \port$6456$320 [47:32] } : \$51 ;
   assign \$53  = $signed(node[79:64]) + $signed(\$52 );
   assign \$54  = $signed(\$53 ) < $signed(16'h9b78);
-  assign \$55  = $signed(dth) > $signed(\port$6573$320 [47:32]);
-  assign \$56  = - $signed(\port$6573$320 [47:32]);
+  assign \$55  = $signed(dth) > $signed(\port$6456$320 [47:32]);
+  assign \$56  = - $signed(\port$6456$320 [47:32]);
   assign \$57  = $signed(dth) < $signed(\$56 );
-  assign \$58  = - $signed(\port$6573$320 [47:32]);
+  assign \$58  = - $signed(\port$6456$320 [47:32]);
   assign \$59  = \$57  ? \$58  : { dth[15], dth };
-  assign \$60  = \$55  ? { \port$6573$320 [47], \port$6573$320 [47:32] } : \$59 ;
+  assign \$60  = \$55  ? { \port$6456$320 [47], \port$6456$320 [47:32] } : \$59 ;
   assign \$61  = $signed(node[79:64]) + $signed(\$60 );
   assign \$62  = $signed(\$61 ) + $signed(17'h0c910);
-  assign \$63  = $signed(dth) > $signed(\port$6573$320 [47:32]);
-  assign \$64  = - $signed(\port$6573$320 [47:32]);
+  assign \$63  = $signed(dth) > $signed(\port$6456$320 [47:32]);
+  assign \$64  = - $signed(\port$6456$320 [47:32]);
   assign \$65  = $signed(dth) < $signed(\$64 );
-  assign \$66  = - $signed(\port$6573$320 [47:32]);
+  assign \$66  = - $signed(\port$6456$320 [47:32]);
   assign \$67  = \$65  ? \$66  : { dth[15], dth };
-  assign \$68  = \$63  ? { \port$6573$320 [47], \port$6573$320 [47:32] } : \$67 ;
+  assign \$68  = \$63  ? { \port$6456$320 [47], \port$6456$320 [47:32] } : \$67 ;
   assign \$69  = $signed(node[79:64]) + $signed(\$68 );
   assign \$70  = \$54  ? \$62  : { \$69 [17], \$69  };
   assign \$71  = \$38  ? \$46  : \$70 ;
@@ -46950,10 +46950,10 @@ module \rrt_axi.system.core3.ext (rst, cordic__req__ready, cordic__resp__valid, 
   assign \$18  = { \$80 , \$79  } + 10'h200;
   \rrt_axi.system.core3.ext.pre  pre (
     .a(\$79 ),
-    .\a$11 (\port$6573$320 [13:0]),
+    .\a$11 (\port$6456$320 [13:0]),
     .clk(clk),
     .done(\done$27 ),
-    .\port$8214$0 (\$80 ),
+    .\port$8069$0 (\$80 ),
     .rst(rst),
     .\soft (\soft ),
     .start(\start$8 )
@@ -47304,11 +47304,11 @@ module \rrt_axi.system.core3.ext (rst, cordic__req__ready, cordic__resp__valid, 
       \$78  = 80'h00000000000000000000;
     end
   end
-  assign a = \port$6573$320 [13:0];
-  assign step = \port$6573$320 [31:0];
+  assign a = \port$6456$320 [13:0];
+  assign step = \port$6456$320 [31:0];
   assign b = 17'h136ea;
   assign p = { \$80 , \$79  };
-  assign max_turn = \port$6573$320 [47:32];
+  assign max_turn = \port$6456$320 [47:32];
   assign \sample[0]  = sample[31:0];
   assign \sample[1]  = sample[63:32];
   assign \node.x  = node[31:0];
@@ -47327,7 +47327,7 @@ module \rrt_axi.system.core3.ext (rst, cordic__req__ready, cordic__resp__valid, 
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core3.ext.pre (rst, \soft , \a$11 , start, a, \port$8214$0 , done, clk);
+module \rrt_axi.system.core3.ext.pre (rst, \soft , \a$11 , start, a, \port$8069$0 , done, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$31  = 0;
   input rst;
   wire rst;
@@ -47339,8 +47339,8 @@ module \rrt_axi.system.core3.ext.pre (rst, \soft , \a$11 , start, a, \port$8214$
   wire start;
   output [13:0] a;
   reg [13:0] a = 14'h0000;
-  output [16:0] \port$8214$0 ;
-  wire [16:0] \port$8214$0 ;
+  output [16:0] \port$8069$0 ;
+  wire [16:0] \port$8069$0 ;
   output done;
   reg done = 1'h0;
   input clk;
@@ -47537,7 +47537,7 @@ module \rrt_axi.system.core3.ext.pre (rst, \soft , \a$11 , start, a, \port$8214$
   end
   assign p = { acc[16:0], a };
   assign b = 17'h136ea;
-  assign \port$8214$0  = acc[16:0];
+  assign \port$8069$0  = acc[16:0];
   assign \$1  = { b1, 1'h0 };
   assign \$6  = fsm_state;
   assign \$7  = 18'h26dd4;
@@ -47546,7 +47546,7 @@ module \rrt_axi.system.core3.ext.pre (rst, \soft , \a$11 , start, a, \port$8214$
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core3.sampler (rst, \soft , seed, \port$6573$112 , sample__ready, load, sample__payload, sample__valid, clk);
+module \rrt_axi.system.core3.sampler (rst, \soft , seed, \port$6456$112 , sample__ready, load, sample__payload, sample__valid, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$32  = 0;
   input rst;
   wire rst;
@@ -47554,8 +47554,8 @@ module \rrt_axi.system.core3.sampler (rst, \soft , seed, \port$6573$112 , sample
   wire \soft ;
   input [31:0] seed;
   wire [31:0] seed;
-  input [207:0] \port$6573$112 ;
-  wire [207:0] \port$6573$112 ;
+  input [207:0] \port$6456$112 ;
+  wire [207:0] \port$6456$112 ;
   input sample__ready;
   wire sample__ready;
   input load;
@@ -47666,9 +47666,9 @@ module \rrt_axi.system.core3.sampler (rst, \soft , seed, \port$6573$112 , sample
   assign \$32  = lfsr_step14[0] ? 32'd2149580803 : 32'd0;
   assign lfsr_step15 = \$31  ^ \$32 ;
   assign \$33  = hi - lo;
-  assign use_goal = u < \port$6573$112 [207:192];
-  assign \$34  = use_goal ? \port$6573$112 [142:128] : coord0;
-  assign \$35  = use_goal ? \port$6573$112 [174:160] : coord1;
+  assign use_goal = u < \port$6456$112 [207:192];
+  assign \$34  = use_goal ? \port$6456$112 [142:128] : coord0;
+  assign \$35  = use_goal ? \port$6456$112 [174:160] : coord1;
   assign \$36  = ! fsm_state;
   assign \$37  = fsm_state == 1'h1;
   assign \$38  = fsm_state == 2'h2;
@@ -47723,24 +47723,24 @@ module \rrt_axi.system.core3.sampler (rst, \soft , seed, \port$6573$112 , sample
     .a(\$53 ),
     .clk(clk),
     .done(done),
-    .\port$4847$0 (lfsr_step0[0]),
-    .\port$4850$0 (lfsr_step1[0]),
-    .\port$4853$0 (lfsr_step2[0]),
-    .\port$4856$0 (lfsr_step3[0]),
-    .\port$4859$0 (lfsr_step4[0]),
-    .\port$4862$0 (lfsr_step5[0]),
-    .\port$4865$0 (lfsr_step6[0]),
-    .\port$4868$0 (lfsr_step7[0]),
-    .\port$4871$0 (lfsr_step8[0]),
-    .\port$4874$0 (lfsr_step9[0]),
-    .\port$4877$0 (lfsr_step10[0]),
-    .\port$4880$0 (lfsr_step11[0]),
-    .\port$4883$0 (lfsr_step12[0]),
-    .\port$4886$0 (lfsr_step13[0]),
-    .\port$4889$0 (lfsr_step14[0]),
-    .\port$4896$0 (\$33 ),
-    .\port$7939$0 (state[0]),
-    .\port$7960$0 (\$54 ),
+    .\port$4730$0 (lfsr_step0[0]),
+    .\port$4733$0 (lfsr_step1[0]),
+    .\port$4736$0 (lfsr_step2[0]),
+    .\port$4739$0 (lfsr_step3[0]),
+    .\port$4742$0 (lfsr_step4[0]),
+    .\port$4745$0 (lfsr_step5[0]),
+    .\port$4748$0 (lfsr_step6[0]),
+    .\port$4751$0 (lfsr_step7[0]),
+    .\port$4754$0 (lfsr_step8[0]),
+    .\port$4757$0 (lfsr_step9[0]),
+    .\port$4760$0 (lfsr_step10[0]),
+    .\port$4763$0 (lfsr_step11[0]),
+    .\port$4766$0 (lfsr_step12[0]),
+    .\port$4769$0 (lfsr_step13[0]),
+    .\port$4772$0 (lfsr_step14[0]),
+    .\port$4779$0 (\$33 ),
+    .\port$7794$0 (state[0]),
+    .\port$7815$0 (\$54 ),
     .rst(rst),
     .\soft (\soft ),
     .start(start)
@@ -47750,9 +47750,9 @@ module \rrt_axi.system.core3.sampler (rst, \soft , seed, \port$6573$112 , sample
     (* full_case = 1 *)
     casez (axis)
       1'h0:
-          lo = \port$6573$112 [14:0];
+          lo = \port$6456$112 [14:0];
       1'h1:
-          lo = \port$6573$112 [46:32];
+          lo = \port$6456$112 [46:32];
     endcase
   end
   always @* begin
@@ -47760,9 +47760,9 @@ module \rrt_axi.system.core3.sampler (rst, \soft , seed, \port$6573$112 , sample
     (* full_case = 1 *)
     casez (axis)
       1'h0:
-          hi = \port$6573$112 [79:64];
+          hi = \port$6456$112 [79:64];
       1'h1:
-          hi = \port$6573$112 [111:96];
+          hi = \port$6456$112 [111:96];
     endcase
   end
   always @* begin
@@ -47995,22 +47995,22 @@ module \rrt_axi.system.core3.sampler (rst, \soft , seed, \port$6573$112 , sample
       \$52  = 15'h0000;
     end
   end
-  assign \lo$19  = \port$6573$112 [63:0];
-  assign \hi$21  = \port$6573$112 [127:64];
+  assign \lo$19  = \port$6456$112 [63:0];
+  assign \hi$21  = \port$6456$112 [127:64];
   assign span = { \$33 [16], \$33  };
   assign a = { lfsr_step14[0], lfsr_step13[0], lfsr_step12[0], lfsr_step11[0], lfsr_step10[0], lfsr_step9[0], lfsr_step8[0], lfsr_step7[0], lfsr_step6[0], lfsr_step5[0], lfsr_step4[0], lfsr_step3[0], lfsr_step2[0], lfsr_step1[0], lfsr_step0[0], state[0] };
   assign b = { \$33 [16], \$33  };
-  assign goal_bias = \port$6573$112 [207:192];
-  assign goal = \port$6573$112 [191:128];
+  assign goal_bias = \port$6456$112 [207:192];
+  assign goal = \port$6456$112 [191:128];
   assign p = { \$54 , \$53  };
-  assign \lo$19[0]  = \port$6573$112 [31:0];
-  assign \lo$19[1]  = \port$6573$112 [63:32];
-  assign \hi$21[0]  = \port$6573$112 [95:64];
-  assign \hi$21[1]  = \port$6573$112 [127:96];
+  assign \lo$19[0]  = \port$6456$112 [31:0];
+  assign \lo$19[1]  = \port$6456$112 [63:32];
+  assign \hi$21[0]  = \port$6456$112 [95:64];
+  assign \hi$21[1]  = \port$6456$112 [127:96];
   assign \sample__payload[0]  = sample__payload[31:0];
   assign \sample__payload[1]  = sample__payload[63:32];
-  assign \goal[0]  = \port$6573$112 [159:128];
-  assign \goal[1]  = \port$6573$112 [191:160];
+  assign \goal[0]  = \port$6456$112 [159:128];
+  assign \goal[1]  = \port$6456$112 [191:160];
   assign sample__payload[63:32] = { 17'h00000, \$35  };
   assign sample__payload[31:0] = { 17'h00000, \$34  };
   assign \$1  = { 1'h0, state[31:1] };
@@ -48035,53 +48035,53 @@ module \rrt_axi.system.core3.sampler (rst, \soft , seed, \port$6573$112 , sample
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core3.sampler.mul (rst, \port$4847$0 , \port$4850$0 , \port$4853$0 , \port$4856$0 , \port$4859$0 , \port$4862$0 , \port$4865$0 , \port$4868$0 , \port$4871$0 , \port$4874$0 , \port$4877$0 , \port$4880$0 , \port$4883$0 , \port$4886$0 , \port$4889$0 , \port$4896$0 , \soft , start, \port$7939$0 , a
-, \port$7960$0 , done, clk);
+module \rrt_axi.system.core3.sampler.mul (rst, \port$4730$0 , \port$4733$0 , \port$4736$0 , \port$4739$0 , \port$4742$0 , \port$4745$0 , \port$4748$0 , \port$4751$0 , \port$4754$0 , \port$4757$0 , \port$4760$0 , \port$4763$0 , \port$4766$0 , \port$4769$0 , \port$4772$0 , \port$4779$0 , \soft , start, \port$7794$0 , a
+, \port$7815$0 , done, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$33  = 0;
   input rst;
   wire rst;
-  input \port$4847$0 ;
-  wire \port$4847$0 ;
-  input \port$4850$0 ;
-  wire \port$4850$0 ;
-  input \port$4853$0 ;
-  wire \port$4853$0 ;
-  input \port$4856$0 ;
-  wire \port$4856$0 ;
-  input \port$4859$0 ;
-  wire \port$4859$0 ;
-  input \port$4862$0 ;
-  wire \port$4862$0 ;
-  input \port$4865$0 ;
-  wire \port$4865$0 ;
-  input \port$4868$0 ;
-  wire \port$4868$0 ;
-  input \port$4871$0 ;
-  wire \port$4871$0 ;
-  input \port$4874$0 ;
-  wire \port$4874$0 ;
-  input \port$4877$0 ;
-  wire \port$4877$0 ;
-  input \port$4880$0 ;
-  wire \port$4880$0 ;
-  input \port$4883$0 ;
-  wire \port$4883$0 ;
-  input \port$4886$0 ;
-  wire \port$4886$0 ;
-  input \port$4889$0 ;
-  wire \port$4889$0 ;
-  input [16:0] \port$4896$0 ;
-  wire [16:0] \port$4896$0 ;
+  input \port$4730$0 ;
+  wire \port$4730$0 ;
+  input \port$4733$0 ;
+  wire \port$4733$0 ;
+  input \port$4736$0 ;
+  wire \port$4736$0 ;
+  input \port$4739$0 ;
+  wire \port$4739$0 ;
+  input \port$4742$0 ;
+  wire \port$4742$0 ;
+  input \port$4745$0 ;
+  wire \port$4745$0 ;
+  input \port$4748$0 ;
+  wire \port$4748$0 ;
+  input \port$4751$0 ;
+  wire \port$4751$0 ;
+  input \port$4754$0 ;
+  wire \port$4754$0 ;
+  input \port$4757$0 ;
+  wire \port$4757$0 ;
+  input \port$4760$0 ;
+  wire \port$4760$0 ;
+  input \port$4763$0 ;
+  wire \port$4763$0 ;
+  input \port$4766$0 ;
+  wire \port$4766$0 ;
+  input \port$4769$0 ;
+  wire \port$4769$0 ;
+  input \port$4772$0 ;
+  wire \port$4772$0 ;
+  input [16:0] \port$4779$0 ;
+  wire [16:0] \port$4779$0 ;
   input \soft ;
   wire \soft ;
   input start;
   wire start;
-  input \port$7939$0 ;
-  wire \port$7939$0 ;
+  input \port$7794$0 ;
+  wire \port$7794$0 ;
   output [15:0] a;
   reg [15:0] a = 16'h0000;
-  output [17:0] \port$7960$0 ;
-  wire [17:0] \port$7960$0 ;
+  output [17:0] \port$7815$0 ;
+  wire [17:0] \port$7815$0 ;
   output done;
   reg done = 1'h0;
   input clk;
@@ -48119,7 +48119,7 @@ module \rrt_axi.system.core3.sampler.mul (rst, \port$4847$0 , \port$4850$0 , \po
   assign \$4  = a[1] ? \$2  : { 2'h0, \$3  };
   assign total = acc + \$4 ;
   assign \$5  = ! fsm_state;
-  assign \$8  = { \port$4896$0 [16], \port$4896$0  } + \$7 ;
+  assign \$8  = { \port$4779$0 [16], \port$4779$0  } + \$7 ;
   assign \$10  = count + 1'h1;
   assign \$11  = count == 3'h7;
   always @(posedge clk)
@@ -48154,7 +48154,7 @@ module \rrt_axi.system.core3.sampler.mul (rst, \port$4847$0 , \port$4850$0 , \po
     casez (fsm_state)
       1'h0:
           if (start) begin
-            \$12  = { \port$4889$0 , \port$4886$0 , \port$4883$0 , \port$4880$0 , \port$4877$0 , \port$4874$0 , \port$4871$0 , \port$4868$0 , \port$4865$0 , \port$4862$0 , \port$4859$0 , \port$4856$0 , \port$4853$0 , \port$4850$0 , \port$4847$0 , \port$7939$0  };
+            \$12  = { \port$4772$0 , \port$4769$0 , \port$4766$0 , \port$4763$0 , \port$4760$0 , \port$4757$0 , \port$4754$0 , \port$4751$0 , \port$4748$0 , \port$4745$0 , \port$4742$0 , \port$4739$0 , \port$4736$0 , \port$4733$0 , \port$4730$0 , \port$7794$0  };
           end
       1'h1:
           \$12  = { total[1:0], a[15:2] };
@@ -48172,7 +48172,7 @@ module \rrt_axi.system.core3.sampler.mul (rst, \port$4847$0 , \port$4850$0 , \po
     casez (fsm_state)
       1'h0:
           if (start) begin
-            \$13  = { \port$4896$0 [16], \port$4896$0  };
+            \$13  = { \port$4779$0 [16], \port$4779$0  };
           end
     endcase
     if (\soft ) begin
@@ -48279,12 +48279,12 @@ module \rrt_axi.system.core3.sampler.mul (rst, \port$4847$0 , \port$4850$0 , \po
     end
   end
   assign p = { acc[17:0], a };
-  assign \a$11  = { \port$4889$0 , \port$4886$0 , \port$4883$0 , \port$4880$0 , \port$4877$0 , \port$4874$0 , \port$4871$0 , \port$4868$0 , \port$4865$0 , \port$4862$0 , \port$4859$0 , \port$4856$0 , \port$4853$0 , \port$4850$0 , \port$4847$0 , \port$7939$0  };
-  assign b = { \port$4896$0 [16], \port$4896$0  };
-  assign \port$7960$0  = acc[17:0];
+  assign \a$11  = { \port$4772$0 , \port$4769$0 , \port$4766$0 , \port$4763$0 , \port$4760$0 , \port$4757$0 , \port$4754$0 , \port$4751$0 , \port$4748$0 , \port$4745$0 , \port$4742$0 , \port$4739$0 , \port$4736$0 , \port$4733$0 , \port$4730$0 , \port$7794$0  };
+  assign b = { \port$4779$0 [16], \port$4779$0  };
+  assign \port$7815$0  = acc[17:0];
   assign \$1  = { b1, 1'h0 };
   assign \$6  = fsm_state;
-  assign \$7  = { \port$4896$0 [16], \port$4896$0 , 1'h0 };
+  assign \$7  = { \port$4779$0 [16], \port$4779$0 , 1'h0 };
   assign \$9  = { 2'h0, total[20:2] };
 endmodule
 
@@ -55104,19 +55104,19 @@ module \rrt_axi.system.core3.tree.node_mem (rst, read__addr, read__en, wr__addr,
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.map0 (rst, load__en, \port$2078$0 , \port$2082$0 , \port$3302$0 , \port$3306$0 , port0__data, port1__data, wr__data, load__addr, rd__en, \rd__en$15 , clk);
+module \rrt_axi.system.map0 (rst, load__en, \port$1961$0 , \port$1965$0 , \port$3185$0 , \port$3189$0 , port0__data, port1__data, wr__data, load__addr, rd__en, \rd__en$15 , clk);
   input rst;
   wire rst;
   input load__en;
   wire load__en;
-  input [6:0] \port$2078$0 ;
-  wire [6:0] \port$2078$0 ;
-  input [6:0] \port$2082$0 ;
-  wire [6:0] \port$2082$0 ;
-  input [6:0] \port$3302$0 ;
-  wire [6:0] \port$3302$0 ;
-  input [6:0] \port$3306$0 ;
-  wire [6:0] \port$3306$0 ;
+  input [6:0] \port$1961$0 ;
+  wire [6:0] \port$1961$0 ;
+  input [6:0] \port$1965$0 ;
+  wire [6:0] \port$1965$0 ;
+  input [6:0] \port$3185$0 ;
+  wire [6:0] \port$3185$0 ;
+  input [6:0] \port$3189$0 ;
+  wire [6:0] \port$3189$0 ;
   output port0__data;
   wire port0__data;
   output port1__data;
@@ -71541,39 +71541,39 @@ module \rrt_axi.system.map0 (rst, load__en, \port$2078$0 , \port$2082$0 , \port$
       _0_ <= mem[port0_addr];
     end
     if (\rd__en$15 ) begin
-      _1_ <= mem[{ \port$3306$0 , \port$3302$0  }];
+      _1_ <= mem[{ \port$3189$0 , \port$3185$0  }];
     end
   end
   assign port0__data = _0_;
   assign port1__data = _1_;
-  assign port0_addr = load__en ? load__addr : { \port$2082$0 , \port$2078$0  };
-  assign port0__addr = { \port$2082$0 , \port$2078$0  };
+  assign port0_addr = load__en ? load__addr : { \port$1965$0 , \port$1961$0  };
+  assign port0__addr = { \port$1965$0 , \port$1961$0  };
   assign wr__addr = port0_addr;
   assign load__data = wr__data;
   assign wr__en = load__en;
   assign rd__addr = port0_addr;
   assign port0__en = rd__en;
   assign rd__data = port0__data;
-  assign \rd__addr$13  = { \port$3306$0 , \port$3302$0  };
-  assign port1__addr = { \port$3306$0 , \port$3302$0  };
+  assign \rd__addr$13  = { \port$3189$0 , \port$3185$0  };
+  assign port1__addr = { \port$3189$0 , \port$3185$0  };
   assign port1__en = \rd__en$15 ;
   assign \rd__data$18  = port1__data;
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.map1 (rst, load__en, \port$4526$0 , \port$4530$0 , \port$5750$0 , \port$5754$0 , port0__data, port1__data, wr__data, load__addr, rd__en, \rd__en$15 , clk);
+module \rrt_axi.system.map1 (rst, load__en, \port$4409$0 , \port$4413$0 , \port$5633$0 , \port$5637$0 , port0__data, port1__data, wr__data, load__addr, rd__en, \rd__en$15 , clk);
   input rst;
   wire rst;
   input load__en;
   wire load__en;
-  input [6:0] \port$4526$0 ;
-  wire [6:0] \port$4526$0 ;
-  input [6:0] \port$4530$0 ;
-  wire [6:0] \port$4530$0 ;
-  input [6:0] \port$5750$0 ;
-  wire [6:0] \port$5750$0 ;
-  input [6:0] \port$5754$0 ;
-  wire [6:0] \port$5754$0 ;
+  input [6:0] \port$4409$0 ;
+  wire [6:0] \port$4409$0 ;
+  input [6:0] \port$4413$0 ;
+  wire [6:0] \port$4413$0 ;
+  input [6:0] \port$5633$0 ;
+  wire [6:0] \port$5633$0 ;
+  input [6:0] \port$5637$0 ;
+  wire [6:0] \port$5637$0 ;
   output port0__data;
   wire port0__data;
   output port1__data;
@@ -87998,21 +87998,21 @@ module \rrt_axi.system.map1 (rst, load__en, \port$4526$0 , \port$4530$0 , \port$
       _0_ <= mem[port0_addr];
     end
     if (\rd__en$15 ) begin
-      _1_ <= mem[{ \port$5754$0 , \port$5750$0  }];
+      _1_ <= mem[{ \port$5637$0 , \port$5633$0  }];
     end
   end
   assign port0__data = _0_;
   assign port1__data = _1_;
-  assign port0_addr = load__en ? load__addr : { \port$4530$0 , \port$4526$0  };
-  assign port0__addr = { \port$4530$0 , \port$4526$0  };
+  assign port0_addr = load__en ? load__addr : { \port$4413$0 , \port$4409$0  };
+  assign port0__addr = { \port$4413$0 , \port$4409$0  };
   assign wr__addr = port0_addr;
   assign load__data = wr__data;
   assign wr__en = load__en;
   assign rd__addr = port0_addr;
   assign port0__en = rd__en;
   assign rd__data = port0__data;
-  assign \rd__addr$13  = { \port$5754$0 , \port$5750$0  };
-  assign port1__addr = { \port$5754$0 , \port$5750$0  };
+  assign \rd__addr$13  = { \port$5637$0 , \port$5633$0  };
+  assign port1__addr = { \port$5637$0 , \port$5633$0  };
   assign port1__en = \rd__en$15 ;
   assign \rd__data$18  = port1__data;
 endmodule
@@ -88196,19 +88196,19 @@ module \rrt_axi.system.network (rst, settled, r_data, full, i__1__ready, \i__0__
     .writes(writes)
   );
   \rrt_axi.system.network.tree  tree (
-    .a__payload(\i__0__payload$6 ),
-    .a__valid(\i__0__valid$10 ),
-    .b__payload(\i__1__payload$12 ),
-    .\b__payload$24 (\i__2__payload$18 ),
-    .b__valid(\i__1__valid$16 ),
-    .\b__valid$28 (\i__2__valid$22 ),
     .clk(clk),
+    .i__0__payload(\i__0__payload$6 ),
     .i__0__ready(\i__0__ready$8 ),
+    .i__0__valid(\i__0__valid$10 ),
+    .i__1__payload(\i__1__payload$12 ),
     .i__1__ready(i__2__ready),
+    .i__1__valid(\i__1__valid$16 ),
+    .i__2__payload(\i__2__payload$18 ),
     .i__2__ready(i__3__ready),
-    .\o__payload$36 (\i__1__payload$24 ),
-    .\o__ready$38 (\$1 [1]),
-    .\o__valid$40 (\i__1__valid$28 ),
+    .i__2__valid(\i__2__valid$22 ),
+    .o__payload(\i__1__payload$24 ),
+    .o__ready(\$1 [1]),
+    .o__valid(\i__1__valid$28 ),
     .rst(rst),
     .\soft (\soft )
   );
@@ -88324,7 +88324,7 @@ module \rrt_axi.system.network (rst, settled, r_data, full, i__1__ready, \i__0__
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.network.roadmap (rst, settled, r_data, full, grant, i__1__payload, r_addr, \soft , target, clear, count, writes, i__1__valid, i__0__payload, i__0__valid, clk);
+module \rrt_axi.system.network.roadmap (rst, settled, r_data, full, grant, r_addr, \soft , target, clear, count, writes, i__1__valid, i__1__payload, i__0__payload, i__0__valid, clk);
   input rst;
   wire rst;
   output settled;
@@ -88335,8 +88335,6 @@ module \rrt_axi.system.network.roadmap (rst, settled, r_data, full, grant, i__1_
   wire full;
   output [1:0] grant;
   wire [1:0] grant;
-  input [65:0] i__1__payload;
-  wire [65:0] i__1__payload;
   input [10:0] r_addr;
   wire [10:0] r_addr;
   input \soft ;
@@ -88351,6 +88349,8 @@ module \rrt_axi.system.network.roadmap (rst, settled, r_data, full, grant, i__1_
   wire [1:0] writes;
   input i__1__valid;
   wire i__1__valid;
+  input [65:0] i__1__payload;
+  wire [65:0] i__1__payload;
   input [65:0] i__0__payload;
   wire [65:0] i__0__payload;
   input i__0__valid;
@@ -92226,72 +92226,45 @@ module \rrt_axi.system.network.roadmap.mem (rst, r_data, r_addr, \soft , clear, 
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.network.tree (rst, \o__ready$38 , i__0__ready, i__1__ready, i__2__ready, \o__payload$36 , \soft , \o__valid$40 , a__payload, a__valid, b__payload, b__valid, \b__payload$24 , \b__valid$28 , clk);
+module \rrt_axi.system.network.tree (rst, o__ready, i__0__ready, i__1__ready, i__2__ready, \soft , o__valid, o__payload, i__0__payload, i__0__valid, i__1__payload, i__1__valid, i__2__payload, i__2__valid, clk);
   input rst;
   wire rst;
-  input \o__ready$38 ;
-  wire \o__ready$38 ;
+  input o__ready;
+  wire o__ready;
   output i__0__ready;
   wire i__0__ready;
   output i__1__ready;
   wire i__1__ready;
   output i__2__ready;
   wire i__2__ready;
-  output [65:0] \o__payload$36 ;
-  wire [65:0] \o__payload$36 ;
   input \soft ;
   wire \soft ;
-  output \o__valid$40 ;
-  wire \o__valid$40 ;
-  input [65:0] a__payload;
-  wire [65:0] a__payload;
-  input a__valid;
-  wire a__valid;
-  input [65:0] b__payload;
-  wire [65:0] b__payload;
-  input b__valid;
-  wire b__valid;
-  input [65:0] \b__payload$24 ;
-  wire [65:0] \b__payload$24 ;
-  input \b__valid$28 ;
-  wire \b__valid$28 ;
+  output o__valid;
+  wire o__valid;
+  output [65:0] o__payload;
+  wire [65:0] o__payload;
+  input [65:0] i__0__payload;
+  wire [65:0] i__0__payload;
+  input i__0__valid;
+  wire i__0__valid;
+  input [65:0] i__1__payload;
+  wire [65:0] i__1__payload;
+  input i__1__valid;
+  wire i__1__valid;
+  input [65:0] i__2__payload;
+  wire [65:0] i__2__payload;
+  input i__2__valid;
+  wire i__2__valid;
   input clk;
   wire clk;
-  wire [65:0] \a__payload$18 ;
-  wire [1:0] \a__payload$18.core ;
-  wire [8:0] \a__payload$18.index ;
-  wire [8:0] \a__payload$18.parent ;
-  wire [45:0] \a__payload$18.state ;
-  wire signed [15:0] \a__payload$18.state.theta ;
-  wire [14:0] \a__payload$18.state.x ;
-  wire [14:0] \a__payload$18.state.y ;
-  wire [1:0] \a__payload.core ;
-  wire [8:0] \a__payload.index ;
-  wire [8:0] \a__payload.parent ;
-  wire [45:0] \a__payload.state ;
-  wire signed [15:0] \a__payload.state.theta ;
-  wire [14:0] \a__payload.state.x ;
-  wire [14:0] \a__payload.state.y ;
-  wire a__ready;
-  wire \a__ready$21 ;
-  wire \a__valid$22 ;
-  wire [1:0] \b__payload$24.core ;
-  wire [8:0] \b__payload$24.index ;
-  wire [8:0] \b__payload$24.parent ;
-  wire [45:0] \b__payload$24.state ;
-  wire signed [15:0] \b__payload$24.state.theta ;
-  wire [14:0] \b__payload$24.state.x ;
-  wire [14:0] \b__payload$24.state.y ;
-  wire [1:0] \b__payload.core ;
-  wire [8:0] \b__payload.index ;
-  wire [8:0] \b__payload.parent ;
-  wire [45:0] \b__payload.state ;
-  wire signed [15:0] \b__payload.state.theta ;
-  wire [14:0] \b__payload.state.x ;
-  wire [14:0] \b__payload.state.y ;
-  wire b__ready;
-  wire \b__ready$27 ;
-  wire [65:0] i__0__payload;
+  wire [65:0] \i__0__payload$1 ;
+  wire [1:0] \i__0__payload$1.core ;
+  wire [8:0] \i__0__payload$1.index ;
+  wire [8:0] \i__0__payload$1.parent ;
+  wire [45:0] \i__0__payload$1.state ;
+  wire signed [15:0] \i__0__payload$1.state.theta ;
+  wire [14:0] \i__0__payload$1.state.x ;
+  wire [14:0] \i__0__payload$1.state.y ;
   wire [1:0] \i__0__payload.core ;
   wire [8:0] \i__0__payload.index ;
   wire [8:0] \i__0__payload.parent ;
@@ -92299,8 +92272,16 @@ module \rrt_axi.system.network.tree (rst, \o__ready$38 , i__0__ready, i__1__read
   wire signed [15:0] \i__0__payload.state.theta ;
   wire [14:0] \i__0__payload.state.x ;
   wire [14:0] \i__0__payload.state.y ;
-  wire i__0__valid;
-  wire [65:0] i__1__payload;
+  wire \i__0__ready$3 ;
+  wire \i__0__valid$5 ;
+  wire [65:0] \i__1__payload$7 ;
+  wire [1:0] \i__1__payload$7.core ;
+  wire [8:0] \i__1__payload$7.index ;
+  wire [8:0] \i__1__payload$7.parent ;
+  wire [45:0] \i__1__payload$7.state ;
+  wire signed [15:0] \i__1__payload$7.state.theta ;
+  wire [14:0] \i__1__payload$7.state.x ;
+  wire [14:0] \i__1__payload$7.state.y ;
   wire [1:0] \i__1__payload.core ;
   wire [8:0] \i__1__payload.index ;
   wire [8:0] \i__1__payload.parent ;
@@ -92308,8 +92289,16 @@ module \rrt_axi.system.network.tree (rst, \o__ready$38 , i__0__ready, i__1__read
   wire signed [15:0] \i__1__payload.state.theta ;
   wire [14:0] \i__1__payload.state.x ;
   wire [14:0] \i__1__payload.state.y ;
-  wire i__1__valid;
-  wire [65:0] i__2__payload;
+  wire \i__1__ready$9 ;
+  wire \i__1__valid$11 ;
+  wire [65:0] \i__2__payload$13 ;
+  wire [1:0] \i__2__payload$13.core ;
+  wire [8:0] \i__2__payload$13.index ;
+  wire [8:0] \i__2__payload$13.parent ;
+  wire [45:0] \i__2__payload$13.state ;
+  wire signed [15:0] \i__2__payload$13.state.theta ;
+  wire [14:0] \i__2__payload$13.state.x ;
+  wire [14:0] \i__2__payload$13.state.y ;
   wire [1:0] \i__2__payload.core ;
   wire [8:0] \i__2__payload.index ;
   wire [8:0] \i__2__payload.parent ;
@@ -92317,28 +92306,8 @@ module \rrt_axi.system.network.tree (rst, \o__ready$38 , i__0__ready, i__1__read
   wire signed [15:0] \i__2__payload.state.theta ;
   wire [14:0] \i__2__payload.state.x ;
   wire [14:0] \i__2__payload.state.y ;
-  wire i__2__valid;
-  wire [65:0] i__payload;
-  wire [65:0] \i__payload$30 ;
-  wire [1:0] \i__payload$30.core ;
-  wire [8:0] \i__payload$30.index ;
-  wire [8:0] \i__payload$30.parent ;
-  wire [45:0] \i__payload$30.state ;
-  wire signed [15:0] \i__payload$30.state.theta ;
-  wire [14:0] \i__payload$30.state.x ;
-  wire [14:0] \i__payload$30.state.y ;
-  wire [1:0] \i__payload.core ;
-  wire [8:0] \i__payload.index ;
-  wire [8:0] \i__payload.parent ;
-  wire [45:0] \i__payload.state ;
-  wire signed [15:0] \i__payload.state.theta ;
-  wire [14:0] \i__payload.state.x ;
-  wire [14:0] \i__payload.state.y ;
-  wire i__ready;
-  wire \i__ready$33 ;
-  wire i__valid;
-  wire \i__valid$34 ;
-  wire [65:0] o__payload;
+  wire \i__2__ready$15 ;
+  wire \i__2__valid$17 ;
   wire [65:0] \o__payload$19 ;
   wire [1:0] \o__payload$19.core ;
   wire [8:0] \o__payload$19.index ;
@@ -92347,29 +92316,6 @@ module \rrt_axi.system.network.tree (rst, \o__ready$38 , i__0__ready, i__1__read
   wire signed [15:0] \o__payload$19.state.theta ;
   wire [14:0] \o__payload$19.state.x ;
   wire [14:0] \o__payload$19.state.y ;
-  wire [65:0] \o__payload$31 ;
-  wire [1:0] \o__payload$31.core ;
-  wire [8:0] \o__payload$31.index ;
-  wire [8:0] \o__payload$31.parent ;
-  wire [45:0] \o__payload$31.state ;
-  wire signed [15:0] \o__payload$31.state.theta ;
-  wire [14:0] \o__payload$31.state.x ;
-  wire [14:0] \o__payload$31.state.y ;
-  wire [1:0] \o__payload$36.core ;
-  wire [8:0] \o__payload$36.index ;
-  wire [8:0] \o__payload$36.parent ;
-  wire [45:0] \o__payload$36.state ;
-  wire signed [15:0] \o__payload$36.state.theta ;
-  wire [14:0] \o__payload$36.state.x ;
-  wire [14:0] \o__payload$36.state.y ;
-  wire [65:0] \o__payload$37 ;
-  wire [1:0] \o__payload$37.core ;
-  wire [8:0] \o__payload$37.index ;
-  wire [8:0] \o__payload$37.parent ;
-  wire [45:0] \o__payload$37.state ;
-  wire signed [15:0] \o__payload$37.state.theta ;
-  wire [14:0] \o__payload$37.state.x ;
-  wire [14:0] \o__payload$37.state.y ;
   wire [1:0] \o__payload.core ;
   wire [8:0] \o__payload.index ;
   wire [8:0] \o__payload.parent ;
@@ -92377,253 +92323,79 @@ module \rrt_axi.system.network.tree (rst, \o__ready$38 , i__0__ready, i__1__read
   wire signed [15:0] \o__payload.state.theta ;
   wire [14:0] \o__payload.state.x ;
   wire [14:0] \o__payload.state.y ;
-  wire o__ready;
-  wire \o__ready$20 ;
-  wire \o__ready$32 ;
-  wire \o__ready$39 ;
-  wire o__valid;
+  wire \o__ready$21 ;
   wire \o__valid$23 ;
-  wire \o__valid$35 ;
-  wire \o__valid$41 ;
-  \rrt_axi.system.network.tree.f0_0  f0_0 (
-    .clk(clk),
-    .i__ready(o__ready),
-    .o__payload(\a__payload$18 ),
-    .o__valid(\a__valid$22 ),
-    .r_en(\o__ready$20 ),
-    .rst(rst),
-    .\soft (\soft ),
-    .w_data(i__payload),
-    .w_en(i__valid)
-  );
-  \rrt_axi.system.network.tree.f1_0  f1_0 (
-    .clk(clk),
-    .i__ready(\o__ready$32 ),
-    .o__payload(\o__payload$36 ),
-    .o__valid(\o__valid$40 ),
-    .r_en(\o__ready$38 ),
-    .rst(rst),
-    .\soft (\soft ),
-    .w_data(\i__payload$30 ),
-    .w_en(\i__valid$34 )
-  );
   \rrt_axi.system.network.tree.p0_0  p0_0 (
-    .a__payload(a__payload),
-    .a__ready(i__0__ready),
-    .a__valid(a__valid),
-    .b__payload(b__payload),
-    .b__ready(i__1__ready),
-    .b__valid(b__valid),
     .clk(clk),
-    .o__payload(i__payload),
+    .i__0__payload(i__0__payload),
+    .i__0__ready(i__0__ready),
+    .i__0__valid(i__0__valid),
+    .i__1__payload(i__1__payload),
+    .i__1__ready(i__1__ready),
+    .i__1__valid(i__1__valid),
+    .i__2__payload(i__2__payload),
+    .i__2__ready(i__2__ready),
+    .i__2__valid(i__2__valid),
+    .o__payload(o__payload),
     .o__ready(o__ready),
-    .o__valid(i__valid),
+    .o__valid(o__valid),
     .rst(rst),
     .\soft (\soft )
   );
-  \rrt_axi.system.network.tree.p1_0  p1_0 (
-    .a__payload(\a__payload$18 ),
-    .a__ready(\o__ready$20 ),
-    .a__valid(\a__valid$22 ),
-    .b__payload(\b__payload$24 ),
-    .b__ready(i__2__ready),
-    .b__valid(\b__valid$28 ),
-    .clk(clk),
-    .o__payload(\i__payload$30 ),
-    .o__ready(\o__ready$32 ),
-    .o__valid(\i__valid$34 ),
-    .rst(rst),
-    .\soft (\soft )
-  );
-  assign i__0__payload = a__payload;
-  assign a__ready = i__0__ready;
-  assign i__0__valid = a__valid;
-  assign i__1__payload = b__payload;
-  assign b__ready = i__1__ready;
-  assign i__1__valid = b__valid;
-  assign o__payload = i__payload;
-  assign i__ready = o__ready;
-  assign o__valid = i__valid;
-  assign \o__payload$19  = \a__payload$18 ;
-  assign \a__ready$21  = \o__ready$20 ;
-  assign \o__valid$23  = \a__valid$22 ;
-  assign i__2__payload = \b__payload$24 ;
-  assign \b__ready$27  = i__2__ready;
-  assign i__2__valid = \b__valid$28 ;
-  assign \o__payload$31  = \i__payload$30 ;
-  assign \i__ready$33  = \o__ready$32 ;
-  assign \o__valid$35  = \i__valid$34 ;
-  assign \o__payload$37  = \o__payload$36 ;
-  assign \o__ready$39  = \o__ready$38 ;
-  assign \o__valid$41  = \o__valid$40 ;
-  assign \a__payload.core  = a__payload[1:0];
-  assign \a__payload.index  = a__payload[10:2];
-  assign \a__payload.parent  = a__payload[19:11];
-  assign \a__payload.state  = a__payload[65:20];
-  assign \a__payload.state.x  = a__payload[34:20];
-  assign \a__payload.state.y  = a__payload[49:35];
-  assign \a__payload.state.theta  = a__payload[65:50];
-  assign \i__0__payload.core  = a__payload[1:0];
-  assign \i__0__payload.index  = a__payload[10:2];
-  assign \i__0__payload.parent  = a__payload[19:11];
-  assign \i__0__payload.state  = a__payload[65:20];
-  assign \i__0__payload.state.x  = a__payload[34:20];
-  assign \i__0__payload.state.y  = a__payload[49:35];
-  assign \i__0__payload.state.theta  = a__payload[65:50];
-  assign \b__payload.core  = b__payload[1:0];
-  assign \b__payload.index  = b__payload[10:2];
-  assign \b__payload.parent  = b__payload[19:11];
-  assign \b__payload.state  = b__payload[65:20];
-  assign \b__payload.state.x  = b__payload[34:20];
-  assign \b__payload.state.y  = b__payload[49:35];
-  assign \b__payload.state.theta  = b__payload[65:50];
-  assign \i__1__payload.core  = b__payload[1:0];
-  assign \i__1__payload.index  = b__payload[10:2];
-  assign \i__1__payload.parent  = b__payload[19:11];
-  assign \i__1__payload.state  = b__payload[65:20];
-  assign \i__1__payload.state.x  = b__payload[34:20];
-  assign \i__1__payload.state.y  = b__payload[49:35];
-  assign \i__1__payload.state.theta  = b__payload[65:50];
-  assign \i__payload.core  = i__payload[1:0];
-  assign \i__payload.index  = i__payload[10:2];
-  assign \i__payload.parent  = i__payload[19:11];
-  assign \i__payload.state  = i__payload[65:20];
-  assign \i__payload.state.x  = i__payload[34:20];
-  assign \i__payload.state.y  = i__payload[49:35];
-  assign \i__payload.state.theta  = i__payload[65:50];
-  assign \o__payload.core  = i__payload[1:0];
-  assign \o__payload.index  = i__payload[10:2];
-  assign \o__payload.parent  = i__payload[19:11];
-  assign \o__payload.state  = i__payload[65:20];
-  assign \o__payload.state.x  = i__payload[34:20];
-  assign \o__payload.state.y  = i__payload[49:35];
-  assign \o__payload.state.theta  = i__payload[65:50];
-  assign \a__payload$18.core  = \a__payload$18 [1:0];
-  assign \a__payload$18.index  = \a__payload$18 [10:2];
-  assign \a__payload$18.parent  = \a__payload$18 [19:11];
-  assign \a__payload$18.state  = \a__payload$18 [65:20];
-  assign \a__payload$18.state.x  = \a__payload$18 [34:20];
-  assign \a__payload$18.state.y  = \a__payload$18 [49:35];
-  assign \a__payload$18.state.theta  = \a__payload$18 [65:50];
-  assign \o__payload$19.core  = \a__payload$18 [1:0];
-  assign \o__payload$19.index  = \a__payload$18 [10:2];
-  assign \o__payload$19.parent  = \a__payload$18 [19:11];
-  assign \o__payload$19.state  = \a__payload$18 [65:20];
-  assign \o__payload$19.state.x  = \a__payload$18 [34:20];
-  assign \o__payload$19.state.y  = \a__payload$18 [49:35];
-  assign \o__payload$19.state.theta  = \a__payload$18 [65:50];
-  assign \b__payload$24.core  = \b__payload$24 [1:0];
-  assign \b__payload$24.index  = \b__payload$24 [10:2];
-  assign \b__payload$24.parent  = \b__payload$24 [19:11];
-  assign \b__payload$24.state  = \b__payload$24 [65:20];
-  assign \b__payload$24.state.x  = \b__payload$24 [34:20];
-  assign \b__payload$24.state.y  = \b__payload$24 [49:35];
-  assign \b__payload$24.state.theta  = \b__payload$24 [65:50];
-  assign \i__2__payload.core  = \b__payload$24 [1:0];
-  assign \i__2__payload.index  = \b__payload$24 [10:2];
-  assign \i__2__payload.parent  = \b__payload$24 [19:11];
-  assign \i__2__payload.state  = \b__payload$24 [65:20];
-  assign \i__2__payload.state.x  = \b__payload$24 [34:20];
-  assign \i__2__payload.state.y  = \b__payload$24 [49:35];
-  assign \i__2__payload.state.theta  = \b__payload$24 [65:50];
-  assign \i__payload$30.core  = \i__payload$30 [1:0];
-  assign \i__payload$30.index  = \i__payload$30 [10:2];
-  assign \i__payload$30.parent  = \i__payload$30 [19:11];
-  assign \i__payload$30.state  = \i__payload$30 [65:20];
-  assign \i__payload$30.state.x  = \i__payload$30 [34:20];
-  assign \i__payload$30.state.y  = \i__payload$30 [49:35];
-  assign \i__payload$30.state.theta  = \i__payload$30 [65:50];
-  assign \o__payload$31.core  = \i__payload$30 [1:0];
-  assign \o__payload$31.index  = \i__payload$30 [10:2];
-  assign \o__payload$31.parent  = \i__payload$30 [19:11];
-  assign \o__payload$31.state  = \i__payload$30 [65:20];
-  assign \o__payload$31.state.x  = \i__payload$30 [34:20];
-  assign \o__payload$31.state.y  = \i__payload$30 [49:35];
-  assign \o__payload$31.state.theta  = \i__payload$30 [65:50];
-  assign \o__payload$36.core  = \o__payload$36 [1:0];
-  assign \o__payload$36.index  = \o__payload$36 [10:2];
-  assign \o__payload$36.parent  = \o__payload$36 [19:11];
-  assign \o__payload$36.state  = \o__payload$36 [65:20];
-  assign \o__payload$36.state.x  = \o__payload$36 [34:20];
-  assign \o__payload$36.state.y  = \o__payload$36 [49:35];
-  assign \o__payload$36.state.theta  = \o__payload$36 [65:50];
-  assign \o__payload$37.core  = \o__payload$36 [1:0];
-  assign \o__payload$37.index  = \o__payload$36 [10:2];
-  assign \o__payload$37.parent  = \o__payload$36 [19:11];
-  assign \o__payload$37.state  = \o__payload$36 [65:20];
-  assign \o__payload$37.state.x  = \o__payload$36 [34:20];
-  assign \o__payload$37.state.y  = \o__payload$36 [49:35];
-  assign \o__payload$37.state.theta  = \o__payload$36 [65:50];
-endmodule
-
-(* generator = "Amaranth" *)
-module \rrt_axi.system.network.tree.f0_0 (rst, i__ready, o__payload, r_en, \soft , w_en, w_data, o__valid, clk);
-  input rst;
-  wire rst;
-  output i__ready;
-  wire i__ready;
-  output [65:0] o__payload;
-  wire [65:0] o__payload;
-  input r_en;
-  wire r_en;
-  input \soft ;
-  wire \soft ;
-  input w_en;
-  wire w_en;
-  input [65:0] w_data;
-  wire [65:0] w_data;
-  output o__valid;
-  wire o__valid;
-  input clk;
-  wire clk;
-  wire [65:0] i__payload;
-  wire [1:0] \i__payload.core ;
-  wire [8:0] \i__payload.index ;
-  wire [8:0] \i__payload.parent ;
-  wire [45:0] \i__payload.state ;
-  wire signed [15:0] \i__payload.state.theta ;
-  wire [14:0] \i__payload.state.x ;
-  wire [14:0] \i__payload.state.y ;
-  wire i__valid;
-  wire [4:0] level;
-  wire [4:0] \level$13 ;
-  wire [1:0] \o__payload.core ;
-  wire [8:0] \o__payload.index ;
-  wire [8:0] \o__payload.parent ;
-  wire [45:0] \o__payload.state ;
-  wire signed [15:0] \o__payload.state.theta ;
-  wire [14:0] \o__payload.state.x ;
-  wire [14:0] \o__payload.state.y ;
-  wire o__ready;
-  wire [65:0] r_data;
-  wire r_rdy;
-  wire w_rdy;
-  \rrt_axi.system.network.tree.f0_0.fifo  fifo (
-    .clk(clk),
-    .r_data(o__payload),
-    .r_en(r_en),
-    .r_rdy(o__valid),
-    .rst(rst),
-    .\soft (\soft ),
-    .w_en(w_en),
-    .w_level(level),
-    .w_port__data(w_data),
-    .w_rdy(i__ready)
-  );
-  assign i__payload = w_data;
-  assign i__valid = w_en;
-  assign w_rdy = i__ready;
-  assign r_data = o__payload;
-  assign r_rdy = o__valid;
-  assign o__ready = r_en;
-  assign \level$13  = level;
-  assign \i__payload.core  = w_data[1:0];
-  assign \i__payload.index  = w_data[10:2];
-  assign \i__payload.parent  = w_data[19:11];
-  assign \i__payload.state  = w_data[65:20];
-  assign \i__payload.state.x  = w_data[34:20];
-  assign \i__payload.state.y  = w_data[49:35];
-  assign \i__payload.state.theta  = w_data[65:50];
+  assign \i__0__payload$1  = i__0__payload;
+  assign \i__0__ready$3  = i__0__ready;
+  assign \i__0__valid$5  = i__0__valid;
+  assign \i__1__payload$7  = i__1__payload;
+  assign \i__1__ready$9  = i__1__ready;
+  assign \i__1__valid$11  = i__1__valid;
+  assign \i__2__payload$13  = i__2__payload;
+  assign \i__2__ready$15  = i__2__ready;
+  assign \i__2__valid$17  = i__2__valid;
+  assign \o__payload$19  = o__payload;
+  assign \o__ready$21  = o__ready;
+  assign \o__valid$23  = o__valid;
+  assign \i__0__payload.core  = i__0__payload[1:0];
+  assign \i__0__payload.index  = i__0__payload[10:2];
+  assign \i__0__payload.parent  = i__0__payload[19:11];
+  assign \i__0__payload.state  = i__0__payload[65:20];
+  assign \i__0__payload.state.x  = i__0__payload[34:20];
+  assign \i__0__payload.state.y  = i__0__payload[49:35];
+  assign \i__0__payload.state.theta  = i__0__payload[65:50];
+  assign \i__0__payload$1.core  = i__0__payload[1:0];
+  assign \i__0__payload$1.index  = i__0__payload[10:2];
+  assign \i__0__payload$1.parent  = i__0__payload[19:11];
+  assign \i__0__payload$1.state  = i__0__payload[65:20];
+  assign \i__0__payload$1.state.x  = i__0__payload[34:20];
+  assign \i__0__payload$1.state.y  = i__0__payload[49:35];
+  assign \i__0__payload$1.state.theta  = i__0__payload[65:50];
+  assign \i__1__payload.core  = i__1__payload[1:0];
+  assign \i__1__payload.index  = i__1__payload[10:2];
+  assign \i__1__payload.parent  = i__1__payload[19:11];
+  assign \i__1__payload.state  = i__1__payload[65:20];
+  assign \i__1__payload.state.x  = i__1__payload[34:20];
+  assign \i__1__payload.state.y  = i__1__payload[49:35];
+  assign \i__1__payload.state.theta  = i__1__payload[65:50];
+  assign \i__1__payload$7.core  = i__1__payload[1:0];
+  assign \i__1__payload$7.index  = i__1__payload[10:2];
+  assign \i__1__payload$7.parent  = i__1__payload[19:11];
+  assign \i__1__payload$7.state  = i__1__payload[65:20];
+  assign \i__1__payload$7.state.x  = i__1__payload[34:20];
+  assign \i__1__payload$7.state.y  = i__1__payload[49:35];
+  assign \i__1__payload$7.state.theta  = i__1__payload[65:50];
+  assign \i__2__payload.core  = i__2__payload[1:0];
+  assign \i__2__payload.index  = i__2__payload[10:2];
+  assign \i__2__payload.parent  = i__2__payload[19:11];
+  assign \i__2__payload.state  = i__2__payload[65:20];
+  assign \i__2__payload.state.x  = i__2__payload[34:20];
+  assign \i__2__payload.state.y  = i__2__payload[49:35];
+  assign \i__2__payload.state.theta  = i__2__payload[65:50];
+  assign \i__2__payload$13.core  = i__2__payload[1:0];
+  assign \i__2__payload$13.index  = i__2__payload[10:2];
+  assign \i__2__payload$13.parent  = i__2__payload[19:11];
+  assign \i__2__payload$13.state  = i__2__payload[65:20];
+  assign \i__2__payload$13.state.x  = i__2__payload[34:20];
+  assign \i__2__payload$13.state.y  = i__2__payload[49:35];
+  assign \i__2__payload$13.state.theta  = i__2__payload[65:50];
   assign \o__payload.core  = o__payload[1:0];
   assign \o__payload.index  = o__payload[10:2];
   assign \o__payload.parent  = o__payload[19:11];
@@ -92631,538 +92403,64 @@ module \rrt_axi.system.network.tree.f0_0 (rst, i__ready, o__payload, r_en, \soft
   assign \o__payload.state.x  = o__payload[34:20];
   assign \o__payload.state.y  = o__payload[49:35];
   assign \o__payload.state.theta  = o__payload[65:50];
+  assign \o__payload$19.core  = o__payload[1:0];
+  assign \o__payload$19.index  = o__payload[10:2];
+  assign \o__payload$19.parent  = o__payload[19:11];
+  assign \o__payload$19.state  = o__payload[65:20];
+  assign \o__payload$19.state.x  = o__payload[34:20];
+  assign \o__payload$19.state.y  = o__payload[49:35];
+  assign \o__payload$19.state.theta  = o__payload[65:50];
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.network.tree.f0_0.fifo (rst, w_rdy, w_level, r_data, r_en, \soft , w_en, w_port__data, r_rdy, clk);
+module \rrt_axi.system.network.tree.p0_0 (rst, o__ready, i__0__ready, i__1__ready, i__2__ready, \soft , o__valid, o__payload, i__0__payload, i__0__valid, i__1__payload, i__1__valid, i__2__payload, i__2__valid, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$38  = 0;
   input rst;
   wire rst;
-  output w_rdy;
-  wire w_rdy;
-  output [4:0] w_level;
-  wire [4:0] w_level;
-  output [65:0] r_data;
-  wire [65:0] r_data;
-  input r_en;
-  wire r_en;
-  input \soft ;
-  wire \soft ;
-  input w_en;
-  wire w_en;
-  input [65:0] w_port__data;
-  wire [65:0] w_port__data;
-  output r_rdy;
-  reg r_rdy = 1'h0;
-  input clk;
-  wire clk;
-  wire \$1 ;
-  wire \$10 ;
-  wire [4:0] \$11 ;
-  wire [4:0] \$12 ;
-  wire \$13 ;
-  wire \$14 ;
-  wire \$15 ;
-  wire \$16 ;
-  wire \$17 ;
-  wire \$18 ;
-  wire [4:0] \$19 ;
-  wire \$2 ;
-  wire \$20 ;
-  wire \$21 ;
-  wire \$22 ;
-  wire \$23 ;
-  wire \$24 ;
-  wire \$25 ;
-  wire [4:0] \$26 ;
-  wire \$27 ;
-  wire \$28 ;
-  wire \$29 ;
-  wire \$3 ;
-  reg [3:0] \$30 ;
-  reg [3:0] \$31 ;
-  reg [3:0] \$32 ;
-  reg \$33 ;
-  wire \$4 ;
-  wire [4:0] \$5 ;
-  wire [4:0] \$6 ;
-  wire \$7 ;
-  wire \$8 ;
-  wire \$9 ;
-  (* init = 4'h0 *)
-  wire [3:0] consume;
-  reg [3:0] inner_level = 4'h0;
-  wire inner_r_rdy;
-  wire [4:0] level;
-  (* init = 4'h0 *)
-  wire [3:0] produce;
-  wire [4:0] r_level;
-  reg [3:0] r_port__addr = 4'h0;
-  wire [65:0] r_port__data;
-  wire r_port__en;
-  wire [65:0] w_data;
-  reg [3:0] w_port__addr = 4'h0;
-  wire w_port__en;
-  reg [65:0] storage [14:0];
-  initial begin
-    storage[0] = 66'h00000000000000000;
-    storage[1] = 66'h00000000000000000;
-    storage[2] = 66'h00000000000000000;
-    storage[3] = 66'h00000000000000000;
-    storage[4] = 66'h00000000000000000;
-    storage[5] = 66'h00000000000000000;
-    storage[6] = 66'h00000000000000000;
-    storage[7] = 66'h00000000000000000;
-    storage[8] = 66'h00000000000000000;
-    storage[9] = 66'h00000000000000000;
-    storage[10] = 66'h00000000000000000;
-    storage[11] = 66'h00000000000000000;
-    storage[12] = 66'h00000000000000000;
-    storage[13] = 66'h00000000000000000;
-    storage[14] = 66'h00000000000000000;
-  end
-  always @(posedge clk) begin
-    if (w_port__en)
-      storage[w_port__addr] <= w_port__data;
-  end
-  reg [65:0] _0_;
-  always @(posedge clk) begin
-    if (r_port__en) begin
-      _0_ <= storage[r_port__addr];
-    end
-  end
-  assign r_data = _0_;
-  assign w_rdy = inner_level != 4'hf;
-  assign inner_r_rdy = | inner_level;
-  assign w_port__en = w_rdy & w_en;
-  assign \$1  = ~ r_rdy;
-  assign \$2  = \$1  | r_en;
-  assign r_port__en = inner_r_rdy & \$2 ;
-  assign w_level = inner_level + r_rdy;
-  assign \$3  = w_rdy & w_en;
-  assign \$4  = w_port__addr == 4'he;
-  assign \$5  = w_port__addr + 1'h1;
-  assign \$6  = \$4  ? 5'h00 : \$5 ;
-  assign \$7  = ~ r_rdy;
-  assign \$8  = \$7  | r_en;
-  assign \$9  = inner_r_rdy & \$8 ;
-  assign \$10  = r_port__addr == 4'he;
-  assign \$11  = r_port__addr + 1'h1;
-  assign \$12  = \$10  ? 5'h00 : \$11 ;
-  assign \$13  = w_rdy & w_en;
-  assign \$14  = ~ r_rdy;
-  assign \$15  = \$14  | r_en;
-  assign \$16  = inner_r_rdy & \$15 ;
-  assign \$17  = ~ \$16 ;
-  assign \$18  = \$13  & \$17 ;
-  assign \$19  = inner_level + 1'h1;
-  assign \$20  = ~ r_rdy;
-  assign \$21  = \$20  | r_en;
-  assign \$22  = inner_r_rdy & \$21 ;
-  assign \$23  = w_rdy & w_en;
-  assign \$24  = ~ \$23 ;
-  assign \$25  = \$22  & \$24 ;
-  assign \$26  = inner_level - 1'h1;
-  assign \$27  = ~ r_rdy;
-  assign \$28  = \$27  | r_en;
-  assign \$29  = inner_r_rdy & \$28 ;
-  always @(posedge clk)
-    w_port__addr <= \$30 ;
-  always @(posedge clk)
-    r_port__addr <= \$31 ;
-  always @(posedge clk)
-    inner_level <= \$32 ;
-  always @(posedge clk)
-    r_rdy <= \$33 ;
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$38 ) begin end
-    \$30  = w_port__addr;
-    if (\$3 ) begin
-      \$30  = \$6 [3:0];
-    end
-    if (\soft ) begin
-      \$30  = 4'h0;
-    end
-    if (rst) begin
-      \$30  = 4'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$38 ) begin end
-    \$31  = r_port__addr;
-    if (\$9 ) begin
-      \$31  = \$12 [3:0];
-    end
-    if (\soft ) begin
-      \$31  = 4'h0;
-    end
-    if (rst) begin
-      \$31  = 4'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$38 ) begin end
-    \$32  = inner_level;
-    if (\$18 ) begin
-      \$32  = \$19 [3:0];
-    end
-    if (\$25 ) begin
-      \$32  = \$26 [3:0];
-    end
-    if (\soft ) begin
-      \$32  = 4'h0;
-    end
-    if (rst) begin
-      \$32  = 4'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$38 ) begin end
-    \$33  = r_rdy;
-    if (\$29 ) begin
-      \$33  = 1'h1;
-    end else if (r_en) begin
-      \$33  = 1'h0;
-    end
-    if (\soft ) begin
-      \$33  = 1'h0;
-    end
-    if (rst) begin
-      \$33  = 1'h0;
-    end
-  end
-  assign level = w_level;
-  assign r_level = w_level;
-  assign produce = w_port__addr;
-  assign w_data = w_port__data;
-  assign consume = r_port__addr;
-  assign r_port__data = r_data;
-endmodule
-
-(* generator = "Amaranth" *)
-module \rrt_axi.system.network.tree.f1_0 (rst, r_en, i__ready, o__payload, \soft , w_en, w_data, o__valid, clk);
-  input rst;
-  wire rst;
-  input r_en;
-  wire r_en;
-  output i__ready;
-  wire i__ready;
-  output [65:0] o__payload;
-  wire [65:0] o__payload;
-  input \soft ;
-  wire \soft ;
-  input w_en;
-  wire w_en;
-  input [65:0] w_data;
-  wire [65:0] w_data;
-  output o__valid;
-  wire o__valid;
-  input clk;
-  wire clk;
-  wire [65:0] i__payload;
-  wire [1:0] \i__payload.core ;
-  wire [8:0] \i__payload.index ;
-  wire [8:0] \i__payload.parent ;
-  wire [45:0] \i__payload.state ;
-  wire signed [15:0] \i__payload.state.theta ;
-  wire [14:0] \i__payload.state.x ;
-  wire [14:0] \i__payload.state.y ;
-  wire i__valid;
-  wire [4:0] level;
-  wire [4:0] \level$13 ;
-  wire [1:0] \o__payload.core ;
-  wire [8:0] \o__payload.index ;
-  wire [8:0] \o__payload.parent ;
-  wire [45:0] \o__payload.state ;
-  wire signed [15:0] \o__payload.state.theta ;
-  wire [14:0] \o__payload.state.x ;
-  wire [14:0] \o__payload.state.y ;
-  wire o__ready;
-  wire [65:0] r_data;
-  wire r_rdy;
-  wire w_rdy;
-  \rrt_axi.system.network.tree.f1_0.fifo  fifo (
-    .clk(clk),
-    .r_data(o__payload),
-    .r_en(r_en),
-    .r_rdy(o__valid),
-    .rst(rst),
-    .\soft (\soft ),
-    .w_en(w_en),
-    .w_level(level),
-    .w_port__data(w_data),
-    .w_rdy(i__ready)
-  );
-  assign i__payload = w_data;
-  assign i__valid = w_en;
-  assign w_rdy = i__ready;
-  assign r_data = o__payload;
-  assign r_rdy = o__valid;
-  assign o__ready = r_en;
-  assign \level$13  = level;
-  assign \i__payload.core  = w_data[1:0];
-  assign \i__payload.index  = w_data[10:2];
-  assign \i__payload.parent  = w_data[19:11];
-  assign \i__payload.state  = w_data[65:20];
-  assign \i__payload.state.x  = w_data[34:20];
-  assign \i__payload.state.y  = w_data[49:35];
-  assign \i__payload.state.theta  = w_data[65:50];
-  assign \o__payload.core  = o__payload[1:0];
-  assign \o__payload.index  = o__payload[10:2];
-  assign \o__payload.parent  = o__payload[19:11];
-  assign \o__payload.state  = o__payload[65:20];
-  assign \o__payload.state.x  = o__payload[34:20];
-  assign \o__payload.state.y  = o__payload[49:35];
-  assign \o__payload.state.theta  = o__payload[65:50];
-endmodule
-
-(* generator = "Amaranth" *)
-module \rrt_axi.system.network.tree.f1_0.fifo (rst, r_en, w_rdy, w_level, r_data, \soft , w_en, w_port__data, r_rdy, clk);
-  reg \$auto$verilog_backend.cc:2542:dump_module$39  = 0;
-  input rst;
-  wire rst;
-  input r_en;
-  wire r_en;
-  output w_rdy;
-  wire w_rdy;
-  output [4:0] w_level;
-  wire [4:0] w_level;
-  output [65:0] r_data;
-  wire [65:0] r_data;
-  input \soft ;
-  wire \soft ;
-  input w_en;
-  wire w_en;
-  input [65:0] w_port__data;
-  wire [65:0] w_port__data;
-  output r_rdy;
-  reg r_rdy = 1'h0;
-  input clk;
-  wire clk;
-  wire \$1 ;
-  wire \$10 ;
-  wire [4:0] \$11 ;
-  wire [4:0] \$12 ;
-  wire \$13 ;
-  wire \$14 ;
-  wire \$15 ;
-  wire \$16 ;
-  wire \$17 ;
-  wire \$18 ;
-  wire [4:0] \$19 ;
-  wire \$2 ;
-  wire \$20 ;
-  wire \$21 ;
-  wire \$22 ;
-  wire \$23 ;
-  wire \$24 ;
-  wire \$25 ;
-  wire [4:0] \$26 ;
-  wire \$27 ;
-  wire \$28 ;
-  wire \$29 ;
-  wire \$3 ;
-  reg [3:0] \$30 ;
-  reg [3:0] \$31 ;
-  reg [3:0] \$32 ;
-  reg \$33 ;
-  wire \$4 ;
-  wire [4:0] \$5 ;
-  wire [4:0] \$6 ;
-  wire \$7 ;
-  wire \$8 ;
-  wire \$9 ;
-  (* init = 4'h0 *)
-  wire [3:0] consume;
-  reg [3:0] inner_level = 4'h0;
-  wire inner_r_rdy;
-  wire [4:0] level;
-  (* init = 4'h0 *)
-  wire [3:0] produce;
-  wire [4:0] r_level;
-  reg [3:0] r_port__addr = 4'h0;
-  wire [65:0] r_port__data;
-  wire r_port__en;
-  wire [65:0] w_data;
-  reg [3:0] w_port__addr = 4'h0;
-  wire w_port__en;
-  reg [65:0] storage [14:0];
-  initial begin
-    storage[0] = 66'h00000000000000000;
-    storage[1] = 66'h00000000000000000;
-    storage[2] = 66'h00000000000000000;
-    storage[3] = 66'h00000000000000000;
-    storage[4] = 66'h00000000000000000;
-    storage[5] = 66'h00000000000000000;
-    storage[6] = 66'h00000000000000000;
-    storage[7] = 66'h00000000000000000;
-    storage[8] = 66'h00000000000000000;
-    storage[9] = 66'h00000000000000000;
-    storage[10] = 66'h00000000000000000;
-    storage[11] = 66'h00000000000000000;
-    storage[12] = 66'h00000000000000000;
-    storage[13] = 66'h00000000000000000;
-    storage[14] = 66'h00000000000000000;
-  end
-  always @(posedge clk) begin
-    if (w_port__en)
-      storage[w_port__addr] <= w_port__data;
-  end
-  reg [65:0] _0_;
-  always @(posedge clk) begin
-    if (r_port__en) begin
-      _0_ <= storage[r_port__addr];
-    end
-  end
-  assign r_data = _0_;
-  assign w_rdy = inner_level != 4'hf;
-  assign inner_r_rdy = | inner_level;
-  assign w_port__en = w_rdy & w_en;
-  assign \$1  = ~ r_rdy;
-  assign \$2  = \$1  | r_en;
-  assign r_port__en = inner_r_rdy & \$2 ;
-  assign w_level = inner_level + r_rdy;
-  assign \$3  = w_rdy & w_en;
-  assign \$4  = w_port__addr == 4'he;
-  assign \$5  = w_port__addr + 1'h1;
-  assign \$6  = \$4  ? 5'h00 : \$5 ;
-  assign \$7  = ~ r_rdy;
-  assign \$8  = \$7  | r_en;
-  assign \$9  = inner_r_rdy & \$8 ;
-  assign \$10  = r_port__addr == 4'he;
-  assign \$11  = r_port__addr + 1'h1;
-  assign \$12  = \$10  ? 5'h00 : \$11 ;
-  assign \$13  = w_rdy & w_en;
-  assign \$14  = ~ r_rdy;
-  assign \$15  = \$14  | r_en;
-  assign \$16  = inner_r_rdy & \$15 ;
-  assign \$17  = ~ \$16 ;
-  assign \$18  = \$13  & \$17 ;
-  assign \$19  = inner_level + 1'h1;
-  assign \$20  = ~ r_rdy;
-  assign \$21  = \$20  | r_en;
-  assign \$22  = inner_r_rdy & \$21 ;
-  assign \$23  = w_rdy & w_en;
-  assign \$24  = ~ \$23 ;
-  assign \$25  = \$22  & \$24 ;
-  assign \$26  = inner_level - 1'h1;
-  assign \$27  = ~ r_rdy;
-  assign \$28  = \$27  | r_en;
-  assign \$29  = inner_r_rdy & \$28 ;
-  always @(posedge clk)
-    w_port__addr <= \$30 ;
-  always @(posedge clk)
-    r_port__addr <= \$31 ;
-  always @(posedge clk)
-    inner_level <= \$32 ;
-  always @(posedge clk)
-    r_rdy <= \$33 ;
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$39 ) begin end
-    \$30  = w_port__addr;
-    if (\$3 ) begin
-      \$30  = \$6 [3:0];
-    end
-    if (\soft ) begin
-      \$30  = 4'h0;
-    end
-    if (rst) begin
-      \$30  = 4'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$39 ) begin end
-    \$31  = r_port__addr;
-    if (\$9 ) begin
-      \$31  = \$12 [3:0];
-    end
-    if (\soft ) begin
-      \$31  = 4'h0;
-    end
-    if (rst) begin
-      \$31  = 4'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$39 ) begin end
-    \$32  = inner_level;
-    if (\$18 ) begin
-      \$32  = \$19 [3:0];
-    end
-    if (\$25 ) begin
-      \$32  = \$26 [3:0];
-    end
-    if (\soft ) begin
-      \$32  = 4'h0;
-    end
-    if (rst) begin
-      \$32  = 4'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$39 ) begin end
-    \$33  = r_rdy;
-    if (\$29 ) begin
-      \$33  = 1'h1;
-    end else if (r_en) begin
-      \$33  = 1'h0;
-    end
-    if (\soft ) begin
-      \$33  = 1'h0;
-    end
-    if (rst) begin
-      \$33  = 1'h0;
-    end
-  end
-  assign level = w_level;
-  assign r_level = w_level;
-  assign produce = w_port__addr;
-  assign w_data = w_port__data;
-  assign consume = r_port__addr;
-  assign r_port__data = r_data;
-endmodule
-
-(* generator = "Amaranth" *)
-module \rrt_axi.system.network.tree.p0_0 (rst, a__ready, b__ready, o__ready, \soft , o__valid, o__payload, a__payload, a__valid, b__payload, b__valid, clk);
-  reg \$auto$verilog_backend.cc:2542:dump_module$40  = 0;
-  input rst;
-  wire rst;
-  output a__ready;
-  wire a__ready;
-  output b__ready;
-  wire b__ready;
   input o__ready;
   wire o__ready;
+  output i__0__ready;
+  wire i__0__ready;
+  output i__1__ready;
+  wire i__1__ready;
+  output i__2__ready;
+  wire i__2__ready;
   input \soft ;
   wire \soft ;
   output o__valid;
   reg o__valid = 1'h0;
   output [65:0] o__payload;
   reg [65:0] o__payload = 66'h00000000000000000;
-  input [65:0] a__payload;
-  wire [65:0] a__payload;
-  input a__valid;
-  wire a__valid;
-  input [65:0] b__payload;
-  wire [65:0] b__payload;
-  input b__valid;
-  wire b__valid;
+  input [65:0] i__0__payload;
+  wire [65:0] i__0__payload;
+  input i__0__valid;
+  wire i__0__valid;
+  input [65:0] i__1__payload;
+  wire [65:0] i__1__payload;
+  input i__1__valid;
+  wire i__1__valid;
+  input [65:0] i__2__payload;
+  wire [65:0] i__2__payload;
+  input i__2__valid;
+  wire i__2__valid;
   input clk;
   wire clk;
   wire \$1 ;
   wire \$10 ;
   wire \$11 ;
   wire \$12 ;
-  wire \$13 ;
+  reg \$13 ;
   wire \$14 ;
-  wire [65:0] \$15 ;
+  reg [65:0] \$15 ;
   wire \$16 ;
   wire \$17 ;
   wire \$18 ;
-  reg \$19 ;
+  wire [2:0] \$19 ;
   wire \$2 ;
-  reg [65:0] \$20 ;
+  wire [2:0] \$20 ;
   reg \$21 ;
+  reg [65:0] \$22 ;
+  reg [1:0] \$23 ;
   wire \$3 ;
   wire \$4 ;
   wire \$5 ;
@@ -93170,20 +92468,27 @@ module \rrt_axi.system.network.tree.p0_0 (rst, a__ready, b__ready, o__ready, \so
   wire \$7 ;
   wire \$8 ;
   wire \$9 ;
-  wire [1:0] \a__payload.core ;
-  wire [8:0] \a__payload.index ;
-  wire [8:0] \a__payload.parent ;
-  wire [45:0] \a__payload.state ;
-  wire signed [15:0] \a__payload.state.theta ;
-  wire [14:0] \a__payload.state.x ;
-  wire [14:0] \a__payload.state.y ;
-  wire [1:0] \b__payload.core ;
-  wire [8:0] \b__payload.index ;
-  wire [8:0] \b__payload.parent ;
-  wire [45:0] \b__payload.state ;
-  wire signed [15:0] \b__payload.state.theta ;
-  wire [14:0] \b__payload.state.x ;
-  wire [14:0] \b__payload.state.y ;
+  wire [1:0] \i__0__payload.core ;
+  wire [8:0] \i__0__payload.index ;
+  wire [8:0] \i__0__payload.parent ;
+  wire [45:0] \i__0__payload.state ;
+  wire signed [15:0] \i__0__payload.state.theta ;
+  wire [14:0] \i__0__payload.state.x ;
+  wire [14:0] \i__0__payload.state.y ;
+  wire [1:0] \i__1__payload.core ;
+  wire [8:0] \i__1__payload.index ;
+  wire [8:0] \i__1__payload.parent ;
+  wire [45:0] \i__1__payload.state ;
+  wire signed [15:0] \i__1__payload.state.theta ;
+  wire [14:0] \i__1__payload.state.x ;
+  wire [14:0] \i__1__payload.state.y ;
+  wire [1:0] \i__2__payload.core ;
+  wire [8:0] \i__2__payload.index ;
+  wire [8:0] \i__2__payload.parent ;
+  wire [45:0] \i__2__payload.state ;
+  wire signed [15:0] \i__2__payload.state.theta ;
+  wire [14:0] \i__2__payload.state.x ;
+  wire [14:0] \i__2__payload.state.y ;
   wire [1:0] \o__payload.core ;
   wire [8:0] \o__payload.index ;
   wire [8:0] \o__payload.parent ;
@@ -93191,73 +92496,98 @@ module \rrt_axi.system.network.tree.p0_0 (rst, a__ready, b__ready, o__ready, \so
   wire signed [15:0] \o__payload.state.theta ;
   wire [14:0] \o__payload.state.x ;
   wire [14:0] \o__payload.state.y ;
-  reg turn = 1'h0;
+  reg [1:0] turn = 2'h0;
   assign \$1  = ~ o__valid;
   assign \$2  = \$1  | o__ready;
-  assign \$3  = turn ? b__valid : a__valid;
-  assign \$4  = \$2  & \$3 ;
-  assign \$5  = ~ turn;
-  assign a__ready = \$4  & \$5 ;
-  assign \$6  = ~ o__valid;
-  assign \$7  = \$6  | o__ready;
-  assign \$8  = turn ? b__valid : a__valid;
-  assign \$9  = \$7  & \$8 ;
-  assign b__ready = \$9  & turn;
+  assign \$3  = ! turn;
+  assign i__0__ready = \$2  & \$3 ;
+  assign \$4  = ~ o__valid;
+  assign \$5  = \$4  | o__ready;
+  assign \$6  = turn == 1'h1;
+  assign i__1__ready = \$5  & \$6 ;
+  assign \$7  = ~ o__valid;
+  assign \$8  = \$7  | o__ready;
+  assign \$9  = turn == 2'h2;
+  assign i__2__ready = \$8  & \$9 ;
   assign \$10  = o__valid & o__ready;
   assign \$11  = ~ o__valid;
   assign \$12  = \$11  | o__ready;
-  assign \$13  = turn ? b__valid : a__valid;
   assign \$14  = \$12  & \$13 ;
-  assign \$15  = turn ? b__payload : a__payload;
   assign \$16  = ~ o__valid;
   assign \$17  = \$16  | o__ready;
-  assign \$18  = ~ turn;
+  assign \$18  = turn == 2'h2;
+  assign \$19  = turn + 1'h1;
+  assign \$20  = \$18  ? 3'h0 : \$19 ;
   always @(posedge clk)
-    o__valid <= \$19 ;
+    o__valid <= \$21 ;
   always @(posedge clk)
-    o__payload <= \$20 ;
+    o__payload <= \$22 ;
   always @(posedge clk)
-    turn <= \$21 ;
+    turn <= \$23 ;
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$40 ) begin end
-    \$19  = o__valid;
+    if (\$auto$verilog_backend.cc:2542:dump_module$38 ) begin end
+    \$13  = 1'h0;
+    casez (turn)
+      2'h0:
+          \$13  = i__0__valid;
+      2'h1:
+          \$13  = i__1__valid;
+      2'h2:
+          \$13  = i__2__valid;
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$38 ) begin end
+    \$15  = 66'h00000000000000000;
+    casez (turn)
+      2'h0:
+          \$15  = i__0__payload;
+      2'h1:
+          \$15  = i__1__payload;
+      2'h2:
+          \$15  = i__2__payload;
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$38 ) begin end
+    \$21  = o__valid;
     if (\$10 ) begin
-      \$19  = 1'h0;
+      \$21  = 1'h0;
     end
     if (\$14 ) begin
-      \$19  = 1'h1;
+      \$21  = 1'h1;
     end
     if (\soft ) begin
-      \$19  = 1'h0;
+      \$21  = 1'h0;
     end
     if (rst) begin
-      \$19  = 1'h0;
+      \$21  = 1'h0;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$40 ) begin end
-    \$20  = o__payload;
+    if (\$auto$verilog_backend.cc:2542:dump_module$38 ) begin end
+    \$22  = o__payload;
     if (\$14 ) begin
-      \$20  = \$15 ;
+      \$22  = \$15 ;
     end
     if (\soft ) begin
-      \$20  = 66'h00000000000000000;
+      \$22  = 66'h00000000000000000;
     end
     if (rst) begin
-      \$20  = 66'h00000000000000000;
+      \$22  = 66'h00000000000000000;
     end
   end
   always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$40 ) begin end
-    \$21  = turn;
+    if (\$auto$verilog_backend.cc:2542:dump_module$38 ) begin end
+    \$23  = turn;
     if (\$17 ) begin
-      \$21  = \$18 ;
+      \$23  = \$20 [1:0];
     end
     if (\soft ) begin
-      \$21  = 1'h0;
+      \$23  = 2'h0;
     end
     if (rst) begin
-      \$21  = 1'h0;
+      \$23  = 2'h0;
     end
   end
   assign \o__payload.core  = o__payload[1:0];
@@ -93267,179 +92597,25 @@ module \rrt_axi.system.network.tree.p0_0 (rst, a__ready, b__ready, o__ready, \so
   assign \o__payload.state.x  = o__payload[34:20];
   assign \o__payload.state.y  = o__payload[49:35];
   assign \o__payload.state.theta  = o__payload[65:50];
-  assign \a__payload.core  = a__payload[1:0];
-  assign \a__payload.index  = a__payload[10:2];
-  assign \a__payload.parent  = a__payload[19:11];
-  assign \a__payload.state  = a__payload[65:20];
-  assign \a__payload.state.x  = a__payload[34:20];
-  assign \a__payload.state.y  = a__payload[49:35];
-  assign \a__payload.state.theta  = a__payload[65:50];
-  assign \b__payload.core  = b__payload[1:0];
-  assign \b__payload.index  = b__payload[10:2];
-  assign \b__payload.parent  = b__payload[19:11];
-  assign \b__payload.state  = b__payload[65:20];
-  assign \b__payload.state.x  = b__payload[34:20];
-  assign \b__payload.state.y  = b__payload[49:35];
-  assign \b__payload.state.theta  = b__payload[65:50];
-endmodule
-
-(* generator = "Amaranth" *)
-module \rrt_axi.system.network.tree.p1_0 (rst, a__payload, a__ready, b__ready, o__ready, \soft , a__valid, o__valid, o__payload, b__payload, b__valid, clk);
-  reg \$auto$verilog_backend.cc:2542:dump_module$41  = 0;
-  input rst;
-  wire rst;
-  input [65:0] a__payload;
-  wire [65:0] a__payload;
-  output a__ready;
-  wire a__ready;
-  output b__ready;
-  wire b__ready;
-  input o__ready;
-  wire o__ready;
-  input \soft ;
-  wire \soft ;
-  input a__valid;
-  wire a__valid;
-  output o__valid;
-  reg o__valid = 1'h0;
-  output [65:0] o__payload;
-  reg [65:0] o__payload = 66'h00000000000000000;
-  input [65:0] b__payload;
-  wire [65:0] b__payload;
-  input b__valid;
-  wire b__valid;
-  input clk;
-  wire clk;
-  wire \$1 ;
-  wire \$10 ;
-  wire \$11 ;
-  wire \$12 ;
-  wire \$13 ;
-  wire \$14 ;
-  wire [65:0] \$15 ;
-  wire \$16 ;
-  wire \$17 ;
-  wire \$18 ;
-  reg \$19 ;
-  wire \$2 ;
-  reg [65:0] \$20 ;
-  reg \$21 ;
-  wire \$3 ;
-  wire \$4 ;
-  wire \$5 ;
-  wire \$6 ;
-  wire \$7 ;
-  wire \$8 ;
-  wire \$9 ;
-  wire [1:0] \a__payload.core ;
-  wire [8:0] \a__payload.index ;
-  wire [8:0] \a__payload.parent ;
-  wire [45:0] \a__payload.state ;
-  wire signed [15:0] \a__payload.state.theta ;
-  wire [14:0] \a__payload.state.x ;
-  wire [14:0] \a__payload.state.y ;
-  wire [1:0] \b__payload.core ;
-  wire [8:0] \b__payload.index ;
-  wire [8:0] \b__payload.parent ;
-  wire [45:0] \b__payload.state ;
-  wire signed [15:0] \b__payload.state.theta ;
-  wire [14:0] \b__payload.state.x ;
-  wire [14:0] \b__payload.state.y ;
-  wire [1:0] \o__payload.core ;
-  wire [8:0] \o__payload.index ;
-  wire [8:0] \o__payload.parent ;
-  wire [45:0] \o__payload.state ;
-  wire signed [15:0] \o__payload.state.theta ;
-  wire [14:0] \o__payload.state.x ;
-  wire [14:0] \o__payload.state.y ;
-  reg turn = 1'h0;
-  assign \$1  = ~ o__valid;
-  assign \$2  = \$1  | o__ready;
-  assign \$3  = turn ? b__valid : a__valid;
-  assign \$4  = \$2  & \$3 ;
-  assign \$5  = ~ turn;
-  assign a__ready = \$4  & \$5 ;
-  assign \$6  = ~ o__valid;
-  assign \$7  = \$6  | o__ready;
-  assign \$8  = turn ? b__valid : a__valid;
-  assign \$9  = \$7  & \$8 ;
-  assign b__ready = \$9  & turn;
-  assign \$10  = o__valid & o__ready;
-  assign \$11  = ~ o__valid;
-  assign \$12  = \$11  | o__ready;
-  assign \$13  = turn ? b__valid : a__valid;
-  assign \$14  = \$12  & \$13 ;
-  assign \$15  = turn ? b__payload : a__payload;
-  assign \$16  = ~ o__valid;
-  assign \$17  = \$16  | o__ready;
-  assign \$18  = ~ turn;
-  always @(posedge clk)
-    o__valid <= \$19 ;
-  always @(posedge clk)
-    o__payload <= \$20 ;
-  always @(posedge clk)
-    turn <= \$21 ;
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
-    \$19  = o__valid;
-    if (\$10 ) begin
-      \$19  = 1'h0;
-    end
-    if (\$14 ) begin
-      \$19  = 1'h1;
-    end
-    if (\soft ) begin
-      \$19  = 1'h0;
-    end
-    if (rst) begin
-      \$19  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
-    \$20  = o__payload;
-    if (\$14 ) begin
-      \$20  = \$15 ;
-    end
-    if (\soft ) begin
-      \$20  = 66'h00000000000000000;
-    end
-    if (rst) begin
-      \$20  = 66'h00000000000000000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$41 ) begin end
-    \$21  = turn;
-    if (\$17 ) begin
-      \$21  = \$18 ;
-    end
-    if (\soft ) begin
-      \$21  = 1'h0;
-    end
-    if (rst) begin
-      \$21  = 1'h0;
-    end
-  end
-  assign \o__payload.core  = o__payload[1:0];
-  assign \o__payload.index  = o__payload[10:2];
-  assign \o__payload.parent  = o__payload[19:11];
-  assign \o__payload.state  = o__payload[65:20];
-  assign \o__payload.state.x  = o__payload[34:20];
-  assign \o__payload.state.y  = o__payload[49:35];
-  assign \o__payload.state.theta  = o__payload[65:50];
-  assign \a__payload.core  = a__payload[1:0];
-  assign \a__payload.index  = a__payload[10:2];
-  assign \a__payload.parent  = a__payload[19:11];
-  assign \a__payload.state  = a__payload[65:20];
-  assign \a__payload.state.x  = a__payload[34:20];
-  assign \a__payload.state.y  = a__payload[49:35];
-  assign \a__payload.state.theta  = a__payload[65:50];
-  assign \b__payload.core  = b__payload[1:0];
-  assign \b__payload.index  = b__payload[10:2];
-  assign \b__payload.parent  = b__payload[19:11];
-  assign \b__payload.state  = b__payload[65:20];
-  assign \b__payload.state.x  = b__payload[34:20];
-  assign \b__payload.state.y  = b__payload[49:35];
-  assign \b__payload.state.theta  = b__payload[65:50];
+  assign \i__0__payload.core  = i__0__payload[1:0];
+  assign \i__0__payload.index  = i__0__payload[10:2];
+  assign \i__0__payload.parent  = i__0__payload[19:11];
+  assign \i__0__payload.state  = i__0__payload[65:20];
+  assign \i__0__payload.state.x  = i__0__payload[34:20];
+  assign \i__0__payload.state.y  = i__0__payload[49:35];
+  assign \i__0__payload.state.theta  = i__0__payload[65:50];
+  assign \i__1__payload.core  = i__1__payload[1:0];
+  assign \i__1__payload.index  = i__1__payload[10:2];
+  assign \i__1__payload.parent  = i__1__payload[19:11];
+  assign \i__1__payload.state  = i__1__payload[65:20];
+  assign \i__1__payload.state.x  = i__1__payload[34:20];
+  assign \i__1__payload.state.y  = i__1__payload[49:35];
+  assign \i__1__payload.state.theta  = i__1__payload[65:50];
+  assign \i__2__payload.core  = i__2__payload[1:0];
+  assign \i__2__payload.index  = i__2__payload[10:2];
+  assign \i__2__payload.parent  = i__2__payload[19:11];
+  assign \i__2__payload.state  = i__2__payload[65:20];
+  assign \i__2__payload.state.x  = i__2__payload[34:20];
+  assign \i__2__payload.state.y  = i__2__payload[49:35];
+  assign \i__2__payload.state.theta  = i__2__payload[65:50];
 endmodule
