@@ -179,9 +179,13 @@ def core_resources(scenario, *, unroll=DEFAULT_UNROLL, core=0, progress=None):
 
 def core_stamps(scenario, *, simulator="verilator", unroll=DEFAULT_UNROLL, progress=None):
     """Every core of ``scenario``'s plan run alone on the free-running harness: a list (one per
-    core) of the cycles after start at which it emits its records, up to twice its share of the
-    target (``ceil(nodes / n)``) or its capacity: what :mod:`hybrid_rrt.planning.throughput`
-    predicts from. One build per core (a core's box grid and id are built in)."""
+    core) of the cycles at which it emits its records, up to twice its share of the target
+    (``ceil(nodes / n)``) or its capacity: what :mod:`hybrid_rrt.planning.throughput` predicts
+    from. One build per core (a core's box grid and id are built in).
+
+    The cycles count from the core's root record, which is cycle 0: alone, a core clears its
+    box table after ``start`` (one cycle per head entry) and only then emits its root, whereas
+    a system clears the tables while it settles, before ``start``."""
     plan = scenario.plan()
     share = -(-scenario.nodes // scenario.n)
     out = []
@@ -198,7 +202,7 @@ def core_stamps(scenario, *, simulator="verilator", unroll=DEFAULT_UNROLL, progr
             window=1 << 20,
             keep_stamps=True,
         )
-        out.append(r["stamps"])
+        out.append([t - r["stamps"][0] for t in r["stamps"]])
     return out
 
 
