@@ -9,12 +9,14 @@ from hybrid_rrt.sim import stimulus_rng
 from hybrid_rrt.sim.amsim import simulate, wait_for
 
 
-async def _op(ctx, dut, start, **inputs):
+async def _op(ctx, dut, name, **inputs):
+    """Operation ``name`` ("ins", "q" or "c": the port group) with its inputs, until ready."""
+    port = getattr(dut, name)
     for k, v in inputs.items():
-        ctx.set(getattr(dut, k), v)
-    ctx.set(getattr(dut, start), 1)
+        ctx.set(getattr(port, k), v)
+    ctx.set(port.start, 1)
     await ctx.tick()
-    ctx.set(getattr(dut, start), 0)
+    ctx.set(port.start, 0)
     return await wait_for(ctx, dut.ready)
 
 
@@ -37,7 +39,7 @@ def _scenario(
             pos = point(cluster is not None, lattice or 1)
             state = pos + tuple(rng.randrange(-25736, 25737) for _ in kin.angle_fields)
             model.insert(pos)
-            await _op(ctx, dut, "ins_start", ins_state=dict(zip(kin.fields, state)))
+            await _op(ctx, dut, "ins", state=dict(zip(kin.fields, state)))
             assert ctx.get(dut.count) == k + 1
             assert ctx.get(dut.level) == model.level, k
             assert ctx.get(dut.rebuild_nodes) == model.rebuild_reads
@@ -51,9 +53,9 @@ def _scenario(
                         else tuple(rng.randrange(-300, extent + 300) for _ in range(ndim))
                     )
                 i, d2, c = model.nearest(s)
-                await _op(ctx, dut, "q_start", q_sample=list(s))
-                assert (ctx.get(dut.r_index), ctx.get(dut.r_d2)) == (i, d2), (k, s)
-                got_state = ctx.get(dut.r_state)
+                await _op(ctx, dut, "q", sample=list(s))
+                assert (ctx.get(dut.r.index), ctx.get(dut.r.d2)) == (i, d2), (k, s)
+                got_state = ctx.get(dut.r.state)
                 assert tuple(getattr(got_state, f) for f in kin.fields[:ndim]) == model.position(i)
                 for n, (field, delta) in enumerate(
                     zip(
@@ -116,18 +118,16 @@ def test_consider_adds_a_node_to_the_last_result():
         for k in range(120):
             s = (rng.randrange(0, 8 * 256), rng.randrange(0, 8 * 256))
             if k:
-                await _op(ctx, dut, "q_start", q_sample=list(s))
+                await _op(ctx, dut, "q", sample=list(s))
             p = (rng.randrange(0, 8 * 256), rng.randrange(0, 8 * 256))
             if k % 5 == 0:
                 p = s  # the new node sits on the sample
             model.insert(p)
-            await _op(ctx, dut, "ins_start", ins_state={"x": p[0], "y": p[1], "theta": 0})
+            await _op(ctx, dut, "ins", state={"x": p[0], "y": p[1], "theta": 0})
             if k:
-                await _op(
-                    ctx, dut, "c_start", c_index=k, c_state={"x": p[0], "y": p[1], "theta": 0}
-                )
+                await _op(ctx, dut, "c", index=k, state={"x": p[0], "y": p[1], "theta": 0})
                 i, d2, _ = model.nearest(s)
-                assert (ctx.get(dut.r_index), ctx.get(dut.r_d2)) == (i, d2), k
+                assert (ctx.get(dut.r.index), ctx.get(dut.r.d2)) == (i, d2), k
 
     simulate(dut, tb)
 
@@ -136,8 +136,8 @@ def test_consider_adds_a_node_to_the_last_result():
 def test_consider_during_a_query(late):
     """A candidate taken while a query runs: the result is the search over tree + candidate.
 
-    ``late``: ``c_start`` rises only after the query may already have ended, so some requests
-    are not taken during the query (``c_taken`` low) and are done afterwards instead."""
+    ``late``: ``c.start`` rises only after the query may already have ended, so some requests
+    are not taken during the query (``c.taken`` low) and are done afterwards instead."""
     rng = stimulus_rng(22 + late, "consider during a query")
     kin = make_kinematics("differential")
     grid = BoxGrid((0, 0), 8, (8, 8))
@@ -149,34 +149,34 @@ def test_consider_during_a_query(late):
         await wait_for(ctx, dut.ready, timeout=100)
         p0 = (rng.randrange(0, 8 * 256), rng.randrange(0, 8 * 256))
         model.insert(p0)
-        await _op(ctx, dut, "ins_start", ins_state={"x": p0[0], "y": p0[1], "theta": 0})
+        await _op(ctx, dut, "ins", state={"x": p0[0], "y": p0[1], "theta": 0})
         for k in range(1, 100):
             s = (rng.randrange(0, 8 * 256), rng.randrange(0, 8 * 256))
             p = s if k % 7 == 0 else (rng.randrange(0, 8 * 256), rng.randrange(0, 8 * 256))
             model.insert(p)
-            ctx.set(dut.q_sample, list(s))
-            ctx.set(dut.q_start, 1)
+            ctx.set(dut.q.sample, list(s))
+            ctx.set(dut.q.start, 1)
             await ctx.tick()
-            ctx.set(dut.q_start, 0)
+            ctx.set(dut.q.start, 0)
             for _ in range(rng.randrange(20, 60) if late else rng.randrange(0, 12)):
                 await ctx.tick()
-            ctx.set(dut.c_index, k)
-            ctx.set(dut.c_state, {"x": p[0], "y": p[1], "theta": 0})
+            ctx.set(dut.c.index, k)
+            ctx.set(dut.c.state, {"x": p[0], "y": p[1], "theta": 0})
             was_taken = False
             if not ctx.get(dut.ready):
-                ctx.set(dut.c_start, 1)
-                while not ctx.get(dut.c_taken) and not ctx.get(dut.ready):
+                ctx.set(dut.c.start, 1)
+                while not ctx.get(dut.c.taken) and not ctx.get(dut.ready):
                     await ctx.tick()
-                was_taken = bool(ctx.get(dut.c_taken))
+                was_taken = bool(ctx.get(dut.c.taken))
                 await ctx.tick()
-                ctx.set(dut.c_start, 0)
+                ctx.set(dut.c.start, 0)
                 await wait_for(ctx, dut.ready)
             if not was_taken:  # the query had ended: consider after it
-                await _op(ctx, dut, "c_start", c_index=k)
+                await _op(ctx, dut, "c", index=k)
             taken.append(was_taken)
             i, d2, _ = model.nearest(s)
-            assert (ctx.get(dut.r_index), ctx.get(dut.r_d2)) == (i, d2), k
-            await _op(ctx, dut, "ins_start", ins_state={"x": p[0], "y": p[1], "theta": 0})
+            assert (ctx.get(dut.r.index), ctx.get(dut.r.d2)) == (i, d2), k
+            await _op(ctx, dut, "ins", state={"x": p[0], "y": p[1], "theta": 0})
 
     simulate(dut, tb)
     if late:

@@ -23,8 +23,7 @@ class Harness(wiring.Component):
         m = Module()
         m.submodules.checker = self.checker
         m.submodules.mapmem = self.mapmem
-        c, p = self.checker, self.mapmem.port0
-        m.d.comb += [p.addr.eq(c.map_addr), p.en.eq(c.map_en), c.map_data.eq(p.data)]
+        wiring.connect(m, self.checker.map, self.mapmem.port0)
         return m
 
 
@@ -54,10 +53,10 @@ def test_checker_matches_model(shape, seed):
             free, reads = check_edge(blocked, shape, p0, p1)
             ctx.set(h.checker.p0, list(p0))
             ctx.set(h.checker.p1, list(p1))
-            ctx.set(h.checker.start, 1)
+            ctx.set(h.checker.op.start, 1)
             await ctx.tick()
-            ctx.set(h.checker.start, 0)
-            await wait_for(ctx, h.checker.done)
+            ctx.set(h.checker.op.start, 0)
+            await wait_for(ctx, h.checker.op.done)
             total += reads
             assert ctx.get(h.checker.free) == free, (p0, p1)
             assert ctx.get(h.checker.reads) == total, (p0, p1)

@@ -65,10 +65,10 @@ def _check(unroll, count, seed, named=False):
         ctx.set(dut.mode, mode)
         for k, v in inputs.items():
             ctx.set(getattr(dut, k), v)
-        ctx.set(dut.start, 1)
+        ctx.set(dut.op.start, 1)
         await ctx.tick()
-        ctx.set(dut.start, 0)
-        n = await wait_for(ctx, dut.done)
+        ctx.set(dut.op.start, 0)
+        n = await wait_for(ctx, dut.op.done)
         assert n + 1 == dut.latency
 
     async def tb(ctx):

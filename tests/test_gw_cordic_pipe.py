@@ -222,10 +222,10 @@ def test_served_by_either_the_same_extension():
         for node, sample in cases:
             ctx.set(ext.node, dict(zip(kin.fields, node)))
             ctx.set(ext.sample, list(sample))
-            ctx.set(ext.start, 1)
+            ctx.set(ext.op.start, 1)
             await ctx.tick()
-            ctx.set(ext.start, 0)
-            while not ctx.get(ext.done):
+            ctx.set(ext.op.start, 0)
+            while not ctx.get(ext.op.done):
                 await ctx.tick()
             new = ctx.get(ext.new)
             assert tuple(getattr(new, f) for f in kin.fields) == kin.extend(node, sample), (

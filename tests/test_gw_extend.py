@@ -59,10 +59,15 @@ def _check(name, unroll, count, seed):
         for node, sample in cases:
             ctx.set(dut.node, dict(zip(kin.fields, node)))
             ctx.set(dut.sample, list(sample))
-            ctx.set(dut.start, 1)
+            ctx.set(dut.op.start, 1)
             await ctx.tick()
-            ctx.set(dut.start, 0)
-            await wait_for(ctx, dut.done)
+            ctx.set(dut.op.start, 0)
+            for _ in range(1000):  # the handshake: busy from the cycle after start until done
+                if ctx.get(dut.op.done):
+                    break
+                assert ctx.get(dut.op.busy), (node, sample)
+                await ctx.tick()
+            assert ctx.get(dut.op.done) and not ctx.get(dut.op.busy), (node, sample)
             got = ctx.get(dut.new)
             assert tuple(getattr(got, f) for f in kin.fields) == kin.extend(node, sample), (
                 node,

@@ -20,10 +20,10 @@ def test_serial_multiplier(a_width, b_width):
         for a, b in cases:
             ctx.set(dut.a, a)
             ctx.set(dut.b, b)
-            ctx.set(dut.start, 1)
+            ctx.set(dut.op.start, 1)
             await ctx.tick()
-            ctx.set(dut.start, 0)
-            n = await wait_for(ctx, dut.done)
+            ctx.set(dut.op.start, 0)
+            n = await wait_for(ctx, dut.op.done)
             assert n + 1 == dut.cycles
             assert ctx.get(dut.p) == a * b, (a, b)
 

@@ -16,7 +16,7 @@ Memories (``amaranth.lib.memory``):
 Operations (one at a time; ``ready`` is high between them):
 
 * **insert** a state as node ``count``: 2 cycles, then a *rebuild* when the tree reaches the
-  next level's size (3 cycles per node, as the model's ``rebuild_reads`` count). ``q_ready``
+  next level's size (3 cycles per node, as the model's ``rebuild_reads`` count). ``q.ready``
   is high when a query may start: between operations, and in an insert's second cycle when it
   needs no rebuild (the query then sees the new node);
 * **query** a sample: the search of the model, ring by ring. Within a ring a bound pipeline
@@ -25,19 +25,19 @@ Operations (one at a time; ``ready`` is high between them):
   one head or one node per cycle; a 3-stage pipeline (differences, DSP48E1 squares, sum) updates
   the best. At the end of a ring the pipelines drain and the stop test squares the ring bound on
   the bound pipeline's DSP. Reads equal the model's exactly (tests compare them);
-* **consider** a candidate node (``c_index``, position from ``c_state``; no memory read) for
+* **consider** a candidate node (``c.index``, position from ``c.state``; no memory read) for
   the query's sample through the distance pipeline with the same tie rule: a core that searched
   for the next sample while the previous one was still being extended adds the node that
   extension produced, which makes the result exactly the search over the grown tree. When idle
   after a query it takes 4 cycles (inserts may come between: they leave the result alone).
-  During a query (``c_taken`` answers ``c_start`` in the cycle it is accepted) the candidate
+  During a query (``c.taken`` answers ``c.start`` in the cycle it is accepted) the candidate
   enters the distance pipeline in the first cycle no list node does, and the query ends only
   after it: the result is the minimum over the query's nodes and the candidate, the skip and
   stop tests stay exact (a better best only prunes boxes that cannot win), only the read
-  counts then differ from a search without the candidate. ``c_index`` and ``c_state`` must be
-  held until the query ends. ``r_index`` and ``r_d2`` then include the candidate; ``r_state``
+  counts then differ from a search without the candidate. ``c.index`` and ``c.state`` must be
+  held until the query ends. ``r.index`` and ``r.d2`` then include the candidate; ``r.state``
   is the state of the best node *in the tree* (the caller holds the candidate's state and
-  picks it when ``r_index == c_index``);
+  picks it when ``r.index == c.index``);
 * **clear**: empties the tree (one cycle per head entry).
 """
 
@@ -54,7 +54,7 @@ from ..model.nearest import BoxGrid
 from .records import bits_for, position_layout, state_layout
 from .splitmem import DISTRIBUTED, SplitMemory
 
-__all__ = ["BoxTreeUnit"]
+__all__ = ["BoxTreeUnit", "InsertPort", "QueryPort", "ConsiderPort", "ResultPort"]
 
 _FIFO_DEPTH = 8
 _FIFO_SLACK = 4  # boxes that can be in flight in the bound pipeline
@@ -62,6 +62,173 @@ _FIFO_SLACK = 4  # boxes that can be in flight in the bound pipeline
 
 def _log2(n):
     return n.bit_length() - 1
+
+
+def _check_kinematics(kinematics):
+    if not isinstance(kinematics, Kinematics):
+        raise TypeError(f"Kinematics must be a Kinematics, not {kinematics!r}")
+    return kinematics
+
+
+class _TreeSignature(wiring.Signature):
+    """A port group of :class:`BoxTreeUnit`: equal when of the same class and parameters."""
+
+    _kind = ""
+
+    def __init__(self, params, members):
+        self._params = params
+        super().__init__(members)
+
+    def __eq__(self, other):
+        return type(other) is type(self) and other._params == self._params
+
+    def __hash__(self):
+        return hash((type(self), tuple(self._params.values())))
+
+    def __repr__(self):
+        args = ", ".join(f"{k}={v!r}" for k, v in self._params.items())
+        return f"{self._kind}.Signature({args})"
+
+
+class InsertPort:
+    """The insert operation of a :class:`BoxTreeUnit` (see :class:`InsertPort.Signature`)."""
+
+    class Signature(_TreeSignature):
+        """Insert a state as the next node, seen from the requester: ``start`` (a pulse while
+        the tree is ``ready``) and ``state`` (held until the tree's ``done``) out.
+
+        Parameters
+        ----------
+        kinematics : Kinematics
+            The state layout (:func:`~.records.state_layout`).
+        """
+
+        _kind = "InsertPort"
+
+        def __init__(self, kinematics):
+            kinematics = _check_kinematics(kinematics)
+            super().__init__(
+                {"kinematics": kinematics},
+                {"start": Out(1), "state": Out(state_layout(kinematics))},
+            )
+
+        @property
+        def kinematics(self):
+            return self._params["kinematics"]
+
+
+class QueryPort:
+    """The query operation of a :class:`BoxTreeUnit` (see :class:`QueryPort.Signature`)."""
+
+    class Signature(_TreeSignature):
+        """Query the nearest node to a sample, seen from the requester: ``start`` and
+        ``sample`` (taken at ``start``) out, ``ready`` in: a query may start (between
+        operations, and in an insert's last cycle when it needs no rebuild).
+
+        Parameters
+        ----------
+        dims : int
+            2 or 3 (:func:`~.records.position_layout`).
+        """
+
+        _kind = "QueryPort"
+
+        def __init__(self, dims):
+            dims = check_int(dims, "Dims")
+            if dims not in (2, 3):
+                raise ValueError(f"Dims must be 2 or 3, not {dims!r}")
+            super().__init__(
+                {"dims": dims},
+                {"start": Out(1), "sample": Out(position_layout(dims)), "ready": In(1)},
+            )
+
+        @property
+        def dims(self):
+            return self._params["dims"]
+
+
+class ConsiderPort:
+    """The consider operation of a :class:`BoxTreeUnit` (see :class:`ConsiderPort.Signature`)."""
+
+    class Signature(_TreeSignature):
+        """Consider a candidate node for the query's sample, seen from the requester:
+        ``start``, the candidate's ``index`` and ``state`` (held until the query or the
+        consider ends) out, ``taken`` in (high in the cycle the ``start`` is accepted).
+
+        Parameters
+        ----------
+        kinematics : Kinematics
+            The state layout.
+        index_bits : int
+            Width of a node index (positive).
+        """
+
+        _kind = "ConsiderPort"
+
+        def __init__(self, kinematics, index_bits):
+            kinematics = _check_kinematics(kinematics)
+            index_bits = check_int(index_bits, "Index bits", lo=1)
+            super().__init__(
+                {"kinematics": kinematics, "index_bits": index_bits},
+                {
+                    "start": Out(1),
+                    "index": Out(index_bits),
+                    "state": Out(state_layout(kinematics)),
+                    "taken": In(1),
+                },
+            )
+
+        @property
+        def kinematics(self):
+            return self._params["kinematics"]
+
+        @property
+        def index_bits(self):
+            return self._params["index_bits"]
+
+
+class ResultPort:
+    """The result of a :class:`BoxTreeUnit`'s query (see :class:`ResultPort.Signature`)."""
+
+    class Signature(_TreeSignature):
+        """The nearest node, seen from the tree (all members out): its ``index``, its squared
+        distance ``d2`` and its ``state`` (the state of the best node *in the tree*: a
+        considered candidate's state is the requester's).
+
+        Parameters
+        ----------
+        kinematics : Kinematics
+            The state layout.
+        index_bits, d2_bits : int
+            Widths of the index and the squared distance (positive).
+        """
+
+        _kind = "ResultPort"
+
+        def __init__(self, kinematics, index_bits, d2_bits):
+            kinematics = _check_kinematics(kinematics)
+            index_bits = check_int(index_bits, "Index bits", lo=1)
+            d2_bits = check_int(d2_bits, "Distance bits", lo=1)
+            super().__init__(
+                {"kinematics": kinematics, "index_bits": index_bits, "d2_bits": d2_bits},
+                {
+                    "index": Out(index_bits),
+                    "state": Out(state_layout(kinematics)),
+                    "d2": Out(d2_bits),
+                },
+            )
+
+        @property
+        def kinematics(self):
+            return self._params["kinematics"]
+
+        @property
+        def index_bits(self):
+            return self._params["index_bits"]
+
+        @property
+        def d2_bits(self):
+            return self._params["d2_bits"]
 
 
 class BoxTreeUnit(wiring.Component):
@@ -81,8 +248,25 @@ class BoxTreeUnit(wiring.Component):
         Count boxes considered, box reads, node reads, rings and rebuilt nodes (the counter
         outputs read 0 without it). The tests compare them with the model.
 
-    ``r_state`` holds the nearest node's state from the end of a query until the next insert
-    (a consider leaves it alone).
+    Members
+    -------
+    clear : In(1)
+        Empty the tree (while ``ready``).
+    ready : Out(1)
+        Between operations: an operation may start.
+    done : Out(1)
+        The operation's last cycle (a pulse).
+    count : Out, full : Out(1), level : Out
+        Nodes in the tree, ``count == capacity``, the grid level of the box lists.
+    ins : In(InsertPort.Signature(kinematics))
+    q : In(QueryPort.Signature(dims))
+    c : In(ConsiderPort.Signature(kinematics, index_bits))
+    r : Out(ResultPort.Signature(kinematics, index_bits, d2_bits))
+        The operations (one at a time, see the module docstring) and the result.
+        ``r.state`` holds the nearest node's state from the end of a query until the next
+        insert (a consider leaves it alone).
+    considered, box_reads, node_reads, rings, rebuild_nodes : Out(32)
+        The instrumented counters.
     """
 
     def __init__(
@@ -113,22 +297,14 @@ class BoxTreeUnit(wiring.Component):
             {
                 "clear": In(1),
                 "ready": Out(1),
-                "q_ready": Out(1),
                 "done": Out(1),
                 "count": Out(self._idx_bits + 1),
                 "full": Out(1),
                 "level": Out(self._tag_bits),
-                "ins_start": In(1),
-                "ins_state": In(state_layout(kinematics)),
-                "q_start": In(1),
-                "q_sample": In(position_layout(ndim)),
-                "c_start": In(1),
-                "c_index": In(self._idx_bits),
-                "c_state": In(state_layout(kinematics)),
-                "c_taken": Out(1),
-                "r_index": Out(self._idx_bits),
-                "r_state": Out(state_layout(kinematics)),
-                "r_d2": Out(d2_bits),
+                "ins": In(InsertPort.Signature(kinematics)),
+                "q": In(QueryPort.Signature(ndim)),
+                "c": In(ConsiderPort.Signature(kinematics, self._idx_bits)),
+                "r": Out(ResultPort.Signature(kinematics, self._idx_bits, d2_bits)),
                 "considered": Out(32),
                 "box_reads": Out(32),
                 "node_reads": Out(32),
@@ -344,10 +520,10 @@ class BoxTreeUnit(wiring.Component):
         r = Signal(rw)
         rB = Signal(ew + 1)  # r * B
         best_valid = Signal()
-        best_d2 = Signal(len(self.r_d2))
+        best_d2 = Signal(len(self.r.d2))
         best_idx = Signal(s.idx_bits)
         ring_best_valid = Signal()
-        ring_best = Signal(len(self.r_d2))
+        ring_best = Signal(len(self.r.d2))
 
         # Ring extent per axis (in-grid box range and the lo edge of its first box).
         rlo = [Signal(signed(rw + 1), name=f"rlo{a}") for a in range(ndim)]  # cbox - r
@@ -704,14 +880,14 @@ class BoxTreeUnit(wiring.Component):
         e1_idx, e2_idx, e3_idx = Signal(idx_bits), Signal(idx_bits), Signal(idx_bits)
         diffs = [Signal(signed(cb_bits + 2), name=f"diff{a}") for a in range(ndim)]
         squares = [Signal(2 * (cb_bits + 2), name=f"sq{a}") for a in range(ndim)]
-        d2 = Signal(len(self.r_d2))
+        d2 = Signal(len(self.r.d2))
         m.d.sync += [
             e1_valid.eq(s.d1_valid | c_data),
-            e1_idx.eq(Mux(c_data, self.c_index, s.walk_idx)),
+            e1_idx.eq(Mux(c_data, self.c.index, s.walk_idx)),
         ]
         for a, f in enumerate(s.pos_fields):
             m.d.sync += diffs[a].eq(
-                sample[a] - Mux(c_data, getattr(self.c_state, f), getattr(d_word, f))
+                sample[a] - Mux(c_data, getattr(self.c.state, f), getattr(d_word, f))
             )
         m.d.sync += [e2_valid.eq(e1_valid), e2_idx.eq(e1_idx)]
         for a in range(ndim):
@@ -735,9 +911,9 @@ class BoxTreeUnit(wiring.Component):
 
     def _result(self, m, s):
         """The outputs: the best node's word is read back from node_mem after the search."""
-        m.d.comb += [self.r_index.eq(s.best_idx), self.r_d2.eq(s.best_d2)]
+        m.d.comb += [self.r.index.eq(s.best_idx), self.r.d2.eq(s.best_d2)]
         for f in s.kin.fields:
-            m.d.comb += getattr(self.r_state, f).eq(getattr(s.d_word, f))
+            m.d.comb += getattr(self.r.state, f).eq(getattr(s.d_word, f))
 
     def _counters(self, m, s):
         """The boxes considered, box and node reads (instrumented builds only; the rings and
@@ -759,7 +935,7 @@ class BoxTreeUnit(wiring.Component):
         q_node_addr, q_node_en, bo_in = s.q_node_addr, s.q_node_en, s.bo_in
         ins_word = Signal(s.word)
         for f in s.kin.fields:
-            m.d.comb += getattr(ins_word, f).eq(getattr(self.ins_state, f))
+            m.d.comb += getattr(ins_word, f).eq(getattr(self.ins.state, f))
         sel_addr = Signal.like(bo_addr)
         rb_i = Signal(idx_bits + 1)
         rb_node_en = Signal()
@@ -783,10 +959,10 @@ class BoxTreeUnit(wiring.Component):
             m.d.comb += rb_pos[a].eq(getattr(d_word, f))
         with m.Switch(bo_src):
             with m.Case(0):
-                m.d.comb += bo_in.eq(self.q_sample)
+                m.d.comb += bo_in.eq(self.q.sample)
             with m.Case(1):
                 for a, f in enumerate(s.pos_fields):
-                    m.d.comb += bo_in[a].eq(getattr(self.ins_state, f))
+                    m.d.comb += bo_in[a].eq(getattr(self.ins.state, f))
             with m.Case(2):
                 m.d.comb += bo_in.eq(rb_pos)
 
@@ -808,8 +984,8 @@ class BoxTreeUnit(wiring.Component):
         """A candidate offered during a query (``querying``: Q_START or Q_RING) is taken at
         once and enters the distance pipeline in the first cycle no list node does."""
         querying = Signal()  # Q_START or Q_RING
-        with m.If(querying & self.c_start):
-            m.d.comb += self.c_taken.eq(1)
+        with m.If(querying & self.c.start):
+            m.d.comb += self.c.taken.eq(1)
             m.d.sync += s.c_pending.eq(1)
         with m.Elif(querying & s.c_pending & ~s.d1_valid):
             m.d.comb += s.c_data.eq(1)
@@ -922,7 +1098,7 @@ class BoxTreeUnit(wiring.Component):
         """Register the sample, its box and offsets from box_of, and go to Q_START."""
         m.d.comb += s.bo_src.eq(0)
         m.d.sync += [
-            s.sample.eq(self.q_sample),
+            s.sample.eq(self.q.sample),
             s.r.eq(0),
             s.rB.eq(0),
             s.w_par.eq(0),
@@ -970,7 +1146,7 @@ class BoxTreeUnit(wiring.Component):
 
     def _idle_state(self, m, s):
         with m.State("IDLE"):
-            m.d.comb += [self.ready.eq(1), self.q_ready.eq(1)]
+            m.d.comb += [self.ready.eq(1), self.q.ready.eq(1)]
             with m.If(self.clear):
                 m.d.sync += [
                     s.clear_addr.eq(0),
@@ -981,7 +1157,7 @@ class BoxTreeUnit(wiring.Component):
                     self.rebuild_nodes.eq(0),
                 ]
                 m.next = "CLEAR"
-            with m.Elif(self.ins_start):
+            with m.Elif(self.ins.start):
                 m.d.comb += [
                     s.bo_src.eq(1),
                     s.node_wr.addr.eq(s.count),
@@ -992,10 +1168,10 @@ class BoxTreeUnit(wiring.Component):
                 ]
                 m.d.sync += s.sel_addr.eq(s.bo_addr)
                 m.next = "INS_LINK"
-            with m.Elif(self.c_start):
-                m.d.comb += self.c_taken.eq(1)
+            with m.Elif(self.c.start):
+                m.d.comb += self.c.taken.eq(1)
                 m.next = "C_DATA"
-            with m.Elif(self.q_start):
+            with m.Elif(self.q.start):
                 self._start_query(m, s)
 
     def _insert_states(self, m, s):
@@ -1020,8 +1196,8 @@ class BoxTreeUnit(wiring.Component):
             with m.Else():
                 # No rebuild: a query may start now (its first head read comes after the
                 # head write of this cycle).
-                m.d.comb += [self.done.eq(1), self.q_ready.eq(1)]
-                with m.If(self.q_start):
+                m.d.comb += [self.done.eq(1), self.q.ready.eq(1)]
+                with m.If(self.q.start):
                     self._start_query(m, s)
                 with m.Else():
                     m.next = "IDLE"
@@ -1052,7 +1228,7 @@ class BoxTreeUnit(wiring.Component):
 
     def _consider_states(self, m, s):
         """A consider between operations: the candidate through the distance pipeline."""
-        with m.State("C_DATA"):  # a cycle apart from c_start: no control path into the DSPs
+        with m.State("C_DATA"):  # a cycle apart from c.start: no control path into the DSPs
             m.d.comb += s.c_data.eq(1)
             m.next = "C_DRAIN"
         with m.State("C_DRAIN"):  # done as the candidate's distance is compared
@@ -1099,7 +1275,7 @@ class BoxTreeUnit(wiring.Component):
             s.ring_done
             & ~init_req
             & ~s.c_pending
-            & ~self.c_start
+            & ~self.c.start
             & ~sq_sel_bound
             & ~sq_bound_pending
         )

@@ -10,8 +10,8 @@ the previous cell's map bit comes back. The walk stops at the first
 blocked or out-of-grid cell. ``reads`` counts the map reads whose data was examined, which is the
 model's count.
 
-The map is read through ``map_addr``/``map_en``/``map_data``: a synchronous read port of the
-core's map memory (one bit per cell at ``x + X * (y + Y * z)``, ``X, Y`` powers of two).
+The map is read through ``map`` (a :class:`~.mapmem.MapPort.Signature`): a synchronous read port
+of the core's map memory (one bit per cell at ``x + X * (y + Y * z)``, ``X, Y`` powers of two).
 """
 
 from amaranth import Cat, Const, Module, Mux, Signal, signed
@@ -20,6 +20,8 @@ from amaranth.lib.wiring import In, Out
 
 from ..checks import check_int
 from ..model.collision import CELL_SHIFT
+from .handshake import Handshake
+from .mapmem import MapPort
 from .records import position_layout
 
 __all__ = ["CollisionChecker"]
@@ -39,14 +41,14 @@ class CollisionChecker(wiring.Component):
 
     Members
     -------
-    start : In(1)
+    op : In(Handshake.Signature())
+        One check (:mod:`.handshake`): ``done`` is high from the end of a check until the next
+        ``start``.
     p0, p1 : In(position_layout(dims))
-        Raw Q24.8 positions; ``p0`` lies in a free cell.
-    busy, done : Out(1)
-        ``done`` is high from the end of a check until the next ``start``.
+        Raw Q24.8 positions, read at ``op.start`` (latched); ``p0`` lies in a free cell.
     free : Out(1)
-        The edge passes through free cells only (valid while ``done``).
-    map_addr : Out, map_en : Out(1), map_data : In(1)
+        The edge passes through free cells only (valid while ``op.done``).
+    map : Out(MapPort.Signature(addr_bits))
         The map read port (data one cycle after the address).
     reads : Out(32)
         Map reads examined since reset.
@@ -64,15 +66,11 @@ class CollisionChecker(wiring.Component):
         addr_bits = sum(max(0, (s - 1).bit_length()) for s in self._storage) or 1
         super().__init__(
             {
-                "start": In(1),
+                "op": In(Handshake.Signature()),
                 "p0": In(position_layout(dims)),
                 "p1": In(position_layout(dims)),
-                "busy": Out(1),
-                "done": Out(1),
                 "free": Out(1),
-                "map_addr": Out(addr_bits),
-                "map_en": Out(1),
-                "map_data": In(1),
+                "map": Out(MapPort.Signature(addr_bits)),
                 "reads": Out(32),
             }
         )
@@ -112,7 +110,7 @@ class CollisionChecker(wiring.Component):
                 diff.eq(p1[: sb + 2] - p0[: sb + 2]),
                 cdiff.eq(e0 - c0),
             ]
-            with m.If(self.start & ~self.busy):
+            with m.If(self.op.start & ~self.op.busy):
                 m.d.sync += [
                     c[a].eq(c0),
                     n[a].eq(Mux(cdiff < 0, -cdiff, cdiff)),
@@ -167,18 +165,18 @@ class CollisionChecker(wiring.Component):
             w = max(0, (self._storage[a] - 1).bit_length())
             if w:
                 addr_parts.append(nc[a][:w])
-        m.d.comb += self.map_addr.eq(Cat(*addr_parts) if addr_parts else 0)
+        m.d.comb += self.map.addr.eq(Cat(*addr_parts) if addr_parts else 0)
 
         pending = Signal()  # a read was issued last cycle
         with m.FSM():
             with m.State("IDLE"):
-                with m.If(self.start):
-                    m.d.sync += [step.eq(0), self.done.eq(0), pending.eq(0)]
+                with m.If(self.op.start):
+                    m.d.sync += [step.eq(0), self.op.done.eq(0), pending.eq(0)]
                     m.d.sync += [E[pq].eq(0) for pq in pairs]
                     m.next = "PRODUCTS" if pairs else "WALK"
             if pairs:
                 with m.State("PRODUCTS"):
-                    m.d.comb += self.busy.eq(1)
+                    m.d.comb += self.op.busy.eq(1)
                     for a, q in pairs:
                         m.d.sync += E[(a, q)].eq(
                             (E[(a, q)] << 2)
@@ -190,21 +188,21 @@ class CollisionChecker(wiring.Component):
                     with m.If(step == digits - 1):
                         m.next = "WALK"
             with m.State("WALK"):
-                m.d.comb += self.busy.eq(1)
-                blocked = pending & self.map_data
+                m.d.comb += self.op.busy.eq(1)
+                blocked = pending & self.map.data
                 with m.If(pending):
                     m.d.sync += self.reads.eq(self.reads + 1)
                 with m.If(blocked):
-                    m.d.sync += [self.free.eq(0), self.done.eq(1), pending.eq(0)]
+                    m.d.sync += [self.free.eq(0), self.op.done.eq(1), pending.eq(0)]
                     m.next = "IDLE"
                 with m.Elif(~any_step):
-                    m.d.sync += [self.free.eq(1), self.done.eq(1), pending.eq(0)]
+                    m.d.sync += [self.free.eq(1), self.op.done.eq(1), pending.eq(0)]
                     m.next = "IDLE"
                 with m.Elif(~inside):
-                    m.d.sync += [self.free.eq(0), self.done.eq(1), pending.eq(0)]
+                    m.d.sync += [self.free.eq(0), self.op.done.eq(1), pending.eq(0)]
                     m.next = "IDLE"
                 with m.Else():
-                    m.d.comb += self.map_en.eq(1)
+                    m.d.comb += self.map.en.eq(1)
                     m.d.sync += pending.eq(1)
                     for a in range(dims):
                         m.d.sync += [c[a].eq(nc[a]), n[a].eq(n[a] - pick[a])]

@@ -1,10 +1,10 @@
 """Iterative CORDIC unit (gateware of :mod:`hybrid_rrt.model.cordic`).
 
 One unit does both modes. It performs ``unroll`` micro-rotations per clock (1 or 2), so an
-operation takes ``1 + iterations / unroll`` cycles from ``start`` to ``done``. (Registering the
-rounded outputs in a cycle of their own was measured: at unroll 2 the longest path is the two
-chained micro-rotations, 27 cells either way, and the extra cycle per operation cost the N = 64
-core 1.9 cycles per node and 57 LUT.) The iteration
+operation takes ``1 + iterations / unroll`` cycles from ``op.start`` to ``op.done`` (the
+:mod:`.handshake`). (Registering the rounded outputs in a cycle of their own was measured: at
+unroll 2 the longest path is the two chained micro-rotations, 27 cells either way, and the
+extra cycle per operation cost the N = 64 core 1.9 cycles per node and 57 LUT.) The iteration
 shifts ``x >> i`` and ``y >> i`` are barrel shifters; the arctangent table is a ROM of
 ``iterations`` constants. Iterative rather than pipelined: an RRT core needs one operation at a
 time (its next operation depends on this one's result), and a 16-stage pipeline would cost
@@ -24,6 +24,7 @@ from amaranth.lib.wiring import In, Out
 from ..checks import check_int
 from ..fixed import ANGLE, HALF_PI, PI, TWO_PI
 from ..model.cordic import Cordic
+from .handshake import Handshake
 
 __all__ = ["CordicUnit", "VECTOR", "ROTATE", "DEFAULT_UNROLL", "micro_rotation", "wrap_angle"]
 
@@ -72,8 +73,10 @@ class CordicUnit(wiring.Component):
 
     Members
     -------
-    start : In(1)
-        Begin an operation (ignored while busy).
+    op : In(Handshake.Signature())
+        One operation (:mod:`.handshake`): ``start`` latches the operands and begins (ignored
+        while ``busy``); ``done`` is high from the end of an operation until the next
+        ``start``.
     mode : In(1)
         ``VECTOR`` (0) or ``ROTATE`` (1).
     x_in, y_in : In(signed(input_bits + 1))
@@ -82,8 +85,6 @@ class CordicUnit(wiring.Component):
         Rotation start value ``prescale(r)``.
     theta_in : In(signed(16))
         Rotation angle (raw Q3.13, in [-pi, pi]).
-    busy, done : Out(1)
-        ``done`` is high from the end of an operation until the next ``start``.
     angle : Out(signed(16))
         Vectoring result.
     x_out, y_out : Out(signed)
@@ -110,14 +111,12 @@ class CordicUnit(wiring.Component):
         self._xy_width = xy
         super().__init__(
             {
-                "start": In(1),
+                "op": In(Handshake.Signature()),
                 "mode": In(1),
                 "x_in": In(signed(input_bits + 1)),
                 "y_in": In(signed(input_bits + 1)),
                 "x0_in": In(signed(xy)),
                 "theta_in": In(signed(ANGLE.width)),
-                "busy": Out(1),
-                "done": Out(1),
                 "angle": Out(signed(ANGLE.width)),
                 "x_out": Out(signed(xy - cordic.guard + 1)),
                 "y_out": Out(signed(xy - cordic.guard + 1)),
@@ -134,7 +133,7 @@ class CordicUnit(wiring.Component):
 
     @property
     def latency(self):
-        """Cycles from ``start`` to ``done``."""
+        """Cycles from ``op.start`` to ``op.done``."""
         return 1 + self._cordic.iterations // self._unroll
 
     def elaborate(self, platform):
@@ -189,17 +188,17 @@ class CordicUnit(wiring.Component):
 
         with m.FSM():
             with m.State("IDLE"):
-                with m.If(self.start):
-                    m.d.sync += [mode.eq(self.mode), it.eq(0), self.done.eq(0), x.eq(x_load)]
+                with m.If(self.op.start):
+                    m.d.sync += [mode.eq(self.mode), it.eq(0), self.op.done.eq(0), x.eq(x_load)]
                     with m.If(self.mode == VECTOR):
                         m.d.sync += [y.eq(vy), z.eq(vz)]
                     with m.Else():
                         m.d.sync += [y.eq(0), z.eq(rz)]
                     m.next = "RUN"
             with m.State("RUN"):
-                m.d.comb += self.busy.eq(1)
+                m.d.comb += self.op.busy.eq(1)
                 m.d.sync += [x.eq(xs), y.eq(ys), z.eq(zs), it.eq(it + self._unroll)]
                 with m.If(it == n - self._unroll):
-                    m.d.sync += self.done.eq(1)
+                    m.d.sync += self.op.done.eq(1)
                     m.next = "IDLE"
         return m

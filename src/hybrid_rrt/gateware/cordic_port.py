@@ -106,7 +106,8 @@ class IterativeCordic(wiring.Component):
     """One port served by an iterative :class:`~.cordic.CordicUnit` (a core's own CORDIC).
 
     A request is taken when the unit is idle; its response follows
-    :attr:`~.cordic.CordicUnit.latency` cycles later.
+    :attr:`~.cordic.CordicUnit.latency` cycles later (the unit's :mod:`.handshake`: ``done`` is
+    the response's ``valid`` while a request is pending).
 
     Parameters
     ----------
@@ -141,20 +142,20 @@ class IterativeCordic(wiring.Component):
         width = len(cu.x_in)
         pending = Signal()  # a request was taken and is not answered yet
         m.d.comb += [
-            req.ready.eq(~cu.busy & ~pending),
-            cu.start.eq(req.valid & req.ready),
+            req.ready.eq(~cu.op.busy & ~pending),
+            cu.op.start.eq(req.valid & req.ready),
             cu.mode.eq(req.payload.mode),
             cu.x_in.eq(req.payload.a[:width]),
             cu.y_in.eq(req.payload.b[:width]),
             cu.x0_in.eq(req.payload.a),
             cu.theta_in.eq(req.payload.b[: ANGLE.width]),
-            resp.valid.eq(pending & cu.done),
+            resp.valid.eq(pending & cu.op.done),
             resp.payload.angle.eq(cu.angle),
             resp.payload.x.eq(cu.x_out),
             resp.payload.y.eq(cu.y_out),
         ]
         with m.If(resp.valid):
             m.d.sync += pending.eq(0)
-        with m.If(cu.start):
+        with m.If(cu.op.start):
             m.d.sync += pending.eq(1)
         return m

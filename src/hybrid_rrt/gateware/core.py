@@ -42,7 +42,8 @@ from .boxtree import BoxTreeUnit
 from .collision import CollisionChecker
 from .cordic import DEFAULT_UNROLL
 from .extend import Extender
-from .mapmem import MapMemory, map_port_signature
+from .handshake import Handshake
+from .mapmem import MapMemory, MapPort
 from .records import bits_for, coord_bits_for, position_layout, record_layout, state_layout
 from .sampler import Sampler
 
@@ -123,7 +124,7 @@ class RrtCore(wiring.Component):
     nodes : Out(stream.Signature(record_layout))
     samples, rejections : Out(32)
         Counters of the current run.
-    map : Out(map_port_signature) (only with ``map_port="external"``)
+    map : Out(MapPort.Signature) (only with ``map_port="external"``)
     cordic : Out(CordicPort.Signature) (only with ``cordic="external"``)
     """
 
@@ -183,7 +184,7 @@ class RrtCore(wiring.Component):
             kinematics, input_bits=self._coord_bits + 1, unroll=unroll, cordic=cordic
         )
         self._col = CollisionChecker(grid.shape)
-        self._map_addr_bits = len(self._col.map_addr)
+        self._map_addr_bits = self._col.signature.members["map"].signature.addr_bits
         members = {
             "config": In(config_layout(kinematics)),
             "start": In(1),
@@ -196,7 +197,7 @@ class RrtCore(wiring.Component):
             "rejections": Out(32),
         }
         if map_port == "external":
-            members["map"] = Out(map_port_signature(self._map_addr_bits))
+            members["map"] = Out(MapPort.Signature(self._map_addr_bits))
         if cordic == "external":
             members["cordic"] = Out(self._ext.signature.members["cordic"].signature)
         super().__init__(members)
@@ -256,18 +257,9 @@ class RrtCore(wiring.Component):
             wiring.connect(m, wiring.flipped(self.cordic), ext.cordic)
         if self._map_port == "internal":
             m.submodules.mapmem = mapmem = MapMemory(self._grid)
-            port = mapmem.port0
-            m.d.comb += [
-                port.addr.eq(col.map_addr),
-                port.en.eq(col.map_en),
-                col.map_data.eq(port.data),
-            ]
+            wiring.connect(m, col.map, mapmem.port0)
         else:
-            m.d.comb += [
-                self.map.addr.eq(col.map_addr),
-                self.map.en.eq(col.map_en),
-                col.map_data.eq(self.map.data),
-            ]
+            wiring.connect(m, col.map, wiring.flipped(self.map))
 
         m.d.comb += [
             smp.seed.eq(cfg.seed),
@@ -296,14 +288,14 @@ class RrtCore(wiring.Component):
         pend_index = Signal(self._index_bits)
         accepted = Signal(self._index_bits + 1)  # nodes of this run so far: the next index
         m.d.comb += [
-            tree.q_sample.eq(smp.sample.payload),
+            tree.q.sample.eq(smp.sample.payload),
             ext.node.eq(node),
             ext.sample.eq(sample),
             self.nodes.payload.eq(rec),
             self.full.eq(accepted == self._capacity),
-            tree.ins_state.eq(pend_state),
-            tree.c_state.eq(pend_state),
-            tree.c_index.eq(pend_index),
+            tree.ins.state.eq(pend_state),
+            tree.c.state.eq(pend_state),
+            tree.c.index.eq(pend_index),
         ]
         for a, f in enumerate(kin.fields[:dims]):
             m.d.comb += [col.p0[a].eq(getattr(node, f)), col.p1[a].eq(getattr(ext.new, f))]
@@ -334,22 +326,22 @@ class RrtCore(wiring.Component):
         probed = Signal()  # the held result's probe is done
         probe_wins = Signal()
         best_state = Signal(state_layout(kin))  # the result's state: the candidate's if it won
-        m.d.comb += best_state.eq(Mux(tree.r_index == pend_index, pend_state, tree.r_state))
+        m.d.comb += best_state.eq(Mux(tree.r.index == pend_index, pend_state, tree.r.state))
 
         def query():
-            m.d.comb += [smp.sample.ready.eq(1), tree.q_start.eq(1), q_issue.eq(1)]
+            m.d.comb += [smp.sample.ready.eq(1), tree.q.start.eq(1), q_issue.eq(1)]
             m.d.sync += s_sample.eq(smp.sample.payload)
             m.next = "S_QUERY"
 
         with m.FSM(name="search"):
             with m.State("S_IDLE"):
                 with m.If(running & pend & tree.ready):
-                    m.d.comb += tree.ins_start.eq(1)
+                    m.d.comb += tree.ins.start.eq(1)
                     m.next = "S_LINK"
                 with m.Elif(running & smp.sample.valid & tree.ready & ~pend):
                     query()
             with m.State("S_LINK"):  # the next query starts as the link ends
-                with m.If(tree.q_ready):
+                with m.If(tree.q.ready):
                     m.d.comb += linked.eq(1)
                     with m.If(running & smp.sample.valid):
                         query()
@@ -357,14 +349,14 @@ class RrtCore(wiring.Component):
                         m.next = "S_IDLE"
             with m.State("S_QUERY"):
                 m.d.comb += queried.eq(1)
-                with m.If(tree.ready & ~tree.q_start):
-                    m.d.sync += [s_node.eq(best_state), s_parent.eq(tree.r_index), c_sent.eq(0)]
+                with m.If(tree.ready & ~tree.q.start):
+                    m.d.sync += [s_node.eq(best_state), s_parent.eq(tree.r.index), c_sent.eq(0)]
                     with m.If(c_sent):
                         m.d.sync += stale.eq(0)
                     m.next = "S_HOLD"
                 with m.Elif(stale & ~c_sent):
-                    m.d.comb += tree.c_start.eq(1)
-                    m.d.sync += c_sent.eq(tree.c_taken)
+                    m.d.comb += tree.c.start.eq(1)
+                    m.d.sync += c_sent.eq(tree.c.taken)
             with m.State("S_HOLD"):
                 m.d.comb += [queried.eq(1), s_hold.eq(~stale)]
                 with m.If(~running):
@@ -374,7 +366,7 @@ class RrtCore(wiring.Component):
                         m.d.sync += [s_node.eq(pend_state), s_parent.eq(pend_index)]
                     m.d.sync += stale.eq(0)
                 with m.Elif(stale):
-                    m.d.comb += tree.c_start.eq(1)
+                    m.d.comb += tree.c.start.eq(1)
                     m.next = "S_CONSIDER"
                 with m.Elif(probe_req & ~pend & tree.ready):
                     m.d.comb += probe_go.eq(1)
@@ -382,31 +374,31 @@ class RrtCore(wiring.Component):
                 with m.Elif(take):  # go on at once: link, or the next query
                     m.d.sync += probed.eq(0)
                     with m.If(pend & tree.ready):
-                        m.d.comb += tree.ins_start.eq(1)
+                        m.d.comb += tree.ins.start.eq(1)
                         m.next = "S_LINK"
                     with m.Elif(~pend & smp.sample.valid & tree.ready):
                         query()
                     with m.Else():
                         m.next = "S_IDLE"
                 with m.Elif(pend):
-                    m.d.comb += tree.ins_start.eq(1)
+                    m.d.comb += tree.ins.start.eq(1)
                     m.next = "S_HOLD_LINK"
             with m.State("S_PROBE_ISSUE"):  # pend_* hold the candidate now
-                m.d.comb += [queried.eq(1), tree.c_start.eq(1)]
+                m.d.comb += [queried.eq(1), tree.c.start.eq(1)]
                 m.next = "S_PROBE"
             with m.State("S_PROBE"):
                 m.d.comb += queried.eq(1)
-                with m.If(tree.ready & ~tree.c_start):
-                    m.d.sync += [probed.eq(1), probe_wins.eq(tree.r_index == pend_index)]
+                with m.If(tree.ready & ~tree.c.start):
+                    m.d.sync += [probed.eq(1), probe_wins.eq(tree.r.index == pend_index)]
                     m.next = "S_HOLD"
             with m.State("S_CONSIDER"):
                 m.d.comb += queried.eq(1)
-                with m.If(tree.ready & ~tree.c_start):
-                    m.d.sync += [s_node.eq(best_state), s_parent.eq(tree.r_index), stale.eq(0)]
+                with m.If(tree.ready & ~tree.c.start):
+                    m.d.sync += [s_node.eq(best_state), s_parent.eq(tree.r.index), stale.eq(0)]
                     m.next = "S_HOLD"
             with m.State("S_HOLD_LINK"):  # link while the result is held
                 m.d.comb += [queried.eq(1), s_hold.eq(1)]
-                with m.If(tree.q_ready):
+                with m.If(tree.q.ready):
                     m.d.comb += linked.eq(1)
                     with m.If(take | ~running):
                         m.next = "S_IDLE"
@@ -471,18 +463,18 @@ class RrtCore(wiring.Component):
                     ]
                     m.next = "EXTEND_START"
             with m.State("EXTEND_START"):  # the operands are registered now
-                m.d.comb += [self.busy.eq(1), ext.start.eq(1)]
+                m.d.comb += [self.busy.eq(1), ext.op.start.eq(1)]
                 m.next = "EXTEND"
             with m.State("EXTEND"):
                 m.d.comb += self.busy.eq(1)
-                with m.If(ext.done & ~ext.start):
-                    m.d.comb += [col.start.eq(1), probe_req.eq(1)]
+                with m.If(Handshake.finished(ext.op)):
+                    m.d.comb += [col.op.start.eq(1), probe_req.eq(1)]
                     with m.If(probe_go):
                         m.d.sync += [pend_state.eq(ext.new), pend_index.eq(accepted)]
                     m.next = "COLLIDE"
             with m.State("COLLIDE"):
                 m.d.comb += self.busy.eq(1)
-                with m.If(col.done & ~col.start):
+                with m.If(Handshake.finished(col.op)):
                     with m.If(~col.free):
                         m.d.sync += self.rejections.eq(self.rejections + 1)
                         m.next = "WAIT"

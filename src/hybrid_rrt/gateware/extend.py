@@ -22,6 +22,7 @@ from ..fixed import ANGLE, COORD
 from ..model.cordic import INV_GAIN_BITS, ROTATE_INPUT_BITS
 from .cordic import DEFAULT_UNROLL, ROTATE, VECTOR, wrap_angle
 from .cordic_port import CordicPort, IterativeCordic
+from .handshake import Handshake
 from .records import position_layout, state_layout
 from .serial_mul import SerialMultiplier
 
@@ -53,11 +54,15 @@ class Extender(wiring.Component):
         Compute ``prescale(step)``; ``ready`` rises when done.
     step, max_turn, max_climb, max_gamma : In
         Raw parameters (held while running; unused ones ignored).
-    start : In(1), node : In(state), sample : In(position)
+    op : In(Handshake.Signature())
+        One extension (:mod:`.handshake`): ``start`` is taken while ``ready``; ``done`` is high
+        from the end of an extension until the next ``start``.
+    node : In(state), sample : In(position)
+        The operands, held from ``op.start`` until ``op.done``.
     ready : Out(1)
         Idle and initialised.
-    done : Out(1), new : Out(state)
-        ``done`` is high from the end of an extension until the next ``start``.
+    new : Out(state)
+        The new state, valid while ``op.done``.
     cordic : Out(CordicPort.Signature) (only with ``cordic="external"``)
     """
 
@@ -84,11 +89,10 @@ class Extender(wiring.Component):
                 "max_turn": In(signed(ANGLE.width)),
                 "max_climb": In(signed(ANGLE.width)),
                 "max_gamma": In(signed(ANGLE.width)),
-                "start": In(1),
+                "op": In(Handshake.Signature()),
                 "node": In(state_layout(kinematics)),
                 "sample": In(position_layout(kinematics.dims)),
                 "ready": Out(1),
-                "done": Out(1),
                 "new": Out(state_layout(kinematics)),
             }
         )
@@ -163,21 +167,21 @@ class Extender(wiring.Component):
             with m.If(req.ready):
                 m.next = then
 
-        with m.FSM():
+        with m.FSM() as fsm:
             with m.State("IDLE"):
                 m.d.comb += self.ready.eq(initialised & ~self.init)
                 with m.If(self.init):
-                    m.d.comb += pre.start.eq(1)
+                    m.d.comb += pre.op.start.eq(1)
                     m.d.sync += initialised.eq(0)
                     m.next = "PRESCALE"
-                with m.Elif(self.start & initialised):
-                    m.d.sync += self.done.eq(0)
+                with m.Elif(self.op.start & initialised):
+                    m.d.sync += self.op.done.eq(0)
                     m.next = "VEC1_START"
                     go(VECTOR, diff(0, "x"), diff(1, "y"), "VEC1")
             with m.State("VEC1_START"):  # the request was not taken at once
                 go(VECTOR, diff(0, "x"), diff(1, "y"), "VEC1")
             with m.State("PRESCALE"):
-                with m.If(pre.done):
+                with m.If(pre.op.done):
                     m.d.sync += [
                         x0.eq((pre.p + (1 << (pre_shift - 1))) >> pre_shift),
                         initialised.eq(1),
@@ -201,7 +205,7 @@ class Extender(wiring.Component):
                             new.x.eq(moved("x", resp.payload.x)),
                             new.y.eq(moved("y", resp.payload.y)),
                             new.theta.eq(psi),
-                            self.done.eq(1),
+                            self.op.done.eq(1),
                         ]
                         m.next = "IDLE"
             else:
@@ -246,9 +250,11 @@ class Extender(wiring.Component):
                             new.x.eq(moved("x", resp.payload.x)),
                             new.y.eq(moved("y", resp.payload.y)),
                             new.z.eq(moved("z", v)),
-                            self.done.eq(1),
+                            self.op.done.eq(1),
                         ]
                         if fixed_wing:
                             m.d.sync += [new.psi.eq(psi), new.gamma.eq(gam)]
                         m.next = "IDLE"
+        # An extension runs in every state but these two.
+        m.d.comb += self.op.busy.eq(~fsm.ongoing("IDLE") & ~fsm.ongoing("PRESCALE"))
         return m

@@ -21,23 +21,95 @@ from amaranth.lib.wiring import In, Out
 
 from ..checks import check_int
 
-__all__ = ["MapMemory", "map_port_signature", "map_load_signature"]
+__all__ = ["MapMemory", "MapPort", "MapLoadPort", "map_port_signature", "map_load_signature"]
+
+
+class _AddrSignature(wiring.Signature):
+    """A map port's signature, sized by the address width ``addr_bits`` (checked first)."""
+
+    _kind = ""
+
+    def __init__(self, addr_bits, members):
+        self._addr_bits = addr_bits
+        super().__init__(members)
+
+    @staticmethod
+    def _check(addr_bits):
+        return check_int(addr_bits, "Address bits", lo=1)
+
+    @property
+    def addr_bits(self):
+        return self._addr_bits
+
+    def __eq__(self, other):
+        return type(other) is type(self) and other.addr_bits == self.addr_bits
+
+    def __hash__(self):
+        return hash((type(self), self._addr_bits))
+
+    def __repr__(self):
+        return f"{self._kind}.Signature({self._addr_bits})"
+
+
+class MapPort:
+    """A map read port (see :class:`MapPort.Signature`)."""
+
+    class Signature(_AddrSignature):
+        """A synchronous map read port, seen from the reader (a core's collision checker):
+        ``addr`` and ``en`` out, ``data`` (the cell's bit, blocked = 1) in, one cycle after the
+        address while ``en``.
+
+        Parameters
+        ----------
+        addr_bits : int
+            Address width (positive): a cell's storage address (see
+            :meth:`~hybrid_rrt.maps.OccupancyGrid.storage_words`).
+        """
+
+        _kind = "MapPort"
+
+        def __init__(self, addr_bits):
+            addr_bits = self._check(addr_bits)
+            super().__init__(addr_bits, {"addr": Out(addr_bits), "en": Out(1), "data": In(1)})
+
+
+class MapLoadPort:
+    """A map load port (see :class:`MapLoadPort.Signature`)."""
+
+    class Signature(_AddrSignature):
+        """A map load port, seen from the loader: write cell ``addr`` with ``data`` when
+        ``en`` (one cell per cycle).
+
+        Parameters
+        ----------
+        addr_bits : int
+            Address width (positive).
+        """
+
+        _kind = "MapLoadPort"
+
+        def __init__(self, addr_bits):
+            addr_bits = self._check(addr_bits)
+            super().__init__(addr_bits, {"addr": Out(addr_bits), "data": Out(1), "en": Out(1)})
 
 
 def map_port_signature(addr_bits):
-    """The core's side of a map read port."""
-    return wiring.Signature({"addr": Out(addr_bits), "en": Out(1), "data": In(1)})
+    """``MapPort.Signature(addr_bits)``, the core's side of a map read port (the name of
+    earlier versions)."""
+    return MapPort.Signature(addr_bits)
 
 
 def map_load_signature(addr_bits):
-    """The loader's side of a map load port: write cell ``addr`` with ``data`` when ``en``."""
-    return wiring.Signature({"addr": Out(addr_bits), "data": Out(1), "en": Out(1)})
+    """``MapLoadPort.Signature(addr_bits)``, the loader's side of a map load port (the name
+    of earlier versions)."""
+    return MapLoadPort.Signature(addr_bits)
 
 
 class MapMemory(wiring.Component):
-    """One map copy with ``ports`` read ports ``port0``, ``port1``, ... (flipped signatures:
-    connect them to cores' ``map`` interfaces) and, if ``writable``, a ``load`` port (flipped
-    :func:`map_load_signature`) sharing port 0."""
+    """One map copy with ``ports`` read ports ``port0``, ``port1``, ... (``In(``
+    :class:`MapPort.Signature` ``)``: connect them to cores' ``map`` interfaces) and, if
+    ``writable``, a ``load`` port (``In(`` :class:`MapLoadPort.Signature` ``)``) sharing port
+    0."""
 
     def __init__(self, grid, *, ports=1, writable=False):
         ports = check_int(ports, "Ports")
@@ -51,9 +123,9 @@ class MapMemory(wiring.Component):
         bits = grid.storage_words()
         self._depth = len(bits)
         self._addr_bits = max(1, (self._depth - 1).bit_length())
-        members = {f"port{k}": In(map_port_signature(self._addr_bits)) for k in range(ports)}
+        members = {f"port{k}": In(MapPort.Signature(self._addr_bits)) for k in range(ports)}
         if writable:
-            members["load"] = In(map_load_signature(self._addr_bits))
+            members["load"] = In(MapLoadPort.Signature(self._addr_bits))
         super().__init__(members)
 
     @property

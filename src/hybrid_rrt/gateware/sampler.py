@@ -128,13 +128,13 @@ class Sampler(wiring.Component):
                 with m.If(self.load):
                     restart()
                 with m.Else():
-                    m.d.comb += mul.start.eq(1)
+                    m.d.comb += mul.op.start.eq(1)
                     m.d.sync += state.eq(new_state)
                     m.next = "MUL"
             with m.State("MUL"):
                 with m.If(self.load):
                     restart()
-                with m.Elif(mul.done):
+                with m.Elif(mul.op.done):
                     with m.Switch(axis):
                         for a in range(dims):
                             with m.Case(a):

@@ -12,12 +12,14 @@ from amaranth.lib import wiring
 from amaranth.lib.wiring import In, Out
 
 from ..checks import check_int
+from .handshake import Handshake
 
 __all__ = ["SerialMultiplier"]
 
 
 class SerialMultiplier(wiring.Component):
-    """``p = a * b`` (unsigned), ``done`` rises ``ceil(a_width / 2) + 1`` cycles after ``start``.
+    """``p = a * b`` (unsigned), ``op.done`` rises ``ceil(a_width / 2) + 1`` cycles after
+    ``op.start``.
 
     Parameters
     ----------
@@ -26,12 +28,11 @@ class SerialMultiplier(wiring.Component):
 
     Members
     -------
-    start : In(1)
-        Latch ``a`` and ``b`` and begin (ignored while busy).
+    op : In(Handshake.Signature())
+        ``start`` latches ``a`` and ``b`` and begins (ignored while ``busy``); ``done`` is high
+        from the cycle the product is ready until the next ``start`` (:mod:`.handshake`).
     a, b : In
-        Operands.
-    busy, done : Out(1)
-        ``done`` is high from the cycle the product is ready until the next ``start``.
+        Operands (latched at ``start``).
     p : Out(a_width + b_width)
         The product, valid while ``done``.
     """
@@ -43,11 +44,9 @@ class SerialMultiplier(wiring.Component):
         self._b_width = b_width
         super().__init__(
             {
-                "start": In(1),
+                "op": In(Handshake.Signature()),
                 "a": In(a_width),
                 "b": In(b_width),
-                "busy": Out(1),
-                "done": Out(1),
                 "p": Out(a_width + b_width),
             }
         )
@@ -62,7 +61,7 @@ class SerialMultiplier(wiring.Component):
 
     @property
     def cycles(self):
-        """Cycles from ``start`` to ``done``."""
+        """Cycles from ``op.start`` to ``op.done``."""
         return (self._a_width + 1) // 2 + 1
 
     def elaborate(self, platform):
@@ -79,20 +78,20 @@ class SerialMultiplier(wiring.Component):
         m.d.comb += [total.eq(acc + addend), self.p.eq(Cat(a, acc)[: len(self.p)])]
         with m.FSM():
             with m.State("IDLE"):
-                with m.If(self.start):
+                with m.If(self.op.start):
                     m.d.sync += [
                         a.eq(self.a),
                         b1.eq(self.b),
                         b3.eq(self.b + (self.b << 1)),
                         acc.eq(0),
                         count.eq(0),
-                        self.done.eq(0),
+                        self.op.done.eq(0),
                     ]
                     m.next = "RUN"
             with m.State("RUN"):
-                m.d.comb += self.busy.eq(1)
+                m.d.comb += self.op.busy.eq(1)
                 m.d.sync += [acc.eq(total >> 2), a.eq(Cat(a[2:], total[:2])), count.eq(count + 1)]
                 with m.If(count == steps - 1):
-                    m.d.sync += self.done.eq(1)
+                    m.d.sync += self.op.done.eq(1)
                     m.next = "IDLE"
         return m
