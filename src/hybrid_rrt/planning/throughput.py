@@ -36,11 +36,11 @@ __all__ = ["predict_cycles", "bounds"]
 def _arrivals(stamps: Iterable[Sequence[int]], horizon: int) -> np.ndarray:
     """Records emitted by cycle t (inclusive) for t = 0 .. horizon - 1, summed over cores."""
     counts = np.zeros(horizon + 1, dtype=np.int64)
-    for s in stamps:
-        s = np.asarray(s, dtype=np.int64)
-        if s.size and s.min() < 0:
+    for core in stamps:
+        cycles = np.asarray(core, dtype=np.int64)
+        if cycles.size and cycles.min() < 0:
             raise ValueError("Stamps must be cycles after start (>= 0)")
-        np.add.at(counts, np.minimum(s, horizon), 1)
+        np.add.at(counts, np.minimum(cycles, horizon), 1)
     return np.cumsum(counts)[:horizon]
 
 
