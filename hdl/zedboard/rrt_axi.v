@@ -8699,14 +8699,14 @@ module \rrt_axi.system (rst, \start$123 , load__en, busy, r_data, r_addr, \soft 
     .cordic__req__valid(port__0__req__valid),
     .cordic__resp__payload(cordic__resp__payload),
     .cordic__resp__valid(cordic__resp__valid),
-    .\done$91 (done),
+    .done(done),
+    .map__data(map__data),
     .map__en(port0__en),
-    .map_data(map__data),
     .nodes__payload(i__0__payload),
     .nodes__ready(nodes__ready),
     .nodes__valid(i__0__valid),
-    .\port$1961$0 (\$23 ),
-    .\port$1965$0 (\$24 ),
+    .\port$1964$0 (\$23 ),
+    .\port$1968$0 (\$24 ),
     .rst(rst),
     .\soft (\soft ),
     .start(start),
@@ -8720,14 +8720,14 @@ module \rrt_axi.system (rst, \start$123 , load__en, busy, r_data, r_addr, \soft 
     .cordic__req__valid(port__1__req__valid),
     .cordic__resp__payload(cordic__resp__payload),
     .cordic__resp__valid(\cordic__resp__valid$50 ),
-    .\done$91 (\done$107 ),
+    .done(\done$107 ),
+    .map__data(\map__data$86 ),
     .map__en(port1__en),
-    .map_data(\map__data$86 ),
     .nodes__payload(i__1__payload),
     .nodes__ready(\nodes__ready$12 ),
     .nodes__valid(i__1__valid),
-    .\port$3185$0 (\$25 ),
-    .\port$3189$0 (\$26 ),
+    .\port$3191$0 (\$25 ),
+    .\port$3195$0 (\$26 ),
     .rst(rst),
     .\soft (\soft ),
     .start(\start$126 ),
@@ -8741,14 +8741,14 @@ module \rrt_axi.system (rst, \start$123 , load__en, busy, r_data, r_addr, \soft 
     .cordic__req__valid(port__2__req__valid),
     .cordic__resp__payload(cordic__resp__payload),
     .cordic__resp__valid(\cordic__resp__valid$60 ),
-    .\done$91 (\done$108 ),
+    .done(\done$108 ),
+    .map__data(\map__data$95 ),
     .map__en(\port0__en$97 ),
-    .map_data(\map__data$95 ),
     .nodes__payload(i__2__payload),
     .nodes__ready(\nodes__ready$20 ),
     .nodes__valid(i__2__valid),
-    .\port$4409$0 (\$27 ),
-    .\port$4413$0 (\$28 ),
+    .\port$4418$0 (\$27 ),
+    .\port$4422$0 (\$28 ),
     .rst(rst),
     .\soft (\soft ),
     .start(\start$128 ),
@@ -8762,14 +8762,14 @@ module \rrt_axi.system (rst, \start$123 , load__en, busy, r_data, r_addr, \soft 
     .cordic__req__valid(port__3__req__valid),
     .cordic__resp__payload(cordic__resp__payload),
     .cordic__resp__valid(\cordic__resp__valid$70 ),
-    .\done$91 (\done$109 ),
+    .done(\done$109 ),
+    .map__data(\map__data$101 ),
     .map__en(\port1__en$103 ),
-    .map_data(\map__data$101 ),
     .nodes__payload(i__3__payload),
     .nodes__ready(\nodes__ready$28 ),
     .nodes__valid(i__3__valid),
-    .\port$5633$0 (\$29 ),
-    .\port$5637$0 (\$30 ),
+    .\port$5645$0 (\$29 ),
+    .\port$5649$0 (\$30 ),
     .rst(rst),
     .\soft (\soft ),
     .start(\start$130 ),
@@ -8779,10 +8779,10 @@ module \rrt_axi.system (rst, \start$123 , load__en, busy, r_data, r_addr, \soft 
     .clk(clk),
     .load__addr(load__addr),
     .load__en(load__en),
-    .\port$1961$0 (\$23 ),
-    .\port$1965$0 (\$24 ),
-    .\port$3185$0 (\$25 ),
-    .\port$3189$0 (\$26 ),
+    .\port$1964$0 (\$23 ),
+    .\port$1968$0 (\$24 ),
+    .\port$3191$0 (\$25 ),
+    .\port$3195$0 (\$26 ),
     .port0__data(map__data),
     .port1__data(\map__data$86 ),
     .rd__en(port0__en),
@@ -8794,10 +8794,10 @@ module \rrt_axi.system (rst, \start$123 , load__en, busy, r_data, r_addr, \soft 
     .clk(clk),
     .load__addr(load__addr),
     .load__en(load__en),
-    .\port$4409$0 (\$27 ),
-    .\port$4413$0 (\$28 ),
-    .\port$5633$0 (\$29 ),
-    .\port$5637$0 (\$30 ),
+    .\port$4418$0 (\$27 ),
+    .\port$4422$0 (\$28 ),
+    .\port$5645$0 (\$29 ),
+    .\port$5649$0 (\$30 ),
     .port0__data(\map__data$95 ),
     .port1__data(\map__data$101 ),
     .rd__en(\port0__en$97 ),
@@ -11344,7 +11344,7 @@ module \rrt_axi.system.cordic0 (rst, grant, port__0__resp__valid, port__1__resp_
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$1961$0 , \port$1965$0 , cordic__req__ready, cordic__resp__valid, map_data, \soft , \config , stop, nodes__payload, nodes__valid, \done$91 , cordic__req__valid, cordic__req__payload, map__en, cordic__resp__payload, clk);
+module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$1964$0 , \port$1968$0 , cordic__req__ready, cordic__resp__valid, map__data, \soft , \config , stop, nodes__payload, nodes__valid, done, cordic__req__valid, cordic__req__payload, map__en, cordic__resp__payload, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$4  = 0;
   input rst;
   wire rst;
@@ -11352,16 +11352,16 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$1961$0 , \port$196
   wire start;
   input nodes__ready;
   wire nodes__ready;
-  output [6:0] \port$1961$0 ;
-  wire [6:0] \port$1961$0 ;
-  output [6:0] \port$1965$0 ;
-  wire [6:0] \port$1965$0 ;
+  output [6:0] \port$1964$0 ;
+  wire [6:0] \port$1964$0 ;
+  output [6:0] \port$1968$0 ;
+  wire [6:0] \port$1968$0 ;
   input cordic__req__ready;
   wire cordic__req__ready;
   input cordic__resp__valid;
   wire cordic__resp__valid;
-  input map_data;
-  wire map_data;
+  input map__data;
+  wire map__data;
   input \soft ;
   wire \soft ;
   input [399:0] \config ;
@@ -11372,8 +11372,8 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$1961$0 , \port$196
   wire [65:0] nodes__payload;
   output nodes__valid;
   reg nodes__valid;
-  output \done$91 ;
-  reg \done$91  = 1'h0;
+  output done;
+  reg done = 1'h0;
   output cordic__req__valid;
   wire cordic__req__valid;
   output [43:0] cordic__req__payload;
@@ -11509,15 +11509,15 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$1961$0 , \port$196
   wire signed [31:0] \best_state.x ;
   wire signed [31:0] \best_state.y ;
   reg busy;
-  reg [8:0] c_index = 9'h000;
-  reg c_sent = 1'h0;
-  reg c_start;
+  reg [8:0] c__index = 9'h000;
+  reg c__start;
   (* init = 80'h00000000000000000000 *)
-  wire [79:0] c_state;
-  wire signed [15:0] \c_state.theta ;
-  wire signed [31:0] \c_state.x ;
-  wire signed [31:0] \c_state.y ;
-  wire c_taken;
+  wire [79:0] c__state;
+  wire signed [15:0] \c__state.theta ;
+  wire signed [31:0] \c__state.x ;
+  wire signed [31:0] \c__state.y ;
+  wire c__taken;
+  reg c_sent = 1'h0;
   reg clear;
   wire [63:0] \config.goal ;
   wire signed [31:0] \config.goal[0] ;
@@ -11556,8 +11556,6 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$1961$0 , \port$196
   wire signed [19:0] \cordic__resp__payload.y ;
   wire \cordic__resp__valid$9 ;
   wire [9:0] count;
-  wire done;
-  wire \done$81 ;
   reg [3:0] extend_state = 4'h0;
   wire free;
   wire full;
@@ -11569,20 +11567,20 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$1961$0 , \port$196
   wire signed [31:0] \hi[0] ;
   wire signed [31:0] \hi[1] ;
   reg init;
-  reg ins_start;
-  reg [79:0] ins_state = 80'h00000000000000000000;
-  wire signed [15:0] \ins_state.theta ;
-  wire signed [31:0] \ins_state.x ;
-  wire signed [31:0] \ins_state.y ;
+  reg ins__start;
+  reg [79:0] ins__state = 80'h00000000000000000000;
+  wire signed [15:0] \ins__state.theta ;
+  wire signed [31:0] \ins__state.x ;
+  wire signed [31:0] \ins__state.y ;
   reg linked;
   wire [63:0] lo;
   wire signed [31:0] \lo[0] ;
   wire signed [31:0] \lo[1] ;
   reg load;
   wire [13:0] map__addr;
-  wire map__data;
-  wire [13:0] map_addr;
-  wire map_en;
+  wire [13:0] \map__addr$11 ;
+  wire \map__data$13 ;
+  wire \map__en$15 ;
   wire signed [15:0] max_climb;
   wire signed [15:0] max_gamma;
   wire signed [15:0] max_turn;
@@ -11606,6 +11604,10 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$1961$0 , \port$196
   wire signed [15:0] \nodes__payload.state.theta ;
   wire [14:0] \nodes__payload.state.x ;
   wire [14:0] \nodes__payload.state.y ;
+  wire op__done;
+  wire \op__done$81 ;
+  reg op__start;
+  reg \op__start$80 ;
   wire [63:0] p0;
   wire signed [31:0] \p0[0] ;
   wire signed [31:0] \p0[1] ;
@@ -11625,18 +11627,18 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$1961$0 , \port$196
   reg probe_req;
   reg probe_wins = 1'h0;
   reg probed = 1'h0;
+  wire q__ready;
+  wire [63:0] q__sample;
+  wire signed [31:0] \q__sample[0] ;
+  wire signed [31:0] \q__sample[1] ;
+  reg q__start;
   reg q_issue;
-  wire q_ready;
-  wire [63:0] q_sample;
-  wire signed [31:0] \q_sample[0] ;
-  wire signed [31:0] \q_sample[1] ;
-  reg q_start;
   reg queried;
-  wire [8:0] r_index;
-  wire [79:0] r_state;
-  wire signed [15:0] \r_state.theta ;
-  wire signed [31:0] \r_state.x ;
-  wire signed [31:0] \r_state.y ;
+  wire [8:0] r__index;
+  wire [79:0] r__state;
+  wire signed [15:0] \r__state.theta ;
+  wire signed [31:0] \r__state.x ;
+  wire signed [31:0] \r__state.y ;
   wire ready;
   wire \ready$75 ;
   wire [65:0] rec;
@@ -11674,13 +11676,11 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$1961$0 , \port$196
   reg [2:0] search_state = 3'h0;
   wire [31:0] seed;
   reg stale = 1'h0;
-  reg \start$78 ;
-  reg \start$80 ;
   wire signed [31:0] step;
   reg take;
   assign full = accepted == 10'h200;
-  assign \$1  = r_index == c_index;
-  assign best_state = \$1  ? ins_state : r_state;
+  assign \$1  = r__index == c__index;
+  assign best_state = \$1  ? ins__state : r__state;
   assign \$2  = running & pend;
   assign \$3  = \$2  & ready;
   assign \$4  = running & sample__valid;
@@ -11688,7 +11688,7 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$1961$0 , \port$196
   assign \$6  = ~ pend;
   assign \$7  = \$5  & \$6 ;
   assign \$8  = running & sample__valid;
-  assign \$9  = ~ q_start;
+  assign \$9  = ~ q__start;
   assign \$10  = ready & \$9 ;
   assign \$11  = ~ c_sent;
   assign \$12  = stale & \$11 ;
@@ -11708,10 +11708,10 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$1961$0 , \port$196
   assign \$26  = ~ clear;
   assign \$27  = ready & \$26 ;
   assign \$28  = \$27  & \ready$75 ;
-  assign \$29  = ~ \start$78 ;
-  assign \$30  = done & \$29 ;
-  assign \$31  = ~ \start$80 ;
-  assign \$32  = \done$81  & \$31 ;
+  assign \$29  = ~ op__start;
+  assign \$30  = op__done & \$29 ;
+  assign \$31  = ~ \op__start$80 ;
+  assign \$32  = \op__done$81  & \$31 ;
   assign \$33  = ~ free;
   assign \$34  = ~ pend;
   assign \$35  = ~ pend;
@@ -11739,7 +11739,7 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$1961$0 , \port$196
   assign \$57  = ~ pend;
   assign \$58  = \$56  & \$57 ;
   assign \$59  = running & sample__valid;
-  assign \$60  = ~ q_start;
+  assign \$60  = ~ q__start;
   assign \$61  = ready & \$60 ;
   assign \$62  = ~ c_sent;
   assign \$63  = stale & \$62 ;
@@ -11752,10 +11752,10 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$1961$0 , \port$196
   assign \$70  = ~ pend;
   assign \$71  = \$70  & sample__valid;
   assign \$72  = \$71  & ready;
-  assign \$73  = ~ c_start;
+  assign \$73  = ~ c__start;
   assign \$74  = ready & \$73 ;
-  assign \$75  = r_index == c_index;
-  assign \$76  = ~ c_start;
+  assign \$75  = r__index == c__index;
+  assign \$76  = ~ c__start;
   assign \$77  = ready & \$76 ;
   assign \$78  = ~ running;
   assign \$79  = take | \$78 ;
@@ -11766,10 +11766,10 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$1961$0 , \port$196
   assign \$84  = ready & \$83 ;
   assign \$85  = \$84  & \ready$75 ;
   assign \$86  = samples + 1'h1;
-  assign \$87  = ~ \start$78 ;
-  assign \$88  = done & \$87 ;
-  assign \$89  = ~ \start$80 ;
-  assign \$90  = \done$81  & \$89 ;
+  assign \$87  = ~ op__start;
+  assign \$88  = op__done & \$87 ;
+  assign \$89  = ~ \op__start$80 ;
+  assign \$90  = \op__done$81  & \$89 ;
   assign \$91  = ~ free;
   assign \$92  = ~ pend;
   assign \$93  = rejections + 1'h1;
@@ -11795,7 +11795,7 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$1961$0 , \port$196
   always @(posedge clk)
     pend <= \$105 ;
   always @(posedge clk)
-    \done$91  <= \$106 ;
+    done <= \$106 ;
   always @(posedge clk)
     samples <= \$107 ;
   always @(posedge clk)
@@ -11807,9 +11807,9 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$1961$0 , \port$196
   always @(posedge clk)
     parent <= \$111 ;
   always @(posedge clk)
-    ins_state <= \$112 ;
+    ins__state <= \$112 ;
   always @(posedge clk)
-    c_index <= \$113 ;
+    c__index <= \$113 ;
   always @(posedge clk)
     running <= \$114 ;
   always @(posedge clk)
@@ -11818,17 +11818,17 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$1961$0 , \port$196
     node <= \$116 ;
   \rrt_axi.system.core0.col  col (
     .clk(clk),
-    .done(\done$81 ),
     .free(free),
-    .map_data(map_data),
-    .map_en(map__en),
+    .map__data(map__data),
+    .map__en(map__en),
+    .op__done(\op__done$81 ),
+    .op__start(\op__start$80 ),
     .p0(p0),
     .p1(p1),
-    .\port$1961$0 (\$117 ),
-    .\port$1965$0 (\$118 ),
+    .\port$1964$0 (\$117 ),
+    .\port$1968$0 (\$118 ),
     .rst(rst),
-    .\soft (\soft ),
-    .start(\start$80 )
+    .\soft (\soft )
   );
   \rrt_axi.system.core0.ext  ext (
     .clk(clk),
@@ -11837,53 +11837,53 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$1961$0 , \port$196
     .cordic__req__valid(cordic__req__valid),
     .cordic__resp__payload(cordic__resp__payload),
     .cordic__resp__valid(cordic__resp__valid),
-    .done(done),
     .init(init),
     .\new (\new ),
     .node(node),
-    .\port$6450$320 (\config [367:320]),
+    .op__done(op__done),
+    .op__start(op__start),
+    .\port$6462$320 (\config [367:320]),
     .ready(\ready$75 ),
     .rst(rst),
     .sample(sample),
-    .\soft (\soft ),
-    .start(\start$78 )
+    .\soft (\soft )
   );
   \rrt_axi.system.core0.sampler  sampler (
     .clk(clk),
     .load(load),
-    .\port$6450$112 (\config [319:112]),
+    .\port$6462$112 (\config [319:112]),
     .rst(rst),
-    .sample__payload(q_sample),
+    .sample__payload(q__sample),
     .sample__ready(sample__ready),
     .sample__valid(sample__valid),
     .seed(\config [31:0]),
     .\soft (\soft )
   );
   \rrt_axi.system.core0.tree  tree (
-    .best_idx(r_index),
-    .c_index(c_index),
-    .c_start(c_start),
-    .c_taken(c_taken),
+    .best_idx(r__index),
+    .c__index(c__index),
+    .c__start(c__start),
+    .c__taken(c__taken),
     .clear(clear),
     .clk(clk),
     .count(count),
-    .ins_start(ins_start),
-    .ins_state(ins_state),
-    .q_ready(q_ready),
-    .q_sample(q_sample),
-    .q_start(q_start),
-    .r_state(r_state),
+    .ins__start(ins__start),
+    .ins__state(ins__state),
+    .q__ready(q__ready),
+    .q__sample(q__sample),
+    .q__start(q__start),
+    .r__state(r__state),
     .ready(ready),
     .rst(rst),
     .\soft (\soft )
   );
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$4 ) begin end
-    ins_start = 1'h0;
+    ins__start = 1'h0;
     casez (search_state)
       3'h0:
           if (\$3 ) begin
-            ins_start = 1'h1;
+            ins__start = 1'h1;
           end
       3'h1:
           /* empty */;
@@ -11896,10 +11896,10 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$1961$0 , \port$196
           end else if (\$18 ) begin
           end else if (take) begin
             if (\$19 ) begin
-              ins_start = 1'h1;
+              ins__start = 1'h1;
             end
           end else if (pend) begin
-            ins_start = 1'h1;
+            ins__start = 1'h1;
           end
     endcase
   end
@@ -11913,7 +11913,7 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$1961$0 , \port$196
             sample__ready = 1'h1;
           end
       3'h1:
-          if (q_ready) begin
+          if (q__ready) begin
             if (\$8 ) begin
               sample__ready = 1'h1;
             end
@@ -11935,17 +11935,17 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$1961$0 , \port$196
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$4 ) begin end
-    q_start = 1'h0;
+    q__start = 1'h0;
     casez (search_state)
       3'h0:
           if (\$3 ) begin
           end else if (\$7 ) begin
-            q_start = 1'h1;
+            q__start = 1'h1;
           end
       3'h1:
-          if (q_ready) begin
+          if (q__ready) begin
             if (\$8 ) begin
-              q_start = 1'h1;
+              q__start = 1'h1;
             end
           end
       3'h2:
@@ -11958,7 +11958,7 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$1961$0 , \port$196
           end else if (take) begin
             if (\$19 ) begin
             end else if (\$22 ) begin
-              q_start = 1'h1;
+              q__start = 1'h1;
             end
           end
     endcase
@@ -11973,7 +11973,7 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$1961$0 , \port$196
             q_issue = 1'h1;
           end
       3'h1:
-          if (q_ready) begin
+          if (q__ready) begin
             if (\$8 ) begin
               q_issue = 1'h1;
             end
@@ -12001,7 +12001,7 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$1961$0 , \port$196
       3'h0:
           /* empty */;
       3'h1:
-          if (q_ready) begin
+          if (q__ready) begin
             linked = 1'h1;
           end
       3'h2:
@@ -12015,7 +12015,7 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$1961$0 , \port$196
       3'h4:
           /* empty */;
       3'h6:
-          if (q_ready) begin
+          if (q__ready) begin
             linked = 1'h1;
           end
     endcase
@@ -12045,7 +12045,7 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$1961$0 , \port$196
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$4 ) begin end
-    c_start = 1'h0;
+    c__start = 1'h0;
     casez (search_state)
       3'h0:
           /* empty */;
@@ -12054,16 +12054,16 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$1961$0 , \port$196
       3'h2:
           if (\$10 ) begin
           end else if (\$12 ) begin
-            c_start = 1'h1;
+            c__start = 1'h1;
           end
       3'h3:
           if (\$14 ) begin
           end else if (\$15 ) begin
           end else if (stale) begin
-            c_start = 1'h1;
+            c__start = 1'h1;
           end
       3'h5:
-          c_start = 1'h1;
+          c__start = 1'h1;
     endcase
   end
   always @* begin
@@ -12216,7 +12216,7 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$1961$0 , \port$196
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$4 ) begin end
-    \start$78  = 1'h0;
+    op__start = 1'h0;
     casez (extend_state)
       4'h0:
           /* empty */;
@@ -12227,12 +12227,12 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$1961$0 , \port$196
       4'h4:
           /* empty */;
       4'h5:
-          \start$78  = 1'h1;
+          op__start = 1'h1;
     endcase
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$4 ) begin end
-    \start$80  = 1'h0;
+    \op__start$80  = 1'h0;
     casez (extend_state)
       4'h0:
           /* empty */;
@@ -12246,7 +12246,7 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$1961$0 , \port$196
           /* empty */;
       4'h6:
           if (\$30 ) begin
-            \start$80  = 1'h1;
+            \op__start$80  = 1'h1;
           end
     endcase
   end
@@ -12306,7 +12306,7 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$1961$0 , \port$196
             \$97  = 3'h2;
           end
       3'h1:
-          if (q_ready) begin
+          if (q__ready) begin
             (* full_case = 1 *)
             if (\$59 ) begin
               \$97  = 3'h2;
@@ -12349,7 +12349,7 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$1961$0 , \port$196
             \$97  = 3'h3;
           end
       3'h6:
-          if (q_ready) begin
+          if (q__ready) begin
             (* full_case = 1 *)
             if (\$81 ) begin
               \$97  = 3'h0;
@@ -12374,12 +12374,12 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$1961$0 , \port$196
       3'h0:
           if (\$54 ) begin
           end else if (\$58 ) begin
-            \$98  = q_sample;
+            \$98  = q__sample;
           end
       3'h1:
-          if (q_ready) begin
+          if (q__ready) begin
             if (\$59 ) begin
-              \$98  = q_sample;
+              \$98  = q__sample;
             end
           end
       3'h2:
@@ -12392,7 +12392,7 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$1961$0 , \port$196
           end else if (take) begin
             if (\$69 ) begin
             end else if (\$72 ) begin
-              \$98  = q_sample;
+              \$98  = q__sample;
             end
           end
     endcase
@@ -12419,7 +12419,7 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$1961$0 , \port$196
           if (\$64 ) begin
           end else if (\$65 ) begin
             if (probe_wins) begin
-              \$99  = ins_state;
+              \$99  = ins__state;
             end
           end
       3'h5:
@@ -12448,13 +12448,13 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$1961$0 , \port$196
           /* empty */;
       3'h2:
           if (\$61 ) begin
-            \$100  = r_index;
+            \$100  = r__index;
           end
       3'h3:
           if (\$64 ) begin
           end else if (\$65 ) begin
             if (probe_wins) begin
-              \$100  = c_index;
+              \$100  = c__index;
             end
           end
       3'h5:
@@ -12463,7 +12463,7 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$1961$0 , \port$196
           /* empty */;
       3'h4:
           if (\$77 ) begin
-            \$100  = r_index;
+            \$100  = r__index;
           end
     endcase
     if (\soft ) begin
@@ -12485,7 +12485,7 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$1961$0 , \port$196
           if (\$61 ) begin
             \$101  = 1'h0;
           end else if (\$63 ) begin
-            \$101  = c_taken;
+            \$101  = c__taken;
           end
     endcase
     casez (extend_state)
@@ -12639,7 +12639,7 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$1961$0 , \port$196
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$4 ) begin end
-    \$106  = \done$91 ;
+    \$106  = done;
     casez (extend_state)
       4'h0:
           if (start) begin
@@ -12858,7 +12858,7 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$1961$0 , \port$196
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$4 ) begin end
-    \$112  = ins_state;
+    \$112  = ins__state;
     casez (extend_state)
       4'h0:
           /* empty */;
@@ -12899,7 +12899,7 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$1961$0 , \port$196
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$4 ) begin end
-    \$113  = c_index;
+    \$113  = c__index;
     casez (extend_state)
       4'h0:
           /* empty */;
@@ -13028,9 +13028,9 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$1961$0 , \port$196
   assign \cordic__resp__payload$7  = cordic__resp__payload;
   assign \cordic__resp__valid$9  = cordic__resp__valid;
   assign map__addr = { \$118 , \$117  };
-  assign map_addr = { \$118 , \$117  };
-  assign map_en = map__en;
-  assign map__data = map_data;
+  assign \map__addr$11  = { \$118 , \$117  };
+  assign \map__data$13  = map__data;
+  assign \map__en$15  = map__en;
   assign seed = \config [31:0];
   assign lo = \config [175:112];
   assign hi = \config [239:176];
@@ -13040,15 +13040,15 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$1961$0 , \port$196
   assign max_turn = \config [367:352];
   assign max_climb = \config [383:368];
   assign max_gamma = \config [399:384];
-  assign sample__payload = q_sample;
+  assign sample__payload = q__sample;
   assign \node$29  = node;
   assign \sample$31  = sample;
   assign rec = nodes__payload;
-  assign pend_state = ins_state;
-  assign c_state = ins_state;
-  assign pend_index = c_index;
-  assign \port$1961$0  = \$117 ;
-  assign \port$1965$0  = \$118 ;
+  assign pend_state = ins__state;
+  assign c__state = ins__state;
+  assign pend_index = c__index;
+  assign \port$1964$0  = \$117 ;
+  assign \port$1968$0  = \$118 ;
   assign \cordic__req__payload.mode  = cordic__req__payload[0];
   assign \cordic__req__payload.a  = cordic__req__payload[26:1];
   assign \cordic__req__payload.b  = cordic__req__payload[43:27];
@@ -13086,10 +13086,10 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$1961$0 , \port$196
   assign \hi[1]  = \config [239:208];
   assign \goal[0]  = \config [271:240];
   assign \goal[1]  = \config [303:272];
-  assign \q_sample[0]  = q_sample[31:0];
-  assign \q_sample[1]  = q_sample[63:32];
-  assign \sample__payload[0]  = q_sample[31:0];
-  assign \sample__payload[1]  = q_sample[63:32];
+  assign \q__sample[0]  = q__sample[31:0];
+  assign \q__sample[1]  = q__sample[63:32];
+  assign \sample__payload[0]  = q__sample[31:0];
+  assign \sample__payload[1]  = q__sample[63:32];
   assign \node.x  = node[31:0];
   assign \node.y  = node[63:32];
   assign \node.theta  = node[79:64];
@@ -13114,15 +13114,15 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$1961$0 , \port$196
   assign \rec.state.x  = nodes__payload[34:20];
   assign \rec.state.y  = nodes__payload[49:35];
   assign \rec.state.theta  = nodes__payload[65:50];
-  assign \ins_state.x  = ins_state[31:0];
-  assign \ins_state.y  = ins_state[63:32];
-  assign \ins_state.theta  = ins_state[79:64];
-  assign \pend_state.x  = ins_state[31:0];
-  assign \pend_state.y  = ins_state[63:32];
-  assign \pend_state.theta  = ins_state[79:64];
-  assign \c_state.x  = ins_state[31:0];
-  assign \c_state.y  = ins_state[63:32];
-  assign \c_state.theta  = ins_state[79:64];
+  assign \ins__state.x  = ins__state[31:0];
+  assign \ins__state.y  = ins__state[63:32];
+  assign \ins__state.theta  = ins__state[79:64];
+  assign \pend_state.x  = ins__state[31:0];
+  assign \pend_state.y  = ins__state[63:32];
+  assign \pend_state.theta  = ins__state[79:64];
+  assign \c__state.x  = ins__state[31:0];
+  assign \c__state.y  = ins__state[63:32];
+  assign \c__state.theta  = ins__state[79:64];
   assign \p0[0]  = p0[31:0];
   assign \p0[1]  = p0[63:32];
   assign \p1[0]  = p1[31:0];
@@ -13133,19 +13133,19 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$1961$0 , \port$196
   assign \best_state.x  = best_state[31:0];
   assign \best_state.y  = best_state[63:32];
   assign \best_state.theta  = best_state[79:64];
-  assign \r_state.x  = r_state[31:0];
-  assign \r_state.y  = r_state[63:32];
-  assign \r_state.theta  = r_state[79:64];
+  assign \r__state.x  = r__state[31:0];
+  assign \r__state.y  = r__state[63:32];
+  assign \r__state.theta  = r__state[79:64];
   assign \s_sample[0]  = s_sample[31:0];
   assign \s_sample[1]  = s_sample[63:32];
   assign \s_node.x  = s_node[31:0];
   assign \s_node.y  = s_node[63:32];
   assign \s_node.theta  = s_node[79:64];
-  assign nodes__payload[65:50] = ins_state[79:64];
-  assign nodes__payload[49:35] = ins_state[46:32];
-  assign nodes__payload[34:20] = ins_state[14:0];
+  assign nodes__payload[65:50] = ins__state[79:64];
+  assign nodes__payload[49:35] = ins__state[46:32];
+  assign nodes__payload[34:20] = ins__state[14:0];
   assign nodes__payload[19:11] = parent;
-  assign nodes__payload[10:2] = c_index;
+  assign nodes__payload[10:2] = c__index;
   assign nodes__payload[1:0] = 2'h0;
   assign p1[63:32] = \new [63:32];
   assign p1[31:0] = \new [31:0];
@@ -13154,28 +13154,28 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$1961$0 , \port$196
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core0.col (rst, \port$1961$0 , \port$1965$0 , map_data, \soft , p0, p1, start, map_en, done, free, clk);
+module \rrt_axi.system.core0.col (rst, \port$1964$0 , \port$1968$0 , map__data, \soft , p0, p1, op__start, map__en, op__done, free, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$5  = 0;
   input rst;
   wire rst;
-  output [6:0] \port$1961$0 ;
-  wire [6:0] \port$1961$0 ;
-  output [6:0] \port$1965$0 ;
-  wire [6:0] \port$1965$0 ;
-  input map_data;
-  wire map_data;
+  output [6:0] \port$1964$0 ;
+  wire [6:0] \port$1964$0 ;
+  output [6:0] \port$1968$0 ;
+  wire [6:0] \port$1968$0 ;
+  input map__data;
+  wire map__data;
   input \soft ;
   wire \soft ;
   input [63:0] p0;
   wire [63:0] p0;
   input [63:0] p1;
   wire [63:0] p1;
-  input start;
-  wire start;
-  output map_en;
-  reg map_en;
-  output done;
-  reg done = 1'h0;
+  input op__start;
+  wire op__start;
+  output map__en;
+  reg map__en;
+  output op__done;
+  reg op__done = 1'h0;
   output free;
   reg free = 1'h0;
   input clk;
@@ -13302,7 +13302,6 @@ module \rrt_axi.system.core0.col (rst, \port$1961$0 , \port$1965$0 , map_data, \
   wire any_step;
   reg [9:0] b0 = 10'h000;
   reg [9:0] b1 = 10'h000;
-  reg busy;
   reg signed [8:0] c0 = 9'h000;
   wire signed [8:0] c0_0;
   wire signed [8:0] c0_1;
@@ -13318,11 +13317,12 @@ module \rrt_axi.system.core0.col (rst, \port$1961$0 , \port$1965$0 , map_data, \
   wire signed [8:0] e0_0;
   wire signed [8:0] e0_1;
   reg [1:0] fsm_state = 2'h0;
-  wire [13:0] map_addr;
+  wire [13:0] map__addr;
   reg [7:0] n0 = 8'h00;
   reg [7:0] n1 = 8'h00;
   wire signed [8:0] nc0;
   wire signed [8:0] nc1;
+  reg op__busy;
   wire signed [31:0] \p0[0] ;
   wire signed [31:0] \p0[1] ;
   wire signed [31:0] \p1[0] ;
@@ -13361,7 +13361,7 @@ module \rrt_axi.system.core0.col (rst, \port$1961$0 , \port$1965$0 , map_data, \
   assign \$28  = $signed(c1) - $signed(2'h1);
   assign \$29  = up1 ? \$27  : \$28 ;
   assign \$30  = pick1 ? \$29  : { c1[8], c1 };
-  assign \$31  = pending & map_data;
+  assign \$31  = pending & map__data;
   assign \$32  = ~ any_step;
   assign \$33  = $signed(\$26 [8:0]) >= $signed(1'h0);
   assign \$35  = $signed(\$26 [8:0]) < $signed(9'h080);
@@ -13374,8 +13374,8 @@ module \rrt_axi.system.core0.col (rst, \port$1961$0 , \port$1965$0 , map_data, \
   assign \$42  = ! fsm_state;
   assign \$43  = fsm_state == 1'h1;
   assign \$44  = fsm_state == 2'h2;
-  assign \$45  = ~ busy;
-  assign \$46  = start & \$45 ;
+  assign \$45  = ~ op__busy;
+  assign \$46  = op__start & \$45 ;
   assign \$47  = $signed(cdiff0) < $signed(1'h0);
   assign \$48  = - $signed(cdiff0);
   assign \$49  = \$47  ? \$48  : { cdiff0[9], cdiff0 };
@@ -13386,8 +13386,8 @@ module \rrt_axi.system.core0.col (rst, \port$1961$0 , \port$1965$0 , map_data, \
   assign \$54  = $signed(cdiff0) > $signed(1'h0);
   assign \$55  = 9'h100 - p0[7:0];
   assign \$56  = \$54  ? \$55  : { 2'h0, p0[7:0] };
-  assign \$57  = ~ busy;
-  assign \$58  = start & \$57 ;
+  assign \$57  = ~ op__busy;
+  assign \$58  = op__start & \$57 ;
   assign \$59  = $signed(cdiff1) < $signed(1'h0);
   assign \$60  = - $signed(cdiff1);
   assign \$61  = \$59  ? \$60  : { cdiff1[9], cdiff1 };
@@ -13409,7 +13409,7 @@ module \rrt_axi.system.core0.col (rst, \port$1961$0 , \port$1965$0 , map_data, \
   assign \$82  = step + 1'h1;
   assign \$83  = step == 3'h4;
   assign \$84  = reads + 1'h1;
-  assign \$85  = pending & map_data;
+  assign \$85  = pending & map__data;
   assign \$86  = ~ any_step;
   assign \$87  = $signed(\$26 [8:0]) >= $signed(1'h0);
   assign \$89  = $signed(\$26 [8:0]) < $signed(9'h080);
@@ -13446,7 +13446,7 @@ module \rrt_axi.system.core0.col (rst, \port$1961$0 , \port$1965$0 , map_data, \
   always @(posedge clk)
     step <= \$112 ;
   always @(posedge clk)
-    done <= \$113 ;
+    op__done <= \$113 ;
   always @(posedge clk)
     pending <= \$114 ;
   always @(posedge clk)
@@ -13459,19 +13459,19 @@ module \rrt_axi.system.core0.col (rst, \port$1961$0 , \port$1965$0 , map_data, \
     free <= \$118 ;
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$5 ) begin end
-    busy = 1'h0;
+    op__busy = 1'h0;
     casez (fsm_state)
       2'h0:
           /* empty */;
       2'h1:
-          busy = 1'h1;
+          op__busy = 1'h1;
       2'h2:
-          busy = 1'h1;
+          op__busy = 1'h1;
     endcase
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$5 ) begin end
-    map_en = 1'h0;
+    map__en = 1'h0;
     casez (fsm_state)
       2'h0:
           /* empty */;
@@ -13483,7 +13483,7 @@ module \rrt_axi.system.core0.col (rst, \port$1961$0 , \port$1965$0 , map_data, \
           end else if (\$32 ) begin
           end else if (\$41 ) begin
           end else begin
-            map_en = 1'h1;
+            map__en = 1'h1;
           end
     endcase
   end
@@ -13690,7 +13690,7 @@ module \rrt_axi.system.core0.col (rst, \port$1961$0 , \port$1965$0 , map_data, \
     \$112  = step;
     casez (fsm_state)
       2'h0:
-          if (start) begin
+          if (op__start) begin
             \$112  = 3'h0;
           end
       2'h1:
@@ -13705,10 +13705,10 @@ module \rrt_axi.system.core0.col (rst, \port$1961$0 , \port$1965$0 , map_data, \
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$5 ) begin end
-    \$113  = done;
+    \$113  = op__done;
     casez (fsm_state)
       2'h0:
-          if (start) begin
+          if (op__start) begin
             \$113  = 1'h0;
           end
       2'h1:
@@ -13734,7 +13734,7 @@ module \rrt_axi.system.core0.col (rst, \port$1961$0 , \port$1965$0 , map_data, \
     \$114  = pending;
     casez (fsm_state)
       2'h0:
-          if (start) begin
+          if (op__start) begin
             \$114  = 1'h0;
           end
       2'h1:
@@ -13763,7 +13763,7 @@ module \rrt_axi.system.core0.col (rst, \port$1961$0 , \port$1965$0 , map_data, \
     \$115  = E01;
     casez (fsm_state)
       2'h0:
-          if (start) begin
+          if (op__start) begin
             \$115  = 26'h0000000;
           end
       2'h1:
@@ -13794,7 +13794,7 @@ module \rrt_axi.system.core0.col (rst, \port$1961$0 , \port$1965$0 , map_data, \
     \$116  = fsm_state;
     casez (fsm_state)
       2'h0:
-          if (start) begin
+          if (op__start) begin
             \$116  = 2'h1;
           end
       2'h1:
@@ -13869,9 +13869,9 @@ module \rrt_axi.system.core0.col (rst, \port$1961$0 , \port$1965$0 , map_data, \
   assign diff1 = \$6 [15:0];
   assign nc0 = \$26 [8:0];
   assign nc1 = \$30 [8:0];
-  assign map_addr = { \$30 [6:0], \$26 [6:0] };
-  assign \port$1961$0  = \$26 [6:0];
-  assign \port$1965$0  = \$30 [6:0];
+  assign map__addr = { \$30 [6:0], \$26 [6:0] };
+  assign \port$1964$0  = \$26 [6:0];
+  assign \port$1968$0  = \$30 [6:0];
   assign \p0[0]  = p0[31:0];
   assign \p0[1]  = p0[63:32];
   assign \p1[0]  = p1[31:0];
@@ -13898,7 +13898,7 @@ module \rrt_axi.system.core0.col (rst, \port$1961$0 , \port$1965$0 , map_data, \
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core0.ext (rst, cordic__req__ready, cordic__resp__valid, \soft , \port$6450$320 , init, start, sample, node, ready, cordic__req__valid, cordic__req__payload, done, \new , cordic__resp__payload, clk);
+module \rrt_axi.system.core0.ext (rst, cordic__req__ready, cordic__resp__valid, \soft , \port$6462$320 , init, op__start, sample, node, ready, cordic__req__valid, cordic__req__payload, op__done, \new , cordic__resp__payload, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$6  = 0;
   input rst;
   wire rst;
@@ -13908,12 +13908,12 @@ module \rrt_axi.system.core0.ext (rst, cordic__req__ready, cordic__resp__valid, 
   wire cordic__resp__valid;
   input \soft ;
   wire \soft ;
-  input [47:0] \port$6450$320 ;
-  wire [47:0] \port$6450$320 ;
+  input [47:0] \port$6462$320 ;
+  wire [47:0] \port$6462$320 ;
   input init;
   wire init;
-  input start;
-  wire start;
+  input op__start;
+  wire op__start;
   input [63:0] sample;
   wire [63:0] sample;
   input [79:0] node;
@@ -13924,8 +13924,8 @@ module \rrt_axi.system.core0.ext (rst, cordic__req__ready, cordic__resp__valid, 
   reg cordic__req__valid;
   output [43:0] cordic__req__payload;
   reg [43:0] cordic__req__payload;
-  output done;
-  reg done = 1'h0;
+  output op__done;
+  reg op__done = 1'h0;
   output [79:0] \new ;
   reg [79:0] \new  = 80'h00000000000000000000;
   input [55:0] cordic__resp__payload;
@@ -13941,76 +13941,78 @@ module \rrt_axi.system.core0.ext (rst, cordic__req__ready, cordic__resp__valid, 
   wire \$15 ;
   wire \$16 ;
   wire \$17 ;
-  wire [31:0] \$18 ;
-  wire [31:0] \$19 ;
+  wire \$18 ;
+  wire \$19 ;
   wire \$2 ;
-  wire [16:0] \$20 ;
-  wire \$21 ;
+  wire [31:0] \$20 ;
+  wire [31:0] \$21 ;
   wire [16:0] \$22 ;
-  wire [17:0] \$23 ;
+  wire \$23 ;
   wire [16:0] \$24 ;
-  wire \$25 ;
+  wire [17:0] \$25 ;
   wire [16:0] \$26 ;
-  wire [17:0] \$27 ;
+  wire \$27 ;
   wire [16:0] \$28 ;
   wire [17:0] \$29 ;
   wire \$3 ;
-  wire [17:0] \$30 ;
-  wire \$31 ;
-  wire [16:0] \$32 ;
+  wire [16:0] \$30 ;
+  wire [17:0] \$31 ;
+  wire [17:0] \$32 ;
   wire \$33 ;
   wire [16:0] \$34 ;
-  wire [16:0] \$35 ;
+  wire \$35 ;
   wire [16:0] \$36 ;
-  wire [17:0] \$37 ;
-  wire \$38 ;
-  wire \$39 ;
+  wire [16:0] \$37 ;
+  wire [16:0] \$38 ;
+  wire [17:0] \$39 ;
   wire [17:0] \$4 ;
-  wire [16:0] \$40 ;
+  wire \$40 ;
   wire \$41 ;
   wire [16:0] \$42 ;
-  wire [16:0] \$43 ;
+  wire \$43 ;
   wire [16:0] \$44 ;
-  wire [17:0] \$45 ;
-  wire [18:0] \$46 ;
-  wire \$47 ;
-  wire [16:0] \$48 ;
+  wire [16:0] \$45 ;
+  wire [16:0] \$46 ;
+  wire [17:0] \$47 ;
+  wire [18:0] \$48 ;
   wire \$49 ;
   wire [17:0] \$5 ;
   wire [16:0] \$50 ;
-  wire [16:0] \$51 ;
+  wire \$51 ;
   wire [16:0] \$52 ;
-  wire [17:0] \$53 ;
-  wire \$54 ;
-  wire \$55 ;
-  wire [16:0] \$56 ;
+  wire [16:0] \$53 ;
+  wire [16:0] \$54 ;
+  wire [17:0] \$55 ;
+  wire \$56 ;
   wire \$57 ;
   wire [16:0] \$58 ;
-  wire [16:0] \$59 ;
+  wire \$59 ;
   wire [17:0] \$6 ;
   wire [16:0] \$60 ;
-  wire [17:0] \$61 ;
-  wire [18:0] \$62 ;
-  wire \$63 ;
-  wire [16:0] \$64 ;
+  wire [16:0] \$61 ;
+  wire [16:0] \$62 ;
+  wire [17:0] \$63 ;
+  wire [18:0] \$64 ;
   wire \$65 ;
   wire [16:0] \$66 ;
-  wire [16:0] \$67 ;
+  wire \$67 ;
   wire [16:0] \$68 ;
-  wire [17:0] \$69 ;
+  wire [16:0] \$69 ;
   wire [17:0] \$7 ;
-  wire [18:0] \$70 ;
-  wire [18:0] \$71 ;
-  reg \$72 ;
-  reg [2:0] \$73 ;
+  wire [16:0] \$70 ;
+  wire [17:0] \$71 ;
+  wire [18:0] \$72 ;
+  wire [18:0] \$73 ;
   reg \$74 ;
-  reg [25:0] \$75 ;
-  reg [15:0] \$76 ;
-  reg [15:0] \$77 ;
-  reg [79:0] \$78 ;
-  wire [13:0] \$79 ;
+  reg [2:0] \$75 ;
+  reg \$76 ;
+  reg [25:0] \$77 ;
+  reg [15:0] \$78 ;
+  reg [15:0] \$79 ;
   wire [20:0] \$8 ;
-  wire [16:0] \$80 ;
+  reg [79:0] \$80 ;
+  wire [13:0] \$81 ;
+  wire [16:0] \$82 ;
   wire [20:0] \$9 ;
   wire [13:0] a;
   wire [16:0] b;
@@ -14024,7 +14026,6 @@ module \rrt_axi.system.core0.ext (rst, cordic__req__ready, cordic__resp__valid, 
   reg signed [16:0] \d_x$15 ;
   reg signed [16:0] d_y;
   reg signed [16:0] \d_y$16 ;
-  wire \done$27 ;
   reg signed [15:0] dth = 16'h0000;
   reg [2:0] fsm_state = 3'h0;
   reg initialised = 1'h0;
@@ -14037,106 +14038,111 @@ module \rrt_axi.system.core0.ext (rst, cordic__req__ready, cordic__resp__valid, 
   wire signed [15:0] \node.theta ;
   wire signed [31:0] \node.x ;
   wire signed [31:0] \node.y ;
+  wire op__busy;
+  wire \op__done$28 ;
+  reg \op__start$8 ;
   wire [30:0] p;
   reg signed [15:0] psi = 16'h0000;
   wire signed [31:0] \sample[0] ;
   wire signed [31:0] \sample[1] ;
-  reg \start$8 ;
   wire signed [31:0] step;
   reg signed [25:0] x0 = 26'h0000000;
-  assign \$20  = $signed(cordic__resp__payload[15:0]) - $signed(node[79:64]);
-  assign \$21  = $signed(\$20 ) > $signed(16'h6488);
+  assign \$17  = fsm_state == 3'h5;
+  assign \$18  = fsm_state == 3'h6;
+  assign \$19  = op__start & initialised;
+  assign \$20  = { \$82 , \$81  } + 10'h200;
   assign \$22  = $signed(cordic__resp__payload[15:0]) - $signed(node[79:64]);
-  assign \$23  = $signed(\$22 ) - $signed(17'h0c910);
+  assign \$23  = $signed(\$22 ) > $signed(16'h6488);
   assign \$24  = $signed(cordic__resp__payload[15:0]) - $signed(node[79:64]);
-  assign \$25  = $signed(\$24 ) < $signed(16'h9b78);
+  assign \$25  = $signed(\$24 ) - $signed(17'h0c910);
   assign \$26  = $signed(cordic__resp__payload[15:0]) - $signed(node[79:64]);
-  assign \$27  = $signed(\$26 ) + $signed(17'h0c910);
+  assign \$27  = $signed(\$26 ) < $signed(16'h9b78);
   assign \$28  = $signed(cordic__resp__payload[15:0]) - $signed(node[79:64]);
-  assign \$29  = \$25  ? \$27  : { \$28 [16], \$28  };
-  assign \$30  = \$21  ? \$23  : \$29 ;
-  assign \$31  = $signed(dth) > $signed(\port$6450$320 [47:32]);
-  assign \$32  = - $signed(\port$6450$320 [47:32]);
-  assign \$33  = $signed(dth) < $signed(\$32 );
-  assign \$34  = - $signed(\port$6450$320 [47:32]);
-  assign \$35  = \$33  ? \$34  : { dth[15], dth };
-  assign \$36  = \$31  ? { \port$6450$320 [47], \port$6450$320 [47:32] } : \$35 ;
-  assign \$37  = $signed(node[79:64]) + $signed(\$36 );
-  assign \$38  = $signed(\$37 ) > $signed(16'h6488);
-  assign \$39  = $signed(dth) > $signed(\port$6450$320 [47:32]);
-  assign \$40  = - $signed(\port$6450$320 [47:32]);
-  assign \$41  = $signed(dth) < $signed(\$40 );
-  assign \$42  = - $signed(\port$6450$320 [47:32]);
-  assign \$43  = \$41  ? \$42  : { dth[15], dth };
-  assign \$44  = \$39  ? { \port$6450$320 [47], \port$6450$320 [47:32] } : \$43 ;
-  assign \$45  = $signed(node[79:64]) + $signed(\$44 );
-  assign \$46  = $signed(\$45 ) - $signed(17'h0c910);
-  assign \$47  = $signed(dth) > $signed(\port$6450$320 [47:32]);
-  assign \$48  = - $signed(\port$6450$320 [47:32]);
-  assign \$49  = $signed(dth) < $signed(\$48 );
-  assign \$50  = - $signed(\port$6450$320 [47:32]);
-  assign \$51  = \$49  ? \$50  : { dth[15], dth };
-  assign \$52  = \$47  ? { \port$6450$320 [47], \port$6450$320 [47:32] } : \$51 ;
-  assign \$53  = $signed(node[79:64]) + $signed(\$52 );
-  assign \$54  = $signed(\$53 ) < $signed(16'h9b78);
-  assign \$55  = $signed(dth) > $signed(\port$6450$320 [47:32]);
-  assign \$56  = - $signed(\port$6450$320 [47:32]);
-  assign \$57  = $signed(dth) < $signed(\$56 );
-  assign \$58  = - $signed(\port$6450$320 [47:32]);
-  assign \$59  = \$57  ? \$58  : { dth[15], dth };
-  assign \$60  = \$55  ? { \port$6450$320 [47], \port$6450$320 [47:32] } : \$59 ;
-  assign \$61  = $signed(node[79:64]) + $signed(\$60 );
-  assign \$62  = $signed(\$61 ) + $signed(17'h0c910);
-  assign \$63  = $signed(dth) > $signed(\port$6450$320 [47:32]);
-  assign \$64  = - $signed(\port$6450$320 [47:32]);
-  assign \$65  = $signed(dth) < $signed(\$64 );
-  assign \$66  = - $signed(\port$6450$320 [47:32]);
-  assign \$67  = \$65  ? \$66  : { dth[15], dth };
-  assign \$68  = \$63  ? { \port$6450$320 [47], \port$6450$320 [47:32] } : \$67 ;
-  assign \$69  = $signed(node[79:64]) + $signed(\$68 );
-  assign \$70  = \$54  ? \$62  : { \$69 [17], \$69  };
-  assign \$71  = \$38  ? \$46  : \$70 ;
+  assign \$29  = $signed(\$28 ) + $signed(17'h0c910);
+  assign \$30  = $signed(cordic__resp__payload[15:0]) - $signed(node[79:64]);
+  assign \$31  = \$27  ? \$29  : { \$30 [16], \$30  };
+  assign \$32  = \$23  ? \$25  : \$31 ;
+  assign \$33  = $signed(dth) > $signed(\port$6462$320 [47:32]);
+  assign \$34  = - $signed(\port$6462$320 [47:32]);
+  assign \$35  = $signed(dth) < $signed(\$34 );
+  assign \$36  = - $signed(\port$6462$320 [47:32]);
+  assign \$37  = \$35  ? \$36  : { dth[15], dth };
+  assign \$38  = \$33  ? { \port$6462$320 [47], \port$6462$320 [47:32] } : \$37 ;
+  assign \$39  = $signed(node[79:64]) + $signed(\$38 );
+  assign \$40  = $signed(\$39 ) > $signed(16'h6488);
+  assign \$41  = $signed(dth) > $signed(\port$6462$320 [47:32]);
+  assign \$42  = - $signed(\port$6462$320 [47:32]);
+  assign \$43  = $signed(dth) < $signed(\$42 );
+  assign \$44  = - $signed(\port$6462$320 [47:32]);
+  assign \$45  = \$43  ? \$44  : { dth[15], dth };
+  assign \$46  = \$41  ? { \port$6462$320 [47], \port$6462$320 [47:32] } : \$45 ;
+  assign \$47  = $signed(node[79:64]) + $signed(\$46 );
+  assign \$48  = $signed(\$47 ) - $signed(17'h0c910);
+  assign \$49  = $signed(dth) > $signed(\port$6462$320 [47:32]);
+  assign \$50  = - $signed(\port$6462$320 [47:32]);
+  assign \$51  = $signed(dth) < $signed(\$50 );
+  assign \$52  = - $signed(\port$6462$320 [47:32]);
+  assign \$53  = \$51  ? \$52  : { dth[15], dth };
+  assign \$54  = \$49  ? { \port$6462$320 [47], \port$6462$320 [47:32] } : \$53 ;
+  assign \$55  = $signed(node[79:64]) + $signed(\$54 );
+  assign \$56  = $signed(\$55 ) < $signed(16'h9b78);
+  assign \$57  = $signed(dth) > $signed(\port$6462$320 [47:32]);
+  assign \$58  = - $signed(\port$6462$320 [47:32]);
+  assign \$59  = $signed(dth) < $signed(\$58 );
+  assign \$60  = - $signed(\port$6462$320 [47:32]);
+  assign \$61  = \$59  ? \$60  : { dth[15], dth };
+  assign \$62  = \$57  ? { \port$6462$320 [47], \port$6462$320 [47:32] } : \$61 ;
+  assign \$63  = $signed(node[79:64]) + $signed(\$62 );
+  assign \$64  = $signed(\$63 ) + $signed(17'h0c910);
+  assign \$65  = $signed(dth) > $signed(\port$6462$320 [47:32]);
+  assign \$66  = - $signed(\port$6462$320 [47:32]);
+  assign \$67  = $signed(dth) < $signed(\$66 );
+  assign \$68  = - $signed(\port$6462$320 [47:32]);
+  assign \$69  = \$67  ? \$68  : { dth[15], dth };
+  assign \$70  = \$65  ? { \port$6462$320 [47], \port$6462$320 [47:32] } : \$69 ;
+  assign \$71  = $signed(node[79:64]) + $signed(\$70 );
+  assign \$72  = \$56  ? \$64  : { \$71 [17], \$71  };
+  assign \$73  = \$40  ? \$48  : \$72 ;
   always @(posedge clk)
-    initialised <= \$72 ;
+    initialised <= \$74 ;
   always @(posedge clk)
-    fsm_state <= \$73 ;
+    fsm_state <= \$75 ;
   always @(posedge clk)
-    done <= \$74 ;
+    op__done <= \$76 ;
   always @(posedge clk)
-    x0 <= \$75 ;
+    x0 <= \$77 ;
   always @(posedge clk)
-    dth <= \$76 ;
+    dth <= \$78 ;
   always @(posedge clk)
-    psi <= \$77 ;
+    psi <= \$79 ;
   always @(posedge clk)
-    \new  <= \$78 ;
+    \new  <= \$80 ;
   assign \$1  = ~ init;
   assign \$2  = initialised & \$1 ;
-  assign \$3  = start & initialised;
+  assign \$3  = op__start & initialised;
   assign \$4  = sample[16:0] - node[16:0];
   assign \$5  = sample[48:32] - node[48:32];
   assign \$6  = sample[16:0] - node[16:0];
   assign \$7  = sample[48:32] - node[48:32];
   assign \$8  = $signed({ 1'h0, node[17:0] }) + $signed(cordic__resp__payload[35:16]);
   assign \$9  = $signed({ 1'h0, node[49:32] }) + $signed(cordic__resp__payload[55:36]);
-  assign \$10  = ! fsm_state;
-  assign \$11  = fsm_state == 1'h1;
-  assign \$12  = fsm_state == 2'h2;
-  assign \$13  = fsm_state == 2'h3;
-  assign \$14  = fsm_state == 3'h4;
-  assign \$15  = fsm_state == 3'h5;
-  assign \$16  = fsm_state == 3'h6;
-  assign \$17  = start & initialised;
-  assign \$18  = { \$80 , \$79  } + 10'h200;
+  assign \$10  = ~ \$12 ;
+  assign \$11  = ~ \$13 ;
+  assign op__busy = \$10  & \$11 ;
+  assign \$12  = ! fsm_state;
+  assign \$13  = fsm_state == 1'h1;
+  assign \$14  = fsm_state == 2'h2;
+  assign \$15  = fsm_state == 2'h3;
+  assign \$16  = fsm_state == 3'h4;
   \rrt_axi.system.core0.ext.pre  pre (
-    .a(\$79 ),
-    .\a$11 (\port$6450$320 [13:0]),
+    .a(\$81 ),
+    .\a$11 (\port$6462$320 [13:0]),
     .clk(clk),
-    .done(\done$27 ),
-    .\port$6893$0 (\$80 ),
+    .op__done(\op__done$28 ),
+    .op__start(\op__start$8 ),
+    .\port$6905$0 (\$82 ),
     .rst(rst),
-    .\soft (\soft ),
-    .start(\start$8 )
+    .\soft (\soft )
   );
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$6 ) begin end
@@ -14148,11 +14154,11 @@ module \rrt_axi.system.core0.ext (rst, cordic__req__ready, cordic__resp__valid, 
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$6 ) begin end
-    \start$8  = 1'h0;
+    \op__start$8  = 1'h0;
     casez (fsm_state)
       3'h0:
           if (init) begin
-            \start$8  = 1'h1;
+            \op__start$8  = 1'h1;
           end
     endcase
   end
@@ -14296,90 +14302,16 @@ module \rrt_axi.system.core0.ext (rst, cordic__req__ready, cordic__resp__valid, 
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$6 ) begin end
-    \$72  = initialised;
+    \$74  = initialised;
     casez (fsm_state)
       3'h0:
           if (init) begin
-            \$72  = 1'h0;
-          end
-      3'h2:
-          /* empty */;
-      3'h1:
-          if (\done$27 ) begin
-            \$72  = 1'h1;
-          end
-    endcase
-    if (\soft ) begin
-      \$72  = 1'h0;
-    end
-    if (rst) begin
-      \$72  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$6 ) begin end
-    \$73  = fsm_state;
-    casez (fsm_state)
-      3'h0:
-          if (init) begin
-            \$73  = 3'h1;
-          end else if (\$17 ) begin
-            \$73  = 3'h2;
-            if (cordic__req__ready) begin
-              \$73  = 3'h3;
-            end
-          end
-      3'h2:
-          if (cordic__req__ready) begin
-            \$73  = 3'h3;
-          end
-      3'h1:
-          if (\done$27 ) begin
-            \$73  = 3'h0;
-          end
-      3'h3:
-          if (cordic__resp__valid) begin
-            \$73  = 3'h4;
-          end
-      3'h4:
-          \$73  = 3'h5;
-      3'h5:
-          if (cordic__req__ready) begin
-            \$73  = 3'h6;
-          end
-      3'h6:
-          if (cordic__resp__valid) begin
-            \$73  = 3'h0;
-          end
-    endcase
-    if (\soft ) begin
-      \$73  = 3'h0;
-    end
-    if (rst) begin
-      \$73  = 3'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$6 ) begin end
-    \$74  = done;
-    casez (fsm_state)
-      3'h0:
-          if (init) begin
-          end else if (\$17 ) begin
             \$74  = 1'h0;
           end
       3'h2:
           /* empty */;
       3'h1:
-          /* empty */;
-      3'h3:
-          /* empty */;
-      3'h4:
-          /* empty */;
-      3'h5:
-          /* empty */;
-      3'h6:
-          if (cordic__resp__valid) begin
+          if (\op__done$28 ) begin
             \$74  = 1'h1;
           end
     endcase
@@ -14392,27 +14324,101 @@ module \rrt_axi.system.core0.ext (rst, cordic__req__ready, cordic__resp__valid, 
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$6 ) begin end
-    \$75  = x0;
+    \$75  = fsm_state;
+    casez (fsm_state)
+      3'h0:
+          if (init) begin
+            \$75  = 3'h1;
+          end else if (\$19 ) begin
+            \$75  = 3'h2;
+            if (cordic__req__ready) begin
+              \$75  = 3'h3;
+            end
+          end
+      3'h2:
+          if (cordic__req__ready) begin
+            \$75  = 3'h3;
+          end
+      3'h1:
+          if (\op__done$28 ) begin
+            \$75  = 3'h0;
+          end
+      3'h3:
+          if (cordic__resp__valid) begin
+            \$75  = 3'h4;
+          end
+      3'h4:
+          \$75  = 3'h5;
+      3'h5:
+          if (cordic__req__ready) begin
+            \$75  = 3'h6;
+          end
+      3'h6:
+          if (cordic__resp__valid) begin
+            \$75  = 3'h0;
+          end
+    endcase
+    if (\soft ) begin
+      \$75  = 3'h0;
+    end
+    if (rst) begin
+      \$75  = 3'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$6 ) begin end
+    \$76  = op__done;
+    casez (fsm_state)
+      3'h0:
+          if (init) begin
+          end else if (\$19 ) begin
+            \$76  = 1'h0;
+          end
+      3'h2:
+          /* empty */;
+      3'h1:
+          /* empty */;
+      3'h3:
+          /* empty */;
+      3'h4:
+          /* empty */;
+      3'h5:
+          /* empty */;
+      3'h6:
+          if (cordic__resp__valid) begin
+            \$76  = 1'h1;
+          end
+    endcase
+    if (\soft ) begin
+      \$76  = 1'h0;
+    end
+    if (rst) begin
+      \$76  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$6 ) begin end
+    \$77  = x0;
     casez (fsm_state)
       3'h0:
           /* empty */;
       3'h2:
           /* empty */;
       3'h1:
-          if (\done$27 ) begin
-            \$75  = \$19 [25:0];
+          if (\op__done$28 ) begin
+            \$77  = \$21 [25:0];
           end
     endcase
     if (\soft ) begin
-      \$75  = 26'h0000000;
+      \$77  = 26'h0000000;
     end
     if (rst) begin
-      \$75  = 26'h0000000;
+      \$77  = 26'h0000000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$6 ) begin end
-    \$76  = dth;
+    \$78  = dth;
     casez (fsm_state)
       3'h0:
           /* empty */;
@@ -14422,19 +14428,19 @@ module \rrt_axi.system.core0.ext (rst, cordic__req__ready, cordic__resp__valid, 
           /* empty */;
       3'h3:
           if (cordic__resp__valid) begin
-            \$76  = \$30 [15:0];
+            \$78  = \$32 [15:0];
           end
     endcase
     if (\soft ) begin
-      \$76  = 16'h0000;
+      \$78  = 16'h0000;
     end
     if (rst) begin
-      \$76  = 16'h0000;
+      \$78  = 16'h0000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$6 ) begin end
-    \$77  = psi;
+    \$79  = psi;
     casez (fsm_state)
       3'h0:
           /* empty */;
@@ -14445,18 +14451,18 @@ module \rrt_axi.system.core0.ext (rst, cordic__req__ready, cordic__resp__valid, 
       3'h3:
           /* empty */;
       3'h4:
-          \$77  = \$71 [15:0];
+          \$79  = \$73 [15:0];
     endcase
     if (\soft ) begin
-      \$77  = 16'h0000;
+      \$79  = 16'h0000;
     end
     if (rst) begin
-      \$77  = 16'h0000;
+      \$79  = 16'h0000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$6 ) begin end
-    \$78  = \new ;
+    \$80  = \new ;
     casez (fsm_state)
       3'h0:
           /* empty */;
@@ -14472,23 +14478,23 @@ module \rrt_axi.system.core0.ext (rst, cordic__req__ready, cordic__resp__valid, 
           /* empty */;
       3'h6:
           if (cordic__resp__valid) begin
-            \$78 [31:0] = { new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x };
-            \$78 [63:32] = { new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y };
-            \$78 [79:64] = psi;
+            \$80 [31:0] = { new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x };
+            \$80 [63:32] = { new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y };
+            \$80 [79:64] = psi;
           end
     endcase
     if (\soft ) begin
-      \$78  = 80'h00000000000000000000;
+      \$80  = 80'h00000000000000000000;
     end
     if (rst) begin
-      \$78  = 80'h00000000000000000000;
+      \$80  = 80'h00000000000000000000;
     end
   end
-  assign a = \port$6450$320 [13:0];
-  assign step = \port$6450$320 [31:0];
+  assign a = \port$6462$320 [13:0];
+  assign step = \port$6462$320 [31:0];
   assign b = 17'h136ea;
-  assign p = { \$80 , \$79  };
-  assign max_turn = \port$6450$320 [47:32];
+  assign p = { \$82 , \$81  };
+  assign max_turn = \port$6462$320 [47:32];
   assign \sample[0]  = sample[31:0];
   assign \sample[1]  = sample[63:32];
   assign \node.x  = node[31:0];
@@ -14503,11 +14509,11 @@ module \rrt_axi.system.core0.ext (rst, cordic__req__ready, cordic__resp__valid, 
   assign \new.x  = \new [31:0];
   assign \new.y  = \new [63:32];
   assign \new.theta  = \new [79:64];
-  assign \$19  = { 10'h000, \$18 [31:10] };
+  assign \$21  = { 10'h000, \$20 [31:10] };
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core0.ext.pre (rst, \soft , \a$11 , start, a, \port$6893$0 , done, clk);
+module \rrt_axi.system.core0.ext.pre (rst, \soft , \a$11 , op__start, a, \port$6905$0 , op__done, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$7  = 0;
   input rst;
   wire rst;
@@ -14515,14 +14521,14 @@ module \rrt_axi.system.core0.ext.pre (rst, \soft , \a$11 , start, a, \port$6893$
   wire \soft ;
   input [13:0] \a$11 ;
   wire [13:0] \a$11 ;
-  input start;
-  wire start;
+  input op__start;
+  wire op__start;
   output [13:0] a;
   reg [13:0] a = 14'h0000;
-  output [16:0] \port$6893$0 ;
-  wire [16:0] \port$6893$0 ;
-  output done;
-  reg done = 1'h0;
+  output [16:0] \port$6905$0 ;
+  wire [16:0] \port$6905$0 ;
+  output op__done;
+  reg op__done = 1'h0;
   input clk;
   wire clk;
   wire [17:0] \$1 ;
@@ -14547,9 +14553,9 @@ module \rrt_axi.system.core0.ext.pre (rst, \soft , \a$11 , start, a, \port$6893$
   wire [16:0] b;
   reg [16:0] b1 = 17'h00000;
   reg [18:0] b3 = 19'h00000;
-  reg busy;
   reg [2:0] count = 3'h0;
   reg fsm_state = 1'h0;
+  reg op__busy;
   wire [30:0] p;
   wire [19:0] total;
   assign \$2  = a[0] ? b3 : { 1'h0, \$1  };
@@ -14570,18 +14576,18 @@ module \rrt_axi.system.core0.ext.pre (rst, \soft , \a$11 , start, a, \port$6893$
   always @(posedge clk)
     count <= \$16 ;
   always @(posedge clk)
-    done <= \$17 ;
+    op__done <= \$17 ;
   always @(posedge clk)
     fsm_state <= \$18 ;
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$7 ) begin end
-    busy = 1'h0;
+    op__busy = 1'h0;
     (* full_case = 1 *)
     casez (fsm_state)
       1'h0:
           /* empty */;
       1'h1:
-          busy = 1'h1;
+          op__busy = 1'h1;
     endcase
   end
   always @* begin
@@ -14590,7 +14596,7 @@ module \rrt_axi.system.core0.ext.pre (rst, \soft , \a$11 , start, a, \port$6893$
     (* full_case = 1 *)
     casez (fsm_state)
       1'h0:
-          if (start) begin
+          if (op__start) begin
             \$12  = \a$11 ;
           end
       1'h1:
@@ -14608,7 +14614,7 @@ module \rrt_axi.system.core0.ext.pre (rst, \soft , \a$11 , start, a, \port$6893$
     \$13  = b1;
     casez (fsm_state)
       1'h0:
-          if (start) begin
+          if (op__start) begin
             \$13  = 17'h136ea;
           end
     endcase
@@ -14624,7 +14630,7 @@ module \rrt_axi.system.core0.ext.pre (rst, \soft , \a$11 , start, a, \port$6893$
     \$14  = b3;
     casez (fsm_state)
       1'h0:
-          if (start) begin
+          if (op__start) begin
             \$14  = \$8 ;
           end
     endcase
@@ -14641,7 +14647,7 @@ module \rrt_axi.system.core0.ext.pre (rst, \soft , \a$11 , start, a, \port$6893$
     (* full_case = 1 *)
     casez (fsm_state)
       1'h0:
-          if (start) begin
+          if (op__start) begin
             \$15  = 19'h00000;
           end
       1'h1:
@@ -14660,7 +14666,7 @@ module \rrt_axi.system.core0.ext.pre (rst, \soft , \a$11 , start, a, \port$6893$
     (* full_case = 1 *)
     casez (fsm_state)
       1'h0:
-          if (start) begin
+          if (op__start) begin
             \$16  = 3'h0;
           end
       1'h1:
@@ -14675,11 +14681,11 @@ module \rrt_axi.system.core0.ext.pre (rst, \soft , \a$11 , start, a, \port$6893$
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$7 ) begin end
-    \$17  = done;
+    \$17  = op__done;
     (* full_case = 1 *)
     casez (fsm_state)
       1'h0:
-          if (start) begin
+          if (op__start) begin
             \$17  = 1'h0;
           end
       1'h1:
@@ -14700,7 +14706,7 @@ module \rrt_axi.system.core0.ext.pre (rst, \soft , \a$11 , start, a, \port$6893$
     (* full_case = 1 *)
     casez (fsm_state)
       1'h0:
-          if (start) begin
+          if (op__start) begin
             \$18  = 1'h1;
           end
       1'h1:
@@ -14717,7 +14723,7 @@ module \rrt_axi.system.core0.ext.pre (rst, \soft , \a$11 , start, a, \port$6893$
   end
   assign p = { acc[16:0], a };
   assign b = 17'h136ea;
-  assign \port$6893$0  = acc[16:0];
+  assign \port$6905$0  = acc[16:0];
   assign \$1  = { b1, 1'h0 };
   assign \$6  = fsm_state;
   assign \$7  = 18'h26dd4;
@@ -14726,7 +14732,7 @@ module \rrt_axi.system.core0.ext.pre (rst, \soft , \a$11 , start, a, \port$6893$
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core0.sampler (rst, \soft , seed, \port$6450$112 , sample__ready, load, sample__payload, sample__valid, clk);
+module \rrt_axi.system.core0.sampler (rst, \soft , seed, \port$6462$112 , sample__ready, load, sample__payload, sample__valid, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$8  = 0;
   input rst;
   wire rst;
@@ -14734,8 +14740,8 @@ module \rrt_axi.system.core0.sampler (rst, \soft , seed, \port$6450$112 , sample
   wire \soft ;
   input [31:0] seed;
   wire [31:0] seed;
-  input [207:0] \port$6450$112 ;
-  wire [207:0] \port$6450$112 ;
+  input [207:0] \port$6462$112 ;
+  wire [207:0] \port$6462$112 ;
   input sample__ready;
   wire sample__ready;
   input load;
@@ -14805,7 +14811,6 @@ module \rrt_axi.system.core0.sampler (rst, \soft , seed, \port$6450$112 , sample
   wire [17:0] b;
   reg [14:0] coord0 = 15'h0000;
   reg [14:0] coord1 = 15'h0000;
-  wire done;
   reg [2:0] fsm_state = 3'h0;
   wire [63:0] goal;
   wire signed [31:0] \goal[0] ;
@@ -14835,20 +14840,21 @@ module \rrt_axi.system.core0.sampler (rst, \soft , seed, \port$6450$112 , sample
   wire [63:0] \lo$19 ;
   wire signed [31:0] \lo$19[0] ;
   wire signed [31:0] \lo$19[1] ;
+  wire op__done;
+  reg op__start;
   wire [33:0] p;
   wire signed [31:0] \sample__payload[0] ;
   wire signed [31:0] \sample__payload[1] ;
   wire [17:0] span;
-  reg start;
   reg [31:0] state = 32'd0;
   reg [15:0] u = 16'h0000;
   wire use_goal;
   assign \$32  = lfsr_step14[0] ? 32'd2149580803 : 32'd0;
   assign lfsr_step15 = \$31  ^ \$32 ;
   assign \$33  = hi - lo;
-  assign use_goal = u < \port$6450$112 [207:192];
-  assign \$34  = use_goal ? \port$6450$112 [142:128] : coord0;
-  assign \$35  = use_goal ? \port$6450$112 [174:160] : coord1;
+  assign use_goal = u < \port$6462$112 [207:192];
+  assign \$34  = use_goal ? \port$6462$112 [142:128] : coord0;
+  assign \$35  = use_goal ? \port$6462$112 [174:160] : coord1;
   assign \$36  = ! fsm_state;
   assign \$37  = fsm_state == 1'h1;
   assign \$38  = fsm_state == 2'h2;
@@ -14902,7 +14908,8 @@ module \rrt_axi.system.core0.sampler (rst, \soft , seed, \port$6450$112 , sample
   \rrt_axi.system.core0.sampler.mul  mul (
     .a(\$53 ),
     .clk(clk),
-    .done(done),
+    .op__done(op__done),
+    .op__start(op__start),
     .\port$1058$0 (lfsr_step0[0]),
     .\port$1061$0 (lfsr_step1[0]),
     .\port$1064$0 (lfsr_step2[0]),
@@ -14919,20 +14926,19 @@ module \rrt_axi.system.core0.sampler (rst, \soft , seed, \port$6450$112 , sample
     .\port$1097$0 (lfsr_step13[0]),
     .\port$1100$0 (lfsr_step14[0]),
     .\port$1107$0 (\$33 ),
-    .\port$6618$0 (state[0]),
-    .\port$6639$0 (\$54 ),
+    .\port$6630$0 (state[0]),
+    .\port$6651$0 (\$54 ),
     .rst(rst),
-    .\soft (\soft ),
-    .start(start)
+    .\soft (\soft )
   );
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$8 ) begin end
     (* full_case = 1 *)
     casez (axis)
       1'h0:
-          lo = \port$6450$112 [14:0];
+          lo = \port$6462$112 [14:0];
       1'h1:
-          lo = \port$6450$112 [46:32];
+          lo = \port$6462$112 [46:32];
     endcase
   end
   always @* begin
@@ -14940,14 +14946,14 @@ module \rrt_axi.system.core0.sampler (rst, \soft , seed, \port$6450$112 , sample
     (* full_case = 1 *)
     casez (axis)
       1'h0:
-          hi = \port$6450$112 [79:64];
+          hi = \port$6462$112 [79:64];
       1'h1:
-          hi = \port$6450$112 [111:96];
+          hi = \port$6462$112 [111:96];
     endcase
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$8 ) begin end
-    start = 1'h0;
+    op__start = 1'h0;
     casez (fsm_state)
       3'h0:
           /* empty */;
@@ -14957,7 +14963,7 @@ module \rrt_axi.system.core0.sampler (rst, \soft , seed, \port$6450$112 , sample
           (* full_case = 1 *)
           if (load) begin
           end else begin
-            start = 1'h1;
+            op__start = 1'h1;
           end
     endcase
   end
@@ -15044,7 +15050,7 @@ module \rrt_axi.system.core0.sampler (rst, \soft , seed, \port$6450$112 , sample
       3'h3:
           if (load) begin
             \$48  = 3'h1;
-          end else if (done) begin
+          end else if (op__done) begin
             (* full_case = 1 *)
             if (\$45 ) begin
               \$48  = 3'h4;
@@ -15105,7 +15111,7 @@ module \rrt_axi.system.core0.sampler (rst, \soft , seed, \port$6450$112 , sample
           /* empty */;
       3'h3:
           if (load) begin
-          end else if (done) begin
+          end else if (op__done) begin
             (* full_case = 1 *)
             if (\$45 ) begin
             end else begin
@@ -15132,7 +15138,7 @@ module \rrt_axi.system.core0.sampler (rst, \soft , seed, \port$6450$112 , sample
           /* empty */;
       3'h3:
           if (load) begin
-          end else if (done) begin
+          end else if (op__done) begin
             casez (axis)
               1'h0:
                   \$51  = \$42 [14:0];
@@ -15158,7 +15164,7 @@ module \rrt_axi.system.core0.sampler (rst, \soft , seed, \port$6450$112 , sample
           /* empty */;
       3'h3:
           if (load) begin
-          end else if (done) begin
+          end else if (op__done) begin
             (* full_case = 1 *)
             casez (axis)
               1'h0:
@@ -15175,22 +15181,22 @@ module \rrt_axi.system.core0.sampler (rst, \soft , seed, \port$6450$112 , sample
       \$52  = 15'h0000;
     end
   end
-  assign \lo$19  = \port$6450$112 [63:0];
-  assign \hi$21  = \port$6450$112 [127:64];
+  assign \lo$19  = \port$6462$112 [63:0];
+  assign \hi$21  = \port$6462$112 [127:64];
   assign span = { \$33 [16], \$33  };
   assign a = { lfsr_step14[0], lfsr_step13[0], lfsr_step12[0], lfsr_step11[0], lfsr_step10[0], lfsr_step9[0], lfsr_step8[0], lfsr_step7[0], lfsr_step6[0], lfsr_step5[0], lfsr_step4[0], lfsr_step3[0], lfsr_step2[0], lfsr_step1[0], lfsr_step0[0], state[0] };
   assign b = { \$33 [16], \$33  };
-  assign goal_bias = \port$6450$112 [207:192];
-  assign goal = \port$6450$112 [191:128];
+  assign goal_bias = \port$6462$112 [207:192];
+  assign goal = \port$6462$112 [191:128];
   assign p = { \$54 , \$53  };
-  assign \lo$19[0]  = \port$6450$112 [31:0];
-  assign \lo$19[1]  = \port$6450$112 [63:32];
-  assign \hi$21[0]  = \port$6450$112 [95:64];
-  assign \hi$21[1]  = \port$6450$112 [127:96];
+  assign \lo$19[0]  = \port$6462$112 [31:0];
+  assign \lo$19[1]  = \port$6462$112 [63:32];
+  assign \hi$21[0]  = \port$6462$112 [95:64];
+  assign \hi$21[1]  = \port$6462$112 [127:96];
   assign \sample__payload[0]  = sample__payload[31:0];
   assign \sample__payload[1]  = sample__payload[63:32];
-  assign \goal[0]  = \port$6450$112 [159:128];
-  assign \goal[1]  = \port$6450$112 [191:160];
+  assign \goal[0]  = \port$6462$112 [159:128];
+  assign \goal[1]  = \port$6462$112 [191:160];
   assign sample__payload[63:32] = { 17'h00000, \$35  };
   assign sample__payload[31:0] = { 17'h00000, \$34  };
   assign \$1  = { 1'h0, state[31:1] };
@@ -15215,8 +15221,8 @@ module \rrt_axi.system.core0.sampler (rst, \soft , seed, \port$6450$112 , sample
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core0.sampler.mul (rst, \port$1058$0 , \port$1061$0 , \port$1064$0 , \port$1067$0 , \port$1070$0 , \port$1073$0 , \port$1076$0 , \port$1079$0 , \port$1082$0 , \port$1085$0 , \port$1088$0 , \port$1091$0 , \port$1094$0 , \port$1097$0 , \port$1100$0 , \port$1107$0 , \soft , start, \port$6618$0 , a
-, \port$6639$0 , done, clk);
+module \rrt_axi.system.core0.sampler.mul (rst, \port$1058$0 , \port$1061$0 , \port$1064$0 , \port$1067$0 , \port$1070$0 , \port$1073$0 , \port$1076$0 , \port$1079$0 , \port$1082$0 , \port$1085$0 , \port$1088$0 , \port$1091$0 , \port$1094$0 , \port$1097$0 , \port$1100$0 , \port$1107$0 , \soft , op__start, \port$6630$0 , a
+, \port$6651$0 , op__done, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$9  = 0;
   input rst;
   wire rst;
@@ -15254,16 +15260,16 @@ module \rrt_axi.system.core0.sampler.mul (rst, \port$1058$0 , \port$1061$0 , \po
   wire [16:0] \port$1107$0 ;
   input \soft ;
   wire \soft ;
-  input start;
-  wire start;
-  input \port$6618$0 ;
-  wire \port$6618$0 ;
+  input op__start;
+  wire op__start;
+  input \port$6630$0 ;
+  wire \port$6630$0 ;
   output [15:0] a;
   reg [15:0] a = 16'h0000;
-  output [17:0] \port$6639$0 ;
-  wire [17:0] \port$6639$0 ;
-  output done;
-  reg done = 1'h0;
+  output [17:0] \port$6651$0 ;
+  wire [17:0] \port$6651$0 ;
+  output op__done;
+  reg op__done = 1'h0;
   input clk;
   wire clk;
   wire [18:0] \$1 ;
@@ -15289,9 +15295,9 @@ module \rrt_axi.system.core0.sampler.mul (rst, \port$1058$0 , \port$1061$0 , \po
   wire [17:0] b;
   reg [17:0] b1 = 18'h00000;
   reg [19:0] b3 = 20'h00000;
-  reg busy;
   reg [3:0] count = 4'h0;
   reg fsm_state = 1'h0;
+  reg op__busy;
   wire [33:0] p;
   wire [20:0] total;
   assign \$2  = a[0] ? b3 : { 1'h0, \$1  };
@@ -15313,18 +15319,18 @@ module \rrt_axi.system.core0.sampler.mul (rst, \port$1058$0 , \port$1061$0 , \po
   always @(posedge clk)
     count <= \$16 ;
   always @(posedge clk)
-    done <= \$17 ;
+    op__done <= \$17 ;
   always @(posedge clk)
     fsm_state <= \$18 ;
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$9 ) begin end
-    busy = 1'h0;
+    op__busy = 1'h0;
     (* full_case = 1 *)
     casez (fsm_state)
       1'h0:
           /* empty */;
       1'h1:
-          busy = 1'h1;
+          op__busy = 1'h1;
     endcase
   end
   always @* begin
@@ -15333,8 +15339,8 @@ module \rrt_axi.system.core0.sampler.mul (rst, \port$1058$0 , \port$1061$0 , \po
     (* full_case = 1 *)
     casez (fsm_state)
       1'h0:
-          if (start) begin
-            \$12  = { \port$1100$0 , \port$1097$0 , \port$1094$0 , \port$1091$0 , \port$1088$0 , \port$1085$0 , \port$1082$0 , \port$1079$0 , \port$1076$0 , \port$1073$0 , \port$1070$0 , \port$1067$0 , \port$1064$0 , \port$1061$0 , \port$1058$0 , \port$6618$0  };
+          if (op__start) begin
+            \$12  = { \port$1100$0 , \port$1097$0 , \port$1094$0 , \port$1091$0 , \port$1088$0 , \port$1085$0 , \port$1082$0 , \port$1079$0 , \port$1076$0 , \port$1073$0 , \port$1070$0 , \port$1067$0 , \port$1064$0 , \port$1061$0 , \port$1058$0 , \port$6630$0  };
           end
       1'h1:
           \$12  = { total[1:0], a[15:2] };
@@ -15351,7 +15357,7 @@ module \rrt_axi.system.core0.sampler.mul (rst, \port$1058$0 , \port$1061$0 , \po
     \$13  = b1;
     casez (fsm_state)
       1'h0:
-          if (start) begin
+          if (op__start) begin
             \$13  = { \port$1107$0 [16], \port$1107$0  };
           end
     endcase
@@ -15367,7 +15373,7 @@ module \rrt_axi.system.core0.sampler.mul (rst, \port$1058$0 , \port$1061$0 , \po
     \$14  = b3;
     casez (fsm_state)
       1'h0:
-          if (start) begin
+          if (op__start) begin
             \$14  = \$8 ;
           end
     endcase
@@ -15384,7 +15390,7 @@ module \rrt_axi.system.core0.sampler.mul (rst, \port$1058$0 , \port$1061$0 , \po
     (* full_case = 1 *)
     casez (fsm_state)
       1'h0:
-          if (start) begin
+          if (op__start) begin
             \$15  = 20'h00000;
           end
       1'h1:
@@ -15403,7 +15409,7 @@ module \rrt_axi.system.core0.sampler.mul (rst, \port$1058$0 , \port$1061$0 , \po
     (* full_case = 1 *)
     casez (fsm_state)
       1'h0:
-          if (start) begin
+          if (op__start) begin
             \$16  = 4'h0;
           end
       1'h1:
@@ -15418,11 +15424,11 @@ module \rrt_axi.system.core0.sampler.mul (rst, \port$1058$0 , \port$1061$0 , \po
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$9 ) begin end
-    \$17  = done;
+    \$17  = op__done;
     (* full_case = 1 *)
     casez (fsm_state)
       1'h0:
-          if (start) begin
+          if (op__start) begin
             \$17  = 1'h0;
           end
       1'h1:
@@ -15443,7 +15449,7 @@ module \rrt_axi.system.core0.sampler.mul (rst, \port$1058$0 , \port$1061$0 , \po
     (* full_case = 1 *)
     casez (fsm_state)
       1'h0:
-          if (start) begin
+          if (op__start) begin
             \$18  = 1'h1;
           end
       1'h1:
@@ -15459,9 +15465,9 @@ module \rrt_axi.system.core0.sampler.mul (rst, \port$1058$0 , \port$1061$0 , \po
     end
   end
   assign p = { acc[17:0], a };
-  assign \a$11  = { \port$1100$0 , \port$1097$0 , \port$1094$0 , \port$1091$0 , \port$1088$0 , \port$1085$0 , \port$1082$0 , \port$1079$0 , \port$1076$0 , \port$1073$0 , \port$1070$0 , \port$1067$0 , \port$1064$0 , \port$1061$0 , \port$1058$0 , \port$6618$0  };
+  assign \a$11  = { \port$1100$0 , \port$1097$0 , \port$1094$0 , \port$1091$0 , \port$1088$0 , \port$1085$0 , \port$1082$0 , \port$1079$0 , \port$1076$0 , \port$1073$0 , \port$1070$0 , \port$1067$0 , \port$1064$0 , \port$1061$0 , \port$1058$0 , \port$6630$0  };
   assign b = { \port$1107$0 [16], \port$1107$0  };
-  assign \port$6639$0  = acc[17:0];
+  assign \port$6651$0  = acc[17:0];
   assign \$1  = { b1, 1'h0 };
   assign \$6  = fsm_state;
   assign \$7  = { \port$1107$0 [16], \port$1107$0 , 1'h0 };
@@ -15469,34 +15475,34 @@ module \rrt_axi.system.core0.sampler.mul (rst, \port$1058$0 , \port$1061$0 , \po
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, clear, ins_state, c_index, q_sample, r_state, c_taken, ready, q_ready, best_idx, count, clk);
+module \rrt_axi.system.core0.tree (rst, \soft , ins__start, q__start, c__start, clear, ins__state, c__index, q__sample, r__state, c__taken, ready, q__ready, best_idx, count, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$10  = 0;
   input rst;
   wire rst;
   input \soft ;
   wire \soft ;
-  input ins_start;
-  wire ins_start;
-  input q_start;
-  wire q_start;
-  input c_start;
-  wire c_start;
+  input ins__start;
+  wire ins__start;
+  input q__start;
+  wire q__start;
+  input c__start;
+  wire c__start;
   input clear;
   wire clear;
-  input [79:0] ins_state;
-  wire [79:0] ins_state;
-  input [8:0] c_index;
-  wire [8:0] c_index;
-  input [63:0] q_sample;
-  wire [63:0] q_sample;
-  output [79:0] r_state;
-  wire [79:0] r_state;
-  output c_taken;
-  reg c_taken;
+  input [79:0] ins__state;
+  wire [79:0] ins__state;
+  input [8:0] c__index;
+  wire [8:0] c__index;
+  input [63:0] q__sample;
+  wire [63:0] q__sample;
+  output [79:0] r__state;
+  wire [79:0] r__state;
+  output c__taken;
+  reg c__taken;
   output ready;
   reg ready;
-  output q_ready;
-  reg q_ready;
+  output q__ready;
+  reg q__ready;
   output [8:0] best_idx;
   reg [8:0] best_idx = 9'h000;
   output [9:0] count;
@@ -16080,12 +16086,12 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
   reg [33:0] bsq_cur = 34'h000000000;
   reg [33:0] bsq_next = 34'h000000000;
   reg bypass;
+  wire [79:0] c__state;
+  wire signed [15:0] \c__state.theta ;
+  wire signed [31:0] \c__state.x ;
+  wire signed [31:0] \c__state.y ;
   reg c_data;
   reg c_pending = 1'h0;
-  wire [79:0] c_state;
-  wire signed [15:0] \c_state.theta ;
-  wire signed [31:0] \c_state.x ;
-  wire signed [31:0] \c_state.y ;
   reg [4:0] cbox0 = 5'h00;
   reg [3:0] cbox1 = 4'h0;
   reg [8:0] clear_addr = 9'h000;
@@ -16152,9 +16158,9 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire signed [17:0] in_row_next_lo;
   wire [4:0] in_row_next_x;
   reg init_req = 1'h0;
-  wire signed [15:0] \ins_state.theta ;
-  wire signed [31:0] \ins_state.x ;
-  wire signed [31:0] \ins_state.y ;
+  wire signed [15:0] \ins__state.theta ;
+  wire signed [31:0] \ins__state.x ;
+  wire signed [31:0] \ins__state.y ;
   wire [45:0] ins_word;
   wire signed [15:0] \ins_word.theta ;
   wire [14:0] \ins_word.x ;
@@ -16198,27 +16204,27 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire outer_done;
   reg pop;
   reg pop_skip;
+  wire signed [31:0] \q__sample[0] ;
+  wire signed [31:0] \q__sample[1] ;
   wire [8:0] q_node_addr;
   wire q_node_en;
-  wire signed [31:0] \q_sample[0] ;
-  wire signed [31:0] \q_sample[1] ;
   reg querying;
   reg [4:0] r = 5'h00;
   reg [17:0] rB = 18'h00000;
   (* init = 34'h000000000 *)
-  wire [33:0] r_d2;
+  wire [33:0] r__d2;
+  (* init = 9'h000 *)
+  wire [8:0] r__index;
+  wire signed [15:0] \r__state.theta ;
+  wire signed [31:0] \r__state.x ;
+  wire signed [31:0] \r__state.y ;
   wire [43:0] r_data;
   wire r_en;
   wire [43:0] r_entry;
   wire [8:0] \r_entry.addr ;
   wire \r_entry.par ;
   wire [33:0] \r_entry.sq ;
-  (* init = 9'h000 *)
-  wire [8:0] r_index;
   wire r_rdy;
-  wire signed [15:0] \r_state.theta ;
-  wire signed [31:0] \r_state.x ;
-  wire signed [31:0] \r_state.y ;
   reg [9:0] rb_i = 10'h000;
   reg rb_node_en;
   wire [63:0] rb_pos;
@@ -17662,7 +17668,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign read__en = \$148  | fetch;
   assign \$149  = head_entry[12:10] == level;
   assign \$150  = head_entry[9] & \$149 ;
-  assign \$151  = querying & c_start;
+  assign \$151  = querying & c__start;
   assign \$152  = querying & c_pending;
   assign \$153  = ~ d1_valid;
   assign \$154  = \$152  & \$153 ;
@@ -17765,7 +17771,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign \$238  = ring_done & \$237 ;
   assign \$239  = ~ c_pending;
   assign \$240  = \$238  & \$239 ;
-  assign \$241  = ~ c_start;
+  assign \$241  = ~ c__start;
   assign \$242  = \$240  & \$241 ;
   assign \$243  = ~ sq_sel_bound;
   assign \$244  = \$242  & \$243 ;
@@ -17862,10 +17868,10 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign \$343  = ~ bypass;
   assign \$344  = h_arrive & \$343 ;
   assign \$345  = d1_valid | c_data;
-  assign \$346  = c_data ? c_index : walk_idx;
-  assign \$347  = c_data ? ins_state[31:0] : { 17'h00000, d_word[14:0] };
+  assign \$346  = c_data ? c__index : walk_idx;
+  assign \$347  = c_data ? ins__state[31:0] : { 17'h00000, d_word[14:0] };
   assign \$348  = $signed(sample[31:0]) - $signed(\$347 );
-  assign \$349  = c_data ? ins_state[63:32] : { 17'h00000, d_word[29:15] };
+  assign \$349  = c_data ? ins__state[63:32] : { 17'h00000, d_word[29:15] };
   assign \$350  = $signed(sample[63:32]) - $signed(\$349 );
   assign \$351  = $signed(diff0) * $signed(diff0);
   assign \$352  = $signed(diff1) * $signed(diff1);
@@ -17874,7 +17880,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign \$355  = { d2, e3_idx } < { best_d2, best_idx };
   assign \$356  = \$354  | \$355 ;
   assign \$357  = e3_valid & \$356 ;
-  assign \$358  = querying & c_start;
+  assign \$358  = querying & c__start;
   assign \$359  = querying & c_pending;
   assign \$360  = ~ d1_valid;
   assign \$361  = \$359  & \$360 ;
@@ -18061,11 +18067,11 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
     bo_in = 64'h0000000000000000;
     casez (bo_src)
       2'h0:
-          bo_in = q_sample;
+          bo_in = q__sample;
       2'h1:
         begin
-          bo_in[31:0] = ins_state[31:0];
-          bo_in[63:32] = ins_state[63:32];
+          bo_in[31:0] = ins__state[31:0];
+          bo_in[63:32] = ins__state[63:32];
         end
       2'h2:
           bo_in = rb_pos;
@@ -18073,18 +18079,18 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    c_taken = 1'h0;
+    c__taken = 1'h0;
     if (\$151 ) begin
-      c_taken = 1'h1;
+      c__taken = 1'h1;
     end
     casez (fsm_state)
       4'h0:
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-            c_taken = 1'h1;
+          end else if (ins__start) begin
+          end else if (c__start) begin
+            c__taken = 1'h1;
           end
     endcase
   end
@@ -18178,17 +18184,17 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$10 ) begin end
-    q_ready = 1'h0;
+    q__ready = 1'h0;
     casez (fsm_state)
       4'h0:
           /* empty */;
       4'h1:
-          q_ready = 1'h1;
+          q__ready = 1'h1;
       4'h2:
           (* full_case = 1 *)
           if (\$231 ) begin
           end else begin
-            q_ready = 1'h1;
+            q__ready = 1'h1;
           end
     endcase
   end
@@ -18200,17 +18206,17 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
+          end else if (ins__start) begin
             bo_src = 2'h1;
-          end else if (c_start) begin
-          end else if (q_start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
             bo_src = 2'h0;
           end
       4'h2:
           (* full_case = 1 *)
           if (\$231 ) begin
           end else begin
-            if (q_start) begin
+            if (q__start) begin
               bo_src = 2'h0;
             end
           end
@@ -18228,7 +18234,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
+          end else if (ins__start) begin
             write__addr = count[8:0];
           end
     endcase
@@ -18241,7 +18247,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
+          end else if (ins__start) begin
             write__en = 1'h1;
           end
     endcase
@@ -18254,7 +18260,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
+          end else if (ins__start) begin
             write__data = ins_word;
           end
     endcase
@@ -18267,7 +18273,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
+          end else if (ins__start) begin
             ctl_head_addr = \$25 [8:0];
           end
       4'h2:
@@ -18286,7 +18292,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
+          end else if (ins__start) begin
             ctl_head_en = 1'h1;
           end
       4'h2:
@@ -19012,16 +19018,16 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
+          end else if (ins__start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
             \$479  = 1'h0;
           end
       4'h2:
           (* full_case = 1 *)
           if (\$387 ) begin
           end else begin
-            if (q_start) begin
+            if (q__start) begin
               \$479  = 1'h0;
             end
           end
@@ -19150,11 +19156,11 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
       4'h1:
           if (clear) begin
             \$486  = 4'h0;
-          end else if (ins_start) begin
+          end else if (ins__start) begin
             \$486  = 4'h2;
-          end else if (c_start) begin
+          end else if (c__start) begin
             \$486  = 4'h3;
-          end else if (q_start) begin
+          end else if (q__start) begin
             \$486  = 4'h4;
           end
       4'h2:
@@ -19163,7 +19169,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
             \$486  = 4'h5;
           end else begin
             (* full_case = 1 *)
-            if (q_start) begin
+            if (q__start) begin
               \$486  = 4'h4;
             end else begin
               \$486  = 4'h1;
@@ -19303,7 +19309,7 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
+          end else if (ins__start) begin
             \$492  = \$25 [8:0];
           end
       4'h2:
@@ -19328,17 +19334,17 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$493  = q_sample;
+          end else if (ins__start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
+            \$493  = q__sample;
           end
       4'h2:
           (* full_case = 1 *)
           if (\$387 ) begin
           end else begin
-            if (q_start) begin
-              \$493  = q_sample;
+            if (q__start) begin
+              \$493  = q__sample;
             end
           end
     endcase
@@ -19357,16 +19363,16 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
+          end else if (ins__start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
             \$494  = 5'h00;
           end
       4'h2:
           (* full_case = 1 *)
           if (\$387 ) begin
           end else begin
-            if (q_start) begin
+            if (q__start) begin
               \$494  = 5'h00;
             end
           end
@@ -19415,16 +19421,16 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
+          end else if (ins__start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
             \$495  = 18'h00000;
           end
       4'h2:
           (* full_case = 1 *)
           if (\$387 ) begin
           end else begin
-            if (q_start) begin
+            if (q__start) begin
               \$495  = 18'h00000;
             end
           end
@@ -19473,16 +19479,16 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
+          end else if (ins__start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
             \$496  = 1'h0;
           end
       4'h2:
           (* full_case = 1 *)
           if (\$387 ) begin
           end else begin
-            if (q_start) begin
+            if (q__start) begin
               \$496  = 1'h0;
             end
           end
@@ -19525,16 +19531,16 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
+          end else if (ins__start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
             \$497  = 1'h0;
           end
       4'h2:
           (* full_case = 1 *)
           if (\$387 ) begin
           end else begin
-            if (q_start) begin
+            if (q__start) begin
               \$497  = 1'h0;
             end
           end
@@ -19577,16 +19583,16 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
+          end else if (ins__start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
             \$498  = \$1 [17:0];
           end
       4'h2:
           (* full_case = 1 *)
           if (\$387 ) begin
           end else begin
-            if (q_start) begin
+            if (q__start) begin
               \$498  = \$1 [17:0];
             end
           end
@@ -19606,16 +19612,16 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
+          end else if (ins__start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
             \$499  = \$6 [4:0];
           end
       4'h2:
           (* full_case = 1 *)
           if (\$387 ) begin
           end else begin
-            if (q_start) begin
+            if (q__start) begin
               \$499  = \$6 [4:0];
             end
           end
@@ -19635,16 +19641,16 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
+          end else if (ins__start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
             \$500  = \$11 [16:0];
           end
       4'h2:
           (* full_case = 1 *)
           if (\$387 ) begin
           end else begin
-            if (q_start) begin
+            if (q__start) begin
               \$500  = \$11 [16:0];
             end
           end
@@ -19664,16 +19670,16 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
+          end else if (ins__start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
             \$501  = { 1'h0, \$6 [4:0] };
           end
       4'h2:
           (* full_case = 1 *)
           if (\$387 ) begin
           end else begin
-            if (q_start) begin
+            if (q__start) begin
               \$501  = { 1'h0, \$6 [4:0] };
             end
           end
@@ -19722,16 +19728,16 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
+          end else if (ins__start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
             \$502  = { 2'h0, \$6 [4:0] };
           end
       4'h2:
           (* full_case = 1 *)
           if (\$387 ) begin
           end else begin
-            if (q_start) begin
+            if (q__start) begin
               \$502  = { 2'h0, \$6 [4:0] };
             end
           end
@@ -19780,16 +19786,16 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
+          end else if (ins__start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
             \$503  = \$364 ;
           end
       4'h2:
           (* full_case = 1 *)
           if (\$387 ) begin
           end else begin
-            if (q_start) begin
+            if (q__start) begin
               \$503  = \$406 ;
             end
           end
@@ -19838,16 +19844,16 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
+          end else if (ins__start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
             \$504  = \$365 ;
           end
       4'h2:
           (* full_case = 1 *)
           if (\$387 ) begin
           end else begin
-            if (q_start) begin
+            if (q__start) begin
               \$504  = \$407 ;
             end
           end
@@ -19896,16 +19902,16 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
+          end else if (ins__start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
             \$505  = u_next0;
           end
       4'h2:
           (* full_case = 1 *)
           if (\$387 ) begin
           end else begin
-            if (q_start) begin
+            if (q__start) begin
               \$505  = u_next0;
             end
           end
@@ -19925,16 +19931,16 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
+          end else if (ins__start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
             \$506  = hi_u_next0;
           end
       4'h2:
           (* full_case = 1 *)
           if (\$387 ) begin
           end else begin
-            if (q_start) begin
+            if (q__start) begin
               \$506  = hi_u_next0;
             end
           end
@@ -19954,16 +19960,16 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
+          end else if (ins__start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
             \$507  = \$12 [17:0];
           end
       4'h2:
           (* full_case = 1 *)
           if (\$387 ) begin
           end else begin
-            if (q_start) begin
+            if (q__start) begin
               \$507  = \$12 [17:0];
             end
           end
@@ -19983,16 +19989,16 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
+          end else if (ins__start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
             \$508  = \$17 [3:0];
           end
       4'h2:
           (* full_case = 1 *)
           if (\$387 ) begin
           end else begin
-            if (q_start) begin
+            if (q__start) begin
               \$508  = \$17 [3:0];
             end
           end
@@ -20012,16 +20018,16 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
+          end else if (ins__start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
             \$509  = \$22 [16:0];
           end
       4'h2:
           (* full_case = 1 *)
           if (\$387 ) begin
           end else begin
-            if (q_start) begin
+            if (q__start) begin
               \$509  = \$22 [16:0];
             end
           end
@@ -20041,16 +20047,16 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
+          end else if (ins__start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
             \$510  = { 2'h0, \$17 [3:0] };
           end
       4'h2:
           (* full_case = 1 *)
           if (\$387 ) begin
           end else begin
-            if (q_start) begin
+            if (q__start) begin
               \$510  = { 2'h0, \$17 [3:0] };
             end
           end
@@ -20099,16 +20105,16 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
+          end else if (ins__start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
             \$511  = { 3'h0, \$17 [3:0] };
           end
       4'h2:
           (* full_case = 1 *)
           if (\$387 ) begin
           end else begin
-            if (q_start) begin
+            if (q__start) begin
               \$511  = { 3'h0, \$17 [3:0] };
             end
           end
@@ -20157,16 +20163,16 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
+          end else if (ins__start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
             \$512  = \$366 ;
           end
       4'h2:
           (* full_case = 1 *)
           if (\$387 ) begin
           end else begin
-            if (q_start) begin
+            if (q__start) begin
               \$512  = \$408 ;
             end
           end
@@ -20215,16 +20221,16 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
+          end else if (ins__start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
             \$513  = \$367 ;
           end
       4'h2:
           (* full_case = 1 *)
           if (\$387 ) begin
           end else begin
-            if (q_start) begin
+            if (q__start) begin
               \$513  = \$409 ;
             end
           end
@@ -20273,16 +20279,16 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
+          end else if (ins__start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
             \$514  = u_next1;
           end
       4'h2:
           (* full_case = 1 *)
           if (\$387 ) begin
           end else begin
-            if (q_start) begin
+            if (q__start) begin
               \$514  = u_next1;
             end
           end
@@ -20302,16 +20308,16 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
+          end else if (ins__start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
             \$515  = hi_u_next1;
           end
       4'h2:
           (* full_case = 1 *)
           if (\$387 ) begin
           end else begin
-            if (q_start) begin
+            if (q__start) begin
               \$515  = hi_u_next1;
             end
           end
@@ -20906,15 +20912,15 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign q_node_addr = node_addr;
   assign q_node_en = node_issue;
   assign read__data = d_word;
-  assign r_index = best_idx;
-  assign r_d2 = best_d2;
+  assign r__index = best_idx;
+  assign r__d2 = best_d2;
   assign read__addr = \$147 [8:0];
   assign next_rd__addr = node_addr;
   assign next_rd__en = node_issue;
   assign bo_off0 = { \$182 [17], \$182  };
   assign bo_off1 = { \$195 [17], \$195  };
   assign bnd = \$209 [18:0];
-  assign c_state = ins_state;
+  assign c__state = ins__state;
   assign \bo_in[0]  = bo_in[31:0];
   assign \bo_in[1]  = bo_in[63:32];
   assign \w_entry.addr  = w_entry[8:0];
@@ -20939,19 +20945,19 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign \read__data.x  = d_word[14:0];
   assign \read__data.y  = d_word[29:15];
   assign \read__data.theta  = d_word[45:30];
-  assign \r_state.x  = r_state[31:0];
-  assign \r_state.y  = r_state[63:32];
-  assign \r_state.theta  = r_state[79:64];
+  assign \r__state.x  = r__state[31:0];
+  assign \r__state.y  = r__state[63:32];
+  assign \r__state.theta  = r__state[79:64];
   assign \ins_word.x  = ins_word[14:0];
   assign \ins_word.y  = ins_word[29:15];
   assign \ins_word.theta  = ins_word[45:30];
-  assign \ins_state.x  = ins_state[31:0];
-  assign \ins_state.y  = ins_state[63:32];
-  assign \ins_state.theta  = ins_state[79:64];
+  assign \ins__state.x  = ins__state[31:0];
+  assign \ins__state.y  = ins__state[63:32];
+  assign \ins__state.theta  = ins__state[79:64];
   assign \rb_pos[0]  = rb_pos[31:0];
   assign \rb_pos[1]  = rb_pos[63:32];
-  assign \q_sample[0]  = q_sample[31:0];
-  assign \q_sample[1]  = q_sample[63:32];
+  assign \q__sample[0]  = q__sample[31:0];
+  assign \q__sample[1]  = q__sample[63:32];
   assign \stored.idx  = stored[8:0];
   assign \stored.valid  = stored[9];
   assign \head_wr__data.ptr  = head_wr__data[9:0];
@@ -20965,19 +20971,19 @@ module \rrt_axi.system.core0.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign \next_wr__data.valid  = next_wr__data[9];
   assign \sample[0]  = sample[31:0];
   assign \sample[1]  = sample[63:32];
-  assign \c_state.x  = ins_state[31:0];
-  assign \c_state.y  = ins_state[63:32];
-  assign \c_state.theta  = ins_state[79:64];
+  assign \c__state.x  = ins__state[31:0];
+  assign \c__state.y  = ins__state[63:32];
+  assign \c__state.theta  = ins__state[79:64];
   assign stored[8:0] = head_entry[8:0];
   assign stored[9] = \$150 ;
   assign rb_pos[63:32] = { 17'h00000, d_word[29:15] };
   assign rb_pos[31:0] = { 17'h00000, d_word[14:0] };
-  assign ins_word[45:30] = ins_state[79:64];
-  assign ins_word[29:15] = ins_state[46:32];
-  assign ins_word[14:0] = ins_state[14:0];
-  assign r_state[79:64] = d_word[45:30];
-  assign r_state[63:32] = { 17'h00000, d_word[29:15] };
-  assign r_state[31:0] = { 17'h00000, d_word[14:0] };
+  assign ins_word[45:30] = ins__state[79:64];
+  assign ins_word[29:15] = ins__state[46:32];
+  assign ins_word[14:0] = ins__state[14:0];
+  assign r__state[79:64] = d_word[45:30];
+  assign r__state[63:32] = { 17'h00000, d_word[29:15] };
+  assign r__state[31:0] = { 17'h00000, d_word[14:0] };
   assign w_entry[43] = \$107 ;
   assign w_entry[42:9] = \$106 ;
   assign w_entry[8:0] = \$105 [8:0];
@@ -22284,7 +22290,7 @@ module \rrt_axi.system.core0.tree.node_mem (rst, read__addr, read__en, wr__addr,
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3185$0 , \port$3189$0 , cordic__req__ready, cordic__resp__valid, map_data, \soft , \config , stop, nodes__payload, nodes__valid, \done$91 , cordic__req__valid, cordic__req__payload, map__en, cordic__resp__payload, clk);
+module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3191$0 , \port$3195$0 , cordic__req__ready, cordic__resp__valid, map__data, \soft , \config , stop, nodes__payload, nodes__valid, done, cordic__req__valid, cordic__req__payload, map__en, cordic__resp__payload, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$12  = 0;
   input rst;
   wire rst;
@@ -22292,16 +22298,16 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3185$0 , \port$318
   wire start;
   input nodes__ready;
   wire nodes__ready;
-  output [6:0] \port$3185$0 ;
-  wire [6:0] \port$3185$0 ;
-  output [6:0] \port$3189$0 ;
-  wire [6:0] \port$3189$0 ;
+  output [6:0] \port$3191$0 ;
+  wire [6:0] \port$3191$0 ;
+  output [6:0] \port$3195$0 ;
+  wire [6:0] \port$3195$0 ;
   input cordic__req__ready;
   wire cordic__req__ready;
   input cordic__resp__valid;
   wire cordic__resp__valid;
-  input map_data;
-  wire map_data;
+  input map__data;
+  wire map__data;
   input \soft ;
   wire \soft ;
   input [399:0] \config ;
@@ -22312,8 +22318,8 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3185$0 , \port$318
   wire [65:0] nodes__payload;
   output nodes__valid;
   reg nodes__valid;
-  output \done$91 ;
-  reg \done$91  = 1'h0;
+  output done;
+  reg done = 1'h0;
   output cordic__req__valid;
   wire cordic__req__valid;
   output [43:0] cordic__req__payload;
@@ -22449,15 +22455,15 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3185$0 , \port$318
   wire signed [31:0] \best_state.x ;
   wire signed [31:0] \best_state.y ;
   reg busy;
-  reg [8:0] c_index = 9'h000;
-  reg c_sent = 1'h0;
-  reg c_start;
+  reg [8:0] c__index = 9'h000;
+  reg c__start;
   (* init = 80'h00000000000000000000 *)
-  wire [79:0] c_state;
-  wire signed [15:0] \c_state.theta ;
-  wire signed [31:0] \c_state.x ;
-  wire signed [31:0] \c_state.y ;
-  wire c_taken;
+  wire [79:0] c__state;
+  wire signed [15:0] \c__state.theta ;
+  wire signed [31:0] \c__state.x ;
+  wire signed [31:0] \c__state.y ;
+  wire c__taken;
+  reg c_sent = 1'h0;
   reg clear;
   wire [63:0] \config.goal ;
   wire signed [31:0] \config.goal[0] ;
@@ -22496,8 +22502,6 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3185$0 , \port$318
   wire signed [19:0] \cordic__resp__payload.y ;
   wire \cordic__resp__valid$9 ;
   wire [9:0] count;
-  wire done;
-  wire \done$81 ;
   reg [3:0] extend_state = 4'h0;
   wire free;
   wire full;
@@ -22509,20 +22513,20 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3185$0 , \port$318
   wire signed [31:0] \hi[0] ;
   wire signed [31:0] \hi[1] ;
   reg init;
-  reg ins_start;
-  reg [79:0] ins_state = 80'h00000000000000000000;
-  wire signed [15:0] \ins_state.theta ;
-  wire signed [31:0] \ins_state.x ;
-  wire signed [31:0] \ins_state.y ;
+  reg ins__start;
+  reg [79:0] ins__state = 80'h00000000000000000000;
+  wire signed [15:0] \ins__state.theta ;
+  wire signed [31:0] \ins__state.x ;
+  wire signed [31:0] \ins__state.y ;
   reg linked;
   wire [63:0] lo;
   wire signed [31:0] \lo[0] ;
   wire signed [31:0] \lo[1] ;
   reg load;
   wire [13:0] map__addr;
-  wire map__data;
-  wire [13:0] map_addr;
-  wire map_en;
+  wire [13:0] \map__addr$11 ;
+  wire \map__data$13 ;
+  wire \map__en$15 ;
   wire signed [15:0] max_climb;
   wire signed [15:0] max_gamma;
   wire signed [15:0] max_turn;
@@ -22546,6 +22550,10 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3185$0 , \port$318
   wire signed [15:0] \nodes__payload.state.theta ;
   wire [14:0] \nodes__payload.state.x ;
   wire [14:0] \nodes__payload.state.y ;
+  wire op__done;
+  wire \op__done$81 ;
+  reg op__start;
+  reg \op__start$80 ;
   wire [63:0] p0;
   wire signed [31:0] \p0[0] ;
   wire signed [31:0] \p0[1] ;
@@ -22565,18 +22573,18 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3185$0 , \port$318
   reg probe_req;
   reg probe_wins = 1'h0;
   reg probed = 1'h0;
+  wire q__ready;
+  wire [63:0] q__sample;
+  wire signed [31:0] \q__sample[0] ;
+  wire signed [31:0] \q__sample[1] ;
+  reg q__start;
   reg q_issue;
-  wire q_ready;
-  wire [63:0] q_sample;
-  wire signed [31:0] \q_sample[0] ;
-  wire signed [31:0] \q_sample[1] ;
-  reg q_start;
   reg queried;
-  wire [8:0] r_index;
-  wire [79:0] r_state;
-  wire signed [15:0] \r_state.theta ;
-  wire signed [31:0] \r_state.x ;
-  wire signed [31:0] \r_state.y ;
+  wire [8:0] r__index;
+  wire [79:0] r__state;
+  wire signed [15:0] \r__state.theta ;
+  wire signed [31:0] \r__state.x ;
+  wire signed [31:0] \r__state.y ;
   wire ready;
   wire \ready$75 ;
   wire [65:0] rec;
@@ -22614,13 +22622,11 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3185$0 , \port$318
   reg [2:0] search_state = 3'h0;
   wire [31:0] seed;
   reg stale = 1'h0;
-  reg \start$78 ;
-  reg \start$80 ;
   wire signed [31:0] step;
   reg take;
   assign full = accepted == 10'h200;
-  assign \$1  = r_index == c_index;
-  assign best_state = \$1  ? ins_state : r_state;
+  assign \$1  = r__index == c__index;
+  assign best_state = \$1  ? ins__state : r__state;
   assign \$2  = running & pend;
   assign \$3  = \$2  & ready;
   assign \$4  = running & sample__valid;
@@ -22628,7 +22634,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3185$0 , \port$318
   assign \$6  = ~ pend;
   assign \$7  = \$5  & \$6 ;
   assign \$8  = running & sample__valid;
-  assign \$9  = ~ q_start;
+  assign \$9  = ~ q__start;
   assign \$10  = ready & \$9 ;
   assign \$11  = ~ c_sent;
   assign \$12  = stale & \$11 ;
@@ -22648,10 +22654,10 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3185$0 , \port$318
   assign \$26  = ~ clear;
   assign \$27  = ready & \$26 ;
   assign \$28  = \$27  & \ready$75 ;
-  assign \$29  = ~ \start$78 ;
-  assign \$30  = done & \$29 ;
-  assign \$31  = ~ \start$80 ;
-  assign \$32  = \done$81  & \$31 ;
+  assign \$29  = ~ op__start;
+  assign \$30  = op__done & \$29 ;
+  assign \$31  = ~ \op__start$80 ;
+  assign \$32  = \op__done$81  & \$31 ;
   assign \$33  = ~ free;
   assign \$34  = ~ pend;
   assign \$35  = ~ pend;
@@ -22679,7 +22685,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3185$0 , \port$318
   assign \$57  = ~ pend;
   assign \$58  = \$56  & \$57 ;
   assign \$59  = running & sample__valid;
-  assign \$60  = ~ q_start;
+  assign \$60  = ~ q__start;
   assign \$61  = ready & \$60 ;
   assign \$62  = ~ c_sent;
   assign \$63  = stale & \$62 ;
@@ -22692,10 +22698,10 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3185$0 , \port$318
   assign \$70  = ~ pend;
   assign \$71  = \$70  & sample__valid;
   assign \$72  = \$71  & ready;
-  assign \$73  = ~ c_start;
+  assign \$73  = ~ c__start;
   assign \$74  = ready & \$73 ;
-  assign \$75  = r_index == c_index;
-  assign \$76  = ~ c_start;
+  assign \$75  = r__index == c__index;
+  assign \$76  = ~ c__start;
   assign \$77  = ready & \$76 ;
   assign \$78  = ~ running;
   assign \$79  = take | \$78 ;
@@ -22706,10 +22712,10 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3185$0 , \port$318
   assign \$84  = ready & \$83 ;
   assign \$85  = \$84  & \ready$75 ;
   assign \$86  = samples + 1'h1;
-  assign \$87  = ~ \start$78 ;
-  assign \$88  = done & \$87 ;
-  assign \$89  = ~ \start$80 ;
-  assign \$90  = \done$81  & \$89 ;
+  assign \$87  = ~ op__start;
+  assign \$88  = op__done & \$87 ;
+  assign \$89  = ~ \op__start$80 ;
+  assign \$90  = \op__done$81  & \$89 ;
   assign \$91  = ~ free;
   assign \$92  = ~ pend;
   assign \$93  = rejections + 1'h1;
@@ -22735,7 +22741,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3185$0 , \port$318
   always @(posedge clk)
     pend <= \$105 ;
   always @(posedge clk)
-    \done$91  <= \$106 ;
+    done <= \$106 ;
   always @(posedge clk)
     samples <= \$107 ;
   always @(posedge clk)
@@ -22747,9 +22753,9 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3185$0 , \port$318
   always @(posedge clk)
     parent <= \$111 ;
   always @(posedge clk)
-    ins_state <= \$112 ;
+    ins__state <= \$112 ;
   always @(posedge clk)
-    c_index <= \$113 ;
+    c__index <= \$113 ;
   always @(posedge clk)
     running <= \$114 ;
   always @(posedge clk)
@@ -22758,17 +22764,17 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3185$0 , \port$318
     node <= \$116 ;
   \rrt_axi.system.core1.col  col (
     .clk(clk),
-    .done(\done$81 ),
     .free(free),
-    .map_data(map_data),
-    .map_en(map__en),
+    .map__data(map__data),
+    .map__en(map__en),
+    .op__done(\op__done$81 ),
+    .op__start(\op__start$80 ),
     .p0(p0),
     .p1(p1),
-    .\port$3185$0 (\$117 ),
-    .\port$3189$0 (\$118 ),
+    .\port$3191$0 (\$117 ),
+    .\port$3195$0 (\$118 ),
     .rst(rst),
-    .\soft (\soft ),
-    .start(\start$80 )
+    .\soft (\soft )
   );
   \rrt_axi.system.core1.ext  ext (
     .clk(clk),
@@ -22777,53 +22783,53 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3185$0 , \port$318
     .cordic__req__valid(cordic__req__valid),
     .cordic__resp__payload(cordic__resp__payload),
     .cordic__resp__valid(cordic__resp__valid),
-    .done(done),
     .init(init),
     .\new (\new ),
     .node(node),
-    .\port$6452$320 (\config [367:320]),
+    .op__done(op__done),
+    .op__start(op__start),
+    .\port$6464$320 (\config [367:320]),
     .ready(\ready$75 ),
     .rst(rst),
     .sample(sample),
-    .\soft (\soft ),
-    .start(\start$78 )
+    .\soft (\soft )
   );
   \rrt_axi.system.core1.sampler  sampler (
     .clk(clk),
     .load(load),
-    .\port$6452$112 (\config [319:112]),
+    .\port$6464$112 (\config [319:112]),
     .rst(rst),
-    .sample__payload(q_sample),
+    .sample__payload(q__sample),
     .sample__ready(sample__ready),
     .sample__valid(sample__valid),
     .seed(\config [31:0]),
     .\soft (\soft )
   );
   \rrt_axi.system.core1.tree  tree (
-    .best_idx(r_index),
-    .c_index(c_index),
-    .c_start(c_start),
-    .c_taken(c_taken),
+    .best_idx(r__index),
+    .c__index(c__index),
+    .c__start(c__start),
+    .c__taken(c__taken),
     .clear(clear),
     .clk(clk),
     .count(count),
-    .ins_start(ins_start),
-    .ins_state(ins_state),
-    .q_ready(q_ready),
-    .q_sample(q_sample),
-    .q_start(q_start),
-    .r_state(r_state),
+    .ins__start(ins__start),
+    .ins__state(ins__state),
+    .q__ready(q__ready),
+    .q__sample(q__sample),
+    .q__start(q__start),
+    .r__state(r__state),
     .ready(ready),
     .rst(rst),
     .\soft (\soft )
   );
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
-    ins_start = 1'h0;
+    ins__start = 1'h0;
     casez (search_state)
       3'h0:
           if (\$3 ) begin
-            ins_start = 1'h1;
+            ins__start = 1'h1;
           end
       3'h1:
           /* empty */;
@@ -22836,10 +22842,10 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3185$0 , \port$318
           end else if (\$18 ) begin
           end else if (take) begin
             if (\$19 ) begin
-              ins_start = 1'h1;
+              ins__start = 1'h1;
             end
           end else if (pend) begin
-            ins_start = 1'h1;
+            ins__start = 1'h1;
           end
     endcase
   end
@@ -22853,7 +22859,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3185$0 , \port$318
             sample__ready = 1'h1;
           end
       3'h1:
-          if (q_ready) begin
+          if (q__ready) begin
             if (\$8 ) begin
               sample__ready = 1'h1;
             end
@@ -22875,17 +22881,17 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3185$0 , \port$318
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
-    q_start = 1'h0;
+    q__start = 1'h0;
     casez (search_state)
       3'h0:
           if (\$3 ) begin
           end else if (\$7 ) begin
-            q_start = 1'h1;
+            q__start = 1'h1;
           end
       3'h1:
-          if (q_ready) begin
+          if (q__ready) begin
             if (\$8 ) begin
-              q_start = 1'h1;
+              q__start = 1'h1;
             end
           end
       3'h2:
@@ -22898,7 +22904,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3185$0 , \port$318
           end else if (take) begin
             if (\$19 ) begin
             end else if (\$22 ) begin
-              q_start = 1'h1;
+              q__start = 1'h1;
             end
           end
     endcase
@@ -22913,7 +22919,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3185$0 , \port$318
             q_issue = 1'h1;
           end
       3'h1:
-          if (q_ready) begin
+          if (q__ready) begin
             if (\$8 ) begin
               q_issue = 1'h1;
             end
@@ -22941,7 +22947,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3185$0 , \port$318
       3'h0:
           /* empty */;
       3'h1:
-          if (q_ready) begin
+          if (q__ready) begin
             linked = 1'h1;
           end
       3'h2:
@@ -22955,7 +22961,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3185$0 , \port$318
       3'h4:
           /* empty */;
       3'h6:
-          if (q_ready) begin
+          if (q__ready) begin
             linked = 1'h1;
           end
     endcase
@@ -22985,7 +22991,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3185$0 , \port$318
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
-    c_start = 1'h0;
+    c__start = 1'h0;
     casez (search_state)
       3'h0:
           /* empty */;
@@ -22994,16 +23000,16 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3185$0 , \port$318
       3'h2:
           if (\$10 ) begin
           end else if (\$12 ) begin
-            c_start = 1'h1;
+            c__start = 1'h1;
           end
       3'h3:
           if (\$14 ) begin
           end else if (\$15 ) begin
           end else if (stale) begin
-            c_start = 1'h1;
+            c__start = 1'h1;
           end
       3'h5:
-          c_start = 1'h1;
+          c__start = 1'h1;
     endcase
   end
   always @* begin
@@ -23156,7 +23162,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3185$0 , \port$318
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
-    \start$78  = 1'h0;
+    op__start = 1'h0;
     casez (extend_state)
       4'h0:
           /* empty */;
@@ -23167,12 +23173,12 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3185$0 , \port$318
       4'h4:
           /* empty */;
       4'h5:
-          \start$78  = 1'h1;
+          op__start = 1'h1;
     endcase
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
-    \start$80  = 1'h0;
+    \op__start$80  = 1'h0;
     casez (extend_state)
       4'h0:
           /* empty */;
@@ -23186,7 +23192,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3185$0 , \port$318
           /* empty */;
       4'h6:
           if (\$30 ) begin
-            \start$80  = 1'h1;
+            \op__start$80  = 1'h1;
           end
     endcase
   end
@@ -23246,7 +23252,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3185$0 , \port$318
             \$97  = 3'h2;
           end
       3'h1:
-          if (q_ready) begin
+          if (q__ready) begin
             (* full_case = 1 *)
             if (\$59 ) begin
               \$97  = 3'h2;
@@ -23289,7 +23295,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3185$0 , \port$318
             \$97  = 3'h3;
           end
       3'h6:
-          if (q_ready) begin
+          if (q__ready) begin
             (* full_case = 1 *)
             if (\$81 ) begin
               \$97  = 3'h0;
@@ -23314,12 +23320,12 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3185$0 , \port$318
       3'h0:
           if (\$54 ) begin
           end else if (\$58 ) begin
-            \$98  = q_sample;
+            \$98  = q__sample;
           end
       3'h1:
-          if (q_ready) begin
+          if (q__ready) begin
             if (\$59 ) begin
-              \$98  = q_sample;
+              \$98  = q__sample;
             end
           end
       3'h2:
@@ -23332,7 +23338,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3185$0 , \port$318
           end else if (take) begin
             if (\$69 ) begin
             end else if (\$72 ) begin
-              \$98  = q_sample;
+              \$98  = q__sample;
             end
           end
     endcase
@@ -23359,7 +23365,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3185$0 , \port$318
           if (\$64 ) begin
           end else if (\$65 ) begin
             if (probe_wins) begin
-              \$99  = ins_state;
+              \$99  = ins__state;
             end
           end
       3'h5:
@@ -23388,13 +23394,13 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3185$0 , \port$318
           /* empty */;
       3'h2:
           if (\$61 ) begin
-            \$100  = r_index;
+            \$100  = r__index;
           end
       3'h3:
           if (\$64 ) begin
           end else if (\$65 ) begin
             if (probe_wins) begin
-              \$100  = c_index;
+              \$100  = c__index;
             end
           end
       3'h5:
@@ -23403,7 +23409,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3185$0 , \port$318
           /* empty */;
       3'h4:
           if (\$77 ) begin
-            \$100  = r_index;
+            \$100  = r__index;
           end
     endcase
     if (\soft ) begin
@@ -23425,7 +23431,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3185$0 , \port$318
           if (\$61 ) begin
             \$101  = 1'h0;
           end else if (\$63 ) begin
-            \$101  = c_taken;
+            \$101  = c__taken;
           end
     endcase
     casez (extend_state)
@@ -23579,7 +23585,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3185$0 , \port$318
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
-    \$106  = \done$91 ;
+    \$106  = done;
     casez (extend_state)
       4'h0:
           if (start) begin
@@ -23798,7 +23804,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3185$0 , \port$318
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
-    \$112  = ins_state;
+    \$112  = ins__state;
     casez (extend_state)
       4'h0:
           /* empty */;
@@ -23839,7 +23845,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3185$0 , \port$318
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$12 ) begin end
-    \$113  = c_index;
+    \$113  = c__index;
     casez (extend_state)
       4'h0:
           /* empty */;
@@ -23968,9 +23974,9 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3185$0 , \port$318
   assign \cordic__resp__payload$7  = cordic__resp__payload;
   assign \cordic__resp__valid$9  = cordic__resp__valid;
   assign map__addr = { \$118 , \$117  };
-  assign map_addr = { \$118 , \$117  };
-  assign map_en = map__en;
-  assign map__data = map_data;
+  assign \map__addr$11  = { \$118 , \$117  };
+  assign \map__data$13  = map__data;
+  assign \map__en$15  = map__en;
   assign seed = \config [31:0];
   assign lo = \config [175:112];
   assign hi = \config [239:176];
@@ -23980,15 +23986,15 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3185$0 , \port$318
   assign max_turn = \config [367:352];
   assign max_climb = \config [383:368];
   assign max_gamma = \config [399:384];
-  assign sample__payload = q_sample;
+  assign sample__payload = q__sample;
   assign \node$29  = node;
   assign \sample$31  = sample;
   assign rec = nodes__payload;
-  assign pend_state = ins_state;
-  assign c_state = ins_state;
-  assign pend_index = c_index;
-  assign \port$3185$0  = \$117 ;
-  assign \port$3189$0  = \$118 ;
+  assign pend_state = ins__state;
+  assign c__state = ins__state;
+  assign pend_index = c__index;
+  assign \port$3191$0  = \$117 ;
+  assign \port$3195$0  = \$118 ;
   assign \cordic__req__payload.mode  = cordic__req__payload[0];
   assign \cordic__req__payload.a  = cordic__req__payload[26:1];
   assign \cordic__req__payload.b  = cordic__req__payload[43:27];
@@ -24026,10 +24032,10 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3185$0 , \port$318
   assign \hi[1]  = \config [239:208];
   assign \goal[0]  = \config [271:240];
   assign \goal[1]  = \config [303:272];
-  assign \q_sample[0]  = q_sample[31:0];
-  assign \q_sample[1]  = q_sample[63:32];
-  assign \sample__payload[0]  = q_sample[31:0];
-  assign \sample__payload[1]  = q_sample[63:32];
+  assign \q__sample[0]  = q__sample[31:0];
+  assign \q__sample[1]  = q__sample[63:32];
+  assign \sample__payload[0]  = q__sample[31:0];
+  assign \sample__payload[1]  = q__sample[63:32];
   assign \node.x  = node[31:0];
   assign \node.y  = node[63:32];
   assign \node.theta  = node[79:64];
@@ -24054,15 +24060,15 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3185$0 , \port$318
   assign \rec.state.x  = nodes__payload[34:20];
   assign \rec.state.y  = nodes__payload[49:35];
   assign \rec.state.theta  = nodes__payload[65:50];
-  assign \ins_state.x  = ins_state[31:0];
-  assign \ins_state.y  = ins_state[63:32];
-  assign \ins_state.theta  = ins_state[79:64];
-  assign \pend_state.x  = ins_state[31:0];
-  assign \pend_state.y  = ins_state[63:32];
-  assign \pend_state.theta  = ins_state[79:64];
-  assign \c_state.x  = ins_state[31:0];
-  assign \c_state.y  = ins_state[63:32];
-  assign \c_state.theta  = ins_state[79:64];
+  assign \ins__state.x  = ins__state[31:0];
+  assign \ins__state.y  = ins__state[63:32];
+  assign \ins__state.theta  = ins__state[79:64];
+  assign \pend_state.x  = ins__state[31:0];
+  assign \pend_state.y  = ins__state[63:32];
+  assign \pend_state.theta  = ins__state[79:64];
+  assign \c__state.x  = ins__state[31:0];
+  assign \c__state.y  = ins__state[63:32];
+  assign \c__state.theta  = ins__state[79:64];
   assign \p0[0]  = p0[31:0];
   assign \p0[1]  = p0[63:32];
   assign \p1[0]  = p1[31:0];
@@ -24073,19 +24079,19 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3185$0 , \port$318
   assign \best_state.x  = best_state[31:0];
   assign \best_state.y  = best_state[63:32];
   assign \best_state.theta  = best_state[79:64];
-  assign \r_state.x  = r_state[31:0];
-  assign \r_state.y  = r_state[63:32];
-  assign \r_state.theta  = r_state[79:64];
+  assign \r__state.x  = r__state[31:0];
+  assign \r__state.y  = r__state[63:32];
+  assign \r__state.theta  = r__state[79:64];
   assign \s_sample[0]  = s_sample[31:0];
   assign \s_sample[1]  = s_sample[63:32];
   assign \s_node.x  = s_node[31:0];
   assign \s_node.y  = s_node[63:32];
   assign \s_node.theta  = s_node[79:64];
-  assign nodes__payload[65:50] = ins_state[79:64];
-  assign nodes__payload[49:35] = ins_state[46:32];
-  assign nodes__payload[34:20] = ins_state[14:0];
+  assign nodes__payload[65:50] = ins__state[79:64];
+  assign nodes__payload[49:35] = ins__state[46:32];
+  assign nodes__payload[34:20] = ins__state[14:0];
   assign nodes__payload[19:11] = parent;
-  assign nodes__payload[10:2] = c_index;
+  assign nodes__payload[10:2] = c__index;
   assign nodes__payload[1:0] = 2'h1;
   assign p1[63:32] = \new [63:32];
   assign p1[31:0] = \new [31:0];
@@ -24094,28 +24100,28 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3185$0 , \port$318
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core1.col (rst, \port$3185$0 , \port$3189$0 , map_data, \soft , p0, p1, start, map_en, done, free, clk);
+module \rrt_axi.system.core1.col (rst, \port$3191$0 , \port$3195$0 , map__data, \soft , p0, p1, op__start, map__en, op__done, free, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$13  = 0;
   input rst;
   wire rst;
-  output [6:0] \port$3185$0 ;
-  wire [6:0] \port$3185$0 ;
-  output [6:0] \port$3189$0 ;
-  wire [6:0] \port$3189$0 ;
-  input map_data;
-  wire map_data;
+  output [6:0] \port$3191$0 ;
+  wire [6:0] \port$3191$0 ;
+  output [6:0] \port$3195$0 ;
+  wire [6:0] \port$3195$0 ;
+  input map__data;
+  wire map__data;
   input \soft ;
   wire \soft ;
   input [63:0] p0;
   wire [63:0] p0;
   input [63:0] p1;
   wire [63:0] p1;
-  input start;
-  wire start;
-  output map_en;
-  reg map_en;
-  output done;
-  reg done = 1'h0;
+  input op__start;
+  wire op__start;
+  output map__en;
+  reg map__en;
+  output op__done;
+  reg op__done = 1'h0;
   output free;
   reg free = 1'h0;
   input clk;
@@ -24242,7 +24248,6 @@ module \rrt_axi.system.core1.col (rst, \port$3185$0 , \port$3189$0 , map_data, \
   wire any_step;
   reg [9:0] b0 = 10'h000;
   reg [9:0] b1 = 10'h000;
-  reg busy;
   reg signed [8:0] c0 = 9'h000;
   wire signed [8:0] c0_0;
   wire signed [8:0] c0_1;
@@ -24258,11 +24263,12 @@ module \rrt_axi.system.core1.col (rst, \port$3185$0 , \port$3189$0 , map_data, \
   wire signed [8:0] e0_0;
   wire signed [8:0] e0_1;
   reg [1:0] fsm_state = 2'h0;
-  wire [13:0] map_addr;
+  wire [13:0] map__addr;
   reg [7:0] n0 = 8'h00;
   reg [7:0] n1 = 8'h00;
   wire signed [8:0] nc0;
   wire signed [8:0] nc1;
+  reg op__busy;
   wire signed [31:0] \p0[0] ;
   wire signed [31:0] \p0[1] ;
   wire signed [31:0] \p1[0] ;
@@ -24301,7 +24307,7 @@ module \rrt_axi.system.core1.col (rst, \port$3185$0 , \port$3189$0 , map_data, \
   assign \$28  = $signed(c1) - $signed(2'h1);
   assign \$29  = up1 ? \$27  : \$28 ;
   assign \$30  = pick1 ? \$29  : { c1[8], c1 };
-  assign \$31  = pending & map_data;
+  assign \$31  = pending & map__data;
   assign \$32  = ~ any_step;
   assign \$33  = $signed(\$26 [8:0]) >= $signed(1'h0);
   assign \$35  = $signed(\$26 [8:0]) < $signed(9'h080);
@@ -24314,8 +24320,8 @@ module \rrt_axi.system.core1.col (rst, \port$3185$0 , \port$3189$0 , map_data, \
   assign \$42  = ! fsm_state;
   assign \$43  = fsm_state == 1'h1;
   assign \$44  = fsm_state == 2'h2;
-  assign \$45  = ~ busy;
-  assign \$46  = start & \$45 ;
+  assign \$45  = ~ op__busy;
+  assign \$46  = op__start & \$45 ;
   assign \$47  = $signed(cdiff0) < $signed(1'h0);
   assign \$48  = - $signed(cdiff0);
   assign \$49  = \$47  ? \$48  : { cdiff0[9], cdiff0 };
@@ -24326,8 +24332,8 @@ module \rrt_axi.system.core1.col (rst, \port$3185$0 , \port$3189$0 , map_data, \
   assign \$54  = $signed(cdiff0) > $signed(1'h0);
   assign \$55  = 9'h100 - p0[7:0];
   assign \$56  = \$54  ? \$55  : { 2'h0, p0[7:0] };
-  assign \$57  = ~ busy;
-  assign \$58  = start & \$57 ;
+  assign \$57  = ~ op__busy;
+  assign \$58  = op__start & \$57 ;
   assign \$59  = $signed(cdiff1) < $signed(1'h0);
   assign \$60  = - $signed(cdiff1);
   assign \$61  = \$59  ? \$60  : { cdiff1[9], cdiff1 };
@@ -24349,7 +24355,7 @@ module \rrt_axi.system.core1.col (rst, \port$3185$0 , \port$3189$0 , map_data, \
   assign \$82  = step + 1'h1;
   assign \$83  = step == 3'h4;
   assign \$84  = reads + 1'h1;
-  assign \$85  = pending & map_data;
+  assign \$85  = pending & map__data;
   assign \$86  = ~ any_step;
   assign \$87  = $signed(\$26 [8:0]) >= $signed(1'h0);
   assign \$89  = $signed(\$26 [8:0]) < $signed(9'h080);
@@ -24386,7 +24392,7 @@ module \rrt_axi.system.core1.col (rst, \port$3185$0 , \port$3189$0 , map_data, \
   always @(posedge clk)
     step <= \$112 ;
   always @(posedge clk)
-    done <= \$113 ;
+    op__done <= \$113 ;
   always @(posedge clk)
     pending <= \$114 ;
   always @(posedge clk)
@@ -24399,19 +24405,19 @@ module \rrt_axi.system.core1.col (rst, \port$3185$0 , \port$3189$0 , map_data, \
     free <= \$118 ;
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
-    busy = 1'h0;
+    op__busy = 1'h0;
     casez (fsm_state)
       2'h0:
           /* empty */;
       2'h1:
-          busy = 1'h1;
+          op__busy = 1'h1;
       2'h2:
-          busy = 1'h1;
+          op__busy = 1'h1;
     endcase
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
-    map_en = 1'h0;
+    map__en = 1'h0;
     casez (fsm_state)
       2'h0:
           /* empty */;
@@ -24423,7 +24429,7 @@ module \rrt_axi.system.core1.col (rst, \port$3185$0 , \port$3189$0 , map_data, \
           end else if (\$32 ) begin
           end else if (\$41 ) begin
           end else begin
-            map_en = 1'h1;
+            map__en = 1'h1;
           end
     endcase
   end
@@ -24630,7 +24636,7 @@ module \rrt_axi.system.core1.col (rst, \port$3185$0 , \port$3189$0 , map_data, \
     \$112  = step;
     casez (fsm_state)
       2'h0:
-          if (start) begin
+          if (op__start) begin
             \$112  = 3'h0;
           end
       2'h1:
@@ -24645,10 +24651,10 @@ module \rrt_axi.system.core1.col (rst, \port$3185$0 , \port$3189$0 , map_data, \
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$13 ) begin end
-    \$113  = done;
+    \$113  = op__done;
     casez (fsm_state)
       2'h0:
-          if (start) begin
+          if (op__start) begin
             \$113  = 1'h0;
           end
       2'h1:
@@ -24674,7 +24680,7 @@ module \rrt_axi.system.core1.col (rst, \port$3185$0 , \port$3189$0 , map_data, \
     \$114  = pending;
     casez (fsm_state)
       2'h0:
-          if (start) begin
+          if (op__start) begin
             \$114  = 1'h0;
           end
       2'h1:
@@ -24703,7 +24709,7 @@ module \rrt_axi.system.core1.col (rst, \port$3185$0 , \port$3189$0 , map_data, \
     \$115  = E01;
     casez (fsm_state)
       2'h0:
-          if (start) begin
+          if (op__start) begin
             \$115  = 26'h0000000;
           end
       2'h1:
@@ -24734,7 +24740,7 @@ module \rrt_axi.system.core1.col (rst, \port$3185$0 , \port$3189$0 , map_data, \
     \$116  = fsm_state;
     casez (fsm_state)
       2'h0:
-          if (start) begin
+          if (op__start) begin
             \$116  = 2'h1;
           end
       2'h1:
@@ -24809,9 +24815,9 @@ module \rrt_axi.system.core1.col (rst, \port$3185$0 , \port$3189$0 , map_data, \
   assign diff1 = \$6 [15:0];
   assign nc0 = \$26 [8:0];
   assign nc1 = \$30 [8:0];
-  assign map_addr = { \$30 [6:0], \$26 [6:0] };
-  assign \port$3185$0  = \$26 [6:0];
-  assign \port$3189$0  = \$30 [6:0];
+  assign map__addr = { \$30 [6:0], \$26 [6:0] };
+  assign \port$3191$0  = \$26 [6:0];
+  assign \port$3195$0  = \$30 [6:0];
   assign \p0[0]  = p0[31:0];
   assign \p0[1]  = p0[63:32];
   assign \p1[0]  = p1[31:0];
@@ -24838,7 +24844,7 @@ module \rrt_axi.system.core1.col (rst, \port$3185$0 , \port$3189$0 , map_data, \
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core1.ext (rst, cordic__req__ready, cordic__resp__valid, \soft , \port$6452$320 , init, start, sample, node, ready, cordic__req__valid, cordic__req__payload, done, \new , cordic__resp__payload, clk);
+module \rrt_axi.system.core1.ext (rst, cordic__req__ready, cordic__resp__valid, \soft , \port$6464$320 , init, op__start, sample, node, ready, cordic__req__valid, cordic__req__payload, op__done, \new , cordic__resp__payload, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$14  = 0;
   input rst;
   wire rst;
@@ -24848,12 +24854,12 @@ module \rrt_axi.system.core1.ext (rst, cordic__req__ready, cordic__resp__valid, 
   wire cordic__resp__valid;
   input \soft ;
   wire \soft ;
-  input [47:0] \port$6452$320 ;
-  wire [47:0] \port$6452$320 ;
+  input [47:0] \port$6464$320 ;
+  wire [47:0] \port$6464$320 ;
   input init;
   wire init;
-  input start;
-  wire start;
+  input op__start;
+  wire op__start;
   input [63:0] sample;
   wire [63:0] sample;
   input [79:0] node;
@@ -24864,8 +24870,8 @@ module \rrt_axi.system.core1.ext (rst, cordic__req__ready, cordic__resp__valid, 
   reg cordic__req__valid;
   output [43:0] cordic__req__payload;
   reg [43:0] cordic__req__payload;
-  output done;
-  reg done = 1'h0;
+  output op__done;
+  reg op__done = 1'h0;
   output [79:0] \new ;
   reg [79:0] \new  = 80'h00000000000000000000;
   input [55:0] cordic__resp__payload;
@@ -24881,76 +24887,78 @@ module \rrt_axi.system.core1.ext (rst, cordic__req__ready, cordic__resp__valid, 
   wire \$15 ;
   wire \$16 ;
   wire \$17 ;
-  wire [31:0] \$18 ;
-  wire [31:0] \$19 ;
+  wire \$18 ;
+  wire \$19 ;
   wire \$2 ;
-  wire [16:0] \$20 ;
-  wire \$21 ;
+  wire [31:0] \$20 ;
+  wire [31:0] \$21 ;
   wire [16:0] \$22 ;
-  wire [17:0] \$23 ;
+  wire \$23 ;
   wire [16:0] \$24 ;
-  wire \$25 ;
+  wire [17:0] \$25 ;
   wire [16:0] \$26 ;
-  wire [17:0] \$27 ;
+  wire \$27 ;
   wire [16:0] \$28 ;
   wire [17:0] \$29 ;
   wire \$3 ;
-  wire [17:0] \$30 ;
-  wire \$31 ;
-  wire [16:0] \$32 ;
+  wire [16:0] \$30 ;
+  wire [17:0] \$31 ;
+  wire [17:0] \$32 ;
   wire \$33 ;
   wire [16:0] \$34 ;
-  wire [16:0] \$35 ;
+  wire \$35 ;
   wire [16:0] \$36 ;
-  wire [17:0] \$37 ;
-  wire \$38 ;
-  wire \$39 ;
+  wire [16:0] \$37 ;
+  wire [16:0] \$38 ;
+  wire [17:0] \$39 ;
   wire [17:0] \$4 ;
-  wire [16:0] \$40 ;
+  wire \$40 ;
   wire \$41 ;
   wire [16:0] \$42 ;
-  wire [16:0] \$43 ;
+  wire \$43 ;
   wire [16:0] \$44 ;
-  wire [17:0] \$45 ;
-  wire [18:0] \$46 ;
-  wire \$47 ;
-  wire [16:0] \$48 ;
+  wire [16:0] \$45 ;
+  wire [16:0] \$46 ;
+  wire [17:0] \$47 ;
+  wire [18:0] \$48 ;
   wire \$49 ;
   wire [17:0] \$5 ;
   wire [16:0] \$50 ;
-  wire [16:0] \$51 ;
+  wire \$51 ;
   wire [16:0] \$52 ;
-  wire [17:0] \$53 ;
-  wire \$54 ;
-  wire \$55 ;
-  wire [16:0] \$56 ;
+  wire [16:0] \$53 ;
+  wire [16:0] \$54 ;
+  wire [17:0] \$55 ;
+  wire \$56 ;
   wire \$57 ;
   wire [16:0] \$58 ;
-  wire [16:0] \$59 ;
+  wire \$59 ;
   wire [17:0] \$6 ;
   wire [16:0] \$60 ;
-  wire [17:0] \$61 ;
-  wire [18:0] \$62 ;
-  wire \$63 ;
-  wire [16:0] \$64 ;
+  wire [16:0] \$61 ;
+  wire [16:0] \$62 ;
+  wire [17:0] \$63 ;
+  wire [18:0] \$64 ;
   wire \$65 ;
   wire [16:0] \$66 ;
-  wire [16:0] \$67 ;
+  wire \$67 ;
   wire [16:0] \$68 ;
-  wire [17:0] \$69 ;
+  wire [16:0] \$69 ;
   wire [17:0] \$7 ;
-  wire [18:0] \$70 ;
-  wire [18:0] \$71 ;
-  reg \$72 ;
-  reg [2:0] \$73 ;
+  wire [16:0] \$70 ;
+  wire [17:0] \$71 ;
+  wire [18:0] \$72 ;
+  wire [18:0] \$73 ;
   reg \$74 ;
-  reg [25:0] \$75 ;
-  reg [15:0] \$76 ;
-  reg [15:0] \$77 ;
-  reg [79:0] \$78 ;
-  wire [13:0] \$79 ;
+  reg [2:0] \$75 ;
+  reg \$76 ;
+  reg [25:0] \$77 ;
+  reg [15:0] \$78 ;
+  reg [15:0] \$79 ;
   wire [20:0] \$8 ;
-  wire [16:0] \$80 ;
+  reg [79:0] \$80 ;
+  wire [13:0] \$81 ;
+  wire [16:0] \$82 ;
   wire [20:0] \$9 ;
   wire [13:0] a;
   wire [16:0] b;
@@ -24964,7 +24972,6 @@ module \rrt_axi.system.core1.ext (rst, cordic__req__ready, cordic__resp__valid, 
   reg signed [16:0] \d_x$15 ;
   reg signed [16:0] d_y;
   reg signed [16:0] \d_y$16 ;
-  wire \done$27 ;
   reg signed [15:0] dth = 16'h0000;
   reg [2:0] fsm_state = 3'h0;
   reg initialised = 1'h0;
@@ -24977,106 +24984,111 @@ module \rrt_axi.system.core1.ext (rst, cordic__req__ready, cordic__resp__valid, 
   wire signed [15:0] \node.theta ;
   wire signed [31:0] \node.x ;
   wire signed [31:0] \node.y ;
+  wire op__busy;
+  wire \op__done$28 ;
+  reg \op__start$8 ;
   wire [30:0] p;
   reg signed [15:0] psi = 16'h0000;
   wire signed [31:0] \sample[0] ;
   wire signed [31:0] \sample[1] ;
-  reg \start$8 ;
   wire signed [31:0] step;
   reg signed [25:0] x0 = 26'h0000000;
-  assign \$20  = $signed(cordic__resp__payload[15:0]) - $signed(node[79:64]);
-  assign \$21  = $signed(\$20 ) > $signed(16'h6488);
+  assign \$17  = fsm_state == 3'h5;
+  assign \$18  = fsm_state == 3'h6;
+  assign \$19  = op__start & initialised;
+  assign \$20  = { \$82 , \$81  } + 10'h200;
   assign \$22  = $signed(cordic__resp__payload[15:0]) - $signed(node[79:64]);
-  assign \$23  = $signed(\$22 ) - $signed(17'h0c910);
+  assign \$23  = $signed(\$22 ) > $signed(16'h6488);
   assign \$24  = $signed(cordic__resp__payload[15:0]) - $signed(node[79:64]);
-  assign \$25  = $signed(\$24 ) < $signed(16'h9b78);
+  assign \$25  = $signed(\$24 ) - $signed(17'h0c910);
   assign \$26  = $signed(cordic__resp__payload[15:0]) - $signed(node[79:64]);
-  assign \$27  = $signed(\$26 ) + $signed(17'h0c910);
+  assign \$27  = $signed(\$26 ) < $signed(16'h9b78);
   assign \$28  = $signed(cordic__resp__payload[15:0]) - $signed(node[79:64]);
-  assign \$29  = \$25  ? \$27  : { \$28 [16], \$28  };
-  assign \$30  = \$21  ? \$23  : \$29 ;
-  assign \$31  = $signed(dth) > $signed(\port$6452$320 [47:32]);
-  assign \$32  = - $signed(\port$6452$320 [47:32]);
-  assign \$33  = $signed(dth) < $signed(\$32 );
-  assign \$34  = - $signed(\port$6452$320 [47:32]);
-  assign \$35  = \$33  ? \$34  : { dth[15], dth };
-  assign \$36  = \$31  ? { \port$6452$320 [47], \port$6452$320 [47:32] } : \$35 ;
-  assign \$37  = $signed(node[79:64]) + $signed(\$36 );
-  assign \$38  = $signed(\$37 ) > $signed(16'h6488);
-  assign \$39  = $signed(dth) > $signed(\port$6452$320 [47:32]);
-  assign \$40  = - $signed(\port$6452$320 [47:32]);
-  assign \$41  = $signed(dth) < $signed(\$40 );
-  assign \$42  = - $signed(\port$6452$320 [47:32]);
-  assign \$43  = \$41  ? \$42  : { dth[15], dth };
-  assign \$44  = \$39  ? { \port$6452$320 [47], \port$6452$320 [47:32] } : \$43 ;
-  assign \$45  = $signed(node[79:64]) + $signed(\$44 );
-  assign \$46  = $signed(\$45 ) - $signed(17'h0c910);
-  assign \$47  = $signed(dth) > $signed(\port$6452$320 [47:32]);
-  assign \$48  = - $signed(\port$6452$320 [47:32]);
-  assign \$49  = $signed(dth) < $signed(\$48 );
-  assign \$50  = - $signed(\port$6452$320 [47:32]);
-  assign \$51  = \$49  ? \$50  : { dth[15], dth };
-  assign \$52  = \$47  ? { \port$6452$320 [47], \port$6452$320 [47:32] } : \$51 ;
-  assign \$53  = $signed(node[79:64]) + $signed(\$52 );
-  assign \$54  = $signed(\$53 ) < $signed(16'h9b78);
-  assign \$55  = $signed(dth) > $signed(\port$6452$320 [47:32]);
-  assign \$56  = - $signed(\port$6452$320 [47:32]);
-  assign \$57  = $signed(dth) < $signed(\$56 );
-  assign \$58  = - $signed(\port$6452$320 [47:32]);
-  assign \$59  = \$57  ? \$58  : { dth[15], dth };
-  assign \$60  = \$55  ? { \port$6452$320 [47], \port$6452$320 [47:32] } : \$59 ;
-  assign \$61  = $signed(node[79:64]) + $signed(\$60 );
-  assign \$62  = $signed(\$61 ) + $signed(17'h0c910);
-  assign \$63  = $signed(dth) > $signed(\port$6452$320 [47:32]);
-  assign \$64  = - $signed(\port$6452$320 [47:32]);
-  assign \$65  = $signed(dth) < $signed(\$64 );
-  assign \$66  = - $signed(\port$6452$320 [47:32]);
-  assign \$67  = \$65  ? \$66  : { dth[15], dth };
-  assign \$68  = \$63  ? { \port$6452$320 [47], \port$6452$320 [47:32] } : \$67 ;
-  assign \$69  = $signed(node[79:64]) + $signed(\$68 );
-  assign \$70  = \$54  ? \$62  : { \$69 [17], \$69  };
-  assign \$71  = \$38  ? \$46  : \$70 ;
+  assign \$29  = $signed(\$28 ) + $signed(17'h0c910);
+  assign \$30  = $signed(cordic__resp__payload[15:0]) - $signed(node[79:64]);
+  assign \$31  = \$27  ? \$29  : { \$30 [16], \$30  };
+  assign \$32  = \$23  ? \$25  : \$31 ;
+  assign \$33  = $signed(dth) > $signed(\port$6464$320 [47:32]);
+  assign \$34  = - $signed(\port$6464$320 [47:32]);
+  assign \$35  = $signed(dth) < $signed(\$34 );
+  assign \$36  = - $signed(\port$6464$320 [47:32]);
+  assign \$37  = \$35  ? \$36  : { dth[15], dth };
+  assign \$38  = \$33  ? { \port$6464$320 [47], \port$6464$320 [47:32] } : \$37 ;
+  assign \$39  = $signed(node[79:64]) + $signed(\$38 );
+  assign \$40  = $signed(\$39 ) > $signed(16'h6488);
+  assign \$41  = $signed(dth) > $signed(\port$6464$320 [47:32]);
+  assign \$42  = - $signed(\port$6464$320 [47:32]);
+  assign \$43  = $signed(dth) < $signed(\$42 );
+  assign \$44  = - $signed(\port$6464$320 [47:32]);
+  assign \$45  = \$43  ? \$44  : { dth[15], dth };
+  assign \$46  = \$41  ? { \port$6464$320 [47], \port$6464$320 [47:32] } : \$45 ;
+  assign \$47  = $signed(node[79:64]) + $signed(\$46 );
+  assign \$48  = $signed(\$47 ) - $signed(17'h0c910);
+  assign \$49  = $signed(dth) > $signed(\port$6464$320 [47:32]);
+  assign \$50  = - $signed(\port$6464$320 [47:32]);
+  assign \$51  = $signed(dth) < $signed(\$50 );
+  assign \$52  = - $signed(\port$6464$320 [47:32]);
+  assign \$53  = \$51  ? \$52  : { dth[15], dth };
+  assign \$54  = \$49  ? { \port$6464$320 [47], \port$6464$320 [47:32] } : \$53 ;
+  assign \$55  = $signed(node[79:64]) + $signed(\$54 );
+  assign \$56  = $signed(\$55 ) < $signed(16'h9b78);
+  assign \$57  = $signed(dth) > $signed(\port$6464$320 [47:32]);
+  assign \$58  = - $signed(\port$6464$320 [47:32]);
+  assign \$59  = $signed(dth) < $signed(\$58 );
+  assign \$60  = - $signed(\port$6464$320 [47:32]);
+  assign \$61  = \$59  ? \$60  : { dth[15], dth };
+  assign \$62  = \$57  ? { \port$6464$320 [47], \port$6464$320 [47:32] } : \$61 ;
+  assign \$63  = $signed(node[79:64]) + $signed(\$62 );
+  assign \$64  = $signed(\$63 ) + $signed(17'h0c910);
+  assign \$65  = $signed(dth) > $signed(\port$6464$320 [47:32]);
+  assign \$66  = - $signed(\port$6464$320 [47:32]);
+  assign \$67  = $signed(dth) < $signed(\$66 );
+  assign \$68  = - $signed(\port$6464$320 [47:32]);
+  assign \$69  = \$67  ? \$68  : { dth[15], dth };
+  assign \$70  = \$65  ? { \port$6464$320 [47], \port$6464$320 [47:32] } : \$69 ;
+  assign \$71  = $signed(node[79:64]) + $signed(\$70 );
+  assign \$72  = \$56  ? \$64  : { \$71 [17], \$71  };
+  assign \$73  = \$40  ? \$48  : \$72 ;
   always @(posedge clk)
-    initialised <= \$72 ;
+    initialised <= \$74 ;
   always @(posedge clk)
-    fsm_state <= \$73 ;
+    fsm_state <= \$75 ;
   always @(posedge clk)
-    done <= \$74 ;
+    op__done <= \$76 ;
   always @(posedge clk)
-    x0 <= \$75 ;
+    x0 <= \$77 ;
   always @(posedge clk)
-    dth <= \$76 ;
+    dth <= \$78 ;
   always @(posedge clk)
-    psi <= \$77 ;
+    psi <= \$79 ;
   always @(posedge clk)
-    \new  <= \$78 ;
+    \new  <= \$80 ;
   assign \$1  = ~ init;
   assign \$2  = initialised & \$1 ;
-  assign \$3  = start & initialised;
+  assign \$3  = op__start & initialised;
   assign \$4  = sample[16:0] - node[16:0];
   assign \$5  = sample[48:32] - node[48:32];
   assign \$6  = sample[16:0] - node[16:0];
   assign \$7  = sample[48:32] - node[48:32];
   assign \$8  = $signed({ 1'h0, node[17:0] }) + $signed(cordic__resp__payload[35:16]);
   assign \$9  = $signed({ 1'h0, node[49:32] }) + $signed(cordic__resp__payload[55:36]);
-  assign \$10  = ! fsm_state;
-  assign \$11  = fsm_state == 1'h1;
-  assign \$12  = fsm_state == 2'h2;
-  assign \$13  = fsm_state == 2'h3;
-  assign \$14  = fsm_state == 3'h4;
-  assign \$15  = fsm_state == 3'h5;
-  assign \$16  = fsm_state == 3'h6;
-  assign \$17  = start & initialised;
-  assign \$18  = { \$80 , \$79  } + 10'h200;
+  assign \$10  = ~ \$12 ;
+  assign \$11  = ~ \$13 ;
+  assign op__busy = \$10  & \$11 ;
+  assign \$12  = ! fsm_state;
+  assign \$13  = fsm_state == 1'h1;
+  assign \$14  = fsm_state == 2'h2;
+  assign \$15  = fsm_state == 2'h3;
+  assign \$16  = fsm_state == 3'h4;
   \rrt_axi.system.core1.ext.pre  pre (
-    .a(\$79 ),
-    .\a$11 (\port$6452$320 [13:0]),
+    .a(\$81 ),
+    .\a$11 (\port$6464$320 [13:0]),
     .clk(clk),
-    .done(\done$27 ),
-    .\port$7285$0 (\$80 ),
+    .op__done(\op__done$28 ),
+    .op__start(\op__start$8 ),
+    .\port$7297$0 (\$82 ),
     .rst(rst),
-    .\soft (\soft ),
-    .start(\start$8 )
+    .\soft (\soft )
   );
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$14 ) begin end
@@ -25088,11 +25100,11 @@ module \rrt_axi.system.core1.ext (rst, cordic__req__ready, cordic__resp__valid, 
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$14 ) begin end
-    \start$8  = 1'h0;
+    \op__start$8  = 1'h0;
     casez (fsm_state)
       3'h0:
           if (init) begin
-            \start$8  = 1'h1;
+            \op__start$8  = 1'h1;
           end
     endcase
   end
@@ -25236,90 +25248,16 @@ module \rrt_axi.system.core1.ext (rst, cordic__req__ready, cordic__resp__valid, 
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$14 ) begin end
-    \$72  = initialised;
+    \$74  = initialised;
     casez (fsm_state)
       3'h0:
           if (init) begin
-            \$72  = 1'h0;
-          end
-      3'h2:
-          /* empty */;
-      3'h1:
-          if (\done$27 ) begin
-            \$72  = 1'h1;
-          end
-    endcase
-    if (\soft ) begin
-      \$72  = 1'h0;
-    end
-    if (rst) begin
-      \$72  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$14 ) begin end
-    \$73  = fsm_state;
-    casez (fsm_state)
-      3'h0:
-          if (init) begin
-            \$73  = 3'h1;
-          end else if (\$17 ) begin
-            \$73  = 3'h2;
-            if (cordic__req__ready) begin
-              \$73  = 3'h3;
-            end
-          end
-      3'h2:
-          if (cordic__req__ready) begin
-            \$73  = 3'h3;
-          end
-      3'h1:
-          if (\done$27 ) begin
-            \$73  = 3'h0;
-          end
-      3'h3:
-          if (cordic__resp__valid) begin
-            \$73  = 3'h4;
-          end
-      3'h4:
-          \$73  = 3'h5;
-      3'h5:
-          if (cordic__req__ready) begin
-            \$73  = 3'h6;
-          end
-      3'h6:
-          if (cordic__resp__valid) begin
-            \$73  = 3'h0;
-          end
-    endcase
-    if (\soft ) begin
-      \$73  = 3'h0;
-    end
-    if (rst) begin
-      \$73  = 3'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$14 ) begin end
-    \$74  = done;
-    casez (fsm_state)
-      3'h0:
-          if (init) begin
-          end else if (\$17 ) begin
             \$74  = 1'h0;
           end
       3'h2:
           /* empty */;
       3'h1:
-          /* empty */;
-      3'h3:
-          /* empty */;
-      3'h4:
-          /* empty */;
-      3'h5:
-          /* empty */;
-      3'h6:
-          if (cordic__resp__valid) begin
+          if (\op__done$28 ) begin
             \$74  = 1'h1;
           end
     endcase
@@ -25332,27 +25270,101 @@ module \rrt_axi.system.core1.ext (rst, cordic__req__ready, cordic__resp__valid, 
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$14 ) begin end
-    \$75  = x0;
+    \$75  = fsm_state;
+    casez (fsm_state)
+      3'h0:
+          if (init) begin
+            \$75  = 3'h1;
+          end else if (\$19 ) begin
+            \$75  = 3'h2;
+            if (cordic__req__ready) begin
+              \$75  = 3'h3;
+            end
+          end
+      3'h2:
+          if (cordic__req__ready) begin
+            \$75  = 3'h3;
+          end
+      3'h1:
+          if (\op__done$28 ) begin
+            \$75  = 3'h0;
+          end
+      3'h3:
+          if (cordic__resp__valid) begin
+            \$75  = 3'h4;
+          end
+      3'h4:
+          \$75  = 3'h5;
+      3'h5:
+          if (cordic__req__ready) begin
+            \$75  = 3'h6;
+          end
+      3'h6:
+          if (cordic__resp__valid) begin
+            \$75  = 3'h0;
+          end
+    endcase
+    if (\soft ) begin
+      \$75  = 3'h0;
+    end
+    if (rst) begin
+      \$75  = 3'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$14 ) begin end
+    \$76  = op__done;
+    casez (fsm_state)
+      3'h0:
+          if (init) begin
+          end else if (\$19 ) begin
+            \$76  = 1'h0;
+          end
+      3'h2:
+          /* empty */;
+      3'h1:
+          /* empty */;
+      3'h3:
+          /* empty */;
+      3'h4:
+          /* empty */;
+      3'h5:
+          /* empty */;
+      3'h6:
+          if (cordic__resp__valid) begin
+            \$76  = 1'h1;
+          end
+    endcase
+    if (\soft ) begin
+      \$76  = 1'h0;
+    end
+    if (rst) begin
+      \$76  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$14 ) begin end
+    \$77  = x0;
     casez (fsm_state)
       3'h0:
           /* empty */;
       3'h2:
           /* empty */;
       3'h1:
-          if (\done$27 ) begin
-            \$75  = \$19 [25:0];
+          if (\op__done$28 ) begin
+            \$77  = \$21 [25:0];
           end
     endcase
     if (\soft ) begin
-      \$75  = 26'h0000000;
+      \$77  = 26'h0000000;
     end
     if (rst) begin
-      \$75  = 26'h0000000;
+      \$77  = 26'h0000000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$14 ) begin end
-    \$76  = dth;
+    \$78  = dth;
     casez (fsm_state)
       3'h0:
           /* empty */;
@@ -25362,19 +25374,19 @@ module \rrt_axi.system.core1.ext (rst, cordic__req__ready, cordic__resp__valid, 
           /* empty */;
       3'h3:
           if (cordic__resp__valid) begin
-            \$76  = \$30 [15:0];
+            \$78  = \$32 [15:0];
           end
     endcase
     if (\soft ) begin
-      \$76  = 16'h0000;
+      \$78  = 16'h0000;
     end
     if (rst) begin
-      \$76  = 16'h0000;
+      \$78  = 16'h0000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$14 ) begin end
-    \$77  = psi;
+    \$79  = psi;
     casez (fsm_state)
       3'h0:
           /* empty */;
@@ -25385,18 +25397,18 @@ module \rrt_axi.system.core1.ext (rst, cordic__req__ready, cordic__resp__valid, 
       3'h3:
           /* empty */;
       3'h4:
-          \$77  = \$71 [15:0];
+          \$79  = \$73 [15:0];
     endcase
     if (\soft ) begin
-      \$77  = 16'h0000;
+      \$79  = 16'h0000;
     end
     if (rst) begin
-      \$77  = 16'h0000;
+      \$79  = 16'h0000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$14 ) begin end
-    \$78  = \new ;
+    \$80  = \new ;
     casez (fsm_state)
       3'h0:
           /* empty */;
@@ -25412,23 +25424,23 @@ module \rrt_axi.system.core1.ext (rst, cordic__req__ready, cordic__resp__valid, 
           /* empty */;
       3'h6:
           if (cordic__resp__valid) begin
-            \$78 [31:0] = { new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x };
-            \$78 [63:32] = { new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y };
-            \$78 [79:64] = psi;
+            \$80 [31:0] = { new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x };
+            \$80 [63:32] = { new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y };
+            \$80 [79:64] = psi;
           end
     endcase
     if (\soft ) begin
-      \$78  = 80'h00000000000000000000;
+      \$80  = 80'h00000000000000000000;
     end
     if (rst) begin
-      \$78  = 80'h00000000000000000000;
+      \$80  = 80'h00000000000000000000;
     end
   end
-  assign a = \port$6452$320 [13:0];
-  assign step = \port$6452$320 [31:0];
+  assign a = \port$6464$320 [13:0];
+  assign step = \port$6464$320 [31:0];
   assign b = 17'h136ea;
-  assign p = { \$80 , \$79  };
-  assign max_turn = \port$6452$320 [47:32];
+  assign p = { \$82 , \$81  };
+  assign max_turn = \port$6464$320 [47:32];
   assign \sample[0]  = sample[31:0];
   assign \sample[1]  = sample[63:32];
   assign \node.x  = node[31:0];
@@ -25443,11 +25455,11 @@ module \rrt_axi.system.core1.ext (rst, cordic__req__ready, cordic__resp__valid, 
   assign \new.x  = \new [31:0];
   assign \new.y  = \new [63:32];
   assign \new.theta  = \new [79:64];
-  assign \$19  = { 10'h000, \$18 [31:10] };
+  assign \$21  = { 10'h000, \$20 [31:10] };
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core1.ext.pre (rst, \soft , \a$11 , start, a, \port$7285$0 , done, clk);
+module \rrt_axi.system.core1.ext.pre (rst, \soft , \a$11 , op__start, a, \port$7297$0 , op__done, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$15  = 0;
   input rst;
   wire rst;
@@ -25455,14 +25467,14 @@ module \rrt_axi.system.core1.ext.pre (rst, \soft , \a$11 , start, a, \port$7285$
   wire \soft ;
   input [13:0] \a$11 ;
   wire [13:0] \a$11 ;
-  input start;
-  wire start;
+  input op__start;
+  wire op__start;
   output [13:0] a;
   reg [13:0] a = 14'h0000;
-  output [16:0] \port$7285$0 ;
-  wire [16:0] \port$7285$0 ;
-  output done;
-  reg done = 1'h0;
+  output [16:0] \port$7297$0 ;
+  wire [16:0] \port$7297$0 ;
+  output op__done;
+  reg op__done = 1'h0;
   input clk;
   wire clk;
   wire [17:0] \$1 ;
@@ -25487,9 +25499,9 @@ module \rrt_axi.system.core1.ext.pre (rst, \soft , \a$11 , start, a, \port$7285$
   wire [16:0] b;
   reg [16:0] b1 = 17'h00000;
   reg [18:0] b3 = 19'h00000;
-  reg busy;
   reg [2:0] count = 3'h0;
   reg fsm_state = 1'h0;
+  reg op__busy;
   wire [30:0] p;
   wire [19:0] total;
   assign \$2  = a[0] ? b3 : { 1'h0, \$1  };
@@ -25510,18 +25522,18 @@ module \rrt_axi.system.core1.ext.pre (rst, \soft , \a$11 , start, a, \port$7285$
   always @(posedge clk)
     count <= \$16 ;
   always @(posedge clk)
-    done <= \$17 ;
+    op__done <= \$17 ;
   always @(posedge clk)
     fsm_state <= \$18 ;
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$15 ) begin end
-    busy = 1'h0;
+    op__busy = 1'h0;
     (* full_case = 1 *)
     casez (fsm_state)
       1'h0:
           /* empty */;
       1'h1:
-          busy = 1'h1;
+          op__busy = 1'h1;
     endcase
   end
   always @* begin
@@ -25530,7 +25542,7 @@ module \rrt_axi.system.core1.ext.pre (rst, \soft , \a$11 , start, a, \port$7285$
     (* full_case = 1 *)
     casez (fsm_state)
       1'h0:
-          if (start) begin
+          if (op__start) begin
             \$12  = \a$11 ;
           end
       1'h1:
@@ -25548,7 +25560,7 @@ module \rrt_axi.system.core1.ext.pre (rst, \soft , \a$11 , start, a, \port$7285$
     \$13  = b1;
     casez (fsm_state)
       1'h0:
-          if (start) begin
+          if (op__start) begin
             \$13  = 17'h136ea;
           end
     endcase
@@ -25564,7 +25576,7 @@ module \rrt_axi.system.core1.ext.pre (rst, \soft , \a$11 , start, a, \port$7285$
     \$14  = b3;
     casez (fsm_state)
       1'h0:
-          if (start) begin
+          if (op__start) begin
             \$14  = \$8 ;
           end
     endcase
@@ -25581,7 +25593,7 @@ module \rrt_axi.system.core1.ext.pre (rst, \soft , \a$11 , start, a, \port$7285$
     (* full_case = 1 *)
     casez (fsm_state)
       1'h0:
-          if (start) begin
+          if (op__start) begin
             \$15  = 19'h00000;
           end
       1'h1:
@@ -25600,7 +25612,7 @@ module \rrt_axi.system.core1.ext.pre (rst, \soft , \a$11 , start, a, \port$7285$
     (* full_case = 1 *)
     casez (fsm_state)
       1'h0:
-          if (start) begin
+          if (op__start) begin
             \$16  = 3'h0;
           end
       1'h1:
@@ -25615,11 +25627,11 @@ module \rrt_axi.system.core1.ext.pre (rst, \soft , \a$11 , start, a, \port$7285$
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$15 ) begin end
-    \$17  = done;
+    \$17  = op__done;
     (* full_case = 1 *)
     casez (fsm_state)
       1'h0:
-          if (start) begin
+          if (op__start) begin
             \$17  = 1'h0;
           end
       1'h1:
@@ -25640,7 +25652,7 @@ module \rrt_axi.system.core1.ext.pre (rst, \soft , \a$11 , start, a, \port$7285$
     (* full_case = 1 *)
     casez (fsm_state)
       1'h0:
-          if (start) begin
+          if (op__start) begin
             \$18  = 1'h1;
           end
       1'h1:
@@ -25657,7 +25669,7 @@ module \rrt_axi.system.core1.ext.pre (rst, \soft , \a$11 , start, a, \port$7285$
   end
   assign p = { acc[16:0], a };
   assign b = 17'h136ea;
-  assign \port$7285$0  = acc[16:0];
+  assign \port$7297$0  = acc[16:0];
   assign \$1  = { b1, 1'h0 };
   assign \$6  = fsm_state;
   assign \$7  = 18'h26dd4;
@@ -25666,7 +25678,7 @@ module \rrt_axi.system.core1.ext.pre (rst, \soft , \a$11 , start, a, \port$7285$
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core1.sampler (rst, \soft , seed, \port$6452$112 , sample__ready, load, sample__payload, sample__valid, clk);
+module \rrt_axi.system.core1.sampler (rst, \soft , seed, \port$6464$112 , sample__ready, load, sample__payload, sample__valid, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$16  = 0;
   input rst;
   wire rst;
@@ -25674,8 +25686,8 @@ module \rrt_axi.system.core1.sampler (rst, \soft , seed, \port$6452$112 , sample
   wire \soft ;
   input [31:0] seed;
   wire [31:0] seed;
-  input [207:0] \port$6452$112 ;
-  wire [207:0] \port$6452$112 ;
+  input [207:0] \port$6464$112 ;
+  wire [207:0] \port$6464$112 ;
   input sample__ready;
   wire sample__ready;
   input load;
@@ -25745,7 +25757,6 @@ module \rrt_axi.system.core1.sampler (rst, \soft , seed, \port$6452$112 , sample
   wire [17:0] b;
   reg [14:0] coord0 = 15'h0000;
   reg [14:0] coord1 = 15'h0000;
-  wire done;
   reg [2:0] fsm_state = 3'h0;
   wire [63:0] goal;
   wire signed [31:0] \goal[0] ;
@@ -25775,20 +25786,21 @@ module \rrt_axi.system.core1.sampler (rst, \soft , seed, \port$6452$112 , sample
   wire [63:0] \lo$19 ;
   wire signed [31:0] \lo$19[0] ;
   wire signed [31:0] \lo$19[1] ;
+  wire op__done;
+  reg op__start;
   wire [33:0] p;
   wire signed [31:0] \sample__payload[0] ;
   wire signed [31:0] \sample__payload[1] ;
   wire [17:0] span;
-  reg start;
   reg [31:0] state = 32'd0;
   reg [15:0] u = 16'h0000;
   wire use_goal;
   assign \$32  = lfsr_step14[0] ? 32'd2149580803 : 32'd0;
   assign lfsr_step15 = \$31  ^ \$32 ;
   assign \$33  = hi - lo;
-  assign use_goal = u < \port$6452$112 [207:192];
-  assign \$34  = use_goal ? \port$6452$112 [142:128] : coord0;
-  assign \$35  = use_goal ? \port$6452$112 [174:160] : coord1;
+  assign use_goal = u < \port$6464$112 [207:192];
+  assign \$34  = use_goal ? \port$6464$112 [142:128] : coord0;
+  assign \$35  = use_goal ? \port$6464$112 [174:160] : coord1;
   assign \$36  = ! fsm_state;
   assign \$37  = fsm_state == 1'h1;
   assign \$38  = fsm_state == 2'h2;
@@ -25842,37 +25854,37 @@ module \rrt_axi.system.core1.sampler (rst, \soft , seed, \port$6452$112 , sample
   \rrt_axi.system.core1.sampler.mul  mul (
     .a(\$53 ),
     .clk(clk),
-    .done(done),
-    .\port$2282$0 (lfsr_step0[0]),
-    .\port$2285$0 (lfsr_step1[0]),
-    .\port$2288$0 (lfsr_step2[0]),
-    .\port$2291$0 (lfsr_step3[0]),
-    .\port$2294$0 (lfsr_step4[0]),
-    .\port$2297$0 (lfsr_step5[0]),
-    .\port$2300$0 (lfsr_step6[0]),
-    .\port$2303$0 (lfsr_step7[0]),
-    .\port$2306$0 (lfsr_step8[0]),
-    .\port$2309$0 (lfsr_step9[0]),
-    .\port$2312$0 (lfsr_step10[0]),
-    .\port$2315$0 (lfsr_step11[0]),
-    .\port$2318$0 (lfsr_step12[0]),
-    .\port$2321$0 (lfsr_step13[0]),
-    .\port$2324$0 (lfsr_step14[0]),
-    .\port$2331$0 (\$33 ),
-    .\port$7010$0 (state[0]),
-    .\port$7031$0 (\$54 ),
+    .op__done(op__done),
+    .op__start(op__start),
+    .\port$2285$0 (lfsr_step0[0]),
+    .\port$2288$0 (lfsr_step1[0]),
+    .\port$2291$0 (lfsr_step2[0]),
+    .\port$2294$0 (lfsr_step3[0]),
+    .\port$2297$0 (lfsr_step4[0]),
+    .\port$2300$0 (lfsr_step5[0]),
+    .\port$2303$0 (lfsr_step6[0]),
+    .\port$2306$0 (lfsr_step7[0]),
+    .\port$2309$0 (lfsr_step8[0]),
+    .\port$2312$0 (lfsr_step9[0]),
+    .\port$2315$0 (lfsr_step10[0]),
+    .\port$2318$0 (lfsr_step11[0]),
+    .\port$2321$0 (lfsr_step12[0]),
+    .\port$2324$0 (lfsr_step13[0]),
+    .\port$2327$0 (lfsr_step14[0]),
+    .\port$2334$0 (\$33 ),
+    .\port$7022$0 (state[0]),
+    .\port$7043$0 (\$54 ),
     .rst(rst),
-    .\soft (\soft ),
-    .start(start)
+    .\soft (\soft )
   );
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$16 ) begin end
     (* full_case = 1 *)
     casez (axis)
       1'h0:
-          lo = \port$6452$112 [14:0];
+          lo = \port$6464$112 [14:0];
       1'h1:
-          lo = \port$6452$112 [46:32];
+          lo = \port$6464$112 [46:32];
     endcase
   end
   always @* begin
@@ -25880,14 +25892,14 @@ module \rrt_axi.system.core1.sampler (rst, \soft , seed, \port$6452$112 , sample
     (* full_case = 1 *)
     casez (axis)
       1'h0:
-          hi = \port$6452$112 [79:64];
+          hi = \port$6464$112 [79:64];
       1'h1:
-          hi = \port$6452$112 [111:96];
+          hi = \port$6464$112 [111:96];
     endcase
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$16 ) begin end
-    start = 1'h0;
+    op__start = 1'h0;
     casez (fsm_state)
       3'h0:
           /* empty */;
@@ -25897,7 +25909,7 @@ module \rrt_axi.system.core1.sampler (rst, \soft , seed, \port$6452$112 , sample
           (* full_case = 1 *)
           if (load) begin
           end else begin
-            start = 1'h1;
+            op__start = 1'h1;
           end
     endcase
   end
@@ -25984,7 +25996,7 @@ module \rrt_axi.system.core1.sampler (rst, \soft , seed, \port$6452$112 , sample
       3'h3:
           if (load) begin
             \$48  = 3'h1;
-          end else if (done) begin
+          end else if (op__done) begin
             (* full_case = 1 *)
             if (\$45 ) begin
               \$48  = 3'h4;
@@ -26045,7 +26057,7 @@ module \rrt_axi.system.core1.sampler (rst, \soft , seed, \port$6452$112 , sample
           /* empty */;
       3'h3:
           if (load) begin
-          end else if (done) begin
+          end else if (op__done) begin
             (* full_case = 1 *)
             if (\$45 ) begin
             end else begin
@@ -26072,7 +26084,7 @@ module \rrt_axi.system.core1.sampler (rst, \soft , seed, \port$6452$112 , sample
           /* empty */;
       3'h3:
           if (load) begin
-          end else if (done) begin
+          end else if (op__done) begin
             casez (axis)
               1'h0:
                   \$51  = \$42 [14:0];
@@ -26098,7 +26110,7 @@ module \rrt_axi.system.core1.sampler (rst, \soft , seed, \port$6452$112 , sample
           /* empty */;
       3'h3:
           if (load) begin
-          end else if (done) begin
+          end else if (op__done) begin
             (* full_case = 1 *)
             casez (axis)
               1'h0:
@@ -26115,22 +26127,22 @@ module \rrt_axi.system.core1.sampler (rst, \soft , seed, \port$6452$112 , sample
       \$52  = 15'h0000;
     end
   end
-  assign \lo$19  = \port$6452$112 [63:0];
-  assign \hi$21  = \port$6452$112 [127:64];
+  assign \lo$19  = \port$6464$112 [63:0];
+  assign \hi$21  = \port$6464$112 [127:64];
   assign span = { \$33 [16], \$33  };
   assign a = { lfsr_step14[0], lfsr_step13[0], lfsr_step12[0], lfsr_step11[0], lfsr_step10[0], lfsr_step9[0], lfsr_step8[0], lfsr_step7[0], lfsr_step6[0], lfsr_step5[0], lfsr_step4[0], lfsr_step3[0], lfsr_step2[0], lfsr_step1[0], lfsr_step0[0], state[0] };
   assign b = { \$33 [16], \$33  };
-  assign goal_bias = \port$6452$112 [207:192];
-  assign goal = \port$6452$112 [191:128];
+  assign goal_bias = \port$6464$112 [207:192];
+  assign goal = \port$6464$112 [191:128];
   assign p = { \$54 , \$53  };
-  assign \lo$19[0]  = \port$6452$112 [31:0];
-  assign \lo$19[1]  = \port$6452$112 [63:32];
-  assign \hi$21[0]  = \port$6452$112 [95:64];
-  assign \hi$21[1]  = \port$6452$112 [127:96];
+  assign \lo$19[0]  = \port$6464$112 [31:0];
+  assign \lo$19[1]  = \port$6464$112 [63:32];
+  assign \hi$21[0]  = \port$6464$112 [95:64];
+  assign \hi$21[1]  = \port$6464$112 [127:96];
   assign \sample__payload[0]  = sample__payload[31:0];
   assign \sample__payload[1]  = sample__payload[63:32];
-  assign \goal[0]  = \port$6452$112 [159:128];
-  assign \goal[1]  = \port$6452$112 [191:160];
+  assign \goal[0]  = \port$6464$112 [159:128];
+  assign \goal[1]  = \port$6464$112 [191:160];
   assign sample__payload[63:32] = { 17'h00000, \$35  };
   assign sample__payload[31:0] = { 17'h00000, \$34  };
   assign \$1  = { 1'h0, state[31:1] };
@@ -26155,13 +26167,11 @@ module \rrt_axi.system.core1.sampler (rst, \soft , seed, \port$6452$112 , sample
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core1.sampler.mul (rst, \port$2282$0 , \port$2285$0 , \port$2288$0 , \port$2291$0 , \port$2294$0 , \port$2297$0 , \port$2300$0 , \port$2303$0 , \port$2306$0 , \port$2309$0 , \port$2312$0 , \port$2315$0 , \port$2318$0 , \port$2321$0 , \port$2324$0 , \port$2331$0 , \soft , start, \port$7010$0 , a
-, \port$7031$0 , done, clk);
+module \rrt_axi.system.core1.sampler.mul (rst, \port$2285$0 , \port$2288$0 , \port$2291$0 , \port$2294$0 , \port$2297$0 , \port$2300$0 , \port$2303$0 , \port$2306$0 , \port$2309$0 , \port$2312$0 , \port$2315$0 , \port$2318$0 , \port$2321$0 , \port$2324$0 , \port$2327$0 , \port$2334$0 , \soft , op__start, \port$7022$0 , a
+, \port$7043$0 , op__done, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$17  = 0;
   input rst;
   wire rst;
-  input \port$2282$0 ;
-  wire \port$2282$0 ;
   input \port$2285$0 ;
   wire \port$2285$0 ;
   input \port$2288$0 ;
@@ -26190,20 +26200,22 @@ module \rrt_axi.system.core1.sampler.mul (rst, \port$2282$0 , \port$2285$0 , \po
   wire \port$2321$0 ;
   input \port$2324$0 ;
   wire \port$2324$0 ;
-  input [16:0] \port$2331$0 ;
-  wire [16:0] \port$2331$0 ;
+  input \port$2327$0 ;
+  wire \port$2327$0 ;
+  input [16:0] \port$2334$0 ;
+  wire [16:0] \port$2334$0 ;
   input \soft ;
   wire \soft ;
-  input start;
-  wire start;
-  input \port$7010$0 ;
-  wire \port$7010$0 ;
+  input op__start;
+  wire op__start;
+  input \port$7022$0 ;
+  wire \port$7022$0 ;
   output [15:0] a;
   reg [15:0] a = 16'h0000;
-  output [17:0] \port$7031$0 ;
-  wire [17:0] \port$7031$0 ;
-  output done;
-  reg done = 1'h0;
+  output [17:0] \port$7043$0 ;
+  wire [17:0] \port$7043$0 ;
+  output op__done;
+  reg op__done = 1'h0;
   input clk;
   wire clk;
   wire [18:0] \$1 ;
@@ -26229,9 +26241,9 @@ module \rrt_axi.system.core1.sampler.mul (rst, \port$2282$0 , \port$2285$0 , \po
   wire [17:0] b;
   reg [17:0] b1 = 18'h00000;
   reg [19:0] b3 = 20'h00000;
-  reg busy;
   reg [3:0] count = 4'h0;
   reg fsm_state = 1'h0;
+  reg op__busy;
   wire [33:0] p;
   wire [20:0] total;
   assign \$2  = a[0] ? b3 : { 1'h0, \$1  };
@@ -26239,7 +26251,7 @@ module \rrt_axi.system.core1.sampler.mul (rst, \port$2282$0 , \port$2285$0 , \po
   assign \$4  = a[1] ? \$2  : { 2'h0, \$3  };
   assign total = acc + \$4 ;
   assign \$5  = ! fsm_state;
-  assign \$8  = { \port$2331$0 [16], \port$2331$0  } + \$7 ;
+  assign \$8  = { \port$2334$0 [16], \port$2334$0  } + \$7 ;
   assign \$10  = count + 1'h1;
   assign \$11  = count == 3'h7;
   always @(posedge clk)
@@ -26253,18 +26265,18 @@ module \rrt_axi.system.core1.sampler.mul (rst, \port$2282$0 , \port$2285$0 , \po
   always @(posedge clk)
     count <= \$16 ;
   always @(posedge clk)
-    done <= \$17 ;
+    op__done <= \$17 ;
   always @(posedge clk)
     fsm_state <= \$18 ;
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$17 ) begin end
-    busy = 1'h0;
+    op__busy = 1'h0;
     (* full_case = 1 *)
     casez (fsm_state)
       1'h0:
           /* empty */;
       1'h1:
-          busy = 1'h1;
+          op__busy = 1'h1;
     endcase
   end
   always @* begin
@@ -26273,8 +26285,8 @@ module \rrt_axi.system.core1.sampler.mul (rst, \port$2282$0 , \port$2285$0 , \po
     (* full_case = 1 *)
     casez (fsm_state)
       1'h0:
-          if (start) begin
-            \$12  = { \port$2324$0 , \port$2321$0 , \port$2318$0 , \port$2315$0 , \port$2312$0 , \port$2309$0 , \port$2306$0 , \port$2303$0 , \port$2300$0 , \port$2297$0 , \port$2294$0 , \port$2291$0 , \port$2288$0 , \port$2285$0 , \port$2282$0 , \port$7010$0  };
+          if (op__start) begin
+            \$12  = { \port$2327$0 , \port$2324$0 , \port$2321$0 , \port$2318$0 , \port$2315$0 , \port$2312$0 , \port$2309$0 , \port$2306$0 , \port$2303$0 , \port$2300$0 , \port$2297$0 , \port$2294$0 , \port$2291$0 , \port$2288$0 , \port$2285$0 , \port$7022$0  };
           end
       1'h1:
           \$12  = { total[1:0], a[15:2] };
@@ -26291,8 +26303,8 @@ module \rrt_axi.system.core1.sampler.mul (rst, \port$2282$0 , \port$2285$0 , \po
     \$13  = b1;
     casez (fsm_state)
       1'h0:
-          if (start) begin
-            \$13  = { \port$2331$0 [16], \port$2331$0  };
+          if (op__start) begin
+            \$13  = { \port$2334$0 [16], \port$2334$0  };
           end
     endcase
     if (\soft ) begin
@@ -26307,7 +26319,7 @@ module \rrt_axi.system.core1.sampler.mul (rst, \port$2282$0 , \port$2285$0 , \po
     \$14  = b3;
     casez (fsm_state)
       1'h0:
-          if (start) begin
+          if (op__start) begin
             \$14  = \$8 ;
           end
     endcase
@@ -26324,7 +26336,7 @@ module \rrt_axi.system.core1.sampler.mul (rst, \port$2282$0 , \port$2285$0 , \po
     (* full_case = 1 *)
     casez (fsm_state)
       1'h0:
-          if (start) begin
+          if (op__start) begin
             \$15  = 20'h00000;
           end
       1'h1:
@@ -26343,7 +26355,7 @@ module \rrt_axi.system.core1.sampler.mul (rst, \port$2282$0 , \port$2285$0 , \po
     (* full_case = 1 *)
     casez (fsm_state)
       1'h0:
-          if (start) begin
+          if (op__start) begin
             \$16  = 4'h0;
           end
       1'h1:
@@ -26358,11 +26370,11 @@ module \rrt_axi.system.core1.sampler.mul (rst, \port$2282$0 , \port$2285$0 , \po
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$17 ) begin end
-    \$17  = done;
+    \$17  = op__done;
     (* full_case = 1 *)
     casez (fsm_state)
       1'h0:
-          if (start) begin
+          if (op__start) begin
             \$17  = 1'h0;
           end
       1'h1:
@@ -26383,7 +26395,7 @@ module \rrt_axi.system.core1.sampler.mul (rst, \port$2282$0 , \port$2285$0 , \po
     (* full_case = 1 *)
     casez (fsm_state)
       1'h0:
-          if (start) begin
+          if (op__start) begin
             \$18  = 1'h1;
           end
       1'h1:
@@ -26399,44 +26411,44 @@ module \rrt_axi.system.core1.sampler.mul (rst, \port$2282$0 , \port$2285$0 , \po
     end
   end
   assign p = { acc[17:0], a };
-  assign \a$11  = { \port$2324$0 , \port$2321$0 , \port$2318$0 , \port$2315$0 , \port$2312$0 , \port$2309$0 , \port$2306$0 , \port$2303$0 , \port$2300$0 , \port$2297$0 , \port$2294$0 , \port$2291$0 , \port$2288$0 , \port$2285$0 , \port$2282$0 , \port$7010$0  };
-  assign b = { \port$2331$0 [16], \port$2331$0  };
-  assign \port$7031$0  = acc[17:0];
+  assign \a$11  = { \port$2327$0 , \port$2324$0 , \port$2321$0 , \port$2318$0 , \port$2315$0 , \port$2312$0 , \port$2309$0 , \port$2306$0 , \port$2303$0 , \port$2300$0 , \port$2297$0 , \port$2294$0 , \port$2291$0 , \port$2288$0 , \port$2285$0 , \port$7022$0  };
+  assign b = { \port$2334$0 [16], \port$2334$0  };
+  assign \port$7043$0  = acc[17:0];
   assign \$1  = { b1, 1'h0 };
   assign \$6  = fsm_state;
-  assign \$7  = { \port$2331$0 [16], \port$2331$0 , 1'h0 };
+  assign \$7  = { \port$2334$0 [16], \port$2334$0 , 1'h0 };
   assign \$9  = { 2'h0, total[20:2] };
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, clear, ins_state, c_index, q_sample, r_state, c_taken, ready, q_ready, best_idx, count, clk);
+module \rrt_axi.system.core1.tree (rst, \soft , ins__start, q__start, c__start, clear, ins__state, c__index, q__sample, r__state, c__taken, ready, q__ready, best_idx, count, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$18  = 0;
   input rst;
   wire rst;
   input \soft ;
   wire \soft ;
-  input ins_start;
-  wire ins_start;
-  input q_start;
-  wire q_start;
-  input c_start;
-  wire c_start;
+  input ins__start;
+  wire ins__start;
+  input q__start;
+  wire q__start;
+  input c__start;
+  wire c__start;
   input clear;
   wire clear;
-  input [79:0] ins_state;
-  wire [79:0] ins_state;
-  input [8:0] c_index;
-  wire [8:0] c_index;
-  input [63:0] q_sample;
-  wire [63:0] q_sample;
-  output [79:0] r_state;
-  wire [79:0] r_state;
-  output c_taken;
-  reg c_taken;
+  input [79:0] ins__state;
+  wire [79:0] ins__state;
+  input [8:0] c__index;
+  wire [8:0] c__index;
+  input [63:0] q__sample;
+  wire [63:0] q__sample;
+  output [79:0] r__state;
+  wire [79:0] r__state;
+  output c__taken;
+  reg c__taken;
   output ready;
   reg ready;
-  output q_ready;
-  reg q_ready;
+  output q__ready;
+  reg q__ready;
   output [8:0] best_idx;
   reg [8:0] best_idx = 9'h000;
   output [9:0] count;
@@ -27020,12 +27032,12 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
   reg [33:0] bsq_cur = 34'h000000000;
   reg [33:0] bsq_next = 34'h000000000;
   reg bypass;
+  wire [79:0] c__state;
+  wire signed [15:0] \c__state.theta ;
+  wire signed [31:0] \c__state.x ;
+  wire signed [31:0] \c__state.y ;
   reg c_data;
   reg c_pending = 1'h0;
-  wire [79:0] c_state;
-  wire signed [15:0] \c_state.theta ;
-  wire signed [31:0] \c_state.x ;
-  wire signed [31:0] \c_state.y ;
   reg [4:0] cbox0 = 5'h00;
   reg [3:0] cbox1 = 4'h0;
   reg [8:0] clear_addr = 9'h000;
@@ -27092,9 +27104,9 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire signed [17:0] in_row_next_lo;
   wire [4:0] in_row_next_x;
   reg init_req = 1'h0;
-  wire signed [15:0] \ins_state.theta ;
-  wire signed [31:0] \ins_state.x ;
-  wire signed [31:0] \ins_state.y ;
+  wire signed [15:0] \ins__state.theta ;
+  wire signed [31:0] \ins__state.x ;
+  wire signed [31:0] \ins__state.y ;
   wire [45:0] ins_word;
   wire signed [15:0] \ins_word.theta ;
   wire [14:0] \ins_word.x ;
@@ -27138,27 +27150,27 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire outer_done;
   reg pop;
   reg pop_skip;
+  wire signed [31:0] \q__sample[0] ;
+  wire signed [31:0] \q__sample[1] ;
   wire [8:0] q_node_addr;
   wire q_node_en;
-  wire signed [31:0] \q_sample[0] ;
-  wire signed [31:0] \q_sample[1] ;
   reg querying;
   reg [4:0] r = 5'h00;
   reg [17:0] rB = 18'h00000;
   (* init = 34'h000000000 *)
-  wire [33:0] r_d2;
+  wire [33:0] r__d2;
+  (* init = 9'h000 *)
+  wire [8:0] r__index;
+  wire signed [15:0] \r__state.theta ;
+  wire signed [31:0] \r__state.x ;
+  wire signed [31:0] \r__state.y ;
   wire [43:0] r_data;
   wire r_en;
   wire [43:0] r_entry;
   wire [8:0] \r_entry.addr ;
   wire \r_entry.par ;
   wire [33:0] \r_entry.sq ;
-  (* init = 9'h000 *)
-  wire [8:0] r_index;
   wire r_rdy;
-  wire signed [15:0] \r_state.theta ;
-  wire signed [31:0] \r_state.x ;
-  wire signed [31:0] \r_state.y ;
   reg [9:0] rb_i = 10'h000;
   reg rb_node_en;
   wire [63:0] rb_pos;
@@ -28602,7 +28614,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign read__en = \$148  | fetch;
   assign \$149  = head_entry[12:10] == level;
   assign \$150  = head_entry[9] & \$149 ;
-  assign \$151  = querying & c_start;
+  assign \$151  = querying & c__start;
   assign \$152  = querying & c_pending;
   assign \$153  = ~ d1_valid;
   assign \$154  = \$152  & \$153 ;
@@ -28705,7 +28717,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign \$238  = ring_done & \$237 ;
   assign \$239  = ~ c_pending;
   assign \$240  = \$238  & \$239 ;
-  assign \$241  = ~ c_start;
+  assign \$241  = ~ c__start;
   assign \$242  = \$240  & \$241 ;
   assign \$243  = ~ sq_sel_bound;
   assign \$244  = \$242  & \$243 ;
@@ -28802,10 +28814,10 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign \$343  = ~ bypass;
   assign \$344  = h_arrive & \$343 ;
   assign \$345  = d1_valid | c_data;
-  assign \$346  = c_data ? c_index : walk_idx;
-  assign \$347  = c_data ? ins_state[31:0] : { 17'h00000, d_word[14:0] };
+  assign \$346  = c_data ? c__index : walk_idx;
+  assign \$347  = c_data ? ins__state[31:0] : { 17'h00000, d_word[14:0] };
   assign \$348  = $signed(sample[31:0]) - $signed(\$347 );
-  assign \$349  = c_data ? ins_state[63:32] : { 17'h00000, d_word[29:15] };
+  assign \$349  = c_data ? ins__state[63:32] : { 17'h00000, d_word[29:15] };
   assign \$350  = $signed(sample[63:32]) - $signed(\$349 );
   assign \$351  = $signed(diff0) * $signed(diff0);
   assign \$352  = $signed(diff1) * $signed(diff1);
@@ -28814,7 +28826,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign \$355  = { d2, e3_idx } < { best_d2, best_idx };
   assign \$356  = \$354  | \$355 ;
   assign \$357  = e3_valid & \$356 ;
-  assign \$358  = querying & c_start;
+  assign \$358  = querying & c__start;
   assign \$359  = querying & c_pending;
   assign \$360  = ~ d1_valid;
   assign \$361  = \$359  & \$360 ;
@@ -29001,11 +29013,11 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
     bo_in = 64'h0000000000000000;
     casez (bo_src)
       2'h0:
-          bo_in = q_sample;
+          bo_in = q__sample;
       2'h1:
         begin
-          bo_in[31:0] = ins_state[31:0];
-          bo_in[63:32] = ins_state[63:32];
+          bo_in[31:0] = ins__state[31:0];
+          bo_in[63:32] = ins__state[63:32];
         end
       2'h2:
           bo_in = rb_pos;
@@ -29013,18 +29025,18 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    c_taken = 1'h0;
+    c__taken = 1'h0;
     if (\$151 ) begin
-      c_taken = 1'h1;
+      c__taken = 1'h1;
     end
     casez (fsm_state)
       4'h0:
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-            c_taken = 1'h1;
+          end else if (ins__start) begin
+          end else if (c__start) begin
+            c__taken = 1'h1;
           end
     endcase
   end
@@ -29118,17 +29130,17 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$18 ) begin end
-    q_ready = 1'h0;
+    q__ready = 1'h0;
     casez (fsm_state)
       4'h0:
           /* empty */;
       4'h1:
-          q_ready = 1'h1;
+          q__ready = 1'h1;
       4'h2:
           (* full_case = 1 *)
           if (\$231 ) begin
           end else begin
-            q_ready = 1'h1;
+            q__ready = 1'h1;
           end
     endcase
   end
@@ -29140,17 +29152,17 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
+          end else if (ins__start) begin
             bo_src = 2'h1;
-          end else if (c_start) begin
-          end else if (q_start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
             bo_src = 2'h0;
           end
       4'h2:
           (* full_case = 1 *)
           if (\$231 ) begin
           end else begin
-            if (q_start) begin
+            if (q__start) begin
               bo_src = 2'h0;
             end
           end
@@ -29168,7 +29180,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
+          end else if (ins__start) begin
             write__addr = count[8:0];
           end
     endcase
@@ -29181,7 +29193,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
+          end else if (ins__start) begin
             write__en = 1'h1;
           end
     endcase
@@ -29194,7 +29206,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
+          end else if (ins__start) begin
             write__data = ins_word;
           end
     endcase
@@ -29207,7 +29219,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
+          end else if (ins__start) begin
             ctl_head_addr = \$25 [8:0];
           end
       4'h2:
@@ -29226,7 +29238,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
+          end else if (ins__start) begin
             ctl_head_en = 1'h1;
           end
       4'h2:
@@ -29952,16 +29964,16 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
+          end else if (ins__start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
             \$479  = 1'h0;
           end
       4'h2:
           (* full_case = 1 *)
           if (\$387 ) begin
           end else begin
-            if (q_start) begin
+            if (q__start) begin
               \$479  = 1'h0;
             end
           end
@@ -30090,11 +30102,11 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
       4'h1:
           if (clear) begin
             \$486  = 4'h0;
-          end else if (ins_start) begin
+          end else if (ins__start) begin
             \$486  = 4'h2;
-          end else if (c_start) begin
+          end else if (c__start) begin
             \$486  = 4'h3;
-          end else if (q_start) begin
+          end else if (q__start) begin
             \$486  = 4'h4;
           end
       4'h2:
@@ -30103,7 +30115,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
             \$486  = 4'h5;
           end else begin
             (* full_case = 1 *)
-            if (q_start) begin
+            if (q__start) begin
               \$486  = 4'h4;
             end else begin
               \$486  = 4'h1;
@@ -30243,7 +30255,7 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
+          end else if (ins__start) begin
             \$492  = \$25 [8:0];
           end
       4'h2:
@@ -30268,17 +30280,17 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$493  = q_sample;
+          end else if (ins__start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
+            \$493  = q__sample;
           end
       4'h2:
           (* full_case = 1 *)
           if (\$387 ) begin
           end else begin
-            if (q_start) begin
-              \$493  = q_sample;
+            if (q__start) begin
+              \$493  = q__sample;
             end
           end
     endcase
@@ -30297,16 +30309,16 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
+          end else if (ins__start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
             \$494  = 5'h00;
           end
       4'h2:
           (* full_case = 1 *)
           if (\$387 ) begin
           end else begin
-            if (q_start) begin
+            if (q__start) begin
               \$494  = 5'h00;
             end
           end
@@ -30355,16 +30367,16 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
+          end else if (ins__start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
             \$495  = 18'h00000;
           end
       4'h2:
           (* full_case = 1 *)
           if (\$387 ) begin
           end else begin
-            if (q_start) begin
+            if (q__start) begin
               \$495  = 18'h00000;
             end
           end
@@ -30413,16 +30425,16 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
+          end else if (ins__start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
             \$496  = 1'h0;
           end
       4'h2:
           (* full_case = 1 *)
           if (\$387 ) begin
           end else begin
-            if (q_start) begin
+            if (q__start) begin
               \$496  = 1'h0;
             end
           end
@@ -30465,16 +30477,16 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
+          end else if (ins__start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
             \$497  = 1'h0;
           end
       4'h2:
           (* full_case = 1 *)
           if (\$387 ) begin
           end else begin
-            if (q_start) begin
+            if (q__start) begin
               \$497  = 1'h0;
             end
           end
@@ -30517,16 +30529,16 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
+          end else if (ins__start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
             \$498  = \$1 [17:0];
           end
       4'h2:
           (* full_case = 1 *)
           if (\$387 ) begin
           end else begin
-            if (q_start) begin
+            if (q__start) begin
               \$498  = \$1 [17:0];
             end
           end
@@ -30546,16 +30558,16 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
+          end else if (ins__start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
             \$499  = \$6 [4:0];
           end
       4'h2:
           (* full_case = 1 *)
           if (\$387 ) begin
           end else begin
-            if (q_start) begin
+            if (q__start) begin
               \$499  = \$6 [4:0];
             end
           end
@@ -30575,16 +30587,16 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
+          end else if (ins__start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
             \$500  = \$11 [16:0];
           end
       4'h2:
           (* full_case = 1 *)
           if (\$387 ) begin
           end else begin
-            if (q_start) begin
+            if (q__start) begin
               \$500  = \$11 [16:0];
             end
           end
@@ -30604,16 +30616,16 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
+          end else if (ins__start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
             \$501  = { 1'h0, \$6 [4:0] };
           end
       4'h2:
           (* full_case = 1 *)
           if (\$387 ) begin
           end else begin
-            if (q_start) begin
+            if (q__start) begin
               \$501  = { 1'h0, \$6 [4:0] };
             end
           end
@@ -30662,16 +30674,16 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
+          end else if (ins__start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
             \$502  = { 2'h0, \$6 [4:0] };
           end
       4'h2:
           (* full_case = 1 *)
           if (\$387 ) begin
           end else begin
-            if (q_start) begin
+            if (q__start) begin
               \$502  = { 2'h0, \$6 [4:0] };
             end
           end
@@ -30720,16 +30732,16 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
+          end else if (ins__start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
             \$503  = \$364 ;
           end
       4'h2:
           (* full_case = 1 *)
           if (\$387 ) begin
           end else begin
-            if (q_start) begin
+            if (q__start) begin
               \$503  = \$406 ;
             end
           end
@@ -30778,16 +30790,16 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
+          end else if (ins__start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
             \$504  = \$365 ;
           end
       4'h2:
           (* full_case = 1 *)
           if (\$387 ) begin
           end else begin
-            if (q_start) begin
+            if (q__start) begin
               \$504  = \$407 ;
             end
           end
@@ -30836,16 +30848,16 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
+          end else if (ins__start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
             \$505  = u_next0;
           end
       4'h2:
           (* full_case = 1 *)
           if (\$387 ) begin
           end else begin
-            if (q_start) begin
+            if (q__start) begin
               \$505  = u_next0;
             end
           end
@@ -30865,16 +30877,16 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
+          end else if (ins__start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
             \$506  = hi_u_next0;
           end
       4'h2:
           (* full_case = 1 *)
           if (\$387 ) begin
           end else begin
-            if (q_start) begin
+            if (q__start) begin
               \$506  = hi_u_next0;
             end
           end
@@ -30894,16 +30906,16 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
+          end else if (ins__start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
             \$507  = \$12 [17:0];
           end
       4'h2:
           (* full_case = 1 *)
           if (\$387 ) begin
           end else begin
-            if (q_start) begin
+            if (q__start) begin
               \$507  = \$12 [17:0];
             end
           end
@@ -30923,16 +30935,16 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
+          end else if (ins__start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
             \$508  = \$17 [3:0];
           end
       4'h2:
           (* full_case = 1 *)
           if (\$387 ) begin
           end else begin
-            if (q_start) begin
+            if (q__start) begin
               \$508  = \$17 [3:0];
             end
           end
@@ -30952,16 +30964,16 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
+          end else if (ins__start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
             \$509  = \$22 [16:0];
           end
       4'h2:
           (* full_case = 1 *)
           if (\$387 ) begin
           end else begin
-            if (q_start) begin
+            if (q__start) begin
               \$509  = \$22 [16:0];
             end
           end
@@ -30981,16 +30993,16 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
+          end else if (ins__start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
             \$510  = { 2'h0, \$17 [3:0] };
           end
       4'h2:
           (* full_case = 1 *)
           if (\$387 ) begin
           end else begin
-            if (q_start) begin
+            if (q__start) begin
               \$510  = { 2'h0, \$17 [3:0] };
             end
           end
@@ -31039,16 +31051,16 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
+          end else if (ins__start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
             \$511  = { 3'h0, \$17 [3:0] };
           end
       4'h2:
           (* full_case = 1 *)
           if (\$387 ) begin
           end else begin
-            if (q_start) begin
+            if (q__start) begin
               \$511  = { 3'h0, \$17 [3:0] };
             end
           end
@@ -31097,16 +31109,16 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
+          end else if (ins__start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
             \$512  = \$366 ;
           end
       4'h2:
           (* full_case = 1 *)
           if (\$387 ) begin
           end else begin
-            if (q_start) begin
+            if (q__start) begin
               \$512  = \$408 ;
             end
           end
@@ -31155,16 +31167,16 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
+          end else if (ins__start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
             \$513  = \$367 ;
           end
       4'h2:
           (* full_case = 1 *)
           if (\$387 ) begin
           end else begin
-            if (q_start) begin
+            if (q__start) begin
               \$513  = \$409 ;
             end
           end
@@ -31213,16 +31225,16 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
+          end else if (ins__start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
             \$514  = u_next1;
           end
       4'h2:
           (* full_case = 1 *)
           if (\$387 ) begin
           end else begin
-            if (q_start) begin
+            if (q__start) begin
               \$514  = u_next1;
             end
           end
@@ -31242,16 +31254,16 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
+          end else if (ins__start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
             \$515  = hi_u_next1;
           end
       4'h2:
           (* full_case = 1 *)
           if (\$387 ) begin
           end else begin
-            if (q_start) begin
+            if (q__start) begin
               \$515  = hi_u_next1;
             end
           end
@@ -31846,15 +31858,15 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign q_node_addr = node_addr;
   assign q_node_en = node_issue;
   assign read__data = d_word;
-  assign r_index = best_idx;
-  assign r_d2 = best_d2;
+  assign r__index = best_idx;
+  assign r__d2 = best_d2;
   assign read__addr = \$147 [8:0];
   assign next_rd__addr = node_addr;
   assign next_rd__en = node_issue;
   assign bo_off0 = { \$182 [17], \$182  };
   assign bo_off1 = { \$195 [17], \$195  };
   assign bnd = \$209 [18:0];
-  assign c_state = ins_state;
+  assign c__state = ins__state;
   assign \bo_in[0]  = bo_in[31:0];
   assign \bo_in[1]  = bo_in[63:32];
   assign \w_entry.addr  = w_entry[8:0];
@@ -31879,19 +31891,19 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign \read__data.x  = d_word[14:0];
   assign \read__data.y  = d_word[29:15];
   assign \read__data.theta  = d_word[45:30];
-  assign \r_state.x  = r_state[31:0];
-  assign \r_state.y  = r_state[63:32];
-  assign \r_state.theta  = r_state[79:64];
+  assign \r__state.x  = r__state[31:0];
+  assign \r__state.y  = r__state[63:32];
+  assign \r__state.theta  = r__state[79:64];
   assign \ins_word.x  = ins_word[14:0];
   assign \ins_word.y  = ins_word[29:15];
   assign \ins_word.theta  = ins_word[45:30];
-  assign \ins_state.x  = ins_state[31:0];
-  assign \ins_state.y  = ins_state[63:32];
-  assign \ins_state.theta  = ins_state[79:64];
+  assign \ins__state.x  = ins__state[31:0];
+  assign \ins__state.y  = ins__state[63:32];
+  assign \ins__state.theta  = ins__state[79:64];
   assign \rb_pos[0]  = rb_pos[31:0];
   assign \rb_pos[1]  = rb_pos[63:32];
-  assign \q_sample[0]  = q_sample[31:0];
-  assign \q_sample[1]  = q_sample[63:32];
+  assign \q__sample[0]  = q__sample[31:0];
+  assign \q__sample[1]  = q__sample[63:32];
   assign \stored.idx  = stored[8:0];
   assign \stored.valid  = stored[9];
   assign \head_wr__data.ptr  = head_wr__data[9:0];
@@ -31905,19 +31917,19 @@ module \rrt_axi.system.core1.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign \next_wr__data.valid  = next_wr__data[9];
   assign \sample[0]  = sample[31:0];
   assign \sample[1]  = sample[63:32];
-  assign \c_state.x  = ins_state[31:0];
-  assign \c_state.y  = ins_state[63:32];
-  assign \c_state.theta  = ins_state[79:64];
+  assign \c__state.x  = ins__state[31:0];
+  assign \c__state.y  = ins__state[63:32];
+  assign \c__state.theta  = ins__state[79:64];
   assign stored[8:0] = head_entry[8:0];
   assign stored[9] = \$150 ;
   assign rb_pos[63:32] = { 17'h00000, d_word[29:15] };
   assign rb_pos[31:0] = { 17'h00000, d_word[14:0] };
-  assign ins_word[45:30] = ins_state[79:64];
-  assign ins_word[29:15] = ins_state[46:32];
-  assign ins_word[14:0] = ins_state[14:0];
-  assign r_state[79:64] = d_word[45:30];
-  assign r_state[63:32] = { 17'h00000, d_word[29:15] };
-  assign r_state[31:0] = { 17'h00000, d_word[14:0] };
+  assign ins_word[45:30] = ins__state[79:64];
+  assign ins_word[29:15] = ins__state[46:32];
+  assign ins_word[14:0] = ins__state[14:0];
+  assign r__state[79:64] = d_word[45:30];
+  assign r__state[63:32] = { 17'h00000, d_word[29:15] };
+  assign r__state[31:0] = { 17'h00000, d_word[14:0] };
   assign w_entry[43] = \$107 ;
   assign w_entry[42:9] = \$106 ;
   assign w_entry[8:0] = \$105 [8:0];
@@ -33224,7 +33236,7 @@ module \rrt_axi.system.core1.tree.node_mem (rst, read__addr, read__en, wr__addr,
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$4409$0 , \port$4413$0 , cordic__req__ready, cordic__resp__valid, map_data, \soft , \config , stop, nodes__payload, nodes__valid, \done$91 , cordic__req__valid, cordic__req__payload, map__en, cordic__resp__payload, clk);
+module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$4418$0 , \port$4422$0 , cordic__req__ready, cordic__resp__valid, map__data, \soft , \config , stop, nodes__payload, nodes__valid, done, cordic__req__valid, cordic__req__payload, map__en, cordic__resp__payload, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$20  = 0;
   input rst;
   wire rst;
@@ -33232,16 +33244,16 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$4409$0 , \port$441
   wire start;
   input nodes__ready;
   wire nodes__ready;
-  output [6:0] \port$4409$0 ;
-  wire [6:0] \port$4409$0 ;
-  output [6:0] \port$4413$0 ;
-  wire [6:0] \port$4413$0 ;
+  output [6:0] \port$4418$0 ;
+  wire [6:0] \port$4418$0 ;
+  output [6:0] \port$4422$0 ;
+  wire [6:0] \port$4422$0 ;
   input cordic__req__ready;
   wire cordic__req__ready;
   input cordic__resp__valid;
   wire cordic__resp__valid;
-  input map_data;
-  wire map_data;
+  input map__data;
+  wire map__data;
   input \soft ;
   wire \soft ;
   input [399:0] \config ;
@@ -33252,8 +33264,8 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$4409$0 , \port$441
   wire [65:0] nodes__payload;
   output nodes__valid;
   reg nodes__valid;
-  output \done$91 ;
-  reg \done$91  = 1'h0;
+  output done;
+  reg done = 1'h0;
   output cordic__req__valid;
   wire cordic__req__valid;
   output [43:0] cordic__req__payload;
@@ -33389,15 +33401,15 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$4409$0 , \port$441
   wire signed [31:0] \best_state.x ;
   wire signed [31:0] \best_state.y ;
   reg busy;
-  reg [8:0] c_index = 9'h000;
-  reg c_sent = 1'h0;
-  reg c_start;
+  reg [8:0] c__index = 9'h000;
+  reg c__start;
   (* init = 80'h00000000000000000000 *)
-  wire [79:0] c_state;
-  wire signed [15:0] \c_state.theta ;
-  wire signed [31:0] \c_state.x ;
-  wire signed [31:0] \c_state.y ;
-  wire c_taken;
+  wire [79:0] c__state;
+  wire signed [15:0] \c__state.theta ;
+  wire signed [31:0] \c__state.x ;
+  wire signed [31:0] \c__state.y ;
+  wire c__taken;
+  reg c_sent = 1'h0;
   reg clear;
   wire [63:0] \config.goal ;
   wire signed [31:0] \config.goal[0] ;
@@ -33436,8 +33448,6 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$4409$0 , \port$441
   wire signed [19:0] \cordic__resp__payload.y ;
   wire \cordic__resp__valid$9 ;
   wire [9:0] count;
-  wire done;
-  wire \done$81 ;
   reg [3:0] extend_state = 4'h0;
   wire free;
   wire full;
@@ -33449,20 +33459,20 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$4409$0 , \port$441
   wire signed [31:0] \hi[0] ;
   wire signed [31:0] \hi[1] ;
   reg init;
-  reg ins_start;
-  reg [79:0] ins_state = 80'h00000000000000000000;
-  wire signed [15:0] \ins_state.theta ;
-  wire signed [31:0] \ins_state.x ;
-  wire signed [31:0] \ins_state.y ;
+  reg ins__start;
+  reg [79:0] ins__state = 80'h00000000000000000000;
+  wire signed [15:0] \ins__state.theta ;
+  wire signed [31:0] \ins__state.x ;
+  wire signed [31:0] \ins__state.y ;
   reg linked;
   wire [63:0] lo;
   wire signed [31:0] \lo[0] ;
   wire signed [31:0] \lo[1] ;
   reg load;
   wire [13:0] map__addr;
-  wire map__data;
-  wire [13:0] map_addr;
-  wire map_en;
+  wire [13:0] \map__addr$11 ;
+  wire \map__data$13 ;
+  wire \map__en$15 ;
   wire signed [15:0] max_climb;
   wire signed [15:0] max_gamma;
   wire signed [15:0] max_turn;
@@ -33486,6 +33496,10 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$4409$0 , \port$441
   wire signed [15:0] \nodes__payload.state.theta ;
   wire [14:0] \nodes__payload.state.x ;
   wire [14:0] \nodes__payload.state.y ;
+  wire op__done;
+  wire \op__done$81 ;
+  reg op__start;
+  reg \op__start$80 ;
   wire [63:0] p0;
   wire signed [31:0] \p0[0] ;
   wire signed [31:0] \p0[1] ;
@@ -33505,18 +33519,18 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$4409$0 , \port$441
   reg probe_req;
   reg probe_wins = 1'h0;
   reg probed = 1'h0;
+  wire q__ready;
+  wire [63:0] q__sample;
+  wire signed [31:0] \q__sample[0] ;
+  wire signed [31:0] \q__sample[1] ;
+  reg q__start;
   reg q_issue;
-  wire q_ready;
-  wire [63:0] q_sample;
-  wire signed [31:0] \q_sample[0] ;
-  wire signed [31:0] \q_sample[1] ;
-  reg q_start;
   reg queried;
-  wire [8:0] r_index;
-  wire [79:0] r_state;
-  wire signed [15:0] \r_state.theta ;
-  wire signed [31:0] \r_state.x ;
-  wire signed [31:0] \r_state.y ;
+  wire [8:0] r__index;
+  wire [79:0] r__state;
+  wire signed [15:0] \r__state.theta ;
+  wire signed [31:0] \r__state.x ;
+  wire signed [31:0] \r__state.y ;
   wire ready;
   wire \ready$75 ;
   wire [65:0] rec;
@@ -33554,13 +33568,11 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$4409$0 , \port$441
   reg [2:0] search_state = 3'h0;
   wire [31:0] seed;
   reg stale = 1'h0;
-  reg \start$78 ;
-  reg \start$80 ;
   wire signed [31:0] step;
   reg take;
   assign full = accepted == 10'h200;
-  assign \$1  = r_index == c_index;
-  assign best_state = \$1  ? ins_state : r_state;
+  assign \$1  = r__index == c__index;
+  assign best_state = \$1  ? ins__state : r__state;
   assign \$2  = running & pend;
   assign \$3  = \$2  & ready;
   assign \$4  = running & sample__valid;
@@ -33568,7 +33580,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$4409$0 , \port$441
   assign \$6  = ~ pend;
   assign \$7  = \$5  & \$6 ;
   assign \$8  = running & sample__valid;
-  assign \$9  = ~ q_start;
+  assign \$9  = ~ q__start;
   assign \$10  = ready & \$9 ;
   assign \$11  = ~ c_sent;
   assign \$12  = stale & \$11 ;
@@ -33588,10 +33600,10 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$4409$0 , \port$441
   assign \$26  = ~ clear;
   assign \$27  = ready & \$26 ;
   assign \$28  = \$27  & \ready$75 ;
-  assign \$29  = ~ \start$78 ;
-  assign \$30  = done & \$29 ;
-  assign \$31  = ~ \start$80 ;
-  assign \$32  = \done$81  & \$31 ;
+  assign \$29  = ~ op__start;
+  assign \$30  = op__done & \$29 ;
+  assign \$31  = ~ \op__start$80 ;
+  assign \$32  = \op__done$81  & \$31 ;
   assign \$33  = ~ free;
   assign \$34  = ~ pend;
   assign \$35  = ~ pend;
@@ -33619,7 +33631,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$4409$0 , \port$441
   assign \$57  = ~ pend;
   assign \$58  = \$56  & \$57 ;
   assign \$59  = running & sample__valid;
-  assign \$60  = ~ q_start;
+  assign \$60  = ~ q__start;
   assign \$61  = ready & \$60 ;
   assign \$62  = ~ c_sent;
   assign \$63  = stale & \$62 ;
@@ -33632,10 +33644,10 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$4409$0 , \port$441
   assign \$70  = ~ pend;
   assign \$71  = \$70  & sample__valid;
   assign \$72  = \$71  & ready;
-  assign \$73  = ~ c_start;
+  assign \$73  = ~ c__start;
   assign \$74  = ready & \$73 ;
-  assign \$75  = r_index == c_index;
-  assign \$76  = ~ c_start;
+  assign \$75  = r__index == c__index;
+  assign \$76  = ~ c__start;
   assign \$77  = ready & \$76 ;
   assign \$78  = ~ running;
   assign \$79  = take | \$78 ;
@@ -33646,10 +33658,10 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$4409$0 , \port$441
   assign \$84  = ready & \$83 ;
   assign \$85  = \$84  & \ready$75 ;
   assign \$86  = samples + 1'h1;
-  assign \$87  = ~ \start$78 ;
-  assign \$88  = done & \$87 ;
-  assign \$89  = ~ \start$80 ;
-  assign \$90  = \done$81  & \$89 ;
+  assign \$87  = ~ op__start;
+  assign \$88  = op__done & \$87 ;
+  assign \$89  = ~ \op__start$80 ;
+  assign \$90  = \op__done$81  & \$89 ;
   assign \$91  = ~ free;
   assign \$92  = ~ pend;
   assign \$93  = rejections + 1'h1;
@@ -33675,7 +33687,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$4409$0 , \port$441
   always @(posedge clk)
     pend <= \$105 ;
   always @(posedge clk)
-    \done$91  <= \$106 ;
+    done <= \$106 ;
   always @(posedge clk)
     samples <= \$107 ;
   always @(posedge clk)
@@ -33687,9 +33699,9 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$4409$0 , \port$441
   always @(posedge clk)
     parent <= \$111 ;
   always @(posedge clk)
-    ins_state <= \$112 ;
+    ins__state <= \$112 ;
   always @(posedge clk)
-    c_index <= \$113 ;
+    c__index <= \$113 ;
   always @(posedge clk)
     running <= \$114 ;
   always @(posedge clk)
@@ -33698,17 +33710,17 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$4409$0 , \port$441
     node <= \$116 ;
   \rrt_axi.system.core2.col  col (
     .clk(clk),
-    .done(\done$81 ),
     .free(free),
-    .map_data(map_data),
-    .map_en(map__en),
+    .map__data(map__data),
+    .map__en(map__en),
+    .op__done(\op__done$81 ),
+    .op__start(\op__start$80 ),
     .p0(p0),
     .p1(p1),
-    .\port$4409$0 (\$117 ),
-    .\port$4413$0 (\$118 ),
+    .\port$4418$0 (\$117 ),
+    .\port$4422$0 (\$118 ),
     .rst(rst),
-    .\soft (\soft ),
-    .start(\start$80 )
+    .\soft (\soft )
   );
   \rrt_axi.system.core2.ext  ext (
     .clk(clk),
@@ -33717,53 +33729,53 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$4409$0 , \port$441
     .cordic__req__valid(cordic__req__valid),
     .cordic__resp__payload(cordic__resp__payload),
     .cordic__resp__valid(cordic__resp__valid),
-    .done(done),
     .init(init),
     .\new (\new ),
     .node(node),
-    .\port$6454$320 (\config [367:320]),
+    .op__done(op__done),
+    .op__start(op__start),
+    .\port$6466$320 (\config [367:320]),
     .ready(\ready$75 ),
     .rst(rst),
     .sample(sample),
-    .\soft (\soft ),
-    .start(\start$78 )
+    .\soft (\soft )
   );
   \rrt_axi.system.core2.sampler  sampler (
     .clk(clk),
     .load(load),
-    .\port$6454$112 (\config [319:112]),
+    .\port$6466$112 (\config [319:112]),
     .rst(rst),
-    .sample__payload(q_sample),
+    .sample__payload(q__sample),
     .sample__ready(sample__ready),
     .sample__valid(sample__valid),
     .seed(\config [31:0]),
     .\soft (\soft )
   );
   \rrt_axi.system.core2.tree  tree (
-    .best_idx(r_index),
-    .c_index(c_index),
-    .c_start(c_start),
-    .c_taken(c_taken),
+    .best_idx(r__index),
+    .c__index(c__index),
+    .c__start(c__start),
+    .c__taken(c__taken),
     .clear(clear),
     .clk(clk),
     .count(count),
-    .ins_start(ins_start),
-    .ins_state(ins_state),
-    .q_ready(q_ready),
-    .q_sample(q_sample),
-    .q_start(q_start),
-    .r_state(r_state),
+    .ins__start(ins__start),
+    .ins__state(ins__state),
+    .q__ready(q__ready),
+    .q__sample(q__sample),
+    .q__start(q__start),
+    .r__state(r__state),
     .ready(ready),
     .rst(rst),
     .\soft (\soft )
   );
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$20 ) begin end
-    ins_start = 1'h0;
+    ins__start = 1'h0;
     casez (search_state)
       3'h0:
           if (\$3 ) begin
-            ins_start = 1'h1;
+            ins__start = 1'h1;
           end
       3'h1:
           /* empty */;
@@ -33776,10 +33788,10 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$4409$0 , \port$441
           end else if (\$18 ) begin
           end else if (take) begin
             if (\$19 ) begin
-              ins_start = 1'h1;
+              ins__start = 1'h1;
             end
           end else if (pend) begin
-            ins_start = 1'h1;
+            ins__start = 1'h1;
           end
     endcase
   end
@@ -33793,7 +33805,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$4409$0 , \port$441
             sample__ready = 1'h1;
           end
       3'h1:
-          if (q_ready) begin
+          if (q__ready) begin
             if (\$8 ) begin
               sample__ready = 1'h1;
             end
@@ -33815,17 +33827,17 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$4409$0 , \port$441
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$20 ) begin end
-    q_start = 1'h0;
+    q__start = 1'h0;
     casez (search_state)
       3'h0:
           if (\$3 ) begin
           end else if (\$7 ) begin
-            q_start = 1'h1;
+            q__start = 1'h1;
           end
       3'h1:
-          if (q_ready) begin
+          if (q__ready) begin
             if (\$8 ) begin
-              q_start = 1'h1;
+              q__start = 1'h1;
             end
           end
       3'h2:
@@ -33838,7 +33850,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$4409$0 , \port$441
           end else if (take) begin
             if (\$19 ) begin
             end else if (\$22 ) begin
-              q_start = 1'h1;
+              q__start = 1'h1;
             end
           end
     endcase
@@ -33853,7 +33865,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$4409$0 , \port$441
             q_issue = 1'h1;
           end
       3'h1:
-          if (q_ready) begin
+          if (q__ready) begin
             if (\$8 ) begin
               q_issue = 1'h1;
             end
@@ -33881,7 +33893,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$4409$0 , \port$441
       3'h0:
           /* empty */;
       3'h1:
-          if (q_ready) begin
+          if (q__ready) begin
             linked = 1'h1;
           end
       3'h2:
@@ -33895,7 +33907,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$4409$0 , \port$441
       3'h4:
           /* empty */;
       3'h6:
-          if (q_ready) begin
+          if (q__ready) begin
             linked = 1'h1;
           end
     endcase
@@ -33925,7 +33937,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$4409$0 , \port$441
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$20 ) begin end
-    c_start = 1'h0;
+    c__start = 1'h0;
     casez (search_state)
       3'h0:
           /* empty */;
@@ -33934,16 +33946,16 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$4409$0 , \port$441
       3'h2:
           if (\$10 ) begin
           end else if (\$12 ) begin
-            c_start = 1'h1;
+            c__start = 1'h1;
           end
       3'h3:
           if (\$14 ) begin
           end else if (\$15 ) begin
           end else if (stale) begin
-            c_start = 1'h1;
+            c__start = 1'h1;
           end
       3'h5:
-          c_start = 1'h1;
+          c__start = 1'h1;
     endcase
   end
   always @* begin
@@ -34096,7 +34108,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$4409$0 , \port$441
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$20 ) begin end
-    \start$78  = 1'h0;
+    op__start = 1'h0;
     casez (extend_state)
       4'h0:
           /* empty */;
@@ -34107,12 +34119,12 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$4409$0 , \port$441
       4'h4:
           /* empty */;
       4'h5:
-          \start$78  = 1'h1;
+          op__start = 1'h1;
     endcase
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$20 ) begin end
-    \start$80  = 1'h0;
+    \op__start$80  = 1'h0;
     casez (extend_state)
       4'h0:
           /* empty */;
@@ -34126,7 +34138,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$4409$0 , \port$441
           /* empty */;
       4'h6:
           if (\$30 ) begin
-            \start$80  = 1'h1;
+            \op__start$80  = 1'h1;
           end
     endcase
   end
@@ -34186,7 +34198,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$4409$0 , \port$441
             \$97  = 3'h2;
           end
       3'h1:
-          if (q_ready) begin
+          if (q__ready) begin
             (* full_case = 1 *)
             if (\$59 ) begin
               \$97  = 3'h2;
@@ -34229,7 +34241,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$4409$0 , \port$441
             \$97  = 3'h3;
           end
       3'h6:
-          if (q_ready) begin
+          if (q__ready) begin
             (* full_case = 1 *)
             if (\$81 ) begin
               \$97  = 3'h0;
@@ -34254,12 +34266,12 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$4409$0 , \port$441
       3'h0:
           if (\$54 ) begin
           end else if (\$58 ) begin
-            \$98  = q_sample;
+            \$98  = q__sample;
           end
       3'h1:
-          if (q_ready) begin
+          if (q__ready) begin
             if (\$59 ) begin
-              \$98  = q_sample;
+              \$98  = q__sample;
             end
           end
       3'h2:
@@ -34272,7 +34284,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$4409$0 , \port$441
           end else if (take) begin
             if (\$69 ) begin
             end else if (\$72 ) begin
-              \$98  = q_sample;
+              \$98  = q__sample;
             end
           end
     endcase
@@ -34299,7 +34311,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$4409$0 , \port$441
           if (\$64 ) begin
           end else if (\$65 ) begin
             if (probe_wins) begin
-              \$99  = ins_state;
+              \$99  = ins__state;
             end
           end
       3'h5:
@@ -34328,13 +34340,13 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$4409$0 , \port$441
           /* empty */;
       3'h2:
           if (\$61 ) begin
-            \$100  = r_index;
+            \$100  = r__index;
           end
       3'h3:
           if (\$64 ) begin
           end else if (\$65 ) begin
             if (probe_wins) begin
-              \$100  = c_index;
+              \$100  = c__index;
             end
           end
       3'h5:
@@ -34343,7 +34355,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$4409$0 , \port$441
           /* empty */;
       3'h4:
           if (\$77 ) begin
-            \$100  = r_index;
+            \$100  = r__index;
           end
     endcase
     if (\soft ) begin
@@ -34365,7 +34377,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$4409$0 , \port$441
           if (\$61 ) begin
             \$101  = 1'h0;
           end else if (\$63 ) begin
-            \$101  = c_taken;
+            \$101  = c__taken;
           end
     endcase
     casez (extend_state)
@@ -34519,7 +34531,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$4409$0 , \port$441
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$20 ) begin end
-    \$106  = \done$91 ;
+    \$106  = done;
     casez (extend_state)
       4'h0:
           if (start) begin
@@ -34738,7 +34750,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$4409$0 , \port$441
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$20 ) begin end
-    \$112  = ins_state;
+    \$112  = ins__state;
     casez (extend_state)
       4'h0:
           /* empty */;
@@ -34779,7 +34791,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$4409$0 , \port$441
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$20 ) begin end
-    \$113  = c_index;
+    \$113  = c__index;
     casez (extend_state)
       4'h0:
           /* empty */;
@@ -34908,9 +34920,9 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$4409$0 , \port$441
   assign \cordic__resp__payload$7  = cordic__resp__payload;
   assign \cordic__resp__valid$9  = cordic__resp__valid;
   assign map__addr = { \$118 , \$117  };
-  assign map_addr = { \$118 , \$117  };
-  assign map_en = map__en;
-  assign map__data = map_data;
+  assign \map__addr$11  = { \$118 , \$117  };
+  assign \map__data$13  = map__data;
+  assign \map__en$15  = map__en;
   assign seed = \config [31:0];
   assign lo = \config [175:112];
   assign hi = \config [239:176];
@@ -34920,15 +34932,15 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$4409$0 , \port$441
   assign max_turn = \config [367:352];
   assign max_climb = \config [383:368];
   assign max_gamma = \config [399:384];
-  assign sample__payload = q_sample;
+  assign sample__payload = q__sample;
   assign \node$29  = node;
   assign \sample$31  = sample;
   assign rec = nodes__payload;
-  assign pend_state = ins_state;
-  assign c_state = ins_state;
-  assign pend_index = c_index;
-  assign \port$4409$0  = \$117 ;
-  assign \port$4413$0  = \$118 ;
+  assign pend_state = ins__state;
+  assign c__state = ins__state;
+  assign pend_index = c__index;
+  assign \port$4418$0  = \$117 ;
+  assign \port$4422$0  = \$118 ;
   assign \cordic__req__payload.mode  = cordic__req__payload[0];
   assign \cordic__req__payload.a  = cordic__req__payload[26:1];
   assign \cordic__req__payload.b  = cordic__req__payload[43:27];
@@ -34966,10 +34978,10 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$4409$0 , \port$441
   assign \hi[1]  = \config [239:208];
   assign \goal[0]  = \config [271:240];
   assign \goal[1]  = \config [303:272];
-  assign \q_sample[0]  = q_sample[31:0];
-  assign \q_sample[1]  = q_sample[63:32];
-  assign \sample__payload[0]  = q_sample[31:0];
-  assign \sample__payload[1]  = q_sample[63:32];
+  assign \q__sample[0]  = q__sample[31:0];
+  assign \q__sample[1]  = q__sample[63:32];
+  assign \sample__payload[0]  = q__sample[31:0];
+  assign \sample__payload[1]  = q__sample[63:32];
   assign \node.x  = node[31:0];
   assign \node.y  = node[63:32];
   assign \node.theta  = node[79:64];
@@ -34994,15 +35006,15 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$4409$0 , \port$441
   assign \rec.state.x  = nodes__payload[34:20];
   assign \rec.state.y  = nodes__payload[49:35];
   assign \rec.state.theta  = nodes__payload[65:50];
-  assign \ins_state.x  = ins_state[31:0];
-  assign \ins_state.y  = ins_state[63:32];
-  assign \ins_state.theta  = ins_state[79:64];
-  assign \pend_state.x  = ins_state[31:0];
-  assign \pend_state.y  = ins_state[63:32];
-  assign \pend_state.theta  = ins_state[79:64];
-  assign \c_state.x  = ins_state[31:0];
-  assign \c_state.y  = ins_state[63:32];
-  assign \c_state.theta  = ins_state[79:64];
+  assign \ins__state.x  = ins__state[31:0];
+  assign \ins__state.y  = ins__state[63:32];
+  assign \ins__state.theta  = ins__state[79:64];
+  assign \pend_state.x  = ins__state[31:0];
+  assign \pend_state.y  = ins__state[63:32];
+  assign \pend_state.theta  = ins__state[79:64];
+  assign \c__state.x  = ins__state[31:0];
+  assign \c__state.y  = ins__state[63:32];
+  assign \c__state.theta  = ins__state[79:64];
   assign \p0[0]  = p0[31:0];
   assign \p0[1]  = p0[63:32];
   assign \p1[0]  = p1[31:0];
@@ -35013,19 +35025,19 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$4409$0 , \port$441
   assign \best_state.x  = best_state[31:0];
   assign \best_state.y  = best_state[63:32];
   assign \best_state.theta  = best_state[79:64];
-  assign \r_state.x  = r_state[31:0];
-  assign \r_state.y  = r_state[63:32];
-  assign \r_state.theta  = r_state[79:64];
+  assign \r__state.x  = r__state[31:0];
+  assign \r__state.y  = r__state[63:32];
+  assign \r__state.theta  = r__state[79:64];
   assign \s_sample[0]  = s_sample[31:0];
   assign \s_sample[1]  = s_sample[63:32];
   assign \s_node.x  = s_node[31:0];
   assign \s_node.y  = s_node[63:32];
   assign \s_node.theta  = s_node[79:64];
-  assign nodes__payload[65:50] = ins_state[79:64];
-  assign nodes__payload[49:35] = ins_state[46:32];
-  assign nodes__payload[34:20] = ins_state[14:0];
+  assign nodes__payload[65:50] = ins__state[79:64];
+  assign nodes__payload[49:35] = ins__state[46:32];
+  assign nodes__payload[34:20] = ins__state[14:0];
   assign nodes__payload[19:11] = parent;
-  assign nodes__payload[10:2] = c_index;
+  assign nodes__payload[10:2] = c__index;
   assign nodes__payload[1:0] = 2'h2;
   assign p1[63:32] = \new [63:32];
   assign p1[31:0] = \new [31:0];
@@ -35034,28 +35046,28 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$4409$0 , \port$441
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core2.col (rst, \port$4409$0 , \port$4413$0 , map_data, \soft , p0, p1, start, map_en, done, free, clk);
+module \rrt_axi.system.core2.col (rst, \port$4418$0 , \port$4422$0 , map__data, \soft , p0, p1, op__start, map__en, op__done, free, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$21  = 0;
   input rst;
   wire rst;
-  output [6:0] \port$4409$0 ;
-  wire [6:0] \port$4409$0 ;
-  output [6:0] \port$4413$0 ;
-  wire [6:0] \port$4413$0 ;
-  input map_data;
-  wire map_data;
+  output [6:0] \port$4418$0 ;
+  wire [6:0] \port$4418$0 ;
+  output [6:0] \port$4422$0 ;
+  wire [6:0] \port$4422$0 ;
+  input map__data;
+  wire map__data;
   input \soft ;
   wire \soft ;
   input [63:0] p0;
   wire [63:0] p0;
   input [63:0] p1;
   wire [63:0] p1;
-  input start;
-  wire start;
-  output map_en;
-  reg map_en;
-  output done;
-  reg done = 1'h0;
+  input op__start;
+  wire op__start;
+  output map__en;
+  reg map__en;
+  output op__done;
+  reg op__done = 1'h0;
   output free;
   reg free = 1'h0;
   input clk;
@@ -35182,7 +35194,6 @@ module \rrt_axi.system.core2.col (rst, \port$4409$0 , \port$4413$0 , map_data, \
   wire any_step;
   reg [9:0] b0 = 10'h000;
   reg [9:0] b1 = 10'h000;
-  reg busy;
   reg signed [8:0] c0 = 9'h000;
   wire signed [8:0] c0_0;
   wire signed [8:0] c0_1;
@@ -35198,11 +35209,12 @@ module \rrt_axi.system.core2.col (rst, \port$4409$0 , \port$4413$0 , map_data, \
   wire signed [8:0] e0_0;
   wire signed [8:0] e0_1;
   reg [1:0] fsm_state = 2'h0;
-  wire [13:0] map_addr;
+  wire [13:0] map__addr;
   reg [7:0] n0 = 8'h00;
   reg [7:0] n1 = 8'h00;
   wire signed [8:0] nc0;
   wire signed [8:0] nc1;
+  reg op__busy;
   wire signed [31:0] \p0[0] ;
   wire signed [31:0] \p0[1] ;
   wire signed [31:0] \p1[0] ;
@@ -35241,7 +35253,7 @@ module \rrt_axi.system.core2.col (rst, \port$4409$0 , \port$4413$0 , map_data, \
   assign \$28  = $signed(c1) - $signed(2'h1);
   assign \$29  = up1 ? \$27  : \$28 ;
   assign \$30  = pick1 ? \$29  : { c1[8], c1 };
-  assign \$31  = pending & map_data;
+  assign \$31  = pending & map__data;
   assign \$32  = ~ any_step;
   assign \$33  = $signed(\$26 [8:0]) >= $signed(1'h0);
   assign \$35  = $signed(\$26 [8:0]) < $signed(9'h080);
@@ -35254,8 +35266,8 @@ module \rrt_axi.system.core2.col (rst, \port$4409$0 , \port$4413$0 , map_data, \
   assign \$42  = ! fsm_state;
   assign \$43  = fsm_state == 1'h1;
   assign \$44  = fsm_state == 2'h2;
-  assign \$45  = ~ busy;
-  assign \$46  = start & \$45 ;
+  assign \$45  = ~ op__busy;
+  assign \$46  = op__start & \$45 ;
   assign \$47  = $signed(cdiff0) < $signed(1'h0);
   assign \$48  = - $signed(cdiff0);
   assign \$49  = \$47  ? \$48  : { cdiff0[9], cdiff0 };
@@ -35266,8 +35278,8 @@ module \rrt_axi.system.core2.col (rst, \port$4409$0 , \port$4413$0 , map_data, \
   assign \$54  = $signed(cdiff0) > $signed(1'h0);
   assign \$55  = 9'h100 - p0[7:0];
   assign \$56  = \$54  ? \$55  : { 2'h0, p0[7:0] };
-  assign \$57  = ~ busy;
-  assign \$58  = start & \$57 ;
+  assign \$57  = ~ op__busy;
+  assign \$58  = op__start & \$57 ;
   assign \$59  = $signed(cdiff1) < $signed(1'h0);
   assign \$60  = - $signed(cdiff1);
   assign \$61  = \$59  ? \$60  : { cdiff1[9], cdiff1 };
@@ -35289,7 +35301,7 @@ module \rrt_axi.system.core2.col (rst, \port$4409$0 , \port$4413$0 , map_data, \
   assign \$82  = step + 1'h1;
   assign \$83  = step == 3'h4;
   assign \$84  = reads + 1'h1;
-  assign \$85  = pending & map_data;
+  assign \$85  = pending & map__data;
   assign \$86  = ~ any_step;
   assign \$87  = $signed(\$26 [8:0]) >= $signed(1'h0);
   assign \$89  = $signed(\$26 [8:0]) < $signed(9'h080);
@@ -35326,7 +35338,7 @@ module \rrt_axi.system.core2.col (rst, \port$4409$0 , \port$4413$0 , map_data, \
   always @(posedge clk)
     step <= \$112 ;
   always @(posedge clk)
-    done <= \$113 ;
+    op__done <= \$113 ;
   always @(posedge clk)
     pending <= \$114 ;
   always @(posedge clk)
@@ -35339,19 +35351,19 @@ module \rrt_axi.system.core2.col (rst, \port$4409$0 , \port$4413$0 , map_data, \
     free <= \$118 ;
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
-    busy = 1'h0;
+    op__busy = 1'h0;
     casez (fsm_state)
       2'h0:
           /* empty */;
       2'h1:
-          busy = 1'h1;
+          op__busy = 1'h1;
       2'h2:
-          busy = 1'h1;
+          op__busy = 1'h1;
     endcase
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
-    map_en = 1'h0;
+    map__en = 1'h0;
     casez (fsm_state)
       2'h0:
           /* empty */;
@@ -35363,7 +35375,7 @@ module \rrt_axi.system.core2.col (rst, \port$4409$0 , \port$4413$0 , map_data, \
           end else if (\$32 ) begin
           end else if (\$41 ) begin
           end else begin
-            map_en = 1'h1;
+            map__en = 1'h1;
           end
     endcase
   end
@@ -35570,7 +35582,7 @@ module \rrt_axi.system.core2.col (rst, \port$4409$0 , \port$4413$0 , map_data, \
     \$112  = step;
     casez (fsm_state)
       2'h0:
-          if (start) begin
+          if (op__start) begin
             \$112  = 3'h0;
           end
       2'h1:
@@ -35585,10 +35597,10 @@ module \rrt_axi.system.core2.col (rst, \port$4409$0 , \port$4413$0 , map_data, \
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$21 ) begin end
-    \$113  = done;
+    \$113  = op__done;
     casez (fsm_state)
       2'h0:
-          if (start) begin
+          if (op__start) begin
             \$113  = 1'h0;
           end
       2'h1:
@@ -35614,7 +35626,7 @@ module \rrt_axi.system.core2.col (rst, \port$4409$0 , \port$4413$0 , map_data, \
     \$114  = pending;
     casez (fsm_state)
       2'h0:
-          if (start) begin
+          if (op__start) begin
             \$114  = 1'h0;
           end
       2'h1:
@@ -35643,7 +35655,7 @@ module \rrt_axi.system.core2.col (rst, \port$4409$0 , \port$4413$0 , map_data, \
     \$115  = E01;
     casez (fsm_state)
       2'h0:
-          if (start) begin
+          if (op__start) begin
             \$115  = 26'h0000000;
           end
       2'h1:
@@ -35674,7 +35686,7 @@ module \rrt_axi.system.core2.col (rst, \port$4409$0 , \port$4413$0 , map_data, \
     \$116  = fsm_state;
     casez (fsm_state)
       2'h0:
-          if (start) begin
+          if (op__start) begin
             \$116  = 2'h1;
           end
       2'h1:
@@ -35749,9 +35761,9 @@ module \rrt_axi.system.core2.col (rst, \port$4409$0 , \port$4413$0 , map_data, \
   assign diff1 = \$6 [15:0];
   assign nc0 = \$26 [8:0];
   assign nc1 = \$30 [8:0];
-  assign map_addr = { \$30 [6:0], \$26 [6:0] };
-  assign \port$4409$0  = \$26 [6:0];
-  assign \port$4413$0  = \$30 [6:0];
+  assign map__addr = { \$30 [6:0], \$26 [6:0] };
+  assign \port$4418$0  = \$26 [6:0];
+  assign \port$4422$0  = \$30 [6:0];
   assign \p0[0]  = p0[31:0];
   assign \p0[1]  = p0[63:32];
   assign \p1[0]  = p1[31:0];
@@ -35778,7 +35790,7 @@ module \rrt_axi.system.core2.col (rst, \port$4409$0 , \port$4413$0 , map_data, \
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core2.ext (rst, cordic__req__ready, cordic__resp__valid, \soft , \port$6454$320 , init, start, sample, node, ready, cordic__req__valid, cordic__req__payload, done, \new , cordic__resp__payload, clk);
+module \rrt_axi.system.core2.ext (rst, cordic__req__ready, cordic__resp__valid, \soft , \port$6466$320 , init, op__start, sample, node, ready, cordic__req__valid, cordic__req__payload, op__done, \new , cordic__resp__payload, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$22  = 0;
   input rst;
   wire rst;
@@ -35788,12 +35800,12 @@ module \rrt_axi.system.core2.ext (rst, cordic__req__ready, cordic__resp__valid, 
   wire cordic__resp__valid;
   input \soft ;
   wire \soft ;
-  input [47:0] \port$6454$320 ;
-  wire [47:0] \port$6454$320 ;
+  input [47:0] \port$6466$320 ;
+  wire [47:0] \port$6466$320 ;
   input init;
   wire init;
-  input start;
-  wire start;
+  input op__start;
+  wire op__start;
   input [63:0] sample;
   wire [63:0] sample;
   input [79:0] node;
@@ -35804,8 +35816,8 @@ module \rrt_axi.system.core2.ext (rst, cordic__req__ready, cordic__resp__valid, 
   reg cordic__req__valid;
   output [43:0] cordic__req__payload;
   reg [43:0] cordic__req__payload;
-  output done;
-  reg done = 1'h0;
+  output op__done;
+  reg op__done = 1'h0;
   output [79:0] \new ;
   reg [79:0] \new  = 80'h00000000000000000000;
   input [55:0] cordic__resp__payload;
@@ -35821,76 +35833,78 @@ module \rrt_axi.system.core2.ext (rst, cordic__req__ready, cordic__resp__valid, 
   wire \$15 ;
   wire \$16 ;
   wire \$17 ;
-  wire [31:0] \$18 ;
-  wire [31:0] \$19 ;
+  wire \$18 ;
+  wire \$19 ;
   wire \$2 ;
-  wire [16:0] \$20 ;
-  wire \$21 ;
+  wire [31:0] \$20 ;
+  wire [31:0] \$21 ;
   wire [16:0] \$22 ;
-  wire [17:0] \$23 ;
+  wire \$23 ;
   wire [16:0] \$24 ;
-  wire \$25 ;
+  wire [17:0] \$25 ;
   wire [16:0] \$26 ;
-  wire [17:0] \$27 ;
+  wire \$27 ;
   wire [16:0] \$28 ;
   wire [17:0] \$29 ;
   wire \$3 ;
-  wire [17:0] \$30 ;
-  wire \$31 ;
-  wire [16:0] \$32 ;
+  wire [16:0] \$30 ;
+  wire [17:0] \$31 ;
+  wire [17:0] \$32 ;
   wire \$33 ;
   wire [16:0] \$34 ;
-  wire [16:0] \$35 ;
+  wire \$35 ;
   wire [16:0] \$36 ;
-  wire [17:0] \$37 ;
-  wire \$38 ;
-  wire \$39 ;
+  wire [16:0] \$37 ;
+  wire [16:0] \$38 ;
+  wire [17:0] \$39 ;
   wire [17:0] \$4 ;
-  wire [16:0] \$40 ;
+  wire \$40 ;
   wire \$41 ;
   wire [16:0] \$42 ;
-  wire [16:0] \$43 ;
+  wire \$43 ;
   wire [16:0] \$44 ;
-  wire [17:0] \$45 ;
-  wire [18:0] \$46 ;
-  wire \$47 ;
-  wire [16:0] \$48 ;
+  wire [16:0] \$45 ;
+  wire [16:0] \$46 ;
+  wire [17:0] \$47 ;
+  wire [18:0] \$48 ;
   wire \$49 ;
   wire [17:0] \$5 ;
   wire [16:0] \$50 ;
-  wire [16:0] \$51 ;
+  wire \$51 ;
   wire [16:0] \$52 ;
-  wire [17:0] \$53 ;
-  wire \$54 ;
-  wire \$55 ;
-  wire [16:0] \$56 ;
+  wire [16:0] \$53 ;
+  wire [16:0] \$54 ;
+  wire [17:0] \$55 ;
+  wire \$56 ;
   wire \$57 ;
   wire [16:0] \$58 ;
-  wire [16:0] \$59 ;
+  wire \$59 ;
   wire [17:0] \$6 ;
   wire [16:0] \$60 ;
-  wire [17:0] \$61 ;
-  wire [18:0] \$62 ;
-  wire \$63 ;
-  wire [16:0] \$64 ;
+  wire [16:0] \$61 ;
+  wire [16:0] \$62 ;
+  wire [17:0] \$63 ;
+  wire [18:0] \$64 ;
   wire \$65 ;
   wire [16:0] \$66 ;
-  wire [16:0] \$67 ;
+  wire \$67 ;
   wire [16:0] \$68 ;
-  wire [17:0] \$69 ;
+  wire [16:0] \$69 ;
   wire [17:0] \$7 ;
-  wire [18:0] \$70 ;
-  wire [18:0] \$71 ;
-  reg \$72 ;
-  reg [2:0] \$73 ;
+  wire [16:0] \$70 ;
+  wire [17:0] \$71 ;
+  wire [18:0] \$72 ;
+  wire [18:0] \$73 ;
   reg \$74 ;
-  reg [25:0] \$75 ;
-  reg [15:0] \$76 ;
-  reg [15:0] \$77 ;
-  reg [79:0] \$78 ;
-  wire [13:0] \$79 ;
+  reg [2:0] \$75 ;
+  reg \$76 ;
+  reg [25:0] \$77 ;
+  reg [15:0] \$78 ;
+  reg [15:0] \$79 ;
   wire [20:0] \$8 ;
-  wire [16:0] \$80 ;
+  reg [79:0] \$80 ;
+  wire [13:0] \$81 ;
+  wire [16:0] \$82 ;
   wire [20:0] \$9 ;
   wire [13:0] a;
   wire [16:0] b;
@@ -35904,7 +35918,6 @@ module \rrt_axi.system.core2.ext (rst, cordic__req__ready, cordic__resp__valid, 
   reg signed [16:0] \d_x$15 ;
   reg signed [16:0] d_y;
   reg signed [16:0] \d_y$16 ;
-  wire \done$27 ;
   reg signed [15:0] dth = 16'h0000;
   reg [2:0] fsm_state = 3'h0;
   reg initialised = 1'h0;
@@ -35917,106 +35930,111 @@ module \rrt_axi.system.core2.ext (rst, cordic__req__ready, cordic__resp__valid, 
   wire signed [15:0] \node.theta ;
   wire signed [31:0] \node.x ;
   wire signed [31:0] \node.y ;
+  wire op__busy;
+  wire \op__done$28 ;
+  reg \op__start$8 ;
   wire [30:0] p;
   reg signed [15:0] psi = 16'h0000;
   wire signed [31:0] \sample[0] ;
   wire signed [31:0] \sample[1] ;
-  reg \start$8 ;
   wire signed [31:0] step;
   reg signed [25:0] x0 = 26'h0000000;
-  assign \$20  = $signed(cordic__resp__payload[15:0]) - $signed(node[79:64]);
-  assign \$21  = $signed(\$20 ) > $signed(16'h6488);
+  assign \$17  = fsm_state == 3'h5;
+  assign \$18  = fsm_state == 3'h6;
+  assign \$19  = op__start & initialised;
+  assign \$20  = { \$82 , \$81  } + 10'h200;
   assign \$22  = $signed(cordic__resp__payload[15:0]) - $signed(node[79:64]);
-  assign \$23  = $signed(\$22 ) - $signed(17'h0c910);
+  assign \$23  = $signed(\$22 ) > $signed(16'h6488);
   assign \$24  = $signed(cordic__resp__payload[15:0]) - $signed(node[79:64]);
-  assign \$25  = $signed(\$24 ) < $signed(16'h9b78);
+  assign \$25  = $signed(\$24 ) - $signed(17'h0c910);
   assign \$26  = $signed(cordic__resp__payload[15:0]) - $signed(node[79:64]);
-  assign \$27  = $signed(\$26 ) + $signed(17'h0c910);
+  assign \$27  = $signed(\$26 ) < $signed(16'h9b78);
   assign \$28  = $signed(cordic__resp__payload[15:0]) - $signed(node[79:64]);
-  assign \$29  = \$25  ? \$27  : { \$28 [16], \$28  };
-  assign \$30  = \$21  ? \$23  : \$29 ;
-  assign \$31  = $signed(dth) > $signed(\port$6454$320 [47:32]);
-  assign \$32  = - $signed(\port$6454$320 [47:32]);
-  assign \$33  = $signed(dth) < $signed(\$32 );
-  assign \$34  = - $signed(\port$6454$320 [47:32]);
-  assign \$35  = \$33  ? \$34  : { dth[15], dth };
-  assign \$36  = \$31  ? { \port$6454$320 [47], \port$6454$320 [47:32] } : \$35 ;
-  assign \$37  = $signed(node[79:64]) + $signed(\$36 );
-  assign \$38  = $signed(\$37 ) > $signed(16'h6488);
-  assign \$39  = $signed(dth) > $signed(\port$6454$320 [47:32]);
-  assign \$40  = - $signed(\port$6454$320 [47:32]);
-  assign \$41  = $signed(dth) < $signed(\$40 );
-  assign \$42  = - $signed(\port$6454$320 [47:32]);
-  assign \$43  = \$41  ? \$42  : { dth[15], dth };
-  assign \$44  = \$39  ? { \port$6454$320 [47], \port$6454$320 [47:32] } : \$43 ;
-  assign \$45  = $signed(node[79:64]) + $signed(\$44 );
-  assign \$46  = $signed(\$45 ) - $signed(17'h0c910);
-  assign \$47  = $signed(dth) > $signed(\port$6454$320 [47:32]);
-  assign \$48  = - $signed(\port$6454$320 [47:32]);
-  assign \$49  = $signed(dth) < $signed(\$48 );
-  assign \$50  = - $signed(\port$6454$320 [47:32]);
-  assign \$51  = \$49  ? \$50  : { dth[15], dth };
-  assign \$52  = \$47  ? { \port$6454$320 [47], \port$6454$320 [47:32] } : \$51 ;
-  assign \$53  = $signed(node[79:64]) + $signed(\$52 );
-  assign \$54  = $signed(\$53 ) < $signed(16'h9b78);
-  assign \$55  = $signed(dth) > $signed(\port$6454$320 [47:32]);
-  assign \$56  = - $signed(\port$6454$320 [47:32]);
-  assign \$57  = $signed(dth) < $signed(\$56 );
-  assign \$58  = - $signed(\port$6454$320 [47:32]);
-  assign \$59  = \$57  ? \$58  : { dth[15], dth };
-  assign \$60  = \$55  ? { \port$6454$320 [47], \port$6454$320 [47:32] } : \$59 ;
-  assign \$61  = $signed(node[79:64]) + $signed(\$60 );
-  assign \$62  = $signed(\$61 ) + $signed(17'h0c910);
-  assign \$63  = $signed(dth) > $signed(\port$6454$320 [47:32]);
-  assign \$64  = - $signed(\port$6454$320 [47:32]);
-  assign \$65  = $signed(dth) < $signed(\$64 );
-  assign \$66  = - $signed(\port$6454$320 [47:32]);
-  assign \$67  = \$65  ? \$66  : { dth[15], dth };
-  assign \$68  = \$63  ? { \port$6454$320 [47], \port$6454$320 [47:32] } : \$67 ;
-  assign \$69  = $signed(node[79:64]) + $signed(\$68 );
-  assign \$70  = \$54  ? \$62  : { \$69 [17], \$69  };
-  assign \$71  = \$38  ? \$46  : \$70 ;
+  assign \$29  = $signed(\$28 ) + $signed(17'h0c910);
+  assign \$30  = $signed(cordic__resp__payload[15:0]) - $signed(node[79:64]);
+  assign \$31  = \$27  ? \$29  : { \$30 [16], \$30  };
+  assign \$32  = \$23  ? \$25  : \$31 ;
+  assign \$33  = $signed(dth) > $signed(\port$6466$320 [47:32]);
+  assign \$34  = - $signed(\port$6466$320 [47:32]);
+  assign \$35  = $signed(dth) < $signed(\$34 );
+  assign \$36  = - $signed(\port$6466$320 [47:32]);
+  assign \$37  = \$35  ? \$36  : { dth[15], dth };
+  assign \$38  = \$33  ? { \port$6466$320 [47], \port$6466$320 [47:32] } : \$37 ;
+  assign \$39  = $signed(node[79:64]) + $signed(\$38 );
+  assign \$40  = $signed(\$39 ) > $signed(16'h6488);
+  assign \$41  = $signed(dth) > $signed(\port$6466$320 [47:32]);
+  assign \$42  = - $signed(\port$6466$320 [47:32]);
+  assign \$43  = $signed(dth) < $signed(\$42 );
+  assign \$44  = - $signed(\port$6466$320 [47:32]);
+  assign \$45  = \$43  ? \$44  : { dth[15], dth };
+  assign \$46  = \$41  ? { \port$6466$320 [47], \port$6466$320 [47:32] } : \$45 ;
+  assign \$47  = $signed(node[79:64]) + $signed(\$46 );
+  assign \$48  = $signed(\$47 ) - $signed(17'h0c910);
+  assign \$49  = $signed(dth) > $signed(\port$6466$320 [47:32]);
+  assign \$50  = - $signed(\port$6466$320 [47:32]);
+  assign \$51  = $signed(dth) < $signed(\$50 );
+  assign \$52  = - $signed(\port$6466$320 [47:32]);
+  assign \$53  = \$51  ? \$52  : { dth[15], dth };
+  assign \$54  = \$49  ? { \port$6466$320 [47], \port$6466$320 [47:32] } : \$53 ;
+  assign \$55  = $signed(node[79:64]) + $signed(\$54 );
+  assign \$56  = $signed(\$55 ) < $signed(16'h9b78);
+  assign \$57  = $signed(dth) > $signed(\port$6466$320 [47:32]);
+  assign \$58  = - $signed(\port$6466$320 [47:32]);
+  assign \$59  = $signed(dth) < $signed(\$58 );
+  assign \$60  = - $signed(\port$6466$320 [47:32]);
+  assign \$61  = \$59  ? \$60  : { dth[15], dth };
+  assign \$62  = \$57  ? { \port$6466$320 [47], \port$6466$320 [47:32] } : \$61 ;
+  assign \$63  = $signed(node[79:64]) + $signed(\$62 );
+  assign \$64  = $signed(\$63 ) + $signed(17'h0c910);
+  assign \$65  = $signed(dth) > $signed(\port$6466$320 [47:32]);
+  assign \$66  = - $signed(\port$6466$320 [47:32]);
+  assign \$67  = $signed(dth) < $signed(\$66 );
+  assign \$68  = - $signed(\port$6466$320 [47:32]);
+  assign \$69  = \$67  ? \$68  : { dth[15], dth };
+  assign \$70  = \$65  ? { \port$6466$320 [47], \port$6466$320 [47:32] } : \$69 ;
+  assign \$71  = $signed(node[79:64]) + $signed(\$70 );
+  assign \$72  = \$56  ? \$64  : { \$71 [17], \$71  };
+  assign \$73  = \$40  ? \$48  : \$72 ;
   always @(posedge clk)
-    initialised <= \$72 ;
+    initialised <= \$74 ;
   always @(posedge clk)
-    fsm_state <= \$73 ;
+    fsm_state <= \$75 ;
   always @(posedge clk)
-    done <= \$74 ;
+    op__done <= \$76 ;
   always @(posedge clk)
-    x0 <= \$75 ;
+    x0 <= \$77 ;
   always @(posedge clk)
-    dth <= \$76 ;
+    dth <= \$78 ;
   always @(posedge clk)
-    psi <= \$77 ;
+    psi <= \$79 ;
   always @(posedge clk)
-    \new  <= \$78 ;
+    \new  <= \$80 ;
   assign \$1  = ~ init;
   assign \$2  = initialised & \$1 ;
-  assign \$3  = start & initialised;
+  assign \$3  = op__start & initialised;
   assign \$4  = sample[16:0] - node[16:0];
   assign \$5  = sample[48:32] - node[48:32];
   assign \$6  = sample[16:0] - node[16:0];
   assign \$7  = sample[48:32] - node[48:32];
   assign \$8  = $signed({ 1'h0, node[17:0] }) + $signed(cordic__resp__payload[35:16]);
   assign \$9  = $signed({ 1'h0, node[49:32] }) + $signed(cordic__resp__payload[55:36]);
-  assign \$10  = ! fsm_state;
-  assign \$11  = fsm_state == 1'h1;
-  assign \$12  = fsm_state == 2'h2;
-  assign \$13  = fsm_state == 2'h3;
-  assign \$14  = fsm_state == 3'h4;
-  assign \$15  = fsm_state == 3'h5;
-  assign \$16  = fsm_state == 3'h6;
-  assign \$17  = start & initialised;
-  assign \$18  = { \$80 , \$79  } + 10'h200;
+  assign \$10  = ~ \$12 ;
+  assign \$11  = ~ \$13 ;
+  assign op__busy = \$10  & \$11 ;
+  assign \$12  = ! fsm_state;
+  assign \$13  = fsm_state == 1'h1;
+  assign \$14  = fsm_state == 2'h2;
+  assign \$15  = fsm_state == 2'h3;
+  assign \$16  = fsm_state == 3'h4;
   \rrt_axi.system.core2.ext.pre  pre (
-    .a(\$79 ),
-    .\a$11 (\port$6454$320 [13:0]),
+    .a(\$81 ),
+    .\a$11 (\port$6466$320 [13:0]),
     .clk(clk),
-    .done(\done$27 ),
-    .\port$7677$0 (\$80 ),
+    .op__done(\op__done$28 ),
+    .op__start(\op__start$8 ),
+    .\port$7689$0 (\$82 ),
     .rst(rst),
-    .\soft (\soft ),
-    .start(\start$8 )
+    .\soft (\soft )
   );
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$22 ) begin end
@@ -36028,11 +36046,11 @@ module \rrt_axi.system.core2.ext (rst, cordic__req__ready, cordic__resp__valid, 
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$22 ) begin end
-    \start$8  = 1'h0;
+    \op__start$8  = 1'h0;
     casez (fsm_state)
       3'h0:
           if (init) begin
-            \start$8  = 1'h1;
+            \op__start$8  = 1'h1;
           end
     endcase
   end
@@ -36176,90 +36194,16 @@ module \rrt_axi.system.core2.ext (rst, cordic__req__ready, cordic__resp__valid, 
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$22 ) begin end
-    \$72  = initialised;
+    \$74  = initialised;
     casez (fsm_state)
       3'h0:
           if (init) begin
-            \$72  = 1'h0;
-          end
-      3'h2:
-          /* empty */;
-      3'h1:
-          if (\done$27 ) begin
-            \$72  = 1'h1;
-          end
-    endcase
-    if (\soft ) begin
-      \$72  = 1'h0;
-    end
-    if (rst) begin
-      \$72  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$22 ) begin end
-    \$73  = fsm_state;
-    casez (fsm_state)
-      3'h0:
-          if (init) begin
-            \$73  = 3'h1;
-          end else if (\$17 ) begin
-            \$73  = 3'h2;
-            if (cordic__req__ready) begin
-              \$73  = 3'h3;
-            end
-          end
-      3'h2:
-          if (cordic__req__ready) begin
-            \$73  = 3'h3;
-          end
-      3'h1:
-          if (\done$27 ) begin
-            \$73  = 3'h0;
-          end
-      3'h3:
-          if (cordic__resp__valid) begin
-            \$73  = 3'h4;
-          end
-      3'h4:
-          \$73  = 3'h5;
-      3'h5:
-          if (cordic__req__ready) begin
-            \$73  = 3'h6;
-          end
-      3'h6:
-          if (cordic__resp__valid) begin
-            \$73  = 3'h0;
-          end
-    endcase
-    if (\soft ) begin
-      \$73  = 3'h0;
-    end
-    if (rst) begin
-      \$73  = 3'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$22 ) begin end
-    \$74  = done;
-    casez (fsm_state)
-      3'h0:
-          if (init) begin
-          end else if (\$17 ) begin
             \$74  = 1'h0;
           end
       3'h2:
           /* empty */;
       3'h1:
-          /* empty */;
-      3'h3:
-          /* empty */;
-      3'h4:
-          /* empty */;
-      3'h5:
-          /* empty */;
-      3'h6:
-          if (cordic__resp__valid) begin
+          if (\op__done$28 ) begin
             \$74  = 1'h1;
           end
     endcase
@@ -36272,27 +36216,101 @@ module \rrt_axi.system.core2.ext (rst, cordic__req__ready, cordic__resp__valid, 
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$22 ) begin end
-    \$75  = x0;
+    \$75  = fsm_state;
+    casez (fsm_state)
+      3'h0:
+          if (init) begin
+            \$75  = 3'h1;
+          end else if (\$19 ) begin
+            \$75  = 3'h2;
+            if (cordic__req__ready) begin
+              \$75  = 3'h3;
+            end
+          end
+      3'h2:
+          if (cordic__req__ready) begin
+            \$75  = 3'h3;
+          end
+      3'h1:
+          if (\op__done$28 ) begin
+            \$75  = 3'h0;
+          end
+      3'h3:
+          if (cordic__resp__valid) begin
+            \$75  = 3'h4;
+          end
+      3'h4:
+          \$75  = 3'h5;
+      3'h5:
+          if (cordic__req__ready) begin
+            \$75  = 3'h6;
+          end
+      3'h6:
+          if (cordic__resp__valid) begin
+            \$75  = 3'h0;
+          end
+    endcase
+    if (\soft ) begin
+      \$75  = 3'h0;
+    end
+    if (rst) begin
+      \$75  = 3'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$22 ) begin end
+    \$76  = op__done;
+    casez (fsm_state)
+      3'h0:
+          if (init) begin
+          end else if (\$19 ) begin
+            \$76  = 1'h0;
+          end
+      3'h2:
+          /* empty */;
+      3'h1:
+          /* empty */;
+      3'h3:
+          /* empty */;
+      3'h4:
+          /* empty */;
+      3'h5:
+          /* empty */;
+      3'h6:
+          if (cordic__resp__valid) begin
+            \$76  = 1'h1;
+          end
+    endcase
+    if (\soft ) begin
+      \$76  = 1'h0;
+    end
+    if (rst) begin
+      \$76  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$22 ) begin end
+    \$77  = x0;
     casez (fsm_state)
       3'h0:
           /* empty */;
       3'h2:
           /* empty */;
       3'h1:
-          if (\done$27 ) begin
-            \$75  = \$19 [25:0];
+          if (\op__done$28 ) begin
+            \$77  = \$21 [25:0];
           end
     endcase
     if (\soft ) begin
-      \$75  = 26'h0000000;
+      \$77  = 26'h0000000;
     end
     if (rst) begin
-      \$75  = 26'h0000000;
+      \$77  = 26'h0000000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$22 ) begin end
-    \$76  = dth;
+    \$78  = dth;
     casez (fsm_state)
       3'h0:
           /* empty */;
@@ -36302,19 +36320,19 @@ module \rrt_axi.system.core2.ext (rst, cordic__req__ready, cordic__resp__valid, 
           /* empty */;
       3'h3:
           if (cordic__resp__valid) begin
-            \$76  = \$30 [15:0];
+            \$78  = \$32 [15:0];
           end
     endcase
     if (\soft ) begin
-      \$76  = 16'h0000;
+      \$78  = 16'h0000;
     end
     if (rst) begin
-      \$76  = 16'h0000;
+      \$78  = 16'h0000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$22 ) begin end
-    \$77  = psi;
+    \$79  = psi;
     casez (fsm_state)
       3'h0:
           /* empty */;
@@ -36325,18 +36343,18 @@ module \rrt_axi.system.core2.ext (rst, cordic__req__ready, cordic__resp__valid, 
       3'h3:
           /* empty */;
       3'h4:
-          \$77  = \$71 [15:0];
+          \$79  = \$73 [15:0];
     endcase
     if (\soft ) begin
-      \$77  = 16'h0000;
+      \$79  = 16'h0000;
     end
     if (rst) begin
-      \$77  = 16'h0000;
+      \$79  = 16'h0000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$22 ) begin end
-    \$78  = \new ;
+    \$80  = \new ;
     casez (fsm_state)
       3'h0:
           /* empty */;
@@ -36352,23 +36370,23 @@ module \rrt_axi.system.core2.ext (rst, cordic__req__ready, cordic__resp__valid, 
           /* empty */;
       3'h6:
           if (cordic__resp__valid) begin
-            \$78 [31:0] = { new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x };
-            \$78 [63:32] = { new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y };
-            \$78 [79:64] = psi;
+            \$80 [31:0] = { new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x };
+            \$80 [63:32] = { new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y };
+            \$80 [79:64] = psi;
           end
     endcase
     if (\soft ) begin
-      \$78  = 80'h00000000000000000000;
+      \$80  = 80'h00000000000000000000;
     end
     if (rst) begin
-      \$78  = 80'h00000000000000000000;
+      \$80  = 80'h00000000000000000000;
     end
   end
-  assign a = \port$6454$320 [13:0];
-  assign step = \port$6454$320 [31:0];
+  assign a = \port$6466$320 [13:0];
+  assign step = \port$6466$320 [31:0];
   assign b = 17'h136ea;
-  assign p = { \$80 , \$79  };
-  assign max_turn = \port$6454$320 [47:32];
+  assign p = { \$82 , \$81  };
+  assign max_turn = \port$6466$320 [47:32];
   assign \sample[0]  = sample[31:0];
   assign \sample[1]  = sample[63:32];
   assign \node.x  = node[31:0];
@@ -36383,11 +36401,11 @@ module \rrt_axi.system.core2.ext (rst, cordic__req__ready, cordic__resp__valid, 
   assign \new.x  = \new [31:0];
   assign \new.y  = \new [63:32];
   assign \new.theta  = \new [79:64];
-  assign \$19  = { 10'h000, \$18 [31:10] };
+  assign \$21  = { 10'h000, \$20 [31:10] };
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core2.ext.pre (rst, \soft , \a$11 , start, a, \port$7677$0 , done, clk);
+module \rrt_axi.system.core2.ext.pre (rst, \soft , \a$11 , op__start, a, \port$7689$0 , op__done, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$23  = 0;
   input rst;
   wire rst;
@@ -36395,14 +36413,14 @@ module \rrt_axi.system.core2.ext.pre (rst, \soft , \a$11 , start, a, \port$7677$
   wire \soft ;
   input [13:0] \a$11 ;
   wire [13:0] \a$11 ;
-  input start;
-  wire start;
+  input op__start;
+  wire op__start;
   output [13:0] a;
   reg [13:0] a = 14'h0000;
-  output [16:0] \port$7677$0 ;
-  wire [16:0] \port$7677$0 ;
-  output done;
-  reg done = 1'h0;
+  output [16:0] \port$7689$0 ;
+  wire [16:0] \port$7689$0 ;
+  output op__done;
+  reg op__done = 1'h0;
   input clk;
   wire clk;
   wire [17:0] \$1 ;
@@ -36427,9 +36445,9 @@ module \rrt_axi.system.core2.ext.pre (rst, \soft , \a$11 , start, a, \port$7677$
   wire [16:0] b;
   reg [16:0] b1 = 17'h00000;
   reg [18:0] b3 = 19'h00000;
-  reg busy;
   reg [2:0] count = 3'h0;
   reg fsm_state = 1'h0;
+  reg op__busy;
   wire [30:0] p;
   wire [19:0] total;
   assign \$2  = a[0] ? b3 : { 1'h0, \$1  };
@@ -36450,18 +36468,18 @@ module \rrt_axi.system.core2.ext.pre (rst, \soft , \a$11 , start, a, \port$7677$
   always @(posedge clk)
     count <= \$16 ;
   always @(posedge clk)
-    done <= \$17 ;
+    op__done <= \$17 ;
   always @(posedge clk)
     fsm_state <= \$18 ;
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
-    busy = 1'h0;
+    op__busy = 1'h0;
     (* full_case = 1 *)
     casez (fsm_state)
       1'h0:
           /* empty */;
       1'h1:
-          busy = 1'h1;
+          op__busy = 1'h1;
     endcase
   end
   always @* begin
@@ -36470,7 +36488,7 @@ module \rrt_axi.system.core2.ext.pre (rst, \soft , \a$11 , start, a, \port$7677$
     (* full_case = 1 *)
     casez (fsm_state)
       1'h0:
-          if (start) begin
+          if (op__start) begin
             \$12  = \a$11 ;
           end
       1'h1:
@@ -36488,7 +36506,7 @@ module \rrt_axi.system.core2.ext.pre (rst, \soft , \a$11 , start, a, \port$7677$
     \$13  = b1;
     casez (fsm_state)
       1'h0:
-          if (start) begin
+          if (op__start) begin
             \$13  = 17'h136ea;
           end
     endcase
@@ -36504,7 +36522,7 @@ module \rrt_axi.system.core2.ext.pre (rst, \soft , \a$11 , start, a, \port$7677$
     \$14  = b3;
     casez (fsm_state)
       1'h0:
-          if (start) begin
+          if (op__start) begin
             \$14  = \$8 ;
           end
     endcase
@@ -36521,7 +36539,7 @@ module \rrt_axi.system.core2.ext.pre (rst, \soft , \a$11 , start, a, \port$7677$
     (* full_case = 1 *)
     casez (fsm_state)
       1'h0:
-          if (start) begin
+          if (op__start) begin
             \$15  = 19'h00000;
           end
       1'h1:
@@ -36540,7 +36558,7 @@ module \rrt_axi.system.core2.ext.pre (rst, \soft , \a$11 , start, a, \port$7677$
     (* full_case = 1 *)
     casez (fsm_state)
       1'h0:
-          if (start) begin
+          if (op__start) begin
             \$16  = 3'h0;
           end
       1'h1:
@@ -36555,11 +36573,11 @@ module \rrt_axi.system.core2.ext.pre (rst, \soft , \a$11 , start, a, \port$7677$
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$23 ) begin end
-    \$17  = done;
+    \$17  = op__done;
     (* full_case = 1 *)
     casez (fsm_state)
       1'h0:
-          if (start) begin
+          if (op__start) begin
             \$17  = 1'h0;
           end
       1'h1:
@@ -36580,7 +36598,7 @@ module \rrt_axi.system.core2.ext.pre (rst, \soft , \a$11 , start, a, \port$7677$
     (* full_case = 1 *)
     casez (fsm_state)
       1'h0:
-          if (start) begin
+          if (op__start) begin
             \$18  = 1'h1;
           end
       1'h1:
@@ -36597,7 +36615,7 @@ module \rrt_axi.system.core2.ext.pre (rst, \soft , \a$11 , start, a, \port$7677$
   end
   assign p = { acc[16:0], a };
   assign b = 17'h136ea;
-  assign \port$7677$0  = acc[16:0];
+  assign \port$7689$0  = acc[16:0];
   assign \$1  = { b1, 1'h0 };
   assign \$6  = fsm_state;
   assign \$7  = 18'h26dd4;
@@ -36606,7 +36624,7 @@ module \rrt_axi.system.core2.ext.pre (rst, \soft , \a$11 , start, a, \port$7677$
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core2.sampler (rst, \soft , seed, \port$6454$112 , sample__ready, load, sample__payload, sample__valid, clk);
+module \rrt_axi.system.core2.sampler (rst, \soft , seed, \port$6466$112 , sample__ready, load, sample__payload, sample__valid, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$24  = 0;
   input rst;
   wire rst;
@@ -36614,8 +36632,8 @@ module \rrt_axi.system.core2.sampler (rst, \soft , seed, \port$6454$112 , sample
   wire \soft ;
   input [31:0] seed;
   wire [31:0] seed;
-  input [207:0] \port$6454$112 ;
-  wire [207:0] \port$6454$112 ;
+  input [207:0] \port$6466$112 ;
+  wire [207:0] \port$6466$112 ;
   input sample__ready;
   wire sample__ready;
   input load;
@@ -36685,7 +36703,6 @@ module \rrt_axi.system.core2.sampler (rst, \soft , seed, \port$6454$112 , sample
   wire [17:0] b;
   reg [14:0] coord0 = 15'h0000;
   reg [14:0] coord1 = 15'h0000;
-  wire done;
   reg [2:0] fsm_state = 3'h0;
   wire [63:0] goal;
   wire signed [31:0] \goal[0] ;
@@ -36715,20 +36732,21 @@ module \rrt_axi.system.core2.sampler (rst, \soft , seed, \port$6454$112 , sample
   wire [63:0] \lo$19 ;
   wire signed [31:0] \lo$19[0] ;
   wire signed [31:0] \lo$19[1] ;
+  wire op__done;
+  reg op__start;
   wire [33:0] p;
   wire signed [31:0] \sample__payload[0] ;
   wire signed [31:0] \sample__payload[1] ;
   wire [17:0] span;
-  reg start;
   reg [31:0] state = 32'd0;
   reg [15:0] u = 16'h0000;
   wire use_goal;
   assign \$32  = lfsr_step14[0] ? 32'd2149580803 : 32'd0;
   assign lfsr_step15 = \$31  ^ \$32 ;
   assign \$33  = hi - lo;
-  assign use_goal = u < \port$6454$112 [207:192];
-  assign \$34  = use_goal ? \port$6454$112 [142:128] : coord0;
-  assign \$35  = use_goal ? \port$6454$112 [174:160] : coord1;
+  assign use_goal = u < \port$6466$112 [207:192];
+  assign \$34  = use_goal ? \port$6466$112 [142:128] : coord0;
+  assign \$35  = use_goal ? \port$6466$112 [174:160] : coord1;
   assign \$36  = ! fsm_state;
   assign \$37  = fsm_state == 1'h1;
   assign \$38  = fsm_state == 2'h2;
@@ -36782,37 +36800,37 @@ module \rrt_axi.system.core2.sampler (rst, \soft , seed, \port$6454$112 , sample
   \rrt_axi.system.core2.sampler.mul  mul (
     .a(\$53 ),
     .clk(clk),
-    .done(done),
-    .\port$3506$0 (lfsr_step0[0]),
-    .\port$3509$0 (lfsr_step1[0]),
-    .\port$3512$0 (lfsr_step2[0]),
-    .\port$3515$0 (lfsr_step3[0]),
-    .\port$3518$0 (lfsr_step4[0]),
-    .\port$3521$0 (lfsr_step5[0]),
-    .\port$3524$0 (lfsr_step6[0]),
-    .\port$3527$0 (lfsr_step7[0]),
-    .\port$3530$0 (lfsr_step8[0]),
-    .\port$3533$0 (lfsr_step9[0]),
-    .\port$3536$0 (lfsr_step10[0]),
-    .\port$3539$0 (lfsr_step11[0]),
-    .\port$3542$0 (lfsr_step12[0]),
-    .\port$3545$0 (lfsr_step13[0]),
-    .\port$3548$0 (lfsr_step14[0]),
-    .\port$3555$0 (\$33 ),
-    .\port$7402$0 (state[0]),
-    .\port$7423$0 (\$54 ),
+    .op__done(op__done),
+    .op__start(op__start),
+    .\port$3512$0 (lfsr_step0[0]),
+    .\port$3515$0 (lfsr_step1[0]),
+    .\port$3518$0 (lfsr_step2[0]),
+    .\port$3521$0 (lfsr_step3[0]),
+    .\port$3524$0 (lfsr_step4[0]),
+    .\port$3527$0 (lfsr_step5[0]),
+    .\port$3530$0 (lfsr_step6[0]),
+    .\port$3533$0 (lfsr_step7[0]),
+    .\port$3536$0 (lfsr_step8[0]),
+    .\port$3539$0 (lfsr_step9[0]),
+    .\port$3542$0 (lfsr_step10[0]),
+    .\port$3545$0 (lfsr_step11[0]),
+    .\port$3548$0 (lfsr_step12[0]),
+    .\port$3551$0 (lfsr_step13[0]),
+    .\port$3554$0 (lfsr_step14[0]),
+    .\port$3561$0 (\$33 ),
+    .\port$7414$0 (state[0]),
+    .\port$7435$0 (\$54 ),
     .rst(rst),
-    .\soft (\soft ),
-    .start(start)
+    .\soft (\soft )
   );
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$24 ) begin end
     (* full_case = 1 *)
     casez (axis)
       1'h0:
-          lo = \port$6454$112 [14:0];
+          lo = \port$6466$112 [14:0];
       1'h1:
-          lo = \port$6454$112 [46:32];
+          lo = \port$6466$112 [46:32];
     endcase
   end
   always @* begin
@@ -36820,14 +36838,14 @@ module \rrt_axi.system.core2.sampler (rst, \soft , seed, \port$6454$112 , sample
     (* full_case = 1 *)
     casez (axis)
       1'h0:
-          hi = \port$6454$112 [79:64];
+          hi = \port$6466$112 [79:64];
       1'h1:
-          hi = \port$6454$112 [111:96];
+          hi = \port$6466$112 [111:96];
     endcase
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$24 ) begin end
-    start = 1'h0;
+    op__start = 1'h0;
     casez (fsm_state)
       3'h0:
           /* empty */;
@@ -36837,7 +36855,7 @@ module \rrt_axi.system.core2.sampler (rst, \soft , seed, \port$6454$112 , sample
           (* full_case = 1 *)
           if (load) begin
           end else begin
-            start = 1'h1;
+            op__start = 1'h1;
           end
     endcase
   end
@@ -36924,7 +36942,7 @@ module \rrt_axi.system.core2.sampler (rst, \soft , seed, \port$6454$112 , sample
       3'h3:
           if (load) begin
             \$48  = 3'h1;
-          end else if (done) begin
+          end else if (op__done) begin
             (* full_case = 1 *)
             if (\$45 ) begin
               \$48  = 3'h4;
@@ -36985,7 +37003,7 @@ module \rrt_axi.system.core2.sampler (rst, \soft , seed, \port$6454$112 , sample
           /* empty */;
       3'h3:
           if (load) begin
-          end else if (done) begin
+          end else if (op__done) begin
             (* full_case = 1 *)
             if (\$45 ) begin
             end else begin
@@ -37012,7 +37030,7 @@ module \rrt_axi.system.core2.sampler (rst, \soft , seed, \port$6454$112 , sample
           /* empty */;
       3'h3:
           if (load) begin
-          end else if (done) begin
+          end else if (op__done) begin
             casez (axis)
               1'h0:
                   \$51  = \$42 [14:0];
@@ -37038,7 +37056,7 @@ module \rrt_axi.system.core2.sampler (rst, \soft , seed, \port$6454$112 , sample
           /* empty */;
       3'h3:
           if (load) begin
-          end else if (done) begin
+          end else if (op__done) begin
             (* full_case = 1 *)
             casez (axis)
               1'h0:
@@ -37055,22 +37073,22 @@ module \rrt_axi.system.core2.sampler (rst, \soft , seed, \port$6454$112 , sample
       \$52  = 15'h0000;
     end
   end
-  assign \lo$19  = \port$6454$112 [63:0];
-  assign \hi$21  = \port$6454$112 [127:64];
+  assign \lo$19  = \port$6466$112 [63:0];
+  assign \hi$21  = \port$6466$112 [127:64];
   assign span = { \$33 [16], \$33  };
   assign a = { lfsr_step14[0], lfsr_step13[0], lfsr_step12[0], lfsr_step11[0], lfsr_step10[0], lfsr_step9[0], lfsr_step8[0], lfsr_step7[0], lfsr_step6[0], lfsr_step5[0], lfsr_step4[0], lfsr_step3[0], lfsr_step2[0], lfsr_step1[0], lfsr_step0[0], state[0] };
   assign b = { \$33 [16], \$33  };
-  assign goal_bias = \port$6454$112 [207:192];
-  assign goal = \port$6454$112 [191:128];
+  assign goal_bias = \port$6466$112 [207:192];
+  assign goal = \port$6466$112 [191:128];
   assign p = { \$54 , \$53  };
-  assign \lo$19[0]  = \port$6454$112 [31:0];
-  assign \lo$19[1]  = \port$6454$112 [63:32];
-  assign \hi$21[0]  = \port$6454$112 [95:64];
-  assign \hi$21[1]  = \port$6454$112 [127:96];
+  assign \lo$19[0]  = \port$6466$112 [31:0];
+  assign \lo$19[1]  = \port$6466$112 [63:32];
+  assign \hi$21[0]  = \port$6466$112 [95:64];
+  assign \hi$21[1]  = \port$6466$112 [127:96];
   assign \sample__payload[0]  = sample__payload[31:0];
   assign \sample__payload[1]  = sample__payload[63:32];
-  assign \goal[0]  = \port$6454$112 [159:128];
-  assign \goal[1]  = \port$6454$112 [191:160];
+  assign \goal[0]  = \port$6466$112 [159:128];
+  assign \goal[1]  = \port$6466$112 [191:160];
   assign sample__payload[63:32] = { 17'h00000, \$35  };
   assign sample__payload[31:0] = { 17'h00000, \$34  };
   assign \$1  = { 1'h0, state[31:1] };
@@ -37095,15 +37113,11 @@ module \rrt_axi.system.core2.sampler (rst, \soft , seed, \port$6454$112 , sample
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core2.sampler.mul (rst, \port$3506$0 , \port$3509$0 , \port$3512$0 , \port$3515$0 , \port$3518$0 , \port$3521$0 , \port$3524$0 , \port$3527$0 , \port$3530$0 , \port$3533$0 , \port$3536$0 , \port$3539$0 , \port$3542$0 , \port$3545$0 , \port$3548$0 , \port$3555$0 , \soft , start, \port$7402$0 , a
-, \port$7423$0 , done, clk);
+module \rrt_axi.system.core2.sampler.mul (rst, \port$3512$0 , \port$3515$0 , \port$3518$0 , \port$3521$0 , \port$3524$0 , \port$3527$0 , \port$3530$0 , \port$3533$0 , \port$3536$0 , \port$3539$0 , \port$3542$0 , \port$3545$0 , \port$3548$0 , \port$3551$0 , \port$3554$0 , \port$3561$0 , \soft , op__start, \port$7414$0 , a
+, \port$7435$0 , op__done, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$25  = 0;
   input rst;
   wire rst;
-  input \port$3506$0 ;
-  wire \port$3506$0 ;
-  input \port$3509$0 ;
-  wire \port$3509$0 ;
   input \port$3512$0 ;
   wire \port$3512$0 ;
   input \port$3515$0 ;
@@ -37130,20 +37144,24 @@ module \rrt_axi.system.core2.sampler.mul (rst, \port$3506$0 , \port$3509$0 , \po
   wire \port$3545$0 ;
   input \port$3548$0 ;
   wire \port$3548$0 ;
-  input [16:0] \port$3555$0 ;
-  wire [16:0] \port$3555$0 ;
+  input \port$3551$0 ;
+  wire \port$3551$0 ;
+  input \port$3554$0 ;
+  wire \port$3554$0 ;
+  input [16:0] \port$3561$0 ;
+  wire [16:0] \port$3561$0 ;
   input \soft ;
   wire \soft ;
-  input start;
-  wire start;
-  input \port$7402$0 ;
-  wire \port$7402$0 ;
+  input op__start;
+  wire op__start;
+  input \port$7414$0 ;
+  wire \port$7414$0 ;
   output [15:0] a;
   reg [15:0] a = 16'h0000;
-  output [17:0] \port$7423$0 ;
-  wire [17:0] \port$7423$0 ;
-  output done;
-  reg done = 1'h0;
+  output [17:0] \port$7435$0 ;
+  wire [17:0] \port$7435$0 ;
+  output op__done;
+  reg op__done = 1'h0;
   input clk;
   wire clk;
   wire [18:0] \$1 ;
@@ -37169,9 +37187,9 @@ module \rrt_axi.system.core2.sampler.mul (rst, \port$3506$0 , \port$3509$0 , \po
   wire [17:0] b;
   reg [17:0] b1 = 18'h00000;
   reg [19:0] b3 = 20'h00000;
-  reg busy;
   reg [3:0] count = 4'h0;
   reg fsm_state = 1'h0;
+  reg op__busy;
   wire [33:0] p;
   wire [20:0] total;
   assign \$2  = a[0] ? b3 : { 1'h0, \$1  };
@@ -37179,7 +37197,7 @@ module \rrt_axi.system.core2.sampler.mul (rst, \port$3506$0 , \port$3509$0 , \po
   assign \$4  = a[1] ? \$2  : { 2'h0, \$3  };
   assign total = acc + \$4 ;
   assign \$5  = ! fsm_state;
-  assign \$8  = { \port$3555$0 [16], \port$3555$0  } + \$7 ;
+  assign \$8  = { \port$3561$0 [16], \port$3561$0  } + \$7 ;
   assign \$10  = count + 1'h1;
   assign \$11  = count == 3'h7;
   always @(posedge clk)
@@ -37193,18 +37211,18 @@ module \rrt_axi.system.core2.sampler.mul (rst, \port$3506$0 , \port$3509$0 , \po
   always @(posedge clk)
     count <= \$16 ;
   always @(posedge clk)
-    done <= \$17 ;
+    op__done <= \$17 ;
   always @(posedge clk)
     fsm_state <= \$18 ;
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$25 ) begin end
-    busy = 1'h0;
+    op__busy = 1'h0;
     (* full_case = 1 *)
     casez (fsm_state)
       1'h0:
           /* empty */;
       1'h1:
-          busy = 1'h1;
+          op__busy = 1'h1;
     endcase
   end
   always @* begin
@@ -37213,8 +37231,8 @@ module \rrt_axi.system.core2.sampler.mul (rst, \port$3506$0 , \port$3509$0 , \po
     (* full_case = 1 *)
     casez (fsm_state)
       1'h0:
-          if (start) begin
-            \$12  = { \port$3548$0 , \port$3545$0 , \port$3542$0 , \port$3539$0 , \port$3536$0 , \port$3533$0 , \port$3530$0 , \port$3527$0 , \port$3524$0 , \port$3521$0 , \port$3518$0 , \port$3515$0 , \port$3512$0 , \port$3509$0 , \port$3506$0 , \port$7402$0  };
+          if (op__start) begin
+            \$12  = { \port$3554$0 , \port$3551$0 , \port$3548$0 , \port$3545$0 , \port$3542$0 , \port$3539$0 , \port$3536$0 , \port$3533$0 , \port$3530$0 , \port$3527$0 , \port$3524$0 , \port$3521$0 , \port$3518$0 , \port$3515$0 , \port$3512$0 , \port$7414$0  };
           end
       1'h1:
           \$12  = { total[1:0], a[15:2] };
@@ -37231,8 +37249,8 @@ module \rrt_axi.system.core2.sampler.mul (rst, \port$3506$0 , \port$3509$0 , \po
     \$13  = b1;
     casez (fsm_state)
       1'h0:
-          if (start) begin
-            \$13  = { \port$3555$0 [16], \port$3555$0  };
+          if (op__start) begin
+            \$13  = { \port$3561$0 [16], \port$3561$0  };
           end
     endcase
     if (\soft ) begin
@@ -37247,7 +37265,7 @@ module \rrt_axi.system.core2.sampler.mul (rst, \port$3506$0 , \port$3509$0 , \po
     \$14  = b3;
     casez (fsm_state)
       1'h0:
-          if (start) begin
+          if (op__start) begin
             \$14  = \$8 ;
           end
     endcase
@@ -37264,7 +37282,7 @@ module \rrt_axi.system.core2.sampler.mul (rst, \port$3506$0 , \port$3509$0 , \po
     (* full_case = 1 *)
     casez (fsm_state)
       1'h0:
-          if (start) begin
+          if (op__start) begin
             \$15  = 20'h00000;
           end
       1'h1:
@@ -37283,7 +37301,7 @@ module \rrt_axi.system.core2.sampler.mul (rst, \port$3506$0 , \port$3509$0 , \po
     (* full_case = 1 *)
     casez (fsm_state)
       1'h0:
-          if (start) begin
+          if (op__start) begin
             \$16  = 4'h0;
           end
       1'h1:
@@ -37298,11 +37316,11 @@ module \rrt_axi.system.core2.sampler.mul (rst, \port$3506$0 , \port$3509$0 , \po
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$25 ) begin end
-    \$17  = done;
+    \$17  = op__done;
     (* full_case = 1 *)
     casez (fsm_state)
       1'h0:
-          if (start) begin
+          if (op__start) begin
             \$17  = 1'h0;
           end
       1'h1:
@@ -37323,7 +37341,7 @@ module \rrt_axi.system.core2.sampler.mul (rst, \port$3506$0 , \port$3509$0 , \po
     (* full_case = 1 *)
     casez (fsm_state)
       1'h0:
-          if (start) begin
+          if (op__start) begin
             \$18  = 1'h1;
           end
       1'h1:
@@ -37339,44 +37357,44 @@ module \rrt_axi.system.core2.sampler.mul (rst, \port$3506$0 , \port$3509$0 , \po
     end
   end
   assign p = { acc[17:0], a };
-  assign \a$11  = { \port$3548$0 , \port$3545$0 , \port$3542$0 , \port$3539$0 , \port$3536$0 , \port$3533$0 , \port$3530$0 , \port$3527$0 , \port$3524$0 , \port$3521$0 , \port$3518$0 , \port$3515$0 , \port$3512$0 , \port$3509$0 , \port$3506$0 , \port$7402$0  };
-  assign b = { \port$3555$0 [16], \port$3555$0  };
-  assign \port$7423$0  = acc[17:0];
+  assign \a$11  = { \port$3554$0 , \port$3551$0 , \port$3548$0 , \port$3545$0 , \port$3542$0 , \port$3539$0 , \port$3536$0 , \port$3533$0 , \port$3530$0 , \port$3527$0 , \port$3524$0 , \port$3521$0 , \port$3518$0 , \port$3515$0 , \port$3512$0 , \port$7414$0  };
+  assign b = { \port$3561$0 [16], \port$3561$0  };
+  assign \port$7435$0  = acc[17:0];
   assign \$1  = { b1, 1'h0 };
   assign \$6  = fsm_state;
-  assign \$7  = { \port$3555$0 [16], \port$3555$0 , 1'h0 };
+  assign \$7  = { \port$3561$0 [16], \port$3561$0 , 1'h0 };
   assign \$9  = { 2'h0, total[20:2] };
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, clear, ins_state, c_index, q_sample, r_state, c_taken, ready, q_ready, best_idx, count, clk);
+module \rrt_axi.system.core2.tree (rst, \soft , ins__start, q__start, c__start, clear, ins__state, c__index, q__sample, r__state, c__taken, ready, q__ready, best_idx, count, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$26  = 0;
   input rst;
   wire rst;
   input \soft ;
   wire \soft ;
-  input ins_start;
-  wire ins_start;
-  input q_start;
-  wire q_start;
-  input c_start;
-  wire c_start;
+  input ins__start;
+  wire ins__start;
+  input q__start;
+  wire q__start;
+  input c__start;
+  wire c__start;
   input clear;
   wire clear;
-  input [79:0] ins_state;
-  wire [79:0] ins_state;
-  input [8:0] c_index;
-  wire [8:0] c_index;
-  input [63:0] q_sample;
-  wire [63:0] q_sample;
-  output [79:0] r_state;
-  wire [79:0] r_state;
-  output c_taken;
-  reg c_taken;
+  input [79:0] ins__state;
+  wire [79:0] ins__state;
+  input [8:0] c__index;
+  wire [8:0] c__index;
+  input [63:0] q__sample;
+  wire [63:0] q__sample;
+  output [79:0] r__state;
+  wire [79:0] r__state;
+  output c__taken;
+  reg c__taken;
   output ready;
   reg ready;
-  output q_ready;
-  reg q_ready;
+  output q__ready;
+  reg q__ready;
   output [8:0] best_idx;
   reg [8:0] best_idx = 9'h000;
   output [9:0] count;
@@ -37960,12 +37978,12 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
   reg [33:0] bsq_cur = 34'h000000000;
   reg [33:0] bsq_next = 34'h000000000;
   reg bypass;
+  wire [79:0] c__state;
+  wire signed [15:0] \c__state.theta ;
+  wire signed [31:0] \c__state.x ;
+  wire signed [31:0] \c__state.y ;
   reg c_data;
   reg c_pending = 1'h0;
-  wire [79:0] c_state;
-  wire signed [15:0] \c_state.theta ;
-  wire signed [31:0] \c_state.x ;
-  wire signed [31:0] \c_state.y ;
   reg [4:0] cbox0 = 5'h00;
   reg [3:0] cbox1 = 4'h0;
   reg [8:0] clear_addr = 9'h000;
@@ -38032,9 +38050,9 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire signed [17:0] in_row_next_lo;
   wire [4:0] in_row_next_x;
   reg init_req = 1'h0;
-  wire signed [15:0] \ins_state.theta ;
-  wire signed [31:0] \ins_state.x ;
-  wire signed [31:0] \ins_state.y ;
+  wire signed [15:0] \ins__state.theta ;
+  wire signed [31:0] \ins__state.x ;
+  wire signed [31:0] \ins__state.y ;
   wire [45:0] ins_word;
   wire signed [15:0] \ins_word.theta ;
   wire [14:0] \ins_word.x ;
@@ -38078,27 +38096,27 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire outer_done;
   reg pop;
   reg pop_skip;
+  wire signed [31:0] \q__sample[0] ;
+  wire signed [31:0] \q__sample[1] ;
   wire [8:0] q_node_addr;
   wire q_node_en;
-  wire signed [31:0] \q_sample[0] ;
-  wire signed [31:0] \q_sample[1] ;
   reg querying;
   reg [4:0] r = 5'h00;
   reg [17:0] rB = 18'h00000;
   (* init = 34'h000000000 *)
-  wire [33:0] r_d2;
+  wire [33:0] r__d2;
+  (* init = 9'h000 *)
+  wire [8:0] r__index;
+  wire signed [15:0] \r__state.theta ;
+  wire signed [31:0] \r__state.x ;
+  wire signed [31:0] \r__state.y ;
   wire [43:0] r_data;
   wire r_en;
   wire [43:0] r_entry;
   wire [8:0] \r_entry.addr ;
   wire \r_entry.par ;
   wire [33:0] \r_entry.sq ;
-  (* init = 9'h000 *)
-  wire [8:0] r_index;
   wire r_rdy;
-  wire signed [15:0] \r_state.theta ;
-  wire signed [31:0] \r_state.x ;
-  wire signed [31:0] \r_state.y ;
   reg [9:0] rb_i = 10'h000;
   reg rb_node_en;
   wire [63:0] rb_pos;
@@ -39542,7 +39560,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign read__en = \$148  | fetch;
   assign \$149  = head_entry[12:10] == level;
   assign \$150  = head_entry[9] & \$149 ;
-  assign \$151  = querying & c_start;
+  assign \$151  = querying & c__start;
   assign \$152  = querying & c_pending;
   assign \$153  = ~ d1_valid;
   assign \$154  = \$152  & \$153 ;
@@ -39645,7 +39663,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign \$238  = ring_done & \$237 ;
   assign \$239  = ~ c_pending;
   assign \$240  = \$238  & \$239 ;
-  assign \$241  = ~ c_start;
+  assign \$241  = ~ c__start;
   assign \$242  = \$240  & \$241 ;
   assign \$243  = ~ sq_sel_bound;
   assign \$244  = \$242  & \$243 ;
@@ -39742,10 +39760,10 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign \$343  = ~ bypass;
   assign \$344  = h_arrive & \$343 ;
   assign \$345  = d1_valid | c_data;
-  assign \$346  = c_data ? c_index : walk_idx;
-  assign \$347  = c_data ? ins_state[31:0] : { 17'h00000, d_word[14:0] };
+  assign \$346  = c_data ? c__index : walk_idx;
+  assign \$347  = c_data ? ins__state[31:0] : { 17'h00000, d_word[14:0] };
   assign \$348  = $signed(sample[31:0]) - $signed(\$347 );
-  assign \$349  = c_data ? ins_state[63:32] : { 17'h00000, d_word[29:15] };
+  assign \$349  = c_data ? ins__state[63:32] : { 17'h00000, d_word[29:15] };
   assign \$350  = $signed(sample[63:32]) - $signed(\$349 );
   assign \$351  = $signed(diff0) * $signed(diff0);
   assign \$352  = $signed(diff1) * $signed(diff1);
@@ -39754,7 +39772,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign \$355  = { d2, e3_idx } < { best_d2, best_idx };
   assign \$356  = \$354  | \$355 ;
   assign \$357  = e3_valid & \$356 ;
-  assign \$358  = querying & c_start;
+  assign \$358  = querying & c__start;
   assign \$359  = querying & c_pending;
   assign \$360  = ~ d1_valid;
   assign \$361  = \$359  & \$360 ;
@@ -39941,11 +39959,11 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
     bo_in = 64'h0000000000000000;
     casez (bo_src)
       2'h0:
-          bo_in = q_sample;
+          bo_in = q__sample;
       2'h1:
         begin
-          bo_in[31:0] = ins_state[31:0];
-          bo_in[63:32] = ins_state[63:32];
+          bo_in[31:0] = ins__state[31:0];
+          bo_in[63:32] = ins__state[63:32];
         end
       2'h2:
           bo_in = rb_pos;
@@ -39953,18 +39971,18 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    c_taken = 1'h0;
+    c__taken = 1'h0;
     if (\$151 ) begin
-      c_taken = 1'h1;
+      c__taken = 1'h1;
     end
     casez (fsm_state)
       4'h0:
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-            c_taken = 1'h1;
+          end else if (ins__start) begin
+          end else if (c__start) begin
+            c__taken = 1'h1;
           end
     endcase
   end
@@ -40058,17 +40076,17 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$26 ) begin end
-    q_ready = 1'h0;
+    q__ready = 1'h0;
     casez (fsm_state)
       4'h0:
           /* empty */;
       4'h1:
-          q_ready = 1'h1;
+          q__ready = 1'h1;
       4'h2:
           (* full_case = 1 *)
           if (\$231 ) begin
           end else begin
-            q_ready = 1'h1;
+            q__ready = 1'h1;
           end
     endcase
   end
@@ -40080,17 +40098,17 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
+          end else if (ins__start) begin
             bo_src = 2'h1;
-          end else if (c_start) begin
-          end else if (q_start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
             bo_src = 2'h0;
           end
       4'h2:
           (* full_case = 1 *)
           if (\$231 ) begin
           end else begin
-            if (q_start) begin
+            if (q__start) begin
               bo_src = 2'h0;
             end
           end
@@ -40108,7 +40126,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
+          end else if (ins__start) begin
             write__addr = count[8:0];
           end
     endcase
@@ -40121,7 +40139,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
+          end else if (ins__start) begin
             write__en = 1'h1;
           end
     endcase
@@ -40134,7 +40152,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
+          end else if (ins__start) begin
             write__data = ins_word;
           end
     endcase
@@ -40147,7 +40165,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
+          end else if (ins__start) begin
             ctl_head_addr = \$25 [8:0];
           end
       4'h2:
@@ -40166,7 +40184,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
+          end else if (ins__start) begin
             ctl_head_en = 1'h1;
           end
       4'h2:
@@ -40892,16 +40910,16 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
+          end else if (ins__start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
             \$479  = 1'h0;
           end
       4'h2:
           (* full_case = 1 *)
           if (\$387 ) begin
           end else begin
-            if (q_start) begin
+            if (q__start) begin
               \$479  = 1'h0;
             end
           end
@@ -41030,11 +41048,11 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
       4'h1:
           if (clear) begin
             \$486  = 4'h0;
-          end else if (ins_start) begin
+          end else if (ins__start) begin
             \$486  = 4'h2;
-          end else if (c_start) begin
+          end else if (c__start) begin
             \$486  = 4'h3;
-          end else if (q_start) begin
+          end else if (q__start) begin
             \$486  = 4'h4;
           end
       4'h2:
@@ -41043,7 +41061,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
             \$486  = 4'h5;
           end else begin
             (* full_case = 1 *)
-            if (q_start) begin
+            if (q__start) begin
               \$486  = 4'h4;
             end else begin
               \$486  = 4'h1;
@@ -41183,7 +41201,7 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
+          end else if (ins__start) begin
             \$492  = \$25 [8:0];
           end
       4'h2:
@@ -41208,17 +41226,17 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$493  = q_sample;
+          end else if (ins__start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
+            \$493  = q__sample;
           end
       4'h2:
           (* full_case = 1 *)
           if (\$387 ) begin
           end else begin
-            if (q_start) begin
-              \$493  = q_sample;
+            if (q__start) begin
+              \$493  = q__sample;
             end
           end
     endcase
@@ -41237,16 +41255,16 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
+          end else if (ins__start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
             \$494  = 5'h00;
           end
       4'h2:
           (* full_case = 1 *)
           if (\$387 ) begin
           end else begin
-            if (q_start) begin
+            if (q__start) begin
               \$494  = 5'h00;
             end
           end
@@ -41295,16 +41313,16 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
+          end else if (ins__start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
             \$495  = 18'h00000;
           end
       4'h2:
           (* full_case = 1 *)
           if (\$387 ) begin
           end else begin
-            if (q_start) begin
+            if (q__start) begin
               \$495  = 18'h00000;
             end
           end
@@ -41353,16 +41371,16 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
+          end else if (ins__start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
             \$496  = 1'h0;
           end
       4'h2:
           (* full_case = 1 *)
           if (\$387 ) begin
           end else begin
-            if (q_start) begin
+            if (q__start) begin
               \$496  = 1'h0;
             end
           end
@@ -41405,16 +41423,16 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
+          end else if (ins__start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
             \$497  = 1'h0;
           end
       4'h2:
           (* full_case = 1 *)
           if (\$387 ) begin
           end else begin
-            if (q_start) begin
+            if (q__start) begin
               \$497  = 1'h0;
             end
           end
@@ -41457,16 +41475,16 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
+          end else if (ins__start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
             \$498  = \$1 [17:0];
           end
       4'h2:
           (* full_case = 1 *)
           if (\$387 ) begin
           end else begin
-            if (q_start) begin
+            if (q__start) begin
               \$498  = \$1 [17:0];
             end
           end
@@ -41486,16 +41504,16 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
+          end else if (ins__start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
             \$499  = \$6 [4:0];
           end
       4'h2:
           (* full_case = 1 *)
           if (\$387 ) begin
           end else begin
-            if (q_start) begin
+            if (q__start) begin
               \$499  = \$6 [4:0];
             end
           end
@@ -41515,16 +41533,16 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
+          end else if (ins__start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
             \$500  = \$11 [16:0];
           end
       4'h2:
           (* full_case = 1 *)
           if (\$387 ) begin
           end else begin
-            if (q_start) begin
+            if (q__start) begin
               \$500  = \$11 [16:0];
             end
           end
@@ -41544,16 +41562,16 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
+          end else if (ins__start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
             \$501  = { 1'h0, \$6 [4:0] };
           end
       4'h2:
           (* full_case = 1 *)
           if (\$387 ) begin
           end else begin
-            if (q_start) begin
+            if (q__start) begin
               \$501  = { 1'h0, \$6 [4:0] };
             end
           end
@@ -41602,16 +41620,16 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
+          end else if (ins__start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
             \$502  = { 2'h0, \$6 [4:0] };
           end
       4'h2:
           (* full_case = 1 *)
           if (\$387 ) begin
           end else begin
-            if (q_start) begin
+            if (q__start) begin
               \$502  = { 2'h0, \$6 [4:0] };
             end
           end
@@ -41660,16 +41678,16 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
+          end else if (ins__start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
             \$503  = \$364 ;
           end
       4'h2:
           (* full_case = 1 *)
           if (\$387 ) begin
           end else begin
-            if (q_start) begin
+            if (q__start) begin
               \$503  = \$406 ;
             end
           end
@@ -41718,16 +41736,16 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
+          end else if (ins__start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
             \$504  = \$365 ;
           end
       4'h2:
           (* full_case = 1 *)
           if (\$387 ) begin
           end else begin
-            if (q_start) begin
+            if (q__start) begin
               \$504  = \$407 ;
             end
           end
@@ -41776,16 +41794,16 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
+          end else if (ins__start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
             \$505  = u_next0;
           end
       4'h2:
           (* full_case = 1 *)
           if (\$387 ) begin
           end else begin
-            if (q_start) begin
+            if (q__start) begin
               \$505  = u_next0;
             end
           end
@@ -41805,16 +41823,16 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
+          end else if (ins__start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
             \$506  = hi_u_next0;
           end
       4'h2:
           (* full_case = 1 *)
           if (\$387 ) begin
           end else begin
-            if (q_start) begin
+            if (q__start) begin
               \$506  = hi_u_next0;
             end
           end
@@ -41834,16 +41852,16 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
+          end else if (ins__start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
             \$507  = \$12 [17:0];
           end
       4'h2:
           (* full_case = 1 *)
           if (\$387 ) begin
           end else begin
-            if (q_start) begin
+            if (q__start) begin
               \$507  = \$12 [17:0];
             end
           end
@@ -41863,16 +41881,16 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
+          end else if (ins__start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
             \$508  = \$17 [3:0];
           end
       4'h2:
           (* full_case = 1 *)
           if (\$387 ) begin
           end else begin
-            if (q_start) begin
+            if (q__start) begin
               \$508  = \$17 [3:0];
             end
           end
@@ -41892,16 +41910,16 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
+          end else if (ins__start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
             \$509  = \$22 [16:0];
           end
       4'h2:
           (* full_case = 1 *)
           if (\$387 ) begin
           end else begin
-            if (q_start) begin
+            if (q__start) begin
               \$509  = \$22 [16:0];
             end
           end
@@ -41921,16 +41939,16 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
+          end else if (ins__start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
             \$510  = { 2'h0, \$17 [3:0] };
           end
       4'h2:
           (* full_case = 1 *)
           if (\$387 ) begin
           end else begin
-            if (q_start) begin
+            if (q__start) begin
               \$510  = { 2'h0, \$17 [3:0] };
             end
           end
@@ -41979,16 +41997,16 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
+          end else if (ins__start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
             \$511  = { 3'h0, \$17 [3:0] };
           end
       4'h2:
           (* full_case = 1 *)
           if (\$387 ) begin
           end else begin
-            if (q_start) begin
+            if (q__start) begin
               \$511  = { 3'h0, \$17 [3:0] };
             end
           end
@@ -42037,16 +42055,16 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
+          end else if (ins__start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
             \$512  = \$366 ;
           end
       4'h2:
           (* full_case = 1 *)
           if (\$387 ) begin
           end else begin
-            if (q_start) begin
+            if (q__start) begin
               \$512  = \$408 ;
             end
           end
@@ -42095,16 +42113,16 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
+          end else if (ins__start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
             \$513  = \$367 ;
           end
       4'h2:
           (* full_case = 1 *)
           if (\$387 ) begin
           end else begin
-            if (q_start) begin
+            if (q__start) begin
               \$513  = \$409 ;
             end
           end
@@ -42153,16 +42171,16 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
+          end else if (ins__start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
             \$514  = u_next1;
           end
       4'h2:
           (* full_case = 1 *)
           if (\$387 ) begin
           end else begin
-            if (q_start) begin
+            if (q__start) begin
               \$514  = u_next1;
             end
           end
@@ -42182,16 +42200,16 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
+          end else if (ins__start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
             \$515  = hi_u_next1;
           end
       4'h2:
           (* full_case = 1 *)
           if (\$387 ) begin
           end else begin
-            if (q_start) begin
+            if (q__start) begin
               \$515  = hi_u_next1;
             end
           end
@@ -42786,15 +42804,15 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign q_node_addr = node_addr;
   assign q_node_en = node_issue;
   assign read__data = d_word;
-  assign r_index = best_idx;
-  assign r_d2 = best_d2;
+  assign r__index = best_idx;
+  assign r__d2 = best_d2;
   assign read__addr = \$147 [8:0];
   assign next_rd__addr = node_addr;
   assign next_rd__en = node_issue;
   assign bo_off0 = { \$182 [17], \$182  };
   assign bo_off1 = { \$195 [17], \$195  };
   assign bnd = \$209 [18:0];
-  assign c_state = ins_state;
+  assign c__state = ins__state;
   assign \bo_in[0]  = bo_in[31:0];
   assign \bo_in[1]  = bo_in[63:32];
   assign \w_entry.addr  = w_entry[8:0];
@@ -42819,19 +42837,19 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign \read__data.x  = d_word[14:0];
   assign \read__data.y  = d_word[29:15];
   assign \read__data.theta  = d_word[45:30];
-  assign \r_state.x  = r_state[31:0];
-  assign \r_state.y  = r_state[63:32];
-  assign \r_state.theta  = r_state[79:64];
+  assign \r__state.x  = r__state[31:0];
+  assign \r__state.y  = r__state[63:32];
+  assign \r__state.theta  = r__state[79:64];
   assign \ins_word.x  = ins_word[14:0];
   assign \ins_word.y  = ins_word[29:15];
   assign \ins_word.theta  = ins_word[45:30];
-  assign \ins_state.x  = ins_state[31:0];
-  assign \ins_state.y  = ins_state[63:32];
-  assign \ins_state.theta  = ins_state[79:64];
+  assign \ins__state.x  = ins__state[31:0];
+  assign \ins__state.y  = ins__state[63:32];
+  assign \ins__state.theta  = ins__state[79:64];
   assign \rb_pos[0]  = rb_pos[31:0];
   assign \rb_pos[1]  = rb_pos[63:32];
-  assign \q_sample[0]  = q_sample[31:0];
-  assign \q_sample[1]  = q_sample[63:32];
+  assign \q__sample[0]  = q__sample[31:0];
+  assign \q__sample[1]  = q__sample[63:32];
   assign \stored.idx  = stored[8:0];
   assign \stored.valid  = stored[9];
   assign \head_wr__data.ptr  = head_wr__data[9:0];
@@ -42845,19 +42863,19 @@ module \rrt_axi.system.core2.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign \next_wr__data.valid  = next_wr__data[9];
   assign \sample[0]  = sample[31:0];
   assign \sample[1]  = sample[63:32];
-  assign \c_state.x  = ins_state[31:0];
-  assign \c_state.y  = ins_state[63:32];
-  assign \c_state.theta  = ins_state[79:64];
+  assign \c__state.x  = ins__state[31:0];
+  assign \c__state.y  = ins__state[63:32];
+  assign \c__state.theta  = ins__state[79:64];
   assign stored[8:0] = head_entry[8:0];
   assign stored[9] = \$150 ;
   assign rb_pos[63:32] = { 17'h00000, d_word[29:15] };
   assign rb_pos[31:0] = { 17'h00000, d_word[14:0] };
-  assign ins_word[45:30] = ins_state[79:64];
-  assign ins_word[29:15] = ins_state[46:32];
-  assign ins_word[14:0] = ins_state[14:0];
-  assign r_state[79:64] = d_word[45:30];
-  assign r_state[63:32] = { 17'h00000, d_word[29:15] };
-  assign r_state[31:0] = { 17'h00000, d_word[14:0] };
+  assign ins_word[45:30] = ins__state[79:64];
+  assign ins_word[29:15] = ins__state[46:32];
+  assign ins_word[14:0] = ins__state[14:0];
+  assign r__state[79:64] = d_word[45:30];
+  assign r__state[63:32] = { 17'h00000, d_word[29:15] };
+  assign r__state[31:0] = { 17'h00000, d_word[14:0] };
   assign w_entry[43] = \$107 ;
   assign w_entry[42:9] = \$106 ;
   assign w_entry[8:0] = \$105 [8:0];
@@ -44164,7 +44182,7 @@ module \rrt_axi.system.core2.tree.node_mem (rst, read__addr, read__en, wr__addr,
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$5633$0 , \port$5637$0 , cordic__req__ready, cordic__resp__valid, map_data, \soft , \config , stop, nodes__payload, nodes__valid, \done$91 , cordic__req__valid, cordic__req__payload, map__en, cordic__resp__payload, clk);
+module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$5645$0 , \port$5649$0 , cordic__req__ready, cordic__resp__valid, map__data, \soft , \config , stop, nodes__payload, nodes__valid, done, cordic__req__valid, cordic__req__payload, map__en, cordic__resp__payload, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$28  = 0;
   input rst;
   wire rst;
@@ -44172,16 +44190,16 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$5633$0 , \port$563
   wire start;
   input nodes__ready;
   wire nodes__ready;
-  output [6:0] \port$5633$0 ;
-  wire [6:0] \port$5633$0 ;
-  output [6:0] \port$5637$0 ;
-  wire [6:0] \port$5637$0 ;
+  output [6:0] \port$5645$0 ;
+  wire [6:0] \port$5645$0 ;
+  output [6:0] \port$5649$0 ;
+  wire [6:0] \port$5649$0 ;
   input cordic__req__ready;
   wire cordic__req__ready;
   input cordic__resp__valid;
   wire cordic__resp__valid;
-  input map_data;
-  wire map_data;
+  input map__data;
+  wire map__data;
   input \soft ;
   wire \soft ;
   input [399:0] \config ;
@@ -44192,8 +44210,8 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$5633$0 , \port$563
   wire [65:0] nodes__payload;
   output nodes__valid;
   reg nodes__valid;
-  output \done$91 ;
-  reg \done$91  = 1'h0;
+  output done;
+  reg done = 1'h0;
   output cordic__req__valid;
   wire cordic__req__valid;
   output [43:0] cordic__req__payload;
@@ -44329,15 +44347,15 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$5633$0 , \port$563
   wire signed [31:0] \best_state.x ;
   wire signed [31:0] \best_state.y ;
   reg busy;
-  reg [8:0] c_index = 9'h000;
-  reg c_sent = 1'h0;
-  reg c_start;
+  reg [8:0] c__index = 9'h000;
+  reg c__start;
   (* init = 80'h00000000000000000000 *)
-  wire [79:0] c_state;
-  wire signed [15:0] \c_state.theta ;
-  wire signed [31:0] \c_state.x ;
-  wire signed [31:0] \c_state.y ;
-  wire c_taken;
+  wire [79:0] c__state;
+  wire signed [15:0] \c__state.theta ;
+  wire signed [31:0] \c__state.x ;
+  wire signed [31:0] \c__state.y ;
+  wire c__taken;
+  reg c_sent = 1'h0;
   reg clear;
   wire [63:0] \config.goal ;
   wire signed [31:0] \config.goal[0] ;
@@ -44376,8 +44394,6 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$5633$0 , \port$563
   wire signed [19:0] \cordic__resp__payload.y ;
   wire \cordic__resp__valid$9 ;
   wire [9:0] count;
-  wire done;
-  wire \done$81 ;
   reg [3:0] extend_state = 4'h0;
   wire free;
   wire full;
@@ -44389,20 +44405,20 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$5633$0 , \port$563
   wire signed [31:0] \hi[0] ;
   wire signed [31:0] \hi[1] ;
   reg init;
-  reg ins_start;
-  reg [79:0] ins_state = 80'h00000000000000000000;
-  wire signed [15:0] \ins_state.theta ;
-  wire signed [31:0] \ins_state.x ;
-  wire signed [31:0] \ins_state.y ;
+  reg ins__start;
+  reg [79:0] ins__state = 80'h00000000000000000000;
+  wire signed [15:0] \ins__state.theta ;
+  wire signed [31:0] \ins__state.x ;
+  wire signed [31:0] \ins__state.y ;
   reg linked;
   wire [63:0] lo;
   wire signed [31:0] \lo[0] ;
   wire signed [31:0] \lo[1] ;
   reg load;
   wire [13:0] map__addr;
-  wire map__data;
-  wire [13:0] map_addr;
-  wire map_en;
+  wire [13:0] \map__addr$11 ;
+  wire \map__data$13 ;
+  wire \map__en$15 ;
   wire signed [15:0] max_climb;
   wire signed [15:0] max_gamma;
   wire signed [15:0] max_turn;
@@ -44426,6 +44442,10 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$5633$0 , \port$563
   wire signed [15:0] \nodes__payload.state.theta ;
   wire [14:0] \nodes__payload.state.x ;
   wire [14:0] \nodes__payload.state.y ;
+  wire op__done;
+  wire \op__done$81 ;
+  reg op__start;
+  reg \op__start$80 ;
   wire [63:0] p0;
   wire signed [31:0] \p0[0] ;
   wire signed [31:0] \p0[1] ;
@@ -44445,18 +44465,18 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$5633$0 , \port$563
   reg probe_req;
   reg probe_wins = 1'h0;
   reg probed = 1'h0;
+  wire q__ready;
+  wire [63:0] q__sample;
+  wire signed [31:0] \q__sample[0] ;
+  wire signed [31:0] \q__sample[1] ;
+  reg q__start;
   reg q_issue;
-  wire q_ready;
-  wire [63:0] q_sample;
-  wire signed [31:0] \q_sample[0] ;
-  wire signed [31:0] \q_sample[1] ;
-  reg q_start;
   reg queried;
-  wire [8:0] r_index;
-  wire [79:0] r_state;
-  wire signed [15:0] \r_state.theta ;
-  wire signed [31:0] \r_state.x ;
-  wire signed [31:0] \r_state.y ;
+  wire [8:0] r__index;
+  wire [79:0] r__state;
+  wire signed [15:0] \r__state.theta ;
+  wire signed [31:0] \r__state.x ;
+  wire signed [31:0] \r__state.y ;
   wire ready;
   wire \ready$75 ;
   wire [65:0] rec;
@@ -44494,13 +44514,11 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$5633$0 , \port$563
   reg [2:0] search_state = 3'h0;
   wire [31:0] seed;
   reg stale = 1'h0;
-  reg \start$78 ;
-  reg \start$80 ;
   wire signed [31:0] step;
   reg take;
   assign full = accepted == 10'h200;
-  assign \$1  = r_index == c_index;
-  assign best_state = \$1  ? ins_state : r_state;
+  assign \$1  = r__index == c__index;
+  assign best_state = \$1  ? ins__state : r__state;
   assign \$2  = running & pend;
   assign \$3  = \$2  & ready;
   assign \$4  = running & sample__valid;
@@ -44508,7 +44526,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$5633$0 , \port$563
   assign \$6  = ~ pend;
   assign \$7  = \$5  & \$6 ;
   assign \$8  = running & sample__valid;
-  assign \$9  = ~ q_start;
+  assign \$9  = ~ q__start;
   assign \$10  = ready & \$9 ;
   assign \$11  = ~ c_sent;
   assign \$12  = stale & \$11 ;
@@ -44528,10 +44546,10 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$5633$0 , \port$563
   assign \$26  = ~ clear;
   assign \$27  = ready & \$26 ;
   assign \$28  = \$27  & \ready$75 ;
-  assign \$29  = ~ \start$78 ;
-  assign \$30  = done & \$29 ;
-  assign \$31  = ~ \start$80 ;
-  assign \$32  = \done$81  & \$31 ;
+  assign \$29  = ~ op__start;
+  assign \$30  = op__done & \$29 ;
+  assign \$31  = ~ \op__start$80 ;
+  assign \$32  = \op__done$81  & \$31 ;
   assign \$33  = ~ free;
   assign \$34  = ~ pend;
   assign \$35  = ~ pend;
@@ -44559,7 +44577,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$5633$0 , \port$563
   assign \$57  = ~ pend;
   assign \$58  = \$56  & \$57 ;
   assign \$59  = running & sample__valid;
-  assign \$60  = ~ q_start;
+  assign \$60  = ~ q__start;
   assign \$61  = ready & \$60 ;
   assign \$62  = ~ c_sent;
   assign \$63  = stale & \$62 ;
@@ -44572,10 +44590,10 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$5633$0 , \port$563
   assign \$70  = ~ pend;
   assign \$71  = \$70  & sample__valid;
   assign \$72  = \$71  & ready;
-  assign \$73  = ~ c_start;
+  assign \$73  = ~ c__start;
   assign \$74  = ready & \$73 ;
-  assign \$75  = r_index == c_index;
-  assign \$76  = ~ c_start;
+  assign \$75  = r__index == c__index;
+  assign \$76  = ~ c__start;
   assign \$77  = ready & \$76 ;
   assign \$78  = ~ running;
   assign \$79  = take | \$78 ;
@@ -44586,10 +44604,10 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$5633$0 , \port$563
   assign \$84  = ready & \$83 ;
   assign \$85  = \$84  & \ready$75 ;
   assign \$86  = samples + 1'h1;
-  assign \$87  = ~ \start$78 ;
-  assign \$88  = done & \$87 ;
-  assign \$89  = ~ \start$80 ;
-  assign \$90  = \done$81  & \$89 ;
+  assign \$87  = ~ op__start;
+  assign \$88  = op__done & \$87 ;
+  assign \$89  = ~ \op__start$80 ;
+  assign \$90  = \op__done$81  & \$89 ;
   assign \$91  = ~ free;
   assign \$92  = ~ pend;
   assign \$93  = rejections + 1'h1;
@@ -44615,7 +44633,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$5633$0 , \port$563
   always @(posedge clk)
     pend <= \$105 ;
   always @(posedge clk)
-    \done$91  <= \$106 ;
+    done <= \$106 ;
   always @(posedge clk)
     samples <= \$107 ;
   always @(posedge clk)
@@ -44627,9 +44645,9 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$5633$0 , \port$563
   always @(posedge clk)
     parent <= \$111 ;
   always @(posedge clk)
-    ins_state <= \$112 ;
+    ins__state <= \$112 ;
   always @(posedge clk)
-    c_index <= \$113 ;
+    c__index <= \$113 ;
   always @(posedge clk)
     running <= \$114 ;
   always @(posedge clk)
@@ -44638,17 +44656,17 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$5633$0 , \port$563
     node <= \$116 ;
   \rrt_axi.system.core3.col  col (
     .clk(clk),
-    .done(\done$81 ),
     .free(free),
-    .map_data(map_data),
-    .map_en(map__en),
+    .map__data(map__data),
+    .map__en(map__en),
+    .op__done(\op__done$81 ),
+    .op__start(\op__start$80 ),
     .p0(p0),
     .p1(p1),
-    .\port$5633$0 (\$117 ),
-    .\port$5637$0 (\$118 ),
+    .\port$5645$0 (\$117 ),
+    .\port$5649$0 (\$118 ),
     .rst(rst),
-    .\soft (\soft ),
-    .start(\start$80 )
+    .\soft (\soft )
   );
   \rrt_axi.system.core3.ext  ext (
     .clk(clk),
@@ -44657,53 +44675,53 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$5633$0 , \port$563
     .cordic__req__valid(cordic__req__valid),
     .cordic__resp__payload(cordic__resp__payload),
     .cordic__resp__valid(cordic__resp__valid),
-    .done(done),
     .init(init),
     .\new (\new ),
     .node(node),
-    .\port$6456$320 (\config [367:320]),
+    .op__done(op__done),
+    .op__start(op__start),
+    .\port$6468$320 (\config [367:320]),
     .ready(\ready$75 ),
     .rst(rst),
     .sample(sample),
-    .\soft (\soft ),
-    .start(\start$78 )
+    .\soft (\soft )
   );
   \rrt_axi.system.core3.sampler  sampler (
     .clk(clk),
     .load(load),
-    .\port$6456$112 (\config [319:112]),
+    .\port$6468$112 (\config [319:112]),
     .rst(rst),
-    .sample__payload(q_sample),
+    .sample__payload(q__sample),
     .sample__ready(sample__ready),
     .sample__valid(sample__valid),
     .seed(\config [31:0]),
     .\soft (\soft )
   );
   \rrt_axi.system.core3.tree  tree (
-    .best_idx(r_index),
-    .c_index(c_index),
-    .c_start(c_start),
-    .c_taken(c_taken),
+    .best_idx(r__index),
+    .c__index(c__index),
+    .c__start(c__start),
+    .c__taken(c__taken),
     .clear(clear),
     .clk(clk),
     .count(count),
-    .ins_start(ins_start),
-    .ins_state(ins_state),
-    .q_ready(q_ready),
-    .q_sample(q_sample),
-    .q_start(q_start),
-    .r_state(r_state),
+    .ins__start(ins__start),
+    .ins__state(ins__state),
+    .q__ready(q__ready),
+    .q__sample(q__sample),
+    .q__start(q__start),
+    .r__state(r__state),
     .ready(ready),
     .rst(rst),
     .\soft (\soft )
   );
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
-    ins_start = 1'h0;
+    ins__start = 1'h0;
     casez (search_state)
       3'h0:
           if (\$3 ) begin
-            ins_start = 1'h1;
+            ins__start = 1'h1;
           end
       3'h1:
           /* empty */;
@@ -44716,10 +44734,10 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$5633$0 , \port$563
           end else if (\$18 ) begin
           end else if (take) begin
             if (\$19 ) begin
-              ins_start = 1'h1;
+              ins__start = 1'h1;
             end
           end else if (pend) begin
-            ins_start = 1'h1;
+            ins__start = 1'h1;
           end
     endcase
   end
@@ -44733,7 +44751,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$5633$0 , \port$563
             sample__ready = 1'h1;
           end
       3'h1:
-          if (q_ready) begin
+          if (q__ready) begin
             if (\$8 ) begin
               sample__ready = 1'h1;
             end
@@ -44755,17 +44773,17 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$5633$0 , \port$563
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
-    q_start = 1'h0;
+    q__start = 1'h0;
     casez (search_state)
       3'h0:
           if (\$3 ) begin
           end else if (\$7 ) begin
-            q_start = 1'h1;
+            q__start = 1'h1;
           end
       3'h1:
-          if (q_ready) begin
+          if (q__ready) begin
             if (\$8 ) begin
-              q_start = 1'h1;
+              q__start = 1'h1;
             end
           end
       3'h2:
@@ -44778,7 +44796,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$5633$0 , \port$563
           end else if (take) begin
             if (\$19 ) begin
             end else if (\$22 ) begin
-              q_start = 1'h1;
+              q__start = 1'h1;
             end
           end
     endcase
@@ -44793,7 +44811,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$5633$0 , \port$563
             q_issue = 1'h1;
           end
       3'h1:
-          if (q_ready) begin
+          if (q__ready) begin
             if (\$8 ) begin
               q_issue = 1'h1;
             end
@@ -44821,7 +44839,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$5633$0 , \port$563
       3'h0:
           /* empty */;
       3'h1:
-          if (q_ready) begin
+          if (q__ready) begin
             linked = 1'h1;
           end
       3'h2:
@@ -44835,7 +44853,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$5633$0 , \port$563
       3'h4:
           /* empty */;
       3'h6:
-          if (q_ready) begin
+          if (q__ready) begin
             linked = 1'h1;
           end
     endcase
@@ -44865,7 +44883,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$5633$0 , \port$563
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
-    c_start = 1'h0;
+    c__start = 1'h0;
     casez (search_state)
       3'h0:
           /* empty */;
@@ -44874,16 +44892,16 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$5633$0 , \port$563
       3'h2:
           if (\$10 ) begin
           end else if (\$12 ) begin
-            c_start = 1'h1;
+            c__start = 1'h1;
           end
       3'h3:
           if (\$14 ) begin
           end else if (\$15 ) begin
           end else if (stale) begin
-            c_start = 1'h1;
+            c__start = 1'h1;
           end
       3'h5:
-          c_start = 1'h1;
+          c__start = 1'h1;
     endcase
   end
   always @* begin
@@ -45036,7 +45054,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$5633$0 , \port$563
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
-    \start$78  = 1'h0;
+    op__start = 1'h0;
     casez (extend_state)
       4'h0:
           /* empty */;
@@ -45047,12 +45065,12 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$5633$0 , \port$563
       4'h4:
           /* empty */;
       4'h5:
-          \start$78  = 1'h1;
+          op__start = 1'h1;
     endcase
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
-    \start$80  = 1'h0;
+    \op__start$80  = 1'h0;
     casez (extend_state)
       4'h0:
           /* empty */;
@@ -45066,7 +45084,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$5633$0 , \port$563
           /* empty */;
       4'h6:
           if (\$30 ) begin
-            \start$80  = 1'h1;
+            \op__start$80  = 1'h1;
           end
     endcase
   end
@@ -45126,7 +45144,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$5633$0 , \port$563
             \$97  = 3'h2;
           end
       3'h1:
-          if (q_ready) begin
+          if (q__ready) begin
             (* full_case = 1 *)
             if (\$59 ) begin
               \$97  = 3'h2;
@@ -45169,7 +45187,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$5633$0 , \port$563
             \$97  = 3'h3;
           end
       3'h6:
-          if (q_ready) begin
+          if (q__ready) begin
             (* full_case = 1 *)
             if (\$81 ) begin
               \$97  = 3'h0;
@@ -45194,12 +45212,12 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$5633$0 , \port$563
       3'h0:
           if (\$54 ) begin
           end else if (\$58 ) begin
-            \$98  = q_sample;
+            \$98  = q__sample;
           end
       3'h1:
-          if (q_ready) begin
+          if (q__ready) begin
             if (\$59 ) begin
-              \$98  = q_sample;
+              \$98  = q__sample;
             end
           end
       3'h2:
@@ -45212,7 +45230,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$5633$0 , \port$563
           end else if (take) begin
             if (\$69 ) begin
             end else if (\$72 ) begin
-              \$98  = q_sample;
+              \$98  = q__sample;
             end
           end
     endcase
@@ -45239,7 +45257,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$5633$0 , \port$563
           if (\$64 ) begin
           end else if (\$65 ) begin
             if (probe_wins) begin
-              \$99  = ins_state;
+              \$99  = ins__state;
             end
           end
       3'h5:
@@ -45268,13 +45286,13 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$5633$0 , \port$563
           /* empty */;
       3'h2:
           if (\$61 ) begin
-            \$100  = r_index;
+            \$100  = r__index;
           end
       3'h3:
           if (\$64 ) begin
           end else if (\$65 ) begin
             if (probe_wins) begin
-              \$100  = c_index;
+              \$100  = c__index;
             end
           end
       3'h5:
@@ -45283,7 +45301,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$5633$0 , \port$563
           /* empty */;
       3'h4:
           if (\$77 ) begin
-            \$100  = r_index;
+            \$100  = r__index;
           end
     endcase
     if (\soft ) begin
@@ -45305,7 +45323,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$5633$0 , \port$563
           if (\$61 ) begin
             \$101  = 1'h0;
           end else if (\$63 ) begin
-            \$101  = c_taken;
+            \$101  = c__taken;
           end
     endcase
     casez (extend_state)
@@ -45459,7 +45477,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$5633$0 , \port$563
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
-    \$106  = \done$91 ;
+    \$106  = done;
     casez (extend_state)
       4'h0:
           if (start) begin
@@ -45678,7 +45696,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$5633$0 , \port$563
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
-    \$112  = ins_state;
+    \$112  = ins__state;
     casez (extend_state)
       4'h0:
           /* empty */;
@@ -45719,7 +45737,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$5633$0 , \port$563
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$28 ) begin end
-    \$113  = c_index;
+    \$113  = c__index;
     casez (extend_state)
       4'h0:
           /* empty */;
@@ -45848,9 +45866,9 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$5633$0 , \port$563
   assign \cordic__resp__payload$7  = cordic__resp__payload;
   assign \cordic__resp__valid$9  = cordic__resp__valid;
   assign map__addr = { \$118 , \$117  };
-  assign map_addr = { \$118 , \$117  };
-  assign map_en = map__en;
-  assign map__data = map_data;
+  assign \map__addr$11  = { \$118 , \$117  };
+  assign \map__data$13  = map__data;
+  assign \map__en$15  = map__en;
   assign seed = \config [31:0];
   assign lo = \config [175:112];
   assign hi = \config [239:176];
@@ -45860,15 +45878,15 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$5633$0 , \port$563
   assign max_turn = \config [367:352];
   assign max_climb = \config [383:368];
   assign max_gamma = \config [399:384];
-  assign sample__payload = q_sample;
+  assign sample__payload = q__sample;
   assign \node$29  = node;
   assign \sample$31  = sample;
   assign rec = nodes__payload;
-  assign pend_state = ins_state;
-  assign c_state = ins_state;
-  assign pend_index = c_index;
-  assign \port$5633$0  = \$117 ;
-  assign \port$5637$0  = \$118 ;
+  assign pend_state = ins__state;
+  assign c__state = ins__state;
+  assign pend_index = c__index;
+  assign \port$5645$0  = \$117 ;
+  assign \port$5649$0  = \$118 ;
   assign \cordic__req__payload.mode  = cordic__req__payload[0];
   assign \cordic__req__payload.a  = cordic__req__payload[26:1];
   assign \cordic__req__payload.b  = cordic__req__payload[43:27];
@@ -45906,10 +45924,10 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$5633$0 , \port$563
   assign \hi[1]  = \config [239:208];
   assign \goal[0]  = \config [271:240];
   assign \goal[1]  = \config [303:272];
-  assign \q_sample[0]  = q_sample[31:0];
-  assign \q_sample[1]  = q_sample[63:32];
-  assign \sample__payload[0]  = q_sample[31:0];
-  assign \sample__payload[1]  = q_sample[63:32];
+  assign \q__sample[0]  = q__sample[31:0];
+  assign \q__sample[1]  = q__sample[63:32];
+  assign \sample__payload[0]  = q__sample[31:0];
+  assign \sample__payload[1]  = q__sample[63:32];
   assign \node.x  = node[31:0];
   assign \node.y  = node[63:32];
   assign \node.theta  = node[79:64];
@@ -45934,15 +45952,15 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$5633$0 , \port$563
   assign \rec.state.x  = nodes__payload[34:20];
   assign \rec.state.y  = nodes__payload[49:35];
   assign \rec.state.theta  = nodes__payload[65:50];
-  assign \ins_state.x  = ins_state[31:0];
-  assign \ins_state.y  = ins_state[63:32];
-  assign \ins_state.theta  = ins_state[79:64];
-  assign \pend_state.x  = ins_state[31:0];
-  assign \pend_state.y  = ins_state[63:32];
-  assign \pend_state.theta  = ins_state[79:64];
-  assign \c_state.x  = ins_state[31:0];
-  assign \c_state.y  = ins_state[63:32];
-  assign \c_state.theta  = ins_state[79:64];
+  assign \ins__state.x  = ins__state[31:0];
+  assign \ins__state.y  = ins__state[63:32];
+  assign \ins__state.theta  = ins__state[79:64];
+  assign \pend_state.x  = ins__state[31:0];
+  assign \pend_state.y  = ins__state[63:32];
+  assign \pend_state.theta  = ins__state[79:64];
+  assign \c__state.x  = ins__state[31:0];
+  assign \c__state.y  = ins__state[63:32];
+  assign \c__state.theta  = ins__state[79:64];
   assign \p0[0]  = p0[31:0];
   assign \p0[1]  = p0[63:32];
   assign \p1[0]  = p1[31:0];
@@ -45953,19 +45971,19 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$5633$0 , \port$563
   assign \best_state.x  = best_state[31:0];
   assign \best_state.y  = best_state[63:32];
   assign \best_state.theta  = best_state[79:64];
-  assign \r_state.x  = r_state[31:0];
-  assign \r_state.y  = r_state[63:32];
-  assign \r_state.theta  = r_state[79:64];
+  assign \r__state.x  = r__state[31:0];
+  assign \r__state.y  = r__state[63:32];
+  assign \r__state.theta  = r__state[79:64];
   assign \s_sample[0]  = s_sample[31:0];
   assign \s_sample[1]  = s_sample[63:32];
   assign \s_node.x  = s_node[31:0];
   assign \s_node.y  = s_node[63:32];
   assign \s_node.theta  = s_node[79:64];
-  assign nodes__payload[65:50] = ins_state[79:64];
-  assign nodes__payload[49:35] = ins_state[46:32];
-  assign nodes__payload[34:20] = ins_state[14:0];
+  assign nodes__payload[65:50] = ins__state[79:64];
+  assign nodes__payload[49:35] = ins__state[46:32];
+  assign nodes__payload[34:20] = ins__state[14:0];
   assign nodes__payload[19:11] = parent;
-  assign nodes__payload[10:2] = c_index;
+  assign nodes__payload[10:2] = c__index;
   assign nodes__payload[1:0] = 2'h3;
   assign p1[63:32] = \new [63:32];
   assign p1[31:0] = \new [31:0];
@@ -45974,28 +45992,28 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$5633$0 , \port$563
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core3.col (rst, \port$5633$0 , \port$5637$0 , map_data, \soft , p0, p1, start, map_en, done, free, clk);
+module \rrt_axi.system.core3.col (rst, \port$5645$0 , \port$5649$0 , map__data, \soft , p0, p1, op__start, map__en, op__done, free, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$29  = 0;
   input rst;
   wire rst;
-  output [6:0] \port$5633$0 ;
-  wire [6:0] \port$5633$0 ;
-  output [6:0] \port$5637$0 ;
-  wire [6:0] \port$5637$0 ;
-  input map_data;
-  wire map_data;
+  output [6:0] \port$5645$0 ;
+  wire [6:0] \port$5645$0 ;
+  output [6:0] \port$5649$0 ;
+  wire [6:0] \port$5649$0 ;
+  input map__data;
+  wire map__data;
   input \soft ;
   wire \soft ;
   input [63:0] p0;
   wire [63:0] p0;
   input [63:0] p1;
   wire [63:0] p1;
-  input start;
-  wire start;
-  output map_en;
-  reg map_en;
-  output done;
-  reg done = 1'h0;
+  input op__start;
+  wire op__start;
+  output map__en;
+  reg map__en;
+  output op__done;
+  reg op__done = 1'h0;
   output free;
   reg free = 1'h0;
   input clk;
@@ -46122,7 +46140,6 @@ module \rrt_axi.system.core3.col (rst, \port$5633$0 , \port$5637$0 , map_data, \
   wire any_step;
   reg [9:0] b0 = 10'h000;
   reg [9:0] b1 = 10'h000;
-  reg busy;
   reg signed [8:0] c0 = 9'h000;
   wire signed [8:0] c0_0;
   wire signed [8:0] c0_1;
@@ -46138,11 +46155,12 @@ module \rrt_axi.system.core3.col (rst, \port$5633$0 , \port$5637$0 , map_data, \
   wire signed [8:0] e0_0;
   wire signed [8:0] e0_1;
   reg [1:0] fsm_state = 2'h0;
-  wire [13:0] map_addr;
+  wire [13:0] map__addr;
   reg [7:0] n0 = 8'h00;
   reg [7:0] n1 = 8'h00;
   wire signed [8:0] nc0;
   wire signed [8:0] nc1;
+  reg op__busy;
   wire signed [31:0] \p0[0] ;
   wire signed [31:0] \p0[1] ;
   wire signed [31:0] \p1[0] ;
@@ -46181,7 +46199,7 @@ module \rrt_axi.system.core3.col (rst, \port$5633$0 , \port$5637$0 , map_data, \
   assign \$28  = $signed(c1) - $signed(2'h1);
   assign \$29  = up1 ? \$27  : \$28 ;
   assign \$30  = pick1 ? \$29  : { c1[8], c1 };
-  assign \$31  = pending & map_data;
+  assign \$31  = pending & map__data;
   assign \$32  = ~ any_step;
   assign \$33  = $signed(\$26 [8:0]) >= $signed(1'h0);
   assign \$35  = $signed(\$26 [8:0]) < $signed(9'h080);
@@ -46194,8 +46212,8 @@ module \rrt_axi.system.core3.col (rst, \port$5633$0 , \port$5637$0 , map_data, \
   assign \$42  = ! fsm_state;
   assign \$43  = fsm_state == 1'h1;
   assign \$44  = fsm_state == 2'h2;
-  assign \$45  = ~ busy;
-  assign \$46  = start & \$45 ;
+  assign \$45  = ~ op__busy;
+  assign \$46  = op__start & \$45 ;
   assign \$47  = $signed(cdiff0) < $signed(1'h0);
   assign \$48  = - $signed(cdiff0);
   assign \$49  = \$47  ? \$48  : { cdiff0[9], cdiff0 };
@@ -46206,8 +46224,8 @@ module \rrt_axi.system.core3.col (rst, \port$5633$0 , \port$5637$0 , map_data, \
   assign \$54  = $signed(cdiff0) > $signed(1'h0);
   assign \$55  = 9'h100 - p0[7:0];
   assign \$56  = \$54  ? \$55  : { 2'h0, p0[7:0] };
-  assign \$57  = ~ busy;
-  assign \$58  = start & \$57 ;
+  assign \$57  = ~ op__busy;
+  assign \$58  = op__start & \$57 ;
   assign \$59  = $signed(cdiff1) < $signed(1'h0);
   assign \$60  = - $signed(cdiff1);
   assign \$61  = \$59  ? \$60  : { cdiff1[9], cdiff1 };
@@ -46229,7 +46247,7 @@ module \rrt_axi.system.core3.col (rst, \port$5633$0 , \port$5637$0 , map_data, \
   assign \$82  = step + 1'h1;
   assign \$83  = step == 3'h4;
   assign \$84  = reads + 1'h1;
-  assign \$85  = pending & map_data;
+  assign \$85  = pending & map__data;
   assign \$86  = ~ any_step;
   assign \$87  = $signed(\$26 [8:0]) >= $signed(1'h0);
   assign \$89  = $signed(\$26 [8:0]) < $signed(9'h080);
@@ -46266,7 +46284,7 @@ module \rrt_axi.system.core3.col (rst, \port$5633$0 , \port$5637$0 , map_data, \
   always @(posedge clk)
     step <= \$112 ;
   always @(posedge clk)
-    done <= \$113 ;
+    op__done <= \$113 ;
   always @(posedge clk)
     pending <= \$114 ;
   always @(posedge clk)
@@ -46279,19 +46297,19 @@ module \rrt_axi.system.core3.col (rst, \port$5633$0 , \port$5637$0 , map_data, \
     free <= \$118 ;
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$29 ) begin end
-    busy = 1'h0;
+    op__busy = 1'h0;
     casez (fsm_state)
       2'h0:
           /* empty */;
       2'h1:
-          busy = 1'h1;
+          op__busy = 1'h1;
       2'h2:
-          busy = 1'h1;
+          op__busy = 1'h1;
     endcase
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$29 ) begin end
-    map_en = 1'h0;
+    map__en = 1'h0;
     casez (fsm_state)
       2'h0:
           /* empty */;
@@ -46303,7 +46321,7 @@ module \rrt_axi.system.core3.col (rst, \port$5633$0 , \port$5637$0 , map_data, \
           end else if (\$32 ) begin
           end else if (\$41 ) begin
           end else begin
-            map_en = 1'h1;
+            map__en = 1'h1;
           end
     endcase
   end
@@ -46510,7 +46528,7 @@ module \rrt_axi.system.core3.col (rst, \port$5633$0 , \port$5637$0 , map_data, \
     \$112  = step;
     casez (fsm_state)
       2'h0:
-          if (start) begin
+          if (op__start) begin
             \$112  = 3'h0;
           end
       2'h1:
@@ -46525,10 +46543,10 @@ module \rrt_axi.system.core3.col (rst, \port$5633$0 , \port$5637$0 , map_data, \
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$29 ) begin end
-    \$113  = done;
+    \$113  = op__done;
     casez (fsm_state)
       2'h0:
-          if (start) begin
+          if (op__start) begin
             \$113  = 1'h0;
           end
       2'h1:
@@ -46554,7 +46572,7 @@ module \rrt_axi.system.core3.col (rst, \port$5633$0 , \port$5637$0 , map_data, \
     \$114  = pending;
     casez (fsm_state)
       2'h0:
-          if (start) begin
+          if (op__start) begin
             \$114  = 1'h0;
           end
       2'h1:
@@ -46583,7 +46601,7 @@ module \rrt_axi.system.core3.col (rst, \port$5633$0 , \port$5637$0 , map_data, \
     \$115  = E01;
     casez (fsm_state)
       2'h0:
-          if (start) begin
+          if (op__start) begin
             \$115  = 26'h0000000;
           end
       2'h1:
@@ -46614,7 +46632,7 @@ module \rrt_axi.system.core3.col (rst, \port$5633$0 , \port$5637$0 , map_data, \
     \$116  = fsm_state;
     casez (fsm_state)
       2'h0:
-          if (start) begin
+          if (op__start) begin
             \$116  = 2'h1;
           end
       2'h1:
@@ -46689,9 +46707,9 @@ module \rrt_axi.system.core3.col (rst, \port$5633$0 , \port$5637$0 , map_data, \
   assign diff1 = \$6 [15:0];
   assign nc0 = \$26 [8:0];
   assign nc1 = \$30 [8:0];
-  assign map_addr = { \$30 [6:0], \$26 [6:0] };
-  assign \port$5633$0  = \$26 [6:0];
-  assign \port$5637$0  = \$30 [6:0];
+  assign map__addr = { \$30 [6:0], \$26 [6:0] };
+  assign \port$5645$0  = \$26 [6:0];
+  assign \port$5649$0  = \$30 [6:0];
   assign \p0[0]  = p0[31:0];
   assign \p0[1]  = p0[63:32];
   assign \p1[0]  = p1[31:0];
@@ -46718,7 +46736,7 @@ module \rrt_axi.system.core3.col (rst, \port$5633$0 , \port$5637$0 , map_data, \
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core3.ext (rst, cordic__req__ready, cordic__resp__valid, \soft , \port$6456$320 , init, start, sample, node, ready, cordic__req__valid, cordic__req__payload, done, \new , cordic__resp__payload, clk);
+module \rrt_axi.system.core3.ext (rst, cordic__req__ready, cordic__resp__valid, \soft , \port$6468$320 , init, op__start, sample, node, ready, cordic__req__valid, cordic__req__payload, op__done, \new , cordic__resp__payload, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$30  = 0;
   input rst;
   wire rst;
@@ -46728,12 +46746,12 @@ module \rrt_axi.system.core3.ext (rst, cordic__req__ready, cordic__resp__valid, 
   wire cordic__resp__valid;
   input \soft ;
   wire \soft ;
-  input [47:0] \port$6456$320 ;
-  wire [47:0] \port$6456$320 ;
+  input [47:0] \port$6468$320 ;
+  wire [47:0] \port$6468$320 ;
   input init;
   wire init;
-  input start;
-  wire start;
+  input op__start;
+  wire op__start;
   input [63:0] sample;
   wire [63:0] sample;
   input [79:0] node;
@@ -46744,8 +46762,8 @@ module \rrt_axi.system.core3.ext (rst, cordic__req__ready, cordic__resp__valid, 
   reg cordic__req__valid;
   output [43:0] cordic__req__payload;
   reg [43:0] cordic__req__payload;
-  output done;
-  reg done = 1'h0;
+  output op__done;
+  reg op__done = 1'h0;
   output [79:0] \new ;
   reg [79:0] \new  = 80'h00000000000000000000;
   input [55:0] cordic__resp__payload;
@@ -46761,76 +46779,78 @@ module \rrt_axi.system.core3.ext (rst, cordic__req__ready, cordic__resp__valid, 
   wire \$15 ;
   wire \$16 ;
   wire \$17 ;
-  wire [31:0] \$18 ;
-  wire [31:0] \$19 ;
+  wire \$18 ;
+  wire \$19 ;
   wire \$2 ;
-  wire [16:0] \$20 ;
-  wire \$21 ;
+  wire [31:0] \$20 ;
+  wire [31:0] \$21 ;
   wire [16:0] \$22 ;
-  wire [17:0] \$23 ;
+  wire \$23 ;
   wire [16:0] \$24 ;
-  wire \$25 ;
+  wire [17:0] \$25 ;
   wire [16:0] \$26 ;
-  wire [17:0] \$27 ;
+  wire \$27 ;
   wire [16:0] \$28 ;
   wire [17:0] \$29 ;
   wire \$3 ;
-  wire [17:0] \$30 ;
-  wire \$31 ;
-  wire [16:0] \$32 ;
+  wire [16:0] \$30 ;
+  wire [17:0] \$31 ;
+  wire [17:0] \$32 ;
   wire \$33 ;
   wire [16:0] \$34 ;
-  wire [16:0] \$35 ;
+  wire \$35 ;
   wire [16:0] \$36 ;
-  wire [17:0] \$37 ;
-  wire \$38 ;
-  wire \$39 ;
+  wire [16:0] \$37 ;
+  wire [16:0] \$38 ;
+  wire [17:0] \$39 ;
   wire [17:0] \$4 ;
-  wire [16:0] \$40 ;
+  wire \$40 ;
   wire \$41 ;
   wire [16:0] \$42 ;
-  wire [16:0] \$43 ;
+  wire \$43 ;
   wire [16:0] \$44 ;
-  wire [17:0] \$45 ;
-  wire [18:0] \$46 ;
-  wire \$47 ;
-  wire [16:0] \$48 ;
+  wire [16:0] \$45 ;
+  wire [16:0] \$46 ;
+  wire [17:0] \$47 ;
+  wire [18:0] \$48 ;
   wire \$49 ;
   wire [17:0] \$5 ;
   wire [16:0] \$50 ;
-  wire [16:0] \$51 ;
+  wire \$51 ;
   wire [16:0] \$52 ;
-  wire [17:0] \$53 ;
-  wire \$54 ;
-  wire \$55 ;
-  wire [16:0] \$56 ;
+  wire [16:0] \$53 ;
+  wire [16:0] \$54 ;
+  wire [17:0] \$55 ;
+  wire \$56 ;
   wire \$57 ;
   wire [16:0] \$58 ;
-  wire [16:0] \$59 ;
+  wire \$59 ;
   wire [17:0] \$6 ;
   wire [16:0] \$60 ;
-  wire [17:0] \$61 ;
-  wire [18:0] \$62 ;
-  wire \$63 ;
-  wire [16:0] \$64 ;
+  wire [16:0] \$61 ;
+  wire [16:0] \$62 ;
+  wire [17:0] \$63 ;
+  wire [18:0] \$64 ;
   wire \$65 ;
   wire [16:0] \$66 ;
-  wire [16:0] \$67 ;
+  wire \$67 ;
   wire [16:0] \$68 ;
-  wire [17:0] \$69 ;
+  wire [16:0] \$69 ;
   wire [17:0] \$7 ;
-  wire [18:0] \$70 ;
-  wire [18:0] \$71 ;
-  reg \$72 ;
-  reg [2:0] \$73 ;
+  wire [16:0] \$70 ;
+  wire [17:0] \$71 ;
+  wire [18:0] \$72 ;
+  wire [18:0] \$73 ;
   reg \$74 ;
-  reg [25:0] \$75 ;
-  reg [15:0] \$76 ;
-  reg [15:0] \$77 ;
-  reg [79:0] \$78 ;
-  wire [13:0] \$79 ;
+  reg [2:0] \$75 ;
+  reg \$76 ;
+  reg [25:0] \$77 ;
+  reg [15:0] \$78 ;
+  reg [15:0] \$79 ;
   wire [20:0] \$8 ;
-  wire [16:0] \$80 ;
+  reg [79:0] \$80 ;
+  wire [13:0] \$81 ;
+  wire [16:0] \$82 ;
   wire [20:0] \$9 ;
   wire [13:0] a;
   wire [16:0] b;
@@ -46844,7 +46864,6 @@ module \rrt_axi.system.core3.ext (rst, cordic__req__ready, cordic__resp__valid, 
   reg signed [16:0] \d_x$15 ;
   reg signed [16:0] d_y;
   reg signed [16:0] \d_y$16 ;
-  wire \done$27 ;
   reg signed [15:0] dth = 16'h0000;
   reg [2:0] fsm_state = 3'h0;
   reg initialised = 1'h0;
@@ -46857,106 +46876,111 @@ module \rrt_axi.system.core3.ext (rst, cordic__req__ready, cordic__resp__valid, 
   wire signed [15:0] \node.theta ;
   wire signed [31:0] \node.x ;
   wire signed [31:0] \node.y ;
+  wire op__busy;
+  wire \op__done$28 ;
+  reg \op__start$8 ;
   wire [30:0] p;
   reg signed [15:0] psi = 16'h0000;
   wire signed [31:0] \sample[0] ;
   wire signed [31:0] \sample[1] ;
-  reg \start$8 ;
   wire signed [31:0] step;
   reg signed [25:0] x0 = 26'h0000000;
-  assign \$20  = $signed(cordic__resp__payload[15:0]) - $signed(node[79:64]);
-  assign \$21  = $signed(\$20 ) > $signed(16'h6488);
+  assign \$17  = fsm_state == 3'h5;
+  assign \$18  = fsm_state == 3'h6;
+  assign \$19  = op__start & initialised;
+  assign \$20  = { \$82 , \$81  } + 10'h200;
   assign \$22  = $signed(cordic__resp__payload[15:0]) - $signed(node[79:64]);
-  assign \$23  = $signed(\$22 ) - $signed(17'h0c910);
+  assign \$23  = $signed(\$22 ) > $signed(16'h6488);
   assign \$24  = $signed(cordic__resp__payload[15:0]) - $signed(node[79:64]);
-  assign \$25  = $signed(\$24 ) < $signed(16'h9b78);
+  assign \$25  = $signed(\$24 ) - $signed(17'h0c910);
   assign \$26  = $signed(cordic__resp__payload[15:0]) - $signed(node[79:64]);
-  assign \$27  = $signed(\$26 ) + $signed(17'h0c910);
+  assign \$27  = $signed(\$26 ) < $signed(16'h9b78);
   assign \$28  = $signed(cordic__resp__payload[15:0]) - $signed(node[79:64]);
-  assign \$29  = \$25  ? \$27  : { \$28 [16], \$28  };
-  assign \$30  = \$21  ? \$23  : \$29 ;
-  assign \$31  = $signed(dth) > $signed(\port$6456$320 [47:32]);
-  assign \$32  = - $signed(\port$6456$320 [47:32]);
-  assign \$33  = $signed(dth) < $signed(\$32 );
-  assign \$34  = - $signed(\port$6456$320 [47:32]);
-  assign \$35  = \$33  ? \$34  : { dth[15], dth };
-  assign \$36  = \$31  ? { \port$6456$320 [47], \port$6456$320 [47:32] } : \$35 ;
-  assign \$37  = $signed(node[79:64]) + $signed(\$36 );
-  assign \$38  = $signed(\$37 ) > $signed(16'h6488);
-  assign \$39  = $signed(dth) > $signed(\port$6456$320 [47:32]);
-  assign \$40  = - $signed(\port$6456$320 [47:32]);
-  assign \$41  = $signed(dth) < $signed(\$40 );
-  assign \$42  = - $signed(\port$6456$320 [47:32]);
-  assign \$43  = \$41  ? \$42  : { dth[15], dth };
-  assign \$44  = \$39  ? { \port$6456$320 [47], \port$6456$320 [47:32] } : \$43 ;
-  assign \$45  = $signed(node[79:64]) + $signed(\$44 );
-  assign \$46  = $signed(\$45 ) - $signed(17'h0c910);
-  assign \$47  = $signed(dth) > $signed(\port$6456$320 [47:32]);
-  assign \$48  = - $signed(\port$6456$320 [47:32]);
-  assign \$49  = $signed(dth) < $signed(\$48 );
-  assign \$50  = - $signed(\port$6456$320 [47:32]);
-  assign \$51  = \$49  ? \$50  : { dth[15], dth };
-  assign \$52  = \$47  ? { \port$6456$320 [47], \port$6456$320 [47:32] } : \$51 ;
-  assign \$53  = $signed(node[79:64]) + $signed(\$52 );
-  assign \$54  = $signed(\$53 ) < $signed(16'h9b78);
-  assign \$55  = $signed(dth) > $signed(\port$6456$320 [47:32]);
-  assign \$56  = - $signed(\port$6456$320 [47:32]);
-  assign \$57  = $signed(dth) < $signed(\$56 );
-  assign \$58  = - $signed(\port$6456$320 [47:32]);
-  assign \$59  = \$57  ? \$58  : { dth[15], dth };
-  assign \$60  = \$55  ? { \port$6456$320 [47], \port$6456$320 [47:32] } : \$59 ;
-  assign \$61  = $signed(node[79:64]) + $signed(\$60 );
-  assign \$62  = $signed(\$61 ) + $signed(17'h0c910);
-  assign \$63  = $signed(dth) > $signed(\port$6456$320 [47:32]);
-  assign \$64  = - $signed(\port$6456$320 [47:32]);
-  assign \$65  = $signed(dth) < $signed(\$64 );
-  assign \$66  = - $signed(\port$6456$320 [47:32]);
-  assign \$67  = \$65  ? \$66  : { dth[15], dth };
-  assign \$68  = \$63  ? { \port$6456$320 [47], \port$6456$320 [47:32] } : \$67 ;
-  assign \$69  = $signed(node[79:64]) + $signed(\$68 );
-  assign \$70  = \$54  ? \$62  : { \$69 [17], \$69  };
-  assign \$71  = \$38  ? \$46  : \$70 ;
+  assign \$29  = $signed(\$28 ) + $signed(17'h0c910);
+  assign \$30  = $signed(cordic__resp__payload[15:0]) - $signed(node[79:64]);
+  assign \$31  = \$27  ? \$29  : { \$30 [16], \$30  };
+  assign \$32  = \$23  ? \$25  : \$31 ;
+  assign \$33  = $signed(dth) > $signed(\port$6468$320 [47:32]);
+  assign \$34  = - $signed(\port$6468$320 [47:32]);
+  assign \$35  = $signed(dth) < $signed(\$34 );
+  assign \$36  = - $signed(\port$6468$320 [47:32]);
+  assign \$37  = \$35  ? \$36  : { dth[15], dth };
+  assign \$38  = \$33  ? { \port$6468$320 [47], \port$6468$320 [47:32] } : \$37 ;
+  assign \$39  = $signed(node[79:64]) + $signed(\$38 );
+  assign \$40  = $signed(\$39 ) > $signed(16'h6488);
+  assign \$41  = $signed(dth) > $signed(\port$6468$320 [47:32]);
+  assign \$42  = - $signed(\port$6468$320 [47:32]);
+  assign \$43  = $signed(dth) < $signed(\$42 );
+  assign \$44  = - $signed(\port$6468$320 [47:32]);
+  assign \$45  = \$43  ? \$44  : { dth[15], dth };
+  assign \$46  = \$41  ? { \port$6468$320 [47], \port$6468$320 [47:32] } : \$45 ;
+  assign \$47  = $signed(node[79:64]) + $signed(\$46 );
+  assign \$48  = $signed(\$47 ) - $signed(17'h0c910);
+  assign \$49  = $signed(dth) > $signed(\port$6468$320 [47:32]);
+  assign \$50  = - $signed(\port$6468$320 [47:32]);
+  assign \$51  = $signed(dth) < $signed(\$50 );
+  assign \$52  = - $signed(\port$6468$320 [47:32]);
+  assign \$53  = \$51  ? \$52  : { dth[15], dth };
+  assign \$54  = \$49  ? { \port$6468$320 [47], \port$6468$320 [47:32] } : \$53 ;
+  assign \$55  = $signed(node[79:64]) + $signed(\$54 );
+  assign \$56  = $signed(\$55 ) < $signed(16'h9b78);
+  assign \$57  = $signed(dth) > $signed(\port$6468$320 [47:32]);
+  assign \$58  = - $signed(\port$6468$320 [47:32]);
+  assign \$59  = $signed(dth) < $signed(\$58 );
+  assign \$60  = - $signed(\port$6468$320 [47:32]);
+  assign \$61  = \$59  ? \$60  : { dth[15], dth };
+  assign \$62  = \$57  ? { \port$6468$320 [47], \port$6468$320 [47:32] } : \$61 ;
+  assign \$63  = $signed(node[79:64]) + $signed(\$62 );
+  assign \$64  = $signed(\$63 ) + $signed(17'h0c910);
+  assign \$65  = $signed(dth) > $signed(\port$6468$320 [47:32]);
+  assign \$66  = - $signed(\port$6468$320 [47:32]);
+  assign \$67  = $signed(dth) < $signed(\$66 );
+  assign \$68  = - $signed(\port$6468$320 [47:32]);
+  assign \$69  = \$67  ? \$68  : { dth[15], dth };
+  assign \$70  = \$65  ? { \port$6468$320 [47], \port$6468$320 [47:32] } : \$69 ;
+  assign \$71  = $signed(node[79:64]) + $signed(\$70 );
+  assign \$72  = \$56  ? \$64  : { \$71 [17], \$71  };
+  assign \$73  = \$40  ? \$48  : \$72 ;
   always @(posedge clk)
-    initialised <= \$72 ;
+    initialised <= \$74 ;
   always @(posedge clk)
-    fsm_state <= \$73 ;
+    fsm_state <= \$75 ;
   always @(posedge clk)
-    done <= \$74 ;
+    op__done <= \$76 ;
   always @(posedge clk)
-    x0 <= \$75 ;
+    x0 <= \$77 ;
   always @(posedge clk)
-    dth <= \$76 ;
+    dth <= \$78 ;
   always @(posedge clk)
-    psi <= \$77 ;
+    psi <= \$79 ;
   always @(posedge clk)
-    \new  <= \$78 ;
+    \new  <= \$80 ;
   assign \$1  = ~ init;
   assign \$2  = initialised & \$1 ;
-  assign \$3  = start & initialised;
+  assign \$3  = op__start & initialised;
   assign \$4  = sample[16:0] - node[16:0];
   assign \$5  = sample[48:32] - node[48:32];
   assign \$6  = sample[16:0] - node[16:0];
   assign \$7  = sample[48:32] - node[48:32];
   assign \$8  = $signed({ 1'h0, node[17:0] }) + $signed(cordic__resp__payload[35:16]);
   assign \$9  = $signed({ 1'h0, node[49:32] }) + $signed(cordic__resp__payload[55:36]);
-  assign \$10  = ! fsm_state;
-  assign \$11  = fsm_state == 1'h1;
-  assign \$12  = fsm_state == 2'h2;
-  assign \$13  = fsm_state == 2'h3;
-  assign \$14  = fsm_state == 3'h4;
-  assign \$15  = fsm_state == 3'h5;
-  assign \$16  = fsm_state == 3'h6;
-  assign \$17  = start & initialised;
-  assign \$18  = { \$80 , \$79  } + 10'h200;
+  assign \$10  = ~ \$12 ;
+  assign \$11  = ~ \$13 ;
+  assign op__busy = \$10  & \$11 ;
+  assign \$12  = ! fsm_state;
+  assign \$13  = fsm_state == 1'h1;
+  assign \$14  = fsm_state == 2'h2;
+  assign \$15  = fsm_state == 2'h3;
+  assign \$16  = fsm_state == 3'h4;
   \rrt_axi.system.core3.ext.pre  pre (
-    .a(\$79 ),
-    .\a$11 (\port$6456$320 [13:0]),
+    .a(\$81 ),
+    .\a$11 (\port$6468$320 [13:0]),
     .clk(clk),
-    .done(\done$27 ),
-    .\port$8069$0 (\$80 ),
+    .op__done(\op__done$28 ),
+    .op__start(\op__start$8 ),
+    .\port$8081$0 (\$82 ),
     .rst(rst),
-    .\soft (\soft ),
-    .start(\start$8 )
+    .\soft (\soft )
   );
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
@@ -46968,11 +46992,11 @@ module \rrt_axi.system.core3.ext (rst, cordic__req__ready, cordic__resp__valid, 
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
-    \start$8  = 1'h0;
+    \op__start$8  = 1'h0;
     casez (fsm_state)
       3'h0:
           if (init) begin
-            \start$8  = 1'h1;
+            \op__start$8  = 1'h1;
           end
     endcase
   end
@@ -47116,90 +47140,16 @@ module \rrt_axi.system.core3.ext (rst, cordic__req__ready, cordic__resp__valid, 
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
-    \$72  = initialised;
+    \$74  = initialised;
     casez (fsm_state)
       3'h0:
           if (init) begin
-            \$72  = 1'h0;
-          end
-      3'h2:
-          /* empty */;
-      3'h1:
-          if (\done$27 ) begin
-            \$72  = 1'h1;
-          end
-    endcase
-    if (\soft ) begin
-      \$72  = 1'h0;
-    end
-    if (rst) begin
-      \$72  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
-    \$73  = fsm_state;
-    casez (fsm_state)
-      3'h0:
-          if (init) begin
-            \$73  = 3'h1;
-          end else if (\$17 ) begin
-            \$73  = 3'h2;
-            if (cordic__req__ready) begin
-              \$73  = 3'h3;
-            end
-          end
-      3'h2:
-          if (cordic__req__ready) begin
-            \$73  = 3'h3;
-          end
-      3'h1:
-          if (\done$27 ) begin
-            \$73  = 3'h0;
-          end
-      3'h3:
-          if (cordic__resp__valid) begin
-            \$73  = 3'h4;
-          end
-      3'h4:
-          \$73  = 3'h5;
-      3'h5:
-          if (cordic__req__ready) begin
-            \$73  = 3'h6;
-          end
-      3'h6:
-          if (cordic__resp__valid) begin
-            \$73  = 3'h0;
-          end
-    endcase
-    if (\soft ) begin
-      \$73  = 3'h0;
-    end
-    if (rst) begin
-      \$73  = 3'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
-    \$74  = done;
-    casez (fsm_state)
-      3'h0:
-          if (init) begin
-          end else if (\$17 ) begin
             \$74  = 1'h0;
           end
       3'h2:
           /* empty */;
       3'h1:
-          /* empty */;
-      3'h3:
-          /* empty */;
-      3'h4:
-          /* empty */;
-      3'h5:
-          /* empty */;
-      3'h6:
-          if (cordic__resp__valid) begin
+          if (\op__done$28 ) begin
             \$74  = 1'h1;
           end
     endcase
@@ -47212,27 +47162,101 @@ module \rrt_axi.system.core3.ext (rst, cordic__req__ready, cordic__resp__valid, 
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
-    \$75  = x0;
+    \$75  = fsm_state;
+    casez (fsm_state)
+      3'h0:
+          if (init) begin
+            \$75  = 3'h1;
+          end else if (\$19 ) begin
+            \$75  = 3'h2;
+            if (cordic__req__ready) begin
+              \$75  = 3'h3;
+            end
+          end
+      3'h2:
+          if (cordic__req__ready) begin
+            \$75  = 3'h3;
+          end
+      3'h1:
+          if (\op__done$28 ) begin
+            \$75  = 3'h0;
+          end
+      3'h3:
+          if (cordic__resp__valid) begin
+            \$75  = 3'h4;
+          end
+      3'h4:
+          \$75  = 3'h5;
+      3'h5:
+          if (cordic__req__ready) begin
+            \$75  = 3'h6;
+          end
+      3'h6:
+          if (cordic__resp__valid) begin
+            \$75  = 3'h0;
+          end
+    endcase
+    if (\soft ) begin
+      \$75  = 3'h0;
+    end
+    if (rst) begin
+      \$75  = 3'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
+    \$76  = op__done;
+    casez (fsm_state)
+      3'h0:
+          if (init) begin
+          end else if (\$19 ) begin
+            \$76  = 1'h0;
+          end
+      3'h2:
+          /* empty */;
+      3'h1:
+          /* empty */;
+      3'h3:
+          /* empty */;
+      3'h4:
+          /* empty */;
+      3'h5:
+          /* empty */;
+      3'h6:
+          if (cordic__resp__valid) begin
+            \$76  = 1'h1;
+          end
+    endcase
+    if (\soft ) begin
+      \$76  = 1'h0;
+    end
+    if (rst) begin
+      \$76  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
+    \$77  = x0;
     casez (fsm_state)
       3'h0:
           /* empty */;
       3'h2:
           /* empty */;
       3'h1:
-          if (\done$27 ) begin
-            \$75  = \$19 [25:0];
+          if (\op__done$28 ) begin
+            \$77  = \$21 [25:0];
           end
     endcase
     if (\soft ) begin
-      \$75  = 26'h0000000;
+      \$77  = 26'h0000000;
     end
     if (rst) begin
-      \$75  = 26'h0000000;
+      \$77  = 26'h0000000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
-    \$76  = dth;
+    \$78  = dth;
     casez (fsm_state)
       3'h0:
           /* empty */;
@@ -47242,19 +47266,19 @@ module \rrt_axi.system.core3.ext (rst, cordic__req__ready, cordic__resp__valid, 
           /* empty */;
       3'h3:
           if (cordic__resp__valid) begin
-            \$76  = \$30 [15:0];
+            \$78  = \$32 [15:0];
           end
     endcase
     if (\soft ) begin
-      \$76  = 16'h0000;
+      \$78  = 16'h0000;
     end
     if (rst) begin
-      \$76  = 16'h0000;
+      \$78  = 16'h0000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
-    \$77  = psi;
+    \$79  = psi;
     casez (fsm_state)
       3'h0:
           /* empty */;
@@ -47265,18 +47289,18 @@ module \rrt_axi.system.core3.ext (rst, cordic__req__ready, cordic__resp__valid, 
       3'h3:
           /* empty */;
       3'h4:
-          \$77  = \$71 [15:0];
+          \$79  = \$73 [15:0];
     endcase
     if (\soft ) begin
-      \$77  = 16'h0000;
+      \$79  = 16'h0000;
     end
     if (rst) begin
-      \$77  = 16'h0000;
+      \$79  = 16'h0000;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$30 ) begin end
-    \$78  = \new ;
+    \$80  = \new ;
     casez (fsm_state)
       3'h0:
           /* empty */;
@@ -47292,23 +47316,23 @@ module \rrt_axi.system.core3.ext (rst, cordic__req__ready, cordic__resp__valid, 
           /* empty */;
       3'h6:
           if (cordic__resp__valid) begin
-            \$78 [31:0] = { new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x };
-            \$78 [63:32] = { new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y };
-            \$78 [79:64] = psi;
+            \$80 [31:0] = { new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x[17], new_x };
+            \$80 [63:32] = { new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y[17], new_y };
+            \$80 [79:64] = psi;
           end
     endcase
     if (\soft ) begin
-      \$78  = 80'h00000000000000000000;
+      \$80  = 80'h00000000000000000000;
     end
     if (rst) begin
-      \$78  = 80'h00000000000000000000;
+      \$80  = 80'h00000000000000000000;
     end
   end
-  assign a = \port$6456$320 [13:0];
-  assign step = \port$6456$320 [31:0];
+  assign a = \port$6468$320 [13:0];
+  assign step = \port$6468$320 [31:0];
   assign b = 17'h136ea;
-  assign p = { \$80 , \$79  };
-  assign max_turn = \port$6456$320 [47:32];
+  assign p = { \$82 , \$81  };
+  assign max_turn = \port$6468$320 [47:32];
   assign \sample[0]  = sample[31:0];
   assign \sample[1]  = sample[63:32];
   assign \node.x  = node[31:0];
@@ -47323,11 +47347,11 @@ module \rrt_axi.system.core3.ext (rst, cordic__req__ready, cordic__resp__valid, 
   assign \new.x  = \new [31:0];
   assign \new.y  = \new [63:32];
   assign \new.theta  = \new [79:64];
-  assign \$19  = { 10'h000, \$18 [31:10] };
+  assign \$21  = { 10'h000, \$20 [31:10] };
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core3.ext.pre (rst, \soft , \a$11 , start, a, \port$8069$0 , done, clk);
+module \rrt_axi.system.core3.ext.pre (rst, \soft , \a$11 , op__start, a, \port$8081$0 , op__done, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$31  = 0;
   input rst;
   wire rst;
@@ -47335,14 +47359,14 @@ module \rrt_axi.system.core3.ext.pre (rst, \soft , \a$11 , start, a, \port$8069$
   wire \soft ;
   input [13:0] \a$11 ;
   wire [13:0] \a$11 ;
-  input start;
-  wire start;
+  input op__start;
+  wire op__start;
   output [13:0] a;
   reg [13:0] a = 14'h0000;
-  output [16:0] \port$8069$0 ;
-  wire [16:0] \port$8069$0 ;
-  output done;
-  reg done = 1'h0;
+  output [16:0] \port$8081$0 ;
+  wire [16:0] \port$8081$0 ;
+  output op__done;
+  reg op__done = 1'h0;
   input clk;
   wire clk;
   wire [17:0] \$1 ;
@@ -47367,9 +47391,9 @@ module \rrt_axi.system.core3.ext.pre (rst, \soft , \a$11 , start, a, \port$8069$
   wire [16:0] b;
   reg [16:0] b1 = 17'h00000;
   reg [18:0] b3 = 19'h00000;
-  reg busy;
   reg [2:0] count = 3'h0;
   reg fsm_state = 1'h0;
+  reg op__busy;
   wire [30:0] p;
   wire [19:0] total;
   assign \$2  = a[0] ? b3 : { 1'h0, \$1  };
@@ -47390,18 +47414,18 @@ module \rrt_axi.system.core3.ext.pre (rst, \soft , \a$11 , start, a, \port$8069$
   always @(posedge clk)
     count <= \$16 ;
   always @(posedge clk)
-    done <= \$17 ;
+    op__done <= \$17 ;
   always @(posedge clk)
     fsm_state <= \$18 ;
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
-    busy = 1'h0;
+    op__busy = 1'h0;
     (* full_case = 1 *)
     casez (fsm_state)
       1'h0:
           /* empty */;
       1'h1:
-          busy = 1'h1;
+          op__busy = 1'h1;
     endcase
   end
   always @* begin
@@ -47410,7 +47434,7 @@ module \rrt_axi.system.core3.ext.pre (rst, \soft , \a$11 , start, a, \port$8069$
     (* full_case = 1 *)
     casez (fsm_state)
       1'h0:
-          if (start) begin
+          if (op__start) begin
             \$12  = \a$11 ;
           end
       1'h1:
@@ -47428,7 +47452,7 @@ module \rrt_axi.system.core3.ext.pre (rst, \soft , \a$11 , start, a, \port$8069$
     \$13  = b1;
     casez (fsm_state)
       1'h0:
-          if (start) begin
+          if (op__start) begin
             \$13  = 17'h136ea;
           end
     endcase
@@ -47444,7 +47468,7 @@ module \rrt_axi.system.core3.ext.pre (rst, \soft , \a$11 , start, a, \port$8069$
     \$14  = b3;
     casez (fsm_state)
       1'h0:
-          if (start) begin
+          if (op__start) begin
             \$14  = \$8 ;
           end
     endcase
@@ -47461,7 +47485,7 @@ module \rrt_axi.system.core3.ext.pre (rst, \soft , \a$11 , start, a, \port$8069$
     (* full_case = 1 *)
     casez (fsm_state)
       1'h0:
-          if (start) begin
+          if (op__start) begin
             \$15  = 19'h00000;
           end
       1'h1:
@@ -47480,7 +47504,7 @@ module \rrt_axi.system.core3.ext.pre (rst, \soft , \a$11 , start, a, \port$8069$
     (* full_case = 1 *)
     casez (fsm_state)
       1'h0:
-          if (start) begin
+          if (op__start) begin
             \$16  = 3'h0;
           end
       1'h1:
@@ -47495,11 +47519,11 @@ module \rrt_axi.system.core3.ext.pre (rst, \soft , \a$11 , start, a, \port$8069$
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$31 ) begin end
-    \$17  = done;
+    \$17  = op__done;
     (* full_case = 1 *)
     casez (fsm_state)
       1'h0:
-          if (start) begin
+          if (op__start) begin
             \$17  = 1'h0;
           end
       1'h1:
@@ -47520,7 +47544,7 @@ module \rrt_axi.system.core3.ext.pre (rst, \soft , \a$11 , start, a, \port$8069$
     (* full_case = 1 *)
     casez (fsm_state)
       1'h0:
-          if (start) begin
+          if (op__start) begin
             \$18  = 1'h1;
           end
       1'h1:
@@ -47537,7 +47561,7 @@ module \rrt_axi.system.core3.ext.pre (rst, \soft , \a$11 , start, a, \port$8069$
   end
   assign p = { acc[16:0], a };
   assign b = 17'h136ea;
-  assign \port$8069$0  = acc[16:0];
+  assign \port$8081$0  = acc[16:0];
   assign \$1  = { b1, 1'h0 };
   assign \$6  = fsm_state;
   assign \$7  = 18'h26dd4;
@@ -47546,7 +47570,7 @@ module \rrt_axi.system.core3.ext.pre (rst, \soft , \a$11 , start, a, \port$8069$
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core3.sampler (rst, \soft , seed, \port$6456$112 , sample__ready, load, sample__payload, sample__valid, clk);
+module \rrt_axi.system.core3.sampler (rst, \soft , seed, \port$6468$112 , sample__ready, load, sample__payload, sample__valid, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$32  = 0;
   input rst;
   wire rst;
@@ -47554,8 +47578,8 @@ module \rrt_axi.system.core3.sampler (rst, \soft , seed, \port$6456$112 , sample
   wire \soft ;
   input [31:0] seed;
   wire [31:0] seed;
-  input [207:0] \port$6456$112 ;
-  wire [207:0] \port$6456$112 ;
+  input [207:0] \port$6468$112 ;
+  wire [207:0] \port$6468$112 ;
   input sample__ready;
   wire sample__ready;
   input load;
@@ -47625,7 +47649,6 @@ module \rrt_axi.system.core3.sampler (rst, \soft , seed, \port$6456$112 , sample
   wire [17:0] b;
   reg [14:0] coord0 = 15'h0000;
   reg [14:0] coord1 = 15'h0000;
-  wire done;
   reg [2:0] fsm_state = 3'h0;
   wire [63:0] goal;
   wire signed [31:0] \goal[0] ;
@@ -47655,20 +47678,21 @@ module \rrt_axi.system.core3.sampler (rst, \soft , seed, \port$6456$112 , sample
   wire [63:0] \lo$19 ;
   wire signed [31:0] \lo$19[0] ;
   wire signed [31:0] \lo$19[1] ;
+  wire op__done;
+  reg op__start;
   wire [33:0] p;
   wire signed [31:0] \sample__payload[0] ;
   wire signed [31:0] \sample__payload[1] ;
   wire [17:0] span;
-  reg start;
   reg [31:0] state = 32'd0;
   reg [15:0] u = 16'h0000;
   wire use_goal;
   assign \$32  = lfsr_step14[0] ? 32'd2149580803 : 32'd0;
   assign lfsr_step15 = \$31  ^ \$32 ;
   assign \$33  = hi - lo;
-  assign use_goal = u < \port$6456$112 [207:192];
-  assign \$34  = use_goal ? \port$6456$112 [142:128] : coord0;
-  assign \$35  = use_goal ? \port$6456$112 [174:160] : coord1;
+  assign use_goal = u < \port$6468$112 [207:192];
+  assign \$34  = use_goal ? \port$6468$112 [142:128] : coord0;
+  assign \$35  = use_goal ? \port$6468$112 [174:160] : coord1;
   assign \$36  = ! fsm_state;
   assign \$37  = fsm_state == 1'h1;
   assign \$38  = fsm_state == 2'h2;
@@ -47722,37 +47746,37 @@ module \rrt_axi.system.core3.sampler (rst, \soft , seed, \port$6456$112 , sample
   \rrt_axi.system.core3.sampler.mul  mul (
     .a(\$53 ),
     .clk(clk),
-    .done(done),
-    .\port$4730$0 (lfsr_step0[0]),
-    .\port$4733$0 (lfsr_step1[0]),
-    .\port$4736$0 (lfsr_step2[0]),
-    .\port$4739$0 (lfsr_step3[0]),
-    .\port$4742$0 (lfsr_step4[0]),
-    .\port$4745$0 (lfsr_step5[0]),
-    .\port$4748$0 (lfsr_step6[0]),
-    .\port$4751$0 (lfsr_step7[0]),
-    .\port$4754$0 (lfsr_step8[0]),
-    .\port$4757$0 (lfsr_step9[0]),
-    .\port$4760$0 (lfsr_step10[0]),
-    .\port$4763$0 (lfsr_step11[0]),
-    .\port$4766$0 (lfsr_step12[0]),
-    .\port$4769$0 (lfsr_step13[0]),
-    .\port$4772$0 (lfsr_step14[0]),
-    .\port$4779$0 (\$33 ),
-    .\port$7794$0 (state[0]),
-    .\port$7815$0 (\$54 ),
+    .op__done(op__done),
+    .op__start(op__start),
+    .\port$4739$0 (lfsr_step0[0]),
+    .\port$4742$0 (lfsr_step1[0]),
+    .\port$4745$0 (lfsr_step2[0]),
+    .\port$4748$0 (lfsr_step3[0]),
+    .\port$4751$0 (lfsr_step4[0]),
+    .\port$4754$0 (lfsr_step5[0]),
+    .\port$4757$0 (lfsr_step6[0]),
+    .\port$4760$0 (lfsr_step7[0]),
+    .\port$4763$0 (lfsr_step8[0]),
+    .\port$4766$0 (lfsr_step9[0]),
+    .\port$4769$0 (lfsr_step10[0]),
+    .\port$4772$0 (lfsr_step11[0]),
+    .\port$4775$0 (lfsr_step12[0]),
+    .\port$4778$0 (lfsr_step13[0]),
+    .\port$4781$0 (lfsr_step14[0]),
+    .\port$4788$0 (\$33 ),
+    .\port$7806$0 (state[0]),
+    .\port$7827$0 (\$54 ),
     .rst(rst),
-    .\soft (\soft ),
-    .start(start)
+    .\soft (\soft )
   );
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$32 ) begin end
     (* full_case = 1 *)
     casez (axis)
       1'h0:
-          lo = \port$6456$112 [14:0];
+          lo = \port$6468$112 [14:0];
       1'h1:
-          lo = \port$6456$112 [46:32];
+          lo = \port$6468$112 [46:32];
     endcase
   end
   always @* begin
@@ -47760,14 +47784,14 @@ module \rrt_axi.system.core3.sampler (rst, \soft , seed, \port$6456$112 , sample
     (* full_case = 1 *)
     casez (axis)
       1'h0:
-          hi = \port$6456$112 [79:64];
+          hi = \port$6468$112 [79:64];
       1'h1:
-          hi = \port$6456$112 [111:96];
+          hi = \port$6468$112 [111:96];
     endcase
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$32 ) begin end
-    start = 1'h0;
+    op__start = 1'h0;
     casez (fsm_state)
       3'h0:
           /* empty */;
@@ -47777,7 +47801,7 @@ module \rrt_axi.system.core3.sampler (rst, \soft , seed, \port$6456$112 , sample
           (* full_case = 1 *)
           if (load) begin
           end else begin
-            start = 1'h1;
+            op__start = 1'h1;
           end
     endcase
   end
@@ -47864,7 +47888,7 @@ module \rrt_axi.system.core3.sampler (rst, \soft , seed, \port$6456$112 , sample
       3'h3:
           if (load) begin
             \$48  = 3'h1;
-          end else if (done) begin
+          end else if (op__done) begin
             (* full_case = 1 *)
             if (\$45 ) begin
               \$48  = 3'h4;
@@ -47925,7 +47949,7 @@ module \rrt_axi.system.core3.sampler (rst, \soft , seed, \port$6456$112 , sample
           /* empty */;
       3'h3:
           if (load) begin
-          end else if (done) begin
+          end else if (op__done) begin
             (* full_case = 1 *)
             if (\$45 ) begin
             end else begin
@@ -47952,7 +47976,7 @@ module \rrt_axi.system.core3.sampler (rst, \soft , seed, \port$6456$112 , sample
           /* empty */;
       3'h3:
           if (load) begin
-          end else if (done) begin
+          end else if (op__done) begin
             casez (axis)
               1'h0:
                   \$51  = \$42 [14:0];
@@ -47978,7 +48002,7 @@ module \rrt_axi.system.core3.sampler (rst, \soft , seed, \port$6456$112 , sample
           /* empty */;
       3'h3:
           if (load) begin
-          end else if (done) begin
+          end else if (op__done) begin
             (* full_case = 1 *)
             casez (axis)
               1'h0:
@@ -47995,22 +48019,22 @@ module \rrt_axi.system.core3.sampler (rst, \soft , seed, \port$6456$112 , sample
       \$52  = 15'h0000;
     end
   end
-  assign \lo$19  = \port$6456$112 [63:0];
-  assign \hi$21  = \port$6456$112 [127:64];
+  assign \lo$19  = \port$6468$112 [63:0];
+  assign \hi$21  = \port$6468$112 [127:64];
   assign span = { \$33 [16], \$33  };
   assign a = { lfsr_step14[0], lfsr_step13[0], lfsr_step12[0], lfsr_step11[0], lfsr_step10[0], lfsr_step9[0], lfsr_step8[0], lfsr_step7[0], lfsr_step6[0], lfsr_step5[0], lfsr_step4[0], lfsr_step3[0], lfsr_step2[0], lfsr_step1[0], lfsr_step0[0], state[0] };
   assign b = { \$33 [16], \$33  };
-  assign goal_bias = \port$6456$112 [207:192];
-  assign goal = \port$6456$112 [191:128];
+  assign goal_bias = \port$6468$112 [207:192];
+  assign goal = \port$6468$112 [191:128];
   assign p = { \$54 , \$53  };
-  assign \lo$19[0]  = \port$6456$112 [31:0];
-  assign \lo$19[1]  = \port$6456$112 [63:32];
-  assign \hi$21[0]  = \port$6456$112 [95:64];
-  assign \hi$21[1]  = \port$6456$112 [127:96];
+  assign \lo$19[0]  = \port$6468$112 [31:0];
+  assign \lo$19[1]  = \port$6468$112 [63:32];
+  assign \hi$21[0]  = \port$6468$112 [95:64];
+  assign \hi$21[1]  = \port$6468$112 [127:96];
   assign \sample__payload[0]  = sample__payload[31:0];
   assign \sample__payload[1]  = sample__payload[63:32];
-  assign \goal[0]  = \port$6456$112 [159:128];
-  assign \goal[1]  = \port$6456$112 [191:160];
+  assign \goal[0]  = \port$6468$112 [159:128];
+  assign \goal[1]  = \port$6468$112 [191:160];
   assign sample__payload[63:32] = { 17'h00000, \$35  };
   assign sample__payload[31:0] = { 17'h00000, \$34  };
   assign \$1  = { 1'h0, state[31:1] };
@@ -48035,17 +48059,11 @@ module \rrt_axi.system.core3.sampler (rst, \soft , seed, \port$6456$112 , sample
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core3.sampler.mul (rst, \port$4730$0 , \port$4733$0 , \port$4736$0 , \port$4739$0 , \port$4742$0 , \port$4745$0 , \port$4748$0 , \port$4751$0 , \port$4754$0 , \port$4757$0 , \port$4760$0 , \port$4763$0 , \port$4766$0 , \port$4769$0 , \port$4772$0 , \port$4779$0 , \soft , start, \port$7794$0 , a
-, \port$7815$0 , done, clk);
+module \rrt_axi.system.core3.sampler.mul (rst, \port$4739$0 , \port$4742$0 , \port$4745$0 , \port$4748$0 , \port$4751$0 , \port$4754$0 , \port$4757$0 , \port$4760$0 , \port$4763$0 , \port$4766$0 , \port$4769$0 , \port$4772$0 , \port$4775$0 , \port$4778$0 , \port$4781$0 , \port$4788$0 , \soft , op__start, \port$7806$0 , a
+, \port$7827$0 , op__done, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$33  = 0;
   input rst;
   wire rst;
-  input \port$4730$0 ;
-  wire \port$4730$0 ;
-  input \port$4733$0 ;
-  wire \port$4733$0 ;
-  input \port$4736$0 ;
-  wire \port$4736$0 ;
   input \port$4739$0 ;
   wire \port$4739$0 ;
   input \port$4742$0 ;
@@ -48070,20 +48088,26 @@ module \rrt_axi.system.core3.sampler.mul (rst, \port$4730$0 , \port$4733$0 , \po
   wire \port$4769$0 ;
   input \port$4772$0 ;
   wire \port$4772$0 ;
-  input [16:0] \port$4779$0 ;
-  wire [16:0] \port$4779$0 ;
+  input \port$4775$0 ;
+  wire \port$4775$0 ;
+  input \port$4778$0 ;
+  wire \port$4778$0 ;
+  input \port$4781$0 ;
+  wire \port$4781$0 ;
+  input [16:0] \port$4788$0 ;
+  wire [16:0] \port$4788$0 ;
   input \soft ;
   wire \soft ;
-  input start;
-  wire start;
-  input \port$7794$0 ;
-  wire \port$7794$0 ;
+  input op__start;
+  wire op__start;
+  input \port$7806$0 ;
+  wire \port$7806$0 ;
   output [15:0] a;
   reg [15:0] a = 16'h0000;
-  output [17:0] \port$7815$0 ;
-  wire [17:0] \port$7815$0 ;
-  output done;
-  reg done = 1'h0;
+  output [17:0] \port$7827$0 ;
+  wire [17:0] \port$7827$0 ;
+  output op__done;
+  reg op__done = 1'h0;
   input clk;
   wire clk;
   wire [18:0] \$1 ;
@@ -48109,9 +48133,9 @@ module \rrt_axi.system.core3.sampler.mul (rst, \port$4730$0 , \port$4733$0 , \po
   wire [17:0] b;
   reg [17:0] b1 = 18'h00000;
   reg [19:0] b3 = 20'h00000;
-  reg busy;
   reg [3:0] count = 4'h0;
   reg fsm_state = 1'h0;
+  reg op__busy;
   wire [33:0] p;
   wire [20:0] total;
   assign \$2  = a[0] ? b3 : { 1'h0, \$1  };
@@ -48119,7 +48143,7 @@ module \rrt_axi.system.core3.sampler.mul (rst, \port$4730$0 , \port$4733$0 , \po
   assign \$4  = a[1] ? \$2  : { 2'h0, \$3  };
   assign total = acc + \$4 ;
   assign \$5  = ! fsm_state;
-  assign \$8  = { \port$4779$0 [16], \port$4779$0  } + \$7 ;
+  assign \$8  = { \port$4788$0 [16], \port$4788$0  } + \$7 ;
   assign \$10  = count + 1'h1;
   assign \$11  = count == 3'h7;
   always @(posedge clk)
@@ -48133,18 +48157,18 @@ module \rrt_axi.system.core3.sampler.mul (rst, \port$4730$0 , \port$4733$0 , \po
   always @(posedge clk)
     count <= \$16 ;
   always @(posedge clk)
-    done <= \$17 ;
+    op__done <= \$17 ;
   always @(posedge clk)
     fsm_state <= \$18 ;
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
-    busy = 1'h0;
+    op__busy = 1'h0;
     (* full_case = 1 *)
     casez (fsm_state)
       1'h0:
           /* empty */;
       1'h1:
-          busy = 1'h1;
+          op__busy = 1'h1;
     endcase
   end
   always @* begin
@@ -48153,8 +48177,8 @@ module \rrt_axi.system.core3.sampler.mul (rst, \port$4730$0 , \port$4733$0 , \po
     (* full_case = 1 *)
     casez (fsm_state)
       1'h0:
-          if (start) begin
-            \$12  = { \port$4772$0 , \port$4769$0 , \port$4766$0 , \port$4763$0 , \port$4760$0 , \port$4757$0 , \port$4754$0 , \port$4751$0 , \port$4748$0 , \port$4745$0 , \port$4742$0 , \port$4739$0 , \port$4736$0 , \port$4733$0 , \port$4730$0 , \port$7794$0  };
+          if (op__start) begin
+            \$12  = { \port$4781$0 , \port$4778$0 , \port$4775$0 , \port$4772$0 , \port$4769$0 , \port$4766$0 , \port$4763$0 , \port$4760$0 , \port$4757$0 , \port$4754$0 , \port$4751$0 , \port$4748$0 , \port$4745$0 , \port$4742$0 , \port$4739$0 , \port$7806$0  };
           end
       1'h1:
           \$12  = { total[1:0], a[15:2] };
@@ -48171,8 +48195,8 @@ module \rrt_axi.system.core3.sampler.mul (rst, \port$4730$0 , \port$4733$0 , \po
     \$13  = b1;
     casez (fsm_state)
       1'h0:
-          if (start) begin
-            \$13  = { \port$4779$0 [16], \port$4779$0  };
+          if (op__start) begin
+            \$13  = { \port$4788$0 [16], \port$4788$0  };
           end
     endcase
     if (\soft ) begin
@@ -48187,7 +48211,7 @@ module \rrt_axi.system.core3.sampler.mul (rst, \port$4730$0 , \port$4733$0 , \po
     \$14  = b3;
     casez (fsm_state)
       1'h0:
-          if (start) begin
+          if (op__start) begin
             \$14  = \$8 ;
           end
     endcase
@@ -48204,7 +48228,7 @@ module \rrt_axi.system.core3.sampler.mul (rst, \port$4730$0 , \port$4733$0 , \po
     (* full_case = 1 *)
     casez (fsm_state)
       1'h0:
-          if (start) begin
+          if (op__start) begin
             \$15  = 20'h00000;
           end
       1'h1:
@@ -48223,7 +48247,7 @@ module \rrt_axi.system.core3.sampler.mul (rst, \port$4730$0 , \port$4733$0 , \po
     (* full_case = 1 *)
     casez (fsm_state)
       1'h0:
-          if (start) begin
+          if (op__start) begin
             \$16  = 4'h0;
           end
       1'h1:
@@ -48238,11 +48262,11 @@ module \rrt_axi.system.core3.sampler.mul (rst, \port$4730$0 , \port$4733$0 , \po
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$33 ) begin end
-    \$17  = done;
+    \$17  = op__done;
     (* full_case = 1 *)
     casez (fsm_state)
       1'h0:
-          if (start) begin
+          if (op__start) begin
             \$17  = 1'h0;
           end
       1'h1:
@@ -48263,7 +48287,7 @@ module \rrt_axi.system.core3.sampler.mul (rst, \port$4730$0 , \port$4733$0 , \po
     (* full_case = 1 *)
     casez (fsm_state)
       1'h0:
-          if (start) begin
+          if (op__start) begin
             \$18  = 1'h1;
           end
       1'h1:
@@ -48279,44 +48303,44 @@ module \rrt_axi.system.core3.sampler.mul (rst, \port$4730$0 , \port$4733$0 , \po
     end
   end
   assign p = { acc[17:0], a };
-  assign \a$11  = { \port$4772$0 , \port$4769$0 , \port$4766$0 , \port$4763$0 , \port$4760$0 , \port$4757$0 , \port$4754$0 , \port$4751$0 , \port$4748$0 , \port$4745$0 , \port$4742$0 , \port$4739$0 , \port$4736$0 , \port$4733$0 , \port$4730$0 , \port$7794$0  };
-  assign b = { \port$4779$0 [16], \port$4779$0  };
-  assign \port$7815$0  = acc[17:0];
+  assign \a$11  = { \port$4781$0 , \port$4778$0 , \port$4775$0 , \port$4772$0 , \port$4769$0 , \port$4766$0 , \port$4763$0 , \port$4760$0 , \port$4757$0 , \port$4754$0 , \port$4751$0 , \port$4748$0 , \port$4745$0 , \port$4742$0 , \port$4739$0 , \port$7806$0  };
+  assign b = { \port$4788$0 [16], \port$4788$0  };
+  assign \port$7827$0  = acc[17:0];
   assign \$1  = { b1, 1'h0 };
   assign \$6  = fsm_state;
-  assign \$7  = { \port$4779$0 [16], \port$4779$0 , 1'h0 };
+  assign \$7  = { \port$4788$0 [16], \port$4788$0 , 1'h0 };
   assign \$9  = { 2'h0, total[20:2] };
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, clear, ins_state, c_index, q_sample, r_state, c_taken, ready, q_ready, best_idx, count, clk);
+module \rrt_axi.system.core3.tree (rst, \soft , ins__start, q__start, c__start, clear, ins__state, c__index, q__sample, r__state, c__taken, ready, q__ready, best_idx, count, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$34  = 0;
   input rst;
   wire rst;
   input \soft ;
   wire \soft ;
-  input ins_start;
-  wire ins_start;
-  input q_start;
-  wire q_start;
-  input c_start;
-  wire c_start;
+  input ins__start;
+  wire ins__start;
+  input q__start;
+  wire q__start;
+  input c__start;
+  wire c__start;
   input clear;
   wire clear;
-  input [79:0] ins_state;
-  wire [79:0] ins_state;
-  input [8:0] c_index;
-  wire [8:0] c_index;
-  input [63:0] q_sample;
-  wire [63:0] q_sample;
-  output [79:0] r_state;
-  wire [79:0] r_state;
-  output c_taken;
-  reg c_taken;
+  input [79:0] ins__state;
+  wire [79:0] ins__state;
+  input [8:0] c__index;
+  wire [8:0] c__index;
+  input [63:0] q__sample;
+  wire [63:0] q__sample;
+  output [79:0] r__state;
+  wire [79:0] r__state;
+  output c__taken;
+  reg c__taken;
   output ready;
   reg ready;
-  output q_ready;
-  reg q_ready;
+  output q__ready;
+  reg q__ready;
   output [8:0] best_idx;
   reg [8:0] best_idx = 9'h000;
   output [9:0] count;
@@ -48900,12 +48924,12 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
   reg [33:0] bsq_cur = 34'h000000000;
   reg [33:0] bsq_next = 34'h000000000;
   reg bypass;
+  wire [79:0] c__state;
+  wire signed [15:0] \c__state.theta ;
+  wire signed [31:0] \c__state.x ;
+  wire signed [31:0] \c__state.y ;
   reg c_data;
   reg c_pending = 1'h0;
-  wire [79:0] c_state;
-  wire signed [15:0] \c_state.theta ;
-  wire signed [31:0] \c_state.x ;
-  wire signed [31:0] \c_state.y ;
   reg [3:0] cbox0 = 4'h0;
   reg [4:0] cbox1 = 5'h00;
   reg [8:0] clear_addr = 9'h000;
@@ -48972,9 +48996,9 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire signed [17:0] in_row_next_lo;
   wire [3:0] in_row_next_x;
   reg init_req = 1'h0;
-  wire signed [15:0] \ins_state.theta ;
-  wire signed [31:0] \ins_state.x ;
-  wire signed [31:0] \ins_state.y ;
+  wire signed [15:0] \ins__state.theta ;
+  wire signed [31:0] \ins__state.x ;
+  wire signed [31:0] \ins__state.y ;
   wire [45:0] ins_word;
   wire signed [15:0] \ins_word.theta ;
   wire [14:0] \ins_word.x ;
@@ -49018,27 +49042,27 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
   wire outer_done;
   reg pop;
   reg pop_skip;
+  wire signed [31:0] \q__sample[0] ;
+  wire signed [31:0] \q__sample[1] ;
   wire [8:0] q_node_addr;
   wire q_node_en;
-  wire signed [31:0] \q_sample[0] ;
-  wire signed [31:0] \q_sample[1] ;
   reg querying;
   reg [4:0] r = 5'h00;
   reg [17:0] rB = 18'h00000;
   (* init = 34'h000000000 *)
-  wire [33:0] r_d2;
+  wire [33:0] r__d2;
+  (* init = 9'h000 *)
+  wire [8:0] r__index;
+  wire signed [15:0] \r__state.theta ;
+  wire signed [31:0] \r__state.x ;
+  wire signed [31:0] \r__state.y ;
   wire [43:0] r_data;
   wire r_en;
   wire [43:0] r_entry;
   wire [8:0] \r_entry.addr ;
   wire \r_entry.par ;
   wire [33:0] \r_entry.sq ;
-  (* init = 9'h000 *)
-  wire [8:0] r_index;
   wire r_rdy;
-  wire signed [15:0] \r_state.theta ;
-  wire signed [31:0] \r_state.x ;
-  wire signed [31:0] \r_state.y ;
   reg [9:0] rb_i = 10'h000;
   reg rb_node_en;
   wire [63:0] rb_pos;
@@ -50482,7 +50506,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign read__en = \$148  | fetch;
   assign \$149  = head_entry[12:10] == level;
   assign \$150  = head_entry[9] & \$149 ;
-  assign \$151  = querying & c_start;
+  assign \$151  = querying & c__start;
   assign \$152  = querying & c_pending;
   assign \$153  = ~ d1_valid;
   assign \$154  = \$152  & \$153 ;
@@ -50585,7 +50609,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign \$238  = ring_done & \$237 ;
   assign \$239  = ~ c_pending;
   assign \$240  = \$238  & \$239 ;
-  assign \$241  = ~ c_start;
+  assign \$241  = ~ c__start;
   assign \$242  = \$240  & \$241 ;
   assign \$243  = ~ sq_sel_bound;
   assign \$244  = \$242  & \$243 ;
@@ -50682,10 +50706,10 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign \$343  = ~ bypass;
   assign \$344  = h_arrive & \$343 ;
   assign \$345  = d1_valid | c_data;
-  assign \$346  = c_data ? c_index : walk_idx;
-  assign \$347  = c_data ? ins_state[31:0] : { 17'h00000, d_word[14:0] };
+  assign \$346  = c_data ? c__index : walk_idx;
+  assign \$347  = c_data ? ins__state[31:0] : { 17'h00000, d_word[14:0] };
   assign \$348  = $signed(sample[31:0]) - $signed(\$347 );
-  assign \$349  = c_data ? ins_state[63:32] : { 17'h00000, d_word[29:15] };
+  assign \$349  = c_data ? ins__state[63:32] : { 17'h00000, d_word[29:15] };
   assign \$350  = $signed(sample[63:32]) - $signed(\$349 );
   assign \$351  = $signed(diff0) * $signed(diff0);
   assign \$352  = $signed(diff1) * $signed(diff1);
@@ -50694,7 +50718,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign \$355  = { d2, e3_idx } < { best_d2, best_idx };
   assign \$356  = \$354  | \$355 ;
   assign \$357  = e3_valid & \$356 ;
-  assign \$358  = querying & c_start;
+  assign \$358  = querying & c__start;
   assign \$359  = querying & c_pending;
   assign \$360  = ~ d1_valid;
   assign \$361  = \$359  & \$360 ;
@@ -50881,11 +50905,11 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
     bo_in = 64'h0000000000000000;
     casez (bo_src)
       2'h0:
-          bo_in = q_sample;
+          bo_in = q__sample;
       2'h1:
         begin
-          bo_in[31:0] = ins_state[31:0];
-          bo_in[63:32] = ins_state[63:32];
+          bo_in[31:0] = ins__state[31:0];
+          bo_in[63:32] = ins__state[63:32];
         end
       2'h2:
           bo_in = rb_pos;
@@ -50893,18 +50917,18 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    c_taken = 1'h0;
+    c__taken = 1'h0;
     if (\$151 ) begin
-      c_taken = 1'h1;
+      c__taken = 1'h1;
     end
     casez (fsm_state)
       4'h0:
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-            c_taken = 1'h1;
+          end else if (ins__start) begin
+          end else if (c__start) begin
+            c__taken = 1'h1;
           end
     endcase
   end
@@ -50998,17 +51022,17 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$34 ) begin end
-    q_ready = 1'h0;
+    q__ready = 1'h0;
     casez (fsm_state)
       4'h0:
           /* empty */;
       4'h1:
-          q_ready = 1'h1;
+          q__ready = 1'h1;
       4'h2:
           (* full_case = 1 *)
           if (\$231 ) begin
           end else begin
-            q_ready = 1'h1;
+            q__ready = 1'h1;
           end
     endcase
   end
@@ -51020,17 +51044,17 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
+          end else if (ins__start) begin
             bo_src = 2'h1;
-          end else if (c_start) begin
-          end else if (q_start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
             bo_src = 2'h0;
           end
       4'h2:
           (* full_case = 1 *)
           if (\$231 ) begin
           end else begin
-            if (q_start) begin
+            if (q__start) begin
               bo_src = 2'h0;
             end
           end
@@ -51048,7 +51072,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
+          end else if (ins__start) begin
             write__addr = count[8:0];
           end
     endcase
@@ -51061,7 +51085,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
+          end else if (ins__start) begin
             write__en = 1'h1;
           end
     endcase
@@ -51074,7 +51098,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
+          end else if (ins__start) begin
             write__data = ins_word;
           end
     endcase
@@ -51087,7 +51111,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
+          end else if (ins__start) begin
             ctl_head_addr = \$25 [8:0];
           end
       4'h2:
@@ -51106,7 +51130,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
+          end else if (ins__start) begin
             ctl_head_en = 1'h1;
           end
       4'h2:
@@ -51832,16 +51856,16 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
+          end else if (ins__start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
             \$479  = 1'h0;
           end
       4'h2:
           (* full_case = 1 *)
           if (\$387 ) begin
           end else begin
-            if (q_start) begin
+            if (q__start) begin
               \$479  = 1'h0;
             end
           end
@@ -51970,11 +51994,11 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
       4'h1:
           if (clear) begin
             \$486  = 4'h0;
-          end else if (ins_start) begin
+          end else if (ins__start) begin
             \$486  = 4'h2;
-          end else if (c_start) begin
+          end else if (c__start) begin
             \$486  = 4'h3;
-          end else if (q_start) begin
+          end else if (q__start) begin
             \$486  = 4'h4;
           end
       4'h2:
@@ -51983,7 +52007,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
             \$486  = 4'h5;
           end else begin
             (* full_case = 1 *)
-            if (q_start) begin
+            if (q__start) begin
               \$486  = 4'h4;
             end else begin
               \$486  = 4'h1;
@@ -52123,7 +52147,7 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
+          end else if (ins__start) begin
             \$492  = \$25 [8:0];
           end
       4'h2:
@@ -52148,17 +52172,17 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
-            \$493  = q_sample;
+          end else if (ins__start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
+            \$493  = q__sample;
           end
       4'h2:
           (* full_case = 1 *)
           if (\$387 ) begin
           end else begin
-            if (q_start) begin
-              \$493  = q_sample;
+            if (q__start) begin
+              \$493  = q__sample;
             end
           end
     endcase
@@ -52177,16 +52201,16 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
+          end else if (ins__start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
             \$494  = 5'h00;
           end
       4'h2:
           (* full_case = 1 *)
           if (\$387 ) begin
           end else begin
-            if (q_start) begin
+            if (q__start) begin
               \$494  = 5'h00;
             end
           end
@@ -52235,16 +52259,16 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
+          end else if (ins__start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
             \$495  = 18'h00000;
           end
       4'h2:
           (* full_case = 1 *)
           if (\$387 ) begin
           end else begin
-            if (q_start) begin
+            if (q__start) begin
               \$495  = 18'h00000;
             end
           end
@@ -52293,16 +52317,16 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
+          end else if (ins__start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
             \$496  = 1'h0;
           end
       4'h2:
           (* full_case = 1 *)
           if (\$387 ) begin
           end else begin
-            if (q_start) begin
+            if (q__start) begin
               \$496  = 1'h0;
             end
           end
@@ -52345,16 +52369,16 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
+          end else if (ins__start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
             \$497  = 1'h0;
           end
       4'h2:
           (* full_case = 1 *)
           if (\$387 ) begin
           end else begin
-            if (q_start) begin
+            if (q__start) begin
               \$497  = 1'h0;
             end
           end
@@ -52397,16 +52421,16 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
+          end else if (ins__start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
             \$498  = \$1 [17:0];
           end
       4'h2:
           (* full_case = 1 *)
           if (\$387 ) begin
           end else begin
-            if (q_start) begin
+            if (q__start) begin
               \$498  = \$1 [17:0];
             end
           end
@@ -52426,16 +52450,16 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
+          end else if (ins__start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
             \$499  = \$6 [3:0];
           end
       4'h2:
           (* full_case = 1 *)
           if (\$387 ) begin
           end else begin
-            if (q_start) begin
+            if (q__start) begin
               \$499  = \$6 [3:0];
             end
           end
@@ -52455,16 +52479,16 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
+          end else if (ins__start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
             \$500  = \$11 [16:0];
           end
       4'h2:
           (* full_case = 1 *)
           if (\$387 ) begin
           end else begin
-            if (q_start) begin
+            if (q__start) begin
               \$500  = \$11 [16:0];
             end
           end
@@ -52484,16 +52508,16 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
+          end else if (ins__start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
             \$501  = { 2'h0, \$6 [3:0] };
           end
       4'h2:
           (* full_case = 1 *)
           if (\$387 ) begin
           end else begin
-            if (q_start) begin
+            if (q__start) begin
               \$501  = { 2'h0, \$6 [3:0] };
             end
           end
@@ -52542,16 +52566,16 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
+          end else if (ins__start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
             \$502  = { 3'h0, \$6 [3:0] };
           end
       4'h2:
           (* full_case = 1 *)
           if (\$387 ) begin
           end else begin
-            if (q_start) begin
+            if (q__start) begin
               \$502  = { 3'h0, \$6 [3:0] };
             end
           end
@@ -52600,16 +52624,16 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
+          end else if (ins__start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
             \$503  = \$364 ;
           end
       4'h2:
           (* full_case = 1 *)
           if (\$387 ) begin
           end else begin
-            if (q_start) begin
+            if (q__start) begin
               \$503  = \$406 ;
             end
           end
@@ -52658,16 +52682,16 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
+          end else if (ins__start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
             \$504  = \$365 ;
           end
       4'h2:
           (* full_case = 1 *)
           if (\$387 ) begin
           end else begin
-            if (q_start) begin
+            if (q__start) begin
               \$504  = \$407 ;
             end
           end
@@ -52716,16 +52740,16 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
+          end else if (ins__start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
             \$505  = u_next0;
           end
       4'h2:
           (* full_case = 1 *)
           if (\$387 ) begin
           end else begin
-            if (q_start) begin
+            if (q__start) begin
               \$505  = u_next0;
             end
           end
@@ -52745,16 +52769,16 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
+          end else if (ins__start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
             \$506  = hi_u_next0;
           end
       4'h2:
           (* full_case = 1 *)
           if (\$387 ) begin
           end else begin
-            if (q_start) begin
+            if (q__start) begin
               \$506  = hi_u_next0;
             end
           end
@@ -52774,16 +52798,16 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
+          end else if (ins__start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
             \$507  = \$12 [17:0];
           end
       4'h2:
           (* full_case = 1 *)
           if (\$387 ) begin
           end else begin
-            if (q_start) begin
+            if (q__start) begin
               \$507  = \$12 [17:0];
             end
           end
@@ -52803,16 +52827,16 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
+          end else if (ins__start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
             \$508  = \$17 [4:0];
           end
       4'h2:
           (* full_case = 1 *)
           if (\$387 ) begin
           end else begin
-            if (q_start) begin
+            if (q__start) begin
               \$508  = \$17 [4:0];
             end
           end
@@ -52832,16 +52856,16 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
+          end else if (ins__start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
             \$509  = \$22 [16:0];
           end
       4'h2:
           (* full_case = 1 *)
           if (\$387 ) begin
           end else begin
-            if (q_start) begin
+            if (q__start) begin
               \$509  = \$22 [16:0];
             end
           end
@@ -52861,16 +52885,16 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
+          end else if (ins__start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
             \$510  = { 1'h0, \$17 [4:0] };
           end
       4'h2:
           (* full_case = 1 *)
           if (\$387 ) begin
           end else begin
-            if (q_start) begin
+            if (q__start) begin
               \$510  = { 1'h0, \$17 [4:0] };
             end
           end
@@ -52919,16 +52943,16 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
+          end else if (ins__start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
             \$511  = { 2'h0, \$17 [4:0] };
           end
       4'h2:
           (* full_case = 1 *)
           if (\$387 ) begin
           end else begin
-            if (q_start) begin
+            if (q__start) begin
               \$511  = { 2'h0, \$17 [4:0] };
             end
           end
@@ -52977,16 +53001,16 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
+          end else if (ins__start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
             \$512  = \$366 ;
           end
       4'h2:
           (* full_case = 1 *)
           if (\$387 ) begin
           end else begin
-            if (q_start) begin
+            if (q__start) begin
               \$512  = \$408 ;
             end
           end
@@ -53035,16 +53059,16 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
+          end else if (ins__start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
             \$513  = \$367 ;
           end
       4'h2:
           (* full_case = 1 *)
           if (\$387 ) begin
           end else begin
-            if (q_start) begin
+            if (q__start) begin
               \$513  = \$409 ;
             end
           end
@@ -53093,16 +53117,16 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
+          end else if (ins__start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
             \$514  = u_next1;
           end
       4'h2:
           (* full_case = 1 *)
           if (\$387 ) begin
           end else begin
-            if (q_start) begin
+            if (q__start) begin
               \$514  = u_next1;
             end
           end
@@ -53122,16 +53146,16 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
           /* empty */;
       4'h1:
           if (clear) begin
-          end else if (ins_start) begin
-          end else if (c_start) begin
-          end else if (q_start) begin
+          end else if (ins__start) begin
+          end else if (c__start) begin
+          end else if (q__start) begin
             \$515  = hi_u_next1;
           end
       4'h2:
           (* full_case = 1 *)
           if (\$387 ) begin
           end else begin
-            if (q_start) begin
+            if (q__start) begin
               \$515  = hi_u_next1;
             end
           end
@@ -53726,15 +53750,15 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign q_node_addr = node_addr;
   assign q_node_en = node_issue;
   assign read__data = d_word;
-  assign r_index = best_idx;
-  assign r_d2 = best_d2;
+  assign r__index = best_idx;
+  assign r__d2 = best_d2;
   assign read__addr = \$147 [8:0];
   assign next_rd__addr = node_addr;
   assign next_rd__en = node_issue;
   assign bo_off0 = { \$182 [17], \$182  };
   assign bo_off1 = { \$195 [17], \$195  };
   assign bnd = \$209 [18:0];
-  assign c_state = ins_state;
+  assign c__state = ins__state;
   assign \bo_in[0]  = bo_in[31:0];
   assign \bo_in[1]  = bo_in[63:32];
   assign \w_entry.addr  = w_entry[8:0];
@@ -53759,19 +53783,19 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign \read__data.x  = d_word[14:0];
   assign \read__data.y  = d_word[29:15];
   assign \read__data.theta  = d_word[45:30];
-  assign \r_state.x  = r_state[31:0];
-  assign \r_state.y  = r_state[63:32];
-  assign \r_state.theta  = r_state[79:64];
+  assign \r__state.x  = r__state[31:0];
+  assign \r__state.y  = r__state[63:32];
+  assign \r__state.theta  = r__state[79:64];
   assign \ins_word.x  = ins_word[14:0];
   assign \ins_word.y  = ins_word[29:15];
   assign \ins_word.theta  = ins_word[45:30];
-  assign \ins_state.x  = ins_state[31:0];
-  assign \ins_state.y  = ins_state[63:32];
-  assign \ins_state.theta  = ins_state[79:64];
+  assign \ins__state.x  = ins__state[31:0];
+  assign \ins__state.y  = ins__state[63:32];
+  assign \ins__state.theta  = ins__state[79:64];
   assign \rb_pos[0]  = rb_pos[31:0];
   assign \rb_pos[1]  = rb_pos[63:32];
-  assign \q_sample[0]  = q_sample[31:0];
-  assign \q_sample[1]  = q_sample[63:32];
+  assign \q__sample[0]  = q__sample[31:0];
+  assign \q__sample[1]  = q__sample[63:32];
   assign \stored.idx  = stored[8:0];
   assign \stored.valid  = stored[9];
   assign \head_wr__data.ptr  = head_wr__data[9:0];
@@ -53785,19 +53809,19 @@ module \rrt_axi.system.core3.tree (rst, \soft , ins_start, q_start, c_start, cle
   assign \next_wr__data.valid  = next_wr__data[9];
   assign \sample[0]  = sample[31:0];
   assign \sample[1]  = sample[63:32];
-  assign \c_state.x  = ins_state[31:0];
-  assign \c_state.y  = ins_state[63:32];
-  assign \c_state.theta  = ins_state[79:64];
+  assign \c__state.x  = ins__state[31:0];
+  assign \c__state.y  = ins__state[63:32];
+  assign \c__state.theta  = ins__state[79:64];
   assign stored[8:0] = head_entry[8:0];
   assign stored[9] = \$150 ;
   assign rb_pos[63:32] = { 17'h00000, d_word[29:15] };
   assign rb_pos[31:0] = { 17'h00000, d_word[14:0] };
-  assign ins_word[45:30] = ins_state[79:64];
-  assign ins_word[29:15] = ins_state[46:32];
-  assign ins_word[14:0] = ins_state[14:0];
-  assign r_state[79:64] = d_word[45:30];
-  assign r_state[63:32] = { 17'h00000, d_word[29:15] };
-  assign r_state[31:0] = { 17'h00000, d_word[14:0] };
+  assign ins_word[45:30] = ins__state[79:64];
+  assign ins_word[29:15] = ins__state[46:32];
+  assign ins_word[14:0] = ins__state[14:0];
+  assign r__state[79:64] = d_word[45:30];
+  assign r__state[63:32] = { 17'h00000, d_word[29:15] };
+  assign r__state[31:0] = { 17'h00000, d_word[14:0] };
   assign w_entry[43] = \$107 ;
   assign w_entry[42:9] = \$106 ;
   assign w_entry[8:0] = \$105 [8:0];
@@ -55104,19 +55128,19 @@ module \rrt_axi.system.core3.tree.node_mem (rst, read__addr, read__en, wr__addr,
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.map0 (rst, load__en, \port$1961$0 , \port$1965$0 , \port$3185$0 , \port$3189$0 , port0__data, port1__data, wr__data, load__addr, rd__en, \rd__en$15 , clk);
+module \rrt_axi.system.map0 (rst, load__en, \port$1964$0 , \port$1968$0 , \port$3191$0 , \port$3195$0 , port0__data, port1__data, wr__data, load__addr, rd__en, \rd__en$15 , clk);
   input rst;
   wire rst;
   input load__en;
   wire load__en;
-  input [6:0] \port$1961$0 ;
-  wire [6:0] \port$1961$0 ;
-  input [6:0] \port$1965$0 ;
-  wire [6:0] \port$1965$0 ;
-  input [6:0] \port$3185$0 ;
-  wire [6:0] \port$3185$0 ;
-  input [6:0] \port$3189$0 ;
-  wire [6:0] \port$3189$0 ;
+  input [6:0] \port$1964$0 ;
+  wire [6:0] \port$1964$0 ;
+  input [6:0] \port$1968$0 ;
+  wire [6:0] \port$1968$0 ;
+  input [6:0] \port$3191$0 ;
+  wire [6:0] \port$3191$0 ;
+  input [6:0] \port$3195$0 ;
+  wire [6:0] \port$3195$0 ;
   output port0__data;
   wire port0__data;
   output port1__data;
@@ -71541,39 +71565,39 @@ module \rrt_axi.system.map0 (rst, load__en, \port$1961$0 , \port$1965$0 , \port$
       _0_ <= mem[port0_addr];
     end
     if (\rd__en$15 ) begin
-      _1_ <= mem[{ \port$3189$0 , \port$3185$0  }];
+      _1_ <= mem[{ \port$3195$0 , \port$3191$0  }];
     end
   end
   assign port0__data = _0_;
   assign port1__data = _1_;
-  assign port0_addr = load__en ? load__addr : { \port$1965$0 , \port$1961$0  };
-  assign port0__addr = { \port$1965$0 , \port$1961$0  };
+  assign port0_addr = load__en ? load__addr : { \port$1968$0 , \port$1964$0  };
+  assign port0__addr = { \port$1968$0 , \port$1964$0  };
   assign wr__addr = port0_addr;
   assign load__data = wr__data;
   assign wr__en = load__en;
   assign rd__addr = port0_addr;
   assign port0__en = rd__en;
   assign rd__data = port0__data;
-  assign \rd__addr$13  = { \port$3189$0 , \port$3185$0  };
-  assign port1__addr = { \port$3189$0 , \port$3185$0  };
+  assign \rd__addr$13  = { \port$3195$0 , \port$3191$0  };
+  assign port1__addr = { \port$3195$0 , \port$3191$0  };
   assign port1__en = \rd__en$15 ;
   assign \rd__data$18  = port1__data;
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.map1 (rst, load__en, \port$4409$0 , \port$4413$0 , \port$5633$0 , \port$5637$0 , port0__data, port1__data, wr__data, load__addr, rd__en, \rd__en$15 , clk);
+module \rrt_axi.system.map1 (rst, load__en, \port$4418$0 , \port$4422$0 , \port$5645$0 , \port$5649$0 , port0__data, port1__data, wr__data, load__addr, rd__en, \rd__en$15 , clk);
   input rst;
   wire rst;
   input load__en;
   wire load__en;
-  input [6:0] \port$4409$0 ;
-  wire [6:0] \port$4409$0 ;
-  input [6:0] \port$4413$0 ;
-  wire [6:0] \port$4413$0 ;
-  input [6:0] \port$5633$0 ;
-  wire [6:0] \port$5633$0 ;
-  input [6:0] \port$5637$0 ;
-  wire [6:0] \port$5637$0 ;
+  input [6:0] \port$4418$0 ;
+  wire [6:0] \port$4418$0 ;
+  input [6:0] \port$4422$0 ;
+  wire [6:0] \port$4422$0 ;
+  input [6:0] \port$5645$0 ;
+  wire [6:0] \port$5645$0 ;
+  input [6:0] \port$5649$0 ;
+  wire [6:0] \port$5649$0 ;
   output port0__data;
   wire port0__data;
   output port1__data;
@@ -87998,21 +88022,21 @@ module \rrt_axi.system.map1 (rst, load__en, \port$4409$0 , \port$4413$0 , \port$
       _0_ <= mem[port0_addr];
     end
     if (\rd__en$15 ) begin
-      _1_ <= mem[{ \port$5637$0 , \port$5633$0  }];
+      _1_ <= mem[{ \port$5649$0 , \port$5645$0  }];
     end
   end
   assign port0__data = _0_;
   assign port1__data = _1_;
-  assign port0_addr = load__en ? load__addr : { \port$4413$0 , \port$4409$0  };
-  assign port0__addr = { \port$4413$0 , \port$4409$0  };
+  assign port0_addr = load__en ? load__addr : { \port$4422$0 , \port$4418$0  };
+  assign port0__addr = { \port$4422$0 , \port$4418$0  };
   assign wr__addr = port0_addr;
   assign load__data = wr__data;
   assign wr__en = load__en;
   assign rd__addr = port0_addr;
   assign port0__en = rd__en;
   assign rd__data = port0__data;
-  assign \rd__addr$13  = { \port$5637$0 , \port$5633$0  };
-  assign port1__addr = { \port$5637$0 , \port$5633$0  };
+  assign \rd__addr$13  = { \port$5649$0 , \port$5645$0  };
+  assign port1__addr = { \port$5649$0 , \port$5645$0  };
   assign port1__en = \rd__en$15 ;
   assign \rd__data$18  = port1__data;
 endmodule
