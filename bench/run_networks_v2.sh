@@ -5,7 +5,10 @@
 #
 # Usage: bench/run_networks_v2.sh [OUT] [PHASE...]
 #   PHASE is one of res4 res16 res32 res64a res64b sim64 (default: all, in that order);
-#   sim64-comb, sim64-hier, sim64-hybrid run one of sim64's three.
+#   sim64-comb, sim64-hier, sim64-hybrid run one of sim64's three;
+#   net (not in the default) synthesises the write network alone (synth_network.py, no
+#   cores) at N = 4 and 64: every architecture, and the paper's binary tree (radix 2) beside
+#   the default 4-way one, into OUT/net-*.
 #   res64a = combinatorial, hierarchical, hybrid --m auto at N = 64; res64b = hybrid --m 2, 8, 32.
 # One job at a time (2 cores). Each run writes OUT/<name>.json (stdout), OUT/<name>.log
 # (stderr, with /usr/bin/time -v's report at its end) and OUT/<name>.rc (exit status;
@@ -43,8 +46,21 @@ res() {  # res N ARCH [M]
   fi
 }
 
+net() {  # net N ARCH M RADIX (M: - for none)
+  local n=$1 arch=$2 m=$3 radix=$4 name="net-$2-n$1"
+  [ "$m" != - ] && name="$name-m$m"
+  name="$name-r$radix"
+  run "$name" 900 python3 "$(dirname "$0")/results/networks-v2/synth_network.py" "$arch" "$n" "$m" "$radix"
+}
+
 for phase in "${phases[@]}"; do
   case $phase in
+    net)
+      for n in 4 64; do
+        net "$n" combinatorial - 4; net "$n" hierarchical - 4; net "$n" hybrid auto 4
+        net "$n" hybrid 2 4
+      done
+      net 4 hierarchical - 2; net 4 hybrid 2 2; net 64 hierarchical - 2; net 64 hybrid auto 2 ;;
     res4)   res 4 combinatorial; res 4 hierarchical; res 4 hybrid auto; res 4 hybrid 2 ;;
     res16|res32)
       n=${phase#res}

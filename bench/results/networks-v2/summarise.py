@@ -119,3 +119,23 @@ for arch, name, m in (("combinatorial", "sim-combinatorial-n64", None), ("hierar
     mm = d.get("m") if arch == "hybrid" else "-"
     oc = f(o.get('cycles')) + (f" (M={om})" if om else "")
     print(f"| {arch} | {mm} | {f(d['cycles'])} | {d['match']} | {f(d['nodes'])} | {d.get('build_seconds', '-')} | {d.get('run_seconds', '-')} | {f(round(wall)) if wall else '-'} | {f(round(rss)) if rss else '-'} | {oc} | {o.get('build_seconds', '-')} | {o.get('wall_seconds', '-')} |")
+
+# the write network alone (phase net: synth_network.py, tree v2), against the same network
+# before tree v2 (before-*.json: synth_network.py run on a worktree of 4cca2f5, the commit
+# before it; see README.md)
+nets = sorted(glob.glob(os.path.join(HERE, "net-*.json")))
+if nets:
+    print("\n## Write network alone, tree v2 (phase `net`, synth_network.py)\n")
+    print("| N | design | M | tree radix | tree POLLs / FIFOs | network LUT | FF | LUT RAM | BRAM36 / BRAM18 | longest path (cells) | before tree v2: LUT / FF / path |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
+    for path in nets:
+        d = load(path)
+        if not d:
+            continue
+        r = d["network"]
+        arch, n = d["arch"], d["n"]
+        base = os.path.basename(path)[len("net-"):-len(".json")].rsplit("-r", 1)[0]
+        o = (load(os.path.join(HERE, f"before-{base}.json")) or {}).get("network")
+        before = f"{f(o['lut'])} / {f(o['ff'])} / {o['logic_levels']}" if o and d["radix"] == 4 else "-"
+        mm = d["m"] if arch == "hybrid" else "-"
+        print(f"| {n} | {arch} | {mm} | {d['radix']} | {d['tree_polls']} / {d['tree_fifos']} | {f(r['lut'])} | {f(r['ff'])} | {f(r['lutram'])} | {r['bram36']} / {r['bram18']} | {r['logic_levels']} | {before} |")
