@@ -52,7 +52,8 @@ XDC_PMOD = {
     2: ["AB7", "AB6", "Y4", "AA4", "R6", "T6", "T4", "U4"],  # JC
     3: ["V7", "W7", "V5", "V4", "W6", "W5", "U6", "U5"],  # JD
 }
-# Bank voltages per the XDC's IOSTANDARD section: 13 and 33 fixed 3.3 V; 34/35 = VADJ (1.8 V default).
+# Bank voltages per the XDC's IOSTANDARD section: 13 and 33 fixed 3.3 V; 34/35 = VADJ
+# (1.8 V default).
 FIXED_IOSTD = "LVCMOS33"
 VADJ_DEFAULT_IOSTD = "LVCMOS18"
 

@@ -118,7 +118,7 @@ def test_random_requesters_hold_valid_and_limit_holds(m, seed):
         left = [per] * m
         pending = 0
         total = 0
-        for cycle in range(m * per * 4 + 200):
+        for _ in range(m * per * 4 + 200):
             for i in range(m):  # raise valid at random; hold it once raised
                 if not pending >> i & 1 and left[i] and rng.random() < 0.3:
                     pending |= 1 << i

@@ -33,7 +33,6 @@ def test_checker_matches_model(shape, seed):
     blocked = np.random.default_rng(seed).random(shape[::-1]) < 0.2
     grid = OccupancyGrid(blocked)
     h = Harness(grid)
-    dims = len(shape)
     free_cells = [tuple(int(v) for v in c[::-1]) for c in np.argwhere(~blocked)]
     cases = []
     for k in range(220):

@@ -159,7 +159,6 @@ def test_four_way_poll_visits_each_child_in_turn(registered):
 @pytest.mark.parametrize("ports,target", [(1, 50), (3, 70), (4, 33), (7, 100)])
 def test_roadmap_all_ports_at_once_and_target(ports, target):
     dut = Roadmap(unsigned(16), ports=ports, depth=128)
-    rng = stimulus_rng(ports)
     items = {p: [(p << 8) | j for j in range(60)] for p in range(ports)}
 
     def producer(p):

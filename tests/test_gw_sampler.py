@@ -36,7 +36,7 @@ def test_serial_multiplier(a_width, b_width):
 def test_sampler_matches_model(dims, seed, bias):
     rng = stimulus_rng(seed, "region and backpressure")
     lo = tuple(rng.randrange(0, 40 * 256) for _ in range(dims))
-    hi = tuple(l + rng.randrange(1, (1 << 17) - l + 1) for l in lo)
+    hi = tuple(a + rng.randrange(1, (1 << 17) - a + 1) for a in lo)
     goal = tuple(rng.randrange(0, 1 << 16) for _ in range(dims)) if bias else None
     model = ModelSampler(seed, Region(lo, hi), goal=goal, goal_bias=bias)
     want = [model.next() for _ in range(60)]

@@ -1,6 +1,6 @@
 """The ZedBoard build tree (hybrid_rrt.zedboard, ``hybrid-rrt build zedboard``): part, clock,
-pins against boards/zedboard.py (hybrid_rrt.boards), the block design Tcl, the C header, the CLI, and the top level
-simulated with a stand-in for the Vivado block design."""
+pins against boards/zedboard.py (hybrid_rrt.boards), the block design Tcl, the C header, the
+CLI, and the top level simulated with a stand-in for the Vivado block design."""
 
 import json
 import os

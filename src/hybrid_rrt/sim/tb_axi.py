@@ -420,7 +420,7 @@ async def _hold_then_take(clk, valid, ready, held):
         await FallingEdge(clk)
         await ReadOnly()
         assert int(valid.value) == 1, f"{valid._name} dropped before {ready._name}"
-        assert [int(s.value) for s in held] == values, f"response changed while held"
+        assert [int(s.value) for s in held] == values, "response changed while held"
     await FallingEdge(clk)
     ready.value = 1
     await RisingEdge(clk)

@@ -16,17 +16,17 @@ The model (:class:`Model`) predicts, for every access:
 
 * the response, OKAY or SLVERR: SLVERR for unmapped words, writes to read-only registers and the
   window, and configuration/TARGET writes while the accelerator is busy;
-* the read data (the bytes the master returns, so misaligned reads are checked byte for byte):
-  ID, INFO, ARCH, DEPTH, CFG_BASE, CFG_STRIDE, RM_BASE, RM_STRIDE, MAP_BASE, MAP_WORDS, MAP_SHAPE
-  exactly; CONTROL (START and SOFT_RESET read 0, IRQ_EN as last written with byte 0 strobed); TARGET and every configuration
-  word as the model holds them (reset value, then merged under the byte strobes, kept to the
-  field's width and sign- or zero-extended on reads); STATUS bits REFUSED and BUS_ERROR (sticky,
-  write-1-to-clear) exactly and bits 31:6 zero, BUSY when the ``busy`` port did not change during
-  the access, DONE/INCOMPLETE/IRQ zero while no run started since the last reset; COUNT and
-  CYCLES_LO zero while no run started since the last reset, COUNT at most DEPTH otherwise;
-  CYCLES_HI zero (runs here are far shorter than 2^32 cycles); window words below DEPTH: OKAY
-  and a value of the field's form (zero-extended below 2^width, or sign-extended); unmapped
-  reads: SLVERR and data 0.
+* the read data (the bytes the master returns, so misaligned reads are checked byte for byte): ID,
+  INFO, ARCH, DEPTH, CFG_BASE, CFG_STRIDE, RM_BASE, RM_STRIDE, MAP_BASE, MAP_WORDS, MAP_SHAPE
+  exactly; CONTROL (START and SOFT_RESET read 0, IRQ_EN as last written with byte 0 strobed);
+  TARGET and every configuration word as the model holds them (reset value, then merged under the
+  byte strobes, kept to the field's width and sign- or zero-extended on reads); STATUS bits
+  REFUSED and BUS_ERROR (sticky, write-1-to-clear) exactly and bits 31:6 zero, BUSY when the
+  ``busy`` port did not change during the access, DONE/INCOMPLETE/IRQ zero while no run started
+  since the last reset; COUNT and CYCLES_LO zero while no run started since the last reset, COUNT
+  at most DEPTH otherwise; CYCLES_HI zero (runs here are far shorter than 2^32 cycles); window
+  words below DEPTH: OKAY and a value of the field's form (zero-extended below 2^width, or
+  sign-extended); unmapped reads: SLVERR and data 0.
 
 Busy: the accelerator's ``busy`` output port is sampled every cycle. A configuration or TARGET
 write during which ``busy`` stayed high must be refused, one during which it stayed low must be
@@ -463,9 +463,8 @@ async def random_traffic(dut):
     await b.reset()
     cocotb.start_soon(b.monitor_busy())
     b.set_pauses()
-    out = {
-        k: 0
-        for k in (
+    out = dict.fromkeys(
+        (
             "transactions",
             "reads",
             "writes",
@@ -477,8 +476,9 @@ async def random_traffic(dut):
             "runs",
             "soft_resets",
             "mismatches",
-        )
-    }
+        ),
+        0,
+    )
     out["examples"] = []
     limit = max(100_000, 400 * b.args["transactions"]) * 10
     out["hang"] = False
