@@ -30,7 +30,12 @@ M = 64. The grants of a tight round from a held request vector are exactly
 :func:`arbiter_reference`'s; the node count never exceeds ``limit``.
 """
 
-from amaranth import Cat, Const, Module, Mux, Signal
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
+from amaranth import Cat, Module, Mux, Signal, Value
 from amaranth.lib import wiring
 from amaranth.lib.wiring import In, Out
 
@@ -42,7 +47,9 @@ __all__ = ["WriteArbiter", "arbiter_reference", "group_table", "TABLE_INPUTS"]
 TABLE_INPUTS = 6
 
 
-def arbiter_reference(requests, remaining):
+def arbiter_reference(
+    requests: Sequence[object], remaining: int
+) -> tuple[list[bool], list[int], int]:
     """``(grants, offsets, count)`` for a list of request booleans and the room left."""
     grants, offsets = [], []
     below = 0
@@ -53,7 +60,7 @@ def arbiter_reference(requests, remaining):
     return grants, offsets, sum(grants)
 
 
-def group_table(mod, bits, name):
+def group_table(mod: Module, bits: Sequence[Value], name: str) -> tuple[Any, Any]:
     """The literal 2^k-case table of a k <= 6 bit request group: ``(offsets, count)``, each
     requester's number of requests below it in the group, and the group's number of requests.
     """
@@ -106,7 +113,7 @@ class WriteArbiter(wiring.Component):
         ``count >= limit``.
     """
 
-    def __init__(self, m, *, count_bits=16):
+    def __init__(self, m: int, *, count_bits: int = 16) -> None:
         m = check_int(m, "Requesters", lo=1, hi=256)
         count_bits = check_int(count_bits, "Counter bits", lo=1)
         self._m = m

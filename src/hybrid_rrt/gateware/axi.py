@@ -74,6 +74,11 @@ The register map (offsets, fields, the documented table) is :mod:`.regmap`; this
 re-exports it, so ``from hybrid_rrt.gateware.axi import RegisterMap, REGISTERS, ...`` works.
 """
 
+from __future__ import annotations
+
+from collections.abc import Iterable
+from typing import TYPE_CHECKING, cast
+
 from amaranth import Cat, Const, Module, Mux, ResetInserter, Signal, Value
 from amaranth.lib import wiring
 from amaranth.lib.wiring import In, Out
@@ -99,6 +104,9 @@ from .regmap import (
     register_table,
 )
 from .system import ARCHS, RrtSystem
+
+if TYPE_CHECKING:
+    from ..model.kinematics import Kinematics
 
 __all__ = [
     "RrtAxiLite",
@@ -150,18 +158,18 @@ class RrtAxiLite(wiring.Component):
 
     def __init__(
         self,
-        plan,
+        plan: ExplorationPlan,
         *,
-        arch,
-        m=None,
-        comb_cores=None,
-        depth=None,
-        unroll=DEFAULT_UNROLL,
-        fifo_depth=16,
-        target=None,
-        map_load=False,
-        cordic_share=DEFAULT_CORDIC_SHARE,
-    ):
+        arch: str,
+        m: int | str | None = None,
+        comb_cores: Iterable[int] | None = None,
+        depth: int | None = None,
+        unroll: int = DEFAULT_UNROLL,
+        fifo_depth: int = 16,
+        target: int | None = None,
+        map_load: bool = False,
+        cordic_share: int = DEFAULT_CORDIC_SHARE,
+    ) -> None:
         if not isinstance(plan, ExplorationPlan):
             raise TypeError(f"Plan must be an ExplorationPlan, not {plan!r}")
         if not isinstance(map_load, bool):
@@ -193,7 +201,7 @@ class RrtAxiLite(wiring.Component):
             target = min(depth, 65535)
         self._target = check_int(target, "Target", lo=0, hi=65535)
         self._regs = RegisterMap(
-            plan.kinematics,
+            cast("Kinematics", plan.kinematics),  # ExplorationPlan types it as object
             n=plan.n,
             depth=depth,
             index_bits=self._system.index_bits,

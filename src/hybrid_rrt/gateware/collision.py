@@ -14,6 +14,8 @@ The map is read through ``map`` (a :class:`~.mapmem.MapPort.Signature`): a synch
 of the core's map memory (one bit per cell at ``x + X * (y + Y * z)``, ``X, Y`` powers of two).
 """
 
+from __future__ import annotations
+
 from amaranth import Cat, Const, Module, Mux, Signal, signed
 from amaranth.lib import wiring
 from amaranth.lib.wiring import In, Out
@@ -54,7 +56,7 @@ class CollisionChecker(wiring.Component):
         Map reads examined since reset.
     """
 
-    def __init__(self, shape, *, step_bits=14):
+    def __init__(self, shape: tuple[int, ...], *, step_bits: int = 14) -> None:
         step_bits = check_int(step_bits, "Step bits", lo=1)
         shape = tuple(check_int(s, "Map size") for s in shape)
         if len(shape) not in (2, 3) or min(shape) < 1:

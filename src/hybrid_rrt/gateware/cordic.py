@@ -17,6 +17,10 @@ outputs the angle and ``round_shift(x_n, guard)``; a 3-D core multiplies that by
 for the magnitude.
 """
 
+from __future__ import annotations
+
+from amaranth.hdl import Value, ValueLike
+
 from amaranth import Array, Const, Module, Mux, Signal, signed
 from amaranth.lib import wiring
 from amaranth.lib.wiring import In, Out
@@ -32,13 +36,21 @@ VECTOR = 0
 ROTATE = 1
 
 
-def wrap_angle(v):
+def wrap_angle(v: Value) -> Value:
     """The model's wrap into [-pi, pi] of a sum of two angles (raw Q3.13): one conditional add
     or subtract of 2*pi."""
     return Mux(v > PI, v - TWO_PI, Mux(v < -PI, v + TWO_PI, v))
 
 
-def micro_rotation(mode, x, y, z, x_shifted, y_shifted, atan):
+def micro_rotation(
+    mode: ValueLike,
+    x: Value,
+    y: Value,
+    z: Value,
+    x_shifted: ValueLike,
+    y_shifted: ValueLike,
+    atan: ValueLike,
+) -> tuple[Value, Value, Value]:
     """One CORDIC micro-rotation ``(x', y', z')`` of the model, as expressions:
     ``sigma = +1`` when (vector and y >= 0) or (rotate and z < 0), then
     ``x' = x + sigma (y >> i)``, ``y' = y - sigma (x >> i)``, ``z' = z + sigma atan[i]`` with
@@ -91,7 +103,9 @@ class CordicUnit(wiring.Component):
         ``round_shift(x_n, guard)``, ``round_shift(y_n, guard)``.
     """
 
-    def __init__(self, cordic=None, *, input_bits=18, unroll=DEFAULT_UNROLL):
+    def __init__(
+        self, cordic: Cordic | None = None, *, input_bits: int = 18, unroll: int = DEFAULT_UNROLL
+    ) -> None:
         cordic = cordic if cordic is not None else Cordic()
         if not isinstance(cordic, Cordic):
             raise TypeError(f"CORDIC must be a Cordic, not {cordic!r}")

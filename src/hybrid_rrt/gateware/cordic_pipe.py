@@ -19,6 +19,8 @@ response (:attr:`PipelinedCordic.latency`), and nothing stalls: every stage move
 The results are the model's bits, as :class:`~.cordic.CordicUnit`'s.
 """
 
+from __future__ import annotations
+
 from amaranth import Cat, Const, Module, Mux, Signal, signed
 from amaranth.lib import wiring
 from amaranth.lib.wiring import In
@@ -35,7 +37,7 @@ __all__ = ["PipelinedCordic", "DEFAULT_CORDIC_SHARE", "cordic_clusters"]
 DEFAULT_CORDIC_SHARE = 8
 
 
-def cordic_clusters(n, share):
+def cordic_clusters(n: int, share: int) -> tuple[tuple[int, ...], ...]:
     """How ``n`` cores share CORDICs: consecutive groups of ``share`` cores (the last one
     smaller), a tuple of tuples of core indices. A group of one keeps its own iterative
     CORDIC."""
@@ -62,7 +64,9 @@ class PipelinedCordic(wiring.Component):
     port : In(CordicPort.Signature).array(ports)
     """
 
-    def __init__(self, cordic=None, *, input_bits=17, ports, per_stage=2):
+    def __init__(
+        self, cordic: Cordic | None = None, *, input_bits: int = 17, ports: int, per_stage: int = 2
+    ) -> None:
         cordic = cordic if cordic is not None else Cordic()
         if not isinstance(cordic, Cordic):
             raise TypeError(f"CORDIC must be a Cordic, not {cordic!r}")

@@ -16,6 +16,8 @@ A server answers one port (:class:`IterativeCordic`, the core's own CORDIC) or m
 know which, and the results are the same bits (both are :class:`hybrid_rrt.model.Cordic`).
 """
 
+from __future__ import annotations
+
 from amaranth import Module, Signal, signed
 from amaranth.lib import data, stream, wiring
 from amaranth.lib.wiring import In, Out
@@ -59,7 +61,7 @@ class CordicPort:
             Vectoring inputs satisfy ``|x|, |y| < 2**input_bits``.
         """
 
-        def __init__(self, cordic, input_bits):
+        def __init__(self, cordic: Cordic, input_bits: int) -> None:
             if not isinstance(cordic, Cordic):
                 raise TypeError(f"CORDIC must be a Cordic, not {cordic!r}")
             input_bits = check_int(input_bits, "Input bits", lo=1, hi=cordic.input_bits)
@@ -121,7 +123,9 @@ class IterativeCordic(wiring.Component):
     port : In(CordicPort.Signature)
     """
 
-    def __init__(self, cordic=None, *, input_bits=17, unroll=DEFAULT_UNROLL):
+    def __init__(
+        self, cordic: Cordic | None = None, *, input_bits: int = 17, unroll: int = DEFAULT_UNROLL
+    ) -> None:
         cordic = cordic if cordic is not None else Cordic()
         self._unit = CordicUnit(cordic, input_bits=input_bits, unroll=unroll)
         super().__init__({"port": In(CordicPort.Signature(cordic, input_bits))})

@@ -29,6 +29,10 @@ Configuration (``config``) is read during the whole run and must be held stable 
 The box grid, map, capacity and kinematics are elaboration parameters.
 """
 
+from __future__ import annotations
+
+from typing import Any, cast
+
 from amaranth import Module, Mux, Signal, signed
 from amaranth.lib import data, stream, wiring
 from amaranth.lib.wiring import In, Out
@@ -38,6 +42,7 @@ from ..fixed import ANGLE, COORD
 from ..maps.grid import OccupancyGrid
 from ..model.core import MAX_CAPACITY, CoreConfig
 from ..model.kinematics import Kinematics
+from ..model.nearest import BoxGrid
 from .boxtree import BoxTreeUnit
 from .collision import CollisionChecker
 from .cordic import DEFAULT_UNROLL
@@ -50,7 +55,7 @@ from .sampler import Sampler
 __all__ = ["RrtCore", "config_layout", "config_value"]
 
 
-def config_layout(kinematics):
+def config_layout(kinematics: Kinematics) -> data.StructLayout:
     """Run-time configuration of a core."""
     dims = kinematics.dims
     return data.StructLayout(
@@ -69,7 +74,7 @@ def config_layout(kinematics):
     )
 
 
-def config_value(cfg):
+def config_value(cfg: CoreConfig) -> dict[str, Any]:
     """The ``config`` value (a dict) of a model :class:`~hybrid_rrt.model.CoreConfig`."""
     k = cfg.kinematics
     p = k.params
@@ -130,18 +135,18 @@ class RrtCore(wiring.Component):
 
     def __init__(
         self,
-        kinematics,
-        grid,
+        kinematics: Kinematics,
+        grid: OccupancyGrid,
         *,
-        capacity,
-        boxes,
-        core_id=0,
-        core_bits=None,
-        unroll=DEFAULT_UNROLL,
-        map_port="internal",
-        cordic="internal",
-        instrument=False,
-    ):
+        capacity: int,
+        boxes: BoxGrid,
+        core_id: int = 0,
+        core_bits: int | None = None,
+        unroll: int = DEFAULT_UNROLL,
+        map_port: str = "internal",
+        cordic: str = "internal",
+        instrument: bool = False,
+    ) -> None:
         if not isinstance(kinematics, Kinematics):
             raise TypeError(f"Kinematics must be a Kinematics, not {kinematics!r}")
         if not isinstance(grid, OccupancyGrid):
@@ -203,12 +208,18 @@ class RrtCore(wiring.Component):
         super().__init__(members)
 
     @classmethod
-    def from_config(cls, cfg, **kwargs):
+    def from_config(cls, cfg: CoreConfig, **kwargs: Any) -> RrtCore:
         """A core for a model :class:`CoreConfig` (its map, capacity, boxes, core id)."""
         if not isinstance(cfg, CoreConfig):
             raise TypeError(f"Config must be a CoreConfig, not {cfg!r}")
         kwargs.setdefault("core_id", cfg.core_id)
-        return cls(cfg.kinematics, cfg.grid, capacity=cfg.capacity, boxes=cfg.boxes, **kwargs)
+        return cls(
+            cfg.kinematics,
+            cfg.grid,
+            capacity=cfg.capacity,
+            boxes=cast(BoxGrid, cfg.boxes),
+            **kwargs,
+        )
 
     @property
     def kinematics(self):

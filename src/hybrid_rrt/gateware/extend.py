@@ -14,6 +14,10 @@ The step's prescaled start value ``prescale(step)`` is computed once at ``init``
 :class:`~.serial_mul.SerialMultiplier` (no DSP), so the 2-D core needs no multiplier here.
 """
 
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
 from amaranth import Module, Mux, Signal, signed
 from amaranth.lib import wiring
 from amaranth.lib.wiring import In, Out
@@ -25,6 +29,9 @@ from .cordic_port import CordicPort, IterativeCordic
 from .handshake import Handshake
 from .records import position_layout, state_layout
 from .serial_mul import SerialMultiplier
+
+if TYPE_CHECKING:
+    from ..model.kinematics import Kinematics
 
 __all__ = ["Extender"]
 
@@ -66,7 +73,14 @@ class Extender(wiring.Component):
     cordic : Out(CordicPort.Signature) (only with ``cordic="external"``)
     """
 
-    def __init__(self, kinematics, *, input_bits=17, unroll=DEFAULT_UNROLL, cordic="internal"):
+    def __init__(
+        self,
+        kinematics: Kinematics,
+        *,
+        input_bits: int = 17,
+        unroll: int = DEFAULT_UNROLL,
+        cordic: str = "internal",
+    ) -> None:
         if cordic not in ("internal", "external"):
             raise ValueError(f"CORDIC must be internal or external, not {cordic!r}")
         self._kin = kinematics

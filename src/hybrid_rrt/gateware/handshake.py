@@ -22,6 +22,8 @@ The protocol:
   unless the unit says it latches them; its results are valid while ``done`` is high.
 """
 
+from __future__ import annotations
+
 from amaranth.lib import wiring
 from amaranth.lib.wiring import In, Out
 
@@ -35,7 +37,7 @@ class Handshake:
         """A start/busy/done handshake, seen from the requester: ``start`` out, ``busy`` and
         ``done`` in. It has no parameters: every handshake is the same three bits."""
 
-        def __init__(self):
+        def __init__(self) -> None:
             super().__init__({"start": Out(1), "busy": In(1), "done": In(1)})
 
         def __eq__(self, other):

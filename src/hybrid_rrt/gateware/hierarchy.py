@@ -27,6 +27,10 @@ With 16 inputs at ``radix=4``: P0(0..3), P1(4..7), P2(8..11), P3(12..15), then F
 root. At ``radix=2`` with 4 inputs: P0(0, 1), P1(2, 3), then F(P0, P1), the root.
 """
 
+from __future__ import annotations
+
+from amaranth.hdl import ShapeLike
+
 from amaranth import Module
 from amaranth.lib import stream, wiring
 from amaranth.lib.wiring import In, Out
@@ -41,7 +45,7 @@ __all__ = ["HierarchicalNetwork", "tree_shape", "DEFAULT_RADIX"]
 DEFAULT_RADIX = 4
 
 
-def tree_shape(n, radix=DEFAULT_RADIX):
+def tree_shape(n: int, radix: int = DEFAULT_RADIX) -> list[list[tuple[int, ...]]]:
     """The grouping, level by level: a list of levels, each a list of tuples of node ids (the
     children of one POLL), where ids 0..n-1 are inputs and n, n+1, ... the nodes in creation
     order."""
@@ -85,7 +89,9 @@ class HierarchicalNetwork(wiring.Component):
     o : Out(stream.Signature(shape))
     """
 
-    def __init__(self, shape, n, *, fifo_depth=16, radix=DEFAULT_RADIX):
+    def __init__(
+        self, shape: ShapeLike, n: int, *, fifo_depth: int = 16, radix: int = DEFAULT_RADIX
+    ) -> None:
         n = check_int(n, "Number of inputs", lo=1)
         fifo_depth = check_int(fifo_depth, "FIFO depth", lo=1)
         self._levels = tree_shape(n, radix)

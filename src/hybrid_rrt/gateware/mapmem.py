@@ -14,12 +14,19 @@ of the same storage shape can be loaded. Load only while the cores are stopped (
 takes port 0 from the first core): :class:`~.axi.RrtAxiLite` refuses map writes while busy.
 """
 
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Any
+
 from amaranth import Module, Mux, Signal
 from amaranth.lib import wiring
 from amaranth.lib.memory import Memory
 from amaranth.lib.wiring import In, Out
 
 from ..checks import check_int
+
+if TYPE_CHECKING:
+    from ..maps.grid import OccupancyGrid
 
 __all__ = ["MapMemory", "MapPort", "MapLoadPort", "map_port_signature", "map_load_signature"]
 
@@ -29,7 +36,7 @@ class _AddrSignature(wiring.Signature):
 
     _kind = ""
 
-    def __init__(self, addr_bits, members):
+    def __init__(self, addr_bits: int, members: dict[str, Any]) -> None:
         self._addr_bits = addr_bits
         super().__init__(members)
 
@@ -93,13 +100,13 @@ class MapLoadPort:
             super().__init__(addr_bits, {"addr": Out(addr_bits), "data": Out(1), "en": Out(1)})
 
 
-def map_port_signature(addr_bits):
+def map_port_signature(addr_bits: int) -> MapPort.Signature:
     """``MapPort.Signature(addr_bits)``, the core's side of a map read port (the name of
     earlier versions)."""
     return MapPort.Signature(addr_bits)
 
 
-def map_load_signature(addr_bits):
+def map_load_signature(addr_bits: int) -> MapLoadPort.Signature:
     """``MapLoadPort.Signature(addr_bits)``, the loader's side of a map load port (the name
     of earlier versions)."""
     return MapLoadPort.Signature(addr_bits)
@@ -111,7 +118,7 @@ class MapMemory(wiring.Component):
     ``writable``, a ``load`` port (``In(`` :class:`MapLoadPort.Signature` ``)``) sharing port
     0."""
 
-    def __init__(self, grid, *, ports=1, writable=False):
+    def __init__(self, grid: OccupancyGrid, *, ports: int = 1, writable: bool = False) -> None:
         ports = check_int(ports, "Ports")
         if ports not in (1, 2):
             raise ValueError(f"Ports must be 1 or 2 (a block RAM has two), not {ports!r}")

@@ -29,6 +29,10 @@ record bit (four data and two select inputs), the same as a 2:1 multiplexer, so 
 merges four streams for the LUTs of one 2-way POLL.
 """
 
+from __future__ import annotations
+
+from amaranth.hdl import ShapeLike
+
 from amaranth import Array, Module, Mux, Signal
 from amaranth.lib import stream, wiring
 from amaranth.lib.wiring import In, Out
@@ -58,7 +62,7 @@ class Poll(wiring.Component):
         One record per cycle at most: registered, or the polled child's (``registered=False``).
     """
 
-    def __init__(self, shape, ways=2, *, registered=True):
+    def __init__(self, shape: ShapeLike, ways: int = 2, *, registered: bool = True) -> None:
         ways = check_int(ways, "POLL ways", lo=2, hi=16)
         if not isinstance(registered, bool):
             raise TypeError(f"Registered must be a bool, not {registered!r}")

@@ -13,12 +13,22 @@ record is 68 bits instead of 102: every FIFO, multiplexer and memory word of the
 shrinks with it.
 """
 
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Any
+
+from amaranth.hdl import Shape
+
 from amaranth import signed, unsigned
 from amaranth.lib import data
 
 from ..fixed import ANGLE, COORD
 from ..model.core import NodeRecord
 from ..util import bits_for
+
+if TYPE_CHECKING:
+    from ..maps.grid import OccupancyGrid
+    from ..model.kinematics import Kinematics
 
 __all__ = [
     "coord_shape",
@@ -38,19 +48,19 @@ __all__ = [
 ]
 
 
-def coord_shape():
+def coord_shape() -> Shape:
     return signed(COORD.width)
 
 
-def angle_shape():
+def angle_shape() -> Shape:
     return signed(ANGLE.width)
 
 
-def position_layout(dims):
+def position_layout(dims: int) -> data.ArrayLayout:
     return data.ArrayLayout(coord_shape(), dims)
 
 
-def state_fields(kinematics):
+def state_fields(kinematics: Kinematics) -> list[tuple[str, Shape]]:
     """``(name, shape)`` of each state component."""
     return [
         (f, angle_shape() if f in kinematics.angle_fields else coord_shape())
@@ -58,18 +68,18 @@ def state_fields(kinematics):
     ]
 
 
-def state_layout(kinematics):
+def state_layout(kinematics: Kinematics) -> data.StructLayout:
     return data.StructLayout(dict(state_fields(kinematics)))
 
 
-def coord_bits_for(grid):
+def coord_bits_for(grid: OccupancyGrid) -> int:
     """Bits of a stored coordinate for ``grid``: every position lies in [0, extent), extent the
     largest axis in raw Q24.8 units (at least 8 bits: one cell)."""
     extent = max(grid.shape) << 8
     return max(8, (extent - 1).bit_length())
 
 
-def record_state_layout(kinematics, coord_bits):
+def record_state_layout(kinematics: Kinematics, coord_bits: int) -> data.StructLayout:
     """A state as a record stores it: positions ``unsigned(coord_bits)``, angles 16-bit."""
     return data.StructLayout(
         {
@@ -79,7 +89,9 @@ def record_state_layout(kinematics, coord_bits):
     )
 
 
-def record_layout(kinematics, *, index_bits, core_bits, coord_bits):
+def record_layout(
+    kinematics: Kinematics, *, index_bits: int, core_bits: int, coord_bits: int
+) -> data.StructLayout:
     return data.StructLayout(
         {
             "core": unsigned(core_bits),
@@ -90,13 +102,13 @@ def record_layout(kinematics, *, index_bits, core_bits, coord_bits):
     )
 
 
-def record_from_const(const, kinematics):
+def record_from_const(const: Any, kinematics: Kinematics) -> NodeRecord:
     """A :class:`~hybrid_rrt.model.core.NodeRecord` from a simulator value of a record."""
     state = tuple(int(getattr(const.state, f)) for f in kinematics.fields)
     return NodeRecord(int(const.core), int(const.index), int(const.parent), state)
 
 
-def record_to_value(rec, kinematics):
+def record_to_value(rec: NodeRecord, kinematics: Kinematics) -> dict[str, Any]:
     """A dict for ``ctx.set`` / ``Layout.const`` from a NodeRecord."""
     return {
         "core": rec.core,
@@ -106,13 +118,15 @@ def record_to_value(rec, kinematics):
     }
 
 
-def pack(layout, value):
+def pack(layout: data.Layout, value: Any) -> int:
     """The bit pattern (an unsigned int) of ``value`` in ``layout``, as a cocotb handle takes
     it and a host register reads it."""
     return layout.const(value).as_value().value & ((1 << layout.size) - 1)
 
 
-def record_to_int(rec, kinematics, *, index_bits, core_bits, coord_bits):
+def record_to_int(
+    rec: NodeRecord, kinematics: Kinematics, *, index_bits: int, core_bits: int, coord_bits: int
+) -> int:
     """The record's bit pattern as an integer (what a cocotb handle of the payload reads)."""
     layout = record_layout(
         kinematics, index_bits=index_bits, core_bits=core_bits, coord_bits=coord_bits
@@ -120,7 +134,9 @@ def record_to_int(rec, kinematics, *, index_bits, core_bits, coord_bits):
     return pack(layout, record_to_value(rec, kinematics))
 
 
-def record_from_int(value, kinematics, *, index_bits, core_bits, coord_bits):
+def record_from_int(
+    value: int, kinematics: Kinematics, *, index_bits: int, core_bits: int, coord_bits: int
+) -> NodeRecord:
     layout = record_layout(
         kinematics, index_bits=index_bits, core_bits=core_bits, coord_bits=coord_bits
     )

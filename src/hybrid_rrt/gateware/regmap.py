@@ -12,6 +12,13 @@ Markdown table of ``docs/zedboard.md`` and each build tree's ``README.md``). The
 from :func:`register_map` when the module is imported, so it is the code's map:
 """
 
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from typing import TYPE_CHECKING, Any, cast
+
+from amaranth.hdl import ShapeLike
+
 from amaranth import Shape
 from amaranth.lib import data
 
@@ -19,6 +26,9 @@ from ..checks import check_int
 from ..maps.grid import pow2_ceil
 from .core import config_layout
 from .records import record_layout
+
+if TYPE_CHECKING:
+    from ..model.kinematics import Kinematics
 
 __all__ = [
     "RegisterMap",
@@ -44,7 +54,7 @@ __all__ = [
 MAP_EDGE_MAX = 512
 
 
-def layout_fields(layout, prefix="", offset=0):
+def layout_fields(layout: ShapeLike, prefix: str = "", offset: int = 0) -> list[dict[str, Any]]:
     """Flat ``[{name, offset, width, signed}]`` of a data layout (arrays as ``name[i]``)."""
     out = []
     if isinstance(layout, data.StructLayout):
@@ -151,7 +161,17 @@ class RegisterMap:
         map window (:class:`~.axi.RrtAxiLite` with ``map_load=True``), else None.
     """
 
-    def __init__(self, kinematics, *, n, depth, index_bits, core_bits, coord_bits, map_shape=None):
+    def __init__(
+        self,
+        kinematics: Kinematics,
+        *,
+        n: int,
+        depth: int,
+        index_bits: int,
+        core_bits: int,
+        coord_bits: int,
+        map_shape: Sequence[int] | None = None,
+    ) -> None:
         n = check_int(n, "Cores", lo=1, hi=255)
         depth = check_int(depth, "Depth", lo=1, hi=1 << 16)
         index_bits = check_int(index_bits, "Index bits", lo=1)
@@ -188,7 +208,7 @@ class RegisterMap:
             cells = 1
             for s in map_shape:
                 cells *= s
-            self.map_shape = map_shape
+            self.map_shape: tuple[int, ...] | None = map_shape
             self.map_cells = cells
             self.map_words = -(-cells // 32)
             # aligned to its own size, so a map word's index is the address bits above it
@@ -303,19 +323,19 @@ class RegisterMap:
         return config_words(self.config_fields, value)
 
 
-def config_words(fields, value):
+def config_words(fields: Sequence[Mapping[str, Any]], value: Mapping[str, Any]) -> list[int]:
     """The register words of a ``config_value`` dict for ``fields`` (``RegisterMap.config_fields``
     or :func:`config_fields` of a robot), one per field in word order, 32-bit two's complement."""
     flat = _flatten(value)
     return [flat[f["name"]] & 0xFFFFFFFF for f in fields]
 
 
-def config_fields(kinematics):
+def config_fields(kinematics: Kinematics) -> list[dict[str, Any]]:
     """The configuration fields of ``kinematics`` in word order, each with its ``word``."""
     return _with_words(layout_fields(config_layout(kinematics)))
 
 
-def pack_map(bits):
+def pack_map(bits: Sequence[int]) -> list[int]:
     """32-bit map-window words of a flat list of cell bits in storage order: bit j of word w is
     cell ``32 * w + j``."""
     words = []
@@ -351,14 +371,14 @@ def _flatten(value, prefix=""):
     return out
 
 
-def register_map(kinematics):
+def register_map(kinematics: Kinematics | str) -> list[dict[str, Any]]:
     """The register map of a slave for ``kinematics`` (an instance or a name) as rows
     ``{offset, name, access, reset, description}``; offsets of the per-core configuration and
     of the window are expressions in ``k`` (core) and ``i`` (record)."""
     if isinstance(kinematics, str):
         from ..model.kinematics import make_kinematics
 
-        kinematics = make_kinematics(kinematics)
+        kinematics = cast("Kinematics", make_kinematics(kinematics))
     cfg = _with_words(layout_fields(config_layout(kinematics)))
     # the record's field names and words do not depend on the design widths' values
     rec = _with_words(
@@ -523,7 +543,7 @@ def register_map(kinematics):
     return out
 
 
-def register_table(kinematics):
+def register_table(kinematics: Kinematics | str) -> str:
     """:func:`register_map` as a Markdown table (``docs/zedboard.md`` has the differential
     drive's, each build tree's ``README.md`` its design's)."""
     lines = ["| Offset | Name | Access | Reset | Description |", "|---|---|---|---|---|"]
@@ -543,7 +563,7 @@ def _rst_text(text):
     return "\\-" if text == "-" else text
 
 
-def register_list_table(kinematics):
+def register_list_table(kinematics: Kinematics | str) -> str:
     """:func:`register_map` as a reStructuredText list table (this module's docstring has the
     differential drive's)."""
     lines = [".. list-table::", "   :header-rows: 1", ""]

@@ -32,6 +32,12 @@ twice the xc7z020's 4.9 Mbit of block RAM, so it does not fit; here a bank holds
 can deliver (a combinatorial core's tree capacity, the tree's sum), at most ``depth``.
 """
 
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+from amaranth.hdl import ShapeLike
+
 from amaranth import Array, Cat, Module, Mux, Signal, Value, unsigned
 from amaranth.hdl import Shape
 from amaranth.lib import data, stream, wiring
@@ -45,7 +51,7 @@ from .records import bits_for
 __all__ = ["BankedMemory", "Roadmap", "paper_memory_bits"]
 
 
-def paper_memory_bits(dof):
+def paper_memory_bits(dof: int) -> int:
     """The paper's multi-port memory size, 400 * F KB, in bits."""
     return 400 * dof * 1024 * 8
 
@@ -91,7 +97,9 @@ class BankedMemory(wiring.Component):
         The read view matches the banks (a full walker sweep without a write).
     """
 
-    def __init__(self, shape, *, depths, depth=None):
+    def __init__(
+        self, shape: ShapeLike, *, depths: Sequence[int], depth: int | None = None
+    ) -> None:
         depths = _check_depths(depths)
         total = sum(depths)
         depth = total if depth is None else check_int(depth, "Depth", lo=1)
@@ -240,7 +248,15 @@ class Roadmap(wiring.Component):
         Reads see every record written.
     """
 
-    def __init__(self, shape, *, ports, depth, port_depths=None, count_bits=16):
+    def __init__(
+        self,
+        shape: ShapeLike,
+        *,
+        ports: int,
+        depth: int,
+        port_depths: Sequence[int] | None = None,
+        count_bits: int = 16,
+    ) -> None:
         ports = check_int(ports, "Ports", lo=1)
         depth = check_int(depth, "Depth", lo=1)
         count_bits = check_int(count_bits, "Counter bits", lo=1)

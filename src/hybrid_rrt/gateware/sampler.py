@@ -7,6 +7,10 @@ and is computed ahead, while the core works on the previous one. The output is a
 sample held until it is taken.
 """
 
+from __future__ import annotations
+
+from amaranth.hdl import Value
+
 from amaranth import Cat, Module, Mux, Signal
 from amaranth.lib import stream, wiring
 from amaranth.lib.wiring import In, Out
@@ -22,7 +26,7 @@ __all__ = ["Sampler", "lfsr_draw"]
 SPAN_BITS = 18
 
 
-def lfsr_draw(m, state, bits=DRAW_BITS):
+def lfsr_draw(m: Module, state: Value, bits: int = DRAW_BITS) -> tuple[Value, Value]:
     """``(new_state, value)``: ``bits`` Galois steps of ``state`` unrolled into logic.
 
     Each step is its own signal so the logic is a chain, not a tree that duplicates the shared
@@ -63,7 +67,7 @@ class Sampler(wiring.Component):
         One sample per transfer.
     """
 
-    def __init__(self, dims, *, coord_bits=SPAN_BITS - 1):
+    def __init__(self, dims: int, *, coord_bits: int = SPAN_BITS - 1) -> None:
         dims = check_int(dims, "Dims")
         if dims not in (2, 3):
             raise ValueError(f"Dims must be 2 or 3, not {dims!r}")

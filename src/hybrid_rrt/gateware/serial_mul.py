@@ -7,6 +7,8 @@ the two bits it drops shifting into the top of ``a`` (they are final: later addi
 higher). So the adder is only ``b_width + 2`` bits wide and ``{acc, a}`` ends as the product.
 """
 
+from __future__ import annotations
+
 from amaranth import Cat, Module, Mux, Signal
 from amaranth.lib import wiring
 from amaranth.lib.wiring import In, Out
@@ -37,7 +39,7 @@ class SerialMultiplier(wiring.Component):
         The product, valid while ``done``.
     """
 
-    def __init__(self, a_width, b_width):
+    def __init__(self, a_width: int, b_width: int) -> None:
         a_width = check_int(a_width, "A width", lo=1)
         b_width = check_int(b_width, "B width", lo=1)
         self._a_width = a_width

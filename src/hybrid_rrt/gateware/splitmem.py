@@ -10,6 +10,10 @@ marked ``ram_style = "distributed"`` (Yosys' attribute for LUT RAM). Both halves
 address, enable and read latency, so the split is invisible to the caller and to simulation.
 """
 
+from __future__ import annotations
+
+from collections.abc import Iterable
+
 from amaranth import Module
 from amaranth.lib import data, wiring
 from amaranth.lib.memory import Memory, ReadPort, WritePort
@@ -41,7 +45,9 @@ class SplitMemory(wiring.Component):
     write : Out(WritePort.Signature(addr_width, layout))
     """
 
-    def __init__(self, layout, depth, *, distributed=()):
+    def __init__(
+        self, layout: data.StructLayout, depth: int, *, distributed: Iterable[str] = ()
+    ) -> None:
         if not isinstance(layout, data.StructLayout):
             raise TypeError(f"Layout must be a StructLayout, not {layout!r}")
         if not isinstance(depth, int) or isinstance(depth, bool):

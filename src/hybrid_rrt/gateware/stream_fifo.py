@@ -12,9 +12,13 @@ enable per FIFO more, and a cycle of latency. A record written in one cycle can 
 next; ``level`` counts every record held.
 """
 
-from amaranth import Module, unsigned
+from __future__ import annotations
+
+from amaranth.hdl import ShapeLike
+
+from amaranth import Module
 from amaranth.hdl import Shape
-from amaranth.lib import data, stream, wiring
+from amaranth.lib import stream, wiring
 from amaranth.lib.fifo import SyncFIFO
 from amaranth.lib.wiring import In, Out
 
@@ -33,7 +37,7 @@ class StreamFifo(wiring.Component):
     level : Out(range(depth + 1))
     """
 
-    def __init__(self, shape, depth):
+    def __init__(self, shape: ShapeLike, depth: int) -> None:
         depth = check_int(depth, "Depth", lo=1)
         self._shape = shape
         self._depth = depth

@@ -21,6 +21,13 @@ every core is full and nothing has been written for 64 cycles before the target 
 tree's bank the sum of its cores' (each at most the roadmap depth): no bank can overflow.
 """
 
+from __future__ import annotations
+
+from collections.abc import Iterable, Sequence
+from typing import TYPE_CHECKING, cast
+
+from amaranth.hdl import ShapeLike
+
 from amaranth import Const, Module, Signal
 from amaranth.lib import stream, wiring
 from amaranth.lib.wiring import In, Out
@@ -37,12 +44,17 @@ from .mapmem import MapMemory, map_load_signature
 from .records import bits_for, coord_bits_for, record_layout
 from .roadmap import Roadmap
 
+if TYPE_CHECKING:
+    from ..model.kinematics import Kinematics
+
 __all__ = ["WriteNetwork", "RrtSystem", "split_cores", "ARCHS"]
 
 _IDLE_LIMIT = 64
 
 
-def split_cores(arch, n, m=None, comb_cores=None):
+def split_cores(
+    arch: str, n: int, m: int | str | None = None, comb_cores: Iterable[int] | None = None
+) -> tuple[int, ...]:
     """The sorted tuple of combinatorial input indices for ``arch`` (a network has no map, so
     a hybrid with 0 < M < N must be told which: :class:`RrtSystem` asks
     :func:`hybrid_rrt.planning.combinatorial_cores`)."""
@@ -57,7 +69,7 @@ def split_cores(arch, n, m=None, comb_cores=None):
             raise ValueError(f"A combinatorial system has M = N = {n}, not {m!r}")
         return tuple(range(n))
     if comb_cores is not None:
-        comb = tuple(sorted(set(int(c) for c in comb_cores)))
+        comb = tuple(sorted({int(c) for c in comb_cores}))
         if any(not 0 <= c < n for c in comb):
             raise ValueError(f"Combinatorial cores must be indices below {n}, not {comb_cores!r}")
         if m is not None and len(comb) != m:
@@ -92,16 +104,16 @@ class WriteNetwork(wiring.Component):
 
     def __init__(
         self,
-        shape,
-        n,
+        shape: ShapeLike,
+        n: int,
         *,
-        comb=(),
-        depth,
-        fifo_depth=16,
-        count_bits=16,
-        input_depths=None,
-        radix=DEFAULT_RADIX,
-    ):
+        comb: Iterable[int] = (),
+        depth: int,
+        fifo_depth: int = 16,
+        count_bits: int = 16,
+        input_depths: Sequence[int] | None = None,
+        radix: int = DEFAULT_RADIX,
+    ) -> None:
         n = check_int(n, "Number of inputs", lo=1)
         depth = check_int(depth, "Depth", lo=1)
         fifo_depth = check_int(fifo_depth, "FIFO depth", lo=1)
@@ -253,20 +265,20 @@ class RrtSystem(wiring.Component):
 
     def __init__(
         self,
-        plan,
+        plan: ExplorationPlan,
         *,
-        arch,
-        m=None,
-        comb_cores=None,
-        depth=None,
-        fifo_depth=16,
-        unroll=DEFAULT_UNROLL,
-        runtime_config="seeds",
-        power_budget=DEFAULT_POWER_BUDGET,
-        map_load=False,
-        cordic_share=DEFAULT_CORDIC_SHARE,
-        radix=DEFAULT_RADIX,
-    ):
+        arch: str,
+        m: int | str | None = None,
+        comb_cores: Iterable[int] | None = None,
+        depth: int | None = None,
+        fifo_depth: int = 16,
+        unroll: int = DEFAULT_UNROLL,
+        runtime_config: str = "seeds",
+        power_budget: float | str = DEFAULT_POWER_BUDGET,
+        map_load: bool = False,
+        cordic_share: int = DEFAULT_CORDIC_SHARE,
+        radix: int = DEFAULT_RADIX,
+    ) -> None:
         if not isinstance(map_load, bool):
             raise TypeError(f"Map load must be a bool, not {map_load!r}")
         self._map_load = map_load
@@ -286,7 +298,7 @@ class RrtSystem(wiring.Component):
             if comb_cores is None:
                 comb_cores = combinatorial_cores(plan, m)
         self._comb = split_cores(arch, n, m, comb_cores)
-        kin = plan.kinematics
+        kin = cast("Kinematics", plan.kinematics)  # ExplorationPlan types it as object
         cap = max(c.capacity for c in plan.configs)
         self._core_bits = bits_for(n)
         self._index_bits = bits_for(cap)
