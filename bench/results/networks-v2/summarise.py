@@ -122,7 +122,9 @@ for arch, name, m in (("combinatorial", "sim-combinatorial-n64", None), ("hierar
 
 # the write network alone (phase net: synth_network.py, tree v2), against the same network
 # before tree v2 (before-*.json: synth_network.py run on a worktree of 4cca2f5, the commit
-# before it; see README.md)
+# before it; see README.md), else at N = 64 the network block of res-*.json (df5a79c: the network's
+# gateware did not change from there to 4cca2f5, and the combinatorial networks, which tree v2
+# does not touch, came out the same; the N = 4 res-*.json are older, 102-bit records)
 nets = sorted(glob.glob(os.path.join(HERE, "net-*.json")))
 if nets:
     print("\n## Write network alone, tree v2 (phase `net`, synth_network.py)\n")
@@ -136,6 +138,8 @@ if nets:
         arch, n = d["arch"], d["n"]
         base = os.path.basename(path)[len("net-"):-len(".json")].rsplit("-r", 1)[0]
         o = (load(os.path.join(HERE, f"before-{base}.json")) or {}).get("network")
+        if not o and n == 64:  # the per-block run of df5a79c (network code unchanged to 4cca2f5)
+            o = (load(os.path.join(HERE, f"res-{base}.json")) or {}).get("network")
         before = f"{f(o['lut'])} / {f(o['ff'])} / {o['logic_levels']}" if o and d["radix"] == 4 else "-"
         mm = d["m"] if arch == "hybrid" else "-"
         print(f"| {n} | {arch} | {mm} | {d['radix']} | {d['tree_polls']} / {d['tree_fifos']} | {f(r['lut'])} | {f(r['ff'])} | {f(r['lutram'])} | {r['bram36']} / {r['bram18']} | {r['logic_levels']} | {before} |")
