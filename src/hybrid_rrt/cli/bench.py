@@ -117,6 +117,17 @@ AXI_TRANSACTIONS = _type(_axi_transactions, "transaction count")
 AXI_PAUSE = _type(_axi_pause, "pause rate")
 
 
+def _add_result_args(p):
+    """``--out DIR`` (the result as JSON into a folder) and ``--json`` (print it)."""
+    p.add_argument(
+        "--out",
+        metavar="DIR",
+        type=OUTPUT_FOLDER,
+        help="also write the result as JSON into this folder",
+    )
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+
+
 def register(sub):
     p = sub.add_parser(
         "bench",
@@ -177,13 +188,7 @@ def register(sub):
         "free-running core (clock in the simulator, records captured by the Verilog "
         "wrapper); both give the same cycles",
     )
-    c.add_argument(
-        "--out",
-        metavar="DIR",
-        type=OUTPUT_FOLDER,
-        help="also write the result as JSON into this folder",
-    )
-    c.add_argument("--json", action="store_true", help="print one JSON object")
+    _add_result_args(c)
     c.set_defaults(func=run_core)
 
     o = bsub.add_parser(
@@ -251,13 +256,7 @@ def register(sub):
         default="verilator",
         help="simulator (default: %(default)s)",
     )
-    k.add_argument(
-        "--out",
-        metavar="DIR",
-        type=OUTPUT_FOLDER,
-        help="also write the result as JSON into this folder",
-    )
-    k.add_argument("--json", action="store_true", help="print one JSON object")
+    _add_result_args(k)
     k.set_defaults(func=run_soak)
 
     a = bsub.add_parser(
@@ -291,13 +290,7 @@ def register(sub):
         default="verilator",
         help="simulator (default: %(default)s)",
     )
-    a.add_argument(
-        "--out",
-        metavar="DIR",
-        type=OUTPUT_FOLDER,
-        help="also write the result as JSON into this folder",
-    )
-    a.add_argument("--json", action="store_true", help="print one JSON object")
+    _add_result_args(a)
     a.set_defaults(func=run_soak_axi)
 
     t = bsub.add_parser(
@@ -329,13 +322,7 @@ def register(sub):
         action="store_true",
         help="also simulate the three systems and compare",
     )
-    t.add_argument(
-        "--out",
-        metavar="DIR",
-        type=OUTPUT_FOLDER,
-        help="also write the result as JSON into this folder",
-    )
-    t.add_argument("--json", action="store_true", help="print one JSON object")
+    _add_result_args(t)
     t.set_defaults(func=run_throughput)
 
     for name in ("sweep", "networks", "paper-table"):
