@@ -3,7 +3,8 @@
 A :class:`RunSpec` fixes one run: map, robot, architecture, N, M, seed, target. :func:`sweep`
 sends the runs that are not already in ``out_dir/runs.jsonl`` to a
 :class:`concurrent.futures.Executor` (a local process pool by default; a Dask distributed
-client's executor works as well) and appends one JSON line per finished run, so an interrupted
+client's executor works as well: :func:`hybrid_rrt.bench.cluster.scheduler_executor`, ``bench
+--scheduler``) and appends one JSON line per finished run, so an interrupted
 sweep resumes where it stopped and never loses a finished run (runs that failed are run again).
 Runs that differ only in their
 seed share one Verilog build: the cores' LFSR seeds are inputs of the design, and starts and
@@ -144,6 +145,8 @@ def sweep(specs, out_dir, *, executor=None, jobs=1, progress=True):
 
         bar = tqdm(total=len(todo), unit="run", desc="sweep", dynamic_ncols=True)
     failures = []
+    futures = {}
+    finished = False
     try:
         # Build-sharing order: runs of one design next to each other.
         todo.sort(key=lambda s: (s.n, s.arch, str(s.m), s.map, s.kinematics, s.seed))
@@ -162,11 +165,15 @@ def sweep(specs, out_dir, *, executor=None, jobs=1, progress=True):
                 done[spec.key] = result
                 if bar is not None:
                     bar.update(1)
+        finished = True
     finally:
         if bar is not None:
             bar.close()
+        if not finished:  # interrupted: runs not started are dropped (the next sweep has them)
+            for fut in futures:
+                fut.cancel()
         if own:
-            executor.shutdown()
+            executor.shutdown(cancel_futures=not finished)
     return [done[s.key] for s in dict.fromkeys(specs) if s.key in done], failures
 
 

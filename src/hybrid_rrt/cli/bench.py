@@ -1,5 +1,6 @@
 """``hybrid-rrt bench``: benchmarks (cycle-accurate sweeps, the paper's table, one core)."""
 
+import contextlib
 import json
 import os
 import sys
@@ -72,6 +73,16 @@ M_VALUE = _type(m_value, "M")
 MAP_LIST = list_of(_map_name, "maps")
 KINEMATICS_LIST = list_of(kinematics_name, "robots")
 CORE_NODES = _type(_core_nodes, "tree size")
+
+
+def _scheduler_address(text):
+    text = text.strip()
+    if not text or any(c.isspace() for c in text):
+        raise CliError(f"expected a Dask scheduler address such as tcp://host:8786, not {text!r}")
+    return text
+
+
+SCHEDULER_ADDRESS = _type(_scheduler_address, "scheduler address")
 
 
 def _soak_network(text):
@@ -418,6 +429,16 @@ def register(sub):
             type=POSITIVE,
             default=1,
             help="runs in parallel, one process each (default: 1)",
+        )
+        s.add_argument(
+            "--scheduler",
+            type=SCHEDULER_ADDRESS,
+            metavar="ADDRESS",
+            help="run on the Dask distributed cluster of this scheduler (tcp://host:8786; "
+            "needs pip install 'hybrid_rrt[cluster]'; not with --jobs): the runs go to its "
+            "workers, this process records them in --out and resumes as without it; "
+            "workers build into their own $HYBRID_RRT_BUILD_DIR (a shared folder builds "
+            "each design once)",
         )
         s.add_argument(
             "--no-check",
@@ -775,10 +796,31 @@ def run_sweep(args):
     from ..bench.report import summarize, write_outputs
     from ..bench.sweep import sweep
 
+    scheduler = getattr(args, "scheduler", None)
+    if scheduler is not None and args.jobs > 1:
+        raise CliError(
+            f"--jobs {args.jobs} and --scheduler are exclusive: a cluster's parallelism is "
+            "its workers (dask worker --nworkers K)"
+        )
     specs = _specs(args)
-    t0 = time.perf_counter()
-    runs, failures = sweep(specs, args.out, jobs=args.jobs, progress=True)  # on stderr
-    seconds = time.perf_counter() - t0
+    with contextlib.ExitStack() as stack:
+        executor = None
+        if scheduler is not None:
+            from ..bench.cluster import ClusterError, scheduler_executor
+
+            def warn(msg):
+                print(f"hybrid-rrt: warning: {msg}", file=sys.stderr, flush=True)
+
+            try:  # connected (or failed) before any run starts
+                with progress(f"connecting to the Dask scheduler at {scheduler}"):
+                    executor = stack.enter_context(scheduler_executor(scheduler, warn=warn))
+            except ClusterError as exc:
+                raise CliError(str(exc)) from None
+        t0 = time.perf_counter()
+        runs, failures = sweep(  # progress on stderr
+            specs, args.out, executor=executor, jobs=args.jobs, progress=True
+        )
+        seconds = time.perf_counter() - t0
     rows = summarize(runs)
     extra = {"sweep_seconds": round(seconds, 1), "runs": len(runs), "failed": len(failures)}
     if args.resources:
