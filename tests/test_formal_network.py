@@ -39,19 +39,26 @@ def fifo_spec(dut):
 #: a fill of the FIFO (depth + 1 cycles), its drain, and the bounds after it
 FIFO_BMC = 2 * FIFO_DEPTH + 6
 
-#: name -> (N, radix, FIFO depth, BMC depth, latency and wait bounds reached within that
-#: depth); the depth covers the pipeline (a P register, an F FIFO) plus a FIFO fill. The
-#: capacity is the tree's (a P register and a FIFO per F level), reached too. The bounds were
-#: found as the largest latency and wait the covers reach at depths 14 and 18 (the same).
+#: name -> (N, radix, FIFO depth, BMC depth, cover depth, latency and wait bounds). The BMC
+#: depth covers a pipeline fill plus a FIFO fill: the whole tree is full (the storage cover:
+#: every P register and FIFO slot holds a record) at step 3 or 4 and the latency bound is
+#: reached at step 6 or 7, so the 11 cycles check the contract for 6 cycles after the tree
+#: fills up. Each further BMC step costs about three times the last from step 9 on (8-quad,
+#: yices with --syn: depth 11 about 8 s, 12 about 30 s; the earlier depth 14 took 6 minutes), so
+#: only the covers go further: in a 4-way tree input 0 is polled every fourth cycle, and its
+#: capacity (a P register and a FIFO, 3 records) is reached at step 13, the wait bound at step
+#: 11 (5-quad) or 12 (8-quad); in the binary tree every cover is reached by step 8. The
+#: capacity is the tree's (a P register and a FIFO per F level). The bounds were found as the
+#: largest latency and wait the covers reach at depths 14 and 18 (the same).
 TREES = {
-    "4-binary": (4, 2, 2, 14, 3, 4),
-    "8-quad": (8, 4, 2, 14, 3, 8),
-    "5-quad": (5, 4, 2, 14, 3, 8),
+    "4-binary": (4, 2, 2, 11, 11, 3, 4),
+    "8-quad": (8, 4, 2, 11, 14, 3, 8),
+    "5-quad": (5, 4, 2, 11, 14, 3, 8),
 }
 
 
 def tree_spec(name, dut=None):
-    n, radix, fifo_depth, _, latency, wait = TREES[name]
+    n, radix, fifo_depth, _, _, latency, wait = TREES[name]
     layout = tagged_layout((n - 1).bit_length(), 4, 1)
     if dut is None:
         dut = HierarchicalNetwork(layout, n, fifo_depth=fifo_depth, radix=radix)
@@ -60,6 +67,8 @@ def tree_spec(name, dut=None):
         layout=layout,
         inputs=lambda d: list(d.i),
         capacity=dut.capacity,
+        # every P block's register and every F block's FIFO slots
+        storage=len(dut.levels[0]) + dut.fifos * fifo_depth,
         latency=latency,
         wait=wait,
     )
@@ -99,13 +108,14 @@ def test_fifo_that_takes_a_record_while_full_is_rejected(tmp_path):
 
 @pytest.mark.parametrize("name", sorted(TREES))
 def test_tree_contract(name, tmp_path):
-    depth = TREES[name][3]
+    depth, cover_depth = TREES[name][3:5]
     check(
         tree_spec(name),
         name=f"tree{name}",
         mode="bmc",
         depth=depth,
-        cover_depth=depth,
+        cover_depth=cover_depth,
+        syn=True,
         workdir=tmp_path,
     )
 
@@ -120,9 +130,9 @@ class DroppingTree(HierarchicalNetwork):
 
 @pytest.mark.parametrize("name", ["4-binary", "8-quad"])
 def test_tree_whose_poll_drops_on_a_collision_is_rejected(name, tmp_path):
-    n, radix, fifo_depth, depth, _, _ = TREES[name]
+    n, radix, fifo_depth, depth, _, _, _ = TREES[name]
     layout = tagged_layout((n - 1).bit_length(), 4, 1)
     spec = tree_spec(name, DroppingTree(layout, n, fifo_depth=fifo_depth, radix=radix))
     with pytest.raises(FormalFailed) as err:
-        check(spec, name="tree_drop", mode="bmc", depth=depth, workdir=tmp_path)
+        check(spec, name="tree_drop", mode="bmc", depth=depth, syn=True, workdir=tmp_path)
     assert "each tag's records come out once each, in order" in err.value.properties

@@ -126,7 +126,7 @@ def require(solver=None):
     return solver
 
 
-def _sby_text(*, mode, depth, cover_depth, solver, timeout_s):
+def _sby_text(*, mode, depth, cover_depth, solver, timeout_s, syn=False):
     tasks = ["proof"] + ([] if cover_depth is None else ["cover"])
     options = [f"timeout {timeout_s}", f"proof: mode {mode}", f"proof: depth {depth}"]
     if cover_depth is not None:
@@ -140,7 +140,7 @@ def _sby_text(*, mode, depth, cover_depth, solver, timeout_s):
             *options,
             "",
             "[engines]",
-            f"smtbmc {solver}",
+            f"smtbmc {'--syn ' if syn else ''}{solver}",
             "",
             "[script]",
             "read_rtlil spec.il",
@@ -203,12 +203,23 @@ def _status(workdir, task):
 
 
 def check(
-    spec, *, name, mode="prove", depth, cover_depth=None, solver=None, workdir=None, timeout_s=600
+    spec,
+    *,
+    name,
+    mode="prove",
+    depth,
+    cover_depth=None,
+    solver=None,
+    syn=False,
+    workdir=None,
+    timeout_s=600,
 ):
     """Prove ``spec``'s assertions (``mode`` ``"prove"``: k-induction of ``depth``; ``"bmc"``:
     the first ``depth`` cycles) and, if ``cover_depth`` is given, reach each of its covers
-    within that many cycles. Returns a :class:`FormalResult`; raises :class:`FormalFailed`
-    if an assertion fails or a cover is unreached, :class:`FormalError` if the tools fail."""
+    within that many cycles. ``syn`` runs smtbmc with ``--syn`` (the model synthesised to gates
+    before the SMT encoding: the same model, bit-level; twice as fast on the tree BMCs).
+    Returns a :class:`FormalResult`; raises :class:`FormalFailed` if an assertion fails or a
+    cover is unreached, :class:`FormalError` if the tools fail."""
     if mode not in MODES:
         raise ValueError(f"Mode must be one of {', '.join(MODES)}, not {mode!r}")
     if not isinstance(depth, int) or depth < 1:
@@ -227,7 +238,12 @@ def check(
     (root / "spec.il").write_text(il)
     (root / f"{name}.sby").write_text(
         _sby_text(
-            mode=mode, depth=depth, cover_depth=cover_depth, solver=solver, timeout_s=timeout_s
+            mode=mode,
+            depth=depth,
+            cover_depth=cover_depth,
+            solver=solver,
+            timeout_s=timeout_s,
+            syn=syn,
         )
     )
     env = dict(

@@ -16,7 +16,9 @@ offers records at will; the output's ``ready`` is free. Asserted in every cycle:
 
 Covers: every input's records delivered, the output stalled with a record, and each bound named
 in ``tight`` (``capacity``: the network holds that many records of input 0, a full FIFO;
-``latency``, ``wait``) reached exactly, so that bound is tight: one less is refuted.
+``storage``, if given: all inputs' records in flight together ``storage``, the network full,
+every register and FIFO slot holding a record; ``latency``, ``wait``) reached exactly, so that
+bound is tight: one less is refuted.
 """
 
 from amaranth import Cat, Elaboratable, Module, Signal
@@ -43,7 +45,8 @@ class NetworkSpec(Elaboratable):
         latency,
         wait,
         level=None,
-        tight=("capacity", "latency", "wait"),
+        storage=None,
+        tight=("capacity", "storage", "latency", "wait"),
     ):
         self.dut = dut
         self.layout = layout
@@ -52,6 +55,7 @@ class NetworkSpec(Elaboratable):
         self.latency = latency
         self.wait = wait
         self.level = level
+        self.storage = storage
         self.tight = tight
 
     def elaborate(self, platform):
@@ -76,6 +80,9 @@ class NetworkSpec(Elaboratable):
             if self.level is not None:
                 m.d.comb += Assert(flight == self.level(dut), "records in flight: the level")
             flights.append(flight)
+        if self.storage is not None:
+            held = Signal(range(n << seq_bits))
+            m.d.comb += held.eq(sum(flights))
 
         # 4. latency of the watched record, in ready cycles
         p = dut.o.payload
@@ -107,6 +114,8 @@ class NetworkSpec(Elaboratable):
         # the bounds are reached (one less would be refuted), those the depth allows
         if "capacity" in self.tight:
             m.d.comb += Cover(flights[0] == self.capacity)
+        if "storage" in self.tight and self.storage is not None:
+            m.d.comb += Cover(held == self.storage)
         if "latency" in self.tight:
             m.d.comb += Cover(
                 board.fire & (p.tag == watch.tag) & (p.seq == watch.seq) & (age == self.latency)
