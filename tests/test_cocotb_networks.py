@@ -173,3 +173,28 @@ def test_soak_catches_a_broken_network(simulator):
     with mock.patch.object(hierarchy, "Poll", DroppingPoll):
         broken = soak("hierarchical", records=2_000, sim=simulator, **{**SOAK, "m": None})
     assert not broken["ok"] and broken["lost"] > 0 and broken["records"] < broken["sent"]
+
+
+@pytest.mark.sim
+@pytest.mark.parametrize(
+    "network,ports", [("hierarchical", 1), ("combinatorial", 16), ("hybrid", SOAK["m"] + 1)]
+)
+def test_saturation_throughput_is_one_record_per_roadmap_port_and_cycle(network, ports):
+    """Every producer offers a record in every cycle, no stall (``bench soak --saturate
+    --stall 0``): the roadmap takes one record per port and cycle, so the combinatorial network
+    accepts N records per cycle, the hybrid M + 1 (its M inputs and the tree's root), the tree
+    alone 1, less only the cycles each restart of the 256-record roadmap costs (at most 8);
+    and still every record exactly once, in order."""
+    from hybrid_rrt.bench.soak import soak
+
+    sim.require("verilator")
+    kw = {**SOAK, "stall": 0, "m": SOAK["m"] if network == "hybrid" else None}
+    out = soak(network, records=8_000, sim="verilator", saturate=True, **kw)
+    assert out["ok"] and out["records"] == 8_000 and out["stall_cycles"] == 0
+    # while every core sends: a fill of 256 records takes 256 / ports cycles and each restart
+    # a few more (measured: 0.981 records per cycle for the tree, 12.195 for 16 ports, i.e. 5
+    # cycles per restart; 4.44 for the hybrid's 5, 6.5 cycles)
+    fill = SOAK["depth"] / ports
+    rate = out["busy_records_per_cycle"]
+    assert ports * fill / (fill + 8) <= rate <= ports, rate
+    assert out["busy_cycles"] > 400

@@ -37,6 +37,7 @@ def soak(
     seed,
     stall,
     sim,
+    saturate=False,
     depth=1024,
     fifo_depth=16,
     mutant=0,
@@ -48,7 +49,10 @@ def soak(
     ``sim``; returns :func:`summary` of the run plus its wall times. ``records_per_second``
     is the records over the run's wall time (simulator start-up included); ``cycles`` the
     cycles until the last record was stored, ``cycles_simulated`` all the cycles run (the
-    testbench looks every ``chunk`` cycles)."""
+    testbench looks every ``chunk`` cycles), ``busy_records_per_cycle`` the rate while every
+    core still had records to send. ``saturate``: every producer offers a record in every
+    cycle (with ``stall=0``, ``busy_records_per_cycle`` is the saturation throughput: at
+    most the roadmap's ports, M + 1 for a hybrid, 1 for the tree alone, N combinatorial)."""
     from .. import sim as simmod
     from ..sim.soak import soak_build
 
@@ -66,6 +70,7 @@ def soak(
             "quota": quota,
             "seed": seed,
             "stall": stall,
+            "saturate": int(bool(saturate)),
             "mutant": mutant,
             "chunk": chunk,
             "drain": 20_000,
@@ -81,6 +86,7 @@ def soak(
         simulator=sim,
         seed=seed,
         stall_per_256=stall,
+        saturate=bool(saturate),
         depth=depth,
         fifo_depth=fifo_depth,
         mutant=mutant,
@@ -125,6 +131,8 @@ def summary(raw):
         "cycles_simulated": raw["cycles"],
         "fills": raw["fills"],
         "stall_cycles": raw["stall_cycles"],
+        "busy_cycles": raw["busy_cycles"],
+        "busy_records_per_cycle": round(raw["busy_stores"] / max(1, raw["busy_cycles"]), 3),
         "per_core": per_core,
     }
     out["ok"] = bool(

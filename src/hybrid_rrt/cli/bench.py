@@ -255,6 +255,12 @@ def register(sub):
         "starts, 0 to 255 (default: %(default)s)",
     )
     k.add_argument(
+        "--saturate",
+        action="store_true",
+        help="every producer offers a record in every cycle (no idle gaps); with --stall 0 "
+        "the records per cycle while all cores send are the network's saturation throughput",
+    )
+    k.add_argument(
         "--depth",
         type=SOAK_DEPTH,
         default=1024,
@@ -684,6 +690,7 @@ def run_soak(args):
                     seed=args.seed,
                     stall=args.stall,
                     sim=args.sim,
+                    saturate=args.saturate,
                     depth=args.depth,
                 )
             )
@@ -694,7 +701,8 @@ def run_soak(args):
     }
     if args.out:
         os.makedirs(args.out, exist_ok=True)
-        with open(os.path.join(args.out, f"soak-n{args.n}-{args.sim}.json"), "w") as f:
+        name = f"soak-n{args.n}-{args.sim}{'-saturate' if args.saturate else ''}.json"
+        with open(os.path.join(args.out, name), "w") as f:
             json.dump(out, f, indent=1)
     if args.json:
         print_json(out)
@@ -705,6 +713,7 @@ def run_soak(args):
                 f"{r['cycles']} cycles ({r['fills']} fills): lost {r['lost']}, duplicated "
                 f"{r['duplicated']}, reordered {r['reordered']}, misrouted "
                 f"{r['misrouted']}, stream-rule errors {r['stream_rule_errors']}; "
+                f"{r['busy_records_per_cycle']} records/cycle while all cores send, "
                 f"{r['records_per_second']} records/s in {r['run_seconds']} s "
                 f"(build {r['build_seconds']} s)"
             )

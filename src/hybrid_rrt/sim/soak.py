@@ -10,7 +10,8 @@ it and waits (``Timer``, no Python per cycle) and reads the counters at the end.
   ``seed`` input. Every 256 cycles a producer draws a mode (offers with probability 1/16, 1/2,
   9/10 or 1 per idle cycle: idle gaps, bursts, and all at once). A producer raises ``valid``
   with the record ``(core << 26) | seq`` and holds both until the transfer (the stream rule),
-  ``quota`` records in all.
+  ``quota`` records in all. With ``saturate`` high every producer offers in every cycle (no
+  idle gaps): with no stall the records per cycle are the network's saturation throughput.
 * **Backpressure**: the roadmap is the consumer and refuses by its target. With probability
   ``stall / 256`` per cycle a stall of 1-16 cycles starts in which ``target`` equals the
   current count, so the arbiter grants nothing and the tree and FIFOs back up.
@@ -24,6 +25,10 @@ it and waits (``Timer``, no Python per cycle) and reads the counters at the end.
   ``ahead`` (a higher number: records before it are missing, lost or reordered) or ``behind``
   (a lower one: a repeat or a late record). ``misrouted`` counts records on a port their core
   does not use.
+* **Load**: ``busy_cycles`` counts the cycles in which every producer still has records to
+  send and ``busy_stores`` the records stored in them: their ratio is the network's rate
+  under that load (with ``saturate`` and no stall, its saturation throughput), unlike the
+  whole run's, which ends with the slowest inputs alone.
 * **Stream-rule monitor** on every roadmap input (the network's outputs: the tree's and the
   combinatorial inputs): a payload that waited for ``ready`` must be offered again, unchanged,
   in the next cycle; ``rule_errors`` counts the cycles that break it.
@@ -81,12 +86,15 @@ class SoakHarness(wiring.Component):
             "seed": In(32),
             "quota": In(32),
             "stall": In(8),
+            "saturate": In(1),
             "mutant": In(2),
             "finished": Out(1),
             "cycles": Out(40),
             "last_store": Out(40),
             "fills": Out(32),
             "stall_cycles": Out(40),
+            "busy_cycles": Out(40),
+            "busy_stores": Out(40),
             "misrouted": Out(32),
             "rule_errors": Out(32),
         }
@@ -132,6 +140,8 @@ class SoakHarness(wiring.Component):
                 for i, t in enumerate(_MODE_THRESHOLDS):
                     with m.Case(i):
                         m.d.comb += thr.eq(t)
+            with m.If(self.saturate):
+                m.d.comb += thr.eq(256)  # draw is then always true: an offer every cycle
             draw = Signal(name=f"draw{k}")
             m.d.comb += draw.eq(lfsr[8:16] < thr)
             shown = Signal(SEQ_BITS, name=f"shown{k}")
@@ -227,6 +237,16 @@ class SoakHarness(wiring.Component):
         stores = [mem.w_en[p] & ~mem.full[p] for p in range(net.ports)]
         with m.If(Cat(*stores).any()):
             m.d.sync += self.last_store.eq(self.cycles + 1)
+        # while every producer still has records to send: the network's rate under full load
+        busy = Signal()
+        m.d.comb += busy.eq(
+            started & Cat(*(getattr(self, f"sent_{k}") < self.quota for k in range(n))).all()
+        )
+        with m.If(busy):
+            m.d.sync += [
+                self.busy_cycles.eq(self.busy_cycles + 1),
+                self.busy_stores.eq(self.busy_stores + sum(s.as_unsigned() for s in stores)),
+            ]
         if len(bad_route) > 1:
             nbad = sum(b.as_unsigned() for b in bad_route)
         else:

@@ -1,15 +1,16 @@
 """cocotb testbench of :class:`hybrid_rrt.sim.soak.SoakHarness`: start, wait, read the scoreboard.
 
 The harness generates the stimulus and checks every record itself; this testbench resets it,
-sets ``seed``, ``quota`` (records per core), ``stall`` (backpressure, in 1/256 per cycle) and
+sets ``seed``, ``quota`` (records per core), ``stall`` (backpressure, in 1/256 per cycle),
+``saturate`` (producers offer every cycle) and
 ``mutant``, then waits in chunks of ``chunk`` cycles (one ``Timer`` each, so Python does not run
 per cycle) until every producer has sent its quota, and then until the scoreboard has seen as
 many records as were sent or ``drain`` cycles pass without a new one.
 
-Arguments (all required): ``n``, ``quota``, ``seed``, ``stall``, ``mutant``, ``chunk``,
-``drain``. Output: ``cycles``, ``last_store``, ``fills``, ``stall_cycles``, ``misrouted``,
-``rule_errors`` and per core lists ``sent``, ``issued``, ``received``, ``in_order``, ``ahead``,
-``behind``.
+Arguments (all required): ``n``, ``quota``, ``seed``, ``stall``, ``saturate``, ``mutant``,
+``chunk``, ``drain``. Output: ``cycles``, ``last_store``, ``fills``, ``stall_cycles``,
+``misrouted``, ``rule_errors`` and per core lists ``sent``, ``issued``, ``received``,
+``in_order``, ``ahead``, ``behind``.
 """
 
 import cocotb
@@ -24,14 +25,23 @@ PER_CORE = ("sent", "issued", "received", "in_order", "ahead", "behind")
 
 def _read(dut, n):
     out = {what: [int(getattr(dut, f"{what}_{k}").value) for k in range(n)] for what in PER_CORE}
-    for what in ("cycles", "last_store", "fills", "stall_cycles", "misrouted", "rule_errors"):
+    for what in (
+        "cycles",
+        "last_store",
+        "fills",
+        "stall_cycles",
+        "busy_cycles",
+        "busy_stores",
+        "misrouted",
+        "rule_errors",
+    ):
         out[what] = int(getattr(dut, what).value)
     return out
 
 
 @cocotb.test()
 async def soak(dut):
-    a = tb_args(required=("n", "quota", "seed", "stall", "mutant", "chunk", "drain"))
+    a = tb_args(required=("n", "quota", "seed", "stall", "saturate", "mutant", "chunk", "drain"))
     n = a["n"]
     dut._log.info(f"soak seed: {a['seed']}")
     cocotb.start_soon(Clock(dut.clk, PERIOD_NS, unit="ns").start())
@@ -40,6 +50,7 @@ async def soak(dut):
     dut.seed.value = a["seed"]
     dut.quota.value = a["quota"]
     dut.stall.value = a["stall"]
+    dut.saturate.value = a["saturate"]
     dut.mutant.value = a["mutant"]
     await ClockCycles(dut.clk, 3)
     dut.rst.value = 0
