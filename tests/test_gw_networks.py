@@ -7,6 +7,7 @@ from amaranth import unsigned
 
 from hybrid_rrt.gateware.hierarchy import HierarchicalNetwork, tree_shape
 from hybrid_rrt.gateware.poll import Poll
+from hybrid_rrt.gateware import roadmap
 from hybrid_rrt.gateware.roadmap import BankedMemory, Roadmap, paper_memory_bits
 from hybrid_rrt.gateware.stream_fifo import StreamFifo
 from hybrid_rrt.sim import stimulus_rng
@@ -158,7 +159,22 @@ def test_four_way_poll_visits_each_child_in_turn(registered):
 
 @pytest.mark.parametrize("ports,target", [(1, 50), (3, 70), (4, 33), (7, 100)])
 def test_roadmap_all_ports_at_once_and_target(ports, target):
-    dut = Roadmap(unsigned(16), ports=ports, depth=128)
+    _roadmap_run(Roadmap(unsigned(16), ports=ports, depth=128), ports, target)
+
+
+@pytest.mark.parametrize("ports,target", [(1, 50), (3, 70), (3, 120)])
+def test_roadmap_banks_of_rows(monkeypatch, ports, target):
+    # rows of at most 8 records: deep banks are built of rows (60 = 7 x 8 + 4, 13 = 8 + 5,
+    # a row that is no power of two)
+    monkeypatch.setattr(roadmap, "MAX_ROW_BITS", 3)
+    monkeypatch.setattr(roadmap, "MIN_ROW_BITS", 1)
+    assert roadmap.bank_rows(13) == [(0, 8), (8, 5)]
+    depths = [60, 13, 64][:ports] if ports > 1 else [60]
+    dut = Roadmap(unsigned(16), ports=ports, depth=128, port_depths=depths)
+    _roadmap_run(dut, ports, target)
+
+
+def _roadmap_run(dut, ports, target):
     items = {p: [(p << 8) | j for j in range(60)] for p in range(ports)}
 
     def producer(p):
@@ -182,7 +198,7 @@ def test_roadmap_all_ports_at_once_and_target(ports, target):
                 break
         await wait_for(ctx, dut.settled, timeout=4 * ports + 8)
         n = ctx.get(dut.count)
-        assert n == min(target, ports * 60)
+        assert n == min(target, sum(min(60, d) for d in dut.memory.depths))
         got = []
         for a in range(n):
             ctx.set(dut.r_addr, a)

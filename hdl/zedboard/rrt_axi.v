@@ -8705,8 +8705,8 @@ module \rrt_axi.system (rst, \start$123 , load__en, busy, r_data, r_addr, \soft 
     .nodes__payload(i__0__payload),
     .nodes__ready(nodes__ready),
     .nodes__valid(i__0__valid),
-    .\port$1964$0 (\$23 ),
-    .\port$1968$0 (\$24 ),
+    .\port$1978$0 (\$23 ),
+    .\port$1982$0 (\$24 ),
     .rst(rst),
     .\soft (\soft ),
     .start(start),
@@ -8726,8 +8726,8 @@ module \rrt_axi.system (rst, \start$123 , load__en, busy, r_data, r_addr, \soft 
     .nodes__payload(i__1__payload),
     .nodes__ready(\nodes__ready$12 ),
     .nodes__valid(i__1__valid),
-    .\port$3191$0 (\$25 ),
-    .\port$3195$0 (\$26 ),
+    .\port$3205$0 (\$25 ),
+    .\port$3209$0 (\$26 ),
     .rst(rst),
     .\soft (\soft ),
     .start(\start$126 ),
@@ -8747,8 +8747,8 @@ module \rrt_axi.system (rst, \start$123 , load__en, busy, r_data, r_addr, \soft 
     .nodes__payload(i__2__payload),
     .nodes__ready(\nodes__ready$20 ),
     .nodes__valid(i__2__valid),
-    .\port$4418$0 (\$27 ),
-    .\port$4422$0 (\$28 ),
+    .\port$4432$0 (\$27 ),
+    .\port$4436$0 (\$28 ),
     .rst(rst),
     .\soft (\soft ),
     .start(\start$128 ),
@@ -8768,8 +8768,8 @@ module \rrt_axi.system (rst, \start$123 , load__en, busy, r_data, r_addr, \soft 
     .nodes__payload(i__3__payload),
     .nodes__ready(\nodes__ready$28 ),
     .nodes__valid(i__3__valid),
-    .\port$5645$0 (\$29 ),
-    .\port$5649$0 (\$30 ),
+    .\port$5659$0 (\$29 ),
+    .\port$5663$0 (\$30 ),
     .rst(rst),
     .\soft (\soft ),
     .start(\start$130 ),
@@ -8779,10 +8779,10 @@ module \rrt_axi.system (rst, \start$123 , load__en, busy, r_data, r_addr, \soft 
     .clk(clk),
     .load__addr(load__addr),
     .load__en(load__en),
-    .\port$1964$0 (\$23 ),
-    .\port$1968$0 (\$24 ),
-    .\port$3191$0 (\$25 ),
-    .\port$3195$0 (\$26 ),
+    .\port$1978$0 (\$23 ),
+    .\port$1982$0 (\$24 ),
+    .\port$3205$0 (\$25 ),
+    .\port$3209$0 (\$26 ),
     .port0__data(map__data),
     .port1__data(\map__data$86 ),
     .rd__en(port0__en),
@@ -8794,10 +8794,10 @@ module \rrt_axi.system (rst, \start$123 , load__en, busy, r_data, r_addr, \soft 
     .clk(clk),
     .load__addr(load__addr),
     .load__en(load__en),
-    .\port$4418$0 (\$27 ),
-    .\port$4422$0 (\$28 ),
-    .\port$5645$0 (\$29 ),
-    .\port$5649$0 (\$30 ),
+    .\port$4432$0 (\$27 ),
+    .\port$4436$0 (\$28 ),
+    .\port$5659$0 (\$29 ),
+    .\port$5663$0 (\$30 ),
     .port0__data(\map__data$95 ),
     .port1__data(\map__data$101 ),
     .rd__en(\port0__en$97 ),
@@ -11344,7 +11344,7 @@ module \rrt_axi.system.cordic0 (rst, grant, port__0__resp__valid, port__1__resp_
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$1964$0 , \port$1968$0 , cordic__req__ready, cordic__resp__valid, map__data, \soft , \config , stop, nodes__payload, nodes__valid, done, cordic__req__valid, cordic__req__payload, map__en, cordic__resp__payload, clk);
+module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$1978$0 , \port$1982$0 , cordic__req__ready, cordic__resp__valid, map__data, \soft , \config , stop, nodes__payload, nodes__valid, done, cordic__req__valid, cordic__req__payload, map__en, cordic__resp__payload, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$4  = 0;
   input rst;
   wire rst;
@@ -11352,10 +11352,10 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$1964$0 , \port$196
   wire start;
   input nodes__ready;
   wire nodes__ready;
-  output [6:0] \port$1964$0 ;
-  wire [6:0] \port$1964$0 ;
-  output [6:0] \port$1968$0 ;
-  wire [6:0] \port$1968$0 ;
+  output [6:0] \port$1978$0 ;
+  wire [6:0] \port$1978$0 ;
+  output [6:0] \port$1982$0 ;
+  wire [6:0] \port$1982$0 ;
   input cordic__req__ready;
   wire cordic__req__ready;
   input cordic__resp__valid;
@@ -11825,8 +11825,8 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$1964$0 , \port$196
     .op__start(\op__start$80 ),
     .p0(p0),
     .p1(p1),
-    .\port$1964$0 (\$117 ),
-    .\port$1968$0 (\$118 ),
+    .\port$1978$0 (\$117 ),
+    .\port$1982$0 (\$118 ),
     .rst(rst),
     .\soft (\soft )
   );
@@ -11842,7 +11842,7 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$1964$0 , \port$196
     .node(node),
     .op__done(op__done),
     .op__start(op__start),
-    .\port$6462$320 (\config [367:320]),
+    .\port$6476$320 (\config [367:320]),
     .ready(\ready$75 ),
     .rst(rst),
     .sample(sample),
@@ -11851,7 +11851,7 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$1964$0 , \port$196
   \rrt_axi.system.core0.sampler  sampler (
     .clk(clk),
     .load(load),
-    .\port$6462$112 (\config [319:112]),
+    .\port$6476$112 (\config [319:112]),
     .rst(rst),
     .sample__payload(q__sample),
     .sample__ready(sample__ready),
@@ -13047,8 +13047,8 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$1964$0 , \port$196
   assign pend_state = ins__state;
   assign c__state = ins__state;
   assign pend_index = c__index;
-  assign \port$1964$0  = \$117 ;
-  assign \port$1968$0  = \$118 ;
+  assign \port$1978$0  = \$117 ;
+  assign \port$1982$0  = \$118 ;
   assign \cordic__req__payload.mode  = cordic__req__payload[0];
   assign \cordic__req__payload.a  = cordic__req__payload[26:1];
   assign \cordic__req__payload.b  = cordic__req__payload[43:27];
@@ -13154,14 +13154,14 @@ module \rrt_axi.system.core0 (rst, start, nodes__ready, \port$1964$0 , \port$196
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core0.col (rst, \port$1964$0 , \port$1968$0 , map__data, \soft , p0, p1, op__start, map__en, op__done, free, clk);
+module \rrt_axi.system.core0.col (rst, \port$1978$0 , \port$1982$0 , map__data, \soft , p0, p1, op__start, map__en, op__done, free, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$5  = 0;
   input rst;
   wire rst;
-  output [6:0] \port$1964$0 ;
-  wire [6:0] \port$1964$0 ;
-  output [6:0] \port$1968$0 ;
-  wire [6:0] \port$1968$0 ;
+  output [6:0] \port$1978$0 ;
+  wire [6:0] \port$1978$0 ;
+  output [6:0] \port$1982$0 ;
+  wire [6:0] \port$1982$0 ;
   input map__data;
   wire map__data;
   input \soft ;
@@ -13870,8 +13870,8 @@ module \rrt_axi.system.core0.col (rst, \port$1964$0 , \port$1968$0 , map__data, 
   assign nc0 = \$26 [8:0];
   assign nc1 = \$30 [8:0];
   assign map__addr = { \$30 [6:0], \$26 [6:0] };
-  assign \port$1964$0  = \$26 [6:0];
-  assign \port$1968$0  = \$30 [6:0];
+  assign \port$1978$0  = \$26 [6:0];
+  assign \port$1982$0  = \$30 [6:0];
   assign \p0[0]  = p0[31:0];
   assign \p0[1]  = p0[63:32];
   assign \p1[0]  = p1[31:0];
@@ -13898,7 +13898,7 @@ module \rrt_axi.system.core0.col (rst, \port$1964$0 , \port$1968$0 , map__data, 
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core0.ext (rst, cordic__req__ready, cordic__resp__valid, \soft , \port$6462$320 , init, op__start, sample, node, ready, cordic__req__valid, cordic__req__payload, op__done, \new , cordic__resp__payload, clk);
+module \rrt_axi.system.core0.ext (rst, cordic__req__ready, cordic__resp__valid, \soft , \port$6476$320 , init, op__start, sample, node, ready, cordic__req__valid, cordic__req__payload, op__done, \new , cordic__resp__payload, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$6  = 0;
   input rst;
   wire rst;
@@ -13908,8 +13908,8 @@ module \rrt_axi.system.core0.ext (rst, cordic__req__ready, cordic__resp__valid, 
   wire cordic__resp__valid;
   input \soft ;
   wire \soft ;
-  input [47:0] \port$6462$320 ;
-  wire [47:0] \port$6462$320 ;
+  input [47:0] \port$6476$320 ;
+  wire [47:0] \port$6476$320 ;
   input init;
   wire init;
   input op__start;
@@ -14062,44 +14062,44 @@ module \rrt_axi.system.core0.ext (rst, cordic__req__ready, cordic__resp__valid, 
   assign \$30  = $signed(cordic__resp__payload[15:0]) - $signed(node[79:64]);
   assign \$31  = \$27  ? \$29  : { \$30 [16], \$30  };
   assign \$32  = \$23  ? \$25  : \$31 ;
-  assign \$33  = $signed(dth) > $signed(\port$6462$320 [47:32]);
-  assign \$34  = - $signed(\port$6462$320 [47:32]);
+  assign \$33  = $signed(dth) > $signed(\port$6476$320 [47:32]);
+  assign \$34  = - $signed(\port$6476$320 [47:32]);
   assign \$35  = $signed(dth) < $signed(\$34 );
-  assign \$36  = - $signed(\port$6462$320 [47:32]);
+  assign \$36  = - $signed(\port$6476$320 [47:32]);
   assign \$37  = \$35  ? \$36  : { dth[15], dth };
-  assign \$38  = \$33  ? { \port$6462$320 [47], \port$6462$320 [47:32] } : \$37 ;
+  assign \$38  = \$33  ? { \port$6476$320 [47], \port$6476$320 [47:32] } : \$37 ;
   assign \$39  = $signed(node[79:64]) + $signed(\$38 );
   assign \$40  = $signed(\$39 ) > $signed(16'h6488);
-  assign \$41  = $signed(dth) > $signed(\port$6462$320 [47:32]);
-  assign \$42  = - $signed(\port$6462$320 [47:32]);
+  assign \$41  = $signed(dth) > $signed(\port$6476$320 [47:32]);
+  assign \$42  = - $signed(\port$6476$320 [47:32]);
   assign \$43  = $signed(dth) < $signed(\$42 );
-  assign \$44  = - $signed(\port$6462$320 [47:32]);
+  assign \$44  = - $signed(\port$6476$320 [47:32]);
   assign \$45  = \$43  ? \$44  : { dth[15], dth };
-  assign \$46  = \$41  ? { \port$6462$320 [47], \port$6462$320 [47:32] } : \$45 ;
+  assign \$46  = \$41  ? { \port$6476$320 [47], \port$6476$320 [47:32] } : \$45 ;
   assign \$47  = $signed(node[79:64]) + $signed(\$46 );
   assign \$48  = $signed(\$47 ) - $signed(17'h0c910);
-  assign \$49  = $signed(dth) > $signed(\port$6462$320 [47:32]);
-  assign \$50  = - $signed(\port$6462$320 [47:32]);
+  assign \$49  = $signed(dth) > $signed(\port$6476$320 [47:32]);
+  assign \$50  = - $signed(\port$6476$320 [47:32]);
   assign \$51  = $signed(dth) < $signed(\$50 );
-  assign \$52  = - $signed(\port$6462$320 [47:32]);
+  assign \$52  = - $signed(\port$6476$320 [47:32]);
   assign \$53  = \$51  ? \$52  : { dth[15], dth };
-  assign \$54  = \$49  ? { \port$6462$320 [47], \port$6462$320 [47:32] } : \$53 ;
+  assign \$54  = \$49  ? { \port$6476$320 [47], \port$6476$320 [47:32] } : \$53 ;
   assign \$55  = $signed(node[79:64]) + $signed(\$54 );
   assign \$56  = $signed(\$55 ) < $signed(16'h9b78);
-  assign \$57  = $signed(dth) > $signed(\port$6462$320 [47:32]);
-  assign \$58  = - $signed(\port$6462$320 [47:32]);
+  assign \$57  = $signed(dth) > $signed(\port$6476$320 [47:32]);
+  assign \$58  = - $signed(\port$6476$320 [47:32]);
   assign \$59  = $signed(dth) < $signed(\$58 );
-  assign \$60  = - $signed(\port$6462$320 [47:32]);
+  assign \$60  = - $signed(\port$6476$320 [47:32]);
   assign \$61  = \$59  ? \$60  : { dth[15], dth };
-  assign \$62  = \$57  ? { \port$6462$320 [47], \port$6462$320 [47:32] } : \$61 ;
+  assign \$62  = \$57  ? { \port$6476$320 [47], \port$6476$320 [47:32] } : \$61 ;
   assign \$63  = $signed(node[79:64]) + $signed(\$62 );
   assign \$64  = $signed(\$63 ) + $signed(17'h0c910);
-  assign \$65  = $signed(dth) > $signed(\port$6462$320 [47:32]);
-  assign \$66  = - $signed(\port$6462$320 [47:32]);
+  assign \$65  = $signed(dth) > $signed(\port$6476$320 [47:32]);
+  assign \$66  = - $signed(\port$6476$320 [47:32]);
   assign \$67  = $signed(dth) < $signed(\$66 );
-  assign \$68  = - $signed(\port$6462$320 [47:32]);
+  assign \$68  = - $signed(\port$6476$320 [47:32]);
   assign \$69  = \$67  ? \$68  : { dth[15], dth };
-  assign \$70  = \$65  ? { \port$6462$320 [47], \port$6462$320 [47:32] } : \$69 ;
+  assign \$70  = \$65  ? { \port$6476$320 [47], \port$6476$320 [47:32] } : \$69 ;
   assign \$71  = $signed(node[79:64]) + $signed(\$70 );
   assign \$72  = \$56  ? \$64  : { \$71 [17], \$71  };
   assign \$73  = \$40  ? \$48  : \$72 ;
@@ -14136,11 +14136,11 @@ module \rrt_axi.system.core0.ext (rst, cordic__req__ready, cordic__resp__valid, 
   assign \$16  = fsm_state == 3'h4;
   \rrt_axi.system.core0.ext.pre  pre (
     .a(\$81 ),
-    .\a$11 (\port$6462$320 [13:0]),
+    .\a$11 (\port$6476$320 [13:0]),
     .clk(clk),
     .op__done(\op__done$28 ),
     .op__start(\op__start$8 ),
-    .\port$6905$0 (\$82 ),
+    .\port$6926$0 (\$82 ),
     .rst(rst),
     .\soft (\soft )
   );
@@ -14490,11 +14490,11 @@ module \rrt_axi.system.core0.ext (rst, cordic__req__ready, cordic__resp__valid, 
       \$80  = 80'h00000000000000000000;
     end
   end
-  assign a = \port$6462$320 [13:0];
-  assign step = \port$6462$320 [31:0];
+  assign a = \port$6476$320 [13:0];
+  assign step = \port$6476$320 [31:0];
   assign b = 17'h136ea;
   assign p = { \$82 , \$81  };
-  assign max_turn = \port$6462$320 [47:32];
+  assign max_turn = \port$6476$320 [47:32];
   assign \sample[0]  = sample[31:0];
   assign \sample[1]  = sample[63:32];
   assign \node.x  = node[31:0];
@@ -14513,7 +14513,7 @@ module \rrt_axi.system.core0.ext (rst, cordic__req__ready, cordic__resp__valid, 
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core0.ext.pre (rst, \soft , \a$11 , op__start, a, \port$6905$0 , op__done, clk);
+module \rrt_axi.system.core0.ext.pre (rst, \soft , \a$11 , op__start, a, \port$6926$0 , op__done, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$7  = 0;
   input rst;
   wire rst;
@@ -14525,8 +14525,8 @@ module \rrt_axi.system.core0.ext.pre (rst, \soft , \a$11 , op__start, a, \port$6
   wire op__start;
   output [13:0] a;
   reg [13:0] a = 14'h0000;
-  output [16:0] \port$6905$0 ;
-  wire [16:0] \port$6905$0 ;
+  output [16:0] \port$6926$0 ;
+  wire [16:0] \port$6926$0 ;
   output op__done;
   reg op__done = 1'h0;
   input clk;
@@ -14723,7 +14723,7 @@ module \rrt_axi.system.core0.ext.pre (rst, \soft , \a$11 , op__start, a, \port$6
   end
   assign p = { acc[16:0], a };
   assign b = 17'h136ea;
-  assign \port$6905$0  = acc[16:0];
+  assign \port$6926$0  = acc[16:0];
   assign \$1  = { b1, 1'h0 };
   assign \$6  = fsm_state;
   assign \$7  = 18'h26dd4;
@@ -14732,7 +14732,7 @@ module \rrt_axi.system.core0.ext.pre (rst, \soft , \a$11 , op__start, a, \port$6
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core0.sampler (rst, \soft , seed, \port$6462$112 , sample__ready, load, sample__payload, sample__valid, clk);
+module \rrt_axi.system.core0.sampler (rst, \soft , seed, \port$6476$112 , sample__ready, load, sample__payload, sample__valid, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$8  = 0;
   input rst;
   wire rst;
@@ -14740,8 +14740,8 @@ module \rrt_axi.system.core0.sampler (rst, \soft , seed, \port$6462$112 , sample
   wire \soft ;
   input [31:0] seed;
   wire [31:0] seed;
-  input [207:0] \port$6462$112 ;
-  wire [207:0] \port$6462$112 ;
+  input [207:0] \port$6476$112 ;
+  wire [207:0] \port$6476$112 ;
   input sample__ready;
   wire sample__ready;
   input load;
@@ -14852,9 +14852,9 @@ module \rrt_axi.system.core0.sampler (rst, \soft , seed, \port$6462$112 , sample
   assign \$32  = lfsr_step14[0] ? 32'd2149580803 : 32'd0;
   assign lfsr_step15 = \$31  ^ \$32 ;
   assign \$33  = hi - lo;
-  assign use_goal = u < \port$6462$112 [207:192];
-  assign \$34  = use_goal ? \port$6462$112 [142:128] : coord0;
-  assign \$35  = use_goal ? \port$6462$112 [174:160] : coord1;
+  assign use_goal = u < \port$6476$112 [207:192];
+  assign \$34  = use_goal ? \port$6476$112 [142:128] : coord0;
+  assign \$35  = use_goal ? \port$6476$112 [174:160] : coord1;
   assign \$36  = ! fsm_state;
   assign \$37  = fsm_state == 1'h1;
   assign \$38  = fsm_state == 2'h2;
@@ -14910,24 +14910,24 @@ module \rrt_axi.system.core0.sampler (rst, \soft , seed, \port$6462$112 , sample
     .clk(clk),
     .op__done(op__done),
     .op__start(op__start),
-    .\port$1058$0 (lfsr_step0[0]),
-    .\port$1061$0 (lfsr_step1[0]),
-    .\port$1064$0 (lfsr_step2[0]),
-    .\port$1067$0 (lfsr_step3[0]),
-    .\port$1070$0 (lfsr_step4[0]),
-    .\port$1073$0 (lfsr_step5[0]),
-    .\port$1076$0 (lfsr_step6[0]),
-    .\port$1079$0 (lfsr_step7[0]),
-    .\port$1082$0 (lfsr_step8[0]),
-    .\port$1085$0 (lfsr_step9[0]),
-    .\port$1088$0 (lfsr_step10[0]),
-    .\port$1091$0 (lfsr_step11[0]),
-    .\port$1094$0 (lfsr_step12[0]),
-    .\port$1097$0 (lfsr_step13[0]),
-    .\port$1100$0 (lfsr_step14[0]),
-    .\port$1107$0 (\$33 ),
-    .\port$6630$0 (state[0]),
-    .\port$6651$0 (\$54 ),
+    .\port$1072$0 (lfsr_step0[0]),
+    .\port$1075$0 (lfsr_step1[0]),
+    .\port$1078$0 (lfsr_step2[0]),
+    .\port$1081$0 (lfsr_step3[0]),
+    .\port$1084$0 (lfsr_step4[0]),
+    .\port$1087$0 (lfsr_step5[0]),
+    .\port$1090$0 (lfsr_step6[0]),
+    .\port$1093$0 (lfsr_step7[0]),
+    .\port$1096$0 (lfsr_step8[0]),
+    .\port$1099$0 (lfsr_step9[0]),
+    .\port$1102$0 (lfsr_step10[0]),
+    .\port$1105$0 (lfsr_step11[0]),
+    .\port$1108$0 (lfsr_step12[0]),
+    .\port$1111$0 (lfsr_step13[0]),
+    .\port$1114$0 (lfsr_step14[0]),
+    .\port$1121$0 (\$33 ),
+    .\port$6651$0 (state[0]),
+    .\port$6672$0 (\$54 ),
     .rst(rst),
     .\soft (\soft )
   );
@@ -14936,9 +14936,9 @@ module \rrt_axi.system.core0.sampler (rst, \soft , seed, \port$6462$112 , sample
     (* full_case = 1 *)
     casez (axis)
       1'h0:
-          lo = \port$6462$112 [14:0];
+          lo = \port$6476$112 [14:0];
       1'h1:
-          lo = \port$6462$112 [46:32];
+          lo = \port$6476$112 [46:32];
     endcase
   end
   always @* begin
@@ -14946,9 +14946,9 @@ module \rrt_axi.system.core0.sampler (rst, \soft , seed, \port$6462$112 , sample
     (* full_case = 1 *)
     casez (axis)
       1'h0:
-          hi = \port$6462$112 [79:64];
+          hi = \port$6476$112 [79:64];
       1'h1:
-          hi = \port$6462$112 [111:96];
+          hi = \port$6476$112 [111:96];
     endcase
   end
   always @* begin
@@ -15181,22 +15181,22 @@ module \rrt_axi.system.core0.sampler (rst, \soft , seed, \port$6462$112 , sample
       \$52  = 15'h0000;
     end
   end
-  assign \lo$19  = \port$6462$112 [63:0];
-  assign \hi$21  = \port$6462$112 [127:64];
+  assign \lo$19  = \port$6476$112 [63:0];
+  assign \hi$21  = \port$6476$112 [127:64];
   assign span = { \$33 [16], \$33  };
   assign a = { lfsr_step14[0], lfsr_step13[0], lfsr_step12[0], lfsr_step11[0], lfsr_step10[0], lfsr_step9[0], lfsr_step8[0], lfsr_step7[0], lfsr_step6[0], lfsr_step5[0], lfsr_step4[0], lfsr_step3[0], lfsr_step2[0], lfsr_step1[0], lfsr_step0[0], state[0] };
   assign b = { \$33 [16], \$33  };
-  assign goal_bias = \port$6462$112 [207:192];
-  assign goal = \port$6462$112 [191:128];
+  assign goal_bias = \port$6476$112 [207:192];
+  assign goal = \port$6476$112 [191:128];
   assign p = { \$54 , \$53  };
-  assign \lo$19[0]  = \port$6462$112 [31:0];
-  assign \lo$19[1]  = \port$6462$112 [63:32];
-  assign \hi$21[0]  = \port$6462$112 [95:64];
-  assign \hi$21[1]  = \port$6462$112 [127:96];
+  assign \lo$19[0]  = \port$6476$112 [31:0];
+  assign \lo$19[1]  = \port$6476$112 [63:32];
+  assign \hi$21[0]  = \port$6476$112 [95:64];
+  assign \hi$21[1]  = \port$6476$112 [127:96];
   assign \sample__payload[0]  = sample__payload[31:0];
   assign \sample__payload[1]  = sample__payload[63:32];
-  assign \goal[0]  = \port$6462$112 [159:128];
-  assign \goal[1]  = \port$6462$112 [191:160];
+  assign \goal[0]  = \port$6476$112 [159:128];
+  assign \goal[1]  = \port$6476$112 [191:160];
   assign sample__payload[63:32] = { 17'h00000, \$35  };
   assign sample__payload[31:0] = { 17'h00000, \$34  };
   assign \$1  = { 1'h0, state[31:1] };
@@ -15221,53 +15221,53 @@ module \rrt_axi.system.core0.sampler (rst, \soft , seed, \port$6462$112 , sample
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core0.sampler.mul (rst, \port$1058$0 , \port$1061$0 , \port$1064$0 , \port$1067$0 , \port$1070$0 , \port$1073$0 , \port$1076$0 , \port$1079$0 , \port$1082$0 , \port$1085$0 , \port$1088$0 , \port$1091$0 , \port$1094$0 , \port$1097$0 , \port$1100$0 , \port$1107$0 , \soft , op__start, \port$6630$0 , a
-, \port$6651$0 , op__done, clk);
+module \rrt_axi.system.core0.sampler.mul (rst, \port$1072$0 , \port$1075$0 , \port$1078$0 , \port$1081$0 , \port$1084$0 , \port$1087$0 , \port$1090$0 , \port$1093$0 , \port$1096$0 , \port$1099$0 , \port$1102$0 , \port$1105$0 , \port$1108$0 , \port$1111$0 , \port$1114$0 , \port$1121$0 , \soft , op__start, \port$6651$0 , a
+, \port$6672$0 , op__done, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$9  = 0;
   input rst;
   wire rst;
-  input \port$1058$0 ;
-  wire \port$1058$0 ;
-  input \port$1061$0 ;
-  wire \port$1061$0 ;
-  input \port$1064$0 ;
-  wire \port$1064$0 ;
-  input \port$1067$0 ;
-  wire \port$1067$0 ;
-  input \port$1070$0 ;
-  wire \port$1070$0 ;
-  input \port$1073$0 ;
-  wire \port$1073$0 ;
-  input \port$1076$0 ;
-  wire \port$1076$0 ;
-  input \port$1079$0 ;
-  wire \port$1079$0 ;
-  input \port$1082$0 ;
-  wire \port$1082$0 ;
-  input \port$1085$0 ;
-  wire \port$1085$0 ;
-  input \port$1088$0 ;
-  wire \port$1088$0 ;
-  input \port$1091$0 ;
-  wire \port$1091$0 ;
-  input \port$1094$0 ;
-  wire \port$1094$0 ;
-  input \port$1097$0 ;
-  wire \port$1097$0 ;
-  input \port$1100$0 ;
-  wire \port$1100$0 ;
-  input [16:0] \port$1107$0 ;
-  wire [16:0] \port$1107$0 ;
+  input \port$1072$0 ;
+  wire \port$1072$0 ;
+  input \port$1075$0 ;
+  wire \port$1075$0 ;
+  input \port$1078$0 ;
+  wire \port$1078$0 ;
+  input \port$1081$0 ;
+  wire \port$1081$0 ;
+  input \port$1084$0 ;
+  wire \port$1084$0 ;
+  input \port$1087$0 ;
+  wire \port$1087$0 ;
+  input \port$1090$0 ;
+  wire \port$1090$0 ;
+  input \port$1093$0 ;
+  wire \port$1093$0 ;
+  input \port$1096$0 ;
+  wire \port$1096$0 ;
+  input \port$1099$0 ;
+  wire \port$1099$0 ;
+  input \port$1102$0 ;
+  wire \port$1102$0 ;
+  input \port$1105$0 ;
+  wire \port$1105$0 ;
+  input \port$1108$0 ;
+  wire \port$1108$0 ;
+  input \port$1111$0 ;
+  wire \port$1111$0 ;
+  input \port$1114$0 ;
+  wire \port$1114$0 ;
+  input [16:0] \port$1121$0 ;
+  wire [16:0] \port$1121$0 ;
   input \soft ;
   wire \soft ;
   input op__start;
   wire op__start;
-  input \port$6630$0 ;
-  wire \port$6630$0 ;
+  input \port$6651$0 ;
+  wire \port$6651$0 ;
   output [15:0] a;
   reg [15:0] a = 16'h0000;
-  output [17:0] \port$6651$0 ;
-  wire [17:0] \port$6651$0 ;
+  output [17:0] \port$6672$0 ;
+  wire [17:0] \port$6672$0 ;
   output op__done;
   reg op__done = 1'h0;
   input clk;
@@ -15305,7 +15305,7 @@ module \rrt_axi.system.core0.sampler.mul (rst, \port$1058$0 , \port$1061$0 , \po
   assign \$4  = a[1] ? \$2  : { 2'h0, \$3  };
   assign total = acc + \$4 ;
   assign \$5  = ! fsm_state;
-  assign \$8  = { \port$1107$0 [16], \port$1107$0  } + \$7 ;
+  assign \$8  = { \port$1121$0 [16], \port$1121$0  } + \$7 ;
   assign \$10  = count + 1'h1;
   assign \$11  = count == 3'h7;
   always @(posedge clk)
@@ -15340,7 +15340,7 @@ module \rrt_axi.system.core0.sampler.mul (rst, \port$1058$0 , \port$1061$0 , \po
     casez (fsm_state)
       1'h0:
           if (op__start) begin
-            \$12  = { \port$1100$0 , \port$1097$0 , \port$1094$0 , \port$1091$0 , \port$1088$0 , \port$1085$0 , \port$1082$0 , \port$1079$0 , \port$1076$0 , \port$1073$0 , \port$1070$0 , \port$1067$0 , \port$1064$0 , \port$1061$0 , \port$1058$0 , \port$6630$0  };
+            \$12  = { \port$1114$0 , \port$1111$0 , \port$1108$0 , \port$1105$0 , \port$1102$0 , \port$1099$0 , \port$1096$0 , \port$1093$0 , \port$1090$0 , \port$1087$0 , \port$1084$0 , \port$1081$0 , \port$1078$0 , \port$1075$0 , \port$1072$0 , \port$6651$0  };
           end
       1'h1:
           \$12  = { total[1:0], a[15:2] };
@@ -15358,7 +15358,7 @@ module \rrt_axi.system.core0.sampler.mul (rst, \port$1058$0 , \port$1061$0 , \po
     casez (fsm_state)
       1'h0:
           if (op__start) begin
-            \$13  = { \port$1107$0 [16], \port$1107$0  };
+            \$13  = { \port$1121$0 [16], \port$1121$0  };
           end
     endcase
     if (\soft ) begin
@@ -15465,12 +15465,12 @@ module \rrt_axi.system.core0.sampler.mul (rst, \port$1058$0 , \port$1061$0 , \po
     end
   end
   assign p = { acc[17:0], a };
-  assign \a$11  = { \port$1100$0 , \port$1097$0 , \port$1094$0 , \port$1091$0 , \port$1088$0 , \port$1085$0 , \port$1082$0 , \port$1079$0 , \port$1076$0 , \port$1073$0 , \port$1070$0 , \port$1067$0 , \port$1064$0 , \port$1061$0 , \port$1058$0 , \port$6630$0  };
-  assign b = { \port$1107$0 [16], \port$1107$0  };
-  assign \port$6651$0  = acc[17:0];
+  assign \a$11  = { \port$1114$0 , \port$1111$0 , \port$1108$0 , \port$1105$0 , \port$1102$0 , \port$1099$0 , \port$1096$0 , \port$1093$0 , \port$1090$0 , \port$1087$0 , \port$1084$0 , \port$1081$0 , \port$1078$0 , \port$1075$0 , \port$1072$0 , \port$6651$0  };
+  assign b = { \port$1121$0 [16], \port$1121$0  };
+  assign \port$6672$0  = acc[17:0];
   assign \$1  = { b1, 1'h0 };
   assign \$6  = fsm_state;
-  assign \$7  = { \port$1107$0 [16], \port$1107$0 , 1'h0 };
+  assign \$7  = { \port$1121$0 [16], \port$1121$0 , 1'h0 };
   assign \$9  = { 2'h0, total[20:2] };
 endmodule
 
@@ -22290,7 +22290,7 @@ module \rrt_axi.system.core0.tree.node_mem (rst, read__addr, read__en, wr__addr,
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3191$0 , \port$3195$0 , cordic__req__ready, cordic__resp__valid, map__data, \soft , \config , stop, nodes__payload, nodes__valid, done, cordic__req__valid, cordic__req__payload, map__en, cordic__resp__payload, clk);
+module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3205$0 , \port$3209$0 , cordic__req__ready, cordic__resp__valid, map__data, \soft , \config , stop, nodes__payload, nodes__valid, done, cordic__req__valid, cordic__req__payload, map__en, cordic__resp__payload, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$12  = 0;
   input rst;
   wire rst;
@@ -22298,10 +22298,10 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3191$0 , \port$319
   wire start;
   input nodes__ready;
   wire nodes__ready;
-  output [6:0] \port$3191$0 ;
-  wire [6:0] \port$3191$0 ;
-  output [6:0] \port$3195$0 ;
-  wire [6:0] \port$3195$0 ;
+  output [6:0] \port$3205$0 ;
+  wire [6:0] \port$3205$0 ;
+  output [6:0] \port$3209$0 ;
+  wire [6:0] \port$3209$0 ;
   input cordic__req__ready;
   wire cordic__req__ready;
   input cordic__resp__valid;
@@ -22771,8 +22771,8 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3191$0 , \port$319
     .op__start(\op__start$80 ),
     .p0(p0),
     .p1(p1),
-    .\port$3191$0 (\$117 ),
-    .\port$3195$0 (\$118 ),
+    .\port$3205$0 (\$117 ),
+    .\port$3209$0 (\$118 ),
     .rst(rst),
     .\soft (\soft )
   );
@@ -22788,7 +22788,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3191$0 , \port$319
     .node(node),
     .op__done(op__done),
     .op__start(op__start),
-    .\port$6464$320 (\config [367:320]),
+    .\port$6478$320 (\config [367:320]),
     .ready(\ready$75 ),
     .rst(rst),
     .sample(sample),
@@ -22797,7 +22797,7 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3191$0 , \port$319
   \rrt_axi.system.core1.sampler  sampler (
     .clk(clk),
     .load(load),
-    .\port$6464$112 (\config [319:112]),
+    .\port$6478$112 (\config [319:112]),
     .rst(rst),
     .sample__payload(q__sample),
     .sample__ready(sample__ready),
@@ -23993,8 +23993,8 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3191$0 , \port$319
   assign pend_state = ins__state;
   assign c__state = ins__state;
   assign pend_index = c__index;
-  assign \port$3191$0  = \$117 ;
-  assign \port$3195$0  = \$118 ;
+  assign \port$3205$0  = \$117 ;
+  assign \port$3209$0  = \$118 ;
   assign \cordic__req__payload.mode  = cordic__req__payload[0];
   assign \cordic__req__payload.a  = cordic__req__payload[26:1];
   assign \cordic__req__payload.b  = cordic__req__payload[43:27];
@@ -24100,14 +24100,14 @@ module \rrt_axi.system.core1 (rst, start, nodes__ready, \port$3191$0 , \port$319
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core1.col (rst, \port$3191$0 , \port$3195$0 , map__data, \soft , p0, p1, op__start, map__en, op__done, free, clk);
+module \rrt_axi.system.core1.col (rst, \port$3205$0 , \port$3209$0 , map__data, \soft , p0, p1, op__start, map__en, op__done, free, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$13  = 0;
   input rst;
   wire rst;
-  output [6:0] \port$3191$0 ;
-  wire [6:0] \port$3191$0 ;
-  output [6:0] \port$3195$0 ;
-  wire [6:0] \port$3195$0 ;
+  output [6:0] \port$3205$0 ;
+  wire [6:0] \port$3205$0 ;
+  output [6:0] \port$3209$0 ;
+  wire [6:0] \port$3209$0 ;
   input map__data;
   wire map__data;
   input \soft ;
@@ -24816,8 +24816,8 @@ module \rrt_axi.system.core1.col (rst, \port$3191$0 , \port$3195$0 , map__data, 
   assign nc0 = \$26 [8:0];
   assign nc1 = \$30 [8:0];
   assign map__addr = { \$30 [6:0], \$26 [6:0] };
-  assign \port$3191$0  = \$26 [6:0];
-  assign \port$3195$0  = \$30 [6:0];
+  assign \port$3205$0  = \$26 [6:0];
+  assign \port$3209$0  = \$30 [6:0];
   assign \p0[0]  = p0[31:0];
   assign \p0[1]  = p0[63:32];
   assign \p1[0]  = p1[31:0];
@@ -24844,7 +24844,7 @@ module \rrt_axi.system.core1.col (rst, \port$3191$0 , \port$3195$0 , map__data, 
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core1.ext (rst, cordic__req__ready, cordic__resp__valid, \soft , \port$6464$320 , init, op__start, sample, node, ready, cordic__req__valid, cordic__req__payload, op__done, \new , cordic__resp__payload, clk);
+module \rrt_axi.system.core1.ext (rst, cordic__req__ready, cordic__resp__valid, \soft , \port$6478$320 , init, op__start, sample, node, ready, cordic__req__valid, cordic__req__payload, op__done, \new , cordic__resp__payload, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$14  = 0;
   input rst;
   wire rst;
@@ -24854,8 +24854,8 @@ module \rrt_axi.system.core1.ext (rst, cordic__req__ready, cordic__resp__valid, 
   wire cordic__resp__valid;
   input \soft ;
   wire \soft ;
-  input [47:0] \port$6464$320 ;
-  wire [47:0] \port$6464$320 ;
+  input [47:0] \port$6478$320 ;
+  wire [47:0] \port$6478$320 ;
   input init;
   wire init;
   input op__start;
@@ -25008,44 +25008,44 @@ module \rrt_axi.system.core1.ext (rst, cordic__req__ready, cordic__resp__valid, 
   assign \$30  = $signed(cordic__resp__payload[15:0]) - $signed(node[79:64]);
   assign \$31  = \$27  ? \$29  : { \$30 [16], \$30  };
   assign \$32  = \$23  ? \$25  : \$31 ;
-  assign \$33  = $signed(dth) > $signed(\port$6464$320 [47:32]);
-  assign \$34  = - $signed(\port$6464$320 [47:32]);
+  assign \$33  = $signed(dth) > $signed(\port$6478$320 [47:32]);
+  assign \$34  = - $signed(\port$6478$320 [47:32]);
   assign \$35  = $signed(dth) < $signed(\$34 );
-  assign \$36  = - $signed(\port$6464$320 [47:32]);
+  assign \$36  = - $signed(\port$6478$320 [47:32]);
   assign \$37  = \$35  ? \$36  : { dth[15], dth };
-  assign \$38  = \$33  ? { \port$6464$320 [47], \port$6464$320 [47:32] } : \$37 ;
+  assign \$38  = \$33  ? { \port$6478$320 [47], \port$6478$320 [47:32] } : \$37 ;
   assign \$39  = $signed(node[79:64]) + $signed(\$38 );
   assign \$40  = $signed(\$39 ) > $signed(16'h6488);
-  assign \$41  = $signed(dth) > $signed(\port$6464$320 [47:32]);
-  assign \$42  = - $signed(\port$6464$320 [47:32]);
+  assign \$41  = $signed(dth) > $signed(\port$6478$320 [47:32]);
+  assign \$42  = - $signed(\port$6478$320 [47:32]);
   assign \$43  = $signed(dth) < $signed(\$42 );
-  assign \$44  = - $signed(\port$6464$320 [47:32]);
+  assign \$44  = - $signed(\port$6478$320 [47:32]);
   assign \$45  = \$43  ? \$44  : { dth[15], dth };
-  assign \$46  = \$41  ? { \port$6464$320 [47], \port$6464$320 [47:32] } : \$45 ;
+  assign \$46  = \$41  ? { \port$6478$320 [47], \port$6478$320 [47:32] } : \$45 ;
   assign \$47  = $signed(node[79:64]) + $signed(\$46 );
   assign \$48  = $signed(\$47 ) - $signed(17'h0c910);
-  assign \$49  = $signed(dth) > $signed(\port$6464$320 [47:32]);
-  assign \$50  = - $signed(\port$6464$320 [47:32]);
+  assign \$49  = $signed(dth) > $signed(\port$6478$320 [47:32]);
+  assign \$50  = - $signed(\port$6478$320 [47:32]);
   assign \$51  = $signed(dth) < $signed(\$50 );
-  assign \$52  = - $signed(\port$6464$320 [47:32]);
+  assign \$52  = - $signed(\port$6478$320 [47:32]);
   assign \$53  = \$51  ? \$52  : { dth[15], dth };
-  assign \$54  = \$49  ? { \port$6464$320 [47], \port$6464$320 [47:32] } : \$53 ;
+  assign \$54  = \$49  ? { \port$6478$320 [47], \port$6478$320 [47:32] } : \$53 ;
   assign \$55  = $signed(node[79:64]) + $signed(\$54 );
   assign \$56  = $signed(\$55 ) < $signed(16'h9b78);
-  assign \$57  = $signed(dth) > $signed(\port$6464$320 [47:32]);
-  assign \$58  = - $signed(\port$6464$320 [47:32]);
+  assign \$57  = $signed(dth) > $signed(\port$6478$320 [47:32]);
+  assign \$58  = - $signed(\port$6478$320 [47:32]);
   assign \$59  = $signed(dth) < $signed(\$58 );
-  assign \$60  = - $signed(\port$6464$320 [47:32]);
+  assign \$60  = - $signed(\port$6478$320 [47:32]);
   assign \$61  = \$59  ? \$60  : { dth[15], dth };
-  assign \$62  = \$57  ? { \port$6464$320 [47], \port$6464$320 [47:32] } : \$61 ;
+  assign \$62  = \$57  ? { \port$6478$320 [47], \port$6478$320 [47:32] } : \$61 ;
   assign \$63  = $signed(node[79:64]) + $signed(\$62 );
   assign \$64  = $signed(\$63 ) + $signed(17'h0c910);
-  assign \$65  = $signed(dth) > $signed(\port$6464$320 [47:32]);
-  assign \$66  = - $signed(\port$6464$320 [47:32]);
+  assign \$65  = $signed(dth) > $signed(\port$6478$320 [47:32]);
+  assign \$66  = - $signed(\port$6478$320 [47:32]);
   assign \$67  = $signed(dth) < $signed(\$66 );
-  assign \$68  = - $signed(\port$6464$320 [47:32]);
+  assign \$68  = - $signed(\port$6478$320 [47:32]);
   assign \$69  = \$67  ? \$68  : { dth[15], dth };
-  assign \$70  = \$65  ? { \port$6464$320 [47], \port$6464$320 [47:32] } : \$69 ;
+  assign \$70  = \$65  ? { \port$6478$320 [47], \port$6478$320 [47:32] } : \$69 ;
   assign \$71  = $signed(node[79:64]) + $signed(\$70 );
   assign \$72  = \$56  ? \$64  : { \$71 [17], \$71  };
   assign \$73  = \$40  ? \$48  : \$72 ;
@@ -25082,11 +25082,11 @@ module \rrt_axi.system.core1.ext (rst, cordic__req__ready, cordic__resp__valid, 
   assign \$16  = fsm_state == 3'h4;
   \rrt_axi.system.core1.ext.pre  pre (
     .a(\$81 ),
-    .\a$11 (\port$6464$320 [13:0]),
+    .\a$11 (\port$6478$320 [13:0]),
     .clk(clk),
     .op__done(\op__done$28 ),
     .op__start(\op__start$8 ),
-    .\port$7297$0 (\$82 ),
+    .\port$7318$0 (\$82 ),
     .rst(rst),
     .\soft (\soft )
   );
@@ -25436,11 +25436,11 @@ module \rrt_axi.system.core1.ext (rst, cordic__req__ready, cordic__resp__valid, 
       \$80  = 80'h00000000000000000000;
     end
   end
-  assign a = \port$6464$320 [13:0];
-  assign step = \port$6464$320 [31:0];
+  assign a = \port$6478$320 [13:0];
+  assign step = \port$6478$320 [31:0];
   assign b = 17'h136ea;
   assign p = { \$82 , \$81  };
-  assign max_turn = \port$6464$320 [47:32];
+  assign max_turn = \port$6478$320 [47:32];
   assign \sample[0]  = sample[31:0];
   assign \sample[1]  = sample[63:32];
   assign \node.x  = node[31:0];
@@ -25459,7 +25459,7 @@ module \rrt_axi.system.core1.ext (rst, cordic__req__ready, cordic__resp__valid, 
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core1.ext.pre (rst, \soft , \a$11 , op__start, a, \port$7297$0 , op__done, clk);
+module \rrt_axi.system.core1.ext.pre (rst, \soft , \a$11 , op__start, a, \port$7318$0 , op__done, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$15  = 0;
   input rst;
   wire rst;
@@ -25471,8 +25471,8 @@ module \rrt_axi.system.core1.ext.pre (rst, \soft , \a$11 , op__start, a, \port$7
   wire op__start;
   output [13:0] a;
   reg [13:0] a = 14'h0000;
-  output [16:0] \port$7297$0 ;
-  wire [16:0] \port$7297$0 ;
+  output [16:0] \port$7318$0 ;
+  wire [16:0] \port$7318$0 ;
   output op__done;
   reg op__done = 1'h0;
   input clk;
@@ -25669,7 +25669,7 @@ module \rrt_axi.system.core1.ext.pre (rst, \soft , \a$11 , op__start, a, \port$7
   end
   assign p = { acc[16:0], a };
   assign b = 17'h136ea;
-  assign \port$7297$0  = acc[16:0];
+  assign \port$7318$0  = acc[16:0];
   assign \$1  = { b1, 1'h0 };
   assign \$6  = fsm_state;
   assign \$7  = 18'h26dd4;
@@ -25678,7 +25678,7 @@ module \rrt_axi.system.core1.ext.pre (rst, \soft , \a$11 , op__start, a, \port$7
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core1.sampler (rst, \soft , seed, \port$6464$112 , sample__ready, load, sample__payload, sample__valid, clk);
+module \rrt_axi.system.core1.sampler (rst, \soft , seed, \port$6478$112 , sample__ready, load, sample__payload, sample__valid, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$16  = 0;
   input rst;
   wire rst;
@@ -25686,8 +25686,8 @@ module \rrt_axi.system.core1.sampler (rst, \soft , seed, \port$6464$112 , sample
   wire \soft ;
   input [31:0] seed;
   wire [31:0] seed;
-  input [207:0] \port$6464$112 ;
-  wire [207:0] \port$6464$112 ;
+  input [207:0] \port$6478$112 ;
+  wire [207:0] \port$6478$112 ;
   input sample__ready;
   wire sample__ready;
   input load;
@@ -25798,9 +25798,9 @@ module \rrt_axi.system.core1.sampler (rst, \soft , seed, \port$6464$112 , sample
   assign \$32  = lfsr_step14[0] ? 32'd2149580803 : 32'd0;
   assign lfsr_step15 = \$31  ^ \$32 ;
   assign \$33  = hi - lo;
-  assign use_goal = u < \port$6464$112 [207:192];
-  assign \$34  = use_goal ? \port$6464$112 [142:128] : coord0;
-  assign \$35  = use_goal ? \port$6464$112 [174:160] : coord1;
+  assign use_goal = u < \port$6478$112 [207:192];
+  assign \$34  = use_goal ? \port$6478$112 [142:128] : coord0;
+  assign \$35  = use_goal ? \port$6478$112 [174:160] : coord1;
   assign \$36  = ! fsm_state;
   assign \$37  = fsm_state == 1'h1;
   assign \$38  = fsm_state == 2'h2;
@@ -25856,24 +25856,24 @@ module \rrt_axi.system.core1.sampler (rst, \soft , seed, \port$6464$112 , sample
     .clk(clk),
     .op__done(op__done),
     .op__start(op__start),
-    .\port$2285$0 (lfsr_step0[0]),
-    .\port$2288$0 (lfsr_step1[0]),
-    .\port$2291$0 (lfsr_step2[0]),
-    .\port$2294$0 (lfsr_step3[0]),
-    .\port$2297$0 (lfsr_step4[0]),
-    .\port$2300$0 (lfsr_step5[0]),
-    .\port$2303$0 (lfsr_step6[0]),
-    .\port$2306$0 (lfsr_step7[0]),
-    .\port$2309$0 (lfsr_step8[0]),
-    .\port$2312$0 (lfsr_step9[0]),
-    .\port$2315$0 (lfsr_step10[0]),
-    .\port$2318$0 (lfsr_step11[0]),
-    .\port$2321$0 (lfsr_step12[0]),
-    .\port$2324$0 (lfsr_step13[0]),
-    .\port$2327$0 (lfsr_step14[0]),
-    .\port$2334$0 (\$33 ),
-    .\port$7022$0 (state[0]),
-    .\port$7043$0 (\$54 ),
+    .\port$2299$0 (lfsr_step0[0]),
+    .\port$2302$0 (lfsr_step1[0]),
+    .\port$2305$0 (lfsr_step2[0]),
+    .\port$2308$0 (lfsr_step3[0]),
+    .\port$2311$0 (lfsr_step4[0]),
+    .\port$2314$0 (lfsr_step5[0]),
+    .\port$2317$0 (lfsr_step6[0]),
+    .\port$2320$0 (lfsr_step7[0]),
+    .\port$2323$0 (lfsr_step8[0]),
+    .\port$2326$0 (lfsr_step9[0]),
+    .\port$2329$0 (lfsr_step10[0]),
+    .\port$2332$0 (lfsr_step11[0]),
+    .\port$2335$0 (lfsr_step12[0]),
+    .\port$2338$0 (lfsr_step13[0]),
+    .\port$2341$0 (lfsr_step14[0]),
+    .\port$2348$0 (\$33 ),
+    .\port$7043$0 (state[0]),
+    .\port$7064$0 (\$54 ),
     .rst(rst),
     .\soft (\soft )
   );
@@ -25882,9 +25882,9 @@ module \rrt_axi.system.core1.sampler (rst, \soft , seed, \port$6464$112 , sample
     (* full_case = 1 *)
     casez (axis)
       1'h0:
-          lo = \port$6464$112 [14:0];
+          lo = \port$6478$112 [14:0];
       1'h1:
-          lo = \port$6464$112 [46:32];
+          lo = \port$6478$112 [46:32];
     endcase
   end
   always @* begin
@@ -25892,9 +25892,9 @@ module \rrt_axi.system.core1.sampler (rst, \soft , seed, \port$6464$112 , sample
     (* full_case = 1 *)
     casez (axis)
       1'h0:
-          hi = \port$6464$112 [79:64];
+          hi = \port$6478$112 [79:64];
       1'h1:
-          hi = \port$6464$112 [111:96];
+          hi = \port$6478$112 [111:96];
     endcase
   end
   always @* begin
@@ -26127,22 +26127,22 @@ module \rrt_axi.system.core1.sampler (rst, \soft , seed, \port$6464$112 , sample
       \$52  = 15'h0000;
     end
   end
-  assign \lo$19  = \port$6464$112 [63:0];
-  assign \hi$21  = \port$6464$112 [127:64];
+  assign \lo$19  = \port$6478$112 [63:0];
+  assign \hi$21  = \port$6478$112 [127:64];
   assign span = { \$33 [16], \$33  };
   assign a = { lfsr_step14[0], lfsr_step13[0], lfsr_step12[0], lfsr_step11[0], lfsr_step10[0], lfsr_step9[0], lfsr_step8[0], lfsr_step7[0], lfsr_step6[0], lfsr_step5[0], lfsr_step4[0], lfsr_step3[0], lfsr_step2[0], lfsr_step1[0], lfsr_step0[0], state[0] };
   assign b = { \$33 [16], \$33  };
-  assign goal_bias = \port$6464$112 [207:192];
-  assign goal = \port$6464$112 [191:128];
+  assign goal_bias = \port$6478$112 [207:192];
+  assign goal = \port$6478$112 [191:128];
   assign p = { \$54 , \$53  };
-  assign \lo$19[0]  = \port$6464$112 [31:0];
-  assign \lo$19[1]  = \port$6464$112 [63:32];
-  assign \hi$21[0]  = \port$6464$112 [95:64];
-  assign \hi$21[1]  = \port$6464$112 [127:96];
+  assign \lo$19[0]  = \port$6478$112 [31:0];
+  assign \lo$19[1]  = \port$6478$112 [63:32];
+  assign \hi$21[0]  = \port$6478$112 [95:64];
+  assign \hi$21[1]  = \port$6478$112 [127:96];
   assign \sample__payload[0]  = sample__payload[31:0];
   assign \sample__payload[1]  = sample__payload[63:32];
-  assign \goal[0]  = \port$6464$112 [159:128];
-  assign \goal[1]  = \port$6464$112 [191:160];
+  assign \goal[0]  = \port$6478$112 [159:128];
+  assign \goal[1]  = \port$6478$112 [191:160];
   assign sample__payload[63:32] = { 17'h00000, \$35  };
   assign sample__payload[31:0] = { 17'h00000, \$34  };
   assign \$1  = { 1'h0, state[31:1] };
@@ -26167,53 +26167,53 @@ module \rrt_axi.system.core1.sampler (rst, \soft , seed, \port$6464$112 , sample
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core1.sampler.mul (rst, \port$2285$0 , \port$2288$0 , \port$2291$0 , \port$2294$0 , \port$2297$0 , \port$2300$0 , \port$2303$0 , \port$2306$0 , \port$2309$0 , \port$2312$0 , \port$2315$0 , \port$2318$0 , \port$2321$0 , \port$2324$0 , \port$2327$0 , \port$2334$0 , \soft , op__start, \port$7022$0 , a
-, \port$7043$0 , op__done, clk);
+module \rrt_axi.system.core1.sampler.mul (rst, \port$2299$0 , \port$2302$0 , \port$2305$0 , \port$2308$0 , \port$2311$0 , \port$2314$0 , \port$2317$0 , \port$2320$0 , \port$2323$0 , \port$2326$0 , \port$2329$0 , \port$2332$0 , \port$2335$0 , \port$2338$0 , \port$2341$0 , \port$2348$0 , \soft , op__start, \port$7043$0 , a
+, \port$7064$0 , op__done, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$17  = 0;
   input rst;
   wire rst;
-  input \port$2285$0 ;
-  wire \port$2285$0 ;
-  input \port$2288$0 ;
-  wire \port$2288$0 ;
-  input \port$2291$0 ;
-  wire \port$2291$0 ;
-  input \port$2294$0 ;
-  wire \port$2294$0 ;
-  input \port$2297$0 ;
-  wire \port$2297$0 ;
-  input \port$2300$0 ;
-  wire \port$2300$0 ;
-  input \port$2303$0 ;
-  wire \port$2303$0 ;
-  input \port$2306$0 ;
-  wire \port$2306$0 ;
-  input \port$2309$0 ;
-  wire \port$2309$0 ;
-  input \port$2312$0 ;
-  wire \port$2312$0 ;
-  input \port$2315$0 ;
-  wire \port$2315$0 ;
-  input \port$2318$0 ;
-  wire \port$2318$0 ;
-  input \port$2321$0 ;
-  wire \port$2321$0 ;
-  input \port$2324$0 ;
-  wire \port$2324$0 ;
-  input \port$2327$0 ;
-  wire \port$2327$0 ;
-  input [16:0] \port$2334$0 ;
-  wire [16:0] \port$2334$0 ;
+  input \port$2299$0 ;
+  wire \port$2299$0 ;
+  input \port$2302$0 ;
+  wire \port$2302$0 ;
+  input \port$2305$0 ;
+  wire \port$2305$0 ;
+  input \port$2308$0 ;
+  wire \port$2308$0 ;
+  input \port$2311$0 ;
+  wire \port$2311$0 ;
+  input \port$2314$0 ;
+  wire \port$2314$0 ;
+  input \port$2317$0 ;
+  wire \port$2317$0 ;
+  input \port$2320$0 ;
+  wire \port$2320$0 ;
+  input \port$2323$0 ;
+  wire \port$2323$0 ;
+  input \port$2326$0 ;
+  wire \port$2326$0 ;
+  input \port$2329$0 ;
+  wire \port$2329$0 ;
+  input \port$2332$0 ;
+  wire \port$2332$0 ;
+  input \port$2335$0 ;
+  wire \port$2335$0 ;
+  input \port$2338$0 ;
+  wire \port$2338$0 ;
+  input \port$2341$0 ;
+  wire \port$2341$0 ;
+  input [16:0] \port$2348$0 ;
+  wire [16:0] \port$2348$0 ;
   input \soft ;
   wire \soft ;
   input op__start;
   wire op__start;
-  input \port$7022$0 ;
-  wire \port$7022$0 ;
+  input \port$7043$0 ;
+  wire \port$7043$0 ;
   output [15:0] a;
   reg [15:0] a = 16'h0000;
-  output [17:0] \port$7043$0 ;
-  wire [17:0] \port$7043$0 ;
+  output [17:0] \port$7064$0 ;
+  wire [17:0] \port$7064$0 ;
   output op__done;
   reg op__done = 1'h0;
   input clk;
@@ -26251,7 +26251,7 @@ module \rrt_axi.system.core1.sampler.mul (rst, \port$2285$0 , \port$2288$0 , \po
   assign \$4  = a[1] ? \$2  : { 2'h0, \$3  };
   assign total = acc + \$4 ;
   assign \$5  = ! fsm_state;
-  assign \$8  = { \port$2334$0 [16], \port$2334$0  } + \$7 ;
+  assign \$8  = { \port$2348$0 [16], \port$2348$0  } + \$7 ;
   assign \$10  = count + 1'h1;
   assign \$11  = count == 3'h7;
   always @(posedge clk)
@@ -26286,7 +26286,7 @@ module \rrt_axi.system.core1.sampler.mul (rst, \port$2285$0 , \port$2288$0 , \po
     casez (fsm_state)
       1'h0:
           if (op__start) begin
-            \$12  = { \port$2327$0 , \port$2324$0 , \port$2321$0 , \port$2318$0 , \port$2315$0 , \port$2312$0 , \port$2309$0 , \port$2306$0 , \port$2303$0 , \port$2300$0 , \port$2297$0 , \port$2294$0 , \port$2291$0 , \port$2288$0 , \port$2285$0 , \port$7022$0  };
+            \$12  = { \port$2341$0 , \port$2338$0 , \port$2335$0 , \port$2332$0 , \port$2329$0 , \port$2326$0 , \port$2323$0 , \port$2320$0 , \port$2317$0 , \port$2314$0 , \port$2311$0 , \port$2308$0 , \port$2305$0 , \port$2302$0 , \port$2299$0 , \port$7043$0  };
           end
       1'h1:
           \$12  = { total[1:0], a[15:2] };
@@ -26304,7 +26304,7 @@ module \rrt_axi.system.core1.sampler.mul (rst, \port$2285$0 , \port$2288$0 , \po
     casez (fsm_state)
       1'h0:
           if (op__start) begin
-            \$13  = { \port$2334$0 [16], \port$2334$0  };
+            \$13  = { \port$2348$0 [16], \port$2348$0  };
           end
     endcase
     if (\soft ) begin
@@ -26411,12 +26411,12 @@ module \rrt_axi.system.core1.sampler.mul (rst, \port$2285$0 , \port$2288$0 , \po
     end
   end
   assign p = { acc[17:0], a };
-  assign \a$11  = { \port$2327$0 , \port$2324$0 , \port$2321$0 , \port$2318$0 , \port$2315$0 , \port$2312$0 , \port$2309$0 , \port$2306$0 , \port$2303$0 , \port$2300$0 , \port$2297$0 , \port$2294$0 , \port$2291$0 , \port$2288$0 , \port$2285$0 , \port$7022$0  };
-  assign b = { \port$2334$0 [16], \port$2334$0  };
-  assign \port$7043$0  = acc[17:0];
+  assign \a$11  = { \port$2341$0 , \port$2338$0 , \port$2335$0 , \port$2332$0 , \port$2329$0 , \port$2326$0 , \port$2323$0 , \port$2320$0 , \port$2317$0 , \port$2314$0 , \port$2311$0 , \port$2308$0 , \port$2305$0 , \port$2302$0 , \port$2299$0 , \port$7043$0  };
+  assign b = { \port$2348$0 [16], \port$2348$0  };
+  assign \port$7064$0  = acc[17:0];
   assign \$1  = { b1, 1'h0 };
   assign \$6  = fsm_state;
-  assign \$7  = { \port$2334$0 [16], \port$2334$0 , 1'h0 };
+  assign \$7  = { \port$2348$0 [16], \port$2348$0 , 1'h0 };
   assign \$9  = { 2'h0, total[20:2] };
 endmodule
 
@@ -33236,7 +33236,7 @@ module \rrt_axi.system.core1.tree.node_mem (rst, read__addr, read__en, wr__addr,
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$4418$0 , \port$4422$0 , cordic__req__ready, cordic__resp__valid, map__data, \soft , \config , stop, nodes__payload, nodes__valid, done, cordic__req__valid, cordic__req__payload, map__en, cordic__resp__payload, clk);
+module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$4432$0 , \port$4436$0 , cordic__req__ready, cordic__resp__valid, map__data, \soft , \config , stop, nodes__payload, nodes__valid, done, cordic__req__valid, cordic__req__payload, map__en, cordic__resp__payload, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$20  = 0;
   input rst;
   wire rst;
@@ -33244,10 +33244,10 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$4418$0 , \port$442
   wire start;
   input nodes__ready;
   wire nodes__ready;
-  output [6:0] \port$4418$0 ;
-  wire [6:0] \port$4418$0 ;
-  output [6:0] \port$4422$0 ;
-  wire [6:0] \port$4422$0 ;
+  output [6:0] \port$4432$0 ;
+  wire [6:0] \port$4432$0 ;
+  output [6:0] \port$4436$0 ;
+  wire [6:0] \port$4436$0 ;
   input cordic__req__ready;
   wire cordic__req__ready;
   input cordic__resp__valid;
@@ -33717,8 +33717,8 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$4418$0 , \port$442
     .op__start(\op__start$80 ),
     .p0(p0),
     .p1(p1),
-    .\port$4418$0 (\$117 ),
-    .\port$4422$0 (\$118 ),
+    .\port$4432$0 (\$117 ),
+    .\port$4436$0 (\$118 ),
     .rst(rst),
     .\soft (\soft )
   );
@@ -33734,7 +33734,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$4418$0 , \port$442
     .node(node),
     .op__done(op__done),
     .op__start(op__start),
-    .\port$6466$320 (\config [367:320]),
+    .\port$6480$320 (\config [367:320]),
     .ready(\ready$75 ),
     .rst(rst),
     .sample(sample),
@@ -33743,7 +33743,7 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$4418$0 , \port$442
   \rrt_axi.system.core2.sampler  sampler (
     .clk(clk),
     .load(load),
-    .\port$6466$112 (\config [319:112]),
+    .\port$6480$112 (\config [319:112]),
     .rst(rst),
     .sample__payload(q__sample),
     .sample__ready(sample__ready),
@@ -34939,8 +34939,8 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$4418$0 , \port$442
   assign pend_state = ins__state;
   assign c__state = ins__state;
   assign pend_index = c__index;
-  assign \port$4418$0  = \$117 ;
-  assign \port$4422$0  = \$118 ;
+  assign \port$4432$0  = \$117 ;
+  assign \port$4436$0  = \$118 ;
   assign \cordic__req__payload.mode  = cordic__req__payload[0];
   assign \cordic__req__payload.a  = cordic__req__payload[26:1];
   assign \cordic__req__payload.b  = cordic__req__payload[43:27];
@@ -35046,14 +35046,14 @@ module \rrt_axi.system.core2 (rst, start, nodes__ready, \port$4418$0 , \port$442
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core2.col (rst, \port$4418$0 , \port$4422$0 , map__data, \soft , p0, p1, op__start, map__en, op__done, free, clk);
+module \rrt_axi.system.core2.col (rst, \port$4432$0 , \port$4436$0 , map__data, \soft , p0, p1, op__start, map__en, op__done, free, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$21  = 0;
   input rst;
   wire rst;
-  output [6:0] \port$4418$0 ;
-  wire [6:0] \port$4418$0 ;
-  output [6:0] \port$4422$0 ;
-  wire [6:0] \port$4422$0 ;
+  output [6:0] \port$4432$0 ;
+  wire [6:0] \port$4432$0 ;
+  output [6:0] \port$4436$0 ;
+  wire [6:0] \port$4436$0 ;
   input map__data;
   wire map__data;
   input \soft ;
@@ -35762,8 +35762,8 @@ module \rrt_axi.system.core2.col (rst, \port$4418$0 , \port$4422$0 , map__data, 
   assign nc0 = \$26 [8:0];
   assign nc1 = \$30 [8:0];
   assign map__addr = { \$30 [6:0], \$26 [6:0] };
-  assign \port$4418$0  = \$26 [6:0];
-  assign \port$4422$0  = \$30 [6:0];
+  assign \port$4432$0  = \$26 [6:0];
+  assign \port$4436$0  = \$30 [6:0];
   assign \p0[0]  = p0[31:0];
   assign \p0[1]  = p0[63:32];
   assign \p1[0]  = p1[31:0];
@@ -35790,7 +35790,7 @@ module \rrt_axi.system.core2.col (rst, \port$4418$0 , \port$4422$0 , map__data, 
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core2.ext (rst, cordic__req__ready, cordic__resp__valid, \soft , \port$6466$320 , init, op__start, sample, node, ready, cordic__req__valid, cordic__req__payload, op__done, \new , cordic__resp__payload, clk);
+module \rrt_axi.system.core2.ext (rst, cordic__req__ready, cordic__resp__valid, \soft , \port$6480$320 , init, op__start, sample, node, ready, cordic__req__valid, cordic__req__payload, op__done, \new , cordic__resp__payload, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$22  = 0;
   input rst;
   wire rst;
@@ -35800,8 +35800,8 @@ module \rrt_axi.system.core2.ext (rst, cordic__req__ready, cordic__resp__valid, 
   wire cordic__resp__valid;
   input \soft ;
   wire \soft ;
-  input [47:0] \port$6466$320 ;
-  wire [47:0] \port$6466$320 ;
+  input [47:0] \port$6480$320 ;
+  wire [47:0] \port$6480$320 ;
   input init;
   wire init;
   input op__start;
@@ -35954,44 +35954,44 @@ module \rrt_axi.system.core2.ext (rst, cordic__req__ready, cordic__resp__valid, 
   assign \$30  = $signed(cordic__resp__payload[15:0]) - $signed(node[79:64]);
   assign \$31  = \$27  ? \$29  : { \$30 [16], \$30  };
   assign \$32  = \$23  ? \$25  : \$31 ;
-  assign \$33  = $signed(dth) > $signed(\port$6466$320 [47:32]);
-  assign \$34  = - $signed(\port$6466$320 [47:32]);
+  assign \$33  = $signed(dth) > $signed(\port$6480$320 [47:32]);
+  assign \$34  = - $signed(\port$6480$320 [47:32]);
   assign \$35  = $signed(dth) < $signed(\$34 );
-  assign \$36  = - $signed(\port$6466$320 [47:32]);
+  assign \$36  = - $signed(\port$6480$320 [47:32]);
   assign \$37  = \$35  ? \$36  : { dth[15], dth };
-  assign \$38  = \$33  ? { \port$6466$320 [47], \port$6466$320 [47:32] } : \$37 ;
+  assign \$38  = \$33  ? { \port$6480$320 [47], \port$6480$320 [47:32] } : \$37 ;
   assign \$39  = $signed(node[79:64]) + $signed(\$38 );
   assign \$40  = $signed(\$39 ) > $signed(16'h6488);
-  assign \$41  = $signed(dth) > $signed(\port$6466$320 [47:32]);
-  assign \$42  = - $signed(\port$6466$320 [47:32]);
+  assign \$41  = $signed(dth) > $signed(\port$6480$320 [47:32]);
+  assign \$42  = - $signed(\port$6480$320 [47:32]);
   assign \$43  = $signed(dth) < $signed(\$42 );
-  assign \$44  = - $signed(\port$6466$320 [47:32]);
+  assign \$44  = - $signed(\port$6480$320 [47:32]);
   assign \$45  = \$43  ? \$44  : { dth[15], dth };
-  assign \$46  = \$41  ? { \port$6466$320 [47], \port$6466$320 [47:32] } : \$45 ;
+  assign \$46  = \$41  ? { \port$6480$320 [47], \port$6480$320 [47:32] } : \$45 ;
   assign \$47  = $signed(node[79:64]) + $signed(\$46 );
   assign \$48  = $signed(\$47 ) - $signed(17'h0c910);
-  assign \$49  = $signed(dth) > $signed(\port$6466$320 [47:32]);
-  assign \$50  = - $signed(\port$6466$320 [47:32]);
+  assign \$49  = $signed(dth) > $signed(\port$6480$320 [47:32]);
+  assign \$50  = - $signed(\port$6480$320 [47:32]);
   assign \$51  = $signed(dth) < $signed(\$50 );
-  assign \$52  = - $signed(\port$6466$320 [47:32]);
+  assign \$52  = - $signed(\port$6480$320 [47:32]);
   assign \$53  = \$51  ? \$52  : { dth[15], dth };
-  assign \$54  = \$49  ? { \port$6466$320 [47], \port$6466$320 [47:32] } : \$53 ;
+  assign \$54  = \$49  ? { \port$6480$320 [47], \port$6480$320 [47:32] } : \$53 ;
   assign \$55  = $signed(node[79:64]) + $signed(\$54 );
   assign \$56  = $signed(\$55 ) < $signed(16'h9b78);
-  assign \$57  = $signed(dth) > $signed(\port$6466$320 [47:32]);
-  assign \$58  = - $signed(\port$6466$320 [47:32]);
+  assign \$57  = $signed(dth) > $signed(\port$6480$320 [47:32]);
+  assign \$58  = - $signed(\port$6480$320 [47:32]);
   assign \$59  = $signed(dth) < $signed(\$58 );
-  assign \$60  = - $signed(\port$6466$320 [47:32]);
+  assign \$60  = - $signed(\port$6480$320 [47:32]);
   assign \$61  = \$59  ? \$60  : { dth[15], dth };
-  assign \$62  = \$57  ? { \port$6466$320 [47], \port$6466$320 [47:32] } : \$61 ;
+  assign \$62  = \$57  ? { \port$6480$320 [47], \port$6480$320 [47:32] } : \$61 ;
   assign \$63  = $signed(node[79:64]) + $signed(\$62 );
   assign \$64  = $signed(\$63 ) + $signed(17'h0c910);
-  assign \$65  = $signed(dth) > $signed(\port$6466$320 [47:32]);
-  assign \$66  = - $signed(\port$6466$320 [47:32]);
+  assign \$65  = $signed(dth) > $signed(\port$6480$320 [47:32]);
+  assign \$66  = - $signed(\port$6480$320 [47:32]);
   assign \$67  = $signed(dth) < $signed(\$66 );
-  assign \$68  = - $signed(\port$6466$320 [47:32]);
+  assign \$68  = - $signed(\port$6480$320 [47:32]);
   assign \$69  = \$67  ? \$68  : { dth[15], dth };
-  assign \$70  = \$65  ? { \port$6466$320 [47], \port$6466$320 [47:32] } : \$69 ;
+  assign \$70  = \$65  ? { \port$6480$320 [47], \port$6480$320 [47:32] } : \$69 ;
   assign \$71  = $signed(node[79:64]) + $signed(\$70 );
   assign \$72  = \$56  ? \$64  : { \$71 [17], \$71  };
   assign \$73  = \$40  ? \$48  : \$72 ;
@@ -36028,11 +36028,11 @@ module \rrt_axi.system.core2.ext (rst, cordic__req__ready, cordic__resp__valid, 
   assign \$16  = fsm_state == 3'h4;
   \rrt_axi.system.core2.ext.pre  pre (
     .a(\$81 ),
-    .\a$11 (\port$6466$320 [13:0]),
+    .\a$11 (\port$6480$320 [13:0]),
     .clk(clk),
     .op__done(\op__done$28 ),
     .op__start(\op__start$8 ),
-    .\port$7689$0 (\$82 ),
+    .\port$7710$0 (\$82 ),
     .rst(rst),
     .\soft (\soft )
   );
@@ -36382,11 +36382,11 @@ module \rrt_axi.system.core2.ext (rst, cordic__req__ready, cordic__resp__valid, 
       \$80  = 80'h00000000000000000000;
     end
   end
-  assign a = \port$6466$320 [13:0];
-  assign step = \port$6466$320 [31:0];
+  assign a = \port$6480$320 [13:0];
+  assign step = \port$6480$320 [31:0];
   assign b = 17'h136ea;
   assign p = { \$82 , \$81  };
-  assign max_turn = \port$6466$320 [47:32];
+  assign max_turn = \port$6480$320 [47:32];
   assign \sample[0]  = sample[31:0];
   assign \sample[1]  = sample[63:32];
   assign \node.x  = node[31:0];
@@ -36405,7 +36405,7 @@ module \rrt_axi.system.core2.ext (rst, cordic__req__ready, cordic__resp__valid, 
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core2.ext.pre (rst, \soft , \a$11 , op__start, a, \port$7689$0 , op__done, clk);
+module \rrt_axi.system.core2.ext.pre (rst, \soft , \a$11 , op__start, a, \port$7710$0 , op__done, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$23  = 0;
   input rst;
   wire rst;
@@ -36417,8 +36417,8 @@ module \rrt_axi.system.core2.ext.pre (rst, \soft , \a$11 , op__start, a, \port$7
   wire op__start;
   output [13:0] a;
   reg [13:0] a = 14'h0000;
-  output [16:0] \port$7689$0 ;
-  wire [16:0] \port$7689$0 ;
+  output [16:0] \port$7710$0 ;
+  wire [16:0] \port$7710$0 ;
   output op__done;
   reg op__done = 1'h0;
   input clk;
@@ -36615,7 +36615,7 @@ module \rrt_axi.system.core2.ext.pre (rst, \soft , \a$11 , op__start, a, \port$7
   end
   assign p = { acc[16:0], a };
   assign b = 17'h136ea;
-  assign \port$7689$0  = acc[16:0];
+  assign \port$7710$0  = acc[16:0];
   assign \$1  = { b1, 1'h0 };
   assign \$6  = fsm_state;
   assign \$7  = 18'h26dd4;
@@ -36624,7 +36624,7 @@ module \rrt_axi.system.core2.ext.pre (rst, \soft , \a$11 , op__start, a, \port$7
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core2.sampler (rst, \soft , seed, \port$6466$112 , sample__ready, load, sample__payload, sample__valid, clk);
+module \rrt_axi.system.core2.sampler (rst, \soft , seed, \port$6480$112 , sample__ready, load, sample__payload, sample__valid, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$24  = 0;
   input rst;
   wire rst;
@@ -36632,8 +36632,8 @@ module \rrt_axi.system.core2.sampler (rst, \soft , seed, \port$6466$112 , sample
   wire \soft ;
   input [31:0] seed;
   wire [31:0] seed;
-  input [207:0] \port$6466$112 ;
-  wire [207:0] \port$6466$112 ;
+  input [207:0] \port$6480$112 ;
+  wire [207:0] \port$6480$112 ;
   input sample__ready;
   wire sample__ready;
   input load;
@@ -36744,9 +36744,9 @@ module \rrt_axi.system.core2.sampler (rst, \soft , seed, \port$6466$112 , sample
   assign \$32  = lfsr_step14[0] ? 32'd2149580803 : 32'd0;
   assign lfsr_step15 = \$31  ^ \$32 ;
   assign \$33  = hi - lo;
-  assign use_goal = u < \port$6466$112 [207:192];
-  assign \$34  = use_goal ? \port$6466$112 [142:128] : coord0;
-  assign \$35  = use_goal ? \port$6466$112 [174:160] : coord1;
+  assign use_goal = u < \port$6480$112 [207:192];
+  assign \$34  = use_goal ? \port$6480$112 [142:128] : coord0;
+  assign \$35  = use_goal ? \port$6480$112 [174:160] : coord1;
   assign \$36  = ! fsm_state;
   assign \$37  = fsm_state == 1'h1;
   assign \$38  = fsm_state == 2'h2;
@@ -36802,24 +36802,24 @@ module \rrt_axi.system.core2.sampler (rst, \soft , seed, \port$6466$112 , sample
     .clk(clk),
     .op__done(op__done),
     .op__start(op__start),
-    .\port$3512$0 (lfsr_step0[0]),
-    .\port$3515$0 (lfsr_step1[0]),
-    .\port$3518$0 (lfsr_step2[0]),
-    .\port$3521$0 (lfsr_step3[0]),
-    .\port$3524$0 (lfsr_step4[0]),
-    .\port$3527$0 (lfsr_step5[0]),
-    .\port$3530$0 (lfsr_step6[0]),
-    .\port$3533$0 (lfsr_step7[0]),
-    .\port$3536$0 (lfsr_step8[0]),
-    .\port$3539$0 (lfsr_step9[0]),
-    .\port$3542$0 (lfsr_step10[0]),
-    .\port$3545$0 (lfsr_step11[0]),
-    .\port$3548$0 (lfsr_step12[0]),
-    .\port$3551$0 (lfsr_step13[0]),
-    .\port$3554$0 (lfsr_step14[0]),
-    .\port$3561$0 (\$33 ),
-    .\port$7414$0 (state[0]),
-    .\port$7435$0 (\$54 ),
+    .\port$3526$0 (lfsr_step0[0]),
+    .\port$3529$0 (lfsr_step1[0]),
+    .\port$3532$0 (lfsr_step2[0]),
+    .\port$3535$0 (lfsr_step3[0]),
+    .\port$3538$0 (lfsr_step4[0]),
+    .\port$3541$0 (lfsr_step5[0]),
+    .\port$3544$0 (lfsr_step6[0]),
+    .\port$3547$0 (lfsr_step7[0]),
+    .\port$3550$0 (lfsr_step8[0]),
+    .\port$3553$0 (lfsr_step9[0]),
+    .\port$3556$0 (lfsr_step10[0]),
+    .\port$3559$0 (lfsr_step11[0]),
+    .\port$3562$0 (lfsr_step12[0]),
+    .\port$3565$0 (lfsr_step13[0]),
+    .\port$3568$0 (lfsr_step14[0]),
+    .\port$3575$0 (\$33 ),
+    .\port$7435$0 (state[0]),
+    .\port$7456$0 (\$54 ),
     .rst(rst),
     .\soft (\soft )
   );
@@ -36828,9 +36828,9 @@ module \rrt_axi.system.core2.sampler (rst, \soft , seed, \port$6466$112 , sample
     (* full_case = 1 *)
     casez (axis)
       1'h0:
-          lo = \port$6466$112 [14:0];
+          lo = \port$6480$112 [14:0];
       1'h1:
-          lo = \port$6466$112 [46:32];
+          lo = \port$6480$112 [46:32];
     endcase
   end
   always @* begin
@@ -36838,9 +36838,9 @@ module \rrt_axi.system.core2.sampler (rst, \soft , seed, \port$6466$112 , sample
     (* full_case = 1 *)
     casez (axis)
       1'h0:
-          hi = \port$6466$112 [79:64];
+          hi = \port$6480$112 [79:64];
       1'h1:
-          hi = \port$6466$112 [111:96];
+          hi = \port$6480$112 [111:96];
     endcase
   end
   always @* begin
@@ -37073,22 +37073,22 @@ module \rrt_axi.system.core2.sampler (rst, \soft , seed, \port$6466$112 , sample
       \$52  = 15'h0000;
     end
   end
-  assign \lo$19  = \port$6466$112 [63:0];
-  assign \hi$21  = \port$6466$112 [127:64];
+  assign \lo$19  = \port$6480$112 [63:0];
+  assign \hi$21  = \port$6480$112 [127:64];
   assign span = { \$33 [16], \$33  };
   assign a = { lfsr_step14[0], lfsr_step13[0], lfsr_step12[0], lfsr_step11[0], lfsr_step10[0], lfsr_step9[0], lfsr_step8[0], lfsr_step7[0], lfsr_step6[0], lfsr_step5[0], lfsr_step4[0], lfsr_step3[0], lfsr_step2[0], lfsr_step1[0], lfsr_step0[0], state[0] };
   assign b = { \$33 [16], \$33  };
-  assign goal_bias = \port$6466$112 [207:192];
-  assign goal = \port$6466$112 [191:128];
+  assign goal_bias = \port$6480$112 [207:192];
+  assign goal = \port$6480$112 [191:128];
   assign p = { \$54 , \$53  };
-  assign \lo$19[0]  = \port$6466$112 [31:0];
-  assign \lo$19[1]  = \port$6466$112 [63:32];
-  assign \hi$21[0]  = \port$6466$112 [95:64];
-  assign \hi$21[1]  = \port$6466$112 [127:96];
+  assign \lo$19[0]  = \port$6480$112 [31:0];
+  assign \lo$19[1]  = \port$6480$112 [63:32];
+  assign \hi$21[0]  = \port$6480$112 [95:64];
+  assign \hi$21[1]  = \port$6480$112 [127:96];
   assign \sample__payload[0]  = sample__payload[31:0];
   assign \sample__payload[1]  = sample__payload[63:32];
-  assign \goal[0]  = \port$6466$112 [159:128];
-  assign \goal[1]  = \port$6466$112 [191:160];
+  assign \goal[0]  = \port$6480$112 [159:128];
+  assign \goal[1]  = \port$6480$112 [191:160];
   assign sample__payload[63:32] = { 17'h00000, \$35  };
   assign sample__payload[31:0] = { 17'h00000, \$34  };
   assign \$1  = { 1'h0, state[31:1] };
@@ -37113,53 +37113,53 @@ module \rrt_axi.system.core2.sampler (rst, \soft , seed, \port$6466$112 , sample
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core2.sampler.mul (rst, \port$3512$0 , \port$3515$0 , \port$3518$0 , \port$3521$0 , \port$3524$0 , \port$3527$0 , \port$3530$0 , \port$3533$0 , \port$3536$0 , \port$3539$0 , \port$3542$0 , \port$3545$0 , \port$3548$0 , \port$3551$0 , \port$3554$0 , \port$3561$0 , \soft , op__start, \port$7414$0 , a
-, \port$7435$0 , op__done, clk);
+module \rrt_axi.system.core2.sampler.mul (rst, \port$3526$0 , \port$3529$0 , \port$3532$0 , \port$3535$0 , \port$3538$0 , \port$3541$0 , \port$3544$0 , \port$3547$0 , \port$3550$0 , \port$3553$0 , \port$3556$0 , \port$3559$0 , \port$3562$0 , \port$3565$0 , \port$3568$0 , \port$3575$0 , \soft , op__start, \port$7435$0 , a
+, \port$7456$0 , op__done, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$25  = 0;
   input rst;
   wire rst;
-  input \port$3512$0 ;
-  wire \port$3512$0 ;
-  input \port$3515$0 ;
-  wire \port$3515$0 ;
-  input \port$3518$0 ;
-  wire \port$3518$0 ;
-  input \port$3521$0 ;
-  wire \port$3521$0 ;
-  input \port$3524$0 ;
-  wire \port$3524$0 ;
-  input \port$3527$0 ;
-  wire \port$3527$0 ;
-  input \port$3530$0 ;
-  wire \port$3530$0 ;
-  input \port$3533$0 ;
-  wire \port$3533$0 ;
-  input \port$3536$0 ;
-  wire \port$3536$0 ;
-  input \port$3539$0 ;
-  wire \port$3539$0 ;
-  input \port$3542$0 ;
-  wire \port$3542$0 ;
-  input \port$3545$0 ;
-  wire \port$3545$0 ;
-  input \port$3548$0 ;
-  wire \port$3548$0 ;
-  input \port$3551$0 ;
-  wire \port$3551$0 ;
-  input \port$3554$0 ;
-  wire \port$3554$0 ;
-  input [16:0] \port$3561$0 ;
-  wire [16:0] \port$3561$0 ;
+  input \port$3526$0 ;
+  wire \port$3526$0 ;
+  input \port$3529$0 ;
+  wire \port$3529$0 ;
+  input \port$3532$0 ;
+  wire \port$3532$0 ;
+  input \port$3535$0 ;
+  wire \port$3535$0 ;
+  input \port$3538$0 ;
+  wire \port$3538$0 ;
+  input \port$3541$0 ;
+  wire \port$3541$0 ;
+  input \port$3544$0 ;
+  wire \port$3544$0 ;
+  input \port$3547$0 ;
+  wire \port$3547$0 ;
+  input \port$3550$0 ;
+  wire \port$3550$0 ;
+  input \port$3553$0 ;
+  wire \port$3553$0 ;
+  input \port$3556$0 ;
+  wire \port$3556$0 ;
+  input \port$3559$0 ;
+  wire \port$3559$0 ;
+  input \port$3562$0 ;
+  wire \port$3562$0 ;
+  input \port$3565$0 ;
+  wire \port$3565$0 ;
+  input \port$3568$0 ;
+  wire \port$3568$0 ;
+  input [16:0] \port$3575$0 ;
+  wire [16:0] \port$3575$0 ;
   input \soft ;
   wire \soft ;
   input op__start;
   wire op__start;
-  input \port$7414$0 ;
-  wire \port$7414$0 ;
+  input \port$7435$0 ;
+  wire \port$7435$0 ;
   output [15:0] a;
   reg [15:0] a = 16'h0000;
-  output [17:0] \port$7435$0 ;
-  wire [17:0] \port$7435$0 ;
+  output [17:0] \port$7456$0 ;
+  wire [17:0] \port$7456$0 ;
   output op__done;
   reg op__done = 1'h0;
   input clk;
@@ -37197,7 +37197,7 @@ module \rrt_axi.system.core2.sampler.mul (rst, \port$3512$0 , \port$3515$0 , \po
   assign \$4  = a[1] ? \$2  : { 2'h0, \$3  };
   assign total = acc + \$4 ;
   assign \$5  = ! fsm_state;
-  assign \$8  = { \port$3561$0 [16], \port$3561$0  } + \$7 ;
+  assign \$8  = { \port$3575$0 [16], \port$3575$0  } + \$7 ;
   assign \$10  = count + 1'h1;
   assign \$11  = count == 3'h7;
   always @(posedge clk)
@@ -37232,7 +37232,7 @@ module \rrt_axi.system.core2.sampler.mul (rst, \port$3512$0 , \port$3515$0 , \po
     casez (fsm_state)
       1'h0:
           if (op__start) begin
-            \$12  = { \port$3554$0 , \port$3551$0 , \port$3548$0 , \port$3545$0 , \port$3542$0 , \port$3539$0 , \port$3536$0 , \port$3533$0 , \port$3530$0 , \port$3527$0 , \port$3524$0 , \port$3521$0 , \port$3518$0 , \port$3515$0 , \port$3512$0 , \port$7414$0  };
+            \$12  = { \port$3568$0 , \port$3565$0 , \port$3562$0 , \port$3559$0 , \port$3556$0 , \port$3553$0 , \port$3550$0 , \port$3547$0 , \port$3544$0 , \port$3541$0 , \port$3538$0 , \port$3535$0 , \port$3532$0 , \port$3529$0 , \port$3526$0 , \port$7435$0  };
           end
       1'h1:
           \$12  = { total[1:0], a[15:2] };
@@ -37250,7 +37250,7 @@ module \rrt_axi.system.core2.sampler.mul (rst, \port$3512$0 , \port$3515$0 , \po
     casez (fsm_state)
       1'h0:
           if (op__start) begin
-            \$13  = { \port$3561$0 [16], \port$3561$0  };
+            \$13  = { \port$3575$0 [16], \port$3575$0  };
           end
     endcase
     if (\soft ) begin
@@ -37357,12 +37357,12 @@ module \rrt_axi.system.core2.sampler.mul (rst, \port$3512$0 , \port$3515$0 , \po
     end
   end
   assign p = { acc[17:0], a };
-  assign \a$11  = { \port$3554$0 , \port$3551$0 , \port$3548$0 , \port$3545$0 , \port$3542$0 , \port$3539$0 , \port$3536$0 , \port$3533$0 , \port$3530$0 , \port$3527$0 , \port$3524$0 , \port$3521$0 , \port$3518$0 , \port$3515$0 , \port$3512$0 , \port$7414$0  };
-  assign b = { \port$3561$0 [16], \port$3561$0  };
-  assign \port$7435$0  = acc[17:0];
+  assign \a$11  = { \port$3568$0 , \port$3565$0 , \port$3562$0 , \port$3559$0 , \port$3556$0 , \port$3553$0 , \port$3550$0 , \port$3547$0 , \port$3544$0 , \port$3541$0 , \port$3538$0 , \port$3535$0 , \port$3532$0 , \port$3529$0 , \port$3526$0 , \port$7435$0  };
+  assign b = { \port$3575$0 [16], \port$3575$0  };
+  assign \port$7456$0  = acc[17:0];
   assign \$1  = { b1, 1'h0 };
   assign \$6  = fsm_state;
-  assign \$7  = { \port$3561$0 [16], \port$3561$0 , 1'h0 };
+  assign \$7  = { \port$3575$0 [16], \port$3575$0 , 1'h0 };
   assign \$9  = { 2'h0, total[20:2] };
 endmodule
 
@@ -44182,7 +44182,7 @@ module \rrt_axi.system.core2.tree.node_mem (rst, read__addr, read__en, wr__addr,
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$5645$0 , \port$5649$0 , cordic__req__ready, cordic__resp__valid, map__data, \soft , \config , stop, nodes__payload, nodes__valid, done, cordic__req__valid, cordic__req__payload, map__en, cordic__resp__payload, clk);
+module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$5659$0 , \port$5663$0 , cordic__req__ready, cordic__resp__valid, map__data, \soft , \config , stop, nodes__payload, nodes__valid, done, cordic__req__valid, cordic__req__payload, map__en, cordic__resp__payload, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$28  = 0;
   input rst;
   wire rst;
@@ -44190,10 +44190,10 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$5645$0 , \port$564
   wire start;
   input nodes__ready;
   wire nodes__ready;
-  output [6:0] \port$5645$0 ;
-  wire [6:0] \port$5645$0 ;
-  output [6:0] \port$5649$0 ;
-  wire [6:0] \port$5649$0 ;
+  output [6:0] \port$5659$0 ;
+  wire [6:0] \port$5659$0 ;
+  output [6:0] \port$5663$0 ;
+  wire [6:0] \port$5663$0 ;
   input cordic__req__ready;
   wire cordic__req__ready;
   input cordic__resp__valid;
@@ -44663,8 +44663,8 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$5645$0 , \port$564
     .op__start(\op__start$80 ),
     .p0(p0),
     .p1(p1),
-    .\port$5645$0 (\$117 ),
-    .\port$5649$0 (\$118 ),
+    .\port$5659$0 (\$117 ),
+    .\port$5663$0 (\$118 ),
     .rst(rst),
     .\soft (\soft )
   );
@@ -44680,7 +44680,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$5645$0 , \port$564
     .node(node),
     .op__done(op__done),
     .op__start(op__start),
-    .\port$6468$320 (\config [367:320]),
+    .\port$6482$320 (\config [367:320]),
     .ready(\ready$75 ),
     .rst(rst),
     .sample(sample),
@@ -44689,7 +44689,7 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$5645$0 , \port$564
   \rrt_axi.system.core3.sampler  sampler (
     .clk(clk),
     .load(load),
-    .\port$6468$112 (\config [319:112]),
+    .\port$6482$112 (\config [319:112]),
     .rst(rst),
     .sample__payload(q__sample),
     .sample__ready(sample__ready),
@@ -45885,8 +45885,8 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$5645$0 , \port$564
   assign pend_state = ins__state;
   assign c__state = ins__state;
   assign pend_index = c__index;
-  assign \port$5645$0  = \$117 ;
-  assign \port$5649$0  = \$118 ;
+  assign \port$5659$0  = \$117 ;
+  assign \port$5663$0  = \$118 ;
   assign \cordic__req__payload.mode  = cordic__req__payload[0];
   assign \cordic__req__payload.a  = cordic__req__payload[26:1];
   assign \cordic__req__payload.b  = cordic__req__payload[43:27];
@@ -45992,14 +45992,14 @@ module \rrt_axi.system.core3 (rst, start, nodes__ready, \port$5645$0 , \port$564
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core3.col (rst, \port$5645$0 , \port$5649$0 , map__data, \soft , p0, p1, op__start, map__en, op__done, free, clk);
+module \rrt_axi.system.core3.col (rst, \port$5659$0 , \port$5663$0 , map__data, \soft , p0, p1, op__start, map__en, op__done, free, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$29  = 0;
   input rst;
   wire rst;
-  output [6:0] \port$5645$0 ;
-  wire [6:0] \port$5645$0 ;
-  output [6:0] \port$5649$0 ;
-  wire [6:0] \port$5649$0 ;
+  output [6:0] \port$5659$0 ;
+  wire [6:0] \port$5659$0 ;
+  output [6:0] \port$5663$0 ;
+  wire [6:0] \port$5663$0 ;
   input map__data;
   wire map__data;
   input \soft ;
@@ -46708,8 +46708,8 @@ module \rrt_axi.system.core3.col (rst, \port$5645$0 , \port$5649$0 , map__data, 
   assign nc0 = \$26 [8:0];
   assign nc1 = \$30 [8:0];
   assign map__addr = { \$30 [6:0], \$26 [6:0] };
-  assign \port$5645$0  = \$26 [6:0];
-  assign \port$5649$0  = \$30 [6:0];
+  assign \port$5659$0  = \$26 [6:0];
+  assign \port$5663$0  = \$30 [6:0];
   assign \p0[0]  = p0[31:0];
   assign \p0[1]  = p0[63:32];
   assign \p1[0]  = p1[31:0];
@@ -46736,7 +46736,7 @@ module \rrt_axi.system.core3.col (rst, \port$5645$0 , \port$5649$0 , map__data, 
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core3.ext (rst, cordic__req__ready, cordic__resp__valid, \soft , \port$6468$320 , init, op__start, sample, node, ready, cordic__req__valid, cordic__req__payload, op__done, \new , cordic__resp__payload, clk);
+module \rrt_axi.system.core3.ext (rst, cordic__req__ready, cordic__resp__valid, \soft , \port$6482$320 , init, op__start, sample, node, ready, cordic__req__valid, cordic__req__payload, op__done, \new , cordic__resp__payload, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$30  = 0;
   input rst;
   wire rst;
@@ -46746,8 +46746,8 @@ module \rrt_axi.system.core3.ext (rst, cordic__req__ready, cordic__resp__valid, 
   wire cordic__resp__valid;
   input \soft ;
   wire \soft ;
-  input [47:0] \port$6468$320 ;
-  wire [47:0] \port$6468$320 ;
+  input [47:0] \port$6482$320 ;
+  wire [47:0] \port$6482$320 ;
   input init;
   wire init;
   input op__start;
@@ -46900,44 +46900,44 @@ module \rrt_axi.system.core3.ext (rst, cordic__req__ready, cordic__resp__valid, 
   assign \$30  = $signed(cordic__resp__payload[15:0]) - $signed(node[79:64]);
   assign \$31  = \$27  ? \$29  : { \$30 [16], \$30  };
   assign \$32  = \$23  ? \$25  : \$31 ;
-  assign \$33  = $signed(dth) > $signed(\port$6468$320 [47:32]);
-  assign \$34  = - $signed(\port$6468$320 [47:32]);
+  assign \$33  = $signed(dth) > $signed(\port$6482$320 [47:32]);
+  assign \$34  = - $signed(\port$6482$320 [47:32]);
   assign \$35  = $signed(dth) < $signed(\$34 );
-  assign \$36  = - $signed(\port$6468$320 [47:32]);
+  assign \$36  = - $signed(\port$6482$320 [47:32]);
   assign \$37  = \$35  ? \$36  : { dth[15], dth };
-  assign \$38  = \$33  ? { \port$6468$320 [47], \port$6468$320 [47:32] } : \$37 ;
+  assign \$38  = \$33  ? { \port$6482$320 [47], \port$6482$320 [47:32] } : \$37 ;
   assign \$39  = $signed(node[79:64]) + $signed(\$38 );
   assign \$40  = $signed(\$39 ) > $signed(16'h6488);
-  assign \$41  = $signed(dth) > $signed(\port$6468$320 [47:32]);
-  assign \$42  = - $signed(\port$6468$320 [47:32]);
+  assign \$41  = $signed(dth) > $signed(\port$6482$320 [47:32]);
+  assign \$42  = - $signed(\port$6482$320 [47:32]);
   assign \$43  = $signed(dth) < $signed(\$42 );
-  assign \$44  = - $signed(\port$6468$320 [47:32]);
+  assign \$44  = - $signed(\port$6482$320 [47:32]);
   assign \$45  = \$43  ? \$44  : { dth[15], dth };
-  assign \$46  = \$41  ? { \port$6468$320 [47], \port$6468$320 [47:32] } : \$45 ;
+  assign \$46  = \$41  ? { \port$6482$320 [47], \port$6482$320 [47:32] } : \$45 ;
   assign \$47  = $signed(node[79:64]) + $signed(\$46 );
   assign \$48  = $signed(\$47 ) - $signed(17'h0c910);
-  assign \$49  = $signed(dth) > $signed(\port$6468$320 [47:32]);
-  assign \$50  = - $signed(\port$6468$320 [47:32]);
+  assign \$49  = $signed(dth) > $signed(\port$6482$320 [47:32]);
+  assign \$50  = - $signed(\port$6482$320 [47:32]);
   assign \$51  = $signed(dth) < $signed(\$50 );
-  assign \$52  = - $signed(\port$6468$320 [47:32]);
+  assign \$52  = - $signed(\port$6482$320 [47:32]);
   assign \$53  = \$51  ? \$52  : { dth[15], dth };
-  assign \$54  = \$49  ? { \port$6468$320 [47], \port$6468$320 [47:32] } : \$53 ;
+  assign \$54  = \$49  ? { \port$6482$320 [47], \port$6482$320 [47:32] } : \$53 ;
   assign \$55  = $signed(node[79:64]) + $signed(\$54 );
   assign \$56  = $signed(\$55 ) < $signed(16'h9b78);
-  assign \$57  = $signed(dth) > $signed(\port$6468$320 [47:32]);
-  assign \$58  = - $signed(\port$6468$320 [47:32]);
+  assign \$57  = $signed(dth) > $signed(\port$6482$320 [47:32]);
+  assign \$58  = - $signed(\port$6482$320 [47:32]);
   assign \$59  = $signed(dth) < $signed(\$58 );
-  assign \$60  = - $signed(\port$6468$320 [47:32]);
+  assign \$60  = - $signed(\port$6482$320 [47:32]);
   assign \$61  = \$59  ? \$60  : { dth[15], dth };
-  assign \$62  = \$57  ? { \port$6468$320 [47], \port$6468$320 [47:32] } : \$61 ;
+  assign \$62  = \$57  ? { \port$6482$320 [47], \port$6482$320 [47:32] } : \$61 ;
   assign \$63  = $signed(node[79:64]) + $signed(\$62 );
   assign \$64  = $signed(\$63 ) + $signed(17'h0c910);
-  assign \$65  = $signed(dth) > $signed(\port$6468$320 [47:32]);
-  assign \$66  = - $signed(\port$6468$320 [47:32]);
+  assign \$65  = $signed(dth) > $signed(\port$6482$320 [47:32]);
+  assign \$66  = - $signed(\port$6482$320 [47:32]);
   assign \$67  = $signed(dth) < $signed(\$66 );
-  assign \$68  = - $signed(\port$6468$320 [47:32]);
+  assign \$68  = - $signed(\port$6482$320 [47:32]);
   assign \$69  = \$67  ? \$68  : { dth[15], dth };
-  assign \$70  = \$65  ? { \port$6468$320 [47], \port$6468$320 [47:32] } : \$69 ;
+  assign \$70  = \$65  ? { \port$6482$320 [47], \port$6482$320 [47:32] } : \$69 ;
   assign \$71  = $signed(node[79:64]) + $signed(\$70 );
   assign \$72  = \$56  ? \$64  : { \$71 [17], \$71  };
   assign \$73  = \$40  ? \$48  : \$72 ;
@@ -46974,11 +46974,11 @@ module \rrt_axi.system.core3.ext (rst, cordic__req__ready, cordic__resp__valid, 
   assign \$16  = fsm_state == 3'h4;
   \rrt_axi.system.core3.ext.pre  pre (
     .a(\$81 ),
-    .\a$11 (\port$6468$320 [13:0]),
+    .\a$11 (\port$6482$320 [13:0]),
     .clk(clk),
     .op__done(\op__done$28 ),
     .op__start(\op__start$8 ),
-    .\port$8081$0 (\$82 ),
+    .\port$8102$0 (\$82 ),
     .rst(rst),
     .\soft (\soft )
   );
@@ -47328,11 +47328,11 @@ module \rrt_axi.system.core3.ext (rst, cordic__req__ready, cordic__resp__valid, 
       \$80  = 80'h00000000000000000000;
     end
   end
-  assign a = \port$6468$320 [13:0];
-  assign step = \port$6468$320 [31:0];
+  assign a = \port$6482$320 [13:0];
+  assign step = \port$6482$320 [31:0];
   assign b = 17'h136ea;
   assign p = { \$82 , \$81  };
-  assign max_turn = \port$6468$320 [47:32];
+  assign max_turn = \port$6482$320 [47:32];
   assign \sample[0]  = sample[31:0];
   assign \sample[1]  = sample[63:32];
   assign \node.x  = node[31:0];
@@ -47351,7 +47351,7 @@ module \rrt_axi.system.core3.ext (rst, cordic__req__ready, cordic__resp__valid, 
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core3.ext.pre (rst, \soft , \a$11 , op__start, a, \port$8081$0 , op__done, clk);
+module \rrt_axi.system.core3.ext.pre (rst, \soft , \a$11 , op__start, a, \port$8102$0 , op__done, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$31  = 0;
   input rst;
   wire rst;
@@ -47363,8 +47363,8 @@ module \rrt_axi.system.core3.ext.pre (rst, \soft , \a$11 , op__start, a, \port$8
   wire op__start;
   output [13:0] a;
   reg [13:0] a = 14'h0000;
-  output [16:0] \port$8081$0 ;
-  wire [16:0] \port$8081$0 ;
+  output [16:0] \port$8102$0 ;
+  wire [16:0] \port$8102$0 ;
   output op__done;
   reg op__done = 1'h0;
   input clk;
@@ -47561,7 +47561,7 @@ module \rrt_axi.system.core3.ext.pre (rst, \soft , \a$11 , op__start, a, \port$8
   end
   assign p = { acc[16:0], a };
   assign b = 17'h136ea;
-  assign \port$8081$0  = acc[16:0];
+  assign \port$8102$0  = acc[16:0];
   assign \$1  = { b1, 1'h0 };
   assign \$6  = fsm_state;
   assign \$7  = 18'h26dd4;
@@ -47570,7 +47570,7 @@ module \rrt_axi.system.core3.ext.pre (rst, \soft , \a$11 , op__start, a, \port$8
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core3.sampler (rst, \soft , seed, \port$6468$112 , sample__ready, load, sample__payload, sample__valid, clk);
+module \rrt_axi.system.core3.sampler (rst, \soft , seed, \port$6482$112 , sample__ready, load, sample__payload, sample__valid, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$32  = 0;
   input rst;
   wire rst;
@@ -47578,8 +47578,8 @@ module \rrt_axi.system.core3.sampler (rst, \soft , seed, \port$6468$112 , sample
   wire \soft ;
   input [31:0] seed;
   wire [31:0] seed;
-  input [207:0] \port$6468$112 ;
-  wire [207:0] \port$6468$112 ;
+  input [207:0] \port$6482$112 ;
+  wire [207:0] \port$6482$112 ;
   input sample__ready;
   wire sample__ready;
   input load;
@@ -47690,9 +47690,9 @@ module \rrt_axi.system.core3.sampler (rst, \soft , seed, \port$6468$112 , sample
   assign \$32  = lfsr_step14[0] ? 32'd2149580803 : 32'd0;
   assign lfsr_step15 = \$31  ^ \$32 ;
   assign \$33  = hi - lo;
-  assign use_goal = u < \port$6468$112 [207:192];
-  assign \$34  = use_goal ? \port$6468$112 [142:128] : coord0;
-  assign \$35  = use_goal ? \port$6468$112 [174:160] : coord1;
+  assign use_goal = u < \port$6482$112 [207:192];
+  assign \$34  = use_goal ? \port$6482$112 [142:128] : coord0;
+  assign \$35  = use_goal ? \port$6482$112 [174:160] : coord1;
   assign \$36  = ! fsm_state;
   assign \$37  = fsm_state == 1'h1;
   assign \$38  = fsm_state == 2'h2;
@@ -47748,24 +47748,24 @@ module \rrt_axi.system.core3.sampler (rst, \soft , seed, \port$6468$112 , sample
     .clk(clk),
     .op__done(op__done),
     .op__start(op__start),
-    .\port$4739$0 (lfsr_step0[0]),
-    .\port$4742$0 (lfsr_step1[0]),
-    .\port$4745$0 (lfsr_step2[0]),
-    .\port$4748$0 (lfsr_step3[0]),
-    .\port$4751$0 (lfsr_step4[0]),
-    .\port$4754$0 (lfsr_step5[0]),
-    .\port$4757$0 (lfsr_step6[0]),
-    .\port$4760$0 (lfsr_step7[0]),
-    .\port$4763$0 (lfsr_step8[0]),
-    .\port$4766$0 (lfsr_step9[0]),
-    .\port$4769$0 (lfsr_step10[0]),
-    .\port$4772$0 (lfsr_step11[0]),
-    .\port$4775$0 (lfsr_step12[0]),
-    .\port$4778$0 (lfsr_step13[0]),
-    .\port$4781$0 (lfsr_step14[0]),
-    .\port$4788$0 (\$33 ),
-    .\port$7806$0 (state[0]),
-    .\port$7827$0 (\$54 ),
+    .\port$4753$0 (lfsr_step0[0]),
+    .\port$4756$0 (lfsr_step1[0]),
+    .\port$4759$0 (lfsr_step2[0]),
+    .\port$4762$0 (lfsr_step3[0]),
+    .\port$4765$0 (lfsr_step4[0]),
+    .\port$4768$0 (lfsr_step5[0]),
+    .\port$4771$0 (lfsr_step6[0]),
+    .\port$4774$0 (lfsr_step7[0]),
+    .\port$4777$0 (lfsr_step8[0]),
+    .\port$4780$0 (lfsr_step9[0]),
+    .\port$4783$0 (lfsr_step10[0]),
+    .\port$4786$0 (lfsr_step11[0]),
+    .\port$4789$0 (lfsr_step12[0]),
+    .\port$4792$0 (lfsr_step13[0]),
+    .\port$4795$0 (lfsr_step14[0]),
+    .\port$4802$0 (\$33 ),
+    .\port$7827$0 (state[0]),
+    .\port$7848$0 (\$54 ),
     .rst(rst),
     .\soft (\soft )
   );
@@ -47774,9 +47774,9 @@ module \rrt_axi.system.core3.sampler (rst, \soft , seed, \port$6468$112 , sample
     (* full_case = 1 *)
     casez (axis)
       1'h0:
-          lo = \port$6468$112 [14:0];
+          lo = \port$6482$112 [14:0];
       1'h1:
-          lo = \port$6468$112 [46:32];
+          lo = \port$6482$112 [46:32];
     endcase
   end
   always @* begin
@@ -47784,9 +47784,9 @@ module \rrt_axi.system.core3.sampler (rst, \soft , seed, \port$6468$112 , sample
     (* full_case = 1 *)
     casez (axis)
       1'h0:
-          hi = \port$6468$112 [79:64];
+          hi = \port$6482$112 [79:64];
       1'h1:
-          hi = \port$6468$112 [111:96];
+          hi = \port$6482$112 [111:96];
     endcase
   end
   always @* begin
@@ -48019,22 +48019,22 @@ module \rrt_axi.system.core3.sampler (rst, \soft , seed, \port$6468$112 , sample
       \$52  = 15'h0000;
     end
   end
-  assign \lo$19  = \port$6468$112 [63:0];
-  assign \hi$21  = \port$6468$112 [127:64];
+  assign \lo$19  = \port$6482$112 [63:0];
+  assign \hi$21  = \port$6482$112 [127:64];
   assign span = { \$33 [16], \$33  };
   assign a = { lfsr_step14[0], lfsr_step13[0], lfsr_step12[0], lfsr_step11[0], lfsr_step10[0], lfsr_step9[0], lfsr_step8[0], lfsr_step7[0], lfsr_step6[0], lfsr_step5[0], lfsr_step4[0], lfsr_step3[0], lfsr_step2[0], lfsr_step1[0], lfsr_step0[0], state[0] };
   assign b = { \$33 [16], \$33  };
-  assign goal_bias = \port$6468$112 [207:192];
-  assign goal = \port$6468$112 [191:128];
+  assign goal_bias = \port$6482$112 [207:192];
+  assign goal = \port$6482$112 [191:128];
   assign p = { \$54 , \$53  };
-  assign \lo$19[0]  = \port$6468$112 [31:0];
-  assign \lo$19[1]  = \port$6468$112 [63:32];
-  assign \hi$21[0]  = \port$6468$112 [95:64];
-  assign \hi$21[1]  = \port$6468$112 [127:96];
+  assign \lo$19[0]  = \port$6482$112 [31:0];
+  assign \lo$19[1]  = \port$6482$112 [63:32];
+  assign \hi$21[0]  = \port$6482$112 [95:64];
+  assign \hi$21[1]  = \port$6482$112 [127:96];
   assign \sample__payload[0]  = sample__payload[31:0];
   assign \sample__payload[1]  = sample__payload[63:32];
-  assign \goal[0]  = \port$6468$112 [159:128];
-  assign \goal[1]  = \port$6468$112 [191:160];
+  assign \goal[0]  = \port$6482$112 [159:128];
+  assign \goal[1]  = \port$6482$112 [191:160];
   assign sample__payload[63:32] = { 17'h00000, \$35  };
   assign sample__payload[31:0] = { 17'h00000, \$34  };
   assign \$1  = { 1'h0, state[31:1] };
@@ -48059,53 +48059,53 @@ module \rrt_axi.system.core3.sampler (rst, \soft , seed, \port$6468$112 , sample
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.core3.sampler.mul (rst, \port$4739$0 , \port$4742$0 , \port$4745$0 , \port$4748$0 , \port$4751$0 , \port$4754$0 , \port$4757$0 , \port$4760$0 , \port$4763$0 , \port$4766$0 , \port$4769$0 , \port$4772$0 , \port$4775$0 , \port$4778$0 , \port$4781$0 , \port$4788$0 , \soft , op__start, \port$7806$0 , a
-, \port$7827$0 , op__done, clk);
+module \rrt_axi.system.core3.sampler.mul (rst, \port$4753$0 , \port$4756$0 , \port$4759$0 , \port$4762$0 , \port$4765$0 , \port$4768$0 , \port$4771$0 , \port$4774$0 , \port$4777$0 , \port$4780$0 , \port$4783$0 , \port$4786$0 , \port$4789$0 , \port$4792$0 , \port$4795$0 , \port$4802$0 , \soft , op__start, \port$7827$0 , a
+, \port$7848$0 , op__done, clk);
   reg \$auto$verilog_backend.cc:2542:dump_module$33  = 0;
   input rst;
   wire rst;
-  input \port$4739$0 ;
-  wire \port$4739$0 ;
-  input \port$4742$0 ;
-  wire \port$4742$0 ;
-  input \port$4745$0 ;
-  wire \port$4745$0 ;
-  input \port$4748$0 ;
-  wire \port$4748$0 ;
-  input \port$4751$0 ;
-  wire \port$4751$0 ;
-  input \port$4754$0 ;
-  wire \port$4754$0 ;
-  input \port$4757$0 ;
-  wire \port$4757$0 ;
-  input \port$4760$0 ;
-  wire \port$4760$0 ;
-  input \port$4763$0 ;
-  wire \port$4763$0 ;
-  input \port$4766$0 ;
-  wire \port$4766$0 ;
-  input \port$4769$0 ;
-  wire \port$4769$0 ;
-  input \port$4772$0 ;
-  wire \port$4772$0 ;
-  input \port$4775$0 ;
-  wire \port$4775$0 ;
-  input \port$4778$0 ;
-  wire \port$4778$0 ;
-  input \port$4781$0 ;
-  wire \port$4781$0 ;
-  input [16:0] \port$4788$0 ;
-  wire [16:0] \port$4788$0 ;
+  input \port$4753$0 ;
+  wire \port$4753$0 ;
+  input \port$4756$0 ;
+  wire \port$4756$0 ;
+  input \port$4759$0 ;
+  wire \port$4759$0 ;
+  input \port$4762$0 ;
+  wire \port$4762$0 ;
+  input \port$4765$0 ;
+  wire \port$4765$0 ;
+  input \port$4768$0 ;
+  wire \port$4768$0 ;
+  input \port$4771$0 ;
+  wire \port$4771$0 ;
+  input \port$4774$0 ;
+  wire \port$4774$0 ;
+  input \port$4777$0 ;
+  wire \port$4777$0 ;
+  input \port$4780$0 ;
+  wire \port$4780$0 ;
+  input \port$4783$0 ;
+  wire \port$4783$0 ;
+  input \port$4786$0 ;
+  wire \port$4786$0 ;
+  input \port$4789$0 ;
+  wire \port$4789$0 ;
+  input \port$4792$0 ;
+  wire \port$4792$0 ;
+  input \port$4795$0 ;
+  wire \port$4795$0 ;
+  input [16:0] \port$4802$0 ;
+  wire [16:0] \port$4802$0 ;
   input \soft ;
   wire \soft ;
   input op__start;
   wire op__start;
-  input \port$7806$0 ;
-  wire \port$7806$0 ;
+  input \port$7827$0 ;
+  wire \port$7827$0 ;
   output [15:0] a;
   reg [15:0] a = 16'h0000;
-  output [17:0] \port$7827$0 ;
-  wire [17:0] \port$7827$0 ;
+  output [17:0] \port$7848$0 ;
+  wire [17:0] \port$7848$0 ;
   output op__done;
   reg op__done = 1'h0;
   input clk;
@@ -48143,7 +48143,7 @@ module \rrt_axi.system.core3.sampler.mul (rst, \port$4739$0 , \port$4742$0 , \po
   assign \$4  = a[1] ? \$2  : { 2'h0, \$3  };
   assign total = acc + \$4 ;
   assign \$5  = ! fsm_state;
-  assign \$8  = { \port$4788$0 [16], \port$4788$0  } + \$7 ;
+  assign \$8  = { \port$4802$0 [16], \port$4802$0  } + \$7 ;
   assign \$10  = count + 1'h1;
   assign \$11  = count == 3'h7;
   always @(posedge clk)
@@ -48178,7 +48178,7 @@ module \rrt_axi.system.core3.sampler.mul (rst, \port$4739$0 , \port$4742$0 , \po
     casez (fsm_state)
       1'h0:
           if (op__start) begin
-            \$12  = { \port$4781$0 , \port$4778$0 , \port$4775$0 , \port$4772$0 , \port$4769$0 , \port$4766$0 , \port$4763$0 , \port$4760$0 , \port$4757$0 , \port$4754$0 , \port$4751$0 , \port$4748$0 , \port$4745$0 , \port$4742$0 , \port$4739$0 , \port$7806$0  };
+            \$12  = { \port$4795$0 , \port$4792$0 , \port$4789$0 , \port$4786$0 , \port$4783$0 , \port$4780$0 , \port$4777$0 , \port$4774$0 , \port$4771$0 , \port$4768$0 , \port$4765$0 , \port$4762$0 , \port$4759$0 , \port$4756$0 , \port$4753$0 , \port$7827$0  };
           end
       1'h1:
           \$12  = { total[1:0], a[15:2] };
@@ -48196,7 +48196,7 @@ module \rrt_axi.system.core3.sampler.mul (rst, \port$4739$0 , \port$4742$0 , \po
     casez (fsm_state)
       1'h0:
           if (op__start) begin
-            \$13  = { \port$4788$0 [16], \port$4788$0  };
+            \$13  = { \port$4802$0 [16], \port$4802$0  };
           end
     endcase
     if (\soft ) begin
@@ -48303,12 +48303,12 @@ module \rrt_axi.system.core3.sampler.mul (rst, \port$4739$0 , \port$4742$0 , \po
     end
   end
   assign p = { acc[17:0], a };
-  assign \a$11  = { \port$4781$0 , \port$4778$0 , \port$4775$0 , \port$4772$0 , \port$4769$0 , \port$4766$0 , \port$4763$0 , \port$4760$0 , \port$4757$0 , \port$4754$0 , \port$4751$0 , \port$4748$0 , \port$4745$0 , \port$4742$0 , \port$4739$0 , \port$7806$0  };
-  assign b = { \port$4788$0 [16], \port$4788$0  };
-  assign \port$7827$0  = acc[17:0];
+  assign \a$11  = { \port$4795$0 , \port$4792$0 , \port$4789$0 , \port$4786$0 , \port$4783$0 , \port$4780$0 , \port$4777$0 , \port$4774$0 , \port$4771$0 , \port$4768$0 , \port$4765$0 , \port$4762$0 , \port$4759$0 , \port$4756$0 , \port$4753$0 , \port$7827$0  };
+  assign b = { \port$4802$0 [16], \port$4802$0  };
+  assign \port$7848$0  = acc[17:0];
   assign \$1  = { b1, 1'h0 };
   assign \$6  = fsm_state;
-  assign \$7  = { \port$4788$0 [16], \port$4788$0 , 1'h0 };
+  assign \$7  = { \port$4802$0 [16], \port$4802$0 , 1'h0 };
   assign \$9  = { 2'h0, total[20:2] };
 endmodule
 
@@ -55128,19 +55128,19 @@ module \rrt_axi.system.core3.tree.node_mem (rst, read__addr, read__en, wr__addr,
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.map0 (rst, load__en, \port$1964$0 , \port$1968$0 , \port$3191$0 , \port$3195$0 , port0__data, port1__data, wr__data, load__addr, rd__en, \rd__en$15 , clk);
+module \rrt_axi.system.map0 (rst, load__en, \port$1978$0 , \port$1982$0 , \port$3205$0 , \port$3209$0 , port0__data, port1__data, wr__data, load__addr, rd__en, \rd__en$15 , clk);
   input rst;
   wire rst;
   input load__en;
   wire load__en;
-  input [6:0] \port$1964$0 ;
-  wire [6:0] \port$1964$0 ;
-  input [6:0] \port$1968$0 ;
-  wire [6:0] \port$1968$0 ;
-  input [6:0] \port$3191$0 ;
-  wire [6:0] \port$3191$0 ;
-  input [6:0] \port$3195$0 ;
-  wire [6:0] \port$3195$0 ;
+  input [6:0] \port$1978$0 ;
+  wire [6:0] \port$1978$0 ;
+  input [6:0] \port$1982$0 ;
+  wire [6:0] \port$1982$0 ;
+  input [6:0] \port$3205$0 ;
+  wire [6:0] \port$3205$0 ;
+  input [6:0] \port$3209$0 ;
+  wire [6:0] \port$3209$0 ;
   output port0__data;
   wire port0__data;
   output port1__data;
@@ -71565,39 +71565,39 @@ module \rrt_axi.system.map0 (rst, load__en, \port$1964$0 , \port$1968$0 , \port$
       _0_ <= mem[port0_addr];
     end
     if (\rd__en$15 ) begin
-      _1_ <= mem[{ \port$3195$0 , \port$3191$0  }];
+      _1_ <= mem[{ \port$3209$0 , \port$3205$0  }];
     end
   end
   assign port0__data = _0_;
   assign port1__data = _1_;
-  assign port0_addr = load__en ? load__addr : { \port$1968$0 , \port$1964$0  };
-  assign port0__addr = { \port$1968$0 , \port$1964$0  };
+  assign port0_addr = load__en ? load__addr : { \port$1982$0 , \port$1978$0  };
+  assign port0__addr = { \port$1982$0 , \port$1978$0  };
   assign wr__addr = port0_addr;
   assign load__data = wr__data;
   assign wr__en = load__en;
   assign rd__addr = port0_addr;
   assign port0__en = rd__en;
   assign rd__data = port0__data;
-  assign \rd__addr$13  = { \port$3195$0 , \port$3191$0  };
-  assign port1__addr = { \port$3195$0 , \port$3191$0  };
+  assign \rd__addr$13  = { \port$3209$0 , \port$3205$0  };
+  assign port1__addr = { \port$3209$0 , \port$3205$0  };
   assign port1__en = \rd__en$15 ;
   assign \rd__data$18  = port1__data;
 endmodule
 
 (* generator = "Amaranth" *)
-module \rrt_axi.system.map1 (rst, load__en, \port$4418$0 , \port$4422$0 , \port$5645$0 , \port$5649$0 , port0__data, port1__data, wr__data, load__addr, rd__en, \rd__en$15 , clk);
+module \rrt_axi.system.map1 (rst, load__en, \port$4432$0 , \port$4436$0 , \port$5659$0 , \port$5663$0 , port0__data, port1__data, wr__data, load__addr, rd__en, \rd__en$15 , clk);
   input rst;
   wire rst;
   input load__en;
   wire load__en;
-  input [6:0] \port$4418$0 ;
-  wire [6:0] \port$4418$0 ;
-  input [6:0] \port$4422$0 ;
-  wire [6:0] \port$4422$0 ;
-  input [6:0] \port$5645$0 ;
-  wire [6:0] \port$5645$0 ;
-  input [6:0] \port$5649$0 ;
-  wire [6:0] \port$5649$0 ;
+  input [6:0] \port$4432$0 ;
+  wire [6:0] \port$4432$0 ;
+  input [6:0] \port$4436$0 ;
+  wire [6:0] \port$4436$0 ;
+  input [6:0] \port$5659$0 ;
+  wire [6:0] \port$5659$0 ;
+  input [6:0] \port$5663$0 ;
+  wire [6:0] \port$5663$0 ;
   output port0__data;
   wire port0__data;
   output port1__data;
@@ -88022,21 +88022,21 @@ module \rrt_axi.system.map1 (rst, load__en, \port$4418$0 , \port$4422$0 , \port$
       _0_ <= mem[port0_addr];
     end
     if (\rd__en$15 ) begin
-      _1_ <= mem[{ \port$5649$0 , \port$5645$0  }];
+      _1_ <= mem[{ \port$5663$0 , \port$5659$0  }];
     end
   end
   assign port0__data = _0_;
   assign port1__data = _1_;
-  assign port0_addr = load__en ? load__addr : { \port$4422$0 , \port$4418$0  };
-  assign port0__addr = { \port$4422$0 , \port$4418$0  };
+  assign port0_addr = load__en ? load__addr : { \port$4436$0 , \port$4432$0  };
+  assign port0__addr = { \port$4436$0 , \port$4432$0  };
   assign wr__addr = port0_addr;
   assign load__data = wr__data;
   assign wr__en = load__en;
   assign rd__addr = port0_addr;
   assign port0__en = rd__en;
   assign rd__data = port0__data;
-  assign \rd__addr$13  = { \port$5649$0 , \port$5645$0  };
-  assign port1__addr = { \port$5649$0 , \port$5645$0  };
+  assign \rd__addr$13  = { \port$5663$0 , \port$5659$0  };
+  assign port1__addr = { \port$5663$0 , \port$5659$0  };
   assign port1__en = \rd__en$15 ;
   assign \rd__data$18  = port1__data;
 endmodule
@@ -89862,7 +89862,7 @@ module \rrt_axi.system.network.roadmap.mem (rst, r_data, r_addr, \soft , clear, 
   input rst;
   wire rst;
   output [65:0] r_data;
-  reg [65:0] r_data;
+  wire [65:0] r_data;
   input [10:0] r_addr;
   wire [10:0] r_addr;
   input \soft ;
@@ -89881,43 +89881,58 @@ module \rrt_axi.system.network.roadmap.mem (rst, r_data, r_addr, \soft , clear, 
   wire clk;
   wire \$1 ;
   wire \$10 ;
-  wire \$11 ;
+  wire [12:0] \$11 ;
   wire \$12 ;
   wire \$13 ;
-  wire [1:0] \$14 ;
-  wire [12:0] \$15 ;
-  wire \$16 ;
-  wire \$17 ;
+  wire \$14 ;
+  wire \$15 ;
+  wire [1:0] \$16 ;
+  wire [12:0] \$17 ;
   wire \$18 ;
   wire \$19 ;
   wire \$2 ;
   wire \$20 ;
-  reg [21:0] \$21 ;
-  reg [1:0] \$22 ;
-  reg [10:0] \$23 ;
-  reg \$24 ;
-  reg [11:0] \$25 ;
-  reg \$26 ;
-  reg \$27 ;
-  reg [1:0] \$28 ;
+  wire \$21 ;
+  wire \$22 ;
+  wire \$23 ;
+  wire \$24 ;
+  wire \$25 ;
+  wire \$26 ;
+  wire \$27 ;
+  wire \$28 ;
+  reg [9:0] \$29 ;
   wire \$3 ;
+  reg [1:0] \$30 ;
+  reg [10:0] \$31 ;
+  reg [9:0] \$32 ;
+  reg \$33 ;
+  reg [11:0] \$34 ;
+  reg \$35 ;
+  reg \$36 ;
+  reg [65:0] \$37 ;
+  reg [65:0] \$38 ;
+  reg [65:0] \$39 ;
   wire \$4 ;
-  wire [11:0] \$5 ;
-  wire \$6 ;
-  wire [11:0] \$7 ;
+  wire \$5 ;
+  wire [65:0] \$6 ;
+  wire [10:0] \$7 ;
   wire \$8 ;
-  wire [12:0] \$9 ;
+  wire [11:0] \$9 ;
   reg [11:0] acc = 12'h000;
-  wire bank;
-  reg [10:0] base1 = 11'h000;
+  reg [9:0] base1 = 10'h000;
   reg dirty = 1'h0;
-  reg [21:0] fill = 22'h000000;
+  wire [21:0] fill;
+  reg [9:0] fill0 = 10'h000;
+  reg [10:0] fill1 = 11'h000;
   wire [10:0] \fill[0] ;
   wire [10:0] \fill[1] ;
   reg [10:0] fill_q;
   wire ge0;
   wire ge1;
   wire [11:0] local1;
+  reg [65:0] out0 = 66'h00000000000000000;
+  reg [65:0] out1_0 = 66'h00000000000000000;
+  reg [65:0] out1_1 = 66'h00000000000000000;
   reg q = 1'h0;
   wire [1:0] \r_data.core ;
   wire [8:0] \r_data.index ;
@@ -89927,10 +89942,11 @@ module \rrt_axi.system.network.roadmap.mem (rst, r_data, r_addr, \soft , clear, 
   wire [14:0] \r_data.state.x ;
   wire [14:0] \r_data.state.y ;
   wire [8:0] rd__addr;
-  wire [10:0] \rd__addr$20 ;
+  wire [9:0] \rd__addr$27 ;
+  wire [8:0] \rd__addr$28 ;
   wire [65:0] rd__data;
-  wire [65:0] \rd__data$25 ;
-  reg [1:0] sel_r = 2'h0;
+  wire [65:0] \rd__data$39 ;
+  wire [65:0] \rd__data$40 ;
   wire [65:0] \w_data[0] ;
   wire [1:0] \w_data[0].core ;
   wire [8:0] \w_data[0].index ;
@@ -89947,12 +89963,17 @@ module \rrt_axi.system.network.roadmap.mem (rst, r_data, r_addr, \soft , clear, 
   wire signed [15:0] \w_data[1].state.theta ;
   wire [14:0] \w_data[1].state.x ;
   wire [14:0] \w_data[1].state.y ;
+  wire w_en0;
+  wire w_en1;
   wire [8:0] wr__addr;
-  wire [10:0] \wr__addr$10 ;
+  wire [9:0] \wr__addr$14 ;
+  wire [8:0] \wr__addr$17 ;
   wire [65:0] wr__data;
-  wire [65:0] \wr__data$11 ;
+  wire [65:0] \wr__data$15 ;
+  wire [65:0] \wr__data$18 ;
   wire wr__en;
-  wire \wr__en$9 ;
+  wire \wr__en$13 ;
+  wire \wr__en$16 ;
   wire wrote;
   reg [65:0] bank0 [511:0];
   initial begin
@@ -90470,1752 +90491,1806 @@ module \rrt_axi.system.network.roadmap.mem (rst, r_data, r_addr, \soft , clear, 
     bank0[511] = 66'h00000000000000000;
   end
   always @(posedge clk) begin
-    if (wr__en)
-      bank0[fill[8:0]] <= w_data[65:0];
+    if (w_en0)
+      bank0[fill0[8:0]] <= w_data[65:0];
   end
-  reg [65:0] _0_;
-  always @(posedge clk) begin
-    _0_ <= bank0[r_addr[8:0]];
-  end
-  assign rd__data = _0_;
-  reg [65:0] bank1 [1535:0];
+  assign rd__data = bank0[r_addr[8:0]];
+  reg [65:0] bank1_row0 [1023:0];
   initial begin
-    bank1[0] = 66'h00000000000000000;
-    bank1[1] = 66'h00000000000000000;
-    bank1[2] = 66'h00000000000000000;
-    bank1[3] = 66'h00000000000000000;
-    bank1[4] = 66'h00000000000000000;
-    bank1[5] = 66'h00000000000000000;
-    bank1[6] = 66'h00000000000000000;
-    bank1[7] = 66'h00000000000000000;
-    bank1[8] = 66'h00000000000000000;
-    bank1[9] = 66'h00000000000000000;
-    bank1[10] = 66'h00000000000000000;
-    bank1[11] = 66'h00000000000000000;
-    bank1[12] = 66'h00000000000000000;
-    bank1[13] = 66'h00000000000000000;
-    bank1[14] = 66'h00000000000000000;
-    bank1[15] = 66'h00000000000000000;
-    bank1[16] = 66'h00000000000000000;
-    bank1[17] = 66'h00000000000000000;
-    bank1[18] = 66'h00000000000000000;
-    bank1[19] = 66'h00000000000000000;
-    bank1[20] = 66'h00000000000000000;
-    bank1[21] = 66'h00000000000000000;
-    bank1[22] = 66'h00000000000000000;
-    bank1[23] = 66'h00000000000000000;
-    bank1[24] = 66'h00000000000000000;
-    bank1[25] = 66'h00000000000000000;
-    bank1[26] = 66'h00000000000000000;
-    bank1[27] = 66'h00000000000000000;
-    bank1[28] = 66'h00000000000000000;
-    bank1[29] = 66'h00000000000000000;
-    bank1[30] = 66'h00000000000000000;
-    bank1[31] = 66'h00000000000000000;
-    bank1[32] = 66'h00000000000000000;
-    bank1[33] = 66'h00000000000000000;
-    bank1[34] = 66'h00000000000000000;
-    bank1[35] = 66'h00000000000000000;
-    bank1[36] = 66'h00000000000000000;
-    bank1[37] = 66'h00000000000000000;
-    bank1[38] = 66'h00000000000000000;
-    bank1[39] = 66'h00000000000000000;
-    bank1[40] = 66'h00000000000000000;
-    bank1[41] = 66'h00000000000000000;
-    bank1[42] = 66'h00000000000000000;
-    bank1[43] = 66'h00000000000000000;
-    bank1[44] = 66'h00000000000000000;
-    bank1[45] = 66'h00000000000000000;
-    bank1[46] = 66'h00000000000000000;
-    bank1[47] = 66'h00000000000000000;
-    bank1[48] = 66'h00000000000000000;
-    bank1[49] = 66'h00000000000000000;
-    bank1[50] = 66'h00000000000000000;
-    bank1[51] = 66'h00000000000000000;
-    bank1[52] = 66'h00000000000000000;
-    bank1[53] = 66'h00000000000000000;
-    bank1[54] = 66'h00000000000000000;
-    bank1[55] = 66'h00000000000000000;
-    bank1[56] = 66'h00000000000000000;
-    bank1[57] = 66'h00000000000000000;
-    bank1[58] = 66'h00000000000000000;
-    bank1[59] = 66'h00000000000000000;
-    bank1[60] = 66'h00000000000000000;
-    bank1[61] = 66'h00000000000000000;
-    bank1[62] = 66'h00000000000000000;
-    bank1[63] = 66'h00000000000000000;
-    bank1[64] = 66'h00000000000000000;
-    bank1[65] = 66'h00000000000000000;
-    bank1[66] = 66'h00000000000000000;
-    bank1[67] = 66'h00000000000000000;
-    bank1[68] = 66'h00000000000000000;
-    bank1[69] = 66'h00000000000000000;
-    bank1[70] = 66'h00000000000000000;
-    bank1[71] = 66'h00000000000000000;
-    bank1[72] = 66'h00000000000000000;
-    bank1[73] = 66'h00000000000000000;
-    bank1[74] = 66'h00000000000000000;
-    bank1[75] = 66'h00000000000000000;
-    bank1[76] = 66'h00000000000000000;
-    bank1[77] = 66'h00000000000000000;
-    bank1[78] = 66'h00000000000000000;
-    bank1[79] = 66'h00000000000000000;
-    bank1[80] = 66'h00000000000000000;
-    bank1[81] = 66'h00000000000000000;
-    bank1[82] = 66'h00000000000000000;
-    bank1[83] = 66'h00000000000000000;
-    bank1[84] = 66'h00000000000000000;
-    bank1[85] = 66'h00000000000000000;
-    bank1[86] = 66'h00000000000000000;
-    bank1[87] = 66'h00000000000000000;
-    bank1[88] = 66'h00000000000000000;
-    bank1[89] = 66'h00000000000000000;
-    bank1[90] = 66'h00000000000000000;
-    bank1[91] = 66'h00000000000000000;
-    bank1[92] = 66'h00000000000000000;
-    bank1[93] = 66'h00000000000000000;
-    bank1[94] = 66'h00000000000000000;
-    bank1[95] = 66'h00000000000000000;
-    bank1[96] = 66'h00000000000000000;
-    bank1[97] = 66'h00000000000000000;
-    bank1[98] = 66'h00000000000000000;
-    bank1[99] = 66'h00000000000000000;
-    bank1[100] = 66'h00000000000000000;
-    bank1[101] = 66'h00000000000000000;
-    bank1[102] = 66'h00000000000000000;
-    bank1[103] = 66'h00000000000000000;
-    bank1[104] = 66'h00000000000000000;
-    bank1[105] = 66'h00000000000000000;
-    bank1[106] = 66'h00000000000000000;
-    bank1[107] = 66'h00000000000000000;
-    bank1[108] = 66'h00000000000000000;
-    bank1[109] = 66'h00000000000000000;
-    bank1[110] = 66'h00000000000000000;
-    bank1[111] = 66'h00000000000000000;
-    bank1[112] = 66'h00000000000000000;
-    bank1[113] = 66'h00000000000000000;
-    bank1[114] = 66'h00000000000000000;
-    bank1[115] = 66'h00000000000000000;
-    bank1[116] = 66'h00000000000000000;
-    bank1[117] = 66'h00000000000000000;
-    bank1[118] = 66'h00000000000000000;
-    bank1[119] = 66'h00000000000000000;
-    bank1[120] = 66'h00000000000000000;
-    bank1[121] = 66'h00000000000000000;
-    bank1[122] = 66'h00000000000000000;
-    bank1[123] = 66'h00000000000000000;
-    bank1[124] = 66'h00000000000000000;
-    bank1[125] = 66'h00000000000000000;
-    bank1[126] = 66'h00000000000000000;
-    bank1[127] = 66'h00000000000000000;
-    bank1[128] = 66'h00000000000000000;
-    bank1[129] = 66'h00000000000000000;
-    bank1[130] = 66'h00000000000000000;
-    bank1[131] = 66'h00000000000000000;
-    bank1[132] = 66'h00000000000000000;
-    bank1[133] = 66'h00000000000000000;
-    bank1[134] = 66'h00000000000000000;
-    bank1[135] = 66'h00000000000000000;
-    bank1[136] = 66'h00000000000000000;
-    bank1[137] = 66'h00000000000000000;
-    bank1[138] = 66'h00000000000000000;
-    bank1[139] = 66'h00000000000000000;
-    bank1[140] = 66'h00000000000000000;
-    bank1[141] = 66'h00000000000000000;
-    bank1[142] = 66'h00000000000000000;
-    bank1[143] = 66'h00000000000000000;
-    bank1[144] = 66'h00000000000000000;
-    bank1[145] = 66'h00000000000000000;
-    bank1[146] = 66'h00000000000000000;
-    bank1[147] = 66'h00000000000000000;
-    bank1[148] = 66'h00000000000000000;
-    bank1[149] = 66'h00000000000000000;
-    bank1[150] = 66'h00000000000000000;
-    bank1[151] = 66'h00000000000000000;
-    bank1[152] = 66'h00000000000000000;
-    bank1[153] = 66'h00000000000000000;
-    bank1[154] = 66'h00000000000000000;
-    bank1[155] = 66'h00000000000000000;
-    bank1[156] = 66'h00000000000000000;
-    bank1[157] = 66'h00000000000000000;
-    bank1[158] = 66'h00000000000000000;
-    bank1[159] = 66'h00000000000000000;
-    bank1[160] = 66'h00000000000000000;
-    bank1[161] = 66'h00000000000000000;
-    bank1[162] = 66'h00000000000000000;
-    bank1[163] = 66'h00000000000000000;
-    bank1[164] = 66'h00000000000000000;
-    bank1[165] = 66'h00000000000000000;
-    bank1[166] = 66'h00000000000000000;
-    bank1[167] = 66'h00000000000000000;
-    bank1[168] = 66'h00000000000000000;
-    bank1[169] = 66'h00000000000000000;
-    bank1[170] = 66'h00000000000000000;
-    bank1[171] = 66'h00000000000000000;
-    bank1[172] = 66'h00000000000000000;
-    bank1[173] = 66'h00000000000000000;
-    bank1[174] = 66'h00000000000000000;
-    bank1[175] = 66'h00000000000000000;
-    bank1[176] = 66'h00000000000000000;
-    bank1[177] = 66'h00000000000000000;
-    bank1[178] = 66'h00000000000000000;
-    bank1[179] = 66'h00000000000000000;
-    bank1[180] = 66'h00000000000000000;
-    bank1[181] = 66'h00000000000000000;
-    bank1[182] = 66'h00000000000000000;
-    bank1[183] = 66'h00000000000000000;
-    bank1[184] = 66'h00000000000000000;
-    bank1[185] = 66'h00000000000000000;
-    bank1[186] = 66'h00000000000000000;
-    bank1[187] = 66'h00000000000000000;
-    bank1[188] = 66'h00000000000000000;
-    bank1[189] = 66'h00000000000000000;
-    bank1[190] = 66'h00000000000000000;
-    bank1[191] = 66'h00000000000000000;
-    bank1[192] = 66'h00000000000000000;
-    bank1[193] = 66'h00000000000000000;
-    bank1[194] = 66'h00000000000000000;
-    bank1[195] = 66'h00000000000000000;
-    bank1[196] = 66'h00000000000000000;
-    bank1[197] = 66'h00000000000000000;
-    bank1[198] = 66'h00000000000000000;
-    bank1[199] = 66'h00000000000000000;
-    bank1[200] = 66'h00000000000000000;
-    bank1[201] = 66'h00000000000000000;
-    bank1[202] = 66'h00000000000000000;
-    bank1[203] = 66'h00000000000000000;
-    bank1[204] = 66'h00000000000000000;
-    bank1[205] = 66'h00000000000000000;
-    bank1[206] = 66'h00000000000000000;
-    bank1[207] = 66'h00000000000000000;
-    bank1[208] = 66'h00000000000000000;
-    bank1[209] = 66'h00000000000000000;
-    bank1[210] = 66'h00000000000000000;
-    bank1[211] = 66'h00000000000000000;
-    bank1[212] = 66'h00000000000000000;
-    bank1[213] = 66'h00000000000000000;
-    bank1[214] = 66'h00000000000000000;
-    bank1[215] = 66'h00000000000000000;
-    bank1[216] = 66'h00000000000000000;
-    bank1[217] = 66'h00000000000000000;
-    bank1[218] = 66'h00000000000000000;
-    bank1[219] = 66'h00000000000000000;
-    bank1[220] = 66'h00000000000000000;
-    bank1[221] = 66'h00000000000000000;
-    bank1[222] = 66'h00000000000000000;
-    bank1[223] = 66'h00000000000000000;
-    bank1[224] = 66'h00000000000000000;
-    bank1[225] = 66'h00000000000000000;
-    bank1[226] = 66'h00000000000000000;
-    bank1[227] = 66'h00000000000000000;
-    bank1[228] = 66'h00000000000000000;
-    bank1[229] = 66'h00000000000000000;
-    bank1[230] = 66'h00000000000000000;
-    bank1[231] = 66'h00000000000000000;
-    bank1[232] = 66'h00000000000000000;
-    bank1[233] = 66'h00000000000000000;
-    bank1[234] = 66'h00000000000000000;
-    bank1[235] = 66'h00000000000000000;
-    bank1[236] = 66'h00000000000000000;
-    bank1[237] = 66'h00000000000000000;
-    bank1[238] = 66'h00000000000000000;
-    bank1[239] = 66'h00000000000000000;
-    bank1[240] = 66'h00000000000000000;
-    bank1[241] = 66'h00000000000000000;
-    bank1[242] = 66'h00000000000000000;
-    bank1[243] = 66'h00000000000000000;
-    bank1[244] = 66'h00000000000000000;
-    bank1[245] = 66'h00000000000000000;
-    bank1[246] = 66'h00000000000000000;
-    bank1[247] = 66'h00000000000000000;
-    bank1[248] = 66'h00000000000000000;
-    bank1[249] = 66'h00000000000000000;
-    bank1[250] = 66'h00000000000000000;
-    bank1[251] = 66'h00000000000000000;
-    bank1[252] = 66'h00000000000000000;
-    bank1[253] = 66'h00000000000000000;
-    bank1[254] = 66'h00000000000000000;
-    bank1[255] = 66'h00000000000000000;
-    bank1[256] = 66'h00000000000000000;
-    bank1[257] = 66'h00000000000000000;
-    bank1[258] = 66'h00000000000000000;
-    bank1[259] = 66'h00000000000000000;
-    bank1[260] = 66'h00000000000000000;
-    bank1[261] = 66'h00000000000000000;
-    bank1[262] = 66'h00000000000000000;
-    bank1[263] = 66'h00000000000000000;
-    bank1[264] = 66'h00000000000000000;
-    bank1[265] = 66'h00000000000000000;
-    bank1[266] = 66'h00000000000000000;
-    bank1[267] = 66'h00000000000000000;
-    bank1[268] = 66'h00000000000000000;
-    bank1[269] = 66'h00000000000000000;
-    bank1[270] = 66'h00000000000000000;
-    bank1[271] = 66'h00000000000000000;
-    bank1[272] = 66'h00000000000000000;
-    bank1[273] = 66'h00000000000000000;
-    bank1[274] = 66'h00000000000000000;
-    bank1[275] = 66'h00000000000000000;
-    bank1[276] = 66'h00000000000000000;
-    bank1[277] = 66'h00000000000000000;
-    bank1[278] = 66'h00000000000000000;
-    bank1[279] = 66'h00000000000000000;
-    bank1[280] = 66'h00000000000000000;
-    bank1[281] = 66'h00000000000000000;
-    bank1[282] = 66'h00000000000000000;
-    bank1[283] = 66'h00000000000000000;
-    bank1[284] = 66'h00000000000000000;
-    bank1[285] = 66'h00000000000000000;
-    bank1[286] = 66'h00000000000000000;
-    bank1[287] = 66'h00000000000000000;
-    bank1[288] = 66'h00000000000000000;
-    bank1[289] = 66'h00000000000000000;
-    bank1[290] = 66'h00000000000000000;
-    bank1[291] = 66'h00000000000000000;
-    bank1[292] = 66'h00000000000000000;
-    bank1[293] = 66'h00000000000000000;
-    bank1[294] = 66'h00000000000000000;
-    bank1[295] = 66'h00000000000000000;
-    bank1[296] = 66'h00000000000000000;
-    bank1[297] = 66'h00000000000000000;
-    bank1[298] = 66'h00000000000000000;
-    bank1[299] = 66'h00000000000000000;
-    bank1[300] = 66'h00000000000000000;
-    bank1[301] = 66'h00000000000000000;
-    bank1[302] = 66'h00000000000000000;
-    bank1[303] = 66'h00000000000000000;
-    bank1[304] = 66'h00000000000000000;
-    bank1[305] = 66'h00000000000000000;
-    bank1[306] = 66'h00000000000000000;
-    bank1[307] = 66'h00000000000000000;
-    bank1[308] = 66'h00000000000000000;
-    bank1[309] = 66'h00000000000000000;
-    bank1[310] = 66'h00000000000000000;
-    bank1[311] = 66'h00000000000000000;
-    bank1[312] = 66'h00000000000000000;
-    bank1[313] = 66'h00000000000000000;
-    bank1[314] = 66'h00000000000000000;
-    bank1[315] = 66'h00000000000000000;
-    bank1[316] = 66'h00000000000000000;
-    bank1[317] = 66'h00000000000000000;
-    bank1[318] = 66'h00000000000000000;
-    bank1[319] = 66'h00000000000000000;
-    bank1[320] = 66'h00000000000000000;
-    bank1[321] = 66'h00000000000000000;
-    bank1[322] = 66'h00000000000000000;
-    bank1[323] = 66'h00000000000000000;
-    bank1[324] = 66'h00000000000000000;
-    bank1[325] = 66'h00000000000000000;
-    bank1[326] = 66'h00000000000000000;
-    bank1[327] = 66'h00000000000000000;
-    bank1[328] = 66'h00000000000000000;
-    bank1[329] = 66'h00000000000000000;
-    bank1[330] = 66'h00000000000000000;
-    bank1[331] = 66'h00000000000000000;
-    bank1[332] = 66'h00000000000000000;
-    bank1[333] = 66'h00000000000000000;
-    bank1[334] = 66'h00000000000000000;
-    bank1[335] = 66'h00000000000000000;
-    bank1[336] = 66'h00000000000000000;
-    bank1[337] = 66'h00000000000000000;
-    bank1[338] = 66'h00000000000000000;
-    bank1[339] = 66'h00000000000000000;
-    bank1[340] = 66'h00000000000000000;
-    bank1[341] = 66'h00000000000000000;
-    bank1[342] = 66'h00000000000000000;
-    bank1[343] = 66'h00000000000000000;
-    bank1[344] = 66'h00000000000000000;
-    bank1[345] = 66'h00000000000000000;
-    bank1[346] = 66'h00000000000000000;
-    bank1[347] = 66'h00000000000000000;
-    bank1[348] = 66'h00000000000000000;
-    bank1[349] = 66'h00000000000000000;
-    bank1[350] = 66'h00000000000000000;
-    bank1[351] = 66'h00000000000000000;
-    bank1[352] = 66'h00000000000000000;
-    bank1[353] = 66'h00000000000000000;
-    bank1[354] = 66'h00000000000000000;
-    bank1[355] = 66'h00000000000000000;
-    bank1[356] = 66'h00000000000000000;
-    bank1[357] = 66'h00000000000000000;
-    bank1[358] = 66'h00000000000000000;
-    bank1[359] = 66'h00000000000000000;
-    bank1[360] = 66'h00000000000000000;
-    bank1[361] = 66'h00000000000000000;
-    bank1[362] = 66'h00000000000000000;
-    bank1[363] = 66'h00000000000000000;
-    bank1[364] = 66'h00000000000000000;
-    bank1[365] = 66'h00000000000000000;
-    bank1[366] = 66'h00000000000000000;
-    bank1[367] = 66'h00000000000000000;
-    bank1[368] = 66'h00000000000000000;
-    bank1[369] = 66'h00000000000000000;
-    bank1[370] = 66'h00000000000000000;
-    bank1[371] = 66'h00000000000000000;
-    bank1[372] = 66'h00000000000000000;
-    bank1[373] = 66'h00000000000000000;
-    bank1[374] = 66'h00000000000000000;
-    bank1[375] = 66'h00000000000000000;
-    bank1[376] = 66'h00000000000000000;
-    bank1[377] = 66'h00000000000000000;
-    bank1[378] = 66'h00000000000000000;
-    bank1[379] = 66'h00000000000000000;
-    bank1[380] = 66'h00000000000000000;
-    bank1[381] = 66'h00000000000000000;
-    bank1[382] = 66'h00000000000000000;
-    bank1[383] = 66'h00000000000000000;
-    bank1[384] = 66'h00000000000000000;
-    bank1[385] = 66'h00000000000000000;
-    bank1[386] = 66'h00000000000000000;
-    bank1[387] = 66'h00000000000000000;
-    bank1[388] = 66'h00000000000000000;
-    bank1[389] = 66'h00000000000000000;
-    bank1[390] = 66'h00000000000000000;
-    bank1[391] = 66'h00000000000000000;
-    bank1[392] = 66'h00000000000000000;
-    bank1[393] = 66'h00000000000000000;
-    bank1[394] = 66'h00000000000000000;
-    bank1[395] = 66'h00000000000000000;
-    bank1[396] = 66'h00000000000000000;
-    bank1[397] = 66'h00000000000000000;
-    bank1[398] = 66'h00000000000000000;
-    bank1[399] = 66'h00000000000000000;
-    bank1[400] = 66'h00000000000000000;
-    bank1[401] = 66'h00000000000000000;
-    bank1[402] = 66'h00000000000000000;
-    bank1[403] = 66'h00000000000000000;
-    bank1[404] = 66'h00000000000000000;
-    bank1[405] = 66'h00000000000000000;
-    bank1[406] = 66'h00000000000000000;
-    bank1[407] = 66'h00000000000000000;
-    bank1[408] = 66'h00000000000000000;
-    bank1[409] = 66'h00000000000000000;
-    bank1[410] = 66'h00000000000000000;
-    bank1[411] = 66'h00000000000000000;
-    bank1[412] = 66'h00000000000000000;
-    bank1[413] = 66'h00000000000000000;
-    bank1[414] = 66'h00000000000000000;
-    bank1[415] = 66'h00000000000000000;
-    bank1[416] = 66'h00000000000000000;
-    bank1[417] = 66'h00000000000000000;
-    bank1[418] = 66'h00000000000000000;
-    bank1[419] = 66'h00000000000000000;
-    bank1[420] = 66'h00000000000000000;
-    bank1[421] = 66'h00000000000000000;
-    bank1[422] = 66'h00000000000000000;
-    bank1[423] = 66'h00000000000000000;
-    bank1[424] = 66'h00000000000000000;
-    bank1[425] = 66'h00000000000000000;
-    bank1[426] = 66'h00000000000000000;
-    bank1[427] = 66'h00000000000000000;
-    bank1[428] = 66'h00000000000000000;
-    bank1[429] = 66'h00000000000000000;
-    bank1[430] = 66'h00000000000000000;
-    bank1[431] = 66'h00000000000000000;
-    bank1[432] = 66'h00000000000000000;
-    bank1[433] = 66'h00000000000000000;
-    bank1[434] = 66'h00000000000000000;
-    bank1[435] = 66'h00000000000000000;
-    bank1[436] = 66'h00000000000000000;
-    bank1[437] = 66'h00000000000000000;
-    bank1[438] = 66'h00000000000000000;
-    bank1[439] = 66'h00000000000000000;
-    bank1[440] = 66'h00000000000000000;
-    bank1[441] = 66'h00000000000000000;
-    bank1[442] = 66'h00000000000000000;
-    bank1[443] = 66'h00000000000000000;
-    bank1[444] = 66'h00000000000000000;
-    bank1[445] = 66'h00000000000000000;
-    bank1[446] = 66'h00000000000000000;
-    bank1[447] = 66'h00000000000000000;
-    bank1[448] = 66'h00000000000000000;
-    bank1[449] = 66'h00000000000000000;
-    bank1[450] = 66'h00000000000000000;
-    bank1[451] = 66'h00000000000000000;
-    bank1[452] = 66'h00000000000000000;
-    bank1[453] = 66'h00000000000000000;
-    bank1[454] = 66'h00000000000000000;
-    bank1[455] = 66'h00000000000000000;
-    bank1[456] = 66'h00000000000000000;
-    bank1[457] = 66'h00000000000000000;
-    bank1[458] = 66'h00000000000000000;
-    bank1[459] = 66'h00000000000000000;
-    bank1[460] = 66'h00000000000000000;
-    bank1[461] = 66'h00000000000000000;
-    bank1[462] = 66'h00000000000000000;
-    bank1[463] = 66'h00000000000000000;
-    bank1[464] = 66'h00000000000000000;
-    bank1[465] = 66'h00000000000000000;
-    bank1[466] = 66'h00000000000000000;
-    bank1[467] = 66'h00000000000000000;
-    bank1[468] = 66'h00000000000000000;
-    bank1[469] = 66'h00000000000000000;
-    bank1[470] = 66'h00000000000000000;
-    bank1[471] = 66'h00000000000000000;
-    bank1[472] = 66'h00000000000000000;
-    bank1[473] = 66'h00000000000000000;
-    bank1[474] = 66'h00000000000000000;
-    bank1[475] = 66'h00000000000000000;
-    bank1[476] = 66'h00000000000000000;
-    bank1[477] = 66'h00000000000000000;
-    bank1[478] = 66'h00000000000000000;
-    bank1[479] = 66'h00000000000000000;
-    bank1[480] = 66'h00000000000000000;
-    bank1[481] = 66'h00000000000000000;
-    bank1[482] = 66'h00000000000000000;
-    bank1[483] = 66'h00000000000000000;
-    bank1[484] = 66'h00000000000000000;
-    bank1[485] = 66'h00000000000000000;
-    bank1[486] = 66'h00000000000000000;
-    bank1[487] = 66'h00000000000000000;
-    bank1[488] = 66'h00000000000000000;
-    bank1[489] = 66'h00000000000000000;
-    bank1[490] = 66'h00000000000000000;
-    bank1[491] = 66'h00000000000000000;
-    bank1[492] = 66'h00000000000000000;
-    bank1[493] = 66'h00000000000000000;
-    bank1[494] = 66'h00000000000000000;
-    bank1[495] = 66'h00000000000000000;
-    bank1[496] = 66'h00000000000000000;
-    bank1[497] = 66'h00000000000000000;
-    bank1[498] = 66'h00000000000000000;
-    bank1[499] = 66'h00000000000000000;
-    bank1[500] = 66'h00000000000000000;
-    bank1[501] = 66'h00000000000000000;
-    bank1[502] = 66'h00000000000000000;
-    bank1[503] = 66'h00000000000000000;
-    bank1[504] = 66'h00000000000000000;
-    bank1[505] = 66'h00000000000000000;
-    bank1[506] = 66'h00000000000000000;
-    bank1[507] = 66'h00000000000000000;
-    bank1[508] = 66'h00000000000000000;
-    bank1[509] = 66'h00000000000000000;
-    bank1[510] = 66'h00000000000000000;
-    bank1[511] = 66'h00000000000000000;
-    bank1[512] = 66'h00000000000000000;
-    bank1[513] = 66'h00000000000000000;
-    bank1[514] = 66'h00000000000000000;
-    bank1[515] = 66'h00000000000000000;
-    bank1[516] = 66'h00000000000000000;
-    bank1[517] = 66'h00000000000000000;
-    bank1[518] = 66'h00000000000000000;
-    bank1[519] = 66'h00000000000000000;
-    bank1[520] = 66'h00000000000000000;
-    bank1[521] = 66'h00000000000000000;
-    bank1[522] = 66'h00000000000000000;
-    bank1[523] = 66'h00000000000000000;
-    bank1[524] = 66'h00000000000000000;
-    bank1[525] = 66'h00000000000000000;
-    bank1[526] = 66'h00000000000000000;
-    bank1[527] = 66'h00000000000000000;
-    bank1[528] = 66'h00000000000000000;
-    bank1[529] = 66'h00000000000000000;
-    bank1[530] = 66'h00000000000000000;
-    bank1[531] = 66'h00000000000000000;
-    bank1[532] = 66'h00000000000000000;
-    bank1[533] = 66'h00000000000000000;
-    bank1[534] = 66'h00000000000000000;
-    bank1[535] = 66'h00000000000000000;
-    bank1[536] = 66'h00000000000000000;
-    bank1[537] = 66'h00000000000000000;
-    bank1[538] = 66'h00000000000000000;
-    bank1[539] = 66'h00000000000000000;
-    bank1[540] = 66'h00000000000000000;
-    bank1[541] = 66'h00000000000000000;
-    bank1[542] = 66'h00000000000000000;
-    bank1[543] = 66'h00000000000000000;
-    bank1[544] = 66'h00000000000000000;
-    bank1[545] = 66'h00000000000000000;
-    bank1[546] = 66'h00000000000000000;
-    bank1[547] = 66'h00000000000000000;
-    bank1[548] = 66'h00000000000000000;
-    bank1[549] = 66'h00000000000000000;
-    bank1[550] = 66'h00000000000000000;
-    bank1[551] = 66'h00000000000000000;
-    bank1[552] = 66'h00000000000000000;
-    bank1[553] = 66'h00000000000000000;
-    bank1[554] = 66'h00000000000000000;
-    bank1[555] = 66'h00000000000000000;
-    bank1[556] = 66'h00000000000000000;
-    bank1[557] = 66'h00000000000000000;
-    bank1[558] = 66'h00000000000000000;
-    bank1[559] = 66'h00000000000000000;
-    bank1[560] = 66'h00000000000000000;
-    bank1[561] = 66'h00000000000000000;
-    bank1[562] = 66'h00000000000000000;
-    bank1[563] = 66'h00000000000000000;
-    bank1[564] = 66'h00000000000000000;
-    bank1[565] = 66'h00000000000000000;
-    bank1[566] = 66'h00000000000000000;
-    bank1[567] = 66'h00000000000000000;
-    bank1[568] = 66'h00000000000000000;
-    bank1[569] = 66'h00000000000000000;
-    bank1[570] = 66'h00000000000000000;
-    bank1[571] = 66'h00000000000000000;
-    bank1[572] = 66'h00000000000000000;
-    bank1[573] = 66'h00000000000000000;
-    bank1[574] = 66'h00000000000000000;
-    bank1[575] = 66'h00000000000000000;
-    bank1[576] = 66'h00000000000000000;
-    bank1[577] = 66'h00000000000000000;
-    bank1[578] = 66'h00000000000000000;
-    bank1[579] = 66'h00000000000000000;
-    bank1[580] = 66'h00000000000000000;
-    bank1[581] = 66'h00000000000000000;
-    bank1[582] = 66'h00000000000000000;
-    bank1[583] = 66'h00000000000000000;
-    bank1[584] = 66'h00000000000000000;
-    bank1[585] = 66'h00000000000000000;
-    bank1[586] = 66'h00000000000000000;
-    bank1[587] = 66'h00000000000000000;
-    bank1[588] = 66'h00000000000000000;
-    bank1[589] = 66'h00000000000000000;
-    bank1[590] = 66'h00000000000000000;
-    bank1[591] = 66'h00000000000000000;
-    bank1[592] = 66'h00000000000000000;
-    bank1[593] = 66'h00000000000000000;
-    bank1[594] = 66'h00000000000000000;
-    bank1[595] = 66'h00000000000000000;
-    bank1[596] = 66'h00000000000000000;
-    bank1[597] = 66'h00000000000000000;
-    bank1[598] = 66'h00000000000000000;
-    bank1[599] = 66'h00000000000000000;
-    bank1[600] = 66'h00000000000000000;
-    bank1[601] = 66'h00000000000000000;
-    bank1[602] = 66'h00000000000000000;
-    bank1[603] = 66'h00000000000000000;
-    bank1[604] = 66'h00000000000000000;
-    bank1[605] = 66'h00000000000000000;
-    bank1[606] = 66'h00000000000000000;
-    bank1[607] = 66'h00000000000000000;
-    bank1[608] = 66'h00000000000000000;
-    bank1[609] = 66'h00000000000000000;
-    bank1[610] = 66'h00000000000000000;
-    bank1[611] = 66'h00000000000000000;
-    bank1[612] = 66'h00000000000000000;
-    bank1[613] = 66'h00000000000000000;
-    bank1[614] = 66'h00000000000000000;
-    bank1[615] = 66'h00000000000000000;
-    bank1[616] = 66'h00000000000000000;
-    bank1[617] = 66'h00000000000000000;
-    bank1[618] = 66'h00000000000000000;
-    bank1[619] = 66'h00000000000000000;
-    bank1[620] = 66'h00000000000000000;
-    bank1[621] = 66'h00000000000000000;
-    bank1[622] = 66'h00000000000000000;
-    bank1[623] = 66'h00000000000000000;
-    bank1[624] = 66'h00000000000000000;
-    bank1[625] = 66'h00000000000000000;
-    bank1[626] = 66'h00000000000000000;
-    bank1[627] = 66'h00000000000000000;
-    bank1[628] = 66'h00000000000000000;
-    bank1[629] = 66'h00000000000000000;
-    bank1[630] = 66'h00000000000000000;
-    bank1[631] = 66'h00000000000000000;
-    bank1[632] = 66'h00000000000000000;
-    bank1[633] = 66'h00000000000000000;
-    bank1[634] = 66'h00000000000000000;
-    bank1[635] = 66'h00000000000000000;
-    bank1[636] = 66'h00000000000000000;
-    bank1[637] = 66'h00000000000000000;
-    bank1[638] = 66'h00000000000000000;
-    bank1[639] = 66'h00000000000000000;
-    bank1[640] = 66'h00000000000000000;
-    bank1[641] = 66'h00000000000000000;
-    bank1[642] = 66'h00000000000000000;
-    bank1[643] = 66'h00000000000000000;
-    bank1[644] = 66'h00000000000000000;
-    bank1[645] = 66'h00000000000000000;
-    bank1[646] = 66'h00000000000000000;
-    bank1[647] = 66'h00000000000000000;
-    bank1[648] = 66'h00000000000000000;
-    bank1[649] = 66'h00000000000000000;
-    bank1[650] = 66'h00000000000000000;
-    bank1[651] = 66'h00000000000000000;
-    bank1[652] = 66'h00000000000000000;
-    bank1[653] = 66'h00000000000000000;
-    bank1[654] = 66'h00000000000000000;
-    bank1[655] = 66'h00000000000000000;
-    bank1[656] = 66'h00000000000000000;
-    bank1[657] = 66'h00000000000000000;
-    bank1[658] = 66'h00000000000000000;
-    bank1[659] = 66'h00000000000000000;
-    bank1[660] = 66'h00000000000000000;
-    bank1[661] = 66'h00000000000000000;
-    bank1[662] = 66'h00000000000000000;
-    bank1[663] = 66'h00000000000000000;
-    bank1[664] = 66'h00000000000000000;
-    bank1[665] = 66'h00000000000000000;
-    bank1[666] = 66'h00000000000000000;
-    bank1[667] = 66'h00000000000000000;
-    bank1[668] = 66'h00000000000000000;
-    bank1[669] = 66'h00000000000000000;
-    bank1[670] = 66'h00000000000000000;
-    bank1[671] = 66'h00000000000000000;
-    bank1[672] = 66'h00000000000000000;
-    bank1[673] = 66'h00000000000000000;
-    bank1[674] = 66'h00000000000000000;
-    bank1[675] = 66'h00000000000000000;
-    bank1[676] = 66'h00000000000000000;
-    bank1[677] = 66'h00000000000000000;
-    bank1[678] = 66'h00000000000000000;
-    bank1[679] = 66'h00000000000000000;
-    bank1[680] = 66'h00000000000000000;
-    bank1[681] = 66'h00000000000000000;
-    bank1[682] = 66'h00000000000000000;
-    bank1[683] = 66'h00000000000000000;
-    bank1[684] = 66'h00000000000000000;
-    bank1[685] = 66'h00000000000000000;
-    bank1[686] = 66'h00000000000000000;
-    bank1[687] = 66'h00000000000000000;
-    bank1[688] = 66'h00000000000000000;
-    bank1[689] = 66'h00000000000000000;
-    bank1[690] = 66'h00000000000000000;
-    bank1[691] = 66'h00000000000000000;
-    bank1[692] = 66'h00000000000000000;
-    bank1[693] = 66'h00000000000000000;
-    bank1[694] = 66'h00000000000000000;
-    bank1[695] = 66'h00000000000000000;
-    bank1[696] = 66'h00000000000000000;
-    bank1[697] = 66'h00000000000000000;
-    bank1[698] = 66'h00000000000000000;
-    bank1[699] = 66'h00000000000000000;
-    bank1[700] = 66'h00000000000000000;
-    bank1[701] = 66'h00000000000000000;
-    bank1[702] = 66'h00000000000000000;
-    bank1[703] = 66'h00000000000000000;
-    bank1[704] = 66'h00000000000000000;
-    bank1[705] = 66'h00000000000000000;
-    bank1[706] = 66'h00000000000000000;
-    bank1[707] = 66'h00000000000000000;
-    bank1[708] = 66'h00000000000000000;
-    bank1[709] = 66'h00000000000000000;
-    bank1[710] = 66'h00000000000000000;
-    bank1[711] = 66'h00000000000000000;
-    bank1[712] = 66'h00000000000000000;
-    bank1[713] = 66'h00000000000000000;
-    bank1[714] = 66'h00000000000000000;
-    bank1[715] = 66'h00000000000000000;
-    bank1[716] = 66'h00000000000000000;
-    bank1[717] = 66'h00000000000000000;
-    bank1[718] = 66'h00000000000000000;
-    bank1[719] = 66'h00000000000000000;
-    bank1[720] = 66'h00000000000000000;
-    bank1[721] = 66'h00000000000000000;
-    bank1[722] = 66'h00000000000000000;
-    bank1[723] = 66'h00000000000000000;
-    bank1[724] = 66'h00000000000000000;
-    bank1[725] = 66'h00000000000000000;
-    bank1[726] = 66'h00000000000000000;
-    bank1[727] = 66'h00000000000000000;
-    bank1[728] = 66'h00000000000000000;
-    bank1[729] = 66'h00000000000000000;
-    bank1[730] = 66'h00000000000000000;
-    bank1[731] = 66'h00000000000000000;
-    bank1[732] = 66'h00000000000000000;
-    bank1[733] = 66'h00000000000000000;
-    bank1[734] = 66'h00000000000000000;
-    bank1[735] = 66'h00000000000000000;
-    bank1[736] = 66'h00000000000000000;
-    bank1[737] = 66'h00000000000000000;
-    bank1[738] = 66'h00000000000000000;
-    bank1[739] = 66'h00000000000000000;
-    bank1[740] = 66'h00000000000000000;
-    bank1[741] = 66'h00000000000000000;
-    bank1[742] = 66'h00000000000000000;
-    bank1[743] = 66'h00000000000000000;
-    bank1[744] = 66'h00000000000000000;
-    bank1[745] = 66'h00000000000000000;
-    bank1[746] = 66'h00000000000000000;
-    bank1[747] = 66'h00000000000000000;
-    bank1[748] = 66'h00000000000000000;
-    bank1[749] = 66'h00000000000000000;
-    bank1[750] = 66'h00000000000000000;
-    bank1[751] = 66'h00000000000000000;
-    bank1[752] = 66'h00000000000000000;
-    bank1[753] = 66'h00000000000000000;
-    bank1[754] = 66'h00000000000000000;
-    bank1[755] = 66'h00000000000000000;
-    bank1[756] = 66'h00000000000000000;
-    bank1[757] = 66'h00000000000000000;
-    bank1[758] = 66'h00000000000000000;
-    bank1[759] = 66'h00000000000000000;
-    bank1[760] = 66'h00000000000000000;
-    bank1[761] = 66'h00000000000000000;
-    bank1[762] = 66'h00000000000000000;
-    bank1[763] = 66'h00000000000000000;
-    bank1[764] = 66'h00000000000000000;
-    bank1[765] = 66'h00000000000000000;
-    bank1[766] = 66'h00000000000000000;
-    bank1[767] = 66'h00000000000000000;
-    bank1[768] = 66'h00000000000000000;
-    bank1[769] = 66'h00000000000000000;
-    bank1[770] = 66'h00000000000000000;
-    bank1[771] = 66'h00000000000000000;
-    bank1[772] = 66'h00000000000000000;
-    bank1[773] = 66'h00000000000000000;
-    bank1[774] = 66'h00000000000000000;
-    bank1[775] = 66'h00000000000000000;
-    bank1[776] = 66'h00000000000000000;
-    bank1[777] = 66'h00000000000000000;
-    bank1[778] = 66'h00000000000000000;
-    bank1[779] = 66'h00000000000000000;
-    bank1[780] = 66'h00000000000000000;
-    bank1[781] = 66'h00000000000000000;
-    bank1[782] = 66'h00000000000000000;
-    bank1[783] = 66'h00000000000000000;
-    bank1[784] = 66'h00000000000000000;
-    bank1[785] = 66'h00000000000000000;
-    bank1[786] = 66'h00000000000000000;
-    bank1[787] = 66'h00000000000000000;
-    bank1[788] = 66'h00000000000000000;
-    bank1[789] = 66'h00000000000000000;
-    bank1[790] = 66'h00000000000000000;
-    bank1[791] = 66'h00000000000000000;
-    bank1[792] = 66'h00000000000000000;
-    bank1[793] = 66'h00000000000000000;
-    bank1[794] = 66'h00000000000000000;
-    bank1[795] = 66'h00000000000000000;
-    bank1[796] = 66'h00000000000000000;
-    bank1[797] = 66'h00000000000000000;
-    bank1[798] = 66'h00000000000000000;
-    bank1[799] = 66'h00000000000000000;
-    bank1[800] = 66'h00000000000000000;
-    bank1[801] = 66'h00000000000000000;
-    bank1[802] = 66'h00000000000000000;
-    bank1[803] = 66'h00000000000000000;
-    bank1[804] = 66'h00000000000000000;
-    bank1[805] = 66'h00000000000000000;
-    bank1[806] = 66'h00000000000000000;
-    bank1[807] = 66'h00000000000000000;
-    bank1[808] = 66'h00000000000000000;
-    bank1[809] = 66'h00000000000000000;
-    bank1[810] = 66'h00000000000000000;
-    bank1[811] = 66'h00000000000000000;
-    bank1[812] = 66'h00000000000000000;
-    bank1[813] = 66'h00000000000000000;
-    bank1[814] = 66'h00000000000000000;
-    bank1[815] = 66'h00000000000000000;
-    bank1[816] = 66'h00000000000000000;
-    bank1[817] = 66'h00000000000000000;
-    bank1[818] = 66'h00000000000000000;
-    bank1[819] = 66'h00000000000000000;
-    bank1[820] = 66'h00000000000000000;
-    bank1[821] = 66'h00000000000000000;
-    bank1[822] = 66'h00000000000000000;
-    bank1[823] = 66'h00000000000000000;
-    bank1[824] = 66'h00000000000000000;
-    bank1[825] = 66'h00000000000000000;
-    bank1[826] = 66'h00000000000000000;
-    bank1[827] = 66'h00000000000000000;
-    bank1[828] = 66'h00000000000000000;
-    bank1[829] = 66'h00000000000000000;
-    bank1[830] = 66'h00000000000000000;
-    bank1[831] = 66'h00000000000000000;
-    bank1[832] = 66'h00000000000000000;
-    bank1[833] = 66'h00000000000000000;
-    bank1[834] = 66'h00000000000000000;
-    bank1[835] = 66'h00000000000000000;
-    bank1[836] = 66'h00000000000000000;
-    bank1[837] = 66'h00000000000000000;
-    bank1[838] = 66'h00000000000000000;
-    bank1[839] = 66'h00000000000000000;
-    bank1[840] = 66'h00000000000000000;
-    bank1[841] = 66'h00000000000000000;
-    bank1[842] = 66'h00000000000000000;
-    bank1[843] = 66'h00000000000000000;
-    bank1[844] = 66'h00000000000000000;
-    bank1[845] = 66'h00000000000000000;
-    bank1[846] = 66'h00000000000000000;
-    bank1[847] = 66'h00000000000000000;
-    bank1[848] = 66'h00000000000000000;
-    bank1[849] = 66'h00000000000000000;
-    bank1[850] = 66'h00000000000000000;
-    bank1[851] = 66'h00000000000000000;
-    bank1[852] = 66'h00000000000000000;
-    bank1[853] = 66'h00000000000000000;
-    bank1[854] = 66'h00000000000000000;
-    bank1[855] = 66'h00000000000000000;
-    bank1[856] = 66'h00000000000000000;
-    bank1[857] = 66'h00000000000000000;
-    bank1[858] = 66'h00000000000000000;
-    bank1[859] = 66'h00000000000000000;
-    bank1[860] = 66'h00000000000000000;
-    bank1[861] = 66'h00000000000000000;
-    bank1[862] = 66'h00000000000000000;
-    bank1[863] = 66'h00000000000000000;
-    bank1[864] = 66'h00000000000000000;
-    bank1[865] = 66'h00000000000000000;
-    bank1[866] = 66'h00000000000000000;
-    bank1[867] = 66'h00000000000000000;
-    bank1[868] = 66'h00000000000000000;
-    bank1[869] = 66'h00000000000000000;
-    bank1[870] = 66'h00000000000000000;
-    bank1[871] = 66'h00000000000000000;
-    bank1[872] = 66'h00000000000000000;
-    bank1[873] = 66'h00000000000000000;
-    bank1[874] = 66'h00000000000000000;
-    bank1[875] = 66'h00000000000000000;
-    bank1[876] = 66'h00000000000000000;
-    bank1[877] = 66'h00000000000000000;
-    bank1[878] = 66'h00000000000000000;
-    bank1[879] = 66'h00000000000000000;
-    bank1[880] = 66'h00000000000000000;
-    bank1[881] = 66'h00000000000000000;
-    bank1[882] = 66'h00000000000000000;
-    bank1[883] = 66'h00000000000000000;
-    bank1[884] = 66'h00000000000000000;
-    bank1[885] = 66'h00000000000000000;
-    bank1[886] = 66'h00000000000000000;
-    bank1[887] = 66'h00000000000000000;
-    bank1[888] = 66'h00000000000000000;
-    bank1[889] = 66'h00000000000000000;
-    bank1[890] = 66'h00000000000000000;
-    bank1[891] = 66'h00000000000000000;
-    bank1[892] = 66'h00000000000000000;
-    bank1[893] = 66'h00000000000000000;
-    bank1[894] = 66'h00000000000000000;
-    bank1[895] = 66'h00000000000000000;
-    bank1[896] = 66'h00000000000000000;
-    bank1[897] = 66'h00000000000000000;
-    bank1[898] = 66'h00000000000000000;
-    bank1[899] = 66'h00000000000000000;
-    bank1[900] = 66'h00000000000000000;
-    bank1[901] = 66'h00000000000000000;
-    bank1[902] = 66'h00000000000000000;
-    bank1[903] = 66'h00000000000000000;
-    bank1[904] = 66'h00000000000000000;
-    bank1[905] = 66'h00000000000000000;
-    bank1[906] = 66'h00000000000000000;
-    bank1[907] = 66'h00000000000000000;
-    bank1[908] = 66'h00000000000000000;
-    bank1[909] = 66'h00000000000000000;
-    bank1[910] = 66'h00000000000000000;
-    bank1[911] = 66'h00000000000000000;
-    bank1[912] = 66'h00000000000000000;
-    bank1[913] = 66'h00000000000000000;
-    bank1[914] = 66'h00000000000000000;
-    bank1[915] = 66'h00000000000000000;
-    bank1[916] = 66'h00000000000000000;
-    bank1[917] = 66'h00000000000000000;
-    bank1[918] = 66'h00000000000000000;
-    bank1[919] = 66'h00000000000000000;
-    bank1[920] = 66'h00000000000000000;
-    bank1[921] = 66'h00000000000000000;
-    bank1[922] = 66'h00000000000000000;
-    bank1[923] = 66'h00000000000000000;
-    bank1[924] = 66'h00000000000000000;
-    bank1[925] = 66'h00000000000000000;
-    bank1[926] = 66'h00000000000000000;
-    bank1[927] = 66'h00000000000000000;
-    bank1[928] = 66'h00000000000000000;
-    bank1[929] = 66'h00000000000000000;
-    bank1[930] = 66'h00000000000000000;
-    bank1[931] = 66'h00000000000000000;
-    bank1[932] = 66'h00000000000000000;
-    bank1[933] = 66'h00000000000000000;
-    bank1[934] = 66'h00000000000000000;
-    bank1[935] = 66'h00000000000000000;
-    bank1[936] = 66'h00000000000000000;
-    bank1[937] = 66'h00000000000000000;
-    bank1[938] = 66'h00000000000000000;
-    bank1[939] = 66'h00000000000000000;
-    bank1[940] = 66'h00000000000000000;
-    bank1[941] = 66'h00000000000000000;
-    bank1[942] = 66'h00000000000000000;
-    bank1[943] = 66'h00000000000000000;
-    bank1[944] = 66'h00000000000000000;
-    bank1[945] = 66'h00000000000000000;
-    bank1[946] = 66'h00000000000000000;
-    bank1[947] = 66'h00000000000000000;
-    bank1[948] = 66'h00000000000000000;
-    bank1[949] = 66'h00000000000000000;
-    bank1[950] = 66'h00000000000000000;
-    bank1[951] = 66'h00000000000000000;
-    bank1[952] = 66'h00000000000000000;
-    bank1[953] = 66'h00000000000000000;
-    bank1[954] = 66'h00000000000000000;
-    bank1[955] = 66'h00000000000000000;
-    bank1[956] = 66'h00000000000000000;
-    bank1[957] = 66'h00000000000000000;
-    bank1[958] = 66'h00000000000000000;
-    bank1[959] = 66'h00000000000000000;
-    bank1[960] = 66'h00000000000000000;
-    bank1[961] = 66'h00000000000000000;
-    bank1[962] = 66'h00000000000000000;
-    bank1[963] = 66'h00000000000000000;
-    bank1[964] = 66'h00000000000000000;
-    bank1[965] = 66'h00000000000000000;
-    bank1[966] = 66'h00000000000000000;
-    bank1[967] = 66'h00000000000000000;
-    bank1[968] = 66'h00000000000000000;
-    bank1[969] = 66'h00000000000000000;
-    bank1[970] = 66'h00000000000000000;
-    bank1[971] = 66'h00000000000000000;
-    bank1[972] = 66'h00000000000000000;
-    bank1[973] = 66'h00000000000000000;
-    bank1[974] = 66'h00000000000000000;
-    bank1[975] = 66'h00000000000000000;
-    bank1[976] = 66'h00000000000000000;
-    bank1[977] = 66'h00000000000000000;
-    bank1[978] = 66'h00000000000000000;
-    bank1[979] = 66'h00000000000000000;
-    bank1[980] = 66'h00000000000000000;
-    bank1[981] = 66'h00000000000000000;
-    bank1[982] = 66'h00000000000000000;
-    bank1[983] = 66'h00000000000000000;
-    bank1[984] = 66'h00000000000000000;
-    bank1[985] = 66'h00000000000000000;
-    bank1[986] = 66'h00000000000000000;
-    bank1[987] = 66'h00000000000000000;
-    bank1[988] = 66'h00000000000000000;
-    bank1[989] = 66'h00000000000000000;
-    bank1[990] = 66'h00000000000000000;
-    bank1[991] = 66'h00000000000000000;
-    bank1[992] = 66'h00000000000000000;
-    bank1[993] = 66'h00000000000000000;
-    bank1[994] = 66'h00000000000000000;
-    bank1[995] = 66'h00000000000000000;
-    bank1[996] = 66'h00000000000000000;
-    bank1[997] = 66'h00000000000000000;
-    bank1[998] = 66'h00000000000000000;
-    bank1[999] = 66'h00000000000000000;
-    bank1[1000] = 66'h00000000000000000;
-    bank1[1001] = 66'h00000000000000000;
-    bank1[1002] = 66'h00000000000000000;
-    bank1[1003] = 66'h00000000000000000;
-    bank1[1004] = 66'h00000000000000000;
-    bank1[1005] = 66'h00000000000000000;
-    bank1[1006] = 66'h00000000000000000;
-    bank1[1007] = 66'h00000000000000000;
-    bank1[1008] = 66'h00000000000000000;
-    bank1[1009] = 66'h00000000000000000;
-    bank1[1010] = 66'h00000000000000000;
-    bank1[1011] = 66'h00000000000000000;
-    bank1[1012] = 66'h00000000000000000;
-    bank1[1013] = 66'h00000000000000000;
-    bank1[1014] = 66'h00000000000000000;
-    bank1[1015] = 66'h00000000000000000;
-    bank1[1016] = 66'h00000000000000000;
-    bank1[1017] = 66'h00000000000000000;
-    bank1[1018] = 66'h00000000000000000;
-    bank1[1019] = 66'h00000000000000000;
-    bank1[1020] = 66'h00000000000000000;
-    bank1[1021] = 66'h00000000000000000;
-    bank1[1022] = 66'h00000000000000000;
-    bank1[1023] = 66'h00000000000000000;
-    bank1[1024] = 66'h00000000000000000;
-    bank1[1025] = 66'h00000000000000000;
-    bank1[1026] = 66'h00000000000000000;
-    bank1[1027] = 66'h00000000000000000;
-    bank1[1028] = 66'h00000000000000000;
-    bank1[1029] = 66'h00000000000000000;
-    bank1[1030] = 66'h00000000000000000;
-    bank1[1031] = 66'h00000000000000000;
-    bank1[1032] = 66'h00000000000000000;
-    bank1[1033] = 66'h00000000000000000;
-    bank1[1034] = 66'h00000000000000000;
-    bank1[1035] = 66'h00000000000000000;
-    bank1[1036] = 66'h00000000000000000;
-    bank1[1037] = 66'h00000000000000000;
-    bank1[1038] = 66'h00000000000000000;
-    bank1[1039] = 66'h00000000000000000;
-    bank1[1040] = 66'h00000000000000000;
-    bank1[1041] = 66'h00000000000000000;
-    bank1[1042] = 66'h00000000000000000;
-    bank1[1043] = 66'h00000000000000000;
-    bank1[1044] = 66'h00000000000000000;
-    bank1[1045] = 66'h00000000000000000;
-    bank1[1046] = 66'h00000000000000000;
-    bank1[1047] = 66'h00000000000000000;
-    bank1[1048] = 66'h00000000000000000;
-    bank1[1049] = 66'h00000000000000000;
-    bank1[1050] = 66'h00000000000000000;
-    bank1[1051] = 66'h00000000000000000;
-    bank1[1052] = 66'h00000000000000000;
-    bank1[1053] = 66'h00000000000000000;
-    bank1[1054] = 66'h00000000000000000;
-    bank1[1055] = 66'h00000000000000000;
-    bank1[1056] = 66'h00000000000000000;
-    bank1[1057] = 66'h00000000000000000;
-    bank1[1058] = 66'h00000000000000000;
-    bank1[1059] = 66'h00000000000000000;
-    bank1[1060] = 66'h00000000000000000;
-    bank1[1061] = 66'h00000000000000000;
-    bank1[1062] = 66'h00000000000000000;
-    bank1[1063] = 66'h00000000000000000;
-    bank1[1064] = 66'h00000000000000000;
-    bank1[1065] = 66'h00000000000000000;
-    bank1[1066] = 66'h00000000000000000;
-    bank1[1067] = 66'h00000000000000000;
-    bank1[1068] = 66'h00000000000000000;
-    bank1[1069] = 66'h00000000000000000;
-    bank1[1070] = 66'h00000000000000000;
-    bank1[1071] = 66'h00000000000000000;
-    bank1[1072] = 66'h00000000000000000;
-    bank1[1073] = 66'h00000000000000000;
-    bank1[1074] = 66'h00000000000000000;
-    bank1[1075] = 66'h00000000000000000;
-    bank1[1076] = 66'h00000000000000000;
-    bank1[1077] = 66'h00000000000000000;
-    bank1[1078] = 66'h00000000000000000;
-    bank1[1079] = 66'h00000000000000000;
-    bank1[1080] = 66'h00000000000000000;
-    bank1[1081] = 66'h00000000000000000;
-    bank1[1082] = 66'h00000000000000000;
-    bank1[1083] = 66'h00000000000000000;
-    bank1[1084] = 66'h00000000000000000;
-    bank1[1085] = 66'h00000000000000000;
-    bank1[1086] = 66'h00000000000000000;
-    bank1[1087] = 66'h00000000000000000;
-    bank1[1088] = 66'h00000000000000000;
-    bank1[1089] = 66'h00000000000000000;
-    bank1[1090] = 66'h00000000000000000;
-    bank1[1091] = 66'h00000000000000000;
-    bank1[1092] = 66'h00000000000000000;
-    bank1[1093] = 66'h00000000000000000;
-    bank1[1094] = 66'h00000000000000000;
-    bank1[1095] = 66'h00000000000000000;
-    bank1[1096] = 66'h00000000000000000;
-    bank1[1097] = 66'h00000000000000000;
-    bank1[1098] = 66'h00000000000000000;
-    bank1[1099] = 66'h00000000000000000;
-    bank1[1100] = 66'h00000000000000000;
-    bank1[1101] = 66'h00000000000000000;
-    bank1[1102] = 66'h00000000000000000;
-    bank1[1103] = 66'h00000000000000000;
-    bank1[1104] = 66'h00000000000000000;
-    bank1[1105] = 66'h00000000000000000;
-    bank1[1106] = 66'h00000000000000000;
-    bank1[1107] = 66'h00000000000000000;
-    bank1[1108] = 66'h00000000000000000;
-    bank1[1109] = 66'h00000000000000000;
-    bank1[1110] = 66'h00000000000000000;
-    bank1[1111] = 66'h00000000000000000;
-    bank1[1112] = 66'h00000000000000000;
-    bank1[1113] = 66'h00000000000000000;
-    bank1[1114] = 66'h00000000000000000;
-    bank1[1115] = 66'h00000000000000000;
-    bank1[1116] = 66'h00000000000000000;
-    bank1[1117] = 66'h00000000000000000;
-    bank1[1118] = 66'h00000000000000000;
-    bank1[1119] = 66'h00000000000000000;
-    bank1[1120] = 66'h00000000000000000;
-    bank1[1121] = 66'h00000000000000000;
-    bank1[1122] = 66'h00000000000000000;
-    bank1[1123] = 66'h00000000000000000;
-    bank1[1124] = 66'h00000000000000000;
-    bank1[1125] = 66'h00000000000000000;
-    bank1[1126] = 66'h00000000000000000;
-    bank1[1127] = 66'h00000000000000000;
-    bank1[1128] = 66'h00000000000000000;
-    bank1[1129] = 66'h00000000000000000;
-    bank1[1130] = 66'h00000000000000000;
-    bank1[1131] = 66'h00000000000000000;
-    bank1[1132] = 66'h00000000000000000;
-    bank1[1133] = 66'h00000000000000000;
-    bank1[1134] = 66'h00000000000000000;
-    bank1[1135] = 66'h00000000000000000;
-    bank1[1136] = 66'h00000000000000000;
-    bank1[1137] = 66'h00000000000000000;
-    bank1[1138] = 66'h00000000000000000;
-    bank1[1139] = 66'h00000000000000000;
-    bank1[1140] = 66'h00000000000000000;
-    bank1[1141] = 66'h00000000000000000;
-    bank1[1142] = 66'h00000000000000000;
-    bank1[1143] = 66'h00000000000000000;
-    bank1[1144] = 66'h00000000000000000;
-    bank1[1145] = 66'h00000000000000000;
-    bank1[1146] = 66'h00000000000000000;
-    bank1[1147] = 66'h00000000000000000;
-    bank1[1148] = 66'h00000000000000000;
-    bank1[1149] = 66'h00000000000000000;
-    bank1[1150] = 66'h00000000000000000;
-    bank1[1151] = 66'h00000000000000000;
-    bank1[1152] = 66'h00000000000000000;
-    bank1[1153] = 66'h00000000000000000;
-    bank1[1154] = 66'h00000000000000000;
-    bank1[1155] = 66'h00000000000000000;
-    bank1[1156] = 66'h00000000000000000;
-    bank1[1157] = 66'h00000000000000000;
-    bank1[1158] = 66'h00000000000000000;
-    bank1[1159] = 66'h00000000000000000;
-    bank1[1160] = 66'h00000000000000000;
-    bank1[1161] = 66'h00000000000000000;
-    bank1[1162] = 66'h00000000000000000;
-    bank1[1163] = 66'h00000000000000000;
-    bank1[1164] = 66'h00000000000000000;
-    bank1[1165] = 66'h00000000000000000;
-    bank1[1166] = 66'h00000000000000000;
-    bank1[1167] = 66'h00000000000000000;
-    bank1[1168] = 66'h00000000000000000;
-    bank1[1169] = 66'h00000000000000000;
-    bank1[1170] = 66'h00000000000000000;
-    bank1[1171] = 66'h00000000000000000;
-    bank1[1172] = 66'h00000000000000000;
-    bank1[1173] = 66'h00000000000000000;
-    bank1[1174] = 66'h00000000000000000;
-    bank1[1175] = 66'h00000000000000000;
-    bank1[1176] = 66'h00000000000000000;
-    bank1[1177] = 66'h00000000000000000;
-    bank1[1178] = 66'h00000000000000000;
-    bank1[1179] = 66'h00000000000000000;
-    bank1[1180] = 66'h00000000000000000;
-    bank1[1181] = 66'h00000000000000000;
-    bank1[1182] = 66'h00000000000000000;
-    bank1[1183] = 66'h00000000000000000;
-    bank1[1184] = 66'h00000000000000000;
-    bank1[1185] = 66'h00000000000000000;
-    bank1[1186] = 66'h00000000000000000;
-    bank1[1187] = 66'h00000000000000000;
-    bank1[1188] = 66'h00000000000000000;
-    bank1[1189] = 66'h00000000000000000;
-    bank1[1190] = 66'h00000000000000000;
-    bank1[1191] = 66'h00000000000000000;
-    bank1[1192] = 66'h00000000000000000;
-    bank1[1193] = 66'h00000000000000000;
-    bank1[1194] = 66'h00000000000000000;
-    bank1[1195] = 66'h00000000000000000;
-    bank1[1196] = 66'h00000000000000000;
-    bank1[1197] = 66'h00000000000000000;
-    bank1[1198] = 66'h00000000000000000;
-    bank1[1199] = 66'h00000000000000000;
-    bank1[1200] = 66'h00000000000000000;
-    bank1[1201] = 66'h00000000000000000;
-    bank1[1202] = 66'h00000000000000000;
-    bank1[1203] = 66'h00000000000000000;
-    bank1[1204] = 66'h00000000000000000;
-    bank1[1205] = 66'h00000000000000000;
-    bank1[1206] = 66'h00000000000000000;
-    bank1[1207] = 66'h00000000000000000;
-    bank1[1208] = 66'h00000000000000000;
-    bank1[1209] = 66'h00000000000000000;
-    bank1[1210] = 66'h00000000000000000;
-    bank1[1211] = 66'h00000000000000000;
-    bank1[1212] = 66'h00000000000000000;
-    bank1[1213] = 66'h00000000000000000;
-    bank1[1214] = 66'h00000000000000000;
-    bank1[1215] = 66'h00000000000000000;
-    bank1[1216] = 66'h00000000000000000;
-    bank1[1217] = 66'h00000000000000000;
-    bank1[1218] = 66'h00000000000000000;
-    bank1[1219] = 66'h00000000000000000;
-    bank1[1220] = 66'h00000000000000000;
-    bank1[1221] = 66'h00000000000000000;
-    bank1[1222] = 66'h00000000000000000;
-    bank1[1223] = 66'h00000000000000000;
-    bank1[1224] = 66'h00000000000000000;
-    bank1[1225] = 66'h00000000000000000;
-    bank1[1226] = 66'h00000000000000000;
-    bank1[1227] = 66'h00000000000000000;
-    bank1[1228] = 66'h00000000000000000;
-    bank1[1229] = 66'h00000000000000000;
-    bank1[1230] = 66'h00000000000000000;
-    bank1[1231] = 66'h00000000000000000;
-    bank1[1232] = 66'h00000000000000000;
-    bank1[1233] = 66'h00000000000000000;
-    bank1[1234] = 66'h00000000000000000;
-    bank1[1235] = 66'h00000000000000000;
-    bank1[1236] = 66'h00000000000000000;
-    bank1[1237] = 66'h00000000000000000;
-    bank1[1238] = 66'h00000000000000000;
-    bank1[1239] = 66'h00000000000000000;
-    bank1[1240] = 66'h00000000000000000;
-    bank1[1241] = 66'h00000000000000000;
-    bank1[1242] = 66'h00000000000000000;
-    bank1[1243] = 66'h00000000000000000;
-    bank1[1244] = 66'h00000000000000000;
-    bank1[1245] = 66'h00000000000000000;
-    bank1[1246] = 66'h00000000000000000;
-    bank1[1247] = 66'h00000000000000000;
-    bank1[1248] = 66'h00000000000000000;
-    bank1[1249] = 66'h00000000000000000;
-    bank1[1250] = 66'h00000000000000000;
-    bank1[1251] = 66'h00000000000000000;
-    bank1[1252] = 66'h00000000000000000;
-    bank1[1253] = 66'h00000000000000000;
-    bank1[1254] = 66'h00000000000000000;
-    bank1[1255] = 66'h00000000000000000;
-    bank1[1256] = 66'h00000000000000000;
-    bank1[1257] = 66'h00000000000000000;
-    bank1[1258] = 66'h00000000000000000;
-    bank1[1259] = 66'h00000000000000000;
-    bank1[1260] = 66'h00000000000000000;
-    bank1[1261] = 66'h00000000000000000;
-    bank1[1262] = 66'h00000000000000000;
-    bank1[1263] = 66'h00000000000000000;
-    bank1[1264] = 66'h00000000000000000;
-    bank1[1265] = 66'h00000000000000000;
-    bank1[1266] = 66'h00000000000000000;
-    bank1[1267] = 66'h00000000000000000;
-    bank1[1268] = 66'h00000000000000000;
-    bank1[1269] = 66'h00000000000000000;
-    bank1[1270] = 66'h00000000000000000;
-    bank1[1271] = 66'h00000000000000000;
-    bank1[1272] = 66'h00000000000000000;
-    bank1[1273] = 66'h00000000000000000;
-    bank1[1274] = 66'h00000000000000000;
-    bank1[1275] = 66'h00000000000000000;
-    bank1[1276] = 66'h00000000000000000;
-    bank1[1277] = 66'h00000000000000000;
-    bank1[1278] = 66'h00000000000000000;
-    bank1[1279] = 66'h00000000000000000;
-    bank1[1280] = 66'h00000000000000000;
-    bank1[1281] = 66'h00000000000000000;
-    bank1[1282] = 66'h00000000000000000;
-    bank1[1283] = 66'h00000000000000000;
-    bank1[1284] = 66'h00000000000000000;
-    bank1[1285] = 66'h00000000000000000;
-    bank1[1286] = 66'h00000000000000000;
-    bank1[1287] = 66'h00000000000000000;
-    bank1[1288] = 66'h00000000000000000;
-    bank1[1289] = 66'h00000000000000000;
-    bank1[1290] = 66'h00000000000000000;
-    bank1[1291] = 66'h00000000000000000;
-    bank1[1292] = 66'h00000000000000000;
-    bank1[1293] = 66'h00000000000000000;
-    bank1[1294] = 66'h00000000000000000;
-    bank1[1295] = 66'h00000000000000000;
-    bank1[1296] = 66'h00000000000000000;
-    bank1[1297] = 66'h00000000000000000;
-    bank1[1298] = 66'h00000000000000000;
-    bank1[1299] = 66'h00000000000000000;
-    bank1[1300] = 66'h00000000000000000;
-    bank1[1301] = 66'h00000000000000000;
-    bank1[1302] = 66'h00000000000000000;
-    bank1[1303] = 66'h00000000000000000;
-    bank1[1304] = 66'h00000000000000000;
-    bank1[1305] = 66'h00000000000000000;
-    bank1[1306] = 66'h00000000000000000;
-    bank1[1307] = 66'h00000000000000000;
-    bank1[1308] = 66'h00000000000000000;
-    bank1[1309] = 66'h00000000000000000;
-    bank1[1310] = 66'h00000000000000000;
-    bank1[1311] = 66'h00000000000000000;
-    bank1[1312] = 66'h00000000000000000;
-    bank1[1313] = 66'h00000000000000000;
-    bank1[1314] = 66'h00000000000000000;
-    bank1[1315] = 66'h00000000000000000;
-    bank1[1316] = 66'h00000000000000000;
-    bank1[1317] = 66'h00000000000000000;
-    bank1[1318] = 66'h00000000000000000;
-    bank1[1319] = 66'h00000000000000000;
-    bank1[1320] = 66'h00000000000000000;
-    bank1[1321] = 66'h00000000000000000;
-    bank1[1322] = 66'h00000000000000000;
-    bank1[1323] = 66'h00000000000000000;
-    bank1[1324] = 66'h00000000000000000;
-    bank1[1325] = 66'h00000000000000000;
-    bank1[1326] = 66'h00000000000000000;
-    bank1[1327] = 66'h00000000000000000;
-    bank1[1328] = 66'h00000000000000000;
-    bank1[1329] = 66'h00000000000000000;
-    bank1[1330] = 66'h00000000000000000;
-    bank1[1331] = 66'h00000000000000000;
-    bank1[1332] = 66'h00000000000000000;
-    bank1[1333] = 66'h00000000000000000;
-    bank1[1334] = 66'h00000000000000000;
-    bank1[1335] = 66'h00000000000000000;
-    bank1[1336] = 66'h00000000000000000;
-    bank1[1337] = 66'h00000000000000000;
-    bank1[1338] = 66'h00000000000000000;
-    bank1[1339] = 66'h00000000000000000;
-    bank1[1340] = 66'h00000000000000000;
-    bank1[1341] = 66'h00000000000000000;
-    bank1[1342] = 66'h00000000000000000;
-    bank1[1343] = 66'h00000000000000000;
-    bank1[1344] = 66'h00000000000000000;
-    bank1[1345] = 66'h00000000000000000;
-    bank1[1346] = 66'h00000000000000000;
-    bank1[1347] = 66'h00000000000000000;
-    bank1[1348] = 66'h00000000000000000;
-    bank1[1349] = 66'h00000000000000000;
-    bank1[1350] = 66'h00000000000000000;
-    bank1[1351] = 66'h00000000000000000;
-    bank1[1352] = 66'h00000000000000000;
-    bank1[1353] = 66'h00000000000000000;
-    bank1[1354] = 66'h00000000000000000;
-    bank1[1355] = 66'h00000000000000000;
-    bank1[1356] = 66'h00000000000000000;
-    bank1[1357] = 66'h00000000000000000;
-    bank1[1358] = 66'h00000000000000000;
-    bank1[1359] = 66'h00000000000000000;
-    bank1[1360] = 66'h00000000000000000;
-    bank1[1361] = 66'h00000000000000000;
-    bank1[1362] = 66'h00000000000000000;
-    bank1[1363] = 66'h00000000000000000;
-    bank1[1364] = 66'h00000000000000000;
-    bank1[1365] = 66'h00000000000000000;
-    bank1[1366] = 66'h00000000000000000;
-    bank1[1367] = 66'h00000000000000000;
-    bank1[1368] = 66'h00000000000000000;
-    bank1[1369] = 66'h00000000000000000;
-    bank1[1370] = 66'h00000000000000000;
-    bank1[1371] = 66'h00000000000000000;
-    bank1[1372] = 66'h00000000000000000;
-    bank1[1373] = 66'h00000000000000000;
-    bank1[1374] = 66'h00000000000000000;
-    bank1[1375] = 66'h00000000000000000;
-    bank1[1376] = 66'h00000000000000000;
-    bank1[1377] = 66'h00000000000000000;
-    bank1[1378] = 66'h00000000000000000;
-    bank1[1379] = 66'h00000000000000000;
-    bank1[1380] = 66'h00000000000000000;
-    bank1[1381] = 66'h00000000000000000;
-    bank1[1382] = 66'h00000000000000000;
-    bank1[1383] = 66'h00000000000000000;
-    bank1[1384] = 66'h00000000000000000;
-    bank1[1385] = 66'h00000000000000000;
-    bank1[1386] = 66'h00000000000000000;
-    bank1[1387] = 66'h00000000000000000;
-    bank1[1388] = 66'h00000000000000000;
-    bank1[1389] = 66'h00000000000000000;
-    bank1[1390] = 66'h00000000000000000;
-    bank1[1391] = 66'h00000000000000000;
-    bank1[1392] = 66'h00000000000000000;
-    bank1[1393] = 66'h00000000000000000;
-    bank1[1394] = 66'h00000000000000000;
-    bank1[1395] = 66'h00000000000000000;
-    bank1[1396] = 66'h00000000000000000;
-    bank1[1397] = 66'h00000000000000000;
-    bank1[1398] = 66'h00000000000000000;
-    bank1[1399] = 66'h00000000000000000;
-    bank1[1400] = 66'h00000000000000000;
-    bank1[1401] = 66'h00000000000000000;
-    bank1[1402] = 66'h00000000000000000;
-    bank1[1403] = 66'h00000000000000000;
-    bank1[1404] = 66'h00000000000000000;
-    bank1[1405] = 66'h00000000000000000;
-    bank1[1406] = 66'h00000000000000000;
-    bank1[1407] = 66'h00000000000000000;
-    bank1[1408] = 66'h00000000000000000;
-    bank1[1409] = 66'h00000000000000000;
-    bank1[1410] = 66'h00000000000000000;
-    bank1[1411] = 66'h00000000000000000;
-    bank1[1412] = 66'h00000000000000000;
-    bank1[1413] = 66'h00000000000000000;
-    bank1[1414] = 66'h00000000000000000;
-    bank1[1415] = 66'h00000000000000000;
-    bank1[1416] = 66'h00000000000000000;
-    bank1[1417] = 66'h00000000000000000;
-    bank1[1418] = 66'h00000000000000000;
-    bank1[1419] = 66'h00000000000000000;
-    bank1[1420] = 66'h00000000000000000;
-    bank1[1421] = 66'h00000000000000000;
-    bank1[1422] = 66'h00000000000000000;
-    bank1[1423] = 66'h00000000000000000;
-    bank1[1424] = 66'h00000000000000000;
-    bank1[1425] = 66'h00000000000000000;
-    bank1[1426] = 66'h00000000000000000;
-    bank1[1427] = 66'h00000000000000000;
-    bank1[1428] = 66'h00000000000000000;
-    bank1[1429] = 66'h00000000000000000;
-    bank1[1430] = 66'h00000000000000000;
-    bank1[1431] = 66'h00000000000000000;
-    bank1[1432] = 66'h00000000000000000;
-    bank1[1433] = 66'h00000000000000000;
-    bank1[1434] = 66'h00000000000000000;
-    bank1[1435] = 66'h00000000000000000;
-    bank1[1436] = 66'h00000000000000000;
-    bank1[1437] = 66'h00000000000000000;
-    bank1[1438] = 66'h00000000000000000;
-    bank1[1439] = 66'h00000000000000000;
-    bank1[1440] = 66'h00000000000000000;
-    bank1[1441] = 66'h00000000000000000;
-    bank1[1442] = 66'h00000000000000000;
-    bank1[1443] = 66'h00000000000000000;
-    bank1[1444] = 66'h00000000000000000;
-    bank1[1445] = 66'h00000000000000000;
-    bank1[1446] = 66'h00000000000000000;
-    bank1[1447] = 66'h00000000000000000;
-    bank1[1448] = 66'h00000000000000000;
-    bank1[1449] = 66'h00000000000000000;
-    bank1[1450] = 66'h00000000000000000;
-    bank1[1451] = 66'h00000000000000000;
-    bank1[1452] = 66'h00000000000000000;
-    bank1[1453] = 66'h00000000000000000;
-    bank1[1454] = 66'h00000000000000000;
-    bank1[1455] = 66'h00000000000000000;
-    bank1[1456] = 66'h00000000000000000;
-    bank1[1457] = 66'h00000000000000000;
-    bank1[1458] = 66'h00000000000000000;
-    bank1[1459] = 66'h00000000000000000;
-    bank1[1460] = 66'h00000000000000000;
-    bank1[1461] = 66'h00000000000000000;
-    bank1[1462] = 66'h00000000000000000;
-    bank1[1463] = 66'h00000000000000000;
-    bank1[1464] = 66'h00000000000000000;
-    bank1[1465] = 66'h00000000000000000;
-    bank1[1466] = 66'h00000000000000000;
-    bank1[1467] = 66'h00000000000000000;
-    bank1[1468] = 66'h00000000000000000;
-    bank1[1469] = 66'h00000000000000000;
-    bank1[1470] = 66'h00000000000000000;
-    bank1[1471] = 66'h00000000000000000;
-    bank1[1472] = 66'h00000000000000000;
-    bank1[1473] = 66'h00000000000000000;
-    bank1[1474] = 66'h00000000000000000;
-    bank1[1475] = 66'h00000000000000000;
-    bank1[1476] = 66'h00000000000000000;
-    bank1[1477] = 66'h00000000000000000;
-    bank1[1478] = 66'h00000000000000000;
-    bank1[1479] = 66'h00000000000000000;
-    bank1[1480] = 66'h00000000000000000;
-    bank1[1481] = 66'h00000000000000000;
-    bank1[1482] = 66'h00000000000000000;
-    bank1[1483] = 66'h00000000000000000;
-    bank1[1484] = 66'h00000000000000000;
-    bank1[1485] = 66'h00000000000000000;
-    bank1[1486] = 66'h00000000000000000;
-    bank1[1487] = 66'h00000000000000000;
-    bank1[1488] = 66'h00000000000000000;
-    bank1[1489] = 66'h00000000000000000;
-    bank1[1490] = 66'h00000000000000000;
-    bank1[1491] = 66'h00000000000000000;
-    bank1[1492] = 66'h00000000000000000;
-    bank1[1493] = 66'h00000000000000000;
-    bank1[1494] = 66'h00000000000000000;
-    bank1[1495] = 66'h00000000000000000;
-    bank1[1496] = 66'h00000000000000000;
-    bank1[1497] = 66'h00000000000000000;
-    bank1[1498] = 66'h00000000000000000;
-    bank1[1499] = 66'h00000000000000000;
-    bank1[1500] = 66'h00000000000000000;
-    bank1[1501] = 66'h00000000000000000;
-    bank1[1502] = 66'h00000000000000000;
-    bank1[1503] = 66'h00000000000000000;
-    bank1[1504] = 66'h00000000000000000;
-    bank1[1505] = 66'h00000000000000000;
-    bank1[1506] = 66'h00000000000000000;
-    bank1[1507] = 66'h00000000000000000;
-    bank1[1508] = 66'h00000000000000000;
-    bank1[1509] = 66'h00000000000000000;
-    bank1[1510] = 66'h00000000000000000;
-    bank1[1511] = 66'h00000000000000000;
-    bank1[1512] = 66'h00000000000000000;
-    bank1[1513] = 66'h00000000000000000;
-    bank1[1514] = 66'h00000000000000000;
-    bank1[1515] = 66'h00000000000000000;
-    bank1[1516] = 66'h00000000000000000;
-    bank1[1517] = 66'h00000000000000000;
-    bank1[1518] = 66'h00000000000000000;
-    bank1[1519] = 66'h00000000000000000;
-    bank1[1520] = 66'h00000000000000000;
-    bank1[1521] = 66'h00000000000000000;
-    bank1[1522] = 66'h00000000000000000;
-    bank1[1523] = 66'h00000000000000000;
-    bank1[1524] = 66'h00000000000000000;
-    bank1[1525] = 66'h00000000000000000;
-    bank1[1526] = 66'h00000000000000000;
-    bank1[1527] = 66'h00000000000000000;
-    bank1[1528] = 66'h00000000000000000;
-    bank1[1529] = 66'h00000000000000000;
-    bank1[1530] = 66'h00000000000000000;
-    bank1[1531] = 66'h00000000000000000;
-    bank1[1532] = 66'h00000000000000000;
-    bank1[1533] = 66'h00000000000000000;
-    bank1[1534] = 66'h00000000000000000;
-    bank1[1535] = 66'h00000000000000000;
+    bank1_row0[0] = 66'h00000000000000000;
+    bank1_row0[1] = 66'h00000000000000000;
+    bank1_row0[2] = 66'h00000000000000000;
+    bank1_row0[3] = 66'h00000000000000000;
+    bank1_row0[4] = 66'h00000000000000000;
+    bank1_row0[5] = 66'h00000000000000000;
+    bank1_row0[6] = 66'h00000000000000000;
+    bank1_row0[7] = 66'h00000000000000000;
+    bank1_row0[8] = 66'h00000000000000000;
+    bank1_row0[9] = 66'h00000000000000000;
+    bank1_row0[10] = 66'h00000000000000000;
+    bank1_row0[11] = 66'h00000000000000000;
+    bank1_row0[12] = 66'h00000000000000000;
+    bank1_row0[13] = 66'h00000000000000000;
+    bank1_row0[14] = 66'h00000000000000000;
+    bank1_row0[15] = 66'h00000000000000000;
+    bank1_row0[16] = 66'h00000000000000000;
+    bank1_row0[17] = 66'h00000000000000000;
+    bank1_row0[18] = 66'h00000000000000000;
+    bank1_row0[19] = 66'h00000000000000000;
+    bank1_row0[20] = 66'h00000000000000000;
+    bank1_row0[21] = 66'h00000000000000000;
+    bank1_row0[22] = 66'h00000000000000000;
+    bank1_row0[23] = 66'h00000000000000000;
+    bank1_row0[24] = 66'h00000000000000000;
+    bank1_row0[25] = 66'h00000000000000000;
+    bank1_row0[26] = 66'h00000000000000000;
+    bank1_row0[27] = 66'h00000000000000000;
+    bank1_row0[28] = 66'h00000000000000000;
+    bank1_row0[29] = 66'h00000000000000000;
+    bank1_row0[30] = 66'h00000000000000000;
+    bank1_row0[31] = 66'h00000000000000000;
+    bank1_row0[32] = 66'h00000000000000000;
+    bank1_row0[33] = 66'h00000000000000000;
+    bank1_row0[34] = 66'h00000000000000000;
+    bank1_row0[35] = 66'h00000000000000000;
+    bank1_row0[36] = 66'h00000000000000000;
+    bank1_row0[37] = 66'h00000000000000000;
+    bank1_row0[38] = 66'h00000000000000000;
+    bank1_row0[39] = 66'h00000000000000000;
+    bank1_row0[40] = 66'h00000000000000000;
+    bank1_row0[41] = 66'h00000000000000000;
+    bank1_row0[42] = 66'h00000000000000000;
+    bank1_row0[43] = 66'h00000000000000000;
+    bank1_row0[44] = 66'h00000000000000000;
+    bank1_row0[45] = 66'h00000000000000000;
+    bank1_row0[46] = 66'h00000000000000000;
+    bank1_row0[47] = 66'h00000000000000000;
+    bank1_row0[48] = 66'h00000000000000000;
+    bank1_row0[49] = 66'h00000000000000000;
+    bank1_row0[50] = 66'h00000000000000000;
+    bank1_row0[51] = 66'h00000000000000000;
+    bank1_row0[52] = 66'h00000000000000000;
+    bank1_row0[53] = 66'h00000000000000000;
+    bank1_row0[54] = 66'h00000000000000000;
+    bank1_row0[55] = 66'h00000000000000000;
+    bank1_row0[56] = 66'h00000000000000000;
+    bank1_row0[57] = 66'h00000000000000000;
+    bank1_row0[58] = 66'h00000000000000000;
+    bank1_row0[59] = 66'h00000000000000000;
+    bank1_row0[60] = 66'h00000000000000000;
+    bank1_row0[61] = 66'h00000000000000000;
+    bank1_row0[62] = 66'h00000000000000000;
+    bank1_row0[63] = 66'h00000000000000000;
+    bank1_row0[64] = 66'h00000000000000000;
+    bank1_row0[65] = 66'h00000000000000000;
+    bank1_row0[66] = 66'h00000000000000000;
+    bank1_row0[67] = 66'h00000000000000000;
+    bank1_row0[68] = 66'h00000000000000000;
+    bank1_row0[69] = 66'h00000000000000000;
+    bank1_row0[70] = 66'h00000000000000000;
+    bank1_row0[71] = 66'h00000000000000000;
+    bank1_row0[72] = 66'h00000000000000000;
+    bank1_row0[73] = 66'h00000000000000000;
+    bank1_row0[74] = 66'h00000000000000000;
+    bank1_row0[75] = 66'h00000000000000000;
+    bank1_row0[76] = 66'h00000000000000000;
+    bank1_row0[77] = 66'h00000000000000000;
+    bank1_row0[78] = 66'h00000000000000000;
+    bank1_row0[79] = 66'h00000000000000000;
+    bank1_row0[80] = 66'h00000000000000000;
+    bank1_row0[81] = 66'h00000000000000000;
+    bank1_row0[82] = 66'h00000000000000000;
+    bank1_row0[83] = 66'h00000000000000000;
+    bank1_row0[84] = 66'h00000000000000000;
+    bank1_row0[85] = 66'h00000000000000000;
+    bank1_row0[86] = 66'h00000000000000000;
+    bank1_row0[87] = 66'h00000000000000000;
+    bank1_row0[88] = 66'h00000000000000000;
+    bank1_row0[89] = 66'h00000000000000000;
+    bank1_row0[90] = 66'h00000000000000000;
+    bank1_row0[91] = 66'h00000000000000000;
+    bank1_row0[92] = 66'h00000000000000000;
+    bank1_row0[93] = 66'h00000000000000000;
+    bank1_row0[94] = 66'h00000000000000000;
+    bank1_row0[95] = 66'h00000000000000000;
+    bank1_row0[96] = 66'h00000000000000000;
+    bank1_row0[97] = 66'h00000000000000000;
+    bank1_row0[98] = 66'h00000000000000000;
+    bank1_row0[99] = 66'h00000000000000000;
+    bank1_row0[100] = 66'h00000000000000000;
+    bank1_row0[101] = 66'h00000000000000000;
+    bank1_row0[102] = 66'h00000000000000000;
+    bank1_row0[103] = 66'h00000000000000000;
+    bank1_row0[104] = 66'h00000000000000000;
+    bank1_row0[105] = 66'h00000000000000000;
+    bank1_row0[106] = 66'h00000000000000000;
+    bank1_row0[107] = 66'h00000000000000000;
+    bank1_row0[108] = 66'h00000000000000000;
+    bank1_row0[109] = 66'h00000000000000000;
+    bank1_row0[110] = 66'h00000000000000000;
+    bank1_row0[111] = 66'h00000000000000000;
+    bank1_row0[112] = 66'h00000000000000000;
+    bank1_row0[113] = 66'h00000000000000000;
+    bank1_row0[114] = 66'h00000000000000000;
+    bank1_row0[115] = 66'h00000000000000000;
+    bank1_row0[116] = 66'h00000000000000000;
+    bank1_row0[117] = 66'h00000000000000000;
+    bank1_row0[118] = 66'h00000000000000000;
+    bank1_row0[119] = 66'h00000000000000000;
+    bank1_row0[120] = 66'h00000000000000000;
+    bank1_row0[121] = 66'h00000000000000000;
+    bank1_row0[122] = 66'h00000000000000000;
+    bank1_row0[123] = 66'h00000000000000000;
+    bank1_row0[124] = 66'h00000000000000000;
+    bank1_row0[125] = 66'h00000000000000000;
+    bank1_row0[126] = 66'h00000000000000000;
+    bank1_row0[127] = 66'h00000000000000000;
+    bank1_row0[128] = 66'h00000000000000000;
+    bank1_row0[129] = 66'h00000000000000000;
+    bank1_row0[130] = 66'h00000000000000000;
+    bank1_row0[131] = 66'h00000000000000000;
+    bank1_row0[132] = 66'h00000000000000000;
+    bank1_row0[133] = 66'h00000000000000000;
+    bank1_row0[134] = 66'h00000000000000000;
+    bank1_row0[135] = 66'h00000000000000000;
+    bank1_row0[136] = 66'h00000000000000000;
+    bank1_row0[137] = 66'h00000000000000000;
+    bank1_row0[138] = 66'h00000000000000000;
+    bank1_row0[139] = 66'h00000000000000000;
+    bank1_row0[140] = 66'h00000000000000000;
+    bank1_row0[141] = 66'h00000000000000000;
+    bank1_row0[142] = 66'h00000000000000000;
+    bank1_row0[143] = 66'h00000000000000000;
+    bank1_row0[144] = 66'h00000000000000000;
+    bank1_row0[145] = 66'h00000000000000000;
+    bank1_row0[146] = 66'h00000000000000000;
+    bank1_row0[147] = 66'h00000000000000000;
+    bank1_row0[148] = 66'h00000000000000000;
+    bank1_row0[149] = 66'h00000000000000000;
+    bank1_row0[150] = 66'h00000000000000000;
+    bank1_row0[151] = 66'h00000000000000000;
+    bank1_row0[152] = 66'h00000000000000000;
+    bank1_row0[153] = 66'h00000000000000000;
+    bank1_row0[154] = 66'h00000000000000000;
+    bank1_row0[155] = 66'h00000000000000000;
+    bank1_row0[156] = 66'h00000000000000000;
+    bank1_row0[157] = 66'h00000000000000000;
+    bank1_row0[158] = 66'h00000000000000000;
+    bank1_row0[159] = 66'h00000000000000000;
+    bank1_row0[160] = 66'h00000000000000000;
+    bank1_row0[161] = 66'h00000000000000000;
+    bank1_row0[162] = 66'h00000000000000000;
+    bank1_row0[163] = 66'h00000000000000000;
+    bank1_row0[164] = 66'h00000000000000000;
+    bank1_row0[165] = 66'h00000000000000000;
+    bank1_row0[166] = 66'h00000000000000000;
+    bank1_row0[167] = 66'h00000000000000000;
+    bank1_row0[168] = 66'h00000000000000000;
+    bank1_row0[169] = 66'h00000000000000000;
+    bank1_row0[170] = 66'h00000000000000000;
+    bank1_row0[171] = 66'h00000000000000000;
+    bank1_row0[172] = 66'h00000000000000000;
+    bank1_row0[173] = 66'h00000000000000000;
+    bank1_row0[174] = 66'h00000000000000000;
+    bank1_row0[175] = 66'h00000000000000000;
+    bank1_row0[176] = 66'h00000000000000000;
+    bank1_row0[177] = 66'h00000000000000000;
+    bank1_row0[178] = 66'h00000000000000000;
+    bank1_row0[179] = 66'h00000000000000000;
+    bank1_row0[180] = 66'h00000000000000000;
+    bank1_row0[181] = 66'h00000000000000000;
+    bank1_row0[182] = 66'h00000000000000000;
+    bank1_row0[183] = 66'h00000000000000000;
+    bank1_row0[184] = 66'h00000000000000000;
+    bank1_row0[185] = 66'h00000000000000000;
+    bank1_row0[186] = 66'h00000000000000000;
+    bank1_row0[187] = 66'h00000000000000000;
+    bank1_row0[188] = 66'h00000000000000000;
+    bank1_row0[189] = 66'h00000000000000000;
+    bank1_row0[190] = 66'h00000000000000000;
+    bank1_row0[191] = 66'h00000000000000000;
+    bank1_row0[192] = 66'h00000000000000000;
+    bank1_row0[193] = 66'h00000000000000000;
+    bank1_row0[194] = 66'h00000000000000000;
+    bank1_row0[195] = 66'h00000000000000000;
+    bank1_row0[196] = 66'h00000000000000000;
+    bank1_row0[197] = 66'h00000000000000000;
+    bank1_row0[198] = 66'h00000000000000000;
+    bank1_row0[199] = 66'h00000000000000000;
+    bank1_row0[200] = 66'h00000000000000000;
+    bank1_row0[201] = 66'h00000000000000000;
+    bank1_row0[202] = 66'h00000000000000000;
+    bank1_row0[203] = 66'h00000000000000000;
+    bank1_row0[204] = 66'h00000000000000000;
+    bank1_row0[205] = 66'h00000000000000000;
+    bank1_row0[206] = 66'h00000000000000000;
+    bank1_row0[207] = 66'h00000000000000000;
+    bank1_row0[208] = 66'h00000000000000000;
+    bank1_row0[209] = 66'h00000000000000000;
+    bank1_row0[210] = 66'h00000000000000000;
+    bank1_row0[211] = 66'h00000000000000000;
+    bank1_row0[212] = 66'h00000000000000000;
+    bank1_row0[213] = 66'h00000000000000000;
+    bank1_row0[214] = 66'h00000000000000000;
+    bank1_row0[215] = 66'h00000000000000000;
+    bank1_row0[216] = 66'h00000000000000000;
+    bank1_row0[217] = 66'h00000000000000000;
+    bank1_row0[218] = 66'h00000000000000000;
+    bank1_row0[219] = 66'h00000000000000000;
+    bank1_row0[220] = 66'h00000000000000000;
+    bank1_row0[221] = 66'h00000000000000000;
+    bank1_row0[222] = 66'h00000000000000000;
+    bank1_row0[223] = 66'h00000000000000000;
+    bank1_row0[224] = 66'h00000000000000000;
+    bank1_row0[225] = 66'h00000000000000000;
+    bank1_row0[226] = 66'h00000000000000000;
+    bank1_row0[227] = 66'h00000000000000000;
+    bank1_row0[228] = 66'h00000000000000000;
+    bank1_row0[229] = 66'h00000000000000000;
+    bank1_row0[230] = 66'h00000000000000000;
+    bank1_row0[231] = 66'h00000000000000000;
+    bank1_row0[232] = 66'h00000000000000000;
+    bank1_row0[233] = 66'h00000000000000000;
+    bank1_row0[234] = 66'h00000000000000000;
+    bank1_row0[235] = 66'h00000000000000000;
+    bank1_row0[236] = 66'h00000000000000000;
+    bank1_row0[237] = 66'h00000000000000000;
+    bank1_row0[238] = 66'h00000000000000000;
+    bank1_row0[239] = 66'h00000000000000000;
+    bank1_row0[240] = 66'h00000000000000000;
+    bank1_row0[241] = 66'h00000000000000000;
+    bank1_row0[242] = 66'h00000000000000000;
+    bank1_row0[243] = 66'h00000000000000000;
+    bank1_row0[244] = 66'h00000000000000000;
+    bank1_row0[245] = 66'h00000000000000000;
+    bank1_row0[246] = 66'h00000000000000000;
+    bank1_row0[247] = 66'h00000000000000000;
+    bank1_row0[248] = 66'h00000000000000000;
+    bank1_row0[249] = 66'h00000000000000000;
+    bank1_row0[250] = 66'h00000000000000000;
+    bank1_row0[251] = 66'h00000000000000000;
+    bank1_row0[252] = 66'h00000000000000000;
+    bank1_row0[253] = 66'h00000000000000000;
+    bank1_row0[254] = 66'h00000000000000000;
+    bank1_row0[255] = 66'h00000000000000000;
+    bank1_row0[256] = 66'h00000000000000000;
+    bank1_row0[257] = 66'h00000000000000000;
+    bank1_row0[258] = 66'h00000000000000000;
+    bank1_row0[259] = 66'h00000000000000000;
+    bank1_row0[260] = 66'h00000000000000000;
+    bank1_row0[261] = 66'h00000000000000000;
+    bank1_row0[262] = 66'h00000000000000000;
+    bank1_row0[263] = 66'h00000000000000000;
+    bank1_row0[264] = 66'h00000000000000000;
+    bank1_row0[265] = 66'h00000000000000000;
+    bank1_row0[266] = 66'h00000000000000000;
+    bank1_row0[267] = 66'h00000000000000000;
+    bank1_row0[268] = 66'h00000000000000000;
+    bank1_row0[269] = 66'h00000000000000000;
+    bank1_row0[270] = 66'h00000000000000000;
+    bank1_row0[271] = 66'h00000000000000000;
+    bank1_row0[272] = 66'h00000000000000000;
+    bank1_row0[273] = 66'h00000000000000000;
+    bank1_row0[274] = 66'h00000000000000000;
+    bank1_row0[275] = 66'h00000000000000000;
+    bank1_row0[276] = 66'h00000000000000000;
+    bank1_row0[277] = 66'h00000000000000000;
+    bank1_row0[278] = 66'h00000000000000000;
+    bank1_row0[279] = 66'h00000000000000000;
+    bank1_row0[280] = 66'h00000000000000000;
+    bank1_row0[281] = 66'h00000000000000000;
+    bank1_row0[282] = 66'h00000000000000000;
+    bank1_row0[283] = 66'h00000000000000000;
+    bank1_row0[284] = 66'h00000000000000000;
+    bank1_row0[285] = 66'h00000000000000000;
+    bank1_row0[286] = 66'h00000000000000000;
+    bank1_row0[287] = 66'h00000000000000000;
+    bank1_row0[288] = 66'h00000000000000000;
+    bank1_row0[289] = 66'h00000000000000000;
+    bank1_row0[290] = 66'h00000000000000000;
+    bank1_row0[291] = 66'h00000000000000000;
+    bank1_row0[292] = 66'h00000000000000000;
+    bank1_row0[293] = 66'h00000000000000000;
+    bank1_row0[294] = 66'h00000000000000000;
+    bank1_row0[295] = 66'h00000000000000000;
+    bank1_row0[296] = 66'h00000000000000000;
+    bank1_row0[297] = 66'h00000000000000000;
+    bank1_row0[298] = 66'h00000000000000000;
+    bank1_row0[299] = 66'h00000000000000000;
+    bank1_row0[300] = 66'h00000000000000000;
+    bank1_row0[301] = 66'h00000000000000000;
+    bank1_row0[302] = 66'h00000000000000000;
+    bank1_row0[303] = 66'h00000000000000000;
+    bank1_row0[304] = 66'h00000000000000000;
+    bank1_row0[305] = 66'h00000000000000000;
+    bank1_row0[306] = 66'h00000000000000000;
+    bank1_row0[307] = 66'h00000000000000000;
+    bank1_row0[308] = 66'h00000000000000000;
+    bank1_row0[309] = 66'h00000000000000000;
+    bank1_row0[310] = 66'h00000000000000000;
+    bank1_row0[311] = 66'h00000000000000000;
+    bank1_row0[312] = 66'h00000000000000000;
+    bank1_row0[313] = 66'h00000000000000000;
+    bank1_row0[314] = 66'h00000000000000000;
+    bank1_row0[315] = 66'h00000000000000000;
+    bank1_row0[316] = 66'h00000000000000000;
+    bank1_row0[317] = 66'h00000000000000000;
+    bank1_row0[318] = 66'h00000000000000000;
+    bank1_row0[319] = 66'h00000000000000000;
+    bank1_row0[320] = 66'h00000000000000000;
+    bank1_row0[321] = 66'h00000000000000000;
+    bank1_row0[322] = 66'h00000000000000000;
+    bank1_row0[323] = 66'h00000000000000000;
+    bank1_row0[324] = 66'h00000000000000000;
+    bank1_row0[325] = 66'h00000000000000000;
+    bank1_row0[326] = 66'h00000000000000000;
+    bank1_row0[327] = 66'h00000000000000000;
+    bank1_row0[328] = 66'h00000000000000000;
+    bank1_row0[329] = 66'h00000000000000000;
+    bank1_row0[330] = 66'h00000000000000000;
+    bank1_row0[331] = 66'h00000000000000000;
+    bank1_row0[332] = 66'h00000000000000000;
+    bank1_row0[333] = 66'h00000000000000000;
+    bank1_row0[334] = 66'h00000000000000000;
+    bank1_row0[335] = 66'h00000000000000000;
+    bank1_row0[336] = 66'h00000000000000000;
+    bank1_row0[337] = 66'h00000000000000000;
+    bank1_row0[338] = 66'h00000000000000000;
+    bank1_row0[339] = 66'h00000000000000000;
+    bank1_row0[340] = 66'h00000000000000000;
+    bank1_row0[341] = 66'h00000000000000000;
+    bank1_row0[342] = 66'h00000000000000000;
+    bank1_row0[343] = 66'h00000000000000000;
+    bank1_row0[344] = 66'h00000000000000000;
+    bank1_row0[345] = 66'h00000000000000000;
+    bank1_row0[346] = 66'h00000000000000000;
+    bank1_row0[347] = 66'h00000000000000000;
+    bank1_row0[348] = 66'h00000000000000000;
+    bank1_row0[349] = 66'h00000000000000000;
+    bank1_row0[350] = 66'h00000000000000000;
+    bank1_row0[351] = 66'h00000000000000000;
+    bank1_row0[352] = 66'h00000000000000000;
+    bank1_row0[353] = 66'h00000000000000000;
+    bank1_row0[354] = 66'h00000000000000000;
+    bank1_row0[355] = 66'h00000000000000000;
+    bank1_row0[356] = 66'h00000000000000000;
+    bank1_row0[357] = 66'h00000000000000000;
+    bank1_row0[358] = 66'h00000000000000000;
+    bank1_row0[359] = 66'h00000000000000000;
+    bank1_row0[360] = 66'h00000000000000000;
+    bank1_row0[361] = 66'h00000000000000000;
+    bank1_row0[362] = 66'h00000000000000000;
+    bank1_row0[363] = 66'h00000000000000000;
+    bank1_row0[364] = 66'h00000000000000000;
+    bank1_row0[365] = 66'h00000000000000000;
+    bank1_row0[366] = 66'h00000000000000000;
+    bank1_row0[367] = 66'h00000000000000000;
+    bank1_row0[368] = 66'h00000000000000000;
+    bank1_row0[369] = 66'h00000000000000000;
+    bank1_row0[370] = 66'h00000000000000000;
+    bank1_row0[371] = 66'h00000000000000000;
+    bank1_row0[372] = 66'h00000000000000000;
+    bank1_row0[373] = 66'h00000000000000000;
+    bank1_row0[374] = 66'h00000000000000000;
+    bank1_row0[375] = 66'h00000000000000000;
+    bank1_row0[376] = 66'h00000000000000000;
+    bank1_row0[377] = 66'h00000000000000000;
+    bank1_row0[378] = 66'h00000000000000000;
+    bank1_row0[379] = 66'h00000000000000000;
+    bank1_row0[380] = 66'h00000000000000000;
+    bank1_row0[381] = 66'h00000000000000000;
+    bank1_row0[382] = 66'h00000000000000000;
+    bank1_row0[383] = 66'h00000000000000000;
+    bank1_row0[384] = 66'h00000000000000000;
+    bank1_row0[385] = 66'h00000000000000000;
+    bank1_row0[386] = 66'h00000000000000000;
+    bank1_row0[387] = 66'h00000000000000000;
+    bank1_row0[388] = 66'h00000000000000000;
+    bank1_row0[389] = 66'h00000000000000000;
+    bank1_row0[390] = 66'h00000000000000000;
+    bank1_row0[391] = 66'h00000000000000000;
+    bank1_row0[392] = 66'h00000000000000000;
+    bank1_row0[393] = 66'h00000000000000000;
+    bank1_row0[394] = 66'h00000000000000000;
+    bank1_row0[395] = 66'h00000000000000000;
+    bank1_row0[396] = 66'h00000000000000000;
+    bank1_row0[397] = 66'h00000000000000000;
+    bank1_row0[398] = 66'h00000000000000000;
+    bank1_row0[399] = 66'h00000000000000000;
+    bank1_row0[400] = 66'h00000000000000000;
+    bank1_row0[401] = 66'h00000000000000000;
+    bank1_row0[402] = 66'h00000000000000000;
+    bank1_row0[403] = 66'h00000000000000000;
+    bank1_row0[404] = 66'h00000000000000000;
+    bank1_row0[405] = 66'h00000000000000000;
+    bank1_row0[406] = 66'h00000000000000000;
+    bank1_row0[407] = 66'h00000000000000000;
+    bank1_row0[408] = 66'h00000000000000000;
+    bank1_row0[409] = 66'h00000000000000000;
+    bank1_row0[410] = 66'h00000000000000000;
+    bank1_row0[411] = 66'h00000000000000000;
+    bank1_row0[412] = 66'h00000000000000000;
+    bank1_row0[413] = 66'h00000000000000000;
+    bank1_row0[414] = 66'h00000000000000000;
+    bank1_row0[415] = 66'h00000000000000000;
+    bank1_row0[416] = 66'h00000000000000000;
+    bank1_row0[417] = 66'h00000000000000000;
+    bank1_row0[418] = 66'h00000000000000000;
+    bank1_row0[419] = 66'h00000000000000000;
+    bank1_row0[420] = 66'h00000000000000000;
+    bank1_row0[421] = 66'h00000000000000000;
+    bank1_row0[422] = 66'h00000000000000000;
+    bank1_row0[423] = 66'h00000000000000000;
+    bank1_row0[424] = 66'h00000000000000000;
+    bank1_row0[425] = 66'h00000000000000000;
+    bank1_row0[426] = 66'h00000000000000000;
+    bank1_row0[427] = 66'h00000000000000000;
+    bank1_row0[428] = 66'h00000000000000000;
+    bank1_row0[429] = 66'h00000000000000000;
+    bank1_row0[430] = 66'h00000000000000000;
+    bank1_row0[431] = 66'h00000000000000000;
+    bank1_row0[432] = 66'h00000000000000000;
+    bank1_row0[433] = 66'h00000000000000000;
+    bank1_row0[434] = 66'h00000000000000000;
+    bank1_row0[435] = 66'h00000000000000000;
+    bank1_row0[436] = 66'h00000000000000000;
+    bank1_row0[437] = 66'h00000000000000000;
+    bank1_row0[438] = 66'h00000000000000000;
+    bank1_row0[439] = 66'h00000000000000000;
+    bank1_row0[440] = 66'h00000000000000000;
+    bank1_row0[441] = 66'h00000000000000000;
+    bank1_row0[442] = 66'h00000000000000000;
+    bank1_row0[443] = 66'h00000000000000000;
+    bank1_row0[444] = 66'h00000000000000000;
+    bank1_row0[445] = 66'h00000000000000000;
+    bank1_row0[446] = 66'h00000000000000000;
+    bank1_row0[447] = 66'h00000000000000000;
+    bank1_row0[448] = 66'h00000000000000000;
+    bank1_row0[449] = 66'h00000000000000000;
+    bank1_row0[450] = 66'h00000000000000000;
+    bank1_row0[451] = 66'h00000000000000000;
+    bank1_row0[452] = 66'h00000000000000000;
+    bank1_row0[453] = 66'h00000000000000000;
+    bank1_row0[454] = 66'h00000000000000000;
+    bank1_row0[455] = 66'h00000000000000000;
+    bank1_row0[456] = 66'h00000000000000000;
+    bank1_row0[457] = 66'h00000000000000000;
+    bank1_row0[458] = 66'h00000000000000000;
+    bank1_row0[459] = 66'h00000000000000000;
+    bank1_row0[460] = 66'h00000000000000000;
+    bank1_row0[461] = 66'h00000000000000000;
+    bank1_row0[462] = 66'h00000000000000000;
+    bank1_row0[463] = 66'h00000000000000000;
+    bank1_row0[464] = 66'h00000000000000000;
+    bank1_row0[465] = 66'h00000000000000000;
+    bank1_row0[466] = 66'h00000000000000000;
+    bank1_row0[467] = 66'h00000000000000000;
+    bank1_row0[468] = 66'h00000000000000000;
+    bank1_row0[469] = 66'h00000000000000000;
+    bank1_row0[470] = 66'h00000000000000000;
+    bank1_row0[471] = 66'h00000000000000000;
+    bank1_row0[472] = 66'h00000000000000000;
+    bank1_row0[473] = 66'h00000000000000000;
+    bank1_row0[474] = 66'h00000000000000000;
+    bank1_row0[475] = 66'h00000000000000000;
+    bank1_row0[476] = 66'h00000000000000000;
+    bank1_row0[477] = 66'h00000000000000000;
+    bank1_row0[478] = 66'h00000000000000000;
+    bank1_row0[479] = 66'h00000000000000000;
+    bank1_row0[480] = 66'h00000000000000000;
+    bank1_row0[481] = 66'h00000000000000000;
+    bank1_row0[482] = 66'h00000000000000000;
+    bank1_row0[483] = 66'h00000000000000000;
+    bank1_row0[484] = 66'h00000000000000000;
+    bank1_row0[485] = 66'h00000000000000000;
+    bank1_row0[486] = 66'h00000000000000000;
+    bank1_row0[487] = 66'h00000000000000000;
+    bank1_row0[488] = 66'h00000000000000000;
+    bank1_row0[489] = 66'h00000000000000000;
+    bank1_row0[490] = 66'h00000000000000000;
+    bank1_row0[491] = 66'h00000000000000000;
+    bank1_row0[492] = 66'h00000000000000000;
+    bank1_row0[493] = 66'h00000000000000000;
+    bank1_row0[494] = 66'h00000000000000000;
+    bank1_row0[495] = 66'h00000000000000000;
+    bank1_row0[496] = 66'h00000000000000000;
+    bank1_row0[497] = 66'h00000000000000000;
+    bank1_row0[498] = 66'h00000000000000000;
+    bank1_row0[499] = 66'h00000000000000000;
+    bank1_row0[500] = 66'h00000000000000000;
+    bank1_row0[501] = 66'h00000000000000000;
+    bank1_row0[502] = 66'h00000000000000000;
+    bank1_row0[503] = 66'h00000000000000000;
+    bank1_row0[504] = 66'h00000000000000000;
+    bank1_row0[505] = 66'h00000000000000000;
+    bank1_row0[506] = 66'h00000000000000000;
+    bank1_row0[507] = 66'h00000000000000000;
+    bank1_row0[508] = 66'h00000000000000000;
+    bank1_row0[509] = 66'h00000000000000000;
+    bank1_row0[510] = 66'h00000000000000000;
+    bank1_row0[511] = 66'h00000000000000000;
+    bank1_row0[512] = 66'h00000000000000000;
+    bank1_row0[513] = 66'h00000000000000000;
+    bank1_row0[514] = 66'h00000000000000000;
+    bank1_row0[515] = 66'h00000000000000000;
+    bank1_row0[516] = 66'h00000000000000000;
+    bank1_row0[517] = 66'h00000000000000000;
+    bank1_row0[518] = 66'h00000000000000000;
+    bank1_row0[519] = 66'h00000000000000000;
+    bank1_row0[520] = 66'h00000000000000000;
+    bank1_row0[521] = 66'h00000000000000000;
+    bank1_row0[522] = 66'h00000000000000000;
+    bank1_row0[523] = 66'h00000000000000000;
+    bank1_row0[524] = 66'h00000000000000000;
+    bank1_row0[525] = 66'h00000000000000000;
+    bank1_row0[526] = 66'h00000000000000000;
+    bank1_row0[527] = 66'h00000000000000000;
+    bank1_row0[528] = 66'h00000000000000000;
+    bank1_row0[529] = 66'h00000000000000000;
+    bank1_row0[530] = 66'h00000000000000000;
+    bank1_row0[531] = 66'h00000000000000000;
+    bank1_row0[532] = 66'h00000000000000000;
+    bank1_row0[533] = 66'h00000000000000000;
+    bank1_row0[534] = 66'h00000000000000000;
+    bank1_row0[535] = 66'h00000000000000000;
+    bank1_row0[536] = 66'h00000000000000000;
+    bank1_row0[537] = 66'h00000000000000000;
+    bank1_row0[538] = 66'h00000000000000000;
+    bank1_row0[539] = 66'h00000000000000000;
+    bank1_row0[540] = 66'h00000000000000000;
+    bank1_row0[541] = 66'h00000000000000000;
+    bank1_row0[542] = 66'h00000000000000000;
+    bank1_row0[543] = 66'h00000000000000000;
+    bank1_row0[544] = 66'h00000000000000000;
+    bank1_row0[545] = 66'h00000000000000000;
+    bank1_row0[546] = 66'h00000000000000000;
+    bank1_row0[547] = 66'h00000000000000000;
+    bank1_row0[548] = 66'h00000000000000000;
+    bank1_row0[549] = 66'h00000000000000000;
+    bank1_row0[550] = 66'h00000000000000000;
+    bank1_row0[551] = 66'h00000000000000000;
+    bank1_row0[552] = 66'h00000000000000000;
+    bank1_row0[553] = 66'h00000000000000000;
+    bank1_row0[554] = 66'h00000000000000000;
+    bank1_row0[555] = 66'h00000000000000000;
+    bank1_row0[556] = 66'h00000000000000000;
+    bank1_row0[557] = 66'h00000000000000000;
+    bank1_row0[558] = 66'h00000000000000000;
+    bank1_row0[559] = 66'h00000000000000000;
+    bank1_row0[560] = 66'h00000000000000000;
+    bank1_row0[561] = 66'h00000000000000000;
+    bank1_row0[562] = 66'h00000000000000000;
+    bank1_row0[563] = 66'h00000000000000000;
+    bank1_row0[564] = 66'h00000000000000000;
+    bank1_row0[565] = 66'h00000000000000000;
+    bank1_row0[566] = 66'h00000000000000000;
+    bank1_row0[567] = 66'h00000000000000000;
+    bank1_row0[568] = 66'h00000000000000000;
+    bank1_row0[569] = 66'h00000000000000000;
+    bank1_row0[570] = 66'h00000000000000000;
+    bank1_row0[571] = 66'h00000000000000000;
+    bank1_row0[572] = 66'h00000000000000000;
+    bank1_row0[573] = 66'h00000000000000000;
+    bank1_row0[574] = 66'h00000000000000000;
+    bank1_row0[575] = 66'h00000000000000000;
+    bank1_row0[576] = 66'h00000000000000000;
+    bank1_row0[577] = 66'h00000000000000000;
+    bank1_row0[578] = 66'h00000000000000000;
+    bank1_row0[579] = 66'h00000000000000000;
+    bank1_row0[580] = 66'h00000000000000000;
+    bank1_row0[581] = 66'h00000000000000000;
+    bank1_row0[582] = 66'h00000000000000000;
+    bank1_row0[583] = 66'h00000000000000000;
+    bank1_row0[584] = 66'h00000000000000000;
+    bank1_row0[585] = 66'h00000000000000000;
+    bank1_row0[586] = 66'h00000000000000000;
+    bank1_row0[587] = 66'h00000000000000000;
+    bank1_row0[588] = 66'h00000000000000000;
+    bank1_row0[589] = 66'h00000000000000000;
+    bank1_row0[590] = 66'h00000000000000000;
+    bank1_row0[591] = 66'h00000000000000000;
+    bank1_row0[592] = 66'h00000000000000000;
+    bank1_row0[593] = 66'h00000000000000000;
+    bank1_row0[594] = 66'h00000000000000000;
+    bank1_row0[595] = 66'h00000000000000000;
+    bank1_row0[596] = 66'h00000000000000000;
+    bank1_row0[597] = 66'h00000000000000000;
+    bank1_row0[598] = 66'h00000000000000000;
+    bank1_row0[599] = 66'h00000000000000000;
+    bank1_row0[600] = 66'h00000000000000000;
+    bank1_row0[601] = 66'h00000000000000000;
+    bank1_row0[602] = 66'h00000000000000000;
+    bank1_row0[603] = 66'h00000000000000000;
+    bank1_row0[604] = 66'h00000000000000000;
+    bank1_row0[605] = 66'h00000000000000000;
+    bank1_row0[606] = 66'h00000000000000000;
+    bank1_row0[607] = 66'h00000000000000000;
+    bank1_row0[608] = 66'h00000000000000000;
+    bank1_row0[609] = 66'h00000000000000000;
+    bank1_row0[610] = 66'h00000000000000000;
+    bank1_row0[611] = 66'h00000000000000000;
+    bank1_row0[612] = 66'h00000000000000000;
+    bank1_row0[613] = 66'h00000000000000000;
+    bank1_row0[614] = 66'h00000000000000000;
+    bank1_row0[615] = 66'h00000000000000000;
+    bank1_row0[616] = 66'h00000000000000000;
+    bank1_row0[617] = 66'h00000000000000000;
+    bank1_row0[618] = 66'h00000000000000000;
+    bank1_row0[619] = 66'h00000000000000000;
+    bank1_row0[620] = 66'h00000000000000000;
+    bank1_row0[621] = 66'h00000000000000000;
+    bank1_row0[622] = 66'h00000000000000000;
+    bank1_row0[623] = 66'h00000000000000000;
+    bank1_row0[624] = 66'h00000000000000000;
+    bank1_row0[625] = 66'h00000000000000000;
+    bank1_row0[626] = 66'h00000000000000000;
+    bank1_row0[627] = 66'h00000000000000000;
+    bank1_row0[628] = 66'h00000000000000000;
+    bank1_row0[629] = 66'h00000000000000000;
+    bank1_row0[630] = 66'h00000000000000000;
+    bank1_row0[631] = 66'h00000000000000000;
+    bank1_row0[632] = 66'h00000000000000000;
+    bank1_row0[633] = 66'h00000000000000000;
+    bank1_row0[634] = 66'h00000000000000000;
+    bank1_row0[635] = 66'h00000000000000000;
+    bank1_row0[636] = 66'h00000000000000000;
+    bank1_row0[637] = 66'h00000000000000000;
+    bank1_row0[638] = 66'h00000000000000000;
+    bank1_row0[639] = 66'h00000000000000000;
+    bank1_row0[640] = 66'h00000000000000000;
+    bank1_row0[641] = 66'h00000000000000000;
+    bank1_row0[642] = 66'h00000000000000000;
+    bank1_row0[643] = 66'h00000000000000000;
+    bank1_row0[644] = 66'h00000000000000000;
+    bank1_row0[645] = 66'h00000000000000000;
+    bank1_row0[646] = 66'h00000000000000000;
+    bank1_row0[647] = 66'h00000000000000000;
+    bank1_row0[648] = 66'h00000000000000000;
+    bank1_row0[649] = 66'h00000000000000000;
+    bank1_row0[650] = 66'h00000000000000000;
+    bank1_row0[651] = 66'h00000000000000000;
+    bank1_row0[652] = 66'h00000000000000000;
+    bank1_row0[653] = 66'h00000000000000000;
+    bank1_row0[654] = 66'h00000000000000000;
+    bank1_row0[655] = 66'h00000000000000000;
+    bank1_row0[656] = 66'h00000000000000000;
+    bank1_row0[657] = 66'h00000000000000000;
+    bank1_row0[658] = 66'h00000000000000000;
+    bank1_row0[659] = 66'h00000000000000000;
+    bank1_row0[660] = 66'h00000000000000000;
+    bank1_row0[661] = 66'h00000000000000000;
+    bank1_row0[662] = 66'h00000000000000000;
+    bank1_row0[663] = 66'h00000000000000000;
+    bank1_row0[664] = 66'h00000000000000000;
+    bank1_row0[665] = 66'h00000000000000000;
+    bank1_row0[666] = 66'h00000000000000000;
+    bank1_row0[667] = 66'h00000000000000000;
+    bank1_row0[668] = 66'h00000000000000000;
+    bank1_row0[669] = 66'h00000000000000000;
+    bank1_row0[670] = 66'h00000000000000000;
+    bank1_row0[671] = 66'h00000000000000000;
+    bank1_row0[672] = 66'h00000000000000000;
+    bank1_row0[673] = 66'h00000000000000000;
+    bank1_row0[674] = 66'h00000000000000000;
+    bank1_row0[675] = 66'h00000000000000000;
+    bank1_row0[676] = 66'h00000000000000000;
+    bank1_row0[677] = 66'h00000000000000000;
+    bank1_row0[678] = 66'h00000000000000000;
+    bank1_row0[679] = 66'h00000000000000000;
+    bank1_row0[680] = 66'h00000000000000000;
+    bank1_row0[681] = 66'h00000000000000000;
+    bank1_row0[682] = 66'h00000000000000000;
+    bank1_row0[683] = 66'h00000000000000000;
+    bank1_row0[684] = 66'h00000000000000000;
+    bank1_row0[685] = 66'h00000000000000000;
+    bank1_row0[686] = 66'h00000000000000000;
+    bank1_row0[687] = 66'h00000000000000000;
+    bank1_row0[688] = 66'h00000000000000000;
+    bank1_row0[689] = 66'h00000000000000000;
+    bank1_row0[690] = 66'h00000000000000000;
+    bank1_row0[691] = 66'h00000000000000000;
+    bank1_row0[692] = 66'h00000000000000000;
+    bank1_row0[693] = 66'h00000000000000000;
+    bank1_row0[694] = 66'h00000000000000000;
+    bank1_row0[695] = 66'h00000000000000000;
+    bank1_row0[696] = 66'h00000000000000000;
+    bank1_row0[697] = 66'h00000000000000000;
+    bank1_row0[698] = 66'h00000000000000000;
+    bank1_row0[699] = 66'h00000000000000000;
+    bank1_row0[700] = 66'h00000000000000000;
+    bank1_row0[701] = 66'h00000000000000000;
+    bank1_row0[702] = 66'h00000000000000000;
+    bank1_row0[703] = 66'h00000000000000000;
+    bank1_row0[704] = 66'h00000000000000000;
+    bank1_row0[705] = 66'h00000000000000000;
+    bank1_row0[706] = 66'h00000000000000000;
+    bank1_row0[707] = 66'h00000000000000000;
+    bank1_row0[708] = 66'h00000000000000000;
+    bank1_row0[709] = 66'h00000000000000000;
+    bank1_row0[710] = 66'h00000000000000000;
+    bank1_row0[711] = 66'h00000000000000000;
+    bank1_row0[712] = 66'h00000000000000000;
+    bank1_row0[713] = 66'h00000000000000000;
+    bank1_row0[714] = 66'h00000000000000000;
+    bank1_row0[715] = 66'h00000000000000000;
+    bank1_row0[716] = 66'h00000000000000000;
+    bank1_row0[717] = 66'h00000000000000000;
+    bank1_row0[718] = 66'h00000000000000000;
+    bank1_row0[719] = 66'h00000000000000000;
+    bank1_row0[720] = 66'h00000000000000000;
+    bank1_row0[721] = 66'h00000000000000000;
+    bank1_row0[722] = 66'h00000000000000000;
+    bank1_row0[723] = 66'h00000000000000000;
+    bank1_row0[724] = 66'h00000000000000000;
+    bank1_row0[725] = 66'h00000000000000000;
+    bank1_row0[726] = 66'h00000000000000000;
+    bank1_row0[727] = 66'h00000000000000000;
+    bank1_row0[728] = 66'h00000000000000000;
+    bank1_row0[729] = 66'h00000000000000000;
+    bank1_row0[730] = 66'h00000000000000000;
+    bank1_row0[731] = 66'h00000000000000000;
+    bank1_row0[732] = 66'h00000000000000000;
+    bank1_row0[733] = 66'h00000000000000000;
+    bank1_row0[734] = 66'h00000000000000000;
+    bank1_row0[735] = 66'h00000000000000000;
+    bank1_row0[736] = 66'h00000000000000000;
+    bank1_row0[737] = 66'h00000000000000000;
+    bank1_row0[738] = 66'h00000000000000000;
+    bank1_row0[739] = 66'h00000000000000000;
+    bank1_row0[740] = 66'h00000000000000000;
+    bank1_row0[741] = 66'h00000000000000000;
+    bank1_row0[742] = 66'h00000000000000000;
+    bank1_row0[743] = 66'h00000000000000000;
+    bank1_row0[744] = 66'h00000000000000000;
+    bank1_row0[745] = 66'h00000000000000000;
+    bank1_row0[746] = 66'h00000000000000000;
+    bank1_row0[747] = 66'h00000000000000000;
+    bank1_row0[748] = 66'h00000000000000000;
+    bank1_row0[749] = 66'h00000000000000000;
+    bank1_row0[750] = 66'h00000000000000000;
+    bank1_row0[751] = 66'h00000000000000000;
+    bank1_row0[752] = 66'h00000000000000000;
+    bank1_row0[753] = 66'h00000000000000000;
+    bank1_row0[754] = 66'h00000000000000000;
+    bank1_row0[755] = 66'h00000000000000000;
+    bank1_row0[756] = 66'h00000000000000000;
+    bank1_row0[757] = 66'h00000000000000000;
+    bank1_row0[758] = 66'h00000000000000000;
+    bank1_row0[759] = 66'h00000000000000000;
+    bank1_row0[760] = 66'h00000000000000000;
+    bank1_row0[761] = 66'h00000000000000000;
+    bank1_row0[762] = 66'h00000000000000000;
+    bank1_row0[763] = 66'h00000000000000000;
+    bank1_row0[764] = 66'h00000000000000000;
+    bank1_row0[765] = 66'h00000000000000000;
+    bank1_row0[766] = 66'h00000000000000000;
+    bank1_row0[767] = 66'h00000000000000000;
+    bank1_row0[768] = 66'h00000000000000000;
+    bank1_row0[769] = 66'h00000000000000000;
+    bank1_row0[770] = 66'h00000000000000000;
+    bank1_row0[771] = 66'h00000000000000000;
+    bank1_row0[772] = 66'h00000000000000000;
+    bank1_row0[773] = 66'h00000000000000000;
+    bank1_row0[774] = 66'h00000000000000000;
+    bank1_row0[775] = 66'h00000000000000000;
+    bank1_row0[776] = 66'h00000000000000000;
+    bank1_row0[777] = 66'h00000000000000000;
+    bank1_row0[778] = 66'h00000000000000000;
+    bank1_row0[779] = 66'h00000000000000000;
+    bank1_row0[780] = 66'h00000000000000000;
+    bank1_row0[781] = 66'h00000000000000000;
+    bank1_row0[782] = 66'h00000000000000000;
+    bank1_row0[783] = 66'h00000000000000000;
+    bank1_row0[784] = 66'h00000000000000000;
+    bank1_row0[785] = 66'h00000000000000000;
+    bank1_row0[786] = 66'h00000000000000000;
+    bank1_row0[787] = 66'h00000000000000000;
+    bank1_row0[788] = 66'h00000000000000000;
+    bank1_row0[789] = 66'h00000000000000000;
+    bank1_row0[790] = 66'h00000000000000000;
+    bank1_row0[791] = 66'h00000000000000000;
+    bank1_row0[792] = 66'h00000000000000000;
+    bank1_row0[793] = 66'h00000000000000000;
+    bank1_row0[794] = 66'h00000000000000000;
+    bank1_row0[795] = 66'h00000000000000000;
+    bank1_row0[796] = 66'h00000000000000000;
+    bank1_row0[797] = 66'h00000000000000000;
+    bank1_row0[798] = 66'h00000000000000000;
+    bank1_row0[799] = 66'h00000000000000000;
+    bank1_row0[800] = 66'h00000000000000000;
+    bank1_row0[801] = 66'h00000000000000000;
+    bank1_row0[802] = 66'h00000000000000000;
+    bank1_row0[803] = 66'h00000000000000000;
+    bank1_row0[804] = 66'h00000000000000000;
+    bank1_row0[805] = 66'h00000000000000000;
+    bank1_row0[806] = 66'h00000000000000000;
+    bank1_row0[807] = 66'h00000000000000000;
+    bank1_row0[808] = 66'h00000000000000000;
+    bank1_row0[809] = 66'h00000000000000000;
+    bank1_row0[810] = 66'h00000000000000000;
+    bank1_row0[811] = 66'h00000000000000000;
+    bank1_row0[812] = 66'h00000000000000000;
+    bank1_row0[813] = 66'h00000000000000000;
+    bank1_row0[814] = 66'h00000000000000000;
+    bank1_row0[815] = 66'h00000000000000000;
+    bank1_row0[816] = 66'h00000000000000000;
+    bank1_row0[817] = 66'h00000000000000000;
+    bank1_row0[818] = 66'h00000000000000000;
+    bank1_row0[819] = 66'h00000000000000000;
+    bank1_row0[820] = 66'h00000000000000000;
+    bank1_row0[821] = 66'h00000000000000000;
+    bank1_row0[822] = 66'h00000000000000000;
+    bank1_row0[823] = 66'h00000000000000000;
+    bank1_row0[824] = 66'h00000000000000000;
+    bank1_row0[825] = 66'h00000000000000000;
+    bank1_row0[826] = 66'h00000000000000000;
+    bank1_row0[827] = 66'h00000000000000000;
+    bank1_row0[828] = 66'h00000000000000000;
+    bank1_row0[829] = 66'h00000000000000000;
+    bank1_row0[830] = 66'h00000000000000000;
+    bank1_row0[831] = 66'h00000000000000000;
+    bank1_row0[832] = 66'h00000000000000000;
+    bank1_row0[833] = 66'h00000000000000000;
+    bank1_row0[834] = 66'h00000000000000000;
+    bank1_row0[835] = 66'h00000000000000000;
+    bank1_row0[836] = 66'h00000000000000000;
+    bank1_row0[837] = 66'h00000000000000000;
+    bank1_row0[838] = 66'h00000000000000000;
+    bank1_row0[839] = 66'h00000000000000000;
+    bank1_row0[840] = 66'h00000000000000000;
+    bank1_row0[841] = 66'h00000000000000000;
+    bank1_row0[842] = 66'h00000000000000000;
+    bank1_row0[843] = 66'h00000000000000000;
+    bank1_row0[844] = 66'h00000000000000000;
+    bank1_row0[845] = 66'h00000000000000000;
+    bank1_row0[846] = 66'h00000000000000000;
+    bank1_row0[847] = 66'h00000000000000000;
+    bank1_row0[848] = 66'h00000000000000000;
+    bank1_row0[849] = 66'h00000000000000000;
+    bank1_row0[850] = 66'h00000000000000000;
+    bank1_row0[851] = 66'h00000000000000000;
+    bank1_row0[852] = 66'h00000000000000000;
+    bank1_row0[853] = 66'h00000000000000000;
+    bank1_row0[854] = 66'h00000000000000000;
+    bank1_row0[855] = 66'h00000000000000000;
+    bank1_row0[856] = 66'h00000000000000000;
+    bank1_row0[857] = 66'h00000000000000000;
+    bank1_row0[858] = 66'h00000000000000000;
+    bank1_row0[859] = 66'h00000000000000000;
+    bank1_row0[860] = 66'h00000000000000000;
+    bank1_row0[861] = 66'h00000000000000000;
+    bank1_row0[862] = 66'h00000000000000000;
+    bank1_row0[863] = 66'h00000000000000000;
+    bank1_row0[864] = 66'h00000000000000000;
+    bank1_row0[865] = 66'h00000000000000000;
+    bank1_row0[866] = 66'h00000000000000000;
+    bank1_row0[867] = 66'h00000000000000000;
+    bank1_row0[868] = 66'h00000000000000000;
+    bank1_row0[869] = 66'h00000000000000000;
+    bank1_row0[870] = 66'h00000000000000000;
+    bank1_row0[871] = 66'h00000000000000000;
+    bank1_row0[872] = 66'h00000000000000000;
+    bank1_row0[873] = 66'h00000000000000000;
+    bank1_row0[874] = 66'h00000000000000000;
+    bank1_row0[875] = 66'h00000000000000000;
+    bank1_row0[876] = 66'h00000000000000000;
+    bank1_row0[877] = 66'h00000000000000000;
+    bank1_row0[878] = 66'h00000000000000000;
+    bank1_row0[879] = 66'h00000000000000000;
+    bank1_row0[880] = 66'h00000000000000000;
+    bank1_row0[881] = 66'h00000000000000000;
+    bank1_row0[882] = 66'h00000000000000000;
+    bank1_row0[883] = 66'h00000000000000000;
+    bank1_row0[884] = 66'h00000000000000000;
+    bank1_row0[885] = 66'h00000000000000000;
+    bank1_row0[886] = 66'h00000000000000000;
+    bank1_row0[887] = 66'h00000000000000000;
+    bank1_row0[888] = 66'h00000000000000000;
+    bank1_row0[889] = 66'h00000000000000000;
+    bank1_row0[890] = 66'h00000000000000000;
+    bank1_row0[891] = 66'h00000000000000000;
+    bank1_row0[892] = 66'h00000000000000000;
+    bank1_row0[893] = 66'h00000000000000000;
+    bank1_row0[894] = 66'h00000000000000000;
+    bank1_row0[895] = 66'h00000000000000000;
+    bank1_row0[896] = 66'h00000000000000000;
+    bank1_row0[897] = 66'h00000000000000000;
+    bank1_row0[898] = 66'h00000000000000000;
+    bank1_row0[899] = 66'h00000000000000000;
+    bank1_row0[900] = 66'h00000000000000000;
+    bank1_row0[901] = 66'h00000000000000000;
+    bank1_row0[902] = 66'h00000000000000000;
+    bank1_row0[903] = 66'h00000000000000000;
+    bank1_row0[904] = 66'h00000000000000000;
+    bank1_row0[905] = 66'h00000000000000000;
+    bank1_row0[906] = 66'h00000000000000000;
+    bank1_row0[907] = 66'h00000000000000000;
+    bank1_row0[908] = 66'h00000000000000000;
+    bank1_row0[909] = 66'h00000000000000000;
+    bank1_row0[910] = 66'h00000000000000000;
+    bank1_row0[911] = 66'h00000000000000000;
+    bank1_row0[912] = 66'h00000000000000000;
+    bank1_row0[913] = 66'h00000000000000000;
+    bank1_row0[914] = 66'h00000000000000000;
+    bank1_row0[915] = 66'h00000000000000000;
+    bank1_row0[916] = 66'h00000000000000000;
+    bank1_row0[917] = 66'h00000000000000000;
+    bank1_row0[918] = 66'h00000000000000000;
+    bank1_row0[919] = 66'h00000000000000000;
+    bank1_row0[920] = 66'h00000000000000000;
+    bank1_row0[921] = 66'h00000000000000000;
+    bank1_row0[922] = 66'h00000000000000000;
+    bank1_row0[923] = 66'h00000000000000000;
+    bank1_row0[924] = 66'h00000000000000000;
+    bank1_row0[925] = 66'h00000000000000000;
+    bank1_row0[926] = 66'h00000000000000000;
+    bank1_row0[927] = 66'h00000000000000000;
+    bank1_row0[928] = 66'h00000000000000000;
+    bank1_row0[929] = 66'h00000000000000000;
+    bank1_row0[930] = 66'h00000000000000000;
+    bank1_row0[931] = 66'h00000000000000000;
+    bank1_row0[932] = 66'h00000000000000000;
+    bank1_row0[933] = 66'h00000000000000000;
+    bank1_row0[934] = 66'h00000000000000000;
+    bank1_row0[935] = 66'h00000000000000000;
+    bank1_row0[936] = 66'h00000000000000000;
+    bank1_row0[937] = 66'h00000000000000000;
+    bank1_row0[938] = 66'h00000000000000000;
+    bank1_row0[939] = 66'h00000000000000000;
+    bank1_row0[940] = 66'h00000000000000000;
+    bank1_row0[941] = 66'h00000000000000000;
+    bank1_row0[942] = 66'h00000000000000000;
+    bank1_row0[943] = 66'h00000000000000000;
+    bank1_row0[944] = 66'h00000000000000000;
+    bank1_row0[945] = 66'h00000000000000000;
+    bank1_row0[946] = 66'h00000000000000000;
+    bank1_row0[947] = 66'h00000000000000000;
+    bank1_row0[948] = 66'h00000000000000000;
+    bank1_row0[949] = 66'h00000000000000000;
+    bank1_row0[950] = 66'h00000000000000000;
+    bank1_row0[951] = 66'h00000000000000000;
+    bank1_row0[952] = 66'h00000000000000000;
+    bank1_row0[953] = 66'h00000000000000000;
+    bank1_row0[954] = 66'h00000000000000000;
+    bank1_row0[955] = 66'h00000000000000000;
+    bank1_row0[956] = 66'h00000000000000000;
+    bank1_row0[957] = 66'h00000000000000000;
+    bank1_row0[958] = 66'h00000000000000000;
+    bank1_row0[959] = 66'h00000000000000000;
+    bank1_row0[960] = 66'h00000000000000000;
+    bank1_row0[961] = 66'h00000000000000000;
+    bank1_row0[962] = 66'h00000000000000000;
+    bank1_row0[963] = 66'h00000000000000000;
+    bank1_row0[964] = 66'h00000000000000000;
+    bank1_row0[965] = 66'h00000000000000000;
+    bank1_row0[966] = 66'h00000000000000000;
+    bank1_row0[967] = 66'h00000000000000000;
+    bank1_row0[968] = 66'h00000000000000000;
+    bank1_row0[969] = 66'h00000000000000000;
+    bank1_row0[970] = 66'h00000000000000000;
+    bank1_row0[971] = 66'h00000000000000000;
+    bank1_row0[972] = 66'h00000000000000000;
+    bank1_row0[973] = 66'h00000000000000000;
+    bank1_row0[974] = 66'h00000000000000000;
+    bank1_row0[975] = 66'h00000000000000000;
+    bank1_row0[976] = 66'h00000000000000000;
+    bank1_row0[977] = 66'h00000000000000000;
+    bank1_row0[978] = 66'h00000000000000000;
+    bank1_row0[979] = 66'h00000000000000000;
+    bank1_row0[980] = 66'h00000000000000000;
+    bank1_row0[981] = 66'h00000000000000000;
+    bank1_row0[982] = 66'h00000000000000000;
+    bank1_row0[983] = 66'h00000000000000000;
+    bank1_row0[984] = 66'h00000000000000000;
+    bank1_row0[985] = 66'h00000000000000000;
+    bank1_row0[986] = 66'h00000000000000000;
+    bank1_row0[987] = 66'h00000000000000000;
+    bank1_row0[988] = 66'h00000000000000000;
+    bank1_row0[989] = 66'h00000000000000000;
+    bank1_row0[990] = 66'h00000000000000000;
+    bank1_row0[991] = 66'h00000000000000000;
+    bank1_row0[992] = 66'h00000000000000000;
+    bank1_row0[993] = 66'h00000000000000000;
+    bank1_row0[994] = 66'h00000000000000000;
+    bank1_row0[995] = 66'h00000000000000000;
+    bank1_row0[996] = 66'h00000000000000000;
+    bank1_row0[997] = 66'h00000000000000000;
+    bank1_row0[998] = 66'h00000000000000000;
+    bank1_row0[999] = 66'h00000000000000000;
+    bank1_row0[1000] = 66'h00000000000000000;
+    bank1_row0[1001] = 66'h00000000000000000;
+    bank1_row0[1002] = 66'h00000000000000000;
+    bank1_row0[1003] = 66'h00000000000000000;
+    bank1_row0[1004] = 66'h00000000000000000;
+    bank1_row0[1005] = 66'h00000000000000000;
+    bank1_row0[1006] = 66'h00000000000000000;
+    bank1_row0[1007] = 66'h00000000000000000;
+    bank1_row0[1008] = 66'h00000000000000000;
+    bank1_row0[1009] = 66'h00000000000000000;
+    bank1_row0[1010] = 66'h00000000000000000;
+    bank1_row0[1011] = 66'h00000000000000000;
+    bank1_row0[1012] = 66'h00000000000000000;
+    bank1_row0[1013] = 66'h00000000000000000;
+    bank1_row0[1014] = 66'h00000000000000000;
+    bank1_row0[1015] = 66'h00000000000000000;
+    bank1_row0[1016] = 66'h00000000000000000;
+    bank1_row0[1017] = 66'h00000000000000000;
+    bank1_row0[1018] = 66'h00000000000000000;
+    bank1_row0[1019] = 66'h00000000000000000;
+    bank1_row0[1020] = 66'h00000000000000000;
+    bank1_row0[1021] = 66'h00000000000000000;
+    bank1_row0[1022] = 66'h00000000000000000;
+    bank1_row0[1023] = 66'h00000000000000000;
   end
   always @(posedge clk) begin
-    if (\wr__en$9 )
-      bank1[fill[21:11]] <= w_data[131:66];
+    if (\wr__en$13 )
+      bank1_row0[fill1[9:0]] <= w_data[131:66];
   end
-  reg [65:0] _1_;
+  assign \rd__data$39  = bank1_row0[local1[9:0]];
+  reg [65:0] bank1_row1 [511:0];
+  initial begin
+    bank1_row1[0] = 66'h00000000000000000;
+    bank1_row1[1] = 66'h00000000000000000;
+    bank1_row1[2] = 66'h00000000000000000;
+    bank1_row1[3] = 66'h00000000000000000;
+    bank1_row1[4] = 66'h00000000000000000;
+    bank1_row1[5] = 66'h00000000000000000;
+    bank1_row1[6] = 66'h00000000000000000;
+    bank1_row1[7] = 66'h00000000000000000;
+    bank1_row1[8] = 66'h00000000000000000;
+    bank1_row1[9] = 66'h00000000000000000;
+    bank1_row1[10] = 66'h00000000000000000;
+    bank1_row1[11] = 66'h00000000000000000;
+    bank1_row1[12] = 66'h00000000000000000;
+    bank1_row1[13] = 66'h00000000000000000;
+    bank1_row1[14] = 66'h00000000000000000;
+    bank1_row1[15] = 66'h00000000000000000;
+    bank1_row1[16] = 66'h00000000000000000;
+    bank1_row1[17] = 66'h00000000000000000;
+    bank1_row1[18] = 66'h00000000000000000;
+    bank1_row1[19] = 66'h00000000000000000;
+    bank1_row1[20] = 66'h00000000000000000;
+    bank1_row1[21] = 66'h00000000000000000;
+    bank1_row1[22] = 66'h00000000000000000;
+    bank1_row1[23] = 66'h00000000000000000;
+    bank1_row1[24] = 66'h00000000000000000;
+    bank1_row1[25] = 66'h00000000000000000;
+    bank1_row1[26] = 66'h00000000000000000;
+    bank1_row1[27] = 66'h00000000000000000;
+    bank1_row1[28] = 66'h00000000000000000;
+    bank1_row1[29] = 66'h00000000000000000;
+    bank1_row1[30] = 66'h00000000000000000;
+    bank1_row1[31] = 66'h00000000000000000;
+    bank1_row1[32] = 66'h00000000000000000;
+    bank1_row1[33] = 66'h00000000000000000;
+    bank1_row1[34] = 66'h00000000000000000;
+    bank1_row1[35] = 66'h00000000000000000;
+    bank1_row1[36] = 66'h00000000000000000;
+    bank1_row1[37] = 66'h00000000000000000;
+    bank1_row1[38] = 66'h00000000000000000;
+    bank1_row1[39] = 66'h00000000000000000;
+    bank1_row1[40] = 66'h00000000000000000;
+    bank1_row1[41] = 66'h00000000000000000;
+    bank1_row1[42] = 66'h00000000000000000;
+    bank1_row1[43] = 66'h00000000000000000;
+    bank1_row1[44] = 66'h00000000000000000;
+    bank1_row1[45] = 66'h00000000000000000;
+    bank1_row1[46] = 66'h00000000000000000;
+    bank1_row1[47] = 66'h00000000000000000;
+    bank1_row1[48] = 66'h00000000000000000;
+    bank1_row1[49] = 66'h00000000000000000;
+    bank1_row1[50] = 66'h00000000000000000;
+    bank1_row1[51] = 66'h00000000000000000;
+    bank1_row1[52] = 66'h00000000000000000;
+    bank1_row1[53] = 66'h00000000000000000;
+    bank1_row1[54] = 66'h00000000000000000;
+    bank1_row1[55] = 66'h00000000000000000;
+    bank1_row1[56] = 66'h00000000000000000;
+    bank1_row1[57] = 66'h00000000000000000;
+    bank1_row1[58] = 66'h00000000000000000;
+    bank1_row1[59] = 66'h00000000000000000;
+    bank1_row1[60] = 66'h00000000000000000;
+    bank1_row1[61] = 66'h00000000000000000;
+    bank1_row1[62] = 66'h00000000000000000;
+    bank1_row1[63] = 66'h00000000000000000;
+    bank1_row1[64] = 66'h00000000000000000;
+    bank1_row1[65] = 66'h00000000000000000;
+    bank1_row1[66] = 66'h00000000000000000;
+    bank1_row1[67] = 66'h00000000000000000;
+    bank1_row1[68] = 66'h00000000000000000;
+    bank1_row1[69] = 66'h00000000000000000;
+    bank1_row1[70] = 66'h00000000000000000;
+    bank1_row1[71] = 66'h00000000000000000;
+    bank1_row1[72] = 66'h00000000000000000;
+    bank1_row1[73] = 66'h00000000000000000;
+    bank1_row1[74] = 66'h00000000000000000;
+    bank1_row1[75] = 66'h00000000000000000;
+    bank1_row1[76] = 66'h00000000000000000;
+    bank1_row1[77] = 66'h00000000000000000;
+    bank1_row1[78] = 66'h00000000000000000;
+    bank1_row1[79] = 66'h00000000000000000;
+    bank1_row1[80] = 66'h00000000000000000;
+    bank1_row1[81] = 66'h00000000000000000;
+    bank1_row1[82] = 66'h00000000000000000;
+    bank1_row1[83] = 66'h00000000000000000;
+    bank1_row1[84] = 66'h00000000000000000;
+    bank1_row1[85] = 66'h00000000000000000;
+    bank1_row1[86] = 66'h00000000000000000;
+    bank1_row1[87] = 66'h00000000000000000;
+    bank1_row1[88] = 66'h00000000000000000;
+    bank1_row1[89] = 66'h00000000000000000;
+    bank1_row1[90] = 66'h00000000000000000;
+    bank1_row1[91] = 66'h00000000000000000;
+    bank1_row1[92] = 66'h00000000000000000;
+    bank1_row1[93] = 66'h00000000000000000;
+    bank1_row1[94] = 66'h00000000000000000;
+    bank1_row1[95] = 66'h00000000000000000;
+    bank1_row1[96] = 66'h00000000000000000;
+    bank1_row1[97] = 66'h00000000000000000;
+    bank1_row1[98] = 66'h00000000000000000;
+    bank1_row1[99] = 66'h00000000000000000;
+    bank1_row1[100] = 66'h00000000000000000;
+    bank1_row1[101] = 66'h00000000000000000;
+    bank1_row1[102] = 66'h00000000000000000;
+    bank1_row1[103] = 66'h00000000000000000;
+    bank1_row1[104] = 66'h00000000000000000;
+    bank1_row1[105] = 66'h00000000000000000;
+    bank1_row1[106] = 66'h00000000000000000;
+    bank1_row1[107] = 66'h00000000000000000;
+    bank1_row1[108] = 66'h00000000000000000;
+    bank1_row1[109] = 66'h00000000000000000;
+    bank1_row1[110] = 66'h00000000000000000;
+    bank1_row1[111] = 66'h00000000000000000;
+    bank1_row1[112] = 66'h00000000000000000;
+    bank1_row1[113] = 66'h00000000000000000;
+    bank1_row1[114] = 66'h00000000000000000;
+    bank1_row1[115] = 66'h00000000000000000;
+    bank1_row1[116] = 66'h00000000000000000;
+    bank1_row1[117] = 66'h00000000000000000;
+    bank1_row1[118] = 66'h00000000000000000;
+    bank1_row1[119] = 66'h00000000000000000;
+    bank1_row1[120] = 66'h00000000000000000;
+    bank1_row1[121] = 66'h00000000000000000;
+    bank1_row1[122] = 66'h00000000000000000;
+    bank1_row1[123] = 66'h00000000000000000;
+    bank1_row1[124] = 66'h00000000000000000;
+    bank1_row1[125] = 66'h00000000000000000;
+    bank1_row1[126] = 66'h00000000000000000;
+    bank1_row1[127] = 66'h00000000000000000;
+    bank1_row1[128] = 66'h00000000000000000;
+    bank1_row1[129] = 66'h00000000000000000;
+    bank1_row1[130] = 66'h00000000000000000;
+    bank1_row1[131] = 66'h00000000000000000;
+    bank1_row1[132] = 66'h00000000000000000;
+    bank1_row1[133] = 66'h00000000000000000;
+    bank1_row1[134] = 66'h00000000000000000;
+    bank1_row1[135] = 66'h00000000000000000;
+    bank1_row1[136] = 66'h00000000000000000;
+    bank1_row1[137] = 66'h00000000000000000;
+    bank1_row1[138] = 66'h00000000000000000;
+    bank1_row1[139] = 66'h00000000000000000;
+    bank1_row1[140] = 66'h00000000000000000;
+    bank1_row1[141] = 66'h00000000000000000;
+    bank1_row1[142] = 66'h00000000000000000;
+    bank1_row1[143] = 66'h00000000000000000;
+    bank1_row1[144] = 66'h00000000000000000;
+    bank1_row1[145] = 66'h00000000000000000;
+    bank1_row1[146] = 66'h00000000000000000;
+    bank1_row1[147] = 66'h00000000000000000;
+    bank1_row1[148] = 66'h00000000000000000;
+    bank1_row1[149] = 66'h00000000000000000;
+    bank1_row1[150] = 66'h00000000000000000;
+    bank1_row1[151] = 66'h00000000000000000;
+    bank1_row1[152] = 66'h00000000000000000;
+    bank1_row1[153] = 66'h00000000000000000;
+    bank1_row1[154] = 66'h00000000000000000;
+    bank1_row1[155] = 66'h00000000000000000;
+    bank1_row1[156] = 66'h00000000000000000;
+    bank1_row1[157] = 66'h00000000000000000;
+    bank1_row1[158] = 66'h00000000000000000;
+    bank1_row1[159] = 66'h00000000000000000;
+    bank1_row1[160] = 66'h00000000000000000;
+    bank1_row1[161] = 66'h00000000000000000;
+    bank1_row1[162] = 66'h00000000000000000;
+    bank1_row1[163] = 66'h00000000000000000;
+    bank1_row1[164] = 66'h00000000000000000;
+    bank1_row1[165] = 66'h00000000000000000;
+    bank1_row1[166] = 66'h00000000000000000;
+    bank1_row1[167] = 66'h00000000000000000;
+    bank1_row1[168] = 66'h00000000000000000;
+    bank1_row1[169] = 66'h00000000000000000;
+    bank1_row1[170] = 66'h00000000000000000;
+    bank1_row1[171] = 66'h00000000000000000;
+    bank1_row1[172] = 66'h00000000000000000;
+    bank1_row1[173] = 66'h00000000000000000;
+    bank1_row1[174] = 66'h00000000000000000;
+    bank1_row1[175] = 66'h00000000000000000;
+    bank1_row1[176] = 66'h00000000000000000;
+    bank1_row1[177] = 66'h00000000000000000;
+    bank1_row1[178] = 66'h00000000000000000;
+    bank1_row1[179] = 66'h00000000000000000;
+    bank1_row1[180] = 66'h00000000000000000;
+    bank1_row1[181] = 66'h00000000000000000;
+    bank1_row1[182] = 66'h00000000000000000;
+    bank1_row1[183] = 66'h00000000000000000;
+    bank1_row1[184] = 66'h00000000000000000;
+    bank1_row1[185] = 66'h00000000000000000;
+    bank1_row1[186] = 66'h00000000000000000;
+    bank1_row1[187] = 66'h00000000000000000;
+    bank1_row1[188] = 66'h00000000000000000;
+    bank1_row1[189] = 66'h00000000000000000;
+    bank1_row1[190] = 66'h00000000000000000;
+    bank1_row1[191] = 66'h00000000000000000;
+    bank1_row1[192] = 66'h00000000000000000;
+    bank1_row1[193] = 66'h00000000000000000;
+    bank1_row1[194] = 66'h00000000000000000;
+    bank1_row1[195] = 66'h00000000000000000;
+    bank1_row1[196] = 66'h00000000000000000;
+    bank1_row1[197] = 66'h00000000000000000;
+    bank1_row1[198] = 66'h00000000000000000;
+    bank1_row1[199] = 66'h00000000000000000;
+    bank1_row1[200] = 66'h00000000000000000;
+    bank1_row1[201] = 66'h00000000000000000;
+    bank1_row1[202] = 66'h00000000000000000;
+    bank1_row1[203] = 66'h00000000000000000;
+    bank1_row1[204] = 66'h00000000000000000;
+    bank1_row1[205] = 66'h00000000000000000;
+    bank1_row1[206] = 66'h00000000000000000;
+    bank1_row1[207] = 66'h00000000000000000;
+    bank1_row1[208] = 66'h00000000000000000;
+    bank1_row1[209] = 66'h00000000000000000;
+    bank1_row1[210] = 66'h00000000000000000;
+    bank1_row1[211] = 66'h00000000000000000;
+    bank1_row1[212] = 66'h00000000000000000;
+    bank1_row1[213] = 66'h00000000000000000;
+    bank1_row1[214] = 66'h00000000000000000;
+    bank1_row1[215] = 66'h00000000000000000;
+    bank1_row1[216] = 66'h00000000000000000;
+    bank1_row1[217] = 66'h00000000000000000;
+    bank1_row1[218] = 66'h00000000000000000;
+    bank1_row1[219] = 66'h00000000000000000;
+    bank1_row1[220] = 66'h00000000000000000;
+    bank1_row1[221] = 66'h00000000000000000;
+    bank1_row1[222] = 66'h00000000000000000;
+    bank1_row1[223] = 66'h00000000000000000;
+    bank1_row1[224] = 66'h00000000000000000;
+    bank1_row1[225] = 66'h00000000000000000;
+    bank1_row1[226] = 66'h00000000000000000;
+    bank1_row1[227] = 66'h00000000000000000;
+    bank1_row1[228] = 66'h00000000000000000;
+    bank1_row1[229] = 66'h00000000000000000;
+    bank1_row1[230] = 66'h00000000000000000;
+    bank1_row1[231] = 66'h00000000000000000;
+    bank1_row1[232] = 66'h00000000000000000;
+    bank1_row1[233] = 66'h00000000000000000;
+    bank1_row1[234] = 66'h00000000000000000;
+    bank1_row1[235] = 66'h00000000000000000;
+    bank1_row1[236] = 66'h00000000000000000;
+    bank1_row1[237] = 66'h00000000000000000;
+    bank1_row1[238] = 66'h00000000000000000;
+    bank1_row1[239] = 66'h00000000000000000;
+    bank1_row1[240] = 66'h00000000000000000;
+    bank1_row1[241] = 66'h00000000000000000;
+    bank1_row1[242] = 66'h00000000000000000;
+    bank1_row1[243] = 66'h00000000000000000;
+    bank1_row1[244] = 66'h00000000000000000;
+    bank1_row1[245] = 66'h00000000000000000;
+    bank1_row1[246] = 66'h00000000000000000;
+    bank1_row1[247] = 66'h00000000000000000;
+    bank1_row1[248] = 66'h00000000000000000;
+    bank1_row1[249] = 66'h00000000000000000;
+    bank1_row1[250] = 66'h00000000000000000;
+    bank1_row1[251] = 66'h00000000000000000;
+    bank1_row1[252] = 66'h00000000000000000;
+    bank1_row1[253] = 66'h00000000000000000;
+    bank1_row1[254] = 66'h00000000000000000;
+    bank1_row1[255] = 66'h00000000000000000;
+    bank1_row1[256] = 66'h00000000000000000;
+    bank1_row1[257] = 66'h00000000000000000;
+    bank1_row1[258] = 66'h00000000000000000;
+    bank1_row1[259] = 66'h00000000000000000;
+    bank1_row1[260] = 66'h00000000000000000;
+    bank1_row1[261] = 66'h00000000000000000;
+    bank1_row1[262] = 66'h00000000000000000;
+    bank1_row1[263] = 66'h00000000000000000;
+    bank1_row1[264] = 66'h00000000000000000;
+    bank1_row1[265] = 66'h00000000000000000;
+    bank1_row1[266] = 66'h00000000000000000;
+    bank1_row1[267] = 66'h00000000000000000;
+    bank1_row1[268] = 66'h00000000000000000;
+    bank1_row1[269] = 66'h00000000000000000;
+    bank1_row1[270] = 66'h00000000000000000;
+    bank1_row1[271] = 66'h00000000000000000;
+    bank1_row1[272] = 66'h00000000000000000;
+    bank1_row1[273] = 66'h00000000000000000;
+    bank1_row1[274] = 66'h00000000000000000;
+    bank1_row1[275] = 66'h00000000000000000;
+    bank1_row1[276] = 66'h00000000000000000;
+    bank1_row1[277] = 66'h00000000000000000;
+    bank1_row1[278] = 66'h00000000000000000;
+    bank1_row1[279] = 66'h00000000000000000;
+    bank1_row1[280] = 66'h00000000000000000;
+    bank1_row1[281] = 66'h00000000000000000;
+    bank1_row1[282] = 66'h00000000000000000;
+    bank1_row1[283] = 66'h00000000000000000;
+    bank1_row1[284] = 66'h00000000000000000;
+    bank1_row1[285] = 66'h00000000000000000;
+    bank1_row1[286] = 66'h00000000000000000;
+    bank1_row1[287] = 66'h00000000000000000;
+    bank1_row1[288] = 66'h00000000000000000;
+    bank1_row1[289] = 66'h00000000000000000;
+    bank1_row1[290] = 66'h00000000000000000;
+    bank1_row1[291] = 66'h00000000000000000;
+    bank1_row1[292] = 66'h00000000000000000;
+    bank1_row1[293] = 66'h00000000000000000;
+    bank1_row1[294] = 66'h00000000000000000;
+    bank1_row1[295] = 66'h00000000000000000;
+    bank1_row1[296] = 66'h00000000000000000;
+    bank1_row1[297] = 66'h00000000000000000;
+    bank1_row1[298] = 66'h00000000000000000;
+    bank1_row1[299] = 66'h00000000000000000;
+    bank1_row1[300] = 66'h00000000000000000;
+    bank1_row1[301] = 66'h00000000000000000;
+    bank1_row1[302] = 66'h00000000000000000;
+    bank1_row1[303] = 66'h00000000000000000;
+    bank1_row1[304] = 66'h00000000000000000;
+    bank1_row1[305] = 66'h00000000000000000;
+    bank1_row1[306] = 66'h00000000000000000;
+    bank1_row1[307] = 66'h00000000000000000;
+    bank1_row1[308] = 66'h00000000000000000;
+    bank1_row1[309] = 66'h00000000000000000;
+    bank1_row1[310] = 66'h00000000000000000;
+    bank1_row1[311] = 66'h00000000000000000;
+    bank1_row1[312] = 66'h00000000000000000;
+    bank1_row1[313] = 66'h00000000000000000;
+    bank1_row1[314] = 66'h00000000000000000;
+    bank1_row1[315] = 66'h00000000000000000;
+    bank1_row1[316] = 66'h00000000000000000;
+    bank1_row1[317] = 66'h00000000000000000;
+    bank1_row1[318] = 66'h00000000000000000;
+    bank1_row1[319] = 66'h00000000000000000;
+    bank1_row1[320] = 66'h00000000000000000;
+    bank1_row1[321] = 66'h00000000000000000;
+    bank1_row1[322] = 66'h00000000000000000;
+    bank1_row1[323] = 66'h00000000000000000;
+    bank1_row1[324] = 66'h00000000000000000;
+    bank1_row1[325] = 66'h00000000000000000;
+    bank1_row1[326] = 66'h00000000000000000;
+    bank1_row1[327] = 66'h00000000000000000;
+    bank1_row1[328] = 66'h00000000000000000;
+    bank1_row1[329] = 66'h00000000000000000;
+    bank1_row1[330] = 66'h00000000000000000;
+    bank1_row1[331] = 66'h00000000000000000;
+    bank1_row1[332] = 66'h00000000000000000;
+    bank1_row1[333] = 66'h00000000000000000;
+    bank1_row1[334] = 66'h00000000000000000;
+    bank1_row1[335] = 66'h00000000000000000;
+    bank1_row1[336] = 66'h00000000000000000;
+    bank1_row1[337] = 66'h00000000000000000;
+    bank1_row1[338] = 66'h00000000000000000;
+    bank1_row1[339] = 66'h00000000000000000;
+    bank1_row1[340] = 66'h00000000000000000;
+    bank1_row1[341] = 66'h00000000000000000;
+    bank1_row1[342] = 66'h00000000000000000;
+    bank1_row1[343] = 66'h00000000000000000;
+    bank1_row1[344] = 66'h00000000000000000;
+    bank1_row1[345] = 66'h00000000000000000;
+    bank1_row1[346] = 66'h00000000000000000;
+    bank1_row1[347] = 66'h00000000000000000;
+    bank1_row1[348] = 66'h00000000000000000;
+    bank1_row1[349] = 66'h00000000000000000;
+    bank1_row1[350] = 66'h00000000000000000;
+    bank1_row1[351] = 66'h00000000000000000;
+    bank1_row1[352] = 66'h00000000000000000;
+    bank1_row1[353] = 66'h00000000000000000;
+    bank1_row1[354] = 66'h00000000000000000;
+    bank1_row1[355] = 66'h00000000000000000;
+    bank1_row1[356] = 66'h00000000000000000;
+    bank1_row1[357] = 66'h00000000000000000;
+    bank1_row1[358] = 66'h00000000000000000;
+    bank1_row1[359] = 66'h00000000000000000;
+    bank1_row1[360] = 66'h00000000000000000;
+    bank1_row1[361] = 66'h00000000000000000;
+    bank1_row1[362] = 66'h00000000000000000;
+    bank1_row1[363] = 66'h00000000000000000;
+    bank1_row1[364] = 66'h00000000000000000;
+    bank1_row1[365] = 66'h00000000000000000;
+    bank1_row1[366] = 66'h00000000000000000;
+    bank1_row1[367] = 66'h00000000000000000;
+    bank1_row1[368] = 66'h00000000000000000;
+    bank1_row1[369] = 66'h00000000000000000;
+    bank1_row1[370] = 66'h00000000000000000;
+    bank1_row1[371] = 66'h00000000000000000;
+    bank1_row1[372] = 66'h00000000000000000;
+    bank1_row1[373] = 66'h00000000000000000;
+    bank1_row1[374] = 66'h00000000000000000;
+    bank1_row1[375] = 66'h00000000000000000;
+    bank1_row1[376] = 66'h00000000000000000;
+    bank1_row1[377] = 66'h00000000000000000;
+    bank1_row1[378] = 66'h00000000000000000;
+    bank1_row1[379] = 66'h00000000000000000;
+    bank1_row1[380] = 66'h00000000000000000;
+    bank1_row1[381] = 66'h00000000000000000;
+    bank1_row1[382] = 66'h00000000000000000;
+    bank1_row1[383] = 66'h00000000000000000;
+    bank1_row1[384] = 66'h00000000000000000;
+    bank1_row1[385] = 66'h00000000000000000;
+    bank1_row1[386] = 66'h00000000000000000;
+    bank1_row1[387] = 66'h00000000000000000;
+    bank1_row1[388] = 66'h00000000000000000;
+    bank1_row1[389] = 66'h00000000000000000;
+    bank1_row1[390] = 66'h00000000000000000;
+    bank1_row1[391] = 66'h00000000000000000;
+    bank1_row1[392] = 66'h00000000000000000;
+    bank1_row1[393] = 66'h00000000000000000;
+    bank1_row1[394] = 66'h00000000000000000;
+    bank1_row1[395] = 66'h00000000000000000;
+    bank1_row1[396] = 66'h00000000000000000;
+    bank1_row1[397] = 66'h00000000000000000;
+    bank1_row1[398] = 66'h00000000000000000;
+    bank1_row1[399] = 66'h00000000000000000;
+    bank1_row1[400] = 66'h00000000000000000;
+    bank1_row1[401] = 66'h00000000000000000;
+    bank1_row1[402] = 66'h00000000000000000;
+    bank1_row1[403] = 66'h00000000000000000;
+    bank1_row1[404] = 66'h00000000000000000;
+    bank1_row1[405] = 66'h00000000000000000;
+    bank1_row1[406] = 66'h00000000000000000;
+    bank1_row1[407] = 66'h00000000000000000;
+    bank1_row1[408] = 66'h00000000000000000;
+    bank1_row1[409] = 66'h00000000000000000;
+    bank1_row1[410] = 66'h00000000000000000;
+    bank1_row1[411] = 66'h00000000000000000;
+    bank1_row1[412] = 66'h00000000000000000;
+    bank1_row1[413] = 66'h00000000000000000;
+    bank1_row1[414] = 66'h00000000000000000;
+    bank1_row1[415] = 66'h00000000000000000;
+    bank1_row1[416] = 66'h00000000000000000;
+    bank1_row1[417] = 66'h00000000000000000;
+    bank1_row1[418] = 66'h00000000000000000;
+    bank1_row1[419] = 66'h00000000000000000;
+    bank1_row1[420] = 66'h00000000000000000;
+    bank1_row1[421] = 66'h00000000000000000;
+    bank1_row1[422] = 66'h00000000000000000;
+    bank1_row1[423] = 66'h00000000000000000;
+    bank1_row1[424] = 66'h00000000000000000;
+    bank1_row1[425] = 66'h00000000000000000;
+    bank1_row1[426] = 66'h00000000000000000;
+    bank1_row1[427] = 66'h00000000000000000;
+    bank1_row1[428] = 66'h00000000000000000;
+    bank1_row1[429] = 66'h00000000000000000;
+    bank1_row1[430] = 66'h00000000000000000;
+    bank1_row1[431] = 66'h00000000000000000;
+    bank1_row1[432] = 66'h00000000000000000;
+    bank1_row1[433] = 66'h00000000000000000;
+    bank1_row1[434] = 66'h00000000000000000;
+    bank1_row1[435] = 66'h00000000000000000;
+    bank1_row1[436] = 66'h00000000000000000;
+    bank1_row1[437] = 66'h00000000000000000;
+    bank1_row1[438] = 66'h00000000000000000;
+    bank1_row1[439] = 66'h00000000000000000;
+    bank1_row1[440] = 66'h00000000000000000;
+    bank1_row1[441] = 66'h00000000000000000;
+    bank1_row1[442] = 66'h00000000000000000;
+    bank1_row1[443] = 66'h00000000000000000;
+    bank1_row1[444] = 66'h00000000000000000;
+    bank1_row1[445] = 66'h00000000000000000;
+    bank1_row1[446] = 66'h00000000000000000;
+    bank1_row1[447] = 66'h00000000000000000;
+    bank1_row1[448] = 66'h00000000000000000;
+    bank1_row1[449] = 66'h00000000000000000;
+    bank1_row1[450] = 66'h00000000000000000;
+    bank1_row1[451] = 66'h00000000000000000;
+    bank1_row1[452] = 66'h00000000000000000;
+    bank1_row1[453] = 66'h00000000000000000;
+    bank1_row1[454] = 66'h00000000000000000;
+    bank1_row1[455] = 66'h00000000000000000;
+    bank1_row1[456] = 66'h00000000000000000;
+    bank1_row1[457] = 66'h00000000000000000;
+    bank1_row1[458] = 66'h00000000000000000;
+    bank1_row1[459] = 66'h00000000000000000;
+    bank1_row1[460] = 66'h00000000000000000;
+    bank1_row1[461] = 66'h00000000000000000;
+    bank1_row1[462] = 66'h00000000000000000;
+    bank1_row1[463] = 66'h00000000000000000;
+    bank1_row1[464] = 66'h00000000000000000;
+    bank1_row1[465] = 66'h00000000000000000;
+    bank1_row1[466] = 66'h00000000000000000;
+    bank1_row1[467] = 66'h00000000000000000;
+    bank1_row1[468] = 66'h00000000000000000;
+    bank1_row1[469] = 66'h00000000000000000;
+    bank1_row1[470] = 66'h00000000000000000;
+    bank1_row1[471] = 66'h00000000000000000;
+    bank1_row1[472] = 66'h00000000000000000;
+    bank1_row1[473] = 66'h00000000000000000;
+    bank1_row1[474] = 66'h00000000000000000;
+    bank1_row1[475] = 66'h00000000000000000;
+    bank1_row1[476] = 66'h00000000000000000;
+    bank1_row1[477] = 66'h00000000000000000;
+    bank1_row1[478] = 66'h00000000000000000;
+    bank1_row1[479] = 66'h00000000000000000;
+    bank1_row1[480] = 66'h00000000000000000;
+    bank1_row1[481] = 66'h00000000000000000;
+    bank1_row1[482] = 66'h00000000000000000;
+    bank1_row1[483] = 66'h00000000000000000;
+    bank1_row1[484] = 66'h00000000000000000;
+    bank1_row1[485] = 66'h00000000000000000;
+    bank1_row1[486] = 66'h00000000000000000;
+    bank1_row1[487] = 66'h00000000000000000;
+    bank1_row1[488] = 66'h00000000000000000;
+    bank1_row1[489] = 66'h00000000000000000;
+    bank1_row1[490] = 66'h00000000000000000;
+    bank1_row1[491] = 66'h00000000000000000;
+    bank1_row1[492] = 66'h00000000000000000;
+    bank1_row1[493] = 66'h00000000000000000;
+    bank1_row1[494] = 66'h00000000000000000;
+    bank1_row1[495] = 66'h00000000000000000;
+    bank1_row1[496] = 66'h00000000000000000;
+    bank1_row1[497] = 66'h00000000000000000;
+    bank1_row1[498] = 66'h00000000000000000;
+    bank1_row1[499] = 66'h00000000000000000;
+    bank1_row1[500] = 66'h00000000000000000;
+    bank1_row1[501] = 66'h00000000000000000;
+    bank1_row1[502] = 66'h00000000000000000;
+    bank1_row1[503] = 66'h00000000000000000;
+    bank1_row1[504] = 66'h00000000000000000;
+    bank1_row1[505] = 66'h00000000000000000;
+    bank1_row1[506] = 66'h00000000000000000;
+    bank1_row1[507] = 66'h00000000000000000;
+    bank1_row1[508] = 66'h00000000000000000;
+    bank1_row1[509] = 66'h00000000000000000;
+    bank1_row1[510] = 66'h00000000000000000;
+    bank1_row1[511] = 66'h00000000000000000;
+  end
   always @(posedge clk) begin
-    _1_ <= bank1[\rd__addr$20 ];
+    if (\wr__en$16 )
+      bank1_row1[fill1[8:0]] <= w_data[131:66];
   end
-  assign \rd__data$25  = _1_;
+  assign \rd__data$40  = bank1_row1[local1[8:0]];
+  always @(posedge clk)
+    dirty <= \$35 ;
+  always @(posedge clk)
+    settled <= \$36 ;
+  always @(posedge clk)
+    out0 <= \$37 ;
+  always @(posedge clk)
+    out1_0 <= \$38 ;
+  always @(posedge clk)
+    out1_1 <= \$39 ;
   assign \$1  = | w_en;
   assign wrote = \$1  | clear;
   assign \$2  = ~ full[0];
-  assign wr__en = w_en[0] & \$2 ;
+  assign w_en0 = w_en[0] & \$2 ;
   assign \$3  = ~ full[1];
-  assign \wr__en$9  = w_en[1] & \$3 ;
+  assign w_en1 = w_en[1] & \$3 ;
+  assign \$4  = ! fill1[10];
+  assign \wr__en$13  = w_en1 & \$4 ;
+  assign \$5  = fill1[10:9] == 2'h2;
+  assign \wr__en$16  = w_en1 & \$5 ;
   assign local1 = r_addr - base1;
   assign ge1 = ~ local1[11];
-  assign \$4  = local1[10:0] < 11'h600;
-  assign \rd__addr$20  = \$4  ? local1[10:0] : 11'h000;
-  assign \$5  = fill[10:0] + 1'h1;
-  assign \$6  = fill[10:0] == 9'h1ff;
-  assign \$7  = fill[21:11] + 1'h1;
-  assign \$8  = fill[21:11] == 11'h5ff;
-  assign \$9  = acc + fill_q;
-  assign \$11  = ~ dirty;
-  assign \$12  = ~ wrote;
-  assign \$13  = \$11  & \$12 ;
-  assign \$14  = q + 1'h1;
-  assign \$15  = acc + fill_q;
-  assign \$16  = dirty | wrote;
+  assign \$6  = out0 | out1_0;
+  assign r_data = \$6  | out1_1;
+  assign \$7  = fill0 + 1'h1;
+  assign \$8  = fill0 == 9'h1ff;
+  assign \$9  = fill1 + 1'h1;
+  assign \$10  = fill1 == 11'h5ff;
+  assign \$11  = acc + fill_q;
+  assign \$13  = ~ dirty;
+  assign \$14  = ~ wrote;
+  assign \$15  = \$13  & \$14 ;
+  assign \$16  = q + 1'h1;
+  assign \$17  = acc + fill_q;
+  assign \$18  = dirty | wrote;
+  assign \$23  = ! local1[10];
+  assign \$24  = \$22  & \$23 ;
+  assign \$27  = local1[10:9] == 2'h2;
+  assign \$28  = \$26  & \$27 ;
   always @(posedge clk)
-    fill <= \$21 ;
+    fill0 <= \$29 ;
   always @(posedge clk)
-    full <= \$22 ;
+    full <= \$30 ;
   always @(posedge clk)
-    base1 <= \$23 ;
+    fill1 <= \$31 ;
   always @(posedge clk)
-    q <= \$24 ;
+    base1 <= \$32 ;
   always @(posedge clk)
-    acc <= \$25 ;
+    q <= \$33 ;
   always @(posedge clk)
-    dirty <= \$26 ;
-  always @(posedge clk)
-    settled <= \$27 ;
-  always @(posedge clk)
-    sel_r <= \$28 ;
+    acc <= \$34 ;
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    \$36  = settled;
     (* full_case = 1 *)
-    casez (bank)
-      1'h0:
-          r_data = rd__data;
-      1'h1:
-          r_data = \rd__data$25 ;
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
-    (* full_case = 1 *)
-    casez (q)
-      1'h0:
-          fill_q = fill[10:0];
-      1'h1:
-          fill_q = fill[21:11];
-    endcase
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
-    \$21  = fill;
-    if (clear) begin
-      \$21 [10:0] = 11'h000;
-    end else if (wr__en) begin
-      \$21 [10:0] = \$5 [10:0];
-    end
-    if (clear) begin
-      \$21 [21:11] = 11'h000;
-    end else if (\wr__en$9 ) begin
-      \$21 [21:11] = \$7 [10:0];
-    end
-    if (\soft ) begin
-      \$21  = 22'h000000;
-    end
-    if (rst) begin
-      \$21  = 22'h000000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
-    \$22  = full;
-    if (clear) begin
-      \$22 [0] = 1'h0;
-    end else if (wr__en) begin
-      \$22 [0] = \$6 ;
-    end
-    if (clear) begin
-      \$22 [1] = 1'h0;
-    end else if (\wr__en$9 ) begin
-      \$22 [1] = \$8 ;
-    end
-    if (\soft ) begin
-      \$22  = 2'h0;
-    end
-    if (rst) begin
-      \$22  = 2'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
-    \$23  = base1;
-    casez (q)
-      1'h0:
-          \$23  = \$9 [10:0];
-    endcase
-    if (\soft ) begin
-      \$23  = 11'h000;
-    end
-    if (rst) begin
-      \$23  = 11'h000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
-    (* full_case = 1 *)
-    if (\$10 ) begin
-      \$24  = 1'h0;
-    end else begin
-      \$24  = \$14 [0];
-    end
-    if (\soft ) begin
-      \$24  = 1'h0;
-    end
-    if (rst) begin
-      \$24  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
-    (* full_case = 1 *)
-    if (\$10 ) begin
-      \$25  = 12'h000;
-    end else begin
-      \$25  = \$15 [11:0];
-    end
-    if (\soft ) begin
-      \$25  = 12'h000;
-    end
-    if (rst) begin
-      \$25  = 12'h000;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
-    (* full_case = 1 *)
-    if (\$10 ) begin
-      \$26  = 1'h0;
-    end else begin
-      \$26  = \$16 ;
-    end
-    if (\soft ) begin
-      \$26  = 1'h0;
-    end
-    if (rst) begin
-      \$26  = 1'h0;
-    end
-  end
-  always @* begin
-    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
-    \$27  = settled;
-    (* full_case = 1 *)
-    if (\$10 ) begin
-      \$27  = \$13 ;
+    if (\$12 ) begin
+      \$36  = \$15 ;
     end else begin
       if (wrote) begin
-        \$27  = 1'h0;
+        \$36  = 1'h0;
       end
     end
     if (\soft ) begin
-      \$27  = 1'h0;
+      \$36  = 1'h0;
     end
     if (rst) begin
-      \$27  = 1'h0;
+      \$36  = 1'h0;
     end
   end
   always @* begin
     if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
-    \$28  = { \$20 , \$18  };
+    (* full_case = 1 *)
+    if (\$20 ) begin
+      \$37  = rd__data;
+    end else begin
+      \$37  = 66'h00000000000000000;
+    end
     if (\soft ) begin
-      \$28  = 2'h0;
+      \$37  = 66'h00000000000000000;
     end
     if (rst) begin
-      \$28  = 2'h0;
+      \$37  = 66'h00000000000000000;
     end
   end
-  assign wr__addr = fill[8:0];
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    (* full_case = 1 *)
+    if (\$24 ) begin
+      \$38  = \rd__data$39 ;
+    end else begin
+      \$38  = 66'h00000000000000000;
+    end
+    if (\soft ) begin
+      \$38  = 66'h00000000000000000;
+    end
+    if (rst) begin
+      \$38  = 66'h00000000000000000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    (* full_case = 1 *)
+    if (\$28 ) begin
+      \$39  = \rd__data$40 ;
+    end else begin
+      \$39  = 66'h00000000000000000;
+    end
+    if (\soft ) begin
+      \$39  = 66'h00000000000000000;
+    end
+    if (rst) begin
+      \$39  = 66'h00000000000000000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    (* full_case = 1 *)
+    casez (q)
+      1'h0:
+          fill_q = { 1'h0, fill0 };
+      1'h1:
+          fill_q = fill1;
+    endcase
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    \$29  = fill0;
+    if (clear) begin
+      \$29  = 10'h000;
+    end else if (w_en0) begin
+      \$29  = \$7 [9:0];
+    end
+    if (\soft ) begin
+      \$29  = 10'h000;
+    end
+    if (rst) begin
+      \$29  = 10'h000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    \$30  = full;
+    if (clear) begin
+      \$30 [0] = 1'h0;
+    end else if (w_en0) begin
+      \$30 [0] = \$8 ;
+    end
+    if (clear) begin
+      \$30 [1] = 1'h0;
+    end else if (w_en1) begin
+      \$30 [1] = \$10 ;
+    end
+    if (\soft ) begin
+      \$30  = 2'h0;
+    end
+    if (rst) begin
+      \$30  = 2'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    \$31  = fill1;
+    if (clear) begin
+      \$31  = 11'h000;
+    end else if (w_en1) begin
+      \$31  = \$9 [10:0];
+    end
+    if (\soft ) begin
+      \$31  = 11'h000;
+    end
+    if (rst) begin
+      \$31  = 11'h000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    \$32  = base1;
+    casez (q)
+      1'h0:
+          \$32  = \$11 [9:0];
+    endcase
+    if (\soft ) begin
+      \$32  = 10'h000;
+    end
+    if (rst) begin
+      \$32  = 10'h000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    (* full_case = 1 *)
+    if (\$12 ) begin
+      \$33  = 1'h0;
+    end else begin
+      \$33  = \$16 [0];
+    end
+    if (\soft ) begin
+      \$33  = 1'h0;
+    end
+    if (rst) begin
+      \$33  = 1'h0;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    (* full_case = 1 *)
+    if (\$12 ) begin
+      \$34  = 12'h000;
+    end else begin
+      \$34  = \$17 [11:0];
+    end
+    if (\soft ) begin
+      \$34  = 12'h000;
+    end
+    if (rst) begin
+      \$34  = 12'h000;
+    end
+  end
+  always @* begin
+    if (\$auto$verilog_backend.cc:2542:dump_module$37 ) begin end
+    (* full_case = 1 *)
+    if (\$12 ) begin
+      \$35  = 1'h0;
+    end else begin
+      \$35  = \$18 ;
+    end
+    if (\soft ) begin
+      \$35  = 1'h0;
+    end
+    if (rst) begin
+      \$35  = 1'h0;
+    end
+  end
+  assign wr__en = w_en0;
+  assign wr__addr = fill0[8:0];
   assign wr__data = w_data[65:0];
-  assign \wr__addr$10  = fill[21:11];
-  assign \wr__data$11  = w_data[131:66];
+  assign \wr__addr$14  = fill1[9:0];
+  assign \wr__data$15  = w_data[131:66];
+  assign \wr__addr$17  = fill1[8:0];
+  assign \wr__data$18  = w_data[131:66];
   assign ge0 = 1'h1;
   assign rd__addr = r_addr[8:0];
+  assign \rd__addr$27  = local1[9:0];
+  assign \rd__addr$28  = local1[8:0];
   assign \fill[0]  = fill[10:0];
   assign \fill[1]  = fill[21:11];
   assign \w_data[0]  = w_data[65:0];
@@ -92241,12 +92316,15 @@ module \rrt_axi.system.network.roadmap.mem (rst, r_data, r_addr, \soft , clear, 
   assign \r_data.state.x  = r_data[34:20];
   assign \r_data.state.y  = r_data[49:35];
   assign \r_data.state.theta  = r_data[65:50];
-  assign bank = sel_r[1];
-  assign \$10  = q;
-  assign \$17  = local1[11];
-  assign \$18  = local1[11];
-  assign \$19  = 1'h1;
-  assign \$20  = ge1;
+  assign fill[21:11] = fill1;
+  assign fill[10:0] = { 1'h0, fill0 };
+  assign \$12  = q;
+  assign \$19  = local1[11];
+  assign \$20  = local1[11];
+  assign \$21  = 1'h1;
+  assign \$22  = ge1;
+  assign \$25  = 1'h1;
+  assign \$26  = ge1;
 endmodule
 
 (* generator = "Amaranth" *)

@@ -17,10 +17,12 @@ ones, and the 2^M-case table (:class:`~.arbiter.WriteArbiter`) driving the write
   ``q``, is kept by a *walker* that visits one bank per cycle and adds its fill
   (``base[q + 1] = base[q] + fill[q]``); a read of global address ``a`` selects the last bank
   with ``base[q] <= a`` (empty banks are skipped by that rule), reads its local address
-  ``a - base[q]`` (synchronous, data one cycle after the address) and multiplexes the banks'
-  data. ``settled`` is high once the walker has completed a full sweep with no write: from then
-  on until the next write every address below COUNT reads its record. Reading while records are
-  still arriving is not supported (the host reads after ``done``, which waits for ``settled``).
+  ``a - base[q]`` (synchronous, data one cycle after the address); the other banks' output
+  latches are reset to 0 (the block RAM's output reset), so the read multiplexer is an OR of
+  the banks' data, which costs fewer LUTs than a multiplexer. ``settled`` is high once the
+  walker has completed a full sweep with no write: from then on until the next write every
+  address below COUNT reads its record. Reading while records are still arriving is not
+  supported (the host reads after ``done``, which waits for ``settled``).
 
 Per core the order of records is kept (a combinatorial core owns its bank; the tree's root
 delivers each core's records in order), and the roadmap holds exactly ``target`` records (at
@@ -38,7 +40,7 @@ from collections.abc import Sequence
 
 from amaranth.hdl import ShapeLike
 
-from amaranth import Array, Cat, Module, Mux, Signal, Value, unsigned
+from amaranth import Module, Mux, Signal, Value, unsigned
 from amaranth.hdl import Shape
 from amaranth.lib import data, stream, wiring
 from amaranth.lib.memory import Memory
@@ -48,7 +50,42 @@ from ..checks import check_int
 from .arbiter import WriteArbiter
 from .records import bits_for
 
-__all__ = ["BankedMemory", "Roadmap", "paper_memory_bits"]
+__all__ = ["BankedMemory", "Roadmap", "paper_memory_bits", "bank_rows"]
+
+#: the deepest row of a bank: at up to 72 bits a row of 4,096 records is RAMB36s in 4K x 9 side
+#: by side, the deepest configuration that uses every bit (8K x 4 loses the parity bits)
+MAX_ROW_BITS = 12
+#: the shallowest row worth its own output: one RAMB36 in 512 x 72
+MIN_ROW_BITS = 9
+
+
+def bank_rows(depth: int) -> list[tuple[int, int]]:
+    """A bank of ``depth`` records as rows ``(first record, records)``: rows of
+    ``2 ** MAX_ROW_BITS``, then the rest in descending powers of two down to
+    ``2 ** MIN_ROW_BITS``; a rest below that joins the last of those rows when it is not a full
+    one (so no row is too shallow for a block RAM). A bank of whole rows of
+    ``2 ** MAX_ROW_BITS`` stays one memory. Each row starts at a multiple of its size
+    rounded up to a power of two, so its local address is the low bits of the bank's."""
+    depth = check_int(depth, "Bank depth", lo=1)
+    if depth % (1 << MAX_ROW_BITS) == 0:
+        # whole rows of the deepest kind: Yosys' multiplexer of its block RAM rows costs what
+        # the OR of separate rows would (N = 64 hierarchical: 2,083 LUT whole, 2,089 in rows)
+        return [(0, depth)]
+    rows, lo = [], 0
+    while depth - lo >= 1 << MAX_ROW_BITS:
+        rows.append((lo, 1 << MAX_ROW_BITS))
+        lo += 1 << MAX_ROW_BITS
+    for b in range(MAX_ROW_BITS - 1, MIN_ROW_BITS - 1, -1):
+        if depth - lo >= 1 << b:
+            rows.append((lo, 1 << b))
+            lo += 1 << b
+    if lo < depth:
+        if rows and rows[-1][1] < 1 << MAX_ROW_BITS:
+            start, _ = rows.pop()
+            rows.append((start, depth - start))
+        else:
+            rows.append((lo, depth - lo))
+    return rows
 
 
 def paper_memory_bits(dof: int) -> int:
@@ -63,11 +100,6 @@ def _check_depths(depths):
     if not depths:
         raise ValueError("Bank depths must name at least one bank, not ()")
     return depths
-
-
-def _any(bits):
-    bits = list(bits)
-    return Cat(*bits).any() if bits else Value.cast(0)
 
 
 class BankedMemory(wiring.Component):
@@ -148,41 +180,60 @@ class BankedMemory(wiring.Component):
         wrote = Signal()
         m.d.comb += wrote.eq(self.w_en.any() | self.clear)
 
-        # -- writes: every bank appends at its own fill pointer
-        datas = []
+        # -- writes: every bank appends at its own fill pointer (a counter as wide as its bank
+        # needs; ``fill`` is the same value at the common width). A bank deeper than a block
+        # RAM row is built of rows (:func:`bank_rows`, each one or more block RAMs side by
+        # side): the row of an address is selected like a bank, so the read OR below covers
+        # the rows too, instead of a multiplexer of the rows' data before the OR.
+        rows = []  # per bank: [(read port, row's first local address, row depth)]
+        fills = []
         for p, d in enumerate(self._depths):
-            mem = Memory(shape=width, depth=d, init=[])
-            m.submodules[f"bank{p}"] = mem
-            wr = mem.write_port()
-            rd = mem.read_port()
-            fill = self.fill[p]
-            lb = bits_for(d)
-            m.d.comb += [
-                wr.en.eq(self.w_en[p] & ~self.full[p]),
-                wr.addr.eq(fill[:lb]),
-                wr.data.eq(Value.cast(self.w_data[p])),
-            ]
+            fill = Signal(bits_for(d + 1), name=f"fill{p}")
+            m.d.comb += self.fill[p].eq(fill)
+            en = Signal(name=f"w_en{p}")
+            m.d.comb += en.eq(self.w_en[p] & ~self.full[p])
+            layout = bank_rows(d)
+            these = []
+            for k, (lo, rd_) in enumerate(layout):
+                mem = Memory(shape=width, depth=rd_, init=[])
+                m.submodules[f"bank{p}" if len(layout) == 1 else f"bank{p}_row{k}"] = mem
+                wr = mem.write_port()
+                rd = mem.read_port(domain="comb")
+                lb = bits_for(rd_)
+                if len(layout) == 1:
+                    row_en = en
+                else:
+                    row_en = en & (fill[lb:] == lo >> lb)
+                m.d.comb += [
+                    wr.en.eq(row_en),
+                    wr.addr.eq(fill[:lb]),
+                    wr.data.eq(Value.cast(self.w_data[p])),
+                ]
+                these.append((rd, lo, rd_))
             # full is a register (fill == d next cycle), so it starts no long path
             with m.If(self.clear):
                 m.d.sync += [fill.eq(0), self.full[p].eq(0)]
-            with m.Elif(wr.en):
+            with m.Elif(en):
                 m.d.sync += [fill.eq(fill + 1), self.full[p].eq(fill == d - 1)]
-            datas.append((rd, lb))
+            rows.append(these)
+            fills.append(fill)
 
-        # -- the walker: base[q] = records in banks below q, one bank per cycle
+        # -- the walker: base[q] = records in banks below q, one bank per cycle (each base as
+        # wide as the records below its bank can be)
         if ports == 1:
             bases = [None]
             m.d.sync += self.settled.eq(~wrote)
         else:
-            bases = [None] + [Signal(ab, name=f"base{q}") for q in range(1, ports)]
+            below = [min(sum(self._depths[:q]), self._depth) for q in range(ports)]
+            bases = [None] + [Signal(range(below[q] + 1), name=f"base{q}") for q in range(1, ports)]
             q = Signal(range(ports))
-            acc = Signal(ab + 1)
+            acc = Signal(range(sum(self._depths) + 1))
             dirty = Signal()
-            fill_q = Signal(self._fill_bits)
+            fill_q = Signal(max(len(f) for f in fills))
             with m.Switch(q):
                 for k in range(ports):
                     with m.Case(k):
-                        m.d.comb += fill_q.eq(self.fill[k])
+                        m.d.comb += fill_q.eq(fills[k])
                         if k + 1 < ports:
                             m.d.sync += bases[k + 1].eq(acc + fill_q)
             with m.If(q == ports - 1):
@@ -195,29 +246,42 @@ class BankedMemory(wiring.Component):
         # -- reads: the last bank with base <= address, at address - base (one subtractor per
         # bank: its borrow says base > address, its difference is the bank's read address)
         ge = [Signal(name=f"ge{q}") for q in range(ports)] + [Value.cast(0)]
-        for q, (rd, lb) in enumerate(datas):
+        outs = []
+        for q in range(ports):
             if bases[q] is None:
                 local = self.r_addr
                 m.d.comb += ge[q].eq(1)
             else:
                 local = Signal(ab + 1, name=f"local{q}")
                 m.d.comb += [local.eq(self.r_addr - bases[q]), ge[q].eq(~local[ab])]
-            d = self._depths[q]
-            if d < 1 << lb:
-                # an address past the bank (the last bank's for any address at or above
-                # COUNT, any bank's while the view settles) reads inside it: defined data
-                m.d.comb += rd.addr.eq(Mux(local[:ab] < d, local[:lb], 0))
-            else:
-                m.d.comb += rd.addr.eq(local[:lb])
-        # ge is a thermometer code (bases grow with q): the bank is the last one set, one-hot
-        # sel, registered and encoded in binary for a mux tree (LUT6 4:1 muxes, MUXF7/F8)
-        sel_r = Signal(ports)
-        m.d.sync += sel_r.eq(Cat(*(ge[q] & ~ge[q + 1] for q in range(ports))))
-        bank = Signal(range(ports))
-        m.d.comb += bank.eq(
-            Cat(*(_any(sel_r[q] for q in range(ports) if q >> k & 1) for k in range(len(bank))))
-        )
-        m.d.comb += self.r_data.eq(Array(rd.data for rd, _ in datas)[bank])
+            # ge is a thermometer code (bases grow with q): the bank is the last one set
+            sel = ge[q] & ~ge[q + 1]
+            for k, (rd, lo, d) in enumerate(these := rows[q]):
+                lb = bits_for(d)
+                if len(these) > 1:
+                    # the row of the local address (none for an address past the bank)
+                    sel_row = sel & (local[lb:ab] == lo >> lb)
+                else:
+                    sel_row = sel
+                if d < 1 << lb:
+                    # an address past the row (the last bank's for any address at or above
+                    # COUNT, any bank's while the view settles) reads inside it: defined data
+                    m.d.comb += rd.addr.eq(Mux(local[:lb] < d, local[:lb], 0))
+                else:
+                    m.d.comb += rd.addr.eq(local[:lb])
+                # each row's data register (the block RAM's output latch: Yosys folds it into
+                # the read port) takes the row's word when it is the one selected and is reset
+                # to 0 otherwise (the RAM's output reset), so the read multiplexer is an OR
+                out = Signal(width, name=f"out{q}" if len(these) == 1 else f"out{q}_{k}")
+                with m.If(sel_row):
+                    m.d.sync += out.eq(rd.data)
+                with m.Else():
+                    m.d.sync += out.eq(0)
+                outs.append(out)
+        acc_or = outs[0]
+        for out in outs[1:]:
+            acc_or = acc_or | out
+        m.d.comb += self.r_data.eq(acc_or)
         return m
 
 
