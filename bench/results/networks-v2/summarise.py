@@ -82,18 +82,25 @@ for arch, n, m in designs:
     print(f"| {n} | {label} | {mm} | {f(net['lut'])} | {f(net['ff'])} | {net['bram36']} / {net['bram18']} | {net['logic_levels']} | {f(cores['lut'])} | {f(d['lut'])} | {'yes' if d['fits_xc7z020'] else 'no'} | {oldcol} | {f(ob.get('logic_levels'))} | {f(orr.get('lut'))} | {f(round(wall)) if wall else '-'} |")
 
 print("\n## Targets at N = 64 (issue)\n")
-print("| design | target | measured network LUT | LUT met | longest path (<= 12) | path met |")
-print("|---|---|---|---|---|---|")
+# the network block of the per-block system run (res-*), then the network alone (synth_network.py)
+# with tree v2 (net-*) and with read side v2 (read-*: the read OR and bank rows); met/not met
+# for the newest of them
+print("| design | target | measured network LUT | network alone, tree v2: LUT / path | network alone, read side v2: LUT / path | LUT met | longest path (<= 12) | path met |")
+print("|---|---|---|---|---|---|---|---|")
 for arch, name, key in (("combinatorial", "res-combinatorial-n64", "combinatorial"),
                         ("hierarchical", "res-hierarchical-n64", "hierarchical"),
                         ("hybrid (planner's M)", "res-hybrid-n64-mauto", "hybrid-auto")):
     d = load(os.path.join(HERE, name + ".json"))
+    base = name[len("res-"):]
+    alone = [(load(os.path.join(HERE, f"{kind}-{base}-r4.json")) or {}).get("network") for kind in ("net", "read")]
+    cols = [f"{f(a['lut'])} / {a['logic_levels']}" if a else "-" for a in alone]
     if not d:
-        print(f"| {arch} | <= {f(TARGET[key])} | not measured | - | - | - |")
+        print(f"| {arch} | <= {f(TARGET[key])} | not measured | {cols[0]} | {cols[1]} | - | - | - |")
         continue
-    lut, lv = d["network"]["lut"], d["network"]["logic_levels"]
+    newest = next((a for a in reversed(alone) if a), d["network"])
+    lut, lv = newest["lut"], newest["logic_levels"]
     lab = arch + (f", M = {d['m']}" if key == "hybrid-auto" else "")
-    print(f"| {lab} | <= {f(TARGET[key])} | {f(lut)} | {'met' if lut <= TARGET[key] else 'not met'} | {lv} | {'met' if lv <= 12 else 'not met'} |")
+    print(f"| {lab} | <= {f(TARGET[key])} | {f(d['network']['lut'])} | {cols[0]} | {cols[1]} | {'met' if lut <= TARGET[key] else 'not met'} | {lv} | {'met' if lv <= 12 else 'not met'} |")
 others = []
 for arch, n, m in designs:
     name = f"res-{arch}-n{n}" + (f"-m{m}" if m is not None else "")
@@ -128,8 +135,8 @@ for arch, name, m in (("combinatorial", "sim-combinatorial-n64", None), ("hierar
 nets = sorted(glob.glob(os.path.join(HERE, "net-*.json")))
 if nets:
     print("\n## Write network alone, tree v2 (phase `net`, synth_network.py)\n")
-    print("| N | design | M | tree radix | tree POLLs / FIFOs | network LUT | FF | LUT RAM | BRAM36 / BRAM18 | longest path (cells) | before tree v2: LUT / FF / path |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|")
+    print("| N | design | M | tree radix | tree POLLs / FIFOs | network LUT | FF | LUT RAM | BRAM36 / BRAM18 | longest path (cells) | before tree v2: LUT / FF / path | read side v2: LUT / FF / BRAM36 / path |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
     for path in nets:
         d = load(path)
         if not d:
@@ -142,4 +149,7 @@ if nets:
             o = (load(os.path.join(HERE, f"res-{base}.json")) or {}).get("network")
         before = f"{f(o['lut'])} / {f(o['ff'])} / {o['logic_levels']}" if o and d["radix"] == 4 else "-"
         mm = d["m"] if arch == "hybrid" else "-"
-        print(f"| {n} | {arch} | {mm} | {d['radix']} | {d['tree_polls']} / {d['tree_fifos']} | {f(r['lut'])} | {f(r['ff'])} | {f(r['lutram'])} | {r['bram36']} / {r['bram18']} | {r['logic_levels']} | {before} |")
+        # read side v2 (read-*.json: the same command after the read OR and bank rows)
+        a = (load(path.replace(os.sep + "net-", os.sep + "read-")) or {}).get("network")
+        after = f"{f(a['lut'])} / {f(a['ff'])} / {a['bram36']} / {a['logic_levels']}" if a else "not run"
+        print(f"| {n} | {arch} | {mm} | {d['radix']} | {d['tree_polls']} / {d['tree_fifos']} | {f(r['lut'])} | {f(r['ff'])} | {f(r['lutram'])} | {r['bram36']} / {r['bram18']} | {r['logic_levels']} | {before} | {after} |")
