@@ -57,6 +57,8 @@ from .splitmem import DISTRIBUTED, SplitMemory
 __all__ = ["BoxTreeUnit", "InsertPort", "QueryPort", "ConsiderPort", "ResultPort"]
 
 _FIFO_DEPTH = 8
+#: The deepest tree whose angles and list links live in LUT RAM (deeper ones: block RAM).
+LUTRAM_DEPTH = 256
 _FIFO_SLACK = 4  # boxes that can be in flight in the bound pipeline
 
 
@@ -394,16 +396,20 @@ class BoxTreeUnit(wiring.Component):
         word = self.word_layout
         ptr = data.StructLayout({"idx": unsigned(idx_bits), "valid": unsigned(1)})
         head = data.StructLayout({"ptr": ptr, "tag": unsigned(tag_bits)})
-        # Positions in block RAM, angles and links in LUT RAM: the 2-D node word's 30 position
-        # bits fit one RAMB18 (positions and angle together, 46 bits, needed a RAMB36), the
-        # heads take the core's second RAMB18. Measured on the N = 64 core (Yosys): 1 RAMB18 +
-        # 1 RAMB36 and 3,158 LUT before, 2 RAMB18 and 3,289 LUT now; heads in LUT RAM as well
-        # would be 1 RAMB18 and 3,403 LUT, and LUTs are the scarcer resource.
+        # Up to LUTRAM_DEPTH nodes: positions in block RAM, angles and links in LUT RAM. The
+        # 2-D node word's 30 position bits fit one RAMB18 (positions and angle together, 46
+        # bits, needed a RAMB36), the heads take the core's second RAMB18. Measured on the
+        # N = 64 core (Yosys): 1 RAMB18 + 1 RAMB36 and 3,158 LUT before, 2 RAMB18 and 3,289
+        # LUT with the split; heads in LUT RAM as well would be 1 RAMB18 and 3,403 LUT, and
+        # LUTs are the scarcer resource. Deeper trees keep the whole word and the links in
+        # block RAM: LUT RAM costs a LUT per bit and 64 words, so the angles and links of 1,024
+        # nodes (the N = 16 tree) would take about 430 LUT for one RAMB18 saved.
+        lutram = self._capacity <= LUTRAM_DEPTH
         m.submodules.node_mem = node_mem = SplitMemory(
-            word, self._capacity, distributed=kin.angle_fields
+            word, self._capacity, distributed=kin.angle_fields if lutram else ()
         )
         m.submodules.next_mem = next_mem = Memory(
-            shape=ptr, depth=self._capacity, init=[], attrs=DISTRIBUTED
+            shape=ptr, depth=self._capacity, init=[], attrs=DISTRIBUTED if lutram else {}
         )
         m.submodules.head_mem = head_mem = Memory(shape=head, depth=n_boxes, init=[])
         # The ports' signals are named after the variables they are assigned to.
