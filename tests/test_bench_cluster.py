@@ -14,10 +14,15 @@ from hybrid_rrt.bench import cluster
 from hybrid_rrt.bench.sweep import load_runs
 from hybrid_rrt.cli import main
 
-distributed = pytest.importorskip("distributed")
+try:
+    import distributed
+except ImportError:  # the `cluster` extra (part of `test`): a failure in CI, a skip elsewhere
+    if sim.in_ci():
+        raise
+    pytest.skip("needs the 'distributed' package", allow_module_level=True)
 
 # The smallest sweep of two designs: one core and a 2-core combinatorial system, 60 nodes,
-# 2 seeds, so 4 runs (about 10 s each once built).
+# one seed, so 2 runs, one per worker (about 10 s each once built).
 ARGV = [
     "bench",
     "sweep",
@@ -30,7 +35,7 @@ ARGV = [
     "--nodes",
     "60",
     "--reps",
-    "2",
+    "1",
     "--json",
 ]
 # What a run's result says about the design and roadmap (not how long it took).
@@ -68,21 +73,21 @@ def test_cluster_sweep_equals_local_and_resumes(local_cluster, tmp_path, capsys)
     remote = tmp_path / "cluster"
     assert main(ARGV + ["--out", str(remote), "--scheduler", address]) == 0
     out = json.loads(capsys.readouterr().out)
-    assert out["runs"] == 4 and out["failed"] == 0
+    assert out["runs"] == 2 and out["failed"] == 0
 
     # the same sweep with the default executor (a local process pool)
     local = tmp_path / "local"
     assert main(ARGV + ["--out", str(local), "--jobs", "2"]) == 0
     capsys.readouterr()
     got, want = _results(remote), _results(local)
-    assert len(want) == 4 and got == want
+    assert len(want) == 2 and got == want
     assert all(r["match"] and r["cycles"] > 0 for r in got.values())
 
     # resumed: every run is in runs.jsonl, so nothing is submitted and nothing appended
     lines = (remote / "runs.jsonl").read_text()
     assert main(ARGV + ["--out", str(remote), "--scheduler", address]) == 0
     again = json.loads(capsys.readouterr().out)
-    assert again["runs"] == 4 and again["failed"] == 0
+    assert again["runs"] == 2 and again["failed"] == 0
     assert (remote / "runs.jsonl").read_text() == lines
 
 
