@@ -144,3 +144,34 @@ def test_synthesize_system_sums_blocks_times_counts(monkeypatch):
     d = r.as_dict()
     assert d["parts"]["cores"]["count"] == 3 and d["parts"]["maps"]["count"] == 2
     assert d["total"]["bram18_equivalent"] == 14 and d["method"] == r.method
+
+
+def test_accelerator_blocks_add_the_slave_and_writable_maps(monkeypatch):
+    """An RrtAxiLite is its system's blocks (cores with the configuration an input, map
+    memories with the load port when ``map_load``) and the slave once; summed like a system."""
+    from hybrid_rrt.gateware.axi import RrtAxiLite
+
+    sc = Scenario(map="map1", kinematics="differential", n=3, seed=1, nodes=90, capacity=32)
+    acc = RrtAxiLite(sc.plan(), arch="hybrid", m=1, map_load=True)
+    blocks = synth.accelerator_blocks(acc)
+    kinds = {}
+    for _name, kind, count, _comp, _what in blocks:
+        kinds[kind] = kinds.get(kind, 0) + count
+    assert kinds == {"cores": 3, "cordic": 1, "network": 1, "maps": 2, "slave": 1}
+    maps = [comp for _, kind, _, comp, _ in blocks if kind == "maps"]
+    assert all("load" in mem.signature.members for mem in maps)
+    cores = [comp for _, kind, _, comp, _ in blocks if kind == "cores"]
+    assert all("config" in c.signature.members and "seed" not in c.signature.members for c in cores)
+    (slave,) = [comp for _, kind, _, comp, _ in blocks if kind == "slave"]
+    assert "sys" in slave.signature.members and "s_axi_awaddr" in slave.signature.members
+
+    monkeypatch.setattr(
+        synth,
+        "synthesize_verilog",
+        lambda text, top, **kw: synth.Resources(lut=500 if top.endswith("slave") else 100, ff=1),
+    )
+    r = synth.synthesize_system(acc)
+    assert r.parts["slave"].lut == 500 and r.total.lut == 500 + 100 * (3 + 1 + 1 + 2)
+    assert "configuration an input" in r.method and "AXI4-Lite slave" in r.method
+    with pytest.raises(TypeError, match=r"^System must be an RrtSystem or an RrtAxiLite, not 1$"):
+        synth.synthesize_system(1)

@@ -1,6 +1,7 @@
 """A wheel install does what an editable one does: the wheel holds every package and data file
 of the checkout (``boards/`` as :mod:`hybrid_rrt.boards`), and installed from it into a fresh
-venv, outside the checkout, the README's main job writes the same tree as the editable install.
+venv, outside the checkout, the README's main job writes the committed hdl/zedboard tree (which
+tests/test_hdl_regen.py shows is the editable install's build).
 
 The wheel is built without build isolation (no network: the running environment's setuptools,
 from the ``test`` extra) and installed with ``--no-deps --no-index``; the venv sees the running
@@ -24,7 +25,7 @@ import pytest
 
 from conftest import REPO
 from hybrid_rrt import __version__, sim
-from hybrid_rrt.cli import main
+from test_hdl_regen import compare_with_hdl
 
 pytestmark = pytest.mark.slow
 
@@ -153,9 +154,7 @@ def test_wheel_holds_every_package_and_data_file(wheel):
     assert not shipped - want, f"in the wheel but not in the checkout: {sorted(shipped - want)}"
 
 
-def test_main_job_from_the_wheel_writes_what_the_editable_install_writes(
-    installed, tmp_path, capsys
-):
+def test_main_job_from_the_wheel_writes_the_committed_tree(installed, tmp_path):
     python, bindir, env = installed
     where = _run(
         [
@@ -177,29 +176,20 @@ def test_main_job_from_the_wheel_writes_what_the_editable_install_writes(
     # The README's main job, by the console script the wheel installed, outside the checkout.
     cli = shutil.which("hybrid-rrt", path=str(bindir))
     assert cli is not None and Path(cli).resolve().is_relative_to(venv_root)
-    # (in the background: the editable install builds the same tree meanwhile, on the other core)
-    wheel_job = subprocess.Popen(
+    # Another process, working directory and hash seed than tests/test_hdl_regen.py's build:
+    # the same bytes as hdl/zedboard, which that test shows is the editable install's build.
+    job = subprocess.run(
         [cli, "build", "zedboard", "--out", "build/zedboard"],
         cwd=tmp_path,
-        env=env,
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
+        env=dict(env, PYTHONHASHSEED="12345"),
+        capture_output=True,
         text=True,
+        timeout=600,
     )
-    from_checkout = tmp_path / "editable"
-    try:
-        assert main(["build", "zedboard", "--out", str(from_checkout)]) == 0
-    finally:
-        stdout, stderr = wheel_job.communicate(timeout=600)
-    capsys.readouterr()
-    assert wheel_job.returncode == 0, f"{stdout}\n{stderr}"
-    assert "build it with build/zedboard/build.sh" in stdout
-    from_wheel = tmp_path / "build" / "zedboard"
-    names = sorted(p.name for p in from_checkout.iterdir())
-    assert sorted(p.name for p in from_wheel.iterdir()) == names
-    for name in names:
-        assert (from_wheel / name).read_bytes() == (from_checkout / name).read_bytes(), name
-    assert os.access(from_wheel / "build.sh", os.X_OK)
+    assert job.returncode == 0, f"{job.stdout}\n{job.stderr}"
+    assert "build it with build/zedboard/build.sh" in job.stdout
+    compare_with_hdl(tmp_path / "build" / "zedboard")
+    assert os.access(tmp_path / "build" / "zedboard" / "build.sh", os.X_OK)
 
 
 def test_library_from_the_wheel(installed, tmp_path):

@@ -2,6 +2,7 @@
 pins against boards/zedboard.py (hybrid_rrt.boards), the block design Tcl, the C header, the
 CLI, and the top level simulated with a stand-in for the Vivado block design."""
 
+import hashlib
 import json
 import os
 import re
@@ -16,7 +17,7 @@ from hybrid_rrt.boards.zedboard import ZedBoardPlatform
 from hybrid_rrt.cli import main
 from hybrid_rrt.gateware.axi import CONTROL_BITS, ID_VALUE, REGISTERS, STATUS_BITS
 from hybrid_rrt.scenario import Scenario
-from hybrid_rrt.zedboard import TREE_FILES, ZedboardDesign, build_files
+from hybrid_rrt.zedboard import RESOURCES_FILE, TREE_FILES, ZedboardDesign, build_files
 from hybrid_rrt.zedboard.platform import ps_platform
 from hybrid_rrt.zedboard.top import LEDS, ZedboardTop
 
@@ -187,6 +188,70 @@ def test_cli_build(tmp_path, capsys):
     assert (out / "rrt_axi.v").read_text() == build_files(design)["rrt_axi.v"]
 
 
+def test_cli_build_with_resources(tmp_path, capsys, monkeypatch):
+    """--resources: the accelerator's blocks (the system's and the AXI slave) synthesised,
+    here with each Yosys run replaced by figures made from the block's name, and the report
+    written to resources.json with the SHA-256 of the tree's rrt_axi.v."""
+    from hybrid_rrt import synth
+
+    seen = []
+
+    def fake(text, top, **kw):
+        assert f"module {top}(" in text
+        seen.append(top)
+        lut = {"slave": 700, "network": 300, "map": 0}.get(top.removeprefix("rrt_block_"), 2000)
+        return synth.Resources(lut=lut, ff=lut // 2, bram18=1, logic_levels=len(top))
+
+    monkeypatch.setattr(synth, "synthesize_verilog", fake)
+    out = tmp_path / "tree"
+    assert main(["build", "zedboard", *SMALL_ARGS, "--resources", "--out", str(out)]) == 0
+    text = capsys.readouterr().out
+    assert sorted(seen) == [
+        "rrt_block_cordic2",
+        "rrt_block_core",
+        "rrt_block_map",
+        "rrt_block_network",
+        "rrt_block_slave",
+    ]
+    assert sorted(os.listdir(out)) == sorted([*(n for n, _ in TREE_FILES), RESOURCES_FILE[0]])
+    report = json.loads((out / RESOURCES_FILE[0]).read_text())
+    sha = hashlib.sha256((out / "rrt_axi.v").read_bytes()).hexdigest()
+    assert report["verilog_sha256"] == sha and report["verilog"] == "rrt_axi.v"
+    assert report["slave"] == {
+        **dict.fromkeys(report["slave"], 0),
+        "lut": 700,
+        "ff": 350,
+        "bram18": 1,
+        "bram18_equivalent": 1,
+        "logic_levels": len("rrt_block_slave"),
+        "count": 1,
+    }
+    # 2 cores x 2000 + a CORDIC 2000 + network 300 + one map memory 0 + slave 700
+    assert report["lut"] == 7000 and report["cores"]["count"] == 2
+    assert report["design"] == "hybrid N=2, M=1, differential on map1, 60 nodes"
+    assert "Yosys, per block: 7000 LUT (13.2%)" in text and "fits xc7z020: yes" in text
+    # without --resources the tree has no report
+    again = tmp_path / "again"
+    assert main(["build", "zedboard", *SMALL_ARGS, "--out", str(again)]) == 0
+    assert RESOURCES_FILE[0] not in os.listdir(again)
+
+
+@pytest.mark.slow
+def test_slave_block_keeps_the_slave():
+    """The slave block (Yosys, a 2-core accelerator): the system's ports as the block's keep
+    every configuration register (2 cores' layouts, TARGET) and the read multiplexers, so the
+    block is not optimised away; its stand-in system has no logic (no DSP, no block RAM)."""
+    from hybrid_rrt import synth
+    from hybrid_rrt.gateware.core import config_layout
+
+    acc = ZedboardDesign(scenario=SMALL, arch="hybrid", m=1).accelerator()
+    r = synth.synthesize(synth.slave_as_built(acc), "rrt_block_slave")
+    synth.mark_used(acc)
+    config_bits = config_layout(SMALL.plan().kinematics).size
+    assert r.ff >= 2 * config_bits + 16 + 64  # configurations, TARGET, the cycle counter
+    assert r.lut > 300 and r.dsp == 0 and r.bram18_equivalent == 0
+
+
 def test_cli_build_errors(tmp_path, capsys):
     out = str(tmp_path / "t")
     assert main(["build", "zedboard", "--arch", "core", "--out", out]) == 2
@@ -208,9 +273,9 @@ def test_cli_build_errors(tmp_path, capsys):
         "hybrid-rrt: error: argument --base-address: expected a 4 KiB-aligned address in "
         "M_AXI_GP0's range 0x40000000 to 0x7FFFFFFF, not '0x10000000'\n"
     )
-    assert main(["build", "zedboard", "--arch", "hybrid", "--m", "5", "--out", out]) == 2
+    assert main(["build", "zedboard", "--arch", "hybrid", "--m", "17", "--out", out]) == 2
     assert capsys.readouterr().err == (
-        "hybrid-rrt: error: --m must be between 0 and --n (4), not 5\n"
+        "hybrid-rrt: error: --m must be between 0 and --n (16), not 17\n"
     )
     assert main(["build", "pynq", "--out", out]) == 2
     assert "invalid choice: 'pynq'" in capsys.readouterr().err

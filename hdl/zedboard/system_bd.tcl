@@ -6,7 +6,7 @@
 #   axi_interconnect_0    M_AXI_GP0 (AXI3) -> M_AXI (AXI4-Lite, 32-bit), external
 #   proc_sys_reset_0      peripheral_reset (active high, synchronous to FCLK_CLK0)
 # The accelerator (rrt_axi) sits in the HDL top, zedboard_top.v, at 0x43c00000
-# (128 KiB).
+# (1024 KiB).
 
 create_bd_design "system"
 
@@ -65,11 +65,11 @@ connect_bd_net [get_bd_pins proc_sys_reset_0/peripheral_aresetn] \
 connect_bd_net [get_bd_pins proc_sys_reset_0/peripheral_reset] $prst
 connect_bd_net $irq [get_bd_pins processing_system7_0/IRQ_F2P]
 
-# The accelerator's registers: 0x20000 bytes at 0x43c00000 on M_AXI_GP0.
-if {[catch {assign_bd_address -offset 0x43c00000 -range 0x00020000 \
+# The accelerator's registers: 0x100000 bytes at 0x43c00000 on M_AXI_GP0.
+if {[catch {assign_bd_address -offset 0x43c00000 -range 0x00100000 \
         -target_address_space [get_bd_addr_spaces processing_system7_0/Data] \
         [get_bd_addr_segs M_AXI/Reg] -force}]} {
-    create_bd_addr_seg -range 0x00020000 -offset 0x43c00000 \
+    create_bd_addr_seg -range 0x00100000 -offset 0x43c00000 \
         [get_bd_addr_spaces processing_system7_0/Data] [get_bd_addr_segs M_AXI/Reg] SEG_M_AXI_Reg
 }
 

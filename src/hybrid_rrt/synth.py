@@ -47,6 +47,8 @@ __all__ = [
     "synthesize_system",
     "synthesize_verilog",
     "system_blocks",
+    "accelerator_blocks",
+    "slave_as_built",
     "is_cached",
     "XC7Z020",
     "parse_stat",
@@ -266,7 +268,7 @@ def synthesize(component, name, *, cache=True, timeout=3600, progress=None):
 SUMMED_FIELDS = ("lut", "ff", "carry4", "dsp", "bram18", "bram36", "lutram", "inv", "muxf")
 
 #: What a system's blocks are summed into: the ``kind`` of each block.
-SYSTEM_PARTS = ("cores", "cordic", "network", "maps")
+SYSTEM_PARTS = ("cores", "cordic", "network", "maps", "slave")
 
 
 def _sum(parts):
@@ -429,7 +431,7 @@ def system_blocks(system):
                 "map",
                 "maps",
                 n // 2,
-                MapMemory(plan.grid, ports=2),
+                MapMemory(plan.grid, ports=2, writable="map_load" in system.signature.members),
                 "a 2-port map memory (two cores share one)",
             )
         )
@@ -439,23 +441,90 @@ def system_blocks(system):
                 "map_1port",
                 "maps",
                 1,
-                MapMemory(plan.grid, ports=1),
+                MapMemory(plan.grid, ports=1, writable="map_load" in system.signature.members),
                 "a 1-port map memory (the odd core's)",
             )
         )
     return blocks
 
 
-def system_method(blocks):
+def slave_as_built(acc):
+    """The AXI4-Lite slave of ``acc`` (an :class:`~hybrid_rrt.gateware.axi.RrtAxiLite`)
+    without its system: the slave's own logic (configuration registers, TARGET, the run
+    control and counters, the map loader, the register and roadmap read multiplexers) with the
+    system's ports as the block's (``sys_<member>``: the system's outputs are inputs here, its
+    inputs outputs), so Yosys keeps everything the slave drives and reads."""
+    import copy
+
+    from amaranth import Module
+    from amaranth.lib import wiring
+    from amaranth.lib.wiring import Out
+
+    sysm = acc.system
+    sys_sig = wiring.Signature(dict(sysm.signature.members))
+
+    class SystemPorts(wiring.Component):
+        """Stands for the system: its ports, no logic."""
+
+        def __init__(self):
+            super().__init__(sys_sig)
+
+        def __getattr__(self, name):  # the system's parameters (comb_cores, ...)
+            if name in sys_sig.members or name.startswith("_"):
+                raise AttributeError(name)
+            return getattr(sysm, name)
+
+        def elaborate(self, platform):
+            return Module()
+
+    stand = SystemPorts()
+    slave = copy.copy(acc)
+    slave._system = stand
+    members = dict(acc.signature.members)
+    members["sys"] = Out(sys_sig.flip())
+    ports = list(acc.signature.members)
+
+    class SlaveAsBuilt(wiring.Component):
+        def __init__(self):
+            super().__init__(members)
+
+        def elaborate(self, platform):
+            m = Module()
+            m.submodules.slave = slave
+            ours = self.signature.members["sys"].signature.flatten(self.sys)
+            for (_, member, its), (_, _, mine) in zip(sys_sig.flatten(stand), ours):
+                if member.flow == wiring.In:  # the slave drives it
+                    m.d.comb += mine.eq(its)
+                else:
+                    m.d.comb += its.eq(mine)
+            for name in ports:
+                mine, its = getattr(self, name), getattr(acc, name)
+                if members[name].flow == wiring.In:
+                    m.d.comb += its.eq(mine)
+                else:
+                    m.d.comb += mine.eq(its)
+            return m
+
+    return SlaveAsBuilt()
+
+
+def system_method(blocks, *, built_in=True):
     """The ``method`` text of :func:`synthesize_system` for ``blocks`` (of
-    :func:`system_blocks`)."""
+    :func:`system_blocks` or :func:`accelerator_blocks`); ``built_in``: the cores'
+    configuration is built in but the seed (a ``seeds`` system), else it is an input (the
+    accelerator's registers drive it)."""
     said = ", ".join(f"{what} x {count}" for _, _, count, _, what in blocks)
+    config = (
+        "configuration built in but the seed"
+        if built_in
+        else "the configuration an input, driven by the slave's registers"
+    )
     return (
         f"per block, each synthesised alone (Yosys synth_xilinx -flatten) and the figures "
         f"summed (a flattened synthesis of a large system runs out of WebAssembly Yosys' "
-        f"memory): {said}. A core block has the system's connections only (configuration "
-        f"built in but the seed; the outputs the system leaves open, and their logic, "
-        f"removed). One core stands for every core with its box-grid size: the "
+        f"memory): {said}. A core block has the system's connections only ({config}; the "
+        f"outputs the system leaves open, and their logic, removed). One core stands for every "
+        f"core with its box-grid size: the "
         f"cores differ only in constants (core id, start, sampling region, goal, box-grid "
         f"origin), which Yosys folds into each core, so multiplying is an approximation, "
         f"not exact. Left out: the system's run control (a 32-bit cycle counter, a 7-bit "
@@ -464,24 +533,49 @@ def system_method(blocks):
     )
 
 
+def accelerator_blocks(acc):
+    """The blocks of an :class:`~hybrid_rrt.gateware.axi.RrtAxiLite`: its system's
+    (:func:`system_blocks`) and the slave without the system (:func:`slave_as_built`)."""
+    n = acc.plan.n
+    return [
+        *system_blocks(acc.system),
+        (
+            "slave",
+            "slave",
+            1,
+            slave_as_built(acc),
+            f"the AXI4-Lite slave without the system ({n} cores' configuration registers, "
+            f"TARGET, run control, counters, map loader, read multiplexers)",
+        ),
+    ]
+
+
 def synthesize_system(system, *, cache=True, timeout=3600, progress=None):
-    """Per-block Yosys resources of an :class:`~hybrid_rrt.gateware.system.RrtSystem` and their
-    sum (:class:`SystemResources`).
+    """Per-block Yosys resources of an :class:`~hybrid_rrt.gateware.system.RrtSystem`, or of
+    an :class:`~hybrid_rrt.gateware.axi.RrtAxiLite` (its system's blocks and the slave), and
+    their sum (:class:`SystemResources`).
 
     Blocks (:func:`system_blocks`): for each distinct box-grid size among the cores, its first
-    core as the system builds it (its configuration built in except the seed), times the
-    number of cores with that size; the write network once; one 2-port map memory per pair of
-    cores (and a 1-port one for an odd core). Each block is cached like any
-    :func:`synthesize_verilog` result, so a second run only converts to Verilog. Each block's
-    Yosys run is stopped after ``timeout`` seconds (:class:`subprocess.TimeoutExpired`).
-    ``progress``: a context-manager factory taking a message (e.g.
-    :func:`hybrid_rrt.cli.common.progress`), entered once per block."""
+    core as the system builds it (a ``seeds`` system: its configuration built in except the
+    seed; a ``config`` one: the configuration an input), times the number of cores with that
+    size; the write network once; one 2-port map memory per pair of cores (and a 1-port one
+    for an odd core); an accelerator's slave once (:func:`accelerator_blocks`). Each block is
+    cached like any :func:`synthesize_verilog` result, so a second run only converts to
+    Verilog. Each block's Yosys run is stopped after ``timeout`` seconds
+    (:class:`subprocess.TimeoutExpired`). ``progress``: a context-manager factory taking a
+    message (e.g. :func:`hybrid_rrt.cli.common.progress`), entered once per block."""
+    from .gateware.axi import RrtAxiLite
     from .gateware.system import RrtSystem
     from .verilog import emit_verilog
 
-    if not isinstance(system, RrtSystem):
-        raise TypeError(f"System must be an RrtSystem, not {system!r}")
-    blocks = system_blocks(system)
+    if isinstance(system, RrtAxiLite):
+        design, system = system, system.system
+        blocks = accelerator_blocks(design)
+    elif isinstance(system, RrtSystem):
+        design = system
+        blocks = system_blocks(system)
+    else:
+        raise TypeError(f"System must be an RrtSystem or an RrtAxiLite, not {system!r}")
     results = {}
     for i, (name, kind, count, comp, what) in enumerate(blocks, 1):
         top = f"rrt_block_{name}"
@@ -500,12 +594,12 @@ def synthesize_system(system, *, cache=True, timeout=3600, progress=None):
         if any(k == kind for k, *_ in results.values())
     }
     total = _sum([(r, 1) for r in parts.values()])
-    mark_used(system)
+    mark_used(design)
     return SystemResources(
         blocks=results,
         parts=parts,
         total=total,
-        method=system_method(blocks),
+        method=system_method(blocks, built_in="seeds" in system.signature.members),
         comb_cores=system.comb_cores,
     )
 

@@ -62,18 +62,14 @@ def _figures(r):
     return {k: d[k] for k in _FIGURES}
 
 
-def run(args):
-    sc, m, comb, comp, name, plan = design_from_args(args)
-    system = None
-    if args.arch == "core":
-        r = synthesize(comp, name, progress=progress)
-    else:
-        system = synthesize_system(comp, progress=progress)
-        r = system.total
+def report(arch, n, m, plan, r, system=None):
+    """The JSON object of ``hybrid-rrt resources`` (also the Zedboard tree's resources.json):
+    the totals ``r`` at the top level and, for a system (``system``: its
+    :class:`~hybrid_rrt.synth.SystemResources`), each part, each block and the method."""
     util = r.utilisation()
     out = {
-        "arch": args.arch,
-        "n": args.n,
+        "arch": arch,
+        "n": n,
         "m": m,
         "map": plan.grid.name,
         "kinematics": plan.kinematics.name,
@@ -93,6 +89,19 @@ def run(args):
         }
         out["method"] = system.method
         out["combinatorial_cores"] = d["comb_cores"]
+    return out
+
+
+def run(args):
+    sc, m, comb, comp, name, plan = design_from_args(args)
+    system = None
+    if args.arch == "core":
+        r = synthesize(comp, name, progress=progress)
+    else:
+        system = synthesize_system(comp, progress=progress)
+        r = system.total
+    util = r.utilisation()
+    out = report(args.arch, args.n, m, plan, r, system)
     if args.json:
         print_json(out)
         return 0

@@ -79,7 +79,7 @@ from __future__ import annotations
 from collections.abc import Iterable
 from typing import TYPE_CHECKING, cast
 
-from amaranth import Cat, Const, Module, Mux, ResetInserter, Signal, Value
+from amaranth import Array, Cat, Const, Module, Mux, ResetInserter, Signal, Value
 from amaranth.lib import wiring
 from amaranth.lib.wiring import In, Out
 
@@ -382,10 +382,33 @@ class RrtAxiLite(wiring.Component):
             m.d.sync += bvalid.eq(0)
         mask = Cat(*(w_strb[i].replicate(8) for i in range(4)))
 
-        def merged(field_value, width, signed):
-            cur = Signal(32)
-            m.d.comb += cur.eq(field_value.as_signed() if signed else field_value)
-            return ((cur & ~mask) | (w_data & mask))[:width]
+        def write_lanes(reg):
+            """Write the register ``reg`` (at most 32 bits, at bit 0 of its word) from the
+            bus, one byte lane per WSTRB bit: each lane's flip-flops take WDATA under their own
+            clock enable, so a register costs no multiplexer of its own."""
+            for lane in range(0, len(reg), 8):
+                with m.If(w_strb[lane // 8]):
+                    m.d.sync += reg[lane : lane + 8].eq(w_data[lane : lane + 8])
+
+        fields = regs.config_fields
+        stride_words = regs.cfg_stride // 4
+        cfg_word_bits = (stride_words - 1).bit_length()
+
+        def cfg_decode(word_address):
+            """(hit, core, word) of a word address in the configuration window: the core and
+            the field's word come from address bits (CFG_STRIDE is a power of 2), so the
+            registers are decoded by core and by word, not by one comparator each."""
+            hit = Signal()
+            rel = Signal(len(word_address))
+            m.d.comb += [
+                rel.eq(word_address - (CFG_BASE >> 2)),
+                hit.eq(
+                    (word_address >= (CFG_BASE >> 2))
+                    & (rel < plan.n * stride_words)
+                    & (rel[:cfg_word_bits] < len(fields))
+                ),
+            ]
+            return hit, rel[cfg_word_bits:], rel[:cfg_word_bits]
 
         # -- map loader: one word's 32 cells, one per cycle, into every map copy -----------
         map_start = Signal()  # a map word write taken this cycle
@@ -427,6 +450,7 @@ class RrtAxiLite(wiring.Component):
         else:
             in_map = Const(0)
 
+        wr_cfg = cfg_decode(aw_addr[2 : a - 1])
         do_write = Signal()
         m.d.comb += do_write.eq(aw_full & w_full & ~bvalid & ~loading)
         with m.If(do_write):
@@ -443,6 +467,17 @@ class RrtAxiLite(wiring.Component):
                     m.d.comb += wr_refused.eq(1)
                 with m.Else():
                     m.d.comb += map_start.eq(1)
+            with m.Elif(wr_cfg[0]):  # a core's configuration
+                with m.If(locked):
+                    m.d.comb += wr_refused.eq(1)
+                with m.Else():
+                    for k, cfg in enumerate(cfgs):
+                        raw = Value.cast(cfg)
+                        with m.If(wr_cfg[1] == k):
+                            with m.Switch(wr_cfg[2]):
+                                for f in fields:
+                                    with m.Case(f["word"]):
+                                        write_lanes(raw[f["offset"] : f["offset"] + f["width"]])
             with m.Else():
                 with m.Switch(aw_addr[2 : a - 1]):
                     with m.Case(REGISTERS["CONTROL"] >> 2):
@@ -464,21 +499,13 @@ class RrtAxiLite(wiring.Component):
                         with m.If(locked):
                             m.d.comb += wr_refused.eq(1)
                         with m.Else():
-                            m.d.sync += target.eq(merged(target, 16, False))
-                    for k, cfg in enumerate(cfgs):
-                        raw = Value.cast(cfg)
-                        for f in regs.config_fields:
-                            with m.Case(regs.config_address(k, f["name"]) >> 2):
-                                with m.If(locked):
-                                    m.d.comb += wr_refused.eq(1)
-                                with m.Else():
-                                    sl = raw[f["offset"] : f["offset"] + f["width"]]
-                                    m.d.sync += sl.eq(merged(sl, f["width"], f["signed"]))
+                            write_lanes(target)
                     with m.Default():  # read-only or unmapped
                         m.d.comb += wr_bus_err.eq(1)
 
         # -- read channel ------------------------------------------------------------------
         rd_addr = Signal(a)
+        rd_cfg = cfg_decode(rd_addr[2 : a - 1])
         rvalid = self.s_axi_rvalid
         sh = regs.rm_stride.bit_length() - 1  # record index starts at bit sh
         rb = len(sysm.r_addr)
@@ -508,6 +535,13 @@ class RrtAxiLite(wiring.Component):
                                     m.d.comb += rdata.eq(v.as_signed() if f["signed"] else v)
                             with m.Default():
                                 m.d.comb += rd_err.eq(1)
+                with m.Elif(rd_cfg[0]):  # a core's configuration: its fields, then the word
+                    core_cfg = Array(Value.cast(c) for c in cfgs)[rd_cfg[1]]
+                    with m.Switch(rd_cfg[2]):
+                        for f in fields:
+                            with m.Case(f["word"]):
+                                v = core_cfg[f["offset"] : f["offset"] + f["width"]]
+                                m.d.comb += rdata.eq(v.as_signed() if f["signed"] else v)
                 with m.Else():
                     with m.Switch(rd_addr[2 : a - 1]):
                         for off, value in ro_words.items():
@@ -526,12 +560,6 @@ class RrtAxiLite(wiring.Component):
                             m.d.sync += cycles_hi.eq(cycles[32:])
                         with m.Case(REGISTERS["CYCLES_HI"] >> 2):
                             m.d.comb += rdata.eq(cycles_hi)
-                        for k, cfg in enumerate(cfgs):
-                            raw = Value.cast(cfg)
-                            for f in regs.config_fields:
-                                with m.Case(regs.config_address(k, f["name"]) >> 2):
-                                    v = raw[f["offset"] : f["offset"] + f["width"]]
-                                    m.d.comb += rdata.eq(v.as_signed() if f["signed"] else v)
                         with m.Default():
                             m.d.comb += rd_err.eq(1)
                 m.d.comb += rd_bus_err.eq(rd_err)

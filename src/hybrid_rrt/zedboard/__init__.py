@@ -20,7 +20,9 @@ The repository's ``hdl/zedboard/`` is this tree for :func:`default_design`.
 
 from .tree import (
     DEFAULT_BASE_ADDRESS,
+    DEFAULT_M,
     DEFAULT_SCENARIO,
+    RESOURCES_FILE,
     TREE_FILES,
     VivadoMissing,
     ZedboardDesign,
@@ -28,6 +30,7 @@ from .tree import (
     check_vivado,
     default_design,
     run_vivado,
+    write_files,
     write_tree,
 )
 
@@ -36,10 +39,13 @@ __all__ = [
     "default_design",
     "build_files",
     "write_tree",
+    "write_files",
     "check_vivado",
     "run_vivado",
     "VivadoMissing",
     "DEFAULT_BASE_ADDRESS",
+    "DEFAULT_M",
     "DEFAULT_SCENARIO",
     "TREE_FILES",
+    "RESOURCES_FILE",
 ]

@@ -28,12 +28,18 @@ __all__ = [
     "DEFAULT_BASE_ADDRESS",
     "DEFAULT_SCENARIO",
     "TREE_FILES",
+    "RESOURCES_FILE",
+    "write_files",
 ]
 
 #: Where Vivado's address editor puts the first PL peripheral on M_AXI_GP0.
 DEFAULT_BASE_ADDRESS = 0x43C0_0000
-#: The README's main job: 4 cores on Map 1, differential drive, 1000 nodes, seed 1.
-DEFAULT_SCENARIO = Scenario(map="map1", kinematics="differential", n=4, seed=1, nodes=1000)
+#: The README's main job: 16 cores on Map 1, differential drive, 10,000 nodes, seed 1. With
+#: the planner's M (16) and the AXI4-Lite slave it is the largest of the paper's systems
+#: (N = 4, 16, 32, 64) that fits the xc7z020 by Yosys' count: hdl/zedboard/resources.json.
+DEFAULT_SCENARIO = Scenario(map="map1", kinematics="differential", n=16, seed=1, nodes=10000)
+#: The default design's M: the planner's, under its default power budget.
+DEFAULT_M = "auto"
 
 #: The tree's files, in order, and what each is.
 TREE_FILES = (
@@ -66,6 +72,15 @@ TREE_FILES = (
         f"{ACCELERATOR_NAME}.json",
         "manifest: parameters, ports, layouts, register map, built-in configuration",
     ),
+)
+
+
+#: Written only by ``hybrid-rrt build zedboard --resources`` (Yosys, minutes), so not one of
+#: :func:`build_files`; ``verilog_sha256`` in it says which rrt_axi.v it measured.
+RESOURCES_FILE = (
+    "resources.json",
+    "Yosys synth_xilinx figures of the accelerator per block (cores, CORDICs, write network, "
+    "map memories, AXI slave) and whether it fits; only with --resources",
 )
 
 
@@ -144,9 +159,14 @@ class ZedboardDesign:
 
 def default_design():
     """The default ZedBoard design (``hybrid-rrt build zedboard`` with no options): the
-    README's main job, 4 cores on Map 1 (differential drive, 1000 nodes, seed 1), hybrid with
-    M = 1."""
-    return ZedboardDesign()
+    README's main job, 16 cores on Map 1 (differential drive, 10,000 nodes, seed 1), hybrid
+    at the planner's M under its default power budget, the cores the BFS-area tagging picks
+    combinatorial."""
+    from ..planning import DEFAULT_POWER_BUDGET, combinatorial_cores, resolve_m
+
+    sc = DEFAULT_SCENARIO
+    m = resolve_m(sc.n, DEFAULT_M, DEFAULT_POWER_BUDGET)
+    return ZedboardDesign(scenario=sc, m=m, comb_cores=combinatorial_cores(sc.plan(), m))
 
 
 def build_files(design):
@@ -198,7 +218,7 @@ def build_files(design):
     manifest["design"] = design.arch
     manifest["top"] = TOP_NAME
     manifest["accelerator"] = ACCELERATOR_NAME
-    files["README.md"] = readme(design, acc, TREE_FILES)
+    files["README.md"] = readme(design, acc, (*TREE_FILES, RESOURCES_FILE))
     files[f"{ACCELERATOR_NAME}.v"] = accel_v
     files[f"{TOP_NAME}.v"] = bplan.files[f"{TOP_NAME}.v"]
     files[f"{TOP_NAME}.xdc"] = bplan.files[f"{TOP_NAME}.xdc"]
@@ -216,7 +236,12 @@ def build_files(design):
 
 def write_tree(design, out):
     """Write the build tree of ``design`` into folder ``out``; returns the paths written."""
-    files = build_files(design)
+    return write_files(build_files(design), out)
+
+
+def write_files(files, out):
+    """Write ``{file name: text}`` (:func:`build_files`, perhaps with :data:`RESOURCES_FILE`)
+    into folder ``out``, build.sh executable; returns the paths written."""
     os.makedirs(out, exist_ok=True)
     paths = []
     for name, text in files.items():
