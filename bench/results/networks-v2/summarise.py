@@ -153,3 +153,51 @@ if nets:
         a = (load(path.replace(os.sep + "net-", os.sep + "read-")) or {}).get("network")
         after = f"{f(a['lut'])} / {f(a['ff'])} / {a['bram36']} / {a['logic_levels']}" if a else "not run"
         print(f"| {n} | {arch} | {mm} | {d['radix']} | {d['tree_polls']} / {d['tree_fifos']} | {f(r['lut'])} | {f(r['ff'])} | {f(r['lutram'])} | {r['bram36']} / {r['bram18']} | {r['logic_levels']} | {before} | {after} |")
+
+# the write network alone on the current design (read side v2: read-*.json, run_read.sh), every
+# N and M of the issue; cache_hits.txt lists the runs served from hybrid-rrt's synthesis cache
+# (no Yosys run: their seconds are the Verilog emission and the look-up)
+try:
+    hits = set(open(os.path.join(HERE, "cache_hits.txt")).read().split())
+except OSError:
+    hits = set()
+print("\n## Write network alone, current design (read side v2)\n")
+print("`synth_network.py ARCH N M 4` (`run_read.sh`), radix-4 tree, map1 differential, 10,000 nodes. "
+      "\"Longest path N cells\" is Yosys' `ltp` count of cells (unit delay per cell: a CARRY4 counts "
+      "as much as a LUT) on the longest path between registers and block RAMs (`logic_levels`), not a "
+      "timing result. LUT includes LUT RAM. Yosys wall = the "
+      "`seconds` of the JSON (emitting the Verilog and synthesising it).\n")
+print("| N | design | M | tree POLLs / FIFOs | LUT | FF | LUT RAM | BRAM36 / BRAM18 | longest path N cells | Yosys wall (s) |")
+print("|---|---|---|---|---|---|---|---|---|---|")
+over = []
+for n in (4, 16, 32, 64):
+    for arch, m in (("combinatorial", None), ("hierarchical", None), ("hybrid", "auto"),
+                    ("hybrid", 2), ("hybrid", 8), ("hybrid", 32)):
+        if m not in (None, "auto") and m > n:
+            continue
+        name = f"read-{arch}-n{n}" + (f"-m{m}" if m is not None else "") + "-r4"
+        d = load(os.path.join(HERE, name + ".json"))
+        label = arch if m is None else f"hybrid M={m}"
+        if not d:
+            status = rc(name)
+            why = "not run" if status is None else ("not finished (stopped after 900 s)" if status == "124" else f"failed (rc {status})")
+            print(f"| {n} | {label} | - | | {why} | | | | | |")
+            continue
+        r = d["network"]
+        mm = d["m"] if arch == "hybrid" else "-"
+        secs = f"{d['seconds']:,}" + (" (cache hit)" if name in hits else "")
+        lv = r["logic_levels"]
+        if lv > 12:
+            over.append(f"N = {n} {label}: {lv}")
+        print(f"| {n} | {label} | {mm} | {d['tree_polls']} / {d['tree_fifos']} | {f(r['lut'])} | {f(r['ff'])} | {f(r['lutram'])} | {r['bram36']} / {r['bram18']} | {lv} | {secs} |")
+print("\nNetworks with a longest path over 12 cells: " + ("; ".join(over) if over else "none") + ".")
+
+# power of the three N = 64 networks (power_n64.py: hybrid_rrt.power.estimate_power)
+import runpy
+import contextlib
+import io
+buf = io.StringIO()
+with contextlib.redirect_stdout(buf):
+    runpy.run_path(os.path.join(HERE, "power_n64.py"), run_name="__main__")
+print("\n## Estimated power of the write networks at N = 64 (docs/power.md, `power_n64.py`)\n")
+print(buf.getvalue().rstrip())

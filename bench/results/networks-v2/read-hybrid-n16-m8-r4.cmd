@@ -1,0 +1,1 @@
+python3 bench/results/networks-v2/synth_network.py hybrid 16 8 4
