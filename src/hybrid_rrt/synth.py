@@ -329,6 +329,23 @@ class SystemResources:
 _SYSTEM_CORE_MEMBERS = ("start", "stop", "done", "nodes", "map", "cordic")
 
 
+def _pass_through(m, block, inner, names):
+    """Make members ``names`` of ``block`` (a block component wrapping ``inner``) the inner
+    component's members of the same names: inputs drive the inner ones, outputs follow them,
+    interfaces are connected."""
+    from amaranth.lib import wiring
+
+    for name in names:
+        member = block.signature.members[name]
+        mine, its = getattr(block, name), getattr(inner, name)
+        if member.is_signature:
+            wiring.connect(m, wiring.flipped(mine), its)
+        elif member.flow == wiring.In:
+            m.d.comb += its.eq(mine)
+        else:
+            m.d.comb += mine.eq(its)
+
+
 def core_as_built(system, k):
     """Core ``k`` of ``system`` alone, as the system instantiates it: only the members the
     system connects are ports; with a ``seeds`` system the configuration is built in from the
@@ -361,15 +378,7 @@ def core_as_built(system, k):
                 m.d.comb += [core.config.eq(config), core.config.seed.eq(self.seed)]
             else:
                 m.d.comb += core.config.eq(self.config)
-            for name in names:
-                member = self.signature.members[name]
-                mine, its = getattr(self, name), getattr(core, name)
-                if member.is_signature:
-                    wiring.connect(m, wiring.flipped(mine), its)
-                elif member.flow == In:
-                    m.d.comb += its.eq(mine)
-                else:
-                    m.d.comb += mine.eq(its)
+            _pass_through(m, self, core, names)
             return m
 
     return CoreAsBuilt()
@@ -425,13 +434,14 @@ def system_blocks(system):
             f"{system.depth} records)",
         )
     )
+    loadable = "map_load" in system.signature.members  # the maps have a load port
     if n // 2:
         blocks.append(
             (
                 "map",
                 "maps",
                 n // 2,
-                MapMemory(plan.grid, ports=2, writable="map_load" in system.signature.members),
+                MapMemory(plan.grid, ports=2, writable=loadable),
                 "a 2-port map memory (two cores share one)",
             )
         )
@@ -441,7 +451,7 @@ def system_blocks(system):
                 "map_1port",
                 "maps",
                 1,
-                MapMemory(plan.grid, ports=1, writable="map_load" in system.signature.members),
+                MapMemory(plan.grid, ports=1, writable=loadable),
                 "a 1-port map memory (the odd core's)",
             )
         )
@@ -452,7 +462,7 @@ def slave_as_built(acc):
     """The AXI4-Lite slave of ``acc`` (an :class:`~hybrid_rrt.gateware.axi.RrtAxiLite`)
     without its system: the slave's own logic (configuration registers, TARGET, the run
     control and counters, the map loader, the register and roadmap read multiplexers) with the
-    system's ports as the block's (``sys_<member>``: the system's outputs are inputs here, its
+    system's ports as the block's interface ``sys`` (the system's outputs are inputs here, its
     inputs outputs), so Yosys keeps everything the slave drives and reads."""
     import copy
 
@@ -497,12 +507,7 @@ def slave_as_built(acc):
                     m.d.comb += mine.eq(its)
                 else:
                     m.d.comb += its.eq(mine)
-            for name in ports:
-                mine, its = getattr(self, name), getattr(acc, name)
-                if members[name].flow == wiring.In:
-                    m.d.comb += its.eq(mine)
-                else:
-                    m.d.comb += mine.eq(its)
+            _pass_through(m, self, acc, ports)
             return m
 
     return SlaveAsBuilt()
