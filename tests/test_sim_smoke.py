@@ -69,6 +69,21 @@ def test_smoke_runs(simulator, smoke_verilog):
     assert res.output["count"] == 5
 
 
+@pytest.mark.sim
+def test_a_build_belongs_to_the_cocotb_install_that_made_it(smoke_verilog, monkeypatch, tmp_path):
+    """A model links to cocotb's libraries where they were when it was built (a Verilator
+    executable by rpath), and the build cache is shared by every environment: the same Verilog
+    under another cocotb installation must get its own build, never the other one's."""
+    import cocotb_tools.config
+
+    sim.require("icarus")
+    here = sim.build(smoke_verilog, "smoke", sim="icarus")
+    assert sim.build(smoke_verilog, "smoke", sim="icarus").directory == here.directory
+    monkeypatch.setattr(cocotb_tools.config, "libs_dir", tmp_path / "other-venv" / "cocotb" / "libs")
+    there = sim.build(smoke_verilog, "smoke", sim="icarus")
+    assert there.directory != here.directory
+
+
 def test_fix_rewrites_every_kick(smoke_verilog):
     kicks = [line for line in smoke_verilog.splitlines() if "reg \\$auto$verilog_backend" in line]
     assert kicks and all(line.rstrip().endswith("= 0;") for line in kicks)

@@ -18,7 +18,7 @@ from collections.abc import Iterable
 from dataclasses import dataclass
 from pathlib import Path
 
-from .env import SimulatorMissing, _sim_env, available, build_root, usage
+from .env import SimulatorMissing, _sim_env, _verilator_root, available, build_root, usage
 from .runner import SimulationFailed
 from .verilog import compact_inits, fix_time0
 
@@ -60,6 +60,24 @@ def _runner(sim):
             return cmds
 
     return PortsOnlyVerilator()
+
+
+def _toolchain(sim):
+    """Where the libraries a ``sim`` model binds to live, and their versions: part of the key.
+
+    A Verilator model is an executable linked (by rpath) to cocotb's ``libcocotbvpi_verilator.so``
+    in the environment that built it, and it is compiled against that Verilator's runtime; a
+    model built in one virtual environment does not load once that environment is gone. The
+    build cache is shared between environments (``~/.cache``), so a model is reused only by the
+    same cocotb and Verilator installation.
+    """
+    import cocotb
+    import cocotb_tools.config
+
+    key = [cocotb.__version__, str(Path(cocotb_tools.config.libs_dir).resolve())]
+    if sim == "verilator":
+        key.append(str(_verilator_root()))
+    return key
 
 
 def _build_args(sim, timing=False):
@@ -139,6 +157,7 @@ def build(
                 sys.version_info[:2],
                 opt,
                 "ports-public",
+                _toolchain(sim),
             ]
         ).encode()
     )
