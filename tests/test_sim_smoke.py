@@ -79,7 +79,9 @@ def test_a_build_belongs_to_the_cocotb_install_that_made_it(smoke_verilog, monke
     sim.require("icarus")
     here = sim.build(smoke_verilog, "smoke", sim="icarus")
     assert sim.build(smoke_verilog, "smoke", sim="icarus").directory == here.directory
-    monkeypatch.setattr(cocotb_tools.config, "libs_dir", tmp_path / "other-venv" / "cocotb" / "libs")
+    monkeypatch.setattr(
+        cocotb_tools.config, "libs_dir", tmp_path / "other-venv" / "cocotb" / "libs"
+    )
     there = sim.build(smoke_verilog, "smoke", sim="icarus")
     assert there.directory != here.directory
 
