@@ -26,6 +26,7 @@ from hybrid_rrt.gateware.core import config_layout, config_value
 from hybrid_rrt.model.core import NodeRecord
 from hybrid_rrt.model.kinematics import make_kinematics
 from hybrid_rrt.scenario import Scenario
+from hybrid_rrt.sim.hdl import axi_build
 
 DOCS = Path(__file__).resolve().parents[1] / "docs" / "zedboard.md"
 HEADER = Path(__file__).resolve().parents[1] / "hdl" / "zedboard" / "rrt_axi.h"
@@ -259,13 +260,12 @@ def test_axi_slave_in_both_simulators():
     and in Icarus, at the documented addresses; both must count the same cycles."""
     for simulator in sim.SIMULATORS:
         sim.require(simulator)  # in CI a missing simulator fails the test
-    plan = BUILTIN.plan()
-    dut = RrtAxiLite(plan, arch="hybrid", m=1, depth=DEPTH, target=K_BUILTIN)
-    assert dut.regs.rm_base == DOCUMENTED["rm_base"]
-    verilog = sim.emit_verilog(dut, "rrt_axi")
     cycles = {}
     for simulator in sim.SIMULATORS:
-        b = sim.build(verilog, "rrt_axi", sim=simulator)
+        b, dut = axi_build(
+            BUILTIN.plan(), sim=simulator, arch="hybrid", m=1, depth=DEPTH, target=K_BUILTIN
+        )
+        assert dut.regs.rm_base == DOCUMENTED["rm_base"]
         res = sim.run(
             b,
             "hybrid_rrt.sim.tb_axi",
@@ -294,10 +294,12 @@ def test_axi_slave_in_both_simulators():
 
 @pytest.mark.sim
 def test_axi_random_traffic_against_the_model():
-    """2,000 random accesses (hybrid_rrt.sim.tb_axi_traffic: mixed reads and writes, unmapped,
+    """Random accesses (hybrid_rrt.sim.tb_axi_traffic: mixed reads and writes, unmapped,
     misaligned, partial, refused while busy, pause generators on all five channels, a watchdog
-    on every access) in Verilator and in Icarus, every response checked against the register
-    model: no mismatch, and every kind of access present. Then, in Verilator, two wrong models
+    on every access), 2,000 in Verilator and 500 from the same seed in Icarus
+    (a quarter of the time: Icarus runs this slave at a third of Verilator's speed), every
+    response checked against the register model: no mismatch, and every kind of access
+    present. Then, in Verilator, two wrong models
     (no refusal expected; misaligned expected to be SLVERR) must each report mismatches, so the
     comparison is shown to fail when the model and the slave disagree, and a watchdog too short
     for the pauses must fail the run, so the hang check is shown to fire."""
@@ -307,9 +309,9 @@ def test_axi_random_traffic_against_the_model():
     assert AXI_BUILTIN == BUILTIN
     for simulator in sim.SIMULATORS:
         sim.require(simulator)
-    for simulator in sim.SIMULATORS:
-        out = soak_axi(transactions=2000, seed=7, sim=simulator, opt="fast-build")
-        assert out["transactions"] == 2000 and out["reads"] + out["writes"] == 2000, simulator
+    for simulator, count in (("verilator", 2000), ("icarus", 500)):
+        out = soak_axi(transactions=count, seed=7, sim=simulator, opt="fast-build")
+        assert out["transactions"] == count and out["reads"] + out["writes"] == count, simulator
         assert out["mismatches"] == 0, (simulator, out["examples"])
         assert out["ok"], simulator
         for kind in ("refused", "misaligned", "unmapped", "runs", "soft_resets", "slverr"):

@@ -13,7 +13,9 @@ from hybrid_rrt.gateware.axi import RrtAxiLite
 from hybrid_rrt.gateware.regmap import REGISTERS, RegisterMap, pack_map
 from hybrid_rrt.maps import MapError
 from hybrid_rrt.model.kinematics import make_kinematics
+from hybrid_rrt.gateware.cordic import DEFAULT_UNROLL
 from hybrid_rrt.scenario import Scenario
+from hybrid_rrt.sim.hdl import axi_build
 from hybrid_rrt.zedboard import runfile
 
 SHARED = Path(__file__).resolve().parents[2] / "shared" / "maps"
@@ -183,9 +185,8 @@ def test_two_maps_in_a_row_in_both_simulators():
     # the ROM design (the same plan, map3 built in, no map window) behind the same slave: the
     # same run, configured through the bus, takes exactly the same cycles
     plan = BUILD.plan()
-    rom = RrtAxiLite(plan, arch="hybrid", m=1, comb_cores=acc.comb_cores)
+    b, rom = axi_build(plan, sim="verilator", arch="hybrid", m=1, comb_cores=acc.comb_cores)
     words = runfile.run_words(runfile.runtime_plan(BUILD, plan.grid.shape), BUILD.nodes)
-    b = sim.build(sim.emit_verilog(rom, "rrt_axi"), "rrt_axi", sim="verilator")
     res = sim.run(
         b,
         "hybrid_rrt.sim.tb_axi_load",
@@ -208,11 +209,14 @@ def test_a_wrong_run_is_reported():
 
     sim.require("verilator")
     plan = BUILD.plan()
-    acc = RrtAxiLite(
+    b, acc = axi_build(
         tb_axi_load.blank_plan(plan),
+        sim="verilator",
+        opt="fast-build",
         arch="hybrid",
         m=1,
         comb_cores=combinatorial_cores(plan, 1),
+        unroll=DEFAULT_UNROLL,
         map_load=True,
     )
     words = runfile.run_words(runfile.runtime_plan(BUILD, plan.grid.shape), BUILD.nodes)
@@ -220,7 +224,6 @@ def test_a_wrong_run_is_reported():
     for k in range(4):  # seed is each core's word 0
         words[h + w + 15 * k] ^= 0x5EED
     words[-1] = sum(words[:-1]) & 0xFFFFFFFF
-    b = sim.build(sim.emit_verilog(acc, "rrt_axi"), "rrt_axi", sim="verilator")
     res = sim.run(
         b,
         "hybrid_rrt.sim.tb_axi_load",

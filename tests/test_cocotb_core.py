@@ -65,12 +65,13 @@ def test_core_reset_mid_run(simulator):
 
 @pytest.mark.sim
 @pytest.mark.slow
-@pytest.mark.parametrize("mp", ["map1", "map3"])
-def test_core_2000_nodes_on_a_128_grid(mp):
-    """A 2,000-node tree (times HYBRID_RRT_SCALE) on a 128 x 128 map, with backpressure, in
-    Verilator (Icarus would take minutes): every record bit for bit with the model."""
+@pytest.mark.parametrize("mp,base", [("map1", 2000), ("map3", 1000)])
+def test_core_long_tree_on_a_128_grid(mp, base):
+    """A long tree (2,000 nodes on map1, 1,000 on map3, whose clutter costs about 260 cycles
+    per node; times HYBRID_RRT_SCALE) on a 128 x 128 map, with backpressure, in Verilator
+    (Icarus would take minutes): every record bit for bit with the model."""
     sim.require("verilator")
-    nodes = 2000 * scale()
+    nodes = base * scale()
     capacity = 1 << (nodes - 1).bit_length()
     sc = Scenario(map=mp, kinematics="differential", n=1, seed=3, nodes=nodes, capacity=capacity)
     cfg = sc.plan().configs[0]
@@ -86,7 +87,7 @@ def test_core_2000_nodes_on_a_128_grid(mp):
             "mode": "records",
             "nodes": nodes,
             "ready_prob": 0.6,
-            "seed": 2000,
+            "seed": base,
         },
     )
     assert res.output["nodes"] == nodes == res.output["transfers"]

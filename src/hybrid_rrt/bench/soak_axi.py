@@ -10,19 +10,22 @@ import time
 
 from ..scenario import Scenario
 
-__all__ = ["BUILTIN", "DEPTH", "TARGET", "axi_design", "soak_axi"]
+__all__ = ["BUILTIN", "DEPTH", "TARGET", "AXI_PARAMS", "axi_design", "soak_axi"]
 
 BUILTIN = Scenario(map="map1", kinematics="differential", n=4, seed=3, nodes=100, capacity=64)
 DEPTH = 200
 TARGET = 100
 
 
+AXI_PARAMS = {"arch": "hybrid", "m": 1, "depth": DEPTH, "target": TARGET}
+
+
 def axi_design():
     """The slave under test: an :class:`~hybrid_rrt.gateware.axi.RrtAxiLite` of
-    :data:`BUILTIN`."""
+    :data:`BUILTIN` with :data:`AXI_PARAMS`."""
     from ..gateware.axi import RrtAxiLite
 
-    return RrtAxiLite(BUILTIN.plan(), arch="hybrid", m=1, depth=DEPTH, target=TARGET)
+    return RrtAxiLite(BUILTIN.plan(), **AXI_PARAMS)
 
 
 def soak_axi(
@@ -41,11 +44,10 @@ def soak_axi(
     simulator start-up included). ``tx_timeout_cycles``: the watchdog's limit per access (a
     hang fails the cocotb test: :class:`~hybrid_rrt.sim.SimulationFailed`)."""
     from .. import sim as simmod
+    from ..sim.hdl import axi_build
 
     t0 = time.perf_counter()
-    dut = axi_design()
-    verilog = simmod.emit_verilog(dut, "rrt_axi")
-    b = simmod.build(verilog, "rrt_axi", sim=sim, opt=opt)
+    b, dut = axi_build(BUILTIN.plan(), sim=sim, opt=opt, **AXI_PARAMS)
     t1 = time.perf_counter()
     res = simmod.run(
         b,

@@ -4,12 +4,23 @@ from ..gateware.cordic import DEFAULT_UNROLL
 from ..gateware.cordic_pipe import DEFAULT_CORDIC_SHARE
 from ..gateware.core import RrtCore
 from ..gateware.records import pack
-from . import build, emit_verilog
+from . import build
+from .verilog import cached_verilog
 from .verilog import free_running as _free_running
 
-__all__ = ["core_build", "network_build", "system_build", "pack", "CORE_TOP", "FREE_SUFFIX"]
+__all__ = [
+    "core_build",
+    "network_build",
+    "system_build",
+    "axi_build",
+    "pack",
+    "CORE_TOP",
+    "FREE_SUFFIX",
+    "AXI_TOP",
+]
 
 CORE_TOP = "rrt_core"
+AXI_TOP = "rrt_axi"
 FREE_SUFFIX = "_free"  # the top of a free-running build: the design's name plus this
 
 
@@ -36,8 +47,11 @@ def core_build(
     ``free_running``: the top is the :func:`~hybrid_rrt.sim.verilog.free_running` wrapper (the
     clock runs in the simulator; the ``nodes`` stream is captured to a file), for
     :mod:`~hybrid_rrt.sim.tb_core`'s ``"free"`` mode."""
-    core = RrtCore.from_config(cfg, unroll=unroll, core_bits=core_bits)
-    text = emit_verilog(core, CORE_TOP)
+    text, core = cached_verilog(
+        lambda: RrtCore.from_config(cfg, unroll=unroll, core_bits=core_bits),
+        CORE_TOP,
+        ("core", cfg, unroll, core_bits),
+    )
     b = _build(
         text, CORE_TOP, sim=sim, waves=waves, opt=opt, free_running=free_running, capture="nodes"
     )
@@ -53,9 +67,17 @@ def network_build(n, comb, *, sim, depth, fifo_depth=16, payload_bits=32):
 
     from ..gateware.system import WriteNetwork
 
-    net = WriteNetwork(unsigned(payload_bits), n, comb=comb, depth=depth, fifo_depth=fifo_depth)
     name = "write_network"
-    return build(emit_verilog(_Tapped(net, payload_bits), name), name, sim=sim), net
+    comb = tuple(comb)
+    text, tapped = cached_verilog(
+        lambda: _Tapped(
+            WriteNetwork(unsigned(payload_bits), n, comb=comb, depth=depth, fifo_depth=fifo_depth),
+            payload_bits,
+        ),
+        name,
+        ("tapped network", n, comb, depth, fifo_depth, payload_bits),
+    )
+    return build(text, name, sim=sim), tapped.net
 
 
 class _Tapped:
@@ -68,6 +90,7 @@ class _Tapped:
 
         class Tapped(wiring.Component):
             def __init__(self):
+                self.net = net
                 members = dict(net.signature.members)
                 for p in range(net.ports):
                     members[f"tap{p}_valid"] = Out(1)
@@ -120,16 +143,33 @@ def system_build(
     clock runs in the simulator), for :mod:`~hybrid_rrt.sim.tb_system_fast`."""
     from ..gateware.system import RrtSystem
 
-    system = RrtSystem(
-        plan,
-        arch=arch,
-        m=m,
-        comb_cores=comb_cores,
-        unroll=unroll,
-        depth=depth,
-        cordic_share=cordic_share,
-    )
     name = f"rrt_{arch}"
-    text = emit_verilog(system, name)
+    text, system = cached_verilog(
+        lambda: RrtSystem(
+            plan,
+            arch=arch,
+            m=m,
+            comb_cores=comb_cores,
+            unroll=unroll,
+            depth=depth,
+            cordic_share=cordic_share,
+        ),
+        name,
+        ("system", plan, arch, m, comb_cores, unroll, depth, cordic_share),
+    )
     b = _build(text, name, sim=sim, waves=waves, opt=opt, free_running=free_running)
     return b, system
+
+
+def axi_build(plan, *, sim, opt="fast-build", **params):
+    """Build an :class:`~hybrid_rrt.gateware.axi.RrtAxiLite` of ``plan`` (its keyword
+    ``params``: ``arch``, ``m``, ``depth``, ``target``, ``map_load`` ...) as module
+    :data:`AXI_TOP`; returns ``(Build, RrtAxiLite)``."""
+    from ..gateware.axi import RrtAxiLite
+
+    if "comb_cores" in params and params["comb_cores"] is not None:
+        params["comb_cores"] = tuple(params["comb_cores"])
+    text, acc = cached_verilog(
+        lambda: RrtAxiLite(plan, **params), AXI_TOP, ("axi", plan, sorted(params.items()))
+    )
+    return build(text, AXI_TOP, sim=sim, opt=opt), acc

@@ -216,9 +216,9 @@ def simulate_via_axi(
     bench, RrtAxiLite)``; the runs' maps are fitted to the build's grid
     (:func:`~hybrid_rrt.zedboard.runfile.runtime_plan`), their ``nodes`` is TARGET."""
     from .. import sim
-    from ..gateware.axi import RrtAxiLite
     from ..gateware.cordic import DEFAULT_UNROLL
     from ..zedboard.runfile import run_words
+    from .hdl import axi_build
 
     plan = build_scenario.plan()
     shape = tuple(plan.grid.shape)
@@ -228,8 +228,10 @@ def simulate_via_axi(
         m = resolve_m(plan.n, m)
         if 0 < m < plan.n:  # picked on the build's real map, as a ROM build
             comb_cores = combinatorial_cores(plan, m)
-    acc = RrtAxiLite(
+    b, acc = axi_build(
         blank_plan(plan),
+        sim=simulator,
+        opt=opt,
         arch=arch,
         m=m,
         comb_cores=comb_cores,
@@ -244,7 +246,6 @@ def simulate_via_axi(
         }
         for sc in run_scenarios
     ]
-    b = sim.build(sim.emit_verilog(acc, "rrt_axi"), "rrt_axi", sim=simulator, opt=opt)
     res = sim.run(
         b,
         "hybrid_rrt.sim.tb_axi_load",
