@@ -65,30 +65,28 @@ def test_core_reset_mid_run(simulator):
 
 @pytest.mark.sim
 @pytest.mark.slow
-@pytest.mark.parametrize("mp,base", [("map1", 2000), ("map3", 1000)])
-def test_core_long_tree_on_a_128_grid(mp, base):
-    """A long tree (2,000 nodes on map1, 1,000 on map3, whose clutter costs about 260 cycles
-    per node; times HYBRID_RRT_SCALE) on a 128 x 128 map, with backpressure, in Verilator
-    (Icarus would take minutes): every record bit for bit with the model."""
+@pytest.mark.parametrize("mp,free", [("map1", False), ("map3", True)])
+def test_core_2000_nodes_on_a_128_grid(mp, free):
+    """A 2,000-node tree (times HYBRID_RRT_SCALE) on a 128 x 128 map in Verilator (Icarus
+    would take minutes), every record bit for bit with the model: on map1 per cycle with
+    backpressure and the stream-rule monitor; on map3, whose clutter costs about 260 cycles per
+    node, free-running (the clock in the simulator, every record captured by the Verilog
+    wrapper and scored afterwards), which takes seconds instead of minutes."""
     sim.require("verilator")
-    nodes = base * scale()
+    nodes = 2000 * scale()
     capacity = 1 << (nodes - 1).bit_length()
     sc = Scenario(map=mp, kinematics="differential", n=1, seed=3, nodes=nodes, capacity=capacity)
     cfg = sc.plan().configs[0]
     assert cfg.grid.shape == (128, 128) and cfg.capacity == capacity
-    b, _ = core_build(cfg, sim="verilator", core_bits=1)
+    b, _ = core_build(cfg, sim="verilator", core_bits=1, free_running=free)
+    mode = {"mode": "free"} if free else {"mode": "records", "ready_prob": 0.6, "seed": 2000}
     res = sim.run(
         b,
         "hybrid_rrt.sim.tb_core",
-        args={
-            "scenario": sc.to_dict(),
-            "core": 0,
-            "core_bits": 1,
-            "mode": "records",
-            "nodes": nodes,
-            "ready_prob": 0.6,
-            "seed": base,
-        },
+        args={"scenario": sc.to_dict(), "core": 0, "core_bits": 1, "nodes": nodes, **mode},
     )
-    assert res.output["nodes"] == nodes == res.output["transfers"]
-    assert res.output["stalls"] > 0
+    assert res.output["nodes"] == nodes
+    stamps = res.output["stamps"]
+    assert len(stamps) == nodes and all(a < b for a, b in zip(stamps, stamps[1:]))
+    if not free:
+        assert res.output["transfers"] == nodes and res.output["stalls"] > 0

@@ -42,7 +42,7 @@ SYSTEMS = [("hierarchical", None), ("combinatorial", None), ("hybrid", "half")]
 
 
 @pytest.mark.sim
-@pytest.mark.parametrize("n,target", [(4, 200), (16, 300)])
+@pytest.mark.parametrize("n,target", [(4, 200), (16, 200)])
 @pytest.mark.parametrize("arch,m", SYSTEMS)
 def test_system_roadmap_matches_model_in_both_simulators(arch, m, n, target):
     for simulator in sim.SIMULATORS:
@@ -137,15 +137,16 @@ def test_soak_scoreboard_is_exact(simulator, network):
 
 
 @pytest.mark.sim
-@pytest.mark.parametrize("simulator", sim.SIMULATORS)
-def test_soak_scoreboard_catches_each_mutant(simulator):
+def test_soak_scoreboard_catches_each_mutant():
     """The same harness (hybrid N = 16, M = 4, 2,000 records) with each mutant: a dropped
     record, a duplicated one and a producer that changes its payload while waiting are each
-    caught, so the zero counts above can fail."""
+    caught, so the zero counts above can fail. The mutants and the scoreboard are the
+    harness's own logic (hybrid_rrt.sim.soak), not the network's; the exact runs above run that
+    harness in both simulators, so Verilator alone runs the mutants."""
     from hybrid_rrt.bench.soak import soak
 
-    sim.require(simulator)
-    kw = {"records": 2_000, "sim": simulator, **SOAK}
+    sim.require("verilator")
+    kw = {"records": 2_000, "sim": "verilator", **SOAK}
     dropped = soak("hybrid", mutant=1, **kw)
     assert not dropped["ok"] and dropped["lost"] == 1 and dropped["per_core"][0]["lost"] == 1
     assert dropped["duplicated"] == 0

@@ -34,7 +34,7 @@ def test_group_tables_are_the_reference(tmp_path):
     check(GroupTableSpec(), name="tables", mode="bmc", depth=1, cover_depth=1, workdir=tmp_path)
 
 
-@pytest.mark.parametrize("m", [4, 8, 12, 16])
+@pytest.mark.parametrize("m", [4, 8, 13])  # one group, two, three (the last partial)
 def test_arbiter_contract_is_proved(m, tmp_path):
     spec = ArbiterSpec(m=m, count_bits=16)
     check(

@@ -80,3 +80,79 @@ def test_wrapper_refuses_a_design_without_clk_or_with_its_ports():
     taken = TOP.replace("n);", "tb_cycle);").replace(" n;", " tb_cycle;")
     with pytest.raises(ValueError, match="^Module 'inner' already has a port 'tb_cycle'$"):
         free_running(taken, "inner", name="outer")
+
+
+class _Counter:
+    """A component factory that counts how often it is called (a fresh Amaranth component,
+    with a sub-component held in a list, each time)."""
+
+    def __init__(self, width):
+        self.width, self.calls = width, 0
+
+    def __call__(self):
+        from amaranth import Module, Signal
+        from amaranth.lib import wiring
+        from amaranth.lib.wiring import Out
+
+        self.calls += 1
+        width = self.width
+
+        class Inner(wiring.Component):
+            y: Out(width)
+
+            def elaborate(self, platform):
+                m = Module()
+                count = Signal(width)
+                m.d.sync += count.eq(count + 1)
+                m.d.comb += self.y.eq(count)
+                return m
+
+        class Outer(wiring.Component):
+            y: Out(width)
+
+            def __init__(self):
+                super().__init__()
+                self.parts = [Inner()]
+
+            def elaborate(self, platform):
+                m = Module()
+                m.submodules.inner = self.parts[0]
+                m.d.comb += self.y.eq(self.parts[0].y)
+                return m
+
+        return Outer()
+
+
+def test_cached_verilog_converts_a_design_once_per_key(tmp_path, monkeypatch):
+    import gc
+    import warnings
+
+    from hybrid_rrt.sim import verilog as sv
+
+    monkeypatch.setenv("HYBRID_RRT_BUILD_DIR", str(tmp_path))
+    conversions = []
+    real = sv.emit_verilog
+    monkeypatch.setattr(
+        sv, "emit_verilog", lambda top, name: conversions.append(name) or real(top, name)
+    )
+    make = _Counter(4)
+    text, comp = sv.cached_verilog(make, "counter", ("counter", 4))
+    assert "module counter" in text and "[3:0]" in text and conversions == ["counter"]
+    with warnings.catch_warnings(record=True) as seen:
+        warnings.simplefilter("always")  # also inside __del__, where Amaranth warns
+        again, comp2 = sv.cached_verilog(make, "counter", ("counter", 4))
+        del comp2
+        gc.collect()
+    unused = [w for w in seen if "never used" in str(w.message)]
+    assert unused == [], "a cache hit must not leave 'created but never used' warnings"
+    assert again == text and conversions == ["counter"] and make.calls == 2
+    assert list((tmp_path / "verilog").glob("counter-*.v")) != []
+    # another key, or another module name, is another design
+    wide, _ = sv.cached_verilog(_Counter(6), "counter", ("counter", 6))
+    assert "[5:0]" in wide and conversions == ["counter", "counter"]
+    sv.cached_verilog(make, "other", ("counter", 4))
+    assert conversions == ["counter", "counter", "other"]
+    # an edit to the package's sources (its digest) converts again
+    monkeypatch.setattr(sv, "_generator_digest", lambda: b"edited sources")
+    sv.cached_verilog(make, "counter", ("counter", 4))
+    assert conversions == ["counter", "counter", "other", "counter"]
