@@ -138,12 +138,14 @@ def test_cached_verilog_converts_a_design_once_per_key(tmp_path, monkeypatch):
     make = _Counter(4)
     text, comp = sv.cached_verilog(make, "counter", ("counter", 4))
     assert "module counter" in text and "[3:0]" in text and conversions == ["counter"]
+    gc.collect()  # what earlier tests in this process left, before the warnings are recorded
     with warnings.catch_warnings(record=True) as seen:
         warnings.simplefilter("always")  # also inside __del__, where Amaranth warns
         again, comp2 = sv.cached_verilog(make, "counter", ("counter", 4))
         del comp2
         gc.collect()
-    unused = [w for w in seen if "never used" in str(w.message)]
+    # only this file's components (Amaranth names where each was created)
+    unused = [w for w in seen if "never used" in str(w.message) and w.filename == __file__]
     assert unused == [], "a cache hit must not leave 'created but never used' warnings"
     assert again == text and conversions == ["counter"] and make.calls == 2
     assert list((tmp_path / "verilog").glob("counter-*.v")) != []
