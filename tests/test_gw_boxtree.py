@@ -182,3 +182,117 @@ def test_consider_during_a_query(late):
     if late:
         assert not all(taken)
     assert any(taken)
+
+
+@pytest.mark.parametrize(
+    "kin_name,seed", [("differential", 1), ("differential", 2), ("quadcopter", 3)]
+)
+def test_query_in_an_inserts_last_cycle(kin_name, seed):
+    """A query started in the last cycle of an insert (``q.ready`` before ``ready``), often in the
+    new node's own box: the centre box's head is read as the query starts, so the head the insert
+    writes in that cycle must be forwarded. Results and every read count equal the model's."""
+    kin = make_kinematics(kin_name)
+    ndim = kin.dims
+    extent = 1024
+    grid = BoxGrid((0,) * 2, 7, (8, 8)) if ndim == 2 else BoxGrid((0,) * 3, 8, (4, 4, 4))
+    model = BoxTree(grid, 200)
+    dut = BoxTreeUnit(kin, boxes=grid, capacity=200, coord_bits=extent.bit_length())
+    rng = stimulus_rng(seed, "query-in-insert")
+    in_link = []
+
+    async def tb(ctx):
+        await wait_for(ctx, dut.ready, timeout=grid.count + 10)
+        cost = [0, 0, 0, 0]
+        for k in range(150):
+            pos = tuple(rng.randrange(0, extent) for _ in range(ndim))
+            state = pos + tuple(rng.randrange(-25736, 25737) for _ in kin.angle_fields)
+            model.insert(pos)
+            if rng.random() < 0.6:  # near the new node: often in its box
+                s = tuple(min(extent + 100, max(-100, p + rng.randrange(-40, 41))) for p in pos)
+            else:
+                s = tuple(rng.randrange(-300, extent + 300) for _ in range(ndim))
+            i, d2, c = model.nearest(s)
+            for f, v in zip(kin.fields, state):
+                ctx.set(getattr(dut.ins.state, f), v)
+            ctx.set(dut.ins.start, 1)
+            await ctx.tick()
+            ctx.set(dut.ins.start, 0)
+            ctx.set(dut.q.sample, list(s))
+            early = bool(ctx.get(dut.q.ready)) and not ctx.get(dut.ready)
+            in_link.append(early)
+            if not ctx.get(dut.q.ready):
+                await wait_for(ctx, dut.ready)
+            ctx.set(dut.q.start, 1)
+            await ctx.tick()
+            ctx.set(dut.q.start, 0)
+            await wait_for(ctx, dut.ready)
+            assert (ctx.get(dut.r.index), ctx.get(dut.r.d2)) == (i, d2), (k, s)
+            got = ctx.get(dut.r.state)
+            assert tuple(getattr(got, f) for f in kin.fields[:ndim]) == model.position(i)
+            for n, (field, delta) in enumerate(
+                zip(
+                    ("considered", "box_reads", "node_reads", "rings"),
+                    (c.considered, c.box_reads, c.node_reads, c.rings),
+                )
+            ):
+                cost[n] += delta
+                assert ctx.get(getattr(dut, field)) == cost[n], (field, k, s)
+
+    simulate(dut, tb)
+    assert sum(in_link) > 100  # most queries did start in the insert's last cycle
+
+
+@pytest.mark.parametrize(
+    "kin_name,seed,dims,nodes,cluster",
+    [
+        ("differential", 1, (8, 8), 80, [(300, 300), (1500, 700)]),
+        ("differential", 2, (16, 8), 100, [(2000, 1000), (700, 1800), (3500, 300)]),
+        ("quadcopter", 3, (4, 4, 4), 70, [(300, 300, 300), (800, 200, 700)]),
+    ],
+)
+def test_rebuild_of_consecutive_nodes_in_one_box(kin_name, seed, dims, nodes, cluster):
+    """Clustered trees: at each rebuild many consecutive nodes fall in the same box, so the
+    pipelined rebuild must hand the head it writes for node i to node i + 1. The level, the
+    rebuild reads and queries near and far from each new node equal the model's."""
+    kin = make_kinematics(kin_name)
+    ndim = kin.dims
+    grid = BoxGrid((0,) * ndim, 8, dims)
+    extent = 256 * max(dims)
+    model = BoxTree(grid, 128)
+    dut = BoxTreeUnit(kin, boxes=grid, capacity=128, coord_bits=extent.bit_length())
+    rng = stimulus_rng(seed, "rebuild-same-box")
+    same_box_pairs = []
+
+    async def tb(ctx):
+        await wait_for(ctx, dut.ready, timeout=grid.count + 10)
+        cost = [0, 0, 0, 0]
+        for k in range(nodes):
+            centre = rng.choice(cluster)
+            pos = tuple(min(extent - 1, max(0, c + rng.randrange(-300, 300))) for c in centre)
+            state = pos + tuple(rng.randrange(-25736, 25737) for _ in kin.angle_fields)
+            before = model.rebuilds
+            model.insert(pos)
+            if model.rebuilds != before:
+                g = model.grid
+                addrs = [g.address(g.box_of(model.position(i))) for i in range(len(model))]
+                same_box_pairs.append(sum(a == b for a, b in zip(addrs, addrs[1:])))
+            await _op(ctx, dut, "ins", state=dict(zip(kin.fields, state)))
+            assert ctx.get(dut.rebuild_nodes) == model.rebuild_reads, k
+            assert ctx.get(dut.level) == model.level, k
+            near = tuple(min(extent - 1, max(0, p + rng.randrange(-200, 200))) for p in pos)
+            far = [tuple(rng.randrange(0, extent) for _ in range(ndim)) for _ in range(2)]
+            for s in [near, *far]:
+                i, d2, c = model.nearest(s)
+                await _op(ctx, dut, "q", sample=list(s))
+                assert (ctx.get(dut.r.index), ctx.get(dut.r.d2)) == (i, d2), (k, s)
+                for n, (field, delta) in enumerate(
+                    zip(
+                        ("considered", "box_reads", "node_reads", "rings"),
+                        (c.considered, c.box_reads, c.node_reads, c.rings),
+                    )
+                ):
+                    cost[n] += delta
+                    assert ctx.get(getattr(dut, field)) == cost[n], (field, k, s)
+
+    simulate(dut, tb)
+    assert len(same_box_pairs) >= 2 and sum(same_box_pairs) >= 5, same_box_pairs

@@ -16,15 +16,20 @@ Memories (``amaranth.lib.memory``):
 Operations (one at a time; ``ready`` is high between them):
 
 * **insert** a state as node ``count``: 2 cycles, then a *rebuild* when the tree reaches the
-  next level's size (3 cycles per node, as the model's ``rebuild_reads`` count). ``q.ready``
-  is high when a query may start: between operations, and in an insert's second cycle when it
-  needs no rebuild (the query then sees the new node);
+  next level's size (the model's ``rebuild_reads``: every node re-inserted in index order,
+  pipelined one node a cycle, plus 2). ``q.ready`` is high when a query may start: between
+  operations, and in an insert's second cycle when it needs no rebuild (the query then sees
+  the new node);
 * **query** a sample: the search of the model, ring by ring. Within a ring a bound pipeline
   (box iterator, gaps, one DSP48E1 squaring the largest gap, compare with the best at ring start)
   feeds the addresses of boxes not skipped through a small FIFO to the list walker, which reads
   one head or one node per cycle; a 3-stage pipeline (differences, DSP48E1 squares, sum) updates
-  the best. At the end of a ring the pipelines drain and the stop test squares the ring bound on
-  the bound pipeline's DSP. Reads equal the model's exactly (tests compare them);
+  the best. The centre box's head is read as the query starts; the iterator starts on ring 1 at
+  once and runs a ring ahead, and the ring bounds are squared on the bound pipeline's DSP as
+  the iterator starts a ring, so the stop test at a ring's end waits only for the distance
+  pipeline. Boxes of the next ring whose bound already exceeds the best are discarded while
+  the walker finishes its ring (the best only decreases). Reads equal the model's exactly
+  (tests compare them);
 * **consider** a candidate node (``c.index``, position from ``c.state``; no memory read) for
   the query's sample through the distance pipeline with the same tie rule: a core that searched
   for the next sample while the previous one was still being extended adds the node that
@@ -568,6 +573,12 @@ class BoxTreeUnit(wiring.Component):
                 s.lo_open[a].eq(s.rlo[a] > 1),
                 s.hi_open[a].eq(s.rhi[a] + 1 < s.dim_max[a]),
             ]
+            # a side that closes drops out of the stop test's bound (u_q, hi_u_q: see
+            # :meth:`_stop_test`)
+            with m.If(s.rlo[a] <= 1):
+                m.d.sync += s.u_q[a].eq(s.b_none)
+            with m.If(s.rhi[a] + 1 >= s.dim_max[a]):
+                m.d.sync += s.hi_u_q[a].eq(s.b_none)
 
     def _ring_iterator(self, m, s):
         """The box iterator: the boxes of ring r, row by row, one per cycle (``it_emit``)."""
@@ -693,7 +704,7 @@ class BoxTreeUnit(wiring.Component):
         squared gap and the ring's parity; the skip test is made when the walker takes the
         box, so the next ring can be iterated ahead)."""
         ndim, pw, ew, B, r = s.ndim, s.pw, s.ew, s.B, s.r
-        rel, it_box, it_lo, dim_max, cbox = s.rel, s.it_box, s.it_lo, s.dim_max, s.cbox
+        rel, it_box, it_lo, dim_max = s.rel, s.it_box, s.it_lo, s.dim_max
         addr_shift, bo_addr = s.addr_shift, s.bo_addr
         sq_bits = ew  # gaps and bounds are below 2**(cb+2)
         a_valid = Signal()
@@ -759,23 +770,26 @@ class BoxTreeUnit(wiring.Component):
             b_addr.eq(a_addr),
             b_par.eq(a_par),
         ]
-        # The centre box (ring 0) goes straight in at the query's start: it is never skipped.
-        direct = Signal()
-        centre_addr = cbox[0] << addr_shift[0]
-        for a in range(1, ndim):
-            centre_addr = centre_addr | (cbox[a] << addr_shift[a])
+        # The centre box (ring 0) is never skipped: its head is read as the query starts
+        # (:meth:`_start_query`), without the FIFO.
         w_entry = Signal(entry)
         r_entry = Signal(entry)
         m.d.comb += [
-            w_entry.addr.eq(Mux(direct, centre_addr, b_addr)),
-            w_entry.sq.eq(Mux(direct, 0, b_sq)),
-            w_entry.par.eq(Mux(direct, 0, b_par)),
+            w_entry.addr.eq(b_addr),
+            w_entry.sq.eq(b_sq),
+            w_entry.par.eq(b_par),
             fifo.w_data.eq(w_entry),
-            fifo.w_en.eq(b_valid | direct),
+            fifo.w_en.eq(b_valid),
             r_entry.eq(fifo.r_data),
         ]
         skip = s.ring_best_valid & (s.ring_best < r_entry.sq)
         f_mine = fifo.r_rdy & (r_entry.par == w_par)  # a box of the walker's ring waits
+        # A box of the next ring (the iterator runs ahead) at the FIFO's head: the best only
+        # decreases, so the next ring's best at its start is at most the best now, and a box
+        # whose bound already exceeds the best now is skipped in the next ring for sure. It is
+        # discarded at once (while the walker finishes its ring), not after the stop test.
+        f_next = fifo.r_rdy & (r_entry.par != w_par)
+        skip_next = s.best_valid & (s.best_d2 < r_entry.sq)
         s.add(
             a_valid=a_valid,
             a_par=a_par,
@@ -788,10 +802,11 @@ class BoxTreeUnit(wiring.Component):
             fifo=fifo,
             w_par=w_par,
             ahead=ahead,
-            direct=direct,
             r_entry=r_entry,
             skip=skip,
             f_mine=f_mine,
+            f_next=f_next,
+            skip_next=skip_next,
         )
 
     def _list_walker(self, m, s):
@@ -812,11 +827,19 @@ class BoxTreeUnit(wiring.Component):
         head_entry = Signal(s.head)
         m.d.comb += head_entry.eq(head_rd.data)
         head_ok = head_entry.ptr.valid & (head_entry.tag == s.level)
+        # A query started in an insert's last cycle reads its centre head as the insert writes
+        # it: when it is the same box, the written head (the new node) is forwarded.
+        fwd_q = Signal()
+        fwd_idx = Signal(idx_bits)
+        m.d.sync += fwd_q.eq(0)
+        w_head_ok = Mux(fwd_q, 1, head_ok)
+        w_head_idx = Mux(fwd_q, fwd_idx, head_entry.ptr.idx)
         next_ok = next_rd.data.valid
         pop = Signal()
         pop_skip = Signal()
+        pop_skip_next = Signal()  # a box of the next ring discarded early (see f_next)
         m.d.comb += [
-            s.fifo.r_en.eq(pop | pop_skip),
+            s.fifo.r_en.eq(pop | pop_skip | pop_skip_next),
             head_rd.addr.eq(s.r_entry.addr),
             head_rd.en.eq(pop),
         ]
@@ -833,7 +856,7 @@ class BoxTreeUnit(wiring.Component):
         hq_next = Signal()
         with m.If(searching):
             m.d.comb += [
-                h_arrive.eq(h_pend & head_ok),
+                h_arrive.eq(h_pend & w_head_ok),
                 d1_valid.eq(w_node),
                 list_end.eq(~w_node | ~next_ok),
                 hq_take.eq(list_end & hq_valid),
@@ -843,16 +866,17 @@ class BoxTreeUnit(wiring.Component):
                     Mux(
                         w_node & next_ok,
                         next_rd.data.idx,
-                        Mux(hq_valid, hq_idx, head_entry.ptr.idx),
+                        Mux(hq_valid, hq_idx, w_head_idx),
                     )
                 ),
                 hq_next.eq((hq_valid & ~hq_take) | (h_arrive & ~bypass)),
                 pop.eq(s.f_mine & ~s.skip & ~hq_next),
                 pop_skip.eq(s.f_mine & s.skip),
+                pop_skip_next.eq(s.f_next & s.skip_next),
             ]
             m.d.sync += [h_pend.eq(pop), w_node.eq(node_issue), hq_valid.eq(hq_next)]
             with m.If(h_arrive & ~bypass):
-                m.d.sync += hq_idx.eq(head_entry.ptr.idx)
+                m.d.sync += hq_idx.eq(w_head_idx)
         m.d.comb += [q_node_addr.eq(node_addr), q_node_en.eq(node_issue)]
         with m.If(node_issue):
             m.d.sync += walk_idx.eq(node_addr)
@@ -866,8 +890,13 @@ class BoxTreeUnit(wiring.Component):
             d1_valid=d1_valid,
             head_entry=head_entry,
             head_ok=head_ok,
+            fwd_q=fwd_q,
+            fwd_idx=fwd_idx,
+            w_head_ok=w_head_ok,
+            w_head_idx=w_head_idx,
             pop=pop,
             pop_skip=pop_skip,
+            pop_skip_next=pop_skip_next,
             node_issue=node_issue,
             q_node_addr=q_node_addr,
             q_node_en=q_node_en,
@@ -924,9 +953,15 @@ class BoxTreeUnit(wiring.Component):
     def _counters(self, m, s):
         """The boxes considered, box and node reads (instrumented builds only; the rings and
         the rebuilt nodes are counted by :meth:`_control`)."""
+        # Boxes of the next ring discarded early count when the walker starts that ring (the
+        # stop test may end the query first: then they were never considered).
+        skipped_next = Signal(range(s.n_boxes + 1))
+        s.add(skipped_next=skipped_next)
         if self._instrument:
             with m.If(s.pop | s.pop_skip):
                 m.d.sync += self.considered.eq(self.considered + 1)
+            with m.If(s.pop_skip_next):
+                m.d.sync += skipped_next.eq(skipped_next + 1)
             with m.If(s.pop):
                 m.d.sync += self.box_reads.eq(self.box_reads + 1)
             with m.If(s.node_issue):
@@ -943,7 +978,11 @@ class BoxTreeUnit(wiring.Component):
         for f in s.kin.fields:
             m.d.comb += getattr(ins_word, f).eq(getattr(self.ins.state, f))
         sel_addr = Signal.like(bo_addr)
-        rb_i = Signal(idx_bits + 1)
+        rb_i = Signal(idx_bits + 1)  # the rebuild's next node to read
+        rb_h_idx = Signal(idx_bits)  # ... whose head is read, and the one being linked
+        rb_l_idx = Signal(idx_bits)
+        rb_h_last = Signal()
+        rb_l_last = Signal()
         rb_node_en = Signal()
         ctl_head_addr = Signal.like(bo_addr)
         ctl_head_en = Signal()
@@ -973,11 +1012,15 @@ class BoxTreeUnit(wiring.Component):
                 m.d.comb += bo_in.eq(rb_pos)
 
         stored = Signal(s.ptr)  # the next pointer to store for the node being linked
-        m.d.comb += [stored.valid.eq(s.head_ok), stored.idx.eq(s.head_entry.ptr.idx)]
+        m.d.comb += [stored.valid.eq(s.w_head_ok), stored.idx.eq(s.w_head_idx)]
         s.add(
             ins_word=ins_word,
             sel_addr=sel_addr,
             rb_i=rb_i,
+            rb_h_idx=rb_h_idx,
+            rb_l_idx=rb_l_idx,
+            rb_h_last=rb_h_last,
+            rb_l_last=rb_l_last,
             rb_node_en=rb_node_en,
             ctl_head_addr=ctl_head_addr,
             ctl_head_en=ctl_head_en,
@@ -987,9 +1030,9 @@ class BoxTreeUnit(wiring.Component):
         )
 
     def _consider_during_query(self, m, s):
-        """A candidate offered during a query (``querying``: Q_START or Q_RING) is taken at
+        """A candidate offered during a query (``querying``: Q_RING) is taken at
         once and enters the distance pipeline in the first cycle no list node does."""
-        querying = Signal()  # Q_START or Q_RING
+        querying = Signal()  # Q_RING
         with m.If(querying & self.c.start):
             m.d.comb += self.c.taken.eq(1)
             m.d.sync += s.c_pending.eq(1)
@@ -1034,8 +1077,11 @@ class BoxTreeUnit(wiring.Component):
         # the grid, rel - max_lo right of it, else rel's offset bits in its box), so the stop
         # test's bound is a minimum of registers plus rB (its path was 25 cells through the two
         # subtractions).
-        u_q = [Signal(signed(pw + 1), name=f"u{a}") for a in range(ndim)]
-        hi_u_q = [Signal(signed(pw + 2), name=f"hi_u{a}") for a in range(ndim)]
+        # They hold ``none`` (above any bound) once their side of the ring is out of the grid
+        # (lo_open / hi_open low), so the bound is a minimum of registers, no mask before it.
+        none = Const((1 << (pw + 1)) - 1, signed(pw + 3))
+        u_q = [Signal(signed(pw + 3), name=f"u{a}") for a in range(ndim)]
+        hi_u_q = [Signal(signed(pw + 3), name=f"hi_u{a}") for a in range(ndim)]
         u_next, hi_u_next = [], []
         for a in range(ndim):
             q = Signal(signed(pw), name=f"bo_qu{a}")
@@ -1056,12 +1102,7 @@ class BoxTreeUnit(wiring.Component):
             hi_u_next.append(hn)
             cand.append((s.lo_open[a], u_q[a]))
             cand.append((s.hi_open[a], hi_u_q[a]))
-        none = Const((1 << (pw + 1)) - 1, signed(pw + 3))
-        vals = []
-        for ok, v in cand:
-            val = Signal(signed(pw + 3), name=f"bcand{len(vals)}")
-            m.d.comb += val.eq(Mux(ok, v, none))
-            vals.append(val)
+        vals = [v for _, v in cand]
         while len(vals) > 1:  # a tree of minima, not a chain
             nxt = []
             for i in range(0, len(vals) - 1, 2):
@@ -1082,13 +1123,16 @@ class BoxTreeUnit(wiring.Component):
         bounded_cur = Signal()
         bounded_next = Signal()
         sq_bound_pending = Signal()  # capture the bound's square next cycle
-        sq_dest = Signal()  # ... into bsq_next
+        sq_dest = Signal()  # ... into bsq_next (of the square requested with sq_sel_bound)
+        sq_dest_p = Signal()  # ... of the square captured with sq_bound_pending
         init_req = Signal()  # start the iterator on ring r
+        q_first = Signal()  # the query's first cycle in Q_RING
         s.add(
             bnd=bnd,
             any_bounded=any_bounded,
             u_q=u_q,
             hi_u_q=hi_u_q,
+            b_none=none,
             u_next=u_next,
             hi_u_next=hi_u_next,
             bsq_cur=bsq_cur,
@@ -1097,12 +1141,27 @@ class BoxTreeUnit(wiring.Component):
             bounded_next=bounded_next,
             sq_bound_pending=sq_bound_pending,
             sq_dest=sq_dest,
+            sq_dest_p=sq_dest_p,
             init_req=init_req,
+            q_first=q_first,
         )
 
-    def _start_query(self, m, s):
-        """Register the sample, its box and offsets from box_of, and go to Q_START."""
-        m.d.comb += s.bo_src.eq(0)
+    def _start_query(self, m, s, *, inserted=False):
+        """Register the sample, its box and offsets from box_of, read the centre box's head
+        (ring 0: never skipped) and go to Q_RING. ``inserted``: in an insert's last cycle,
+        which writes the head of the new node's box (forwarded when it is the centre box)."""
+        m.d.comb += [s.bo_src.eq(0), s.ctl_head_addr.eq(s.bo_addr), s.ctl_head_en.eq(1)]
+        m.d.sync += [s.h_pend.eq(1), s.q_first.eq(1)]
+        if inserted:
+            m.d.sync += [
+                s.fwd_q.eq(s.bo_addr == s.sel_addr),
+                s.fwd_idx.eq(s.count[: s.idx_bits]),
+            ]
+        if self._instrument:
+            m.d.sync += [
+                self.considered.eq(self.considered + 1),
+                self.box_reads.eq(self.box_reads + 1),
+            ]
         m.d.sync += [
             s.sample.eq(self.q.sample),
             s.r.eq(0),
@@ -1120,10 +1179,10 @@ class BoxTreeUnit(wiring.Component):
                 s.rhi[a].eq(s.bo_box[a]),
                 s.lo_open[a].eq(s.bo_box[a] > 0),
                 s.hi_open[a].eq(s.bo_box[a] < s.dim_max[a]),
-                s.u_q[a].eq(s.u_next[a]),
-                s.hi_u_q[a].eq(s.hi_u_next[a]),
+                s.u_q[a].eq(Mux(s.bo_box[a] > 0, s.u_next[a], s.b_none)),
+                s.hi_u_q[a].eq(Mux(s.bo_box[a] < s.dim_max[a], s.hi_u_next[a], s.b_none)),
             ]
-        m.next = "Q_START"
+        m.next = "Q_RING"
 
     def _control(self, m, s):
         """The control FSM: one operation at a time (clear, insert and rebuild, consider,
@@ -1182,7 +1241,7 @@ class BoxTreeUnit(wiring.Component):
 
     def _insert_states(self, m, s):
         """Link a new node into its box's list; rebuild the lists at a finer level when the
-        tree reaches the next level's size (3 cycles per node)."""
+        tree reaches the next level's size (one node a cycle, plus 2)."""
         count, level, rb_i, idx_bits = s.count, s.level, s.rb_i, s.idx_bits
         next_wr, head_wr = s.next_wr, s.head_wr
         with m.State("INS_LINK"):
@@ -1204,33 +1263,53 @@ class BoxTreeUnit(wiring.Component):
                 # head write of this cycle).
                 m.d.comb += [self.done.eq(1), self.q.ready.eq(1)]
                 with m.If(self.q.start):
-                    self._start_query(m, s)
+                    self._start_query(m, s, inserted=True)
                 with m.Else():
                     m.next = "IDLE"
-        with m.State("RB_READ"):
+        # The rebuild, pipelined one node a cycle: node i + 2's position is read (R) while node
+        # i + 1's box head is read (H) and node i is linked (L). The head node i + 1 reads is
+        # the one node i writes when they share a box: then it is forwarded (fwd_q / fwd_idx,
+        # as for a query started in an insert's last cycle). Reads past the last node are
+        # harmless; rb_h_last / rb_l_last mark the last node on its way from R to L.
+        rb_h_idx, rb_l_idx = s.rb_h_idx, s.rb_l_idx
+        rb_h_last, rb_l_last = s.rb_h_last, s.rb_l_last
+
+        def rb_read():
             m.d.comb += s.rb_node_en.eq(1)
+            m.d.sync += [rb_i.eq(rb_i + 1), rb_h_idx.eq(rb_i), rb_h_last.eq(rb_i == count - 1)]
+
+        def rb_head():
+            m.d.comb += [s.bo_src.eq(2), s.ctl_head_addr.eq(s.bo_addr), s.ctl_head_en.eq(1)]
+            m.d.sync += [s.sel_addr.eq(s.bo_addr), rb_l_idx.eq(rb_h_idx), rb_l_last.eq(rb_h_last)]
+
+        with m.State("RB_READ"):
+            rb_read()
             m.next = "RB_HEAD"
         with m.State("RB_HEAD"):
-            m.d.comb += [s.bo_src.eq(2), s.ctl_head_addr.eq(s.bo_addr), s.ctl_head_en.eq(1)]
-            m.d.sync += s.sel_addr.eq(s.bo_addr)
+            rb_read()
+            rb_head()
             m.next = "RB_LINK"
         with m.State("RB_LINK"):
             m.d.comb += [
-                next_wr.addr.eq(rb_i),
+                next_wr.addr.eq(rb_l_idx),
                 next_wr.en.eq(1),
                 next_wr.data.eq(s.stored),
                 head_wr.addr.eq(s.sel_addr),
                 head_wr.en.eq(1),
-                head_wr.data.eq(Cat(rb_i[:idx_bits], Const(1, 1), level)),
+                head_wr.data.eq(Cat(rb_l_idx, Const(1, 1), level)),
             ]
-            m.d.sync += rb_i.eq(rb_i + 1)
             if self._instrument:
                 m.d.sync += self.rebuild_nodes.eq(self.rebuild_nodes + 1)
-            with m.If(rb_i == count - 1):
+            with m.If(rb_l_last):
                 m.d.comb += self.done.eq(1)
                 m.next = "IDLE"
             with m.Else():
-                m.next = "RB_READ"
+                rb_read()
+                rb_head()
+                m.d.sync += [
+                    s.fwd_q.eq(s.bo_addr == s.sel_addr),
+                    s.fwd_idx.eq(rb_l_idx),
+                ]
 
     def _consider_states(self, m, s):
         """A consider between operations: the candidate through the distance pipeline."""
@@ -1247,17 +1326,6 @@ class BoxTreeUnit(wiring.Component):
         with m.State("Q_FETCH"):
             m.d.comb += [s.fetch.eq(1), self.done.eq(1)]
             m.next = "IDLE"
-        with m.State("Q_START"):
-            # Ring 0 is the centre box: straight into the FIFO. Its bound depends on r
-            # only: square it in stage B's free slot and keep it.
-            m.d.comb += [s.direct.eq(1), s.searching.eq(1), s.querying.eq(1)]
-            m.d.sync += [
-                s.bound.eq(s.bnd),
-                s.sq_sel_bound.eq(1),
-                s.sq_dest.eq(0),
-                s.bounded_cur.eq(s.any_bounded),
-            ]
-            m.next = "Q_RING"
         with m.State("Q_RING"):
             self._ring_step(m, s)
 
@@ -1267,25 +1335,43 @@ class BoxTreeUnit(wiring.Component):
         sq_sel_bound, sq_bound_pending, ahead = s.sq_sel_bound, s.sq_bound_pending, s.ahead
         bsq_cur, bsq_next, init_req = s.bsq_cur, s.bsq_next, s.init_req
         m.d.comb += [s.searching.eq(1), s.querying.eq(1)]
-        m.d.sync += sq_sel_bound.eq(0)
-        with m.If(sq_sel_bound):
-            m.d.sync += sq_bound_pending.eq(1)
+        # Squares may follow each other (ring 0's and ring 1's): the destination travels with
+        # the square.
+        m.d.sync += [
+            sq_sel_bound.eq(0),
+            sq_bound_pending.eq(sq_sel_bound),
+            s.sq_dest_p.eq(s.sq_dest),
+        ]
         with m.If(sq_bound_pending):
-            m.d.sync += sq_bound_pending.eq(0)
-            with m.If(s.sq_dest):
+            with m.If(s.sq_dest_p):
                 m.d.sync += bsq_next.eq(s.b_sq)
             with m.Else():
                 m.d.sync += bsq_cur.eq(s.b_sq)
+        # The stop test waits only for the square of its own ring's bound: a square of the
+        # next ring's bound still in the DSP is redirected to bsq_cur when the walker moves on.
         decide = Signal()
         m.d.comb += decide.eq(
             s.ring_done
             & ~init_req
             & ~s.c_pending
             & ~self.c.start
-            & ~sq_sel_bound
-            & ~sq_bound_pending
+            & ~(sq_sel_bound & ~s.sq_dest & s.nb_valid)
+            & ~(sq_bound_pending & ~s.sq_dest_p & s.nb_valid)
         )
-        with m.If(init_req):
+        with m.If(s.q_first):
+            # The query's first cycle (the centre head is being read): ring 0's bound, from
+            # the registers set as the query started, is squared in stage B's free slot and
+            # kept; with a ring 1 the iterator starts on it at once (it runs ahead).
+            m.d.sync += [
+                s.q_first.eq(0),
+                s.bound.eq(s.bnd),
+                sq_sel_bound.eq(1),
+                s.sq_dest.eq(0),
+                s.bounded_cur.eq(s.any_bounded),
+            ]
+            with m.If(s.any_bounded):
+                self._next_ring(m, s)
+        with m.Elif(init_req):
             # The iterator starts ring r (the walker's next one when it runs ahead); the
             # iterator's first box reaches stage B two cycles later.
             m.d.comb += s.it_init.eq(1)
@@ -1301,10 +1387,11 @@ class BoxTreeUnit(wiring.Component):
                 m.d.sync += s.bounded_cur.eq(s.any_bounded)
         with m.Elif(decide):
             if self._instrument:
-                m.d.sync += self.rings.eq(self.rings + 1)
+                m.d.sync += [self.rings.eq(self.rings + 1), s.skipped_next.eq(0)]
             with m.If(~s.bounded_cur | (s.nb_valid & (s.nb_d2 < bsq_cur))):
                 m.d.comb += s.flush.eq(1)
-                m.d.sync += s.it_run.eq(0)
+                # a square of the next ring's bound may be in flight: drop it
+                m.d.sync += [s.it_run.eq(0), sq_bound_pending.eq(0)]
                 m.next = "Q_FETCH"
             with m.Else():
                 m.d.sync += [
@@ -1312,8 +1399,21 @@ class BoxTreeUnit(wiring.Component):
                     s.ring_best.eq(s.nb_d2),
                     s.ring_best_valid.eq(s.nb_valid),
                 ]
+                if self._instrument:
+                    m.d.sync += self.considered.eq(
+                        self.considered + s.skipped_next + s.pop_skip_next
+                    )
+                with m.If(sq_sel_bound & ~s.sq_dest):
+                    # this ring's square, not needed (no best yet): drop it
+                    m.d.sync += sq_bound_pending.eq(0)
                 with m.If(ahead):
-                    m.d.sync += [bsq_cur.eq(bsq_next), s.bounded_cur.eq(s.bounded_next)]
+                    m.d.sync += s.bounded_cur.eq(s.bounded_next)
+                    with m.If(sq_bound_pending & s.sq_dest_p):  # the next ring's square lands
+                        m.d.sync += bsq_cur.eq(s.b_sq)
+                    with m.Else():
+                        m.d.sync += bsq_cur.eq(bsq_next)
+                    with m.If(sq_sel_bound & s.sq_dest):  # ... or next cycle: into bsq_cur
+                        m.d.sync += s.sq_dest_p.eq(0)
                 with m.Else():
                     self._next_ring(m, s)
         with m.Elif(~s.it_run & ~ahead & s.bounded_cur):
