@@ -142,12 +142,14 @@ class Extender(wiring.Component):
         got = resp.valid  # the response to the request in flight
 
         # Registers between CORDIC operations.
-        psi = Signal(signed(ANGLE.width))  # azimuth (3-D) / new heading
+        psi = Signal(signed(ANGLE.width))  # azimuth (fixed-wing: minus the heading) / new heading
         dth = Signal(signed(ANGLE.width))  # heading to the sample minus the heading (2-D)
         gam = Signal(signed(ANGLE.width))  # elevation / new flight-path angle
         h = Signal(signed(c.xy_width(self._input_bits)))
         v = Signal(signed(ROTATE_INPUT_BITS + 2))  # the vertical step, |v| <= step
         rxy = Signal(signed(self._input_bits + 1))
+        gam_lo = Signal(signed(ANGLE.width + 1))  # fixed-wing: gamma -/+ max_climb
+        gam_hi = Signal(signed(ANGLE.width + 1))
 
         if three_d:
             # One constant multiply: gain correction (17-bit shift) and prescale (7-bit shift).
@@ -227,21 +229,31 @@ class Extender(wiring.Component):
                     with m.If(got):
                         m.d.comb += mul_in.eq(resp.payload.x)
                         m.d.sync += [
-                            psi.eq(angle),
+                            # fixed-wing: the azimuth minus the heading, wrapped (the first
+                            # half of the turn; the second is in VEC2)
+                            psi.eq(wrap_angle(angle - node.psi) if fixed_wing else angle),
                             rxy.eq((product + (1 << (INV_GAIN_BITS - 1))) >> INV_GAIN_BITS),
                         ]
                         m.next = "VEC2_START"
                 with m.State("VEC2_START"):
+                    if fixed_wing:  # the climb's bounds (node held: repeating is harmless)
+                        m.d.sync += [
+                            gam_lo.eq(node.gamma - self.max_climb),
+                            gam_hi.eq(node.gamma + self.max_climb),
+                        ]
                     go(VECTOR, rxy, diff(2, "z"), "VEC2")
                 with m.State("VEC2"):
                     with m.If(got):
                         if fixed_wing:
-                            turn = _clamp(wrap_angle(psi - node.psi), self.max_turn)
+                            # gamma + clamp(target - gamma, c) == clamp of target to
+                            # [gamma - c, gamma + c] (c >= 0): two clamps, no adder, here.
                             target = _clamp(angle, self.max_gamma)
-                            climb = _clamp(target - node.gamma, self.max_climb)
+                            climbed = Mux(
+                                target > gam_hi, gam_hi, Mux(target < gam_lo, gam_lo, target)
+                            )
                             m.d.sync += [
-                                psi.eq(wrap_angle(node.psi + turn)),
-                                gam.eq(node.gamma + climb),
+                                psi.eq(wrap_angle(node.psi + _clamp(psi, self.max_turn))),
+                                gam.eq(climbed),
                             ]
                         else:
                             m.d.sync += gam.eq(angle)
