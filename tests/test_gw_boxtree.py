@@ -251,9 +251,9 @@ def test_query_in_an_inserts_last_cycle(kin_name, seed):
     ],
 )
 def test_rebuild_of_consecutive_nodes_in_one_box(kin_name, seed, dims, nodes, cluster):
-    """Clustered trees: at each rebuild many consecutive nodes fall in the same box, so the
-    pipelined rebuild must hand the head it writes for node i to node i + 1. The level, the
-    rebuild reads and queries near and far from each new node equal the model's."""
+    """Clustered trees: at each rebuild many consecutive nodes fall in the same box, so node
+    i + 1 must link to the head written for node i (a pipelined rebuild has to forward it). The
+    level, the rebuild reads and queries near and far from each new node equal the model's."""
     kin = make_kinematics(kin_name)
     ndim = kin.dims
     grid = BoxGrid((0,) * ndim, 8, dims)

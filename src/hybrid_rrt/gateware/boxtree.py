@@ -16,10 +16,9 @@ Memories (``amaranth.lib.memory``):
 Operations (one at a time; ``ready`` is high between them):
 
 * **insert** a state as node ``count``: 2 cycles, then a *rebuild* when the tree reaches the
-  next level's size (the model's ``rebuild_reads``: every node re-inserted in index order,
-  pipelined one node a cycle, plus 2). ``q.ready`` is high when a query may start: between
-  operations, and in an insert's second cycle when it needs no rebuild (the query then sees
-  the new node);
+  next level's size (3 cycles per node, as the model's ``rebuild_reads`` count). ``q.ready``
+  is high when a query may start: between operations, and in an insert's second cycle when it
+  needs no rebuild (the query then sees the new node);
 * **query** a sample: the search of the model, ring by ring. Within a ring a bound pipeline
   (box iterator, gaps, one DSP48E1 squaring the largest gap, compare with the best at ring start)
   feeds the addresses of boxes not skipped through a small FIFO to the list walker, which reads
@@ -573,12 +572,6 @@ class BoxTreeUnit(wiring.Component):
                 s.lo_open[a].eq(s.rlo[a] > 1),
                 s.hi_open[a].eq(s.rhi[a] + 1 < s.dim_max[a]),
             ]
-            # a side that closes drops out of the stop test's bound (u_q, hi_u_q: see
-            # :meth:`_stop_test`)
-            with m.If(s.rlo[a] <= 1):
-                m.d.sync += s.u_q[a].eq(s.b_none)
-            with m.If(s.rhi[a] + 1 >= s.dim_max[a]):
-                m.d.sync += s.hi_u_q[a].eq(s.b_none)
 
     def _ring_iterator(self, m, s):
         """The box iterator: the boxes of ring r, row by row, one per cycle (``it_emit``)."""
@@ -892,8 +885,6 @@ class BoxTreeUnit(wiring.Component):
             head_ok=head_ok,
             fwd_q=fwd_q,
             fwd_idx=fwd_idx,
-            w_head_ok=w_head_ok,
-            w_head_idx=w_head_idx,
             pop=pop,
             pop_skip=pop_skip,
             pop_skip_next=pop_skip_next,
@@ -978,11 +969,7 @@ class BoxTreeUnit(wiring.Component):
         for f in s.kin.fields:
             m.d.comb += getattr(ins_word, f).eq(getattr(self.ins.state, f))
         sel_addr = Signal.like(bo_addr)
-        rb_i = Signal(idx_bits + 1)  # the rebuild's next node to read
-        rb_h_idx = Signal(idx_bits)  # ... whose head is read, and the one being linked
-        rb_l_idx = Signal(idx_bits)
-        rb_h_last = Signal()
-        rb_l_last = Signal()
+        rb_i = Signal(idx_bits + 1)
         rb_node_en = Signal()
         ctl_head_addr = Signal.like(bo_addr)
         ctl_head_en = Signal()
@@ -1012,15 +999,11 @@ class BoxTreeUnit(wiring.Component):
                 m.d.comb += bo_in.eq(rb_pos)
 
         stored = Signal(s.ptr)  # the next pointer to store for the node being linked
-        m.d.comb += [stored.valid.eq(s.w_head_ok), stored.idx.eq(s.w_head_idx)]
+        m.d.comb += [stored.valid.eq(s.head_ok), stored.idx.eq(s.head_entry.ptr.idx)]
         s.add(
             ins_word=ins_word,
             sel_addr=sel_addr,
             rb_i=rb_i,
-            rb_h_idx=rb_h_idx,
-            rb_l_idx=rb_l_idx,
-            rb_h_last=rb_h_last,
-            rb_l_last=rb_l_last,
             rb_node_en=rb_node_en,
             ctl_head_addr=ctl_head_addr,
             ctl_head_en=ctl_head_en,
@@ -1077,11 +1060,8 @@ class BoxTreeUnit(wiring.Component):
         # the grid, rel - max_lo right of it, else rel's offset bits in its box), so the stop
         # test's bound is a minimum of registers plus rB (its path was 25 cells through the two
         # subtractions).
-        # They hold ``none`` (above any bound) once their side of the ring is out of the grid
-        # (lo_open / hi_open low), so the bound is a minimum of registers, no mask before it.
-        none = Const((1 << (pw + 1)) - 1, signed(pw + 3))
-        u_q = [Signal(signed(pw + 3), name=f"u{a}") for a in range(ndim)]
-        hi_u_q = [Signal(signed(pw + 3), name=f"hi_u{a}") for a in range(ndim)]
+        u_q = [Signal(signed(pw + 1), name=f"u{a}") for a in range(ndim)]
+        hi_u_q = [Signal(signed(pw + 2), name=f"hi_u{a}") for a in range(ndim)]
         u_next, hi_u_next = [], []
         for a in range(ndim):
             q = Signal(signed(pw), name=f"bo_qu{a}")
@@ -1102,7 +1082,12 @@ class BoxTreeUnit(wiring.Component):
             hi_u_next.append(hn)
             cand.append((s.lo_open[a], u_q[a]))
             cand.append((s.hi_open[a], hi_u_q[a]))
-        vals = [v for _, v in cand]
+        none = Const((1 << (pw + 1)) - 1, signed(pw + 3))
+        vals = []
+        for ok, v in cand:
+            val = Signal(signed(pw + 3), name=f"bcand{len(vals)}")
+            m.d.comb += val.eq(Mux(ok, v, none))
+            vals.append(val)
         while len(vals) > 1:  # a tree of minima, not a chain
             nxt = []
             for i in range(0, len(vals) - 1, 2):
@@ -1132,7 +1117,6 @@ class BoxTreeUnit(wiring.Component):
             any_bounded=any_bounded,
             u_q=u_q,
             hi_u_q=hi_u_q,
-            b_none=none,
             u_next=u_next,
             hi_u_next=hi_u_next,
             bsq_cur=bsq_cur,
@@ -1179,8 +1163,8 @@ class BoxTreeUnit(wiring.Component):
                 s.rhi[a].eq(s.bo_box[a]),
                 s.lo_open[a].eq(s.bo_box[a] > 0),
                 s.hi_open[a].eq(s.bo_box[a] < s.dim_max[a]),
-                s.u_q[a].eq(Mux(s.bo_box[a] > 0, s.u_next[a], s.b_none)),
-                s.hi_u_q[a].eq(Mux(s.bo_box[a] < s.dim_max[a], s.hi_u_next[a], s.b_none)),
+                s.u_q[a].eq(s.u_next[a]),
+                s.hi_u_q[a].eq(s.hi_u_next[a]),
             ]
         m.next = "Q_RING"
 
@@ -1241,7 +1225,7 @@ class BoxTreeUnit(wiring.Component):
 
     def _insert_states(self, m, s):
         """Link a new node into its box's list; rebuild the lists at a finer level when the
-        tree reaches the next level's size (one node a cycle, plus 2)."""
+        tree reaches the next level's size (3 cycles per node)."""
         count, level, rb_i, idx_bits = s.count, s.level, s.rb_i, s.idx_bits
         next_wr, head_wr = s.next_wr, s.head_wr
         with m.State("INS_LINK"):
@@ -1266,50 +1250,30 @@ class BoxTreeUnit(wiring.Component):
                     self._start_query(m, s, inserted=True)
                 with m.Else():
                     m.next = "IDLE"
-        # The rebuild, pipelined one node a cycle: node i + 2's position is read (R) while node
-        # i + 1's box head is read (H) and node i is linked (L). The head node i + 1 reads is
-        # the one node i writes when they share a box: then it is forwarded (fwd_q / fwd_idx,
-        # as for a query started in an insert's last cycle). Reads past the last node are
-        # harmless; rb_h_last / rb_l_last mark the last node on its way from R to L.
-        rb_h_idx, rb_l_idx = s.rb_h_idx, s.rb_l_idx
-        rb_h_last, rb_l_last = s.rb_h_last, s.rb_l_last
-
-        def rb_read():
-            m.d.comb += s.rb_node_en.eq(1)
-            m.d.sync += [rb_i.eq(rb_i + 1), rb_h_idx.eq(rb_i), rb_h_last.eq(rb_i == count - 1)]
-
-        def rb_head():
-            m.d.comb += [s.bo_src.eq(2), s.ctl_head_addr.eq(s.bo_addr), s.ctl_head_en.eq(1)]
-            m.d.sync += [s.sel_addr.eq(s.bo_addr), rb_l_idx.eq(rb_h_idx), rb_l_last.eq(rb_h_last)]
-
         with m.State("RB_READ"):
-            rb_read()
+            m.d.comb += s.rb_node_en.eq(1)
             m.next = "RB_HEAD"
         with m.State("RB_HEAD"):
-            rb_read()
-            rb_head()
+            m.d.comb += [s.bo_src.eq(2), s.ctl_head_addr.eq(s.bo_addr), s.ctl_head_en.eq(1)]
+            m.d.sync += s.sel_addr.eq(s.bo_addr)
             m.next = "RB_LINK"
         with m.State("RB_LINK"):
             m.d.comb += [
-                next_wr.addr.eq(rb_l_idx),
+                next_wr.addr.eq(rb_i),
                 next_wr.en.eq(1),
                 next_wr.data.eq(s.stored),
                 head_wr.addr.eq(s.sel_addr),
                 head_wr.en.eq(1),
-                head_wr.data.eq(Cat(rb_l_idx, Const(1, 1), level)),
+                head_wr.data.eq(Cat(rb_i[:idx_bits], Const(1, 1), level)),
             ]
+            m.d.sync += rb_i.eq(rb_i + 1)
             if self._instrument:
                 m.d.sync += self.rebuild_nodes.eq(self.rebuild_nodes + 1)
-            with m.If(rb_l_last):
+            with m.If(rb_i == count - 1):
                 m.d.comb += self.done.eq(1)
                 m.next = "IDLE"
             with m.Else():
-                rb_read()
-                rb_head()
-                m.d.sync += [
-                    s.fwd_q.eq(s.bo_addr == s.sel_addr),
-                    s.fwd_idx.eq(rb_l_idx),
-                ]
+                m.next = "RB_READ"
 
     def _consider_states(self, m, s):
         """A consider between operations: the candidate through the distance pipeline."""
