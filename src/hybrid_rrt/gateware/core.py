@@ -485,12 +485,6 @@ class RrtCore(wiring.Component):
                     m.next = "COLLIDE"
             with m.State("COLLIDE"):
                 m.d.comb += self.busy.eq(1)
-                # A result still being searched as the extension ended is probed as soon as it
-                # is held, while the edge is checked (else its consider follows the accept).
-                with m.If(~Handshake.finished(col.op) & ~probed):
-                    m.d.comb += probe_req.eq(1)
-                    with m.If(probe_go):
-                        m.d.sync += [pend_state.eq(ext.new), pend_index.eq(accepted)]
                 with m.If(Handshake.finished(col.op)):
                     with m.If(~col.free):
                         m.d.sync += self.rejections.eq(self.rejections + 1)
