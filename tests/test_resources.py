@@ -12,6 +12,7 @@ import pytest
 from hybrid_rrt import synth
 from hybrid_rrt.cli import main
 from hybrid_rrt.gateware.system import RrtSystem
+from hybrid_rrt.gateware.unused import mark_used
 from hybrid_rrt.scenario import Scenario
 
 SUMMED = ("lut", "ff", "carry4", "dsp", "bram18", "bram36", "bram18_equivalent", "lutram")
@@ -103,7 +104,7 @@ def test_system_blocks_count_cores_networks_and_maps():
     names = [b[0] for b in blocks]
     assert "map" in names and "map_1port" in names  # one pair and the odd core
     assert [b[3] for b in blocks if b[0] == "network"] == [system.network]
-    synth.mark_used(system)
+    mark_used(system)
 
 
 def test_synthesize_system_sums_blocks_times_counts(monkeypatch):

@@ -2,12 +2,14 @@
 pins against boards/zedboard.py (hybrid_rrt.boards), the block design Tcl, the C header, the
 CLI, and the top level simulated with a stand-in for the Vivado block design."""
 
+import gc
 import hashlib
 import json
 import os
 import re
 import shutil
 import subprocess
+import warnings
 from pathlib import Path
 
 import pytest
@@ -16,6 +18,7 @@ from hybrid_rrt import sim
 from hybrid_rrt.boards.zedboard import ZedBoardPlatform
 from hybrid_rrt.cli import main
 from hybrid_rrt.gateware.axi import CONTROL_BITS, ID_VALUE, REGISTERS, STATUS_BITS
+from hybrid_rrt.gateware.unused import mark_used
 from hybrid_rrt.scenario import Scenario
 from hybrid_rrt.zedboard import RESOURCES_FILE, TREE_FILES, ZedboardDesign, build_files
 from hybrid_rrt.zedboard.platform import ps_platform
@@ -176,9 +179,28 @@ def test_c_header(small, tmp_path):
     assert got == checks
 
 
+def _never_used(run):
+    """``run()``'s result and the "created but never used" warnings of this package's objects
+    it left (garbage of earlier tests collected first, so only its own are counted)."""
+    gc.collect()
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        result = run()
+        gc.collect()
+    return result, [
+        str(w.message)
+        for w in caught
+        if "created but never used" in str(w.message) and "hybrid_rrt" in str(w.filename)
+    ]
+
+
 def test_cli_build(tmp_path, capsys):
     out = tmp_path / "tree"
-    assert main(["build", "zedboard", *SMALL_ARGS, "--out", str(out), "--json"]) == 0
+    rc, unused = _never_used(
+        lambda: main(["build", "zedboard", *SMALL_ARGS, "--out", str(out), "--json"])
+    )
+    assert rc == 0
+    assert unused == []  # the address check's accelerator is marked, not left to warn
     info = json.loads(capsys.readouterr().out)
     assert info["files"] == [name for name, _ in TREE_FILES]
     assert info["n"] == 2 and info["m"] == 1 and info["vivado"] is None
@@ -246,7 +268,7 @@ def test_slave_block_keeps_the_slave():
 
     acc = ZedboardDesign(scenario=SMALL, arch="hybrid", m=1).accelerator()
     r = synth.synthesize(synth.slave_as_built(acc), "rrt_block_slave")
-    synth.mark_used(acc)
+    mark_used(acc)
     config_bits = config_layout(SMALL.plan().kinematics).size
     assert r.ff >= 2 * config_bits + 16 + 64  # configurations, TARGET, the cycle counter
     assert r.lut > 300 and r.dsp == 0 and r.bram18_equivalent == 0
@@ -259,9 +281,12 @@ def test_cli_build_errors(tmp_path, capsys):
         "hybrid-rrt: error: --arch core is one core without a roadmap; the Zedboard build "
         "needs a system: hierarchical, combinatorial or hybrid\n"
     )
-    assert (
-        main(["build", "zedboard", *SMALL_ARGS, "--base-address", "0x43C01000", "--out", out]) == 2
+    rc, unused = _never_used(
+        lambda: main(
+            ["build", "zedboard", *SMALL_ARGS, "--base-address", "0x43C01000", "--out", out]
+        )
     )
+    assert rc == 2 and unused == []
     assert capsys.readouterr().err == (
         "hybrid-rrt: error: Base address 0x43c01000 is not aligned to the slave's "
         "0x8000-byte aperture\n"

@@ -571,6 +571,7 @@ def synthesize_system(system, *, cache=True, timeout=3600, progress=None):
     message (e.g. :func:`hybrid_rrt.cli.common.progress`), entered once per block."""
     from .gateware.axi import RrtAxiLite
     from .gateware.system import RrtSystem
+    from .gateware.unused import mark_used
     from .verilog import emit_verilog
 
     if isinstance(system, RrtAxiLite):
@@ -607,22 +608,3 @@ def synthesize_system(system, *, cache=True, timeout=3600, progress=None):
         method=system_method(blocks, built_in="seeds" in system.signature.members),
         comb_cores=system.comb_cores,
     )
-
-
-def mark_used(obj, seen=None):
-    """Tell Amaranth that ``obj`` and the elaboratables it holds are used: the system and the
-    cores not synthesised are measured through their blocks, not elaborated, and would each
-    warn ``UnusedElaboratable`` when collected."""
-    from amaranth.hdl import Elaboratable
-
-    seen = set() if seen is None else seen
-    if id(obj) in seen:
-        return
-    seen.add(id(obj))
-    if isinstance(obj, Elaboratable):
-        obj._MustUse__used = True
-        for v in vars(obj).values():
-            mark_used(v, seen)
-    elif isinstance(obj, (list, tuple)):
-        for v in obj:
-            mark_used(v, seen)

@@ -169,7 +169,8 @@ def core_resources(scenario, *, unroll=DEFAULT_UNROLL, core=0, progress=None):
     :func:`system_core_cycles` measure; a system's cores that share a pipelined CORDIC are
     measured by ``hybrid-rrt resources`` (their ``cores`` and ``cordic`` parts)."""
     from ..design import make_design
-    from ..synth import core_as_built, mark_used, synthesize
+    from ..gateware.unused import mark_used
+    from ..synth import core_as_built, synthesize
 
     system, _, _ = make_design("hierarchical", scenario, unroll=unroll, cordic_share=1)
     res = synthesize(core_as_built(system, core), "rrt_core_as_built", progress=progress)

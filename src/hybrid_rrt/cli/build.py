@@ -131,7 +131,7 @@ def run(args):
         base_address=args.base_address,
         vadj=args.vadj,
     )
-    design.accelerator()  # the slave's aperture: the base address must be aligned
+    design.check_address()  # the slave's aperture: the base address must be aligned
     if args.run:
         check_vivado()
     with progress(f"generating the Zedboard build tree of {design.summary()}"):

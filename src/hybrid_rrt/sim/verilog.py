@@ -29,6 +29,7 @@ import tempfile
 from importlib import metadata
 from pathlib import Path
 
+from ..gateware.unused import mark_used
 from ..verilog import emit_verilog
 from .env import build_root
 
@@ -55,26 +56,6 @@ def _generator_digest() -> bytes:
     return h.digest()
 
 
-def _silence_unused(root) -> None:
-    """Mark ``root`` and every elaboratable it holds (attributes, lists, dicts) as meant to stay
-    unelaborated: Amaranth's per-object ``UnusedElaboratable`` switch."""
-    from amaranth._unused import MustUse
-
-    seen, todo = set(), [root]
-    while todo:
-        obj = todo.pop()
-        if id(obj) in seen:
-            continue
-        seen.add(id(obj))
-        if isinstance(obj, (list, tuple, set, frozenset)):
-            todo.extend(obj)
-        elif isinstance(obj, dict):
-            todo.extend(obj.values())
-        elif isinstance(obj, MustUse):
-            obj._MustUse__silence = True
-            todo.extend(vars(obj).values())
-
-
 def cached_verilog(make, name: str, key) -> tuple[str, object]:
     """``(Verilog text, component)`` of the component ``make()`` returns, as module ``name``.
 
@@ -90,7 +71,7 @@ def cached_verilog(make, name: str, key) -> tuple[str, object]:
     path = build_root() / "verilog" / f"{name}-{h.hexdigest()[:24]}.v"
     component = make()
     if path.exists():
-        _silence_unused(component)
+        mark_used(component)
         return path.read_text(), component
     text = emit_verilog(component, name)
     path.parent.mkdir(parents=True, exist_ok=True)

@@ -11,6 +11,7 @@ from ..gateware.axi import RrtAxiLite
 from ..gateware.cordic import DEFAULT_UNROLL
 from ..gateware.cordic_pipe import DEFAULT_CORDIC_SHARE
 from ..gateware.system import ARCHS
+from ..gateware.unused import mark_used
 from ..scenario import Scenario
 from .platform import ps_platform
 from .software import c_header, c_sources, readme
@@ -150,11 +151,17 @@ class ZedboardDesign:
             cordic_share=self.cordic_share,
         )
         if self.base_address % acc.regs.aperture:
+            mark_used(acc)  # built only to be checked: no "never used" warning with the error
             raise ValueError(
                 f"Base address {self.base_address:#010x} is not aligned to the "
                 f"slave's {acc.regs.aperture:#x}-byte aperture"
             )
         return acc
+
+    def check_address(self, plan=None):
+        """Check that the base address is aligned to the slave's aperture (ValueError), before
+        any work; the accelerator built for it is not elaborated and does not warn."""
+        mark_used(self.accelerator(plan))
 
 
 def default_design():
