@@ -25,7 +25,7 @@ OUT = Path(__file__).resolve().parent
 def names(sim):
     """{'path/signal': Signal} of every named signal of the simulator's design."""
     out = {}
-    for frag, info in sim._design.fragments.items():
+    for info in sim._design.fragments.values():
         path = "/".join(info.name[1:])
         for sig, nm in info.signal_names.items():
             out.setdefault(f"{path}/{nm}" if path else nm, sig)
@@ -156,9 +156,7 @@ def analyse(core_k, res, rows):
     # 1. states per FSM (whole run) and after the root (the growth phase)
     for fsm in ("search", "extend", "tree", "ext", "col_fsm", "cu_fsm"):
         out[f"{fsm}_states"] = dict(Counter(r[fsm] for r in run).most_common())
-        out[f"{fsm}_states_after_root"] = dict(
-            Counter(r[fsm] for r in run[root:]).most_common()
-        )
+        out[f"{fsm}_states_after_root"] = dict(Counter(r[fsm] for r in run[root:]).most_common())
     # 2. who waits on whom (after the root)
     g = run[root:]
     wait = [r for r in g if r["extend"] == "WAIT"]
@@ -216,11 +214,19 @@ def analyse(core_k, res, rows):
             elif r["decide"]:
                 c = "stop_test_decide"
             elif r["ring_done"]:
-                c = "ring_done_blocked(" + (
-                    "init_req" if r["init_req"]
-                    else "sq_bound" if (r["sq_sel_bound"] or r["sq_bound_pending"])
-                    else "consider" if (r["c_pending"] or r["c_start"])
-                    else "other") + ")"
+                c = (
+                    "ring_done_blocked("
+                    + (
+                        "init_req"
+                        if r["init_req"]
+                        else "sq_bound"
+                        if (r["sq_sel_bound"] or r["sq_bound_pending"])
+                        else "consider"
+                        if (r["c_pending"] or r["c_start"])
+                        else "other"
+                    )
+                    + ")"
+                )
             else:
                 wp = r["w_par"]
                 feed = (
@@ -270,9 +276,7 @@ def analyse(core_k, res, rows):
     out["col_busy_cycles"] = sum(r["col_busy"] for r in g)
     out["col_starts"] = sum(r["col_start"] for r in g)
     # tree ops while extending
-    out["tree_state_during_extend_WAIT"] = dict(
-        Counter(r["tree"] for r in wait).most_common()
-    )
+    out["tree_state_during_extend_WAIT"] = dict(Counter(r["tree"] for r in wait).most_common())
     out["ring_end_split"] = ring_end_split(run)
     out["stale_paths"] = stale_paths(run)
     return out
