@@ -1036,7 +1036,8 @@ class BoxTreeUnit(wiring.Component):
         # subtractions).
         u_q = [Signal(signed(pw + 1), name=f"u{a}") for a in range(ndim)]
         hi_u_q = [Signal(signed(pw + 2), name=f"hi_u{a}") for a in range(ndim)]
-        u_next, hi_u_next = [], []
+        u_small_q = [Signal(name=f"u_small{a}") for a in range(ndim)]
+        u_next, hi_u_next, u_small_next = [], [], []
         for a in range(ndim):
             q = Signal(signed(pw), name=f"bo_qu{a}")
             m.d.comb += q.eq((bo_rel[a] >> grid.shift) >> level)
@@ -1054,13 +1055,28 @@ class BoxTreeUnit(wiring.Component):
             ]
             u_next.append(un)
             hi_u_next.append(hn)
-            cand.append((s.lo_open[a], u_q[a]))
-            cand.append((s.hi_open[a], hi_u_q[a]))
+            # Both sides of an axis are open only while the sample's box is inside the grid
+            # (0 < box < last), so u is its offset in a box of size B = 2**k and the nearer
+            # side is the low one iff u < B / 2: bit k - 1 of rel, a bit select by level (no
+            # comparator). Registered with u at the query's start.
+            bits = []
+            for j in range(s.L + 1):
+                k = grid.shift + j - 1
+                bits.append(bo_rel[a][k] if 0 <= k < len(bo_rel[a]) else Const(0))
+            small = Signal(name=f"u_small_next{a}")
+            m.d.comb += small.eq(~Array(bits)[level])
+            u_small_next.append(small)
         none = Const((1 << (pw + 1)) - 1, signed(pw + 3))
+        # One candidate per axis (the nearer open side), so the minimum is over ndim values.
         vals = []
-        for ok, v in cand:
-            val = Signal(signed(pw + 3), name=f"bcand{len(vals)}")
-            m.d.comb += val.eq(Mux(ok, v, none))
+        for a in range(ndim):
+            lo_ok, hi_ok = s.lo_open[a], s.hi_open[a]
+            cand.append(lo_ok)
+            cand.append(hi_ok)
+            val = Signal(signed(pw + 3), name=f"bcand{a}")
+            m.d.comb += val.eq(
+                Mux(lo_ok & (u_small_q[a] | ~hi_ok), u_q[a], Mux(hi_ok, hi_u_q[a], none))
+            )
             vals.append(val)
         while len(vals) > 1:  # a tree of minima, not a chain
             nxt = []
@@ -1072,7 +1088,7 @@ class BoxTreeUnit(wiring.Component):
                 nxt.append(vals[-1])
             vals = nxt
         anyb = Const(0)
-        for ok, _ in cand:
+        for ok in cand:
             anyb = anyb | ok
         m.d.comb += [bnd.eq(vals[0] + s.rB), any_bounded.eq(anyb)]
         # Stop-test operands of the walker's ring (cur) and of the iterator's ring when it is
@@ -1091,6 +1107,8 @@ class BoxTreeUnit(wiring.Component):
             hi_u_q=hi_u_q,
             u_next=u_next,
             hi_u_next=hi_u_next,
+            u_small_q=u_small_q,
+            u_small_next=u_small_next,
             bsq_cur=bsq_cur,
             bsq_next=bsq_next,
             bounded_cur=bounded_cur,
@@ -1122,6 +1140,7 @@ class BoxTreeUnit(wiring.Component):
                 s.hi_open[a].eq(s.bo_box[a] < s.dim_max[a]),
                 s.u_q[a].eq(s.u_next[a]),
                 s.hi_u_q[a].eq(s.hi_u_next[a]),
+                s.u_small_q[a].eq(s.u_small_next[a]),
             ]
         m.next = "Q_START"
 
