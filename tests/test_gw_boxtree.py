@@ -20,6 +20,23 @@ async def _op(ctx, dut, name, **inputs):
     return await wait_for(ctx, dut.ready)
 
 
+_COUNTERS = ("considered", "box_reads", "node_reads", "rings")
+
+
+def _check_query(ctx, dut, model, found, cost, where):
+    """The query's result equals the model's ``found`` (index, d2, SearchCost): index, squared
+    distance, the node's position, and each read counter advanced by the model's count
+    (``cost`` keeps the running totals)."""
+    i, d2, c = found
+    assert (ctx.get(dut.r.index), ctx.get(dut.r.d2)) == (i, d2), where
+    got = ctx.get(dut.r.state)
+    positions = list(dut.r.state.shape().members)[: len(model.position(i))]
+    assert tuple(getattr(got, f) for f in positions) == model.position(i), where
+    for n, field in enumerate(_COUNTERS):
+        cost[n] += getattr(c, field)
+        assert ctx.get(getattr(dut, field)) == cost[n], (field, where)
+
+
 def _scenario(
     kin, grid, capacity, nodes, queries_per_insert, rng, extent, cluster=None, lattice=None
 ):
@@ -52,19 +69,9 @@ def _scenario(
                         if rng.random() < 0.7
                         else tuple(rng.randrange(-300, extent + 300) for _ in range(ndim))
                     )
-                i, d2, c = model.nearest(s)
+                found = model.nearest(s)
                 await _op(ctx, dut, "q", sample=list(s))
-                assert (ctx.get(dut.r.index), ctx.get(dut.r.d2)) == (i, d2), (k, s)
-                got_state = ctx.get(dut.r.state)
-                assert tuple(getattr(got_state, f) for f in kin.fields[:ndim]) == model.position(i)
-                for n, (field, delta) in enumerate(
-                    zip(
-                        ("considered", "box_reads", "node_reads", "rings"),
-                        (c.considered, c.box_reads, c.node_reads, c.rings),
-                    )
-                ):
-                    cost[n] += delta
-                    assert ctx.get(getattr(dut, field)) == cost[n], (field, k, s)
+                _check_query(ctx, dut, model, found, cost, (k, s))
 
     return dut, tb
 
@@ -211,7 +218,7 @@ def test_query_in_an_inserts_last_cycle(kin_name, seed):
                 s = tuple(min(extent + 100, max(-100, p + rng.randrange(-40, 41))) for p in pos)
             else:
                 s = tuple(rng.randrange(-300, extent + 300) for _ in range(ndim))
-            i, d2, c = model.nearest(s)
+            found = model.nearest(s)
             for f, v in zip(kin.fields, state):
                 ctx.set(getattr(dut.ins.state, f), v)
             ctx.set(dut.ins.start, 1)
@@ -226,17 +233,7 @@ def test_query_in_an_inserts_last_cycle(kin_name, seed):
             await ctx.tick()
             ctx.set(dut.q.start, 0)
             await wait_for(ctx, dut.ready)
-            assert (ctx.get(dut.r.index), ctx.get(dut.r.d2)) == (i, d2), (k, s)
-            got = ctx.get(dut.r.state)
-            assert tuple(getattr(got, f) for f in kin.fields[:ndim]) == model.position(i)
-            for n, (field, delta) in enumerate(
-                zip(
-                    ("considered", "box_reads", "node_reads", "rings"),
-                    (c.considered, c.box_reads, c.node_reads, c.rings),
-                )
-            ):
-                cost[n] += delta
-                assert ctx.get(getattr(dut, field)) == cost[n], (field, k, s)
+            _check_query(ctx, dut, model, found, cost, (k, s))
 
     simulate(dut, tb)
     assert sum(in_link) > 100  # most queries did start in the insert's last cycle
@@ -282,17 +279,9 @@ def test_rebuild_of_consecutive_nodes_in_one_box(kin_name, seed, dims, nodes, cl
             near = tuple(min(extent - 1, max(0, p + rng.randrange(-200, 200))) for p in pos)
             far = [tuple(rng.randrange(0, extent) for _ in range(ndim)) for _ in range(2)]
             for s in [near, *far]:
-                i, d2, c = model.nearest(s)
+                found = model.nearest(s)
                 await _op(ctx, dut, "q", sample=list(s))
-                assert (ctx.get(dut.r.index), ctx.get(dut.r.d2)) == (i, d2), (k, s)
-                for n, (field, delta) in enumerate(
-                    zip(
-                        ("considered", "box_reads", "node_reads", "rings"),
-                        (c.considered, c.box_reads, c.node_reads, c.rings),
-                    )
-                ):
-                    cost[n] += delta
-                    assert ctx.get(getattr(dut, field)) == cost[n], (field, k, s)
+                _check_query(ctx, dut, model, found, cost, (k, s))
 
     simulate(dut, tb)
     assert len(same_box_pairs) >= 2 and sum(same_box_pairs) >= 5, same_box_pairs
