@@ -39,7 +39,14 @@ ARGV = [
     "--json",
 ]
 # What a run's result says about the design and roadmap (not how long it took).
-TIMING = ("build_seconds", "run_seconds", "simulated_cycles_per_second", "wall_seconds")
+TIMING = (
+    "build_seconds",
+    "run_seconds",
+    "simulated_cycles_per_second",
+    "wall_seconds",
+    "phase_seconds",  # the fast path's settle, run, read and check
+    "run_cycles_per_second",
+)
 
 
 def _results(folder):

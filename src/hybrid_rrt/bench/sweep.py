@@ -90,8 +90,9 @@ def run_one(spec):
     plan = sc.plan()
     arch, m, comb = resolve_run_m(spec, plan)
     t0 = time.perf_counter()
-    # Large systems build for minutes at -Os; their runs are short, so favour the build.
-    opt = "fast-run" if spec.n <= 4 else "fast-build"
+    # Verilator compiles a system's core once (sim.share), so an N = 64 build at -Os takes
+    # about two minutes: every run takes the -Os model and, in Verilator, the fast path (the
+    # design runs free until done; the roadmap is checked bit for bit as on the per-cycle path)
     out = simulate(
         sc,
         "core" if spec.n == 1 else arch,
@@ -100,14 +101,18 @@ def run_one(spec):
         simulator=spec.simulator,
         check=spec.check,
         unroll=spec.unroll,
-        opt=opt,
+        opt="fast-run",
+        fast=spec.simulator == "verilator",
     )
     out.pop("log", None)
     out["spec"] = spec.to_dict()
     out["key"] = spec.key
     out["arch"] = spec.arch
     out["m"] = m if spec.n > 1 else None
+    phases = out.pop("wall_seconds", None)  # the fast path's settle, run, read and check
     out["wall_seconds"] = round(time.perf_counter() - t0, 1)
+    if phases:
+        out["phase_seconds"] = phases
     return out
 
 
