@@ -103,7 +103,7 @@ def _modules(text):
 
 
 def test_copies_become_one_module_with_lifted_constants(original):
-    text = share_modules(original, hier_blocks=None)
+    text = share_modules(original, hier_blocks=False)
     units = [m for m in _modules(text) if re.fullmatch(r"\\top\.u\d", m)]
     leaves = [m for m in _modules(text) if m.endswith(".leaf")]
     assert len(_modules(original)) == 11
@@ -117,13 +117,29 @@ def test_copies_become_one_module_with_lifted_constants(original):
 
 
 def test_hier_block_marks_modules_of_several_instances(original):
-    text = share_modules(original, hier_blocks=0)
-    blocks = re.findall(r"^module (\S+) \(.*\);\n  " + re.escape(HIER_BLOCK), text, re.M)
-    # plain names (Verilator's hierarchical flow needs them); the leaf has two instances: in
-    # the shared unit and in u4
-    assert blocks == ["top_u0_shared", "top_u0_leaf_shared"]
+    def blocks(text):
+        return re.findall(r"^module (\S+) \(.*\);\n  " + re.escape(HIER_BLOCK), text, re.M)
+
+    # u0 stands for four instances; the leaf for two (in the shared unit and in u4)
+    text = share_modules(original, min_chars=0)
+    assert blocks(text) == ["top_u0_shared"]  # a plain name: Verilator's hierarchical flow
     assert len(re.findall(r"^  top_u0_shared u\d ", text, re.M)) == 4
-    assert share_modules(original, hier_blocks=10**9).count(HIER_BLOCK) == 0
+    both = share_modules(original, min_chars=0, min_instances=2)
+    assert blocks(both) == ["top_u0_shared", "top_u0_leaf_shared"]
+    assert blocks(share_modules(original)) == []  # the units are smaller than min_chars
+
+
+@pytest.mark.sim
+def test_verilator_builds_hier_blocks(original):
+    """Verilator's hierarchical flow takes the blocks (the precompiled-header flag, plain
+    names) and compiles the shared unit once, as its own library."""
+    from hybrid_rrt import sim
+    from hybrid_rrt.sim.cache import build
+
+    sim.require("verilator")
+    b = build(share_modules(original, min_chars=0), "top", sim="verilator", share=False)
+    assert HIER_BLOCK in b.sources[0].read_text()
+    assert (b.directory / "sim_build" / "Vtop_u0_shared").is_dir()
 
 
 def _yosys(script, cwd):
@@ -204,24 +220,25 @@ def test_refuses_text_it_cannot_parse():
 
 
 @pytest.mark.sim
-def test_system_build_compiles_the_core_once():
-    """test_fast_sim's N = 4 hybrid system (the same build, cached): Verilator gets one core
-    module, as a hierarchical block it compiled once; Icarus the text as Amaranth wrote it."""
+def test_system_build_shares_the_cores():
+    """test_fast_sim's N = 4 hybrid system (the same build, cached): Verilator gets one module
+    per kind of core, Icarus the text as Amaranth wrote it."""
     from hybrid_rrt import sim
     from hybrid_rrt.sim.hdl import system_build
 
     sim.require("verilator")
     plan = fast_sim_scenario().plan()
-    b, system = system_build(plan, "hybrid", sim="verilator", m=1, opt="fast-build")
+    b, _ = system_build(plan, "hybrid", sim="verilator", m=1, opt="fast-build")
     text = b.sources[0].read_text()
-    cores = re.findall(r"^module (\S*core\d+(?:_shared)?) \(", text, re.M)
+    cores = re.findall(r"^module (\S*core\d+) \(", text, re.M)
     # cores whose grids have another box size differ in structure (bit selects), not only in
-    # constants: this plan's four cores make two modules
-    assert cores == ["rrt_hybrid_core0_shared", "rrt_hybrid_core2_shared"], cores
-    assert text.count(HIER_BLOCK) >= 2
-    assert len(re.findall(r"^  rrt_hybrid_core[02]_shared core\d ", text, re.M)) == 4
-    for core in cores:
-        assert (b.directory / "sim_build" / f"V{core}").is_dir()
+    # constants: this plan's four cores make two modules of two instances, too few to be
+    # hierarchical blocks (each block is its own Verilator run and compile)
+    assert cores == ["\\rrt_hybrid.core0", "\\rrt_hybrid.core2"], cores
+    assert len(re.findall(r"^  \\rrt_hybrid\.core[02]  core\d ", text, re.M)) == 4
+    assert HIER_BLOCK not in text
+    ib, _ = system_build(plan, "hybrid", sim="icarus", m=1, opt="fast-build")
+    assert len(re.findall(r"^module \S*core\d+ \(", ib.sources[0].read_text(), re.M)) == 4
 
 
 def test_top_modules_keep_their_header():

@@ -100,6 +100,15 @@ def _build_args(sim, timing=False):
 
 
 @functools.cache
+def _share_digest():
+    """The rewrite's own source, so a changed :mod:`~.share` builds again (the Verilog it is
+    given may be the same)."""
+    from . import share
+
+    return hashlib.sha256(Path(share.__file__).read_bytes()).hexdigest()[:16]
+
+
+@functools.cache
 def _clang():
     """Whether ``$CXX`` (default ``g++``), which compiles Verilator's C++, is Clang."""
     cxx = os.environ.get("CXX", "g++")
@@ -184,7 +193,7 @@ def build(
                 opt,
                 "ports-public",
                 _toolchain(sim),
-                "shared-modules-5" if share else "",
+                _share_digest() if share else "",
             ]
         ).encode()
     )

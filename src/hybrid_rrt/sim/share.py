@@ -23,8 +23,8 @@ the copies are one module instantiated N times, which Verilator compiles once:
   no wider than ``X`` (zero-extended when the expression is unsigned, sign-extended when both
   operands are ``$signed``). Copies that differ in other literals (initial values, ``always``
   blocks) split into groups that agree there.
-* **Hierarchical blocks.** A shared module of more than one instance and at least
-  ``hier_blocks`` characters gets Verilator's ``hier_block`` metacomment and a plain name;
+* **Hierarchical blocks.** A shared module of at least ``min_instances`` instances and
+  ``min_chars`` characters gets Verilator's ``hier_block`` metacomment and a plain name;
   ``--hierarchical`` then verilates and compiles it once (without it Verilator inlines each
   instance's logic again).
 
@@ -141,12 +141,16 @@ def _levels(modules):
     return [levels[h] for h in sorted(levels)]
 
 
-def share_modules(text: str, *, hier_blocks: int | None = 20_000) -> str:
+def share_modules(
+    text: str, *, hier_blocks: bool = True, min_instances: int = 4, min_chars: int = 20_000
+) -> str:
     """``text`` (Yosys ``write_verilog`` output) with the copies of each module made one module;
-    see the module docstring. ``hier_blocks``: modules instantiated more than once and of at
-    least this many characters get Verilator's ``hier_block`` metacomment, so that a Verilator
-    run with ``--hierarchical`` compiles them once (without it Verilator inlines each instance's
-    logic again); None: no metacomments. Raises :class:`ShareError` on text it cannot parse."""
+    see the module docstring. ``hier_blocks``: a shared module with at least ``min_instances``
+    instances and ``min_chars`` characters gets Verilator's ``hier_block`` metacomment, so that
+    a Verilator run with ``--hierarchical`` compiles it once (without it Verilator inlines each
+    instance's logic again). A block costs its own Verilator run and compile: an N = 4 system
+    whose cores make two modules of two instances built in 45 s as blocks, 31.5 s without.
+    Raises :class:`ShareError` on text it cannot parse."""
     preamble, modules = _split(text)
     if any(re.search(r"\\_[spk]\d", m.body) for m in modules):
         raise ShareError("the text already has \\_sN, \\_pN or \\_kN names")
@@ -198,13 +202,13 @@ def share_modules(text: str, *, hier_blocks: int | None = 20_000) -> str:
         for members in groups.values():
             _share(members, uses, texts)
     kept = [texts[_key(m.name)] for m in modules if _key(m.name) in texts]
-    if hier_blocks is not None:
-        kept = _mark_hier_blocks(kept, hier_blocks)
+    if hier_blocks:
+        kept = _mark_hier_blocks(kept, min_instances, min_chars)
     return preamble + "".join(kept)
 
 
-def _mark_hier_blocks(texts, min_chars):
-    """Modules with more than one instance and at least ``min_chars`` characters become
+def _mark_hier_blocks(texts, min_instances, min_chars):
+    """Modules with at least ``min_instances`` instances and ``min_chars`` characters become
     Verilator hierarchical blocks, under a plain name (Verilator's hierarchical flow does not
     find a block by an escaped name such as ``\\rrt_hybrid.core0``: it inlines it again)."""
     cells: dict[str, int] = {}
@@ -215,7 +219,7 @@ def _mark_hier_blocks(texts, min_chars):
     renames = {}
     for text in texts:
         name = _name_of(text)
-        if cells.get(name, 0) > 1 and len(text) >= min_chars:
+        if cells.get(name, 0) >= min_instances and len(text) >= min_chars:
             plain = re.sub(r"\W", "_", name.lstrip("\\")) + "_shared"
             while plain in taken:
                 plain += "_"
