@@ -250,4 +250,8 @@ def build(
                 else:
                     os.environ["MAKEFLAGS"] = saved
             stamp.write_text(digest)
+            # the precompiled headers are only for the compile and are most of a build's disk
+            # (one to two hundred MB each): a full test run's cache once filled the disk
+            for pch in (directory / "sim_build").rglob("*.gch"):
+                pch.unlink()
     return Build(sim, toplevel, directory, (src, *map(Path, extra_sources)), waves)
