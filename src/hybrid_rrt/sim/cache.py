@@ -23,6 +23,7 @@ from pathlib import Path
 
 from .env import SimulatorMissing, _sim_env, _verilator_root, available, build_root, usage
 from .runner import SimulationFailed
+from . import share as _share
 from .share import HIER_BLOCK, share_modules
 from .verilog import compact_inits, fix_time0
 
@@ -103,9 +104,7 @@ def _build_args(sim, timing=False):
 def _share_digest():
     """The rewrite's own source, so a changed :mod:`~.share` builds again (the Verilog it is
     given may be the same)."""
-    from . import share
-
-    return hashlib.sha256(Path(share.__file__).read_bytes()).hexdigest()[:16]
+    return hashlib.sha256(Path(_share.__file__).read_bytes()).hexdigest()[:16]
 
 
 @functools.cache

@@ -256,7 +256,7 @@ def _name_of(text):
 
 def _share(members, uses, texts):
     """Decide on one group of modules whose renamed texts differ at most in literals."""
-    first, body0, canon0, rename0 = members[0]
+    first, _, canon0, rename0 = members[0]
     back = {v: k for k, v in rename0.items()}  # nets keep the first copy's names
     lits = [list(_LITERAL.finditer(canon)) for _, _, canon, _ in members]
     differ = [j for j in range(len(lits[0])) if len({ls[j].group(0) for ls in lits}) > 1]
