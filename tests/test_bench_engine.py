@@ -175,3 +175,23 @@ def test_measurements_csv_feeds_plan_fit(tmp_path):
         ("hierarchical", 4, 4.0, 0.4),
         ("hierarchical", 16, 16.2, 1.6),
     ]
+
+
+def test_build_order_gives_parallel_workers_different_designs():
+    specs = [
+        RunSpec("map1", "differential", arch, n, None, seed, 100)
+        for arch in ("combinatorial", "hierarchical")
+        for n in (16, 4)
+        for seed in (3, 1, 2)
+    ]
+    order = sweep_mod.build_order(specs)
+    assert sorted(order, key=specs.index) == specs  # the same runs
+    designs = [(s.n, s.arch) for s in order]
+    first = [(4, "combinatorial"), (4, "hierarchical"), (16, "combinatorial"), (16, "hierarchical")]
+    assert designs == first * 3  # every design once before any design twice
+    assert [s.seed for s in order] == [1] * 4 + [2] * 4 + [3] * 4
+    # the seed and check are inputs, not parts of the design; the rest is
+    a = RunSpec("map1", "differential", "hybrid", 4, 2, seed=1)
+    assert a.design == RunSpec("map1", "differential", "hybrid", 4, 2, seed=7, check=False).design
+    assert a.design != RunSpec("map1", "differential", "hybrid", 4, 3, seed=1).design
+    assert a.design != RunSpec("map2", "differential", "hybrid", 4, 2, seed=1).design

@@ -23,7 +23,15 @@ from dataclasses import asdict, dataclass
 
 from ..gateware.cordic import DEFAULT_UNROLL
 
-__all__ = ["RunSpec", "sweep", "load_runs", "run_one", "resolve_run_m", "check_specs"]
+__all__ = [
+    "RunSpec",
+    "sweep",
+    "load_runs",
+    "run_one",
+    "resolve_run_m",
+    "check_specs",
+    "build_order",
+]
 
 
 @dataclass(frozen=True)
@@ -62,6 +70,28 @@ class RunSpec:
 
     def to_dict(self):
         return asdict(self)
+
+    @property
+    def design(self):
+        """What the run's build depends on: every field but the seed (an input of the design)
+        and ``check`` (what is done with the result)."""
+        return tuple(v for k, v in asdict(self).items() if k not in ("seed", "check"))
+
+
+def build_order(specs):
+    """``specs`` in the order a sweep submits them: the first run of every design, then the
+    second of each, and so on; designs in the order N, architecture, M, map, robot.
+
+    A design is built once and its runs wait for that build (a file lock per design), so runs
+    of one design side by side would keep all but one worker waiting: two workers on the two
+    seeds of one design build one design at a time. In this order the workers take different
+    designs while there are designs to build, and the later seeds find their builds done."""
+    designs = {}
+    for s in sorted(specs, key=lambda s: (s.n, s.arch, str(s.m), s.map, s.kinematics, s.seed)):
+        designs.setdefault(s.design, []).append(s)
+    rank = {s: i for runs in designs.values() for i, s in enumerate(runs)}
+    order = {d: j for j, d in enumerate(designs)}
+    return sorted(specs, key=lambda s: (rank[s], order[s.design]))
 
 
 def resolve_run_m(spec, plan):
@@ -153,8 +183,7 @@ def sweep(specs, out_dir, *, executor=None, jobs=1, progress=True):
     futures = {}
     finished = False
     try:
-        # Build-sharing order: runs of one design next to each other.
-        todo.sort(key=lambda s: (s.n, s.arch, str(s.m), s.map, s.kinematics, s.seed))
+        todo = build_order(todo)
         futures = {executor.submit(run_one, s): s for s in todo}
         with open(path, "a") as f:
             for fut in as_completed(futures):

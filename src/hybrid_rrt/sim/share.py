@@ -378,7 +378,10 @@ def _widened(mt, width, way):
     return f"{width}'h{value & ((1 << width) - 1):x}"
 
 
+@functools.lru_cache(maxsize=8)
 def _connections(canon):
+    """The spans of the instance connection lists of ``canon`` (found once per module text:
+    :func:`_may_lift` asks for every differing literal)."""
     return [(mt.start(3), mt.end(3)) for mt in _INSTANCE.finditer(canon)]
 
 
