@@ -195,3 +195,58 @@ def test_build_order_gives_parallel_workers_different_designs():
     assert a.design == RunSpec("map1", "differential", "hybrid", 4, 2, seed=7, check=False).design
     assert a.design != RunSpec("map1", "differential", "hybrid", 4, 3, seed=1).design
     assert a.design != RunSpec("map2", "differential", "hybrid", 4, 2, seed=1).design
+
+
+def _cell_run(arch, seed, cycles, per_core, comb=(), m=None):
+    spec = RunSpec("map1", "differential", arch, 2, m, seed, sum(per_core))
+    return {
+        **_fake_result(spec, cycles),
+        "m": m,
+        "nodes_per_core": list(per_core),
+        "combinatorial_cores": list(comb),
+    }
+
+
+def test_predictions_from_the_combinatorial_run_of_the_same_cell_and_seed():
+    # the combinatorial run: 2 cores, 100 records each in 100 cycles (1 per cycle per core)
+    runs = [
+        _cell_run("combinatorial", 1, 100, (100, 100)),
+        # the root carries 1 record per cycle: 200 records need 200 cycles
+        _cell_run("hierarchical", 1, 210, (100, 100)),
+        # core 0 direct, core 1 through the root at its own pace: 100 cycles
+        _cell_run("hybrid", 1, 80, (100, 100), comb=(0,), m=1),
+        # no combinatorial run of seed 2: no prediction for it
+        _cell_run("hierarchical", 2, 999, (100, 100)),
+        # a failed run is left out
+        {**_cell_run("hybrid", 1, 5, (100, 100), comb=(0,), m=1), "match": False},
+    ]
+    preds = {p["arch"]: p for p in report.predictions(runs)}
+    assert set(preds) == {"hierarchical", "hybrid"}
+    hier, hyb = preds["hierarchical"], preds["hybrid"]
+    assert (hier["predicted_mean"], hier["measured_mean"], hier["seeds"]) == (200, 210, 1)
+    assert hier["error_percent"] == pytest.approx(-4.76, abs=0.01)
+    assert (hyb["predicted_mean"], hyb["measured_mean"], hyb["m"]) == (100, 80, 1)
+    assert hyb["error_percent"] == 25.0
+    text = report.predictions_markdown(report.predictions(runs))
+    assert "| map1 | differential | 2 | hierarchical | - | 1 | 210 | 200 | -4.8 % |" in text
+    assert "| map1 | differential | 2 | hybrid | 1 | 1 | 80 | 100 | +25.0 % ** |" in text
+
+
+def test_power_rows_per_map(tmp_path):
+    rows = [
+        {
+            "map": mp,
+            "kinematics": "differential",
+            "arch": "hybrid",
+            "n": 4,
+            "m": 2,
+            "speedup_mean": 3.0,
+        }
+        for mp in ("map1", "map2")
+    ]
+    power = {
+        ("map1", "hybrid", 4, "differential"): 1.25,
+        ("map2", "hybrid", 4, "differential"): 2.5,
+    }
+    text = report.paper_table_markdown(rows, maps=("map1", "map2"), ns=(4,), power=power)
+    assert "| power (W), map1 | 1.25/" in text and "| power (W), map2 | 2.50/" in text

@@ -117,13 +117,13 @@ def design_resources(runs, out_dir, *, timeout=3600):
 
 
 def write_report(runs, rows, out_dir, *, preset="sweep", extra=None):
-    from .report import paper_table_markdown
+    from .report import paper_table_markdown, predictions, predictions_markdown
 
     designs = (extra or {}).get("designs") or []
     power = {}
     for d in designs:
         if d["power_w"] is not None:
-            power[(d["arch"], d["n"], d["kinematics"])] = d["power_w"]
+            power[(d["map"], d["arch"], d["n"], d["kinematics"])] = d["power_w"]
     maps = sorted({r["map"] for r in rows})
     ns = sorted({r["n"] for r in rows if r["n"] > 1})
     with open(os.path.join(out_dir, "table.md"), "w") as f:
@@ -132,6 +132,7 @@ def write_report(runs, rows, out_dir, *, preset="sweep", extra=None):
             f'target; speed-up T(1)/T(N); "ours / paper" (the paper\'s Table).\n'
         )
         f.write(paper_table_markdown(rows, maps=maps, ns=ns, power=power or None))
+        f.write(predictions_markdown(predictions(runs)))
         if extra:
             f.write(
                 f"\n{extra.get('runs')} runs, {extra.get('failed')} failed, sweep time "
@@ -177,7 +178,7 @@ def _grid_figure(rows, power, path):
                 if power:
                     ys, labels = [], []
                     for n, s in pts:
-                        p = power.get((arch, n, kin))
+                        p = power.get((mp, arch, n, kin))
                         ys.append(s / p if p else float("nan"))
                         labels.append(f"({s:.0f}, {p:.1f})" if p else f"({s:.0f}, -)")
                 else:

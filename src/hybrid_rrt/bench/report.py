@@ -10,6 +10,12 @@
   a flattened 64-core system runs out of WebAssembly Yosys' memory.
 * **Power**: :func:`hybrid_rrt.power.estimate_power` of those resources (a documented estimate,
   not Vivado's); **efficiency** ``E = S / P``.
+* **Prediction** (:func:`predictions`): T(N) of the hierarchical and hybrid systems predicted by
+  :func:`hybrid_rrt.planning.throughput.predict_cycles` from the combinatorial run of the same
+  cell and seed, whose network grants every request in its cycle, so each of its cores runs as
+  it would alone (at the N-core tree size, with the shared CORDIC): core k's records, spread
+  evenly over that run's T, are its stamps. The combinatorial prediction is its input, not a
+  test, and is not listed.
 """
 
 import csv
@@ -24,6 +30,8 @@ __all__ = [
     "write_outputs",
     "write_measurements",
     "paper_table_markdown",
+    "predictions",
+    "predictions_markdown",
 ]
 
 _MAP_INDEX = {"map1": 1, "map2": 2, "map3": 3}
@@ -128,7 +136,8 @@ def resources_system(
 
 def paper_table_markdown(rows, maps=("map1", "map2", "map3"), ns=(4, 16, 32, 64), power=None):
     """The paper's table layout: per architecture, speed-ups (D, Q, F) per map and N, ours beside
-    the paper's ("ours / paper"), and a power row when ``power[(arch, n)]`` is given."""
+    the paper's ("ours / paper"), and when ``power[(map, arch, n, kinematics)]`` (watts) is
+    given a power row per map (the paper's powers are its Map 1 designs')."""
     from ..planning.measurements import paper_measurements
     from ..planning.models import ARCHS
 
@@ -157,19 +166,19 @@ def paper_table_markdown(rows, maps=("map1", "map2", "map3"), ns=(4, 16, 32, 64)
                     parts.append(f"{ov}/{pv}")
                 cells.append(", ".join(parts))
             lines.append(f"| {mp} | " + " | ".join(cells) + " |")
-        if power:
+        for mp in maps if power else ():
             cells = []
             for n in ns:
                 parts = []
                 for kin in kins:
-                    p = power.get((arch, n, kin))
+                    p = power.get((mp, arch, n, kin))
                     pv = "-"
                     for meas in paper_measurements(1, kin):
                         if meas.arch == arch and meas.n == n:
                             pv = f"{meas.power:g}"
                     parts.append(f"{p:.2f}/{pv}" if p is not None else f"-/{pv}")
                 cells.append(", ".join(parts))
-            lines.append("| power (W) | " + " | ".join(cells) + " |")
+            lines.append(f"| power (W), {mp} | " + " | ".join(cells) + " |")
     return "\n".join(lines) + "\n"
 
 
@@ -212,7 +221,7 @@ def write_outputs(runs, out_dir, *, rows=None, extra=None):
     """Write ``summary.json``, ``summary.csv`` and ``table.md`` next to ``runs.jsonl``."""
     rows = rows if rows is not None else summarize(runs)
     with open(os.path.join(out_dir, "summary.json"), "w") as f:
-        json.dump({"rows": rows, **(extra or {})}, f, indent=1)
+        json.dump({"rows": rows, "predictions": predictions(runs), **(extra or {})}, f, indent=1)
     if rows:
         keys = sorted({k for r in rows for k in r})
         with open(os.path.join(out_dir, "summary.csv"), "w", newline="") as f:
@@ -221,3 +230,79 @@ def write_outputs(runs, out_dir, *, rows=None, extra=None):
             for r in rows:
                 w.writerow(r)
     return rows
+
+
+def _even_stamps(records, cycles):
+    """A core's stamps when it emits ``records`` records evenly by cycle ``cycles`` (the last
+    at ``cycles - 1``), and as many again at the same pace after it."""
+    return [(i + 1) * cycles // records - 1 for i in range(2 * records)]
+
+
+def predictions(runs):
+    """Per cell (map, robot, N, architecture, M): the measured and the predicted T, means over
+    the seeds that have a combinatorial run of the same cell, and the error of the means in
+    per cent (see the module docstring). Rows ``{map, kinematics, n, arch, m, seeds,
+    measured_mean, predicted_mean, error_percent}``."""
+    from ..planning.throughput import predict_cycles
+
+    ok = [r for r in runs if "error" not in r and not r.get("incomplete") and r.get("match")]
+    comb = {}
+    for r in ok:
+        if r["spec"]["arch"] == "combinatorial" and r["spec"]["n"] > 1:
+            comb[_group_key(r) + (r["spec"]["n"], r["spec"]["seed"])] = r
+    cells = defaultdict(list)
+    for r in ok:
+        spec = r["spec"]
+        if spec["arch"] not in ("hierarchical", "hybrid") or spec["n"] < 2:
+            continue
+        base = comb.get(_group_key(r) + (spec["n"], spec["seed"]))
+        if base is None:
+            continue
+        stamps = [_even_stamps(k, base["cycles"]) if k else [] for k in base["nodes_per_core"]]
+        predicted = predict_cycles(
+            stamps,
+            spec["nodes"],
+            spec["arch"],
+            comb_cores=r.get("combinatorial_cores") if spec["arch"] == "hybrid" else None,
+        )
+        key = (spec["map"], spec["kinematics"], spec["n"], spec["arch"], r.get("m"))
+        cells[key].append((r["cycles"], predicted))
+    out = []
+    for (mp, kin, n, arch, m), vals in sorted(cells.items(), key=lambda kv: str(kv[0])):
+        meas = sum(v[0] for v in vals) / len(vals)
+        pred = sum(v[1] for v in vals) / len(vals)
+        out.append(
+            {
+                "map": mp,
+                "kinematics": kin,
+                "n": n,
+                "arch": arch,
+                "m": m,
+                "seeds": len(vals),
+                "measured_mean": round(meas, 1),
+                "predicted_mean": round(pred, 1),
+                "error_percent": round(100.0 * (pred - meas) / meas, 2),
+            }
+        )
+    return out
+
+
+def predictions_markdown(preds, tolerance=10.0):
+    """:func:`predictions` as a Markdown table, cells outside ``tolerance`` per cent marked."""
+    if not preds:
+        return ""
+    lines = [
+        "\n**Predicted against measured T** (hierarchical and hybrid, from the combinatorial "
+        "run of the same cell and seed: `hybrid_rrt.bench.report.predictions`; mean over the "
+        f"seeds; ** = outside {tolerance:g} %)\n",
+        "| map | robot | N | architecture | M | seeds | measured | predicted | error |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
+    for p in preds:
+        mark = " **" if abs(p["error_percent"]) > tolerance else ""
+        lines.append(
+            f"| {p['map']} | {p['kinematics']} | {p['n']} | {p['arch']} | "
+            f"{'-' if p['m'] is None else p['m']} | {p['seeds']} | {p['measured_mean']:,.0f} | "
+            f"{p['predicted_mean']:,.0f} | {p['error_percent']:+.1f} %{mark} |"
+        )
+    return "\n".join(lines) + "\n"
