@@ -92,7 +92,8 @@ def test_design_resources_lists_a_timed_out_design(tmp_path, monkeypatch):
         assert kw["timeout"] == 5
         if arch == "combinatorial":
             raise subprocess.TimeoutExpired("yosys", kw["timeout"])
-        if n == 1:
+        assert n > 1  # T(1) designs are not synthesised
+        if arch == "hierarchical" and kw.get("starts_seed") == 2:
             raise RuntimeError("Yosys failed on write_network twice; last log lines:\n...")
         total = {
             "lut": 1000 * n,
@@ -107,15 +108,16 @@ def test_design_resources_lists_a_timed_out_design(tmp_path, monkeypatch):
         return {"blocks": {"core": {**total, "count": n}}, "total": total, "comb_cores": []}
 
     monkeypatch.setattr(report, "resources_system", fake)
-    runs = [_fake_result(s, 1) for s in SPECS]
+    failing = RunSpec("map1", "differential", "hierarchical", 4, None, 1, 100, starts_seed=2)
+    runs = [_fake_result(s, 1) for s in SPECS + [failing]]
     out = figures.design_resources(runs, tmp_path, timeout=5)
-    by_arch = {d["arch"]: d for d in out}
-    assert set(by_arch) == {"core", "combinatorial", "hierarchical"}  # one per design
-    assert by_arch["combinatorial"]["error"] == "Yosys did not finish within 5 s"
-    assert by_arch["combinatorial"]["power_w"] is None
-    assert by_arch["hierarchical"]["resources"]["lut"] == 4000
-    assert by_arch["core"]["error"] == "Yosys failed on write_network twice; last log lines:"
-    assert by_arch["hierarchical"]["power_w"] > 0
+    assert len(out) == 3  # one per design with N > 1: not the two seeds, not T(1)
+    comb, hier, bad = out
+    assert comb["arch"] == "combinatorial" and comb["error"] == "Yosys did not finish within 5 s"
+    assert comb["power_w"] is None
+    assert hier["arch"] == "hierarchical" and hier["resources"]["lut"] == 4000
+    assert hier["power_w"] > 0
+    assert bad["error"] == "Yosys failed on write_network twice; last log lines:"
     assert json.loads((tmp_path / "designs.json").read_text()) == out
 
 

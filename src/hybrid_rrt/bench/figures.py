@@ -52,7 +52,9 @@ def power_of(resources_total, clock_hz=100e6):
 
 
 def design_resources(runs, out_dir, *, timeout=3600):
-    """Synthesise every distinct design of ``runs`` (cached); returns and writes the list.
+    """Synthesise every distinct design of ``runs`` with N > 1 (cached); returns and writes
+    the list. The one-core T(1) designs are the speed-up's baseline: their power enters no
+    efficiency and no fit, so they are not synthesised.
 
     A design whose synthesis (of one block) takes over ``timeout`` seconds, or fails, is listed
     with an ``error`` and no resources or power, and the others go on."""
@@ -61,7 +63,7 @@ def design_resources(runs, out_dir, *, timeout=3600):
 
     seen = {}
     for r in runs:
-        if "error" in r:
+        if "error" in r or r["spec"]["n"] == 1:
             continue
         key = _design_key(r)
         if key in seen:
