@@ -252,3 +252,74 @@ def test_power_rows_per_map(tmp_path):
     }
     text = report.paper_table_markdown(rows, maps=("map1", "map2"), ns=(4,), power=power)
     assert "| power (W), map1 | 1.25/" in text and "| power (W), map2 | 2.50/" in text
+
+
+def test_cells_table_has_spread_power_and_efficiency():
+    rows = [
+        {
+            "map": "map1",
+            "kinematics": "differential",
+            "arch": "hybrid",
+            "n": 4,
+            "m": 2,
+            "reps": 3,
+            "cycles_mean": 12345.0,
+            "speedup_mean": 4.0,
+            "speedup_std": 0.25,
+        },
+        {
+            "map": "map1",
+            "kinematics": "differential",
+            "arch": "hierarchical",
+            "n": 4,
+            "m": None,
+            "reps": 3,
+            "cycles_mean": 13000.0,
+            "speedup_mean": 3.8,
+            "speedup_std": 0.1,
+        },
+        {
+            "map": "map1",
+            "kinematics": "differential",
+            "arch": "single",
+            "n": 1,
+            "m": None,
+            "reps": 1,
+            "cycles_mean": 49000,
+            "speedup_mean": 1.0,
+            "speedup_std": 0.0,
+        },
+    ]
+    designs = [
+        {
+            "map": "map1",
+            "kinematics": "differential",
+            "arch": "hybrid",
+            "n": 4,
+            "m": 2,
+            "resources": {"lut": 12000},
+            "power_w": 0.5,
+            "fits_xc7z020": True,
+        },
+        {
+            "map": "map1",
+            "kinematics": "differential",
+            "arch": "hierarchical",
+            "n": 4,
+            "m": None,
+            "resources": None,
+            "power_w": None,
+            "fits_xc7z020": None,
+            "error": "timed out",
+        },
+    ]
+    lines = report.cells_markdown(rows, designs).splitlines()
+    assert (
+        "| map1 | differential | hybrid | 4 | 2 | 3 | 12,345 | 4.00 +- 0.25 | 12,000 | 0.500 "
+        "| 8.0 | yes |" in lines
+    )
+    assert (
+        "| map1 | differential | hierarchical | 4 | - | 3 | 13,000 | 3.80 +- 0.10 | - | - | - "
+        "| - |" in lines
+    )
+    assert not any("single" in line for line in lines)  # T(1) is the baseline, not a cell

@@ -119,7 +119,7 @@ def design_resources(runs, out_dir, *, timeout=3600):
 
 
 def write_report(runs, rows, out_dir, *, preset="sweep", extra=None):
-    from .report import paper_table_markdown, predictions, predictions_markdown
+    from .report import cells_markdown, paper_table_markdown, predictions, predictions_markdown
 
     designs = (extra or {}).get("designs") or []
     power = {}
@@ -134,6 +134,7 @@ def write_report(runs, rows, out_dir, *, preset="sweep", extra=None):
             f'target; speed-up T(1)/T(N); "ours / paper" (the paper\'s Table).\n'
         )
         f.write(paper_table_markdown(rows, maps=maps, ns=ns, power=power or None))
+        f.write(cells_markdown(rows, designs))
         f.write(predictions_markdown(predictions(runs)))
         if extra:
             f.write(

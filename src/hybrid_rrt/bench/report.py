@@ -32,6 +32,7 @@ __all__ = [
     "paper_table_markdown",
     "predictions",
     "predictions_markdown",
+    "cells_markdown",
 ]
 
 _MAP_INDEX = {"map1": 1, "map2": 2, "map3": 3}
@@ -268,7 +269,9 @@ def predictions(runs):
         key = (spec["map"], spec["kinematics"], spec["n"], spec["arch"], r.get("m"))
         cells[key].append((r["cycles"], predicted))
     out = []
-    for (mp, kin, n, arch, m), vals in sorted(cells.items(), key=lambda kv: str(kv[0])):
+    for (mp, kin, n, arch, m), vals in sorted(
+        cells.items(), key=lambda kv: (*kv[0][:4], str(kv[0][4]))
+    ):
         meas = sum(v[0] for v in vals) / len(vals)
         pred = sum(v[1] for v in vals) / len(vals)
         out.append(
@@ -305,4 +308,41 @@ def predictions_markdown(preds, tolerance=10.0):
             f"{'-' if p['m'] is None else p['m']} | {p['seeds']} | {p['measured_mean']:,.0f} | "
             f"{p['predicted_mean']:,.0f} | {p['error_percent']:+.1f} %{mark} |"
         )
+    return "\n".join(lines) + "\n"
+
+
+def cells_markdown(rows, designs=()):
+    """Every measured cell of ``rows`` (:func:`summarize`) as a Markdown table: seeds, mean T,
+    speed-up mean +- standard deviation over the seeds, and from ``designs``
+    (:func:`hybrid_rrt.bench.figures.design_resources`) LUT, power, efficiency S / P and
+    whether the design fits the xc7z020."""
+    by = {(d["map"], d["kinematics"], d["arch"], d["n"], d["m"]): d for d in designs}
+    lines = [
+        "\n**Every cell** (mean over the seeds; power and efficiency need the design's "
+        "synthesis: `-` where it did not run)\n",
+        "| map | robot | architecture | N | M | seeds | T (cycles) | speed-up | LUT | power (W) "
+        "| S / P (1/W) | fits |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    for r in rows:
+        if r["arch"] == "single":
+            continue
+        d = by.get((r["map"], r["kinematics"], r["arch"], r["n"], r["m"])) or {}
+        res, p, s = d.get("resources"), d.get("power_w"), r["speedup_mean"]
+        fits = d.get("fits_xc7z020")
+        cells = [
+            r["map"],
+            r["kinematics"],
+            r["arch"],
+            str(r["n"]),
+            "-" if r["m"] is None else str(r["m"]),
+            str(r["reps"]),
+            f"{r['cycles_mean']:,.0f}",
+            "-" if s is None else f"{s:.2f} +- {r['speedup_std']:.2f}",
+            f"{res['lut']:,}" if res else "-",
+            f"{p:.3f}" if p else "-",
+            f"{s / p:.1f}" if p and s else "-",
+            "-" if fits is None else "yes" if fits else "no",
+        ]
+        lines.append("| " + " | ".join(cells) + " |")
     return "\n".join(lines) + "\n"
