@@ -158,3 +158,21 @@ def test_cached_verilog_converts_a_design_once_per_key(tmp_path, monkeypatch):
     monkeypatch.setattr(sv, "_generator_digest", lambda: b"edited sources")
     sv.cached_verilog(make, "counter", ("counter", 4))
     assert conversions == ["counter", "counter", "other", "counter"]
+
+
+def test_a_systems_verilog_does_not_depend_on_its_seeds():
+    """The conversion cache keys a system by its plan without the LFSR seeds (inputs of the
+    design): the Verilog of two plans that differ only in their seeds must be the same."""
+    from hybrid_rrt.gateware.system import RrtSystem
+    from hybrid_rrt.scenario import Scenario
+    from hybrid_rrt.sim.hdl import design_key
+    from hybrid_rrt.verilog import emit_verilog
+
+    plans = [Scenario(map="map1", n=2, nodes=64, seed=s, starts_seed=1).plan() for s in (1, 2)]
+    assert plans[0].configs[0].seed != plans[1].configs[0].seed
+    assert design_key(plans[0]) == design_key(plans[1])
+    assert design_key(plans[0]) != design_key(
+        Scenario(map="map1", n=2, nodes=64, seed=1, starts_seed=2).plan()
+    )
+    texts = [emit_verilog(RrtSystem(p, arch="hybrid", m=1), "rrt_hybrid") for p in plans]
+    assert texts[0] == texts[1]

@@ -1,5 +1,7 @@
 """Verilog of this project's designs for simulation, built once per configuration."""
 
+import dataclasses
+
 from ..gateware.cordic import DEFAULT_UNROLL
 from ..gateware.cordic_pipe import DEFAULT_CORDIC_SHARE
 from ..gateware.core import RrtCore
@@ -13,6 +15,7 @@ __all__ = [
     "network_build",
     "system_build",
     "axi_build",
+    "design_key",
     "pack",
     "CORE_TOP",
     "FREE_SUFFIX",
@@ -22,6 +25,16 @@ __all__ = [
 CORE_TOP = "rrt_core"
 AXI_TOP = "rrt_axi"
 FREE_SUFFIX = "_free"  # the top of a free-running build: the design's name plus this
+
+
+def design_key(plan):
+    """What the Verilog of a system of ``plan`` (its configuration built in except the seeds,
+    the default) depends on: ``plan`` with every seed 1 (0 locks an LFSR up). The seeds are inputs of the
+    design, so runs that differ only in their seed convert it once, not once per seed (an
+    N = 64 system takes minutes to convert)."""
+    return dataclasses.replace(
+        plan, seed=1, configs=tuple(dataclasses.replace(c, seed=1) for c in plan.configs)
+    )
 
 
 def _build(text, top, *, sim, waves, opt, free_running, capture=None):
@@ -50,7 +63,8 @@ def core_build(
     text, core = cached_verilog(
         lambda: RrtCore.from_config(cfg, unroll=unroll, core_bits=core_bits),
         CORE_TOP,
-        ("core", cfg, unroll, core_bits),
+        # a core's configuration is its input: only what from_config builds in is the key
+        ("core", cfg.kinematics, cfg.grid, cfg.capacity, cfg.boxes, cfg.core_id, unroll, core_bits),
     )
     b = _build(
         text, CORE_TOP, sim=sim, waves=waves, opt=opt, free_running=free_running, capture="nodes"
@@ -155,7 +169,7 @@ def system_build(
             cordic_share=cordic_share,
         ),
         name,
-        ("system", plan, arch, m, comb_cores, unroll, depth, cordic_share),
+        ("system", design_key(plan), arch, m, comb_cores, unroll, depth, cordic_share),
     )
     b = _build(text, name, sim=sim, waves=waves, opt=opt, free_running=free_running)
     return b, system
