@@ -29,9 +29,9 @@ FREE_SUFFIX = "_free"  # the top of a free-running build: the design's name plus
 
 def design_key(plan):
     """What the Verilog of a system of ``plan`` (its configuration built in except the seeds,
-    the default) depends on: ``plan`` with every seed 1 (0 locks an LFSR up). The seeds are inputs of the
-    design, so runs that differ only in their seed convert it once, not once per seed (an
-    N = 64 system takes minutes to convert)."""
+    the default) depends on: ``plan`` with every seed 1 (0 locks an LFSR up). The seeds are
+    inputs of the design, so runs that differ only in their seed convert it once, not once per
+    seed (an N = 64 system takes minutes to convert)."""
     return dataclasses.replace(
         plan, seed=1, configs=tuple(dataclasses.replace(c, seed=1) for c in plan.configs)
     )
