@@ -3,10 +3,10 @@
     python3 bench/results/ompl/compare.py [OMPL_DIR] [RUNS_DIR ...] > bench/results/ompl/table.md
 
 OMPL_DIR holds the ``ompl-MAP-ROBOT-SPACE.json`` files of ``bench/run_ompl.sh``; each RUNS_DIR a
-sweep's ``runs.jsonl`` (default: ``bench/results/paper-table`` and ``paper-table-n64``). Ours
-per map and robot: the mean cycle count over seeds (every roadmap checked against the model) of
-T(1) and of the fastest measured architecture at each N, at 100 MHz
-(:func:`hybrid_rrt.bench.ompl_baseline.compare`).
+sweep's ``summary.json`` (its table's rows, every architecture over the same seeds; default:
+``bench/results/paper-table`` and ``paper-table-n64``). Ours per map and robot: the mean cycle
+count over the seeds (every roadmap checked against the model) of T(1) and of the fastest
+measured architecture at each N, at 100 MHz (:func:`hybrid_rrt.bench.ompl_baseline.compare`).
 """
 
 import glob
@@ -15,8 +15,6 @@ import os
 import sys
 
 from hybrid_rrt.bench.ompl_baseline import compare
-from hybrid_rrt.bench.report import summarize
-from hybrid_rrt.bench.sweep import load_runs
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 CLOCK_HZ = 100e6
@@ -37,15 +35,19 @@ def ours(run_dirs):
     """``{(map, robot): {n: (cycles_mean, arch, reps)}}``: T(1), and the fastest arch per N."""
     best = {}
     for d in run_dirs:
-        for row in summarize(load_runs(d)):
+        with open(os.path.join(d, "summary.json")) as f:
+            rows = json.load(f)["rows"]
+        for row in rows:
             if not row["all_match"]:
                 continue
             key = (row["map"], row["kinematics"])
             n = row["n"]
             cur = best.setdefault(key, {}).get(n)
             reps = row["reps"]
-            if n == 1:  # one row per seed
-                c, a, k = cur or (0.0, "single", 0)
+            if n == 1:  # one row per seed, from the first folder that has T(1)
+                if cur is not None and cur[1] != d:
+                    continue
+                c, a, k = cur or (0.0, d, 0)
                 best[key][n] = ((c * k + row["cycles_mean"]) / (k + 1), a, k + 1)
             elif cur is None or row["cycles_mean"] < cur[0]:
                 best[key][n] = (row["cycles_mean"], row["arch"], reps)
@@ -82,7 +84,7 @@ def main(argv):
                         continue
                     cyc, arch, reps = mine[n]
                     c = compare(cyc, r["mean_seconds"], CLOCK_HZ)
-                    what = "" if n == 1 else f", {arch[:4]}."
+                    what = "" if n == 1 else f", {arch[:4]}."  # arch: the folder for T(1)
                     cells.append(f"{c['ours_seconds'] * 1e6:,.0f} ({c['speedup']:,.0f}x{what})")
                 print("| " + " | ".join(cells) + " |")
 
