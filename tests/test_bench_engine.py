@@ -219,11 +219,14 @@ def test_predictions_from_the_combinatorial_run_of_the_same_cell_and_seed():
         _cell_run("hybrid", 1, 80, (100, 100), comb=(0,), m=1),
         # no combinatorial run of seed 2: no prediction for it
         _cell_run("hierarchical", 2, 999, (100, 100)),
-        # a failed run is left out
+        # a mismatching run is left out; an unchecked one counts (see the hybrid below)
         {**_cell_run("hybrid", 1, 5, (100, 100), comb=(0,), m=1), "match": False},
+        {**_cell_run("hybrid", 1, 80, (100, 100), comb=(0,), m=2), "match": None},
     ]
-    preds = {p["arch"]: p for p in report.predictions(runs)}
-    assert set(preds) == {"hierarchical", "hybrid"}
+    preds = {(p["arch"], p["m"]): p for p in report.predictions(runs)}
+    assert set(preds) == {("hierarchical", None), ("hybrid", 1), ("hybrid", 2)}
+    assert preds[("hybrid", 2)]["predicted_mean"] == 100
+    preds = {a: preds[(a, m)] for a, m in (("hierarchical", None), ("hybrid", 1))}
     hier, hyb = preds["hierarchical"], preds["hybrid"]
     assert (hier["predicted_mean"], hier["measured_mean"], hier["seeds"]) == (200, 210, 1)
     assert hier["error_percent"] == pytest.approx(-4.76, abs=0.01)

@@ -246,7 +246,11 @@ def predictions(runs):
     measured_mean, predicted_mean, error_percent}``."""
     from ..planning.throughput import predict_cycles
 
-    ok = [r for r in runs if "error" not in r and not r.get("incomplete") and r.get("match")]
+    ok = [  # a run with --no-check has no match: it counts, a mismatching one does not
+        r
+        for r in runs
+        if "error" not in r and not r.get("incomplete") and r.get("match") is not False
+    ]
     comb = {}
     for r in ok:
         if r["spec"]["arch"] == "combinatorial" and r["spec"]["n"] > 1:
