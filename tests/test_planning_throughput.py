@@ -70,3 +70,25 @@ def test_errors(stamps, target, arch, comb, message):
     with pytest.raises(ValueError) as info:
         predict_cycles(stamps, target, arch, comb_cores=comb)
     assert str(info.value).startswith(message)
+
+
+def test_root_queue_matches_its_recurrence_on_random_stamps():
+    """predict_cycles' vectorised root against the recurrence it unrolls, served(t) =
+    min(served(t - 1) + 1, queued(t)), run cycle by cycle on random bursty stamps."""
+    import numpy as np
+
+    from hybrid_rrt.planning.throughput import _arrivals
+
+    rng = np.random.default_rng(7)
+    for _ in range(20):
+        stamps = [sorted(rng.integers(0, 300, rng.integers(1, 120)).tolist()) for _ in range(5)]
+        total = sum(len(s) for s in stamps)
+        target = int(rng.integers(1, total + 1))
+        horizon = max(max(s) for s in stamps) + target + 2
+        queued = _arrivals(stamps, horizon)
+        served, prev = [], 0
+        for t in range(horizon):
+            prev = min(prev + 1, int(queued[t]))
+            served.append(prev)
+        expected = next(t for t in range(horizon) if served[t] >= target) + 1
+        assert predict_cycles(stamps, target, "hierarchical") == expected

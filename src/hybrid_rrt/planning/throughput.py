@@ -84,11 +84,10 @@ def predict_cycles(
     horizon = max(max(s) for s in stamps if s) + target + 2
     direct = _arrivals((s for k, s in enumerate(stamps) if k in comb), horizon)
     queued = _arrivals((s for k, s in enumerate(stamps) if k not in comb), horizon)
-    served = np.empty_like(queued)
-    prev = 0
-    for t in range(horizon):  # the root: one record per cycle
-        prev = min(prev + 1, int(queued[t]))
-        served[t] = prev
+    # the root, one record per cycle: served(t) = min(served(t - 1) + 1, queued(t)) from
+    # served(-1) = 0, unrolled: t + min(1, min over s <= t of queued(s) - s)
+    t = np.arange(horizon)
+    served = t + np.minimum(np.minimum.accumulate(queued - t), 1)
     reached = np.nonzero(direct + served >= target)[0]
     return int(reached[0]) + 1  # cycle t's records are in the roadmap after its edge
 
