@@ -200,3 +200,72 @@ def test_bad_models_file_exit_2(capsys, tmp_path):
     code, _, err = run(capsys, "plan", "--n", "4", "--power-budget", "9", "--models", str(f))
     assert code == 2
     assert err == f"hybrid-rrt: error: Model file {str(f)!r} has no P_hier coefficients\n"
+
+
+MEASURED = """arch,n,m,map,kinematics,speedup,power
+hierarchical,64,,map1,differential,51.0,2.0
+hybrid,64,16,map1,differential,68.0,2.5
+combinatorial,64,,map1,differential,74.0,30.0
+"""
+
+
+def test_measured_designs_beside_the_plan(capsys, tmp_path):
+    f = tmp_path / "measurements.csv"
+    f.write_text(MEASURED)
+    # the paper's models at 25 W pick M = 20 (not measured); measured best is M = 16
+    code, out, err = run(capsys, "plan", "--n", "64", "--power-budget", "25", "--measured", str(f))
+    assert code == 0, err
+    assert out.splitlines()[4:] == [
+        f"measured designs ({f}) at M = 0, 16, 64:",
+        "  M=0    S=51  P=2.0000 W  J=51.5",
+        "  M=16   S=68  P=2.5000 W  J=68.4",
+        "  M=64   S=74  P=30.0000 W  J=74.0333  (over the budget)",
+        "best measured within the budget: M=16 (J=68.4)",
+        "the planner's M=20 was not measured",
+    ]
+    # at 40 W the paper's models pick M = 64: measured and the best
+    d = run_json(capsys, "plan", "--n", "64", "--power-budget", "40", "--measured", str(f))
+    meas = d["measured"]
+    assert d["m"] == 64 and meas["planner_m"] == 64 and meas["planner_is_best"] is True
+    assert meas["best"] == {
+        "m": 64,
+        "speedup": 74.0,
+        "power": 30.0,
+        "objective": 74.0 + 1 / 30.0,
+        "within_budget": True,
+    }
+    assert [p["within_budget"] for p in meas["points"]] == [True, True, True]
+
+
+def test_measured_planner_choice_over_budget_or_not_best(capsys, tmp_path):
+    f = tmp_path / "measurements.csv"
+    f.write_text(MEASURED.replace("74.0,30.0", "74.0,39.0").replace("68.0,2.5", "75.0,2.5"))
+    code, out, err = run(capsys, "plan", "--n", "64", "--power-budget", "40", "--measured", str(f))
+    assert code == 0, err
+    assert out.splitlines()[-2:] == [
+        "best measured within the budget: M=16 (J=75.4)",
+        "the planner's M=64 is not the best measured design (measured J=74.0256)",
+    ]
+    f.write_text(MEASURED.replace("74.0,30.0", "74.0,41.0"))
+    code, out, err = run(capsys, "plan", "--n", "64", "--power-budget", "40", "--measured", str(f))
+    assert out.splitlines()[-1] == "the planner's M=64 measures over the budget (P=41.0000 W)"
+
+
+def test_measured_errors_exit_2_before_planning(capsys, tmp_path):
+    f = tmp_path / "measurements.csv"
+    f.write_text(MEASURED)
+    code, out, err = run(capsys, "plan", "--n", "32", "--power-budget", "25", "--measured", str(f))
+    assert (code, out) == (2, "")
+    assert err == f"hybrid-rrt: error: {f}: no measured design of N = 32 modules\n"
+    code, out, err = run(capsys, "plan", "--fit", str(f), "--measured", str(f))
+    assert (code, out) == (2, "")
+    assert err == (
+        "hybrid-rrt: error: --fit does not take --measured; fit first, then plan with "
+        "--models FILE.json\n"
+    )
+    missing = tmp_path / "none.csv"
+    code, out, err = run(
+        capsys, "plan", "--n", "64", "--power-budget", "25", "--measured", str(missing)
+    )
+    assert (code, out) == (2, "")
+    assert err == f"hybrid-rrt: error: No such file or directory: {missing}\n"

@@ -6,6 +6,10 @@
   (``--starts kmeans|random``, ``--seed``) and the M cores with the largest BFS area estimate
   ``A_comb`` are tagged combinatorial (:func:`hybrid_rrt.planning.tag_cores`); ``--alpha`` checks
   the paper's condition on their mean ``A_comb``.
+* ``plan --n N --power-budget W --measured DATA``: also the measured designs of N modules in
+  DATA (a ``measurements.csv`` of ``bench sweep --resources``, one map and robot: hybrids by
+  their ``m``, hierarchical as M = 0, combinatorial as M = N), their ``J = S + 1 / P`` and the
+  best one within the budget (:func:`hybrid_rrt.planning.best_measured`), beside the planner's M.
 * ``plan --fit DATA [--degree auto|D] [--out FILE.json]``: fit a model set to benchmark rows
   (CSV or JSON, :func:`hybrid_rrt.planning.read_measurements`) and write it for ``--models``.
 """
@@ -140,6 +144,13 @@ def register(sub):
         default=None,
         help="where --fit writes the model set (in an existing folder)",
     )
+    p.add_argument(
+        "--measured",
+        metavar="DATA",
+        default=None,
+        help="compare with measured designs of N modules (CSV or JSON with arch, n, m, "
+        "speedup, power; one map and robot): their J and the best within the budget",
+    )
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=run)
 
@@ -162,6 +173,11 @@ def run(args):
                 raise CliError(f"{flag} needs --map")
     from ..planning import ModelSet, PAPER_MODELS, plan
 
+    points = None
+    if args.measured is not None:
+        from ..planning import read_design_points
+
+        points = read_design_points(args.measured, args.n)  # before any work
     models = PAPER_MODELS if args.models == "paper" else ModelSet.load(args.models)
     grid = None
     if args.map is not None:
@@ -185,6 +201,8 @@ def run(args):
             out["map"] = grid.name
             out["starts_method"] = args.starts or "kmeans"
             out["seed"] = args.seed
+        if points is not None:
+            out["measured"] = _measured(args.measured, points, sol)
         print_json(out)
         return 0
     print(
@@ -216,7 +234,66 @@ def run(args):
                     f"alpha {tag.alpha:g}: NOT met; at most {tag.alpha_max_m} cores reach a "
                     f"mean A_comb of {tag.alpha:g}"
                 )
+    if points is not None:
+        _print_measured(_measured(args.measured, points, sol))
     return 0
+
+
+def _measured(path, points, sol):
+    """The measured designs beside the planner's solution ``sol``: each point's J, the best
+    within the budget, and the planner's M among them (None when not measured)."""
+    from ..planning import best_measured, cost
+
+    def point(m, speedup, power):
+        return {
+            "m": m,
+            "speedup": speedup,
+            "power": power,
+            "objective": float(cost(speedup, power)),
+            "within_budget": power <= sol.power_budget,
+        }
+
+    best = best_measured(points, sol.power_budget)
+    rows = [point(*p) for p in points]
+    planner = next((r for r in rows if r["m"] == sol.m), None)
+    return {
+        "file": path,
+        "points": rows,
+        "best": None if best is None else point(*best[:3]),
+        "planner_m": sol.m,
+        "planner_point": planner,
+        "planner_is_best": best is not None and best[0] == sol.m,
+    }
+
+
+def _print_measured(d):
+    ms = ", ".join(str(r["m"]) for r in d["points"])
+    print(f"measured designs ({d['file']}) at M = {ms}:")
+    for r in d["points"]:
+        over = "" if r["within_budget"] else "  (over the budget)"
+        print(
+            f"  M={r['m']:<4d} S={r['speedup']:.6g}  P={r['power']:.4f} W  "
+            f"J={r['objective']:.6g}{over}"
+        )
+    best = d["best"]
+    if best is None:
+        print("no measured design is within the budget")
+    else:
+        print(f"best measured within the budget: M={best['m']} (J={best['objective']:.6g})")
+    m = d["planner_m"]
+    if d["planner_point"] is None:
+        print(f"the planner's M={m} was not measured")
+    elif not d["planner_point"]["within_budget"]:
+        print(
+            f"the planner's M={m} measures over the budget (P={d['planner_point']['power']:.4f} W)"
+        )
+    elif d["planner_is_best"]:
+        print(f"the planner's M={m} is the best measured design")
+    else:
+        print(
+            f"the planner's M={m} is not the best measured design "
+            f"(measured J={d['planner_point']['objective']:.6g})"
+        )
 
 
 def _run_fit(args):
@@ -227,6 +304,7 @@ def _run_fit(args):
         ("--alpha", args.alpha is not None),
         ("--starts", args.starts is not None),
         ("--models", args.models != "paper"),
+        ("--measured", args.measured is not None),
     ):
         if given:
             raise CliError(

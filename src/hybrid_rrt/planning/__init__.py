@@ -7,7 +7,8 @@
   paper's Table as :func:`paper_measurements`); :mod:`.fitting`: the models fitted to them
   (:func:`fit_models`).
 * :mod:`.solver`: the M maximising J under a power budget, by branch and bound
-  (:func:`solve_m`), and the exhaustive reference (:func:`exhaustive_m`).
+  (:func:`solve_m`), and the exhaustive reference (:func:`exhaustive_m`); the best of measured
+  designs under the same budget (:func:`best_measured`, on :func:`read_design_points`).
 * :mod:`.tagging`: the paper's BFS area estimate ``A_comb`` and the choice of the M
   combinatorial cores (:func:`tag_cores`).
 
@@ -16,11 +17,12 @@
 
 from ..maps.starts import Decomposition, decompose
 from .fitting import FitReport, SeriesFit, fit_models
-from .measurements import Measurement, paper_measurements, read_measurements
+from .measurements import Measurement, paper_measurements, read_design_points, read_measurements
 from .models import (
     SERIES,
     ModelSet,
     PAPER_MODELS,
+    cost,
     objective,
     paper_models,
     total_power,
@@ -30,6 +32,7 @@ from .solver import (
     DEFAULT_POWER_BUDGET,
     InfeasibleBudget,
     MAX_N,
+    best_measured,
     Solution,
     exhaustive_m,
     midpoint_budget,
@@ -46,11 +49,13 @@ __all__ = [
     "paper_models",
     "Measurement",
     "read_measurements",
+    "read_design_points",
     "paper_measurements",
     "SeriesFit",
     "FitReport",
     "fit_models",
     "objective",
+    "cost",
     "total_speedup",
     "total_power",
     "InfeasibleBudget",
@@ -58,6 +63,7 @@ __all__ = [
     "Solution",
     "solve_m",
     "exhaustive_m",
+    "best_measured",
     "smallest_power",
     "DEFAULT_POWER_BUDGET",
     "midpoint_budget",

@@ -16,7 +16,7 @@ from typing import Any
 
 from .models import ARCHS
 
-__all__ = ["Measurement", "read_measurements", "paper_measurements"]
+__all__ = ["Measurement", "read_measurements", "read_design_points", "paper_measurements"]
 
 
 class Measurement(tuple):
@@ -71,23 +71,14 @@ def _from_mapping(where, obj):
     return _row(where, *(obj[c] for c in _COLUMNS))
 
 
-def read_measurements(path: str | os.PathLike) -> list[Measurement]:
-    """Measured rows of a CSV, JSON-list or JSON-lines file, as :class:`Measurement` tuples.
-
-    * **CSV**: a header naming at least the columns ``arch``, ``n``, ``speedup`` and ``power``
-      (any order, case-insensitive; other columns are ignored), one measurement per row.
-    * **JSON**: a list of objects with those keys, or one such object per line (JSON lines).
-      Files whose first non-blank character is ``[`` or ``{`` are read as JSON, others as CSV.
-
-    ``arch`` is ``hierarchical``, ``combinatorial`` or ``hybrid`` (case-insensitive), ``n`` a
-    positive integer, ``speedup`` and ``power`` positive numbers. Any problem raises a one-line
-    :class:`ValueError` naming the file and line (or list item).
-    """
+def _records(path):
+    """``(where, mapping)`` for every row of a CSV, JSON-list or JSON-lines file (see
+    :func:`read_measurements`); CSV keys are the header's names, stripped and lower-cased."""
     name = os.fspath(path)
     with open(path, encoding="utf-8", newline="") as f:
         text = f.read()
     stripped = text.lstrip()
-    rows = []
+    out = []
     if stripped.startswith("["):
         try:
             items = json.loads(text)
@@ -95,8 +86,7 @@ def read_measurements(path: str | os.PathLike) -> list[Measurement]:
             raise ValueError(f"{name}: not valid JSON: {exc.msg} at line {exc.lineno}") from None
         if not isinstance(items, list):
             raise ValueError(f"{name}: expected a JSON list of measurements")
-        for i, obj in enumerate(items):
-            rows.append(_from_mapping(f"{name} item {i}", obj))
+        out = [(f"{name} item {i}", obj) for i, obj in enumerate(items)]
     elif stripped.startswith("{"):
         for lineno, line in enumerate(text.splitlines(), 1):
             if not line.strip():
@@ -105,7 +95,7 @@ def read_measurements(path: str | os.PathLike) -> list[Measurement]:
                 obj = json.loads(line)
             except json.JSONDecodeError as exc:
                 raise ValueError(f"{name} line {lineno}: not valid JSON: {exc.msg}") from None
-            rows.append(_from_mapping(f"{name} line {lineno}", obj))
+            out.append((f"{name} line {lineno}", obj))
     else:
         reader = csv.reader(io.StringIO(text))
         try:
@@ -120,7 +110,6 @@ def read_measurements(path: str | os.PathLike) -> list[Measurement]:
             raise ValueError(
                 f"{name}: CSV header has no {missing[0]!r} column (needs {', '.join(_COLUMNS)})"
             )
-        idx = [cols.index(c) for c in _COLUMNS]
         for lineno, rec in enumerate(reader, 2):
             if not rec or all(not v.strip() for v in rec):
                 continue
@@ -128,10 +117,63 @@ def read_measurements(path: str | os.PathLike) -> list[Measurement]:
                 raise ValueError(
                     f"{name} line {lineno}: {len(rec)} fields, the header has {len(cols)}"
                 )
-            rows.append(_row(f"{name} line {lineno}", *(rec[i].strip() for i in idx)))
-    if not rows:
+            out.append((f"{name} line {lineno}", {c: v.strip() for c, v in zip(cols, rec)}))
+    if not out:
         raise ValueError(f"{name}: no measurements")
-    return rows
+    return out
+
+
+def read_measurements(path: str | os.PathLike) -> list[Measurement]:
+    """Measured rows of a CSV, JSON-list or JSON-lines file, as :class:`Measurement` tuples.
+
+    * **CSV**: a header naming at least the columns ``arch``, ``n``, ``speedup`` and ``power``
+      (any order, case-insensitive; other columns are ignored), one measurement per row.
+    * **JSON**: a list of objects with those keys, or one such object per line (JSON lines).
+      Files whose first non-blank character is ``[`` or ``{`` are read as JSON, others as CSV.
+
+    ``arch`` is ``hierarchical``, ``combinatorial`` or ``hybrid`` (case-insensitive), ``n`` a
+    positive integer, ``speedup`` and ``power`` positive numbers. Any problem raises a one-line
+    :class:`ValueError` naming the file and line (or list item).
+    """
+    return [_from_mapping(where, obj) for where, obj in _records(path)]
+
+
+def read_design_points(path: str | os.PathLike, n: int) -> list[tuple[int, float, float]]:
+    """The measured designs of ``n`` modules in a :func:`read_measurements` file, as sorted
+    ``(m, speedup, power)`` points of the hybrid family: a hybrid row's M is its ``m`` field
+    (an integer from 0 to ``n``), a hierarchical row is M = 0 and a combinatorial one M = ``n``
+    (the hybrid's two ends). Rows of other N are left out. Raises a one-line
+    :class:`ValueError` for a bad row, a hybrid row without ``m``, two rows of one M, or no row
+    of ``n`` modules."""
+    name = os.fspath(path)
+    points = {}
+    for where, obj in _records(path):
+        row = _from_mapping(where, obj)
+        if row.n != n:
+            continue
+        if row.arch == "hierarchical":
+            m = 0
+        elif row.arch == "combinatorial":
+            m = n
+        else:
+            text = obj.get("m")
+            try:
+                m = int(str(text).strip()) if text not in (None, "") else None
+            except ValueError:
+                m = None
+            if m is None or not 0 <= m <= n:
+                raise ValueError(
+                    f"{where}: a hybrid row needs m, an integer from 0 to {n}, not {text!r}"
+                )
+        if m in points:
+            raise ValueError(
+                f"{where}: a second design of N = {n} at M = {m} (filter the file to one "
+                f"map and robot)"
+            )
+        points[m] = (m, row.speedup, row.power)
+    if not points:
+        raise ValueError(f"{name}: no measured design of N = {n} modules")
+    return [points[m] for m in sorted(points)]
 
 
 # The paper's Table: speed-up per map and kinematics (differential, quad-copter, fixed wing),

@@ -58,6 +58,7 @@ __all__ = [
     "total_speedup",
     "total_power",
     "objective",
+    "cost",
 ]
 
 #: Names of the four series, in constructor order.
@@ -195,9 +196,7 @@ class ModelSet:
         h = float(n) - m
         s = _poly.polyval(h, self._coef["S_hier"]) + _poly.polyval(m, self._coef["S_comb"])
         p = _poly.polyval(h, self._coef["P_hier"]) + _poly.polyval(m + 1.0, self._coef["P_comb"])
-        with np.errstate(divide="ignore", over="ignore", invalid="ignore"):
-            j = s + 1.0 / p
-        return s, p, j
+        return s, p, cost(s, p)
 
     # -- persistence ------------------------------------------------------------------------
     def as_dict(self):
@@ -299,6 +298,15 @@ PAPER_MODELS = ModelSet(
 def paper_models() -> ModelSet:
     """The paper's model set, :data:`PAPER_MODELS`."""
     return PAPER_MODELS
+
+
+def cost(speedup, power):
+    """The paper's cost ``J = S + 1 / P`` of a speed-up and a power in watts (floats or
+    arrays, IEEE arithmetic: no check of the sign of ``power``). Both the models' ``J(M)``
+    (:meth:`ModelSet.evaluate`) and a measured design's J
+    (:func:`~.solver.best_measured`) are this."""
+    with np.errstate(divide="ignore", over="ignore", invalid="ignore"):
+        return speedup + 1.0 / np.asarray(power, dtype=np.float64)
 
 
 def _check_models(models):

@@ -76,9 +76,10 @@ from numpy.polynomial import polynomial as _poly
 
 from ..checks import check_int
 from .models import _check_models, _check_n as _check_modules
-from .models import ModelSet
+from .models import ModelSet, cost
 
 __all__ = [
+    "best_measured",
     "MAX_N",
     "DEFAULT_POWER_BUDGET",
     "InfeasibleBudget",
@@ -443,6 +444,23 @@ def exhaustive_m(n: int, power_budget: float, models: ModelSet | None = None) ->
         method="exhaustive",
         models=models,
     )
+
+
+def best_measured(points, power_budget: float):
+    """The measured design the planner's problem picks: of ``(m, speedup, power)`` points
+    (:func:`~.measurements.read_design_points`), the one with the largest
+    ``J = speedup + 1 / power`` (:func:`~.models.cost`) among those with ``power <=
+    power_budget``, ties to the smallest M. Returns ``(m, speedup, power, J)``, or None when no
+    point is within the budget."""
+    power_budget = _check_budget(power_budget)
+    best = None
+    for m, speedup, power in sorted(points):
+        if power > power_budget:
+            continue
+        j = float(cost(speedup, power))
+        if best is None or j > best[3]:
+            best = (m, speedup, power, j)
+    return best
 
 
 def midpoint_budget(n: int, models: ModelSet | None = None) -> float:
