@@ -257,6 +257,27 @@ def test_power_rows_per_map(tmp_path):
     assert "| power (W), map1 | 1.25/" in text and "| power (W), map2 | 2.50/" in text
 
 
+def test_a_swept_m_is_not_shown_as_one_paper_cell():
+    rows = [
+        {
+            "map": "map1",
+            "kinematics": "differential",
+            "arch": "hybrid",
+            "n": 4,
+            "m": m,
+            "speedup_mean": sp,
+        }
+        for m, sp in ((1, 3.0), (2, 3.5))
+    ]
+    power = {("map1", "hybrid", 4, "differential"): 1.25}
+    text = report.paper_table_markdown(rows, maps=("map1",), ns=(4,), power=power)
+    hybrid = text[text.index("**hybrid**") :]
+    assert "| map1 | M sweep/20, -/15.6, -/15.6 |" in hybrid
+    assert "| power (W), map1 | -/2.8, -/3, -/3 |" in hybrid
+    one = report.paper_table_markdown(rows[1:], maps=("map1",), ns=(4,), power=power)
+    assert "| map1 | 3.5/20, -/15.6, -/15.6 |" in one[one.index("**hybrid**") :]
+
+
 def test_cells_table_has_spread_power_and_efficiency():
     rows = [
         {

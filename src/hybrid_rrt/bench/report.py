@@ -138,12 +138,18 @@ def resources_system(
 def paper_table_markdown(rows, maps=("map1", "map2", "map3"), ns=(4, 16, 32, 64), power=None):
     """The paper's table layout: per architecture, speed-ups (D, Q, F) per map and N, ours beside
     the paper's ("ours / paper"), and when ``power[(map, arch, n, kinematics)]`` (watts) is
-    given a power row per map (the paper's powers are its Map 1 designs')."""
+    given a power row per map (the paper's powers are its Map 1 designs'). A cell whose rows
+    have several M (a sweep over M) reads "M sweep": the per-cell table lists them."""
     from ..planning.measurements import paper_measurements
     from ..planning.models import ARCHS
 
     kins = ("differential", "quadcopter", "fixedwing")
-    ours = {(r["map"], r["kinematics"], r["arch"], r["n"]): r for r in rows}
+    ours, swept = {}, set()
+    for r in rows:
+        key = (r["map"], r["kinematics"], r["arch"], r["n"])
+        if key in ours and ours[key]["m"] != r["m"]:
+            swept.add(key)
+        ours[key] = r
     lines = []
     for arch in ARCHS:
         lines.append(
@@ -159,6 +165,8 @@ def paper_table_markdown(rows, maps=("map1", "map2", "map3"), ns=(4, 16, 32, 64)
                 for kin in kins:
                     o = ours.get((mp, kin, arch, n))
                     ov = f"{o['speedup_mean']:.1f}" if o and o["speedup_mean"] else "-"
+                    if (mp, kin, arch, n) in swept:
+                        ov = "M sweep"
                     pv = "-"
                     if mp in _MAP_INDEX:
                         for meas in paper_measurements(_MAP_INDEX[mp], kin):
@@ -172,7 +180,7 @@ def paper_table_markdown(rows, maps=("map1", "map2", "map3"), ns=(4, 16, 32, 64)
             for n in ns:
                 parts = []
                 for kin in kins:
-                    p = power.get((mp, arch, n, kin))
+                    p = None if (mp, kin, arch, n) in swept else power.get((mp, arch, n, kin))
                     pv = "-"
                     for meas in paper_measurements(1, kin):
                         if meas.arch == arch and meas.n == n:
