@@ -176,3 +176,31 @@ def test_accelerator_blocks_add_the_slave_and_writable_maps(monkeypatch):
     assert "configuration an input" in r.method and "AXI4-Lite slave" in r.method
     with pytest.raises(TypeError, match=r"^System must be an RrtSystem or an RrtAxiLite, not 1$"):
         synth.synthesize_system(1)
+
+
+def test_a_failed_block_leaves_no_unused_elaboratable_warning(monkeypatch):
+    """A block's timeout propagates, and the system's other blocks, never elaborated, are
+    still marked as meant to stay so (no UnusedElaboratable warning when collected)."""
+    import gc
+    import subprocess
+    import warnings
+
+    from amaranth.hdl import UnusedElaboratable
+
+    calls = []
+
+    def fake(text, top, **kw):
+        calls.append(top)
+        raise subprocess.TimeoutExpired(["yosys"], 1)
+
+    monkeypatch.setattr(synth, "synthesize_verilog", fake)
+    gc.collect()  # only this test's objects are collected below
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        system = _system(3)
+        with pytest.raises(subprocess.TimeoutExpired):
+            synth.synthesize_system(system)
+        del system
+        gc.collect()
+    assert len(calls) == 1  # stopped at the first block
+    assert [str(w.message) for w in caught if issubclass(w.category, UnusedElaboratable)] == []

@@ -583,24 +583,26 @@ def synthesize_system(system, *, cache=True, timeout=3600, progress=None):
     else:
         raise TypeError(f"System must be an RrtSystem or an RrtAxiLite, not {system!r}")
     results = {}
-    for i, (name, kind, count, comp, what) in enumerate(blocks, 1):
-        top = f"rrt_block_{name}"
-        text = emit_verilog(comp, top)
-        how = (
-            "cached result"
-            if cache and is_cached(text, top)
-            else "Yosys synth_xilinx (this takes minutes)"
-        )
-        with (progress or _quiet)(f"block {i}/{len(blocks)}: {what}, {how}"):
-            r = synthesize_verilog(text, top, cache=cache, timeout=timeout)
-        results[name] = (kind, count, r, what)
+    try:
+        for i, (name, kind, count, comp, what) in enumerate(blocks, 1):
+            top = f"rrt_block_{name}"
+            text = emit_verilog(comp, top)
+            how = (
+                "cached result"
+                if cache and is_cached(text, top)
+                else "Yosys synth_xilinx (this takes minutes)"
+            )
+            with (progress or _quiet)(f"block {i}/{len(blocks)}: {what}, {how}"):
+                r = synthesize_verilog(text, top, cache=cache, timeout=timeout)
+            results[name] = (kind, count, r, what)
+    finally:  # a timeout or a Yosys failure leaves the other blocks unelaborated too
+        mark_used([design, blocks])
     parts = {
         kind: _sum([(r, c) for k, c, r, _ in results.values() if k == kind])
         for kind in SYSTEM_PARTS
         if any(k == kind for k, *_ in results.values())
     }
     total = _sum([(r, 1) for r in parts.values()])
-    mark_used(design)
     return SystemResources(
         blocks=results,
         parts=parts,
