@@ -146,7 +146,7 @@ def read_design_points(path: str | os.PathLike, n: int) -> list[tuple[int, float
     :class:`ValueError` for a bad row, a hybrid row without ``m``, two rows of one M, or no row
     of ``n`` modules."""
     name = os.fspath(path)
-    points = {}
+    points: dict[int, tuple[int, float, float]] = {}
     for where, obj in _records(path):
         row = _from_mapping(where, obj)
         if row.n != n:
@@ -158,10 +158,10 @@ def read_design_points(path: str | os.PathLike, n: int) -> list[tuple[int, float
         else:
             text = obj.get("m")
             try:
-                m = int(str(text).strip()) if text not in (None, "") else None
+                m = int(str(text).strip()) if text not in (None, "") else -1
             except ValueError:
-                m = None
-            if m is None or not 0 <= m <= n:
+                m = -1
+            if not 0 <= m <= n:
                 raise ValueError(
                     f"{where}: a hybrid row needs m, an integer from 0 to {n}, not {text!r}"
                 )
