@@ -43,36 +43,64 @@ CYCLES = {
 def test_sweep_resumes_and_retries_failures(tmp_path, monkeypatch):
     calls = []
 
-    def first(spec):
-        calls.append(spec.key)
-        if spec.arch == "hierarchical" and spec.seed == 2:
+    def first(specs):
+        calls.append([s.key for s in specs])
+        if any(s.arch == "hierarchical" for s in specs):
             raise RuntimeError("simulator crashed")
-        return _fake_result(spec, CYCLES[(spec.arch, spec.seed)])
+        return [_fake_result(s, CYCLES[(s.arch, s.seed)]) for s in specs]
 
-    monkeypatch.setattr(sweep_mod, "run_one", first)
+    monkeypatch.setattr(sweep_mod, "run_batch", first)
     with ThreadPoolExecutor(2) as ex:
         runs, failures = sweep(SPECS, tmp_path, executor=ex, progress=False)
-    assert len(calls) == 6 and len(failures) == 1
-    assert failures[0][0] == SPECS[-1] and "simulator crashed" in str(failures[0][1])
+    # one batch per design, its two seeds together; a failed batch fails both of its runs
+    assert sorted(calls) == sorted([[s.key for s in SPECS[k : k + 2]] for k in (0, 2, 4)])
+    assert [f[0] for f in failures] == SPECS[4:]
+    assert all("simulator crashed" in str(f[1]) for f in failures)
     assert [r["key"] for r in runs] == [s.key for s in SPECS]
-    assert "error" in runs[-1]
+    assert all("error" in r for r in runs[4:]) and all("error" not in r for r in runs[:4])
     with open(tmp_path / "runs.jsonl", "a") as f:
         f.write('{"key": "torn')  # an interrupted write
     assert len(load_runs(tmp_path)) == 6
 
     calls.clear()
-    monkeypatch.setattr(
-        sweep_mod,
-        "run_one",
-        lambda spec: (calls.append(spec.key), _fake_result(spec, CYCLES[(spec.arch, spec.seed)]))[
-            1
-        ],
-    )
+
+    def second(specs):
+        calls.append([s.key for s in specs])
+        return [_fake_result(s, CYCLES[(s.arch, s.seed)]) for s in specs]
+
+    monkeypatch.setattr(sweep_mod, "run_batch", second)
     with ThreadPoolExecutor(2) as ex:
-        runs, failures = sweep(SPECS, tmp_path, executor=ex, progress=False)
-    assert calls == [SPECS[-1].key] and failures == []  # only the failed run again
+        runs, failures = sweep(SPECS, tmp_path, executor=ex, progress=False, batch=1)
+    # only the failed runs again, one per batch at batch=1
+    assert sorted(calls) == sorted([[s.key] for s in SPECS[4:]]) and failures == []
     assert all("error" not in r for r in runs)
     assert [r["cycles"] for r in runs] == [CYCLES[(s.arch, s.seed)] for s in SPECS]
+
+
+def test_batches_group_a_designs_seeds_and_interleave_the_designs():
+    specs = [
+        RunSpec("map1", "differential", arch, 4, None, seed, 100)
+        for arch in ("combinatorial", "hierarchical")
+        for seed in (1, 2, 3, 4, 5)
+    ]
+    got = [[(s.arch, s.seed) for s in b] for b in sweep_mod.batches(specs, 2)]
+    assert got == [
+        [("combinatorial", 1), ("combinatorial", 2)],
+        [("hierarchical", 1), ("hierarchical", 2)],
+        [("combinatorial", 3), ("combinatorial", 4)],
+        [("hierarchical", 3), ("hierarchical", 4)],
+        [("combinatorial", 5)],
+        [("hierarchical", 5)],
+    ]
+    assert [len(b) for b in sweep_mod.batches(specs, 10)] == [5, 5]
+    assert sweep_mod.batches([], 3) == []
+    with pytest.raises(ValueError, match="^Batch size must be at least 1, not 0$"):
+        sweep_mod.batches(specs, 0)
+
+
+def test_run_batch_refuses_two_designs():
+    with pytest.raises(ValueError, match="^A batch's runs must be of one design$"):
+        sweep_mod.run_batch(SPECS[:3])
 
 
 def test_speedup_is_t1_over_tn_per_seed():

@@ -4,7 +4,7 @@ tests/test_fast_sim.py."""
 
 import pytest
 
-from hybrid_rrt.sim.verilog import CAPTURE_FILE, free_running, ports
+from hybrid_rrt.sim.verilog import CAPTURE_FILE, READOUT_FILE, free_running, ports
 
 TOP = """module inner(clk, rst, \\config , s__valid, s__ready, s__payload, n);
   input clk;
@@ -58,9 +58,27 @@ def test_wrapper_captures_a_stream():
     assert "input [31:0] tb_want" in wrapper and "output tb_enough" in wrapper
 
 
+def test_wrapper_reads_out_through_an_address_port():
+    """The read-out drives the design's address port itself while it runs (the wrapper's own
+    port passes through otherwise) and writes one word per cycle; simulated by
+    tests/test_fast_sim.py, whose roadmaps are read this way."""
+    wrapper = free_running(TOP, "inner", name="outer", readout=("\\config", "n"))
+    assert "input [3:0] \\config ," in wrapper  # the port is still there, for the testbench
+    assert "wire [3:0] tb_addr;" in wrapper
+    assert "assign tb_addr = tb_reading ? tb_ra : \\config ;" in wrapper
+    assert ".\\config (tb_addr)" in wrapper and ".n(n)" in wrapper
+    assert '$fwrite(tb_rfd, "%h\\n", n);' in wrapper
+    assert f'$fopen("{READOUT_FILE}", "w")' in wrapper
+    assert "input [31:0] tb_read_n" in wrapper and "input tb_read_go" in wrapper
+    assert "output reg tb_read_done" in wrapper
+    assert "tb_enough" not in wrapper and "tb_want" not in wrapper
+
+
 @pytest.mark.parametrize(
     "kwargs,message",
     [
+        ({"readout": ("n", "s__payload")}, "Module 'inner' has no address input 'n' and data"),
+        ({"readout": ("rst", "nope")}, "Module 'inner' has no address input 'rst' and data"),
         ({"top": "nothere"}, "No module 'nothere' in the Verilog"),
         ({"capture": "q"}, "Module 'inner' has no stream 'q' (missing ['q__valid', "),
         ({"half_period_ns": 0}, "Half period must be at least 1 ns, not 0"),

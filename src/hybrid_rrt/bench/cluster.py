@@ -6,7 +6,7 @@ The only module that imports ``distributed`` (an optional dependency: ``pip inst
 
 The client process keeps the sweep's bookkeeping: it decides what is left to run from
 ``runs.jsonl``, submits those runs and appends each result as it arrives, so a sweep on a cluster
-resumes exactly as a local one. The workers only run :func:`~hybrid_rrt.bench.sweep.run_one`
+resumes exactly as a local one. The workers only run :func:`~hybrid_rrt.bench.sweep.run_batch`
 and need the same ``hybrid_rrt`` installed. Their Verilator builds go to their own
 :func:`~hybrid_rrt.sim.env.build_root` (``$HYBRID_RRT_BUILD_DIR``): point it at a shared
 directory and every design is built once for the cluster (the cache's file lock serialises

@@ -8,7 +8,11 @@ client's executor works as well: :func:`hybrid_rrt.bench.cluster.scheduler_execu
 sweep resumes where it stopped and never loses a finished run (runs that failed are run again).
 Runs that differ only in their
 seed share one Verilog build: the cores' LFSR seeds are inputs of the design, and starts and
-regions come from ``starts_seed`` (fixed per sweep).
+regions come from ``starts_seed`` (fixed per sweep). In Verilator they also share a simulator
+process: a sweep sends the runs of one design in batches of up to ``batch``
+(:data:`DEFAULT_BATCH`; :func:`run_batch`, the fast path's
+:func:`~hybrid_rrt.sim.system_run.simulate_batch`), so the simulator's start (about 9 s) is paid
+once per batch; each run is still recorded on its own line, when its batch ends.
 
 M for the hybrid: an integer, or ``"auto"``: the planner's M for the power budget, which by
 default is the *midpoint rule* ``(P_total(0) + P_total(N)) / 2`` of the model set (an interior
@@ -23,11 +27,17 @@ from dataclasses import asdict, dataclass
 
 from ..gateware.cordic import DEFAULT_UNROLL
 
+#: Runs of one design per simulator process in a sweep (:func:`batches`).
+DEFAULT_BATCH = 10
+
 __all__ = [
     "RunSpec",
     "sweep",
     "load_runs",
     "run_one",
+    "run_batch",
+    "batches",
+    "DEFAULT_BATCH",
     "resolve_run_m",
     "check_specs",
     "build_order",
@@ -104,12 +114,29 @@ def resolve_run_m(spec, plan):
     return spec.arch, m, combinatorial_cores(plan, m)
 
 
-def run_one(spec):
-    """Run one spec (in a worker process); returns its result dict."""
-    from ..sim.system_run import simulate
+def batches(specs, size):
+    """``specs`` in batches of up to ``size`` runs of one design (:attr:`RunSpec.design`), in the
+    order a sweep submits them: the first batch of every design, then the second of each, and
+    so on (designs and their seeds in :func:`build_order`'s order), so the workers take
+    different designs while there are designs to build."""
+    size = int(size)
+    if size < 1:
+        raise ValueError(f"Batch size must be at least 1, not {size!r}")
+    designs = {}
+    for s in build_order(specs):
+        designs.setdefault(s.design, []).append(s)
+    chunks = [
+        (j, i, runs[k : k + size])
+        for i, runs in enumerate(designs.values())
+        for j, k in enumerate(range(0, len(runs), size))
+    ]
+    return [chunk for _, _, chunk in sorted(chunks, key=lambda c: (c[0], c[1]))]
+
+
+def _scenario(spec):
     from ..scenario import Scenario
 
-    sc = Scenario(
+    return Scenario(
         map=spec.map,
         kinematics=spec.kinematics,
         n=spec.n,
@@ -117,33 +144,51 @@ def run_one(spec):
         nodes=spec.nodes,
         starts_seed=spec.starts_seed,
     )
-    plan = sc.plan()
+
+
+def run_batch(specs):
+    """Run ``specs``, runs of one design (in a worker process); returns their result dicts in
+    order. In Verilator one simulator process runs them all (the fast path); Icarus runs each
+    in its own."""
+    from ..sim.system_run import simulate, simulate_batch
+
+    specs = list(specs)
+    if len({s.design for s in specs}) != 1:
+        raise ValueError("A batch's runs must be of one design")
+    spec = specs[0]
+    scenarios = [_scenario(s) for s in specs]
+    plan = scenarios[0].plan()
     arch, m, comb = resolve_run_m(spec, plan)
     t0 = time.perf_counter()
     # Verilator compiles a system's core once (sim.share), so an N = 64 build at -Os takes
     # about two minutes: every run takes the -Os model and, in Verilator, the fast path (the
     # design runs free until done; the roadmap is checked bit for bit as on the per-cycle path)
-    out = simulate(
-        sc,
-        "core" if spec.n == 1 else arch,
-        m=m,
-        comb_cores=comb,
-        simulator=spec.simulator,
-        check=spec.check,
-        unroll=spec.unroll,
-        opt="fast-run",
-        fast=spec.simulator == "verilator",
-    )
-    out.pop("log", None)
-    out["spec"] = spec.to_dict()
-    out["key"] = spec.key
-    out["arch"] = spec.arch
-    out["m"] = m if spec.n > 1 else None
-    phases = out.pop("wall_seconds", None)  # the fast path's settle, run, read and check
-    out["wall_seconds"] = round(time.perf_counter() - t0, 1)
-    if phases:
-        out["phase_seconds"] = phases
-    return out
+    kw = {"m": m, "comb_cores": comb, "check": spec.check, "unroll": spec.unroll, "opt": "fast-run"}
+    what = "core" if spec.n == 1 else arch
+    if spec.simulator == "verilator":
+        outs = simulate_batch(scenarios, what, **kw)
+    else:
+        outs = [simulate(sc, what, simulator=spec.simulator, **kw) for sc in scenarios]
+    wall = (time.perf_counter() - t0) / len(specs)
+    results = []
+    for s, out in zip(specs, outs):
+        out.pop("log", None)
+        out["spec"] = s.to_dict()
+        out["key"] = s.key
+        out["arch"] = s.arch
+        out["m"] = m if s.n > 1 else None
+        phases = out.pop("wall_seconds", None)  # the fast path's settle, run, read and check
+        # the batch's wall time (its build included) over its runs
+        out["wall_seconds"] = round(wall, 1)
+        if phases:
+            out["phase_seconds"] = phases
+        results.append(out)
+    return results
+
+
+def run_one(spec):
+    """Run one spec (in a worker process); returns its result dict (a batch of one)."""
+    return run_batch([spec])[0]
 
 
 def load_runs(out_dir):
@@ -164,12 +209,14 @@ def load_runs(out_dir):
     return runs
 
 
-def sweep(specs, out_dir, *, executor=None, jobs=1, progress=True):
-    """Run every spec not yet in ``out_dir``; returns all results (old and new)."""
+def sweep(specs, out_dir, *, executor=None, jobs=1, progress=True, batch=DEFAULT_BATCH):
+    """Run every spec not yet in ``out_dir``, runs of one design in batches of up to ``batch``
+    (:func:`batches`); returns all results (old and new) and the failures."""
     os.makedirs(out_dir, exist_ok=True)
     # a failed run is recorded (with its error) but run again by the next sweep
     done = {r["key"]: r for r in load_runs(out_dir) if "error" not in r}
     todo = [s for s in dict.fromkeys(specs) if s.key not in done]
+    chunks = batches(todo, batch)
     path = os.path.join(out_dir, "runs.jsonl")
     own = executor is None
     if own:
@@ -183,22 +230,25 @@ def sweep(specs, out_dir, *, executor=None, jobs=1, progress=True):
     futures = {}
     finished = False
     try:
-        todo = build_order(todo)
-        futures = {executor.submit(run_one, s): s for s in todo}
+        futures = {executor.submit(run_batch, chunk): chunk for chunk in chunks}
         with open(path, "a") as f:
             for fut in as_completed(futures):
-                spec = futures[fut]
+                chunk = futures[fut]
                 try:
-                    result = fut.result()
-                except Exception as exc:  # a failed run is recorded, not fatal
-                    failures.append((spec, exc))
-                    result = {"key": spec.key, "spec": spec.to_dict(), "error": str(exc)[:500]}
-                f.write(json.dumps(result) + "\n")
+                    results = fut.result()
+                except Exception as exc:  # a failed batch is recorded, not fatal
+                    failures.extend((spec, exc) for spec in chunk)
+                    results = [
+                        {"key": spec.key, "spec": spec.to_dict(), "error": str(exc)[:500]}
+                        for spec in chunk
+                    ]
+                for spec, result in zip(chunk, results):
+                    f.write(json.dumps(result) + "\n")
+                    done[spec.key] = result
                 f.flush()
                 os.fsync(f.fileno())
-                done[spec.key] = result
                 if bar is not None:
-                    bar.update(1)
+                    bar.update(len(chunk))
         finished = True
     finally:
         if bar is not None:

@@ -6,6 +6,7 @@ import os
 import sys
 import time
 
+from ..bench.sweep import DEFAULT_BATCH
 from ..gateware.cordic import DEFAULT_UNROLL
 from ..planning.models import ARCHS
 from . import CliError
@@ -437,6 +438,13 @@ def register(sub):
             help="runs in parallel, one process each (default: 1)",
         )
         s.add_argument(
+            "--batch",
+            type=POSITIVE,
+            default=DEFAULT_BATCH,
+            help="runs of one design (its seeds) per simulator process, Verilator only: the "
+            f"simulator starts once per batch (default: {DEFAULT_BATCH})",
+        )
+        s.add_argument(
             "--scheduler",
             type=SCHEDULER_ADDRESS,
             metavar="ADDRESS",
@@ -827,7 +835,7 @@ def run_sweep(args):
                 raise CliError(str(exc)) from None
         t0 = time.perf_counter()
         runs, failures = sweep(  # progress on stderr
-            specs, args.out, executor=executor, jobs=args.jobs, progress=True
+            specs, args.out, executor=executor, jobs=args.jobs, progress=True, batch=args.batch
         )
         seconds = time.perf_counter() - t0
     rows = summarize(runs)

@@ -37,11 +37,11 @@ def design_key(plan):
     )
 
 
-def _build(text, top, *, sim, waves, opt, free_running, capture=None):
+def _build(text, top, *, sim, waves, opt, free_running, capture=None, readout=None):
     if not free_running:
         return build(text, top, sim=sim, waves=waves, opt=opt)
     name = top + FREE_SUFFIX
-    text = _free_running(text, top, name=name, capture=capture)
+    text = _free_running(text, top, name=name, capture=capture, readout=readout)
     return build(text, name, sim=sim, waves=waves, opt=opt, timing=True)
 
 
@@ -154,7 +154,8 @@ def system_build(
     """Build an :class:`~hybrid_rrt.gateware.system.RrtSystem`; returns ``(Build, system)``.
 
     ``free_running``: the top is the :func:`~hybrid_rrt.sim.verilog.free_running` wrapper (the
-    clock runs in the simulator), for :mod:`~hybrid_rrt.sim.tb_system_fast`."""
+    clock runs in the simulator; the roadmap is read out through ``r_addr`` / ``r_data`` to a
+    file), for :mod:`~hybrid_rrt.sim.tb_system_fast`."""
     from ..gateware.system import RrtSystem
 
     name = f"rrt_{arch}"
@@ -171,7 +172,15 @@ def system_build(
         name,
         ("system", design_key(plan), arch, m, comb_cores, unroll, depth, cordic_share),
     )
-    b = _build(text, name, sim=sim, waves=waves, opt=opt, free_running=free_running)
+    b = _build(
+        text,
+        name,
+        sim=sim,
+        waves=waves,
+        opt=opt,
+        free_running=free_running,
+        readout=("r_addr", "r_data"),
+    )
     return b, system
 
 

@@ -25,7 +25,7 @@ from .runner import SimulationFailed, run
 if TYPE_CHECKING:
     from ..scenario import Scenario
 
-__all__ = ["simulate", "simulate_via_axi", "SIMULATOR_NAMES", "Progress"]
+__all__ = ["simulate", "simulate_batch", "simulate_via_axi", "SIMULATOR_NAMES", "Progress"]
 
 #: A context-manager factory taking a message, wrapped around a long step (e.g.
 #: :func:`hybrid_rrt.cli.common.progress`).
@@ -53,27 +53,159 @@ def simulate(
 ) -> dict[str, Any]:
     """Run ``scenario`` (its ``nodes`` is the target) on architecture ``arch``; returns a dict.
 
-    ``fast``: the fast path (:mod:`hybrid_rrt.sim.tb_system_fast`, Verilator only) instead of
-    :mod:`hybrid_rrt.sim.tb_system`; ``check_scenario`` (fast path only, default the run's
-    own): the scenario the checker compares with. ``simulated_cycles_per_second`` in the result
-    is the counter's cycles over the simulator run's wall time (``run_seconds``: the process,
-    reset, the run, the read-back and the check).
+    ``fast``: the fast path (:mod:`hybrid_rrt.sim.tb_system_fast`, Verilator only; a batch of
+    one, :func:`simulate_batch`) instead of :mod:`hybrid_rrt.sim.tb_system`;
+    ``check_scenario`` (fast path only, default the run's own): the scenario the checker
+    compares with. ``simulated_cycles_per_second`` in the result is the counter's cycles over
+    the simulator run's wall time (``run_seconds``: the process, reset, the run, the read-back
+    and the check).
 
     ``progress``: a context-manager factory taking a message (e.g.
     :func:`hybrid_rrt.cli.common.progress`) wrapped around the build and the run."""
-    if fast and simulator != "verilator":
-        raise ValueError("The fast path runs in Verilator only")
-    if check_scenario is not None and not fast:
+    if fast:
+        return simulate_batch(
+            [scenario],
+            arch,
+            m=m,
+            comb_cores=comb_cores,
+            check=check,
+            unroll=unroll,
+            opt=opt,
+            progress=progress,
+            cordic_share=cordic_share,
+            check_scenarios=None if check_scenario is None else [check_scenario],
+            simulator=simulator,
+            waves=waves,
+        )[0]
+    if check_scenario is not None:
         raise ValueError("check_scenario is for the fast path")
     plan = scenario.plan()
-    if arch == "core":
-        arch, m, comb_cores = "hierarchical", None, None  # one core into the roadmap
+    arch, m, comb_cores = _system_arch(arch, m, comb_cores)
     step = progress or (lambda message: contextlib.nullcontext())
-    what = f"the {arch} system (N={plan.n})"
+    b, system, build_s = _build_system(
+        plan, arch, simulator, step, m, comb_cores, unroll, opt, waves, cordic_share, fast=False
+    )
+    t0 = time.perf_counter()
+    with step(f"simulating {_what(arch, plan)} to {scenario.nodes} roadmap nodes"):
+        tb_args = {
+            "scenario": scenario.to_dict(),
+            **_tb_common(arch, m, scenario, system, plan, check),
+        }
+        res = run(b, "hybrid_rrt.sim.tb_system", check=False, args=tb_args)
+    run_s = time.perf_counter() - t0
+    out = dict(res.output)
+    if not out:
+        raise SimulationFailed(f"the simulation produced no result; log {res.log}")
+    if waves:
+        found = (
+            list(res.directory.glob("*.vcd"))
+            + list(res.directory.glob("*.fst"))
+            + list((b.directory / "sim_build").glob("*.fst"))
+        )
+        out["waves"] = str(found[0]) if found else None
+    out.update(_describe(arch, plan, scenario, system, simulator, cordic_share, fast=False))
+    out.update(_timing(out["cycles"], build_s, run_s))
+    out["log"] = str(res.log)
+    return out
+
+
+def simulate_batch(
+    scenarios: Sequence[Scenario],
+    arch: str,
+    *,
+    m: int | None = None,
+    comb_cores: Sequence[int] | None = None,
+    check: bool = False,
+    unroll: int = DEFAULT_UNROLL,
+    opt: str = "fast-run",
+    progress: Progress | None = None,
+    cordic_share: int = DEFAULT_CORDIC_SHARE,
+    check_scenarios: Sequence[Scenario] | None = None,
+    simulator: str = "verilator",
+    waves: bool = False,
+) -> list[dict[str, Any]]:
+    """Run ``scenarios`` one after the other in one Verilator process on the fast path
+    (:mod:`hybrid_rrt.sim.tb_system_fast`): one build and one simulator start for all of them.
+    They must differ only in their seeds (the same :func:`~hybrid_rrt.sim.hdl.design_key` and
+    target; the seeds are inputs of the design). Returns one dict per scenario, as
+    :func:`simulate`'s; ``run_seconds`` is the batch's process time shared out in proportion to
+    each run's phases, ``batch`` the number of runs in the process.
+
+    ``check_scenarios`` (one per scenario, default their own): the scenarios the checker
+    compares with."""
+    from .hdl import design_key
+
+    if simulator != "verilator":
+        raise ValueError("The fast path runs in Verilator only")
+    if waves:
+        raise ValueError("The fast path writes no waveforms")
+    scenarios = list(scenarios)
+    if not scenarios:
+        raise ValueError("A batch needs at least one scenario")
+    if check_scenarios is not None and len(check_scenarios) != len(scenarios):
+        raise ValueError(
+            f"{len(check_scenarios)} check scenarios given for {len(scenarios)} scenarios"
+        )
+    plans = [sc.plan() for sc in scenarios]
+    key = design_key(plans[0])
+    for sc, plan in zip(scenarios[1:], plans[1:]):
+        if design_key(plan) != key or sc.nodes != scenarios[0].nodes:
+            raise ValueError(
+                f"A batch's scenarios may differ only in their seeds: seed {sc.seed} needs "
+                "another design or target than the first"
+            )
+    plan, scenario = plans[0], scenarios[0]
+    arch, m, comb_cores = _system_arch(arch, m, comb_cores)
+    step = progress or (lambda message: contextlib.nullcontext())
+    b, system, build_s = _build_system(
+        plan, arch, simulator, step, m, comb_cores, unroll, opt, False, cordic_share, fast=True
+    )
+    t0 = time.perf_counter()
+    runs = f"{len(scenarios)} runs of " if len(scenarios) > 1 else ""
+    with step(f"simulating {runs}{_what(arch, plan)} to {scenario.nodes} roadmap nodes"):
+        tb_args = {
+            "scenarios": [sc.to_dict() for sc in scenarios],
+            **_tb_common(arch, m, scenario, system, plan, check),
+        }
+        if check_scenarios is not None:
+            tb_args["check_scenarios"] = [sc.to_dict() for sc in check_scenarios]
+        res = run(b, "hybrid_rrt.sim.tb_system_fast", check=False, args=tb_args)
+    run_s = time.perf_counter() - t0
+    outs = list(res.output.get("runs", []))
+    if len(outs) != len(scenarios):
+        raise SimulationFailed(
+            f"the simulation produced {len(outs)} of {len(scenarios)} results; log {res.log}"
+        )
+    phases = [sum(o["wall_seconds"].values()) for o in outs]
+    results = []
+    for sc, out, spent in zip(scenarios, outs, phases):
+        share = run_s * spent / sum(phases) if sum(phases) > 0 else run_s / len(outs)
+        out = dict(out)
+        out.update(_describe(arch, plan, sc, system, simulator, cordic_share, fast=True))
+        out.update(_timing(out["cycles"], build_s, share))
+        out["batch"] = len(scenarios)
+        out["log"] = str(res.log)
+        results.append(out)
+    return results
+
+
+def _system_arch(arch, m, comb_cores):
+    if arch == "core":
+        return "hierarchical", None, None  # one core into the roadmap
+    return arch, m, comb_cores
+
+
+def _what(arch, plan):
+    return f"the {arch} system (N={plan.n})"
+
+
+def _build_system(
+    plan, arch, simulator, step, m, comb_cores, unroll, opt, waves, cordic_share, *, fast
+):
     t0 = time.perf_counter()
     with step(
-        f"building {what} in {SIMULATOR_NAMES.get(simulator, simulator)} (a first build takes a "
-        f"minute or more; later ones are cached)"
+        f"building {_what(arch, plan)} in {SIMULATOR_NAMES.get(simulator, simulator)} (a first "
+        "build takes a minute or more; later ones are cached)"
     ):
         b, system = system_build(
             plan,
@@ -87,62 +219,46 @@ def simulate(
             cordic_share=cordic_share,
             free_running=fast,
         )
-    build_s = time.perf_counter() - t0
-    settle = max(c.boxes.count for c in plan.configs) + 16
-    t0 = time.perf_counter()
-    with step(f"simulating {what} to {scenario.nodes} roadmap nodes"):
-        tb_args = {
-            "scenario": scenario.to_dict(),
-            "arch": arch,
-            "m": m,
-            "target": scenario.nodes,
-            "record_widths": system.record_widths,
-            "settle": settle,
-            "check": check,
-            "assert_match": False,
-            "assert_complete": False,
-        }
-        if check_scenario is not None:
-            tb_args["check_scenario"] = check_scenario.to_dict()
-        res = run(
-            b,
-            "hybrid_rrt.sim.tb_system_fast" if fast else "hybrid_rrt.sim.tb_system",
-            check=False,
-            args=tb_args,
-        )
-    run_s = time.perf_counter() - t0
-    out = dict(res.output)
-    if not out:
-        raise SimulationFailed(f"the simulation produced no result; log {res.log}")
-    if waves:
-        found = (
-            list(res.directory.glob("*.vcd"))
-            + list(res.directory.glob("*.fst"))
-            + list((b.directory / "sim_build").glob("*.fst"))
-        )
-        out["waves"] = str(found[0]) if found else None
-    out.update(
-        {
-            "arch": arch,
-            "n": plan.n,
-            "m": len(system.comb_cores),
-            "cordic_share": cordic_share,
-            "combinatorial_cores": list(system.comb_cores),
-            "map": plan.grid.name,
-            "kinematics": plan.kinematics.name,
-            "seed": scenario.seed,
-            "sim": simulator,
-            "target": scenario.nodes,
-            "capacity": plan.configs[0].capacity,
-            "seconds_at_100mhz": out["cycles"] / 100e6,
-            "build_seconds": round(build_s, 1),
-            "run_seconds": round(run_s, 1),
-            "fast": fast,
-            "simulated_cycles_per_second": round(out["cycles"] / run_s) if run_s > 0 else None,
-            "log": str(res.log),
-        }
-    )
-    return out
+    return b, system, time.perf_counter() - t0
+
+
+def _tb_common(arch, m, scenario, system, plan, check):
+    return {
+        "arch": arch,
+        "m": m,
+        "target": scenario.nodes,
+        "record_widths": system.record_widths,
+        "settle": max(c.boxes.count for c in plan.configs) + 16,
+        "check": check,
+        "assert_match": False,
+        "assert_complete": False,
+    }
+
+
+def _describe(arch, plan, scenario, system, simulator, cordic_share, *, fast):
+    return {
+        "arch": arch,
+        "n": plan.n,
+        "m": len(system.comb_cores),
+        "cordic_share": cordic_share,
+        "combinatorial_cores": list(system.comb_cores),
+        "map": plan.grid.name,
+        "kinematics": plan.kinematics.name,
+        "seed": scenario.seed,
+        "sim": simulator,
+        "target": scenario.nodes,
+        "capacity": plan.configs[0].capacity,
+        "fast": fast,
+    }
+
+
+def _timing(cycles, build_s, run_s):
+    return {
+        "seconds_at_100mhz": cycles / 100e6,
+        "build_seconds": round(build_s, 1),
+        "run_seconds": round(run_s, 1),
+        "simulated_cycles_per_second": round(cycles / run_s) if run_s > 0 else None,
+    }
 
 
 def simulate_via_axi(

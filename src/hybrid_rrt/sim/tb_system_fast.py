@@ -1,5 +1,6 @@
 """cocotb testbench of a whole system, the fast path: the design runs free between start and
-``done``, then the roadmap is read back and checked.
+``done``, then the roadmap is read back and checked; one simulator process runs a batch of
+scenarios that differ only in their seeds, one after the other.
 
 Python wakes up only a handful of times while the system plans: the design is the
 :func:`~hybrid_rrt.sim.verilog.free_running` wrapper (``system_build(..., free_running=True)``),
@@ -7,11 +8,17 @@ whose clock runs inside the simulator (no Python and no VPI call per edge; cocot
 used before, drives each edge through VPI and was half as fast on one core), the settling time
 after reset is one :class:`~cocotb.triggers.Timer` (not a count of clock edges), and the run
 itself is one ``First(RisingEdge(dut.done), Timer(max_cycles))``. After ``done`` the testbench
-reads the cycle counter, the node count and ``incomplete``, then the whole roadmap through the
-system's read port (``r_addr`` / ``r_data``, the port the AXI slave uses; one cycle of read
-latency), pipelined: one address per cycle, where :mod:`~hybrid_rrt.sim.tb_system` takes two.
-The records are checked bit for bit with :func:`~hybrid_rrt.model.check_roadmap` exactly as the
+reads the cycle counter, the node count and ``incomplete``; the wrapper's read-out (its
+``readout=("r_addr", "r_data")``: the system's read port, the one the AXI slave uses, one cycle
+of read latency) then writes the whole roadmap to a file, one address per cycle, with no
+Python between the words (read in Python, one word per cycle took 2 to 8 s of a run). The
+records are checked bit for bit with :func:`~hybrid_rrt.model.check_roadmap` exactly as the
 per-cycle testbench does.
+
+A batch: each scenario after the first starts with a reset (3 cycles) and the same settling
+time as the first, its seeds on the design's seed inputs; the design and its memories are
+what the previous run left, as on the board, where runs follow each other without a
+reconfiguration. The simulator's start (about 9 s with the imports) is paid once per batch.
 
 Limits -- what this path does *not* check (the per-cycle :mod:`~hybrid_rrt.sim.tb_system`, the
 core and network testbenches do):
@@ -19,20 +26,23 @@ core and network testbenches do):
 * nothing between start and ``done``: no stream rules, no per-cycle monitor, no record seen in
   flight; only the final roadmap, the counter and the status;
 * no backpressure, no reset in the middle of a run;
-* the pipelined read drives the next address in the same time step as it samples ``r_data``,
-  so it needs ``r_data`` to be registered (no combinational path from ``r_addr``); the check
-  fails if it is not. It has been run in Verilator only (``hybrid-rrt simulate --fast``
+* the read-out needs ``r_data`` to be registered (no combinational path from ``r_addr``); the
+  check fails if it is not. It has been run in Verilator only (``hybrid-rrt simulate --fast``
   refuses Icarus).
 
 Arguments (:func:`~hybrid_rrt.sim.tb_args`; an unknown key is an error): those of
-:mod:`~hybrid_rrt.sim.tb_system`, and ``check_scenario`` (a Scenario dict the checker uses
-instead of ``scenario``, default none: the run's own; a test gives it a wrong seed to see a
-mismatch reported). Output: that of :mod:`~hybrid_rrt.sim.tb_system`, and ``wall_seconds`` with
-the wall-clock time of each phase (``settle``, ``run``: start to ``done``, ``read``, ``check``)
-and ``run_cycles_per_second`` (the counter's cycles over the ``run`` phase's wall time).
+:mod:`~hybrid_rrt.sim.tb_system` with ``scenarios`` (a list of Scenario dicts, run in order:
+the design must be built for their common :func:`~hybrid_rrt.sim.hdl.design_key`) in place of
+``scenario``, and ``check_scenarios`` (a list of Scenario dicts, one per run, that the checker
+uses instead of the run's own, default none; a test gives a wrong seed to see a mismatch
+reported). Output: ``runs``, one dict per scenario with the output of
+:mod:`~hybrid_rrt.sim.tb_system`, ``wall_seconds`` with the wall-clock time of each phase
+(``settle``: reset to start, ``run``: start to ``done``, ``read``, ``check``) and
+``run_cycles_per_second`` (the counter's cycles over the ``run`` phase's wall time).
 """
 
 import time
+from pathlib import Path
 
 import cocotb
 from cocotb.triggers import ClockCycles, First, ReadOnly, RisingEdge, Timer
@@ -42,50 +52,33 @@ from ..model import check_roadmap
 from ..scenario import Scenario
 from . import tb_args, tb_output
 from .tb_system import OPTIONAL as _SYSTEM_OPTIONAL
+from .verilog import READOUT_FILE
 
-OPTIONAL = {**_SYSTEM_OPTIONAL, "check_scenario": None}
+OPTIONAL = {**_SYSTEM_OPTIONAL, "check_scenarios": None}
 PERIOD_NS = 10
 
 
-async def read_roadmap_pipelined(dut, count: int) -> list[int]:
-    """The first ``count`` words of the roadmap, one address per cycle: after each rising edge
-    the next address is driven (the port registers it at the following edge) and, in the
-    read-only phase of the same edge, ``r_data`` holds the word of the address registered at
-    this edge (one cycle of read latency)."""
-    await RisingEdge(dut.clk)
-    dut.r_addr.value = 0
-    words = []
-    for a in range(1, count + 1):
-        await RisingEdge(dut.clk)  # the port registers address a - 1 here
-        if a < count:
-            dut.r_addr.value = a
-        await ReadOnly()
-        words.append(int(dut.r_data.value))
+async def read_roadmap_out(dut, count: int) -> list[int]:
+    """The first ``count`` words of the roadmap through the wrapper's read-out (one address per
+    cycle, written to :data:`~hybrid_rrt.sim.verilog.READOUT_FILE` by the simulator)."""
+    dut.tb_read_n.value = count
+    dut.tb_read_go.value = 1
+    await RisingEdge(dut.tb_read_done)  # the file is closed at this edge
+    dut.tb_read_go.value = 0
+    words = [int(w, 16) for w in Path(READOUT_FILE).read_text().split()]
+    if len(words) != count:
+        raise AssertionError(f"read-out gave {len(words)} words, not {count}")
     return words
 
 
-@cocotb.test()
-async def system_fast(dut):
-    args = tb_args(required=("scenario", "target", "record_widths"), optional=OPTIONAL)
-    dut._log.info(
-        f"design: arch {args['arch']}, M {args['m']}, comb_cores "
-        f"{args['comb_cores']}, unroll {args['unroll']} (fast path)"
-    )
-    plan = Scenario.from_dict(args["scenario"]).plan()
-    check_plan = (
-        plan
-        if args["check_scenario"] is None
-        else Scenario.from_dict(args["check_scenario"]).plan()
-    )
+async def _run(dut, args, plan, check_plan):
+    """One scenario: reset, settle, start, run to ``done``, read out, check; its output."""
     kin = plan.kinematics
-    target = args["target"]
     widths = args["record_widths"]
     wall = {}
     t0 = time.perf_counter()
     dut.rst.value = 1
     dut.start.value = 0
-    dut.r_addr.value = 0
-    dut.target.value = target
     for k, cfg in enumerate(plan.configs):
         getattr(dut, f"seeds__{k}").value = cfg.seed
     await ClockCycles(dut.clk, 3)
@@ -107,7 +100,9 @@ async def system_fast(dut):
     count = int(dut.count.value)
     incomplete = bool(int(dut.incomplete.value))
     t2 = time.perf_counter()
-    records = [record_from_int(w, kin, **widths) for w in await read_roadmap_pipelined(dut, count)]
+    await RisingEdge(dut.clk)  # out of the read-only phase
+    words = await read_roadmap_out(dut, count)
+    records = [record_from_int(w, kin, **widths) for w in words]
     t3 = time.perf_counter()
     wall["read"] = t3 - t2
     per_core = [0] * plan.n
@@ -122,8 +117,36 @@ async def system_fast(dut):
     wall["check"] = time.perf_counter() - t3
     out["wall_seconds"] = {k: round(v, 3) for k, v in wall.items()}
     out["run_cycles_per_second"] = round(cycles / wall["run"]) if wall["run"] > 0 else None
-    tb_output(**out)
-    if args["check"] and args["assert_match"]:
-        assert out["match"], f"roadmap differs from the model: {out['errors']}"
-    if args["assert_complete"]:
-        assert not incomplete and count == target, f"{count} of {target} nodes"
+    return out
+
+
+@cocotb.test()
+async def system_fast(dut):
+    args = tb_args(required=("scenarios", "target", "record_widths"), optional=OPTIONAL)
+    dut._log.info(
+        f"design: arch {args['arch']}, M {args['m']}, comb_cores "
+        f"{args['comb_cores']}, unroll {args['unroll']} (fast path, "
+        f"{len(args['scenarios'])} scenarios)"
+    )
+    plans = [Scenario.from_dict(sc).plan() for sc in args["scenarios"]]
+    checks = args["check_scenarios"]
+    check_plans = plans if checks is None else [Scenario.from_dict(sc).plan() for sc in checks]
+    if len(check_plans) != len(plans):
+        raise ValueError(f"{len(check_plans)} check scenarios for {len(plans)} scenarios")
+    dut.rst.value = 1
+    dut.start.value = 0
+    dut.r_addr.value = 0
+    dut.tb_read_go.value = 0
+    dut.tb_read_n.value = 0
+    dut.target.value = args["target"]
+    runs = []
+    for plan, check_plan in zip(plans, check_plans):
+        runs.append(await _run(dut, args, plan, check_plan))
+    tb_output(runs=runs)
+    for out in runs:
+        if args["check"] and args["assert_match"]:
+            assert out["match"], f"roadmap differs from the model: {out['errors']}"
+        if args["assert_complete"]:
+            assert not out["incomplete"] and out["nodes"] == args["target"], (
+                f"{out['nodes']} of {args['target']} nodes"
+            )

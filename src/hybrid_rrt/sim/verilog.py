@@ -40,6 +40,7 @@ __all__ = [
     "compact_inits",
     "free_running",
     "CAPTURE_FILE",
+    "READOUT_FILE",
 ]
 
 
@@ -133,6 +134,7 @@ _PORT = re.compile(
 )
 
 CAPTURE_FILE = "capture.txt"
+READOUT_FILE = "readout.txt"
 
 
 def ports(text: str, top: str) -> list[tuple[str, str, str]]:
@@ -158,6 +160,7 @@ def free_running(
     name: str,
     half_period_ns: int = 5,
     capture: str | None = None,
+    readout: tuple[str, str] | None = None,
 ) -> str:
     """Module ``name`` (Verilog text) around module ``top`` of ``text``: the same ports except
     that ``clk`` is an output driven by ``always #half_period_ns clk = ~clk`` (first rising edge
@@ -171,6 +174,16 @@ def free_running(
     :data:`CAPTURE_FILE` in the simulator's working directory; ``tb_want`` (32 bits, input)
     and ``tb_enough`` (output, high once ``tb_want`` transfers were captured; the file is
     flushed at that transfer).
+
+    With ``readout`` (``(addr, data)``: an address input and a data output of ``top`` with one
+    cycle of read latency, ``data`` registered): ``tb_read_n`` (32 bits, input), ``tb_read_go``
+    (input) and ``tb_read_done`` (output). A rising edge that sees ``tb_read_go`` high (and
+    ``tb_read_done`` low) starts a read-out: the wrapper drives ``addr`` itself with 0, 1, ...,
+    one per cycle, and writes each word of ``data`` (one cycle later) as a hex line to
+    :data:`READOUT_FILE` in the simulator's working directory (rewritten by each read-out). The
+    file is closed and ``tb_read_done`` rises at the edge that writes word ``tb_read_n - 1``
+    (``tb_read_n + 2`` edges after the start; at once for 0 words); it falls at the first edge
+    that sees ``tb_read_go`` low. Outside a read-out the port ``addr`` passes through.
     """
     if half_period_ns < 1:
         raise ValueError(f"Half period must be at least 1 ns, not {half_period_ns}")
@@ -178,7 +191,7 @@ def free_running(
     names = [n for _, _, n in ps]
     if "clk" not in names:
         raise ValueError(f"Module {top!r} has no clk port")
-    for extra in ("tb_cycle", "tb_want", "tb_enough"):
+    for extra in ("tb_cycle", "tb_want", "tb_enough", "tb_read_n", "tb_read_go", "tb_read_done"):
         if extra in names:
             raise ValueError(f"Module {top!r} already has a port {extra!r}")
     if capture is not None:
@@ -189,9 +202,18 @@ def free_running(
         ]
         if missing:
             raise ValueError(f"Module {top!r} has no stream {capture!r} (missing {missing})")
+    widths = {n: (d, w) for d, w, n in ps}
+    if readout is not None:
+        addr, data = readout
+        if widths.get(addr, ("",))[0] != "input" or widths.get(data, ("",))[0] != "output":
+            raise ValueError(
+                f"Module {top!r} has no address input {addr!r} and data output {data!r}"
+            )
     decl = ["  output reg clk", "  output reg [31:0] tb_cycle"]
     if capture is not None:
         decl += ["  input [31:0] tb_want", "  output tb_enough"]
+    if readout is not None:
+        decl += ["  input [31:0] tb_read_n", "  input tb_read_go", "  output reg tb_read_done"]
     decl += [f"  {d} {w + ' ' if w else ''}{_ident(n)}" for d, w, n in ps if n != "clk"]
     body = [
         "  initial clk = 1'b0;",
@@ -213,7 +235,41 @@ def free_running(
             "      if (tb_captured + 32'd1 == tb_want) $fflush(tb_fd);",
             "    end",
         ]
-    conns = ",\n".join(f"    .{_ident(n)}({_ident(n)})" for n in names)
+    inner = {n: n for n in names}
+    if readout is not None:
+        addr, data = readout
+        aw = widths[addr][1]
+        inner[addr] = "tb_addr"
+        body += [
+            f"  wire {aw + ' ' if aw else ''}tb_addr;",
+            "  reg tb_reading;",
+            "  reg tb_rd_valid;  // data holds the word of address tb_ra - 1",
+            "  reg [31:0] tb_ra;  // the address driven in this cycle",
+            "  integer tb_rfd;",
+            "  initial begin tb_reading = 1'b0; tb_rd_valid = 1'b0; tb_ra = 32'd0; "
+            "tb_read_done = 1'b0; end",
+            f"  assign tb_addr = tb_reading ? tb_ra : {_ident(addr)};",
+            "  always @(posedge clk)",
+            "    if (tb_reading) begin",
+            f'      if (tb_rd_valid) $fwrite(tb_rfd, "%h\\n", {_ident(data)});',
+            "      if (tb_rd_valid && tb_ra == tb_read_n) begin",
+            "        $fclose(tb_rfd);",
+            "        tb_reading <= 1'b0;",
+            "        tb_rd_valid <= 1'b0;",
+            "        tb_read_done <= 1'b1;",
+            "      end else begin",
+            "        tb_rd_valid <= 1'b1;",
+            "        tb_ra <= tb_ra + 32'd1;",
+            "      end",
+            "    end else if (!tb_read_go)",
+            "      tb_read_done <= 1'b0;",
+            "    else if (!tb_read_done) begin",
+            f'      tb_rfd = $fopen("{READOUT_FILE}", "w");',
+            "      if (tb_read_n == 32'd0) begin $fclose(tb_rfd); tb_read_done <= 1'b1; end",
+            "      else begin tb_reading <= 1'b1; tb_ra <= 32'd0; end",
+            "    end",
+        ]
+    conns = ",\n".join(f"    .{_ident(n)}({_ident(inner[n])})" for n in names)
     return (
         f"{text}\nmodule {name} (\n" + ",\n".join(decl) + "\n);\n" + "\n".join(body) + "\n"
         f"  {top} dut (\n{conns}\n  );\nendmodule\n"
