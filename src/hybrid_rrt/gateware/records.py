@@ -15,6 +15,7 @@ shrinks with it.
 
 from __future__ import annotations
 
+import functools
 from typing import TYPE_CHECKING, Any
 
 from amaranth.hdl import Shape
@@ -137,7 +138,34 @@ def record_to_int(
 def record_from_int(
     value: int, kinematics: Kinematics, *, index_bits: int, core_bits: int, coord_bits: int
 ) -> NodeRecord:
+    """The :class:`~hybrid_rrt.model.core.NodeRecord` of a record's bit pattern (what
+    :func:`record_to_int` gives): the fields of :func:`record_layout` cut out with shifts and
+    masks, signed ones sign-extended, the same values as ``layout.from_bits(value)`` at about a
+    hundredth of its cost (a testbench decodes every record of a roadmap)."""
+    fields = _field_slices(kinematics, index_bits, core_bits, coord_bits)
+    out = []
+    for offset, width, signed_ in fields:
+        v = (value >> offset) & ((1 << width) - 1)
+        if signed_ and v >> (width - 1):
+            v -= 1 << width
+        out.append(v)
+    return NodeRecord(out[0], out[1], out[2], tuple(out[3:]))
+
+
+@functools.cache
+def _field_slices(kinematics, index_bits, core_bits, coord_bits):
+    """``(offset, width, signed)`` of core, index, parent and each state field, in that order,
+    read off :func:`record_layout` (so the two cannot disagree)."""
     layout = record_layout(
         kinematics, index_bits=index_bits, core_bits=core_bits, coord_bits=coord_bits
     )
-    return record_from_const(layout.from_bits(value), kinematics)
+    top = dict(layout)
+    slices = [
+        (top[k].offset, top[k].shape.width, top[k].shape.signed)
+        for k in ("core", "index", "parent")
+    ]
+    state = dict(top["state"].shape)
+    for name in kinematics.fields:
+        f = state[name]
+        slices.append((top["state"].offset + f.offset, f.shape.width, f.shape.signed))
+    return tuple(slices)
