@@ -206,3 +206,29 @@ def test_validation_messages():
         ValueError, match=re.escape("CORDIC rotation angle must lie in [-PI, PI] (raw Q3.13)")
     ):
         C.rotate(256, PI + 1)
+    for bad in (
+        lambda: C.vector(np.array([0, -(1 << 18)]), np.array([0, 0])),
+        lambda: C.rotate(np.array([1, 1 << 14]), np.array([0, 0])),
+        lambda: C.rotate(256, -PI - 1),
+        lambda: C.rotate(np.array([256, 256]), np.array([0, -PI - 1])),
+    ):
+        with pytest.raises(ValueError, match="^CORDIC "):
+            bad()
+
+
+@pytest.mark.parametrize("cordic", [Cordic(), Cordic(16, 10)], ids=["12-7", "16-10"])
+def test_scalar_and_array_paths_agree(cordic):
+    """Scalars take a loop on Python ints (the golden model's speed), arrays the NumPy one: the
+    same micro-rotations, so the same integers, on edge and random inputs."""
+    rng = np.random.default_rng(11)
+    lim = cordic.vector_limit
+    x = np.concatenate([[0, 0, -1, 1, lim - 1, -(lim - 1)], rng.integers(1 - lim, lim, 5000)])
+    y = np.concatenate([[0, -1, 0, 0, -(lim - 1), lim - 1], rng.integers(1 - lim, lim, 5000)])
+    ang, mag = cordic.vector_raw(x, y)
+    for i in range(len(x)):
+        assert cordic.vector_raw(int(x[i]), int(y[i])) == (int(ang[i]), int(mag[i]))
+    r = np.concatenate([[0, cordic.rotate_limit - 1], rng.integers(0, cordic.rotate_limit, 5000)])
+    th = np.concatenate([[-PI, PI], rng.integers(-PI, PI + 1, 5000)])
+    cx, cy = cordic.rotate(r, th)
+    for i in range(len(r)):
+        assert cordic.rotate(int(r[i]), int(th[i])) == (int(cx[i]), int(cy[i]))

@@ -178,7 +178,8 @@ class Cordic:
     @staticmethod
     def _check(values, limit, what):
         for v in values:
-            if np.any(np.abs(v) >= limit):
+            big = np.any(np.abs(v) >= limit) if isinstance(v, np.ndarray) else abs(v) >= limit
+            if big:
                 raise ValueError(f"CORDIC {what} magnitude must be below {limit}")
 
     def prescale(self, r):
@@ -211,9 +212,16 @@ class Cordic:
         sign = 1 - 2 * neg
         x = (x * sign) << g
         y = (y * sign) << g
-        for i, a in enumerate(self._atan):
-            d = 1 - 2 * _lt0(y)  # +1 when y >= 0
-            x, y, z = x + d * (y >> i), y - d * (x >> i), z + d * a
+        if arr:
+            for i, a in enumerate(self._atan):
+                d = 1 - 2 * _lt0(y)  # +1 when y >= 0
+                x, y, z = x + d * (y >> i), y - d * (x >> i), z + d * a
+        else:  # the same micro-rotations on Python ints, without the array helpers
+            for i, a in enumerate(self._atan):
+                if y >= 0:
+                    x, y, z = x + (y >> i), y - (x >> i), z + a
+                else:
+                    x, y, z = x - (y >> i), y + (x >> i), z - a
         ang = _round_shift(z, g)
         ang = ang - TWO_PI * (ang > PI) + TWO_PI * (ang < -PI)
         xg = _round_shift(x, g)
@@ -229,7 +237,7 @@ class Cordic:
             theta = np.asarray(theta, dtype=np.int64)
         else:
             r, theta = int(r), int(theta)
-        if np.any(theta > PI) or np.any(theta < -PI):
+        if (np.any(theta > PI) or np.any(theta < -PI)) if arr else not -PI <= theta <= PI:
             raise ValueError("CORDIC rotation angle must lie in [-PI, PI] (raw Q3.13)")
         return self.rotate_prescaled(self.prescale(r), theta)
 
@@ -241,9 +249,16 @@ class Cordic:
         x = x0 * (1 - 2 * (hi + lo))
         z = (theta << g) - hi * self._pi + lo * self._pi
         y = x * 0
-        for i, a in enumerate(self._atan):
-            d = 1 - 2 * _lt0(z)  # +1 when z >= 0
-            x, y, z = x - d * (y >> i), y + d * (x >> i), z - d * a
+        if isinstance(x, np.ndarray) or isinstance(z, np.ndarray):
+            for i, a in enumerate(self._atan):
+                d = 1 - 2 * _lt0(z)  # +1 when z >= 0
+                x, y, z = x - d * (y >> i), y + d * (x >> i), z - d * a
+        else:  # the same micro-rotations on Python ints, without the array helpers
+            for i, a in enumerate(self._atan):
+                if z >= 0:
+                    x, y, z = x - (y >> i), y + (x >> i), z - a
+                else:
+                    x, y, z = x + (y >> i), y - (x >> i), z + a
         if isinstance(x, np.ndarray):
             return _round_shift(x, g), _round_shift(y, g)
         return int(_round_shift(x, g)), int(_round_shift(y, g))
