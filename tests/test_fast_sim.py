@@ -120,6 +120,7 @@ def test_fast_path_reports_a_wrong_roadmap():
     [
         (["--sim", "icarus"], "--fast runs in Verilator only"),
         (["--via-axi"], "--fast and --via-axi are two different harnesses"),
+        (["--waves"], "--waves is for the per-cycle path; the fast path writes no waveforms"),
     ],
 )
 def test_fast_flag_bad_combinations_exit_2(capsys, argv, message):
@@ -134,3 +135,5 @@ def test_simulate_refuses_the_fast_path_outside_verilator():
         simulate(_scenario(), "hybrid", m=1, simulator="icarus", fast=True)
     with pytest.raises(ValueError, match="for the fast path"):
         simulate(_scenario(), "hybrid", m=1, check_scenario=_scenario(seed=5))
+    with pytest.raises(ValueError, match="^The fast path writes no waveforms$"):
+        simulate(_scenario(), "hybrid", m=1, fast=True, waves=True)

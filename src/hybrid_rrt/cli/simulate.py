@@ -70,6 +70,8 @@ def run(args):
         raise CliError("--fast and --via-axi are two different harnesses; give one")
     if args.fast and args.sim != "verilator":
         raise CliError("--fast runs in Verilator only (--sim verilator)")
+    if args.fast and args.waves:
+        raise CliError("--waves is for the per-cycle path; the fast path writes no waveforms")
     m, comb = resolve_hybrid(args, sc.plan())
     check_simulator(args.sim)
     if args.via_axi:
