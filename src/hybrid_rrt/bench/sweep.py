@@ -12,7 +12,8 @@ regions come from ``starts_seed`` (fixed per sweep). In Verilator they also shar
 process: a sweep sends the runs of one design in batches of up to ``batch``
 (:data:`DEFAULT_BATCH`; :func:`run_batch`, the fast path's
 :func:`~hybrid_rrt.sim.system_run.simulate_batch`), so the simulator's start (about 9 s) is paid
-once per batch; each run is still recorded on its own line, when its batch ends.
+once per batch; each run is still recorded on its own line, when its batch ends (a batch that
+fails records each of its runs as failed, and the next sweep runs them again).
 
 M for the hybrid: an integer, or ``"auto"``: the planner's M for the power budget, which by
 default is the *midpoint rule* ``(P_total(0) + P_total(N)) / 2`` of the model set (an interior
