@@ -50,6 +50,76 @@ def test_fast_path_gives_the_per_cycle_paths_roadmap_and_cycles():
     assert fast["cycles"] == slow["cycles"] > 0
     assert fast["nodes_per_core"] == slow["nodes_per_core"]
     assert set(fast["wall_seconds"]) == {"settle", "run", "read", "check"}
+    described = ("arch", "n", "m", "combinatorial_cores", "map", "kinematics", "seed", "sim")
+    assert [fast[k] for k in described] == [slow[k] for k in described]
+    assert (fast["target"], fast["capacity"], fast["n"], fast["m"]) == (TARGET, 128, 4, 1)
+
+
+def test_the_via_axi_result_is_described_like_the_other_harnesses(monkeypatch):
+    """``simulate_via_axi`` (``simulate --via-axi``) describes its run with the keys the other
+    harnesses use (:func:`~hybrid_rrt.sim.system_run._describe`), taken from the scenario and
+    the accelerator it built. The AXI bench itself is replaced here (its own tests simulate it):
+    this checks what the wrapper makes of its result."""
+    from types import SimpleNamespace
+
+    from hybrid_rrt.sim import system_run, tb_axi_load
+
+    sc = _scenario(seed=7)
+    run = {
+        "match": True,
+        "errors": [],
+        "cycles": 1234,
+        "load_cycles": 99,
+        "map_cycles": 64,
+        "config_cycles": 20,
+        "map_words": 32,
+        "config_words": 15,
+        "count": TARGET,
+        "nodes_per_core": [50, 50, 50, 50],
+    }
+    calls = []
+
+    def fake(scenario, runs, **kw):
+        calls.append((scenario, runs, kw))
+        return {"runs": [run], "log": "log.txt"}, SimpleNamespace(comb_cores=(2,))
+
+    monkeypatch.setattr(tb_axi_load, "simulate_via_axi", fake)
+    out = system_run.simulate_via_axi(sc, "hybrid", m=1)
+    assert calls == [
+        (
+            sc,
+            [sc],
+            {
+                "arch": "hybrid",
+                "m": 1,
+                "comb_cores": None,
+                "simulator": "verilator",
+                "unroll": system_run.DEFAULT_UNROLL,
+            },
+        )
+    ]
+    plan = sc.plan()
+    assert {k: out[k] for k in ("arch", "n", "m", "combinatorial_cores", "map", "kinematics")} == {
+        "arch": "hybrid",
+        "n": 4,
+        "m": 1,
+        "combinatorial_cores": [2],
+        "map": plan.grid.name,
+        "kinematics": "differential",
+    }
+    assert (out["seed"], out["sim"], out["target"], out["capacity"]) == (
+        7,
+        "verilator",
+        TARGET,
+        128,
+    )
+    assert (out["cycles"], out["load_cycles"], out["nodes"], out["incomplete"]) == (
+        1234,
+        99,
+        TARGET,
+        False,
+    )
+    assert out["via_axi"] is True and "fast" not in out and "cordic_share" not in out
 
 
 @pytest.mark.sim

@@ -103,7 +103,8 @@ def simulate(
             + list((b.directory / "sim_build").glob("*.fst"))
         )
         out["waves"] = str(found[0]) if found else None
-    out.update(_describe(arch, plan, scenario, system, simulator, cordic_share, fast=False))
+    out.update(_describe(arch, plan, scenario, system.comb_cores, simulator))
+    out.update(cordic_share=cordic_share, fast=False)
     out.update(_timing(out["cycles"], build_s, run_s))
     out["log"] = str(res.log)
     return out
@@ -181,7 +182,8 @@ def simulate_batch(
     for sc, out, spent in zip(scenarios, outs, phases):
         share = run_s * spent / sum(phases) if sum(phases) > 0 else run_s / len(outs)
         out = dict(out)
-        out.update(_describe(arch, plan, sc, system, simulator, cordic_share, fast=True))
+        out.update(_describe(arch, plan, sc, system.comb_cores, simulator))
+        out.update(cordic_share=cordic_share, fast=True)
         out.update(_timing(out["cycles"], build_s, share))
         out["batch"] = len(scenarios)
         out["log"] = str(res.log)
@@ -235,20 +237,19 @@ def _tb_common(arch, m, scenario, system, plan, check):
     }
 
 
-def _describe(arch, plan, scenario, system, simulator, cordic_share, *, fast):
+def _describe(arch, plan, scenario, comb_cores, simulator):
+    """The keys that say which run a result is, shared by every system simulation."""
     return {
         "arch": arch,
         "n": plan.n,
-        "m": len(system.comb_cores),
-        "cordic_share": cordic_share,
-        "combinatorial_cores": list(system.comb_cores),
+        "m": len(comb_cores),
+        "combinatorial_cores": list(comb_cores),
         "map": plan.grid.name,
         "kinematics": plan.kinematics.name,
         "seed": scenario.seed,
         "sim": simulator,
         "target": scenario.nodes,
         "capacity": plan.configs[0].capacity,
-        "fast": fast,
     }
 
 
@@ -307,16 +308,7 @@ def simulate_via_axi(
         "nodes": r["count"],
         "nodes_per_core": r["nodes_per_core"],
         "incomplete": r["count"] < scenario.nodes,
-        "arch": arch,
-        "n": plan.n,
-        "m": len(acc.comb_cores),
-        "combinatorial_cores": list(acc.comb_cores),
-        "map": plan.grid.name,
-        "kinematics": plan.kinematics.name,
-        "seed": scenario.seed,
-        "sim": simulator,
-        "target": scenario.nodes,
-        "capacity": plan.configs[0].capacity,
+        **_describe(arch, plan, scenario, acc.comb_cores, simulator),
         "seconds_at_100mhz": r["cycles"] / 100e6,
         "load_seconds_at_100mhz": r["load_cycles"] / 100e6,
         "wall_seconds": round(time.perf_counter() - t0, 1),
