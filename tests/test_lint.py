@@ -52,8 +52,8 @@ def test_import_layers_catch_a_broken_contract(tmp_path):
 
 def test_ruff_check():
     """ruff check with pyproject.toml's [tool.ruff] configuration finds nothing in the code,
-    the tests, the board files and the Sphinx configuration."""
-    out = _run(_tool("ruff"), "check", "--no-cache", "src", "tests", "boards", "docs")
+    the tests, the board files, the Sphinx configuration and the benchmark scripts."""
+    out = _run(_tool("ruff"), "check", "--no-cache", "src", "tests", "boards", "docs", "bench")
     assert out.returncode == 0, out.stdout + out.stderr
 
 
@@ -71,7 +71,9 @@ def test_ruff_reports_a_finding(tmp_path, rule):
 
 def test_ruff_format_check():
     """The code is as ``ruff format`` (pyproject.toml's [tool.ruff.format]) writes it."""
-    out = _run(_tool("ruff"), "format", "--check", "--no-cache", "src", "tests", "boards", "docs")
+    out = _run(
+        _tool("ruff"), "format", "--check", "--no-cache", "src", "tests", "boards", "docs", "bench"
+    )
     assert out.returncode == 0, out.stdout + out.stderr
 
 
