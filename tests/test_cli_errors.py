@@ -302,6 +302,12 @@ CATALOGUE = [
     ),
     ("bench-core-out-is-file", ["bench", "core", "--out", "{tmp}/afile"], "is not a folder"),
     (
+        "bench-core-opt-icarus",
+        ["bench", "core", "--sim", "icarus", "--opt", "fastest-run"],
+        "--opt fastest-run is Verilator's C++ optimisation; --sim icarus has none",
+    ),
+    ("bench-core-opt-unknown", ["bench", "core", "--opt", "fast-build"], "'fast-build'"),
+    (
         "bench-core-max-turn-quad",
         ["bench", "core", "--kinematics", "quadcopter", "--max-turn", "0.2"],
         "--max-turn does not apply to quadcopter",

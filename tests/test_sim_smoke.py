@@ -86,6 +86,33 @@ def test_a_build_belongs_to_the_cocotb_install_that_made_it(smoke_verilog, monke
     assert there.directory != here.directory
 
 
+@pytest.mark.sim
+def test_each_optimisation_level_reaches_the_cxx_compiler(smoke_verilog):
+    """``opt`` picks the C++ optimisation Verilator's makefile compiles the model with (its
+    build log shows the compiler's command lines), each level is a build of its own, and each
+    build runs."""
+    sim.require("verilator")
+    flags = {"fast-build": "-O0", "fast-run": "-Os", "fastest-run": "-O3"}
+    assert set(flags) == set(sim.OPT_LEVELS)
+    dirs = set()
+    for opt, flag in flags.items():
+        b = sim.build(smoke_verilog, "smoke", sim="verilator", opt=opt)
+        log = (b.directory / "build.log").read_text()
+        seen = {f for f in flags.values() if f" {f} " in log}
+        assert seen == {flag}, (opt, seen)
+        assert sim.run(b, "tb_smoke", testcase="comb_defined_after_reset").ok
+        dirs.add(b.directory)
+    assert len(dirs) == 3
+
+
+def test_an_unknown_optimisation_level_is_refused(smoke_verilog):
+    with pytest.raises(ValueError) as e:
+        sim.build(smoke_verilog, "smoke", sim="verilator", opt="-O2")
+    assert str(e.value) == (
+        "Optimisation must be one of fast-build, fast-run, fastest-run, not '-O2'"
+    )
+
+
 def test_fix_rewrites_every_kick(smoke_verilog):
     kicks = [line for line in smoke_verilog.splitlines() if "reg \\$auto$verilog_backend" in line]
     assert kicks and all(line.rstrip().endswith("= 0;") for line in kicks)

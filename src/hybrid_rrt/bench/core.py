@@ -35,13 +35,15 @@ def core_cycles(
     core=0,
     per_cycle=False,
     keep_stamps=False,
+    opt="fast-run",
 ):
     """Measure one core of ``scenario``. Returns a dict.
 
     With ``scenario.n == 1`` the core explores the whole map; otherwise core ``core`` of the
     ``n``-core plan grows its share of the roadmap (``ceil(nodes / n)`` nodes by default) in its
     own region: the tree size of a system of ``n`` cores. ``keep_stamps``: the result's
-    ``stamps`` lists the cycle after start of every record (the root first).
+    ``stamps`` lists the cycle after start of every record (the root first). ``opt``: Verilator's
+    C++ optimisation (:data:`hybrid_rrt.sim.OPT_LEVELS`).
     """
     sc = scenario
     cfg = sc.plan().configs[core]
@@ -50,7 +52,7 @@ def core_cycles(
     if nodes > cfg.capacity:
         raise ValueError(f"{nodes} nodes exceed the tree capacity {cfg.capacity}")
     t0 = time.perf_counter()
-    b, _ = core_build(cfg, sim=simulator, unroll=unroll, opt="fast-run", free_running=not per_cycle)
+    b, _ = core_build(cfg, sim=simulator, unroll=unroll, opt=opt, free_running=not per_cycle)
     build_s = time.perf_counter() - t0
     t0 = time.perf_counter()
     res = sim.run(
@@ -100,6 +102,7 @@ def core_cycles(
         "cycles_per_sample": round(total_cycles / max(1, out["samples"]), 2),
         "growth": windows,
         "harness": "per-cycle" if per_cycle else "free-running",
+        "opt": opt if simulator == "verilator" else None,
         "build_seconds": round(build_s, 1),
         "run_seconds": round(run_s, 1),
         "run_phase_seconds": out["run_wall_seconds"],
@@ -114,7 +117,13 @@ def _rate(cycles, seconds):
 
 
 def system_core_cycles(
-    scenario, *, cores=8, simulator="verilator", unroll=DEFAULT_UNROLL, per_cycle=False
+    scenario,
+    *,
+    cores=8,
+    simulator="verilator",
+    unroll=DEFAULT_UNROLL,
+    per_cycle=False,
+    opt="fast-run",
 ):
     """Cores ``0 .. cores-1`` of ``scenario``'s plan, each at its system tree size: the per-core
     results and their mean cycles per accepted node and per sample."""
@@ -126,6 +135,7 @@ def system_core_cycles(
             core=k,
             window=1 << 16,
             per_cycle=per_cycle,
+            opt=opt,
         )
         for k in range(min(cores, scenario.n))
     ]
@@ -143,6 +153,7 @@ def system_core_cycles(
         "cycles_per_accepted_node": round(cycles / nodes, 2),
         "cycles_per_sample": round(cycles / samples, 2),
         "harness": runs[0]["harness"],
+        "opt": runs[0]["opt"],
         "runs": [
             {
                 k: r[k]

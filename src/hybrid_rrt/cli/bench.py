@@ -9,6 +9,7 @@ import time
 from ..bench.sweep import DEFAULT_BATCH
 from ..gateware.cordic import DEFAULT_UNROLL
 from ..planning.models import ARCHS
+from ..sim.cache import OPT_LEVELS
 from . import CliError
 from .common import (
     CORES,
@@ -199,6 +200,14 @@ def register(sub):
         help="the per-cycle cocotb harness (Python at every clock edge) instead of the "
         "free-running core (clock in the simulator, records captured by the Verilog "
         "wrapper); both give the same cycles",
+    )
+    c.add_argument(
+        "--opt",
+        choices=[o for o in OPT_LEVELS if o != "fast-build"],
+        default="fast-run",
+        help="Verilator's C++ optimisation: fast-run (-Os) or fastest-run (-O3: about twice "
+        "the build time, 1.6x the simulation speed; the result file's name ends in "
+        "-fastest-run) (default: fast-run)",
     )
     _add_result_args(c)
     c.set_defaults(func=run_core)
@@ -527,6 +536,10 @@ def run_core(args):
     resolve_map(args, kin.dims)
     if args.n > 1 and args.cores > args.n:
         raise CliError(f"--cores {args.cores} exceeds --n {args.n}")
+    if args.opt != "fast-run" and args.sim != "verilator":
+        raise CliError(
+            f"--opt {args.opt} is Verilator's C++ optimisation; --sim {args.sim} has none"
+        )
     check_simulator(args.sim)
     sc = _scenario(args)
     if args.n > 1:
@@ -546,18 +559,19 @@ def run_core(args):
                 simulator=args.sim,
                 unroll=args.unroll,
                 per_cycle=args.per_cycle,
+                opt=args.opt,
             )
-        name = (
-            f"core-{out['map']}-{out['kinematics']}-{out['simulator']}-u{args.unroll}-"
-            f"n{args.n}.json"
-        )
+        name = f"core-{out['map']}-{out['kinematics']}-{out['simulator']}-u{args.unroll}-n{args.n}"
     else:
         with progress(
             f"building one {kin.name} core in {args.sim} and growing {args.nodes} "
             f"nodes (a first build takes a minute or more)"
         ):
-            out = core_cycles(sc, simulator=args.sim, unroll=args.unroll, per_cycle=args.per_cycle)
-        name = f"core-{out['map']}-{out['kinematics']}-{out['simulator']}-u{args.unroll}.json"
+            out = core_cycles(
+                sc, simulator=args.sim, unroll=args.unroll, per_cycle=args.per_cycle, opt=args.opt
+            )
+        name = f"core-{out['map']}-{out['kinematics']}-{out['simulator']}-u{args.unroll}"
+    name += ("" if args.opt == "fast-run" else f"-{args.opt}") + ".json"
     if args.resources:
         res = core_resources(sc, unroll=args.unroll, progress=progress)
         out["resources"] = res

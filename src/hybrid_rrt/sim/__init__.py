@@ -21,7 +21,7 @@ of their own.
 """
 
 from . import runner as _runner_module  # noqa: F401  (arms the watchdog in a simulator process)
-from .cache import TIMESCALE, Build, build
+from .cache import OPT_LEVELS, TIMESCALE, Build, build
 from .env import (
     SIMULATORS,
     SimulatorMissing,
@@ -48,6 +48,7 @@ from .verilog import compact_inits, emit_verilog, fix_time0
 
 __all__ = [
     "SIMULATORS",
+    "OPT_LEVELS",
     "ToolMissing",
     "SimulatorMissing",
     "SimulationFailed",

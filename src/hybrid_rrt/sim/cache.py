@@ -27,7 +27,7 @@ from . import share as _share
 from .share import HIER_BLOCK, share_modules
 from .verilog import compact_inits, fix_time0
 
-__all__ = ["Build", "build", "TIMESCALE"]
+__all__ = ["Build", "build", "TIMESCALE", "OPT_LEVELS"]
 
 TIMESCALE = ("1ns", "1ps")
 
@@ -83,6 +83,19 @@ def _toolchain(sim):
     if sim == "verilator":
         key.append(str(_verilator_root()))
     return key
+
+
+#: Verilator's C++ optimisation for each ``opt`` of :func:`build` (make variables added to
+#: ``MAKEFLAGS``; ``None`` leaves the makefile's own ``-Os``). Measured on one differential core
+#: growing 10,000 nodes (530,166 cycles, ``bench core``, the other core busy): ``fast-run``
+#: builds in 33 s and simulates 227,000 to 289,000 cycles/s, ``fastest-run`` builds in 65 s and
+#: simulates 400,000 to 475,000; ``fast-build`` builds about 2.5x quicker than ``fast-run``
+#: and runs about 2x slower. Icarus ignores it.
+OPT_LEVELS: dict[str, str | None] = {
+    "fast-build": "OPT_FAST=-O0 OPT_SLOW=-O0 OPT_GLOBAL=-O0",
+    "fast-run": None,
+    "fastest-run": "OPT_FAST=-O3 OPT_GLOBAL=-O3",
+}
 
 
 def _build_args(sim, timing=False):
@@ -158,8 +171,9 @@ def build(
     ``extra_sources`` are Verilog file paths added to the build (their contents are hashed).
     For Icarus the text goes through :func:`fix_time0` unless ``time0_fix`` is false. Memory
     initialisers become ``$readmemh`` files (:func:`compact_inits`). ``opt`` picks Verilator's
-    C++ optimisation: ``"fast-build"`` (-O0: tests, about 2.5x quicker to build, 2x slower to
-    run) or ``"fast-run"`` (the makefile's -Os: benchmarks). ``timing``: the Verilog has delay
+    C++ optimisation (:data:`OPT_LEVELS`): ``"fast-build"`` (-O0: tests), ``"fast-run"`` (the
+    makefile's -Os: benchmarks) or ``"fastest-run"`` (-O3: twice the build time for about 1.6x
+    the simulation speed, for a design that runs long). ``timing``: the Verilog has delay
     controls (a :func:`~.verilog.free_running` clock), so Verilator builds with ``--timing``
     (and C++ coroutines); Icarus needs nothing. ``share`` (default: Verilator builds without
     ``waves``) makes the copies of each module one module (:func:`~.share.share_modules`), so
@@ -168,8 +182,8 @@ def build(
     """
     if share is None:
         share = sim == "verilator" and not waves
-    if opt not in ("fast-build", "fast-run"):
-        raise ValueError(f"Optimisation must be fast-build or fast-run, not {opt!r}")
+    if opt not in OPT_LEVELS:
+        raise ValueError(f"Optimisation must be one of {', '.join(OPT_LEVELS)}, not {opt!r}")
     usage["builds"] += 1
     require_ok, reason = available(sim)
     if not require_ok:
@@ -215,8 +229,9 @@ def build(
             runner.env = _sim_env()
             saved = os.environ.get("MAKEFLAGS")
             flags = []
-            if sim == "verilator" and opt == "fast-build":
-                flags.append("OPT_FAST=-O0 OPT_SLOW=-O0 OPT_GLOBAL=-O0")
+            level = OPT_LEVELS[opt]
+            if sim == "verilator" and level:
+                flags.append(level)
             if sim == "verilator" and timing:
                 flags.append(f"CFG_CXXFLAGS_COROUTINES={_coroutine_flags()}")
             if hierarchical:
