@@ -205,8 +205,8 @@ def register(sub):
         "--opt",
         choices=[o for o in OPT_LEVELS if o != "fast-build"],
         default="fast-run",
-        help="Verilator's C++ optimisation: fast-run (-Os) or fastest-run (-O3: about twice "
-        "the build time, 1.6x the simulation speed; the result file's name ends in "
+        help="Verilator's C++ optimisation: fast-run (-Os) or fastest-run (-O3: about the "
+        "same build time, 1.6 to 2x the simulation speed; the result file's name ends in "
         "-fastest-run) (default: fast-run)",
     )
     _add_result_args(c)

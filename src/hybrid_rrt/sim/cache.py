@@ -87,10 +87,11 @@ def _toolchain(sim):
 
 #: Verilator's C++ optimisation for each ``opt`` of :func:`build` (make variables added to
 #: ``MAKEFLAGS``; ``None`` leaves the makefile's own ``-Os``). Measured on one differential core
-#: growing 10,000 nodes (530,166 cycles, ``bench core``, the other core busy): ``fast-run``
-#: builds in 33 s and simulates 227,000 to 289,000 cycles/s, ``fastest-run`` builds in 65 s and
-#: simulates 400,000 to 475,000; ``fast-build`` builds about 2.5x quicker than ``fast-run``
-#: and runs about 2x slower. Icarus ignores it.
+#: growing 10,000 nodes (530,166 cycles, ``bench core``, the other core busy, ccache off):
+#: ``fast-run`` builds in 79 s and simulates 221,000 cycles/s (227,000 to 289,000 over other
+#: runs), ``fastest-run`` builds in 83 s and simulates 460,000 (400,000 to 475,000);
+#: ``fast-build`` builds about 2.5x quicker than ``fast-run`` and runs about 2x slower. Icarus
+#: ignores it.
 OPT_LEVELS: dict[str, str | None] = {
     "fast-build": "OPT_FAST=-O0 OPT_SLOW=-O0 OPT_GLOBAL=-O0",
     "fast-run": None,
@@ -172,8 +173,8 @@ def build(
     For Icarus the text goes through :func:`fix_time0` unless ``time0_fix`` is false. Memory
     initialisers become ``$readmemh`` files (:func:`compact_inits`). ``opt`` picks Verilator's
     C++ optimisation (:data:`OPT_LEVELS`): ``"fast-build"`` (-O0: tests), ``"fast-run"`` (the
-    makefile's -Os: benchmarks) or ``"fastest-run"`` (-O3: twice the build time for about 1.6x
-    the simulation speed, for a design that runs long). ``timing``: the Verilog has delay
+    makefile's -Os: benchmarks) or ``"fastest-run"`` (-O3: about the same build time for about
+    1.6 to 2x the simulation speed, for a design that runs long). ``timing``: the Verilog has delay
     controls (a :func:`~.verilog.free_running` clock), so Verilator builds with ``--timing``
     (and C++ coroutines); Icarus needs nothing. ``share`` (default: Verilator builds without
     ``waves``) makes the copies of each module one module (:func:`~.share.share_modules`), so
