@@ -375,3 +375,73 @@ def test_cells_table_has_spread_power_and_efficiency():
         "| - |" in lines
     )
     assert not any("single" in line for line in lines)  # T(1) is the baseline, not a cell
+
+
+def _report_only_folder(tmp_path):
+    """A stopped sweep's folder: 4 of the 6 runs of SPECS finished, one failed, one not run;
+    a designs.json with the N = 4 combinatorial design and one of a design not in the runs."""
+    out = tmp_path / "res"
+    out.mkdir()
+    lines = [_fake_result(s, CYCLES[(s.arch, s.seed)]) for s in SPECS[:4]]
+    lines.append({"key": SPECS[4].key, "spec": SPECS[4].to_dict(), "error": "build failed"})
+    (out / "runs.jsonl").write_text("".join(json.dumps(r) + "\n" for r in lines))
+    design = {"map": "map1", "kinematics": "differential", "n": 4, "m": None, "comb_cores": []}
+    designs = [
+        {**design, "arch": "combinatorial", "power_w": 0.25, "resources": {"lut": 1200}},
+        {**design, "arch": "hybrid", "m": 2, "power_w": 0.3, "resources": {"lut": 2400}},
+    ]
+    (out / "designs.json").write_text(json.dumps(designs))
+    return out
+
+
+SWEEP_ARGS = ["bench", "sweep", "--map", "map1", "--n", "4", "--reps", "2", "--nodes", "100"]
+SWEEP_ARGS += ["--arch", "combinatorial,hierarchical"]
+
+
+def test_recorded_splits_finished_from_failed_and_missing(tmp_path):
+    out = _report_only_folder(tmp_path)
+    runs, missing = sweep_mod.recorded(SPECS + SPECS[:1], out)
+    assert [r["key"] for r in runs] == [s.key for s in SPECS[:4]]
+    assert missing == SPECS[4:]
+    got = figures.recorded_designs(runs, out)
+    assert [(d["arch"], d["power_w"]) for d in got] == [("combinatorial", 0.25)]
+    assert figures.recorded_designs(runs, tmp_path) == []  # no designs.json there
+
+
+def test_report_only_writes_the_outputs_of_recorded_runs_and_runs_nothing(tmp_path, capsys):
+    from hybrid_rrt.cli import main
+
+    out = _report_only_folder(tmp_path)
+    before = (out / "runs.jsonl").read_bytes()
+    code = main(SWEEP_ARGS + ["--out", str(out), "--report-only", "--json"])
+    assert code == 1  # one run of the selection failed
+    assert (out / "runs.jsonl").read_bytes() == before
+    printed = json.loads(capsys.readouterr().out)
+    assert (printed["runs"], printed["failed"], printed["missing"]) == (4, 1, 1)
+    assert "sweep_seconds" not in printed
+    summary = json.loads((out / "summary.json").read_text())
+    speedups = {(r["arch"], r["n"]): r["speedup_mean"] for r in summary["rows"]}
+    assert speedups[("combinatorial", 4)] == pytest.approx((4000 / 1000 + 4400 / 1100) / 2)
+    assert [d["arch"] for d in summary["designs"]] == ["combinatorial"]
+    assert "power" in (out / "measurements.csv").read_text().splitlines()[0]
+    table = (out / "table.md").read_text()
+    assert "4 runs, 1 failed, reported from runs.jsonl (1 runs of the selection not there)" in table
+
+
+def test_report_only_refuses_a_folder_without_the_selections_runs(tmp_path, capsys):
+    from hybrid_rrt.cli import main
+
+    out = tmp_path / "empty"
+    out.mkdir()
+    assert main(SWEEP_ARGS + ["--out", str(out), "--report-only"]) == 2
+    err = capsys.readouterr().err
+    assert err == (
+        f"hybrid-rrt: error: --report-only: none of the 6 runs of the selection is in "
+        f"{out / 'runs.jsonl'} (run the sweep first)\n"
+    )
+    assert list(out.iterdir()) == []
+    argv = SWEEP_ARGS + ["--out", str(out), "--report-only", "--scheduler", "tcp://h:8786"]
+    assert main(argv) == 2
+    assert capsys.readouterr().err == (
+        "hybrid-rrt: error: --report-only runs nothing: --scheduler has no use with it\n"
+    )

@@ -15,7 +15,7 @@
 import json
 import os
 
-__all__ = ["design_resources", "write_report", "power_of"]
+__all__ = ["design_resources", "recorded_designs", "write_report", "power_of"]
 
 
 def _design_key(r):
@@ -118,6 +118,30 @@ def design_resources(runs, out_dir, *, timeout=3600):
     return out
 
 
+def _entry_key(d):
+    return (d["map"], d["kinematics"], d["arch"], d["n"], d["m"], tuple(d["comb_cores"]))
+
+
+def recorded_designs(runs, out_dir):
+    """The entries of ``out_dir/designs.json`` (as :func:`design_resources` wrote them) for the
+    designs of ``runs`` with N > 1, synthesising nothing; ``[]`` when there is no such file.
+    An entry names its design by map, robot, architecture, N, M and combinatorial cores, so it
+    holds for the gateware it was synthesised on: a gateware change needs ``--resources``."""
+    path = os.path.join(out_dir, "designs.json")
+    if not os.path.exists(path):
+        return []
+    with open(path) as f:
+        entries = {_entry_key(d): d for d in json.load(f)}
+    out = {}
+    for r in runs:
+        if "error" in r or r["spec"]["n"] == 1:
+            continue
+        key = _design_key(r)[:6]
+        if key in entries:
+            out[key] = entries[key]
+    return list(out.values())
+
+
 def write_report(runs, rows, out_dir, *, preset="sweep", extra=None):
     from .report import cells_markdown, paper_table_markdown, predictions, predictions_markdown
 
@@ -137,10 +161,14 @@ def write_report(runs, rows, out_dir, *, preset="sweep", extra=None):
         f.write(cells_markdown(rows, designs))
         f.write(predictions_markdown(predictions(runs)))
         if extra:
-            f.write(
-                f"\n{extra.get('runs')} runs, {extra.get('failed')} failed, sweep time "
-                f"{extra.get('sweep_seconds')} s.\n"
-            )
+            f.write(f"\n{extra.get('runs')} runs, {extra.get('failed')} failed, ")
+            if extra.get("sweep_seconds") is None:  # --report-only
+                f.write(
+                    f"reported from runs.jsonl ({extra.get('missing', 0)} runs of the "
+                    "selection not there).\n"
+                )
+            else:
+                f.write(f"sweep time {extra.get('sweep_seconds')} s.\n")
     _grid_figure(rows, power, os.path.join(out_dir, "grid.png"))
     _roadmap_figure(runs, os.path.join(out_dir, "roadmap.png"))
 

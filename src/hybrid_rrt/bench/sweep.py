@@ -35,6 +35,7 @@ __all__ = [
     "RunSpec",
     "sweep",
     "load_runs",
+    "recorded",
     "run_one",
     "run_batch",
     "batches",
@@ -214,8 +215,7 @@ def sweep(specs, out_dir, *, executor=None, jobs=1, progress=True, batch=DEFAULT
     """Run every spec not yet in ``out_dir``, runs of one design in batches of up to ``batch``
     (:func:`batches`); returns all results (old and new) and the failures."""
     os.makedirs(out_dir, exist_ok=True)
-    # a failed run is recorded (with its error) but run again by the next sweep
-    done = {r["key"]: r for r in load_runs(out_dir) if "error" not in r}
+    done = _finished(out_dir)
     todo = [s for s in dict.fromkeys(specs) if s.key not in done]
     chunks = batches(todo, batch)
     path = os.path.join(out_dir, "runs.jsonl")
@@ -260,6 +260,20 @@ def sweep(specs, out_dir, *, executor=None, jobs=1, progress=True, batch=DEFAULT
         if own:
             executor.shutdown(cancel_futures=not finished)
     return [done[s.key] for s in dict.fromkeys(specs) if s.key in done], failures
+
+
+def _finished(out_dir):
+    """The finished runs of ``out_dir`` by key: a failed run is recorded (with its error) but
+    run again by the next sweep, so it is not finished."""
+    return {r["key"]: r for r in load_runs(out_dir) if "error" not in r}
+
+
+def recorded(specs, out_dir):
+    """The runs of ``specs`` already finished in ``out_dir`` (in the order of ``specs``, as
+    :func:`sweep` returns them) and the specs not finished there; runs nothing."""
+    done = _finished(out_dir)
+    specs = list(dict.fromkeys(specs))
+    return [done[s.key] for s in specs if s.key in done], [s for s in specs if s.key not in done]
 
 
 def check_specs(specs):

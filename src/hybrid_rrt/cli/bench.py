@@ -471,7 +471,14 @@ def register(sub):
         s.add_argument(
             "--resources",
             action="store_true",
-            help="also synthesise each design (Yosys) and estimate power",
+            help="also synthesise each design (Yosys) and estimate power (without it, the "
+            "resources and power of --out's designs.json, if any, are reported)",
+        )
+        s.add_argument(
+            "--report-only",
+            action="store_true",
+            help="run nothing: write the outputs from the runs of the selection already in "
+            "--out's runs.jsonl (a stopped sweep's report)",
         )
         s.add_argument(
             "--synth-timeout",
@@ -824,7 +831,6 @@ def _specs(args):
 
 
 def run_sweep(args):
-    from ..bench.report import summarize, write_outputs
     from ..bench.sweep import sweep
 
     scheduler = getattr(args, "scheduler", None)
@@ -833,7 +839,11 @@ def run_sweep(args):
             f"--jobs {args.jobs} and --scheduler are exclusive: a cluster's parallelism is "
             "its workers (dask worker --nworkers K)"
         )
+    if args.report_only and scheduler is not None:
+        raise CliError("--report-only runs nothing: --scheduler has no use with it")
     specs = _specs(args)
+    if args.report_only:
+        return _report(args, *_recorded_runs(args, specs), seconds=None)
     with contextlib.ExitStack() as stack:
         executor = None
         if scheduler is not None:
@@ -852,18 +862,46 @@ def run_sweep(args):
             specs, args.out, executor=executor, jobs=args.jobs, progress=True, batch=args.batch
         )
         seconds = time.perf_counter() - t0
+    return _report(args, runs, len(failures), 0, seconds=seconds)
+
+
+def _recorded_runs(args, specs):
+    """--report-only: the selection's finished runs in --out, how many of it failed there and
+    how many are missing; refused when none is there."""
+    from ..bench.sweep import load_runs, recorded
+
+    runs, missing = recorded(specs, args.out)
+    if not runs:
+        raise CliError(
+            f"--report-only: none of the {len(specs)} runs of the selection is in "
+            f"{os.path.join(args.out, 'runs.jsonl')} (run the sweep first)"
+        )
+    errors = {r["key"] for r in load_runs(args.out) if "error" in r}
+    failed = sum(s.key in errors for s in missing)
+    return runs, failed, len(missing) - failed
+
+
+def _report(args, runs, failed, missing, *, seconds):
+    """Write a sweep's outputs from its runs (``seconds`` None: reported, not run): resources
+    and power synthesised with --resources, else those of --out's designs.json."""
+    from ..bench.figures import design_resources, recorded_designs, write_report
+    from ..bench.report import summarize, write_measurements, write_outputs
+
     rows = summarize(runs)
-    extra = {"sweep_seconds": round(seconds, 1), "runs": len(runs), "failed": len(failures)}
+    extra = {"runs": len(runs), "failed": failed}
+    if seconds is None:
+        extra["missing"] = missing
+    else:
+        extra["sweep_seconds"] = round(seconds, 1)
     if args.resources:
-        from ..bench.figures import design_resources
-        from ..bench.report import write_measurements
-
         with progress("synthesising every design with Yosys (minutes per design; cached)"):
-            extra["designs"] = design_resources(runs, args.out, timeout=args.synth_timeout)
-        write_measurements(rows, extra["designs"], args.out)  # for plan --fit
+            designs = design_resources(runs, args.out, timeout=args.synth_timeout)
+    else:
+        designs = recorded_designs(runs, args.out)
+    if designs:
+        extra["designs"] = designs
+        write_measurements(rows, designs, args.out)  # for plan --fit
     write_outputs(runs, args.out, rows=rows, extra=extra)
-    from ..bench.figures import write_report
-
     write_report(runs, rows, args.out, preset=args.preset, extra=extra)
     if args.json:
         print_json({"out": args.out, **extra, "rows": rows})
@@ -876,5 +914,6 @@ def run_sweep(args):
                 f"M={str(r['m']):4s} cycles {r['cycles_mean']:>10} speed-up "
                 f"{r['speedup_mean']} (+-{r['speedup_std']}, {r['reps']} reps)"
             )
-        print(f"{len(runs)} runs in {args.out} ({len(failures)} failed), {seconds:.0f} s")
-    return 1 if failures else 0
+        how = f"{seconds:.0f} s" if seconds is not None else f"reported, {missing} not run"
+        print(f"{len(runs)} runs in {args.out} ({failed} failed), {how}")
+    return 1 if failed else 0
