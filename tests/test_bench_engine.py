@@ -445,3 +445,47 @@ def test_report_only_refuses_a_folder_without_the_selections_runs(tmp_path, caps
     assert capsys.readouterr().err == (
         "hybrid-rrt: error: --report-only runs nothing: --scheduler has no use with it\n"
     )
+
+
+def test_ordering_counts_pairs_and_lists_those_out_of_order():
+    def run(arch, seed, cycles, n=4, m=None):
+        spec = RunSpec("map1", "differential", arch, n, m, seed, 100)
+        return {**_fake_result(spec, cycles), "m": m}
+
+    runs = [
+        run("combinatorial", 1, 1000),
+        run("hybrid", 1, 1000, m=2),
+        run("hierarchical", 1, 1010),
+        run("combinatorial", 2, 1000),
+        run("hybrid", 2, 1001, m=2),
+        run("hierarchical", 2, 999),  # out of order
+        run("combinatorial", 3, 1000),  # no hierarchical run: no pair
+        run("hybrid", 3, 1000, m=2),
+        run("combinatorial", 1, 500, n=16),
+        run("hybrid", 1, 600, n=16, m=7),
+        run("hierarchical", 1, 750, n=16),
+    ]
+    order = report.ordering(runs)
+    assert order == {
+        4: {
+            "pairs": 2,
+            "held": 1,
+            "hier_over_comb_max_percent": 1.0,
+            "exceptions": [
+                {
+                    "map": "map1",
+                    "kinematics": "differential",
+                    "seed": 2,
+                    "m": 2,
+                    "combinatorial": 1000,
+                    "hybrid": 1001,
+                    "hierarchical": 999,
+                }
+            ],
+        },
+        16: {"pairs": 1, "held": 1, "hier_over_comb_max_percent": 50.0, "exceptions": []},
+    }
+    md = report.ordering_markdown(order)
+    assert "| 4 | 2 | 1 | +1.00 % |" in md and "| 16 | 1 | 1 | +50.00 % |" in md
+    assert "| map1 | differential | 4 | 2 | 2 | 1,000 | 1,001 | 999 |" in md
+    assert report.ordering_markdown({}) == ""

@@ -143,7 +143,14 @@ def recorded_designs(runs, out_dir):
 
 
 def write_report(runs, rows, out_dir, *, preset="sweep", extra=None):
-    from .report import cells_markdown, paper_table_markdown, predictions, predictions_markdown
+    from .report import (
+        cells_markdown,
+        ordering,
+        ordering_markdown,
+        paper_table_markdown,
+        predictions,
+        predictions_markdown,
+    )
 
     designs = (extra or {}).get("designs") or []
     power = {}
@@ -159,6 +166,7 @@ def write_report(runs, rows, out_dir, *, preset="sweep", extra=None):
         )
         f.write(paper_table_markdown(rows, maps=maps, ns=ns, power=power or None))
         f.write(cells_markdown(rows, designs))
+        f.write(ordering_markdown(ordering(runs)))
         f.write(predictions_markdown(predictions(runs)))
         if extra:
             f.write(f"\n{extra.get('runs')} runs, {extra.get('failed')} failed, ")

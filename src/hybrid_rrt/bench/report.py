@@ -10,6 +10,9 @@
   a flattened 64-core system runs out of WebAssembly Yosys' memory.
 * **Power**: :func:`hybrid_rrt.power.estimate_power` of those resources (a documented estimate,
   not Vivado's); **efficiency** ``E = S / P``.
+* **Ordering** (:func:`ordering`): per map, robot, N and seed, whether T is combinatorial <=
+  hybrid <= hierarchical (the paper's order of speed-ups), and by how much the hierarchy is
+  slower than the combinatorial network.
 * **Prediction** (:func:`predictions`): T(N) of the hierarchical and hybrid systems predicted by
   :func:`hybrid_rrt.planning.throughput.predict_cycles` from the combinatorial run of the same
   cell and seed, whose network grants every request in its cycle, so each of its cores runs as
@@ -33,6 +36,8 @@ __all__ = [
     "predictions",
     "predictions_markdown",
     "cells_markdown",
+    "ordering",
+    "ordering_markdown",
 ]
 
 _MAP_INDEX = {"map1": 1, "map2": 2, "map3": 3}
@@ -230,7 +235,16 @@ def write_outputs(runs, out_dir, *, rows=None, extra=None):
     """Write ``summary.json``, ``summary.csv`` and ``table.md`` next to ``runs.jsonl``."""
     rows = rows if rows is not None else summarize(runs)
     with open(os.path.join(out_dir, "summary.json"), "w") as f:
-        json.dump({"rows": rows, "predictions": predictions(runs), **(extra or {})}, f, indent=1)
+        json.dump(
+            {
+                "rows": rows,
+                "predictions": predictions(runs),
+                "ordering": ordering(runs),
+                **(extra or {}),
+            },
+            f,
+            indent=1,
+        )
     if rows:
         keys = sorted({k for r in rows for k in r})
         with open(os.path.join(out_dir, "summary.csv"), "w", newline="") as f:
@@ -320,6 +334,79 @@ def predictions_markdown(preds, tolerance=10.0):
             f"{'-' if p['m'] is None else p['m']} | {p['seeds']} | {p['measured_mean']:,.0f} | "
             f"{p['predicted_mean']:,.0f} | {p['error_percent']:+.1f} %{mark} |"
         )
+    return "\n".join(lines) + "\n"
+
+
+def ordering(runs):
+    """Per N: how many (map, robot, seed, hybrid M) pairs have a combinatorial, a hybrid and a
+    hierarchical run, in how many T is combinatorial <= hybrid <= hierarchical, the largest
+    T(hierarchical) / T(combinatorial) - 1 in per cent, and the pairs where the order fails.
+    Returns ``{n: {pairs, held, hier_over_comb_max_percent, exceptions}}``, exceptions as
+    ``{map, kinematics, seed, m, combinatorial, hybrid, hierarchical}`` (cycles)."""
+    ok = [r for r in runs if "error" not in r and not r.get("incomplete")]
+    t = {}
+    for r in ok:
+        spec = r["spec"]
+        if spec["n"] > 1:
+            t[(_group_key(r), spec["n"], spec["seed"], spec["arch"], r.get("m"))] = r["cycles"]
+    out = {}
+    for (group, n, seed, arch, m), hyb in sorted(t.items(), key=lambda kv: repr(kv[0])):
+        if arch != "hybrid":
+            continue
+        comb = t.get((group, n, seed, "combinatorial", None))
+        hier = t.get((group, n, seed, "hierarchical", None))
+        if comb is None or hier is None:
+            continue
+        o = out.setdefault(
+            n, {"pairs": 0, "held": 0, "hier_over_comb_max_percent": None, "exceptions": []}
+        )
+        o["pairs"] += 1
+        gap = round(100 * (hier / comb - 1), 2)
+        if o["hier_over_comb_max_percent"] is None or gap > o["hier_over_comb_max_percent"]:
+            o["hier_over_comb_max_percent"] = gap
+        if comb <= hyb <= hier:
+            o["held"] += 1
+        else:
+            o["exceptions"].append(
+                {
+                    "map": group[0],
+                    "kinematics": group[1],
+                    "seed": seed,
+                    "m": m,
+                    "combinatorial": comb,
+                    "hybrid": hyb,
+                    "hierarchical": hier,
+                }
+            )
+    return dict(sorted(out.items()))
+
+
+def ordering_markdown(order):
+    """:func:`ordering` as Markdown: a line per N and the pairs out of order."""
+    if not order:
+        return ""
+    lines = [
+        "\n**Order of T** (combinatorial <= hybrid <= hierarchical per map, robot and seed: "
+        "`hybrid_rrt.bench.report.ordering`)\n",
+        "| N | pairs | order held | hierarchical over combinatorial, at most |",
+        "|---|---|---|---|",
+    ]
+    for n, o in order.items():
+        lines.append(
+            f"| {n} | {o['pairs']} | {o['held']} | {o['hier_over_comb_max_percent']:+.2f} % |"
+        )
+    bad = [(n, e) for n, o in order.items() for e in o["exceptions"]]
+    if bad:
+        lines += [
+            "\nOut of order (T in cycles):\n",
+            "| map | robot | N | seed | M | combinatorial | hybrid | hierarchical |",
+            "|---|---|---|---|---|---|---|---|",
+        ]
+        for n, e in bad:
+            lines.append(
+                f"| {e['map']} | {e['kinematics']} | {n} | {e['seed']} | {e['m']} | "
+                f"{e['combinatorial']:,} | {e['hybrid']:,} | {e['hierarchical']:,} |"
+            )
     return "\n".join(lines) + "\n"
 
 
