@@ -489,3 +489,37 @@ def test_ordering_counts_pairs_and_lists_those_out_of_order():
     assert "| 4 | 2 | 1 | +1.00 % |" in md and "| 16 | 1 | 1 | +50.00 % |" in md
     assert "| map1 | differential | 4 | 2 | 2 | 1,000 | 1,001 | 999 |" in md
     assert report.ordering_markdown({}) == ""
+
+
+def test_a_runs_key_names_its_optimisation_only_when_it_is_not_the_default():
+    spec = RunSpec("map1", "differential", "core", 1, None, 1, 10000)
+    assert spec.key == "map1|differential|core|1|None|1|10000|1|2|mid|verilator"
+    o3 = RunSpec("map1", "differential", "core", 1, None, 1, 10000, opt="fastest-run")
+    assert o3.key == spec.key + "|fastest-run"
+    assert o3.design != spec.design  # another build
+    # the committed runs were recorded before RunSpec had an opt: their keys still match
+    with open("bench/results/paper-table/runs.jsonl") as f:
+        rec = json.loads(f.readline())
+    assert "opt" not in rec["spec"] and RunSpec(**rec["spec"]).key == rec["key"]
+
+
+def test_check_specs_refuses_an_unknown_optimisation():
+    spec = RunSpec("map1", "differential", "core", 1, None, 1, 100, opt="-O3")
+    with pytest.raises(ValueError) as exc:
+        sweep_mod.check_specs([spec])
+    assert str(exc.value) == (
+        "Unknown optimisation '-O3' in core N=1 on map1 (differential); choose from "
+        "fast-build, fast-run, fastest-run"
+    )
+
+
+def test_report_only_with_opt_selects_the_runs_of_that_build(tmp_path, capsys):
+    from hybrid_rrt.cli import main
+
+    out = _report_only_folder(tmp_path)  # runs at the default -Os only
+    code = main(SWEEP_ARGS + ["--out", str(out), "--report-only", "--opt", "fastest-run"])
+    assert code == 2
+    assert capsys.readouterr().err == (
+        "hybrid-rrt: error: --report-only: none of the 6 runs of the selection is in "
+        f"{out / 'runs.jsonl'} (run the sweep first)\n"
+    )

@@ -60,25 +60,26 @@ class RunSpec:
     power_budget: object = "mid"
     simulator: str = "verilator"
     check: bool = True
+    opt: str = "fast-run"  # Verilator's C++ optimisation (hybrid_rrt.sim.OPT_LEVELS)
 
     @property
     def key(self):
-        return "|".join(
-            str(v)
-            for v in (
-                self.map,
-                self.kinematics,
-                self.arch,
-                self.n,
-                self.m,
-                self.seed,
-                self.nodes,
-                self.starts_seed,
-                self.unroll,
-                self.power_budget,
-                self.simulator,
-            )
+        """The run's name in runs.jsonl: its fields but ``check`` (``opt`` only when it is
+        not the default, so runs recorded before it existed keep their keys)."""
+        fields = (
+            self.map,
+            self.kinematics,
+            self.arch,
+            self.n,
+            self.m,
+            self.seed,
+            self.nodes,
+            self.starts_seed,
+            self.unroll,
+            self.power_budget,
+            self.simulator,
         )
+        return "|".join(str(v) for v in fields + (() if self.opt == "fast-run" else (self.opt,)))
 
     def to_dict(self):
         return asdict(self)
@@ -163,9 +164,9 @@ def run_batch(specs):
     arch, m, comb = resolve_run_m(spec, plan)
     t0 = time.perf_counter()
     # Verilator compiles a system's core once (sim.share), so an N = 64 build at -Os takes
-    # about two minutes: every run takes the -Os model and, in Verilator, the fast path (the
-    # design runs free until done; the roadmap is checked bit for bit as on the per-cycle path)
-    kw = {"m": m, "comb_cores": comb, "check": spec.check, "unroll": spec.unroll, "opt": "fast-run"}
+    # about two minutes; in Verilator every run takes the fast path (the design runs free until
+    # done; the roadmap is checked bit for bit as on the per-cycle path)
+    kw = {"m": m, "comb_cores": comb, "check": spec.check, "unroll": spec.unroll, "opt": spec.opt}
     what = "core" if spec.n == 1 else arch
     if spec.simulator == "verilator":
         outs = simulate_batch(scenarios, what, **kw)
@@ -288,6 +289,7 @@ def check_specs(specs):
     from ..planning import resolve_m
     from ..planning.models import ARCHS
     from ..scenario import MAX_CORES, MAX_SYSTEM_NODES, Scenario
+    from ..sim.cache import OPT_LEVELS
 
     free = {}
     for s in specs:
@@ -295,6 +297,10 @@ def check_specs(specs):
         if s.arch not in ("core",) + ARCHS:
             raise ValueError(
                 f"Unknown architecture {s.arch!r} in {what}; choose from {', '.join(ARCHS)}"
+            )
+        if s.opt not in OPT_LEVELS:
+            raise ValueError(
+                f"Unknown optimisation {s.opt!r} in {what}; choose from {', '.join(OPT_LEVELS)}"
             )
         key = (s.map, s.kinematics)
         if key not in free:

@@ -201,14 +201,7 @@ def register(sub):
         "free-running core (clock in the simulator, records captured by the Verilog "
         "wrapper); both give the same cycles",
     )
-    c.add_argument(
-        "--opt",
-        choices=[o for o in OPT_LEVELS if o != "fast-build"],
-        default="fast-run",
-        help="Verilator's C++ optimisation: fast-run (-Os) or fastest-run (-O3: about the "
-        "same build time, 1.6 to 2x the simulation speed; the result file's name ends in "
-        "-fastest-run) (default: fast-run)",
-    )
+    _add_opt_argument(c, "; the result file's name ends in -fastest-run")
     _add_result_args(c)
     c.set_defaults(func=run_core)
 
@@ -496,6 +489,9 @@ def register(sub):
             help="results folder (created; an existing one is resumed: runs "
             "already in its runs.jsonl are not run again)",
         )
+        _add_opt_argument(
+            s, "; a run's key in runs.jsonl ends in |fastest-run, and the cycles are the same"
+        )
         s.add_argument("--json", action="store_true", help="print one JSON object")
         s.set_defaults(func=run_sweep, preset=name)
 
@@ -781,6 +777,17 @@ def run_soak_axi(args):
     return 0 if out["ok"] else 1
 
 
+def _add_opt_argument(parser, note):
+    """``--opt``: Verilator's C++ optimisation of the builds a benchmark makes."""
+    parser.add_argument(
+        "--opt",
+        choices=[o for o in OPT_LEVELS if o != "fast-build"],
+        default="fast-run",
+        help="Verilator's C++ optimisation: fast-run (-Os) or fastest-run (-O3: about the "
+        f"same build time, 1.6 to 2x the simulation speed{note}) (default: fast-run)",
+    )
+
+
 def _specs(args):
     """Every run of a bench preset, checked (:func:`hybrid_rrt.bench.sweep.check_specs`)."""
     from ..bench.sweep import RunSpec, check_specs
@@ -807,7 +814,16 @@ def _specs(args):
             for seed in seeds:
                 specs.append(
                     RunSpec(
-                        mp, kin, "core", 1, None, seed, args.nodes, args.starts_seed, check=check
+                        mp,
+                        kin,
+                        "core",
+                        1,
+                        None,
+                        seed,
+                        args.nodes,
+                        args.starts_seed,
+                        check=check,
+                        opt=args.opt,
                     )
                 )
                 for n in args.n:
@@ -824,6 +840,7 @@ def _specs(args):
                                     args.nodes,
                                     args.starts_seed,
                                     check=check,
+                                    opt=args.opt,
                                 )
                             )
     check_specs(specs)
