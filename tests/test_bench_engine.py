@@ -400,9 +400,9 @@ SWEEP_ARGS += ["--arch", "combinatorial,hierarchical"]
 
 def test_recorded_splits_finished_from_failed_and_missing(tmp_path):
     out = _report_only_folder(tmp_path)
-    runs, missing = sweep_mod.recorded(SPECS + SPECS[:1], out)
+    runs, failed, missing = sweep_mod.recorded(SPECS + SPECS[:1], out)
     assert [r["key"] for r in runs] == [s.key for s in SPECS[:4]]
-    assert missing == SPECS[4:]
+    assert failed == SPECS[4:5] and missing == SPECS[5:]
     got = figures.recorded_designs(runs, out)
     assert [(d["arch"], d["power_w"]) for d in got] == [("combinatorial", 0.25)]
     assert figures.recorded_designs(runs, tmp_path) == []  # no designs.json there

@@ -69,14 +69,7 @@ def design_resources(runs, out_dir, *, timeout=3600):
         if key in seen:
             continue
         mp, kin, arch, n, m, comb, nodes, starts_seed = key
-        entry = {
-            "map": mp,
-            "kinematics": kin,
-            "arch": arch,
-            "n": n,
-            "m": m,
-            "comb_cores": list(comb),
-        }
+        entry = _entry_of(r)
         try:
             res = resources_system(
                 mp,
@@ -118,7 +111,14 @@ def design_resources(runs, out_dir, *, timeout=3600):
     return out
 
 
+def _entry_of(r):
+    """How a ``designs.json`` entry names the design of run ``r``."""
+    mp, kin, arch, n, m, comb = _design_key(r)[:6]
+    return {"map": mp, "kinematics": kin, "arch": arch, "n": n, "m": m, "comb_cores": list(comb)}
+
+
 def _entry_key(d):
+    """The identity of an entry (of :func:`_entry_of` or of ``designs.json``)."""
     return (d["map"], d["kinematics"], d["arch"], d["n"], d["m"], tuple(d["comb_cores"]))
 
 
@@ -136,7 +136,7 @@ def recorded_designs(runs, out_dir):
     for r in runs:
         if "error" in r or r["spec"]["n"] == 1:
             continue
-        key = _design_key(r)[:6]
+        key = _entry_key(_entry_of(r))
         if key in entries:
             out[key] = entries[key]
     return list(out.values())

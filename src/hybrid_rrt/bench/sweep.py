@@ -270,11 +270,19 @@ def _finished(out_dir):
 
 
 def recorded(specs, out_dir):
-    """The runs of ``specs`` already finished in ``out_dir`` (in the order of ``specs``, as
-    :func:`sweep` returns them) and the specs not finished there; runs nothing."""
-    done = _finished(out_dir)
+    """``(runs, failed, missing)`` of ``specs`` in ``out_dir``, running nothing: the runs
+    finished there (in the order of ``specs``, as :func:`sweep` returns them), the unfinished
+    specs that failed there, and the specs with no record there."""
+    lines = load_runs(out_dir)
+    done = {r["key"]: r for r in lines if "error" not in r}
+    errors = {r["key"] for r in lines if "error" in r}
     specs = list(dict.fromkeys(specs))
-    return [done[s.key] for s in specs if s.key in done], [s for s in specs if s.key not in done]
+    rest = [s for s in specs if s.key not in done]
+    return (
+        [done[s.key] for s in specs if s.key in done],
+        [s for s in rest if s.key in errors],
+        [s for s in rest if s.key not in errors],
+    )
 
 
 def check_specs(specs):

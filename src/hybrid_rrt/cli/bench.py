@@ -885,17 +885,15 @@ def run_sweep(args):
 def _recorded_runs(args, specs):
     """--report-only: the selection's finished runs in --out, how many of it failed there and
     how many are missing; refused when none is there."""
-    from ..bench.sweep import load_runs, recorded
+    from ..bench.sweep import recorded
 
-    runs, missing = recorded(specs, args.out)
+    runs, failed, missing = recorded(specs, args.out)
     if not runs:
         raise CliError(
             f"--report-only: none of the {len(specs)} runs of the selection is in "
             f"{os.path.join(args.out, 'runs.jsonl')} (run the sweep first)"
         )
-    errors = {r["key"] for r in load_runs(args.out) if "error" in r}
-    failed = sum(s.key in errors for s in missing)
-    return runs, failed, len(missing) - failed
+    return runs, len(failed), len(missing)
 
 
 def _report(args, runs, failed, missing, *, seconds):
