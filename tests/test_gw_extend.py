@@ -29,9 +29,24 @@ def test_extender_sweep(name, unroll):
     _check(name, unroll, 400 * scale(), SEEDS[name] + unroll + 5)
 
 
-def _check(name, unroll, count, seed):
+@pytest.mark.parametrize("name", ROBOTS)
+def test_extender_with_a_constant_step_matches_model(name):
+    # the step fixed at elaboration (a system's built-in configuration): no prescale
+    # multiplier, and the step member is ignored (driven with 0 here)
+    _check(name, 2, 60, SEEDS[name] + 7, const_step=True)
+
+
+def test_extender_refuses_a_step_out_of_range():
+    kin = make_kinematics("differential")
+    with pytest.raises(ValueError) as exc:
+        Extender(kin, step=1 << 14)
+    assert str(exc.value) == "Step must be an integer from 0 to 16383, not 16384"
+
+
+def _check(name, unroll, count, seed, *, const_step=False):
     kin = make_kinematics(name)
-    dut = Extender(kin, input_bits=17, unroll=unroll)
+    step = kin.params["step"] if const_step else None
+    dut = Extender(kin, input_bits=17, unroll=unroll, step=step)
     rng = stimulus_rng(seed, f"{name} unroll {unroll}")
     cases = []
     for k in range(count):
@@ -48,7 +63,7 @@ def _check(name, unroll, count, seed):
 
     async def tb(ctx):
         params = kin.params
-        ctx.set(dut.step, params["step"])
+        ctx.set(dut.step, 0 if const_step else params["step"])
         for p in ("max_turn", "max_climb", "max_gamma"):
             if p in params:
                 ctx.set(getattr(dut, p), params[p])

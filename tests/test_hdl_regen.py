@@ -56,7 +56,7 @@ def test_committed_resources_report():
     assert report["design"] == design.summary()
     assert (report["arch"], report["n"], report["m"]) == ("hybrid", 16, 16)
     parts = [k for k in synth.SYSTEM_PARTS if k in report]
-    assert parts == ["cores", "cordic", "network", "maps", "slave"]
+    assert parts == ["cores", "cordic", "collision", "network", "maps", "slave"]
     assert report["cores"]["count"] == 16 and report["slave"]["count"] == 1
     for k in SUMMED:
         assert report[k] == sum(report[p][k] for p in parts), k

@@ -44,15 +44,16 @@ def test_resources_json_of_a_system_splits_network_and_cores(capsys):
     stdout, stderr = capsys.readouterr()
     out = json.loads(stdout)
     assert out["arch"] == "hierarchical" and out["n"] == 2
-    parts = ("cores", "cordic", "network", "maps")
+    parts = ("cores", "cordic", "collision", "network", "maps")
     for kind in parts:
         assert set(FIGURES) <= set(out[kind]), kind
     assert (
         out["cores"]["count"],
         out["cordic"]["count"],
+        out["collision"]["count"],
         out["network"]["count"],
         out["maps"]["count"],
-    ) == (2, 1, 1, 1)  # the two cores share a CORDIC
+    ) == (2, 1, 1, 1, 1)  # the two cores share a CORDIC and a collision checker
     for k in SUMMED:  # the total is the sum of the parts
         assert out[k] == sum(out[kind][k] for kind in parts), k
         for kind in parts:  # a part is its blocks times their counts
@@ -67,12 +68,12 @@ def test_resources_json_of_a_system_splits_network_and_cores(capsys):
     assert out["method"].startswith("per block") and "x 2" in out["method"]
     assert "Left out" in out["method"] and "approximation" in out["method"]
     blocks = [line for line in stderr.splitlines() if line.startswith("hybrid-rrt: block ")]
-    assert [b.split()[2] for b in blocks] == ["1/4:", "2/4:", "3/4:", "4/4:"]
+    assert [b.split()[2] for b in blocks] == ["1/5:", "2/5:", "3/5:", "4/5:", "5/5:"]
 
     assert main(ARGV) == 0  # every block now comes from the cache
     again, stderr = capsys.readouterr()
     blocks = [line for line in stderr.splitlines() if line.startswith("hybrid-rrt: block ")]
-    assert len(blocks) == 4 and all("cached result" in b for b in blocks)
+    assert len(blocks) == 5 and all("cached result" in b for b in blocks)
     assert "synthesising" not in stderr
     assert json.loads(again) == out
 

@@ -221,7 +221,9 @@ def test_cli_build_with_resources(tmp_path, capsys, monkeypatch):
     def fake(text, top, **kw):
         assert f"module {top}(" in text
         seen.append(top)
-        lut = {"slave": 700, "network": 300, "map": 0}.get(top.removeprefix("rrt_block_"), 2000)
+        lut = {"slave": 700, "network": 300, "map_1port": 0}.get(
+            top.removeprefix("rrt_block_"), 2000
+        )
         return synth.Resources(lut=lut, ff=lut // 2, bram18=1, logic_levels=len(top))
 
     monkeypatch.setattr(synth, "synthesize_verilog", fake)
@@ -229,9 +231,10 @@ def test_cli_build_with_resources(tmp_path, capsys, monkeypatch):
     assert main(["build", "zedboard", *SMALL_ARGS, "--resources", "--out", str(out)]) == 0
     text = capsys.readouterr().out
     assert sorted(seen) == [
+        "rrt_block_collision2",  # the two cores share a collision checker
         "rrt_block_cordic2",
         "rrt_block_core",
-        "rrt_block_map",
+        "rrt_block_map_1port",  # which reads the map through one port
         "rrt_block_network",
         "rrt_block_slave",
     ]
@@ -248,10 +251,11 @@ def test_cli_build_with_resources(tmp_path, capsys, monkeypatch):
         "logic_levels": len("rrt_block_slave"),
         "count": 1,
     }
-    # 2 cores x 2000 + a CORDIC 2000 + network 300 + one map memory 0 + slave 700
-    assert report["lut"] == 7000 and report["cores"]["count"] == 2
+    # 2 cores x 2000 + a CORDIC 2000 + a collision checker 2000 + network 300 + one map
+    # memory 0 + slave 700
+    assert report["lut"] == 9000 and report["cores"]["count"] == 2
     assert report["design"] == "hybrid N=2, M=1, differential on map1, 60 nodes"
-    assert "Yosys, per block: 7000 LUT (13.2%)" in text and "fits xc7z020: yes" in text
+    assert "Yosys, per block: 9000 LUT (16.9%)" in text and "fits xc7z020: yes" in text
     # without --resources the tree has no report
     again = tmp_path / "again"
     assert main(["build", "zedboard", *SMALL_ARGS, "--out", str(again)]) == 0

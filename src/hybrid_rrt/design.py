@@ -57,8 +57,11 @@ def make_design(
     instrument=False,
     comb_cores=None,
     cordic_share=DEFAULT_CORDIC_SHARE,
+    collision_share=None,
 ):
-    """``(component, module_name, plan)`` of architecture ``arch`` for ``scenario``."""
+    """``(component, module_name, plan)`` of architecture ``arch`` for ``scenario``
+    (``collision_share``: cores per collision checker of a system, default
+    :data:`~hybrid_rrt.gateware.system.DEFAULT_COLLISION_SHARE`)."""
     if arch not in ARCHITECTURES:
         raise ValueError(f"Architecture must be one of {', '.join(ARCHITECTURES)}, not {arch!r}")
     if not isinstance(scenario, Scenario):
@@ -70,10 +73,16 @@ def make_design(
         cfg = plan.configs[0]
         comp = RrtCore.from_config(cfg, unroll=unroll, core_bits=core_bits, instrument=instrument)
         return comp, "rrt_core", plan
-    from .gateware.system import RrtSystem
+    from .gateware.system import DEFAULT_COLLISION_SHARE, RrtSystem
 
     comp = RrtSystem(
-        plan, arch=arch, m=m, unroll=unroll, comb_cores=comb_cores, cordic_share=cordic_share
+        plan,
+        arch=arch,
+        m=m,
+        unroll=unroll,
+        comb_cores=comb_cores,
+        cordic_share=cordic_share,
+        collision_share=DEFAULT_COLLISION_SHARE if collision_share is None else collision_share,
     )
     return comp, f"rrt_{arch}", plan
 

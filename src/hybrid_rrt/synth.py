@@ -268,7 +268,7 @@ def synthesize(component, name, *, cache=True, timeout=3600, progress=None):
 SUMMED_FIELDS = ("lut", "ff", "carry4", "dsp", "bram18", "bram36", "lutram", "inv", "muxf")
 
 #: What a system's blocks are summed into: the ``kind`` of each block.
-SYSTEM_PARTS = ("cores", "cordic", "network", "maps", "slave")
+SYSTEM_PARTS = ("cores", "cordic", "collision", "network", "maps", "slave")
 
 
 def _sum(parts):
@@ -326,7 +326,7 @@ class SystemResources:
 #: The core members :class:`~hybrid_rrt.gateware.system.RrtSystem` connects (its
 #: ``elaborate``); the others (``busy``, ``full``, the ``samples``/``rejections`` counters)
 #: are left open there, so Yosys removes their logic, and so does the core block.
-_SYSTEM_CORE_MEMBERS = ("start", "stop", "done", "nodes", "map", "cordic")
+_SYSTEM_CORE_MEMBERS = ("start", "stop", "done", "nodes", "map", "cordic", "collision")
 
 
 def _pass_through(m, block, inner, names):
@@ -393,13 +393,15 @@ def system_blocks(system):
     n = plan.n
     groups = {}  # (box-grid size, shared CORDIC) -> the cores that have it
     for k, cfg in enumerate(plan.configs):
-        shared = "cordic" in system.cores[k].signature.members
+        members = system.cores[k].signature.members
+        shared = ("cordic" in members, "collision" in members)
         groups.setdefault((cfg.boxes.shift, tuple(cfg.boxes.dims), shared), []).append(k)
     blocks = []
-    for (shift, dims, shared), cores in groups.items():
+    for (shift, dims, (cordic, collision)), cores in groups.items():
         k = cores[0]
         boxes = "x".join(str(d) for d in dims)
-        how = "a shared CORDIC's port" if shared else "its own CORDIC"
+        how = "a shared CORDIC's port" if cordic else "its own CORDIC"
+        how += ", a shared collision checker's port" if collision else ""
         blocks.append(
             (
                 f"core{k}" if len(groups) > 1 else "core",
@@ -423,6 +425,19 @@ def system_blocks(system):
                 f"a pipelined CORDIC shared by {ports} cores",
             )
         )
+    servers = {}  # ports -> the shared collision checkers of that size
+    for server in system.collision_servers:
+        servers.setdefault(server.ports, []).append(server)
+    for ports, same in servers.items():
+        blocks.append(
+            (
+                f"collision{ports}",
+                "collision",
+                len(same),
+                same[0],
+                f"a collision checker shared by {ports} cores",
+            )
+        )
     blocks.append(
         (
             "network",
@@ -435,24 +450,26 @@ def system_blocks(system):
         )
     )
     loadable = "map_load" in system.signature.members  # the maps have a load port
-    if n // 2:
+    users = len(system.map_users)
+    who = "collision checkers" if system.collision_servers else "cores"
+    if users // 2:
         blocks.append(
             (
                 "map",
                 "maps",
-                n // 2,
+                users // 2,
                 MapMemory(plan.grid, ports=2, writable=loadable),
-                "a 2-port map memory (two cores share one)",
+                f"a 2-port map memory (two {who} share one)",
             )
         )
-    if n % 2:
+    if users % 2:
         blocks.append(
             (
                 "map_1port",
                 "maps",
                 1,
                 MapMemory(plan.grid, ports=1, writable=loadable),
-                "a 1-port map memory (the odd core's)",
+                f"a 1-port map memory (the odd one of the {who})",
             )
         )
     return blocks

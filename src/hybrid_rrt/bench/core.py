@@ -176,14 +176,17 @@ def system_core_cycles(
 def core_resources(scenario, *, unroll=DEFAULT_UNROLL, core=0, progress=None):
     """Yosys resources (a dict) of core ``core`` of ``scenario``'s plan as a system builds it
     (configuration built in but the seed; :func:`hybrid_rrt.synth.core_as_built`), with its own
-    iterative CORDIC (``cordic_share=1``), as the cores whose cycles :func:`core_cycles` and
-    :func:`system_core_cycles` measure; a system's cores that share a pipelined CORDIC are
-    measured by ``hybrid-rrt resources`` (their ``cores`` and ``cordic`` parts)."""
+    iterative CORDIC and collision checker (``cordic_share=1``, ``collision_share=1``), as the
+    cores whose cycles :func:`core_cycles` and :func:`system_core_cycles` measure; a system's
+    cores that share a pipelined CORDIC and collision checkers are measured by ``hybrid-rrt
+    resources`` (their ``cores``, ``cordic`` and ``collision`` parts)."""
     from ..design import make_design
     from ..gateware.unused import mark_used
     from ..synth import core_as_built, synthesize
 
-    system, _, _ = make_design("hierarchical", scenario, unroll=unroll, cordic_share=1)
+    system, _, _ = make_design(
+        "hierarchical", scenario, unroll=unroll, cordic_share=1, collision_share=1
+    )
     res = synthesize(core_as_built(system, core), "rrt_core_as_built", progress=progress)
     mark_used(system)  # the other cores are measured through core 0
     return res.as_dict()

@@ -65,7 +65,7 @@ class CollisionChecker(wiring.Component):
         self._storage = tuple(1 << max(0, (s - 1).bit_length()) for s in shape)
         self._step_bits = step_bits
         dims = len(shape)
-        addr_bits = sum(max(0, (s - 1).bit_length()) for s in self._storage) or 1
+        addr_bits = self.map_addr_bits_for(shape)
         super().__init__(
             {
                 "op": In(Handshake.Signature()),
@@ -76,6 +76,12 @@ class CollisionChecker(wiring.Component):
                 "reads": Out(32),
             }
         )
+
+    @staticmethod
+    def map_addr_bits_for(shape):
+        """Bits of the map address of ``shape`` (cells per axis, each axis stored at a power of
+        two): the checker's ``map`` port width."""
+        return sum(max(0, (s - 1).bit_length()) for s in shape) or 1
 
     @property
     def storage_shape(self):

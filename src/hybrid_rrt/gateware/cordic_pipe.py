@@ -30,6 +30,7 @@ from ..fixed import ANGLE, HALF_PI
 from ..model.cordic import Cordic
 from .cordic import VECTOR, micro_rotation, wrap_angle
 from .cordic_port import CordicPort
+from .round_robin import clusters, round_robin
 
 __all__ = ["PipelinedCordic", "DEFAULT_CORDIC_SHARE", "cordic_clusters"]
 
@@ -41,9 +42,7 @@ def cordic_clusters(n: int, share: int) -> tuple[tuple[int, ...], ...]:
     """How ``n`` cores share CORDICs: consecutive groups of ``share`` cores (the last one
     smaller), a tuple of tuples of core indices. A group of one keeps its own iterative
     CORDIC."""
-    n = check_int(n, "Number of cores", lo=1)
-    share = check_int(share, "CORDIC share", lo=1, hi=64)
-    return tuple(tuple(range(i, min(i + share, n))) for i in range(0, n, share))
+    return clusters(n, share, "CORDIC share")
 
 
 class PipelinedCordic(wiring.Component):
@@ -112,24 +111,12 @@ class PipelinedCordic(wiring.Component):
         tag_w = max(1, (k - 1).bit_length())
         pi_g = Const(c.pi_internal, signed(z_w))
 
-        # -- arbitrate: round robin, the first requester at or after `turn` -----------------------
+        # -- arbitrate: round robin, the first requester at or after the turn --------------------
         valid = Signal(k)
         m.d.comb += valid.eq(Cat(p.req.valid for p in self.port))
-        turn = Signal(range(k))
-        at_or_after = Signal(k)
-        m.d.comb += at_or_after.eq(valid & Cat(Const(i, range(k)) >= turn for i in range(k)))
-        pick = Signal(k)
-        m.d.comb += pick.eq(Mux(at_or_after.any(), at_or_after, valid))
-        grant = Signal(k)
-        m.d.comb += grant.eq(pick & (~pick + 1))  # its lowest set bit
-        tag = Signal(tag_w)
+        grant, tag = round_robin(m, valid, valid.any())  # a request is taken every cycle
         for i in range(k):
-            if i:
-                with m.If(grant[i]):
-                    m.d.comb += tag.eq(i)
             m.d.comb += self.port[i].req.ready.eq(grant[i])
-        with m.If(valid.any()):
-            m.d.sync += turn.eq(Mux(tag == k - 1, 0, tag + 1))
 
         # the granted request: AND-OR of the payloads
         layout = CordicPort.request_layout(c, self._input_bits)

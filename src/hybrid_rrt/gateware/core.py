@@ -45,6 +45,7 @@ from ..model.kinematics import Kinematics
 from ..model.nearest import BoxGrid
 from .boxtree import BoxTreeUnit
 from .collision import CollisionChecker
+from .collision_port import CollisionPort, CollisionServer
 from .cordic import DEFAULT_UNROLL
 from .extend import Extender
 from .handshake import Handshake
@@ -118,8 +119,17 @@ class RrtCore(wiring.Component):
         "internal": the core owns an iterative CORDIC; "external": it exposes ``cordic`` (a
         :class:`~.cordic_port.CordicPort` requester) so a cluster of cores can share one
         :class:`~.cordic_pipe.PipelinedCordic`.
+    collision : str
+        "internal": the core owns a collision checker (reading the map through ``map_port``);
+        "external": it exposes ``collision`` (a :class:`~.collision_port.CollisionPort`
+        requester) so cores can share one :class:`~.collision_port.CollisionServer`, and has
+        no map (``map_port`` must be "external").
     instrument : bool
         Keep the box tree's read counters (for tests; they cost about 160 LUTs).
+    step : int or None
+        The step (raw) when it is fixed at elaboration (a system with its configuration built
+        in): the extender's prescale is a constant and ``config.step`` is ignored
+        (:class:`~.extend.Extender`). None: ``config.step``.
 
     Members
     -------
@@ -129,8 +139,9 @@ class RrtCore(wiring.Component):
     nodes : Out(stream.Signature(record_layout))
     samples, rejections : Out(32)
         Counters of the current run.
-    map : Out(MapPort.Signature) (only with ``map_port="external"``)
+    map : Out(MapPort.Signature) (only with ``map_port="external"`` and ``collision="internal"``)
     cordic : Out(CordicPort.Signature) (only with ``cordic="external"``)
+    collision : Out(CollisionPort.Signature) (only with ``collision="external"``)
     """
 
     def __init__(
@@ -146,6 +157,8 @@ class RrtCore(wiring.Component):
         map_port: str = "internal",
         cordic: str = "internal",
         instrument: bool = False,
+        step: int | None = None,
+        collision: str = "internal",
     ) -> None:
         if not isinstance(kinematics, Kinematics):
             raise TypeError(f"Kinematics must be a Kinematics, not {kinematics!r}")
@@ -160,6 +173,13 @@ class RrtCore(wiring.Component):
             raise ValueError(f"Map port must be internal or external, not {map_port!r}")
         if cordic not in ("internal", "external"):
             raise ValueError(f"CORDIC must be internal or external, not {cordic!r}")
+        if collision not in ("internal", "external"):
+            raise ValueError(f"Collision must be internal or external, not {collision!r}")
+        if collision == "external" and map_port != "external":
+            raise ValueError(
+                "A core with an external collision checker reads no map: map port must be "
+                f"external, not {map_port!r}"
+            )
         if grid.ndim != kinematics.dims:
             raise ValueError(
                 f"{kinematics.name} kinematics needs a {kinematics.dims}-D map, not {grid.ndim}-D"
@@ -186,10 +206,12 @@ class RrtCore(wiring.Component):
             instrument=instrument,
         )
         self._ext = Extender(
-            kinematics, input_bits=self._coord_bits + 1, unroll=unroll, cordic=cordic
+            kinematics, input_bits=self._coord_bits + 1, unroll=unroll, cordic=cordic, step=step
         )
-        self._col = CollisionChecker(grid.shape)
-        self._map_addr_bits = self._col.signature.members["map"].signature.addr_bits
+        # the core's own checker behind a one-port server: the same cycles as the checker's
+        # handshake (a request is taken at once and answered as the check ends)
+        self._col = CollisionServer(grid.shape, ports=1) if collision == "internal" else None
+        self._map_addr_bits = CollisionChecker.map_addr_bits_for(grid.shape)
         members = {
             "config": In(config_layout(kinematics)),
             "start": In(1),
@@ -201,8 +223,10 @@ class RrtCore(wiring.Component):
             "samples": Out(32),
             "rejections": Out(32),
         }
-        if map_port == "external":
+        if map_port == "external" and collision == "internal":
             members["map"] = Out(MapPort.Signature(self._map_addr_bits))
+        if collision == "external":
+            members["collision"] = Out(CollisionPort.Signature(kinematics.dims))
         if cordic == "external":
             members["cordic"] = Out(self._ext.signature.members["cordic"].signature)
         super().__init__(members)
@@ -263,14 +287,18 @@ class RrtCore(wiring.Component):
         m.submodules.sampler = smp = Sampler(dims, coord_bits=self._coord_bits)
         m.submodules.tree = tree = self._tree
         m.submodules.ext = ext = self._ext
-        m.submodules.col = col = self._col
         if "cordic" in self.signature.members:
             wiring.connect(m, wiring.flipped(self.cordic), ext.cordic)
-        if self._map_port == "internal":
-            m.submodules.mapmem = mapmem = MapMemory(self._grid)
-            wiring.connect(m, col.map, mapmem.port0)
+        if self._col is None:
+            col = self.collision
         else:
-            wiring.connect(m, col.map, wiring.flipped(self.map))
+            m.submodules.col = server = self._col
+            col = wiring.flipped(server.port[0])
+            if self._map_port == "internal":
+                m.submodules.mapmem = mapmem = MapMemory(self._grid)
+                wiring.connect(m, server.map, mapmem.port0)
+            else:
+                wiring.connect(m, server.map, wiring.flipped(self.map))
 
         m.d.comb += [
             smp.seed.eq(cfg.seed),
@@ -308,8 +336,12 @@ class RrtCore(wiring.Component):
             tree.c.state.eq(pend_state),
             tree.c.index.eq(pend_index),
         ]
-        for a, f in enumerate(kin.fields[:dims]):
-            m.d.comb += [col.p0[a].eq(getattr(node, f)), col.p1[a].eq(getattr(ext.new, f))]
+        for a, f in enumerate(kin.fields[:dims]):  # held from the request to its answer
+            m.d.comb += [
+                col.req.payload.p0[a].eq(getattr(node, f)),
+                col.req.payload.p1[a].eq(getattr(ext.new, f)),
+            ]
+        col_sent = Signal()  # the edge's check request was taken
         m.d.comb += [rec.core.eq(self._core_id), rec.index.eq(pend_index), rec.parent.eq(parent)]
         m.d.comb += [rec.state[f].eq(pend_state[f]) for f in kin.fields]
 
@@ -479,14 +511,18 @@ class RrtCore(wiring.Component):
             with m.State("EXTEND"):
                 m.d.comb += self.busy.eq(1)
                 with m.If(Handshake.finished(ext.op)):
-                    m.d.comb += [col.op.start.eq(1), probe_req.eq(1)]
+                    m.d.comb += [col.req.valid.eq(1), probe_req.eq(1)]
+                    m.d.sync += col_sent.eq(col.req.ready)
                     with m.If(probe_go):
                         m.d.sync += [pend_state.eq(ext.new), pend_index.eq(accepted)]
                     m.next = "COLLIDE"
             with m.State("COLLIDE"):
                 m.d.comb += self.busy.eq(1)
-                with m.If(Handshake.finished(col.op)):
-                    with m.If(~col.free):
+                with m.If(~col_sent):  # a shared checker busy with another core's edge
+                    m.d.comb += col.req.valid.eq(1)
+                    m.d.sync += col_sent.eq(col.req.ready)
+                with m.If(col.resp.valid):
+                    with m.If(~col.resp.free):
                         m.d.sync += self.rejections.eq(self.rejections + 1)
                         m.next = "WAIT"
                     with m.Elif(~pend):

@@ -11,17 +11,21 @@ One CORDIC does every trigonometric step in sequence, through a
   4 operations. Gain correction and prescale are one constant multiply (DSP48E1), used twice.
 
 The step's prescaled start value ``prescale(step)`` is computed once at ``init`` by a
-:class:`~.serial_mul.SerialMultiplier` (no DSP), so the 2-D core needs no multiplier here.
+:class:`~.serial_mul.SerialMultiplier` (no DSP), so the 2-D core needs no multiplier here. When
+the step is known at elaboration (``step=``: a system with its configuration built in), the value
+is the model's :meth:`~hybrid_rrt.model.cordic.Cordic.prescale` as a constant and there is no
+multiplier at all (60 LUT and 37 FF of the N = 64 core).
 """
 
 from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
-from amaranth import Module, Mux, Signal, signed
+from amaranth import Const, Module, Mux, Signal, signed
 from amaranth.lib import wiring
 from amaranth.lib.wiring import In, Out
 
+from ..checks import check_int
 from ..fixed import ANGLE, COORD
 from ..model.cordic import INV_GAIN_BITS, ROTATE_INPUT_BITS
 from .cordic import DEFAULT_UNROLL, ROTATE, VECTOR, wrap_angle
@@ -54,6 +58,9 @@ class Extender(wiring.Component):
     cordic : str
         "internal": an :class:`~.cordic_port.IterativeCordic` of its own; "external": the
         member ``cordic`` (a :class:`~.cordic_port.CordicPort` requester) goes to a shared one.
+    step : int or None
+        The step (raw, ``0 <= step < 2**14``) if it is fixed at elaboration: ``prescale(step)``
+        is then a constant and the member ``step`` is ignored. None: the member ``step``.
 
     Members
     -------
@@ -80,9 +87,13 @@ class Extender(wiring.Component):
         input_bits: int = 17,
         unroll: int = DEFAULT_UNROLL,
         cordic: str = "internal",
+        step: int | None = None,
     ) -> None:
         if cordic not in ("internal", "external"):
             raise ValueError(f"CORDIC must be internal or external, not {cordic!r}")
+        if step is not None:
+            step = check_int(step, "Step", lo=0, hi=(1 << ROTATE_INPUT_BITS) - 1)
+        self._x0 = None if step is None else kinematics.cordic.prescale(step)
         self._kin = kinematics
         self._server = (
             IterativeCordic(kinematics.cordic, input_bits=input_bits, unroll=unroll)
@@ -127,15 +138,18 @@ class Extender(wiring.Component):
         else:
             port = self.cordic
         req, resp = port.req, port.resp
-        m.submodules.pre = pre = SerialMultiplier(ROTATE_INPUT_BITS, INV_GAIN_BITS)
-        x0 = Signal(signed(c.xy_width(self._input_bits)))  # prescale(step)
         initialised = Signal()
+        if self._x0 is None:
+            m.submodules.pre = pre = SerialMultiplier(ROTATE_INPUT_BITS, INV_GAIN_BITS)
+            x0 = Signal(signed(c.xy_width(self._input_bits)))  # prescale(step)
+            m.d.comb += [pre.a.eq(self.step[:ROTATE_INPUT_BITS]), pre.b.eq(c.inv_gain)]
+        else:
+            x0 = Const(self._x0, signed(c.xy_width(self._input_bits)))
         node = self.node
         smp = self.sample
         three_d = kin.dims == 3
         fixed_wing = kin.name == "fixedwing"
 
-        m.d.comb += [pre.a.eq(self.step[:ROTATE_INPUT_BITS]), pre.b.eq(c.inv_gain)]
         pre_shift = INV_GAIN_BITS - g
         new = self.new
         angle = resp.payload.angle
@@ -187,22 +201,26 @@ class Extender(wiring.Component):
             with m.State("IDLE"):
                 m.d.comb += self.ready.eq(initialised & ~self.init)
                 with m.If(self.init):
-                    m.d.comb += pre.op.start.eq(1)
-                    m.d.sync += initialised.eq(0)
-                    m.next = "PRESCALE"
+                    if self._x0 is None:
+                        m.d.comb += pre.op.start.eq(1)
+                        m.d.sync += initialised.eq(0)
+                        m.next = "PRESCALE"
+                    else:  # a constant: ready from the next cycle
+                        m.d.sync += initialised.eq(1)
                 with m.Elif(self.op.start & initialised):
                     m.d.sync += self.op.done.eq(0)
                     m.next = "VEC1_START"
                     go(VECTOR, diff(0, "x"), diff(1, "y"), "VEC1")
             with m.State("VEC1_START"):  # the request was not taken at once
                 go(VECTOR, diff(0, "x"), diff(1, "y"), "VEC1")
-            with m.State("PRESCALE"):
-                with m.If(pre.op.done):
-                    m.d.sync += [
-                        x0.eq((pre.p + (1 << (pre_shift - 1))) >> pre_shift),
-                        initialised.eq(1),
-                    ]
-                    m.next = "IDLE"
+            if self._x0 is None:
+                with m.State("PRESCALE"):
+                    with m.If(pre.op.done):
+                        m.d.sync += [
+                            x0.eq((pre.p + (1 << (pre_shift - 1))) >> pre_shift),
+                            initialised.eq(1),
+                        ]
+                        m.next = "IDLE"
             if not three_d:
                 with m.State("VEC1"):
                     # The heading change is split over two registered steps (wrap the
@@ -282,5 +300,6 @@ class Extender(wiring.Component):
                             m.d.sync += [new.psi.eq(psi), new.gamma.eq(gam)]
                         m.next = "IDLE"
         # An extension runs in every state but these two.
-        m.d.comb += self.op.busy.eq(~fsm.ongoing("IDLE") & ~fsm.ongoing("PRESCALE"))
+        idle = fsm.ongoing("IDLE") | (fsm.ongoing("PRESCALE") if self._x0 is None else 0)
+        m.d.comb += self.op.busy.eq(~idle)
         return m

@@ -37,17 +37,23 @@ from ..model.explore import ExplorationPlan
 from ..planning import DEFAULT_POWER_BUDGET, combinatorial_cores, resolve_m
 from ..planning.models import ARCHS
 from .cordic import DEFAULT_UNROLL
+from .collision_port import CollisionServer
 from .cordic_pipe import DEFAULT_CORDIC_SHARE, PipelinedCordic, cordic_clusters
 from .core import RrtCore, config_layout, config_value
 from .hierarchy import DEFAULT_RADIX, HierarchicalNetwork
 from .mapmem import MapMemory, map_load_signature
 from .records import bits_for, coord_bits_for, record_layout
+from .round_robin import clusters
 from .roadmap import Roadmap
 
 if TYPE_CHECKING:
     from ..model.kinematics import Kinematics
 
-__all__ = ["WriteNetwork", "RrtSystem", "split_cores", "ARCHS"]
+__all__ = ["WriteNetwork", "RrtSystem", "split_cores", "ARCHS", "DEFAULT_COLLISION_SHARE"]
+
+#: Cores per shared collision checker unless chosen otherwise: a 2-D core at the N = 64 tree
+#: size checks an edge in about 8 of its 38 cycles a sample, so two cores rarely wait.
+DEFAULT_COLLISION_SHARE = 2
 
 _IDLE_LIMIT = 64
 
@@ -236,6 +242,10 @@ class RrtSystem(wiring.Component):
         Cores per shared pipelined CORDIC (:func:`~.cordic_pipe.cordic_clusters`; default
         :data:`~.cordic_pipe.DEFAULT_CORDIC_SHARE`); 1: every core its own iterative CORDIC
         (``unroll`` applies to those).
+    collision_share : int
+        Cores per shared collision checker (:class:`~.collision_port.CollisionServer`, 1 to 8;
+        default :data:`DEFAULT_COLLISION_SHARE`); 1: every core its own. Two block-RAM map
+        ports serve two checkers (with 1, two cores).
     runtime_config : str
         "seeds" (default): each core's configuration is built in from the plan except its LFSR
         seed (``seeds``). "all": every field of every core comes from ``config`` (for a host
@@ -244,7 +254,7 @@ class RrtSystem(wiring.Component):
         for the plan's.
     map_load : bool
         Add a ``map_load`` port that writes one map cell per cycle into every map block RAM
-        (through port 0, shared with the first core of each pair: no extra block RAM; see
+        (through port 0, shared with the first checker of each pair: no extra block RAM; see
         :class:`~.mapmem.MapMemory`). Load only while not busy. The plan's grid is the initial
         content and fixes the grid size.
 
@@ -278,7 +288,9 @@ class RrtSystem(wiring.Component):
         map_load: bool = False,
         cordic_share: int = DEFAULT_CORDIC_SHARE,
         radix: int = DEFAULT_RADIX,
+        collision_share: int = DEFAULT_COLLISION_SHARE,
     ) -> None:
+        collision_share = check_int(collision_share, "Collision share", lo=1, hi=8)
         if not isinstance(map_load, bool):
             raise TypeError(f"Map load must be a bool, not {map_load!r}")
         self._map_load = map_load
@@ -308,6 +320,12 @@ class RrtSystem(wiring.Component):
         )
         self._clusters = cordic_clusters(n, cordic_share)
         shared = {k for group in self._clusters if len(group) > 1 for k in group}
+        self._col_groups = clusters(n, collision_share, "Collision share")
+        self._col_servers = (
+            [CollisionServer(plan.grid.shape, ports=len(g)) for g in self._col_groups]
+            if collision_share > 1
+            else []
+        )
         self._cores = [
             RrtCore(
                 kin,
@@ -319,6 +337,9 @@ class RrtSystem(wiring.Component):
                 unroll=unroll,
                 map_port="external",
                 cordic="external" if k in shared else "internal",
+                # built-in configuration: the step is a constant (no prescale multiplier)
+                step=config_value(c)["step"] if runtime_config == "seeds" else None,
+                collision="external" if self._col_servers else "internal",
             )
             for k, c in enumerate(plan.configs)
         ]
@@ -409,6 +430,23 @@ class RrtSystem(wiring.Component):
         return self._clusters
 
     @property
+    def collision_servers(self):
+        """The shared collision checkers, one per group of :attr:`collision_groups` (none
+        when every core has its own)."""
+        return tuple(self._col_servers)
+
+    @property
+    def collision_groups(self):
+        """The cores sharing each collision checker."""
+        return self._col_groups
+
+    @property
+    def map_users(self):
+        """What reads the map memories, two per memory: the shared collision checkers, or the
+        cores when each has its own."""
+        return self.collision_servers or self.cores
+
+    @property
     def cordic_pipes(self):
         """Each cluster's :class:`~.cordic_pipe.PipelinedCordic` (None for a lone core)."""
         return tuple(self._pipes)
@@ -424,7 +462,6 @@ class RrtSystem(wiring.Component):
     def elaborate(self, platform):
         m = Module()
         plan = self._plan
-        n = plan.n
         m.submodules.network = net = self._network
         cores = self._cores
         for k, core in enumerate(cores):
@@ -442,8 +479,13 @@ class RrtSystem(wiring.Component):
                 m.submodules[f"cordic{c}"] = pipe
                 for j, k in enumerate(group):
                     wiring.connect(m, cores[k].cordic, pipe.port[j])
-        for pair in range(0, n, 2):
-            group = cores[pair : pair + 2]
+        for group, server in zip(self._col_groups, self._col_servers):
+            m.submodules[f"collision{group[0]}"] = server
+            for j, k in enumerate(group):
+                wiring.connect(m, cores[k].collision, server.port[j])
+        users = self.map_users
+        for pair in range(0, len(users), 2):
+            group = users[pair : pair + 2]
             mem = MapMemory(plan.grid, ports=len(group), writable=self._map_load)
             m.submodules[f"map{pair // 2}"] = mem
             if self._map_load:
@@ -452,8 +494,8 @@ class RrtSystem(wiring.Component):
                     mem.load.data.eq(self.map_load.data),
                     mem.load.en.eq(self.map_load.en),
                 ]
-            for j, core in enumerate(group):
-                wiring.connect(m, core.map, getattr(mem, f"port{j}"))
+            for j, user in enumerate(group):
+                wiring.connect(m, user.map, getattr(mem, f"port{j}"))
 
         running = Signal()
         finishing = Signal()  # the cores are stopped; done waits for the roadmap's view

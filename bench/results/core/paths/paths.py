@@ -55,7 +55,9 @@ elif unit == "ext-const":  # the extender with the core's built-in parameters
 
     top = ExtConst()
 else:
-    top = {"ext": system.cores[0]._ext, "col": system.cores[0]._col}[unit]
+    # the collision checker: the first shared one, or core 0's own (behind its one-port server)
+    servers = system.collision_servers or (system.cores[0]._col,)
+    top = {"ext": system.cores[0]._ext, "col": servers[0].checker}[unit]
 text = verilog.convert(top, name="unit_top", emit_src=True)
 script = _script("unit_top") + "; write_json net.json"
 with tempfile.TemporaryDirectory() as tmp:

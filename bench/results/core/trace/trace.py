@@ -91,11 +91,11 @@ def trace(core_k):
         "d1_valid": g("tree/d1_valid"),
         # CORDIC (internal iterative) and collision checker
         "cu_busy": g("ext/cordic/unit/op__busy") if "ext/cordic/unit/op__busy" in N else None,
-        "col_busy": g("col/op__busy"),
-        "col_fsm": g("col/fsm_state"),
+        "col_busy": g("col/checker/op__busy"),
+        "col_fsm": g("col/checker/fsm_state"),
         "cu_fsm": g("ext/cordic/unit/fsm_state"),
         "smp_valid": g("sampler/sample__valid"),
-        "col_start": g("col/op__start"),
+        "col_start": g("col/checker/op__start"),
     }
     probe = {k: v for k, v in probe.items() if v is not None}
     rows = []
