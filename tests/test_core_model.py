@@ -94,3 +94,42 @@ def test_config_validation():
         cfg.replace(goal_bias=10)
     with pytest.raises(ValueError, match="Seed must be non-zero"):
         cfg.replace(seed=0)
+
+
+def test_default_boxes_start_one_level_coarser_when_only_a_full_tree_reaches_it(monkeypatch):
+    # A grid of `capacity` boxes is used from `capacity` nodes on (about one node per box):
+    # only the insert that fills the tree gets there, after the last search. So the default
+    # grid starts one level coarser, and every search is the same: result and reads.
+    from hybrid_rrt.model import nearest
+    from hybrid_rrt.model.core import default_box_dims, default_boxes
+    from hybrid_rrt.scenario import Scenario
+
+    searches = {}
+    model_nearest = nearest.BoxTree.nearest
+
+    def logged(tree, s):
+        out = model_nearest(tree, s)
+        searches.setdefault(id(tree), []).append((out[0], out[1], out[2]))
+        return out
+
+    monkeypatch.setattr(nearest.BoxTree, "nearest", logged)
+    for kin, mp in (("differential", "map1"), ("quadcopter", "map1-3d")):
+        cfg = Scenario(map=mp, kinematics=kin, n=64).plan().configs[3]
+        dims = default_box_dims(cfg.capacity, cfg.region.span)
+        finer = nearest.BoxGrid.covering(cfg.region.lo, cfg.region.hi, dims)
+        assert cfg.capacity == 256 and len(dims) == cfg.boxes.ndim
+        assert cfg.boxes == finer.level(1) == default_boxes(cfg.capacity, cfg.region)
+        ours, theirs = RrtCore(cfg), RrtCore(cfg.replace(boxes=finer))
+        ours.grow(cfg.capacity)
+        theirs.grow(cfg.capacity)
+        assert len(ours.records) == cfg.capacity  # grown until full
+        assert ours.records == theirs.records
+        assert searches[id(ours.tree)] == searches[id(theirs.tree)]
+        assert len(searches[id(ours.tree)]) >= cfg.capacity - 1
+        # only the rebuild of the full tree is left out
+        assert theirs.tree.rebuild_reads - ours.tree.rebuild_reads == cfg.capacity
+    # a capacity the grid does not reach exactly keeps its finest level
+    region = Region((0, 0), (100 << 8, 100 << 8))
+    assert default_boxes(300, region) == nearest.BoxGrid.covering(
+        region.lo, region.hi, default_box_dims(300, region.span)
+    )

@@ -28,7 +28,15 @@ from .lfsr import check_seed
 from .nearest import BoxGrid, BoxTree
 from .sampler import Region, Sampler
 
-__all__ = ["NodeRecord", "CoreConfig", "CoreStats", "RrtCore", "default_box_dims", "MAX_CAPACITY"]
+__all__ = [
+    "NodeRecord",
+    "CoreConfig",
+    "CoreStats",
+    "RrtCore",
+    "default_box_dims",
+    "default_boxes",
+    "MAX_CAPACITY",
+]
 
 NodeRecord = namedtuple("NodeRecord", "core index parent state")
 
@@ -54,6 +62,20 @@ def default_box_dims(capacity, span, *, max_boxes=1 << 14):
     return tuple(dims)
 
 
+def default_boxes(capacity, region):
+    """The finest box grid of a tree of ``capacity`` nodes sampling ``region``: the grid of
+    :func:`default_box_dims` boxes covering it, one level coarser when it has ``capacity``
+    boxes. A tree uses the finest level with at most as many boxes as nodes
+    (:meth:`~.nearest.BoxGrid.level_for`), so a grid of ``capacity`` boxes is reached only by
+    the insert that fills the tree, after its last search: starting one level coarser gives
+    the same searches with a quarter (2-D) or an eighth (3-D) of the box table."""
+    dims = default_box_dims(capacity, region.span)
+    grid = BoxGrid.covering(region.lo, region.hi, dims)
+    if _prod(dims) >= capacity and grid.max_level > 0:
+        grid = grid.level(1)
+    return grid
+
+
 def _prod(v):
     out = 1
     for x in v:
@@ -66,7 +88,7 @@ class CoreConfig:
     """Everything that determines one core's node sequence.
 
     ``start`` is a raw state of ``kinematics``; ``region`` where it samples; ``boxes`` the box
-    grid of its nearest search (by default :func:`default_box_dims` boxes covering the region).
+    grid of its nearest search (by default :func:`default_boxes`).
     """
 
     kinematics: Kinematics
@@ -117,10 +139,7 @@ class CoreConfig:
                     f"leaves the map (0 to {COORD.to_float(e):g})"
                 )
         if self.boxes is None:
-            dims = default_box_dims(self.capacity, self.region.span)
-            object.__setattr__(
-                self, "boxes", BoxGrid.covering(self.region.lo, self.region.hi, dims)
-            )
+            object.__setattr__(self, "boxes", default_boxes(self.capacity, self.region))
         elif not isinstance(self.boxes, BoxGrid) or self.boxes.ndim != k.dims:
             raise ValueError(f"Boxes must be a {k.dims}-D BoxGrid, not {self.boxes!r}")
         # The sampler validates goal and bias.

@@ -11,7 +11,9 @@ extent is taken as unbounded outwards, which keeps the search exact. A box's add
 uses the finest level with at most ``n`` boxes (about one node per box): as the tree grows its
 boxes get finer. When an insert makes the tree reach a new level's size, the box lists are
 rebuilt at that level (every node re-inserted in index order: one node read and one box read per
-node, counted as ``rebuild_reads``). Only one level's lists exist at a time.
+node, counted as ``rebuild_reads``). Only one level's lists exist at a time. (A tree's default
+finest grid, :func:`~.core.default_boxes`, has fewer boxes than the tree has room for nodes, so
+every level of it is searched.)
 
 **Tree memory.** Node ``i`` stores its position and ``next[i]``, the next node in the same box; the
 box table stores ``head[box]`` (NULL when empty). Inserting node ``i`` at ``p``::
