@@ -171,6 +171,16 @@ CATALOGUE = [
         ["simulate", "--m", "1", "--via-axi", "--cordic-share", "4"],
         "--cordic-share is fixed at 8 with --via-axi",
     ),
+    (
+        "generate-collision-share-9",
+        ["generate", "--collision-share", "9", "--out", "o"],
+        "argument --collision-share: expected an integer from 1 to 8",
+    ),
+    (
+        "simulate-via-axi-collision-share",
+        ["simulate", "--m", "1", "--via-axi", "--collision-share", "1"],
+        "--collision-share is fixed at 2 with --via-axi",
+    ),
     ("generate-unknown-arch", ["generate", "--arch", "mesh", "--out", "o"], "'mesh'"),
     (
         "generate-empty-npy",

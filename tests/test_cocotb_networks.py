@@ -110,6 +110,42 @@ def test_3d_system_mixing_a_shared_and_an_own_cordic_matches_model():
     assert cycles["verilator"] == cycles["icarus"], cycles
 
 
+@pytest.mark.sim
+@pytest.mark.parametrize("share", [1, 3])
+def test_system_with_other_collision_shares_matches_model(share):
+    """Five cores with a collision checker each (``collision_share=1``: each reads its map
+    copy's port), or sharing one between three and one between two (``collision_share=3``: a
+    3-way round robin; the two checkers share one map memory), bit-exact with the model and
+    cycle-exact between the simulators."""
+    for simulator in sim.SIMULATORS:
+        sim.require(simulator)
+    sc = Scenario(map="map1", kinematics="differential", n=5, seed=3, nodes=200, capacity=64)
+    plan = sc.plan()
+    cycles = {}
+    for simulator in sim.SIMULATORS:
+        b, system = system_build(plan, "hierarchical", sim=simulator, collision_share=share)
+        if share == 1:
+            assert system.collision_servers == () and len(system.map_users) == 5
+        else:
+            assert system.collision_groups == ((0, 1, 2), (3, 4))
+            assert [s.ports for s in system.collision_servers] == [3, 2]
+        res = sim.run(
+            b,
+            "hybrid_rrt.sim.tb_system",
+            args={
+                "scenario": sc.to_dict(),
+                "target": 200,
+                "record_widths": system.record_widths,
+                "settle": 300,
+            },
+        )
+        out = res.output
+        assert out["match"] and out["nodes"] == 200, simulator
+        assert min(out["nodes_per_core"]) > 0
+        cycles[simulator] = out["cycles"]
+    assert cycles["verilator"] == cycles["icarus"], cycles
+
+
 SOAK = {"n": 16, "m": 4, "seed": 7, "stall": 24, "depth": 256, "chunk": 2_000, "opt": "fast-build"}
 
 

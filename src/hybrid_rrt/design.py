@@ -11,6 +11,7 @@ import itertools
 from amaranth import Shape
 from amaranth.lib import wiring
 
+from .gateware.collision_port import DEFAULT_COLLISION_SHARE
 from .gateware.cordic import DEFAULT_UNROLL
 from .gateware.cordic_pipe import DEFAULT_CORDIC_SHARE
 from .gateware.regmap import layout_fields
@@ -57,11 +58,10 @@ def make_design(
     instrument=False,
     comb_cores=None,
     cordic_share=DEFAULT_CORDIC_SHARE,
-    collision_share=None,
+    collision_share=DEFAULT_COLLISION_SHARE,
 ):
     """``(component, module_name, plan)`` of architecture ``arch`` for ``scenario``
-    (``collision_share``: cores per collision checker of a system, default
-    :data:`~hybrid_rrt.gateware.system.DEFAULT_COLLISION_SHARE`)."""
+    (``collision_share``: cores per collision checker of a system)."""
     if arch not in ARCHITECTURES:
         raise ValueError(f"Architecture must be one of {', '.join(ARCHITECTURES)}, not {arch!r}")
     if not isinstance(scenario, Scenario):
@@ -73,7 +73,7 @@ def make_design(
         cfg = plan.configs[0]
         comp = RrtCore.from_config(cfg, unroll=unroll, core_bits=core_bits, instrument=instrument)
         return comp, "rrt_core", plan
-    from .gateware.system import DEFAULT_COLLISION_SHARE, RrtSystem
+    from .gateware.system import RrtSystem
 
     comp = RrtSystem(
         plan,
@@ -82,7 +82,7 @@ def make_design(
         unroll=unroll,
         comb_cores=comb_cores,
         cordic_share=cordic_share,
-        collision_share=DEFAULT_COLLISION_SHARE if collision_share is None else collision_share,
+        collision_share=collision_share,
     )
     return comp, f"rrt_{arch}", plan
 

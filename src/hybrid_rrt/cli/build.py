@@ -128,6 +128,7 @@ def run(args):
         comb_cores=comb,
         unroll=args.unroll,
         cordic_share=args.cordic_share,
+        collision_share=args.collision_share,
         base_address=args.base_address,
         vadj=args.vadj,
     )

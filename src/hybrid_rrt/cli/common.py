@@ -93,6 +93,14 @@ def cordic_share(text):
     return _int_between(text, 1, 64, "")
 
 
+def collision_share(text):
+    """Cores per shared collision checker: 1 to 8
+    (:class:`~hybrid_rrt.gateware.collision_port.CollisionServer` ports)."""
+    from ..gateware.collision_port import MAX_COLLISION_SHARE
+
+    return _int_between(text, 1, MAX_COLLISION_SHARE, "")
+
+
 def tree_capacity(text):
     """A tree capacity: 1 to :data:`MAX_CAPACITY` (node indices are 16 bits)."""
     return _int_between(text, 1, MAX_CAPACITY, " (node indices are 16 bits)")
@@ -283,6 +291,7 @@ NONNEG = _type(nonneg_int, "non-negative integer")
 CORES = _type(core_count, "number of cores")
 CAPACITY = _type(tree_capacity, "tree capacity")
 CORDIC_SHARE = _type(cordic_share, "cores per CORDIC")
+COLLISION_SHARE = _type(collision_share, "cores per collision checker")
 SYSTEM_NODES = _type(system_nodes, "roadmap size")
 POSITIVE_FLOAT = _type(positive_float, "positive number")
 WATTS = _type(watts, "watts")

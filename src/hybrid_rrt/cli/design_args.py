@@ -2,12 +2,14 @@
 scenario. :func:`scenario_from` checks all of them (map, robot, N, nodes, M) before any work."""
 
 from ..design import ARCHITECTURES
+from ..gateware.collision_port import DEFAULT_COLLISION_SHARE
 from ..gateware.cordic import DEFAULT_UNROLL
 from ..gateware.cordic_pipe import DEFAULT_CORDIC_SHARE
 from ..scenario import Scenario
 from . import CliError
 from .common import (
     CAPACITY,
+    COLLISION_SHARE,
     CORDIC_SHARE,
     CORES,
     NONNEG,
@@ -87,6 +89,14 @@ def add_design_args(p, *, default_arch="core", default_n=1):
         help="a system's cores per shared pipelined CORDIC, 1 to 64; 1: every core "
         "its own iterative CORDIC (default: %(default)s)",
     )
+    p.add_argument(
+        "--collision-share",
+        type=COLLISION_SHARE,
+        default=DEFAULT_COLLISION_SHARE,
+        metavar="K",
+        help="a system's cores per shared collision checker, 1 to 8; 1: every core its own "
+        "(default: %(default)s)",
+    )
 
 
 def scenario_from(args, *, system=None):
@@ -129,7 +139,13 @@ def design_from_args(args):
     sc = scenario_from(args)
     m, comb = resolve_hybrid(args, sc.plan())
     comp, name, plan = make_design(
-        args.arch, sc, m=m, comb_cores=comb, unroll=args.unroll, cordic_share=args.cordic_share
+        args.arch,
+        sc,
+        m=m,
+        comb_cores=comb,
+        unroll=args.unroll,
+        cordic_share=args.cordic_share,
+        collision_share=args.collision_share,
     )
     return sc, m, comb, comp, name, plan
 

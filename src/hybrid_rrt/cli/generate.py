@@ -41,6 +41,7 @@ def run(args):
         m=m,
         unroll=args.unroll,
         cordic_share=args.cordic_share,
+        collision_share=args.collision_share,
         combinatorial_cores=list(comb) if comb is not None else None,
         verilog=os.path.basename(vpath),
     )

@@ -5,6 +5,7 @@ The arguments and the printing; the run itself is the library's
 for ``--via-axi``)."""
 
 from .. import sim
+from ..gateware.collision_port import DEFAULT_COLLISION_SHARE
 from ..gateware.cordic_pipe import DEFAULT_CORDIC_SHARE
 from ..sim.system_run import simulate, simulate_via_axi
 from . import CliError
@@ -64,6 +65,11 @@ def run(args):
             f"--cordic-share is fixed at {DEFAULT_CORDIC_SHARE} with --via-axi (the "
             f"Zedboard design's)"
         )
+    if args.via_axi and args.collision_share != DEFAULT_COLLISION_SHARE:
+        raise CliError(
+            f"--collision-share is fixed at {DEFAULT_COLLISION_SHARE} with --via-axi (the "
+            f"Zedboard design's)"
+        )
     if args.via_axi and args.waves:
         raise CliError("--waves is not available with --via-axi")
     if args.fast and args.via_axi:
@@ -110,6 +116,7 @@ def run(args):
         waves=args.waves,
         progress=cli_progress,
         cordic_share=args.cordic_share,
+        collision_share=args.collision_share,
         fast=args.fast,
     )
     if args.json:

@@ -86,6 +86,7 @@ from amaranth.lib.wiring import In, Out
 from ..checks import check_int
 from ..model.explore import ExplorationPlan
 from .cordic import DEFAULT_UNROLL
+from .collision_port import DEFAULT_COLLISION_SHARE
 from .cordic_pipe import DEFAULT_CORDIC_SHARE
 from .core import config_layout, config_value
 from .regmap import (
@@ -133,7 +134,7 @@ class RrtAxiLite(wiring.Component):
     ----------
     plan : ExplorationPlan
         The cores; their configurations are the registers' reset values.
-    arch, m, comb_cores, depth, unroll, fifo_depth, cordic_share :
+    arch, m, comb_cores, depth, unroll, fifo_depth, cordic_share, collision_share :
         As :class:`~.system.RrtSystem` (``depth``: the roadmap capacity, default the sum of
         the cores' capacities).
     target : int
@@ -169,6 +170,7 @@ class RrtAxiLite(wiring.Component):
         target: int | None = None,
         map_load: bool = False,
         cordic_share: int = DEFAULT_CORDIC_SHARE,
+        collision_share: int = DEFAULT_COLLISION_SHARE,
     ) -> None:
         if not isinstance(plan, ExplorationPlan):
             raise TypeError(f"Plan must be an ExplorationPlan, not {plan!r}")
@@ -193,6 +195,7 @@ class RrtAxiLite(wiring.Component):
             runtime_config="all",
             map_load=map_load,
             cordic_share=cordic_share,
+            collision_share=collision_share,
         )
         self._plan = plan
         self._arch = arch

@@ -28,7 +28,13 @@ from .collision import CollisionChecker
 from .records import position_layout
 from .round_robin import round_robin
 
-__all__ = ["CollisionPort", "CollisionServer"]
+__all__ = ["CollisionPort", "CollisionServer", "DEFAULT_COLLISION_SHARE"]
+
+#: Cores per shared collision checker in a system unless chosen otherwise: a 2-D core at the
+#: N = 64 tree size checks an edge in about 8 of its 38 cycles a sample, so two rarely wait.
+DEFAULT_COLLISION_SHARE = 2
+#: The most cores one checker serves.
+MAX_COLLISION_SHARE = 8
 
 
 class CollisionPort:
@@ -92,7 +98,7 @@ class CollisionServer(wiring.Component):
     """
 
     def __init__(self, shape: tuple[int, ...], *, ports: int) -> None:
-        ports = check_int(ports, "Ports", lo=1, hi=8)
+        ports = check_int(ports, "Ports", lo=1, hi=MAX_COLLISION_SHARE)
         self._checker = CollisionChecker(shape)  # checks the shape
         self._ports = ports
         self._dims = dims = len(shape)

@@ -37,7 +37,7 @@ from ..model.explore import ExplorationPlan
 from ..planning import DEFAULT_POWER_BUDGET, combinatorial_cores, resolve_m
 from ..planning.models import ARCHS
 from .cordic import DEFAULT_UNROLL
-from .collision_port import CollisionServer
+from .collision_port import DEFAULT_COLLISION_SHARE, MAX_COLLISION_SHARE, CollisionServer
 from .cordic_pipe import DEFAULT_CORDIC_SHARE, PipelinedCordic, cordic_clusters
 from .core import RrtCore, config_layout, config_value
 from .hierarchy import DEFAULT_RADIX, HierarchicalNetwork
@@ -49,11 +49,7 @@ from .roadmap import Roadmap
 if TYPE_CHECKING:
     from ..model.kinematics import Kinematics
 
-__all__ = ["WriteNetwork", "RrtSystem", "split_cores", "ARCHS", "DEFAULT_COLLISION_SHARE"]
-
-#: Cores per shared collision checker unless chosen otherwise: a 2-D core at the N = 64 tree
-#: size checks an edge in about 8 of its 38 cycles a sample, so two cores rarely wait.
-DEFAULT_COLLISION_SHARE = 2
+__all__ = ["WriteNetwork", "RrtSystem", "split_cores", "ARCHS"]
 
 _IDLE_LIMIT = 64
 
@@ -243,9 +239,9 @@ class RrtSystem(wiring.Component):
         :data:`~.cordic_pipe.DEFAULT_CORDIC_SHARE`); 1: every core its own iterative CORDIC
         (``unroll`` applies to those).
     collision_share : int
-        Cores per shared collision checker (:class:`~.collision_port.CollisionServer`, 1 to 8;
-        default :data:`DEFAULT_COLLISION_SHARE`); 1: every core its own. Two block-RAM map
-        ports serve two checkers (with 1, two cores).
+        Cores per shared collision checker (:class:`~.collision_port.CollisionServer`, 1 to
+        8; default :data:`~.collision_port.DEFAULT_COLLISION_SHARE`); 1: every core its own.
+        Two block-RAM map ports serve two checkers (with 1, two cores).
     runtime_config : str
         "seeds" (default): each core's configuration is built in from the plan except its LFSR
         seed (``seeds``). "all": every field of every core comes from ``config`` (for a host
@@ -290,7 +286,9 @@ class RrtSystem(wiring.Component):
         radix: int = DEFAULT_RADIX,
         collision_share: int = DEFAULT_COLLISION_SHARE,
     ) -> None:
-        collision_share = check_int(collision_share, "Collision share", lo=1, hi=8)
+        collision_share = check_int(
+            collision_share, "Collision share", lo=1, hi=MAX_COLLISION_SHARE
+        )
         if not isinstance(map_load, bool):
             raise TypeError(f"Map load must be a bool, not {map_load!r}")
         self._map_load = map_load

@@ -3,6 +3,7 @@
 import dataclasses
 
 from ..gateware.cordic import DEFAULT_UNROLL
+from ..gateware.collision_port import DEFAULT_COLLISION_SHARE
 from ..gateware.cordic_pipe import DEFAULT_CORDIC_SHARE
 from ..gateware.core import RrtCore
 from ..gateware.records import pack
@@ -150,6 +151,7 @@ def system_build(
     waves=False,
     cordic_share=DEFAULT_CORDIC_SHARE,
     free_running=False,
+    collision_share=DEFAULT_COLLISION_SHARE,
 ):
     """Build an :class:`~hybrid_rrt.gateware.system.RrtSystem`; returns ``(Build, system)``.
 
@@ -168,9 +170,20 @@ def system_build(
             unroll=unroll,
             depth=depth,
             cordic_share=cordic_share,
+            collision_share=collision_share,
         ),
         name,
-        ("system", design_key(plan), arch, m, comb_cores, unroll, depth, cordic_share),
+        (
+            "system",
+            design_key(plan),
+            arch,
+            m,
+            comb_cores,
+            unroll,
+            depth,
+            cordic_share,
+            collision_share,
+        ),
     )
     b = _build(
         text,

@@ -18,6 +18,7 @@ from contextlib import AbstractContextManager
 from typing import TYPE_CHECKING, Any
 
 from ..gateware.cordic import DEFAULT_UNROLL
+from ..gateware.collision_port import DEFAULT_COLLISION_SHARE
 from ..gateware.cordic_pipe import DEFAULT_CORDIC_SHARE
 from .hdl import system_build
 from .runner import SimulationFailed, run
@@ -50,6 +51,7 @@ def simulate(
     cordic_share: int = DEFAULT_CORDIC_SHARE,
     fast: bool = False,
     check_scenario: Scenario | None = None,
+    collision_share: int = DEFAULT_COLLISION_SHARE,
 ) -> dict[str, Any]:
     """Run ``scenario`` (its ``nodes`` is the target) on architecture ``arch``; returns a dict.
 
@@ -73,6 +75,7 @@ def simulate(
             opt=opt,
             progress=progress,
             cordic_share=cordic_share,
+            collision_share=collision_share,
             check_scenarios=None if check_scenario is None else [check_scenario],
             simulator=simulator,
             waves=waves,
@@ -83,7 +86,18 @@ def simulate(
     arch, m, comb_cores = _system_arch(arch, m, comb_cores)
     step = progress or (lambda message: contextlib.nullcontext())
     b, system, build_s = _build_system(
-        plan, arch, simulator, step, m, comb_cores, unroll, opt, waves, cordic_share, fast=False
+        plan,
+        arch,
+        simulator,
+        step,
+        m,
+        comb_cores,
+        unroll,
+        opt,
+        waves,
+        cordic_share,
+        fast=False,
+        collision_share=collision_share,
     )
     t0 = time.perf_counter()
     with step(f"simulating {_what(arch, plan)} to {scenario.nodes} roadmap nodes"):
@@ -104,7 +118,7 @@ def simulate(
         )
         out["waves"] = str(found[0]) if found else None
     out.update(_describe(arch, plan, scenario, system.comb_cores, simulator))
-    out.update(cordic_share=cordic_share, fast=False)
+    out.update(cordic_share=cordic_share, collision_share=collision_share, fast=False)
     out.update(_timing(out["cycles"], build_s, run_s))
     out["log"] = str(res.log)
     return out
@@ -124,6 +138,7 @@ def simulate_batch(
     check_scenarios: Sequence[Scenario] | None = None,
     simulator: str = "verilator",
     waves: bool = False,
+    collision_share: int = DEFAULT_COLLISION_SHARE,
 ) -> list[dict[str, Any]]:
     """Run ``scenarios`` one after the other in one Verilator process on the fast path
     (:mod:`hybrid_rrt.sim.tb_system_fast`): one build and one simulator start for all of them.
@@ -159,7 +174,18 @@ def simulate_batch(
     arch, m, comb_cores = _system_arch(arch, m, comb_cores)
     step = progress or (lambda message: contextlib.nullcontext())
     b, system, build_s = _build_system(
-        plan, arch, simulator, step, m, comb_cores, unroll, opt, False, cordic_share, fast=True
+        plan,
+        arch,
+        simulator,
+        step,
+        m,
+        comb_cores,
+        unroll,
+        opt,
+        False,
+        cordic_share,
+        fast=True,
+        collision_share=collision_share,
     )
     t0 = time.perf_counter()
     runs = f"{len(scenarios)} runs of " if len(scenarios) > 1 else ""
@@ -183,7 +209,7 @@ def simulate_batch(
         share = run_s * spent / sum(phases) if sum(phases) > 0 else run_s / len(outs)
         out = dict(out)
         out.update(_describe(arch, plan, sc, system.comb_cores, simulator))
-        out.update(cordic_share=cordic_share, fast=True)
+        out.update(cordic_share=cordic_share, collision_share=collision_share, fast=True)
         out.update(_timing(out["cycles"], build_s, share))
         out["batch"] = len(scenarios)
         out["log"] = str(res.log)
@@ -202,7 +228,19 @@ def _what(arch, plan):
 
 
 def _build_system(
-    plan, arch, simulator, step, m, comb_cores, unroll, opt, waves, cordic_share, *, fast
+    plan,
+    arch,
+    simulator,
+    step,
+    m,
+    comb_cores,
+    unroll,
+    opt,
+    waves,
+    cordic_share,
+    *,
+    fast,
+    collision_share=DEFAULT_COLLISION_SHARE,
 ):
     t0 = time.perf_counter()
     with step(
@@ -220,6 +258,7 @@ def _build_system(
             waves=waves,
             cordic_share=cordic_share,
             free_running=fast,
+            collision_share=collision_share,
         )
     return b, system, time.perf_counter() - t0
 

@@ -9,6 +9,7 @@ from dataclasses import dataclass, field
 from ..checks import check_int
 from ..gateware.axi import RrtAxiLite
 from ..gateware.cordic import DEFAULT_UNROLL
+from ..gateware.collision_port import DEFAULT_COLLISION_SHARE
 from ..gateware.cordic_pipe import DEFAULT_CORDIC_SHARE
 from ..gateware.system import ARCHS
 from ..gateware.unused import mark_used
@@ -106,6 +107,7 @@ class ZedboardDesign:
     comb_cores: tuple | None = None
     unroll: int = DEFAULT_UNROLL
     cordic_share: int = DEFAULT_CORDIC_SHARE
+    collision_share: int = DEFAULT_COLLISION_SHARE
     base_address: int = DEFAULT_BASE_ADDRESS
     vadj: str = "1.8"
 
@@ -149,6 +151,7 @@ class ZedboardDesign:
             target=self.scenario.nodes,
             map_load=True,
             cordic_share=self.cordic_share,
+            collision_share=self.collision_share,
         )
         if self.base_address % acc.regs.aperture:
             mark_used(acc)  # built only to be checked: no "never used" warning with the error
@@ -214,6 +217,7 @@ def build_files(design):
         combinatorial_cores=list(acc.comb_cores),
         unroll=design.unroll,
         cordic_share=design.cordic_share,
+        collision_share=design.collision_share,
         target_reset=acc.target,
         base_address=design.base_address,
         aperture=regs.aperture,
