@@ -100,12 +100,22 @@ def test_system_blocks_count_cores_networks_and_maps():
     kinds = {}
     for _name, kind, count, _comp, _what in blocks:
         kinds[kind] = kinds.get(kind, 0) + count
-    assert kinds == {"cores": 3, "cordic": 1, "network": 1, "maps": 2}
+    # cores 0 and 1 share a collision checker, core 2 has one of its own behind a one-port
+    # server; the two checkers share one map memory
+    assert kinds == {"cores": 3, "cordic": 1, "collision": 2, "network": 1, "maps": 1}
     assert [b[3] for b in blocks if b[1] == "cordic"] == [system.cordic_pipes[0]]
+    assert [b[3] for b in blocks if b[1] == "collision"] == list(system.collision_servers)
     names = [b[0] for b in blocks]
-    assert "map" in names and "map_1port" in names  # one pair and the odd core
+    assert "collision2" in names and "collision1" in names and "map" in names
     assert [b[3] for b in blocks if b[0] == "network"] == [system.network]
     mark_used(system)
+    own = _system(3, collision_share=1)  # a checker each: the cores read the maps
+    kinds = {}
+    for name, kind, count, _comp, _what in synth.system_blocks(own):
+        kinds[kind] = kinds.get(kind, 0) + count
+        assert name != "collision2"
+    assert kinds == {"cores": 3, "cordic": 1, "network": 1, "maps": 2}  # a pair and the odd
+    mark_used(own)
 
 
 def test_synthesize_system_sums_blocks_times_counts(monkeypatch):
@@ -124,6 +134,7 @@ def test_synthesize_system_sums_blocks_times_counts(monkeypatch):
         "network": synth.Resources(lut=200, ff=100, bram18=3, logic_levels=12),
         "map": synth.Resources(bram18=1, logic_levels=1),
         "cordic": synth.Resources(lut=300, ff=200, logic_levels=20),
+        "collision": synth.Resources(lut=150, ff=20, logic_levels=13),
     }
     seen = []
 
@@ -136,16 +147,18 @@ def test_synthesize_system_sums_blocks_times_counts(monkeypatch):
     system = _system(3)
     r = synth.synthesize_system(system)
     assert sorted(seen) == sorted(f"rrt_block_{b}" for b in r.blocks)
-    assert "rrt_block_map_1port" in seen  # the odd core's map memory
+    assert {"rrt_block_collision2", "rrt_block_collision1"} <= set(seen)  # 2 + 1 cores
     assert r.parts["cores"].lut == 3000 and r.parts["cores"].dsp == 12
     assert r.parts["cores"].cells == {"LUT6": 27}
-    assert r.parts["maps"].bram18 == 2 and r.parts["network"].lut == 200
+    assert r.parts["maps"].bram18 == 1 and r.parts["network"].lut == 200
     assert r.parts["cordic"].lut == 300  # one CORDIC shared by the 3 cores
-    assert (r.total.lut, r.total.ff, r.total.bram18, r.total.bram36) == (3500, 1800, 8, 3)
+    assert r.parts["collision"].lut == 300  # two checkers
+    assert (r.total.lut, r.total.ff, r.total.bram18, r.total.bram36) == (3800, 1840, 7, 3)
     assert r.total.logic_levels == 30
     d = r.as_dict()
-    assert d["parts"]["cores"]["count"] == 3 and d["parts"]["maps"]["count"] == 2
-    assert d["total"]["bram18_equivalent"] == 14 and d["method"] == r.method
+    assert d["parts"]["cores"]["count"] == 3 and d["parts"]["maps"]["count"] == 1
+    assert d["parts"]["collision"]["count"] == 2
+    assert d["total"]["bram18_equivalent"] == 13 and d["method"] == r.method
 
 
 def test_accelerator_blocks_add_the_slave_and_writable_maps(monkeypatch):
@@ -159,7 +172,7 @@ def test_accelerator_blocks_add_the_slave_and_writable_maps(monkeypatch):
     kinds = {}
     for _name, kind, count, _comp, _what in blocks:
         kinds[kind] = kinds.get(kind, 0) + count
-    assert kinds == {"cores": 3, "cordic": 1, "network": 1, "maps": 2, "slave": 1}
+    assert kinds == {"cores": 3, "cordic": 1, "collision": 2, "network": 1, "maps": 1, "slave": 1}
     maps = [comp for _, kind, _, comp, _ in blocks if kind == "maps"]
     assert all("load" in mem.signature.members for mem in maps)
     cores = [comp for _, kind, _, comp, _ in blocks if kind == "cores"]
@@ -173,7 +186,7 @@ def test_accelerator_blocks_add_the_slave_and_writable_maps(monkeypatch):
         lambda text, top, **kw: synth.Resources(lut=500 if top.endswith("slave") else 100, ff=1),
     )
     r = synth.synthesize_system(acc)
-    assert r.parts["slave"].lut == 500 and r.total.lut == 500 + 100 * (3 + 1 + 1 + 2)
+    assert r.parts["slave"].lut == 500 and r.total.lut == 500 + 100 * (3 + 1 + 2 + 1 + 1)
     assert "configuration an input" in r.method and "AXI4-Lite slave" in r.method
     with pytest.raises(TypeError, match=r"^System must be an RrtSystem or an RrtAxiLite, not 1$"):
         synth.synthesize_system(1)
