@@ -391,7 +391,7 @@ def system_blocks(system):
 
     plan = system.plan
     n = plan.n
-    groups = {}  # (box-grid size, shared CORDIC) -> the cores that have it
+    groups = {}  # (box-grid size, shared CORDIC, shared checker) -> the cores that have it
     for k, cfg in enumerate(plan.configs):
         members = system.cores[k].signature.members
         shared = ("cordic" in members, "collision" in members)
@@ -411,33 +411,18 @@ def system_blocks(system):
                 f"core {k} (box grid {boxes}, boxes of 2^{shift} raw units, {how})",
             )
         )
-    pipes = {}  # ports -> the clusters' pipelined CORDICs of that size
-    for pipe in system.cordic_pipes:
-        if pipe is not None:
-            pipes.setdefault(pipe.ports, []).append(pipe)
-    for ports, same in pipes.items():
-        blocks.append(
-            (
-                f"cordic{ports}",
-                "cordic",
-                len(same),
-                same[0],
-                f"a pipelined CORDIC shared by {ports} cores",
+    shared_units = (
+        ("cordic", [p for p in system.cordic_pipes if p is not None], "a pipelined CORDIC"),
+        ("collision", system.collision_servers, "a collision checker"),
+    )
+    for kind, units, what in shared_units:
+        by_ports = {}  # ports -> the shared units of that size: one block each
+        for unit in units:
+            by_ports.setdefault(unit.ports, []).append(unit)
+        for ports, same in by_ports.items():
+            blocks.append(
+                (f"{kind}{ports}", kind, len(same), same[0], f"{what} shared by {ports} cores")
             )
-        )
-    servers = {}  # ports -> the shared collision checkers of that size
-    for server in system.collision_servers:
-        servers.setdefault(server.ports, []).append(server)
-    for ports, same in servers.items():
-        blocks.append(
-            (
-                f"collision{ports}",
-                "collision",
-                len(same),
-                same[0],
-                f"a collision checker shared by {ports} cores",
-            )
-        )
     blocks.append(
         (
             "network",

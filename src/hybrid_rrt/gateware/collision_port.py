@@ -19,14 +19,14 @@ outcome is the checker's, so the results are the same bits.
 
 from __future__ import annotations
 
-from amaranth import Cat, Const, Module, Mux, Signal
+from amaranth import Cat, Module, Mux, Signal
 from amaranth.lib import data, stream, wiring
 from amaranth.lib.wiring import In, Out
 
 from ..checks import check_int
 from .collision import CollisionChecker
 from .records import position_layout
-from .round_robin import round_robin
+from .round_robin import granted, round_robin
 
 __all__ = ["CollisionPort", "CollisionServer", "DEFAULT_COLLISION_SHARE"]
 
@@ -130,12 +130,12 @@ class CollisionServer(wiring.Component):
         m.d.comb += start.eq(valid.any())
         grant, tag = round_robin(m, valid, start)
         # the granted request (AND-OR of the payloads); the checker latches it at its start
-        layout = CollisionPort.request_layout(self._dims)
-        bits = Const(0, layout.size)
-        for i in range(k):
-            bits = bits | Mux(grant[i], self.port[i].req.payload.as_value(), 0)
-        req = Signal(layout)
-        m.d.comb += [req.as_value().eq(bits), chk.p0.eq(req.p0), chk.p1.eq(req.p1)]
+        req = Signal(CollisionPort.request_layout(self._dims))
+        m.d.comb += [
+            req.as_value().eq(granted(grant, (p.req.payload.as_value() for p in self.port))),
+            chk.p0.eq(req.p0),
+            chk.p1.eq(req.p1),
+        ]
         m.d.comb += chk.op.start.eq(start)
         for i in range(k):
             m.d.comb += self.port[i].req.ready.eq(grant[i])

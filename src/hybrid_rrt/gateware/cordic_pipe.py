@@ -30,7 +30,7 @@ from ..fixed import ANGLE, HALF_PI
 from ..model.cordic import Cordic
 from .cordic import VECTOR, micro_rotation, wrap_angle
 from .cordic_port import CordicPort
-from .round_robin import clusters, round_robin
+from .round_robin import clusters, granted, round_robin
 
 __all__ = ["PipelinedCordic", "DEFAULT_CORDIC_SHARE", "cordic_clusters"]
 
@@ -121,10 +121,7 @@ class PipelinedCordic(wiring.Component):
         # the granted request: AND-OR of the payloads
         layout = CordicPort.request_layout(c, self._input_bits)
         req = Signal(layout)
-        bits = Const(0, len(req.as_value()))
-        for i in range(k):
-            bits = bits | Mux(grant[i], self.port[i].req.payload.as_value(), 0)
-        m.d.comb += req.as_value().eq(bits)
+        m.d.comb += req.as_value().eq(granted(grant, (p.req.payload.as_value() for p in self.port)))
 
         # -- load: fold into the right half plane (as CordicUnit) ----------------------------------
         a, b = req.a, req.b

@@ -12,7 +12,7 @@ from amaranth.hdl import Value
 
 from ..checks import check_int
 
-__all__ = ["round_robin", "clusters"]
+__all__ = ["round_robin", "granted", "clusters"]
 
 
 def clusters(n: int, share: int, what: str = "Share") -> tuple[tuple[int, ...], ...]:
@@ -42,3 +42,13 @@ def round_robin(m: Module, valid: Value, take: Value) -> tuple[Signal, Signal]:
     with m.If(take):
         m.d.sync += turn.eq(Mux(tag == k - 1, 0, tag + 1))
     return grant, tag
+
+
+def granted(grant: Value, payloads) -> Value:
+    """The payload of the requester ``grant`` (one-hot, or zero) picks: the AND-OR of
+    ``payloads`` (values of one width), no priority chain."""
+    payloads = list(payloads)
+    bits = Const(0, len(payloads[0]))
+    for i, p in enumerate(payloads):
+        bits = bits | Mux(grant[i], p, 0)
+    return bits
