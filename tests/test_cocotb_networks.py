@@ -41,12 +41,43 @@ def test_network_synthetic_producers(simulator, name, target):
 SYSTEMS = [("hierarchical", None), ("combinatorial", None), ("hybrid", "half")]
 
 
+def _run_in_both_simulators(sc, build, inspect=lambda system: None):
+    """Build (``build(plan, simulator)`` -> ``(Build, RrtSystem)``) and run ``sc`` in Verilator
+    and Icarus; each run's roadmap must match the model with every core contributing and its
+    ``sc.nodes`` records, and the two cycle counts must agree exactly. ``inspect(system)``
+    asserts on each built system. Returns the outputs by simulator."""
+    for simulator in sim.SIMULATORS:
+        sim.require(simulator)  # in CI a missing simulator fails the test
+    plan = sc.plan()
+    outs = {}
+    for simulator in sim.SIMULATORS:
+        b, system = build(plan, simulator)
+        inspect(system)
+        res = sim.run(
+            b,
+            "hybrid_rrt.sim.tb_system",
+            args={
+                "scenario": sc.to_dict(),
+                "target": sc.nodes,
+                "record_widths": system.record_widths,
+                "settle": 300,
+            },
+        )
+        out = res.output
+        assert out["match"] and out["nodes"] == sc.nodes and out["cycles"] > 0, simulator
+        assert sum(out["nodes_per_core"]) == sc.nodes and min(out["nodes_per_core"]) > 0
+        outs[simulator] = out
+    cycles = {k: out["cycles"] for k, out in outs.items()}
+    assert cycles["verilator"] == cycles["icarus"], (
+        f"Verilator and Icarus disagree on the cycle count: {cycles}"
+    )
+    return outs
+
+
 @pytest.mark.sim
 @pytest.mark.parametrize("n,target", [(4, 200), (16, 200)])
 @pytest.mark.parametrize("arch,m", SYSTEMS)
 def test_system_roadmap_matches_model_in_both_simulators(arch, m, n, target):
-    for simulator in sim.SIMULATORS:
-        sim.require(simulator)  # in CI a missing simulator fails the test
     m = n // 4 if m == "half" else m
     sc = Scenario(
         map="map1",
@@ -56,27 +87,7 @@ def test_system_roadmap_matches_model_in_both_simulators(arch, m, n, target):
         nodes=target,
         capacity=128 if n == 4 else 64,
     )
-    plan = sc.plan()
-    cycles = {}
-    for simulator in sim.SIMULATORS:
-        b, system = system_build(plan, arch, sim=simulator, m=m)
-        res = sim.run(
-            b,
-            "hybrid_rrt.sim.tb_system",
-            args={
-                "scenario": sc.to_dict(),
-                "target": target,
-                "record_widths": system.record_widths,
-                "settle": 300,
-            },
-        )
-        out = res.output
-        assert out["match"] and out["nodes"] == target and out["cycles"] > 0, simulator
-        assert sum(out["nodes_per_core"]) == target and min(out["nodes_per_core"]) > 0
-        cycles[simulator] = out["cycles"]
-    assert cycles["verilator"] == cycles["icarus"], (
-        f"Verilator and Icarus disagree on the cycle count: {cycles}"
-    )
+    _run_in_both_simulators(sc, lambda plan, s: system_build(plan, arch, sim=s, m=m))
 
 
 @pytest.mark.sim
@@ -84,30 +95,15 @@ def test_3d_system_mixing_a_shared_and_an_own_cordic_matches_model():
     """Fixed-wing (four CORDIC operations per extension, the 3-D datapath): three cores share a
     pipelined CORDIC and the fourth has its own iterative one (``cordic_share=3``), bit-exact
     with the model and cycle-exact between the simulators."""
-    for simulator in sim.SIMULATORS:
-        sim.require(simulator)
     sc = Scenario(map="map1-3d", kinematics="fixedwing", n=4, seed=2, nodes=160, capacity=64)
-    plan = sc.plan()
-    cycles = {}
-    for simulator in sim.SIMULATORS:
-        b, system = system_build(plan, "hybrid", sim=simulator, m=1, cordic_share=3)
+
+    def inspect(system):
         assert system.cordic_clusters == ((0, 1, 2), (3,))
         assert [p is None for p in system.cordic_pipes] == [False, True]
-        res = sim.run(
-            b,
-            "hybrid_rrt.sim.tb_system",
-            args={
-                "scenario": sc.to_dict(),
-                "target": 160,
-                "record_widths": system.record_widths,
-                "settle": 300,
-            },
-        )
-        out = res.output
-        assert out["match"] and out["nodes"] == 160, simulator
-        assert min(out["nodes_per_core"]) > 0
-        cycles[simulator] = out["cycles"]
-    assert cycles["verilator"] == cycles["icarus"], cycles
+
+    _run_in_both_simulators(
+        sc, lambda plan, s: system_build(plan, "hybrid", sim=s, m=1, cordic_share=3), inspect
+    )
 
 
 @pytest.mark.sim
@@ -117,33 +113,20 @@ def test_system_with_other_collision_shares_matches_model(share):
     copy's port), or sharing one between three and one between two (``collision_share=3``: a
     3-way round robin; the two checkers share one map memory), bit-exact with the model and
     cycle-exact between the simulators."""
-    for simulator in sim.SIMULATORS:
-        sim.require(simulator)
     sc = Scenario(map="map1", kinematics="differential", n=5, seed=3, nodes=200, capacity=64)
-    plan = sc.plan()
-    cycles = {}
-    for simulator in sim.SIMULATORS:
-        b, system = system_build(plan, "hierarchical", sim=simulator, collision_share=share)
+
+    def inspect(system):
         if share == 1:
             assert system.collision_servers == () and len(system.map_users) == 5
         else:
             assert system.collision_groups == ((0, 1, 2), (3, 4))
             assert [s.ports for s in system.collision_servers] == [3, 2]
-        res = sim.run(
-            b,
-            "hybrid_rrt.sim.tb_system",
-            args={
-                "scenario": sc.to_dict(),
-                "target": 200,
-                "record_widths": system.record_widths,
-                "settle": 300,
-            },
-        )
-        out = res.output
-        assert out["match"] and out["nodes"] == 200, simulator
-        assert min(out["nodes_per_core"]) > 0
-        cycles[simulator] = out["cycles"]
-    assert cycles["verilator"] == cycles["icarus"], cycles
+
+    _run_in_both_simulators(
+        sc,
+        lambda plan, s: system_build(plan, "hierarchical", sim=s, collision_share=share),
+        inspect,
+    )
 
 
 SOAK = {"n": 16, "m": 4, "seed": 7, "stall": 24, "depth": 256, "chunk": 2_000, "opt": "fast-build"}
