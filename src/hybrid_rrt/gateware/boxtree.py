@@ -23,8 +23,12 @@ Operations (one at a time; ``ready`` is high between them):
   (box iterator, gaps, one DSP48E1 squaring the largest gap, compare with the best at ring start)
   feeds the addresses of boxes not skipped through a small FIFO to the list walker, which reads
   one head or one node per cycle; a 3-stage pipeline (differences, DSP48E1 squares, sum) updates
-  the best. At the end of a ring the pipelines drain and the stop test squares the ring bound on
-  the bound pipeline's DSP. Reads equal the model's exactly (tests compare them);
+  the best. The centre box's head is read as the query starts; the iterator starts on ring 1 at
+  once and runs a ring ahead, and the ring bounds are squared on the bound pipeline's DSP as
+  the iterator starts a ring, so the stop test at a ring's end waits only for the distance
+  pipeline. Boxes of the next ring whose bound already exceeds the best are discarded while
+  the walker finishes its ring (the best only decreases). Reads equal the model's exactly
+  (tests compare them);
 * **consider** a candidate node (``c.index``, position from ``c.state``; no memory read) for
   the query's sample through the distance pipeline with the same tie rule: a core that searched
   for the next sample while the previous one was still being extended adds the node that
@@ -693,7 +697,7 @@ class BoxTreeUnit(wiring.Component):
         squared gap and the ring's parity; the skip test is made when the walker takes the
         box, so the next ring can be iterated ahead)."""
         ndim, pw, ew, B, r = s.ndim, s.pw, s.ew, s.B, s.r
-        rel, it_box, it_lo, dim_max, cbox = s.rel, s.it_box, s.it_lo, s.dim_max, s.cbox
+        rel, it_box, it_lo, dim_max = s.rel, s.it_box, s.it_lo, s.dim_max
         addr_shift, bo_addr = s.addr_shift, s.bo_addr
         sq_bits = ew  # gaps and bounds are below 2**(cb+2)
         a_valid = Signal()
@@ -759,23 +763,26 @@ class BoxTreeUnit(wiring.Component):
             b_addr.eq(a_addr),
             b_par.eq(a_par),
         ]
-        # The centre box (ring 0) goes straight in at the query's start: it is never skipped.
-        direct = Signal()
-        centre_addr = cbox[0] << addr_shift[0]
-        for a in range(1, ndim):
-            centre_addr = centre_addr | (cbox[a] << addr_shift[a])
+        # The centre box (ring 0) is never skipped: its head is read as the query starts
+        # (:meth:`_start_query`), without the FIFO.
         w_entry = Signal(entry)
         r_entry = Signal(entry)
         m.d.comb += [
-            w_entry.addr.eq(Mux(direct, centre_addr, b_addr)),
-            w_entry.sq.eq(Mux(direct, 0, b_sq)),
-            w_entry.par.eq(Mux(direct, 0, b_par)),
+            w_entry.addr.eq(b_addr),
+            w_entry.sq.eq(b_sq),
+            w_entry.par.eq(b_par),
             fifo.w_data.eq(w_entry),
-            fifo.w_en.eq(b_valid | direct),
+            fifo.w_en.eq(b_valid),
             r_entry.eq(fifo.r_data),
         ]
         skip = s.ring_best_valid & (s.ring_best < r_entry.sq)
         f_mine = fifo.r_rdy & (r_entry.par == w_par)  # a box of the walker's ring waits
+        # A box of the next ring (the iterator runs ahead) at the FIFO's head: the best only
+        # decreases, so the next ring's best at its start is at most the best now, and a box
+        # whose bound already exceeds the best now is skipped in the next ring for sure. It is
+        # discarded at once (while the walker finishes its ring), not after the stop test.
+        f_next = fifo.r_rdy & (r_entry.par != w_par)
+        skip_next = s.best_valid & (s.best_d2 < r_entry.sq)
         s.add(
             a_valid=a_valid,
             a_par=a_par,
@@ -788,10 +795,11 @@ class BoxTreeUnit(wiring.Component):
             fifo=fifo,
             w_par=w_par,
             ahead=ahead,
-            direct=direct,
             r_entry=r_entry,
             skip=skip,
             f_mine=f_mine,
+            f_next=f_next,
+            skip_next=skip_next,
         )
 
     def _list_walker(self, m, s):
@@ -812,11 +820,19 @@ class BoxTreeUnit(wiring.Component):
         head_entry = Signal(s.head)
         m.d.comb += head_entry.eq(head_rd.data)
         head_ok = head_entry.ptr.valid & (head_entry.tag == s.level)
+        # A query started in an insert's last cycle reads its centre head as the insert writes
+        # it: when it is the same box, the written head (the new node) is forwarded.
+        fwd_q = Signal()
+        fwd_idx = Signal(idx_bits)
+        m.d.sync += fwd_q.eq(0)
+        w_head_ok = Mux(fwd_q, 1, head_ok)
+        w_head_idx = Mux(fwd_q, fwd_idx, head_entry.ptr.idx)
         next_ok = next_rd.data.valid
         pop = Signal()
         pop_skip = Signal()
+        pop_skip_next = Signal()  # a box of the next ring discarded early (see f_next)
         m.d.comb += [
-            s.fifo.r_en.eq(pop | pop_skip),
+            s.fifo.r_en.eq(pop | pop_skip | pop_skip_next),
             head_rd.addr.eq(s.r_entry.addr),
             head_rd.en.eq(pop),
         ]
@@ -833,7 +849,7 @@ class BoxTreeUnit(wiring.Component):
         hq_next = Signal()
         with m.If(searching):
             m.d.comb += [
-                h_arrive.eq(h_pend & head_ok),
+                h_arrive.eq(h_pend & w_head_ok),
                 d1_valid.eq(w_node),
                 list_end.eq(~w_node | ~next_ok),
                 hq_take.eq(list_end & hq_valid),
@@ -843,16 +859,17 @@ class BoxTreeUnit(wiring.Component):
                     Mux(
                         w_node & next_ok,
                         next_rd.data.idx,
-                        Mux(hq_valid, hq_idx, head_entry.ptr.idx),
+                        Mux(hq_valid, hq_idx, w_head_idx),
                     )
                 ),
                 hq_next.eq((hq_valid & ~hq_take) | (h_arrive & ~bypass)),
                 pop.eq(s.f_mine & ~s.skip & ~hq_next),
                 pop_skip.eq(s.f_mine & s.skip),
+                pop_skip_next.eq(s.f_next & s.skip_next),
             ]
             m.d.sync += [h_pend.eq(pop), w_node.eq(node_issue), hq_valid.eq(hq_next)]
             with m.If(h_arrive & ~bypass):
-                m.d.sync += hq_idx.eq(head_entry.ptr.idx)
+                m.d.sync += hq_idx.eq(w_head_idx)
         m.d.comb += [q_node_addr.eq(node_addr), q_node_en.eq(node_issue)]
         with m.If(node_issue):
             m.d.sync += walk_idx.eq(node_addr)
@@ -866,8 +883,11 @@ class BoxTreeUnit(wiring.Component):
             d1_valid=d1_valid,
             head_entry=head_entry,
             head_ok=head_ok,
+            fwd_q=fwd_q,
+            fwd_idx=fwd_idx,
             pop=pop,
             pop_skip=pop_skip,
+            pop_skip_next=pop_skip_next,
             node_issue=node_issue,
             q_node_addr=q_node_addr,
             q_node_en=q_node_en,
@@ -924,9 +944,15 @@ class BoxTreeUnit(wiring.Component):
     def _counters(self, m, s):
         """The boxes considered, box and node reads (instrumented builds only; the rings and
         the rebuilt nodes are counted by :meth:`_control`)."""
+        # Boxes of the next ring discarded early count when the walker starts that ring (the
+        # stop test may end the query first: then they were never considered).
+        skipped_next = Signal(range(s.n_boxes + 1))
+        s.add(skipped_next=skipped_next)
         if self._instrument:
             with m.If(s.pop | s.pop_skip):
                 m.d.sync += self.considered.eq(self.considered + 1)
+            with m.If(s.pop_skip_next):
+                m.d.sync += skipped_next.eq(skipped_next + 1)
             with m.If(s.pop):
                 m.d.sync += self.box_reads.eq(self.box_reads + 1)
             with m.If(s.node_issue):
@@ -987,9 +1013,9 @@ class BoxTreeUnit(wiring.Component):
         )
 
     def _consider_during_query(self, m, s):
-        """A candidate offered during a query (``querying``: Q_START or Q_RING) is taken at
+        """A candidate offered during a query (``querying``: Q_RING) is taken at
         once and enters the distance pipeline in the first cycle no list node does."""
-        querying = Signal()  # Q_START or Q_RING
+        querying = Signal()  # Q_RING
         with m.If(querying & self.c.start):
             m.d.comb += self.c.taken.eq(1)
             m.d.sync += s.c_pending.eq(1)
@@ -1098,8 +1124,10 @@ class BoxTreeUnit(wiring.Component):
         bounded_cur = Signal()
         bounded_next = Signal()
         sq_bound_pending = Signal()  # capture the bound's square next cycle
-        sq_dest = Signal()  # ... into bsq_next
+        sq_dest = Signal()  # ... into bsq_next (of the square requested with sq_sel_bound)
+        sq_dest_p = Signal()  # ... of the square captured with sq_bound_pending
         init_req = Signal()  # start the iterator on ring r
+        q_first = Signal()  # the query's first cycle in Q_RING
         s.add(
             bnd=bnd,
             any_bounded=any_bounded,
@@ -1115,12 +1143,27 @@ class BoxTreeUnit(wiring.Component):
             bounded_next=bounded_next,
             sq_bound_pending=sq_bound_pending,
             sq_dest=sq_dest,
+            sq_dest_p=sq_dest_p,
             init_req=init_req,
+            q_first=q_first,
         )
 
-    def _start_query(self, m, s):
-        """Register the sample, its box and offsets from box_of, and go to Q_START."""
-        m.d.comb += s.bo_src.eq(0)
+    def _start_query(self, m, s, *, inserted=False):
+        """Register the sample, its box and offsets from box_of, read the centre box's head
+        (ring 0: never skipped) and go to Q_RING. ``inserted``: in an insert's last cycle,
+        which writes the head of the new node's box (forwarded when it is the centre box)."""
+        m.d.comb += [s.bo_src.eq(0), s.ctl_head_addr.eq(s.bo_addr), s.ctl_head_en.eq(1)]
+        m.d.sync += [s.h_pend.eq(1), s.q_first.eq(1)]
+        if inserted:
+            m.d.sync += [
+                s.fwd_q.eq(s.bo_addr == s.sel_addr),
+                s.fwd_idx.eq(s.count[: s.idx_bits]),
+            ]
+        if self._instrument:
+            m.d.sync += [
+                self.considered.eq(self.considered + 1),
+                self.box_reads.eq(self.box_reads + 1),
+            ]
         m.d.sync += [
             s.sample.eq(self.q.sample),
             s.r.eq(0),
@@ -1142,7 +1185,7 @@ class BoxTreeUnit(wiring.Component):
                 s.hi_u_q[a].eq(s.hi_u_next[a]),
                 s.u_small_q[a].eq(s.u_small_next[a]),
             ]
-        m.next = "Q_START"
+        m.next = "Q_RING"
 
     def _control(self, m, s):
         """The control FSM: one operation at a time (clear, insert and rebuild, consider,
@@ -1223,7 +1266,7 @@ class BoxTreeUnit(wiring.Component):
                 # head write of this cycle).
                 m.d.comb += [self.done.eq(1), self.q.ready.eq(1)]
                 with m.If(self.q.start):
-                    self._start_query(m, s)
+                    self._start_query(m, s, inserted=True)
                 with m.Else():
                     m.next = "IDLE"
         with m.State("RB_READ"):
@@ -1266,17 +1309,6 @@ class BoxTreeUnit(wiring.Component):
         with m.State("Q_FETCH"):
             m.d.comb += [s.fetch.eq(1), self.done.eq(1)]
             m.next = "IDLE"
-        with m.State("Q_START"):
-            # Ring 0 is the centre box: straight into the FIFO. Its bound depends on r
-            # only: square it in stage B's free slot and keep it.
-            m.d.comb += [s.direct.eq(1), s.searching.eq(1), s.querying.eq(1)]
-            m.d.sync += [
-                s.bound.eq(s.bnd),
-                s.sq_sel_bound.eq(1),
-                s.sq_dest.eq(0),
-                s.bounded_cur.eq(s.any_bounded),
-            ]
-            m.next = "Q_RING"
         with m.State("Q_RING"):
             self._ring_step(m, s)
 
@@ -1286,25 +1318,43 @@ class BoxTreeUnit(wiring.Component):
         sq_sel_bound, sq_bound_pending, ahead = s.sq_sel_bound, s.sq_bound_pending, s.ahead
         bsq_cur, bsq_next, init_req = s.bsq_cur, s.bsq_next, s.init_req
         m.d.comb += [s.searching.eq(1), s.querying.eq(1)]
-        m.d.sync += sq_sel_bound.eq(0)
-        with m.If(sq_sel_bound):
-            m.d.sync += sq_bound_pending.eq(1)
+        # Squares may follow each other (ring 0's and ring 1's): the destination travels with
+        # the square.
+        m.d.sync += [
+            sq_sel_bound.eq(0),
+            sq_bound_pending.eq(sq_sel_bound),
+            s.sq_dest_p.eq(s.sq_dest),
+        ]
         with m.If(sq_bound_pending):
-            m.d.sync += sq_bound_pending.eq(0)
-            with m.If(s.sq_dest):
+            with m.If(s.sq_dest_p):
                 m.d.sync += bsq_next.eq(s.b_sq)
             with m.Else():
                 m.d.sync += bsq_cur.eq(s.b_sq)
+        # The stop test waits only for the square of its own ring's bound: a square of the
+        # next ring's bound still in the DSP is redirected to bsq_cur when the walker moves on.
         decide = Signal()
         m.d.comb += decide.eq(
             s.ring_done
             & ~init_req
             & ~s.c_pending
             & ~self.c.start
-            & ~sq_sel_bound
-            & ~sq_bound_pending
+            & ~(sq_sel_bound & ~s.sq_dest & s.nb_valid)
+            & ~(sq_bound_pending & ~s.sq_dest_p & s.nb_valid)
         )
-        with m.If(init_req):
+        with m.If(s.q_first):
+            # The query's first cycle (the centre head is being read): ring 0's bound, from
+            # the registers set as the query started, is squared in stage B's free slot and
+            # kept; with a ring 1 the iterator starts on it at once (it runs ahead).
+            m.d.sync += [
+                s.q_first.eq(0),
+                s.bound.eq(s.bnd),
+                sq_sel_bound.eq(1),
+                s.sq_dest.eq(0),
+                s.bounded_cur.eq(s.any_bounded),
+            ]
+            with m.If(s.any_bounded):
+                self._next_ring(m, s)
+        with m.Elif(init_req):
             # The iterator starts ring r (the walker's next one when it runs ahead); the
             # iterator's first box reaches stage B two cycles later.
             m.d.comb += s.it_init.eq(1)
@@ -1320,10 +1370,11 @@ class BoxTreeUnit(wiring.Component):
                 m.d.sync += s.bounded_cur.eq(s.any_bounded)
         with m.Elif(decide):
             if self._instrument:
-                m.d.sync += self.rings.eq(self.rings + 1)
+                m.d.sync += [self.rings.eq(self.rings + 1), s.skipped_next.eq(0)]
             with m.If(~s.bounded_cur | (s.nb_valid & (s.nb_d2 < bsq_cur))):
                 m.d.comb += s.flush.eq(1)
-                m.d.sync += s.it_run.eq(0)
+                # a square of the next ring's bound may be in flight: drop it
+                m.d.sync += [s.it_run.eq(0), sq_bound_pending.eq(0)]
                 m.next = "Q_FETCH"
             with m.Else():
                 m.d.sync += [
@@ -1331,8 +1382,21 @@ class BoxTreeUnit(wiring.Component):
                     s.ring_best.eq(s.nb_d2),
                     s.ring_best_valid.eq(s.nb_valid),
                 ]
+                if self._instrument:
+                    m.d.sync += self.considered.eq(
+                        self.considered + s.skipped_next + s.pop_skip_next
+                    )
+                with m.If(sq_sel_bound & ~s.sq_dest):
+                    # this ring's square, not needed (no best yet): drop it
+                    m.d.sync += sq_bound_pending.eq(0)
                 with m.If(ahead):
-                    m.d.sync += [bsq_cur.eq(bsq_next), s.bounded_cur.eq(s.bounded_next)]
+                    m.d.sync += s.bounded_cur.eq(s.bounded_next)
+                    with m.If(sq_bound_pending & s.sq_dest_p):  # the next ring's square lands
+                        m.d.sync += bsq_cur.eq(s.b_sq)
+                    with m.Else():
+                        m.d.sync += bsq_cur.eq(bsq_next)
+                    with m.If(sq_sel_bound & s.sq_dest):  # ... or next cycle: into bsq_cur
+                        m.d.sync += s.sq_dest_p.eq(0)
                 with m.Else():
                     self._next_ring(m, s)
         with m.Elif(~s.it_run & ~ahead & s.bounded_cur):

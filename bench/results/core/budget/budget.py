@@ -13,7 +13,7 @@ Inputs (committed beside this script, regenerate with):
 The system's shared units are the ones a system places (a collision checker per
 ``DEFAULT_COLLISION_SHARE`` cores, a pipelined CORDIC per ``DEFAULT_CORDIC_SHARE``); their
 LUTs per instance come from ``hybrid-rrt resources --arch hybrid --n 64 --m auto --json``
-(``bench/results/core/resources-hybrid-n64-mauto-boxes.json``).
+(``bench/results/core/resources-hybrid-n64-mauto-qcuts.json``).
 """
 
 import json
@@ -42,7 +42,7 @@ def system_unit_lut(res, kind):
 def main():
     t = json.loads((HERE / "trace-counts-core0.json").read_text())["core0"]
     u = json.loads((HERE / "breakdown-map1-differential-n64.json").read_text())["units"]
-    res = json.loads((ROOT / "resources-hybrid-n64-mauto-boxes.json").read_text())
+    res = json.loads((ROOT / "resources-hybrid-n64-mauto-qcuts.json").read_text())
     cycles = t["cycles"] - t["root_cycle"]
     per_node = cycles / t["nodes"]
     samples = t["samples"]
