@@ -17,6 +17,7 @@ LUTs per instance come from ``hybrid-rrt resources --arch hybrid --n 64 --m auto
 """
 
 import json
+import math
 from pathlib import Path
 
 from hybrid_rrt.gateware.collision_port import DEFAULT_COLLISION_SHARE
@@ -107,6 +108,45 @@ def main():
             f"{total[k] * per_node:,.0f}, {total[k] * per_node / BUDGET:.1f} x the budget "
             f"({BUDGET:,.0f}); N = 64: {64 * total[k]:,.0f} LUT"
         )
+    floor(t, u, res)
+
+
+def floor(t, u, res):
+    """The other way round: the work a 64-tree system does per cycle at the target's 45 cycles
+    per node (this trace's work per node), the fewest shared units that carry it at full use,
+    and the LUTs left per tree under the 44,000 of the cores."""
+    rate = 64 / 45  # nodes per cycle, all trees
+    per_node = t["samples"] / t["nodes"]  # samples (each a query, two CORDIC ops, a check)
+    q = t["query_per_query"]
+    demand = {
+        "CORDIC operations (one issue each)": 2 * per_node * rate,
+        "collision-checker cycles": t["col_busy_cycles"] / t["samples"] * per_node * rate,
+        "node reads": q["node_reads"] * per_node * rate,
+        "box-head reads": q["head_reads"] * per_node * rate,
+    }
+    print(
+        f"\n64 trees at 45 cycles per node: {rate:.3f} nodes per cycle, "
+        f"{per_node:.3f} samples each\n"
+    )
+    print("| work | per cycle | units at full use | LUT each | LUT |")
+    print("|---|---|---|---|---|")
+    shared = 0
+    for name, lut in (
+        ("CORDIC operations (one issue each)", system_unit_lut(res, "cordic")),
+        ("collision-checker cycles", system_unit_lut(res, "collision")),
+    ):
+        units = math.ceil(demand[name])
+        shared += units * lut
+        print(f"| {name} | {demand[name]:.2f} | {units} | {lut:,.0f} | {units * lut:,.0f} |")
+    for name in ("node reads", "box-head reads"):
+        print(f"| {name} | {demand[name]:.2f} | {math.ceil(demand[name])} read ports | | |")
+    tree = sum(u[k]["lut"] for k in u if k.startswith("core"))
+    left = (44_000 - shared) / 64
+    print(
+        f"\nshared units {shared:,.0f} LUT; left for each tree's search, sampling, steering and "
+        f"control: {left:,.0f} LUT (today's core block, units summed: {tree:,.0f}, "
+        f"{tree / left:.1f} x); node reads per tree {demand['node reads'] / 64:.3f} per cycle"
+    )
 
 
 if __name__ == "__main__":
