@@ -1,5 +1,6 @@
 """The benchmark engine without simulators: resuming sweeps, speed-ups, synthesis time-outs."""
 
+import contextlib
 import json
 import subprocess
 from concurrent.futures import ThreadPoolExecutor
@@ -116,8 +117,16 @@ def test_speedup_is_t1_over_tn_per_seed():
 
 
 def test_design_resources_lists_a_timed_out_design(tmp_path, monkeypatch):
+    messages = []
+
+    @contextlib.contextmanager
+    def progress(message):
+        messages.append(message)
+        yield
+
     def fake(mp, kin, arch, n, m, **kw):
         assert kw["timeout"] == 5
+        assert kw["progress"] is progress  # the blocks report inside their design
         if arch == "combinatorial":
             raise subprocess.TimeoutExpired("yosys", kw["timeout"])
         assert n > 1  # T(1) designs are not synthesised
@@ -138,8 +147,13 @@ def test_design_resources_lists_a_timed_out_design(tmp_path, monkeypatch):
     monkeypatch.setattr(report, "resources_system", fake)
     failing = RunSpec("map1", "differential", "hierarchical", 4, None, 1, 100, starts_seed=2)
     runs = [_fake_result(s, 1) for s in SPECS + [failing]]
-    out = figures.design_resources(runs, tmp_path, timeout=5)
+    out = figures.design_resources(runs, tmp_path, timeout=5, progress=progress)
     assert len(out) == 3  # one per design with N > 1: not the two seeds, not T(1)
+    assert messages == [
+        "design 1/3: map1 differential combinatorial N = 4",
+        "design 2/3: map1 differential hierarchical N = 4",
+        "design 3/3: map1 differential hierarchical N = 4",  # the other starts seed
+    ]
     comb, hier, bad = out
     assert comb["arch"] == "combinatorial" and comb["error"] == "Yosys did not finish within 5 s"
     assert comb["power_w"] is None

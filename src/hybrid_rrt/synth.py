@@ -41,6 +41,7 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
 __all__ = [
+    "no_progress",
     "Resources",
     "SystemResources",
     "synthesize",
@@ -196,7 +197,7 @@ def synthesize_verilog(text, top, *, cache=True, timeout=3600, progress=None):
         data.pop("fits_xc7z020", None)
         return Resources(cells=cells, **data)
     script = _script(top)
-    with (progress or _quiet)(f"synthesising {top} with Yosys (this takes minutes)"):
+    with (progress or no_progress)(f"synthesising {top} with Yosys (this takes minutes)"):
         r = _run_yosys(text, top, script, timeout)
     if cache:
         path.parent.mkdir(parents=True, exist_ok=True)
@@ -204,7 +205,8 @@ def synthesize_verilog(text, top, *, cache=True, timeout=3600, progress=None):
     return r
 
 
-def _quiet(message):
+def no_progress(message):
+    """The ``progress`` of a caller that wants none: a context manager that does nothing."""
     return contextlib.nullcontext()
 
 
@@ -594,7 +596,7 @@ def synthesize_system(system, *, cache=True, timeout=3600, progress=None):
                 if cache and is_cached(text, top)
                 else "Yosys synth_xilinx (this takes minutes)"
             )
-            with (progress or _quiet)(f"block {i}/{len(blocks)}: {what}, {how}"):
+            with (progress or no_progress)(f"block {i}/{len(blocks)}: {what}, {how}"):
                 r = synthesize_verilog(text, top, cache=cache, timeout=timeout)
             results[name] = (kind, count, r, what)
     finally:  # a timeout or a Yosys failure leaves the other blocks unelaborated too

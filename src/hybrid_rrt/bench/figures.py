@@ -51,37 +51,42 @@ def power_of(resources_total, clock_hz=100e6):
     return float(getattr(est, "total_w", est.total))
 
 
-def design_resources(runs, out_dir, *, timeout=3600):
+def design_resources(runs, out_dir, *, timeout=3600, progress=None):
     """Synthesise every distinct design of ``runs`` with N > 1 (cached); returns and writes
     the list. The one-core T(1) designs are the speed-up's baseline: their power enters no
     efficiency and no fit, so they are not synthesised.
 
     A design whose synthesis (of one block) takes over ``timeout`` seconds, or fails, is listed
-    with an ``error`` and no resources or power, and the others go on."""
+    with an ``error`` and no resources or power, and the others go on. ``progress``: a
+    context-manager factory taking a message (:func:`hybrid_rrt.cli.common.progress`), entered
+    once per design ("design 3/108: ...") and, inside it, once per block."""
     import subprocess
+    from ..synth import no_progress
     from .report import resources_system
 
-    seen = {}
+    todo = {}
     for r in runs:
-        if "error" in r or r["spec"]["n"] == 1:
-            continue
-        key = _design_key(r)
-        if key in seen:
-            continue
+        if "error" not in r and r["spec"]["n"] > 1:
+            todo.setdefault(_design_key(r), r)
+    seen = {}
+    for i, (key, r) in enumerate(todo.items(), 1):
         mp, kin, arch, n, m, comb, nodes, starts_seed = key
         entry = _entry_of(r)
+        what = f"{mp} {kin} {arch} N = {n}" + (f" M = {m}" if arch == "hybrid" else "")
         try:
-            res = resources_system(
-                mp,
-                kin,
-                arch if n > 1 else "hierarchical",
-                n,
-                m if arch == "hybrid" else None,
-                nodes=nodes,
-                starts_seed=starts_seed,
-                comb_cores=comb if arch == "hybrid" else None,
-                timeout=timeout,
-            )
+            with (progress or no_progress)(f"design {i}/{len(todo)}: {what}"):
+                res = resources_system(
+                    mp,
+                    kin,
+                    arch,
+                    n,
+                    m if arch == "hybrid" else None,
+                    nodes=nodes,
+                    starts_seed=starts_seed,
+                    comb_cores=comb if arch == "hybrid" else None,
+                    timeout=timeout,
+                    progress=progress,
+                )
         except (subprocess.TimeoutExpired, RuntimeError) as exc:
             why = (
                 f"Yosys did not finish within {timeout:g} s"

@@ -909,8 +909,7 @@ def _report(args, runs, failed, missing, *, seconds):
     else:
         extra["sweep_seconds"] = round(seconds, 1)
     if args.resources:
-        with progress("synthesising every design with Yosys (minutes per design; cached)"):
-            designs = design_resources(runs, args.out, timeout=args.synth_timeout)
+        designs = design_resources(runs, args.out, timeout=args.synth_timeout, progress=progress)
     else:
         designs = recorded_designs(runs, args.out)
     if designs:
