@@ -116,6 +116,24 @@ def test_speedup_is_t1_over_tn_per_seed():
     assert hier["cycles_mean"] == 2000.0
 
 
+def test_rows_and_predictions_of_a_cell_come_in_order_of_m():
+    specs = [RunSpec("map1", "differential", "core", 1, None, 1, 100)] + [
+        RunSpec("map1", "differential", arch, 4, m, 1, 100)
+        for arch, m in (("hybrid", 16), ("hybrid", 2), ("hybrid", 0), ("combinatorial", None))
+    ]
+    runs = [_fake_result(s, 1000) for s in specs]
+    rows = [(r["arch"], r["m"]) for r in summarize(runs) if r["arch"] != "single"]
+    assert rows == [("combinatorial", None), ("hybrid", 0), ("hybrid", 2), ("hybrid", 16)]
+
+    def cell(arch, m=None):  # 16 cores of 10 records each, the first m of them combinatorial
+        spec = RunSpec("map1", "differential", arch, 16, m, 1, 160)
+        comb = list(range(m or 0))
+        return {**_fake_result(spec, 100), "nodes_per_core": [10] * 16, "combinatorial_cores": comb}
+
+    runs = [cell("combinatorial")] + [cell("hybrid", m) for m in (16, 2, 0)]
+    assert [p["m"] for p in report.predictions(runs)] == [0, 2, 16]  # not as text: 0, 16, 2
+
+
 def test_design_resources_lists_a_timed_out_design(tmp_path, monkeypatch):
     messages = []
 

@@ -48,6 +48,11 @@ def _group_key(r):
     return (spec["map"], spec["kinematics"], spec["nodes"], spec["starts_seed"], spec["unroll"])
 
 
+def _m_order(m):
+    """Rows of one cell in order of M: none (not a hybrid) first, then 0, 1, 2, ..., 64."""
+    return (m is not None, m or 0)
+
+
 def summarize(runs):
     """Rows ``{map, kinematics, arch, n, m, cycles_mean, speedup_mean, speedup_std, reps}``."""
     ok = [r for r in runs if "error" not in r and not r.get("incomplete")]
@@ -67,7 +72,7 @@ def summarize(runs):
         )
     rows = []
     for (mp, kin, arch, n, m), vals in sorted(
-        groups.items(), key=lambda kv: (kv[0][0], kv[0][1], kv[0][3], kv[0][2], str(kv[0][4]))
+        groups.items(), key=lambda kv: (kv[0][0], kv[0][1], kv[0][3], kv[0][2], _m_order(kv[0][4]))
     ):
         cyc = [v[0] for v in vals]
         sp = [v[1] for v in vals if v[1] is not None]
@@ -296,7 +301,7 @@ def predictions(runs):
         cells[key].append((r["cycles"], predicted))
     out = []
     for (mp, kin, n, arch, m), vals in sorted(
-        cells.items(), key=lambda kv: (*kv[0][:4], str(kv[0][4]))
+        cells.items(), key=lambda kv: (*kv[0][:4], _m_order(kv[0][4]))
     ):
         meas = sum(v[0] for v in vals) / len(vals)
         pred = sum(v[1] for v in vals) / len(vals)
