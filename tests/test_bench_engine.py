@@ -181,6 +181,36 @@ def test_design_resources_lists_a_timed_out_design(tmp_path, monkeypatch):
     assert json.loads((tmp_path / "designs.json").read_text()) == out
 
 
+def test_design_resources_in_parallel_lists_the_same_designs_in_the_same_order(
+    tmp_path, monkeypatch
+):
+    import os
+
+    def fake(mp, kin, arch, n, m, **kw):
+        if arch == "combinatorial":
+            raise subprocess.TimeoutExpired("yosys", kw["timeout"])
+        total = {"lut": 1000 * n, "ff": 10, "carry4": 1, "dsp": 0, "bram18": 0, "bram36": 0}
+        total.update(lutram=0, fits_xc7z020=True, pid=os.getpid())
+        return {"blocks": {}, "total": total, "comb_cores": []}
+
+    monkeypatch.setattr(report, "resources_system", fake)  # forked workers inherit it
+    specs = SPECS + [RunSpec("map1", "differential", "hierarchical", 8, None, 1, 100)]
+    runs = [_fake_result(s, 1) for s in specs]
+    one = figures.design_resources(runs, tmp_path, timeout=5)
+    two = figures.design_resources(runs, tmp_path, timeout=5, jobs=2)
+    assert [(d["arch"], d["n"], d.get("error")) for d in two] == [
+        ("combinatorial", 4, "Yosys did not finish within 5 s"),
+        ("hierarchical", 4, None),
+        ("hierarchical", 8, None),
+    ]
+    strip = [{**d, "resources": d["resources"] and {**d["resources"], "pid": 0}} for d in two]
+    assert strip == [
+        {**d, "resources": d["resources"] and {**d["resources"], "pid": 0}} for d in one
+    ]
+    assert {d["resources"]["pid"] for d in one[1:]} == {os.getpid()}
+    assert os.getpid() not in {d["resources"]["pid"] for d in two[1:]}  # in worker processes
+
+
 def test_measurements_csv_feeds_plan_fit(tmp_path):
     from hybrid_rrt.bench.report import write_measurements
     from hybrid_rrt.planning.measurements import read_measurements

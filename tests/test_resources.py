@@ -218,3 +218,31 @@ def test_a_failed_block_leaves_no_unused_elaboratable_warning(monkeypatch):
         gc.collect()
     assert len(calls) == 1  # stopped at the first block
     assert [str(w.message) for w in caught if issubclass(w.category, UnusedElaboratable)] == []
+
+
+def _yosys_once(args):
+    """In a worker process: synthesise one block; the fake Yosys notes each run in a file."""
+    text, top = args
+    return synth.synthesize_verilog(text, top).lut
+
+
+def test_parallel_processes_synthesise_a_shared_block_once(tmp_path, monkeypatch):
+    import multiprocessing
+    import time
+
+    monkeypatch.setenv("HYBRID_RRT_SYNTH_CACHE", str(tmp_path / "cache"))
+    runs = tmp_path / "runs.txt"
+
+    def fake_yosys(text, top, script, timeout):
+        with open(runs, "a") as f:
+            f.write(top + "\n")
+        time.sleep(0.5)  # long enough for the other process to find the block unmade
+        return synth.Resources(lut=len(text))
+
+    monkeypatch.setattr(synth, "_run_yosys", fake_yosys)
+    blocks = [("module a(); endmodule\n", "a")] * 3 + [("module bb(); endmodule\n", "bb")]
+    with multiprocessing.get_context("fork").Pool(4) as pool:  # forked: the fake comes along
+        luts = pool.map(_yosys_once, blocks)
+    assert luts == [22] * 3 + [23]
+    assert sorted(runs.read_text().split()) == ["a", "bb"]  # one Yosys run per distinct block
+    assert not list((tmp_path / "cache").glob("*.tmp"))  # every result moved into place whole

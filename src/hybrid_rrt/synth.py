@@ -40,6 +40,8 @@ import tempfile
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
+from .util import file_lock
+
 __all__ = [
     "no_progress",
     "Resources",
@@ -189,20 +191,27 @@ def synthesize_verilog(text, top, *, cache=True, timeout=3600, progress=None):
     :class:`subprocess.TimeoutExpired` raised. ``progress``: a context-manager factory taking
     a message (e.g. :func:`hybrid_rrt.cli.common.progress`), entered only when Yosys really
     runs (not for a cached result)."""
+    if not cache:
+        return _synthesize_now(text, top, timeout, progress)
     path = _cache_path(text, top)
-    if cache and path.exists():
-        data = json.loads(path.read_text())
-        cells = data.pop("cells", {})
-        data.pop("bram18_equivalent", None)
-        data.pop("fits_xc7z020", None)
-        return Resources(cells=cells, **data)
-    script = _script(top)
-    with (progress or no_progress)(f"synthesising {top} with Yosys (this takes minutes)"):
-        r = _run_yosys(text, top, script, timeout)
-    if cache:
-        path.parent.mkdir(parents=True, exist_ok=True)
-        path.write_text(json.dumps(r.as_dict(), indent=1))
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with file_lock(path.with_suffix(".lock")):  # parallel designs share blocks: one Yosys each
+        if path.exists():
+            data = json.loads(path.read_text())
+            cells = data.pop("cells", {})
+            data.pop("bram18_equivalent", None)
+            data.pop("fits_xc7z020", None)
+            return Resources(cells=cells, **data)
+        r = _synthesize_now(text, top, timeout, progress)
+        tmp = path.with_suffix(".tmp")
+        tmp.write_text(json.dumps(r.as_dict(), indent=1))
+        os.replace(tmp, path)  # a reader never sees half a result
     return r
+
+
+def _synthesize_now(text, top, timeout, progress):
+    with (progress or no_progress)(f"synthesising {top} with Yosys (this takes minutes)"):
+        return _run_yosys(text, top, _script(top), timeout)
 
 
 def no_progress(message):

@@ -1,10 +1,15 @@
-"""Small integer helpers shared by every layer (this module imports nothing from :mod:`hybrid_rrt`).
+"""Small helpers shared by every layer (this module imports nothing from :mod:`hybrid_rrt`).
 
 They sit at the bottom of the layer order with :mod:`hybrid_rrt.checks`, so a map, a model and
-a gateware unit can all size things the same way without importing each other.
+a gateware unit can all size things the same way without importing each other, and the two
+caches (Verilator builds, Yosys results) lock their entries the same way.
 """
 
-__all__ = ["bits_for", "pow2_ceil"]
+import contextlib
+import fcntl
+import os
+
+__all__ = ["bits_for", "pow2_ceil", "file_lock"]
 
 
 def pow2_ceil(n: int) -> int:
@@ -15,3 +20,12 @@ def pow2_ceil(n: int) -> int:
 def bits_for(n: int) -> int:
     """Unsigned bits needed for values 0 .. n - 1 (at least 1)."""
     return max(1, (int(n) - 1).bit_length())
+
+
+@contextlib.contextmanager
+def file_lock(path):
+    """Hold an exclusive ``flock`` on ``path`` (created if missing) while the block runs: how
+    parallel processes take turns at one cache entry (the second waits, then finds it made)."""
+    with open(os.fspath(path), "w") as f:
+        fcntl.flock(f, fcntl.LOCK_EX)
+        yield

@@ -51,7 +51,7 @@ def power_of(resources_total, clock_hz=100e6):
     return float(getattr(est, "total_w", est.total))
 
 
-def design_resources(runs, out_dir, *, timeout=3600, progress=None):
+def design_resources(runs, out_dir, *, timeout=3600, progress=None, jobs=1):
     """Synthesise every distinct design of ``runs`` with N > 1 (cached); returns and writes
     the list. The one-core T(1) designs are the speed-up's baseline: their power enters no
     efficiency and no fit, so they are not synthesised.
@@ -59,61 +59,74 @@ def design_resources(runs, out_dir, *, timeout=3600, progress=None):
     A design whose synthesis (of one block) takes over ``timeout`` seconds, or fails, is listed
     with an ``error`` and no resources or power, and the others go on. ``progress``: a
     context-manager factory taking a message (:func:`hybrid_rrt.cli.common.progress`), entered
-    once per design ("design 3/108: ...") and, inside it, once per block."""
-    import subprocess
-    from ..synth import no_progress
-    from .report import resources_system
-
+    once per design ("design 3/108: ...") and, inside it, once per block. ``jobs``: designs
+    synthesised at once, one process each (Yosys runs one block per process; a block two
+    designs share is synthesised once, the other waits for it); the list is in the same order
+    whatever ``jobs`` is."""
     todo = {}
     for r in runs:
         if "error" not in r and r["spec"]["n"] > 1:
             todo.setdefault(_design_key(r), r)
-    seen = {}
-    for i, (key, r) in enumerate(todo.items(), 1):
-        mp, kin, arch, n, m, comb, nodes, starts_seed = key
-        entry = _entry_of(r)
-        what = f"{mp} {kin} {arch} N = {n}" + (f" M = {m}" if arch == "hybrid" else "")
-        try:
-            with (progress or no_progress)(f"design {i}/{len(todo)}: {what}"):
-                res = resources_system(
-                    mp,
-                    kin,
-                    arch,
-                    n,
-                    m if arch == "hybrid" else None,
-                    nodes=nodes,
-                    starts_seed=starts_seed,
-                    comb_cores=comb if arch == "hybrid" else None,
-                    timeout=timeout,
-                    progress=progress,
-                )
-        except (subprocess.TimeoutExpired, RuntimeError) as exc:
-            why = (
-                f"Yosys did not finish within {timeout:g} s"
-                if isinstance(exc, subprocess.TimeoutExpired)
-                else str(exc).splitlines()[0]
-            )  # e.g. out of WebAssembly memory
-            seen[key] = {
-                **entry,
-                "error": why,
-                "resources": None,
-                "blocks": None,
-                "fits_xc7z020": None,
-                "power_w": None,
-            }
-            continue
-        total = res["total"]
-        seen[key] = {
-            **entry,
-            "resources": total,
-            "blocks": res["blocks"],
-            "fits_xc7z020": total["fits_xc7z020"],
-            "power_w": power_of(total),
-        }
-    out = list(seen.values())
+    calls = [
+        (key, _entry_of(r), f"design {i}/{len(todo)}", timeout, progress)
+        for i, (key, r) in enumerate(todo.items(), 1)
+    ]
+    if jobs > 1 and len(calls) > 1:
+        from concurrent.futures import ProcessPoolExecutor
+
+        with ProcessPoolExecutor(max_workers=jobs) as pool:
+            out = list(pool.map(_design_entry, *zip(*calls)))
+    else:
+        out = [_design_entry(*c) for c in calls]
     with open(os.path.join(out_dir, "designs.json"), "w") as f:
         json.dump(out, f, indent=1)
     return out
+
+
+def _design_entry(key, entry, label, timeout, progress):
+    """The ``designs.json`` entry of one design (in a worker process when ``jobs`` > 1)."""
+    import subprocess
+    from ..synth import no_progress
+    from .report import resources_system
+
+    mp, kin, arch, n, m, comb, nodes, starts_seed = key
+    what = f"{mp} {kin} {arch} N = {n}" + (f" M = {m}" if arch == "hybrid" else "")
+    try:
+        with (progress or no_progress)(f"{label}: {what}"):
+            res = resources_system(
+                mp,
+                kin,
+                arch,
+                n,
+                m if arch == "hybrid" else None,
+                nodes=nodes,
+                starts_seed=starts_seed,
+                comb_cores=comb if arch == "hybrid" else None,
+                timeout=timeout,
+                progress=progress,
+            )
+    except (subprocess.TimeoutExpired, RuntimeError) as exc:
+        why = (
+            f"Yosys did not finish within {timeout:g} s"
+            if isinstance(exc, subprocess.TimeoutExpired)
+            else str(exc).splitlines()[0]
+        )  # e.g. out of WebAssembly memory
+        return {
+            **entry,
+            "error": why,
+            "resources": None,
+            "blocks": None,
+            "fits_xc7z020": None,
+            "power_w": None,
+        }
+    total = res["total"]
+    return {
+        **entry,
+        "resources": total,
+        "blocks": res["blocks"],
+        "fits_xc7z020": total["fits_xc7z020"],
+        "power_w": power_of(total),
+    }
 
 
 def _entry_of(r):

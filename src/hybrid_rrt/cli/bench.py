@@ -437,7 +437,8 @@ def register(sub):
             "--jobs",
             type=POSITIVE,
             default=1,
-            help="runs in parallel, one process each (default: 1)",
+            help="runs in parallel, one process each, and with --resources designs "
+            "synthesised in parallel (default: 1)",
         )
         s.add_argument(
             "--batch",
@@ -909,7 +910,9 @@ def _report(args, runs, failed, missing, *, seconds):
     else:
         extra["sweep_seconds"] = round(seconds, 1)
     if args.resources:
-        designs = design_resources(runs, args.out, timeout=args.synth_timeout, progress=progress)
+        designs = design_resources(
+            runs, args.out, timeout=args.synth_timeout, progress=progress, jobs=args.jobs
+        )
     else:
         designs = recorded_designs(runs, args.out)
     if designs:

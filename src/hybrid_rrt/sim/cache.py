@@ -10,7 +10,6 @@ Verilator builds without waveforms compile the copies of a module (a system's co
 
 from __future__ import annotations
 
-import fcntl
 import functools
 import hashlib
 import json
@@ -21,6 +20,7 @@ from collections.abc import Iterable
 from dataclasses import dataclass
 from pathlib import Path
 
+from ..util import file_lock
 from .env import SimulatorMissing, _sim_env, _verilator_root, available, build_root, usage
 from .runner import SimulationFailed
 from . import share as _share
@@ -217,8 +217,7 @@ def build(
     directory.mkdir(parents=True, exist_ok=True)
     src = directory / f"{toplevel}.v"
     stamp = directory / "built.stamp"
-    with open(directory / ".lock", "w") as lock:
-        fcntl.flock(lock, fcntl.LOCK_EX)
+    with file_lock(directory / ".lock"):
         if not stamp.exists():
             text = compact_inits(verilog_text, directory)
             if share:
