@@ -377,6 +377,7 @@ def main():
         ("contexts_2", RingIterator(contexts=2)),
         ("contexts_4", RingIterator(contexts=4)),
         ("contexts_2_fixed_shift", RingIterator(contexts=2, fixed_shift=6)),
+        ("contexts_4_fixed_shift", RingIterator(contexts=4, fixed_shift=6)),
     ):
         r = synthesize(it, f"v3_rings_{name}")
         out[name] = {
