@@ -5,7 +5,8 @@ iterator, skip test and stop test for several trees on one shared datapath.
 
 checks it in Amaranth's simulator against :class:`hybrid_rrt.model.nearest.BoxTree` (the
 testbench plays the list walker: it takes each box the iterator emits, walks the model's list
-and hands back the best), then synthesises it with Yosys for 2 and 4 contexts (the JSON).
+and hands back the best), then synthesises it with Yosys for 2 and 4 contexts, each with a
+box shift per tree (an input) and with one shift fixed at elaboration (the JSON; about 30 s).
 
 ``RingIterator(contexts, grid_bits, coord_bits, shift_bits)``: each context searches one tree
 on a ``2**grid_bits`` square box grid with its own origin and box shift. Context ``c`` owns
