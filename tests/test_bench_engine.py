@@ -144,7 +144,8 @@ def test_design_resources_lists_a_timed_out_design(tmp_path, monkeypatch):
 
     def fake(mp, kin, arch, n, m, **kw):
         assert kw["timeout"] == 5
-        assert kw["progress"] is progress  # the blocks report inside their design
+        with kw["progress"]("block 1/1: the core"):  # a block reports inside its design
+            pass
         if arch == "combinatorial":
             raise subprocess.TimeoutExpired("yosys", kw["timeout"])
         assert n > 1  # T(1) designs are not synthesised
@@ -169,8 +170,11 @@ def test_design_resources_lists_a_timed_out_design(tmp_path, monkeypatch):
     assert len(out) == 3  # one per design with N > 1: not the two seeds, not T(1)
     assert messages == [
         "design 1/3: map1 differential combinatorial N = 4",
+        "design 1/3, block 1/1: the core",
         "design 2/3: map1 differential hierarchical N = 4",
+        "design 2/3, block 1/1: the core",
         "design 3/3: map1 differential hierarchical N = 4",  # the other starts seed
+        "design 3/3, block 1/1: the core",
     ]
     comb, hier, bad = out
     assert comb["arch"] == "combinatorial" and comb["error"] == "Yosys did not finish within 5 s"

@@ -91,8 +91,13 @@ def _design_entry(key, entry, label, timeout, progress):
 
     mp, kin, arch, n, m, comb, nodes, starts_seed = key
     what = f"{mp} {kin} {arch} N = {n}" + (f" M = {m}" if arch == "hybrid" else "")
+    step = progress or no_progress
+
+    def blocks(message):  # parallel designs interleave their lines: each names its design
+        return step(f"{label}, {message}")
+
     try:
-        with (progress or no_progress)(f"{label}: {what}"):
+        with step(f"{label}: {what}"):
             res = resources_system(
                 mp,
                 kin,
@@ -103,7 +108,7 @@ def _design_entry(key, entry, label, timeout, progress):
                 starts_seed=starts_seed,
                 comb_cores=comb if arch == "hybrid" else None,
                 timeout=timeout,
-                progress=progress,
+                progress=blocks,
             )
     except (subprocess.TimeoutExpired, RuntimeError) as exc:
         why = (
