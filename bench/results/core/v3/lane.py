@@ -29,9 +29,8 @@ from amaranth import Cat, Const, Module, Signal, signed
 from amaranth.lib import wiring
 from amaranth.lib.memory import Memory
 from amaranth.lib.wiring import In, Out
-from amaranth.sim import Simulator
 
-from hybrid_rrt.synth import synthesize
+from prototype import figures, simulate  # beside this script
 
 
 class ListLane(wiring.Component):
@@ -182,12 +181,7 @@ def check(trials=20, seed=1):
             stats.append((reads, cycles))
 
     stats = []
-    sim = Simulator(lane)
-    sim.add_clock(1e-8)
-    sim.add_testbench(bench)
-    sim.run()
-    if failures:
-        raise AssertionError(f"{len(failures)} differences, first {failures[0]}")
+    simulate(lane, bench, failures)
     return stats
 
 
@@ -201,11 +195,7 @@ def main():
     )
     out = {"reads": reads, "cycles": cycles}
     for contexts in (2, 4):
-        r = synthesize(ListLane(contexts=contexts), f"v3_lane{contexts}")
-        out[f"contexts_{contexts}"] = {
-            k: getattr(r, k)
-            for k in ("lut", "ff", "carry4", "dsp", "bram18", "bram36", "lutram", "logic_levels")
-        }
+        out[f"contexts_{contexts}"] = figures(ListLane(contexts=contexts), f"v3_lane{contexts}")
     print(json.dumps(out, indent=1))
 
 

@@ -33,10 +33,9 @@ from amaranth import Cat, Const, Module, Mux, Signal, signed, unsigned
 from amaranth.lib import data, stream, wiring
 from amaranth.lib.fifo import SyncFIFO
 from amaranth.lib.wiring import In, Out
-from amaranth.sim import Simulator
 
 from hybrid_rrt.model.nearest import BoxGrid, BoxTree
-from hybrid_rrt.synth import synthesize
+from prototype import figures, simulate  # beside this script
 
 _IDLE, _RING, _DRAIN, _DECIDE = range(4)
 _QUEUE = 4
@@ -358,12 +357,7 @@ def check(trials=42, seed=1):
                     failures.append((t, c, got, want))
                 stats.append((cost.box_reads, cycles))
 
-    sim = Simulator(it)
-    sim.add_clock(1e-8)
-    sim.add_testbench(bench)
-    sim.run()
-    if failures:
-        raise AssertionError(f"{len(failures)} differences, first {failures[0]}")
+    simulate(it, bench, failures)
     return stats
 
 
@@ -380,11 +374,7 @@ def main():
         ("contexts_2_fixed_shift", RingIterator(contexts=2, fixed_shift=6)),
         ("contexts_4_fixed_shift", RingIterator(contexts=4, fixed_shift=6)),
     ):
-        r = synthesize(it, f"v3_rings_{name}")
-        out[name] = {
-            k: getattr(r, k)
-            for k in ("lut", "ff", "carry4", "dsp", "bram18", "bram36", "lutram", "logic_levels")
-        }
+        out[name] = figures(it, f"v3_rings_{name}")
     print(json.dumps(out, indent=1))
 
 
