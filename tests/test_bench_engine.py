@@ -1,6 +1,7 @@
 """The benchmark engine without simulators: resuming sweeps, speed-ups, synthesis time-outs."""
 
 import contextlib
+import dataclasses
 import json
 import subprocess
 from concurrent.futures import ThreadPoolExecutor
@@ -563,10 +564,13 @@ def test_a_runs_key_names_its_optimisation_only_when_it_is_not_the_default():
     o3 = RunSpec("map1", "differential", "core", 1, None, 1, 10000, opt="fastest-run")
     assert o3.key == spec.key + "|fastest-run"
     assert o3.design != spec.design  # another build
-    # the committed runs were recorded before RunSpec had an opt: their keys still match
+    # runs recorded before RunSpec had an opt (the 4d3b733 table's) load with the default and
+    # keep their keys; the committed table's runs record it and their keys match too
+    legacy = {k: v for k, v in dataclasses.asdict(spec).items() if k != "opt"}
+    assert RunSpec(**legacy).key == spec.key and RunSpec(**legacy).opt == "fast-run"
     with open("bench/results/paper-table/runs.jsonl") as f:
-        rec = json.loads(f.readline())
-    assert "opt" not in rec["spec"] and RunSpec(**rec["spec"]).key == rec["key"]
+        recs = [json.loads(line) for line in f]
+    assert all(RunSpec(**rec["spec"]).key == rec["key"] for rec in recs)
 
 
 def test_check_specs_refuses_an_unknown_optimisation():
