@@ -4,9 +4,10 @@
 
 OMPL_DIR holds the ``ompl-MAP-ROBOT-SPACE.json`` files of ``bench/run_ompl.sh``; each RUNS_DIR a
 sweep's ``summary.json`` (its table's rows, every architecture over the same seeds; default:
-``bench/results/paper-table`` and ``paper-table-n64``). Ours per map and robot: the mean cycle
-count over the seeds (every roadmap checked against the model) of T(1) and of the fastest
-measured architecture at each N, at 100 MHz (:func:`hybrid_rrt.bench.ompl_baseline.compare`).
+``bench/results/paper-table``, which has every N since 2026-12-24). Ours per map and robot:
+the mean cycle count over the seeds (every roadmap checked against the model) of T(1) and of
+the fastest measured architecture at each N, at 100 MHz
+(:func:`hybrid_rrt.bench.ompl_baseline.compare`).
 """
 
 import glob
@@ -56,10 +57,7 @@ def ours(run_dirs):
 
 def main(argv):
     ompl_dir = argv[0] if argv else HERE
-    run_dirs = argv[1:] or [
-        os.path.join(HERE, "..", "paper-table"),
-        os.path.join(HERE, "..", "paper-table-n64"),
-    ]
+    run_dirs = argv[1:] or [os.path.join(HERE, "..", "paper-table")]
     om, us = ompl_results(ompl_dir), ours(run_dirs)
     print("# OMPL's RRT against ours: wall time to a 10,000-node roadmap\n")
     print(
