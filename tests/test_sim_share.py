@@ -122,11 +122,25 @@ def test_hier_block_marks_modules_of_several_instances(original):
 
     # u0 stands for four instances; the leaf for two (in the shared unit and in u4)
     text = share_modules(original, min_chars=0)
-    assert blocks(text) == ["top_u0_shared"]  # a plain name: Verilator's hierarchical flow
-    assert len(re.findall(r"^  top_u0_shared u\d ", text, re.M)) == 4
+    assert blocks(text) == ["u0_shared"]  # a plain name: Verilator's hierarchical flow
+    assert len(re.findall(r"^  u0_shared u\d ", text, re.M)) == 4
     both = share_modules(original, min_chars=0, min_instances=2)
-    assert blocks(both) == ["top_u0_shared", "top_u0_leaf_shared"]
+    assert blocks(both) == ["u0_shared", "u0_leaf_shared"]
     assert blocks(share_modules(original)) == []  # the units are smaller than min_chars
+
+
+def test_a_blocks_text_does_not_name_the_top(original):
+    """The same unit in a system of another name (rrt_hierarchical, rrt_combinatorial) is the
+    same block, word for word, so the C++ Verilator writes for it is too and ccache compiles it
+    once for all of a cell's architectures."""
+
+    def block(text):
+        at = text.index("module u0_shared (")
+        return text[at : text.index("endmodule", at)]
+
+    other = emit_verilog(Top(), "other")
+    assert "\\other.u0" in other and "\\top.u0" not in other
+    assert block(share_modules(other, min_chars=0)) == block(share_modules(original, min_chars=0))
 
 
 @pytest.mark.sim
@@ -139,7 +153,7 @@ def test_verilator_builds_hier_blocks(original):
     sim.require("verilator")
     b = build(share_modules(original, min_chars=0), "top", sim="verilator", share=False)
     assert HIER_BLOCK in b.sources[0].read_text()
-    assert (b.directory / "sim_build" / "Vtop_u0_shared").is_dir()
+    assert (b.directory / "sim_build" / "Vu0_shared").is_dir()
 
 
 def _yosys(script, cwd):
@@ -234,8 +248,9 @@ def test_system_build_shares_the_cores():
     # cores whose grids have another box size differ in structure (bit selects), not only in
     # constants: this plan's four cores make two modules of two instances, too few to be
     # hierarchical blocks (each block is its own Verilator run and compile)
-    assert cores == ["\\rrt_hybrid.core0", "\\rrt_hybrid.core2"], cores
-    assert len(re.findall(r"^  \\rrt_hybrid\.core[02]  core\d ", text, re.M)) == 4
+    # (and without the top's name: sim.share._mark_hier_blocks)
+    assert cores == ["\\core0", "\\core2"], cores
+    assert len(re.findall(r"^  \\core[02]  core\d ", text, re.M)) == 4
     assert HIER_BLOCK not in text
     ib, _ = system_build(plan, "hybrid", sim="icarus", m=1, opt="fast-build")
     assert len(re.findall(r"^module \S*core\d+ \(", ib.sources[0].read_text(), re.M)) == 4

@@ -26,7 +26,8 @@ the copies are one module instantiated N times, which Verilator compiles once:
 * **Hierarchical blocks.** A shared module of at least ``min_instances`` instances and
   ``min_chars`` characters gets Verilator's ``hier_block`` metacomment and a plain name;
   ``--hierarchical`` then verilates and compiles it once (without it Verilator inlines each
-  instance's logic again).
+  instance's logic again). Module names then lose their top's name, so that the same block in
+  systems of other names is the same text (and its compile a ccache hit).
 
 Copies are decided children first (by height), so a child's lifted constant is a literal in
 its parent's connection and is lifted again, up to the first module with one instance; top
@@ -210,30 +211,44 @@ def share_modules(
 def _mark_hier_blocks(texts, min_instances, min_chars):
     """Modules with at least ``min_instances`` instances and ``min_chars`` characters become
     Verilator hierarchical blocks, under a plain name (Verilator's hierarchical flow does not
-    find a block by an escaped name such as ``\\rrt_hybrid.core0``: it inlines it again)."""
+    find a block by an escaped name such as ``\\rrt_hybrid.core0``: it inlines it again).
+
+    No module name keeps its top's name: ``\\rrt_hybrid.core0`` becomes the block
+    ``core0_shared`` and ``\\rrt_hybrid.core0.search`` becomes ``\\core0.search``. So a block
+    (its own Verilator run and compile) is the same text, and its C++ the same files, in every
+    system that has the same core: the hierarchical, combinatorial and hybrid systems of a
+    cell compile their cores once between them through ccache."""
     cells: dict[str, int] = {}
     for text in texts:
         for mt in _INSTANCE.finditer(text):
             cells[_key(mt.group(1))] = cells.get(_key(mt.group(1)), 0) + 1
     taken = {_name_of(text) for text in texts}
-    renames = {}
+    renames, blocks = {}, set()
     for text in texts:
         name = _name_of(text)
+        tail = name.lstrip("\\").split(".", 1)[-1]
         if cells.get(name, 0) >= min_instances and len(text) >= min_chars:
-            plain = re.sub(r"\W", "_", name.lstrip("\\")) + "_shared"
+            plain = re.sub(r"\W", "_", tail) + "_shared"
             while plain in taken:
                 plain += "_"
-            taken.add(plain)
-            renames[name] = plain
+            blocks.add(name)
+        elif name.startswith("\\") and "." in name and f"\\{tail}" not in taken:
+            plain = f"\\{tail} "  # still escaped: a space ends the name
+        else:
+            continue
+        taken.add(plain.strip())
+        renames[name] = plain
     out = []
     for text in texts:
         name = _name_of(text)
         if name in renames:
-            at = text.index(");\n", re.search(r"^module ", text, re.M).start()) + 3
-            text = f"{text[:at]}  {HIER_BLOCK}\n{text[at:]}"
+            if name in blocks:
+                at = text.index(");\n", re.search(r"^module ", text, re.M).start()) + 3
+                text = f"{text[:at]}  {HIER_BLOCK}\n{text[at:]}"
+            header = f"module {renames[name].strip()} ("
             text = re.sub(
                 rf"^module {re.escape(name)} ?\(",
-                f"module {renames[name]} (",
+                header.replace("\\", "\\\\"),  # an escaped name's backslash is no group
                 text,
                 count=1,
                 flags=re.M,
