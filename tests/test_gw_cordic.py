@@ -7,7 +7,7 @@ Random vectors and rotations come from fixed, printed seeds; the ``slow`` sweep 
 import pytest
 
 from hybrid_rrt.fixed import HALF_PI, PI
-from hybrid_rrt.gateware.cordic import ROTATE, VECTOR, CordicUnit
+from hybrid_rrt.gateware.cordic import ROTATE, VECTOR, CordicUnit, add_carry
 from hybrid_rrt.model.cordic import Cordic
 from hybrid_rrt.sim import scale, stimulus_rng
 from hybrid_rrt.sim.amsim import simulate, wait_for
@@ -92,3 +92,55 @@ def test_cordic_unit_parameters():
     ):
         CordicUnit(Cordic(15), unroll=2)
     assert CordicUnit(Cordic(), unroll=2).latency == 7
+
+
+def test_add_carry_is_the_wrapped_sum():
+    """``add_carry(a, b, c)`` is ``a + b + c`` wrapped into ``len(a)`` signed bits: named edge
+    cases (both signs' extremes, each carry, the wrap) and random operands."""
+    from amaranth import Elaboratable, Module, Signal, signed
+
+    w = 9
+    lo, hi = -(2 ** (w - 1)), 2 ** (w - 1) - 1
+
+    class Adder(Elaboratable):
+        def __init__(self):
+            self.a, self.b = Signal(signed(w)), Signal(signed(w))
+            self.c, self.s = Signal(), Signal(signed(w))
+
+        def elaborate(self, platform):
+            m = Module()
+            m.d.comb += self.s.eq(add_carry(self.a, self.b, self.c))
+            return m
+
+    def wrap(v):
+        return (v - lo) % 2**w + lo
+
+    named = [(a, b, c) for a in (lo, -1, 0, 1, hi) for b in (lo, -1, 0, 1, hi) for c in (0, 1)]
+    rng = stimulus_rng(7, "add_carry")
+    cases = named + [
+        (rng.randint(lo, hi), rng.randint(lo, hi), rng.randint(0, 1)) for _ in range(300)
+    ]
+    dut = Adder()
+
+    async def tb(ctx):
+        for a, b, c in cases:
+            ctx.set(dut.a, a)
+            ctx.set(dut.b, b)
+            ctx.set(dut.c, c)
+            await ctx.delay(1e-9)
+            assert ctx.get(dut.s) == wrap(a + b + c), (a, b, c)
+
+    simulate(dut, tb)
+
+
+def test_add_carry_widths():
+    from amaranth import Const, Signal, signed
+
+    with pytest.raises(
+        ValueError, match=r"^Operands must be 8 bits and a 1-bit carry, not 7 and 1$"
+    ):
+        add_carry(Signal(signed(8)), Signal(signed(7)), Const(1, 1))
+    with pytest.raises(
+        ValueError, match=r"^Operands must be 8 bits and a 1-bit carry, not 8 and 2$"
+    ):
+        add_carry(Signal(signed(8)), Signal(signed(8)), Signal(2))

@@ -21,7 +21,7 @@ from __future__ import annotations
 
 from amaranth.hdl import Value, ValueLike
 
-from amaranth import Array, Const, Module, Mux, Signal, signed
+from amaranth import Array, Cat, Const, Module, Mux, Signal, signed
 from amaranth.lib import wiring
 from amaranth.lib.wiring import In, Out
 
@@ -55,13 +55,28 @@ def micro_rotation(
     ``sigma = +1`` when (vector and y >= 0) or (rotate and z < 0), then
     ``x' = x + sigma (y >> i)``, ``y' = y - sigma (x >> i)``, ``z' = z + sigma atan[i]`` with
     the shifted values and ``atan[i]`` given (a barrel shifter's output or fixed wiring). One
-    adder-subtractor each: a - b = a + ~b + 1 (the XOR folds into the carry LUTs)."""
+    adder-subtractor each: a - b = a + ~b + 1, the 1 a carry-in (:func:`add_carry`)."""
     sigma = Mux(mode == VECTOR, y >= 0, z < 0)
     return (
-        x + Mux(sigma, y_shifted, ~y_shifted) + ~sigma,
-        y + Mux(sigma, ~x_shifted, x_shifted) + sigma,
-        z + Mux(sigma, atan, ~atan) + ~sigma,
+        add_carry(x, Mux(sigma, y_shifted, ~y_shifted), ~sigma),
+        add_carry(y, Mux(sigma, ~x_shifted, x_shifted), sigma),
+        add_carry(z, Mux(sigma, atan, ~atan), ~sigma),
     )
+
+
+def add_carry(a: Value, b: ValueLike, carry: ValueLike) -> Value:
+    """``a + b + carry`` modulo ``2**len(a)``, signed, for ``b`` as wide as ``a`` and a
+    one-bit ``carry``: one adder with ``carry`` as its carry-in, since ``(2a + 1) + (2b +
+    carry)`` has ``a + b + carry`` above its bit 0. Written as ``a + b + carry``, Yosys makes a
+    three-operand ``$macc`` with LUT levels in front of the carry chain: the shared CORDIC
+    measured 1,814 LUT that way and 1,573 this way (8 ports, README, "Core v2")."""
+    a, b, carry = Value.cast(a), Value.cast(b), Value.cast(carry)
+    if len(b) != len(a) or len(carry) != 1:
+        raise ValueError(
+            f"Operands must be {len(a)} bits and a 1-bit carry, not {len(b)} and {len(carry)}"
+        )
+    total = Cat(Const(1, 1), a) + Cat(carry, b)
+    return total[1 : len(a) + 1].as_signed()
 
 
 #: Micro-rotations per clock of every design unless chosen otherwise. 2: at 1 a 2-D extension
