@@ -491,22 +491,42 @@ class BoxTreeUnit(wiring.Component):
         bo_lo = [Signal(ew, name=f"bo_lo{a}") for a in range(ndim)]
         bo_addr = Signal(range(n_boxes) if n_boxes > 1 else 1)
         shifted = []
+        bo_left, bo_right = [], []
         for a in range(ndim):
-            q = Signal(signed(pw), name=f"bo_q{a}")
+            # q = rel >> (shift + level) needs only rel's bits above shift; q > dim_max is
+            # tested (for q >= 0) as "a bit above the box bits, or the box bits > dim_max"
+            # (no compare as wide as q).
+            q = Signal(signed(max(1, pw - grid.shift)), name=f"bo_q{a}")
             m.d.comb += [
                 bo_rel[a].eq(bo_in[a][:pw].as_signed() - grid.origin[a]),
-                q.eq((bo_rel[a] >> grid.shift) >> level),
+                q.eq(bo_rel[a][grid.shift :].as_signed() >> level),
+            ]
+            left_of = Signal(name=f"bo_left{a}")
+            right_of = Signal(name=f"bo_right{a}")
+            m.d.comb += [
+                left_of.eq(q < 0),
+                right_of.eq(~left_of & ((q[bw[a] : -1] != 0) | (q[: bw[a]] > dim_max[a]))),
             ]
             m.d.comb += [
-                bo_box[a].eq(Mux(q < 0, 0, Mux(q > dim_max[a], dim_max[a], q))),
-                bo_lo[a].eq(Mux(q < 0, 0, Mux(q > dim_max[a], max_lo[a], bo_rel[a] & lo_mask))),
+                bo_box[a].eq(Mux(left_of, 0, Mux(right_of, dim_max[a], q))),
+                bo_lo[a].eq(Mux(left_of, 0, Mux(right_of, max_lo[a], bo_rel[a] & lo_mask))),
             ]
+            bo_left.append(left_of)
+            bo_right.append(right_of)
             shifted.append(bo_box[a] << s.addr_shift[a])
         addr_sum = shifted[0]
         for sh in shifted[1:]:
             addr_sum = addr_sum | sh
         m.d.comb += bo_addr.eq(addr_sum)
-        s.add(bo_in=bo_in, bo_rel=bo_rel, bo_box=bo_box, bo_lo=bo_lo, bo_addr=bo_addr)
+        s.add(
+            bo_in=bo_in,
+            bo_rel=bo_rel,
+            bo_box=bo_box,
+            bo_lo=bo_lo,
+            bo_addr=bo_addr,
+            bo_left=bo_left,
+            bo_right=bo_right,
+        )
 
     @staticmethod
     def _level_for(s, n):
@@ -1048,7 +1068,7 @@ class BoxTreeUnit(wiring.Component):
         the nearest bounded side of ring r) and whether any side is bounded; the registers the
         bound's square (on the bound pipeline's DSP) lands in."""
         ndim, pw, ew, grid, level, B = s.ndim, s.pw, s.ew, s.grid, s.level, s.B
-        bo_rel, dim_max, max_lo, lo_mask = s.bo_rel, s.dim_max, s.max_lo, s.lo_mask
+        bo_rel, max_lo, lo_mask = s.bo_rel, s.max_lo, s.lo_mask
         bnd = Signal(pw + 1)
         any_bounded = Signal()
         cand = []
@@ -1065,9 +1085,7 @@ class BoxTreeUnit(wiring.Component):
         u_small_q = [Signal(name=f"u_small{a}") for a in range(ndim)]
         u_next, hi_u_next, u_small_next = [], [], []
         for a in range(ndim):
-            q = Signal(signed(pw), name=f"bo_qu{a}")
-            m.d.comb += q.eq((bo_rel[a] >> grid.shift) >> level)
-            left_of, right_of = q < 0, q > dim_max[a]
+            left_of, right_of = s.bo_left[a], s.bo_right[a]
             off = Signal(signed(pw + 1), name=f"bo_off{a}")
             m.d.comb += off.eq(bo_rel[a] & ~lo_mask)
             b_max = Signal(ew + 1, name=f"b_max_lo{a}")  # B + max_lo: from the level only
