@@ -112,6 +112,42 @@ def test_boxtree_exact_ties_on_a_lattice(kin_name, dims):
     simulate(dut, tb)
 
 
+@pytest.mark.parametrize("kin_name,dims", [("differential", (32, 32)), ("quadcopter", (8, 8, 8))])
+def test_boxtree_samples_inside_at_the_exact_width(kin_name, dims):
+    """``samples_inside``: samples and nodes over the whole of [0, 2**coord_bits), corners
+    first (the largest distances, at the top of the exact d2 width, and ring bounds whose
+    squares saturate), then random ones; results and every read count equal the model's."""
+    rng = stimulus_rng(31, kin_name)
+    kin = make_kinematics(kin_name)
+    ndim = len(dims)
+    extent = dims[0] * 256
+    cb = (extent - 1).bit_length()
+    grid = BoxGrid((0,) * ndim, 8, dims)
+    model = BoxTree(grid, 128)
+    dut = BoxTreeUnit(kin, boxes=grid, capacity=128, coord_bits=cb, samples_inside=True)
+    top = (1 << cb) - 1
+    assert len(dut.r.d2) == (ndim * top**2).bit_length()
+    corners = [tuple(top * ((k >> a) & 1) for a in range(ndim)) for k in range(1 << ndim)]
+
+    async def tb(ctx):
+        await wait_for(ctx, dut.ready, timeout=grid.count + 10)
+        cost = [0, 0, 0, 0]
+        for k in range(60):
+            pos = corners[-1 - k] if k < len(corners) else None
+            pos = pos or tuple(rng.randrange(0, top + 1) for _ in range(ndim))
+            state = pos + (0,) * len(kin.angle_fields)
+            model.insert(pos)
+            await _op(ctx, dut, "ins", state=dict(zip(kin.fields, state)))
+            samples = corners if k < 2 else []
+            samples = samples + [tuple(rng.randrange(0, top + 1) for _ in range(ndim))]
+            for s in samples:
+                found = model.nearest(s)
+                await _op(ctx, dut, "q", sample=list(s))
+                _check_query(ctx, dut, model, found, cost, (k, s))
+
+    simulate(dut, tb)
+
+
 def test_consider_adds_a_node_to_the_last_result():
     """Query over n nodes, insert node n, consider it: the result of a query over n + 1."""
     rng = stimulus_rng(21)

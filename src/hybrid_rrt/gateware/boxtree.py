@@ -253,6 +253,13 @@ class BoxTreeUnit(wiring.Component):
     instrument : bool
         Count boxes considered, box reads, node reads, rings and rebuilt nodes (the counter
         outputs read 0 without it). The tests compare them with the model.
+    samples_inside : bool
+        Every query's sample lies in ``[0, 2**coord_bits)`` too (the core's sampler), so a
+        node's squared distance is below ``ndim * 2**(2 * coord_bits)``: the distances, the
+        best and ``r.d2`` are carried at that exact width and the squared bounds saturated
+        just above it (every compare and result as at the full width). Without it a sample may
+        lie up to ``2**coord_bits`` outside the nodes' range on either side (the results stay
+        exact) and ``r.d2`` is ``2 * coord_bits + 4`` bits wide.
 
     Members
     -------
@@ -283,6 +290,7 @@ class BoxTreeUnit(wiring.Component):
         capacity: int,
         coord_bits: int,
         instrument: bool = True,
+        samples_inside: bool = False,
     ) -> None:
         if not isinstance(boxes, BoxGrid) or boxes.ndim != kinematics.dims:
             raise ValueError(f"Boxes must be a {kinematics.dims}-D BoxGrid, not {boxes!r}")
@@ -293,12 +301,16 @@ class BoxTreeUnit(wiring.Component):
         self._capacity = capacity
         self._coord_bits = coord_bits
         self._instrument = bool(instrument)
+        self._inside = bool(samples_inside)
         self._dims = kinematics.dims
         self._idx_bits = bits_for(capacity)
         self._levels = boxes.max_level + 1
         self._tag_bits = bits_for(self._levels)
         ndim = self._dims
-        d2_bits = 2 * (coord_bits + 1) + 2
+        if self._inside:  # exact: below ndim * (2**cb - 1)**2
+            d2_bits = (ndim * ((1 << coord_bits) - 1) ** 2).bit_length()
+        else:
+            d2_bits = 2 * (coord_bits + 1) + 2
         super().__init__(
             {
                 "clear": In(1),
@@ -392,7 +404,21 @@ class BoxTreeUnit(wiring.Component):
             # map, and a power-of-two box grid over a region of it.
             pw=cb_bits + 3,
             ew=cb_bits + 2,
+            sq_bits=self._sq_bits(ndim, cb_bits),
         )
+
+    def _sq_bits(self, ndim, cb_bits):
+        """Width of a gap or ring bound at the squaring DSP (larger ones saturate): without
+        ``samples_inside`` every gap and bound below 2**(cb+2); with it the least ``k`` whose
+        saturated square ``(2**k - 1)**2`` still exceeds every node distance, so a bound that
+        saturates compares as its exact square does (above every best)."""
+        if not self._inside:
+            return cb_bits + 2
+        d2_max = ndim * ((1 << cb_bits) - 1) ** 2
+        k = 1
+        while ((1 << k) - 1) ** 2 <= d2_max:
+            k += 1
+        return k
 
     def _memories(self, m, s):
         """``node_mem``, ``next_mem`` and ``head_mem`` and their ports."""
@@ -719,7 +745,7 @@ class BoxTreeUnit(wiring.Component):
         ndim, pw, ew, B, r = s.ndim, s.pw, s.ew, s.B, s.r
         rel, it_box, it_lo, dim_max = s.rel, s.it_box, s.it_lo, s.dim_max
         addr_shift, bo_addr = s.addr_shift, s.bo_addr
-        sq_bits = ew  # gaps and bounds are below 2**(cb+2)
+        sq_bits = s.sq_bits
         a_valid = Signal()
         a_gap = Signal(ew)
         a_addr = Signal.like(bo_addr)
@@ -924,16 +950,21 @@ class BoxTreeUnit(wiring.Component):
         m.d.comb += d_word.eq(s.node_rd.data)
         e1_valid, e2_valid, e3_valid = Signal(), Signal(), Signal()
         e1_idx, e2_idx, e3_idx = Signal(idx_bits), Signal(idx_bits), Signal(idx_bits)
-        diffs = [Signal(signed(cb_bits + 2), name=f"diff{a}") for a in range(ndim)]
-        squares = [Signal(2 * (cb_bits + 2), name=f"sq{a}") for a in range(ndim)]
+        # Samples inside [0, 2**cb): differences within +-(2**cb - 1), squares below 2**(2cb).
+        db = cb_bits + 1 if self._inside else cb_bits + 2
+        diffs = [Signal(signed(db), name=f"diff{a}") for a in range(ndim)]
+        squares = [
+            Signal(2 * (db - 1) if self._inside else 2 * db, name=f"sq{a}") for a in range(ndim)
+        ]
         d2 = Signal(len(self.r.d2))
         m.d.sync += [
             e1_valid.eq(s.d1_valid | c_data),
             e1_idx.eq(Mux(c_data, self.c.index, s.walk_idx)),
         ]
         for a, f in enumerate(s.pos_fields):
+            smp_a = sample[a].as_unsigned()[:cb_bits] if self._inside else sample[a]
             m.d.sync += diffs[a].eq(
-                sample[a] - Mux(c_data, getattr(self.c.state, f), getattr(d_word, f))
+                smp_a - Mux(c_data, getattr(self.c.state, f), getattr(d_word, f))
             )
         m.d.sync += [e2_valid.eq(e1_valid), e2_idx.eq(e1_idx)]
         for a in range(ndim):

@@ -204,6 +204,7 @@ class RrtCore(wiring.Component):
             capacity=capacity,
             coord_bits=self._coord_bits,
             instrument=instrument,
+            samples_inside=True,  # the sampler's samples lie in [0, 2**coord_bits)
         )
         self._ext = Extender(
             kinematics, input_bits=self._coord_bits + 1, unroll=unroll, cordic=cordic, step=step
