@@ -307,8 +307,10 @@ class BoxTreeUnit(wiring.Component):
         self._levels = boxes.max_level + 1
         self._tag_bits = bits_for(self._levels)
         ndim = self._dims
-        if self._inside:  # exact: below ndim * (2**cb - 1)**2
-            d2_bits = (ndim * ((1 << coord_bits) - 1) ** 2).bit_length()
+        # the largest squared distance between two points of [0, 2**cb) per axis
+        self._d2_max = ndim * ((1 << coord_bits) - 1) ** 2
+        if self._inside:  # exact
+            d2_bits = self._d2_max.bit_length()
         else:
             d2_bits = 2 * (coord_bits + 1) + 2
         super().__init__(
@@ -404,19 +406,18 @@ class BoxTreeUnit(wiring.Component):
             # map, and a power-of-two box grid over a region of it.
             pw=cb_bits + 3,
             ew=cb_bits + 2,
-            sq_bits=self._sq_bits(ndim, cb_bits),
+            sq_bits=self._sq_bits(cb_bits),
         )
 
-    def _sq_bits(self, ndim, cb_bits):
+    def _sq_bits(self, cb_bits):
         """Width of a gap or ring bound at the squaring DSP (larger ones saturate): without
         ``samples_inside`` every gap and bound below 2**(cb+2); with it the least ``k`` whose
         saturated square ``(2**k - 1)**2`` still exceeds every node distance, so a bound that
         saturates compares as its exact square does (above every best)."""
         if not self._inside:
             return cb_bits + 2
-        d2_max = ndim * ((1 << cb_bits) - 1) ** 2
         k = 1
-        while ((1 << k) - 1) ** 2 <= d2_max:
+        while ((1 << k) - 1) ** 2 <= self._d2_max:
             k += 1
         return k
 
