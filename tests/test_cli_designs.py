@@ -115,8 +115,9 @@ def test_resources_json_of_the_n64_core(capsys):
         ["resources", "--arch", "core", "--kinematics", "differential", "--n", "64", "--json"],
     )
     assert {"lut", "ff", "dsp", "bram18", "bram36", "fits_xc7z020"} <= set(out)
-    # 2-D: two distance squares and the gap square; the collision checker has no DSP48E1
-    assert out["dsp"] == 3 and out["lut"] > 500 and out["fits_xc7z020"] is True
+    # the N = 64 tree scans (gateware.scantree.default_search): 2-D, two distance squares;
+    # the collision checker has no DSP48E1
+    assert out["dsp"] == 2 and out["lut"] > 500 and out["fits_xc7z020"] is True
     assert out["logic_levels"] > out["path_luts"] > 0
 
 

@@ -684,6 +684,7 @@ def test_simulate_json_stays_clean_with_progress(monkeypatch, capsys):
     class System:
         record_widths = {"index_bits": 8, "core_bits": 2, "coord_bits": 15}
         comb_cores = (0,)
+        search = "scan"
 
     monkeypatch.setattr(
         s, "system_build", lambda plan, arch, **kw: (SimpleNamespace(directory=None), System())

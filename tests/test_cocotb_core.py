@@ -18,11 +18,12 @@ SCENARIOS = {
 }
 
 
-def _run(simulator, name, core=1, **args):
+def _run(simulator, name, core=1, search=None, **args):
     sim.require(simulator)
     sc = SCENARIOS[name]
     cfg = sc.plan().configs[core]
-    b, dut = core_build(cfg, sim=simulator, core_bits=2)
+    b, dut = core_build(cfg, sim=simulator, core_bits=2, search=search)
+    assert dut.search == (search or "scan")  # 64-node trees: a scan unless told
     res = sim.run(
         b,
         "hybrid_rrt.sim.tb_core",
@@ -42,6 +43,16 @@ def test_core_records_with_backpressure(simulator, name):
 
 @pytest.mark.sim
 @pytest.mark.parametrize("simulator", sim.SIMULATORS)
+@pytest.mark.parametrize("name", ["differential", "quadcopter"])
+def test_core_box_search_records_with_backpressure(simulator, name):
+    """The box search on the same small trees (which the default scans): the same records."""
+    res = _run(simulator, name, search="box", mode="records", nodes=40, ready_prob=0.35, seed=11)
+    assert res.output["nodes"] == 40
+    assert res.output["transfers"] == 40 and res.output["stalls"] > 0
+
+
+@pytest.mark.sim
+@pytest.mark.parametrize("simulator", sim.SIMULATORS)
 def test_core_other_seed_and_core(simulator):
     res = _run(simulator, "differential", core=3, mode="records", nodes=50)
     stamps = res.output["stamps"]
@@ -50,8 +61,11 @@ def test_core_other_seed_and_core(simulator):
 
 @pytest.mark.sim
 @pytest.mark.parametrize("simulator", sim.SIMULATORS)
-def test_core_until_full(simulator):
-    res = _run(simulator, "differential", core=0, mode="full", ready_prob=0.7, seed=12)
+@pytest.mark.parametrize("search", ["box", "scan"])
+def test_core_until_full(simulator, search):
+    res = _run(
+        simulator, "differential", core=0, search=search, mode="full", ready_prob=0.7, seed=12
+    )
     assert res.output["nodes"] == 64
     assert res.output["transfers"] == 64 and res.output["stalls"] > 0
 

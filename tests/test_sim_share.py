@@ -234,25 +234,34 @@ def test_refuses_text_it_cannot_parse():
 
 
 @pytest.mark.sim
-def test_system_build_shares_the_cores():
-    """test_fast_sim's N = 4 hybrid system (the same build, cached): Verilator gets one module
-    per kind of core, Icarus the text as Amaranth wrote it."""
+@pytest.mark.parametrize("search", ["box", "scan"])
+def test_system_build_shares_the_cores(search):
+    """test_fast_sim's N = 4 hybrid system (the same build, cached, with the scan: its default
+    for these 128-node trees): Verilator gets one module per kind of core, Icarus the text as
+    Amaranth wrote it."""
     from hybrid_rrt import sim
     from hybrid_rrt.sim.hdl import system_build
 
     sim.require("verilator")
     plan = fast_sim_scenario().plan()
-    b, _ = system_build(plan, "hybrid", sim="verilator", m=1, opt="fast-build")
+    args = {} if search == "scan" else {"search": "box"}
+    b, system = system_build(plan, "hybrid", sim="verilator", m=1, opt="fast-build", **args)
+    assert system.search == search
     text = b.sources[0].read_text()
-    cores = re.findall(r"^module (\S*core\d+) \(", text, re.M)
-    # cores whose grids have another box size differ in structure (bit selects), not only in
-    # constants: this plan's four cores make two modules of two instances, too few to be
-    # hierarchical blocks (each block is its own Verilator run and compile)
-    # (and without the top's name: sim.share._mark_hier_blocks)
-    assert cores == ["\\core0", "\\core2"], cores
-    assert len(re.findall(r"^  \\core[02]  core\d ", text, re.M)) == 4
-    assert HIER_BLOCK not in text
-    ib, _ = system_build(plan, "hybrid", sim="icarus", m=1, opt="fast-build")
+    if search == "box":
+        cores = re.findall(r"^module (\S*core\d+) \(", text, re.M)
+        # cores whose grids have another box size differ in structure (bit selects), not
+        # only in constants: this plan's four cores make two modules of two instances, too
+        # few to be hierarchical blocks (each block is its own Verilator run and compile)
+        # (and without the top's name: sim.share._mark_hier_blocks)
+        assert cores == ["\\core0", "\\core2"], cores
+        assert len(re.findall(r"^  \\core[02]  core\d ", text, re.M)) == 4
+        assert HIER_BLOCK not in text
+    else:
+        # a scan has no box grid: the four cores are one module, a hierarchical block
+        assert re.findall(r"^  (\S+) core\d ", text, re.M) == ["core0_shared"] * 4
+        assert HIER_BLOCK in text
+    ib, _ = system_build(plan, "hybrid", sim="icarus", m=1, opt="fast-build", **args)
     assert len(re.findall(r"^module \S*core\d+ \(", ib.sources[0].read_text(), re.M)) == 4
 
 

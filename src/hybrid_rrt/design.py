@@ -59,9 +59,11 @@ def make_design(
     comb_cores=None,
     cordic_share=DEFAULT_CORDIC_SHARE,
     collision_share=DEFAULT_COLLISION_SHARE,
+    search=None,
 ):
     """``(component, module_name, plan)`` of architecture ``arch`` for ``scenario``
-    (``collision_share``: cores per collision checker of a system)."""
+    (``collision_share``: cores per collision checker of a system; ``search``: the cores'
+    nearest search, :class:`~hybrid_rrt.gateware.core.RrtCore`'s)."""
     if arch not in ARCHITECTURES:
         raise ValueError(f"Architecture must be one of {', '.join(ARCHITECTURES)}, not {arch!r}")
     if not isinstance(scenario, Scenario):
@@ -71,7 +73,9 @@ def make_design(
         from .gateware.core import RrtCore
 
         cfg = plan.configs[0]
-        comp = RrtCore.from_config(cfg, unroll=unroll, core_bits=core_bits, instrument=instrument)
+        comp = RrtCore.from_config(
+            cfg, unroll=unroll, core_bits=core_bits, instrument=instrument, search=search
+        )
         return comp, "rrt_core", plan
     from .gateware.system import RrtSystem
 
@@ -83,6 +87,7 @@ def make_design(
         comb_cores=comb_cores,
         cordic_share=cordic_share,
         collision_share=collision_share,
+        search=search,
     )
     return comp, f"rrt_{arch}", plan
 

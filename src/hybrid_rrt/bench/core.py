@@ -36,6 +36,7 @@ def core_cycles(
     per_cycle=False,
     keep_stamps=False,
     opt="fast-run",
+    search=None,
 ):
     """Measure one core of ``scenario``. Returns a dict.
 
@@ -43,7 +44,8 @@ def core_cycles(
     ``n``-core plan grows its share of the roadmap (``ceil(nodes / n)`` nodes by default) in its
     own region: the tree size of a system of ``n`` cores. ``keep_stamps``: the result's
     ``stamps`` lists the cycle after start of every record (the root first). ``opt``: Verilator's
-    C++ optimisation (:data:`hybrid_rrt.sim.OPT_LEVELS`).
+    C++ optimisation (:data:`hybrid_rrt.sim.OPT_LEVELS`); ``search``: the core's nearest
+    search (:class:`~hybrid_rrt.gateware.core.RrtCore`'s).
     """
     sc = scenario
     cfg = sc.plan().configs[core]
@@ -52,7 +54,9 @@ def core_cycles(
     if nodes > cfg.capacity:
         raise ValueError(f"{nodes} nodes exceed the tree capacity {cfg.capacity}")
     t0 = time.perf_counter()
-    b, _ = core_build(cfg, sim=simulator, unroll=unroll, opt=opt, free_running=not per_cycle)
+    b, _ = core_build(
+        cfg, sim=simulator, unroll=unroll, opt=opt, free_running=not per_cycle, search=search
+    )
     build_s = time.perf_counter() - t0
     t0 = time.perf_counter()
     res = sim.run(
@@ -90,6 +94,7 @@ def core_cycles(
         "kinematics": cfg.kinematics.name,
         "simulator": simulator,
         "unroll": unroll,
+        "search": search,
         "system_cores": sc.n,
         "core": core,
         "nodes": nodes,
@@ -124,6 +129,7 @@ def system_core_cycles(
     unroll=DEFAULT_UNROLL,
     per_cycle=False,
     opt="fast-run",
+    search=None,
 ):
     """Cores ``0 .. cores-1`` of ``scenario``'s plan, each at its system tree size: the per-core
     results and their mean cycles per accepted node and per sample."""
@@ -136,6 +142,7 @@ def system_core_cycles(
             window=1 << 16,
             per_cycle=per_cycle,
             opt=opt,
+            search=search,
         )
         for k in range(min(cores, scenario.n))
     ]
@@ -147,6 +154,7 @@ def system_core_cycles(
         "kinematics": runs[0]["kinematics"],
         "simulator": simulator,
         "unroll": unroll,
+        "search": search,
         "system_cores": scenario.n,
         "cores_measured": len(runs),
         "nodes_per_core": runs[0]["nodes"],
@@ -173,7 +181,7 @@ def system_core_cycles(
     }
 
 
-def core_resources(scenario, *, unroll=DEFAULT_UNROLL, core=0, progress=None):
+def core_resources(scenario, *, unroll=DEFAULT_UNROLL, core=0, progress=None, search=None):
     """Yosys resources (a dict) of core ``core`` of ``scenario``'s plan as a system builds it
     (configuration built in but the seed; :func:`hybrid_rrt.synth.core_as_built`), with its own
     iterative CORDIC and collision checker (``cordic_share=1``, ``collision_share=1``), as the
@@ -185,7 +193,7 @@ def core_resources(scenario, *, unroll=DEFAULT_UNROLL, core=0, progress=None):
     from ..synth import core_as_built, synthesize
 
     system, _, _ = make_design(
-        "hierarchical", scenario, unroll=unroll, cordic_share=1, collision_share=1
+        "hierarchical", scenario, unroll=unroll, cordic_share=1, collision_share=1, search=search
     )
     res = synthesize(core_as_built(system, core), "rrt_core_as_built", progress=progress)
     mark_used(system)  # the other cores are measured through core 0

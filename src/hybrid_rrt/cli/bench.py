@@ -12,6 +12,8 @@ from ..planning.models import ARCHS
 from ..sim.cache import OPT_LEVELS
 from . import CliError
 from .common import (
+    add_search_arg,
+    search_of,
     CORES,
     KINEMATICS_NAME,
     MAX_CAPACITY,
@@ -174,6 +176,7 @@ def register(sub):
         default=DEFAULT_UNROLL,
         help="CORDIC micro-rotations per cycle (default: %(default)s)",
     )
+    add_search_arg(c)
     c.add_argument(
         "--n",
         type=CORES,
@@ -564,6 +567,7 @@ def run_core(args):
                 unroll=args.unroll,
                 per_cycle=args.per_cycle,
                 opt=args.opt,
+                search=search_of(args),
             )
         name = f"core-{out['map']}-{out['kinematics']}-{out['simulator']}-u{args.unroll}-n{args.n}"
     else:
@@ -572,12 +576,18 @@ def run_core(args):
             f"nodes (a first build takes a minute or more)"
         ):
             out = core_cycles(
-                sc, simulator=args.sim, unroll=args.unroll, per_cycle=args.per_cycle, opt=args.opt
+                sc,
+                simulator=args.sim,
+                unroll=args.unroll,
+                per_cycle=args.per_cycle,
+                opt=args.opt,
+                search=search_of(args),
             )
         name = f"core-{out['map']}-{out['kinematics']}-{out['simulator']}-u{args.unroll}"
+    name += "" if args.search == "auto" else f"-{args.search}"
     name += ("" if args.opt == "fast-run" else f"-{args.opt}") + ".json"
     if args.resources:
-        res = core_resources(sc, unroll=args.unroll, progress=progress)
+        res = core_resources(sc, unroll=args.unroll, progress=progress, search=search_of(args))
         out["resources"] = res
         out["lut_x_cycles_per_node"] = round(res["lut"] * out["cycles_per_accepted_node"])
     if args.out:

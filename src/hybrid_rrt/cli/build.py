@@ -117,6 +117,10 @@ def run(args):
             "--arch core is one core without a roadmap; the Zedboard build needs "
             "a system: hierarchical, combinatorial or hybrid"
         )
+    if args.search != "auto":
+        raise CliError(
+            "--search is auto in the Zedboard build (its cores search by their tree size)"
+        )
     if args.arch == "hybrid" and args.m is None:
         args.m = DEFAULT_M
     sc = scenario_from(args)

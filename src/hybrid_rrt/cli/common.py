@@ -323,6 +323,27 @@ def add_map_args(p, *, default="map1"):
     )
 
 
+def add_search_arg(p):
+    """``--search``: a core's nearest search, "auto" (the default: by the tree's capacity,
+    :func:`hybrid_rrt.gateware.scantree.default_search`), "box" or "scan"; read it with
+    :func:`search_of`."""
+    from ..gateware.scantree import SCAN_MAX_CAPACITY, SEARCHES
+
+    p.add_argument(
+        "--search",
+        choices=("auto", *SEARCHES),
+        default="auto",
+        help="the cores' nearest search: the box method, or a scan of every node (four per "
+        "cycle; the same records); auto: a scan for trees of up to "
+        f"{SCAN_MAX_CAPACITY} nodes, else the box method (default: %(default)s)",
+    )
+
+
+def search_of(args):
+    """The ``search`` argument of the gateware for ``--search`` (None for "auto")."""
+    return None if args.search == "auto" else args.search
+
+
 def add_kinematics_args(p, *, default="differential"):
     p.add_argument(
         "--kinematics",

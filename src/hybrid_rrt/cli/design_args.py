@@ -8,6 +8,8 @@ from ..gateware.cordic_pipe import DEFAULT_CORDIC_SHARE
 from ..scenario import Scenario
 from . import CliError
 from .common import (
+    add_search_arg,
+    search_of,
     CAPACITY,
     COLLISION_SHARE,
     CORDIC_SHARE,
@@ -97,6 +99,7 @@ def add_design_args(p, *, default_arch="core", default_n=1):
         help="a system's cores per shared collision checker, 1 to 8; 1: every core its own "
         "(default: %(default)s)",
     )
+    add_search_arg(p)
 
 
 def scenario_from(args, *, system=None):
@@ -146,6 +149,7 @@ def design_from_args(args):
         unroll=args.unroll,
         cordic_share=args.cordic_share,
         collision_share=args.collision_share,
+        search=search_of(args),
     )
     return sc, m, comb, comp, name, plan
 

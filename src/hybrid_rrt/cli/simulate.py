@@ -9,7 +9,8 @@ from ..gateware.collision_port import DEFAULT_COLLISION_SHARE
 from ..gateware.cordic_pipe import DEFAULT_CORDIC_SHARE
 from ..sim.system_run import simulate, simulate_via_axi
 from . import CliError
-from .common import check_simulator, print_json, progress as cli_progress
+from .common import check_simulator, print_json, search_of
+from .common import progress as cli_progress
 from .design_args import add_design_args, resolve_hybrid, scenario_from
 
 
@@ -70,6 +71,8 @@ def run(args):
             f"--collision-share is fixed at {DEFAULT_COLLISION_SHARE} with --via-axi (the "
             f"Zedboard design's)"
         )
+    if args.via_axi and args.search != "auto":
+        raise CliError("--search is auto with --via-axi (the Zedboard design's)")
     if args.via_axi and args.waves:
         raise CliError("--waves is not available with --via-axi")
     if args.fast and args.via_axi:
@@ -117,6 +120,7 @@ def run(args):
         progress=cli_progress,
         cordic_share=args.cordic_share,
         collision_share=args.collision_share,
+        search=search_of(args),
         fast=args.fast,
     )
     if args.json:

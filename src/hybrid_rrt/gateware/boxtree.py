@@ -70,6 +70,15 @@ def _log2(n):
     return n.bit_length() - 1
 
 
+def d2_bits_for(ndim, coord_bits, samples_inside):
+    """Width of a squared distance between a node and a sample: exact when the samples lie in
+    ``[0, 2**coord_bits)`` as the nodes do, else ``2 * coord_bits + 4`` (a sample up to
+    ``2**coord_bits`` outside on either side)."""
+    if samples_inside:
+        return (ndim * ((1 << coord_bits) - 1) ** 2).bit_length()
+    return 2 * (coord_bits + 1) + 2
+
+
 def _check_kinematics(kinematics):
     if not isinstance(kinematics, Kinematics):
         raise TypeError(f"Kinematics must be a Kinematics, not {kinematics!r}")
@@ -309,10 +318,7 @@ class BoxTreeUnit(wiring.Component):
         ndim = self._dims
         # the largest squared distance between two points of [0, 2**cb) per axis
         self._d2_max = ndim * ((1 << coord_bits) - 1) ** 2
-        if self._inside:  # exact
-            d2_bits = self._d2_max.bit_length()
-        else:
-            d2_bits = 2 * (coord_bits + 1) + 2
+        d2_bits = d2_bits_for(ndim, coord_bits, self._inside)
         super().__init__(
             {
                 "clear": In(1),

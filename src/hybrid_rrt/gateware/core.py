@@ -1,5 +1,11 @@
-"""The RRT core: sampler, box-method nearest search, kinematic extension, collision check,
-tree memory, and a stream of node records (gateware of :class:`hybrid_rrt.model.RrtCore`).
+"""The RRT core: sampler, nearest search, kinematic extension, collision check, tree memory, and
+a stream of node records (gateware of :class:`hybrid_rrt.model.RrtCore`).
+
+The nearest search is the box method (:class:`~.boxtree.BoxTreeUnit`) or, for trees of up to
+:data:`~.scantree.SCAN_MAX_CAPACITY` nodes, a scan of every node
+(:class:`~.scantree.ScanTreeUnit`, ``search``): both find the model's exact nearest node, so
+the records are the same and only the cycles and the area differ. Below, "the box tree" is
+either unit: they have the same operations.
 
 Two sides work at once on consecutive samples (the model's loop, pipelined):
 
@@ -20,10 +26,10 @@ over the grown tree. The root is emitted first and linked before the first query
 next extension. ``done`` stays high until the next ``start``. Backpressure on ``nodes`` stalls
 the core: no record is dropped or reordered.
 
-Cycles (Map 1, differential, CORDIC unroll 2, the N = 64 tree size of 157 nodes): about 48 per
-accepted node; the two sides are about equally busy (the search about 30 cycles of list reads
-and ring latency per sample plus links, the extension about 32 with the collision check).
-``hybrid-rrt bench core --n 64`` measures it.
+Cycles (Map 1, differential, CORDIC unroll 2, the N = 64 tree size of 157 nodes):
+``hybrid-rrt bench core --n 64 --search box`` measures 43 per accepted node with the box search
+(the two sides about equally busy), ``--search scan`` 46 (the scan reads a quarter of the tree
+per cycle: the search side is the longer one).
 
 Configuration (``config``) is read during the whole run and must be held stable while ``busy``.
 The box grid, map, capacity and kinematics are elaboration parameters.
@@ -44,6 +50,7 @@ from ..model.core import MAX_CAPACITY, CoreConfig
 from ..model.kinematics import Kinematics
 from ..model.nearest import BoxGrid
 from .boxtree import BoxTreeUnit
+from .scantree import SEARCHES, ScanTreeUnit, default_search
 from .collision import CollisionChecker
 from .collision_port import CollisionPort, CollisionServer
 from .cordic import DEFAULT_UNROLL
@@ -125,7 +132,14 @@ class RrtCore(wiring.Component):
         requester) so cores can share one :class:`~.collision_port.CollisionServer`, and has
         no map (``map_port`` must be "external").
     instrument : bool
-        Keep the box tree's read counters (for tests; they cost about 160 LUTs).
+        Keep the box tree's read counters (for tests; they cost about 160 LUTs; box search
+        only).
+    search : str or None
+        The nearest search: "box" (:class:`~.boxtree.BoxTreeUnit`, the box method) or "scan"
+        (:class:`~.scantree.ScanTreeUnit`, every node read, two per cycle). Both give the
+        model's exact nearest node, so the records are the same; the cycles and the area
+        differ. None: :func:`~.scantree.default_search` of the capacity (the box search with
+        ``instrument``).
     step : int or None
         The step (raw) when it is fixed at elaboration (a system with its configuration built
         in): the extender's prescale is a constant and ``config.step`` is ignored
@@ -159,6 +173,7 @@ class RrtCore(wiring.Component):
         instrument: bool = False,
         step: int | None = None,
         collision: str = "internal",
+        search: str | None = None,
     ) -> None:
         if not isinstance(kinematics, Kinematics):
             raise TypeError(f"Kinematics must be a Kinematics, not {kinematics!r}")
@@ -184,6 +199,12 @@ class RrtCore(wiring.Component):
             raise ValueError(
                 f"{kinematics.name} kinematics needs a {kinematics.dims}-D map, not {grid.ndim}-D"
             )
+        if search is None:
+            search = "box" if instrument else default_search(capacity)
+        if search not in SEARCHES:
+            raise ValueError(f"Search must be box or scan, not {search!r}")
+        if instrument and search != "box":
+            raise ValueError("Only a box search has read counters (instrument)")
         grid.check_on_chip()
         core_bits = core_bits if core_bits is not None else max(1, core_id.bit_length())
         if not 0 <= core_id < 1 << core_bits:
@@ -198,14 +219,21 @@ class RrtCore(wiring.Component):
         self._map_port = map_port
         self._coord_bits = coord_bits_for(grid)
         self._index_bits = bits_for(capacity)
-        self._tree = BoxTreeUnit(
-            kinematics,
-            boxes=boxes,
-            capacity=capacity,
-            coord_bits=self._coord_bits,
-            instrument=instrument,
-            samples_inside=True,  # the sampler's samples lie in [0, 2**coord_bits)
-        )
+        self._search = search
+        self._tree: BoxTreeUnit | ScanTreeUnit
+        if search == "box":
+            self._tree = BoxTreeUnit(
+                kinematics,
+                boxes=boxes,
+                capacity=capacity,
+                coord_bits=self._coord_bits,
+                instrument=instrument,
+                samples_inside=True,  # the sampler's samples lie in [0, 2**coord_bits)
+            )
+        else:
+            self._tree = ScanTreeUnit(
+                kinematics, capacity=capacity, coord_bits=self._coord_bits, samples_inside=True
+            )
         self._ext = Extender(
             kinematics, input_bits=self._coord_bits + 1, unroll=unroll, cordic=cordic, step=step
         )
@@ -253,6 +281,10 @@ class RrtCore(wiring.Component):
     @property
     def capacity(self):
         return self._capacity
+
+    @property
+    def search(self):
+        return self._search
 
     @property
     def index_bits(self):

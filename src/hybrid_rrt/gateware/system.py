@@ -242,6 +242,9 @@ class RrtSystem(wiring.Component):
         Cores per shared collision checker (:class:`~.collision_port.CollisionServer`, 1 to
         8; default :data:`~.collision_port.DEFAULT_COLLISION_SHARE`); 1: every core its own.
         Two block-RAM map ports serve two checkers (with 1, two cores).
+    search : str or None
+        The cores' nearest search (:class:`~hybrid_rrt.gateware.core.RrtCore`'s ``search``:
+        "box" or "scan"; None: :func:`~.scantree.default_search` of the capacity).
     runtime_config : str
         "seeds" (default): each core's configuration is built in from the plan except its LFSR
         seed (``seeds``). "all": every field of every core comes from ``config`` (for a host
@@ -285,6 +288,7 @@ class RrtSystem(wiring.Component):
         cordic_share: int = DEFAULT_CORDIC_SHARE,
         radix: int = DEFAULT_RADIX,
         collision_share: int = DEFAULT_COLLISION_SHARE,
+        search: str | None = None,
     ) -> None:
         collision_share = check_int(
             collision_share, "Collision share", lo=1, hi=MAX_COLLISION_SHARE
@@ -338,6 +342,7 @@ class RrtSystem(wiring.Component):
                 # built-in configuration: the step is a constant (no prescale multiplier)
                 step=config_value(c)["step"] if runtime_config == "seeds" else None,
                 collision="external" if self._col_servers else "internal",
+                search=search,
             )
             for k, c in enumerate(plan.configs)
         ]
@@ -383,6 +388,12 @@ class RrtSystem(wiring.Component):
                 "r_data": Out(self._record),
             }
         )
+
+    @property
+    def search(self):
+        """The cores' nearest search, "box" or "scan"
+        (:class:`~hybrid_rrt.gateware.core.RrtCore`'s ``search``)."""
+        return self._cores[0].search
 
     @property
     def record_layout(self):

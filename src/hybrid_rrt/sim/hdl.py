@@ -55,6 +55,7 @@ def core_build(
     waves=False,
     opt="fast-build",
     free_running=False,
+    search=None,
 ):
     """Build the core of model config ``cfg`` for ``sim``; returns ``(Build, RrtCore)``.
 
@@ -62,10 +63,20 @@ def core_build(
     clock runs in the simulator; the ``nodes`` stream is captured to a file), for
     :mod:`~hybrid_rrt.sim.tb_core`'s ``"free"`` mode."""
     text, core = cached_verilog(
-        lambda: RrtCore.from_config(cfg, unroll=unroll, core_bits=core_bits),
+        lambda: RrtCore.from_config(cfg, unroll=unroll, core_bits=core_bits, search=search),
         CORE_TOP,
         # a core's configuration is its input: only what from_config builds in is the key
-        ("core", cfg.kinematics, cfg.grid, cfg.capacity, cfg.boxes, cfg.core_id, unroll, core_bits),
+        (
+            "core",
+            cfg.kinematics,
+            cfg.grid,
+            cfg.capacity,
+            cfg.boxes,
+            cfg.core_id,
+            unroll,
+            core_bits,
+            search,
+        ),
     )
     b = _build(
         text, CORE_TOP, sim=sim, waves=waves, opt=opt, free_running=free_running, capture="nodes"
@@ -152,6 +163,7 @@ def system_build(
     cordic_share=DEFAULT_CORDIC_SHARE,
     free_running=False,
     collision_share=DEFAULT_COLLISION_SHARE,
+    search=None,
 ):
     """Build an :class:`~hybrid_rrt.gateware.system.RrtSystem`; returns ``(Build, system)``.
 
@@ -171,6 +183,7 @@ def system_build(
             depth=depth,
             cordic_share=cordic_share,
             collision_share=collision_share,
+            search=search,
         ),
         name,
         (
@@ -183,6 +196,7 @@ def system_build(
             depth,
             cordic_share,
             collision_share,
+            search,
         ),
     )
     b = _build(

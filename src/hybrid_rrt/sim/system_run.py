@@ -52,6 +52,7 @@ def simulate(
     fast: bool = False,
     check_scenario: Scenario | None = None,
     collision_share: int = DEFAULT_COLLISION_SHARE,
+    search: str | None = None,
 ) -> dict[str, Any]:
     """Run ``scenario`` (its ``nodes`` is the target) on architecture ``arch``; returns a dict.
 
@@ -76,6 +77,7 @@ def simulate(
             progress=progress,
             cordic_share=cordic_share,
             collision_share=collision_share,
+            search=search,
             check_scenarios=None if check_scenario is None else [check_scenario],
             simulator=simulator,
             waves=waves,
@@ -98,6 +100,7 @@ def simulate(
         cordic_share=cordic_share,
         fast=False,
         collision_share=collision_share,
+        search=search,
     )
     t0 = time.perf_counter()
     with step(f"simulating {_what(arch, plan)} to {scenario.nodes} roadmap nodes"):
@@ -118,7 +121,9 @@ def simulate(
         )
         out["waves"] = str(found[0]) if found else None
     out.update(_describe(arch, plan, scenario, system.comb_cores, simulator))
-    out.update(cordic_share=cordic_share, collision_share=collision_share, fast=False)
+    out.update(
+        cordic_share=cordic_share, collision_share=collision_share, search=system.search, fast=False
+    )
     out.update(_timing(out["cycles"], build_s, run_s))
     out["log"] = str(res.log)
     return out
@@ -139,6 +144,7 @@ def simulate_batch(
     simulator: str = "verilator",
     waves: bool = False,
     collision_share: int = DEFAULT_COLLISION_SHARE,
+    search: str | None = None,
 ) -> list[dict[str, Any]]:
     """Run ``scenarios`` one after the other in one Verilator process on the fast path
     (:mod:`hybrid_rrt.sim.tb_system_fast`): one build and one simulator start for all of them.
@@ -186,6 +192,7 @@ def simulate_batch(
         cordic_share=cordic_share,
         fast=True,
         collision_share=collision_share,
+        search=search,
     )
     t0 = time.perf_counter()
     runs = f"{len(scenarios)} runs of " if len(scenarios) > 1 else ""
@@ -209,7 +216,12 @@ def simulate_batch(
         share = run_s * spent / sum(phases) if sum(phases) > 0 else run_s / len(outs)
         out = dict(out)
         out.update(_describe(arch, plan, sc, system.comb_cores, simulator))
-        out.update(cordic_share=cordic_share, collision_share=collision_share, fast=True)
+        out.update(
+            cordic_share=cordic_share,
+            collision_share=collision_share,
+            search=system.search,
+            fast=True,
+        )
         out.update(_timing(out["cycles"], build_s, share))
         out["batch"] = len(scenarios)
         out["log"] = str(res.log)
@@ -241,6 +253,7 @@ def _build_system(
     cordic_share,
     fast,
     collision_share,
+    search,
 ):
     t0 = time.perf_counter()
     with step(
@@ -259,6 +272,7 @@ def _build_system(
             cordic_share=cordic_share,
             free_running=fast,
             collision_share=collision_share,
+            search=search,
         )
     return b, system, time.perf_counter() - t0
 
