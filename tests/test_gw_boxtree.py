@@ -20,6 +20,26 @@ async def _op(ctx, dut, name, **inputs):
     return await wait_for(ctx, dut.ready)
 
 
+async def offer_candidate(ctx, dut, index, state):
+    """Offer a candidate to a tree whose query may still run (a box or a scan tree: the same
+    contract): held with ``c.start`` until ``c.taken`` or the query's end; if the query ended
+    first, considered after it. Returns whether the query took it."""
+    ctx.set(dut.c.index, index)
+    ctx.set(dut.c.state, state)
+    was_taken = False
+    if not ctx.get(dut.ready):
+        ctx.set(dut.c.start, 1)
+        while not ctx.get(dut.c.taken) and not ctx.get(dut.ready):
+            await ctx.tick()
+        was_taken = bool(ctx.get(dut.c.taken))
+        await ctx.tick()
+        ctx.set(dut.c.start, 0)
+        await wait_for(ctx, dut.ready)
+    if not was_taken:  # the query had ended: consider after it
+        await _op(ctx, dut, "c", index=index)
+    return was_taken
+
+
 _COUNTERS = ("considered", "box_reads", "node_reads", "rings")
 
 
@@ -203,20 +223,7 @@ def test_consider_during_a_query(late):
             ctx.set(dut.q.start, 0)
             for _ in range(rng.randrange(20, 60) if late else rng.randrange(0, 12)):
                 await ctx.tick()
-            ctx.set(dut.c.index, k)
-            ctx.set(dut.c.state, {"x": p[0], "y": p[1], "theta": 0})
-            was_taken = False
-            if not ctx.get(dut.ready):
-                ctx.set(dut.c.start, 1)
-                while not ctx.get(dut.c.taken) and not ctx.get(dut.ready):
-                    await ctx.tick()
-                was_taken = bool(ctx.get(dut.c.taken))
-                await ctx.tick()
-                ctx.set(dut.c.start, 0)
-                await wait_for(ctx, dut.ready)
-            if not was_taken:  # the query had ended: consider after it
-                await _op(ctx, dut, "c", index=k)
-            taken.append(was_taken)
+            taken.append(await offer_candidate(ctx, dut, k, {"x": p[0], "y": p[1], "theta": 0}))
             i, d2, _ = model.nearest(s)
             assert (ctx.get(dut.r.index), ctx.get(dut.r.d2)) == (i, d2), k
             await _op(ctx, dut, "ins", state={"x": p[0], "y": p[1], "theta": 0})

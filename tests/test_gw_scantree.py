@@ -2,12 +2,13 @@
 distance and the node's state, for 1 and 2 lanes, with ties, corners and candidates."""
 
 import pytest
+from test_gw_boxtree import offer_candidate
 
 from hybrid_rrt.gateware.scantree import ScanTreeUnit
 from hybrid_rrt.model import make_kinematics
 from hybrid_rrt.model.nearest import BoxGrid, BoxTree
 from hybrid_rrt.sim import stimulus_rng
-from hybrid_rrt.sim.amsim import simulate, wait_for
+from hybrid_rrt.sim.amsim import simulate
 
 
 async def _op(ctx, dut, name, **inputs):
@@ -199,20 +200,7 @@ def test_scantree_consider_during_a_query(late):
             ctx.set(dut.q.start, 0)
             for _ in range(rng.randrange(k // 8, k // 4 + 10) if late else rng.randrange(0, 4)):
                 await ctx.tick()
-            ctx.set(dut.c.index, k)
-            ctx.set(dut.c.state, {"x": p[0], "y": p[1], "theta": 0})
-            was_taken = False
-            if not ctx.get(dut.ready):
-                ctx.set(dut.c.start, 1)
-                while not ctx.get(dut.c.taken) and not ctx.get(dut.ready):
-                    await ctx.tick()
-                was_taken = bool(ctx.get(dut.c.taken))
-                await ctx.tick()
-                ctx.set(dut.c.start, 0)
-                await wait_for(ctx, dut.ready)
-            if not was_taken:
-                await _op(ctx, dut, "c", index=k)
-            taken.append(was_taken)
+            taken.append(await offer_candidate(ctx, dut, k, {"x": p[0], "y": p[1], "theta": 0}))
             i, d2, _ = model.nearest(s)
             assert (ctx.get(dut.r.index), ctx.get(dut.r.d2)) == (i, d2), k
             await _op(ctx, dut, "ins", state={"x": p[0], "y": p[1], "theta": 0})
