@@ -136,7 +136,7 @@ class RrtCore(wiring.Component):
         only).
     search : str or None
         The nearest search: "box" (:class:`~.boxtree.BoxTreeUnit`, the box method) or "scan"
-        (:class:`~.scantree.ScanTreeUnit`, every node read, two per cycle). Both give the
+        (:class:`~.scantree.ScanTreeUnit`, every node read, four per cycle). Both give the
         model's exact nearest node, so the records are the same; the cycles and the area
         differ. None: :func:`~.scantree.default_search` of the capacity (the box search with
         ``instrument``).
