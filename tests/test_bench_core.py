@@ -26,6 +26,8 @@ def test_system_core_cycles_measures_each_core_at_its_share():
     cycles = sum(r["cycles"] for r in out["runs"])
     assert out["cycles_per_accepted_node"] == round(cycles / (2 * 19), 2)
     assert out["cycles_per_sample"] == round(cycles / sum(r["samples"] for r in out["runs"]), 2)
+    # the search the cores were built with, resolved from their capacity (small trees scan)
+    assert plan.configs[0].capacity <= 256 and out["search"] == "scan"
 
 
 @pytest.mark.sim

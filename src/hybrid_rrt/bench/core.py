@@ -54,7 +54,7 @@ def core_cycles(
     if nodes > cfg.capacity:
         raise ValueError(f"{nodes} nodes exceed the tree capacity {cfg.capacity}")
     t0 = time.perf_counter()
-    b, _ = core_build(
+    b, built = core_build(
         cfg, sim=simulator, unroll=unroll, opt=opt, free_running=not per_cycle, search=search
     )
     build_s = time.perf_counter() - t0
@@ -94,7 +94,7 @@ def core_cycles(
         "kinematics": cfg.kinematics.name,
         "simulator": simulator,
         "unroll": unroll,
-        "search": search,
+        "search": built.search,  # resolved: by the capacity when ``search`` is None
         "system_cores": sc.n,
         "core": core,
         "nodes": nodes,
@@ -154,7 +154,7 @@ def system_core_cycles(
         "kinematics": runs[0]["kinematics"],
         "simulator": simulator,
         "unroll": unroll,
-        "search": search,
+        "search": runs[0]["search"],
         "system_cores": scenario.n,
         "cores_measured": len(runs),
         "nodes_per_core": runs[0]["nodes"],
