@@ -62,10 +62,7 @@ from .boxtree import (
     d2_bits_for,
 )
 from .records import bits_for
-from .splitmem import DISTRIBUTED
-
-#: Yosys' attribute for block RAM (``memory_libmap``'s ``ram_style``).
-BLOCK = {"ram_style": "block"}
+from .splitmem import BLOCK, DISTRIBUTED
 
 __all__ = [
     "ScanTreeUnit",

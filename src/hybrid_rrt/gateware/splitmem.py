@@ -19,10 +19,12 @@ from amaranth.lib import data, wiring
 from amaranth.lib.memory import Memory, ReadPort, WritePort
 from amaranth.lib.wiring import Out
 
-__all__ = ["SplitMemory", "DISTRIBUTED"]
+__all__ = ["SplitMemory", "DISTRIBUTED", "BLOCK"]
 
 #: The attributes that ask Yosys for LUT RAM (``memory_libmap``'s ``ram_style``).
 DISTRIBUTED = {"ram_style": "distributed"}
+#: The attributes that ask Yosys for block RAM.
+BLOCK = {"ram_style": "block"}
 
 
 class SplitMemory(wiring.Component):
