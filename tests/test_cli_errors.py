@@ -169,7 +169,25 @@ CATALOGUE = [
     (
         "simulate-via-axi-cordic-share",
         ["simulate", "--m", "1", "--via-axi", "--cordic-share", "4"],
-        "--cordic-share is fixed at 8 with --via-axi",
+        "--cordic-share is fixed at 16 with --via-axi (the Zedboard design's for differential "
+        "kinematics)",
+    ),
+    (
+        "simulate-via-axi-cordic-share-3d",
+        [
+            "simulate",
+            "--m",
+            "1",
+            "--via-axi",
+            "--kinematics",
+            "quadcopter",
+            "--map",
+            "map1-3d",
+            "--cordic-share",
+            "16",
+        ],
+        "--cordic-share is fixed at 8 with --via-axi (the Zedboard design's for quadcopter "
+        "kinematics)",
     ),
     (
         "generate-collision-share-9",
@@ -179,7 +197,7 @@ CATALOGUE = [
     (
         "simulate-via-axi-collision-share",
         ["simulate", "--m", "1", "--via-axi", "--collision-share", "1"],
-        "--collision-share is fixed at 2 with --via-axi",
+        "--collision-share is fixed at 4 with --via-axi",
     ),
     ("generate-unknown-arch", ["generate", "--arch", "mesh", "--out", "o"], "'mesh'"),
     (
@@ -685,6 +703,7 @@ def test_simulate_json_stays_clean_with_progress(monkeypatch, capsys):
         record_widths = {"index_bits": 8, "core_bits": 2, "coord_bits": 15}
         comb_cores = (0,)
         search = "scan"
+        cordic_share = 16
 
     monkeypatch.setattr(
         s, "system_build", lambda plan, arch, **kw: (SimpleNamespace(directory=None), System())

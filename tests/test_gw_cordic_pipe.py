@@ -15,7 +15,11 @@ from amaranth.lib import wiring
 
 from hybrid_rrt.fixed import HALF_PI, PI
 from hybrid_rrt.gateware.cordic import ROTATE, VECTOR
-from hybrid_rrt.gateware.cordic_pipe import PipelinedCordic
+from hybrid_rrt.gateware.cordic_pipe import (
+    CLUSTER_OPERATIONS,
+    PipelinedCordic,
+    default_cordic_share,
+)
 from hybrid_rrt.gateware.cordic_port import CordicPort, IterativeCordic
 from hybrid_rrt.model.cordic import Cordic
 from hybrid_rrt.sim import stimulus_rng
@@ -250,5 +254,36 @@ def test_validation_messages():
         PipelinedCordic(Cordic(15), ports=2)
     with pytest.raises(TypeError, match=re.escape("CORDIC must be a Cordic, not 12")):
         CordicPort.Signature(12, 16)
+    # grant, load, 12 micro-rotations two per stage, round
+    assert PipelinedCordic(ports=2).latency == 3 + 6
+    assert PipelinedCordic(ports=2, per_stage=1).latency == 3 + 12
     assert CordicPort.Signature(MODEL, 16) == CordicPort.Signature(Cordic(), 16)
     assert CordicPort.Signature(MODEL, 16) != CordicPort.Signature(MODEL, 17)
+
+
+@pytest.mark.parametrize(
+    "kinematics,map_name,share", [("differential", "map1", 16), ("quadcopter", "map1-3d", 8)]
+)
+def test_default_share_follows_the_robots_cordic_operations(kinematics, map_name, share):
+    """32 operations per extension per cluster: 2 per differential extension, 4 per 3-D one;
+    a system built without ``cordic_share`` clusters its cores by that number."""
+    from hybrid_rrt.gateware.system import RrtSystem
+    from hybrid_rrt.model.kinematics import make_kinematics
+    from hybrid_rrt.scenario import Scenario
+
+    kin = make_kinematics(kinematics)
+    assert default_cordic_share(kin) == CLUSTER_OPERATIONS // kin.cordic_ops == share
+    plan = Scenario(map=map_name, kinematics=kinematics, n=share + 3, nodes=2000).plan()
+    system = RrtSystem(plan, arch="hierarchical")
+    assert system.cordic_share == share
+    assert system.cordic_clusters == (
+        tuple(range(share)),
+        tuple(range(share, share + 3)),
+    )
+    assert RrtSystem(plan, arch="hierarchical", cordic_share=5).cordic_clusters[0] == (
+        0,
+        1,
+        2,
+        3,
+        4,
+    )

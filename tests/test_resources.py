@@ -95,7 +95,7 @@ def test_resources_text_of_a_core_is_unchanged_by_the_system_keys(monkeypatch, c
 
 
 def test_system_blocks_count_cores_networks_and_maps():
-    system = _system(3)
+    system = _system(3, collision_share=2)
     blocks = synth.system_blocks(system)
     kinds = {}
     for _name, kind, count, _comp, _what in blocks:
@@ -144,7 +144,7 @@ def test_synthesize_system_sums_blocks_times_counts(monkeypatch):
         return figures[top.removeprefix("rrt_block_").rstrip("0123456789").split("_")[0]]
 
     monkeypatch.setattr(synth, "synthesize_verilog", fake)
-    system = _system(3)
+    system = _system(3, collision_share=2)
     r = synth.synthesize_system(system)
     assert sorted(seen) == sorted(f"rrt_block_{b}" for b in r.blocks)
     assert {"rrt_block_collision2", "rrt_block_collision1"} <= set(seen)  # 2 + 1 cores
@@ -167,7 +167,7 @@ def test_accelerator_blocks_add_the_slave_and_writable_maps(monkeypatch):
     from hybrid_rrt.gateware.axi import RrtAxiLite
 
     sc = Scenario(map="map1", kinematics="differential", n=3, seed=1, nodes=90, capacity=32)
-    acc = RrtAxiLite(sc.plan(), arch="hybrid", m=1, map_load=True)
+    acc = RrtAxiLite(sc.plan(), arch="hybrid", m=1, map_load=True, collision_share=2)
     blocks = synth.accelerator_blocks(acc)
     kinds = {}
     for _name, kind, count, _comp, _what in blocks:
@@ -211,7 +211,7 @@ def test_a_failed_block_leaves_no_unused_elaboratable_warning(monkeypatch):
     gc.collect()  # only this test's objects are collected below
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
-        system = _system(3)
+        system = _system(3, collision_share=2)
         with pytest.raises(subprocess.TimeoutExpired):
             synth.synthesize_system(system)
         del system

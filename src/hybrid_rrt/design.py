@@ -13,7 +13,6 @@ from amaranth.lib import wiring
 
 from .gateware.collision_port import DEFAULT_COLLISION_SHARE
 from .gateware.cordic import DEFAULT_UNROLL
-from .gateware.cordic_pipe import DEFAULT_CORDIC_SHARE
 from .gateware.regmap import layout_fields
 from .planning.models import ARCHS
 from .scenario import Scenario
@@ -57,7 +56,7 @@ def make_design(
     core_bits=None,
     instrument=False,
     comb_cores=None,
-    cordic_share=DEFAULT_CORDIC_SHARE,
+    cordic_share=None,
     collision_share=DEFAULT_COLLISION_SHARE,
     search=None,
 ):

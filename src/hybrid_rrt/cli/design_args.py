@@ -4,7 +4,6 @@ scenario. :func:`scenario_from` checks all of them (map, robot, N, nodes, M) bef
 from ..design import ARCHITECTURES
 from ..gateware.collision_port import DEFAULT_COLLISION_SHARE
 from ..gateware.cordic import DEFAULT_UNROLL
-from ..gateware.cordic_pipe import DEFAULT_CORDIC_SHARE
 from ..scenario import Scenario
 from . import CliError
 from .common import (
@@ -86,10 +85,11 @@ def add_design_args(p, *, default_arch="core", default_n=1):
     p.add_argument(
         "--cordic-share",
         type=CORDIC_SHARE,
-        default=DEFAULT_CORDIC_SHARE,
+        default=None,
         metavar="K",
         help="a system's cores per shared pipelined CORDIC, 1 to 64; 1: every core "
-        "its own iterative CORDIC (default: %(default)s)",
+        "its own iterative CORDIC (default: 32 over the robot's CORDIC operations per "
+        "extension: 16 for differential drive, 8 for the 3-D robots)",
     )
     p.add_argument(
         "--collision-share",

@@ -6,7 +6,7 @@ for ``--via-axi``)."""
 
 from .. import sim
 from ..gateware.collision_port import DEFAULT_COLLISION_SHARE
-from ..gateware.cordic_pipe import DEFAULT_CORDIC_SHARE
+from ..gateware.cordic_pipe import default_cordic_share
 from ..sim.system_run import simulate, simulate_via_axi
 from . import CliError
 from .common import check_simulator, print_json, search_of
@@ -61,10 +61,11 @@ def run(args):
             "--via-axi needs a system (--arch hierarchical, combinatorial or "
             "hybrid); a single core has no AXI slave"
         )
-    if args.via_axi and args.cordic_share != DEFAULT_CORDIC_SHARE:
+    fixed_share = default_cordic_share(sc.make_kinematics())
+    if args.via_axi and args.cordic_share not in (None, fixed_share):
         raise CliError(
-            f"--cordic-share is fixed at {DEFAULT_CORDIC_SHARE} with --via-axi (the "
-            f"Zedboard design's)"
+            f"--cordic-share is fixed at {fixed_share} with --via-axi (the "
+            f"Zedboard design's for {sc.kinematics} kinematics)"
         )
     if args.via_axi and args.collision_share != DEFAULT_COLLISION_SHARE:
         raise CliError(

@@ -87,7 +87,6 @@ from ..checks import check_int
 from ..model.explore import ExplorationPlan
 from .cordic import DEFAULT_UNROLL
 from .collision_port import DEFAULT_COLLISION_SHARE
-from .cordic_pipe import DEFAULT_CORDIC_SHARE
 from .core import config_layout, config_value
 from .regmap import (
     CFG_BASE,
@@ -169,7 +168,7 @@ class RrtAxiLite(wiring.Component):
         fifo_depth: int = 16,
         target: int | None = None,
         map_load: bool = False,
-        cordic_share: int = DEFAULT_CORDIC_SHARE,
+        cordic_share: int | None = None,
         collision_share: int = DEFAULT_COLLISION_SHARE,
     ) -> None:
         if not isinstance(plan, ExplorationPlan):

@@ -30,9 +30,13 @@ from .round_robin import granted, round_robin
 
 __all__ = ["CollisionPort", "CollisionServer", "DEFAULT_COLLISION_SHARE"]
 
-#: Cores per shared collision checker in a system unless chosen otherwise: a 2-D core at the
-#: N = 64 tree size checks an edge in about 8 of its 38 cycles a sample, so two rarely wait.
-DEFAULT_COLLISION_SHARE = 2
+#: Cores per shared collision checker in a system unless chosen otherwise: a 2-D core keeps a
+#: checker busy about 0.19 of its cycles at the N = 64 tree size
+#: (``bench/results/core/budget/``), so four keep it about 0.8 busy. Measured on the N = 64
+#: hybrid (Map 1, ``bench/results/core/shares/``): 4 instead of 2 cost 2.0 % more cycles
+#: (differential), 1.6 % (quad-copter) and 1.1 % (fixed-wing) for 5,296 LUT less
+#: (differential).
+DEFAULT_COLLISION_SHARE = 4
 #: The most cores one checker serves.
 MAX_COLLISION_SHARE = 8
 

@@ -5,16 +5,19 @@ sample of about 42 cycles), so a core's own iterative unit idles most of the tim
 barrel shifters and adders cost the most LUTs of the extender. Here ``ports`` cores share one
 unit that starts an operation every cycle:
 
-* **arbitrate and load** (1 cycle): a round-robin grant among the requesting ports (the one
-  after the last granted first, so no port waits more than ``ports - 1`` grants), the granted
-  request multiplexed and folded into the right half plane (vectoring: rotate by pi; rotation:
-  fold theta by pi), registered with its port number;
+* **arbitrate** (1 cycle): a round-robin grant among the requesting ports (the one after the
+  last granted first, so no port waits more than ``ports - 1`` grants), the granted request
+  multiplexed and registered with its port number;
+* **load** (1 cycle): the request folded into the right half plane (vectoring: rotate by pi;
+  rotation: fold theta by pi), registered. Grant and fold in one cycle were the longest path
+  of the unit (21 cells for 16 ports); apart they are shorter than a stage of two
+  micro-rotations;
 * **micro-rotations**: ``per_stage`` of them per pipeline stage, each shift a fixed wiring
   (stage ``i`` shifts by ``i``: no barrel shifter);
 * **round** (1 cycle): ``round_shift`` of x, y and z, the angle wrapped into [-pi, pi],
   registered; the response goes to the port that asked, valid for one cycle.
 
-So an operation takes ``2 + iterations / per_stage`` cycles from the request's transfer to its
+So an operation takes ``3 + iterations / per_stage`` cycles from the request's transfer to its
 response (:attr:`PipelinedCordic.latency`), and nothing stalls: every stage moves every cycle.
 The results are the model's bits, as :class:`~.cordic.CordicUnit`'s.
 """
@@ -32,10 +35,23 @@ from .cordic import VECTOR, micro_rotation, wrap_angle
 from .cordic_port import CordicPort
 from .round_robin import clusters, granted, round_robin
 
-__all__ = ["PipelinedCordic", "DEFAULT_CORDIC_SHARE", "cordic_clusters"]
+__all__ = ["PipelinedCordic", "CLUSTER_OPERATIONS", "default_cordic_share", "cordic_clusters"]
 
-#: Cores per shared CORDIC in a system unless chosen otherwise (README, "Core v2").
-DEFAULT_CORDIC_SHARE = 8
+#: CORDIC operations per extension that the cores of one shared CORDIC issue together, unless
+#: chosen otherwise (:func:`default_cordic_share`).
+CLUSTER_OPERATIONS = 32
+
+
+def default_cordic_share(kinematics) -> int:
+    """Cores per shared CORDIC in a system unless chosen otherwise: :data:`CLUSTER_OPERATIONS`
+    over the robot's CORDIC operations per extension (``kinematics.cordic_ops``), at most 64.
+
+    That is 16 cores for differential drive (2 operations) and 8 for the 3-D robots (4): a
+    cluster then issues about 0.8 operations per cycle at the N = 64 tree size. Measured on
+    the N = 64 hybrid (Map 1, ``bench/results/core/shares/``): 16 differential cores per
+    CORDIC cost 0.6 % more cycles than 8 for 5,044 LUT less; 16 quad-copter cores cost 21 %
+    more cycles (10,658 against 8,828: the pipeline is full)."""
+    return min(64, CLUSTER_OPERATIONS // max(1, kinematics.cordic_ops))
 
 
 def cordic_clusters(n: int, share: int) -> tuple[tuple[int, ...], ...]:
@@ -100,7 +116,7 @@ class PipelinedCordic(wiring.Component):
     @property
     def latency(self):
         """Cycles from a request's transfer to its response."""
-        return 2 + self._cordic.iterations // self._per_stage
+        return 3 + self._cordic.iterations // self._per_stage
 
     def elaborate(self, platform):
         m = Module()
@@ -121,7 +137,13 @@ class PipelinedCordic(wiring.Component):
         # the granted request: AND-OR of the payloads
         layout = CordicPort.request_layout(c, self._input_bits)
         req = Signal(layout)
-        m.d.comb += req.as_value().eq(granted(grant, (p.req.payload.as_value() for p in self.port)))
+        req_v = Signal()
+        req_tag = Signal(tag_w)
+        m.d.sync += [
+            req.as_value().eq(granted(grant, (p.req.payload.as_value() for p in self.port))),
+            req_v.eq(valid.any()),
+            req_tag.eq(tag),
+        ]
 
         # -- load: fold into the right half plane (as CordicUnit) ----------------------------------
         a, b = req.a, req.b
@@ -140,8 +162,8 @@ class PipelinedCordic(wiring.Component):
         z = Signal(signed(z_w), name="z0")
         mode = Signal(name="mode0")
         m.d.sync += [
-            stage_v.eq(valid.any()),
-            stage_tag.eq(tag),
+            stage_v.eq(req_v),
+            stage_tag.eq(req_tag),
             mode.eq(req.mode),
             x.eq(Mux(flip, -x_load, x_load)),
             y.eq(Mux(vec, Mux(neg, -b, b) << g, 0)),

@@ -38,7 +38,7 @@ from ..planning import DEFAULT_POWER_BUDGET, combinatorial_cores, resolve_m
 from ..planning.models import ARCHS
 from .cordic import DEFAULT_UNROLL
 from .collision_port import DEFAULT_COLLISION_SHARE, MAX_COLLISION_SHARE, CollisionServer
-from .cordic_pipe import DEFAULT_CORDIC_SHARE, PipelinedCordic, cordic_clusters
+from .cordic_pipe import PipelinedCordic, cordic_clusters, default_cordic_share
 from .core import RrtCore, config_layout, config_value
 from .hierarchy import DEFAULT_RADIX, HierarchicalNetwork
 from .mapmem import MapMemory, map_load_signature
@@ -234,10 +234,11 @@ class RrtSystem(wiring.Component):
     radix : int
         Children per POLL of the hierarchical tree (:class:`~.hierarchy.HierarchicalNetwork`;
         default 4, 2 for the paper's binary tree).
-    cordic_share : int
-        Cores per shared pipelined CORDIC (:func:`~.cordic_pipe.cordic_clusters`; default
-        :data:`~.cordic_pipe.DEFAULT_CORDIC_SHARE`); 1: every core its own iterative CORDIC
-        (``unroll`` applies to those).
+    cordic_share : int or None
+        Cores per shared pipelined CORDIC (:func:`~.cordic_pipe.cordic_clusters`); 1: every
+        core its own iterative CORDIC (``unroll`` applies to those). None:
+        :func:`~.cordic_pipe.default_cordic_share` of the robot (16 for differential drive, 8
+        for the 3-D robots).
     collision_share : int
         Cores per shared collision checker (:class:`~.collision_port.CollisionServer`, 1 to
         8; default :data:`~.collision_port.DEFAULT_COLLISION_SHARE`); 1: every core its own.
@@ -285,7 +286,7 @@ class RrtSystem(wiring.Component):
         runtime_config: str = "seeds",
         power_budget: float | str = DEFAULT_POWER_BUDGET,
         map_load: bool = False,
-        cordic_share: int = DEFAULT_CORDIC_SHARE,
+        cordic_share: int | None = None,
         radix: int = DEFAULT_RADIX,
         collision_share: int = DEFAULT_COLLISION_SHARE,
         search: str | None = None,
@@ -320,6 +321,9 @@ class RrtSystem(wiring.Component):
         self._record = record_layout(
             kin, index_bits=self._index_bits, core_bits=self._core_bits, coord_bits=self._coord_bits
         )
+        if cordic_share is None:
+            cordic_share = default_cordic_share(kin)
+        self._cordic_share = cordic_share
         self._clusters = cordic_clusters(n, cordic_share)
         shared = {k for group in self._clusters if len(group) > 1 for k in group}
         self._col_groups = clusters(n, collision_share, "Collision share")
@@ -432,6 +436,11 @@ class RrtSystem(wiring.Component):
     @property
     def comb_cores(self):
         return self._comb
+
+    @property
+    def cordic_share(self):
+        """Cores per shared CORDIC (the ``cordic_share`` given, or its default)."""
+        return self._cordic_share
 
     @property
     def cordic_clusters(self):

@@ -4,7 +4,6 @@ import dataclasses
 
 from ..gateware.cordic import DEFAULT_UNROLL
 from ..gateware.collision_port import DEFAULT_COLLISION_SHARE
-from ..gateware.cordic_pipe import DEFAULT_CORDIC_SHARE
 from ..gateware.core import RrtCore
 from ..gateware.records import pack
 from . import build
@@ -160,7 +159,7 @@ def system_build(
     depth=None,
     opt="fast-build",
     waves=False,
-    cordic_share=DEFAULT_CORDIC_SHARE,
+    cordic_share=None,
     free_running=False,
     collision_share=DEFAULT_COLLISION_SHARE,
     search=None,

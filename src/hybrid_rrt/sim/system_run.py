@@ -19,7 +19,6 @@ from typing import TYPE_CHECKING, Any
 
 from ..gateware.cordic import DEFAULT_UNROLL
 from ..gateware.collision_port import DEFAULT_COLLISION_SHARE
-from ..gateware.cordic_pipe import DEFAULT_CORDIC_SHARE
 from .hdl import system_build
 from .runner import SimulationFailed, run
 
@@ -48,7 +47,7 @@ def simulate(
     waves: bool = False,
     opt: str = "fast-run",
     progress: Progress | None = None,
-    cordic_share: int = DEFAULT_CORDIC_SHARE,
+    cordic_share: int | None = None,
     fast: bool = False,
     check_scenario: Scenario | None = None,
     collision_share: int = DEFAULT_COLLISION_SHARE,
@@ -122,7 +121,10 @@ def simulate(
         out["waves"] = str(found[0]) if found else None
     out.update(_describe(arch, plan, scenario, system.comb_cores, simulator))
     out.update(
-        cordic_share=cordic_share, collision_share=collision_share, search=system.search, fast=False
+        cordic_share=system.cordic_share,
+        collision_share=collision_share,
+        search=system.search,
+        fast=False,
     )
     out.update(_timing(out["cycles"], build_s, run_s))
     out["log"] = str(res.log)
@@ -139,7 +141,7 @@ def simulate_batch(
     unroll: int = DEFAULT_UNROLL,
     opt: str = "fast-run",
     progress: Progress | None = None,
-    cordic_share: int = DEFAULT_CORDIC_SHARE,
+    cordic_share: int | None = None,
     check_scenarios: Sequence[Scenario] | None = None,
     simulator: str = "verilator",
     waves: bool = False,
@@ -217,7 +219,7 @@ def simulate_batch(
         out = dict(out)
         out.update(_describe(arch, plan, sc, system.comb_cores, simulator))
         out.update(
-            cordic_share=cordic_share,
+            cordic_share=system.cordic_share,
             collision_share=collision_share,
             search=system.search,
             fast=True,

@@ -10,7 +10,6 @@ from ..checks import check_int
 from ..gateware.axi import RrtAxiLite
 from ..gateware.cordic import DEFAULT_UNROLL
 from ..gateware.collision_port import DEFAULT_COLLISION_SHARE
-from ..gateware.cordic_pipe import DEFAULT_CORDIC_SHARE
 from ..gateware.system import ARCHS
 from ..gateware.unused import mark_used
 from ..scenario import Scenario
@@ -106,7 +105,7 @@ class ZedboardDesign:
     m: int = 1
     comb_cores: tuple | None = None
     unroll: int = DEFAULT_UNROLL
-    cordic_share: int = DEFAULT_CORDIC_SHARE
+    cordic_share: int | None = None
     collision_share: int = DEFAULT_COLLISION_SHARE
     base_address: int = DEFAULT_BASE_ADDRESS
     vadj: str = "1.8"
@@ -216,7 +215,7 @@ def build_files(design):
         m=len(acc.comb_cores),
         combinatorial_cores=list(acc.comb_cores),
         unroll=design.unroll,
-        cordic_share=design.cordic_share,
+        cordic_share=acc.system.cordic_share,
         collision_share=design.collision_share,
         target_reset=acc.target,
         base_address=design.base_address,
