@@ -39,7 +39,7 @@ from __future__ import annotations
 
 from typing import Any, cast
 
-from amaranth import Module, Mux, Signal, signed
+from amaranth import Module, Mux, Signal, signed, unsigned
 from amaranth.lib import data, stream, wiring
 from amaranth.lib.wiring import In, Out
 
@@ -57,7 +57,14 @@ from .cordic import DEFAULT_UNROLL
 from .extend import Extender
 from .handshake import Handshake
 from .mapmem import MapMemory, MapPort
-from .records import bits_for, coord_bits_for, position_layout, record_layout, state_layout
+from .records import (
+    bits_for,
+    coord_bits_for,
+    position_layout,
+    record_layout,
+    record_state_layout,
+    state_layout,
+)
 from .sampler import Sampler
 
 __all__ = ["RrtCore", "config_layout", "config_value"]
@@ -344,29 +351,44 @@ class RrtCore(wiring.Component):
             ext.max_climb.eq(cfg.max_climb),
             ext.max_gamma.eq(cfg.max_gamma),
         ]
+        # Positions inside the core are held at the map's width (unsigned coord_bits, as a
+        # record stores them): samples and accepted nodes lie in [0, 2**coord_bits). A probed
+        # node outside the map is cut to that width too, but its outcome is applied only if its
+        # edge is free, so only when it lies in the map.
+        cb = self._coord_bits
+        narrow_pos = data.ArrayLayout(unsigned(cb), dims)
+        narrow_state = record_state_layout(kin, cb)
+        fields = kin.fields
+
+        def pos_eq(dst, src):
+            return [dst[a].eq(src[a]) for a in range(dims)]
+
+        def state_eq(dst, src):
+            return [dst[f].eq(src[f]) for f in fields]
+
         # Search side: the held result.
-        s_sample = Signal(position_layout(dims))
-        s_node = Signal(state_layout(kin))
+        s_sample = Signal(narrow_pos)
+        s_node = Signal(narrow_state)
         s_parent = Signal(self._index_bits)
         # Extend side: the sample being extended, its nearest node and parent index.
-        sample = Signal(position_layout(dims))
-        node = Signal(state_layout(kin))
+        sample = Signal(narrow_pos)
+        node = Signal(narrow_state)
         parent = Signal(self._index_bits)
         rec = Signal(self.record_layout)
         # The node accepted last, until the search side has linked it into the tree. It is also
         # the record being emitted: nothing changes it, nor `parent`, before the record is taken.
         pend = Signal()
-        pend_state = Signal(state_layout(kin))
+        pend_state = Signal(narrow_state)
         pend_index = Signal(self._index_bits)
         accepted = Signal(self._index_bits + 1)  # nodes of this run so far: the next index
         m.d.comb += [
             tree.q.sample.eq(smp.sample.payload),
-            ext.node.eq(node),
-            ext.sample.eq(sample),
+            *state_eq(ext.node, node),
+            *pos_eq(ext.sample, sample),
             self.nodes.payload.eq(rec),
             self.full.eq(accepted == self._capacity),
-            tree.ins.state.eq(pend_state),
-            tree.c.state.eq(pend_state),
+            *state_eq(tree.ins.state, pend_state),
+            *state_eq(tree.c.state, pend_state),
             tree.c.index.eq(pend_index),
         ]
         for a, f in enumerate(kin.fields[:dims]):  # held from the request to its answer
@@ -376,7 +398,7 @@ class RrtCore(wiring.Component):
             ]
         col_sent = Signal()  # the edge's check request was taken
         m.d.comb += [rec.core.eq(self._core_id), rec.index.eq(pend_index), rec.parent.eq(parent)]
-        m.d.comb += [rec.state[f].eq(pend_state[f]) for f in kin.fields]
+        m.d.comb += state_eq(rec.state, pend_state)
 
         running = Signal()  # between the root and done
         stale = Signal()  # the query started before `pend` was
@@ -401,12 +423,15 @@ class RrtCore(wiring.Component):
         probe_go = Signal()  # ... and it is probed (pend_* take it)
         probed = Signal()  # the held result's probe is done
         probe_wins = Signal()
-        best_state = Signal(state_layout(kin))  # the result's state: the candidate's if it won
-        m.d.comb += best_state.eq(Mux(tree.r.index == pend_index, pend_state, tree.r.state))
+        best_state = Signal(narrow_state)  # the result's state: the candidate's if it won
+        cand_won = tree.r.index == pend_index
+        m.d.comb += [
+            best_state[f].eq(Mux(cand_won, pend_state[f], tree.r.state[f])) for f in fields
+        ]
 
         def query():
             m.d.comb += [smp.sample.ready.eq(1), tree.q.start.eq(1), q_issue.eq(1)]
-            m.d.sync += s_sample.eq(smp.sample.payload)
+            m.d.sync += pos_eq(s_sample, smp.sample.payload)
             m.next = "S_QUERY"
 
         with m.FSM(name="search"):
@@ -490,7 +515,11 @@ class RrtCore(wiring.Component):
             m.d.sync += pend.eq(0)
 
         # -- extend side and run control ---------------------------------------------------------
-        new_rec = [pend_state.eq(ext.new), pend_index.eq(accepted), accepted.eq(accepted + 1)]
+        new_rec = [
+            *state_eq(pend_state, ext.new),
+            pend_index.eq(accepted),
+            accepted.eq(accepted + 1),
+        ]
         with m.FSM(name="extend"):
             with m.State("IDLE"):
                 with m.If(self.start):
@@ -518,7 +547,7 @@ class RrtCore(wiring.Component):
                     m.d.comb += accept.eq(1)
                     m.d.sync += [
                         parent.eq(0),
-                        pend_state.eq(cfg.start),
+                        *state_eq(pend_state, cfg.start),
                         pend_index.eq(0),
                         accepted.eq(1),
                         running.eq(1),
@@ -547,7 +576,7 @@ class RrtCore(wiring.Component):
                     m.d.comb += [col.req.valid.eq(1), probe_req.eq(1)]
                     m.d.sync += col_sent.eq(col.req.ready)
                     with m.If(probe_go):
-                        m.d.sync += [pend_state.eq(ext.new), pend_index.eq(accepted)]
+                        m.d.sync += [*state_eq(pend_state, ext.new), pend_index.eq(accepted)]
                     m.next = "COLLIDE"
             with m.State("COLLIDE"):
                 m.d.comb += self.busy.eq(1)
