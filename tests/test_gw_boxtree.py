@@ -40,6 +40,24 @@ async def offer_candidate(ctx, dut, index, state):
     return was_taken
 
 
+async def query_with_candidate(ctx, dut, model, sample, p, index, delay):
+    """Query ``sample``, offer node ``p`` (already in ``model``) as the candidate ``index``
+    after ``delay`` cycles of the query, check the result against the model's nearest and
+    insert ``p`` into the tree (a box or a scan tree). Returns whether the query took it."""
+    ctx.set(dut.q.sample, list(sample))
+    ctx.set(dut.q.start, 1)
+    await ctx.tick()
+    ctx.set(dut.q.start, 0)
+    for _ in range(delay):
+        await ctx.tick()
+    state = {"x": p[0], "y": p[1], "theta": 0}
+    taken = await offer_candidate(ctx, dut, index, state)
+    i, d2, _ = model.nearest(sample)
+    assert (ctx.get(dut.r.index), ctx.get(dut.r.d2)) == (i, d2), index
+    await _op(ctx, dut, "ins", state=state)
+    return taken
+
+
 _COUNTERS = ("considered", "box_reads", "node_reads", "rings")
 
 
@@ -217,16 +235,8 @@ def test_consider_during_a_query(late):
             s = (rng.randrange(0, 8 * 256), rng.randrange(0, 8 * 256))
             p = s if k % 7 == 0 else (rng.randrange(0, 8 * 256), rng.randrange(0, 8 * 256))
             model.insert(p)
-            ctx.set(dut.q.sample, list(s))
-            ctx.set(dut.q.start, 1)
-            await ctx.tick()
-            ctx.set(dut.q.start, 0)
-            for _ in range(rng.randrange(20, 60) if late else rng.randrange(0, 12)):
-                await ctx.tick()
-            taken.append(await offer_candidate(ctx, dut, k, {"x": p[0], "y": p[1], "theta": 0}))
-            i, d2, _ = model.nearest(s)
-            assert (ctx.get(dut.r.index), ctx.get(dut.r.d2)) == (i, d2), k
-            await _op(ctx, dut, "ins", state={"x": p[0], "y": p[1], "theta": 0})
+            delay = rng.randrange(20, 60) if late else rng.randrange(0, 12)
+            taken.append(await query_with_candidate(ctx, dut, model, s, p, k, delay))
 
     simulate(dut, tb)
     if late:

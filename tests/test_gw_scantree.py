@@ -2,7 +2,7 @@
 distance and the node's state, for 1 and 2 lanes, with ties, corners and candidates."""
 
 import pytest
-from test_gw_boxtree import offer_candidate
+from test_gw_boxtree import query_with_candidate
 
 from hybrid_rrt.gateware.scantree import ScanTreeUnit
 from hybrid_rrt.model import make_kinematics
@@ -194,16 +194,8 @@ def test_scantree_consider_during_a_query(late):
             else:
                 p = (rng.randrange(0, 8 * 256), rng.randrange(0, 8 * 256))
             model.insert(p)
-            ctx.set(dut.q.sample, list(s))
-            ctx.set(dut.q.start, 1)
-            await ctx.tick()
-            ctx.set(dut.q.start, 0)
-            for _ in range(rng.randrange(k // 8, k // 4 + 10) if late else rng.randrange(0, 4)):
-                await ctx.tick()
-            taken.append(await offer_candidate(ctx, dut, k, {"x": p[0], "y": p[1], "theta": 0}))
-            i, d2, _ = model.nearest(s)
-            assert (ctx.get(dut.r.index), ctx.get(dut.r.d2)) == (i, d2), k
-            await _op(ctx, dut, "ins", state={"x": p[0], "y": p[1], "theta": 0})
+            delay = rng.randrange(k // 8, k // 4 + 10) if late else rng.randrange(0, 4)
+            taken.append(await query_with_candidate(ctx, dut, model, s, p, k, delay))
 
     simulate(dut, tb)
     if late:
