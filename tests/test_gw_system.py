@@ -92,3 +92,25 @@ def test_split_cores():
         split_cores("hybrid", 4, 3, comb_cores=[0, 1])
     with pytest.raises(ValueError, match="A combinatorial system has M = N = 4, not 2"):
         split_cores("combinatorial", 4, 2)
+
+
+def test_units_module():
+    """The units a simulation build converts apart are the submodules the system otherwise
+    has (the same names), and the parameter is checked."""
+    from amaranth.hdl import Fragment
+
+    from hybrid_rrt.gateware.unused import mark_used
+
+    plan = Scenario(map="map1", kinematics="differential", n=8, nodes=100).plan()
+    inline = RrtSystem(plan, arch="hybrid", m=2, cordic_share=4, collision_share=2)
+    names = {name for _, name, _ in Fragment.get(inline, None).subfragments}
+    assert set(inline.units) == names - {"network"}
+    assert {n.rstrip("0123456789") for n in inline.units} == {"core", "cordic", "collision", "map"}
+    bundled = RrtSystem(plan, arch="hybrid", m=2, units_module="rrt_units")
+    names = {name for _, name, _ in Fragment.get(bundled, None).subfragments}
+    assert names == {"network", "units"}
+    mark_used(bundled.units)  # converted apart in a simulation build, not here
+    with pytest.raises(TypeError, match=r"^Units module must be a module name or None, not 3$"):
+        RrtSystem(plan, arch="hierarchical", units_module=3)
+    with pytest.raises(ValueError, match=r"^Units module must be a non-empty module name$"):
+        RrtSystem(plan, arch="hierarchical", units_module="")

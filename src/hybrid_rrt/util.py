@@ -8,8 +8,9 @@ caches (Verilator builds, Yosys results) lock their entries the same way.
 import contextlib
 import fcntl
 import os
+import tempfile
 
-__all__ = ["bits_for", "pow2_ceil", "file_lock"]
+__all__ = ["bits_for", "pow2_ceil", "file_lock", "write_atomic"]
 
 
 def pow2_ceil(n: int) -> int:
@@ -29,3 +30,18 @@ def file_lock(path):
     with open(os.fspath(path), "w") as f:
         fcntl.flock(f, fcntl.LOCK_EX)
         yield
+
+
+def write_atomic(path, text: str) -> None:
+    """Write ``text`` to ``path`` through a temporary file beside it and a rename, so that a
+    parallel reader of a shared cache sees the whole file or none."""
+    path = os.fspath(path)
+    fd, tmp = tempfile.mkstemp(dir=os.path.dirname(path) or ".", prefix=os.path.basename(path))
+    try:
+        with os.fdopen(fd, "w") as f:
+            f.write(text)
+        os.replace(tmp, path)
+    except BaseException:
+        with contextlib.suppress(OSError):
+            os.unlink(tmp)
+        raise

@@ -39,6 +39,7 @@ from ..planning.models import ARCHS
 from .cordic import DEFAULT_UNROLL
 from .collision_port import DEFAULT_COLLISION_SHARE, MAX_COLLISION_SHARE, CollisionServer
 from .cordic_pipe import PipelinedCordic, cordic_clusters, default_cordic_share
+from .bundle import bundle_instance
 from .core import RrtCore, config_layout, config_value
 from .hierarchy import DEFAULT_RADIX, HierarchicalNetwork
 from .mapmem import MapMemory, map_load_signature
@@ -257,6 +258,14 @@ class RrtSystem(wiring.Component):
         (through port 0, shared with the first checker of each pair: no extra block RAM; see
         :class:`~.mapmem.MapMemory`). Load only while not busy. The plan's grid is the initial
         content and fixes the grid size.
+    units_module : str or None
+        Elaborate :attr:`units` (the cores and the CORDICs, collision checkers and map
+        memories they share) as one ``Instance`` of this Verilog module
+        (:func:`~.bundle.bundle_instance`): the Verilog of ``ComponentBundle(system.units)``
+        (:class:`~.bundle.ComponentBundle`), converted on its own as ``units_module``, must
+        come with the system's. The units are the same for every architecture of a plan, so a
+        simulator's build converts them once for all three
+        (:func:`hybrid_rrt.sim.hdl.system_build`). None (default): they are submodules.
 
     Members
     -------
@@ -290,7 +299,13 @@ class RrtSystem(wiring.Component):
         radix: int = DEFAULT_RADIX,
         collision_share: int = DEFAULT_COLLISION_SHARE,
         search: str | None = None,
+        units_module: str | None = None,
     ) -> None:
+        if units_module is not None and not isinstance(units_module, str):
+            raise TypeError(f"Units module must be a module name or None, not {units_module!r}")
+        if units_module == "":
+            raise ValueError("Units module must be a non-empty module name")
+        self._units_module = units_module
         collision_share = check_int(
             collision_share, "Collision share", lo=1, hi=MAX_COLLISION_SHARE
         )
@@ -356,6 +371,11 @@ class RrtSystem(wiring.Component):
             else None
             for group in self._clusters
         ]
+        users = self.map_users
+        self._maps = [
+            MapMemory(plan.grid, ports=len(users[pair : pair + 2]), writable=map_load)
+            for pair in range(0, len(users), 2)
+        ]
         caps = [min(c.capacity, 65535) for c in plan.configs]
         self._depth = depth or min(sum(caps), 65535)
         self._network = WriteNetwork(
@@ -410,6 +430,19 @@ class RrtSystem(wiring.Component):
     @property
     def cores(self):
         return tuple(self._cores)
+
+    @property
+    def units(self):
+        """What every architecture of the plan has, by submodule name: the cores
+        (``core<k>``), their pipelined CORDICs (``cordic<c>``), collision checkers
+        (``collision<first core>``) and map memories (``map<p>``); the architecture adds its
+        write network and the run control. In the ``units_module``
+        (:class:`~.bundle.ComponentBundle`) a unit's ports are ``<name>__<port>``."""
+        units = {f"core{k}": core for k, core in enumerate(self._cores)}
+        units |= {f"cordic{c}": p for c, p in enumerate(self._pipes) if p is not None}
+        units |= {f"collision{g[0]}": s for g, s in zip(self._col_groups, self._col_servers)}
+        units |= {f"map{p}": mem for p, mem in enumerate(self._maps)}
+        return units
 
     @property
     def index_bits(self):
@@ -482,8 +515,12 @@ class RrtSystem(wiring.Component):
         plan = self._plan
         m.submodules.network = net = self._network
         cores = self._cores
+        if self._units_module is not None:
+            m.submodules.units = bundle_instance(self._units_module, self.units)
+        else:
+            for name, unit in self.units.items():
+                m.submodules[name] = unit
         for k, core in enumerate(cores):
-            m.submodules[f"core{k}"] = core
             if self._runtime == "all":
                 m.d.comb += core.config.eq(self.config[k])
             else:
@@ -492,20 +529,16 @@ class RrtSystem(wiring.Component):
                 )
                 m.d.comb += core.config.seed.eq(self.seeds[k])
             wiring.connect(m, core.nodes, net.i[k])
-        for c, (group, pipe) in enumerate(zip(self._clusters, self._pipes)):
+        for group, pipe in zip(self._clusters, self._pipes):
             if pipe is not None:
-                m.submodules[f"cordic{c}"] = pipe
                 for j, k in enumerate(group):
                     wiring.connect(m, cores[k].cordic, pipe.port[j])
         for group, server in zip(self._col_groups, self._col_servers):
-            m.submodules[f"collision{group[0]}"] = server
             for j, k in enumerate(group):
                 wiring.connect(m, cores[k].collision, server.port[j])
         users = self.map_users
-        for pair in range(0, len(users), 2):
+        for pair, mem in zip(range(0, len(users), 2), self._maps):
             group = users[pair : pair + 2]
-            mem = MapMemory(plan.grid, ports=len(group), writable=self._map_load)
-            m.submodules[f"map{pair // 2}"] = mem
             if self._map_load:
                 m.d.comb += [
                     mem.load.addr.eq(self.map_load.addr),

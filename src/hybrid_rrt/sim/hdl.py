@@ -7,7 +7,7 @@ from ..gateware.collision_port import DEFAULT_COLLISION_SHARE
 from ..gateware.core import RrtCore
 from ..gateware.records import pack
 from . import build
-from .verilog import cached_verilog
+from .verilog import cached_verilog, with_modules
 from .verilog import free_running as _free_running
 
 __all__ = [
@@ -23,6 +23,7 @@ __all__ = [
 ]
 
 CORE_TOP = "rrt_core"
+UNITS_TOP = "rrt_units"  # a system's units in simulation builds (:func:`system_build`)
 AXI_TOP = "rrt_axi"
 FREE_SUFFIX = "_free"  # the top of a free-running build: the design's name plus this
 
@@ -168,7 +169,14 @@ def system_build(
 
     ``free_running``: the top is the :func:`~hybrid_rrt.sim.verilog.free_running` wrapper (the
     clock runs in the simulator; the roadmap is read out through ``r_addr`` / ``r_data`` to a
-    file), for :mod:`~hybrid_rrt.sim.tb_system_fast`."""
+    file), for :mod:`~hybrid_rrt.sim.tb_system_fast`.
+
+    The system's units (its cores and the CORDICs, collision checkers and map memories they
+    share: :attr:`~hybrid_rrt.gateware.system.RrtSystem.units`) are converted apart, as module
+    :data:`UNITS_TOP`, and instantiated by the system's Verilog: they are the same for every
+    architecture of a plan, so the three convert them once (an N = 64 system's conversion
+    took about two minutes, most of it these units)."""
+    from ..gateware.bundle import ComponentBundle
     from ..gateware.system import RrtSystem
 
     name = f"rrt_{arch}"
@@ -183,6 +191,7 @@ def system_build(
             cordic_share=cordic_share,
             collision_share=collision_share,
             search=search,
+            units_module=UNITS_TOP,
         ),
         name,
         (
@@ -198,6 +207,23 @@ def system_build(
             search,
         ),
     )
+    # the cores and the units they share are the same for every architecture of a plan
+    # (RrtSystem's units_module): their Verilog, most of a system's conversion (about two
+    # minutes at N = 64), is kept apart and made once for all three
+    units_text, _ = cached_verilog(
+        lambda: ComponentBundle(system.units),
+        UNITS_TOP,
+        (
+            "units",
+            design_key(plan),
+            unroll,
+            system.cordic_share,
+            collision_share,
+            system.search,
+            tuple((name, repr(u.signature)) for name, u in system.units.items()),
+        ),
+    )
+    text = with_modules(text, units_text)
     b = _build(
         text,
         name,

@@ -1,0 +1,84 @@
+"""Components converted once and instantiated by name: :class:`ComponentBundle` and
+:func:`bundle_instance`.
+
+Amaranth elaborates and converts every instance of a component again: the 64 cores of a system
+are most of its conversion time (about two minutes at N = 64), and the three architectures of
+one plan convert the same 64 cores three times. A :class:`ComponentBundle` is a set of
+components as one module whose ports are theirs, each under its name (``core7__nodes__valid``:
+the names Amaranth gives a component's flattened signature, prefixed); converted on its own, its
+Verilog can be kept and reused. :func:`bundle_instance` is the ``Instance`` of that module that
+a parent elaborates in place of the components: it connects the bundle's ports to the
+components' own port signals, so the parent's logic around them is the same. The Verilog of the
+parent and of the bundle, side by side, is then the design (for a simulator; synthesis keeps
+the components inline).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+
+from amaranth import ClockSignal, Instance, Module, ResetSignal, Value
+from amaranth.lib import wiring
+from amaranth.lib.wiring import In, Out
+
+__all__ = ["ComponentBundle", "bundle_instance"]
+
+
+def _check(components):
+    if not isinstance(components, Mapping):
+        raise TypeError(f"Components must be a mapping of names to components, not {components!r}")
+    if not components:
+        raise ValueError("A bundle needs at least one component")
+    for name, c in components.items():
+        if not isinstance(name, str) or not name.isidentifier() or "__" in name:
+            raise ValueError(
+                f"A bundled component's name must be an identifier without '__', not {name!r}"
+            )
+        if not isinstance(c, wiring.Component):
+            raise TypeError(f"Component {name!r} must be a wiring.Component, not {c!r}")
+    return dict(components)
+
+
+class ComponentBundle(wiring.Component):
+    """``components`` (a mapping of names to :class:`~amaranth.lib.wiring.Component`) as one
+    module: member ``name`` of the bundle's signature is ``Out(component.signature)``, so the
+    bundle's port ``<name>__<port>`` is the component's port ``<port>``, in its direction. The
+    components share the bundle's ``sync`` domain."""
+
+    def __init__(self, components: Mapping[str, wiring.Component]) -> None:
+        self._components = _check(components)
+        super().__init__({n: Out(c.signature) for n, c in self._components.items()})
+
+    @property
+    def components(self):
+        return dict(self._components)
+
+    def elaborate(self, platform):
+        m = Module()
+        # port by port (wiring.connect cannot pass an array member through a flipped one)
+        ours = {path: value for path, _, value in self.signature.flatten(self)}
+        for name, c in self._components.items():
+            m.submodules[name] = c
+            for path, member, value in c.signature.flatten(c):
+                mine = ours[(name,) + tuple(path)]
+                m.d.comb += value.eq(mine) if member.flow == In else mine.eq(value)
+        return m
+
+
+def bundle_instance(module: str, components: Mapping[str, wiring.Component]) -> Instance:
+    """An ``Instance`` of module ``module``, the Verilog of
+    ``ComponentBundle(components)`` converted as ``module`` (with the same names and
+    signatures), whose ports drive and read the components' own port signals: elaborate it in
+    place of the components (which are then not elaborated here). Clock and reset are the
+    ``sync`` domain's."""
+    components = _check(components)
+    if not isinstance(module, str):
+        raise TypeError(f"Module must be a module name, not {module!r}")
+    if not module:
+        raise ValueError("Module must be a non-empty module name")
+    ports: dict[str, Value] = {"i_clk": ClockSignal(), "i_rst": ResetSignal()}
+    for name, c in components.items():
+        for path, member, value in c.signature.flatten(c):
+            port = "__".join(map(str, (name, *path)))
+            ports[("i_" if member.flow == In else "o_") + port] = Value.cast(value)
+    return Instance(module, **ports)
