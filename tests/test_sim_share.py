@@ -21,7 +21,7 @@ from amaranth.lib import wiring
 from amaranth.lib.wiring import In, Out
 
 from hybrid_rrt.sim import share
-from hybrid_rrt.sim.share import HIER_BLOCK, ShareError, share_modules
+from hybrid_rrt.sim.share import HIER_BLOCK, ShareError, share_modules, split_blocks
 from hybrid_rrt.verilog import emit_verilog
 
 
@@ -143,17 +143,51 @@ def test_a_blocks_text_does_not_name_the_top(original):
     assert block(share_modules(other, min_chars=0)) == block(share_modules(original, min_chars=0))
 
 
+def test_split_blocks_keeps_every_module_once(original):
+    """A block's file has the block and the modules only it instantiates; the leaf, which u4
+    (outside the block) instantiates too, stays in the main text."""
+    text = share_modules(original, min_chars=0)
+    main, blocks = split_blocks(text)
+    assert len(blocks) == 1 and blocks[0].count(HIER_BLOCK) == 1
+    assert _modules(blocks[0]) == ["u0_shared"]
+    assert sorted(_modules(main) + _modules(blocks[0])) == sorted(_modules(text))
+    assert HIER_BLOCK not in main and "\\u0.leaf" in _modules(main)
+    # with the leaf a block of its own, each block's file has one module
+    main, blocks = split_blocks(share_modules(original, min_chars=0, min_instances=2))
+    assert sorted(_modules("".join(blocks))) == ["u0_leaf_shared", "u0_shared"]
+    assert split_blocks(share_modules(original)) == (share_modules(original), [])
+
+
 @pytest.mark.sim
-def test_verilator_builds_hier_blocks(original):
+def test_verilator_builds_hier_blocks(original, tmp_path, monkeypatch):
     """Verilator's hierarchical flow takes the blocks (the precompiled-header flag, plain
-    names) and compiles the shared unit once, as its own library."""
+    names) and compiles the shared unit once, as its own library. In a system of another name
+    the block's C++ is the same files, word for word (its Verilog is in a file named by its
+    content), so ccache compiles it once for every system that has it; only the small
+    protect-library wrapper differs (a hash of the whole design)."""
     from hybrid_rrt import sim
     from hybrid_rrt.sim.cache import build
 
     sim.require("verilator")
-    b = build(share_modules(original, min_chars=0), "top", sim="verilator", share=False)
-    assert HIER_BLOCK in b.sources[0].read_text()
-    assert (b.directory / "sim_build" / "Vu0_shared").is_dir()
+    monkeypatch.setenv("HYBRID_RRT_BUILD_DIR", str(tmp_path))  # both built here, now
+    builds = [
+        build(
+            share_modules(emit_verilog(Top(), name), min_chars=0),
+            name,
+            sim="verilator",
+            share=False,
+        )
+        for name in ("top", "other")
+    ]
+    assert [len(b.sources) for b in builds] == [2, 2]
+    assert builds[0].sources[1] == builds[1].sources[1]  # the block's one file
+    assert HIER_BLOCK in builds[0].sources[1].read_text()
+    assert HIER_BLOCK not in builds[0].sources[0].read_text()
+    dirs = [b.directory / "sim_build" / "Vu0_shared" for b in builds]
+    cpp = sorted(p.name for p in dirs[0].glob("*__0*.cpp"))
+    assert cpp  # the block's logic
+    for name in cpp:
+        assert (dirs[0] / name).read_bytes() == (dirs[1] / name).read_bytes(), name
 
 
 def _yosys(script, cwd):
@@ -247,7 +281,7 @@ def test_system_build_shares_the_cores(search):
     args = {} if search == "scan" else {"search": "box"}
     b, system = system_build(plan, "hybrid", sim="verilator", m=1, opt="fast-build", **args)
     assert system.search == search
-    text = b.sources[0].read_text()
+    text = "".join(p.read_text() for p in b.sources)
     if search == "box":
         cores = re.findall(r"^module (\S*core\d+) \(", text, re.M)
         # cores whose grids have another box size differ in structure (bit selects), not

@@ -20,11 +20,11 @@ from collections.abc import Iterable
 from dataclasses import dataclass
 from pathlib import Path
 
-from ..util import file_lock
+from ..util import file_lock, write_atomic
 from .env import SimulatorMissing, _sim_env, _verilator_root, available, build_root, usage
 from .runner import SimulationFailed
 from . import share as _share
-from .share import HIER_BLOCK, share_modules
+from .share import HIER_BLOCK, share_modules, split_blocks
 from .verilog import compact_inits, fix_time0
 
 __all__ = ["Build", "build", "TIMESCALE", "OPT_LEVELS"]
@@ -217,14 +217,29 @@ def build(
     directory.mkdir(parents=True, exist_ok=True)
     src = directory / f"{toplevel}.v"
     stamp = directory / "built.stamp"
+    listing = directory / "blocks.txt"  # the files of the hierarchical blocks, one per line
     with file_lock(directory / ".lock"):
         if not stamp.exists():
-            text = compact_inits(verilog_text, directory)
+            # memory contents and blocks live in shared folders under names of their content:
+            # their paths are in the C++ that Verilator writes, so the same block in another
+            # system compiles to the same C++, a ccache hit (sim.share.split_blocks)
+            text = compact_inits(verilog_text, _shared_dir("data"))
             if share:
                 text = share_modules(text)
+            hierarchical = sim == "verilator" and HIER_BLOCK in text
+            blocks = []
+            if hierarchical:
+                text, texts = split_blocks(text)
+                for block in texts:
+                    path = _shared_dir("blocks") / (
+                        hashlib.sha256(block.encode()).hexdigest()[:24] + ".v"
+                    )
+                    if not path.exists():
+                        write_atomic(path, block)
+                    blocks.append(path)
+            listing.write_text("".join(f"{p}\n" for p in blocks))
             src.write_text(text)
             args = _build_args(sim, timing)
-            hierarchical = sim == "verilator" and HIER_BLOCK in text
             runner = _runner(sim)
             runner.env = _sim_env()
             saved = os.environ.get("MAKEFLAGS")
@@ -244,7 +259,7 @@ def build(
             log = directory / "build.log"
             try:
                 runner.build(
-                    sources=[src, *map(Path, extra_sources)],
+                    sources=[src, *blocks, *map(Path, extra_sources)],
                     hdl_toplevel=toplevel,
                     build_dir=directory / "sim_build",
                     build_args=args,
@@ -268,4 +283,12 @@ def build(
             # (one to two hundred MB each): a full test run's cache once filled the disk
             for pch in (directory / "sim_build").rglob("*.gch"):
                 pch.unlink()
-    return Build(sim, toplevel, directory, (src, *map(Path, extra_sources)), waves)
+    blocks = [Path(p) for p in listing.read_text().split("\n") if p] if listing.exists() else []
+    return Build(sim, toplevel, directory, (src, *blocks, *map(Path, extra_sources)), waves)
+
+
+def _shared_dir(name):
+    """A folder under :func:`~.env.build_root` for files named by their content."""
+    path = build_root() / name
+    path.mkdir(parents=True, exist_ok=True)
+    return path

@@ -44,7 +44,7 @@ import functools
 import re
 from dataclasses import dataclass, field
 
-__all__ = ["share_modules", "ShareError", "HIER_BLOCK"]
+__all__ = ["share_modules", "split_blocks", "ShareError", "HIER_BLOCK"]
 
 HIER_BLOCK = "/*verilator hier_block*/"  # the metacomment :func:`share_modules` marks blocks with
 
@@ -206,6 +206,46 @@ def share_modules(
     if hier_blocks:
         kept = _mark_hier_blocks(kept, min_instances, min_chars)
     return preamble + "".join(kept)
+
+
+def split_blocks(text: str) -> tuple[str, list[str]]:
+    """``text`` (:func:`share_modules`' output) as the text outside its hierarchical blocks and
+    one text per block: the block's module and the modules only it instantiates, in the order
+    of ``text``. Joined, they are ``text``'s modules.
+
+    Verilator writes each block's C++ with the file name and line of its Verilog in it: a block
+    in its own file, named by its content (:func:`hybrid_rrt.sim.cache.build`), compiles to the
+    same C++ in every system that has it, so ccache compiles it once for all of them."""
+    preamble, modules = _split(text)
+    _levels(modules)  # each module's children
+    by_name = {_key(m.name): m for m in modules}
+    parents: dict[str, set] = {name: set() for name in by_name}
+    for m in modules:
+        for child in m.children:
+            parents[child].add(_key(m.name))
+    owners: dict[str, frozenset] = {}
+
+    def owner(name):
+        # the blocks (or None: the main text) whose subtree a module is in
+        if name not in owners:
+            if HIER_BLOCK in by_name[name].body:
+                owners[name] = frozenset([name])
+            elif not parents[name]:
+                owners[name] = frozenset([None])
+            else:
+                owners[name] = frozenset().union(*(owner(p) for p in parents[name]))
+        return owners[name]
+
+    main: list[str] = []
+    blocks: dict[str, list[str]] = {}
+    for m in modules:
+        who = owner(_key(m.name))
+        piece = _emit(m, m.ports, m.body, [])
+        if len(who) == 1 and None not in who:
+            blocks.setdefault(next(iter(who)), []).append(piece)
+        else:
+            main.append(piece)
+    return preamble + "".join(main), ["".join(b) for b in blocks.values()]
 
 
 def _mark_hier_blocks(texts, min_instances, min_chars):
