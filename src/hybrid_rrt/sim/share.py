@@ -256,8 +256,9 @@ def _mark_hier_blocks(texts, min_instances, min_chars):
     No module name keeps its top's name: ``\\rrt_hybrid.core0`` becomes the block
     ``core0_shared`` and ``\\rrt_hybrid.core0.search`` becomes ``\\core0.search``. So a block
     (its own Verilator run and compile) is the same text, and its C++ the same files, in every
-    system that has the same core: the hierarchical, combinatorial and hybrid systems of a
-    cell compile their cores once between them through ccache."""
+    system that has the same core: with each block in a file of its own (:func:`split_blocks`),
+    the hierarchical, combinatorial and hybrid systems of a cell compile their cores once
+    between them through ccache."""
     cells: dict[str, int] = {}
     for text in texts:
         for mt in _INSTANCE.finditer(text):
