@@ -5,7 +5,10 @@ guarded by a file lock so parallel processes never build the same one twice.
 Amaranth's Verilog trips Verilator lint warnings that are fatal by default, so builds pass
 ``-Wno-fatal``; Icarus builds use a 1 ns / 1 ps timescale and get :func:`~.verilog.fix_time0`.
 Verilator builds without waveforms compile the copies of a module (a system's cores) once:
-:func:`~.share.share_modules` and ``--hierarchical``.
+:func:`~.share.share_modules` and ``--hierarchical``. Memory contents (read by ``$readmemh``
+when a model starts) and hierarchical blocks go to the shared folders ``data`` and ``blocks``
+of the build root, under names of their content, so the same block is the same C++ in every
+build (a ccache hit): clear the build root as a whole, not those folders alone.
 """
 
 from __future__ import annotations
