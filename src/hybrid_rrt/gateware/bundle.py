@@ -49,10 +49,6 @@ class ComponentBundle(wiring.Component):
         self._components = _check(components)
         super().__init__({n: Out(c.signature) for n, c in self._components.items()})
 
-    @property
-    def components(self):
-        return dict(self._components)
-
     def elaborate(self, platform):
         m = Module()
         # port by port (wiring.connect cannot pass an array member through a flipped one)
