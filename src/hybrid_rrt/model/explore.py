@@ -215,16 +215,26 @@ class RoadmapCheck:
         return self.ok
 
 
-def check_roadmap(records, plan, *, max_errors=10):
+def check_roadmap(records, plan, *, max_errors=10, models=None):
     """Validate a roadmap against the model (see the module docstring).
 
     ``records`` is an iterable of ``(core, index, parent, state)`` in roadmap order (state a tuple
     of raw integers). Returns a :class:`RoadmapCheck`; ``ok`` is False with the first
     ``max_errors`` problems described when anything differs.
+
+    ``models``: a list of one model :class:`RrtCore` (or None, made on first use) per core of
+    ``plan``, which the check grows as far as the records need and leaves grown. A caller that
+    checks several roadmaps of one plan (the architectures of a sweep's cell at one seed) passes
+    the same list and runs each core's model once (:mod:`hybrid_rrt.sim.model_cache`). The
+    models must be of ``plan``'s configurations: the list's length is checked, its contents are
+    the caller's to keep.
     """
     configs = plan.configs if isinstance(plan, ExplorationPlan) else tuple(plan)
     n = len(configs)
-    models = [None] * n
+    if models is None:
+        models = [None] * n
+    elif not isinstance(models, list) or len(models) != n:
+        raise ValueError(f"Models must be a list of {n} cores or None, not {models!r}")
     expected = [0] * n
     errors = []
 

@@ -16,9 +16,9 @@ from cocotb.clock import Clock
 from cocotb.triggers import ClockCycles, ReadOnly, RisingEdge, with_timeout
 
 from ..gateware.records import record_from_int
-from ..model import check_roadmap
 from ..scenario import Scenario
 from . import read_roadmap, tb_args, tb_output
+from .model_cache import check_roadmap_cached
 
 OPTIONAL = {
     "settle": 20000,
@@ -70,7 +70,7 @@ async def system(dut):
             per_core[r.core] += 1
     out = {"cycles": cycles, "nodes": count, "nodes_per_core": per_core, "incomplete": incomplete}
     if args["check"]:
-        res = check_roadmap(records, plan)
+        res = check_roadmap_cached(records, plan)
         out["match"] = res.ok
         out["errors"] = res.errors[:5]
     tb_output(**out)

@@ -13,7 +13,8 @@ reads the cycle counter, the node count and ``incomplete``; the wrapper's read-o
 of read latency) then writes the whole roadmap to a file, one address per cycle, with no
 Python between the words (read in Python, one word per cycle took 2 to 8 s of a run). The
 records are checked bit for bit with :func:`~hybrid_rrt.model.check_roadmap` exactly as the
-per-cycle testbench does.
+per-cycle testbench does (both through :mod:`~hybrid_rrt.sim.model_cache`, which keeps a plan's
+grown model trees for the other architectures of the plan).
 
 A batch: each scenario after the first starts with a reset (3 cycles) and the same settling
 time as the first, its seeds on the design's seed inputs; the design and its memories are
@@ -48,9 +49,9 @@ import cocotb
 from cocotb.triggers import ClockCycles, First, ReadOnly, RisingEdge, Timer
 
 from ..gateware.records import record_from_int
-from ..model import check_roadmap
 from ..scenario import Scenario
 from . import tb_args, tb_output
+from .model_cache import check_roadmap_cached
 from .tb_system import OPTIONAL as _SYSTEM_OPTIONAL
 from .verilog import READOUT_FILE
 
@@ -111,7 +112,7 @@ async def _run(dut, args, plan, check_plan):
             per_core[r.core] += 1
     out = {"cycles": cycles, "nodes": count, "nodes_per_core": per_core, "incomplete": incomplete}
     if args["check"]:
-        res = check_roadmap(records, check_plan)
+        res = check_roadmap_cached(records, check_plan)
         out["match"] = res.ok
         out["errors"] = res.errors[:5]
     wall["check"] = time.perf_counter() - t3
