@@ -4,6 +4,7 @@ tests/test_fast_sim.py."""
 
 import pytest
 
+from hybrid_rrt.gateware.roadmap import MemoryRow
 from hybrid_rrt.sim.verilog import CAPTURE_FILE, READOUT_FILE, free_running, ports
 
 TOP = """module inner(clk, rst, \\config , s__valid, s__ready, s__payload, n);
@@ -58,27 +59,38 @@ def test_wrapper_captures_a_stream():
     assert "input [31:0] tb_want" in wrapper and "output tb_enough" in wrapper
 
 
-def test_wrapper_reads_out_through_an_address_port():
-    """The read-out drives the design's address port itself while it runs (the wrapper's own
-    port passes through otherwise) and writes one word per cycle; simulated by
-    tests/test_fast_sim.py, whose roadmaps are read this way."""
-    wrapper = free_running(TOP, "inner", name="outer", readout=("\\config", "n"))
-    assert "input [3:0] \\config ," in wrapper  # the port is still there, for the testbench
-    assert "wire [3:0] tb_addr;" in wrapper
-    assert "assign tb_addr = tb_reading ? tb_ra : \\config ;" in wrapper
-    assert ".\\config (tb_addr)" in wrapper and ".n(n)" in wrapper
-    assert '$fwrite(tb_rfd, "%h\\n", n);' in wrapper
-    assert f'$fopen("{READOUT_FILE}", "w")' in wrapper
+ROWS = (MemoryRow("a.bank0_row0", "a.fill0", 0, 4096), MemoryRow("a.bank0_row1", "a.fill0", 4096, 4))
+
+
+def test_wrapper_reads_out_the_memory_rows():
+    """The read-out reads each row's array through its hierarchical name, in order, up to its
+    bank's fill and the words asked for, in one edge; simulated by
+    tests/test_roadmap_readout.py and tests/test_fast_sim.py (the roadmaps of the fast path)."""
+    wrapper = free_running(TOP, "inner", name="outer", readout_rows=ROWS)
     assert "input [31:0] tb_read_n" in wrapper and "input tb_read_go" in wrapper
     assert "output reg tb_read_done" in wrapper
+    assert f'$fopen("{READOUT_FILE}", "w")' in wrapper
+    first = wrapper.index("tb_i < 4096 && tb_left > 0 && 0 + tb_i < dut.a.fill0;")
+    second = wrapper.index("tb_i < 4 && tb_left > 0 && 4096 + tb_i < dut.a.fill0;")
+    assert first < second
+    assert '$fwrite(tb_rfd, "%h\\n", dut.a.bank0_row0[tb_i]);' in wrapper
+    assert '$fwrite(tb_rfd, "%h\\n", dut.a.bank0_row1[tb_i]);' in wrapper
+    assert ".\\config (\\config )" in wrapper  # every port passes through
     assert "tb_enough" not in wrapper and "tb_want" not in wrapper
 
 
 @pytest.mark.parametrize(
     "kwargs,message",
     [
-        ({"readout": ("n", "s__payload")}, "Module 'inner' has no address input 'n' and data"),
-        ({"readout": ("rst", "nope")}, "Module 'inner' has no address input 'rst' and data"),
+        ({"readout_rows": ()}, "Read-out rows must be hierarchical names, not ()"),
+        (
+            {"readout_rows": (MemoryRow("a.b[0]", "a.fill0", 0, 4),)},
+            "Read-out rows must be hierarchical names, not [MemoryRow(memory='a.b[0]', ",
+        ),
+        (
+            {"readout_rows": (MemoryRow("bank0", "fill 0", 0, 4),)},
+            "Read-out rows must be hierarchical names, not [MemoryRow(memory='bank0', ",
+        ),
         ({"top": "nothere"}, "No module 'nothere' in the Verilog"),
         ({"capture": "q"}, "Module 'inner' has no stream 'q' (missing ['q__valid', "),
         ({"half_period_ns": 0}, "Half period must be at least 1 ns, not 0"),

@@ -37,6 +37,7 @@ can deliver (a combinatorial core's tree capacity, the tree's sum), at most ``de
 from __future__ import annotations
 
 from collections.abc import Sequence
+from dataclasses import dataclass, replace
 
 from amaranth.hdl import ShapeLike
 
@@ -50,7 +51,7 @@ from ..checks import check_int
 from .arbiter import WriteArbiter
 from .records import bits_for
 
-__all__ = ["BankedMemory", "Roadmap", "paper_memory_bits", "bank_rows"]
+__all__ = ["BankedMemory", "Roadmap", "paper_memory_bits", "bank_rows", "MemoryRow"]
 
 #: the deepest row of a bank: at up to 72 bits a row of 4,096 records is RAMB36s in 4K x 9 side
 #: by side, the deepest configuration that uses every bit (8K x 4 loses the parity bits)
@@ -100,6 +101,26 @@ def _check_depths(depths):
     if not depths:
         raise ValueError("Bank depths must name at least one bank, not ()")
     return depths
+
+
+@dataclass(frozen=True)
+class MemoryRow:
+    """Where one row of a bank (:func:`bank_rows`) is in the Verilog of a design, for a
+    simulation that reads the roadmap's memories directly (the fast path's read-out,
+    :func:`hybrid_rrt.sim.verilog.free_running`): ``memory`` and ``fill`` are hierarchical
+    names below the design's top (the row's memory array and its bank's fill counter),
+    ``first`` the row's first record in its bank and ``depth`` its records. The rows of a
+    :meth:`BankedMemory.rows` list, read in order up to their fills, give the compact read
+    space's records 0, 1, 2, ..."""
+
+    memory: str
+    fill: str
+    first: int
+    depth: int
+
+    def below(self, name: str) -> MemoryRow:
+        """The same row seen from the parent that has this design as submodule ``name``."""
+        return replace(self, memory=f"{name}.{self.memory}", fill=f"{name}.{self.fill}")
 
 
 class BankedMemory(wiring.Component):
@@ -172,6 +193,24 @@ class BankedMemory(wiring.Component):
         """Record slots over all banks (at least ``depth`` when the banks are well sized)."""
         return sum(self._depths)
 
+    @staticmethod
+    def _row_name(bank, row, rows):
+        return f"bank{bank}" if rows == 1 else f"bank{bank}_row{row}"
+
+    @staticmethod
+    def _fill_name(bank):
+        return f"fill{bank}"
+
+    def rows(self) -> tuple[MemoryRow, ...]:
+        """Every bank's rows (:class:`MemoryRow`, names as elaborated here) in the order of the
+        compact read space: bank 0's rows, then bank 1's, ..."""
+        out = []
+        for p, d in enumerate(self._depths):
+            layout = bank_rows(d)
+            for k, (lo, rd) in enumerate(layout):
+                out.append(MemoryRow(self._row_name(p, k, len(layout)), self._fill_name(p), lo, rd))
+        return tuple(out)
+
     def elaborate(self, platform):
         m = Module()
         ports = len(self._depths)
@@ -188,7 +227,7 @@ class BankedMemory(wiring.Component):
         rows = []  # per bank: [(read port, row's first local address, row depth)]
         fills = []
         for p, d in enumerate(self._depths):
-            fill = Signal(bits_for(d + 1), name=f"fill{p}")
+            fill = Signal(bits_for(d + 1), name=self._fill_name(p))
             m.d.comb += self.fill[p].eq(fill)
             en = Signal(name=f"w_en{p}")
             m.d.comb += en.eq(self.w_en[p] & ~self.full[p])
@@ -196,7 +235,7 @@ class BankedMemory(wiring.Component):
             these = []
             for k, (lo, rd_) in enumerate(layout):
                 mem = Memory(shape=width, depth=rd_, init=[])
-                m.submodules[f"bank{p}" if len(layout) == 1 else f"bank{p}_row{k}"] = mem
+                m.submodules[self._row_name(p, k, len(layout))] = mem
                 wr = mem.write_port()
                 rd = mem.read_port(domain="comb")
                 lb = bits_for(rd_)
@@ -349,6 +388,8 @@ class Roadmap(wiring.Component):
             }
         )
 
+    _MEMORY = "mem"  # the banked memory's submodule name
+
     @property
     def memory(self):
         return self._mem
@@ -357,9 +398,13 @@ class Roadmap(wiring.Component):
     def arbiter(self):
         return self._arbiter
 
+    def rows(self) -> tuple[MemoryRow, ...]:
+        """The banked memory's :meth:`BankedMemory.rows`, named from here."""
+        return tuple(r.below(self._MEMORY) for r in self._mem.rows())
+
     def elaborate(self, platform):
         m = Module()
-        m.submodules.mem = mem = self._mem
+        m.submodules[self._MEMORY] = mem = self._mem
         m.submodules.arbiter = arb = self._arbiter
         limit = Signal(self._count_bits)
         m.d.comb += limit.eq(Mux(self.target > mem.depth, mem.depth, self.target))

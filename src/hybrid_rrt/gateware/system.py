@@ -178,9 +178,15 @@ class WriteNetwork(wiring.Component):
     def hier(self):
         return self._hier
 
+    _ROADMAP = "roadmap"  # the roadmap writer's submodule name
+
     @property
     def roadmap(self):
         return self._roadmap
+
+    def rows(self):
+        """The roadmap's memory rows (:meth:`.roadmap.Roadmap.rows`), named from here."""
+        return tuple(r.below(self._ROADMAP) for r in self._roadmap.rows())
 
     @property
     def tree(self):
@@ -190,7 +196,7 @@ class WriteNetwork(wiring.Component):
 
     def elaborate(self, platform):
         m = Module()
-        m.submodules.roadmap = rm = self._roadmap
+        m.submodules[self._ROADMAP] = rm = self._roadmap
         port = 0
         for k in self._comb:
             wiring.connect(m, wiring.flipped(self.i[k]), rm.i[port])
@@ -502,6 +508,8 @@ class RrtSystem(wiring.Component):
         """Each cluster's :class:`~.cordic_pipe.PipelinedCordic` (None for a lone core)."""
         return tuple(self._pipes)
 
+    _NETWORK = "network"  # the write network's submodule name
+
     @property
     def network(self):
         return self._network
@@ -510,10 +518,17 @@ class RrtSystem(wiring.Component):
     def depth(self):
         return self._network.roadmap.memory.depth
 
+    def roadmap_rows(self):
+        """Where the roadmap's records are in this system's Verilog (:class:`~.roadmap.
+        MemoryRow`, hierarchical names below the top), in the order of ``r_addr``'s address
+        space: what a simulation reads instead of clocking the read port
+        (:func:`hybrid_rrt.sim.hdl.system_build`'s fast-path read-out)."""
+        return tuple(r.below(self._NETWORK) for r in self._network.rows())
+
     def elaborate(self, platform):
         m = Module()
         plan = self._plan
-        m.submodules.network = net = self._network
+        m.submodules[self._NETWORK] = net = self._network
         cores = self._cores
         if self._units_module is not None:
             m.submodules.units = bundle_instance(self._units_module, self.units)

@@ -38,11 +38,11 @@ def design_key(plan):
     )
 
 
-def _build(text, top, *, sim, waves, opt, free_running, capture=None, readout=None):
+def _build(text, top, *, sim, waves, opt, free_running, capture=None, readout_rows=None):
     if not free_running:
         return build(text, top, sim=sim, waves=waves, opt=opt)
     name = top + FREE_SUFFIX
-    text = _free_running(text, top, name=name, capture=capture, readout=readout)
+    text = _free_running(text, top, name=name, capture=capture, readout_rows=readout_rows)
     return build(text, name, sim=sim, waves=waves, opt=opt, timing=True)
 
 
@@ -168,8 +168,9 @@ def system_build(
     """Build an :class:`~hybrid_rrt.gateware.system.RrtSystem`; returns ``(Build, system)``.
 
     ``free_running``: the top is the :func:`~hybrid_rrt.sim.verilog.free_running` wrapper (the
-    clock runs in the simulator; the roadmap is read out through ``r_addr`` / ``r_data`` to a
-    file), for :mod:`~hybrid_rrt.sim.tb_system_fast`.
+    clock runs in the simulator; the roadmap is read out to a file from its memory rows,
+    :meth:`~hybrid_rrt.gateware.system.RrtSystem.roadmap_rows`, in no simulated cycle), for
+    :mod:`~hybrid_rrt.sim.tb_system_fast`.
 
     The system's units (its cores and the CORDICs, collision checkers and map memories they
     share: :attr:`~hybrid_rrt.gateware.system.RrtSystem.units`) are converted apart, as module
@@ -231,7 +232,7 @@ def system_build(
         waves=waves,
         opt=opt,
         free_running=free_running,
-        readout=("r_addr", "r_data"),
+        readout_rows=system.roadmap_rows(),
     )
     return b, system
 

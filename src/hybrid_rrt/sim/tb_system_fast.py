@@ -9,9 +9,12 @@ used before, drives each edge through VPI and was half as fast on one core), the
 after reset is one :class:`~cocotb.triggers.Timer` (not a count of clock edges), and the run
 itself is one ``First(RisingEdge(dut.done), Timer(max_cycles))``. After ``done`` the testbench
 reads the cycle counter, the node count and ``incomplete``; the wrapper's read-out (its
-``readout=("r_addr", "r_data")``: the system's read port, the one the AXI slave uses, one cycle
-of read latency) then writes the whole roadmap to a file, one address per cycle, with no
-Python between the words (read in Python, one word per cycle took 2 to 8 s of a run). The
+``readout_rows``: :meth:`~hybrid_rrt.gateware.system.RrtSystem.roadmap_rows`, the roadmap's
+memory arrays by their hierarchical names) then writes the whole roadmap to a file in the
+order of the read port's addresses, in one clock edge: no cycle of the design is simulated
+for it (read in Python one word per cycle, the read-out took 2 to 8 s of a run; through the
+read port inside the simulator, one cycle of the whole design per word, as long as an N = 64
+system's run). The
 records are checked bit for bit with :func:`~hybrid_rrt.model.check_roadmap` exactly as the
 per-cycle testbench does (both through :mod:`~hybrid_rrt.sim.model_cache`, which keeps a plan's
 grown model trees for the other architectures of the plan).
@@ -27,9 +30,10 @@ core and network testbenches do):
 * nothing between start and ``done``: no stream rules, no per-cycle monitor, no record seen in
   flight; only the final roadmap, the counter and the status;
 * no backpressure, no reset in the middle of a run;
-* the read-out needs ``r_data`` to be registered (no combinational path from ``r_addr``); the
-  check fails if it is not. It has been run in Verilator only (``hybrid-rrt simulate --fast``
-  refuses Icarus).
+* the read-out takes the records from the banks' memories, not through ``r_addr`` /
+  ``r_data``: the read port's address walker and multiplexer are not exercised here (the
+  per-cycle testbench, the AXI testbenches and the roadmap's own tests read through them).
+  It has been run in Verilator only (``hybrid-rrt simulate --fast`` refuses Icarus).
 
 Arguments (:func:`~hybrid_rrt.sim.tb_args`; an unknown key is an error): those of
 :mod:`~hybrid_rrt.sim.tb_system` with ``scenarios`` (a list of Scenario dicts, run in order:

@@ -25,13 +25,18 @@ import hashlib
 import os
 import pickle
 import re
+from collections.abc import Sequence
 from importlib import metadata
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from ..gateware.unused import mark_used
 from ..util import write_atomic
 from ..verilog import emit_verilog
 from .env import build_root
+
+if TYPE_CHECKING:
+    from ..gateware.roadmap import MemoryRow
 
 __all__ = [
     "emit_verilog",
@@ -44,6 +49,9 @@ __all__ = [
     "CAPTURE_FILE",
     "READOUT_FILE",
 ]
+
+
+_HIER_NAME = re.compile(r"[A-Za-z_][\w$]*(\.[A-Za-z_][\w$]*)*")
 
 
 @functools.cache
@@ -182,7 +190,7 @@ def free_running(
     name: str,
     half_period_ns: int = 5,
     capture: str | None = None,
-    readout: tuple[str, str] | None = None,
+    readout_rows: Sequence[MemoryRow] | None = None,
 ) -> str:
     """Module ``name`` (Verilog text) around module ``top`` of ``text``: the same ports except
     that ``clk`` is an output driven by ``always #half_period_ns clk = ~clk`` (first rising edge
@@ -197,15 +205,16 @@ def free_running(
     and ``tb_enough`` (output, high once ``tb_want`` transfers were captured; the file is
     flushed at that transfer).
 
-    With ``readout`` (``(addr, data)``: an address input and a data output of ``top`` with one
-    cycle of read latency, ``data`` registered): ``tb_read_n`` (32 bits, input), ``tb_read_go``
-    (input) and ``tb_read_done`` (output). A rising edge that sees ``tb_read_go`` high (and
-    ``tb_read_done`` low) starts a read-out: the wrapper drives ``addr`` itself with 0, 1, ...,
-    one per cycle, and writes each word of ``data`` (one cycle later) as a hex line to
-    :data:`READOUT_FILE` in the simulator's working directory (rewritten by each read-out). The
-    file is closed and ``tb_read_done`` rises at the edge that writes word ``tb_read_n - 1``
-    (``tb_read_n + 2`` edges after the start; at once for 0 words); it falls at the first edge
-    that sees ``tb_read_go`` low. Outside a read-out the port ``addr`` passes through.
+    With ``readout_rows`` (:class:`~hybrid_rrt.gateware.roadmap.MemoryRow` rows, their names
+    hierarchical below ``top``): ``tb_read_n`` (32 bits, input), ``tb_read_go`` (input) and
+    ``tb_read_done`` (output). A rising edge that sees ``tb_read_go`` high (and
+    ``tb_read_done`` low) reads the rows' memory arrays themselves, in order, each up to its
+    bank's fill, and writes the first ``tb_read_n`` words as hex lines to :data:`READOUT_FILE`
+    in the simulator's working directory (rewritten by each read-out); ``tb_read_done`` rises
+    at that edge and falls at the first edge that sees ``tb_read_go`` low. No cycle of the
+    design is simulated for it: through a read port, one cycle of the whole design per word, an
+    N = 64 system's read-out of 10,000 words took as long as its run. It reads what the
+    design's read port would give in the rows' order, without that port's own logic.
     """
     if half_period_ns < 1:
         raise ValueError(f"Half period must be at least 1 ns, not {half_period_ns}")
@@ -224,17 +233,15 @@ def free_running(
         ]
         if missing:
             raise ValueError(f"Module {top!r} has no stream {capture!r} (missing {missing})")
-    widths = {n: (d, w) for d, w, n in ps}
-    if readout is not None:
-        addr, data = readout
-        if widths.get(addr, ("",))[0] != "input" or widths.get(data, ("",))[0] != "output":
-            raise ValueError(
-                f"Module {top!r} has no address input {addr!r} and data output {data!r}"
-            )
+    if readout_rows is not None:
+        readout_rows = tuple(readout_rows)
+        bad = [r for r in readout_rows if not _HIER_NAME.fullmatch(r.memory + "." + r.fill)]
+        if not readout_rows or bad:
+            raise ValueError(f"Read-out rows must be hierarchical names, not {bad or '()'}")
     decl = ["  output reg clk", "  output reg [31:0] tb_cycle"]
     if capture is not None:
         decl += ["  input [31:0] tb_want", "  output tb_enough"]
-    if readout is not None:
+    if readout_rows is not None:
         decl += ["  input [31:0] tb_read_n", "  input tb_read_go", "  output reg tb_read_done"]
     decl += [f"  {d} {w + ' ' if w else ''}{_ident(n)}" for d, w, n in ps if n != "clk"]
     body = [
@@ -257,41 +264,27 @@ def free_running(
             "      if (tb_captured + 32'd1 == tb_want) $fflush(tb_fd);",
             "    end",
         ]
-    inner = {n: n for n in names}
-    if readout is not None:
-        addr, data = readout
-        aw = widths[addr][1]
-        inner[addr] = "tb_addr"
+    if readout_rows is not None:
         body += [
-            f"  wire {aw + ' ' if aw else ''}tb_addr;",
-            "  reg tb_reading;",
-            "  reg tb_rd_valid;  // data holds the word of address tb_ra - 1",
-            "  reg [31:0] tb_ra;  // the address driven in this cycle",
-            "  integer tb_rfd;",
-            "  initial begin tb_reading = 1'b0; tb_rd_valid = 1'b0; tb_ra = 32'd0; "
-            "tb_read_done = 1'b0; end",
-            f"  assign tb_addr = tb_reading ? tb_ra : {_ident(addr)};",
+            "  integer tb_rfd, tb_left, tb_i;",
+            "  initial tb_read_done = 1'b0;",
             "  always @(posedge clk)",
-            "    if (tb_reading) begin",
-            f'      if (tb_rd_valid) $fwrite(tb_rfd, "%h\\n", {_ident(data)});',
-            "      if (tb_rd_valid && tb_ra == tb_read_n) begin",
-            "        $fclose(tb_rfd);",
-            "        tb_reading <= 1'b0;",
-            "        tb_rd_valid <= 1'b0;",
-            "        tb_read_done <= 1'b1;",
-            "      end else begin",
-            "        tb_rd_valid <= 1'b1;",
-            "        tb_ra <= tb_ra + 32'd1;",
-            "      end",
-            "    end else if (!tb_read_go)",
+            "    if (!tb_read_go)",
             "      tb_read_done <= 1'b0;",
             "    else if (!tb_read_done) begin",
             f'      tb_rfd = $fopen("{READOUT_FILE}", "w");',
-            "      if (tb_read_n == 32'd0) begin $fclose(tb_rfd); tb_read_done <= 1'b1; end",
-            "      else begin tb_reading <= 1'b1; tb_ra <= 32'd0; end",
-            "    end",
+            "      tb_left = tb_read_n;",
         ]
-    conns = ",\n".join(f"    .{_ident(n)}({_ident(inner[n])})" for n in names)
+        for r in readout_rows:
+            body += [
+                f"      for (tb_i = 0; tb_i < {r.depth} && tb_left > 0 && "
+                f"{r.first} + tb_i < dut.{r.fill}; tb_i = tb_i + 1) begin",
+                f'        $fwrite(tb_rfd, "%h\\n", dut.{r.memory}[tb_i]);',
+                "        tb_left = tb_left - 1;",
+                "      end",
+            ]
+        body += ["      $fclose(tb_rfd);", "      tb_read_done <= 1'b1;", "    end"]
+    conns = ",\n".join(f"    .{_ident(n)}({_ident(n)})" for n in names)
     return (
         f"{text}\nmodule {name} (\n" + ",\n".join(decl) + "\n);\n" + "\n".join(body) + "\n"
         f"  {top} dut (\n{conns}\n  );\nendmodule\n"
