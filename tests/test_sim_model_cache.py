@@ -110,7 +110,9 @@ def test_an_unreadable_or_foreign_file_is_grown_anew(run, content):
 
 def test_check_roadmap_models_must_be_one_list_per_core(run):
     plan, ex = run
-    with pytest.raises(ValueError, match=r"^Models must be a list of 4 cores or None, not \[None\]$"):
+    with pytest.raises(
+        ValueError, match=r"^Models must be a list of 4 cores or None, not \[None\]$"
+    ):
         check_roadmap(ex.roadmap, plan, models=[None])
     with pytest.raises(ValueError, match=r"^Models must be a list of 4 cores or None, not \(\)$"):
         check_roadmap(ex.roadmap, plan, models=())

@@ -59,7 +59,10 @@ def test_wrapper_captures_a_stream():
     assert "input [31:0] tb_want" in wrapper and "output tb_enough" in wrapper
 
 
-ROWS = (MemoryRow("a.bank0_row0", "a.fill0", 0, 4096), MemoryRow("a.bank0_row1", "a.fill0", 4096, 4))
+ROWS = (
+    MemoryRow("a.bank0_row0", "a.fill0", 0, 4096),
+    MemoryRow("a.bank0_row1", "a.fill0", 4096, 4),
+)
 
 
 def test_wrapper_reads_out_the_memory_rows():

@@ -235,7 +235,7 @@ def free_running(
             raise ValueError(f"Module {top!r} has no stream {capture!r} (missing {missing})")
     if readout_rows is not None:
         readout_rows = tuple(readout_rows)
-        bad = [r for r in readout_rows if not _HIER_NAME.fullmatch(r.memory + "." + r.fill)]
+        bad = [w for w in readout_rows if not _HIER_NAME.fullmatch(w.memory + "." + w.fill)]
         if not readout_rows or bad:
             raise ValueError(f"Read-out rows must be hierarchical names, not {bad or '()'}")
     decl = ["  output reg clk", "  output reg [31:0] tb_cycle"]
@@ -275,11 +275,11 @@ def free_running(
             f'      tb_rfd = $fopen("{READOUT_FILE}", "w");',
             "      tb_left = tb_read_n;",
         ]
-        for r in readout_rows:
+        for row in readout_rows:
             body += [
-                f"      for (tb_i = 0; tb_i < {r.depth} && tb_left > 0 && "
-                f"{r.first} + tb_i < dut.{r.fill}; tb_i = tb_i + 1) begin",
-                f'        $fwrite(tb_rfd, "%h\\n", dut.{r.memory}[tb_i]);',
+                f"      for (tb_i = 0; tb_i < {row.depth} && tb_left > 0 && "
+                f"{row.first} + tb_i < dut.{row.fill}; tb_i = tb_i + 1) begin",
+                f'        $fwrite(tb_rfd, "%h\\n", dut.{row.memory}[tb_i]);',
                 "        tb_left = tb_left - 1;",
                 "      end",
             ]
