@@ -3,7 +3,9 @@
 A parent with two components inline, and the same parent with the components as one
 ``bundle_instance`` beside the bundle's own Verilog (``sim.verilog.with_modules``), are proved
 equal by Yosys (flattened, ``equiv_induct``: test_sim_share's proof); a bundle of other
-components (one constant changed) is rejected by the same proof. The systems' simulation builds
+components (one constant changed) is rejected by the same proof. So are a bundle whose two
+components of one design are instances of one module converted once, and one whose module is
+of another design. The systems' simulation builds
 (``sim.hdl.system_build``) use this for their cores and are checked against the golden model by
 the cocotb tests.
 """
@@ -16,7 +18,7 @@ from amaranth.lib import wiring
 from amaranth.lib.wiring import In, Out
 from test_sim_share import Unit, _equivalent
 
-from hybrid_rrt.gateware.bundle import ComponentBundle, bundle_instance
+from hybrid_rrt.gateware.bundle import ComponentBundle, bundle_instance, component_instance
 from hybrid_rrt.sim.verilog import ports, with_modules
 from hybrid_rrt.verilog import emit_verilog
 
@@ -70,6 +72,38 @@ def test_the_bundle_is_the_inline_design():
 def test_the_proof_rejects_a_bundle_of_other_components():
     mutant = bundled(units(), units(u1=(-299, 5)))
     assert not _equivalent(emit_verilog(Parent(units()), "top"), mutant)
+
+
+def with_unit_modules(parent_units, module_args):
+    """The parent over a bundle whose units are instances of module ``unit``, converted from
+    ``Unit(*module_args)``."""
+    parent = Parent(parent_units, module="bundle")
+    bundle = ComponentBundle(parent_units, modules={name: "unit" for name in parent_units})
+    text = with_modules(emit_verilog(parent, "top"), emit_verilog(bundle, "bundle"))
+    return with_modules(text, emit_verilog(Unit(*module_args), "unit"))
+
+
+def test_units_of_one_design_are_instances_of_one_module():
+    same = {"u0": Unit(0, 1), "u1": Unit(0, 1)}
+    text = with_unit_modules(same, (0, 1))
+    assert len(re.findall(r"^  unit (u0|u1) \(", text, re.M)) == 2
+    assert _equivalent(emit_verilog(Parent(same), "top"), text)
+
+
+def test_the_proof_rejects_a_unit_module_of_another_design():
+    same = {"u0": Unit(0, 1), "u1": Unit(0, 1)}
+    assert not _equivalent(emit_verilog(Parent(same), "top"), with_unit_modules(same, (1, 1)))
+
+
+def test_a_component_instance_has_the_tops_port_names():
+    u = Unit(0, 1)
+    text = emit_verilog(u, "unit")
+    inst = component_instance("unit", u)
+    assert (
+        set(inst.ports)
+        == {n for _, _, n in ports(text, "unit")}
+        == {"clk", "rst", "a", "y", "t", "acc"}
+    )
 
 
 class Arrayed(wiring.Component):
@@ -137,3 +171,11 @@ def test_errors():
         bundle_instance(7, units())
     with pytest.raises(ValueError, match=r"^Module must be a non-empty module name$"):
         bundle_instance("", units())
+    with pytest.raises(ValueError, match=r"^Module 'm' is given for 'u2', not a component$"):
+        ComponentBundle(units(), modules={"u2": "m"})
+    with pytest.raises(ValueError, match=r"^Component 'u0' needs a module name, not ''$"):
+        ComponentBundle(units(), modules={"u0": ""})
+    with pytest.raises(TypeError, match=r"^Component must be a wiring.Component, not 3$"):
+        component_instance("unit", 3)
+    with pytest.raises(ValueError, match=r"^Module must be a non-empty module name$"):
+        component_instance("", Unit(0, 1))

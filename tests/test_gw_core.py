@@ -70,3 +70,68 @@ def test_core_stop_between_samples():
         assert got == want and not ctx.get(dut.full)
 
     simulate(dut, tb, watch=[(dut.nodes, "nodes")])
+
+
+def _records_by_cycle(dut, cfg, count, identity=None):
+    """``(cycle, record)`` of the first ``count`` records of a run with ``nodes.ready`` high,
+    the identity inputs (``identity="port"``) holding ``identity`` (default: the core's own)."""
+    got = []
+
+    async def tb(ctx):
+        ctx.set(dut.config, config_value(cfg))
+        for name, value in (identity or dut.identity_values()).items():
+            ctx.set(getattr(dut, name), value)
+        ctx.set(dut.nodes.ready, 1)
+        ctx.set(dut.start, 1)
+        await ctx.tick()
+        ctx.set(dut.start, 0)
+        cycle = 0
+        while len(got) < count:
+            if ctx.get(dut.nodes.valid):
+                got.append((cycle, record_from_const(ctx.get(dut.nodes.payload), cfg.kinematics)))
+            await ctx.tick()
+            cycle += 1
+            assert cycle < 100_000
+
+    simulate(dut, tb)
+    return got
+
+
+@pytest.mark.parametrize("search", ["box", "scan"])
+def test_identity_ports_give_the_built_in_cores_records_in_the_same_cycles(search):
+    """A core with ``identity="port"`` whose inputs hold its number and box origin is the
+    core with them built in, cycle for cycle (the simulation builds' cores,
+    sim.hdl.system_build); inputs of another core give other records (they are used)."""
+    cfg = _config("differential", "map1", core=2, capacity=64)
+    other = _config("differential", "map1", core=0, capacity=64)
+    assert cfg.boxes.origin != other.boxes.origin and cfg.boxes.dims == other.boxes.dims
+    built_in = RrtCore.from_config(cfg, core_bits=2, search=search)
+    port = RrtCore.from_config(cfg, core_bits=2, search=search, identity="port")
+    assert built_in.identity_values() == {}
+    want = _records_by_cycle(built_in, cfg, 40)
+    assert [r for _, r in want] == ModelCore(cfg).grow(40)
+    assert _records_by_cycle(port, cfg, 40) == want
+    # the same design for the other core, so the same key; built in, two designs
+    port_other = RrtCore.from_config(other, core_bits=2, search=search, identity="port")
+    assert port_other.design_key == port.design_key
+    built_other = RrtCore.from_config(other, core_bits=2, search=search)
+    assert built_other.design_key != built_in.design_key
+    wrong = _records_by_cycle(port, cfg, 40, identity=port_other.identity_values())
+    assert {r.core for _, r in wrong} == {0}
+    if search == "box":
+        assert set(port.identity_values()) == {"core_id", "box_origin"}
+        # core 0's origin under core 2's configuration: the boxes lie elsewhere, so the
+        # searches read other boxes and take other cycles (the search stays exact: clamped to
+        # the grid, every node is in some box)
+        mixed = {**port.identity_values(), "box_origin": port_other.identity_values()["box_origin"]}
+        moved = _records_by_cycle(port, cfg, 40, identity=mixed)
+        assert [r for _, r in moved] == [r for _, r in want]
+        assert [c for c, _ in moved] != [c for c, _ in want]
+    else:
+        assert set(port.identity_values()) == {"core_id"}
+
+
+def test_identity_must_be_built_in_or_port():
+    cfg = _config("differential", "map1")
+    with pytest.raises(ValueError, match=r"^Identity must be built-in or port, not 'ports'$"):
+        RrtCore.from_config(cfg, identity="ports")

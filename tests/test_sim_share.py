@@ -271,32 +271,40 @@ def test_refuses_text_it_cannot_parse():
 @pytest.mark.parametrize("search", ["box", "scan"])
 def test_system_build_shares_the_cores(search):
     """test_fast_sim's N = 4 hybrid system (the same build, cached, with the scan: its default
-    for these 128-node trees): Verilator gets one module per kind of core, Icarus the text as
-    Amaranth wrote it."""
+    for these 128-node trees): its cores take their number and box origin as inputs, so the
+    cores of one design are one module converted once (sim.hdl._core_modules) in Verilator and
+    Icarus alike; Verilator gets a hierarchical block of a module with enough instances."""
     from hybrid_rrt import sim
-    from hybrid_rrt.sim.hdl import system_build
+    from hybrid_rrt.sim.hdl import CORE_MODULE, system_build
 
     sim.require("verilator")
+    sim.require("icarus")
     plan = fast_sim_scenario().plan()
     args = {} if search == "scan" else {"search": "box"}
     b, system = system_build(plan, "hybrid", sim="verilator", m=1, opt="fast-build", **args)
     assert system.search == search
     text = "".join(p.read_text() for p in b.sources)
+    cells = re.findall(r"^  (\S+) core(\d) \(", text, re.M)
+    assert [k for _, k in cells] == ["0", "1", "2", "3"]
     if search == "box":
-        cores = re.findall(r"^module (\S*core\d+) \(", text, re.M)
         # cores whose grids have another box size differ in structure (bit selects), not
-        # only in constants: this plan's four cores make two modules of two instances, too
+        # only in their origin: this plan's four cores make two designs of two instances, too
         # few to be hierarchical blocks (each block is its own Verilator run and compile)
-        # (and without the top's name: sim.share._mark_hier_blocks)
-        assert cores == ["\\core0", "\\core2"], cores
-        assert len(re.findall(r"^  \\core[02]  core\d ", text, re.M)) == 4
+        a, b_ = cells[0][0], cells[2][0]
+        assert a != b_ and [m for m, _ in cells] == [a, a, b_, b_]
+        assert a.startswith(CORE_MODULE + "_") and b_.startswith(CORE_MODULE + "_")
         assert HIER_BLOCK not in text
     else:
-        # a scan has no box grid: the four cores are one module, a hierarchical block
-        assert re.findall(r"^  (\S+) core\d ", text, re.M) == ["core0_shared"] * 4
+        # a scan has no box grid: the four cores are one design, a hierarchical block
+        module = cells[0][0]
+        assert module.startswith(CORE_MODULE + "_") and module.endswith("_shared")
+        assert [m for m, _ in cells] == [module] * 4
         assert HIER_BLOCK in text
     ib, _ = system_build(plan, "hybrid", sim="icarus", m=1, opt="fast-build", **args)
-    assert len(re.findall(r"^module \S*core\d+ \(", ib.sources[0].read_text(), re.M)) == 4
+    icarus = ib.sources[0].read_text()
+    designs = 2 if search == "box" else 1
+    assert len(re.findall(rf"^module {CORE_MODULE}_[0-9a-f]+\(", icarus, re.M)) == designs
+    assert len(re.findall(rf"^  {CORE_MODULE}_[0-9a-f]+ core\d \(", icarus, re.M)) == 4
 
 
 def test_top_modules_keep_their_header():

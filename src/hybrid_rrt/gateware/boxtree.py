@@ -269,9 +269,16 @@ class BoxTreeUnit(wiring.Component):
         just above it (every compare and result as at the full width). Without it a sample may
         lie up to ``2**coord_bits`` outside the nodes' range on either side (the results stay
         exact) and ``r.d2`` is ``2 * coord_bits + 4`` bits wide.
+    origin : str
+        ``"built-in"`` (default): ``boxes.origin`` is a constant of the logic. ``"port"``: it
+        is the ``origin`` input instead (``boxes.origin`` is ignored), so that the trees of
+        cores in other regions are one design (a simulation converts and compiles it once,
+        :mod:`hybrid_rrt.sim.hdl`).
 
     Members
     -------
+    origin : In(origin_layout) (only with ``origin="port"``)
+        The box grid's origin, raw, per axis; held while the tree holds nodes.
     clear : In(1)
         Empty the tree (while ``ready``).
     ready : Out(1)
@@ -300,9 +307,12 @@ class BoxTreeUnit(wiring.Component):
         coord_bits: int,
         instrument: bool = True,
         samples_inside: bool = False,
+        origin: str = "built-in",
     ) -> None:
         if not isinstance(boxes, BoxGrid) or boxes.ndim != kinematics.dims:
             raise ValueError(f"Boxes must be a {kinematics.dims}-D BoxGrid, not {boxes!r}")
+        if origin not in ("built-in", "port"):
+            raise ValueError(f"Origin must be built-in or port, not {origin!r}")
         capacity = check_int(capacity, "Capacity", lo=1, hi=MAX_CAPACITY)
         coord_bits = check_int(coord_bits, "Coordinate bits", lo=8, hi=17)
         self._kin = kinematics
@@ -319,8 +329,11 @@ class BoxTreeUnit(wiring.Component):
         # the largest squared distance between two points of [0, 2**cb) per axis
         self._d2_max = ndim * ((1 << coord_bits) - 1) ** 2
         d2_bits = d2_bits_for(ndim, coord_bits, self._inside)
+        self._origin_port = origin == "port"
+        origin_member = {"origin": In(self.origin_layout)} if self._origin_port else {}
         super().__init__(
             {
+                **origin_member,
                 "clear": In(1),
                 "ready": Out(1),
                 "done": Out(1),
@@ -346,6 +359,12 @@ class BoxTreeUnit(wiring.Component):
     @property
     def index_bits(self):
         return self._idx_bits
+
+    @property
+    def origin_layout(self):
+        """The ``origin`` port's layout (``origin="port"``): the box grid's origin per axis,
+        at the width of the relative coordinates it is subtracted from."""
+        return data.ArrayLayout(signed(self._coord_bits + 3), self._dims)
 
     @property
     def word_layout(self):
@@ -410,7 +429,7 @@ class BoxTreeUnit(wiring.Component):
             rw=max(bw),
             # Relative coordinates (p - origin) and box edges stay within +-2**(cb+1): the
             # map, and a power-of-two box grid over a region of it.
-            pw=cb_bits + 3,
+            pw=cb_bits + 3,  # origin_layout's width
             ew=cb_bits + 2,
             sq_bits=self._sq_bits(cb_bits),
         )
@@ -531,7 +550,10 @@ class BoxTreeUnit(wiring.Component):
             # (no compare as wide as q).
             q = Signal(signed(max(1, pw - grid.shift)), name=f"bo_q{a}")
             m.d.comb += [
-                bo_rel[a].eq(bo_in[a][:pw].as_signed() - grid.origin[a]),
+                bo_rel[a].eq(
+                    bo_in[a][:pw].as_signed()
+                    - (self.origin[a] if self._origin_port else grid.origin[a])
+                ),
                 q.eq(bo_rel[a][grid.shift :].as_signed() >> level),
             ]
             left_of = Signal(name=f"bo_left{a}")

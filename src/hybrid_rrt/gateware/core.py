@@ -151,6 +151,13 @@ class RrtCore(wiring.Component):
         The step (raw) when it is fixed at elaboration (a system with its configuration built
         in): the extender's prescale is a constant and ``config.step`` is ignored
         (:class:`~.extend.Extender`). None: ``config.step``.
+    identity : str
+        ``"built-in"`` (default): ``core_id`` and the box grid's origin are constants of the
+        logic. ``"port"``: they are the inputs ``core_id`` and ``box_origin`` (box search
+        only) instead, so every core of a system that differs from another only in them is
+        the same design (:attr:`design_key`): a simulation converts and compiles it once
+        (:func:`hybrid_rrt.sim.hdl.system_build`). The records are the same when the inputs
+        hold the constants.
 
     Members
     -------
@@ -160,6 +167,9 @@ class RrtCore(wiring.Component):
     nodes : Out(stream.Signature(record_layout))
     samples, rejections : Out(32)
         Counters of the current run.
+    core_id : In(core_bits), box_origin : In(BoxTreeUnit.origin_layout) (only with
+        ``identity="port"``; ``box_origin`` with the box search only)
+        The core's number and its box grid's origin, held constant.
     map : Out(MapPort.Signature) (only with ``map_port="external"`` and ``collision="internal"``)
     cordic : Out(CordicPort.Signature) (only with ``cordic="external"``)
     collision : Out(CollisionPort.Signature) (only with ``collision="external"``)
@@ -181,6 +191,7 @@ class RrtCore(wiring.Component):
         step: int | None = None,
         collision: str = "internal",
         search: str | None = None,
+        identity: str = "built-in",
     ) -> None:
         if not isinstance(kinematics, Kinematics):
             raise TypeError(f"Kinematics must be a Kinematics, not {kinematics!r}")
@@ -206,6 +217,8 @@ class RrtCore(wiring.Component):
             raise ValueError(
                 f"{kinematics.name} kinematics needs a {kinematics.dims}-D map, not {grid.ndim}-D"
             )
+        if identity not in ("built-in", "port"):
+            raise ValueError(f"Identity must be built-in or port, not {identity!r}")
         if search is None:
             search = "box" if instrument else default_search(capacity)
         if search not in SEARCHES:
@@ -236,6 +249,7 @@ class RrtCore(wiring.Component):
                 coord_bits=self._coord_bits,
                 instrument=instrument,
                 samples_inside=True,  # the sampler's samples lie in [0, 2**coord_bits)
+                origin=identity,
             )
         else:
             self._tree = ScanTreeUnit(
@@ -265,6 +279,30 @@ class RrtCore(wiring.Component):
             members["collision"] = Out(CollisionPort.Signature(kinematics.dims))
         if cordic == "external":
             members["cordic"] = Out(self._ext.signature.members["cordic"].signature)
+        self._identity = identity
+        if identity == "port":
+            members["core_id"] = In(core_bits)
+            if isinstance(self._tree, BoxTreeUnit):
+                members["box_origin"] = In(self._tree.origin_layout)
+        # everything the Verilog depends on: the parameters, less what identity="port" makes
+        # inputs (and the box grid of a search that has none)
+        self._design_key = (
+            kinematics,
+            grid,
+            capacity,
+            None
+            if search != "box"
+            else (boxes.shift, boxes.dims, boxes.origin if identity == "built-in" else None),
+            core_id if identity == "built-in" else None,
+            core_bits,
+            unroll,
+            map_port,
+            cordic,
+            bool(instrument),
+            step,
+            collision,
+            search,
+        )
         super().__init__(members)
 
     @classmethod
@@ -302,6 +340,27 @@ class RrtCore(wiring.Component):
         return self._core_bits
 
     @property
+    def identity(self):
+        return self._identity
+
+    def identity_values(self):
+        """With ``identity="port"``: the values the ``core_id`` and ``box_origin`` inputs must
+        hold (this core's constants), by member name; empty with ``identity="built-in"``."""
+        if self._identity != "port":
+            return {}
+        values = {"core_id": self._core_id}
+        if "box_origin" in self.signature.members:
+            layout = self.signature.members["box_origin"].shape
+            values["box_origin"] = layout.const(list(self._boxes.origin))
+        return values
+
+    @property
+    def design_key(self):
+        """What this core's Verilog depends on (picklable): equal keys, the same Verilog.
+        With ``identity="port"`` the core's number and box origin are not in it."""
+        return self._design_key
+
+    @property
     def coord_bits(self):
         """Bits of each position field of a record (:func:`~.records.coord_bits_for`)."""
         return self._coord_bits
@@ -326,6 +385,8 @@ class RrtCore(wiring.Component):
         cfg = self.config
         m.submodules.sampler = smp = Sampler(dims, coord_bits=self._coord_bits)
         m.submodules.tree = tree = self._tree
+        if "box_origin" in self.signature.members:
+            m.d.comb += tree.origin.eq(self.box_origin)
         m.submodules.ext = ext = self._ext
         if "cordic" in self.signature.members:
             wiring.connect(m, wiring.flipped(self.cordic), ext.cordic)
@@ -397,7 +458,8 @@ class RrtCore(wiring.Component):
                 col.req.payload.p1[a].eq(getattr(ext.new, f)),
             ]
         col_sent = Signal()  # the edge's check request was taken
-        m.d.comb += [rec.core.eq(self._core_id), rec.index.eq(pend_index), rec.parent.eq(parent)]
+        core_id = self.core_id if self._identity == "port" else self._core_id
+        m.d.comb += [rec.core.eq(core_id), rec.index.eq(pend_index), rec.parent.eq(parent)]
         m.d.comb += state_eq(rec.state, pend_state)
 
         running = Signal()  # between the root and done

@@ -271,7 +271,11 @@ class RrtSystem(wiring.Component):
         (:class:`~.bundle.ComponentBundle`), converted on its own as ``units_module``, must
         come with the system's. The units are the same for every architecture of a plan, so a
         simulator's build converts them once for all three
-        (:func:`hybrid_rrt.sim.hdl.system_build`). None (default): they are submodules.
+        (:func:`hybrid_rrt.sim.hdl.system_build`). The cores then take their number and box
+        origin as inputs (:class:`~.core.RrtCore`'s ``identity="port"``), which the system
+        drives with the constants: cores that differ only in them are one design, which the
+        build converts and compiles once. None (default): they are submodules with those
+        constants built in.
 
     Members
     -------
@@ -368,6 +372,7 @@ class RrtSystem(wiring.Component):
                 step=config_value(c)["step"] if runtime_config == "seeds" else None,
                 collision="external" if self._col_servers else "internal",
                 search=search,
+                identity="built-in" if units_module is None else "port",
             )
             for k, c in enumerate(plan.configs)
         ]
@@ -532,6 +537,9 @@ class RrtSystem(wiring.Component):
         cores = self._cores
         if self._units_module is not None:
             m.submodules.units = bundle_instance(self._units_module, self.units)
+            for core in cores:
+                for name, value in core.identity_values().items():
+                    m.d.comb += getattr(core, name).eq(value)
         else:
             for name, unit in self.units.items():
                 m.submodules[name] = unit

@@ -1,6 +1,8 @@
 """Verilog of this project's designs for simulation, built once per configuration."""
 
 import dataclasses
+import hashlib
+import pickle
 
 from ..gateware.cordic import DEFAULT_UNROLL
 from ..gateware.collision_port import DEFAULT_COLLISION_SHARE
@@ -24,6 +26,7 @@ __all__ = [
 
 CORE_TOP = "rrt_core"
 UNITS_TOP = "rrt_units"  # a system's units in simulation builds (:func:`system_build`)
+CORE_MODULE = "rrt_core_unit"  # a system's core designs in them: this, "_" and a digest
 AXI_TOP = "rrt_axi"
 FREE_SUFFIX = "_free"  # the top of a free-running build: the design's name plus this
 
@@ -210,9 +213,11 @@ def system_build(
     )
     # the cores and the units they share are the same for every architecture of a plan
     # (RrtSystem's units_module): their Verilog, most of a system's conversion (about two
-    # minutes at N = 64), is kept apart and made once for all three
+    # minutes at N = 64), is kept apart and made once for all three; and the cores, which
+    # take their number and box origin as inputs there, are converted once per design
+    modules, cores = _core_modules(system)
     units_text, _ = cached_verilog(
-        lambda: ComponentBundle(system.units),
+        lambda: ComponentBundle(system.units, modules=modules),
         UNITS_TOP,
         (
             "units",
@@ -222,8 +227,14 @@ def system_build(
             collision_share,
             system.search,
             tuple((name, repr(u.signature)) for name, u in system.units.items()),
+            tuple(sorted(modules.items())),
         ),
     )
+    for module, core in cores.items():
+        core_text, _ = cached_verilog(
+            lambda core=core: core, module, ("core unit", core.design_key)
+        )
+        units_text = with_modules(units_text, core_text)
     text = with_modules(text, units_text)
     b = _build(
         text,
@@ -235,6 +246,20 @@ def system_build(
         readout_rows=system.roadmap_rows(),
     )
     return b, system
+
+
+def _core_modules(system):
+    """``(modules, cores)``: the Verilog module of each of ``system``'s cores by unit name
+    (``rrt_core_<digest of its design_key>``), and one core of each module."""
+    modules, cores = {}, {}
+    for name, core in system.units.items():
+        if not isinstance(core, RrtCore):
+            continue
+        digest = hashlib.sha256(pickle.dumps(core.design_key, protocol=4)).hexdigest()
+        module = f"{CORE_MODULE}_{digest[:16]}"
+        modules[name] = module
+        cores.setdefault(module, core)
+    return modules, cores
 
 
 def axi_build(plan, *, sim, opt="fast-build", **params):
