@@ -78,7 +78,7 @@ def with_unit_modules(parent_units, module_args):
     """The parent over a bundle whose units are instances of module ``unit``, converted from
     ``Unit(*module_args)``."""
     parent = Parent(parent_units, module="bundle")
-    bundle = ComponentBundle(parent_units, modules={name: "unit" for name in parent_units})
+    bundle = ComponentBundle(parent_units, modules=dict.fromkeys(parent_units, "unit"))
     text = with_modules(emit_verilog(parent, "top"), emit_verilog(bundle, "bundle"))
     return with_modules(text, emit_verilog(Unit(*module_args), "unit"))
 

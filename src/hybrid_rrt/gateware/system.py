@@ -272,10 +272,10 @@ class RrtSystem(wiring.Component):
         come with the system's. The units are the same for every architecture of a plan, so a
         simulator's build converts them once for all three
         (:func:`hybrid_rrt.sim.hdl.system_build`). The cores then take their number and box
-        origin as inputs (:class:`~.core.RrtCore`'s ``identity="port"``), which the system
-        drives with the constants: cores that differ only in them are one design, which the
-        build converts and compiles once. None (default): they are submodules with those
-        constants built in.
+        origin as inputs (``identity="port"`` of :class:`~hybrid_rrt.gateware.core.RrtCore`),
+        which the system drives with the constants: cores that differ only in them are one
+        design, which the build converts and compiles once. None (default): they are
+        submodules with those constants built in.
 
     Members
     -------

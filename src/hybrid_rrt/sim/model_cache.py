@@ -12,8 +12,9 @@ does, with the plan's model cores kept, as far as they have been grown, in a fil
 seed, the map's cells included) and :func:`~.verilog.source_digest` (an edit to any source file
 of the package grows the trees anew). A check that needs a tree further than the file has it
 grows the loaded model on (the model cores keep their LFSR and search state) and writes the
-file again; parallel checks of one plan each write a whole file (:func:`~hybrid_rrt.util.
-write_atomic`), and any one of them is a valid state of the same deterministic models.
+file again; parallel checks of one plan each write a whole file
+(:func:`~hybrid_rrt.util.write_atomic`), and any one of them is a valid state of the same
+deterministic models.
 
 What the cache cannot do: make a roadmap pass. Every record is still compared with the model's
 record for its core and index; only the model's own work is shared.
