@@ -51,9 +51,7 @@ def main(before_path, after_path):
         cells = " | ".join(f"{row[c]:.0f}" for c in cols)
         print(f"| all | {label} | {cells} | {row['build'] + row['process']:.0f} |")
     print()
-    cycles = {
-        label: collections.defaultdict(list) for label in ("before", "after")
-    }
+    cycles = {label: collections.defaultdict(list) for label in ("before", "after")}
     matched = {"before": True, "after": True}
     for label, runs in (("before", before), ("after", after)):
         for r in runs:
