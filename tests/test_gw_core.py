@@ -131,6 +131,36 @@ def test_identity_ports_give_the_built_in_cores_records_in_the_same_cycles(searc
         assert set(port.identity_values()) == {"core_id"}
 
 
+def test_design_key_names_every_parameter():
+    """The key that decides which cores share one Verilog module names every constructor
+    parameter, so a parameter added later cannot be left out of it (two cores that differ
+    only in it would otherwise be built as one); and each parameter moves the key."""
+    import inspect
+
+    cfg = _config("differential", "map1", core=2, capacity=64)
+    base = {
+        "capacity": cfg.capacity,
+        "boxes": cfg.boxes,
+        "core_id": cfg.core_id,
+        "core_bits": 2,
+        "search": "box",
+    }
+    core = RrtCore(cfg.kinematics, cfg.grid, **base)
+    params = set(inspect.signature(RrtCore.__init__).parameters) - {"self"}
+    assert {name for name, _ in core.design_key} == params
+    for change in [
+        {"unroll": 1},
+        {"instrument": True},
+        {"step": 64},
+        {"core_bits": 3},
+        {"search": "scan"},
+        {"core_id": 1},
+        {"capacity": 128},
+    ]:
+        other = RrtCore(cfg.kinematics, cfg.grid, **{**base, **change})
+        assert other.design_key != core.design_key, change
+
+
 def test_identity_must_be_built_in_or_port():
     cfg = _config("differential", "map1")
     with pytest.raises(ValueError, match=r"^Identity must be built-in or port, not 'ports'$"):

@@ -284,24 +284,34 @@ class RrtCore(wiring.Component):
             members["core_id"] = In(core_bits)
             if isinstance(self._tree, BoxTreeUnit):
                 members["box_origin"] = In(self._tree.origin_layout)
-        # everything the Verilog depends on: the parameters, less what identity="port" makes
-        # inputs (and the box grid of a search that has none)
-        self._design_key = (
-            kinematics,
-            grid,
-            capacity,
-            None
-            if search != "box"
-            else (boxes.shift, boxes.dims, boxes.origin if identity == "built-in" else None),
-            core_id if identity == "built-in" else None,
-            core_bits,
-            unroll,
-            map_port,
-            cordic,
-            bool(instrument),
-            step,
-            collision,
-            search,
+        # everything the Verilog depends on: every parameter by name (a test ties the names
+        # to the signature, so a new parameter cannot be left out), less what identity="port"
+        # makes inputs (and the box grid of a search that has none)
+        self._design_key = tuple(
+            sorted(
+                {
+                    "kinematics": kinematics,
+                    "grid": grid,
+                    "capacity": capacity,
+                    "boxes": None
+                    if search != "box"
+                    else (
+                        boxes.shift,
+                        boxes.dims,
+                        boxes.origin if identity == "built-in" else None,
+                    ),
+                    "core_id": core_id if identity == "built-in" else None,
+                    "core_bits": core_bits,
+                    "unroll": unroll,
+                    "map_port": map_port,
+                    "cordic": cordic,
+                    "instrument": bool(instrument),
+                    "step": step,
+                    "collision": collision,
+                    "search": search,
+                    "identity": None,  # what it changes is in boxes and core_id
+                }.items()
+            )
         )
         super().__init__(members)
 
