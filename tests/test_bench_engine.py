@@ -345,8 +345,9 @@ def test_power_rows_per_map(tmp_path):
         for mp in ("map1", "map2")
     ]
     power = {
-        ("map1", "hybrid", 4, "differential"): 1.25,
-        ("map2", "hybrid", 4, "differential"): 2.5,
+        ("map1", "differential", "hybrid", 4, 2): 1.25,
+        ("map2", "differential", "hybrid", 4, 2): 2.5,
+        ("map1", "differential", "hybrid", 4, 3): 9.0,  # another M: not this row's design
     }
     text = report.paper_table_markdown(rows, maps=("map1", "map2"), ns=(4,), power=power)
     assert "| power (W), map1 | 1.25/" in text and "| power (W), map2 | 2.50/" in text
@@ -364,13 +365,14 @@ def test_a_swept_m_is_not_shown_as_one_paper_cell():
         }
         for m, sp in ((1, 3.0), (2, 3.5))
     ]
-    power = {("map1", "hybrid", 4, "differential"): 1.25}
+    power = {("map1", "differential", "hybrid", 4, m): 1.25 for m in (1, 2)}
     text = report.paper_table_markdown(rows, maps=("map1",), ns=(4,), power=power)
     hybrid = text[text.index("**hybrid**") :]
     assert "| map1 | M sweep/20, -/15.6, -/15.6 |" in hybrid
     assert "| power (W), map1 | -/2.8, -/3, -/3 |" in hybrid
     one = report.paper_table_markdown(rows[1:], maps=("map1",), ns=(4,), power=power)
     assert "| map1 | 3.5/20, -/15.6, -/15.6 |" in one[one.index("**hybrid**") :]
+    assert "| power (W), map1 | 1.25/" in one[one.index("**hybrid**") :]
 
 
 def test_cells_table_has_spread_power_and_efficiency():
@@ -592,4 +594,41 @@ def test_report_only_with_opt_selects_the_runs_of_that_build(tmp_path, capsys):
     assert capsys.readouterr().err == (
         "hybrid-rrt: error: --report-only: none of the 6 runs of the selection is in "
         f"{out / 'runs.jsonl'} (run the sweep first)\n"
+    )
+
+
+def test_a_run_whose_roadmap_failed_the_check_counts_in_no_summary():
+    """summarize, ordering and predictions count the same runs (report.usable): one whose
+    roadmap did not match the model is in none of them; one run without a check is."""
+    runs = [
+        {**_fake_result(s, CYCLES[(s.arch, s.seed)]), "nodes_per_core": [100 // s.n] * s.n}
+        for s in SPECS
+    ]
+    hybrid = RunSpec("map1", "differential", "hybrid", 4, 2, 1, 100)
+    runs.append({**_fake_result(hybrid, 1500), "m": 2})
+    good = report.summarize(runs)
+    assert report.ordering(runs)[4]["pairs"] == 1
+    assert any(p["arch"] == "hybrid" for p in report.predictions(runs))
+    # the hierarchical run of seed 1 and the hybrid mismatch
+    bad = [
+        {**r, "match": False}
+        if r["spec"]["arch"] in ("hybrid", "hierarchical") and r["spec"]["seed"] == 1
+        else r
+        for r in runs
+    ]
+    rows = {(r["arch"], r["n"]): r for r in report.summarize(bad)}
+    assert (
+        rows[("hierarchical", 4)]["reps"] == 1 and rows[("hierarchical", 4)]["cycles_mean"] == 2000
+    )
+    assert ("hybrid", 4) not in rows
+    assert {(r["arch"], r["reps"]) for r in good if r["n"] == 4} == {
+        ("combinatorial", 2),
+        ("hierarchical", 2),
+        ("hybrid", 1),
+    }
+    assert report.ordering(bad) == {}
+    assert not any(p["arch"] == "hybrid" for p in report.predictions(bad))
+    unchecked = [{k: v for k, v in r.items() if k != "match"} for r in runs]
+    assert report.summarize(unchecked) == good and report.ordering(unchecked) == report.ordering(
+        runs
     )

@@ -15,6 +15,8 @@
 import json
 import os
 
+from .report import design_id
+
 __all__ = ["design_resources", "recorded_designs", "write_report", "power_of"]
 
 
@@ -176,10 +178,7 @@ def write_report(runs, rows, out_dir, *, preset="sweep", extra=None):
     )
 
     designs = (extra or {}).get("designs") or []
-    power = {}
-    for d in designs:
-        if d["power_w"] is not None:
-            power[(d["map"], d["arch"], d["n"], d["kinematics"])] = d["power_w"]
+    power = {design_id(d): d["power_w"] for d in designs if d["power_w"] is not None}
     maps = sorted({r["map"] for r in rows})
     ns = sorted({r["n"] for r in rows if r["n"] > 1})
     with open(os.path.join(out_dir, "table.md"), "w") as f:
@@ -227,20 +226,23 @@ def _grid_figure(rows, power, path):
             ax = axes[i][j]
             for arch, colour in colours.items():
                 pts = sorted(
-                    (r["n"], r["speedup_mean"])
-                    for r in rows
-                    if r["map"] == mp
-                    and r["kinematics"] == kin
-                    and r["arch"] == arch
-                    and r["speedup_mean"] is not None
+                    (
+                        (r["n"], r["speedup_mean"], design_id(r))
+                        for r in rows
+                        if r["map"] == mp
+                        and r["kinematics"] == kin
+                        and r["arch"] == arch
+                        and r["speedup_mean"] is not None
+                    ),
+                    key=lambda pt: pt[:2],
                 )
                 if not pts:
                     continue
                 xs = [p[0] for p in pts]
                 if power:
                     ys, labels = [], []
-                    for n, s in pts:
-                        p = power.get((mp, arch, n, kin))
+                    for _, s, design in pts:
+                        p = power.get(design)
                         ys.append(s / p if p else float("nan"))
                         labels.append(f"({s:.0f}, {p:.1f})" if p else f"({s:.0f}, -)")
                 else:

@@ -38,9 +38,27 @@ __all__ = [
     "cells_markdown",
     "ordering",
     "ordering_markdown",
+    "usable",
+    "design_id",
 ]
 
 _MAP_INDEX = {"map1": 1, "map2": 2, "map3": 3}
+
+
+def usable(r):
+    """Whether run ``r`` counts in a summary: it finished (no ``error``), reached its target
+    (not ``incomplete``) and its roadmap did not fail the model check (a run with
+    ``--no-check`` has no ``match`` and counts; a mismatching one does not). The one rule for
+    :func:`summarize`, :func:`ordering` and :func:`predictions`."""
+    return "error" not in r and not r.get("incomplete") and r.get("match") is not False
+
+
+def design_id(d):
+    """``(map, kinematics, arch, n, m)``: which design a summary row (:func:`summarize`), a
+    ``designs.json`` entry (:func:`hybrid_rrt.bench.figures.design_resources`) or a power
+    table's entry is; the one key that joins them (a sweep's selection has one target and one
+    starts seed, so these fields name its designs)."""
+    return (d["map"], d["kinematics"], d["arch"], d["n"], d["m"])
 
 
 def _group_key(r):
@@ -54,8 +72,9 @@ def _m_order(m):
 
 
 def summarize(runs):
-    """Rows ``{map, kinematics, arch, n, m, cycles_mean, speedup_mean, speedup_std, reps}``."""
-    ok = [r for r in runs if "error" not in r and not r.get("incomplete")]
+    """Rows ``{map, kinematics, arch, n, m, cycles_mean, speedup_mean, speedup_std, reps,
+    all_match}`` of the :func:`usable` runs."""
+    ok = [r for r in runs if usable(r)]
     t1 = {}
     for r in ok:
         if r["spec"]["n"] == 1:
@@ -147,7 +166,7 @@ def resources_system(
 
 def paper_table_markdown(rows, maps=("map1", "map2", "map3"), ns=(4, 16, 32, 64), power=None):
     """The paper's table layout: per architecture, speed-ups (D, Q, F) per map and N, ours beside
-    the paper's ("ours / paper"), and when ``power[(map, arch, n, kinematics)]`` (watts) is
+    the paper's ("ours / paper"), and when ``power`` (watts by :func:`design_id`) is
     given a power row per map (the paper's powers are its Map 1 designs'). A cell whose rows
     have several M (a sweep over M) reads "M sweep": the per-cell table lists them."""
     from ..planning.measurements import paper_measurements
@@ -190,7 +209,12 @@ def paper_table_markdown(rows, maps=("map1", "map2", "map3"), ns=(4, 16, 32, 64)
             for n in ns:
                 parts = []
                 for kin in kins:
-                    p = None if (mp, kin, arch, n) in swept else power.get((mp, arch, n, kin))
+                    o = ours.get((mp, kin, arch, n))
+                    p = (
+                        None
+                        if o is None or (mp, kin, arch, n) in swept
+                        else power.get(design_id(o))
+                    )
                     pv = "-"
                     for meas in paper_measurements(1, kin):
                         if meas.arch == arch and meas.n == n:
@@ -206,14 +230,10 @@ def write_measurements(rows, designs, out_dir):
     summary row whose design has a power estimate (``designs`` as
     :func:`hybrid_rrt.bench.figures.design_resources` returns), the file ``hybrid-rrt plan
     --fit`` reads. Returns the rows written."""
-    power = {
-        (d["map"], d["kinematics"], d["arch"], d["n"], d["m"]): d["power_w"]
-        for d in designs
-        if d.get("power_w") is not None
-    }
+    power = {design_id(d): d["power_w"] for d in designs if d.get("power_w") is not None}
     out = []
     for r in rows:
-        p = power.get((r["map"], r["kinematics"], r["arch"], r["n"], r["m"]))
+        p = power.get(design_id(r))
         if r["arch"] == "single" or p is None or not r["speedup_mean"]:
             continue
         out.append(
@@ -273,11 +293,7 @@ def predictions(runs):
     measured_mean, predicted_mean, error_percent}``."""
     from ..planning.throughput import predict_cycles
 
-    ok = [  # a run with --no-check has no match: it counts, a mismatching one does not
-        r
-        for r in runs
-        if "error" not in r and not r.get("incomplete") and r.get("match") is not False
-    ]
+    ok = [r for r in runs if usable(r)]
     comb = {}
     for r in ok:
         if r["spec"]["arch"] == "combinatorial" and r["spec"]["n"] > 1:
@@ -347,8 +363,9 @@ def ordering(runs):
     hierarchical run, in how many T is combinatorial <= hybrid <= hierarchical, the largest
     T(hierarchical) / T(combinatorial) - 1 in per cent, and the pairs where the order fails.
     Returns ``{n: {pairs, held, hier_over_comb_max_percent, exceptions}}``, exceptions as
-    ``{map, kinematics, seed, m, combinatorial, hybrid, hierarchical}`` (cycles)."""
-    ok = [r for r in runs if "error" not in r and not r.get("incomplete")]
+    ``{map, kinematics, seed, m, combinatorial, hybrid, hierarchical}`` (cycles), of the
+    :func:`usable` runs."""
+    ok = [r for r in runs if usable(r)]
     t = {}
     for r in ok:
         spec = r["spec"]
@@ -420,7 +437,7 @@ def cells_markdown(rows, designs=()):
     speed-up mean +- standard deviation over the seeds, and from ``designs``
     (:func:`hybrid_rrt.bench.figures.design_resources`) LUT, power, efficiency S / P and
     whether the design fits the xc7z020."""
-    by = {(d["map"], d["kinematics"], d["arch"], d["n"], d["m"]): d for d in designs}
+    by = {design_id(d): d for d in designs}
     lines = [
         "\n**Every cell** (mean over the seeds; power and efficiency need the design's "
         "synthesis: `-` where it did not run)\n",
@@ -431,7 +448,7 @@ def cells_markdown(rows, designs=()):
     for r in rows:
         if r["arch"] == "single":
             continue
-        d = by.get((r["map"], r["kinematics"], r["arch"], r["n"], r["m"])) or {}
+        d = by.get(design_id(r)) or {}
         res, p, s = d.get("resources"), d.get("power_w"), r["speedup_mean"]
         fits = d.get("fits_xc7z020")
         cells = [
