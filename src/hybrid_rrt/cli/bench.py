@@ -9,6 +9,7 @@ import time
 from ..bench.sweep import DEFAULT_BATCH
 from ..gateware.cordic import DEFAULT_UNROLL
 from ..planning.models import ARCHS
+from ..planning.solver import DEFAULT_POWER_BUDGET
 from ..sim.cache import OPT_LEVELS
 from . import CliError
 from .common import (
@@ -338,7 +339,8 @@ def register(sub):
         "--m",
         type=M_VALUE,
         default="auto",
-        help="the hybrid's M: an integer or auto (the planner's, default)",
+        help="the hybrid's M: an integer or auto (the planner's at the default "
+        f"{DEFAULT_POWER_BUDGET:g} W budget; default)",
     )
     t.add_argument(
         "--measure",
@@ -375,7 +377,8 @@ def register(sub):
                 type=M_LIST,
                 default=["auto"],
                 help="hybrid M values, comma-separated: integers from 0 to every "
-                "N, or 'auto' (default: auto)",
+                "N, or 'auto': the planner's M at the midpoint power budget of each N "
+                "(planning.midpoint_budget; default: auto)",
             )
         elif name == "networks":
             s.add_argument("--map", default="map1", help="map (default: map1)")
@@ -396,7 +399,8 @@ def register(sub):
                 type=M_LIST,
                 default=["auto"],
                 help="hybrid M values, comma-separated: integers from 0 to every "
-                "N, or 'auto' (default: auto)",
+                "N, or 'auto': the planner's M at the midpoint power budget of each N "
+                "(planning.midpoint_budget; default: auto)",
             )
         else:
             s.add_argument(

@@ -46,8 +46,9 @@ def register(sub):
         "--fast",
         action="store_true",
         help="the fast co-simulation path (Verilator only): the system runs free "
-        "from start to done, then the roadmap is read through the read port "
-        "and checked; no stream rules or in-flight checks (see "
+        "from start to done, then the roadmap is read from the banks' memories "
+        "in one clock edge (not through the read port) and checked; no stream "
+        "rules or in-flight checks (see "
         "hybrid_rrt.sim.tb_system_fast)",
     )
     p.add_argument("--json", action="store_true", help="print one JSON object")
