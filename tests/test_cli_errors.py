@@ -790,12 +790,30 @@ def test_top_level_help_lists_every_bench_command(capsys):
         ["simulate", "--sim", "icarus", "--m", "1", "--nodes", "20"],
         ["bench", "core", "--nodes", "20"],
         ["bench", "soak", "--records", "100"],
+        [
+            "bench",
+            "sweep",
+            "--map",
+            "map1",
+            "--n",
+            "4",
+            "--reps",
+            "1",
+            "--nodes",
+            "20",
+            "--out",
+            "OUT",
+        ],
+        ["bench", "networks", "--n", "4", "--reps", "1", "--nodes", "20", "--out", "OUT"],
+        ["bench", "paper-table", "--n", "4", "--reps", "1", "--nodes", "20", "--out", "OUT"],
     ],
 )
-def test_a_missing_simulator_is_bad_input_before_any_work(monkeypatch, capsys, argv):
-    """No simulator: one error line naming it and why, exit 2, and nothing built."""
+def test_a_missing_simulator_is_bad_input_before_any_work(monkeypatch, capsys, tmp_path, argv):
+    """No simulator: one error line naming it and why, exit 2, and nothing built, run or
+    written (a sweep's folder stays empty)."""
     import hybrid_rrt.bench.core as bench_core
     import hybrid_rrt.bench.soak as bench_soak
+    import hybrid_rrt.bench.sweep as bench_sweep
     import hybrid_rrt.sim.system_run as s
     from hybrid_rrt import sim
 
@@ -806,8 +824,13 @@ def test_a_missing_simulator_is_bad_input_before_any_work(monkeypatch, capsys, a
     monkeypatch.setattr(s, "system_build", no_work)
     monkeypatch.setattr(bench_core, "core_cycles", no_work)
     monkeypatch.setattr(bench_soak, "soak", no_work)
+    monkeypatch.setattr(bench_sweep, "run_batch", no_work)
+    out = tmp_path / "out"
+    argv = [str(out) if a == "OUT" else a for a in argv]
     assert main(argv) == 2
     simulator = argv[argv.index("--sim") + 1] if "--sim" in argv else "verilator"
+    what = f"the sweep's simulator {simulator}" if "--out" in argv else f"--sim {simulator}"
     assert capsys.readouterr().err == (
-        f"hybrid-rrt: error: --sim {simulator} cannot run here: {simulator} is not installed\n"
+        f"hybrid-rrt: error: {what} cannot run here: {simulator} is not installed\n"
     )
+    assert not out.exists() or not any(out.iterdir())

@@ -876,6 +876,9 @@ def run_sweep(args):
     specs = _specs(args)
     if args.report_only:
         return _report(args, *_recorded_runs(args, specs), seconds=None)
+    if scheduler is None:  # a cluster's workers run the simulators, not this machine
+        for name in sorted({s.simulator for s in specs}):
+            check_simulator(name, what=f"the sweep's simulator {name}")
     with contextlib.ExitStack() as stack:
         executor = None
         if scheduler is not None:

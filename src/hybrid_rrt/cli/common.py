@@ -253,13 +253,14 @@ def check_system_nodes(nodes):
         )
 
 
-def check_simulator(name):
-    """The simulator a command runs must be installed (checked before any work starts)."""
+def check_simulator(name, *, what=None):
+    """The simulator a command runs must be installed (checked before any work starts).
+    ``what`` names it in the message (default ``--sim NAME``, the option that chose it)."""
     from .. import sim
 
     ok, reason = sim.available(name)
     if not ok:
-        raise CliError(f"--sim {name} cannot run here: {reason}")
+        raise CliError(f"{what or f'--sim {name}'} cannot run here: {reason}")
 
 
 @contextlib.contextmanager
