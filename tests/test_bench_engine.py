@@ -632,3 +632,36 @@ def test_a_run_whose_roadmap_failed_the_check_counts_in_no_summary():
     assert report.summarize(unchecked) == good and report.ordering(unchecked) == report.ordering(
         runs
     )
+
+
+@pytest.mark.parametrize("mismatch", [None, "hybrid"])
+def test_bench_throughput_measure_exits_1_on_a_mismatching_roadmap(
+    monkeypatch, capsys, tmp_path, mismatch
+):
+    """A --measure run whose roadmap differs from the model is a failed check: the figures are
+    still written and printed, one line names the system, and the exit code is 1 (not the 2 of
+    bad input); all matching gives 0."""
+    import hybrid_rrt.bench.core as bench_core
+    import hybrid_rrt.sim.system_run as system_run
+    from hybrid_rrt import sim
+    from hybrid_rrt.cli import main
+
+    monkeypatch.setattr(sim, "available", lambda name: (True, ""))
+    # 4 cores, 10 records each at a steady pace: stand-ins for the free-running cores
+    monkeypatch.setattr(
+        bench_core, "core_stamps", lambda sc, progress=None: [list(range(0, 100, 10))] * 4
+    )
+
+    def simulate(sc, arch, **kwargs):
+        return {"match": arch != mismatch, "cycles": 120}
+
+    monkeypatch.setattr(system_run, "simulate", simulate)
+    argv = ["bench", "throughput", "--n", "4", "--nodes", "40", "--m", "1", "--measure"]
+    assert main([*argv, "--out", str(tmp_path), "--json"]) == (1 if mismatch else 0)
+    captured = capsys.readouterr()
+    result = json.loads(captured.out)
+    assert result["mismatched"] == ([mismatch] if mismatch else [])
+    assert [r["measured_cycles"] for r in result["rows"]] == [120, 120, 120]
+    assert (tmp_path / "throughput-map1-differential-n4.json").exists()
+    line = f"hybrid-rrt: the {mismatch} system's roadmap differs from the model"
+    assert (line in captured.err.splitlines()) == bool(mismatch)

@@ -653,7 +653,7 @@ def run_throughput(args):
     t0 = time.perf_counter()
     with progress(f"running each of the {args.n} cores alone in Verilator"):
         stamps = core_stamps(sc, progress=lambda msg: print(f"hybrid-rrt: {msg}", file=sys.stderr))
-    measured = None
+    measured, mismatched = None, []
     if args.measure:
         from ..sim.system_run import simulate
 
@@ -669,8 +669,8 @@ def run_throughput(args):
                     check=True,
                     fast=True,
                 )
-            if not out["match"]:
-                raise CliError(f"the {arch} system's roadmap differs from the model")
+            if not out["match"]:  # a failed check: exit 1 after the figures (not bad input)
+                mismatched.append(arch)
             measured[arch] = out["cycles"]
     result = {
         "map": plan.grid.name,
@@ -681,6 +681,7 @@ def run_throughput(args):
         "combinatorial_cores": list(comb),
         "records_per_core": [len(st) for st in stamps],
         "rows": throughput(sc, stamps, measured=measured, m=m, comb_cores=comb),
+        "mismatched": mismatched,
         "seconds": round(time.perf_counter() - t0, 1),
     }
     name = f"throughput-{result['map']}-{result['kinematics']}-n{args.n}.json"
@@ -699,7 +700,9 @@ def run_throughput(args):
             if "measured_cycles" in r:
                 line += f"; measured {r['measured_cycles']} ({r['error_percent']:+.1f} %)"
             print(line)
-    return 0
+    for arch in mismatched:
+        print(f"hybrid-rrt: the {arch} system's roadmap differs from the model", file=sys.stderr)
+    return 1 if mismatched else 0
 
 
 def run_soak(args):
