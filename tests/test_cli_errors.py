@@ -834,3 +834,43 @@ def test_a_missing_simulator_is_bad_input_before_any_work(monkeypatch, capsys, t
         f"hybrid-rrt: error: {what} cannot run here: {simulator} is not installed\n"
     )
     assert not out.exists() or not any(out.iterdir())
+
+
+@pytest.mark.parametrize(
+    "argv, target",
+    [
+        (["bench", "soak", "--records", "100"], "hybrid_rrt.bench.soak.soak"),
+        (["bench", "soak-axi", "--transactions", "10"], "hybrid_rrt.bench.soak_axi.soak_axi"),
+    ],
+)
+def test_a_failed_simulation_is_one_line_and_exit_1(monkeypatch, capsys, argv, target):
+    """A testbench that fails (a watchdog, an assertion: sim.runner.SimulationFailed) is a
+    failed run, not bad input and not a traceback: one line naming the log, exit 1."""
+    import importlib
+
+    from hybrid_rrt import sim
+    from hybrid_rrt.sim.runner import SimulationFailed
+
+    def failing(*args, **kwargs):
+        raise SimulationFailed("cocotb run of tb_soak failed; log /tmp/x/sim.log\nmore")
+
+    module, name = target.rsplit(".", 1)
+    monkeypatch.setattr(importlib.import_module(module), name, failing)
+    monkeypatch.setattr(sim, "available", lambda name: (True, ""))
+    assert main(argv) == 1
+    assert capsys.readouterr().err.splitlines()[-1] == (
+        "hybrid-rrt: simulation failed: cocotb run of tb_soak failed; log /tmp/x/sim.log"
+    )
+
+
+def test_other_runtime_errors_are_not_swallowed(monkeypatch):
+    import hybrid_rrt.bench.soak as bench_soak
+    from hybrid_rrt import sim
+
+    def broken(*args, **kwargs):
+        raise RuntimeError("a defect")
+
+    monkeypatch.setattr(bench_soak, "soak", broken)
+    monkeypatch.setattr(sim, "available", lambda name: (True, ""))
+    with pytest.raises(RuntimeError, match="^a defect$"):
+        main(["bench", "soak", "--records", "100"])

@@ -4,8 +4,10 @@ Each subcommand lives in its own module of this package and exports ``register(s
 which adds its parser and sets ``func`` (a callable taking the parsed args and returning an exit
 code). Conventions, shared by every command:
 
-* exit 0 on success, 1 when a check the user asked for fails (e.g. ``--check``), 2 with a one-line
-  ``hybrid-rrt: error: ...`` message on bad input (no traceback);
+* exit 0 on success, 1 when a check the user asked for fails (e.g. ``--check``) or a
+  simulation fails (:class:`hybrid_rrt.sim.runner.SimulationFailed`: a testbench's assertion, a
+  watchdog, a build; one ``hybrid-rrt: simulation failed: ...`` line naming the log), 2 with a
+  one-line ``hybrid-rrt: error: ...`` message on bad input (no traceback);
 * ``--json`` prints exactly one JSON object on stdout;
 * library errors (:class:`ValueError` and its subclasses such as
   :class:`hybrid_rrt.maps.MapError`, :class:`CliError`, missing files) are bad input.
@@ -75,6 +77,13 @@ def main(argv=None):
             msg = f"{exc.strerror}: {exc.filename}"
         print(f"hybrid-rrt: error: {msg}", file=sys.stderr)
         return 2
+    except RuntimeError as exc:
+        from ..sim.runner import SimulationFailed  # imported by the command that raised it
+
+        if not isinstance(exc, SimulationFailed):
+            raise
+        print(f"hybrid-rrt: simulation failed: {str(exc).splitlines()[0]}", file=sys.stderr)
+        return 1
     except KeyboardInterrupt:
         print("hybrid-rrt: interrupted", file=sys.stderr)
         return 130
