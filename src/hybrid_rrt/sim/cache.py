@@ -17,14 +17,21 @@ import functools
 import hashlib
 import json
 import os
-import subprocess
 import sys
 from collections.abc import Iterable
 from dataclasses import dataclass
 from pathlib import Path
 
 from ..util import file_lock, write_atomic
-from .env import SimulatorMissing, _sim_env, _verilator_root, available, build_root, usage
+from .env import (
+    SimulatorMissing,
+    _clang,
+    _sim_env,
+    _verilator_root,
+    available,
+    build_root,
+    usage,
+)
 from .runner import SimulationFailed
 from . import share as _share
 from .share import HIER_BLOCK, share_modules, split_blocks
@@ -124,19 +131,6 @@ def _share_digest():
     return hashlib.sha256(Path(_share.__file__).read_bytes()).hexdigest()[:16]
 
 
-@functools.cache
-def _clang():
-    """Whether ``$CXX`` (default ``g++``), which compiles Verilator's C++, is Clang."""
-    cxx = os.environ.get("CXX", "g++")
-    try:
-        version = subprocess.run(
-            [cxx, "--version"], capture_output=True, text=True, check=False
-        ).stdout
-    except OSError:
-        version = ""
-    return "clang" in version.lower()
-
-
 def _coroutine_flags():
     """The C++ flag that turns on coroutines, which Verilator's ``--timing`` runtime needs.
 
@@ -145,16 +139,6 @@ def _coroutine_flags():
     ``-std=c++20``.
     """
     return "-std=c++20" if _clang() else "-fcoroutines"
-
-
-def _pch_flags():
-    """The make variables that include Verilator's precompiled header, which its hierarchical
-    builds use: the same ``verilated.mk`` leaves ``CFG_CXXFLAGS_PCH_I`` empty, and the header's
-    name is then taken for an input file. GCC includes it with ``-include``, Clang with
-    ``-include-pch`` and a ``.gch`` name."""
-    if _clang():
-        return ["CFG_CXXFLAGS_PCH_I=-include-pch", "CFG_GCH_IF_CLANG=.gch"]
-    return ["CFG_CXXFLAGS_PCH_I=-include"]
 
 
 def build(
@@ -252,9 +236,8 @@ def build(
                 flags.append(level)
             if sim == "verilator" and timing:
                 flags.append(f"CFG_CXXFLAGS_COROUTINES={_coroutine_flags()}")
-            if hierarchical:
+            if hierarchical:  # the precompiled header's flags: env._sim_env
                 args = [*args, "--hierarchical"]
-                flags.extend(_pch_flags())
             if flags:
                 os.environ["MAKEFLAGS"] = " ".join(
                     [os.environ.get("MAKEFLAGS", ""), *flags]
