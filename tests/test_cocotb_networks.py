@@ -36,6 +36,9 @@ def test_network_synthetic_producers(simulator, name, target):
     assert sum(res.output["per_producer"]) == want
     assert min(res.output["per_producer"]) > 0
     assert sum(res.output["monitored"]) == want and min(res.output["monitored"]) > 0
+    if target < n * per:  # the roadmap fills with offers standing: a port-only network
+        assert res.output["standing"]  # (no tree) refuses them all (tb_network checks it)
+        assert set(res.output["late"]) <= set(res.output["standing"])
 
 
 SYSTEMS = [("hierarchical", None), ("combinatorial", None), ("hybrid", "half")]

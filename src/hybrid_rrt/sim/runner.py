@@ -65,7 +65,8 @@ class RunResult:
 
 async def read_roadmap(dut, count: int) -> list[int]:
     """The first ``count`` words of a roadmap through its synchronous read port (``r_addr``,
-    ``r_data``; one address per cycle), for cocotb testbenches; returns a list of ints."""
+    ``r_data``; one address every two cycles: set, then read after the edge), for cocotb
+    testbenches; returns a list of ints."""
     from cocotb.triggers import ReadOnly, RisingEdge
 
     await RisingEdge(dut.clk)

@@ -6,7 +6,10 @@ phase in which every producer requests at once), then ``valid`` and the record h
 network takes it. The roadmap is read back at the end; the scoreboard checks that every record
 reached the roadmap exactly once, that each producer's records are a prefix of its sequence in
 order, and that the node counter equals the records stored (``target`` caps it). Once the
-roadmap is full the producers keep their offers standing, and the network must take none.
+roadmap holds ``target`` records the producers keep their offers standing for 40 cycles: a
+network of combinatorial ports only (``ports == n``) must take none (the roadmap refuses them);
+a tree's FIFOs may still take some, which never reach the roadmap (the counter stays at
+``target``; ``late`` in the output names those producers).
 
 Stream-rule monitors (:func:`hybrid_rrt.sim.streams.cocotb_monitor`) watch every producer's
 stream and, through the taps :func:`hybrid_rrt.sim.hdl.network_build` adds, every stream the
@@ -17,7 +20,8 @@ the node counter, so a monitor that watched nothing fails too.
 Arguments (all required): ``n``, ``ports`` (the roadmap's inputs), ``target``,
 ``per_producer``, ``seed`` (of the valid patterns; producer ``k`` uses ``seed * 1000 + k``).
 Output: ``count``, ``sent``, ``cycles``, ``per_producer``, ``seed``, ``monitored`` (transfers
-the roadmap-side monitors saw, per port).
+the roadmap-side monitors saw, per port), ``standing`` (producers with an offer up when the
+loop ended), ``late``.
 """
 
 import random
@@ -122,7 +126,14 @@ async def network(dut):
     for p in producers:
         if not p.holding:  # an offer the full network never took stays up
             p.valid.value = 0
-    await ClockCycles(dut.clk, 40)  # let the tree drain into the roadmap
+    standing = sorted(p.k for p in producers if p.holding)
+    late = set()  # producers whose standing offer the network took after the loop
+    for _ in range(40):  # let the tree drain into the roadmap
+        await ReadOnly()
+        late.update(p.k for p in producers if p.holding and p.ready.value == 1)
+        await RisingEdge(dut.clk)
+    if args["ports"] == n:  # no tree: only the full roadmap's refusal holds the offers
+        assert not late, f"the full roadmap took records from producers {sorted(late)}"
     await ReadOnly()
     count = int(dut.count.value)
     sent = sum(p.sent for p in producers)
@@ -143,4 +154,6 @@ async def network(dut):
         seed=seed,
         monitored=monitored,
         per_producer=[sum(1 for v in got if v >> 16 == p.k) for p in producers],
+        standing=standing,
+        late=sorted(late),
     )

@@ -9,8 +9,8 @@ many records as were sent or ``drain`` cycles pass without a new one.
 
 Arguments (all required): ``n``, ``quota``, ``seed``, ``stall``, ``saturate``, ``mutant``,
 ``chunk``, ``drain``. Output: ``cycles``, ``last_store``, ``fills``, ``stall_cycles``,
-``misrouted``, ``rule_errors`` and per core lists ``sent``, ``issued``, ``received``,
-``in_order``, ``ahead``, ``behind``.
+``busy_cycles``, ``busy_stores``, ``misrouted``, ``rule_errors`` and per core lists ``sent``,
+``issued``, ``received``, ``in_order``, ``ahead``, ``behind``.
 """
 
 import cocotb
@@ -57,8 +57,9 @@ async def soak(dut):
     await RisingEdge(dut.clk)
     dut.start.value = 1
     await RisingEdge(dut.clk)
-    # at most 4 cycles per record and core (the slowest mode offers 1 in 16 idle cycles, but
-    # modes change every 256 cycles) plus slack: a hang ends the test instead of the run
+    # a watchdog, not a bound: 64 cycles per record and core (the slowest producer mode
+    # offers a record in 1 of 16 idle cycles, and modes change every 256 cycles) plus 100,000
+    # of slack, so a hang ends the test instead of the run
     limit = 64 * a["quota"] + 100_000
     while True:
         await Timer(a["chunk"] * PERIOD_NS, unit="ns")

@@ -64,8 +64,9 @@ PERIOD_NS = 10
 
 
 async def read_roadmap_out(dut, count: int) -> list[int]:
-    """The first ``count`` words of the roadmap through the wrapper's read-out (one address per
-    cycle, written to :data:`~hybrid_rrt.sim.verilog.READOUT_FILE` by the simulator)."""
+    """The first ``count`` words of the roadmap through the wrapper's read-out: the simulator
+    writes them from the roadmap's memory arrays to :data:`~hybrid_rrt.sim.verilog.READOUT_FILE`
+    in the one clock edge that starts it (no cycle of the design runs for it)."""
     dut.tb_read_n.value = count
     dut.tb_read_go.value = 1
     await RisingEdge(dut.tb_read_done)  # the file is closed at this edge
