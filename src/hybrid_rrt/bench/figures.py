@@ -15,6 +15,7 @@
 import json
 import os
 
+from ..gateware import CLOCK_HZ
 from .report import design_id
 
 __all__ = ["design_resources", "recorded_designs", "write_report", "power_of"]
@@ -34,7 +35,7 @@ def _design_key(r):
     )
 
 
-def power_of(resources_total, clock_hz=100e6):
+def power_of(resources_total, clock_hz=CLOCK_HZ):
     """Total watts of a resource dict from :mod:`hybrid_rrt.power`, or None without it."""
     try:
         from ..power import estimate_power

@@ -89,6 +89,7 @@ import time
 from typing import TYPE_CHECKING
 
 from ..checks import check_int
+from ..gateware import CLOCK_HZ
 
 if TYPE_CHECKING:
     from ..maps.grid import OccupancyGrid
@@ -697,7 +698,7 @@ def ompl_tree(
     }
 
 
-def compare(ours_cycles: float, ompl_seconds: float, clock_hz: float = 100e6) -> dict:
+def compare(ours_cycles: float, ompl_seconds: float, clock_hz: float = CLOCK_HZ) -> dict:
     """Our cycle count at ``clock_hz`` next to OMPL's wall time.
 
     Returns a dict with ``ours_seconds = ours_cycles / clock_hz``, ``ompl_seconds``,

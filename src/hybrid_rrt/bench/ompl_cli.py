@@ -14,6 +14,7 @@ import math
 import sys
 from typing import TYPE_CHECKING
 
+from ..gateware import CLOCK_HZ
 from .ompl_baseline import MOTIONS, SPACES, check_problem, compare, robot_name, ompl_time_to_nodes
 
 if TYPE_CHECKING:
@@ -131,8 +132,8 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--clock-hz",
         type=_arg_type(_positive_float, "a positive number of Hz"),
-        default=100e6,
-        help="accelerator clock for --cycles (default: 100e6)",
+        default=float(CLOCK_HZ),
+        help=f"accelerator clock for --cycles (default: {CLOCK_HZ:g})",
     )
     p.add_argument("--json", action="store_true", help="print one JSON object")
 

@@ -62,6 +62,7 @@ import math
 from collections.abc import Mapping
 
 from ..checks import check_int
+from ..gateware import CLOCK_HZ
 
 __all__ = [
     "CALIBRATION",
@@ -159,7 +160,7 @@ def _fraction(value, what, hi=1.0):
 
 def estimate_power(
     resources,
-    clock_hz: float = 100e6,
+    clock_hz: float = CLOCK_HZ,
     toggle_rate: float = REFERENCE_TOGGLE_RATE,
     bram_enable: float = REFERENCE_BRAM_ENABLE,
     *,

@@ -15,12 +15,13 @@ import random
 
 from amaranth.sim import Simulator
 
+from ..gateware import CLOCK_HZ
 from .streams import amaranth_monitor
 
 __all__ = ["simulate", "stream_get", "stream_put", "wait_for"]
 
 
-def simulate(dut, *testbenches, vcd=None, clock=1e-8, processes=(), watch=()):
+def simulate(dut, *testbenches, vcd=None, clock=1 / CLOCK_HZ, processes=(), watch=()):
     """Run async ``testbenches`` (``async def tb(ctx)``) on ``dut`` until all finish.
 
     ``watch`` lists the design's output streams (or ``(stream, name)`` or ``(stream, name,

@@ -17,6 +17,7 @@ from collections.abc import Callable, Sequence
 from contextlib import AbstractContextManager
 from typing import TYPE_CHECKING, Any
 
+from ..gateware import CLOCK_HZ
 from ..gateware.cordic import DEFAULT_UNROLL
 from ..gateware.collision_port import DEFAULT_COLLISION_SHARE
 from .hdl import system_build
@@ -310,7 +311,7 @@ def _describe(arch, plan, scenario, comb_cores, simulator):
 
 def _timing(cycles, build_s, run_s):
     return {
-        "seconds_at_100mhz": cycles / 100e6,
+        "seconds_at_100mhz": cycles / CLOCK_HZ,
         "build_seconds": round(build_s, 1),
         "run_seconds": round(run_s, 1),
         "simulated_cycles_per_second": round(cycles / run_s) if run_s > 0 else None,
@@ -364,8 +365,8 @@ def simulate_via_axi(
         "nodes_per_core": r["nodes_per_core"],
         "incomplete": r["count"] < scenario.nodes,
         **_describe(arch, plan, scenario, acc.comb_cores, simulator),
-        "seconds_at_100mhz": r["cycles"] / 100e6,
-        "load_seconds_at_100mhz": r["load_cycles"] / 100e6,
+        "seconds_at_100mhz": r["cycles"] / CLOCK_HZ,
+        "load_seconds_at_100mhz": r["load_cycles"] / CLOCK_HZ,
         "wall_seconds": round(time.perf_counter() - t0, 1),
         "log": res["log"],
     }

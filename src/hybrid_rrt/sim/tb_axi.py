@@ -45,6 +45,7 @@ from cocotb.clock import Clock
 from cocotb.triggers import ClockCycles, FallingEdge, ReadOnly, RisingEdge, with_timeout
 from cocotbext.axi import AxiLiteBus, AxiLiteMaster
 
+from ..gateware import CLOCK_PERIOD_NS
 from ..gateware.axi import CONTROL_BITS, ID_VALUE, OKAY, SLVERR, STATUS_BITS, RegisterMap
 from ..gateware.core import config_value
 from ..model import check_roadmap
@@ -92,7 +93,7 @@ class AxiBus:
 
     async def reset(self, *, master=True):
         dut = self.dut
-        cocotb.start_soon(Clock(dut.clk, 10, unit="ns").start())
+        cocotb.start_soon(Clock(dut.clk, CLOCK_PERIOD_NS, unit="ns").start())
         dut.rst.value = 1
         dut.ext_start.value = 0
         for name in ("awvalid", "wvalid", "bready", "arvalid", "rready"):
@@ -205,7 +206,7 @@ class Bench(AxiBus):
         return records
 
     async def wait_irq(self):
-        timeout_ns = 10 * self.args["max_cycles"]
+        timeout_ns = CLOCK_PERIOD_NS * self.args["max_cycles"]
         if not int(self.dut.irq.value):
             await with_timeout(RisingEdge(self.dut.irq), timeout_ns, "ns")
 

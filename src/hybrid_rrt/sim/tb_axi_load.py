@@ -31,6 +31,7 @@ import cocotb
 from cocotb.triggers import RisingEdge
 from cocotb.utils import get_sim_time
 
+from ..gateware import CLOCK_PERIOD_NS
 from ..gateware.regmap import OKAY, SLVERR
 from ..model import check_roadmap
 from ..scenario import Scenario
@@ -40,7 +41,7 @@ from .tb_axi import BUSY, DONE, IRQ, IRQ_EN, REFUSED, SOFT_RESET, START, AxiBus
 
 REQUIRED = ("regs", "runs")
 OPTIONAL = {"settle": 100, "max_cycles": 4_000_000, "assert_match": True}
-PERIOD_NS = 10
+PERIOD_NS = CLOCK_PERIOD_NS  # the design's clock (gateware.CLOCK_HZ)
 
 
 class LoadBench(AxiBus):

@@ -56,6 +56,7 @@ import random
 import cocotb
 from cocotb.triggers import ClockCycles, RisingEdge, SimTimeoutError, with_timeout
 
+from ..gateware import CLOCK_PERIOD_NS
 from ..gateware.axi import (
     CFG_BASE,
     CONTROL_BITS,
@@ -387,7 +388,7 @@ class Traffic(AxiBus):
         out["misaligned"] += misaligned
         if model.kind(word) == "unmapped":
             out["unmapped"] += 1
-        timeout = (self.args["tx_timeout_cycles"] * 10, "ns")
+        timeout = (self.args["tx_timeout_cycles"] * CLOCK_PERIOD_NS, "ns")
         c0 = self.cycle
         if rng.random() < 0.5:
             out["writes"] += 1
@@ -480,7 +481,7 @@ async def random_traffic(dut):
         0,
     )
     out["examples"] = []
-    limit = max(100_000, 400 * b.args["transactions"]) * 10
+    limit = max(100_000, 400 * b.args["transactions"]) * CLOCK_PERIOD_NS
     out["hang"] = False
     try:
         await with_timeout(b.traffic(out), limit, "ns")

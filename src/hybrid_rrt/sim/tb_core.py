@@ -39,6 +39,7 @@ import cocotb
 from cocotb.clock import Clock
 from cocotb.triggers import ClockCycles, First, ReadOnly, RisingEdge, Timer
 
+from ..gateware import CLOCK_PERIOD_NS
 from ..gateware.cordic import DEFAULT_UNROLL
 from ..gateware.core import RrtCore, config_layout, config_value
 from ..gateware.records import record_from_int
@@ -59,7 +60,7 @@ ARGS = {
     "seed": 1,
 }
 
-PERIOD_NS = 10
+PERIOD_NS = CLOCK_PERIOD_NS  # the design's clock (gateware.CLOCK_HZ)
 
 
 class CoreTB:

@@ -61,6 +61,7 @@ import cocotb
 from cocotb.task import bridge, resume
 from cocotb.triggers import ClockCycles, ReadOnly, RisingEdge, with_timeout
 
+from ..gateware import CLOCK_PERIOD_NS
 from ..gateware.axi import CONTROL_BITS, OKAY, REGISTERS, SLVERR, STATUS_BITS, RegisterMap
 from ..model import check_roadmap
 from ..scenario import Scenario
@@ -324,7 +325,7 @@ class Bench(AxiBus):
             return fn(*args)
 
         blocking.__qualname__ = f"c_{name}"
-        limit = 10 * self.args["max_cycles"]
+        limit = CLOCK_PERIOD_NS * self.args["max_cycles"]
         rc = await with_timeout(bridge(blocking)(), limit, "ns")
         if self.error is not None:
             raise self.error

@@ -30,6 +30,7 @@ import cocotb
 from cocotb.clock import Clock
 from cocotb.triggers import ClockCycles, ReadOnly, RisingEdge
 
+from ..gateware import CLOCK_PERIOD_NS
 from . import read_roadmap, tb_args, tb_output
 from .streams import StreamRules, cocotb_monitor
 
@@ -74,7 +75,7 @@ async def network(dut):
     args = tb_args(required=("n", "ports", "target", "per_producer", "seed"))
     n, target, per, seed = args["n"], args["target"], args["per_producer"], args["seed"]
     dut._log.info(f"producer seed: {seed}")
-    cocotb.start_soon(Clock(dut.clk, 10, unit="ns").start())
+    cocotb.start_soon(Clock(dut.clk, CLOCK_PERIOD_NS, unit="ns").start())
     for k in range(n):
         cocotb.start_soon(
             cocotb_monitor(

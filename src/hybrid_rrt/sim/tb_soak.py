@@ -17,9 +17,10 @@ import cocotb
 from cocotb.clock import Clock
 from cocotb.triggers import ClockCycles, ReadOnly, RisingEdge, Timer
 
+from ..gateware import CLOCK_PERIOD_NS
 from . import tb_args, tb_output
 
-PERIOD_NS = 10
+PERIOD_NS = CLOCK_PERIOD_NS  # the design's clock (gateware.CLOCK_HZ)
 PER_CORE = ("sent", "issued", "received", "in_order", "ahead", "behind")
 
 

@@ -15,6 +15,7 @@ import cocotb
 from cocotb.clock import Clock
 from cocotb.triggers import ClockCycles, ReadOnly, RisingEdge, with_timeout
 
+from ..gateware import CLOCK_PERIOD_NS
 from ..gateware.records import record_from_int
 from ..scenario import Scenario
 from . import read_roadmap, tb_args, tb_output
@@ -44,7 +45,7 @@ async def system(dut):
     kin = plan.kinematics
     target = args["target"]
     widths = args["record_widths"]
-    cocotb.start_soon(Clock(dut.clk, 10, unit="ns").start())
+    cocotb.start_soon(Clock(dut.clk, CLOCK_PERIOD_NS, unit="ns").start())
     dut.rst.value = 1
     dut.start.value = 0
     dut.r_addr.value = 0
@@ -57,7 +58,7 @@ async def system(dut):
     dut.start.value = 1
     await RisingEdge(dut.clk)
     dut.start.value = 0
-    timeout_ns = 10 * args["max_cycles"]
+    timeout_ns = CLOCK_PERIOD_NS * args["max_cycles"]
     await with_timeout(RisingEdge(dut.done), timeout_ns, "ns")
     await ReadOnly()
     cycles = int(dut.cycles.value)

@@ -52,6 +52,7 @@ from pathlib import Path
 import cocotb
 from cocotb.triggers import ClockCycles, First, ReadOnly, RisingEdge, Timer
 
+from ..gateware import CLOCK_PERIOD_NS
 from ..gateware.records import record_from_int
 from ..scenario import Scenario
 from . import tb_args, tb_output
@@ -60,7 +61,7 @@ from .tb_system import OPTIONAL as _SYSTEM_OPTIONAL
 from .verilog import READOUT_FILE
 
 OPTIONAL = {**_SYSTEM_OPTIONAL, "check_scenarios": None}
-PERIOD_NS = 10
+PERIOD_NS = CLOCK_PERIOD_NS  # the design's clock (gateware.CLOCK_HZ)
 
 
 async def read_roadmap_out(dut, count: int) -> list[int]:

@@ -30,6 +30,7 @@ from importlib import metadata
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from ..gateware import CLOCK_PERIOD_NS
 from ..gateware.unused import mark_used
 from ..util import write_atomic
 from ..verilog import emit_verilog
@@ -188,14 +189,15 @@ def free_running(
     top: str,
     *,
     name: str,
-    half_period_ns: int = 5,
+    half_period_ns: int = CLOCK_PERIOD_NS // 2,
     capture: str | None = None,
     readout_rows: Sequence[MemoryRow] | None = None,
 ) -> str:
     """Module ``name`` (Verilog text) around module ``top`` of ``text``: the same ports except
     that ``clk`` is an output driven by ``always #half_period_ns clk = ~clk`` (first rising edge
-    at ``half_period_ns``), so the simulator runs the clock by itself and a testbench wakes only
-    on the events it awaits. Returns ``text`` with the wrapper appended.
+    at ``half_period_ns``; default half of :data:`hybrid_rrt.gateware.CLOCK_PERIOD_NS`), so the
+    simulator runs the clock by itself and a testbench wakes only on the events it awaits.
+    Returns ``text`` with the wrapper appended.
 
     Extra ports: ``tb_cycle`` (32 bits, output): rising edges of ``clk`` so far. With
     ``capture`` (a stream member of ``top``: ports ``<capture>__valid``, ``__ready``,

@@ -24,13 +24,15 @@ the ZedBoard (Analog Devices' ``hdl/projects/common/zed``, scripts exported by V
 Nothing here has been run through Vivado on the machine that generated it.
 """
 
+from ..gateware import CLOCK_HZ
+
 __all__ = ["PROJECT_NAME", "BD_NAME", "system_bd_tcl", "build_tcl", "build_sh"]
 
 PROJECT_NAME = "rrt_zedboard"
 BD_NAME = "system"
 
 
-def system_bd_tcl(*, base_address, aperture, fclk_mhz=100):
+def system_bd_tcl(*, base_address, aperture, fclk_mhz=CLOCK_HZ // 1_000_000):
     """The block design: PS7, interconnect, reset, and the external M_AXI/FCLK/IRQ ports."""
     freq_hz = int(fclk_mhz * 1_000_000)
     return f"""\
