@@ -38,6 +38,7 @@ from pathlib import Path
 import cocotb
 from cocotb.clock import Clock
 from cocotb.triggers import ClockCycles, First, ReadOnly, RisingEdge, Timer
+from cocotb.utils import get_sim_time
 
 from ..gateware import CLOCK_PERIOD_NS
 from ..gateware.cordic import DEFAULT_UNROLL
@@ -77,14 +78,15 @@ class CoreTB:
         dut._log.info(f"backpressure seed: {args['seed']}")
         self.rng = random.Random(args["seed"])
         self.rules = StreamRules("nodes")
-        self.cycle = 0
         self.records = []
         self.free = args["mode"] == "free"
 
-    async def _count(self):
-        while True:
-            await RisingEdge(self.dut.clk)
-            self.cycle += 1
+    @property
+    def cycle(self):
+        """The number of the clock's last rising edge (edge k at k periods: the clock starts
+        high at time 0), from the simulation time, so it does not depend on the order in which
+        cocotb resumes the coroutines that wake at an edge. Per-cycle mode only."""
+        return int(get_sim_time("ns")) // PERIOD_NS
 
     async def setup(self):
         dut = self.dut
@@ -98,7 +100,6 @@ class CoreTB:
             return
         dut.nodes__ready.value = 0
         cocotb.start_soon(Clock(dut.clk, PERIOD_NS, unit="ns").start())
-        cocotb.start_soon(self._count())
         cocotb.start_soon(
             cocotb_monitor(
                 dut.clk,
@@ -162,7 +163,8 @@ class CoreTB:
         return stamps, wall
 
     async def collect(self, count, ready_prob=1.0, timeout_cycles=None):
-        """Take ``count`` records, scoring each; returns the cycle of each transfer."""
+        """Take ``count`` records, scoring each; returns the cycle of each transfer (the number
+        of the edge that takes it, as :attr:`cycle` counts)."""
         dut = self.dut
         stamps = []
         limit = self.cycle + (timeout_cycles or 400 * count + 100_000)
@@ -171,9 +173,9 @@ class CoreTB:
             while len(stamps) < count:
                 await RisingEdge(dut.clk)
                 await ReadOnly()
-                if dut.nodes__valid.value == 1:
+                if dut.nodes__valid.value == 1:  # taken at the next edge
                     self.score(self.decode(int(dut.nodes__payload.value)))
-                    stamps.append(self.cycle)
+                    stamps.append(self.cycle + 1)
                 assert self.cycle < limit, f"only {len(stamps)} of {count} records"
             await RisingEdge(dut.clk)
             return stamps
