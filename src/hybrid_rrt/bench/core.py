@@ -20,6 +20,7 @@ import numpy as np
 
 from .. import sim
 from ..gateware.cordic import DEFAULT_UNROLL
+from ..model.explore import tree_share
 from ..sim.hdl import core_build
 
 __all__ = ["core_cycles", "system_core_cycles", "core_resources", "core_stamps", "throughput"]
@@ -50,7 +51,7 @@ def core_cycles(
     sc = scenario
     cfg = sc.plan().configs[core]
     if nodes is None:
-        nodes = sc.nodes if sc.n == 1 else -(-sc.nodes // sc.n)
+        nodes = sc.nodes if sc.n == 1 else tree_share(sc.nodes, sc.n)
     if nodes > cfg.capacity:
         raise ValueError(f"{nodes} nodes exceed the tree capacity {cfg.capacity}")
     t0 = time.perf_counter()
@@ -210,7 +211,7 @@ def core_stamps(scenario, *, simulator="verilator", unroll=DEFAULT_UNROLL, progr
     box table after ``start`` (one cycle per head entry) and only then emits its root, whereas
     a system clears the tables while it settles, before ``start``."""
     plan = scenario.plan()
-    share = -(-scenario.nodes // scenario.n)
+    share = tree_share(scenario.nodes, scenario.n)
     out = []
     for k, cfg in enumerate(plan.configs):
         nodes = min(cfg.capacity, 2 * share)

@@ -8,6 +8,7 @@ import time
 
 from ..bench.sweep import DEFAULT_BATCH
 from ..gateware.cordic import DEFAULT_UNROLL
+from ..model.explore import tree_share
 from ..planning.models import ARCHS
 from ..planning.solver import DEFAULT_POWER_BUDGET
 from ..sim.cache import OPT_LEVELS
@@ -554,7 +555,7 @@ def run_core(args):
     check_simulator(args.sim)
     sc = _scenario(args)
     if args.n > 1:
-        per_core = -(-args.nodes // args.n)
+        per_core = tree_share(args.nodes, args.n)
         if per_core < 2:
             raise CliError(
                 f"--nodes {args.nodes} over --n {args.n} cores leaves "

@@ -16,6 +16,7 @@ import time
 
 from ..maps import MapError, load_map
 from ..model.core import MAX_CAPACITY
+from ..model.explore import tree_share
 from ..model.kinematics import KINEMATICS, make_kinematics
 from ..scenario import MAX_CORES, MAX_SYSTEM_NODES
 from . import CliError
@@ -237,7 +238,7 @@ def check_cores_fit(grid, n):
 def check_tree_share(nodes, n, capacity=None):
     """With the default capacity, every core's share of ``nodes`` must fit a tree of at most
     :data:`MAX_CAPACITY` nodes (it would be clamped)."""
-    if capacity is None and -(-nodes // n) > MAX_CAPACITY:
+    if capacity is None and tree_share(nodes, n) > MAX_CAPACITY:
         raise CliError(
             f"--nodes {nodes} over {n} cores needs more than {MAX_CAPACITY} nodes "
             f"per tree, the most a core can index; use more cores or fewer nodes"

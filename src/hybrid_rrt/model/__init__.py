@@ -21,6 +21,7 @@ from .explore import (
     check_roadmap,
     derive_seed,
     default_capacity,
+    tree_share,
 )
 
 __all__ = [
@@ -51,4 +52,5 @@ __all__ = [
     "check_roadmap",
     "derive_seed",
     "default_capacity",
+    "tree_share",
 ]

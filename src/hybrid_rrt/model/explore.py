@@ -32,6 +32,7 @@ __all__ = [
     "RoadmapCheck",
     "estimate_cycles",
     "default_capacity",
+    "tree_share",
 ]
 
 _M64 = (1 << 64) - 1
@@ -46,6 +47,12 @@ def derive_seed(seed, core):
     z ^= z >> 31
     out = (z ^ (z >> 32)) & 0xFFFFFFFF
     return out or 1
+
+
+def tree_share(nodes, n):
+    """Each core's share of a roadmap of ``nodes`` nodes over ``n`` cores: ``ceil(nodes / n)``,
+    the tree size at which a core of an ``n``-core system is measured and checked."""
+    return -(-nodes // n)
 
 
 def default_capacity(nodes, n):

@@ -37,7 +37,7 @@ from ..model import check_roadmap
 from ..scenario import Scenario
 from ..zedboard.runfile import parse_run, runtime_plan
 from . import tb_args, tb_output
-from .tb_axi import BUSY, DONE, IRQ, IRQ_EN, REFUSED, SOFT_RESET, START, AxiBus
+from .tb_axi import BUS_ERROR, BUSY, DONE, IRQ, IRQ_EN, REFUSED, SOFT_RESET, START, AxiBus
 
 REQUIRED = ("regs", "runs")
 OPTIONAL = {"settle": 100, "max_cycles": 4_000_000, "assert_match": True}
@@ -135,7 +135,7 @@ async def load_and_run(dut):
             )
             value, resp = await b.read(b.regs["map_base"])
             assert resp == SLVERR and value == 0, f"map read: {resp:#04b}, {value:#x}"
-            await b.write_ok(b.R["STATUS"], REFUSED | (1 << 5))
+            await b.write_ok(b.R["STATUS"], REFUSED | BUS_ERROR)
             refused_ok = True
         limit = args["max_cycles"]
         while not int(dut.irq.value):

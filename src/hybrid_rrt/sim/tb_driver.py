@@ -59,14 +59,14 @@ from pathlib import Path
 
 import cocotb
 from cocotb.task import bridge, resume
-from cocotb.triggers import ClockCycles, ReadOnly, RisingEdge, with_timeout
+from cocotb.triggers import ClockCycles, RisingEdge, with_timeout
 
 from ..gateware import CLOCK_PERIOD_NS
 from ..gateware.axi import CONTROL_BITS, OKAY, REGISTERS, SLVERR, STATUS_BITS, RegisterMap
 from ..model import check_roadmap
 from ..scenario import Scenario
 from . import tb_args, tb_output
-from .tb_axi import AxiBus
+from .tb_axi import AxiBus, count_busy
 
 __all__ = [
     "HOST_ACCESS_H",
@@ -333,15 +333,6 @@ class Bench(AxiBus):
 
     def code(self, name):
         return self.codes[name]
-
-
-async def count_busy(dut, box):
-    """Count the clock periods ``busy`` is high (what the cycle counter must equal)."""
-    while True:
-        await RisingEdge(dut.clk)
-        await ReadOnly()
-        if int(dut.busy.value):
-            box[0] += 1
 
 
 async def watch_irq(dut, box):
