@@ -12,6 +12,7 @@ from pathlib import Path
 import pytest
 
 from hybrid_rrt import sim
+from hybrid_rrt.bench import soak_axi as soak_axi_design
 from hybrid_rrt.design import layout_fields
 from hybrid_rrt.gateware import regmap
 from hybrid_rrt.gateware.axi import (
@@ -85,12 +86,12 @@ DOCUMENTED = {
     },
 }
 
-# The cocotb design: 4 cores (hybrid, M = 1), 64 nodes each, a roadmap of 200 records (so
-# window slots 200-255 are unmapped), 100 nodes built in; the test configures another plan.
-BUILTIN = Scenario(map="map1", kinematics="differential", n=4, seed=3, nodes=100, capacity=64)
+# The cocotb design, the one `bench soak-axi` soaks (bench.soak_axi: the same decoder): 4
+# cores (hybrid, M = 1), 64 nodes each, a roadmap of 200 records (so window slots 200-255 are
+# unmapped), 100 nodes built in; the test configures another plan.
+BUILTIN, DEPTH, K_BUILTIN = soak_axi_design.BUILTIN, soak_axi_design.DEPTH, soak_axi_design.TARGET
+AXI_PARAMS = soak_axi_design.AXI_PARAMS  # arch, m, depth, target
 RUNTIME = Scenario(map="map1", kinematics="differential", n=4, seed=5, nodes=100, capacity=64)
-DEPTH = 200
-K_BUILTIN = 100
 K_RUNTIME = 120
 
 
@@ -229,7 +230,7 @@ def test_config_words_and_record_decoding():
 
 def test_accelerator_parameters():
     plan = BUILTIN.plan()
-    dut = RrtAxiLite(plan, arch="hybrid", m=1, depth=DEPTH, target=K_BUILTIN)
+    dut = RrtAxiLite(plan, **AXI_PARAMS)
     assert dut.regs.depth == DEPTH and dut.target == K_BUILTIN
     assert len(dut.s_axi_awaddr) == len(dut.s_axi_araddr) == dut.regs.addr_bits == 14
     info = dut.info_words()
@@ -262,9 +263,7 @@ def test_axi_slave_in_both_simulators():
         sim.require(simulator)  # in CI a missing simulator fails the test
     cycles = {}
     for simulator in sim.SIMULATORS:
-        b, dut = axi_build(
-            BUILTIN.plan(), sim=simulator, arch="hybrid", m=1, depth=DEPTH, target=K_BUILTIN
-        )
+        b, dut = axi_build(BUILTIN.plan(), sim=simulator, **AXI_PARAMS)
         assert dut.regs.rm_base == DOCUMENTED["rm_base"]
         res = sim.run(
             b,
@@ -303,10 +302,8 @@ def test_axi_random_traffic_against_the_model():
     (no refusal expected; misaligned expected to be SLVERR) must each report mismatches, so the
     comparison is shown to fail when the model and the slave disagree, and a watchdog too short
     for the pauses must fail the run, so the hang check is shown to fire."""
-    from hybrid_rrt.bench.soak_axi import BUILTIN as AXI_BUILTIN
     from hybrid_rrt.bench.soak_axi import soak_axi
 
-    assert AXI_BUILTIN == BUILTIN
     for simulator in sim.SIMULATORS:
         sim.require(simulator)
     for simulator, count in (("verilator", 2000), ("icarus", 500)):
