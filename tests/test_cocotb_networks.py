@@ -63,7 +63,6 @@ def _run_in_both_simulators(sc, build, inspect=lambda system: None):
                 "scenario": sc.to_dict(),
                 "target": sc.nodes,
                 "record_widths": system.record_widths,
-                "settle": 300,
             },
         )
         out = res.output

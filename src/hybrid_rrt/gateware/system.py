@@ -50,9 +50,18 @@ from .roadmap import Roadmap
 if TYPE_CHECKING:
     from ..model.kinematics import Kinematics
 
-__all__ = ["WriteNetwork", "RrtSystem", "split_cores", "ARCHS"]
+__all__ = ["WriteNetwork", "RrtSystem", "split_cores", "settle_cycles", "ARCHS"]
 
 _IDLE_LIMIT = 64
+
+
+def settle_cycles(plan: ExplorationPlan) -> int:
+    """Cycles from the end of reset until every core of a system of ``plan`` can start at
+    once: a box tree writes its head table empty after reset, one entry a cycle
+    (:class:`~.boxtree.BoxTreeUnit`'s CLEAR), so the largest box grid's entries, plus 16. A
+    start before then waits in the core (its cycle count then includes the rest of the
+    clearing); the testbenches settle this long so that T counts the run alone."""
+    return max(c.boxes.count for c in plan.configs) + 16
 
 
 def split_cores(

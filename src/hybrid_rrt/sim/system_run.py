@@ -20,6 +20,7 @@ from typing import TYPE_CHECKING, Any
 from ..gateware import CLOCK_HZ
 from ..gateware.cordic import DEFAULT_UNROLL
 from ..gateware.collision_port import DEFAULT_COLLISION_SHARE
+from ..gateware.system import settle_cycles
 from .hdl import system_build
 from .runner import SimulationFailed, run
 
@@ -286,7 +287,7 @@ def _tb_common(arch, m, scenario, system, plan, check):
         "m": m,
         "target": scenario.nodes,
         "record_widths": system.record_widths,
-        "settle": max(c.boxes.count for c in plan.configs) + 16,
+        "settle": settle_cycles(plan),
         "check": check,
         "assert_match": False,
         "assert_complete": False,

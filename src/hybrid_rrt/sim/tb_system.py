@@ -2,7 +2,8 @@
 
 Arguments (:func:`~hybrid_rrt.sim.tb_args`; an unknown key is an error): required
 ``scenario`` (a Scenario dict), ``target``, ``record_widths`` (the system's); optional ``settle``
-(cycles after reset before start, default 20,000), ``max_cycles`` (simulated-time limit of the
+(cycles after reset before start, default :func:`~hybrid_rrt.gateware.system.settle_cycles` of
+the plan), ``max_cycles`` (simulated-time limit of the
 run, default 50,000,000), ``check`` (compare the roadmap with the golden model, default true),
 ``assert_match`` / ``assert_complete`` (fail the cocotb test on a mismatch / an incomplete
 roadmap, default true), and ``arch``, ``m``, ``comb_cores``, ``unroll`` (the design's
@@ -17,12 +18,13 @@ from cocotb.triggers import ClockCycles, ReadOnly, RisingEdge, with_timeout
 
 from ..gateware import CLOCK_PERIOD_NS
 from ..gateware.records import record_from_int
+from ..gateware.system import settle_cycles
 from ..scenario import Scenario
 from . import read_roadmap, tb_args, tb_output
 from .model_cache import check_roadmap_cached
 
 OPTIONAL = {
-    "settle": 20000,
+    "settle": None,
     "max_cycles": 50_000_000,
     "check": True,
     "assert_match": True,
@@ -54,7 +56,8 @@ async def system(dut):
         getattr(dut, f"seeds__{k}").value = cfg.seed
     await ClockCycles(dut.clk, 3)
     dut.rst.value = 0
-    await ClockCycles(dut.clk, args["settle"])  # cores clear their box tables
+    settle = args["settle"] if args["settle"] is not None else settle_cycles(plan)
+    await ClockCycles(dut.clk, settle)  # cores clear their box tables
     dut.start.value = 1
     await RisingEdge(dut.clk)
     dut.start.value = 0

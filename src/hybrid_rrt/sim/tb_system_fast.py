@@ -54,6 +54,7 @@ from cocotb.triggers import ClockCycles, First, ReadOnly, RisingEdge, Timer
 
 from ..gateware import CLOCK_PERIOD_NS
 from ..gateware.records import record_from_int
+from ..gateware.system import settle_cycles
 from ..scenario import Scenario
 from . import tb_args, tb_output
 from .model_cache import check_roadmap_cached
@@ -91,7 +92,8 @@ async def _run(dut, args, plan, check_plan):
     await ClockCycles(dut.clk, 3)
     dut.rst.value = 0
     # the settle-th edge from here, as tb_system's ClockCycles(settle), without a wake-up per edge
-    await Timer(args["settle"] * PERIOD_NS - 1, "ns")  # cores clear their box tables
+    settle = args["settle"] if args["settle"] is not None else settle_cycles(plan)
+    await Timer(settle * PERIOD_NS - 1, "ns")  # cores clear their box tables
     await RisingEdge(dut.clk)
     dut.start.value = 1
     await RisingEdge(dut.clk)
