@@ -497,6 +497,35 @@ def test_report_only_writes_the_outputs_of_recorded_runs_and_runs_nothing(tmp_pa
     assert "4 runs, 1 failed, reported from runs.jsonl (1 runs of the selection not there)" in table
 
 
+def test_a_sweep_with_a_roadmap_that_differs_exits_1_and_says_so(tmp_path, capsys):
+    """A run whose roadmap failed the model check is in no mean, but the sweep says how many
+    there were (summary, table, printed line) and exits 1."""
+    from hybrid_rrt.cli import main
+
+    out = tmp_path / "res"
+    out.mkdir()
+    lines = [
+        {**_fake_result(s, CYCLES[(s.arch, s.seed)]), "nodes_per_core": [100 // s.n] * s.n}
+        for s in SPECS
+    ]
+    lines[4] = {**lines[4], "match": False}  # hierarchical, seed 1
+    (out / "runs.jsonl").write_text("".join(json.dumps(r) + "\n" for r in lines))
+    assert main(SWEEP_ARGS + ["--out", str(out), "--report-only"]) == 1
+    assert "6 runs in " in capsys.readouterr().out
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["mismatched"] == 1
+    rows = {(r["arch"], r["n"]): r for r in summary["rows"]}
+    hier = rows[("hierarchical", 4)]
+    assert (hier["reps"], hier["mismatched"], hier["all_match"]) == (1, 1, False)
+    assert hier["speedup_mean"] == pytest.approx(4400 / 2000)  # seed 2 alone
+    assert rows[("combinatorial", 4)]["all_match"] is True
+    table = (out / "table.md").read_text()
+    assert "6 runs, 0 failed, 1 whose roadmap differs from the model" in table
+    lines[4] = {**lines[4], "match": True}
+    (out / "runs.jsonl").write_text("".join(json.dumps(r) + "\n" for r in lines))
+    assert main(SWEEP_ARGS + ["--out", str(out), "--report-only"]) == 0
+
+
 def test_report_only_refuses_a_folder_without_the_selections_runs(tmp_path, capsys):
     from hybrid_rrt.cli import main
 
@@ -617,10 +646,11 @@ def test_a_run_whose_roadmap_failed_the_check_counts_in_no_summary():
         for r in runs
     ]
     rows = {(r["arch"], r["n"]): r for r in report.summarize(bad)}
-    assert (
-        rows[("hierarchical", 4)]["reps"] == 1 and rows[("hierarchical", 4)]["cycles_mean"] == 2000
-    )
-    assert ("hybrid", 4) not in rows
+    hier = rows[("hierarchical", 4)]
+    assert (hier["reps"], hier["cycles_mean"], hier["mismatched"]) == (1, 2000, 1)
+    hybrid_row = rows[("hybrid", 4)]  # its only run failed: a row of 0 reps, no means
+    assert (hybrid_row["reps"], hybrid_row["cycles_mean"], hybrid_row["mismatched"]) == (0, None, 1)
+    assert hybrid_row["speedup_mean"] is None and not hybrid_row["all_match"]
     assert {(r["arch"], r["reps"]) for r in good if r["n"] == 4} == {
         ("combinatorial", 2),
         ("hierarchical", 2),

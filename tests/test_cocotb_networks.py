@@ -29,16 +29,24 @@ def test_network_synthetic_producers(simulator, name, target):
     res = sim.run(
         b,
         "hybrid_rrt.sim.tb_network",
-        args={"n": n, "ports": net.ports, "target": target, "per_producer": per, "seed": n},
+        args={
+            "n": n,
+            "ports": net.ports,
+            "tree": len(comb) < n,
+            "target": target,
+            "per_producer": per,
+            "seed": n,
+        },
     )
     want = min(target, n * per)
     assert res.output["count"] == want
     assert sum(res.output["per_producer"]) == want
     assert min(res.output["per_producer"]) > 0
     assert sum(res.output["monitored"]) == want and min(res.output["monitored"]) > 0
-    if target < n * per:  # the roadmap fills with offers standing: a port-only network
-        assert res.output["standing"]  # (no tree) refuses them all (tb_network checks it)
-        assert set(res.output["late"]) <= set(res.output["standing"])
+    if target < n * per:  # the roadmap fills with offers standing, which a network without a
+        assert res.output["standing"]  # tree must refuse (tb_network checks it)
+        if len(comb) == n:
+            assert res.output["late"] == []
 
 
 SYSTEMS = [("hierarchical", None), ("combinatorial", None), ("hybrid", "half")]

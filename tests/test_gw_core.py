@@ -134,7 +134,9 @@ def test_identity_ports_give_the_built_in_cores_records_in_the_same_cycles(searc
 def test_design_key_names_every_parameter():
     """The key that decides which cores share one Verilog module names every constructor
     parameter, so a parameter added later cannot be left out of it (two cores that differ
-    only in it would otherwise be built as one); and each parameter moves the key."""
+    only in it would otherwise be built as one); and the parameters changed below each move
+    it (the map, robot and box grid are compared whole; identity, tested above, moves it
+    through the core number and box origin it leaves out)."""
     import inspect
 
     cfg = _config("differential", "map1", core=2, capacity=64)
@@ -156,6 +158,9 @@ def test_design_key_names_every_parameter():
         {"search": "scan"},
         {"core_id": 1},
         {"capacity": 128},
+        {"map_port": "external"},
+        {"cordic": "external"},
+        {"collision": "external", "map_port": "external"},
     ]:
         other = RrtCore(cfg.kinematics, cfg.grid, **{**base, **change})
         assert other.design_key != core.design_key, change

@@ -209,3 +209,13 @@ def test_a_systems_verilog_does_not_depend_on_its_seeds():
     )
     texts = [emit_verilog(RrtSystem(p, arch="hybrid", m=1), "rrt_hybrid") for p in plans]
     assert texts[0] == texts[1]
+
+
+def test_the_clock_is_a_whole_even_number_of_nanoseconds_and_megahertz():
+    """gateware.CLOCK_HZ is divided into the simulators' period, the free-running wrapper's
+    half period and the PS's FCLK in MHz: each must be exact, not rounded."""
+    from hybrid_rrt.gateware import CLOCK_HZ, CLOCK_PERIOD_NS
+
+    assert CLOCK_PERIOD_NS * CLOCK_HZ == 1_000_000_000
+    assert CLOCK_PERIOD_NS % 2 == 0
+    assert CLOCK_HZ % 1_000_000 == 0

@@ -51,7 +51,7 @@ def core_cycles(
     sc = scenario
     cfg = sc.plan().configs[core]
     if nodes is None:
-        nodes = sc.nodes if sc.n == 1 else tree_share(sc.nodes, sc.n)
+        nodes = tree_share(sc.nodes, sc.n)
     if nodes > cfg.capacity:
         raise ValueError(f"{nodes} nodes exceed the tree capacity {cfg.capacity}")
     t0 = time.perf_counter()

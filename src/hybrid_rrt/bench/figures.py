@@ -193,6 +193,11 @@ def write_report(runs, rows, out_dir, *, preset="sweep", extra=None):
         f.write(predictions_markdown(predictions(runs)))
         if extra:
             f.write(f"\n{extra.get('runs')} runs, {extra.get('failed')} failed, ")
+            if extra.get("mismatched"):
+                f.write(
+                    f"{extra['mismatched']} whose roadmap differs from the model (in no mean: "
+                    "`mismatched` per cell in summary.csv), "
+                )
             if extra.get("sweep_seconds") is None:  # --report-only
                 f.write(
                     f"reported from runs.jsonl ({extra.get('missing', 0)} runs of the "

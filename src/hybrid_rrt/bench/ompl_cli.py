@@ -133,7 +133,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         "--clock-hz",
         type=_arg_type(_positive_float, "a positive number of Hz"),
         default=float(CLOCK_HZ),
-        help=f"accelerator clock for --cycles (default: {CLOCK_HZ:g})",
+        help=f"accelerator clock for --cycles, in Hz (default: {CLOCK_HZ:_})",
     )
     p.add_argument("--json", action="store_true", help="print one JSON object")
 

@@ -39,6 +39,7 @@ __all__ = [
     "ordering",
     "ordering_markdown",
     "usable",
+    "mismatched",
     "design_id",
 ]
 
@@ -51,6 +52,12 @@ def usable(r):
     ``--no-check`` has no ``match`` and counts; a mismatching one does not). The one rule for
     :func:`summarize`, :func:`ordering` and :func:`predictions`."""
     return "error" not in r and not r.get("incomplete") and r.get("match") is not False
+
+
+def mismatched(r):
+    """Whether run ``r`` finished and its roadmap failed the model check (``match`` False):
+    counted apart (:func:`summarize`'s ``mismatched``), never in a mean."""
+    return "error" not in r and r.get("match") is False
 
 
 def design_id(d):
@@ -73,8 +80,15 @@ def _m_order(m):
 
 def summarize(runs):
     """Rows ``{map, kinematics, arch, n, m, cycles_mean, speedup_mean, speedup_std, reps,
-    all_match}`` of the :func:`usable` runs."""
+    mismatched, all_match}``: the means of the :func:`usable` runs, and how many of the cell's
+    runs failed the model check (:func:`mismatched`; a cell whose every run failed it is a row
+    of 0 reps with no means)."""
     ok = [r for r in runs if usable(r)]
+    bad = defaultdict(int)
+    for r in runs:
+        if mismatched(r):
+            spec = r["spec"]
+            bad[(spec["map"], spec["kinematics"], spec["arch"], spec["n"], r.get("m"))] += 1
     t1 = {}
     for r in ok:
         if r["spec"]["n"] == 1:
@@ -87,14 +101,18 @@ def summarize(runs):
         base = t1.get(_group_key(r) + (spec["seed"],))
         speedup = base / r["cycles"] if base else None
         groups[(spec["map"], spec["kinematics"], spec["arch"], spec["n"], r.get("m"))].append(
-            (r["cycles"], speedup, r.get("match"))
+            (r["cycles"], speedup)
         )
+    for key in bad:
+        if key[2] != "core" and key[3] > 1:
+            groups.setdefault(key, [])
     rows = []
     for (mp, kin, arch, n, m), vals in sorted(
         groups.items(), key=lambda kv: (kv[0][0], kv[0][1], kv[0][3], kv[0][2], _m_order(kv[0][4]))
     ):
         cyc = [v[0] for v in vals]
         sp = [v[1] for v in vals if v[1] is not None]
+        wrong = bad.get((mp, kin, arch, n, m), 0)
         rows.append(
             {
                 "map": mp,
@@ -103,10 +121,11 @@ def summarize(runs):
                 "n": n,
                 "m": m,
                 "reps": len(vals),
-                "cycles_mean": round(sum(cyc) / len(cyc), 1),
+                "cycles_mean": round(sum(cyc) / len(cyc), 1) if cyc else None,
                 "speedup_mean": round(sum(sp) / len(sp), 3) if sp else None,
                 "speedup_std": round(_std(sp), 3) if len(sp) > 1 else 0.0 if sp else None,
-                "all_match": all(v[2] for v in vals if v[2] is not None),
+                "mismatched": wrong,
+                "all_match": wrong == 0,
             }
         )
     for key, c in sorted(t1.items()):
@@ -121,6 +140,7 @@ def summarize(runs):
                 "cycles_mean": c,
                 "speedup_mean": 1.0,
                 "speedup_std": 0.0,
+                "mismatched": 0,
                 "all_match": True,
                 "seed": key[-1],
             }
@@ -458,7 +478,7 @@ def cells_markdown(rows, designs=()):
             str(r["n"]),
             "-" if r["m"] is None else str(r["m"]),
             str(r["reps"]),
-            f"{r['cycles_mean']:,.0f}",
+            "-" if r["cycles_mean"] is None else f"{r['cycles_mean']:,.0f}",
             "-" if s is None else f"{s:.2f} +- {r['speedup_std']:.2f}",
             f"{res['lut']:,}" if res else "-",
             f"{p:.3f}" if p else "-",

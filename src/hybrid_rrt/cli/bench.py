@@ -922,10 +922,11 @@ def _report(args, runs, failed, missing, *, seconds):
     """Write a sweep's outputs from its runs (``seconds`` None: reported, not run): resources
     and power synthesised with --resources, else those of --out's designs.json."""
     from ..bench.figures import design_resources, recorded_designs, write_report
-    from ..bench.report import summarize, write_measurements, write_outputs
+    from ..bench.report import mismatched, summarize, write_measurements, write_outputs
 
     rows = summarize(runs)
-    extra = {"runs": len(runs), "failed": failed}
+    wrong = sum(1 for r in runs if mismatched(r))
+    extra = {"runs": len(runs), "failed": failed, "mismatched": wrong}
     if seconds is None:
         extra["missing"] = missing
     else:
@@ -953,5 +954,8 @@ def _report(args, runs, failed, missing, *, seconds):
                 f"{r['speedup_mean']} (+-{r['speedup_std']}, {r['reps']} reps)"
             )
         how = f"{seconds:.0f} s" if seconds is not None else f"reported, {missing} not run"
-        print(f"{len(runs)} runs in {args.out} ({failed} failed), {how}")
-    return 1 if failed else 0
+        print(
+            f"{len(runs)} runs in {args.out} ({failed} failed, {wrong} whose roadmap differs "
+            f"from the model), {how}"
+        )
+    return 1 if failed or wrong else 0

@@ -5,6 +5,7 @@ The arguments and the printing; the run itself is the library's
 for ``--via-axi``)."""
 
 from .. import sim
+from ..gateware import CLOCK_HZ
 from ..gateware.collision_port import DEFAULT_COLLISION_SHARE
 from ..gateware.cordic_pipe import default_cordic_share
 from ..sim.system_run import simulate, simulate_via_axi
@@ -131,7 +132,7 @@ def run(args):
         print(
             f"{out['arch']} N={out['n']} M={out['m']} ({out['kinematics']} on {out['map']}, "
             f"{out['sim']}): {out['nodes']} of {out['target']} nodes in {out['cycles']} cycles "
-            f"({1e3 * out['seconds_at_100mhz']:.3f} ms at 100 MHz)"
+            f"({1e3 * out['seconds_at_100mhz']:.3f} ms at {CLOCK_HZ / 1e6:g} MHz)"
         )
         if out.get("simulated_cycles_per_second"):
             print(

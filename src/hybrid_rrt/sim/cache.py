@@ -256,8 +256,9 @@ def build(
                 )
             except (RuntimeError, SystemExit) as exc:
                 tail = log.read_text(errors="replace")[-2000:] if log.exists() else ""
-                raise SimulationFailed(
-                    f"{sim} build of {toplevel} failed ({exc}); log {log}\n{tail}"
+                why = (str(exc).splitlines() or [type(exc).__name__])[0]
+                raise SimulationFailed(  # its first line names the log (the CLI prints it)
+                    f"{sim} build of {toplevel} failed; log {log} ({why})\n{tail}"
                 ) from None
             finally:
                 if saved is None:

@@ -63,6 +63,18 @@ class RunResult:
         return self.failed == 0 and self.tests > 0
 
 
+def clock_cycle() -> int:
+    """Inside a cocotb test whose clock starts high at time 0 with the design's period
+    (:data:`hybrid_rrt.gateware.CLOCK_PERIOD_NS`): the number of its last rising edge, from the
+    simulation time, so it does not depend on the order in which cocotb resumes the coroutines
+    that wake at an edge."""
+    from cocotb.utils import get_sim_time
+
+    from ..gateware import CLOCK_PERIOD_NS
+
+    return int(get_sim_time("ns")) // CLOCK_PERIOD_NS
+
+
 async def read_roadmap(dut, count: int) -> list[int]:
     """The first ``count`` words of a roadmap through its synchronous read port (``r_addr``,
     ``r_data``; one address every two cycles: set, then read after the edge), for cocotb

@@ -312,7 +312,7 @@ def _describe(arch, plan, scenario, comb_cores, simulator):
 
 def _timing(cycles, build_s, run_s):
     return {
-        "seconds_at_100mhz": cycles / CLOCK_HZ,
+        "seconds_at_100mhz": cycles / CLOCK_HZ,  # the key names the clock of gateware.CLOCK_HZ
         "build_seconds": round(build_s, 1),
         "run_seconds": round(run_s, 1),
         "simulated_cycles_per_second": round(cycles / run_s) if run_s > 0 else None,

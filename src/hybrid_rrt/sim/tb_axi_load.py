@@ -29,19 +29,16 @@ cycles from the first map write to the TARGET write's response), ``map_cycles``,
 
 import cocotb
 from cocotb.triggers import RisingEdge
-from cocotb.utils import get_sim_time
 
-from ..gateware import CLOCK_PERIOD_NS
 from ..gateware.regmap import OKAY, SLVERR
 from ..model import check_roadmap
 from ..scenario import Scenario
 from ..zedboard.runfile import parse_run, runtime_plan
-from . import tb_args, tb_output
+from . import clock_cycle, tb_args, tb_output
 from .tb_axi import BUS_ERROR, BUSY, DONE, IRQ, IRQ_EN, REFUSED, SOFT_RESET, START, AxiBus
 
 REQUIRED = ("regs", "runs")
 OPTIONAL = {"settle": 100, "max_cycles": 4_000_000, "assert_match": True}
-PERIOD_NS = CLOCK_PERIOD_NS  # the design's clock (gateware.CLOCK_HZ)
 
 
 class LoadBench(AxiBus):
@@ -56,7 +53,7 @@ class LoadBench(AxiBus):
         assert resp == OKAY, f"write of 0x{addr:X} answered {resp:#04b}"
 
     def now(self):
-        return int(get_sim_time("ns")) // PERIOD_NS
+        return clock_cycle()
 
     async def check_design(self, run):
         """What ``rrt_load_run`` checks before writing anything."""

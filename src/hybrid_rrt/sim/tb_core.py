@@ -38,7 +38,6 @@ from pathlib import Path
 import cocotb
 from cocotb.clock import Clock
 from cocotb.triggers import ClockCycles, First, ReadOnly, RisingEdge, Timer
-from cocotb.utils import get_sim_time
 
 from ..gateware import CLOCK_PERIOD_NS
 from ..gateware.cordic import DEFAULT_UNROLL
@@ -46,7 +45,7 @@ from ..gateware.core import RrtCore, config_layout, config_value
 from ..gateware.records import record_from_int
 from ..model import RrtCore as ModelCore
 from ..scenario import Scenario
-from . import tb_args, tb_output
+from . import clock_cycle, tb_args, tb_output
 from .hdl import pack
 from .streams import StreamRules, cocotb_monitor
 from .verilog import CAPTURE_FILE
@@ -83,10 +82,9 @@ class CoreTB:
 
     @property
     def cycle(self):
-        """The number of the clock's last rising edge (edge k at k periods: the clock starts
-        high at time 0), from the simulation time, so it does not depend on the order in which
-        cocotb resumes the coroutines that wake at an edge. Per-cycle mode only."""
-        return int(get_sim_time("ns")) // PERIOD_NS
+        """The number of the clock's last rising edge (:func:`~hybrid_rrt.sim.clock_cycle`).
+        Per-cycle mode only."""
+        return clock_cycle()
 
     async def setup(self):
         dut = self.dut

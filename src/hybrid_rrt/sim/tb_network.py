@@ -7,9 +7,9 @@ network takes it. The roadmap is read back at the end; the scoreboard checks tha
 reached the roadmap exactly once, that each producer's records are a prefix of its sequence in
 order, and that the node counter equals the records stored (``target`` caps it). Once the
 roadmap holds ``target`` records the producers keep their offers standing for 40 cycles: a
-network of combinatorial ports only (``ports == n``) must take none (the roadmap refuses them);
-a tree's FIFOs may still take some, which never reach the roadmap (the counter stays at
-``target``; ``late`` in the output names those producers).
+network without a tree (``tree`` false: every input a combinatorial port) must take none (the
+roadmap refuses them); a tree's FIFOs may still take some, which never reach the roadmap (the
+counter stays at ``target``; ``late`` in the output names those producers).
 
 Stream-rule monitors (:func:`hybrid_rrt.sim.streams.cocotb_monitor`) watch every producer's
 stream and, through the taps :func:`hybrid_rrt.sim.hdl.network_build` adds, every stream the
@@ -17,7 +17,8 @@ network delivers to the roadmap (the tree's output and the combinatorial inputs)
 payload held until ready, on every cycle. The transfers they saw into the roadmap must equal
 the node counter, so a monitor that watched nothing fails too.
 
-Arguments (all required): ``n``, ``ports`` (the roadmap's inputs), ``target``,
+Arguments (all required): ``n``, ``ports`` (the roadmap's inputs), ``tree`` (whether some
+inputs go through the hierarchy's tree), ``target``,
 ``per_producer``, ``seed`` (of the valid patterns; producer ``k`` uses ``seed * 1000 + k``).
 Output: ``count``, ``sent``, ``cycles``, ``per_producer``, ``seed``, ``monitored`` (transfers
 the roadmap-side monitors saw, per port), ``standing`` (producers with an offer up when the
@@ -72,7 +73,7 @@ class Producer:
 
 @cocotb.test()
 async def network(dut):
-    args = tb_args(required=("n", "ports", "target", "per_producer", "seed"))
+    args = tb_args(required=("n", "ports", "tree", "target", "per_producer", "seed"))
     n, target, per, seed = args["n"], args["target"], args["per_producer"], args["seed"]
     dut._log.info(f"producer seed: {seed}")
     cocotb.start_soon(Clock(dut.clk, CLOCK_PERIOD_NS, unit="ns").start())
@@ -133,7 +134,7 @@ async def network(dut):
         await ReadOnly()
         late.update(p.k for p in producers if p.holding and p.ready.value == 1)
         await RisingEdge(dut.clk)
-    if args["ports"] == n:  # no tree: only the full roadmap's refusal holds the offers
+    if not args["tree"]:  # only the full roadmap's refusal holds the offers
         assert not late, f"the full roadmap took records from producers {sorted(late)}"
     await ReadOnly()
     count = int(dut.count.value)
