@@ -68,6 +68,13 @@ def design_id(d):
     return (d["map"], d["kinematics"], d["arch"], d["n"], d["m"])
 
 
+def _cell(r):
+    """The summary row a run belongs to: ``(map, kinematics, arch, n, m)``, as :func:`design_id`
+    names a row."""
+    spec = r["spec"]
+    return (spec["map"], spec["kinematics"], spec["arch"], spec["n"], r.get("m"))
+
+
 def _group_key(r):
     spec = r["spec"]
     return (spec["map"], spec["kinematics"], spec["nodes"], spec["starts_seed"], spec["unroll"])
@@ -87,8 +94,7 @@ def summarize(runs):
     bad = defaultdict(int)
     for r in runs:
         if mismatched(r):
-            spec = r["spec"]
-            bad[(spec["map"], spec["kinematics"], spec["arch"], spec["n"], r.get("m"))] += 1
+            bad[_cell(r)] += 1
     t1 = {}
     for r in ok:
         if r["spec"]["n"] == 1:
@@ -100,11 +106,9 @@ def summarize(runs):
             continue
         base = t1.get(_group_key(r) + (spec["seed"],))
         speedup = base / r["cycles"] if base else None
-        groups[(spec["map"], spec["kinematics"], spec["arch"], spec["n"], r.get("m"))].append(
-            (r["cycles"], speedup)
-        )
+        groups[_cell(r)].append((r["cycles"], speedup))
     for key in bad:
-        if key[2] != "core" and key[3] > 1:
+        if key[3] > 1:  # a system's cell (T(1) runs are the baseline, not a row of their own)
             groups.setdefault(key, [])
     rows = []
     for (mp, kin, arch, n, m), vals in sorted(
