@@ -863,14 +863,20 @@ def test_a_failed_simulation_is_one_line_and_exit_1(monkeypatch, capsys, argv, t
     )
 
 
-def test_other_runtime_errors_are_not_swallowed(monkeypatch):
+@pytest.mark.parametrize("error", ["RuntimeError", "ShareError"])
+def test_other_runtime_errors_are_not_swallowed(monkeypatch, error):
+    """An internal failure during the work is a traceback, not bad input (exit 2): a plain
+    RuntimeError, and sim.share's refusal of the tools' own Verilog (once a ValueError)."""
     import hybrid_rrt.bench.soak as bench_soak
     from hybrid_rrt import sim
+    from hybrid_rrt.sim.share import ShareError
+
+    kind = {"RuntimeError": RuntimeError, "ShareError": ShareError}[error]
 
     def broken(*args, **kwargs):
-        raise RuntimeError("a defect")
+        raise kind("a defect")
 
     monkeypatch.setattr(bench_soak, "soak", broken)
     monkeypatch.setattr(sim, "available", lambda name: (True, ""))
-    with pytest.raises(RuntimeError, match="^a defect$"):
+    with pytest.raises(kind, match="^a defect$"):
         main(["bench", "soak", "--records", "100"])

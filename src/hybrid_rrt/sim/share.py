@@ -49,8 +49,12 @@ __all__ = ["share_modules", "split_blocks", "ShareError", "HIER_BLOCK"]
 HIER_BLOCK = "/*verilator hier_block*/"  # the metacomment :func:`share_modules` marks blocks with
 
 
-class ShareError(ValueError):
-    """The text is not in the shape Yosys' ``write_verilog`` gives (the rewrite refuses)."""
+class ShareError(RuntimeError):
+    """The text is not in the shape Yosys' ``write_verilog`` gives (the rewrite refuses).
+
+    A :class:`RuntimeError`, not a :class:`ValueError`: the text is the tools' own output, so a
+    refusal is an internal failure, which the command line lets through as a traceback instead
+    of reporting it as bad input (exit 2)."""
 
 
 _ANON = re.compile(r"\\\S*\$\d\S*")  # escaped identifiers with a $<digit>: anonymous nets
