@@ -8,12 +8,17 @@ few seconds of Verilog conversion.
 import json
 
 import pytest
+from amaranth.hdl import Module
+from amaranth.lib import wiring
+from amaranth.lib.memory import Memory
+from amaranth.lib.wiring import In, Out
 
 from hybrid_rrt import synth
 from hybrid_rrt.cli import main
 from hybrid_rrt.gateware.system import RrtSystem
 from hybrid_rrt.gateware.unused import mark_used
 from hybrid_rrt.scenario import Scenario
+from hybrid_rrt.verilog import emit_verilog
 
 SUMMED = ("lut", "ff", "carry4", "dsp", "bram18", "bram36", "bram18_equivalent", "lutram")
 FIGURES = SUMMED + ("logic_levels", "path_luts", "path_carry4")
@@ -246,3 +251,51 @@ def test_parallel_processes_synthesise_a_shared_block_once(tmp_path, monkeypatch
     assert luts == [22] * 3 + [23]
     assert sorted(runs.read_text().split()) == ["a", "bb"]  # one Yosys run per distinct block
     assert not list((tmp_path / "cache").glob("*.tmp"))  # every result moved into place whole
+
+
+class _Memories(wiring.Component):
+    """A 1,024-word RAM initialised to zeros (as Amaranth gives every memory) and a 16-word
+    ROM with other values, both read synchronously: Yosys maps the RAM to block RAM."""
+
+    def __init__(self):
+        super().__init__(
+            {
+                "addr": In(10),
+                "w_en": In(1),
+                "w_data": In(18),
+                "r_data": Out(18),
+                "rom": Out(18),
+            }
+        )
+
+    def elaborate(self, platform):
+        m = Module()
+        m.submodules.ram = ram = Memory(shape=18, depth=1024, init=[])
+        m.submodules.rom = rom = Memory(shape=18, depth=16, init=[3 * i + 1 for i in range(16)])
+        w, r, q = ram.write_port(), ram.read_port(), rom.read_port()
+        m.d.comb += [w.addr.eq(self.addr), w.en.eq(self.w_en), w.data.eq(self.w_data)]
+        m.d.comb += [r.addr.eq(self.addr), self.r_data.eq(r.data)]
+        m.d.comb += [q.addr.eq(self.addr[:4]), self.rom.eq(q.data)]
+        return m
+
+
+def test_zero_inits_dropped_leaves_out_only_all_zero_memory_initialisers():
+    text = emit_verilog(_Memories(), "mems")
+    dropped = synth.zero_inits_dropped(text)
+    assert text.count("initial begin") == 2 and dropped.count("initial begin") == 1
+    assert "ram[1023] = 18'h00000;" in text and "ram[1023]" not in dropped
+    assert all(f" [{i}] = 18'h{3 * i + 1:05x};" in dropped for i in range(16))  # the ROM's
+    # nothing else differs: the dropped text is the original with one block cut out
+    start = text.index("  initial begin\n    ram[0]")
+    end = text.index("  end\n", start) + len("  end\n")
+    assert dropped == text[:start] + text[end:]
+
+
+def test_zero_inits_dropped_gives_yosys_the_same_figures():
+    """The same resources with and without the zeros (Yosys run on each text, no cache)."""
+    text = emit_verilog(_Memories(), "mems")
+    script = synth._script("mems")
+    whole = synth._run_yosys(text, "mems", script, 600)
+    dropped = synth._run_yosys(synth.zero_inits_dropped(text), "mems", script, 600)
+    assert whole.as_dict() == dropped.as_dict()
+    assert whole.bram18_equivalent >= 1 and whole.lut > 0  # the RAM in block RAM, the ROM in LUTs

@@ -3,6 +3,8 @@
 :func:`synthesize` converts a component to Verilog, runs Yosys in WebAssembly, and parses its
 ``stat`` report into :class:`Resources`. Results are cached by the SHA-256 of the Verilog (under
 ``$HYBRID_RRT_SYNTH_CACHE`` or ``~/.cache/hybrid_rrt/synth``), so a design is synthesised once.
+Yosys is given the Verilog without its all-zero memory initialisers (:func:`zero_inits_dropped`:
+the same netlist, minutes less for a deep memory).
 
 Counting rules (Yosys' cell names, xc7 primitives):
 
@@ -53,6 +55,7 @@ __all__ = [
     "accelerator_blocks",
     "slave_as_built",
     "is_cached",
+    "zero_inits_dropped",
     "XC7Z020",
     "parse_stat",
     "SUMMED_FIELDS",
@@ -165,6 +168,22 @@ def _cache_dir():
     return Path(os.environ.get("XDG_CACHE_HOME", Path.home() / ".cache")) / "hybrid_rrt" / "synth"
 
 
+#: An ``initial`` block of Yosys' ``write_verilog`` that sets memory words to zero, one
+#: statement a word (Amaranth gives every memory an initial value, zeros by default).
+_ZERO_INIT = re.compile(r"^  initial begin\n(?:    [\\\w$.]+ ?\[\d+\] = \d+'h0+;\n)+  end\n", re.M)
+
+
+def zero_inits_dropped(text):
+    """``text`` without its all-zero memory initialisers, as Yosys is given it.
+
+    A Xilinx block or distributed RAM without an INIT starts at zero, so the netlist and its
+    figures are the same; but Yosys' Verilog frontend spends minutes on the word-by-word
+    statements of a deep memory (the 16,384-record roadmap's: one N = 4 write network took
+    over 6 minutes in the frontend alone, and 37 s in all without them). Words with other
+    values, and memories with any, keep their initialisers."""
+    return _ZERO_INIT.sub("", text)
+
+
 def _script(top):
     registered = "t:FD* %d t:RAMB* %d t:DSP48E1 r:MREG!=0 %i %d t:DSP48E1 r:PREG!=0 %i %d"
     return (
@@ -181,7 +200,7 @@ def _cache_path(text, top):
 
 def is_cached(text, top):
     """Whether :func:`synthesize_verilog` has a cached result for ``text`` (module ``top``)."""
-    return _cache_path(text, top).exists()
+    return _cache_path(zero_inits_dropped(text), top).exists()
 
 
 def synthesize_verilog(text, top, *, cache=True, timeout=3600, progress=None):
@@ -190,7 +209,9 @@ def synthesize_verilog(text, top, *, cache=True, timeout=3600, progress=None):
     Results are cached by a hash of the text. Yosys is stopped after ``timeout`` seconds and
     :class:`subprocess.TimeoutExpired` raised. ``progress``: a context-manager factory taking
     a message (e.g. :func:`hybrid_rrt.cli.common.progress`), entered only when Yosys really
-    runs (not for a cached result)."""
+    runs (not for a cached result). All-zero memory initialisers are left out
+    (:func:`zero_inits_dropped`); the cache is keyed by the text without them."""
+    text = zero_inits_dropped(text)
     if not cache:
         return _synthesize_now(text, top, timeout, progress)
     path = _cache_path(text, top)
