@@ -292,7 +292,8 @@ def test_zero_inits_dropped_leaves_out_only_all_zero_memory_initialisers():
 
 
 def test_zero_inits_dropped_gives_yosys_the_same_figures():
-    """The same resources with and without the zeros (Yosys run on each text, no cache)."""
+    """The same resources with and without the zeros on this small design (Yosys run on each
+    text, no cache); on a core, ABC's LUT count moves by a few per cent (zero_inits_dropped)."""
     text = emit_verilog(_Memories(), "mems")
     script = synth._script("mems")
     whole = synth._run_yosys(text, "mems", script, 600)

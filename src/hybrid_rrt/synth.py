@@ -4,7 +4,7 @@
 ``stat`` report into :class:`Resources`. Results are cached by the SHA-256 of the Verilog (under
 ``$HYBRID_RRT_SYNTH_CACHE`` or ``~/.cache/hybrid_rrt/synth``), so a design is synthesised once.
 Yosys is given the Verilog without its all-zero memory initialisers (:func:`zero_inits_dropped`:
-the same netlist, minutes less for a deep memory).
+the same design, minutes less for a deep memory, LUT counts within ABC's few per cent).
 
 Counting rules (Yosys' cell names, xc7 primitives):
 
@@ -176,11 +176,14 @@ _ZERO_INIT = re.compile(r"^  initial begin\n(?:    [\\\w$.]+ ?\[\d+\] = \d+'h0+;
 def zero_inits_dropped(text):
     """``text`` without its all-zero memory initialisers, as Yosys is given it.
 
-    A Xilinx block or distributed RAM without an INIT starts at zero, so the netlist and its
-    figures are the same; but Yosys' Verilog frontend spends minutes on the word-by-word
-    statements of a deep memory (the 16,384-record roadmap's: one N = 4 write network took
-    over 6 minutes in the frontend alone, and 37 s in all without them). Words with other
-    values, and memories with any, keep their initialisers."""
+    A Xilinx block or distributed RAM without an INIT starts at zero, so the design is the
+    same; but Yosys' Verilog frontend spends minutes on the word-by-word statements of a deep
+    memory (the 16,384-record roadmap's: one N = 4 write network took over 6 minutes in the
+    frontend alone, and 37 s in all without them). Words with other values, and memories with
+    any, keep their initialisers. Measured on the N = 4 blocks of Map 1, differential (both
+    texts synthesised): the same memories, flip-flops, block RAMs and DSPs, but ABC maps the
+    reordered logic to slightly other LUTs (a core 1,880 and 1,911, another 1,881 and 1,951;
+    the write network 295 both times), as any change to a block's text can."""
     return _ZERO_INIT.sub("", text)
 
 
