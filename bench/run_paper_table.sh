@@ -5,7 +5,8 @@
 # first run builds it (median 1.5 minutes at N = 16 and 32, 2.4 at N = 64), the whole sweep from
 # cold took 3 h 00 min of runs and about 50 min of --resources. The sweep is resumable: stop it
 # and run it again (N=4,16 REPS=4 ... for a part). RESOURCES=--resources also synthesises every
-# design (Yosys per block: 1 to 5 minutes per new block, cached; JOBS designs at once).
+# design (Yosys per block, cached; JOBS designs at once; 2026-12-25, without the memories' zero
+# initialisers: a core 35 to 41 s, an N = 4 write network 61 to 126 s, 29 designs in 33 min).
 set -euo pipefail
 out=${1:-bench/results/paper-table}
 hybrid-rrt bench paper-table --maps map1,map2,map3 --kinematics differential,quadcopter,fixedwing \
