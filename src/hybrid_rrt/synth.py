@@ -214,7 +214,12 @@ def synthesize_verilog(text, top, *, cache=True, timeout=3600, progress=None):
     a message (e.g. :func:`hybrid_rrt.cli.common.progress`), entered only when Yosys really
     runs (not for a cached result). All-zero memory initialisers are left out
     (:func:`zero_inits_dropped`); the cache is keyed by the text without them."""
-    text = zero_inits_dropped(text)
+    return _synthesize_dropped(zero_inits_dropped(text), top, cache, timeout, progress)
+
+
+def _synthesize_dropped(text, top, cache, timeout, progress):
+    # synthesize_verilog on a text already without its zero initialisers (synthesize_system
+    # drops them once per block and asks the cache with the same text)
     if not cache:
         return _synthesize_now(text, top, timeout, progress)
     path = _cache_path(text, top)
@@ -623,14 +628,14 @@ def synthesize_system(system, *, cache=True, timeout=3600, progress=None):
     try:
         for i, (name, kind, count, comp, what) in enumerate(blocks, 1):
             top = f"rrt_block_{name}"
-            text = emit_verilog(comp, top)
+            text = zero_inits_dropped(emit_verilog(comp, top))
             how = (
                 "cached result"
-                if cache and is_cached(text, top)
+                if cache and _cache_path(text, top).exists()
                 else "Yosys synth_xilinx (this takes minutes)"
             )
             with (progress or no_progress)(f"block {i}/{len(blocks)}: {what}, {how}"):
-                r = synthesize_verilog(text, top, cache=cache, timeout=timeout)
+                r = _synthesize_dropped(text, top, cache, timeout, None)
             results[name] = (kind, count, r, what)
     finally:  # a timeout or a Yosys failure leaves the other blocks unelaborated too
         mark_used([design, blocks])
