@@ -52,11 +52,13 @@ def test_network_synthetic_producers(simulator, name, target):
 SYSTEMS = [("hierarchical", None), ("combinatorial", None), ("hybrid", "half")]
 
 
-def _run_in_both_simulators(sc, build, inspect=lambda system: None):
+def _run_in_both_simulators(sc, build, inspect=lambda system: None, runs=1):
     """Build (``build(plan, simulator)`` -> ``(Build, RrtSystem)``) and run ``sc`` in Verilator
     and Icarus; each run's roadmap must match the model with every core contributing and its
     ``sc.nodes`` records, and the two cycle counts must agree exactly. ``inspect(system)``
-    asserts on each built system. Returns the outputs by simulator."""
+    asserts on each built system. ``runs`` above 1: that many runs one after the other, each
+    started once the last is done and without a reset, every later one the same as the first
+    (cycles, records per core, a matching roadmap). Returns the outputs by simulator."""
     for simulator in sim.SIMULATORS:
         sim.require(simulator)  # in CI a missing simulator fails the test
     plan = sc.plan()
@@ -71,10 +73,15 @@ def _run_in_both_simulators(sc, build, inspect=lambda system: None):
                 "scenario": sc.to_dict(),
                 "target": sc.nodes,
                 "record_widths": system.record_widths,
+                "runs": runs,
             },
         )
         out = res.output
         assert out["match"] and out["nodes"] == sc.nodes and out["cycles"] > 0, simulator
+        later = out.pop("later", [])
+        assert len(later) == runs - 1
+        for k, again in enumerate(later, 2):
+            assert again == out, f"{simulator}: run {k} differs from run 1: {again} {out}"
         assert sum(out["nodes_per_core"]) == sc.nodes and min(out["nodes_per_core"]) > 0
         outs[simulator] = out
     cycles = {k: out["cycles"] for k, out in outs.items()}
@@ -98,6 +105,19 @@ def test_system_roadmap_matches_model_in_both_simulators(arch, m, n, target):
         capacity=128 if n == 4 else 64,
     )
     _run_in_both_simulators(sc, lambda plan, s: system_build(plan, arch, sim=s, m=m))
+
+
+@pytest.mark.sim
+@pytest.mark.parametrize("arch,m", SYSTEMS)
+def test_a_start_after_a_run_repeats_it_without_a_reset(arch, m):
+    """``start`` again once ``done`` (no reset, as BTNC or CONTROL.START after a run): the
+    system flushes what the last run left (records the full roadmap refused, in the cores'
+    outputs and the tree's FIFOs; cores still extending), settles and runs again: the same
+    records and cycles, three runs in a row. Without the flush the second run's roadmap
+    starts with the first run's leftovers and does not match (measured on all three)."""
+    m = 1 if m == "half" else m  # the builds of the N = 4 roadmap test above
+    sc = Scenario(map="map1", kinematics="differential", n=4, seed=4, nodes=200, capacity=128)
+    _run_in_both_simulators(sc, lambda plan, s: system_build(plan, arch, sim=s, m=m), runs=3)
 
 
 @pytest.mark.sim

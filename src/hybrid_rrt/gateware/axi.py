@@ -43,7 +43,9 @@ size: any map of that shape can be loaded (``hybrid-rrt configure``).
 Run control
 -----------
 CONTROL.START starts a run (ignored while busy, as :class:`~.system.RrtSystem` ignores it) and
-so does a one-cycle pulse on ``ext_start`` (the Zedboard top's button). CONTROL.SOFT_RESET resets
+so does a one-cycle pulse on ``ext_start`` (the Zedboard top's button); after a run the system
+first flushes what that run left in its units and settles (:class:`~.system.RrtSystem`), so a
+run started again gives the same roadmap. CONTROL.SOFT_RESET resets
 the whole accelerator for one cycle (the system through a ``ResetInserter``, the cycle counter and
 the interrupt): a run in progress ends, COUNT reads 0, the cores clear their trees again. It does
 not touch the bus interface, the configuration registers, TARGET, IRQ_EN or the sticky error bits,
@@ -53,7 +55,8 @@ Interrupt (``irq``): STATUS.IRQ is set when DONE rises (the end of a run) and st
 software writes 1 to it, a run starts, or a soft reset; ``irq`` is STATUS.IRQ and CONTROL.IRQ_EN
 (level-high, for the PS's IRQ_F2P). The cycle counter is 64 bits wide: it is cleared when a run
 starts and counts every cycle the system is busy: the system's own 32-bit ``cycles`` plus the
-M + 1 or M + 2 cycles its roadmap's read view takes to settle after the target. Reading CYCLES_LO
+M + 1 or M + 2 cycles its roadmap's read view takes to settle after the target, and for a run
+started after a run (no soft reset between) the flush's ``settle_cycles + 1``. Reading CYCLES_LO
 copies the high word into CYCLES_HI, so read LO first and then HI
 for a consistent 64-bit value during a run.
 

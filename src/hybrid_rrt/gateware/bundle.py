@@ -87,15 +87,19 @@ class ComponentBundle(wiring.Component):
         return m
 
 
-def bundle_instance(module: str, components: Mapping[str, wiring.Component]) -> Instance:
+def bundle_instance(
+    module: str, components: Mapping[str, wiring.Component], *, reset: Value | None = None
+) -> Instance:
     """An ``Instance`` of module ``module``, the Verilog of
     ``ComponentBundle(components)`` converted as ``module`` (with the same names and
     signatures), whose ports drive and read the components' own port signals: elaborate it in
-    place of the components (which are then not elaborated here). Clock and reset are the
-    ``sync`` domain's."""
+    place of the components (which are then not elaborated here). The clock is the ``sync``
+    domain's; the reset is the ``sync`` domain's, or with ``reset`` (a 1-bit value) that
+    as well, as a ``ResetInserter(reset)`` would add to the components."""
     components = _check(components)
     _check_module(module)
-    ports: dict[str, Value] = {"i_clk": ClockSignal(), "i_rst": ResetSignal()}
+    rst = ResetSignal() if reset is None else ResetSignal() | reset
+    ports: dict[str, Value] = {"i_clk": ClockSignal(), "i_rst": rst}
     for name, c in components.items():
         ports |= _ports(c, (name,))
     return Instance(module, **ports)

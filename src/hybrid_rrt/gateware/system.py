@@ -17,7 +17,13 @@ core; a cycle counter runs until the roadmap holds ``target`` records, then the 
 stopped and ``done`` rises as soon as the roadmap's read view has settled (a sweep of its bank
 walker, M + 1 cycles; ``busy`` stays high until then), the paper's interrupt-driven counter. If
 every core is full and nothing has been written for 64 cycles before the target is reached,
-``done`` rises with ``incomplete``. Each combinatorial core's bank holds its tree capacity, the
+``done`` rises with ``incomplete``. A run ends with work still in the units: records the
+roadmap had no room for wait in the cores' outputs and the tree's FIFOs, and some cores are
+still extending. So a ``start`` after a run first *flushes*: for one cycle it resets the cores,
+the CORDICs, the collision checkers and the write network (not the map memories, not the
+roadmap's records until the new run clears them), then waits :func:`settle_cycles` (``busy``
+and not ``done`` meanwhile) and starts the run as after a reset: the same records and the same
+``cycles`` as the first run of the same seeds. Each combinatorial core's bank holds its tree capacity, the
 tree's bank the sum of its cores' (each at most the roadmap depth): no bank can overflow.
 """
 
@@ -28,7 +34,7 @@ from typing import TYPE_CHECKING, cast
 
 from amaranth.hdl import ShapeLike
 
-from amaranth import Const, Module, Signal
+from amaranth import Const, Module, ResetInserter, Signal
 from amaranth.lib import stream, wiring
 from amaranth.lib.wiring import In, Out
 
@@ -542,16 +548,19 @@ class RrtSystem(wiring.Component):
     def elaborate(self, platform):
         m = Module()
         plan = self._plan
-        m.submodules[self._NETWORK] = net = self._network
+        net = self._network
+        flush = Signal()  # a start after a run: the units and the network back to reset
+        m.submodules[self._NETWORK] = ResetInserter(flush)(net)
         cores = self._cores
         if self._units_module is not None:
-            m.submodules.units = bundle_instance(self._units_module, self.units)
+            m.submodules.units = bundle_instance(self._units_module, self.units, reset=flush)
             for core in cores:
                 for name, value in core.identity_values().items():
                     m.d.comb += getattr(core, name).eq(value)
         else:
             for name, unit in self.units.items():
-                m.submodules[name] = unit
+                is_map = any(unit is mem for mem in self._maps)  # cells, no run state
+                m.submodules[name] = unit if is_map else ResetInserter(flush)(unit)
         for k, core in enumerate(cores):
             if self._runtime == "all":
                 m.d.comb += core.config.eq(self.config[k])
@@ -582,6 +591,12 @@ class RrtSystem(wiring.Component):
 
         running = Signal()
         finishing = Signal()  # the cores are stopped; done waits for the roadmap's view
+        ran = Signal()  # a run has started since the last reset or flush
+        # a flushed start begins settle_cycles + 1 edges after the reset's, as the testbenches
+        # start a run after a reset (the POLLs' round robins turn while idle: same phase)
+        settle = settle_cycles(plan) + 1
+        restart = Signal(range(settle + 1))  # cycles left until a flushed start begins
+        go = Signal()  # a run begins
         busy = Signal()
         stopped = Signal()
         idle_cycles = Signal(range(_IDLE_LIMIT + 1))
@@ -592,14 +607,25 @@ class RrtSystem(wiring.Component):
             net.r_addr.eq(self.r_addr),
             self.r_data.eq(net.r_data),
             self.count.eq(net.count),
-            busy.eq(running | finishing),
+            busy.eq(running | finishing | (restart != 0)),
             self.busy.eq(busy),
+            flush.eq(self.start & ~busy & ran),
+            go.eq((self.start & ~busy & ~ran) | (restart == 1)),
         ]
         for core in cores:
-            m.d.comb += [core.start.eq(self.start & ~busy), core.stop.eq(stopped)]
-        with m.If(self.start & ~busy):
+            m.d.comb += [core.start.eq(go), core.stop.eq(stopped)]
+        with m.If(flush):
+            m.d.sync += [
+                ran.eq(0),
+                restart.eq(settle),
+                self.done.eq(0),
+                self.incomplete.eq(0),
+            ]
+        with m.Elif(go):
             m.d.comb += net.clear.eq(1)
             m.d.sync += [
+                ran.eq(1),
+                restart.eq(0),
                 running.eq(1),
                 stopped.eq(0),
                 self.done.eq(0),
@@ -607,6 +633,8 @@ class RrtSystem(wiring.Component):
                 self.cycles.eq(0),
                 idle_cycles.eq(0),
             ]
+        with m.Elif(restart != 0):
+            m.d.sync += restart.eq(restart - 1)
         with m.Elif(finishing):
             with m.If(net.settled):
                 m.d.sync += [finishing.eq(0), self.done.eq(1)]

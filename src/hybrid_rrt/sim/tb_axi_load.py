@@ -5,7 +5,7 @@ For each run file in ``runs`` (:mod:`hybrid_rrt.zedboard.runfile`, as ``hybrid-r
 writes them), one after the other in the same build and without a reset in between, exactly as
 the C driver's ``rrt_load_run`` and the example do on the board: the file is checked against the
 design registers (N, configuration words, MAP_WORDS, MAP_SHAPE), the accelerator is soft-reset
-(a START alone would continue the cores' trees of the previous run), every map word is written
+(as ``rrt_load_run`` does: a run in progress ends), every map word is written
 to the map window, every core's configuration words and TARGET to their registers, then START with
 IRQ_EN; the bench waits for the interrupt, reads CYCLES, COUNT and the whole roadmap through the
 window, clears the interrupt, and checks the roadmap against the golden model of the file's

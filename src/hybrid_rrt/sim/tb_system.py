@@ -6,10 +6,12 @@ Arguments (:func:`~hybrid_rrt.sim.tb_args`; an unknown key is an error): require
 the plan), ``max_cycles`` (simulated-time limit of the
 run, default 50,000,000), ``check`` (compare the roadmap with the golden model, default true),
 ``assert_match`` / ``assert_complete`` (fail the cocotb test on a mismatch / an incomplete
-roadmap, default true), and ``arch``, ``m``, ``comb_cores``, ``unroll`` (the design's
+roadmap, default true), ``runs`` (how many runs one after the other, each started by a ``start``
+pulse once the last is done, without a reset between them: default 1), and ``arch``, ``m``, ``comb_cores``, ``unroll`` (the design's
 parameters, logged only: the Verilog fixes them). Output: ``cycles`` (the system's counter from
 start to done), ``nodes``, ``nodes_per_core``, ``incomplete`` and, with ``check``, ``match``
-and the first ``errors``.
+and the first ``errors``, of the first run; with ``runs`` above 1 also ``later``, the same keys
+for each later run.
 """
 
 import cocotb
@@ -33,6 +35,7 @@ OPTIONAL = {
     "m": None,
     "comb_cores": None,
     "unroll": None,
+    "runs": 1,
 }
 
 
@@ -44,9 +47,7 @@ async def system(dut):
         f"{args['comb_cores']}, unroll {args['unroll']}"
     )
     plan = Scenario.from_dict(args["scenario"]).plan()
-    kin = plan.kinematics
     target = args["target"]
-    widths = args["record_widths"]
     cocotb.start_soon(Clock(dut.clk, CLOCK_PERIOD_NS, unit="ns").start())
     dut.rst.value = 1
     dut.start.value = 0
@@ -58,6 +59,23 @@ async def system(dut):
     dut.rst.value = 0
     settle = args["settle"] if args["settle"] is not None else settle_cycles(plan)
     await ClockCycles(dut.clk, settle)  # cores clear their box tables
+    outs = []
+    for _run in range(args["runs"]):
+        outs.append(await _one_run(dut, args, plan))
+        await RisingEdge(dut.clk)  # out of ReadOnly: the next run's start pulse
+    out = {**outs[0], "later": outs[1:]} if len(outs) > 1 else outs[0]
+    tb_output(**out)
+    for k, run in enumerate(outs):
+        if args["check"] and args["assert_match"]:
+            assert run["match"], f"run {k + 1}: roadmap differs from the model: {run['errors']}"
+        if args["assert_complete"]:
+            assert not run["incomplete"] and run["nodes"] == target, (
+                f"run {k + 1}: {run['nodes']} of {target} nodes"
+            )
+
+
+async def _one_run(dut, args, plan):
+    """Start a run (``start`` for one cycle), wait for ``done``, read and check the roadmap."""
     dut.start.value = 1
     await RisingEdge(dut.clk)
     dut.start.value = 0
@@ -67,6 +85,8 @@ async def system(dut):
     cycles = int(dut.cycles.value)
     count = int(dut.count.value)
     incomplete = bool(int(dut.incomplete.value))
+    kin = plan.kinematics
+    widths = args["record_widths"]
     records = [record_from_int(w, kin, **widths) for w in await read_roadmap(dut, count)]
     per_core = [0] * plan.n
     for r in records:
@@ -77,8 +97,4 @@ async def system(dut):
         res = check_roadmap_cached(records, plan)
         out["match"] = res.ok
         out["errors"] = res.errors[:5]
-    tb_output(**out)
-    if args["check"] and args["assert_match"]:
-        assert out["match"], f"roadmap differs from the model: {out['errors']}"
-    if args["assert_complete"]:
-        assert not incomplete and count == target, f"{count} of {target} nodes"
+    return out
