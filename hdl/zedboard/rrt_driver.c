@@ -134,7 +134,7 @@ int rrt_load_run(uintptr_t base, const uint32_t *run, uint32_t words)
         run[RUN_GRID_Z] != RRT_GRID_Z || run[RUN_CAPACITY] != RRT_CAPACITY ||
         run[RUN_ID] != RRT_ID_VALUE)
         return RRT_ERR_RUN;                         /* made for another design */
-    /* a new exploration: a START alone would continue the cores' trees of the last run */
+    /* a new exploration: a run in progress ends, every unit starts from its reset state */
     RRT_TRY(idle(base));
     RRT_TRY(rrt_read(base, RRT_REG_CONTROL, &k));
     RRT_TRY(rrt_soft_reset(base, (k & RRT_CONTROL_IRQ_EN) != 0));

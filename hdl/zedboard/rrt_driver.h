@@ -94,7 +94,7 @@ int rrt_load_map(uintptr_t base, const uint32_t *words, uint32_t count);
 /* A whole run file of `words` words: checked (magic, version, size, checksum, and N, the
  * configuration words, the map words, the robot, the grid, the tree capacity and the register
  * map against rrt_axi.h: RRT_ERR_RUN before any write), then the accelerator is soft-reset
- * (a new exploration: a START alone continues the cores' trees of the last run; IRQ_EN kept)
+ * (a new exploration: a run in progress ends, every unit from its reset state; IRQ_EN kept)
  * and the map, every core's configuration and TARGET are written (RRT_ERR_BUSY during a run).
  * Then rrt_start. */
 int rrt_load_run(uintptr_t base, const uint32_t *run, uint32_t words);
