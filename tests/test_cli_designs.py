@@ -116,8 +116,9 @@ def test_resources_json_of_the_n64_core(capsys):
     )
     assert {"lut", "ff", "dsp", "bram18", "bram36", "fits_xc7z020"} <= set(out)
     # the N = 64 tree scans (gateware.scantree.default_search): 2-D, two distance squares;
-    # the collision checker has no DSP48E1
-    assert out["dsp"] == 2 and out["lut"] > 500 and out["fits_xc7z020"] is True
+    # the sampler's region mapping one (serial_mul.PacedMultiplier); the collision checker
+    # has no DSP48E1
+    assert out["dsp"] == 3 and out["lut"] > 500 and out["fits_xc7z020"] is True
     assert out["logic_levels"] > out["path_luts"] > 0
 
 

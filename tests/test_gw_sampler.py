@@ -3,15 +3,19 @@
 import pytest
 
 from hybrid_rrt.gateware.sampler import Sampler
-from hybrid_rrt.gateware.serial_mul import SerialMultiplier
+from hybrid_rrt.gateware.serial_mul import PacedMultiplier, SerialMultiplier
 from hybrid_rrt.model.sampler import Region, Sampler as ModelSampler
 from hybrid_rrt.sim import stimulus_rng
 from hybrid_rrt.sim.amsim import simulate, stream_get, wait_for
 
 
-@pytest.mark.parametrize("a_width,b_width", [(16, 18), (7, 5), (1, 1), (14, 17)])
-def test_serial_multiplier(a_width, b_width):
-    dut = SerialMultiplier(a_width, b_width)
+@pytest.mark.parametrize("kind", [SerialMultiplier, PacedMultiplier])
+@pytest.mark.parametrize("a_width,b_width", [(16, 18), (7, 5), (1, 1), (14, 17), (25, 18)])
+def test_serial_multiplier(kind, a_width, b_width):
+    """Both multipliers: the product of named edge cases and random operands, ``done`` exactly
+    the serial multiplier's ``cycles`` after ``start`` (the paced one keeps its timing)."""
+    dut = kind(a_width, b_width)
+    assert dut.cycles == (a_width + 1) // 2 + 1
     rng = stimulus_rng(a_width * 100 + b_width)
     cases = [(0, 0), ((1 << a_width) - 1, (1 << b_width) - 1), (1, (1 << b_width) - 1)]
     cases += [(rng.getrandbits(a_width), rng.getrandbits(b_width)) for _ in range(40)]
@@ -28,6 +32,20 @@ def test_serial_multiplier(a_width, b_width):
             assert ctx.get(dut.p) == a * b, (a, b)
 
     simulate(dut, tb)
+
+
+@pytest.mark.parametrize(
+    "a_width,b_width,message",
+    [
+        (26, 10, "A 26 x 10-bit product does not fit one DSP48E1 (25 x 18 bits)"),
+        (19, 19, "A 19 x 19-bit product does not fit one DSP48E1 (25 x 18 bits)"),
+    ],
+)
+def test_paced_multiplier_refuses_what_one_dsp_cannot_take(a_width, b_width, message):
+    with pytest.raises(ValueError) as exc:
+        PacedMultiplier(a_width, b_width)
+    assert str(exc.value) == message
+    PacedMultiplier(18, 25)  # either way round
 
 
 @pytest.mark.parametrize(

@@ -1,8 +1,9 @@
 """The LFSR sampler (gateware of :mod:`hybrid_rrt.model.sampler`).
 
 The 32-bit Galois LFSR advances 16 steps per clock (the 16 steps unrolled into XOR logic), so
-each 16-bit draw takes one cycle. The region mapping ``lo + ((r * span) >> 16)`` uses a radix-4
-:class:`~.serial_mul.SerialMultiplier` (no DSP48E1): a sample takes ``1 + dims * 11`` cycles
+each 16-bit draw takes one cycle. The region mapping ``lo + ((r * span) >> 16)`` uses a
+:class:`~.serial_mul.PacedMultiplier` (one DSP48E1 paced as the radix-4 serial multiplier it
+replaced, to save its LUTs without moving a cycle): a sample takes ``1 + dims * 11`` cycles
 and is computed ahead, while the core works on the previous one. The output is a stream with one
 sample held until it is taken.
 """
@@ -19,7 +20,7 @@ from ..checks import check_int
 from ..model.lfsr import TAPS, WIDTH
 from ..model.sampler import DRAW_BITS
 from .records import position_layout
-from .serial_mul import SerialMultiplier
+from .serial_mul import PacedMultiplier
 
 __all__ = ["Sampler", "lfsr_draw"]
 
@@ -94,7 +95,7 @@ class Sampler(wiring.Component):
     def elaborate(self, platform):
         m = Module()
         dims = self._dims
-        m.submodules.mul = mul = SerialMultiplier(DRAW_BITS, SPAN_BITS)
+        m.submodules.mul = mul = PacedMultiplier(DRAW_BITS, SPAN_BITS)
         state = Signal(WIDTH)
         new_state, value = lfsr_draw(m, state)
         u = Signal(DRAW_BITS)

@@ -1,10 +1,18 @@
-"""A radix-4 serial multiplier: an unsigned product in ``ceil(a_width / 2)`` cycles, no DSP.
+"""Multipliers with the serial multiplier's handshake and timing.
 
-Used where a product is needed rarely and a DSP48E1 would be wasted (the sampler's region
-mapping, the step length's gain prescale). Two bits of ``a`` per cycle, least significant
-first: the accumulator adds 0, b, 2b or 3b (3b precomputed at start) and shifts right by two,
-the two bits it drops shifting into the top of ``a`` (they are final: later additions land
-higher). So the adder is only ``b_width + 2`` bits wide and ``{acc, a}`` ends as the product.
+:class:`SerialMultiplier`: a radix-4 serial multiplier, an unsigned product in
+``ceil(a_width / 2)`` cycles, no DSP. Used where a product is needed rarely and a DSP48E1 would
+be wasted (the step length's gain prescale, once per run). Two bits of ``a`` per cycle, least
+significant first: the accumulator adds 0, b, 2b or 3b (3b precomputed at start) and shifts
+right by two, the two bits it drops shifting into the top of ``a`` (they are final: later
+additions land higher). So the adder is only ``b_width + 2`` bits wide and ``{acc, a}`` ends as
+the product.
+
+:class:`PacedMultiplier`: the same component on one DSP48E1 (operands up to 25 x 18 bits): the
+product is registered in the DSP, and ``done`` rises after the serial multiplier's
+:attr:`~SerialMultiplier.cycles` all the same, so a user sees the same cycles. For a product
+needed often where LUTs are scarcer than DSPs (the sampler's region mapping: about 90 LUT of
+the serial multiplier's logic per core, measured in ``bench/results/core/``).
 """
 
 from __future__ import annotations
@@ -16,7 +24,7 @@ from amaranth.lib.wiring import In, Out
 from ..checks import check_int
 from .handshake import Handshake
 
-__all__ = ["SerialMultiplier"]
+__all__ = ["SerialMultiplier", "PacedMultiplier"]
 
 
 class SerialMultiplier(wiring.Component):
@@ -94,6 +102,52 @@ class SerialMultiplier(wiring.Component):
                 m.d.comb += self.op.busy.eq(1)
                 m.d.sync += [acc.eq(total >> 2), a.eq(Cat(a[2:], total[:2])), count.eq(count + 1)]
                 with m.If(count == steps - 1):
+                    m.d.sync += self.op.done.eq(1)
+                    m.next = "IDLE"
+        return m
+
+
+#: the widest operands :class:`PacedMultiplier` takes: a DSP48E1's 25 x 18 multiplier
+DSP_A_BITS, DSP_B_BITS = 25, 18
+
+
+class PacedMultiplier(SerialMultiplier):
+    """:class:`SerialMultiplier`'s ports and timing (``done`` :attr:`cycles` after
+    ``op.start``, ``p`` held from then until the next ``start``) with the product on one
+    DSP48E1: ``a`` at most 25 bits and ``b`` at most 18, or the other way round."""
+
+    def __init__(self, a_width: int, b_width: int) -> None:
+        a_width = check_int(a_width, "A width", lo=1)
+        b_width = check_int(b_width, "B width", lo=1)
+        wide, narrow = max(a_width, b_width), min(a_width, b_width)
+        if wide > DSP_A_BITS or narrow > DSP_B_BITS:
+            raise ValueError(
+                f"A {a_width} x {b_width}-bit product does not fit one DSP48E1 "
+                f"({DSP_A_BITS} x {DSP_B_BITS} bits)"
+            )
+        super().__init__(a_width, b_width)
+
+    def elaborate(self, platform):
+        m = Module()
+        a = Signal(self.a_width)  # the DSP's A, B and P registers
+        b = Signal(self.b_width)
+        p = Signal(len(self.p))
+        count = Signal(range(self.cycles))
+        m.d.comb += self.p.eq(p)
+        with m.FSM():
+            with m.State("IDLE"):
+                with m.If(self.op.start):
+                    m.d.sync += [
+                        a.eq(self.a),
+                        b.eq(self.b),
+                        count.eq(self.cycles - 2),
+                        self.op.done.eq(0),
+                    ]
+                    m.next = "RUN"
+            with m.State("RUN"):
+                m.d.comb += self.op.busy.eq(1)
+                m.d.sync += [p.eq(a * b), count.eq(count - 1)]
+                with m.If(count == 0):
                     m.d.sync += self.op.done.eq(1)
                     m.next = "IDLE"
         return m
