@@ -23,8 +23,9 @@ still extending. So a ``start`` after a run first *flushes*: for one cycle it re
 the CORDICs, the collision checkers and the write network (not the map memories, not the
 roadmap's records until the new run clears them), then waits :func:`settle_cycles` (``busy``
 and not ``done`` meanwhile) and starts the run as after a reset: the same records and the same
-``cycles`` as the first run of the same seeds. Each combinatorial core's bank holds its tree capacity, the
-tree's bank the sum of its cores' (each at most the roadmap depth): no bank can overflow.
+``cycles`` as the first run of the same seeds. Each combinatorial core's bank holds its tree
+capacity, the tree's bank the sum of its cores' (each at most the roadmap depth): no bank can
+overflow.
 """
 
 from __future__ import annotations

@@ -3,15 +3,15 @@
 Arguments (:func:`~hybrid_rrt.sim.tb_args`; an unknown key is an error): required
 ``scenario`` (a Scenario dict), ``target``, ``record_widths`` (the system's); optional ``settle``
 (cycles after reset before start, default :func:`~hybrid_rrt.gateware.system.settle_cycles` of
-the plan), ``max_cycles`` (simulated-time limit of the
-run, default 50,000,000), ``check`` (compare the roadmap with the golden model, default true),
-``assert_match`` / ``assert_complete`` (fail the cocotb test on a mismatch / an incomplete
-roadmap, default true), ``runs`` (how many runs one after the other, each started by a ``start``
-pulse once the last is done, without a reset between them: default 1), and ``arch``, ``m``, ``comb_cores``, ``unroll`` (the design's
-parameters, logged only: the Verilog fixes them). Output: ``cycles`` (the system's counter from
-start to done), ``nodes``, ``nodes_per_core``, ``incomplete`` and, with ``check``, ``match``
-and the first ``errors``, of the first run; with ``runs`` above 1 also ``later``, the same keys
-for each later run.
+the plan), ``max_cycles`` (simulated-time limit of the run, default 50,000,000), ``check``
+(compare the roadmap with the golden model, default true), ``assert_match`` /
+``assert_complete`` (fail the cocotb test on a mismatch / an incomplete roadmap, default true),
+``runs`` (how many runs one after the other, each started by a ``start`` pulse once the last is
+done, without a reset between them: default 1), and ``arch``, ``m``, ``comb_cores``,
+``unroll`` (the design's parameters, logged only: the Verilog fixes them). Output: ``cycles``
+(the system's counter from start to done), ``nodes``, ``nodes_per_core``, ``incomplete`` and,
+with ``check``, ``match`` and the first ``errors``, of the first run; with ``runs`` above 1
+also ``later``, the same keys for each later run.
 """
 
 import cocotb
