@@ -21,11 +21,11 @@ every core is full and nothing has been written for 64 cycles before the target 
 roadmap had no room for wait in the cores' outputs and the tree's FIFOs, and some cores are
 still extending. So a ``start`` after a run first *flushes*: for one cycle it resets the cores,
 the CORDICs, the collision checkers and the write network (not the map memories, not the
-roadmap's records until the new run clears them), then waits :func:`settle_cycles` (``busy``
-and not ``done`` meanwhile) and starts the run as after a reset: the same records and the same
-``cycles`` as the first run of the same seeds. Each combinatorial core's bank holds its tree
-capacity, the tree's bank the sum of its cores' (each at most the roadmap depth): no bank can
-overflow.
+roadmap's records until the new run clears them), then waits :func:`settle_cycles` + 1 cycles
+(``busy`` and not ``done`` meanwhile) and starts the run as after a reset: the same records
+and the same ``cycles`` as the first run of the same seeds. Each combinatorial core's bank
+holds its tree capacity, the tree's bank the sum of its cores' (each at most the roadmap
+depth): no bank can overflow.
 """
 
 from __future__ import annotations
@@ -594,7 +594,8 @@ class RrtSystem(wiring.Component):
         finishing = Signal()  # the cores are stopped; done waits for the roadmap's view
         ran = Signal()  # a run has started since the last reset or flush
         # a flushed start begins settle_cycles + 1 edges after the reset's, as the testbenches
-        # start a run after a reset (the POLLs' round robins turn while idle: same phase)
+        # start a run after a reset: with settle_cycles alone the hierarchical and hybrid N = 4
+        # runs took one cycle more than their first (state that moves while idle; not traced)
         settle = settle_cycles(plan) + 1
         restart = Signal(range(settle + 1))  # cycles left until a flushed start begins
         go = Signal()  # a run begins
