@@ -206,20 +206,17 @@ def is_cached(text, top):
     return _cache_path(zero_inits_dropped(text), top).exists()
 
 
-def synthesize_verilog(text, top, *, cache=True, timeout=3600, progress=None):
+def synthesize_verilog(text, top, *, cache=True, timeout=3600, progress=None, dropped=False):
     """Synthesise Verilog ``text`` (module ``top``) for xc7; returns :class:`Resources`.
 
     Results are cached by a hash of the text. Yosys is stopped after ``timeout`` seconds and
     :class:`subprocess.TimeoutExpired` raised. ``progress``: a context-manager factory taking
     a message (e.g. :func:`hybrid_rrt.cli.common.progress`), entered only when Yosys really
     runs (not for a cached result). All-zero memory initialisers are left out
-    (:func:`zero_inits_dropped`); the cache is keyed by the text without them."""
-    return _synthesize_dropped(zero_inits_dropped(text), top, cache, timeout, progress)
-
-
-def _synthesize_dropped(text, top, cache, timeout, progress):
-    # synthesize_verilog on a text already without its zero initialisers (synthesize_system
-    # drops them once per block and asks the cache with the same text)
+    (:func:`zero_inits_dropped`); the cache is keyed by the text without them. ``dropped``:
+    ``text`` is already without them (:func:`synthesize_system` drops them once per block)."""
+    if not dropped:
+        text = zero_inits_dropped(text)
     if not cache:
         return _synthesize_now(text, top, timeout, progress)
     path = _cache_path(text, top)
@@ -635,7 +632,7 @@ def synthesize_system(system, *, cache=True, timeout=3600, progress=None):
                 else "Yosys synth_xilinx (this takes minutes)"
             )
             with (progress or no_progress)(f"block {i}/{len(blocks)}: {what}, {how}"):
-                r = _synthesize_dropped(text, top, cache, timeout, None)
+                r = synthesize_verilog(text, top, cache=cache, timeout=timeout, dropped=True)
             results[name] = (kind, count, r, what)
     finally:  # a timeout or a Yosys failure leaves the other blocks unelaborated too
         mark_used([design, blocks])
