@@ -9,10 +9,12 @@ additions land higher). So the adder is only ``b_width + 2`` bits wide and ``{ac
 the product.
 
 :class:`PacedMultiplier`: the same component on one DSP48E1 (operands up to 25 x 18 bits): the
-product is registered in the DSP, and ``done`` rises after the serial multiplier's
-:attr:`~SerialMultiplier.cycles` all the same, so a user sees the same cycles. For a product
-needed often where LUTs are scarcer than DSPs (the sampler's region mapping: about 90 LUT of
-the serial multiplier's logic per core, measured in ``bench/results/core/``).
+operands and the product are registered (in Yosys' per-block synthesis as fabric flip-flops,
+not packed into the DSP48E1's A, B and P registers), and ``done`` rises after the serial
+multiplier's :attr:`~SerialMultiplier.cycles` all the same, so a user sees the same cycles.
+For a product needed often where LUTs are scarcer than DSPs (the sampler's region mapping:
+about 90 LUT of the serial multiplier's logic per core, measured in
+``bench/results/core/paced-mul/``).
 """
 
 from __future__ import annotations
@@ -129,7 +131,7 @@ class PacedMultiplier(SerialMultiplier):
 
     def elaborate(self, platform):
         m = Module()
-        a = Signal(self.a_width)  # the DSP's A, B and P registers
+        a = Signal(self.a_width)  # operand and product registers
         b = Signal(self.b_width)
         p = Signal(len(self.p))
         count = Signal(range(self.cycles))
